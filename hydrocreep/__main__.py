@@ -1,0 +1,6 @@
+"""``python -m hydrocreep``: the command line."""
+
+from hydrocreep.cli import main
+
+if __name__ == "__main__":
+    main()

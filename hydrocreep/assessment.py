@@ -1,0 +1,224 @@
+"""The creep assessment of operating points: every quantity of Sec. II-IV and a verdict.
+
+:func:`assess` chains the model functions (:mod:`geometry`, :mod:`dynamics`, :mod:`creep`)
+over arrays of operating points in one vectorised pass and classifies each point:
+
+- ``stable``: the rotor runs without creep (``Z >= Z0(zeta)``, or ``zeta >= 1`` where creep
+  is impossible and the margin is infinite);
+- ``creeps``: ``Z < Z0(zeta)``, the first speed trough reaches zero (Eq. 23-33);
+- ``no-breakaway``: the supply torque ``a P_A / 2pi`` cannot overcome ``T_s``, so the rotor
+  never starts (the start state of Eq. 14 would need ``P_B0 <= 0``);
+- ``unstable``: ``zeta <= 0``, no stable running at all (Sec. IV.A);
+- ``invalid-friction``: ``T_c >= T_s`` at the start state; the friction data contradict
+  each other (Eq. 14 would start the rotor with zero or negative acceleration).
+
+The checks are made in that order; a point takes the first that applies.
+"""
+
+from __future__ import annotations
+
+import enum
+from dataclasses import dataclass, fields
+
+import numpy as np
+from numpy.typing import NDArray
+
+from hydrocreep import creep, dynamics, geometry
+from hydrocreep.design import Fluid, OperatingConditions, Transformer
+
+__all__ = ["Verdict", "CreepAssessment", "assess"]
+
+FloatArray = NDArray[np.float64]
+
+
+class Verdict(str, enum.Enum):
+    """Outcome of the creep test at one operating point."""
+
+    STABLE = "stable"
+    CREEPS = "creeps"
+    NO_BREAKAWAY = "no-breakaway"
+    UNSTABLE = "unstable"
+    INVALID_FRICTION = "invalid-friction"
+
+    def __str__(self) -> str:
+        return self.value
+
+
+#: Verdicts in the order of their integer codes in :attr:`CreepAssessment.verdict_code`.
+VERDICTS: tuple[Verdict, ...] = tuple(Verdict)
+_CODE = {verdict: code for code, verdict in enumerate(VERDICTS)}
+
+
+@dataclass(frozen=True)
+class CreepAssessment:
+    """Results for an array of operating points, SI units, all arrays of one shape.
+
+    Quantities that a verdict makes meaningless are NaN there: the creep index, margin,
+    trough ratio and lowest stable speed and flow of a point that never breaks away, whose
+    friction data are invalid, or whose damping is not positive.
+
+    Attributes
+    ----------
+    displacement_A, displacement_B, displacement_T : signed V_A, V_B, V_T (Eq. 1), [m^3/rev]
+    natural_frequency : omega_n (Eq. 15), [rad/s]
+    damping_ratio : zeta (Eq. 16), [-]
+    steady_speed : omega_0 (Eq. 17), [rad/s]
+    steady_load_pressure : P_B at omega_0 (Eq. 12), [Pa]
+    breakaway_pressure_B : P_B0, load pressure at breakaway (Eq. 14), [Pa]
+    coulomb_torque : T_c at the start state (Eq. 4, or as given), [N*m]
+    creep_index : Z (Eq. 25), [-]
+    creep_threshold : Z0(zeta) (Eq. 33), [-]; 0 for zeta >= 1
+    margin : Z / Z0, [-]; inf for zeta >= 1
+    trough_ratio : first-trough speed over steady speed, omega_min/omega_0, [-];
+        NaN for zeta >= 1 (no trough)
+    lowest_stable_speed : omega_L (Eq. 35), [rad/s]; 0 for zeta >= 1
+    lowest_stable_flow : Q_BL (Eq. 36 corrected), [m^3/s]; negative when any flow is stable
+    verdict_code : index into :data:`VERDICTS`
+    """
+
+    displacement_A: FloatArray
+    displacement_B: FloatArray
+    displacement_T: FloatArray
+    natural_frequency: FloatArray
+    damping_ratio: FloatArray
+    steady_speed: FloatArray
+    steady_load_pressure: FloatArray
+    breakaway_pressure_B: FloatArray
+    coulomb_torque: FloatArray
+    creep_index: FloatArray
+    creep_threshold: FloatArray
+    margin: FloatArray
+    trough_ratio: FloatArray
+    lowest_stable_speed: FloatArray
+    lowest_stable_flow: FloatArray
+    verdict_code: NDArray[np.int8]
+
+    @property
+    def shape(self) -> tuple[int, ...]:
+        return self.verdict_code.shape
+
+    def verdict(self, index: int | tuple[int, ...] = ()) -> Verdict:
+        """The verdict of one point (the only one for a scalar assessment)."""
+        return VERDICTS[int(self.verdict_code[index])]
+
+    def verdicts(self) -> NDArray[np.object_]:
+        """All verdicts as an object array of :class:`Verdict`."""
+        return np.asarray(VERDICTS, dtype=object)[self.verdict_code]
+
+    def passed(self, min_margin: float | FloatArray = 1.0) -> NDArray[np.bool_]:
+        """Whether each point passes a gate: verdict ``stable`` and ``margin >= min_margin``."""
+        with np.errstate(invalid="ignore"):
+            return (self.verdict_code == _CODE[Verdict.STABLE]) & (self.margin >= min_margin)
+
+    def __getitem__(self, index: object) -> CreepAssessment:
+        return CreepAssessment(**{f.name: getattr(self, f.name)[index] for f in fields(self)})
+
+
+def assess(
+    transformer: Transformer, fluid: Fluid, conditions: OperatingConditions
+) -> CreepAssessment:
+    """Evaluate the creep model at every operating point.
+
+    All fields of the three inputs broadcast together; the result has the broadcast shape.
+    The Coulomb torque is taken from Eq. 4 at the start state where the transformer gives
+    none (``None``, or NaN entries of an array).
+
+    Raises
+    ------
+    ValueError
+        If a swash angle lies outside ``0 < delta < pi - alpha_T/2``, where port B pumps and
+        the model of Eq. 2-17 holds (:func:`hydrocreep.geometry.max_swash_angle`).
+    """
+    t, f, c = transformer, fluid, conditions
+    delta = np.asarray(c.swash_angle, dtype=float)
+    limit = geometry.max_swash_angle(t.wrap_angle_T)
+    outside = ~((delta > 0.0) & (delta < limit))
+    if np.any(outside):
+        raise ValueError(
+            "swash angle outside 0 < delta < 180 deg - alpha_T/2, where port B pumps: "
+            f"{np.count_nonzero(outside)} point(s)"
+        )
+
+    k = geometry.displacement_scale(
+        t.piston_count, t.piston_diameter, t.pitch_radius, t.swash_inclination
+    )
+    V_A, V_B, V_T = geometry.port_displacements(
+        k, t.wrap_angle_A, t.wrap_angle_B, t.wrap_angle_T, delta
+    )
+    a, b = np.abs(V_A), np.abs(V_B)
+    P_A = np.asarray(c.supply_pressure, dtype=float)
+    J, T_s = np.asarray(t.rotor_inertia, dtype=float), np.asarray(t.static_friction_torque, dtype=float)
+    losses = dict(
+        mechanical_loss=t.mechanical_loss,
+        viscous_loss=t.viscous_loss,
+        leakage_coefficient=t.leakage_coefficient,
+    )
+
+    omega_n = dynamics.natural_frequency(a, b, J, f.compressibility, t.fluid_volume, **losses)
+    zeta = dynamics.damping_ratio(
+        a, b, J, f.compressibility, t.fluid_volume, f.viscosity, **losses
+    )
+    omega_0 = dynamics.steady_speed(a, b, P_A, c.load_flow, f.viscosity, **losses)
+    P_B_steady = dynamics.steady_load_pressure(
+        a, b, P_A, omega_0, f.viscosity, t.mechanical_loss, t.viscous_loss
+    )
+    P_B0 = dynamics.breakaway_load_pressure(a, b, P_A, T_s)
+    T_c = dynamics.coulomb_friction_torque(a, b, P_A, P_B0, t.mechanical_loss)
+    if t.coulomb_friction_torque is not None:
+        given = np.asarray(t.coulomb_friction_torque, dtype=float)
+        T_c = np.where(np.isnan(given), T_c, given)
+
+    shape = np.broadcast_shapes(
+        *(np.shape(x) for x in (V_A, V_B, V_T, omega_n, zeta, omega_0, P_B0, T_c, J, T_s))
+    )
+    V_A, V_B, V_T, omega_n, zeta, omega_0, P_B_steady, P_B0, T_c, J, T_s, a, b, P_A = (
+        np.broadcast_to(x, shape)
+        for x in (V_A, V_B, V_T, omega_n, zeta, omega_0, P_B_steady, P_B0, T_c, J, T_s, a, b, P_A)
+    )
+
+    code = np.full(shape, _CODE[Verdict.STABLE], dtype=np.int8)
+    no_breakaway = P_B0 <= 0.0
+    invalid_friction = ~no_breakaway & (T_c >= T_s)
+    unstable = ~no_breakaway & ~invalid_friction & ~(zeta > 0.0)
+    code[unstable] = _CODE[Verdict.UNSTABLE]
+    code[invalid_friction] = _CODE[Verdict.INVALID_FRICTION]
+    code[no_breakaway] = _CODE[Verdict.NO_BREAKAWAY]
+    meaningful = ~(no_breakaway | invalid_friction | unstable)
+
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore", under="ignore"):
+        Z = np.where(meaningful, creep.creep_index(J, omega_n, omega_0, T_s, T_c), np.nan)
+        log_Z0 = creep.log_creep_threshold(zeta)
+        Z0 = np.exp(log_Z0)
+        # Z/Z0 through logarithms: Z0 underflows for zeta within ~1e-5 of 1.
+        margin = np.where(zeta >= 1.0, np.inf, np.exp(np.log(Z) - log_Z0))
+        margin = np.where(meaningful, margin, np.nan)
+        trough = np.where(meaningful, creep.trough_speed_ratio(Z, zeta), np.nan)
+        omega_L = np.where(
+            meaningful, creep.lowest_stable_speed(Z0, T_s, T_c, J, omega_n), np.nan
+        )
+        Q_BL = np.where(
+            meaningful,
+            creep.lowest_stable_flow(omega_L, a, b, P_A, f.viscosity, **losses),
+            np.nan,
+        )
+        creeps = meaningful & (zeta < 1.0) & (np.log(Z) < log_Z0)
+    code[creeps] = _CODE[Verdict.CREEPS]
+
+    return CreepAssessment(
+        displacement_A=np.ascontiguousarray(V_A, dtype=float),
+        displacement_B=np.ascontiguousarray(V_B, dtype=float),
+        displacement_T=np.ascontiguousarray(V_T, dtype=float),
+        natural_frequency=np.ascontiguousarray(omega_n, dtype=float),
+        damping_ratio=np.ascontiguousarray(zeta, dtype=float),
+        steady_speed=np.ascontiguousarray(omega_0, dtype=float),
+        steady_load_pressure=np.ascontiguousarray(P_B_steady, dtype=float),
+        breakaway_pressure_B=np.ascontiguousarray(P_B0, dtype=float),
+        coulomb_torque=np.ascontiguousarray(T_c, dtype=float),
+        creep_index=Z,
+        creep_threshold=Z0,
+        margin=margin,
+        trough_ratio=trough,
+        lowest_stable_speed=omega_L,
+        lowest_stable_flow=Q_BL,
+        verdict_code=code,
+    )

@@ -1,0 +1,81 @@
+"""A transformer design and its operating points, in SI units, as plain data.
+
+These are what the solver works on; the spec layer (:mod:`hydrocreep.spec`) builds them from
+YAML with units. Every field may be a scalar or a numpy array: arrays broadcast against each
+other, so a sweep over a design parameter is a design whose field is an array.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from numpy.typing import ArrayLike
+
+__all__ = ["Transformer", "Fluid", "OperatingConditions"]
+
+
+@dataclass(frozen=True)
+class Transformer:
+    """Geometry, inertia, volume and friction of a swash-plate hydraulic transformer.
+
+    Attributes
+    ----------
+    piston_count : N, [-]
+    piston_diameter : d, [m]
+    pitch_radius : R, radius of the piston pitch circle (Eq. 1), [m]
+    swash_inclination : gamma, [rad]
+    wrap_angle_A, wrap_angle_B, wrap_angle_T : effective port wrap angles, [rad]
+    rotor_inertia : J, [kg*m^2]
+    fluid_volume : V0, oil volume between transformer and load (Eq. 9), [m^3]
+    static_friction_torque : T_s, breakaway friction, [N*m]
+    viscous_loss : C_d, viscous friction torque loss coefficient (Eq. 5), [-]
+    mechanical_loss : C_f, mechanical friction torque loss coefficient (Eq. 4), [-]
+    leakage_coefficient : C_s, laminar leakage coefficient (Eq. 8), [-]
+    coulomb_friction_torque : T_c, [N*m]; ``None`` (or NaN entries) to take Eq. 4 at the
+        start state
+    """
+
+    piston_count: ArrayLike
+    piston_diameter: ArrayLike
+    pitch_radius: ArrayLike
+    swash_inclination: ArrayLike
+    wrap_angle_A: ArrayLike
+    wrap_angle_B: ArrayLike
+    wrap_angle_T: ArrayLike
+    rotor_inertia: ArrayLike
+    fluid_volume: ArrayLike
+    static_friction_torque: ArrayLike
+    viscous_loss: ArrayLike
+    mechanical_loss: ArrayLike
+    leakage_coefficient: ArrayLike
+    coulomb_friction_torque: ArrayLike | None = None
+
+
+@dataclass(frozen=True)
+class Fluid:
+    """Hydraulic oil.
+
+    Attributes
+    ----------
+    viscosity : mu, dynamic viscosity, [Pa*s]
+    compressibility : beta, the inverse of the bulk modulus, [1/Pa]
+    """
+
+    viscosity: ArrayLike
+    compressibility: ArrayLike
+
+
+@dataclass(frozen=True)
+class OperatingConditions:
+    """The inputs stepped on at start-up (Sec. II.E): swash angle, supply pressure, load flow.
+
+    Attributes
+    ----------
+    swash_angle : delta, swash-plate rotation (control angle), [rad]
+    supply_pressure : P_A, [Pa]
+    load_flow : Q_B, flow delivered to the load at port B, [m^3/s]
+    """
+
+    swash_angle: ArrayLike
+    supply_pressure: ArrayLike
+    load_flow: ArrayLike

@@ -1,0 +1,325 @@
+"""Rotor and load-port dynamics while the rotor slides (Eq. 2-22 and the start of Sec. II).
+
+State: rotor speed ``omega`` [rad/s] and load pressure ``P_B`` [Pa]; inputs: supply pressure
+``P_A`` [Pa] and load flow ``Q_B`` [m^3/s]; tank pressure ``P_T = 0``. With
+``a = |V_A|`` and ``b = |V_B|`` [m^3/rev] the sliding rotor obeys
+
+- Eq. 10, port-B flow:  ``Q_B = omega b/2pi - C_s b P_B/(2 pi mu) - beta V0 dP_B/dt``
+- Eq. 12, torque:       ``J domega/dt = [a P_A (1-C_f) - b P_B (1+C_f) - C_d mu omega (a+b)]/2pi``
+
+which combine into the second-order system of Eq. 18,
+``omega'' + 2 zeta omega_n omega' + omega_n^2 omega = omega_n^2 omega_0``,
+with ``omega_n``, ``zeta`` and ``omega_0`` of Eq. 15-17 (re-derived; they match the paper).
+
+The rotor breaks away when the driving torque ``(a P_A - b P_B)/2pi`` reaches the static
+friction ``T_s``; friction then drops to the Coulomb value ``T_c`` (Eq. 4), so the response
+starts from ``omega(0) = 0``, ``omega'(0) = (T_s - T_c)/J`` (Eq. 14).
+
+The closed-form speed (:func:`sliding_speed`) corrects the paper's Eq. 20-22: Eq. 20 writes
+``omega_0`` where ``omega_n`` and ``omega_d`` belong, and Eq. 21-22 swap the step and impulse
+parts. It is written with functions that are analytic in ``zeta``, so it is continuous
+through critical damping.
+
+All quantities SI; every function takes scalars or arrays and broadcasts them.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+__all__ = [
+    "coulomb_friction_torque",
+    "viscous_friction_torque",
+    "breakaway_load_pressure",
+    "natural_frequency",
+    "damping_ratio",
+    "steady_speed",
+    "steady_load_pressure",
+    "load_pressure_from_motion",
+    "sliding_speed",
+    "sliding_acceleration",
+    "sliding_rates",
+]
+
+TWO_PI = 2.0 * np.pi
+
+FloatArray = NDArray[np.float64]
+
+
+def _f(x: ArrayLike) -> FloatArray:
+    return np.asarray(x, dtype=float)
+
+
+def coulomb_friction_torque(
+    a: ArrayLike, b: ArrayLike, supply_pressure: ArrayLike, load_pressure: ArrayLike,
+    mechanical_loss: ArrayLike,
+) -> FloatArray:
+    """Coulomb friction torque ``T_c = C_f (P_A a + P_B b) / 2pi`` (Eq. 4), [N*m].
+
+    Parameters
+    ----------
+    a, b : port displacement magnitudes ``|V_A|``, ``|V_B|``, [m^3/rev]
+    supply_pressure, load_pressure : P_A, P_B, [Pa]
+    mechanical_loss : C_f, mechanical friction torque loss coefficient, [-]
+    """
+    return _f(mechanical_loss) * (_f(supply_pressure) * _f(a) + _f(load_pressure) * _f(b)) / TWO_PI
+
+
+def viscous_friction_torque(
+    a: ArrayLike, b: ArrayLike, speed: ArrayLike, viscosity: ArrayLike, viscous_loss: ArrayLike,
+) -> FloatArray:
+    """Viscous friction torque ``T_d = C_d mu omega (a + b) / 2pi`` (Eq. 5), [N*m]."""
+    return _f(viscous_loss) * _f(viscosity) * _f(speed) * (_f(a) + _f(b)) / TWO_PI
+
+
+def breakaway_load_pressure(
+    a: ArrayLike, b: ArrayLike, supply_pressure: ArrayLike, static_friction_torque: ArrayLike,
+) -> FloatArray:
+    """Load pressure at which the resting rotor breaks away, ``P_B0 = (a P_A - 2pi T_s)/b``, [Pa].
+
+    The driving torque ``(a P_A - b P_B)/2pi`` of Eq. 11 equals the static friction ``T_s``
+    there (the start state of Eq. 14). ``P_B0 <= 0`` means the supply alone cannot overcome
+    ``T_s``: the rotor never breaks away at that supply pressure.
+    """
+    return (_f(a) * _f(supply_pressure) - TWO_PI * _f(static_friction_torque)) / _f(b)
+
+
+def _stiffness_numerator(
+    a: FloatArray, b: FloatArray, mechanical_loss: FloatArray, viscous_loss: FloatArray,
+    leakage_coefficient: FloatArray,
+) -> FloatArray:
+    """``b^2 (1 + C_f) + C_d C_s (a + b) b``, the numerator of omega_n^2 in Eq. 15, [m^6]."""
+    return b * b * (1.0 + mechanical_loss) + viscous_loss * leakage_coefficient * (a + b) * b
+
+
+def natural_frequency(
+    a: ArrayLike, b: ArrayLike, rotor_inertia: ArrayLike, compressibility: ArrayLike,
+    fluid_volume: ArrayLike, mechanical_loss: ArrayLike, viscous_loss: ArrayLike,
+    leakage_coefficient: ArrayLike,
+) -> FloatArray:
+    """Undamped natural frequency ``omega_n`` (Eq. 15), [rad/s].
+
+    .. math:: \\omega_n^2 = \\frac{b^2 (1 + C_f) + C_d C_s (a + b) b}{4 \\pi^2 J \\beta V_0}
+
+    Parameters
+    ----------
+    a, b : ``|V_A|``, ``|V_B|``, [m^3/rev]
+    rotor_inertia : J, [kg*m^2]
+    compressibility : beta, oil compressibility (inverse bulk modulus), [1/Pa]
+    fluid_volume : V0, oil volume between the transformer and the load, [m^3]
+    mechanical_loss, viscous_loss, leakage_coefficient : C_f, C_d, C_s, [-]
+    """
+    a, b = _f(a), _f(b)
+    numerator = _stiffness_numerator(
+        a, b, _f(mechanical_loss), _f(viscous_loss), _f(leakage_coefficient)
+    )
+    return np.sqrt(numerator / (TWO_PI**2 * _f(rotor_inertia) * _f(compressibility) * _f(fluid_volume)))
+
+
+def damping_ratio(
+    a: ArrayLike, b: ArrayLike, rotor_inertia: ArrayLike, compressibility: ArrayLike,
+    fluid_volume: ArrayLike, viscosity: ArrayLike, mechanical_loss: ArrayLike,
+    viscous_loss: ArrayLike, leakage_coefficient: ArrayLike,
+) -> FloatArray:
+    """Damping ratio ``zeta`` (Eq. 16), [-].
+
+    .. math:: 2 \\zeta \\omega_n = \\frac{C_s b}{2 \\pi \\mu \\beta V_0}
+              + \\frac{C_d \\mu (a + b)}{2 \\pi J}
+
+    The first term is the damping by leakage through port B, the second by viscous friction.
+    Parameters as in :func:`natural_frequency`, plus ``viscosity`` mu, [Pa*s].
+    """
+    a, b, J, mu = _f(a), _f(b), _f(rotor_inertia), _f(viscosity)
+    beta_V0 = _f(compressibility) * _f(fluid_volume)
+    omega_n = natural_frequency(
+        a, b, J, compressibility, fluid_volume, mechanical_loss, viscous_loss, leakage_coefficient
+    )
+    two_zeta_omega_n = (
+        _f(leakage_coefficient) * b / (TWO_PI * mu * beta_V0)
+        + _f(viscous_loss) * mu * (a + b) / (TWO_PI * J)
+    )
+    return two_zeta_omega_n / (2.0 * omega_n)
+
+
+def steady_speed(
+    a: ArrayLike, b: ArrayLike, supply_pressure: ArrayLike, load_flow: ArrayLike,
+    viscosity: ArrayLike, mechanical_loss: ArrayLike, viscous_loss: ArrayLike,
+    leakage_coefficient: ArrayLike,
+) -> FloatArray:
+    """Steady rotor speed ``omega_0`` (Eq. 17), [rad/s].
+
+    Setting the derivatives in Eq. 10 and 12 to zero and eliminating ``P_B``:
+
+    .. math:: \\omega_0 = \\frac{2\\pi (1 + C_f) Q_B + a P_A (1 - C_f) C_s / \\mu}
+                                {b (1 + C_f) + C_d C_s (a + b)}
+
+    which is Eq. 17 with the common factor ``1/(4 pi^2 J beta V0)`` cancelled (the steady
+    speed depends on neither inertia nor compressibility).
+    """
+    a, b, C_f, C_s = _f(a), _f(b), _f(mechanical_loss), _f(leakage_coefficient)
+    numerator = TWO_PI * (1.0 + C_f) * _f(load_flow) + a * _f(supply_pressure) * (1.0 - C_f) * C_s / _f(viscosity)
+    return numerator / (b * (1.0 + C_f) + _f(viscous_loss) * C_s * (a + b))
+
+
+def load_pressure_from_motion(
+    a: ArrayLike, b: ArrayLike, supply_pressure: ArrayLike, speed: ArrayLike,
+    acceleration: ArrayLike, rotor_inertia: ArrayLike, viscosity: ArrayLike,
+    mechanical_loss: ArrayLike, viscous_loss: ArrayLike,
+) -> FloatArray:
+    """Load pressure ``P_B`` that gives the sliding rotor its acceleration (Eq. 12 solved), [Pa].
+
+    .. math:: P_B = \\frac{a P_A (1 - C_f) - C_d \\mu (a + b) \\omega - 2\\pi J \\dot\\omega}{b (1 + C_f)}
+    """
+    a, b, C_f = _f(a), _f(b), _f(mechanical_loss)
+    driving = a * _f(supply_pressure) * (1.0 - C_f)
+    viscous = _f(viscous_loss) * _f(viscosity) * (a + b) * _f(speed)
+    inertial = TWO_PI * _f(rotor_inertia) * _f(acceleration)
+    return (driving - viscous - inertial) / (b * (1.0 + C_f))
+
+
+def steady_load_pressure(
+    a: ArrayLike, b: ArrayLike, supply_pressure: ArrayLike, steady_speed: ArrayLike,
+    viscosity: ArrayLike, mechanical_loss: ArrayLike, viscous_loss: ArrayLike,
+) -> FloatArray:
+    """Load pressure at the steady speed ``omega_0`` (Eq. 12 with ``omega' = 0``), [Pa]."""
+    return load_pressure_from_motion(
+        a, b, supply_pressure, steady_speed, 0.0, 0.0, viscosity, mechanical_loss, viscous_loss
+    )
+
+
+# Below |q t^2| < _SERIES_LIMIT the even-power series of cos(sqrt(-p)) and sin(sqrt(-p))/sqrt(-p)
+# are used: 12 terms leave a truncation error below 0.5^12/24! ~ 4e-28, and they avoid the
+# 0/0 of the trigonometric forms at critical damping.
+_SERIES_LIMIT = 0.5
+_SERIES_TERMS = 12
+_FACTORIAL_EVEN = [float(math.factorial(2 * k)) for k in range(_SERIES_TERMS)]
+_FACTORIAL_ODD = [float(math.factorial(2 * k + 1)) for k in range(_SERIES_TERMS)]
+
+
+def _critical_series(p: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """``C(p) = sum p^k/(2k)!`` and ``S(p) = sum p^k/(2k+1)!`` (entire in p)."""
+    cosine_like = np.zeros_like(p)
+    sine_like = np.zeros_like(p)
+    term = np.ones_like(p)
+    for k in range(_SERIES_TERMS):
+        cosine_like += term / _FACTORIAL_EVEN[k]
+        sine_like += term / _FACTORIAL_ODD[k]
+        term = term * p
+    return cosine_like, sine_like
+
+
+
+def _free_response_basis(
+    t: FloatArray, omega_n: FloatArray, zeta: FloatArray
+) -> tuple[FloatArray, FloatArray]:
+    """``E C`` and ``E S`` for the free response ``x = E [x0 C + (v0 + zeta omega_n x0) S]``.
+
+    ``E = exp(-zeta omega_n t)``; with ``q = (zeta^2 - 1) omega_n^2``:
+    ``C = cosh(sqrt(q) t)``, ``S = sinh(sqrt(q) t)/sqrt(q)`` (cos and sin/omega_d when q < 0).
+    Both are entire functions of ``q t^2``, so the result is smooth through ``zeta = 1``.
+    The overdamped branch is written with decaying exponentials only, so it cannot overflow.
+    """
+    q = (zeta * zeta - 1.0) * omega_n * omega_n
+    p = q * t * t
+    decay = np.exp(-zeta * omega_n * t)
+    E_C = np.empty(np.broadcast(t, omega_n, zeta).shape)
+    E_S = np.empty_like(E_C)
+    t, omega_n, zeta, q, p, decay = np.broadcast_arrays(t, omega_n, zeta, q, p, decay)
+
+    near = np.abs(p) < _SERIES_LIMIT
+    if near.any():
+        c, s = _critical_series(p[near])
+        E_C[near] = decay[near] * c
+        E_S[near] = decay[near] * t[near] * s
+
+    under = ~near & (q < 0)
+    if under.any():
+        omega_d = np.sqrt(-q[under])
+        tu = t[under]
+        E_C[under] = decay[under] * np.cos(omega_d * tu)
+        E_S[under] = decay[under] * np.sin(omega_d * tu) / omega_d
+
+    over = ~near & (q > 0)
+    if over.any():
+        root = np.sqrt(q[over])
+        wn, z, to = omega_n[over], zeta[over], t[over]
+        # r1 = -zeta wn + root = -wn / (zeta + sqrt(zeta^2 - 1)) without cancellation
+        slow = np.exp(-wn / (z + np.sqrt(z * z - 1.0)) * to)
+        fast = np.exp(-(z * wn + root) * to)
+        E_C[over] = 0.5 * (slow + fast)
+        E_S[over] = 0.5 * (slow - fast) / root
+    return E_C, E_S
+
+
+def sliding_speed(
+    t: ArrayLike, omega_n: ArrayLike, zeta: ArrayLike, steady_speed: ArrayLike,
+    initial_acceleration: ArrayLike, initial_speed: ArrayLike = 0.0,
+) -> FloatArray:
+    """Closed-form rotor speed ``omega(t)`` of Eq. 18 from the start state, [rad/s].
+
+    With ``x = omega - omega_0``, ``x(0) = omega(0) - omega_0`` and ``x'(0) = s0``:
+
+    - ``zeta < 1``: ``x = e^(-zeta wn t) [x0 cos(wd t) + (s0 + zeta wn x0)/wd sin(wd t)]``,
+      ``wd = wn sqrt(1 - zeta^2)``
+    - ``zeta = 1``: ``x = e^(-wn t) [x0 + (s0 + wn x0) t]``
+    - ``zeta > 1``: ``x = C1 e^(r1 t) + (x0 - C1) e^(r2 t)``,
+      ``r1,2 = -wn (zeta -/+ sqrt(zeta^2 - 1))``, ``C1 = (s0 - r2 x0)/(r1 - r2)``
+
+    (corrected Eq. 20-22), evaluated in one form continuous in zeta.
+
+    Parameters
+    ----------
+    t : time since breakaway, [s]
+    omega_n : natural frequency (Eq. 15), [rad/s]
+    zeta : damping ratio (Eq. 16), [-]
+    steady_speed : omega_0 (Eq. 17), [rad/s]
+    initial_acceleration : s0, ``(T_s - T_c)/J`` at breakaway (Eq. 14), [rad/s^2]
+    initial_speed : omega(0), [rad/s]; 0 at breakaway
+    """
+    omega_n, zeta, omega_0 = _f(omega_n), _f(zeta), _f(steady_speed)
+    x0 = _f(initial_speed) - omega_0
+    E_C, E_S = _free_response_basis(_f(t), omega_n, zeta)
+    return omega_0 + x0 * E_C + (_f(initial_acceleration) + zeta * omega_n * x0) * E_S
+
+
+def sliding_acceleration(
+    t: ArrayLike, omega_n: ArrayLike, zeta: ArrayLike, steady_speed: ArrayLike,
+    initial_acceleration: ArrayLike, initial_speed: ArrayLike = 0.0,
+) -> FloatArray:
+    """Rotor acceleration ``omega'(t)`` of the closed form :func:`sliding_speed`, [rad/s^2].
+
+    ``x' = x'(t)`` is itself a free response with ``x'(0) = s0`` and
+    ``x''(0) = -2 zeta wn s0 - wn^2 x0`` (from Eq. 18).
+    """
+    omega_n, zeta, omega_0 = _f(omega_n), _f(zeta), _f(steady_speed)
+    x0 = _f(initial_speed) - omega_0
+    s0 = _f(initial_acceleration)
+    jerk0 = -2.0 * zeta * omega_n * s0 - omega_n * omega_n * x0
+    E_C, E_S = _free_response_basis(_f(t), omega_n, zeta)
+    return s0 * E_C + (jerk0 + zeta * omega_n * s0) * E_S
+
+
+def sliding_rates(
+    speed: ArrayLike, load_pressure: ArrayLike, a: ArrayLike, b: ArrayLike,
+    supply_pressure: ArrayLike, load_flow: ArrayLike, rotor_inertia: ArrayLike,
+    compressibility: ArrayLike, fluid_volume: ArrayLike, viscosity: ArrayLike,
+    mechanical_loss: ArrayLike, viscous_loss: ArrayLike, leakage_coefficient: ArrayLike,
+) -> tuple[FloatArray, FloatArray]:
+    """Right-hand side ``(domega/dt, dP_B/dt)`` of Eq. 12 and Eq. 10 while sliding.
+
+    Returns rotor acceleration [rad/s^2] and load-pressure rate [Pa/s].
+    """
+    a, b, omega, P_B = _f(a), _f(b), _f(speed), _f(load_pressure)
+    C_f, mu = _f(mechanical_loss), _f(viscosity)
+    torque = (
+        a * _f(supply_pressure) * (1.0 - C_f)
+        - b * P_B * (1.0 + C_f)
+        - _f(viscous_loss) * mu * omega * (a + b)
+    ) / TWO_PI
+    acceleration = torque / _f(rotor_inertia)
+    delivered = omega * b / TWO_PI - _f(leakage_coefficient) * b * P_B / (TWO_PI * mu)
+    pressure_rate = (delivered - _f(load_flow)) / (_f(compressibility) * _f(fluid_volume))
+    return acceleration, pressure_rate

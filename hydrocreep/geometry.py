@@ -1,0 +1,91 @@
+"""Port displacements of a three-port swash-plate hydraulic transformer (Eq. 1).
+
+The valve plate carries three ports in the order A (supply), T (tank), B (load) with
+effective wrap angles ``alpha_A``, ``alpha_T``, ``alpha_B``; the swash plate, inclined by
+``gamma``, is turned by the control angle ``delta``. Each port's displacement is the piston
+stroke swept while a piston faces that port, so when the three wrap angles fill the circle
+the displacements add up to zero: ``V_A + V_B + V_T = 0``.
+
+All quantities are SI: lengths [m], angles [rad], displacements [m^3/rev]. Every function
+accepts scalars or numpy arrays and broadcasts them.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+__all__ = ["displacement_scale", "port_displacements", "max_swash_angle"]
+
+
+def displacement_scale(
+    piston_count: ArrayLike,
+    piston_diameter: ArrayLike,
+    pitch_radius: ArrayLike,
+    swash_inclination: ArrayLike,
+) -> NDArray[np.float64]:
+    """Common factor ``k = 2 (pi d^2 / 4) N R tan(gamma)`` of Eq. 1, [m^3/rev].
+
+    ``k`` is the displacement of an ordinary two-port unit whose ports each cover half the
+    circle, with the swash plate turned by 90 degrees: ``N`` pistons of area ``pi d^2 / 4``,
+    each with a full stroke ``2 R tan(gamma)``.
+
+    Parameters
+    ----------
+    piston_count : N, number of pistons, [-]
+    piston_diameter : d, [m]
+    pitch_radius : R, radius of the circle the piston axes lie on, [m]. (The paper's
+        nomenclature calls R a "diameter", but Eq. 1 only gives the stroke ``2 R tan(gamma)``
+        with R a radius.)
+    swash_inclination : gamma, inclination of the swash plate, [rad]
+    """
+    area = np.pi * np.asarray(piston_diameter, dtype=float) ** 2 / 4.0
+    return 2.0 * area * np.asarray(piston_count, dtype=float) * np.asarray(
+        pitch_radius, dtype=float
+    ) * np.tan(np.asarray(swash_inclination, dtype=float))
+
+
+def port_displacements(
+    scale: ArrayLike,
+    wrap_angle_A: ArrayLike,
+    wrap_angle_B: ArrayLike,
+    wrap_angle_T: ArrayLike,
+    swash_angle: ArrayLike,
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+    """Signed port displacements ``(V_A, V_B, V_T)`` of Eq. 1, [m^3/rev].
+
+    .. math::
+
+        V_A &=  k \\sin(\\alpha_A/2) \\sin\\delta \\\\
+        V_B &= -k \\sin(\\alpha_B/2) \\sin(\\alpha_T/2 + \\delta) \\\\
+        V_T &=  k \\sin(\\alpha_T/2) \\sin(\\alpha_B/2 - \\delta)
+
+    Parameters
+    ----------
+    scale : k from :func:`displacement_scale`, [m^3/rev]
+    wrap_angle_A, wrap_angle_B, wrap_angle_T : effective wrap angles of the ports, [rad]
+    swash_angle : delta, rotation of the swash plate (the control angle), [rad]
+
+    Notes
+    -----
+    The model of Eq. 2-17 uses ``|V_A|`` and ``|V_B|`` with port A driving the rotor and port B
+    pumping into the load, which holds for ``0 < delta < pi - alpha_T/2``
+    (:func:`max_swash_angle`); beyond it ``V_B`` changes sign and port B would motor.
+    """
+    k = np.asarray(scale, dtype=float)
+    half_A = np.asarray(wrap_angle_A, dtype=float) / 2.0
+    half_B = np.asarray(wrap_angle_B, dtype=float) / 2.0
+    half_T = np.asarray(wrap_angle_T, dtype=float) / 2.0
+    delta = np.asarray(swash_angle, dtype=float)
+    V_A = k * np.sin(half_A) * np.sin(delta)
+    V_B = -k * np.sin(half_B) * np.sin(half_T + delta)
+    V_T = k * np.sin(half_T) * np.sin(half_B - delta)
+    return V_A, V_B, V_T
+
+
+def max_swash_angle(wrap_angle_T: ArrayLike) -> NDArray[np.float64]:
+    """Largest swash angle for which port B still pumps: ``pi - alpha_T / 2``, [rad].
+
+    At this angle ``V_B = 0`` (Eq. 1) and the load is decoupled from the rotor.
+    """
+    return np.pi - np.asarray(wrap_angle_T, dtype=float) / 2.0

@@ -1,0 +1,1 @@
+"""Renderers of judge results: rich text tables and JSON."""

@@ -1,0 +1,42 @@
+"""SI values in the units engineers read on a test rig, for tables (exact factors)."""
+
+from __future__ import annotations
+
+import math
+
+__all__ = ["rpm", "degrees", "megapascal", "litres_per_minute", "significant"]
+
+
+def rpm(radians_per_second: float) -> float:
+    """[rad/s] -> [rev/min]."""
+    return radians_per_second * 60.0 / (2.0 * math.pi)
+
+
+def degrees(radians: float) -> float:
+    """[rad] -> [deg]."""
+    return math.degrees(radians)
+
+
+def megapascal(pascal: float) -> float:
+    """[Pa] -> [MPa]."""
+    return pascal / 1e6
+
+
+def litres_per_minute(cubic_metres_per_second: float) -> float:
+    """[m^3/s] -> [L/min]."""
+    return cubic_metres_per_second * 60_000.0
+
+
+def significant(value: float, digits: int = 4) -> str:
+    """``value`` to ``digits`` significant figures; ``inf`` as the infinity sign, NaN as a dash."""
+    if math.isnan(value):
+        return "–"
+    if math.isinf(value):
+        return "∞" if value > 0 else "-∞"
+    if value == 0:
+        return "0"
+    magnitude = math.floor(math.log10(abs(value)))
+    if -4 <= magnitude < 6:
+        decimals = max(digits - 1 - magnitude, 0)
+        return f"{value:.{decimals}f}"
+    return f"{value:.{digits - 1}e}"

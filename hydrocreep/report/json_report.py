@@ -1,0 +1,91 @@
+"""``judge --format json``: one JSON document, SI units, for machines.
+
+Non-finite numbers have no JSON form: an infinite margin (``zeta >= 1``) and quantities that a
+verdict makes meaningless are written as ``null``; the verdict says which it is.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from typing import Any
+
+from hydrocreep import __version__
+from hydrocreep.judge import JudgeReport
+
+__all__ = ["POINT_QUANTITIES", "UNITS", "judge_document", "render_json"]
+
+#: Per-point quantities of the assessment, in output order, with their SI units.
+POINT_QUANTITIES: dict[str, str] = {
+    "damping_ratio": "1",
+    "natural_frequency": "rad/s",
+    "steady_speed": "rad/s",
+    "steady_load_pressure": "Pa",
+    "creep_index": "1",
+    "creep_threshold": "1",
+    "margin": "1",
+    "trough_ratio": "1",
+    "lowest_stable_speed": "rad/s",
+    "lowest_stable_flow": "m^3/s",
+    "displacement_A": "m^3/rev",
+    "displacement_B": "m^3/rev",
+    "displacement_T": "m^3/rev",
+    "breakaway_pressure_B": "Pa",
+    "coulomb_torque": "N*m",
+}
+
+_INPUTS: dict[str, str] = {"swash_angle": "rad", "supply_pressure": "Pa", "load_flow": "m^3/s"}
+
+UNITS: dict[str, str] = {**_INPUTS, **POINT_QUANTITIES, "min_margin": "1"}
+
+
+def _number(value: float) -> float | None:
+    value = float(value)
+    return value if math.isfinite(value) else None
+
+
+def judge_document(report: JudgeReport) -> dict[str, Any]:
+    """The judge report as JSON-ready data."""
+    points = []
+    for design in report.designs:
+        loaded, assessment = design.loaded, design.assessment
+        for index, point in enumerate(loaded.spec.operating_points):
+            entry: dict[str, Any] = {
+                "file": loaded.path,
+                "line": loaded.point_line(index),
+                "design": loaded.spec.name,
+                "point": point.name,
+                "verdict": assessment.verdict(index).value,
+                "passed": bool(design.passed[index]),
+                "min_margin": design.min_margin,
+                "swash_angle": point.swash_angle,
+                "supply_pressure": point.supply_pressure,
+                "load_flow": point.load_flow,
+            }
+            for name in POINT_QUANTITIES:
+                entry[name] = _number(getattr(assessment, name)[index])
+            points.append(entry)
+    return {
+        "tool": "hydrocreep",
+        "version": __version__,
+        "passed": report.passed,
+        "exit_code": report.exit_code,
+        "summary": {
+            "files": len(report.designs) + len({p.file for p in report.problems}),
+            "designs": len(report.designs),
+            "points": report.point_count,
+            "failed_points": report.failed_count,
+            "verdicts": {verdict.value: count for verdict, count in report.verdict_counts().items()},
+            "invalid_files": len({p.file for p in report.problems}),
+        },
+        "units": UNITS,
+        "points": points,
+        "errors": [
+            {"file": p.file, "line": p.line, "field": p.field, "message": p.message}
+            for p in report.problems
+        ],
+    }
+
+
+def render_json(report: JudgeReport) -> str:
+    return json.dumps(judge_document(report), indent=2, allow_nan=False)

@@ -1,0 +1,117 @@
+"""Field types of the spec: values with units, parsed to SI floats, and plain numbers.
+
+A dimensional field takes text such as ``"20 mm"`` and stores the SI float (``0.02``); a
+number without a unit is refused. A dimensionless field takes a number; YAML 1.2 forms such
+as ``2.35e4`` are numbers (see :mod:`hydrocreep.spec.yaml_source`), and so is the same text
+quoted.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Annotated, Any, Callable
+
+from pydantic import BeforeValidator, WithJsonSchema
+from pydantic_core import PydanticCustomError
+
+from hydrocreep.spec.units import DIMENSIONS, UnitError, parse_quantity
+
+__all__ = ["quantity", "number", "QUANTITY_PATTERN"]
+
+#: What the JSON Schema says a value with a unit looks like: a number, then a unit.
+QUANTITY_PATTERN = r"^\s*[-+]?(\d+(\.\d*)?|\.\d+)([eE][-+]?\d+)?\s*[^\s\d].*$"
+
+
+def _bounds_text(
+    minimum: float | None, maximum: float | None, exclusive_minimum: bool, exclusive_maximum: bool,
+    shown: Callable[[float], str],
+) -> str:
+    parts = []
+    if minimum is not None:
+        parts.append(f"{'>' if exclusive_minimum else '>='} {shown(minimum)}")
+    if maximum is not None:
+        parts.append(f"{'<' if exclusive_maximum else '<='} {shown(maximum)}")
+    return " and ".join(parts)
+
+
+def _check_bounds(
+    value: float, raw: Any, minimum: float | None, maximum: float | None,
+    exclusive_minimum: bool, exclusive_maximum: bool, shown: Callable[[float], str],
+) -> None:
+    too_low = minimum is not None and (value <= minimum if exclusive_minimum else value < minimum)
+    too_high = maximum is not None and (value >= maximum if exclusive_maximum else value > maximum)
+    if too_low or too_high:
+        bounds = _bounds_text(minimum, maximum, exclusive_minimum, exclusive_maximum, shown)
+        raise PydanticCustomError("out_of_range", "must be {bounds}, got {value}",
+                                  {"bounds": bounds, "value": repr(raw)})
+
+
+def _degrees(radians: float) -> str:
+    return f"{math.degrees(radians):g} deg"
+
+
+def quantity(
+    dimension: str,
+    description: str,
+    *,
+    minimum: float | None = 0.0,
+    maximum: float | None = None,
+    exclusive_minimum: bool = True,
+    exclusive_maximum: bool = True,
+) -> Any:
+    """A field holding a value with a unit of ``dimension``, stored as an SI float.
+
+    Bounds are in SI; by default the value must be strictly positive.
+    """
+    kind = DIMENSIONS[dimension]
+    shown = _degrees if dimension == "angle" else (lambda v: f"{v:g} {kind.si_unit}")
+
+    def validate(raw: Any) -> float:
+        try:
+            value = parse_quantity(raw, kind)
+        except UnitError as error:
+            raise PydanticCustomError("quantity", "{message}", {"message": str(error)}) from None
+        _check_bounds(value, raw, minimum, maximum, exclusive_minimum, exclusive_maximum, shown)
+        return value
+
+    schema: dict[str, Any] = {
+        "type": "string",
+        "pattern": QUANTITY_PATTERN,
+        "description": f"{description} ({kind.name}, with a unit)",
+        "examples": [kind.example],
+    }
+    return Annotated[float, BeforeValidator(validate), WithJsonSchema(schema)]
+
+
+def number(
+    description: str,
+    *,
+    minimum: float | None = 0.0,
+    maximum: float | None = None,
+    exclusive_minimum: bool = False,
+    exclusive_maximum: bool = False,
+) -> Any:
+    """A dimensionless field: a finite number (by default >= 0)."""
+
+    def validate(raw: Any) -> float:
+        if isinstance(raw, bool) or not isinstance(raw, (int, float, str)):
+            raise PydanticCustomError("number", "expected a number, got {value}", {"value": repr(raw)})
+        try:
+            value = float(raw)
+        except ValueError:
+            raise PydanticCustomError(
+                "number",
+                "expected a plain number (this field has no unit), got {value}",
+                {"value": repr(raw)},
+            ) from None
+        if not math.isfinite(value):
+            raise PydanticCustomError("number", "must be a finite number, got {value}", {"value": repr(raw)})
+        _check_bounds(value, raw, minimum, maximum, exclusive_minimum, exclusive_maximum, lambda v: f"{v:g}")
+        return value
+
+    schema: dict[str, Any] = {"type": "number", "description": description}
+    if minimum is not None:
+        schema["exclusiveMinimum" if exclusive_minimum else "minimum"] = minimum
+    if maximum is not None:
+        schema["exclusiveMaximum" if exclusive_maximum else "maximum"] = maximum
+    return Annotated[float, BeforeValidator(validate), WithJsonSchema(schema)]

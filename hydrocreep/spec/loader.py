@@ -1,0 +1,175 @@
+"""Load a spec file: read it safely, validate it, and say exactly where it is wrong.
+
+:func:`load_spec` returns a :class:`LoadedSpec` or raises :class:`SpecError` whose
+``problems`` name the file, the line of the offending key, the field and what was expected.
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+import os
+from dataclasses import dataclass
+from typing import Any
+
+from pydantic import BaseModel, ValidationError
+
+from hydrocreep import geometry
+from hydrocreep.spec.models import DesignSpec
+from hydrocreep.spec.problems import SpecError, SpecProblem, format_field
+from hydrocreep.spec.yaml_source import SourceMap, parse_yaml, read_text
+
+__all__ = ["LoadedSpec", "load_spec", "parse_spec", "cross_check"]
+
+# Wrap angles are converted from text with one rounding each; their sum may exceed 2 pi by a
+# few ulps when they fill the circle exactly.
+_CIRCLE_TOLERANCE = 1e-12
+
+
+@dataclass(frozen=True)
+class LoadedSpec:
+    """A validated spec and where it came from."""
+
+    path: str
+    spec: DesignSpec
+    source: SourceMap
+
+    def point_line(self, index: int) -> int | None:
+        """Line of the ``index``-th operating point in the file."""
+        return self.source.line_of(("operating_points", index))
+
+
+def load_spec(path: str | os.PathLike[str]) -> LoadedSpec:
+    """Read, parse and validate the spec file at ``path``."""
+    name = os.fspath(path)
+    return parse_spec(read_text(name), name)
+
+
+def parse_spec(text: str, file: str = "<spec>") -> LoadedSpec:
+    """Parse and validate spec text; ``file`` is the name used in messages."""
+    data, source = parse_yaml(text, file)
+    if not isinstance(data, dict):
+        kind = "a list" if isinstance(data, list) else f"the single value {data!r}"
+        raise SpecError([SpecProblem(file, 1, "", f"a spec is a YAML mapping of keys, but the file holds {kind}")])
+    try:
+        spec = DesignSpec.model_validate(data)
+    except ValidationError as error:
+        raise SpecError(_problems_from_validation(error, file, source)) from None
+    problems = [
+        SpecProblem(file, source.line_of(path), format_field(path), message)
+        for path, message in cross_check(spec)
+    ]
+    if problems:
+        raise SpecError(problems)
+    return LoadedSpec(file, spec, source)
+
+
+def cross_check(spec: DesignSpec) -> list[tuple[tuple[str | int, ...], str]]:
+    """Checks that relate several fields; returns ``(path, message)`` pairs."""
+    found: list[tuple[tuple[str | int, ...], str]] = []
+    wraps = spec.transformer.port_wrap_angles
+    total = wraps.A + wraps.B + wraps.T
+    if total > 2.0 * math.pi * (1.0 + _CIRCLE_TOLERANCE):
+        found.append((
+            ("transformer", "port_wrap_angles"),
+            f"the wrap angles add up to {math.degrees(total):.6g} deg, more than the full circle (360 deg)",
+        ))
+    limit = float(geometry.max_swash_angle(wraps.T))
+    seen: dict[str, int] = {}
+    for index, point in enumerate(spec.operating_points):
+        if point.name in seen:
+            found.append((
+                ("operating_points", index, "name"),
+                f"duplicate operating point name {point.name!r} (also point {seen[point.name] + 1})",
+            ))
+        seen.setdefault(point.name, index)
+        if point.swash_angle >= limit:
+            found.append((
+                ("operating_points", index, "swash_angle"),
+                f"{math.degrees(point.swash_angle):.6g} deg is beyond {math.degrees(limit):.6g} deg "
+                "(180 deg - alpha_T/2), where port B's displacement reaches zero and the load "
+                "would drive the rotor; the model needs 0 < swash_angle < "
+                f"{math.degrees(limit):.6g} deg",
+            ))
+    return found
+
+
+def _problems_from_validation(error: ValidationError, file: str, source: SourceMap) -> list[SpecProblem]:
+    items = [(tuple(item["loc"]), item) for item in error.errors(include_url=False)]
+    # A misspelt key shows up twice: as unknown, and its right spelling as missing. Say it once.
+    suggested = {
+        path[:-1] + (hint,)
+        for path, item in items
+        if item["type"] == "extra_forbidden"
+        for hint in difflib.get_close_matches(str(path[-1]), _known_keys(path[:-1]), n=1, cutoff=0.6)
+    }
+    return [
+        SpecProblem(file, source.line_of(path), format_field(path), _message(item, path))
+        for path, item in items
+        if not (item["type"] == "missing" and path in suggested)
+    ]
+
+
+def _message(item: Any, path: tuple[str | int, ...]) -> str:
+    kind = item["type"]
+    if kind == "extra_forbidden":
+        key = path[-1]
+        known = _known_keys(path[:-1])
+        hint = difflib.get_close_matches(str(key), known, n=1, cutoff=0.6)
+        suggestion = f"; did you mean {hint[0]!r}?" if hint else ""
+        listing = f" (known keys: {', '.join(known)})" if known and not hint else ""
+        return f"unknown key {key!r}{suggestion}{listing}"
+    if kind == "missing":
+        return f"missing required key {path[-1]!r}"
+    if kind == "model_type":
+        return f"expected a mapping of keys, got {_describe(item.get('input'))}"
+    if kind == "list_type":
+        return f"expected a list, got {_describe(item.get('input'))}"
+    if kind in ("int_type", "int_from_float", "int_parsing"):
+        return f"expected a whole number, got {_describe(item.get('input'))}"
+    if kind == "string_type":
+        return f"expected text, got {_describe(item.get('input'))}; quote it if it is meant as text"
+    if kind in ("greater_than_equal", "greater_than"):
+        bound = str(item["msg"]).removeprefix("Input should be ")
+        return f"must be {bound}, got {_describe(item.get('input'))}"
+    if kind == "string_too_short":
+        return "must not be empty"
+    if kind == "too_short" and path and path[-1] == "operating_points":
+        return "at least one operating point is needed"
+    message = str(item["msg"])
+    return message.removeprefix("Value error, ")
+
+
+def _known_keys(parent: tuple[str | int, ...]) -> list[str]:
+    """Field names of the model at ``parent`` in the spec."""
+    model: Any = DesignSpec
+    for part in parent:
+        if isinstance(part, int):
+            continue
+        field = model.model_fields.get(part)
+        if field is None:
+            return []
+        model = _model_in(field.annotation)
+        if model is None:
+            return []
+    return list(model.model_fields)
+
+
+def _model_in(annotation: Any) -> type[BaseModel] | None:
+    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
+        return annotation
+    for argument in getattr(annotation, "__args__", ()):
+        found = _model_in(argument)
+        if found is not None:
+            return found
+    return None
+
+
+def _describe(value: Any) -> str:
+    if value is None:
+        return "nothing"
+    if isinstance(value, list):
+        return "a list"
+    if isinstance(value, dict):
+        return "a mapping"
+    return repr(value)

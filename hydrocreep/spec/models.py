@@ -1,0 +1,154 @@
+"""The design spec (format v1) as pydantic models.
+
+Every dimensional field is stored in SI after validation (see :mod:`hydrocreep.spec.fields`);
+unknown keys are rejected. The models check each value on its own; checks that relate several
+values (wrap angles against the circle, swash angle against port T) are in
+:func:`hydrocreep.spec.loader.cross_check`.
+"""
+
+import math
+from typing import Annotated
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field, StrictInt, StrictStr, model_validator
+
+from hydrocreep.design import Fluid, OperatingConditions, Transformer
+from hydrocreep.spec.fields import number, quantity
+
+__all__ = [
+    "PortWrapAngles",
+    "LossCoefficients",
+    "TransformerSpec",
+    "FluidSpec",
+    "OperatingPointSpec",
+    "GateSpec",
+    "DesignSpec",
+]
+
+_HALF_TURN = math.pi
+
+
+class _SpecModel(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class PortWrapAngles(_SpecModel):
+    """Effective wrap angles of the valve-plate ports, alpha_A, alpha_B, alpha_T (Eq. 1)."""
+
+    A: quantity("angle", "wrap angle of supply port A", maximum=_HALF_TURN)  # type: ignore[valid-type]
+    B: quantity("angle", "wrap angle of load port B", maximum=_HALF_TURN)  # type: ignore[valid-type]
+    T: quantity("angle", "wrap angle of tank port T", maximum=_HALF_TURN)  # type: ignore[valid-type]
+
+
+class LossCoefficients(_SpecModel):
+    """Loss coefficients of the friction and leakage models (Eq. 4, 5, 8), dimensionless."""
+
+    viscous: number("C_d, viscous friction torque loss coefficient (Eq. 5)")  # type: ignore[valid-type]
+    mechanical: number(  # type: ignore[valid-type]
+        "C_f, mechanical friction torque loss coefficient (Eq. 4)", maximum=1.0, exclusive_maximum=True
+    )
+    leakage: number("C_s, laminar leakage coefficient (Eq. 8)")  # type: ignore[valid-type]
+
+
+class TransformerSpec(_SpecModel):
+    """The machine: geometry, inertia, oil volume, friction and losses."""
+
+    pistons: Annotated[StrictInt, Field(ge=1, description="N, number of pistons")]
+    piston_diameter: quantity("length", "d, piston diameter")  # type: ignore[valid-type]
+    pitch_radius: quantity("length", "R, radius of the piston pitch circle (Eq. 1)")  # type: ignore[valid-type]
+    swash_inclination: quantity(  # type: ignore[valid-type]
+        "angle", "gamma, inclination of the swash plate", maximum=_HALF_TURN / 2
+    )
+    port_wrap_angles: PortWrapAngles
+    rotor_inertia: quantity("moment of inertia", "J, rotor moment of inertia")  # type: ignore[valid-type]
+    fluid_volume: quantity("volume", "V0, oil volume between transformer and load")  # type: ignore[valid-type]
+    static_friction_torque: quantity("torque", "T_s, static (breakaway) friction torque")  # type: ignore[valid-type]
+    coulomb_friction_torque: quantity(  # type: ignore[valid-type]
+        "torque",
+        "T_c, Coulomb friction torque; omit to use Eq. 4 at the start state",
+        exclusive_minimum=False,
+    ) | None = None
+    loss_coefficients: LossCoefficients
+
+
+class FluidSpec(_SpecModel):
+    """The oil: viscosity and either its bulk modulus or its compressibility."""
+
+    viscosity: quantity("dynamic viscosity", "mu, dynamic viscosity")  # type: ignore[valid-type]
+    bulk_modulus: quantity("pressure", "bulk modulus, 1/beta") | None = None  # type: ignore[valid-type]
+    compressibility: quantity("compressibility", "beta, oil compressibility") | None = None  # type: ignore[valid-type]
+
+    @model_validator(mode="after")
+    def _exactly_one_elasticity(self) -> "FluidSpec":
+        if (self.bulk_modulus is None) == (self.compressibility is None):
+            given = "both" if self.bulk_modulus is not None else "neither"
+            raise ValueError(f"give exactly one of 'bulk_modulus' and 'compressibility' ({given} given)")
+        return self
+
+    @property
+    def beta(self) -> float:
+        """Compressibility beta, [1/Pa]."""
+        return self.compressibility if self.compressibility is not None else 1.0 / self.bulk_modulus  # type: ignore[operator]
+
+
+class OperatingPointSpec(_SpecModel):
+    """One start-up case: the swash angle and the steps of supply pressure and load flow."""
+
+    name: Annotated[StrictStr, Field(min_length=1, description="name shown in reports")]
+    swash_angle: quantity("angle", "delta, swash-plate rotation (control angle)", maximum=_HALF_TURN)  # type: ignore[valid-type]
+    supply_pressure: quantity("pressure", "P_A, supply pressure at port A")  # type: ignore[valid-type]
+    load_flow: quantity("volume flow", "Q_B, flow taken by the load at port B", exclusive_minimum=False)  # type: ignore[valid-type]
+
+
+class GateSpec(_SpecModel):
+    """Pass criterion used by ``hydrocreep judge``."""
+
+    min_margin: number(  # type: ignore[valid-type]
+        "creep index must be at least this multiple of the threshold at every point",
+        exclusive_minimum=True,
+    ) = 1.0
+
+
+class DesignSpec(_SpecModel):
+    """A hydraulic transformer design and the operating points to judge it at."""
+
+    name: Annotated[StrictStr, Field(min_length=1, description="design name")]
+    description: StrictStr = ""
+    transformer: TransformerSpec
+    fluid: FluidSpec
+    operating_points: Annotated[list[OperatingPointSpec], Field(min_length=1)]
+    gate: GateSpec = GateSpec()
+
+    def transformer_design(self) -> Transformer:
+        """The machine in SI, as the solver takes it."""
+        t = self.transformer
+        losses = t.loss_coefficients
+        return Transformer(
+            piston_count=t.pistons,
+            piston_diameter=t.piston_diameter,
+            pitch_radius=t.pitch_radius,
+            swash_inclination=t.swash_inclination,
+            wrap_angle_A=t.port_wrap_angles.A,
+            wrap_angle_B=t.port_wrap_angles.B,
+            wrap_angle_T=t.port_wrap_angles.T,
+            rotor_inertia=t.rotor_inertia,
+            fluid_volume=t.fluid_volume,
+            static_friction_torque=t.static_friction_torque,
+            viscous_loss=losses.viscous,
+            mechanical_loss=losses.mechanical,
+            leakage_coefficient=losses.leakage,
+            coulomb_friction_torque=t.coulomb_friction_torque,
+        )
+
+    def fluid_properties(self) -> Fluid:
+        """The oil in SI."""
+        return Fluid(viscosity=self.fluid.viscosity, compressibility=self.fluid.beta)
+
+    def operating_conditions(self) -> OperatingConditions:
+        """All operating points as arrays, in the order of the spec."""
+        points = self.operating_points
+        return OperatingConditions(
+            swash_angle=np.array([p.swash_angle for p in points]),
+            supply_pressure=np.array([p.supply_pressure for p in points]),
+            load_flow=np.array([p.load_flow for p in points]),
+        )

@@ -1,0 +1,49 @@
+"""What can be wrong with a spec file, said with its file, line and field."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+__all__ = ["SpecProblem", "SpecError", "format_field"]
+
+
+def format_field(path: tuple[str | int, ...]) -> str:
+    """``('operating_points', 0, 'load_flow')`` as ``operating_points[0].load_flow``."""
+    text = ""
+    for part in path:
+        if isinstance(part, int):
+            text += f"[{part}]"
+        else:
+            text += f".{part}" if text else str(part)
+    return text
+
+
+@dataclass(frozen=True)
+class SpecProblem:
+    """One mistake in a spec.
+
+    Attributes
+    ----------
+    file : path of the spec as given
+    line : 1-based line of the offending key (or of its parent, for a missing key); None when
+        the problem concerns the file as a whole
+    field : dotted path of the field (``transformer.pistons``); empty for the whole file
+    message : what is wrong and what is expected
+    """
+
+    file: str
+    line: int | None
+    field: str
+    message: str
+
+    def __str__(self) -> str:
+        where = f"{self.file}:{self.line}" if self.line is not None else self.file
+        return f"{where}: {self.field}: {self.message}" if self.field else f"{where}: {self.message}"
+
+
+class SpecError(ValueError):
+    """A spec that cannot be read or validated; ``problems`` lists every mistake found."""
+
+    def __init__(self, problems: list[SpecProblem]) -> None:
+        self.problems = problems
+        super().__init__("\n".join(str(p) for p in problems))

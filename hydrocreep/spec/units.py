@@ -1,0 +1,225 @@
+"""Parsing of dimensional values such as ``20 mm``, ``10 MPa`` or ``26 L/min`` into SI floats.
+
+Units come from pint's default registry, so any unit of the right dimension is accepted. The
+registry works with exact fractions: ``1 L``, ``1000 cm^3`` and ``0.001 m^3`` all become the
+same rational number of cubic metres before the single rounding to a float, so a design
+written in different units gives bit-identical results.
+
+pint is imported on first use only; building its registry is cached on disk by pint itself.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+import re
+from dataclasses import dataclass
+from fractions import Fraction
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    import pint
+
+__all__ = ["Dimension", "DIMENSIONS", "UnitError", "parse_quantity", "registry"]
+
+# Longest value text accepted: a unit expression needs far less, and pint's parser is not
+# meant for adversarial input.
+_MAX_TEXT_LENGTH = 100
+
+# Names engineers use that pint does not define (US gallons, as pint's `gallon`).
+_EXTRA_DEFINITIONS = (
+    "gpm = gallon / minute",
+    "lpm = liter / minute",
+)
+
+
+_NOT_FINITE = re.compile(r"\s*[-+]?\.?(nan|inf)", re.IGNORECASE)
+# The registry computes exactly, so an exponent such as 9**9**9 or 1e999999999 would build an
+# integer of billions of digits. Powers are limited to small exponents, one at a time.
+_POWER = re.compile(r"(\^|\*\*)\s*\(?\s*[-+]?\s*(?P<exponent>[0-9.]*)")
+_CHAINED_POWER = re.compile(r"(\^|\*\*)\s*\(?\s*[-+]?\s*[0-9.]+\s*\)?\s*(\^|\*\*)")
+_BIG_DECIMAL_EXPONENT = re.compile(r"[0-9.][eE][-+]?[0-9]{4,}")
+_MAX_POWER = 12
+
+
+class UnitError(ValueError):
+    """A value whose unit is missing, unknown or of the wrong dimension."""
+
+
+@dataclass(frozen=True)
+class Dimension:
+    """A physical dimension a spec field must have.
+
+    Attributes
+    ----------
+    name : what it is called in messages ("length")
+    pint_dimension : pint's dimensionality string ("[length]"); "" for angles, which pint
+        counts as dimensionless
+    si_unit : the SI unit values are converted to
+    example : a valid value, shown in messages
+    """
+
+    name: str
+    pint_dimension: str
+    si_unit: str
+    example: str
+
+    @property
+    def article(self) -> str:
+        """``"a length"``, ``"an angle"``: the name with its indefinite article."""
+        return ("an " if self.name[0] in "aeiou" else "a ") + self.name
+
+
+DIMENSIONS: dict[str, Dimension] = {
+    d.name: d
+    for d in (
+        Dimension("length", "[length]", "m", "20 mm"),
+        Dimension("angle", "", "rad", "15 deg"),
+        Dimension("volume", "[length]**3", "m^3", "1 L"),
+        Dimension("pressure", "[mass]/[length]/[time]**2", "Pa", "10 MPa"),
+        Dimension("compressibility", "[length]*[time]**2/[mass]", "1/Pa", "5.9e-10 1/Pa"),
+        Dimension("volume flow", "[length]**3/[time]", "m^3/s", "26 L/min"),
+        Dimension("moment of inertia", "[mass]*[length]**2", "kg*m^2", "0.01 kg*m^2"),
+        Dimension("torque", "[mass]*[length]**2/[time]**2", "N*m", "30.1 N*m"),
+        Dimension("dynamic viscosity", "[mass]/[length]/[time]", "Pa*s", "40 mPa*s"),
+    )
+}
+
+
+@functools.cache
+def registry() -> pint.UnitRegistry:
+    """The shared pint registry, exact (``Fraction``) arithmetic, built once per process."""
+    import pint
+
+    try:
+        units = pint.UnitRegistry(non_int_type=Fraction, cache_folder=":auto:")
+    except OSError:  # an unwritable cache folder only costs start-up time
+        units = pint.UnitRegistry(non_int_type=Fraction)
+    for definition in _EXTRA_DEFINITIONS:
+        units.define(definition)
+    return units
+
+
+def parse_quantity(text: Any, dimension: Dimension) -> float:
+    """Convert a value with a unit to a float in the SI unit of ``dimension``.
+
+    Raises :class:`UnitError` with a message meant for the user when the value is not text,
+    has no unit, an unknown unit, the wrong dimension, or is not finite.
+
+    Examples
+    --------
+    >>> parse_quantity("26 L/min", DIMENSIONS["volume flow"])
+    0.0004333333333333333
+    """
+    if isinstance(text, bool) or not isinstance(text, (str, int, float)):
+        raise UnitError(
+            f"expected {dimension.article} with a unit such as '{dimension.example}', "
+            f"got {_describe(text)}"
+        )
+    if isinstance(text, (int, float)):
+        raise _missing_unit(text, dimension)
+    if len(text) > _MAX_TEXT_LENGTH:
+        raise UnitError(f"value is {len(text)} characters long; at most {_MAX_TEXT_LENGTH}")
+    if _NOT_FINITE.match(text):
+        raise UnitError(f"{text!r} is not a finite number")
+    _reject_huge_powers(text, dimension)
+    import pint
+
+    units = registry()
+    try:
+        quantity = units.Quantity(text)
+    except pint.UndefinedUnitError as error:
+        raise UnitError(f"unknown unit {_unknown_unit_name(error)} in {text!r}") from None
+    except Exception:  # pint raises many kinds for text it cannot parse
+        raise UnitError(
+            f"cannot read {text!r} as {dimension.article}; "
+            f"expected a number and a unit, such as '{dimension.example}'"
+        ) from None
+    if not isinstance(quantity, units.Quantity) or not quantity.unit_items():
+        raise _missing_unit(text, dimension)
+    if not _has_dimension(quantity, dimension):
+        raise UnitError(
+            f"{text!r} is not {dimension.article} (its unit {_unit_text(quantity)} "
+            f"is {_dimension_text(quantity)}); expected something like '{dimension.example}'"
+        )
+    try:
+        magnitude = quantity.m_as(dimension.si_unit)
+        value = float(magnitude)
+    except (OverflowError, ZeroDivisionError, ValueError, TypeError):
+        raise UnitError(f"{text!r} is not a finite {dimension.name}") from None
+    if not math.isfinite(value):
+        raise UnitError(f"{text!r} is not a finite {dimension.name}")
+    return value
+
+
+def _reject_huge_powers(text: str, dimension: Dimension) -> None:
+    if _BIG_DECIMAL_EXPONENT.search(text):
+        raise UnitError(f"{text!r} is not a finite {dimension.name}")
+    huge = UnitError(
+        f"{text!r}: a power in a value is limited to one small exponent (at most {_MAX_POWER})"
+    )
+    if _CHAINED_POWER.search(text):
+        raise huge
+    for power in _POWER.finditer(text):
+        try:
+            exponent = abs(float(power.group("exponent")))
+        except ValueError:
+            raise huge from None
+        if exponent > _MAX_POWER:
+            raise huge
+
+
+def _missing_unit(value: Any, dimension: Dimension) -> UnitError:
+    return UnitError(
+        f"{value!r} has no unit; write {dimension.article} with its unit, "
+        f"such as '{dimension.example}'"
+    )
+
+
+def _has_dimension(quantity: pint.Quantity, dimension: Dimension) -> bool:
+    if dimension.pint_dimension:
+        return bool(quantity.check(dimension.pint_dimension))
+    # Angles are dimensionless in pint; accept only units that reduce to the radian,
+    # so that a percentage or a ratio is not taken for an angle.
+    root = quantity.to_root_units()
+    return bool(quantity.dimensionless and str(root.units) == "radian")
+
+
+def _format_powers(powers: Any) -> str:
+    """``{'kilogram': 1, 'meter': 2}`` as ``kilogram*meter^2`` (pint's own formatter cannot
+    print the Fraction exponents of an exact registry)."""
+    parts = []
+    for name, exponent in dict(powers).items():
+        exponent = Fraction(exponent)
+        power = "" if exponent == 1 else f"^{exponent}" if exponent.denominator == 1 else f"^({exponent})"
+        parts.append(f"{name}{power}")
+    return "*".join(parts) if parts else "dimensionless"
+
+
+def _unit_text(quantity: pint.Quantity) -> str:
+    return repr(_format_powers(quantity.unit_items()))
+
+
+def _dimension_text(quantity: pint.Quantity) -> str:
+    return _format_powers(quantity.dimensionality)
+
+
+def _unknown_unit_name(error: Exception) -> str:
+    names = getattr(error, "unit_names", None)
+    if isinstance(names, (list, tuple)) and names:
+        return repr(names[0])
+    if isinstance(names, str):
+        return repr(names)
+    return "(unknown)"
+
+
+def _describe(value: Any) -> str:
+    if value is None:
+        return "nothing"
+    if isinstance(value, bool):
+        return f"the boolean {str(value).lower()}"
+    if isinstance(value, dict):
+        return "a mapping"
+    if isinstance(value, list):
+        return "a list"
+    return repr(value)

@@ -1,0 +1,228 @@
+"""Safe reading of a YAML spec into plain data, remembering the line of every key.
+
+- Only the standard tags (mappings, sequences, strings, numbers, booleans, null) are accepted:
+  no ``!!python/...`` objects, no binary or timestamp values.
+- Numbers follow YAML 1.2: ``2.35e4`` and ``1e-9`` are floats (PyYAML's YAML 1.1 rules would
+  make them strings).
+- Duplicate keys are errors, not silently overwritten.
+- Anchors, aliases and merge keys (``<<``) work, but the document may expand to at most
+  :data:`MAX_NODES` nodes, which defuses "billion laughs" alias bombs.
+- Files larger than :data:`MAX_BYTES`, binary files and non-UTF-8 files are refused.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+from dataclasses import dataclass, field
+from typing import Any
+
+import yaml
+
+from hydrocreep.spec.problems import SpecError, SpecProblem, format_field
+
+__all__ = ["MAX_BYTES", "MAX_NODES", "SourceMap", "read_text", "parse_yaml"]
+
+#: Largest spec file read [bytes]. A design with hundreds of operating points fits in a few
+#: tens of kilobytes.
+MAX_BYTES = 1024 * 1024
+#: Most nodes a document may expand to, aliases counted each time they are used.
+MAX_NODES = 100_000
+
+Path = tuple[str | int, ...]
+
+_BaseLoader: type = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+_FLOAT_TAG = "tag:yaml.org,2002:float"
+_ALLOWED_SCALAR_TAGS = {
+    "tag:yaml.org,2002:str",
+    "tag:yaml.org,2002:int",
+    _FLOAT_TAG,
+    "tag:yaml.org,2002:bool",
+    "tag:yaml.org,2002:null",
+}
+_MAP_TAG = "tag:yaml.org,2002:map"
+_SEQ_TAG = "tag:yaml.org,2002:seq"
+_MERGE_TAG = "tag:yaml.org,2002:merge"
+
+# YAML 1.2 core-schema floats: like PyYAML's 1.1 pattern, but the dot is optional before an
+# exponent and the exponent sign is optional.
+_YAML12_FLOAT = re.compile(
+    r"""^(?:[-+]?(?:[0-9][0-9_]*)(?:\.[0-9_]*)?(?:[eE][-+]?[0-9]+)
+    |[-+]?(?:[0-9][0-9_]*)\.[0-9_]*
+    |[-+]?\.[0-9][0-9_]*(?:[eE][-+]?[0-9]+)?
+    |[-+]?\.(?:inf|Inf|INF)
+    |\.(?:nan|NaN|NAN))$""",
+    re.VERBOSE,
+)
+
+
+class _SpecLoader(_BaseLoader):  # type: ignore[misc, valid-type]
+    """Safe loader with YAML 1.2 floats."""
+
+
+_SpecLoader.yaml_implicit_resolvers = {
+    first: [(tag, regexp) for tag, regexp in resolvers if tag != _FLOAT_TAG]
+    for first, resolvers in _BaseLoader.yaml_implicit_resolvers.items()
+}
+_SpecLoader.add_implicit_resolver(_FLOAT_TAG, _YAML12_FLOAT, list("-+0123456789."))
+
+
+@dataclass
+class SourceMap:
+    """Line numbers (1-based) of the keys and items of a parsed document."""
+
+    lines: dict[Path, int] = field(default_factory=dict)
+
+    def line_of(self, path: Path) -> int | None:
+        """Line of ``path``, or of its nearest ancestor that exists (for a missing key)."""
+        for end in range(len(path), -1, -1):
+            line = self.lines.get(tuple(path[:end]))
+            if line is not None:
+                return line
+        return None
+
+
+def read_text(path: str | os.PathLike[str]) -> str:
+    """Read a spec file as text, refusing what is too large, binary or not UTF-8."""
+    name = os.fspath(path)
+
+    def problem(message: str, line: int | None = None) -> SpecError:
+        return SpecError([SpecProblem(name, line, "", message)])
+
+    try:
+        with open(name, "rb") as handle:
+            size = os.fstat(handle.fileno()).st_size
+            if size > MAX_BYTES:
+                raise problem(f"file is {size:,} bytes; a spec may be at most {MAX_BYTES:,} bytes")
+            data = handle.read(MAX_BYTES + 1)
+    except IsADirectoryError:
+        raise problem("is a directory, not a spec file") from None
+    except FileNotFoundError:
+        raise problem("no such file") from None
+    except PermissionError:
+        raise problem("cannot be read: permission denied") from None
+    except OSError as error:
+        raise problem(f"cannot be read: {error.strerror or error}") from None
+    if len(data) > MAX_BYTES:  # grew while being read, or not a regular file
+        raise problem(f"file is larger than {MAX_BYTES:,} bytes, the limit for a spec")
+    if b"\x00" in data:
+        line = data.count(b"\n", 0, data.index(b"\x00")) + 1
+        raise problem("is a binary file (it contains NUL bytes), not a YAML spec", line)
+    try:
+        text = data.decode("utf-8-sig")
+    except UnicodeDecodeError as error:
+        line = data.count(b"\n", 0, error.start) + 1
+        raise problem(
+            f"is not UTF-8 text (byte 0x{data[error.start]:02x} at offset {error.start}); "
+            "save the spec as UTF-8",
+            line,
+        ) from None
+    return text
+
+
+def parse_yaml(text: str, file: str) -> tuple[Any, SourceMap]:
+    """Parse one YAML document into dicts, lists and scalars, with the line of every key."""
+    loader = _SpecLoader(text)
+    try:
+        try:
+            root = loader.get_single_node()
+        except yaml.MarkedYAMLError as error:
+            mark = error.problem_mark or error.context_mark
+            line = mark.line + 1 if mark is not None else None
+            what = error.problem or error.context or "invalid YAML"
+            context = f" ({error.context})" if error.context and error.problem else ""
+            raise SpecError([SpecProblem(file, line, "", f"YAML syntax error: {what}{context}")]) from None
+        except yaml.YAMLError as error:
+            raise SpecError([SpecProblem(file, None, "", f"YAML error: {error}")]) from None
+        if root is None:
+            raise SpecError([SpecProblem(file, None, "", "file is empty; a spec is a YAML mapping")])
+        builder = _Builder(loader, file)
+        builder.source.lines[()] = root.start_mark.line + 1
+        data = builder.build(root, ())
+    finally:
+        loader.dispose()
+    return data, builder.source
+
+
+class _Builder:
+    """Turns composed YAML nodes into Python data, checking tags, duplicates and size."""
+
+    def __init__(self, loader: Any, file: str) -> None:
+        self.loader = loader
+        self.file = file
+        self.source = SourceMap()
+        self.nodes = 0
+
+    def fail(self, node: yaml.Node, path: Path, message: str) -> SpecError:
+        return SpecError([SpecProblem(self.file, node.start_mark.line + 1, format_field(path), message)])
+
+    def build(self, node: yaml.Node, path: Path) -> Any:
+        self.nodes += 1
+        if self.nodes > MAX_NODES:
+            top = path[:1]
+            raise SpecError([SpecProblem(
+                self.file, self.source.line_of(top), format_field(top),
+                f"the document expands to more than {MAX_NODES:,} values "
+                "(through anchors and aliases?); refusing to read further",
+            )])
+        if isinstance(node, yaml.MappingNode):
+            return self.build_mapping(node, path)
+        if isinstance(node, yaml.SequenceNode):
+            if node.tag != _SEQ_TAG:
+                raise self.fail(node, path, f"the tag {node.tag!r} is not allowed in a spec")
+            items = []
+            for index, item in enumerate(node.value):
+                self.source.lines.setdefault(path + (index,), item.start_mark.line + 1)
+                items.append(self.build(item, path + (index,)))
+            return items
+        return self.build_scalar(node, path)
+
+    def build_scalar(self, node: yaml.Node, path: Path) -> Any:
+        if node.tag not in _ALLOWED_SCALAR_TAGS:
+            raise self.fail(node, path, f"the tag {node.tag!r} is not allowed in a spec")
+        try:
+            return self.loader.construct_object(node, deep=True)
+        except (yaml.YAMLError, ValueError) as error:
+            raise self.fail(node, path, f"cannot read the value {node.value!r}: {error}") from None
+
+    def build_mapping(self, node: yaml.MappingNode, path: Path) -> dict[str, Any]:
+        if node.tag != _MAP_TAG:
+            raise self.fail(node, path, f"the tag {node.tag!r} is not allowed in a spec")
+        explicit: dict[str, Any] = {}
+        merged: dict[str, Any] = {}
+        for key_node, value_node in node.value:
+            if key_node.tag == _MERGE_TAG:
+                for source in self.merge_sources(value_node, path):
+                    for key, value in source.items():
+                        merged.setdefault(key, value)
+                continue
+            key = self.build_key(key_node, path)
+            if key in explicit:
+                first = self.source.lines.get(path + (key,))
+                raise self.fail(
+                    key_node, path + (key,),
+                    f"duplicate key {key!r} (first given on line {first})",
+                )
+            self.source.lines[path + (key,)] = key_node.start_mark.line + 1
+            explicit[key] = self.build(value_node, path + (key,))
+        return {**merged, **explicit}
+
+    def build_key(self, node: yaml.Node, path: Path) -> str:
+        self.nodes += 1
+        if not isinstance(node, yaml.ScalarNode):
+            raise self.fail(node, path, "a key must be plain text, not a mapping or a list")
+        key = self.build_scalar(node, path)
+        if not isinstance(key, str):
+            raise self.fail(
+                node, path,
+                f"the key {node.value!r} must be text; quote it (YAML reads it as {type(key).__name__})",
+            )
+        return key
+
+    def merge_sources(self, node: yaml.Node, path: Path) -> list[dict[str, Any]]:
+        value = self.build(node, path)
+        sources = value if isinstance(value, list) else [value]
+        if not all(isinstance(source, dict) for source in sources):
+            raise self.fail(node, path, "a merge key '<<' takes a mapping or a list of mappings")
+        return sources

@@ -1,0 +1,40 @@
+# A hydrocreep design spec (format v1). Judge it with:  hydrocreep judge THIS_FILE
+#
+# Every dimensional value needs its unit; any unit of the right dimension works
+# (mm, cm, m, in; bar, MPa, psi; L/min, m^3/s, gpm; deg, rad; kg*cm^2; mPa*s; cm^3 ...).
+# Dimensionless values (piston count, loss coefficients, margins) are plain numbers.
+# The values below are those of the paper's prototype; replace them with your design's.
+
+name: My transformer design          # shown in reports
+description: ""                      # optional free text
+
+transformer:
+  pistons: 9                         # N, number of pistons
+  piston_diameter: 20 mm             # d
+  pitch_radius: 35 mm                # R, radius of the piston pitch circle (Eq. 1)
+  swash_inclination: 15 deg          # gamma, inclination of the swash plate (0 < gamma < 90 deg)
+  port_wrap_angles:                  # effective wrap angles; together at most 360 deg
+    A: 120 deg                       #   supply port
+    B: 120 deg                       #   load port
+    T: 120 deg                       #   tank port
+  rotor_inertia: 0.01 kg*m^2         # J
+  fluid_volume: 1 L                  # V0, oil between transformer and load
+  static_friction_torque: 30.1 N*m   # T_s, breakaway torque (measured)
+  coulomb_friction_torque: 2 N*m     # T_c; optional: omit to use Eq. 4 at breakaway
+  loss_coefficients:                 # dimensionless loss coefficients
+    viscous: 2.35e4                  #   C_d (Eq. 5)
+    mechanical: 0.0537               #   C_f (Eq. 4), 0 <= C_f < 1
+    leakage: 4.26e-9                 #   C_s (Eq. 8)
+
+fluid:
+  viscosity: 40 mPa*s                # mu, dynamic viscosity at operating temperature
+  bulk_modulus: 1.7 GPa              # or instead:  compressibility: 5.9e-10 1/Pa
+
+operating_points:                    # at least one; names must be unique
+  # swash_angle: delta, 0 < delta < 180 deg - alpha_T/2
+  # supply_pressure: P_A, stepped on at start-up; load_flow: Q_B taken by the load (>= 0)
+  - {name: low-flow, swash_angle: 30 deg, supply_pressure: 10 MPa, load_flow: 26 L/min}
+  - {name: rated,    swash_angle: 30 deg, supply_pressure: 10 MPa, load_flow: 40 L/min}
+
+gate:                                # optional
+  min_margin: 1.1                    # pass only if Z >= 1.1 x Z0 at every point (default 1.0)
