@@ -68,6 +68,10 @@ def port_displacements(
 
     Notes
     -----
+    Measured from the centre of port A, with angles increasing from A towards B, Eq. 1 places B
+    centred at ``pi - alpha_T/2`` and T at ``pi + alpha_B/2``: B and T meet, and any lands
+    (wrap angles adding up to less than the circle) lie on either side of A.
+
     The model of Eq. 2-17 uses ``|V_A|`` and ``|V_B|`` with port A driving the rotor and port B
     pumping into the load, which holds for ``0 < delta < pi - alpha_T/2``
     (:func:`max_swash_angle`); beyond it ``V_B`` changes sign and port B would motor.

@@ -1,0 +1,159 @@
+"""The verdicts of assess(): each class at its boundary, Eq. 35-36 through the whole chain,
+and the creep verdict against a direct integration of Eq. 10 + 12."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from conftest import DEG, low_flow_point, prototype_fluid, prototype_transformer
+from hydrocreep.assessment import Verdict, assess
+from hydrocreep.design import OperatingConditions
+
+TWO_PI = 2 * math.pi
+
+
+def test_prototype_low_flow_creeps_and_rated_is_stable(transformer, fluid) -> None:
+    result = assess(transformer, fluid, low_flow_point(load_flow=np.array([26, 40]) / 60000))
+    assert [v.value for v in result.verdicts()] == ["creeps", "stable"]
+    assert result.margin[0] < 1 < result.margin[1]
+    assert result.trough_ratio[0] < 0 < result.trough_ratio[1]
+
+
+def test_verdict_flips_exactly_at_the_lowest_stable_flow(transformer, fluid) -> None:
+    Q_BL = float(assess(transformer, fluid, low_flow_point()).lowest_stable_flow)
+    # Z is affine in Q_B; at Q_BL the creep index equals the threshold (to rounding)
+    at = assess(transformer, fluid, low_flow_point(load_flow=Q_BL))
+    assert float(at.creep_index) == pytest.approx(float(at.creep_threshold), rel=1e-12)
+    assert float(at.steady_speed) == pytest.approx(float(at.lowest_stable_speed), rel=1e-12)
+    around = assess(transformer, fluid, low_flow_point(load_flow=Q_BL * np.array([1 - 1e-9, 1 + 1e-9])))
+    assert [v.value for v in around.verdicts()] == ["creeps", "stable"]
+
+
+def test_no_breakaway_below_the_static_friction(transformer, fluid) -> None:
+    # a = k sin 60 sin 30 (hand derivation in test_geometry); breakaway needs a P_A / 2pi > T_s
+    k = 2 * (math.pi * 0.02**2 / 4) * 9 * 0.035 * (2 - math.sqrt(3))
+    a = k * math.sqrt(3) / 4
+    threshold = TWO_PI * 30.1 / a  # about 8.24 MPa
+    result = assess(transformer, fluid, low_flow_point(supply_pressure=threshold * np.array([0.999, 1.001])))
+    assert result.verdict(0) is Verdict.NO_BREAKAWAY
+    assert result.verdict(1) is not Verdict.NO_BREAKAWAY
+    assert np.isnan(result.margin[0]) and np.isnan(result.lowest_stable_flow[0])
+
+
+def test_invalid_friction_when_coulomb_torque_reaches_static(fluid) -> None:
+    result = assess(prototype_transformer(coulomb_friction_torque=30.1), fluid, low_flow_point())
+    assert result.verdict() is Verdict.INVALID_FRICTION
+    # and from Eq. 4 itself: a large C_f makes T_c exceed T_s at high supply pressure
+    result = assess(prototype_transformer(coulomb_friction_torque=None, mechanical_loss=0.5), fluid,
+                    low_flow_point(supply_pressure=20e6))
+    assert float(result.coulomb_torque) >= 30.1
+    assert result.verdict() is Verdict.INVALID_FRICTION
+
+
+def test_unstable_without_any_damping(fluid) -> None:
+    result = assess(prototype_transformer(viscous_loss=0.0, leakage_coefficient=0.0), fluid, low_flow_point())
+    assert float(result.damping_ratio) == 0.0
+    assert result.verdict() is Verdict.UNSTABLE
+    assert not result.passed()
+
+
+def test_overdamped_design_is_stable_with_infinite_margin(fluid) -> None:
+    result = assess(prototype_transformer(rotor_inertia=0.2, leakage_coefficient=3e-7), fluid, low_flow_point())
+    assert float(result.damping_ratio) > 1
+    assert result.verdict() is Verdict.STABLE
+    assert float(result.margin) == math.inf
+    assert float(result.creep_threshold) == 0.0 and float(result.lowest_stable_speed) == 0.0
+    assert np.isnan(result.trough_ratio)
+    assert result.passed(1e6)
+
+
+def test_gate_requires_margin(transformer, fluid) -> None:
+    result = assess(transformer, fluid, low_flow_point(load_flow=40 / 60000))  # margin ~ 1.29
+    assert result.passed(1.0) and result.passed(1.2) and not result.passed(1.3)
+
+
+def test_coulomb_torque_defaults_to_eq_4_at_breakaway(fluid) -> None:
+    result = assess(prototype_transformer(coulomb_friction_torque=None), fluid, low_flow_point())
+    a, b = abs(float(result.displacement_A)), abs(float(result.displacement_B))
+    P_B0 = (a * 10e6 - TWO_PI * 30.1) / b
+    assert float(result.breakaway_pressure_B) == pytest.approx(P_B0, rel=1e-13)
+    assert float(result.coulomb_torque) == pytest.approx(0.0537 * (a * 10e6 + b * P_B0) / TWO_PI, rel=1e-13)
+
+
+def test_steady_load_pressure_balances_the_flow(transformer, fluid) -> None:
+    result = assess(transformer, fluid, low_flow_point())
+    b = abs(float(result.displacement_B))
+    omega, P_B = float(result.steady_speed), float(result.steady_load_pressure)
+    # Eq. 10 with dP_B/dt = 0: Q_B = omega b/2pi - C_s b P_B/(2 pi mu)
+    delivered = omega * b / TWO_PI - 4.26e-9 * b * P_B / (TWO_PI * 0.04)
+    assert delivered == pytest.approx(26 / 60000, rel=1e-12)
+
+
+def test_arrays_broadcast_and_match_scalar_calls(fluid) -> None:
+    inertias = np.geomspace(1e-3, 1.0, 7)[:, None]
+    flows = np.linspace(5, 80, 5)[None, :] / 60000
+    grid = assess(prototype_transformer(rotor_inertia=inertias), fluid, low_flow_point(load_flow=flows))
+    assert grid.shape == (7, 5)
+    for i in range(7):
+        for j in range(5):
+            single = assess(prototype_transformer(rotor_inertia=float(inertias[i, 0])), fluid,
+                            low_flow_point(load_flow=float(flows[0, j])))
+            for field in dataclasses.fields(single):
+                assert np.array_equal(getattr(grid, field.name)[i, j], getattr(single, field.name), equal_nan=True), field.name
+
+
+def test_swash_angle_beyond_port_T_is_refused(transformer, fluid) -> None:
+    with pytest.raises(ValueError, match="swash angle"):
+        assess(transformer, fluid, low_flow_point(swash_angle=125 * DEG))
+
+
+def speed_returns_to_zero(transformer, fluid, conditions: OperatingConditions) -> bool:
+    """Integrate Eq. 10 + 12 from the breakaway state until omega first returns to zero."""
+    result = assess(transformer, fluid, conditions)
+    a, b = abs(float(result.displacement_A)), abs(float(result.displacement_B))
+    t, f, c = transformer, fluid, conditions
+    J, C_f, mu = t.rotor_inertia, t.mechanical_loss, f.viscosity
+    s0 = (t.static_friction_torque - float(result.coulomb_torque)) / J
+    # start state: P_B such that Eq. 12 gives omega' = s0
+    P_B_start = (a * c.supply_pressure * (1 - C_f) - TWO_PI * J * s0) / (b * (1 + C_f))
+
+    def rates(_: float, x: np.ndarray) -> list[float]:
+        omega, P_B = x
+        torque = (a * c.supply_pressure * (1 - C_f) - b * P_B * (1 + C_f) - t.viscous_loss * mu * omega * (a + b)) / TWO_PI
+        flow = omega * b / TWO_PI - t.leakage_coefficient * b * P_B / (TWO_PI * mu) - c.load_flow
+        return [torque / J, flow / (f.compressibility * t.fluid_volume)]
+
+    def stops(time: float, x: np.ndarray) -> float:
+        return x[0] if time > 1e-9 else 1.0
+
+    stops.terminal = True  # type: ignore[attr-defined]
+    stops.direction = -1  # type: ignore[attr-defined]
+    period = TWO_PI / float(result.natural_frequency)
+    solution = solve_ivp(rates, (0, 3 * period), [0.0, P_B_start], events=stops, rtol=1e-11, atol=[1e-9, 1e-3],
+                         method="DOP853", max_step=period / 50)
+    return solution.status == 1
+
+
+@pytest.mark.parametrize("seed", range(12))
+def test_creep_verdict_agrees_with_integration(seed: int) -> None:
+    rng = np.random.default_rng(seed)
+    transformer = prototype_transformer(
+        rotor_inertia=float(rng.uniform(0.003, 0.05)),
+        fluid_volume=float(rng.uniform(0.3e-3, 3e-3)),
+        leakage_coefficient=float(rng.uniform(1e-9, 3e-8)),
+        coulomb_friction_torque=float(rng.uniform(0.5, 10.0)),
+    )
+    fluid = prototype_fluid()
+    Q_BL = float(assess(transformer, fluid, low_flow_point(supply_pressure=12e6)).lowest_stable_flow)
+    assert Q_BL > 0
+    # 2% either side of the critical flow: the trough is then clearly below or above zero
+    for factor, creeps in [(0.98, True), (1.02, False)]:
+        conditions = low_flow_point(supply_pressure=12e6, load_flow=Q_BL * factor)
+        verdict = assess(transformer, fluid, conditions).verdict()
+        assert (verdict is Verdict.CREEPS) is creeps
+        assert speed_returns_to_zero(transformer, fluid, conditions) is creeps

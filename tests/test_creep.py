@@ -1,0 +1,134 @@
+"""Sec. IV: the critical line Z0(zeta) against mpmath and against a brute-force search for the
+first trough; the trough ratio; Eq. 35-36 and the flip of the verdict at Q_BL."""
+
+from __future__ import annotations
+
+import math
+
+import mpmath as mp
+import numpy as np
+import pytest
+from scipy.optimize import minimize_scalar
+
+from hydrocreep import creep, dynamics
+
+
+def paper_critical_line(zeta: float, dps: int = 50) -> mp.mpf:
+    """ln Z0 from Eq. 33 as the paper writes it,
+    exp(-zeta (alpha + theta + pi)/sqrt(1 - zeta^2)) = Z / sqrt(1 - 2 zeta Z + Z^2),
+    alpha = atan(sqrt(1 - zeta^2)/zeta), theta from tan(theta) = Z sqrt(1 - zeta^2)/(1 - zeta Z)
+    taken in (0, pi) (the quadrant of atan2), solved by bracketing in mpmath."""
+    with mp.workdps(dps):
+        z = mp.mpf(zeta)
+        s = mp.sqrt(1 - z * z)
+        alpha = mp.atan(s / z)
+
+        def equation(u: mp.mpf) -> mp.mpf:
+            Z = mp.e**u
+            theta = mp.atan2(Z * s, 1 - z * Z)
+            return -z * (alpha + theta + mp.pi) / s - (u - mp.log(mp.sqrt(1 - 2 * z * Z + Z * Z)))
+
+        low, high = mp.log(s) - 2 * mp.pi * z / s - 1, -mp.log(2 * z) + 1
+        return mp.findroot(equation, (low, high), solver="illinois", tol=mp.mpf(10) ** (-dps + 5),
+                           maxsteps=400)
+
+
+# Published in our notes (model.md section 6) and confirmed by paper_critical_line.
+def test_critical_line_checkpoints() -> None:
+    # rel 1e-11: the checkpoints are given to 11-12 significant digits
+    assert float(creep.creep_threshold(0.1)) == pytest.approx(0.68021760389, rel=1e-11)
+    assert float(creep.creep_threshold(0.5)) == pytest.approx(0.08206310459, rel=1e-10)
+
+
+ZETAS = np.concatenate([np.geomspace(1e-4, 0.5, 30), 1 - np.geomspace(0.5, 1e-6, 30)])
+
+
+@pytest.mark.slow
+def test_critical_line_matches_mpmath_to_1e_12() -> None:
+    log_z0 = creep.log_creep_threshold(ZETAS)
+    reference = np.array([float(paper_critical_line(z)) for z in ZETAS])
+    # Relative accuracy of Z0 is the absolute accuracy of ln Z0. The goal is 1e-12; near
+    # zeta = 1, |ln Z0| reaches 2222 and the rounding of its terms alone is ~2222 eps ~ 5e-13.
+    error = np.abs(log_z0 - reference)
+    assert np.max(error) <= 1e-12
+    # and where Z0 itself is representable, compare Z0 directly
+    representable = reference > -700
+    assert np.max(np.abs(np.exp(log_z0[representable]) / np.exp(reference[representable]) - 1)) <= 1e-12
+
+
+def test_critical_line_is_vectorised_and_scalar_consistent() -> None:
+    vector = creep.log_creep_threshold(ZETAS)
+    scalars = np.array([creep.log_creep_threshold(float(z)) for z in ZETAS])
+    # the iteration is elementwise; only when each point stops may differ (<= a rounding step)
+    assert np.allclose(vector, scalars, rtol=1e-15, atol=1e-15)
+    grid = creep.log_creep_threshold(ZETAS.reshape(6, 10))
+    assert grid.shape == (6, 10)
+
+
+def test_critical_line_limits_and_domain() -> None:
+    # zeta -> 0: F ~ 2 pi zeta - 1/(2 Z^2), so Z0 ~ (4 pi zeta)^(-1/2), relative error O(sqrt(zeta))
+    for zeta in (1e-10, 1e-8, 1e-6):
+        assert float(creep.creep_threshold(zeta)) * math.sqrt(4 * math.pi * zeta) == pytest.approx(1, abs=5 * math.sqrt(zeta))
+    # zeta -> 1: the root of F for Z -> 0, ln Z0 ~ -zeta (pi + acos zeta)/sqrt(1 - zeta^2)
+    for zeta in (0.999, 0.99999, 1 - 1e-8):
+        s = math.sqrt((1 - zeta) * (1 + zeta))
+        assert float(creep.log_creep_threshold(zeta)) == pytest.approx(-zeta * (math.pi + math.acos(zeta)) / s, rel=1e-9)
+    values = creep.creep_threshold(np.array([-1.0, 0.0, 1.0, 2.0, np.nan]))
+    assert values[0] == np.inf and values[1] == np.inf
+    assert values[2] == 0.0 and values[3] == 0.0
+    assert np.isnan(values[4])
+    # Z0 falls monotonically with zeta (Fig. 8)
+    assert np.all(np.diff(creep.log_creep_threshold(np.linspace(1e-3, 0.999, 2000))) < 0)
+
+
+def first_trough_by_search(Z: float, zeta: float) -> float:
+    """omega_min/omega_0 by minimising the closed-form speed over the first period (wn = 1)."""
+    wd = math.sqrt(1 - zeta**2)
+    period = 2 * math.pi / wd
+    s0 = 1.0 / Z  # Z = J wn omega_0/(T_s - T_c) with wn = omega_0 = 1 gives s0 = 1/Z
+    speed = lambda tau: float(dynamics.sliding_speed(tau, 1.0, zeta, 1.0, s0))  # noqa: E731
+    taus = np.linspace(0, 1.5 * period, 6001)
+    values = dynamics.sliding_speed(taus, 1.0, zeta, 1.0, s0)
+    # the first local minimum after the first peak
+    peak = int(np.argmax(values[: 4001]))
+    start = peak + int(np.argmin(values[peak:peak + 3001]))
+    found = minimize_scalar(speed, bracket=(taus[start - 1], taus[start], taus[start + 1]),
+                            method="brent", tol=1e-12)
+    return float(found.fun)
+
+
+@pytest.mark.parametrize("zeta", [0.01, 0.05, 0.2, 0.5, 0.8])
+@pytest.mark.parametrize("factor", [0.5, 0.9, 1.0, 1.1, 2.0])
+def test_trough_ratio_matches_a_brute_force_search(zeta: float, factor: float) -> None:
+    Z = factor * float(creep.creep_threshold(zeta))
+    searched = first_trough_by_search(Z, zeta)
+    # a minimum located to ~1e-6 in time has its value right to ~1e-12 (zero slope there)
+    assert float(creep.trough_speed_ratio(Z, zeta)) == pytest.approx(searched, abs=1e-10)
+    if factor < 1:
+        assert searched < 0  # creeps
+    elif factor > 1:
+        assert searched > 0  # stable
+    else:
+        assert abs(searched) < 1e-10  # on the critical line the trough touches zero
+
+
+def test_first_trough_time_is_where_the_speed_turns() -> None:
+    for zeta, Z in [(0.05, 3.0), (0.3, 0.2), (0.7, 0.01), (0.2, 5.0)]:
+        t1 = float(creep.first_trough_time(Z, zeta, 2.0))
+        acceleration = dynamics.sliding_acceleration(np.array([t1 * (1 - 1e-6), t1, t1 * (1 + 1e-6)]),
+                                                     2.0, zeta, 1.0, 2.0 / Z)
+        assert acceleration[0] < 0 < acceleration[2]
+        assert abs(acceleration[1]) < 1e-9 * 2.0 / Z
+
+
+def test_lowest_stable_flow_gives_the_lowest_stable_speed() -> None:
+    # Q_BL put back into Eq. 17 must give omega_0 = omega_L: this is what the corrected
+    # Eq. 36 (divide by 2 pi) satisfies and the printed one (multiply) does not.
+    a, b, P_A, mu, C_f, C_d, C_s = 2.3e-5, 4.6e-5, 1e7, 0.04, 0.0537, 2.35e4, 4.26e-9
+    omega_L = 71.3
+    Q_BL = float(creep.lowest_stable_flow(omega_L, a, b, P_A, mu, C_f, C_d, C_s))
+    omega_0 = float(dynamics.steady_speed(a, b, P_A, Q_BL, mu, C_f, C_d, C_s))
+    assert omega_0 == pytest.approx(omega_L, rel=1e-13)
+    printed = 2 * math.pi * (b + C_d * C_s * (a + b) / (1 + C_f)) * omega_L - (
+        2 * math.pi * P_A * (1 - C_f) * C_s * a / (mu * (1 + C_f)))
+    assert float(dynamics.steady_speed(a, b, P_A, printed, mu, C_f, C_d, C_s)) != pytest.approx(omega_L, rel=0.1)
