@@ -7,7 +7,6 @@ not be read or validated (the other files are still judged).
 from __future__ import annotations
 
 import enum
-import os
 import sys
 from pathlib import Path
 from typing import Annotated, Optional
@@ -27,7 +26,7 @@ app = typer.Typer(
     rich_markup_mode=None,
 )
 
-# Width for tables when output is not a terminal (CI logs), unless COLUMNS says otherwise.
+# Least width for tables when output is not a terminal (CI logs).
 _PIPE_WIDTH = 160
 
 
@@ -52,14 +51,15 @@ def _root(
 
 
 def _consoles() -> tuple[object, object]:
+    """Consoles for stdout and stderr, at least _PIPE_WIDTH wide when not a terminal,
+    so that tables in CI logs keep one row per line."""
     from rich.console import Console
 
-    out = Console()
-    err = Console(stderr=True)
-    if not out.is_terminal and "COLUMNS" not in os.environ:
-        out = Console(width=_PIPE_WIDTH)
-    if not err.is_terminal and "COLUMNS" not in os.environ:
-        err = Console(stderr=True, width=_PIPE_WIDTH)
+    out, err = Console(), Console(stderr=True)
+    if not out.is_terminal:
+        out = Console(width=max(out.width, _PIPE_WIDTH))
+    if not err.is_terminal:
+        err = Console(stderr=True, width=max(err.width, _PIPE_WIDTH))
     return out, err
 
 

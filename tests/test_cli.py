@@ -1,0 +1,144 @@
+"""The command line: exit codes, JSON keys, errors last on stderr, never a traceback."""
+
+from __future__ import annotations
+
+import json
+import math
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+from conftest import CONFIGS, REPO
+from hydrocreep.cli import app
+
+runner = CliRunner()
+
+REQUIRED_POINT_KEYS = {
+    "file", "design", "point", "verdict", "passed", "damping_ratio", "natural_frequency", "steady_speed",
+    "creep_index", "creep_threshold", "margin", "trough_ratio", "lowest_stable_speed", "lowest_stable_flow",
+    "displacement_A", "displacement_B", "displacement_T", "breakaway_pressure_B", "coulomb_torque",
+}
+VERDICTS = {"stable", "creeps", "no-breakaway", "unstable", "invalid-friction"}
+
+
+def judge_json(*arguments: str) -> tuple[int, dict, str]:
+    result = runner.invoke(app, ["judge", "--format", "json", *arguments])
+    return result.exit_code, json.loads(result.stdout), result.stderr
+
+
+def test_folder_with_a_creeping_design_exits_1() -> None:
+    result = runner.invoke(app, ["judge", str(CONFIGS)])
+    assert result.exit_code == 1, result.output
+    assert "creeps" in result.stdout and "FAIL" in result.stdout
+    assert "\x1b[" not in result.stdout  # no colour codes when not a terminal
+    assert "3 design(s), 9 point(s): 5 passed, 4 failed" in result.stdout
+
+
+def test_overdamped_design_passes() -> None:
+    result = runner.invoke(app, ["judge", str(CONFIGS / "flywheel-overdamped.yaml")])
+    assert result.exit_code == 0, result.output
+
+
+def test_json_document_has_the_keys_in_si() -> None:
+    code, document, _ = judge_json(str(CONFIGS))
+    assert code == 1
+    assert document["passed"] is False and document["exit_code"] == 1
+    assert len(document["points"]) == 9
+    for point in document["points"]:
+        assert REQUIRED_POINT_KEYS <= set(point)
+        assert point["verdict"] in VERDICTS
+    by_name = {(p["design"], p["point"]): p for p in document["points"]}
+    low = by_name[("BIT swash-plate-rotating prototype", "low-flow")]
+    assert low["verdict"] == "creeps" and low["passed"] is False
+    assert low["load_flow"] == pytest.approx(26 / 60000, rel=1e-15)  # SI: m^3/s
+    assert low["margin"] < 1
+    overdamped = by_name[("Flywheel, overdamped variant", "test-26")]
+    assert overdamped["margin"] is None and overdamped["verdict"] == "stable" and overdamped["passed"] is True
+    no_start = by_name[("Light-rotor variant", "low-supply")]
+    assert no_start["verdict"] == "no-breakaway" and no_start["creep_index"] is None
+    assert math.isfinite(no_start["damping_ratio"])
+
+
+def test_min_margin_overrides_the_spec_gate() -> None:
+    spec = str(CONFIGS / "light-rotor.yaml")
+    _, document, _ = judge_json(spec)
+    high = next(p for p in document["points"] if p["point"] == "high-flow")
+    assert high["passed"] and 1.1 < high["margin"] < 1.2
+    _, document, _ = judge_json(spec, "--min-margin", "1.2")
+    high = next(p for p in document["points"] if p["point"] == "high-flow")
+    assert not high["passed"] and high["min_margin"] == 1.2
+
+
+def test_invalid_file_is_reported_last_and_the_others_are_still_judged(tmp_path: Path) -> None:
+    shutil.copy(CONFIGS / "flywheel-overdamped.yaml", tmp_path / "good.yaml")
+    (tmp_path / "nested").mkdir()
+    (tmp_path / "nested" / "bad.yml").write_text(
+        (CONFIGS / "prototype.yaml").read_text().replace("piston_diameter: 20 mm", "piston_diameter: 20")
+    )
+    (tmp_path / "notes.txt").write_text("not a spec")
+    result = runner.invoke(app, ["judge", str(tmp_path)])
+    assert result.exit_code == 2
+    assert "Flywheel, overdamped variant" in result.stdout
+    assert "bad.yml:9: transformer.piston_diameter: 20 has no unit" in result.stderr
+    assert "Traceback" not in result.output
+    code, document, stderr = judge_json(str(tmp_path))
+    assert code == 2 and document["passed"] is False
+    assert [p["point"] for p in document["points"]] == ["low-flow", "test-26", "high-pressure"]
+    assert document["errors"][0]["line"] == 9 and document["errors"][0]["field"] == "transformer.piston_diameter"
+    assert "bad.yml:9" in stderr
+
+
+@pytest.mark.parametrize("make", ["missing", "empty-folder"])
+def test_nothing_to_judge_is_an_error(tmp_path: Path, make: str) -> None:
+    target = tmp_path / "absent.yaml" if make == "missing" else tmp_path
+    result = runner.invoke(app, ["judge", str(target)])
+    assert result.exit_code == 2
+    assert ("no such file" if make == "missing" else "holds no") in result.stderr
+
+
+def test_schema_is_json_schema_of_the_spec() -> None:
+    result = runner.invoke(app, ["schema"])
+    assert result.exit_code == 0
+    schema = json.loads(result.stdout)
+    assert schema["type"] == "object"
+    assert {"name", "transformer", "fluid", "operating_points"} <= set(schema["required"])
+    assert schema["additionalProperties"] is False
+
+
+def test_init_writes_a_spec_that_judges(tmp_path: Path) -> None:
+    target = tmp_path / "new.yaml"
+    assert runner.invoke(app, ["init", str(target)]).exit_code == 0
+    assert runner.invoke(app, ["judge", str(target)]).exit_code in (0, 1)
+    again = runner.invoke(app, ["init", str(target)])
+    assert again.exit_code == 2 and "already exists" in again.stderr
+    assert runner.invoke(app, ["init", str(target), "--force"]).exit_code == 0
+
+
+def run_cli(*arguments: str, cwd: Path = REPO) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([sys.executable, "-m", "hydrocreep", *arguments], cwd=cwd, capture_output=True,
+                          text=True, timeout=120)
+
+
+def test_python_dash_m_entry_point_judges_the_shipped_config() -> None:
+    completed = run_cli("judge", "configs/prototype.yaml")
+    assert completed.returncode == 1
+    assert "low-flow" in completed.stdout and "creeps" in completed.stdout
+
+
+@pytest.mark.parametrize(
+    "content",
+    [b"", b"\x00\x01binary", "name: d\xe9sign".encode("latin-1"), b"a: [1, 2\n", b"- just\n- a list\n",
+     b"name: !!python/object/apply:os.system ['echo hacked']\n"],
+    ids=["empty", "binary", "latin-1", "syntax", "list", "python-tag"],
+)
+def test_bad_files_through_the_real_cli_exit_2_without_traceback(tmp_path: Path, content: bytes) -> None:
+    spec = tmp_path / "spec.yaml"
+    spec.write_bytes(content)
+    completed = run_cli("judge", str(spec))
+    assert completed.returncode == 2
+    assert "Traceback" not in completed.stderr and "hacked" not in completed.stdout
+    assert str(spec) in completed.stderr
