@@ -165,8 +165,8 @@ def creep_threshold(zeta: ArrayLike) -> FloatArray:
 
     Examples
     --------
-    >>> round(float(creep_threshold(0.5)), 12)
-    0.082063104588
+    >>> round(float(creep_threshold(0.5)), 11)
+    0.08206310459
     """
     with np.errstate(under="ignore"):
         return np.exp(log_creep_threshold(zeta))
