@@ -157,3 +157,19 @@ def test_creep_verdict_agrees_with_integration(seed: int) -> None:
         verdict = assess(transformer, fluid, conditions).verdict()
         assert (verdict is Verdict.CREEPS) is creeps
         assert speed_returns_to_zero(transformer, fluid, conditions) is creeps
+
+
+def test_threshold_follows_eq_16_and_33_not_the_papers_sentences(fluid) -> None:
+    # Sec. IV.D says Z0 falls as C_f rises and rises with C_s; Eq. 16 + 33 say the opposite
+    # (C_f lowers zeta slightly through omega_n; C_s adds leakage damping).
+    def threshold(**changes: float) -> np.ndarray:
+        return assess(prototype_transformer(**changes), fluid, low_flow_point()).creep_threshold
+
+    assert np.all(np.diff(threshold(mechanical_loss=np.linspace(0.0, 0.5, 11))) > 0)
+    assert np.all(np.diff(threshold(leakage_coefficient=np.geomspace(1e-10, 1e-7, 11))) < 0)
+    assert np.all(np.diff(threshold(viscous_loss=np.geomspace(1e2, 1e5, 11))) < 0)
+    # and for J it first rises, then falls
+    by_inertia = threshold(rotor_inertia=np.geomspace(1e-4, 1.0, 41))
+    peak = int(np.argmax(by_inertia))
+    assert 0 < peak < 40
+    assert np.all(np.diff(by_inertia[: peak + 1]) > 0) and np.all(np.diff(by_inertia[peak:]) < 0)

@@ -132,3 +132,16 @@ def test_lowest_stable_flow_gives_the_lowest_stable_speed() -> None:
     printed = 2 * math.pi * (b + C_d * C_s * (a + b) / (1 + C_f)) * omega_L - (
         2 * math.pi * P_A * (1 - C_f) * C_s * a / (mu * (1 + C_f)))
     assert float(dynamics.steady_speed(a, b, P_A, printed, mu, C_f, C_d, C_s)) != pytest.approx(omega_L, rel=0.1)
+
+
+@pytest.mark.parametrize("zeta, Z", [(0.5, 3.0), (0.3, 10.0), (0.9, 2.0), (0.05, 40.0)])
+def test_trough_beyond_zeta_z_of_one_needs_the_atan2_quadrant(zeta: float, Z: float) -> None:
+    assert zeta * Z > 1  # where 1 - zeta Z < 0 and the paper's tan(theta) form loses the quadrant
+    searched = first_trough_by_search(Z, zeta)
+    assert float(creep.trough_speed_ratio(Z, zeta)) == pytest.approx(searched, abs=1e-10)
+    # the paper's reading, theta = atan(Z s/(1 - zeta Z)) in (-pi/2, pi/2), misses the trough
+    s = math.sqrt(1 - zeta**2)
+    alpha, theta = math.atan(s / zeta), math.atan(Z * s / (1 - zeta * Z))
+    phase = alpha + theta + math.pi
+    paper = 1 - math.sqrt(1 - 2 * zeta * Z + Z * Z) / Z * math.exp(-zeta * phase / s)
+    assert abs(paper - searched) > 1e-3
