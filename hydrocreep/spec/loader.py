@@ -16,7 +16,7 @@ from pydantic import BaseModel, ValidationError
 
 from hydrocreep import geometry
 from hydrocreep.spec.models import DesignSpec
-from hydrocreep.spec.problems import SpecError, SpecProblem, format_field
+from hydrocreep.spec.problems import SpecError, SpecProblem, describe_value, format_field
 from hydrocreep.spec.yaml_source import SourceMap, parse_yaml, read_text
 
 __all__ = ["LoadedSpec", "load_spec", "parse_spec", "cross_check"]
@@ -122,16 +122,16 @@ def _message(item: Any, path: tuple[str | int, ...]) -> str:
     if kind == "missing":
         return f"missing required key {path[-1]!r}"
     if kind == "model_type":
-        return f"expected a mapping of keys, got {_describe(item.get('input'))}"
+        return f"expected a mapping of keys, got {describe_value(item.get('input'))}"
     if kind == "list_type":
-        return f"expected a list, got {_describe(item.get('input'))}"
+        return f"expected a list, got {describe_value(item.get('input'))}"
     if kind in ("int_type", "int_from_float", "int_parsing"):
-        return f"expected a whole number, got {_describe(item.get('input'))}"
+        return f"expected a whole number, got {describe_value(item.get('input'))}"
     if kind == "string_type":
-        return f"expected text, got {_describe(item.get('input'))}; quote it if it is meant as text"
+        return f"expected text, got {describe_value(item.get('input'))}; quote it if it is meant as text"
     if kind in ("greater_than_equal", "greater_than"):
         bound = str(item["msg"]).removeprefix("Input should be ")
-        return f"must be {bound}, got {_describe(item.get('input'))}"
+        return f"must be {bound}, got {describe_value(item.get('input'))}"
     if kind == "string_too_short":
         return "must not be empty"
     if kind == "too_short" and path and path[-1] == "operating_points":
@@ -164,12 +164,3 @@ def _model_in(annotation: Any) -> type[BaseModel] | None:
             return found
     return None
 
-
-def _describe(value: Any) -> str:
-    if value is None:
-        return "nothing"
-    if isinstance(value, list):
-        return "a list"
-    if isinstance(value, dict):
-        return "a mapping"
-    return repr(value)

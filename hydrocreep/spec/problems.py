@@ -3,8 +3,22 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
-__all__ = ["SpecProblem", "SpecError", "format_field"]
+__all__ = ["SpecProblem", "SpecError", "format_field", "describe_value"]
+
+
+def describe_value(value: Any) -> str:
+    """A YAML value as a message shows it: ``nothing``, ``a list``, ``the boolean true``, ``'20'``."""
+    if value is None:
+        return "nothing"
+    if isinstance(value, bool):
+        return f"the boolean {str(value).lower()}"
+    if isinstance(value, dict):
+        return "a mapping"
+    if isinstance(value, list):
+        return "a list"
+    return repr(value)
 
 
 def format_field(path: tuple[str | int, ...]) -> str:

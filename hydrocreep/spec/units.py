@@ -17,6 +17,8 @@ from dataclasses import dataclass
 from fractions import Fraction
 from typing import TYPE_CHECKING, Any
 
+from hydrocreep.spec.problems import describe_value
+
 if TYPE_CHECKING:
     import pint
 
@@ -114,7 +116,7 @@ def parse_quantity(text: Any, dimension: Dimension) -> float:
     if isinstance(text, bool) or not isinstance(text, (str, int, float)):
         raise UnitError(
             f"expected {dimension.article} with a unit such as '{dimension.example}', "
-            f"got {_describe(text)}"
+            f"got {describe_value(text)}"
         )
     if isinstance(text, (int, float)):
         raise _missing_unit(text, dimension)
@@ -212,14 +214,3 @@ def _unknown_unit_name(error: Exception) -> str:
         return repr(names)
     return "(unknown)"
 
-
-def _describe(value: Any) -> str:
-    if value is None:
-        return "nothing"
-    if isinstance(value, bool):
-        return f"the boolean {str(value).lower()}"
-    if isinstance(value, dict):
-        return "a mapping"
-    if isinstance(value, list):
-        return "a list"
-    return repr(value)

@@ -1,0 +1,30 @@
+"""The core is a library: importing it pulls in neither the CLI nor the spec layer."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+from conftest import REPO
+
+
+def modules_after(statement: str) -> set[str]:
+    code = f"import sys; {statement}; print('\\n'.join(sorted(sys.modules)))"
+    completed = subprocess.run([sys.executable, "-c", code], cwd=REPO, capture_output=True, text=True, check=True)
+    return set(completed.stdout.split())
+
+
+def test_package_import_is_cheap() -> None:
+    loaded = modules_after("import hydrocreep")
+    assert not {"numpy", "pint", "pydantic", "typer", "rich", "yaml", "scipy"} & loaded
+
+
+def test_core_needs_only_numpy() -> None:
+    loaded = modules_after("import hydrocreep.assessment")
+    assert "numpy" in loaded
+    assert not {"pint", "pydantic", "typer", "rich", "yaml", "scipy"} & loaded
+
+
+def test_spec_loading_does_not_need_the_cli_or_scipy_integrators() -> None:
+    loaded = modules_after("import hydrocreep.judge as j; j.judge_paths(['configs/prototype.yaml'])")
+    assert not {"typer", "rich", "scipy.integrate", "scipy.optimize"} & loaded
