@@ -7,13 +7,19 @@ not be read or validated (the other files are still judged).
 from __future__ import annotations
 
 import enum
+import os
 import sys
 from pathlib import Path
-from typing import Annotated, Optional
+from typing import IO, TYPE_CHECKING, Annotated, Any, Optional
 
 import typer
 
 from hydrocreep import __version__
+
+if TYPE_CHECKING:
+    from rich.console import Console
+
+    from hydrocreep.judge import JudgeReport
 
 __all__ = ["app", "main"]
 
@@ -33,6 +39,16 @@ _PIPE_WIDTH = 160
 class OutputFormat(str, enum.Enum):
     text = "text"
     json = "json"
+    github = "github"
+    junit = "junit"
+    sarif = "sarif"
+    gitlab = "gitlab"
+
+
+class ColorMode(str, enum.Enum):
+    auto = "auto"
+    always = "always"
+    never = "never"
 
 
 def _version(value: bool) -> None:
@@ -50,17 +66,41 @@ def _root(
     """Creep (stick-slip) check of hydraulic transformer designs."""
 
 
-def _consoles() -> tuple[object, object]:
-    """Consoles for stdout and stderr, at least _PIPE_WIDTH wide when not a terminal,
-    so that tables in CI logs keep one row per line."""
+def _console(stderr: bool, color: ColorMode) -> Console:
+    """A console for stdout or stderr, at least _PIPE_WIDTH wide when not a terminal, so that
+    tables in CI logs keep one row per line. ``auto`` styles a terminal unless NO_COLOR is set
+    (then no escape codes at all, not even bold)."""
     from rich.console import Console
 
-    out, err = Console(), Console(stderr=True)
-    if not out.is_terminal:
-        out = Console(width=max(out.width, _PIPE_WIDTH))
-    if not err.is_terminal:
-        err = Console(stderr=True, width=max(err.width, _PIPE_WIDTH))
-    return out, err
+    options: dict[str, Any] = {"stderr": stderr}
+    if color is ColorMode.always:
+        options.update(force_terminal=True, no_color=False)
+    elif color is ColorMode.never or os.environ.get("NO_COLOR"):
+        options.update(no_color=True, color_system=None)
+    console = Console(**options)
+    if not console.is_terminal:
+        console = Console(width=max(console.width, _PIPE_WIDTH), **options)
+    return console
+
+
+def _render_machine(report: JudgeReport, output_format: OutputFormat) -> str:
+    if output_format is OutputFormat.json:
+        from hydrocreep.report.json_report import render_json as render
+    elif output_format is OutputFormat.junit:
+        from hydrocreep.report.junit import render_junit as render
+    elif output_format is OutputFormat.sarif:
+        from hydrocreep.report.sarif import render_sarif as render
+    else:
+        from hydrocreep.report.gitlab import render_gitlab as render
+    return render(report)
+
+
+def _write(path: Path, text: str) -> None:
+    try:
+        path.write_text(text, encoding="utf-8")
+    except OSError as error:
+        typer.echo(f"{path}: cannot write the report: {error.strerror or error}", err=True)
+        raise typer.Exit(2) from None
 
 
 @app.command()
@@ -70,13 +110,24 @@ def judge(
         typer.Argument(help="Spec files, or folders searched recursively for *.yaml / *.yml.", show_default=False),
     ],
     output_format: Annotated[
-        OutputFormat, typer.Option("--format", "-f", help="text: tables; json: one JSON document in SI units.")
-    ] = OutputFormat.text,
+        Optional[OutputFormat],
+        typer.Option(
+            "--format", "-f",
+            help="text: tables; json: one JSON document in SI units; github: tables plus workflow "
+                 "annotations (the default under GitHub Actions); junit, sarif, gitlab: CI reports.",
+            show_default=False,
+        ),
+    ] = None,
+    output: Annotated[
+        Optional[Path],
+        typer.Option("--output", "-o", help="Write the report to this file; the terminal still gets the tables."),
+    ] = None,
     min_margin: Annotated[
         Optional[float],
         typer.Option("--min-margin", min=0.0, help="Pass only points with Z/Z0 >= this; overrides each spec's gate."),
     ] = None,
-    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="Show only designs with a failing point.")] = False,
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="Print only the failures and the summary line.")] = False,
+    color: Annotated[ColorMode, typer.Option("--color", help="Colour the tables (auto honours NO_COLOR).")] = ColorMode.auto,
 ) -> None:
     """Judge each operating point of the designs: does the rotor creep, and by what margin?
 
@@ -84,20 +135,48 @@ def judge(
     2 when an input could not be read or validated.
     """
     from hydrocreep.judge import judge_paths
+    from hydrocreep.report.text import render_problems, render_text
 
+    if output_format is None:
+        output_format = OutputFormat.github if os.environ.get("GITHUB_ACTIONS") == "true" else OutputFormat.text
     report = judge_paths(paths, min_margin)
-    if output_format is OutputFormat.json:
-        from hydrocreep.report.json_report import render_json
+    out, err = _console(False, color), _console(True, color)
 
-        sys.stdout.write(render_json(report) + "\n")
-        for problem in report.problems:
-            sys.stderr.write(f"{problem}\n")
+    if output_format in (OutputFormat.text, OutputFormat.github):
+        render_text(report, out, err, quiet=quiet)
+        if output_format is OutputFormat.github:
+            from hydrocreep.report.github import markdown_summary, render_github
+
+            sys.stdout.flush()
+            out.file.write(render_github(report))
+            summary = markdown_summary(report)
+            step_summary = os.environ.get("GITHUB_STEP_SUMMARY")
+            if step_summary:
+                with open(step_summary, "a", encoding="utf-8") as handle:
+                    handle.write(summary)
+            if output is not None:
+                _write(output, summary)
+        elif output is not None:
+            from io import StringIO
+
+            buffer = StringIO()
+            render_text(report, _plain_console(buffer), _plain_console(buffer), quiet=quiet)
+            _write(output, buffer.getvalue())
     else:
-        from hydrocreep.report.text import render_text
-
-        out, err = _consoles()
-        render_text(report, out, err, quiet=quiet)  # type: ignore[arg-type]
+        rendered = _render_machine(report, output_format)
+        if output is None:
+            sys.stdout.write(rendered)
+            render_problems(report, err)
+        else:
+            _write(output, rendered)
+            render_text(report, out, err, quiet=quiet)
     raise typer.Exit(report.exit_code)
+
+
+def _plain_console(file: IO[str]) -> Console:
+    from rich.console import Console
+
+    return Console(file=file, width=_PIPE_WIDTH, no_color=True, color_system=None, force_terminal=False)
 
 
 @app.command()

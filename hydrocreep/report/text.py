@@ -12,7 +12,7 @@ from hydrocreep.assessment import Verdict
 from hydrocreep.judge import DesignJudgement, JudgeReport
 from hydrocreep.report.display import degrees, litres_per_minute, megapascal, rpm, significant
 
-__all__ = ["VERDICT_STYLE", "design_table", "render_text"]
+__all__ = ["VERDICT_STYLE", "design_table", "render_text", "render_problems", "summary_line"]
 
 VERDICT_STYLE: dict[Verdict, str] = {
     Verdict.STABLE: "green",
@@ -35,8 +35,8 @@ def _flow_text(flow: float) -> str:
     return significant(litres_per_minute(flow))
 
 
-def design_table(design: DesignJudgement) -> Table:
-    """The table of one design's operating points."""
+def design_table(design: DesignJudgement, only_failures: bool = False) -> Table:
+    """The table of one design's operating points (or of those failing the gate)."""
     loaded, a = design.loaded, design.assessment
     table = Table(
         title=Text.assemble(loaded.spec.name, ("  " + loaded.path, "dim")),
@@ -49,6 +49,8 @@ def design_table(design: DesignJudgement) -> Table:
     for index, point in enumerate(loaded.spec.operating_points):
         verdict = a.verdict(index)
         passed = bool(design.passed[index])
+        if only_failures and passed:
+            continue
         table.add_row(
             point.name,
             significant(degrees(point.swash_angle)),
@@ -87,13 +89,21 @@ def summary_line(report: JudgeReport) -> Text:
 
 
 def render_text(report: JudgeReport, out: Console, err: Console, quiet: bool = False) -> None:
-    """Tables and summary to ``out``; the problem list, last, to ``err``."""
+    """Tables and summary to ``out``; the problem list, last, to ``err``.
+
+    ``quiet`` shows only the failing points, and nothing but the summary when all passed.
+    """
     for design in report.designs:
         if quiet and design.all_passed:
             continue
-        out.print(design_table(design))
+        out.print(design_table(design, only_failures=quiet))
         out.print()
     out.print(summary_line(report))
+    render_problems(report, err)
+
+
+def render_problems(report: JudgeReport, err: Console) -> None:
+    """The list of spec problems, one per line, ``file:line: field: message``."""
     if report.problems:
         err.print(Text(f"{len(report.problems)} problem(s) in the input:", style="bold red"))
         for problem in report.problems:

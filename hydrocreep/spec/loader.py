@@ -21,6 +21,9 @@ from hydrocreep.spec.yaml_source import SourceMap, parse_yaml, read_text
 
 __all__ = ["LoadedSpec", "load_spec", "parse_spec", "cross_check"]
 
+# A design repository's specs share a few base files; a longer chain is a mistake.
+_MAX_EXTENDS_DEPTH = 16
+
 # Wrap angles are converted from text with one rounding each; their sum may exceed 2 pi by a
 # few ulps when they fill the circle exactly.
 _CIRCLE_TOLERANCE = 1e-12
@@ -34,34 +37,80 @@ class LoadedSpec:
     spec: DesignSpec
     source: SourceMap
 
+    def point_location(self, index: int) -> tuple[str, int | None]:
+        """File and line of the ``index``-th operating point (a base file's, if inherited)."""
+        location = self.source.location_of(("operating_points", index))
+        return location if location is not None else (self.path, None)
+
     def point_line(self, index: int) -> int | None:
-        """Line of the ``index``-th operating point in the file."""
-        return self.source.line_of(("operating_points", index))
+        """Line of the ``index``-th operating point in its file."""
+        return self.point_location(index)[1]
 
 
 def load_spec(path: str | os.PathLike[str]) -> LoadedSpec:
-    """Read, parse and validate the spec file at ``path``."""
+    """Read, parse and validate the spec file at ``path`` (following ``extends``)."""
     name = os.fspath(path)
     return parse_spec(read_text(name), name)
 
 
 def parse_spec(text: str, file: str = "<spec>") -> LoadedSpec:
-    """Parse and validate spec text; ``file`` is the name used in messages."""
-    data, source = parse_yaml(text, file)
-    if not isinstance(data, dict):
-        kind = "a list" if isinstance(data, list) else f"the single value {data!r}"
-        raise SpecError([SpecProblem(file, 1, "", f"a spec is a YAML mapping of keys, but the file holds {kind}")])
+    """Parse and validate spec text; ``file`` names it in messages and anchors ``extends``."""
+    data, source = _document(text, file, (os.path.realpath(file),))
     try:
         spec = DesignSpec.model_validate(data)
     except ValidationError as error:
         raise SpecError(_problems_from_validation(error, file, source)) from None
-    problems = [
-        SpecProblem(file, source.line_of(path), format_field(path), message)
-        for path, message in cross_check(spec)
-    ]
+    problems = [_problem(file, source, path, message) for path, message in cross_check(spec)]
     if problems:
         raise SpecError(problems)
     return LoadedSpec(file, spec, source)
+
+
+def _problem(file: str, source: SourceMap, path: tuple[str | int, ...], message: str) -> SpecProblem:
+    where, line = source.location_of(path) or (file, None)
+    return SpecProblem(where, line, format_field(path), message)
+
+
+def _document(text: str, file: str, chain: tuple[str, ...]) -> tuple[dict[str, Any], SourceMap]:
+    """The parsed mapping of ``file``, deep-merged over the file it ``extends``, if any."""
+    data, source = parse_yaml(text, file)
+    if not isinstance(data, dict):
+        kind = "a list" if isinstance(data, list) else f"the single value {data!r}"
+        raise SpecError([SpecProblem(file, 1, "", f"a spec is a YAML mapping of keys, but the file holds {kind}")])
+    if "extends" not in data:
+        return data, source
+    base = data.pop("extends")
+    line = source.line_of(("extends",))
+
+    def problem(message: str) -> SpecError:
+        return SpecError([SpecProblem(file, line, "extends", message)])
+
+    if not isinstance(base, str) or not base.strip():
+        raise problem(f"expected the path of a base spec, relative to this file; got {describe_value(base)}")
+    base_file = os.path.join(os.path.dirname(file), base)
+    key = os.path.realpath(base_file)
+    if key in chain:
+        cycle = " -> ".join([*(os.path.relpath(c) for c in chain), os.path.relpath(key)])
+        raise problem(f"extends cycle: {cycle}")
+    if len(chain) > _MAX_EXTENDS_DEPTH:
+        raise problem(f"extends chains deeper than {_MAX_EXTENDS_DEPTH} files")
+    try:
+        base_text = read_text(base_file)
+    except SpecError as error:
+        raise problem(f"cannot use base spec {base!r}: {error.problems[0].message}") from None
+    base_data, base_source = _document(base_text, base_file, (*chain, key))
+    return _deep_merge(base_data, data), base_source.overlaid_by(source)
+
+
+def _deep_merge(base: dict[str, Any], child: dict[str, Any]) -> dict[str, Any]:
+    """Mappings merge key by key, recursively; anything else in the child replaces the base."""
+    merged = dict(base)
+    for key, value in child.items():
+        if isinstance(value, dict) and isinstance(merged.get(key), dict):
+            merged[key] = _deep_merge(merged[key], value)
+        else:
+            merged[key] = value
+    return merged
 
 
 def cross_check(spec: DesignSpec) -> list[tuple[tuple[str | int, ...], str]]:
@@ -104,7 +153,7 @@ def _problems_from_validation(error: ValidationError, file: str, source: SourceM
         for hint in difflib.get_close_matches(str(path[-1]), _known_keys(path[:-1]), n=1, cutoff=0.6)
     }
     return [
-        SpecProblem(file, source.line_of(path), format_field(path), _message(item, path))
+        _problem(file, source, path, _message(item, path))
         for path, item in items
         if not (item["type"] == "missing" and path in suggested)
     ]

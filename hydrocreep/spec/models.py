@@ -110,7 +110,12 @@ class GateSpec(_SpecModel):
 
 
 class DesignSpec(_SpecModel):
-    """A hydraulic transformer design and the operating points to judge it at."""
+    """A hydraulic transformer design and the operating points to judge it at.
+
+    A spec file may also hold ``extends: base.yaml`` (a path relative to it): the base spec is
+    read first and this file deep-merged over it, this file winning. The key is resolved
+    before validation and does not appear in the model.
+    """
 
     name: Annotated[StrictStr, Field(min_length=1, description="design name")]
     description: StrictStr = ""

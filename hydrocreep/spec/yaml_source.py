@@ -70,17 +70,25 @@ _SpecLoader.add_implicit_resolver(_FLOAT_TAG, _YAML12_FLOAT, list("-+0123456789.
 
 @dataclass
 class SourceMap:
-    """Line numbers (1-based) of the keys and items of a parsed document."""
+    """Where each key and item of a parsed document stands: ``path -> (file, 1-based line)``."""
 
-    lines: dict[Path, int] = field(default_factory=dict)
+    locations: dict[Path, tuple[str, int]] = field(default_factory=dict)
+
+    def location_of(self, path: Path) -> tuple[str, int] | None:
+        """Location of ``path``, or of its nearest ancestor that exists (for a missing key)."""
+        for end in range(len(path), -1, -1):
+            location = self.locations.get(tuple(path[:end]))
+            if location is not None:
+                return location
+        return None
 
     def line_of(self, path: Path) -> int | None:
-        """Line of ``path``, or of its nearest ancestor that exists (for a missing key)."""
-        for end in range(len(path), -1, -1):
-            line = self.lines.get(tuple(path[:end]))
-            if line is not None:
-                return line
-        return None
+        location = self.location_of(path)
+        return location[1] if location is not None else None
+
+    def overlaid_by(self, child: SourceMap) -> SourceMap:
+        """This map with the child's locations winning, as after a deep merge of the child."""
+        return SourceMap({**self.locations, **child.locations})
 
 
 def read_text(path: str | os.PathLike[str]) -> str:
@@ -138,7 +146,7 @@ def parse_yaml(text: str, file: str) -> tuple[Any, SourceMap]:
         if root is None:
             raise SpecError([SpecProblem(file, None, "", "file is empty; a spec is a YAML mapping")])
         builder = _Builder(loader, file)
-        builder.source.lines[()] = root.start_mark.line + 1
+        builder.source.locations[()] = (file, root.start_mark.line + 1)
         data = builder.build(root, ())
     finally:
         loader.dispose()
@@ -173,7 +181,7 @@ class _Builder:
                 raise self.fail(node, path, f"the tag {node.tag!r} is not allowed in a spec")
             items = []
             for index, item in enumerate(node.value):
-                self.source.lines.setdefault(path + (index,), item.start_mark.line + 1)
+                self.source.locations.setdefault(path + (index,), (self.file, item.start_mark.line + 1))
                 items.append(self.build(item, path + (index,)))
             return items
         return self.build_scalar(node, path)
@@ -199,12 +207,12 @@ class _Builder:
                 continue
             key = self.build_key(key_node, path)
             if key in explicit:
-                first = self.source.lines.get(path + (key,))
+                first = self.source.line_of(path + (key,))
                 raise self.fail(
                     key_node, path + (key,),
                     f"duplicate key {key!r} (first given on line {first})",
                 )
-            self.source.lines[path + (key,)] = key_node.start_mark.line + 1
+            self.source.locations[path + (key,)] = (self.file, key_node.start_mark.line + 1)
             explicit[key] = self.build(value_node, path + (key,))
         return {**merged, **explicit}
 

@@ -1,0 +1,112 @@
+"""Gate failures and spec problems as findings with stable rule ids, for CI reporters.
+
+A finding's fingerprint identifies the same problem across runs and edits: it hashes the rule,
+the file, the design and the point (or the field), never a line number.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import math
+import os
+from dataclasses import dataclass
+
+from hydrocreep.assessment import Verdict
+from hydrocreep.judge import JudgeReport
+
+__all__ = ["Rule", "RULES", "Finding", "findings", "point_message"]
+
+
+@dataclass(frozen=True)
+class Rule:
+    id: str
+    name: str
+    description: str
+
+
+RULES: dict[str, Rule] = {
+    rule.id: rule
+    for rule in (
+        Rule("creep", "Creep", "The rotor creeps: the creep index Z is below the threshold Z0(zeta) (Eq. 25, 33)."),
+        Rule("low-margin", "Low creep margin", "The rotor runs without creep, but Z/Z0 is below the gate's min_margin."),
+        Rule("no-breakaway", "No breakaway", "The supply torque |V_A| P_A / 2pi cannot overcome the static friction T_s."),
+        Rule("unstable", "Unstable", "The damping ratio zeta is not positive: no stable running at all."),
+        Rule("invalid-friction", "Invalid friction data", "The Coulomb torque at breakaway is at least the static friction torque."),
+        Rule("invalid-spec", "Invalid spec", "The spec file cannot be read or validated."),
+    )
+}
+
+_RULE_OF_VERDICT = {
+    Verdict.CREEPS: "creep",
+    Verdict.NO_BREAKAWAY: "no-breakaway",
+    Verdict.UNSTABLE: "unstable",
+    Verdict.INVALID_FRICTION: "invalid-friction",
+}
+
+
+@dataclass(frozen=True)
+class Finding:
+    """One failure to report: a point that failed the gate, or a problem with a spec."""
+
+    rule: Rule
+    file: str
+    line: int | None
+    title: str
+    message: str
+    fingerprint: str
+
+
+def _fingerprint(*parts: str) -> str:
+    return hashlib.sha256("\x1f".join(parts).encode("utf-8")).hexdigest()
+
+
+def _relative(path: str) -> str:
+    """Paths as CI systems want them: relative to the working directory, with forward slashes."""
+    try:
+        relative = os.path.relpath(path)
+    except ValueError:  # another drive on Windows
+        relative = path
+    return relative.replace(os.sep, "/")
+
+
+def point_message(verdict: Verdict, margin: float, gate: float, zeta: float, Z: float, Z0: float,
+                  lowest_flow_lpm: float) -> str:
+    """What failed at a point, with the numbers behind it."""
+    if verdict is Verdict.CREEPS:
+        return (f"creeps: Z = {Z:.4g} < Z0 = {Z0:.4g} (zeta = {zeta:.4g}, margin {margin:.3g}); "
+                f"lowest stable flow {lowest_flow_lpm:.4g} L/min")
+    if verdict is Verdict.STABLE:
+        return f"margin Z/Z0 = {margin:.3g} is below the gate's {gate:g} (zeta = {zeta:.4g}, Z = {Z:.4g}, Z0 = {Z0:.4g})"
+    if verdict is Verdict.NO_BREAKAWAY:
+        return "no-breakaway: the supply torque cannot overcome the static friction; the rotor never starts"
+    if verdict is Verdict.UNSTABLE:
+        return f"unstable: damping ratio zeta = {zeta:.4g} is not positive"
+    return "invalid-friction: the Coulomb torque at breakaway is not below the static friction torque"
+
+
+def findings(report: JudgeReport) -> list[Finding]:
+    """Every failure in the report, points first, in file order."""
+    found: list[Finding] = []
+    for design in report.designs:
+        loaded, a = design.loaded, design.assessment
+        for index, point in enumerate(loaded.spec.operating_points):
+            if design.passed[index]:
+                continue
+            verdict = a.verdict(index)
+            rule = RULES[_RULE_OF_VERDICT.get(verdict, "low-margin")]
+            file, line = loaded.point_location(index)
+            lowest = float(a.lowest_stable_flow[index]) * 60_000.0
+            message = point_message(verdict, float(a.margin[index]), design.min_margin,
+                                    float(a.damping_ratio[index]), float(a.creep_index[index]),
+                                    float(a.creep_threshold[index]), lowest if math.isfinite(lowest) else math.nan)
+            found.append(Finding(
+                rule, _relative(file), line, f"{loaded.spec.name} / {point.name}: {rule.name.lower()}",
+                message, _fingerprint(rule.id, _relative(loaded.path), loaded.spec.name, point.name),
+            ))
+    for problem in report.problems:
+        found.append(Finding(
+            RULES["invalid-spec"], _relative(problem.file), problem.line,
+            f"invalid spec: {problem.field}" if problem.field else "invalid spec",
+            problem.message, _fingerprint("invalid-spec", _relative(problem.file), problem.field, problem.message),
+        ))
+    return found

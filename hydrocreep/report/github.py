@@ -1,0 +1,77 @@
+"""``judge --format github``: GitHub Actions workflow commands and a job summary.
+
+Each failing point becomes ``::error file=F,line=L,title=T::message`` at the line of its
+operating point, so the failure shows on the pull request's diff. With ``$GITHUB_STEP_SUMMARY``
+set, a Markdown table of all points is appended to the job summary.
+"""
+
+from __future__ import annotations
+
+from hydrocreep.judge import JudgeReport
+from hydrocreep.report.display import degrees, litres_per_minute, megapascal, rpm, significant
+from hydrocreep.report.findings import findings
+
+__all__ = ["escape_data", "escape_property", "render_github", "markdown_summary"]
+
+
+def escape_data(text: str) -> str:
+    """Escape a workflow command's message (GitHub's own rules: %, CR, LF)."""
+    return text.replace("%", "%25").replace("\r", "%0D").replace("\n", "%0A")
+
+
+def escape_property(text: str) -> str:
+    """Escape a workflow command's property value (additionally ':' and ',')."""
+    return escape_data(text).replace(":", "%3A").replace(",", "%2C")
+
+
+def render_github(report: JudgeReport) -> str:
+    lines = []
+    for finding in findings(report):
+        properties = [f"file={escape_property(finding.file)}"]
+        if finding.line is not None:
+            properties.append(f"line={finding.line}")
+        properties.append(f"title={escape_property(finding.title)}")
+        lines.append(f"::error {','.join(properties)}::{escape_data(finding.message)}")
+    return "\n".join(lines) + ("\n" if lines else "")
+
+
+def _cell(text: str) -> str:
+    return text.replace("|", "\\|").replace("\n", " ")
+
+
+def markdown_summary(report: JudgeReport) -> str:
+    """A Markdown report: a line of totals, a table of every point, and the spec problems."""
+    failed, points = report.failed_count, report.point_count
+    status = "passed" if report.passed else "failed"
+    out = [
+        f"## hydrocreep judge: {status}",
+        "",
+        f"{len(report.designs)} design(s), {points} point(s): {points - failed} passed, {failed} failed"
+        + (f"; {len({p.file for p in report.problems})} input(s) could not be judged" if report.problems else ""),
+        "",
+    ]
+    if report.designs:
+        out += [
+            "| design | point | δ [deg] | P_A [MPa] | Q_B [L/min] | ζ | Z | Z₀ | margin | verdict | ω_L [rpm] | Q_BL [L/min] | gate |",
+            "|---|---|--:|--:|--:|--:|--:|--:|--:|---|--:|--:|---|",
+        ]
+        for design in report.designs:
+            a = design.assessment
+            for index, point in enumerate(design.loaded.spec.operating_points):
+                cells = [
+                    design.loaded.spec.name, point.name,
+                    significant(degrees(point.swash_angle)), significant(megapascal(point.supply_pressure)),
+                    significant(litres_per_minute(point.load_flow)), significant(float(a.damping_ratio[index])),
+                    significant(float(a.creep_index[index])), significant(float(a.creep_threshold[index])),
+                    significant(float(a.margin[index]), 3), a.verdict(index).value,
+                    significant(rpm(float(a.lowest_stable_speed[index]))),
+                    significant(litres_per_minute(float(a.lowest_stable_flow[index]))),
+                    "✅ pass" if design.passed[index] else "❌ fail",
+                ]
+                out.append("| " + " | ".join(_cell(c) for c in cells) + " |")
+        out.append("")
+    if report.problems:
+        out += ["### Problems in the input", ""]
+        out += [f"- `{_cell(str(problem))}`" for problem in report.problems]
+        out.append("")
+    return "\n".join(out) + "\n"

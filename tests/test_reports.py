@@ -1,0 +1,138 @@
+"""CI report formats: GitHub annotations, JUnit, SARIF, GitLab code quality; colour and --output."""
+
+from __future__ import annotations
+
+import json
+import shutil
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+from conftest import CONFIGS
+from hydrocreep.cli import app
+from hydrocreep.report.github import escape_data, escape_property
+
+runner = CliRunner()
+LIGHT = str(CONFIGS / "light-rotor.yaml")  # 4 points: 2 creep, 1 no-breakaway, 1 stable
+
+
+def invoke(*arguments: str, env: dict[str, str] | None = None):
+    return runner.invoke(app, ["judge", *arguments], env=env)
+
+
+def test_workflow_command_escaping() -> None:
+    # GitHub's rules: data escapes %, CR, LF; properties also ':' and ','
+    assert escape_data("50% a\r\nb") == "50%25 a%0D%0Ab"
+    assert escape_property("a: b, c%") == "a%3A b%2C c%25"
+
+
+def test_github_annotations_point_at_the_operating_point_lines(tmp_path: Path) -> None:
+    summary = tmp_path / "summary.md"
+    summary.write_text("earlier step\n")
+    result = invoke(LIGHT, env={"GITHUB_ACTIONS": "true", "GITHUB_STEP_SUMMARY": str(summary)})
+    assert result.exit_code == 1
+    commands = [line for line in result.stdout.splitlines() if line.startswith("::error ")]
+    lines = (CONFIGS / "light-rotor.yaml").read_text().splitlines()
+    assert len(commands) == 3
+    for command in commands:
+        properties = dict(part.split("=", 1) for part in command[len("::error "):].split("::", 1)[0].split(","))
+        assert properties["file"].endswith("configs/light-rotor.yaml")
+        assert "- {name:" in lines[int(properties["line"]) - 1]
+    assert "test-26" in commands[0] and "creeps" in commands[0]
+    written = summary.read_text()
+    assert written.startswith("earlier step\n## hydrocreep judge: failed")
+    assert written.count("| Light-rotor variant |") == 4
+
+
+def test_junit_has_one_case_per_point_and_failures_with_verdicts() -> None:
+    result = invoke(LIGHT, "--format", "junit")
+    root = ET.fromstring(result.stdout)
+    cases = root.findall(".//testcase")
+    assert [case.get("name") for case in cases] == ["test-26", "test-40", "high-flow", "low-supply"]
+    assert root.get("tests") == "4" and root.get("failures") == "3"
+    kinds = [case.find("failure").get("type") if case.find("failure") is not None else None for case in cases]
+    assert kinds == ["creeps", "creeps", None, "no-breakaway"]
+
+
+def test_junit_reports_unreadable_specs_as_errors(tmp_path: Path) -> None:
+    (tmp_path / "bad.yaml").write_text("name: [\n")
+    root = ET.fromstring(invoke(str(tmp_path), "-f", "junit").stdout)
+    assert root.get("errors") == "1"
+    assert root.find(".//error").get("type") == "invalid-spec"
+
+
+def sarif(*arguments: str) -> dict:
+    return json.loads(invoke(*arguments, "--format", "sarif").stdout)
+
+
+def test_sarif_structure_and_rule_ids() -> None:
+    document = sarif(LIGHT)
+    assert document["version"] == "2.1.0"
+    run = document["runs"][0]
+    rules = [rule["id"] for rule in run["tool"]["driver"]["rules"]]
+    assert rules == ["creep", "low-margin", "no-breakaway", "unstable", "invalid-friction", "invalid-spec"]
+    results = run["results"]
+    assert [r["ruleId"] for r in results] == ["creep", "creep", "no-breakaway"]
+    for result in results:
+        assert rules[result["ruleIndex"]] == result["ruleId"]
+        assert result["locations"][0]["physicalLocation"]["region"]["startLine"] >= 1
+
+
+def test_sarif_fingerprints_do_not_depend_on_lines(tmp_path: Path) -> None:
+    spec = tmp_path / "design.yaml"
+    shutil.copy(LIGHT, spec)
+    before = sarif(str(spec))["runs"][0]["results"]
+    spec.write_text("# a comment that moves every line down\n\n" + spec.read_text())
+    after = sarif(str(spec))["runs"][0]["results"]
+    assert [r["partialFingerprints"] for r in before] == [r["partialFingerprints"] for r in after]
+    lines = lambda results: [r["locations"][0]["physicalLocation"]["region"]["startLine"] for r in results]  # noqa: E731
+    assert [line + 2 for line in lines(before)] == lines(after)
+    assert len({r["partialFingerprints"]["hydrocreep/v1"] for r in before}) == 3
+
+
+def test_sarif_low_margin_and_invalid_spec(tmp_path: Path) -> None:
+    (tmp_path / "bad.yaml").write_text("name: x\n")
+    shutil.copy(LIGHT, tmp_path / "light.yaml")
+    results = sarif(str(tmp_path), "--min-margin", "1.5")["runs"][0]["results"]
+    assert {r["ruleId"] for r in results} == {"creep", "no-breakaway", "low-margin", "invalid-spec"}
+
+
+def test_gitlab_code_quality_entries() -> None:
+    issues = json.loads(invoke(LIGHT, "--format", "gitlab").stdout)
+    assert len(issues) == 3
+    for issue in issues:
+        assert set(issue) == {"description", "check_name", "fingerprint", "severity", "location"}
+        assert issue["location"]["path"].endswith("light-rotor.yaml") and issue["location"]["lines"]["begin"] > 1
+
+
+@pytest.mark.parametrize("output_format", ["json", "junit", "sarif", "gitlab", "text", "github"])
+def test_output_file_gets_the_report_and_the_terminal_the_table(tmp_path: Path, output_format: str) -> None:
+    target = tmp_path / "report.out"
+    result = invoke(LIGHT, "--format", output_format, "--output", str(target))
+    assert result.exit_code == 1
+    assert "Light-rotor variant" in result.stdout and "creeps" in result.stdout
+    written = target.read_text()
+    if output_format in ("json", "sarif", "gitlab"):
+        json.loads(written)
+    elif output_format == "junit":
+        ET.fromstring(written)
+    else:
+        assert "Light-rotor variant" in written and "\x1b[" not in written
+
+
+def test_colour_modes() -> None:
+    assert "\x1b[" in invoke(LIGHT, "--color", "always").stdout
+    assert "\x1b[" not in invoke(LIGHT, "--color", "never").stdout
+    assert "\x1b[" not in invoke(LIGHT).stdout  # not a terminal
+    assert "\x1b[" not in invoke(LIGHT, env={"NO_COLOR": "1", "FORCE_COLOR": "1"}).stdout
+
+
+def test_quiet_prints_only_failures() -> None:
+    quiet = invoke(str(CONFIGS), "-q").stdout
+    assert "high-flow" not in quiet and "rated" not in quiet and "Flywheel" not in quiet
+    assert "test-26" in quiet and "low-flow" in quiet
+    assert quiet.strip().splitlines()[-1].startswith("3 design(s), 9 point(s)")
+    passing = invoke(str(CONFIGS / "flywheel-overdamped.yaml"), "-q")
+    assert passing.exit_code == 0 and passing.stdout.strip().count("\n") == 0
