@@ -187,6 +187,11 @@ def schema() -> None:
     from hydrocreep.spec.models import DesignSpec
 
     document = DesignSpec.model_json_schema()
+    # resolved by the loader before validation, so not a model field
+    document["properties"] = {
+        "extends": {"type": "string", "description": "base spec to deep-merge this file over (path relative to this file)"},
+        **document["properties"],
+    }
     document["$schema"] = "https://json-schema.org/draft/2020-12/schema"
     document["title"] = "hydrocreep design spec (format v1)"
     sys.stdout.write(json.dumps(document, indent=2) + "\n")

@@ -55,7 +55,7 @@ def load_spec(path: str | os.PathLike[str]) -> LoadedSpec:
 
 def parse_spec(text: str, file: str = "<spec>") -> LoadedSpec:
     """Parse and validate spec text; ``file`` names it in messages and anchors ``extends``."""
-    data, source = _document(text, file, (os.path.realpath(file),))
+    data, source = _document(text, file, ((os.path.realpath(file), file),))
     try:
         spec = DesignSpec.model_validate(data)
     except ValidationError as error:
@@ -71,8 +71,13 @@ def _problem(file: str, source: SourceMap, path: tuple[str | int, ...], message:
     return SpecProblem(where, line, format_field(path), message)
 
 
-def _document(text: str, file: str, chain: tuple[str, ...]) -> tuple[dict[str, Any], SourceMap]:
-    """The parsed mapping of ``file``, deep-merged over the file it ``extends``, if any."""
+def _document(
+    text: str, file: str, chain: tuple[tuple[str, str], ...]
+) -> tuple[dict[str, Any], SourceMap]:
+    """The parsed mapping of ``file``, deep-merged over the file it ``extends``, if any.
+
+    ``chain`` holds ``(real path, path as named)`` of the files that led here.
+    """
     data, source = parse_yaml(text, file)
     if not isinstance(data, dict):
         kind = "a list" if isinstance(data, list) else f"the single value {data!r}"
@@ -87,10 +92,10 @@ def _document(text: str, file: str, chain: tuple[str, ...]) -> tuple[dict[str, A
 
     if not isinstance(base, str) or not base.strip():
         raise problem(f"expected the path of a base spec, relative to this file; got {describe_value(base)}")
-    base_file = os.path.join(os.path.dirname(file), base)
+    base_file = os.path.normpath(os.path.join(os.path.dirname(file), base))
     key = os.path.realpath(base_file)
-    if key in chain:
-        cycle = " -> ".join([*(os.path.relpath(c) for c in chain), os.path.relpath(key)])
+    if key in (real for real, _ in chain):
+        cycle = " -> ".join([*(named for _, named in chain), base_file])
         raise problem(f"extends cycle: {cycle}")
     if len(chain) > _MAX_EXTENDS_DEPTH:
         raise problem(f"extends chains deeper than {_MAX_EXTENDS_DEPTH} files")
@@ -98,7 +103,7 @@ def _document(text: str, file: str, chain: tuple[str, ...]) -> tuple[dict[str, A
         base_text = read_text(base_file)
     except SpecError as error:
         raise problem(f"cannot use base spec {base!r}: {error.problems[0].message}") from None
-    base_data, base_source = _document(base_text, base_file, (*chain, key))
+    base_data, base_source = _document(base_text, base_file, (*chain, (key, base_file)))
     return _deep_merge(base_data, data), base_source.overlaid_by(source)
 
 

@@ -1,0 +1,16 @@
+# pre-commit hook for design repositories: judge the spec files a commit changes.
+# In .pre-commit-config.yaml of the design repository:
+#   - repo: <this repository>
+#     rev: v0.1.0
+#     hooks:
+#       - id: hydrocreep-judge
+#         files: ^designs/.*\.ya?ml$     # where your specs live (default below)
+#         exclude: ^designs/base/         # partial base files meant only for `extends`
+- id: hydrocreep-judge
+  name: hydrocreep judge (transformer creep check)
+  description: Fails when an operating point of a changed design spec creeps or a spec is invalid.
+  entry: hydrocreep judge --quiet
+  language: python
+  types: [yaml]
+  files: (^|/)(designs|specs|configs)/.*\.ya?ml$
+  require_serial: false
