@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import os
 import re
+import stat
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -99,6 +100,9 @@ def read_text(path: str | os.PathLike[str]) -> str:
         return SpecError([SpecProblem(name, line, "", message)])
 
     try:
+        if os.path.exists(name) and not os.path.isdir(name) and not stat.S_ISREG(os.stat(name).st_mode):
+            # a FIFO or a device would block or never end
+            raise problem("is not a regular file")
         with open(name, "rb") as handle:
             size = os.fstat(handle.fileno()).st_size
             if size > MAX_BYTES:

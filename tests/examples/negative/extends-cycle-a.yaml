@@ -1,0 +1,2 @@
+extends: extends-cycle-b.yaml
+name: cycle a

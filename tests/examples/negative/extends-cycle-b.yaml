@@ -1,0 +1,2 @@
+extends: extends-cycle-a.yaml
+name: cycle b

@@ -1,0 +1,1 @@
+name: Entwurf für Prüfstand

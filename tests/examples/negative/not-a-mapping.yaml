@@ -1,0 +1,2 @@
+- a list
+- not a spec

@@ -1,0 +1,93 @@
+"""The example corpus through the real command line: every positive example passes, every
+negative one fails with the exit code and message listed in negative/expected.tsv."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from conftest import REPO
+
+EXAMPLES = Path(__file__).parent / "examples"
+NEGATIVE = EXAMPLES / "negative"
+
+
+def expectations() -> dict[str, tuple[int, str]]:
+    table = {}
+    for line in (NEGATIVE / "expected.tsv").read_text().splitlines():
+        if line and not line.startswith("#"):
+            name, code, message = line.split("\t")
+            table[name] = (int(code), message)
+    return table
+
+
+def judge(*arguments: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([sys.executable, "-m", "hydrocreep", "judge", *arguments], cwd=REPO,
+                          capture_output=True, text=True, timeout=120)
+
+
+def test_every_negative_example_has_an_expectation() -> None:
+    on_disk = {p.name for p in NEGATIVE.iterdir() if p.suffix in (".yaml", ".yml")}
+    assert on_disk == set(expectations())
+
+
+@pytest.mark.parametrize("name", sorted(expectations()))
+def test_negative_example(name: str) -> None:
+    code, message = expectations()[name]
+    completed = judge(str(NEGATIVE / name))
+    assert completed.returncode == code, completed.stderr
+    assert message in (completed.stderr if code == 2 else completed.stdout), completed.stderr
+    assert "Traceback" not in completed.stderr
+
+
+@pytest.mark.parametrize("path", sorted(EXAMPLES.glob("positive/*.yaml")), ids=lambda p: p.name)
+def test_positive_example(path: Path) -> None:
+    completed = judge(str(path))
+    assert completed.returncode == 0, completed.stdout + completed.stderr
+
+
+def test_the_whole_corpus_in_one_run_reports_the_worst_exit_code() -> None:
+    completed = judge(str(EXAMPLES))
+    assert completed.returncode == 2
+    assert "Traceback" not in completed.stderr
+    problems = completed.stderr.splitlines()[1:]
+    # every invalid negative example is reported (the cycle twice), and the valid ones judged
+    assert len({line.split(":")[0] for line in problems}) >= sum(1 for c, _ in expectations().values() if c == 2) - 1
+    assert "Flywheel design in inches and psi" in completed.stdout
+
+
+def test_file_larger_than_the_limit(tmp_path: Path) -> None:
+    huge = tmp_path / "huge.yaml"
+    huge.write_text("# padding\n" * 120_000)
+    completed = judge(str(huge))
+    assert completed.returncode == 2 and "a spec may be at most 1,048,576 bytes" in completed.stderr
+
+
+def test_unreadable_and_special_files(tmp_path: Path) -> None:
+    dangling = tmp_path / "dangling.yaml"
+    dangling.symlink_to(tmp_path / "gone.yaml")
+    fifo = tmp_path / "pipe.yaml"
+    os.mkfifo(fifo)
+    completed = judge(str(dangling), str(fifo))
+    assert completed.returncode == 2
+    assert "dangling.yaml: no such file" in completed.stderr
+    assert "pipe.yaml: is not a regular file" in completed.stderr
+
+
+@pytest.mark.skipif(os.geteuid() == 0, reason="root reads files whatever their permissions")
+def test_file_without_read_permission(tmp_path: Path) -> None:
+    locked = tmp_path / "locked.yaml"
+    locked.write_text("name: x\n")
+    locked.chmod(0)
+    completed = judge(str(locked))
+    assert completed.returncode == 2 and "permission denied" in completed.stderr
+
+
+def test_directory_with_no_specs(tmp_path: Path) -> None:
+    (tmp_path / "readme.txt").write_text("no specs here")
+    completed = judge(str(tmp_path))
+    assert completed.returncode == 2 and "holds no *.yaml or *.yml spec files" in completed.stderr
