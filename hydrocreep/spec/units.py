@@ -6,6 +6,9 @@ same rational number of cubic metres before the single rounding to a float, so a
 written in different units gives bit-identical results.
 
 pint is imported on first use only; building its registry is cached on disk by pint itself.
+The units specs use most are looked up in :data:`hydrocreep.spec.unit_table.COMMON_UNITS`
+(pint's own factors, kept equal to pint by a test), so a typical spec is read without
+importing pint at all.
 """
 
 from __future__ import annotations
@@ -18,6 +21,7 @@ from fractions import Fraction
 from typing import TYPE_CHECKING, Any
 
 from hydrocreep.spec.problems import describe_value
+from hydrocreep.spec.unit_table import COMMON_UNITS
 
 if TYPE_CHECKING:
     import pint
@@ -42,6 +46,9 @@ _POWER = re.compile(r"(\^|\*\*)\s*\(?\s*[-+]?\s*(?P<exponent>[0-9.]*)")
 _CHAINED_POWER = re.compile(r"(\^|\*\*)\s*\(?\s*[-+]?\s*[0-9.]+\s*\)?\s*(\^|\*\*)")
 _BIG_DECIMAL_EXPONENT = re.compile(r"[0-9.][eE][-+]?[0-9]{4,}")
 _MAX_POWER = 12
+_NUMBER_AND_UNIT = re.compile(
+    r"^\s*(?P<number>[-+]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][-+]?[0-9]+)?)\s+(?P<unit>\S(?:.*\S)?)\s*$"
+)
 
 
 class UnitError(ValueError):
@@ -125,6 +132,30 @@ def parse_quantity(text: Any, dimension: Dimension) -> float:
     if _NOT_FINITE.match(text):
         raise UnitError(f"{text!r} is not a finite number")
     _reject_huge_powers(text, dimension)
+    value = _from_common_unit(text, dimension)
+    return value if value is not None else parse_with_pint(text, dimension)
+
+
+def _from_common_unit(text: str, dimension: Dimension) -> float | None:
+    """The value of ``number unit`` for a unit of :data:`COMMON_UNITS`, else None.
+
+    Number and unit must be apart: glued forms such as ``1e5J`` mean other things to pint's
+    tokenizer (an imaginary number), so they are left to pint.
+    """
+    match = _NUMBER_AND_UNIT.match(text)
+    if match is None:
+        return None
+    entry = COMMON_UNITS.get(match.group("unit"))
+    if entry is None or entry[0] != dimension.name:
+        return None
+    try:
+        return float(Fraction(match.group("number")) * Fraction(entry[1]))
+    except OverflowError:
+        raise UnitError(f"{text!r} is not a finite {dimension.name}") from None
+
+
+def parse_with_pint(text: str, dimension: Dimension) -> float:
+    """:func:`parse_quantity` for any unit, through pint (after the same input checks)."""
     import pint
 
     units = registry()
@@ -145,8 +176,7 @@ def parse_quantity(text: Any, dimension: Dimension) -> float:
             f"is {_dimension_text(quantity)}); expected something like '{dimension.example}'"
         )
     try:
-        magnitude = quantity.m_as(dimension.si_unit)
-        value = float(magnitude)
+        value = float(quantity.m_as(dimension.si_unit))
     except (OverflowError, ZeroDivisionError, ValueError, TypeError):
         raise UnitError(f"{text!r} is not a finite {dimension.name}") from None
     if not math.isfinite(value):
