@@ -114,6 +114,11 @@ class CreepAssessment:
         return CreepAssessment(**{f.name: getattr(self, f.name)[index] for f in fields(self)})
 
 
+def _expanded(values: FloatArray, shape: tuple[int, ...]) -> FloatArray:
+    values = np.asarray(values, dtype=float)
+    return values if values.shape == shape else np.array(np.broadcast_to(values, shape))
+
+
 def assess(
     transformer: Transformer, fluid: Fluid, conditions: OperatingConditions
 ) -> CreepAssessment:
@@ -171,10 +176,12 @@ def assess(
     shape = np.broadcast_shapes(
         *(np.shape(x) for x in (V_A, V_B, V_T, omega_n, zeta, omega_0, P_B0, T_c, J, T_s))
     )
-    V_A, V_B, V_T, omega_n, zeta, omega_0, P_B_steady, P_B0, T_c, J, T_s, a, b, P_A = (
-        np.broadcast_to(x, shape)
-        for x in (V_A, V_B, V_T, omega_n, zeta, omega_0, P_B_steady, P_B0, T_c, J, T_s, a, b, P_A)
+    # Every result field is computed here (never the caller's array), so one that already
+    # has the full shape is returned as it is; the others are expanded into new arrays.
+    V_A, V_B, V_T, omega_n, zeta, omega_0, P_B_steady, P_B0, T_c = (
+        _expanded(x, shape) for x in (V_A, V_B, V_T, omega_n, zeta, omega_0, P_B_steady, P_B0, T_c)
     )
+    J, T_s, a, b, P_A = (np.broadcast_to(x, shape) for x in (J, T_s, a, b, P_A))
 
     code = np.full(shape, _CODE[Verdict.STABLE], dtype=np.int8)
     no_breakaway = P_B0 <= 0.0
@@ -205,15 +212,15 @@ def assess(
     code[creeps] = _CODE[Verdict.CREEPS]
 
     return CreepAssessment(
-        displacement_A=np.array(V_A, dtype=float),
-        displacement_B=np.array(V_B, dtype=float),
-        displacement_T=np.array(V_T, dtype=float),
-        natural_frequency=np.array(omega_n, dtype=float),
-        damping_ratio=np.array(zeta, dtype=float),
-        steady_speed=np.array(omega_0, dtype=float),
-        steady_load_pressure=np.array(P_B_steady, dtype=float),
-        breakaway_pressure_B=np.array(P_B0, dtype=float),
-        coulomb_torque=np.array(T_c, dtype=float),
+        displacement_A=V_A,
+        displacement_B=V_B,
+        displacement_T=V_T,
+        natural_frequency=omega_n,
+        damping_ratio=zeta,
+        steady_speed=omega_0,
+        steady_load_pressure=P_B_steady,
+        breakaway_pressure_B=P_B0,
+        coulomb_torque=T_c,
         creep_index=Z,
         creep_threshold=Z0,
         margin=margin,

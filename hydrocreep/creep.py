@@ -19,6 +19,8 @@ All quantities SI; functions take scalars or arrays and broadcast them.
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
@@ -40,6 +42,11 @@ TWO_PI = 2.0 * np.pi
 # error left is of order (1e-6)^3, far below the rounding level of F, so iteration stops there.
 _STEP_TOLERANCE = 1e-6
 _MAX_ITERATIONS = 60
+# Arrays of at least this many points start from the tabulated solution (built once per
+# process, ~10 ms) rather than from the asymptotes; the answer is the same to rounding.
+_TABLE_MIN_SIZE = 20_000
+_TABLE_LIMIT = 36.0     # |logit(zeta)| covered: zeta in (2.3e-16, 1 - 2.3e-16)
+_TABLE_NODES = 36_001
 
 
 def creep_index(
@@ -109,10 +116,12 @@ def log_creep_threshold(zeta: ArrayLike) -> FloatArray:
         s exp(-2 pi zeta / s) <= Z0 <= 1 / (2 zeta),    s = sqrt(1 - zeta^2),
 
     (at the upper end ``Z = sqrt(1 - 2 zeta Z + Z^2)``, so ``F > 0``; at the lower end
-    ``F <= zeta (phi_1 - pi)/s < 0``). Starting guesses are the asymptotes
+    ``F <= zeta (phi_1 - pi)/s < 0``). Starting guesses come from the asymptotes
     ``Z0 ~ (4 pi zeta / s)^(-1/2)`` for small zeta and ``ln Z0 ~ -zeta (pi + acos zeta)/s``
-    (the root of F for ``Z -> 0``) otherwise. The result is accurate to the rounding of F,
-    about ``2e-16 (1 + |ln Z0|)`` absolute, which is the relative accuracy of ``Z0``.
+    (the root of F for ``Z -> 0``) otherwise, or, for large arrays, from a table of the
+    solution itself (:func:`_guess_table`), which leaves one or two iterations. The result is
+    accurate to the rounding of F, about ``2e-16 (1 + |ln Z0|)`` absolute, which is the
+    relative accuracy of ``Z0``.
 
     Returns ``+inf`` for ``zeta <= 0`` (no stable running, Sec. IV.A), ``-inf`` for
     ``zeta >= 1`` (creep impossible) and NaN for NaN. Prefer this over
@@ -120,41 +129,66 @@ def log_creep_threshold(zeta: ArrayLike) -> FloatArray:
     for ``zeta > 1 - 9e-6``.
     """
     zeta = np.asarray(zeta, dtype=float)
-    result = np.full(zeta.shape, np.nan)
-    result[zeta <= 0.0] = np.inf
-    result[zeta >= 1.0] = -np.inf
     inside = (zeta > 0.0) & (zeta < 1.0)
-    if not inside.any():
-        return result[()] if result.ndim == 0 else result
+    if inside.all():
+        result = _solve_critical_line(zeta.ravel(), use_table=zeta.size >= _TABLE_MIN_SIZE).reshape(zeta.shape)
+    else:
+        result = np.where(zeta <= 0.0, np.inf, np.where(zeta >= 1.0, -np.inf, np.nan))
+        if inside.any():
+            result[inside] = _solve_critical_line(zeta[inside], use_table=inside.sum() >= _TABLE_MIN_SIZE)
+    return result[()] if result.ndim == 0 else result
 
-    z = zeta[inside]
+
+def _asymptotic_guess(z: FloatArray, s: FloatArray) -> FloatArray:
+    return np.where(z < 0.2, -0.5 * np.log(2.0 * TWO_PI * z / s), -z * (np.pi + np.arctan2(s, z)) / s)
+
+
+def _logit(z: FloatArray) -> FloatArray:
+    return np.log(z) - np.log1p(-z)
+
+
+@functools.cache
+def _guess_table() -> FloatArray:
+    """``s ln Z0`` on a uniform grid of ``x = logit(zeta)`` over ``[-L, L]``. It is smooth in
+    x (it tends to ``-(ln 4 pi zeta)/2`` for zeta -> 0 and to ``-zeta (pi + acos zeta)`` for
+    zeta -> 1), so linear interpolation is good to ~1e-7 of ln Z0."""
+    x = np.linspace(-_TABLE_LIMIT, _TABLE_LIMIT, _TABLE_NODES)
+    z = 1.0 / (1.0 + np.exp(-x))
+    return _sqrt_one_minus_square(z) * _solve_critical_line(z, use_table=False)
+
+
+def _solve_critical_line(z: FloatArray, use_table: bool) -> FloatArray:
+    """ln Z0 for ``0 < z < 1`` (a 1-D array)."""
     s = _sqrt_one_minus_square(z)
     lower = np.log(s) - TWO_PI * z / s
     upper = -np.log(2.0 * z)
-    guess = np.where(
-        z < 0.2,
-        -0.5 * np.log(2.0 * TWO_PI * z / s),
-        -z * (np.pi + np.arctan2(s, z)) / s,
-    )
+    if use_table:
+        x = _logit(z)
+        values = _guess_table()
+        covered = np.abs(x) < _TABLE_LIMIT
+        # linear interpolation on the uniform grid, indexed directly (np.interp bisects)
+        position = (np.clip(x, -_TABLE_LIMIT, _TABLE_LIMIT) + _TABLE_LIMIT) * ((_TABLE_NODES - 1) / (2 * _TABLE_LIMIT))
+        index = np.minimum(position.astype(np.intp), _TABLE_NODES - 2)
+        fraction = position - index
+        tabulated = (values[index] * (1.0 - fraction) + values[index + 1] * fraction) / s
+        guess = tabulated if covered.all() else np.where(covered, tabulated, _asymptotic_guess(z, s))
+    else:
+        guess = _asymptotic_guess(z, s)
     u = np.clip(guess, lower, upper)
-    active = np.arange(z.size)
     for _ in range(_MAX_ITERATIONS):
-        za, sa, ua = z[active], s[active], u[active]
-        F, slope, curvature = _trough_exponent(ua, za, sa)
-        lo = np.where(F < 0.0, ua, lower[active])
-        hi = np.where(F > 0.0, ua, upper[active])
+        F, slope, curvature = _trough_exponent(u, z, s)
+        lower = np.where(F < 0.0, u, lower)
+        upper = np.where(F > 0.0, u, upper)
         newton = F / slope
-        step = newton / (1.0 - 0.5 * newton * curvature / slope)
-        candidate = ua - step
-        outside = ~((candidate >= lo) & (candidate <= hi))
-        candidate = np.where(outside, 0.5 * (lo + hi), candidate)
-        converged = np.abs(candidate - ua) <= _STEP_TOLERANCE * np.maximum(1.0, np.abs(ua))
-        u[active], lower[active], upper[active] = candidate, lo, hi
-        active = active[~converged]
-        if active.size == 0:
+        candidate = u - newton / (1.0 - 0.5 * newton * curvature / slope)
+        outside = ~((candidate >= lower) & (candidate <= upper))
+        if outside.any():
+            candidate = np.where(outside, 0.5 * (lower + upper), candidate)
+        converged = np.abs(candidate - u) <= _STEP_TOLERANCE * np.maximum(1.0, np.abs(u))
+        u = candidate
+        if converged.all():
             break
-    result[inside] = u
-    return result[()] if result.ndim == 0 else result
+    return u
 
 
 def creep_threshold(zeta: ArrayLike) -> FloatArray:

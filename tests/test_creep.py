@@ -145,3 +145,13 @@ def test_trough_beyond_zeta_z_of_one_needs_the_atan2_quadrant(zeta: float, Z: fl
     phase = alpha + theta + math.pi
     paper = 1 - math.sqrt(1 - 2 * zeta * Z + Z * Z) / Z * math.exp(-zeta * phase / s)
     assert abs(paper - searched) > 1e-3
+
+
+def test_large_arrays_start_from_the_table_and_agree_with_small_ones() -> None:
+    # >= 20,000 points take their starting guess from a tabulated solution; the root is the same
+    zetas = np.random.default_rng(3).uniform(0, 1, 30_000)
+    zetas[:4] = [1e-12, 1e-20, 1 - 1e-12, 0.5]  # outside and at the edges of the table's range
+    large = creep.log_creep_threshold(zetas)
+    small = np.concatenate([creep.log_creep_threshold(chunk) for chunk in np.array_split(zetas, 10)])
+    # both stop at the rounding level of F: agreement to a few ulps of max(1, |ln Z0|)
+    assert np.all(np.abs(large - small) <= 4e-15 * np.maximum(1, np.abs(small)))

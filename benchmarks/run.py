@@ -1,0 +1,169 @@
+"""Benchmarks of hydrocreep, each against a straightforward implementation on the same machine.
+
+Run from the repository root:  python benchmarks/run.py  [--quick]
+
+Prints a Markdown table (the README's figures come from it). Every timing is the median of
+several runs in this one process or shell; ratios are taken between numbers measured here, in
+the same run, because shared machines are noisy. Nothing here fails on a slow machine.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+
+REPO = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(REPO))
+sys.path.insert(0, str(REPO / "benchmarks"))
+
+import straightforward  # noqa: E402
+
+from hydrocreep.assessment import assess  # noqa: E402
+from hydrocreep.creep import log_creep_threshold  # noqa: E402
+from hydrocreep.design import Fluid, OperatingConditions, Transformer  # noqa: E402
+
+DEG = math.pi / 180
+PROTOTYPE = dict(piston_count=9, piston_diameter=0.02, pitch_radius=0.035, swash_inclination=15 * DEG,
+                 wrap_angle_A=120 * DEG, wrap_angle_B=120 * DEG, wrap_angle_T=120 * DEG, rotor_inertia=0.01,
+                 fluid_volume=1e-3, static_friction_torque=30.1, viscous_loss=2.35e4, mechanical_loss=0.0537,
+                 leakage_coefficient=4.26e-9, coulomb_friction_torque=2.0)
+FLUID = dict(viscosity=0.04, compressibility=1 / 1.7e9)
+
+
+def median_time(function: Callable[[], object], repeat: int) -> float:
+    times = []
+    for _ in range(repeat):
+        start = time.perf_counter()
+        function()
+        times.append(time.perf_counter() - start)
+    return statistics.median(times)
+
+
+def random_points(count: int, seed: int = 0) -> dict[str, np.ndarray]:
+    rng = np.random.default_rng(seed)
+    return {
+        "swash_angle": rng.uniform(5, 110, count) * DEG,
+        "supply_pressure": rng.uniform(9e6, 30e6, count),
+        "load_flow": rng.uniform(1, 100, count) / 60000,
+        "rotor_inertia": np.exp(rng.uniform(math.log(1e-3), math.log(1.0), count)),
+    }
+
+
+def throughput(points: int, naive_points: int, repeat: int) -> list[tuple[str, str]]:
+    sample = random_points(points)
+    transformer = Transformer(**{**PROTOTYPE, "rotor_inertia": sample["rotor_inertia"]})
+    conditions = OperatingConditions(sample["swash_angle"], sample["supply_pressure"], sample["load_flow"])
+    fluid = Fluid(**FLUID)
+    vectorised = median_time(lambda: assess(transformer, fluid, conditions), repeat)
+
+    def loop() -> None:
+        for i in range(naive_points):
+            p = {**PROTOTYPE, "rotor_inertia": sample["rotor_inertia"][i]}
+            straightforward.assess_point(
+                p["piston_count"], p["piston_diameter"], p["pitch_radius"], p["swash_inclination"],
+                p["wrap_angle_A"], p["wrap_angle_B"], p["wrap_angle_T"], p["rotor_inertia"], p["fluid_volume"],
+                p["static_friction_torque"], p["viscous_loss"], p["mechanical_loss"], p["leakage_coefficient"],
+                p["coulomb_friction_torque"], FLUID["viscosity"], FLUID["compressibility"],
+                sample["swash_angle"][i], sample["supply_pressure"][i], sample["load_flow"][i])
+
+    naive = median_time(loop, max(1, repeat // 2))
+    fast_rate, naive_rate = points / vectorised, naive_points / naive
+    return [
+        (f"assess {points:,} points (vectorised), median of {repeat}", f"{vectorised:.3f} s = {fast_rate:,.0f} points/s"),
+        (f"straightforward loop + brentq, {naive_points:,} points", f"{naive:.3f} s = {naive_rate:,.0f} points/s"),
+        ("throughput ratio", f"{fast_rate / naive_rate:,.0f}x"),
+    ]
+
+
+def threshold_accuracy(count: int) -> list[tuple[str, str]]:
+    import mpmath as mp
+
+    zetas = np.concatenate([np.geomspace(1e-4, 0.5, count // 2), 1 - np.geomspace(0.5, 1e-6, count - count // 2)])
+    ours = log_creep_threshold(zetas)
+
+    def reference(zeta: float) -> float:
+        with mp.workdps(40):
+            z = mp.mpf(zeta)
+            s = mp.sqrt(1 - z * z)
+
+            def F(u: mp.mpf) -> mp.mpf:
+                Z = mp.e**u
+                return u - mp.log(1 - 2 * z * Z + Z * Z) / 2 + z * (mp.atan2(s, z - Z) + mp.pi) / s
+
+            return float(mp.findroot(F, (mp.log(s) - 2 * mp.pi * z / s - 1, -mp.log(2 * z) + 1),
+                                     solver="illinois", tol=mp.mpf(10) ** -35, maxsteps=500))
+
+    exact = np.array([reference(z) for z in zetas])
+    representable = exact > -690  # where Z0 and its bracket are normal doubles (Z0 > 1e-300)
+    naive = np.array([math.log(straightforward.creep_threshold(z)) if e > -690 else e
+                      for z, e in zip(zetas, exact)])
+    moderate = exact > math.log(1e-3)
+    return [
+        (f"max relative error of Z0, {count} zeta in [1e-4, 1-1e-6] (vs mpmath, 40 digits)",
+         f"{np.max(np.abs(ours - exact)):.1e}"),
+        ("same, straightforward brentq (default tolerances), where Z0 > 1e-3",
+         f"{np.max(np.abs(naive[moderate] - exact[moderate])):.1e}"),
+        ("same, straightforward brentq, where 1e-300 < Z0 (its absolute xtol fails for small Z0)",
+         f"{np.max(np.abs(naive[representable] - exact[representable])):.1e}"),
+    ]
+
+
+def command_line(repeat: int) -> list[tuple[str, str]]:
+    executable = shutil.which("hydrocreep")
+    command = [executable] if executable else [sys.executable, "-m", "hydrocreep"]
+
+    def run(arguments: list[str]) -> float:
+        times = []
+        for _ in range(repeat):
+            start = time.perf_counter()
+            subprocess.run(arguments, cwd=REPO, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+            times.append(time.perf_counter() - start)
+        return statistics.median(times)
+
+    run(command + ["judge", "configs/prototype.yaml"])  # warm the file cache
+    judge = run(command + ["judge", "configs/prototype.yaml"])
+    numpy_only = run([sys.executable, "-c", "import numpy"])
+    rows = [
+        (f"`hydrocreep judge configs/prototype.yaml`, median of {repeat}", f"{judge:.3f} s"),
+        (f"`python -c \"import numpy\"`, median of {repeat}", f"{numpy_only:.3f} s"),
+        ("difference (goal: within 0.3 s)", f"{judge - numpy_only:+.3f} s"),
+    ]
+    with tempfile.TemporaryDirectory() as folder:
+        template = (REPO / "configs" / "prototype.yaml").read_text()
+        rng = np.random.default_rng(1)
+        for i in range(1000):
+            text = template.replace("rotor_inertia: 0.01 kg*m^2", f"rotor_inertia: {rng.uniform(0.002, 0.2):.5f} kg*m^2")
+            text = text.replace("name: BIT swash-plate-rotating prototype", f"name: design {i}")
+            Path(folder, f"design-{i:04d}.yaml").write_text(text)
+        many = run(command + ["judge", folder, "--format", "json"])
+    rows.append((f"`hydrocreep judge` of 1,000 spec files (2,000 points), median of {repeat}", f"{many:.3f} s"))
+    return rows
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="smaller sizes, for a smoke test")
+    options = parser.parse_args()
+    quick = options.quick
+    rows = [("machine", f"{os.cpu_count()} cores, Python {sys.version.split()[0]}, numpy {np.__version__}")]
+    rows += throughput(10**5 if quick else 10**6, 2_000 if quick else 20_000, 3 if quick else 5)
+    rows += threshold_accuracy(40 if quick else 400)
+    rows += command_line(3 if quick else 11)
+    print("| benchmark | result |\n|---|---|")
+    for name, value in rows:
+        print(f"| {name} | {value} |")
+
+
+if __name__ == "__main__":
+    main()
