@@ -7,6 +7,7 @@ not be read or validated (the other files are still judged).
 from __future__ import annotations
 
 import enum
+import math
 import os
 import sys
 from pathlib import Path
@@ -20,6 +21,7 @@ if TYPE_CHECKING:
     from rich.console import Console
 
     from hydrocreep.judge import JudgeReport
+    from hydrocreep.spec.loader import LoadedSpec
 
 __all__ = ["app", "main"]
 
@@ -177,6 +179,231 @@ def _plain_console(file: IO[str]) -> Console:
     from rich.console import Console
 
     return Console(file=file, width=_PIPE_WIDTH, no_color=True, color_system=None, force_terminal=False)
+
+
+class RatingFormat(str, enum.Enum):
+    text = "text"
+    json = "json"
+    markdown = "markdown"
+
+
+def _load_or_exit(path: Path) -> LoadedSpec:
+    """Load one spec; on a mistake print the problems and exit with 2."""
+    from hydrocreep.spec.loader import load_spec
+    from hydrocreep.spec.problems import SpecError
+
+    try:
+        return load_spec(path)
+    except SpecError as error:
+        for problem in error.problems:
+            typer.echo(str(problem), err=True)
+        raise typer.Exit(2) from None
+
+
+def _range_option(text: str, field: str, option: str) -> tuple[float, float]:
+    """``10MPa`` or ``8MPa:21MPa`` through the spec's own validation of ``rating.<field>``."""
+    from pydantic import ValidationError
+
+    from hydrocreep.spec.models import RatingSpec, field_adapter
+
+    adapter = field_adapter(RatingSpec, field)
+    parts = [part.strip() for part in text.split(":")]
+    try:
+        return adapter.validate_python(parts if len(parts) > 1 else parts[0])
+    except ValidationError as error:
+        typer.echo(f"{option} {text!r}: {error.errors()[0]['msg']}", err=True)
+        raise typer.Exit(2) from None
+
+
+def _check_plot_support(plot: Path | None) -> None:
+    if plot is None:
+        return
+    from hydrocreep.plots import PlotUnavailable, require_matplotlib
+
+    try:
+        require_matplotlib(plot)
+    except PlotUnavailable as error:
+        typer.echo(str(error), err=True)
+        raise typer.Exit(2) from None
+
+
+@app.command()
+def nameplate(
+    spec: Annotated[Path, typer.Argument(help="The design spec.", show_default=False)],
+    supply_pressure: Annotated[
+        Optional[str], typer.Option(help="Rated supply pressure: '10MPa' or a range '8MPa:21MPa' (default: the spec's rating).")
+    ] = None,
+    swash_angle: Annotated[
+        Optional[str], typer.Option(help="Rated swash angles: '30deg' or a range '10deg:80deg' (default: the spec's rating).")
+    ] = None,
+    rows: Annotated[int, typer.Option(min=2, max=500, help="Swash angles in the per-angle table.")] = 15,
+    output_format: Annotated[RatingFormat, typer.Option("--format", "-f", help="text, json (SI) or markdown.")] = RatingFormat.text,
+    plot: Annotated[Optional[Path], typer.Option(help="Also plot omega_L and Q_BL against swash angle (.png, .svg, .pdf).")] = None,
+) -> None:
+    """Nameplate rating: the worst lowest stable speed and flow over the rated range (Sec. IV.E)."""
+    import datetime
+
+    from hydrocreep.rating import nameplate_rating
+    from hydrocreep.report.nameplate import rating_panel, render_rating_json, render_rating_markdown
+
+    _check_plot_support(plot)
+    loaded = _load_or_exit(spec)
+    design = loaded.spec
+    points = design.operating_points
+    default_P = design.rating.supply_pressure if design.rating else (
+        min(p.supply_pressure for p in points), max(p.supply_pressure for p in points))
+    default_delta = design.rating.swash_angle if design.rating else (
+        min(p.swash_angle for p in points), max(p.swash_angle for p in points))
+    P_range = _range_option(supply_pressure, "supply_pressure", "--supply-pressure") if supply_pressure else default_P
+    delta_range = _range_option(swash_angle, "swash_angle", "--swash-angle") if swash_angle else default_delta
+    from hydrocreep.geometry import max_swash_angle
+
+    limit = float(max_swash_angle(design.transformer.port_wrap_angles.T))
+    if delta_range[1] >= limit:
+        typer.echo(f"--swash-angle: the range must stay below {math.degrees(limit):.6g} deg "
+                   "(180 deg - alpha_T/2), where port B stops pumping", err=True)
+        raise typer.Exit(2)
+    rating = nameplate_rating(design.transformer_design(), design.fluid_properties(), P_range, delta_range, rows)
+    today = datetime.date.today()
+    if output_format is RatingFormat.json:
+        sys.stdout.write(render_rating_json(rating, design.name, today))
+    elif output_format is RatingFormat.markdown:
+        sys.stdout.write(render_rating_markdown(rating, design.name, today))
+    else:
+        out = _console(False, ColorMode.auto)
+        if design.rating is None and not (supply_pressure and swash_angle):
+            out.print("(no 'rating' in the spec: the range spans its operating points)")
+        out.print(rating_panel(rating, design.name, today))
+    if plot is not None:
+        from hydrocreep.plots import plot_rating
+
+        plot_rating(rating, design.name, plot)
+
+
+class TableFormat(str, enum.Enum):
+    text = "text"
+    json = "json"
+    csv = "csv"
+
+
+@app.command()
+def sweep(
+    spec: Annotated[Path, typer.Argument(help="The design spec.", show_default=False)],
+    param: Annotated[str, typer.Option(help="Dotted spec field to sweep, e.g. transformer.rotor_inertia or load_flow.")],
+    value_range: Annotated[Optional[str], typer.Option("--range", help="'A..B' with units, e.g. '1e-4 kg*m^2..1 kg*m^2'.")] = None,
+    values: Annotated[Optional[str], typer.Option(help="Explicit values instead of a range: 'a, b, c'.")] = None,
+    points: Annotated[int, typer.Option(min=2, max=10_000_000, help="Values in the range.")] = 50,
+    log: Annotated[bool, typer.Option("--log", help="Space the range logarithmically.")] = False,
+    param2: Annotated[Optional[str], typer.Option(help="A second field, for a 2-D map.")] = None,
+    range2: Annotated[Optional[str], typer.Option(help="Range of the second field.")] = None,
+    values2: Annotated[Optional[str], typer.Option(help="Values of the second field.")] = None,
+    points2: Annotated[int, typer.Option(min=2, max=10_000_000, help="Values in the second range.")] = 50,
+    log2: Annotated[bool, typer.Option("--log2", help="Space the second range logarithmically.")] = False,
+    point: Annotated[Optional[str], typer.Option(help="Operating point to sweep at (default: the first).")] = None,
+    output_format: Annotated[TableFormat, typer.Option("--format", "-f", help="text, json or csv (SI) on stdout.")] = TableFormat.text,
+    csv_file: Annotated[Optional[Path], typer.Option("--csv", help="Also write every row as CSV (SI) to this file.")] = None,
+    plot: Annotated[Optional[Path], typer.Option(help="Plot Z and Z0 (1-D) or the creep map (2-D) to .png, .svg or .pdf.")] = None,
+) -> None:
+    """Sweep one or two spec fields and show where the design starts or stops creeping."""
+    from hydrocreep.report.sweep import render_sweep_csv, render_sweep_json, sweep_table
+    from hydrocreep.sweep import SweepError, axis_from_text, run_sweep
+
+    _check_plot_support(plot)
+    loaded = _load_or_exit(spec)
+    try:
+        axes = [axis_from_text(param, value_range, values, points, log)]
+        if param2 is not None:
+            axes.append(axis_from_text(param2, range2, values2, points2, log2))
+        elif range2 is not None or values2 is not None:
+            raise SweepError("--range2/--values2 need --param2")
+        result = run_sweep(loaded.spec, axes, point)
+    except SweepError as error:
+        typer.echo(f"sweep: {error}", err=True)
+        raise typer.Exit(2) from None
+    if csv_file is not None:
+        _write(csv_file, render_sweep_csv(result))
+    if output_format is TableFormat.json:
+        sys.stdout.write(render_sweep_json(result))
+    elif output_format is TableFormat.csv:
+        sys.stdout.write(render_sweep_csv(result))
+    else:
+        out = _console(False, ColorMode.auto)
+        out.print(sweep_table(result))
+        if len(axes) == 1:
+            for boundary in result.boundaries():
+                out.print(boundary.text(), soft_wrap=True)
+        if not result.boundaries():
+            out.print("the verdict does not change over the sweep")
+    if plot is not None:
+        from hydrocreep.plots import plot_creep_map, plot_sweep
+
+        title = f"{loaded.spec.name}, point {result.point!r}"
+        (plot_sweep if len(axes) == 1 else plot_creep_map)(result, plot, title)
+
+
+@app.command("critical-line")
+def critical_line(
+    zeta_min: Annotated[float, typer.Option(min=0.0, max=1.0, help="Smallest damping ratio.")] = 1e-3,
+    zeta_max: Annotated[float, typer.Option(min=0.0, max=1.0, help="Largest damping ratio.")] = 0.99,
+    points: Annotated[int, typer.Option(min=2, max=1_000_000, help="Rows of the table.")] = 25,
+    linear: Annotated[bool, typer.Option("--linear", help="Space zeta linearly (default: logarithmically).")] = False,
+    spec: Annotated[Optional[Path], typer.Option(help="Mark the operating points of this design.")] = None,
+    output_format: Annotated[TableFormat, typer.Option("--format", "-f", help="text, json or csv.")] = TableFormat.text,
+    plot: Annotated[Optional[Path], typer.Option(help="Plot the diagram to .png, .svg or .pdf.")] = None,
+) -> None:
+    """The critical line Z0(zeta) of Fig. 8: below it the rotor creeps."""
+    import json
+
+    import numpy as np
+
+    from hydrocreep.creep import creep_threshold
+    from hydrocreep.report.display import significant
+
+    if not 0 < zeta_min < zeta_max < 1:
+        typer.echo("critical-line: need 0 < --zeta-min < --zeta-max < 1", err=True)
+        raise typer.Exit(2)
+    _check_plot_support(plot)
+    zeta = np.linspace(zeta_min, zeta_max, points) if linear else np.geomspace(zeta_min, zeta_max, points)
+    threshold = creep_threshold(zeta)
+    marks: list[dict[str, Any]] = []
+    if spec is not None:
+        from hydrocreep.judge import judge_specs
+
+        design = judge_specs([_load_or_exit(spec)])[0]
+        a = design.assessment
+        for k, point in enumerate(design.loaded.spec.operating_points):
+            marks.append({"point": point.name, "damping_ratio": float(a.damping_ratio[k]),
+                          "creep_index": float(a.creep_index[k]), "creep_threshold": float(a.creep_threshold[k]),
+                          "verdict": a.verdict(k).value})
+    if output_format is TableFormat.json:
+        document = {"rows": [{"damping_ratio": float(z), "creep_threshold": float(t)} for z, t in zip(zeta, threshold)],
+                    "points": [{k: (v if not isinstance(v, float) or np.isfinite(v) else None) for k, v in m.items()}
+                               for m in marks]}
+        sys.stdout.write(json.dumps(document, indent=2) + "\n")
+    elif output_format is TableFormat.csv:
+        sys.stdout.write("damping_ratio,creep_threshold\n" + "".join(f"{z!r},{t!r}\n" for z, t in zip(zeta, threshold)))
+    else:
+        from rich.table import Table
+        from rich.text import Text
+
+        table = Table(title="critical line Z₀(ζ) (Eq. 33, Fig. 8): the rotor creeps when Z < Z₀", title_justify="left")
+        table.add_column(Text("ζ"), justify="right")
+        table.add_column(Text("Z₀(ζ)"), justify="right")
+        for z, t in zip(zeta, threshold):
+            table.add_row(significant(float(z), 5), significant(float(t), 6))
+        out = _console(False, ColorMode.auto)
+        out.print(table)
+        for mark in marks:
+            out.print(f"{mark['point']}: ζ = {significant(mark['damping_ratio'])}, Z = {significant(mark['creep_index'])}, "
+                      f"Z₀ = {significant(mark['creep_threshold'])}: {mark['verdict']}")
+    if plot is not None:
+        from hydrocreep.plots import plot_critical_line
+
+        dense = np.geomspace(min(zeta_min, 1e-3), max(zeta_max, 0.99), 400)
+        marked = [(m["point"], m["damping_ratio"], m["creep_index"], m["verdict"] == "creeps")
+                  for m in marks if np.isfinite(m["creep_index"]) and 0 < m["damping_ratio"] < 1]
+        title = "Critical line (Fig. 8)" + (f": {design.loaded.spec.name}" if spec is not None else "")
+        plot_critical_line(dense, creep_threshold(dense), plot, title, marked)
 
 
 @app.command()

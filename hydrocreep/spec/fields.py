@@ -16,7 +16,7 @@ from pydantic_core import PydanticCustomError
 
 from hydrocreep.spec.units import DIMENSIONS, UnitError, parse_quantity
 
-__all__ = ["quantity", "number", "QUANTITY_PATTERN"]
+__all__ = ["quantity", "quantity_range", "number", "QUANTITY_PATTERN"]
 
 #: What the JSON Schema says a value with a unit looks like: a number, then a unit.
 QUANTITY_PATTERN = r"^\s*[-+]?(\d+(\.\d*)?|\.\d+)([eE][-+]?\d+)?\s*[^\s\d].*$"
@@ -115,3 +115,41 @@ def number(
     if maximum is not None:
         schema["exclusiveMaximum" if exclusive_maximum else "maximum"] = maximum
     return Annotated[float, BeforeValidator(validate), WithJsonSchema(schema)]
+
+
+def quantity_range(dimension: str, description: str, **bounds: Any) -> Any:
+    """A field holding one value with a unit or a ``[min, max]`` pair, stored as an SI
+    ``(min, max)`` tuple (a single value gives ``min == max``). Bounds as for :func:`quantity`."""
+    kind = DIMENSIONS[dimension]
+    single = quantity(dimension, description, **bounds)
+    from pydantic import TypeAdapter
+
+    adapter = TypeAdapter(single)
+
+    def validate(raw: Any) -> tuple[float, float]:
+        items = raw if isinstance(raw, list) else [raw]
+        if not 1 <= len(items) <= 2:
+            raise PydanticCustomError(
+                "range", "expected a value or a [min, max] pair, got {count} values", {"count": len(items)}
+            )
+        values = []
+        for item in items:
+            try:
+                values.append(adapter.validate_python(item))
+            except Exception as error:  # pydantic's ValidationError: keep its message
+                message = getattr(error, "errors", lambda: [{"msg": str(error)}])()[0]["msg"]
+                raise PydanticCustomError("range", "{message}", {"message": message}) from None
+        low, high = values[0], values[-1]
+        if low > high:
+            raise PydanticCustomError(
+                "range", "the range [{low}, {high}] runs backwards; give [min, max]",
+                {"low": repr(items[0]), "high": repr(items[-1])},
+            )
+        return (low, high)
+
+    item_schema = {"type": "string", "pattern": QUANTITY_PATTERN, "examples": [kind.example]}
+    schema: dict[str, Any] = {
+        "description": f"{description} ({kind.name}: a value with a unit, or [min, max])",
+        "anyOf": [item_schema, {"type": "array", "items": item_schema, "minItems": 1, "maxItems": 2}],
+    }
+    return Annotated[tuple[float, float], BeforeValidator(validate), WithJsonSchema(schema)]

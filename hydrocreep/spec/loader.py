@@ -145,6 +145,12 @@ def cross_check(spec: DesignSpec) -> list[tuple[tuple[str | int, ...], str]]:
                 "would drive the rotor; the model needs 0 < swash_angle < "
                 f"{math.degrees(limit):.6g} deg",
             ))
+    if spec.rating is not None and spec.rating.swash_angle[1] >= limit:
+        found.append((
+            ("rating", "swash_angle"),
+            f"the rating reaches {math.degrees(spec.rating.swash_angle[1]):.6g} deg, beyond "
+            f"{math.degrees(limit):.6g} deg (180 deg - alpha_T/2), where port B stops pumping",
+        ))
     return found
 
 

@@ -7,13 +7,13 @@ values (wrap angles against the circle, swash angle against port T) are in
 """
 
 import math
-from typing import Annotated
+from typing import Annotated, Any
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, StrictInt, StrictStr, model_validator
+from pydantic import BaseModel, ConfigDict, Field, StrictInt, StrictStr, TypeAdapter, model_validator
 
 from hydrocreep.design import Fluid, OperatingConditions, Transformer
-from hydrocreep.spec.fields import number, quantity
+from hydrocreep.spec.fields import number, quantity, quantity_range
 
 __all__ = [
     "PortWrapAngles",
@@ -22,10 +22,19 @@ __all__ = [
     "FluidSpec",
     "OperatingPointSpec",
     "GateSpec",
+    "RatingSpec",
     "DesignSpec",
+    "field_adapter",
 ]
 
 _HALF_TURN = math.pi
+
+
+def field_adapter(model: type[BaseModel], name: str) -> TypeAdapter[Any]:
+    """A validator for one field of a spec model, with its units and bounds (for values given
+    on the command line)."""
+    info = model.model_fields[name]
+    return TypeAdapter(Annotated[(info.annotation, *info.metadata)] if info.metadata else info.annotation)
 
 
 class _SpecModel(BaseModel):
@@ -109,6 +118,13 @@ class GateSpec(_SpecModel):
     ) = 1.0
 
 
+class RatingSpec(_SpecModel):
+    """The range of operation a nameplate rating covers (Sec. IV.E)."""
+
+    supply_pressure: quantity_range("pressure", "P_A range of the rating")  # type: ignore[valid-type]
+    swash_angle: quantity_range("angle", "delta range of the rating", maximum=_HALF_TURN)  # type: ignore[valid-type]
+
+
 class DesignSpec(_SpecModel):
     """A hydraulic transformer design and the operating points to judge it at.
 
@@ -123,6 +139,7 @@ class DesignSpec(_SpecModel):
     fluid: FluidSpec
     operating_points: Annotated[list[OperatingPointSpec], Field(min_length=1)]
     gate: GateSpec = GateSpec()
+    rating: RatingSpec | None = None
 
     def transformer_design(self) -> Transformer:
         """The machine in SI, as the solver takes it."""

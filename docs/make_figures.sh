@@ -1,0 +1,10 @@
+#!/usr/bin/env bash
+# Regenerate the figures shown in the README (needs the plot extra: pip install '.[plot]').
+set -euo pipefail
+cd "$(dirname "$0")/.."
+hydrocreep critical-line --spec configs/light-rotor.yaml --plot docs/critical-line.png > /dev/null
+hydrocreep nameplate configs/prototype.yaml --plot docs/nameplate.png > /dev/null
+hydrocreep sweep configs/light-rotor.yaml --param transformer.rotor_inertia \
+    --range "1e-4 kg*m^2..1 kg*m^2" --log --points 200 --plot docs/sweep-inertia.png > /dev/null
+hydrocreep sweep configs/prototype.yaml --param load_flow --range "1 L/min..60 L/min" --points 400 \
+    --param2 supply_pressure --range2 "5 MPa..30 MPa" --points2 200 --plot docs/creep-map.png > /dev/null

@@ -1,0 +1,189 @@
+"""Nameplate rating (Sec. IV.E): the lowest stable speed and flow over a range of operation.
+
+The lowest stable speed ``omega_L`` (Eq. 35) and flow ``Q_BL`` (Eq. 36, corrected) depend on
+the swash angle and the supply pressure, not on the load flow. A nameplate must state the worst
+(largest) of each over the rated ranges. :func:`nameplate_rating` finds them on a grid and then
+zooms in on the worst cell until the cell is far smaller than the range, so the value reported
+is an actual evaluation within a tiny distance of the true maximum (the tests compare it with a
+dense brute-force grid). Points where the rotor never breaks away are no part of the maximum;
+they are reported per swash angle.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from hydrocreep import geometry
+from hydrocreep.assessment import CreepAssessment, assess
+from hydrocreep.design import Fluid, OperatingConditions, Transformer
+
+__all__ = ["RatingRow", "Rating", "nameplate_rating", "breakaway_supply_pressure"]
+
+FloatArray = NDArray[np.float64]
+
+# Grid of the first pass, and of each zoom (points per axis); zooms stop once the cell is below
+# _CELL_TOLERANCE of the range, where the smooth omega_L and Q_BL change by far less than 0.1%.
+_FIRST_GRID = (121, 61)
+_ZOOM_GRID = 11
+_CELL_TOLERANCE = 1e-9
+_MAX_ZOOMS = 60
+# The search starts this far (relative) above the breakaway pressure, where P_B0 > 0.
+_ABOVE_BREAKAWAY = 1e-12
+
+
+@dataclass(frozen=True)
+class RatingRow:
+    """The rating at one swash angle: worst values over the supply-pressure range.
+
+    ``breakaway_pressure`` is the supply pressure above which the rotor breaks away at this
+    angle, ``2 pi T_s / |V_A|``; ``breaks_away`` says whether any pressure of the range does.
+    Speeds [rad/s], flows [m^3/s], pressures [Pa], angles [rad].
+    """
+
+    swash_angle: float
+    damping_ratio: float
+    natural_frequency: float
+    lowest_stable_speed: float
+    lowest_stable_flow: float
+    worst_speed_pressure: float
+    worst_flow_pressure: float
+    breakaway_pressure: float
+    breaks_away: bool
+
+
+@dataclass(frozen=True)
+class Rating:
+    """The nameplate: worst lowest stable speed and flow over the ranges, and where they occur.
+
+    ``lowest_stable_speed`` / ``lowest_stable_flow`` are NaN when the rotor breaks away nowhere
+    in the range. A negative ``lowest_stable_flow`` means any load flow is stable there (the
+    leakage alone keeps the rotor above ``omega_L``).
+    """
+
+    supply_pressure_range: tuple[float, float]
+    swash_angle_range: tuple[float, float]
+    lowest_stable_speed: float
+    speed_at: tuple[float, float]
+    lowest_stable_flow: float
+    flow_at: tuple[float, float]
+    rows: list[RatingRow]
+
+
+def breakaway_supply_pressure(transformer: Transformer, swash_angle: FloatArray) -> FloatArray:
+    """Supply pressure at which the resting rotor breaks away, ``2 pi T_s / |V_A|`` [Pa]."""
+    t = transformer
+    scale = geometry.displacement_scale(t.piston_count, t.piston_diameter, t.pitch_radius, t.swash_inclination)
+    V_A, _, _ = geometry.port_displacements(scale, t.wrap_angle_A, t.wrap_angle_B, t.wrap_angle_T, swash_angle)
+    return 2.0 * np.pi * np.asarray(t.static_friction_torque, dtype=float) / np.abs(V_A)
+
+
+def _evaluate(transformer: Transformer, fluid: Fluid, swash_angle: FloatArray, supply_pressure: FloatArray) -> CreepAssessment:
+    # omega_L and Q_BL do not depend on the load flow; any value will do
+    return assess(transformer, fluid, OperatingConditions(swash_angle, supply_pressure, 0.0))
+
+
+def _grid(low: float, high: float, count: int) -> FloatArray:
+    return np.linspace(low, high, count) if high > low else np.array([low])
+
+
+def _maximise(
+    function: Callable[[FloatArray, FloatArray], FloatArray],
+    x_range: tuple[float, float], y_range: tuple[float, float], first: tuple[int, int],
+) -> tuple[float, float, float]:
+    """Largest finite value of ``function(x, y)`` over the box, and where: a grid, then zooms
+    around the best cell (a box of +-1 cell, clipped to the range). NaN if nowhere finite."""
+    (x0, x1), (y0, y1) = x_range, y_range
+    xs, ys = _grid(x0, x1, first[0]), _grid(y0, y1, first[1])
+    best = (-np.inf, np.nan, np.nan)
+    for _ in range(_MAX_ZOOMS):
+        X, Y = np.meshgrid(xs, ys, indexing="ij")
+        values = function(X, Y)
+        finite = np.isfinite(values)
+        if not finite.any():
+            break
+        flat = int(np.argmax(np.where(finite, values, -np.inf)))
+        i, j = np.unravel_index(flat, values.shape)
+        if values[i, j] > best[0]:
+            best = (float(values[i, j]), float(X[i, j]), float(Y[i, j]))
+        dx = xs[1] - xs[0] if len(xs) > 1 else 0.0
+        dy = ys[1] - ys[0] if len(ys) > 1 else 0.0
+        if dx <= _CELL_TOLERANCE * max(x1 - x0, 1e-300) and dy <= _CELL_TOLERANCE * max(y1 - y0, 1e-300):
+            break
+        cx, cy = best[1], best[2]
+        xs = _grid(max(x0, cx - dx), min(x1, cx + dx), _ZOOM_GRID) if dx else xs
+        ys = _grid(max(y0, cy - dy), min(y1, cy + dy), _ZOOM_GRID) if dy else ys
+    return best if np.isfinite(best[0]) else (np.nan, np.nan, np.nan)
+
+
+def nameplate_rating(
+    transformer: Transformer, fluid: Fluid,
+    supply_pressure_range: tuple[float, float], swash_angle_range: tuple[float, float],
+    rows: int = 15,
+) -> Rating:
+    """Worst lowest stable speed and flow over the ranges, and a row per swash angle.
+
+    Parameters
+    ----------
+    transformer, fluid : the design, SI
+    supply_pressure_range : ``(min, max)`` of P_A, [Pa] (equal for a single pressure)
+    swash_angle_range : ``(min, max)`` of delta, [rad]
+    rows : number of evenly spaced swash angles in the per-angle table
+    """
+
+    P_min, P_max = supply_pressure_range
+
+    def feasible_pressure(delta: FloatArray, t: FloatArray) -> FloatArray:
+        """The rotor breaks away only above 2 pi T_s/|V_A|, a curve across the (delta, P_A)
+        box. Searching in t in [0, 1] along the part of [P_min, P_max] above that curve keeps
+        the region of search a rectangle, so zooms work up to its edge; NaN where no pressure
+        of the range breaks away."""
+        low = np.maximum(P_min, breakaway_supply_pressure(transformer, delta) * (1.0 + _ABOVE_BREAKAWAY))
+        return np.where(low < P_max, low + t * (P_max - low), np.where(low == P_max, P_max, np.nan))
+
+    def quantity(name: str) -> Callable[[FloatArray, FloatArray], FloatArray]:
+        def evaluate(delta: FloatArray, t: FloatArray) -> FloatArray:
+            P_A = feasible_pressure(delta, t)
+            values = getattr(_evaluate(transformer, fluid, delta, np.nan_to_num(P_A, nan=P_max)), name)
+            return np.where(np.isnan(P_A), np.nan, values)
+        return evaluate
+
+    def worst(name: str, angles: tuple[float, float], first: tuple[int, int]) -> tuple[float, float, float]:
+        value, delta, t = _maximise(quantity(name), angles, (0.0, 1.0), first)
+        if not np.isfinite(value):
+            return value, np.nan, np.nan
+        return value, delta, float(feasible_pressure(np.asarray(delta), np.asarray(t)))
+
+    speed, speed_delta, speed_P = worst("lowest_stable_speed", swash_angle_range, _FIRST_GRID)
+    flow, flow_delta, flow_P = worst("lowest_stable_flow", swash_angle_range, _FIRST_GRID)
+    table = []
+    angles = _grid(*swash_angle_range, rows)
+    for delta, P_break in zip(angles, breakaway_supply_pressure(transformer, angles)):
+        fixed = (float(delta), float(delta))
+        row_speed, _, row_speed_P = worst("lowest_stable_speed", fixed, (1, _FIRST_GRID[0]))
+        row_flow, _, row_flow_P = worst("lowest_stable_flow", fixed, (1, _FIRST_GRID[0]))
+        at_delta = _evaluate(transformer, fluid, delta, P_max)
+        table.append(RatingRow(
+            swash_angle=float(delta),
+            damping_ratio=float(at_delta.damping_ratio),
+            natural_frequency=float(at_delta.natural_frequency),
+            lowest_stable_speed=row_speed,
+            lowest_stable_flow=row_flow,
+            worst_speed_pressure=row_speed_P,
+            worst_flow_pressure=row_flow_P,
+            breakaway_pressure=float(P_break),
+            breaks_away=bool(P_break < P_max),
+        ))
+    return Rating(
+        supply_pressure_range=supply_pressure_range,
+        swash_angle_range=swash_angle_range,
+        lowest_stable_speed=speed,
+        speed_at=(speed_delta, speed_P),
+        lowest_stable_flow=flow,
+        flow_at=(flow_delta, flow_P),
+        rows=table,
+    )
+

@@ -1,0 +1,152 @@
+"""Renderers of a nameplate rating: a rating-plate panel, JSON (SI) and Markdown."""
+
+from __future__ import annotations
+
+import datetime
+import json
+import math
+from typing import Any
+
+from hydrocreep import __version__
+from hydrocreep.rating import Rating
+from hydrocreep.report.display import degrees, litres_per_minute, megapascal, rpm, significant
+
+__all__ = ["rating_document", "render_rating_json", "render_rating_markdown", "rating_panel", "ANY_FLOW_NOTE"]
+
+ANY_FLOW_NOTE = "any positive load flow is stable there: the leakage alone keeps the rotor above the lowest stable speed"
+
+
+def _range_text(low: float, high: float, convert: Any, unit: str) -> str:
+    if low == high:
+        return f"{significant(convert(low))} {unit}"
+    return f"{significant(convert(low))} – {significant(convert(high))} {unit}"
+
+
+def _flow_text(flow: float) -> str:
+    if not math.isfinite(flow):
+        return "–"
+    return "0 L/min (any flow)" if flow <= 0 else f"{significant(litres_per_minute(flow))} L/min"
+
+
+def _number(value: float) -> float | None:
+    return value if math.isfinite(value) else None
+
+
+def rating_document(rating: Rating, design: str, generated: datetime.date) -> dict[str, Any]:
+    """The rating as JSON-ready data, SI units; per-angle rows use judge's key names."""
+    return {
+        "tool": "hydrocreep",
+        "version": __version__,
+        "design": design,
+        "generated": generated.isoformat(),
+        "range": {"supply_pressure": list(rating.supply_pressure_range), "swash_angle": list(rating.swash_angle_range)},
+        "rating": {
+            "lowest_stable_speed": _number(rating.lowest_stable_speed),
+            "lowest_stable_flow": _number(rating.lowest_stable_flow),
+            "any_flow_stable": bool(math.isfinite(rating.lowest_stable_flow) and rating.lowest_stable_flow <= 0),
+            "at": {"swash_angle": _number(rating.speed_at[0]), "supply_pressure": _number(rating.speed_at[1])},
+            "lowest_stable_flow_at": {"swash_angle": _number(rating.flow_at[0]),
+                                      "supply_pressure": _number(rating.flow_at[1])},
+        },
+        "units": {"lowest_stable_speed": "rad/s", "lowest_stable_flow": "m^3/s", "swash_angle": "rad",
+                  "supply_pressure": "Pa", "damping_ratio": "1", "natural_frequency": "rad/s",
+                  "breakaway_supply_pressure": "Pa"},
+        "rows": [
+            {
+                "swash_angle": row.swash_angle,
+                "damping_ratio": row.damping_ratio,
+                "natural_frequency": row.natural_frequency,
+                "lowest_stable_speed": _number(row.lowest_stable_speed),
+                "lowest_stable_flow": _number(row.lowest_stable_flow),
+                "worst_at_supply_pressure": _number(row.worst_flow_pressure),
+                "breaks_away": row.breaks_away,
+                "breakaway_supply_pressure": row.breakaway_pressure,
+            }
+            for row in rating.rows
+        ],
+    }
+
+
+def render_rating_json(rating: Rating, design: str, generated: datetime.date) -> str:
+    return json.dumps(rating_document(rating, design, generated), indent=2, allow_nan=False) + "\n"
+
+
+def _breakaway_text(row: Any, P_min: float) -> str:
+    if not row.breaks_away:
+        return "never in range"
+    if row.breakaway_pressure <= P_min:
+        return "yes"
+    return f"above {significant(megapascal(row.breakaway_pressure))} MPa"
+
+
+def _headline(rating: Rating) -> list[tuple[str, str]]:
+    speed, flow = rating.lowest_stable_speed, rating.lowest_stable_flow
+    if not math.isfinite(speed):
+        return [("Lowest stable speed", "– (the rotor breaks away nowhere in the range)"),
+                ("Lowest stable flow", "–")]
+    return [
+        ("Lowest stable speed", f"{significant(rpm(speed))} rpm  "
+         f"(at {significant(degrees(rating.speed_at[0]))} deg, {significant(megapascal(rating.speed_at[1]))} MPa)"),
+        ("Lowest stable flow", f"{_flow_text(flow)}  "
+         f"(at {significant(degrees(rating.flow_at[0]))} deg, {significant(megapascal(rating.flow_at[1]))} MPa)"),
+    ]
+
+
+def render_rating_markdown(rating: Rating, design: str, generated: datetime.date) -> str:
+    P, d = rating.supply_pressure_range, rating.swash_angle_range
+    lines = [
+        f"## Rating: {design}",
+        "",
+        "| | |",
+        "|---|---|",
+        f"| Supply pressure | {_range_text(*P, megapascal, 'MPa')} |",
+        f"| Swash angle | {_range_text(*d, degrees, 'deg')} |",
+    ]
+    lines += [f"| **{name}** | **{value}** |" for name, value in _headline(rating)]
+    lines += [f"| Generated | {generated.isoformat()}, hydrocreep {__version__} |", ""]
+    if math.isfinite(rating.lowest_stable_flow) and rating.lowest_stable_flow <= 0:
+        lines += [f"A lowest stable flow of 0 means {ANY_FLOW_NOTE}.", ""]
+    lines += ["| swash angle [deg] | ζ | lowest stable speed [rpm] | lowest stable flow [L/min] | breaks away |",
+              "|--:|--:|--:|--:|---|"]
+    for row in rating.rows:
+        lines.append(
+            f"| {significant(degrees(row.swash_angle))} | {significant(row.damping_ratio)} | "
+            f"{significant(rpm(row.lowest_stable_speed))} | {_flow_text(row.lowest_stable_flow).removesuffix(' L/min')} | "
+            f"{_breakaway_text(row, P[0])} |"
+        )
+    return "\n".join(lines) + "\n"
+
+
+def rating_panel(rating: Rating, design: str, generated: datetime.date) -> Any:
+    """A rich renderable that looks like a rating plate, with the per-angle table beneath."""
+    from rich.console import Group
+    from rich.panel import Panel
+    from rich.table import Table
+    from rich.text import Text
+
+    plate = Table.grid(padding=(0, 2))
+    plate.add_column(style="bold")
+    plate.add_column()
+    P, d = rating.supply_pressure_range, rating.swash_angle_range
+    plate.add_row("Design", design)
+    plate.add_row("Supply pressure", _range_text(*P, megapascal, "MPa"))
+    plate.add_row("Swash angle", _range_text(*d, degrees, "deg"))
+    for name, value in _headline(rating):
+        plate.add_row(Text(name, style="bold cyan"), Text(value, style="bold"))
+    plate.add_row("Generated", f"{generated.isoformat()} · hydrocreep {__version__}")
+    notes = []
+    if math.isfinite(rating.lowest_stable_flow) and rating.lowest_stable_flow <= 0:
+        notes.append(Text(f"Lowest stable flow 0: {ANY_FLOW_NOTE}.", style="italic"))
+    never = [row for row in rating.rows if not row.breaks_away]
+    if never:
+        angles = ", ".join(significant(degrees(row.swash_angle)) for row in never)
+        notes.append(Text(f"At {angles} deg the rotor never breaks away in this pressure range.", style="magenta"))
+    table = Table(title="per swash angle (worst over the pressure range)", title_justify="left")
+    for header in ("δ [deg]", "ζ", "ω_L [rpm]", "Q_BL [L/min]", "breaks away"):
+        table.add_column(Text(header), justify="right" if header != "breaks away" else "left")
+    for row in rating.rows:
+        table.add_row(significant(degrees(row.swash_angle)), significant(row.damping_ratio),
+                      significant(rpm(row.lowest_stable_speed)),
+                      _flow_text(row.lowest_stable_flow).removesuffix(" L/min"), _breakaway_text(row, P[0]))
+    panel = Panel(plate, title="[bold]hydrocreep rating plate[/bold]", expand=False, border_style="cyan")
+    return Group(panel, *notes, table)

@@ -1,0 +1,144 @@
+"""Renderers of a parameter sweep: a thinned table, CSV and JSON (SI, judge's key names)."""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+from typing import Any
+
+import numpy as np
+
+from hydrocreep.assessment import VERDICTS, Verdict
+from hydrocreep.report.display import litres_per_minute, rpm, significant
+from hydrocreep.report.json_report import POINT_QUANTITIES
+from hydrocreep.sweep import Sweep
+
+__all__ = ["MAX_TABLE_ROWS", "sweep_rows", "render_sweep_json", "render_sweep_csv", "sweep_table"]
+
+#: Rows shown in the terminal; longer sweeps are thinned (every point is in --csv / --format json).
+MAX_TABLE_ROWS = 40
+
+
+def _number(value: Any) -> float | None:
+    value = float(value)
+    return value if math.isfinite(value) else None
+
+
+def sweep_rows(sweep: Sweep) -> list[dict[str, Any]]:
+    """One dict per grid point: ``value`` (and ``value2``) in SI, the verdict, judge's keys."""
+    a = sweep.assessment
+    flat = {name: np.ravel(getattr(a, name)) for name in POINT_QUANTITIES}
+    verdicts = np.ravel(a.verdicts())
+    first = sweep.axes[0].values
+    if len(sweep.axes) == 1:
+        values = [(float(v), None) for v in first]
+    else:
+        second = sweep.axes[1].values
+        values = [(float(v), float(w)) for v in first for w in second]
+    rows = []
+    for k, (value, value2) in enumerate(values):
+        row: dict[str, Any] = {"value": value}
+        if value2 is not None:
+            row["value2"] = value2
+        row["verdict"] = verdicts[k].value
+        for name in POINT_QUANTITIES:
+            row[name] = _number(flat[name][k])
+        rows.append(row)
+    return rows
+
+
+def _header(sweep: Sweep) -> dict[str, Any]:
+    return {
+        "design": sweep.spec.name,
+        "point": sweep.point,
+        "parameters": [
+            {"name": axis.parameter.path, "count": len(axis.values), "log": axis.log,
+             "unit": axis.parameter.dimension and _si_unit(axis.parameter.dimension)}
+            for axis in sweep.axes
+        ],
+        "boundaries": [
+            {"value": b.value, "value2": b.value2, "below": b.below.value, "above": b.above.value, "text": b.text()}
+            for b in sweep.boundaries()
+        ],
+    }
+
+
+def _si_unit(dimension: str) -> str:
+    from hydrocreep.spec.units import DIMENSIONS
+
+    return DIMENSIONS[dimension].si_unit
+
+
+def render_sweep_json(sweep: Sweep) -> str:
+    return json.dumps({**_header(sweep), "rows": sweep_rows(sweep)}, allow_nan=False) + "\n"
+
+
+def render_sweep_csv(sweep: Sweep) -> str:
+    rows = sweep_rows(sweep)
+    buffer = io.StringIO()
+    writer = csv.DictWriter(buffer, fieldnames=list(rows[0]), lineterminator="\n")
+    writer.writeheader()
+    for row in rows:
+        writer.writerow({k: ("" if v is None else v) for k, v in row.items()})
+    return buffer.getvalue()
+
+
+def _shown_indices(count: int, keep: set[int]) -> list[int]:
+    if count <= MAX_TABLE_ROWS:
+        return list(range(count))
+    evenly = set(np.linspace(0, count - 1, MAX_TABLE_ROWS - min(len(keep), MAX_TABLE_ROWS // 2)).round().astype(int))
+    return sorted(evenly | set(sorted(keep)[: MAX_TABLE_ROWS // 2]))
+
+
+def sweep_table(sweep: Sweep) -> Any:
+    """A rich table of a 1-D sweep (thinned, keeping the rows beside each boundary), or, for a
+    2-D sweep, one row per value of the second parameter with its boundaries and verdict counts."""
+    from rich.table import Table
+    from rich.text import Text
+
+    from hydrocreep.report.text import VERDICT_STYLE
+
+    a = sweep.assessment
+    first = sweep.axes[0]
+    if len(sweep.axes) == 1:
+        codes = a.verdict_code
+        beside = {int(i) for i in np.nonzero(codes[1:] != codes[:-1])[0]} | {
+            int(i) + 1 for i in np.nonzero(codes[1:] != codes[:-1])[0]}
+        shown = _shown_indices(len(first.values), beside)
+        table = Table(title=Text(f"{sweep.spec.name}: sweep of {first.parameter.path} at point {sweep.point!r}"),
+                      title_justify="left")
+        for header in (first.label(), "ζ", "Z", "Z₀", "margin", "verdict", "ω_L [rpm]", "Q_BL [L/min]"):
+            table.add_column(Text(header), justify="left" if header == "verdict" else "right")
+        for k in shown:
+            verdict = a.verdict(k)
+            table.add_row(
+                first.format(first.values[k]), significant(float(a.damping_ratio[k])),
+                significant(float(a.creep_index[k])), significant(float(a.creep_threshold[k])),
+                significant(float(a.margin[k]), 3), Text(verdict.value, style=VERDICT_STYLE[verdict]),
+                significant(rpm(float(a.lowest_stable_speed[k]))),
+                significant(litres_per_minute(float(a.lowest_stable_flow[k]))),
+            )
+        if len(shown) < len(first.values):
+            table.caption = f"{len(shown)} of {len(first.values)} values shown; --csv or --format json for all"
+        return table
+    second = sweep.axes[1]
+    table = Table(title=Text(f"{sweep.spec.name}: map of {first.parameter.path} x {second.parameter.path} "
+                             f"at point {sweep.point!r}"), title_justify="left")
+    for header in (second.label(), f"boundaries along {first.parameter.path}", "stable", "creeps", "other"):
+        table.add_column(Text(header), justify="left" if header.startswith("boundaries") else "right")
+    by_row: dict[int, list[str]] = {}
+    index_of = {float(v): j for j, v in enumerate(second.values)}
+    for boundary in sweep.boundaries():
+        by_row.setdefault(index_of[float(boundary.value2)], []).append(boundary.text().split(" (at ")[0])
+    shown = _shown_indices(len(second.values), set())
+    for j in shown:
+        column = a.verdict_code[:, j]
+        stable = int(np.count_nonzero(column == VERDICTS.index(Verdict.STABLE)))
+        creeps = int(np.count_nonzero(column == VERDICTS.index(Verdict.CREEPS)))
+        table.add_row(second.format(second.values[j]), "; ".join(by_row.get(j, [])) or "none",
+                      str(stable), str(creeps), str(column.size - stable - creeps))
+    if len(shown) < len(second.values):
+        table.caption = f"{len(shown)} of {len(second.values)} rows shown; --csv or --format json for all"
+    return table

@@ -1,0 +1,320 @@
+"""Parameter sweeps (Sec. IV.D, Fig. 9-10): the creep assessment along one or two spec fields.
+
+A sweep takes an operating point of a spec, replaces one numeric field (or two, for a map) by
+arrays of values and assesses every combination in one vectorised call. Where the verdict
+changes between neighbouring values, the boundary is located by bisection on the parameter
+(to ~1e-12 relative), e.g. "creeps below load_flow = 31.07 L/min".
+
+Fields are named by their dotted path in the spec: ``transformer.rotor_inertia``,
+``transformer.loss_coefficients.mechanical``, ``fluid.bulk_modulus``, or an operating-point
+field: ``swash_angle``, ``supply_pressure``, ``load_flow``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from hydrocreep.assessment import VERDICTS, CreepAssessment, Verdict, assess
+from hydrocreep.design import Fluid, OperatingConditions, Transformer
+from hydrocreep.spec.models import DesignSpec
+
+__all__ = [
+    "PARAMETERS", "Parameter", "SweepAxis", "Boundary", "Sweep", "SweepError",
+    "run_sweep", "axis_from_text", "parameter_named",
+]
+
+FloatArray = NDArray[np.float64]
+
+_BISECTION_STEPS = 60
+
+
+class SweepError(ValueError):
+    """A sweep that cannot be run as asked; the message is for the user."""
+
+
+@dataclass(frozen=True)
+class Parameter:
+    """A sweepable spec field: where it goes in the solver, its dimension and display unit."""
+
+    path: str
+    target: str            # "transformer", "fluid" or "point"
+    field: str             # field of Transformer, Fluid or OperatingConditions
+    dimension: str | None  # spec dimension name, None for a plain number
+    display_unit: str
+    display_factor: float  # SI value / display_factor = displayed value
+    inverse: bool = False  # stored as its reciprocal (bulk modulus -> compressibility)
+
+
+def _parameters() -> dict[str, Parameter]:
+    mm, deg = 1e-3, math.pi / 180
+    entries = [
+        ("transformer.pistons", "transformer", "piston_count", None, "", 1.0),
+        ("transformer.piston_diameter", "transformer", "piston_diameter", "length", "mm", mm),
+        ("transformer.pitch_radius", "transformer", "pitch_radius", "length", "mm", mm),
+        ("transformer.swash_inclination", "transformer", "swash_inclination", "angle", "deg", deg),
+        ("transformer.port_wrap_angles.A", "transformer", "wrap_angle_A", "angle", "deg", deg),
+        ("transformer.port_wrap_angles.B", "transformer", "wrap_angle_B", "angle", "deg", deg),
+        ("transformer.port_wrap_angles.T", "transformer", "wrap_angle_T", "angle", "deg", deg),
+        ("transformer.rotor_inertia", "transformer", "rotor_inertia", "moment of inertia", "kg*m^2", 1.0),
+        ("transformer.fluid_volume", "transformer", "fluid_volume", "volume", "L", 1e-3),
+        ("transformer.static_friction_torque", "transformer", "static_friction_torque", "torque", "N*m", 1.0),
+        ("transformer.coulomb_friction_torque", "transformer", "coulomb_friction_torque", "torque", "N*m", 1.0),
+        ("transformer.loss_coefficients.viscous", "transformer", "viscous_loss", None, "", 1.0),
+        ("transformer.loss_coefficients.mechanical", "transformer", "mechanical_loss", None, "", 1.0),
+        ("transformer.loss_coefficients.leakage", "transformer", "leakage_coefficient", None, "", 1.0),
+        ("fluid.viscosity", "fluid", "viscosity", "dynamic viscosity", "mPa*s", 1e-3),
+        ("fluid.compressibility", "fluid", "compressibility", "compressibility", "1/GPa", 1e-9),
+        ("swash_angle", "point", "swash_angle", "angle", "deg", deg),
+        ("supply_pressure", "point", "supply_pressure", "pressure", "MPa", 1e6),
+        ("load_flow", "point", "load_flow", "volume flow", "L/min", 1 / 60000),
+    ]
+    table = {path: Parameter(path, target, field, dim, unit, factor) for path, target, field, dim, unit, factor in entries}
+    table["fluid.bulk_modulus"] = Parameter("fluid.bulk_modulus", "fluid", "compressibility", "pressure", "GPa", 1e9,
+                                            inverse=True)
+    for name in ("swash_angle", "supply_pressure", "load_flow"):
+        table[f"operating_points.{name}"] = table[name]
+    return table
+
+
+#: Every sweepable field, by its dotted path in the spec.
+PARAMETERS: dict[str, Parameter] = _parameters()
+
+
+@dataclass(frozen=True)
+class SweepAxis:
+    """The values of one swept parameter, SI (as written in the spec: a bulk modulus stays a
+    bulk modulus here; the solver gets its reciprocal)."""
+
+    parameter: Parameter
+    values: FloatArray
+    log: bool = False
+
+    def to_display(self, value: Any) -> Any:
+        return np.asarray(value) / self.parameter.display_factor
+
+    def display_values(self) -> FloatArray:
+        return self.to_display(self.values)
+
+    def label(self) -> str:
+        unit = f" [{self.parameter.display_unit}]" if self.parameter.display_unit else " [-]"
+        return f"{self.parameter.path}{unit}"
+
+    def format(self, value: float) -> str:
+        from hydrocreep.report.display import significant
+
+        unit = f" {self.parameter.display_unit}" if self.parameter.display_unit else ""
+        return f"{significant(float(self.to_display(value)), 5)}{unit}"
+
+
+@dataclass(frozen=True)
+class Boundary:
+    """A change of verdict along the first axis: below ``value`` one verdict, above another.
+    ``value2`` is the second axis's value for a 2-D sweep."""
+
+    axis: SweepAxis
+    value: float
+    below: Verdict
+    above: Verdict
+    value2: float | None = None
+    axis2: SweepAxis | None = None
+
+    def text(self) -> str:
+        name = self.axis.parameter.path
+        at = f"{name} = {self.axis.format(self.value)}"
+        if {self.below, self.above} == {Verdict.CREEPS, Verdict.STABLE}:
+            sentence = f"creeps {'below' if self.below is Verdict.CREEPS else 'above'} {at}"
+        else:
+            sentence = f"{self.below.value} below, {self.above.value} above {at}"
+        if self.value2 is not None and self.axis2 is not None:
+            sentence += f" (at {self.axis2.parameter.path} = {self.axis2.format(self.value2)})"
+        return sentence
+
+
+@dataclass(frozen=True)
+class Sweep:
+    """Assessment over the grid of the axes: shape ``(n,)`` or ``(n, m)``."""
+
+    spec: DesignSpec
+    point: str
+    axes: tuple[SweepAxis, ...]
+    assessment: CreepAssessment
+    found: tuple[Boundary, ...]
+
+    def boundaries(self) -> tuple[Boundary, ...]:
+        return self.found
+
+
+def _solver_inputs(spec: DesignSpec, point_index: int) -> tuple[Transformer, Fluid, OperatingConditions]:
+    point = spec.operating_points[point_index]
+    return (spec.transformer_design(), spec.fluid_properties(),
+            OperatingConditions(point.swash_angle, point.supply_pressure, point.load_flow))
+
+
+def _with_values(inputs: tuple[Transformer, Fluid, OperatingConditions],
+                 settings: Sequence[tuple[Parameter, Any]]) -> tuple[Transformer, Fluid, OperatingConditions]:
+    transformer, fluid, conditions = inputs
+    for parameter, values in settings:
+        stored = 1.0 / np.asarray(values, dtype=float) if parameter.inverse else values
+        if parameter.target == "transformer":
+            transformer = dataclasses.replace(transformer, **{parameter.field: stored})
+        elif parameter.target == "fluid":
+            fluid = dataclasses.replace(fluid, **{parameter.field: stored})
+        else:
+            conditions = dataclasses.replace(conditions, **{parameter.field: stored})
+    return transformer, fluid, conditions
+
+
+def _assess_checked(inputs: tuple[Transformer, Fluid, OperatingConditions]) -> CreepAssessment:
+    transformer = inputs[0]
+    total = (np.asarray(transformer.wrap_angle_A) + np.asarray(transformer.wrap_angle_B)
+             + np.asarray(transformer.wrap_angle_T))
+    if np.any(total > 2 * math.pi * (1 + 1e-12)):
+        raise SweepError("the swept wrap angles add up to more than the full circle (360 deg)")
+    try:
+        return assess(*inputs)
+    except ValueError as error:
+        raise SweepError(f"{error}; narrow the range") from None
+
+
+def _bisect_boundaries(inputs: tuple[Transformer, Fluid, OperatingConditions], first: SweepAxis,
+                       codes: NDArray[np.int8], second: SweepAxis | None) -> list[Boundary]:
+    """Locate every verdict change along the first axis (for each value of the second)."""
+    codes_2d = codes.reshape(len(first.values), -1)
+    i, j = np.nonzero(codes_2d[1:, :] != codes_2d[:-1, :])
+    if i.size == 0:
+        return []
+    low, high = first.values[i].astype(float), first.values[i + 1].astype(float)
+    low_code, high_code = codes_2d[i, j], codes_2d[i + 1, j]
+    settings: list[tuple[Parameter, Any]] = []
+    if second is not None:
+        settings.append((second.parameter, second.values[j]))
+    for _ in range(_BISECTION_STEPS):
+        middle = np.sqrt(low * high) if first.log else 0.5 * (low + high)
+        code = _assess_checked(_with_values(inputs, [(first.parameter, middle), *settings])).verdict_code
+        same_as_low = code == low_code
+        low = np.where(same_as_low, middle, low)
+        high = np.where(same_as_low, high, middle)
+    values = np.sqrt(low * high) if first.log else 0.5 * (low + high)
+    order = np.lexsort((values, j))  # by the second axis, then along the first
+    i, j, values, low_code, high_code = i[order], j[order], values[order], low_code[order], high_code[order]
+    return [
+        Boundary(first, float(values[k]), VERDICTS[int(low_code[k])], VERDICTS[int(high_code[k])],
+                 float(second.values[j[k]]) if second is not None else None, second)
+        for k in range(values.size)
+    ]
+
+
+def run_sweep(spec: DesignSpec, axes: Sequence[SweepAxis], point: str | None = None) -> Sweep:
+    """Assess the spec's operating point ``point`` (default: the first) over the axes' grid."""
+    names = [p.name for p in spec.operating_points]
+    if point is None:
+        index = 0
+    elif point in names:
+        index = names.index(point)
+    else:
+        raise SweepError(f"no operating point {point!r}; the spec has {', '.join(map(repr, names))}")
+    if not 1 <= len(axes) <= 2:
+        raise SweepError("a sweep takes one or two parameters")
+    if len(axes) == 2 and axes[0].parameter.field == axes[1].parameter.field and axes[0].parameter.target == axes[1].parameter.target:
+        raise SweepError("the two swept parameters must differ")
+    inputs = _solver_inputs(spec, index)
+    if len(axes) == 1:
+        settings = [(axes[0].parameter, axes[0].values)]
+    else:
+        settings = [(axes[0].parameter, axes[0].values[:, None]), (axes[1].parameter, axes[1].values[None, :])]
+    assessment = _assess_checked(_with_values(inputs, settings))
+    boundaries = _bisect_boundaries(inputs, axes[0], assessment.verdict_code, axes[1] if len(axes) == 2 else None)
+    return Sweep(spec, names[index], tuple(axes), assessment, tuple(boundaries))
+
+
+def _field_adapter(path: str) -> Any:
+    """The spec's validator of a sweepable field, to check values exactly as the spec would
+    (units, dimension, bounds)."""
+    from hydrocreep.spec.models import OperatingPointSpec, field_adapter
+
+    parts = path.split(".")
+    if parts[0] == "operating_points":
+        parts = parts[1:]
+    model: Any = OperatingPointSpec if len(parts) == 1 else DesignSpec
+    for part in parts[:-1]:
+        model = _model_of(model.model_fields[part].annotation)
+    return field_adapter(model, parts[-1])
+
+
+def _model_of(annotation: Any) -> Any:
+    from pydantic import BaseModel
+
+    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
+        return annotation
+    for argument in getattr(annotation, "__args__", ()):
+        if isinstance(argument, type) and issubclass(argument, BaseModel):
+            return argument
+    raise SweepError(f"not a model: {annotation!r}")
+
+
+def parameter_named(path: str) -> Parameter:
+    """The sweepable parameter at a dotted spec path, or a SweepError listing them."""
+    parameter = PARAMETERS.get(path)
+    if parameter is None:
+        import difflib
+
+        hint = difflib.get_close_matches(path, list(PARAMETERS), n=1, cutoff=0.5)
+        suggestion = f"; did you mean {hint[0]!r}?" if hint else ""
+        known = ", ".join(p for p in PARAMETERS if not p.startswith("operating_points."))
+        raise SweepError(f"cannot sweep {path!r}{suggestion} (sweepable: {known})")
+    return parameter
+
+
+def _validated(path: str, text: str) -> float:
+    from pydantic import ValidationError
+
+    parameter = PARAMETERS[path]
+    raw: Any = text.strip()
+    if parameter.dimension is None:
+        try:
+            raw = float(raw) if "." in raw or "e" in raw.lower() else int(raw)
+        except ValueError:
+            raise SweepError(f"{path}: expected a plain number, got {text!r}") from None
+    try:
+        value = _field_adapter(path).validate_python(raw)
+    except ValidationError as error:
+        raise SweepError(f"{path}: {error.errors()[0]['msg']}") from None
+    if value is None:
+        raise SweepError(f"{path}: expected a value, got {text!r}")
+    return float(value)
+
+
+def axis_from_text(path: str, range_text: str | None = None, values_text: str | None = None,
+                   points: int = 50, log: bool = False) -> SweepAxis:
+    """A sweep axis from the command line: ``--range "1e-4 kg*m^2..1 kg*m^2" --points 50 [--log]``
+    or ``--values "10 MPa, 15 MPa, 21 MPa"``; every value is checked as the spec checks it."""
+    parameter = parameter_named(path)
+    if (range_text is None) == (values_text is None):
+        raise SweepError(f"{path}: give either a range ('A..B') or a list of values ('a, b, c')")
+    if values_text is not None:
+        values = np.array([_validated(path, item) for item in values_text.split(",") if item.strip()])
+        if values.size == 0:
+            raise SweepError(f"{path}: no values given")
+    else:
+        ends = range_text.split("..")  # type: ignore[union-attr]
+        if len(ends) != 2:
+            raise SweepError(f"{path}: a range is written 'A..B', such as '10 MPa..21 MPa'; got {range_text!r}")
+        low, high = (_validated(path, end) for end in ends)
+        if points < 2:
+            raise SweepError("a range needs at least 2 points")
+        if log:
+            if low <= 0 or high <= 0:
+                raise SweepError(f"{path}: a logarithmic range needs positive ends")
+            values = np.geomspace(low, high, points)
+        else:
+            values = np.linspace(low, high, points)
+    if parameter.field == "piston_count" and not np.all(values == np.round(values)):
+        raise SweepError("transformer.pistons takes whole numbers: use --values, such as '5, 7, 9, 11'")
+    return SweepAxis(parameter, values, log)

@@ -1,0 +1,145 @@
+"""Parameter sweeps: the monotonicity facts of Eq. 16, 33 and 34 (checked on the solver, not
+copied from the paper's sentences), boundaries against the closed-form Q_BL and the nameplate,
+and the command's outputs."""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from conftest import CONFIGS, DEG
+from hydrocreep.assessment import assess
+from hydrocreep.cli import app
+from hydrocreep.design import OperatingConditions
+from hydrocreep.rating import nameplate_rating
+from hydrocreep.spec.loader import load_spec
+from hydrocreep.sweep import SweepError, axis_from_text, run_sweep
+
+SPEC = load_spec(CONFIGS / "prototype.yaml").spec
+
+
+def sweep(path: str, text: str, points: int = 41, log: bool = False, point: str | None = None):
+    return run_sweep(SPEC, [axis_from_text(path, text, points=points, log=log)], point)
+
+
+@pytest.mark.parametrize("path, text, log, trend", [
+    ("swash_angle", "5 deg..110 deg", False, "falls"),
+    ("transformer.loss_coefficients.viscous", "1e2..1e5", True, "falls"),
+    ("transformer.loss_coefficients.mechanical", "0..0.5", False, "rises"),      # paper: falls
+    ("transformer.loss_coefficients.leakage", "1e-10..1e-7", True, "falls"),     # paper: rises
+    ("transformer.rotor_inertia", "1e-4 kg*m^2..1 kg*m^2", True, "rises then falls"),
+    ("transformer.fluid_volume", "0.01 L..100 L", True, "rises then falls"),
+    ("fluid.bulk_modulus", "0.01 GPa..100 GPa", True, "rises then falls"),
+    ("fluid.viscosity", "1 mPa*s..1000 mPa*s", True, "rises then falls"),
+])
+def test_threshold_trends_follow_the_equations(path: str, text: str, log: bool, trend: str) -> None:
+    threshold = sweep(path, text, points=61, log=log).assessment.creep_threshold
+    steps = np.diff(threshold)
+    if trend == "falls":
+        assert np.all(steps < 0)
+    elif trend == "rises":
+        assert np.all(steps > 0)
+    else:
+        peak = int(np.argmax(threshold))
+        assert 0 < peak < len(threshold) - 1
+        assert np.all(steps[:peak] > 0) and np.all(steps[peak:] < 0)
+
+
+@pytest.mark.parametrize("path, text", [("load_flow", "1 L/min..100 L/min"), ("supply_pressure", "9 MPa..30 MPa"),
+                                        ("swash_angle", "31 deg..90 deg")])
+def test_creep_index_rises_with_flow_pressure_and_swash_angle(path: str, text: str) -> None:
+    # Eq. 34 / Fig. 10: Z grows with Q_B, P_A and delta (below 31 deg this point does not break away)
+    assert np.all(np.diff(sweep(path, text).assessment.creep_index) > 0)
+
+
+def test_creep_index_falls_with_swash_angle_beyond_90_degrees() -> None:
+    # With omega_n ~ b and omega_0 ~ (2 pi Q_B + a P_A C_s/mu)/b, Z ~ 2 pi Q_B + a P_A C_s/mu
+    # follows a = |V_A| ~ sin(delta): it peaks at 90 deg, where the paper's "Z increases with
+    # delta" stops holding.
+    Z = sweep("swash_angle", "80 deg..115 deg", points=71).assessment.creep_index
+    peak = int(np.argmax(Z))
+    assert 80 + 35 * peak / 70 == pytest.approx(90, abs=2.0)
+    assert np.all(np.diff(Z[peak:]) < 0)
+
+
+def test_load_flow_boundary_is_the_lowest_stable_flow() -> None:
+    result = sweep("load_flow", "5 L/min..60 L/min", points=12)
+    (boundary,) = result.boundaries()
+    point = SPEC.operating_points[0]
+    expected = float(assess(SPEC.transformer_design(), SPEC.fluid_properties(),
+                            OperatingConditions(point.swash_angle, point.supply_pressure, 0.0)).lowest_stable_flow)
+    # 60 bisection steps of a 5 L/min bracket: far below 1e-9 relative
+    assert boundary.value == pytest.approx(expected, rel=1e-9)
+    assert boundary.text() == f"creeps below load_flow = {expected * 60000:.3f} L/min"
+
+
+def test_supply_pressure_boundary_is_the_breakaway_pressure() -> None:
+    (boundary,) = sweep("supply_pressure", "5 MPa..25 MPa").boundaries()
+    a = abs(float(assess(SPEC.transformer_design(), SPEC.fluid_properties(),
+                         OperatingConditions(30 * DEG, 1e7, 0.0)).displacement_A))
+    assert boundary.below.value == "no-breakaway" and boundary.above.value == "creeps"
+    assert boundary.value == pytest.approx(2 * np.pi * 30.1 / a, rel=1e-9)
+
+
+def test_two_dimensional_boundary_agrees_with_the_nameplate() -> None:
+    flows = axis_from_text("load_flow", "5 L/min..80 L/min", points=40)
+    pressures = axis_from_text("supply_pressure", values_text="9 MPa, 12 MPa, 16 MPa, 21 MPa")
+    result = run_sweep(SPEC, [flows, pressures])
+    assert result.assessment.shape == (40, 4)
+    boundaries = {b.value2: b.value for b in result.boundaries()}
+    assert len(boundaries) == 4
+    for P, flow in boundaries.items():
+        rating = nameplate_rating(SPEC.transformer_design(), SPEC.fluid_properties(), (P, P), (30 * DEG, 30 * DEG), rows=2)
+        assert flow == pytest.approx(rating.lowest_stable_flow, rel=1e-9)
+
+
+def test_sweep_errors_are_clear() -> None:
+    with pytest.raises(SweepError, match="did you mean 'transformer.rotor_inertia'"):
+        axis_from_text("transformer.rotor_inerta", "1 kg*m^2..2 kg*m^2")
+    with pytest.raises(SweepError, match="has no unit"):
+        axis_from_text("load_flow", "5..6")
+    with pytest.raises(SweepError, match="'A..B'"):
+        axis_from_text("load_flow", "5 L/min-6 L/min")
+    with pytest.raises(SweepError, match="narrow the range"):
+        sweep("swash_angle", "10 deg..170 deg")
+    with pytest.raises(SweepError, match="no operating point 'nope'"):
+        sweep("load_flow", "5 L/min..6 L/min", point="nope")
+    with pytest.raises(SweepError, match="whole numbers"):
+        axis_from_text("transformer.pistons", "3..10", points=4)
+
+
+def cli(*arguments: str):
+    return CliRunner().invoke(app, ["sweep", str(CONFIGS / "prototype.yaml"), *arguments])
+
+
+def test_cli_json_rows_carry_judge_keys_in_si() -> None:
+    result = cli("--param", "load_flow", "--range", "10 L/min..50 L/min", "--points", "5", "--format", "json")
+    document = json.loads(result.stdout)
+    assert [row["value"] for row in document["rows"]] == pytest.approx(np.linspace(10, 50, 5) / 60000)
+    assert {"verdict", "damping_ratio", "creep_index", "creep_threshold", "margin", "lowest_stable_speed",
+            "lowest_stable_flow"} <= set(document["rows"][0])
+    assert document["boundaries"][0]["below"] == "creeps"
+
+
+def test_cli_csv_file_has_every_row_and_the_table_is_thinned(tmp_path) -> None:
+    target = tmp_path / "sweep.csv"
+    result = cli("--param", "transformer.rotor_inertia", "--range", "1e-3 kg*m^2..1 kg*m^2", "--log",
+                 "--points", "300", "--csv", str(target))
+    assert result.exit_code == 0
+    assert "of 300 values shown" in result.stdout
+    assert "creeps below transformer.rotor_inertia" in result.stdout
+    rows = list(csv.DictReader(io.StringIO(target.read_text())))
+    assert len(rows) == 300 and float(rows[0]["value"]) == pytest.approx(1e-3)
+
+
+def test_cli_two_dimensional_map_and_bad_input() -> None:
+    result = cli("--param", "load_flow", "--range", "5 L/min..60 L/min", "--param2", "supply_pressure",
+                 "--values2", "10 MPa, 20 MPa", "--format", "json")
+    assert {row["value2"] for row in json.loads(result.stdout)["rows"]} == {1e7, 2e7}
+    bad = cli("--param", "load_flow", "--range", "5..60")
+    assert bad.exit_code == 2 and "has no unit" in bad.stderr
