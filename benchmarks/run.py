@@ -86,6 +86,18 @@ def throughput(points: int, naive_points: int, repeat: int) -> list[tuple[str, s
     ]
 
 
+def sweep_map(side: int, repeat: int) -> list[tuple[str, str]]:
+    from hydrocreep.spec.loader import load_spec
+    from hydrocreep.sweep import axis_from_text, run_sweep
+
+    spec = load_spec(REPO / "configs" / "prototype.yaml").spec
+    axes = [axis_from_text("load_flow", "1 L/min..100 L/min", points=side),
+            axis_from_text("supply_pressure", "5 MPa..30 MPa", points=side)]
+    elapsed = median_time(lambda: run_sweep(spec, axes), repeat)
+    return [(f"2-D sweep, {side}x{side} = {side * side:,} points with its {side} boundaries bisected, median of {repeat}",
+             f"{elapsed:.3f} s")]
+
+
 def threshold_accuracy(count: int) -> list[tuple[str, str]]:
     import mpmath as mp
 
@@ -158,6 +170,7 @@ def main() -> None:
     quick = options.quick
     rows = [("machine", f"{os.cpu_count()} cores, Python {sys.version.split()[0]}, numpy {np.__version__}")]
     rows += throughput(10**5 if quick else 10**6, 2_000 if quick else 20_000, 3 if quick else 5)
+    rows += sweep_map(300 if quick else 1000, 3)
     rows += threshold_accuracy(40 if quick else 400)
     rows += command_line(3 if quick else 11)
     print("| benchmark | result |\n|---|---|")
