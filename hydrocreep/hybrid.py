@@ -1,0 +1,229 @@
+"""Numerical stick-slip integration, for what has no closed form: the discrete pistons, a
+Stribeck friction curve and a throttle load. Also an independent check of the exact engine.
+
+Modes, integrated with ``scipy.integrate.solve_ivp`` (DOP853) and switched by its event
+location (terminal events, refined to ~1e-12 s by solve_ivp's root finder):
+
+- slide: state ``(phi, omega, P_B)``; Eq. 12 for the rotor and Eq. 10 for port B, with the
+  port displacements either averaged (``|V|/2pi``, Eq. 1) or summed over the pistons facing
+  each port at the rotor angle phi (:func:`piston_displacements`);
+- stick: ``omega = 0``, phi fixed, ``P_B`` from Eq. 10 without the rotor's flow; the rotor
+  breaks away when the torque of Eq. 12 at rest reaches the impulse ``T_s - T_c`` (Coulomb
+  friction) or the driving torque reaches ``T_s`` (Stribeck friction, continuous at rest);
+- clamp (cavitation clamp, flow load only): ``P_B = 0`` while the rotor delivers less than the
+  demand.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.integrate import solve_ivp
+
+from hydrocreep.stick_slip import CLAMP, SLIDE, STICK, SlideSystem
+
+__all__ = ["PistonLayout", "piston_displacements", "Friction", "Load", "HybridResult", "simulate_numerically"]
+
+FloatArray = NDArray[np.float64]
+TWO_PI = 2.0 * math.pi
+
+
+@dataclass(frozen=True)
+class PistonLayout:
+    """Geometry for the discrete-piston model: N pistons of area pi d^2/4 on radius R.
+
+    Port sectors, angles from the centre of port A (as Eq. 1 places them): A centred on 0,
+    B centred on ``pi - alpha_T/2``, T on ``pi + alpha_B/2``.
+    """
+
+    pistons: int
+    piston_area: float
+    stroke_radius: float          # R tan(gamma) [m]
+    wrap_angle_A: float
+    wrap_angle_B: float
+    wrap_angle_T: float
+    swash_angle: float
+
+
+def piston_displacements(layout: PistonLayout, rotor_angle: float | FloatArray) -> tuple[FloatArray, FloatArray]:
+    """Instantaneous displacement per radian of ports A and B, ``(D_A, D_B)`` [m^3/rad].
+
+    Each piston at angle ``theta = phi + 2 pi i/N`` moves as ``x = R tan(gamma) cos(theta - delta)``;
+    while it faces a port it exchanges ``A dx/dphi`` with it. Signs are those of Eq. 1's V_A and
+    -V_B, so both are positive on average, and their means over a revolution are exactly
+    ``|V_A|/2pi`` and ``|V_B|/2pi``.
+    """
+    L = layout
+    phi = np.asarray(rotor_angle, dtype=float)[..., None]
+    theta = phi + TWO_PI * np.arange(L.pistons) / L.pistons
+    rate = -L.piston_area * L.stroke_radius * np.sin(theta - L.swash_angle)   # A dx/dphi
+    # angle measured from the centre of port A into [-pi, pi)
+    relative = np.mod(theta + math.pi, TWO_PI) - math.pi
+    in_A = np.abs(relative) < L.wrap_angle_A / 2
+    centre_B = math.pi - L.wrap_angle_T / 2
+    in_B = np.abs(np.mod(theta - centre_B + math.pi, TWO_PI) - math.pi) < L.wrap_angle_B / 2
+    return np.sum(rate * in_A, axis=-1), -np.sum(rate * in_B, axis=-1)
+
+
+@dataclass(frozen=True)
+class Friction:
+    """Sliding friction: ``coulomb`` (Eq. 4 + 5, as Eq. 12) or ``stribeck``: the friction falls
+    from T_s at rest to the Coulomb level as ``exp(-(omega/stribeck_speed)^exponent)``."""
+
+    model: str = "coulomb"
+    stribeck_speed: float = 1.0   # [rad/s]
+    exponent: float = 2.0
+
+
+@dataclass(frozen=True)
+class Load:
+    """The load at port B: a ``flow`` demand Q_B, or a ``throttle`` Q_B = K sqrt(P_B)."""
+
+    model: str = "flow"
+    throttle_coefficient: float = 0.0   # K [m^3/s/Pa^0.5]
+
+
+@dataclass
+class HybridResult:
+    """A numerically integrated response: samples and the switching instants."""
+
+    time: FloatArray
+    speed: FloatArray
+    pressure: FloatArray
+    state: NDArray[np.object_]
+    stop_times: list[float]
+    restart_times: list[float]
+    clamped_time: float
+
+
+def simulate_numerically(
+    system: SlideSystem, duration: float, *, layout: PistonLayout | None = None, friction: Friction = Friction(),
+    load: Load = Load(), cavitation: str = "clamp", rtol: float = 1e-10, samples_per_period: int = 200,
+    progress: object | None = None,
+) -> HybridResult:
+    """Integrate the hybrid system from the start state (breakaway at t = 0) to ``duration`` [s].
+
+    ``layout`` selects the discrete-piston model (None: averaged displacements); ``progress``
+    may be a callable taking the fraction done.
+    """
+    s = system
+    beta_V0 = s.compressibility * s.fluid_volume
+    J, mu, C_f = s.rotor_inertia, s.viscosity, s.mechanical_loss
+    viscous = s.viscous_loss * mu * (s.a + s.b) / TWO_PI
+    leak = s.leakage_coefficient * s.b / (TWO_PI * mu)
+    P_A = s.supply_pressure
+
+    def ports(phi: float) -> tuple[float, float]:
+        if layout is None:
+            return s.a / TWO_PI, s.b / TWO_PI
+        D_A, D_B = piston_displacements(layout, phi)
+        return float(D_A), float(D_B)
+
+    def demand(P_B: float) -> float:
+        if load.model == "throttle":
+            return load.throttle_coefficient * math.sqrt(max(P_B, 0.0))
+        return s.load_flow
+
+    def friction_torque(omega: float, D_A: float, D_B: float, P_B: float) -> float:
+        coulomb = C_f * (P_A * D_A + P_B * D_B)
+        if friction.model == "stribeck":
+            coulomb = coulomb + (s.static_friction_torque - coulomb) * math.exp(
+                -(abs(omega) / friction.stribeck_speed) ** friction.exponent)
+        return coulomb + viscous * omega
+
+    def slide(_: float, y: FloatArray) -> list[float]:
+        phi, omega, P_B = y
+        D_A, D_B = ports(phi)
+        torque = P_A * D_A - P_B * D_B - friction_torque(omega, D_A, D_B, P_B)
+        return [omega, torque / J, (omega * D_B - leak * P_B - demand(P_B)) / beta_V0]
+
+    def clamp(_: float, y: FloatArray) -> list[float]:
+        phi, omega = y
+        D_A, D_B = ports(phi)
+        return [omega, (P_A * D_A - friction_torque(omega, D_A, D_B, 0.0)) / J]
+
+    def stick(_: float, y: FloatArray) -> list[float]:
+        return [(-leak * y[0] - demand(y[0])) / beta_V0]
+
+    def breakaway_margin(phi: float, P_B: float) -> float:
+        D_A, D_B = ports(phi)
+        if friction.model == "stribeck":
+            return P_A * D_A - P_B * D_B - s.static_friction_torque
+        return P_A * D_A * (1 - C_f) - P_B * D_B * (1 + C_f) - s.impulse_torque
+
+    def stops(_: float, y: FloatArray) -> float:
+        return y[1]
+
+    def cavitates(_: float, y: FloatArray) -> float:
+        return y[2]
+
+    def delivers(_: float, y: FloatArray) -> float:
+        D_A, D_B = ports(y[0])
+        return y[1] * D_B - demand(0.0)
+
+    for event, direction in ((stops, -1), (cavitates, -1), (delivers, 1)):
+        event.terminal = True  # type: ignore[attr-defined]
+        event.direction = direction  # type: ignore[attr-defined]
+
+    period = TWO_PI / max(s.natural_frequency, 1e-9)
+    max_step = period / samples_per_period
+    if layout is not None:
+        # resolve each piston's passage over a port edge: a step of a fraction of the pitch
+        max_step = min(max_step, (TWO_PI / layout.pistons) / max(abs(s.steady_speed), 1.0) / 8)
+    times: list[FloatArray] = []
+    speeds: list[FloatArray] = []
+    pressures: list[FloatArray] = []
+    states: list[NDArray[np.object_]] = []
+    stop_times: list[float] = []
+    restart_times: list[float] = []
+    clamped = 0.0
+    t, phi, omega, P_B, mode = 0.0, 0.0, 0.0, s.start_pressure, SLIDE
+    if friction.model == "stribeck":
+        P_B = (P_A * s.a - TWO_PI * s.static_friction_torque) / s.b   # breaks away at T_s
+    while t < duration:
+        if mode == SLIDE:
+            events = [stops, cavitates] if cavitation == "clamp" and load.model == "flow" else [stops]
+            solution = solve_ivp(slide, (t, duration), [phi, omega, P_B], method="DOP853", rtol=rtol,
+                                 atol=[1e-9, 1e-9, 1e-3], max_step=max_step, events=events, dense_output=False)
+            phi_s, omega_s, P_s = solution.y
+            times.append(solution.t), speeds.append(omega_s), pressures.append(P_s)
+            states.append(np.full(solution.t.shape, SLIDE, dtype=object))
+            t, phi, omega, P_B = solution.t[-1], phi_s[-1], omega_s[-1], P_s[-1]
+            if solution.status == 1:
+                if solution.t_events[0].size:
+                    mode, omega = STICK, 0.0
+                    stop_times.append(t)
+                else:
+                    mode, P_B = CLAMP, 0.0
+        elif mode == STICK:
+            def released(_: float, y: FloatArray, phi: float = phi) -> float:
+                return breakaway_margin(phi, y[0])
+
+            released.terminal = True  # type: ignore[attr-defined]
+            released.direction = 1  # type: ignore[attr-defined]
+            solution = solve_ivp(stick, (t, duration), [P_B], method="DOP853", rtol=rtol, atol=[1e-3],
+                                 max_step=max(max_step, period / 20), events=[released])
+            times.append(solution.t), speeds.append(np.zeros_like(solution.t)), pressures.append(solution.y[0])
+            states.append(np.full(solution.t.shape, STICK, dtype=object))
+            t, P_B = solution.t[-1], solution.y[0][-1]
+            if solution.status == 1:
+                mode = SLIDE
+                restart_times.append(t)
+        else:
+            solution = solve_ivp(clamp, (t, duration), [phi, omega], method="DOP853", rtol=rtol,
+                                 atol=[1e-9, 1e-9], max_step=max_step, events=[delivers])
+            times.append(solution.t), speeds.append(solution.y[1]), pressures.append(np.zeros_like(solution.t))
+            states.append(np.full(solution.t.shape, CLAMP, dtype=object))
+            clamped += solution.t[-1] - t
+            t, phi, omega = solution.t[-1], solution.y[0][-1], solution.y[1][-1]
+            if solution.status == 1:
+                mode, P_B = SLIDE, 0.0
+        if progress is not None:
+            progress(min(t / duration, 1.0))  # type: ignore[operator]
+        if solution.status == -1:
+            raise RuntimeError(f"integration failed at t = {t:.6g} s: {solution.message}")
+    return HybridResult(np.concatenate(times), np.concatenate(speeds), np.concatenate(pressures),
+                        np.concatenate(states), stop_times, restart_times, clamped)

@@ -1,0 +1,372 @@
+"""Stick-slip time response of the averaged model, exact: Eq. 10 + 12 with static friction.
+
+The hybrid system is piecewise linear, and every phase has a closed form:
+
+- **slide** (omega > 0): Eq. 10 + 12, the second-order system of Eq. 18, from any state
+  ``(omega, P_B)`` (:func:`hydrocreep.dynamics.sliding_speed`);
+- **stick** (omega = 0): the rotor rests while the driving torque is below the breakaway
+  level; the load pressure follows ``beta V0 dP_B/dt = -C_s b P_B/(2 pi mu) - Q_B``, an
+  exponential, until it falls back to the start pressure and the rotor breaks away again in the
+  start state (model.md section 8), so a creeping rotor repeats the same cycle;
+- **clamp** (cavitation clamp only): where Eq. 10 would drive ``P_B`` below zero, which no oil
+  can do, ``P_B`` is held at 0 and the load takes what the rotor delivers; the rotor then obeys
+  ``J omega' = [a P_A (1 - C_f) - C_d mu omega (a + b)]/2pi``, until its delivery
+  ``omega b/2pi`` reaches the demand ``Q_B``.
+
+Switching instants are roots of closed-form functions. Each is bracketed exactly: between
+two consecutive extrema, whose times are known analytically, a phase's speed or pressure is
+monotone, so a sign change between them is the only crossing; it is then located by
+``brentq`` to ~1e-13 s. Nothing is stepped over, and no regularised sign() is involved.
+
+The breakaway level: the rotor restarts when the torque of Eq. 12 at rest reaches
+``T_s - T_c``, the impulse of Eq. 14. With T_c from Eq. 4 this is exactly "the driving torque
+reaches T_s", at ``P_B0 = (a P_A - 2 pi T_s)/b``; with a T_c given in the spec it is the start
+pressure that gives that impulse, the paper's reading of T_s - T_c as a design constant.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.optimize import brentq
+
+from hydrocreep import dynamics
+from hydrocreep.assessment import assess
+from hydrocreep.design import Fluid, OperatingConditions, Transformer
+
+__all__ = ["SlideSystem", "Phase", "Simulation", "simulate_stick_slip", "SLIDE", "STICK", "CLAMP"]
+
+FloatArray = NDArray[np.float64]
+TWO_PI = 2.0 * math.pi
+
+SLIDE, STICK, CLAMP = "slide", "stick", "clamp"
+
+# Below |zeta^2 - 1| of this, extremum times use the critically damped form.
+_CRITICAL_BAND = 1e-9
+# Crossings closer than this (relative to the phase's time scale) to the phase start are the
+# start itself, where the signal is zero by construction.
+_START_GUARD = 1e-12
+_MAX_PHASES = 200_000
+
+
+@dataclass(frozen=True)
+class SlideSystem:
+    """One operating point's constants, SI (a and b are ``|V_A|``, ``|V_B|`` [m^3/rev])."""
+
+    a: float
+    b: float
+    supply_pressure: float
+    load_flow: float
+    rotor_inertia: float
+    compressibility: float
+    fluid_volume: float
+    viscosity: float
+    mechanical_loss: float
+    viscous_loss: float
+    leakage_coefficient: float
+    static_friction_torque: float
+    impulse_torque: float  # T_s - T_c at breakaway, [N*m]
+
+    @classmethod
+    def from_design(cls, transformer: Transformer, fluid: Fluid, conditions: OperatingConditions) -> SlideSystem:
+        point = assess(transformer, fluid, conditions)
+        if point.shape != ():
+            raise ValueError("a simulation takes one operating point")
+        t = transformer
+        return cls(
+            a=abs(float(point.displacement_A)), b=abs(float(point.displacement_B)),
+            supply_pressure=float(conditions.supply_pressure), load_flow=float(conditions.load_flow),
+            rotor_inertia=float(t.rotor_inertia), compressibility=float(fluid.compressibility),
+            fluid_volume=float(t.fluid_volume), viscosity=float(fluid.viscosity),
+            mechanical_loss=float(t.mechanical_loss), viscous_loss=float(t.viscous_loss),
+            leakage_coefficient=float(t.leakage_coefficient), static_friction_torque=float(t.static_friction_torque),
+            impulse_torque=float(t.static_friction_torque) - float(point.coulomb_torque),
+        )
+
+    @property
+    def losses(self) -> dict[str, float]:
+        return {"mechanical_loss": self.mechanical_loss, "viscous_loss": self.viscous_loss,
+                "leakage_coefficient": self.leakage_coefficient}
+
+    @property
+    def natural_frequency(self) -> float:
+        return float(dynamics.natural_frequency(self.a, self.b, self.rotor_inertia, self.compressibility,
+                                                self.fluid_volume, **self.losses))
+
+    @property
+    def damping_ratio(self) -> float:
+        return float(dynamics.damping_ratio(self.a, self.b, self.rotor_inertia, self.compressibility,
+                                            self.fluid_volume, self.viscosity, **self.losses))
+
+    @property
+    def steady_speed(self) -> float:
+        return float(dynamics.steady_speed(self.a, self.b, self.supply_pressure, self.load_flow,
+                                           self.viscosity, **self.losses))
+
+    def acceleration(self, speed: float, load_pressure: float) -> float:
+        """Eq. 12 while sliding, [rad/s^2]."""
+        rates = dynamics.sliding_rates(speed, load_pressure, self.a, self.b, self.supply_pressure, self.load_flow,
+                                       self.rotor_inertia, self.compressibility, self.fluid_volume, self.viscosity,
+                                       **self.losses)
+        return float(rates[0])
+
+    def pressure_for(self, speed: FloatArray | float, acceleration: FloatArray | float) -> FloatArray:
+        """Eq. 12 solved for P_B, [Pa]."""
+        return dynamics.load_pressure_from_motion(self.a, self.b, self.supply_pressure, speed, acceleration,
+                                                  self.rotor_inertia, self.viscosity, self.mechanical_loss,
+                                                  self.viscous_loss)
+
+    @property
+    def start_pressure(self) -> float:
+        """Load pressure of the start state: Eq. 12 at rest gives the impulse (T_s - T_c)/J."""
+        return float(self.pressure_for(0.0, self.impulse_torque / self.rotor_inertia))
+
+    @property
+    def breaks_away(self) -> bool:
+        return self.a * self.supply_pressure / TWO_PI > self.static_friction_torque and self.impulse_torque > 0
+
+
+@dataclass(frozen=True)
+class _Signal:
+    """``f(t) = offset + y(t)``, y the free response of Eq. 18 with ``y(0) = y0``, ``y'(0) = y1``."""
+
+    offset: float
+    y0: float
+    y1: float
+    omega_n: float
+    zeta: float
+
+    def __call__(self, t: FloatArray | float) -> FloatArray:
+        return self.offset + dynamics.sliding_speed(t, self.omega_n, self.zeta, 0.0, self.y1, self.y0)
+
+    def derivative(self) -> _Signal:
+        y2 = -2.0 * self.zeta * self.omega_n * self.y1 - self.omega_n**2 * self.y0
+        return _Signal(0.0, self.y1, y2, self.omega_n, self.zeta)
+
+    def free_zeros(self, horizon: float) -> FloatArray:
+        """Times in (0, horizon] where the free part y vanishes (analytic)."""
+        wn, z, g0, g1 = self.omega_n, self.zeta, self.y0, self.y1
+        sigma = z * wn
+        if abs(z * z - 1.0) < _CRITICAL_BAND:
+            slope = g1 + wn * g0
+            t = -g0 / slope if slope != 0 else -1.0
+            return np.array([t]) if 0 < t <= horizon else np.empty(0)
+        if z < 1.0:
+            wd = wn * math.sqrt((1.0 - z) * (1.0 + z))
+            # g0 cos(phi) + B sin(phi) = 0 with B = (g1 + sigma g0)/wd
+            psi = math.atan2((g1 + sigma * g0) / wd, g0)
+            first = (psi + math.pi / 2) % math.pi
+            if first <= 0.0:
+                first += math.pi
+            count = int(max(0.0, (horizon * wd - first) / math.pi)) + 1
+            times = (first + math.pi * np.arange(count)) / wd
+            return times[times <= horizon]
+        root = math.sqrt(z * z - 1.0)
+        r1, r2 = -wn / (z + root), -wn * (z + root)
+        c1 = (g1 - r2 * g0) / (r1 - r2)
+        c2 = g0 - c1
+        if c1 == 0 or -c2 / c1 <= 1.0:
+            return np.empty(0)
+        t = math.log(-c2 / c1) / (r1 - r2)
+        return np.array([t]) if t <= horizon else np.empty(0)
+
+    def first_downward_crossing(self, horizon: float) -> float | None:
+        """First time in (0, horizon] where f goes from positive to zero, located to ~1e-13 s."""
+        scale = horizon * _START_GUARD
+        extrema = self.derivative().free_zeros(horizon)
+        knots = np.unique(np.concatenate([[scale], extrema[extrema > scale], [horizon]]))
+        values = self(knots)
+        for left, right, f_left, f_right in zip(knots[:-1], knots[1:], values[:-1], values[1:]):
+            if f_left > 0.0 and f_right <= 0.0:
+                if f_right == 0.0:
+                    return float(right)
+                return float(brentq(lambda t: float(self(t)), left, right, xtol=1e-15, rtol=4 * np.finfo(float).eps,
+                                    maxiter=200))
+        return None
+
+
+@dataclass(frozen=True)
+class Phase:
+    """One phase of the hybrid response, from ``start`` to ``end`` [s] (``end`` may be inf)."""
+
+    kind: str
+    start: float
+    end: float
+    speed: float          # omega at the start [rad/s]
+    pressure: float       # P_B at the start [Pa]
+    system: SlideSystem = field(repr=False)
+
+    def evaluate(self, times: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """omega [rad/s] and P_B [Pa] at absolute ``times`` inside the phase."""
+        tau = np.asarray(times, dtype=float) - self.start
+        s = self.system
+        if self.kind == SLIDE:
+            speed, pressure = _slide_signals(s, self.speed, self.pressure)
+            omega = speed(tau)
+            return omega, s.pressure_for(omega, speed.derivative()(tau))
+        if self.kind == STICK:
+            return np.zeros_like(tau), _stick_pressure(s, self.pressure, tau)
+        return _clamp_speed(s, self.speed, tau), np.zeros_like(tau)
+
+
+def _slide_signals(s: SlideSystem, speed: float, pressure: float) -> tuple[_Signal, _Signal]:
+    """omega(t) and P_B(t) of a slide from ``(speed, pressure)`` as closed-form signals."""
+    wn, zeta, w0 = s.natural_frequency, s.damping_ratio, s.steady_speed
+    v0 = s.acceleration(speed, pressure)
+    omega = _Signal(w0, speed - w0, v0, wn, zeta)
+    # P_B = c0 + c_w omega + c_a omega' (Eq. 12 solved): also a free response plus a constant
+    c_w = float(s.pressure_for(1.0, 0.0) - s.pressure_for(0.0, 0.0))
+    c_a = float(s.pressure_for(0.0, 1.0) - s.pressure_for(0.0, 0.0))
+    c0 = float(s.pressure_for(0.0, 0.0))
+    accel = omega.derivative()
+    p = _Signal(c0 + c_w * w0, c_w * omega.y0 + c_a * accel.y0, c_w * omega.y1 + c_a * accel.y1, wn, zeta)
+    return omega, p
+
+
+def _stick_time_constants(s: SlideSystem) -> tuple[float, float]:
+    """(leak rate 1/tau [1/s], pressure drift at P_B = 0 [Pa/s]) of the stick phase."""
+    beta_V0 = s.compressibility * s.fluid_volume
+    leak = s.leakage_coefficient * s.b / (TWO_PI * s.viscosity * beta_V0)
+    return leak, s.load_flow / beta_V0
+
+
+def _stick_pressure(s: SlideSystem, start: float, tau: FloatArray) -> FloatArray:
+    """P_B(t) while stuck: beta V0 P_B' = -C_s b P_B/(2 pi mu) - Q_B (exponential, or linear
+    without leakage), written with expm1 so that it stays exact as C_s -> 0."""
+    leak, drift = _stick_time_constants(s)
+    if leak == 0.0:
+        return start - drift * tau
+    return start + (start + drift / leak) * np.expm1(-leak * tau)
+
+
+def _stick_duration(s: SlideSystem, stop_pressure: float, restart_pressure: float) -> float:
+    """Time for P_B to fall from the stop pressure to the restart pressure (inf if never)."""
+    leak, drift = _stick_time_constants(s)
+    drop = stop_pressure - restart_pressure
+    if drop <= 0.0:
+        return 0.0
+    if leak == 0.0:
+        return drop / drift if drift > 0 else math.inf
+    floor_gap = restart_pressure + drift / leak   # restart pressure above the asymptote P_inf
+    if floor_gap <= 0.0:
+        return math.inf
+    return math.log1p(drop / floor_gap) / leak
+
+
+def _clamp_speed(s: SlideSystem, start: float, tau: FloatArray) -> FloatArray:
+    """omega(t) while P_B is held at 0: J omega' = K - D omega."""
+    K = s.a * s.supply_pressure * (1.0 - s.mechanical_loss) / TWO_PI
+    D = s.viscous_loss * s.viscosity * (s.a + s.b) / TWO_PI
+    J = s.rotor_inertia
+    if D == 0.0:
+        return start + K / J * tau
+    return start + (K / D - start) * -np.expm1(-D / J * tau)
+
+
+def _clamp_duration(s: SlideSystem, start: float) -> float:
+    """Time for the rotor's delivery omega b/2pi to reach the demand Q_B while clamped."""
+    target = TWO_PI * s.load_flow / s.b
+    if start >= target:
+        return 0.0
+    K = s.a * s.supply_pressure * (1.0 - s.mechanical_loss) / TWO_PI
+    D = s.viscous_loss * s.viscosity * (s.a + s.b) / TWO_PI
+    J = s.rotor_inertia
+    if D == 0.0:
+        return (target - start) * J / K
+    final = K / D
+    if target >= final:
+        return math.inf
+    return -J / D * math.log1p(-(target - start) / (final - start))
+
+
+@dataclass
+class Simulation:
+    """The phases of a stick-slip response over ``[0, duration]``."""
+
+    system: SlideSystem
+    duration: float
+    cavitation: str
+    phases: list[Phase]
+    warnings: list[str]
+
+    def trace(self, times: FloatArray) -> tuple[FloatArray, FloatArray, NDArray[np.object_]]:
+        """omega [rad/s], P_B [Pa] and the phase kind at ``times`` in ``[0, duration]``."""
+        times = np.asarray(times, dtype=float)
+        omega = np.empty_like(times)
+        pressure = np.empty_like(times)
+        state = np.empty(times.shape, dtype=object)
+        starts = np.array([p.start for p in self.phases])
+        index = np.clip(np.searchsorted(starts, times, side="right") - 1, 0, len(self.phases) - 1)
+        for k in np.unique(index):
+            chosen = index == k
+            omega[chosen], pressure[chosen] = self.phases[k].evaluate(times[chosen])
+            state[chosen] = self.phases[k].kind
+        return omega, pressure, state
+
+    @property
+    def stop_times(self) -> list[float]:
+        return [p.start for p in self.phases if p.kind == STICK]
+
+    @property
+    def restart_times(self) -> list[float]:
+        return [p.end for p in self.phases if p.kind == STICK and math.isfinite(p.end) and p.end <= self.duration]
+
+
+def simulate_stick_slip(system: SlideSystem, duration: float, cavitation: str = "clamp") -> Simulation:
+    """The hybrid response from the start state (breakaway at t = 0) over ``[0, duration]`` [s].
+
+    ``cavitation``: ``"clamp"`` holds P_B at 0 where the linear model would go below it;
+    ``"ignore"`` keeps the paper's linear model as written (P_B may go negative).
+    """
+    if cavitation not in ("clamp", "ignore"):
+        raise ValueError("cavitation is 'clamp' or 'ignore'")
+    if not system.breaks_away:
+        raise ValueError("the rotor never breaks away at this operating point")
+    restart = system.start_pressure
+    phases: list[Phase] = []
+    warnings: list[str] = []
+    t, kind, speed, pressure = 0.0, SLIDE, 0.0, restart
+    wn = system.natural_frequency
+    for _ in range(_MAX_PHASES):
+        if t >= duration:
+            break
+        remaining = duration - t
+        if kind == SLIDE:
+            omega, p = _slide_signals(system, speed, pressure)
+            # look ahead at least a few periods, so a crossing is never past the horizon
+            horizon = max(remaining, 20.0 * TWO_PI / wn) if wn > 0 else remaining
+            stop = omega.first_downward_crossing(horizon)
+            cavitate = p.first_downward_crossing(horizon) if cavitation == "clamp" else None
+            if pressure <= 0.0 and cavitation == "clamp" and p.derivative()(0.0) < 0:
+                cavitate = 0.0
+            events = [(time, name) for time, name in ((stop, STICK), (cavitate, CLAMP)) if time is not None]
+            if not events:
+                phases.append(Phase(SLIDE, t, math.inf, speed, pressure, system))
+                break
+            elapsed, following = min(events)
+            phases.append(Phase(SLIDE, t, t + elapsed, speed, pressure, system))
+            end_speed = 0.0 if following == STICK else float(omega(elapsed))
+            end_pressure = float(p(elapsed)) if following == STICK else 0.0
+            t, kind, speed, pressure = t + elapsed, following, end_speed, end_pressure
+            if following == STICK:
+                driving = (system.a * system.supply_pressure - system.b * pressure) / TWO_PI
+                if driving < -system.static_friction_torque:
+                    warnings.append(f"at t = {t:.6g} s the load would drive the rotor backwards "
+                                    f"(torque {driving:.4g} N*m); the model holds it at rest")
+        elif kind == STICK:
+            elapsed = _stick_duration(system, pressure, restart)
+            phases.append(Phase(STICK, t, t + elapsed, 0.0, pressure, system))
+            t, kind, speed, pressure = t + elapsed, SLIDE, 0.0, restart
+        else:
+            elapsed = _clamp_duration(system, speed)
+            phases.append(Phase(CLAMP, t, t + elapsed, speed, 0.0, system))
+            if not math.isfinite(elapsed):
+                warnings.append("the rotor cannot reach the demanded flow: the load pressure stays at 0")
+            # the clamp ends when the rotor delivers the demand: omega b/2pi = Q_B, P_B = 0
+            t, kind, speed, pressure = t + elapsed, SLIDE, TWO_PI * system.load_flow / system.b, 0.0
+    else:
+        warnings.append(f"stopped after {_MAX_PHASES} phases")
+    return Simulation(system, duration, cavitation, phases, warnings)
