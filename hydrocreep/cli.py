@@ -406,6 +406,93 @@ def critical_line(
         plot_critical_line(dense, creep_threshold(dense), plot, title, marked)
 
 
+class SimulationModel(str, enum.Enum):
+    stick_slip = "stick-slip"
+    linear = "linear"
+    piston = "piston"
+
+
+class Cavitation(str, enum.Enum):
+    clamp = "clamp"
+    ignore = "ignore"
+
+
+class SummaryFormat(str, enum.Enum):
+    text = "text"
+    json = "json"
+
+
+@app.command()
+def simulate(
+    spec: Annotated[Path, typer.Argument(help="The design spec.", show_default=False)],
+    point: Annotated[Optional[str], typer.Option(help="Operating point (default: the first).")] = None,
+    duration: Annotated[Optional[str], typer.Option(help="Simulated time with its unit, e.g. '0.5 s' (default: the spec's).")] = None,
+    model: Annotated[SimulationModel, typer.Option(help="stick-slip (hybrid, static friction), linear (the closed form) or piston (discrete pistons).")] = SimulationModel.stick_slip,
+    cavitation: Annotated[Cavitation, typer.Option(help="clamp: P_B cannot fall below 0; ignore: the paper's linear model as written.")] = Cavitation.clamp,
+    output_format: Annotated[SummaryFormat, typer.Option("--format", "-f", help="text or json (SI).")] = SummaryFormat.text,
+    trace: Annotated[bool, typer.Option("--trace", help="Include the time trace in the JSON output.")] = False,
+    samples: Annotated[Optional[int], typer.Option(min=2, max=10_000_000, help="Samples in the trace (default: 400 per period).")] = None,
+    csv_file: Annotated[Optional[Path], typer.Option("--csv", help="Write the trace (t, omega, P_B, state) as CSV, SI.")] = None,
+    plot: Annotated[Optional[Path], typer.Option(help="Plot speed [rpm] and load pressure against time (.png, .svg, .pdf).")] = None,
+) -> None:
+    """Time response after breakaway: the start-up curve, and creep as it happens."""
+    import json
+
+    from hydrocreep.simulation import run_simulation
+    from hydrocreep.spec.units import DIMENSIONS, UnitError, parse_quantity
+
+    _check_plot_support(plot)
+    loaded = _load_or_exit(spec)
+    seconds = None
+    if duration is not None:
+        try:
+            seconds = parse_quantity(duration, DIMENSIONS["time"])
+        except UnitError as error:
+            typer.echo(f"--duration: {error}", err=True)
+            raise typer.Exit(2) from None
+        if seconds <= 0:
+            typer.echo("--duration must be positive", err=True)
+            raise typer.Exit(2)
+    numerical = model is SimulationModel.piston or loaded.spec.simulation.friction.model != "coulomb" or (
+        loaded.spec.simulation.load.model != "flow")
+    try:
+        if numerical and output_format is SummaryFormat.text and sys.stderr.isatty():
+            from rich.progress import Progress
+
+            with Progress(transient=True) as bar:
+                task = bar.add_task("simulating", total=1.0)
+                result = run_simulation(loaded.spec, point, model.value, cavitation.value, seconds, samples,
+                                        progress=lambda done: bar.update(task, completed=done))
+        else:
+            result = run_simulation(loaded.spec, point, model.value, cavitation.value, seconds, samples)
+    except ValueError as error:
+        typer.echo(f"simulate: {error}", err=True)
+        raise typer.Exit(2) from None
+    summary = result.summary
+    if csv_file is not None:
+        lines = ["t,omega,P_B,state"] + [f"{t!r},{w!r},{p!r},{k}" for t, w, p, k in
+                                         zip(result.time, result.speed, result.pressure, result.state)]
+        _write(csv_file, "\n".join(lines) + "\n")
+    if output_format is SummaryFormat.json:
+        document: dict[str, Any] = {"design": loaded.spec.name, "point": point or loaded.spec.operating_points[0].name,
+                                    "summary": summary.as_dict()}
+        if trace:
+            document["trace"] = {"t": result.time.tolist(), "omega": result.speed.tolist(),
+                                 "P_B": result.pressure.tolist(), "state": result.state.tolist()}
+        sys.stdout.write(json.dumps(document, indent=2, allow_nan=False) + "\n")
+    else:
+        from hydrocreep.report.simulation import summary_table
+
+        out = _console(False, ColorMode.auto)
+        out.print(summary_table(summary, loaded.spec.name, point or loaded.spec.operating_points[0].name))
+        for warning in summary.warnings:
+            out.print(f"note: {warning}", soft_wrap=True)
+    if plot is not None:
+        from hydrocreep.plots import plot_simulation
+
+        plot_simulation(result, f"{loaded.spec.name}, point {point or loaded.spec.operating_points[0].name!r}", plot)
+
+
 @app.command()
 def schema() -> None:
     """Print the JSON Schema of the spec format (for editors and validators)."""

@@ -21,7 +21,8 @@ if TYPE_CHECKING:
     from hydrocreep.rating import Rating
     from hydrocreep.sweep import Sweep
 
-__all__ = ["PlotUnavailable", "require_matplotlib", "plot_critical_line", "plot_sweep", "plot_creep_map", "plot_rating"]
+__all__ = ["PlotUnavailable", "require_matplotlib", "plot_critical_line", "plot_sweep", "plot_creep_map",
+           "plot_rating", "plot_simulation"]
 
 SUFFIXES = (".png", ".svg", ".pdf")
 INSTALL_HINT = "pip install 'hydrocreep[plot]'"
@@ -141,6 +142,31 @@ def plot_creep_map(sweep: Sweep, path: Path, title: str) -> None:
     axes.set_xlabel(first.label())
     axes.set_ylabel(second.label())
     axes.set_title(title)
+    _save(figure, path)
+
+
+def plot_simulation(run: Any, title: str, path: Path) -> None:
+    """Speed [rpm] and load pressure [MPa] against time, stops marked."""
+    from hydrocreep.report.display import rpm
+
+    plt = _pyplot()
+    figure, (top, bottom) = plt.subplots(2, 1, figsize=(7, 5.5), sharex=True)
+    t_ms = run.time * 1000.0
+    top.plot(t_ms, rpm(run.speed), color="tab:blue")
+    top.axhline(rpm(run.summary.steady_speed), color="gray", linestyle=":", label="steady speed ω₀")
+    stuck = run.state == "stick"
+    if stuck.any():
+        top.fill_between(t_ms, 0, 1, where=stuck, transform=top.get_xaxis_transform(), color="tab:red", alpha=0.15,
+                         label="stuck")
+    top.set_ylabel("speed [rpm]")
+    top.set_title(f"{title}: {run.summary.model}, {run.summary.verdict}")
+    top.grid(True, alpha=0.3)
+    top.legend(fontsize=8, loc="lower right")
+    bottom.plot(t_ms, run.pressure / 1e6, color="tab:orange")
+    bottom.axhline(0.0, color="black", linewidth=0.8)
+    bottom.set_xlabel("time since breakaway [ms]")
+    bottom.set_ylabel("load pressure P_B [MPa]")
+    bottom.grid(True, alpha=0.3)
     _save(figure, path)
 
 

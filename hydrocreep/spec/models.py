@@ -7,7 +7,7 @@ values (wrap angles against the circle, swash angle against port T) are in
 """
 
 import math
-from typing import Annotated, Any
+from typing import Annotated, Any, Literal
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, StrictInt, StrictStr, TypeAdapter, model_validator
@@ -125,6 +125,49 @@ class RatingSpec(_SpecModel):
     swash_angle: quantity_range("angle", "delta range of the rating", maximum=_HALF_TURN)  # type: ignore[valid-type]
 
 
+class FrictionSpec(_SpecModel):
+    """Sliding friction for ``hydrocreep simulate``: ``coulomb`` (the paper's Eq. 4 + 5) or
+    ``stribeck`` (T_s at rest falling to the Coulomb level over ``stribeck_speed``)."""
+
+    model: Literal["coulomb", "stribeck"] = "coulomb"
+    stribeck_speed: quantity("angular speed", "speed over which the friction falls from T_s") | None = None  # type: ignore[valid-type]
+    exponent: number("shape exponent of the Stribeck curve", exclusive_minimum=True) = 2.0  # type: ignore[valid-type]
+
+    @model_validator(mode="after")
+    def _speed_for_stribeck(self) -> "FrictionSpec":
+        if self.model == "stribeck" and self.stribeck_speed is None:
+            raise ValueError("a stribeck friction needs 'stribeck_speed' (such as '20 rpm')")
+        return self
+
+
+class LoadSpec(_SpecModel):
+    """The load at port B for ``hydrocreep simulate``: the operating point's ``flow`` demand, or
+    a ``throttle`` valve Q_B = K sqrt(P_B) sized by one rated (flow, pressure) pair."""
+
+    model: Literal["flow", "throttle"] = "flow"
+    rated_flow: quantity("volume flow", "throttle: flow at the rated pressure") | None = None  # type: ignore[valid-type]
+    rated_pressure: quantity("pressure", "throttle: pressure drop at the rated flow") | None = None  # type: ignore[valid-type]
+
+    @model_validator(mode="after")
+    def _pair_for_throttle(self) -> "LoadSpec":
+        if self.model == "throttle" and (self.rated_flow is None or self.rated_pressure is None):
+            raise ValueError("a throttle load needs 'rated_flow' and 'rated_pressure'")
+        return self
+
+    @property
+    def throttle_coefficient(self) -> float:
+        """K = Q_rated / sqrt(P_rated), [m^3/s/Pa^0.5]."""
+        return self.rated_flow / math.sqrt(self.rated_pressure)  # type: ignore[operator, arg-type]
+
+
+class SimulationSpec(_SpecModel):
+    """Options of ``hydrocreep simulate`` (the command line overrides the duration)."""
+
+    duration: quantity("time", "simulated time after breakaway") = 0.5  # type: ignore[valid-type]
+    friction: FrictionSpec = FrictionSpec()
+    load: LoadSpec = LoadSpec()
+
+
 class DesignSpec(_SpecModel):
     """A hydraulic transformer design and the operating points to judge it at.
 
@@ -140,6 +183,7 @@ class DesignSpec(_SpecModel):
     operating_points: Annotated[list[OperatingPointSpec], Field(min_length=1)]
     gate: GateSpec = GateSpec()
     rating: RatingSpec | None = None
+    simulation: SimulationSpec = SimulationSpec()
 
     def transformer_design(self) -> Transformer:
         """The machine in SI, as the solver takes it."""

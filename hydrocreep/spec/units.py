@@ -91,6 +91,8 @@ DIMENSIONS: dict[str, Dimension] = {
         Dimension("moment of inertia", "[mass]*[length]**2", "kg*m^2", "0.01 kg*m^2"),
         Dimension("torque", "[mass]*[length]**2/[time]**2", "N*m", "30.1 N*m"),
         Dimension("dynamic viscosity", "[mass]/[length]/[time]", "Pa*s", "40 mPa*s"),
+        Dimension("time", "[time]", "s", "0.5 s"),
+        Dimension("angular speed", "1/[time]", "rad/s", "20 rpm"),
     )
 }
 

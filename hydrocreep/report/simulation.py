@@ -1,0 +1,47 @@
+"""The summary table of a simulation."""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+from hydrocreep.report.display import megapascal, rpm, significant
+from hydrocreep.simulation import SimulationSummary
+
+__all__ = ["summary_table"]
+
+
+def summary_table(summary: SimulationSummary, design: str, point: str) -> Any:
+    from rich.table import Table
+    from rich.text import Text
+
+    def seconds(value: float) -> str:
+        return "–" if not math.isfinite(value) else f"{significant(value * 1000)} ms"
+
+    from rich.console import Group
+
+    title = Text(f"{design}, point {point!r}: {summary.model} model, cavitation {summary.cavitation}, "
+                 f"{significant(summary.duration)} s after breakaway", style="bold")
+    table = Table(show_header=False)
+    table.add_column(style="bold")
+    table.add_column(justify="right")
+    style = "bold red" if summary.verdict == "creeps" else "green" if summary.verdict == "stable" else "magenta"
+    rows = [
+        ("verdict", Text(summary.verdict, style=style)),
+        ("judge (closed form)", f"{summary.judge_verdict} ({'agrees' if summary.agrees_with_judge else 'differs'})"),
+        ("steady speed", f"{significant(rpm(summary.steady_speed))} rpm"),
+        ("peak speed", f"{significant(rpm(summary.peak_speed))} rpm"),
+        ("overshoot", "–" if not math.isfinite(summary.overshoot) else f"{significant(summary.overshoot)} %"),
+        ("peak time", seconds(summary.peak_time)),
+        ("settling time (2%)", seconds(summary.settling_time)),
+        ("stops", str(summary.stops)),
+        ("creep period", seconds(summary.creep_period)),
+        ("stick fraction", significant(summary.stick_fraction)),
+        ("mean speed", f"{significant(rpm(summary.mean_speed))} rpm"),
+        ("load-pressure swing", f"{significant(megapascal(summary.pressure_swing))} MPa"),
+        ("lowest load pressure", f"{significant(megapascal(summary.min_load_pressure))} MPa"),
+        ("time with P_B clamped at 0", seconds(summary.clamped_time)),
+    ]
+    for name, value in rows:
+        table.add_row(name, value)
+    return Group(title, table)

@@ -1,0 +1,238 @@
+"""``hydrocreep simulate``: the time response of an operating point and what it shows.
+
+Three models (``model``):
+
+- ``linear``: the closed-form speed of Eq. 18 from the start state (the paper's theory curve,
+  corrected Eq. 20-22), valid until the first stop; past it the curve is the linear model's
+  continuation, with negative speeds;
+- ``stick-slip``: the hybrid system with static friction (:mod:`hydrocreep.stick_slip`, exact),
+  or integrated numerically (:mod:`hydrocreep.hybrid`) with a Stribeck friction or a throttle;
+- ``piston``: the stick-slip model with the N pistons resolved (:mod:`hydrocreep.hybrid`).
+
+The summary follows python-control's ``step_info`` conventions where they apply: overshoot in
+percent of the steady speed, settling time to a 2% band; quantities that do not apply are NaN
+(null in JSON).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from hydrocreep import dynamics
+from hydrocreep.assessment import assess
+from hydrocreep.design import OperatingConditions
+from hydrocreep.hybrid import Friction, Load, PistonLayout, simulate_numerically
+from hydrocreep.spec.models import DesignSpec
+from hydrocreep.stick_slip import CLAMP, SLIDE, STICK, SlideSystem, _Signal, simulate_stick_slip
+
+__all__ = ["MODELS", "SimulationSummary", "SimulationRun", "run_simulation", "step_metrics"]
+
+FloatArray = NDArray[np.float64]
+MODELS = ("stick-slip", "linear", "piston")
+TWO_PI = 2.0 * math.pi
+
+# Samples per damped period in the trace (and for the metrics of numerical runs).
+_SAMPLES_PER_PERIOD = 400
+_SETTLING_BAND = 0.02
+
+
+@dataclass
+class SimulationSummary:
+    """What the response shows, SI units; NaN where a quantity does not apply."""
+
+    model: str
+    cavitation: str
+    duration: float
+    steady_speed: float
+    peak_speed: float
+    overshoot: float           # percent of the steady speed
+    peak_time: float
+    settling_time: float       # last exit from the 2% band; NaN if it creeps or has not settled
+    stops: int
+    creep_period: float
+    stick_fraction: float
+    mean_speed: float
+    pressure_swing: float
+    min_load_pressure: float
+    clamped_time: float
+    verdict: str               # creeps, stable, no-breakaway
+    judge_verdict: str
+    agrees_with_judge: bool
+    warnings: list[str] = field(default_factory=list)
+
+    def as_dict(self) -> dict[str, object]:
+        def clean(value: object) -> object:
+            return None if isinstance(value, float) and not math.isfinite(value) else value
+
+        return {name: clean(getattr(self, name)) for name in self.__dataclass_fields__}
+
+
+@dataclass
+class SimulationRun:
+    summary: SimulationSummary
+    time: FloatArray
+    speed: FloatArray
+    pressure: FloatArray
+    state: NDArray[np.object_]
+
+
+def step_metrics(time: FloatArray, speed: FloatArray, steady: float) -> tuple[float, float, float, float]:
+    """(peak speed, overshoot [%], peak time, 2% settling time) of a sampled response."""
+    index = int(np.argmax(speed))
+    peak = float(speed[index])
+    outside = np.nonzero(np.abs(speed - steady) > _SETTLING_BAND * abs(steady))[0]
+    if outside.size == 0:
+        settling = 0.0
+    elif outside[-1] == speed.size - 1:
+        settling = math.nan
+    else:
+        settling = float(time[outside[-1] + 1])
+    return peak, 100.0 * (peak - steady) / steady, float(time[index]), settling
+
+
+def _exact_linear_metrics(system: SlideSystem) -> tuple[float, float, float, float]:
+    """Peak, overshoot, peak time and settling time of the closed form, from its analytic
+    extremum times (the settling time is refined by root finding on the envelope)."""
+    from scipy.optimize import brentq
+
+    wn, zeta, w0 = system.natural_frequency, system.damping_ratio, system.steady_speed
+    omega = _Signal(w0, -w0, system.impulse_torque / system.rotor_inertia, wn, zeta)
+    horizon = 200.0 / (zeta * wn) if zeta > 0 else 1e3 / wn
+    extrema = omega.derivative().free_zeros(horizon)
+    if extrema.size == 0 or float(omega(extrema[0])) <= w0:
+        peak_time, peak = math.nan, w0
+    else:
+        peak_time, peak = float(extrema[0]), float(omega(extrema[0]))
+    band = _SETTLING_BAND * w0
+    deviation = _Signal(0.0, omega.y0, omega.y1, wn, zeta)
+    knots = np.concatenate([[0.0], extrema, [horizon]])
+    values = np.abs(deviation(knots))
+    beyond = np.nonzero(values > band)[0]
+    last = int(beyond[-1]) if beyond.size else 0
+    if last + 1 < knots.size and np.abs(deviation(knots[last + 1])) <= band:
+        settling = brentq(lambda t: abs(float(deviation(t))) - band, knots[last], knots[last + 1], xtol=1e-14)
+    else:
+        settling = math.nan
+    return peak, 100.0 * (peak - w0) / w0, peak_time, float(settling)
+
+
+def run_simulation(
+    spec: DesignSpec, point: str | None = None, model: str = "stick-slip", cavitation: str = "clamp",
+    duration: float | None = None, samples: int | None = None, progress: object | None = None,
+) -> SimulationRun:
+    """Simulate the operating point ``point`` (default: the first) of a spec."""
+    if model not in MODELS:
+        raise ValueError(f"model is one of {', '.join(MODELS)}")
+    names = [p.name for p in spec.operating_points]
+    if point is not None and point not in names:
+        raise ValueError(f"no operating point {point!r}; the spec has {', '.join(map(repr, names))}")
+    chosen = spec.operating_points[names.index(point) if point else 0]
+    transformer, fluid = spec.transformer_design(), spec.fluid_properties()
+    conditions = OperatingConditions(chosen.swash_angle, chosen.supply_pressure, chosen.load_flow)
+    judged = assess(transformer, fluid, conditions)
+    options = spec.simulation
+    duration = float(options.duration if duration is None else duration)
+    system = SlideSystem.from_design(transformer, fluid, conditions)
+    wn, zeta, w0 = system.natural_frequency, system.damping_ratio, system.steady_speed
+    period = TWO_PI / (wn * math.sqrt(max(1 - zeta * zeta, 1e-12))) if wn > 0 else duration
+    count = samples or int(min(max(2_001, duration / period * _SAMPLES_PER_PERIOD), 2_000_001))
+    times = np.linspace(0.0, duration, count)
+    warnings: list[str] = []
+    judge_verdict = judged.verdict().value
+
+    if not system.breaks_away:
+        summary = SimulationSummary(model, cavitation, duration, w0, 0.0, math.nan, math.nan, math.nan, 0,
+                                    math.nan, 1.0, 0.0, 0.0, system.start_pressure, 0.0, "no-breakaway",
+                                    judge_verdict, judge_verdict == "no-breakaway",
+                                    ["the supply cannot overcome the static friction: the rotor never starts"])
+        zeros = np.zeros_like(times)
+        return SimulationRun(summary, times, zeros, np.full_like(times, system.start_pressure),
+                             np.full(times.shape, STICK, dtype=object))
+
+    friction = Friction(options.friction.model, options.friction.stribeck_speed or 1.0, options.friction.exponent)
+    load = Load(options.load.model, options.load.throttle_coefficient if options.load.model == "throttle" else 0.0)
+    numerical = model == "piston" or friction.model != "coulomb" or load.model != "flow"
+    clamped = 0.0
+    exact_metrics = None
+    if model == "linear":
+        if numerical:
+            warnings.append("the linear model ignores the spec's friction and load options")
+        speed = dynamics.sliding_speed(times, wn, zeta, w0, system.impulse_torque / system.rotor_inertia)
+        pressure = system.pressure_for(speed, dynamics.sliding_acceleration(
+            times, wn, zeta, w0, system.impulse_torque / system.rotor_inertia))
+        state = np.where(speed > 0, SLIDE, "reversed").astype(object)
+        crossing = _Signal(w0, -w0, system.impulse_torque / system.rotor_inertia, wn, zeta).first_downward_crossing(
+            max(duration, 1e-12))
+        stop_times = [crossing] if crossing is not None else []
+        restart_times: list[float] = []
+        exact_metrics = _exact_linear_metrics(system)
+        if stop_times:
+            warnings.append(f"the speed reaches zero at t = {stop_times[0]:.6g} s; the linear model is not valid "
+                            "past it (use the stick-slip model)")
+    elif not numerical:
+        simulation = simulate_stick_slip(system, duration, cavitation)
+        speed, pressure, state = simulation.trace(times)
+        stick_phases = [p for p in simulation.phases if p.kind == STICK and p.end <= duration]
+        stop_times, restart_times = simulation.stop_times, simulation.restart_times
+        warnings += simulation.warnings
+        clamped = sum(min(p.end, duration) - p.start for p in simulation.phases if p.kind == CLAMP)
+        if not stop_times and not any(p.kind == CLAMP for p in simulation.phases):
+            exact_metrics = _exact_linear_metrics(system)
+    else:
+        layout = None
+        if model == "piston":
+            t = spec.transformer
+            layout = PistonLayout(t.pistons, math.pi * t.piston_diameter**2 / 4, t.pitch_radius * math.tan(t.swash_inclination),
+                                  t.port_wrap_angles.A, t.port_wrap_angles.B, t.port_wrap_angles.T, chosen.swash_angle)
+        result = simulate_numerically(system, duration, layout=layout, friction=friction, load=load,
+                                      cavitation=cavitation, progress=progress)
+        order = np.argsort(result.time, kind="stable")
+        speed = np.interp(times, result.time[order], result.speed[order])
+        pressure = np.interp(times, result.time[order], result.pressure[order])
+        state = result.state[order][np.clip(np.searchsorted(result.time[order], times), 0, result.time.size - 1)]
+        stop_times, restart_times, clamped = result.stop_times, result.restart_times, result.clamped_time
+
+    stops = len([t for t in stop_times if t <= duration])
+    steady = w0 if load.model == "flow" or model == "linear" else float(np.mean(speed[-max(count // 20, 1):]))
+    if exact_metrics is not None:
+        peak, overshoot, peak_time, settling = exact_metrics
+        if not (settling <= duration):
+            settling = math.nan
+    else:
+        # a creeping run repeats its first cycle: take the peak from the first slide
+        first = times <= stop_times[0] if stops else np.ones(times.shape, dtype=bool)
+        peak, overshoot, peak_time, settling = step_metrics(times[first], speed[first], steady)
+    if stops:
+        settling = math.nan
+    if restart_times:
+        # every cycle starts in the start state (the first at t = 0): the period is exact
+        period_value = float(np.mean(np.diff([0.0, *restart_times])))
+        in_cycle = times <= period_value
+        if model == "stick-slip" and not numerical:
+            stick_time = (stick_phases[0].end - stick_phases[0].start) / period_value
+        else:
+            stick_time = float(np.mean(state[in_cycle] == STICK))
+        mean_speed = float(np.trapezoid(speed[in_cycle], times[in_cycle]) / period_value)
+        swing = float(np.ptp(pressure[in_cycle]))
+    else:
+        period_value, stick_time = math.nan, float(np.mean(state == STICK))
+        mean_speed = float(np.trapezoid(speed, times) / duration)
+        swing = float(np.ptp(pressure))
+    verdict = "creeps" if stops else "stable"
+    if cavitation == "clamp" and clamped > 0 and model != "linear":
+        if judge_verdict == "creeps" and verdict == "stable":
+            warnings.append("with the load pressure clamped at 0 (cavitation) the rotor does not creep, "
+                            "although the paper's linear model (the judge) says it does; "
+                            "--cavitation ignore reproduces the judge")
+    summary = SimulationSummary(
+        model=model, cavitation=cavitation, duration=duration, steady_speed=steady, peak_speed=peak,
+        overshoot=overshoot, peak_time=peak_time, settling_time=settling, stops=stops, creep_period=period_value,
+        stick_fraction=stick_time, mean_speed=mean_speed, pressure_swing=swing,
+        min_load_pressure=float(np.min(pressure)), clamped_time=clamped, verdict=verdict,
+        judge_verdict=judge_verdict, agrees_with_judge=verdict == judge_verdict, warnings=warnings,
+    )
+    return SimulationRun(summary, times, speed, pressure, state)
