@@ -73,6 +73,9 @@ class CreepAssessment:
         NaN for zeta >= 1 (no trough)
     lowest_stable_speed : omega_L (Eq. 35), [rad/s]; 0 for zeta >= 1
     lowest_stable_flow : Q_BL (Eq. 36 corrected), [m^3/s]; negative when any flow is stable
+    startup_min_load_pressure : lowest load pressure of the closed-form start-up (first
+        extremum of P_B(t) after breakaway), [Pa]; negative where the linear model of Eq. 10
+        needs the oil to carry tension (cavitation: see ``hydrocreep simulate``)
     verdict_code : index into :data:`VERDICTS`
     """
 
@@ -91,6 +94,7 @@ class CreepAssessment:
     trough_ratio: FloatArray
     lowest_stable_speed: FloatArray
     lowest_stable_flow: FloatArray
+    startup_min_load_pressure: FloatArray
     verdict_code: NDArray[np.int8]
 
     @property
@@ -117,6 +121,24 @@ class CreepAssessment:
 def _expanded(values: FloatArray, shape: tuple[int, ...]) -> FloatArray:
     values = np.asarray(values, dtype=float)
     return values if values.shape == shape else np.array(np.broadcast_to(values, shape))
+
+
+def _startup_min_load_pressure(
+    a: FloatArray, b: FloatArray, P_A: FloatArray, Q_B: object, J: FloatArray, beta: object, V0: object,
+    mu: object, C_f: object, C_d: object, C_s: object, impulse: FloatArray, omega_n: FloatArray, zeta: FloatArray,
+    P_B_steady: FloatArray,
+) -> FloatArray:
+    """Lowest P_B of the closed-form start-up: ``P_B - P_B(steady)`` is a free response of
+    Eq. 18 (P_B is affine in omega and omega', Eq. 12), starting from the start pressure and
+    falling (the resting rotor delivers nothing while the load draws Q_B)."""
+    start = dynamics.load_pressure_from_motion(a, b, P_A, 0.0, impulse / J, J, mu, C_f, C_d)
+    rate = (-np.asarray(C_s) * b * start / (2 * np.pi * np.asarray(mu)) - np.asarray(Q_B)) / (
+        np.asarray(beta) * np.asarray(V0))
+    t_min = dynamics.first_extremum_time(start - P_B_steady, rate, omega_n, zeta)
+    finite = np.isfinite(t_min)
+    at_extremum = P_B_steady + dynamics.sliding_speed(np.where(finite, t_min, 0.0), omega_n, zeta, 0.0, rate,
+                                                      start - P_B_steady)
+    return np.where(finite, np.minimum(at_extremum, start), np.minimum(start, P_B_steady))
 
 
 def assess(
@@ -209,6 +231,9 @@ def assess(
             np.nan,
         )
         creeps = meaningful & (zeta < 1.0) & (np.log(Z) < log_Z0)
+        P_B_min = np.where(meaningful, _startup_min_load_pressure(
+            a, b, P_A, c.load_flow, J, f.compressibility, t.fluid_volume, f.viscosity, t.mechanical_loss,
+            t.viscous_loss, t.leakage_coefficient, T_s - T_c, omega_n, zeta, P_B_steady), np.nan)
     code[creeps] = _CODE[Verdict.CREEPS]
 
     return CreepAssessment(
@@ -227,5 +252,6 @@ def assess(
         trough_ratio=trough,
         lowest_stable_speed=omega_L,
         lowest_stable_flow=Q_BL,
+        startup_min_load_pressure=_expanded(P_B_min, shape),
         verdict_code=code,
     )

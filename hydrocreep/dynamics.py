@@ -323,3 +323,35 @@ def sliding_rates(
     delivered = omega * b / TWO_PI - _f(leakage_coefficient) * b * P_B / (TWO_PI * mu)
     pressure_rate = (delivered - _f(load_flow)) / (_f(compressibility) * _f(fluid_volume))
     return acceleration, pressure_rate
+
+
+def first_extremum_time(
+    value: ArrayLike, rate: ArrayLike, omega_n: ArrayLike, zeta: ArrayLike
+) -> FloatArray:
+    """Time of the first extremum (t > 0) of a free response of Eq. 18 with ``y(0) = value``,
+    ``y'(0) = rate``, [s]; inf where there is none (an overdamped response may have none).
+
+    The extremum is a zero of ``y'``, itself a free response with ``y'(0) = rate`` and
+    ``y''(0) = -2 zeta omega_n rate - omega_n^2 value``: for zeta < 1 at
+    ``omega_d t = ((atan2(B, A) + pi/2) mod pi)`` with ``A = y'(0)``,
+    ``B = (y''(0) + zeta omega_n y'(0))/omega_d``; for zeta > 1 where the two exponentials of
+    y' balance; at zeta = 1 where ``A + (B omega_d) t`` vanishes.
+    """
+    y0, y1, wn, z = (np.asarray(x, dtype=float) for x in (value, rate, omega_n, zeta))
+    y0, y1, wn, z = np.broadcast_arrays(y0, y1, wn, z)
+    y2 = -2.0 * z * wn * y1 - wn * wn * y0
+    sigma = z * wn
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        root = np.sqrt(np.abs((1.0 - z) * (1.0 + z)))
+        wd = wn * root
+        phase = np.mod(np.arctan2((y2 + sigma * y1) / wd, y1) + np.pi / 2, np.pi)
+        phase = np.where(phase <= 0.0, np.pi, phase)
+        under = phase / wd
+        r1, r2 = -wn / (z + root), -wn * (z + root)
+        c1 = (y2 - r2 * y1) / (r1 - r2)
+        ratio = -(y1 - c1) / c1
+        over = np.where(ratio > 1.0, np.log(ratio) / (r1 - r2), np.inf)
+        slope = y2 + wn * y1
+        critical = np.where(-y1 / slope > 0, -y1 / slope, np.inf)
+    near_critical = np.abs(z * z - 1.0) < 1e-9
+    return np.where(near_critical, critical, np.where(z < 1.0, under, over))

@@ -66,6 +66,19 @@ class JudgeReport:
             return EXIT_INVALID
         return EXIT_FAILED if self.failed_count else EXIT_PASSED
 
+    def warnings(self) -> list[tuple[DesignJudgement, int, str]]:
+        """Points whose closed-form start-up drives the load pressure below zero (cavitation),
+        where the linear model of Eq. 10 is outside its range: (design, point index, message)."""
+        found = []
+        for design in self.designs:
+            lowest = design.assessment.startup_min_load_pressure
+            for index in np.nonzero(lowest < 0.0)[0]:
+                found.append((design, int(index), (
+                    f"the closed-form start-up takes the load pressure down to {lowest[index] / 1e6:.4g} MPa; "
+                    "oil cavitates at 0, so the linear model is outside its range there "
+                    "(hydrocreep simulate shows the response with P_B clamped at 0)")))
+        return found
+
     def verdict_counts(self) -> dict[Verdict, int]:
         counts = {verdict: 0 for verdict in Verdict}
         for design in self.designs:

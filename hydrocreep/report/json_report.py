@@ -32,6 +32,7 @@ POINT_QUANTITIES: dict[str, str] = {
     "displacement_T": "m^3/rev",
     "breakaway_pressure_B": "Pa",
     "coulomb_torque": "N*m",
+    "startup_min_load_pressure": "Pa",
 }
 
 _INPUTS: dict[str, str] = {"swash_angle": "rad", "supply_pressure": "Pa", "load_flow": "m^3/s"}
@@ -80,6 +81,12 @@ def judge_document(report: JudgeReport) -> dict[str, Any]:
         },
         "units": UNITS,
         "points": points,
+        "warnings": [
+            {"file": design.loaded.point_location(index)[0], "line": design.loaded.point_line(index),
+             "design": design.loaded.spec.name, "point": design.loaded.spec.operating_points[index].name,
+             "message": message}
+            for design, index, message in report.warnings()
+        ],
         "errors": [
             {"file": p.file, "line": p.line, "field": p.field, "message": p.message}
             for p in report.problems

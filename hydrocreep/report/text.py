@@ -93,10 +93,16 @@ def render_text(report: JudgeReport, out: Console, err: Console, quiet: bool = F
 
     ``quiet`` shows only the failing points, and nothing but the summary when all passed.
     """
+    notes: dict[int, list[str]] = {}
+    for design, index, message in report.warnings():
+        if not (quiet and design.passed[index]):
+            notes.setdefault(id(design), []).append(f"note: {design.loaded.spec.operating_points[index].name}: {message}")
     for design in report.designs:
         if quiet and design.all_passed:
             continue
         out.print(design_table(design, only_failures=quiet))
+        for note in notes.get(id(design), []):
+            out.print(Text(note, style="dim"), soft_wrap=True)
         out.print()
     out.print(summary_line(report))
     render_problems(report, err)

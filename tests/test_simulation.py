@@ -1,0 +1,260 @@
+"""Time response: the stick-slip engines against the closed form, against each other and
+against the judge; creep period and stick time from model.md section 8; the discrete pistons;
+a peer check of the step metrics with scipy.signal."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+from scipy import signal
+from scipy.optimize import brentq
+from typer.testing import CliRunner
+
+from conftest import CONFIGS, DEG, low_flow_point, prototype_fluid, prototype_transformer
+from hydrocreep import dynamics
+from hydrocreep.assessment import Verdict, assess
+from hydrocreep.cli import app
+from hydrocreep.hybrid import Friction, Load, PistonLayout, piston_displacements, simulate_numerically
+from hydrocreep.simulation import run_simulation
+from hydrocreep.spec.loader import load_spec
+from hydrocreep.stick_slip import SlideSystem, simulate_stick_slip
+
+TWO_PI = 2 * math.pi
+
+
+def system(**changes: object) -> SlideSystem:
+    conditions = {k: changes.pop(k) for k in ("swash_angle", "supply_pressure", "load_flow") if k in changes}
+    return SlideSystem.from_design(prototype_transformer(**changes), prototype_fluid(), low_flow_point(**conditions))
+
+
+def closed_form_speed(s: SlideSystem, t: np.ndarray) -> np.ndarray:
+    return dynamics.sliding_speed(t, s.natural_frequency, s.damping_ratio, s.steady_speed,
+                                  s.impulse_torque / s.rotor_inertia)
+
+
+def first_stop_by_sampling(s: SlideSystem) -> float:
+    """First zero of the closed-form speed, found independently: dense samples, then brentq."""
+    period = TWO_PI / s.natural_frequency
+    t = np.linspace(1e-9, 3 * period, 300_001)
+    w = closed_form_speed(s, t)
+    k = int(np.nonzero((w[:-1] > 0) & (w[1:] <= 0))[0][0])
+    return brentq(lambda x: float(closed_form_speed(s, np.array(x))), t[k], t[k + 1], xtol=1e-15)
+
+
+@pytest.mark.parametrize("engine", ["exact", "numerical"])
+def test_stick_slip_equals_the_closed_form_until_the_first_stop(engine: str) -> None:
+    s = system()
+    t_stop = first_stop_by_sampling(s)
+    times = np.linspace(0, t_stop * (1 - 1e-9), 5001)
+    if engine == "exact":
+        speed, _, _ = simulate_stick_slip(s, 1.2 * t_stop, "ignore").trace(times)
+    else:
+        result = simulate_numerically(s, 0.999 * t_stop, cavitation="ignore", rtol=1e-12)
+        times, speed = result.time, result.speed  # compared at the integrator's own steps
+    reference = closed_form_speed(s, times)
+    # required agreement 1e-8 of the speed scale; DOP853 at rtol 1e-12 reaches ~1e-10
+    assert np.max(np.abs(speed - reference)) <= 1e-8 * np.max(np.abs(reference))
+
+
+def test_exact_and_numerical_engines_agree_through_many_cycles() -> None:
+    s = system()
+    for cavitation in ("ignore", "clamp"):
+        exact = simulate_stick_slip(s, 0.4, cavitation)
+        numerical = simulate_numerically(s, 0.4, cavitation=cavitation)
+        assert np.allclose(exact.stop_times, numerical.stop_times, rtol=0, atol=1e-9)
+        assert np.allclose(exact.restart_times, numerical.restart_times, rtol=0, atol=1e-9)
+        speed, pressure, _ = exact.trace(numerical.time)
+        # integration error over ~6 cycles at rtol 1e-10
+        assert np.max(np.abs(speed - numerical.speed)) < 1e-6 * s.steady_speed
+        assert np.max(np.abs(pressure - numerical.pressure)) < 1e-6 * abs(s.start_pressure)
+
+
+def test_creep_period_and_stick_time_follow_from_section_8() -> None:
+    s = system()
+    # slide: from the start state to the first zero of the closed-form speed
+    t_slide = first_stop_by_sampling(s)
+    acceleration = float(dynamics.sliding_acceleration(t_slide, s.natural_frequency, s.damping_ratio,
+                                                       s.steady_speed, s.impulse_torque / s.rotor_inertia))
+    P_stop = float(s.pressure_for(0.0, acceleration))
+    # stick: beta V0 P_B' = -C_s b P_B/(2 pi mu) - Q_B, from P_stop down to the start pressure
+    tau = TWO_PI * s.viscosity * s.compressibility * s.fluid_volume / (s.leakage_coefficient * s.b)
+    P_inf = -TWO_PI * s.viscosity * s.load_flow / (s.leakage_coefficient * s.b)
+    t_stick = tau * math.log((P_stop - P_inf) / (s.start_pressure - P_inf))
+    spec = load_spec(CONFIGS / "prototype.yaml").spec
+    summary = run_simulation(spec, "low-flow", "stick-slip", "ignore", duration=0.7).summary
+    assert summary.verdict == "creeps" and summary.stops == 10
+    # rel 1e-9: the engine locates switching instants to ~1e-13 s, brentq here to 1e-15 s
+    assert summary.creep_period == pytest.approx(t_slide + t_stick, rel=1e-9)
+    assert summary.stick_fraction == pytest.approx(t_stick / (t_slide + t_stick), rel=1e-9)
+    assert summary.creep_period == pytest.approx(0.0646, abs=5e-4)  # "creeps every ~65 ms"
+
+
+def random_designs(count: int, seed: int = 7):
+    rng = np.random.default_rng(seed)
+    designs = []
+    while len(designs) < count:
+        changes = dict(
+            rotor_inertia=float(np.exp(rng.uniform(math.log(1e-3), math.log(0.3)))),
+            fluid_volume=float(np.exp(rng.uniform(math.log(2e-4), math.log(5e-3)))),
+            leakage_coefficient=float(np.exp(rng.uniform(math.log(1e-9), math.log(2e-7)))),
+            coulomb_friction_torque=float(rng.uniform(0.5, 20)) if rng.random() < 0.5 else None,
+            swash_angle=float(rng.uniform(30, 100)) * DEG,
+            supply_pressure=float(rng.uniform(9e6, 25e6)),
+            load_flow=float(rng.uniform(1, 80)) / 60000,
+        )
+        conditions = {k: changes[k] for k in ("swash_angle", "supply_pressure", "load_flow")}
+        transformer = prototype_transformer(**{k: v for k, v in changes.items() if k not in conditions})
+        judged = assess(transformer, prototype_fluid(), low_flow_point(**conditions))
+        if judged.verdict() in (Verdict.STABLE, Verdict.CREEPS) and float(judged.damping_ratio) < 1:
+            designs.append((changes, judged))
+    return designs
+
+
+def test_simulated_creep_agrees_with_the_judge_on_random_designs() -> None:
+    # Excluded band: |margin - 1| < 1e-6. There the trough of omega lies within ~1e-6 omega_0 of
+    # zero; the judge decides from Z vs Z0 (both to ~1e-12), the simulation from whether the
+    # closed form changes sign, so both are exact well inside the band - it only keeps rounding
+    # from deciding a tangency.
+    checked = 0
+    for changes, judged in random_designs(300):
+        if abs(float(judged.margin) - 1) < 1e-6:
+            continue
+        s = system(**changes)
+        first_trough = 1.2 * TWO_PI / (s.natural_frequency * math.sqrt(1 - s.damping_ratio**2))
+        simulated = simulate_stick_slip(s, first_trough, "ignore")
+        assert bool(simulated.stop_times) == (judged.verdict() is Verdict.CREEPS), changes
+        checked += 1
+    assert checked >= 290
+
+
+def test_numerical_engine_agrees_with_the_judge_near_the_critical_line() -> None:
+    s = system()
+    Q_BL = float(assess(prototype_transformer(), prototype_fluid(), low_flow_point()).lowest_stable_flow)
+    for factor, creeps in [(0.999, True), (1.001, False)]:
+        near = system(load_flow=Q_BL * factor)
+        result = simulate_numerically(near, 1.2 * TWO_PI / near.natural_frequency, cavitation="ignore", rtol=1e-12)
+        assert bool(result.stop_times) is creeps
+    assert s.natural_frequency > 0
+
+
+def layout(N: int, swash: float = 30 * DEG) -> PistonLayout:
+    # the same total piston area as the prototype's 9 pistons, spread over N
+    return PistonLayout(N, math.pi * 0.02**2 / 4 * 9 / N, 0.035 * math.tan(15 * DEG), 120 * DEG, 120 * DEG,
+                        120 * DEG, swash)
+
+
+@pytest.mark.parametrize("N, swash", [(9, 30), (7, 55), (11, 80), (9, 100)])
+def test_piston_displacements_average_to_eq_1(N: int, swash: float) -> None:
+    s = system(swash_angle=swash * DEG)
+    phi = np.linspace(0, TWO_PI, 400_001)[:-1]
+    D_A, D_B = piston_displacements(layout(N, swash * DEG), phi)
+    # the instantaneous displacement jumps as pistons cross port edges; a uniform grid of
+    # 400,000 points misplaces each of the 2N jumps by < half a step: relative error < 1e-5
+    assert D_A.mean() * TWO_PI == pytest.approx(s.a * 9 / 9, rel=1e-5)
+    assert D_B.mean() * TWO_PI == pytest.approx(s.b, rel=1e-5)
+    assert np.ptp(D_A) > 0  # and it does ripple
+
+
+def test_piston_model_converges_to_the_averaged_model() -> None:
+    s = system()
+    exact = simulate_stick_slip(s, 0.05, "ignore")
+    deviations = []
+    for N in (9, 27, 81):
+        result = simulate_numerically(s, 0.05, layout=layout(N), cavitation="ignore")
+        speed, _, _ = exact.trace(result.time)
+        deviations.append(np.max(np.abs(result.speed - speed)) / s.steady_speed)
+    assert deviations[0] > deviations[1] > deviations[2]
+    assert deviations[2] < 0.02
+
+
+def test_step_metrics_agree_with_scipy_signal() -> None:
+    # a better-damped design, so that the response settles within the simulation
+    spec = load_spec(CONFIGS / "prototype.yaml").spec
+    spec = spec.model_copy(update={"transformer": spec.transformer.model_copy(update={
+        "loss_coefficients": spec.transformer.loss_coefficients.model_copy(update={"leakage": 1e-7})})})
+    s = SlideSystem.from_design(spec.transformer_design(), spec.fluid_properties(), low_flow_point())
+    summary = run_simulation(spec, "rated", "linear", duration=3.0).summary
+    assert 0.1 < s.damping_ratio < 0.9
+    rated = SlideSystem.from_design(spec.transformer_design(), spec.fluid_properties(),
+                                    low_flow_point(load_flow=40 / 60000))
+    wn, zeta, w0, s0 = rated.natural_frequency, rated.damping_ratio, rated.steady_speed, rated.impulse_torque / rated.rotor_inertia
+    # omega(s) = (s0 s + wn^2 w0)/(s^2 + 2 zeta wn s + wn^2) x (1/s): a step response
+    t = np.linspace(0, 3.0, 600_001)
+    _, response = signal.step(signal.lti([s0, wn * wn * w0], [1, 2 * zeta * wn, wn * wn]), T=t)
+    peak = int(np.argmax(response))
+    outside = np.nonzero(np.abs(response - w0) > 0.02 * w0)[0]
+    dt = t[1] - t[0]
+    assert summary.peak_speed == pytest.approx(response[peak], rel=1e-6)
+    assert summary.overshoot == pytest.approx(100 * (response[peak] - w0) / w0, rel=1e-5)
+    assert summary.peak_time == pytest.approx(t[peak], abs=dt)
+    assert summary.settling_time == pytest.approx(t[outside[-1] + 1], abs=2 * dt)
+
+
+def test_stribeck_friction_with_a_sharp_curve_behaves_like_coulomb() -> None:
+    s = system(coulomb_friction_torque=None)
+    coulomb = simulate_stick_slip(s, 0.2, "ignore")
+    sharp = simulate_numerically(s, 0.2, friction=Friction("stribeck", 1e-3, 2.0), cavitation="ignore")
+    # the friction falls to the Coulomb level within ~1e-3 rad/s: the impulse of Eq. 14 again
+    assert len(sharp.stop_times) == len(coulomb.stop_times)
+    assert sharp.stop_times[0] == pytest.approx(coulomb.stop_times[0], rel=1e-3)
+    smooth = simulate_numerically(s, 0.2, friction=Friction("stribeck", 50.0, 2.0), cavitation="ignore")
+    assert len(smooth.stop_times) != len(coulomb.stop_times) or smooth.stop_times[0] != pytest.approx(
+        coulomb.stop_times[0], rel=1e-3)
+
+
+def test_throttle_load_settles_where_eq_10_and_12_balance() -> None:
+    s = system(rotor_inertia=0.2, leakage_coefficient=3e-7)
+    K = (26 / 60000) / math.sqrt(4e6)
+    result = simulate_numerically(s, 4.0, load=Load("throttle", K), cavitation="clamp")
+    # steady state by hand: omega from Eq. 12 with omega' = 0, and Eq. 10 with Q_B = K sqrt(P_B)
+    def residual(P: float) -> float:
+        omega = (s.a * s.supply_pressure * (1 - s.mechanical_loss) - s.b * P * (1 + s.mechanical_loss)) / (
+            s.viscous_loss * s.viscosity * (s.a + s.b))
+        return omega * s.b / TWO_PI - s.leakage_coefficient * s.b * P / (TWO_PI * s.viscosity) - K * math.sqrt(P)
+
+    P_ss = brentq(residual, 1.0, s.a * s.supply_pressure / s.b)
+    assert result.pressure[-1] == pytest.approx(P_ss, rel=1e-4)
+
+
+def test_judge_startup_pressure_matches_the_simulated_minimum() -> None:
+    judged = assess(prototype_transformer(), prototype_fluid(), low_flow_point())
+    simulated = simulate_stick_slip(system(), 0.03, "ignore")
+    _, pressure, _ = simulated.trace(np.linspace(0, 0.03, 300_001))
+    # the judge takes the first extremum analytically; the sampled minimum is at most a
+    # sampling step's curvature above it (~1e-7 relative)
+    assert float(judged.startup_min_load_pressure) == pytest.approx(pressure.min(), rel=1e-6)
+    assert float(judged.startup_min_load_pressure) == pytest.approx(-3.86e6, rel=1e-3)  # "about -3.8 MPa"
+
+
+def simulate_cli(*arguments: str):
+    return CliRunner().invoke(app, ["simulate", *arguments])
+
+
+def test_cli_summary_json_keys_and_clamp_note(tmp_path) -> None:
+    result = simulate_cli(str(CONFIGS / "prototype.yaml"), "--format", "json", "--duration", "200 ms")
+    summary = json.loads(result.stdout)["summary"]
+    for key in ("steady_speed", "peak_speed", "overshoot", "peak_time", "settling_time", "stops", "creep_period",
+                "stick_fraction", "mean_speed", "verdict"):
+        assert key in summary
+    assert summary["verdict"] == "stable" and summary["creep_period"] is None and summary["clamped_time"] > 0
+    assert summary["judge_verdict"] == "creeps" and any("does not creep" in w for w in summary["warnings"])
+    ignore = json.loads(simulate_cli(str(CONFIGS / "prototype.yaml"), "-f", "json", "--cavitation", "ignore",
+                                     "--duration", "0.2s").stdout)["summary"]
+    assert ignore["verdict"] == "creeps" and ignore["agrees_with_judge"] is True
+
+
+def test_cli_csv_trace_and_bad_input(tmp_path) -> None:
+    target = tmp_path / "trace.csv"
+    result = simulate_cli(str(CONFIGS / "prototype.yaml"), "--csv", str(target), "--samples", "101",
+                          "--duration", "0.1 s", "--cavitation", "ignore")
+    assert result.exit_code == 0
+    lines = target.read_text().splitlines()
+    assert lines[0] == "t,omega,P_B,state" and len(lines) == 102
+    assert {line.split(",")[3] for line in lines[1:]} <= {"slide", "stick", "clamp"}
+    assert simulate_cli(str(CONFIGS / "prototype.yaml"), "--duration", "0.1").exit_code == 2
+    assert simulate_cli(str(CONFIGS / "prototype.yaml"), "--point", "nope").exit_code == 2
+    no_start = json.loads(simulate_cli(str(CONFIGS / "light-rotor.yaml"), "--point", "low-supply", "-f", "json").stdout)
+    assert no_start["summary"]["verdict"] == "no-breakaway"
