@@ -98,6 +98,29 @@ def sweep_map(side: int, repeat: int) -> list[tuple[str, str]]:
              f"{elapsed:.3f} s")]
 
 
+def simulation(repeat: int) -> list[tuple[str, str]]:
+    from hydrocreep.hybrid import PistonLayout, simulate_numerically
+    from hydrocreep.stick_slip import SlideSystem, simulate_stick_slip
+
+    transformer, fluid = Transformer(**PROTOTYPE), Fluid(**FLUID)
+    system = SlideSystem.from_design(transformer, fluid, OperatingConditions(30 * DEG, 10e6, 26 / 60000))
+    exact = median_time(lambda: simulate_stick_slip(system, 1.0, "ignore"), repeat)
+    naive = median_time(lambda: straightforward.simulate_stick_slip_ivp(system, 1.0), max(1, repeat // 2))
+    reference = simulate_stick_slip(system, 1.0, "ignore").stop_times
+    naive_stops, _ = straightforward.simulate_stick_slip_ivp(system, 1.0)
+    error = max(abs(a - b) for a, b in zip(reference, naive_stops)) if len(naive_stops) == len(reference) else math.nan
+    layout = PistonLayout(9, math.pi * 0.02**2 / 4, 0.035 * math.tan(15 * DEG), 120 * DEG, 120 * DEG, 120 * DEG, 30 * DEG)
+    piston = median_time(lambda: simulate_numerically(system, 1.0, layout=layout, cavitation="ignore"), 1)
+    return [
+        (f"stick-slip, 1 s of the creeping prototype ({len(reference)} stops), exact engine, median of {repeat}",
+         f"{exact * 1000:.1f} ms"),
+        ("same with a straightforward solve_ivp (RK45, rtol 1e-8, events)", f"{naive * 1000:.1f} ms"),
+        ("speed ratio; largest difference in the stop times of the solve_ivp run",
+         f"{naive / exact:.0f}x; {error:.1e} s"),
+        ("piston model (9 pistons), 1 s, numerical engine", f"{piston:.2f} s"),
+    ]
+
+
 def threshold_accuracy(count: int) -> list[tuple[str, str]]:
     import mpmath as mp
 
@@ -171,6 +194,7 @@ def main() -> None:
     rows = [("machine", f"{os.cpu_count()} cores, Python {sys.version.split()[0]}, numpy {np.__version__}")]
     rows += throughput(10**5 if quick else 10**6, 2_000 if quick else 20_000, 3 if quick else 5)
     rows += sweep_map(300 if quick else 1000, 3)
+    rows += simulation(3 if quick else 7)
     rows += threshold_accuracy(40 if quick else 400)
     rows += command_line(3 if quick else 11)
     print("| benchmark | result |\n|---|---|")

@@ -51,3 +51,55 @@ def assess_point(N: float, d: float, R: float, gamma: float, alpha_A: float, alp
     omega_L = Z0 * (T_s - T_c) / (J * wn)
     Q_BL = ((b + C_d * C_s * (a + b) / (1 + C_f)) * omega_L - P_A * (1 - C_f) * C_s * a / (mu * (1 + C_f))) / TWO_PI
     return ("creeps" if margin < 1 else "stable"), margin, Q_BL
+
+
+def simulate_stick_slip_ivp(system, duration: float) -> tuple[list[float], list[float]]:  # type: ignore[no-untyped-def]
+    """Stick-slip of the averaged model (no cavitation clamp) as one would first write it:
+    scipy's solve_ivp (RK45, rtol 1e-8) with terminal events for stop and restart.
+    Returns the stop and restart times."""
+    import numpy as np
+    from scipy.integrate import solve_ivp
+
+    s = system
+    beta_V0 = s.compressibility * s.fluid_volume
+
+    def slide(_: float, y: np.ndarray) -> list[float]:
+        omega, P_B = y
+        torque = (s.a * s.supply_pressure * (1 - s.mechanical_loss) - s.b * P_B * (1 + s.mechanical_loss)
+                  - s.viscous_loss * s.viscosity * omega * (s.a + s.b)) / TWO_PI
+        flow = omega * s.b / TWO_PI - s.leakage_coefficient * s.b * P_B / (TWO_PI * s.viscosity) - s.load_flow
+        return [torque / s.rotor_inertia, flow / beta_V0]
+
+    def stick(_: float, y: np.ndarray) -> list[float]:
+        return [(-s.leakage_coefficient * s.b * y[0] / (TWO_PI * s.viscosity) - s.load_flow) / beta_V0]
+
+    def stopped(_: float, y: np.ndarray) -> float:
+        return y[0]
+
+    restart = s.start_pressure
+
+    def released(_: float, y: np.ndarray) -> float:
+        return y[0] - restart
+
+    stopped.terminal, stopped.direction = True, -1  # type: ignore[attr-defined]
+    released.terminal, released.direction = True, -1  # type: ignore[attr-defined]
+    t, state, sliding = 0.0, [0.0, restart], True
+    stops: list[float] = []
+    restarts: list[float] = []
+    while t < duration:
+        if sliding:
+            solution = solve_ivp(slide, (t, duration), state, events=stopped, rtol=1e-8, atol=[1e-8, 1e-2])
+            t, state = solution.t[-1], [0.0, solution.y[1][-1]]
+            if solution.status == 1:
+                stops.append(t)
+                sliding = False
+        else:
+            solution = solve_ivp(stick, (t, duration), [state[1]], events=released, rtol=1e-8, atol=[1e-2])
+            t = solution.t[-1]
+            state = [0.0, restart]
+            if solution.status == 1:
+                restarts.append(t)
+                sliding = True
+        if solution.status == -1:
+            break
+    return stops, restarts

@@ -26,6 +26,7 @@ pressure that gives that impulse, the paper's reading of T_s - T_c as a design c
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field
 
@@ -34,6 +35,7 @@ from numpy.typing import NDArray
 from scipy.optimize import brentq
 
 from hydrocreep import dynamics
+from hydrocreep.dynamics import _FACTORIAL_EVEN, _FACTORIAL_ODD, _SERIES_LIMIT, _SERIES_TERMS
 from hydrocreep.assessment import assess
 from hydrocreep.design import Fluid, OperatingConditions, Transformer
 
@@ -91,17 +93,17 @@ class SlideSystem:
         return {"mechanical_loss": self.mechanical_loss, "viscous_loss": self.viscous_loss,
                 "leakage_coefficient": self.leakage_coefficient}
 
-    @property
+    @functools.cached_property
     def natural_frequency(self) -> float:
         return float(dynamics.natural_frequency(self.a, self.b, self.rotor_inertia, self.compressibility,
                                                 self.fluid_volume, **self.losses))
 
-    @property
+    @functools.cached_property
     def damping_ratio(self) -> float:
         return float(dynamics.damping_ratio(self.a, self.b, self.rotor_inertia, self.compressibility,
                                             self.fluid_volume, self.viscosity, **self.losses))
 
-    @property
+    @functools.cached_property
     def steady_speed(self) -> float:
         return float(dynamics.steady_speed(self.a, self.b, self.supply_pressure, self.load_flow,
                                            self.viscosity, **self.losses))
@@ -119,7 +121,7 @@ class SlideSystem:
                                                   self.rotor_inertia, self.viscosity, self.mechanical_loss,
                                                   self.viscous_loss)
 
-    @property
+    @functools.cached_property
     def start_pressure(self) -> float:
         """Load pressure of the start state: Eq. 12 at rest gives the impulse (T_s - T_c)/J."""
         return float(self.pressure_for(0.0, self.impulse_torque / self.rotor_inertia))
@@ -141,6 +143,31 @@ class _Signal:
 
     def __call__(self, t: FloatArray | float) -> FloatArray:
         return self.offset + dynamics.sliding_speed(t, self.omega_n, self.zeta, 0.0, self.y1, self.y0)
+
+    def at(self, t: float) -> float:
+        """``f(t)`` for one time, in plain floats (the root finder calls it many times); the
+        same forms as :func:`hydrocreep.dynamics.sliding_speed`."""
+        wn, z = self.omega_n, self.zeta
+        q = (z * z - 1.0) * wn * wn
+        p = q * t * t
+        if abs(p) < _SERIES_LIMIT:
+            term, cosine, sine = 1.0, 0.0, 0.0
+            for k in range(_SERIES_TERMS):
+                cosine += term / _FACTORIAL_EVEN[k]
+                sine += term / _FACTORIAL_ODD[k]
+                term *= p
+            decay = math.exp(-z * wn * t)
+            E_C, E_S = decay * cosine, decay * t * sine
+        elif q < 0.0:
+            wd = math.sqrt(-q)
+            decay = math.exp(-z * wn * t)
+            E_C, E_S = decay * math.cos(wd * t), decay * math.sin(wd * t) / wd
+        else:
+            root = math.sqrt(q)
+            slow = math.exp(-wn / (z + math.sqrt(z * z - 1.0)) * t)
+            fast = math.exp(-(z * wn + root) * t)
+            E_C, E_S = 0.5 * (slow + fast), 0.5 * (slow - fast) / root
+        return self.offset + self.y0 * E_C + (self.y1 + z * wn * self.y0) * E_S
 
     def derivative(self) -> _Signal:
         y2 = -2.0 * self.zeta * self.omega_n * self.y1 - self.omega_n**2 * self.y0
@@ -183,8 +210,7 @@ class _Signal:
             if f_left > 0.0 and f_right <= 0.0:
                 if f_right == 0.0:
                     return float(right)
-                return float(brentq(lambda t: float(self(t)), left, right, xtol=1e-15, rtol=4 * np.finfo(float).eps,
-                                    maxiter=200))
+                return float(brentq(self.at, left, right, xtol=1e-15, rtol=4 * np.finfo(float).eps, maxiter=200))
         return None
 
 
