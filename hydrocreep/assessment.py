@@ -134,11 +134,8 @@ def _startup_min_load_pressure(
     start = dynamics.load_pressure_from_motion(a, b, P_A, 0.0, impulse / J, J, mu, C_f, C_d)
     rate = (-np.asarray(C_s) * b * start / (2 * np.pi * np.asarray(mu)) - np.asarray(Q_B)) / (
         np.asarray(beta) * np.asarray(V0))
-    t_min = dynamics.first_extremum_time(start - P_B_steady, rate, omega_n, zeta)
-    finite = np.isfinite(t_min)
-    at_extremum = P_B_steady + dynamics.sliding_speed(np.where(finite, t_min, 0.0), omega_n, zeta, 0.0, rate,
-                                                      start - P_B_steady)
-    return np.where(finite, np.minimum(at_extremum, start), np.minimum(start, P_B_steady))
+    t_min, deviation = dynamics.first_extremum(start - P_B_steady, rate, omega_n, zeta)
+    return np.where(np.isfinite(t_min), np.minimum(P_B_steady + deviation, start), np.minimum(start, P_B_steady))
 
 
 def assess(

@@ -325,33 +325,55 @@ def sliding_rates(
     return acceleration, pressure_rate
 
 
-def first_extremum_time(
+def first_extremum(
     value: ArrayLike, rate: ArrayLike, omega_n: ArrayLike, zeta: ArrayLike
-) -> FloatArray:
-    """Time of the first extremum (t > 0) of a free response of Eq. 18 with ``y(0) = value``,
-    ``y'(0) = rate``, [s]; inf where there is none (an overdamped response may have none).
+) -> tuple[FloatArray, FloatArray]:
+    """Time [s] and value of the first extremum (t > 0) of a free response of Eq. 18 with
+    ``y(0) = value``, ``y'(0) = rate``; ``(inf, NaN)`` where there is none (an overdamped
+    response may have none).
 
     The extremum is a zero of ``y'``, itself a free response with ``y'(0) = rate`` and
-    ``y''(0) = -2 zeta omega_n rate - omega_n^2 value``: for zeta < 1 at
-    ``omega_d t = ((atan2(B, A) + pi/2) mod pi)`` with ``A = y'(0)``,
-    ``B = (y''(0) + zeta omega_n y'(0))/omega_d``; for zeta > 1 where the two exponentials of
-    y' balance; at zeta = 1 where ``A + (B omega_d) t`` vanishes.
+    ``y''(0) = -2 zeta omega_n rate - omega_n^2 value``. For zeta < 1 it lies at the phase
+    ``omega_d t = (atan2(B, A) + pi/2) mod pi`` with ``A = y'(0)``,
+    ``B = (y''(0) + zeta omega_n y'(0))/omega_d``, where y is evaluated directly; for zeta >= 1
+    where the two exponentials of y' balance (or, at zeta = 1, where ``A + (B omega_d) t``
+    vanishes), and y from :func:`sliding_speed`.
     """
-    y0, y1, wn, z = (np.asarray(x, dtype=float) for x in (value, rate, omega_n, zeta))
-    y0, y1, wn, z = np.broadcast_arrays(y0, y1, wn, z)
+    shape = np.broadcast_shapes(*(np.shape(x) for x in (value, rate, omega_n, zeta)))
+    y0, y1, wn, z = (np.broadcast_to(np.asarray(x, dtype=float), shape).ravel() for x in (value, rate, omega_n, zeta))
     y2 = -2.0 * z * wn * y1 - wn * wn * y0
     sigma = z * wn
-    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        root = np.sqrt(np.abs((1.0 - z) * (1.0 + z)))
-        wd = wn * root
-        phase = np.mod(np.arctan2((y2 + sigma * y1) / wd, y1) + np.pi / 2, np.pi)
-        phase = np.where(phase <= 0.0, np.pi, phase)
-        under = phase / wd
-        r1, r2 = -wn / (z + root), -wn * (z + root)
-        c1 = (y2 - r2 * y1) / (r1 - r2)
-        ratio = -(y1 - c1) / c1
-        over = np.where(ratio > 1.0, np.log(ratio) / (r1 - r2), np.inf)
-        slope = y2 + wn * y1
-        critical = np.where(-y1 / slope > 0, -y1 / slope, np.inf)
+    time = np.full(y0.shape, np.inf)
+    extremum = np.full(y0.shape, np.nan)
     near_critical = np.abs(z * z - 1.0) < 1e-9
-    return np.where(near_critical, critical, np.where(z < 1.0, under, over))
+    under = (z < 1.0) & ~near_critical
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        if under.all() or under.any():
+            u = slice(None) if under.all() else under
+            wd = wn[u] * np.sqrt((1.0 - z[u]) * (1.0 + z[u]))
+            A, B = y1[u], (y2[u] + sigma[u] * y1[u]) / wd
+            raw = np.arctan2(B, A) + np.pi / 2          # in (-pi/2, 3pi/2]
+            shifted = (raw >= np.pi) | (raw <= 0.0)     # brought into (0, pi) by one shift of pi
+            phase = np.where(raw >= np.pi, raw - np.pi, np.where(raw <= 0.0, raw + np.pi, raw))
+            # cos and sin of the phase from A and B (cos(psi + pi/2) = -B/R, sin = A/R),
+            # with the sign a shift by pi gives them
+            sign = np.where(shifted, -1.0, 1.0) / np.hypot(A, B)
+            t = phase / wd
+            time[u] = t
+            extremum[u] = np.exp(-sigma[u] * t) * (y0[u] * (-B * sign) + (y1[u] + sigma[u] * y0[u]) / wd * (A * sign))
+        rest = ~under
+        if rest.any():
+            zr, wr = z[rest], wn[rest]
+            root = np.sqrt(np.abs(zr * zr - 1.0))
+            r1, r2 = -wr / (zr + root), -wr * (zr + root)
+            c1 = (y2[rest] - r2 * y1[rest]) / (r1 - r2)
+            ratio = -(y1[rest] - c1) / c1
+            over = np.where(ratio > 1.0, np.log(ratio) / (r1 - r2), np.inf)
+            slope = y2[rest] + wr * y1[rest]
+            critical = np.where(-y1[rest] / slope > 0, -y1[rest] / slope, np.inf)
+            t = np.where(near_critical[rest], critical, over)
+            finite = np.isfinite(t)
+            values = np.full(t.shape, np.nan)
+            values[finite] = sliding_speed(t[finite], wr[finite], zr[finite], 0.0, y1[rest][finite], y0[rest][finite])
+            time[rest], extremum[rest] = t, values
+    return time.reshape(shape), extremum.reshape(shape)
