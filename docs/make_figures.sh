@@ -8,3 +8,4 @@ hydrocreep sweep configs/light-rotor.yaml --param transformer.rotor_inertia \
     --range "1e-4 kg*m^2..1 kg*m^2" --log --points 200 --plot docs/sweep-inertia.png > /dev/null
 hydrocreep sweep configs/prototype.yaml --param load_flow --range "1 L/min..60 L/min" --points 400 \
     --param2 supply_pressure --range2 "5 MPa..30 MPa" --points2 200 --plot docs/creep-map.png > /dev/null
+hydrocreep simulate configs/prototype.yaml --cavitation ignore --duration 0.5s --plot docs/stick-slip.png > /dev/null
