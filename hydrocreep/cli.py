@@ -351,7 +351,7 @@ def critical_line(
     output_format: Annotated[TableFormat, typer.Option("--format", "-f", help="text, json or csv.")] = TableFormat.text,
     plot: Annotated[Optional[Path], typer.Option(help="Plot the diagram to .png, .svg or .pdf.")] = None,
 ) -> None:
-    """The critical line Z0(zeta) of Fig. 8: below it the rotor creeps."""
+    """The critical line Z0(zeta) of the paper's Figure 8: below it the rotor creeps."""
     import json
 
     import numpy as np

@@ -27,7 +27,7 @@ from hydrocreep.assessment import assess
 from hydrocreep.design import OperatingConditions
 from hydrocreep.hybrid import Friction, Load, PistonLayout, simulate_numerically
 from hydrocreep.spec.models import DesignSpec
-from hydrocreep.stick_slip import CLAMP, SLIDE, STICK, SlideSystem, _Signal, simulate_stick_slip
+from hydrocreep.stick_slip import CLAMP, SLIDE, STICK, SlideSystem, ResponseSignal, simulate_stick_slip
 
 __all__ = ["MODELS", "SimulationSummary", "SimulationRun", "run_simulation", "step_metrics"]
 
@@ -100,7 +100,7 @@ def _exact_linear_metrics(system: SlideSystem) -> tuple[float, float, float, flo
     from scipy.optimize import brentq
 
     wn, zeta, w0 = system.natural_frequency, system.damping_ratio, system.steady_speed
-    omega = _Signal(w0, -w0, system.impulse_torque / system.rotor_inertia, wn, zeta)
+    omega = ResponseSignal(w0, -w0, system.impulse_torque / system.rotor_inertia, wn, zeta)
     horizon = 200.0 / (zeta * wn) if zeta > 0 else 1e3 / wn
     extrema = omega.derivative().free_zeros(horizon)
     if extrema.size == 0 or float(omega(extrema[0])) <= w0:
@@ -108,7 +108,7 @@ def _exact_linear_metrics(system: SlideSystem) -> tuple[float, float, float, flo
     else:
         peak_time, peak = float(extrema[0]), float(omega(extrema[0]))
     band = _SETTLING_BAND * w0
-    deviation = _Signal(0.0, omega.y0, omega.y1, wn, zeta)
+    deviation = ResponseSignal(0.0, omega.y0, omega.y1, wn, zeta)
     knots = np.concatenate([[0.0], extrema, [horizon]])
     values = np.abs(deviation(knots))
     beyond = np.nonzero(values > band)[0]
@@ -165,7 +165,7 @@ def run_simulation(
         pressure = system.pressure_for(speed, dynamics.sliding_acceleration(
             times, wn, zeta, w0, system.impulse_torque / system.rotor_inertia))
         state = np.where(speed > 0, SLIDE, "reversed").astype(object)
-        crossing = _Signal(w0, -w0, system.impulse_torque / system.rotor_inertia, wn, zeta).first_downward_crossing(
+        crossing = ResponseSignal(w0, -w0, system.impulse_torque / system.rotor_inertia, wn, zeta).first_downward_crossing(
             max(duration, 1e-12))
         stop_times = [crossing] if crossing is not None else []
         restart_times: list[float] = []

@@ -132,7 +132,7 @@ class SlideSystem:
 
 
 @dataclass(frozen=True)
-class _Signal:
+class ResponseSignal:
     """``f(t) = offset + y(t)``, y the free response of Eq. 18 with ``y(0) = y0``, ``y'(0) = y1``."""
 
     offset: float
@@ -169,9 +169,9 @@ class _Signal:
             E_C, E_S = 0.5 * (slow + fast), 0.5 * (slow - fast) / root
         return self.offset + self.y0 * E_C + (self.y1 + z * wn * self.y0) * E_S
 
-    def derivative(self) -> _Signal:
+    def derivative(self) -> ResponseSignal:
         y2 = -2.0 * self.zeta * self.omega_n * self.y1 - self.omega_n**2 * self.y0
-        return _Signal(0.0, self.y1, y2, self.omega_n, self.zeta)
+        return ResponseSignal(0.0, self.y1, y2, self.omega_n, self.zeta)
 
     def free_zeros(self, horizon: float) -> FloatArray:
         """Times in (0, horizon] where the free part y vanishes (analytic)."""
@@ -238,17 +238,17 @@ class Phase:
         return _clamp_speed(s, self.speed, tau), np.zeros_like(tau)
 
 
-def _slide_signals(s: SlideSystem, speed: float, pressure: float) -> tuple[_Signal, _Signal]:
+def _slide_signals(s: SlideSystem, speed: float, pressure: float) -> tuple[ResponseSignal, ResponseSignal]:
     """omega(t) and P_B(t) of a slide from ``(speed, pressure)`` as closed-form signals."""
     wn, zeta, w0 = s.natural_frequency, s.damping_ratio, s.steady_speed
     v0 = s.acceleration(speed, pressure)
-    omega = _Signal(w0, speed - w0, v0, wn, zeta)
+    omega = ResponseSignal(w0, speed - w0, v0, wn, zeta)
     # P_B = c0 + c_w omega + c_a omega' (Eq. 12 solved): also a free response plus a constant
     c_w = float(s.pressure_for(1.0, 0.0) - s.pressure_for(0.0, 0.0))
     c_a = float(s.pressure_for(0.0, 1.0) - s.pressure_for(0.0, 0.0))
     c0 = float(s.pressure_for(0.0, 0.0))
     accel = omega.derivative()
-    p = _Signal(c0 + c_w * w0, c_w * omega.y0 + c_a * accel.y0, c_w * omega.y1 + c_a * accel.y1, wn, zeta)
+    p = ResponseSignal(c0 + c_w * w0, c_w * omega.y0 + c_a * accel.y0, c_w * omega.y1 + c_a * accel.y1, wn, zeta)
     return omega, p
 
 
