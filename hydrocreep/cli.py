@@ -352,12 +352,11 @@ def critical_line(
     plot: Annotated[Optional[Path], typer.Option(help="Plot the diagram to .png, .svg or .pdf.")] = None,
 ) -> None:
     """The critical line Z0(zeta) of the paper's Figure 8: below it the rotor creeps."""
-    import json
-
     import numpy as np
 
     from hydrocreep.creep import creep_threshold
-    from hydrocreep.report.display import significant
+    from hydrocreep.report.critical_line import (
+        critical_line_table, design_marks, render_critical_line_csv, render_critical_line_json)
 
     if not 0 < zeta_min < zeta_max < 1:
         typer.echo("critical-line: need 0 < --zeta-min < --zeta-max < 1", err=True)
@@ -366,43 +365,25 @@ def critical_line(
     zeta = np.linspace(zeta_min, zeta_max, points) if linear else np.geomspace(zeta_min, zeta_max, points)
     threshold = creep_threshold(zeta)
     marks: list[dict[str, Any]] = []
+    title = "Critical line (Fig. 8)"
     if spec is not None:
         from hydrocreep.judge import judge_specs
 
         design = judge_specs([_load_or_exit(spec)])[0]
-        a = design.assessment
-        for k, point in enumerate(design.loaded.spec.operating_points):
-            marks.append({"point": point.name, "damping_ratio": float(a.damping_ratio[k]),
-                          "creep_index": float(a.creep_index[k]), "creep_threshold": float(a.creep_threshold[k]),
-                          "verdict": a.verdict(k).value})
+        marks = design_marks(design)
+        title += f": {design.loaded.spec.name}"
     if output_format is TableFormat.json:
-        document = {"rows": [{"damping_ratio": float(z), "creep_threshold": float(t)} for z, t in zip(zeta, threshold)],
-                    "points": [{k: (v if not isinstance(v, float) or np.isfinite(v) else None) for k, v in m.items()}
-                               for m in marks]}
-        sys.stdout.write(json.dumps(document, indent=2) + "\n")
+        sys.stdout.write(render_critical_line_json(zeta, threshold, marks))
     elif output_format is TableFormat.csv:
-        sys.stdout.write("damping_ratio,creep_threshold\n" + "".join(f"{z!r},{t!r}\n" for z, t in zip(zeta, threshold)))
+        sys.stdout.write(render_critical_line_csv(zeta, threshold))
     else:
-        from rich.table import Table
-        from rich.text import Text
-
-        table = Table(title="critical line Z₀(ζ) (Eq. 33, Fig. 8): the rotor creeps when Z < Z₀", title_justify="left")
-        table.add_column(Text("ζ"), justify="right")
-        table.add_column(Text("Z₀(ζ)"), justify="right")
-        for z, t in zip(zeta, threshold):
-            table.add_row(significant(float(z), 5), significant(float(t), 6))
-        out = _console(False, ColorMode.auto)
-        out.print(table)
-        for mark in marks:
-            out.print(f"{mark['point']}: ζ = {significant(mark['damping_ratio'])}, Z = {significant(mark['creep_index'])}, "
-                      f"Z₀ = {significant(mark['creep_threshold'])}: {mark['verdict']}")
+        _console(False, ColorMode.auto).print(critical_line_table(zeta, threshold, marks))
     if plot is not None:
         from hydrocreep.plots import plot_critical_line
 
         dense = np.geomspace(min(zeta_min, 1e-3), max(zeta_max, 0.99), 400)
         marked = [(m["point"], m["damping_ratio"], m["creep_index"], m["verdict"] == "creeps")
                   for m in marks if np.isfinite(m["creep_index"]) and 0 < m["damping_ratio"] < 1]
-        title = "Critical line (Fig. 8)" + (f": {design.loaded.spec.name}" if spec is not None else "")
         plot_critical_line(dense, creep_threshold(dense), plot, title, marked)
 
 
@@ -436,8 +417,6 @@ def simulate(
     plot: Annotated[Optional[Path], typer.Option(help="Plot speed [rpm] and load pressure against time (.png, .svg, .pdf).")] = None,
 ) -> None:
     """Time response after breakaway: the start-up curve, and creep as it happens."""
-    import json
-
     from hydrocreep.simulation import run_simulation
     from hydrocreep.spec.units import DIMENSIONS, UnitError, parse_quantity
 
@@ -469,28 +448,22 @@ def simulate(
         typer.echo(f"simulate: {error}", err=True)
         raise typer.Exit(2) from None
     summary = result.summary
-    if csv_file is not None:
-        lines = ["t,omega,P_B,state"] + [f"{t!r},{w!r},{p!r},{k}" for t, w, p, k in
-                                         zip(result.time, result.speed, result.pressure, result.state)]
-        _write(csv_file, "\n".join(lines) + "\n")
-    if output_format is SummaryFormat.json:
-        document: dict[str, Any] = {"design": loaded.spec.name, "point": point or loaded.spec.operating_points[0].name,
-                                    "summary": summary.as_dict()}
-        if trace:
-            document["trace"] = {"t": result.time.tolist(), "omega": result.speed.tolist(),
-                                 "P_B": result.pressure.tolist(), "state": result.state.tolist()}
-        sys.stdout.write(json.dumps(document, indent=2, allow_nan=False) + "\n")
-    else:
-        from hydrocreep.report.simulation import summary_table
+    from hydrocreep.report.simulation import render_simulation_json, render_trace_csv, summary_table
 
+    point_name = point or loaded.spec.operating_points[0].name
+    if csv_file is not None:
+        _write(csv_file, render_trace_csv(result))
+    if output_format is SummaryFormat.json:
+        sys.stdout.write(render_simulation_json(result, loaded.spec.name, point_name, trace))
+    else:
         out = _console(False, ColorMode.auto)
-        out.print(summary_table(summary, loaded.spec.name, point or loaded.spec.operating_points[0].name))
+        out.print(summary_table(summary, loaded.spec.name, point_name))
         for warning in summary.warnings:
             out.print(f"note: {warning}", soft_wrap=True)
     if plot is not None:
         from hydrocreep.plots import plot_simulation
 
-        plot_simulation(result, f"{loaded.spec.name}, point {point or loaded.spec.operating_points[0].name!r}", plot)
+        plot_simulation(result, f"{loaded.spec.name}, point {point_name!r}", plot)
 
 
 @app.command()

@@ -155,3 +155,28 @@ def test_large_arrays_start_from_the_table_and_agree_with_small_ones() -> None:
     small = np.concatenate([creep.log_creep_threshold(chunk) for chunk in np.array_split(zetas, 10)])
     # both stop at the rounding level of F: agreement to a few ulps of max(1, |ln Z0|)
     assert np.all(np.abs(large - small) <= 4e-15 * np.maximum(1, np.abs(small)))
+
+
+def test_critical_line_command_outputs() -> None:
+    import json as json_module
+
+    from typer.testing import CliRunner
+
+    from conftest import CONFIGS
+    from hydrocreep.cli import app
+
+    runner = CliRunner()
+    document = json_module.loads(runner.invoke(app, ["critical-line", "--format", "json", "--points", "7",
+                                                     "--spec", str(CONFIGS / "light-rotor.yaml")]).stdout)
+    zetas = [row["damping_ratio"] for row in document["rows"]]
+    assert zetas == pytest.approx(np.geomspace(1e-3, 0.99, 7).tolist(), rel=1e-15)
+    assert [row["creep_threshold"] for row in document["rows"]] == pytest.approx(creep.creep_threshold(np.array(zetas)).tolist(), rel=1e-15)
+    marks = {m["point"]: m for m in document["points"]}
+    assert marks["test-26"]["verdict"] == "creeps" and marks["low-supply"]["creep_index"] is None
+    csv_text = runner.invoke(app, ["critical-line", "--format", "csv", "--points", "5", "--linear",
+                                   "--zeta-min", "0.1", "--zeta-max", "0.5"]).stdout.splitlines()
+    assert csv_text[0] == "damping_ratio,creep_threshold" and len(csv_text) == 6
+    assert float(csv_text[-1].split(",")[1]) == pytest.approx(0.08206310459, rel=1e-10)
+    text = runner.invoke(app, ["critical-line", "--spec", str(CONFIGS / "prototype.yaml")]).stdout
+    assert "low-flow" in text and "creeps" in text
+    assert runner.invoke(app, ["critical-line", "--zeta-min", "0.5", "--zeta-max", "0.1"]).exit_code == 2

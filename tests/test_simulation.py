@@ -258,3 +258,14 @@ def test_cli_csv_trace_and_bad_input(tmp_path) -> None:
     assert simulate_cli(str(CONFIGS / "prototype.yaml"), "--point", "nope").exit_code == 2
     no_start = json.loads(simulate_cli(str(CONFIGS / "light-rotor.yaml"), "--point", "low-supply", "-f", "json").stdout)
     assert no_start["summary"]["verdict"] == "no-breakaway"
+
+
+def test_cli_json_trace_starts_in_the_start_state() -> None:
+    result = simulate_cli(str(CONFIGS / "prototype.yaml"), "-f", "json", "--trace", "--samples", "11",
+                          "--duration", "5 ms", "--cavitation", "ignore")
+    trace = json.loads(result.stdout)["trace"]
+    assert set(trace) == {"t", "omega", "P_B", "state"} and len(trace["t"]) == 11
+    s = system()
+    assert trace["omega"][0] == 0.0
+    # the start pressure gives Eq. 12 the impulse (T_s - T_c)/J with the spec's T_c = 2 N*m
+    assert trace["P_B"][0] == pytest.approx(float(s.pressure_for(0.0, (30.1 - 2.0) / 0.01)), rel=1e-12)

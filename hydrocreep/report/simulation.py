@@ -2,13 +2,30 @@
 
 from __future__ import annotations
 
+import json
 import math
 from typing import Any
 
 from hydrocreep.report.display import megapascal, rpm, significant
-from hydrocreep.simulation import SimulationSummary
+from hydrocreep.simulation import SimulationRun, SimulationSummary
 
-__all__ = ["summary_table"]
+__all__ = ["summary_table", "render_simulation_json", "render_trace_csv"]
+
+
+def render_trace_csv(run: SimulationRun) -> str:
+    """The trace as CSV: t [s], omega [rad/s], P_B [Pa], state."""
+    lines = ["t,omega,P_B,state"] + [f"{t!r},{w!r},{p!r},{k}" for t, w, p, k in
+                                     zip(run.time.tolist(), run.speed.tolist(), run.pressure.tolist(), run.state)]
+    return "\n".join(lines) + "\n"
+
+
+def render_simulation_json(run: SimulationRun, design: str, point: str, trace: bool) -> str:
+    """The summary (SI; null where a quantity does not apply), with the trace if asked."""
+    document: dict[str, Any] = {"design": design, "point": point, "summary": run.summary.as_dict()}
+    if trace:
+        document["trace"] = {"t": run.time.tolist(), "omega": run.speed.tolist(), "P_B": run.pressure.tolist(),
+                             "state": run.state.tolist()}
+    return json.dumps(document, indent=2, allow_nan=False) + "\n"
 
 
 def summary_table(summary: SimulationSummary, design: str, point: str) -> Any:
