@@ -65,10 +65,10 @@ class SimulationSummary:
     warnings: list[str] = field(default_factory=list)
 
     def as_dict(self) -> dict[str, object]:
-        def clean(value: object) -> object:
-            return None if isinstance(value, float) and not math.isfinite(value) else value
+        """The summary as JSON-ready data (NaN and inf as None)."""
+        from hydrocreep.report.display import json_number
 
-        return {name: clean(getattr(self, name)) for name in self.__dataclass_fields__}
+        return {name: json_number(getattr(self, name)) for name in self.__dataclass_fields__}
 
 
 @dataclass

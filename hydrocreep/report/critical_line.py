@@ -3,13 +3,12 @@
 from __future__ import annotations
 
 import json
-import math
 from typing import Any
 
 import numpy as np
 
 from hydrocreep.judge import DesignJudgement
-from hydrocreep.report.display import significant
+from hydrocreep.report.display import json_number, significant
 
 __all__ = ["design_marks", "render_critical_line_json", "render_critical_line_csv", "critical_line_table"]
 
@@ -25,12 +24,9 @@ def design_marks(design: DesignJudgement) -> list[dict[str, Any]]:
 
 
 def render_critical_line_json(zeta: np.ndarray, threshold: np.ndarray, marks: list[dict[str, Any]]) -> str:
-    def clean(value: Any) -> Any:
-        return None if isinstance(value, float) and not math.isfinite(value) else value
-
     document = {
         "rows": [{"damping_ratio": float(z), "creep_threshold": float(t)} for z, t in zip(zeta, threshold)],
-        "points": [{key: clean(value) for key, value in mark.items()} for mark in marks],
+        "points": [{key: json_number(value) for key, value in mark.items()} for mark in marks],
     }
     return json.dumps(document, indent=2) + "\n"
 

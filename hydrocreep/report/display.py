@@ -4,7 +4,17 @@ from __future__ import annotations
 
 import math
 
-__all__ = ["rpm", "degrees", "megapascal", "litres_per_minute", "significant"]
+__all__ = ["rpm", "degrees", "megapascal", "litres_per_minute", "significant", "json_number"]
+
+
+def json_number(value: object) -> object:
+    """A value as JSON can hold it: numpy scalars become Python numbers, and non-finite floats
+    (NaN, inf) become None (null); the verdict beside them says why."""
+    if hasattr(value, "item") and hasattr(value, "dtype"):  # a numpy scalar
+        value = value.item()  # type: ignore[attr-defined]
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value
 
 
 def rpm(radians_per_second: float) -> float:

@@ -12,6 +12,7 @@ from typing import Any
 
 from hydrocreep import __version__
 from hydrocreep.judge import JudgeReport
+from hydrocreep.report.display import json_number
 
 __all__ = ["POINT_QUANTITIES", "UNITS", "judge_document", "render_json"]
 
@@ -40,9 +41,6 @@ _INPUTS: dict[str, str] = {"swash_angle": "rad", "supply_pressure": "Pa", "load_
 UNITS: dict[str, str] = {**_INPUTS, **POINT_QUANTITIES, "min_margin": "1"}
 
 
-def _number(value: float) -> float | None:
-    value = float(value)
-    return value if math.isfinite(value) else None
 
 
 def judge_document(report: JudgeReport) -> dict[str, Any]:
@@ -64,7 +62,7 @@ def judge_document(report: JudgeReport) -> dict[str, Any]:
                 "load_flow": point.load_flow,
             }
             for name in POINT_QUANTITIES:
-                entry[name] = _number(getattr(assessment, name)[index])
+                entry[name] = json_number(getattr(assessment, name)[index])
             points.append(entry)
     return {
         "tool": "hydrocreep",

@@ -9,7 +9,7 @@ from typing import Any
 
 from hydrocreep import __version__
 from hydrocreep.rating import Rating
-from hydrocreep.report.display import degrees, litres_per_minute, megapascal, rpm, significant
+from hydrocreep.report.display import degrees, json_number, litres_per_minute, megapascal, rpm, significant
 
 __all__ = ["rating_document", "render_rating_json", "render_rating_markdown", "rating_panel", "ANY_FLOW_NOTE"]
 
@@ -28,8 +28,6 @@ def _flow_text(flow: float) -> str:
     return "0 L/min (any flow)" if flow <= 0 else f"{significant(litres_per_minute(flow))} L/min"
 
 
-def _number(value: float) -> float | None:
-    return value if math.isfinite(value) else None
 
 
 def rating_document(rating: Rating, design: str, generated: datetime.date) -> dict[str, Any]:
@@ -41,12 +39,12 @@ def rating_document(rating: Rating, design: str, generated: datetime.date) -> di
         "generated": generated.isoformat(),
         "range": {"supply_pressure": list(rating.supply_pressure_range), "swash_angle": list(rating.swash_angle_range)},
         "rating": {
-            "lowest_stable_speed": _number(rating.lowest_stable_speed),
-            "lowest_stable_flow": _number(rating.lowest_stable_flow),
+            "lowest_stable_speed": json_number(rating.lowest_stable_speed),
+            "lowest_stable_flow": json_number(rating.lowest_stable_flow),
             "any_flow_stable": bool(math.isfinite(rating.lowest_stable_flow) and rating.lowest_stable_flow <= 0),
-            "at": {"swash_angle": _number(rating.speed_at[0]), "supply_pressure": _number(rating.speed_at[1])},
-            "lowest_stable_flow_at": {"swash_angle": _number(rating.flow_at[0]),
-                                      "supply_pressure": _number(rating.flow_at[1])},
+            "at": {"swash_angle": json_number(rating.speed_at[0]), "supply_pressure": json_number(rating.speed_at[1])},
+            "lowest_stable_flow_at": {"swash_angle": json_number(rating.flow_at[0]),
+                                      "supply_pressure": json_number(rating.flow_at[1])},
         },
         "units": {"lowest_stable_speed": "rad/s", "lowest_stable_flow": "m^3/s", "swash_angle": "rad",
                   "supply_pressure": "Pa", "damping_ratio": "1", "natural_frequency": "rad/s",
@@ -56,9 +54,9 @@ def rating_document(rating: Rating, design: str, generated: datetime.date) -> di
                 "swash_angle": row.swash_angle,
                 "damping_ratio": row.damping_ratio,
                 "natural_frequency": row.natural_frequency,
-                "lowest_stable_speed": _number(row.lowest_stable_speed),
-                "lowest_stable_flow": _number(row.lowest_stable_flow),
-                "worst_at_supply_pressure": _number(row.worst_flow_pressure),
+                "lowest_stable_speed": json_number(row.lowest_stable_speed),
+                "lowest_stable_flow": json_number(row.lowest_stable_flow),
+                "worst_at_supply_pressure": json_number(row.worst_flow_pressure),
                 "breaks_away": row.breaks_away,
                 "breakaway_supply_pressure": row.breakaway_pressure,
             }

@@ -11,7 +11,7 @@ from typing import Any
 import numpy as np
 
 from hydrocreep.assessment import VERDICTS, Verdict
-from hydrocreep.report.display import litres_per_minute, rpm, significant
+from hydrocreep.report.display import json_number, litres_per_minute, rpm, significant
 from hydrocreep.report.json_report import POINT_QUANTITIES
 from hydrocreep.sweep import Sweep
 
@@ -21,9 +21,6 @@ __all__ = ["MAX_TABLE_ROWS", "sweep_rows", "render_sweep_json", "render_sweep_cs
 MAX_TABLE_ROWS = 40
 
 
-def _number(value: Any) -> float | None:
-    value = float(value)
-    return value if math.isfinite(value) else None
 
 
 def sweep_rows(sweep: Sweep) -> list[dict[str, Any]]:
@@ -44,7 +41,7 @@ def sweep_rows(sweep: Sweep) -> list[dict[str, Any]]:
             row["value2"] = value2
         row["verdict"] = verdicts[k].value
         for name in POINT_QUANTITIES:
-            row[name] = _number(flat[name][k])
+            row[name] = json_number(flat[name][k])
         rows.append(row)
     return rows
 
