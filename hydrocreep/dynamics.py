@@ -357,7 +357,7 @@ def first_extremum(
             phase = np.where(raw >= np.pi, raw - np.pi, np.where(raw <= 0.0, raw + np.pi, raw))
             # cos and sin of the phase from A and B (cos(psi + pi/2) = -B/R, sin = A/R),
             # with the sign a shift by pi gives them
-            sign = np.where(shifted, -1.0, 1.0) / np.hypot(A, B)
+            sign = np.where(shifted, -1.0, 1.0) / np.sqrt(A * A + B * B)
             t = phase / wd
             time[u] = t
             extremum[u] = np.exp(-sigma[u] * t) * (y0[u] * (-B * sign) + (y1[u] + sigma[u] * y0[u]) / wd * (A * sign))

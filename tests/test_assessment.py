@@ -173,3 +173,26 @@ def test_threshold_follows_eq_16_and_33_not_the_papers_sentences(fluid) -> None:
     peak = int(np.argmax(by_inertia))
     assert 0 < peak < 40
     assert np.all(np.diff(by_inertia[: peak + 1]) > 0) and np.all(np.diff(by_inertia[peak:]) < 0)
+
+
+def test_large_arrays_assessed_in_blocks_equal_one_pass(fluid) -> None:
+    from hydrocreep import assessment
+
+    rng = np.random.default_rng(11)
+    n = 150_000  # more than two blocks of 65,536
+    transformer = prototype_transformer(rotor_inertia=rng.uniform(0.002, 0.2, n))
+    conditions = low_flow_point(swash_angle=rng.uniform(20, 100, n) * DEG, supply_pressure=rng.uniform(9e6, 25e6, n),
+                                load_flow=rng.uniform(1, 80, n) / 60000)
+    blocks = assess(transformer, fluid, conditions)
+    whole = assessment._assess(transformer, fluid, conditions)
+    for field in dataclasses.fields(whole):
+        # the same formulas elementwise; only the critical line's starting guess may differ
+        # between a short last block and the whole, which moves Z0 by at most a few ulps
+        assert np.allclose(getattr(blocks, field.name), getattr(whole, field.name), rtol=1e-14, atol=0,
+                           equal_nan=True), field.name
+    grid = assess(prototype_transformer(rotor_inertia=np.geomspace(1e-3, 1, 300)[:, None]), fluid,
+                  low_flow_point(load_flow=np.linspace(1, 80, 400)[None, :] / 60000))
+    assert grid.shape == (300, 400)
+    assert np.array_equal(grid.verdict_code, assessment._assess(
+        prototype_transformer(rotor_inertia=np.geomspace(1e-3, 1, 300)[:, None]), fluid,
+        low_flow_point(load_flow=np.linspace(1, 80, 400)[None, :] / 60000)).verdict_code)
