@@ -13,9 +13,13 @@ import sys
 from pathlib import Path
 from typing import IO, TYPE_CHECKING, Annotated, Any, Optional
 
-import typer
+# The command line uses no pydantic plugins; skipping their discovery (a scan of every
+# installed package's metadata) saves start-up time. A library user's setting is kept.
+os.environ.setdefault("PYDANTIC_DISABLE_PLUGINS", "__all__")
 
-from hydrocreep import __version__
+import typer  # noqa: E402
+
+from hydrocreep import __version__  # noqa: E402
 
 if TYPE_CHECKING:
     from rich.console import Console

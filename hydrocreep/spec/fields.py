@@ -8,6 +8,7 @@ quoted.
 
 from __future__ import annotations
 
+import functools
 import math
 from typing import Annotated, Any, Callable
 
@@ -122,9 +123,12 @@ def quantity_range(dimension: str, description: str, **bounds: Any) -> Any:
     ``(min, max)`` tuple (a single value gives ``min == max``). Bounds as for :func:`quantity`."""
     kind = DIMENSIONS[dimension]
     single = quantity(dimension, description, **bounds)
-    from pydantic import TypeAdapter
 
-    adapter = TypeAdapter(single)
+    @functools.cache
+    def adapter() -> Any:  # built on first use: a TypeAdapter costs milliseconds at import
+        from pydantic import TypeAdapter
+
+        return TypeAdapter(single)
 
     def validate(raw: Any) -> tuple[float, float]:
         items = raw if isinstance(raw, list) else [raw]
@@ -135,7 +139,7 @@ def quantity_range(dimension: str, description: str, **bounds: Any) -> Any:
         values = []
         for item in items:
             try:
-                values.append(adapter.validate_python(item))
+                values.append(adapter().validate_python(item))
             except Exception as error:  # pydantic's ValidationError: keep its message
                 message = getattr(error, "errors", lambda: [{"msg": str(error)}])()[0]["msg"]
                 raise PydanticCustomError("range", "{message}", {"message": message}) from None

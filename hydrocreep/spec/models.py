@@ -38,7 +38,8 @@ def field_adapter(model: type[BaseModel], name: str) -> TypeAdapter[Any]:
 
 
 class _SpecModel(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    # Schemas are built on first use, once for the whole spec rather than per class at import.
+    model_config = ConfigDict(extra="forbid", frozen=True, defer_build=True)
 
 
 class PortWrapAngles(_SpecModel):
@@ -164,8 +165,8 @@ class SimulationSpec(_SpecModel):
     """Options of ``hydrocreep simulate`` (the command line overrides the duration)."""
 
     duration: quantity("time", "simulated time after breakaway") = 0.5  # type: ignore[valid-type]
-    friction: FrictionSpec = FrictionSpec()
-    load: LoadSpec = LoadSpec()
+    friction: FrictionSpec = Field(default_factory=FrictionSpec)
+    load: LoadSpec = Field(default_factory=LoadSpec)
 
 
 class DesignSpec(_SpecModel):
@@ -181,9 +182,9 @@ class DesignSpec(_SpecModel):
     transformer: TransformerSpec
     fluid: FluidSpec
     operating_points: Annotated[list[OperatingPointSpec], Field(min_length=1)]
-    gate: GateSpec = GateSpec()
+    gate: GateSpec = Field(default_factory=GateSpec)
     rating: RatingSpec | None = None
-    simulation: SimulationSpec = SimulationSpec()
+    simulation: SimulationSpec = Field(default_factory=SimulationSpec)
 
     def transformer_design(self) -> Transformer:
         """The machine in SI, as the solver takes it."""
