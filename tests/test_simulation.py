@@ -269,3 +269,20 @@ def test_cli_json_trace_starts_in_the_start_state() -> None:
     assert trace["omega"][0] == 0.0
     # the start pressure gives Eq. 12 the impulse (T_s - T_c)/J with the spec's T_c = 2 N*m
     assert trace["P_B"][0] == pytest.approx(float(s.pressure_for(0.0, (30.1 - 2.0) / 0.01)), rel=1e-12)
+
+
+def test_throttle_coefficient_given_directly_or_by_a_rated_pair() -> None:
+    from hydrocreep.spec.loader import parse_spec
+    from hydrocreep.spec.problems import SpecError
+
+    base = (CONFIGS / "prototype.yaml").read_text()
+    pair = parse_spec(base + "simulation:\n  load: {model: throttle, rated_flow: 26 L/min, rated_pressure: 4 MPa}\n")
+    # K = Q / sqrt(P) = (26/60000 m^3/s) / sqrt(4e6 Pa) = 2.1667e-7 m^3/s/Pa^0.5
+    assert pair.spec.simulation.load.throttle_coefficient == pytest.approx(26 / 60000 / 2000, rel=1e-15)
+    given = parse_spec(base + "simulation:\n  load: {model: throttle, coefficient: 1.3 L/min/bar^0.5}\n")
+    # 1.3 L/min / sqrt(1e5 Pa) = 2.1667e-5 m^3/s / 316.23 = 6.8516e-8 m^3/s/Pa^0.5
+    assert given.spec.simulation.load.throttle_coefficient == pytest.approx(1.3 / 60000 / math.sqrt(1e5), rel=1e-14)
+    for load in ("{model: throttle}", "{model: throttle, coefficient: 1e-7 m^3/s/Pa^0.5, rated_flow: 26 L/min}",
+                 "{model: throttle, coefficient: 1e-7 m^3/s}"):
+        with pytest.raises(SpecError):
+            parse_spec(base + f"simulation:\n  load: {load}\n")

@@ -143,21 +143,29 @@ class FrictionSpec(_SpecModel):
 
 class LoadSpec(_SpecModel):
     """The load at port B for ``hydrocreep simulate``: the operating point's ``flow`` demand, or
-    a ``throttle`` valve Q_B = K sqrt(P_B) sized by one rated (flow, pressure) pair."""
+    a ``throttle`` valve Q_B = K sqrt(P_B), with K given (``coefficient``) or sized by one rated
+    (flow, pressure) pair."""
 
     model: Literal["flow", "throttle"] = "flow"
+    coefficient: quantity("throttle coefficient", "throttle: K in Q_B = K sqrt(P_B)") | None = None  # type: ignore[valid-type]
     rated_flow: quantity("volume flow", "throttle: flow at the rated pressure") | None = None  # type: ignore[valid-type]
     rated_pressure: quantity("pressure", "throttle: pressure drop at the rated flow") | None = None  # type: ignore[valid-type]
 
     @model_validator(mode="after")
-    def _pair_for_throttle(self) -> "LoadSpec":
-        if self.model == "throttle" and (self.rated_flow is None or self.rated_pressure is None):
-            raise ValueError("a throttle load needs 'rated_flow' and 'rated_pressure'")
+    def _one_way_to_size_the_throttle(self) -> "LoadSpec":
+        pair = self.rated_flow is not None or self.rated_pressure is not None
+        if self.model == "throttle":
+            if self.coefficient is not None and pair:
+                raise ValueError("give the throttle either 'coefficient' or 'rated_flow' and 'rated_pressure', not both")
+            if self.coefficient is None and (self.rated_flow is None or self.rated_pressure is None):
+                raise ValueError("a throttle load needs 'coefficient', or 'rated_flow' and 'rated_pressure'")
         return self
 
     @property
     def throttle_coefficient(self) -> float:
-        """K = Q_rated / sqrt(P_rated), [m^3/s/Pa^0.5]."""
+        """K [m^3/s/Pa^0.5]: as given, or Q_rated / sqrt(P_rated)."""
+        if self.coefficient is not None:
+            return self.coefficient
         return self.rated_flow / math.sqrt(self.rated_pressure)  # type: ignore[operator, arg-type]
 
 

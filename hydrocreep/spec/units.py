@@ -93,6 +93,7 @@ DIMENSIONS: dict[str, Dimension] = {
         Dimension("dynamic viscosity", "[mass]/[length]/[time]", "Pa*s", "40 mPa*s"),
         Dimension("time", "[time]", "s", "0.5 s"),
         Dimension("angular speed", "1/[time]", "rad/s", "20 rpm"),
+        Dimension("throttle coefficient", "[length]**3.5/[mass]**0.5", "m^3/s/Pa^0.5", "1.3 L/min/bar^0.5"),
     )
 }
 
