@@ -143,6 +143,9 @@ def run_simulation(
     times = np.linspace(0.0, duration, count)
     warnings: list[str] = []
     judge_verdict = judged.verdict().value
+    if judge_verdict == "invalid-friction":
+        raise ValueError("the Coulomb torque at breakaway is not below the static friction torque "
+                         "(invalid-friction): there is no breakaway impulse to simulate")
 
     if not system.breaks_away:
         summary = SimulationSummary(model, cavitation, duration, w0, 0.0, math.nan, math.nan, math.nan, 0,

@@ -286,3 +286,11 @@ def test_throttle_coefficient_given_directly_or_by_a_rated_pair() -> None:
                  "{model: throttle, coefficient: 1e-7 m^3/s}"):
         with pytest.raises(SpecError):
             parse_spec(base + f"simulation:\n  load: {load}\n")
+
+
+def test_invalid_friction_is_refused_with_a_reason(tmp_path) -> None:
+    spec = tmp_path / "bad.yaml"
+    spec.write_text((CONFIGS / "prototype.yaml").read_text().replace("coulomb_friction_torque: 2 N*m",
+                                                                   "coulomb_friction_torque: 31 N*m"))
+    result = simulate_cli(str(spec))
+    assert result.exit_code == 2 and "invalid-friction" in result.stderr
