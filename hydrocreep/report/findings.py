@@ -7,14 +7,13 @@ the file, the design and the point (or the field), never a line number.
 from __future__ import annotations
 
 import hashlib
-import math
 import os
 from dataclasses import dataclass
 
 from hydrocreep.assessment import Verdict
-from hydrocreep.judge import JudgeReport
+from hydrocreep.judge import DesignJudgement, JudgeReport
 
-__all__ = ["Rule", "RULES", "Finding", "findings", "point_message"]
+__all__ = ["Rule", "RULES", "Finding", "findings", "point_message", "failure_message"]
 
 
 @dataclass(frozen=True)
@@ -84,6 +83,14 @@ def point_message(verdict: Verdict, margin: float, gate: float, zeta: float, Z: 
     return "invalid-friction: the Coulomb torque at breakaway is not below the static friction torque"
 
 
+def failure_message(design: DesignJudgement, index: int) -> str:
+    """:func:`point_message` for the ``index``-th point of a judged design."""
+    a = design.assessment
+    return point_message(a.verdict(index), float(a.margin[index]), design.min_margin, float(a.damping_ratio[index]),
+                         float(a.creep_index[index]), float(a.creep_threshold[index]),
+                         float(a.lowest_stable_flow[index]) * 60_000.0)
+
+
 def findings(report: JudgeReport) -> list[Finding]:
     """Every failure in the report, points first, in file order."""
     found: list[Finding] = []
@@ -95,13 +102,9 @@ def findings(report: JudgeReport) -> list[Finding]:
             verdict = a.verdict(index)
             rule = RULES[_RULE_OF_VERDICT.get(verdict, "low-margin")]
             file, line = loaded.point_location(index)
-            lowest = float(a.lowest_stable_flow[index]) * 60_000.0
-            message = point_message(verdict, float(a.margin[index]), design.min_margin,
-                                    float(a.damping_ratio[index]), float(a.creep_index[index]),
-                                    float(a.creep_threshold[index]), lowest if math.isfinite(lowest) else math.nan)
             found.append(Finding(
                 rule, _relative(file), line, f"{loaded.spec.name} / {point.name}: {rule.name.lower()}",
-                message, _fingerprint(rule.id, _relative(loaded.path), loaded.spec.name, point.name),
+                failure_message(design, index), _fingerprint(rule.id, _relative(loaded.path), loaded.spec.name, point.name),
             ))
     for problem in report.problems:
         found.append(Finding(

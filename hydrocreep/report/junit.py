@@ -10,7 +10,7 @@ from __future__ import annotations
 import xml.etree.ElementTree as ET
 
 from hydrocreep.judge import DesignJudgement, JudgeReport
-from hydrocreep.report.findings import RULES, point_message
+from hydrocreep.report.findings import RULES, failure_message
 
 __all__ = ["render_junit"]
 
@@ -32,11 +32,7 @@ def render_junit(report: JudgeReport) -> str:
             if not design.passed[index]:
                 suite_failed += 1
                 kind = verdict.value if verdict.value != "stable" else RULES["low-margin"].id
-                message = point_message(verdict, float(a.margin[index]), design.min_margin,
-                                        float(a.damping_ratio[index]), float(a.creep_index[index]),
-                                        float(a.creep_threshold[index]),
-                                        float(a.lowest_stable_flow[index]) * 60_000.0)
-                failure = ET.SubElement(case, "failure", type=kind, message=message)
+                failure = ET.SubElement(case, "failure", type=kind, message=failure_message(design, index))
                 failure.text = _numbers(design, index)
             else:
                 ET.SubElement(case, "system-out").text = _numbers(design, index)
