@@ -237,26 +237,15 @@ def run_sweep(spec: DesignSpec, axes: Sequence[SweepAxis], point: str | None = N
 def _field_adapter(path: str) -> Any:
     """The spec's validator of a sweepable field, to check values exactly as the spec would
     (units, dimension, bounds)."""
-    from hydrocreep.spec.models import OperatingPointSpec, field_adapter
+    from hydrocreep.spec.models import OperatingPointSpec, field_adapter, nested_model
 
     parts = path.split(".")
     if parts[0] == "operating_points":
         parts = parts[1:]
     model: Any = OperatingPointSpec if len(parts) == 1 else DesignSpec
     for part in parts[:-1]:
-        model = _model_of(model.model_fields[part].annotation)
+        model = nested_model(model.model_fields[part].annotation)
     return field_adapter(model, parts[-1])
-
-
-def _model_of(annotation: Any) -> Any:
-    from pydantic import BaseModel
-
-    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
-        return annotation
-    for argument in getattr(annotation, "__args__", ()):
-        if isinstance(argument, type) and issubclass(argument, BaseModel):
-            return argument
-    raise SweepError(f"not a model: {annotation!r}")
 
 
 def parameter_named(path: str) -> Parameter:

@@ -143,3 +143,10 @@ def test_cli_two_dimensional_map_and_bad_input() -> None:
     assert {row["value2"] for row in json.loads(result.stdout)["rows"]} == {1e7, 2e7}
     bad = cli("--param", "load_flow", "--range", "5..60")
     assert bad.exit_code == 2 and "has no unit" in bad.stderr
+
+
+def test_every_sweepable_path_names_a_spec_field() -> None:
+    from hydrocreep.sweep import PARAMETERS, _field_adapter
+
+    for path in PARAMETERS:
+        assert _field_adapter(path) is not None, path

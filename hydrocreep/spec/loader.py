@@ -12,10 +12,10 @@ import os
 from dataclasses import dataclass
 from typing import Any
 
-from pydantic import BaseModel, ValidationError
+from pydantic import ValidationError
 
 from hydrocreep import geometry
-from hydrocreep.spec.models import DesignSpec
+from hydrocreep.spec.models import DesignSpec, nested_model
 from hydrocreep.spec.problems import SpecError, SpecProblem, describe_value, format_field
 from hydrocreep.spec.yaml_source import SourceMap, parse_yaml, read_text
 
@@ -209,18 +209,8 @@ def _known_keys(parent: tuple[str | int, ...]) -> list[str]:
         field = model.model_fields.get(part)
         if field is None:
             return []
-        model = _model_in(field.annotation)
+        model = nested_model(field.annotation)
         if model is None:
             return []
     return list(model.model_fields)
-
-
-def _model_in(annotation: Any) -> type[BaseModel] | None:
-    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
-        return annotation
-    for argument in getattr(annotation, "__args__", ()):
-        found = _model_in(argument)
-        if found is not None:
-            return found
-    return None
 

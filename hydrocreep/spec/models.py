@@ -25,9 +25,21 @@ __all__ = [
     "RatingSpec",
     "DesignSpec",
     "field_adapter",
+    "nested_model",
 ]
 
 _HALF_TURN = math.pi
+
+
+def nested_model(annotation: Any) -> type[BaseModel] | None:
+    """The spec model inside a field's annotation (``X``, ``X | None``, ``list[X]``), or None."""
+    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
+        return annotation
+    for argument in getattr(annotation, "__args__", ()):
+        found = nested_model(argument)
+        if found is not None:
+            return found
+    return None
 
 
 def field_adapter(model: type[BaseModel], name: str) -> TypeAdapter[Any]:
