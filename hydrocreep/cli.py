@@ -421,7 +421,7 @@ def simulate(
     plot: Annotated[Optional[Path], typer.Option(help="Plot speed [rpm] and load pressure against time (.png, .svg, .pdf).")] = None,
 ) -> None:
     """Time response after breakaway: the start-up curve, and creep as it happens."""
-    from hydrocreep.simulation import run_simulation
+    from hydrocreep.simulation import needs_numerical_engine, run_simulation
     from hydrocreep.spec.units import DIMENSIONS, UnitError, parse_quantity
 
     _check_plot_support(plot)
@@ -436,10 +436,8 @@ def simulate(
         if seconds <= 0:
             typer.echo("--duration must be positive", err=True)
             raise typer.Exit(2)
-    numerical = model is SimulationModel.piston or loaded.spec.simulation.friction.model != "coulomb" or (
-        loaded.spec.simulation.load.model != "flow")
     try:
-        if numerical and output_format is SummaryFormat.text and sys.stderr.isatty():
+        if needs_numerical_engine(loaded.spec, model.value) and output_format is SummaryFormat.text and sys.stderr.isatty():
             from rich.progress import Progress
 
             with Progress(transient=True) as bar:

@@ -29,7 +29,7 @@ from hydrocreep.hybrid import Friction, Load, PistonLayout, simulate_numerically
 from hydrocreep.spec.models import DesignSpec
 from hydrocreep.stick_slip import CLAMP, SLIDE, STICK, SlideSystem, ResponseSignal, simulate_stick_slip
 
-__all__ = ["MODELS", "SimulationSummary", "SimulationRun", "run_simulation", "step_metrics"]
+__all__ = ["MODELS", "SimulationSummary", "SimulationRun", "run_simulation", "step_metrics", "needs_numerical_engine"]
 
 FloatArray = NDArray[np.float64]
 MODELS = ("stick-slip", "linear", "piston")
@@ -120,6 +120,12 @@ def _exact_linear_metrics(system: SlideSystem) -> tuple[float, float, float, flo
     return peak, 100.0 * (peak - w0) / w0, peak_time, float(settling)
 
 
+def needs_numerical_engine(spec: DesignSpec, model: str) -> bool:
+    """Whether the run has no closed form: the piston model, a Stribeck friction or a throttle."""
+    options = spec.simulation
+    return model == "piston" or options.friction.model != "coulomb" or options.load.model != "flow"
+
+
 def run_simulation(
     spec: DesignSpec, point: str | None = None, model: str = "stick-slip", cavitation: str = "clamp",
     duration: float | None = None, samples: int | None = None, progress: object | None = None,
@@ -158,7 +164,7 @@ def run_simulation(
 
     friction = Friction(options.friction.model, options.friction.stribeck_speed or 1.0, options.friction.exponent)
     load = Load(options.load.model, options.load.throttle_coefficient if options.load.model == "throttle" else 0.0)
-    numerical = model == "piston" or friction.model != "coulomb" or load.model != "flow"
+    numerical = needs_numerical_engine(spec, model)
     clamped = 0.0
     exact_metrics = None
     if model == "linear":
