@@ -7,7 +7,6 @@ verdict makes meaningless are written as ``null``; the verdict says which it is.
 from __future__ import annotations
 
 import json
-import math
 from typing import Any
 
 from hydrocreep import __version__

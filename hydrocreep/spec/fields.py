@@ -12,7 +12,7 @@ import functools
 import math
 from typing import Annotated, Any, Callable
 
-from pydantic import BeforeValidator, WithJsonSchema
+from pydantic import BeforeValidator, ValidationError, WithJsonSchema
 from pydantic_core import PydanticCustomError
 
 from hydrocreep.spec.units import DIMENSIONS, UnitError, parse_quantity
@@ -140,9 +140,8 @@ def quantity_range(dimension: str, description: str, **bounds: Any) -> Any:
         for item in items:
             try:
                 values.append(adapter().validate_python(item))
-            except Exception as error:  # pydantic's ValidationError: keep its message
-                message = getattr(error, "errors", lambda: [{"msg": str(error)}])()[0]["msg"]
-                raise PydanticCustomError("range", "{message}", {"message": message}) from None
+            except ValidationError as error:  # keep the single value's own message
+                raise PydanticCustomError("range", "{message}", {"message": error.errors()[0]["msg"]}) from None
         low, high = values[0], values[-1]
         if low > high:
             raise PydanticCustomError(
