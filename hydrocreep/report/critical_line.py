@@ -40,11 +40,12 @@ def critical_line_table(zeta: np.ndarray, threshold: np.ndarray, marks: list[dic
     from rich.table import Table
     from rich.text import Text
 
-    table = Table(title="critical line Z₀(ζ) (Eq. 33, Fig. 8): the rotor creeps when Z < Z₀", title_justify="left")
+    title = Text("critical line Z₀(ζ) (Eq. 33, Fig. 8): the rotor creeps when Z < Z₀", style="bold")
+    table = Table()
     table.add_column(Text("ζ"), justify="right")
     table.add_column(Text("Z₀(ζ)"), justify="right")
     for z, t in zip(zeta, threshold):
         table.add_row(significant(float(z), 5), significant(float(t), 6))
     lines = [Text(f"{m['point']}: ζ = {significant(m['damping_ratio'])}, Z = {significant(m['creep_index'])}, "
                   f"Z₀ = {significant(m['creep_threshold'])}: {m['verdict']}") for m in marks]
-    return Group(table, *lines)
+    return Group(title, table, *lines)
