@@ -7,9 +7,11 @@ not be read or validated (the other files are still judged).
 from __future__ import annotations
 
 import enum
+import functools
 import math
 import os
 import sys
+from collections.abc import Callable
 from pathlib import Path
 from typing import IO, TYPE_CHECKING, Annotated, Any, Optional
 
@@ -41,6 +43,61 @@ app = typer.Typer(
 # Least width for tables when output is not a terminal (CI logs).
 _PIPE_WIDTH = 160
 
+#: Set to 1 to see the traceback of an internal error (as does ``hydrocreep --debug``).
+DEBUG_VARIABLE = "HYDROCREEP_DEBUG"
+_debug = False
+
+
+def _command(*args: Any, **kwargs: Any) -> Callable[[Callable[..., None]], Callable[..., None]]:
+    """``app.command`` with the error contract of every subcommand: a
+    :class:`~hydrocreep.errors.HydrocreepError` is the user's mistake, printed as its message;
+    anything else is a fault of hydrocreep, printed as one line "internal error: ..." (the
+    traceback with ``--debug`` or $HYDROCREEP_DEBUG); both exit with 2, never 0 or 1."""
+
+    def register(function: Callable[..., None]) -> Callable[..., None]:
+        @functools.wraps(function)
+        def guarded(*positional: Any, **named: Any) -> None:
+            _run_guarded(function, positional, named)
+
+        return app.command(*args, **kwargs)(guarded)
+
+    return register
+
+
+def _run_guarded(function: Callable[..., None], positional: tuple[Any, ...], named: dict[str, Any]) -> None:
+    import warnings
+
+    from hydrocreep.errors import HydrocreepError
+    from hydrocreep.report.safe_text import printable
+
+    try:
+        with warnings.catch_warnings():
+            # the core checks its results for overflow itself; numpy's floating-point warnings
+            # (with install paths) are not for the user
+            warnings.simplefilter("ignore", RuntimeWarning)
+            function(*positional, **named)
+    except (typer.Exit, typer.Abort, KeyboardInterrupt):
+        raise
+    except HydrocreepError as error:
+        from hydrocreep.spec.problems import SpecError
+
+        if isinstance(error, SpecError):
+            for problem in error.problems:
+                typer.echo(printable(str(problem)), err=True)
+        else:
+            typer.echo(printable(f"{function.__name__.replace('_', '-')}: {error}"), err=True)
+        raise typer.Exit(2) from None
+    except Exception as error:  # noqa: BLE001 - the last line of defence: never exit 0 or 1
+        if hasattr(error, "exit_code") and hasattr(error, "show"):  # a usage error of the parser
+            raise
+        if _debug or os.environ.get(DEBUG_VARIABLE, "") not in ("", "0"):
+            import traceback
+
+            traceback.print_exc()
+        typer.echo(printable(f"internal error: {type(error).__name__}: {error}"[:500]), err=True)
+        typer.echo(f"(this is a fault of hydrocreep; {DEBUG_VARIABLE}=1 shows the traceback)", err=True)
+        raise typer.Exit(2) from None
+
 
 class OutputFormat(str, enum.Enum):
     text = "text"
@@ -68,8 +125,13 @@ def _root(
     version: Annotated[
         bool, typer.Option("--version", callback=_version, is_eager=True, help="Show the version and exit.")
     ] = False,
+    debug: Annotated[
+        bool, typer.Option("--debug", help=f"Show the traceback of an internal error (or set {DEBUG_VARIABLE}=1).")
+    ] = False,
 ) -> None:
     """Creep (stick-slip) check of hydraulic transformer designs."""
+    global _debug
+    _debug = debug
 
 
 def _console(stderr: bool, color: ColorMode) -> Console:
@@ -78,7 +140,8 @@ def _console(stderr: bool, color: ColorMode) -> Console:
     (then no escape codes at all, not even bold)."""
     from rich.console import Console
 
-    options: dict[str, Any] = {"stderr": stderr}
+    # Names in a spec are data, never markup: no markup, emoji or highlighting is parsed.
+    options: dict[str, Any] = {"stderr": stderr, "markup": False, "emoji": False, "highlight": False}
     if color is ColorMode.always:
         options.update(force_terminal=True, no_color=False)
     elif color is ColorMode.never or os.environ.get("NO_COLOR"):
@@ -109,7 +172,7 @@ def _write(path: Path, text: str) -> None:
         raise typer.Exit(2) from None
 
 
-@app.command()
+@_command()
 def judge(
     paths: Annotated[
         list[Path],
@@ -182,7 +245,8 @@ def judge(
 def _plain_console(file: IO[str]) -> Console:
     from rich.console import Console
 
-    return Console(file=file, width=_PIPE_WIDTH, no_color=True, color_system=None, force_terminal=False)
+    return Console(file=file, width=_PIPE_WIDTH, no_color=True, color_system=None, force_terminal=False,
+                   markup=False, emoji=False, highlight=False)
 
 
 class RatingFormat(str, enum.Enum):
@@ -231,7 +295,7 @@ def _check_plot_support(plot: Path | None) -> None:
         raise typer.Exit(2) from None
 
 
-@app.command()
+@_command()
 def nameplate(
     spec: Annotated[Path, typer.Argument(help="The design spec.", show_default=False)],
     supply_pressure: Annotated[
@@ -290,7 +354,7 @@ class TableFormat(str, enum.Enum):
     csv = "csv"
 
 
-@app.command()
+@_command()
 def sweep(
     spec: Annotated[Path, typer.Argument(help="The design spec.", show_default=False)],
     param: Annotated[str, typer.Option(help="Dotted spec field to sweep, e.g. transformer.rotor_inertia or load_flow.")],
@@ -345,7 +409,7 @@ def sweep(
         (plot_sweep if len(axes) == 1 else plot_creep_map)(result, plot, title)
 
 
-@app.command("critical-line")
+@_command("critical-line")
 def critical_line(
     zeta_min: Annotated[float, typer.Option(min=0.0, max=1.0, help="Smallest damping ratio.")] = 1e-3,
     zeta_max: Annotated[float, typer.Option(min=0.0, max=1.0, help="Largest damping ratio.")] = 0.99,
@@ -407,7 +471,7 @@ class SummaryFormat(str, enum.Enum):
     json = "json"
 
 
-@app.command()
+@_command()
 def simulate(
     spec: Annotated[Path, typer.Argument(help="The design spec.", show_default=False)],
     point: Annotated[Optional[str], typer.Option(help="Operating point (default: the first).")] = None,
@@ -468,7 +532,7 @@ def simulate(
         plot_simulation(result, f"{loaded.spec.name}, point {point_name!r}", plot)
 
 
-@app.command()
+@_command()
 def schema() -> None:
     """Print the JSON Schema of the spec format (for editors and validators)."""
     import json
@@ -486,7 +550,7 @@ def schema() -> None:
     sys.stdout.write(json.dumps(document, indent=2) + "\n")
 
 
-@app.command()
+@_command()
 def init(
     path: Annotated[Path, typer.Argument(help="Where to write the example spec.")] = Path("spec.yaml"),
     force: Annotated[bool, typer.Option("--force", help="Overwrite an existing file.")] = False,

@@ -17,6 +17,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from hydrocreep.errors import HydrocreepError
+
 if TYPE_CHECKING:
     from hydrocreep.rating import Rating
     from hydrocreep.sweep import Sweep
@@ -28,7 +30,7 @@ SUFFIXES = (".png", ".svg", ".pdf")
 INSTALL_HINT = "pip install 'hydrocreep[plot]'"
 
 
-class PlotUnavailable(RuntimeError):
+class PlotUnavailable(HydrocreepError, RuntimeError):
     """Plotting was asked for but cannot be done: no matplotlib, or an unknown file type."""
 
 

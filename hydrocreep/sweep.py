@@ -23,6 +23,7 @@ from numpy.typing import NDArray
 
 from hydrocreep.assessment import VERDICTS, CreepAssessment, Verdict, assess
 from hydrocreep.design import Fluid, OperatingConditions, Transformer
+from hydrocreep.errors import InputError
 from hydrocreep.spec.models import DesignSpec
 
 __all__ = [
@@ -35,7 +36,7 @@ FloatArray = NDArray[np.float64]
 _BISECTION_STEPS = 60
 
 
-class SweepError(ValueError):
+class SweepError(InputError):
     """A sweep that cannot be run as asked; the message is for the user."""
 
 

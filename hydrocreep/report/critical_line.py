@@ -9,6 +9,7 @@ import numpy as np
 
 from hydrocreep.judge import DesignJudgement
 from hydrocreep.report.display import json_number, significant
+from hydrocreep.report.safe_text import printable
 
 __all__ = ["design_marks", "render_critical_line_json", "render_critical_line_csv", "critical_line_table"]
 
@@ -46,6 +47,6 @@ def critical_line_table(zeta: np.ndarray, threshold: np.ndarray, marks: list[dic
     table.add_column(Text("Z₀(ζ)"), justify="right")
     for z, t in zip(zeta, threshold):
         table.add_row(significant(float(z), 5), significant(float(t), 6))
-    lines = [Text(f"{m['point']}: ζ = {significant(m['damping_ratio'])}, Z = {significant(m['creep_index'])}, "
+    lines = [Text(f"{printable(m['point'])}: ζ = {significant(m['damping_ratio'])}, Z = {significant(m['creep_index'])}, "
                   f"Z₀ = {significant(m['creep_threshold'])}: {m['verdict']}") for m in marks]
     return Group(title, table, *lines)

@@ -10,13 +10,15 @@ from __future__ import annotations
 from hydrocreep.judge import JudgeReport
 from hydrocreep.report.display import degrees, litres_per_minute, megapascal, rpm, significant
 from hydrocreep.report.findings import findings
+from hydrocreep.report.safe_text import markdown_code, markdown_text, printable
 
 __all__ = ["escape_data", "escape_property", "render_github", "markdown_summary"]
 
 
 def escape_data(text: str) -> str:
-    """Escape a workflow command's message (GitHub's own rules: %, CR, LF)."""
-    return text.replace("%", "%25").replace("\r", "%0D").replace("\n", "%0A")
+    """Escape a workflow command's message (GitHub's own rules: %, CR, LF; other controls as
+    escapes, so that nothing from a spec reaches the log raw)."""
+    return printable(text, keep_newlines=True).replace("\t", " ").replace("%", "%25").replace("\r", "%0D").replace("\n", "%0A")
 
 
 def escape_property(text: str) -> str:
@@ -36,6 +38,7 @@ def render_github(report: JudgeReport) -> str:
 
 
 def _cell(text: str) -> str:
+    """A table cell of our own text (numbers, verdicts)."""
     return text.replace("|", "\\|").replace("\n", " ")
 
 
@@ -58,8 +61,8 @@ def markdown_summary(report: JudgeReport) -> str:
         for design in report.designs:
             a = design.assessment
             for index, point in enumerate(design.loaded.spec.operating_points):
+                names = [markdown_text(design.loaded.spec.name), markdown_text(point.name)]
                 cells = [
-                    design.loaded.spec.name, point.name,
                     significant(degrees(point.swash_angle)), significant(megapascal(point.supply_pressure)),
                     significant(litres_per_minute(point.load_flow)), significant(float(a.damping_ratio[index])),
                     significant(float(a.creep_index[index])), significant(float(a.creep_threshold[index])),
@@ -68,10 +71,10 @@ def markdown_summary(report: JudgeReport) -> str:
                     significant(litres_per_minute(float(a.lowest_stable_flow[index]))),
                     "✅ pass" if design.passed[index] else "❌ fail",
                 ]
-                out.append("| " + " | ".join(_cell(c) for c in cells) + " |")
+                out.append("| " + " | ".join([*names, *(_cell(c) for c in cells)]) + " |")
         out.append("")
     if report.problems:
         out += ["### Problems in the input", ""]
-        out += [f"- `{_cell(str(problem))}`" for problem in report.problems]
+        out += [f"- {markdown_code(str(problem))}" for problem in report.problems]
         out.append("")
     return "\n".join(out) + "\n"

@@ -10,6 +10,7 @@ from typing import Any
 from hydrocreep import __version__
 from hydrocreep.rating import Rating
 from hydrocreep.report.display import degrees, json_number, litres_per_minute, megapascal, rpm, significant
+from hydrocreep.report.safe_text import markdown_text, printable
 
 __all__ = ["rating_document", "render_rating_json", "render_rating_markdown", "rating_panel", "ANY_FLOW_NOTE"]
 
@@ -93,7 +94,7 @@ def _headline(rating: Rating) -> list[tuple[str, str]]:
 def render_rating_markdown(rating: Rating, design: str, generated: datetime.date) -> str:
     P, d = rating.supply_pressure_range, rating.swash_angle_range
     lines = [
-        f"## Rating: {design}",
+        f"## Rating: {markdown_text(design)}",
         "",
         "| | |",
         "|---|---|",
@@ -126,7 +127,7 @@ def rating_panel(rating: Rating, design: str, generated: datetime.date) -> Any:
     plate.add_column(style="bold")
     plate.add_column()
     P, d = rating.supply_pressure_range, rating.swash_angle_range
-    plate.add_row("Design", design)
+    plate.add_row("Design", Text(printable(design)))
     plate.add_row("Supply pressure", _range_text(*P, megapascal, "MPa"))
     plate.add_row("Swash angle", _range_text(*d, degrees, "deg"))
     for name, value in _headline(rating):
@@ -146,5 +147,5 @@ def rating_panel(rating: Rating, design: str, generated: datetime.date) -> Any:
         table.add_row(significant(degrees(row.swash_angle)), significant(row.damping_ratio),
                       significant(rpm(row.lowest_stable_speed)),
                       _flow_text(row.lowest_stable_flow).removesuffix(" L/min"), _breakaway_text(row, P[0]))
-    panel = Panel(plate, title="[bold]hydrocreep rating plate[/bold]", expand=False, border_style="cyan")
+    panel = Panel(plate, title=Text("hydrocreep rating plate", style="bold"), expand=False, border_style="cyan")
     return Group(panel, *notes, table)

@@ -7,6 +7,7 @@ import math
 from typing import Any
 
 from hydrocreep.report.display import megapascal, rpm, significant
+from hydrocreep.report.safe_text import printable
 from hydrocreep.simulation import SimulationRun, SimulationSummary
 
 __all__ = ["summary_table", "render_simulation_json", "render_trace_csv"]
@@ -37,7 +38,7 @@ def summary_table(summary: SimulationSummary, design: str, point: str) -> Any:
 
     from rich.console import Group
 
-    title = Text(f"{design}, point {point!r}: {summary.model} model, cavitation {summary.cavitation}, "
+    title = Text(f"{printable(design)}, point {printable(repr(point))}: {summary.model} model, cavitation {summary.cavitation}, "
                  f"{significant(summary.duration)} s after breakaway", style="bold")
     table = Table(show_header=False)
     table.add_column(style="bold")

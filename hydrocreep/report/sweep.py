@@ -10,6 +10,7 @@ from typing import Any
 import numpy as np
 
 from hydrocreep.assessment import VERDICTS, Verdict
+from hydrocreep.report.safe_text import printable
 from hydrocreep.report.display import json_number, litres_per_minute, rpm, significant
 from hydrocreep.report.json_report import POINT_QUANTITIES
 from hydrocreep.sweep import Sweep
@@ -103,7 +104,7 @@ def sweep_table(sweep: Sweep) -> Any:
         beside = {int(i) for i in np.nonzero(codes[1:] != codes[:-1])[0]} | {
             int(i) + 1 for i in np.nonzero(codes[1:] != codes[:-1])[0]}
         shown = _shown_indices(len(first.values), beside)
-        table = Table(title=Text(f"{sweep.spec.name}: sweep of {first.parameter.path} at point {sweep.point!r}"),
+        table = Table(title=Text(f"{printable(sweep.spec.name)}: sweep of {first.parameter.path} at point {printable(repr(sweep.point))}"),
                       title_justify="left")
         for header in (first.label(), "ζ", "Z", "Z₀", "margin", "verdict", "ω_L [rpm]", "Q_BL [L/min]"):
             table.add_column(Text(header), justify="left" if header == "verdict" else "right")
@@ -120,8 +121,8 @@ def sweep_table(sweep: Sweep) -> Any:
             table.caption = f"{len(shown)} of {len(first.values)} values shown; --csv or --format json for all"
         return table
     second = sweep.axes[1]
-    table = Table(title=Text(f"{sweep.spec.name}: map of {first.parameter.path} x {second.parameter.path} "
-                             f"at point {sweep.point!r}"), title_justify="left")
+    table = Table(title=Text(f"{printable(sweep.spec.name)}: map of {first.parameter.path} x {second.parameter.path} "
+                             f"at point {printable(repr(sweep.point))}"), title_justify="left")
     for header in (second.label(), f"boundaries along {first.parameter.path}", "stable", "creeps", "other"):
         table.add_column(Text(header), justify="left" if header.startswith("boundaries") else "right")
     by_row: dict[int, list[str]] = {}

@@ -11,6 +11,7 @@ from rich.text import Text
 from hydrocreep.assessment import Verdict
 from hydrocreep.judge import DesignJudgement, JudgeReport
 from hydrocreep.report.display import degrees, litres_per_minute, megapascal, rpm, significant
+from hydrocreep.report.safe_text import printable
 
 __all__ = ["VERDICT_STYLE", "design_table", "render_text", "render_problems", "summary_line"]
 
@@ -39,7 +40,7 @@ def design_table(design: DesignJudgement, only_failures: bool = False) -> Table:
     """The table of one design's operating points (or of those failing the gate)."""
     loaded, a = design.loaded, design.assessment
     table = Table(
-        title=Text.assemble(loaded.spec.name, ("  " + loaded.path, "dim")),
+        title=Text.assemble(printable(loaded.spec.name), ("  " + printable(loaded.path), "dim")),
         title_justify="left",
         caption=f"gate: stable with margin >= {design.min_margin:g}",
         caption_justify="left",
@@ -52,7 +53,7 @@ def design_table(design: DesignJudgement, only_failures: bool = False) -> Table:
         if only_failures and passed:
             continue
         table.add_row(
-            point.name,
+            Text(printable(point.name)),
             significant(degrees(point.swash_angle)),
             significant(megapascal(point.supply_pressure)),
             significant(litres_per_minute(point.load_flow)),
@@ -96,7 +97,8 @@ def render_text(report: JudgeReport, out: Console, err: Console, quiet: bool = F
     notes: dict[int, list[str]] = {}
     for design, index, message in report.warnings():
         if not (quiet and design.passed[index]):
-            notes.setdefault(id(design), []).append(f"note: {design.loaded.spec.operating_points[index].name}: {message}")
+            notes.setdefault(id(design), []).append(
+                f"note: {printable(design.loaded.spec.operating_points[index].name)}: {message}")
     for design in report.designs:
         if quiet and design.all_passed:
             continue
@@ -113,4 +115,4 @@ def render_problems(report: JudgeReport, err: Console) -> None:
     if report.problems:
         err.print(Text(f"{len(report.problems)} problem(s) in the input:", style="bold red"))
         for problem in report.problems:
-            err.print(Text(str(problem)), soft_wrap=True)
+            err.print(Text(printable(str(problem))), soft_wrap=True)

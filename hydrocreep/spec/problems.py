@@ -5,6 +5,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
+from hydrocreep.errors import HydrocreepError
+
 __all__ = ["SpecProblem", "SpecError", "format_field", "describe_value"]
 
 
@@ -55,7 +57,7 @@ class SpecProblem:
         return f"{where}: {self.field}: {self.message}" if self.field else f"{where}: {self.message}"
 
 
-class SpecError(ValueError):
+class SpecError(HydrocreepError, ValueError):
     """A spec that cannot be read or validated; ``problems`` lists every mistake found."""
 
     def __init__(self, problems: list[SpecProblem]) -> None:

@@ -20,6 +20,7 @@ from dataclasses import dataclass
 from fractions import Fraction
 from typing import TYPE_CHECKING, Any
 
+from hydrocreep.errors import HydrocreepError
 from hydrocreep.spec.problems import describe_value
 from hydrocreep.spec.unit_table import COMMON_UNITS
 
@@ -51,7 +52,7 @@ _NUMBER_AND_UNIT = re.compile(
 )
 
 
-class UnitError(ValueError):
+class UnitError(HydrocreepError, ValueError):
     """A value whose unit is missing, unknown or of the wrong dimension."""
 
 
