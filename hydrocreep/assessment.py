@@ -5,10 +5,13 @@ over arrays of operating points in one vectorised pass and classifies each point
 
 - ``stable``: the rotor runs without creep (``Z >= Z0(zeta)``, or ``zeta >= 1`` where creep
   is impossible and the margin is infinite);
-- ``creeps``: ``Z < Z0(zeta)``, the first speed trough reaches zero (Eq. 23-33);
+- ``creeps``: ``Z < Z0(zeta)``, the first speed trough reaches zero (Eq. 23-33); this
+  includes ``zeta = 0`` (no leakage and no viscous friction), where ``Z0`` is infinite and the
+  rotor stick-slips for ever like the undamped spring-block, with margin 0;
 - ``no-breakaway``: the supply torque ``a P_A / 2pi`` cannot overcome ``T_s``, so the rotor
   never starts (the start state of Eq. 14 would need ``P_B0 <= 0``);
-- ``unstable``: ``zeta <= 0``, no stable running at all (Sec. IV.A);
+- ``unstable``: ``zeta < 0``, no stable running at all (Sec. IV.A); with the non-negative
+  loss coefficients a spec allows, Eq. 16 cannot give it, but the solver accepts any input;
 - ``invalid-friction``: ``T_c >= T_s`` at the start state; the friction data contradict
   each other (Eq. 14 would start the rotor with zero or negative acceleration).
 
@@ -119,6 +122,23 @@ class CreepAssessment:
         """Whether each point passes a gate: verdict ``stable`` and ``margin >= min_margin``."""
         with np.errstate(invalid="ignore"):
             return (self.verdict_code == _CODE[Verdict.STABLE]) & (self.margin >= min_margin)
+
+    def non_finite(self) -> NDArray[np.bool_]:
+        """Points where an intermediate result of the model overflowed or is undefined (a value
+        such as ``1e308`` where another was meant): they have no verdict, whatever the verdict
+        code says. The quantities of Eq. 1-17 must be finite everywhere; the creep index also
+        wherever a creep verdict was reached with ``zeta < 1``."""
+        core = (self.displacement_A, self.displacement_B, self.displacement_T, self.natural_frequency,
+                self.damping_ratio, self.steady_speed, self.steady_load_pressure, self.breakaway_pressure_B,
+                self.coulomb_torque)
+        bad = np.zeros(self.shape, dtype=bool)
+        for values in core:
+            bad |= ~np.isfinite(values)
+        judged = np.isin(self.verdict_code, (_CODE[Verdict.STABLE], _CODE[Verdict.CREEPS]))
+        with np.errstate(invalid="ignore"):
+            underdamped = judged & (self.damping_ratio < 1.0)
+        bad |= underdamped & ~np.isfinite(self.creep_index)
+        return bad
 
     def __getitem__(self, index: object) -> CreepAssessment:
         return CreepAssessment(**{f.name: getattr(self, f.name)[index] for f in fields(self)})
@@ -247,7 +267,7 @@ def _assess(transformer: Transformer, fluid: Fluid, conditions: OperatingConditi
     code = np.full(shape, _CODE[Verdict.STABLE], dtype=np.int8)
     no_breakaway = P_B0 <= 0.0
     invalid_friction = ~no_breakaway & (T_c >= T_s)
-    unstable = ~no_breakaway & ~invalid_friction & ~(zeta > 0.0)
+    unstable = ~no_breakaway & ~invalid_friction & (zeta < 0.0)
     code[unstable] = _CODE[Verdict.UNSTABLE]
     code[invalid_friction] = _CODE[Verdict.INVALID_FRICTION]
     code[no_breakaway] = _CODE[Verdict.NO_BREAKAWAY]

@@ -17,12 +17,21 @@ from hydrocreep.design import Fluid, OperatingConditions, Transformer
 from hydrocreep.spec.loader import LoadedSpec, load_spec
 from hydrocreep.spec.problems import SpecError, SpecProblem
 
-__all__ = ["SPEC_SUFFIXES", "DesignJudgement", "JudgeReport", "find_spec_files", "judge_specs", "judge_paths"]
+__all__ = [
+    "SPEC_SUFFIXES", "MAX_STEADY_SPEED", "DesignJudgement", "JudgeReport", "find_spec_files", "judge_specs",
+    "judge_paths", "point_problems",
+]
 
 SPEC_SUFFIXES = (".yaml", ".yml")
 
 #: Exit codes of ``hydrocreep judge``.
 EXIT_PASSED, EXIT_FAILED, EXIT_INVALID = 0, 1, 2
+
+#: Highest steady speed taken as physical, [rad/s] (20,000 rpm). Axial-piston machines of the
+#: size the model describes run below about 10,000 rpm; a steady speed above this ceiling means
+#: a port displacement near zero (a port wrap angle of a few thousandths of a degree, a swash
+#: angle at its limit): a mistake in the spec, reported as such rather than judged.
+MAX_STEADY_SPEED = 20_000.0 * 2.0 * np.pi / 60.0
 
 
 @dataclass(frozen=True)
@@ -45,6 +54,7 @@ class JudgeReport:
 
     designs: list[DesignJudgement] = field(default_factory=list)
     problems: list[SpecProblem] = field(default_factory=list)
+    skipped: list[tuple[str, str]] = field(default_factory=list)  # (path, why) of files left out
 
     @property
     def point_count(self) -> int:
@@ -87,23 +97,49 @@ class JudgeReport:
         return counts
 
 
-def find_spec_files(paths: Iterable[str | os.PathLike[str]]) -> tuple[list[str], list[SpecProblem]]:
-    """Expand files and folders (recursively, ``*.yaml``/``*.yml``) into spec files, in order.
+def is_spec_name(name: str) -> bool:
+    """Whether a file name is a spec's: ``*.yaml`` or ``*.yml``, in any case."""
+    return name.lower().endswith(SPEC_SUFFIXES)
+
+
+def _walk_folder(folder: str, skipped: list[tuple[str, str]]) -> list[str]:
+    """The spec files below ``folder``, sorted. Hidden files and folders (a leading dot) and
+    links that lead out of the folder are left out, each recorded in ``skipped`` with why."""
+    top = os.path.realpath(folder)
+    found = []
+    for root, dirs, names in os.walk(folder):
+        hidden = sorted(d for d in dirs if d.startswith("."))
+        dirs[:] = sorted(d for d in dirs if not d.startswith("."))
+        skipped.extend((os.path.join(root, d), "hidden folder") for d in hidden)
+        for name in names:
+            if not is_spec_name(name):
+                continue
+            path = os.path.join(root, name)
+            if name.startswith("."):
+                skipped.append((path, "hidden file"))
+            elif os.path.commonpath([top, os.path.realpath(path)]) != top:
+                skipped.append((path, "a link to a file outside the folder"))
+            else:
+                found.append(path)
+    return sorted(found)
+
+
+def find_spec_files(
+    paths: Iterable[str | os.PathLike[str]], skipped: list[tuple[str, str]] | None = None,
+) -> tuple[list[str], list[SpecProblem]]:
+    """Expand files and folders (recursively, ``*.yaml``/``*.yml`` in any case) into spec files,
+    in order; what a folder holds but is left out is appended to ``skipped``.
 
     A path that does not exist, or a folder with no spec in it, is a problem, not silence.
     """
     files: list[str] = []
     problems: list[SpecProblem] = []
     seen: set[str] = set()
+    skipped = [] if skipped is None else skipped
     for raw in paths:
         path = os.fspath(raw)
         if os.path.isdir(path):
-            found = sorted(
-                os.path.join(root, name)
-                for root, dirs, names in os.walk(path)
-                for name in names
-                if name.endswith(SPEC_SUFFIXES) and not name.startswith(".")
-            )
+            found = _walk_folder(path, skipped)
             if not found:
                 problems.append(SpecProblem(path, None, "", "folder holds no *.yaml or *.yml spec files"))
             candidates = found
@@ -118,6 +154,32 @@ def find_spec_files(paths: Iterable[str | os.PathLike[str]]) -> tuple[list[str],
                 seen.add(key)
                 files.append(candidate)
     return files, problems
+
+
+def point_problems(design: DesignJudgement) -> list[SpecProblem]:
+    """Points of a judged design that have no trustworthy verdict: an intermediate result that
+    overflowed, or a steady speed beyond :data:`MAX_STEADY_SPEED`. Located at the point's line."""
+    a = design.assessment
+    overflow = a.non_finite()
+    with np.errstate(invalid="ignore"):
+        too_fast = ~overflow & (np.abs(a.steady_speed) > MAX_STEADY_SPEED)
+    problems = []
+    for index in np.nonzero(overflow | too_fast)[0]:
+        file, line = design.loaded.point_location(int(index))
+        field_name = f"operating_points[{index}]"
+        if overflow[index]:
+            names = [name for name in ("natural_frequency", "damping_ratio", "steady_speed", "creep_index")
+                     if not np.isfinite(getattr(a, name)[index])]
+            shown = ", ".join(names) or "an intermediate result"
+            message = (f"the model overflows at this point ({shown} not finite): a value of the spec is "
+                       "far outside any machine's range (a typo such as '0.04 Pa*s 1e308'?)")
+        else:
+            speed = float(a.steady_speed[index]) * 60.0 / (2.0 * np.pi)
+            message = (f"the steady speed would be {speed:.4g} rpm, beyond {MAX_STEADY_SPEED * 60 / (2 * np.pi):,.0f} rpm "
+                       "where no axial-piston machine runs: port B's displacement is nearly zero "
+                       "(check transformer.port_wrap_angles and swash_angle)")
+        problems.append(SpecProblem(file, line, field_name, message))
+    return problems
 
 
 def judge_specs(loaded: Sequence[LoadedSpec], min_margin: float | None = None) -> list[DesignJudgement]:
@@ -142,14 +204,22 @@ def judge_specs(loaded: Sequence[LoadedSpec], min_margin: float | None = None) -
 
 def judge_paths(paths: Iterable[str | os.PathLike[str]], min_margin: float | None = None) -> JudgeReport:
     """Find, load and judge the specs under ``paths``."""
-    files, problems = find_spec_files(paths)
+    skipped: list[tuple[str, str]] = []
+    files, problems = find_spec_files(paths, skipped)
     loaded: list[LoadedSpec] = []
     for file in files:
         try:
             loaded.append(load_spec(file))
         except SpecError as error:
             problems.extend(error.problems)
-    return JudgeReport(judge_specs(loaded, min_margin), problems)
+    designs = []
+    for design in judge_specs(loaded, min_margin):
+        found = point_problems(design)
+        if found:
+            problems.extend(found)
+        else:
+            designs.append(design)
+    return JudgeReport(designs, problems, skipped)
 
 
 def _stack(loaded: Sequence[LoadedSpec]) -> tuple[Transformer, Fluid, OperatingConditions, list[int]]:

@@ -3,9 +3,19 @@
 from __future__ import annotations
 
 import math
+import os
 from pathlib import Path
 
 import pytest
+from hypothesis import settings
+
+# Hypothesis: CI runs a fixed, derandomized set of examples, so that a run can be repeated
+# exactly; a developer's run explores new examples each time (HYPOTHESIS_PROFILE=explore or
+# =deep to choose).
+settings.register_profile("ci", max_examples=150, derandomize=True, print_blob=True)
+settings.register_profile("explore", max_examples=150)
+settings.register_profile("deep", max_examples=2_000)
+settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci" if os.environ.get("CI") else "explore"))
 
 from hydrocreep.design import Fluid, OperatingConditions, Transformer
 

@@ -55,11 +55,29 @@ def test_invalid_friction_when_coulomb_torque_reaches_static(fluid) -> None:
     assert result.verdict() is Verdict.INVALID_FRICTION
 
 
-def test_unstable_without_any_damping(fluid) -> None:
+def test_no_damping_at_all_creeps_with_margin_zero(fluid) -> None:
+    # zeta = 0: the undamped spring-block stick-slips for ever; Z0 -> inf as zeta -> 0
     result = assess(prototype_transformer(viscous_loss=0.0, leakage_coefficient=0.0), fluid, low_flow_point())
     assert float(result.damping_ratio) == 0.0
-    assert result.verdict() is Verdict.UNSTABLE
+    assert result.verdict() is Verdict.CREEPS
+    assert float(result.margin) == 0.0
     assert not result.passed()
+    assert not result.non_finite()
+
+
+def test_negative_damping_is_unstable(fluid) -> None:
+    # only reachable with a negative loss coefficient, which the spec refuses
+    result = assess(prototype_transformer(viscous_loss=-1e5, leakage_coefficient=0.0), fluid, low_flow_point())
+    assert float(result.damping_ratio) < 0.0
+    assert result.verdict() is Verdict.UNSTABLE
+
+
+def test_overflow_is_flagged_not_judged(fluid) -> None:
+    # a typo such as '0.04 Pa*s 1e308' would give zeta = inf: no verdict, an error
+    result = assess(prototype_transformer(), prototype_fluid(viscosity=1e308), low_flow_point())
+    assert bool(result.non_finite())
+    result = assess(prototype_transformer(pitch_radius=3.5e303), fluid, low_flow_point())
+    assert bool(result.non_finite())
 
 
 def test_overdamped_design_is_stable_with_infinite_margin(fluid) -> None:

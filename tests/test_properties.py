@@ -14,7 +14,8 @@ from hydrocreep.assessment import Verdict, assess
 from hydrocreep.spec.loader import parse_spec
 from hydrocreep.spec.problems import SpecError
 
-SETTINGS = settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+# The example budget comes from the profile (tests/conftest.py): fixed and derandomized in CI.
+SETTINGS = settings(deadline=None, suppress_health_check=[HealthCheck.too_slow])
 
 # Each unit with its factor to SI, so a random SI value can be written in a random unit.
 UNITS = {
@@ -38,8 +39,10 @@ def quantity(kind: str, low: float, high: float) -> st.SearchStrategy[str]:
 
 @st.composite
 def valid_specs(draw: st.DrawFn) -> str:
+    # each bound leaves the next wrap angle at least its 60 deg: T <= 150, A <= 299 - T,
+    # so 359 - T - A >= 60 (an empty interval would make hypothesis fail at random)
     wrap_T = draw(st.floats(60, 150))
-    wrap_A = draw(st.floats(60, min(150, 350 - wrap_T)))
+    wrap_A = draw(st.floats(60, min(150, 299 - wrap_T)))
     wrap_B = draw(st.floats(60, min(150, 359 - wrap_T - wrap_A)))
     max_delta = 180 - wrap_T / 2
     points = draw(st.lists(st.fixed_dictionaries({
@@ -90,6 +93,10 @@ def test_random_valid_specs_give_documented_verdicts(text: str) -> None:
         zeta = result.damping_ratio[index]
         if verdict in (Verdict.STABLE, Verdict.CREEPS):
             assert np.isfinite(result.creep_index[index]) and result.creep_index[index] > 0
+            if zeta == 0:  # no damping at all: no speed is stable, margin 0
+                assert verdict is Verdict.CREEPS and result.margin[index] == 0
+                assert result.lowest_stable_speed[index] == math.inf
+                continue
             assert np.isfinite(result.lowest_stable_speed[index]) and result.lowest_stable_speed[index] >= 0
             assert np.isfinite(result.lowest_stable_flow[index])
             assert result.margin[index] > 0

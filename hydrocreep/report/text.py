@@ -111,7 +111,10 @@ def render_text(report: JudgeReport, out: Console, err: Console, quiet: bool = F
 
 
 def render_problems(report: JudgeReport, err: Console) -> None:
-    """The list of spec problems, one per line, ``file:line: field: message``."""
+    """The files left out of the folders, then the list of spec problems, one per line,
+    ``file:line: field: message``."""
+    for path, why in report.skipped:
+        err.print(Text(f"note: skipped {printable(path)} ({why})", style="dim"), soft_wrap=True)
     if report.problems:
         err.print(Text(f"{len(report.problems)} problem(s) in the input:", style="bold red"))
         for problem in report.problems:

@@ -2,11 +2,15 @@
 
 - Only the standard tags (mappings, sequences, strings, numbers, booleans, null) are accepted:
   no ``!!python/...`` objects, no binary or timestamp values.
-- Numbers follow YAML 1.2: ``2.35e4`` and ``1e-9`` are floats (PyYAML's YAML 1.1 rules would
-  make them strings).
+- Scalars follow YAML 1.2's core schema, not PyYAML's YAML 1.1 rules: ``2.35e4`` and ``1e-9``
+  are floats (1.1 makes them strings); ``0o11`` and ``0x1f`` are integers, while ``1:30`` and
+  ``9_0`` are text (1.1 reads 90); only ``true``/``false`` are booleans (1.1 also takes
+  ``yes``, ``no``, ``on``, ``off``). A decimal with a leading zero such as ``011`` is refused:
+  1.1 reads it as the octal 9, 1.2 as 11.
 - Duplicate keys are errors, not silently overwritten.
 - Anchors, aliases and merge keys (``<<``) work, but the document may expand to at most
-  :data:`MAX_NODES` nodes, which defuses "billion laughs" alias bombs.
+  :data:`MAX_NODES` nodes, which defuses "billion laughs" alias bombs; an alias inside the
+  value it names (a recursive document) and nesting deeper than :data:`MAX_DEPTH` are refused.
 - Files larger than :data:`MAX_BYTES`, binary files and non-UTF-8 files are refused.
 """
 
@@ -20,21 +24,28 @@ from typing import Any
 
 import yaml
 
+from hydrocreep.report.safe_text import excerpt
 from hydrocreep.spec.problems import SpecError, SpecProblem, format_field
 
-__all__ = ["MAX_BYTES", "MAX_NODES", "SourceMap", "read_text", "parse_yaml"]
+__all__ = ["MAX_BYTES", "MAX_NODES", "MAX_DEPTH", "SourceMap", "read_text", "parse_yaml"]
 
 #: Largest spec file read [bytes]. A design with hundreds of operating points fits in a few
 #: tens of kilobytes.
 MAX_BYTES = 1024 * 1024
 #: Most nodes a document may expand to, aliases counted each time they are used.
 MAX_NODES = 100_000
+#: Deepest nesting of mappings and lists; a spec needs four levels.
+MAX_DEPTH = 32
 
 Path = tuple[str | int, ...]
 
 _BaseLoader: type = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 
 _FLOAT_TAG = "tag:yaml.org,2002:float"
+_INT_TAG = "tag:yaml.org,2002:int"
+_BOOL_TAG = "tag:yaml.org,2002:bool"
+# A plain scalar that YAML 1.1 and 1.2 read as different integers (``011``: 9 or 11).
+_AMBIGUOUS_INT_TAG = "tag:hydrocreep,2026:ambiguous-int"
 _ALLOWED_SCALAR_TAGS = {
     "tag:yaml.org,2002:str",
     "tag:yaml.org,2002:int",
@@ -46,27 +57,47 @@ _MAP_TAG = "tag:yaml.org,2002:map"
 _SEQ_TAG = "tag:yaml.org,2002:seq"
 _MERGE_TAG = "tag:yaml.org,2002:merge"
 
-# YAML 1.2 core-schema floats: like PyYAML's 1.1 pattern, but the dot is optional before an
-# exponent and the exponent sign is optional.
+# YAML 1.2 core schema (YAML 1.2.2, section 10.3.2): floats, integers and booleans.
 _YAML12_FLOAT = re.compile(
-    r"""^(?:[-+]?(?:[0-9][0-9_]*)(?:\.[0-9_]*)?(?:[eE][-+]?[0-9]+)
-    |[-+]?(?:[0-9][0-9_]*)\.[0-9_]*
-    |[-+]?\.[0-9][0-9_]*(?:[eE][-+]?[0-9]+)?
+    r"""^(?:[-+]?(?:\.[0-9]+|[0-9]+(?:\.[0-9]*)?)(?:[eE][-+]?[0-9]+)?
     |[-+]?\.(?:inf|Inf|INF)
     |\.(?:nan|NaN|NAN))$""",
     re.VERBOSE,
 )
+_YAML12_INT = re.compile(r"^(?:[-+]?(?:0|[1-9][0-9]*)|0o[0-7]+|0x[0-9a-fA-F]+)$")
+_LEADING_ZERO_INT = re.compile(r"^[-+]?0[0-9]+$")
+_YAML12_BOOL = re.compile(r"^(?:true|True|TRUE|false|False|FALSE)$")
+
+
+def _construct_int(loader: Any, node: yaml.ScalarNode) -> int:
+    """An integer by YAML 1.2's rules (``0o`` octal, ``0x`` hexadecimal, else decimal)."""
+    text = str(loader.construct_scalar(node)).strip()
+    if text[:2] in ("0o", "0x"):
+        return int(text[2:], 8 if text[1] == "o" else 16)
+    return int(text, 10)
+
+
+def _construct_bool(loader: Any, node: yaml.ScalarNode) -> bool:
+    text = str(loader.construct_scalar(node)).strip().lower()
+    if text not in ("true", "false"):
+        raise ValueError("a boolean is true or false")
+    return text == "true"
 
 
 class _SpecLoader(_BaseLoader):  # type: ignore[misc, valid-type]
-    """Safe loader with YAML 1.2 floats."""
+    """Safe loader with YAML 1.2's core schema."""
 
 
 _SpecLoader.yaml_implicit_resolvers = {
-    first: [(tag, regexp) for tag, regexp in resolvers if tag != _FLOAT_TAG]
+    first: [(tag, regexp) for tag, regexp in resolvers if tag not in (_FLOAT_TAG, _INT_TAG, _BOOL_TAG)]
     for first, resolvers in _BaseLoader.yaml_implicit_resolvers.items()
 }
+_SpecLoader.add_implicit_resolver(_BOOL_TAG, _YAML12_BOOL, list("tTfF"))
+_SpecLoader.add_implicit_resolver(_INT_TAG, _YAML12_INT, list("-+0123456789"))
+_SpecLoader.add_implicit_resolver(_AMBIGUOUS_INT_TAG, _LEADING_ZERO_INT, list("-+0"))
 _SpecLoader.add_implicit_resolver(_FLOAT_TAG, _YAML12_FLOAT, list("-+0123456789."))
+_SpecLoader.add_constructor(_INT_TAG, _construct_int)
+_SpecLoader.add_constructor(_BOOL_TAG, _construct_bool)
 
 
 @dataclass
@@ -165,11 +196,25 @@ class _Builder:
         self.file = file
         self.source = SourceMap()
         self.nodes = 0
+        self.active: set[int] = set()  # the collection nodes being built, outermost first
 
     def fail(self, node: yaml.Node, path: Path, message: str) -> SpecError:
         return SpecError([SpecProblem(self.file, node.start_mark.line + 1, format_field(path), message)])
 
     def build(self, node: yaml.Node, path: Path) -> Any:
+        if isinstance(node, yaml.CollectionNode):
+            if id(node) in self.active:
+                raise self.fail(node, path, "an alias refers to the value that contains it (a recursive document)")
+            if len(self.active) >= MAX_DEPTH:
+                raise self.fail(node, path, f"nested deeper than {MAX_DEPTH} levels")
+            self.active.add(id(node))
+            try:
+                return self._build(node, path)
+            finally:
+                self.active.discard(id(node))
+        return self._build(node, path)
+
+    def _build(self, node: yaml.Node, path: Path) -> Any:
         self.nodes += 1
         if self.nodes > MAX_NODES:
             top = path[:1]
@@ -191,12 +236,17 @@ class _Builder:
         return self.build_scalar(node, path)
 
     def build_scalar(self, node: yaml.Node, path: Path) -> Any:
+        if node.tag == _AMBIGUOUS_INT_TAG:
+            raise self.fail(node, path, (
+                f"{excerpt(node.value)} is ambiguous: YAML 1.1 reads a leading zero as octal, YAML 1.2 "
+                f"as decimal; write it without the leading zero, or as 0o... for octal"))
         if node.tag not in _ALLOWED_SCALAR_TAGS:
-            raise self.fail(node, path, f"the tag {node.tag!r} is not allowed in a spec")
+            raise self.fail(node, path, f"the tag {excerpt(node.tag)!r} is not allowed in a spec")
         try:
             return self.loader.construct_object(node, deep=True)
-        except (yaml.YAMLError, ValueError) as error:
-            raise self.fail(node, path, f"cannot read the value {node.value!r}: {error}") from None
+        except Exception:  # noqa: BLE001 - PyYAML's constructors raise many kinds for bad text
+            kind = node.tag.rsplit(":", 1)[-1]
+            raise self.fail(node, path, f"cannot read {excerpt(node.value)!r} as {kind}") from None
 
     def build_mapping(self, node: yaml.MappingNode, path: Path) -> dict[str, Any]:
         if node.tag != _MAP_TAG:
