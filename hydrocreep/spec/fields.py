@@ -44,7 +44,13 @@ def _check_bounds(
     if too_low or too_high:
         bounds = _bounds_text(minimum, maximum, exclusive_minimum, exclusive_maximum, shown)
         raise PydanticCustomError("out_of_range", "must be {bounds}, got {value}",
-                                  {"bounds": bounds, "value": repr(raw)})
+                                  {"bounds": bounds, "value": _short(raw)})
+
+
+def _short(raw: Any) -> str:
+    """A value as a message quotes it: its repr, cut to 40 characters."""
+    text = repr(raw)
+    return text if len(text) <= 40 else text[:39] + "…"
 
 
 def _degrees(radians: float) -> str:
@@ -99,6 +105,9 @@ def number(
             raise PydanticCustomError("number", "expected a number, got {value}", {"value": repr(raw)})
         try:
             value = float(raw)
+        except OverflowError:  # an integer of hundreds of digits
+            raise PydanticCustomError("number", "must be a finite number, got {value}",
+                                      {"value": _short(raw)}) from None
         except ValueError:
             raise PydanticCustomError(
                 "number",

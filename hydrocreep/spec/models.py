@@ -29,6 +29,9 @@ __all__ = [
 ]
 
 _HALF_TURN = math.pi
+#: Most pistons a spec may give: axial-piston machines have 5 to 13; the bound keeps a typo
+#: (a number of hundreds of digits) from reaching the solver.
+MAX_PISTONS = 100
 
 
 def nested_model(annotation: Any) -> type[BaseModel] | None:
@@ -75,7 +78,7 @@ class LossCoefficients(_SpecModel):
 class TransformerSpec(_SpecModel):
     """The machine: geometry, inertia, oil volume, friction and losses."""
 
-    pistons: Annotated[StrictInt, Field(ge=1, description="N, number of pistons")]
+    pistons: Annotated[StrictInt, Field(ge=1, le=MAX_PISTONS, description="N, number of pistons")]
     piston_diameter: quantity("length", "d, piston diameter")  # type: ignore[valid-type]
     pitch_radius: quantity("length", "R, radius of the piston pitch circle (Eq. 1)")  # type: ignore[valid-type]
     swash_inclination: quantity(  # type: ignore[valid-type]

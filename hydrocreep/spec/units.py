@@ -27,7 +27,7 @@ from hydrocreep.spec.unit_table import COMMON_UNITS
 if TYPE_CHECKING:
     import pint
 
-__all__ = ["Dimension", "DIMENSIONS", "UnitError", "parse_quantity", "registry"]
+__all__ = ["Dimension", "DIMENSIONS", "UnitError", "parse_quantity", "split_quantity", "registry"]
 
 # Longest value text accepted: a unit expression needs far less, and pint's parser is not
 # meant for adversarial input.
@@ -48,7 +48,21 @@ _CHAINED_POWER = re.compile(r"(\^|\*\*)\s*\(?\s*[-+]?\s*[0-9.]+\s*\)?\s*(\^|\*\*
 _BIG_DECIMAL_EXPONENT = re.compile(r"[0-9.][eE][-+]?[0-9]{4,}")
 _MAX_POWER = 12
 _NUMBER_AND_UNIT = re.compile(
-    r"^\s*(?P<number>[-+]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][-+]?[0-9]+)?)\s+(?P<unit>\S(?:.*\S)?)\s*$"
+    r"^\s*(?P<number>[-+]?(?:[0-9]+/[0-9]+(?=\s)|(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][-+]?[0-9]+)?))"
+    r"\s*(?P<unit>\S(?:.*\S)?)?\s*$"
+)
+# The tokens of a unit expression: names, the operators * / and ·, parentheses, a power with
+# one (possibly fractional) exponent, and the 1 of a reciprocal such as 1/Pa.
+_UNIT_TOKEN = re.compile(
+    r"""\s*(?:
+      (?P<power>(?:\^|\*\*)\s*(?:[-+]?[0-9]+(?:\.[0-9]+)?|\(\s*[-+]?[0-9]+(?:\s*/\s*[0-9]+|\.[0-9]+)?\s*\)))
+    | (?P<name>[^\W\d]\w*|[°%Ω])
+    | (?P<one>1(?=\s*/))
+    | (?P<operator>[*/·])
+    | (?P<open>\()
+    | (?P<close>\))
+    )""",
+    re.VERBOSE,
 )
 
 
@@ -135,36 +149,76 @@ def parse_quantity(text: Any, dimension: Dimension) -> float:
         raise UnitError(f"value is {len(text)} characters long; at most {_MAX_TEXT_LENGTH}")
     if _NOT_FINITE.match(text):
         raise UnitError(f"{text!r} is not a finite number")
+    number, unit = split_quantity(text, dimension)
     _reject_huge_powers(text, dimension)
-    value = _from_common_unit(text, dimension)
-    return value if value is not None else parse_with_pint(text, dimension)
+    value = _from_common_unit(number, unit, dimension, text)
+    return value if value is not None else parse_with_pint(f"{number} {unit}", dimension, text)
 
 
-def _from_common_unit(text: str, dimension: Dimension) -> float | None:
-    """The value of ``number unit`` for a unit of :data:`COMMON_UNITS`, else None.
+def split_quantity(text: str, dimension: Dimension) -> tuple[str, str]:
+    """``(number, unit)`` of a value written as one number and one unit expression.
 
-    Number and unit must be apart: glued forms such as ``1e5J`` mean other things to pint's
-    tokenizer (an imaginary number), so they are left to pint.
+    Anything else is refused with a message that quotes the text: a second number
+    (``20 mm 5``, which pint would read as 100 mm), a decimal comma (``1,5 mm``), a unit without
+    a number (``mm``). The number may be a fraction of whole numbers (``1/12 turn``); within the
+    unit only exponents (``mm^2``) and the 1 of ``1/Pa`` are numbers.
     """
+    example = f"such as '{dimension.example}'"
+    if "," in text:
+        raise UnitError(f"{text!r}: a comma is not part of a number; write a decimal point "
+                        f"and one number with its unit, {example}")
     match = _NUMBER_AND_UNIT.match(text)
     if match is None:
-        return None
-    entry = COMMON_UNITS.get(match.group("unit"))
+        raise UnitError(f"{text!r} is not a number and a unit; write {dimension.article} {example}")
+    unit = match.group("unit")
+    if unit is None:
+        raise _missing_unit(text, dimension)
+    position, operand, depth = 0, False, 0
+    while position < len(unit):
+        token = _UNIT_TOKEN.match(unit, position)
+        if token is None or token.end() == position:
+            break
+        kind = token.lastgroup
+        if kind == "power" and not operand:
+            break
+        if kind == "open":
+            depth += 1
+        elif kind == "close":
+            depth -= 1
+            if depth < 0 or not operand:
+                break
+        operand = kind in ("name", "one", "close", "power")
+        position = token.end()
+    if position < len(unit) or depth != 0 or not operand:
+        raise UnitError(f"{text!r} is not one number and one unit; write {dimension.article} {example}")
+    return match.group("number"), unit
+
+
+def _from_common_unit(number: str, unit: str, dimension: Dimension, text: str) -> float | None:
+    """The value of ``number unit`` for a unit of :data:`COMMON_UNITS`, else None."""
+    entry = COMMON_UNITS.get(unit)
     if entry is None or entry[0] != dimension.name:
         return None
     try:
-        return float(Fraction(match.group("number")) * Fraction(entry[1]))
+        value = float(Fraction(number) * Fraction(entry[1]))
     except OverflowError:
         raise UnitError(f"{text!r} is not a finite {dimension.name}") from None
+    if not math.isfinite(value):
+        raise UnitError(f"{text!r} is not a finite {dimension.name}")
+    return value
 
 
-def parse_with_pint(text: str, dimension: Dimension) -> float:
-    """:func:`parse_quantity` for any unit, through pint (after the same input checks)."""
+def parse_with_pint(text: str, dimension: Dimension, shown: str | None = None) -> float:
+    """:func:`parse_quantity` for any unit, through pint (after the same input checks);
+    ``shown`` is the text as the user wrote it, for messages."""
     import pint
+
+    original = text
+    text = shown if shown is not None else text
 
     units = registry()
     try:
-        quantity = units.Quantity(text)
+        quantity = units.Quantity(original)
     except pint.UndefinedUnitError as error:
         raise UnitError(f"unknown unit {_unknown_unit_name(error)} in {text!r}") from None
     except Exception:  # pint raises many kinds for text it cannot parse
@@ -217,8 +271,10 @@ def _has_dimension(quantity: pint.Quantity, dimension: Dimension) -> bool:
         return bool(quantity.check(dimension.pint_dimension))
     # Angles are dimensionless in pint; accept only units that reduce to the radian,
     # so that a percentage or a ratio is not taken for an angle.
+    # (compared as unit items: pint's str() of an exact registry's Fraction exponents fails)
     root = quantity.to_root_units()
-    return bool(quantity.dimensionless and str(root.units) == "radian")
+    return bool(quantity.dimensionless and [(name, Fraction(power)) for name, power in root.unit_items()]
+                == [("radian", 1)])
 
 
 def _format_powers(powers: Any) -> str:
