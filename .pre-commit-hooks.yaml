@@ -9,7 +9,8 @@
 - id: hydrocreep-judge
   name: hydrocreep judge (transformer creep check)
   description: Fails when an operating point of a changed design spec creeps or a spec is invalid.
-  entry: hydrocreep judge --quiet
+  # pre-commit runs from the repository's top: a spec may extend any base file in it
+  entry: hydrocreep judge --quiet --extends-root .
   language: python
   types: [yaml]
   files: (^|/)(designs|specs|configs)/.*\.ya?ml$

@@ -164,12 +164,20 @@ def _render_machine(report: JudgeReport, output_format: OutputFormat) -> str:
     return render(report)
 
 
-def _write(path: Path, text: str) -> None:
-    try:
-        path.write_text(text, encoding="utf-8")
-    except OSError as error:
-        typer.echo(f"{path}: cannot write the report: {error.strerror or error}", err=True)
-        raise typer.Exit(2) from None
+def _check_outputs(loaded: LoadedSpec, **outputs: Path | None) -> None:
+    """Check each output file an option names (``csv=...``, ``plot=...``) before any work."""
+    from hydrocreep.outputs import check_output
+
+    for option, path in outputs.items():
+        if path is not None:
+            check_output(path, f"--{option}", loaded.files)
+
+
+def _write(path: Path, text: str, option: str) -> None:
+    from hydrocreep.outputs import write_atomically
+
+    write_atomically(path, text, option)
+    typer.echo(f"wrote {path}", err=True)
 
 
 @_command()
@@ -197,6 +205,12 @@ def judge(
     ] = None,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="Print only the failures and the summary line.")] = False,
     color: Annotated[ColorMode, typer.Option("--color", help="Colour the tables (auto honours NO_COLOR).")] = ColorMode.auto,
+    force: Annotated[bool, typer.Option("--force", help="Allow writing a .yaml report into a folder being judged.")] = False,
+    extends_root: Annotated[
+        Optional[Path],
+        typer.Option("--extends-root", help="Folder that 'extends' may read base specs from (default: the folder "
+                     "judged, or a named file's own folder).", show_default=False),
+    ] = None,
 ) -> None:
     """Judge each operating point of the designs: does the rotor creep, and by what margin?
 
@@ -204,11 +218,19 @@ def judge(
     2 when an input could not be read or validated.
     """
     from hydrocreep.judge import judge_paths
+    from hydrocreep.outputs import append_atomically, check_output, write_atomically
     from hydrocreep.report.text import render_problems, render_text
 
     if output_format is None:
         output_format = OutputFormat.github if os.environ.get("GITHUB_ACTIONS") == "true" else OutputFormat.text
-    report = judge_paths(paths, min_margin)
+    report = judge_paths(paths, min_margin, extends_root)
+    # every output is checked before any is written: none over a spec, none half-done
+    inputs, folders = report.files_read(), [str(p) for p in paths if os.path.isdir(p)]
+    step_summary = os.environ.get("GITHUB_STEP_SUMMARY") if output_format is OutputFormat.github else None
+    if output is not None:
+        check_output(output, "--output", inputs, folders, force)
+    if step_summary:
+        check_output(step_summary, "GITHUB_STEP_SUMMARY", inputs, folders, force=True)
     out, err = _console(False, color), _console(True, color)
 
     if output_format in (OutputFormat.text, OutputFormat.github):
@@ -219,25 +241,23 @@ def judge(
             sys.stdout.flush()
             out.file.write(render_github(report))
             summary = markdown_summary(report)
-            step_summary = os.environ.get("GITHUB_STEP_SUMMARY")
             if step_summary:
-                with open(step_summary, "a", encoding="utf-8") as handle:
-                    handle.write(summary)
+                append_atomically(step_summary, summary, "GITHUB_STEP_SUMMARY")
             if output is not None:
-                _write(output, summary)
+                write_atomically(output, summary, "--output")
         elif output is not None:
             from io import StringIO
 
             buffer = StringIO()
             render_text(report, _plain_console(buffer), _plain_console(buffer), quiet=quiet)
-            _write(output, buffer.getvalue())
+            write_atomically(output, buffer.getvalue(), "--output")
     else:
         rendered = _render_machine(report, output_format)
         if output is None:
             sys.stdout.write(rendered)
             render_problems(report, err)
         else:
-            _write(output, rendered)
+            write_atomically(output, rendered, "--output")
             render_text(report, out, err, quiet=quiet)
     raise typer.Exit(report.exit_code)
 
@@ -316,6 +336,7 @@ def nameplate(
 
     _check_plot_support(plot)
     loaded = _load_or_exit(spec)
+    _check_outputs(loaded, plot=plot)
     design = loaded.spec
     points = design.operating_points
     default_P = design.rating.supply_pressure if design.rating else (
@@ -346,6 +367,7 @@ def nameplate(
         from hydrocreep.plots import plot_rating
 
         plot_rating(rating, design.name, plot)
+        typer.echo(f"wrote {plot}", err=True)
 
 
 class TableFormat(str, enum.Enum):
@@ -378,6 +400,7 @@ def sweep(
 
     _check_plot_support(plot)
     loaded = _load_or_exit(spec)
+    _check_outputs(loaded, csv=csv_file, plot=plot)
     try:
         axes = [axis_from_text(param, value_range, values, points, log)]
         if param2 is not None:
@@ -389,7 +412,7 @@ def sweep(
         typer.echo(f"sweep: {error}", err=True)
         raise typer.Exit(2) from None
     if csv_file is not None:
-        _write(csv_file, render_sweep_csv(result))
+        _write(csv_file, render_sweep_csv(result), "--csv")
     if output_format is TableFormat.json:
         sys.stdout.write(render_sweep_json(result))
     elif output_format is TableFormat.csv:
@@ -407,6 +430,7 @@ def sweep(
 
         title = f"{loaded.spec.name}, point {result.point!r}"
         (plot_sweep if len(axes) == 1 else plot_creep_map)(result, plot, title)
+        typer.echo(f"wrote {plot}", err=True)
 
 
 @_command("critical-line")
@@ -435,10 +459,20 @@ def critical_line(
     marks: list[dict[str, Any]] = []
     title = "Critical line (Fig. 8)"
     if spec is not None:
-        from hydrocreep.judge import judge_specs
+        from hydrocreep.judge import judge_specs, point_problems
+        from hydrocreep.spec.problems import SpecError
 
-        design = judge_specs([_load_or_exit(spec)])[0]
+        loaded = _load_or_exit(spec)
+        _check_outputs(loaded, plot=plot)
+        design = judge_specs([loaded])[0]
+        problems = point_problems(design)
+        if problems:
+            raise SpecError(problems)
         marks = design_marks(design)
+    elif plot is not None:
+        from hydrocreep.outputs import check_output
+
+        check_output(plot, "--plot")
         title += f": {design.loaded.spec.name}"
     if output_format is TableFormat.json:
         sys.stdout.write(render_critical_line_json(zeta, threshold, marks))
@@ -453,6 +487,7 @@ def critical_line(
         marked = [(m["point"], m["damping_ratio"], m["creep_index"], m["verdict"] == "creeps")
                   for m in marks if np.isfinite(m["creep_index"]) and 0 < m["damping_ratio"] < 1]
         plot_critical_line(dense, creep_threshold(dense), plot, title, marked)
+        typer.echo(f"wrote {plot}", err=True)
 
 
 class SimulationModel(str, enum.Enum):
@@ -490,6 +525,7 @@ def simulate(
 
     _check_plot_support(plot)
     loaded = _load_or_exit(spec)
+    _check_outputs(loaded, csv=csv_file, plot=plot)
     seconds = None
     if duration is not None:
         try:
@@ -518,7 +554,7 @@ def simulate(
 
     point_name = point or loaded.spec.operating_points[0].name
     if csv_file is not None:
-        _write(csv_file, render_trace_csv(result))
+        _write(csv_file, render_trace_csv(result), "--csv")
     if output_format is SummaryFormat.json:
         sys.stdout.write(render_simulation_json(result, loaded.spec.name, point_name, trace))
     else:
@@ -530,6 +566,7 @@ def simulate(
         from hydrocreep.plots import plot_simulation
 
         plot_simulation(result, f"{loaded.spec.name}, point {point_name!r}", plot)
+        typer.echo(f"wrote {plot}", err=True)
 
 
 @_command()

@@ -16,13 +16,13 @@ from hydrocreep.assessment import CreepAssessment, Verdict, assess
 from hydrocreep.design import Fluid, OperatingConditions, Transformer
 from hydrocreep.spec.loader import LoadedSpec, load_spec
 from hydrocreep.spec.problems import SpecError, SpecProblem
+from hydrocreep.spec.yaml_source import SPEC_SUFFIXES, is_spec_name
 
 __all__ = [
     "SPEC_SUFFIXES", "MAX_STEADY_SPEED", "DesignJudgement", "JudgeReport", "find_spec_files", "judge_specs",
     "judge_paths", "point_problems",
 ]
 
-SPEC_SUFFIXES = (".yaml", ".yml")
 
 #: Exit codes of ``hydrocreep judge``.
 EXIT_PASSED, EXIT_FAILED, EXIT_INVALID = 0, 1, 2
@@ -55,6 +55,14 @@ class JudgeReport:
     designs: list[DesignJudgement] = field(default_factory=list)
     problems: list[SpecProblem] = field(default_factory=list)
     skipped: list[tuple[str, str]] = field(default_factory=list)  # (path, why) of files left out
+    files: list[str] = field(default_factory=list)  # the spec files found, as named
+
+    def files_read(self) -> set[str]:
+        """Every file the run read: the specs found and the bases they extend."""
+        found = set(self.files) | {problem.file for problem in self.problems}
+        for design in self.designs:
+            found |= design.loaded.files
+        return found
 
     @property
     def point_count(self) -> int:
@@ -97,11 +105,6 @@ class JudgeReport:
         return counts
 
 
-def is_spec_name(name: str) -> bool:
-    """Whether a file name is a spec's: ``*.yaml`` or ``*.yml``, in any case."""
-    return name.lower().endswith(SPEC_SUFFIXES)
-
-
 def _walk_folder(folder: str, skipped: list[tuple[str, str]]) -> list[str]:
     """The spec files below ``folder``, sorted. Hidden files and folders (a leading dot) and
     links that lead out of the folder are left out, each recorded in ``skipped`` with why."""
@@ -126,13 +129,17 @@ def _walk_folder(folder: str, skipped: list[tuple[str, str]]) -> list[str]:
 
 def find_spec_files(
     paths: Iterable[str | os.PathLike[str]], skipped: list[tuple[str, str]] | None = None,
+    roots: dict[str, str] | None = None,
 ) -> tuple[list[str], list[SpecProblem]]:
     """Expand files and folders (recursively, ``*.yaml``/``*.yml`` in any case) into spec files,
-    in order; what a folder holds but is left out is appended to ``skipped``.
+    in order; what a folder holds but is left out is appended to ``skipped``, and ``roots``
+    receives for each file the folder its ``extends`` may read from: the folder named on the
+    command line, or a named file's own folder.
 
     A path that does not exist, or a folder with no spec in it, is a problem, not silence.
     """
     files: list[str] = []
+    roots = {} if roots is None else roots
     problems: list[SpecProblem] = []
     seen: set[str] = set()
     skipped = [] if skipped is None else skipped
@@ -143,8 +150,11 @@ def find_spec_files(
             if not found:
                 problems.append(SpecProblem(path, None, "", "folder holds no *.yaml or *.yml spec files"))
             candidates = found
+            for candidate in found:
+                roots.setdefault(candidate, path)
         elif os.path.exists(path) or os.path.islink(path):
             candidates = [path]
+            roots.setdefault(path, os.path.dirname(path) or ".")
         else:
             problems.append(SpecProblem(path, None, "", "no such file or folder"))
             candidates = []
@@ -202,14 +212,19 @@ def judge_specs(loaded: Sequence[LoadedSpec], min_margin: float | None = None) -
     return judgements
 
 
-def judge_paths(paths: Iterable[str | os.PathLike[str]], min_margin: float | None = None) -> JudgeReport:
-    """Find, load and judge the specs under ``paths``."""
+def judge_paths(
+    paths: Iterable[str | os.PathLike[str]], min_margin: float | None = None,
+    extends_root: str | os.PathLike[str] | None = None,
+) -> JudgeReport:
+    """Find, load and judge the specs under ``paths``. ``extends`` in a spec reads only inside
+    ``extends_root`` (default: the folder named, or the named file's own folder)."""
     skipped: list[tuple[str, str]] = []
-    files, problems = find_spec_files(paths, skipped)
+    roots: dict[str, str] = {}
+    files, problems = find_spec_files(paths, skipped, roots)
     loaded: list[LoadedSpec] = []
     for file in files:
         try:
-            loaded.append(load_spec(file))
+            loaded.append(load_spec(file, extends_root if extends_root is not None else roots[file]))
         except SpecError as error:
             problems.extend(error.problems)
     designs = []
@@ -219,7 +234,7 @@ def judge_paths(paths: Iterable[str | os.PathLike[str]], min_margin: float | Non
             problems.extend(found)
         else:
             designs.append(design)
-    return JudgeReport(designs, problems, skipped)
+    return JudgeReport(designs, problems, skipped, files)
 
 
 def _stack(loaded: Sequence[LoadedSpec]) -> tuple[Transformer, Fluid, OperatingConditions, list[int]]:

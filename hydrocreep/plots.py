@@ -54,9 +54,15 @@ def _pyplot() -> Any:
 
 
 def _save(figure: Any, path: Path) -> None:
+    """Save through a temporary file beside ``path``, renamed into place when complete."""
+    from hydrocreep.outputs import atomic_path
+
     figure.tight_layout()
-    figure.savefig(path, dpi=150)
-    _pyplot().close(figure)
+    try:
+        with atomic_path(path) as temporary:
+            figure.savefig(temporary, dpi=150, format=Path(path).suffix.lower().lstrip("."))
+    finally:
+        _pyplot().close(figure)
 
 
 def plot_critical_line(

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import pytest
@@ -30,7 +31,9 @@ transformer:
 operating_points:
   - {name: only, swash_angle: 40 deg, supply_pressure: 12 MPa, load_flow: 30 L/min}
 """)
-    spec = load_spec(child).spec
+    with pytest.raises(SpecError, match="lies outside the folder"):
+        load_spec(child)  # ../ leaves the spec's own folder: only with a root that holds both
+    spec = load_spec(child, extends_root=tmp_path).spec
     assert spec.name == "light variant"
     assert spec.transformer.rotor_inertia == 0.003
     assert spec.transformer.loss_coefficients.leakage == 1e-9
@@ -78,3 +81,47 @@ def test_self_extension_and_missing_base(tmp_path: Path) -> None:
     write(tmp_path / "number.yaml", "extends: 3\nname: n\n")
     with pytest.raises(SpecError, match="path of a base spec"):
         load_spec(tmp_path / "number.yaml")
+
+
+def test_extends_never_reads_outside_the_root(tmp_path: Path) -> None:
+    secret = write(tmp_path / "secret" / "credentials.yaml", "token: s3cr3t-value-that-must-not-leak\n")
+    inside = tmp_path / "designs"
+    for base in ("/etc/passwd", "../secret/credentials.yaml", str(secret), "~/x.yaml", "base.yaml\0x"):
+        # JSON strings are YAML double-quoted strings: "\u0000" is a real NUL
+        child = write(inside / "child.yaml", f"extends: {json.dumps(base)}\nname: child\n")
+        with pytest.raises(SpecError) as caught:
+            load_spec(child)
+        message = str(caught.value)
+        assert "s3cr3t" not in message and "root:" not in message
+        assert caught.value.problems[0].field == "extends"
+    # a link inside the folder that leads out of it is outside too
+    (inside / "link.yaml").symlink_to(secret)
+    child = write(inside / "child.yaml", "extends: link.yaml\nname: child\n")
+    with pytest.raises(SpecError, match="outside"):
+        load_spec(child)
+
+
+def test_a_file_that_is_not_a_spec_is_quoted_only_in_short_excerpts(tmp_path: Path) -> None:
+    lines = [f"user{k}: x{'y' * 200}:{k}" for k in range(60)]
+    write(tmp_path / "base.yaml", "\n".join(lines) + "\n")
+    child = write(tmp_path / "child.yaml", "extends: base.yaml\nname: child\n")
+    with pytest.raises(SpecError) as caught:
+        load_spec(child)
+    problems = caught.value.problems
+    assert len(problems) <= 21  # capped, with a line that says how many more
+    assert all(len(str(p)) < 400 for p in problems)
+    assert "yyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyy" not in str(caught.value)
+
+
+def test_a_replaced_list_is_located_in_the_child(tmp_path: Path) -> None:
+    write(tmp_path / "b.yaml", BASE)
+    child = write(tmp_path / "child.yaml", """\
+extends: b.yaml
+name: child
+operating_points:
+  - {name: only, swash_angle: 40 deg, supply_pressure: 12 MPa}
+""")
+    with pytest.raises(SpecError) as caught:
+        load_spec(child)
+    (problem,) = caught.value.problems
+    assert (problem.file, problem.line, problem.field) == (str(child), 4, "operating_points[0].load_flow")

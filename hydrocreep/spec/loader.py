@@ -16,8 +16,9 @@ from pydantic import ValidationError
 
 from hydrocreep import geometry
 from hydrocreep.spec.models import DesignSpec, nested_model
+from hydrocreep.report.safe_text import excerpt
 from hydrocreep.spec.problems import SpecError, SpecProblem, describe_value, format_field
-from hydrocreep.spec.yaml_source import SourceMap, parse_yaml, read_text
+from hydrocreep.spec.yaml_source import SourceMap, is_spec_name, parse_yaml, read_text
 
 __all__ = ["LoadedSpec", "load_spec", "parse_spec", "cross_check"]
 
@@ -42,28 +43,52 @@ class LoadedSpec:
         location = self.source.location_of(("operating_points", index))
         return location if location is not None else (self.path, None)
 
+    @property
+    def files(self) -> set[str]:
+        """Every file this spec was read from: itself and the bases it extends."""
+        return {self.path, *(file for file, _ in self.source.locations.values())}
+
     def point_line(self, index: int) -> int | None:
         """Line of the ``index``-th operating point in its file."""
         return self.point_location(index)[1]
 
 
-def load_spec(path: str | os.PathLike[str]) -> LoadedSpec:
-    """Read, parse and validate the spec file at ``path`` (following ``extends``)."""
+def load_spec(path: str | os.PathLike[str], extends_root: str | os.PathLike[str] | None = None) -> LoadedSpec:
+    """Read, parse and validate the spec file at ``path`` (following ``extends``).
+
+    ``extends`` may name only files inside ``extends_root`` (default: the spec's own folder,
+    and the folders below it).
+    """
     name = os.fspath(path)
-    return parse_spec(read_text(name), name)
+    return parse_spec(read_text(name), name, extends_root)
 
 
-def parse_spec(text: str, file: str = "<spec>") -> LoadedSpec:
-    """Parse and validate spec text; ``file`` names it in messages and anchors ``extends``."""
-    data, source = _document(text, file, ((os.path.realpath(file), file),))
+def parse_spec(text: str, file: str = "<spec>", extends_root: str | os.PathLike[str] | None = None) -> LoadedSpec:
+    """Parse and validate spec text; ``file`` names it in messages and anchors ``extends``,
+    which stays inside ``extends_root`` (default: the folder of ``file``)."""
+    root = os.path.realpath(os.fspath(extends_root) if extends_root is not None else os.path.dirname(file) or ".")
+    data, source = _document(text, file, ((os.path.realpath(file), file),), root)
     try:
         spec = DesignSpec.model_validate(data)
     except ValidationError as error:
-        raise SpecError(_problems_from_validation(error, file, source)) from None
+        raise SpecError(_capped(_problems_from_validation(error, file, source))) from None
     problems = [_problem(file, source, path, message) for path, message in cross_check(spec)]
     if problems:
         raise SpecError(problems)
     return LoadedSpec(file, spec, source)
+
+
+#: Most problems listed for one file: a file that is not a spec at all (one named by mistake)
+#: would otherwise be reproduced line by line in the messages.
+MAX_PROBLEMS_PER_FILE = 20
+
+
+def _capped(problems: list[SpecProblem]) -> list[SpecProblem]:
+    if len(problems) <= MAX_PROBLEMS_PER_FILE:
+        return problems
+    shown = problems[:MAX_PROBLEMS_PER_FILE]
+    rest = len(problems) - len(shown)
+    return [*shown, SpecProblem(shown[-1].file, None, "", f"... and {rest} more problem(s); is this file a spec?")]
 
 
 def _problem(file: str, source: SourceMap, path: tuple[str | int, ...], message: str) -> SpecProblem:
@@ -72,15 +97,16 @@ def _problem(file: str, source: SourceMap, path: tuple[str | int, ...], message:
 
 
 def _document(
-    text: str, file: str, chain: tuple[tuple[str, str], ...]
+    text: str, file: str, chain: tuple[tuple[str, str], ...], root: str
 ) -> tuple[dict[str, Any], SourceMap]:
     """The parsed mapping of ``file``, deep-merged over the file it ``extends``, if any.
 
-    ``chain`` holds ``(real path, path as named)`` of the files that led here.
+    ``chain`` holds ``(real path, path as named)`` of the files that led here; ``root`` is the
+    real path of the folder that ``extends`` may not leave.
     """
     data, source = parse_yaml(text, file)
     if not isinstance(data, dict):
-        kind = "a list" if isinstance(data, list) else f"the single value {data!r}"
+        kind = "a list" if isinstance(data, list) else f"the single value {excerpt(repr(data))}"
         raise SpecError([SpecProblem(file, 1, "", f"a spec is a YAML mapping of keys, but the file holds {kind}")])
     if "extends" not in data:
         return data, source
@@ -92,8 +118,18 @@ def _document(
 
     if not isinstance(base, str) or not base.strip():
         raise problem(f"expected the path of a base spec, relative to this file; got {describe_value(base)}")
+    if "\0" in base or any(ord(c) < 0x20 for c in base):
+        raise problem(f"the path {excerpt(repr(base))} holds a control character")
+    if os.path.isabs(base) or base.startswith("~"):
+        raise problem(f"the base spec {excerpt(repr(base))} must be a path relative to this file, inside "
+                      f"{_shown_root(root)}")
     base_file = os.path.normpath(os.path.join(os.path.dirname(file), base))
     key = os.path.realpath(base_file)
+    if os.path.commonpath([root, key]) != root:
+        raise problem(f"the base spec {excerpt(repr(base))} lies outside {_shown_root(root)}; extends reads only "
+                      "files in the spec's own folder tree (hydrocreep judge --extends-root names another)")
+    if not is_spec_name(base_file):
+        raise problem(f"the base spec {excerpt(repr(base))} must be a .yaml or .yml file")
     if key in (real for real, _ in chain):
         cycle = " -> ".join([*(named for _, named in chain), base_file])
         raise problem(f"extends cycle: {cycle}")
@@ -103,17 +139,30 @@ def _document(
         base_text = read_text(base_file)
     except SpecError as error:
         raise problem(f"cannot use base spec {base!r}: {error.problems[0].message}") from None
-    base_data, base_source = _document(base_text, base_file, (*chain, (key, base_file)))
-    return _deep_merge(base_data, data), base_source.overlaid_by(source)
+    base_data, base_source = _document(base_text, base_file, (*chain, (key, base_file)), root)
+    replaced: list[tuple[str | int, ...]] = []
+    merged = _deep_merge(base_data, data, (), replaced)
+    return merged, base_source.without(replaced).overlaid_by(source)
 
 
-def _deep_merge(base: dict[str, Any], child: dict[str, Any]) -> dict[str, Any]:
-    """Mappings merge key by key, recursively; anything else in the child replaces the base."""
+def _shown_root(root: str) -> str:
+    relative = os.path.relpath(root)
+    return f"the folder {excerpt(relative if not relative.startswith('..') else root, 80)}"
+
+
+def _deep_merge(
+    base: dict[str, Any], child: dict[str, Any], path: tuple[str | int, ...] = (),
+    replaced: list[tuple[str | int, ...]] | None = None,
+) -> dict[str, Any]:
+    """Mappings merge key by key, recursively; anything else in the child replaces the base.
+    The paths where the child replaced a base value are appended to ``replaced``."""
     merged = dict(base)
     for key, value in child.items():
         if isinstance(value, dict) and isinstance(merged.get(key), dict):
-            merged[key] = _deep_merge(merged[key], value)
+            merged[key] = _deep_merge(merged[key], value, (*path, key), replaced)
         else:
+            if replaced is not None and key in merged:
+                replaced.append((*path, key))
             merged[key] = value
     return merged
 

@@ -85,19 +85,40 @@ def _construct_bool(loader: Any, node: yaml.ScalarNode) -> bool:
 
 
 class _SpecLoader(_BaseLoader):  # type: ignore[misc, valid-type]
-    """Safe loader with YAML 1.2's core schema."""
+    """Safe loader with YAML 1.2's core schema (libyaml's parser where installed)."""
 
 
-_SpecLoader.yaml_implicit_resolvers = {
-    first: [(tag, regexp) for tag, regexp in resolvers if tag not in (_FLOAT_TAG, _INT_TAG, _BOOL_TAG)]
-    for first, resolvers in _BaseLoader.yaml_implicit_resolvers.items()
-}
-_SpecLoader.add_implicit_resolver(_BOOL_TAG, _YAML12_BOOL, list("tTfF"))
-_SpecLoader.add_implicit_resolver(_INT_TAG, _YAML12_INT, list("-+0123456789"))
-_SpecLoader.add_implicit_resolver(_AMBIGUOUS_INT_TAG, _LEADING_ZERO_INT, list("-+0"))
-_SpecLoader.add_implicit_resolver(_FLOAT_TAG, _YAML12_FLOAT, list("-+0123456789."))
-_SpecLoader.add_constructor(_INT_TAG, _construct_int)
-_SpecLoader.add_constructor(_BOOL_TAG, _construct_bool)
+class _MarkingLoader(yaml.SafeLoader):
+    """The same schema in PyYAML's Python composer, which also records where each alias used
+    as a mapping key stands (libyaml's composer hands back the anchored node and forgets the
+    alias). Used only to locate a duplicate key made through an alias."""
+
+    def __init__(self, text: str) -> None:
+        super().__init__(text)
+        self.key_alias_lines: dict[tuple[int, int], int] = {}
+
+    def compose_node(self, parent: Any, index: Any) -> Any:
+        if index is None and isinstance(parent, yaml.MappingNode) and self.check_event(yaml.AliasEvent):
+            self.key_alias_lines[(id(parent), len(parent.value))] = self.peek_event().start_mark.line + 1
+        return super().compose_node(parent, index)
+
+
+for _loader in (_SpecLoader, _MarkingLoader):
+    _loader.yaml_implicit_resolvers = {
+        first: [(tag, regexp) for tag, regexp in resolvers if tag not in (_FLOAT_TAG, _INT_TAG, _BOOL_TAG)]
+        for first, resolvers in yaml.SafeLoader.yaml_implicit_resolvers.items()
+    }
+    _loader.add_implicit_resolver(_BOOL_TAG, _YAML12_BOOL, list("tTfF"))
+    _loader.add_implicit_resolver(_INT_TAG, _YAML12_INT, list("-+0123456789"))
+    _loader.add_implicit_resolver(_AMBIGUOUS_INT_TAG, _LEADING_ZERO_INT, list("-+0"))
+    _loader.add_implicit_resolver(_FLOAT_TAG, _YAML12_FLOAT, list("-+0123456789."))
+    _loader.add_constructor(_INT_TAG, _construct_int)
+    _loader.add_constructor(_BOOL_TAG, _construct_bool)
+
+
+class _AliasedDuplicate(Exception):
+    """A duplicate key made through an alias, found by libyaml's composer: parse again with
+    :class:`_MarkingLoader` to say where the alias stands."""
 
 
 @dataclass
@@ -118,9 +139,28 @@ class SourceMap:
         location = self.location_of(path)
         return location[1] if location is not None else None
 
+    def without(self, prefixes: list[Path]) -> SourceMap:
+        """This map less the locations at and below each of ``prefixes`` (values that a child
+        spec replaced: their old items no longer exist)."""
+        if not prefixes:
+            return self
+        gone = set(prefixes)
+        return SourceMap({
+            path: where for path, where in self.locations.items()
+            if not any(path[:end] in gone for end in range(1, len(path) + 1))
+        })
+
     def overlaid_by(self, child: SourceMap) -> SourceMap:
         """This map with the child's locations winning, as after a deep merge of the child."""
         return SourceMap({**self.locations, **child.locations})
+
+
+SPEC_SUFFIXES = (".yaml", ".yml")
+
+
+def is_spec_name(name: str) -> bool:
+    """Whether a file name is a spec's: ``*.yaml`` or ``*.yml``, in any case."""
+    return name.lower().endswith(SPEC_SUFFIXES)
 
 
 def read_text(path: str | os.PathLike[str]) -> str:
@@ -166,7 +206,14 @@ def read_text(path: str | os.PathLike[str]) -> str:
 
 def parse_yaml(text: str, file: str) -> tuple[Any, SourceMap]:
     """Parse one YAML document into dicts, lists and scalars, with the line of every key."""
-    loader = _SpecLoader(text)
+    try:
+        return _parse(text, file, _SpecLoader)
+    except _AliasedDuplicate:
+        return _parse(text, file, _MarkingLoader)
+
+
+def _parse(text: str, file: str, loader_class: type) -> tuple[Any, SourceMap]:
+    loader = loader_class(text)
     try:
         try:
             root = loader.get_single_node()
@@ -197,6 +244,7 @@ class _Builder:
         self.source = SourceMap()
         self.nodes = 0
         self.active: set[int] = set()  # the collection nodes being built, outermost first
+        self.keys_built: set[int] = set()  # key nodes seen: seen again, a key is an alias
 
     def fail(self, node: yaml.Node, path: Path, message: str) -> SpecError:
         return SpecError([SpecProblem(self.file, node.start_mark.line + 1, format_field(path), message)])
@@ -253,25 +301,33 @@ class _Builder:
             raise self.fail(node, path, f"the tag {node.tag!r} is not allowed in a spec")
         explicit: dict[str, Any] = {}
         merged: dict[str, Any] = {}
-        for key_node, value_node in node.value:
+        alias_lines = getattr(self.loader, "key_alias_lines", None)
+        for position, (key_node, value_node) in enumerate(node.value):
             if key_node.tag == _MERGE_TAG:
                 for source in self.merge_sources(value_node, path):
                     for key, value in source.items():
                         merged.setdefault(key, value)
                 continue
+            aliased = id(key_node) in self.keys_built
             key = self.build_key(key_node, path)
             if key in explicit:
                 first = self.source.line_of(path + (key,))
-                raise self.fail(
-                    key_node, path + (key,),
-                    f"duplicate key {key!r} (first given on line {first})",
-                )
+                line = key_node.start_mark.line + 1
+                if aliased:
+                    if alias_lines is None:
+                        raise _AliasedDuplicate
+                    line = alias_lines.get((id(node), position), line)
+                raise SpecError([SpecProblem(
+                    self.file, line, format_field(path + (key,)),
+                    f"duplicate key {excerpt(key)!r} (first given on line {first})",
+                )])
             self.source.locations[path + (key,)] = (self.file, key_node.start_mark.line + 1)
             explicit[key] = self.build(value_node, path + (key,))
         return {**merged, **explicit}
 
     def build_key(self, node: yaml.Node, path: Path) -> str:
         self.nodes += 1
+        self.keys_built.add(id(node))
         if not isinstance(node, yaml.ScalarNode):
             raise self.fail(node, path, "a key must be plain text, not a mapping or a list")
         key = self.build_scalar(node, path)

@@ -1,0 +1,119 @@
+"""Writing output files safely: checked before any work, never over an input, never half-written.
+
+- :func:`check_output` runs before a command computes anything, so that a report, a CSV or a
+  plot that cannot be written stops the command at once, before another file was written.
+  It refuses a missing folder, a folder in place of a file, any file the command reads (the
+  spec judged and every base it ``extends``), and, unless forced, a ``.yaml`` report inside a
+  folder being judged (the next run would take it for a spec).
+- :func:`write_atomically` writes a temporary file beside the target and renames it into
+  place when it is complete: a full disk or an interrupted run leaves the old file (or none),
+  never a truncated one. :func:`append_atomically` does the same for a file that grows (the
+  GitHub job summary).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import stat
+import tempfile
+from collections.abc import Iterable, Iterator
+
+from hydrocreep.errors import OutputError
+from hydrocreep.spec.yaml_source import is_spec_name
+
+__all__ = ["STDOUT", "check_output", "write_atomically", "append_atomically", "atomic_path"]
+
+#: The path that means standard output.
+STDOUT = "-"
+
+
+def _real(path: str | os.PathLike[str]) -> str:
+    return os.path.realpath(os.fspath(path))
+
+
+def check_output(
+    path: str | os.PathLike[str], option: str, inputs: Iterable[str] = (), judged_folders: Iterable[str] = (),
+    force: bool = False,
+) -> None:
+    """Raise :class:`OutputError` unless ``path`` can and may be written by ``option``.
+
+    ``inputs`` are the files the command reads, ``judged_folders`` the folders it searches for
+    specs (both as given; compared by real path).
+    """
+    name = os.fspath(path)
+    if name == STDOUT:
+        return
+    shown = f"{option} {name}"
+    folder = os.path.dirname(name) or "."
+    if not os.path.isdir(folder):
+        raise OutputError(f"{shown}: the folder {folder!r} does not exist")
+    if os.path.isdir(name):
+        raise OutputError(f"{shown}: is a folder; name a file")
+    if os.path.exists(name) and not stat.S_ISREG(os.stat(name).st_mode):
+        raise OutputError(f"{shown}: is not a regular file")
+    real = _real(name)
+    if real in {_real(item) for item in inputs}:
+        raise OutputError(f"{shown}: refusing to write over a spec this command reads")
+    if not force and is_spec_name(name):
+        for judged in judged_folders:
+            top = _real(judged)
+            if os.path.commonpath([top, real]) == top:
+                raise OutputError(
+                    f"{shown}: would put a .yaml/.yml file into the folder being judged ({judged}), where the "
+                    "next run would take it for a spec; write it elsewhere, or add --force")
+    if os.path.exists(name) and not os.access(name, os.W_OK):
+        raise OutputError(f"{shown}: is not writable")
+
+
+@contextlib.contextmanager
+def atomic_path(path: str | os.PathLike[str]) -> Iterator[str]:
+    """A temporary path beside ``path`` (same folder, same suffix) to write to; renamed onto
+    ``path`` when the block ends without an exception, removed otherwise."""
+    target = os.fspath(path)
+    folder = os.path.dirname(target) or "."
+    suffix = os.path.splitext(target)[1]
+    handle, temporary = tempfile.mkstemp(prefix=".hydrocreep-", suffix=suffix, dir=folder)
+    os.close(handle)
+    try:
+        yield temporary
+        mode = stat.S_IMODE(os.stat(target).st_mode) if os.path.exists(target) else 0o666 & ~_umask()
+        os.chmod(temporary, mode)
+        os.replace(temporary, target)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.unlink(temporary)
+        raise
+
+
+def _umask() -> int:
+    current = os.umask(0)
+    os.umask(current)
+    return current
+
+
+def write_atomically(path: str | os.PathLike[str], text: str, option: str = "") -> None:
+    """Write ``text`` (UTF-8) to ``path`` all at once, or leave ``path`` as it was."""
+    try:
+        with atomic_path(path) as temporary:
+            with open(temporary, "w", encoding="utf-8", errors="surrogateescape", newline="") as handle:
+                handle.write(text)
+                handle.flush()
+                os.fsync(handle.fileno())
+    except OSError as error:
+        raise OutputError(f"{option + ' ' if option else ''}{os.fspath(path)}: cannot write: "
+                          f"{error.strerror or error}") from None
+
+
+def append_atomically(path: str | os.PathLike[str], text: str, option: str = "") -> None:
+    """Append ``text`` to ``path`` (created if missing): the old content and the new one are
+    written to a temporary file that replaces ``path``, so a failure leaves it as it was."""
+    name = os.fspath(path)
+    try:
+        with open(name, encoding="utf-8", errors="surrogateescape") as handle:
+            old = handle.read()
+    except FileNotFoundError:
+        old = ""
+    except OSError as error:
+        raise OutputError(f"{option + ' ' if option else ''}{name}: cannot read: {error.strerror or error}") from None
+    write_atomically(name, old + text, option)
