@@ -289,13 +289,19 @@ def _load_or_exit(path: Path) -> LoadedSpec:
 
 
 def _range_option(text: str, field: str, option: str) -> tuple[float, float]:
-    """``10MPa`` or ``8MPa:21MPa`` through the spec's own validation of ``rating.<field>``."""
+    """``10MPa``, or a range ``8..21 MPa`` (also ``8MPa:21MPa``), through the spec's own
+    validation of ``rating.<field>``."""
     from pydantic import ValidationError
 
     from hydrocreep.spec.models import RatingSpec, field_adapter
 
+    from hydrocreep.spec.units import split_range
+
     adapter = field_adapter(RatingSpec, field)
-    parts = [part.strip() for part in text.split(":")]
+    if ".." in text:
+        parts = list(split_range(text))
+    else:  # 'A:B', the form of earlier versions
+        parts = [part.strip() for part in text.split(":")]
     try:
         return adapter.validate_python(parts if len(parts) > 1 else parts[0])
     except ValidationError as error:
@@ -319,10 +325,10 @@ def _check_plot_support(plot: Path | None) -> None:
 def nameplate(
     spec: Annotated[Path, typer.Argument(help="The design spec.", show_default=False)],
     supply_pressure: Annotated[
-        Optional[str], typer.Option(help="Rated supply pressure: '10MPa' or a range '8MPa:21MPa' (default: the spec's rating).")
+        Optional[str], typer.Option(help="Rated supply pressure: '10 MPa' or a range '8..21 MPa' (default: the spec's rating).")
     ] = None,
     swash_angle: Annotated[
-        Optional[str], typer.Option(help="Rated swash angles: '30deg' or a range '10deg:80deg' (default: the spec's rating).")
+        Optional[str], typer.Option(help="Rated swash angles: '30 deg' or a range '10..80 deg' (default: the spec's rating).")
     ] = None,
     rows: Annotated[int, typer.Option(min=2, max=500, help="Swash angles in the per-angle table.")] = 15,
     output_format: Annotated[RatingFormat, typer.Option("--format", "-f", help="text, json (SI) or markdown.")] = RatingFormat.text,
@@ -515,7 +521,7 @@ def simulate(
     cavitation: Annotated[Cavitation, typer.Option(help="clamp: P_B cannot fall below 0; ignore: the paper's linear model as written.")] = Cavitation.clamp,
     output_format: Annotated[SummaryFormat, typer.Option("--format", "-f", help="text or json (SI).")] = SummaryFormat.text,
     trace: Annotated[bool, typer.Option("--trace", help="Include the time trace in the JSON output.")] = False,
-    samples: Annotated[Optional[int], typer.Option(min=2, max=10_000_000, help="Samples in the trace (default: 400 per period).")] = None,
+    samples: Annotated[Optional[int], typer.Option(min=2, max=2_000_001, help="Samples in the trace (default: 400 per period, at most 2,000,001).")] = None,
     csv_file: Annotated[Optional[Path], typer.Option("--csv", help="Write the trace (t, omega, P_B, state) as CSV, SI.")] = None,
     plot: Annotated[Optional[Path], typer.Option(help="Plot speed [rpm] and load pressure against time (.png, .svg, .pdf).")] = None,
 ) -> None:
@@ -536,19 +542,15 @@ def simulate(
         if seconds <= 0:
             typer.echo("--duration must be positive", err=True)
             raise typer.Exit(2)
-    try:
-        if needs_numerical_engine(loaded.spec, model.value) and output_format is SummaryFormat.text and sys.stderr.isatty():
-            from rich.progress import Progress
+    if needs_numerical_engine(loaded.spec, model.value) and output_format is SummaryFormat.text and sys.stderr.isatty():
+        from rich.progress import Progress
 
-            with Progress(transient=True) as bar:
-                task = bar.add_task("simulating", total=1.0)
-                result = run_simulation(loaded.spec, point, model.value, cavitation.value, seconds, samples,
-                                        progress=lambda done: bar.update(task, completed=done))
-        else:
-            result = run_simulation(loaded.spec, point, model.value, cavitation.value, seconds, samples)
-    except ValueError as error:
-        typer.echo(f"simulate: {error}", err=True)
-        raise typer.Exit(2) from None
+        with Progress(transient=True) as bar:
+            task = bar.add_task("simulating", total=1.0)
+            result = run_simulation(loaded.spec, point, model.value, cavitation.value, seconds, samples,
+                                    progress=lambda done: bar.update(task, completed=done))
+    else:
+        result = run_simulation(loaded.spec, point, model.value, cavitation.value, seconds, samples)
     summary = result.summary
     from hydrocreep.report.simulation import render_simulation_json, render_trace_csv, summary_table
 

@@ -42,9 +42,10 @@ TWO_PI = 2.0 * np.pi
 # error left is of order (1e-6)^3, far below the rounding level of F, so iteration stops there.
 _STEP_TOLERANCE = 1e-6
 _MAX_ITERATIONS = 60
-# Arrays of at least this many points start from the tabulated solution (built once per
-# process, ~10 ms) rather than from the asymptotes; the answer is the same to rounding.
-_TABLE_MIN_SIZE = 20_000
+# Every solve starts from the tabulated solution (built once per process, ~10 ms), whatever
+# the size of the array: a start that depended on the batch size changed the last digits of a
+# point with the company it was judged in. (From the table, 1.7x faster than from the
+# asymptotes for 10^6 points.)
 _TABLE_LIMIT = 36.0     # |logit(zeta)| covered: zeta in (2.3e-16, 1 - 2.3e-16)
 _TABLE_NODES = 36_001
 
@@ -118,8 +119,10 @@ def log_creep_threshold(zeta: ArrayLike) -> FloatArray:
     (at the upper end ``Z = sqrt(1 - 2 zeta Z + Z^2)``, so ``F > 0``; at the lower end
     ``F <= zeta (phi_1 - pi)/s < 0``). Starting guesses come from the asymptotes
     ``Z0 ~ (4 pi zeta / s)^(-1/2)`` for small zeta and ``ln Z0 ~ -zeta (pi + acos zeta)/s``
-    (the root of F for ``Z -> 0``) otherwise, or, for large arrays, from a table of the
-    solution itself (:func:`_guess_table`), which leaves one or two iterations. The result is
+    (the root of F for ``Z -> 0``) where the table of the solution itself
+    (:func:`_guess_table`) does not reach, and from the table elsewhere, which leaves one or
+    two iterations. Each point stops iterating when its own step is small, so its result
+    does not depend on the other points of the array (bit-identical however it is batched). The result is
     accurate to the rounding of F, about ``2e-16 (1 + |ln Z0|)`` absolute, which is the
     relative accuracy of ``Z0``.
 
@@ -131,11 +134,11 @@ def log_creep_threshold(zeta: ArrayLike) -> FloatArray:
     zeta = np.asarray(zeta, dtype=float)
     inside = (zeta > 0.0) & (zeta < 1.0)
     if inside.all():
-        result = _solve_critical_line(zeta.ravel(), use_table=zeta.size >= _TABLE_MIN_SIZE).reshape(zeta.shape)
+        result = _solve_critical_line(zeta.ravel(), use_table=True).reshape(zeta.shape)
     else:
         result = np.where(zeta <= 0.0, np.inf, np.where(zeta >= 1.0, -np.inf, np.nan))
         if inside.any():
-            result[inside] = _solve_critical_line(zeta[inside], use_table=inside.sum() >= _TABLE_MIN_SIZE)
+            result[inside] = _solve_critical_line(zeta[inside], use_table=True)
     return result[()] if result.ndim == 0 else result
 
 
@@ -175,6 +178,7 @@ def _solve_critical_line(z: FloatArray, use_table: bool) -> FloatArray:
     else:
         guess = _asymptotic_guess(z, s)
     u = np.clip(guess, lower, upper)
+    done = np.zeros(u.shape, dtype=bool)
     for _ in range(_MAX_ITERATIONS):
         F, slope, curvature = _trough_exponent(u, z, s)
         lower = np.where(F < 0.0, u, lower)
@@ -185,8 +189,11 @@ def _solve_critical_line(z: FloatArray, use_table: bool) -> FloatArray:
         if outside.any():
             candidate = np.where(outside, 0.5 * (lower + upper), candidate)
         converged = np.abs(candidate - u) <= _STEP_TOLERANCE * np.maximum(1.0, np.abs(u))
-        u = candidate
-        if converged.all():
+        # a point that has converged keeps its value: extra iterations for its neighbours
+        # must not change it
+        u = np.where(done, u, candidate)
+        done |= converged
+        if done.all():
             break
     return u
 

@@ -25,6 +25,7 @@ from numpy.typing import NDArray
 from hydrocreep import dynamics
 from hydrocreep.assessment import assess
 from hydrocreep.design import OperatingConditions
+from hydrocreep.errors import InputError, LimitError
 from hydrocreep.hybrid import Friction, Load, PistonLayout, simulate_numerically
 from hydrocreep.spec.models import DesignSpec
 from hydrocreep.stick_slip import CLAMP, SLIDE, STICK, SlideSystem, ResponseSignal, simulate_stick_slip
@@ -37,6 +38,13 @@ TWO_PI = 2.0 * math.pi
 
 # Samples per damped period in the trace (and for the metrics of numerical runs).
 _SAMPLES_PER_PERIOD = 400
+#: Most samples in a trace (about 64 MB of arrays).
+MAX_SAMPLES = 2_000_001
+#: Longest simulation, in natural periods 2 pi/omega_n of the point: the exact engine's work
+#: grows with the creep cycles (a few phases each), the numerical engine's with its steps
+#: (about 2 s of computing per simulated second of the piston model).
+MAX_PERIODS_EXACT = 250_000
+MAX_PERIODS_NUMERICAL = 500
 _SETTLING_BAND = 0.02
 
 
@@ -94,30 +102,46 @@ def step_metrics(time: FloatArray, speed: FloatArray, steady: float) -> tuple[fl
     return peak, 100.0 * (peak - steady) / steady, float(time[index]), settling
 
 
-def _exact_linear_metrics(system: SlideSystem) -> tuple[float, float, float, float]:
-    """Peak, overshoot, peak time and settling time of the closed form, from its analytic
-    extremum times (the settling time is refined by root finding on the envelope)."""
+def _exact_linear_metrics(system: SlideSystem, duration: float) -> tuple[float, float, float, float]:
+    """Peak, overshoot, peak time and settling time (NaN if not settled by ``duration``) of
+    the closed form, from its analytic extremum times (the settling time is refined by root
+    finding on the envelope)."""
     from scipy.optimize import brentq
 
     wn, zeta, w0 = system.natural_frequency, system.damping_ratio, system.steady_speed
     omega = ResponseSignal(w0, -w0, system.impulse_torque / system.rotor_inertia, wn, zeta)
-    horizon = 200.0 / (zeta * wn) if zeta > 0 else 1e3 / wn
+    band = _SETTLING_BAND * w0
+    deviation = ResponseSignal(0.0, omega.y0, omega.y1, wn, zeta)
+    # past the envelope bound the deviation never leaves the band again: no extremum beyond
+    # it (or beyond the simulated time) can change the metrics
+    settled = deviation.settled_after(band)
+    horizon = min(settled, duration) + 2.0 * TWO_PI / wn
     extrema = omega.derivative().free_zeros(horizon)
     if extrema.size == 0 or float(omega(extrema[0])) <= w0:
         peak_time, peak = math.nan, w0
     else:
         peak_time, peak = float(extrema[0]), float(omega(extrema[0]))
-    band = _SETTLING_BAND * w0
-    deviation = ResponseSignal(0.0, omega.y0, omega.y1, wn, zeta)
     knots = np.concatenate([[0.0], extrema, [horizon]])
     values = np.abs(deviation(knots))
     beyond = np.nonzero(values > band)[0]
     last = int(beyond[-1]) if beyond.size else 0
-    if last + 1 < knots.size and np.abs(deviation(knots[last + 1])) <= band:
+    if settled <= duration and last + 1 < knots.size and np.abs(deviation(knots[last + 1])) <= band:
         settling = brentq(lambda t: abs(float(deviation(t))) - band, knots[last], knots[last + 1], xtol=1e-14)
     else:
         settling = math.nan
     return peak, 100.0 * (peak - w0) / w0, peak_time, float(settling)
+
+
+def _check_duration(duration: float, period: float, numerical: bool) -> None:
+    """Refuse, before any work, a duration beyond the engine's limit in natural periods."""
+    limit = MAX_PERIODS_NUMERICAL if numerical else MAX_PERIODS_EXACT
+    if not math.isfinite(duration) or duration > limit * period:
+        engine = "the numerical engine (piston model, Stribeck friction, throttle load)" if numerical else \
+            "the exact engine"
+        raise LimitError(
+            f"a duration of {duration:.6g} s is {duration / period:.3g} natural periods of this point "
+            f"({period * 1e3:.4g} ms each); {engine} simulates at most {limit:,} periods "
+            f"({limit * period:.6g} s here)")
 
 
 def needs_numerical_engine(spec: DesignSpec, model: str) -> bool:
@@ -132,10 +156,12 @@ def run_simulation(
 ) -> SimulationRun:
     """Simulate the operating point ``point`` (default: the first) of a spec."""
     if model not in MODELS:
-        raise ValueError(f"model is one of {', '.join(MODELS)}")
+        raise InputError(f"model is one of {', '.join(MODELS)}")
     names = [p.name for p in spec.operating_points]
     if point is not None and point not in names:
-        raise ValueError(f"no operating point {point!r}; the spec has {', '.join(map(repr, names))}")
+        raise InputError(f"no operating point {point!r}; the spec has {', '.join(map(repr, names))}")
+    if samples is not None and not 2 <= samples <= MAX_SAMPLES:
+        raise LimitError(f"a trace takes 2 to {MAX_SAMPLES:,} samples; asked for {samples:,}")
     chosen = spec.operating_points[names.index(point) if point else 0]
     transformer, fluid = spec.transformer_design(), spec.fluid_properties()
     conditions = OperatingConditions(chosen.swash_angle, chosen.supply_pressure, chosen.load_flow)
@@ -145,12 +171,13 @@ def run_simulation(
     system = SlideSystem.from_design(transformer, fluid, conditions)
     wn, zeta, w0 = system.natural_frequency, system.damping_ratio, system.steady_speed
     period = TWO_PI / (wn * math.sqrt(max(1 - zeta * zeta, 1e-12))) if wn > 0 else duration
-    count = samples or int(min(max(2_001, duration / period * _SAMPLES_PER_PERIOD), 2_000_001))
+    _check_duration(duration, TWO_PI / wn if wn > 0 else math.inf, needs_numerical_engine(spec, model) and model != "linear")
+    count = samples or int(min(max(2_001, duration / period * _SAMPLES_PER_PERIOD), MAX_SAMPLES))
     times = np.linspace(0.0, duration, count)
     warnings: list[str] = []
     judge_verdict = judged.verdict().value
     if judge_verdict == "invalid-friction":
-        raise ValueError("the Coulomb torque at breakaway is not below the static friction torque "
+        raise InputError("the Coulomb torque at breakaway is not below the static friction torque "
                          "(invalid-friction): there is no breakaway impulse to simulate")
 
     if not system.breaks_away:
@@ -178,7 +205,7 @@ def run_simulation(
             max(duration, 1e-12))
         stop_times = [crossing] if crossing is not None else []
         restart_times: list[float] = []
-        exact_metrics = _exact_linear_metrics(system)
+        exact_metrics = _exact_linear_metrics(system, duration)
         if stop_times:
             warnings.append(f"the speed reaches zero at t = {stop_times[0]:.6g} s; the linear model is not valid "
                             "past it (use the stick-slip model)")
@@ -190,7 +217,7 @@ def run_simulation(
         warnings += simulation.warnings
         clamped = sum(min(p.end, duration) - p.start for p in simulation.phases if p.kind == CLAMP)
         if not stop_times and not any(p.kind == CLAMP for p in simulation.phases):
-            exact_metrics = _exact_linear_metrics(system)
+            exact_metrics = _exact_linear_metrics(system, duration)
     else:
         layout = None
         if model == "piston":

@@ -38,6 +38,7 @@ from hydrocreep import dynamics
 from hydrocreep.dynamics import _FACTORIAL_EVEN, _FACTORIAL_ODD, _SERIES_LIMIT, _SERIES_TERMS
 from hydrocreep.assessment import assess
 from hydrocreep.design import Fluid, OperatingConditions, Transformer
+from hydrocreep.errors import InputError, LimitError, ModelDomainError
 
 __all__ = ["SlideSystem", "Phase", "Simulation", "simulate_stick_slip", "SLIDE", "STICK", "CLAMP"]
 
@@ -51,7 +52,9 @@ _CRITICAL_BAND = 1e-9
 # Crossings closer than this (relative to the phase's time scale) to the phase start are the
 # start itself, where the signal is zero by construction.
 _START_GUARD = 1e-12
-_MAX_PHASES = 200_000
+#: Most phases one simulation may have (about three per creep cycle); reaching it is an
+#: error (:class:`~hydrocreep.errors.LimitError`), never a result.
+MAX_PHASES = 1_000_000
 
 
 @dataclass(frozen=True)
@@ -76,7 +79,10 @@ class SlideSystem:
     def from_design(cls, transformer: Transformer, fluid: Fluid, conditions: OperatingConditions) -> SlideSystem:
         point = assess(transformer, fluid, conditions)
         if point.shape != ():
-            raise ValueError("a simulation takes one operating point")
+            raise InputError("a simulation takes one operating point")
+        if bool(point.non_finite()):
+            raise ModelDomainError("the model overflows at this operating point (an intermediate result is not "
+                                   "finite): a value of the spec is far outside any machine's range")
         t = transformer
         return cls(
             a=abs(float(point.displacement_A)), b=abs(float(point.displacement_B)),
@@ -200,6 +206,33 @@ class ResponseSignal:
         t = math.log(-c2 / c1) / (r1 - r2)
         return np.array([t]) if t <= horizon else np.empty(0)
 
+    def settled_after(self, level: float) -> float:
+        """A time after which ``|y(t)| < level`` for certain (so ``f`` keeps the sign of the
+        offset if ``level = |offset|``), from the envelope of the free response, [s]; inf
+        without damping or for ``level <= 0``.
+
+        - underdamped: ``|y| <= A exp(-zeta omega_n t)``, ``A = sqrt(y0^2 + ((y1 + zeta omega_n y0)/omega_d)^2)``;
+        - near critical: ``|y| <= (|y0| + |y1 + omega_n y0| t) exp(-omega_n t)
+          <= (|y0| + 2 |y1 + omega_n y0| / (e omega_n)) exp(-omega_n t / 2)``;
+        - overdamped: ``|c1| e^{r1 t} + |c2| e^{r2 t} <= (|c1| + |c2|) e^{r1 t}``, r1 the slow root.
+        """
+        wn, z, g0, g1 = self.omega_n, self.zeta, self.y0, self.y1
+        if level <= 0.0 or z <= 0.0 or wn <= 0.0:
+            return math.inf
+        if abs(z * z - 1.0) < _CRITICAL_BAND:
+            amplitude, rate = abs(g0) + 2.0 * abs(g1 + wn * g0) / (math.e * wn), 0.5 * wn
+        elif z < 1.0:
+            wd = wn * math.sqrt((1.0 - z) * (1.0 + z))
+            amplitude, rate = math.hypot(g0, (g1 + z * wn * g0) / wd), z * wn
+        else:
+            root = math.sqrt(z * z - 1.0)
+            r1, r2 = -wn / (z + root), -wn * (z + root)
+            c1 = (g1 - r2 * g0) / (r1 - r2)
+            amplitude, rate = abs(c1) + abs(g0 - c1), -r1
+        if amplitude < level:
+            return 0.0
+        return math.log(amplitude / level) / rate
+
     def first_downward_crossing(self, horizon: float) -> float | None:
         """First time in (0, horizon] where f goes from positive to zero, located to ~1e-13 s."""
         scale = horizon * _START_GUARD
@@ -308,6 +341,32 @@ def _clamp_duration(s: SlideSystem, start: float) -> float:
     return -J / D * math.log1p(-(target - start) / (final - start))
 
 
+def _horizon(signal: ResponseSignal, remaining: float, period: float) -> float:
+    """How far ahead a downward zero crossing of ``signal`` can lie, at most ``remaining``: two
+    periods past the envelope bound (an undamped signal is periodic, so two periods)."""
+    settled = signal.settled_after(abs(signal.offset))
+    if not math.isfinite(settled):
+        return remaining if signal.zeta > 0 and signal.offset == 0 else min(remaining, 2.0 * period)
+    return min(remaining, settled + 2.0 * period)
+
+
+def _falls_at_start(s: SlideSystem, speed: float, pressure: float, p: ResponseSignal) -> bool:
+    """Whether P_B, at or below 0 at the start of a slide, is falling there (the clamp holds).
+
+    Leaving the clamp, the rotor delivers exactly the demand, so ``dP_B/dt`` is zero in exact
+    arithmetic and its computed value only rounding noise: deciding on its sign chattered
+    between clamp and slide without end. The flow balance of Eq. 10 is compared with the size
+    of its terms instead, and a balance within rounding is decided by ``d^2P_B/dt^2``, which
+    has the sign of the rotor's acceleration (positive when the clamp ends).
+    """
+    delivered = speed * s.b / TWO_PI
+    leaked = s.leakage_coefficient * s.b * pressure / (TWO_PI * s.viscosity)
+    balance = delivered - s.load_flow - leaked
+    if abs(balance) > 64 * np.finfo(float).eps * (abs(delivered) + abs(s.load_flow) + abs(leaked)):
+        return balance < 0.0
+    return float(p.derivative().derivative()(0.0)) < 0.0
+
+
 @dataclass
 class Simulation:
     """The phases of a stick-slip response over ``[0, duration]``."""
@@ -348,25 +407,28 @@ def simulate_stick_slip(system: SlideSystem, duration: float, cavitation: str = 
     ``"ignore"`` keeps the paper's linear model as written (P_B may go negative).
     """
     if cavitation not in ("clamp", "ignore"):
-        raise ValueError("cavitation is 'clamp' or 'ignore'")
+        raise InputError("cavitation is 'clamp' or 'ignore'")
     if not system.breaks_away:
-        raise ValueError("the rotor never breaks away at this operating point")
+        raise InputError("the rotor never breaks away at this operating point")
     restart = system.start_pressure
     phases: list[Phase] = []
     warnings: list[str] = []
     t, kind, speed, pressure = 0.0, SLIDE, 0.0, restart
     wn = system.natural_frequency
-    for _ in range(_MAX_PHASES):
+    for _ in range(MAX_PHASES):
         if t >= duration:
             break
         remaining = duration - t
         if kind == SLIDE:
             omega, p = _slide_signals(system, speed, pressure)
-            # look ahead at least a few periods, so a crossing is never past the horizon
-            horizon = max(remaining, 20.0 * TWO_PI / wn) if wn > 0 else remaining
-            stop = omega.first_downward_crossing(horizon)
-            cavitate = p.first_downward_crossing(horizon) if cavitation == "clamp" else None
-            if pressure <= 0.0 and cavitation == "clamp" and p.derivative()(0.0) < 0:
+            # Look ahead only as far as a crossing can be: past the time at which the free
+            # response's envelope is below the offset, the signal keeps the offset's sign (a
+            # look-ahead over the whole remaining time made long runs quadratic in time).
+            period = TWO_PI / wn if wn > 0 else remaining
+            stop = omega.first_downward_crossing(_horizon(omega, remaining, period))
+            cavitate = (p.first_downward_crossing(_horizon(p, remaining, period))
+                        if cavitation == "clamp" else None)
+            if pressure <= 0.0 and cavitation == "clamp" and _falls_at_start(system, speed, pressure, p):
                 cavitate = 0.0
             events = [(time, name) for time, name in ((stop, STICK), (cavitate, CLAMP)) if time is not None]
             if not events:
@@ -394,5 +456,6 @@ def simulate_stick_slip(system: SlideSystem, duration: float, cavitation: str = 
             # the clamp ends when the rotor delivers the demand: omega b/2pi = Q_B, P_B = 0
             t, kind, speed, pressure = t + elapsed, SLIDE, TWO_PI * system.load_flow / system.b, 0.0
     else:
-        warnings.append(f"stopped after {_MAX_PHASES} phases")
+        raise LimitError(f"the response needs more than {MAX_PHASES:,} phases before t = {duration:.6g} s "
+                         "(the limit of one simulation); simulate a shorter duration")
     return Simulation(system, duration, cavitation, phases, warnings)

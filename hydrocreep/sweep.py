@@ -23,7 +23,7 @@ from numpy.typing import NDArray
 
 from hydrocreep.assessment import VERDICTS, CreepAssessment, Verdict, assess
 from hydrocreep.design import Fluid, OperatingConditions, Transformer
-from hydrocreep.errors import InputError
+from hydrocreep.errors import InputError, LimitError
 from hydrocreep.spec.models import DesignSpec
 
 __all__ = [
@@ -34,6 +34,11 @@ __all__ = [
 FloatArray = NDArray[np.float64]
 
 _BISECTION_STEPS = 60
+
+
+#: Most grid points one sweep may assess (1-D, or the product of both axes of a 2-D map):
+#: the results take about 130 bytes a point, so 4 million fit in about half a gigabyte.
+MAX_SWEEP_POINTS = 4_000_000
 
 
 class SweepError(InputError):
@@ -193,6 +198,8 @@ def _bisect_boundaries(inputs: tuple[Transformer, Fluid, OperatingConditions], f
         return []
     low, high = first.values[i].astype(float), first.values[i + 1].astype(float)
     low_code, high_code = codes_2d[i, j], codes_2d[i + 1, j]
+    # "below" and "above" are by value, whichever way the axis runs (a range given high..low)
+    ascending = low < high
     settings: list[tuple[Parameter, Any]] = []
     if second is not None:
         settings.append((second.parameter, second.values[j]))
@@ -203,10 +210,11 @@ def _bisect_boundaries(inputs: tuple[Transformer, Fluid, OperatingConditions], f
         low = np.where(same_as_low, middle, low)
         high = np.where(same_as_low, high, middle)
     values = np.sqrt(low * high) if first.log else 0.5 * (low + high)
+    below_code, above_code = np.where(ascending, low_code, high_code), np.where(ascending, high_code, low_code)
     order = np.lexsort((values, j))  # by the second axis, then along the first
-    i, j, values, low_code, high_code = i[order], j[order], values[order], low_code[order], high_code[order]
+    j, values, below_code, above_code = j[order], values[order], below_code[order], above_code[order]
     return [
-        Boundary(first, float(values[k]), VERDICTS[int(low_code[k])], VERDICTS[int(high_code[k])],
+        Boundary(first, float(values[k]), VERDICTS[int(below_code[k])], VERDICTS[int(above_code[k])],
                  float(second.values[j[k]]) if second is not None else None, second)
         for k in range(values.size)
     ]
@@ -225,6 +233,11 @@ def run_sweep(spec: DesignSpec, axes: Sequence[SweepAxis], point: str | None = N
         raise SweepError("a sweep takes one or two parameters")
     if len(axes) == 2 and axes[0].parameter.field == axes[1].parameter.field and axes[0].parameter.target == axes[1].parameter.target:
         raise SweepError("the two swept parameters must differ")
+    size = math.prod(len(axis.values) for axis in axes)
+    if size > MAX_SWEEP_POINTS:
+        shape = " x ".join(f"{len(axis.values):,}" for axis in axes)
+        raise LimitError(f"a sweep of {shape} = {size:,} points is more than a sweep takes ({MAX_SWEEP_POINTS:,}); "
+                         "use fewer points")
     inputs = _solver_inputs(spec, index)
     if len(axes) == 1:
         settings = [(axes[0].parameter, axes[0].values)]
@@ -272,6 +285,8 @@ def _validated(path: str, text: str) -> float:
             raw = float(raw) if "." in raw or "e" in raw.lower() else int(raw)
         except ValueError:
             raise SweepError(f"{path}: expected a plain number, got {text!r}") from None
+        except OverflowError:
+            raise SweepError(f"{path}: {text[:40]!r} is not a finite number") from None
     try:
         value = _field_adapter(path).validate_python(raw)
     except ValidationError as error:
@@ -293,12 +308,19 @@ def axis_from_text(path: str, range_text: str | None = None, values_text: str | 
         if values.size == 0:
             raise SweepError(f"{path}: no values given")
     else:
-        ends = range_text.split("..")  # type: ignore[union-attr]
-        if len(ends) != 2:
-            raise SweepError(f"{path}: a range is written 'A..B', such as '10 MPa..21 MPa'; got {range_text!r}")
+        from hydrocreep.spec.units import UnitError, split_range
+
+        try:
+            ends = split_range(range_text)  # type: ignore[arg-type]
+        except UnitError as error:
+            raise SweepError(f"{path}: {error}") from None
         low, high = (_validated(path, end) for end in ends)
+        if low == high:
+            raise SweepError(f"{path}: the range {range_text!r} has equal ends")
         if points < 2:
             raise SweepError("a range needs at least 2 points")
+        if points > MAX_SWEEP_POINTS:
+            raise LimitError(f"{path}: {points:,} points is more than a sweep takes ({MAX_SWEEP_POINTS:,})")
         if log:
             if low <= 0 or high <= 0:
                 raise SweepError(f"{path}: a logarithmic range needs positive ends")

@@ -167,15 +167,27 @@ def _deep_merge(
     return merged
 
 
+def distinct_degrees(*radians: float) -> list[str]:
+    """Angles in degrees with just enough significant digits (6 at least) that different
+    values never read the same: ``100.00001 deg`` against ``100 deg``, not ``100 deg`` twice."""
+    values = [math.degrees(value) for value in radians]
+    for digits in range(6, 18):
+        texts = [f"{value:.{digits}g}" for value in values]
+        if len(set(texts)) == len(set(values)):
+            return [f"{text} deg" for text in texts]
+    return [f"{value!r} deg" for value in values]
+
+
 def cross_check(spec: DesignSpec) -> list[tuple[tuple[str | int, ...], str]]:
     """Checks that relate several fields; returns ``(path, message)`` pairs."""
     found: list[tuple[tuple[str | int, ...], str]] = []
     wraps = spec.transformer.port_wrap_angles
     total = wraps.A + wraps.B + wraps.T
     if total > 2.0 * math.pi * (1.0 + _CIRCLE_TOLERANCE):
+        shown, circle = distinct_degrees(total, 2.0 * math.pi)
         found.append((
             ("transformer", "port_wrap_angles"),
-            f"the wrap angles add up to {math.degrees(total):.6g} deg, more than the full circle (360 deg)",
+            f"the wrap angles add up to {shown}, more than the full circle ({circle})",
         ))
     limit = float(geometry.max_swash_angle(wraps.T))
     seen: dict[str, int] = {}
@@ -187,18 +199,19 @@ def cross_check(spec: DesignSpec) -> list[tuple[tuple[str | int, ...], str]]:
             ))
         seen.setdefault(point.name, index)
         if point.swash_angle >= limit:
+            shown, bound = distinct_degrees(point.swash_angle, limit)
+            word = "at" if point.swash_angle == limit else "beyond"
             found.append((
                 ("operating_points", index, "swash_angle"),
-                f"{math.degrees(point.swash_angle):.6g} deg is beyond {math.degrees(limit):.6g} deg "
-                "(180 deg - alpha_T/2), where port B's displacement reaches zero and the load "
-                "would drive the rotor; the model needs 0 < swash_angle < "
-                f"{math.degrees(limit):.6g} deg",
+                f"{shown} is {word} {bound} (180 deg - alpha_T/2), where port B's displacement reaches "
+                f"zero and the load would drive the rotor; the model needs 0 < swash_angle < {bound}",
             ))
     if spec.rating is not None and spec.rating.swash_angle[1] >= limit:
+        shown, bound = distinct_degrees(spec.rating.swash_angle[1], limit)
         found.append((
             ("rating", "swash_angle"),
-            f"the rating reaches {math.degrees(spec.rating.swash_angle[1]):.6g} deg, beyond "
-            f"{math.degrees(limit):.6g} deg (180 deg - alpha_T/2), where port B stops pumping",
+            f"the rating reaches {shown}, {'at' if spec.rating.swash_angle[1] == limit else 'beyond'} "
+            f"{bound} (180 deg - alpha_T/2), where port B stops pumping",
         ))
     return found
 

@@ -27,7 +27,7 @@ from hydrocreep.spec.unit_table import COMMON_UNITS
 if TYPE_CHECKING:
     import pint
 
-__all__ = ["Dimension", "DIMENSIONS", "UnitError", "parse_quantity", "split_quantity", "registry"]
+__all__ = ["Dimension", "DIMENSIONS", "UnitError", "parse_quantity", "split_quantity", "split_range", "registry"]
 
 # Longest value text accepted: a unit expression needs far less, and pint's parser is not
 # meant for adversarial input.
@@ -192,6 +192,31 @@ def split_quantity(text: str, dimension: Dimension) -> tuple[str, str]:
     if position < len(unit) or depth != 0 or not operand:
         raise UnitError(f"{text!r} is not one number and one unit; write {dimension.article} {example}")
     return match.group("number"), unit
+
+
+_PLAIN_NUMBER = re.compile(r"^\s*[-+]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][-+]?[0-9]+)?\s*$")
+
+
+def split_range(text: str) -> tuple[str, str]:
+    """The two ends of a range written ``A..B``: ``'10 MPa..21 MPa'``, or with one unit for
+    both, ``'10..21 MPa'`` (the unit of the upper end is given to a bare lower end).
+
+    Raises :class:`UnitError` for anything else: no ``..``, three dots, an end missing.
+
+    >>> split_range("0.005..0.1 kg*m^2")
+    ('0.005 kg*m^2', '0.1 kg*m^2')
+    """
+    if "..." in text or text.count("..") != 1:
+        raise UnitError(f"{text!r} is not a range; write 'A..B' with units, such as '10 MPa..21 MPa' "
+                        "or '10..21 MPa'")
+    low, high = (part.strip() for part in text.split(".."))
+    if not low or not high:
+        raise UnitError(f"{text!r}: a range needs both ends, such as '10 MPa..21 MPa'")
+    if _PLAIN_NUMBER.match(low) and not _PLAIN_NUMBER.match(high):
+        match = _NUMBER_AND_UNIT.match(high)
+        if match is not None and match.group("unit"):
+            low = f"{low} {match.group('unit')}"
+    return low, high
 
 
 def _from_common_unit(number: str, unit: str, dimension: Dimension, text: str) -> float | None:
