@@ -227,6 +227,8 @@ def judge_paths(
             loaded.append(load_spec(file, extends_root if extends_root is not None else roots[file]))
         except SpecError as error:
             problems.extend(error.problems)
+        except Exception as error:  # noqa: BLE001 - a fault on one file must not lose the others
+            problems.append(SpecProblem(file, None, "", f"internal error: {type(error).__name__}: {str(error)[:200]}"))
     designs = []
     for design in judge_specs(loaded, min_margin):
         found = point_problems(design)

@@ -251,9 +251,9 @@ def _message(item: Any, path: tuple[str | int, ...]) -> str:
         return f"expected a whole number, got {describe_value(item.get('input'))}"
     if kind == "string_type":
         return f"expected text, got {describe_value(item.get('input'))}; quote it if it is meant as text"
-    if kind in ("greater_than_equal", "greater_than"):
+    if kind in ("greater_than_equal", "greater_than", "less_than_equal", "less_than"):
         bound = str(item["msg"]).removeprefix("Input should be ")
-        return f"must be {bound}, got {describe_value(item.get('input'))}"
+        return f"must be {bound}, got {excerpt(describe_value(item.get('input')))}"
     if kind == "string_too_short":
         return "must not be empty"
     if kind == "too_short" and path and path[-1] == "operating_points":

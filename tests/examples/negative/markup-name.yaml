@@ -1,0 +1,16 @@
+# Names are data: rich markup in them is shown as written, never interpreted.
+name: "[/] design [bold red]x[/bold red]"
+transformer:
+  pistons: 9
+  piston_diameter: 20 mm
+  pitch_radius: 35 mm
+  swash_inclination: 15 deg
+  port_wrap_angles: {A: 120 deg, B: 120 deg, T: 120 deg}
+  rotor_inertia: 0.01 kg*m^2
+  fluid_volume: 1 L
+  static_friction_torque: 30.1 N*m
+  coulomb_friction_torque: 2 N*m
+  loss_coefficients: {viscous: 2.35e4, mechanical: 0.0537, leakage: 4.26e-9}
+fluid: {viscosity: 40 mPa*s, bulk_modulus: 1.7 GPa}
+operating_points:
+  - {name: "[bold red]x[/bold red]", swash_angle: 30 deg, supply_pressure: 10 MPa, load_flow: 26 L/min}

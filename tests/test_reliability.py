@@ -1,0 +1,353 @@
+"""Bad input never crashes, never passes, never loses data, never leaks a file.
+
+Each test here failed before the change that it guards; the negative corpus in
+``tests/examples/negative`` holds the spec-level cases with their exit codes and messages.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from conftest import CONFIGS, REPO
+from hydrocreep.cli import app
+from hydrocreep.errors import HydrocreepError, OutputError
+from hydrocreep.outputs import write_atomically
+
+runner = CliRunner()
+PROTOTYPE = (CONFIGS / "prototype.yaml").read_text()
+
+
+def spec_file(tmp_path: Path, name: str = "spec.yaml", text: str = PROTOTYPE) -> Path:
+    path = tmp_path / name
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(text)
+    return path
+
+
+# -- one error contract -------------------------------------------------------------------
+
+def test_every_user_error_is_a_hydrocreep_error() -> None:
+    from hydrocreep.plots import PlotUnavailable
+    from hydrocreep.spec.problems import SpecError
+    from hydrocreep.spec.units import UnitError
+    from hydrocreep.sweep import SweepError
+
+    for kind in (SpecError, UnitError, SweepError, PlotUnavailable, OutputError):
+        assert issubclass(kind, HydrocreepError)
+
+
+def test_an_internal_fault_exits_2_with_one_line(monkeypatch: pytest.MonkeyPatch) -> None:
+    import hydrocreep.judge
+
+    def broken(*args: object, **kwargs: object) -> None:
+        raise KeyError("a fault of our own")
+
+    monkeypatch.setattr(hydrocreep.judge, "judge_paths", broken)
+    result = runner.invoke(app, ["judge", str(CONFIGS / "prototype.yaml")])
+    assert result.exit_code == 2
+    assert result.stderr.startswith("internal error: KeyError")
+    assert "Traceback" not in result.stderr
+    monkeypatch.setenv("HYDROCREEP_DEBUG", "1")
+    result = runner.invoke(app, ["judge", str(CONFIGS / "prototype.yaml")])
+    assert result.exit_code == 2 and "Traceback" in result.stderr
+
+
+def test_numpy_warnings_never_reach_the_user(tmp_path: Path) -> None:
+    spec = spec_file(tmp_path, text=PROTOTYPE.replace("viscosity: 0.04 Pa*s", "viscosity: 4e306 Pa*s"))
+    completed = subprocess.run([sys.executable, "-m", "hydrocreep", "judge", str(spec)], capture_output=True,
+                               text=True, timeout=120)
+    assert completed.returncode == 2
+    assert "RuntimeWarning" not in completed.stderr and "site-packages" not in completed.stderr
+    assert "the model overflows" in completed.stderr
+
+
+# -- names are data -----------------------------------------------------------------------
+
+MARKUP = PROTOTYPE.replace("name: BIT swash-plate-rotating prototype", 'name: "[/] [bold red]x[/bold red]"').replace(
+    "name: low-flow,", 'name: "[/]",')
+
+
+@pytest.mark.parametrize("arguments", [["judge"], ["judge", "-f", "github"], ["nameplate"], ["critical-line", "--spec"],
+                                       ["simulate"], ["sweep", "--param", "load_flow", "--range", "10..50 L/min"]])
+def test_markup_in_names_is_shown_as_written(tmp_path: Path, arguments: list[str]) -> None:
+    spec = spec_file(tmp_path, text=MARKUP)
+    command = [*arguments, str(spec)] if arguments[0] != "sweep" else [arguments[0], str(spec), *arguments[1:]]
+    result = runner.invoke(app, command)
+    assert result.exit_code in (0, 1), result.output
+    # critical-line lists the points, not the design's name
+    assert ("[/]: ζ" if arguments[0] == "critical-line" else "[/] [bold red]x[/bold red]") in result.stdout
+
+
+def test_control_characters_in_names_never_reach_the_terminal(tmp_path: Path) -> None:
+    spec = spec_file(tmp_path, text=PROTOTYPE.replace(
+        "name: BIT swash-plate-rotating prototype", 'name: "evil\\e[2J\\a\\u202e design"'))
+    for output_format in ("text", "github"):
+        result = runner.invoke(app, ["judge", "-f", output_format, str(spec)])
+        assert result.exit_code == 1
+        assert "\x1b" not in result.stdout and "\x07" not in result.stdout and "\u202e" not in result.stdout
+        assert "evil\\x1b[2J\\x07\\u202e design" in result.stdout
+
+
+def test_markdown_summary_escapes_everything_from_a_spec(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    bad = spec_file(tmp_path, "bad.yaml", PROTOTYPE.replace("rotor_inertia:", "rot`![x](http://e.test/i.png)`:"))
+    good = spec_file(tmp_path, "good.yaml", PROTOTYPE.replace(
+        "name: BIT swash-plate-rotating prototype", "name: '*bold* ![img](http://e.test/i.png) | cell'"))
+    summary = tmp_path / "out" / "summary.md"
+    summary.parent.mkdir()
+    monkeypatch.setenv("GITHUB_STEP_SUMMARY", str(summary))
+    result = runner.invoke(app, ["judge", "-f", "github", str(bad), str(good)])
+    assert result.exit_code == 2
+    text = summary.read_text()
+    assert "![img](" not in text and "*bold*" not in text  # escaped outside code spans
+    problem_line = next(line for line in text.splitlines() if "rot" in line and "unknown key" in line)
+    assert problem_line.startswith("- ``") and problem_line.endswith("``")  # one code span, not broken by `
+    row = next(line for line in text.splitlines() if "bold" in line)
+    assert row.count(" | ") == 12  # 13 cells: the pipe in the name did not make a 14th
+
+
+# -- outputs ------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("command", [
+    ["sweep", "SPEC", "--param", "load_flow", "--range", "10..50 L/min", "--csv", "OUT/ok.csv", "--plot", "MISSING/p.png"],
+    ["nameplate", "SPEC", "--plot", "MISSING/p.png"],
+    ["simulate", "SPEC", "--csv", "OUT/ok.csv", "--plot", "MISSING/p.png"],
+    ["critical-line", "--plot", "MISSING/p.png"],
+])
+def test_a_plot_into_a_missing_folder_is_refused_before_anything_is_written(tmp_path: Path, command: list[str]) -> None:
+    pytest.importorskip("matplotlib")
+    spec = spec_file(tmp_path)
+    (tmp_path / "out").mkdir()
+    arguments = [a.replace("SPEC", str(spec)).replace("OUT", str(tmp_path / "out")).replace(
+        "MISSING", str(tmp_path / "missing")) for a in command]
+    result = runner.invoke(app, arguments)
+    assert result.exit_code == 2
+    assert "does not exist" in result.stderr
+    assert not (tmp_path / "out" / "ok.csv").exists()
+
+
+def test_a_step_summary_in_a_missing_folder_is_an_error(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setenv("GITHUB_STEP_SUMMARY", str(tmp_path / "missing" / "summary.md"))
+    result = runner.invoke(app, ["judge", "-f", "github", str(CONFIGS / "prototype.yaml")])
+    assert result.exit_code == 2 and "GITHUB_STEP_SUMMARY" in result.stderr
+
+
+@pytest.mark.parametrize("how", ["output", "csv", "summary", "base"])
+def test_nothing_overwrites_a_spec_being_read(tmp_path: Path, monkeypatch: pytest.MonkeyPatch, how: str) -> None:
+    spec = spec_file(tmp_path)
+    before = spec.read_bytes()
+    if how == "output":
+        result = runner.invoke(app, ["judge", str(spec), "-o", str(spec)])
+    elif how == "csv":
+        result = runner.invoke(app, ["simulate", str(spec), "--csv", str(spec)])
+    elif how == "summary":
+        monkeypatch.setenv("GITHUB_STEP_SUMMARY", str(spec))
+        result = runner.invoke(app, ["judge", "-f", "github", str(spec)])
+    else:
+        child = spec_file(tmp_path, "child.yaml", "extends: spec.yaml\nname: child\n")
+        result = runner.invoke(app, ["judge", str(child), "-f", "json", "-o", str(spec)])
+    assert result.exit_code == 2
+    assert "refusing to write over a spec" in result.stderr
+    assert spec.read_bytes() == before
+
+
+def test_a_yaml_report_inside_the_judged_folder_needs_force(tmp_path: Path) -> None:
+    spec_file(tmp_path / "designs")
+    report = tmp_path / "designs" / "report.yaml"
+    result = runner.invoke(app, ["judge", str(tmp_path / "designs"), "-f", "json", "-o", str(report)])
+    assert result.exit_code == 2 and "next run would take it for a spec" in result.stderr
+    assert not report.exists()
+    result = runner.invoke(app, ["judge", str(tmp_path / "designs"), "-f", "json", "-o", str(report), "--force"])
+    assert result.exit_code == 1 and report.exists()
+
+
+def test_a_failed_write_leaves_the_old_file_and_no_temporary(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    target = tmp_path / "report.csv"
+    target.write_text("old\n")
+
+    def full_disk(descriptor: int) -> None:
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(os, "fsync", full_disk)
+    with pytest.raises(OutputError, match="No space left"):
+        write_atomically(target, "new\n" * 1000, "--csv")
+    monkeypatch.undo()
+    assert target.read_text() == "old\n"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["report.csv"]
+
+
+# -- bounded work -------------------------------------------------------------------------
+
+@pytest.mark.parametrize("duration", ["1e9 s", "1e7 s"])
+def test_a_duration_beyond_the_limit_is_refused_up_front(duration: str) -> None:
+    result = runner.invoke(app, ["simulate", str(CONFIGS / "prototype.yaml"), "--duration", duration])
+    assert result.exit_code == 2 and "simulates at most 250,000 periods" in result.stderr
+
+
+def test_the_piston_model_has_its_own_bound() -> None:
+    result = runner.invoke(app, ["simulate", str(CONFIGS / "prototype.yaml"), "--model", "piston",
+                                 "--duration", "100 s"])
+    assert result.exit_code == 2 and "simulates at most 500 periods" in result.stderr
+
+
+def test_an_overflowing_point_is_not_simulated(tmp_path: Path) -> None:
+    spec = spec_file(tmp_path, text=PROTOTYPE.replace("pitch_radius: 35 mm", "pitch_radius: 3.5e306 mm"))
+    result = runner.invoke(app, ["simulate", str(spec)])
+    assert result.exit_code == 2 and "overflows" in result.stderr
+
+
+@pytest.mark.parametrize("arguments", [
+    ["--points", "10000000"], ["--points", "100000", "--param2", "supply_pressure", "--range2", "8..21 MPa",
+                               "--points2", "100000"]])
+def test_sweeps_beyond_the_limit_are_refused_up_front(arguments: list[str]) -> None:
+    result = runner.invoke(app, ["sweep", str(CONFIGS / "prototype.yaml"), "--param", "load_flow",
+                                 "--range", "10..50 L/min", *arguments])
+    assert result.exit_code == 2 and "more than a sweep takes (4,000,000)" in result.stderr
+
+
+def test_the_light_rotor_clamp_no_longer_chatters() -> None:
+    """test-40 of light-rotor.yaml left the cavitation clamp with dP_B/dt = -1e-9 (rounding)
+    and re-entered it at once, 200,000 times. The exact engine now agrees with the numerical
+    integration of the same hybrid model (DOP853, rtol 1e-9): to 1e-4 of the peak speed, the
+    accuracy of the integrator's event location over 0.2 s."""
+    from hydrocreep.design import OperatingConditions
+    from hydrocreep.hybrid import Friction, Load, simulate_numerically
+    from hydrocreep.spec.loader import load_spec
+    from hydrocreep.stick_slip import SlideSystem, simulate_stick_slip
+
+    spec = load_spec(CONFIGS / "light-rotor.yaml").spec
+    point = spec.operating_points[1]
+    conditions = OperatingConditions(point.swash_angle, point.supply_pressure, point.load_flow)
+    system = SlideSystem.from_design(spec.transformer_design(), spec.fluid_properties(), conditions)
+    exact = simulate_stick_slip(system, 0.2)
+    assert len(exact.phases) < 10
+    times = np.linspace(0.0, 0.2, 4_001)
+    speed, _, _ = exact.trace(times)
+    numerical = simulate_numerically(system, 0.2, layout=None, friction=Friction("coulomb", 1.0, 2.0),
+                                     load=Load("flow", 0.0), cavitation="clamp")
+    order = np.argsort(numerical.time, kind="stable")
+    reference = np.interp(times, numerical.time[order], numerical.speed[order])
+    assert np.max(np.abs(speed - reference)) < 1e-4 * np.max(np.abs(reference))
+    result = runner.invoke(app, ["simulate", str(CONFIGS / "light-rotor.yaml"), "--point", "test-40",
+                                 "--duration", "0.2 s", "-f", "json"])
+    assert result.exit_code == 0
+    summary = json.loads(result.stdout)["summary"]
+    assert summary["peak_speed"] < 3 * summary["steady_speed"]
+
+
+def test_an_internal_limit_is_an_error_not_a_result(monkeypatch: pytest.MonkeyPatch) -> None:
+    import hydrocreep.stick_slip
+
+    monkeypatch.setattr(hydrocreep.stick_slip, "MAX_PHASES", 5)
+    result = runner.invoke(app, ["simulate", str(CONFIGS / "prototype.yaml"), "--cavitation", "ignore",
+                                 "--duration", "1 s"])
+    assert result.exit_code == 2 and "more than 5 phases" in result.stderr
+
+
+# -- no false passes, no silent misreading ------------------------------------------------
+
+def test_reversed_and_malformed_ranges() -> None:
+    spec = str(CONFIGS / "prototype.yaml")
+    forward = runner.invoke(app, ["sweep", spec, "--param", "load_flow", "--range", "10 L/min..50 L/min"])
+    backward = runner.invoke(app, ["sweep", spec, "--param", "load_flow", "--range", "50 L/min..10 L/min"])
+    assert "creeps below load_flow = 31.07" in forward.stdout
+    assert "creeps below load_flow = 31.07" in backward.stdout
+    for text in ("10 L/min...50 L/min", "10 L/min..", "10 L/min", "1..2..3 L/min"):
+        result = runner.invoke(app, ["sweep", spec, "--param", "load_flow", "--range", text])
+        assert result.exit_code == 2 and "range" in result.stderr, text
+
+
+def test_a_folder_judges_upper_case_suffixes_and_says_what_it_skipped(tmp_path: Path) -> None:
+    spec_file(tmp_path, "good.yaml", (CONFIGS / "flywheel-overdamped.yaml").read_text())
+    spec_file(tmp_path, "bad.YAML")
+    spec_file(tmp_path, ".hidden.yaml")
+    result = runner.invoke(app, ["judge", str(tmp_path)])
+    assert result.exit_code == 1  # bad.YAML creeps
+    assert "skipped" in result.stderr and ".hidden.yaml" in result.stderr
+
+
+def test_one_crashing_file_does_not_stop_a_folder(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    import hydrocreep.judge
+
+    spec_file(tmp_path, "a.yaml", (CONFIGS / "flywheel-overdamped.yaml").read_text())
+    spec_file(tmp_path, "b.yaml")
+    real = hydrocreep.judge.load_spec
+
+    def flaky(path: object, *args: object) -> object:
+        if str(path).endswith("b.yaml"):
+            raise RecursionError("deep")
+        return real(path, *args)  # type: ignore[arg-type]
+
+    monkeypatch.setattr(hydrocreep.judge, "load_spec", flaky)
+    result = runner.invoke(app, ["judge", str(tmp_path)])
+    assert result.exit_code == 2
+    assert "Flywheel, overdamped variant" in result.stdout
+    assert "b.yaml: internal error" in result.stderr
+
+
+# -- fuzzing ------------------------------------------------------------------------------
+
+FUZZ_BUDGET = int(os.environ.get("HYDROCREEP_FUZZ_BUDGET", "300"))
+_REPLACEMENTS = ["", " ", ":", "-", "[", "]", "{", "}", "\n", "'", '"', "0", "9" * 30, "e", "!", "&a", "*a", ",",
+                 "..", "/", "1e308", "nan", ".inf", "~", "#", "\t", "\x1b", "[/]", "`", "%", "\\", "<<: *a",
+                 "extends: /etc/passwd\n", "!!bool maybe", "011", "1:30", " sr", " rad^2", " mm 5"]
+
+
+def _mutants(budget: int, seed: int = 20261214) -> list[tuple[str, str]]:
+    rng = np.random.default_rng(seed)
+    sources = sorted(CONFIGS.glob("*.yaml"))
+    texts = [(path.name, path.read_text()) for path in sources]
+    out = []
+    for _ in range(budget):
+        name, text = texts[int(rng.integers(len(texts)))]
+        for _ in range(int(rng.integers(1, 4))):
+            position = int(rng.integers(len(text)))
+            width = int(rng.integers(0, 4))
+            text = text[:position] + _REPLACEMENTS[int(rng.integers(len(_REPLACEMENTS)))] + text[position + width:]
+        out.append((name, text))
+    return out
+
+
+def test_fuzzed_configs_through_every_reporter_raise_only_documented_errors(tmp_path: Path) -> None:
+    """A fixed budget of random mutations of the shipped configs (HYDROCREEP_FUZZ_BUDGET, 300
+    in CI) through parse -> judge -> every reporter. Any exception but a HydrocreepError fails."""
+    from rich.console import Console
+
+    from hydrocreep.judge import judge_paths
+    from hydrocreep.report.github import markdown_summary, render_github
+    from hydrocreep.report.gitlab import render_gitlab
+    from hydrocreep.report.json_report import render_json
+    from hydrocreep.report.junit import render_junit
+    from hydrocreep.report.sarif import render_sarif
+    from hydrocreep.report.text import render_text
+
+    import io
+    import warnings
+
+    folder = tmp_path / "fuzz"
+    folder.mkdir()
+    for k, (name, text) in enumerate(_mutants(FUZZ_BUDGET)):
+        path = folder / f"{k:05d}-{name}"
+        path.write_text(text, encoding="utf-8", errors="surrogatepass")
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)
+            try:
+                report = judge_paths([path])
+                buffer = io.StringIO()
+                console = Console(file=buffer, width=100, markup=False, emoji=False, highlight=False)
+                render_text(report, console, console)
+                for render in (render_json, render_junit, render_sarif, render_gitlab, render_github, markdown_summary):
+                    render(report)
+            except HydrocreepError:
+                pass
+            except Exception as error:  # pragma: no cover - the failure message is the point
+                pytest.fail(f"mutant {path.name} raised {type(error).__name__}: {error}\n{text}")
+        path.unlink()
