@@ -351,3 +351,17 @@ def test_fuzzed_configs_through_every_reporter_raise_only_documented_errors(tmp_
             except Exception as error:  # pragma: no cover - the failure message is the point
                 pytest.fail(f"mutant {path.name} raised {type(error).__name__}: {error}\n{text}")
         path.unlink()
+
+
+@pytest.mark.parametrize("arguments, message", [
+    (["sweep", "SPEC", "--param", "transformer.loss_coefficients.viscous", "--values", "9" * 400], "must be a finite number"),
+    (["sweep", "SPEC", "--param", "transformer.pistons", "--values", "9" * 400], "less than or equal to 100"),
+    (["sweep", "SPEC", "--param", "swash_angle", "--values", "1 rad^2"], "is not an angle"),
+    (["nameplate", "SPEC", "--swash-angle", "1 sr"], "is not an angle"),
+    (["sweep", "SPEC", "--param", "transformer.pitch_radius", "--values", "20 mm 5"], "one number and one unit"),
+    (["simulate", "SPEC", "--duration", "1,5 s"], "comma"),
+])
+def test_command_line_values_are_read_as_strictly_as_the_spec(arguments: list[str], message: str) -> None:
+    result = runner.invoke(app, [a.replace("SPEC", str(CONFIGS / "prototype.yaml")) for a in arguments])
+    assert result.exit_code == 2, result.output
+    assert message in result.stderr and "Traceback" not in result.stderr
