@@ -576,16 +576,9 @@ def schema() -> None:
     """Print the JSON Schema of the spec format (for editors and validators)."""
     import json
 
-    from hydrocreep.spec.models import DesignSpec
+    from hydrocreep.spec.schema import spec_json_schema
 
-    document = DesignSpec.model_json_schema()
-    # resolved by the loader before validation, so not a model field
-    document["properties"] = {
-        "extends": {"type": "string", "description": "base spec to deep-merge this file over (path relative to this file)"},
-        **document["properties"],
-    }
-    document["$schema"] = "https://json-schema.org/draft/2020-12/schema"
-    document["title"] = "hydrocreep design spec (format v1)"
+    document = spec_json_schema()
     sys.stdout.write(json.dumps(document, indent=2) + "\n")
 
 

@@ -104,9 +104,11 @@ def test_schema_is_json_schema_of_the_spec() -> None:
     result = runner.invoke(app, ["schema"])
     assert result.exit_code == 0
     schema = json.loads(result.stdout)
-    assert schema["type"] == "object"
-    assert {"name", "transformer", "fluid", "operating_points"} <= set(schema["required"])
-    assert schema["additionalProperties"] is False
+    assert schema["type"] == "object" and schema["else"] == {"$ref": "#/$defs/DesignSpec"}
+    full = schema["$defs"]["DesignSpec"]
+    assert {"name", "transformer", "fluid", "operating_points"} <= set(full["required"])
+    assert full["additionalProperties"] is False
+    assert "required" not in schema["$defs"]["DesignSpecPartial"]  # a child with extends
 
 
 def test_init_writes_a_spec_that_judges(tmp_path: Path) -> None:

@@ -59,7 +59,7 @@ def _fingerprint(*parts: str) -> str:
     return hashlib.sha256("\x1f".join(parts).encode("utf-8")).hexdigest()
 
 
-def _relative(path: str) -> str:
+def relative_path(path: str) -> str:
     """Paths as CI systems want them: relative to the working directory, with forward slashes."""
     try:
         relative = os.path.relpath(path)
@@ -103,13 +103,13 @@ def findings(report: JudgeReport) -> list[Finding]:
             rule = RULES[_RULE_OF_VERDICT.get(verdict, "low-margin")]
             file, line = loaded.point_location(index)
             found.append(Finding(
-                rule, _relative(file), line, f"{loaded.spec.name} / {point.name}: {rule.name.lower()}",
-                failure_message(design, index), _fingerprint(rule.id, _relative(loaded.path), loaded.spec.name, point.name),
+                rule, relative_path(file), line, f"{loaded.spec.name} / {point.name}: {rule.name.lower()}",
+                failure_message(design, index), _fingerprint(rule.id, relative_path(loaded.path), loaded.spec.name, point.name),
             ))
     for problem in report.problems:
         found.append(Finding(
-            RULES["invalid-spec"], _relative(problem.file), problem.line,
+            RULES["invalid-spec"], relative_path(problem.file), problem.line,
             f"invalid spec: {problem.field}" if problem.field else "invalid spec",
-            problem.message, _fingerprint("invalid-spec", _relative(problem.file), problem.field, problem.message),
+            problem.message, _fingerprint("invalid-spec", relative_path(problem.file), problem.field, problem.message),
         ))
     return found

@@ -2,7 +2,12 @@
 
 GitLab, Jenkins and most CI systems show these as tests. A point that fails the gate is a
 ``<failure>`` whose type is its verdict (or ``low-margin``); a spec that cannot be read is a
-test case with an ``<error>``. Written with the standard library's ElementTree.
+test case with an ``<error>``. The document is valid against ``junit-10.xsd``, the schema of
+the Jenkins xUnit plugin (and of pytest's own JUnit output): that schema has no ``file`` or
+``line`` on a test case, so the file is the ``file`` of the test suite and each case names its
+``file:line`` on the first line of its ``<system-out>``. Names from a spec are made XML-safe:
+a control character, which XML 1.0 cannot hold even escaped, is written as ``\\xNN``.
+Written with the standard library's ElementTree.
 """
 
 from __future__ import annotations
@@ -10,9 +15,21 @@ from __future__ import annotations
 import xml.etree.ElementTree as ET
 
 from hydrocreep.judge import DesignJudgement, JudgeReport
-from hydrocreep.report.findings import RULES, failure_message
+from hydrocreep.report.findings import RULES, failure_message, relative_path
+from hydrocreep.report.safe_text import printable
 
 __all__ = ["render_junit"]
+
+
+def _xml(text: str) -> str:
+    """Text XML 1.0 can hold: controls escaped (tab and line breaks kept), as are the
+    non-characters U+FFFE and U+FFFF and lone surrogates."""
+    safe = printable(text, keep_newlines=True)
+    return "".join(c if not (0xD800 <= ord(c) <= 0xDFFF or c in "\ufffe\uffff") else f"\\u{ord(c):04x}" for c in safe)
+
+
+def _location(file: str, line: int | None) -> str:
+    return f"{relative_path(file)}:{line}" if line is not None else relative_path(file)
 
 
 def render_junit(report: JudgeReport) -> str:
@@ -20,22 +37,19 @@ def render_junit(report: JudgeReport) -> str:
     total = failed = errors = 0
     for design in report.designs:
         loaded, a = design.loaded, design.assessment
-        suite = ET.SubElement(suites, "testsuite", name=loaded.spec.name, file=loaded.path)
+        suite = ET.SubElement(suites, "testsuite", name=_xml(loaded.spec.name), file=_xml(relative_path(loaded.path)))
         count = suite_failed = 0
         for index, point in enumerate(loaded.spec.operating_points):
             count += 1
-            file, line = loaded.point_location(index)
-            case = ET.SubElement(suite, "testcase", classname=loaded.spec.name, name=point.name, file=file)
-            if line is not None:
-                case.set("line", str(line))
+            location = _xml(_location(*loaded.point_location(index)))
+            case = ET.SubElement(suite, "testcase", classname=_xml(loaded.spec.name), name=_xml(point.name), time="0")
             verdict = a.verdict(index)
             if not design.passed[index]:
                 suite_failed += 1
                 kind = verdict.value if verdict.value != "stable" else RULES["low-margin"].id
-                failure = ET.SubElement(case, "failure", type=kind, message=failure_message(design, index))
-                failure.text = _numbers(design, index)
-            else:
-                ET.SubElement(case, "system-out").text = _numbers(design, index)
+                failure = ET.SubElement(case, "failure", type=kind, message=_xml(failure_message(design, index)))
+                failure.text = f"{location}\n{_numbers(design, index)}"
+            ET.SubElement(case, "system-out").text = f"{location}\n{_numbers(design, index)}"
         suite.set("tests", str(count))
         suite.set("failures", str(suite_failed))
         suite.set("errors", "0")
@@ -45,11 +59,10 @@ def render_junit(report: JudgeReport) -> str:
         suite = ET.SubElement(suites, "testsuite", name="spec files")
         for problem in report.problems:
             errors += 1
-            case = ET.SubElement(suite, "testcase", classname="spec", name=problem.file, file=problem.file)
-            if problem.line is not None:
-                case.set("line", str(problem.line))
-            error = ET.SubElement(case, "error", type="invalid-spec", message=problem.message)
-            error.text = str(problem)
+            case = ET.SubElement(suite, "testcase", classname="spec", name=_xml(relative_path(problem.file)), time="0")
+            error = ET.SubElement(case, "error", type="invalid-spec", message=_xml(problem.message))
+            error.text = _xml(str(problem))
+            ET.SubElement(case, "system-out").text = _xml(_location(problem.file, problem.line))
         suite.set("tests", str(len(report.problems)))
         suite.set("failures", "0")
         suite.set("errors", str(len(report.problems)))

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import functools
 import math
+import sys
 from typing import Annotated, Any, Callable
 
 from pydantic import BeforeValidator, ValidationError, WithJsonSchema
@@ -17,10 +18,29 @@ from pydantic_core import PydanticCustomError
 
 from hydrocreep.spec.units import DIMENSIONS, UnitError, parse_quantity
 
-__all__ = ["quantity", "quantity_range", "number", "QUANTITY_PATTERN"]
+__all__ = ["quantity", "quantity_range", "number", "quantity_pattern", "QUANTITY_PATTERN", "NUMBER_TEXT_PATTERN"]
 
-#: What the JSON Schema says a value with a unit looks like: a number, then a unit.
-QUANTITY_PATTERN = r"^\s*[-+]?(\d+(\.\d*)?|\.\d+)([eE][-+]?\d+)?\s*[^\s\d].*$"
+# What the JSON Schema says a value with a unit looks like: one number, then one unit
+# expression (names, * / and parentheses, powers, the 1 of 1/Pa), as
+# :func:`hydrocreep.spec.units.split_quantity` reads it (ECMA-262 regular expressions).
+_NUMBER = r"(\d+(\.\d*)?|\.\d+)([eE][-+]?\d+)?"
+_NAME = r"[A-Za-z_\u00b5\u00b0\u03a9%][A-Za-z0-9_\u00b5\u00b0\u03a9%]*"
+_POWER = r"((\^|\*\*)\s*([-+]?\d+(\.\d+)?|\(\s*[-+]?\d+(\s*/\s*\d+|\.\d+)?\s*\)))"
+_FACTOR = rf"\(?\s*{_NAME}\s*{_POWER}?\s*\)?\s*{_POWER}?"
+_UNIT = rf"(1\s*/\s*)?{_FACTOR}(\s*[*/\u00b7]?\s*{_FACTOR})*"
+_FRACTION = r"\d+/\d+\s"
+
+
+def quantity_pattern(signed: bool) -> str:
+    """The JSON Schema pattern of a value with a unit; ``signed`` allows a leading minus."""
+    sign = "[-+]?" if signed else "[+]?"
+    return rf"^\s*{sign}({_FRACTION}|{_NUMBER})\s*{_UNIT}\s*$"
+
+
+#: The pattern of a value with a unit that may be negative.
+QUANTITY_PATTERN = quantity_pattern(True)
+#: The pattern of a plain number written as text (the tool reads ``"2.35e4"`` as 2.35e4).
+NUMBER_TEXT_PATTERN = rf"^\s*[-+]?{_NUMBER}\s*$"
 
 
 def _bounds_text(
@@ -83,7 +103,7 @@ def quantity(
 
     schema: dict[str, Any] = {
         "type": "string",
-        "pattern": QUANTITY_PATTERN,
+        "pattern": quantity_pattern(minimum is None or minimum < 0),
         "description": f"{description} ({kind.name}, with a unit)",
         "examples": [kind.example],
     }
@@ -119,11 +139,16 @@ def number(
         _check_bounds(value, raw, minimum, maximum, exclusive_minimum, exclusive_maximum, lambda v: f"{v:g}")
         return value
 
-    schema: dict[str, Any] = {"type": "number", "description": description}
+    numeric: dict[str, Any] = {"type": "number"}
     if minimum is not None:
-        schema["exclusiveMinimum" if exclusive_minimum else "minimum"] = minimum
-    if maximum is not None:
-        schema["exclusiveMaximum" if exclusive_maximum else "maximum"] = maximum
+        numeric["exclusiveMinimum" if exclusive_minimum else "minimum"] = minimum
+    # a finite number: YAML's .inf is above the largest double
+    numeric["exclusiveMaximum" if exclusive_maximum and maximum is not None else "maximum"] = (
+        maximum if maximum is not None else sys.float_info.max)
+    schema: dict[str, Any] = {
+        "description": description,
+        "anyOf": [numeric, {"type": "string", "pattern": NUMBER_TEXT_PATTERN}],
+    }
     return Annotated[float, BeforeValidator(validate), WithJsonSchema(schema)]
 
 
@@ -159,7 +184,8 @@ def quantity_range(dimension: str, description: str, **bounds: Any) -> Any:
             )
         return (low, high)
 
-    item_schema = {"type": "string", "pattern": QUANTITY_PATTERN, "examples": [kind.example]}
+    signed = bounds.get("minimum", 0.0) is None or bounds.get("minimum", 0.0) < 0
+    item_schema = {"type": "string", "pattern": quantity_pattern(signed), "examples": [kind.example]}
     schema: dict[str, Any] = {
         "description": f"{description} ({kind.name}: a value with a unit, or [min, max])",
         "anyOf": [item_schema, {"type": "array", "items": item_schema, "minItems": 1, "maxItems": 2}],

@@ -1,0 +1,104 @@
+"""The JSON Schema of the spec format, for editors and validators (``hydrocreep schema``).
+
+pydantic writes the schema of each model; this module adds what it cannot know:
+
+- ``extends``: a spec that names a base holds only what it changes, so it is checked against a
+  *partial* schema (``if extends then ... else ...``): no key of a mapping is required, since
+  the base may give it, while an operating point is still complete (a child's list replaces
+  the base's, it is not merged);
+- the rules that relate fields: exactly one of ``bulk_modulus`` and ``compressibility`` (in a
+  child: not both); a Stribeck friction needs its speed; a throttle load its coefficient or its
+  rated pair, not both.
+
+What JSON Schema cannot say is left to the tool: that ``9.0`` is not a whole number (JSON
+Schema calls it an integer), that ``.nan`` is not a number, the dimension of a unit, the wrap
+angles against the circle, and the swash angle against port T.
+"""
+
+from __future__ import annotations
+
+import copy
+from typing import Any
+
+__all__ = ["spec_json_schema"]
+
+_PARTIAL = "Partial"
+
+
+def spec_json_schema() -> dict[str, Any]:
+    """The JSON Schema (draft 2020-12) of a spec file, full and partial (with ``extends``)."""
+    from hydrocreep.spec.models import DesignSpec
+
+    document = DesignSpec.model_json_schema()
+    definitions: dict[str, Any] = document.pop("$defs")
+    top = {key: value for key, value in document.items()}
+    top["properties"] = {
+        "extends": {"type": "string", "minLength": 1,
+                    "description": "base spec to deep-merge this file over (a .yaml/.yml path relative to this file)"},
+        **top["properties"],
+    }
+    definitions["DesignSpec"] = top
+    _add_cross_field_rules(definitions)
+    full = copy.deepcopy(definitions)
+    partial = {name + _PARTIAL: _partial(schema) for name, schema in definitions.items()}
+    return _strip_markers({
+        "$schema": "https://json-schema.org/draft/2020-12/schema",
+        "title": "hydrocreep design spec (format v1)",
+        "description": top.get("description", ""),
+        "type": "object",
+        "if": {"required": ["extends"]},
+        "then": {"$ref": f"#/$defs/DesignSpec{_PARTIAL}"},
+        "else": {"$ref": "#/$defs/DesignSpec"},
+        "$defs": {**full, **partial},
+    })
+
+
+def _add_cross_field_rules(definitions: dict[str, Any]) -> None:
+    fluid = definitions["FluidSpec"]
+    fluid["allOf"] = [
+        {"not": {"required": ["bulk_modulus", "compressibility"]}},
+        {"anyOf": [{"required": ["bulk_modulus"]}, {"required": ["compressibility"]}], "x-full-only": True},
+    ]
+    definitions["FrictionSpec"]["allOf"] = [{
+        "if": {"required": ["model"], "properties": {"model": {"const": "stribeck"}}},
+        "then": {"required": ["stribeck_speed"]}, "x-full-only": True,
+    }]
+    definitions["LoadSpec"]["allOf"] = [
+        {"not": {"required": ["coefficient", "rated_flow"]}},
+        {"not": {"required": ["coefficient", "rated_pressure"]}},
+        {"if": {"required": ["model"], "properties": {"model": {"const": "throttle"}}},
+         "then": {"anyOf": [{"required": ["coefficient"]}, {"required": ["rated_flow", "rated_pressure"]}]},
+         "x-full-only": True},
+    ]
+
+
+def _partial(schema: Any, inside_array: bool = False) -> Any:
+    """The schema with no required keys on the merge path: mappings merge key by key, so a
+    child may leave out anything its base gives; items of a list stay complete."""
+    if isinstance(schema, list):
+        return [_partial(item, inside_array) for item in schema]
+    if not isinstance(schema, dict):
+        return schema
+    result: dict[str, Any] = {}
+    for key, value in schema.items():
+        if key == "$ref" and not inside_array:
+            result[key] = value + _PARTIAL
+        elif key == "required" and not inside_array:
+            continue
+        elif key == "allOf" and not inside_array:
+            kept = [_partial(rule) for rule in value if not (isinstance(rule, dict) and rule.get("x-full-only"))]
+            if kept:
+                result[key] = kept
+        elif key == "items":
+            result[key] = value  # the full item schema: a list is replaced whole
+        else:
+            result[key] = _partial(value, inside_array)
+    return result
+
+
+def _strip_markers(schema: Any) -> Any:
+    if isinstance(schema, list):
+        return [_strip_markers(item) for item in schema]
+    if isinstance(schema, dict):
+        return {key: _strip_markers(value) for key, value in schema.items() if key != "x-full-only"}
+    return schema
