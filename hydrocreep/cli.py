@@ -1,4 +1,9 @@
-"""The ``hydrocreep`` command line: a thin layer over :mod:`hydrocreep.judge` and the reporters.
+"""The ``hydrocreep`` command line: a thin layer over the library and the reporters.
+
+Every subcommand follows one grammar: a spec path (``-`` reads standard input), ``--format``
+with ``text`` and ``json`` at least, ``--output FILE`` (``-`` is standard output), ranges
+written ``A..B UNIT`` or ``A UNIT..B UNIT``, and ``-h`` for help. Errors of any kind exit with
+2 and one line on stderr (see :func:`_command`).
 
 Exit codes of ``judge``: 0 every point passed, 1 a point failed the gate, 2 some input could
 not be read or validated (the other files are still judged).
@@ -6,12 +11,10 @@ not be read or validated (the other files are still judged).
 
 from __future__ import annotations
 
-import enum
 import functools
-import math
 import os
 import sys
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import IO, TYPE_CHECKING, Annotated, Any, Optional
 
@@ -26,7 +29,6 @@ from hydrocreep import __version__  # noqa: E402
 if TYPE_CHECKING:
     from rich.console import Console
 
-    from hydrocreep.judge import JudgeReport
     from hydrocreep.spec.loader import LoadedSpec
 
 __all__ = ["app", "main"]
@@ -35,10 +37,20 @@ app = typer.Typer(
     name="hydrocreep",
     help="Creep (stick-slip) check of hydraulic transformer designs.",
     no_args_is_help=True,
-    add_completion=False,
+    add_completion=True,
     pretty_exceptions_enable=False,
     rich_markup_mode=None,
+    context_settings={"help_option_names": ["-h", "--help"]},
 )
+
+
+def _argument_type_in_help(self: Any, ctx: Any) -> str | None:
+    """An argument with a metavar (SPEC, PATH) says what it takes; no ``<str>`` beside it."""
+    return None if self.metavar is not None else _typer_argument_type(self, ctx)
+
+
+_typer_argument_type = typer.core.TyperArgument.display_type_rich
+typer.core.TyperArgument.display_type_rich = _argument_type_in_help  # type: ignore[method-assign]
 
 # Least width for tables when output is not a terminal (CI logs).
 _PIPE_WIDTH = 160
@@ -46,6 +58,13 @@ _PIPE_WIDTH = 160
 #: Set to 1 to see the traceback of an internal error (as does ``hydrocreep --debug``).
 DEBUG_VARIABLE = "HYDROCREEP_DEBUG"
 _debug = False
+
+JUDGE_FORMATS = ("text", "json", "github", "junit", "sarif", "gitlab")
+RATING_FORMATS = ("text", "json", "markdown")
+TABLE_FORMATS = ("text", "json", "csv")
+SUMMARY_FORMATS = ("text", "json")
+COLOR_MODES = ("auto", "always", "never")
+CAVITATION_MODES = ("clamp", "ignore")
 
 
 def _command(*args: Any, **kwargs: Any) -> Callable[[Callable[..., None]], Callable[..., None]]:
@@ -99,19 +118,32 @@ def _run_guarded(function: Callable[..., None], positional: tuple[Any, ...], nam
         raise typer.Exit(2) from None
 
 
-class OutputFormat(str, enum.Enum):
-    text = "text"
-    json = "json"
-    github = "github"
-    junit = "junit"
-    sarif = "sarif"
-    gitlab = "gitlab"
+def _choice(option: str, choices: Sequence[str]) -> Callable[[Any], Any]:
+    """A callback that accepts one of ``choices`` (or nothing) and says which are allowed."""
+
+    def check(value: Any) -> Any:
+        if value is not None and value not in choices:
+            raise typer.BadParameter(f"{value!r} is not one of {', '.join(choices)}", param_hint=option)
+        return value
+
+    return check
 
 
-class ColorMode(str, enum.Enum):
-    auto = "auto"
-    always = "always"
-    never = "never"
+def _format_option(choices: Sequence[str], what: str, default: str | None = "text") -> Any:
+    return typer.Option("--format", "-f", metavar="[" + "|".join(choices) + "]", callback=_choice("--format", choices),
+                        help=what, show_default=default is not None)
+
+
+_OUTPUT_HELP = "Write the report to FILE ('-': standard output) instead of the terminal."
+
+
+def _output_option(help_text: str = _OUTPUT_HELP) -> Any:
+    return typer.Option("--output", "-o", metavar="FILE", help=help_text, show_default=False)
+
+
+def _spec_argument() -> Any:
+    return typer.Argument(metavar="SPEC", help="The design spec ('-' reads it from standard input).",
+                          show_default=False)
 
 
 def _version(value: bool) -> None:
@@ -123,7 +155,7 @@ def _version(value: bool) -> None:
 @app.callback()
 def _root(
     version: Annotated[
-        bool, typer.Option("--version", callback=_version, is_eager=True, help="Show the version and exit.")
+        bool, typer.Option("--version", "-V", callback=_version, is_eager=True, help="Show the version and exit.")
     ] = False,
     debug: Annotated[
         bool, typer.Option("--debug", help=f"Show the traceback of an internal error (or set {DEBUG_VARIABLE}=1).")
@@ -134,82 +166,122 @@ def _root(
     _debug = debug
 
 
-def _console(stderr: bool, color: ColorMode) -> Console:
-    """A console for stdout or stderr, at least _PIPE_WIDTH wide when not a terminal, so that
-    tables in CI logs keep one row per line. ``auto`` styles a terminal unless NO_COLOR is set
-    (then no escape codes at all, not even bold)."""
+def _console(stderr: bool = False, color: str = "auto", file: IO[str] | None = None) -> Console:
+    """A console for stdout, stderr or a file. On a pipe or in a CI log (coloured or not) it is
+    at least _PIPE_WIDTH wide, so that tables keep one row per line. ``auto`` styles a
+    terminal unless NO_COLOR is set (then no escape codes at all, not even bold). Names in a
+    spec are data, never markup: no markup, emoji or highlighting is parsed."""
     from rich.console import Console
 
-    # Names in a spec are data, never markup: no markup, emoji or highlighting is parsed.
     options: dict[str, Any] = {"stderr": stderr, "markup": False, "emoji": False, "highlight": False}
-    if color is ColorMode.always:
+    if file is not None:
+        return Console(file=file, width=_PIPE_WIDTH, no_color=True, color_system=None, force_terminal=False,
+                       markup=False, emoji=False, highlight=False)
+    if color == "always":
         options.update(force_terminal=True, no_color=False)
-    elif color is ColorMode.never or os.environ.get("NO_COLOR"):
+    elif color == "never" or os.environ.get("NO_COLOR"):
         options.update(no_color=True, color_system=None)
     console = Console(**options)
-    if not console.is_terminal:
+    stream = sys.stderr if stderr else sys.stdout
+    is_tty = hasattr(stream, "isatty") and stream.isatty()
+    if not is_tty and "COLUMNS" not in os.environ:
         console = Console(width=max(console.width, _PIPE_WIDTH), **options)
     return console
 
 
-def _render_machine(report: JudgeReport, output_format: OutputFormat) -> str:
-    if output_format is OutputFormat.json:
-        from hydrocreep.report.json_report import render_json as render
-    elif output_format is OutputFormat.junit:
-        from hydrocreep.report.junit import render_junit as render
-    elif output_format is OutputFormat.sarif:
-        from hydrocreep.report.sarif import render_sarif as render
-    else:
-        from hydrocreep.report.gitlab import render_gitlab as render
-    return render(report)
+def _load(path: str, extends_root: Path | None = None) -> LoadedSpec:
+    from hydrocreep.spec.loader import load_spec
+
+    return load_spec(path, extends_root)
 
 
-def _check_outputs(loaded: LoadedSpec, **outputs: Path | None) -> None:
+def _check_outputs(inputs: set[str], **outputs: Path | str | None) -> None:
     """Check each output file an option names (``csv=...``, ``plot=...``) before any work."""
     from hydrocreep.outputs import check_output
 
     for option, path in outputs.items():
         if path is not None:
-            check_output(path, f"--{option}", loaded.files)
+            check_output(path, f"--{option}", inputs)
 
 
-def _write(path: Path, text: str, option: str) -> None:
-    from hydrocreep.outputs import write_atomically
+def _check_plot(plot: Path | None) -> None:
+    if plot is None:
+        return
+    from hydrocreep.plots import require_matplotlib
 
-    write_atomically(path, text, option)
+    require_matplotlib(plot)
+
+
+def _emit(text: str, output: str | None, option: str = "--output") -> None:
+    """A rendered report to standard output, or to the ``--output`` file."""
+    from hydrocreep.outputs import STDOUT, write_atomically
+
+    if output is None or output == STDOUT:
+        sys.stdout.write(text)
+    else:
+        write_atomically(output, text, option)
+        typer.echo(f"wrote {output}", err=True)
+
+
+def _emit_renderables(renderables: Sequence[Any], output: str | None) -> None:
+    """Rich renderables to the terminal, or as plain text to the ``--output`` file."""
+    from io import StringIO
+
+    from hydrocreep.outputs import STDOUT
+
+    if output is None or output == STDOUT:
+        console = _console()
+        for renderable in renderables:
+            console.print(renderable, soft_wrap=isinstance(renderable, str))
+        return
+    buffer = StringIO()
+    console = _console(file=buffer)
+    for renderable in renderables:
+        console.print(renderable, soft_wrap=isinstance(renderable, str))
+    _emit(buffer.getvalue(), output)
+
+
+def _written(path: Path | str) -> None:
     typer.echo(f"wrote {path}", err=True)
 
 
 @_command()
 def judge(
     paths: Annotated[
-        list[Path],
-        typer.Argument(help="Spec files, or folders searched recursively for *.yaml / *.yml.", show_default=False),
+        list[str],
+        typer.Argument(metavar="PATH", help="Spec files, or folders searched recursively for *.yaml / *.yml "
+                       "('-' reads one spec from standard input).", show_default=False),
     ],
     output_format: Annotated[
-        Optional[OutputFormat],
-        typer.Option(
-            "--format", "-f",
-            help="text: tables; json: one JSON document in SI units; github: tables plus workflow "
-                 "annotations (the default under GitHub Actions); junit, sarif, gitlab: CI reports.",
-            show_default=False,
-        ),
+        Optional[str],
+        _format_option(JUDGE_FORMATS, "text: tables; json: one JSON document in SI units; github: tables plus "
+                       "workflow annotations (the default under GitHub Actions); junit, sarif, gitlab: CI reports.",
+                       default=None),
     ] = None,
     output: Annotated[
-        Optional[Path],
-        typer.Option("--output", "-o", help="Write the report to this file; the terminal still gets the tables."),
+        Optional[str], _output_option("Write the report to FILE ('-': standard output); the terminal still gets "
+                                      "the tables.")
     ] = None,
     min_margin: Annotated[
         Optional[float],
-        typer.Option("--min-margin", min=0.0, help="Pass only points with Z/Z0 >= this; overrides each spec's gate."),
+        typer.Option("--min-margin", min=0.0, metavar="NUMBER",
+                     help="Pass only points with Z/Z0 >= this; overrides each spec's gate."),
     ] = None,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="Print only the failures and the summary line.")] = False,
-    color: Annotated[ColorMode, typer.Option("--color", help="Colour the tables (auto honours NO_COLOR).")] = ColorMode.auto,
+    color: Annotated[
+        str, typer.Option("--color", metavar="[auto|always|never]", callback=_choice("--color", COLOR_MODES),
+                          help="Colour the tables (auto honours NO_COLOR).")
+    ] = "auto",
+    exclude: Annotated[
+        Optional[list[str]],
+        typer.Option("--exclude", metavar="GLOB", help="Leave out files whose path (relative to the folder "
+                     "judged) or name matches GLOB; repeatable.", show_default=False),
+    ] = None,
     force: Annotated[bool, typer.Option("--force", help="Allow writing a .yaml report into a folder being judged.")] = False,
     extends_root: Annotated[
         Optional[Path],
-        typer.Option("--extends-root", help="Folder that 'extends' may read base specs from (default: the folder "
-                     "judged, or a named file's own folder).", show_default=False),
+        typer.Option("--extends-root", metavar="DIR", help="Folder that 'extends' may read base specs from "
+                     "(default: the folder judged, or a named file's own folder).", show_default=False),
     ] = None,
 ) -> None:
     """Judge each operating point of the designs: does the rotor creep, and by what margin?
@@ -218,24 +290,28 @@ def judge(
     2 when an input could not be read or validated.
     """
     from hydrocreep.judge import judge_paths
-    from hydrocreep.outputs import append_atomically, check_output, write_atomically
+    from hydrocreep.outputs import STDOUT, append_atomically, check_output, write_atomically
     from hydrocreep.report.text import render_problems, render_text
 
     if output_format is None:
-        output_format = OutputFormat.github if os.environ.get("GITHUB_ACTIONS") == "true" else OutputFormat.text
-    report = judge_paths(paths, min_margin, extends_root)
+        output_format = "github" if os.environ.get("GITHUB_ACTIONS") == "true" else "text"
+    report = judge_paths(paths, min_margin, extends_root, exclude=exclude or ())
     # every output is checked before any is written: none over a spec, none half-done
-    inputs, folders = report.files_read(), [str(p) for p in paths if os.path.isdir(p)]
-    step_summary = os.environ.get("GITHUB_STEP_SUMMARY") if output_format is OutputFormat.github else None
-    if output is not None:
-        check_output(output, "--output", inputs, folders, force)
+    inputs, folders = report.files_read(), [p for p in paths if os.path.isdir(p)]
+    step_summary = os.environ.get("GITHUB_STEP_SUMMARY") if output_format == "github" else None
+    to_file = output is not None and output != STDOUT
+    if to_file:
+        check_output(output, "--output", inputs, folders, force)  # type: ignore[arg-type]
     if step_summary:
         check_output(step_summary, "GITHUB_STEP_SUMMARY", inputs, folders, force=True)
     out, err = _console(False, color), _console(True, color)
 
-    if output_format in (OutputFormat.text, OutputFormat.github):
-        render_text(report, out, err, quiet=quiet)
-        if output_format is OutputFormat.github:
+    if output_format in ("text", "github"):
+        if output == STDOUT and output_format == "text":
+            render_text(report, out, err, quiet=quiet)
+        else:
+            render_text(report, out, err, quiet=quiet)
+        if output_format == "github":
             from hydrocreep.report.github import markdown_summary, render_github
 
             sys.stdout.flush()
@@ -244,361 +320,307 @@ def judge(
             if step_summary:
                 append_atomically(step_summary, summary, "GITHUB_STEP_SUMMARY")
             if output is not None:
-                write_atomically(output, summary, "--output")
-        elif output is not None:
+                _emit(summary, output)
+        elif to_file:
             from io import StringIO
 
             buffer = StringIO()
-            render_text(report, _plain_console(buffer), _plain_console(buffer), quiet=quiet)
-            write_atomically(output, buffer.getvalue(), "--output")
+            render_text(report, _console(file=buffer), _console(file=buffer), quiet=quiet)
+            write_atomically(output, buffer.getvalue(), "--output")  # type: ignore[arg-type]
     else:
         rendered = _render_machine(report, output_format)
-        if output is None:
+        if not to_file:
             sys.stdout.write(rendered)
             render_problems(report, err)
         else:
-            write_atomically(output, rendered, "--output")
+            write_atomically(output, rendered, "--output")  # type: ignore[arg-type]
             render_text(report, out, err, quiet=quiet)
     raise typer.Exit(report.exit_code)
 
 
-def _plain_console(file: IO[str]) -> Console:
-    from rich.console import Console
-
-    return Console(file=file, width=_PIPE_WIDTH, no_color=True, color_system=None, force_terminal=False,
-                   markup=False, emoji=False, highlight=False)
-
-
-class RatingFormat(str, enum.Enum):
-    text = "text"
-    json = "json"
-    markdown = "markdown"
-
-
-def _load_or_exit(path: Path) -> LoadedSpec:
-    """Load one spec; on a mistake print the problems and exit with 2."""
-    from hydrocreep.spec.loader import load_spec
-    from hydrocreep.spec.problems import SpecError
-
-    try:
-        return load_spec(path)
-    except SpecError as error:
-        for problem in error.problems:
-            typer.echo(str(problem), err=True)
-        raise typer.Exit(2) from None
+def _render_machine(report: Any, output_format: str) -> str:
+    if output_format == "json":
+        from hydrocreep.report.json_report import render_json as render
+    elif output_format == "junit":
+        from hydrocreep.report.junit import render_junit as render
+    elif output_format == "sarif":
+        from hydrocreep.report.sarif import render_sarif as render
+    else:
+        from hydrocreep.report.gitlab import render_gitlab as render
+    return render(report)
 
 
 def _range_option(text: str, field: str, option: str) -> tuple[float, float]:
-    """``10MPa``, or a range ``8..21 MPa`` (also ``8MPa:21MPa``), through the spec's own
-    validation of ``rating.<field>``."""
+    """``10 MPa``, or a range ``8..21 MPa`` (also ``8MPa:21MPa``, the form of earlier
+    versions), through the spec's own validation of ``rating.<field>``."""
     from pydantic import ValidationError
 
+    from hydrocreep.errors import InputError
     from hydrocreep.spec.models import RatingSpec, field_adapter
-
     from hydrocreep.spec.units import split_range
 
     adapter = field_adapter(RatingSpec, field)
-    if ".." in text:
-        parts = list(split_range(text))
-    else:  # 'A:B', the form of earlier versions
-        parts = [part.strip() for part in text.split(":")]
+    parts: Any = list(split_range(text)) if ".." in text else [part.strip() for part in text.split(":")]
     try:
         return adapter.validate_python(parts if len(parts) > 1 else parts[0])
     except ValidationError as error:
-        typer.echo(f"{option} {text!r}: {error.errors()[0]['msg']}", err=True)
-        raise typer.Exit(2) from None
-
-
-def _check_plot_support(plot: Path | None) -> None:
-    if plot is None:
-        return
-    from hydrocreep.plots import PlotUnavailable, require_matplotlib
-
-    try:
-        require_matplotlib(plot)
-    except PlotUnavailable as error:
-        typer.echo(str(error), err=True)
-        raise typer.Exit(2) from None
+        raise InputError(f"{option} {text!r}: {error.errors()[0]['msg']}") from None
 
 
 @_command()
 def nameplate(
-    spec: Annotated[Path, typer.Argument(help="The design spec.", show_default=False)],
+    spec: Annotated[str, _spec_argument()],
     supply_pressure: Annotated[
-        Optional[str], typer.Option(help="Rated supply pressure: '10 MPa' or a range '8..21 MPa' (default: the spec's rating).")
+        Optional[str], typer.Option(metavar="PRESSURE", help="Rated supply pressure: '10 MPa' or a range "
+                                    "'8..21 MPa' (default: the spec's rating).")
     ] = None,
     swash_angle: Annotated[
-        Optional[str], typer.Option(help="Rated swash angles: '30 deg' or a range '10..80 deg' (default: the spec's rating).")
+        Optional[str], typer.Option(metavar="ANGLE", help="Rated swash angles: '30 deg' or a range '10..80 deg' "
+                                    "(default: the spec's rating).")
     ] = None,
-    rows: Annotated[int, typer.Option(min=2, max=500, help="Swash angles in the per-angle table.")] = 15,
-    output_format: Annotated[RatingFormat, typer.Option("--format", "-f", help="text, json (SI) or markdown.")] = RatingFormat.text,
-    plot: Annotated[Optional[Path], typer.Option(help="Also plot omega_L and Q_BL against swash angle (.png, .svg, .pdf).")] = None,
+    rows: Annotated[int, typer.Option(min=2, max=500, metavar="N", help="Swash angles in the per-angle table.")] = 15,
+    output_format: Annotated[str, _format_option(RATING_FORMATS, "text, json (SI) or markdown.")] = "text",
+    output: Annotated[Optional[str], _output_option()] = None,
+    plot: Annotated[
+        Optional[Path], typer.Option(metavar="FILE", help="Also plot omega_L and Q_BL against swash angle "
+                                     "(.png, .svg, .pdf).")
+    ] = None,
 ) -> None:
     """Nameplate rating: the worst lowest stable speed and flow over the rated range (Sec. IV.E)."""
     import datetime
 
-    from hydrocreep.rating import nameplate_rating
-    from hydrocreep.report.nameplate import rating_panel, render_rating_json, render_rating_markdown
+    from hydrocreep.rating import nameplate_rating, rating_ranges
+    from hydrocreep.report.nameplate import rating_renderables, render_rating_json, render_rating_markdown
 
-    _check_plot_support(plot)
-    loaded = _load_or_exit(spec)
-    _check_outputs(loaded, plot=plot)
-    design = loaded.spec
-    points = design.operating_points
-    default_P = design.rating.supply_pressure if design.rating else (
-        min(p.supply_pressure for p in points), max(p.supply_pressure for p in points))
-    default_delta = design.rating.swash_angle if design.rating else (
-        min(p.swash_angle for p in points), max(p.swash_angle for p in points))
-    P_range = _range_option(supply_pressure, "supply_pressure", "--supply-pressure") if supply_pressure else default_P
-    delta_range = _range_option(swash_angle, "swash_angle", "--swash-angle") if swash_angle else default_delta
-    from hydrocreep.geometry import max_swash_angle
-
-    limit = float(max_swash_angle(design.transformer.port_wrap_angles.T))
-    if delta_range[1] >= limit:
-        typer.echo(f"--swash-angle: the range must stay below {math.degrees(limit):.6g} deg "
-                   "(180 deg - alpha_T/2), where port B stops pumping", err=True)
-        raise typer.Exit(2)
-    rating = nameplate_rating(design.transformer_design(), design.fluid_properties(), P_range, delta_range, rows)
+    _check_plot(plot)
+    loaded = _load(spec)
+    _check_outputs(loaded.files, plot=plot, output=output)
+    P_range = _range_option(supply_pressure, "supply_pressure", "--supply-pressure") if supply_pressure else None
+    delta_range = _range_option(swash_angle, "swash_angle", "--swash-angle") if swash_angle else None
+    ranges = rating_ranges(loaded.spec, P_range, delta_range)
+    rating = nameplate_rating(loaded.spec.transformer_design(), loaded.spec.fluid_properties(),
+                              ranges.supply_pressure, ranges.swash_angle, rows)
     today = datetime.date.today()
-    if output_format is RatingFormat.json:
-        sys.stdout.write(render_rating_json(rating, design.name, today))
-    elif output_format is RatingFormat.markdown:
-        sys.stdout.write(render_rating_markdown(rating, design.name, today))
+    if output_format == "json":
+        _emit(render_rating_json(rating, loaded.spec.name, today), output)
+    elif output_format == "markdown":
+        _emit(render_rating_markdown(rating, loaded.spec.name, today), output)
     else:
-        out = _console(False, ColorMode.auto)
-        if design.rating is None and not (supply_pressure and swash_angle):
-            out.print("(no 'rating' in the spec: the range spans its operating points)")
-        out.print(rating_panel(rating, design.name, today))
+        _emit_renderables(rating_renderables(rating, loaded.spec.name, today, ranges.from_points), output)
     if plot is not None:
         from hydrocreep.plots import plot_rating
 
-        plot_rating(rating, design.name, plot)
-        typer.echo(f"wrote {plot}", err=True)
-
-
-class TableFormat(str, enum.Enum):
-    text = "text"
-    json = "json"
-    csv = "csv"
+        plot_rating(rating, loaded.spec.name, plot)
+        _written(plot)
 
 
 @_command()
 def sweep(
-    spec: Annotated[Path, typer.Argument(help="The design spec.", show_default=False)],
-    param: Annotated[str, typer.Option(help="Dotted spec field to sweep, e.g. transformer.rotor_inertia or load_flow.")],
-    value_range: Annotated[Optional[str], typer.Option("--range", help="'A..B' with units, e.g. '1e-4 kg*m^2..1 kg*m^2'.")] = None,
-    values: Annotated[Optional[str], typer.Option(help="Explicit values instead of a range: 'a, b, c'.")] = None,
-    points: Annotated[int, typer.Option(min=2, max=10_000_000, help="Values in the range.")] = 50,
+    spec: Annotated[str, _spec_argument()],
+    param: Annotated[str, typer.Option(metavar="FIELD", help="Dotted spec field to sweep, e.g. "
+                                       "transformer.rotor_inertia or load_flow.")],
+    value_range: Annotated[
+        Optional[str], typer.Option("--range", metavar="A..B", help="'A..B UNIT' or 'A UNIT..B UNIT', e.g. "
+                                    "'1e-4..1 kg*m^2'.")
+    ] = None,
+    values: Annotated[Optional[str], typer.Option(metavar="LIST", help="Explicit values instead of a range: "
+                                                  "'a, b, c'.")] = None,
+    points: Annotated[int, typer.Option(min=2, max=10_000_000, metavar="N", help="Values in the range.")] = 50,
     log: Annotated[bool, typer.Option("--log", help="Space the range logarithmically.")] = False,
-    param2: Annotated[Optional[str], typer.Option(help="A second field, for a 2-D map.")] = None,
-    range2: Annotated[Optional[str], typer.Option(help="Range of the second field.")] = None,
-    values2: Annotated[Optional[str], typer.Option(help="Values of the second field.")] = None,
-    points2: Annotated[int, typer.Option(min=2, max=10_000_000, help="Values in the second range.")] = 50,
+    param2: Annotated[Optional[str], typer.Option(metavar="FIELD", help="A second field, for a 2-D map.")] = None,
+    range2: Annotated[Optional[str], typer.Option(metavar="A..B", help="Range of the second field.")] = None,
+    values2: Annotated[Optional[str], typer.Option(metavar="LIST", help="Values of the second field.")] = None,
+    points2: Annotated[int, typer.Option(min=2, max=10_000_000, metavar="N", help="Values in the second range.")] = 50,
     log2: Annotated[bool, typer.Option("--log2", help="Space the second range logarithmically.")] = False,
-    point: Annotated[Optional[str], typer.Option(help="Operating point to sweep at (default: the first).")] = None,
-    output_format: Annotated[TableFormat, typer.Option("--format", "-f", help="text, json or csv (SI) on stdout.")] = TableFormat.text,
-    csv_file: Annotated[Optional[Path], typer.Option("--csv", help="Also write every row as CSV (SI) to this file.")] = None,
-    plot: Annotated[Optional[Path], typer.Option(help="Plot Z and Z0 (1-D) or the creep map (2-D) to .png, .svg or .pdf.")] = None,
+    point: Annotated[Optional[str], typer.Option(metavar="NAME", help="Operating point to sweep at (default: "
+                                                 "the first).")] = None,
+    output_format: Annotated[str, _format_option(TABLE_FORMATS, "text, json or csv (SI).")] = "text",
+    output: Annotated[Optional[str], _output_option()] = None,
+    csv_file: Annotated[Optional[str], typer.Option("--csv", metavar="FILE", help="Also write every row as CSV "
+                                                    "(SI) to FILE ('-': standard output).")] = None,
+    plot: Annotated[Optional[Path], typer.Option(metavar="FILE", help="Plot Z and Z0 (1-D) or the creep map (2-D) "
+                                                 "to .png, .svg or .pdf.")] = None,
 ) -> None:
     """Sweep one or two spec fields and show where the design starts or stops creeping."""
-    from hydrocreep.report.sweep import render_sweep_csv, render_sweep_json, sweep_table
-    from hydrocreep.sweep import SweepError, axis_from_text, run_sweep
+    from hydrocreep.report.sweep import render_sweep_csv, render_sweep_json, sweep_renderables
+    from hydrocreep.sweep import axes_from_text, run_sweep
 
-    _check_plot_support(plot)
-    loaded = _load_or_exit(spec)
-    _check_outputs(loaded, csv=csv_file, plot=plot)
-    try:
-        axes = [axis_from_text(param, value_range, values, points, log)]
-        if param2 is not None:
-            axes.append(axis_from_text(param2, range2, values2, points2, log2))
-        elif range2 is not None or values2 is not None:
-            raise SweepError("--range2/--values2 need --param2")
-        result = run_sweep(loaded.spec, axes, point)
-    except SweepError as error:
-        typer.echo(f"sweep: {error}", err=True)
-        raise typer.Exit(2) from None
+    _check_plot(plot)
+    loaded = _load(spec)
+    _check_outputs(loaded.files, csv=csv_file, plot=plot, output=output)
+    axes = axes_from_text(param, value_range, values, points, log, param2, range2, values2, points2, log2)
+    result = run_sweep(loaded.spec, axes, point=point)
     if csv_file is not None:
-        _write(csv_file, render_sweep_csv(result), "--csv")
-    if output_format is TableFormat.json:
-        sys.stdout.write(render_sweep_json(result))
-    elif output_format is TableFormat.csv:
-        sys.stdout.write(render_sweep_csv(result))
+        _emit(render_sweep_csv(result), csv_file, "--csv")
+    if output_format == "json":
+        _emit(render_sweep_json(result), output)
+    elif output_format == "csv":
+        _emit(render_sweep_csv(result), output)
     else:
-        out = _console(False, ColorMode.auto)
-        out.print(sweep_table(result))
-        if len(axes) == 1:
-            for boundary in result.boundaries():
-                out.print(boundary.text(), soft_wrap=True)
-        if not result.boundaries():
-            out.print("the verdict does not change over the sweep")
+        _emit_renderables(sweep_renderables(result), output)
     if plot is not None:
         from hydrocreep.plots import plot_creep_map, plot_sweep
 
-        title = f"{loaded.spec.name}, point {result.point!r}"
-        (plot_sweep if len(axes) == 1 else plot_creep_map)(result, plot, title)
-        typer.echo(f"wrote {plot}", err=True)
+        (plot_sweep if len(axes) == 1 else plot_creep_map)(result, plot)
+        _written(plot)
 
 
 @_command("critical-line")
 def critical_line(
-    zeta_min: Annotated[float, typer.Option(min=0.0, max=1.0, help="Smallest damping ratio.")] = 1e-3,
-    zeta_max: Annotated[float, typer.Option(min=0.0, max=1.0, help="Largest damping ratio.")] = 0.99,
-    points: Annotated[int, typer.Option(min=2, max=1_000_000, help="Rows of the table.")] = 25,
+    zeta_min: Annotated[float, typer.Option(min=0.0, max=1.0, metavar="ZETA", help="Smallest damping ratio.")] = 1e-3,
+    zeta_max: Annotated[float, typer.Option(min=0.0, max=1.0, metavar="ZETA", help="Largest damping ratio.")] = 0.99,
+    points: Annotated[int, typer.Option(min=2, max=1_000_000, metavar="N", help="Rows of the table.")] = 25,
     linear: Annotated[bool, typer.Option("--linear", help="Space zeta linearly (default: logarithmically).")] = False,
-    spec: Annotated[Optional[Path], typer.Option(help="Mark the operating points of this design.")] = None,
-    output_format: Annotated[TableFormat, typer.Option("--format", "-f", help="text, json or csv.")] = TableFormat.text,
-    plot: Annotated[Optional[Path], typer.Option(help="Plot the diagram to .png, .svg or .pdf.")] = None,
+    spec: Annotated[Optional[str], typer.Option(metavar="SPEC", help="Mark the operating points of this design "
+                                                "('-': standard input).")] = None,
+    output_format: Annotated[str, _format_option(TABLE_FORMATS, "text, json or csv.")] = "text",
+    output: Annotated[Optional[str], _output_option()] = None,
+    plot: Annotated[Optional[Path], typer.Option(metavar="FILE", help="Plot the diagram to .png, .svg or .pdf.")] = None,
 ) -> None:
     """The critical line Z0(zeta) of the paper's Figure 8: below it the rotor creeps."""
-    import numpy as np
-
-    from hydrocreep.creep import creep_threshold
+    from hydrocreep.errors import InputError
     from hydrocreep.report.critical_line import (
-        critical_line_table, design_marks, render_critical_line_csv, render_critical_line_json)
+        critical_line_renderables, design_marks, render_critical_line_csv, render_critical_line_json)
+    from hydrocreep.creep import critical_line as critical_line_table
 
     if not 0 < zeta_min < zeta_max < 1:
-        typer.echo("critical-line: need 0 < --zeta-min < --zeta-max < 1", err=True)
-        raise typer.Exit(2)
-    _check_plot_support(plot)
-    zeta = np.linspace(zeta_min, zeta_max, points) if linear else np.geomspace(zeta_min, zeta_max, points)
-    threshold = creep_threshold(zeta)
-    marks: list[dict[str, Any]] = []
-    title = "Critical line (Fig. 8)"
+        raise InputError("need 0 < --zeta-min < --zeta-max < 1")
+    _check_plot(plot)
+    design = None
     if spec is not None:
-        from hydrocreep.judge import judge_specs, point_problems
-        from hydrocreep.spec.problems import SpecError
+        from hydrocreep.judge import judge_loaded
 
-        loaded = _load_or_exit(spec)
-        _check_outputs(loaded, plot=plot)
-        design = judge_specs([loaded])[0]
-        problems = point_problems(design)
-        if problems:
-            raise SpecError(problems)
-        marks = design_marks(design)
-    elif plot is not None:
-        from hydrocreep.outputs import check_output
-
-        check_output(plot, "--plot")
-        title += f": {design.loaded.spec.name}"
-    if output_format is TableFormat.json:
-        sys.stdout.write(render_critical_line_json(zeta, threshold, marks))
-    elif output_format is TableFormat.csv:
-        sys.stdout.write(render_critical_line_csv(zeta, threshold))
+        loaded = _load(spec)
+        _check_outputs(loaded.files, plot=plot, output=output)
+        design = judge_loaded(loaded)
     else:
-        _console(False, ColorMode.auto).print(critical_line_table(zeta, threshold, marks))
+        _check_outputs(set(), plot=plot, output=output)
+    line = critical_line_table(zeta_min, zeta_max, points, log=not linear)
+    marks = design_marks(design) if design is not None else []
+    if output_format == "json":
+        _emit(render_critical_line_json(line.damping_ratio, line.creep_threshold, marks), output)
+    elif output_format == "csv":
+        _emit(render_critical_line_csv(line.damping_ratio, line.creep_threshold), output)
+    else:
+        _emit_renderables(critical_line_renderables(line.damping_ratio, line.creep_threshold, marks), output)
     if plot is not None:
         from hydrocreep.plots import plot_critical_line
 
-        dense = np.geomspace(min(zeta_min, 1e-3), max(zeta_max, 0.99), 400)
-        marked = [(m["point"], m["damping_ratio"], m["creep_index"], m["verdict"] == "creeps")
-                  for m in marks if np.isfinite(m["creep_index"]) and 0 < m["damping_ratio"] < 1]
-        plot_critical_line(dense, creep_threshold(dense), plot, title, marked)
-        typer.echo(f"wrote {plot}", err=True)
-
-
-class SimulationModel(str, enum.Enum):
-    stick_slip = "stick-slip"
-    linear = "linear"
-    piston = "piston"
-
-
-class Cavitation(str, enum.Enum):
-    clamp = "clamp"
-    ignore = "ignore"
-
-
-class SummaryFormat(str, enum.Enum):
-    text = "text"
-    json = "json"
+        plot_critical_line(plot, design, zeta_min, zeta_max)
+        _written(plot)
 
 
 @_command()
 def simulate(
-    spec: Annotated[Path, typer.Argument(help="The design spec.", show_default=False)],
-    point: Annotated[Optional[str], typer.Option(help="Operating point (default: the first).")] = None,
-    duration: Annotated[Optional[str], typer.Option(help="Simulated time with its unit, e.g. '0.5 s' (default: the spec's).")] = None,
-    model: Annotated[SimulationModel, typer.Option(help="stick-slip (hybrid, static friction), linear (the closed form) or piston (discrete pistons).")] = SimulationModel.stick_slip,
-    cavitation: Annotated[Cavitation, typer.Option(help="clamp: P_B cannot fall below 0; ignore: the paper's linear model as written.")] = Cavitation.clamp,
-    output_format: Annotated[SummaryFormat, typer.Option("--format", "-f", help="text or json (SI).")] = SummaryFormat.text,
+    spec: Annotated[str, _spec_argument()],
+    point: Annotated[Optional[str], typer.Option(metavar="NAME", help="Operating point (default: the first).")] = None,
+    duration: Annotated[
+        Optional[str], typer.Option(metavar="TIME", help="Simulated time with its unit, e.g. '0.5 s' (default: "
+                                    "the spec's).")
+    ] = None,
+    model: Annotated[
+        str, typer.Option(metavar="[stick-slip|linear|piston]",
+                          callback=_choice("--model", ("stick-slip", "linear", "piston")),
+                          help="stick-slip (hybrid, static friction), linear (the closed form) or piston "
+                               "(discrete pistons).")
+    ] = "stick-slip",
+    cavitation: Annotated[
+        str, typer.Option(metavar="[clamp|ignore]", callback=_choice("--cavitation", CAVITATION_MODES),
+                          help="clamp: P_B cannot fall below 0; ignore: the paper's linear model as written.")
+    ] = "clamp",
+    output_format: Annotated[str, _format_option(SUMMARY_FORMATS, "text or json (SI).")] = "text",
+    output: Annotated[Optional[str], _output_option()] = None,
     trace: Annotated[bool, typer.Option("--trace", help="Include the time trace in the JSON output.")] = False,
-    samples: Annotated[Optional[int], typer.Option(min=2, max=2_000_001, help="Samples in the trace (default: 400 per period, at most 2,000,001).")] = None,
-    csv_file: Annotated[Optional[Path], typer.Option("--csv", help="Write the trace (t, omega, P_B, state) as CSV, SI.")] = None,
-    plot: Annotated[Optional[Path], typer.Option(help="Plot speed [rpm] and load pressure against time (.png, .svg, .pdf).")] = None,
+    samples: Annotated[
+        Optional[int], typer.Option(min=2, max=2_000_001, metavar="N", help="Samples in the trace (default: "
+                                    "400 per period, at most 2,000,001).")
+    ] = None,
+    csv_file: Annotated[
+        Optional[str], typer.Option("--csv", metavar="FILE", help="Write the trace (t, omega, P_B, state) as CSV, "
+                                    "SI ('-': standard output).")
+    ] = None,
+    plot: Annotated[
+        Optional[Path], typer.Option(metavar="FILE", help="Plot speed [rpm] and load pressure against time "
+                                     "(.png, .svg, .pdf).")
+    ] = None,
 ) -> None:
     """Time response after breakaway: the start-up curve, and creep as it happens."""
-    from hydrocreep.simulation import needs_numerical_engine, run_simulation
-    from hydrocreep.spec.units import DIMENSIONS, UnitError, parse_quantity
+    from hydrocreep.simulation import MODELS, needs_numerical_engine, run_simulation
+    from hydrocreep.spec.units import DIMENSIONS, parse_quantity
 
-    _check_plot_support(plot)
-    loaded = _load_or_exit(spec)
-    _check_outputs(loaded, csv=csv_file, plot=plot)
+    assert model in MODELS
+    _check_plot(plot)
+    loaded = _load(spec)
+    _check_outputs(loaded.files, csv=csv_file, plot=plot, output=output)
     seconds = None
     if duration is not None:
+        from hydrocreep.errors import InputError
+        from hydrocreep.spec.units import UnitError
+
         try:
             seconds = parse_quantity(duration, DIMENSIONS["time"])
         except UnitError as error:
-            typer.echo(f"--duration: {error}", err=True)
-            raise typer.Exit(2) from None
+            raise InputError(f"--duration: {error}") from None
         if seconds <= 0:
-            typer.echo("--duration must be positive", err=True)
-            raise typer.Exit(2)
-    if needs_numerical_engine(loaded.spec, model.value) and output_format is SummaryFormat.text and sys.stderr.isatty():
+            raise InputError("--duration must be positive")
+    options = dict(point=point, model=model, cavitation=cavitation, duration=seconds, samples=samples)
+    if needs_numerical_engine(loaded.spec, model) and sys.stderr.isatty():
         from rich.progress import Progress
 
-        with Progress(transient=True) as bar:
+        # on stderr, so that stdout (a JSON document, a CSV) stays clean; it advances with
+        # the simulated time
+        with Progress(console=_console(stderr=True), transient=True) as bar:
             task = bar.add_task("simulating", total=1.0)
-            result = run_simulation(loaded.spec, point, model.value, cavitation.value, seconds, samples,
-                                    progress=lambda done: bar.update(task, completed=done))
+            result = run_simulation(loaded.spec, **options, progress=lambda done: bar.update(task, completed=done))
     else:
-        result = run_simulation(loaded.spec, point, model.value, cavitation.value, seconds, samples)
-    summary = result.summary
-    from hydrocreep.report.simulation import render_simulation_json, render_trace_csv, summary_table
+        result = run_simulation(loaded.spec, **options)
+    from hydrocreep.report.simulation import render_simulation_json, render_trace_csv, simulation_renderables
 
-    point_name = point or loaded.spec.operating_points[0].name
     if csv_file is not None:
-        _write(csv_file, render_trace_csv(result), "--csv")
-    if output_format is SummaryFormat.json:
-        sys.stdout.write(render_simulation_json(result, loaded.spec.name, point_name, trace))
+        _emit(render_trace_csv(result), csv_file, "--csv")
+    if output_format == "json":
+        _emit(render_simulation_json(result, loaded.spec.name, result.point, trace), output)
     else:
-        out = _console(False, ColorMode.auto)
-        out.print(summary_table(summary, loaded.spec.name, point_name))
-        for warning in summary.warnings:
-            out.print(f"note: {warning}", soft_wrap=True)
+        _emit_renderables(simulation_renderables(result, loaded.spec.name), output)
     if plot is not None:
         from hydrocreep.plots import plot_simulation
 
-        plot_simulation(result, f"{loaded.spec.name}, point {point_name!r}", plot)
-        typer.echo(f"wrote {plot}", err=True)
+        plot_simulation(result, loaded.spec.name, plot)
+        _written(plot)
 
 
 @_command()
-def schema() -> None:
+def schema(output: Annotated[Optional[str], _output_option("Write the schema to FILE ('-': standard output).")] = None) -> None:
     """Print the JSON Schema of the spec format (for editors and validators)."""
     import json
 
     from hydrocreep.spec.schema import spec_json_schema
 
-    document = spec_json_schema()
-    sys.stdout.write(json.dumps(document, indent=2) + "\n")
+    if output is not None:
+        _check_outputs(set(), output=output)
+    _emit(json.dumps(spec_json_schema(), indent=2) + "\n", output)
 
 
 @_command()
 def init(
-    path: Annotated[Path, typer.Argument(help="Where to write the example spec.")] = Path("spec.yaml"),
+    path: Annotated[str, typer.Argument(metavar="FILE", help="Where to write the example spec ('-': standard "
+                                        "output).")] = "spec.yaml",
     force: Annotated[bool, typer.Option("--force", help="Overwrite an existing file.")] = False,
 ) -> None:
     """Write a commented example spec to start a design from."""
     from importlib.resources import files
 
-    if path.exists() and not force:
-        typer.echo(f"{path}: already exists; use --force to overwrite it", err=True)
-        raise typer.Exit(2)
+    from hydrocreep.errors import OutputError
+    from hydrocreep.outputs import STDOUT, check_output, write_atomically
+
     template = files("hydrocreep").joinpath("templates/spec.yaml").read_text(encoding="utf-8")
-    try:
-        path.write_text(template, encoding="utf-8")
-    except OSError as error:
-        typer.echo(f"{path}: cannot write: {error.strerror or error}", err=True)
-        raise typer.Exit(2) from None
+    if path == STDOUT:
+        sys.stdout.write(template)
+        return
+    if os.path.lexists(path) and not force:
+        raise OutputError(f"{path}: already exists; use --force to overwrite it")
+    check_output(path, "init")
+    write_atomically(path, template, "init")
     typer.echo(f"wrote {path}; judge it with: hydrocreep judge {path}")
 
 

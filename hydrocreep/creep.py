@@ -20,6 +20,7 @@ All quantities SI; functions take scalars or arrays and broadcast them.
 from __future__ import annotations
 
 import functools
+from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -32,6 +33,8 @@ __all__ = [
     "first_trough_time",
     "lowest_stable_speed",
     "lowest_stable_flow",
+    "CriticalLine",
+    "critical_line",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -196,6 +199,21 @@ def _solve_critical_line(z: FloatArray, use_table: bool) -> FloatArray:
         if done.all():
             break
     return u
+
+
+@dataclass(frozen=True)
+class CriticalLine:
+    """The critical line of Fig. 8 sampled: damping ratios and their thresholds Z0, [-]."""
+
+    damping_ratio: FloatArray
+    creep_threshold: FloatArray
+
+
+def critical_line(zeta_min: float, zeta_max: float, points: int, log: bool = True) -> CriticalLine:
+    """``points`` damping ratios from ``zeta_min`` to ``zeta_max`` (geometric, or even with
+    ``log=False``) and ``Z0`` at each (Eq. 33)."""
+    zeta = np.geomspace(zeta_min, zeta_max, points) if log else np.linspace(zeta_min, zeta_max, points)
+    return CriticalLine(zeta, creep_threshold(zeta))
 
 
 def creep_threshold(zeta: ArrayLike) -> FloatArray:

@@ -23,6 +23,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.integrate import solve_ivp
 
+from hydrocreep.errors import ModelDomainError
 from hydrocreep.stick_slip import CLAMP, SLIDE, STICK, SlideSystem
 
 __all__ = ["PistonLayout", "piston_displacements", "Friction", "Load", "HybridResult", "simulate_numerically"]
@@ -134,18 +135,30 @@ def simulate_numerically(
                 -(abs(omega) / friction.stribeck_speed) ** friction.exponent)
         return coulomb + viscous * omega
 
-    def slide(_: float, y: FloatArray) -> list[float]:
+    # The progress advances with the simulated time: the right-hand side sees every time the
+    # integrator reaches, so it reports each 1/200 of the duration as it is passed.
+    next_report = [duration / 200.0]
+
+    def tick(t: float) -> None:
+        if progress is not None and t >= next_report[0]:
+            progress(min(t / duration, 1.0))  # type: ignore[operator]
+            next_report[0] = t + duration / 200.0
+
+    def slide(t: float, y: FloatArray) -> list[float]:
+        tick(t)
         phi, omega, P_B = y
         D_A, D_B = ports(phi)
         torque = P_A * D_A - P_B * D_B - friction_torque(omega, D_A, D_B, P_B)
         return [omega, torque / J, (omega * D_B - leak * P_B - demand(P_B)) / beta_V0]
 
-    def clamp(_: float, y: FloatArray) -> list[float]:
+    def clamp(t: float, y: FloatArray) -> list[float]:
+        tick(t)
         phi, omega = y
         D_A, D_B = ports(phi)
         return [omega, (P_A * D_A - friction_torque(omega, D_A, D_B, 0.0)) / J]
 
-    def stick(_: float, y: FloatArray) -> list[float]:
+    def stick(t: float, y: FloatArray) -> list[float]:
+        tick(t)
         return [(-leak * y[0] - demand(y[0])) / beta_V0]
 
     def breakaway_margin(phi: float, P_B: float) -> float:
@@ -224,6 +237,6 @@ def simulate_numerically(
         if progress is not None:
             progress(min(t / duration, 1.0))  # type: ignore[operator]
         if solution.status == -1:
-            raise RuntimeError(f"integration failed at t = {t:.6g} s: {solution.message}")
+            raise ModelDomainError(f"the numerical integration failed at t = {t:.6g} s: {solution.message}")
     return HybridResult(np.concatenate(times), np.concatenate(speeds), np.concatenate(pressures),
                         np.concatenate(states), stop_times, restart_times, clamped)

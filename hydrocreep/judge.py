@@ -6,6 +6,7 @@ cannot be read or validated contributes its problems and no points; the others a
 
 from __future__ import annotations
 
+import fnmatch
 import os
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field, fields
@@ -14,13 +15,13 @@ import numpy as np
 
 from hydrocreep.assessment import CreepAssessment, Verdict, assess
 from hydrocreep.design import Fluid, OperatingConditions, Transformer
-from hydrocreep.spec.loader import LoadedSpec, load_spec
+from hydrocreep.spec.loader import STDIN, LoadedSpec, PartialSpec, load_spec
 from hydrocreep.spec.problems import SpecError, SpecProblem
 from hydrocreep.spec.yaml_source import SPEC_SUFFIXES, is_spec_name
 
 __all__ = [
     "SPEC_SUFFIXES", "MAX_STEADY_SPEED", "DesignJudgement", "JudgeReport", "find_spec_files", "judge_specs",
-    "judge_paths", "point_problems",
+    "judge_paths", "judge_loaded", "point_problems",
 ]
 
 
@@ -56,6 +57,7 @@ class JudgeReport:
     problems: list[SpecProblem] = field(default_factory=list)
     skipped: list[tuple[str, str]] = field(default_factory=list)  # (path, why) of files left out
     files: list[str] = field(default_factory=list)  # the spec files found, as named
+    partial_only: bool = False  # every file named was a partial base: nothing to judge, nothing wrong
 
     def files_read(self) -> set[str]:
         """Every file the run read: the specs found and the bases they extend."""
@@ -75,26 +77,24 @@ class JudgeReport:
     @property
     def passed(self) -> bool:
         """True when every point passed and every file was valid."""
-        return not self.problems and self.failed_count == 0 and bool(self.designs)
+        return not self.problems and self.failed_count == 0 and bool(self.designs or self.partial_only)
 
     @property
     def exit_code(self) -> int:
         """0 all passed; 1 a point failed the gate; 2 some input could not be read (the worst wins)."""
-        if self.problems or not self.designs:
+        if self.problems or not (self.designs or self.partial_only):
             return EXIT_INVALID
         return EXIT_FAILED if self.failed_count else EXIT_PASSED
 
-    def warnings(self) -> list[tuple[DesignJudgement, int, str]]:
+    def cavitating_points(self) -> list[tuple[DesignJudgement, int, float]]:
         """Points whose closed-form start-up drives the load pressure below zero (cavitation),
-        where the linear model of Eq. 10 is outside its range: (design, point index, message)."""
+        where the linear model of Eq. 10 is outside its range: (design, point index, lowest
+        load pressure [Pa])."""
         found = []
         for design in self.designs:
             lowest = design.assessment.startup_min_load_pressure
             for index in np.nonzero(lowest < 0.0)[0]:
-                found.append((design, int(index), (
-                    f"the closed-form start-up takes the load pressure down to {lowest[index] / 1e6:.4g} MPa; "
-                    "oil cavitates at 0, so the linear model is outside its range there "
-                    "(hydrocreep simulate shows the response with P_B clamped at 0)")))
+                found.append((design, int(index), float(lowest[index])))
         return found
 
     def verdict_counts(self) -> dict[Verdict, int]:
@@ -105,9 +105,27 @@ class JudgeReport:
         return counts
 
 
-def _walk_folder(folder: str, skipped: list[tuple[str, str]]) -> list[str]:
-    """The spec files below ``folder``, sorted. Hidden files and folders (a leading dot) and
-    links that lead out of the folder are left out, each recorded in ``skipped`` with why."""
+def _excluded(path: str, folder: str, patterns: Sequence[str]) -> bool:
+    """Whether ``path`` (below ``folder``) matches an ``--exclude`` glob: by its path relative to
+    the folder (forward slashes; ``*`` does not cross ``/``, ``**/`` spans folders) or its name."""
+    if not patterns:
+        return False
+    from pathlib import PurePosixPath
+
+    relative = PurePosixPath(os.path.relpath(path, folder).replace(os.sep, "/"))
+    for pattern in patterns:
+        if relative.match(pattern) or fnmatch.fnmatchcase(relative.name, pattern) or fnmatch.fnmatchcase(
+                str(relative), pattern):
+            return True
+        if pattern.startswith("**/") and relative.match(pattern[3:]):
+            return True
+    return False
+
+
+def _walk_folder(folder: str, skipped: list[tuple[str, str]], exclude: Sequence[str] = ()) -> list[str]:
+    """The spec files below ``folder``, sorted. Hidden files and folders (a leading dot),
+    links that lead out of the folder and files matching ``exclude`` are left out, each
+    recorded in ``skipped`` with why."""
     top = os.path.realpath(folder)
     found = []
     for root, dirs, names in os.walk(folder):
@@ -118,7 +136,9 @@ def _walk_folder(folder: str, skipped: list[tuple[str, str]]) -> list[str]:
             if not is_spec_name(name):
                 continue
             path = os.path.join(root, name)
-            if name.startswith("."):
+            if _excluded(path, folder, exclude):
+                skipped.append((path, "--exclude"))
+            elif name.startswith("."):
                 skipped.append((path, "hidden file"))
             elif os.path.commonpath([top, os.path.realpath(path)]) != top:
                 skipped.append((path, "a link to a file outside the folder"))
@@ -129,7 +149,7 @@ def _walk_folder(folder: str, skipped: list[tuple[str, str]]) -> list[str]:
 
 def find_spec_files(
     paths: Iterable[str | os.PathLike[str]], skipped: list[tuple[str, str]] | None = None,
-    roots: dict[str, str] | None = None,
+    roots: dict[str, str] | None = None, exclude: Sequence[str] = (),
 ) -> tuple[list[str], list[SpecProblem]]:
     """Expand files and folders (recursively, ``*.yaml``/``*.yml`` in any case) into spec files,
     in order; what a folder holds but is left out is appended to ``skipped``, and ``roots``
@@ -146,12 +166,15 @@ def find_spec_files(
     for raw in paths:
         path = os.fspath(raw)
         if os.path.isdir(path):
-            found = _walk_folder(path, skipped)
+            found = _walk_folder(path, skipped, exclude)
             if not found:
                 problems.append(SpecProblem(path, None, "", "folder holds no *.yaml or *.yml spec files"))
             candidates = found
             for candidate in found:
                 roots.setdefault(candidate, path)
+        elif path == STDIN:
+            candidates = [path]
+            roots.setdefault(path, ".")
         elif os.path.exists(path) or os.path.islink(path):
             candidates = [path]
             roots.setdefault(path, os.path.dirname(path) or ".")
@@ -159,11 +182,21 @@ def find_spec_files(
             problems.append(SpecProblem(path, None, "", "no such file or folder"))
             candidates = []
         for candidate in candidates:
-            key = os.path.realpath(candidate)
+            key = candidate if candidate == STDIN else os.path.realpath(candidate)
             if key not in seen:
                 seen.add(key)
                 files.append(candidate)
     return files, problems
+
+
+def judge_loaded(loaded: LoadedSpec, min_margin: float | None = None) -> DesignJudgement:
+    """Judge one loaded spec; raise :class:`SpecError` for points without a trustworthy
+    verdict (:func:`point_problems`)."""
+    design = judge_specs([loaded], min_margin)[0]
+    problems = point_problems(design)
+    if problems:
+        raise SpecError(problems)
+    return design
 
 
 def point_problems(design: DesignJudgement) -> list[SpecProblem]:
@@ -214,18 +247,28 @@ def judge_specs(loaded: Sequence[LoadedSpec], min_margin: float | None = None) -
 
 def judge_paths(
     paths: Iterable[str | os.PathLike[str]], min_margin: float | None = None,
-    extends_root: str | os.PathLike[str] | None = None,
+    extends_root: str | os.PathLike[str] | None = None, *, exclude: Sequence[str] = (),
 ) -> JudgeReport:
     """Find, load and judge the specs under ``paths``. ``extends`` in a spec reads only inside
-    ``extends_root`` (default: the folder named, or the named file's own folder)."""
+    ``extends_root`` (default: the folder named, or the named file's own folder); ``exclude``
+    globs leave files of a folder out; a spec marked ``partial: true`` (a base meant only to be
+    extended) is skipped, not judged."""
     skipped: list[tuple[str, str]] = []
     roots: dict[str, str] = {}
-    files, problems = find_spec_files(paths, skipped, roots)
+    files, problems = find_spec_files(paths, skipped, roots, exclude)
+    if not files and skipped and not problems:
+        problems.append(SpecProblem(", ".join(os.fspath(p) for p in paths), None, "",
+                                    "every spec file was skipped (see above); nothing to judge"))
     loaded: list[LoadedSpec] = []
+    partial_only = bool(files)
     for file in files:
         try:
             loaded.append(load_spec(file, extends_root if extends_root is not None else roots[file]))
+            partial_only = False
+        except PartialSpec:
+            skipped.append((file, "partial: true, a base meant only to be extended"))
         except SpecError as error:
+            partial_only = False
             problems.extend(error.problems)
         except Exception as error:  # noqa: BLE001 - a fault on one file must not lose the others
             problems.append(SpecProblem(file, None, "", f"internal error: {type(error).__name__}: {str(error)[:200]}"))
@@ -236,7 +279,7 @@ def judge_paths(
             problems.extend(found)
         else:
             designs.append(design)
-    return JudgeReport(designs, problems, skipped, files)
+    return JudgeReport(designs, problems, skipped, files, partial_only=partial_only)
 
 
 def _stack(loaded: Sequence[LoadedSpec]) -> tuple[Transformer, Fluid, OperatingConditions, list[int]]:

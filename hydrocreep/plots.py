@@ -60,52 +60,97 @@ def _save(figure: Any, path: Path) -> None:
     figure.tight_layout()
     try:
         with atomic_path(path) as temporary:
-            figure.savefig(temporary, dpi=150, format=Path(path).suffix.lower().lstrip("."))
+            figure.savefig(temporary, dpi=150, format=Path(path).suffix.lower().lstrip("."), bbox_inches="tight")
     finally:
         _pyplot().close(figure)
 
 
-def plot_critical_line(
-    zeta: np.ndarray, threshold: np.ndarray, path: Path, title: str = "Critical line (Fig. 8)",
-    points: Sequence[tuple[str, float, float, bool]] = (),
-) -> None:
-    """Z0(zeta) with the creep zone (Z < Z0) shaded; ``points`` are ``(label, zeta, Z, creeps)``."""
+def _fixed_values_text(sweep: Sweep) -> str:
+    """The operating point's values that a sweep holds fixed, for a title."""
+    from hydrocreep.report.display import degrees, litres_per_minute, megapascal, significant
+
+    point = next(p for p in sweep.spec.operating_points if p.name == sweep.point)
+    swept = {axis.parameter.field for axis in sweep.axes}
+    shown = [(field, text) for field, text in (
+        ("swash_angle", f"δ = {significant(degrees(point.swash_angle))} deg"),
+        ("supply_pressure", f"P_A = {significant(megapascal(point.supply_pressure))} MPa"),
+        ("load_flow", f"Q_B = {significant(litres_per_minute(point.load_flow))} L/min"),
+    ) if field not in swept]
+    return ", ".join(text for _, text in shown)
+
+
+def _design_title(name: str, point: str | None = None) -> str:
+    from hydrocreep.report.safe_text import printable
+
+    return printable(name) + (f", point {printable(point)!r}" if point is not None else "")
+
+
+def plot_critical_line(path: Path, design: Any = None, zeta_min: float = 1e-3, zeta_max: float = 0.99) -> None:
+    """Z0(zeta) with the creep zone (Z < Z0) shaded and, with a judged ``design``, its points.
+
+    The axes span the curve over ``[zeta_min, zeta_max]`` (widened to hold the points) but no
+    more, so that a point's distance to the curve can be seen; the legend stands outside.
+    """
+    from hydrocreep.creep import creep_threshold
+
+    marks = []
+    if design is not None:
+        a = design.assessment
+        for k, point in enumerate(design.loaded.spec.operating_points):
+            zeta, Z = float(a.damping_ratio[k]), float(a.creep_index[k])
+            if np.isfinite(Z) and 0 < zeta < 1 and Z > 0:
+                marks.append((point.name, zeta, Z, a.verdict(k).value == "creeps"))
+    if marks:  # around the design's points, so that their distance to the line shows
+        damping = [z for _, z, _, _ in marks]
+        low, high = min(damping) / 4, min(max(damping) * 4, 0.999)
+        at_points = [float(creep_threshold(z)) for z in damping] + [Z for _, _, Z, _ in marks]
+        bottom, top = min(at_points) / 2.5, max(at_points) * 2.5
+    else:
+        low, high = zeta_min, zeta_max
+    zeta = np.geomspace(low, high, 400)
+    threshold = creep_threshold(zeta)
+    if not marks:
+        values = [float(v) for v in threshold if v > 0]
+        bottom, top = max(min(values) / 3, max(values) * 1e-4), max(values) * 3
     plt = _pyplot()
-    figure, axes = plt.subplots(figsize=(7, 4.5))
-    positive = threshold[threshold > 0]
-    values = [*positive, *(Z for _, _, Z, _ in points if Z > 0)]
-    bottom, top = min(values) / 5, max(values) * 5
+    figure, axes = plt.subplots(figsize=(8, 4.5))
     axes.plot(zeta, threshold, color="black", label="critical line Z₀(ζ)")
-    axes.fill_between(zeta, bottom, np.maximum(threshold, bottom), color="tab:red", alpha=0.15,
+    axes.fill_between(zeta, bottom, np.clip(threshold, bottom, top), color="tab:red", alpha=0.15,
                       label="creep zone (Z < Z₀)")
     markers = "ovs^D<>p*h"
-    for k, (label, z, Z, creeps) in enumerate(points):
+    from hydrocreep.report.safe_text import printable
+
+    for k, (label, z, Z, creeps) in enumerate(marks):
         axes.scatter([z], [Z], marker=markers[k % len(markers)], color="tab:red" if creeps else "tab:green",
-                     edgecolors="black", zorder=3, label=f"{label}: {'creeps' if creeps else 'stable'}")
+                     edgecolors="black", zorder=3, label=f"{printable(label)}: {'creeps' if creeps else 'stable'}")
     axes.set_ylim(bottom, top)
+    axes.set_xlim(low, high)
     axes.set_xscale("log")
     axes.set_yscale("log")
     axes.set_xlabel("damping ratio ζ [-]")
     axes.set_ylabel("creep index Z, threshold Z₀ [-]")
-    axes.set_title(title)
+    title = "Critical line (Fig. 8)"
+    axes.set_title(title + (f": {_design_title(design.loaded.spec.name)}" if design is not None else ""))
     axes.grid(True, which="both", alpha=0.3)
-    axes.legend(loc="upper right", fontsize=8)
+    axes.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=8, borderaxespad=0.0)
     _save(figure, path)
 
 
-def plot_sweep(sweep: Sweep, path: Path, title: str) -> None:
-    """Z and Z0 against the swept parameter (1-D sweep), boundaries as vertical lines."""
+def plot_sweep(sweep: Sweep, path: Path) -> None:
+    """Z and Z0 against the swept parameter (1-D sweep); each boundary is a vertical line,
+    labelled above the plot so that the label crosses no curve."""
+    from hydrocreep.report.sweep import boundary_text
+
     plt = _pyplot()
     axis = sweep.axes[0]
     x = axis.display_values()
-    figure, axes = plt.subplots(figsize=(7, 4.5))
+    figure, axes = plt.subplots(figsize=(7.5, 4.8))
     axes.plot(x, sweep.assessment.creep_index, label="creep index Z")
     axes.plot(x, sweep.assessment.creep_threshold, label="threshold Z₀(ζ)", linestyle="--")
     for boundary in sweep.boundaries():
-        axes.axvline(axis.to_display(boundary.value), color="tab:red", alpha=0.6)
-        axes.annotate(boundary.text(), (axis.to_display(boundary.value), 0.98), xycoords=("data", "axes fraction"),
-                      rotation=90, va="top", ha="right", fontsize=8)
-    creeping = np.array([v.value == "creeps" for v in sweep.assessment.verdicts()])
+        at = float(axis.to_display(boundary.value))
+        axes.axvline(at, color="tab:red", alpha=0.6, label=boundary_text(boundary))
+    creeping = np.array([v.value == "creeps" for v in np.ravel(sweep.assessment.verdicts())])
     if creeping.any():
         axes.fill_between(x, 0, 1, where=creeping, transform=axes.get_xaxis_transform(), color="tab:red",
                           alpha=0.1, label="creeps")
@@ -114,19 +159,20 @@ def plot_sweep(sweep: Sweep, path: Path, title: str) -> None:
     axes.set_yscale("log")
     axes.set_xlabel(axis.label())
     axes.set_ylabel("Z, Z₀ [-]")
-    axes.set_title(title)
+    axes.set_title(f"{_design_title(sweep.spec.name, sweep.point)}\n{_fixed_values_text(sweep)}", fontsize=10)
     axes.grid(True, which="both", alpha=0.3)
-    axes.legend(fontsize=8)
+    axes.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=2)
     _save(figure, path)
 
 
-def plot_creep_map(sweep: Sweep, path: Path, title: str) -> None:
-    """A 2-D sweep: which points creep, with the margin Z/Z0 = 1 contour."""
+def plot_creep_map(sweep: Sweep, path: Path) -> None:
+    """A 2-D sweep: which points creep, with the margin Z/Z0 = 1 contour; the axes carry the
+    fields' units, the title the values held fixed."""
     plt = _pyplot()
     first, second = sweep.axes
     X, Y = np.meshgrid(first.display_values(), second.display_values(), indexing="ij")
     codes = sweep.assessment.verdict_code.astype(float)
-    figure, axes = plt.subplots(figsize=(7, 4.8))
+    figure, axes = plt.subplots(figsize=(7.5, 5))
     from matplotlib.colors import ListedColormap
 
     from hydrocreep.assessment import VERDICTS
@@ -142,18 +188,21 @@ def plot_creep_map(sweep: Sweep, path: Path, title: str) -> None:
                      linewidths=1.2)
     present = sorted(set(int(c) for c in np.unique(sweep.assessment.verdict_code)))
     handles = [plt.Rectangle((0, 0), 1, 1, color=colours[VERDICTS[c].value]) for c in present]
-    axes.legend(handles, [VERDICTS[c].value for c in present], fontsize=8, loc="best")
+    labels = [VERDICTS[c].value for c in present]
+    handles.append(plt.Line2D([0], [0], color="black"))
+    labels.append("margin Z/Z₀ = 1")
+    axes.legend(handles, labels, fontsize=8, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0)
     if first.log:
         axes.set_xscale("log")
     if second.log:
         axes.set_yscale("log")
     axes.set_xlabel(first.label())
     axes.set_ylabel(second.label())
-    axes.set_title(title)
+    axes.set_title(f"{_design_title(sweep.spec.name, sweep.point)}\n{_fixed_values_text(sweep)}", fontsize=10)
     _save(figure, path)
 
 
-def plot_simulation(run: Any, title: str, path: Path) -> None:
+def plot_simulation(run: Any, design: str, path: Path) -> None:
     """Speed [rpm] and load pressure [MPa] against time, stops marked."""
     from hydrocreep.report.display import rpm
 
@@ -167,7 +216,7 @@ def plot_simulation(run: Any, title: str, path: Path) -> None:
         top.fill_between(t_ms, 0, 1, where=stuck, transform=top.get_xaxis_transform(), color="tab:red", alpha=0.15,
                          label="stuck")
     top.set_ylabel("speed [rpm]")
-    top.set_title(f"{title}: {run.summary.model}, {run.summary.verdict}")
+    top.set_title(f"{_design_title(design, run.point)}: {run.summary.model}, {run.summary.verdict}")
     top.grid(True, alpha=0.3)
     top.legend(fontsize=8, loc="lower right")
     bottom.plot(t_ms, run.pressure / 1e6, color="tab:orange")
@@ -179,28 +228,41 @@ def plot_simulation(run: Any, title: str, path: Path) -> None:
 
 
 def plot_rating(rating: Rating, design: str, path: Path) -> None:
-    """omega_L and Q_BL (worst over the pressure range) against swash angle."""
-    from hydrocreep.report.display import degrees, litres_per_minute, rpm
+    """omega_L and Q_BL (worst over the pressure range) against swash angle, with the plate's
+    two worst values marked where they occur. Shaded: the angles at which even the highest
+    rated pressure cannot break the rotor away (from the dense breakaway curve, not the rows)."""
+    from hydrocreep.report.display import degrees, litres_per_minute, rpm, significant
 
     plt = _pyplot()
     angles = np.array([degrees(row.swash_angle) for row in rating.rows])
     speed = np.array([rpm(row.lowest_stable_speed) for row in rating.rows])
     flow = np.array([litres_per_minute(row.lowest_stable_flow) for row in rating.rows])
-    figure, left = plt.subplots(figsize=(7, 4.5))
+    figure, left = plt.subplots(figsize=(7.5, 4.8))
     left.plot(angles, speed, marker="o", color="tab:blue", label="lowest stable speed ω_L")
     left.set_xlabel("swash angle δ [deg]")
     left.set_ylabel("lowest stable speed ω_L [rpm]", color="tab:blue")
     right = left.twinx()
     right.plot(angles, np.maximum(flow, 0.0), marker="s", color="tab:orange", label="lowest stable flow Q_BL")
     right.set_ylabel("lowest stable flow Q_BL [L/min]", color="tab:orange")
-    never = [a for a, row in zip(angles, rating.rows) if not row.breaks_away]
-    half_step = 0.5 * (angles[1] - angles[0]) if len(angles) > 1 else 0.5
-    for angle in never:
-        left.axvspan(angle - half_step, angle + half_step, color="tab:purple", alpha=0.15)
-    lines = left.get_lines() + right.get_lines()
-    left.legend(lines, [line.get_label() for line in lines], fontsize=8, loc="upper center")
+    if np.isfinite(rating.lowest_stable_speed):
+        left.scatter([degrees(rating.speed_at[0])], [rpm(rating.lowest_stable_speed)], marker="*", s=160,
+                     color="tab:blue", edgecolors="black", zorder=4,
+                     label=f"plate: {significant(rpm(rating.lowest_stable_speed))} rpm")
+    if np.isfinite(rating.lowest_stable_flow):
+        right.scatter([degrees(rating.flow_at[0])], [max(litres_per_minute(rating.lowest_stable_flow), 0.0)],
+                      marker="*", s=160, color="tab:orange", edgecolors="black", zorder=4,
+                      label=f"plate: {significant(litres_per_minute(rating.lowest_stable_flow))} L/min")
+    dense, needed = rating.breakaway_curve
+    P_max = rating.supply_pressure_range[1]
+    never = needed >= P_max
+    if never.any():
+        left.fill_between(np.degrees(dense), 0, 1, where=never, transform=left.get_xaxis_transform(),
+                          color="tab:purple", alpha=0.15, label="no breakaway in the pressure range")
+    handles = [*left.get_lines(), *right.get_lines(), *left.collections, *right.collections]
+    left.legend(handles, [h.get_label() for h in handles], fontsize=8, loc="upper center",
+                bbox_to_anchor=(0.5, -0.14), ncol=2)
     P = rating.supply_pressure_range
     pressures = f"{P[0] / 1e6:g} MPa" if P[0] == P[1] else f"{P[0] / 1e6:g}–{P[1] / 1e6:g} MPa"
-    left.set_title(f"{design}: rating over {pressures}" + (" (shaded: no breakaway)" if never else ""))
+    left.set_title(f"{_design_title(design)}: rating over {pressures}")
     left.grid(True, alpha=0.3)
     _save(figure, path)

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
@@ -21,9 +22,50 @@ from hydrocreep import geometry
 from hydrocreep.assessment import CreepAssessment, assess
 from hydrocreep.design import Fluid, OperatingConditions, Transformer
 
-__all__ = ["RatingRow", "Rating", "nameplate_rating", "breakaway_supply_pressure"]
+if TYPE_CHECKING:
+    from hydrocreep.spec.models import DesignSpec
+
+__all__ = ["RatingRow", "Rating", "RatingRanges", "rating_ranges", "nameplate_rating", "breakaway_supply_pressure"]
 
 FloatArray = NDArray[np.float64]
+
+@dataclass(frozen=True)
+class RatingRanges:
+    """The ranges a nameplate rates, SI: ``(min, max)`` of P_A [Pa] and of delta [rad];
+    ``from_points`` when they were taken from the operating points (the spec has no
+    ``rating:`` and not both ranges were given)."""
+
+    supply_pressure: tuple[float, float]
+    swash_angle: tuple[float, float]
+    from_points: bool
+
+
+def rating_ranges(
+    spec: DesignSpec, supply_pressure: tuple[float, float] | None = None,
+    swash_angle: tuple[float, float] | None = None,
+) -> RatingRanges:
+    """The ranges to rate: those given, else the spec's ``rating:``, else the span of its
+    operating points. Raises :class:`~hydrocreep.errors.InputError` for a swash range that
+    reaches 180 deg - alpha_T/2, where port B stops pumping."""
+    from hydrocreep.errors import InputError
+    from hydrocreep.spec.loader import distinct_degrees
+
+    points = spec.operating_points
+    if spec.rating is not None:
+        default_P, default_delta = spec.rating.supply_pressure, spec.rating.swash_angle
+    else:
+        default_P = (min(p.supply_pressure for p in points), max(p.supply_pressure for p in points))
+        default_delta = (min(p.swash_angle for p in points), max(p.swash_angle for p in points))
+    P = supply_pressure if supply_pressure is not None else default_P
+    delta = swash_angle if swash_angle is not None else default_delta
+    limit = float(geometry.max_swash_angle(spec.transformer.port_wrap_angles.T))
+    if delta[1] >= limit:
+        shown, bound = distinct_degrees(delta[1], limit)
+        raise InputError(f"the swash-angle range reaches {shown}; it must stay below {bound} "
+                         "(180 deg - alpha_T/2), where port B stops pumping")
+    from_points = spec.rating is None and (supply_pressure is None or swash_angle is None)
+    return RatingRanges((float(P[0]), float(P[1])), (float(delta[0]), float(delta[1])), from_points)
+
 
 # Grid of the first pass, and of each zoom (points per axis); zooms stop once the cell is below
 # _CELL_TOLERANCE of the range, where the smooth omega_L and Q_BL change by far less than 0.1%.
@@ -71,6 +113,9 @@ class Rating:
     lowest_stable_flow: float
     flow_at: tuple[float, float]
     rows: list[RatingRow]
+    #: Swash angles [rad] and the supply pressure [Pa] each needs to break away, densely over
+    #: the rated angles: where it exceeds the highest rated pressure the rotor never starts.
+    breakaway_curve: tuple[FloatArray, FloatArray] = (np.empty(0), np.empty(0))
 
 
 def breakaway_supply_pressure(transformer: Transformer, swash_angle: FloatArray) -> FloatArray:
@@ -160,6 +205,7 @@ def nameplate_rating(
     speed, speed_delta, speed_P = worst("lowest_stable_speed", swash_angle_range, _FIRST_GRID)
     flow, flow_delta, flow_P = worst("lowest_stable_flow", swash_angle_range, _FIRST_GRID)
     table = []
+    dense = _grid(*swash_angle_range, 401)
     angles = _grid(*swash_angle_range, rows)
     for delta, P_break in zip(angles, breakaway_supply_pressure(transformer, angles)):
         fixed = (float(delta), float(delta))
@@ -185,5 +231,6 @@ def nameplate_rating(
         lowest_stable_flow=flow,
         flow_at=(flow_delta, flow_P),
         rows=table,
+        breakaway_curve=(dense, breakaway_supply_pressure(transformer, dense)),
     )
 

@@ -28,9 +28,9 @@ from hydrocreep.design import OperatingConditions
 from hydrocreep.errors import InputError, LimitError
 from hydrocreep.hybrid import Friction, Load, PistonLayout, simulate_numerically
 from hydrocreep.spec.models import DesignSpec
-from hydrocreep.stick_slip import CLAMP, SLIDE, STICK, SlideSystem, ResponseSignal, simulate_stick_slip
+from hydrocreep.stick_slip import CLAMP, SLIDE, STICK, ResponseSignal, SimulationNote, SlideSystem, simulate_stick_slip
 
-__all__ = ["MODELS", "SimulationSummary", "SimulationRun", "run_simulation", "step_metrics", "needs_numerical_engine"]
+__all__ = ["MODELS", "SimulationNote", "SimulationSummary", "SimulationRun", "run_simulation", "step_metrics", "needs_numerical_engine"]
 
 FloatArray = NDArray[np.float64]
 MODELS = ("stick-slip", "linear", "piston")
@@ -70,17 +70,14 @@ class SimulationSummary:
     verdict: str               # creeps, stable, no-breakaway
     judge_verdict: str
     agrees_with_judge: bool
-    warnings: list[str] = field(default_factory=list)
-
-    def as_dict(self) -> dict[str, object]:
-        """The summary as JSON-ready data (NaN and inf as None)."""
-        from hydrocreep.report.display import json_number
-
-        return {name: json_number(getattr(self, name)) for name in self.__dataclass_fields__}
+    warnings: list[SimulationNote] = field(default_factory=list)
 
 
 @dataclass
 class SimulationRun:
+    """A simulated response: the summary, and the trace sampled at ``time`` [s]."""
+
+    point: str
     summary: SimulationSummary
     time: FloatArray
     speed: FloatArray
@@ -184,9 +181,9 @@ def run_simulation(
         summary = SimulationSummary(model, cavitation, duration, w0, 0.0, math.nan, math.nan, math.nan, 0,
                                     math.nan, 1.0, 0.0, 0.0, system.start_pressure, 0.0, "no-breakaway",
                                     judge_verdict, judge_verdict == "no-breakaway",
-                                    ["the supply cannot overcome the static friction: the rotor never starts"])
+                                    [SimulationNote("no-breakaway")])
         zeros = np.zeros_like(times)
-        return SimulationRun(summary, times, zeros, np.full_like(times, system.start_pressure),
+        return SimulationRun(chosen.name, summary, times, zeros, np.full_like(times, system.start_pressure),
                              np.full(times.shape, STICK, dtype=object))
 
     friction = Friction(options.friction.model, options.friction.stribeck_speed or 1.0, options.friction.exponent)
@@ -196,7 +193,7 @@ def run_simulation(
     exact_metrics = None
     if model == "linear":
         if numerical:
-            warnings.append("the linear model ignores the spec's friction and load options")
+            warnings.append(SimulationNote("linear-ignores-options"))
         speed = dynamics.sliding_speed(times, wn, zeta, w0, system.impulse_torque / system.rotor_inertia)
         pressure = system.pressure_for(speed, dynamics.sliding_acceleration(
             times, wn, zeta, w0, system.impulse_torque / system.rotor_inertia))
@@ -207,8 +204,7 @@ def run_simulation(
         restart_times: list[float] = []
         exact_metrics = _exact_linear_metrics(system, duration)
         if stop_times:
-            warnings.append(f"the speed reaches zero at t = {stop_times[0]:.6g} s; the linear model is not valid "
-                            "past it (use the stick-slip model)")
+            warnings.append(SimulationNote("linear-past-stop", (("time", stop_times[0]),)))
     elif not numerical:
         simulation = simulate_stick_slip(system, duration, cavitation)
         speed, pressure, state = simulation.trace(times)
@@ -261,9 +257,7 @@ def run_simulation(
     verdict = "creeps" if stops else "stable"
     if cavitation == "clamp" and clamped > 0 and model != "linear":
         if judge_verdict == "creeps" and verdict == "stable":
-            warnings.append("with the load pressure clamped at 0 (cavitation) the rotor does not creep, "
-                            "although the paper's linear model (the judge) says it does; "
-                            "--cavitation ignore reproduces the judge")
+            warnings.append(SimulationNote("cavitation-prevents-creep"))
     summary = SimulationSummary(
         model=model, cavitation=cavitation, duration=duration, steady_speed=steady, peak_speed=peak,
         overshoot=overshoot, peak_time=peak_time, settling_time=settling, stops=stops, creep_period=period_value,
@@ -271,4 +265,4 @@ def run_simulation(
         min_load_pressure=float(np.min(pressure)), clamped_time=clamped, verdict=verdict,
         judge_verdict=judge_verdict, agrees_with_judge=verdict == judge_verdict, warnings=warnings,
     )
-    return SimulationRun(summary, times, speed, pressure, state)
+    return SimulationRun(chosen.name, summary, times, speed, pressure, state)

@@ -40,7 +40,7 @@ from hydrocreep.assessment import assess
 from hydrocreep.design import Fluid, OperatingConditions, Transformer
 from hydrocreep.errors import InputError, LimitError, ModelDomainError
 
-__all__ = ["SlideSystem", "Phase", "Simulation", "simulate_stick_slip", "SLIDE", "STICK", "CLAMP"]
+__all__ = ["SlideSystem", "Phase", "Simulation", "SimulationNote", "simulate_stick_slip", "SLIDE", "STICK", "CLAMP"]
 
 FloatArray = NDArray[np.float64]
 TWO_PI = 2.0 * math.pi
@@ -55,6 +55,23 @@ _START_GUARD = 1e-12
 #: Most phases one simulation may have (about three per creep cycle); reaching it is an
 #: error (:class:`~hydrocreep.errors.LimitError`), never a result.
 MAX_PHASES = 1_000_000
+
+
+@dataclass(frozen=True)
+class SimulationNote:
+    """Something a simulation found that its reader should know, as data: ``code`` names it,
+    ``values`` holds its numbers (SI); :mod:`hydrocreep.report.simulation` says it in words.
+
+    Codes: ``load-drives-backwards`` (``time`` [s], ``torque`` [N*m]), ``clamp-never-ends``,
+    ``no-breakaway``, ``linear-ignores-options``, ``linear-past-stop`` (``time``),
+    ``cavitation-prevents-creep``.
+    """
+
+    code: str
+    values: tuple[tuple[str, float], ...] = ()
+
+    def value(self, name: str) -> float:
+        return dict(self.values)[name]
 
 
 @dataclass(frozen=True)
@@ -375,7 +392,7 @@ class Simulation:
     duration: float
     cavitation: str
     phases: list[Phase]
-    warnings: list[str]
+    warnings: list[SimulationNote]
 
     def trace(self, times: FloatArray) -> tuple[FloatArray, FloatArray, NDArray[np.object_]]:
         """omega [rad/s], P_B [Pa] and the phase kind at ``times`` in ``[0, duration]``."""
@@ -412,7 +429,7 @@ def simulate_stick_slip(system: SlideSystem, duration: float, cavitation: str = 
         raise InputError("the rotor never breaks away at this operating point")
     restart = system.start_pressure
     phases: list[Phase] = []
-    warnings: list[str] = []
+    warnings: list[SimulationNote] = []
     t, kind, speed, pressure = 0.0, SLIDE, 0.0, restart
     wn = system.natural_frequency
     for _ in range(MAX_PHASES):
@@ -442,8 +459,7 @@ def simulate_stick_slip(system: SlideSystem, duration: float, cavitation: str = 
             if following == STICK:
                 driving = (system.a * system.supply_pressure - system.b * pressure) / TWO_PI
                 if driving < -system.static_friction_torque:
-                    warnings.append(f"at t = {t:.6g} s the load would drive the rotor backwards "
-                                    f"(torque {driving:.4g} N*m); the model holds it at rest")
+                    warnings.append(SimulationNote("load-drives-backwards", (("time", t), ("torque", driving))))
         elif kind == STICK:
             elapsed = _stick_duration(system, pressure, restart)
             phases.append(Phase(STICK, t, t + elapsed, 0.0, pressure, system))
@@ -452,7 +468,7 @@ def simulate_stick_slip(system: SlideSystem, duration: float, cavitation: str = 
             elapsed = _clamp_duration(system, speed)
             phases.append(Phase(CLAMP, t, t + elapsed, speed, 0.0, system))
             if not math.isfinite(elapsed):
-                warnings.append("the rotor cannot reach the demanded flow: the load pressure stays at 0")
+                warnings.append(SimulationNote("clamp-never-ends"))
             # the clamp ends when the rotor delivers the demand: omega b/2pi = Q_B, P_B = 0
             t, kind, speed, pressure = t + elapsed, SLIDE, TWO_PI * system.load_flow / system.b, 0.0
     else:

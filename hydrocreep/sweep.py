@@ -28,7 +28,7 @@ from hydrocreep.spec.models import DesignSpec
 
 __all__ = [
     "PARAMETERS", "Parameter", "SweepAxis", "Boundary", "Sweep", "SweepError",
-    "run_sweep", "axis_from_text", "parameter_named",
+    "MAX_SWEEP_POINTS", "run_sweep", "axis_from_text", "axes_from_text", "parameter_named",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -131,16 +131,6 @@ class Boundary:
     value2: float | None = None
     axis2: SweepAxis | None = None
 
-    def text(self) -> str:
-        name = self.axis.parameter.path
-        at = f"{name} = {self.axis.format(self.value)}"
-        if {self.below, self.above} == {Verdict.CREEPS, Verdict.STABLE}:
-            sentence = f"creeps {'below' if self.below is Verdict.CREEPS else 'above'} {at}"
-        else:
-            sentence = f"{self.below.value} below, {self.above.value} above {at}"
-        if self.value2 is not None and self.axis2 is not None:
-            sentence += f" (at {self.axis2.parameter.path} = {self.axis2.format(self.value2)})"
-        return sentence
 
 
 @dataclass(frozen=True)
@@ -294,6 +284,20 @@ def _validated(path: str, text: str) -> float:
     if value is None:
         raise SweepError(f"{path}: expected a value, got {text!r}")
     return float(value)
+
+
+def axes_from_text(
+    param: str, range_text: str | None = None, values_text: str | None = None, points: int = 50, log: bool = False,
+    param2: str | None = None, range2: str | None = None, values2: str | None = None, points2: int = 50,
+    log2: bool = False,
+) -> list[SweepAxis]:
+    """The one or two axes of a sweep as the command line gives them (see :func:`axis_from_text`)."""
+    axes = [axis_from_text(param, range_text, values_text, points, log)]
+    if param2 is not None:
+        axes.append(axis_from_text(param2, range2, values2, points2, log2))
+    elif range2 is not None or values2 is not None:
+        raise SweepError("--range2/--values2 need --param2")
+    return axes
 
 
 def axis_from_text(path: str, range_text: str | None = None, values_text: str | None = None,

@@ -74,9 +74,11 @@ def test_negative_damping_is_unstable(fluid) -> None:
 
 def test_overflow_is_flagged_not_judged(fluid) -> None:
     # a typo such as '0.04 Pa*s 1e308' would give zeta = inf: no verdict, an error
+    previous = np.seterr(over="ignore", invalid="ignore")
     result = assess(prototype_transformer(), prototype_fluid(viscosity=1e308), low_flow_point())
     assert bool(result.non_finite())
     result = assess(prototype_transformer(pitch_radius=3.5e303), fluid, low_flow_point())
+    np.seterr(**previous)
     assert bool(result.non_finite())
 
 

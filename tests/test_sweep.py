@@ -17,6 +17,7 @@ from hydrocreep.assessment import assess
 from hydrocreep.cli import app
 from hydrocreep.design import OperatingConditions
 from hydrocreep.rating import nameplate_rating
+from hydrocreep.report.sweep import boundary_text
 from hydrocreep.spec.loader import load_spec
 from hydrocreep.sweep import SweepError, axis_from_text, run_sweep
 
@@ -75,7 +76,7 @@ def test_load_flow_boundary_is_the_lowest_stable_flow() -> None:
                             OperatingConditions(point.swash_angle, point.supply_pressure, 0.0)).lowest_stable_flow)
     # 60 bisection steps of a 5 L/min bracket: far below 1e-9 relative
     assert boundary.value == pytest.approx(expected, rel=1e-9)
-    assert boundary.text() == f"creeps below load_flow = {expected * 60000:.3f} L/min"
+    assert boundary_text(boundary) == f"creeps below load_flow = {expected * 60000:.3f} L/min"
 
 
 def test_supply_pressure_boundary_is_the_breakaway_pressure() -> None:

@@ -36,6 +36,11 @@ def render_critical_line_csv(zeta: np.ndarray, threshold: np.ndarray) -> str:
     return "damping_ratio,creep_threshold\n" + "".join(f"{float(z)!r},{float(t)!r}\n" for z, t in zip(zeta, threshold))
 
 
+def critical_line_renderables(zeta: np.ndarray, threshold: np.ndarray, marks: list[dict[str, Any]]) -> list[Any]:
+    """What ``critical-line`` shows: the table, and a line per marked point."""
+    return [critical_line_table(zeta, threshold, marks)]
+
+
 def critical_line_table(zeta: np.ndarray, threshold: np.ndarray, marks: list[dict[str, Any]]) -> Any:
     from rich.console import Group
     from rich.table import Table

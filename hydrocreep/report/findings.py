@@ -68,6 +68,13 @@ def relative_path(path: str) -> str:
     return relative.replace(os.sep, "/")
 
 
+def cavitation_note(lowest_pressure: float) -> str:
+    """The note on a point whose closed-form start-up needs the oil to carry tension."""
+    return (f"the closed-form start-up takes the load pressure down to {lowest_pressure / 1e6:.4g} MPa; "
+            "oil cavitates at 0, so the linear model is outside its range there "
+            "(hydrocreep simulate shows the response with P_B clamped at 0)")
+
+
 def point_message(verdict: Verdict, margin: float, gate: float, zeta: float, Z: float, Z0: float,
                   lowest_flow_lpm: float) -> str:
     """What failed at a point, with the numbers behind it."""

@@ -12,6 +12,7 @@ from typing import Any
 from hydrocreep import __version__
 from hydrocreep.judge import JudgeReport
 from hydrocreep.report.display import json_number
+from hydrocreep.report.findings import cavitation_note
 
 __all__ = ["POINT_QUANTITIES", "UNITS", "judge_document", "render_json"]
 
@@ -81,8 +82,8 @@ def judge_document(report: JudgeReport) -> dict[str, Any]:
         "warnings": [
             {"file": design.loaded.point_location(index)[0], "line": design.loaded.point_line(index),
              "design": design.loaded.spec.name, "point": design.loaded.spec.operating_points[index].name,
-             "message": message}
-            for design, index, message in report.warnings()
+             "message": cavitation_note(pressure)}
+            for design, index, pressure in report.cavitating_points()
         ],
         "errors": [
             {"file": p.file, "line": p.line, "field": p.field, "message": p.message}

@@ -12,7 +12,8 @@ from hydrocreep.rating import Rating
 from hydrocreep.report.display import degrees, json_number, litres_per_minute, megapascal, rpm, significant
 from hydrocreep.report.safe_text import markdown_text, printable
 
-__all__ = ["rating_document", "render_rating_json", "render_rating_markdown", "rating_panel", "ANY_FLOW_NOTE"]
+__all__ = ["rating_document", "render_rating_json", "render_rating_markdown", "rating_panel", "rating_renderables",
+           "ANY_FLOW_NOTE"]
 
 ANY_FLOW_NOTE = "any positive load flow is stable there: the leakage alone keeps the rotor above the lowest stable speed"
 
@@ -114,6 +115,15 @@ def render_rating_markdown(rating: Rating, design: str, generated: datetime.date
             f"{_breakaway_text(row, P[0])} |"
         )
     return "\n".join(lines) + "\n"
+
+
+def rating_renderables(rating: Rating, design: str, generated: datetime.date, from_points: bool = False) -> list[Any]:
+    """What ``nameplate`` shows: a note when the range came from the operating points, the
+    plate and the per-angle table."""
+    from rich.text import Text
+
+    note = [Text("(no 'rating' in the spec: the range spans its operating points)")] if from_points else []
+    return [*note, rating_panel(rating, design, generated)]
 
 
 def rating_panel(rating: Rating, design: str, generated: datetime.date) -> Any:

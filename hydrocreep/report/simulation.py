@@ -6,11 +6,43 @@ import json
 import math
 from typing import Any
 
-from hydrocreep.report.display import megapascal, rpm, significant
+from hydrocreep.report.display import json_number, megapascal, rpm, significant
 from hydrocreep.report.safe_text import printable
-from hydrocreep.simulation import SimulationRun, SimulationSummary
+from hydrocreep.simulation import SimulationNote, SimulationRun, SimulationSummary
 
-__all__ = ["summary_table", "render_simulation_json", "render_trace_csv"]
+__all__ = ["note_text", "summary_document", "summary_table", "simulation_renderables", "render_simulation_json",
+           "render_trace_csv"]
+
+_NOTES = {
+    "load-drives-backwards": "at t = {time:.6g} s the load would drive the rotor backwards (torque {torque:.4g} N*m); "
+                             "the model holds it at rest",
+    "clamp-never-ends": "the rotor cannot reach the demanded flow: the load pressure stays at 0",
+    "no-breakaway": "the supply cannot overcome the static friction: the rotor never starts",
+    "linear-ignores-options": "the linear model ignores the spec's friction and load options",
+    "linear-past-stop": "the speed reaches zero at t = {time:.6g} s; the linear model is not valid past it "
+                        "(use the stick-slip model)",
+    "cavitation-prevents-creep": "with the load pressure clamped at 0 (cavitation) the rotor does not creep, although "
+                                 "the paper's linear model (the judge) says it does; --cavitation ignore reproduces "
+                                 "the judge",
+}
+
+
+def note_text(note: SimulationNote) -> str:
+    """A simulation's note in words."""
+    return _NOTES[note.code].format(**dict(note.values))
+
+
+def summary_document(summary: SimulationSummary) -> dict[str, Any]:
+    """The summary as JSON-ready data (NaN and inf as None; notes as sentences)."""
+    document = {name: json_number(getattr(summary, name)) for name in summary.__dataclass_fields__}
+    document["warnings"] = [note_text(note) for note in summary.warnings]
+    return document
+
+
+def simulation_renderables(run: SimulationRun, design: str) -> list[Any]:
+    """What ``simulate`` shows: the summary table and its notes."""
+    return [summary_table(run.summary, design, run.point),
+            *(f"note: {note_text(note)}" for note in run.summary.warnings)]
 
 
 def render_trace_csv(run: SimulationRun) -> str:
@@ -22,7 +54,7 @@ def render_trace_csv(run: SimulationRun) -> str:
 
 def render_simulation_json(run: SimulationRun, design: str, point: str, trace: bool) -> str:
     """The summary (SI; null where a quantity does not apply), with the trace if asked."""
-    document: dict[str, Any] = {"design": design, "point": point, "summary": run.summary.as_dict()}
+    document: dict[str, Any] = {"design": design, "point": point, "summary": summary_document(run.summary)}
     if trace:
         document["trace"] = {"t": run.time.tolist(), "omega": run.speed.tolist(), "P_B": run.pressure.tolist(),
                              "state": run.state.tolist()}

@@ -13,14 +13,37 @@ from hydrocreep.assessment import VERDICTS, Verdict
 from hydrocreep.report.safe_text import printable
 from hydrocreep.report.display import json_number, litres_per_minute, rpm, significant
 from hydrocreep.report.json_report import POINT_QUANTITIES
-from hydrocreep.sweep import Sweep
+from hydrocreep.sweep import Boundary, Sweep
 
-__all__ = ["MAX_TABLE_ROWS", "sweep_rows", "render_sweep_json", "render_sweep_csv", "sweep_table"]
+__all__ = ["MAX_TABLE_ROWS", "boundary_text", "sweep_rows", "render_sweep_json", "render_sweep_csv", "sweep_table",
+           "sweep_renderables"]
 
 #: Rows shown in the terminal; longer sweeps are thinned (every point is in --csv / --format json).
 MAX_TABLE_ROWS = 40
 
 
+
+
+def boundary_text(boundary: Boundary, with_second: bool = True) -> str:
+    """A verdict change as a sentence: ``creeps below load_flow = 31.072 L/min``."""
+    at = f"{boundary.axis.parameter.path} = {boundary.axis.format(boundary.value)}"
+    if {boundary.below, boundary.above} == {Verdict.CREEPS, Verdict.STABLE}:
+        sentence = f"creeps {'below' if boundary.below is Verdict.CREEPS else 'above'} {at}"
+    else:
+        sentence = f"{boundary.below.value} below, {boundary.above.value} above {at}"
+    if with_second and boundary.value2 is not None and boundary.axis2 is not None:
+        sentence += f" (at {boundary.axis2.parameter.path} = {boundary.axis2.format(boundary.value2)})"
+    return sentence
+
+
+def sweep_renderables(sweep: Sweep) -> list[Any]:
+    """What ``sweep`` shows: the table, then each boundary of a 1-D sweep as a sentence."""
+    out: list[Any] = [sweep_table(sweep)]
+    if len(sweep.axes) == 1:
+        out += [boundary_text(boundary) for boundary in sweep.boundaries()]
+    if not sweep.boundaries():
+        out.append("the verdict does not change over the sweep")
+    return out
 
 
 def sweep_rows(sweep: Sweep) -> list[dict[str, Any]]:
@@ -56,7 +79,7 @@ def _header(sweep: Sweep) -> dict[str, Any]:
             for axis in sweep.axes
         ],
         "boundaries": [
-            {"value": b.value, "value2": b.value2, "below": b.below.value, "above": b.above.value, "text": b.text()}
+            {"value": b.value, "value2": b.value2, "below": b.below.value, "above": b.above.value, "text": boundary_text(b)}
             for b in sweep.boundaries()
         ],
     }
@@ -128,7 +151,7 @@ def sweep_table(sweep: Sweep) -> Any:
     by_row: dict[int, list[str]] = {}
     index_of = {float(v): j for j, v in enumerate(second.values)}
     for boundary in sweep.boundaries():
-        by_row.setdefault(index_of[float(boundary.value2)], []).append(boundary.text().split(" (at ")[0])
+        by_row.setdefault(index_of[float(boundary.value2)], []).append(boundary_text(boundary, with_second=False))
     shown = _shown_indices(len(second.values), set())
     for j in shown:
         column = a.verdict_code[:, j]

@@ -18,9 +18,9 @@ from hydrocreep import geometry
 from hydrocreep.spec.models import DesignSpec, nested_model
 from hydrocreep.report.safe_text import excerpt
 from hydrocreep.spec.problems import SpecError, SpecProblem, describe_value, format_field
-from hydrocreep.spec.yaml_source import SourceMap, is_spec_name, parse_yaml, read_text
+from hydrocreep.spec.yaml_source import SourceMap, is_spec_name, parse_yaml, read_stdin, read_text
 
-__all__ = ["LoadedSpec", "load_spec", "parse_spec", "cross_check"]
+__all__ = ["STDIN", "LoadedSpec", "PartialSpec", "load_spec", "parse_spec", "cross_check"]
 
 # A design repository's specs share a few base files; a longer chain is a mistake.
 _MAX_EXTENDS_DEPTH = 16
@@ -53,13 +53,27 @@ class LoadedSpec:
         return self.point_location(index)[1]
 
 
+#: The path that means standard input.
+STDIN = "-"
+#: How a spec read from standard input is named in messages.
+STDIN_NAME = "<stdin>"
+
+
+class PartialSpec(Exception):
+    """Raised for a spec that says ``partial: true``: a base meant only to be extended, which
+    has no design of its own to judge. Not an error."""
+
+
 def load_spec(path: str | os.PathLike[str], extends_root: str | os.PathLike[str] | None = None) -> LoadedSpec:
-    """Read, parse and validate the spec file at ``path`` (following ``extends``).
+    """Read, parse and validate the spec file at ``path`` (following ``extends``); ``-`` reads
+    standard input (its ``extends`` resolve from the working folder).
 
     ``extends`` may name only files inside ``extends_root`` (default: the spec's own folder,
-    and the folders below it).
+    and the folders below it). Raises :class:`PartialSpec` for a spec marked ``partial: true``.
     """
     name = os.fspath(path)
+    if name == STDIN:
+        return parse_spec(read_stdin(STDIN_NAME), STDIN_NAME, extends_root if extends_root is not None else os.curdir)
     return parse_spec(read_text(name), name, extends_root)
 
 
@@ -68,6 +82,11 @@ def parse_spec(text: str, file: str = "<spec>", extends_root: str | os.PathLike[
     which stays inside ``extends_root`` (default: the folder of ``file``)."""
     root = os.path.realpath(os.fspath(extends_root) if extends_root is not None else os.path.dirname(file) or ".")
     data, source = _document(text, file, ((os.path.realpath(file), file),), root)
+    marker = data.pop("partial", False)
+    if marker is True:
+        raise PartialSpec(file)
+    if marker is not False:
+        raise SpecError([_problem(file, source, ("partial",), "expected true or false")])
     try:
         spec = DesignSpec.model_validate(data)
     except ValidationError as error:
@@ -140,6 +159,7 @@ def _document(
     except SpecError as error:
         raise problem(f"cannot use base spec {base!r}: {error.problems[0].message}") from None
     base_data, base_source = _document(base_text, base_file, (*chain, (key, base_file)), root)
+    base_data.pop("partial", None)  # a base's own marker: the child is a whole spec
     replaced: list[tuple[str | int, ...]] = []
     merged = _deep_merge(base_data, data, (), replaced)
     return merged, base_source.without(replaced).overlaid_by(source)

@@ -202,6 +202,7 @@ class DesignSpec(_SpecModel):
 
     name: Annotated[StrictStr, Field(min_length=1, description="design name")]
     description: StrictStr = ""
+    partial: bool = Field(False, description="true: a base meant only to be extended; judge skips it")
     transformer: TransformerSpec
     fluid: FluidSpec
     operating_points: Annotated[list[OperatingPointSpec], Field(min_length=1)]

@@ -163,6 +163,15 @@ def is_spec_name(name: str) -> bool:
     return name.lower().endswith(SPEC_SUFFIXES)
 
 
+def read_stdin(name: str) -> str:
+    """A spec from standard input, with the checks of :func:`read_text`; ``name`` names it."""
+    import sys
+
+    data = sys.stdin.buffer.read(MAX_BYTES + 1) if hasattr(sys.stdin, "buffer") else sys.stdin.read(
+        MAX_BYTES + 1).encode("utf-8")
+    return _decode(data, name)
+
+
 def read_text(path: str | os.PathLike[str]) -> str:
     """Read a spec file as text, refusing what is too large, binary or not UTF-8."""
     name = os.fspath(path)
@@ -187,6 +196,13 @@ def read_text(path: str | os.PathLike[str]) -> str:
         raise problem("cannot be read: permission denied") from None
     except OSError as error:
         raise problem(f"cannot be read: {error.strerror or error}") from None
+    return _decode(data, name)
+
+
+def _decode(data: bytes, name: str) -> str:
+    def problem(message: str, line: int | None = None) -> SpecError:
+        return SpecError([SpecProblem(name, line, "", message)])
+
     if len(data) > MAX_BYTES:  # grew while being read, or not a regular file
         raise problem(f"file is larger than {MAX_BYTES:,} bytes, the limit for a spec")
     if b"\x00" in data:
