@@ -26,6 +26,7 @@ All quantities SI; every function takes scalars or arrays and broadcasts them.
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -33,7 +34,13 @@ from numpy.typing import ArrayLike, NDArray
 __all__ = [
     "coulomb_friction_torque",
     "viscous_friction_torque",
+    "driving_torque",
+    "breakaway_supply_pressure",
     "breakaway_load_pressure",
+    "free_response_basis_at",
+    "first_free_zero",
+    "first_extremum",
+    "CRITICAL_BAND",
     "natural_frequency",
     "damping_ratio",
     "steady_speed",
@@ -68,11 +75,23 @@ def coulomb_friction_torque(
     return _f(mechanical_loss) * (_f(supply_pressure) * _f(a) + _f(load_pressure) * _f(b)) / TWO_PI
 
 
+def driving_torque(a: ArrayLike, b: ArrayLike, supply_pressure: ArrayLike, load_pressure: ArrayLike) -> FloatArray:
+    """Torque of the port pressures on the rotor, ``(a P_A - b P_B) / 2pi`` (Eq. 11), [N*m]."""
+    return (_f(a) * _f(supply_pressure) - _f(b) * _f(load_pressure)) / TWO_PI
+
+
 def viscous_friction_torque(
     a: ArrayLike, b: ArrayLike, speed: ArrayLike, viscosity: ArrayLike, viscous_loss: ArrayLike,
 ) -> FloatArray:
     """Viscous friction torque ``T_d = C_d mu omega (a + b) / 2pi`` (Eq. 5), [N*m]."""
     return _f(viscous_loss) * _f(viscosity) * _f(speed) * (_f(a) + _f(b)) / TWO_PI
+
+
+def breakaway_supply_pressure(a: ArrayLike, static_friction_torque: ArrayLike) -> FloatArray:
+    """Supply pressure at which the resting rotor breaks away with the load port at 0,
+    ``2pi T_s / a`` (Eq. 11 = T_s with P_B = 0), [Pa]: :func:`breakaway_load_pressure` is
+    positive above it."""
+    return TWO_PI * _f(static_friction_torque) / _f(a)
 
 
 def breakaway_load_pressure(
@@ -84,7 +103,7 @@ def breakaway_load_pressure(
     there (the start state of Eq. 14). ``P_B0 <= 0`` means the supply alone cannot overcome
     ``T_s``: the rotor never breaks away at that supply pressure.
     """
-    return (_f(a) * _f(supply_pressure) - TWO_PI * _f(static_friction_torque)) / _f(b)
+    return TWO_PI * (driving_torque(a, 0.0, supply_pressure, 0.0) - _f(static_friction_torque)) / _f(b)
 
 
 def _stiffness_numerator(
@@ -139,7 +158,7 @@ def damping_ratio(
     )
     two_zeta_omega_n = (
         _f(leakage_coefficient) * b / (TWO_PI * mu * beta_V0)
-        + _f(viscous_loss) * mu * (a + b) / (TWO_PI * J)
+        + viscous_friction_torque(a, b, 1.0, mu, viscous_loss) / J
     )
     return two_zeta_omega_n / (2.0 * omega_n)
 
@@ -175,7 +194,7 @@ def load_pressure_from_motion(
     """
     a, b, C_f = _f(a), _f(b), _f(mechanical_loss)
     driving = a * _f(supply_pressure) * (1.0 - C_f)
-    viscous = _f(viscous_loss) * _f(viscosity) * (a + b) * _f(speed)
+    viscous = TWO_PI * viscous_friction_torque(a, b, speed, viscosity, viscous_loss)
     inertial = TWO_PI * _f(rotor_inertia) * _f(acceleration)
     return (driving - viscous - inertial) / (b * (1.0 + C_f))
 
@@ -199,17 +218,49 @@ _FACTORIAL_EVEN = [float(math.factorial(2 * k)) for k in range(_SERIES_TERMS)]
 _FACTORIAL_ODD = [float(math.factorial(2 * k + 1)) for k in range(_SERIES_TERMS)]
 
 
-def _critical_series(p: FloatArray) -> tuple[FloatArray, FloatArray]:
-    """``C(p) = sum p^k/(2k)!`` and ``S(p) = sum p^k/(2k+1)!`` (entire in p)."""
-    cosine_like = np.zeros_like(p)
-    sine_like = np.zeros_like(p)
-    term = np.ones_like(p)
+def _critical_series(p: Any) -> tuple[Any, Any]:
+    """``C(p) = sum p^k/(2k)!`` and ``S(p) = sum p^k/(2k+1)!`` (entire in p), for a float or
+    an array."""
+    cosine_like = p * 0.0
+    sine_like = p * 0.0
+    term = p * 0.0 + 1.0
     for k in range(_SERIES_TERMS):
         cosine_like += term / _FACTORIAL_EVEN[k]
         sine_like += term / _FACTORIAL_ODD[k]
         term = term * p
     return cosine_like, sine_like
 
+
+# The three forms of the basis, each written once for floats (with ``math``) and for arrays
+# (with ``numpy``): the root finder of the exact engine evaluates one time at a time, where
+# numpy's per-call overhead would cost it 10x.
+def _basis_near_critical(t: Any, p: Any, decay: Any) -> tuple[Any, Any]:
+    c, s = _critical_series(p)
+    return decay * c, decay * t * s
+
+
+def _basis_underdamped(t: Any, q: Any, decay: Any, m: Any) -> tuple[Any, Any]:
+    omega_d = m.sqrt(-q)
+    return decay * m.cos(omega_d * t), decay * m.sin(omega_d * t) / omega_d
+
+
+def _basis_overdamped(t: Any, omega_n: Any, zeta: Any, q: Any, m: Any) -> tuple[Any, Any]:
+    root = m.sqrt(q)
+    # r1 = -zeta wn + root = -wn / (zeta + sqrt(zeta^2 - 1)) without cancellation
+    slow = m.exp(-omega_n / (zeta + m.sqrt(zeta * zeta - 1.0)) * t)
+    fast = m.exp(-(zeta * omega_n + root) * t)
+    return 0.5 * (slow + fast), 0.5 * (slow - fast) / root
+
+
+def free_response_basis_at(t: float, omega_n: float, zeta: float) -> tuple[float, float]:
+    """:func:`_free_response_basis` for one time and one system, in plain floats."""
+    q = (zeta * zeta - 1.0) * omega_n * omega_n
+    p = q * t * t
+    if abs(p) < _SERIES_LIMIT:
+        return _basis_near_critical(t, p, math.exp(-zeta * omega_n * t))
+    if q < 0.0:
+        return _basis_underdamped(t, q, math.exp(-zeta * omega_n * t), math)
+    return _basis_overdamped(t, omega_n, zeta, q, math)
 
 
 def _free_response_basis(
@@ -231,26 +282,13 @@ def _free_response_basis(
 
     near = np.abs(p) < _SERIES_LIMIT
     if near.any():
-        c, s = _critical_series(p[near])
-        E_C[near] = decay[near] * c
-        E_S[near] = decay[near] * t[near] * s
-
+        E_C[near], E_S[near] = _basis_near_critical(t[near], p[near], decay[near])
     under = ~near & (q < 0)
     if under.any():
-        omega_d = np.sqrt(-q[under])
-        tu = t[under]
-        E_C[under] = decay[under] * np.cos(omega_d * tu)
-        E_S[under] = decay[under] * np.sin(omega_d * tu) / omega_d
-
+        E_C[under], E_S[under] = _basis_underdamped(t[under], q[under], decay[under], np)
     over = ~near & (q > 0)
     if over.any():
-        root = np.sqrt(q[over])
-        wn, z, to = omega_n[over], zeta[over], t[over]
-        # r1 = -zeta wn + root = -wn / (zeta + sqrt(zeta^2 - 1)) without cancellation
-        slow = np.exp(-wn / (z + np.sqrt(z * z - 1.0)) * to)
-        fast = np.exp(-(z * wn + root) * to)
-        E_C[over] = 0.5 * (slow + fast)
-        E_S[over] = 0.5 * (slow - fast) / root
+        E_C[over], E_S[over] = _basis_overdamped(t[over], omega_n[over], zeta[over], q[over], np)
     return E_C, E_S
 
 
@@ -325,6 +363,50 @@ def sliding_rates(
     return acceleration, pressure_rate
 
 
+#: Below |zeta^2 - 1| of this, zero crossings use the critically damped form.
+CRITICAL_BAND = 1e-9
+
+
+def first_free_zero(
+    value: ArrayLike, rate: ArrayLike, omega_n: ArrayLike, zeta: ArrayLike
+) -> tuple[FloatArray, FloatArray]:
+    """First time t > 0 [s] at which a free response of Eq. 18 with ``y(0) = value``,
+    ``y'(0) = rate`` vanishes, and the spacing [s] of its later zeros (``pi/omega_d`` when
+    underdamped); ``inf`` where there is none.
+
+    - ``zeta < 1``: ``y = e^{-sigma t} (y0 cos phi + B sin phi)``, ``phi = omega_d t``,
+      ``B = (y1 + sigma y0)/omega_d``: the zeros are at ``phi = (atan2(B, y0) + pi/2) mod pi``,
+      taken in ``(0, pi]``, and every ``pi`` after;
+    - ``zeta = 1`` (within :data:`CRITICAL_BAND`): ``y = e^{-omega_n t} (y0 + (y1 + omega_n y0) t)``;
+    - ``zeta > 1``: ``y = c1 e^{r1 t} + c2 e^{r2 t}`` vanishes once, where ``e^{(r1 - r2) t} = -c2/c1``.
+    """
+    shape = np.broadcast_shapes(*(np.shape(x) for x in (value, rate, omega_n, zeta)))
+    g0, g1, wn, z = (np.broadcast_to(np.asarray(x, dtype=float), shape).ravel() for x in (value, rate, omega_n, zeta))
+    time = np.full(g0.shape, np.inf)
+    spacing = np.full(g0.shape, np.inf)
+    near_critical = np.abs(z * z - 1.0) < CRITICAL_BAND
+    under = (z < 1.0) & ~near_critical
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        if under.any():
+            wd = wn[under] * np.sqrt((1.0 - z[under]) * (1.0 + z[under]))
+            phase = np.mod(np.arctan2((g1[under] + z[under] * wn[under] * g0[under]) / wd, g0[under]) + np.pi / 2, np.pi)
+            phase = np.where(phase <= 0.0, phase + np.pi, phase)
+            time[under], spacing[under] = phase / wd, np.pi / wd
+        if near_critical.any():
+            slope = g1[near_critical] + wn[near_critical] * g0[near_critical]
+            t = -g0[near_critical] / slope
+            time[near_critical] = np.where(t > 0, t, np.inf)
+        over = ~under & ~near_critical
+        if over.any():
+            zo, wo = z[over], wn[over]
+            root = np.sqrt(zo * zo - 1.0)
+            r1, r2 = -wo / (zo + root), -wo * (zo + root)
+            c1 = (g1[over] - r2 * g0[over]) / (r1 - r2)
+            ratio = -(g0[over] - c1) / c1
+            time[over] = np.where(ratio > 1.0, np.log(ratio) / (r1 - r2), np.inf)
+    return time.reshape(shape), spacing.reshape(shape)
+
+
 def first_extremum(
     value: ArrayLike, rate: ArrayLike, omega_n: ArrayLike, zeta: ArrayLike
 ) -> tuple[FloatArray, FloatArray]:
@@ -332,48 +414,17 @@ def first_extremum(
     ``y(0) = value``, ``y'(0) = rate``; ``(inf, NaN)`` where there is none (an overdamped
     response may have none).
 
-    The extremum is a zero of ``y'``, itself a free response with ``y'(0) = rate`` and
-    ``y''(0) = -2 zeta omega_n rate - omega_n^2 value``. For zeta < 1 it lies at the phase
-    ``omega_d t = (atan2(B, A) + pi/2) mod pi`` with ``A = y'(0)``,
-    ``B = (y''(0) + zeta omega_n y'(0))/omega_d``, where y is evaluated directly; for zeta >= 1
-    where the two exponentials of y' balance (or, at zeta = 1, where ``A + (B omega_d) t``
-    vanishes), and y from :func:`sliding_speed`.
+    The extremum is the first zero of ``y'`` (:func:`first_free_zero`), itself a free response
+    with ``y'(0) = rate`` and ``y''(0) = -2 zeta omega_n rate - omega_n^2 value``; y there from
+    :func:`sliding_speed`.
     """
-    shape = np.broadcast_shapes(*(np.shape(x) for x in (value, rate, omega_n, zeta)))
-    y0, y1, wn, z = (np.broadcast_to(np.asarray(x, dtype=float), shape).ravel() for x in (value, rate, omega_n, zeta))
-    y2 = -2.0 * z * wn * y1 - wn * wn * y0
-    sigma = z * wn
-    time = np.full(y0.shape, np.inf)
-    extremum = np.full(y0.shape, np.nan)
-    near_critical = np.abs(z * z - 1.0) < 1e-9
-    under = (z < 1.0) & ~near_critical
-    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        if under.all() or under.any():
-            u = slice(None) if under.all() else under
-            wd = wn[u] * np.sqrt((1.0 - z[u]) * (1.0 + z[u]))
-            A, B = y1[u], (y2[u] + sigma[u] * y1[u]) / wd
-            raw = np.arctan2(B, A) + np.pi / 2          # in (-pi/2, 3pi/2]
-            shifted = (raw >= np.pi) | (raw <= 0.0)     # brought into (0, pi) by one shift of pi
-            phase = np.where(raw >= np.pi, raw - np.pi, np.where(raw <= 0.0, raw + np.pi, raw))
-            # cos and sin of the phase from A and B (cos(psi + pi/2) = -B/R, sin = A/R),
-            # with the sign a shift by pi gives them
-            sign = np.where(shifted, -1.0, 1.0) / np.sqrt(A * A + B * B)
-            t = phase / wd
-            time[u] = t
-            extremum[u] = np.exp(-sigma[u] * t) * (y0[u] * (-B * sign) + (y1[u] + sigma[u] * y0[u]) / wd * (A * sign))
-        rest = ~under
-        if rest.any():
-            zr, wr = z[rest], wn[rest]
-            root = np.sqrt(np.abs(zr * zr - 1.0))
-            r1, r2 = -wr / (zr + root), -wr * (zr + root)
-            c1 = (y2[rest] - r2 * y1[rest]) / (r1 - r2)
-            ratio = -(y1[rest] - c1) / c1
-            over = np.where(ratio > 1.0, np.log(ratio) / (r1 - r2), np.inf)
-            slope = y2[rest] + wr * y1[rest]
-            critical = np.where(-y1[rest] / slope > 0, -y1[rest] / slope, np.inf)
-            t = np.where(near_critical[rest], critical, over)
-            finite = np.isfinite(t)
-            values = np.full(t.shape, np.nan)
-            values[finite] = sliding_speed(t[finite], wr[finite], zr[finite], 0.0, y1[rest][finite], y0[rest][finite])
-            time[rest], extremum[rest] = t, values
-    return time.reshape(shape), extremum.reshape(shape)
+    value, rate, omega_n, zeta = (np.asarray(x, dtype=float) for x in (value, rate, omega_n, zeta))
+    second = -2.0 * zeta * omega_n * rate - omega_n * omega_n * value
+    time, _ = first_free_zero(rate, second, omega_n, zeta)
+    shape = time.shape
+    t, wn, z, y0, y1 = (np.broadcast_to(x, shape).ravel() for x in (time, omega_n, zeta, value, rate))
+    extremum = np.full(t.shape, np.nan)
+    finite = np.isfinite(t)
+    if finite.any():
+        extremum[finite] = sliding_speed(t[finite], wn[finite], z[finite], 0.0, y1[finite], y0[finite])
+    return time, extremum.reshape(shape)

@@ -23,6 +23,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.integrate import solve_ivp
 
+from hydrocreep import dynamics
 from hydrocreep.errors import ModelDomainError
 from hydrocreep.stick_slip import CLAMP, SLIDE, STICK, SlideSystem
 
@@ -113,7 +114,7 @@ def simulate_numerically(
     s = system
     beta_V0 = s.compressibility * s.fluid_volume
     J, mu, C_f = s.rotor_inertia, s.viscosity, s.mechanical_loss
-    viscous = s.viscous_loss * mu * (s.a + s.b) / TWO_PI
+    viscous = float(dynamics.viscous_friction_torque(s.a, s.b, 1.0, mu, s.viscous_loss))  # per rad/s (Eq. 5)
     leak = s.leakage_coefficient * s.b / (TWO_PI * mu)
     P_A = s.supply_pressure
 

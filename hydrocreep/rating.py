@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import NDArray
 
-from hydrocreep import geometry
+from hydrocreep import dynamics, geometry
 from hydrocreep.assessment import CreepAssessment, assess
 from hydrocreep.design import Fluid, OperatingConditions, Transformer
 
@@ -123,7 +123,7 @@ def breakaway_supply_pressure(transformer: Transformer, swash_angle: FloatArray)
     t = transformer
     scale = geometry.displacement_scale(t.piston_count, t.piston_diameter, t.pitch_radius, t.swash_inclination)
     V_A, _, _ = geometry.port_displacements(scale, t.wrap_angle_A, t.wrap_angle_B, t.wrap_angle_T, swash_angle)
-    return 2.0 * np.pi * np.asarray(t.static_friction_torque, dtype=float) / np.abs(V_A)
+    return dynamics.breakaway_supply_pressure(np.abs(V_A), t.static_friction_torque)
 
 
 def _evaluate(transformer: Transformer, fluid: Fluid, swash_angle: FloatArray, supply_pressure: FloatArray) -> CreepAssessment:

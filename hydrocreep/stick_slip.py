@@ -35,7 +35,6 @@ from numpy.typing import NDArray
 from scipy.optimize import brentq
 
 from hydrocreep import dynamics
-from hydrocreep.dynamics import _FACTORIAL_EVEN, _FACTORIAL_ODD, _SERIES_LIMIT, _SERIES_TERMS
 from hydrocreep.assessment import assess
 from hydrocreep.design import Fluid, OperatingConditions, Transformer
 from hydrocreep.errors import InputError, LimitError, ModelDomainError
@@ -47,8 +46,6 @@ TWO_PI = 2.0 * math.pi
 
 SLIDE, STICK, CLAMP = "slide", "stick", "clamp"
 
-# Below |zeta^2 - 1| of this, extremum times use the critically damped form.
-_CRITICAL_BAND = 1e-9
 # Crossings closer than this (relative to the phase's time scale) to the phase start are the
 # start itself, where the signal is zero by construction.
 _START_GUARD = 1e-12
@@ -151,7 +148,9 @@ class SlideSystem:
 
     @property
     def breaks_away(self) -> bool:
-        return self.a * self.supply_pressure / TWO_PI > self.static_friction_torque and self.impulse_torque > 0
+        """Whether the supply overcomes the static friction (P_B0 > 0 in Eq. 14) with an impulse left."""
+        return bool(dynamics.breakaway_load_pressure(self.a, self.b, self.supply_pressure,
+                                                     self.static_friction_torque) > 0) and self.impulse_torque > 0
 
 
 @dataclass(frozen=True)
@@ -168,60 +167,25 @@ class ResponseSignal:
         return self.offset + dynamics.sliding_speed(t, self.omega_n, self.zeta, 0.0, self.y1, self.y0)
 
     def at(self, t: float) -> float:
-        """``f(t)`` for one time, in plain floats (the root finder calls it many times); the
-        same forms as :func:`hydrocreep.dynamics.sliding_speed`."""
-        wn, z = self.omega_n, self.zeta
-        q = (z * z - 1.0) * wn * wn
-        p = q * t * t
-        if abs(p) < _SERIES_LIMIT:
-            term, cosine, sine = 1.0, 0.0, 0.0
-            for k in range(_SERIES_TERMS):
-                cosine += term / _FACTORIAL_EVEN[k]
-                sine += term / _FACTORIAL_ODD[k]
-                term *= p
-            decay = math.exp(-z * wn * t)
-            E_C, E_S = decay * cosine, decay * t * sine
-        elif q < 0.0:
-            wd = math.sqrt(-q)
-            decay = math.exp(-z * wn * t)
-            E_C, E_S = decay * math.cos(wd * t), decay * math.sin(wd * t) / wd
-        else:
-            root = math.sqrt(q)
-            slow = math.exp(-wn / (z + math.sqrt(z * z - 1.0)) * t)
-            fast = math.exp(-(z * wn + root) * t)
-            E_C, E_S = 0.5 * (slow + fast), 0.5 * (slow - fast) / root
-        return self.offset + self.y0 * E_C + (self.y1 + z * wn * self.y0) * E_S
+        """``f(t)`` for one time, in plain floats (the root finder calls it many times)."""
+        E_C, E_S = dynamics.free_response_basis_at(t, self.omega_n, self.zeta)
+        return self.offset + self.y0 * E_C + (self.y1 + self.zeta * self.omega_n * self.y0) * E_S
 
     def derivative(self) -> ResponseSignal:
         y2 = -2.0 * self.zeta * self.omega_n * self.y1 - self.omega_n**2 * self.y0
         return ResponseSignal(0.0, self.y1, y2, self.omega_n, self.zeta)
 
     def free_zeros(self, horizon: float) -> FloatArray:
-        """Times in (0, horizon] where the free part y vanishes (analytic)."""
-        wn, z, g0, g1 = self.omega_n, self.zeta, self.y0, self.y1
-        sigma = z * wn
-        if abs(z * z - 1.0) < _CRITICAL_BAND:
-            slope = g1 + wn * g0
-            t = -g0 / slope if slope != 0 else -1.0
-            return np.array([t]) if 0 < t <= horizon else np.empty(0)
-        if z < 1.0:
-            wd = wn * math.sqrt((1.0 - z) * (1.0 + z))
-            # g0 cos(phi) + B sin(phi) = 0 with B = (g1 + sigma g0)/wd
-            psi = math.atan2((g1 + sigma * g0) / wd, g0)
-            first = (psi + math.pi / 2) % math.pi
-            if first <= 0.0:
-                first += math.pi
-            count = int(max(0.0, (horizon * wd - first) / math.pi)) + 1
-            times = (first + math.pi * np.arange(count)) / wd
-            return times[times <= horizon]
-        root = math.sqrt(z * z - 1.0)
-        r1, r2 = -wn / (z + root), -wn * (z + root)
-        c1 = (g1 - r2 * g0) / (r1 - r2)
-        c2 = g0 - c1
-        if c1 == 0 or -c2 / c1 <= 1.0:
+        """Times in (0, horizon] where the free part y vanishes (:func:`dynamics.first_free_zero`
+        and, underdamped, every half period after it)."""
+        first, spacing = (float(x) for x in dynamics.first_free_zero(self.y0, self.y1, self.omega_n, self.zeta))
+        if not first <= horizon:
             return np.empty(0)
-        t = math.log(-c2 / c1) / (r1 - r2)
-        return np.array([t]) if t <= horizon else np.empty(0)
+        if not math.isfinite(spacing):
+            return np.array([first])
+        count = int((horizon - first) / spacing) + 1
+        times = first + spacing * np.arange(count)
+        return times[times <= horizon]
 
     def settled_after(self, level: float) -> float:
         """A time after which ``|y(t)| < level`` for certain (so ``f`` keeps the sign of the
@@ -236,7 +200,7 @@ class ResponseSignal:
         wn, z, g0, g1 = self.omega_n, self.zeta, self.y0, self.y1
         if level <= 0.0 or z <= 0.0 or wn <= 0.0:
             return math.inf
-        if abs(z * z - 1.0) < _CRITICAL_BAND:
+        if abs(z * z - 1.0) < dynamics.CRITICAL_BAND:
             amplitude, rate = abs(g0) + 2.0 * abs(g1 + wn * g0) / (math.e * wn), 0.5 * wn
         elif z < 1.0:
             wd = wn * math.sqrt((1.0 - z) * (1.0 + z))
@@ -332,11 +296,18 @@ def _stick_duration(s: SlideSystem, stop_pressure: float, restart_pressure: floa
     return math.log1p(drop / floor_gap) / leak
 
 
+def _clamp_torques(s: SlideSystem) -> tuple[float, float, float]:
+    """(K [N*m], D [N*m*s], J [kg*m^2]) of ``J omega' = K - D omega`` at P_B = 0: the supply's
+    torque less its Coulomb friction (Eq. 11 and 4), and the viscous torque per speed (Eq. 5)."""
+    driving = float(dynamics.driving_torque(s.a, s.b, s.supply_pressure, 0.0))
+    coulomb = float(dynamics.coulomb_friction_torque(s.a, s.b, s.supply_pressure, 0.0, s.mechanical_loss))
+    viscous = float(dynamics.viscous_friction_torque(s.a, s.b, 1.0, s.viscosity, s.viscous_loss))
+    return driving - coulomb, viscous, s.rotor_inertia
+
+
 def _clamp_speed(s: SlideSystem, start: float, tau: FloatArray) -> FloatArray:
     """omega(t) while P_B is held at 0: J omega' = K - D omega."""
-    K = s.a * s.supply_pressure * (1.0 - s.mechanical_loss) / TWO_PI
-    D = s.viscous_loss * s.viscosity * (s.a + s.b) / TWO_PI
-    J = s.rotor_inertia
+    K, D, J = _clamp_torques(s)
     if D == 0.0:
         return start + K / J * tau
     return start + (K / D - start) * -np.expm1(-D / J * tau)
@@ -347,9 +318,7 @@ def _clamp_duration(s: SlideSystem, start: float) -> float:
     target = TWO_PI * s.load_flow / s.b
     if start >= target:
         return 0.0
-    K = s.a * s.supply_pressure * (1.0 - s.mechanical_loss) / TWO_PI
-    D = s.viscous_loss * s.viscosity * (s.a + s.b) / TWO_PI
-    J = s.rotor_inertia
+    K, D, J = _clamp_torques(s)
     if D == 0.0:
         return (target - start) * J / K
     final = K / D
@@ -457,7 +426,7 @@ def simulate_stick_slip(system: SlideSystem, duration: float, cavitation: str = 
             end_pressure = float(p(elapsed)) if following == STICK else 0.0
             t, kind, speed, pressure = t + elapsed, following, end_speed, end_pressure
             if following == STICK:
-                driving = (system.a * system.supply_pressure - system.b * pressure) / TWO_PI
+                driving = float(dynamics.driving_torque(system.a, system.b, system.supply_pressure, pressure))
                 if driving < -system.static_friction_torque:
                     warnings.append(SimulationNote("load-drives-backwards", (("time", t), ("torque", driving))))
         elif kind == STICK:

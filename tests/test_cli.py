@@ -114,7 +114,10 @@ def test_schema_is_json_schema_of_the_spec() -> None:
 def test_init_writes_a_spec_that_judges(tmp_path: Path) -> None:
     target = tmp_path / "new.yaml"
     assert runner.invoke(app, ["init", str(target)]).exit_code == 0
-    assert runner.invoke(app, ["judge", str(target)]).exit_code in (0, 1)
+    assert runner.invoke(app, ["judge", str(target)]).exit_code == 0  # the first thing a user runs passes
+    creeping = target.read_text().replace("load_flow: 36 L/min", "load_flow: 26 L/min")
+    target.with_name("creeping.yaml").write_text(creeping)  # as the template's comment says
+    assert runner.invoke(app, ["judge", str(target.with_name("creeping.yaml"))]).exit_code == 1
     again = runner.invoke(app, ["init", str(target)])
     assert again.exit_code == 2 and "already exists" in again.stderr
     assert runner.invoke(app, ["init", str(target), "--force"]).exit_code == 0

@@ -33,7 +33,10 @@ fluid:
 operating_points:                    # at least one; names must be unique
   # swash_angle: delta, 0 < delta < 180 deg - alpha_T/2
   # supply_pressure: P_A, stepped on at start-up; load_flow: Q_B taken by the load (>= 0)
-  - {name: low-flow, swash_angle: 30 deg, supply_pressure: 10 MPa, load_flow: 26 L/min}
+  # Both points pass. To see a creeping design, set the first load_flow to 26 L/min: below
+  # the lowest stable flow (about 31 L/min here) the rotor stalls and restarts, and judge
+  # exits with 1.
+  - {name: low-flow, swash_angle: 30 deg, supply_pressure: 10 MPa, load_flow: 36 L/min}
   - {name: rated,    swash_angle: 30 deg, supply_pressure: 10 MPa, load_flow: 40 L/min}
 
 gate:                                # optional
