@@ -371,8 +371,12 @@ class Simulation:
         state = np.empty(times.shape, dtype=object)
         starts = np.array([p.start for p in self.phases])
         index = np.clip(np.searchsorted(starts, times, side="right") - 1, 0, len(self.phases) - 1)
-        for k in np.unique(index):
-            chosen = index == k
+        # the samples of each phase, found by sorting once: the work grows with phases plus
+        # samples (a mask over every sample for every phase grew with their product)
+        order = np.argsort(index, kind="stable")
+        bounds = np.searchsorted(index[order], np.arange(len(self.phases) + 1))
+        for k in np.nonzero(np.diff(bounds))[0]:
+            chosen = order[bounds[k]:bounds[k + 1]]
             omega[chosen], pressure[chosen] = self.phases[k].evaluate(times[chosen])
             state[chosen] = self.phases[k].kind
         return omega, pressure, state
