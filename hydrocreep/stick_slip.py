@@ -7,7 +7,7 @@ The hybrid system is piecewise linear, and every phase has a closed form:
 - **stick** (omega = 0): the rotor rests while the driving torque is below the breakaway
   level; the load pressure follows ``beta V0 dP_B/dt = -C_s b P_B/(2 pi mu) - Q_B``, an
   exponential, until it falls back to the start pressure and the rotor breaks away again in the
-  start state (model.md section 8), so a creeping rotor repeats the same cycle;
+  start state (docs/derivations.md, section 6), so a creeping rotor repeats the same cycle;
 - **clamp** (cavitation clamp only): where Eq. 10 would drive ``P_B`` below zero, which no oil
   can do, ``P_B`` is held at 0 and the load takes what the rotor delivers; the rotor then obeys
   ``J omega' = [a P_A (1 - C_f) - C_d mu omega (a + b)]/2pi``, until its delivery

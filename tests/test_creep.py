@@ -33,7 +33,7 @@ def paper_critical_line(zeta: float, dps: int = 50) -> mp.mpf:
                            maxsteps=400)
 
 
-# Published in our notes (model.md section 6) and confirmed by paper_critical_line.
+# Reference digits of Z0 (docs/derivations.md, section 4), confirmed by paper_critical_line.
 def test_critical_line_checkpoints() -> None:
     # rel 1e-11: the checkpoints are given to 11-12 significant digits
     assert float(creep.creep_threshold(0.1)) == pytest.approx(0.68021760389, rel=1e-11)

@@ -170,7 +170,7 @@ def test_closed_form_speed_at_critical_damping_matches_integration() -> None:
 
 
 def textbook_speed(tau: float, zeta: mp.mpf, s0: float, w0: float = 1.0) -> mp.mpf:
-    """omega(t) for wn = 1 from the regime's own formula (model.md section 5), in mpmath."""
+    """omega(t) for wn = 1 from the regime's own formula (docs/derivations.md, section 3; Eq. 18 solved by regime), in mpmath."""
     x0 = -mp.mpf(w0)
     t = mp.mpf(tau)
     if zeta < 1:

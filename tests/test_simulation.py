@@ -1,5 +1,5 @@
 """Time response: the stick-slip engines against the closed form, against each other and
-against the judge; creep period and stick time from model.md section 8; the discrete pistons;
+against the judge; creep period and stick time from docs/derivations.md, section 6; the discrete pistons;
 a peer check of the step metrics with scipy.signal."""
 
 from __future__ import annotations
@@ -72,7 +72,7 @@ def test_exact_and_numerical_engines_agree_through_many_cycles() -> None:
         assert np.max(np.abs(pressure - numerical.pressure)) < 1e-6 * abs(s.start_pressure)
 
 
-def test_creep_period_and_stick_time_follow_from_section_8() -> None:
+def test_creep_period_and_stick_time_follow_from_the_stick_phase() -> None:
     s = system()
     # slide: from the start state to the first zero of the closed-form speed
     t_slide = first_stop_by_sampling(s)
