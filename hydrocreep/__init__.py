@@ -4,13 +4,16 @@ Implements the hydro-dynamic model and low-speed stability analysis of
 "Hydro-Dynamic Model and Low-Speed Stability Analysis of Hydraulic Transformer",
 IEEE Access 9 (2021), doi 10.1109/ACCESS.2021.3073985, with its errata corrected.
 
-The library is usable without the command line::
+The library is usable without the command line; each entry point takes a spec path, a spec,
+a mapping as a spec file holds it, or the SI design objects::
 
     >>> import hydrocreep
-    >>> loaded = hydrocreep.load_spec("configs/prototype.yaml")      # doctest: +SKIP
-    >>> result = hydrocreep.assess(loaded.spec.transformer_design(),  # doctest: +SKIP
-    ...                            loaded.spec.fluid_properties(),
-    ...                            loaded.spec.operating_conditions())
+    >>> judged = hydrocreep.judge("configs/prototype.yaml")                        # doctest: +SKIP
+    >>> rating = hydrocreep.nameplate_rating("configs/prototype.yaml")             # doctest: +SKIP
+    >>> sweep = hydrocreep.run_sweep("configs/prototype.yaml", {"load_flow": "10..50 L/min"})  # doctest: +SKIP
+    >>> run = hydrocreep.run_simulation("configs/prototype.yaml", point="rated", duration=0.5)  # doctest: +SKIP
+    >>> result = hydrocreep.assess(hydrocreep.Transformer(...), hydrocreep.Fluid(...),  # doctest: +SKIP
+    ...                            hydrocreep.OperatingConditions(...))
 
 Importing the package is cheap: the spec layer (pydantic, pint, YAML) loads on first use.
 """
@@ -33,7 +36,12 @@ __all__ = [
     "log_creep_threshold",
     "load_spec",
     "SpecError",
+    "judge",
     "judge_paths",
+    "run_sweep",
+    "nameplate_rating",
+    "run_simulation",
+    "HydrocreepError",
 ]
 
 _LAZY = {
@@ -47,14 +55,23 @@ _LAZY = {
     "log_creep_threshold": "hydrocreep.creep",
     "load_spec": "hydrocreep.spec.loader",
     "SpecError": "hydrocreep.spec.problems",
-    "judge_paths": "hydrocreep.judge",
+    "judge": "hydrocreep.judging",
+    "judge_paths": "hydrocreep.judging",
+    "run_sweep": "hydrocreep.sweep",
+    "nameplate_rating": "hydrocreep.rating",
+    "run_simulation": "hydrocreep.simulation",
+    "HydrocreepError": "hydrocreep.errors",
 }
 
 if TYPE_CHECKING:
     from hydrocreep.assessment import CreepAssessment, Verdict, assess
     from hydrocreep.creep import creep_threshold, log_creep_threshold
     from hydrocreep.design import Fluid, OperatingConditions, Transformer
-    from hydrocreep.judge import judge_paths
+    from hydrocreep.errors import HydrocreepError
+    from hydrocreep.judging import judge, judge_paths
+    from hydrocreep.rating import nameplate_rating
+    from hydrocreep.simulation import run_simulation
+    from hydrocreep.sweep import run_sweep
     from hydrocreep.spec.loader import load_spec
     from hydrocreep.spec.problems import SpecError
 

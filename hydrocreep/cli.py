@@ -289,7 +289,7 @@ def judge(
     Exit code 0 when every point is stable with enough margin, 1 when a point fails the gate,
     2 when an input could not be read or validated.
     """
-    from hydrocreep.judge import judge_paths
+    from hydrocreep.judging import judge_paths
     from hydrocreep.outputs import STDOUT, append_atomically, check_output, write_atomically
     from hydrocreep.report.text import render_problems, render_text
 
@@ -399,7 +399,8 @@ def nameplate(
     delta_range = _range_option(swash_angle, "swash_angle", "--swash-angle") if swash_angle else None
     ranges = rating_ranges(loaded.spec, P_range, delta_range)
     rating = nameplate_rating(loaded.spec.transformer_design(), loaded.spec.fluid_properties(),
-                              ranges.supply_pressure, ranges.swash_angle, rows)
+                              supply_pressure_range=ranges.supply_pressure, swash_angle_range=ranges.swash_angle,
+                              rows=rows)
     today = datetime.date.today()
     if output_format == "json":
         _emit(render_rating_json(rating, loaded.spec.name, today), output)
@@ -488,7 +489,7 @@ def critical_line(
     _check_plot(plot)
     design = None
     if spec is not None:
-        from hydrocreep.judge import judge_loaded
+        from hydrocreep.judging import judge_loaded
 
         loaded = _load(spec)
         _check_outputs(loaded.files, plot=plot, output=output)

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -165,19 +165,34 @@ def _maximise(
 
 
 def nameplate_rating(
-    transformer: Transformer, fluid: Fluid,
-    supply_pressure_range: tuple[float, float], swash_angle_range: tuple[float, float],
+    design: Any, fluid: Fluid | None = None, *,
+    supply_pressure_range: tuple[float, float] | None = None, swash_angle_range: tuple[float, float] | None = None,
     rows: int = 15,
 ) -> Rating:
     """Worst lowest stable speed and flow over the ranges, and a row per swash angle.
 
     Parameters
     ----------
-    transformer, fluid : the design, SI
-    supply_pressure_range : ``(min, max)`` of P_A, [Pa] (equal for a single pressure)
-    swash_angle_range : ``(min, max)`` of delta, [rad]
+    design, fluid : a :class:`Transformer` and its :class:`Fluid` (SI), or a spec (anything
+        :func:`hydrocreep.designs.as_design_spec` takes, ``fluid`` then None)
+    supply_pressure_range : ``(min, max)`` of P_A, [Pa] (equal for a single pressure); default
+        for a spec: its ``rating:``, else the span of its points
+    swash_angle_range : ``(min, max)`` of delta, [rad]; default as for the pressure
     rows : number of evenly spaced swash angles in the per-angle table
     """
+    if isinstance(design, Transformer):
+        if fluid is None or supply_pressure_range is None or swash_angle_range is None:
+            from hydrocreep.errors import InputError
+
+            raise InputError("a Transformer needs its Fluid and both ranges")
+        transformer = design
+    else:
+        from hydrocreep.designs import as_design_spec
+
+        spec = as_design_spec(design)
+        ranges = rating_ranges(spec, supply_pressure_range, swash_angle_range)
+        transformer, fluid = spec.transformer_design(), spec.fluid_properties()
+        supply_pressure_range, swash_angle_range = ranges.supply_pressure, ranges.swash_angle
 
     P_min, P_max = supply_pressure_range
 

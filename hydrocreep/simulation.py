@@ -18,13 +18,14 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from hydrocreep import dynamics
 from hydrocreep.assessment import assess
-from hydrocreep.design import OperatingConditions
+from hydrocreep.design import Fluid, OperatingConditions
 from hydrocreep.errors import InputError, LimitError
 from hydrocreep.hybrid import Friction, Load, PistonLayout, simulate_numerically
 from hydrocreep.spec.models import DesignSpec
@@ -148,10 +149,19 @@ def needs_numerical_engine(spec: DesignSpec, model: str) -> bool:
 
 
 def run_simulation(
-    spec: DesignSpec, point: str | None = None, model: str = "stick-slip", cavitation: str = "clamp",
+    spec: Any, fluid: Fluid | None = None, conditions: OperatingConditions | None = None, *,
+    point: str | None = None, model: str = "stick-slip", cavitation: str = "clamp",
     duration: float | None = None, samples: int | None = None, progress: object | None = None,
 ) -> SimulationRun:
-    """Simulate the operating point ``point`` (default: the first) of a spec."""
+    """Simulate the operating point ``point`` (default: the first) of a design.
+
+    ``spec`` is anything :func:`hydrocreep.designs.as_design_spec` takes: a spec path, a spec,
+    or a :class:`Transformer` with its ``fluid`` and ``conditions`` (SI). ``duration`` [s]
+    defaults to the spec's; ``progress`` may be a callable taking the fraction done.
+    """
+    from hydrocreep.designs import as_design_spec
+
+    spec = as_design_spec(spec, fluid, conditions)
     if model not in MODELS:
         raise InputError(f"model is one of {', '.join(MODELS)}")
     names = [p.name for p in spec.operating_points]

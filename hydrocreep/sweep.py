@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -210,8 +210,18 @@ def _bisect_boundaries(inputs: tuple[Transformer, Fluid, OperatingConditions], f
     ]
 
 
-def run_sweep(spec: DesignSpec, axes: Sequence[SweepAxis], point: str | None = None) -> Sweep:
-    """Assess the spec's operating point ``point`` (default: the first) over the axes' grid."""
+def run_sweep(spec: Any, axes: Sequence[SweepAxis] | Mapping[str, Any], *, point: str | None = None) -> Sweep:
+    """Assess the spec's operating point ``point`` (default: the first) over the axes' grid.
+
+    ``spec`` is anything :func:`hydrocreep.designs.as_design_spec` takes; ``axes`` one or two
+    :class:`SweepAxis`, or a mapping of dotted field paths to a range text (``"10..50 L/min"``)
+    or values in SI.
+    """
+    from hydrocreep.designs import as_design_spec
+
+    spec = as_design_spec(spec)
+    if isinstance(axes, Mapping):
+        axes = [_axis(path, values) for path, values in axes.items()]
     names = [p.name for p in spec.operating_points]
     if point is None:
         index = 0
@@ -236,6 +246,17 @@ def run_sweep(spec: DesignSpec, axes: Sequence[SweepAxis], point: str | None = N
     assessment = _assess_checked(_with_values(inputs, settings))
     boundaries = _bisect_boundaries(inputs, axes[0], assessment.verdict_code, axes[1] if len(axes) == 2 else None)
     return Sweep(spec, names[index], tuple(axes), assessment, tuple(boundaries))
+
+
+def _axis(path: str, values: Any) -> SweepAxis:
+    """An axis from a range text, or from SI values (checked against the field's bounds)."""
+    if isinstance(values, str):
+        return axis_from_text(path, range_text=values)
+    parameter = parameter_named(path)
+    array = np.atleast_1d(np.asarray(values, dtype=float))
+    if array.ndim != 1 or array.size == 0 or not np.all(np.isfinite(array)):
+        raise SweepError(f"{path}: expected finite values")
+    return SweepAxis(parameter, array)
 
 
 def _field_adapter(path: str) -> Any:

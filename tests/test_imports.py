@@ -26,6 +26,6 @@ def test_core_needs_only_numpy() -> None:
 
 
 def test_spec_loading_does_not_need_the_cli_or_scipy_integrators() -> None:
-    loaded = modules_after("import hydrocreep.judge as j; j.judge_paths(['configs/prototype.yaml'])")
+    loaded = modules_after("import hydrocreep.judging as j; j.judge_paths(['configs/prototype.yaml'])")
     assert not {"typer", "rich", "scipy.integrate", "scipy.optimize"} & loaded
     assert "pint" not in loaded  # the prototype uses only units of the common-unit table

@@ -34,7 +34,7 @@ def brute_force(transformer, name: str, n: int = 801) -> float:
 @pytest.mark.parametrize("design", DESIGNS)
 def test_worst_case_agrees_with_a_dense_brute_force_grid(design: str) -> None:
     transformer = DESIGNS[design]
-    rating = nameplate_rating(transformer, prototype_fluid(), P_RANGE, DELTA_RANGE)
+    rating = nameplate_rating(transformer, prototype_fluid(), supply_pressure_range=P_RANGE, swash_angle_range=DELTA_RANGE)
     for name, value, (delta, P) in [("lowest_stable_speed", rating.lowest_stable_speed, rating.speed_at),
                                     ("lowest_stable_flow", rating.lowest_stable_flow, rating.flow_at)]:
         dense = brute_force(transformer, name)
@@ -50,7 +50,7 @@ def test_worst_case_agrees_with_a_dense_brute_force_grid(design: str) -> None:
 
 def test_rated_flow_lies_exactly_on_the_critical_line() -> None:
     transformer = DESIGNS["eq-4-coulomb"]
-    rating = nameplate_rating(transformer, prototype_fluid(), P_RANGE, DELTA_RANGE)
+    rating = nameplate_rating(transformer, prototype_fluid(), supply_pressure_range=P_RANGE, swash_angle_range=DELTA_RANGE)
     delta, P = rating.flow_at
     Q = rating.lowest_stable_flow
     at = assess(transformer, prototype_fluid(), OperatingConditions(delta, P, Q))
@@ -61,7 +61,8 @@ def test_rated_flow_lies_exactly_on_the_critical_line() -> None:
 
 def test_rows_report_where_the_rotor_breaks_away() -> None:
     transformer = DESIGNS["given-coulomb"]
-    rating = nameplate_rating(transformer, prototype_fluid(), P_RANGE, DELTA_RANGE, rows=8)
+    rating = nameplate_rating(transformer, prototype_fluid(), supply_pressure_range=P_RANGE, swash_angle_range=DELTA_RANGE,
+                              rows=8)
     assert len(rating.rows) == 8
     for row in rating.rows:
         threshold = float(breakaway_supply_pressure(transformer, row.swash_angle))

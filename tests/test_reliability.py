@@ -46,12 +46,12 @@ def test_every_user_error_is_a_hydrocreep_error() -> None:
 
 
 def test_an_internal_fault_exits_2_with_one_line(monkeypatch: pytest.MonkeyPatch) -> None:
-    import hydrocreep.judge
+    import hydrocreep.judging
 
     def broken(*args: object, **kwargs: object) -> None:
         raise KeyError("a fault of our own")
 
-    monkeypatch.setattr(hydrocreep.judge, "judge_paths", broken)
+    monkeypatch.setattr(hydrocreep.judging, "judge_paths", broken)
     result = runner.invoke(app, ["judge", str(CONFIGS / "prototype.yaml")])
     assert result.exit_code == 2
     assert result.stderr.startswith("internal error: KeyError")
@@ -275,18 +275,18 @@ def test_a_folder_judges_upper_case_suffixes_and_says_what_it_skipped(tmp_path: 
 
 
 def test_one_crashing_file_does_not_stop_a_folder(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    import hydrocreep.judge
+    import hydrocreep.judging
 
     spec_file(tmp_path, "a.yaml", (CONFIGS / "flywheel-overdamped.yaml").read_text())
     spec_file(tmp_path, "b.yaml")
-    real = hydrocreep.judge.load_spec
+    real = hydrocreep.judging.load_spec
 
     def flaky(path: object, *args: object) -> object:
         if str(path).endswith("b.yaml"):
             raise RecursionError("deep")
         return real(path, *args)  # type: ignore[arg-type]
 
-    monkeypatch.setattr(hydrocreep.judge, "load_spec", flaky)
+    monkeypatch.setattr(hydrocreep.judging, "load_spec", flaky)
     result = runner.invoke(app, ["judge", str(tmp_path)])
     assert result.exit_code == 2
     assert "Flywheel, overdamped variant" in result.stdout
@@ -321,7 +321,7 @@ def test_fuzzed_configs_through_every_reporter_raise_only_documented_errors(tmp_
     in CI) through parse -> judge -> every reporter. Any exception but a HydrocreepError fails."""
     from rich.console import Console
 
-    from hydrocreep.judge import judge_paths
+    from hydrocreep.judging import judge_paths
     from hydrocreep.report.github import markdown_summary, render_github
     from hydrocreep.report.gitlab import render_gitlab
     from hydrocreep.report.json_report import render_json

@@ -84,7 +84,7 @@ def test_creep_period_and_stick_time_follow_from_the_stick_phase() -> None:
     P_inf = -TWO_PI * s.viscosity * s.load_flow / (s.leakage_coefficient * s.b)
     t_stick = tau * math.log((P_stop - P_inf) / (s.start_pressure - P_inf))
     spec = load_spec(CONFIGS / "prototype.yaml").spec
-    summary = run_simulation(spec, "low-flow", "stick-slip", "ignore", duration=0.7).summary
+    summary = run_simulation(spec, point="low-flow", model="stick-slip", cavitation="ignore", duration=0.7).summary
     assert summary.verdict == "creeps" and summary.stops == 10
     # rel 1e-9: the engine locates switching instants to ~1e-13 s, brentq here to 1e-15 s
     assert summary.creep_period == pytest.approx(t_slide + t_stick, rel=1e-9)
@@ -176,7 +176,7 @@ def test_step_metrics_agree_with_scipy_signal() -> None:
     spec = spec.model_copy(update={"transformer": spec.transformer.model_copy(update={
         "loss_coefficients": spec.transformer.loss_coefficients.model_copy(update={"leakage": 1e-7})})})
     s = SlideSystem.from_design(spec.transformer_design(), spec.fluid_properties(), low_flow_point())
-    summary = run_simulation(spec, "rated", "linear", duration=3.0).summary
+    summary = run_simulation(spec, point="rated", model="linear", duration=3.0).summary
     assert 0.1 < s.damping_ratio < 0.9
     rated = SlideSystem.from_design(spec.transformer_design(), spec.fluid_properties(),
                                     low_flow_point(load_flow=40 / 60000))

@@ -25,7 +25,7 @@ SPEC = load_spec(CONFIGS / "prototype.yaml").spec
 
 
 def sweep(path: str, text: str, points: int = 41, log: bool = False, point: str | None = None):
-    return run_sweep(SPEC, [axis_from_text(path, text, points=points, log=log)], point)
+    return run_sweep(SPEC, [axis_from_text(path, text, points=points, log=log)], point=point)
 
 
 @pytest.mark.parametrize("path, text, log, trend", [
@@ -95,7 +95,8 @@ def test_two_dimensional_boundary_agrees_with_the_nameplate() -> None:
     boundaries = {b.value2: b.value for b in result.boundaries()}
     assert len(boundaries) == 4
     for P, flow in boundaries.items():
-        rating = nameplate_rating(SPEC.transformer_design(), SPEC.fluid_properties(), (P, P), (30 * DEG, 30 * DEG), rows=2)
+        rating = nameplate_rating(SPEC.transformer_design(), SPEC.fluid_properties(), supply_pressure_range=(P, P),
+                                  swash_angle_range=(30 * DEG, 30 * DEG), rows=2)
         assert flow == pytest.approx(rating.lowest_stable_flow, rel=1e-9)
 
 

@@ -7,7 +7,7 @@ from typing import Any
 
 import numpy as np
 
-from hydrocreep.judge import DesignJudgement
+from hydrocreep.judging import DesignJudgement
 from hydrocreep.report.display import json_number, significant
 from hydrocreep.report.safe_text import printable
 

@@ -11,7 +11,7 @@ import os
 from dataclasses import dataclass
 
 from hydrocreep.assessment import Verdict
-from hydrocreep.judge import DesignJudgement, JudgeReport
+from hydrocreep.judging import DesignJudgement, JudgeReport
 
 __all__ = ["Rule", "RULES", "Finding", "findings", "point_message", "failure_message"]
 

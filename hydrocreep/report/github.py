@@ -7,7 +7,7 @@ set, a Markdown table of all points is appended to the job summary.
 
 from __future__ import annotations
 
-from hydrocreep.judge import JudgeReport
+from hydrocreep.judging import JudgeReport
 from hydrocreep.report.display import degrees, litres_per_minute, megapascal, rpm, significant
 from hydrocreep.report.findings import findings
 from hydrocreep.report.safe_text import markdown_code, markdown_text, printable

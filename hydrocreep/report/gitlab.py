@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import json
 
-from hydrocreep.judge import JudgeReport
+from hydrocreep.judging import JudgeReport
 from hydrocreep.report.findings import findings
 
 __all__ = ["render_gitlab"]

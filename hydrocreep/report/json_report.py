@@ -10,7 +10,7 @@ import json
 from typing import Any
 
 from hydrocreep import __version__
-from hydrocreep.judge import JudgeReport
+from hydrocreep.judging import JudgeReport
 from hydrocreep.report.display import json_number
 from hydrocreep.report.findings import cavitation_note
 

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import xml.etree.ElementTree as ET
 
-from hydrocreep.judge import DesignJudgement, JudgeReport
+from hydrocreep.judging import DesignJudgement, JudgeReport
 from hydrocreep.report.findings import RULES, failure_message, relative_path
 from hydrocreep.report.safe_text import printable
 

@@ -11,7 +11,7 @@ import json
 from typing import Any
 
 from hydrocreep import __version__
-from hydrocreep.judge import JudgeReport
+from hydrocreep.judging import JudgeReport
 from hydrocreep.report.findings import RULES, findings
 
 __all__ = ["SARIF_SCHEMA", "file_uri_reference", "render_sarif"]

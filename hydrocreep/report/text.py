@@ -12,7 +12,7 @@ from rich.table import Table
 from rich.text import Text
 
 from hydrocreep.assessment import Verdict
-from hydrocreep.judge import DesignJudgement, JudgeReport
+from hydrocreep.judging import DesignJudgement, JudgeReport
 from hydrocreep.report.display import degrees, litres_per_minute, megapascal, rpm, significant
 from hydrocreep.report.findings import cavitation_note
 from hydrocreep.report.safe_text import printable

@@ -90,7 +90,7 @@ def parse_spec(text: str, file: str = "<spec>", extends_root: str | os.PathLike[
     try:
         spec = DesignSpec.model_validate(data)
     except ValidationError as error:
-        raise SpecError(_capped(_problems_from_validation(error, file, source))) from None
+        raise SpecError(_capped(validation_problems(error, file, source))) from None
     problems = [_problem(file, source, path, message) for path, message in cross_check(spec)]
     if problems:
         raise SpecError(problems)
@@ -236,7 +236,8 @@ def cross_check(spec: DesignSpec) -> list[tuple[tuple[str | int, ...], str]]:
     return found
 
 
-def _problems_from_validation(error: ValidationError, file: str, source: SourceMap) -> list[SpecProblem]:
+def validation_problems(error: ValidationError, file: str, source: SourceMap) -> list[SpecProblem]:
+    """pydantic's errors as located spec problems, one per mistake."""
     items = [(tuple(item["loc"]), item) for item in error.errors(include_url=False)]
     # A misspelt key shows up twice: as unknown, and its right spelling as missing. Say it once.
     suggested = {

@@ -10,6 +10,7 @@ import fnmatch
 import os
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field, fields
+from typing import Any
 
 import numpy as np
 
@@ -21,7 +22,7 @@ from hydrocreep.spec.yaml_source import SPEC_SUFFIXES, is_spec_name
 
 __all__ = [
     "SPEC_SUFFIXES", "MAX_STEADY_SPEED", "DesignJudgement", "JudgeReport", "find_spec_files", "judge_specs",
-    "judge_paths", "judge_loaded", "point_problems",
+    "judge", "judge_paths", "judge_loaded", "point_problems",
 ]
 
 
@@ -187,6 +188,21 @@ def find_spec_files(
                 seen.add(key)
                 files.append(candidate)
     return files, problems
+
+
+def judge(spec: Any, *, min_margin: float | None = None) -> DesignJudgement:
+    """Judge one design: a spec path, a loaded or validated spec, a mapping as a spec file
+    holds it (:mod:`hydrocreep.designs`). Raises :class:`SpecError` for a spec that is not
+    valid or a point without a trustworthy verdict.
+
+    >>> import hydrocreep
+    >>> result = hydrocreep.judge("configs/prototype.yaml")          # doctest: +SKIP
+    >>> result.all_passed, [v.value for v in result.assessment.verdicts()]  # doctest: +SKIP
+    (False, ['creeps', 'stable'])
+    """
+    from hydrocreep.designs import as_loaded_spec
+
+    return judge_loaded(as_loaded_spec(spec), min_margin)
 
 
 def judge_loaded(loaded: LoadedSpec, min_margin: float | None = None) -> DesignJudgement:
