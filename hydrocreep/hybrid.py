@@ -138,11 +138,18 @@ def simulate_numerically(
 
     # The progress advances with the simulated time: the right-hand side sees every time the
     # integrator reaches, so it reports each 1/200 of the duration as it is passed.
+    # Trial times of a step can run ahead of the accepted ones: what is reported only grows.
     next_report = [duration / 200.0]
+    reported = [0.0]
+
+    def report(t: float) -> None:
+        if progress is not None and t > reported[0]:
+            reported[0] = t
+            progress(min(t / duration, 1.0))  # type: ignore[operator]
 
     def tick(t: float) -> None:
-        if progress is not None and t >= next_report[0]:
-            progress(min(t / duration, 1.0))  # type: ignore[operator]
+        if t >= next_report[0]:
+            report(t)
             next_report[0] = t + duration / 200.0
 
     def slide(t: float, y: FloatArray) -> list[float]:
@@ -235,8 +242,7 @@ def simulate_numerically(
             t, phi, omega = solution.t[-1], solution.y[0][-1], solution.y[1][-1]
             if solution.status == 1:
                 mode, P_B = SLIDE, 0.0
-        if progress is not None:
-            progress(min(t / duration, 1.0))  # type: ignore[operator]
+        report(t)
         if solution.status == -1:
             raise ModelDomainError(f"the numerical integration failed at t = {t:.6g} s: {solution.message}")
     return HybridResult(np.concatenate(times), np.concatenate(speeds), np.concatenate(pressures),
