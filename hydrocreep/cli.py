@@ -25,6 +25,7 @@ os.environ.setdefault("PYDANTIC_DISABLE_PLUGINS", "__all__")
 import typer  # noqa: E402
 
 from hydrocreep import __version__  # noqa: E402
+from hydrocreep.simulation_options import CAVITATION_MODES, MODELS  # noqa: E402
 
 if TYPE_CHECKING:
     from rich.console import Console
@@ -64,7 +65,6 @@ RATING_FORMATS = ("text", "json", "markdown")
 TABLE_FORMATS = ("text", "json", "csv")
 SUMMARY_FORMATS = ("text", "json")
 COLOR_MODES = ("auto", "always", "never")
-CAVITATION_MODES = ("clamp", "ignore")
 
 
 def _command(*args: Any, **kwargs: Any) -> Callable[[Callable[..., None]], Callable[..., None]]:
@@ -520,13 +520,12 @@ def simulate(
                                     "the spec's).")
     ] = None,
     model: Annotated[
-        str, typer.Option(metavar="[stick-slip|linear|piston]",
-                          callback=_choice("--model", ("stick-slip", "linear", "piston")),
+        str, typer.Option(metavar="[" + "|".join(MODELS) + "]", callback=_choice("--model", MODELS),
                           help="stick-slip (hybrid, static friction), linear (the closed form) or piston "
                                "(discrete pistons).")
     ] = "stick-slip",
     cavitation: Annotated[
-        str, typer.Option(metavar="[clamp|ignore]", callback=_choice("--cavitation", CAVITATION_MODES),
+        str, typer.Option(metavar="[" + "|".join(CAVITATION_MODES) + "]", callback=_choice("--cavitation", CAVITATION_MODES),
                           help="clamp: P_B cannot fall below 0; ignore: the paper's linear model as written.")
     ] = "clamp",
     output_format: Annotated[str, _format_option(SUMMARY_FORMATS, "text or json (SI).")] = "text",
@@ -546,10 +545,9 @@ def simulate(
     ] = None,
 ) -> None:
     """Time response after breakaway: the start-up curve, and creep as it happens."""
-    from hydrocreep.simulation import MODELS, needs_numerical_engine, run_simulation
+    from hydrocreep.simulation import needs_numerical_engine, run_simulation
     from hydrocreep.spec.units import DIMENSIONS, parse_quantity
 
-    assert model in MODELS
     _check_plot(plot)
     loaded = _load(spec)
     _check_outputs(loaded.files, csv=csv_file, plot=plot, output=output)

@@ -27,14 +27,13 @@ from hydrocreep import dynamics
 from hydrocreep.assessment import assess
 from hydrocreep.design import Fluid, OperatingConditions
 from hydrocreep.errors import InputError, LimitError
-from hydrocreep.hybrid import Friction, Load, PistonLayout, simulate_numerically
+from hydrocreep.simulation_options import CAVITATION_MODES, MODELS
 from hydrocreep.spec.models import DesignSpec
 from hydrocreep.stick_slip import CLAMP, SLIDE, STICK, ResponseSignal, SimulationNote, SlideSystem, simulate_stick_slip
 
-__all__ = ["MODELS", "SimulationNote", "SimulationSummary", "SimulationRun", "run_simulation", "step_metrics", "needs_numerical_engine"]
+__all__ = ["MODELS", "CAVITATION_MODES", "SimulationNote", "SimulationSummary", "SimulationRun", "run_simulation", "step_metrics", "needs_numerical_engine"]
 
 FloatArray = NDArray[np.float64]
-MODELS = ("stick-slip", "linear", "piston")
 TWO_PI = 2.0 * math.pi
 
 # Samples per damped period in the trace (and for the metrics of numerical runs).
@@ -196,8 +195,6 @@ def run_simulation(
         return SimulationRun(chosen.name, summary, times, zeros, np.full_like(times, system.start_pressure),
                              np.full(times.shape, STICK, dtype=object))
 
-    friction = Friction(options.friction.model, options.friction.stribeck_speed or 1.0, options.friction.exponent)
-    load = Load(options.load.model, options.load.throttle_coefficient if options.load.model == "throttle" else 0.0)
     numerical = needs_numerical_engine(spec, model)
     clamped = 0.0
     exact_metrics = None
@@ -225,6 +222,11 @@ def run_simulation(
         if not stop_times and not any(p.kind == CLAMP for p in simulation.phases):
             exact_metrics = _exact_linear_metrics(system, duration)
     else:
+        # the numerical engine (and scipy.integrate) only where it is needed: +0.5 s at start-up
+        from hydrocreep.hybrid import Friction, Load, PistonLayout, simulate_numerically
+
+        friction = Friction(options.friction.model, options.friction.stribeck_speed or 1.0, options.friction.exponent)
+        load = Load(options.load.model, options.load.throttle_coefficient if options.load.model == "throttle" else 0.0)
         layout = None
         if model == "piston":
             t = spec.transformer
@@ -239,7 +241,7 @@ def run_simulation(
         stop_times, restart_times, clamped = result.stop_times, result.restart_times, result.clamped_time
 
     stops = len([t for t in stop_times if t <= duration])
-    steady = w0 if load.model == "flow" or model == "linear" else float(np.mean(speed[-max(count // 20, 1):]))
+    steady = w0 if options.load.model == "flow" or model == "linear" else float(np.mean(speed[-max(count // 20, 1):]))
     if exact_metrics is not None:
         peak, overshoot, peak_time, settling = exact_metrics
         if not (settling <= duration):

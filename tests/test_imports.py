@@ -29,3 +29,11 @@ def test_spec_loading_does_not_need_the_cli_or_scipy_integrators() -> None:
     loaded = modules_after("import hydrocreep.judging as j; j.judge_paths(['configs/prototype.yaml'])")
     assert not {"typer", "rich", "scipy.integrate", "scipy.optimize"} & loaded
     assert "pint" not in loaded  # the prototype uses only units of the common-unit table
+
+
+def test_the_exact_engine_needs_neither_the_integrators_nor_pint() -> None:
+    loaded = modules_after(
+        "from hydrocreep.spec.loader import load_spec; from hydrocreep.simulation import run_simulation; "
+        "from hydrocreep.spec.units import parse_quantity, DIMENSIONS; "
+        "run_simulation(load_spec('configs/prototype.yaml').spec, duration=parse_quantity('1 s', DIMENSIONS['time']))")
+    assert "scipy.integrate" not in loaded and "pint" not in loaded

@@ -13,6 +13,11 @@ from __future__ import annotations
 __all__ = ["COMMON_UNITS"]
 
 COMMON_UNITS: dict[str, tuple[str, str]] = {
+    "s": ("time", "1"),
+    "ms": ("time", "1/1000"),
+    "min": ("time", "60"),
+    "rad/s": ("angular speed", "1"),
+    "rpm": ("angular speed", "31415926535897932384626433832795028841971693993751/300000000000000000000000000000000000000000000000000"),
     "m": ("length", "1"),
     "mm": ("length", "1/1000"),
     "cm": ("length", "1/100"),
