@@ -1,4 +1,5 @@
-"""``judge --format text``: a rich table per design, a summary line, problems last on stderr."""
+"""``judge --format text``: a table per design (drawn by :mod:`hydrocreep.report.table`), a
+summary line, problems last on stderr."""
 
 from __future__ import annotations
 
@@ -7,8 +8,6 @@ from collections.abc import Callable
 from typing import Any
 
 from rich.console import Console
-from rich.measure import Measurement
-from rich.table import Table
 from rich.text import Text
 
 from hydrocreep.assessment import Verdict
@@ -16,8 +15,9 @@ from hydrocreep.judging import DesignJudgement, JudgeReport
 from hydrocreep.report.display import degrees, litres_per_minute, megapascal, rpm, significant
 from hydrocreep.report.findings import cavitation_note
 from hydrocreep.report.safe_text import printable
+from hydrocreep.report.table import Cell, Styler, box_table, table_width
 
-__all__ = ["VERDICT_STYLE", "COLUMNS", "design_table", "design_tables", "render_text", "render_problems", "summary_line"]
+__all__ = ["VERDICT_STYLE", "COLUMNS", "design_tables", "render_text", "render_problems", "summary_line"]
 
 VERDICT_STYLE: dict[Verdict, str] = {
     Verdict.STABLE: "green",
@@ -28,21 +28,21 @@ VERDICT_STYLE: dict[Verdict, str] = {
 }
 
 
-# The columns of a design's table: (header, left-aligned, cell of a point).
-_Column = tuple[str, bool, Callable[[DesignJudgement, int], "str | Text"]]
+# The columns of a design's table: (header, justified right, cell of a point).
+_Column = tuple[str, bool, Callable[[DesignJudgement, int], "str | Cell"]]
 
 
-def _point_name(design: DesignJudgement, index: int) -> Text:
-    return Text(printable(design.loaded.spec.operating_points[index].name))
+def _point_name(design: DesignJudgement, index: int) -> str:
+    return printable(design.loaded.spec.operating_points[index].name)
 
 
-def _verdict(design: DesignJudgement, index: int) -> Text:
+def _verdict(design: DesignJudgement, index: int) -> Cell:
     verdict = design.assessment.verdict(index)
-    return Text(verdict.value, style=VERDICT_STYLE[verdict])
+    return Cell(verdict.value, VERDICT_STYLE[verdict])
 
 
-def _gate(design: DesignJudgement, index: int) -> Text:
-    return Text("pass", style="green") if design.passed[index] else Text("FAIL", style="bold red")
+def _gate(design: DesignJudgement, index: int) -> Cell:
+    return Cell("pass", "green") if design.passed[index] else Cell("FAIL", "bold red")
 
 
 def _quantity(name: str, convert: Callable[[float], float] = float, digits: int = 4) -> Callable[[DesignJudgement, int], str]:
@@ -54,19 +54,19 @@ def _input(name: str, convert: Callable[[float], float]) -> Callable[[DesignJudg
 
 
 COLUMNS: dict[str, _Column] = {
-    "point": ("point", True, _point_name),
-    "delta": ("δ\n[deg]", False, _input("swash_angle", degrees)),
-    "P_A": ("P_A\n[MPa]", False, _input("supply_pressure", megapascal)),
-    "Q_B": ("Q_B\n[L/min]", False, _input("load_flow", litres_per_minute)),
-    "zeta": ("ζ", False, _quantity("damping_ratio")),
-    "omega_0": ("ω₀\n[rpm]", False, _quantity("steady_speed", rpm)),
-    "Z": ("Z", False, _quantity("creep_index")),
-    "Z0": ("Z₀", False, _quantity("creep_threshold")),
-    "margin": ("margin\nZ/Z₀", False, _quantity("margin", digits=3)),
-    "verdict": ("verdict", True, _verdict),
-    "omega_L": ("ω_L\n[rpm]", False, _quantity("lowest_stable_speed", rpm)),
-    "Q_BL": ("Q_BL\n[L/min]", False, lambda design, index: _flow_text(float(design.assessment.lowest_stable_flow[index]))),
-    "gate": ("gate", True, _gate),
+    "point": ("point", False, _point_name),
+    "delta": ("δ\n[deg]", True, _input("swash_angle", degrees)),
+    "P_A": ("P_A\n[MPa]", True, _input("supply_pressure", megapascal)),
+    "Q_B": ("Q_B\n[L/min]", True, _input("load_flow", litres_per_minute)),
+    "zeta": ("ζ", True, _quantity("damping_ratio")),
+    "omega_0": ("ω₀\n[rpm]", True, _quantity("steady_speed", rpm)),
+    "Z": ("Z", True, _quantity("creep_index")),
+    "Z0": ("Z₀", True, _quantity("creep_threshold")),
+    "margin": ("margin\nZ/Z₀", True, _quantity("margin", digits=3)),
+    "verdict": ("verdict", False, _verdict),
+    "omega_L": ("ω_L\n[rpm]", True, _quantity("lowest_stable_speed", rpm)),
+    "Q_BL": ("Q_BL\n[L/min]", True, lambda design, index: _flow_text(float(design.assessment.lowest_stable_flow[index]))),
+    "gate": ("gate", False, _gate),
 }
 
 #: Layouts from the widest to the narrowest: one table; two tables side by side in content
@@ -77,6 +77,7 @@ _LAYOUTS: tuple[tuple[tuple[str, ...], ...], ...] = (
     (("point", "delta", "P_A", "Q_B", "omega_0", "verdict", "gate"),
      ("point", "zeta", "Z", "Z0", "margin", "omega_L", "Q_BL")),
 )
+_BLOCK_ROWS = ("delta", "P_A", "Q_B", "zeta", "omega_0", "Z", "Z0", "margin", "omega_L", "Q_BL")
 
 
 def _flow_text(flow: float) -> str:
@@ -90,54 +91,33 @@ def _rows(design: DesignJudgement, only_failures: bool) -> list[int]:
     return [index for index in range(len(design.passed)) if not (only_failures and design.passed[index])]
 
 
-def _table(design: DesignJudgement, keys: tuple[str, ...], rows: list[int], title: bool, caption: bool) -> Table:
+def _title(design: DesignJudgement) -> list[Cell]:
     loaded = design.loaded
-    table = Table(
-        title=Text.assemble(printable(loaded.spec.name), ("  " + printable(loaded.path), "dim")) if title else None,
-        title_justify="left",
-        caption=f"gate: stable with margin >= {design.min_margin:g}" if caption else None,
-        caption_justify="left",
-    )
-    for key in keys:
-        header, left, _ = COLUMNS[key]
-        table.add_column(Text(header), justify="left" if left else "right", no_wrap=key != "point")
-    for index in rows:
-        table.add_row(*(COLUMNS[key][2](design, index) for key in keys))
-    return table
+    return [Cell(printable(loaded.spec.name)), Cell("  " + printable(loaded.path), "dim")]
 
 
-def _blocks(design: DesignJudgement, rows: list[int]) -> list[Any]:
-    """One small table per point: quantity and value, for the narrowest consoles."""
-    loaded = design.loaded
-    out: list[Any] = [Text.assemble(printable(loaded.spec.name), ("  " + printable(loaded.path), "dim"))]
-    for index in rows:
-        block = Table(show_header=False, title=Text.assemble(_point_name(design, index), ": ", _verdict(design, index),
-                                                             ", ", _gate(design, index)), title_justify="left")
-        block.add_column(no_wrap=True)
-        block.add_column(justify="right", no_wrap=True)
-        for key in ("delta", "P_A", "Q_B", "zeta", "omega_0", "Z", "Z0", "margin", "omega_L", "Q_BL"):
-            header, _, cell = COLUMNS[key]
-            block.add_row(header.replace("\n", " "), cell(design, index))
-        out.append(block)
-    out.append(Text(f"gate: stable with margin >= {design.min_margin:g}", style="dim"))
-    return out
-
-
-def design_tables(design: DesignJudgement, console: Console, only_failures: bool = False) -> list[Any]:
-    """The renderables of one design's points (or of those failing the gate), in the widest
-    layout that fits ``console`` without cutting a number or a verdict."""
+def design_tables(design: DesignJudgement, width: int, style: Styler, only_failures: bool = False) -> str:
+    """One design's points (or those failing the gate) as text, in the widest layout that fits
+    ``width`` columns without cutting a number or a verdict."""
     rows = _rows(design, only_failures)
-    wide = console.options.update_width(1 << 20)
+    cells = {key: [COLUMNS[key][2](design, index) for index in rows] for key in COLUMNS}
+    caption = f"gate: stable with margin >= {design.min_margin:g}"
     for layout in _LAYOUTS:
-        tables = [_table(design, keys, rows, title=k == 0, caption=k == len(layout) - 1) for k, keys in enumerate(layout)]
-        if all(Measurement.get(console, wide, table).maximum <= console.width for table in tables):
-            return tables
-    return _blocks(design, rows)
-
-
-def design_table(design: DesignJudgement, only_failures: bool = False) -> Table:
-    """The one-table layout of a design's points (or of those failing the gate)."""
-    return _table(design, _LAYOUTS[0][0], _rows(design, only_failures), title=True, caption=True)
+        tables = [([COLUMNS[key][0] for key in keys], [list(row) for row in zip(*(cells[key] for key in keys))],
+                   [COLUMNS[key][1] for key in keys]) for keys in layout]
+        if all(table_width(headers, body) <= width for headers, body, _ in tables):
+            return "".join(
+                box_table(headers, body, right, style, title=_title(design) if k == 0 else (),
+                          caption=caption if k == len(tables) - 1 else None)
+                for k, (headers, body, right) in enumerate(tables))
+    blocks = ["".join(style(cell.text, cell.style) for cell in _title(design)) + "\n"]
+    for position, index in enumerate(rows):
+        verdict, gate = cells["verdict"][position], cells["gate"][position]
+        heading = [Cell(cells["point"][position] + ": "), verdict, Cell(", "), gate]
+        body = [[COLUMNS[key][0].replace("\n", " "), cells[key][position]] for key in _BLOCK_ROWS]
+        blocks.append(box_table(None, body, [False, True], style, title=heading))
+    blocks.append(style(caption, "dim") + "\n")
+    return "".join(blocks)
 
 
 def summary_line(report: JudgeReport) -> Text:
@@ -164,6 +144,8 @@ def render_text(report: JudgeReport, out: Console, err: Console, quiet: bool = F
 
     ``quiet`` shows only the failing points, and nothing but the summary when all passed.
     """
+    style = Styler(out.color_system is not None and not out.no_color)
+    chunks: list[str] = []
     notes: dict[int, list[str]] = {}
     for design, index, pressure in report.cavitating_points():
         message = cavitation_note(pressure)
@@ -173,11 +155,10 @@ def render_text(report: JudgeReport, out: Console, err: Console, quiet: bool = F
     for design in report.designs:
         if quiet and design.all_passed:
             continue
-        for renderable in design_tables(design, out, only_failures=quiet):
-            out.print(renderable)
-        for note in notes.get(id(design), []):
-            out.print(Text(note, style="dim"), soft_wrap=True)
-        out.print()
+        chunks.append(design_tables(design, out.width, style, only_failures=quiet))
+        chunks.extend(style(note, "dim") + "\n" for note in notes.get(id(design), []))
+        chunks.append("\n")
+    out.file.write("".join(chunks))
     out.print(summary_line(report))
     render_problems(report, err)
 

@@ -1,0 +1,96 @@
+"""Box tables drawn as plain text, for the reports that print many rows.
+
+rich draws a table cell by cell through its layout engine, about 1 ms a row and 4 ms a table:
+``judge`` of 1,000 files took 5.4 s as text against 1.2 s as JSON. These tables have fixed
+columns whose widths are known once the cells are formatted, so they are drawn here directly
+(about 100 times faster), in rich's heavy-head box so that they look the same, with styles as
+ANSI codes only where the console shows colour.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+from rich.cells import cell_len
+
+__all__ = ["Cell", "Styler", "box_table", "table_width"]
+
+# Select Graphic Rendition codes of the styles the reports use.
+_SGR = {"green": "32", "bold red": "1;31", "red": "31", "magenta": "35", "yellow": "33", "dim": "2", "bold": "1",
+        "bold cyan": "1;36", "cyan": "36"}
+
+
+@dataclass(frozen=True)
+class Cell:
+    """A cell's text and its style (a key of the style table, or None)."""
+
+    text: str
+    style: str | None = None
+
+
+class Styler:
+    """Applies styles as ANSI codes, or not at all (``enabled`` False: pipes, NO_COLOR)."""
+
+    def __init__(self, enabled: bool) -> None:
+        self.enabled = enabled
+
+    def __call__(self, text: str, style: str | None) -> str:
+        if not self.enabled or not style or not text:
+            return text
+        return f"\x1b[{_SGR[style]}m{text}\x1b[0m"
+
+
+def _cell(value: str | Cell) -> Cell:
+    return value if isinstance(value, Cell) else Cell(value)
+
+
+def table_width(headers: Sequence[str], rows: Sequence[Sequence[str | Cell]]) -> int:
+    """The width a :func:`box_table` of these cells takes, in terminal cells."""
+    return sum(_widths(headers, rows)) + 3 * len(headers) + 1
+
+
+def _widths(headers: Sequence[str], rows: Sequence[Sequence[str | Cell]]) -> list[int]:
+    widths = [max((cell_len(line) for line in header.split("\n")), default=0) for header in headers]
+    for row in rows:
+        for k, value in enumerate(row):
+            widths[k] = max(widths[k], cell_len(_cell(value).text))
+    return widths
+
+
+def _pad(text: str, width: int, right: bool) -> str:
+    gap = " " * (width - cell_len(text))
+    return gap + text if right else text + gap
+
+
+def box_table(
+    headers: Sequence[str] | None, rows: Sequence[Sequence[str | Cell]], right: Sequence[bool], style: Styler,
+    title: Sequence[Cell] = (), caption: str | None = None,
+) -> str:
+    """The table as text, one line per row: ``headers`` (lines split at ``\\n``, aligned to the
+    bottom) or None for none, ``right`` the columns justified right, ``title`` above it (the
+    cells joined), ``caption`` (dim) below it."""
+    columns = len(right)
+    widths = _widths(headers or [""] * columns, rows)
+    bar = [("━" if headers else "─") * (w + 2) for w in widths]
+    lines = []
+    if title:
+        lines.append("".join(style(cell.text, cell.style) for cell in title))
+    if headers:
+        lines.append("┏" + "┳".join(bar) + "┓")
+        height = max(header.count("\n") + 1 for header in headers)
+        stacked = [[""] * (height - header.count("\n") - 1) + header.split("\n") for header in headers]
+        for level in range(height):
+            cells = [_pad(stacked[k][level], widths[k], right[k]) for k in range(columns)]
+            lines.append("┃ " + " ┃ ".join(style(cell, "bold") for cell in cells) + " ┃")
+        lines.append("┡" + "╇".join(bar) + "┩")
+    else:
+        lines.append("┌" + "┬".join(bar) + "┐")
+    for row in rows:
+        cells = [_cell(value) for value in row]
+        lines.append("│ " + " │ ".join(style(_pad(cell.text, widths[k], right[k]), cell.style)
+                                        for k, cell in enumerate(cells)) + " │")
+    lines.append("└" + "┴".join("─" * (w + 2) for w in widths) + "┘")
+    if caption:
+        lines.append(style(caption, "dim"))
+    return "\n".join(lines) + "\n"
