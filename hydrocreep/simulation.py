@@ -103,7 +103,7 @@ def _exact_linear_metrics(system: SlideSystem, duration: float) -> tuple[float, 
     """Peak, overshoot, peak time and settling time (NaN if not settled by ``duration``) of
     the closed form, from its analytic extremum times (the settling time is refined by root
     finding on the envelope)."""
-    from scipy.optimize import brentq
+    from hydrocreep.roots import brentq
 
     wn, zeta, w0 = system.natural_frequency, system.damping_ratio, system.steady_speed
     omega = ResponseSignal(w0, -w0, system.impulse_torque / system.rotor_inertia, wn, zeta)

@@ -32,7 +32,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.optimize import brentq
+from hydrocreep.roots import brentq
 
 from hydrocreep import dynamics
 from hydrocreep.assessment import assess

@@ -36,4 +36,4 @@ def test_the_exact_engine_needs_neither_the_integrators_nor_pint() -> None:
         "from hydrocreep.spec.loader import load_spec; from hydrocreep.simulation import run_simulation; "
         "from hydrocreep.spec.units import parse_quantity, DIMENSIONS; "
         "run_simulation(load_spec('configs/prototype.yaml').spec, duration=parse_quantity('1 s', DIMENSIONS['time']))")
-    assert "scipy.integrate" not in loaded and "pint" not in loaded
+    assert not {"scipy.integrate", "scipy.optimize", "pint"} & loaded
