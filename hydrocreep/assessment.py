@@ -186,10 +186,19 @@ def assess(
     rows = max(1, _CHUNK // math.prod(shape[1:])) if shape else 1
     if size <= _CHUNK or rows >= shape[0]:
         return _assess(transformer, fluid, conditions)
-    # In blocks that keep the temporaries in cache: ~1.5x faster for 10^6 points than whole.
-    parts = [_assess(*(_block(item, shape, start, start + rows) for item in inputs))
-             for start in range(0, shape[0], rows)]
-    return CreepAssessment(**{f.name: np.concatenate([getattr(p, f.name) for p in parts]) for f in fields(CreepAssessment)})
+    # In blocks that keep the temporaries in cache (~1.5x faster for 10^6 points than whole),
+    # each written into its rows of the result: the peak is the result and one block, not the
+    # blocks and their concatenation.
+    result: CreepAssessment | None = None
+    for start in range(0, shape[0], rows):
+        part = _assess(*(_block(item, shape, start, start + rows) for item in inputs))
+        if result is None:
+            result = CreepAssessment(**{
+                f.name: np.empty(shape, dtype=getattr(part, f.name).dtype) for f in fields(CreepAssessment)})
+        for f in fields(CreepAssessment):
+            getattr(result, f.name)[start:start + rows] = getattr(part, f.name)
+    assert result is not None
+    return result
 
 
 def _values(item: Transformer | Fluid | OperatingConditions) -> list[object]:

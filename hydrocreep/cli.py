@@ -14,7 +14,7 @@ from __future__ import annotations
 import functools
 import os
 import sys
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from pathlib import Path
 from typing import IO, TYPE_CHECKING, Annotated, Any, Optional
 
@@ -212,12 +212,14 @@ def _check_plot(plot: Path | None) -> None:
     require_matplotlib(plot)
 
 
-def _emit(text: str, output: str | None, option: str = "--output") -> None:
-    """A rendered report to standard output, or to the ``--output`` file."""
+def _emit(text: str | Iterable[str], output: str | None, option: str = "--output") -> None:
+    """A rendered report (a string, or its pieces in order) to standard output, or to the
+    ``--output`` file."""
     from hydrocreep.outputs import STDOUT, write_atomically
 
     if output is None or output == STDOUT:
-        sys.stdout.write(text)
+        for piece in ([text] if isinstance(text, str) else text):
+            sys.stdout.write(piece)
     else:
         write_atomically(output, text, option)
         typer.echo(f"wrote {output}", err=True)
@@ -443,7 +445,7 @@ def sweep(
                                                  "to .png, .svg or .pdf.")] = None,
 ) -> None:
     """Sweep one or two spec fields and show where the design starts or stops creeping."""
-    from hydrocreep.report.sweep import render_sweep_csv, render_sweep_json, sweep_renderables
+    from hydrocreep.report.sweep import iter_sweep_csv, render_sweep_json, sweep_renderables
     from hydrocreep.sweep import axes_from_text, run_sweep
 
     _check_plot(plot)
@@ -452,11 +454,11 @@ def sweep(
     axes = axes_from_text(param, value_range, values, points, log, param2, range2, values2, points2, log2)
     result = run_sweep(loaded.spec, axes, point=point)
     if csv_file is not None:
-        _emit(render_sweep_csv(result), csv_file, "--csv")
+        _emit(iter_sweep_csv(result), csv_file, "--csv")
     if output_format == "json":
         _emit(render_sweep_json(result), output)
     elif output_format == "csv":
-        _emit(render_sweep_csv(result), output)
+        _emit(iter_sweep_csv(result), output)
     else:
         _emit_renderables(sweep_renderables(result), output)
     if plot is not None:

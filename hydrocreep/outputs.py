@@ -92,12 +92,14 @@ def _umask() -> int:
     return current
 
 
-def write_atomically(path: str | os.PathLike[str], text: str, option: str = "") -> None:
-    """Write ``text`` (UTF-8) to ``path`` all at once, or leave ``path`` as it was."""
+def write_atomically(path: str | os.PathLike[str], text: str | Iterable[str], option: str = "") -> None:
+    """Write ``text`` (UTF-8; a string, or its pieces one after the other, so that a large
+    output is never held whole) to ``path`` all at once, or leave ``path`` as it was."""
     try:
         with atomic_path(path) as temporary:
             with open(temporary, "w", encoding="utf-8", errors="surrogateescape", newline="") as handle:
-                handle.write(text)
+                for piece in ([text] if isinstance(text, str) else text):
+                    handle.write(piece)
                 handle.flush()
                 os.fsync(handle.fileno())
     except OSError as error:

@@ -2,9 +2,8 @@
 
 from __future__ import annotations
 
-import csv
-import io
 import json
+from collections.abc import Iterator
 from typing import Any
 
 import numpy as np
@@ -15,7 +14,8 @@ from hydrocreep.report.display import json_number, litres_per_minute, rpm, signi
 from hydrocreep.report.json_report import POINT_QUANTITIES
 from hydrocreep.sweep import Boundary, Sweep
 
-__all__ = ["MAX_TABLE_ROWS", "boundary_text", "sweep_rows", "render_sweep_json", "render_sweep_csv", "sweep_table",
+__all__ = ["MAX_TABLE_ROWS", "boundary_text", "sweep_rows", "render_sweep_json", "render_sweep_csv", "iter_sweep_csv",
+           "sweep_table",
            "sweep_renderables"]
 
 #: Rows shown in the terminal; longer sweeps are thinned (every point is in --csv / --format json).
@@ -95,14 +95,55 @@ def render_sweep_json(sweep: Sweep) -> str:
     return json.dumps({**_header(sweep), "rows": sweep_rows(sweep)}, allow_nan=False) + "\n"
 
 
+#: Rows formatted at a time when a sweep is written as CSV: the text of one block is all that
+#: is held beside the results (a 1000 x 1000 map took 1.9 GB as one string of row dicts).
+CSV_BLOCK_ROWS = 20_000
+
+
+def iter_sweep_csv(sweep: Sweep) -> Iterator[str]:
+    """The rows of :func:`sweep_rows` as CSV text, block by block: ``value`` (and ``value2``),
+    ``verdict`` and judge's keys, SI, shortest round-trip decimals, empty where not finite."""
+    a = sweep.assessment
+    size = int(np.prod(a.shape))
+    names = ["value", *(["value2"] if len(sweep.axes) == 2 else []), "verdict", *POINT_QUANTITIES]
+    yield ",".join(names) + "\n"
+    first = sweep.axes[0].values
+    second = sweep.axes[1].values if len(sweep.axes) == 2 else None
+    codes = np.ravel(a.verdict_code)
+    flat = [np.ravel(getattr(a, name)) for name in POINT_QUANTITIES]
+    verdict_names = np.array([verdict.value for verdict in VERDICTS], dtype=object)
+    for start in range(0, size, CSV_BLOCK_ROWS):
+        rows = slice(start, min(start + CSV_BLOCK_ROWS, size))
+        index = np.arange(rows.start, rows.stop)
+        columns = [_decimals(first[index // len(second)] if second is not None else first[index])]
+        if second is not None:
+            columns.append(_decimals(second[index % len(second)]))
+        columns.append(verdict_names[codes[rows]].tolist())
+        columns += [_decimals(values[rows]) for values in flat]
+        yield "\n".join(map(",".join, zip(*columns))) + "\n"
+
+
+def _decimals(values: np.ndarray) -> list[str]:
+    """Each value as its shortest round-trip decimal (``repr``), empty where not finite.
+
+    ``repr`` costs half a microsecond a value, most of the time of a large CSV; a column that
+    repeats values (one that does not depend on the swept fields) is formatted once per
+    distinct value."""
+    distinct, inverse = np.unique(values, return_inverse=True)
+    if distinct.size * 4 > values.size:
+        text = list(map(float.__repr__, values.tolist()))
+        finite = np.isfinite(values)
+        if not finite.all():
+            for k in np.nonzero(~finite)[0]:
+                text[k] = ""
+        return text
+    shown = np.array([repr(v) if np.isfinite(v) else "" for v in distinct.tolist()], dtype=object)
+    return shown[inverse].tolist()
+
+
 def render_sweep_csv(sweep: Sweep) -> str:
-    rows = sweep_rows(sweep)
-    buffer = io.StringIO()
-    writer = csv.DictWriter(buffer, fieldnames=list(rows[0]), lineterminator="\n")
-    writer.writeheader()
-    for row in rows:
-        writer.writerow({k: ("" if v is None else v) for k, v in row.items()})
-    return buffer.getvalue()
+    """The whole CSV as one string (see :func:`iter_sweep_csv` to stream it)."""
+    return "".join(iter_sweep_csv(sweep))
 
 
 def _shown_indices(count: int, keep: set[int]) -> list[int]:
