@@ -186,6 +186,86 @@ def command_line(repeat: int) -> list[tuple[str, str]]:
     return rows
 
 
+def _cli(arguments: list[str], repeat: int, stdin: str | None = None) -> tuple[float, float]:
+    """Median wall time [s] and the largest peak memory [MB] of ``hydrocreep ARGUMENTS``."""
+    probe = ("import resource, runpy, sys; sys.argv = ['hydrocreep'] + sys.argv[1:]\n"
+             "try:\n    runpy.run_module('hydrocreep', run_name='__main__')\n"
+             "except SystemExit:\n    pass\n"
+             "sys.stderr.write('\\nmaxrss %d\\n' % resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)")
+    times, peaks = [], []
+    for _ in range(repeat):
+        start = time.perf_counter()
+        completed = subprocess.run([sys.executable, "-c", probe, *arguments], cwd=REPO, stdout=subprocess.DEVNULL,
+                                   stderr=subprocess.PIPE, text=True, input=stdin)
+        times.append(time.perf_counter() - start)
+        peaks.append(int(completed.stderr.rsplit("maxrss ", 1)[1]) / 1024)
+    return statistics.median(times), max(peaks)
+
+
+def user_paths(repeat: int, quick: bool) -> list[tuple[str, str]]:
+    """The paths a user feels, each beside the baseline its goal is stated against."""
+    import tracemalloc
+
+    from hydrocreep.simulation import run_simulation
+    from hydrocreep.spec.loader import load_spec
+
+    rows: list[tuple[str, str]] = []
+    with tempfile.TemporaryDirectory() as folder:
+        template = (REPO / "configs" / "prototype.yaml").read_text()
+        for i in range(1000):
+            Path(folder, f"design-{i:04d}.yaml").write_text(
+                template.replace("rotor_inertia: 0.01 kg*m^2", f"rotor_inertia: {0.002 + i * 1e-4:.5f} kg*m^2"))
+        text, _ = _cli(["judge", folder], repeat)
+        json_, _ = _cli(["judge", folder, "--format", "json"], repeat)
+        rows.append(("`judge` of 1,000 files: text / JSON (goal: at most 1.5x)", f"{text:.2f} s / {json_:.2f} s = {text / json_:.2f}x"))
+        head = template.split("operating_points:")[0]
+        points = "\n".join(f"  - {{name: p{k}, swash_angle: 30 deg, supply_pressure: 10 MPa, load_flow: {10 + (k % 400) / 10} L/min}}"
+                           for k in range(10_000))
+        big = Path(folder, "big.yaml")
+        big.write_text(head + "operating_points:\n" + points + "\n")
+        text, _ = _cli(["judge", str(big)], repeat)
+        json_, _ = _cli(["judge", str(big), "--format", "json"], repeat)
+        rows.append(("`judge` of one spec with 10,000 points: text / JSON (goal: at most 1.5x)",
+                     f"{text:.2f} s / {json_:.2f} s = {text / json_:.2f}x"))
+
+    spec = load_spec(REPO / "configs" / "prototype.yaml").spec
+    long = 200.0 if quick else 1000.0
+    short = median_time(lambda: run_simulation(spec, cavitation="ignore", duration=long / 10), repeat)
+    whole = median_time(lambda: run_simulation(spec, cavitation="ignore", duration=long), max(1, repeat // 2))
+    rows.append((f"simulate the creeping prototype, {long:g} s / {long / 10:g} s, trace included (goal: at most 12x; "
+                 "1,000 s under 10 s)", f"{whole:.2f} s / {short:.2f} s = {whole / short:.1f}x"))
+    startup, _ = _cli(["simulate", "configs/prototype.yaml", "--duration", "1 s"], repeat)
+    numpy_only = median_time(lambda: subprocess.run([sys.executable, "-c", "import numpy"]), repeat)
+    rows.append(("`simulate` (exact engine, 1 s) against `python -c \"import numpy\"` (goal: within 0.35 s)",
+                 f"{startup:.2f} s / {numpy_only:.2f} s = {startup - numpy_only:+.2f} s"))
+    piston, _ = _cli(["simulate", "configs/prototype.yaml", "--duration", "1 s", "--model", "piston"], max(1, repeat // 2))
+    rows.append(("`simulate --model piston --duration 1s` against the exact engine (goal: at most +0.25 s)",
+                 f"{piston:.2f} s / {startup:.2f} s = {piston - startup:+.2f} s"))
+
+    side = 300 if quick else 1000
+    sweep = ["sweep", "configs/prototype.yaml", "--param", "load_flow", "--range", "10..50 L/min", "--points", str(side),
+             "--param2", "supply_pressure", "--range2", "8..21 MPa", "--points2", str(side)]
+    table, table_peak = _cli(sweep, max(1, repeat // 2))
+    csv, csv_peak = _cli([*sweep, "--format", "csv"], max(1, repeat // 2))
+    rows.append((f"`sweep` {side}x{side} map: CSV / table (goal: at most 4x, peak under 300 MB)",
+                 f"{csv:.2f} s / {table:.2f} s = {csv / table:.1f}x; peak {csv_peak:.0f} MB / {table_peak:.0f} MB"))
+
+    count = 10**6 if quick else 10**7
+    rng = np.random.default_rng(3)
+    transformer = Transformer(**{**PROTOTYPE, "rotor_inertia": rng.uniform(1e-3, 0.1, count)})
+    conditions = OperatingConditions(30 * DEG, 10e6, 26 / 60000)
+    fluid = Fluid(**FLUID)
+    elapsed = median_time(lambda: assess(transformer, fluid, conditions), max(1, repeat // 2))
+    tracemalloc.start()
+    result = assess(transformer, fluid, conditions)
+    _, peak = tracemalloc.get_traced_memory()
+    tracemalloc.stop()
+    output = sum(getattr(result, name).nbytes for name in result.__dataclass_fields__)
+    rows.append((f"`assess` of {count:,} points: peak memory / the result itself (goal: under 150 B/point)",
+                 f"{peak / count:.0f} / {output / count:.0f} B/point, {elapsed:.2f} s"))
+    return rows
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="smaller sizes, for a smoke test")
@@ -197,6 +277,7 @@ def main() -> None:
     rows += simulation(3 if quick else 7)
     rows += threshold_accuracy(40 if quick else 400)
     rows += command_line(3 if quick else 11)
+    rows += user_paths(3 if quick else 5, quick)
     print("| benchmark | result |\n|---|---|")
     for name, value in rows:
         print(f"| {name} | {value} |")
