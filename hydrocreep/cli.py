@@ -309,10 +309,7 @@ def judge(
     out, err = _console(False, color), _console(True, color)
 
     if output_format in ("text", "github"):
-        if output == STDOUT and output_format == "text":
-            render_text(report, out, err, quiet=quiet)
-        else:
-            render_text(report, out, err, quiet=quiet)
+        render_text(report, out, err, quiet=quiet)
         if output_format == "github":
             from hydrocreep.report.github import markdown_summary, render_github
 

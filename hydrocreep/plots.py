@@ -11,7 +11,6 @@ Axes carry units, titles name the design; files are PNG, SVG or PDF by their suf
 
 from __future__ import annotations
 
-from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 

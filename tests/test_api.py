@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import hydrocreep
-from conftest import CONFIGS, DEG, low_flow_point, prototype_fluid, prototype_transformer
+from conftest import CONFIGS, DEG, prototype_fluid, prototype_transformer
 from hydrocreep.design import OperatingConditions
 from hydrocreep.designs import spec_from_design
 from hydrocreep.judging import judge_paths

@@ -5,7 +5,6 @@ junitparser, the spec's JSON Schema by a validator, against valid and invalid sp
 from __future__ import annotations
 
 import json
-import shutil
 from pathlib import Path
 
 import jsonschema

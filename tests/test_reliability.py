@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import json
 import os
-import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -17,7 +16,7 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from conftest import CONFIGS, REPO
+from conftest import CONFIGS
 from hydrocreep.cli import app
 from hydrocreep.errors import HydrocreepError, OutputError
 from hydrocreep.outputs import write_atomically
