@@ -27,7 +27,7 @@ from hydrocreep import dynamics
 from hydrocreep.errors import ModelDomainError
 from hydrocreep.stick_slip import CLAMP, SLIDE, STICK, SlideSystem
 
-__all__ = ["PistonLayout", "piston_displacements", "Friction", "Load", "HybridResult", "simulate_numerically"]
+__all__ = ["PistonLayout", "PistonPorts", "piston_displacements", "Friction", "Load", "HybridResult", "simulate_numerically"]
 
 FloatArray = NDArray[np.float64]
 TWO_PI = 2.0 * math.pi
@@ -68,6 +68,50 @@ def piston_displacements(layout: PistonLayout, rotor_angle: float | FloatArray) 
     centre_B = math.pi - L.wrap_angle_T / 2
     in_B = np.abs(np.mod(theta - centre_B + math.pi, TWO_PI) - math.pi) < L.wrap_angle_B / 2
     return np.sum(rate * in_A, axis=-1), -np.sum(rate * in_B, axis=-1)
+
+
+class PistonPorts:
+    """:func:`piston_displacements` for one rotor angle at a time, fast: the integrator asks
+    for it tens of thousands of times per simulated second, and numpy's per-call overhead made
+    it 25 us a call.
+
+    Between the angles at which a piston crosses a port edge the set of pistons facing each
+    port is fixed, so each displacement is ``p sin(phi) + q cos(phi)``; and the pattern repeats
+    every piston pitch ``2 pi/N``. The edges give at most four segments a pitch; ``p`` and
+    ``q`` of each come from :func:`piston_displacements` itself, at two angles inside it.
+    """
+
+    def __init__(self, layout: PistonLayout) -> None:
+        import bisect
+
+        self._bisect = bisect.bisect_right
+        self.pitch = TWO_PI / layout.pistons
+        centre_B = math.pi - layout.wrap_angle_T / 2
+        edges = (-layout.wrap_angle_A / 2, layout.wrap_angle_A / 2, centre_B - layout.wrap_angle_B / 2,
+                 centre_B + layout.wrap_angle_B / 2)
+        cuts: list[float] = []
+        for cut in sorted({math.fmod(math.fmod(edge, self.pitch) + self.pitch, self.pitch) for edge in edges} | {0.0}):
+            # edges that fall together (equal ports) are one transition, not slivers of rounding
+            if not cuts or cut - cuts[-1] > 1e-9 * self.pitch:
+                cuts.append(cut)
+        if len(cuts) > 1 and self.pitch - cuts[-1] <= 1e-9 * self.pitch:
+            cuts.pop()
+        self.starts = cuts
+        bounds = [*cuts, self.pitch]
+        self.coefficients = []
+        for low, high in zip(bounds[:-1], bounds[1:]):
+            probe = np.array([low + 0.25 * (high - low), low + 0.75 * (high - low)])
+            D_A, D_B = piston_displacements(layout, probe)
+            basis = np.column_stack([np.sin(probe), np.cos(probe)])
+            p_A, q_A = np.linalg.solve(basis, D_A)
+            p_B, q_B = np.linalg.solve(basis, D_B)
+            self.coefficients.append((float(p_A), float(q_A), float(p_B), float(q_B)))
+
+    def __call__(self, phi: float) -> tuple[float, float]:
+        local = phi % self.pitch
+        p_A, q_A, p_B, q_B = self.coefficients[self._bisect(self.starts, local) - 1]
+        sine, cosine = math.sin(local), math.cos(local)
+        return p_A * sine + q_A * cosine, p_B * sine + q_B * cosine
 
 
 @dataclass(frozen=True)
@@ -118,11 +162,11 @@ def simulate_numerically(
     leak = s.leakage_coefficient * s.b / (TWO_PI * mu)
     P_A = s.supply_pressure
 
+    averaged = (s.a / TWO_PI, s.b / TWO_PI)
+    pistons = PistonPorts(layout) if layout is not None else None
+
     def ports(phi: float) -> tuple[float, float]:
-        if layout is None:
-            return s.a / TWO_PI, s.b / TWO_PI
-        D_A, D_B = piston_displacements(layout, phi)
-        return float(D_A), float(D_B)
+        return averaged if pistons is None else pistons(phi)
 
     def demand(P_B: float) -> float:
         if load.model == "throttle":

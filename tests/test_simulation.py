@@ -294,3 +294,57 @@ def test_invalid_friction_is_refused_with_a_reason(tmp_path) -> None:
                                                                    "coulomb_friction_torque: 31 N*m"))
     result = simulate_cli(str(spec))
     assert result.exit_code == 2 and "invalid-friction" in result.stderr
+
+
+@pytest.mark.parametrize("N", [5, 7, 9, 12, 13])
+@pytest.mark.parametrize("swash", [10.0, 30.0, 75.0])
+def test_fast_piston_ports_equal_the_piston_sum(N: int, swash: float) -> None:
+    """PistonPorts (segment coefficients) against the piston-by-piston sum: 1e-12 of the
+    largest displacement, over many turns and beside every port edge (the rounding of the two
+    sums; a membership decided differently at an edge would show as a jump of a whole
+    piston's share)."""
+    from hydrocreep.hybrid import PistonPorts
+
+    L = layout(N, swash * DEG)
+    fast = PistonPorts(L)
+    rng = np.random.default_rng(N)
+    edges = np.array([-60, 60, 120, 240]) * DEG
+    beside = (edges[:, None] - 2 * np.pi * np.arange(N)[None, :] / N).ravel()
+    phi = np.concatenate([rng.uniform(0, 40 * np.pi, 2_000), beside + 1e-7, beside - 1e-7 + 2 * np.pi])
+    D_A, D_B = piston_displacements(L, phi)
+    ours = np.array([fast(float(p)) for p in phi])
+    scale = max(np.max(np.abs(D_A)), np.max(np.abs(D_B)))
+    assert np.max(np.abs(ours[:, 0] - D_A)) < 1e-12 * scale
+    assert np.max(np.abs(ours[:, 1] - D_B)) < 1e-12 * scale
+
+
+def test_the_piston_model_with_fast_ports_equals_the_piston_sum(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The same integration with the piston-by-piston sum in the right-hand side: traces agree
+    to 1e-7 of the peak (the integrator's rtol is 1e-10; rounding differences of 1e-16 in the
+    displacements move its step choices, not the solution)."""
+    import hydrocreep.hybrid as hybrid
+    from hydrocreep.stick_slip import SlideSystem
+
+    system = SlideSystem.from_design(prototype_transformer(), prototype_fluid(), low_flow_point())
+    L = layout(9, 30 * DEG)
+    fast = simulate_numerically(system, 0.2, layout=L, cavitation="clamp")
+
+    class Slow:
+        def __init__(self, given: PistonLayout) -> None:
+            self.layout = given
+
+        def __call__(self, phi: float) -> tuple[float, float]:
+            D_A, D_B = piston_displacements(self.layout, phi)
+            return float(D_A), float(D_B)
+
+    monkeypatch.setattr(hybrid, "PistonPorts", Slow)
+    slow = simulate_numerically(system, 0.2, layout=L, cavitation="clamp")
+    grid = np.linspace(0, 0.2, 2_001)
+    a = np.interp(grid, *sorted_trace(fast))
+    b = np.interp(grid, *sorted_trace(slow))
+    assert np.max(np.abs(a - b)) < 1e-7 * np.max(np.abs(b))
+
+
+def sorted_trace(result: object) -> tuple[np.ndarray, np.ndarray]:
+    order = np.argsort(result.time, kind="stable")  # type: ignore[attr-defined]
+    return result.time[order], result.speed[order]  # type: ignore[attr-defined]
