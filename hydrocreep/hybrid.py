@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -108,8 +109,24 @@ class PistonPorts:
             self.coefficients.append((float(p_A), float(q_A), float(p_B), float(q_B)))
 
     def __call__(self, phi: float) -> tuple[float, float]:
-        local = phi % self.pitch
-        p_A, q_A, p_B, q_B = self.coefficients[self._bisect(self.starts, local) - 1]
+        return self.continued(self.segment(phi), phi)
+
+    def segment(self, phi: float) -> tuple[float, float, float, float, float]:
+        """The segment that holds ``phi`` (or starts there): its coefficients and the start of
+        its pitch, ``(p_A, q_A, p_B, q_B, base)``."""
+        turns = math.floor(phi / self.pitch)
+        base = turns * self.pitch
+        local = phi - base
+        if local >= self.pitch:  # rounding of the floor
+            base, local = base + self.pitch, local - self.pitch
+        return (*self.coefficients[self._bisect(self.starts, local) - 1], base)
+
+    @staticmethod
+    def continued(segment: tuple[float, float, float, float, float], phi: float) -> tuple[float, float]:
+        """The displacements of ``segment`` at ``phi``, continued smoothly past its ends (for
+        an integrator that steps up to a transition and must not see its jump)."""
+        p_A, q_A, p_B, q_B, base = segment
+        local = phi - base
         sine, cosine = math.sin(local), math.cos(local)
         return p_A * sine + q_A * cosine, p_B * sine + q_B * cosine
 
@@ -148,12 +165,14 @@ class HybridResult:
 def simulate_numerically(
     system: SlideSystem, duration: float, *, layout: PistonLayout | None = None, friction: Friction = Friction(),
     load: Load = Load(), cavitation: str = "clamp", rtol: float = 1e-10, samples_per_period: int = 200,
-    progress: object | None = None,
+    progress: object | None = None, locate_transitions: bool = True,
 ) -> HybridResult:
     """Integrate the hybrid system from the start state (breakaway at t = 0) to ``duration`` [s].
 
     ``layout`` selects the discrete-piston model (None: averaged displacements); ``progress``
-    may be a callable taking the fraction done.
+    may be a callable taking the fraction done. ``locate_transitions=False`` steps over the
+    piston-port transitions with small steps instead of stopping at each (10x slower; kept as
+    the cross-check of the fast path).
     """
     s = system
     beta_V0 = s.compressibility * s.fluid_volume
@@ -165,8 +184,15 @@ def simulate_numerically(
     averaged = (s.a / TWO_PI, s.b / TWO_PI)
     pistons = PistonPorts(layout) if layout is not None else None
 
+    # the segment the integration is in: its formula holds, continued, until the transition
+    current: list[Any] = [None]
+
     def ports(phi: float) -> tuple[float, float]:
-        return averaged if pistons is None else pistons(phi)
+        if pistons is None:
+            return averaged
+        if current[0] is None:
+            return pistons(phi)
+        return PistonPorts.continued(current[0], phi)
 
     def demand(P_B: float) -> float:
         if load.model == "throttle":
@@ -235,9 +261,75 @@ def simulate_numerically(
 
     period = TWO_PI / max(s.natural_frequency, 1e-9)
     max_step = period / samples_per_period
-    if layout is not None:
+    # With pistons, D_A and D_B jump where a piston crosses a port edge. Those angles are
+    # located as events and the integration restarts there, so that no step straddles a jump
+    # (stepping over them cost ~8 rejected steps each, and a step of an eighth of the pitch
+    # throughout); the samples come from the integrator's dense output on a fixed grid.
+    segmented = pistons is not None and locate_transitions
+    if pistons is not None and not segmented:
         # resolve each piston's passage over a port edge: a step of a fraction of the pitch
-        max_step = min(max_step, (TWO_PI / layout.pistons) / max(abs(s.steady_speed), 1.0) / 8)
+        max_step = min(max_step, pistons.pitch / max(abs(s.steady_speed), 1.0) / 8)
+    grid = np.append(np.arange(0.0, duration, max_step), duration) if segmented else None
+
+    def next_edge(phi: float) -> float:
+        """The first transition angle beyond phi (one just reached, within rounding, is past)."""
+        assert pistons is not None
+        margin = 1e-9 * pistons.pitch
+        turns = math.floor(phi / pistons.pitch)
+        for shift in (0, 1, 2):
+            for start in pistons.starts:
+                edge = (turns + shift) * pistons.pitch + start
+                if edge > phi + margin:
+                    return edge
+        raise AssertionError("unreachable: every pitch holds a transition")
+
+    step_size: list[float | None] = [None]
+
+    def integrate(fun: Any, t0: float, y0: list[float], events: list[Any], atol: list[float],
+                  phi0: float | None = None) -> tuple[Any, float, FloatArray, int | None]:
+        """One solve from t0: (solution, end time, end state, index of the event that ended it)."""
+        if segmented and phi0 is not None:
+            edge = next_edge(phi0)
+            current[0] = pistons.segment(0.5 * (phi0 + edge))
+
+            def crossing(_: float, y: FloatArray) -> float:
+                return y[0] - edge
+
+            crossing.terminal = True  # type: ignore[attr-defined]
+            crossing.direction = 1  # type: ignore[attr-defined]
+            events = [*events, crossing]
+            # restart with the step size the last segment ended with: a fresh start would
+            # guess small and climb, with rejected steps, at every one of the transitions
+            solution = solve_ivp(fun, (t0, duration), y0, method="DOP853", rtol=rtol, atol=atol,
+                                 max_step=period / 4, events=events, dense_output=True,
+                                 first_step=None if step_size[0] is None else min(step_size[0], duration - t0))
+            if solution.t.size >= 3:
+                step_size[0] = min(float(solution.t[-2] - solution.t[-3]), period / 4)
+            end = solution.t_events[[k for k, found in enumerate(solution.t_events) if found.size][0]][0] \
+                if solution.status == 1 else solution.t[-1]
+            t_eval = grid[(grid > t0) & (grid < end)]  # type: ignore[index]
+            samples = solution.sol(t_eval) if t_eval.size else np.empty((len(y0), 0))
+            # each segment's samples begin with its start state, so the trace holds t = 0 and
+            # every transition
+            solution.t = np.concatenate([[t0], t_eval])
+            solution.y = np.concatenate([np.asarray(y0, dtype=float)[:, None], samples], axis=1)
+        else:
+            solution = solve_ivp(fun, (t0, duration), y0, method="DOP853", rtol=rtol, atol=atol,
+                                 max_step=max_step, events=events)
+        current[0] = None
+        if solution.status == 1:
+            which = next(k for k, found in enumerate(solution.t_events) if found.size)
+            end_t, end_y = float(solution.t_events[which][0]), solution.y_events[which][0]
+            if segmented and phi0 is not None:
+                solution.t = np.append(solution.t, end_t)
+                solution.y = np.concatenate([np.reshape(solution.y, (len(end_y), -1)), end_y[:, None]], axis=1)
+            return solution, end_t, end_y, which
+        if segmented and phi0 is not None:
+            final = solution.sol(duration) if hasattr(solution, "sol") and solution.sol is not None else solution.y[:, -1]
+            solution.t = np.append(solution.t, duration)
+            solution.y = np.concatenate([np.reshape(solution.y, (len(y0), -1)), np.asarray(final)[:, None]], axis=1)
+            return solution, duration, np.asarray(final), None
+        return solution, float(solution.t[-1]), solution.y[:, -1], None
     times: list[FloatArray] = []
     speeds: list[FloatArray] = []
     pressures: list[FloatArray] = []
@@ -251,18 +343,16 @@ def simulate_numerically(
     while t < duration:
         if mode == SLIDE:
             events = [stops, cavitates] if cavitation == "clamp" and load.model == "flow" else [stops]
-            solution = solve_ivp(slide, (t, duration), [phi, omega, P_B], method="DOP853", rtol=rtol,
-                                 atol=[1e-9, 1e-9, 1e-3], max_step=max_step, events=events, dense_output=False)
+            solution, t, end, which = integrate(slide, t, [phi, omega, P_B], events, [1e-9, 1e-9, 1e-3], phi)
             phi_s, omega_s, P_s = solution.y
             times.append(solution.t), speeds.append(omega_s), pressures.append(P_s)
             states.append(np.full(solution.t.shape, SLIDE, dtype=object))
-            t, phi, omega, P_B = solution.t[-1], phi_s[-1], omega_s[-1], P_s[-1]
-            if solution.status == 1:
-                if solution.t_events[0].size:
-                    mode, omega = STICK, 0.0
-                    stop_times.append(t)
-                else:
-                    mode, P_B = CLAMP, 0.0
+            phi, omega, P_B = (float(x) for x in end)
+            if which == 0:
+                mode, omega = STICK, 0.0
+                stop_times.append(t)
+            elif which is not None and which < len(events):
+                mode, P_B = CLAMP, 0.0
         elif mode == STICK:
             def released(_: float, y: FloatArray, phi: float = phi) -> float:
                 return breakaway_margin(phi, y[0])
@@ -278,13 +368,13 @@ def simulate_numerically(
                 mode = SLIDE
                 restart_times.append(t)
         else:
-            solution = solve_ivp(clamp, (t, duration), [phi, omega], method="DOP853", rtol=rtol,
-                                 atol=[1e-9, 1e-9], max_step=max_step, events=[delivers])
+            start = t
+            solution, t, end, which = integrate(clamp, t, [phi, omega], [delivers], [1e-9, 1e-9], phi)
             times.append(solution.t), speeds.append(solution.y[1]), pressures.append(np.zeros_like(solution.t))
             states.append(np.full(solution.t.shape, CLAMP, dtype=object))
-            clamped += solution.t[-1] - t
-            t, phi, omega = solution.t[-1], solution.y[0][-1], solution.y[1][-1]
-            if solution.status == 1:
+            clamped += t - start
+            phi, omega = (float(x) for x in end)
+            if which == 0:
                 mode, P_B = SLIDE, 0.0
         report(t)
         if solution.status == -1:

@@ -15,6 +15,7 @@ from typer.testing import CliRunner
 
 from conftest import CONFIGS, DEG, low_flow_point, prototype_fluid, prototype_transformer
 from hydrocreep import dynamics
+from hydrocreep.design import OperatingConditions
 from hydrocreep.assessment import Verdict, assess
 from hydrocreep.cli import app
 from hydrocreep.hybrid import Friction, Load, PistonLayout, piston_displacements, simulate_numerically
@@ -318,31 +319,34 @@ def test_fast_piston_ports_equal_the_piston_sum(N: int, swash: float) -> None:
     assert np.max(np.abs(ours[:, 1] - D_B)) < 1e-12 * scale
 
 
-def test_the_piston_model_with_fast_ports_equals_the_piston_sum(monkeypatch: pytest.MonkeyPatch) -> None:
-    """The same integration with the piston-by-piston sum in the right-hand side: traces agree
-    to 1e-7 of the peak (the integrator's rtol is 1e-10; rounding differences of 1e-16 in the
-    displacements move its step choices, not the solution)."""
-    import hydrocreep.hybrid as hybrid
+@pytest.mark.parametrize("config, point, cavitation", [("prototype.yaml", 0, "ignore"), ("light-rotor.yaml", 1, "clamp")])
+def test_piston_model_stopping_at_each_transition_equals_stepping_over_them(config: str, point: int,
+                                                                            cavitation: str) -> None:
+    """The fast path (integration stopped at every piston-port transition, the segment's smooth
+    formula continued up to it) against stepping over the transitions with steps of an eighth
+    of a piston pitch (the engine as it was), sampled 20 times finer: the speed at the fast
+    path's samples agrees to 1e-6 of the peak (3-5e-7 measured, mostly the linear interpolation
+    of the reference), stop and restart times to 1e-7 s. The light rotor at test-40 creeps and
+    cavitates, so every switching of the hybrid model is crossed."""
+    from hydrocreep.spec.loader import load_spec
     from hydrocreep.stick_slip import SlideSystem
 
-    system = SlideSystem.from_design(prototype_transformer(), prototype_fluid(), low_flow_point())
-    L = layout(9, 30 * DEG)
-    fast = simulate_numerically(system, 0.2, layout=L, cavitation="clamp")
-
-    class Slow:
-        def __init__(self, given: PistonLayout) -> None:
-            self.layout = given
-
-        def __call__(self, phi: float) -> tuple[float, float]:
-            D_A, D_B = piston_displacements(self.layout, phi)
-            return float(D_A), float(D_B)
-
-    monkeypatch.setattr(hybrid, "PistonPorts", Slow)
-    slow = simulate_numerically(system, 0.2, layout=L, cavitation="clamp")
-    grid = np.linspace(0, 0.2, 2_001)
-    a = np.interp(grid, *sorted_trace(fast))
-    b = np.interp(grid, *sorted_trace(slow))
-    assert np.max(np.abs(a - b)) < 1e-7 * np.max(np.abs(b))
+    spec = load_spec(CONFIGS / config).spec
+    chosen = spec.operating_points[point]
+    conditions = OperatingConditions(chosen.swash_angle, chosen.supply_pressure, chosen.load_flow)
+    system = SlideSystem.from_design(spec.transformer_design(), spec.fluid_properties(), conditions)
+    t = spec.transformer
+    L = PistonLayout(t.pistons, math.pi * t.piston_diameter**2 / 4, t.pitch_radius * math.tan(t.swash_inclination),
+                     t.port_wrap_angles.A, t.port_wrap_angles.B, t.port_wrap_angles.T, chosen.swash_angle)
+    fast = simulate_numerically(system, 0.3, layout=L, cavitation=cavitation)
+    stepped = simulate_numerically(system, 0.3, layout=L, cavitation=cavitation, locate_transitions=False,
+                                   samples_per_period=4_000)
+    reference = np.interp(fast.time, *sorted_trace(stepped))
+    assert np.max(np.abs(fast.speed - reference)) < 1e-6 * np.max(np.abs(stepped.speed))
+    assert len(fast.stop_times) == len(stepped.stop_times)
+    assert np.allclose(fast.stop_times, stepped.stop_times, rtol=0, atol=1e-7)
+    assert np.allclose(fast.restart_times, stepped.restart_times, rtol=0, atol=1e-7)
+    assert fast.clamped_time == pytest.approx(stepped.clamped_time, abs=1e-7)
 
 
 def sorted_trace(result: object) -> tuple[np.ndarray, np.ndarray]:
