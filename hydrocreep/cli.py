@@ -542,6 +542,14 @@ def simulate(
         Optional[Path], typer.Option(metavar="FILE", help="Plot speed [rpm] and load pressure against time "
                                      "(.png, .svg, .pdf).")
     ] = None,
+    compare: Annotated[
+        Optional[str], typer.Option(metavar="RUN.csv", help="A start-up measured on the rig at this point: overlay it "
+                                    "and report the errors (the simulation runs as long as the run).")
+    ] = None,
+    breakaway_time: Annotated[
+        Optional[str], typer.Option(metavar="TIME|auto", help="Breakaway on the run's time axis ('0.12 s', or auto "
+                                    "from the speed leaving zero; default: the run's t = 0).")
+    ] = None,
 ) -> None:
     """Time response after breakaway: the start-up curve, and creep as it happens."""
     from hydrocreep.simulation import needs_numerical_engine, run_simulation
@@ -550,6 +558,11 @@ def simulate(
     _check_plot(plot)
     loaded = _load(spec)
     _check_outputs(loaded.files, csv=csv_file, plot=plot, output=output)
+    measured = None
+    if compare is not None:
+        from hydrocreep.rig import read_run
+
+        measured = read_run(compare, point, _breakaway_option(breakaway_time))
     seconds = None
     if duration is not None:
         from hydrocreep.errors import InputError
@@ -561,6 +574,8 @@ def simulate(
             raise InputError(f"--duration: {error}") from None
         if seconds <= 0:
             raise InputError("--duration must be positive")
+    if measured is not None and seconds is None:
+        seconds = float(measured.time[-1])
     options = dict(point=point, model=model, cavitation=cavitation, duration=seconds, samples=samples)
     if needs_numerical_engine(loaded.spec, model) and sys.stderr.isatty():
         from rich.progress import Progress
@@ -574,17 +589,125 @@ def simulate(
         result = run_simulation(loaded.spec, **options)
     from hydrocreep.report.simulation import render_simulation_json, render_trace_csv, simulation_renderables
 
+    comparison = None
+    if measured is not None:
+        from hydrocreep.rig import compare_run
+
+        comparison = compare_run(measured, result.time, result.speed, result.pressure)
     if csv_file is not None:
         _emit(render_trace_csv(result), csv_file, "--csv")
     if output_format == "json":
-        _emit(render_simulation_json(result, loaded.spec.name, result.point, trace), output)
+        import json
+
+        document = json.loads(render_simulation_json(result, loaded.spec.name, result.point, trace))
+        if comparison is not None:
+            from hydrocreep.report.rig import comparison_document
+
+            document["comparison"] = comparison_document(comparison)
+        _emit(json.dumps(document, indent=2, allow_nan=False) + "\n", output)
     else:
-        _emit_renderables(simulation_renderables(result, loaded.spec.name), output)
+        renderables = simulation_renderables(result, loaded.spec.name)
+        if comparison is not None:
+            from hydrocreep.report.rig import comparison_renderables
+
+            renderables += comparison_renderables(comparison)
+        _emit_renderables(renderables, output)
     if plot is not None:
         from hydrocreep.plots import plot_simulation
 
-        plot_simulation(result, loaded.spec.name, plot)
+        plot_simulation(result, loaded.spec.name, plot, comparison)
         _written(plot)
+
+
+def _breakaway_option(text: str | None) -> float | str | None:
+    """``--breakaway-time``: None, ``auto`` or a time with its unit, [s]."""
+    if text is None or text.strip() == "auto":
+        return None if text is None else "auto"
+    from hydrocreep.errors import InputError
+    from hydrocreep.spec.units import DIMENSIONS, UnitError, parse_quantity
+
+    try:
+        return parse_quantity(text, DIMENSIONS["time"])
+    except UnitError as error:
+        raise InputError(f"--breakaway-time: {error}") from None
+
+
+@_command()
+def fit(
+    spec: Annotated[str, _spec_argument()],
+    params: Annotated[str, typer.Option(metavar="LIST", help="Fields to fit, comma-separated: dotted spec paths "
+                                        "or the paper's symbols T_s, T_c, C_f, C_s, C_d, J, V0.")],
+    runs: Annotated[Optional[list[str]], typer.Argument(metavar="RUN.csv", help="Start-ups measured on the rig.",
+                                                        show_default=False)] = None,
+    point: Annotated[Optional[str], typer.Option(metavar="NAME", help="Operating point of the runs (default: "
+                                                 "the spec's first).")] = None,
+    breakaway_time: Annotated[
+        Optional[str], typer.Option(metavar="TIME|auto", help="Breakaway on the runs' time axes (default: t = 0).")
+    ] = None,
+    cavitation: Annotated[
+        str, typer.Option(metavar="[" + "|".join(CAVITATION_MODES) + "]", callback=_choice("--cavitation", CAVITATION_MODES),
+                          help="As in simulate.")
+    ] = "clamp",
+    loss: Annotated[
+        str, typer.Option(metavar="[linear|soft_l1|huber|cauchy]",
+                          callback=_choice("--loss", ("linear", "soft_l1", "huber", "cauchy")),
+                          help="Loss of the least squares (robust ones resist outlying samples).")
+    ] = "linear",
+    run_list: Annotated[Optional[str], typer.Option("--runs", metavar="RUNS.yaml", help="Runs with their points: "
+                                                    "runs: [{file: a.csv, point: low-flow, breakaway_time: auto}].")] = None,
+    write: Annotated[Optional[str], typer.Option(metavar="FITTED.yaml", help="Write the spec with the fitted values, "
+                                                 "each commented with where it came from.")] = None,
+    output_format: Annotated[str, _format_option(SUMMARY_FORMATS, "text or json (SI).")] = "text",
+    output: Annotated[Optional[str], _output_option()] = None,
+    force: Annotated[bool, typer.Option("--force", help="Overwrite an existing FITTED.yaml.")] = False,
+) -> None:
+    """Fit unknown coefficients to start-ups measured on the rig, with their uncertainty."""
+    import datetime
+
+    from hydrocreep.errors import OutputError
+    from hydrocreep.fitting import fit_runs, fitted_spec_text
+    from hydrocreep.outputs import check_output, write_atomically
+    from hydrocreep.report.rig import fit_renderables, render_fit_json
+    from hydrocreep.rig import read_run
+
+    from hydrocreep.errors import InputError
+    from hydrocreep.rig import read_run_list
+
+    loaded = _load(spec)
+    chosen = point if point is not None else loaded.spec.operating_points[0].name
+    default_breakaway = _breakaway_option(breakaway_time)
+    listed = [(path, chosen, default_breakaway) for path in runs or []]
+    if run_list is not None:
+        listed += [(path, named or chosen, when if when is not None else default_breakaway)
+                   for path, named, when in read_run_list(run_list)]
+    if not listed:
+        raise InputError("name the runs: RUN.csv ... or --runs RUNS.yaml")
+    files = {path for path, _, _ in listed} | ({run_list} if run_list else set())
+    _check_outputs(loaded.files | files, output=output)
+    if write is not None:
+        if os.path.lexists(write) and not force:
+            raise OutputError(f"--write {write}: already exists; add --force to overwrite it")
+        check_output(write, "--write", loaded.files | files)
+    measured = [read_run(path, named, when) for path, named, when in listed]
+    names = [name for name in params.split(",") if name.strip()]
+    # an instant detected from the speed is fitted with the coefficients, so that it biases none
+    result = fit_runs(loaded.spec, measured, names, cavitation=cavitation, loss=loss,
+                      fit_breakaway=any(when == "auto" for _, _, when in listed))
+    if output_format == "json":
+        _emit(render_fit_json(result), output)
+    else:
+        _emit_renderables(fit_renderables(result), output)
+    if write is not None:
+        from hydrocreep.spec.yaml_source import read_text
+
+        locations = {}
+        for path in result.parameters:
+            where = loaded.source.locations.get(tuple(path.split(".")))
+            locations[path] = where[1] if where is not None and where[0] == loaded.path else None
+        text = fitted_spec_text(read_text(loaded.path), locations, result, [os.path.basename(r) for r, _, _ in listed],
+                                datetime.date.today().isoformat())
+        write_atomically(write, text, "--write")
+        _written(write)
 
 
 @_command()

@@ -201,14 +201,26 @@ def plot_creep_map(sweep: Sweep, path: Path) -> None:
     _save(figure, path)
 
 
-def plot_simulation(run: Any, design: str, path: Path) -> None:
-    """Speed [rpm] and load pressure [MPa] against time, stops marked."""
+def plot_simulation(run: Any, design: str, path: Path, comparison: Any = None) -> None:
+    """Speed [rpm] and load pressure [MPa] against time, stops marked; with a ``comparison``
+    (``simulate --compare``) the measured run beside it and the speed residual below."""
     from hydrocreep.report.display import rpm
 
     plt = _pyplot()
-    figure, (top, bottom) = plt.subplots(2, 1, figsize=(7, 5.5), sharex=True)
+    rows = 3 if comparison is not None else 2
+    figure, panels = plt.subplots(rows, 1, figsize=(7, 2.75 * rows), sharex=True)
+    top, bottom = panels[0], panels[1]
     t_ms = run.time * 1000.0
-    top.plot(t_ms, rpm(run.speed), color="tab:blue")
+    top.plot(t_ms, rpm(run.speed), color="tab:blue", label="simulated")
+    if comparison is not None:
+        measured = comparison.run
+        top.plot(measured.time * 1000.0, rpm(measured.speed), color="black", linewidth=0.8, label="measured")
+        if measured.load_pressure is not None:
+            bottom.plot(measured.time * 1000.0, measured.load_pressure / 1e6, color="black", linewidth=0.8)
+        panels[2].plot(measured.time * 1000.0, rpm(measured.speed - comparison.simulated_speed), color="tab:red")
+        panels[2].axhline(0.0, color="black", linewidth=0.8)
+        panels[2].set_ylabel("measured − simulated [rpm]")
+        panels[2].grid(True, alpha=0.3)
     top.axhline(rpm(run.summary.steady_speed), color="gray", linestyle=":", label="steady speed ω₀")
     stuck = run.state == "stick"
     if stuck.any():
@@ -220,7 +232,7 @@ def plot_simulation(run: Any, design: str, path: Path) -> None:
     top.legend(fontsize=8, loc="lower right")
     bottom.plot(t_ms, run.pressure / 1e6, color="tab:orange")
     bottom.axhline(0.0, color="black", linewidth=0.8)
-    bottom.set_xlabel("time since breakaway [ms]")
+    panels[-1].set_xlabel("time since breakaway [ms]")
     bottom.set_ylabel("load pressure P_B [MPa]")
     bottom.grid(True, alpha=0.3)
     _save(figure, path)

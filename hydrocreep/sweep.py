@@ -28,7 +28,7 @@ from hydrocreep.spec.models import DesignSpec
 
 __all__ = [
     "PARAMETERS", "Parameter", "SweepAxis", "Boundary", "Sweep", "SweepError",
-    "MAX_SWEEP_POINTS", "run_sweep", "axis_from_text", "axes_from_text", "parameter_named",
+    "MAX_SWEEP_POINTS", "with_values", "solver_inputs", "run_sweep", "axis_from_text", "axes_from_text", "parameter_named",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -147,14 +147,15 @@ class Sweep:
         return self.found
 
 
-def _solver_inputs(spec: DesignSpec, point_index: int) -> tuple[Transformer, Fluid, OperatingConditions]:
+def solver_inputs(spec: DesignSpec, point_index: int) -> tuple[Transformer, Fluid, OperatingConditions]:
     point = spec.operating_points[point_index]
     return (spec.transformer_design(), spec.fluid_properties(),
             OperatingConditions(point.swash_angle, point.supply_pressure, point.load_flow))
 
 
-def _with_values(inputs: tuple[Transformer, Fluid, OperatingConditions],
-                 settings: Sequence[tuple[Parameter, Any]]) -> tuple[Transformer, Fluid, OperatingConditions]:
+def with_values(inputs: tuple[Transformer, Fluid, OperatingConditions],
+                settings: Sequence[tuple[Parameter, Any]]) -> tuple[Transformer, Fluid, OperatingConditions]:
+    """The solver's inputs with each parameter set to its values (SI, as the spec writes it)."""
     transformer, fluid, conditions = inputs
     for parameter, values in settings:
         stored = 1.0 / np.asarray(values, dtype=float) if parameter.inverse else values
@@ -195,7 +196,7 @@ def _bisect_boundaries(inputs: tuple[Transformer, Fluid, OperatingConditions], f
         settings.append((second.parameter, second.values[j]))
     for _ in range(_BISECTION_STEPS):
         middle = np.sqrt(low * high) if first.log else 0.5 * (low + high)
-        code = _assess_checked(_with_values(inputs, [(first.parameter, middle), *settings])).verdict_code
+        code = _assess_checked(with_values(inputs, [(first.parameter, middle), *settings])).verdict_code
         same_as_low = code == low_code
         low = np.where(same_as_low, middle, low)
         high = np.where(same_as_low, high, middle)
@@ -238,12 +239,12 @@ def run_sweep(spec: Any, axes: Sequence[SweepAxis] | Mapping[str, Any], *, point
         shape = " x ".join(f"{len(axis.values):,}" for axis in axes)
         raise LimitError(f"a sweep of {shape} = {size:,} points is more than a sweep takes ({MAX_SWEEP_POINTS:,}); "
                          "use fewer points")
-    inputs = _solver_inputs(spec, index)
+    inputs = solver_inputs(spec, index)
     if len(axes) == 1:
         settings = [(axes[0].parameter, axes[0].values)]
     else:
         settings = [(axes[0].parameter, axes[0].values[:, None]), (axes[1].parameter, axes[1].values[None, :])]
-    assessment = _assess_checked(_with_values(inputs, settings))
+    assessment = _assess_checked(with_values(inputs, settings))
     boundaries = _bisect_boundaries(inputs, axes[0], assessment.verdict_code, axes[1] if len(axes) == 2 else None)
     return Sweep(spec, names[index], tuple(axes), assessment, tuple(boundaries))
 

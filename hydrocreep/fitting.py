@@ -1,0 +1,236 @@
+"""Identify the coefficients nobody knows from start-ups measured on a rig.
+
+The chosen spec fields are fitted to all runs at once by bounded least squares
+(``scipy.optimize.least_squares``) on the exact stick-slip engine, evaluated at the measured
+sample times. Strictly positive fields are fitted as the logarithm of their ratio to the spec's
+value, so that a step means the same relative change for every parameter and the fit cannot
+leave their domain; fields that may be 0 (the Coulomb torque, C_f) are fitted as they are,
+bounded.
+
+Uncertainty follows from the Jacobian at the optimum: ``cov = s^2 (J^T J)^-1`` with the
+residual variance ``s^2 = SSR/(m - n)``. What the data cannot separate shows in the singular
+values of the same (already relative) Jacobian: a direction whose standard error ``s/sigma_i``
+exceeds :data:`IDENTIFIABLE_SPREAD` in log units is a combination the runs leave open. From one
+start-up, C_d and C_s enter mainly through ``2 zeta omega_n``: one run pins that sum, not both.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from hydrocreep.errors import InputError
+from hydrocreep.rig import MeasuredRun
+from hydrocreep.spec.models import DesignSpec
+
+__all__ = ["ALIASES", "IDENTIFIABLE_SPREAD", "FitResult", "parameter_path", "fit_runs"]
+
+FloatArray = NDArray[np.float64]
+
+#: The paper's symbols as short names of the spec fields.
+ALIASES = {
+    "T_s": "transformer.static_friction_torque",
+    "T_c": "transformer.coulomb_friction_torque",
+    "C_f": "transformer.loss_coefficients.mechanical",
+    "C_s": "transformer.loss_coefficients.leakage",
+    "C_d": "transformer.loss_coefficients.viscous",
+    "J": "transformer.rotor_inertia",
+    "V0": "transformer.fluid_volume",
+}
+#: A combination known no better than this (standard error of its logarithm: a factor of
+#: e^0.5 = 1.65) is reported as not identifiable.
+IDENTIFIABLE_SPREAD = 0.5
+# Fields fitted linearly (they may be 0); the others as logarithms.
+_LINEAR = {"transformer.coulomb_friction_torque", "transformer.loss_coefficients.mechanical"}
+
+
+def parameter_path(name: str) -> str:
+    """The dotted spec path of a fit parameter given by path or by the paper's symbol."""
+    from hydrocreep.sweep import parameter_named
+
+    path = ALIASES.get(name.strip(), name.strip())
+    parameter_named(path)  # a SweepError (with did-you-mean) for a field that cannot be fitted
+    return path
+
+
+@dataclass(frozen=True)
+class FitResult:
+    """Fitted values (SI) with standard errors, their correlations, and what the runs decide."""
+
+    parameters: list[str]
+    initial: list[float]
+    values: list[float]
+    stderr: list[float]
+    units: list[str]
+    correlation: FloatArray
+    runs: list[tuple[str, str, float]]      # (file, point, rms speed error [rad/s])
+    identifiable: list[str]
+    not_identifiable: list[str]
+    singular_values: list[float]
+    residual_rms: float
+
+
+def _initial_value(spec: DesignSpec, path: str) -> float:
+    from hydrocreep.sweep import PARAMETERS
+
+    parameter = PARAMETERS[path]
+    transformer, fluid = spec.transformer_design(), spec.fluid_properties()
+    if path == "transformer.coulomb_friction_torque" and transformer.coulomb_friction_torque is None:
+        raise InputError("transformer.coulomb_friction_torque: the spec gives none (Eq. 4 is used); give a "
+                         "starting value in the spec to fit it")
+    holder = transformer if parameter.target == "transformer" else fluid
+    value = float(getattr(holder, parameter.field))
+    return 1.0 / value if parameter.inverse else value
+
+
+def fit_runs(
+    spec: DesignSpec, runs: Sequence[MeasuredRun], parameters: Sequence[str], *, cavitation: str = "clamp",
+    loss: str = "linear", starts: int = 3, seed: int = 0, fit_breakaway: bool = False,
+) -> FitResult:
+    """Fit ``parameters`` (dotted spec paths or the symbols of :data:`ALIASES`) to the runs.
+
+    With ``fit_breakaway`` each run's breakaway instant is fitted too (a shift of its time axis,
+    within ±5 ms of where it was put), so that how the instant was found cannot bias the
+    coefficients: a start a sample late looks like another breakaway impulse, and with the
+    instant free the static friction is often not identifiable at all (the fit says so). Use
+    it when the instant was detected from the speed; a triggered recorder's t = 0 is exact."""
+    from scipy.optimize import least_squares
+
+    from hydrocreep.spec.units import DIMENSIONS
+    from hydrocreep.stick_slip import SlideSystem, simulate_stick_slip
+    from hydrocreep.sweep import PARAMETERS, solver_inputs, with_values
+
+    paths = [parameter_path(name) for name in parameters]
+    if len(set(paths)) != len(paths):
+        raise InputError("a parameter is named twice")
+    if not runs:
+        raise InputError("no measured run to fit to")
+    names = [p.name for p in spec.operating_points]
+    bases = []
+    for run in runs:
+        if run.point not in names:
+            raise InputError(f"{run.file}: no operating point {run.point!r}; the spec has {', '.join(map(repr, names))}")
+        bases.append(solver_inputs(spec, names.index(run.point)))
+    initial = np.array([_initial_value(spec, path) for path in paths])
+    linear = np.array([path in _LINEAR for path in paths])
+    if np.any(~linear & (initial <= 0)):
+        raise InputError("a fitted field that must be positive starts at 0 in the spec")
+
+    n = len(paths)
+    shift_scale = 1e-3  # [s] per unit of a breakaway shift in the fit
+    shifts = len(runs) if fit_breakaway else 0
+
+    def values_of(u: FloatArray) -> FloatArray:
+        u = u[:n]
+        return np.where(linear, initial + u * np.maximum(np.abs(initial), 1.0), initial * np.exp(u))
+
+    def residuals(u: FloatArray) -> FloatArray:
+        values = values_of(u)
+        offsets = u[n:] * shift_scale if shifts else np.zeros(len(runs))
+        settings = [(PARAMETERS[path], float(v)) for path, v in zip(paths, values)]
+        parts = []
+        for run, base, offset in zip(runs, bases, offsets):
+            transformer, fluid, conditions = with_values(base, settings)
+            local = run.time - offset
+            try:
+                system = SlideSystem.from_design(transformer, fluid, conditions)
+                if not system.breaks_away:
+                    parts.append(run.speed)  # the model never starts: all of the speed is error
+                    continue
+                speed, _, _ = simulate_stick_slip(system, float(local[-1]), cavitation).trace(np.maximum(local, 0.0))
+                speed = np.where(local < 0.0, 0.0, speed)
+            except InputError:
+                parts.append(run.speed)
+                continue
+            parts.append(run.speed - speed)
+        return np.concatenate(parts)
+
+    lower = np.concatenate([np.where(linear, -np.inf, -8.0), np.full(shifts, -5.0)])
+    upper = np.concatenate([np.where(linear, np.inf, 8.0), np.full(shifts, 5.0)])
+    for k, path in enumerate(paths):
+        if path == "transformer.loss_coefficients.mechanical":  # 0 <= C_f < 1
+            scale = max(abs(initial[k]), 1.0)
+            lower[k], upper[k] = (0.0 - initial[k]) / scale, (0.999 - initial[k]) / scale
+        elif path == "transformer.coulomb_friction_torque":
+            lower[k] = -initial[k] / max(abs(initial[k]), 1.0)
+    rng = np.random.default_rng(seed)
+    best = None
+    for attempt in range(max(1, starts)):
+        start = np.zeros(n + shifts)
+        if attempt:
+            start[:n] = np.clip(rng.normal(0.0, 0.3, n), lower[:n] + 1e-9, upper[:n] - 1e-9)
+        result = least_squares(residuals, start, bounds=(lower, upper), loss=loss, x_scale=1.0, diff_step=1e-6,
+                               xtol=1e-12, ftol=1e-12, gtol=1e-12, max_nfev=200)
+        if best is None or result.cost < best.cost:
+            best = result
+    assert best is not None
+    u, jacobian = best.x, best.jac
+    residual = residuals(u)
+    m = residual.size
+    variance = float(residual @ residual) / max(m - n - shifts, 1)
+    # the covariance of the coefficients with the breakaway shifts accounted for (the block of
+    # the full inverse), and the identifiability of the coefficients alone
+    covariance_u = (variance * np.linalg.pinv(jacobian.T @ jacobian))[:n, :n]
+    jacobian = jacobian[:, :n]
+    singular = np.linalg.svd(jacobian, compute_uv=False)
+    _, _, vt = np.linalg.svd(jacobian, full_matrices=False)
+    values = values_of(u)
+    u = u[:n]
+    derivative = np.where(linear, np.maximum(np.abs(initial), 1.0), values)  # d value / d u
+    stderr = np.sqrt(np.clip(np.diag(covariance_u), 0.0, None)) * np.abs(derivative)
+    spread_u = np.sqrt(np.clip(np.diag(covariance_u), 0.0, None))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        correlation = covariance_u / np.outer(spread_u, spread_u)
+    correlation = np.where(np.isfinite(correlation), correlation, 0.0)
+    open_directions = [vt[k] for k in range(len(singular))
+                       if singular[k] == 0 or math.sqrt(variance) / singular[k] > IDENTIFIABLE_SPREAD]
+    involved = {k for direction in open_directions for k in np.nonzero(np.abs(direction) > 0.3)[0]}
+    not_identifiable = []
+    for direction in open_directions:
+        members = [k for k in np.argsort(-np.abs(direction)) if abs(direction[k]) > 0.3]
+        terms = " ".join(f"{direction[k]:+.2f} ln {paths[k]}" for k in members)
+        not_identifiable.append(f"{' and '.join(paths[k] for k in members)} (the combination {terms} is left open)")
+    identifiable = [paths[k] for k in range(n) if k not in involved and spread_u[k] <= IDENTIFIABLE_SPREAD]
+    units = []
+    for path in paths:
+        dimension = PARAMETERS[path].dimension
+        units.append(DIMENSIONS[dimension].si_unit if dimension else "1")
+    per_run = []
+    offset = 0
+    for run in runs:
+        part = residual[offset:offset + run.time.size]
+        offset += run.time.size
+        per_run.append((run.file, str(run.point), float(np.sqrt(np.mean(part**2)))))
+    return FitResult(paths, initial.tolist(), values.tolist(), stderr.tolist(), units, correlation, per_run,
+                     identifiable, not_identifiable, singular.tolist(), math.sqrt(variance))
+
+
+def fitted_spec_text(text: str, spec_locations: dict[str, int | None], result: FitResult, files: Sequence[str],
+                     date: str) -> str:
+    """The spec's text with each fitted value in place of the old one, commented with where it
+    came from; ``spec_locations`` gives each path's line in this text (None: not in it)."""
+    import re
+
+    lines = text.splitlines(keepends=True)
+    for path, value, error, unit in zip(result.parameters, result.values, result.stderr, result.units):
+        line = spec_locations.get(path)
+        key = path.rsplit(".", 1)[-1]
+        shown = f"{value:.6g} {unit}" if unit != "1" else f"{value:.6g}"
+        note = f"fitted to {', '.join(files)} on {date}, standard error {error:.2g}{'' if unit == '1' else ' ' + unit}"
+        if line is None or not 1 <= line <= len(lines):
+            raise InputError(f"{path}: not written in this spec file (inherited or defaulted); give it here first")
+        old = lines[line - 1]
+        ending = "\n" if old.endswith("\n") else ""
+        block = re.match(rf"^(\s*{re.escape(key)}\s*:\s*)([^#{{}}\n]*?)(\s*(#.*)?)$", old.rstrip("\n"))
+        if block:
+            lines[line - 1] = f"{block.group(1)}{shown}   # {note}{ending}"
+            continue
+        flow = re.search(rf"(\b{re.escape(key)}\s*:\s*)([^,}}\n]+)", old)
+        if flow is None:
+            raise InputError(f"{path}: cannot find its value on line {line}")
+        lines[line - 1] = old[:flow.start(2)] + shown + old[flow.end(2):].rstrip("\n") + f"   # {key} {note}{ending}"
+    return "".join(lines)

@@ -1,0 +1,269 @@
+"""Measured start-ups from a test rig: reading them, and comparing them with the model.
+
+A run is a CSV as a data-acquisition system exports it: optional comment lines (``#``), a
+header whose columns carry units in brackets (``t [s]``, ``speed [rpm]``, optionally
+``P_B [MPa]``, ``P_A [bar]``), comma- or semicolon-separated values (with semicolons a decimal
+comma is read too). Units are read as the spec reads them. Everything returned is SI.
+
+The time axis starts at breakaway (t = 0, the rotor at rest) unless told otherwise: a given
+breakaway time is subtracted; ``auto`` finds it from the speed leaving zero by fitting a
+quadratic to the first rise and taking its root, so that neither the noise level nor the
+curvature of the start-up biases the instant (a threshold crossing would be late by the time
+the rotor takes to reach the threshold).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import re
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from hydrocreep.errors import InputError
+from hydrocreep.spec.problems import SpecError, SpecProblem
+
+__all__ = ["MIN_SAMPLES", "MeasuredRun", "read_run", "read_run_list", "detect_breakaway", "RunComparison",
+           "compare_run"]
+
+FloatArray = NDArray[np.float64]
+
+#: Fewest samples a run may have: a start-up needs a few points per swing to be compared.
+MIN_SAMPLES = 10
+
+# Column names a rig may use, by the quantity they hold (compared in lower case).
+_ALIASES = {
+    "time": ("t", "time"),
+    "speed": ("speed", "omega", "n", "w", "rotor speed"),
+    "load_pressure": ("p_b", "pb", "load pressure", "p_load"),
+    "supply_pressure": ("p_a", "pa", "supply pressure", "p_supply"),
+}
+_DIMENSION = {"time": "time", "speed": "angular speed", "load_pressure": "pressure", "supply_pressure": "pressure"}
+_HEADER_CELL = re.compile(r"^\s*(?P<name>[^\[\]]*?)\s*\[(?P<unit>[^\[\]]+)\]\s*$")
+
+
+@dataclass(frozen=True)
+class MeasuredRun:
+    """One measured start-up, SI, its time axis from breakaway (the samples before it left out).
+
+    Attributes
+    ----------
+    file : the CSV as named
+    point : the spec's operating point the run was made at (None until named)
+    time : [s] from breakaway
+    speed : [rad/s]
+    load_pressure, supply_pressure : [Pa], None where not measured
+    breakaway_time : [s] on the file's own time axis
+    """
+
+    file: str
+    point: str | None
+    time: FloatArray
+    speed: FloatArray
+    load_pressure: FloatArray | None
+    supply_pressure: FloatArray | None
+    breakaway_time: float
+
+
+def read_run(path: str | os.PathLike[str], point: str | None = None, breakaway_time: float | str | None = None) -> MeasuredRun:
+    """Read a measured run (see the module's docstring). ``breakaway_time`` is None (the file's
+    t = 0), a time [s] on the file's axis, or ``"auto"``. Raises :class:`SpecError` naming the
+    file and line of what is wrong."""
+    from hydrocreep.spec.yaml_source import read_text
+
+    name = os.fspath(path)
+    text = read_text(name)
+
+    def problem(line: int | None, message: str) -> SpecError:
+        return SpecError([SpecProblem(name, line, "", message)])
+
+    lines = [(number, line) for number, line in enumerate(text.splitlines(), start=1)
+             if line.strip() and not line.lstrip().startswith("#")]
+    if not lines:
+        raise problem(None, "holds no header and no samples")
+    header_line, header = lines[0]
+    separator = ";" if ";" in header else ","
+    columns = _columns(header.split(separator), header_line, problem)
+    for required in ("time", "speed"):
+        if required not in columns:
+            raise problem(header_line, f"no {required} column; the header needs e.g. "
+                          f"'{'t [s]' if required == 'time' else 'speed [rpm]'}'")
+    rows: list[list[float]] = []
+    for number, line in lines[1:]:
+        cells = line.split(separator)
+        if len(cells) < len(header.split(separator)):
+            raise problem(number, f"{len(cells)} values where the header has {len(header.split(separator))} columns")
+        values = []
+        for index, factor in columns.values():
+            cell = cells[index].strip()
+            if separator == ";":
+                cell = cell.replace(",", ".")
+            try:
+                value = float(cell)
+            except ValueError:
+                raise problem(number, f"{cell[:20]!r} is not a number") from None
+            if not math.isfinite(value):
+                raise problem(number, f"{cell[:20]!r} is not a finite number")
+            values.append(value * factor)
+        rows.append(values)
+    if len(rows) < MIN_SAMPLES:
+        raise problem(None, f"{len(rows)} samples; a run needs at least {MIN_SAMPLES}")
+    data = dict(zip(columns, np.array(rows).T))
+    time = data["time"]
+    step = np.diff(time)
+    if np.any(step <= 0):
+        bad = int(np.nonzero(step <= 0)[0][0]) + 1
+        raise problem(lines[1 + bad][0], "time does not increase here")
+    if breakaway_time == "auto":
+        start = detect_breakaway(time, data["speed"])
+    elif breakaway_time is None:
+        start = 0.0
+    else:
+        start = float(breakaway_time)
+    keep = time >= start
+    if np.count_nonzero(keep) < MIN_SAMPLES:
+        raise problem(None, f"fewer than {MIN_SAMPLES} samples after the breakaway at t = {start:.6g} s")
+
+    def column(key: str) -> FloatArray | None:
+        return data[key][keep] if key in data else None
+
+    return MeasuredRun(name, point, time[keep] - start, data["speed"][keep], column("load_pressure"),
+                       column("supply_pressure"), start)
+
+
+def read_run_list(path: str | os.PathLike[str]) -> list[tuple[str, str | None, float | str | None]]:
+    """A YAML list of runs, ``runs: [{file: a.csv, point: low-flow, breakaway_time: auto}]``
+    (files relative to the list; ``breakaway_time`` a time with its unit or ``auto``), as
+    ``(file, point, breakaway)``; read with the spec's safe loader and its located messages."""
+    from hydrocreep.spec.units import DIMENSIONS, UnitError, parse_quantity
+    from hydrocreep.spec.yaml_source import parse_yaml, read_text
+
+    name = os.fspath(path)
+    data, source = parse_yaml(read_text(name), name)
+
+    def problem(where: tuple[str | int, ...], message: str) -> SpecError:
+        return SpecError([SpecProblem(name, source.line_of(where), ".".join(map(str, where)), message)])
+
+    entries = data.get("runs") if isinstance(data, dict) else None
+    if not isinstance(entries, list) or not entries:
+        raise problem(("runs",), "expected a list of runs: runs: [{file: run.csv, point: NAME}]")
+    found = []
+    for index, entry in enumerate(entries):
+        where = ("runs", index)
+        if not isinstance(entry, dict) or not isinstance(entry.get("file"), str):
+            raise problem(where, "each run needs 'file' (a CSV, relative to this list)")
+        unknown = set(entry) - {"file", "point", "breakaway_time"}
+        if unknown:
+            raise problem(where, f"unknown key {sorted(unknown)[0]!r} (known: file, point, breakaway_time)")
+        point = entry.get("point")
+        breakaway = entry.get("breakaway_time")
+        if breakaway is not None and breakaway != "auto":
+            try:
+                breakaway = parse_quantity(breakaway, DIMENSIONS["time"])
+            except UnitError as error:
+                raise problem((*where, "breakaway_time"), str(error)) from None
+        found.append((os.path.join(os.path.dirname(name), entry["file"]), None if point is None else str(point), breakaway))
+    return found
+
+
+def _columns(cells: list[str], line: int, problem: object) -> dict[str, tuple[int, float]]:
+    """``{quantity: (column index, SI factor)}`` of a header's cells."""
+    from hydrocreep.spec.units import DIMENSIONS, UnitError, parse_quantity
+
+    found: dict[str, tuple[int, float]] = {}
+    for index, cell in enumerate(cells):
+        match = _HEADER_CELL.match(cell)
+        bare = cell.strip().lower()
+        known = next((key for key, names in _ALIASES.items() if (match and match.group("name").strip().lower() in names)
+                      or bare in names), None)
+        if known is None:
+            continue
+        if match is None:
+            raise problem(line, f"column {cell.strip()!r} has no unit; write it as '{cell.strip()} [unit]'")  # type: ignore[operator]
+        unit = match.group("unit").strip()
+        try:
+            factor = parse_quantity(f"1 {unit}", DIMENSIONS[_DIMENSION[known]])
+        except UnitError as error:
+            raise problem(line, f"column {cell.strip()!r}: {error}") from None  # type: ignore[operator]
+        if known in found:
+            raise problem(line, f"two {known} columns")  # type: ignore[operator]
+        found[known] = (index, factor)
+    return found
+
+
+def detect_breakaway(time: FloatArray, speed: FloatArray) -> float:
+    """The instant the speed leaves zero [s]: the root of a quadratic fitted to the first rise
+    (from where the speed clears the noise of the resting rotor to a third of the first peak).
+
+    The noise is estimated from the start of the record, where the rotor rests; the quadratic
+    follows the start-up's curvature, so the root is not late by the time to a threshold.
+    """
+    peak_index = int(np.argmax(speed))
+    peak = float(speed[peak_index])
+    head = speed[: max(5, len(speed) // 20)]
+    noise = 1.4826 * float(np.median(np.abs(head - np.median(head)))) + 1e-12 * abs(peak)
+    rising = np.nonzero((speed[: peak_index + 1] > 5 * noise + float(np.median(head))))[0]
+    if peak <= 0 or rising.size == 0:
+        raise InputError("cannot find the breakaway: the speed never leaves zero")
+    first = int(rising[0])
+    window = np.nonzero((np.arange(len(speed)) >= first) & (np.arange(len(speed)) <= peak_index)
+                        & (speed <= peak / 3))[0]
+    if window.size < 3:
+        window = np.arange(first, min(first + 3, len(speed)))
+    c2, c1, c0 = np.polyfit(time[window], speed[window], 2)
+    roots = np.roots([c2, c1, c0])
+    real = roots[np.isreal(roots)].real
+    before = real[real <= time[first] + 1e-12]
+    if before.size == 0:
+        return float(time[max(first - 1, 0)])
+    return float(before.max())
+
+
+@dataclass(frozen=True)
+class RunComparison:
+    """A measured run beside the simulated one, SI: errors over the samples and the
+    quantities a designer reads off a start-up."""
+
+    run: MeasuredRun
+    simulated_speed: FloatArray
+    simulated_load_pressure: FloatArray
+    rms_speed: float
+    peak_speed_error: float
+    rms_load_pressure: float
+    measured_peak: float
+    simulated_peak: float
+    measured_peak_time: float
+    simulated_peak_time: float
+    measured_stops: int
+    simulated_stops: int
+    measured_creep_period: float
+    simulated_creep_period: float
+
+
+def _stops(time: FloatArray, speed: FloatArray, level: float) -> tuple[int, float]:
+    """Stops after the start (the speed falling below ``level`` after being above it) and the
+    mean time between restarts (NaN with fewer than two)."""
+    above = speed > level
+    falls = np.nonzero(above[:-1] & ~above[1:])[0]
+    rises = np.nonzero(~above[:-1] & above[1:])[0]
+    restarts = time[rises[rises > (falls[0] if falls.size else len(time))] + 1] if falls.size else np.empty(0)
+    period = float(np.mean(np.diff(np.concatenate([[0.0], restarts])))) if restarts.size >= 1 else math.nan
+    return int(falls.size), period
+
+
+def compare_run(run: MeasuredRun, time: FloatArray, speed: FloatArray, pressure: FloatArray) -> RunComparison:
+    """The run against a simulated trace (``time`` [s], ``speed`` [rad/s], ``pressure`` [Pa])."""
+    simulated = np.interp(run.time, time, speed)
+    simulated_pressure = np.interp(run.time, time, pressure)
+    residual = run.speed - simulated
+    rms_pressure = (float(np.sqrt(np.mean((run.load_pressure - simulated_pressure) ** 2)))
+                    if run.load_pressure is not None else math.nan)
+    level = 0.02 * max(float(np.max(run.speed)), 1e-12)
+    measured_stops, measured_period = _stops(run.time, run.speed, level)
+    simulated_stops, simulated_period = _stops(run.time, simulated, level)
+    return RunComparison(
+        run, simulated, simulated_pressure, float(np.sqrt(np.mean(residual**2))), float(np.max(np.abs(residual))),
+        rms_pressure, float(np.max(run.speed)), float(np.max(simulated)), float(run.time[int(np.argmax(run.speed))]),
+        float(run.time[int(np.argmax(simulated))]), measured_stops, simulated_stops, measured_period, simulated_period)
