@@ -266,6 +266,33 @@ def user_paths(repeat: int, quick: bool) -> list[tuple[str, str]]:
     return rows
 
 
+def rig_fit(repeat: int) -> list[tuple[str, str]]:
+    """A fit of four coefficients to three runs of 1 s at 1 kHz (synthetic, known truth)."""
+    from hydrocreep.fitting import fit_runs
+    from hydrocreep.rig import MeasuredRun
+    from hydrocreep.spec.loader import load_spec
+    from hydrocreep.stick_slip import SlideSystem, simulate_stick_slip
+    from hydrocreep.sweep import PARAMETERS, solver_inputs, with_values
+
+    spec = load_spec(REPO / "configs" / "prototype.yaml").spec
+    truth = {"transformer.static_friction_torque": 28.0, "transformer.loss_coefficients.mechanical": 0.06,
+             "transformer.loss_coefficients.leakage": 5e-9, "transformer.loss_coefficients.viscous": 2.0e4}
+    rng = np.random.default_rng(4)
+    runs = []
+    for index in (0, 1):  # the spec's two points, 26 and 40 L/min
+        inputs = with_values(solver_inputs(spec, index), [(PARAMETERS[k], v) for k, v in truth.items()])
+        system = SlideSystem.from_design(*inputs)
+        times = np.arange(0.0, 1.0, 1e-3)
+        speed, _, _ = simulate_stick_slip(system, 1.0, "clamp").trace(times)
+        runs.append(MeasuredRun(f"run{index}", spec.operating_points[index].name, times,
+                                speed + rng.normal(0, 0.3, speed.size), None, None, 0.0))
+    elapsed = median_time(lambda: fit_runs(spec, runs, ["T_s", "C_f", "C_s", "C_d"]), repeat)
+    result = fit_runs(spec, runs, ["T_s", "C_f", "C_s", "C_d"])
+    worst = max(abs(v - truth[p]) / e for p, v, e in zip(result.parameters, result.values, result.stderr))
+    return [("`fit` of T_s, C_f, C_s, C_d to two runs of 1 s at 1 kHz (3 starts), median of "
+             f"{repeat}", f"{elapsed:.2f} s; every value within {worst:.1f} standard errors of the truth")]
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="smaller sizes, for a smoke test")
@@ -278,6 +305,7 @@ def main() -> None:
     rows += threshold_accuracy(40 if quick else 400)
     rows += command_line(3 if quick else 11)
     rows += user_paths(3 if quick else 5, quick)
+    rows += rig_fit(1 if quick else 3)
     print("| benchmark | result |\n|---|---|")
     for name, value in rows:
         print(f"| {name} | {value} |")

@@ -214,9 +214,10 @@ def plot_simulation(run: Any, design: str, path: Path, comparison: Any = None) -
     top.plot(t_ms, rpm(run.speed), color="tab:blue", label="simulated")
     if comparison is not None:
         measured = comparison.run
-        top.plot(measured.time * 1000.0, rpm(measured.speed), color="black", linewidth=0.8, label="measured")
+        top.plot(measured.time * 1000.0, rpm(measured.speed), color="black", linewidth=0.6, zorder=3, label="measured")
         if measured.load_pressure is not None:
-            bottom.plot(measured.time * 1000.0, measured.load_pressure / 1e6, color="black", linewidth=0.8)
+            bottom.plot(measured.time * 1000.0, measured.load_pressure / 1e6, color="black", linewidth=0.6,
+                        zorder=3, label="measured")
         panels[2].plot(measured.time * 1000.0, rpm(measured.speed - comparison.simulated_speed), color="tab:red")
         panels[2].axhline(0.0, color="black", linewidth=0.8)
         panels[2].set_ylabel("measured − simulated [rpm]")

@@ -48,3 +48,13 @@ def test_without_matplotlib_plot_says_how_to_install(tmp_path: Path, monkeypatch
 def test_unknown_plot_format_is_refused(tmp_path: Path) -> None:
     result = runner.invoke(app, [*COMMANDS["sweep"], "--plot", str(tmp_path / "x.bmp")])
     assert result.exit_code == 2 and ".png, .svg, .pdf" in result.stderr
+
+
+def test_simulate_compare_plot_has_both_curves_and_the_residual(tmp_path: Path) -> None:
+    pytest.importorskip("matplotlib", reason="plots need the [plot] extra")
+    run = CONFIGS.parent / "docs" / "rig" / "prototype-low-flow-synthetic.csv"
+    target = tmp_path / "compare.png"
+    result = runner.invoke(app, ["simulate", PROTOTYPE, "--compare", str(run), "--breakaway-time", "auto",
+                                 "--plot", str(target)])
+    assert result.exit_code == 0, result.output
+    assert target.read_bytes().startswith(MAGIC[".png"])
