@@ -6,6 +6,7 @@ cannot be read or validated contributes its problems and no points; the others a
 
 from __future__ import annotations
 
+import dataclasses
 import fnmatch
 import os
 from collections.abc import Iterable, Sequence
@@ -44,6 +45,9 @@ class DesignJudgement:
     assessment: CreepAssessment
     min_margin: float
     passed: np.ndarray
+    #: per point index, what to change to pass the gate (:mod:`hydrocreep.advice`): for the
+    #: points that fail it, or for all with ``advise``
+    advice: dict[int, list[Any]] = field(default_factory=dict)
 
     @property
     def all_passed(self) -> bool:
@@ -241,10 +245,14 @@ def point_problems(design: DesignJudgement) -> list[SpecProblem]:
     return problems
 
 
-def judge_specs(loaded: Sequence[LoadedSpec], min_margin: float | None = None) -> list[DesignJudgement]:
+def judge_specs(
+    loaded: Sequence[LoadedSpec], min_margin: float | None = None, advise: bool | None = False,
+) -> list[DesignJudgement]:
     """Assess every operating point of the loaded specs in one vectorised pass.
 
-    ``min_margin`` overrides each spec's ``gate.min_margin``.
+    ``min_margin`` overrides each spec's ``gate.min_margin``. Advice (what to change) is
+    computed for the points that fail the gate, for every point with ``advise=True``, and for
+    none with ``advise=None``.
     """
     if not loaded:
         return []
@@ -258,12 +266,44 @@ def judge_specs(loaded: Sequence[LoadedSpec], min_margin: float | None = None) -
         part = slice(start, start + count)
         judgements.append(DesignJudgement(item, assessment[part], float(gate), passed[part]))
         start += count
+    if advise is not None:
+        _advise_all(judgements, (transformer, fluid, conditions), counts, advise)
     return judgements
+
+
+def _advise_all(judgements: list[DesignJudgement], inputs: tuple[Transformer, Fluid, OperatingConditions],
+                counts: list[int], everywhere: bool) -> None:
+    """Advice for the points that need it, all designs that share their advice settings in one
+    batch (:func:`hydrocreep.advice.advise_points`)."""
+    from hydrocreep.advice import ADVISABLE, advise_points
+
+    groups: dict[tuple[object, ...], list[tuple[int, DesignJudgement, int]]] = {}
+    offset = 0
+    for design, count in zip(judgements, counts):
+        settings = design.loaded.spec.advise
+        key = (tuple(settings.parameters or ADVISABLE), tuple(sorted(settings.bounds_si().items())))
+        finite = np.isfinite(design.assessment.natural_frequency) & np.isfinite(design.assessment.damping_ratio)
+        for index in range(count):
+            if (everywhere or not design.passed[index]) and finite[index]:
+                groups.setdefault(key, []).append((offset + index, design, index))
+        offset += count
+    for (parameters, bounds), members in groups.items():
+        rows = np.array([row for row, _, _ in members])
+
+        def pick(item: Any) -> Any:
+            return dataclasses.replace(item, **{
+                f.name: np.asarray(getattr(item, f.name))[rows] if np.ndim(getattr(item, f.name)) else getattr(item, f.name)
+                for f in fields(item) if getattr(item, f.name) is not None})
+
+        gates = np.array([design.min_margin for _, design, _ in members])
+        found = advise_points(*(pick(item) for item in inputs), gates, list(parameters), dict(bounds))
+        for (_, design, index), suggestions in zip(members, found):
+            design.advice[index] = suggestions
 
 
 def judge_paths(
     paths: Iterable[str | os.PathLike[str]], min_margin: float | None = None,
-    extends_root: str | os.PathLike[str] | None = None, *, exclude: Sequence[str] = (),
+    extends_root: str | os.PathLike[str] | None = None, *, exclude: Sequence[str] = (), advise: bool | None = False,
 ) -> JudgeReport:
     """Find, load and judge the specs under ``paths``. ``extends`` in a spec reads only inside
     ``extends_root`` (default: the folder named, or the named file's own folder); ``exclude``
@@ -289,7 +329,7 @@ def judge_paths(
         except Exception as error:  # noqa: BLE001 - a fault on one file must not lose the others
             problems.append(SpecProblem(file, None, "", f"internal error: {type(error).__name__}: {str(error)[:200]}"))
     designs = []
-    for design in judge_specs(loaded, min_margin):
+    for design in judge_specs(loaded, min_margin, advise):
         found = point_problems(design)
         if found:
             problems.extend(found)

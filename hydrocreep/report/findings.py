@@ -75,6 +75,29 @@ def cavitation_note(lowest_pressure: float) -> str:
             "(hydrocreep simulate shows the response with P_B clamped at 0)")
 
 
+def advice_text(suggestion: object, with_unit: bool = True) -> str:
+    """``raise transformer.rotor_inertia to 0.0162 kg*m^2 (+62 %)`` in the field's display unit;
+    for a change that cannot reach the gate, the best margin it gives and where."""
+    from hydrocreep.sweep import PARAMETERS
+
+    s = suggestion
+    parameter = PARAMETERS[s.parameter]  # type: ignore[attr-defined]
+    shown = s.value / parameter.display_factor  # type: ignore[attr-defined]
+    unit = f" {parameter.display_unit}" if parameter.display_unit and with_unit else ""
+    change = f"{s.relative_change * 100:+.3g} %"  # type: ignore[attr-defined]
+    if not s.reaches_gate:  # type: ignore[attr-defined]
+        return (f"{s.parameter} alone cannot reach the gate: at best margin {s.best_margin:.3g} "  # type: ignore[attr-defined]
+                f"at {shown:.4g}{unit} ({change})")
+    verb = "raise" if s.relative_change > 0 else "lower"  # type: ignore[attr-defined]
+    return f"{verb} {s.parameter} to {shown:.4g}{unit} ({change})"  # type: ignore[attr-defined]
+
+
+def advice_summary(design: DesignJudgement, index: int, count: int = 2) -> str:
+    """The ``count`` smallest changes that make the point pass, for a one-line message."""
+    reaching = [s for s in design.advice.get(index, []) if s.reaches_gate]
+    return "; ".join(advice_text(s) for s in reaching[:count])
+
+
 def point_message(verdict: Verdict, margin: float, gate: float, zeta: float, Z: float, Z0: float,
                   lowest_flow_lpm: float) -> str:
     """What failed at a point, with the numbers behind it."""
@@ -91,11 +114,14 @@ def point_message(verdict: Verdict, margin: float, gate: float, zeta: float, Z: 
 
 
 def failure_message(design: DesignJudgement, index: int) -> str:
-    """:func:`point_message` for the ``index``-th point of a judged design."""
+    """:func:`point_message` for the ``index``-th point of a judged design, with the two
+    smallest changes that would make it pass."""
     a = design.assessment
-    return point_message(a.verdict(index), float(a.margin[index]), design.min_margin, float(a.damping_ratio[index]),
-                         float(a.creep_index[index]), float(a.creep_threshold[index]),
-                         float(a.lowest_stable_flow[index]) * 60_000.0)
+    message = point_message(a.verdict(index), float(a.margin[index]), design.min_margin, float(a.damping_ratio[index]),
+                            float(a.creep_index[index]), float(a.creep_threshold[index]),
+                            float(a.lowest_stable_flow[index]) * 60_000.0)
+    advice = advice_summary(design, index)
+    return f"{message}; to pass: {advice}" if advice else message
 
 
 def findings(report: JudgeReport) -> list[Finding]:

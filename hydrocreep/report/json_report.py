@@ -63,6 +63,12 @@ def judge_document(report: JudgeReport) -> dict[str, Any]:
             }
             for name in POINT_QUANTITIES:
                 entry[name] = json_number(getattr(assessment, name)[index])
+            if index in design.advice:
+                entry["advice"] = [
+                    {"parameter": s.parameter, "value": s.value, "unit": s.unit,
+                     "relative_change": json_number(s.relative_change), "reaches_gate": s.reaches_gate,
+                     "best_margin": json_number(s.best_margin)}
+                    for s in design.advice[index]]
             points.append(entry)
     return {
         "tool": "hydrocreep",

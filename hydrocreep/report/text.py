@@ -12,7 +12,7 @@ from rich.text import Text
 from hydrocreep.assessment import Verdict
 from hydrocreep.judging import DesignJudgement, JudgeReport
 from hydrocreep.report.display import degrees, litres_per_minute, megapascal, rpm, significant
-from hydrocreep.report.findings import cavitation_note
+from hydrocreep.report.findings import advice_text, cavitation_note
 from hydrocreep.report.safe_text import printable
 from hydrocreep.report.table import Cell, Styler, box_table, table_width
 
@@ -156,6 +156,13 @@ def render_text(report: JudgeReport, out: Console, err: Console, quiet: bool = F
             continue
         chunks.append(design_tables(design, out.width, style, only_failures=quiet))
         chunks.extend(style(note, "dim") + "\n" for note in notes.get(id(design), []))
+        for index, suggestions in sorted(design.advice.items()):
+            if quiet and design.passed[index]:
+                continue
+            shown = [advice_text(s) for s in suggestions if s.reaches_gate][:3]
+            if shown:
+                name = printable(design.loaded.spec.operating_points[index].name)
+                chunks.append(f"to pass, {name}: " + "; or ".join(shown) + "\n")
         chunks.append("\n")
     out.file.write("".join(chunks))
     out.print(summary_line(report))

@@ -192,6 +192,46 @@ class SimulationSpec(_SpecModel):
     load: LoadSpec = Field(default_factory=LoadSpec)
 
 
+class AdviseSpec(_SpecModel):
+    """What ``judge`` may suggest changing: ``parameters`` (dotted spec paths; default: every
+    design and operating parameter) and ``bounds``, a ``[low, high]`` range with units for any
+    of them (values outside it are never suggested)."""
+
+    parameters: list[StrictStr] | None = None
+    bounds: dict[StrictStr, Any] = Field(default_factory=dict)
+
+    @model_validator(mode="after")
+    def _known_parameters(self) -> "AdviseSpec":
+        import difflib
+
+        from hydrocreep.advice import ADVISABLE
+
+        for path in [*(self.parameters or []), *self.bounds]:
+            if path not in ADVISABLE:
+                hint = difflib.get_close_matches(path, ADVISABLE, n=1, cutoff=0.5)
+                suggestion = f"; did you mean {hint[0]!r}?" if hint else f" (one of: {', '.join(ADVISABLE)})"
+                raise ValueError(f"cannot advise on {path!r}{suggestion}")
+        self.bounds_si()
+        return self
+
+    def bounds_si(self) -> dict[str, tuple[float, float]]:
+        """The bounds in SI, each end checked as the field checks a value (units, dimension)."""
+        from hydrocreep.sweep import SweepError, _validated
+
+        found = {}
+        for path, pair in self.bounds.items():
+            if not isinstance(pair, list) or len(pair) != 2 or not all(isinstance(x, (str, int, float)) for x in pair):
+                raise ValueError(f"{path}: bounds are [low, high] with units, such as ['0.005 kg*m^2', '0.05 kg*m^2']")
+            try:
+                low, high = (_validated(path, str(x)) for x in pair)
+            except SweepError as error:
+                raise ValueError(str(error)) from None
+            if not low < high:
+                raise ValueError(f"{path}: the bounds [{pair[0]}, {pair[1]}] run backwards or are equal")
+            found[path] = (low, high)
+        return found
+
+
 class DesignSpec(_SpecModel):
     """A hydraulic transformer design and the operating points to judge it at.
 
@@ -209,6 +249,7 @@ class DesignSpec(_SpecModel):
     gate: GateSpec = Field(default_factory=GateSpec)
     rating: RatingSpec | None = None
     simulation: SimulationSpec = Field(default_factory=SimulationSpec)
+    advise: AdviseSpec = Field(default_factory=AdviseSpec)
 
     def transformer_design(self) -> Transformer:
         """The machine in SI, as the solver takes it."""

@@ -1,0 +1,228 @@
+"""What to change: for a point, the smallest change of each single parameter that makes it
+pass the gate (stable, with ``Z/Z0 >= min_margin``), on the closed form.
+
+Each parameter is scanned over a wide geometric grid about its value (a hundredth to a
+hundred times, within the field's own bounds), all parameters in one vectorised assessment;
+the pass/fail boundary nearest to the present value (in ratio) is then bisected, all parameters
+together, to a relative width of 1e-12. Where no value of the grid passes, the margin has no
+crossing: the best margin and where it is reached are reported instead, refined by golden
+section on the grid cell around the maximum, since some parameters (J, V0, beta, mu) raise the
+margin only up to an interior maximum.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from hydrocreep import geometry
+from hydrocreep.assessment import VERDICTS, Verdict, assess
+from hydrocreep.design import Fluid, OperatingConditions, Transformer
+
+__all__ = ["ADVISABLE", "Suggestion", "advise", "advise_points"]
+
+FloatArray = NDArray[np.float64]
+
+#: The parameters advice considers by default: every single design and operating parameter
+#: of the creep model.
+ADVISABLE = (
+    "transformer.rotor_inertia",
+    "transformer.fluid_volume",
+    "transformer.loss_coefficients.viscous",
+    "transformer.loss_coefficients.mechanical",
+    "transformer.loss_coefficients.leakage",
+    "transformer.static_friction_torque",
+    "transformer.coulomb_friction_torque",
+    "fluid.bulk_modulus",
+    "fluid.viscosity",
+    "load_flow",
+    "swash_angle",
+    "supply_pressure",
+)
+_SPAN = 100.0          # the grid reaches from value/_SPAN to value*_SPAN
+_GRID = 401
+_BISECTIONS = 64
+_GOLDEN_STEPS = 80
+_STABLE = VERDICTS.index(Verdict.STABLE)
+_CREEPS = VERDICTS.index(Verdict.CREEPS)
+
+
+@dataclass(frozen=True)
+class Suggestion:
+    """One parameter's smallest change to the gate, SI.
+
+    ``value`` meets the gate exactly (or, where nothing does, gives the best margin);
+    ``relative_change`` is ``value / present - 1``.
+    """
+
+    parameter: str
+    value: float
+    unit: str
+    relative_change: float
+    reaches_gate: bool
+    best_margin: float
+
+
+def _field_limits(path: str, transformer: Transformer) -> tuple[float, float]:
+    """The open interval a parameter may take (SI)."""
+    if path == "transformer.loss_coefficients.mechanical":
+        return 0.0, 1.0
+    if path == "swash_angle":
+        return 0.0, float(geometry.max_swash_angle(transformer.wrap_angle_T))
+    return 0.0, math.inf
+
+
+def advise(
+    transformer: Transformer, fluid: Fluid, conditions: OperatingConditions, gate: float,
+    parameters: Sequence[str] = ADVISABLE, bounds: dict[str, tuple[float, float]] | None = None,
+) -> list[Suggestion]:
+    """Suggestions for one operating point (scalar inputs): :func:`advise_points` of one."""
+    return advise_points(transformer, fluid, conditions, np.array([gate]), parameters, bounds)[0]
+
+
+def advise_points(
+    transformer: Transformer, fluid: Fluid, conditions: OperatingConditions, gates: FloatArray,
+    parameters: Sequence[str] = ADVISABLE, bounds: dict[str, tuple[float, float]] | None = None,
+) -> list[list[Suggestion]]:
+    """Suggestions for F operating points at once (every field a scalar or an array of F; each
+    point its own gate), each list smallest relative change first, those that reach the gate
+    before those that do not. ``bounds`` limits a parameter's range (SI, as the spec writes it:
+    a bulk modulus, not its inverse). All points and parameters are assessed in one array per
+    step, so advising a thousand points costs about as much as advising one a few times."""
+    import dataclasses
+
+    from hydrocreep.spec.units import DIMENSIONS
+    from hydrocreep.sweep import PARAMETERS, with_values
+
+    bounds = bounds or {}
+    gates = np.asarray(gates, dtype=float).ravel()
+    F, P = gates.size, len(parameters)
+    if P == 0:
+        return [[] for _ in range(F)]
+
+    def points(value: object) -> FloatArray:
+        return np.broadcast_to(np.asarray(np.nan if value is None else value, dtype=float), (F,)).astype(float)
+
+    present = np.empty((F, P))
+    for k, path in enumerate(parameters):
+        parameter = PARAMETERS[path]
+        holder = {"transformer": transformer, "fluid": fluid, "point": conditions}[parameter.target]
+        value = points(getattr(holder, parameter.field))
+        present[:, k] = 1.0 / value if parameter.inverse else value
+    usable = np.isfinite(present) & (present > 0)  # a ratio about 0 means nothing
+    safe = np.where(usable, present, 1.0)
+    wrap_T = points(transformer.wrap_angle_T)
+    low, high = safe / _SPAN, safe * _SPAN
+    for k, path in enumerate(parameters):
+        if path == "transformer.loss_coefficients.mechanical":      # 0 <= C_f < 1
+            high[:, k] = np.minimum(high[:, k], 1.0 - 1e-9)
+        if path == "swash_angle":                                   # 0 < delta < 180 deg - alpha_T/2
+            high[:, k] = np.minimum(high[:, k], geometry.max_swash_angle(wrap_T) * (1.0 - 1e-9))
+        if path in bounds:
+            low[:, k] = np.maximum(low[:, k], bounds[path][0])
+            high[:, k] = np.minimum(high[:, k], bounds[path][1])
+    high = np.maximum(high, low)
+    fractions = np.linspace(0.0, 1.0, _GRID)
+    grid = np.exp(np.log(low)[..., None] + (np.log(high) - np.log(low))[..., None] * fractions)
+    grid = np.sort(np.concatenate([grid, safe[..., None]], axis=-1), axis=-1)
+
+    def column(values: object) -> FloatArray:
+        return np.asarray(values, dtype=float).reshape(F, 1, 1)
+
+    base = tuple(dataclasses.replace(item, **{
+        f.name: column(points(getattr(item, f.name))) for f in dataclasses.fields(item)
+        if getattr(item, f.name) is not None}) for item in (transformer, fluid, conditions))
+
+    def evaluate(values: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """(passes, margin) of ``values`` (shape (F, P, n)): at [f, k, j] point f with parameter
+        k set to ``values[f, k, j]`` and every other parameter at its present value."""
+        settings = []
+        for k, path in enumerate(parameters):
+            setting = np.broadcast_to(safe[:, k][:, None, None], values.shape).copy()
+            setting[:, k, :] = values[:, k, :]
+            settings.append((PARAMETERS[path], setting))
+        with np.errstate(all="ignore"):
+            result = assess(*with_values(base, settings))  # type: ignore[arg-type]
+        # the margin where it means something (stable or creeping points); -inf where the
+        # rotor never starts or the friction data contradict each other
+        judged = np.isin(result.verdict_code, (_STABLE, _CREEPS))
+        margin = np.where(judged, result.margin, -np.inf)
+        return (result.verdict_code == _STABLE) & (margin >= gates[:, None, None]), margin
+
+    passes, margins = evaluate(grid)
+    change = passes[..., 1:] != passes[..., :-1]
+    middles = np.sqrt(grid[..., 1:] * grid[..., :-1])
+    distance = np.where(change, np.abs(np.log(middles / safe[..., None])), np.inf)
+    nearest = np.argmin(distance, axis=-1)
+    found = np.isfinite(np.take_along_axis(distance, nearest[..., None], axis=-1)[..., 0]) & usable
+    left = np.take_along_axis(grid, nearest[..., None], axis=-1)[..., 0]
+    right = np.take_along_axis(grid, nearest[..., None] + 1, axis=-1)[..., 0]
+    left, right = np.where(found, left, safe), np.where(found, right, safe)
+    left_pass = evaluate(left[..., None])[0][..., 0]
+    for _ in range(_BISECTIONS):
+        middle = np.where(found, np.sqrt(left * right), safe)
+        same = evaluate(middle[..., None])[0][..., 0] == left_pass
+        left = np.where(found & same, middle, left)
+        right = np.where(found & ~same, middle, right)
+        if np.all(~found | (right / left - 1.0 < 1e-12)):
+            break
+    boundary = np.where(found, np.where(left_pass, left, right), safe)  # the side that passes
+    boundary_margin = evaluate(boundary[..., None])[1][..., 0]
+    best_margin, best_value = _best(evaluate, grid, margins)
+    out: list[list[Suggestion]] = []
+    for f in range(F):
+        suggestions = []
+        for k, path in enumerate(parameters):
+            if not usable[f, k]:
+                continue
+            parameter = PARAMETERS[path]
+            unit = DIMENSIONS[parameter.dimension].si_unit if parameter.dimension else "1"
+            if found[f, k]:
+                value, margin, reaches = float(boundary[f, k]), float(boundary_margin[f, k]), True
+            else:
+                value, margin = float(best_value[f, k]), float(best_margin[f, k])
+                reaches = bool(margin >= gates[f])
+                if not math.isfinite(margin):
+                    continue  # no value of its range lets the rotor start: it cannot help
+            suggestions.append(Suggestion(path, value, unit, float(value / present[f, k] - 1.0), reaches, margin))
+        suggestions.sort(key=lambda s: (not s.reaches_gate, abs(math.log1p(s.relative_change))))
+        out.append(suggestions)
+    return out
+
+
+def _best(evaluate: object, grid: FloatArray, margins: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """The largest margin of each (point, parameter) and where: the grid's best cell refined
+    by golden section in the logarithm of the value, all pairs at once."""
+    index = np.argmax(np.where(np.isnan(margins), -np.inf, margins), axis=-1)
+    last = grid.shape[-1] - 1
+    a = np.log(np.take_along_axis(grid, np.maximum(index - 1, 0)[..., None], axis=-1)[..., 0])
+    b = np.log(np.take_along_axis(grid, np.minimum(index + 1, last)[..., None], axis=-1)[..., 0])
+    ratio = (math.sqrt(5.0) - 1.0) / 2.0
+
+    def at(x: FloatArray) -> FloatArray:
+        return evaluate(np.exp(x)[..., None])[1][..., 0]  # type: ignore[operator]
+
+    c, d = b - ratio * (b - a), a + ratio * (b - a)
+    fc, fd = at(c), at(d)
+    for _ in range(_GOLDEN_STEPS):
+        keep_left = fc > fd
+        b = np.where(keep_left, d, b)
+        a = np.where(keep_left, a, c)
+        c_new = b - ratio * (b - a)
+        d_new = a + ratio * (b - a)
+        c, d = np.where(keep_left, c_new, d), np.where(keep_left, c, d_new)
+        fd = np.where(keep_left, fc, fd)
+        fc = np.where(keep_left, at(c), fc)
+        fd = np.where(keep_left, fd, at(d))
+        if np.all(b - a < 1e-12):
+            break
+    grid_best = np.take_along_axis(margins, index[..., None], axis=-1)[..., 0]
+    grid_value = np.take_along_axis(grid, index[..., None], axis=-1)[..., 0]
+    refined = np.maximum(fc, fd)
+    refined_value = np.where(fc >= fd, np.exp(c), np.exp(d))
+    better = refined > grid_best
+    return np.where(better, refined, grid_best), np.where(better, refined_value, grid_value)

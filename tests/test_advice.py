@@ -1,0 +1,102 @@
+"""What to change: each suggested value, put back into the design, meets the gate exactly;
+where no value does, the best margin is the largest there is."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from conftest import CONFIGS
+from hydrocreep.advice import ADVISABLE, advise
+from hydrocreep.assessment import assess
+from hydrocreep.cli import app
+from hydrocreep.spec.loader import load_spec
+from hydrocreep.sweep import PARAMETERS, solver_inputs, with_values
+
+runner = CliRunner()
+PROTOTYPE = (CONFIGS / "prototype.yaml").read_text()
+
+
+def margin_with(base: tuple, path: str, value: float) -> tuple[str, float]:
+    result = assess(*with_values(base, [(PARAMETERS[path], value)]))
+    return result.verdict().value, float(result.margin)
+
+
+@pytest.mark.parametrize("config, index, gate", [("prototype.yaml", 0, 1.1), ("light-rotor.yaml", 1, 1.0),
+                                                 ("prototype.yaml", 1, 2.0)])
+def test_each_suggested_value_meets_the_gate(config: str, index: int, gate: float) -> None:
+    spec = load_spec(CONFIGS / config).spec
+    base = solver_inputs(spec, index)
+    suggestions = advise(*base, gate)
+    reaching = [s for s in suggestions if s.reaches_gate]
+    assert len(reaching) >= 5
+    for s in reaching:
+        verdict, margin = margin_with(base, s.parameter, s.value)
+        assert verdict == "stable", s
+        # the bisection stops at a relative width of 1e-12; the margin is smooth there
+        assert margin == pytest.approx(gate, rel=1e-6), s
+    ranked = [abs(np.log1p(s.relative_change)) for s in reaching]
+    assert ranked == sorted(ranked)
+    assert suggestions[: len(reaching)] == reaching  # those that reach the gate first
+
+
+def test_where_nothing_reaches_the_gate_the_best_margin_is_the_largest() -> None:
+    spec = load_spec(CONFIGS / "prototype.yaml").spec
+    base = solver_inputs(spec, 0)
+    (suggestion,) = [s for s in advise(*base, 1.1) if s.parameter == "transformer.loss_coefficients.mechanical"]
+    assert not suggestion.reaches_gate
+    dense = np.linspace(0.0537 / 100, 1 - 1e-9, 200_001)  # the range advice searches, 40x finer
+    result = assess(*with_values(base, [(PARAMETERS["transformer.loss_coefficients.mechanical"], dense)]))
+    brute = float(np.max(result.margin))
+    assert suggestion.best_margin >= brute - 1e-9
+    assert margin_with(base, suggestion.parameter, suggestion.value)[1] == pytest.approx(suggestion.best_margin, rel=1e-12)
+
+
+def test_judge_json_carries_the_advice_contract() -> None:
+    result = runner.invoke(app, ["judge", str(CONFIGS / "prototype.yaml"), "-f", "json"])
+    points = {p["point"]: p for p in json.loads(result.stdout)["points"]}
+    advice = points["low-flow"]["advice"]
+    assert "advice" not in points["rated"]  # it passes: advice only with --advise
+    assert set(advice[0]) == {"parameter", "value", "unit", "relative_change", "reaches_gate", "best_margin"}
+    flow = next(a for a in advice if a["parameter"] == "load_flow")
+    assert flow["unit"] == "m^3/s" and flow["reaches_gate"] and flow["relative_change"] > 0
+    every = runner.invoke(app, ["judge", str(CONFIGS / "prototype.yaml"), "-f", "json", "--advise"])
+    assert "advice" in {p["point"]: p for p in json.loads(every.stdout)["points"]}["rated"]
+
+
+def test_ci_messages_carry_the_two_smallest_changes() -> None:
+    result = runner.invoke(app, ["judge", str(CONFIGS / "prototype.yaml"), "-f", "sarif"])
+    message = json.loads(result.stdout)["runs"][0]["results"][0]["message"]["text"]
+    assert "to pass: lower transformer.static_friction_torque to 23.4 N*m" in message
+    assert message.count(" to ") >= 2
+
+
+def test_the_spec_may_restrict_and_bound_the_advice(tmp_path: Path) -> None:
+    spec = tmp_path / "spec.yaml"
+    spec.write_text(PROTOTYPE + "advise:\n  parameters: [transformer.rotor_inertia, load_flow]\n"
+                    "  bounds:\n    load_flow: [20 L/min, 30 L/min]\n")
+    document = json.loads(runner.invoke(app, ["judge", str(spec), "-f", "json"]).stdout)
+    advice = {a["parameter"]: a for a in document["points"][0]["advice"]}
+    assert set(advice) == {"transformer.rotor_inertia", "load_flow"}
+    assert not advice["load_flow"]["reaches_gate"]  # 34.2 L/min would, but lies beyond 30
+    assert advice["load_flow"]["value"] == pytest.approx(30 / 60000, rel=1e-6)
+
+
+@pytest.mark.parametrize("block, message", [
+    ("advise:\n  parameters: [transformer.rotor_inertai]\n", "did you mean 'transformer.rotor_inertia'"),
+    ("advise:\n  bounds:\n    load_flow: [20 bar, 30 bar]\n", "is not a volume flow"),
+    ("advise:\n  bounds:\n    load_flow: [30 L/min, 20 L/min]\n", "backwards"),
+])
+def test_bad_advice_settings_are_located_errors(tmp_path: Path, block: str, message: str) -> None:
+    spec = tmp_path / "spec.yaml"
+    spec.write_text(PROTOTYPE + block)
+    result = runner.invoke(app, ["judge", str(spec)])
+    assert result.exit_code == 2 and message in result.stderr and "spec.yaml:" in result.stderr
+
+
+def test_every_advisable_parameter_is_sweepable() -> None:
+    assert set(ADVISABLE) <= set(PARAMETERS)
