@@ -280,6 +280,11 @@ def judge(
                      "judged) or name matches GLOB; repeatable.", show_default=False),
     ] = None,
     advise: Annotated[bool, typer.Option("--advise", help="What to change for every point, not only the failing ones.")] = False,
+    fidelity: Annotated[
+        str, typer.Option("--fidelity", metavar="[linear|nonlinear]", callback=_choice("--fidelity", ("linear", "nonlinear")),
+                          help="linear: the paper's closed-form criterion; nonlinear: every point also through the "
+                               "exact stick-slip engine with the cavitation clamp, which then gates.")
+    ] = "linear",
     force: Annotated[bool, typer.Option("--force", help="Allow writing a .yaml report into a folder being judged.")] = False,
     extends_root: Annotated[
         Optional[Path],
@@ -298,7 +303,7 @@ def judge(
 
     if output_format is None:
         output_format = "github" if os.environ.get("GITHUB_ACTIONS") == "true" else "text"
-    report = judge_paths(paths, min_margin, extends_root, exclude=exclude or (), advise=advise)
+    report = judge_paths(paths, min_margin, extends_root, exclude=exclude or (), advise=advise, fidelity=fidelity)
     # every output is checked before any is written: none over a spec, none half-done
     inputs, folders = report.files_read(), [p for p in paths if os.path.isdir(p)]
     step_summary = os.environ.get("GITHUB_STEP_SUMMARY") if output_format == "github" else None

@@ -17,6 +17,8 @@ import numpy as np
 
 from hydrocreep.assessment import CreepAssessment, Verdict, assess
 from hydrocreep.design import Fluid, OperatingConditions, Transformer
+from hydrocreep.errors import InputError
+from hydrocreep.fidelity import nonlinear_verdicts
 from hydrocreep.spec.loader import STDIN, LoadedSpec, PartialSpec, load_spec
 from hydrocreep.spec.problems import SpecError, SpecProblem
 from hydrocreep.spec.yaml_source import SPEC_SUFFIXES, is_spec_name
@@ -48,6 +50,15 @@ class DesignJudgement:
     #: per point index, what to change to pass the gate (:mod:`hydrocreep.advice`): for the
     #: points that fail it, or for all with ``advise``
     advice: dict[int, list[Any]] = field(default_factory=dict)
+    #: the fidelity the gate used, and each computed fidelity's verdict per point
+    fidelity: str = "linear"
+    verdicts: dict[str, list[str]] = field(default_factory=dict)
+
+    def verdict_of(self, index: int) -> str:
+        """The point's verdict at the fidelity the gate used."""
+        if self.fidelity in self.verdicts:
+            return self.verdicts[self.fidelity][index]
+        return self.assessment.verdict(index).value
 
     @property
     def all_passed(self) -> bool:
@@ -105,8 +116,8 @@ class JudgeReport:
     def verdict_counts(self) -> dict[Verdict, int]:
         counts = {verdict: 0 for verdict in Verdict}
         for design in self.designs:
-            for verdict in design.assessment.verdicts():
-                counts[verdict] += 1
+            for index in range(len(design.passed)):
+                counts[Verdict(design.verdict_of(index))] += 1
         return counts
 
 
@@ -247,24 +258,40 @@ def point_problems(design: DesignJudgement) -> list[SpecProblem]:
 
 def judge_specs(
     loaded: Sequence[LoadedSpec], min_margin: float | None = None, advise: bool | None = False,
+    fidelity: str = "linear",
 ) -> list[DesignJudgement]:
     """Assess every operating point of the loaded specs in one vectorised pass.
 
     ``min_margin`` overrides each spec's ``gate.min_margin``. Advice (what to change) is
     computed for the points that fail the gate, for every point with ``advise=True``, and for
-    none with ``advise=None``.
+    none with ``advise=None``. With ``fidelity="nonlinear"`` every point is also run through
+    the exact stick-slip engine (:mod:`hydrocreep.fidelity`), and a point passes when that
+    verdict is ``stable`` (the margin is the closed form's and gates the linear fidelity).
     """
+    from hydrocreep.fidelity import FIDELITIES
+
+    if fidelity not in FIDELITIES:
+        raise InputError(f"fidelity is one of {', '.join(FIDELITIES)}, not {fidelity!r}")
     if not loaded:
         return []
     transformer, fluid, conditions, counts = _stack(loaded)
     assessment = assess(transformer, fluid, conditions)
     gates = [min_margin if min_margin is not None else item.spec.gate.min_margin for item in loaded]
     passed = assessment.passed(np.repeat(gates, counts))
+    linear = [verdict.value for verdict in assessment.verdicts()]
+    verdicts = {"linear": linear}
+    if fidelity == "nonlinear":
+        finite = ~assessment.non_finite()
+        checked = [v if finite[k] else "unstable" for k, v in enumerate(linear)]
+        nonlinear = nonlinear_verdicts(transformer, fluid, conditions, checked)
+        verdicts["nonlinear"] = [n if finite[k] else linear[k] for k, n in enumerate(nonlinear)]
+        passed = np.array([v == "stable" for v in verdicts["nonlinear"]], dtype=bool)
     judgements = []
     start = 0
     for item, count, gate in zip(loaded, counts, gates):
         part = slice(start, start + count)
-        judgements.append(DesignJudgement(item, assessment[part], float(gate), passed[part]))
+        judgements.append(DesignJudgement(item, assessment[part], float(gate), passed[part], fidelity=fidelity,
+                                          verdicts={name: values[part] for name, values in verdicts.items()}))
         start += count
     if advise is not None:
         _advise_all(judgements, (transformer, fluid, conditions), counts, advise)
@@ -304,6 +331,7 @@ def _advise_all(judgements: list[DesignJudgement], inputs: tuple[Transformer, Fl
 def judge_paths(
     paths: Iterable[str | os.PathLike[str]], min_margin: float | None = None,
     extends_root: str | os.PathLike[str] | None = None, *, exclude: Sequence[str] = (), advise: bool | None = False,
+    fidelity: str = "linear",
 ) -> JudgeReport:
     """Find, load and judge the specs under ``paths``. ``extends`` in a spec reads only inside
     ``extends_root`` (default: the folder named, or the named file's own folder); ``exclude``
@@ -329,7 +357,7 @@ def judge_paths(
         except Exception as error:  # noqa: BLE001 - a fault on one file must not lose the others
             problems.append(SpecProblem(file, None, "", f"internal error: {type(error).__name__}: {str(error)[:200]}"))
     designs = []
-    for design in judge_specs(loaded, min_margin, advise):
+    for design in judge_specs(loaded, min_margin, advise, fidelity):
         found = point_problems(design)
         if found:
             problems.extend(found)

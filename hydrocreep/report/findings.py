@@ -117,6 +117,11 @@ def failure_message(design: DesignJudgement, index: int) -> str:
     """:func:`point_message` for the ``index``-th point of a judged design, with the two
     smallest changes that would make it pass."""
     a = design.assessment
+    chosen = Verdict(design.verdict_of(index))
+    if chosen is not a.verdict(index):
+        return (f"{chosen.value} by the nonlinear simulation (cavitation clamp), while the closed form says "
+                f"{a.verdict(index).value} (margin {float(a.margin[index]):.3g})"
+                + (f"; to pass: {advice_summary(design, index)}" if advice_summary(design, index) else ""))
     message = point_message(a.verdict(index), float(a.margin[index]), design.min_margin, float(a.damping_ratio[index]),
                             float(a.creep_index[index]), float(a.creep_threshold[index]),
                             float(a.lowest_stable_flow[index]) * 60_000.0)
@@ -132,7 +137,7 @@ def findings(report: JudgeReport) -> list[Finding]:
         for index, point in enumerate(loaded.spec.operating_points):
             if design.passed[index]:
                 continue
-            verdict = a.verdict(index)
+            verdict = Verdict(design.verdict_of(index))
             rule = RULES[_RULE_OF_VERDICT.get(verdict, "low-margin")]
             file, line = loaded.point_location(index)
             found.append(Finding(

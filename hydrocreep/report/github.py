@@ -66,7 +66,7 @@ def markdown_summary(report: JudgeReport) -> str:
                     significant(degrees(point.swash_angle)), significant(megapascal(point.supply_pressure)),
                     significant(litres_per_minute(point.load_flow)), significant(float(a.damping_ratio[index])),
                     significant(float(a.creep_index[index])), significant(float(a.creep_threshold[index])),
-                    significant(float(a.margin[index]), 3), a.verdict(index).value,
+                    significant(float(a.margin[index]), 3), design.verdict_of(index),
                     significant(rpm(float(a.lowest_stable_speed[index]))),
                     significant(litres_per_minute(float(a.lowest_stable_flow[index]))),
                     "✅ pass" if design.passed[index] else "❌ fail",

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import xml.etree.ElementTree as ET
 
+from hydrocreep.assessment import Verdict
 from hydrocreep.judging import DesignJudgement, JudgeReport
 from hydrocreep.report.findings import RULES, failure_message, relative_path
 from hydrocreep.report.safe_text import printable
@@ -43,7 +44,7 @@ def render_junit(report: JudgeReport) -> str:
             count += 1
             location = _xml(_location(*loaded.point_location(index)))
             case = ET.SubElement(suite, "testcase", classname=_xml(loaded.spec.name), name=_xml(point.name), time="0")
-            verdict = a.verdict(index)
+            verdict = Verdict(design.verdict_of(index))
             if not design.passed[index]:
                 suite_failed += 1
                 kind = verdict.value if verdict.value != "stable" else RULES["low-margin"].id

@@ -36,7 +36,7 @@ def _point_name(design: DesignJudgement, index: int) -> str:
 
 
 def _verdict(design: DesignJudgement, index: int) -> Cell:
-    verdict = design.assessment.verdict(index)
+    verdict = Verdict(design.verdict_of(index))
     return Cell(verdict.value, VERDICT_STYLE[verdict])
 
 
@@ -156,6 +156,13 @@ def render_text(report: JudgeReport, out: Console, err: Console, quiet: bool = F
             continue
         chunks.append(design_tables(design, out.width, style, only_failures=quiet))
         chunks.extend(style(note, "dim") + "\n" for note in notes.get(id(design), []))
+        if "nonlinear" in design.verdicts:
+            for index, (linear, nonlinear) in enumerate(zip(design.verdicts["linear"], design.verdicts["nonlinear"])):
+                if linear != nonlinear and not (quiet and design.passed[index]):
+                    name = printable(design.loaded.spec.operating_points[index].name)
+                    chunks.append(style(f"fidelities differ at {name}: the closed form says {linear}, the nonlinear "
+                                        f"simulation (cavitation clamp) says {nonlinear}; the gate uses the "
+                                        "nonlinear verdict", "bold") + "\n")
         for index, suggestions in sorted(design.advice.items()):
             if quiet and design.passed[index]:
                 continue

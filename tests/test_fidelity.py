@@ -1,0 +1,54 @@
+"""judge --fidelity nonlinear: every point also through the exact stick-slip engine with the
+cavitation clamp; its verdict is simulate's, and it gates."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+from typer.testing import CliRunner
+
+from conftest import CONFIGS
+from hydrocreep.cli import app
+from hydrocreep.simulation import run_simulation
+from hydrocreep.spec.loader import load_spec
+
+runner = CliRunner()
+
+
+def judged(path: str, *extra: str) -> dict:
+    result = runner.invoke(app, ["judge", path, "-f", "json", "--fidelity", "nonlinear", *extra])
+    return json.loads(result.stdout)
+
+
+@pytest.mark.parametrize("config", sorted(p.name for p in CONFIGS.glob("*.yaml")))
+def test_the_nonlinear_verdict_is_that_of_simulate(config: str) -> None:
+    spec = load_spec(CONFIGS / config).spec
+    for point in judged(str(CONFIGS / config))["points"]:
+        assert point["fidelity"] == "nonlinear" and set(point["verdicts"]) == {"linear", "nonlinear"}
+        if point["verdicts"]["linear"] not in ("stable", "creeps"):
+            assert point["verdicts"]["nonlinear"] == point["verdicts"]["linear"]
+            continue
+        simulated = run_simulation(spec, point=point["point"], cavitation="clamp", duration=2.0).summary.verdict
+        assert point["verdicts"]["nonlinear"] == simulated, point["point"]
+        assert point["verdict"] == point["verdicts"]["nonlinear"]
+        assert point["passed"] == (simulated == "stable")
+
+
+def test_agreement_and_disagreement_are_both_reported() -> None:
+    prototype = {p["point"]: p for p in judged(str(CONFIGS / "prototype.yaml"))["points"]}
+    # the paper's verdict at 26 L/min: creeps; with the load pressure clamped at 0: stable
+    assert prototype["low-flow"]["verdicts"] == {"linear": "creeps", "nonlinear": "stable"}
+    light = {p["point"]: p for p in judged(str(CONFIGS / "light-rotor.yaml"))["points"]}
+    assert light["test-26"]["verdicts"] == {"linear": "creeps", "nonlinear": "creeps"}
+    text = runner.invoke(app, ["judge", str(CONFIGS / "prototype.yaml"), "--fidelity", "nonlinear"]).stdout
+    assert "fidelities differ at low-flow: the closed form says creeps" in text
+    sarif = runner.invoke(app, ["judge", str(CONFIGS / "light-rotor.yaml"), "--fidelity", "nonlinear", "-f", "sarif"])
+    assert json.loads(sarif.stdout)["runs"][0]["results"]
+
+
+def test_the_linear_fidelity_is_the_default_and_a_bad_one_is_refused() -> None:
+    point = json.loads(runner.invoke(app, ["judge", str(CONFIGS / "prototype.yaml"), "-f", "json"]).stdout)["points"][0]
+    assert point["fidelity"] == "linear" and point["verdicts"] == {"linear": "creeps"}
+    bad = runner.invoke(app, ["judge", str(CONFIGS / "prototype.yaml"), "--fidelity", "exact"])
+    assert bad.exit_code == 2 and "'exact' is not one of linear, nonlinear" in bad.output
