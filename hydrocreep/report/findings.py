@@ -133,7 +133,7 @@ def findings(report: JudgeReport) -> list[Finding]:
     """Every failure in the report, points first, in file order."""
     found: list[Finding] = []
     for design in report.designs:
-        loaded, a = design.loaded, design.assessment
+        loaded = design.loaded
         for index, point in enumerate(loaded.spec.operating_points):
             if design.passed[index]:
                 continue

@@ -37,7 +37,7 @@ def render_junit(report: JudgeReport) -> str:
     suites = ET.Element("testsuites", name="hydrocreep judge")
     total = failed = errors = 0
     for design in report.designs:
-        loaded, a = design.loaded, design.assessment
+        loaded = design.loaded
         suite = ET.SubElement(suites, "testsuite", name=_xml(loaded.spec.name), file=_xml(relative_path(loaded.path)))
         count = suite_failed = 0
         for index, point in enumerate(loaded.spec.operating_points):
