@@ -352,3 +352,37 @@ def test_piston_model_stopping_at_each_transition_equals_stepping_over_them(conf
 def sorted_trace(result: object) -> tuple[np.ndarray, np.ndarray]:
     order = np.argsort(result.time, kind="stable")  # type: ignore[attr-defined]
     return result.time[order], result.speed[order]  # type: ignore[attr-defined]
+
+
+@pytest.mark.parametrize("N", range(5, 14))
+def test_a_port_spanning_half_a_turn_has_the_classic_flow_ripple(N: int) -> None:
+    """An ordinary two-port machine: port A spans half a turn between the dead centres
+    (swash angle 90 deg puts them at its edges). Its displacement ripple (max - min)/max is
+    1 - cos(90 deg/N) for odd N and 1 - cos(180 deg/N) for even N (the textbook result), to
+    1e-12: the extremes are taken exactly, per segment of the piston pattern, where the
+    displacement is p sin + q cos (at a stationary point inside, or at an end)."""
+    import math as m
+
+    from hydrocreep.hybrid import PistonPorts
+
+    L = PistonLayout(N, 1e-4, 0.01, m.pi, 0.1, 0.1, m.pi / 2)
+    ports = PistonPorts(L)
+    bounds = [*ports.starts, ports.pitch]
+    values = []
+    for (low, high), (p_A, q_A, _, _) in zip(zip(bounds[:-1], bounds[1:]), ports.coefficients):
+        candidates = [low, high]
+        stationary = m.atan2(p_A, q_A)
+        for k in range(-3, 4):
+            x = stationary + k * m.pi
+            if low < x < high:
+                candidates.append(x)
+        values += [p_A * m.sin(x) + q_A * m.cos(x) for x in candidates]
+    # the piston sum agrees with the segment formula inside the segments (the reference for
+    # the ripple is the textbook formula below, not either implementation)
+    inside = np.array([0.5 * (low + high) for low, high in zip(bounds[:-1], bounds[1:])])
+    D_A, _ = piston_displacements(L, inside)
+    formula = np.array([p_A * m.sin(x) + q_A * m.cos(x) for x, (p_A, q_A, _, _) in zip(inside, ports.coefficients)])
+    assert np.allclose(D_A, formula, rtol=1e-12, atol=0)
+    top, bottom = max(values), min(values)
+    expected = 1 - m.cos(m.pi / (2 * N)) if N % 2 else 1 - m.cos(m.pi / N)
+    assert (top - bottom) / top == pytest.approx(expected, abs=1e-12)
