@@ -5,6 +5,13 @@ with the cavitation clamp, from the start state for three natural periods: long 
 first trough (about half a damped period after the first peak) and, when the rotor sticks, for
 the restart that follows, which the engine computes in closed form whenever it comes. The
 rotor creeps when it stops; it is stable when it runs through the horizon without a stop.
+
+``piston``: the same with the N pistons resolved (:mod:`hydrocreep.hybrid`). With discrete
+pistons the start-up depends on the rotor angle at breakaway, through the displacement ripple,
+and the pattern repeats every pitch 2 pi/N. The verdict is that of the worst angle: the one
+whose first trough is deepest (relative to the steady speed), found on a grid of
+:data:`ANGLE_GRID` angles a pitch and refined by golden section between the neighbours of the
+deepest; a grid twice as dense never finds a deeper trough (tested).
 """
 
 from __future__ import annotations
@@ -15,10 +22,14 @@ import numpy as np
 
 from hydrocreep.design import Fluid, OperatingConditions, Transformer
 
-__all__ = ["FIDELITIES", "HORIZON_PERIODS", "nonlinear_verdicts"]
+__all__ = ["FIDELITIES", "HORIZON_PERIODS", "ANGLE_GRID", "nonlinear_verdicts", "piston_start", "worst_angle",
+           "piston_verdicts"]
 
 #: The fidelities ``judge`` offers.
 FIDELITIES = ("linear", "nonlinear")
+#: Start angles a pitch in the first pass of the worst-angle search.
+ANGLE_GRID = 8
+_GOLDEN_STEPS = 12
 #: How long the nonlinear check simulates, in natural periods 2 pi/omega_n.
 HORIZON_PERIODS = 3.0
 
@@ -56,3 +67,76 @@ def nonlinear_verdicts(
         stopped = any(phase.kind == STICK and phase.start <= horizon for phase in simulation.phases)
         out.append("creeps" if stopped else "stable")
     return out
+
+
+def _point(item: object, index: int) -> object:
+    import dataclasses
+
+    return dataclasses.replace(item, **{  # type: ignore[type-var]
+        f.name: float(np.asarray(getattr(item, f.name), dtype=float).ravel()[index if np.size(getattr(item, f.name)) > 1 else 0])
+        for f in dataclasses.fields(item) if getattr(item, f.name) is not None})
+
+
+def piston_start(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
+                 start_angle: float) -> tuple[bool, float]:
+    """(whether the rotor stops, first-trough speed over the steady speed) of the discrete-piston
+    start-up from ``start_angle`` [rad], for three natural periods (scalar inputs)."""
+    from hydrocreep.hybrid import piston_layout, simulate_numerically
+    from hydrocreep.stick_slip import SlideSystem
+
+    system = SlideSystem.from_design(transformer, fluid, conditions)
+    horizon = HORIZON_PERIODS * 2.0 * math.pi / system.natural_frequency
+    result = simulate_numerically(system, horizon, layout=piston_layout(transformer, float(conditions.swash_angle)),
+                                  cavitation="clamp", start_angle=start_angle)
+    order = np.argsort(result.time, kind="stable")
+    time, speed = result.time[order], result.speed[order]
+    peak = int(np.argmax(speed[time <= horizon / 2])) if np.any(time <= horizon / 2) else 0
+    trough = float(np.min(speed[peak:])) / system.steady_speed
+    return bool(result.stop_times), trough
+
+
+def worst_angle(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
+                grid: int = ANGLE_GRID) -> tuple[float, bool, float]:
+    """(angle [rad], stops, trough ratio) of the breakaway angle with the deepest first trough."""
+    pitch = 2.0 * math.pi / int(transformer.piston_count)  # type: ignore[arg-type]
+    angles = [pitch * k / grid for k in range(grid)]
+    results = [piston_start(transformer, fluid, conditions, angle) for angle in angles]
+    troughs = [trough if not stops else -math.inf for stops, trough in results]
+    k = int(np.argmin(troughs))
+    if any(stops for stops, _ in results):
+        return angles[k], True, results[k][1]
+    a, b = angles[k] - pitch / grid, angles[k] + pitch / grid
+    ratio = (math.sqrt(5.0) - 1.0) / 2.0
+    c, d = b - ratio * (b - a), a + ratio * (b - a)
+    fc, fd = piston_start(transformer, fluid, conditions, c), piston_start(transformer, fluid, conditions, d)
+    best = (results[k][1], angles[k], False)
+    for _ in range(_GOLDEN_STEPS):
+        for (stops, trough), angle in ((fc, c), (fd, d)):
+            if stops:
+                return angle % pitch, True, trough
+            if trough < best[0]:
+                best = (trough, angle % pitch, False)
+        if fc[1] < fd[1]:
+            b, d, fd = d, c, fc
+            c = b - ratio * (b - a)
+            fc = piston_start(transformer, fluid, conditions, c)
+        else:
+            a, c, fc = c, d, fd
+            d = a + ratio * (b - a)
+            fd = piston_start(transformer, fluid, conditions, d)
+    return best[1], best[2], best[0]
+
+
+def piston_verdicts(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
+                    linear: list[str]) -> tuple[list[str], list[float]]:
+    """The discrete-piston verdict of each point at its worst breakaway angle, and that angle."""
+    verdicts, angles = [], []
+    for index, verdict in enumerate(linear):
+        if verdict not in ("stable", "creeps"):
+            verdicts.append(verdict)
+            angles.append(math.nan)
+            continue
+        angle, stops, _ = worst_angle(_point(transformer, index), _point(fluid, index), _point(conditions, index))  # type: ignore[arg-type]
+        verdicts.append("creeps" if stops else "stable")
+        angles.append(angle)
+    return verdicts, angles

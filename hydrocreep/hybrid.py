@@ -28,7 +28,7 @@ from hydrocreep import dynamics
 from hydrocreep.errors import ModelDomainError
 from hydrocreep.stick_slip import CLAMP, SLIDE, STICK, SlideSystem
 
-__all__ = ["PistonLayout", "PistonPorts", "piston_displacements", "Friction", "Load", "HybridResult", "simulate_numerically"]
+__all__ = ["PistonLayout", "PistonPorts", "piston_layout", "piston_displacements", "Friction", "Load", "HybridResult", "simulate_numerically"]
 
 FloatArray = NDArray[np.float64]
 TWO_PI = 2.0 * math.pi
@@ -49,6 +49,14 @@ class PistonLayout:
     wrap_angle_B: float
     wrap_angle_T: float
     swash_angle: float
+
+
+def piston_layout(transformer: object, swash_angle: float) -> PistonLayout:
+    """The piston layout of a design (a :class:`~hydrocreep.design.Transformer`, SI scalars)."""
+    t = transformer
+    return PistonLayout(int(t.piston_count), math.pi * float(t.piston_diameter) ** 2 / 4,  # type: ignore[attr-defined]
+                        float(t.pitch_radius) * math.tan(float(t.swash_inclination)),  # type: ignore[attr-defined]
+                        float(t.wrap_angle_A), float(t.wrap_angle_B), float(t.wrap_angle_T), float(swash_angle))  # type: ignore[attr-defined]
 
 
 def piston_displacements(layout: PistonLayout, rotor_angle: float | FloatArray) -> tuple[FloatArray, FloatArray]:
@@ -165,14 +173,17 @@ class HybridResult:
 def simulate_numerically(
     system: SlideSystem, duration: float, *, layout: PistonLayout | None = None, friction: Friction = Friction(),
     load: Load = Load(), cavitation: str = "clamp", rtol: float = 1e-10, samples_per_period: int = 200,
-    progress: object | None = None, locate_transitions: bool = True,
+    progress: object | None = None, locate_transitions: bool = True, start_angle: float | None = None,
 ) -> HybridResult:
     """Integrate the hybrid system from the start state (breakaway at t = 0) to ``duration`` [s].
 
     ``layout`` selects the discrete-piston model (None: averaged displacements); ``progress``
     may be a callable taking the fraction done. ``locate_transitions=False`` steps over the
     piston-port transitions with small steps instead of stopping at each (10x slower; kept as
-    the cross-check of the fast path).
+    the cross-check of the fast path). ``start_angle`` [rad] is the rotor angle at breakaway
+    (pistons only): the rotor breaks away there at the load pressure where the pistons' own
+    torque reaches the breakaway level, so each angle starts in its own start state; None
+    starts at angle 0 in the averaged model's start state.
     """
     s = system
     beta_V0 = s.compressibility * s.fluid_volume
@@ -337,9 +348,17 @@ def simulate_numerically(
     stop_times: list[float] = []
     restart_times: list[float] = []
     clamped = 0.0
-    t, phi, omega, P_B, mode = 0.0, 0.0, 0.0, s.start_pressure, SLIDE
+    t, phi, omega, P_B, mode = 0.0, float(start_angle or 0.0), 0.0, s.start_pressure, SLIDE
     if friction.model == "stribeck":
         P_B = (P_A * s.a - TWO_PI * s.static_friction_torque) / s.b   # breaks away at T_s
+    if pistons is not None and start_angle is not None:
+        # the load pressure at which breakaway_margin(start_angle, P_B) = 0, linear in P_B
+        D_A, D_B = pistons(phi)
+        if D_B > 0:
+            if friction.model == "stribeck":
+                P_B = (P_A * D_A - s.static_friction_torque) / D_B
+            else:
+                P_B = (P_A * D_A * (1 - C_f) - s.impulse_torque) / (D_B * (1 + C_f))
     while t < duration:
         if mode == SLIDE:
             events = [stops, cavitates] if cavitation == "clamp" and load.model == "flow" else [stops]

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import dataclasses
 import fnmatch
+import math
 import os
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field, fields
@@ -53,6 +54,8 @@ class DesignJudgement:
     #: the fidelity the gate used, and each computed fidelity's verdict per point
     fidelity: str = "linear"
     verdicts: dict[str, list[str]] = field(default_factory=dict)
+    #: with the piston fidelity, each point's worst breakaway angle [rad] (NaN elsewhere)
+    worst_angles: list[float] = field(default_factory=list)
 
     def verdict_of(self, index: int) -> str:
         """The point's verdict at the fidelity the gate used."""
@@ -286,12 +289,14 @@ def judge_specs(
         nonlinear = nonlinear_verdicts(transformer, fluid, conditions, checked)
         verdicts["nonlinear"] = [n if finite[k] else linear[k] for k, n in enumerate(nonlinear)]
         passed = np.array([v == "stable" for v in verdicts["nonlinear"]], dtype=bool)
+    worst_angles: list[float] = [math.nan] * len(linear)
     judgements = []
     start = 0
     for item, count, gate in zip(loaded, counts, gates):
         part = slice(start, start + count)
         judgements.append(DesignJudgement(item, assessment[part], float(gate), passed[part], fidelity=fidelity,
-                                          verdicts={name: values[part] for name, values in verdicts.items()}))
+                                          verdicts={name: values[part] for name, values in verdicts.items()},
+                                          worst_angles=worst_angles[part]))
         start += count
     if advise is not None:
         _advise_all(judgements, (transformer, fluid, conditions), counts, advise)

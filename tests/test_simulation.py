@@ -386,3 +386,33 @@ def test_a_port_spanning_half_a_turn_has_the_classic_flow_ripple(N: int) -> None
     top, bottom = max(values), min(values)
     expected = 1 - m.cos(m.pi / (2 * N)) if N % 2 else 1 - m.cos(m.pi / N)
     assert (top - bottom) / top == pytest.approx(expected, abs=1e-12)
+
+
+@pytest.mark.parametrize("angle_degrees", [0.0, 7.0, 15.0, 31.0])
+def test_a_start_angle_breaks_away_in_its_own_start_state(angle_degrees: float) -> None:
+    """From any rotor angle the pistons' own torque at breakaway leaves the impulse T_s - T_c:
+    the speed leaves zero with the acceleration (T_s - T_c)/J, to 1e-3 over the first 2 us
+    (over 0.1 ms the falling load pressure already adds 1 %)."""
+    from hydrocreep.stick_slip import SlideSystem
+
+    system = SlideSystem.from_design(prototype_transformer(), prototype_fluid(), low_flow_point())
+    result = simulate_numerically(system, 2e-6, layout=layout(9, 30 * DEG), cavitation="clamp",
+                                  start_angle=angle_degrees * DEG)
+    order = np.argsort(result.time, kind="stable")
+    t, w = result.time[order], result.speed[order]
+    assert w[-1] / t[-1] == pytest.approx(system.impulse_torque / system.rotor_inertia, rel=1e-3)
+
+
+def test_the_worst_angle_search_finds_a_creeping_angle_that_a_dense_grid_finds() -> None:
+    from hydrocreep.fidelity import piston_start, worst_angle
+    from hydrocreep.spec.loader import load_spec
+    from hydrocreep.sweep import solver_inputs
+
+    spec = load_spec(CONFIGS / "prototype.yaml").spec
+    inputs = solver_inputs(spec, 1)
+    pitch = 2 * math.pi / 9
+    dense = [piston_start(*inputs, pitch * k / 16) for k in range(16)]
+    angle, stops, trough = worst_angle(*inputs)
+    assert stops == any(s for s, _ in dense)
+    assert trough <= min(t for _, t in dense) + 1e-9
+    assert 0.0 <= angle < pitch
