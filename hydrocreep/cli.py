@@ -548,6 +548,12 @@ def simulate(
         Optional[Path], typer.Option(metavar="FILE", help="Plot speed [rpm] and load pressure against time "
                                      "(.png, .svg, .pdf).")
     ] = None,
+    start_angle: Annotated[
+        Optional[str], typer.Option(metavar="ANGLE", help="Piston model: the rotor angle at breakaway, e.g. '10 deg' "
+                                    "(the rotor breaks away there in its own start state).")
+    ] = None,
+    worst_angle: Annotated[bool, typer.Option("--worst-angle", help="Piston model: break away at the angle with the "
+                                              "deepest first trough (searched over one piston pitch).")] = False,
     compare: Annotated[
         Optional[str], typer.Option(metavar="RUN.csv", help="A start-up measured on the rig at this point: overlay it "
                                     "and report the errors (the simulation runs as long as the run).")
@@ -582,7 +588,17 @@ def simulate(
             raise InputError("--duration must be positive")
     if measured is not None and seconds is None:
         seconds = float(measured.time[-1])
-    options = dict(point=point, model=model, cavitation=cavitation, duration=seconds, samples=samples)
+    angle = None
+    if start_angle is not None:
+        from hydrocreep.errors import InputError
+        from hydrocreep.spec.units import UnitError
+
+        try:
+            angle = parse_quantity(start_angle, DIMENSIONS["angle"])
+        except UnitError as error:
+            raise InputError(f"--start-angle: {error}") from None
+    options = dict(point=point, model=model, cavitation=cavitation, duration=seconds, samples=samples,
+                   start_angle=angle, worst_angle=worst_angle)
     if needs_numerical_engine(loaded.spec, model) and sys.stderr.isatty():
         from rich.progress import Progress
 

@@ -80,14 +80,20 @@ def _point(item: object, index: int) -> object:
 def piston_start(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
                  start_angle: float) -> tuple[bool, float]:
     """(whether the rotor stops, first-trough speed over the steady speed) of the discrete-piston
-    start-up from ``start_angle`` [rad], for three natural periods (scalar inputs)."""
+    start-up from ``start_angle`` [rad], for three natural periods (scalar inputs); ``(False,
+    inf)`` at an angle where the rotor cannot break away (no start-up to judge there)."""
+    from hydrocreep.errors import InputError
+
     from hydrocreep.hybrid import piston_layout, simulate_numerically
     from hydrocreep.stick_slip import SlideSystem
 
     system = SlideSystem.from_design(transformer, fluid, conditions)
     horizon = HORIZON_PERIODS * 2.0 * math.pi / system.natural_frequency
-    result = simulate_numerically(system, horizon, layout=piston_layout(transformer, float(conditions.swash_angle)),
-                                  cavitation="clamp", start_angle=start_angle)
+    try:
+        result = simulate_numerically(system, horizon, layout=piston_layout(transformer, float(conditions.swash_angle)),
+                                      cavitation="clamp", start_angle=start_angle)
+    except InputError:
+        return False, math.inf
     order = np.argsort(result.time, kind="stable")
     time, speed = result.time[order], result.speed[order]
     peak = int(np.argmax(speed[time <= horizon / 2])) if np.any(time <= horizon / 2) else 0

@@ -359,6 +359,12 @@ def simulate_numerically(
                 P_B = (P_A * D_A - s.static_friction_torque) / D_B
             else:
                 P_B = (P_A * D_A * (1 - C_f) - s.impulse_torque) / (D_B * (1 + C_f))
+        if not (D_B > 0 and P_B > 0):
+            from hydrocreep.errors import InputError
+
+            raise InputError(f"at a rotor angle of {math.degrees(phi):.4g} deg the pistons facing port A cannot "
+                             "overcome the static friction with a positive load pressure: the rotor does not "
+                             "break away there")
     while t < duration:
         if mode == SLIDE:
             events = [stops, cavitates] if cavitation == "clamp" and load.model == "flow" else [stops]

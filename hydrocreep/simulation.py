@@ -71,6 +71,7 @@ class SimulationSummary:
     judge_verdict: str
     agrees_with_judge: bool
     warnings: list[SimulationNote] = field(default_factory=list)
+    start_angle: float = math.nan  # rotor angle at breakaway [rad], piston model only
 
 
 @dataclass
@@ -151,6 +152,7 @@ def run_simulation(
     spec: Any, fluid: Fluid | None = None, conditions: OperatingConditions | None = None, *,
     point: str | None = None, model: str = "stick-slip", cavitation: str = "clamp",
     duration: float | None = None, samples: int | None = None, progress: object | None = None,
+    start_angle: float | None = None, worst_angle: bool = False,
 ) -> SimulationRun:
     """Simulate the operating point ``point`` (default: the first) of a design.
 
@@ -161,6 +163,10 @@ def run_simulation(
     from hydrocreep.designs import as_design_spec
 
     spec = as_design_spec(spec, fluid, conditions)
+    if (start_angle is not None or worst_angle) and model != "piston":
+        raise InputError("a start angle needs the piston model (--model piston)")
+    if start_angle is not None and worst_angle:
+        raise InputError("give a start angle or ask for the worst one, not both")
     if model not in MODELS:
         raise InputError(f"model is one of {', '.join(MODELS)}")
     names = [p.name for p in spec.operating_points]
@@ -232,8 +238,12 @@ def run_simulation(
             t = spec.transformer
             layout = PistonLayout(t.pistons, math.pi * t.piston_diameter**2 / 4, t.pitch_radius * math.tan(t.swash_inclination),
                                   t.port_wrap_angles.A, t.port_wrap_angles.B, t.port_wrap_angles.T, chosen.swash_angle)
+        if worst_angle:
+            from hydrocreep.fidelity import worst_angle as search
+
+            start_angle, _, _ = search(transformer, fluid, conditions)
         result = simulate_numerically(system, duration, layout=layout, friction=friction, load=load,
-                                      cavitation=cavitation, progress=progress)
+                                      cavitation=cavitation, progress=progress, start_angle=start_angle)
         order = np.argsort(result.time, kind="stable")
         speed = np.interp(times, result.time[order], result.speed[order])
         pressure = np.interp(times, result.time[order], result.pressure[order])
@@ -276,5 +286,6 @@ def run_simulation(
         stick_fraction=stick_time, mean_speed=mean_speed, pressure_swing=swing,
         min_load_pressure=float(np.min(pressure)), clamped_time=clamped, verdict=verdict,
         judge_verdict=judge_verdict, agrees_with_judge=verdict == judge_verdict, warnings=warnings,
+        start_angle=(float(start_angle or 0.0) if model == "piston" else math.nan),
     )
     return SimulationRun(chosen.name, summary, times, speed, pressure, state)

@@ -388,7 +388,7 @@ def test_a_port_spanning_half_a_turn_has_the_classic_flow_ripple(N: int) -> None
     assert (top - bottom) / top == pytest.approx(expected, abs=1e-12)
 
 
-@pytest.mark.parametrize("angle_degrees", [0.0, 7.0, 15.0, 31.0])
+@pytest.mark.parametrize("angle_degrees", [0.0, 25.0, 31.0, 39.0])
 def test_a_start_angle_breaks_away_in_its_own_start_state(angle_degrees: float) -> None:
     """From any rotor angle the pistons' own torque at breakaway leaves the impulse T_s - T_c:
     the speed leaves zero with the acceleration (T_s - T_c)/J, to 1e-3 over the first 2 us
@@ -416,3 +416,26 @@ def test_the_worst_angle_search_finds_a_creeping_angle_that_a_dense_grid_finds()
     assert stops == any(s for s, _ in dense)
     assert trough <= min(t for _, t in dense) + 1e-9
     assert 0.0 <= angle < pitch
+
+
+def test_no_breakaway_at_an_angle_whose_pistons_cannot_overcome_the_friction() -> None:
+    from hydrocreep.errors import InputError
+    from hydrocreep.stick_slip import SlideSystem
+
+    system = SlideSystem.from_design(prototype_transformer(), prototype_fluid(), low_flow_point())
+    with pytest.raises(InputError, match="does not break away there"):
+        simulate_numerically(system, 0.01, layout=layout(9, 30 * DEG), start_angle=15 * DEG)
+
+
+def test_simulate_start_and_worst_angle_options() -> None:
+    runner = CliRunner()
+    prototype = str(CONFIGS / "prototype.yaml")
+    chosen = runner.invoke(app, ["simulate", prototype, "--model", "piston", "--point", "rated", "--duration", "0.2 s",
+                                 "--start-angle", "30 deg", "-f", "json"])
+    assert chosen.exit_code == 0, chosen.output
+    assert json.loads(chosen.stdout)["summary"]["start_angle"] == pytest.approx(math.radians(30))
+    worst = runner.invoke(app, ["simulate", prototype, "--model", "piston", "--point", "rated", "--duration", "0.2 s",
+                                "--worst-angle", "-f", "json"])
+    assert worst.exit_code == 0 and 0 <= json.loads(worst.stdout)["summary"]["start_angle"] < 2 * math.pi / 9
+    assert runner.invoke(app, ["simulate", prototype, "--start-angle", "5 deg"]).exit_code == 2
+    assert runner.invoke(app, ["simulate", prototype, "--model", "piston", "--start-angle", "15 deg"]).exit_code == 2

@@ -91,6 +91,8 @@ def summary_table(summary: SimulationSummary, design: str, point: str) -> Any:
         ("load-pressure swing", f"{significant(megapascal(summary.pressure_swing))} MPa"),
         ("lowest load pressure", f"{significant(megapascal(summary.min_load_pressure))} MPa"),
         ("time with P_B clamped at 0", seconds(summary.clamped_time)),
+        *([("rotor angle at breakaway", f"{significant(math.degrees(summary.start_angle))} deg")]
+          if math.isfinite(summary.start_angle) else []),
     ]
     for name, value in rows:
         table.add_row(name, value)
