@@ -281,9 +281,11 @@ def judge(
     ] = None,
     advise: Annotated[bool, typer.Option("--advise", help="What to change for every point, not only the failing ones.")] = False,
     fidelity: Annotated[
-        str, typer.Option("--fidelity", metavar="[linear|nonlinear]", callback=_choice("--fidelity", ("linear", "nonlinear")),
+        str, typer.Option("--fidelity", metavar="[linear|nonlinear|piston]",
+                          callback=_choice("--fidelity", ("linear", "nonlinear", "piston")),
                           help="linear: the paper's closed-form criterion; nonlinear: every point also through the "
-                               "exact stick-slip engine with the cavitation clamp, which then gates.")
+                               "exact stick-slip engine with the cavitation clamp; piston: through the discrete-piston "
+                               "model at the worst breakaway angle. The chosen one gates.")
     ] = "linear",
     force: Annotated[bool, typer.Option("--force", help="Allow writing a .yaml report into a folder being judged.")] = False,
     extends_root: Annotated[

@@ -26,7 +26,7 @@ __all__ = ["FIDELITIES", "HORIZON_PERIODS", "ANGLE_GRID", "nonlinear_verdicts", 
            "piston_verdicts"]
 
 #: The fidelities ``judge`` offers.
-FIDELITIES = ("linear", "nonlinear")
+FIDELITIES = ("linear", "nonlinear", "piston")
 #: Start angles a pitch in the first pass of the worst-angle search.
 ANGLE_GRID = 8
 _GOLDEN_STEPS = 12

@@ -290,6 +290,14 @@ def judge_specs(
         verdicts["nonlinear"] = [n if finite[k] else linear[k] for k, n in enumerate(nonlinear)]
         passed = np.array([v == "stable" for v in verdicts["nonlinear"]], dtype=bool)
     worst_angles: list[float] = [math.nan] * len(linear)
+    if fidelity == "piston":
+        from hydrocreep.fidelity import piston_verdicts
+
+        finite = ~assessment.non_finite()
+        checked = [v if finite[k] else "unstable" for k, v in enumerate(linear)]
+        piston, worst_angles = piston_verdicts(transformer, fluid, conditions, checked)
+        verdicts["piston"] = [n if finite[k] else linear[k] for k, n in enumerate(piston)]
+        passed = np.array([v == "stable" for v in verdicts["piston"]], dtype=bool)
     judgements = []
     start = 0
     for item, count, gate in zip(loaded, counts, gates):

@@ -51,4 +51,22 @@ def test_the_linear_fidelity_is_the_default_and_a_bad_one_is_refused() -> None:
     point = json.loads(runner.invoke(app, ["judge", str(CONFIGS / "prototype.yaml"), "-f", "json"]).stdout)["points"][0]
     assert point["fidelity"] == "linear" and point["verdicts"] == {"linear": "creeps"}
     bad = runner.invoke(app, ["judge", str(CONFIGS / "prototype.yaml"), "--fidelity", "exact"])
-    assert bad.exit_code == 2 and "'exact' is not one of linear, nonlinear" in bad.output
+    assert bad.exit_code == 2 and "'exact' is not one of linear, nonlinear, piston" in bad.output
+
+
+def test_the_piston_fidelity_is_the_worst_angle_simulation() -> None:
+    from hydrocreep.simulation import run_simulation
+
+    document = judged_with(str(CONFIGS / "prototype.yaml"), "piston")
+    spec = load_spec(CONFIGS / "prototype.yaml").spec
+    for point in document["points"]:
+        assert point["fidelity"] == "piston" and set(point["verdicts"]) == {"linear", "piston"}
+        angle = point["worst_start_angle"]
+        assert 0 <= angle < 2 * 3.141592653589793 / 9
+        run = run_simulation(spec, point=point["point"], model="piston", start_angle=angle, duration=0.2)
+        assert run.summary.verdict == point["verdict"]
+
+
+def judged_with(path: str, fidelity: str) -> dict:
+    result = runner.invoke(app, ["judge", path, "-f", "json", "--fidelity", fidelity])
+    return json.loads(result.stdout)

@@ -119,7 +119,9 @@ def failure_message(design: DesignJudgement, index: int) -> str:
     a = design.assessment
     chosen = Verdict(design.verdict_of(index))
     if chosen is not a.verdict(index):
-        return (f"{chosen.value} by the nonlinear simulation (cavitation clamp), while the closed form says "
+        how = ("by the nonlinear simulation (cavitation clamp)" if design.fidelity == "nonlinear"
+               else "with discrete pistons at the worst breakaway angle")
+        return (f"{chosen.value} {how}, while the closed form says "
                 f"{a.verdict(index).value} (margin {float(a.margin[index]):.3g})"
                 + (f"; to pass: {advice_summary(design, index)}" if advice_summary(design, index) else ""))
     message = point_message(a.verdict(index), float(a.margin[index]), design.min_margin, float(a.damping_ratio[index]),

@@ -57,6 +57,7 @@ def judge_document(report: JudgeReport) -> dict[str, Any]:
                 "verdict": design.verdict_of(index),
                 "fidelity": design.fidelity,
                 "verdicts": {name: values[index] for name, values in design.verdicts.items()},
+                **({"worst_start_angle": json_number(design.worst_angles[index])} if design.fidelity == "piston" else {}),
                 "passed": bool(design.passed[index]),
                 "min_margin": design.min_margin,
                 "swash_angle": point.swash_angle,

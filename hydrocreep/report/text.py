@@ -156,13 +156,14 @@ def render_text(report: JudgeReport, out: Console, err: Console, quiet: bool = F
             continue
         chunks.append(design_tables(design, out.width, style, only_failures=quiet))
         chunks.extend(style(note, "dim") + "\n" for note in notes.get(id(design), []))
-        if "nonlinear" in design.verdicts:
-            for index, (linear, nonlinear) in enumerate(zip(design.verdicts["linear"], design.verdicts["nonlinear"])):
-                if linear != nonlinear and not (quiet and design.passed[index]):
+        if design.fidelity != "linear":
+            what = ("the nonlinear simulation (cavitation clamp)" if design.fidelity == "nonlinear"
+                    else "the discrete pistons at the worst breakaway angle")
+            for index, (linear, other) in enumerate(zip(design.verdicts["linear"], design.verdicts[design.fidelity])):
+                if linear != other and not (quiet and design.passed[index]):
                     name = printable(design.loaded.spec.operating_points[index].name)
-                    chunks.append(style(f"fidelities differ at {name}: the closed form says {linear}, the nonlinear "
-                                        f"simulation (cavitation clamp) says {nonlinear}; the gate uses the "
-                                        "nonlinear verdict", "bold") + "\n")
+                    chunks.append(style(f"fidelities differ at {name}: the closed form says {linear}, {what} says "
+                                        f"{other}; the gate uses the {design.fidelity} verdict", "bold") + "\n")
         for index, suggestions in sorted(design.advice.items()):
             if quiet and design.passed[index]:
                 continue
