@@ -65,6 +65,9 @@ class Suggestion:
     relative_change: float
     reaches_gate: bool
     best_margin: float
+    #: with ``judge --fidelity nonlinear``: whether the exact stick-slip engine (cavitation
+    #: clamp) runs the changed point without a stop; None where not checked
+    confirmed: bool | None = None
 
 
 def _field_limits(path: str, transformer: Transformer) -> tuple[float, float]:

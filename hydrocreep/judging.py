@@ -308,7 +308,39 @@ def judge_specs(
         start += count
     if advise is not None:
         _advise_all(judgements, (transformer, fluid, conditions), counts, advise)
+        if fidelity == "nonlinear":
+            _confirm_advice(judgements, (transformer, fluid, conditions), counts)
     return judgements
+
+
+def _confirm_advice(judgements: list[DesignJudgement], inputs: tuple[Transformer, Fluid, OperatingConditions],
+                    counts: list[int]) -> None:
+    """Each suggestion that reaches the gate, checked by the exact stick-slip engine."""
+    from hydrocreep.fidelity import nonlinear_verdicts
+    from hydrocreep.sweep import PARAMETERS, with_values
+
+    offset = 0
+    for design, count in zip(judgements, counts):
+        for index, suggestions in design.advice.items():
+            row = offset + index
+
+            def pick(item: Any) -> Any:
+                return dataclasses.replace(item, **{
+                    f.name: float(np.asarray(getattr(item, f.name)).ravel()[row]) if np.ndim(getattr(item, f.name))
+                    else getattr(item, f.name) for f in fields(item) if getattr(item, f.name) is not None})
+
+            point = tuple(pick(item) for item in inputs)
+            confirmed = []
+            for suggestion in suggestions:
+                if not suggestion.reaches_gate:
+                    confirmed.append(suggestion)
+                    continue
+                changed = with_values(point, [(PARAMETERS[suggestion.parameter], suggestion.value)])
+                linear = assess(*changed).verdict().value
+                verdict = nonlinear_verdicts(*changed, [linear])[0]
+                confirmed.append(dataclasses.replace(suggestion, confirmed=verdict == "stable"))
+            design.advice[index] = confirmed
+        offset += count
 
 
 def _advise_all(judgements: list[DesignJudgement], inputs: tuple[Transformer, Fluid, OperatingConditions],

@@ -70,3 +70,21 @@ def test_the_piston_fidelity_is_the_worst_angle_simulation() -> None:
 def judged_with(path: str, fidelity: str) -> dict:
     result = runner.invoke(app, ["judge", path, "-f", "json", "--fidelity", fidelity])
     return json.loads(result.stdout)
+
+
+def test_advice_is_confirmed_at_the_nonlinear_fidelity() -> None:
+    from hydrocreep.simulation import run_simulation
+    from hydrocreep.sweep import PARAMETERS, solver_inputs, with_values
+    from hydrocreep.design import OperatingConditions
+
+    document = judged(str(CONFIGS / "light-rotor.yaml"))
+    point = next(p for p in document["points"] if p["point"] == "test-26")
+    advice = [a for a in point["advice"] if a["reaches_gate"]]
+    assert advice and all("confirmed" in a for a in advice)
+    spec = load_spec(CONFIGS / "light-rotor.yaml").spec
+    base = solver_inputs(spec, 0)
+    for entry in advice[:3]:  # the confirmation is simulate's verdict of the changed point
+        transformer, fluid, conditions = with_values(base, [(PARAMETERS[entry["parameter"]], entry["value"])])
+        run = run_simulation(transformer, fluid, OperatingConditions(conditions.swash_angle, conditions.supply_pressure,
+                                                                     conditions.load_flow), cavitation="clamp", duration=2.0)
+        assert (run.summary.verdict == "stable") == entry["confirmed"], entry["parameter"]

@@ -89,7 +89,9 @@ def advice_text(suggestion: object, with_unit: bool = True) -> str:
         return (f"{s.parameter} alone cannot reach the gate: at best margin {s.best_margin:.3g} "  # type: ignore[attr-defined]
                 f"at {shown:.4g}{unit} ({change})")
     verb = "raise" if s.relative_change > 0 else "lower"  # type: ignore[attr-defined]
-    return f"{verb} {s.parameter} to {shown:.4g}{unit} ({change})"  # type: ignore[attr-defined]
+    check = {True: ", confirmed by the nonlinear simulation", False: ", not confirmed by the nonlinear simulation",
+             None: ""}[s.confirmed]  # type: ignore[attr-defined]
+    return f"{verb} {s.parameter} to {shown:.4g}{unit} ({change}{check})"  # type: ignore[attr-defined]
 
 
 def advice_summary(design: DesignJudgement, index: int, count: int = 2) -> str:

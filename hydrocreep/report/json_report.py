@@ -70,7 +70,8 @@ def judge_document(report: JudgeReport) -> dict[str, Any]:
                 entry["advice"] = [
                     {"parameter": s.parameter, "value": s.value, "unit": s.unit,
                      "relative_change": json_number(s.relative_change), "reaches_gate": s.reaches_gate,
-                     "best_margin": json_number(s.best_margin)}
+                     "best_margin": json_number(s.best_margin),
+                     **({"confirmed": s.confirmed} if s.confirmed is not None else {})}
                     for s in design.advice[index]]
             points.append(entry)
     return {
