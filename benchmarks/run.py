@@ -293,6 +293,25 @@ def rig_fit(repeat: int) -> list[tuple[str, str]]:
              f"{repeat}", f"{elapsed:.2f} s; every value within {worst:.1f} standard errors of the truth")]
 
 
+def fidelity_cost(repeat: int) -> list[tuple[str, str]]:
+    """What `judge --fidelity nonlinear` adds: on the shipped configs, and for 1,000 points."""
+    rows = []
+    linear, _ = _cli(["judge", "configs", "--format", "json"], repeat)
+    nonlinear, _ = _cli(["judge", "configs", "--format", "json", "--fidelity", "nonlinear"], repeat)
+    rows.append(("`judge configs/ --fidelity nonlinear` against linear (goal: at most +0.3 s)",
+                 f"{nonlinear:.2f} s / {linear:.2f} s = {nonlinear - linear:+.2f} s"))
+    with tempfile.TemporaryDirectory() as folder:
+        template = (REPO / "configs" / "prototype.yaml").read_text()
+        head = template.split("operating_points:")[0]
+        points = "\n".join(f"  - {{name: p{k}, swash_angle: {20 + k % 50} deg, supply_pressure: 12 MPa, "
+                           f"load_flow: {20 + (k % 300) / 10} L/min}}" for k in range(1000))
+        path = Path(folder, "many.yaml")
+        path.write_text(head + "operating_points:\n" + points + "\n")
+        elapsed, _ = _cli(["judge", str(path), "--format", "json", "--fidelity", "nonlinear"], max(1, repeat // 2))
+    rows.append(("`judge --fidelity nonlinear` of 1,000 points, advice included (goal: under 5 s)", f"{elapsed:.2f} s"))
+    return rows
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="smaller sizes, for a smoke test")
@@ -306,6 +325,7 @@ def main() -> None:
     rows += command_line(3 if quick else 11)
     rows += user_paths(3 if quick else 5, quick)
     rows += rig_fit(1 if quick else 3)
+    rows += fidelity_cost(3 if quick else 5)
     print("| benchmark | result |\n|---|---|")
     for name, value in rows:
         print(f"| {name} | {value} |")
