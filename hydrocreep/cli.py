@@ -567,7 +567,6 @@ def simulate(
 ) -> None:
     """Time response after breakaway: the start-up curve, and creep as it happens."""
     from hydrocreep.simulation import needs_numerical_engine, run_simulation
-    from hydrocreep.spec.units import DIMENSIONS, parse_quantity
 
     _check_plot(plot)
     loaded = _load(spec)
@@ -577,28 +576,14 @@ def simulate(
         from hydrocreep.rig import read_run
 
         measured = read_run(compare, point, _breakaway_option(breakaway_time))
-    seconds = None
-    if duration is not None:
+    seconds = _quantity_option(duration, "time", "--duration") if duration is not None else None
+    if seconds is not None and seconds <= 0:
         from hydrocreep.errors import InputError
-        from hydrocreep.spec.units import UnitError
 
-        try:
-            seconds = parse_quantity(duration, DIMENSIONS["time"])
-        except UnitError as error:
-            raise InputError(f"--duration: {error}") from None
-        if seconds <= 0:
-            raise InputError("--duration must be positive")
+        raise InputError("--duration must be positive")
     if measured is not None and seconds is None:
         seconds = float(measured.time[-1])
-    angle = None
-    if start_angle is not None:
-        from hydrocreep.errors import InputError
-        from hydrocreep.spec.units import UnitError
-
-        try:
-            angle = parse_quantity(start_angle, DIMENSIONS["angle"])
-        except UnitError as error:
-            raise InputError(f"--start-angle: {error}") from None
+    angle = _quantity_option(start_angle, "angle", "--start-angle") if start_angle is not None else None
     options = dict(point=point, model=model, cavitation=cavitation, duration=seconds, samples=samples,
                    start_angle=angle, worst_angle=worst_angle)
     if needs_numerical_engine(loaded.spec, model) and sys.stderr.isatty():
@@ -643,17 +628,22 @@ def simulate(
         _written(plot)
 
 
-def _breakaway_option(text: str | None) -> float | str | None:
-    """``--breakaway-time``: None, ``auto`` or a time with its unit, [s]."""
-    if text is None or text.strip() == "auto":
-        return None if text is None else "auto"
+def _quantity_option(text: str, dimension: str, option: str) -> float:
+    """An option's value with its unit, in SI, read as the spec reads values."""
     from hydrocreep.errors import InputError
     from hydrocreep.spec.units import DIMENSIONS, UnitError, parse_quantity
 
     try:
-        return parse_quantity(text, DIMENSIONS["time"])
+        return parse_quantity(text, DIMENSIONS[dimension])
     except UnitError as error:
-        raise InputError(f"--breakaway-time: {error}") from None
+        raise InputError(f"{option}: {error}") from None
+
+
+def _breakaway_option(text: str | None) -> float | str | None:
+    """``--breakaway-time``: None, ``auto`` or a time with its unit, [s]."""
+    if text is None or text.strip() == "auto":
+        return None if text is None else "auto"
+    return _quantity_option(text, "time", "--breakaway-time")
 
 
 @_command()
