@@ -168,5 +168,8 @@ def test_a_child_spec_with_extends_validates() -> None:
     assert not list(validator().iter_errors(child))
     partial = {"extends": "base.yaml", "transformer": {"rotor_inertia": "3 g*m^2"}}
     assert not list(validator().iter_errors(partial))
+    base = {"partial": True, "transformer": {"rotor_inertia": "3 g*m^2"}}  # a base meant only to be extended
+    assert not list(validator().iter_errors(base))
+    assert list(validator().iter_errors({"partial": False, "transformer": {"rotor_inertia": "3 g*m^2"}}))
     assert list(validator().iter_errors({"name": "no base", "transformer": {"rotor_inertia": "3 g*m^2"}}))
     assert list(validator().iter_errors({"extends": "base.yaml", "transformer": {"rotor_inertia": 3}}))

@@ -2,8 +2,8 @@
 
 pydantic writes the schema of each model; this module adds what it cannot know:
 
-- ``extends``: a spec that names a base holds only what it changes, so it is checked against a
-  *partial* schema (``if extends then ... else ...``): no key of a mapping is required, since
+- ``extends``: a spec that names a base holds only what it changes (and a base marked
+  ``partial: true`` only what its children share), so it is checked against a *partial* schema (``if extends then ... else ...``): no key of a mapping is required, since
   the base may give it, while an operating point is still complete (a child's list replaces
   the base's, it is not merged);
 - the rules that relate fields: exactly one of ``bulk_modulus`` and ``compressibility`` (in a
@@ -46,7 +46,9 @@ def spec_json_schema() -> dict[str, Any]:
         "title": "hydrocreep design spec (format v1)",
         "description": top.get("description", ""),
         "type": "object",
-        "if": {"required": ["extends"]},
+        # a child (extends) or a base meant only to be extended (partial: true) holds part of a spec
+        "if": {"anyOf": [{"required": ["extends"]},
+                         {"required": ["partial"], "properties": {"partial": {"const": True}}}]},
         "then": {"$ref": f"#/$defs/DesignSpec{_PARTIAL}"},
         "else": {"$ref": "#/$defs/DesignSpec"},
         "$defs": {**full, **partial},
