@@ -23,7 +23,7 @@ import numpy as np
 from hydrocreep.design import Fluid, OperatingConditions, Transformer
 
 __all__ = ["FIDELITIES", "HORIZON_PERIODS", "ANGLE_GRID", "nonlinear_verdicts", "piston_start", "worst_angle",
-           "piston_verdicts"]
+           "piston_verdicts", "throttle_verdict"]
 
 #: The fidelities ``judge`` offers.
 FIDELITIES = ("linear", "nonlinear", "piston")
@@ -40,8 +40,6 @@ def nonlinear_verdicts(
     """The verdict of each point (fields arrays of one length, or scalars) by the exact engine;
     points whose closed-form verdict is ``no-breakaway``, ``invalid-friction`` or ``unstable``
     keep it (there is no start-up to simulate)."""
-    import dataclasses
-
     from hydrocreep.stick_slip import STICK, SlideSystem, simulate_stick_slip
 
     count = len(linear)
@@ -51,13 +49,8 @@ def nonlinear_verdicts(
             out.append(linear[index])
             continue
 
-        def one(item: object) -> object:
-            return dataclasses.replace(item, **{  # type: ignore[type-var]
-                f.name: (float(np.asarray(getattr(item, f.name), dtype=float).ravel()[index])
-                         if np.size(getattr(item, f.name)) > 1 else float(np.asarray(getattr(item, f.name), dtype=float)))
-                for f in dataclasses.fields(item) if getattr(item, f.name) is not None})
-
-        system = SlideSystem.from_design(one(transformer), one(fluid), one(conditions))  # type: ignore[arg-type]
+        system = SlideSystem.from_design(_point(transformer, index), _point(fluid, index),  # type: ignore[arg-type]
+                                         _point(conditions, index))
         wn = system.natural_frequency
         if not (wn > 0 and math.isfinite(wn)):
             out.append(linear[index])
@@ -75,6 +68,34 @@ def _point(item: object, index: int) -> object:
     return dataclasses.replace(item, **{  # type: ignore[type-var]
         f.name: float(np.asarray(getattr(item, f.name), dtype=float).ravel()[index if np.size(getattr(item, f.name)) > 1 else 0])
         for f in dataclasses.fields(item) if getattr(item, f.name) is not None})
+
+
+def throttle_verdict(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions, coefficient: float,
+                     pistons: bool = False) -> str:
+    """The verdict of one point with a throttle load Q_B = K sqrt(P_B) (scalar inputs, the
+    point's operating flow as its load flow) by the numerical engine for three natural periods:
+    averaged, or with ``pistons`` over the grid of breakaway angles (creeps if any creeps)."""
+    from hydrocreep.hybrid import Load, piston_layout, simulate_numerically
+    from hydrocreep.stick_slip import SlideSystem
+
+    system = SlideSystem.from_design(transformer, fluid, conditions)
+    if not system.breaks_away:
+        return "no-breakaway"
+    horizon = HORIZON_PERIODS * 2.0 * math.pi / system.natural_frequency
+    load = Load("throttle", coefficient)
+    if not pistons:
+        return "creeps" if simulate_numerically(system, horizon, load=load).stop_times else "stable"
+    pitch = 2.0 * math.pi / int(transformer.piston_count)  # type: ignore[arg-type]
+    layout = piston_layout(transformer, float(conditions.swash_angle))
+    from hydrocreep.errors import InputError
+
+    for k in range(ANGLE_GRID):
+        try:
+            if simulate_numerically(system, horizon, layout=layout, load=load, start_angle=pitch * k / ANGLE_GRID).stop_times:
+                return "creeps"
+        except InputError:
+            continue
+    return "stable"
 
 
 def piston_start(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,

@@ -298,6 +298,9 @@ def judge_specs(
         piston, worst_angles = piston_verdicts(transformer, fluid, conditions, checked)
         verdicts["piston"] = [n if finite[k] else linear[k] for k, n in enumerate(piston)]
         passed = np.array([v == "stable" for v in verdicts["piston"]], dtype=bool)
+    if fidelity != "linear":
+        _throttle_fidelity(loaded, counts, verdicts, fidelity)
+        passed = np.array([v == "stable" for v in verdicts[fidelity]], dtype=bool)
     judgements = []
     start = 0
     for item, count, gate in zip(loaded, counts, gates):
@@ -313,6 +316,23 @@ def judge_specs(
     return judgements
 
 
+def _throttle_fidelity(loaded: Sequence[LoadedSpec], counts: list[int], verdicts: dict[str, list[str]],
+                       fidelity: str) -> None:
+    """The nonlinear and piston verdicts of throttle-loaded points, with the real throttle (the
+    bulk check ran on the linearised inputs)."""
+    from hydrocreep.fidelity import throttle_verdict
+    from hydrocreep.sweep import solver_inputs
+
+    offset = 0
+    for item, count in zip(loaded, counts):
+        if item.spec.load.type == "throttle":
+            for index in range(count):
+                if verdicts["linear"][offset + index] in ("stable", "creeps"):
+                    verdicts[fidelity][offset + index] = throttle_verdict(
+                        *solver_inputs(item.spec, index), item.spec.load.throttle_coefficient, fidelity == "piston")
+        offset += count
+
+
 def _confirm_advice(judgements: list[DesignJudgement], inputs: tuple[Transformer, Fluid, OperatingConditions],
                     counts: list[int]) -> None:
     """Each suggestion that reaches the gate, checked by the exact stick-slip engine."""
@@ -321,6 +341,9 @@ def _confirm_advice(judgements: list[DesignJudgement], inputs: tuple[Transformer
 
     offset = 0
     for design, count in zip(judgements, counts):
+        if design.loaded.spec.load.type == "throttle":  # confirmed only for a constant-flow load
+            offset += count
+            continue
         for index, suggestions in design.advice.items():
             row = offset + index
 
@@ -353,7 +376,9 @@ def _advise_all(judgements: list[DesignJudgement], inputs: tuple[Transformer, Fl
     offset = 0
     for design, count in zip(judgements, counts):
         settings = design.loaded.spec.advise
-        key = (tuple(settings.parameters or ADVISABLE), tuple(sorted(settings.bounds_si().items())))
+        throttle = design.loaded.spec.load.type == "throttle"  # its flow is the throttle's, not a parameter
+        key = (tuple(p for p in (settings.parameters or ADVISABLE) if not (throttle and p == "load_flow")),
+               tuple(sorted(settings.bounds_si().items())))
         finite = np.isfinite(design.assessment.natural_frequency) & np.isfinite(design.assessment.damping_ratio)
         for index in range(count):
             if (everywhere or not design.passed[index]) and finite[index]:
@@ -414,22 +439,15 @@ def judge_paths(
 def _stack(loaded: Sequence[LoadedSpec]) -> tuple[Transformer, Fluid, OperatingConditions, list[int]]:
     """Designs repeated once per operating point, so all points form one set of arrays."""
     counts = [len(item.spec.operating_points) for item in loaded]
-    designs = [item.spec.transformer_design() for item in loaded]
-    fluids = [item.spec.fluid_properties() for item in loaded]
+    inputs = [item.spec.judge_inputs() for item in loaded]  # a throttle linearised at its operating point
 
-    def per_point(values: list[object]) -> np.ndarray:
-        return np.repeat(np.array(values, dtype=float), counts)
+    def per_point(position: int, name: str) -> np.ndarray:
+        return np.concatenate([
+            np.broadcast_to(np.asarray(np.nan if getattr(parts[position], name) is None else getattr(parts[position], name),
+                                       dtype=float), (count,))
+            for parts, count in zip(inputs, counts)])
 
-    transformer = Transformer(**{
-        f.name: per_point([
-            np.nan if getattr(d, f.name) is None else getattr(d, f.name) for d in designs
-        ])
-        for f in fields(Transformer)
-    })
-    fluid = Fluid(**{f.name: per_point([getattr(x, f.name) for x in fluids]) for f in fields(Fluid)})
-    conditions_list = [item.spec.operating_conditions() for item in loaded]
-    conditions = OperatingConditions(**{
-        f.name: np.concatenate([np.atleast_1d(getattr(c, f.name)) for c in conditions_list])
-        for f in fields(OperatingConditions)
-    })
+    transformer = Transformer(**{f.name: per_point(0, f.name) for f in fields(Transformer)})
+    fluid = Fluid(**{f.name: per_point(1, f.name) for f in fields(Fluid)})
+    conditions = OperatingConditions(**{f.name: per_point(2, f.name) for f in fields(OperatingConditions)})
     return transformer, fluid, conditions, counts

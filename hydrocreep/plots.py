@@ -68,12 +68,13 @@ def _fixed_values_text(sweep: Sweep) -> str:
     """The operating point's values that a sweep holds fixed, for a title."""
     from hydrocreep.report.display import degrees, litres_per_minute, megapascal, significant
 
-    point = next(p for p in sweep.spec.operating_points if p.name == sweep.point)
+    index = [p.name for p in sweep.spec.operating_points].index(sweep.point)
+    point = sweep.spec.operating_points[index]
     swept = {axis.parameter.field for axis in sweep.axes}
     shown = [(field, text) for field, text in (
         ("swash_angle", f"δ = {significant(degrees(point.swash_angle))} deg"),
         ("supply_pressure", f"P_A = {significant(megapascal(point.supply_pressure))} MPa"),
-        ("load_flow", f"Q_B = {significant(litres_per_minute(point.load_flow))} L/min"),
+        ("load_flow", f"Q_B = {significant(litres_per_minute(float(sweep.spec.operating_conditions().load_flow[index])))} L/min"),
     ) if field not in swept]
     return ", ".join(text for _, text in shown)
 

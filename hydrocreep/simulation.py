@@ -145,7 +145,8 @@ def _check_duration(duration: float, period: float, numerical: bool) -> None:
 def needs_numerical_engine(spec: DesignSpec, model: str) -> bool:
     """Whether the run has no closed form: the piston model, a Stribeck friction or a throttle."""
     options = spec.simulation
-    return model == "piston" or options.friction.model != "coulomb" or options.load.model != "flow"
+    return (model == "piston" or options.friction.model != "coulomb" or options.load.model != "flow"
+            or spec.load.type == "throttle")
 
 
 def run_simulation(
@@ -176,7 +177,8 @@ def run_simulation(
         raise LimitError(f"a trace takes 2 to {MAX_SAMPLES:,} samples; asked for {samples:,}")
     chosen = spec.operating_points[names.index(point) if point else 0]
     transformer, fluid = spec.transformer_design(), spec.fluid_properties()
-    conditions = OperatingConditions(chosen.swash_angle, chosen.supply_pressure, chosen.load_flow)
+    conditions = OperatingConditions(chosen.swash_angle, chosen.supply_pressure,
+                                     float(spec.load_flows()[spec.operating_points.index(chosen)]))
     judged = assess(transformer, fluid, conditions)
     options = spec.simulation
     duration = float(options.duration if duration is None else duration)
@@ -232,7 +234,10 @@ def run_simulation(
         from hydrocreep.hybrid import Friction, Load, PistonLayout, simulate_numerically
 
         friction = Friction(options.friction.model, options.friction.stribeck_speed or 1.0, options.friction.exponent)
-        load = Load(options.load.model, options.load.throttle_coefficient if options.load.model == "throttle" else 0.0)
+        if spec.load.type == "throttle":  # the declared load
+            load = Load("throttle", spec.load.throttle_coefficient)
+        else:
+            load = Load(options.load.model, options.load.throttle_coefficient if options.load.model == "throttle" else 0.0)
         layout = None
         if model == "piston":
             t = spec.transformer
@@ -251,7 +256,7 @@ def run_simulation(
         stop_times, restart_times, clamped = result.stop_times, result.restart_times, result.clamped_time
 
     stops = len([t for t in stop_times if t <= duration])
-    steady = w0 if options.load.model == "flow" or model == "linear" else float(np.mean(speed[-max(count // 20, 1):]))
+    steady = w0 if (options.load.model == "flow" and spec.load.type != "throttle") or model == "linear" else float(np.mean(speed[-max(count // 20, 1):]))
     if exact_metrics is not None:
         peak, overshoot, peak_time, settling = exact_metrics
         if not (settling <= duration):

@@ -218,6 +218,12 @@ def cross_check(spec: DesignSpec) -> list[tuple[tuple[str | int, ...], str]]:
                 f"duplicate operating point name {point.name!r} (also point {seen[point.name] + 1})",
             ))
         seen.setdefault(point.name, index)
+        if spec.load.type == "constant-flow" and point.load_flow is None:
+            found.append((("operating_points", index, "load_flow"),
+                          "missing required key 'load_flow' (the load is constant-flow; a throttle would set it)"))
+        elif spec.load.type == "throttle" and point.load_flow is not None:
+            found.append((("operating_points", index, "load_flow"),
+                          "with a throttle load the flow follows from the throttle; remove load_flow"))
         if point.swash_angle >= limit:
             shown, bound = distinct_degrees(point.swash_angle, limit)
             word = "at" if point.swash_angle == limit else "beyond"

@@ -122,7 +122,8 @@ class OperatingPointSpec(_SpecModel):
     name: Annotated[StrictStr, Field(min_length=1, description="name shown in reports")]
     swash_angle: quantity("angle", "delta, swash-plate rotation (control angle)", maximum=_HALF_TURN)  # type: ignore[valid-type]
     supply_pressure: quantity("pressure", "P_A, supply pressure at port A")  # type: ignore[valid-type]
-    load_flow: quantity("volume flow", "Q_B, flow taken by the load at port B", exclusive_minimum=False)  # type: ignore[valid-type]
+    load_flow: quantity("volume flow", "Q_B, flow taken by the load at port B (a constant-flow load; a throttle "  # type: ignore[valid-type]
+                        "sets its own)", exclusive_minimum=False) | None = None
 
 
 class GateSpec(_SpecModel):
@@ -168,12 +169,7 @@ class LoadSpec(_SpecModel):
 
     @model_validator(mode="after")
     def _one_way_to_size_the_throttle(self) -> "LoadSpec":
-        pair = self.rated_flow is not None or self.rated_pressure is not None
-        if self.model == "throttle":
-            if self.coefficient is not None and pair:
-                raise ValueError("give the throttle either 'coefficient' or 'rated_flow' and 'rated_pressure', not both")
-            if self.coefficient is None and (self.rated_flow is None or self.rated_pressure is None):
-                raise ValueError("a throttle load needs 'coefficient', or 'rated_flow' and 'rated_pressure'")
+        _check_throttle(self.model == "throttle", self.coefficient, self.rated_flow, self.rated_pressure)
         return self
 
     @property
@@ -190,6 +186,43 @@ class SimulationSpec(_SpecModel):
     duration: quantity("time", "simulated time after breakaway") = 0.5  # type: ignore[valid-type]
     friction: FrictionSpec = Field(default_factory=FrictionSpec)
     load: LoadSpec = Field(default_factory=LoadSpec)
+
+
+def _check_throttle(throttle: bool, coefficient: float | None, rated_flow: float | None,
+                    rated_pressure: float | None) -> None:
+    """A throttle is sized by its coefficient or by one rated (flow, pressure) pair."""
+    pair = rated_flow is not None or rated_pressure is not None
+    if throttle:
+        if coefficient is not None and pair:
+            raise ValueError("give the throttle either 'coefficient' or 'rated_flow' and 'rated_pressure', not both")
+        if coefficient is None and (rated_flow is None or rated_pressure is None):
+            raise ValueError("a throttle load needs 'coefficient', or 'rated_flow' and 'rated_pressure'")
+
+
+class DeclaredLoadSpec(_SpecModel):
+    """The load at port B that ``judge`` and every command judge against: ``constant-flow`` (the
+    paper's: each operating point's ``load_flow``) or ``throttle`` (the test rig's: Q_B = K
+    sqrt(P_B), K given as ``coefficient`` or sized by a rated flow and pressure)."""
+
+    type: Literal["constant-flow", "throttle"] = "constant-flow"
+    coefficient: quantity("throttle coefficient", "throttle: K in Q_B = K sqrt(P_B)") | None = None  # type: ignore[valid-type]
+    rated_flow: quantity("volume flow", "throttle: flow at the rated pressure") | None = None  # type: ignore[valid-type]
+    rated_pressure: quantity("pressure", "throttle: pressure drop at the rated flow") | None = None  # type: ignore[valid-type]
+
+    @model_validator(mode="after")
+    def _sized(self) -> "DeclaredLoadSpec":
+        _check_throttle(self.type == "throttle", self.coefficient, self.rated_flow, self.rated_pressure)
+        if self.type == "constant-flow" and (self.coefficient is not None or self.rated_flow is not None
+                                             or self.rated_pressure is not None):
+            raise ValueError("a constant-flow load takes no throttle size; write type: throttle")
+        return self
+
+    @property
+    def throttle_coefficient(self) -> float:
+        """K [m^3/s/Pa^0.5]: as given, or Q_rated / sqrt(P_rated)."""
+        if self.coefficient is not None:
+            return self.coefficient
+        return self.rated_flow / math.sqrt(self.rated_pressure)  # type: ignore[operator, arg-type]
 
 
 class AdviseSpec(_SpecModel):
@@ -250,6 +283,7 @@ class DesignSpec(_SpecModel):
     rating: RatingSpec | None = None
     simulation: SimulationSpec = Field(default_factory=SimulationSpec)
     advise: AdviseSpec = Field(default_factory=AdviseSpec)
+    load: DeclaredLoadSpec = Field(default_factory=DeclaredLoadSpec)
 
     def transformer_design(self) -> Transformer:
         """The machine in SI, as the solver takes it."""
@@ -276,11 +310,49 @@ class DesignSpec(_SpecModel):
         """The oil in SI."""
         return Fluid(viscosity=self.fluid.viscosity, compressibility=self.fluid.beta)
 
+    def throttle_points(self) -> list[Any]:
+        """With a throttle load, each point's :class:`~hydrocreep.loads.ThrottlePoint`; else []."""
+        if self.load.type != "throttle":
+            return []
+        from hydrocreep import geometry
+        from hydrocreep.loads import throttle_operating_point
+
+        t, fluid = self.transformer_design(), self.fluid_properties()
+        scale = geometry.displacement_scale(t.piston_count, t.piston_diameter, t.pitch_radius, t.swash_inclination)
+        found = []
+        for p in self.operating_points:
+            V_A, V_B, _ = geometry.port_displacements(scale, t.wrap_angle_A, t.wrap_angle_B, t.wrap_angle_T, p.swash_angle)
+            found.append(throttle_operating_point(abs(float(V_A)), abs(float(V_B)), p.supply_pressure,
+                                                  self.load.throttle_coefficient, fluid.viscosity, t.mechanical_loss,
+                                                  t.viscous_loss, t.leakage_coefficient))
+        return found
+
+    def load_flows(self) -> np.ndarray:
+        """Each point's load flow [m^3/s]: as given, or a throttle's operating flow."""
+        throttles = self.throttle_points()
+        if throttles:
+            return np.array([point.flow for point in throttles])
+        return np.array([float(p.load_flow) if p.load_flow is not None else math.nan for p in self.operating_points])
+
     def operating_conditions(self) -> OperatingConditions:
-        """All operating points as arrays, in the order of the spec."""
+        """All operating points as arrays, in the order of the spec (a throttle at its operating
+        flow, as a constant demand)."""
         points = self.operating_points
         return OperatingConditions(
             swash_angle=np.array([p.swash_angle for p in points]),
             supply_pressure=np.array([p.supply_pressure for p in points]),
-            load_flow=np.array([p.load_flow for p in points]),
+            load_flow=self.load_flows(),
         )
+
+    def judge_inputs(self) -> tuple[Transformer, Fluid, OperatingConditions]:
+        """What the closed form judges, per point: the design and its points, with a throttle
+        linearised at its operating point (:mod:`hydrocreep.loads`)."""
+        transformer, fluid, conditions = self.transformer_design(), self.fluid_properties(), self.operating_conditions()
+        throttles = self.throttle_points()
+        if throttles:
+            import dataclasses
+
+            transformer = dataclasses.replace(
+                transformer, leakage_coefficient=np.array([p.leakage_coefficient for p in throttles]))
+            conditions = dataclasses.replace(conditions, load_flow=np.array([p.demand for p in throttles]))
+        return transformer, fluid, conditions

@@ -1,0 +1,79 @@
+"""The declared load: a throttle's operating point and the closed form linearised there, against
+the numerical engine with the real throttle."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from conftest import CONFIGS
+from hydrocreep.assessment import assess
+from hydrocreep.cli import app
+from hydrocreep.hybrid import Load, simulate_numerically
+from hydrocreep.spec.loader import parse_spec
+from hydrocreep.stick_slip import SlideSystem
+from hydrocreep.sweep import solver_inputs
+
+runner = CliRunner()
+HEAD = (CONFIGS / "prototype.yaml").read_text().split("operating_points:")[0]
+
+
+def throttled(rated: str) -> str:
+    return HEAD + (f"load: {{type: throttle, rated_flow: {rated}, rated_pressure: 3 MPa}}\n"
+                   "operating_points:\n  - {name: a, swash_angle: 30 deg, supply_pressure: 10 MPa}\n")
+
+
+@pytest.mark.parametrize("rated, tolerance", [("20 L/min", 0.04), ("26 L/min", 0.02), ("40 L/min", 0.01)])
+def test_the_linearised_closed_form_against_the_numerical_engine(rated: str, tolerance: float) -> None:
+    spec = parse_spec(throttled(rated), "t.yaml").spec
+    (point,) = spec.throttle_points()
+    closed = assess(*spec.judge_inputs())
+    assert float(closed.steady_speed[0]) == pytest.approx(point.speed, rel=1e-12)  # the operating point exactly
+    system = SlideSystem.from_design(*solver_inputs(spec, 0))
+    result = simulate_numerically(system, 1.0, load=Load("throttle", spec.load.throttle_coefficient), cavitation="ignore")
+    order = np.argsort(result.time, kind="stable")
+    time, speed = result.time[order], result.speed[order]
+    # the numerical engine settles on the operating point (rtol 1e-10; 1e-6 after 1 s of decay)
+    assert np.mean(speed[time > 0.8]) == pytest.approx(point.speed, rel=1e-6)
+    period = 2 * math.pi / float(closed.natural_frequency[0])
+    peak = int(np.argmax(speed[time < period]))
+    trough = np.min(speed[peak: np.searchsorted(time, time[peak] + period)]) / point.speed
+    # the first trough: the linearisation of sqrt holds to a few per cent of the steady speed
+    assert trough == pytest.approx(float(closed.trough_ratio[0]), abs=tolerance)
+
+
+def test_judge_reports_the_throttle_operating_point(tmp_path: Path) -> None:
+    path = tmp_path / "throttle.yaml"
+    path.write_text(throttled("26 L/min"))
+    document = json.loads(runner.invoke(app, ["judge", str(path), "-f", "json"]).stdout)
+    point = document["points"][0]
+    assert point["load"] == "throttle" and point["load_flow"] == pytest.approx(31.465 / 60000, rel=1e-3)
+    nonlinear = json.loads(runner.invoke(app, ["judge", str(path), "-f", "json", "--fidelity", "nonlinear"]).stdout)
+    assert nonlinear["points"][0]["verdicts"] == {"linear": "stable", "nonlinear": "stable"}
+
+
+@pytest.mark.parametrize("block, message", [
+    ("load: {type: valve}\n", "'constant-flow' or 'throttle'"),
+    ("load: {type: throttle}\n", "needs 'coefficient', or 'rated_flow' and 'rated_pressure'"),
+    ("load: {type: throttle, coefficient: 3 L/min}\n", "is not a throttle coefficient"),
+])
+def test_bad_loads_are_located_errors(tmp_path: Path, block: str, message: str) -> None:
+    path = tmp_path / "bad.yaml"
+    path.write_text(HEAD + block + "operating_points:\n  - {name: a, swash_angle: 30 deg, supply_pressure: 10 MPa}\n")
+    result = runner.invoke(app, ["judge", str(path)])
+    assert result.exit_code == 2 and message in result.stderr and "bad.yaml:" in result.stderr
+
+
+def test_a_flow_with_a_throttle_and_no_flow_without_one_are_errors(tmp_path: Path) -> None:
+    path = tmp_path / "both.yaml"
+    path.write_text(throttled("26 L/min").replace("supply_pressure: 10 MPa}", "supply_pressure: 10 MPa, load_flow: 3 L/min}"))
+    result = runner.invoke(app, ["judge", str(path)])
+    assert result.exit_code == 2 and "remove load_flow" in result.stderr
+    path.write_text(HEAD + "operating_points:\n  - {name: a, swash_angle: 30 deg, supply_pressure: 10 MPa}\n")
+    result = runner.invoke(app, ["judge", str(path)])
+    assert result.exit_code == 2 and "missing required key 'load_flow'" in result.stderr
