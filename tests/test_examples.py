@@ -78,13 +78,31 @@ def test_unreadable_and_special_files(tmp_path: Path) -> None:
     assert "pipe.yaml: is not a regular file" in completed.stderr
 
 
-@pytest.mark.skipif(os.geteuid() == 0, reason="root reads files whatever their permissions")
-def test_file_without_read_permission(tmp_path: Path) -> None:
+def test_file_without_read_permission(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     locked = tmp_path / "locked.yaml"
     locked.write_text("name: x\n")
     locked.chmod(0)
-    completed = judge(str(locked))
-    assert completed.returncode == 2 and "permission denied" in completed.stderr
+    if os.geteuid() != 0:
+        completed = judge(str(locked))
+        assert completed.returncode == 2 and "permission denied" in completed.stderr
+    # root reads files whatever their permissions: refuse the open as the kernel would for others
+    import builtins
+
+    from typer.testing import CliRunner
+
+    from hydrocreep.cli import app
+
+    real_open = builtins.open
+
+    def denying_open(file: object, *args: object, **kwargs: object) -> object:
+        if os.fspath(file) == str(locked):  # type: ignore[arg-type]
+            raise PermissionError(13, "Permission denied", str(locked))
+        return real_open(file, *args, **kwargs)  # type: ignore[call-overload]
+
+    monkeypatch.setattr(builtins, "open", denying_open)
+    result = CliRunner().invoke(app, ["judge", str(locked)])
+    assert result.exit_code == 2
+    assert f"{locked}: cannot be read: permission denied" in result.output
 
 
 def test_directory_with_no_specs(tmp_path: Path) -> None:
