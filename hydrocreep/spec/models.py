@@ -157,20 +157,23 @@ class FrictionSpec(_SpecModel):
         return self
 
 
-class LoadSpec(_SpecModel):
-    """The load at port B for ``hydrocreep simulate``: the operating point's ``flow`` demand, or
-    a ``throttle`` valve Q_B = K sqrt(P_B), with K given (``coefficient``) or sized by one rated
-    (flow, pressure) pair."""
+class _ThrottleSize(_SpecModel):
+    """The size of a throttle valve Q_B = K sqrt(P_B): K given (``coefficient``) or sized by one
+    rated (flow, pressure) pair; shared by the simulated and the declared load."""
 
-    model: Literal["flow", "throttle"] = "flow"
     coefficient: quantity("throttle coefficient", "throttle: K in Q_B = K sqrt(P_B)") | None = None  # type: ignore[valid-type]
     rated_flow: quantity("volume flow", "throttle: flow at the rated pressure") | None = None  # type: ignore[valid-type]
     rated_pressure: quantity("pressure", "throttle: pressure drop at the rated flow") | None = None  # type: ignore[valid-type]
 
-    @model_validator(mode="after")
-    def _one_way_to_size_the_throttle(self) -> "LoadSpec":
-        _check_throttle(self.model == "throttle", self.coefficient, self.rated_flow, self.rated_pressure)
-        return self
+    def _check_throttle(self, throttle: bool) -> None:
+        """A throttle is sized by its coefficient or by one rated (flow, pressure) pair."""
+        pair = self.rated_flow is not None or self.rated_pressure is not None
+        if throttle:
+            if self.coefficient is not None and pair:
+                raise ValueError("give the throttle either 'coefficient' or 'rated_flow' and 'rated_pressure', "
+                                 "not both")
+            if self.coefficient is None and (self.rated_flow is None or self.rated_pressure is None):
+                raise ValueError("a throttle load needs 'coefficient', or 'rated_flow' and 'rated_pressure'")
 
     @property
     def throttle_coefficient(self) -> float:
@@ -178,6 +181,19 @@ class LoadSpec(_SpecModel):
         if self.coefficient is not None:
             return self.coefficient
         return self.rated_flow / math.sqrt(self.rated_pressure)  # type: ignore[operator, arg-type]
+
+
+class LoadSpec(_ThrottleSize):
+    """The load at port B for ``hydrocreep simulate``: the operating point's ``flow`` demand, or
+    a ``throttle`` valve Q_B = K sqrt(P_B), with K given (``coefficient``) or sized by one rated
+    (flow, pressure) pair."""
+
+    model: Literal["flow", "throttle"] = "flow"
+
+    @model_validator(mode="after")
+    def _one_way_to_size_the_throttle(self) -> "LoadSpec":
+        self._check_throttle(self.model == "throttle")
+        return self
 
 
 class SimulationSpec(_SpecModel):
@@ -188,41 +204,20 @@ class SimulationSpec(_SpecModel):
     load: LoadSpec = Field(default_factory=LoadSpec)
 
 
-def _check_throttle(throttle: bool, coefficient: float | None, rated_flow: float | None,
-                    rated_pressure: float | None) -> None:
-    """A throttle is sized by its coefficient or by one rated (flow, pressure) pair."""
-    pair = rated_flow is not None or rated_pressure is not None
-    if throttle:
-        if coefficient is not None and pair:
-            raise ValueError("give the throttle either 'coefficient' or 'rated_flow' and 'rated_pressure', not both")
-        if coefficient is None and (rated_flow is None or rated_pressure is None):
-            raise ValueError("a throttle load needs 'coefficient', or 'rated_flow' and 'rated_pressure'")
-
-
-class DeclaredLoadSpec(_SpecModel):
+class DeclaredLoadSpec(_ThrottleSize):
     """The load at port B that ``judge`` and every command judge against: ``constant-flow`` (the
     paper's: each operating point's ``load_flow``) or ``throttle`` (the test rig's: Q_B = K
     sqrt(P_B), K given as ``coefficient`` or sized by a rated flow and pressure)."""
 
     type: Literal["constant-flow", "throttle"] = "constant-flow"
-    coefficient: quantity("throttle coefficient", "throttle: K in Q_B = K sqrt(P_B)") | None = None  # type: ignore[valid-type]
-    rated_flow: quantity("volume flow", "throttle: flow at the rated pressure") | None = None  # type: ignore[valid-type]
-    rated_pressure: quantity("pressure", "throttle: pressure drop at the rated flow") | None = None  # type: ignore[valid-type]
 
     @model_validator(mode="after")
     def _sized(self) -> "DeclaredLoadSpec":
-        _check_throttle(self.type == "throttle", self.coefficient, self.rated_flow, self.rated_pressure)
+        self._check_throttle(self.type == "throttle")
         if self.type == "constant-flow" and (self.coefficient is not None or self.rated_flow is not None
                                              or self.rated_pressure is not None):
             raise ValueError("a constant-flow load takes no throttle size; write type: throttle")
         return self
-
-    @property
-    def throttle_coefficient(self) -> float:
-        """K [m^3/s/Pa^0.5]: as given, or Q_rated / sqrt(P_rated)."""
-        if self.coefficient is not None:
-            return self.coefficient
-        return self.rated_flow / math.sqrt(self.rated_pressure)  # type: ignore[operator, arg-type]
 
 
 class AdviseSpec(_SpecModel):
