@@ -149,6 +149,12 @@ def test_every_valid_spec_validates_against_the_schema(path: Path) -> None:
     (("operating_points", []), "no operating point"),
     (("extends", 3), "extends not a path"),
     (("gate", {"min_margin": 0}), "a gate of 0"),
+    (("load", {"type": "throttle"}), "an unsized throttle"),
+    (("load", {"type": "throttle", "rated_flow": "30 L/min"}), "a throttle with half a rated pair"),
+    (("load", {"type": "throttle", "coefficient": "1e-6 m^3/s/Pa^0.5", "rated_flow": "30 L/min",
+               "rated_pressure": "5 MPa"}), "a throttle sized twice"),
+    (("load", {"rated_flow": "30 L/min", "rated_pressure": "5 MPa"}), "a constant-flow load with a size"),
+    (("load", {"type": "constant-flow", "coefficient": "1e-6 m^3/s/Pa^0.5"}), "a constant-flow load with a size"),
 ])
 def test_the_schema_refuses_what_the_tool_refuses(change: tuple[str, object], why: str) -> None:
     document = as_json(CONFIGS / "prototype.yaml")
@@ -173,3 +179,10 @@ def test_a_child_spec_with_extends_validates() -> None:
     assert list(validator().iter_errors({"partial": False, "transformer": {"rotor_inertia": "3 g*m^2"}}))
     assert list(validator().iter_errors({"name": "no base", "transformer": {"rotor_inertia": "3 g*m^2"}}))
     assert list(validator().iter_errors({"extends": "base.yaml", "transformer": {"rotor_inertia": 3}}))
+    # a child's simulated throttle validates (the partial schema once inverted the rule's `not`)
+    assert not list(validator().iter_errors({"extends": "base.yaml", "simulation": {"load": {
+        "model": "throttle", "coefficient": "1e-6 m^3/s/Pa^0.5"}}}))
+    # a child may size the throttle its base declares, but never size it twice
+    assert not list(validator().iter_errors({"extends": "base.yaml", "load": {"coefficient": "1e-6 m^3/s/Pa^0.5"}}))
+    assert list(validator().iter_errors({"extends": "base.yaml", "load": {
+        "coefficient": "1e-6 m^3/s/Pa^0.5", "rated_flow": "30 L/min"}}))

@@ -65,10 +65,21 @@ def _add_cross_field_rules(definitions: dict[str, Any]) -> None:
         "if": {"required": ["model"], "properties": {"model": {"const": "stribeck"}}},
         "then": {"required": ["stribeck_speed"]}, "x-full-only": True,
     }]
-    definitions["LoadSpec"]["allOf"] = [
+    definitions["LoadSpec"]["allOf"] = _throttle_rules("model")
+    definitions["DeclaredLoadSpec"]["allOf"] = [
+        *_throttle_rules("type"),
+        {"if": {"not": {"required": ["type"], "properties": {"type": {"const": "throttle"}}}},
+         "then": {"not": {"anyOf": [{"required": [key]} for key in ("coefficient", "rated_flow", "rated_pressure")]}},
+         "x-full-only": True},  # a child may size the throttle its base declares
+    ]
+
+
+def _throttle_rules(kind: str) -> list[dict[str, Any]]:
+    """A throttle (``kind: throttle``) is sized by its coefficient or by one rated pair, not both."""
+    return [
         {"not": {"required": ["coefficient", "rated_flow"]}},
         {"not": {"required": ["coefficient", "rated_pressure"]}},
-        {"if": {"required": ["model"], "properties": {"model": {"const": "throttle"}}},
+        {"if": {"required": [kind], "properties": {kind: {"const": "throttle"}}},
          "then": {"anyOf": [{"required": ["coefficient"]}, {"required": ["rated_flow", "rated_pressure"]}]},
          "x-full-only": True},
     ]
@@ -93,6 +104,8 @@ def _partial(schema: Any, inside_array: bool = False) -> Any:
                 result[key] = kept
         elif key == "items":
             result[key] = value  # the full item schema: a list is replaced whole
+        elif key in ("not", "if"):
+            result[key] = value  # a condition tested, not a demand: relaxing its `required` would invert it
         else:
             result[key] = _partial(value, inside_array)
     return result
