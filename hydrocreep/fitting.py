@@ -53,7 +53,7 @@ def parameter_path(name: str) -> str:
     from hydrocreep.sweep import parameter_named
 
     path = ALIASES.get(name.strip(), name.strip())
-    parameter_named(path)  # a SweepError (with did-you-mean) for a field that cannot be fitted
+    parameter_named(name.strip(), action="fit", aliases=ALIASES)  # with did-you-mean for an unknown name
     return path
 
 

@@ -274,16 +274,19 @@ def _field_adapter(path: str) -> Any:
     return field_adapter(model, parts[-1])
 
 
-def parameter_named(path: str) -> Parameter:
-    """The sweepable parameter at a dotted spec path, or a SweepError listing them."""
-    parameter = PARAMETERS.get(path)
+def parameter_named(path: str, action: str = "sweep", aliases: Mapping[str, str] | None = None) -> Parameter:
+    """The parameter at a dotted spec path, or a SweepError saying it cannot be ``action``-ed
+    (swept, fitted) and listing the names that can: the ``aliases`` (short names of paths,
+    resolved here) and the paths."""
+    aliases = aliases or {}
+    parameter = PARAMETERS.get(aliases.get(path, path))
     if parameter is None:
         import difflib
 
-        hint = difflib.get_close_matches(path, list(PARAMETERS), n=1, cutoff=0.5)
+        names = [*aliases, *(p for p in PARAMETERS if not p.startswith("operating_points."))]
+        hint = difflib.get_close_matches(path, [*aliases, *PARAMETERS], n=1, cutoff=0.5)
         suggestion = f"; did you mean {hint[0]!r}?" if hint else ""
-        known = ", ".join(p for p in PARAMETERS if not p.startswith("operating_points."))
-        raise SweepError(f"cannot sweep {path!r}{suggestion} (sweepable: {known})")
+        raise SweepError(f"cannot {action} {path!r}{suggestion} (known: {', '.join(names)})")
     return parameter
 
 

@@ -145,6 +145,14 @@ def test_fit_on_the_command_line_writes_a_spec_that_judges(tmp_path: Path) -> No
                                "--write", str(fitted)]).exit_code == 2
 
 
+def test_an_unknown_fit_parameter_is_named_with_the_symbols_that_can_be_fitted() -> None:
+    run = CONFIGS.parent / "docs" / "rig" / "prototype-low-flow-synthetic.csv"
+    result = runner.invoke(app, ["fit", str(CONFIGS / "prototype.yaml"), str(run), "--params", "T_s,T_x"])
+    assert result.exit_code == 2
+    assert "cannot fit 'T_x'; did you mean 'T_s'?" in result.output
+    assert "known: T_s, T_c, C_f, C_s, C_d, J, V0, transformer." in result.output
+
+
 def test_simulate_compare_reports_the_errors(tmp_path: Path) -> None:
     times, speed, _ = simulated("low-flow", {}, 0.3)
     run = write_csv(tmp_path / "run.csv", "t [s],speed [rpm]", [f"{t:.4f},{w / RPM:.6f}" for t, w in zip(times, speed)])
