@@ -21,6 +21,7 @@ import math
 import numpy as np
 
 from hydrocreep.design import Fluid, OperatingConditions, Transformer
+from hydrocreep.errors import InputError
 
 __all__ = ["FIDELITIES", "HORIZON_PERIODS", "ANGLE_GRID", "nonlinear_verdicts", "piston_start", "worst_angle",
            "piston_verdicts", "throttle_verdict"]
@@ -32,6 +33,16 @@ ANGLE_GRID = 8
 _GOLDEN_STEPS = 12
 #: How long the nonlinear check simulates, in natural periods 2 pi/omega_n.
 HORIZON_PERIODS = 3.0
+
+
+def _horizon(natural_frequency: float) -> float:
+    """The simulated time [s] of a check: :data:`HORIZON_PERIODS` natural periods."""
+    return HORIZON_PERIODS * 2.0 * math.pi / natural_frequency
+
+
+def _pitch(transformer: Transformer) -> float:
+    """The piston pitch 2 pi/N [rad], the period of the start-up in the breakaway angle."""
+    return 2.0 * math.pi / int(transformer.piston_count)  # type: ignore[arg-type]
 
 
 def nonlinear_verdicts(
@@ -55,7 +66,7 @@ def nonlinear_verdicts(
         if not (wn > 0 and math.isfinite(wn)):
             out.append(linear[index])
             continue
-        horizon = HORIZON_PERIODS * 2.0 * math.pi / wn
+        horizon = _horizon(wn)
         simulation = simulate_stick_slip(system, horizon, "clamp")
         stopped = any(phase.kind == STICK and phase.start <= horizon for phase in simulation.phases)
         out.append("creeps" if stopped else "stable")
@@ -81,14 +92,12 @@ def throttle_verdict(transformer: Transformer, fluid: Fluid, conditions: Operati
     system = SlideSystem.from_design(transformer, fluid, conditions)
     if not system.breaks_away:
         return "no-breakaway"
-    horizon = HORIZON_PERIODS * 2.0 * math.pi / system.natural_frequency
+    horizon = _horizon(system.natural_frequency)
     load = Load("throttle", coefficient)
     if not pistons:
         return "creeps" if simulate_numerically(system, horizon, load=load).stop_times else "stable"
-    pitch = 2.0 * math.pi / int(transformer.piston_count)  # type: ignore[arg-type]
+    pitch = _pitch(transformer)
     layout = piston_layout(transformer, float(conditions.swash_angle))
-    from hydrocreep.errors import InputError
-
     for k in range(ANGLE_GRID):
         try:
             if simulate_numerically(system, horizon, layout=layout, load=load, start_angle=pitch * k / ANGLE_GRID).stop_times:
@@ -103,13 +112,11 @@ def piston_start(transformer: Transformer, fluid: Fluid, conditions: OperatingCo
     """(whether the rotor stops, first-trough speed over the steady speed) of the discrete-piston
     start-up from ``start_angle`` [rad], for three natural periods (scalar inputs); ``(False,
     inf)`` at an angle where the rotor cannot break away (no start-up to judge there)."""
-    from hydrocreep.errors import InputError
-
     from hydrocreep.hybrid import piston_layout, simulate_numerically
     from hydrocreep.stick_slip import SlideSystem
 
     system = SlideSystem.from_design(transformer, fluid, conditions)
-    horizon = HORIZON_PERIODS * 2.0 * math.pi / system.natural_frequency
+    horizon = _horizon(system.natural_frequency)
     try:
         result = simulate_numerically(system, horizon, layout=piston_layout(transformer, float(conditions.swash_angle)),
                                       cavitation="clamp", start_angle=start_angle)
@@ -125,7 +132,7 @@ def piston_start(transformer: Transformer, fluid: Fluid, conditions: OperatingCo
 def worst_angle(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
                 grid: int = ANGLE_GRID) -> tuple[float, bool, float]:
     """(angle [rad], stops, trough ratio) of the breakaway angle with the deepest first trough."""
-    pitch = 2.0 * math.pi / int(transformer.piston_count)  # type: ignore[arg-type]
+    pitch = _pitch(transformer)
     angles = [pitch * k / grid for k in range(grid)]
     results = [piston_start(transformer, fluid, conditions, angle) for angle in angles]
     troughs = [trough if not stops else -math.inf for stops, trough in results]
