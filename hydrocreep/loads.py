@@ -63,7 +63,7 @@ def throttle_operating_point(
                 raise ModelDomainError("the throttle's operating point lies beyond any rotor speed")
     if balance(top) <= 0.0 or balance(0.0) >= 0.0:
         raise ModelDomainError("the throttle has no operating point with a positive load pressure")
-    speed = brentq(balance, 0.0, top, xtol=1e-14, rtol=4 * 2.220446049250313e-16, maxiter=200)
+    speed = brentq(balance, 0.0, top, xtol=1e-14, maxiter=200)  # rtol: the default 4 eps
     p = pressure(speed)
     flow = coefficient * math.sqrt(p)
     conductance = flow / (2.0 * p)
