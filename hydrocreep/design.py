@@ -7,11 +7,16 @@ other, so a sweep over a design parameter is a design whose field is an array.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
+from typing import Any, TypeVar
 
+import numpy as np
 from numpy.typing import ArrayLike
 
-__all__ = ["Transformer", "Fluid", "OperatingConditions"]
+__all__ = ["Transformer", "Fluid", "OperatingConditions", "point_of", "rows_of"]
+
+_Item = TypeVar("_Item")
 
 
 @dataclass(frozen=True)
@@ -79,3 +84,26 @@ class OperatingConditions:
     swash_angle: ArrayLike
     supply_pressure: ArrayLike
     load_flow: ArrayLike
+
+
+def point_of(item: _Item, index: int) -> _Item:
+    """Point ``index`` of an input whose fields hold one value per point, as floats; a field
+    given once (a scalar or a one-element array) is every point's, and ``None`` stays ``None``."""
+    def value(field: Any) -> Any:
+        if field is None:
+            return None
+        flat = np.asarray(field, dtype=float).ravel()
+        return float(flat[index if flat.size > 1 else 0])
+
+    return dataclasses.replace(item, **{f.name: value(getattr(item, f.name))  # type: ignore[type-var]
+                                        for f in dataclasses.fields(item)})  # type: ignore[arg-type]
+
+
+def rows_of(item: _Item, rows: Any) -> _Item:
+    """The points ``rows`` (an index array) of an input whose array fields hold one value per
+    point; scalar fields and ``None`` are every point's and stay as they are."""
+    def value(field: Any) -> Any:
+        return np.asarray(field)[rows] if field is not None and np.ndim(field) else field
+
+    return dataclasses.replace(item, **{f.name: value(getattr(item, f.name))  # type: ignore[type-var]
+                                        for f in dataclasses.fields(item)})  # type: ignore[arg-type]

@@ -20,7 +20,7 @@ import math
 
 import numpy as np
 
-from hydrocreep.design import Fluid, OperatingConditions, Transformer
+from hydrocreep.design import Fluid, OperatingConditions, Transformer, point_of
 from hydrocreep.errors import InputError
 
 __all__ = ["FIDELITIES", "HORIZON_PERIODS", "ANGLE_GRID", "nonlinear_verdicts", "piston_start", "worst_angle",
@@ -60,8 +60,8 @@ def nonlinear_verdicts(
             out.append(linear[index])
             continue
 
-        system = SlideSystem.from_design(_point(transformer, index), _point(fluid, index),  # type: ignore[arg-type]
-                                         _point(conditions, index))
+        system = SlideSystem.from_design(point_of(transformer, index), point_of(fluid, index),  # type: ignore[arg-type]
+                                         point_of(conditions, index))
         wn = system.natural_frequency
         if not (wn > 0 and math.isfinite(wn)):
             out.append(linear[index])
@@ -71,14 +71,6 @@ def nonlinear_verdicts(
         stopped = any(phase.kind == STICK and phase.start <= horizon for phase in simulation.phases)
         out.append("creeps" if stopped else "stable")
     return out
-
-
-def _point(item: object, index: int) -> object:
-    import dataclasses
-
-    return dataclasses.replace(item, **{  # type: ignore[type-var]
-        f.name: float(np.asarray(getattr(item, f.name), dtype=float).ravel()[index if np.size(getattr(item, f.name)) > 1 else 0])
-        for f in dataclasses.fields(item) if getattr(item, f.name) is not None})
 
 
 def throttle_verdict(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions, coefficient: float,
@@ -170,7 +162,7 @@ def piston_verdicts(transformer: Transformer, fluid: Fluid, conditions: Operatin
             verdicts.append(verdict)
             angles.append(math.nan)
             continue
-        angle, stops, _ = worst_angle(_point(transformer, index), _point(fluid, index), _point(conditions, index))  # type: ignore[arg-type]
+        angle, stops, _ = worst_angle(point_of(transformer, index), point_of(fluid, index), point_of(conditions, index))  # type: ignore[arg-type]
         verdicts.append("creeps" if stops else "stable")
         angles.append(angle)
     return verdicts, angles

@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 
 from hydrocreep.assessment import CreepAssessment, Verdict, assess
-from hydrocreep.design import Fluid, OperatingConditions, Transformer
+from hydrocreep.design import Fluid, OperatingConditions, Transformer, point_of, rows_of
 from hydrocreep.errors import InputError
 from hydrocreep.fidelity import nonlinear_verdicts
 from hydrocreep.spec.loader import STDIN, LoadedSpec, PartialSpec, load_spec
@@ -345,14 +345,7 @@ def _confirm_advice(judgements: list[DesignJudgement], inputs: tuple[Transformer
             offset += count
             continue
         for index, suggestions in design.advice.items():
-            row = offset + index
-
-            def pick(item: Any) -> Any:
-                return dataclasses.replace(item, **{
-                    f.name: float(np.asarray(getattr(item, f.name)).ravel()[row]) if np.ndim(getattr(item, f.name))
-                    else getattr(item, f.name) for f in fields(item) if getattr(item, f.name) is not None})
-
-            point = tuple(pick(item) for item in inputs)
+            point = tuple(point_of(item, offset + index) for item in inputs)
             confirmed = []
             for suggestion in suggestions:
                 if not suggestion.reaches_gate:
@@ -386,14 +379,8 @@ def _advise_all(judgements: list[DesignJudgement], inputs: tuple[Transformer, Fl
         offset += count
     for (parameters, bounds), members in groups.items():
         rows = np.array([row for row, _, _ in members])
-
-        def pick(item: Any) -> Any:
-            return dataclasses.replace(item, **{
-                f.name: np.asarray(getattr(item, f.name))[rows] if np.ndim(getattr(item, f.name)) else getattr(item, f.name)
-                for f in fields(item) if getattr(item, f.name) is not None})
-
         gates = np.array([design.min_margin for _, design, _ in members])
-        found = advise_points(*(pick(item) for item in inputs), gates, list(parameters), dict(bounds))
+        found = advise_points(*(rows_of(item, rows) for item in inputs), gates, list(parameters), dict(bounds))
         for (_, design, index), suggestions in zip(members, found):
             design.advice[index] = suggestions
 
