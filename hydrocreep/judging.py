@@ -19,7 +19,7 @@ import numpy as np
 from hydrocreep.assessment import CreepAssessment, Verdict, assess
 from hydrocreep.design import Fluid, OperatingConditions, Transformer, point_of, rows_of
 from hydrocreep.errors import InputError
-from hydrocreep.fidelity import nonlinear_verdicts
+from hydrocreep.fidelity import FIDELITIES, nonlinear_verdicts, piston_verdicts, throttle_verdict
 from hydrocreep.spec.loader import STDIN, LoadedSpec, PartialSpec, load_spec
 from hydrocreep.spec.problems import SpecError, SpecProblem
 from hydrocreep.spec.yaml_source import SPEC_SUFFIXES, is_spec_name
@@ -268,11 +268,10 @@ def judge_specs(
     ``min_margin`` overrides each spec's ``gate.min_margin``. Advice (what to change) is
     computed for the points that fail the gate, for every point with ``advise=True``, and for
     none with ``advise=None``. With ``fidelity="nonlinear"`` every point is also run through
-    the exact stick-slip engine (:mod:`hydrocreep.fidelity`), and a point passes when that
-    verdict is ``stable`` (the margin is the closed form's and gates the linear fidelity).
+    the exact stick-slip engine, with ``"piston"`` through the discrete-piston model at its
+    worst breakaway angle (:mod:`hydrocreep.fidelity`), and a point passes when that verdict is
+    ``stable`` (the margin is the closed form's and gates the linear fidelity).
     """
-    from hydrocreep.fidelity import FIDELITIES
-
     if fidelity not in FIDELITIES:
         raise InputError(f"fidelity is one of {', '.join(FIDELITIES)}, not {fidelity!r}")
     if not loaded:
@@ -283,22 +282,15 @@ def judge_specs(
     passed = assessment.passed(np.repeat(gates, counts))
     linear = [verdict.value for verdict in assessment.verdicts()]
     verdicts = {"linear": linear}
-    if fidelity == "nonlinear":
-        finite = ~assessment.non_finite()
-        checked = [v if finite[k] else "unstable" for k, v in enumerate(linear)]
-        nonlinear = nonlinear_verdicts(transformer, fluid, conditions, checked)
-        verdicts["nonlinear"] = [n if finite[k] else linear[k] for k, n in enumerate(nonlinear)]
-        passed = np.array([v == "stable" for v in verdicts["nonlinear"]], dtype=bool)
     worst_angles: list[float] = [math.nan] * len(linear)
-    if fidelity == "piston":
-        from hydrocreep.fidelity import piston_verdicts
-
-        finite = ~assessment.non_finite()
-        checked = [v if finite[k] else "unstable" for k, v in enumerate(linear)]
-        piston, worst_angles = piston_verdicts(transformer, fluid, conditions, checked)
-        verdicts["piston"] = [n if finite[k] else linear[k] for k, n in enumerate(piston)]
-        passed = np.array([v == "stable" for v in verdicts["piston"]], dtype=bool)
     if fidelity != "linear":
+        finite = ~assessment.non_finite()  # a point the closed form cannot assess is not simulated
+        checked = [v if finite[k] else "unstable" for k, v in enumerate(linear)]
+        if fidelity == "nonlinear":
+            higher = nonlinear_verdicts(transformer, fluid, conditions, checked)
+        else:
+            higher, worst_angles = piston_verdicts(transformer, fluid, conditions, checked)
+        verdicts[fidelity] = [n if finite[k] else linear[k] for k, n in enumerate(higher)]
         _throttle_fidelity(loaded, counts, verdicts, fidelity)
         passed = np.array([v == "stable" for v in verdicts[fidelity]], dtype=bool)
     judgements = []
@@ -320,7 +312,6 @@ def _throttle_fidelity(loaded: Sequence[LoadedSpec], counts: list[int], verdicts
                        fidelity: str) -> None:
     """The nonlinear and piston verdicts of throttle-loaded points, with the real throttle (the
     bulk check ran on the linearised inputs)."""
-    from hydrocreep.fidelity import throttle_verdict
     from hydrocreep.sweep import solver_inputs
 
     offset = 0
@@ -336,7 +327,6 @@ def _throttle_fidelity(loaded: Sequence[LoadedSpec], counts: list[int], verdicts
 def _confirm_advice(judgements: list[DesignJudgement], inputs: tuple[Transformer, Fluid, OperatingConditions],
                     counts: list[int]) -> None:
     """Each suggestion that reaches the gate, checked by the exact stick-slip engine."""
-    from hydrocreep.fidelity import nonlinear_verdicts
     from hydrocreep.sweep import PARAMETERS, with_values
 
     offset = 0
