@@ -199,7 +199,9 @@ def advise_points(
 
 def _best(evaluate: object, grid: FloatArray, margins: FloatArray) -> tuple[FloatArray, FloatArray]:
     """The largest margin of each (point, parameter) and where: the grid's best cell refined
-    by golden section in the logarithm of the value, all pairs at once."""
+    by golden section in the logarithm of the value, all pairs at once (written out because
+    scipy.optimize.minimize_scalar takes one scalar function at a time: here each step is one
+    vectorised assessment of every pair)."""
     index = np.argmax(np.where(np.isnan(margins), -np.inf, margins), axis=-1)
     last = grid.shape[-1] - 1
     a = np.log(np.take_along_axis(grid, np.maximum(index - 1, 0)[..., None], axis=-1)[..., 0])

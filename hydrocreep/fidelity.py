@@ -132,6 +132,9 @@ def worst_angle(transformer: Transformer, fluid: Fluid, conditions: OperatingCon
     if any(stops for stops, _ in results):
         return angles[k], True, results[k][1]
     a, b = angles[k] - pitch / grid, angles[k] + pitch / grid
+    # Golden section written out rather than scipy.optimize.minimize_scalar: every evaluation is
+    # a whole simulation, and the first angle at which the rotor stops decides the verdict, so the
+    # search returns there; scipy's minimisers run to their tolerance.
     ratio = (math.sqrt(5.0) - 1.0) / 2.0
     c, d = b - ratio * (b - a), a + ratio * (b - a)
     fc, fd = piston_start(transformer, fluid, conditions, c), piston_start(transformer, fluid, conditions, d)
