@@ -678,14 +678,11 @@ def fit(
     """Fit unknown coefficients to start-ups measured on the rig, with their uncertainty."""
     import datetime
 
-    from hydrocreep.errors import OutputError
+    from hydrocreep.errors import InputError
     from hydrocreep.fitting import fit_runs, fitted_spec_text
     from hydrocreep.outputs import check_output, write_atomically
     from hydrocreep.report.rig import fit_renderables, render_fit_json
-    from hydrocreep.rig import read_run
-
-    from hydrocreep.errors import InputError
-    from hydrocreep.rig import read_run_list
+    from hydrocreep.rig import read_run, read_run_list
 
     loaded = _load(spec)
     chosen = point if point is not None else loaded.spec.operating_points[0].name
@@ -699,9 +696,7 @@ def fit(
     files = {path for path, _, _ in listed} | ({run_list} if run_list else set())
     _check_outputs(loaded.files | files, output=output)
     if write is not None:
-        if os.path.lexists(write) and not force:
-            raise OutputError(f"--write {write}: already exists; add --force to overwrite it")
-        check_output(write, "--write", loaded.files | files)
+        check_output(write, "--write", loaded.files | files, exists_ok=force)
     measured = [read_run(path, named, when) for path, named, when in listed]
     names = [name for name in params.split(",") if name.strip()]
     # an instant detected from the speed is fitted with the coefficients, so that it biases none
@@ -745,16 +740,13 @@ def init(
     """Write a commented example spec to start a design from."""
     from importlib.resources import files
 
-    from hydrocreep.errors import OutputError
     from hydrocreep.outputs import STDOUT, check_output, write_atomically
 
     template = files("hydrocreep").joinpath("templates/spec.yaml").read_text(encoding="utf-8")
     if path == STDOUT:
         sys.stdout.write(template)
         return
-    if os.path.lexists(path) and not force:
-        raise OutputError(f"{path}: already exists; use --force to overwrite it")
-    check_output(path, "init")
+    check_output(path, "init", exists_ok=force)
     write_atomically(path, template, "init")
     typer.echo(f"wrote {path}; judge it with: hydrocreep judge {path}")
 

@@ -34,12 +34,14 @@ def _real(path: str | os.PathLike[str]) -> str:
 
 def check_output(
     path: str | os.PathLike[str], option: str, inputs: Iterable[str] = (), judged_folders: Iterable[str] = (),
-    force: bool = False,
+    force: bool = False, *, exists_ok: bool = True,
 ) -> None:
     """Raise :class:`OutputError` unless ``path`` can and may be written by ``option``.
 
     ``inputs`` are the files the command reads, ``judged_folders`` the folders it searches for
-    specs (both as given; compared by real path).
+    specs (both as given; compared by real path); ``force`` allows a spec-named file among them.
+    With ``exists_ok=False`` an existing file (or link) is refused: the user's file, which
+    ``--force`` alone may replace.
     """
     name = os.fspath(path)
     if name == STDOUT:
@@ -55,6 +57,8 @@ def check_output(
     real = _real(name)
     if real in {_real(item) for item in inputs}:
         raise OutputError(f"{shown}: refusing to write over a spec this command reads")
+    if not exists_ok and os.path.lexists(name):
+        raise OutputError(f"{shown}: already exists; add --force to overwrite it")
     if not force and is_spec_name(name):
         for judged in judged_folders:
             top = _real(judged)

@@ -118,8 +118,13 @@ def test_init_writes_a_spec_that_judges(tmp_path: Path) -> None:
     creeping = target.read_text().replace("load_flow: 36 L/min", "load_flow: 26 L/min")
     target.with_name("creeping.yaml").write_text(creeping)  # as the template's comment says
     assert runner.invoke(app, ["judge", str(target.with_name("creeping.yaml"))]).exit_code == 1
+    target.write_text("# the user's own\n")
     again = runner.invoke(app, ["init", str(target)])
-    assert again.exit_code == 2 and "already exists" in again.stderr
+    assert again.exit_code == 2 and f"init {target}: already exists; add --force" in again.stderr
+    assert target.read_text() == "# the user's own\n"
+    link = tmp_path / "link.yaml"
+    link.symlink_to(tmp_path / "nowhere.yaml")  # a dangling link is the user's too
+    assert runner.invoke(app, ["init", str(link)]).exit_code == 2 and not (tmp_path / "nowhere.yaml").exists()
     assert runner.invoke(app, ["init", str(target), "--force"]).exit_code == 0
 
 
