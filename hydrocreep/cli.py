@@ -746,8 +746,8 @@ def init(
     if path == STDOUT:
         sys.stdout.write(template)
         return
-    check_output(path, "init", exists_ok=force)
-    write_atomically(path, template, "init")
+    check_output(path, "", exists_ok=force)
+    write_atomically(path, template)
     typer.echo(f"wrote {path}; judge it with: hydrocreep judge {path}")
 
 

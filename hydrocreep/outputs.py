@@ -46,7 +46,7 @@ def check_output(
     name = os.fspath(path)
     if name == STDOUT:
         return
-    shown = f"{option} {name}"
+    shown = f"{option} {name}" if option else name  # an output named by an argument has no option
     folder = os.path.dirname(name) or "."
     if not os.path.isdir(folder):
         raise OutputError(f"{shown}: the folder {folder!r} does not exist")

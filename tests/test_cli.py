@@ -120,7 +120,7 @@ def test_init_writes_a_spec_that_judges(tmp_path: Path) -> None:
     assert runner.invoke(app, ["judge", str(target.with_name("creeping.yaml"))]).exit_code == 1
     target.write_text("# the user's own\n")
     again = runner.invoke(app, ["init", str(target)])
-    assert again.exit_code == 2 and f"init {target}: already exists; add --force" in again.stderr
+    assert again.exit_code == 2 and f"init: {target}: already exists; add --force" in again.stderr
     assert target.read_text() == "# the user's own\n"
     link = tmp_path / "link.yaml"
     link.symlink_to(tmp_path / "nowhere.yaml")  # a dangling link is the user's too
