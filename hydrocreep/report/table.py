@@ -9,12 +9,13 @@ ANSI codes only where the console shows colour.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 from rich.cells import cell_len
 
-__all__ = ["Cell", "Styler", "box_table", "table_width"]
+__all__ = ["Cell", "Column", "FittedTables", "Styler", "box_table", "fitted_layout", "table_width"]
 
 # Select Graphic Rendition codes of the styles the reports use.
 _SGR = {"green": "32", "bold red": "1;31", "red": "31", "magenta": "35", "yellow": "33", "dim": "2", "bold": "1",
@@ -94,3 +95,42 @@ def box_table(
     if caption:
         lines.append(style(caption, "dim"))
     return "\n".join(lines) + "\n"
+
+
+#: A column: its header (lines split at ``\n``), whether it is justified right, its cells.
+Column = tuple[str, bool, Sequence["str | Cell"]]
+
+
+def fitted_layout(
+    columns: Mapping[str, Column], layouts: Sequence[Sequence[Sequence[str]]], width: int, style: Styler,
+    title: Sequence[Cell] = (), caption: str | None = None, *, last_regardless: bool = False,
+) -> str | None:
+    """The tables of the first layout (a sequence of tables, each a sequence of column keys)
+    whose every table fits ``width`` terminal cells, so that no cell is ever cut; None when
+    none fits, or with ``last_regardless`` the last layout."""
+    for position, layout in enumerate(layouts):
+        tables = [([columns[key][0] for key in keys], [list(row) for row in zip(*(columns[key][2] for key in keys))],
+                   [columns[key][1] for key in keys]) for keys in layout]
+        if (last_regardless and position == len(layouts) - 1) or all(
+                table_width(headers, body) <= width for headers, body, _ in tables):
+            return "".join(
+                box_table(headers, body, right, style, title=title if k == 0 else (),
+                          caption=caption if k == len(tables) - 1 else None)
+                for k, (headers, body, right) in enumerate(tables))
+    return None
+
+
+class FittedTables:
+    """A rich renderable drawing :func:`fitted_layout` at the console's width when printed."""
+
+    def __init__(self, columns: Mapping[str, Column], layouts: Sequence[Sequence[Sequence[str]]],
+                 caption: str | None = None) -> None:
+        self.columns, self.layouts, self.caption = columns, layouts, caption
+
+    def __rich_console__(self, console: Any, options: Any) -> Iterator[Any]:
+        from rich.text import Text
+
+        style = Styler(console.color_system is not None and not console.no_color)
+        text = fitted_layout(self.columns, self.layouts, options.max_width, style, caption=self.caption,
+                             last_regardless=True)
+        yield Text.from_ansi((text or "").rstrip("\n"), no_wrap=True, overflow="ignore")

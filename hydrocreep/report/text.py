@@ -14,7 +14,7 @@ from hydrocreep.judging import DesignJudgement, JudgeReport
 from hydrocreep.report.display import degrees, litres_per_minute, megapascal, rpm, significant
 from hydrocreep.report.findings import advice_text, cavitation_note
 from hydrocreep.report.safe_text import printable
-from hydrocreep.report.table import Cell, Styler, box_table, table_width
+from hydrocreep.report.table import Cell, Styler, box_table, fitted_layout
 
 __all__ = ["VERDICT_STYLE", "COLUMNS", "design_tables", "render_text", "render_problems", "summary_line"]
 
@@ -102,14 +102,10 @@ def design_tables(design: DesignJudgement, width: int, style: Styler, only_failu
     rows = _rows(design, only_failures)
     cells = {key: [COLUMNS[key][2](design, index) for index in rows] for key in COLUMNS}
     caption = f"gate: stable with margin >= {design.min_margin:g}"
-    for layout in _LAYOUTS:
-        tables = [([COLUMNS[key][0] for key in keys], [list(row) for row in zip(*(cells[key] for key in keys))],
-                   [COLUMNS[key][1] for key in keys]) for keys in layout]
-        if all(table_width(headers, body) <= width for headers, body, _ in tables):
-            return "".join(
-                box_table(headers, body, right, style, title=_title(design) if k == 0 else (),
-                          caption=caption if k == len(tables) - 1 else None)
-                for k, (headers, body, right) in enumerate(tables))
+    columns = {key: (header, right, cells[key]) for key, (header, right, _) in COLUMNS.items()}
+    tables = fitted_layout(columns, _LAYOUTS, width, style, _title(design), caption)
+    if tables is not None:
+        return tables
     blocks = ["".join(style(cell.text, cell.style) for cell in _title(design)) + "\n"]
     for position, index in enumerate(rows):
         verdict, gate = cells["verdict"][position], cells["gate"][position]
