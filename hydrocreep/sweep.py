@@ -112,11 +112,12 @@ class SweepAxis:
         unit = f" [{self.parameter.display_unit}]" if self.parameter.display_unit else " [-]"
         return f"{self.parameter.path}{unit}"
 
-    def format(self, value: float) -> str:
+    def format(self, value: float, unit: bool = True) -> str:
+        """``value`` (SI) in the display unit, with the unit unless ``unit`` is False."""
         from hydrocreep.report.display import significant
 
-        unit = f" {self.parameter.display_unit}" if self.parameter.display_unit else ""
-        return f"{significant(float(self.to_display(value)), 5)}{unit}"
+        unit_text = f" {self.parameter.display_unit}" if self.parameter.display_unit and unit else ""
+        return f"{significant(float(self.to_display(value)), 5)}{unit_text}"
 
 
 @dataclass(frozen=True)

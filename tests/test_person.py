@@ -40,6 +40,21 @@ def test_judge_tables_never_cut_a_number_or_a_verdict(width: int) -> None:
         assert verdict in result.stdout
 
 
+@pytest.mark.parametrize("width", [40, 60, 80, 120, 200])
+def test_sweep_tables_never_cut_a_number_or_a_verdict(width: int) -> None:
+    # a long field path, over a range where the verdict changes
+    command = ["sweep", PROTOTYPE, "--param", "transformer.static_friction_torque", "--range", "15..35 N*m",
+               "--points", "7"]
+    wide = runner.invoke(app, command, env={"COLUMNS": "250"}).stdout
+    result = runner.invoke(app, command, env={"COLUMNS": str(width)})
+    assert result.exit_code == 0, result.output
+    table_lines = [line for line in result.stdout.splitlines() if line.startswith(("│", "┃", "┏", "└", "┡"))]
+    assert table_lines and all(len(line) <= width for line in table_lines), max(map(len, table_lines))
+    assert "…" not in result.stdout
+    assert numbers_of(wide) <= numbers_of(result.stdout)
+    assert "creeps" in result.stdout and "stable" in result.stdout
+
+
 def test_color_always_into_a_pipe_keeps_the_wide_layout() -> None:
     result = runner.invoke(app, ["judge", PROTOTYPE, "--color", "always"])
     assert "\x1b[" in result.stdout

@@ -153,12 +153,32 @@ def _shown_indices(count: int, keep: set[int]) -> list[int]:
     return sorted(evenly | set(sorted(keep)[: MAX_TABLE_ROWS // 2]))
 
 
+#: Layouts of a 1-D sweep's table from the widest to the narrowest (each a list of tables),
+#: the first that fits the console drawn, so that no number is cut.
+_SWEEP_LAYOUTS = (
+    (("value", "zeta", "Z", "Z0", "margin", "verdict", "omega_L", "Q_BL"),),
+    (("value", "zeta", "Z", "Z0", "margin", "verdict"), ("value", "omega_L", "Q_BL")),
+    (("value", "verdict", "zeta", "Z"), ("value", "Z0", "margin", "omega_L", "Q_BL")),
+    (("value", "verdict"), ("value", "zeta", "Z"), ("value", "Z0", "margin"), ("value", "omega_L", "Q_BL")),
+    tuple(("value", key) for key in ("verdict", "zeta", "Z", "Z0", "margin", "omega_L", "Q_BL")),
+)
+
+
+def _stacked_label(axis: Any) -> str:
+    """The swept field and its unit as a header, a line per part of the dotted path."""
+    parts = axis.parameter.path.split(".")
+    unit = f"[{axis.parameter.display_unit}]" if axis.parameter.display_unit else "[-]"
+    return "\n".join([*(part + "." for part in parts[:-1]), parts[-1], unit])
+
+
 def sweep_table(sweep: Sweep) -> Any:
     """A rich table of a 1-D sweep (thinned, keeping the rows beside each boundary), or, for a
     2-D sweep, one row per value of the second parameter with its boundaries and verdict counts."""
+    from rich.console import Group
     from rich.table import Table
     from rich.text import Text
 
+    from hydrocreep.report.table import Cell, Column, FittedTables
     from hydrocreep.report.text import VERDICT_STYLE
 
     a = sweep.assessment
@@ -168,22 +188,21 @@ def sweep_table(sweep: Sweep) -> Any:
         beside = {int(i) for i in np.nonzero(codes[1:] != codes[:-1])[0]} | {
             int(i) + 1 for i in np.nonzero(codes[1:] != codes[:-1])[0]}
         shown = _shown_indices(len(first.values), beside)
-        table = Table(title=Text(f"{printable(sweep.spec.name)}: sweep of {first.parameter.path} at point {printable(repr(sweep.point))}"),
-                      title_justify="left")
-        for header in (first.label(), "ζ", "Z", "Z₀", "margin", "verdict", "ω_L [rpm]", "Q_BL [L/min]"):
-            table.add_column(Text(header), justify="left" if header == "verdict" else "right")
-        for k in shown:
-            verdict = a.verdict(k)
-            table.add_row(
-                first.format(first.values[k]), significant(float(a.damping_ratio[k])),
-                significant(float(a.creep_index[k])), significant(float(a.creep_threshold[k])),
-                significant(float(a.margin[k]), 3), Text(verdict.value, style=VERDICT_STYLE[verdict]),
-                significant(rpm(float(a.lowest_stable_speed[k]))),
-                significant(litres_per_minute(float(a.lowest_stable_flow[k]))),
-            )
-        if len(shown) < len(first.values):
-            table.caption = f"{len(shown)} of {len(first.values)} values shown; --csv or --format json for all"
-        return table
+        caption = (f"{len(shown)} of {len(first.values)} values shown; --csv or --format json for all"
+                   if len(shown) < len(first.values) else None)
+        columns: dict[str, Column] = {
+            "value": (_stacked_label(first), True, [first.format(first.values[k], unit=False) for k in shown]),
+            "zeta": ("ζ", True, [significant(float(a.damping_ratio[k])) for k in shown]),
+            "Z": ("Z", True, [significant(float(a.creep_index[k])) for k in shown]),
+            "Z0": ("Z₀", True, [significant(float(a.creep_threshold[k])) for k in shown]),
+            "margin": ("margin", True, [significant(float(a.margin[k]), 3) for k in shown]),
+            "verdict": ("verdict", False, [Cell(a.verdict(k).value, VERDICT_STYLE[a.verdict(k)]) for k in shown]),
+            "omega_L": ("ω_L\n[rpm]", True, [significant(rpm(float(a.lowest_stable_speed[k]))) for k in shown]),
+            "Q_BL": ("Q_BL\n[L/min]", True,
+                     [significant(litres_per_minute(float(a.lowest_stable_flow[k]))) for k in shown]),
+        }
+        title = Text(f"{printable(sweep.spec.name)}: sweep of {first.parameter.path} at point {printable(repr(sweep.point))}")
+        return Group(title, FittedTables(columns, _SWEEP_LAYOUTS, caption))
     second = sweep.axes[1]
     table = Table(title=Text(f"{printable(sweep.spec.name)}: map of {first.parameter.path} x {second.parameter.path} "
                              f"at point {printable(repr(sweep.point))}"), title_justify="left")
