@@ -78,7 +78,10 @@ def _initial_value(spec: DesignSpec, path: str) -> float:
     from hydrocreep.sweep import PARAMETERS
 
     parameter = PARAMETERS[path]
-    transformer, fluid = spec.transformer_design(), spec.fluid_properties()
+    transformer, fluid = spec.transformer_design(), spec.fluid_properties(0)
+    if path == "fluid.viscosity" and spec.fluid.temperature_dependent:
+        raise InputError("fluid.viscosity follows the oil temperature in this spec; fit it on a spec that gives "
+                         "one viscosity")
     if path == "transformer.coulomb_friction_torque" and transformer.coulomb_friction_torque is None:
         raise InputError("transformer.coulomb_friction_torque: the spec gives none (Eq. 4 is used); give a "
                          "starting value in the spec to fit it")

@@ -176,7 +176,7 @@ def run_simulation(
     if samples is not None and not 2 <= samples <= MAX_SAMPLES:
         raise LimitError(f"a trace takes 2 to {MAX_SAMPLES:,} samples; asked for {samples:,}")
     chosen = spec.operating_points[names.index(point) if point else 0]
-    transformer, fluid = spec.transformer_design(), spec.fluid_properties()
+    transformer, fluid = spec.transformer_design(), spec.fluid_properties(spec.operating_points.index(chosen))
     conditions = OperatingConditions(chosen.swash_angle, chosen.supply_pressure,
                                      float(spec.load_flows()[spec.operating_points.index(chosen)]))
     judged = assess(transformer, fluid, conditions)

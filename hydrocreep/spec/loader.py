@@ -232,6 +232,8 @@ def cross_check(spec: DesignSpec) -> list[tuple[tuple[str | int, ...], str]]:
                 f"{shown} is {word} {bound} (180 deg - alpha_T/2), where port B's displacement reaches "
                 f"zero and the load would drive the rotor; the model needs 0 < swash_angle < {bound}",
             ))
+    found.extend(_temperature_problems(spec))
+    found.extend(_tolerance_problems(spec))
     if spec.rating is not None and spec.rating.swash_angle[1] >= limit:
         shown, bound = distinct_degrees(spec.rating.swash_angle[1], limit)
         found.append((
@@ -239,6 +241,56 @@ def cross_check(spec: DesignSpec) -> list[tuple[tuple[str | int, ...], str]]:
             f"the rating reaches {shown}, {'at' if spec.rating.swash_angle[1] == limit else 'beyond'} "
             f"{bound} (180 deg - alpha_T/2), where port B stops pumping",
         ))
+    return found
+
+
+def _temperature_problems(spec: DesignSpec) -> list[tuple[tuple[str | int, ...], str]]:
+    """A viscosity-temperature fluid needs each point's temperature; a fluid of one viscosity
+    takes none (nothing is assumed about a temperature the viscosity does not follow)."""
+    found: list[tuple[tuple[str | int, ...], str]] = []
+    follows = spec.fluid.temperature_dependent
+    for index, point in enumerate(spec.operating_points):
+        if follows and point.temperature is None:
+            found.append((("operating_points", index),
+                          "missing required key 'temperature' (the fluid's viscosity follows the oil temperature)"))
+        elif not follows and point.temperature is not None:
+            found.append((("operating_points", index, "temperature"),
+                          "a temperature needs a fluid whose viscosity follows it: give fluid.kinematic_viscosity "
+                          "(two points) and fluid.density, or fluid.iso_vg and fluid.viscosity_index"))
+    if spec.rating is not None and spec.rating.temperature is not None and not follows:
+        found.append((("rating", "temperature"),
+                      "a temperature range needs a fluid whose viscosity follows temperature (fluid.kinematic_viscosity)"))
+    return found
+
+
+def _tolerance_problems(spec: DesignSpec) -> list[tuple[tuple[str | int, ...], str]]:
+    from hydrocreep.errors import InputError
+    from hydrocreep.tolerances import TEMPERATURE
+
+    found: list[tuple[tuple[str | int, ...], str]] = []
+    names: dict[str, str] = {}
+    for path, entry in spec.tolerances.items():
+        try:
+            tolerance = entry.tolerance(path)
+        except InputError as error:
+            found.append((("tolerances", path), str(error)))
+            continue
+        if tolerance.name in names:
+            found.append((("tolerances", path), f"a second tolerance on the field of {names[tolerance.name]!r}"))
+        names.setdefault(tolerance.name, path)
+        if (path, getattr(spec.fluid, path.removeprefix("fluid."), 0)) in (
+                ("fluid.bulk_modulus", None), ("fluid.compressibility", None)):
+            other = "compressibility" if path == "fluid.bulk_modulus" else "bulk_modulus"
+            found.append((("tolerances", path), f"the fluid gives its {other}; put the tolerance on fluid.{other}"))
+        if path == "fluid.viscosity" and spec.fluid.temperature_dependent:
+            found.append((("tolerances", path), "the viscosity follows the oil temperature here; put the tolerance "
+                                                "on 'temperature'"))
+        if tolerance.name == TEMPERATURE and not spec.fluid.temperature_dependent:
+            found.append((("tolerances", path), "a tolerance on the temperature needs a fluid whose viscosity "
+                                                "follows it (fluid.kinematic_viscosity)"))
+        if path == "transformer.coulomb_friction_torque" and spec.transformer.coulomb_friction_torque is None:
+            found.append((("tolerances", path), "the spec gives no Coulomb torque (Eq. 4 is used); give one to "
+                                                "put a tolerance on it"))
     return found
 
 

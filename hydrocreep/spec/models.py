@@ -6,6 +6,7 @@ values (wrap angles against the circle, swash angle against port T) are in
 :func:`hydrocreep.spec.loader.cross_check`.
 """
 
+import functools
 import math
 from typing import Annotated, Any, Literal
 
@@ -97,9 +98,28 @@ class TransformerSpec(_SpecModel):
 
 
 class FluidSpec(_SpecModel):
-    """The oil: viscosity and either its bulk modulus or its compressibility."""
+    """The oil: its viscosity, and either its bulk modulus or its compressibility.
 
-    viscosity: quantity("dynamic viscosity", "mu, dynamic viscosity")  # type: ignore[valid-type]
+    The viscosity is one dynamic ``viscosity``, or follows the oil's temperature: two
+    ``kinematic_viscosity`` points (``{40 degC: 46 mm^2/s, 100 degC: 6.8 mm^2/s}``) or an
+    ``iso_vg`` grade and ``viscosity_index``, with the ``density``, through the Walther relation
+    of ASTM D341 (:mod:`hydrocreep.viscosity`); each operating point then gives its
+    ``temperature``. The density is as given at every temperature unless ``thermal_expansion``
+    is given (then it is the density at ``density_temperature``, 15 degC unless said).
+    """
+
+    viscosity: quantity("dynamic viscosity", "mu, dynamic viscosity") | None = None  # type: ignore[valid-type]
+    kinematic_viscosity: dict[StrictStr, StrictStr] | None = Field(
+        None, description="two datasheet points, {temperature: kinematic viscosity}, such as "
+                          "{40 degC: 46 mm^2/s, 100 degC: 6.8 mm^2/s}")
+    iso_vg: number("ISO 3448 viscosity grade: the kinematic viscosity at 40 degC in mm^2/s",  # type: ignore[valid-type]
+                   exclusive_minimum=True) | None = None
+    viscosity_index: number("ASTM D2270 viscosity index (with iso_vg)", minimum=None) | None = None  # type: ignore[valid-type]
+    density: quantity("density", "rho, the oil's density (with a viscosity-temperature oil)") | None = None  # type: ignore[valid-type]
+    density_temperature: quantity("temperature", "the temperature the density is given at",  # type: ignore[valid-type]
+                                  minimum=None) | None = None
+    thermal_expansion: quantity("thermal expansion", "alpha, volumetric thermal expansion coefficient",  # type: ignore[valid-type]
+                                exclusive_minimum=False) | None = None
     bulk_modulus: quantity("pressure", "bulk modulus, 1/beta") | None = None  # type: ignore[valid-type]
     compressibility: quantity("compressibility", "beta, oil compressibility") | None = None  # type: ignore[valid-type]
 
@@ -108,12 +128,92 @@ class FluidSpec(_SpecModel):
         if (self.bulk_modulus is None) == (self.compressibility is None):
             given = "both" if self.bulk_modulus is not None else "neither"
             raise ValueError(f"give exactly one of 'bulk_modulus' and 'compressibility' ({given} given)")
+        ways = [name for name in ("viscosity", "kinematic_viscosity", "iso_vg") if getattr(self, name) is not None]
+        if len(ways) != 1:
+            given = " and ".join(map(repr, ways)) if ways else "none"
+            raise ValueError("give the viscosity one way: 'viscosity', 'kinematic_viscosity' (two points) or "
+                             f"'iso_vg' with 'viscosity_index' ({given} given)")
+        if (self.iso_vg is None) != (self.viscosity_index is None):
+            raise ValueError("'iso_vg' and 'viscosity_index' go together")
+        by_temperature = ("density", "density_temperature", "thermal_expansion")
+        if self.viscosity is not None:
+            extra = [name for name in by_temperature if getattr(self, name) is not None]
+            if extra:
+                raise ValueError(f"{extra[0]!r} is for an oil whose viscosity follows temperature; this fluid "
+                                 "gives one 'viscosity'")
+        elif self.density is None:
+            raise ValueError("an oil given by its kinematic viscosity needs its 'density' (such as '870 kg/m^3')")
+        if self.density_temperature is not None and self.thermal_expansion is None:
+            raise ValueError("'density_temperature' is used with 'thermal_expansion' only (without it the "
+                             "density is the same at every temperature)")
+        self.oil()  # the datasheet points are checked here, with the spec
         return self
+
+    def oil(self) -> Any:
+        """The :class:`~hydrocreep.viscosity.WaltherOil` of a viscosity-temperature fluid, else None."""
+        if self.viscosity is not None:
+            return None
+        return _walther_oil(self.kinematic_viscosity_points(), self.iso_vg, self.viscosity_index, self.density,
+                            self.density_temperature, self.thermal_expansion)
+
+    def kinematic_viscosity_points(self) -> tuple[tuple[float, float], ...] | None:
+        """The two datasheet points in SI, ``((T [K], nu [m^2/s]), ...)``, checked."""
+        if self.kinematic_viscosity is None:
+            return None
+        from hydrocreep.spec.units import DIMENSIONS, UnitError, parse_quantity
+
+        if len(self.kinematic_viscosity) != 2:
+            raise ValueError(f"'kinematic_viscosity' takes two datasheet points, {len(self.kinematic_viscosity)} given")
+        points = []
+        for temperature, nu in self.kinematic_viscosity.items():
+            try:
+                points.append((parse_quantity(temperature, DIMENSIONS["temperature"]),
+                               parse_quantity(nu, DIMENSIONS["kinematic viscosity"])))
+            except UnitError as error:
+                raise ValueError(f"kinematic_viscosity: {error}") from None
+        (t1, nu1), (t2, nu2) = sorted(points)
+        if t1 == t2:
+            raise ValueError("the two kinematic viscosity points are at the same temperature")
+        if not nu1 > nu2:
+            raise ValueError("the kinematic viscosity must fall as the temperature rises")
+        return ((t1, nu1), (t2, nu2))
+
+    @property
+    def temperature_dependent(self) -> bool:
+        return self.viscosity is None
+
+    def viscosity_at(self, temperature: Any) -> Any:
+        """mu [Pa*s] at ``temperature`` [K] (an array broadcasts); the given viscosity for a
+        fluid of one viscosity."""
+        oil = self.oil()
+        if oil is None:
+            return self.viscosity
+        return oil.dynamic_viscosity(temperature)
 
     @property
     def beta(self) -> float:
         """Compressibility beta, [1/Pa]."""
         return self.compressibility if self.compressibility is not None else 1.0 / self.bulk_modulus  # type: ignore[operator]
+
+
+@functools.lru_cache(maxsize=64)
+def _walther_oil(points: tuple[tuple[float, float], ...] | None, iso_vg: float | None, index: float | None,
+                 density: float, density_temperature: float | None, expansion: float | None) -> Any:
+    """The oil of a fluid spec, built once per set of values (the ISO VG path solves for the
+    viscosity at 100 degC)."""
+    from hydrocreep import viscosity
+
+    if points is None:
+        try:
+            nu_100 = viscosity.kinematic_viscosity_100(iso_vg, index)  # type: ignore[arg-type]
+        except ModuleNotFoundError:
+            raise ValueError("an ISO VG grade with a viscosity index needs the ASTM D2270 tables of the "
+                             "'chemicals' library: pip install 'hydrocreep[oil]', or give two "
+                             "kinematic_viscosity points") from None
+        points = ((313.15, iso_vg * 1e-6), (373.15, nu_100))  # type: ignore[operator]
+    return viscosity.walther_oil(dict(points), density,
+                                 viscosity.STANDARD_DENSITY_TEMPERATURE if density_temperature is None
+                                 else density_temperature, expansion or 0.0)
 
 
 class OperatingPointSpec(_SpecModel):
@@ -124,6 +224,8 @@ class OperatingPointSpec(_SpecModel):
     supply_pressure: quantity("pressure", "P_A, supply pressure at port A")  # type: ignore[valid-type]
     load_flow: quantity("volume flow", "Q_B, flow taken by the load at port B (a constant-flow load; a throttle "  # type: ignore[valid-type]
                         "sets its own)", exclusive_minimum=False) | None = None
+    temperature: quantity("temperature", "oil temperature (with a viscosity-temperature fluid)",  # type: ignore[valid-type]
+                          minimum=None) | None = None
 
 
 class GateSpec(_SpecModel):
@@ -140,6 +242,9 @@ class RatingSpec(_SpecModel):
 
     supply_pressure: quantity_range("pressure", "P_A range of the rating")  # type: ignore[valid-type]
     swash_angle: quantity_range("angle", "delta range of the rating", maximum=_HALF_TURN)  # type: ignore[valid-type]
+    temperature: quantity_range("temperature", "oil temperature range of the rating (with a "  # type: ignore[valid-type]
+                                "viscosity-temperature fluid); the plate is the worst case over it",
+                                minimum=None) | None = None
 
 
 class FrictionSpec(_SpecModel):
@@ -260,6 +365,24 @@ class AdviseSpec(_SpecModel):
         return found
 
 
+class ToleranceSpec(_SpecModel):
+    """The distribution of one spec field about its nominal value (see
+    :mod:`hydrocreep.tolerances`): ``normal`` with ``sigma``, ``uniform`` with ``half_width``
+    (each a value with the field's unit, or a percentage), ``lognormal`` with ``factor``."""
+
+    distribution: Literal["normal", "uniform", "lognormal"]
+    sigma: StrictStr | float | None = Field(None, description="normal: standard deviation ('0.001 kg*m^2' or '10 %')")
+    half_width: StrictStr | float | None = Field(None, description="uniform: half width ('3 N*m' or '10 %')")
+    factor: float | None = Field(None, description="lognormal: ln X has standard deviation ln(factor)")
+    truncate: bool = Field(True, description="truncate to the field's valid range")
+
+    def tolerance(self, path: str) -> Any:
+        """The :class:`~hydrocreep.tolerances.Tolerance` of this entry at ``path``."""
+        from hydrocreep.tolerances import tolerance_from_spec
+
+        return tolerance_from_spec(path, self.model_dump(exclude_none=True, exclude_defaults=False))
+
+
 class DesignSpec(_SpecModel):
     """A hydraulic transformer design and the operating points to judge it at.
 
@@ -279,6 +402,26 @@ class DesignSpec(_SpecModel):
     simulation: SimulationSpec = Field(default_factory=SimulationSpec)
     advise: AdviseSpec = Field(default_factory=AdviseSpec)
     load: DeclaredLoadSpec = Field(default_factory=DeclaredLoadSpec)
+    tolerances: dict[StrictStr, ToleranceSpec] = Field(
+        default_factory=dict, description="distributions of uncertain fields, by dotted path")
+
+    def tolerance_list(self) -> list[Any]:
+        """The tolerances, checked (an InputError names the first that is wrong)."""
+        from hydrocreep.errors import InputError
+
+        found = []
+        for path, entry in self.tolerances.items():
+            try:
+                found.append(entry.tolerance(path))
+            except InputError as error:
+                raise InputError(f"tolerances.{path}: {error}") from None
+        return found
+
+    def temperatures(self) -> np.ndarray | None:
+        """Each point's oil temperature [K] with a viscosity-temperature fluid, else None."""
+        if not self.fluid.temperature_dependent:
+            return None
+        return np.array([p.temperature for p in self.operating_points], dtype=float)
 
     def transformer_design(self) -> Transformer:
         """The machine in SI, as the solver takes it."""
@@ -301,9 +444,15 @@ class DesignSpec(_SpecModel):
             coulomb_friction_torque=t.coulomb_friction_torque,
         )
 
-    def fluid_properties(self) -> Fluid:
-        """The oil in SI."""
-        return Fluid(viscosity=self.fluid.viscosity, compressibility=self.fluid.beta)
+    def fluid_properties(self, index: int | None = None) -> Fluid:
+        """The oil in SI: at every operating point's temperature (one viscosity per point) or,
+        with ``index``, at that point's."""
+        temperatures = self.temperatures()
+        if temperatures is None:
+            return Fluid(viscosity=self.fluid.viscosity, compressibility=self.fluid.beta)
+        at = temperatures if index is None else temperatures[index]
+        viscosity = self.fluid.viscosity_at(at)
+        return Fluid(viscosity=float(viscosity) if index is not None else viscosity, compressibility=self.fluid.beta)
 
     def throttle_points(self) -> list[Any]:
         """With a throttle load, each point's :class:`~hydrocreep.loads.ThrottlePoint`; else []."""
@@ -312,13 +461,14 @@ class DesignSpec(_SpecModel):
         from hydrocreep import geometry
         from hydrocreep.loads import throttle_operating_point
 
-        t, fluid = self.transformer_design(), self.fluid_properties()
+        t = self.transformer_design()
         scale = geometry.displacement_scale(t.piston_count, t.piston_diameter, t.pitch_radius, t.swash_inclination)
         found = []
-        for p in self.operating_points:
+        for index, p in enumerate(self.operating_points):
+            fluid = self.fluid_properties(index)
             V_A, V_B, _ = geometry.port_displacements(scale, t.wrap_angle_A, t.wrap_angle_B, t.wrap_angle_T, p.swash_angle)
             found.append(throttle_operating_point(abs(float(V_A)), abs(float(V_B)), p.supply_pressure,
-                                                  self.load.throttle_coefficient, fluid.viscosity, t.mechanical_loss,
+                                                  self.load.throttle_coefficient, float(fluid.viscosity), t.mechanical_loss,
                                                   t.viscous_loss, t.leakage_coefficient))
         return found
 

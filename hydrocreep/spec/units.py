@@ -109,7 +109,33 @@ DIMENSIONS: dict[str, Dimension] = {
         Dimension("time", "[time]", "s", "0.5 s"),
         Dimension("angular speed", "1/[time]", "rad/s", "20 rpm"),
         Dimension("throttle coefficient", "[length]**3.5/[mass]**0.5", "m^3/s/Pa^0.5", "1.3 L/min/bar^0.5"),
+        Dimension("kinematic viscosity", "[length]**2/[time]", "m^2/s", "46 mm^2/s"),
+        Dimension("density", "[mass]/[length]**3", "kg/m^3", "870 kg/m^3"),
+        Dimension("temperature", "[temperature]", "K", "60 degC"),
+        Dimension("temperature difference", "[temperature]", "K", "5 K"),
+        Dimension("thermal expansion", "1/[temperature]", "1/K", "7e-4 1/K"),
     )
+}
+
+# Temperatures are read here, not by pint: a Celsius or Fahrenheit reading is an offset scale,
+# and the same unit means another thing in a difference (a tolerance of 5 degC is 5 K) and in a
+# coefficient (1/degC is 1/K). Each entry: the SI value is number * scale + offset.
+_KELVIN, _CELSIUS, _FAHRENHEIT = ("K", "kelvin"), ("degC", "°C", "celsius", "degree_Celsius"), (
+    "degF", "°F", "fahrenheit", "degree_Fahrenheit")
+_TEMPERATURE_UNITS: dict[str, dict[str, tuple[Fraction, Fraction]]] = {
+    "temperature": {
+        **{u: (Fraction(1), Fraction(0)) for u in _KELVIN},
+        **{u: (Fraction(1), Fraction("273.15")) for u in _CELSIUS},
+        **{u: (Fraction(5, 9), Fraction("273.15") - Fraction(160, 9)) for u in _FAHRENHEIT},
+    },
+    "temperature difference": {
+        **{u: (Fraction(1), Fraction(0)) for u in (*_KELVIN, *_CELSIUS)},
+        **{u: (Fraction(5, 9), Fraction(0)) for u in _FAHRENHEIT},
+    },
+    "thermal expansion": {
+        **{f"1/{u}": (Fraction(1), Fraction(0)) for u in (*_KELVIN, *_CELSIUS)},
+        **{f"1/{u}": (Fraction(9, 5), Fraction(0)) for u in _FAHRENHEIT},
+    },
 }
 
 
@@ -149,6 +175,8 @@ def parse_quantity(text: Any, dimension: Dimension) -> float:
         raise UnitError(f"value is {len(text)} characters long; at most {_MAX_TEXT_LENGTH}")
     if _NOT_FINITE.match(text):
         raise UnitError(f"{text!r} is not a finite number")
+    if dimension.name in _TEMPERATURE_UNITS:
+        return _temperature(text, dimension)
     number, unit = split_quantity(text, dimension)
     _reject_huge_powers(text, dimension)
     value = _from_common_unit(number, unit, dimension, text)
@@ -217,6 +245,27 @@ def split_range(text: str) -> tuple[str, str]:
         if match is not None and match.group("unit"):
             low = f"{low} {match.group('unit')}"
     return low, high
+
+
+def _temperature(text: str, dimension: Dimension) -> float:
+    """A temperature, a temperature difference or a coefficient per kelvin, in SI."""
+    units = _TEMPERATURE_UNITS[dimension.name]
+    match = _NUMBER_AND_UNIT.match(text)
+    unit = match.group("unit") if match is not None else None
+    if match is None or unit is None:
+        raise _missing_unit(text, dimension) if match is not None else UnitError(
+            f"{text!r} is not a number and a unit; write {dimension.article} such as '{dimension.example}'")
+    compact = re.sub(r"\s+", "", unit)
+    if compact not in units:
+        known = ", ".join(dict.fromkeys(units))
+        raise UnitError(f"{text!r}: {unit!r} is not a unit of {dimension.article} (one of {known})")
+    if _BIG_DECIMAL_EXPONENT.search(text):
+        raise UnitError(f"{text!r} is not a finite {dimension.name}")
+    scale, offset = units[compact]
+    value = float(Fraction(match.group("number")) * scale + offset)
+    if dimension.name == "temperature" and value <= 0.0:
+        raise UnitError(f"{text!r} is at or below absolute zero")
+    return value
 
 
 def _from_common_unit(number: str, unit: str, dimension: Dimension, text: str) -> float | None:
