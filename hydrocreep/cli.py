@@ -422,6 +422,66 @@ def nameplate(
         _written(plot)
 
 
+UNCERTAINTY_FORMATS = ("text", "json")
+
+
+@_command()
+def uncertainty(
+    spec: Annotated[str, _spec_argument()],
+    samples: Annotated[int, typer.Option(metavar="N", help="Units drawn from the tolerances.")] = 10_000,
+    seed: Annotated[int, typer.Option(metavar="S", help="Seed of the draws: the same seed gives the same numbers.")] = 0,
+    sampler: Annotated[str, typer.Option(metavar="[random|sobol|lhs]", callback=_choice("--sampler", ("random", "sobol", "lhs")),
+                                         help="random: pseudo-random; sobol: scrambled Sobol' sequence; lhs: Latin "
+                                         "hypercube.")] = "random",
+    sensitivity: Annotated[bool, typer.Option("--sensitivity", help="Also rank the tolerances by their Sobol' "
+                                              "indices of the margin.")] = False,
+    sensitivity_samples: Annotated[int, typer.Option(metavar="N", min=64, max=1_048_576,
+                                                     help="Base draws of the Sobol' indices (N (d+2) runs).")] = 4_096,
+    workers: Annotated[Optional[int], typer.Option(metavar="N", help="Judge the chunks on a local Dask cluster of N "
+                                                   "workers (hydrocreep[cluster]).")] = None,
+    scheduler: Annotated[Optional[str], typer.Option(metavar="ADDRESS", help="Judge the chunks on the Dask cluster "
+                                                     "at ADDRESS (tcp://HOST:8786).")] = None,
+    output_format: Annotated[str, _format_option(UNCERTAINTY_FORMATS, "text or json (SI).")] = "text",
+    output: Annotated[Optional[str], _output_option()] = None,
+    plot: Annotated[Optional[Path], typer.Option(metavar="FILE", help="Plot the Sobol' indices of each point "
+                                                 "(.png, .svg, .pdf); implies --sensitivity.")] = None,
+) -> None:
+    """Creep probability of the units built to a spec with tolerances, per operating point."""
+    import contextlib
+
+    from hydrocreep.report.uncertainty import render_uncertainty_json, uncertainty_renderables
+    from hydrocreep.uncertainty import uncertainty as study_of
+
+    _check_plot(plot)
+    loaded = _load(spec)
+    _check_outputs(loaded.files, plot=plot, output=output)
+    with contextlib.ExitStack() as stack:
+        map_chunks = None
+        if workers is not None or scheduler is not None:
+            from hydrocreep.cluster import chunk_mapper
+
+            map_chunks = stack.enter_context(chunk_mapper(workers, scheduler))
+        progress = None
+        if sys.stderr.isatty():
+            from rich.progress import Progress
+
+            bar = stack.enter_context(Progress(console=_console(stderr=True), transient=True))
+            task = bar.add_task("chunks", total=None)
+            progress = lambda done, total: bar.update(task, completed=done, total=total)  # noqa: E731
+        study = study_of(loaded.spec, samples=samples, seed=seed, sampler=sampler,
+                         sensitivity=sensitivity or plot is not None, sensitivity_samples=sensitivity_samples,
+                         map_chunks=map_chunks, progress=progress)
+    if output_format == "json":
+        _emit(render_uncertainty_json(study, loaded.path), output)
+    else:
+        _emit_renderables(uncertainty_renderables(study, loaded.path), output)
+    if plot is not None:
+        from hydrocreep.plots import plot_sensitivity
+
+        plot_sensitivity(study, plot)
+        _written(plot)
+
+
 @_command()
 def sweep(
     spec: Annotated[str, _spec_argument()],

@@ -23,7 +23,7 @@ if TYPE_CHECKING:
     from hydrocreep.sweep import Sweep
 
 __all__ = ["PlotUnavailable", "require_matplotlib", "plot_critical_line", "plot_sweep", "plot_creep_map",
-           "plot_rating", "plot_simulation"]
+           "plot_rating", "plot_simulation", "plot_sensitivity"]
 
 SUFFIXES = (".png", ".svg", ".pdf")
 INSTALL_HINT = "pip install 'hydrocreep[plot]'"
@@ -278,4 +278,29 @@ def plot_rating(rating: Rating, design: str, path: Path) -> None:
     pressures = f"{P[0] / 1e6:g} MPa" if P[0] == P[1] else f"{P[0] / 1e6:g}–{P[1] / 1e6:g} MPa"
     left.set_title(f"{_design_title(design)}: rating over {pressures}")
     left.grid(True, alpha=0.3)
+    _save(figure, path)
+
+
+def plot_sensitivity(study: Any, path: Path) -> None:
+    """A tornado of the Sobol' indices per operating point: total (the bar) and first-order (the
+    inner bar) index of each tolerance, largest first, with the bootstrap 95 % intervals."""
+    plt = _pyplot()
+    points = [p for p in study.points if p.sensitivity]
+    figure, axes = plt.subplots(1, max(len(points), 1), figsize=(4.2 * max(len(points), 1) + 1.5, 0.5 * max(
+        (len(p.sensitivity) for p in points), default=1) + 1.8), squeeze=False)
+    for ax, point in zip(axes[0], points):
+        ranked = point.sensitivity[::-1]  # largest at the top
+        names = [s.parameter for s in ranked]
+        rows = np.arange(len(ranked))
+        ax.barh(rows, [s.total for s in ranked], xerr=[s.total_confidence for s in ranked], color="tab:blue",
+                alpha=0.45, label="total index S_T")
+        ax.barh(rows, [s.first_order for s in ranked], height=0.4, xerr=[s.first_order_confidence for s in ranked],
+                color="tab:blue", label="first-order index S_1")
+        ax.set_yticks(rows, names, fontsize=8)
+        ax.set_xlim(0, 1.05)
+        ax.set_xlabel(f"share of the variance of the {point.sensitivity_of} [-]")
+        ax.set_title(f"{point.point}: P(creep) = {100 * point.creep_probability:.3g} %", fontsize=9)
+        ax.grid(True, axis="x", alpha=0.3)
+    axes[0][0].legend(fontsize=8, loc="lower right")
+    figure.suptitle(f"{_design_title(study.spec.name)}: which tolerance matters")
     _save(figure, path)

@@ -176,10 +176,11 @@ def test_the_piston_model_progress_advances_with_simulated_time() -> None:
     assert len(set(seen)) > 20 and seen == sorted(seen) and 0.9 < seen[-1] <= 1.0
 
 
-def test_the_progress_bar_draws_on_stderr() -> None:
+def test_every_progress_bar_draws_on_stderr() -> None:
     source = (REPO / "hydrocreep" / "cli.py").read_text()
-    block = source[source.index("with Progress("):source.index("transient=True)")]
-    assert "stderr=True" in block
+    calls = [source[start:source.index("transient=True)", start)]
+             for start in (m.start() for m in re.finditer(r"Progress\(console=", source))]
+    assert len(calls) >= 2 and all("stderr=True" in call for call in calls)
 
 
 def capture_figure(monkeypatch: pytest.MonkeyPatch) -> list:

@@ -1,0 +1,139 @@
+"""Renderers of a creep-probability study (``hydrocreep uncertainty``): tables and sentences for
+a person, one JSON document (SI) for machines.
+
+JSON keys per point: ``creep_probability``, ``creep_probability_interval`` ([low, high], Wilson,
+95 %), ``samples``, ``seed``, ``margin_quantiles``, ``lowest_stable_flow_quantiles`` [m^3/s] and
+``lowest_stable_speed_quantiles`` [rad/s], each keyed "0.01", "0.05", "0.5", "0.95", "0.99";
+and, when computed, ``sensitivity``: ``[{"parameter", "first_order", "total"}]`` ranked by the
+total index. An infinite quantile (overdamped units have an infinite margin) is ``null``.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from typing import Any
+
+from hydrocreep import __version__
+from hydrocreep.report.display import json_number, litres_per_minute, rpm, significant
+from hydrocreep.report.safe_text import printable
+from hydrocreep.uncertainty import QUANTILES, PointUncertainty, UncertaintyStudy
+
+__all__ = ["uncertainty_document", "render_uncertainty_json", "uncertainty_renderables", "quantile_key",
+           "smooth_flow_sentence"]
+
+
+def quantile_key(q: float) -> str:
+    """The JSON key of a quantile: ``0.01`` -> ``"0.01"``, ``0.5`` -> ``"0.5"``."""
+    return repr(q)
+
+
+def _quantiles(values: Any) -> dict[str, Any]:
+    return {quantile_key(q): json_number(float(v)) for q, v in zip(QUANTILES, values)}
+
+
+def _tolerance_entry(tolerance: Any) -> dict[str, Any]:
+    width = {"normal": "sigma", "uniform": "half_width", "lognormal": "factor"}[tolerance.kind]
+    return {"parameter": tolerance.name, "distribution": tolerance.kind, width: tolerance.width,
+            "relative": tolerance.relative and tolerance.kind != "lognormal", "truncate": tolerance.truncate,
+            "range": [json_number(tolerance.low), json_number(tolerance.high)]}
+
+
+def _point_entry(point: PointUncertainty, study: UncertaintyStudy) -> dict[str, Any]:
+    entry: dict[str, Any] = {
+        "point": point.point,
+        "creep_probability": point.creep_probability,
+        "creep_probability_interval": list(point.creep_probability_interval),
+        "samples": point.samples,
+        "seed": study.seed,
+        "sampler": study.sampler,
+        "creeps": point.creeps,
+        "verdict_counts": point.verdict_counts,
+        "nominal_margin": json_number(point.nominal_margin),
+        "margin_quantiles": _quantiles(point.margin_quantiles),
+        "lowest_stable_flow_quantiles": _quantiles(point.lowest_stable_flow_quantiles),
+        "lowest_stable_speed_quantiles": _quantiles(point.lowest_stable_speed_quantiles),
+    }
+    if point.sensitivity is not None:
+        entry["sensitivity_of"] = point.sensitivity_of
+        entry["sensitivity"] = [
+            {"parameter": s.parameter, "first_order": s.first_order, "total": s.total,
+             "first_order_confidence": s.first_order_confidence, "total_confidence": s.total_confidence}
+            for s in point.sensitivity]
+    return entry
+
+
+def uncertainty_document(study: UncertaintyStudy, file: str | None = None) -> dict[str, Any]:
+    """The study as JSON-ready data, SI units."""
+    return {
+        "tool": "hydrocreep",
+        "version": __version__,
+        "design": study.spec.name,
+        "file": file,
+        "samples": study.samples,
+        "seed": study.seed,
+        "sampler": study.sampler,
+        "confidence": 0.95,
+        "tolerances": [_tolerance_entry(t) for t in study.tolerances],
+        "units": {"lowest_stable_flow_quantiles": "m^3/s", "lowest_stable_speed_quantiles": "rad/s",
+                  "margin_quantiles": "1", "creep_probability": "1"},
+        "points": [_point_entry(point, study) for point in study.points],
+    }
+
+
+def render_uncertainty_json(study: UncertaintyStudy, file: str | None = None) -> str:
+    return json.dumps(uncertainty_document(study, file), indent=2, allow_nan=False) + "\n"
+
+
+def _percent(p: float) -> str:
+    if p == 0:
+        return "0 %"
+    return f"{significant(100 * p, 3)} %"
+
+
+def smooth_flow_sentence(point: PointUncertainty, confidence: float = 0.99) -> str:
+    """"99 % of units run smoothly above 34.2 L/min", from the lowest stable flow's quantile."""
+    index = QUANTILES.index(confidence)
+    flow = float(point.lowest_stable_flow_quantiles[index])
+    speed = float(point.lowest_stable_speed_quantiles[index])
+    share = f"{100 * confidence:g} %"
+    if math.isnan(flow):
+        return f"{printable(point.point)}: no unit breaks away, so none has a lowest stable flow"
+    if flow <= 0:
+        return f"{printable(point.point)}: {share} of units run smoothly at any load flow (the leakage keeps them turning)"
+    return (f"{printable(point.point)}: {share} of units run smoothly above {significant(litres_per_minute(flow), 3)} "
+            f"L/min ({significant(rpm(speed), 3)} rpm)")
+
+
+def uncertainty_renderables(study: UncertaintyStudy, file: str) -> list[Any]:
+    """What the terminal shows: the creep probability per point, the sentences, and the
+    sensitivity ranking where it was computed."""
+    from rich.table import Table
+
+    heading = (f"{printable(study.spec.name)}  {printable(file)}: {study.samples:,} units drawn "
+               f"({study.sampler}, seed {study.seed}) from {len(study.tolerances)} tolerance(s)")
+    table = Table(show_edge=True)
+    for name, right in (("point", False), ("nominal\nZ/Z₀", True), ("P(creep)", True), ("95 % interval", True),
+                        ("Z/Z₀\n1 %", True), ("Z/Z₀\n50 %", True), ("Q_BL 99 %\n[L/min]", True)):
+        table.add_column(name, justify="right" if right else "left")
+    for point in study.points:
+        low, high = point.creep_probability_interval
+        table.add_row(
+            printable(point.point), significant(point.nominal_margin, 3), _percent(point.creep_probability),
+            f"{_percent(low)} – {_percent(high)}", significant(float(point.margin_quantiles[0]), 3),
+            significant(float(point.margin_quantiles[2]), 3),
+            significant(litres_per_minute(float(point.lowest_stable_flow_quantiles[-1])), 3))
+    found: list[Any] = [heading, table]
+    found.extend(smooth_flow_sentence(point) for point in study.points)
+    for point in study.points:
+        if point.sensitivity is None:
+            continue
+        ranking = Table(title=f"{printable(point.point)}: which tolerance drives the {point.sensitivity_of} "
+                              "(Sobol' indices)", show_edge=True)
+        for name, right in (("tolerance", False), ("first order", True), ("total", True)):
+            ranking.add_column(name, justify="right" if right else "left")
+        for s in point.sensitivity:
+            ranking.add_row(printable(s.parameter), f"{s.first_order:.3f} ± {s.first_order_confidence:.3f}",
+                            f"{s.total:.3f} ± {s.total_confidence:.3f}")
+        found.append(ranking)
+    return found

@@ -1,0 +1,381 @@
+"""How sure a verdict is: the creep probability of the units built to a spec with tolerances.
+
+Each operating point is judged by the closed form (Eq. 15-36, :func:`hydrocreep.assessment.assess`)
+at ``samples`` draws of the toleranced fields (:mod:`hydrocreep.tolerances`), vectorised, in
+chunks of :data:`CHUNK` draws. A chunk's uniform numbers depend on the seed and the chunk's
+index only, never on which process or in which order it is judged:
+
+- ``random``: chunk k draws from ``numpy.random.default_rng(SeedSequence(seed, spawn_key=(k,)))``,
+  the k-th child that ``SeedSequence(seed).spawn`` gives;
+- ``sobol``: one scrambled Sobol' sequence (scipy.stats.qmc) of the seed, chunk k its points
+  ``k CHUNK .. (k+1) CHUNK - 1`` (fast-forwarded); a power of two of samples keeps its balance;
+- ``lhs``: one Latin hypercube of all the samples (scipy.stats.qmc), cut into the chunks.
+
+So the same seed gives the same numbers to the last bit, however the chunks are spread. Every
+point is judged on the same draws (common random numbers), so that points compare fairly.
+
+The probability of creep is the fraction of draws whose verdict is ``creeps`` (or ``unstable``),
+with the Wilson score interval at 95 %; the quantiles of the margin Z/Z0
+and of the lowest stable speed and flow (Eq. 35, 36) are over the draws where they are defined
+(a unit that never breaks away has none).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import warnings
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from hydrocreep.assessment import VERDICTS, CreepAssessment, Verdict, assess
+from hydrocreep.design import Fluid, OperatingConditions, Transformer
+from hydrocreep.errors import InputError, LimitError
+from hydrocreep.spec.models import DesignSpec
+from hydrocreep.tolerances import TEMPERATURE, Tolerance
+
+__all__ = [
+    "SAMPLERS", "CHUNK", "MAX_SAMPLES", "QUANTILES", "PointUncertainty", "Sensitivity", "UncertaintyStudy",
+    "uncertainty", "uniform_chunk", "chunk_sizes", "wilson_interval", "sobol_indices",
+]
+
+FloatArray = NDArray[np.float64]
+
+SAMPLERS = ("random", "sobol", "lhs")
+#: Draws judged in one vectorised call (and the unit of work of a cluster).
+CHUNK = 65_536
+#: Most draws one study may take (each costs ~150 bytes while its chunk is judged, and 24 bytes
+#: kept for the quantiles).
+MAX_SAMPLES = 20_000_000
+#: The quantiles reported, as the JSON keys write them.
+QUANTILES = (0.01, 0.05, 0.5, 0.95, 0.99)
+_CREEP_CODES = (VERDICTS.index(Verdict.CREEPS), VERDICTS.index(Verdict.UNSTABLE))
+
+
+@dataclass(frozen=True)
+class Sensitivity:
+    """Variance-based (Sobol') indices of the margin for one toleranced field, with their 95 %
+    bootstrap half widths."""
+
+    parameter: str
+    first_order: float
+    total: float
+    first_order_confidence: float
+    total_confidence: float
+
+
+@dataclass(frozen=True)
+class PointUncertainty:
+    """One operating point over the draws. Quantile arrays follow :data:`QUANTILES`, SI."""
+
+    point: str
+    samples: int
+    creeps: int
+    creep_probability: float
+    creep_probability_interval: tuple[float, float]
+    verdict_counts: dict[str, int]
+    margin_quantiles: FloatArray
+    lowest_stable_flow_quantiles: FloatArray
+    lowest_stable_speed_quantiles: FloatArray
+    nominal_margin: float
+    sensitivity: list[Sensitivity] | None = None
+    sensitivity_of: str = "margin"
+
+
+@dataclass(frozen=True)
+class UncertaintyStudy:
+    """Every operating point of a spec over the same draws."""
+
+    spec: DesignSpec
+    tolerances: list[Tolerance]
+    samples: int
+    seed: int
+    sampler: str
+    points: list[PointUncertainty]
+
+
+def chunk_sizes(samples: int) -> list[int]:
+    """The sizes of the chunks of ``samples`` draws: full chunks and the rest."""
+    full, rest = divmod(samples, CHUNK)
+    return [CHUNK] * full + ([rest] if rest else [])
+
+
+def uniform_chunk(sampler: str, seed: int, index: int, size: int, dimensions: int,
+                  block: FloatArray | None = None) -> FloatArray:
+    """Chunk ``index`` of the uniform numbers in (0, 1), shape ``(size, dimensions)``; ``block``
+    is the chunk's rows of the Latin hypercube of all draws (``lhs`` cannot be drawn by chunk)."""
+    if sampler == "random":
+        rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(index,)))
+        return rng.random((size, dimensions))
+    if sampler == "sobol":
+        from scipy.stats import qmc
+
+        engine = qmc.Sobol(dimensions, scramble=True, seed=np.random.default_rng(np.random.SeedSequence(seed)))
+        if index:
+            engine.fast_forward(index * CHUNK)
+        with warnings.catch_warnings():  # the balance warning is about the whole, said in the docs
+            warnings.simplefilter("ignore", UserWarning)
+            return engine.random(size)
+    if sampler == "lhs":
+        assert block is not None and block.shape == (size, dimensions)
+        return block
+    raise InputError(f"sampler is one of {', '.join(SAMPLERS)}; got {sampler!r}")
+
+
+def latin_hypercube(seed: int, samples: int, dimensions: int) -> FloatArray:
+    """All the draws of the ``lhs`` sampler."""
+    from scipy.stats import qmc
+
+    return qmc.LatinHypercube(dimensions, seed=np.random.default_rng(np.random.SeedSequence(seed))).random(samples)
+
+
+def wilson_interval(successes: int, trials: int, confidence: float = 0.95) -> tuple[float, float]:
+    """The Wilson score interval of a binomial proportion k/n:
+    ``(k + z^2/2 ± z sqrt(k (n-k)/n + z^2/4)) / (n + z^2)``, z the normal quantile of
+    (1 + confidence)/2. Written out rather than taken from ``scipy.stats.binomtest``, which gives
+    the same interval (the tests compare them), because importing scipy.stats costs 0.9 s here,
+    longer than judging a million draws."""
+    from scipy.special import ndtri
+
+    z = float(ndtri(0.5 + confidence / 2.0))
+    k, n = float(successes), float(trials)
+    centre, half = k + z * z / 2.0, z * math.sqrt(k * (n - k) / n + z * z / 4.0)
+    return max(0.0, (centre - half) / (n + z * z)), min(1.0, (centre + half) / (n + z * z))
+
+
+# --- the model at a set of draws ---------------------------------------------------------------
+
+Inputs = tuple[Transformer, Fluid, OperatingConditions]
+
+
+def _nominal(spec: DesignSpec, tolerance: Tolerance, index: int) -> float:
+    """The field's value in the spec (at point ``index`` for a field of the points), SI."""
+    point = spec.operating_points[index]
+    if tolerance.name == TEMPERATURE:
+        return float(point.temperature)  # type: ignore[arg-type]
+    if tolerance.name in ("swash_angle", "supply_pressure", "load_flow"):
+        return float(getattr(point, tolerance.name) if tolerance.name != "load_flow"
+                     else spec.load_flows()[index])
+    parts = tolerance.path.split(".")
+    holder: Any = spec
+    for part in parts:
+        holder = getattr(holder, part)
+    if holder is None:
+        raise InputError(f"tolerances.{tolerance.path}: the spec gives no nominal value")
+    return float(holder)
+
+
+def _evaluator(spec: DesignSpec, index: int, tolerances: Sequence[Tolerance]) -> Callable[[FloatArray], CreepAssessment]:
+    """The closed-form judgement of point ``index`` at uniform numbers ``u`` (one column a
+    tolerance), a throttle load linearised at each draw's own operating point."""
+    from hydrocreep.sweep import PARAMETERS, solver_inputs, with_values
+
+    base = solver_inputs(spec, index)
+    nominals = [_nominal(spec, t, index) for t in tolerances]
+    for tolerance, nominal in zip(tolerances, nominals):
+        tolerance.check_nominal(nominal)
+    throttle = spec.load.throttle_coefficient if spec.load.type == "throttle" else None
+
+    def evaluate(u: FloatArray) -> CreepAssessment:
+        settings = []
+        fluid_viscosity = None
+        for column, (tolerance, nominal) in enumerate(zip(tolerances, nominals)):
+            values = tolerance.values(u[:, column], nominal)
+            if not tolerance.truncate and np.any((values <= tolerance.low) | (values > tolerance.high)):
+                raise InputError(f"tolerances.{tolerance.path}: draws fall outside the field's valid range; "
+                                 "keep truncate: true or narrow the tolerance")
+            if tolerance.name == TEMPERATURE:
+                fluid_viscosity = spec.fluid.viscosity_at(values)
+            else:
+                settings.append((PARAMETERS[tolerance.path], values))
+        inputs = with_values(base, settings)
+        if fluid_viscosity is not None:
+            inputs = (inputs[0], dataclasses.replace(inputs[1], viscosity=fluid_viscosity), inputs[2])
+        if throttle is not None:
+            inputs = _linearised_throttle(inputs, throttle)
+        try:
+            return assess(*inputs)
+        except ValueError as error:
+            raise InputError(f"point {spec.operating_points[index].name!r}: {error}; narrow the tolerances") from None
+
+    return evaluate
+
+
+def _linearised_throttle(inputs: Inputs, coefficient: float) -> Inputs:
+    """The inputs with a throttle at port B linearised at each draw's operating point
+    (:mod:`hydrocreep.loads`, docs/derivations.md section 9)."""
+    from hydrocreep import geometry
+    from hydrocreep.loads import throttle_operating_points
+
+    t, f, c = inputs
+    scale = geometry.displacement_scale(t.piston_count, t.piston_diameter, t.pitch_radius, t.swash_inclination)
+    V_A, V_B, _ = geometry.port_displacements(scale, t.wrap_angle_A, t.wrap_angle_B, t.wrap_angle_T, c.swash_angle)
+    found = throttle_operating_points(np.abs(V_A), np.abs(V_B), c.supply_pressure, coefficient, f.viscosity,
+                                      t.mechanical_loss, t.viscous_loss, t.leakage_coefficient)
+    return (dataclasses.replace(t, leakage_coefficient=found.leakage_coefficient), f,
+            dataclasses.replace(c, load_flow=found.demand))
+
+
+# --- the study ----------------------------------------------------------------------------------
+
+@dataclass
+class _Tally:
+    """What a point keeps of its chunks: counts, and the per-draw values for the quantiles."""
+
+    counts: NDArray[np.int64]
+    margin: list[FloatArray]
+    flow: list[FloatArray]
+    speed: list[FloatArray]
+
+
+def judge_chunk(spec: DesignSpec, tolerances: Sequence[Tolerance], sampler: str, seed: int, index: int, size: int,
+                block: FloatArray | None = None) -> list[tuple[NDArray[np.int64], FloatArray, FloatArray, FloatArray]]:
+    """Chunk ``index`` judged at every operating point: per point the verdict counts and the
+    margin, lowest stable flow and speed of each draw. A pure function of its arguments (what a
+    cluster worker runs)."""
+    u = uniform_chunk(sampler, seed, index, size, len(tolerances), block)
+    found = []
+    for point in range(len(spec.operating_points)):
+        judged = _evaluator(spec, point, tolerances)(u)
+        bad = judged.non_finite()
+        if np.any(bad):
+            raise InputError(f"point {spec.operating_points[point].name!r}: {int(bad.sum())} draw(s) give a model "
+                             "quantity that overflows; narrow the tolerances")
+        counts = np.bincount(judged.verdict_code.astype(np.int64), minlength=len(VERDICTS))
+        found.append((counts, judged.margin, judged.lowest_stable_flow, judged.lowest_stable_speed))
+    return found
+
+
+def _quantiles(parts: list[FloatArray]) -> FloatArray:
+    values = np.concatenate(parts) if parts else np.empty(0)
+    values = values[~np.isnan(values)]
+    if values.size == 0:
+        return np.full(len(QUANTILES), np.nan)
+    return np.quantile(values, QUANTILES)  # the default (linear) estimate, on the draws in order
+
+
+def uncertainty(spec: Any, *, samples: int = 10_000, seed: int = 0, sampler: str = "random",
+                sensitivity: bool = False, sensitivity_samples: int = 4_096,
+                map_chunks: Callable[..., Any] | None = None,
+                progress: Callable[[int, int], None] | None = None) -> UncertaintyStudy:
+    """The creep probability of every operating point of ``spec`` (anything
+    :func:`hydrocreep.designs.as_design_spec` takes) over its tolerances.
+
+    ``map_chunks(function, arguments, progress)`` judges the chunks elsewhere (a cluster; see
+    :mod:`hydrocreep.cluster`): ``function(*arguments[k])`` for every chunk k, the results in the
+    order of k; by default they are judged here. ``progress(done, total)`` is called as chunks
+    finish.
+    """
+    from hydrocreep.designs import as_design_spec
+
+    spec = as_design_spec(spec)
+    tolerances = spec.tolerance_list()
+    if not tolerances:
+        raise InputError("the spec has no tolerances: add a 'tolerances:' section (see the README)")
+    if sampler not in SAMPLERS:
+        raise InputError(f"sampler is one of {', '.join(SAMPLERS)}; got {sampler!r}")
+    if not 1 <= samples <= MAX_SAMPLES:
+        raise LimitError(f"a study takes 1 to {MAX_SAMPLES:,} samples; asked for {samples:,}")
+    if not 0 <= seed < 2**63:
+        raise InputError(f"the seed is a whole number from 0 to 2^63 - 1; got {seed}")
+    sizes = chunk_sizes(samples)
+    whole = latin_hypercube(seed, samples, len(tolerances)) if sampler == "lhs" else None
+    n_points = len(spec.operating_points)
+    tallies = [_Tally(np.zeros(len(VERDICTS), dtype=np.int64), [], [], []) for _ in range(n_points)]
+
+    def collect(results: list[tuple[NDArray[np.int64], FloatArray, FloatArray, FloatArray]]) -> None:
+        for tally, (counts, margin, flow, speed) in zip(tallies, results):
+            tally.counts += counts
+            tally.margin.append(margin)
+            tally.flow.append(flow)
+            tally.speed.append(speed)
+
+    arguments = [(spec, tolerances, sampler, seed, index, size,
+                  None if whole is None else whole[index * CHUNK:index * CHUNK + size])
+                 for index, size in enumerate(sizes)]
+    if map_chunks is None:
+        for index, chunk in enumerate(arguments):
+            collect(judge_chunk(*chunk))
+            if progress is not None:
+                progress(index + 1, len(sizes))
+    else:
+        for results in map_chunks(judge_chunk, arguments, progress):
+            collect(results)
+    nominal = assess(*spec.judge_inputs())
+    points = []
+    for index, (point, tally) in enumerate(zip(spec.operating_points, tallies)):
+        creeps = int(sum(tally.counts[code] for code in _CREEP_CODES))
+        found = None
+        if sensitivity:
+            found, of = sobol_sensitivity(spec, index, tolerances, sensitivity_samples, seed)
+        points.append(PointUncertainty(
+            point=point.name,
+            samples=samples,
+            creeps=creeps,
+            creep_probability=creeps / samples,
+            creep_probability_interval=wilson_interval(creeps, samples),
+            verdict_counts={str(v): int(tally.counts[k]) for k, v in enumerate(VERDICTS) if tally.counts[k]},
+            margin_quantiles=_quantiles(tally.margin),
+            lowest_stable_flow_quantiles=_quantiles(tally.flow),
+            lowest_stable_speed_quantiles=_quantiles(tally.speed),
+            nominal_margin=float(nominal.margin[index]),
+            sensitivity=found,
+            sensitivity_of=of if sensitivity else "margin",
+        ))
+    return UncertaintyStudy(spec, tolerances, samples, seed, sampler, points)
+
+
+# --- sensitivity ---------------------------------------------------------------------------------
+
+def sobol_indices(model: Callable[[FloatArray], FloatArray], names: Sequence[str], samples: int,
+                  seed: int) -> list[Sensitivity]:
+    """First-order and total Sobol' indices of ``model(u)`` (u: uniform numbers in (0, 1), one
+    column an input, mapped to the inputs' laws by the model itself), by SALib: Saltelli's
+    sampling (a scrambled Sobol' sequence, ``samples`` base draws, ``samples (d + 2)`` model runs)
+    and the estimators of Saltelli (2010) and Jansen (1999), with 95 % bootstrap intervals."""
+    try:
+        from SALib.analyze import sobol as analyze
+        from SALib.sample import sobol as sample
+    except ModuleNotFoundError:
+        raise InputError("sensitivity indices need SALib: pip install 'hydrocreep[uncertainty]'") from None
+    problem = {"num_vars": len(names), "names": list(names), "bounds": [[0.0, 1.0]] * len(names)}
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        u = sample.sample(problem, samples, calc_second_order=False, scramble=True, seed=seed)
+    u = np.clip(u, 1e-12, 1.0 - 1e-12)  # a Sobol' point may sit on the cube's face, where a normal's ppf is infinite
+    y = np.asarray(model(u), dtype=float)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        found = analyze.analyze(problem, y, calc_second_order=False, seed=seed, print_to_console=False)
+    return [Sensitivity(name, float(found["S1"][k]), float(found["ST"][k]), float(found["S1_conf"][k]),
+                        float(found["ST_conf"][k])) for k, name in enumerate(names)]
+
+
+def sobol_sensitivity(spec: DesignSpec, index: int, tolerances: Sequence[Tolerance], samples: int,
+                      seed: int) -> tuple[list[Sensitivity], str]:
+    """The indices of one point's margin Z/Z0 over its tolerances, ranked by the total index.
+    Where a draw has no finite margin (an overdamped unit's is infinite, a unit that never
+    breaks away has none) the indices are those of the creep indicator (1 creeps, 0 not)."""
+    evaluate = _evaluator(spec, index, tolerances)
+    judged: list[CreepAssessment] = []
+
+    def margin(u: FloatArray) -> FloatArray:
+        result = evaluate(u)
+        judged.append(result)
+        return result.margin
+
+    names = [t.name for t in tolerances]
+    found = sobol_indices(margin, names, samples, seed)
+    of = "margin"
+    result = judged[-1]
+    if not np.all(np.isfinite(result.margin)):
+        of = "creep indicator"
+
+        def indicator(u: FloatArray) -> FloatArray:  # the same draws (same seed and size): reuse them
+            return np.isin(result.verdict_code, _CREEP_CODES).astype(float)
+        found = sobol_indices(indicator, names, samples, seed)
+    return sorted(found, key=lambda s: -s.total), of
