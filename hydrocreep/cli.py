@@ -269,6 +269,12 @@ def judge(
         typer.Option("--min-margin", min=0.0, metavar="NUMBER",
                      help="Pass only points with Z/Z0 >= this; overrides each spec's gate."),
     ] = None,
+    max_creep_probability: Annotated[
+        Optional[float],
+        typer.Option("--max-creep-probability", min=0.0, max=1.0, metavar="P",
+                     help="With tolerances: pass only points where at most this fraction of units creeps (the upper "
+                          "end of the 95 % interval); overrides each spec's gate.max_creep_probability."),
+    ] = None,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="Print only the failures and the summary line.")] = False,
     color: Annotated[
         str, typer.Option("--color", metavar="[auto|always|never]", callback=_choice("--color", COLOR_MODES),
@@ -305,7 +311,8 @@ def judge(
 
     if output_format is None:
         output_format = "github" if os.environ.get("GITHUB_ACTIONS") == "true" else "text"
-    report = judge_paths(paths, min_margin, extends_root, exclude=exclude or (), advise=advise, fidelity=fidelity)
+    report = judge_paths(paths, min_margin, extends_root, exclude=exclude or (), advise=advise, fidelity=fidelity,
+                         max_creep_probability=max_creep_probability)
     # every output is checked before any is written: none over a spec, none half-done
     inputs, folders = report.files_read(), [p for p in paths if os.path.isdir(p)]
     step_summary = os.environ.get("GITHUB_STEP_SUMMARY") if output_format == "github" else None
@@ -385,7 +392,16 @@ def nameplate(
         Optional[str], typer.Option(metavar="ANGLE", help="Rated swash angles: '30 deg' or a range '10..80 deg' "
                                     "(default: the spec's rating).")
     ] = None,
+    temperature: Annotated[
+        Optional[str], typer.Option(metavar="TEMPERATURE", help="Rated oil temperatures: '60 degC' or a range "
+                                    "'20..80 degC' (default: the spec's rating, else its points), for a fluid whose "
+                                    "viscosity follows temperature.")
+    ] = None,
     rows: Annotated[int, typer.Option(min=2, max=500, metavar="N", help="Swash angles in the per-angle table.")] = 15,
+    confidence: Annotated[Optional[float], typer.Option(metavar="C", help="With tolerances: also rate the plate that "
+                                                        "this fraction of the units built meets, such as 0.99.")] = None,
+    samples: Annotated[int, typer.Option(metavar="N", min=100, max=100_000, help="Units drawn for --confidence.")] = 2_000,
+    seed: Annotated[int, typer.Option(metavar="S", min=0, help="Seed of the draws for --confidence.")] = 0,
     output_format: Annotated[str, _format_option(RATING_FORMATS, "text, json (SI) or markdown.")] = "text",
     output: Annotated[Optional[str], _output_option()] = None,
     plot: Annotated[
@@ -404,10 +420,17 @@ def nameplate(
     _check_outputs(loaded.files, plot=plot, output=output)
     P_range = _range_option(supply_pressure, "supply_pressure", "--supply-pressure") if supply_pressure else None
     delta_range = _range_option(swash_angle, "swash_angle", "--swash-angle") if swash_angle else None
-    ranges = rating_ranges(loaded.spec, P_range, delta_range)
-    rating = nameplate_rating(loaded.spec.transformer_design(), loaded.spec.fluid_properties(),
-                              supply_pressure_range=ranges.supply_pressure, swash_angle_range=ranges.swash_angle,
-                              rows=rows)
+    T_range = _range_option(temperature, "temperature", "--temperature") if temperature else None
+    ranges = rating_ranges(loaded.spec, P_range, delta_range, T_range)
+    rating = nameplate_rating(loaded.spec, supply_pressure_range=ranges.supply_pressure,
+                              swash_angle_range=ranges.swash_angle, temperature_range=ranges.temperature, rows=rows)
+    if confidence is not None:
+        import dataclasses
+
+        from hydrocreep.rating import confidence_rating
+
+        rating = dataclasses.replace(rating, confidence=confidence_rating(loaded.spec, rating, ranges, confidence,
+                                                                          samples, seed))
     today = datetime.date.today()
     if output_format == "json":
         _emit(render_rating_json(rating, loaded.spec.name, today), output)

@@ -18,7 +18,7 @@ import numpy as np
 
 from hydrocreep.assessment import CreepAssessment, Verdict, assess
 from hydrocreep.design import Fluid, OperatingConditions, Transformer, point_of, rows_of
-from hydrocreep.errors import InputError
+from hydrocreep.errors import HydrocreepError, InputError
 from hydrocreep.fidelity import FIDELITIES, nonlinear_verdicts, piston_verdicts, throttle_verdict
 from hydrocreep.spec.loader import STDIN, LoadedSpec, PartialSpec, load_spec
 from hydrocreep.spec.problems import SpecError, SpecProblem
@@ -56,6 +56,17 @@ class DesignJudgement:
     verdicts: dict[str, list[str]] = field(default_factory=dict)
     #: with the piston fidelity, each point's worst breakaway angle [rad] (NaN elsewhere)
     worst_angles: list[float] = field(default_factory=list)
+    #: with tolerances and a creep-probability gate: the gate, and each point's study
+    #: (:class:`hydrocreep.uncertainty.PointUncertainty`); a point passes only when the upper end
+    #: of its 95 % interval is at most the gate
+    max_creep_probability: float | None = None
+    creep_probability: list[Any] | None = None
+
+    def probability_passed(self, index: int) -> bool:
+        """Whether point ``index`` meets the creep-probability gate (True without one)."""
+        if self.creep_probability is None or self.max_creep_probability is None:
+            return True
+        return self.creep_probability[index].creep_probability_interval[1] <= self.max_creep_probability
 
     def verdict_of(self, index: int) -> str:
         """The point's verdict at the fidelity the gate used."""
@@ -261,7 +272,7 @@ def point_problems(design: DesignJudgement) -> list[SpecProblem]:
 
 def judge_specs(
     loaded: Sequence[LoadedSpec], min_margin: float | None = None, advise: bool | None = False,
-    fidelity: str = "linear",
+    fidelity: str = "linear", max_creep_probability: float | None = None, probability: bool = True,
 ) -> list[DesignJudgement]:
     """Assess every operating point of the loaded specs in one vectorised pass.
 
@@ -271,6 +282,12 @@ def judge_specs(
     the exact stick-slip engine, with ``"piston"`` through the discrete-piston model at its
     worst breakaway angle (:mod:`hydrocreep.fidelity`), and a point passes when that verdict is
     ``stable`` (the margin is the closed form's and gates the linear fidelity).
+
+    A spec with tolerances and a creep-probability gate (``gate.max_creep_probability``, or
+    ``max_creep_probability`` over every spec) has each point's probability of creep estimated
+    (:mod:`hydrocreep.uncertainty`, ``gate.samples`` draws of ``gate.seed``); a point passes
+    only when the upper end of the 95 % interval is within the gate as well (``probability=False``
+    leaves that to the caller).
     """
     if fidelity not in FIDELITIES:
         raise InputError(f"fidelity is one of {', '.join(FIDELITIES)}, not {fidelity!r}")
@@ -305,7 +322,23 @@ def judge_specs(
         _advise_all(judgements, (transformer, fluid, conditions), counts, advise)
         if fidelity == "nonlinear":
             _confirm_advice(judgements, (transformer, fluid, conditions), counts)
-    return judgements
+    if not probability:
+        return judgements
+    return [_probability_gate(design, max_creep_probability) for design in judgements]
+
+
+def _probability_gate(design: DesignJudgement, override: float | None) -> DesignJudgement:
+    """The design with its creep probability judged, where it has tolerances and a gate."""
+    gate = design.loaded.spec.gate
+    limit = override if override is not None else gate.max_creep_probability
+    if limit is None or not design.loaded.spec.tolerances:
+        return design
+    from hydrocreep.uncertainty import uncertainty
+
+    study = uncertainty(design.loaded.spec, samples=gate.samples, seed=gate.seed)
+    judged = dataclasses.replace(design, max_creep_probability=float(limit), creep_probability=study.points)
+    within = np.array([judged.probability_passed(k) for k in range(len(study.points))], dtype=bool)
+    return dataclasses.replace(judged, passed=design.passed & within)
 
 
 def _throttle_fidelity(loaded: Sequence[LoadedSpec], counts: list[int], verdicts: dict[str, list[str]],
@@ -378,7 +411,7 @@ def _advise_all(judgements: list[DesignJudgement], inputs: tuple[Transformer, Fl
 def judge_paths(
     paths: Iterable[str | os.PathLike[str]], min_margin: float | None = None,
     extends_root: str | os.PathLike[str] | None = None, *, exclude: Sequence[str] = (), advise: bool | None = False,
-    fidelity: str = "linear",
+    fidelity: str = "linear", max_creep_probability: float | None = None,
 ) -> JudgeReport:
     """Find, load and judge the specs under ``paths``. ``extends`` in a spec reads only inside
     ``extends_root`` (default: the folder named, or the named file's own folder); ``exclude``
@@ -404,7 +437,13 @@ def judge_paths(
         except Exception as error:  # noqa: BLE001 - a fault on one file must not lose the others
             problems.append(SpecProblem(file, None, "", f"internal error: {type(error).__name__}: {str(error)[:200]}"))
     designs = []
-    for design in judge_specs(loaded, min_margin, advise, fidelity):
+    judged: list[DesignJudgement] = []
+    for design in judge_specs(loaded, min_margin, advise, fidelity, probability=False):
+        try:
+            judged.append(_probability_gate(design, max_creep_probability))
+        except HydrocreepError as error:  # a study that cannot run is this file's problem
+            problems.append(SpecProblem(design.loaded.path, None, "tolerances", str(error)))
+    for design in judged:
         found = point_problems(design)
         if found:
             problems.extend(found)

@@ -25,7 +25,8 @@ from hydrocreep.design import Fluid, OperatingConditions, Transformer
 if TYPE_CHECKING:
     from hydrocreep.spec.models import DesignSpec
 
-__all__ = ["RatingRow", "Rating", "RatingRanges", "rating_ranges", "nameplate_rating", "breakaway_supply_pressure"]
+__all__ = ["RatingRow", "Rating", "RatingRanges", "rating_ranges", "nameplate_rating", "breakaway_supply_pressure",
+           "ConfidenceRating", "confidence_rating"]
 
 FloatArray = NDArray[np.float64]
 
@@ -38,14 +39,16 @@ class RatingRanges:
     supply_pressure: tuple[float, float]
     swash_angle: tuple[float, float]
     from_points: bool
+    #: ``(min, max)`` of the oil temperature [K], with a viscosity-temperature fluid
+    temperature: tuple[float, float] | None = None
 
 
 def rating_ranges(
     spec: DesignSpec, supply_pressure: tuple[float, float] | None = None,
-    swash_angle: tuple[float, float] | None = None,
+    swash_angle: tuple[float, float] | None = None, temperature: tuple[float, float] | None = None,
 ) -> RatingRanges:
     """The ranges to rate: those given, else the spec's ``rating:``, else the span of its
-    operating points. Raises :class:`~hydrocreep.errors.InputError` for a swash range that
+    operating points (the temperature too, with a viscosity-temperature fluid). Raises :class:`~hydrocreep.errors.InputError` for a swash range that
     reaches 180 deg - alpha_T/2, where port B stops pumping."""
     from hydrocreep.errors import InputError
     from hydrocreep.spec.loader import distinct_degrees
@@ -64,7 +67,16 @@ def rating_ranges(
         raise InputError(f"the swash-angle range reaches {shown}; it must stay below {bound} "
                          "(180 deg - alpha_T/2), where port B stops pumping")
     from_points = spec.rating is None and (supply_pressure is None or swash_angle is None)
-    return RatingRanges((float(P[0]), float(P[1])), (float(delta[0]), float(delta[1])), from_points)
+    T: tuple[float, float] | None = None
+    temperatures = spec.temperatures()
+    if temperatures is not None:
+        rated = spec.rating.temperature if spec.rating is not None else None
+        T = temperature or rated or (float(temperatures.min()), float(temperatures.max()))
+    elif temperature is not None:
+        raise InputError("a temperature range needs a fluid whose viscosity follows temperature "
+                         "(fluid.kinematic_viscosity)")
+    return RatingRanges((float(P[0]), float(P[1])), (float(delta[0]), float(delta[1])), from_points,
+                        None if T is None else (float(T[0]), float(T[1])))
 
 
 # Grid of the first pass, and of each zoom (points per axis); zooms stop once the cell is below
@@ -116,6 +128,13 @@ class Rating:
     #: Swash angles [rad] and the supply pressure [Pa] each needs to break away, densely over
     #: the rated angles: where it exceeds the highest rated pressure the rotor never starts.
     breakaway_curve: tuple[FloatArray, FloatArray] = (np.empty(0), np.empty(0))
+    #: with a viscosity-temperature fluid: the rated oil temperatures [K], and the temperature of
+    #: the worst speed and of the worst flow (the rows are at the latter)
+    temperature_range: tuple[float, float] | None = None
+    speed_temperature: float | None = None
+    flow_temperature: float | None = None
+    #: with ``--confidence``: the plate that fraction of the units built meets
+    confidence: Any = None
 
 
 def breakaway_supply_pressure(transformer: Transformer, swash_angle: FloatArray) -> FloatArray:
@@ -167,7 +186,7 @@ def _maximise(
 def nameplate_rating(
     design: Any, fluid: Fluid | None = None, *,
     supply_pressure_range: tuple[float, float] | None = None, swash_angle_range: tuple[float, float] | None = None,
-    rows: int = 15,
+    rows: int = 15, temperature_range: tuple[float, float] | None = None,
 ) -> Rating:
     """Worst lowest stable speed and flow over the ranges, and a row per swash angle.
 
@@ -178,6 +197,8 @@ def nameplate_rating(
     supply_pressure_range : ``(min, max)`` of P_A, [Pa] (equal for a single pressure); default
         for a spec: its ``rating:``, else the span of its points
     swash_angle_range : ``(min, max)`` of delta, [rad]; default as for the pressure
+    temperature_range : ``(min, max)`` of the oil temperature, [K], for a spec whose fluid's
+        viscosity follows temperature: the plate is the worst over it too
     rows : number of evenly spaced swash angles in the per-angle table
     """
     if isinstance(design, Transformer):
@@ -190,9 +211,12 @@ def nameplate_rating(
         from hydrocreep.designs import as_design_spec
 
         spec = as_design_spec(design)
-        ranges = rating_ranges(spec, supply_pressure_range, swash_angle_range)
-        transformer, fluid = spec.transformer_design(), spec.fluid_properties()
+        ranges = rating_ranges(spec, supply_pressure_range, swash_angle_range, temperature_range)
+        transformer = spec.transformer_design()
         supply_pressure_range, swash_angle_range = ranges.supply_pressure, ranges.swash_angle
+        if ranges.temperature is not None:
+            return _worst_over_temperature(spec, transformer, ranges, rows)
+        fluid = spec.fluid_properties()
 
     P_min, P_max = supply_pressure_range
 
@@ -249,3 +273,116 @@ def nameplate_rating(
         breakaway_curve=(dense, breakaway_supply_pressure(transformer, dense)),
     )
 
+
+
+# Oil temperatures of the first pass over a rated temperature range; the worst is then refined
+# by Brent's bounded method between its neighbours to 0.01 K.
+_TEMPERATURE_GRID = 9
+
+
+def _worst_over_temperature(spec: DesignSpec, transformer: Transformer, ranges: RatingRanges, rows: int) -> Rating:
+    """The rating of a viscosity-temperature oil: each of the worst speed and the worst flow is
+    maximised over the temperature range as well (on a grid of temperatures, then refined), and
+    the per-angle rows are those at the temperature of the worst flow."""
+    import dataclasses
+
+    from scipy.optimize import minimize_scalar
+
+    low, high = ranges.temperature  # type: ignore[misc]
+
+    def rated(temperature: float, count: int) -> Rating:
+        fluid = Fluid(float(spec.fluid.viscosity_at(temperature)), spec.fluid.beta)
+        return nameplate_rating(transformer, fluid, supply_pressure_range=ranges.supply_pressure,
+                                swash_angle_range=ranges.swash_angle, rows=count)
+
+    def worst(name: str) -> tuple[float, Rating]:
+        grid = _grid(low, high, _TEMPERATURE_GRID)
+        plates = [rated(float(T), 0) for T in grid]
+        values = np.array([getattr(p, name) for p in plates])
+        if not np.isfinite(values).any():
+            return float(grid[0]), plates[0]
+        k = int(np.nanargmax(values))
+        if len(grid) > 1:
+            left, right = float(grid[max(k - 1, 0)]), float(grid[min(k + 1, len(grid) - 1)])
+            found = minimize_scalar(lambda T: -getattr(rated(T, 0), name), bounds=(left, right), method="bounded",
+                                    options={"xatol": 0.01})
+            if -found.fun > values[k]:
+                return float(found.x), rated(float(found.x), 0)
+        return float(grid[k]), plates[k]
+
+    speed_T, speed_plate = worst("lowest_stable_speed")
+    flow_T, _ = worst("lowest_stable_flow")
+    at_flow = rated(flow_T, rows)
+    return dataclasses.replace(at_flow, lowest_stable_speed=speed_plate.lowest_stable_speed,
+                               speed_at=speed_plate.speed_at, temperature_range=(low, high),
+                               speed_temperature=speed_T, flow_temperature=flow_T)
+
+
+#: Grid of (swash angle, supply pressure[, temperature]) on which each drawn unit's own worst
+#: values are sought by :func:`confidence_rating`; the nominal plate's worst points are added.
+_CONFIDENCE_GRID = (21, 21, 5)
+
+
+@dataclass(frozen=True)
+class ConfidenceRating:
+    """The plate a fraction ``confidence`` of the units built meets: the ``confidence``
+    quantile, over ``samples`` units drawn from the tolerances, of each unit's worst lowest
+    stable speed [rad/s] and flow [m^3/s] over the rated ranges."""
+
+    confidence: float
+    samples: int
+    seed: int
+    lowest_stable_speed: float
+    lowest_stable_flow: float
+
+
+def confidence_rating(spec: DesignSpec, nominal: Rating, ranges: RatingRanges, confidence: float,
+                      samples: int, seed: int) -> ConfidenceRating:
+    """The rating at a confidence level (``nameplate --confidence``): each unit drawn from the
+    design's tolerances (:mod:`hydrocreep.uncertainty`, the ``random`` sampler) has its worst
+    values taken over a grid of the rated ranges plus the nominal plate's worst points, so that
+    no unit is rated better than at the nominal design's worst point; the plate is their
+    ``confidence`` quantile. Tolerances on the operating point (swash angle, supply pressure,
+    load flow, temperature) have no part: the rated ranges span those."""
+    from hydrocreep.errors import InputError
+    from hydrocreep.sweep import PARAMETERS, with_values
+    from hydrocreep.uncertainty import uniform_chunk
+
+    if not 0.5 <= confidence < 1.0:
+        raise InputError(f"--confidence is a fraction from 0.5 to below 1, such as 0.99; got {confidence:g}")
+    design = [t for t in spec.tolerance_list() if PARAMETERS.get(t.path) is not None
+              and PARAMETERS[t.path].target != "point"]
+    if not design:
+        raise InputError("--confidence needs tolerances on the design (transformer or fluid fields) in the spec")
+    u = uniform_chunk("random", seed, 0, samples, len(design))
+    settings = []
+    for column, tolerance in enumerate(design):
+        holder: Any = spec
+        for part in tolerance.path.split("."):
+            holder = getattr(holder, part)
+        settings.append((PARAMETERS[tolerance.path], tolerance.values(u[:, column], float(holder))[:, None]))
+    deltas = np.append(_grid(*ranges.swash_angle, _CONFIDENCE_GRID[0]), [nominal.speed_at[0], nominal.flow_at[0]])
+    pressures = np.append(_grid(*ranges.supply_pressure, _CONFIDENCE_GRID[1]), [nominal.speed_at[1], nominal.flow_at[1]])
+    temperatures: list[float | None] = [None]
+    if ranges.temperature is not None:
+        temperatures = [*map(float, _grid(*ranges.temperature, _CONFIDENCE_GRID[2])),
+                        *(t for t in (nominal.speed_temperature, nominal.flow_temperature) if t is not None)]
+    D, P = (x.ravel()[None, :] for x in np.meshgrid(deltas[np.isfinite(deltas)], pressures[np.isfinite(pressures)],
+                                                     indexing="ij"))
+    speed = np.full(samples, -np.inf)
+    flow = np.full(samples, -np.inf)
+    base_transformer = spec.transformer_design()
+    for temperature in temperatures:
+        viscosity = spec.fluid.viscosity if temperature is None else float(spec.fluid.viscosity_at(temperature))
+        transformer, fluid, _ = with_values((base_transformer, Fluid(viscosity, spec.fluid.beta),
+                                             OperatingConditions(0.0, 0.0, 0.0)), settings)
+        judged = assess(transformer, fluid, OperatingConditions(D, P, 0.0))
+        with np.errstate(invalid="ignore"):
+            speed = np.fmax(speed, np.nanmax(np.where(np.isfinite(judged.lowest_stable_speed),
+                                                      judged.lowest_stable_speed, np.nan), axis=1, initial=-np.inf))
+            flow = np.fmax(flow, np.nanmax(np.where(np.isfinite(judged.lowest_stable_flow),
+                                                    judged.lowest_stable_flow, np.nan), axis=1, initial=-np.inf))
+    if not (np.isfinite(speed).all() and np.isfinite(flow).all()):
+        raise InputError("some drawn units break away nowhere in the rated range; narrow the tolerances or the range")
+    return ConfidenceRating(confidence, samples, seed, float(np.quantile(speed, confidence)),
+                            float(np.quantile(flow, confidence)))

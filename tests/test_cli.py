@@ -35,7 +35,7 @@ def test_folder_with_a_creeping_design_exits_1() -> None:
     assert result.exit_code == 1, result.output
     assert "creeps" in result.stdout and "FAIL" in result.stdout
     assert "\x1b[" not in result.stdout  # no colour codes when not a terminal
-    assert "3 design(s), 9 point(s): 5 passed, 4 failed" in result.stdout
+    assert "4 design(s), 11 point(s): 5 passed, 6 failed" in result.stdout
 
 
 def test_overdamped_design_passes() -> None:
@@ -47,7 +47,7 @@ def test_json_document_has_the_keys_in_si() -> None:
     code, document, _ = judge_json(str(CONFIGS))
     assert code == 1
     assert document["passed"] is False and document["exit_code"] == 1
-    assert len(document["points"]) == 9
+    assert len(document["points"]) == 11
     for point in document["points"]:
         assert REQUIRED_POINT_KEYS <= set(point)
         assert point["verdict"] in VERDICTS

@@ -32,7 +32,8 @@ def test_the_nonlinear_verdict_is_that_of_simulate(config: str) -> None:
         simulated = run_simulation(spec, point=point["point"], cavitation="clamp", duration=2.0).summary.verdict
         assert point["verdicts"]["nonlinear"] == simulated, point["point"]
         assert point["verdict"] == point["verdicts"]["nonlinear"]
-        assert point["passed"] == (simulated == "stable")
+        probable = point.get("creep_probability_interval", [0.0, 0.0])[1] <= point.get("max_creep_probability", 1.0)
+        assert point["passed"] == (simulated == "stable" and probable)
 
 
 def test_agreement_and_disagreement_are_both_reported() -> None:

@@ -72,7 +72,8 @@ def test_sarif_structure_and_rule_ids() -> None:
     assert document["version"] == "2.1.0"
     run = document["runs"][0]
     rules = [rule["id"] for rule in run["tool"]["driver"]["rules"]]
-    assert rules == ["creep", "low-margin", "no-breakaway", "unstable", "invalid-friction", "invalid-spec"]
+    assert rules == ["creep", "low-margin", "no-breakaway", "unstable", "invalid-friction", "creep-probability",
+                     "invalid-spec"]
     results = run["results"]
     assert [r["ruleId"] for r in results] == ["creep", "creep", "no-breakaway"]
     for result in results:
@@ -130,7 +131,7 @@ def test_colour_modes() -> None:
 
 
 def test_quiet_prints_only_failures() -> None:
-    quiet = invoke(str(CONFIGS), "-q").stdout
+    quiet = invoke(str(CONFIGS), "-q", "--exclude", "prototype-tolerances.yaml").stdout
     assert "high-flow" not in quiet and "rated" not in quiet and "Flywheel" not in quiet
     assert "test-26" in quiet and "low-flow" in quiet
     assert quiet.strip().splitlines()[-1].startswith("3 design(s), 9 point(s)")

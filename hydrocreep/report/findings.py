@@ -13,7 +13,7 @@ from dataclasses import dataclass
 from hydrocreep.assessment import Verdict
 from hydrocreep.judging import DesignJudgement, JudgeReport
 
-__all__ = ["Rule", "RULES", "Finding", "findings", "point_message", "failure_message"]
+__all__ = ["Rule", "RULES", "Finding", "findings", "point_message", "failure_message", "probability_text"]
 
 
 @dataclass(frozen=True)
@@ -31,6 +31,8 @@ RULES: dict[str, Rule] = {
         Rule("no-breakaway", "No breakaway", "The supply torque |V_A| P_A / 2pi cannot overcome the static friction T_s."),
         Rule("unstable", "Unstable", "The damping ratio zeta is not positive: no stable running at all."),
         Rule("invalid-friction", "Invalid friction data", "The Coulomb torque at breakaway is at least the static friction torque."),
+        Rule("creep-probability", "Creep probability", "Too many of the units built to the spec's tolerances "
+             "creep: the upper end of the 95 % interval exceeds the gate's max_creep_probability."),
         Rule("invalid-spec", "Invalid spec", "The spec file cannot be read or validated."),
     )
 }
@@ -115,9 +117,33 @@ def point_message(verdict: Verdict, margin: float, gate: float, zeta: float, Z: 
     return "invalid-friction: the Coulomb torque at breakaway is not below the static friction torque"
 
 
+def probability_text(design: DesignJudgement, index: int) -> str:
+    """``creep probability 10.6 % (95 %: 10.4 – 10.8 %, 20,000 units) above the gate's 5 %``."""
+    study = design.creep_probability[index]  # type: ignore[index]
+    low, high = study.creep_probability_interval
+    relation = "within" if design.probability_passed(index) else "above"
+    return (f"creep probability {100 * study.creep_probability:.3g} % (95 %: {100 * low:.3g} – {100 * high:.3g} %, "
+            f"{study.samples:,} units) {relation} the gate's {100 * design.max_creep_probability:g} %")
+
+
+def _verdict_passed(design: DesignJudgement, index: int) -> bool:
+    """Whether the point passes all but the creep-probability gate."""
+    return bool(design.passed[index]) or not design.probability_passed(index) and (
+        design.verdict_of(index) == "stable"
+        and (design.fidelity != "linear" or float(design.assessment.margin[index]) >= design.min_margin))
+
+
 def failure_message(design: DesignJudgement, index: int) -> str:
     """:func:`point_message` for the ``index``-th point of a judged design, with the two
-    smallest changes that would make it pass."""
+    smallest changes that would make it pass; and the creep probability where it fails."""
+    probability = "" if design.probability_passed(index) else probability_text(design, index)
+    if _verdict_passed(design, index):
+        return probability
+    message = _verdict_failure(design, index)
+    return f"{message}; and {probability}" if probability else message
+
+
+def _verdict_failure(design: DesignJudgement, index: int) -> str:
     a = design.assessment
     chosen = Verdict(design.verdict_of(index))
     if chosen is not a.verdict(index):
@@ -142,7 +168,8 @@ def findings(report: JudgeReport) -> list[Finding]:
             if design.passed[index]:
                 continue
             verdict = Verdict(design.verdict_of(index))
-            rule = RULES[_RULE_OF_VERDICT.get(verdict, "low-margin")]
+            rule = RULES["creep-probability" if _verdict_passed(design, index)
+                         else _RULE_OF_VERDICT.get(verdict, "low-margin")]
             file, line = loaded.point_location(index)
             found.append(Finding(
                 rule, relative_path(file), line, f"{loaded.spec.name} / {point.name}: {rule.name.lower()}",

@@ -67,6 +67,12 @@ def judge_document(report: JudgeReport) -> dict[str, Any]:
             }
             for name in POINT_QUANTITIES:
                 entry[name] = json_number(getattr(assessment, name)[index])
+            if design.creep_probability is not None:
+                study = design.creep_probability[index]
+                entry.update(creep_probability=study.creep_probability,
+                             creep_probability_interval=list(study.creep_probability_interval),
+                             max_creep_probability=design.max_creep_probability,
+                             creep_probability_samples=study.samples, creep_probability_seed=loaded.spec.gate.seed)
             if index in design.advice:
                 entry["advice"] = [
                     {"parameter": s.parameter, "value": s.value, "unit": s.unit,

@@ -39,15 +39,24 @@ def rating_document(rating: Rating, design: str, generated: datetime.date) -> di
         "version": __version__,
         "design": design,
         "generated": generated.isoformat(),
-        "range": {"supply_pressure": list(rating.supply_pressure_range), "swash_angle": list(rating.swash_angle_range)},
+        "range": {"supply_pressure": list(rating.supply_pressure_range), "swash_angle": list(rating.swash_angle_range),
+                  **({"temperature": list(rating.temperature_range)} if rating.temperature_range is not None else {})},
         "rating": {
             "lowest_stable_speed": json_number(rating.lowest_stable_speed),
             "lowest_stable_flow": json_number(rating.lowest_stable_flow),
             "any_flow_stable": bool(math.isfinite(rating.lowest_stable_flow) and rating.lowest_stable_flow <= 0),
-            "at": {"swash_angle": json_number(rating.speed_at[0]), "supply_pressure": json_number(rating.speed_at[1])},
-            "lowest_stable_flow_at": {"swash_angle": json_number(rating.flow_at[0]),
+            "at": {"swash_angle": json_number(rating.speed_at[0]), "supply_pressure": json_number(rating.speed_at[1]),
+                   **({"temperature": rating.speed_temperature} if rating.speed_temperature is not None else {})},
+            "lowest_stable_flow_at": {**({"temperature": rating.flow_temperature}
+                                         if rating.flow_temperature is not None else {}),
+                                      "swash_angle": json_number(rating.flow_at[0]),
                                       "supply_pressure": json_number(rating.flow_at[1])},
         },
+        **({"confidence": {"level": rating.confidence.confidence, "samples": rating.confidence.samples,
+                           "seed": rating.confidence.seed,
+                           "lowest_stable_speed": rating.confidence.lowest_stable_speed,
+                           "lowest_stable_flow": rating.confidence.lowest_stable_flow}}
+           if rating.confidence is not None else {}),
         "units": {"lowest_stable_speed": "rad/s", "lowest_stable_flow": "m^3/s", "swash_angle": "rad",
                   "supply_pressure": "Pa", "damping_ratio": "1", "natural_frequency": "rad/s",
                   "breakaway_supply_pressure": "Pa"},
@@ -84,12 +93,37 @@ def _headline(rating: Rating) -> list[tuple[str, str]]:
     if not math.isfinite(speed):
         return [("Lowest stable speed", "– (the rotor breaks away nowhere in the range)"),
                 ("Lowest stable flow", "–")]
+    def oil(temperature: float | None) -> str:
+        return "" if temperature is None else f", {significant(temperature - _CELSIUS_ZERO)} degC"
+
     return [
         ("Lowest stable speed", f"{significant(rpm(speed))} rpm  "
-         f"(at {significant(degrees(rating.speed_at[0]))} deg, {significant(megapascal(rating.speed_at[1]))} MPa)"),
+         f"(at {significant(degrees(rating.speed_at[0]))} deg, {significant(megapascal(rating.speed_at[1]))} MPa"
+         f"{oil(rating.speed_temperature)})"),
         ("Lowest stable flow", f"{_flow_text(flow)}  "
-         f"(at {significant(degrees(rating.flow_at[0]))} deg, {significant(megapascal(rating.flow_at[1]))} MPa)"),
+         f"(at {significant(degrees(rating.flow_at[0]))} deg, {significant(megapascal(rating.flow_at[1]))} MPa"
+         f"{oil(rating.flow_temperature)})"),
     ]
+
+
+_CELSIUS_ZERO = 273.15
+
+
+def _confidence_rows(rating: Rating) -> list[tuple[str, str]]:
+    c = rating.confidence
+    if c is None:
+        return []
+    share = f"{100 * c.confidence:g} % of units"
+    return [(f"Lowest stable speed, {share}", f"{significant(rpm(c.lowest_stable_speed))} rpm"),
+            (f"Lowest stable flow, {share}", f"{_flow_text(c.lowest_stable_flow)}  ({c.samples:,} units drawn, "
+                                             f"seed {c.seed})")]
+
+
+def _temperature_rows(rating: Rating) -> list[tuple[str, str]]:
+    if rating.temperature_range is None:
+        return []
+    low, high = (t - _CELSIUS_ZERO for t in rating.temperature_range)
+    return [("Oil temperature", _range_text(low, high, float, "degC"))]
 
 
 def render_rating_markdown(rating: Rating, design: str, generated: datetime.date) -> str:
@@ -101,8 +135,9 @@ def render_rating_markdown(rating: Rating, design: str, generated: datetime.date
         "|---|---|",
         f"| Supply pressure | {_range_text(*P, megapascal, 'MPa')} |",
         f"| Swash angle | {_range_text(*d, degrees, 'deg')} |",
+        *(f"| {name} | {value} |" for name, value in _temperature_rows(rating)),
     ]
-    lines += [f"| **{name}** | **{value}** |" for name, value in _headline(rating)]
+    lines += [f"| **{name}** | **{value}** |" for name, value in [*_headline(rating), *_confidence_rows(rating)]]
     lines += [f"| Generated | {generated.isoformat()}, hydrocreep {__version__} |", ""]
     if math.isfinite(rating.lowest_stable_flow) and rating.lowest_stable_flow <= 0:
         lines += [f"A lowest stable flow of 0 means {ANY_FLOW_NOTE}.", ""]
@@ -140,7 +175,9 @@ def rating_panel(rating: Rating, design: str, generated: datetime.date) -> Any:
     plate.add_row("Design", Text(printable(design)))
     plate.add_row("Supply pressure", _range_text(*P, megapascal, "MPa"))
     plate.add_row("Swash angle", _range_text(*d, degrees, "deg"))
-    for name, value in _headline(rating):
+    for name, value in _temperature_rows(rating):
+        plate.add_row(name, value)
+    for name, value in [*_headline(rating), *_confidence_rows(rating)]:
         plate.add_row(Text(name, style="bold cyan"), Text(value, style="bold"))
     plate.add_row("Generated", f"{generated.isoformat()} · hydrocreep {__version__}")
     notes = []

@@ -235,6 +235,11 @@ class GateSpec(_SpecModel):
         "creep index must be at least this multiple of the threshold at every point",
         exclusive_minimum=True,
     ) = 1.0
+    max_creep_probability: number(  # type: ignore[valid-type]
+        "with tolerances: at most this fraction of the units built may creep at a point (judged on the upper "
+        "end of the 95 % interval of the estimate)", maximum=1.0) | None = None
+    samples: Annotated[StrictInt, Field(ge=100, le=10_000_000, description="units drawn for the creep probability")] = 20_000
+    seed: Annotated[StrictInt, Field(ge=0, description="seed of the draws")] = 0
 
 
 class RatingSpec(_SpecModel):

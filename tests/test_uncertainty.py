@@ -1,0 +1,384 @@
+"""Tolerances, the oil's viscosity against temperature, the creep probability and the Sobol'
+indices (issue: how sure is the verdict)."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+from typer.testing import CliRunner
+
+from conftest import CONFIGS
+from hydrocreep.cli import app
+from hydrocreep.spec.loader import load_spec, parse_spec
+from hydrocreep.spec.problems import SpecError
+from hydrocreep.uncertainty import CHUNK, QUANTILES, sobol_indices, uncertainty, wilson_interval
+
+runner = CliRunner()
+PROTOTYPE = CONFIGS / "prototype.yaml"
+TOLERANCED = CONFIGS / "prototype-tolerances.yaml"
+
+
+def spec_text(tolerances: dict, **top: object) -> str:
+    """The prototype with ``tolerances`` (and top-level keys replaced), as YAML text."""
+    data = yaml.safe_load(PROTOTYPE.read_text())
+    data["tolerances"] = tolerances
+    data.update(top)
+    return yaml.safe_dump(data, sort_keys=False)
+
+
+# --- viscosity against temperature --------------------------------------------------------------
+
+# Typical data of an ISO VG 32 and VG 46 mineral hydraulic oil (Shell Tellus S2 M 32 / 46,
+# technical data sheet): kinematic viscosity at 0, 40 and 100 degC [mm^2/s].
+DATASHEETS = [(338.0, 32.0, 5.4), (580.0, 46.0, 6.8)]
+
+
+@pytest.mark.parametrize(("nu_0", "nu_40", "nu_100"), DATASHEETS)
+def test_walther_predicts_the_third_datasheet_viscosity(nu_0: float, nu_40: float, nu_100: float) -> None:
+    from hydrocreep.viscosity import walther_oil
+
+    oil = walther_oil({313.15: nu_40 * 1e-6, 373.15: nu_100 * 1e-6}, 870.0)
+    # the datasheet's 0 degC value has 2-3 significant figures (580 is 575..585): 1 %
+    assert float(oil.kinematic_viscosity(273.15)) * 1e6 == pytest.approx(nu_0, rel=0.01)
+    # the two points it was fitted to, to rounding
+    assert float(oil.kinematic_viscosity(313.15)) == pytest.approx(nu_40 * 1e-6, rel=1e-12)
+    assert float(oil.kinematic_viscosity(373.15)) == pytest.approx(nu_100 * 1e-6, rel=1e-12)
+
+
+def test_walther_line_is_straight_in_loglog_against_log_temperature() -> None:
+    from hydrocreep.viscosity import walther_oil
+
+    oil = walther_oil({313.15: 46e-6, 373.15: 6.8e-6}, 870.0)
+    T = np.array([280.0, 300.0, 330.0, 360.0])
+    nu = oil.kinematic_viscosity(T) * 1e6  # above 2 mm^2/s the correction terms are < 1e-3 mm^2/s
+    y = np.log10(np.log10(nu + 0.7))
+    slopes = np.diff(y) / np.diff(np.log10(T))
+    assert np.allclose(slopes, -oil.B, rtol=1e-3)
+
+
+@pytest.mark.parametrize(("nu_0", "nu_40", "nu_100"), DATASHEETS)
+def test_iso_vg_and_viscosity_index_agree_with_the_two_points(nu_0: float, nu_40: float, nu_100: float) -> None:
+    chemicals = pytest.importorskip("chemicals.viscosity")
+    from hydrocreep.viscosity import kinematic_viscosity_100, walther_oil
+
+    index = round(chemicals.viscosity_index(nu_40 * 1e-6, nu_100 * 1e-6))  # as a datasheet rounds it
+    nu = kinematic_viscosity_100(nu_40, index)
+    # an index rounded to a whole number moves nu_100 by about 0.5 % at most
+    assert nu * 1e6 == pytest.approx(nu_100, rel=0.005)
+    two_points = walther_oil({313.15: nu_40 * 1e-6, 373.15: nu_100 * 1e-6}, 870.0)
+    from_grade = walther_oil({313.15: nu_40 * 1e-6, 373.15: nu}, 870.0)
+    assert float(from_grade.kinematic_viscosity(273.15)) == pytest.approx(
+        float(two_points.kinematic_viscosity(273.15)), rel=0.01)
+
+
+def test_a_fluid_with_a_viscosity_line_gives_each_point_its_viscosity(tmp_path: Path) -> None:
+    loaded = load_spec(TOLERANCED)
+    fluid = loaded.spec.fluid_properties()
+    # 46 mm^2/s x 870 kg/m^3 at 40 degC
+    assert np.allclose(fluid.viscosity, 46e-6 * 870.0, rtol=1e-12)
+    hot = loaded.spec.fluid.viscosity_at(353.15)
+    assert 46e-6 * 870 / 6 < hot < 46e-6 * 870 / 2  # a VG 46 oil at 80 degC: about 15 mm^2/s
+
+
+def test_thermal_expansion_lowers_the_density_when_hot() -> None:
+    from hydrocreep.viscosity import walther_oil
+
+    oil = walther_oil({313.15: 46e-6, 373.15: 6.8e-6}, 870.0, 288.15, 7e-4)
+    assert float(oil.density_at(288.15)) == 870.0
+    assert float(oil.density_at(338.15)) == pytest.approx(870.0 / (1 + 7e-4 * 50), rel=1e-15)
+
+
+# --- the throttle's closed form --------------------------------------------------------------------
+
+def test_throttle_operating_point_solves_the_flow_balance() -> None:
+    from scipy.optimize import brentq
+
+    from hydrocreep import dynamics
+    from hydrocreep.loads import throttle_operating_points
+
+    rng = np.random.default_rng(5)
+    for _ in range(50):
+        a, b = rng.uniform(5e-6, 2e-5, 2)
+        P_A, K, mu = rng.uniform(5e6, 2e7), rng.uniform(5e-9, 5e-8), rng.uniform(0.01, 0.1)
+        C_f, C_d, C_s = rng.uniform(0, 0.1), rng.uniform(0, 5e4), rng.uniform(1e-9, 1e-7)
+
+        def balance(w: float) -> float:
+            p = float(dynamics.load_pressure_from_motion(a, b, P_A, w, 0.0, 0.0, mu, C_f, C_d))
+            return w * b / (2 * math.pi) - C_s * b * p / (2 * math.pi * mu) - K * math.sqrt(max(p, 0.0))
+
+        top = a * P_A * (1 - C_f) / (C_d * mu * (a + b)) if C_d > 0 else 1e6
+        speed = brentq(balance, 0.0, top, xtol=1e-15, rtol=1e-15)
+        found = throttle_operating_points(a, b, P_A, K, mu, C_f, C_d, C_s)
+        assert float(found.speed) == pytest.approx(speed, rel=1e-12)
+
+
+# --- spec validation ---------------------------------------------------------------------------------
+
+@pytest.mark.parametrize(("tolerances", "message"), [
+    ({"transformer.rotor_inertai": {"distribution": "normal", "sigma": "10 %"}}, "did you mean 'transformer.rotor_inertia'"),
+    ({"transformer.rotor_inertia": {"distribution": "normal", "sigma": "3 N*m"}}, "not a moment of inertia"),
+    ({"transformer.rotor_inertia": {"distribution": "normal", "sigma": "-10 %"}}, "must be positive"),
+    ({"transformer.static_friction_torque": {"distribution": "uniform", "sigma": "1 N*m"}}, "takes 'half_width'"),
+    ({"transformer.loss_coefficients.leakage": {"distribution": "lognormal", "factor": 0.5}}, "above 1"),
+    ({"temperature": {"distribution": "normal", "sigma": "5 K"}}, "viscosity follows it"),
+])
+def test_bad_tolerances_are_located(tolerances: dict, message: str) -> None:
+    with pytest.raises(SpecError) as caught:
+        parse_spec(spec_text(tolerances), "design.yaml")
+    problem = caught.value.problems[0]
+    assert message in problem.message and problem.file == "design.yaml" and problem.line is not None
+    assert problem.field.startswith("tolerances")
+
+
+def test_a_temperature_needs_a_viscosity_temperature_fluid(tmp_path: Path) -> None:
+    data = yaml.safe_load(PROTOTYPE.read_text())
+    data["operating_points"][0]["temperature"] = "60 degC"
+    path = tmp_path / "hot.yaml"
+    path.write_text(yaml.safe_dump(data, sort_keys=False))
+    result = runner.invoke(app, ["judge", str(path)])
+    assert result.exit_code == 2
+    assert "needs a fluid whose viscosity follows it" in result.output and "hot.yaml" in result.output
+
+
+def test_a_viscosity_line_needs_every_point_temperature() -> None:
+    text = TOLERANCED.read_text().replace(", temperature: 40 degC}", "}", 1)
+    with pytest.raises(SpecError) as caught:
+        parse_spec(text, str(TOLERANCED))
+    assert "missing required key 'temperature'" in caught.value.problems[0].message
+
+
+def test_extends_merges_tolerances(tmp_path: Path) -> None:
+    (tmp_path / "base.yaml").write_text(spec_text({"transformer.rotor_inertia": {"distribution": "normal",
+                                                                                 "sigma": "10 %"}}))
+    (tmp_path / "child.yaml").write_text("extends: base.yaml\nname: child\ntolerances:\n"
+                                          "  transformer.static_friction_torque: {distribution: uniform, half_width: 2 N*m}\n")
+    spec = load_spec(tmp_path / "child.yaml").spec
+    assert set(spec.tolerances) == {"transformer.rotor_inertia", "transformer.static_friction_torque"}
+
+
+# --- the creep probability ---------------------------------------------------------------------------
+
+def _inertia_case(sigma: float = 0.003) -> tuple[object, float]:
+    """The prototype with J ~ N(0.01, sigma) truncated at 0, and the exact P(creep) at 'rated':
+    the rotor creeps below the sweep's boundary J*, so P = (Phi(z*) - Phi(z0)) / (1 - Phi(z0))."""
+    from scipy.stats import norm
+
+    from hydrocreep.sweep import run_sweep
+
+    spec = parse_spec(spec_text({"transformer.rotor_inertia": {"distribution": "normal",
+                                                               "sigma": f"{sigma} kg*m^2"}}), "one.yaml").spec
+    found = run_sweep(spec, {"transformer.rotor_inertia": np.geomspace(0.002, 0.05, 81)}, point="rated")
+    (boundary,) = [b for b in found.boundaries() if {b.below.value, b.above.value} == {"stable", "creeps"}]
+    assert boundary.below.value == "creeps"  # a lighter rotor creeps (Eq. 25)
+    below_zero = norm.cdf(0.0, 0.01, sigma)
+    return spec, float((norm.cdf(boundary.value, 0.01, sigma) - below_zero) / (1.0 - below_zero))
+
+
+def test_probability_equals_the_cdf_at_the_creep_boundary() -> None:
+    """One tolerance: P(creep) = P(J below the sweep's creep boundary), within the interval."""
+    spec, exact = _inertia_case()
+    assert 0.05 < exact < 0.5
+    rated = uncertainty(spec, samples=200_000, seed=11).points[1]
+    low, high = rated.creep_probability_interval
+    assert low <= exact <= high
+    assert abs(rated.creep_probability - exact) < 0.005  # 200,000 draws: the standard error is 0.001
+
+
+def test_the_interval_covers_the_truth_at_its_nominal_rate() -> None:
+    """Over 200 seeds of 400 draws, the 95 % Wilson interval covers the exact probability about
+    95 % of the time: the count of misses is near binomial(200, 0.05), mean 10, and more than 22
+    misses has probability below 1e-3."""
+    spec, exact = _inertia_case()
+    misses = 0
+    for seed in range(200):
+        low, high = uncertainty(spec, samples=400, seed=seed).points[1].creep_probability_interval
+        misses += not low <= exact <= high
+    assert 2 <= misses <= 22
+
+
+def test_wilson_interval_is_scipys() -> None:
+    from scipy.stats import binomtest
+
+    for k, n in [(0, 10), (3, 10), (10, 10), (7021, 100_000), (1, 1), (50, 51)]:
+        ci = binomtest(k, n).proportion_ci(confidence_level=0.95, method="wilson")
+        assert wilson_interval(k, n) == pytest.approx((ci.low, ci.high), abs=1e-14)
+
+
+@pytest.mark.parametrize("sampler", ["random", "sobol", "lhs"])
+def test_the_same_seed_gives_the_same_numbers_whatever_the_order_of_the_chunks(sampler: str) -> None:
+    samples = 2 * CHUNK + 123
+    first = uncertainty(TOLERANCED, samples=samples, seed=7, sampler=sampler)
+
+    def reversed_order(function, arguments, progress=None):  # as a cluster may finish them
+        results = {index: function(*arguments[index]) for index in reversed(range(len(arguments)))}
+        return [results[index] for index in range(len(arguments))]
+
+    second = uncertainty(TOLERANCED, samples=samples, seed=7, sampler=sampler, map_chunks=reversed_order)
+    for a, b in zip(first.points, second.points):
+        assert a.creeps == b.creeps
+        for name in ("margin_quantiles", "lowest_stable_flow_quantiles", "lowest_stable_speed_quantiles"):
+            assert getattr(a, name).tobytes() == getattr(b, name).tobytes()
+    other = uncertainty(TOLERANCED, samples=samples, seed=8, sampler=sampler)
+    assert other.points[0].creeps != first.points[0].creeps
+
+
+def test_truncated_draws_stay_in_the_field_range_and_follow_the_truncated_law() -> None:
+    from scipy.stats import truncnorm
+
+    from hydrocreep.tolerances import tolerance_from_spec
+
+    tolerance = tolerance_from_spec("transformer.loss_coefficients.mechanical",
+                                    {"distribution": "normal", "sigma": "100 %"})
+    u = (np.arange(10_000) + 0.5) / 10_000
+    values = tolerance.values(u, 0.05)
+    assert values.min() >= 0.0 and values.max() < 1.0
+    expected = truncnorm.ppf(u, (0 - 0.05) / 0.05, (1 - 0.05) / 0.05, loc=0.05, scale=0.05)
+    assert np.allclose(values, expected, rtol=1e-9, atol=1e-15)
+
+
+def test_a_throttle_load_is_linearised_at_each_draw() -> None:
+    data = yaml.safe_load(PROTOTYPE.read_text())
+    data["load"] = {"type": "throttle", "rated_flow": "30 L/min", "rated_pressure": "3 MPa"}
+    for point in data["operating_points"]:
+        point.pop("load_flow")
+    data["tolerances"] = {"transformer.rotor_inertia": {"distribution": "normal", "sigma": "1e-9 %"}}
+    spec = parse_spec(yaml.safe_dump(data), "throttle.yaml").spec
+    from hydrocreep.assessment import assess
+
+    nominal = assess(*spec.judge_inputs())
+    study = uncertainty(spec, samples=200, seed=0)
+    for index, point in enumerate(study.points):  # a tolerance of 1e-11: every draw is the nominal design
+        assert point.margin_quantiles == pytest.approx(float(nominal.margin[index]), rel=1e-9)
+
+
+# --- sensitivity ----------------------------------------------------------------------------------------
+
+def test_sobol_indices_of_an_additive_model_are_the_variance_shares() -> None:
+    """y = 3 x1 + x2 with x1 ~ N(0, 1) and x2 ~ U(0, sqrt 12) (variance 1): S1 = ST = (0.9, 0.1).
+    Saltelli's estimators with 2^14 base draws are within about 0.02 of the truth."""
+    from scipy.special import ndtri
+
+    def model(u: np.ndarray) -> np.ndarray:
+        return 3.0 * ndtri(u[:, 0]) + math.sqrt(12.0) * u[:, 1]
+
+    found = sobol_indices(model, ["x1", "x2"], 2**14, seed=3)
+    assert [s.first_order for s in found] == pytest.approx([0.9, 0.1], abs=0.02)
+    assert [s.total for s in found] == pytest.approx([0.9, 0.1], abs=0.02)
+
+
+def test_the_prototype_ranking_is_stable_under_a_change_of_seed() -> None:
+    rankings = []
+    for seed in (1, 2):
+        study = uncertainty(TOLERANCED, samples=1_000, seed=seed, sensitivity=True, sensitivity_samples=2_048)
+        rankings.append([s.parameter for s in study.points[0].sensitivity][:2])
+    assert rankings[0] == rankings[1] == ["transformer.loss_coefficients.leakage", "transformer.loss_coefficients.viscous"]
+
+
+# --- command line ----------------------------------------------------------------------------------------
+
+def test_uncertainty_json_has_the_contracts_keys() -> None:
+    result = runner.invoke(app, ["uncertainty", str(TOLERANCED), "--samples", "2000", "--seed", "4", "-f", "json",
+                                 "--sensitivity", "--sensitivity-samples", "256"])
+    assert result.exit_code == 0, result.output
+    document = json.loads(result.stdout)
+    keys = [repr(q) for q in QUANTILES]
+    assert keys == ["0.01", "0.05", "0.5", "0.95", "0.99"]
+    for point in document["points"]:
+        assert 0 <= point["creep_probability_interval"][0] <= point["creep_probability"] <= point["creep_probability_interval"][1] <= 1
+        assert point["samples"] == 2000 and point["seed"] == 4
+        for name in ("margin_quantiles", "lowest_stable_flow_quantiles", "lowest_stable_speed_quantiles"):
+            assert list(point[name]) == keys
+            values = [point[name][k] for k in keys]
+            assert values == sorted(values)
+        assert {"parameter", "first_order", "total"} <= set(point["sensitivity"][0])
+
+
+def test_judge_gates_the_creep_probability() -> None:
+    result = runner.invoke(app, ["judge", str(TOLERANCED), "-f", "json"])
+    assert result.exit_code == 1
+    rated = [p for p in json.loads(result.stdout)["points"] if p["point"] == "rated"][0]
+    assert rated["verdict"] == "stable" and rated["margin"] > 1.1  # the nominal design passes
+    assert rated["creep_probability_interval"][1] > rated["max_creep_probability"] == 0.05
+    assert rated["passed"] is False
+    loose = runner.invoke(app, ["judge", str(TOLERANCED), "-f", "json", "--max-creep-probability", "0.5"])
+    rated = [p for p in json.loads(loose.stdout)["points"] if p["point"] == "rated"][0]
+    assert rated["passed"] is True
+
+
+def test_a_spec_without_tolerances_says_so() -> None:
+    result = runner.invoke(app, ["uncertainty", str(PROTOTYPE)])
+    assert result.exit_code == 2 and "no tolerances" in result.output
+
+
+def test_a_scheduler_that_does_not_answer_exits_2() -> None:
+    pytest.importorskip("distributed")
+    result = runner.invoke(app, ["uncertainty", str(TOLERANCED), "--samples", "100", "--scheduler",
+                                 "tcp://127.0.0.1:9"])
+    assert result.exit_code == 2 and "no Dask scheduler answers" in result.output
+
+
+@pytest.mark.slow
+def test_a_local_dask_cluster_gives_the_in_process_numbers() -> None:
+    pytest.importorskip("distributed")
+    from hydrocreep.cluster import chunk_mapper
+
+    samples = 3 * CHUNK // 2
+    here = uncertainty(TOLERANCED, samples=samples, seed=5)
+    with chunk_mapper(workers=2) as map_chunks:
+        there = uncertainty(TOLERANCED, samples=samples, seed=5, map_chunks=map_chunks)
+    for a, b in zip(here.points, there.points):
+        assert a.creeps == b.creeps and a.margin_quantiles.tobytes() == b.margin_quantiles.tobytes()
+
+
+# --- nameplate over temperature and at a confidence level ----------------------------------------
+
+def test_nameplate_is_the_worst_over_the_rated_temperatures() -> None:
+    """Against a brute force over 81 temperatures (each the rating of one viscosity): the plate
+    is at least every one of them (to the rating's own relative resolution, 1e-6), and found
+    inside the range where the worst lies inside."""
+    from hydrocreep.design import Fluid
+    from hydrocreep.rating import nameplate_rating, rating_ranges
+
+    spec = load_spec(TOLERANCED).spec
+    ranges = rating_ranges(spec)
+    plate = nameplate_rating(spec, supply_pressure_range=ranges.supply_pressure,
+                             swash_angle_range=ranges.swash_angle, temperature_range=ranges.temperature, rows=2)
+    brute_speed, brute_flow = [], []
+    for T in np.linspace(*ranges.temperature, 81):
+        one = nameplate_rating(spec.transformer_design(), Fluid(float(spec.fluid.viscosity_at(T)), spec.fluid.beta),
+                               supply_pressure_range=ranges.supply_pressure, swash_angle_range=ranges.swash_angle,
+                               rows=2)
+        brute_speed.append(one.lowest_stable_speed)
+        brute_flow.append(one.lowest_stable_flow)
+    assert plate.lowest_stable_speed >= max(brute_speed) * (1 - 1e-6)
+    assert plate.lowest_stable_flow >= max(brute_flow) * (1 - 1e-6)
+    assert plate.lowest_stable_flow <= max(brute_flow) * (1 + 1e-4)  # the brute force's grid of 0.5 K
+    low, high = ranges.temperature
+    assert low < plate.flow_temperature < high  # an interior worst: mu raises C_d mu and lowers C_s / mu
+
+
+def test_a_confidence_plate_of_a_nearly_exact_design_is_the_nominal_plate() -> None:
+    from hydrocreep.rating import confidence_rating, nameplate_rating, rating_ranges
+
+    spec = parse_spec(spec_text({"transformer.rotor_inertia": {"distribution": "normal", "sigma": "1e-7 %"}}),
+                      "exact.yaml").spec
+    ranges = rating_ranges(spec)
+    plate = nameplate_rating(spec)
+    found = confidence_rating(spec, plate, ranges, 0.99, 200, 0)
+    # each unit's worst over the grid includes the nominal plate's worst point: equal to 1e-6
+    assert found.lowest_stable_speed == pytest.approx(plate.lowest_stable_speed, rel=1e-6)
+    assert found.lowest_stable_flow == pytest.approx(plate.lowest_stable_flow, rel=1e-6)
+
+
+def test_a_higher_confidence_rates_a_higher_lowest_stable_flow() -> None:
+    result = runner.invoke(app, ["nameplate", str(TOLERANCED), "--confidence", "0.99", "--samples", "400", "-f", "json"])
+    assert result.exit_code == 0, result.output
+    document = json.loads(result.stdout)
+    median = runner.invoke(app, ["nameplate", str(TOLERANCED), "--confidence", "0.5", "--samples", "400", "-f", "json"])
+    assert document["confidence"]["lowest_stable_flow"] > json.loads(median.stdout)["confidence"]["lowest_stable_flow"]
+    assert document["range"]["temperature"] == [293.15, 333.15]
