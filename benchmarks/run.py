@@ -312,6 +312,26 @@ def fidelity_cost(repeat: int) -> list[tuple[str, str]]:
     return rows
 
 
+def creep_probability(repeat: int, samples: int) -> list[tuple[str, str]]:
+    """The closed form over toleranced draws, in process (the issue's goal: 10^6 draws of one
+    point under 1 s), against the same draws judged one at a time in a loop of scalar calls."""
+    from hydrocreep.spec.loader import load_spec
+    from hydrocreep.uncertainty import uncertainty
+
+    spec = load_spec(REPO / "configs" / "prototype-tolerances.yaml").spec
+    one = spec.model_copy(update={"operating_points": spec.operating_points[:1]})
+    uncertainty(one, samples=1_000)  # imports and first-use costs out of the timing
+    vectorised = median_time(lambda: uncertainty(one, samples=samples), repeat)
+    from hydrocreep.uncertainty import _evaluator, uniform_chunk
+
+    evaluate = _evaluator(one, 0, one.tolerance_list())
+    u = uniform_chunk("random", 0, 0, 200, len(one.tolerance_list()))
+    looped = median_time(lambda: [evaluate(u[k:k + 1]) for k in range(len(u))], 3) / len(u) * samples
+    return [(f"`uncertainty` of one point, {samples:,} draws of 8 tolerances, in process, median of {repeat} "
+             f"(goal: under 1 s)", f"{vectorised:.2f} s; a loop of single draws: {looped:.0f} s "
+             f"(extrapolated from 200) = {looped / vectorised:.0f}x")]
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="smaller sizes, for a smoke test")
@@ -326,6 +346,7 @@ def main() -> None:
     rows += user_paths(3 if quick else 5, quick)
     rows += rig_fit(1 if quick else 3)
     rows += fidelity_cost(3 if quick else 5)
+    rows += creep_probability(3 if quick else 5, 10**5 if quick else 10**6)
     print("| benchmark | result |\n|---|---|")
     for name, value in rows:
         print(f"| {name} | {value} |")
