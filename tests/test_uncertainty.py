@@ -382,3 +382,33 @@ def test_a_higher_confidence_rates_a_higher_lowest_stable_flow() -> None:
     median = runner.invoke(app, ["nameplate", str(TOLERANCED), "--confidence", "0.5", "--samples", "400", "-f", "json"])
     assert document["confidence"]["lowest_stable_flow"] > json.loads(median.stdout)["confidence"]["lowest_stable_flow"]
     assert document["range"]["temperature"] == [293.15, 333.15]
+
+
+@pytest.mark.slow
+def test_a_worker_killed_mid_run_changes_nothing(tmp_path: Path) -> None:
+    """The first chunk to start kills its worker process (once: a flag file is created
+    atomically); the nanny restarts the worker, the scheduler runs the chunk again, and the
+    result is the in-process one bit for bit."""
+    pytest.importorskip("distributed")
+    from hydrocreep.cluster import chunk_mapper
+    from hydrocreep.uncertainty import judge_chunk
+
+    flag = str(tmp_path / "killed")
+
+    def dies_once(*chunk):  # a closure: pickled by value, so the workers need not import this test
+        import os
+
+        try:
+            os.close(os.open(flag, os.O_CREAT | os.O_EXCL))
+        except FileExistsError:
+            return judge_chunk(*chunk)
+        os._exit(1)
+
+    samples = 2 * CHUNK
+    here = uncertainty(TOLERANCED, samples=samples, seed=9)
+    with chunk_mapper(workers=2) as map_chunks:
+        there = uncertainty(TOLERANCED, samples=samples, seed=9,
+                            map_chunks=lambda function, arguments, progress=None: map_chunks(dies_once, arguments))
+    assert Path(flag).exists()
+    for a, b in zip(here.points, there.points):
+        assert a.creeps == b.creeps and a.margin_quantiles.tobytes() == b.margin_quantiles.tobytes()
