@@ -243,6 +243,17 @@ def _emit_renderables(renderables: Sequence[Any], output: str | None) -> None:
     _emit(buffer.getvalue(), output)
 
 
+def _cluster(workers: int | None, scheduler: str | None) -> Any:
+    """A context with the ``map_chunks`` of a Dask cluster (:mod:`hydrocreep.cluster`), or None."""
+    import contextlib
+
+    if workers is None and scheduler is None:
+        return contextlib.nullcontext(None)
+    from hydrocreep.cluster import chunk_mapper
+
+    return chunk_mapper(workers, scheduler)
+
+
 def _written(path: Path | str) -> None:
     typer.echo(f"wrote {path}", err=True)
 
@@ -293,6 +304,11 @@ def judge(
                                "exact stick-slip engine with the cavitation clamp; piston: through the discrete-piston "
                                "model at the worst breakaway angle. The chosen one gates.")
     ] = "linear",
+    workers: Annotated[Optional[int], typer.Option(metavar="N", help="Run the simulations of --fidelity and the creep "
+                                                   "probability on a local Dask cluster of N workers "
+                                                   "(hydrocreep[cluster]).")] = None,
+    scheduler: Annotated[Optional[str], typer.Option(metavar="ADDRESS", help="... or on the Dask cluster at ADDRESS "
+                                                     "(tcp://HOST:8786).")] = None,
     force: Annotated[bool, typer.Option("--force", help="Allow writing a .yaml report into a folder being judged.")] = False,
     extends_root: Annotated[
         Optional[Path],
@@ -311,8 +327,9 @@ def judge(
 
     if output_format is None:
         output_format = "github" if os.environ.get("GITHUB_ACTIONS") == "true" else "text"
-    report = judge_paths(paths, min_margin, extends_root, exclude=exclude or (), advise=advise, fidelity=fidelity,
-                         max_creep_probability=max_creep_probability)
+    with _cluster(workers, scheduler) as map_chunks:
+        report = judge_paths(paths, min_margin, extends_root, exclude=exclude or (), advise=advise, fidelity=fidelity,
+                             max_creep_probability=max_creep_probability, map_chunks=map_chunks)
     # every output is checked before any is written: none over a spec, none half-done
     inputs, folders = report.files_read(), [p for p in paths if os.path.isdir(p)]
     step_summary = os.environ.get("GITHUB_STEP_SUMMARY") if output_format == "github" else None
@@ -456,6 +473,12 @@ def uncertainty(
     sampler: Annotated[str, typer.Option(metavar="[random|sobol|lhs]", callback=_choice("--sampler", ("random", "sobol", "lhs")),
                                          help="random: pseudo-random; sobol: scrambled Sobol' sequence; lhs: Latin "
                                          "hypercube.")] = "random",
+    fidelity: Annotated[
+        str, typer.Option("--fidelity", metavar="[linear|nonlinear|piston]",
+                          callback=_choice("--fidelity", ("linear", "nonlinear", "piston")),
+                          help="Count creep by the closed form (linear), the exact stick-slip engine with the "
+                               "cavitation clamp (nonlinear, ms a draw) or the discrete pistons at the worst angle.")
+    ] = "linear",
     sensitivity: Annotated[bool, typer.Option("--sensitivity", help="Also rank the tolerances by their Sobol' "
                                               "indices of the margin.")] = False,
     sensitivity_samples: Annotated[int, typer.Option(metavar="N", min=64, max=1_048_576,
@@ -479,11 +502,7 @@ def uncertainty(
     loaded = _load(spec)
     _check_outputs(loaded.files, plot=plot, output=output)
     with contextlib.ExitStack() as stack:
-        map_chunks = None
-        if workers is not None or scheduler is not None:
-            from hydrocreep.cluster import chunk_mapper
-
-            map_chunks = stack.enter_context(chunk_mapper(workers, scheduler))
+        map_chunks = stack.enter_context(_cluster(workers, scheduler))
         progress = None
         if sys.stderr.isatty():
             from rich.progress import Progress
@@ -491,7 +510,7 @@ def uncertainty(
             bar = stack.enter_context(Progress(console=_console(stderr=True), transient=True))
             task = bar.add_task("chunks", total=None)
             progress = lambda done, total: bar.update(task, completed=done, total=total)  # noqa: E731
-        study = study_of(loaded.spec, samples=samples, seed=seed, sampler=sampler,
+        study = study_of(loaded.spec, samples=samples, seed=seed, sampler=sampler, fidelity=fidelity,
                          sensitivity=sensitivity or plot is not None, sensitivity_samples=sensitivity_samples,
                          map_chunks=map_chunks, progress=progress)
     if output_format == "json":
@@ -531,6 +550,10 @@ def sweep(
                                                     "(SI) to FILE ('-': standard output).")] = None,
     plot: Annotated[Optional[Path], typer.Option(metavar="FILE", help="Plot Z and Z0 (1-D) or the creep map (2-D) "
                                                  "to .png, .svg or .pdf.")] = None,
+    workers: Annotated[Optional[int], typer.Option(metavar="N", help="Assess the grid on a local Dask cluster of N "
+                                                   "workers (hydrocreep[cluster]).")] = None,
+    scheduler: Annotated[Optional[str], typer.Option(metavar="ADDRESS", help="... or on the Dask cluster at ADDRESS "
+                                                     "(tcp://HOST:8786).")] = None,
 ) -> None:
     """Sweep one or two spec fields and show where the design starts or stops creeping."""
     from hydrocreep.report.sweep import iter_sweep_csv, render_sweep_json, sweep_renderables
@@ -540,7 +563,8 @@ def sweep(
     loaded = _load(spec)
     _check_outputs(loaded.files, csv=csv_file, plot=plot, output=output)
     axes = axes_from_text(param, value_range, values, points, log, param2, range2, values2, points2, log2)
-    result = run_sweep(loaded.spec, axes, point=point)
+    with _cluster(workers, scheduler) as map_chunks:
+        result = run_sweep(loaded.spec, axes, point=point, map_chunks=map_chunks)
     if csv_file is not None:
         _emit(iter_sweep_csv(result), csv_file, "--csv")
     if output_format == "json":

@@ -17,6 +17,7 @@ deepest; a grid twice as dense never finds a deeper trough (tested).
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 
@@ -24,7 +25,7 @@ from hydrocreep.design import Fluid, OperatingConditions, Transformer, point_of
 from hydrocreep.errors import InputError
 
 __all__ = ["FIDELITIES", "HORIZON_PERIODS", "ANGLE_GRID", "nonlinear_verdicts", "piston_start", "worst_angle",
-           "piston_verdicts", "throttle_verdict"]
+           "piston_verdicts", "throttle_verdict", "fidelity_verdicts", "CLUSTER_BLOCK"]
 
 #: The fidelities ``judge`` offers.
 FIDELITIES = ("linear", "nonlinear", "piston")
@@ -168,4 +169,36 @@ def piston_verdicts(transformer: Transformer, fluid: Fluid, conditions: Operatin
         angle, stops, _ = worst_angle(point_of(transformer, index), point_of(fluid, index), point_of(conditions, index))  # type: ignore[arg-type]
         verdicts.append("creeps" if stops else "stable")
         angles.append(angle)
+    return verdicts, angles
+
+
+#: Points a work unit of :func:`fidelity_verdicts` holds on a cluster.
+CLUSTER_BLOCK = 16
+
+
+def _block_verdicts(fidelity: str, transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
+                    linear: list[str]) -> tuple[list[str], list[float]]:
+    if fidelity == "nonlinear":
+        return nonlinear_verdicts(transformer, fluid, conditions, linear), [math.nan] * len(linear)
+    return piston_verdicts(transformer, fluid, conditions, linear)
+
+
+def fidelity_verdicts(fidelity: str, transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
+                      linear: list[str], map_chunks: Any = None) -> tuple[list[str], list[float]]:
+    """:func:`nonlinear_verdicts` or :func:`piston_verdicts` (with the worst angles; NaN for
+    ``nonlinear``) of points whose fields are arrays of one length; with ``map_chunks`` (see
+    :mod:`hydrocreep.cluster`) in blocks of :data:`CLUSTER_BLOCK` points on a cluster, the
+    verdicts in the points' order, the same as here (each point is judged on its own)."""
+    from hydrocreep.design import rows_of
+
+    if map_chunks is None:
+        return _block_verdicts(fidelity, transformer, fluid, conditions, linear)
+    blocks = [np.arange(start, min(start + CLUSTER_BLOCK, len(linear))) for start in range(0, len(linear), CLUSTER_BLOCK)]
+    arguments = [(fidelity, rows_of(transformer, rows), rows_of(fluid, rows), rows_of(conditions, rows),
+                  [linear[k] for k in rows]) for rows in blocks]
+    verdicts: list[str] = []
+    angles: list[float] = []
+    for found, found_angles in map_chunks(_block_verdicts, arguments):
+        verdicts.extend(found)
+        angles.extend(found_angles)
     return verdicts, angles

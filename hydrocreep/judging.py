@@ -19,7 +19,7 @@ import numpy as np
 from hydrocreep.assessment import CreepAssessment, Verdict, assess
 from hydrocreep.design import Fluid, OperatingConditions, Transformer, point_of, rows_of
 from hydrocreep.errors import HydrocreepError, InputError
-from hydrocreep.fidelity import FIDELITIES, nonlinear_verdicts, piston_verdicts, throttle_verdict
+from hydrocreep.fidelity import FIDELITIES, fidelity_verdicts, nonlinear_verdicts, throttle_verdict
 from hydrocreep.spec.loader import STDIN, LoadedSpec, PartialSpec, load_spec
 from hydrocreep.spec.problems import SpecError, SpecProblem
 from hydrocreep.spec.yaml_source import SPEC_SUFFIXES, is_spec_name
@@ -273,6 +273,7 @@ def point_problems(design: DesignJudgement) -> list[SpecProblem]:
 def judge_specs(
     loaded: Sequence[LoadedSpec], min_margin: float | None = None, advise: bool | None = False,
     fidelity: str = "linear", max_creep_probability: float | None = None, probability: bool = True,
+    map_chunks: Any = None,
 ) -> list[DesignJudgement]:
     """Assess every operating point of the loaded specs in one vectorised pass.
 
@@ -287,7 +288,8 @@ def judge_specs(
     ``max_creep_probability`` over every spec) has each point's probability of creep estimated
     (:mod:`hydrocreep.uncertainty`, ``gate.samples`` draws of ``gate.seed``); a point passes
     only when the upper end of the 95 % interval is within the gate as well (``probability=False``
-    leaves that to the caller).
+    leaves that to the caller). ``map_chunks`` runs the higher-fidelity simulations and the
+    creep-probability study on a cluster (:mod:`hydrocreep.cluster`), with the same results.
     """
     if fidelity not in FIDELITIES:
         raise InputError(f"fidelity is one of {', '.join(FIDELITIES)}, not {fidelity!r}")
@@ -303,10 +305,9 @@ def judge_specs(
     if fidelity != "linear":
         finite = ~assessment.non_finite()  # a point the closed form cannot assess is not simulated
         checked = [v if finite[k] else "unstable" for k, v in enumerate(linear)]
-        if fidelity == "nonlinear":
-            higher = nonlinear_verdicts(transformer, fluid, conditions, checked)
-        else:
-            higher, worst_angles = piston_verdicts(transformer, fluid, conditions, checked)
+        higher, found_angles = fidelity_verdicts(fidelity, transformer, fluid, conditions, checked, map_chunks)
+        if fidelity == "piston":
+            worst_angles = found_angles
         verdicts[fidelity] = [n if finite[k] else linear[k] for k, n in enumerate(higher)]
         _throttle_fidelity(loaded, counts, verdicts, fidelity)
         passed = np.array([v == "stable" for v in verdicts[fidelity]], dtype=bool)
@@ -324,10 +325,10 @@ def judge_specs(
             _confirm_advice(judgements, (transformer, fluid, conditions), counts)
     if not probability:
         return judgements
-    return [_probability_gate(design, max_creep_probability) for design in judgements]
+    return [_probability_gate(design, max_creep_probability, map_chunks) for design in judgements]
 
 
-def _probability_gate(design: DesignJudgement, override: float | None) -> DesignJudgement:
+def _probability_gate(design: DesignJudgement, override: float | None, map_chunks: Any = None) -> DesignJudgement:
     """The design with its creep probability judged, where it has tolerances and a gate."""
     gate = design.loaded.spec.gate
     limit = override if override is not None else gate.max_creep_probability
@@ -335,7 +336,7 @@ def _probability_gate(design: DesignJudgement, override: float | None) -> Design
         return design
     from hydrocreep.uncertainty import uncertainty
 
-    study = uncertainty(design.loaded.spec, samples=gate.samples, seed=gate.seed)
+    study = uncertainty(design.loaded.spec, samples=gate.samples, seed=gate.seed, map_chunks=map_chunks)
     judged = dataclasses.replace(design, max_creep_probability=float(limit), creep_probability=study.points)
     within = np.array([judged.probability_passed(k) for k in range(len(study.points))], dtype=bool)
     return dataclasses.replace(judged, passed=design.passed & within)
@@ -411,7 +412,7 @@ def _advise_all(judgements: list[DesignJudgement], inputs: tuple[Transformer, Fl
 def judge_paths(
     paths: Iterable[str | os.PathLike[str]], min_margin: float | None = None,
     extends_root: str | os.PathLike[str] | None = None, *, exclude: Sequence[str] = (), advise: bool | None = False,
-    fidelity: str = "linear", max_creep_probability: float | None = None,
+    fidelity: str = "linear", max_creep_probability: float | None = None, map_chunks: Any = None,
 ) -> JudgeReport:
     """Find, load and judge the specs under ``paths``. ``extends`` in a spec reads only inside
     ``extends_root`` (default: the folder named, or the named file's own folder); ``exclude``
@@ -438,9 +439,9 @@ def judge_paths(
             problems.append(SpecProblem(file, None, "", f"internal error: {type(error).__name__}: {str(error)[:200]}"))
     designs = []
     judged: list[DesignJudgement] = []
-    for design in judge_specs(loaded, min_margin, advise, fidelity, probability=False):
+    for design in judge_specs(loaded, min_margin, advise, fidelity, probability=False, map_chunks=map_chunks):
         try:
-            judged.append(_probability_gate(design, max_creep_probability))
+            judged.append(_probability_gate(design, max_creep_probability, map_chunks))
         except HydrocreepError as error:  # a study that cannot run is this file's problem
             problems.append(SpecProblem(design.loaded.path, None, "tolerances", str(error)))
     for design in judged:

@@ -181,6 +181,20 @@ def _assess_checked(inputs: tuple[Transformer, Fluid, OperatingConditions]) -> C
         raise SweepError(f"{error}; narrow the range") from None
 
 
+#: Grid points a block of a sweep on a cluster holds.
+_CLUSTER_POINTS = 262_144
+
+
+def _assess_rows(inputs: tuple[Transformer, Fluid, OperatingConditions], axes: Sequence[SweepAxis],
+                 first: FloatArray) -> CreepAssessment:
+    """The assessment at the first axis's values ``first`` (and all of the second's)."""
+    if len(axes) == 1:
+        settings = [(axes[0].parameter, first)]
+    else:
+        settings = [(axes[0].parameter, first[:, None]), (axes[1].parameter, axes[1].values[None, :])]
+    return _assess_checked(with_values(inputs, settings))
+
+
 def _bisect_boundaries(inputs: tuple[Transformer, Fluid, OperatingConditions], first: SweepAxis,
                        codes: NDArray[np.int8], second: SweepAxis | None) -> list[Boundary]:
     """Locate every verdict change along the first axis (for each value of the second)."""
@@ -212,12 +226,14 @@ def _bisect_boundaries(inputs: tuple[Transformer, Fluid, OperatingConditions], f
     ]
 
 
-def run_sweep(spec: Any, axes: Sequence[SweepAxis] | Mapping[str, Any], *, point: str | None = None) -> Sweep:
+def run_sweep(spec: Any, axes: Sequence[SweepAxis] | Mapping[str, Any], *, point: str | None = None,
+              map_chunks: Any = None) -> Sweep:
     """Assess the spec's operating point ``point`` (default: the first) over the axes' grid.
 
     ``spec`` is anything :func:`hydrocreep.designs.as_design_spec` takes; ``axes`` one or two
     :class:`SweepAxis`, or a mapping of dotted field paths to a range text (``"10..50 L/min"``)
-    or values in SI.
+    or values in SI. ``map_chunks`` (:mod:`hydrocreep.cluster`) assesses the grid in blocks of
+    rows on a cluster; the assessment is elementwise, so the result is the same bit for bit.
     """
     from hydrocreep.designs import as_design_spec
 
@@ -241,11 +257,14 @@ def run_sweep(spec: Any, axes: Sequence[SweepAxis] | Mapping[str, Any], *, point
         raise LimitError(f"a sweep of {shape} = {size:,} points is more than a sweep takes ({MAX_SWEEP_POINTS:,}); "
                          "use fewer points")
     inputs = solver_inputs(spec, index)
-    if len(axes) == 1:
-        settings = [(axes[0].parameter, axes[0].values)]
+    if map_chunks is None:
+        assessment = _assess_rows(inputs, axes, axes[0].values)
     else:
-        settings = [(axes[0].parameter, axes[0].values[:, None]), (axes[1].parameter, axes[1].values[None, :])]
-    assessment = _assess_checked(with_values(inputs, settings))
+        rows = max(1, _CLUSTER_POINTS // (len(axes[1].values) if len(axes) == 2 else 1))
+        blocks = [axes[0].values[start:start + rows] for start in range(0, len(axes[0].values), rows)]
+        parts = map_chunks(_assess_rows, [(inputs, axes, block) for block in blocks])
+        assessment = CreepAssessment(**{f.name: np.concatenate([getattr(part, f.name) for part in parts])
+                                        for f in dataclasses.fields(CreepAssessment)})
     boundaries = _bisect_boundaries(inputs, axes[0], assessment.verdict_code, axes[1] if len(axes) == 2 else None)
     return Sweep(spec, names[index], tuple(axes), assessment, tuple(boundaries))
 

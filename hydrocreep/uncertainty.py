@@ -48,6 +48,8 @@ FloatArray = NDArray[np.float64]
 SAMPLERS = ("random", "sobol", "lhs")
 #: Draws judged in one vectorised call (and the unit of work of a cluster).
 CHUNK = 65_536
+#: Draws a work unit of the nonlinear and piston fidelities holds (each costs milliseconds).
+FIDELITY_BLOCK = 256
 #: Most draws one study may take (each costs ~150 bytes while its chunk is judged, and 24 bytes
 #: kept for the quantiles).
 MAX_SAMPLES = 20_000_000
@@ -96,6 +98,7 @@ class UncertaintyStudy:
     seed: int
     sampler: str
     points: list[PointUncertainty]
+    fidelity: str = "linear"
 
 
 def chunk_sizes(samples: int) -> list[int]:
@@ -172,6 +175,13 @@ def _nominal(spec: DesignSpec, tolerance: Tolerance, index: int) -> float:
 def _evaluator(spec: DesignSpec, index: int, tolerances: Sequence[Tolerance]) -> Callable[[FloatArray], CreepAssessment]:
     """The closed-form judgement of point ``index`` at uniform numbers ``u`` (one column a
     tolerance), a throttle load linearised at each draw's own operating point."""
+    draws = _draws(spec, index, tolerances)
+    return lambda u: draws(u)[1]
+
+
+def _draws(spec: DesignSpec, index: int, tolerances: Sequence[Tolerance]) -> Callable[[FloatArray], tuple[Inputs, CreepAssessment]]:
+    """For uniform numbers ``u``: each draw's inputs (a throttle load at its operating flow, as
+    the numerical engine takes them) and their closed-form judgement (the throttle linearised)."""
     from hydrocreep.sweep import PARAMETERS, solver_inputs, with_values
 
     base = solver_inputs(spec, index)
@@ -180,7 +190,7 @@ def _evaluator(spec: DesignSpec, index: int, tolerances: Sequence[Tolerance]) ->
         tolerance.check_nominal(nominal)
     throttle = spec.load.throttle_coefficient if spec.load.type == "throttle" else None
 
-    def evaluate(u: FloatArray) -> CreepAssessment:
+    def evaluate(u: FloatArray) -> tuple[Inputs, CreepAssessment]:
         settings = []
         fluid_viscosity = None
         for column, (tolerance, nominal) in enumerate(zip(tolerances, nominals)):
@@ -195,19 +205,20 @@ def _evaluator(spec: DesignSpec, index: int, tolerances: Sequence[Tolerance]) ->
         inputs = with_values(base, settings)
         if fluid_viscosity is not None:
             inputs = (inputs[0], dataclasses.replace(inputs[1], viscosity=fluid_viscosity), inputs[2])
+        raw = inputs
         if throttle is not None:
-            inputs = _linearised_throttle(inputs, throttle)
+            raw, inputs = _linearised_throttle(inputs, throttle)
         try:
-            return assess(*inputs)
+            return raw, assess(*inputs)
         except ValueError as error:
             raise InputError(f"point {spec.operating_points[index].name!r}: {error}; narrow the tolerances") from None
 
     return evaluate
 
 
-def _linearised_throttle(inputs: Inputs, coefficient: float) -> Inputs:
-    """The inputs with a throttle at port B linearised at each draw's operating point
-    (:mod:`hydrocreep.loads`, docs/derivations.md section 9)."""
+def _linearised_throttle(inputs: Inputs, coefficient: float) -> tuple[Inputs, Inputs]:
+    """The inputs with the load flow at each draw's throttle operating flow, and with the
+    throttle linearised there (:mod:`hydrocreep.loads`, docs/derivations.md section 9)."""
     from hydrocreep import geometry
     from hydrocreep.loads import throttle_operating_points
 
@@ -216,8 +227,9 @@ def _linearised_throttle(inputs: Inputs, coefficient: float) -> Inputs:
     V_A, V_B, _ = geometry.port_displacements(scale, t.wrap_angle_A, t.wrap_angle_B, t.wrap_angle_T, c.swash_angle)
     found = throttle_operating_points(np.abs(V_A), np.abs(V_B), c.supply_pressure, coefficient, f.viscosity,
                                       t.mechanical_loss, t.viscous_loss, t.leakage_coefficient)
-    return (dataclasses.replace(t, leakage_coefficient=found.leakage_coefficient), f,
-            dataclasses.replace(c, load_flow=found.demand))
+    return ((t, f, dataclasses.replace(c, load_flow=found.flow)),
+            (dataclasses.replace(t, leakage_coefficient=found.leakage_coefficient), f,
+             dataclasses.replace(c, load_flow=found.demand)))
 
 
 # --- the study ----------------------------------------------------------------------------------
@@ -233,21 +245,57 @@ class _Tally:
 
 
 def judge_chunk(spec: DesignSpec, tolerances: Sequence[Tolerance], sampler: str, seed: int, index: int, size: int,
-                block: FloatArray | None = None) -> list[tuple[NDArray[np.int64], FloatArray, FloatArray, FloatArray]]:
-    """Chunk ``index`` judged at every operating point: per point the verdict counts and the
-    margin, lowest stable flow and speed of each draw. A pure function of its arguments (what a
-    cluster worker runs)."""
-    u = uniform_chunk(sampler, seed, index, size, len(tolerances), block)
+                block: FloatArray | None = None, rows: tuple[int, int] | None = None, fidelity: str = "linear",
+                ) -> list[tuple[NDArray[np.int64], FloatArray, FloatArray, FloatArray]]:
+    """The draws ``rows`` (default: all) of chunk ``index`` judged at every operating point: per
+    point the verdict counts (at ``fidelity``) and the closed form's margin, lowest stable flow
+    and speed of each draw. ``block`` is the chunk's rows of a Latin hypercube (``lhs``). A pure
+    function of its arguments (what a cluster worker runs)."""
+    start, stop = rows if rows is not None else (0, size)
+    u = uniform_chunk(sampler, seed, index, size, len(tolerances), block)[start:stop]
     found = []
     for point in range(len(spec.operating_points)):
-        judged = _evaluator(spec, point, tolerances)(u)
+        inputs, judged = _draws(spec, point, tolerances)(u)
         bad = judged.non_finite()
         if np.any(bad):
             raise InputError(f"point {spec.operating_points[point].name!r}: {int(bad.sum())} draw(s) give a model "
                              "quantity that overflows; narrow the tolerances")
-        counts = np.bincount(judged.verdict_code.astype(np.int64), minlength=len(VERDICTS))
+        codes = judged.verdict_code.astype(np.int64)
+        if fidelity != "linear":
+            codes = np.array([VERDICTS.index(Verdict(v)) for v in _higher_fidelity(spec, inputs, judged, fidelity)],
+                             dtype=np.int64)
+        counts = np.bincount(codes, minlength=len(VERDICTS))
         found.append((counts, judged.margin, judged.lowest_stable_flow, judged.lowest_stable_speed))
     return found
+
+
+def _higher_fidelity(spec: DesignSpec, inputs: Inputs, judged: CreepAssessment, fidelity: str) -> list[str]:
+    """Each draw's verdict by the exact engine (``nonlinear``) or the discrete-piston model at
+    its worst breakaway angle (``piston``), as ``judge --fidelity`` gives it; a throttle load
+    through the numerical engine with the real throttle (:mod:`hydrocreep.fidelity`)."""
+    from hydrocreep.design import point_of
+    from hydrocreep.fidelity import nonlinear_verdicts, piston_verdicts, throttle_verdict
+
+    linear = [v.value for v in judged.verdicts()]
+    transformer, fluid, conditions = inputs
+    if spec.load.type == "throttle":
+        return [v if v not in ("stable", "creeps") else throttle_verdict(
+                    point_of(transformer, k), point_of(fluid, k), point_of(conditions, k),  # type: ignore[arg-type]
+                    spec.load.throttle_coefficient, fidelity == "piston")
+                for k, v in enumerate(linear)]
+    count = len(linear)
+    transformer, fluid, conditions = (_per_draw(item, count) for item in inputs)
+    if fidelity == "nonlinear":
+        return nonlinear_verdicts(transformer, fluid, conditions, linear)
+    return piston_verdicts(transformer, fluid, conditions, linear)[0]
+
+
+def _per_draw(item: Any, count: int) -> Any:
+    """An input whose array fields are broadcast to ``count`` draws (scalars stay)."""
+    return dataclasses.replace(item, **{
+        f.name: np.broadcast_to(np.asarray(getattr(item, f.name), dtype=float), (count,))
+        if getattr(item, f.name) is not None and np.ndim(getattr(item, f.name)) else getattr(item, f.name)
+        for f in dataclasses.fields(item)})
 
 
 def _quantiles(parts: list[FloatArray]) -> FloatArray:
@@ -259,11 +307,16 @@ def _quantiles(parts: list[FloatArray]) -> FloatArray:
 
 
 def uncertainty(spec: Any, *, samples: int = 10_000, seed: int = 0, sampler: str = "random",
-                sensitivity: bool = False, sensitivity_samples: int = 4_096,
+                fidelity: str = "linear", sensitivity: bool = False, sensitivity_samples: int = 4_096,
                 map_chunks: Callable[..., Any] | None = None,
                 progress: Callable[[int, int], None] | None = None) -> UncertaintyStudy:
     """The creep probability of every operating point of ``spec`` (anything
     :func:`hydrocreep.designs.as_design_spec` takes) over its tolerances.
+
+    ``fidelity`` ``nonlinear`` or ``piston`` counts creep by each draw's verdict of that
+    fidelity (milliseconds a draw; the margin and lowest-stable quantiles stay the closed
+    form's), in work units of :data:`FIDELITY_BLOCK` draws of the same chunks, so the draws are
+    those of the linear study of the same seed.
 
     ``map_chunks(function, arguments, progress)`` judges the chunks elsewhere (a cluster; see
     :mod:`hydrocreep.cluster`): ``function(*arguments[k])`` for every chunk k, the results in the
@@ -278,6 +331,10 @@ def uncertainty(spec: Any, *, samples: int = 10_000, seed: int = 0, sampler: str
         raise InputError("the spec has no tolerances: add a 'tolerances:' section (see the README)")
     if sampler not in SAMPLERS:
         raise InputError(f"sampler is one of {', '.join(SAMPLERS)}; got {sampler!r}")
+    from hydrocreep.fidelity import FIDELITIES
+
+    if fidelity not in FIDELITIES:
+        raise InputError(f"fidelity is one of {', '.join(FIDELITIES)}; got {fidelity!r}")
     if not 1 <= samples <= MAX_SAMPLES:
         raise LimitError(f"a study takes 1 to {MAX_SAMPLES:,} samples; asked for {samples:,}")
     if not 0 <= seed < 2**63:
@@ -294,14 +351,16 @@ def uncertainty(spec: Any, *, samples: int = 10_000, seed: int = 0, sampler: str
             tally.flow.append(flow)
             tally.speed.append(speed)
 
+    step = CHUNK if fidelity == "linear" else FIDELITY_BLOCK
     arguments = [(spec, tolerances, sampler, seed, index, size,
-                  None if whole is None else whole[index * CHUNK:index * CHUNK + size])
-                 for index, size in enumerate(sizes)]
+                  None if whole is None else whole[index * CHUNK:index * CHUNK + size],
+                  (start, min(start + step, size)), fidelity)
+                 for index, size in enumerate(sizes) for start in range(0, size, step)]
     if map_chunks is None:
-        for index, chunk in enumerate(arguments):
+        for done, chunk in enumerate(arguments, start=1):
             collect(judge_chunk(*chunk))
             if progress is not None:
-                progress(index + 1, len(sizes))
+                progress(done, len(arguments))
     else:
         for results in map_chunks(judge_chunk, arguments, progress):
             collect(results)
@@ -326,7 +385,7 @@ def uncertainty(spec: Any, *, samples: int = 10_000, seed: int = 0, sampler: str
             sensitivity=found,
             sensitivity_of=of if sensitivity else "margin",
         ))
-    return UncertaintyStudy(spec, tolerances, samples, seed, sampler, points)
+    return UncertaintyStudy(spec, tolerances, samples, seed, sampler, points, fidelity)
 
 
 # --- sensitivity ---------------------------------------------------------------------------------

@@ -412,3 +412,59 @@ def test_a_worker_killed_mid_run_changes_nothing(tmp_path: Path) -> None:
     assert Path(flag).exists()
     for a, b in zip(here.points, there.points):
         assert a.creeps == b.creeps and a.margin_quantiles.tobytes() == b.margin_quantiles.tobytes()
+
+
+# --- higher fidelities and the cluster path of judge and sweep -------------------------------------
+
+def _in_order_reversed(function, arguments, progress=None):
+    """A map_chunks that judges the work units last first, as a cluster may finish them."""
+    results = {k: function(*arguments[k]) for k in reversed(range(len(arguments)))}
+    return [results[k] for k in range(len(arguments))]
+
+
+def test_a_nonlinear_study_judges_the_draws_of_the_linear_one() -> None:
+    linear = uncertainty(TOLERANCED, samples=300, seed=2)
+    nonlinear = uncertainty(TOLERANCED, samples=300, seed=2, fidelity="nonlinear", map_chunks=_in_order_reversed)
+    for a, b in zip(linear.points, nonlinear.points):
+        assert a.margin_quantiles.tobytes() == b.margin_quantiles.tobytes()  # the same draws
+        assert sum(b.verdict_counts.values()) == 300
+
+
+def test_a_nonlinear_study_of_a_nearly_exact_design_is_the_nominal_nonlinear_verdict() -> None:
+    spec = parse_spec(spec_text({"transformer.rotor_inertia": {"distribution": "normal", "sigma": "1e-9 %"}}),
+                      "exact.yaml").spec
+    from hydrocreep.judging import judge
+
+    nominal = judge(spec)
+    from hydrocreep.fidelity import nonlinear_verdicts
+
+    inputs = spec.judge_inputs()
+    expected = nonlinear_verdicts(*inputs, [v.value for v in nominal.assessment.verdicts()])
+    study = uncertainty(spec, samples=40, seed=0, fidelity="nonlinear")
+    for point, verdict in zip(study.points, expected):
+        assert point.verdict_counts == {verdict: 40}
+
+
+def test_judge_and_sweep_on_a_cluster_path_give_the_same_results() -> None:
+    from hydrocreep.judging import judge_paths
+    from hydrocreep.sweep import run_sweep
+
+    here = judge_paths([CONFIGS], fidelity="nonlinear")
+    there = judge_paths([CONFIGS], fidelity="nonlinear", map_chunks=_in_order_reversed)
+    assert [d.verdicts for d in here.designs] == [d.verdicts for d in there.designs]
+    assert [d.passed.tolist() for d in here.designs] == [d.passed.tolist() for d in there.designs]
+    axes = {"transformer.rotor_inertia": np.geomspace(0.002, 0.05, 700), "load_flow": np.linspace(1e-4, 1e-3, 600)}
+    a = run_sweep(PROTOTYPE, axes)
+    b = run_sweep(PROTOTYPE, axes, map_chunks=_in_order_reversed)
+    assert a.assessment.margin.tobytes() == b.assessment.margin.tobytes()
+    assert [x.value for x in a.boundaries()] == [x.value for x in b.boundaries()]
+
+
+@pytest.mark.slow
+def test_judge_with_workers_equals_judge_here() -> None:
+    pytest.importorskip("distributed")
+    arguments = ["judge", str(CONFIGS), "-f", "json", "--fidelity", "nonlinear"]
+    here = runner.invoke(app, arguments)
+    there = runner.invoke(app, [*arguments, "--workers", "2"])
+    assert there.exit_code == here.exit_code == 1
+    assert json.loads(there.stdout) == json.loads(here.stdout)

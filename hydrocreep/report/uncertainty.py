@@ -73,6 +73,7 @@ def uncertainty_document(study: UncertaintyStudy, file: str | None = None) -> di
         "samples": study.samples,
         "seed": study.seed,
         "sampler": study.sampler,
+        "fidelity": study.fidelity,
         "confidence": 0.95,
         "tolerances": [_tolerance_entry(t) for t in study.tolerances],
         "units": {"lowest_stable_flow_quantiles": "m^3/s", "lowest_stable_speed_quantiles": "rad/s",
@@ -110,8 +111,10 @@ def uncertainty_renderables(study: UncertaintyStudy, file: str) -> list[Any]:
     sensitivity ranking where it was computed."""
     from rich.table import Table
 
+    judged_by = {"linear": "", "nonlinear": "; creep by the exact engine with the cavitation clamp",
+                 "piston": "; creep by the discrete pistons at the worst angle"}[study.fidelity]
     heading = (f"{printable(study.spec.name)}  {printable(file)}: {study.samples:,} units drawn "
-               f"({study.sampler}, seed {study.seed}) from {len(study.tolerances)} tolerance(s)")
+               f"({study.sampler}, seed {study.seed}) from {len(study.tolerances)} tolerance(s){judged_by}")
     table = Table(show_edge=True)
     for name, right in (("point", False), ("nominal\nZ/Z₀", True), ("P(creep)", True), ("95 % interval", True),
                         ("Z/Z₀\n1 %", True), ("Z/Z₀\n50 %", True), ("Q_BL 99 %\n[L/min]", True)):
