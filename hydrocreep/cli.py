@@ -465,6 +465,36 @@ def nameplate(
 UNCERTAINTY_FORMATS = ("text", "json")
 
 
+def _uncertainty_curve(loaded: LoadedSpec, param: str, value_range: str | None, values: str | None, points: int,
+                       point: str | None, samples: int, seed: int, sampler: str, fidelity: str, workers: int | None,
+                       scheduler: str | None, output_format: str, output: str | None, plot: Path | None) -> None:
+    from hydrocreep.report.uncertainty import curve_renderables, render_curve_json
+    from hydrocreep.uncertainty import curve_values, probability_curve
+
+    found, unit, factor = curve_values(param, value_range, values, points)
+    with _cluster(workers, scheduler) as map_chunks:
+        curve = probability_curve(loaded.spec, param, found, point=point, samples=samples, seed=seed, sampler=sampler,
+                                  fidelity=fidelity, map_chunks=map_chunks)
+    si_unit = "K" if param.removeprefix("operating_points.") == "temperature" else _si_unit(param)
+    if output_format == "json":
+        _emit(render_curve_json(curve, loaded.spec.name, loaded.path, si_unit), output)
+    else:
+        _emit_renderables(curve_renderables(curve, loaded.spec.name, loaded.path, unit, factor), output)
+    if plot is not None:
+        from hydrocreep.plots import plot_probability_curve
+
+        plot_probability_curve(curve, loaded.spec.name, unit, factor, plot)
+        _written(plot)
+
+
+def _si_unit(path: str) -> str:
+    from hydrocreep.spec.units import DIMENSIONS
+    from hydrocreep.sweep import PARAMETERS
+
+    dimension = PARAMETERS[path].dimension
+    return DIMENSIONS[dimension].si_unit if dimension else "1"
+
+
 @_command()
 def uncertainty(
     spec: Annotated[str, _spec_argument()],
@@ -487,10 +517,17 @@ def uncertainty(
                                                    "workers (hydrocreep[cluster]).")] = None,
     scheduler: Annotated[Optional[str], typer.Option(metavar="ADDRESS", help="Judge the chunks on the Dask cluster "
                                                      "at ADDRESS (tcp://HOST:8786).")] = None,
+    param: Annotated[Optional[str], typer.Option(metavar="FIELD", help="Draw the creep probability against this "
+                                                 "field (as sweep takes it, or temperature) instead.")] = None,
+    value_range: Annotated[Optional[str], typer.Option("--range", metavar="A..B", help="With --param: its range.")] = None,
+    values: Annotated[Optional[str], typer.Option(metavar="LIST", help="With --param: its values, 'a, b, c'.")] = None,
+    points: Annotated[int, typer.Option(metavar="N", help="With --range: values in it.")] = 11,
+    point: Annotated[Optional[str], typer.Option(metavar="NAME", help="With --param: the operating point (default: "
+                                                 "the first).")] = None,
     output_format: Annotated[str, _format_option(UNCERTAINTY_FORMATS, "text or json (SI).")] = "text",
     output: Annotated[Optional[str], _output_option()] = None,
-    plot: Annotated[Optional[Path], typer.Option(metavar="FILE", help="Plot the Sobol' indices of each point "
-                                                 "(.png, .svg, .pdf); implies --sensitivity.")] = None,
+    plot: Annotated[Optional[Path], typer.Option(metavar="FILE", help="Plot the Sobol' indices of each point, or "
+                                                 "with --param the curve (.png, .svg, .pdf).")] = None,
 ) -> None:
     """Creep probability of the units built to a spec with tolerances, per operating point."""
     import contextlib
@@ -501,6 +538,18 @@ def uncertainty(
     _check_plot(plot)
     loaded = _load(spec)
     _check_outputs(loaded.files, plot=plot, output=output)
+    if param is not None:
+        if sensitivity:
+            from hydrocreep.errors import InputError
+
+            raise InputError("--sensitivity is for a study of the points, not for a curve (--param)")
+        _uncertainty_curve(loaded, param, value_range, values, points, point, samples, seed, sampler, fidelity,
+                           workers, scheduler, output_format, output, plot)
+        return
+    if value_range is not None or values is not None or point is not None:
+        from hydrocreep.errors import InputError
+
+        raise InputError("--range, --values and --point go with --param")
     with contextlib.ExitStack() as stack:
         map_chunks = stack.enter_context(_cluster(workers, scheduler))
         progress = None

@@ -23,7 +23,7 @@ if TYPE_CHECKING:
     from hydrocreep.sweep import Sweep
 
 __all__ = ["PlotUnavailable", "require_matplotlib", "plot_critical_line", "plot_sweep", "plot_creep_map",
-           "plot_rating", "plot_simulation", "plot_sensitivity"]
+           "plot_rating", "plot_simulation", "plot_sensitivity", "plot_probability_curve"]
 
 SUFFIXES = (".png", ".svg", ".pdf")
 INSTALL_HINT = "pip install 'hydrocreep[plot]'"
@@ -303,4 +303,31 @@ def plot_sensitivity(study: Any, path: Path) -> None:
         ax.grid(True, axis="x", alpha=0.3)
     axes[0][0].legend(fontsize=8, loc="lower right")
     figure.suptitle(f"{_design_title(study.spec.name)}: which tolerance matters")
+    _save(figure, path)
+
+
+def plot_probability_curve(curve: Any, design: str, unit: str, factor: float, path: Path) -> None:
+    """The creep probability against the field's value with its 95 % interval as a band, and
+    the nominal design's verdict (creeps where its margin is below 1) along the bottom."""
+    from hydrocreep.report.uncertainty import shown_value
+
+    plt = _pyplot()
+    x = np.array([shown_value(curve, float(v), factor) for v in curve.values])
+    p = np.array([s.creep_probability for s in curve.studies]) * 100
+    low = np.array([s.creep_probability_interval[0] for s in curve.studies]) * 100
+    high = np.array([s.creep_probability_interval[1] for s in curve.studies]) * 100
+    nominal = np.array([s.nominal_margin for s in curve.studies])
+    figure, ax = plt.subplots(figsize=(7.5, 4.5))
+    ax.fill_between(x, low, high, color="tab:red", alpha=0.2, label="95 % interval")
+    ax.plot(x, p, marker="o", color="tab:red", label="P(creep) of the units built")
+    creeps = nominal < 1.0
+    if creeps.any():
+        ax.fill_between(x, 0, 1, where=creeps, transform=ax.get_xaxis_transform(), color="tab:gray", alpha=0.12,
+                        label="the nominal design creeps (Z/Z₀ < 1)")
+    ax.set_xlabel(f"{curve.parameter} [{unit}]" if unit else curve.parameter)
+    ax.set_ylabel("units that creep [%]")
+    ax.set_ylim(0, 100)
+    ax.set_title(f"{_design_title(design, curve.point)}: creep probability, {curve.samples:,} units a value", fontsize=10)
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
     _save(figure, path)

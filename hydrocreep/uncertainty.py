@@ -40,7 +40,8 @@ from hydrocreep.tolerances import TEMPERATURE, Tolerance
 
 __all__ = [
     "SAMPLERS", "CHUNK", "MAX_SAMPLES", "QUANTILES", "PointUncertainty", "Sensitivity", "UncertaintyStudy",
-    "uncertainty", "uniform_chunk", "chunk_sizes", "wilson_interval", "sobol_indices",
+    "uncertainty", "uniform_chunk", "chunk_sizes", "wilson_interval", "sobol_indices", "ProbabilityCurve",
+    "probability_curve",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -179,13 +180,23 @@ def _evaluator(spec: DesignSpec, index: int, tolerances: Sequence[Tolerance]) ->
     return lambda u: draws(u)[1]
 
 
-def _draws(spec: DesignSpec, index: int, tolerances: Sequence[Tolerance]) -> Callable[[FloatArray], tuple[Inputs, CreepAssessment]]:
+def _draws(spec: DesignSpec, index: int, tolerances: Sequence[Tolerance],
+           override: tuple[str, float] | None = None) -> Callable[[FloatArray], tuple[Inputs, CreepAssessment]]:
     """For uniform numbers ``u``: each draw's inputs (a throttle load at its operating flow, as
-    the numerical engine takes them) and their closed-form judgement (the throttle linearised)."""
+    the numerical engine takes them) and their closed-form judgement (the throttle linearised).
+    ``override`` (a field's path and SI value) moves that field's nominal value first."""
     from hydrocreep.sweep import PARAMETERS, solver_inputs, with_values
 
     base = solver_inputs(spec, index)
     nominals = [_nominal(spec, t, index) for t in tolerances]
+    if override is not None:
+        path, value = override
+        name = path.removeprefix("operating_points.")
+        if name == TEMPERATURE:
+            base = (base[0], dataclasses.replace(base[1], viscosity=float(spec.fluid.viscosity_at(value))), base[2])
+        else:
+            base = with_values(base, [(PARAMETERS[path], value)])
+        nominals = [value if t.name == name else nominal for t, nominal in zip(tolerances, nominals)]
     for tolerance, nominal in zip(tolerances, nominals):
         tolerance.check_nominal(nominal)
     throttle = spec.load.throttle_coefficient if spec.load.type == "throttle" else None
@@ -246,6 +257,7 @@ class _Tally:
 
 def judge_chunk(spec: DesignSpec, tolerances: Sequence[Tolerance], sampler: str, seed: int, index: int, size: int,
                 block: FloatArray | None = None, rows: tuple[int, int] | None = None, fidelity: str = "linear",
+                override: tuple[str, float] | None = None,
                 ) -> list[tuple[NDArray[np.int64], FloatArray, FloatArray, FloatArray]]:
     """The draws ``rows`` (default: all) of chunk ``index`` judged at every operating point: per
     point the verdict counts (at ``fidelity``) and the closed form's margin, lowest stable flow
@@ -255,7 +267,7 @@ def judge_chunk(spec: DesignSpec, tolerances: Sequence[Tolerance], sampler: str,
     u = uniform_chunk(sampler, seed, index, size, len(tolerances), block)[start:stop]
     found = []
     for point in range(len(spec.operating_points)):
-        inputs, judged = _draws(spec, point, tolerances)(u)
+        inputs, judged = _draws(spec, point, tolerances, override)(u)
         bad = judged.non_finite()
         if np.any(bad):
             raise InputError(f"point {spec.operating_points[point].name!r}: {int(bad.sum())} draw(s) give a model "
@@ -309,7 +321,8 @@ def _quantiles(parts: list[FloatArray]) -> FloatArray:
 def uncertainty(spec: Any, *, samples: int = 10_000, seed: int = 0, sampler: str = "random",
                 fidelity: str = "linear", sensitivity: bool = False, sensitivity_samples: int = 4_096,
                 map_chunks: Callable[..., Any] | None = None,
-                progress: Callable[[int, int], None] | None = None) -> UncertaintyStudy:
+                progress: Callable[[int, int], None] | None = None,
+                override: tuple[str, float] | None = None) -> UncertaintyStudy:
     """The creep probability of every operating point of ``spec`` (anything
     :func:`hydrocreep.designs.as_design_spec` takes) over its tolerances.
 
@@ -354,7 +367,7 @@ def uncertainty(spec: Any, *, samples: int = 10_000, seed: int = 0, sampler: str
     step = CHUNK if fidelity == "linear" else FIDELITY_BLOCK
     arguments = [(spec, tolerances, sampler, seed, index, size,
                   None if whole is None else whole[index * CHUNK:index * CHUNK + size],
-                  (start, min(start + step, size)), fidelity)
+                  (start, min(start + step, size)), fidelity, override)
                  for index, size in enumerate(sizes) for start in range(0, size, step)]
     if map_chunks is None:
         for done, chunk in enumerate(arguments, start=1):
@@ -364,7 +377,11 @@ def uncertainty(spec: Any, *, samples: int = 10_000, seed: int = 0, sampler: str
     else:
         for results in map_chunks(judge_chunk, arguments, progress):
             collect(results)
-    nominal = assess(*spec.judge_inputs())
+    if override is None:
+        nominal_margin = assess(*spec.judge_inputs()).margin
+    else:
+        nominal_margin = np.array([float(np.ravel(_draws(spec, k, [], override)(np.empty((1, 0)))[1].margin)[0])
+                                   for k in range(n_points)])
     points = []
     for index, (point, tally) in enumerate(zip(spec.operating_points, tallies)):
         creeps = int(sum(tally.counts[code] for code in _CREEP_CODES))
@@ -381,7 +398,7 @@ def uncertainty(spec: Any, *, samples: int = 10_000, seed: int = 0, sampler: str
             margin_quantiles=_quantiles(tally.margin),
             lowest_stable_flow_quantiles=_quantiles(tally.flow),
             lowest_stable_speed_quantiles=_quantiles(tally.speed),
-            nominal_margin=float(nominal.margin[index]),
+            nominal_margin=float(nominal_margin[index]),
             sensitivity=found,
             sensitivity_of=of if sensitivity else "margin",
         ))
@@ -438,3 +455,83 @@ def sobol_sensitivity(spec: DesignSpec, index: int, tolerances: Sequence[Toleran
             return np.isin(result.verdict_code, _CREEP_CODES).astype(float)
         found = sobol_indices(indicator, names, samples, seed)
     return sorted(found, key=lambda s: -s.total), of
+
+
+@dataclass(frozen=True)
+class ProbabilityCurve:
+    """The creep probability of one operating point against one field's value (SI), every
+    value on the same draws."""
+
+    point: str
+    parameter: str
+    values: FloatArray
+    studies: list[PointUncertainty]
+    samples: int
+    seed: int
+    sampler: str
+    fidelity: str
+
+
+#: Most values a probability curve takes.
+MAX_CURVE_VALUES = 200
+
+
+def probability_curve(spec: Any, parameter: str, values: Sequence[float], *, point: str | None = None,
+                      samples: int = 10_000, seed: int = 0, sampler: str = "random", fidelity: str = "linear",
+                      map_chunks: Callable[..., Any] | None = None) -> ProbabilityCurve:
+    """The creep probability of ``point`` (default: the first) with the field ``parameter``
+    (a dotted path, as ``sweep`` takes, or ``temperature``) moved to each of ``values``; a
+    tolerance on that field is centred on each value. The same seed at every value: the curve's
+    steps are the field's effect, not the draws' noise."""
+    from hydrocreep.designs import as_design_spec
+    from hydrocreep.sweep import parameter_named
+
+    spec = as_design_spec(spec)
+    names = [p.name for p in spec.operating_points]
+    if point is not None and point not in names:
+        raise InputError(f"no operating point {point!r}; the spec has {', '.join(map(repr, names))}")
+    chosen = spec.operating_points[names.index(point) if point else 0]
+    if parameter.removeprefix("operating_points.") == TEMPERATURE:
+        if not spec.fluid.temperature_dependent:
+            raise InputError("a curve against temperature needs a fluid whose viscosity follows it")
+    else:
+        found = parameter_named(parameter, "draw a curve of")
+        if found.field == "piston_count":
+            raise InputError("transformer.pistons takes whole numbers; a curve needs a continuous field")
+        if found.field == "load_flow" and spec.load.type == "throttle":
+            raise InputError("with a throttle load the flow follows from the throttle; draw the curve against "
+                             "another field")
+    if not 2 <= len(values) <= MAX_CURVE_VALUES:
+        raise LimitError(f"a curve takes 2 to {MAX_CURVE_VALUES} values; got {len(values)}")
+    one = spec.model_copy(update={"operating_points": [chosen]})
+    studies = [uncertainty(one, samples=samples, seed=seed, sampler=sampler, fidelity=fidelity, map_chunks=map_chunks,
+                           override=(parameter, float(v))).points[0] for v in values]
+    return ProbabilityCurve(chosen.name, parameter, np.asarray(values, dtype=float), studies, samples, seed, sampler,
+                            fidelity)
+
+
+def curve_values(path: str, range_text: str | None, values_text: str | None, points: int) -> tuple[FloatArray, str, float]:
+    """The values of a probability curve as the command line gives them (``--range A..B
+    --points N`` or ``--values "a, b"``), checked as the spec checks the field; with the field's
+    display unit and factor (SI / factor = shown)."""
+    if path.removeprefix("operating_points.") != TEMPERATURE:
+        from hydrocreep.sweep import axis_from_text
+
+        axis = axis_from_text(path, range_text, values_text, points)
+        return axis.values, axis.parameter.display_unit, axis.parameter.display_factor
+    from hydrocreep.spec.units import DIMENSIONS, UnitError, parse_quantity, split_range
+
+    if (range_text is None) == (values_text is None):
+        raise InputError(f"{path}: give either a range ('A..B') or a list of values ('a, b, c')")
+    try:
+        if values_text is not None:
+            values = np.array([parse_quantity(item.strip(), DIMENSIONS["temperature"])
+                               for item in values_text.split(",") if item.strip()])
+        else:
+            low, high = (parse_quantity(end, DIMENSIONS["temperature"]) for end in split_range(range_text))  # type: ignore[arg-type]
+            if low == high or points < 2:
+                raise InputError(f"{path}: a range needs two different ends and at least 2 points")
+            values = np.linspace(low, high, points)
+    except UnitError as error:
+        raise InputError(f"{path}: {error}") from None
+    return values, "degC", 1.0

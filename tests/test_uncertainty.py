@@ -468,3 +468,27 @@ def test_judge_with_workers_equals_judge_here() -> None:
     there = runner.invoke(app, [*arguments, "--workers", "2"])
     assert there.exit_code == here.exit_code == 1
     assert json.loads(there.stdout) == json.loads(here.stdout)
+
+
+# --- the creep probability against a field ----------------------------------------------------------
+
+def test_a_curve_value_is_the_study_of_the_spec_written_with_that_value() -> None:
+    from hydrocreep.uncertainty import probability_curve
+
+    curve = probability_curve(TOLERANCED, "load_flow", [30 / 60000, 45 / 60000], point="low-flow", samples=3000, seed=6)
+    text = TOLERANCED.read_text().replace("load_flow: 26 L/min", "load_flow: 45 L/min")
+    edited = uncertainty(parse_spec(text, str(TOLERANCED)).spec, samples=3000, seed=6).points[0]
+    assert curve.studies[1].creeps == edited.creeps
+    assert curve.studies[1].margin_quantiles.tobytes() == edited.margin_quantiles.tobytes()
+    assert curve.studies[0].creep_probability > curve.studies[1].creep_probability  # more flow, less creep
+
+
+def test_curve_options_are_checked() -> None:
+    result = runner.invoke(app, ["uncertainty", str(TOLERANCED), "--param", "load_flow", "--range", "10..60 bar"])
+    assert result.exit_code == 2 and "not a volume flow" in result.output
+    result = runner.invoke(app, ["uncertainty", str(TOLERANCED), "--range", "10..60 L/min"])
+    assert result.exit_code == 2 and "go with --param" in result.output
+    result = runner.invoke(app, ["uncertainty", str(TOLERANCED), "--param", "temperature", "--values", "20 degC, 60 degC",
+                                 "--samples", "500", "-f", "json"])
+    assert result.exit_code == 0, result.output
+    assert [entry["value"] for entry in json.loads(result.stdout)["curve"]] == pytest.approx([293.15, 333.15], abs=1e-12)

@@ -102,6 +102,9 @@ def design_tables(design: DesignJudgement, width: int, style: Styler, only_failu
     rows = _rows(design, only_failures)
     cells = {key: [COLUMNS[key][2](design, index) for index in rows] for key in COLUMNS}
     caption = f"gate: stable with margin >= {design.min_margin:g}"
+    if design.max_creep_probability is not None:
+        caption += (f", and at most {100 * design.max_creep_probability:g} % of the units built creeping "
+                    "(the 95 % upper bound)")
     columns = {key: (header, right, cells[key]) for key, (header, right, _) in COLUMNS.items()}
     tables = fitted_layout(columns, _LAYOUTS, width, style, _title(design), caption)
     if tables is not None:

@@ -17,10 +17,10 @@ from typing import Any
 from hydrocreep import __version__
 from hydrocreep.report.display import json_number, litres_per_minute, rpm, significant
 from hydrocreep.report.safe_text import printable
-from hydrocreep.uncertainty import QUANTILES, PointUncertainty, UncertaintyStudy
+from hydrocreep.uncertainty import QUANTILES, PointUncertainty, ProbabilityCurve, UncertaintyStudy
 
 __all__ = ["uncertainty_document", "render_uncertainty_json", "uncertainty_renderables", "quantile_key",
-           "smooth_flow_sentence"]
+           "smooth_flow_sentence", "curve_document", "render_curve_json", "curve_renderables", "shown_value"]
 
 
 def quantile_key(q: float) -> str:
@@ -140,3 +140,54 @@ def uncertainty_renderables(study: UncertaintyStudy, file: str) -> list[Any]:
                             f"{s.total:.3f} ± {s.total_confidence:.3f}")
         found.append(ranking)
     return found
+
+
+def shown_value(curve: ProbabilityCurve, value: float, factor: float) -> float:
+    """A curve's value in its display unit (a temperature in degC)."""
+    if curve.parameter.removeprefix("operating_points.") == "temperature":
+        return value - 273.15
+    return value / factor
+
+
+def curve_document(curve: ProbabilityCurve, design: str, file: str | None, unit: str) -> dict[str, Any]:
+    """The curve as JSON-ready data: the values in SI (``unit`` of the field's SI form)."""
+    return {
+        "tool": "hydrocreep",
+        "version": __version__,
+        "design": design,
+        "file": file,
+        "point": curve.point,
+        "parameter": curve.parameter,
+        "samples": curve.samples,
+        "seed": curve.seed,
+        "sampler": curve.sampler,
+        "fidelity": curve.fidelity,
+        "curve": [
+            {"value": float(value), "creep_probability": s.creep_probability,
+             "creep_probability_interval": list(s.creep_probability_interval), "nominal_margin": json_number(s.nominal_margin),
+             "margin_quantiles": _quantiles(s.margin_quantiles),
+             "lowest_stable_flow_quantiles": _quantiles(s.lowest_stable_flow_quantiles)}
+            for value, s in zip(curve.values, curve.studies)],
+        "units": {"value": unit, "lowest_stable_flow_quantiles": "m^3/s"},
+    }
+
+
+def render_curve_json(curve: ProbabilityCurve, design: str, file: str | None, unit: str) -> str:
+    return json.dumps(curve_document(curve, design, file, unit), indent=2, allow_nan=False) + "\n"
+
+
+def curve_renderables(curve: ProbabilityCurve, design: str, file: str, unit: str, factor: float) -> list[Any]:
+    """A table of the creep probability at each value."""
+    from rich.table import Table
+
+    heading = (f"{printable(design)}  {printable(file)}: {printable(curve.point)}, {curve.samples:,} units drawn "
+               f"({curve.sampler}, seed {curve.seed}) at each value of {printable(curve.parameter)}")
+    table = Table(show_edge=True)
+    for name in (f"{printable(curve.parameter)}\n[{unit}]" if unit else printable(curve.parameter),
+                 "nominal\nZ/Z₀", "P(creep)", "95 % interval"):
+        table.add_column(name, justify="right")
+    for value, s in zip(curve.values, curve.studies):
+        low, high = s.creep_probability_interval
+        table.add_row(significant(shown_value(curve, float(value), factor), 4), significant(s.nominal_margin, 3),
+                      _percent(s.creep_probability), f"{_percent(low)} – {_percent(high)}")
+    return [heading, table]
