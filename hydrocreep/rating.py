@@ -340,10 +340,11 @@ def confidence_rating(spec: DesignSpec, nominal: Rating, ranges: RatingRanges, c
                       samples: int, seed: int) -> ConfidenceRating:
     """The rating at a confidence level (``nameplate --confidence``): each unit drawn from the
     design's tolerances (:mod:`hydrocreep.uncertainty`, the ``random`` sampler) has its worst
-    values taken over a grid of the rated ranges plus the nominal plate's worst points, so that
-    no unit is rated better than at the nominal design's worst point; the plate is their
-    ``confidence`` quantile. Tolerances on the operating point (swash angle, supply pressure,
-    load flow, temperature) have no part: the rated ranges span those."""
+    lowest stable speed and flow found over the rated ranges as the plate's are (a grid, here
+    with the nominal plate's worst points added, then zooms around each unit's own worst cell,
+    all units at once), and the plate is their ``confidence`` quantile. Tolerances on the
+    operating point (swash angle, supply pressure, load flow, temperature) have no part: the
+    rated ranges span those."""
     from hydrocreep.errors import InputError
     from hydrocreep.sweep import PARAMETERS, with_values
     from hydrocreep.uncertainty import uniform_chunk
@@ -361,28 +362,78 @@ def confidence_rating(spec: DesignSpec, nominal: Rating, ranges: RatingRanges, c
         for part in tolerance.path.split("."):
             holder = getattr(holder, part)
         settings.append((PARAMETERS[tolerance.path], tolerance.values(u[:, column], float(holder))[:, None]))
-    deltas = np.append(_grid(*ranges.swash_angle, _CONFIDENCE_GRID[0]), [nominal.speed_at[0], nominal.flow_at[0]])
-    pressures = np.append(_grid(*ranges.supply_pressure, _CONFIDENCE_GRID[1]), [nominal.speed_at[1], nominal.flow_at[1]])
     temperatures: list[float | None] = [None]
     if ranges.temperature is not None:
         temperatures = [*map(float, _grid(*ranges.temperature, _CONFIDENCE_GRID[2])),
                         *(t for t in (nominal.speed_temperature, nominal.flow_temperature) if t is not None)]
-    D, P = (x.ravel()[None, :] for x in np.meshgrid(deltas[np.isfinite(deltas)], pressures[np.isfinite(pressures)],
-                                                     indexing="ij"))
-    speed = np.full(samples, -np.inf)
-    flow = np.full(samples, -np.inf)
     base_transformer = spec.transformer_design()
-    for temperature in temperatures:
-        viscosity = spec.fluid.viscosity if temperature is None else float(spec.fluid.viscosity_at(temperature))
+
+    def units(temperature: Any) -> tuple[Transformer, Fluid]:
+        viscosity = spec.fluid.viscosity if temperature is None else spec.fluid.viscosity_at(temperature)
         transformer, fluid, _ = with_values((base_transformer, Fluid(viscosity, spec.fluid.beta),
                                              OperatingConditions(0.0, 0.0, 0.0)), settings)
-        judged = assess(transformer, fluid, OperatingConditions(D, P, 0.0))
-        with np.errstate(invalid="ignore"):
-            speed = np.fmax(speed, np.nanmax(np.where(np.isfinite(judged.lowest_stable_speed),
-                                                      judged.lowest_stable_speed, np.nan), axis=1, initial=-np.inf))
-            flow = np.fmax(flow, np.nanmax(np.where(np.isfinite(judged.lowest_stable_flow),
-                                                    judged.lowest_stable_flow, np.nan), axis=1, initial=-np.inf))
-    if not (np.isfinite(speed).all() and np.isfinite(flow).all()):
-        raise InputError("some drawn units break away nowhere in the rated range; narrow the tolerances or the range")
-    return ConfidenceRating(confidence, samples, seed, float(np.quantile(speed, confidence)),
-                            float(np.quantile(flow, confidence)))
+        return transformer, fluid
+
+    (d0, d1), (p0, p1) = ranges.swash_angle, ranges.supply_pressure
+    deltas = np.append(_grid(d0, d1, _CONFIDENCE_GRID[0]), [nominal.speed_at[0], nominal.flow_at[0]])
+    pressures = np.append(_grid(p0, p1, _CONFIDENCE_GRID[1]), [nominal.speed_at[1], nominal.flow_at[1]])
+    D, P = (x.ravel()[None, :] for x in np.meshgrid(deltas[np.isfinite(deltas)], pressures[np.isfinite(pressures)],
+                                                     indexing="ij"))
+    names = ("lowest_stable_speed", "lowest_stable_flow")
+    best = {name: np.full(samples, -np.inf) for name in names}
+    where = {name: np.zeros((3, samples)) for name in names}  # delta, P_A, temperature of each unit's best
+    for temperature in temperatures:  # one assessment a temperature gives both quantities
+        judged = assess(*units(temperature), OperatingConditions(D, P, 0.0))
+        for name in names:
+            values = getattr(judged, name)
+            values = np.where(np.isfinite(values), values, -np.inf)
+            k = np.argmax(values, axis=1)
+            value = values[np.arange(samples), k]
+            better = value > best[name]
+            best[name] = np.where(better, value, best[name])
+            where[name][0] = np.where(better, D[0, k], where[name][0])
+            where[name][1] = np.where(better, P[0, k], where[name][1])
+            where[name][2] = np.where(better, np.nan if temperature is None else temperature, where[name][2])
+    plates = []
+    for name in names:
+        if not np.isfinite(best[name]).all():
+            raise InputError("some drawn units break away nowhere in the rated range; narrow the tolerances or the range")
+        plates.append(_zoom_units(name, best[name], where[name], units, (d0, d1), (p0, p1),
+                                  (d1 - d0) / (_CONFIDENCE_GRID[0] - 1), (p1 - p0) / (_CONFIDENCE_GRID[1] - 1)))
+    return ConfidenceRating(confidence, samples, seed, float(np.quantile(plates[0], confidence)),
+                            float(np.quantile(plates[1], confidence)))
+
+
+# Zooms of each unit's worst cell: a 7 x 7 grid over +-1 cell, so each zoom shrinks the cell by 3;
+# 12 zooms take a cell of 1/20 of the range to 1e-7 of it, where the smooth maximum's value is
+# off by its square, far below the quantile's sampling error.
+_UNIT_ZOOM_GRID = 7
+_UNIT_ZOOMS = 12
+
+
+def _zoom_units(name: str, best: FloatArray, where: FloatArray, units: Callable[[Any], tuple[Transformer, Fluid]],
+                delta_range: tuple[float, float], pressure_range: tuple[float, float], cell_delta: float,
+                cell_pressure: float) -> FloatArray:
+    """Each unit's largest ``name`` around its best grid point, zooming in (delta, P_A) at its
+    best temperature; every unit in one vectorised evaluation a zoom."""
+    temperature = where[2][:, None] if np.isfinite(where[2]).all() else None
+    transformer, fluid = units(temperature)
+    steps = np.linspace(-1.0, 1.0, _UNIT_ZOOM_GRID)
+    offsets_d, offsets_p = (x.ravel()[None, :] for x in np.meshgrid(steps, steps, indexing="ij"))
+    centre_d, centre_p = where[0].copy(), where[1].copy()
+    half_d = np.full_like(best, cell_delta) if delta_range[1] > delta_range[0] else np.zeros_like(best)
+    half_p = np.full_like(best, cell_pressure) if pressure_range[1] > pressure_range[0] else np.zeros_like(best)
+    for _ in range(_UNIT_ZOOMS):
+        D = np.clip(centre_d[:, None] + half_d[:, None] * offsets_d, *delta_range)
+        P = np.clip(centre_p[:, None] + half_p[:, None] * offsets_p, *pressure_range)
+        judged = getattr(assess(transformer, fluid, OperatingConditions(D, P, 0.0)), name)
+        values = np.where(np.isfinite(judged), judged, -np.inf)
+        k = np.argmax(values, axis=1)
+        rows = np.arange(best.size)
+        value = values[rows, k]
+        better = value > best
+        best = np.where(better, value, best)
+        centre_d = np.where(better, D[rows, k], centre_d)
+        centre_p = np.where(better, P[rows, k], centre_p)
+        half_d, half_p = half_d * (2.0 / (_UNIT_ZOOM_GRID - 1)), half_p * (2.0 / (_UNIT_ZOOM_GRID - 1))
+    return best

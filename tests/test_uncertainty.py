@@ -492,3 +492,31 @@ def test_curve_options_are_checked() -> None:
                                  "--samples", "500", "-f", "json"])
     assert result.exit_code == 0, result.output
     assert [entry["value"] for entry in json.loads(result.stdout)["curve"]] == pytest.approx([293.15, 333.15], abs=1e-12)
+
+
+def test_each_units_worst_is_the_one_its_own_nameplate_finds() -> None:
+    """Seven drawn units, each rated on its own by the nameplate's search: their median is the
+    confidence plate at 0.5 (to 1e-6: both searches stop far finer than that)."""
+    import dataclasses
+
+    from hydrocreep.rating import confidence_rating, nameplate_rating, rating_ranges
+    from hydrocreep.uncertainty import uniform_chunk
+
+    spec = parse_spec(spec_text({"transformer.rotor_inertia": {"distribution": "normal", "sigma": "20 %"},
+                                 "transformer.loss_coefficients.leakage": {"distribution": "lognormal", "factor": 2}}),
+                      "units.yaml").spec
+    ranges = rating_ranges(spec)
+    plate = nameplate_rating(spec)
+    found = confidence_rating(spec, plate, ranges, 0.5, 7, 3)
+    u = uniform_chunk("random", 3, 0, 7, 2)
+    inertia, leakage = spec.tolerance_list()
+    speeds, flows = [], []
+    for k in range(7):
+        unit = dataclasses.replace(spec.transformer_design(), rotor_inertia=float(inertia.values(u[k:k + 1, 0], 0.01)[0]),
+                                   leakage_coefficient=float(leakage.values(u[k:k + 1, 1], 4.26e-9)[0]))
+        own = nameplate_rating(unit, spec.fluid_properties(), supply_pressure_range=ranges.supply_pressure,
+                               swash_angle_range=ranges.swash_angle, rows=2)
+        speeds.append(own.lowest_stable_speed)
+        flows.append(own.lowest_stable_flow)
+    assert found.lowest_stable_speed == pytest.approx(float(np.median(speeds)), rel=1e-6)
+    assert found.lowest_stable_flow == pytest.approx(float(np.median(flows)), rel=1e-6)
