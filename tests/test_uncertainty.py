@@ -520,3 +520,41 @@ def test_each_units_worst_is_the_one_its_own_nameplate_finds() -> None:
         flows.append(own.lowest_stable_flow)
     assert found.lowest_stable_speed == pytest.approx(float(np.median(speeds)), rel=1e-6)
     assert found.lowest_stable_flow == pytest.approx(float(np.median(flows)), rel=1e-6)
+
+
+@pytest.mark.parametrize(("module", "arguments", "hint"), [
+    ("distributed", ["--workers", "2"], "hydrocreep[cluster]"),
+    ("SALib", ["--sensitivity"], "hydrocreep[uncertainty]"),
+])
+def test_a_missing_extra_says_how_to_install_it(monkeypatch: pytest.MonkeyPatch, module: str, arguments: list,
+                                                 hint: str) -> None:
+    import sys
+
+    for name in [m for m in sys.modules if m == module or m.startswith(module + ".")]:
+        monkeypatch.delitem(sys.modules, name)
+    monkeypatch.setitem(sys.modules, module, None)  # import raises ModuleNotFoundError
+    result = runner.invoke(app, ["uncertainty", str(TOLERANCED), "--samples", "200", *arguments])
+    assert result.exit_code == 2 and hint in result.output
+
+
+def test_an_iso_grade_without_the_oil_extra_says_how_to_install_it(monkeypatch: pytest.MonkeyPatch) -> None:
+    import sys
+
+    for name in [m for m in sys.modules if m == "chemicals" or m.startswith("chemicals.")]:
+        monkeypatch.delitem(sys.modules, name)
+    monkeypatch.setitem(sys.modules, "chemicals", None)
+    text = TOLERANCED.read_text().replace("kinematic_viscosity: {40 degC: 46 mm^2/s, 100 degC: 6.8 mm^2/s}",
+                                          "iso_vg: 47\n  viscosity_index: 101")
+    with pytest.raises(SpecError) as caught:
+        parse_spec(text, str(CONFIGS / "grade.yaml"))
+    assert "hydrocreep[oil]" in caught.value.problems[0].message
+
+
+def test_an_iso_grade_gives_the_oil_of_its_grade() -> None:
+    pytest.importorskip("chemicals")
+    text = TOLERANCED.read_text().replace("kinematic_viscosity: {40 degC: 46 mm^2/s, 100 degC: 6.8 mm^2/s}",
+                                          "iso_vg: 46\n  viscosity_index: 102")
+    spec = parse_spec(text, str(CONFIGS / "grade.yaml")).spec
+    assert float(spec.fluid.viscosity_at(313.15)) == pytest.approx(46e-6 * 870, rel=1e-12)
+    # VI 102 is the datasheet pair's index rounded (101.6): the same oil at 100 degC within 0.5 %
+    assert float(spec.fluid.oil().kinematic_viscosity(373.15)) == pytest.approx(6.8e-6, rel=0.005)
