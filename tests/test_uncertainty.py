@@ -124,7 +124,7 @@ def test_throttle_operating_point_solves_the_flow_balance() -> None:
     ({"transformer.rotor_inertia": {"distribution": "normal", "sigma": "3 N*m"}}, "not a moment of inertia"),
     ({"transformer.rotor_inertia": {"distribution": "normal", "sigma": "-10 %"}}, "must be positive"),
     ({"transformer.static_friction_torque": {"distribution": "uniform", "sigma": "1 N*m"}}, "takes 'half_width'"),
-    ({"transformer.loss_coefficients.leakage": {"distribution": "lognormal", "factor": 0.5}}, "above 1"),
+    ({"transformer.loss_coefficients.leakage": {"distribution": "lognormal", "factor": 0.5}}, "must be > 1"),
     ({"temperature": {"distribution": "normal", "sigma": "5 K"}}, "viscosity follows it"),
 ])
 def test_bad_tolerances_are_located(tolerances: dict, message: str) -> None:
@@ -558,3 +558,10 @@ def test_an_iso_grade_gives_the_oil_of_its_grade() -> None:
     assert float(spec.fluid.viscosity_at(313.15)) == pytest.approx(46e-6 * 870, rel=1e-12)
     # VI 102 is the datasheet pair's index rounded (101.6): the same oil at 100 degC within 0.5 %
     assert float(spec.fluid.oil().kinematic_viscosity(373.15)) == pytest.approx(6.8e-6, rel=0.005)
+
+
+def test_truncate_is_a_boolean_not_a_word() -> None:
+    text = TOLERANCED.read_text().replace("sigma: 5 K}", "sigma: 5 K, truncate: yes}")
+    with pytest.raises(SpecError) as caught:
+        parse_spec(text, str(TOLERANCED))
+    assert "truncate" in caught.value.problems[0].field and "boolean" in caught.value.problems[0].message

@@ -11,7 +11,7 @@ import math
 from typing import Annotated, Any, Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, StrictInt, StrictStr, TypeAdapter, model_validator
+from pydantic import BaseModel, ConfigDict, Field, StrictBool, StrictInt, StrictStr, TypeAdapter, model_validator
 
 from hydrocreep.design import Fluid, OperatingConditions, Transformer
 from hydrocreep.spec.fields import number, quantity, quantity_range
@@ -378,8 +378,9 @@ class ToleranceSpec(_SpecModel):
     distribution: Literal["normal", "uniform", "lognormal"]
     sigma: StrictStr | float | None = Field(None, description="normal: standard deviation ('0.001 kg*m^2' or '10 %')")
     half_width: StrictStr | float | None = Field(None, description="uniform: half width ('3 N*m' or '10 %')")
-    factor: float | None = Field(None, description="lognormal: ln X has standard deviation ln(factor)")
-    truncate: bool = Field(True, description="truncate to the field's valid range")
+    factor: number("lognormal: ln X has standard deviation ln(factor), a number above 1",  # type: ignore[valid-type]
+                   minimum=1.0, exclusive_minimum=True) | None = None
+    truncate: StrictBool = Field(True, description="truncate to the field's valid range")
 
     def tolerance(self, path: str) -> Any:
         """The :class:`~hydrocreep.tolerances.Tolerance` of this entry at ``path``."""
