@@ -286,6 +286,10 @@ def plot_sensitivity(study: Any, path: Path) -> None:
     inner bar) index of each tolerance, largest first, with the bootstrap 95 % intervals."""
     plt = _pyplot()
     points = [p for p in study.points if p.sensitivity]
+    if not points:
+        from hydrocreep.errors import InputError
+
+        raise InputError("no point has Sobol' indices to plot: every draw has the same verdict and margin")
     figure, axes = plt.subplots(1, max(len(points), 1), figsize=(4.2 * max(len(points), 1) + 1.5, 0.5 * max(
         (len(p.sensitivity) for p in points), default=1) + 1.8), squeeze=False)
     for ax, point in zip(axes[0], points):

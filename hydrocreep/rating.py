@@ -400,8 +400,9 @@ def confidence_rating(spec: DesignSpec, nominal: Rating, ranges: RatingRanges, c
             raise InputError("some drawn units break away nowhere in the rated range; narrow the tolerances or the range")
         plates.append(_zoom_units(name, best[name], where[name], units, (d0, d1), (p0, p1),
                                   (d1 - d0) / (_CONFIDENCE_GRID[0] - 1), (p1 - p0) / (_CONFIDENCE_GRID[1] - 1)))
-    return ConfidenceRating(confidence, samples, seed, float(np.quantile(plates[0], confidence)),
-                            float(np.quantile(plates[1], confidence)))
+    # the empirical quantile, as the creep-probability study takes it (a value some unit has)
+    return ConfidenceRating(confidence, samples, seed, float(np.quantile(plates[0], confidence, method="inverted_cdf")),
+                            float(np.quantile(plates[1], confidence, method="inverted_cdf")))
 
 
 # Zooms of each unit's worst cell: a 7 x 7 grid over +-1 cell, so each zoom shrinks the cell by 3;

@@ -17,7 +17,9 @@ point is judged on the same draws (common random numbers), so that points compar
 The probability of creep is the fraction of draws whose verdict is ``creeps`` (or ``unstable``),
 with the Wilson score interval at 95 %; the quantiles of the margin Z/Z0
 and of the lowest stable speed and flow (Eq. 35, 36) are over the draws where they are defined
-(a unit that never breaks away has none).
+(a unit that never breaks away has none); a quantile is the empirical one, a value a drawn
+unit has ("99 % of units run smoothly above X": at least 99 % of the draws have a lowest stable
+flow at or below X).
 """
 
 from __future__ import annotations
@@ -315,7 +317,10 @@ def _quantiles(parts: list[FloatArray]) -> FloatArray:
     values = values[~np.isnan(values)]
     if values.size == 0:
         return np.full(len(QUANTILES), np.nan)
-    return np.quantile(values, QUANTILES)  # the default (linear) estimate, on the draws in order
+    # the empirical quantile (the smallest draw with at least the fraction q at or below it): a
+    # value some unit has, and defined where draws are infinite (an overdamped unit's margin),
+    # which interpolation between inf and inf is not
+    return np.quantile(values, QUANTILES, method="inverted_cdf")
 
 
 def uncertainty(spec: Any, *, samples: int = 10_000, seed: int = 0, sampler: str = "random",
@@ -450,10 +455,15 @@ def sobol_sensitivity(spec: DesignSpec, index: int, tolerances: Sequence[Toleran
     result = judged[-1]
     if not np.all(np.isfinite(result.margin)):
         of = "creep indicator"
+        indicator_values = np.isin(result.verdict_code, _CREEP_CODES).astype(float)
+        if np.all(indicator_values == indicator_values[0]):  # no variance to share out
+            return [], "creep indicator (the same verdict at every draw)"
 
         def indicator(u: FloatArray) -> FloatArray:  # the same draws (same seed and size): reuse them
-            return np.isin(result.verdict_code, _CREEP_CODES).astype(float)
+            return indicator_values
         found = sobol_indices(indicator, names, samples, seed)
+    elif np.all(result.margin == result.margin[0]):
+        return [], "margin (the same at every draw)"
     return sorted(found, key=lambda s: -s.total), of
 
 

@@ -565,3 +565,26 @@ def test_truncate_is_a_boolean_not_a_word() -> None:
     with pytest.raises(SpecError) as caught:
         parse_spec(text, str(TOLERANCED))
     assert "truncate" in caught.value.problems[0].field and "boolean" in caught.value.problems[0].message
+
+
+def test_an_overdamped_design_has_infinite_margins_and_no_indices(recwarn: pytest.WarningsRecorder) -> None:
+    """Every drawn unit of the flywheel variant is overdamped (margin inf) and stable: the
+    quantiles are inf (null in JSON), there is no variance for Sobol' indices, and no warning."""
+    data = yaml.safe_load((CONFIGS / "flywheel-overdamped.yaml").read_text())
+    data["tolerances"] = {"transformer.rotor_inertia": {"distribution": "normal", "sigma": "5 %"}}
+    spec = parse_spec(yaml.safe_dump(data), "flywheel.yaml").spec
+    study = uncertainty(spec, samples=500, seed=1, sensitivity=True, sensitivity_samples=64)
+    from hydrocreep.report.uncertainty import uncertainty_document
+
+    point = uncertainty_document(study)["points"][0]
+    assert point["creep_probability"] == 0.0 and point["margin_quantiles"]["0.5"] is None
+    assert point["sensitivity"] == [] and "same verdict" in point["sensitivity_of"]
+    assert not [w for w in recwarn if issubclass(w.category, RuntimeWarning)]
+
+
+def test_quantiles_are_values_of_drawn_units() -> None:
+    from hydrocreep.uncertainty import _quantiles
+
+    values = np.array([5.0, 1.0, 4.0, 2.0, 3.0, np.inf, np.nan])
+    # of the six defined draws: 1 % -> the smallest, 50 % -> the third, 99 % -> the largest (inf)
+    assert _quantiles([values]).tolist() == [1.0, 1.0, 3.0, math.inf, math.inf]

@@ -131,6 +131,9 @@ def uncertainty_renderables(study: UncertaintyStudy, file: str) -> list[Any]:
     for point in study.points:
         if point.sensitivity is None:
             continue
+        if not point.sensitivity:
+            found.append(f"{printable(point.point)}: no Sobol' indices, the {point.sensitivity_of}")
+            continue
         ranking = Table(title=f"{printable(point.point)}: which tolerance drives the {point.sensitivity_of} "
                               "(Sobol' indices)", show_edge=True)
         for name, right in (("tolerance", False), ("first order", True), ("total", True)):
