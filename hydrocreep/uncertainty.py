@@ -197,7 +197,13 @@ def _draws(spec: DesignSpec, index: int, tolerances: Sequence[Tolerance],
         if name == TEMPERATURE:
             base = (base[0], dataclasses.replace(base[1], viscosity=float(spec.fluid.viscosity_at(value))), base[2])
         else:
-            base = with_values(base, [(PARAMETERS[path], value)])
+            moved = PARAMETERS[path]
+            for t in tolerances:
+                other = PARAMETERS.get(t.path)
+                if other is not None and other.field == moved.field and other.target == moved.target and t.name != name:
+                    raise InputError(f"{path} and the tolerance on {t.path} are the same quantity; draw the curve "
+                                     f"against {t.path}")
+            base = with_values(base, [(moved, value)])
         nominals = [value if t.name == name else nominal for t, nominal in zip(tolerances, nominals)]
     for tolerance, nominal in zip(tolerances, nominals):
         tolerance.check_nominal(nominal)
@@ -508,6 +514,9 @@ def probability_curve(spec: Any, parameter: str, values: Sequence[float], *, poi
         found = parameter_named(parameter, "draw a curve of")
         if found.field == "piston_count":
             raise InputError("transformer.pistons takes whole numbers; a curve needs a continuous field")
+        if found.field == "viscosity" and spec.fluid.temperature_dependent:
+            raise InputError("the viscosity follows the oil temperature in this spec; draw the curve against "
+                             "temperature")
         if found.field == "load_flow" and spec.load.type == "throttle":
             raise InputError("with a throttle load the flow follows from the throttle; draw the curve against "
                              "another field")

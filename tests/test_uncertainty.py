@@ -588,3 +588,12 @@ def test_quantiles_are_values_of_drawn_units() -> None:
     values = np.array([5.0, 1.0, 4.0, 2.0, 3.0, np.inf, np.nan])
     # of the six defined draws: 1 % -> the smallest, 50 % -> the third, 99 % -> the largest (inf)
     assert _quantiles([values]).tolist() == [1.0, 1.0, 3.0, math.inf, math.inf]
+
+
+def test_a_curve_against_the_viscosity_of_a_temperature_oil_is_refused() -> None:
+    result = runner.invoke(app, ["uncertainty", str(TOLERANCED), "--param", "fluid.viscosity", "--values",
+                                 "30 mPa*s, 40 mPa*s"])
+    assert result.exit_code == 2 and "draw the curve against temperature" in result.output
+    result = runner.invoke(app, ["uncertainty", str(TOLERANCED), "--param", "fluid.compressibility", "--values",
+                                 "5e-10 1/Pa, 6e-10 1/Pa", "--samples", "100"])
+    assert result.exit_code == 2 and "the same quantity" in result.output
