@@ -2,7 +2,7 @@
 pass the gate (stable, with ``Z/Z0 >= min_margin``), on the closed form.
 
 Each parameter is scanned over a wide geometric grid about its value (a hundredth to a
-hundred times, within the field's own bounds), all parameters in one vectorised assessment;
+hundred times, within the field's own bounds), each parameter in one vectorised assessment;
 the pass/fail boundary nearest to the present value (in ratio) is then bisected, all parameters
 together, to a relative width of 1e-12. Where no value of the grid passes, the margin has no
 crossing: the best margin and where it is reached are reported instead, refined by golden
@@ -15,6 +15,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -94,18 +95,50 @@ def advise_points(
     """Suggestions for F operating points at once (every field a scalar or an array of F; each
     point its own gate), each list smallest relative change first, those that reach the gate
     before those that do not. ``bounds`` limits a parameter's range (SI, as the spec writes it:
-    a bulk modulus, not its inverse). All points and parameters are assessed in one array per
-    step, so advising a thousand points costs about as much as advising one a few times."""
+    a bulk modulus, not its inverse). The points are advised in blocks of :data:`_BLOCK`, each
+    parameter's values in one vectorised assessment per step, and every (point, parameter) pair
+    stops refining on its own, so a point's advice does not depend on which others are advised
+    with it, and the memory stays that of a block."""
+    import dataclasses
+
+    from hydrocreep.design import rows_of
+
+    gates = np.asarray(gates, dtype=float).ravel()
+    F = gates.size
+    if not parameters:
+        return [[] for _ in range(F)]
+
+    def points(item: object) -> object:
+        return dataclasses.replace(item, **{  # type: ignore[type-var]
+            f.name: np.broadcast_to(np.asarray(getattr(item, f.name), dtype=float), (F,))
+            for f in dataclasses.fields(item) if getattr(item, f.name) is not None})  # type: ignore[arg-type]
+
+    inputs = [points(item) for item in (transformer, fluid, conditions)]
+    out: list[list[Suggestion]] = []
+    for start in range(0, F, _BLOCK):
+        rows = np.arange(start, min(start + _BLOCK, F))
+        out.extend(_advise_block(*(rows_of(item, rows) for item in inputs), gates[rows], parameters,  # type: ignore[arg-type]
+                                 bounds or {}))
+    return out
+
+
+#: Points advised in one block: the grid of one parameter is 1,024 x 402 = 400,000 points an
+#: assessment (about 60 MB), and a step of the refinements 1,024 points a parameter, large
+#: enough that numpy's per-call overhead does not dominate.
+_BLOCK = 1024
+
+
+def _advise_block(
+    transformer: Transformer, fluid: Fluid, conditions: OperatingConditions, gates: FloatArray,
+    parameters: Sequence[str], bounds: dict[str, tuple[float, float]],
+) -> list[list[Suggestion]]:
+    """:func:`advise_points` of one block (every field an array of F)."""
     import dataclasses
 
     from hydrocreep.spec.units import DIMENSIONS
     from hydrocreep.sweep import PARAMETERS, with_values
 
-    bounds = bounds or {}
-    gates = np.asarray(gates, dtype=float).ravel()
     F, P = gates.size, len(parameters)
-    if P == 0:
-        return [[] for _ in range(F)]
 
     def points(value: object) -> FloatArray:
         return np.broadcast_to(np.asarray(np.nan if value is None else value, dtype=float), (F,)).astype(float)
@@ -133,28 +166,33 @@ def advise_points(
     grid = np.exp(np.log(low)[..., None] + (np.log(high) - np.log(low))[..., None] * fractions)
     grid = np.sort(np.concatenate([grid, safe[..., None]], axis=-1), axis=-1)
 
-    def column(values: object) -> FloatArray:
-        return np.asarray(values, dtype=float).reshape(F, 1, 1)
-
     base = tuple(dataclasses.replace(item, **{
-        f.name: column(points(getattr(item, f.name))) for f in dataclasses.fields(item)
+        f.name: points(getattr(item, f.name))[:, None] for f in dataclasses.fields(item)
         if getattr(item, f.name) is not None}) for item in (transformer, fluid, conditions))
 
-    def evaluate(values: FloatArray) -> tuple[FloatArray, FloatArray]:
+    from hydrocreep.design import rows_of
+
+    def evaluate(values: FloatArray, where: NDArray[np.bool_] | None = None) -> tuple[FloatArray, FloatArray]:
         """(passes, margin) of ``values`` (shape (F, P, n)): at [f, k, j] point f with parameter
-        k set to ``values[f, k, j]`` and every other parameter at its present value."""
-        settings = []
+        k set to ``values[f, k, j]`` and every other input as the point has it; only the pairs
+        ``where`` (F, P) is true are assessed (the others: fails, margin NaN)."""
+        passes = np.zeros(values.shape, dtype=bool)
+        margin = np.full(values.shape, np.nan)
         for k, path in enumerate(parameters):
-            setting = np.broadcast_to(safe[:, k][:, None, None], values.shape).copy()
-            setting[:, k, :] = values[:, k, :]
-            settings.append((PARAMETERS[path], setting))
-        with np.errstate(all="ignore"):
-            result = assess(*with_values(base, settings))  # type: ignore[arg-type]
-        # the margin where it means something (stable or creeping points); -inf where the
-        # rotor never starts or the friction data contradict each other
-        judged = np.isin(result.verdict_code, (_STABLE, _CREEPS))
-        margin = np.where(judged, result.margin, -np.inf)
-        return (result.verdict_code == _STABLE) & (margin >= gates[:, None, None]), margin
+            rows = np.arange(F) if where is None else np.nonzero(where[:, k])[0]
+            if rows.size == 0:
+                continue
+            inputs = base if where is None else tuple(rows_of(item, rows) for item in base)
+            with np.errstate(all="ignore"):
+                result = assess(*with_values(inputs, [(PARAMETERS[path], values[rows, k, :])]),  # type: ignore[arg-type]
+                                verdicts_only=True)
+            # the margin where it means something (stable or creeping points); -inf where the
+            # rotor never starts or the friction data contradict each other
+            judged = np.isin(result.verdict_code, (_STABLE, _CREEPS))
+            found_margin = np.where(judged, result.margin, -np.inf)
+            margin[rows, k, :] = found_margin
+            passes[rows, k, :] = (result.verdict_code == _STABLE) & (found_margin >= gates[rows, None])
+        return passes, margin
 
     passes, margins = evaluate(grid)
     change = passes[..., 1:] != passes[..., :-1]
@@ -165,17 +203,18 @@ def advise_points(
     left = np.take_along_axis(grid, nearest[..., None], axis=-1)[..., 0]
     right = np.take_along_axis(grid, nearest[..., None] + 1, axis=-1)[..., 0]
     left, right = np.where(found, left, safe), np.where(found, right, safe)
-    left_pass = evaluate(left[..., None])[0][..., 0]
+    left_pass = evaluate(left[..., None], found)[0][..., 0]
     for _ in range(_BISECTIONS):
-        middle = np.where(found, np.sqrt(left * right), safe)
-        same = evaluate(middle[..., None])[0][..., 0] == left_pass
-        left = np.where(found & same, middle, left)
-        right = np.where(found & ~same, middle, right)
-        if np.all(~found | (right / left - 1.0 < 1e-12)):
+        active = found & (right / left - 1.0 >= 1e-12)  # each pair stops at its own width
+        if not active.any():
             break
+        middle = np.where(active, np.sqrt(left * right), safe)
+        same = evaluate(middle[..., None], active)[0][..., 0] == left_pass
+        left = np.where(active & same, middle, left)
+        right = np.where(active & ~same, middle, right)
     boundary = np.where(found, np.where(left_pass, left, right), safe)  # the side that passes
-    boundary_margin = evaluate(boundary[..., None])[1][..., 0]
-    best_margin, best_value = _best(evaluate, grid, margins)
+    boundary_margin = evaluate(boundary[..., None], found)[1][..., 0]
+    best_margin, best_value = _best(evaluate, grid, margins, usable & ~found)
     out: list[list[Suggestion]] = []
     for f in range(F):
         suggestions = []
@@ -197,37 +236,39 @@ def advise_points(
     return out
 
 
-def _best(evaluate: object, grid: FloatArray, margins: FloatArray) -> tuple[FloatArray, FloatArray]:
-    """The largest margin of each (point, parameter) and where: the grid's best cell refined
-    by golden section in the logarithm of the value, all pairs at once (written out because
-    scipy.optimize.minimize_scalar takes one scalar function at a time: here each step is one
-    vectorised assessment of every pair)."""
+def _best(evaluate: Any, grid: FloatArray, margins: FloatArray,
+          wanted: NDArray[np.bool_]) -> tuple[FloatArray, FloatArray]:
+    """The largest margin of each ``wanted`` (point, parameter) pair and where: the grid's best
+    cell refined by golden section in the logarithm of the value, all pairs at once (written
+    out because scipy.optimize.minimize_scalar takes one scalar function at a time: here each
+    step is one vectorised assessment of every pair still refining)."""
     index = np.argmax(np.where(np.isnan(margins), -np.inf, margins), axis=-1)
     last = grid.shape[-1] - 1
     a = np.log(np.take_along_axis(grid, np.maximum(index - 1, 0)[..., None], axis=-1)[..., 0])
     b = np.log(np.take_along_axis(grid, np.minimum(index + 1, last)[..., None], axis=-1)[..., 0])
     ratio = (math.sqrt(5.0) - 1.0) / 2.0
 
-    def at(x: FloatArray) -> FloatArray:
-        return evaluate(np.exp(x)[..., None])[1][..., 0]  # type: ignore[operator]
+    def at(x: FloatArray, where: NDArray[np.bool_]) -> FloatArray:
+        return evaluate(np.exp(x)[..., None], where)[1][..., 0]
 
     c, d = b - ratio * (b - a), a + ratio * (b - a)
-    fc, fd = at(c), at(d)
+    fc, fd = at(c, wanted), at(d, wanted)
     for _ in range(_GOLDEN_STEPS):
-        keep_left = fc > fd
-        b = np.where(keep_left, d, b)
-        a = np.where(keep_left, a, c)
-        c_new = b - ratio * (b - a)
-        d_new = a + ratio * (b - a)
-        c, d = np.where(keep_left, c_new, d), np.where(keep_left, c, d_new)
-        fd = np.where(keep_left, fc, fd)
-        fc = np.where(keep_left, at(c), fc)
-        fd = np.where(keep_left, fd, at(d))
-        if np.all(b - a < 1e-12):
+        active = wanted & (b - a >= 1e-12)  # each pair stops at its own width
+        if not active.any():
             break
+        keep_left = fc > fd  # the maximum lies in [a, d]: d moves to c, a new c; else [c, b]
+        new_a, new_b = np.where(keep_left, a, c), np.where(keep_left, d, b)
+        x = np.where(keep_left, new_b - ratio * (new_b - new_a), new_a + ratio * (new_b - new_a))
+        fx = at(np.where(active, x, c), active)
+        new_c, new_d = np.where(keep_left, x, d), np.where(keep_left, c, x)
+        new_fc, new_fd = np.where(keep_left, fx, fd), np.where(keep_left, fc, fx)
+        a, b = np.where(active, new_a, a), np.where(active, new_b, b)
+        c, d = np.where(active, new_c, c), np.where(active, new_d, d)
+        fc, fd = np.where(active, new_fc, fc), np.where(active, new_fd, fd)
     grid_best = np.take_along_axis(margins, index[..., None], axis=-1)[..., 0]
     grid_value = np.take_along_axis(grid, index[..., None], axis=-1)[..., 0]
-    refined = np.maximum(fc, fd)
+    refined = np.where(wanted, np.fmax(fc, fd), -np.inf)
     refined_value = np.where(fc >= fd, np.exp(c), np.exp(d))
     better = refined > grid_best
     return np.where(better, refined, grid_best), np.where(better, refined_value, grid_value)

@@ -165,9 +165,13 @@ def _startup_min_load_pressure(
 
 
 def assess(
-    transformer: Transformer, fluid: Fluid, conditions: OperatingConditions
+    transformer: Transformer, fluid: Fluid, conditions: OperatingConditions, *, verdicts_only: bool = False,
 ) -> CreepAssessment:
     """Evaluate the creep model at every operating point.
+
+    ``verdicts_only`` computes what the verdict and the margin need and leaves the trough
+    ratio, the lowest stable speed and flow and the start-up's lowest load pressure NaN (half
+    the work; for searches that ask only whether a point passes, such as the advice).
 
     All fields of the three inputs broadcast together; the result has the broadcast shape.
     The Coulomb torque is taken from Eq. 4 at the start state where the transformer gives
@@ -185,13 +189,13 @@ def assess(
     size = math.prod(shape)
     rows = max(1, _CHUNK // math.prod(shape[1:])) if shape else 1
     if size <= _CHUNK or rows >= shape[0]:
-        return _assess(transformer, fluid, conditions)
+        return _assess(transformer, fluid, conditions, verdicts_only)
     # In blocks that keep the temporaries in cache (~1.5x faster for 10^6 points than whole),
     # each written into its rows of the result: the peak is the result and one block, not the
     # blocks and their concatenation.
     result: CreepAssessment | None = None
     for start in range(0, shape[0], rows):
-        part = _assess(*(_block(item, shape, start, start + rows) for item in inputs))
+        part = _assess(*(_block(item, shape, start, start + rows) for item in inputs), verdicts_only)
         if result is None:
             result = CreepAssessment(**{
                 f.name: np.empty(shape, dtype=getattr(part, f.name).dtype) for f in fields(CreepAssessment)})
@@ -230,7 +234,8 @@ def _check_swash_angles(transformer: Transformer, conditions: OperatingCondition
         )
 
 
-def _assess(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions) -> CreepAssessment:
+def _assess(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
+            verdicts_only: bool = False) -> CreepAssessment:
     t, f, c = transformer, fluid, conditions
     delta = np.asarray(c.swash_angle, dtype=float)
 
@@ -294,13 +299,16 @@ def _assess(transformer: Transformer, fluid: Fluid, conditions: OperatingConditi
         # Z/Z0 through logarithms: Z0 underflows for zeta within ~1e-5 of 1.
         log_Z = np.log(Z)
         margin = only_meaningful(np.where(zeta >= 1.0, np.inf, np.exp(log_Z - log_Z0)))
-        trough = only_meaningful(creep.trough_speed_ratio(Z, zeta))
-        omega_L = only_meaningful(creep.lowest_stable_speed(Z0, T_s, T_c, J, omega_n))
-        Q_BL = only_meaningful(creep.lowest_stable_flow(omega_L, a, b, P_A, f.viscosity, **losses))
         creeps = meaningful & (zeta < 1.0) & (log_Z < log_Z0)
-        P_B_min = only_meaningful(_startup_min_load_pressure(
-            a, b, P_A, c.load_flow, J, f.compressibility, t.fluid_volume, f.viscosity, t.mechanical_loss,
-            t.viscous_loss, t.leakage_coefficient, T_s - T_c, omega_n, zeta, P_B_steady))
+        if verdicts_only:
+            trough = omega_L = Q_BL = P_B_min = np.full(shape, np.nan)
+        else:
+            trough = only_meaningful(creep.trough_speed_ratio(Z, zeta))
+            omega_L = only_meaningful(creep.lowest_stable_speed(Z0, T_s, T_c, J, omega_n))
+            Q_BL = only_meaningful(creep.lowest_stable_flow(omega_L, a, b, P_A, f.viscosity, **losses))
+            P_B_min = only_meaningful(_startup_min_load_pressure(
+                a, b, P_A, c.load_flow, J, f.compressibility, t.fluid_volume, f.viscosity, t.mechanical_loss,
+                t.viscous_loss, t.leakage_coefficient, T_s - T_c, omega_n, zeta, P_B_steady))
     code[creeps] = _CODE[Verdict.CREEPS]
 
     return CreepAssessment(

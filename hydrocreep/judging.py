@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import dataclasses
 import fnmatch
+import functools
 import math
 import os
 from collections.abc import Iterable, Sequence
@@ -61,6 +62,12 @@ class DesignJudgement:
     #: of its 95 % interval is at most the gate
     max_creep_probability: float | None = None
     creep_probability: list[Any] | None = None
+
+    @functools.cached_property
+    def load_flows(self) -> np.ndarray:
+        """Each point's load flow [m^3/s] (the spec's :meth:`load_flows`, computed once: the
+        reporters ask for it point by point)."""
+        return self.loaded.spec.load_flows()
 
     def probability_passed(self, index: int) -> bool:
         """Whether point ``index`` meets the creep-probability gate (True without one)."""

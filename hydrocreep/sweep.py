@@ -169,14 +169,15 @@ def with_values(inputs: tuple[Transformer, Fluid, OperatingConditions],
     return transformer, fluid, conditions
 
 
-def _assess_checked(inputs: tuple[Transformer, Fluid, OperatingConditions]) -> CreepAssessment:
+def _assess_checked(inputs: tuple[Transformer, Fluid, OperatingConditions],
+                    verdicts_only: bool = False) -> CreepAssessment:
     transformer = inputs[0]
     total = (np.asarray(transformer.wrap_angle_A) + np.asarray(transformer.wrap_angle_B)
              + np.asarray(transformer.wrap_angle_T))
     if np.any(total > 2 * math.pi * (1 + 1e-12)):
         raise SweepError("the swept wrap angles add up to more than the full circle (360 deg)")
     try:
-        return assess(*inputs)
+        return assess(*inputs, verdicts_only=verdicts_only)
     except ValueError as error:
         raise SweepError(f"{error}; narrow the range") from None
 
@@ -211,7 +212,7 @@ def _bisect_boundaries(inputs: tuple[Transformer, Fluid, OperatingConditions], f
         settings.append((second.parameter, second.values[j]))
     for _ in range(_BISECTION_STEPS):
         middle = np.sqrt(low * high) if first.log else 0.5 * (low + high)
-        code = _assess_checked(with_values(inputs, [(first.parameter, middle), *settings])).verdict_code
+        code = _assess_checked(with_values(inputs, [(first.parameter, middle), *settings]), verdicts_only=True).verdict_code
         same_as_low = code == low_code
         low = np.where(same_as_low, middle, low)
         high = np.where(same_as_low, high, middle)

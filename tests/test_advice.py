@@ -100,3 +100,34 @@ def test_bad_advice_settings_are_located_errors(tmp_path: Path, block: str, mess
 
 def test_every_advisable_parameter_is_sweepable() -> None:
     assert set(ADVISABLE) <= set(PARAMETERS)
+
+
+def test_advice_keeps_eq_4_where_the_spec_gives_no_coulomb_torque() -> None:
+    """Without T_c the model takes Eq. 4 at breakaway; every other parameter's suggestion must be
+    judged that way too (it was once judged with T_c set to 1 N*m, off by 9 % in margin)."""
+    from hydrocreep.spec.loader import parse_spec
+
+    text = "\n".join(line for line in PROTOTYPE.splitlines() if "coulomb_friction_torque" not in line)
+    spec = parse_spec(text, str(CONFIGS / "no-coulomb.yaml")).spec
+    base = solver_inputs(spec, 0)
+    assert base[0].coulomb_friction_torque is None
+    reaching = [s for s in advise(*base, 1.1) if s.reaches_gate]
+    assert len(reaching) >= 5 and "transformer.coulomb_friction_torque" not in [s.parameter for s in reaching]
+    for s in reaching:
+        verdict, margin = margin_with(base, s.parameter, s.value)
+        assert verdict == "stable" and margin == pytest.approx(1.1, rel=1e-6), s
+
+
+def test_a_points_advice_does_not_depend_on_the_others_advised_with_it() -> None:
+    from hydrocreep.advice import advise_points
+    from hydrocreep.design import rows_of
+    from hydrocreep.judging import _stack
+
+    spec = load_spec(CONFIGS / "light-rotor.yaml")
+    transformer, fluid, conditions, _ = _stack([spec, load_spec(CONFIGS / "prototype.yaml")])
+    count = len(np.asarray(conditions.load_flow))
+    gates = np.full(count, 1.1)
+    together = advise_points(transformer, fluid, conditions, gates)
+    for k in range(count):
+        alone = advise_points(*(rows_of(item, np.array([k])) for item in (transformer, fluid, conditions)), gates[:1])
+        assert alone[0] == together[k]

@@ -64,7 +64,7 @@ def markdown_summary(report: JudgeReport) -> str:
                 names = [markdown_text(design.loaded.spec.name), markdown_text(point.name)]
                 cells = [
                     significant(degrees(point.swash_angle)), significant(megapascal(point.supply_pressure)),
-                    significant(litres_per_minute(float(design.loaded.spec.load_flows()[index]))),
+                    significant(litres_per_minute(float(design.load_flows[index]))),
                     significant(float(a.damping_ratio[index])),
                     significant(float(a.creep_index[index])), significant(float(a.creep_threshold[index])),
                     significant(float(a.margin[index]), 3), design.verdict_of(index),

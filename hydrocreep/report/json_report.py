@@ -62,7 +62,7 @@ def judge_document(report: JudgeReport) -> dict[str, Any]:
                 "min_margin": design.min_margin,
                 "swash_angle": point.swash_angle,
                 "supply_pressure": point.supply_pressure,
-                "load_flow": float(loaded.spec.load_flows()[index]),
+                "load_flow": float(design.load_flows[index]),
                 "load": loaded.spec.load.type,
             }
             for name in POINT_QUANTITIES:

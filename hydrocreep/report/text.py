@@ -57,7 +57,7 @@ COLUMNS: dict[str, _Column] = {
     "delta": ("δ\n[deg]", True, _input("swash_angle", degrees)),
     "P_A": ("P_A\n[MPa]", True, _input("supply_pressure", megapascal)),
     "Q_B": ("Q_B\n[L/min]", True,
-            lambda design, index: significant(litres_per_minute(float(design.loaded.spec.load_flows()[index])))),
+            lambda design, index: significant(litres_per_minute(float(design.load_flows[index])))),
     "zeta": ("ζ", True, _quantity("damping_ratio")),
     "omega_0": ("ω₀\n[rpm]", True, _quantity("steady_speed", rpm)),
     "Z": ("Z", True, _quantity("creep_index")),
