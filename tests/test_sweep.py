@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from conftest import CONFIGS, DEG
+from conftest import CONFIGS, DEG, REPO
 from hydrocreep.assessment import assess
 from hydrocreep.cli import app
 from hydrocreep.design import OperatingConditions
@@ -152,3 +152,36 @@ def test_every_sweepable_path_names_a_spec_field() -> None:
 
     for path in PARAMETERS:
         assert _field_adapter(path) is not None, path
+
+
+def test_a_large_csv_formatted_by_a_second_process_is_the_same_text() -> None:
+    """In a fresh interpreter (no other thread, so the forked worker is used where the platform
+    forks), the CSV of a 300 x 300 map written with the worker equals the one written here."""
+    import subprocess
+    import sys
+
+    script = """
+import hashlib, numpy as np
+from hydrocreep.sweep import run_sweep
+from hydrocreep.report import sweep as report
+s = run_sweep('configs/prototype.yaml', {'load_flow': np.linspace(1e-4, 1e-3, 300),
+                                        'supply_pressure': np.linspace(8e6, 21e6, 300)})
+report._PARALLEL_BLOCKS = 2
+report.CSV_BLOCK_ROWS = 9_000
+pool = report._forked_pool()
+used = pool is not None
+if pool is not None:
+    pool.close()
+parallel = hashlib.sha256(''.join(report.iter_sweep_csv(s)).encode()).hexdigest()
+report._PARALLEL_BLOCKS = 10**9
+serial = hashlib.sha256(''.join(report.iter_sweep_csv(s)).encode()).hexdigest()
+print(used, parallel == serial)
+"""
+    done = subprocess.run([sys.executable, "-c", script], cwd=REPO, capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    used, same = done.stdout.split()
+    assert same == "True"
+    import os
+
+    forks = sys.platform.startswith("linux") and (os.cpu_count() or 1) >= 2
+    assert used == str(forks)  # where it can, the second process did the work
