@@ -29,6 +29,10 @@ transformer:
 fluid:
   viscosity: 40 mPa*s                # mu, dynamic viscosity at operating temperature
   bulk_modulus: 1.7 GPa              # or instead:  compressibility: 5.9e-10 1/Pa
+  # Or an oil whose viscosity follows its temperature (ASTM D341); each point then gives its
+  # temperature (such as temperature: 40 degC):
+  #   kinematic_viscosity: {40 degC: 46 mm^2/s, 100 degC: 6.8 mm^2/s}
+  #   density: 870 kg/m^3
 
 operating_points:                    # at least one; names must be unique
   # swash_angle: delta, 0 < delta < 180 deg - alpha_T/2
@@ -41,3 +45,10 @@ operating_points:                    # at least one; names must be unique
 
 gate:                                # optional
   min_margin: 1.1                    # pass only if Z >= 1.1 x Z0 at every point (default 1.0)
+
+# Optional: how the units built scatter about these values; `hydrocreep uncertainty` gives the
+# fraction that creeps and which tolerance drives it (gate.max_creep_probability gates on it).
+# tolerances:
+#   transformer.rotor_inertia: {distribution: normal, sigma: 5 %}
+#   transformer.static_friction_torque: {distribution: uniform, half_width: 3 N*m}
+#   transformer.loss_coefficients.leakage: {distribution: lognormal, factor: 2}
