@@ -597,3 +597,16 @@ def test_a_curve_against_the_viscosity_of_a_temperature_oil_is_refused() -> None
     result = runner.invoke(app, ["uncertainty", str(TOLERANCED), "--param", "fluid.compressibility", "--values",
                                  "5e-10 1/Pa, 6e-10 1/Pa", "--samples", "100"])
     assert result.exit_code == 2 and "the same quantity" in result.output
+
+
+@pytest.mark.parametrize("width", [60, 80, 120])
+def test_the_study_tables_fit_the_terminal_without_cutting_a_cell(width: int) -> None:
+    from rich.cells import cell_len
+
+    result = runner.invoke(app, ["uncertainty", str(TOLERANCED), "--samples", "500", "--sensitivity",
+                                 "--sensitivity-samples", "64"], env={"COLUMNS": str(width)})
+    assert result.exit_code == 0, result.output
+    table_lines = [line for line in result.stdout.splitlines() if line[:1] in "┏┃┡│└"]
+    assert table_lines and all(cell_len(line) <= width for line in table_lines)
+    assert "…" not in result.stdout
+    assert "transformer.loss_coefficients.mechanical" in result.stdout and "low-flow" in result.stdout

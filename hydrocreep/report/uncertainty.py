@@ -106,42 +106,53 @@ def smooth_flow_sentence(point: PointUncertainty, confidence: float = 0.99) -> s
             f"L/min ({significant(rpm(speed), 3)} rpm)")
 
 
+#: Layouts of the study's table, widest first (the first that fits the console is drawn, so
+#: that no cell is ever cut); the point's name heads every table of a split layout.
+_STUDY_LAYOUTS = (
+    (("point", "nominal", "p", "interval", "m1", "m50", "flow"),),
+    (("point", "nominal", "p", "interval"), ("point", "m1", "m50", "flow")),
+    (("point", "p"), ("point", "interval"), ("point", "nominal", "m1"), ("point", "m50", "flow")),
+)
+_RANKING_LAYOUTS = ((("tolerance", "first", "total"),), (("tolerance",), ("rank", "first", "total")))
+
+
 def uncertainty_renderables(study: UncertaintyStudy, file: str) -> list[Any]:
     """What the terminal shows: the creep probability per point, the sentences, and the
-    sensitivity ranking where it was computed."""
-    from rich.table import Table
+    sensitivity ranking where it was computed; every table in the widest layout that fits."""
+    from hydrocreep.report.table import FittedTables
 
     judged_by = {"linear": "", "nonlinear": "; creep by the exact engine with the cavitation clamp",
                  "piston": "; creep by the discrete pistons at the worst angle"}[study.fidelity]
     heading = (f"{printable(study.spec.name)}  {printable(file)}: {study.samples:,} units drawn "
                f"({study.sampler}, seed {study.seed}) from {len(study.tolerances)} tolerance(s){judged_by}")
-    table = Table(show_edge=True)
-    for name, right in (("point", False), ("nominal\nZ/Z₀", True), ("P(creep)", True), ("95 % interval", True),
-                        ("Z/Z₀\n1 %", True), ("Z/Z₀\n50 %", True), ("Q_BL 99 %\n[L/min]", True)):
-        table.add_column(name, justify="right" if right else "left")
-    for point in study.points:
-        low, high = point.creep_probability_interval
-        table.add_row(
-            printable(point.point), significant(point.nominal_margin, 3), _percent(point.creep_probability),
-            f"{_percent(low)} – {_percent(high)}", significant(float(point.margin_quantiles[0]), 3),
-            significant(float(point.margin_quantiles[2]), 3),
-            significant(litres_per_minute(float(point.lowest_stable_flow_quantiles[-1])), 3))
-    found: list[Any] = [heading, table]
-    found.extend(smooth_flow_sentence(point) for point in study.points)
-    for point in study.points:
+    points = study.points
+    columns = {
+        "point": ("point", False, [printable(p.point) for p in points]),
+        "nominal": ("nominal\nZ/Z₀", True, [significant(p.nominal_margin, 3) for p in points]),
+        "p": ("P(creep)", True, [_percent(p.creep_probability) for p in points]),
+        "interval": ("95 % interval", True, [f"{_percent(p.creep_probability_interval[0])} – "
+                                             f"{_percent(p.creep_probability_interval[1])}" for p in points]),
+        "m1": ("Z/Z₀\n1 %", True, [significant(float(p.margin_quantiles[0]), 3) for p in points]),
+        "m50": ("Z/Z₀\n50 %", True, [significant(float(p.margin_quantiles[2]), 3) for p in points]),
+        "flow": ("Q_BL 99 %\n[L/min]", True,
+                 [significant(litres_per_minute(float(p.lowest_stable_flow_quantiles[-1])), 3) for p in points]),
+    }
+    found: list[Any] = [heading, FittedTables(columns, _STUDY_LAYOUTS)]
+    found.extend(smooth_flow_sentence(point) for point in points)
+    for point in points:
         if point.sensitivity is None:
             continue
         if not point.sensitivity:
             found.append(f"{printable(point.point)}: no Sobol' indices, the {point.sensitivity_of}")
             continue
-        ranking = Table(title=f"{printable(point.point)}: which tolerance drives the {point.sensitivity_of} "
-                              "(Sobol' indices)", show_edge=True)
-        for name, right in (("tolerance", False), ("first order", True), ("total", True)):
-            ranking.add_column(name, justify="right" if right else "left")
-        for s in point.sensitivity:
-            ranking.add_row(printable(s.parameter), f"{s.first_order:.3f} ± {s.first_order_confidence:.3f}",
-                            f"{s.total:.3f} ± {s.total_confidence:.3f}")
-        found.append(ranking)
+        ranked = point.sensitivity
+        found.append(f"{printable(point.point)}: which tolerance drives the {point.sensitivity_of} (Sobol' indices)")
+        found.append(FittedTables({
+            "tolerance": ("tolerance", False, [f"{k + 1}. {printable(s.parameter)}" for k, s in enumerate(ranked)]),
+            "rank": ("#", True, [str(k + 1) for k in range(len(ranked))]),
+            "first": ("first order", True, [f"{s.first_order:.3f} ± {s.first_order_confidence:.3f}" for s in ranked]),
+            "total": ("total", True, [f"{s.total:.3f} ± {s.total_confidence:.3f}" for s in ranked]),
+        }, _RANKING_LAYOUTS))
     return found
 
 
@@ -181,16 +192,19 @@ def render_curve_json(curve: ProbabilityCurve, design: str, file: str | None, un
 
 def curve_renderables(curve: ProbabilityCurve, design: str, file: str, unit: str, factor: float) -> list[Any]:
     """A table of the creep probability at each value."""
-    from rich.table import Table
+    from hydrocreep.report.table import FittedTables
 
     heading = (f"{printable(design)}  {printable(file)}: {printable(curve.point)}, {curve.samples:,} units drawn "
                f"({curve.sampler}, seed {curve.seed}) at each value of {printable(curve.parameter)}")
-    table = Table(show_edge=True)
-    for name in (f"{printable(curve.parameter)}\n[{unit}]" if unit else printable(curve.parameter),
-                 "nominal\nZ/Z₀", "P(creep)", "95 % interval"):
-        table.add_column(name, justify="right")
-    for value, s in zip(curve.values, curve.studies):
-        low, high = s.creep_probability_interval
-        table.add_row(significant(shown_value(curve, float(value), factor), 4), significant(s.nominal_margin, 3),
-                      _percent(s.creep_probability), f"{_percent(low)} – {_percent(high)}")
-    return [heading, table]
+    name = printable(curve.parameter).replace(".", ".\n")
+    columns = {
+        "value": (f"{name}\n[{unit}]" if unit else name, True,
+                  [significant(shown_value(curve, float(v), factor), 4) for v in curve.values]),
+        "nominal": ("nominal\nZ/Z₀", True, [significant(s.nominal_margin, 3) for s in curve.studies]),
+        "p": ("P(creep)", True, [_percent(s.creep_probability) for s in curve.studies]),
+        "interval": ("95 % interval", True, [f"{_percent(s.creep_probability_interval[0])} – "
+                                             f"{_percent(s.creep_probability_interval[1])}" for s in curve.studies]),
+    }
+    layouts = ((("value", "nominal", "p", "interval"),), (("value", "nominal", "p"), ("value", "interval")),
+               (("value", "p"), ("value", "nominal"), ("value", "interval")))
+    return [heading, FittedTables(columns, layouts)]
