@@ -333,6 +333,8 @@ def test_fuzzed_configs_through_every_reporter_raise_only_documented_errors(tmp_
 
     folder = tmp_path / "fuzz"
     folder.mkdir()
+    # the bases the shipped configs extend, so that a mutant of a child reaches the reporters
+    (folder / "prototype.yaml").write_text((CONFIGS / "prototype.yaml").read_text())
     for k, (name, text) in enumerate(_mutants(FUZZ_BUDGET)):
         path = folder / f"{k:05d}-{name}"
         path.write_text(text, encoding="utf-8", errors="surrogatepass")

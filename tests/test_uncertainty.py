@@ -610,3 +610,24 @@ def test_the_study_tables_fit_the_terminal_without_cutting_a_cell(width: int) ->
     assert table_lines and all(cell_len(line) <= width for line in table_lines)
     assert "…" not in result.stdout
     assert "transformer.loss_coefficients.mechanical" in result.stdout and "low-flow" in result.stdout
+
+
+@pytest.mark.parametrize("output_format", ["text", "json", "github", "junit", "sarif", "gitlab"])
+def test_every_judge_format_carries_a_creep_probability_failure(output_format: str) -> None:
+    result = runner.invoke(app, ["judge", str(TOLERANCED), "-f", output_format])
+    assert result.exit_code == 1, result.output
+    assert "internal error" not in result.output
+    text = result.stdout
+    if output_format == "json":
+        rated = [p for p in json.loads(text)["points"] if p["point"] == "rated"][0]
+        assert rated["creep_probability"] > 0.05 and rated["passed"] is False
+    elif output_format == "gitlab":
+        issues = json.loads(text)
+        assert {issue["check_name"] for issue in issues} >= {"creep-probability"}
+        assert all(issue["severity"] in ("info", "minor", "major", "critical", "blocker") for issue in issues)
+    elif output_format == "junit":
+        assert 'type="creep-probability"' in text and "creep_probability = " in text
+    elif output_format == "sarif":
+        assert '"ruleId": "creep-probability"' in text
+    else:
+        assert "creep probability" in text

@@ -13,7 +13,8 @@ from dataclasses import dataclass
 from hydrocreep.assessment import Verdict
 from hydrocreep.judging import DesignJudgement, JudgeReport
 
-__all__ = ["Rule", "RULES", "Finding", "findings", "point_message", "failure_message", "probability_text"]
+__all__ = ["Rule", "RULES", "Finding", "findings", "point_message", "failure_message", "probability_text",
+           "failure_rule"]
 
 
 @dataclass(frozen=True)
@@ -126,6 +127,14 @@ def probability_text(design: DesignJudgement, index: int) -> str:
             f"{study.samples:,} units) {relation} the gate's {100 * design.max_creep_probability:g} %")
 
 
+def failure_rule(design: DesignJudgement, index: int) -> Rule:
+    """The rule a failing point breaks: its verdict's, ``low-margin``, or ``creep-probability``
+    where only the probability gate fails."""
+    if _verdict_passed(design, index):
+        return RULES["creep-probability"]
+    return RULES[_RULE_OF_VERDICT.get(Verdict(design.verdict_of(index)), "low-margin")]
+
+
 def _verdict_passed(design: DesignJudgement, index: int) -> bool:
     """Whether the point passes all but the creep-probability gate."""
     return bool(design.passed[index]) or not design.probability_passed(index) and (
@@ -167,9 +176,7 @@ def findings(report: JudgeReport) -> list[Finding]:
         for index, point in enumerate(loaded.spec.operating_points):
             if design.passed[index]:
                 continue
-            verdict = Verdict(design.verdict_of(index))
-            rule = RULES["creep-probability" if _verdict_passed(design, index)
-                         else _RULE_OF_VERDICT.get(verdict, "low-margin")]
+            rule = failure_rule(design, index)
             file, line = loaded.point_location(index)
             found.append(Finding(
                 rule, relative_path(file), line, f"{loaded.spec.name} / {point.name}: {rule.name.lower()}",

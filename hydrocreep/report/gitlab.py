@@ -14,7 +14,7 @@ from hydrocreep.report.findings import findings
 __all__ = ["render_gitlab"]
 
 _SEVERITY = {"creep": "major", "low-margin": "minor", "no-breakaway": "major", "unstable": "critical",
-             "invalid-friction": "major", "invalid-spec": "blocker"}
+             "invalid-friction": "major", "creep-probability": "major", "invalid-spec": "blocker"}
 
 
 def render_gitlab(report: JudgeReport) -> str:

@@ -14,9 +14,8 @@ from __future__ import annotations
 
 import xml.etree.ElementTree as ET
 
-from hydrocreep.assessment import Verdict
 from hydrocreep.judging import DesignJudgement, JudgeReport
-from hydrocreep.report.findings import RULES, failure_message, relative_path
+from hydrocreep.report.findings import failure_message, failure_rule, relative_path
 from hydrocreep.report.safe_text import printable
 
 __all__ = ["render_junit"]
@@ -44,10 +43,11 @@ def render_junit(report: JudgeReport) -> str:
             count += 1
             location = _xml(_location(*loaded.point_location(index)))
             case = ET.SubElement(suite, "testcase", classname=_xml(loaded.spec.name), name=_xml(point.name), time="0")
-            verdict = Verdict(design.verdict_of(index))
             if not design.passed[index]:
                 suite_failed += 1
-                kind = verdict.value if verdict.value != "stable" else RULES["low-margin"].id
+                rule = failure_rule(design, index)
+                kind = design.verdict_of(index) if rule.id in ("creep", "no-breakaway", "unstable",
+                                                               "invalid-friction") else rule.id
                 failure = ET.SubElement(case, "failure", type=kind, message=_xml(failure_message(design, index)))
                 failure.text = f"{location}\n{_numbers(design, index)}"
             ET.SubElement(case, "system-out").text = f"{location}\n{_numbers(design, index)}"
@@ -78,4 +78,10 @@ def _numbers(design: DesignJudgement, index: int) -> str:
     a = design.assessment
     names = ("damping_ratio", "natural_frequency", "steady_speed", "creep_index", "creep_threshold",
              "margin", "lowest_stable_speed", "lowest_stable_flow")
-    return "\n".join(f"{name} = {float(getattr(a, name)[index]):.6g}" for name in names) + "\n(SI units)"
+    lines = [f"{name} = {float(getattr(a, name)[index]):.6g}" for name in names]
+    if design.creep_probability is not None:
+        study = design.creep_probability[index]
+        low, high = study.creep_probability_interval
+        lines.append(f"creep_probability = {study.creep_probability:.6g} (95 %: {low:.6g} .. {high:.6g}, "
+                     f"{study.samples} units; gate {design.max_creep_probability:g})")
+    return "\n".join(lines) + "\n(SI units)"
