@@ -79,6 +79,8 @@ def _initial_value(spec: DesignSpec, path: str) -> float:
 
     parameter = PARAMETERS[path]
     transformer, fluid = spec.transformer_design(), spec.fluid_properties(0)
+    if path.removeprefix("operating_points.") == "temperature":
+        raise InputError("the oil temperature is a condition of the run, not a coefficient to fit")
     if path == "fluid.viscosity" and spec.fluid.temperature_dependent:
         raise InputError("fluid.viscosity follows the oil temperature in this spec; fit it on a spec that gives "
                          "one viscosity")

@@ -54,8 +54,12 @@ class Parameter:
     field: str             # field of Transformer, Fluid or OperatingConditions
     dimension: str | None  # spec dimension name, None for a plain number
     display_unit: str
-    display_factor: float  # SI value / display_factor = displayed value
+    display_factor: float  # SI value / display_factor - display_offset = displayed value
     inverse: bool = False  # stored as its reciprocal (bulk modulus -> compressibility)
+    display_offset: float = 0.0  # a temperature shown in degC
+    #: the solver's field as a function of the parameter's values, for a parameter that is not a
+    #: field of the solver itself (the oil temperature: the viscosity of the spec's oil there)
+    transform: Any = None
 
 
 def _parameters() -> dict[str, Parameter]:
@@ -84,7 +88,10 @@ def _parameters() -> dict[str, Parameter]:
     table = {path: Parameter(path, target, field, dim, unit, factor) for path, target, field, dim, unit, factor in entries}
     table["fluid.bulk_modulus"] = Parameter("fluid.bulk_modulus", "fluid", "compressibility", "pressure", "GPa", 1e9,
                                             inverse=True)
-    for name in ("swash_angle", "supply_pressure", "load_flow"):
+    # the oil temperature of a spec whose viscosity follows it (run_sweep gives it the spec's oil)
+    table["temperature"] = Parameter("temperature", "fluid", "viscosity", "temperature", "degC", 1.0,
+                                     display_offset=273.15)
+    for name in ("swash_angle", "supply_pressure", "load_flow", "temperature"):
         table[f"operating_points.{name}"] = table[name]
     return table
 
@@ -103,7 +110,7 @@ class SweepAxis:
     log: bool = False
 
     def to_display(self, value: Any) -> Any:
-        return np.asarray(value) / self.parameter.display_factor
+        return np.asarray(value) / self.parameter.display_factor - self.parameter.display_offset
 
     def display_values(self) -> FloatArray:
         return self.to_display(self.values)
@@ -159,7 +166,12 @@ def with_values(inputs: tuple[Transformer, Fluid, OperatingConditions],
     """The solver's inputs with each parameter set to its values (SI, as the spec writes it)."""
     transformer, fluid, conditions = inputs
     for parameter, values in settings:
-        stored = 1.0 / np.asarray(values, dtype=float) if parameter.inverse else values
+        if parameter.transform is not None:
+            stored = parameter.transform(np.asarray(values, dtype=float))
+        elif parameter.inverse:
+            stored = 1.0 / np.asarray(values, dtype=float)
+        else:
+            stored = values
         if parameter.target == "transformer":
             transformer = dataclasses.replace(transformer, **{parameter.field: stored})
         elif parameter.target == "fluid":
@@ -251,7 +263,10 @@ def run_sweep(spec: Any, axes: Sequence[SweepAxis] | Mapping[str, Any], *, point
     if not 1 <= len(axes) <= 2:
         raise SweepError("a sweep takes one or two parameters")
     if len(axes) == 2 and axes[0].parameter.field == axes[1].parameter.field and axes[0].parameter.target == axes[1].parameter.target:
-        raise SweepError("the two swept parameters must differ")
+        raise SweepError("the two swept parameters must differ (the temperature sets the viscosity)"
+                         if "temperature" in {axes[0].parameter.path, axes[1].parameter.path}
+                         else "the two swept parameters must differ")
+    axes = [_with_the_oil(axis, spec) for axis in axes]
     size = math.prod(len(axis.values) for axis in axes)
     if size > MAX_SWEEP_POINTS:
         shape = " x ".join(f"{len(axis.values):,}" for axis in axes)
@@ -268,6 +283,17 @@ def run_sweep(spec: Any, axes: Sequence[SweepAxis] | Mapping[str, Any], *, point
                                         for f in dataclasses.fields(CreepAssessment)})
     boundaries = _bisect_boundaries(inputs, axes[0], assessment.verdict_code, axes[1] if len(axes) == 2 else None)
     return Sweep(spec, names[index], tuple(axes), assessment, tuple(boundaries))
+
+
+def _with_the_oil(axis: SweepAxis, spec: DesignSpec) -> SweepAxis:
+    """A temperature axis given the spec's oil (its viscosity at each temperature); other axes
+    as they are."""
+    if axis.parameter.path != "temperature":
+        return axis
+    if not spec.fluid.temperature_dependent:
+        raise SweepError("a sweep of the temperature needs a fluid whose viscosity follows it "
+                         "(fluid.kinematic_viscosity and density, or iso_vg and viscosity_index)")
+    return dataclasses.replace(axis, parameter=dataclasses.replace(axis.parameter, transform=spec.fluid.viscosity_at))
 
 
 def _axis(path: str, values: Any) -> SweepAxis:

@@ -631,3 +631,30 @@ def test_every_judge_format_carries_a_creep_probability_failure(output_format: s
         assert '"ruleId": "creep-probability"' in text
     else:
         assert "creep probability" in text
+
+
+def test_a_sweep_of_the_oil_temperature_finds_where_the_judge_turns() -> None:
+    """The boundaries of a temperature sweep, written back as the point's temperature, judge to a
+    margin of 1 (the bisection's 1e-12 relative width in T moves the margin by far less than 1e-6)."""
+    from hydrocreep.judging import judge
+    from hydrocreep.sweep import run_sweep
+
+    found = run_sweep(TOLERANCED, {"temperature": np.linspace(293.15, 333.15, 41)}, point="low-flow")
+    boundaries = sorted(b.value for b in found.boundaries())
+    assert len(boundaries) == 2 and 293.15 < boundaries[0] < boundaries[1] < 333.15
+    for value in boundaries:
+        text = TOLERANCED.read_text().replace("load_flow: 26 L/min, temperature: 40 degC",
+                                              f"load_flow: 26 L/min, temperature: {value!r} K")
+        margin = float(judge(parse_spec(text, str(TOLERANCED)).spec).assessment.margin[0])
+        assert margin == pytest.approx(1.0, abs=1e-6)
+
+
+def test_a_temperature_sweep_needs_a_temperature_oil_and_cannot_be_fitted() -> None:
+    result = runner.invoke(app, ["sweep", str(PROTOTYPE), "--param", "temperature", "--range", "20..60 degC"])
+    assert result.exit_code == 2 and "needs a fluid whose viscosity follows it" in result.output
+    result = runner.invoke(app, ["sweep", str(TOLERANCED), "--param", "temperature", "--range", "20..60 degC",
+                                 "--param2", "fluid.viscosity", "--range2", "10..40 mPa*s"])
+    assert result.exit_code == 2 and "the temperature sets the viscosity" in result.output
+    result = runner.invoke(app, ["fit", str(TOLERANCED), str(CONFIGS.parent / "docs/rig/prototype-low-flow-synthetic.csv"),
+                                 "--params", "temperature"])
+    assert result.exit_code == 2 and "not a coefficient to fit" in result.output
