@@ -155,6 +155,14 @@ def test_every_valid_spec_validates_against_the_schema(path: Path) -> None:
                "rated_pressure": "5 MPa"}), "a throttle sized twice"),
     (("load", {"rated_flow": "30 L/min", "rated_pressure": "5 MPa"}), "a constant-flow load with a size"),
     (("load", {"type": "constant-flow", "coefficient": "1e-6 m^3/s/Pa^0.5"}), "a constant-flow load with a size"),
+    (("tolerances", {"transformer.rotor_inertai": {"distribution": "normal", "sigma": "5 %"}}), "an unknown path"),
+    (("tolerances", {"transformer.rotor_inertia": {"distribution": "normal"}}), "a normal law without sigma"),
+    (("tolerances", {"transformer.rotor_inertia": {"distribution": "cauchy", "sigma": "5 %"}}), "an unknown law"),
+    (("fluid", {"viscosity": "40 mPa*s", "kinematic_viscosity": {"40 degC": "46 mm^2/s", "100 degC": "6.8 mm^2/s"},
+                "density": "870 kg/m^3", "bulk_modulus": "1.7 GPa"}), "two viscosities"),
+    (("fluid", {"kinematic_viscosity": {"40 degC": "46 mm^2/s"}, "density": "870 kg/m^3",
+                "bulk_modulus": "1.7 GPa"}), "one datasheet point"),
+    (("fluid", {"iso_vg": 46, "density": "870 kg/m^3", "bulk_modulus": "1.7 GPa"}), "a grade without its index"),
 ])
 def test_the_schema_refuses_what_the_tool_refuses(change: tuple[str, object], why: str) -> None:
     document = as_json(CONFIGS / "prototype.yaml")
@@ -186,3 +194,19 @@ def test_a_child_spec_with_extends_validates() -> None:
     assert not list(validator().iter_errors({"extends": "base.yaml", "load": {"coefficient": "1e-6 m^3/s/Pa^0.5"}}))
     assert list(validator().iter_errors({"extends": "base.yaml", "load": {
         "coefficient": "1e-6 m^3/s/Pa^0.5", "rated_flow": "30 L/min"}}))
+
+
+def test_a_full_spec_with_an_oil_line_and_tolerances_validates() -> None:
+    document = as_json(CONFIGS / "prototype.yaml")
+    document["fluid"] = {"kinematic_viscosity": {"40 degC": "46 mm^2/s", "100 degC": "6.8 mm^2/s"},
+                         "density": "870 kg/m^3", "thermal_expansion": "7e-4 1/K", "bulk_modulus": "1.7 GPa"}
+    for point in document["operating_points"]:
+        point["temperature"] = "40 degC"
+    document["rating"]["temperature"] = ["20 degC", "60 degC"]
+    document["gate"]["max_creep_probability"] = 0.05
+    document["tolerances"] = {"transformer.rotor_inertia": {"distribution": "normal", "sigma": "5 %"},
+                              "temperature": {"distribution": "uniform", "half_width": "5 K", "truncate": False}}
+    assert not list(validator().iter_errors(document))
+    from hydrocreep.designs import as_design_spec
+
+    assert as_design_spec(document).fluid.temperature_dependent  # and the tool takes it too

@@ -55,12 +55,33 @@ def spec_json_schema() -> dict[str, Any]:
     })
 
 
+def _given(*keys: str) -> dict[str, Any]:
+    """The keys are present and not null (a child writes ``viscosity: null`` to drop its base's)."""
+    return {"required": list(keys), "properties": {key: {"not": {"type": "null"}} for key in keys}}
+
+
 def _add_cross_field_rules(definitions: dict[str, Any]) -> None:
+    from hydrocreep.spec.fields import quantity_pattern
+    from hydrocreep.tolerances import TOLERABLE
+
     fluid = definitions["FluidSpec"]
+    ways = ("viscosity", "kinematic_viscosity", "iso_vg")
     fluid["allOf"] = [
         {"not": {"required": ["bulk_modulus", "compressibility"]}},
         {"anyOf": [{"required": ["bulk_modulus"]}, {"required": ["compressibility"]}], "x-full-only": True},
+        # the viscosity one way: one value, two datasheet points, or a grade with its index
+        *({"not": _given(a, b)} for k, a in enumerate(ways) for b in ways[k + 1:]),
+        {"anyOf": [_given(way) for way in ways], "x-full-only": True},
+        {"if": _given("iso_vg"), "then": _given("viscosity_index"), "x-full-only": True},
     ]
+    points = fluid["properties"]["kinematic_viscosity"]["anyOf"][0]
+    points.update(minProperties=2, maxProperties=2, propertyNames={"pattern": quantity_pattern(True)},
+                  additionalProperties={"type": "string", "pattern": quantity_pattern(False)})
+    tolerances = definitions["DesignSpec"]["properties"]["tolerances"]
+    tolerances["propertyNames"] = {"enum": list(TOLERABLE)}
+    definitions["ToleranceSpec"]["allOf"] = [
+        {"if": {"properties": {"distribution": {"const": kind}}}, "then": {"required": [width]}}
+        for kind, width in (("normal", "sigma"), ("uniform", "half_width"), ("lognormal", "factor"))]
     definitions["FrictionSpec"]["allOf"] = [{
         "if": {"required": ["model"], "properties": {"model": {"const": "stribeck"}}},
         "then": {"required": ["stribeck_speed"]}, "x-full-only": True,
