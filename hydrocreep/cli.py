@@ -471,11 +471,10 @@ def _uncertainty_curve(loaded: LoadedSpec, param: str, value_range: str | None, 
     from hydrocreep.report.uncertainty import curve_renderables, render_curve_json
     from hydrocreep.uncertainty import curve_values, probability_curve
 
-    found, unit, factor = curve_values(param, value_range, values, points)
+    found, unit, factor, si_unit = curve_values(param, value_range, values, points)
     with _cluster(workers, scheduler) as map_chunks:
         curve = probability_curve(loaded.spec, param, found, point=point, samples=samples, seed=seed, sampler=sampler,
                                   fidelity=fidelity, map_chunks=map_chunks)
-    si_unit = "K" if param.removeprefix("operating_points.") == "temperature" else _si_unit(param)
     if output_format == "json":
         _emit(render_curve_json(curve, loaded.spec.name, loaded.path, si_unit), output)
     else:
@@ -487,12 +486,6 @@ def _uncertainty_curve(loaded: LoadedSpec, param: str, value_range: str | None, 
         _written(plot)
 
 
-def _si_unit(path: str) -> str:
-    from hydrocreep.spec.units import DIMENSIONS
-    from hydrocreep.sweep import PARAMETERS
-
-    dimension = PARAMETERS[path].dimension
-    return DIMENSIONS[dimension].si_unit if dimension else "1"
 
 
 @_command()

@@ -529,15 +529,19 @@ def probability_curve(spec: Any, parameter: str, values: Sequence[float], *, poi
                             fidelity)
 
 
-def curve_values(path: str, range_text: str | None, values_text: str | None, points: int) -> tuple[FloatArray, str, float]:
+def curve_values(path: str, range_text: str | None, values_text: str | None,
+                 points: int) -> tuple[FloatArray, str, float, str]:
     """The values of a probability curve as the command line gives them (``--range A..B
     --points N`` or ``--values "a, b"``), checked as the spec checks the field; with the field's
-    display unit and factor (SI / factor = shown)."""
+    display unit and factor (SI / factor = shown) and its SI unit."""
     if path.removeprefix("operating_points.") != TEMPERATURE:
+        from hydrocreep.spec.units import DIMENSIONS
         from hydrocreep.sweep import axis_from_text
 
         axis = axis_from_text(path, range_text, values_text, points)
-        return axis.values, axis.parameter.display_unit, axis.parameter.display_factor
+        dimension = axis.parameter.dimension
+        return (axis.values, axis.parameter.display_unit, axis.parameter.display_factor,
+                DIMENSIONS[dimension].si_unit if dimension else "1")
     from hydrocreep.spec.units import DIMENSIONS, UnitError, parse_quantity, split_range
 
     if (range_text is None) == (values_text is None):
@@ -553,4 +557,4 @@ def curve_values(path: str, range_text: str | None, values_text: str | None, poi
             values = np.linspace(low, high, points)
     except UnitError as error:
         raise InputError(f"{path}: {error}") from None
-    return values, "degC", 1.0
+    return values, "degC", 1.0, "K"
