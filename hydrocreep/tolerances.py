@@ -15,7 +15,8 @@ and never needs to be drawn again. ``truncate: false`` leaves the law whole; a s
 the range is then an input error.
 
 A sample is drawn from a uniform number u in (0, 1) by the law's inverse CDF, so the same u
-(random, Sobol or Latin hypercube) give the same values whatever the sampler's batching.
+(random, Sobol or Latin hypercube) give the same values whatever the sampler's batching
+(docs/derivations.md, section 10).
 """
 
 from __future__ import annotations

@@ -15,7 +15,7 @@ So the same seed gives the same numbers to the last bit, however the chunks are 
 point is judged on the same draws (common random numbers), so that points compare fairly.
 
 The probability of creep is the fraction of draws whose verdict is ``creeps`` (or ``unstable``),
-with the Wilson score interval at 95 %; the quantiles of the margin Z/Z0
+with the Wilson score interval at 95 % (docs/derivations.md, section 10); the quantiles of the margin Z/Z0
 and of the lowest stable speed and flow (Eq. 35, 36) are over the draws where they are defined
 (a unit that never breaks away has none); a quantile is the empirical one, a value a drawn
 unit has ("99 % of units run smoothly above X": at least 99 % of the draws have a lowest stable

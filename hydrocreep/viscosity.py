@@ -10,7 +10,8 @@ and its inverse ``nu = (Z - 0.7) - exp(-0.7487 - 3.295 (Z-0.7) + 0.6119 (Z-0.7)^
 Above 2 mm^2/s the exponential terms are below 1e-3 mm^2/s and the relation is the classic
 ``log log (nu + 0.7)``; they extend it down to about 0.2 mm^2/s. Two datasheet points fix A and B.
 
-Every function takes SI (m^2/s, K, kg/m^3) and broadcasts over arrays.
+Every function takes SI (m^2/s, K, kg/m^3) and broadcasts over arrays. The derivation is in
+docs/derivations.md, section 10.
 """
 
 from __future__ import annotations
