@@ -141,6 +141,14 @@ def _output_option(help_text: str = _OUTPUT_HELP) -> Any:
     return typer.Option("--output", "-o", metavar="FILE", help=help_text, show_default=False)
 
 
+def _workers_option(what: str) -> Any:
+    return typer.Option(metavar="N", help=f"{what} on a local Dask cluster of N workers (hydrocreep[cluster]).")
+
+
+def _scheduler_option() -> Any:
+    return typer.Option(metavar="ADDRESS", help="... or on the running Dask cluster at ADDRESS (tcp://HOST:8786).")
+
+
 def _spec_argument() -> Any:
     return typer.Argument(metavar="SPEC", help="The design spec ('-' reads it from standard input).",
                           show_default=False)
@@ -304,11 +312,9 @@ def judge(
                                "exact stick-slip engine with the cavitation clamp; piston: through the discrete-piston "
                                "model at the worst breakaway angle. The chosen one gates.")
     ] = "linear",
-    workers: Annotated[Optional[int], typer.Option(metavar="N", help="Run the simulations of --fidelity and the creep "
-                                                   "probability on a local Dask cluster of N workers "
-                                                   "(hydrocreep[cluster]).")] = None,
-    scheduler: Annotated[Optional[str], typer.Option(metavar="ADDRESS", help="... or on the Dask cluster at ADDRESS "
-                                                     "(tcp://HOST:8786).")] = None,
+    workers: Annotated[Optional[int], _workers_option("Run the simulations of --fidelity and the creep-probability "
+                                                      "study")] = None,
+    scheduler: Annotated[Optional[str], _scheduler_option()] = None,
     force: Annotated[bool, typer.Option("--force", help="Allow writing a .yaml report into a folder being judged.")] = False,
     extends_root: Annotated[
         Optional[Path],
@@ -506,10 +512,8 @@ def uncertainty(
                                               "indices of the margin.")] = False,
     sensitivity_samples: Annotated[int, typer.Option(metavar="N", min=64, max=1_048_576,
                                                      help="Base draws of the Sobol' indices (N (d+2) runs).")] = 4_096,
-    workers: Annotated[Optional[int], typer.Option(metavar="N", help="Judge the chunks on a local Dask cluster of N "
-                                                   "workers (hydrocreep[cluster]).")] = None,
-    scheduler: Annotated[Optional[str], typer.Option(metavar="ADDRESS", help="Judge the chunks on the Dask cluster "
-                                                     "at ADDRESS (tcp://HOST:8786).")] = None,
+    workers: Annotated[Optional[int], _workers_option("Judge the chunks of draws")] = None,
+    scheduler: Annotated[Optional[str], _scheduler_option()] = None,
     param: Annotated[Optional[str], typer.Option(metavar="FIELD", help="Draw the creep probability against this "
                                                  "field (as sweep takes it, or temperature) instead.")] = None,
     value_range: Annotated[Optional[str], typer.Option("--range", metavar="A..B", help="With --param: its range.")] = None,
@@ -592,10 +596,8 @@ def sweep(
                                                     "(SI) to FILE ('-': standard output).")] = None,
     plot: Annotated[Optional[Path], typer.Option(metavar="FILE", help="Plot Z and Z0 (1-D) or the creep map (2-D) "
                                                  "to .png, .svg or .pdf.")] = None,
-    workers: Annotated[Optional[int], typer.Option(metavar="N", help="Assess the grid on a local Dask cluster of N "
-                                                   "workers (hydrocreep[cluster]).")] = None,
-    scheduler: Annotated[Optional[str], typer.Option(metavar="ADDRESS", help="... or on the Dask cluster at ADDRESS "
-                                                     "(tcp://HOST:8786).")] = None,
+    workers: Annotated[Optional[int], _workers_option("Assess the grid in blocks of rows")] = None,
+    scheduler: Annotated[Optional[str], _scheduler_option()] = None,
 ) -> None:
     """Sweep one or two spec fields and show where the design starts or stops creeping."""
     from hydrocreep.report.sweep import iter_sweep_csv, render_sweep_json, sweep_renderables
