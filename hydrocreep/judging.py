@@ -62,6 +62,9 @@ class DesignJudgement:
     #: of its 95 % interval is at most the gate
     max_creep_probability: float | None = None
     creep_probability: list[Any] | None = None
+    #: a creep-probability gate was asked for (on the command line) but the spec has no
+    #: tolerances to draw from: the gate does not apply to it, and the reports say so
+    probability_not_applicable: bool = False
 
     @functools.cached_property
     def load_flows(self) -> np.ndarray:
@@ -339,8 +342,10 @@ def _probability_gate(design: DesignJudgement, override: float | None, map_chunk
     """The design with its creep probability judged, where it has tolerances and a gate."""
     gate = design.loaded.spec.gate
     limit = override if override is not None else gate.max_creep_probability
-    if limit is None or not design.loaded.spec.tolerances:
+    if limit is None:
         return design
+    if not design.loaded.spec.tolerances:  # only a command-line gate: the spec's own is refused
+        return dataclasses.replace(design, probability_not_applicable=True)
     from hydrocreep.uncertainty import uncertainty
 
     study = uncertainty(design.loaded.spec, samples=gate.samples, seed=gate.seed, map_chunks=map_chunks)

@@ -658,3 +658,15 @@ def test_a_temperature_sweep_needs_a_temperature_oil_and_cannot_be_fitted() -> N
     result = runner.invoke(app, ["fit", str(TOLERANCED), str(CONFIGS.parent / "docs/rig/prototype-low-flow-synthetic.csv"),
                                  "--params", "temperature"])
     assert result.exit_code == 2 and "not a coefficient to fit" in result.output
+
+
+def test_a_probability_gate_without_tolerances_is_refused_in_a_spec_and_noted_on_the_command_line() -> None:
+    text = PROTOTYPE.read_text().replace("min_margin: 1.1", "min_margin: 1.1\n  max_creep_probability: 0.1")
+    with pytest.raises(SpecError) as caught:
+        parse_spec(text, str(PROTOTYPE))
+    problem = caught.value.problems[0]
+    assert problem.field == "gate.max_creep_probability" and "needs tolerances" in problem.message
+    result = runner.invoke(app, ["judge", str(PROTOTYPE), "--max-creep-probability", "0.1", "-f", "json"])
+    assert result.exit_code == 1  # the prototype's creeping point, as without the option
+    warnings = json.loads(result.stdout)["warnings"]
+    assert any("gate does not apply" in w["message"] for w in warnings)

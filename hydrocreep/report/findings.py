@@ -14,7 +14,7 @@ from hydrocreep.assessment import Verdict
 from hydrocreep.judging import DesignJudgement, JudgeReport
 
 __all__ = ["Rule", "RULES", "Finding", "findings", "point_message", "failure_message", "probability_text",
-           "failure_rule"]
+           "failure_rule", "NO_TOLERANCES_NOTE"]
 
 
 @dataclass(frozen=True)
@@ -116,6 +116,9 @@ def point_message(verdict: Verdict, margin: float, gate: float, zeta: float, Z: 
     if verdict is Verdict.UNSTABLE:
         return f"unstable: damping ratio zeta = {zeta:.4g} is not positive"
     return "invalid-friction: the Coulomb torque at breakaway is not below the static friction torque"
+
+
+NO_TOLERANCES_NOTE = "the spec has no tolerances, so the creep-probability gate does not apply to it"
 
 
 def probability_text(design: DesignJudgement, index: int) -> str:

@@ -12,7 +12,7 @@ from typing import Any
 from hydrocreep import __version__
 from hydrocreep.judging import JudgeReport
 from hydrocreep.report.display import json_number
-from hydrocreep.report.findings import cavitation_note
+from hydrocreep.report.findings import NO_TOLERANCES_NOTE, cavitation_note
 
 __all__ = ["POINT_QUANTITIES", "UNITS", "judge_document", "render_json"]
 
@@ -101,6 +101,10 @@ def judge_document(report: JudgeReport) -> dict[str, Any]:
              "design": design.loaded.spec.name, "point": design.loaded.spec.operating_points[index].name,
              "message": cavitation_note(pressure)}
             for design, index, pressure in report.cavitating_points()
+        ] + [
+            {"file": design.loaded.path, "line": None, "design": design.loaded.spec.name, "point": None,
+             "message": NO_TOLERANCES_NOTE}
+            for design in report.designs if design.probability_not_applicable
         ],
         "errors": [
             {"file": p.file, "line": p.line, "field": p.field, "message": p.message}

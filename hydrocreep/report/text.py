@@ -12,7 +12,7 @@ from rich.text import Text
 from hydrocreep.assessment import Verdict
 from hydrocreep.judging import DesignJudgement, JudgeReport
 from hydrocreep.report.display import degrees, litres_per_minute, megapascal, rpm, significant
-from hydrocreep.report.findings import advice_text, cavitation_note, probability_text
+from hydrocreep.report.findings import NO_TOLERANCES_NOTE, advice_text, cavitation_note, probability_text
 from hydrocreep.report.safe_text import printable
 from hydrocreep.report.table import Cell, Styler, box_table, fitted_layout
 
@@ -164,6 +164,8 @@ def render_text(report: JudgeReport, out: Console, err: Console, quiet: bool = F
                     name = printable(design.loaded.spec.operating_points[index].name)
                     chunks.append(style(f"fidelities differ at {name}: the closed form says {linear}, {what} says "
                                         f"{other}; the gate uses the {design.fidelity} verdict", "bold") + "\n")
+        if design.probability_not_applicable and not quiet:
+            chunks.append(style(f"note: {printable(design.loaded.path)}: {NO_TOLERANCES_NOTE}", "dim") + "\n")
         if design.creep_probability is not None:
             for index in range(len(design.creep_probability)):
                 if quiet and design.passed[index]:

@@ -268,6 +268,10 @@ def _tolerance_problems(spec: DesignSpec) -> list[tuple[tuple[str | int, ...], s
     from hydrocreep.tolerances import TEMPERATURE
 
     found: list[tuple[tuple[str | int, ...], str]] = []
+    if spec.gate.max_creep_probability is not None and not spec.tolerances:
+        found.append((("gate", "max_creep_probability"),
+                      "a creep-probability gate needs tolerances to draw the units from: add a 'tolerances:' "
+                      "section, or remove the gate"))
     names: dict[str, str] = {}
     for path, entry in spec.tolerances.items():
         try:
