@@ -9,3 +9,8 @@ hydrocreep sweep configs/light-rotor.yaml --param transformer.rotor_inertia \
 hydrocreep sweep configs/prototype.yaml --param load_flow --range "1 L/min..60 L/min" --points 400 \
     --param2 supply_pressure --range2 "5 MPa..30 MPa" --points2 200 --plot docs/creep-map.png > /dev/null
 hydrocreep simulate configs/prototype.yaml --cavitation ignore --duration 0.5s --plot docs/stick-slip.png > /dev/null
+# the creep-probability figures (need the uncertainty extra too: pip install '.[plot,uncertainty]')
+hydrocreep uncertainty configs/prototype-tolerances.yaml --samples 100000 --seed 1 --sensitivity \
+    --plot docs/sensitivity.png > /dev/null
+hydrocreep uncertainty configs/prototype-tolerances.yaml --param load_flow --range "15..60 L/min" --points 10 \
+    --samples 20000 --plot docs/creep-probability.png > /dev/null
