@@ -55,6 +55,19 @@ def test_sweep_tables_never_cut_a_number_or_a_verdict(width: int) -> None:
     assert "creeps" in result.stdout and "stable" in result.stdout
 
 
+@pytest.mark.parametrize("width", [45, 60, 80, 120])
+def test_the_nameplate_table_never_cuts_or_wraps_a_cell(width: int) -> None:
+    wide = runner.invoke(app, ["nameplate", PROTOTYPE], env={"COLUMNS": "250"}).stdout
+    result = runner.invoke(app, ["nameplate", PROTOTYPE], env={"COLUMNS": str(width)})
+    assert result.exit_code == 0, result.output
+    body = result.stdout.split("per swash angle")[1]
+    table_lines = [line for line in body.splitlines() if line.startswith(("│", "┃", "┏", "└", "┡"))]
+    assert table_lines and all(len(line) <= width for line in table_lines), max(map(len, table_lines))
+    assert "…" not in body
+    assert numbers_of(wide.split("per swash angle")[1]) <= numbers_of(body)
+    assert body.count("above 15.91 MPa") == 1  # a cell on one line
+
+
 def test_color_always_into_a_pipe_keeps_the_wide_layout() -> None:
     result = runner.invoke(app, ["judge", PROTOTYPE, "--color", "always"])
     assert "\x1b[" in result.stdout

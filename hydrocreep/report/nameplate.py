@@ -187,12 +187,18 @@ def rating_panel(rating: Rating, design: str, generated: datetime.date) -> Any:
     if never:
         angles = ", ".join(significant(degrees(row.swash_angle)) for row in never)
         notes.append(Text(f"At {angles} deg the rotor never breaks away in this pressure range.", style="magenta"))
-    table = Table(title="per swash angle (worst over the pressure range)", title_justify="left")
-    for header in ("δ [deg]", "ζ", "ω_L [rpm]", "Q_BL [L/min]", "breaks away"):
-        table.add_column(Text(header), justify="right" if header != "breaks away" else "left")
-    for row in rating.rows:
-        table.add_row(significant(degrees(row.swash_angle)), significant(row.damping_ratio),
-                      significant(rpm(row.lowest_stable_speed)),
-                      _flow_text(row.lowest_stable_flow).removesuffix(" L/min"), _breakaway_text(row, P[0]))
+    from hydrocreep.report.table import FittedTables
+
+    rows = rating.rows
+    columns = {
+        "delta": ("δ [deg]", True, [significant(degrees(row.swash_angle)) for row in rows]),
+        "zeta": ("ζ", True, [significant(row.damping_ratio) for row in rows]),
+        "speed": ("ω_L\n[rpm]", True, [significant(rpm(row.lowest_stable_speed)) for row in rows]),
+        "flow": ("Q_BL\n[L/min]", True, [_flow_text(row.lowest_stable_flow).removesuffix(" L/min") for row in rows]),
+        "away": ("breaks away", False, [_breakaway_text(row, P[0]) for row in rows]),
+    }
+    # the widest layout that fits the console, so that no cell is ever cut or wrapped
+    table = FittedTables(columns, ((("delta", "zeta", "speed", "flow", "away"),),
+                                   (("delta", "zeta", "speed", "flow"), ("delta", "away"))))
     panel = Panel(plate, title=Text("hydrocreep rating plate", style="bold"), expand=False, border_style="cyan")
-    return Group(panel, *notes, table)
+    return Group(panel, *notes, Text("per swash angle (worst over the pressure range)"), table)
