@@ -68,6 +68,17 @@ def test_the_nameplate_table_never_cuts_or_wraps_a_cell(width: int) -> None:
     assert body.count("above 15.91 MPa") == 1  # a cell on one line
 
 
+@pytest.mark.parametrize("width", [50, 80, 120])
+def test_the_fit_tables_never_cut_a_cell(width: int) -> None:
+    command = ["fit", PROTOTYPE, str(REPO / "docs" / "rig" / "prototype-low-flow-synthetic.csv"), "--params", "T_s,J",
+               "--point", "low-flow", "--breakaway-time", "0.05 s"]
+    result = runner.invoke(app, command, env={"COLUMNS": str(width)})
+    assert result.exit_code == 0, result.output
+    table_lines = [line for line in result.stdout.splitlines() if line.startswith(("│", "┃", "┏", "└", "┡"))]
+    assert table_lines and all(len(line) <= width for line in table_lines), max(map(len, table_lines))
+    assert "…" not in result.stdout and "transformer.static_friction_torque" in result.stdout
+
+
 def test_color_always_into_a_pipe_keeps_the_wide_layout() -> None:
     result = runner.invoke(app, ["judge", PROTOTYPE, "--color", "always"])
     assert "\x1b[" in result.stdout

@@ -82,29 +82,40 @@ def render_fit_json(result: FitResult) -> str:
 
 
 def fit_renderables(result: FitResult) -> list[Any]:
-    from rich.table import Table
-    from rich.text import Text
+    """The fitted coefficients, the runs and the correlations, each table in the widest layout
+    that fits the console (a long path or file name moves to a table of its own, never cut)."""
+    from hydrocreep.report.table import FittedTables
 
-    table = Table(title=Text("fitted coefficients (SI)"), title_justify="left")
-    for header in ("parameter", "spec", "fitted", "standard error", "unit"):
-        table.add_column(Text(header), justify="left" if header in ("parameter", "unit") else "right")
-    for path, initial, value, error, unit in zip(result.parameters, result.initial, result.values, result.stderr,
-                                                 result.units):
-        table.add_row(path, f"{initial:.5g}", f"{value:.5g}", f"{error:.2g}", unit)
-    runs = Table(title=Text("runs"), title_justify="left")
-    for header in ("file", "point", "RMS speed error"):
-        runs.add_column(Text(header), justify="right" if header.startswith("RMS") else "left")
-    for file, point, rms in result.runs:
-        runs.add_row(Text(printable(file)), Text(printable(point)), f"{significant(rpm(rms))} rpm")
-    out: list[Any] = [table, runs]
+    names = [f"{k + 1}. {path}" for k, path in enumerate(result.parameters)]
+    numbers = [str(k + 1) for k in range(len(result.parameters))]
+    coefficients = {
+        "parameter": ("parameter", False, names),
+        "number": ("#", True, numbers),
+        "spec": ("spec", True, [f"{initial:.5g}" for initial in result.initial]),
+        "fitted": ("fitted", True, [f"{value:.5g}" for value in result.values]),
+        "error": ("standard\nerror", True, [f"{error:.2g}" for error in result.stderr]),
+        "unit": ("unit", False, list(result.units)),
+    }
+    run_names = [f"{k + 1}. {printable(file)}" for k, (file, _, _) in enumerate(result.runs)]
+    run_columns = {
+        "file": ("file", False, run_names),
+        "number": ("#", True, [str(k + 1) for k in range(len(result.runs))]),
+        "point": ("point", False, [printable(point) for _, point, _ in result.runs]),
+        "rms": ("RMS speed\nerror", True, [f"{significant(rpm(rms))} rpm" for _, _, rms in result.runs]),
+    }
+    out: list[Any] = [
+        "fitted coefficients (SI)",
+        FittedTables(coefficients, ((("parameter", "spec", "fitted", "error", "unit"),),
+                                    (("parameter",), ("number", "spec", "fitted", "error", "unit")))),
+        "runs",
+        FittedTables(run_columns, ((("file", "point", "rms"),), (("file",), ("number", "point", "rms")))),
+    ]
     if len(result.parameters) > 1:
-        correlation = Table(title=Text("correlation"), title_justify="left")
-        correlation.add_column("")
-        for k in range(len(result.parameters)):
-            correlation.add_column(str(k + 1), justify="right")
-        for k, row in enumerate(result.correlation):
-            correlation.add_row(f"{k + 1} {result.parameters[k]}", *(f"{x:+.3f}" for x in row))
-        out.append(correlation)
+        matrix = {"name": ("", False, names), "number": ("", True, numbers),
+                  **{f"c{k}": (str(k + 1), True, [f"{row[k]:+.3f}" for row in result.correlation])
+                     for k in range(len(result.parameters))}}
+        values = tuple(f"c{k}" for k in range(len(result.parameters)))
+        out += ["correlation", FittedTables(matrix, ((("name", *values),), (("name",), ("number", *values))))]
     out += [f"identifiable: {', '.join(result.identifiable) or 'none'}"]
     out += [f"not identifiable from these runs: {item}" for item in result.not_identifiable]
     advice = suggestion(result)
