@@ -53,7 +53,9 @@ def parameter_path(name: str) -> str:
     from hydrocreep.sweep import parameter_named
 
     path = ALIASES.get(name.strip(), name.strip())
-    parameter_named(name.strip(), action="fit", aliases=ALIASES)  # with did-you-mean for an unknown name
+    parameter = parameter_named(name.strip(), action="fit", aliases=ALIASES)  # did-you-mean for an unknown name
+    if parameter.field == "piston_count":
+        raise InputError("transformer.pistons is a whole number of the design, not a coefficient to fit")
     return path
 
 

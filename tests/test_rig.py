@@ -187,3 +187,11 @@ def test_a_run_list_names_files_points_and_breakaways(tmp_path: Path) -> None:
     bad = runner.invoke(app, ["fit", str(CONFIGS / "prototype.yaml"), "--runs", str(tmp_path / "bad.yaml"),
                               "--params", "T_s"])
     assert bad.exit_code == 2 and "bad.yaml:2" in bad.stderr and "pointt" in bad.stderr
+
+
+def test_the_piston_count_is_not_fitted() -> None:
+    from hydrocreep.errors import InputError
+    from hydrocreep.fitting import parameter_path
+
+    with pytest.raises(InputError, match="whole number"):
+        parameter_path("transformer.pistons")
