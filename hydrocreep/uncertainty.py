@@ -353,6 +353,8 @@ def uncertainty(spec: Any, *, samples: int = 10_000, seed: int = 0, sampler: str
     tolerances = spec.tolerance_list()
     if not tolerances:
         raise InputError("the spec has no tolerances: add a 'tolerances:' section (see the README)")
+    if sensitivity:
+        require_salib()
     if sampler not in SAMPLERS:
         raise InputError(f"sampler is one of {', '.join(SAMPLERS)}; got {sampler!r}")
     from hydrocreep.fidelity import FIDELITIES
@@ -417,6 +419,19 @@ def uncertainty(spec: Any, *, samples: int = 10_000, seed: int = 0, sampler: str
 
 
 # --- sensitivity ---------------------------------------------------------------------------------
+
+def require_salib() -> None:
+    """Raise an InputError saying how to install SALib unless it can be imported (checked
+    before a study starts, not after its draws)."""
+    import importlib.util
+
+    try:
+        found = importlib.util.find_spec("SALib") is not None
+    except ValueError:  # a module entry without a spec (a hidden module in a test)
+        found = False
+    if not found:
+        raise InputError("sensitivity indices need SALib: pip install 'hydrocreep[uncertainty]'")
+
 
 def sobol_indices(model: Callable[[FloatArray], FloatArray], names: Sequence[str], samples: int,
                   seed: int) -> list[Sensitivity]:
