@@ -26,7 +26,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-__all__ = ["ThrottlePoint", "throttle_operating_point", "throttle_operating_points"]
+__all__ = ["ThrottlePoint", "throttle_operating_points"]
 
 TWO_PI = 2.0 * math.pi
 
@@ -72,13 +72,3 @@ def throttle_operating_points(
     conductance = flow / (2.0 * pressure)
     return ThrottlePoint(speed, pressure, flow, C_s + TWO_PI * mu * conductance / b, flow / 2.0)
 
-
-def throttle_operating_point(
-    a: float, b: float, supply_pressure: float, coefficient: float, viscosity: float, mechanical_loss: float,
-    viscous_loss: float, leakage_coefficient: float,
-) -> ThrottlePoint:
-    """:func:`throttle_operating_points` of one point, as floats."""
-    found = throttle_operating_points(a, b, supply_pressure, coefficient, viscosity, mechanical_loss, viscous_loss,
-                                      leakage_coefficient)
-    return ThrottlePoint(*(float(getattr(found, name)) for name in
-                           ("speed", "pressure", "flow", "leakage_coefficient", "demand")))

@@ -465,18 +465,18 @@ class DesignSpec(_SpecModel):
         if self.load.type != "throttle":
             return []
         from hydrocreep import geometry
-        from hydrocreep.loads import throttle_operating_point
+        from hydrocreep.loads import ThrottlePoint, throttle_operating_points
 
-        t = self.transformer_design()
+        t, count = self.transformer_design(), len(self.operating_points)
         scale = geometry.displacement_scale(t.piston_count, t.piston_diameter, t.pitch_radius, t.swash_inclination)
-        found = []
-        for index, p in enumerate(self.operating_points):
-            fluid = self.fluid_properties(index)
-            V_A, V_B, _ = geometry.port_displacements(scale, t.wrap_angle_A, t.wrap_angle_B, t.wrap_angle_T, p.swash_angle)
-            found.append(throttle_operating_point(abs(float(V_A)), abs(float(V_B)), p.supply_pressure,
-                                                  self.load.throttle_coefficient, float(fluid.viscosity), t.mechanical_loss,
-                                                  t.viscous_loss, t.leakage_coefficient))
-        return found
+        swash = np.array([p.swash_angle for p in self.operating_points])
+        V_A, V_B, _ = geometry.port_displacements(scale, t.wrap_angle_A, t.wrap_angle_B, t.wrap_angle_T, swash)
+        viscosity = np.broadcast_to(np.asarray(self.fluid_properties().viscosity, dtype=float), (count,))
+        found = throttle_operating_points(np.abs(V_A), np.abs(V_B), np.array([p.supply_pressure for p in self.operating_points]),
+                                          self.load.throttle_coefficient, viscosity, t.mechanical_loss, t.viscous_loss,
+                                          t.leakage_coefficient)
+        names = ("speed", "pressure", "flow", "leakage_coefficient", "demand")
+        return [ThrottlePoint(*(float(getattr(found, name)[k]) for name in names)) for k in range(count)]
 
     def load_flows(self) -> np.ndarray:
         """Each point's load flow [m^3/s]: as given, or a throttle's operating flow."""
