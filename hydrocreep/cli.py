@@ -475,20 +475,21 @@ def _uncertainty_curve(loaded: LoadedSpec, param: str, value_range: str | None, 
                        point: str | None, samples: int, seed: int, sampler: str, fidelity: str, workers: int | None,
                        scheduler: str | None, output_format: str, output: str | None, plot: Path | None) -> None:
     from hydrocreep.report.uncertainty import curve_renderables, render_curve_json
-    from hydrocreep.uncertainty import curve_values, probability_curve
+    from hydrocreep.sweep import axis_from_text
+    from hydrocreep.uncertainty import probability_curve
 
-    found, unit, factor, si_unit = curve_values(param, value_range, values, points)
+    found = axis_from_text(param, value_range, values, points).values  # checked as the spec checks the field
     with _cluster(workers, scheduler) as map_chunks:
         curve = probability_curve(loaded.spec, param, found, point=point, samples=samples, seed=seed, sampler=sampler,
                                   fidelity=fidelity, map_chunks=map_chunks)
     if output_format == "json":
-        _emit(render_curve_json(curve, loaded.spec.name, loaded.path, si_unit), output)
+        _emit(render_curve_json(curve, loaded.spec.name, loaded.path), output)
     else:
-        _emit_renderables(curve_renderables(curve, loaded.spec.name, loaded.path, unit, factor), output)
+        _emit_renderables(curve_renderables(curve, loaded.spec.name, loaded.path), output)
     if plot is not None:
         from hydrocreep.plots import plot_probability_curve
 
-        plot_probability_curve(curve, loaded.spec.name, unit, factor, plot)
+        plot_probability_curve(curve, loaded.spec.name, plot)
         _written(plot)
 
 

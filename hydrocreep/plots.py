@@ -310,13 +310,15 @@ def plot_sensitivity(study: Any, path: Path) -> None:
     _save(figure, path)
 
 
-def plot_probability_curve(curve: Any, design: str, unit: str, factor: float, path: Path) -> None:
+def plot_probability_curve(curve: Any, design: str, path: Path) -> None:
     """The creep probability against the field's value with its 95 % interval as a band, and
     the nominal design's verdict (creeps where its margin is below 1) along the bottom."""
-    from hydrocreep.report.uncertainty import shown_value
+    from hydrocreep.sweep import PARAMETERS
 
     plt = _pyplot()
-    x = np.array([shown_value(curve, float(v), factor) for v in curve.values])
+    field = PARAMETERS[curve.parameter]
+    unit = field.display_unit
+    x = np.asarray(field.shown(curve.values), dtype=float)
     p = np.array([s.creep_probability for s in curve.studies]) * 100
     low = np.array([s.creep_probability_interval[0] for s in curve.studies]) * 100
     high = np.array([s.creep_probability_interval[1] for s in curve.studies]) * 100

@@ -351,8 +351,7 @@ def confidence_rating(spec: DesignSpec, nominal: Rating, ranges: RatingRanges, c
 
     if not 0.5 <= confidence < 1.0:
         raise InputError(f"--confidence is a fraction from 0.5 to below 1, such as 0.99; got {confidence:g}")
-    design = [t for t in spec.tolerance_list() if PARAMETERS.get(t.path) is not None
-              and PARAMETERS[t.path].target != "point" and t.name != "temperature"]
+    design = [t for t in spec.tolerance_list() if not t.condition]
     if not design:
         raise InputError("--confidence needs tolerances on the design (transformer or fluid fields) in the spec")
     u = uniform_chunk("random", seed, 0, samples, len(design))

@@ -29,6 +29,7 @@ from hydrocreep.spec.models import DesignSpec
 __all__ = [
     "PARAMETERS", "Parameter", "SweepAxis", "Boundary", "Sweep", "SweepError",
     "MAX_SWEEP_POINTS", "with_values", "solver_inputs", "run_sweep", "axis_from_text", "axes_from_text", "parameter_named",
+    "parameter_of", "bind",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -60,6 +61,10 @@ class Parameter:
     #: the solver's field as a function of the parameter's values, for a parameter that is not a
     #: field of the solver itself (the oil temperature: the viscosity of the spec's oil there)
     transform: Any = None
+
+    def shown(self, value: Any) -> Any:
+        """SI ``value`` in the display unit."""
+        return np.asarray(value) / self.display_factor - self.display_offset
 
 
 def _parameters() -> dict[str, Parameter]:
@@ -110,7 +115,7 @@ class SweepAxis:
     log: bool = False
 
     def to_display(self, value: Any) -> Any:
-        return np.asarray(value) / self.parameter.display_factor - self.parameter.display_offset
+        return self.parameter.shown(value)
 
     def display_values(self) -> FloatArray:
         return self.to_display(self.values)
@@ -286,14 +291,25 @@ def run_sweep(spec: Any, axes: Sequence[SweepAxis] | Mapping[str, Any], *, point
 
 
 def _with_the_oil(axis: SweepAxis, spec: DesignSpec) -> SweepAxis:
-    """A temperature axis given the spec's oil (its viscosity at each temperature); other axes
-    as they are."""
-    if axis.parameter.path != "temperature":
-        return axis
+    """The axis with its parameter bound to the spec (:func:`parameter_of`)."""
+    return dataclasses.replace(axis, parameter=bind(axis.parameter, spec))
+
+
+def bind(parameter: Parameter, spec: DesignSpec) -> Parameter:
+    """The parameter as it acts on this spec's solver inputs: the oil temperature becomes the
+    viscosity of the spec's oil at each value (a SweepError where the fluid has one viscosity);
+    every other parameter is a field of the solver and stays as it is."""
+    if parameter.path != "temperature":
+        return parameter
     if not spec.fluid.temperature_dependent:
-        raise SweepError("a sweep of the temperature needs a fluid whose viscosity follows it "
+        raise SweepError("the temperature needs a fluid whose viscosity follows it "
                          "(fluid.kinematic_viscosity and density, or iso_vg and viscosity_index)")
-    return dataclasses.replace(axis, parameter=dataclasses.replace(axis.parameter, transform=spec.fluid.viscosity_at))
+    return dataclasses.replace(parameter, transform=spec.fluid.viscosity_at)
+
+
+def parameter_of(path: str, spec: DesignSpec, action: str = "sweep") -> Parameter:
+    """:func:`parameter_named` bound to ``spec`` (:func:`bind`)."""
+    return bind(parameter_named(path, action), spec)
 
 
 def _axis(path: str, values: Any) -> SweepAxis:

@@ -32,7 +32,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from hydrocreep.errors import InputError
 
-__all__ = ["Tolerance", "tolerance_from_spec", "TOLERABLE", "TEMPERATURE"]
+__all__ = ["Tolerance", "tolerance_from_spec", "TOLERABLE", "TEMPERATURE", "CONDITIONS"]
 
 FloatArray = NDArray[np.float64]
 
@@ -65,7 +65,9 @@ _RANGES: dict[str, tuple[float, float, bool]] = {
     "load_flow": (0.0, math.inf, True),
     TEMPERATURE: (0.0, math.inf, False),
 }
-for _name in ("swash_angle", "supply_pressure", "load_flow", TEMPERATURE):
+#: The fields of an operating point (its conditions, not the machine's design).
+CONDITIONS = ("swash_angle", "supply_pressure", "load_flow", TEMPERATURE)
+for _name in CONDITIONS:
     _RANGES[f"operating_points.{_name}"] = _RANGES[_name]
 
 #: The paths a tolerance may be given on.
@@ -90,6 +92,11 @@ class Tolerance:
     def name(self) -> str:
         """The path without ``operating_points.`` (one name for one field)."""
         return self.path.removeprefix("operating_points.")
+
+    @property
+    def condition(self) -> bool:
+        """Whether the field is an operating point's (its value differs from point to point)."""
+        return self.name in CONDITIONS
 
     def scale(self, nominal: float) -> float:
         """The law's absolute width about ``nominal`` (SI), or ln f for a lognormal."""

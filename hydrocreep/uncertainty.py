@@ -38,12 +38,12 @@ from hydrocreep.assessment import VERDICTS, CreepAssessment, Verdict, assess
 from hydrocreep.design import Fluid, OperatingConditions, Transformer
 from hydrocreep.errors import InputError, LimitError
 from hydrocreep.spec.models import DesignSpec
-from hydrocreep.tolerances import TEMPERATURE, Tolerance
+from hydrocreep.tolerances import Tolerance
 
 __all__ = [
     "SAMPLERS", "CHUNK", "MAX_SAMPLES", "QUANTILES", "PointUncertainty", "Sensitivity", "UncertaintyStudy",
     "uncertainty", "uniform_chunk", "chunk_sizes", "wilson_interval", "sobol_indices", "ProbabilityCurve",
-    "probability_curve",
+    "probability_curve", "require_salib",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -111,23 +111,29 @@ def chunk_sizes(samples: int) -> list[int]:
 
 
 def uniform_chunk(sampler: str, seed: int, index: int, size: int, dimensions: int,
-                  block: FloatArray | None = None) -> FloatArray:
-    """Chunk ``index`` of the uniform numbers in (0, 1), shape ``(size, dimensions)``; ``block``
-    is the chunk's rows of the Latin hypercube of all draws (``lhs`` cannot be drawn by chunk)."""
+                  block: FloatArray | None = None, start: int = 0) -> FloatArray:
+    """Rows ``start .. size - 1`` of chunk ``index`` of the uniform numbers in (0, 1), shape
+    ``(size - start, dimensions)``, drawn without drawing the rows before them: the random
+    stream is advanced past them (a PCG64 double takes one 64-bit draw) and the Sobol' sequence
+    fast-forwarded. ``block`` is those rows of the Latin hypercube of all draws (``lhs`` cannot
+    be drawn by chunk)."""
+    rows = size - start
     if sampler == "random":
         rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(index,)))
-        return rng.random((size, dimensions))
+        if start:
+            rng.bit_generator.advance(start * dimensions)
+        return rng.random((rows, dimensions))
     if sampler == "sobol":
         from scipy.stats import qmc
 
         engine = qmc.Sobol(dimensions, scramble=True, seed=np.random.default_rng(np.random.SeedSequence(seed)))
-        if index:
-            engine.fast_forward(index * CHUNK)
+        if index * CHUNK + start:
+            engine.fast_forward(index * CHUNK + start)
         with warnings.catch_warnings():  # the balance warning is about the whole, said in the docs
             warnings.simplefilter("ignore", UserWarning)
-            return engine.random(size)
+            return engine.random(rows)
     if sampler == "lhs":
-        assert block is not None and block.shape == (size, dimensions)
+        assert block is not None and block.shape == (rows, dimensions)
         return block
     raise InputError(f"sampler is one of {', '.join(SAMPLERS)}; got {sampler!r}")
 
@@ -160,15 +166,12 @@ Inputs = tuple[Transformer, Fluid, OperatingConditions]
 
 def _nominal(spec: DesignSpec, tolerance: Tolerance, index: int) -> float:
     """The field's value in the spec (at point ``index`` for a field of the points), SI."""
-    point = spec.operating_points[index]
-    if tolerance.name == TEMPERATURE:
-        return float(point.temperature)  # type: ignore[arg-type]
-    if tolerance.name in ("swash_angle", "supply_pressure", "load_flow"):
-        return float(getattr(point, tolerance.name) if tolerance.name != "load_flow"
-                     else spec.load_flows()[index])
-    parts = tolerance.path.split(".")
+    if tolerance.condition:
+        if tolerance.name == "load_flow":
+            return float(spec.load_flows()[index])  # a throttle's operating flow where it sets the flow
+        return float(getattr(spec.operating_points[index], tolerance.name))
     holder: Any = spec
-    for part in parts:
+    for part in tolerance.path.split("."):
         holder = getattr(holder, part)
     if holder is None:
         raise InputError(f"tolerances.{tolerance.path}: the spec gives no nominal value")
@@ -186,45 +189,36 @@ def _draws(spec: DesignSpec, index: int, tolerances: Sequence[Tolerance],
            override: tuple[str, float] | None = None) -> Callable[[FloatArray], tuple[Inputs, CreepAssessment]]:
     """For uniform numbers ``u``: each draw's inputs (a throttle load at its operating flow, as
     the numerical engine takes them) and their closed-form judgement (the throttle linearised).
-    ``override`` (a field's path and SI value) moves that field's nominal value first."""
-    from hydrocreep.sweep import PARAMETERS, solver_inputs, with_values
+    ``override`` (a field's path and SI value) moves that field's nominal value first. Each field
+    acts through its sweep parameter bound to the spec (:func:`hydrocreep.sweep.bind`: the oil
+    temperature as the viscosity of the spec's oil)."""
+    from hydrocreep.sweep import PARAMETERS, bind, solver_inputs, with_values
 
+    parameters = [bind(PARAMETERS[t.path], spec) for t in tolerances]
     base = solver_inputs(spec, index)
     nominals = [_nominal(spec, t, index) for t in tolerances]
     if override is not None:
         path, value = override
-        name = path.removeprefix("operating_points.")
-        if name == TEMPERATURE:
-            base = (base[0], dataclasses.replace(base[1], viscosity=float(spec.fluid.viscosity_at(value))), base[2])
-        else:
-            moved = PARAMETERS[path]
-            for t in tolerances:
-                other = PARAMETERS.get(t.path)
-                if other is not None and other.field == moved.field and other.target == moved.target and t.name != name:
-                    raise InputError(f"{path} and the tolerance on {t.path} are the same quantity; draw the curve "
-                                     f"against {t.path}")
-            base = with_values(base, [(moved, value)])
-        nominals = [value if t.name == name else nominal for t, nominal in zip(tolerances, nominals)]
+        moved = bind(PARAMETERS[path], spec)
+        for t, other in zip(tolerances, parameters):
+            if other.field == moved.field and other.target == moved.target and other.path != moved.path:
+                raise InputError(f"{path} and the tolerance on {t.path} are the same quantity; draw the curve "
+                                 f"against {t.path}")
+        base = with_values(base, [(moved, value)])
+        nominals = [value if other.path == moved.path else nominal for other, nominal in zip(parameters, nominals)]
     for tolerance, nominal in zip(tolerances, nominals):
         tolerance.check_nominal(nominal)
     throttle = spec.load.throttle_coefficient if spec.load.type == "throttle" else None
 
     def evaluate(u: FloatArray) -> tuple[Inputs, CreepAssessment]:
         settings = []
-        fluid_viscosity = None
-        for column, (tolerance, nominal) in enumerate(zip(tolerances, nominals)):
+        for column, (tolerance, parameter, nominal) in enumerate(zip(tolerances, parameters, nominals)):
             values = tolerance.values(u[:, column], nominal)
             if not tolerance.truncate and np.any((values <= tolerance.low) | (values > tolerance.high)):
                 raise InputError(f"tolerances.{tolerance.path}: draws fall outside the field's valid range; "
                                  "keep truncate: true or narrow the tolerance")
-            if tolerance.name == TEMPERATURE:
-                fluid_viscosity = spec.fluid.viscosity_at(values)
-            else:
-                settings.append((PARAMETERS[tolerance.path], values))
-        inputs = with_values(base, settings)
-        if fluid_viscosity is not None:
-            inputs = (inputs[0], dataclasses.replace(inputs[1], viscosity=fluid_viscosity), inputs[2])
-        raw = inputs
+            settings.append((parameter, values))
+        inputs = raw = with_values(base, settings)
         if throttle is not None:
             raw, inputs = _linearised_throttle(inputs, throttle)
         try:
@@ -269,10 +263,10 @@ def judge_chunk(spec: DesignSpec, tolerances: Sequence[Tolerance], sampler: str,
                 ) -> list[tuple[NDArray[np.int64], FloatArray, FloatArray, FloatArray]]:
     """The draws ``rows`` (default: all) of chunk ``index`` judged at every operating point: per
     point the verdict counts (at ``fidelity``) and the closed form's margin, lowest stable flow
-    and speed of each draw. ``block`` is the chunk's rows of a Latin hypercube (``lhs``). A pure
+    and speed of each draw. ``block`` is those rows of a Latin hypercube (``lhs``). A pure
     function of its arguments (what a cluster worker runs)."""
     start, stop = rows if rows is not None else (0, size)
-    u = uniform_chunk(sampler, seed, index, size, len(tolerances), block)[start:stop]
+    u = uniform_chunk(sampler, seed, index, stop, len(tolerances), block, start)
     found = []
     for point in range(len(spec.operating_points)):
         inputs, judged = _draws(spec, point, tolerances, override)(u)
@@ -379,7 +373,7 @@ def uncertainty(spec: Any, *, samples: int = 10_000, seed: int = 0, sampler: str
 
     step = CHUNK if fidelity == "linear" else FIDELITY_BLOCK
     arguments = [(spec, tolerances, sampler, seed, index, size,
-                  None if whole is None else whole[index * CHUNK:index * CHUNK + size],
+                  None if whole is None else whole[index * CHUNK + start:index * CHUNK + min(start + step, size)],
                   (start, min(start + step, size)), fidelity, override)
                  for index, size in enumerate(sizes) for start in range(0, size, step)]
     if map_chunks is None:
@@ -515,26 +509,22 @@ def probability_curve(spec: Any, parameter: str, values: Sequence[float], *, poi
     tolerance on that field is centred on each value. The same seed at every value: the curve's
     steps are the field's effect, not the draws' noise."""
     from hydrocreep.designs import as_design_spec
-    from hydrocreep.sweep import parameter_named
+    from hydrocreep.sweep import parameter_of
 
     spec = as_design_spec(spec)
     names = [p.name for p in spec.operating_points]
     if point is not None and point not in names:
         raise InputError(f"no operating point {point!r}; the spec has {', '.join(map(repr, names))}")
     chosen = spec.operating_points[names.index(point) if point else 0]
-    if parameter.removeprefix("operating_points.") == TEMPERATURE:
-        if not spec.fluid.temperature_dependent:
-            raise InputError("a curve against temperature needs a fluid whose viscosity follows it")
-    else:
-        found = parameter_named(parameter, "draw a curve of")
-        if found.field == "piston_count":
-            raise InputError("transformer.pistons takes whole numbers; a curve needs a continuous field")
-        if found.field == "viscosity" and spec.fluid.temperature_dependent:
-            raise InputError("the viscosity follows the oil temperature in this spec; draw the curve against "
-                             "temperature")
-        if found.field == "load_flow" and spec.load.type == "throttle":
-            raise InputError("with a throttle load the flow follows from the throttle; draw the curve against "
-                             "another field")
+    found = parameter_of(parameter, spec, "draw a curve of")  # the temperature needs an oil that follows it
+    if found.field == "piston_count":
+        raise InputError("transformer.pistons takes whole numbers; a curve needs a continuous field")
+    if found.path == "fluid.viscosity" and spec.fluid.temperature_dependent:
+        raise InputError("the viscosity follows the oil temperature in this spec; draw the curve against "
+                         "temperature")
+    if found.field == "load_flow" and spec.load.type == "throttle":
+        raise InputError("with a throttle load the flow follows from the throttle; draw the curve against "
+                         "another field")
     if not 2 <= len(values) <= MAX_CURVE_VALUES:
         raise LimitError(f"a curve takes 2 to {MAX_CURVE_VALUES} values; got {len(values)}")
     one = spec.model_copy(update={"operating_points": [chosen]})
@@ -543,33 +533,3 @@ def probability_curve(spec: Any, parameter: str, values: Sequence[float], *, poi
     return ProbabilityCurve(chosen.name, parameter, np.asarray(values, dtype=float), studies, samples, seed, sampler,
                             fidelity)
 
-
-def curve_values(path: str, range_text: str | None, values_text: str | None,
-                 points: int) -> tuple[FloatArray, str, float, str]:
-    """The values of a probability curve as the command line gives them (``--range A..B
-    --points N`` or ``--values "a, b"``), checked as the spec checks the field; with the field's
-    display unit and factor (SI / factor = shown) and its SI unit."""
-    if path.removeprefix("operating_points.") != TEMPERATURE:
-        from hydrocreep.spec.units import DIMENSIONS
-        from hydrocreep.sweep import axis_from_text
-
-        axis = axis_from_text(path, range_text, values_text, points)
-        dimension = axis.parameter.dimension
-        return (axis.values, axis.parameter.display_unit, axis.parameter.display_factor,
-                DIMENSIONS[dimension].si_unit if dimension else "1")
-    from hydrocreep.spec.units import DIMENSIONS, UnitError, parse_quantity, split_range
-
-    if (range_text is None) == (values_text is None):
-        raise InputError(f"{path}: give either a range ('A..B') or a list of values ('a, b, c')")
-    try:
-        if values_text is not None:
-            values = np.array([parse_quantity(item.strip(), DIMENSIONS["temperature"])
-                               for item in values_text.split(",") if item.strip()])
-        else:
-            low, high = (parse_quantity(end, DIMENSIONS["temperature"]) for end in split_range(range_text))  # type: ignore[arg-type]
-            if low == high or points < 2:
-                raise InputError(f"{path}: a range needs two different ends and at least 2 points")
-            values = np.linspace(low, high, points)
-    except UnitError as error:
-        raise InputError(f"{path}: {error}") from None
-    return values, "degC", 1.0, "K"

@@ -422,9 +422,11 @@ def _in_order_reversed(function, arguments, progress=None):
     return [results[k] for k in range(len(arguments))]
 
 
-def test_a_nonlinear_study_judges_the_draws_of_the_linear_one() -> None:
-    linear = uncertainty(TOLERANCED, samples=300, seed=2)
-    nonlinear = uncertainty(TOLERANCED, samples=300, seed=2, fidelity="nonlinear", map_chunks=_in_order_reversed)
+@pytest.mark.parametrize("sampler", ["random", "sobol", "lhs"])
+def test_a_nonlinear_study_judges_the_draws_of_the_linear_one(sampler: str) -> None:
+    linear = uncertainty(TOLERANCED, samples=300, seed=2, sampler=sampler)
+    nonlinear = uncertainty(TOLERANCED, samples=300, seed=2, sampler=sampler, fidelity="nonlinear",
+                            map_chunks=_in_order_reversed)
     for a, b in zip(linear.points, nonlinear.points):
         assert a.margin_quantiles.tobytes() == b.margin_quantiles.tobytes()  # the same draws
         assert sum(b.verdict_counts.values()) == 300
@@ -670,3 +672,14 @@ def test_a_probability_gate_without_tolerances_is_refused_in_a_spec_and_noted_on
     assert result.exit_code == 1  # the prototype's creeping point, as without the option
     warnings = json.loads(result.stdout)["warnings"]
     assert any("gate does not apply" in w["message"] for w in warnings)
+
+
+@pytest.mark.parametrize("sampler", ["random", "sobol"])
+def test_a_work_unit_draws_the_rows_of_its_chunk(sampler: str) -> None:
+    """Rows drawn from the middle of a chunk (the stream advanced past the rows before them) are
+    those rows of the whole chunk, bit for bit."""
+    from hydrocreep.uncertainty import uniform_chunk
+
+    whole = uniform_chunk(sampler, 7, 2, 1000, 5)
+    part = uniform_chunk(sampler, 7, 2, 700, 5, start=256)
+    assert part.tobytes() == whole[256:700].tobytes()

@@ -20,7 +20,7 @@ from hydrocreep.report.safe_text import printable
 from hydrocreep.uncertainty import QUANTILES, PointUncertainty, ProbabilityCurve, UncertaintyStudy
 
 __all__ = ["uncertainty_document", "render_uncertainty_json", "uncertainty_renderables", "quantile_key",
-           "smooth_flow_sentence", "curve_document", "render_curve_json", "curve_renderables", "shown_value"]
+           "smooth_flow_sentence", "curve_document", "render_curve_json", "curve_renderables"]
 
 
 def quantile_key(q: float) -> str:
@@ -156,15 +156,22 @@ def uncertainty_renderables(study: UncertaintyStudy, file: str) -> list[Any]:
     return found
 
 
-def shown_value(curve: ProbabilityCurve, value: float, factor: float) -> float:
-    """A curve's value in its display unit (a temperature in degC)."""
-    if curve.parameter.removeprefix("operating_points.") == "temperature":
-        return value - 273.15
-    return value / factor
+def _field(curve: ProbabilityCurve) -> Any:
+    """The curve's field as sweep knows it: its display unit and its SI unit."""
+    from hydrocreep.sweep import PARAMETERS
+
+    return PARAMETERS[curve.parameter]
 
 
-def curve_document(curve: ProbabilityCurve, design: str, file: str | None, unit: str) -> dict[str, Any]:
-    """The curve as JSON-ready data: the values in SI (``unit`` of the field's SI form)."""
+def _si_unit(curve: ProbabilityCurve) -> str:
+    from hydrocreep.spec.units import DIMENSIONS
+
+    dimension = _field(curve).dimension
+    return DIMENSIONS[dimension].si_unit if dimension else "1"
+
+
+def curve_document(curve: ProbabilityCurve, design: str, file: str | None) -> dict[str, Any]:
+    """The curve as JSON-ready data: the values in SI."""
     return {
         "tool": "hydrocreep",
         "version": __version__,
@@ -182,24 +189,24 @@ def curve_document(curve: ProbabilityCurve, design: str, file: str | None, unit:
              "margin_quantiles": _quantiles(s.margin_quantiles),
              "lowest_stable_flow_quantiles": _quantiles(s.lowest_stable_flow_quantiles)}
             for value, s in zip(curve.values, curve.studies)],
-        "units": {"value": unit, "lowest_stable_flow_quantiles": "m^3/s"},
+        "units": {"value": _si_unit(curve), "lowest_stable_flow_quantiles": "m^3/s"},
     }
 
 
-def render_curve_json(curve: ProbabilityCurve, design: str, file: str | None, unit: str) -> str:
-    return json.dumps(curve_document(curve, design, file, unit), indent=2, allow_nan=False) + "\n"
+def render_curve_json(curve: ProbabilityCurve, design: str, file: str | None) -> str:
+    return json.dumps(curve_document(curve, design, file), indent=2, allow_nan=False) + "\n"
 
 
-def curve_renderables(curve: ProbabilityCurve, design: str, file: str, unit: str, factor: float) -> list[Any]:
+def curve_renderables(curve: ProbabilityCurve, design: str, file: str) -> list[Any]:
     """A table of the creep probability at each value."""
     from hydrocreep.report.table import FittedTables
 
     heading = (f"{printable(design)}  {printable(file)}: {printable(curve.point)}, {curve.samples:,} units drawn "
                f"({curve.sampler}, seed {curve.seed}) at each value of {printable(curve.parameter)}")
-    name = printable(curve.parameter).replace(".", ".\n")
+    name, unit = printable(curve.parameter).replace(".", ".\n"), _field(curve).display_unit
     columns = {
         "value": (f"{name}\n[{unit}]" if unit else name, True,
-                  [significant(shown_value(curve, float(v), factor), 4) for v in curve.values]),
+                  [significant(float(_field(curve).shown(v)), 4) for v in curve.values]),
         "nominal": ("nominal\nZ/Z₀", True, [significant(s.nominal_margin, 3) for s in curve.studies]),
         "p": ("P(creep)", True, [_percent(s.creep_probability) for s in curve.studies]),
         "interval": ("95 % interval", True, [f"{_percent(s.creep_probability_interval[0])} – "
