@@ -178,7 +178,7 @@ def run_simulation(
     chosen = spec.operating_points[names.index(point) if point else 0]
     transformer, fluid = spec.transformer_design(), spec.fluid_properties(spec.operating_points.index(chosen))
     conditions = OperatingConditions(chosen.swash_angle, chosen.supply_pressure,
-                                     float(spec.load_flows()[spec.operating_points.index(chosen)]))
+                                     spec.load_flow(spec.operating_points.index(chosen)))
     judged = assess(transformer, fluid, conditions)
     options = spec.simulation
     duration = float(options.duration if duration is None else duration)

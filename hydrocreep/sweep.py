@@ -163,7 +163,7 @@ class Sweep:
 def solver_inputs(spec: DesignSpec, point_index: int) -> tuple[Transformer, Fluid, OperatingConditions]:
     point = spec.operating_points[point_index]
     return (spec.transformer_design(), spec.fluid_properties(point_index),
-            OperatingConditions(point.swash_angle, point.supply_pressure, float(spec.load_flows()[point_index])))
+            OperatingConditions(point.swash_angle, point.supply_pressure, spec.load_flow(point_index)))
 
 
 def with_values(inputs: tuple[Transformer, Fluid, OperatingConditions],

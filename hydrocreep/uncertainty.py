@@ -168,7 +168,7 @@ def _nominal(spec: DesignSpec, tolerance: Tolerance, index: int) -> float:
     """The field's value in the spec (at point ``index`` for a field of the points), SI."""
     if tolerance.condition:
         if tolerance.name == "load_flow":
-            return float(spec.load_flows()[index])  # a throttle's operating flow where it sets the flow
+            return spec.load_flow(index)  # a throttle's operating flow where it sets the flow
         return float(getattr(spec.operating_points[index], tolerance.name))
     holder: Any = spec
     for part in tolerance.path.split("."):

@@ -453,12 +453,12 @@ class DesignSpec(_SpecModel):
     def fluid_properties(self, index: int | None = None) -> Fluid:
         """The oil in SI: at every operating point's temperature (one viscosity per point) or,
         with ``index``, at that point's."""
-        temperatures = self.temperatures()
-        if temperatures is None:
+        if not self.fluid.temperature_dependent:
             return Fluid(viscosity=self.fluid.viscosity, compressibility=self.fluid.beta)
-        at = temperatures if index is None else temperatures[index]
-        viscosity = self.fluid.viscosity_at(at)
-        return Fluid(viscosity=float(viscosity) if index is not None else viscosity, compressibility=self.fluid.beta)
+        if index is not None:  # one point's: without the temperatures of all the others
+            return Fluid(viscosity=float(self.fluid.viscosity_at(self.operating_points[index].temperature)),
+                         compressibility=self.fluid.beta)
+        return Fluid(viscosity=self.fluid.viscosity_at(self.temperatures()), compressibility=self.fluid.beta)
 
     def throttle_points(self) -> list[Any]:
         """With a throttle load, each point's :class:`~hydrocreep.loads.ThrottlePoint`; else []."""
@@ -477,6 +477,13 @@ class DesignSpec(_SpecModel):
                                           t.leakage_coefficient)
         names = ("speed", "pressure", "flow", "leakage_coefficient", "demand")
         return [ThrottlePoint(*(float(getattr(found, name)[k]) for name in names)) for k in range(count)]
+
+    def load_flow(self, index: int) -> float:
+        """Point ``index``'s load flow [m^3/s] (:meth:`load_flows`; a given flow read alone)."""
+        given = self.operating_points[index].load_flow
+        if self.load.type != "throttle" and given is not None:
+            return float(given)
+        return float(self.load_flows()[index])
 
     def load_flows(self) -> np.ndarray:
         """Each point's load flow [m^3/s]: as given, or a throttle's operating flow."""
