@@ -1,8 +1,8 @@
 """Numerical stick-slip integration, for what has no closed form: the discrete pistons, a
 Stribeck friction curve and a throttle load. Also an independent check of the exact engine.
 
-Modes, integrated with ``scipy.integrate.solve_ivp`` (DOP853) and switched by its event
-location (terminal events, refined to ~1e-12 s by solve_ivp's root finder):
+Modes, integrated with DOP853 (:mod:`hydrocreep.dop853`, scipy's algorithm) and switched by its
+event location (terminal events, located to a few ulps of the time on the step's interpolant):
 
 - slide: state ``(phi, omega, P_B)``; Eq. 12 for the rotor and Eq. 10 for port B, with the
   port displacements either averaged (``|V|/2pi``, Eq. 1) or summed over the pistons facing
@@ -22,9 +22,9 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.integrate import solve_ivp
 
 from hydrocreep import dynamics
+from hydrocreep.dop853 import Event, solve
 from hydrocreep.errors import ModelDomainError
 from hydrocreep.stick_slip import CLAMP, SLIDE, STICK, SlideSystem
 
@@ -213,8 +213,11 @@ def simulate_numerically(
     def friction_torque(omega: float, D_A: float, D_B: float, P_B: float) -> float:
         coulomb = C_f * (P_A * D_A + P_B * D_B)
         if friction.model == "stribeck":
-            coulomb = coulomb + (s.static_friction_torque - coulomb) * math.exp(
-                -(abs(omega) / friction.stribeck_speed) ** friction.exponent)
+            try:
+                weight = math.exp(-((abs(omega) / friction.stribeck_speed) ** friction.exponent))
+            except OverflowError:  # a trial stage far beyond the Stribeck speed
+                weight = 0.0
+            coulomb = coulomb + (s.static_friction_torque - coulomb) * weight
         return coulomb + viscous * omega
 
     # The progress advances with the simulated time: the right-hand side sees every time the
@@ -233,20 +236,20 @@ def simulate_numerically(
             report(t)
             next_report[0] = t + duration / 200.0
 
-    def slide(t: float, y: FloatArray) -> list[float]:
+    def slide(t: float, y: list[float]) -> list[float]:
         tick(t)
         phi, omega, P_B = y
         D_A, D_B = ports(phi)
         torque = P_A * D_A - P_B * D_B - friction_torque(omega, D_A, D_B, P_B)
         return [omega, torque / J, (omega * D_B - leak * P_B - demand(P_B)) / beta_V0]
 
-    def clamp(t: float, y: FloatArray) -> list[float]:
+    def clamp(t: float, y: list[float]) -> list[float]:
         tick(t)
         phi, omega = y
         D_A, D_B = ports(phi)
         return [omega, (P_A * D_A - friction_torque(omega, D_A, D_B, 0.0)) / J]
 
-    def stick(t: float, y: FloatArray) -> list[float]:
+    def stick(t: float, y: list[float]) -> list[float]:
         tick(t)
         return [(-leak * y[0] - demand(y[0])) / beta_V0]
 
@@ -256,19 +259,15 @@ def simulate_numerically(
             return P_A * D_A - P_B * D_B - s.static_friction_torque
         return P_A * D_A * (1 - C_f) - P_B * D_B * (1 + C_f) - s.impulse_torque
 
-    def stops(_: float, y: FloatArray) -> float:
+    def stops(_: float, y: list[float]) -> float:
         return y[1]
 
-    def cavitates(_: float, y: FloatArray) -> float:
+    def cavitates(_: float, y: list[float]) -> float:
         return y[2]
 
-    def delivers(_: float, y: FloatArray) -> float:
+    def delivers(_: float, y: list[float]) -> float:
         D_A, D_B = ports(y[0])
         return y[1] * D_B - demand(0.0)
-
-    for event, direction in ((stops, -1), (cavitates, -1), (delivers, 1)):
-        event.terminal = True  # type: ignore[attr-defined]
-        event.direction = direction  # type: ignore[attr-defined]
 
     period = TWO_PI / max(s.natural_frequency, 1e-9)
     max_step = period / samples_per_period
@@ -280,7 +279,7 @@ def simulate_numerically(
     if pistons is not None and not segmented:
         # resolve each piston's passage over a port edge: a step of a fraction of the pitch
         max_step = min(max_step, pistons.pitch / max(abs(s.steady_speed), 1.0) / 8)
-    grid = np.append(np.arange(0.0, duration, max_step), duration) if segmented else None
+    grid = np.append(np.arange(0.0, duration, max_step), duration).tolist() if segmented else None
 
     def next_edge(phi: float) -> float:
         """The first transition angle beyond phi (one just reached, within rounding, is past)."""
@@ -296,51 +295,36 @@ def simulate_numerically(
 
     step_size: list[float | None] = [None]
 
-    def integrate(fun: Any, t0: float, y0: list[float], events: list[Any], atol: list[float],
-                  phi0: float | None = None) -> tuple[Any, float, FloatArray, int | None]:
-        """One solve from t0: (solution, end time, end state, index of the event that ended it)."""
+    def integrate(fun: Any, t0: float, y0: list[float], events: list[Event], atol: list[float],
+                  phi0: float | None = None) -> tuple[FloatArray, FloatArray, float, list[float], int | None]:
+        """One solve from t0: (times, states (one row a state variable), end time, end state,
+        index of the event that ended it)."""
         if segmented and phi0 is not None:
             edge = next_edge(phi0)
             current[0] = pistons.segment(0.5 * (phi0 + edge))
 
-            def crossing(_: float, y: FloatArray) -> float:
+            def crossing(_: float, y: list[float]) -> float:
                 return y[0] - edge
 
-            crossing.terminal = True  # type: ignore[attr-defined]
-            crossing.direction = 1  # type: ignore[attr-defined]
-            events = [*events, crossing]
             # restart with the step size the last segment ended with: a fresh start would
             # guess small and climb, with rejected steps, at every one of the transitions
-            solution = solve_ivp(fun, (t0, duration), y0, method="DOP853", rtol=rtol, atol=atol,
-                                 max_step=period / 4, events=events, dense_output=True,
-                                 first_step=None if step_size[0] is None else min(step_size[0], duration - t0))
-            if solution.t.size >= 3:
-                step_size[0] = min(float(solution.t[-2] - solution.t[-3]), period / 4)
-            end = solution.t_events[[k for k, found in enumerate(solution.t_events) if found.size][0]][0] \
-                if solution.status == 1 else solution.t[-1]
-            t_eval = grid[(grid > t0) & (grid < end)]  # type: ignore[index]
-            samples = solution.sol(t_eval) if t_eval.size else np.empty((len(y0), 0))
-            # each segment's samples begin with its start state, so the trace holds t = 0 and
-            # every transition
-            solution.t = np.concatenate([[t0], t_eval])
-            solution.y = np.concatenate([np.asarray(y0, dtype=float)[:, None], samples], axis=1)
+            solution = solve(fun, t0, y0, duration, rtol=rtol, atol=atol, max_step=period / 4,
+                             events=[*events, (crossing, 1)], samples=grid,
+                             first_step=None if step_size[0] is None else min(step_size[0], duration - t0))
+            if len(solution.times) >= 3:
+                step_size[0] = min(solution.times[-2] - solution.times[-3], period / 4)
+            # each segment's samples begin with its start state and end with its end state, so
+            # the trace holds t = 0 and every transition
+            times = [t0, *solution.sample_times, solution.t_final]
+            states = [y0, *solution.samples, solution.y_final]
         else:
-            solution = solve_ivp(fun, (t0, duration), y0, method="DOP853", rtol=rtol, atol=atol,
-                                 max_step=max_step, events=events)
+            solution = solve(fun, t0, y0, duration, rtol=rtol, atol=atol, max_step=max_step, events=events)
+            times, states = solution.times, solution.states
         current[0] = None
-        if solution.status == 1:
-            which = next(k for k, found in enumerate(solution.t_events) if found.size)
-            end_t, end_y = float(solution.t_events[which][0]), solution.y_events[which][0]
-            if segmented and phi0 is not None:
-                solution.t = np.append(solution.t, end_t)
-                solution.y = np.concatenate([np.reshape(solution.y, (len(end_y), -1)), end_y[:, None]], axis=1)
-            return solution, end_t, end_y, which
-        if segmented and phi0 is not None:
-            final = solution.sol(duration) if hasattr(solution, "sol") and solution.sol is not None else solution.y[:, -1]
-            solution.t = np.append(solution.t, duration)
-            solution.y = np.concatenate([np.reshape(solution.y, (len(y0), -1)), np.asarray(final)[:, None]], axis=1)
-            return solution, duration, np.asarray(final), None
-        return solution, float(solution.t[-1]), solution.y[:, -1], None
+        if solution.status == -1:
+            raise ModelDomainError(f"the numerical integration failed at t = {solution.t_final:.6g} s: {solution.message}")
+        return np.array(times), np.array(states).T, solution.t_final, solution.y_final, solution.event
+
     times: list[FloatArray] = []
     speeds: list[FloatArray] = []
     pressures: list[FloatArray] = []
@@ -367,42 +351,41 @@ def simulate_numerically(
                              "break away there")
     while t < duration:
         if mode == SLIDE:
-            events = [stops, cavitates] if cavitation == "clamp" and load.model == "flow" else [stops]
-            solution, t, end, which = integrate(slide, t, [phi, omega, P_B], events, [1e-9, 1e-9, 1e-3], phi)
-            phi_s, omega_s, P_s = solution.y
-            times.append(solution.t), speeds.append(omega_s), pressures.append(P_s)
-            states.append(np.full(solution.t.shape, SLIDE, dtype=object))
-            phi, omega, P_B = (float(x) for x in end)
+            events: list[Event] = [(stops, -1), (cavitates, -1)] if cavitation == "clamp" and load.model == "flow" \
+                else [(stops, -1)]
+            t_s, y_s, t, end, which = integrate(slide, t, [phi, omega, P_B], events, [1e-9, 1e-9, 1e-3], phi)
+            times.append(t_s), speeds.append(y_s[1]), pressures.append(y_s[2])
+            states.append(np.full(t_s.shape, SLIDE, dtype=object))
+            phi, omega, P_B = end
             if which == 0:
                 mode, omega = STICK, 0.0
                 stop_times.append(t)
             elif which is not None and which < len(events):
                 mode, P_B = CLAMP, 0.0
         elif mode == STICK:
-            def released(_: float, y: FloatArray, phi: float = phi) -> float:
+            def released(_: float, y: list[float], phi: float = phi) -> float:
                 return breakaway_margin(phi, y[0])
 
-            released.terminal = True  # type: ignore[attr-defined]
-            released.direction = 1  # type: ignore[attr-defined]
-            solution = solve_ivp(stick, (t, duration), [P_B], method="DOP853", rtol=rtol, atol=[1e-3],
-                                 max_step=max(max_step, period / 20), events=[released])
-            times.append(solution.t), speeds.append(np.zeros_like(solution.t)), pressures.append(solution.y[0])
-            states.append(np.full(solution.t.shape, STICK, dtype=object))
-            t, P_B = solution.t[-1], solution.y[0][-1]
-            if solution.status == 1:
+            stuck = solve(stick, t, [P_B], duration, rtol=rtol, atol=[1e-3], max_step=max(max_step, period / 20),
+                          events=[(released, 1)])
+            if stuck.status == -1:
+                raise ModelDomainError(f"the numerical integration failed at t = {stuck.t_final:.6g} s: {stuck.message}")
+            t_s = np.array(stuck.times)
+            times.append(t_s), speeds.append(np.zeros_like(t_s)), pressures.append(np.array(stuck.states)[:, 0])
+            states.append(np.full(t_s.shape, STICK, dtype=object))
+            t, P_B = stuck.t_final, stuck.y_final[0]
+            if stuck.status == 1:
                 mode = SLIDE
                 restart_times.append(t)
         else:
             start = t
-            solution, t, end, which = integrate(clamp, t, [phi, omega], [delivers], [1e-9, 1e-9], phi)
-            times.append(solution.t), speeds.append(solution.y[1]), pressures.append(np.zeros_like(solution.t))
-            states.append(np.full(solution.t.shape, CLAMP, dtype=object))
+            t_s, y_s, t, end, which = integrate(clamp, t, [phi, omega], [(delivers, 1)], [1e-9, 1e-9], phi)
+            times.append(t_s), speeds.append(y_s[1]), pressures.append(np.zeros_like(t_s))
+            states.append(np.full(t_s.shape, CLAMP, dtype=object))
             clamped += t - start
-            phi, omega = (float(x) for x in end)
+            phi, omega = end
             if which == 0:
                 mode, P_B = SLIDE, 0.0
         report(t)
-        if solution.status == -1:
-            raise ModelDomainError(f"the numerical integration failed at t = {t:.6g} s: {solution.message}")
     return HybridResult(np.concatenate(times), np.concatenate(speeds), np.concatenate(pressures),
                         np.concatenate(states), stop_times, restart_times, clamped)

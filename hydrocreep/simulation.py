@@ -230,7 +230,7 @@ def run_simulation(
         if not stop_times and not any(p.kind == CLAMP for p in simulation.phases):
             exact_metrics = _exact_linear_metrics(system, duration)
     else:
-        # the numerical engine (and scipy.integrate) only where it is needed: +0.5 s at start-up
+        # the numerical engine only where it is needed
         from hydrocreep.hybrid import Friction, Load, PistonLayout, simulate_numerically
 
         friction = Friction(options.friction.model, options.friction.stribeck_speed or 1.0, options.friction.exponent)

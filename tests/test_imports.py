@@ -37,3 +37,12 @@ def test_the_exact_engine_needs_neither_the_integrators_nor_pint() -> None:
         "from hydrocreep.spec.units import parse_quantity, DIMENSIONS; "
         "run_simulation(load_spec('configs/prototype.yaml').spec, duration=parse_quantity('1 s', DIMENSIONS['time']))")
     assert not {"scipy.integrate", "scipy.optimize", "pint"} & loaded
+
+
+def test_the_piston_model_needs_no_scipy() -> None:
+    """Why :mod:`hydrocreep.dop853` is written out: ``import scipy.integrate`` alone costs more
+    than the piston model's budget over the exact engine (benchmarks/run.py)."""
+    loaded = modules_after(
+        "from hydrocreep.spec.loader import load_spec; from hydrocreep.simulation import run_simulation; "
+        "run_simulation(load_spec('configs/prototype.yaml').spec, duration=0.02, model='piston')")
+    assert not {"scipy", "pint"} & loaded
