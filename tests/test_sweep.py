@@ -10,9 +10,9 @@ import json
 
 import numpy as np
 import pytest
+from conftest import CONFIGS, DEG
 from typer.testing import CliRunner
 
-from conftest import CONFIGS, DEG, REPO
 from hydrocreep.assessment import assess
 from hydrocreep.cli import app
 from hydrocreep.design import OperatingConditions
@@ -154,34 +154,22 @@ def test_every_sweepable_path_names_a_spec_field() -> None:
         assert _field_adapter(path) is not None, path
 
 
-def test_a_large_csv_formatted_by_a_second_process_is_the_same_text() -> None:
-    """In a fresh interpreter (no other thread, so the forked worker is used where the platform
-    forks), the CSV of a 300 x 300 map written with the worker equals the one written here."""
-    import subprocess
-    import sys
+def test_the_csv_is_the_csv_module_writing_each_row(monkeypatch) -> None:
+    """Block by block (7 rows a block: blocks that end mid-row of the map and a short last
+    one), the CSV equals Python's csv module writing :func:`sweep_rows` with ``repr`` of each
+    number. The map holds values orjson and repr write differently (the displacements,
+    2.3e-5 m^3/rev), columns that repeat, and blanks (no breakaway, no margin)."""
+    from hydrocreep.report import sweep as report
 
-    script = """
-import hashlib, numpy as np
-from hydrocreep.sweep import run_sweep
-from hydrocreep.report import sweep as report
-s = run_sweep('configs/prototype.yaml', {'load_flow': np.linspace(1e-4, 1e-3, 300),
-                                        'supply_pressure': np.linspace(8e6, 21e6, 300)})
-report._PARALLEL_BLOCKS = 2
-report.CSV_BLOCK_ROWS = 9_000
-pool = report._forked_pool()
-used = pool is not None
-if pool is not None:
-    pool.close()
-parallel = hashlib.sha256(''.join(report.iter_sweep_csv(s)).encode()).hexdigest()
-report._PARALLEL_BLOCKS = 10**9
-serial = hashlib.sha256(''.join(report.iter_sweep_csv(s)).encode()).hexdigest()
-print(used, parallel == serial)
-"""
-    done = subprocess.run([sys.executable, "-c", script], cwd=REPO, capture_output=True, text=True, timeout=120)
-    assert done.returncode == 0, done.stderr
-    used, same = done.stdout.split()
-    assert same == "True"
-    import os
-
-    forks = sys.platform.startswith("linux") and (os.cpu_count() or 1) >= 2
-    assert used == str(forks)  # where it can, the second process did the work
+    monkeypatch.setattr(report, "CSV_BLOCK_ROWS", 7)
+    s = run_sweep(SPEC, {"load_flow": np.linspace(1e-4, 1e-3, 13), "supply_pressure": np.linspace(2e6, 21e6, 11)})
+    rows = report.sweep_rows(s)
+    expected = io.StringIO()
+    writer = csv.DictWriter(expected, fieldnames=list(rows[0]), lineterminator="\n")
+    writer.writeheader()
+    writer.writerows({key: "" if value is None else value if isinstance(value, str) else repr(value)
+                      for key, value in row.items()} for row in rows)
+    text = report.render_sweep_csv(s)
+    assert text == expected.getvalue()
+    assert "e-05" in text and ",," in text
+    assert {row["verdict"] for row in rows} >= {"no-breakaway", "creeps", "stable"}

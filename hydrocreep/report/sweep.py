@@ -9,9 +9,10 @@ from typing import Any
 import numpy as np
 
 from hydrocreep.assessment import VERDICTS, Verdict
-from hydrocreep.report.safe_text import printable
+from hydrocreep.report.decimals import decimal_columns
 from hydrocreep.report.display import json_number, litres_per_minute, rpm, significant
 from hydrocreep.report.json_report import POINT_QUANTITIES
+from hydrocreep.report.safe_text import printable
 from hydrocreep.sweep import Boundary, Sweep
 
 __all__ = ["MAX_TABLE_ROWS", "boundary_text", "sweep_rows", "render_sweep_json", "render_sweep_csv", "iter_sweep_csv",
@@ -102,89 +103,31 @@ CSV_BLOCK_ROWS = 20_000
 
 def iter_sweep_csv(sweep: Sweep) -> Iterator[str]:
     """The rows of :func:`sweep_rows` as CSV text, block by block: ``value`` (and ``value2``),
-    ``verdict`` and judge's keys, SI, shortest round-trip decimals, empty where not finite.
-
-    Formatting the decimals is most of a large CSV's time (``repr`` costs half a microsecond a
-    value, in the interpreter), so a large sweep's blocks are formatted by a second process
-    where the platform forks and the process has no other thread (the text is the same; the
-    blocks come back in order); elsewhere, here."""
+    ``verdict`` and judge's keys, SI, shortest round-trip decimals (``repr``'s text,
+    :mod:`hydrocreep.report.decimals`), empty where not finite."""
     a = sweep.assessment
     size = int(np.prod(a.shape))
     names = ["value", *(["value2"] if len(sweep.axes) == 2 else []), "verdict", *POINT_QUANTITIES]
     yield ",".join(names) + "\n"
-    global _CSV_SOURCE
-    _CSV_SOURCE = sweep
-    starts = range(0, size, CSV_BLOCK_ROWS)
-    try:
-        pool = _forked_pool() if len(starts) >= _PARALLEL_BLOCKS else None
-        if pool is None:
-            yield from map(_csv_block, starts)
-            return
-        with pool:
-            yield from pool.imap(_csv_block, starts)
-    finally:
-        _CSV_SOURCE = None
+    for start in range(0, size, CSV_BLOCK_ROWS):
+        yield _csv_block(sweep, start)
 
 
-#: Blocks from which a CSV is formatted in a second process (below, starting it costs more
-#: than it saves).
-_PARALLEL_BLOCKS = 8
-_CSV_SOURCE: Sweep | None = None  # the sweep being written, inherited by the forked workers
-
-
-def _forked_pool() -> Any:
-    """A pool of one forked worker (the main process formats too, by writing what comes back),
-    or None where forking is unsafe or impossible."""
-    import multiprocessing
-    import os
-    import threading
-
-    if (os.cpu_count() or 1) < 2 or threading.active_count() > 1 or "fork" not in multiprocessing.get_all_start_methods():
-        return None
-    return multiprocessing.get_context("fork").Pool(2)
-
-
-def _csv_block(start: int) -> str:
-    """The CSV rows of the points ``start .. start + CSV_BLOCK_ROWS`` of the sweep being written."""
-    sweep = _CSV_SOURCE
-    assert sweep is not None
+def _csv_block(sweep: Sweep, start: int) -> str:
+    """The CSV rows of the points ``start .. start + CSV_BLOCK_ROWS`` of ``sweep``."""
     a = sweep.assessment
     size = int(np.prod(a.shape))
     first = sweep.axes[0].values
     second = sweep.axes[1].values if len(sweep.axes) == 2 else None
     rows = slice(start, min(start + CSV_BLOCK_ROWS, size))
     index = np.arange(rows.start, rows.stop)
-    columns = [_decimals(first[index // len(second)] if second is not None else first[index])]
-    if second is not None:
-        columns.append(_decimals(second[index % len(second)]))
-    columns.append(_VERDICT_NAMES[np.ravel(a.verdict_code)[rows]].tolist())
-    columns += [_decimals(np.ravel(getattr(a, name))[rows]) for name in POINT_QUANTITIES]
-    return "\n".join(map(",".join, zip(*columns))) + "\n"
+    values = [first[index // len(second)], second[index % len(second)]] if second is not None else [first[index]]
+    verdicts = _VERDICT_NAMES[np.ravel(a.verdict_code)[rows]].tolist()
+    quantities = decimal_columns([np.ravel(getattr(a, name))[rows] for name in POINT_QUANTITIES])
+    return "\n".join(map(",".join, zip(decimal_columns(values), verdicts, quantities))) + "\n"
 
 
 _VERDICT_NAMES = np.array([verdict.value for verdict in VERDICTS], dtype=object)
-
-
-def _decimals(values: np.ndarray) -> list[str]:
-    """Each value as its shortest round-trip decimal (``repr``), empty where not finite.
-
-    ``repr`` costs half a microsecond a value, most of the time of a large CSV; a column that
-    repeats values (one that does not depend on the swept fields) is formatted once per
-    distinct value."""
-    sample = values[:256]
-    if np.unique(sample).size * 4 > sample.size:  # a column of distinct values: no sorting
-        distinct = inverse = None
-    else:
-        distinct, inverse = np.unique(values, return_inverse=True)
-    if distinct is None or distinct.size * 4 > values.size:
-        text = list(map(float.__repr__, values.tolist()))
-        finite = np.isfinite(values)
-        if not finite.all():
-            for k in np.nonzero(~finite)[0]:
-                text[k] = ""
-        return text
-    shown = np.array([repr(v) if np.isfinite(v) else "" for v in distinct.tolist()], dtype=object)
-    return shown[inverse].tolist()  # type: ignore[index]
 
 
 def render_sweep_csv(sweep: Sweep) -> str:
