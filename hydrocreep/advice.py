@@ -126,6 +126,8 @@ def advise_points(
 #: assessment (about 60 MB), and a step of the refinements 1,024 points a parameter, large
 #: enough that numpy's per-call overhead does not dominate.
 _BLOCK = 1024
+#: Points of one assessment of the advice: a block's grid of one parameter.
+_CALL_POINTS = _BLOCK * (_GRID + 1)
 
 
 def _advise_block(
@@ -136,7 +138,7 @@ def _advise_block(
     import dataclasses
 
     from hydrocreep.spec.units import DIMENSIONS
-    from hydrocreep.sweep import PARAMETERS, with_values
+    from hydrocreep.sweep import PARAMETERS, stored_values
 
     F, P = gates.size, len(parameters)
 
@@ -172,29 +174,50 @@ def _advise_block(
 
     from hydrocreep.design import rows_of
 
-    def evaluate(values: FloatArray, where: NDArray[np.bool_] | None = None) -> tuple[FloatArray, FloatArray]:
+    targets = {"transformer": 0, "fluid": 1, "point": 2}
+
+    def evaluate(values: FloatArray, where: NDArray[np.bool_]) -> tuple[FloatArray, FloatArray]:
         """(passes, margin) of ``values`` (shape (F, P, n)): at [f, k, j] point f with parameter
         k set to ``values[f, k, j]`` and every other input as the point has it; only the pairs
-        ``where`` (F, P) is true are assessed (the others: fails, margin NaN)."""
+        ``where`` (F, P) is true are assessed (the others: fails, margin NaN), all in one
+        vectorised assessment (per-call overhead, not points, is the cost of a small block)."""
         passes = np.zeros(values.shape, dtype=bool)
         margin = np.full(values.shape, np.nan)
-        for k, path in enumerate(parameters):
-            rows = np.arange(F) if where is None else np.nonzero(where[:, k])[0]
-            if rows.size == 0:
-                continue
-            inputs = base if where is None else tuple(rows_of(item, rows) for item in base)
-            with np.errstate(all="ignore"):
-                result = assess(*with_values(inputs, [(PARAMETERS[path], values[rows, k, :])]),  # type: ignore[arg-type]
-                                verdicts_only=True)
-            # the margin where it means something (stable or creeping points); -inf where the
-            # rotor never starts or the friction data contradict each other
-            judged = np.isin(result.verdict_code, (_STABLE, _CREEPS))
-            found_margin = np.where(judged, result.margin, -np.inf)
-            margin[rows, k, :] = found_margin
-            passes[rows, k, :] = (result.verdict_code == _STABLE) & (found_margin >= gates[rows, None])
+        pairs = np.nonzero(where)
+        n = values.shape[-1]
+        size = max(1, _CALL_POINTS // n)   # the memory of one assessment stays bounded
+        for start in range(0, pairs[0].size, size):
+            point, column = pairs[0][start:start + size], pairs[1][start:start + size]
+            passes[point, column, :], margin[point, column, :] = assess_pairs(values, point, column)
         return passes, margin
 
-    passes, margins = evaluate(grid)
+    def assess_pairs(values: FloatArray, point: NDArray[np.intp],
+                     column: NDArray[np.intp]) -> tuple[NDArray[np.bool_], FloatArray]:
+        n = values.shape[-1]
+        inputs = [rows_of(item, point) for item in base]
+        fields: dict[tuple[int, str], FloatArray] = {}
+        for k, path in enumerate(parameters):
+            mine = column == k
+            if not mine.any():
+                continue
+            parameter = PARAMETERS[path]
+            key = (targets[parameter.target], parameter.field)
+            if key not in fields:
+                present_field = getattr(inputs[key[0]], parameter.field)
+                assert present_field is not None  # a field the point lacks is not usable, never assessed
+                fields[key] = np.array(np.broadcast_to(present_field, (point.size, n)), dtype=float)
+            fields[key][mine] = stored_values(parameter, values[point[mine], k, :])
+        for (target, name), array in fields.items():
+            inputs[target] = dataclasses.replace(inputs[target], **{name: array})
+        with np.errstate(all="ignore"):
+            result = assess(*inputs, verdicts_only=True)  # type: ignore[arg-type]
+        # the margin where it means something (stable or creeping points); -inf where the
+        # rotor never starts or the friction data contradict each other
+        judged = np.isin(result.verdict_code, (_STABLE, _CREEPS))
+        found_margin = np.where(judged, result.margin, -np.inf)
+        return (result.verdict_code == _STABLE) & (found_margin >= gates[point, None]), found_margin
+
+    passes, margins = evaluate(grid, usable)
     change = passes[..., 1:] != passes[..., :-1]
     middles = np.sqrt(grid[..., 1:] * grid[..., :-1])
     distance = np.where(change, np.abs(np.log(middles / safe[..., None])), np.inf)

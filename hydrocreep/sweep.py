@@ -28,7 +28,7 @@ from hydrocreep.spec.models import DesignSpec
 
 __all__ = [
     "PARAMETERS", "Parameter", "SweepAxis", "Boundary", "Sweep", "SweepError",
-    "MAX_SWEEP_POINTS", "with_values", "solver_inputs", "run_sweep", "axis_from_text", "axes_from_text", "parameter_named",
+    "MAX_SWEEP_POINTS", "stored_values", "with_values", "solver_inputs", "run_sweep", "axis_from_text", "axes_from_text", "parameter_named",
     "parameter_of", "bind",
 ]
 
@@ -166,17 +166,23 @@ def solver_inputs(spec: DesignSpec, point_index: int) -> tuple[Transformer, Flui
             OperatingConditions(point.swash_angle, point.supply_pressure, spec.load_flow(point_index)))
 
 
+def stored_values(parameter: Parameter, values: Any) -> Any:
+    """The parameter's values (SI, as the spec writes them) as its solver field holds them:
+    transformed (the oil temperature to a viscosity), inverted (a bulk modulus to the
+    compressibility), or as they are."""
+    if parameter.transform is not None:
+        return parameter.transform(np.asarray(values, dtype=float))
+    if parameter.inverse:
+        return 1.0 / np.asarray(values, dtype=float)
+    return values
+
+
 def with_values(inputs: tuple[Transformer, Fluid, OperatingConditions],
                 settings: Sequence[tuple[Parameter, Any]]) -> tuple[Transformer, Fluid, OperatingConditions]:
     """The solver's inputs with each parameter set to its values (SI, as the spec writes it)."""
     transformer, fluid, conditions = inputs
     for parameter, values in settings:
-        if parameter.transform is not None:
-            stored = parameter.transform(np.asarray(values, dtype=float))
-        elif parameter.inverse:
-            stored = 1.0 / np.asarray(values, dtype=float)
-        else:
-            stored = values
+        stored = stored_values(parameter, values)
         if parameter.target == "transformer":
             transformer = dataclasses.replace(transformer, **{parameter.field: stored})
         elif parameter.target == "fluid":
