@@ -53,3 +53,4 @@ def test_columns_that_repeat_and_columns_in_the_band_keep_their_order() -> None:
     assert decimal_columns(columns) == reference(columns)
     assert decimal_columns([distinct]) == reference([distinct])
     assert decimal_columns([plain]) == reference([plain])
+    assert decimal_columns([np.empty(0), np.empty(0)]) == []

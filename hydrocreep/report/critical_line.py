@@ -33,7 +33,10 @@ def render_critical_line_json(zeta: np.ndarray, threshold: np.ndarray, marks: li
 
 
 def render_critical_line_csv(zeta: np.ndarray, threshold: np.ndarray) -> str:
-    return "damping_ratio,creep_threshold\n" + "".join(f"{float(z)!r},{float(t)!r}\n" for z, t in zip(zeta, threshold))
+    from hydrocreep.report.decimals import decimal_columns
+
+    rows = decimal_columns([np.ravel(zeta), np.ravel(threshold)])
+    return "damping_ratio,creep_threshold\n" + "".join(row + "\n" for row in rows)
 
 
 def critical_line_renderables(zeta: np.ndarray, threshold: np.ndarray, marks: list[dict[str, Any]]) -> list[Any]:

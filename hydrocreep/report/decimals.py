@@ -55,11 +55,13 @@ def _column_values(values: np.ndarray) -> list[str]:
 
 
 def decimal_columns(columns: Sequence[np.ndarray]) -> list[str]:
-    """The rows of ``columns`` (1-D float arrays of one length, at least one) as their values'
-    ``repr`` text joined by commas, empty where a value is not finite.
+    """The rows of ``columns`` (1-D float arrays of one length, at least one column) as their
+    values' ``repr`` text joined by commas, empty where a value is not finite.
 
     Consecutive columns with no value in the ``repr`` band are written together, a row at a
     time (a 2-D orjson array); the others one value at a time."""
+    if not len(columns[0]):
+        return []
     pieces: list[list[str]] = []
     plain: list[np.ndarray] = []
     for values in columns:

@@ -47,9 +47,10 @@ def simulation_renderables(run: SimulationRun, design: str) -> list[Any]:
 
 def render_trace_csv(run: SimulationRun) -> str:
     """The trace as CSV: t [s], omega [rad/s], P_B [Pa], state."""
-    lines = ["t,omega,P_B,state"] + [f"{t!r},{w!r},{p!r},{k}" for t, w, p, k in
-                                     zip(run.time.tolist(), run.speed.tolist(), run.pressure.tolist(), run.state)]
-    return "\n".join(lines) + "\n"
+    from hydrocreep.report.decimals import decimal_columns
+
+    numbers = decimal_columns([run.time, run.speed, run.pressure])
+    return "t,omega,P_B,state\n" + "".join(f"{row},{state}\n" for row, state in zip(numbers, run.state))
 
 
 def render_simulation_json(run: SimulationRun, design: str, point: str, trace: bool) -> str:
