@@ -183,7 +183,9 @@ def _advise_block(
         vectorised assessment (per-call overhead, not points, is the cost of a small block)."""
         passes = np.zeros(values.shape, dtype=bool)
         margin = np.full(values.shape, np.nan)
-        pairs = np.nonzero(where)
+        # parameter by parameter, so that a chunk of the grid changes one field
+        column_major = np.nonzero(where.T)
+        pairs = (column_major[1], column_major[0])
         n = values.shape[-1]
         size = max(1, _CALL_POINTS // n)   # the memory of one assessment stays bounded
         for start in range(0, pairs[0].size, size):
@@ -202,11 +204,15 @@ def _advise_block(
                 continue
             parameter = PARAMETERS[path]
             key = (targets[parameter.target], parameter.field)
+            stored = stored_values(parameter, values[point[mine], k, :])
+            if mine.all():
+                fields[key] = np.asarray(stored, dtype=float)
+                continue
             if key not in fields:
                 present_field = getattr(inputs[key[0]], parameter.field)
                 assert present_field is not None  # a field the point lacks is not usable, never assessed
                 fields[key] = np.array(np.broadcast_to(present_field, (point.size, n)), dtype=float)
-            fields[key][mine] = stored_values(parameter, values[point[mine], k, :])
+            fields[key][mine] = stored
         for (target, name), array in fields.items():
             inputs[target] = dataclasses.replace(inputs[target], **{name: array})
         with np.errstate(all="ignore"):
