@@ -110,14 +110,20 @@ def simulation(repeat: int) -> list[tuple[str, str]]:
     naive_stops, _ = straightforward.simulate_stick_slip_ivp(system, 1.0)
     error = max(abs(a - b) for a, b in zip(reference, naive_stops)) if len(naive_stops) == len(reference) else math.nan
     layout = PistonLayout(9, math.pi * 0.02**2 / 4, 0.035 * math.tan(15 * DEG), 120 * DEG, 120 * DEG, 120 * DEG, 30 * DEG)
-    piston = median_time(lambda: simulate_numerically(system, 1.0, layout=layout, cavitation="ignore"), 1)
+    piston = median_time(lambda: simulate_numerically(system, 1.0, layout=layout, cavitation="ignore"), 3)
+    result = simulate_numerically(system, 1.0, layout=layout, cavitation="ignore")
+    plain = median_time(lambda: straightforward.simulate_pistons_ivp(system, layout, 1.0), 1)
+    plain_speed, _ = straightforward.simulate_pistons_ivp(system, layout, 1.0)
     return [
         (f"stick-slip, 1 s of the creeping prototype ({len(reference)} stops), exact engine, median of {repeat}",
          f"{exact * 1000:.1f} ms"),
         ("same with a straightforward solve_ivp (RK45, rtol 1e-8, events)", f"{naive * 1000:.1f} ms"),
         ("speed ratio; largest difference in the stop times of the solve_ivp run",
          f"{naive / exact:.0f}x; {error:.1e} s"),
-        ("piston model (9 pistons), 1 s, numerical engine", f"{piston:.2f} s"),
+        ("piston model (9 pistons), 1 s, numerical engine, median of 3", f"{piston:.3f} s"),
+        ("same with a straightforward solve_ivp (DOP853, rtol 1e-10) stepping over the piston-port transitions "
+         "(goal: 10x); relative difference of the speed at 1 s",
+         f"{plain:.2f} s = {plain / piston:.0f}x; {abs(result.speed[-1] - plain_speed) / abs(plain_speed):.1e}"),
     ]
 
 

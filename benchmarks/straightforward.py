@@ -103,3 +103,30 @@ def simulate_stick_slip_ivp(system, duration: float) -> tuple[list[float], list[
         if solution.status == -1:
             break
     return stops, restarts
+
+
+def simulate_pistons_ivp(system, layout, duration: float) -> tuple[float, float]:  # type: ignore[no-untyped-def]
+    """The discrete-piston model's slide (Coulomb friction, flow load, no clamp) as one would
+    first write it: scipy's solve_ivp (DOP853, rtol 1e-10) of Eq. 10 + 12 with the pistons'
+    displacements summed at each call, stepping over the piston-port transitions as they
+    come. Returns (omega, P_B) at ``duration`` (the benchmark's point does not stop)."""
+    import numpy as np
+    from scipy.integrate import solve_ivp
+
+    from hydrocreep.hybrid import piston_displacements
+
+    s = system
+    beta_V0 = s.compressibility * s.fluid_volume
+    viscous = s.viscous_loss * s.viscosity * (s.a + s.b) / TWO_PI
+    leak = s.leakage_coefficient * s.b / (TWO_PI * s.viscosity)
+
+    def slide(_: float, y: np.ndarray) -> list[float]:
+        phi, omega, P_B = y
+        D_A, D_B = (float(x) for x in piston_displacements(layout, phi))
+        torque = s.supply_pressure * D_A - P_B * D_B - s.mechanical_loss * (s.supply_pressure * D_A + P_B * D_B) \
+            - viscous * omega
+        return [omega, torque / s.rotor_inertia, (omega * D_B - leak * P_B - s.load_flow) / beta_V0]
+
+    solution = solve_ivp(slide, (0.0, duration), [0.0, 0.0, s.start_pressure], method="DOP853", rtol=1e-10,
+                         atol=[1e-9, 1e-9, 1e-3])
+    return float(solution.y[1, -1]), float(solution.y[2, -1])
