@@ -10,6 +10,7 @@ the same run, because shared machines are noisy. Nothing here fails on a slow ma
 from __future__ import annotations
 
 import argparse
+import compileall
 import math
 import os
 import shutil
@@ -343,6 +344,10 @@ def main() -> None:
     parser.add_argument("--quick", action="store_true", help="smaller sizes, for a smoke test")
     options = parser.parse_args()
     quick = options.quick
+    # start-up is measured as an installed package runs: with its modules' bytecode compiled
+    # (pip compiles it on install; where PYTHONDONTWRITEBYTECODE is set, a checkout would
+    # otherwise compile hydrocreep's modules anew in every run, about 45 ms of each)
+    compileall.compile_dir(REPO / "hydrocreep", quiet=1)
     rows = [("machine", f"{os.cpu_count()} cores, Python {sys.version.split()[0]}, numpy {np.__version__}")]
     rows += throughput(10**5 if quick else 10**6, 2_000 if quick else 20_000, 3 if quick else 5)
     rows += sweep_map(300 if quick else 1000, 3)
