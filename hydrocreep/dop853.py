@@ -116,6 +116,8 @@ def _initial_step(fun: RightHandSide, t0: float, y0: Vector, t_end: float, max_s
     d1 = _rms([v / s for v, s in zip(f0, scale)])
     h0 = 1e-6 if d0 < 1e-5 or d1 < 1e-5 else 0.01 * d0 / d1
     h0 = min(h0, interval)
+    if not h0 > 0:   # a derivative too large (or not a number) for any step: fails at the first
+        return 0.0
     y1 = [v + h0 * d for v, d in zip(y0, f0)]
     f1 = fun(t0 + h0, y1)
     d2 = _rms([(b - a) / s for a, b, s in zip(f0, f1, scale)]) / h0
@@ -206,6 +208,8 @@ def solve(fun: RightHandSide, t0: float, y0: Sequence[float], t_end: float, *, r
     y = [float(v) for v in y0]
     n = len(y)
     atol = [float(atol)] * n if isinstance(atol, (int, float)) else [float(a) for a in atol]
+    if not (rtol > 0 and len(atol) == n and all(a > 0 for a in atol)):
+        raise ValueError("rtol and atol must be positive, atol one or one per state")
     f = list(fun(t0, y))
     if first_step is None:
         h_abs = _initial_step(fun, t0, y, t_end, max_step, f, rtol, atol)
@@ -239,8 +243,9 @@ def solve(fun: RightHandSide, t0: float, y0: Sequence[float], t_end: float, *, r
             f_new = list(fun(t + h, y_new))
             K.append(f_new)
             scale = [atol[i] + max(abs(y[i]), abs(y_new[i])) * rtol for i in range(n)]
-            err5 = sum((_combine(K, _E5, i) / scale[i]) ** 2 for i in range(n))
-            err3 = sum((_combine(K, _E3, i) / scale[i]) ** 2 for i in range(n))
+            # squares as products: a float's ** raises OverflowError where * gives inf
+            err5 = sum(e * e for e in (_combine(K, _E5, i) / scale[i] for i in range(n)))
+            err3 = sum(e * e for e in (_combine(K, _E3, i) / scale[i] for i in range(n)))
             error_norm = 0.0 if err5 == 0 and err3 == 0 else abs(h) * err5 / math.sqrt((err5 + 0.01 * err3) * n)
             if error_norm < 1:
                 factor = MAX_FACTOR if error_norm == 0 else min(MAX_FACTOR, SAFETY * error_norm ** ERROR_EXPONENT)

@@ -143,6 +143,15 @@ def test_a_solution_that_blows_up_fails_as_scipys_does() -> None:
     assert ours.t_final == pytest.approx(1.0, abs=1e-8) and ours.t_final == pytest.approx(theirs.t[-1], abs=1e-12)
 
 
+@pytest.mark.parametrize("scale", [1e200, math.inf, math.nan])
+def test_a_derivative_too_large_to_step_fails_without_an_exception(scale: float) -> None:
+    """scipy fails these with its step-size message (numpy's overflow is a warning); float
+    arithmetic raises on some overflows (a square, a division by an underflowed step), which
+    must not escape."""
+    ours = solve(lambda _, y: [scale * y[0] * y[0]], 0.0, [1.0], 1.0, rtol=1e-8, atol=1e-10)
+    assert ours.status == -1 and ours.message == dop853.TOO_SMALL_STEP
+
+
 def test_bad_arguments_are_refused() -> None:
     with pytest.raises(ValueError):
         solve(oscillator, 1.0, [1.0, 0.0], 1.0, rtol=1e-8, atol=1e-10)
@@ -150,6 +159,8 @@ def test_bad_arguments_are_refused() -> None:
         solve(oscillator, 0.0, [1.0, 0.0], 1.0, rtol=1e-8, atol=1e-10, first_step=2.0)
     with pytest.raises(ValueError):
         solve(oscillator, 0.0, [1.0, 0.0], 1.0, rtol=1e-8, atol=1e-10, max_step=0.0)
+    with pytest.raises(ValueError):
+        solve(oscillator, 0.0, [1.0, 0.0], 1.0, rtol=1e-8, atol=[1e-10, 0.0])
 
 
 def scipy_solve(fun, t0, y0, t_end, *, rtol, atol, max_step=math.inf, first_step=None, events=(), samples=None):
