@@ -745,9 +745,9 @@ def simulate(
         # the simulated time
         with Progress(console=_console(stderr=True), transient=True) as bar:
             task = bar.add_task("simulating", total=1.0)
-            result = run_simulation(loaded.spec, **options, progress=lambda done: bar.update(task, completed=done))
+            result = run_simulation(loaded, **options, progress=lambda done: bar.update(task, completed=done))
     else:
-        result = run_simulation(loaded.spec, **options)
+        result = run_simulation(loaded, **options)
     from hydrocreep.report.simulation import render_simulation_json, render_trace_csv, simulation_renderables
 
     comparison = None

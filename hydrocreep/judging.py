@@ -27,7 +27,7 @@ from hydrocreep.spec.yaml_source import SPEC_SUFFIXES, is_spec_name
 
 __all__ = [
     "SPEC_SUFFIXES", "MAX_STEADY_SPEED", "DesignJudgement", "JudgeReport", "find_spec_files", "judge_specs",
-    "judge", "judge_paths", "judge_loaded", "point_problems",
+    "judge", "judge_paths", "judge_loaded", "point_problems", "assessment_problems",
 ]
 
 
@@ -257,22 +257,28 @@ def judge_loaded(loaded: LoadedSpec, min_margin: float | None = None) -> DesignJ
 def point_problems(design: DesignJudgement) -> list[SpecProblem]:
     """Points of a judged design that have no trustworthy verdict: an intermediate result that
     overflowed, or a steady speed beyond :data:`MAX_STEADY_SPEED`. Located at the point's line."""
-    a = design.assessment
-    overflow = a.non_finite()
+    return assessment_problems(design.loaded, design.assessment, range(design.assessment.verdict_code.size))
+
+
+def assessment_problems(loaded: LoadedSpec, a: CreepAssessment, points: Sequence[int]) -> list[SpecProblem]:
+    """:func:`point_problems` of an assessment whose k-th entry is the spec's point ``points[k]``
+    (a simulation checks the one point it runs)."""
+    overflow = np.atleast_1d(a.non_finite())
     with np.errstate(invalid="ignore"):
-        too_fast = ~overflow & (np.abs(a.steady_speed) > MAX_STEADY_SPEED)
+        too_fast = ~overflow & (np.abs(np.atleast_1d(a.steady_speed)) > MAX_STEADY_SPEED)
     problems = []
-    for index in np.nonzero(overflow | too_fast)[0]:
-        file, line = design.loaded.point_location(int(index))
+    for k in np.nonzero(overflow | too_fast)[0]:
+        index = points[int(k)]
+        file, line = loaded.point_location(index)
         field_name = f"operating_points[{index}]"
-        if overflow[index]:
+        if overflow[k]:
             names = [name for name in ("natural_frequency", "damping_ratio", "steady_speed", "creep_index")
-                     if not np.isfinite(getattr(a, name)[index])]
+                     if not np.isfinite(np.atleast_1d(getattr(a, name))[k])]
             shown = ", ".join(names) or "an intermediate result"
             message = (f"the model overflows at this point ({shown} not finite): a value of the spec is "
                        "far outside any machine's range (a typo such as '0.04 Pa*s 1e308'?)")
         else:
-            speed = float(a.steady_speed[index]) * 60.0 / (2.0 * np.pi)
+            speed = float(np.atleast_1d(a.steady_speed)[k]) * 60.0 / (2.0 * np.pi)
             message = (f"the steady speed would be {speed:.4g} rpm, beyond {MAX_STEADY_SPEED * 60 / (2 * np.pi):,.0f} rpm "
                        "where no axial-piston machine runs: port B's displacement is nearly zero "
                        "(check transformer.port_wrap_angles and swash_angle)")

@@ -157,13 +157,15 @@ def run_simulation(
 ) -> SimulationRun:
     """Simulate the operating point ``point`` (default: the first) of a design.
 
-    ``spec`` is anything :func:`hydrocreep.designs.as_design_spec` takes: a spec path, a spec,
-    or a :class:`Transformer` with its ``fluid`` and ``conditions`` (SI). ``duration`` [s]
+    ``spec`` is anything :func:`hydrocreep.designs.as_loaded_spec` takes: a spec path, a loaded
+    spec (whose lines locate a point that cannot be simulated), a spec, or a
+    :class:`Transformer` with its ``fluid`` and ``conditions`` (SI). ``duration`` [s]
     defaults to the spec's; ``progress`` may be a callable taking the fraction done.
     """
-    from hydrocreep.designs import as_design_spec
+    from hydrocreep.designs import as_loaded_spec
 
-    spec = as_design_spec(spec, fluid, conditions)
+    loaded = as_loaded_spec(spec, fluid, conditions)
+    spec = loaded.spec
     if (start_angle is not None or worst_angle) and model != "piston":
         raise InputError("a start angle needs the piston model (--model piston)")
     if start_angle is not None and worst_angle:
@@ -180,6 +182,13 @@ def run_simulation(
     conditions = OperatingConditions(chosen.swash_angle, chosen.supply_pressure,
                                      spec.load_flow(spec.operating_points.index(chosen)))
     judged = assess(transformer, fluid, conditions)
+    # a point judge cannot trust (an overflow, a steady speed no machine reaches) is not simulated
+    from hydrocreep.judging import assessment_problems
+    from hydrocreep.spec.problems import SpecError
+
+    problems = assessment_problems(loaded, judged, [spec.operating_points.index(chosen)])
+    if problems:
+        raise SpecError(problems)
     options = spec.simulation
     duration = float(options.duration if duration is None else duration)
     system = SlideSystem.from_design(transformer, fluid, conditions)

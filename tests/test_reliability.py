@@ -203,6 +203,22 @@ def test_an_overflowing_point_is_not_simulated(tmp_path: Path) -> None:
     assert result.exit_code == 2 and "overflows" in result.stderr
 
 
+@pytest.mark.parametrize("model", ["stick-slip", "linear", "piston"])
+def test_a_point_judge_refuses_for_its_speed_is_not_simulated_either(tmp_path: Path, model: str) -> None:
+    """A load flow of 2.5e7 L/min asks for a steady speed of 5e8 rpm: judge refuses the point
+    (no machine runs beyond 20,000 rpm), and simulate did not: the piston model ran it for a
+    minute and reported a result. Now both give the same located message, exit 2, before any
+    work."""
+    spec = spec_file(tmp_path, text=PROTOTYPE.replace("load_flow: 26 L/min", "load_flow: 2.5e7 L/min"))
+    judged = runner.invoke(app, ["judge", str(spec)])
+    result = runner.invoke(app, ["simulate", str(spec), "--model", model, "--duration", "0.01 s"])
+    line = next(k for k, text in enumerate(PROTOTYPE.splitlines(), 1) if "load_flow: 26 L/min" in text)
+    expected = f"{spec}:{line}: operating_points[0]: the steady speed would be"
+    assert judged.exit_code == 2 and expected in judged.stderr
+    assert result.exit_code == 2 and expected in result.stderr and "beyond 20,000 rpm" in result.stderr
+    assert result.stdout == ""
+
+
 @pytest.mark.parametrize("arguments", [
     ["--points", "10000000"], ["--points", "100000", "--param2", "supply_pressure", "--range2", "8..21 MPa",
                                "--points2", "100000"]])
