@@ -557,7 +557,7 @@ def uncertainty(
             bar = stack.enter_context(Progress(console=_console(stderr=True), transient=True))
             task = bar.add_task("chunks", total=None)
             progress = lambda done, total: bar.update(task, completed=done, total=total)  # noqa: E731
-        study = study_of(loaded.spec, samples=samples, seed=seed, sampler=sampler, fidelity=fidelity,
+        study = study_of(loaded, samples=samples, seed=seed, sampler=sampler, fidelity=fidelity,
                          sensitivity=sensitivity or plot is not None, sensitivity_samples=sensitivity_samples,
                          map_chunks=map_chunks, progress=progress)
     if output_format == "json":

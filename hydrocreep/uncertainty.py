@@ -329,7 +329,8 @@ def uncertainty(spec: Any, *, samples: int = 10_000, seed: int = 0, sampler: str
                 progress: Callable[[int, int], None] | None = None,
                 override: tuple[str, float] | None = None) -> UncertaintyStudy:
     """The creep probability of every operating point of ``spec`` (anything
-    :func:`hydrocreep.designs.as_design_spec` takes) over its tolerances.
+    :func:`hydrocreep.designs.as_loaded_spec` takes; a loaded spec's lines locate a point judge
+    cannot trust, which is refused) over its tolerances.
 
     ``fidelity`` ``nonlinear`` or ``piston`` counts creep by each draw's verdict of that
     fidelity (milliseconds a draw; the margin and lowest-stable quantiles stay the closed
@@ -341,12 +342,23 @@ def uncertainty(spec: Any, *, samples: int = 10_000, seed: int = 0, sampler: str
     order of k; by default they are judged here. ``progress(done, total)`` is called as chunks
     finish.
     """
-    from hydrocreep.designs import as_design_spec
+    from hydrocreep.designs import as_loaded_spec
 
-    spec = as_design_spec(spec)
+    loaded = as_loaded_spec(spec)
+    spec = loaded.spec
     tolerances = spec.tolerance_list()
     if not tolerances:
         raise InputError("the spec has no tolerances: add a 'tolerances:' section (see the README)")
+    nominal = None
+    if override is None:
+        # the points as the spec gives them: one judge cannot trust is not studied either
+        from hydrocreep.judging import assessment_problems
+        from hydrocreep.spec.problems import SpecError
+
+        nominal = assess(*spec.judge_inputs())
+        problems = assessment_problems(loaded, nominal, range(len(spec.operating_points)))
+        if problems:
+            raise SpecError(problems)
     if sensitivity:
         require_salib()
     if sampler not in SAMPLERS:
@@ -384,8 +396,8 @@ def uncertainty(spec: Any, *, samples: int = 10_000, seed: int = 0, sampler: str
     else:
         for results in map_chunks(judge_chunk, arguments, progress):
             collect(results)
-    if override is None:
-        nominal_margin = assess(*spec.judge_inputs()).margin
+    if nominal is not None:
+        nominal_margin = nominal.margin
     else:
         nominal_margin = np.array([float(np.ravel(_draws(spec, k, [], override)(np.empty((1, 0)))[1].margin)[0])
                                    for k in range(n_points)])

@@ -683,3 +683,19 @@ def test_a_work_unit_draws_the_rows_of_its_chunk(sampler: str) -> None:
     whole = uniform_chunk(sampler, 7, 2, 1000, 5)
     part = uniform_chunk(sampler, 7, 2, 700, 5, start=256)
     assert part.tobytes() == whole[256:700].tobytes()
+
+
+def test_a_point_judge_cannot_trust_is_not_studied(tmp_path: Path) -> None:
+    """A load flow of 2.5e7 L/min asks for a steady speed of 5e8 rpm, which judge refuses as an
+    input error; the study refuses it with the same located message (it used to report a
+    creep probability for it)."""
+    text = TOLERANCED.read_text().replace("load_flow: 26 L/min", "load_flow: 2.5e7 L/min")
+    (tmp_path / "prototype.yaml").write_text(PROTOTYPE.read_text())
+    spec = tmp_path / "tolerances.yaml"
+    spec.write_text(text)
+    line = next(k for k, row in enumerate(text.splitlines(), 1) if "2.5e7 L/min" in row)
+    result = CliRunner().invoke(app, ["uncertainty", str(spec), "--samples", "1000"])
+    assert result.exit_code == 2 and result.stdout == ""
+    assert f"{spec}:{line}: operating_points[0]: the steady speed would be" in result.stderr
+    with pytest.raises(SpecError):
+        uncertainty(load_spec(spec), samples=1000)
