@@ -354,7 +354,7 @@ def _probability_gate(design: DesignJudgement, override: float | None, map_chunk
         return dataclasses.replace(design, probability_not_applicable=True)
     from hydrocreep.uncertainty import uncertainty
 
-    study = uncertainty(design.loaded.spec, samples=gate.samples, seed=gate.seed, map_chunks=map_chunks)
+    study = uncertainty(design.loaded, samples=gate.samples, seed=gate.seed, map_chunks=map_chunks)
     judged = dataclasses.replace(design, max_creep_probability=float(limit), creep_probability=study.points)
     within = np.array([judged.probability_passed(k) for k in range(len(study.points))], dtype=bool)
     return dataclasses.replace(judged, passed=design.passed & within)
@@ -456,18 +456,15 @@ def judge_paths(
         except Exception as error:  # noqa: BLE001 - a fault on one file must not lose the others
             problems.append(SpecProblem(file, None, "", f"internal error: {type(error).__name__}: {str(error)[:200]}"))
     designs = []
-    judged: list[DesignJudgement] = []
     for design in judge_specs(loaded, min_margin, advise, fidelity, probability=False, map_chunks=map_chunks):
-        try:
-            judged.append(_probability_gate(design, max_creep_probability, map_chunks))
-        except HydrocreepError as error:  # a study that cannot run is this file's problem
-            problems.append(SpecProblem(design.loaded.path, None, "tolerances", str(error)))
-    for design in judged:
-        found = point_problems(design)
+        found = point_problems(design)  # before the study: its draws would start from these points
         if found:
             problems.extend(found)
-        else:
-            designs.append(design)
+            continue
+        try:
+            designs.append(_probability_gate(design, max_creep_probability, map_chunks))
+        except HydrocreepError as error:  # a study that cannot run is this file's problem
+            problems.append(SpecProblem(design.loaded.path, None, "tolerances", str(error)))
     return JudgeReport(designs, problems, skipped, files, partial_only=partial_only)
 
 

@@ -699,3 +699,8 @@ def test_a_point_judge_cannot_trust_is_not_studied(tmp_path: Path) -> None:
     assert f"{spec}:{line}: operating_points[0]: the steady speed would be" in result.stderr
     with pytest.raises(SpecError):
         uncertainty(load_spec(spec), samples=1000)
+    # judge's probability gate does not study it: judge's own located problem, once
+    gated = CliRunner().invoke(app, ["judge", str(spec), "--max-creep-probability", "0.1"])
+    assert gated.exit_code == 2
+    assert gated.stderr.count("the steady speed would be") == 1
+    assert f"{spec}:{line}: operating_points[0]: the steady speed would be" in gated.stderr
