@@ -2,7 +2,8 @@
 pass the gate (stable, with ``Z/Z0 >= min_margin``), on the closed form.
 
 Each parameter is scanned over a wide geometric grid about its value (a hundredth to a
-hundred times, within the field's own bounds), each parameter in one vectorised assessment;
+hundred times, within the field's own bounds), every parameter of a block of points in one
+vectorised assessment a step;
 the pass/fail boundary nearest to the present value (in ratio) is then bisected, all parameters
 together, to a relative width of 1e-12. Where no value of the grid passes, the margin has no
 crossing: the best margin and where it is reached are reported instead, refined by golden
@@ -22,7 +23,7 @@ from numpy.typing import NDArray
 
 from hydrocreep import geometry
 from hydrocreep.assessment import VERDICTS, Verdict, assess
-from hydrocreep.design import Fluid, OperatingConditions, Transformer
+from hydrocreep.design import Fluid, OperatingConditions, Transformer, rows_of
 
 __all__ = ["ADVISABLE", "Suggestion", "advise", "advise_points"]
 
@@ -95,13 +96,11 @@ def advise_points(
     """Suggestions for F operating points at once (every field a scalar or an array of F; each
     point its own gate), each list smallest relative change first, those that reach the gate
     before those that do not. ``bounds`` limits a parameter's range (SI, as the spec writes it:
-    a bulk modulus, not its inverse). The points are advised in blocks of :data:`_BLOCK`, each
-    parameter's values in one vectorised assessment per step, and every (point, parameter) pair
-    stops refining on its own, so a point's advice does not depend on which others are advised
-    with it, and the memory stays that of a block."""
+    a bulk modulus, not its inverse). The points are advised in blocks of :data:`_BLOCK`, every
+    (point, parameter) pair still refining in one vectorised assessment a step (in chunks of
+    :data:`_CALL_POINTS`), and every pair stops refining on its own, so a point's advice does
+    not depend on which others are advised with it, and the memory stays that of a block."""
     import dataclasses
-
-    from hydrocreep.design import rows_of
 
     gates = np.asarray(gates, dtype=float).ravel()
     F = gates.size
@@ -122,11 +121,11 @@ def advise_points(
     return out
 
 
-#: Points advised in one block: the grid of one parameter is 1,024 x 402 = 400,000 points an
-#: assessment (about 60 MB), and a step of the refinements 1,024 points a parameter, large
-#: enough that numpy's per-call overhead does not dominate.
+#: Points advised in one block: the grid of one parameter is 1,024 x 402 = 400,000 points
+#: (about 60 MB of an assessment), and a step of the refinements up to 1,024 points a
+#: parameter, large enough that numpy's per-call overhead does not dominate.
 _BLOCK = 1024
-#: Points of one assessment of the advice: a block's grid of one parameter.
+#: Points of one assessment of the advice at most: a block's grid of one parameter.
 _CALL_POINTS = _BLOCK * (_GRID + 1)
 
 
@@ -171,9 +170,6 @@ def _advise_block(
     base = tuple(dataclasses.replace(item, **{
         f.name: points(getattr(item, f.name))[:, None] for f in dataclasses.fields(item)
         if getattr(item, f.name) is not None}) for item in (transformer, fluid, conditions))
-
-    from hydrocreep.design import rows_of
-
     targets = {"transformer": 0, "fluid": 1, "point": 2}
 
     def evaluate(values: FloatArray, where: NDArray[np.bool_]) -> tuple[FloatArray, FloatArray]:

@@ -493,8 +493,6 @@ def _uncertainty_curve(loaded: LoadedSpec, param: str, value_range: str | None, 
         _written(plot)
 
 
-
-
 @_command()
 def uncertainty(
     spec: Annotated[str, _spec_argument()],
@@ -530,6 +528,7 @@ def uncertainty(
     """Creep probability of the units built to a spec with tolerances, per operating point."""
     import contextlib
 
+    from hydrocreep.errors import InputError
     from hydrocreep.report.uncertainty import render_uncertainty_json, uncertainty_renderables
     from hydrocreep.uncertainty import uncertainty as study_of
 
@@ -538,15 +537,11 @@ def uncertainty(
     _check_outputs(loaded.files, plot=plot, output=output)
     if param is not None:
         if sensitivity:
-            from hydrocreep.errors import InputError
-
             raise InputError("--sensitivity is for a study of the points, not for a curve (--param)")
         _uncertainty_curve(loaded, param, value_range, values, points, point, samples, seed, sampler, fidelity,
                            workers, scheduler, output_format, output, plot)
         return
     if value_range is not None or values is not None or point is not None:
-        from hydrocreep.errors import InputError
-
         raise InputError("--range, --values and --point go with --param")
     with contextlib.ExitStack() as stack:
         map_chunks = stack.enter_context(_cluster(workers, scheduler))

@@ -21,7 +21,7 @@ from typing import Any
 
 import numpy as np
 
-from hydrocreep.design import Fluid, OperatingConditions, Transformer, point_of
+from hydrocreep.design import Fluid, OperatingConditions, Transformer, point_of, rows_of
 from hydrocreep.errors import InputError
 
 __all__ = ["FIDELITIES", "HORIZON_PERIODS", "ANGLE_GRID", "nonlinear_verdicts", "piston_start", "worst_angle",
@@ -189,8 +189,6 @@ def fidelity_verdicts(fidelity: str, transformer: Transformer, fluid: Fluid, con
     ``nonlinear``) of points whose fields are arrays of one length; with ``map_chunks`` (see
     :mod:`hydrocreep.cluster`) in blocks of :data:`CLUSTER_BLOCK` points on a cluster, the
     verdicts in the points' order, the same as here (each point is judged on its own)."""
-    from hydrocreep.design import rows_of
-
     if map_chunks is None:
         return _block_verdicts(fidelity, transformer, fluid, conditions, linear)
     blocks = [np.arange(start, min(start + CLUSTER_BLOCK, len(linear))) for start in range(0, len(linear), CLUSTER_BLOCK)]

@@ -177,16 +177,16 @@ def run_simulation(
         raise InputError(f"no operating point {point!r}; the spec has {', '.join(map(repr, names))}")
     if samples is not None and not 2 <= samples <= MAX_SAMPLES:
         raise LimitError(f"a trace takes 2 to {MAX_SAMPLES:,} samples; asked for {samples:,}")
-    chosen = spec.operating_points[names.index(point) if point else 0]
-    transformer, fluid = spec.transformer_design(), spec.fluid_properties(spec.operating_points.index(chosen))
-    conditions = OperatingConditions(chosen.swash_angle, chosen.supply_pressure,
-                                     spec.load_flow(spec.operating_points.index(chosen)))
+    index = names.index(point) if point else 0
+    chosen = spec.operating_points[index]
+    transformer, fluid = spec.transformer_design(), spec.fluid_properties(index)
+    conditions = OperatingConditions(chosen.swash_angle, chosen.supply_pressure, spec.load_flow(index))
     judged = assess(transformer, fluid, conditions)
     # a point judge cannot trust (an overflow, a steady speed no machine reaches) is not simulated
     from hydrocreep.judging import assessment_problems
     from hydrocreep.spec.problems import SpecError
 
-    problems = assessment_problems(loaded, judged, [spec.operating_points.index(chosen)])
+    problems = assessment_problems(loaded, judged, [index])
     if problems:
         raise SpecError(problems)
     options = spec.simulation

@@ -113,6 +113,9 @@ def iter_sweep_csv(sweep: Sweep) -> Iterator[str]:
         yield _csv_block(sweep, start)
 
 
+_VERDICT_NAMES = np.array([verdict.value for verdict in VERDICTS], dtype=object)
+
+
 def _csv_block(sweep: Sweep, start: int) -> str:
     """The CSV rows of the points ``start .. start + CSV_BLOCK_ROWS`` of ``sweep``."""
     a = sweep.assessment
@@ -125,9 +128,6 @@ def _csv_block(sweep: Sweep, start: int) -> str:
     verdicts = _VERDICT_NAMES[np.ravel(a.verdict_code)[rows]].tolist()
     quantities = decimal_columns([np.ravel(getattr(a, name))[rows] for name in POINT_QUANTITIES])
     return "\n".join(map(",".join, zip(decimal_columns(values), verdicts, quantities))) + "\n"
-
-
-_VERDICT_NAMES = np.array([verdict.value for verdict in VERDICTS], dtype=object)
 
 
 def render_sweep_csv(sweep: Sweep) -> str:
