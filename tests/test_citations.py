@@ -10,13 +10,18 @@ from conftest import REPO
 SOURCES = [*REPO.glob("hydrocreep/**/*.py"), *REPO.glob("tests/*.py"), REPO / "README.md", *REPO.glob("docs/*.md")]
 
 
-def test_no_citation_of_notes_outside_the_repository() -> None:
+def test_every_document_named_is_in_the_repository() -> None:
+    """A markdown document the code, the tests or the docs name is one of the repository's
+    (README.md, docs/derivations.md); notes kept outside it are not cited. The only other
+    names are the files the tests write, as paths joined to a temporary folder."""
+    ours = {path.name for path in REPO.rglob("*.md") if not {".git", ".ci", "build"} & set(path.parts)}
     for path in SOURCES:
-        if path.name == "test_citations.py":
-            continue
         text = path.read_text(encoding="utf-8")
-        assert "model.md" not in text, path
-        assert "shared/notes" not in text, path
+        written = set(re.findall(r'/ "([\w-]+\.md)"', text))
+        named = set(re.findall(r"(?<![\w.-])([\w-]+\.md)\b", text))
+        assert named - written <= ours, (path, sorted(named - written - ours))
+        if path.name != "test_citations.py":  # the one place that spells the folder, to refuse it
+            assert "shared/notes" not in text, path
 
 
 def test_cited_sections_of_the_derivations_exist() -> None:
