@@ -679,9 +679,13 @@ def simulate(
                                "(discrete pistons).")
     ] = "stick-slip",
     cavitation: Annotated[
-        str, typer.Option(metavar="[" + "|".join(CAVITATION_MODES) + "]", callback=_choice("--cavitation", CAVITATION_MODES),
-                          help="clamp: P_B cannot fall below 0; ignore: the paper's linear model as written.")
-    ] = "clamp",
+        Optional[str], typer.Option(metavar="[" + "|".join(CAVITATION_MODES) + "]",
+                                    callback=_choice("--cavitation", CAVITATION_MODES),
+                                    help="While P_B is at tank pressure: cavity (the load keeps drawing its flow, the "
+                                         "void must refill: mass-conserving), clamp (the load yields its flow), "
+                                         "ignore (the paper's linear model as written). Default: the spec's "
+                                         "load.cavitation (cavity).")
+    ] = None,
     output_format: Annotated[str, _format_option(SUMMARY_FORMATS, "text or json (SI).")] = "text",
     output: Annotated[Optional[str], _output_option()] = None,
     trace: Annotated[bool, typer.Option("--trace", help="Include the time trace in the JSON output.")] = False,
@@ -806,9 +810,10 @@ def fit(
         Optional[str], typer.Option(metavar="TIME|auto", help="Breakaway on the runs' time axes (default: t = 0).")
     ] = None,
     cavitation: Annotated[
-        str, typer.Option(metavar="[" + "|".join(CAVITATION_MODES) + "]", callback=_choice("--cavitation", CAVITATION_MODES),
-                          help="As in simulate.")
-    ] = "clamp",
+        Optional[str], typer.Option(metavar="[" + "|".join(CAVITATION_MODES) + "]",
+                                    callback=_choice("--cavitation", CAVITATION_MODES),
+                                    help="As in simulate (default: the spec's load.cavitation).")
+    ] = None,
     loss: Annotated[
         str, typer.Option(metavar="[linear|soft_l1|huber|cauchy]",
                           callback=_choice("--loss", ("linear", "soft_l1", "huber", "cauchy")),

@@ -1,22 +1,36 @@
-"""Verdicts of higher fidelity than the paper's closed form, for ``judge --fidelity``.
+"""Verdicts and margins of higher fidelity than the paper's closed form, for ``judge --fidelity``.
 
 ``nonlinear``: each point through the exact stick-slip engine (:mod:`hydrocreep.stick_slip`)
-with the cavitation clamp, from the start state for three natural periods: long enough for the
-first trough (about half a damped period after the first peak) and, when the rotor sticks, for
-the restart that follows, which the engine computes in closed form whenever it comes. The
+with the cavitation model its load declares (``cavity``, mass-conserving, by default), from the
+start state for three natural periods: long enough for the first trough (about half a damped
+period after the first peak) and, when the rotor sticks, for the restart that follows. The
 rotor creeps when it stops; it is stable when it runs through the horizon without a stop.
 
 ``piston``: the same with the N pistons resolved (:mod:`hydrocreep.hybrid`). With discrete
 pistons the start-up depends on the rotor angle at breakaway, through the displacement ripple,
 and the pattern repeats every pitch 2 pi/N. The verdict is that of the worst angle: the one
-whose first trough is deepest (relative to the steady speed), found on a grid of
-:data:`ANGLE_GRID` angles a pitch and refined by golden section between the neighbours of the
-deepest; a grid twice as dense never finds a deeper trough (tested).
+whose first trough (the first minimum after the first peak) is deepest relative to the steady
+speed, found on a grid of :data:`ANGLE_GRID` angles a pitch and refined by golden section between
+the neighbours of the deepest. Angles at which the pistons facing port A cannot overcome the
+static friction are found from the displacements alone (:func:`no_breakaway_angles`): a rotor
+resting there never starts, so such a point is ``no-breakaway``, never stable.
+
+**One margin at every fidelity** (docs/derivations.md, section 12): the margin k* is the factor
+by which the breakaway impulse ``T_s - T_c`` may grow, everything else as the point has it (T_c
+included; the start state follows the impulse through Eq. 12 at rest), before the start-up first
+reaches zero speed within the horizon. At linear fidelity it is the paper's Z/Z0 exactly (Z is
+proportional to 1/(T_s - T_c), Z0 does not depend on it). On an engine it is found by bisection;
+an engine cannot start a rotor beyond the breakaway limit, the impulse at which the start pressure
+reaches 0 (``|V_A| P_A (1 - C_f)/2pi``); where no impulse up to it makes the start-up stop, the
+margin is that limit, ``limited_by = "breakaway"``.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
+from collections.abc import Callable
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -24,8 +38,11 @@ import numpy as np
 from hydrocreep.design import Fluid, OperatingConditions, Transformer, point_of, rows_of
 from hydrocreep.errors import InputError
 
-__all__ = ["FIDELITIES", "HORIZON_PERIODS", "ANGLE_GRID", "nonlinear_verdicts", "piston_start", "worst_angle",
-           "piston_verdicts", "throttle_verdict", "fidelity_verdicts", "CLUSTER_BLOCK"]
+__all__ = ["FIDELITIES", "HORIZON_PERIODS", "ANGLE_GRID", "MARGIN_RTOL", "EngineJudgement", "engine_margin",
+           "breakaway_limit", "nonlinear_judgement", "nonlinear_verdicts", "piston_start", "worst_angle",
+           "no_breakaway_angles", "piston_judgement", "piston_verdicts", "throttle_verdict", "throttle_judgement",
+           "fidelity_verdicts", "fidelity_judgements", "first_trough", "nonlinear_judgements",
+           "piston_judgements", "CLUSTER_BLOCK"]
 
 #: The fidelities ``judge`` offers.
 FIDELITIES = ("linear", "nonlinear", "piston")
@@ -34,6 +51,25 @@ ANGLE_GRID = 8
 _GOLDEN_STEPS = 12
 #: How long the nonlinear check simulates, in natural periods 2 pi/omega_n.
 HORIZON_PERIODS = 3.0
+#: Relative width to which an engine's margin k* is bisected: the gate compares it with
+#: ``min_margin`` given to two or three digits.
+MARGIN_RTOL = 1e-6
+#: Below this factor of the impulse a start-up that still stops is given margin 0.
+_SMALLEST_MARGIN = 1e-6
+
+
+@dataclass(frozen=True)
+class EngineJudgement:
+    """One point judged on an engine: verdict, margin k* [-] and what limits it (``creep``,
+    ``breakaway``, or ``""`` where there is no start-up); with pistons the worst breakaway
+    angle [rad] and the angle ranges [rad, within one pitch] where the rotor cannot break away."""
+
+    verdict: str
+    margin: float = math.nan
+    limited_by: str = ""
+    angle: float = math.nan
+    no_breakaway: tuple[tuple[float, float], ...] = ()
+    no_breakaway_fraction: float = 0.0
 
 
 def _horizon(natural_frequency: float) -> float:
@@ -46,88 +82,227 @@ def _pitch(transformer: Transformer) -> float:
     return 2.0 * math.pi / int(transformer.piston_count)  # type: ignore[arg-type]
 
 
+def engine_margin(stops: Callable[[float], bool], limit: float, rtol: float = MARGIN_RTOL) -> tuple[float, str]:
+    """(k*, what limits it) for ``stops(k)``, whether the start-up with the impulse scaled by k
+    stops, taken to be monotone in k (a larger impulse overshoots further: Z falls as 1/k); the
+    impulse may grow at most to ``limit``.
+
+    Bisection in ln k on a bracket found by doubling or halving from k = 1 (so the nominal
+    verdict is one of its evaluations: the margin is below 1 exactly when the point creeps).
+    Returns the largest k known not to stop, within ``rtol`` of the transition.
+    """
+    top = limit * (1.0 - 1e-12)   # at the limit itself the start pressure is 0
+    if not top > 0.0:
+        return 0.0, "breakaway"
+    k = min(1.0, top)
+    if stops(k):
+        low, high = k / 2.0, k
+        while stops(low):
+            if low < _SMALLEST_MARGIN:
+                return 0.0, "creep"
+            low, high = low / 2.0, low
+    else:
+        low, high = k, min(2.0 * k, top)
+        while not stops(high):
+            if high >= top:
+                return top, "breakaway"
+            low, high = high, min(2.0 * high, top)
+    while high / low - 1.0 > rtol:
+        middle = math.sqrt(low * high)
+        low, high = (low, middle) if stops(middle) else (middle, high)
+    return low, "creep"
+
+
+def breakaway_limit(system: Any) -> float:
+    """The factor on the breakaway impulse at which the start pressure of Eq. 12 at rest falls
+    to 0 (a :class:`~hydrocreep.stick_slip.SlideSystem`): beyond it the rotor cannot break away."""
+    at_rest = float(system.pressure_for(0.0, 0.0))
+    per_impulse = at_rest - float(system.pressure_for(0.0, system.impulse_torque / system.rotor_inertia))
+    return at_rest / per_impulse if per_impulse > 0 else math.inf
+
+
+def _scaled(system: Any, factor: float) -> Any:
+    return dataclasses.replace(system, impulse_torque=factor * system.impulse_torque)
+
+
+def nonlinear_judgement(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
+                        cavitation: str = "cavity") -> EngineJudgement:
+    """Verdict and margin of one point (scalar inputs) on the exact stick-slip engine."""
+    from hydrocreep.stick_slip import SlideSystem, simulate_stick_slip
+
+    system = SlideSystem.from_design(transformer, fluid, conditions)
+    horizon = _horizon(system.natural_frequency)
+
+    def stops(factor: float) -> bool:
+        return bool(simulate_stick_slip(_scaled(system, factor), horizon, cavitation, until_stop=True).stop_times)
+
+    margin, limited_by = engine_margin(stops, breakaway_limit(system))
+    return EngineJudgement("stable" if margin >= 1.0 else "creeps", margin, limited_by)
+
+
+def _closed_form_only(verdict: str, natural_frequency: float) -> bool:
+    """Points with no start-up to simulate keep their closed-form verdict: ``no-breakaway``,
+    ``invalid-friction``, ``unstable``, or an undefined natural frequency."""
+    return verdict not in ("stable", "creeps") or not (natural_frequency > 0 and math.isfinite(natural_frequency))
+
+
 def nonlinear_verdicts(
     transformer: Transformer, fluid: Fluid, conditions: OperatingConditions, linear: list[str],
+    cavitation: str | list[str] = "cavity",
 ) -> list[str]:
-    """The verdict of each point (fields arrays of one length, or scalars) by the exact engine;
-    points whose closed-form verdict is ``no-breakaway``, ``invalid-friction`` or ``unstable``
+    """The verdict of each point (fields arrays of one length, or scalars) by the exact engine
+    (:func:`nonlinear_judgements`)."""
+    return [j.verdict for j in nonlinear_judgements(transformer, fluid, conditions, linear, cavitation)]
+
+
+def nonlinear_judgements(
+    transformer: Transformer, fluid: Fluid, conditions: OperatingConditions, linear: list[str],
+    cavitation: str | list[str] = "cavity",
+) -> list[EngineJudgement]:
+    """:func:`nonlinear_judgement` of each point; ``cavitation`` one model, or one a point.
+    Points whose closed-form verdict is ``no-breakaway``, ``invalid-friction`` or ``unstable``
     keep it (there is no start-up to simulate)."""
-    from hydrocreep.stick_slip import STICK, SlideSystem, simulate_stick_slip
+    from hydrocreep.stick_slip import SlideSystem
 
-    count = len(linear)
+    models = [cavitation] * len(linear) if isinstance(cavitation, str) else cavitation
     out = []
-    for index in range(count):
-        if linear[index] not in ("stable", "creeps"):
-            out.append(linear[index])
-            continue
-
-        system = SlideSystem.from_design(point_of(transformer, index), point_of(fluid, index),  # type: ignore[arg-type]
-                                         point_of(conditions, index))
-        wn = system.natural_frequency
-        if not (wn > 0 and math.isfinite(wn)):
-            out.append(linear[index])
-            continue
-        horizon = _horizon(wn)
-        simulation = simulate_stick_slip(system, horizon, "clamp")
-        stopped = any(phase.kind == STICK and phase.start <= horizon for phase in simulation.phases)
-        out.append("creeps" if stopped else "stable")
+    for index, verdict in enumerate(linear):
+        point = (point_of(transformer, index), point_of(fluid, index), point_of(conditions, index))
+        if verdict in ("stable", "creeps"):
+            wn = SlideSystem.from_design(*point).natural_frequency  # type: ignore[arg-type]
+            if not _closed_form_only(verdict, wn):
+                out.append(nonlinear_judgement(*point, cavitation=models[index]))  # type: ignore[arg-type]
+                continue
+        out.append(EngineJudgement(verdict))
     return out
 
 
-def throttle_verdict(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions, coefficient: float,
-                     pistons: bool = False) -> str:
-    """The verdict of one point with a throttle load Q_B = K sqrt(P_B) (scalar inputs, the
-    point's operating flow as its load flow) by the numerical engine for three natural periods:
-    averaged, or with ``pistons`` over the grid of breakaway angles (creeps if any creeps)."""
-    from hydrocreep.hybrid import Load, piston_layout, simulate_numerically
+def _throttle(coefficient: float | None) -> Any:
+    from hydrocreep.hybrid import Load
+
+    return Load() if coefficient is None else Load("throttle", coefficient)
+
+
+def throttle_judgement(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
+                       coefficient: float) -> EngineJudgement:
+    """Verdict and margin of one point with a throttle load Q_B = K sqrt(P_B) (scalar inputs, the
+    point's operating flow as its load flow) by the averaged numerical engine; a throttle needs
+    no cavitation model (its orifice passes no flow at P_B = 0)."""
+    from hydrocreep.hybrid import simulate_numerically
     from hydrocreep.stick_slip import SlideSystem
 
     system = SlideSystem.from_design(transformer, fluid, conditions)
     if not system.breaks_away:
-        return "no-breakaway"
+        return EngineJudgement("no-breakaway")
     horizon = _horizon(system.natural_frequency)
-    load = Load("throttle", coefficient)
-    if not pistons:
-        return "creeps" if simulate_numerically(system, horizon, load=load).stop_times else "stable"
-    pitch = _pitch(transformer)
-    layout = piston_layout(transformer, float(conditions.swash_angle))
-    for k in range(ANGLE_GRID):
-        try:
-            if simulate_numerically(system, horizon, layout=layout, load=load, start_angle=pitch * k / ANGLE_GRID).stop_times:
-                return "creeps"
-        except InputError:
-            continue
-    return "stable"
+    load = _throttle(coefficient)
+
+    def stops(factor: float) -> bool:
+        return bool(simulate_numerically(_scaled(system, factor), horizon, load=load).stop_times)
+
+    margin, limited_by = engine_margin(stops, breakaway_limit(system))
+    return EngineJudgement("stable" if margin >= 1.0 else "creeps", margin, limited_by)
+
+
+def throttle_verdict(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions, coefficient: float,
+                     pistons: bool = False) -> str:
+    """The verdict of :func:`throttle_judgement`, or with ``pistons`` of :func:`piston_judgement`."""
+    if pistons:
+        return piston_judgement(transformer, fluid, conditions, throttle=coefficient).verdict
+    return throttle_judgement(transformer, fluid, conditions, coefficient).verdict
+
+
+def first_trough(time: np.ndarray, speed: np.ndarray, steady: float) -> float:
+    """The first trough after the first peak of a start-up [rad/s]: the lowest speed between the
+    first fall below the steady speed (after first exceeding it) and the next rise above it; inf
+    without an overshoot (no trough follows). ``time`` sorted, the engine's own solution points."""
+    above = speed > steady
+    rise = np.argmax(above) if above.any() else None
+    if rise is None:
+        return math.inf
+    fall = rise + np.argmax(~above[rise:]) if (~above[rise:]).any() else None
+    if fall is None:
+        return math.inf
+    after = above[fall:]
+    again = fall + int(np.argmax(after)) if after.any() else speed.size
+    return float(np.min(speed[fall:again]))
 
 
 def piston_start(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
-                 start_angle: float) -> tuple[bool, float]:
-    """(whether the rotor stops, first-trough speed over the steady speed) of the discrete-piston
-    start-up from ``start_angle`` [rad], for three natural periods (scalar inputs); ``(False,
-    inf)`` at an angle where the rotor cannot break away (no start-up to judge there)."""
+                 start_angle: float, cavitation: str = "cavity", scale: float = 1.0,
+                 throttle: float | None = None) -> tuple[bool, float]:
+    """(whether the rotor stops, first-trough speed over the steady speed, :func:`first_trough`)
+    of the discrete-piston start-up from ``start_angle`` [rad], for three natural periods (scalar
+    inputs), the breakaway impulse scaled by ``scale``; ``(False, inf)`` at an angle where the
+    rotor cannot break away (no start-up to judge there: :func:`no_breakaway_angles` says so)."""
     from hydrocreep.hybrid import piston_layout, simulate_numerically
     from hydrocreep.stick_slip import SlideSystem
 
-    system = SlideSystem.from_design(transformer, fluid, conditions)
+    system = _scaled(SlideSystem.from_design(transformer, fluid, conditions), scale)
     horizon = _horizon(system.natural_frequency)
     try:
         result = simulate_numerically(system, horizon, layout=piston_layout(transformer, float(conditions.swash_angle)),
-                                      cavitation="clamp", start_angle=start_angle)
+                                      cavitation=cavitation, start_angle=start_angle, load=_throttle(throttle))
     except InputError:
         return False, math.inf
+    if result.stop_times:
+        return True, 0.0
     order = np.argsort(result.time, kind="stable")
-    time, speed = result.time[order], result.speed[order]
-    peak = int(np.argmax(speed[time <= horizon / 2])) if np.any(time <= horizon / 2) else 0
-    trough = float(np.min(speed[peak:])) / system.steady_speed
-    return bool(result.stop_times), trough
+    return False, first_trough(result.time[order], result.speed[order], system.steady_speed) / system.steady_speed
+
+
+def no_breakaway_angles(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
+                        scale: float = 1.0) -> tuple[tuple[tuple[float, float], ...], float]:
+    """The rotor angles (ranges within one pitch [rad], and their fraction of it) at which the
+    pistons facing port A cannot overcome the static friction with a positive load pressure: Eq. 12
+    at rest, ``P_A D_A (1 - C_f) - (T_s - T_c) <= 0`` or ``D_B <= 0`` with the displacements of the
+    pistons at that angle (:func:`hydrocreep.hybrid.piston_displacements`). Found on a grid of
+    4,096 angles a pitch and located by Brent's method to ~1e-12 rad (each edge is a root or a
+    port-edge jump of the displacements)."""
+    from hydrocreep.hybrid import PistonPorts, piston_layout
+    from hydrocreep.roots import brentq
+    from hydrocreep.stick_slip import SlideSystem
+
+    system = _scaled(SlideSystem.from_design(transformer, fluid, conditions), scale)
+    ports = PistonPorts(piston_layout(transformer, float(conditions.swash_angle)))
+    P_A, C_f, impulse = system.supply_pressure, system.mechanical_loss, system.impulse_torque
+
+    def margin(phi: float) -> float:
+        D_A, D_B = ports(phi)
+        return min(P_A * D_A * (1.0 - C_f) - impulse, D_B * P_A) if impulse > 0 else -1.0
+
+    pitch = ports.pitch
+    grid = np.linspace(0.0, pitch, 4097)
+    values = np.array([margin(float(phi)) for phi in grid])
+    blocked = values <= 0.0
+    if not blocked.any():
+        return (), 0.0
+    edges = [0.0]
+    for k in np.nonzero(blocked[:-1] != blocked[1:])[0]:
+        edges.append(brentq(margin, float(grid[k]), float(grid[k + 1]), xtol=1e-12) if values[k] * values[k + 1] < 0
+                     else float(grid[k + 1] if values[k] != 0 else grid[k]))
+    edges.append(pitch)
+    ranges = [(low, high) for low, high, inside in zip(edges[:-1], edges[1:], _alternating(bool(blocked[0]), len(edges) - 1))
+              if inside and high > low]
+    return tuple(ranges), sum(high - low for low, high in ranges) / pitch
+
+
+def _alternating(first: bool, count: int) -> list[bool]:
+    return [first if k % 2 == 0 else not first for k in range(count)]
 
 
 def worst_angle(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
-                grid: int = ANGLE_GRID) -> tuple[float, bool, float]:
-    """(angle [rad], stops, trough ratio) of the breakaway angle with the deepest first trough."""
+                grid: int = ANGLE_GRID, cavitation: str = "cavity", scale: float = 1.0,
+                throttle: float | None = None) -> tuple[float, bool, float]:
+    """(angle [rad], stops, trough ratio) of the breakaway angle with the deepest first trough
+    (:func:`piston_start`); angles where the rotor cannot break away have no trough and are left
+    to :func:`no_breakaway_angles`."""
+    def start(angle: float) -> tuple[bool, float]:
+        return piston_start(transformer, fluid, conditions, angle, cavitation, scale, throttle)
+
     pitch = _pitch(transformer)
     angles = [pitch * k / grid for k in range(grid)]
-    results = [piston_start(transformer, fluid, conditions, angle) for angle in angles]
+    results = [start(angle) for angle in angles]
     troughs = [trough if not stops else -math.inf for stops, trough in results]
     k = int(np.argmin(troughs))
     if any(stops for stops, _ in results):
@@ -138,7 +313,7 @@ def worst_angle(transformer: Transformer, fluid: Fluid, conditions: OperatingCon
     # search returns there; scipy's minimisers run to their tolerance.
     ratio = (math.sqrt(5.0) - 1.0) / 2.0
     c, d = b - ratio * (b - a), a + ratio * (b - a)
-    fc, fd = piston_start(transformer, fluid, conditions, c), piston_start(transformer, fluid, conditions, d)
+    fc, fd = start(c), start(d)
     best = (results[k][1], angles[k], False)
     for _ in range(_GOLDEN_STEPS):
         for (stops, trough), angle in ((fc, c), (fd, d)):
@@ -149,54 +324,92 @@ def worst_angle(transformer: Transformer, fluid: Fluid, conditions: OperatingCon
         if fc[1] < fd[1]:
             b, d, fd = d, c, fc
             c = b - ratio * (b - a)
-            fc = piston_start(transformer, fluid, conditions, c)
+            fc = start(c)
         else:
             a, c, fc = c, d, fd
             d = a + ratio * (b - a)
-            fd = piston_start(transformer, fluid, conditions, d)
+            fd = start(d)
     return best[1], best[2], best[0]
 
 
-def piston_verdicts(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
-                    linear: list[str]) -> tuple[list[str], list[float]]:
-    """The discrete-piston verdict of each point at its worst breakaway angle, and that angle."""
-    verdicts, angles = [], []
+def piston_judgement(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
+                     cavitation: str = "cavity", throttle: float | None = None) -> EngineJudgement:
+    """Verdict and margin of one point with discrete pistons (scalar inputs): the worst breakaway
+    angle (:func:`worst_angle`), the margin k* bisected at that angle (its breakaway limit is that
+    of the pistons facing port A there), and the angles where the rotor cannot break away; a
+    point with such angles and no stop is ``no-breakaway``."""
+    from hydrocreep.hybrid import PistonPorts, piston_layout
+    from hydrocreep.stick_slip import SlideSystem
+
+    ranges, fraction = no_breakaway_angles(transformer, fluid, conditions)
+    if fraction >= 1.0:
+        return EngineJudgement("no-breakaway", 0.0, "breakaway", math.nan, ranges, fraction)
+    angle, stops, _ = worst_angle(transformer, fluid, conditions, cavitation=cavitation, throttle=throttle)
+    system = SlideSystem.from_design(transformer, fluid, conditions)
+    D_A, _ = PistonPorts(piston_layout(transformer, float(conditions.swash_angle)))(angle)
+    limit = system.supply_pressure * D_A * (1.0 - system.mechanical_loss) / system.impulse_torque
+
+    def stops_at(factor: float) -> bool:
+        return piston_start(transformer, fluid, conditions, angle, cavitation, factor, throttle)[0]
+
+    margin, limited_by = engine_margin(stops_at, limit)
+    verdict = "creeps" if stops or margin < 1.0 else "no-breakaway" if fraction > 0 else "stable"
+    return EngineJudgement(verdict, margin, limited_by, angle, ranges, fraction)
+
+
+def piston_judgements(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions, linear: list[str],
+                      cavitation: str | list[str] = "cavity") -> list[EngineJudgement]:
+    """:func:`piston_judgement` of each point (fields arrays of one length)."""
+    models = [cavitation] * len(linear) if isinstance(cavitation, str) else cavitation
+    out = []
     for index, verdict in enumerate(linear):
         if verdict not in ("stable", "creeps"):
-            verdicts.append(verdict)
-            angles.append(math.nan)
+            out.append(EngineJudgement(verdict))
             continue
-        angle, stops, _ = worst_angle(point_of(transformer, index), point_of(fluid, index), point_of(conditions, index))  # type: ignore[arg-type]
-        verdicts.append("creeps" if stops else "stable")
-        angles.append(angle)
-    return verdicts, angles
+        out.append(piston_judgement(point_of(transformer, index), point_of(fluid, index),  # type: ignore[arg-type]
+                                    point_of(conditions, index), models[index]))  # type: ignore[arg-type]
+    return out
+
+
+def piston_verdicts(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
+                    linear: list[str], cavitation: str | list[str] = "cavity") -> tuple[list[str], list[float]]:
+    """The discrete-piston verdict of each point at its worst breakaway angle, and that angle."""
+    found = piston_judgements(transformer, fluid, conditions, linear, cavitation)
+    return [j.verdict for j in found], [j.angle for j in found]
 
 
 #: Points a work unit of :func:`fidelity_verdicts` holds on a cluster.
 CLUSTER_BLOCK = 16
 
 
-def _block_verdicts(fidelity: str, transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
-                    linear: list[str]) -> tuple[list[str], list[float]]:
+def _block_judgements(fidelity: str, transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
+                      linear: list[str], cavitation: list[str]) -> list[EngineJudgement]:
     if fidelity == "nonlinear":
-        return nonlinear_verdicts(transformer, fluid, conditions, linear), [math.nan] * len(linear)
-    return piston_verdicts(transformer, fluid, conditions, linear)
+        return nonlinear_judgements(transformer, fluid, conditions, linear, cavitation)
+    return piston_judgements(transformer, fluid, conditions, linear, cavitation)
+
+
+def fidelity_judgements(fidelity: str, transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
+                        linear: list[str], cavitation: list[str], map_chunks: Any = None) -> list[EngineJudgement]:
+    """:func:`nonlinear_judgements` or :func:`piston_judgements` of points whose fields are arrays
+    of one length (``cavitation``: each point's model); with ``map_chunks`` (see
+    :mod:`hydrocreep.cluster`) in blocks of :data:`CLUSTER_BLOCK` points on a cluster, in the
+    points' order, the same as here (each point is judged on its own)."""
+    if map_chunks is None:
+        return _block_judgements(fidelity, transformer, fluid, conditions, linear, cavitation)
+    blocks = [np.arange(start, min(start + CLUSTER_BLOCK, len(linear))) for start in range(0, len(linear), CLUSTER_BLOCK)]
+    arguments = [(fidelity, rows_of(transformer, rows), rows_of(fluid, rows), rows_of(conditions, rows),
+                  [linear[k] for k in rows], [cavitation[k] for k in rows]) for rows in blocks]
+    found: list[EngineJudgement] = []
+    for block in map_chunks(_block_judgements, arguments):
+        found.extend(block)
+    return found
 
 
 def fidelity_verdicts(fidelity: str, transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
-                      linear: list[str], map_chunks: Any = None) -> tuple[list[str], list[float]]:
-    """:func:`nonlinear_verdicts` or :func:`piston_verdicts` (with the worst angles; NaN for
-    ``nonlinear``) of points whose fields are arrays of one length; with ``map_chunks`` (see
-    :mod:`hydrocreep.cluster`) in blocks of :data:`CLUSTER_BLOCK` points on a cluster, the
-    verdicts in the points' order, the same as here (each point is judged on its own)."""
-    if map_chunks is None:
-        return _block_verdicts(fidelity, transformer, fluid, conditions, linear)
-    blocks = [np.arange(start, min(start + CLUSTER_BLOCK, len(linear))) for start in range(0, len(linear), CLUSTER_BLOCK)]
-    arguments = [(fidelity, rows_of(transformer, rows), rows_of(fluid, rows), rows_of(conditions, rows),
-                  [linear[k] for k in rows]) for rows in blocks]
-    verdicts: list[str] = []
-    angles: list[float] = []
-    for found, found_angles in map_chunks(_block_verdicts, arguments):
-        verdicts.extend(found)
-        angles.extend(found_angles)
-    return verdicts, angles
+                      linear: list[str], map_chunks: Any = None,
+                      cavitation: list[str] | None = None) -> tuple[list[str], list[float]]:
+    """The verdicts and worst angles (NaN for ``nonlinear``) of :func:`fidelity_judgements`."""
+    models = cavitation if cavitation is not None else ["cavity"] * len(linear)
+    found = fidelity_judgements(fidelity, transformer, fluid, conditions, linear, models, map_chunks)
+    return [j.verdict for j in found], [j.angle for j in found]

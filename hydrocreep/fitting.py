@@ -95,7 +95,7 @@ def _initial_value(spec: DesignSpec, path: str) -> float:
 
 
 def fit_runs(
-    spec: DesignSpec, runs: Sequence[MeasuredRun], parameters: Sequence[str], *, cavitation: str = "clamp",
+    spec: DesignSpec, runs: Sequence[MeasuredRun], parameters: Sequence[str], *, cavitation: str | None = None,
     loss: str = "linear", starts: int = 3, seed: int = 0, fit_breakaway: bool = False,
 ) -> FitResult:
     """Fit ``parameters`` (dotted spec paths or the symbols of :data:`ALIASES`) to the runs.
@@ -104,13 +104,15 @@ def fit_runs(
     within ±5 ms of where it was put), so that how the instant was found cannot bias the
     coefficients: a start a sample late looks like another breakaway impulse, and with the
     instant free the static friction is often not identifiable at all (the fit says so). Use
-    it when the instant was detected from the speed; a triggered recorder's t = 0 is exact."""
+    it when the instant was detected from the speed; a triggered recorder's t = 0 is exact.
+    ``cavitation`` defaults to the spec's declared load (``load.cavitation``)."""
     from scipy.optimize import least_squares
 
     from hydrocreep.spec.units import DIMENSIONS
     from hydrocreep.stick_slip import SlideSystem, simulate_stick_slip
     from hydrocreep.sweep import PARAMETERS, solver_inputs, with_values
 
+    cavitation = spec.load.cavitation_model if cavitation is None else cavitation
     paths = [parameter_path(name) for name in parameters]
     if len(set(paths)) != len(paths):
         raise InputError("a parameter is named twice")

@@ -10,8 +10,14 @@ event location (terminal events, located to a few ulps of the time on the step's
 - stick: ``omega = 0``, phi fixed, ``P_B`` from Eq. 10 without the rotor's flow; the rotor
   breaks away when the torque of Eq. 12 at rest reaches the impulse ``T_s - T_c`` (Coulomb
   friction) or the driving torque reaches ``T_s`` (Stribeck friction, continuous at rest);
-- clamp (cavitation clamp, flow load only): ``P_B = 0`` while the rotor delivers less than the
-  demand.
+- cavity (flow load, ``cavitation="cavity"``, mass-conserving): ``P_B = 0`` while a void of
+  volume ``V_c`` is open, ``dV_c/dt = Q_B - omega D_B``; state ``(phi, omega, V_c)``, until the
+  rotor has refilled it (``V_c`` back to 0);
+- clamp (flow load, ``cavitation="clamp"``, a load that yields): ``P_B = 0`` while the rotor
+  delivers less than the demand.
+
+A throttle load needs neither: its orifice passes no flow at ``P_B = 0``, so Eq. 10 never
+drives the load pressure below zero.
 """
 
 from __future__ import annotations
@@ -26,7 +32,7 @@ from numpy.typing import NDArray
 from hydrocreep import dynamics
 from hydrocreep.dop853 import Event, solve
 from hydrocreep.errors import ModelDomainError
-from hydrocreep.stick_slip import CLAMP, SLIDE, STICK, SlideSystem
+from hydrocreep.stick_slip import CAVITY, CLAMP, SLIDE, STICK, SlideSystem
 
 __all__ = ["PistonLayout", "PistonPorts", "piston_layout", "piston_displacements", "Friction", "Load", "HybridResult", "simulate_numerically"]
 
@@ -168,6 +174,12 @@ class HybridResult:
     stop_times: list[float]
     restart_times: list[float]
     clamped_time: float
+    #: the void volume V_c at ``time`` [m^3] (0 outside a cavity)
+    cavity_volume: FloatArray | None = None
+    #: the largest void volume [m^3] (at a crossing of delivery and demand, or a piston
+    #: transition) and the time that cavity refilled [s] (inf: never; NaN: no cavity)
+    largest_cavity: float = 0.0
+    largest_cavity_refill: float = math.nan
 
 
 def simulate_numerically(
@@ -245,9 +257,12 @@ def simulate_numerically(
 
     def clamp(t: float, y: list[float]) -> list[float]:
         tick(t)
-        phi, omega = y
+        phi, omega = y[0], y[1]
         D_A, D_B = ports(phi)
-        return [omega, (P_A * D_A - friction_torque(omega, D_A, D_B, 0.0)) / J]
+        rates = [omega, (P_A * D_A - friction_torque(omega, D_A, D_B, 0.0)) / J]
+        if len(y) == 3:   # the cavity: its void grows by the demand the rotor does not meet
+            rates.append(demand(0.0) - omega * D_B)
+        return rates
 
     def stick(t: float, y: list[float]) -> list[float]:
         tick(t)
@@ -268,6 +283,9 @@ def simulate_numerically(
     def delivers(_: float, y: list[float]) -> float:
         D_A, D_B = ports(y[0])
         return y[1] * D_B - demand(0.0)
+
+    def refills(_: float, y: list[float]) -> float:
+        return y[2]
 
     period = TWO_PI / max(s.natural_frequency, 1e-9)
     max_step = period / samples_per_period
@@ -332,6 +350,10 @@ def simulate_numerically(
     stop_times: list[float] = []
     restart_times: list[float] = []
     clamped = 0.0
+    volumes: list[FloatArray] = []
+    void = peak = largest = 0.0   # the open void, its largest so far, the largest of the run [m^3]
+    direction = 0                 # the delivery-demand crossing the cavity waits for (0: from its sign)
+    refilled = math.nan
     t, phi, omega, P_B, mode = 0.0, float(start_angle or 0.0), 0.0, s.start_pressure, SLIDE
     if friction.model == "stribeck":
         P_B = (P_A * s.a - TWO_PI * s.static_friction_torque) / s.b   # breaks away at T_s
@@ -351,17 +373,17 @@ def simulate_numerically(
                              "break away there")
     while t < duration:
         if mode == SLIDE:
-            events: list[Event] = [(stops, -1), (cavitates, -1)] if cavitation == "clamp" and load.model == "flow" \
-                else [(stops, -1)]
+            held = cavitation in ("cavity", "clamp") and load.model == "flow"
+            events: list[Event] = [(stops, -1), (cavitates, -1)] if held else [(stops, -1)]
             t_s, y_s, t, end, which = integrate(slide, t, [phi, omega, P_B], events, [1e-9, 1e-9, 1e-3], phi)
-            times.append(t_s), speeds.append(y_s[1]), pressures.append(y_s[2])
+            times.append(t_s), speeds.append(y_s[1]), pressures.append(y_s[2]), volumes.append(np.zeros_like(t_s))
             states.append(np.full(t_s.shape, SLIDE, dtype=object))
             phi, omega, P_B = end
             if which == 0:
                 mode, omega = STICK, 0.0
                 stop_times.append(t)
             elif which is not None and which < len(events):
-                mode, P_B = CLAMP, 0.0
+                mode, P_B, void = (CAVITY if cavitation == "cavity" else CLAMP), 0.0, 0.0
         elif mode == STICK:
             def released(_: float, y: list[float], phi: float = phi) -> float:
                 return breakaway_margin(phi, y[0])
@@ -372,20 +394,47 @@ def simulate_numerically(
                 raise ModelDomainError(f"the numerical integration failed at t = {stuck.t_final:.6g} s: {stuck.message}")
             t_s = np.array(stuck.times)
             times.append(t_s), speeds.append(np.zeros_like(t_s)), pressures.append(np.array(stuck.states)[:, 0])
+            volumes.append(np.zeros_like(t_s))
             states.append(np.full(t_s.shape, STICK, dtype=object))
             t, P_B = stuck.t_final, stuck.y_final[0]
             if stuck.status == 1:
                 mode = SLIDE
                 restart_times.append(t)
-        else:
+        elif mode == CLAMP:
             start = t
             t_s, y_s, t, end, which = integrate(clamp, t, [phi, omega], [(delivers, 1)], [1e-9, 1e-9], phi)
             times.append(t_s), speeds.append(y_s[1]), pressures.append(np.zeros_like(t_s))
+            volumes.append(np.zeros_like(t_s))
             states.append(np.full(t_s.shape, CLAMP, dtype=object))
             clamped += t - start
             phi, omega = end
             if which == 0:
                 mode, P_B = SLIDE, 0.0
+        else:
+            # The void's local maxima are where the delivery overtakes the demand (an upward
+            # crossing of omega D_B - Q_B) or at a piston transition, where D_B jumps: both end
+            # a solve, so the largest is taken from the engine's own ends, never from samples.
+            # The crossing event is armed in the direction the balance can next cross, so that a
+            # restart at the crossing just found does not stop again at once.
+            start = t
+            if direction == 0:   # entering the cavity, or past a piston transition
+                direction = 1 if delivers(t, [phi, omega]) < 0.0 else -1
+            t_s, y_s, t, end, which = integrate(clamp, t, [phi, omega, void], [(refills, -1), (delivers, direction)],
+                                                [1e-9, 1e-9, 1e-12], phi)
+            times.append(t_s), speeds.append(y_s[1]), pressures.append(np.zeros_like(t_s)), volumes.append(y_s[2])
+            states.append(np.full(t_s.shape, CAVITY, dtype=object))
+            clamped += t - start
+            phi, omega, void = end
+            peak = max(peak, void)
+            # at the crossing just found the balance is zero to rounding: the next is the other way
+            direction = -direction if which == 1 else 0
+            if which == 0:
+                if peak > largest:
+                    largest, refilled = peak, t
+                mode, P_B, void, peak = SLIDE, 0.0, 0.0, 0.0
         report(t)
+    if mode == CAVITY and peak > largest:   # a cavity still open at the end
+        largest, refilled = peak, math.inf
     return HybridResult(np.concatenate(times), np.concatenate(speeds), np.concatenate(pressures),
-                        np.concatenate(states), stop_times, restart_times, clamped)
+                        np.concatenate(states), stop_times, restart_times, clamped, np.concatenate(volumes),
+                        largest, refilled)

@@ -20,7 +20,8 @@ import numpy as np
 from hydrocreep.assessment import CreepAssessment, Verdict, assess
 from hydrocreep.design import Fluid, OperatingConditions, Transformer, point_of, rows_of
 from hydrocreep.errors import HydrocreepError, InputError
-from hydrocreep.fidelity import FIDELITIES, fidelity_verdicts, nonlinear_verdicts, throttle_verdict
+from hydrocreep.fidelity import (FIDELITIES, EngineJudgement, fidelity_judgements, nonlinear_judgements, piston_judgement,
+                                 throttle_judgement)
 from hydrocreep.spec.loader import STDIN, LoadedSpec, PartialSpec, load_spec
 from hydrocreep.spec.problems import SpecError, SpecProblem
 from hydrocreep.spec.yaml_source import SPEC_SUFFIXES, is_spec_name
@@ -57,6 +58,13 @@ class DesignJudgement:
     verdicts: dict[str, list[str]] = field(default_factory=dict)
     #: with the piston fidelity, each point's worst breakaway angle [rad] (NaN elsewhere)
     worst_angles: list[float] = field(default_factory=list)
+    #: each computed fidelity's margin k* per point (:mod:`hydrocreep.fidelity`; the linear one is
+    #: Z/Z0), and what limits the gating fidelity's: ``creep``, ``breakaway`` or ``""``
+    margins: dict[str, np.ndarray] = field(default_factory=dict)
+    margin_limited_by: list[str] = field(default_factory=list)
+    #: with the piston fidelity, each point's (angle ranges [rad], fraction of a pitch) at which
+    #: the rotor cannot break away
+    no_breakaway_angles: list[tuple[tuple[tuple[float, float], ...], float]] = field(default_factory=list)
     #: with tolerances and a creep-probability gate: the gate, and each point's study
     #: (:class:`hydrocreep.uncertainty.PointUncertainty`); a point passes only when the upper end
     #: of its 95 % interval is at most the gate
@@ -77,6 +85,19 @@ class DesignJudgement:
         if self.creep_probability is None or self.max_creep_probability is None:
             return True
         return self.creep_probability[index].creep_probability_interval[1] <= self.max_creep_probability
+
+    def margin_of(self, index: int) -> float:
+        """The point's margin at the fidelity the gate used (Z/Z0 at linear fidelity)."""
+        if self.fidelity in self.margins:
+            return float(self.margins[self.fidelity][index])
+        return float(self.assessment.margin[index])
+
+    def limited_by(self, index: int) -> str:
+        """What limits the gating margin: ``creep`` (the start-up stops beyond it) or ``breakaway``
+        (the rotor cannot break away with a larger impulse); ``""`` without a start-up."""
+        if self.margin_limited_by:
+            return self.margin_limited_by[index]
+        return "creep" if self.assessment.verdict(index).value in ("stable", "creeps") else ""
 
     def verdict_of(self, index: int) -> str:
         """The point's verdict at the fidelity the gate used."""
@@ -318,22 +339,32 @@ def judge_specs(
     linear = [verdict.value for verdict in assessment.verdicts()]
     verdicts = {"linear": linear}
     worst_angles: list[float] = [math.nan] * len(linear)
+    margins = {"linear": np.asarray(assessment.margin, dtype=float)}
+    engine: list[EngineJudgement] = []
     if fidelity != "linear":
         finite = ~assessment.non_finite()  # a point the closed form cannot assess is not simulated
         checked = [v if finite[k] else "unstable" for k, v in enumerate(linear)]
-        higher, found_angles = fidelity_verdicts(fidelity, transformer, fluid, conditions, checked, map_chunks)
+        cavitation = [item.spec.load.cavitation_model for item, count in zip(loaded, counts) for _ in range(count)]
+        engine = fidelity_judgements(fidelity, transformer, fluid, conditions, checked, cavitation, map_chunks)
+        engine = [j if finite[k] else EngineJudgement(linear[k]) for k, j in enumerate(engine)]
+        _throttle_fidelity(loaded, counts, linear, engine, fidelity)
+        verdicts[fidelity] = [j.verdict for j in engine]
+        margins[fidelity] = np.array([j.margin for j in engine], dtype=float)
         if fidelity == "piston":
-            worst_angles = found_angles
-        verdicts[fidelity] = [n if finite[k] else linear[k] for k, n in enumerate(higher)]
-        _throttle_fidelity(loaded, counts, verdicts, fidelity)
-        passed = np.array([v == "stable" for v in verdicts[fidelity]], dtype=bool)
+            worst_angles = [j.angle for j in engine]
+        gate_per_point = np.repeat(gates, counts)
+        passed = np.array([j.verdict == "stable" and j.margin >= gate_per_point[k] for k, j in enumerate(engine)],
+                          dtype=bool)
     judgements = []
     start = 0
     for item, count, gate in zip(loaded, counts, gates):
         part = slice(start, start + count)
-        judgements.append(DesignJudgement(item, assessment[part], float(gate), passed[part], fidelity=fidelity,
-                                          verdicts={name: values[part] for name, values in verdicts.items()},
-                                          worst_angles=worst_angles[part]))
+        judgements.append(DesignJudgement(
+            item, assessment[part], float(gate), passed[part], fidelity=fidelity,
+            verdicts={name: values[part] for name, values in verdicts.items()}, worst_angles=worst_angles[part],
+            margins={name: values[part] for name, values in margins.items()},
+            margin_limited_by=[j.limited_by for j in engine[part]],
+            no_breakaway_angles=[(j.no_breakaway, j.no_breakaway_fraction) for j in engine[part]]))
         start += count
     if advise is not None:
         _advise_all(judgements, (transformer, fluid, conditions), counts, advise)
@@ -360,19 +391,21 @@ def _probability_gate(design: DesignJudgement, override: float | None, map_chunk
     return dataclasses.replace(judged, passed=design.passed & within)
 
 
-def _throttle_fidelity(loaded: Sequence[LoadedSpec], counts: list[int], verdicts: dict[str, list[str]],
-                       fidelity: str) -> None:
-    """The nonlinear and piston verdicts of throttle-loaded points, with the real throttle (the
+def _throttle_fidelity(loaded: Sequence[LoadedSpec], counts: list[int], linear: list[str],
+                       engine: list[EngineJudgement], fidelity: str) -> None:
+    """The nonlinear and piston judgements of throttle-loaded points, with the real throttle (the
     bulk check ran on the linearised inputs)."""
     from hydrocreep.sweep import solver_inputs
 
     offset = 0
     for item, count in zip(loaded, counts):
         if item.spec.load.type == "throttle":
+            coefficient = item.spec.load.throttle_coefficient
             for index in range(count):
-                if verdicts["linear"][offset + index] in ("stable", "creeps"):
-                    verdicts[fidelity][offset + index] = throttle_verdict(
-                        *solver_inputs(item.spec, index), item.spec.load.throttle_coefficient, fidelity == "piston")
+                if linear[offset + index] in ("stable", "creeps"):
+                    point = solver_inputs(item.spec, index)
+                    engine[offset + index] = (piston_judgement(*point, throttle=coefficient) if fidelity == "piston"
+                                              else throttle_judgement(*point, coefficient))
         offset += count
 
 
@@ -395,8 +428,9 @@ def _confirm_advice(judgements: list[DesignJudgement], inputs: tuple[Transformer
                     continue
                 changed = with_values(point, [(PARAMETERS[suggestion.parameter], suggestion.value)])
                 linear = assess(*changed).verdict().value
-                verdict = nonlinear_verdicts(*changed, [linear])[0]
-                confirmed.append(dataclasses.replace(suggestion, confirmed=verdict == "stable"))
+                found = nonlinear_judgements(*changed, [linear], design.loaded.spec.load.cavitation_model)[0]
+                reaches = found.verdict == "stable" and found.margin >= design.min_margin
+                confirmed.append(dataclasses.replace(suggestion, confirmed=reaches))
             design.advice[index] = confirmed
         offset += count
 

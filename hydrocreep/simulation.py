@@ -16,6 +16,7 @@ percent of the steady speed, settling time to a 2% band; quantities that do not 
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 from typing import Any
@@ -29,7 +30,9 @@ from hydrocreep.design import Fluid, OperatingConditions
 from hydrocreep.errors import InputError, LimitError
 from hydrocreep.simulation_options import CAVITATION_MODES, MODELS
 from hydrocreep.spec.models import DesignSpec
-from hydrocreep.stick_slip import CLAMP, SLIDE, STICK, ResponseSignal, SimulationNote, SlideSystem, simulate_stick_slip
+from hydrocreep.response_metrics import SETTLING_BAND, ResponseMetrics, response_metrics
+from hydrocreep.stick_slip import (CAVITY, CLAMP, SLIDE, STICK, Phase, ResponseSignal, Simulation, SimulationNote,
+                                   SlideSystem, simulate_stick_slip)
 
 __all__ = ["MODELS", "CAVITATION_MODES", "SimulationNote", "SimulationSummary", "SimulationRun", "run_simulation", "step_metrics", "needs_numerical_engine"]
 
@@ -45,7 +48,6 @@ MAX_SAMPLES = 2_000_001
 #: (about 2 s of computing per simulated second of the piston model).
 MAX_PERIODS_EXACT = 250_000
 MAX_PERIODS_NUMERICAL = 500
-_SETTLING_BAND = 0.02
 
 
 @dataclass
@@ -66,12 +68,14 @@ class SimulationSummary:
     mean_speed: float
     pressure_swing: float
     min_load_pressure: float
-    clamped_time: float
+    clamped_time: float        # time with P_B held at 0, clamp or cavity [s]
     verdict: str               # creeps, stable, no-breakaway
     judge_verdict: str
     agrees_with_judge: bool
     warnings: list[SimulationNote] = field(default_factory=list)
     start_angle: float = math.nan  # rotor angle at breakaway [rad], piston model only
+    largest_cavity_volume: float = 0.0   # the largest void the load drew (cavity model) [m^3]
+    cavity_refill_time: float = math.nan  # when that void refilled [s]; inf: not in the window
 
 
 @dataclass
@@ -84,13 +88,14 @@ class SimulationRun:
     speed: FloatArray
     pressure: FloatArray
     state: NDArray[np.object_]
+    cavity_volume: FloatArray | None = None   # the void the load drew, V_c [m^3] (cavity model)
 
 
 def step_metrics(time: FloatArray, speed: FloatArray, steady: float) -> tuple[float, float, float, float]:
     """(peak speed, overshoot [%], peak time, 2% settling time) of a sampled response."""
     index = int(np.argmax(speed))
     peak = float(speed[index])
-    outside = np.nonzero(np.abs(speed - steady) > _SETTLING_BAND * abs(steady))[0]
+    outside = np.nonzero(np.abs(speed - steady) > SETTLING_BAND * abs(steady))[0]
     if outside.size == 0:
         settling = 0.0
     elif outside[-1] == speed.size - 1:
@@ -100,34 +105,117 @@ def step_metrics(time: FloatArray, speed: FloatArray, steady: float) -> tuple[fl
     return peak, 100.0 * (peak - steady) / steady, float(time[index]), settling
 
 
-def _exact_linear_metrics(system: SlideSystem, duration: float) -> tuple[float, float, float, float]:
-    """Peak, overshoot, peak time and settling time (NaN if not settled by ``duration``) of
-    the closed form, from its analytic extremum times (the settling time is refined by root
-    finding on the envelope)."""
-    from hydrocreep.roots import brentq
+@dataclass
+class _Response:
+    """One engine's response: the trace at the asked times and what the engine found."""
 
+    speed: FloatArray
+    pressure: FloatArray
+    state: NDArray[np.object_]
+    metrics: ResponseMetrics
+    stop_times: list[float]
+    duration: float
+    steady: float                        # the speed the response settles to [rad/s]
+    clamped_time: float = 0.0            # time with P_B held at 0 (clamp or cavity) [s]
+    largest_cavity: tuple[float, float] = (0.0, math.nan)   # [m^3], time it refilled [s]
+    start_angle: float | None = None
+    cavity_volume: FloatArray | None = None   # the void V_c at the trace's times [m^3]
+
+    @property
+    def stops(self) -> int:
+        return len([t for t in self.stop_times if t <= self.duration])
+
+
+
+def _linear_response(system: SlideSystem, duration: float, times: FloatArray) -> _Response:
+    """The closed form of Eq. 18 from the start state, continued past a stop (negative speeds)."""
     wn, zeta, w0 = system.natural_frequency, system.damping_ratio, system.steady_speed
-    omega = ResponseSignal(w0, -w0, system.impulse_torque / system.rotor_inertia, wn, zeta)
-    band = _SETTLING_BAND * w0
-    deviation = ResponseSignal(0.0, omega.y0, omega.y1, wn, zeta)
-    # past the envelope bound the deviation never leaves the band again: no extremum beyond
-    # it (or beyond the simulated time) can change the metrics
-    settled = deviation.settled_after(band)
-    horizon = min(settled, duration) + 2.0 * TWO_PI / wn
-    extrema = omega.derivative().free_zeros(horizon)
-    if extrema.size == 0 or float(omega(extrema[0])) <= w0:
-        peak_time, peak = math.nan, w0
+    impulse = system.impulse_torque / system.rotor_inertia
+    speed = dynamics.sliding_speed(times, wn, zeta, w0, impulse)
+    pressure = system.pressure_for(speed, dynamics.sliding_acceleration(times, wn, zeta, w0, impulse))
+    state = np.where(speed > 0, SLIDE, "reversed").astype(object)
+    crossing = ResponseSignal(w0, -w0, impulse, wn, zeta).first_downward_crossing(max(duration, 1e-12))
+    stops = [crossing] if crossing is not None else []
+    one_slide = Simulation(system, duration, "ignore", [Phase(SLIDE, 0.0, math.inf, 0.0, system.start_pressure, system)], [])
+    metrics = response_metrics(one_slide, w0)
+    if stops:
+        metrics = dataclasses.replace(metrics, settling_time=math.nan, settled_beyond_window=False)
+    return _Response(speed, pressure, state, metrics, stops, duration, w0)
+
+
+def _exact_response(simulation: Simulation, times: FloatArray) -> _Response:
+    """The exact stick-slip engine's response (:mod:`hydrocreep.response_metrics`)."""
+    speed, pressure, state = simulation.trace(times)
+    held = sum(min(p.end, simulation.duration) - p.start for p in simulation.phases if p.kind in (CLAMP, CAVITY))
+    w0 = simulation.system.steady_speed
+    metrics = response_metrics(simulation, w0)
+    return _Response(speed, pressure, state, metrics, simulation.stop_times, simulation.duration, w0, held,
+                     simulation.largest_cavity)
+
+
+def _numerical_response(spec: DesignSpec, model: str, system: SlideSystem, duration: float, times: FloatArray,
+                        cavitation: str, progress: object | None, swash_angle: float, start_angle: float | None,
+                        worst_of: tuple[Any, Any, Any] | None) -> _Response:
+    """The numerical engine's response (pistons, Stribeck friction, a throttle): its metrics from
+    the engine's own solution points (a grid fixed by the natural period, whatever ``times``)."""
+    from hydrocreep.hybrid import Friction, Load, PistonLayout, simulate_numerically
+
+    options = spec.simulation
+    friction = Friction(options.friction.model, options.friction.stribeck_speed or 1.0, options.friction.exponent)
+    if spec.load.type == "throttle":  # the declared load
+        load = Load("throttle", spec.load.throttle_coefficient)
     else:
-        peak_time, peak = float(extrema[0]), float(omega(extrema[0]))
-    knots = np.concatenate([[0.0], extrema, [horizon]])
-    values = np.abs(deviation(knots))
-    beyond = np.nonzero(values > band)[0]
-    last = int(beyond[-1]) if beyond.size else 0
-    if settled <= duration and last + 1 < knots.size and np.abs(deviation(knots[last + 1])) <= band:
-        settling = brentq(lambda t: abs(float(deviation(t))) - band, knots[last], knots[last + 1], xtol=1e-14)
-    else:
+        load = Load(options.load.model, options.load.throttle_coefficient if options.load.model == "throttle" else 0.0)
+    layout = None
+    if model == "piston":
+        t = spec.transformer
+        layout = PistonLayout(t.pistons, math.pi * t.piston_diameter**2 / 4, t.pitch_radius * math.tan(t.swash_inclination),
+                              t.port_wrap_angles.A, t.port_wrap_angles.B, t.port_wrap_angles.T, swash_angle)
+    if worst_of is not None:
+        from hydrocreep.fidelity import worst_angle as search
+
+        start_angle, _, _ = search(*worst_of, cavitation=cavitation)
+    result = simulate_numerically(system, duration, layout=layout, friction=friction, load=load,
+                                  cavitation=cavitation, progress=progress, start_angle=start_angle)
+    order = np.argsort(result.time, kind="stable")
+    engine_time, engine_speed = result.time[order], result.speed[order]
+    engine_pressure = result.pressure[order]
+    speed = np.interp(times, engine_time, engine_speed)
+    pressure = np.interp(times, engine_time, engine_pressure)
+    volume = np.interp(times, engine_time, result.cavity_volume[order]) if result.cavity_volume is not None else None
+    state = result.state[order][np.clip(np.searchsorted(engine_time, times), 0, engine_time.size - 1)]
+    flow_load = options.load.model == "flow" and spec.load.type != "throttle"
+    count = engine_time.size
+    steady = system.steady_speed if flow_load else float(np.mean(engine_speed[-max(count // 20, 1):]))
+    metrics = _sampled_metrics(engine_time, engine_speed, engine_pressure, result.state[order], result.stop_times,
+                               result.restart_times, steady, duration)
+    return _Response(speed, pressure, state, metrics, result.stop_times, duration, steady, result.clamped_time,
+                     (result.largest_cavity, result.largest_cavity_refill), start_angle, volume)
+
+
+def _sampled_metrics(time: FloatArray, speed: FloatArray, pressure: FloatArray, state: NDArray[np.object_],
+                     stop_times: list[float], restart_times: list[float], steady: float,
+                     duration: float) -> ResponseMetrics:
+    """The summary quantities of a numerical run, over the engine's own solution points."""
+    stopped = [t for t in stop_times if t <= duration]
+    # a creeping run repeats its first cycle: the peak from the first slide
+    first = time <= stopped[0] if stopped else np.ones(time.shape, dtype=bool)
+    peak, _, peak_time, settling = step_metrics(time[first], speed[first], steady)
+    if stopped:
         settling = math.nan
-    return peak, 100.0 * (peak - w0) / w0, peak_time, float(settling)
+    if restart_times:
+        period = float(np.mean(np.diff([0.0, *restart_times])))
+        cycle = time <= period
+        stick = float(np.trapezoid((state[cycle] == STICK).astype(float), time[cycle]) / period)
+        mean_speed = float(np.trapezoid(speed[cycle], time[cycle]) / period)
+        swing = float(np.ptp(pressure[cycle]))
+    else:
+        period = math.nan
+        stick = float(np.trapezoid((state == STICK).astype(float), time) / duration)
+        mean_speed = float(np.trapezoid(speed, time) / duration)
+        swing = float(np.ptp(pressure))
+    return ResponseMetrics(peak, peak_time, settling, mean_speed, float(np.min(pressure)), swing, stick, period,
+                           settled_beyond_window=bool(math.isnan(settling) and not stopped))
 
 
 def _check_duration(duration: float, period: float, numerical: bool) -> None:
@@ -151,7 +239,7 @@ def needs_numerical_engine(spec: DesignSpec, model: str) -> bool:
 
 def run_simulation(
     spec: Any, fluid: Fluid | None = None, conditions: OperatingConditions | None = None, *,
-    point: str | None = None, model: str = "stick-slip", cavitation: str = "clamp",
+    point: str | None = None, model: str = "stick-slip", cavitation: str | None = None,
     duration: float | None = None, samples: int | None = None, progress: object | None = None,
     start_angle: float | None = None, worst_angle: bool = False,
 ) -> SimulationRun:
@@ -160,7 +248,9 @@ def run_simulation(
     ``spec`` is anything :func:`hydrocreep.designs.as_loaded_spec` takes: a spec path, a loaded
     spec (whose lines locate a point that cannot be simulated), a spec, or a
     :class:`Transformer` with its ``fluid`` and ``conditions`` (SI). ``duration`` [s]
-    defaults to the spec's; ``progress`` may be a callable taking the fraction done.
+    defaults to the spec's, ``cavitation`` (:data:`CAVITATION_MODES`) to the spec's declared
+    load (``load.cavitation``, ``cavity`` by default); ``progress`` may be a callable taking the
+    fraction done.
     """
     from hydrocreep.designs import as_loaded_spec
 
@@ -172,6 +262,9 @@ def run_simulation(
         raise InputError("give a start angle or ask for the worst one, not both")
     if model not in MODELS:
         raise InputError(f"model is one of {', '.join(MODELS)}")
+    cavitation = spec.load.cavitation_model if cavitation is None else cavitation
+    if cavitation not in CAVITATION_MODES:
+        raise InputError(f"cavitation is one of {', '.join(CAVITATION_MODES)}, not {cavitation!r}")
     names = [p.name for p in spec.operating_points]
     if point is not None and point not in names:
         raise InputError(f"no operating point {point!r}; the spec has {', '.join(map(repr, names))}")
@@ -210,96 +303,40 @@ def run_simulation(
                                     [SimulationNote("no-breakaway")])
         zeros = np.zeros_like(times)
         return SimulationRun(chosen.name, summary, times, zeros, np.full_like(times, system.start_pressure),
-                             np.full(times.shape, STICK, dtype=object))
+                             np.full(times.shape, STICK, dtype=object), zeros)
 
     numerical = needs_numerical_engine(spec, model)
-    clamped = 0.0
-    exact_metrics = None
     if model == "linear":
         if numerical:
             warnings.append(SimulationNote("linear-ignores-options"))
-        speed = dynamics.sliding_speed(times, wn, zeta, w0, system.impulse_torque / system.rotor_inertia)
-        pressure = system.pressure_for(speed, dynamics.sliding_acceleration(
-            times, wn, zeta, w0, system.impulse_torque / system.rotor_inertia))
-        state = np.where(speed > 0, SLIDE, "reversed").astype(object)
-        crossing = ResponseSignal(w0, -w0, system.impulse_torque / system.rotor_inertia, wn, zeta).first_downward_crossing(
-            max(duration, 1e-12))
-        stop_times = [crossing] if crossing is not None else []
-        restart_times: list[float] = []
-        exact_metrics = _exact_linear_metrics(system, duration)
-        if stop_times:
-            warnings.append(SimulationNote("linear-past-stop", (("time", stop_times[0]),)))
+        run = _linear_response(system, duration, times)
+        if run.stop_times:
+            warnings.append(SimulationNote("linear-past-stop", (("time", run.stop_times[0]),)))
     elif not numerical:
         simulation = simulate_stick_slip(system, duration, cavitation)
-        speed, pressure, state = simulation.trace(times)
-        stick_phases = [p for p in simulation.phases if p.kind == STICK and p.end <= duration]
-        stop_times, restart_times = simulation.stop_times, simulation.restart_times
         warnings += simulation.warnings
-        clamped = sum(min(p.end, duration) - p.start for p in simulation.phases if p.kind == CLAMP)
-        if not stop_times and not any(p.kind == CLAMP for p in simulation.phases):
-            exact_metrics = _exact_linear_metrics(system, duration)
+        run = _exact_response(simulation, times)
+        run.cavity_volume = simulation.cavity_volume(times)
     else:
-        # the numerical engine only where it is needed
-        from hydrocreep.hybrid import Friction, Load, PistonLayout, simulate_numerically
-
-        friction = Friction(options.friction.model, options.friction.stribeck_speed or 1.0, options.friction.exponent)
-        if spec.load.type == "throttle":  # the declared load
-            load = Load("throttle", spec.load.throttle_coefficient)
-        else:
-            load = Load(options.load.model, options.load.throttle_coefficient if options.load.model == "throttle" else 0.0)
-        layout = None
-        if model == "piston":
-            t = spec.transformer
-            layout = PistonLayout(t.pistons, math.pi * t.piston_diameter**2 / 4, t.pitch_radius * math.tan(t.swash_inclination),
-                                  t.port_wrap_angles.A, t.port_wrap_angles.B, t.port_wrap_angles.T, chosen.swash_angle)
-        if worst_angle:
-            from hydrocreep.fidelity import worst_angle as search
-
-            start_angle, _, _ = search(transformer, fluid, conditions)
-        result = simulate_numerically(system, duration, layout=layout, friction=friction, load=load,
-                                      cavitation=cavitation, progress=progress, start_angle=start_angle)
-        order = np.argsort(result.time, kind="stable")
-        speed = np.interp(times, result.time[order], result.speed[order])
-        pressure = np.interp(times, result.time[order], result.pressure[order])
-        state = result.state[order][np.clip(np.searchsorted(result.time[order], times), 0, result.time.size - 1)]
-        stop_times, restart_times, clamped = result.stop_times, result.restart_times, result.clamped_time
-
-    stops = len([t for t in stop_times if t <= duration])
-    steady = w0 if (options.load.model == "flow" and spec.load.type != "throttle") or model == "linear" else float(np.mean(speed[-max(count // 20, 1):]))
-    if exact_metrics is not None:
-        peak, overshoot, peak_time, settling = exact_metrics
-        if not (settling <= duration):
-            settling = math.nan
-    else:
-        # a creeping run repeats its first cycle: take the peak from the first slide
-        first = times <= stop_times[0] if stops else np.ones(times.shape, dtype=bool)
-        peak, overshoot, peak_time, settling = step_metrics(times[first], speed[first], steady)
-    if stops:
-        settling = math.nan
-    if restart_times:
-        # every cycle starts in the start state (the first at t = 0): the period is exact
-        period_value = float(np.mean(np.diff([0.0, *restart_times])))
-        in_cycle = times <= period_value
-        if model == "stick-slip" and not numerical:
-            stick_time = (stick_phases[0].end - stick_phases[0].start) / period_value
-        else:
-            stick_time = float(np.mean(state[in_cycle] == STICK))
-        mean_speed = float(np.trapezoid(speed[in_cycle], times[in_cycle]) / period_value)
-        swing = float(np.ptp(pressure[in_cycle]))
-    else:
-        period_value, stick_time = math.nan, float(np.mean(state == STICK))
-        mean_speed = float(np.trapezoid(speed, times) / duration)
-        swing = float(np.ptp(pressure))
-    verdict = "creeps" if stops else "stable"
-    if cavitation == "clamp" and clamped > 0 and model != "linear":
+        run = _numerical_response(spec, model, system, duration, times, cavitation, progress, chosen.swash_angle,
+                                  start_angle, (transformer, fluid, conditions) if worst_angle else None)
+        start_angle = run.start_angle
+    verdict = "creeps" if run.stops else "stable"
+    if cavitation == "clamp" and run.clamped_time > 0 and model != "linear":
         if judge_verdict == "creeps" and verdict == "stable":
             warnings.append(SimulationNote("cavitation-prevents-creep"))
+    if run.metrics.settled_beyond_window and not run.stops:
+        warnings.append(SimulationNote("settling-beyond-window"))
+    m = run.metrics
     summary = SimulationSummary(
-        model=model, cavitation=cavitation, duration=duration, steady_speed=steady, peak_speed=peak,
-        overshoot=overshoot, peak_time=peak_time, settling_time=settling, stops=stops, creep_period=period_value,
-        stick_fraction=stick_time, mean_speed=mean_speed, pressure_swing=swing,
-        min_load_pressure=float(np.min(pressure)), clamped_time=clamped, verdict=verdict,
+        model=model, cavitation=cavitation, duration=duration, steady_speed=run.steady,
+        peak_speed=m.peak_speed, overshoot=100.0 * (m.peak_speed - run.steady) / run.steady,
+        peak_time=m.peak_time, settling_time=m.settling_time, stops=run.stops, creep_period=m.creep_period,
+        stick_fraction=m.stick_fraction, mean_speed=m.mean_speed, pressure_swing=m.pressure_swing,
+        min_load_pressure=m.min_load_pressure, clamped_time=run.clamped_time, verdict=verdict,
         judge_verdict=judge_verdict, agrees_with_judge=verdict == judge_verdict, warnings=warnings,
         start_angle=(float(start_angle or 0.0) if model == "piston" else math.nan),
+        largest_cavity_volume=run.largest_cavity[0], cavity_refill_time=run.largest_cavity[1],
     )
-    return SimulationRun(chosen.name, summary, times, speed, pressure, state)
+    volume = np.zeros_like(times) if run.cavity_volume is None else run.cavity_volume
+    return SimulationRun(chosen.name, summary, times, run.speed, run.pressure, run.state, volume)

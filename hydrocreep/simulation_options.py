@@ -5,5 +5,8 @@ __all__ = ["MODELS", "CAVITATION_MODES"]
 
 #: ``stick-slip`` (hybrid, static friction), ``linear`` (the closed form), ``piston`` (discrete pistons).
 MODELS = ("stick-slip", "linear", "piston")
-#: ``clamp``: the load pressure cannot fall below 0; ``ignore``: the paper's linear model as written.
-CAVITATION_MODES = ("clamp", "ignore")
+#: What the engines do where Eq. 10 would take the load pressure below tank pressure
+#: (:mod:`hydrocreep.stick_slip`): ``cavity`` holds it at 0 until the void the load drew is
+#: refilled (mass-conserving: a constant-flow load); ``clamp`` holds it only until the rotor
+#: delivers the demand (a load that yields); ``ignore`` is the paper's linear model as written.
+CAVITATION_MODES = ("cavity", "clamp", "ignore")

@@ -8,10 +8,17 @@ The hybrid system is piecewise linear, and every phase has a closed form:
   level; the load pressure follows ``beta V0 dP_B/dt = -C_s b P_B/(2 pi mu) - Q_B``, an
   exponential, until it falls back to the start pressure and the rotor breaks away again in the
   start state (docs/derivations.md, section 6), so a creeping rotor repeats the same cycle;
-- **clamp** (cavitation clamp only): where Eq. 10 would drive ``P_B`` below zero, which no oil
-  can do, ``P_B`` is held at 0 and the load takes what the rotor delivers; the rotor then obeys
-  ``J omega' = [a P_A (1 - C_f) - C_d mu omega (a + b)]/2pi``, until its delivery
-  ``omega b/2pi`` reaches the demand ``Q_B``.
+- **cavity** (``cavitation="cavity"``, mass-conserving): where Eq. 10 would drive ``P_B`` below
+  zero, which no oil can do, ``P_B`` is held at 0 (tank) and the load goes on drawing its
+  ``Q_B``: the deficit opens a void of volume ``V_c``, ``dV_c/dt = Q_B - omega b/2pi``, and
+  ``P_B`` can rise again only once the rotor has refilled it (``V_c`` back to 0). Meanwhile the
+  rotor obeys ``J omega' = [a P_A (1 - C_f) - C_d mu omega (a + b)]/2pi`` (Eq. 12 at
+  ``P_B = 0``), so ``V_c`` is a closed form too (docs/derivations.md, section 11);
+- **clamp** (``cavitation="clamp"``, a load that yields): ``P_B`` is held at 0 as in the cavity,
+  but the load takes only what the rotor delivers, so ``P_B`` rises as soon as the delivery
+  ``omega b/2pi`` reaches the demand ``Q_B``: no volume is owed. Right for a load that gives up
+  its flow when its pressure is lost; optimistic for a constant-flow load;
+- ``cavitation="ignore"``: the paper's linear model as written (``P_B`` may go negative).
 
 Switching instants are roots of closed-form functions. Each is bracketed exactly: between
 two consecutive extrema, whose times are known analytically, a phase's speed or pressure is
@@ -38,13 +45,15 @@ from hydrocreep import dynamics
 from hydrocreep.assessment import assess
 from hydrocreep.design import Fluid, OperatingConditions, Transformer
 from hydrocreep.errors import InputError, LimitError, ModelDomainError
+from hydrocreep.simulation_options import CAVITATION_MODES
 
-__all__ = ["SlideSystem", "Phase", "Simulation", "SimulationNote", "simulate_stick_slip", "SLIDE", "STICK", "CLAMP"]
+__all__ = ["SlideSystem", "Phase", "Simulation", "SimulationNote", "simulate_stick_slip", "SLIDE", "STICK", "CLAMP",
+           "CAVITY", "CAVITATION_MODES"]
 
 FloatArray = NDArray[np.float64]
 TWO_PI = 2.0 * math.pi
 
-SLIDE, STICK, CLAMP = "slide", "stick", "clamp"
+SLIDE, STICK, CLAMP, CAVITY = "slide", "stick", "clamp", "cavity"
 
 # Crossings closer than this (relative to the phase's time scale) to the phase start are the
 # start itself, where the signal is zero by construction.
@@ -60,6 +69,7 @@ class SimulationNote:
     ``values`` holds its numbers (SI); :mod:`hydrocreep.report.simulation` says it in words.
 
     Codes: ``load-drives-backwards`` (``time`` [s], ``torque`` [N*m]), ``clamp-never-ends``,
+    ``cavity-never-refills``,
     ``no-breakaway``, ``linear-ignores-options``, ``linear-past-stop`` (``time``),
     ``cavitation-prevents-creep``.
     """
@@ -145,6 +155,16 @@ class SlideSystem:
     def start_pressure(self) -> float:
         """Load pressure of the start state: Eq. 12 at rest gives the impulse (T_s - T_c)/J."""
         return float(self.pressure_for(0.0, self.impulse_torque / self.rotor_inertia))
+
+    @functools.cached_property
+    def held_torques(self) -> tuple[float, float, float]:
+        """(K [N*m], D [N*m*s], J [kg*m^2]) of ``J omega' = K - D omega`` while P_B is held at 0:
+        the supply's torque less its Coulomb friction (Eq. 11 and 4), and the viscous torque per
+        speed (Eq. 5)."""
+        driving = float(dynamics.driving_torque(self.a, self.b, self.supply_pressure, 0.0))
+        coulomb = float(dynamics.coulomb_friction_torque(self.a, self.b, self.supply_pressure, 0.0, self.mechanical_loss))
+        viscous = float(dynamics.viscous_friction_torque(self.a, self.b, 1.0, self.viscosity, self.viscous_loss))
+        return driving - coulomb, viscous, self.rotor_inertia
 
     @property
     def breaks_away(self) -> bool:
@@ -244,16 +264,36 @@ class Phase:
         tau = np.asarray(times, dtype=float) - self.start
         s = self.system
         if self.kind == SLIDE:
-            speed, pressure = _slide_signals(s, self.speed, self.pressure)
+            speed, pressure = slide_signals(s, self.speed, self.pressure)
             omega = speed(tau)
             return omega, s.pressure_for(omega, speed.derivative()(tau))
         if self.kind == STICK:
             return np.zeros_like(tau), _stick_pressure(s, self.pressure, tau)
         return _clamp_speed(s, self.speed, tau), np.zeros_like(tau)
 
+    def cavity_volume(self, times: FloatArray) -> FloatArray:
+        """The void volume V_c [m^3] at absolute ``times`` inside the phase (0 but in a cavity)."""
+        tau = np.asarray(times, dtype=float) - self.start
+        if self.kind != CAVITY:
+            return np.zeros_like(tau)
+        return _cavity_volume(self.system, self.speed, tau)
 
-def _slide_signals(s: SlideSystem, speed: float, pressure: float) -> tuple[ResponseSignal, ResponseSignal]:
-    """omega(t) and P_B(t) of a slide from ``(speed, pressure)`` as closed-form signals."""
+    @property
+    def largest_cavity(self) -> float:
+        """The largest void volume of a cavity phase [m^3]: V_c where the rotor's delivery has
+        caught up with the demand, dV_c/dt = 0 (0 for any other phase)."""
+        if self.kind != CAVITY:
+            return 0.0
+        peak = _clamp_duration(self.system, self.speed)
+        if math.isfinite(self.end):
+            peak = min(peak, self.end - self.start)
+        elif not math.isfinite(peak):
+            return math.inf
+        return float(_cavity_volume(self.system, self.speed, np.asarray(peak)))
+
+
+def slide_signals(s: SlideSystem, speed: float, pressure: float) -> tuple[ResponseSignal, ResponseSignal]:
+    """omega(t) [rad/s] and P_B(t) [Pa] of a slide from ``(speed, pressure)`` as closed-form signals."""
     wn, zeta, w0 = s.natural_frequency, s.damping_ratio, s.steady_speed
     v0 = s.acceleration(speed, pressure)
     omega = ResponseSignal(w0, speed - w0, v0, wn, zeta)
@@ -297,12 +337,8 @@ def _stick_duration(s: SlideSystem, stop_pressure: float, restart_pressure: floa
 
 
 def _clamp_torques(s: SlideSystem) -> tuple[float, float, float]:
-    """(K [N*m], D [N*m*s], J [kg*m^2]) of ``J omega' = K - D omega`` at P_B = 0: the supply's
-    torque less its Coulomb friction (Eq. 11 and 4), and the viscous torque per speed (Eq. 5)."""
-    driving = float(dynamics.driving_torque(s.a, s.b, s.supply_pressure, 0.0))
-    coulomb = float(dynamics.coulomb_friction_torque(s.a, s.b, s.supply_pressure, 0.0, s.mechanical_loss))
-    viscous = float(dynamics.viscous_friction_torque(s.a, s.b, 1.0, s.viscosity, s.viscous_loss))
-    return driving - coulomb, viscous, s.rotor_inertia
+    """(K [N*m], D [N*m*s], J [kg*m^2]) of ``J omega' = K - D omega`` at P_B = 0 (:attr:`SlideSystem.held_torques`)."""
+    return s.held_torques
 
 
 def _clamp_speed(s: SlideSystem, start: float, tau: FloatArray) -> FloatArray:
@@ -325,6 +361,54 @@ def _clamp_duration(s: SlideSystem, start: float) -> float:
     if target >= final:
         return math.inf
     return -J / D * math.log1p(-(target - start) / (final - start))
+
+
+def _cavity_volume(s: SlideSystem, start: float, tau: FloatArray) -> FloatArray:
+    """V_c(tau) = Q_B tau - (b/2pi) int_0^tau omega, omega of :func:`_clamp_speed` [m^3]:
+    ``(Q_B - b omega_f/2pi) tau + (b/2pi)(omega_f - omega_s)(J/D)(1 - exp(-D tau/J))`` with
+    ``omega_f = K/D`` (``Q_B tau - (b/2pi)(omega_s tau + K tau^2/2J)`` without viscous loss)."""
+    K, D, J = _clamp_torques(s)
+    tau = np.asarray(tau, dtype=float)
+    per_radian = s.b / TWO_PI
+    if D == 0.0:
+        return (s.load_flow - per_radian * start) * tau - per_radian * K / (2.0 * J) * tau * tau
+    final = K / D
+    return (s.load_flow - per_radian * final) * tau + per_radian * (final - start) * (J / D) * -np.expm1(-D / J * tau)
+
+
+def _cavity_duration(s: SlideSystem, start: float) -> float:
+    """Time for the rotor to refill the cavity it opened at speed ``start`` (V_c back to 0), [s];
+    inf where its delivery can never exceed the demand.
+
+    V_c rises while the delivery is below the demand and falls after (it is concave: the rotor
+    accelerates), so its one positive root lies beyond the peak (where the delivery equals the
+    demand, :func:`_clamp_duration`) and before ``tau_max``, where the bounded exponential part
+    can no longer outweigh the linear one; Brent's method locates it to ~1e-13 s.
+    """
+    K, D, J = _clamp_torques(s)
+    per_radian = s.b / TWO_PI
+    deficit = s.load_flow - per_radian * start          # dV_c/dt at the start, > 0
+    if deficit <= 0.0:
+        return 0.0
+    if D == 0.0:   # V_c = deficit tau - per_radian K tau^2/2J
+        return 2.0 * deficit * J / (per_radian * K) if K > 0 else math.inf
+    final = K / D
+    surplus = per_radian * final - s.load_flow         # -dV_c/dt as tau -> inf
+    if surplus <= 0.0:
+        return math.inf
+    peak = _clamp_duration(s, start)
+    upper = per_radian * (final - start) * (J / D) / surplus
+    if not upper > peak:
+        return upper
+
+    slope, scale, rate = s.load_flow - per_radian * final, per_radian * (final - start) * (J / D), D / J
+
+    def volume(tau: float) -> float:   # _cavity_volume in floats: Brent calls it many times
+        return slope * tau - scale * math.expm1(-rate * tau)
+
+    if volume(upper) >= 0.0:   # the exponential part underflowed at the bound: that is the root
+        return upper
+    return float(brentq(volume, peak, upper, xtol=1e-15, rtol=4 * np.finfo(float).eps, maxiter=200))
 
 
 def _horizon(signal: ResponseSignal, remaining: float, period: float) -> float:
@@ -381,6 +465,26 @@ class Simulation:
             state[chosen] = self.phases[k].kind
         return omega, pressure, state
 
+    def cavity_volume(self, times: FloatArray) -> FloatArray:
+        """The void volume V_c [m^3] at ``times`` (0 outside the cavities)."""
+        times = np.asarray(times, dtype=float)
+        volume = np.zeros_like(times)
+        for phase in self.phases:
+            if phase.kind == CAVITY:
+                inside = (times >= phase.start) & (times < phase.end)
+                volume[inside] = phase.cavity_volume(times[inside])
+        return volume
+
+    @property
+    def largest_cavity(self) -> tuple[float, float]:
+        """(largest void volume [m^3], time it refilled [s]; inf if it never did) over the
+        phases that start inside the duration; (0, NaN) without a cavity."""
+        cavities = [p for p in self.phases if p.kind == CAVITY and p.start <= self.duration]
+        if not cavities:
+            return 0.0, math.nan
+        largest = max(cavities, key=lambda p: p.largest_cavity)
+        return largest.largest_cavity, largest.end
+
     @property
     def stop_times(self) -> list[float]:
         return [p.start for p in self.phases if p.kind == STICK]
@@ -390,14 +494,18 @@ class Simulation:
         return [p.end for p in self.phases if p.kind == STICK and math.isfinite(p.end) and p.end <= self.duration]
 
 
-def simulate_stick_slip(system: SlideSystem, duration: float, cavitation: str = "clamp") -> Simulation:
+def simulate_stick_slip(system: SlideSystem, duration: float, cavitation: str = "cavity", *,
+                        until_stop: bool = False) -> Simulation:
     """The hybrid response from the start state (breakaway at t = 0) over ``[0, duration]`` [s].
 
-    ``cavitation``: ``"clamp"`` holds P_B at 0 where the linear model would go below it;
+    ``cavitation`` (module docstring): ``"cavity"`` holds P_B at 0 where the linear model would
+    go below it until the rotor has refilled the void the load drew (mass-conserving);
+    ``"clamp"`` holds it only until the rotor delivers the demand (a load that yields);
     ``"ignore"`` keeps the paper's linear model as written (P_B may go negative).
+    ``until_stop`` ends the response at the first stop (a check that asks only whether it stops).
     """
-    if cavitation not in ("clamp", "ignore"):
-        raise InputError("cavitation is 'clamp' or 'ignore'")
+    if cavitation not in CAVITATION_MODES:
+        raise InputError(f"cavitation is one of {', '.join(map(repr, CAVITATION_MODES))}, not {cavitation!r}")
     if not system.breaks_away:
         raise InputError("the rotor never breaks away at this operating point")
     restart = system.start_pressure
@@ -410,17 +518,18 @@ def simulate_stick_slip(system: SlideSystem, duration: float, cavitation: str = 
             break
         remaining = duration - t
         if kind == SLIDE:
-            omega, p = _slide_signals(system, speed, pressure)
+            omega, p = slide_signals(system, speed, pressure)
             # Look ahead only as far as a crossing can be: past the time at which the free
             # response's envelope is below the offset, the signal keeps the offset's sign (a
             # look-ahead over the whole remaining time made long runs quadratic in time).
             period = TWO_PI / wn if wn > 0 else remaining
             stop = omega.first_downward_crossing(_horizon(omega, remaining, period))
-            cavitate = (p.first_downward_crossing(_horizon(p, remaining, period))
-                        if cavitation == "clamp" else None)
-            if pressure <= 0.0 and cavitation == "clamp" and _falls_at_start(system, speed, pressure, p):
+            held = cavitation != "ignore"
+            cavitate = p.first_downward_crossing(_horizon(p, remaining, period)) if held else None
+            if pressure <= 0.0 and held and _falls_at_start(system, speed, pressure, p):
                 cavitate = 0.0
-            events = [(time, name) for time, name in ((stop, STICK), (cavitate, CLAMP)) if time is not None]
+            hold = CAVITY if cavitation == "cavity" else CLAMP
+            events = [(time, name) for time, name in ((stop, STICK), (cavitate, hold)) if time is not None]
             if not events:
                 phases.append(Phase(SLIDE, t, math.inf, speed, pressure, system))
                 break
@@ -429,6 +538,9 @@ def simulate_stick_slip(system: SlideSystem, duration: float, cavitation: str = 
             end_speed = 0.0 if following == STICK else float(omega(elapsed))
             end_pressure = float(p(elapsed)) if following == STICK else 0.0
             t, kind, speed, pressure = t + elapsed, following, end_speed, end_pressure
+            if following == STICK and until_stop:
+                phases.append(Phase(STICK, t, math.inf, 0.0, pressure, system))
+                break
             if following == STICK:
                 driving = float(dynamics.driving_torque(system.a, system.b, system.supply_pressure, pressure))
                 if driving < -system.static_friction_torque:
@@ -437,13 +549,20 @@ def simulate_stick_slip(system: SlideSystem, duration: float, cavitation: str = 
             elapsed = _stick_duration(system, pressure, restart)
             phases.append(Phase(STICK, t, t + elapsed, 0.0, pressure, system))
             t, kind, speed, pressure = t + elapsed, SLIDE, 0.0, restart
-        else:
+        elif kind == CLAMP:
             elapsed = _clamp_duration(system, speed)
             phases.append(Phase(CLAMP, t, t + elapsed, speed, 0.0, system))
             if not math.isfinite(elapsed):
                 warnings.append(SimulationNote("clamp-never-ends"))
             # the clamp ends when the rotor delivers the demand: omega b/2pi = Q_B, P_B = 0
             t, kind, speed, pressure = t + elapsed, SLIDE, TWO_PI * system.load_flow / system.b, 0.0
+        else:
+            elapsed = _cavity_duration(system, speed)
+            phases.append(Phase(CAVITY, t, t + elapsed, speed, 0.0, system))
+            if not math.isfinite(elapsed):
+                warnings.append(SimulationNote("cavity-never-refills"))
+            # the cavity ends refilled: the rotor, faster than the demand, raises P_B from 0
+            t, kind, speed, pressure = t + elapsed, SLIDE, float(_clamp_speed(system, speed, np.asarray(elapsed))), 0.0
     else:
         raise LimitError(f"the response needs more than {MAX_PHASES:,} phases before t = {duration:.6g} s "
                          "(the limit of one simulation); simulate a shorter duration")

@@ -1,8 +1,9 @@
 """judge --fidelity nonlinear: every point also through the exact stick-slip engine with the
-cavitation clamp; its verdict is simulate's, and it gates."""
+cavitation model its load declares; its verdict is simulate's, and its margin k* gates."""
 
 from __future__ import annotations
 
+import dataclasses
 import json
 
 import pytest
@@ -29,21 +30,36 @@ def test_the_nonlinear_verdict_is_that_of_simulate(config: str) -> None:
         if point["verdicts"]["linear"] not in ("stable", "creeps"):
             assert point["verdicts"]["nonlinear"] == point["verdicts"]["linear"]
             continue
-        simulated = run_simulation(spec, point=point["point"], cavitation="clamp", duration=2.0).summary.verdict
+        simulated = run_simulation(spec, point=point["point"], duration=2.0).summary.verdict
         assert point["verdicts"]["nonlinear"] == simulated, point["point"]
         assert point["verdict"] == point["verdicts"]["nonlinear"]
+        assert point["margin"] == point["margins"]["nonlinear"]
+        # the margin is below 1 exactly where the start-up stops (k = 1 is the nominal impulse)
+        assert (point["margin"] < 1.0) == (simulated == "creeps")
         probable = point.get("creep_probability_interval", [0.0, 0.0])[1] <= point.get("max_creep_probability", 1.0)
-        assert point["passed"] == (simulated == "stable" and probable)
+        assert point["passed"] == (simulated == "stable" and point["margin"] >= point["min_margin"] and probable)
 
 
-def test_agreement_and_disagreement_are_both_reported() -> None:
+def yielding_prototype(tmp_path) -> str:
+    """The prototype with a load that yields its flow at zero pressure (the clamp model)."""
+    path = tmp_path / "yielding.yaml"
+    path.write_text((CONFIGS / "prototype.yaml").read_text() + "load: {type: constant-flow, cavitation: clamp}\n")
+    return str(path)
+
+
+def test_agreement_and_disagreement_are_both_reported(tmp_path) -> None:
     prototype = {p["point"]: p for p in judged(str(CONFIGS / "prototype.yaml"))["points"]}
-    # the paper's verdict at 26 L/min: creeps; with the load pressure clamped at 0: stable
-    assert prototype["low-flow"]["verdicts"] == {"linear": "creeps", "nonlinear": "stable"}
+    # a constant-flow load keeps drawing its flow while P_B is at 0: the cavity it opens must
+    # refill, and the start-up still stops at 26 L/min (68.85 ms, tests/test_cavity.py)
+    assert prototype["low-flow"]["verdicts"] == {"linear": "creeps", "nonlinear": "creeps"}
+    # a load that yields its flow (clamp model) lets the rotor run through at 26 L/min
+    yielding = {p["point"]: p for p in judged(yielding_prototype(tmp_path))["points"]}
+    assert yielding["low-flow"]["verdicts"] == {"linear": "creeps", "nonlinear": "stable"}
     light = {p["point"]: p for p in judged(str(CONFIGS / "light-rotor.yaml"))["points"]}
     assert light["test-26"]["verdicts"] == {"linear": "creeps", "nonlinear": "creeps"}
-    text = runner.invoke(app, ["judge", str(CONFIGS / "prototype.yaml"), "--fidelity", "nonlinear"]).stdout
+    text = runner.invoke(app, ["judge", yielding_prototype(tmp_path), "--fidelity", "nonlinear"]).stdout
     assert "fidelities differ at low-flow: the closed form says creeps" in text
+    assert "gate: stable with margin >= 1.1 (nonlinear)" in text
     sarif = runner.invoke(app, ["judge", str(CONFIGS / "light-rotor.yaml"), "--fidelity", "nonlinear", "-f", "sarif"])
     assert json.loads(sarif.stdout)["runs"][0]["results"]
 
@@ -84,8 +100,13 @@ def test_advice_is_confirmed_at_the_nonlinear_fidelity() -> None:
     assert advice and all("confirmed" in a for a in advice)
     spec = load_spec(CONFIGS / "light-rotor.yaml").spec
     base = solver_inputs(spec, 0)
-    for entry in advice[:3]:  # the confirmation is simulate's verdict of the changed point
+    gate = point["min_margin"]
+    for entry in advice[:3]:
+        # confirmed: the changed point's start-up on the exact engine does not stop even with the
+        # breakaway impulse T_s - T_c (T_c given in the spec) raised by the gate's factor
         transformer, fluid, conditions = with_values(base, [(PARAMETERS[entry["parameter"]], entry["value"])])
-        run = run_simulation(transformer, fluid, OperatingConditions(conditions.swash_angle, conditions.supply_pressure,
-                                                                     conditions.load_flow), cavitation="clamp", duration=2.0)
+        T_c = float(transformer.coulomb_friction_torque)
+        raised = dataclasses.replace(transformer, static_friction_torque=T_c + gate * (float(transformer.static_friction_torque) - T_c))
+        run = run_simulation(raised, fluid, OperatingConditions(conditions.swash_angle, conditions.supply_pressure,
+                                                                conditions.load_flow), duration=2.0)
         assert (run.summary.verdict == "stable") == entry["confirmed"], entry["parameter"]

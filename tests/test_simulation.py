@@ -253,7 +253,7 @@ def test_cli_csv_trace_and_bad_input(tmp_path) -> None:
                           "--duration", "0.1 s", "--cavitation", "ignore")
     assert result.exit_code == 0
     lines = target.read_text().splitlines()
-    assert lines[0] == "t,omega,P_B,state" and len(lines) == 102
+    assert lines[0] == "t,omega,P_B,state,V_c" and len(lines) == 102
     assert {line.split(",")[3] for line in lines[1:]} <= {"slide", "stick", "clamp"}
     assert simulate_cli(str(CONFIGS / "prototype.yaml"), "--duration", "0.1").exit_code == 2
     assert simulate_cli(str(CONFIGS / "prototype.yaml"), "--point", "nope").exit_code == 2
@@ -265,7 +265,7 @@ def test_cli_json_trace_starts_in_the_start_state() -> None:
     result = simulate_cli(str(CONFIGS / "prototype.yaml"), "-f", "json", "--trace", "--samples", "11",
                           "--duration", "5 ms", "--cavitation", "ignore")
     trace = json.loads(result.stdout)["trace"]
-    assert set(trace) == {"t", "omega", "P_B", "state"} and len(trace["t"]) == 11
+    assert set(trace) == {"t", "omega", "P_B", "state", "V_c"} and len(trace["t"]) == 11
     s = system()
     assert trace["omega"][0] == 0.0
     # the start pressure gives Eq. 12 the impulse (T_s - T_c)/J with the spec's T_c = 2 N*m

@@ -7,11 +7,13 @@ the file, the design and the point (or the field), never a line number.
 from __future__ import annotations
 
 import hashlib
+import math
 import os
 from dataclasses import dataclass
 
 from hydrocreep.assessment import Verdict
 from hydrocreep.judging import DesignJudgement, JudgeReport
+from hydrocreep.report.safe_text import printable
 
 __all__ = ["Rule", "RULES", "Finding", "findings", "point_message", "failure_message", "probability_text",
            "failure_rule", "NO_TOLERANCES_NOTE"]
@@ -71,11 +73,14 @@ def relative_path(path: str) -> str:
     return relative.replace(os.sep, "/")
 
 
-def cavitation_note(lowest_pressure: float) -> str:
-    """The note on a point whose closed-form start-up needs the oil to carry tension."""
+def cavitation_note(lowest_pressure: float, model: str = "cavity") -> str:
+    """The note on a point whose closed-form start-up needs the oil to carry tension; ``model``
+    the load's cavitation model."""
+    held = ("until the rotor has refilled the void the load draws meanwhile (cavity model)" if model == "cavity"
+            else "until the rotor delivers the demand (clamp model: a load that yields)")
     return (f"the closed-form start-up takes the load pressure down to {lowest_pressure / 1e6:.4g} MPa; "
             "oil cavitates at 0, so the linear model is outside its range there "
-            "(hydrocreep simulate shows the response with P_B clamped at 0)")
+            f"(judge --fidelity nonlinear and hydrocreep simulate hold P_B at 0 {held})")
 
 
 def advice_text(suggestion: object, with_unit: bool = True) -> str:
@@ -130,6 +135,44 @@ def probability_text(design: DesignJudgement, index: int) -> str:
             f"{study.samples:,} units) {relation} the gate's {100 * design.max_creep_probability:g} %")
 
 
+def fidelity_phrase(design: DesignJudgement) -> str:
+    """How the gating fidelity judged: ``by the exact engine (cavity model: the load keeps its flow)``."""
+    if design.fidelity == "linear":
+        return "by the closed form"
+    load = design.loaded.spec.load
+    model = ("throttle load" if load.type == "throttle" else
+             "cavity model: the load keeps its flow" if load.cavitation_model == "cavity"
+             else "clamp model: the load yields its flow")
+    if design.fidelity == "nonlinear":
+        return f"by the exact stick-slip engine ({model})"
+    return f"with discrete pistons at the worst breakaway angle ({model})"
+
+
+def fidelity_lines(design: DesignJudgement, quiet: bool = False) -> list[str]:
+    """What a higher fidelity found that the closed form does not say: differing verdicts, margins
+    at the breakaway limit, rotor angles that cannot break away."""
+    lines = []
+    how = fidelity_phrase(design)
+    for index, linear in enumerate(design.verdicts["linear"]):
+        if quiet and design.passed[index]:
+            continue
+        name = printable(design.loaded.spec.operating_points[index].name)
+        other = design.verdicts[design.fidelity][index]
+        if linear != other:
+            lines.append(f"fidelities differ at {name}: the closed form says {linear}, {how} {other}; "
+                         f"the gate uses the {design.fidelity} verdict")
+        if design.limited_by(index) == "breakaway":
+            lines.append(f"{name}: the margin {design.margin_of(index):.3g} is the breakaway limit: no breakaway "
+                         "impulse the supply can give makes the start-up stop")
+        if design.no_breakaway_angles and design.no_breakaway_angles[index][1] > 0:
+            ranges, fraction = design.no_breakaway_angles[index]
+            shown = ", ".join(f"{math.degrees(low):.3g}-{math.degrees(high):.3g} deg" for low, high in ranges)
+            lines.append(f"{name}: at {100 * fraction:.3g} % of the rotor angles of a piston pitch ({shown}) the "
+                         "pistons facing port A cannot overcome the static friction: a rotor resting there never "
+                         "starts")
+    return lines
+
+
 def failure_rule(design: DesignJudgement, index: int) -> Rule:
     """The rule a failing point breaks: its verdict's, ``low-margin``, or ``creep-probability``
     where only the probability gate fails."""
@@ -141,8 +184,7 @@ def failure_rule(design: DesignJudgement, index: int) -> Rule:
 def _verdict_passed(design: DesignJudgement, index: int) -> bool:
     """Whether the point passes all but the creep-probability gate."""
     return bool(design.passed[index]) or not design.probability_passed(index) and (
-        design.verdict_of(index) == "stable"
-        and (design.fidelity != "linear" or float(design.assessment.margin[index]) >= design.min_margin))
+        design.verdict_of(index) == "stable" and design.margin_of(index) >= design.min_margin)
 
 
 def failure_message(design: DesignJudgement, index: int) -> str:
@@ -158,10 +200,13 @@ def failure_message(design: DesignJudgement, index: int) -> str:
 def _verdict_failure(design: DesignJudgement, index: int) -> str:
     a = design.assessment
     chosen = Verdict(design.verdict_of(index))
-    if chosen is not a.verdict(index):
-        how = ("by the nonlinear simulation (cavitation clamp)" if design.fidelity == "nonlinear"
-               else "with discrete pistons at the worst breakaway angle")
-        return (f"{chosen.value} {how}, while the closed form says "
+    if design.fidelity != "linear" and (chosen is not a.verdict(index) or chosen is Verdict.STABLE):
+        how = fidelity_phrase(design)
+        if chosen is Verdict.STABLE:
+            return (f"margin {design.margin_of(index):.3g} {how} is below the gate's {design.min_margin:g} (the closed "
+                    f"form's margin Z/Z0 is {float(a.margin[index]):.3g})"
+                    + (f"; to pass: {advice_summary(design, index)}" if advice_summary(design, index) else ""))
+        return (f"{chosen.value} {how} (margin {design.margin_of(index):.3g}), while the closed form says "
                 f"{a.verdict(index).value} (margin {float(a.margin[index]):.3g})"
                 + (f"; to pass: {advice_summary(design, index)}" if advice_summary(design, index) else ""))
     message = point_message(a.verdict(index), float(a.margin[index]), design.min_margin, float(a.damping_ratio[index]),

@@ -38,7 +38,8 @@ POINT_QUANTITIES: dict[str, str] = {
 
 _INPUTS: dict[str, str] = {"swash_angle": "rad", "supply_pressure": "Pa", "load_flow": "m^3/s"}
 
-UNITS: dict[str, str] = {**_INPUTS, **POINT_QUANTITIES, "min_margin": "1"}
+UNITS: dict[str, str] = {**_INPUTS, **POINT_QUANTITIES, "min_margin": "1", "margins": "1",
+                         "no_breakaway_angles": "rad"}
 
 
 
@@ -67,6 +68,13 @@ def judge_document(report: JudgeReport) -> dict[str, Any]:
             }
             for name in POINT_QUANTITIES:
                 entry[name] = json_number(getattr(assessment, name)[index])
+            # the gating fidelity's margin k* (Z/Z0 at linear fidelity), and each computed one's
+            entry["margin"] = json_number(design.margin_of(index))
+            entry["margins"] = {name: json_number(values[index]) for name, values in design.margins.items()}
+            entry["margin_limited_by"] = design.limited_by(index) or None
+            if design.fidelity == "piston" and design.no_breakaway_angles:
+                ranges, fraction = design.no_breakaway_angles[index]
+                entry["no_breakaway_angles"] = {"fraction": fraction, "ranges": [list(r) for r in ranges]}
             if design.creep_probability is not None:
                 study = design.creep_probability[index]
                 entry.update(creep_probability=study.creep_probability,
@@ -99,7 +107,7 @@ def judge_document(report: JudgeReport) -> dict[str, Any]:
         "warnings": [
             {"file": design.loaded.point_location(index)[0], "line": design.loaded.point_line(index),
              "design": design.loaded.spec.name, "point": design.loaded.spec.operating_points[index].name,
-             "message": cavitation_note(pressure)}
+             "message": cavitation_note(pressure, design.loaded.spec.load.cavitation_model)}
             for design, index, pressure in report.cavitating_points()
         ] + [
             {"file": design.loaded.path, "line": None, "design": design.loaded.spec.name, "point": None,

@@ -21,9 +21,13 @@ _NOTES = {
     "linear-ignores-options": "the linear model ignores the spec's friction and load options",
     "linear-past-stop": "the speed reaches zero at t = {time:.6g} s; the linear model is not valid past it "
                         "(use the stick-slip model)",
-    "cavitation-prevents-creep": "with the load pressure clamped at 0 (cavitation) the rotor does not creep, although "
-                                 "the paper's linear model (the judge) says it does; --cavitation ignore reproduces "
-                                 "the judge",
+    "cavitation-prevents-creep": "with the load pressure clamped at 0 (a load that yields its flow) the rotor does "
+                                 "not creep, although the paper's linear model (the judge) says it does; a "
+                                 "constant-flow load does not yield: --cavitation cavity conserves its flow",
+    "cavity-never-refills": "the rotor cannot deliver the demanded flow at zero load pressure: the cavity the load "
+                            "draws never refills",
+    "settling-beyond-window": "the response has not provably settled within the simulated time (settling time "
+                              "beyond the window); simulate longer to see it",
 }
 
 
@@ -49,8 +53,11 @@ def render_trace_csv(run: SimulationRun) -> str:
     """The trace as CSV: t [s], omega [rad/s], P_B [Pa], state."""
     from hydrocreep.report.decimals import decimal_columns
 
+    volume = run.cavity_volume if run.cavity_volume is not None else 0.0 * run.time
     numbers = decimal_columns([run.time, run.speed, run.pressure])
-    return "t,omega,P_B,state\n" + "".join(f"{row},{state}\n" for row, state in zip(numbers, run.state))
+    cavities = decimal_columns([volume])
+    return "t,omega,P_B,state,V_c\n" + "".join(f"{row},{state},{void}\n"
+                                                for row, state, void in zip(numbers, run.state, cavities))
 
 
 def render_simulation_json(run: SimulationRun, design: str, point: str, trace: bool) -> str:
@@ -58,7 +65,8 @@ def render_simulation_json(run: SimulationRun, design: str, point: str, trace: b
     document: dict[str, Any] = {"design": design, "point": point, "summary": summary_document(run.summary)}
     if trace:
         document["trace"] = {"t": run.time.tolist(), "omega": run.speed.tolist(), "P_B": run.pressure.tolist(),
-                             "state": run.state.tolist()}
+                             "state": run.state.tolist(),
+                             "V_c": (run.cavity_volume if run.cavity_volume is not None else 0.0 * run.time).tolist()}
     return json.dumps(document, indent=2, allow_nan=False) + "\n"
 
 
@@ -91,7 +99,11 @@ def summary_table(summary: SimulationSummary, design: str, point: str) -> Any:
         ("mean speed", f"{significant(rpm(summary.mean_speed))} rpm"),
         ("load-pressure swing", f"{significant(megapascal(summary.pressure_swing))} MPa"),
         ("lowest load pressure", f"{significant(megapascal(summary.min_load_pressure))} MPa"),
-        ("time with P_B clamped at 0", seconds(summary.clamped_time)),
+        ("time with P_B held at 0", seconds(summary.clamped_time)),
+        *([("largest cavity", f"{significant(summary.largest_cavity_volume * 1e6)} mL"),
+           ("cavity refilled at", seconds(summary.cavity_refill_time) if math.isfinite(summary.cavity_refill_time)
+            else "not within the window")]
+          if summary.largest_cavity_volume > 0 else []),
         *([("rotor angle at breakaway", f"{significant(math.degrees(summary.start_angle))} deg")]
           if math.isfinite(summary.start_angle) else []),
     ]

@@ -12,7 +12,8 @@ from rich.text import Text
 from hydrocreep.assessment import Verdict
 from hydrocreep.judging import DesignJudgement, JudgeReport
 from hydrocreep.report.display import degrees, litres_per_minute, megapascal, rpm, significant
-from hydrocreep.report.findings import NO_TOLERANCES_NOTE, advice_text, cavitation_note, probability_text
+from hydrocreep.report.findings import (NO_TOLERANCES_NOTE, advice_text, cavitation_note, fidelity_lines,
+                                        probability_text)
 from hydrocreep.report.safe_text import printable
 from hydrocreep.report.table import Cell, Styler, box_table, fitted_layout
 
@@ -62,7 +63,7 @@ COLUMNS: dict[str, _Column] = {
     "omega_0": ("ω₀\n[rpm]", True, _quantity("steady_speed", rpm)),
     "Z": ("Z", True, _quantity("creep_index")),
     "Z0": ("Z₀", True, _quantity("creep_threshold")),
-    "margin": ("margin\nZ/Z₀", True, _quantity("margin", digits=3)),
+    "margin": ("margin\nZ/Z₀", True, lambda design, index: significant(design.margin_of(index), 3)),
     "verdict": ("verdict", False, _verdict),
     "omega_L": ("ω_L\n[rpm]", True, _quantity("lowest_stable_speed", rpm)),
     "Q_BL": ("Q_BL\n[L/min]", True, lambda design, index: _flow_text(float(design.assessment.lowest_stable_flow[index]))),
@@ -101,11 +102,13 @@ def design_tables(design: DesignJudgement, width: int, style: Styler, only_failu
     ``width`` columns without cutting a number or a verdict."""
     rows = _rows(design, only_failures)
     cells = {key: [COLUMNS[key][2](design, index) for index in rows] for key in COLUMNS}
-    caption = f"gate: stable with margin >= {design.min_margin:g}"
+    caption = f"gate: stable with margin >= {design.min_margin:g} ({design.fidelity})"
     if design.max_creep_probability is not None:
         caption += (f", and at most {100 * design.max_creep_probability:g} % of the units built creeping "
                     "(the 95 % upper bound)")
     columns = {key: (header, right, cells[key]) for key, (header, right, _) in COLUMNS.items()}
+    if design.fidelity != "linear":   # the engine's k*, which is Z/Z0 only at linear fidelity
+        columns["margin"] = ("margin\nk*", True, cells["margin"])
     tables = fitted_layout(columns, _LAYOUTS, width, style, _title(design), caption)
     if tables is not None:
         return tables
@@ -147,7 +150,7 @@ def render_text(report: JudgeReport, out: Console, err: Console, quiet: bool = F
     chunks: list[str] = []
     notes: dict[int, list[str]] = {}
     for design, index, pressure in report.cavitating_points():
-        message = cavitation_note(pressure)
+        message = cavitation_note(pressure, design.loaded.spec.load.cavitation_model)
         if not (quiet and design.passed[index]):
             notes.setdefault(id(design), []).append(
                 f"note: {printable(design.loaded.spec.operating_points[index].name)}: {message}")
@@ -157,13 +160,7 @@ def render_text(report: JudgeReport, out: Console, err: Console, quiet: bool = F
         chunks.append(design_tables(design, out.width, style, only_failures=quiet))
         chunks.extend(style(note, "dim") + "\n" for note in notes.get(id(design), []))
         if design.fidelity != "linear":
-            what = ("the nonlinear simulation (cavitation clamp)" if design.fidelity == "nonlinear"
-                    else "the discrete pistons at the worst breakaway angle")
-            for index, (linear, other) in enumerate(zip(design.verdicts["linear"], design.verdicts[design.fidelity])):
-                if linear != other and not (quiet and design.passed[index]):
-                    name = printable(design.loaded.spec.operating_points[index].name)
-                    chunks.append(style(f"fidelities differ at {name}: the closed form says {linear}, {what} says "
-                                        f"{other}; the gate uses the {design.fidelity} verdict", "bold") + "\n")
+            chunks.extend(style(line, "bold") + "\n" for line in fidelity_lines(design, quiet))
         if design.probability_not_applicable and not quiet:
             chunks.append(style(f"note: {printable(design.loaded.path)}: {NO_TOLERANCES_NOTE}", "dim") + "\n")
         if design.creep_probability is not None:

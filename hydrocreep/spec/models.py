@@ -320,6 +320,10 @@ class DeclaredLoadSpec(_ThrottleSize):
     sqrt(P_B), K given as ``coefficient`` or sized by a rated flow and pressure)."""
 
     type: Literal["constant-flow", "throttle"] = "constant-flow"
+    cavitation: Literal["cavity", "clamp"] | None = Field(
+        None, description="constant-flow load: what happens while the load pressure is at tank pressure: "
+                          "'cavity' (default) the load keeps drawing its flow and the void must refill "
+                          "(mass-conserving); 'clamp' the load takes only what the rotor delivers")
 
     @model_validator(mode="after")
     def _sized(self) -> "DeclaredLoadSpec":
@@ -327,7 +331,17 @@ class DeclaredLoadSpec(_ThrottleSize):
         if self.type == "constant-flow" and (self.coefficient is not None or self.rated_flow is not None
                                              or self.rated_pressure is not None):
             raise ValueError("a constant-flow load takes no throttle size; write type: throttle")
+        if self.type == "throttle" and self.cavitation is not None:
+            raise ValueError("a throttle load takes no cavitation model: its orifice passes no flow at zero "
+                             "load pressure, so the load pressure never falls below it")
         return self
+
+    @property
+    def cavitation_model(self) -> str:
+        """How the engines hold a load pressure at 0 (:data:`hydrocreep.simulation_options.CAVITATION_MODES`):
+        the declared model, ``cavity`` by default; a throttle needs none (``cavity``: the engines
+        never reach it)."""
+        return self.cavitation or "cavity"
 
 
 class AdviseSpec(_SpecModel):

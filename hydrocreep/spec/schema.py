@@ -92,6 +92,8 @@ def _add_cross_field_rules(definitions: dict[str, Any]) -> None:
         {"if": {"not": {"required": ["type"], "properties": {"type": {"const": "throttle"}}}},
          "then": {"not": {"anyOf": [{"required": [key]} for key in ("coefficient", "rated_flow", "rated_pressure")]}},
          "x-full-only": True},  # a child may size the throttle its base declares
+        {"if": {"required": ["type"], "properties": {"type": {"const": "throttle"}}},
+         "then": {"not": {"required": ["cavitation"]}}},  # an orifice passes no flow at P_B = 0
     ]
 
 

@@ -1,0 +1,295 @@
+"""The mass-conserving cavity model and the margin k*, against an independent integration.
+
+The reference below integrates Eq. 10 + 12 with scipy's ``solve_ivp`` (DOP853, rtol 1e-12), written
+from the paper's equations alone (Eq. 1 for the displacements, Eq. 4, 5, 10, 12, 14), not from
+hydrocreep's code: a slide until the speed reaches 0 (a stop) or the load pressure reaches 0 (a
+cavity); in the cavity P_B = 0 and the void grows as ``dV_c/dt = Q_B - omega b/2pi`` until it is
+refilled; a stick until the load pressure has fallen back to the start pressure. Extrema come
+from events on their derivatives (d omega/dt = 0, dV_c/dt = 0), never from the largest sample.
+
+Tolerances: the engine is exact (closed forms, roots to ~1e-13 s) and the reference is
+integrated to rtol 1e-12, so times and volumes agree to about 1e-9 relative; 1e-7 leaves room
+for the accumulation over a few phases and still tells a model error (the clamp model's
+numbers differ by 10-100 %).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+from scipy.optimize import brentq
+from typer.testing import CliRunner
+
+from conftest import CONFIGS
+from hydrocreep.cli import app
+
+runner = CliRunner()
+TWO_PI = 2.0 * math.pi
+
+
+@dataclasses.dataclass(frozen=True)
+class Machine:
+    """The shipped prototype (configs/prototype.yaml), SI, as the paper's symbols."""
+
+    Q_B: float = 26 / 60000          # [m^3/s]
+    P_A: float = 10e6                # [Pa]
+    delta: float = math.radians(30)
+    T_s: float = 30.1                # [N*m]
+    T_c: float | None = 2.0          # [N*m]; None: Eq. 4 at breakaway
+    J: float = 0.01
+    V0: float = 1e-3
+    beta: float = 1 / 1.7e9
+    mu: float = 0.04
+    C_d: float = 2.35e4
+    C_f: float = 0.0537
+    C_s: float = 4.26e-9
+    impulse_factor: float = 1.0      # k: the breakaway impulse T_s - T_c scaled
+
+    @property
+    def displacements(self) -> tuple[float, float]:
+        """Eq. 1: |V_A|, |V_B| [m^3/rev] for 9 pistons of 20 mm on R = 35 mm, gamma = 15 deg, equal ports."""
+        k = 2 * (math.pi * 0.020**2 / 4) * 9 * 0.035 * math.tan(math.radians(15))
+        alpha = math.radians(120)
+        return k * math.sin(alpha / 2) * math.sin(self.delta), k * math.sin(alpha / 2) * math.sin(alpha / 2 + self.delta)
+
+    @property
+    def impulse(self) -> float:
+        """k (T_s - T_c) [N*m]; T_c from Eq. 4 at the breakaway pressure of Eq. 14 if not given."""
+        a, b = self.displacements
+        T_c = self.T_c
+        if T_c is None:
+            P_B0 = (a * self.P_A - TWO_PI * self.T_s) / b
+            T_c = self.C_f * (self.P_A * a + P_B0 * b) / TWO_PI
+        return self.impulse_factor * (self.T_s - T_c)
+
+    @property
+    def start_pressure(self) -> float:
+        """Eq. 12 at rest with J omega' = impulse: P_B0 [Pa]."""
+        a, b = self.displacements
+        return (a * self.P_A * (1 - self.C_f) - TWO_PI * self.impulse) / (b * (1 + self.C_f))
+
+
+def reference(m: Machine, duration: float) -> dict[str, list[float]]:
+    """Stop times, refill times, largest void of each cavity and the speed maxima of the slides."""
+    a, b = m.displacements
+    bV0 = m.beta * m.V0
+    leak = m.C_s * b / (TWO_PI * m.mu)
+
+    def torque(omega: float, P_B: float) -> float:       # Eq. 12 (with Eq. 4 and 5), [N*m]
+        return (a * m.P_A * (1 - m.C_f) - b * P_B * (1 + m.C_f) - m.C_d * m.mu * omega * (a + b)) / TWO_PI
+
+    def slide(_: float, y: np.ndarray) -> list[float]:
+        omega, P_B = y
+        return [torque(omega, P_B) / m.J, (omega * b / TWO_PI - leak * P_B - m.Q_B) / bV0]   # Eq. 12, Eq. 10
+
+    def cavity(_: float, y: np.ndarray) -> list[float]:
+        omega, _V = y
+        return [torque(omega, 0.0) / m.J, m.Q_B - omega * b / TWO_PI]
+
+    def stick(_: float, y: np.ndarray) -> list[float]:
+        return [(-leak * y[0] - m.Q_B) / bV0]
+
+    def terminal(f, direction):  # noqa: ANN001 - a solve_ivp event
+        f.terminal, f.direction = True, direction
+        return f
+
+    stops = terminal(lambda t, y: y[0], -1)
+    cavitates = terminal(lambda t, y: y[1], -1)
+    peaks = lambda t, y: slide(t, y)[0]  # noqa: E731 - d omega/dt = 0, not terminal
+    peaks.direction = -1
+    troughs = lambda t, y: slide(t, y)[0]  # noqa: E731 - d omega/dt = 0 upwards: a speed minimum
+    troughs.direction = 1
+    refills = terminal(lambda t, y: y[1], -1)
+    widest = lambda t, y: cavity(t, y)[1]  # noqa: E731 - dV_c/dt = 0
+    widest.direction = -1
+    restarts = terminal(lambda t, y: y[0] - m.start_pressure, -1)
+    found: dict[str, list[float]] = {"stops": [], "refills": [], "voids": [], "peaks": [], "peak_times": []}
+    t, mode, state = 0.0, "slide", [0.0, m.start_pressure]
+    options = dict(method="DOP853", rtol=1e-12, atol=[1e-10, 1e-4])
+    while t < duration:
+        if mode == "slide":
+            sol = solve_ivp(slide, (t, duration), state, events=[stops, cavitates, peaks, troughs],
+                            dense_output=True, **options)
+            end = float(sol.t[-1])
+            # a trough at or below zero speed within one step is a stop the sign test of the
+            # step ends cannot see: locate it between the last peak and that trough
+            dipped = [float(x) for x, y in zip(sol.t_events[3], sol.y_events[3]) if y[0] <= 0.0]
+            if dipped and dipped[0] < end:
+                left = max([t] + [float(x) for x in sol.t_events[2] if x < dipped[0]])
+                end = brentq(lambda s: float(sol.sol(s)[0]), left, dipped[0], xtol=1e-15)
+                found["peaks"] += [float(y[0]) for x, y in zip(sol.t_events[2], sol.y_events[2]) if x < end]
+                found["peak_times"] += [float(x) for x in sol.t_events[2] if x < end]
+                t, mode, state = end, "stick", [float(sol.sol(end)[1])]
+                found["stops"].append(t)
+                continue
+            found["peaks"] += [float(y[0]) for y in sol.y_events[2]]
+            found["peak_times"] += [float(x) for x in sol.t_events[2]]
+            if sol.status != 1:
+                break
+            if sol.t_events[0].size:
+                t, mode, state = float(sol.t_events[0][0]), "stick", [float(sol.y_events[0][0][1])]
+                found["stops"].append(t)
+            else:
+                t, mode, state = float(sol.t_events[1][0]), "cavity", [float(sol.y_events[1][0][0]), 0.0]
+        elif mode == "cavity":
+            sol = solve_ivp(cavity, (t, duration), state, events=[refills, widest],
+                            method="DOP853", rtol=1e-12, atol=[1e-10, 1e-16])
+            found["voids"] += [float(y[1]) for y in sol.y_events[1]]
+            if sol.status != 1:
+                break
+            t, mode, state = float(sol.t_events[0][0]), "slide", [float(sol.y_events[0][0][0]), 0.0]
+            found["refills"].append(t)
+        else:
+            sol = solve_ivp(stick, (t, duration), state, events=[restarts], method="DOP853", rtol=1e-12, atol=[1e-4])
+            if sol.status != 1:
+                break
+            t, mode, state = float(sol.t_events[0][0]), "slide", [0.0, m.start_pressure]
+    return found
+
+
+def engine(m: Machine, duration: float, cavitation: str = "cavity"):  # noqa: ANN201
+    from hydrocreep.design import Fluid, OperatingConditions, Transformer
+    from hydrocreep.stick_slip import SlideSystem, simulate_stick_slip
+
+    transformer = Transformer(9, 0.020, 0.035, math.radians(15), *(math.radians(120),) * 3, m.J, m.V0, m.T_s,
+                              m.C_d, m.C_f, m.C_s, m.T_c)
+    system = SlideSystem.from_design(transformer, Fluid(m.mu, m.beta), OperatingConditions(m.delta, m.P_A, m.Q_B))
+    system = dataclasses.replace(system, impulse_torque=m.impulse)
+    return simulate_stick_slip(system, duration, cavitation)
+
+
+def test_the_prototype_at_26_l_min_stops_at_68_9_ms_with_the_cavity_model() -> None:
+    m = Machine()
+    ref = reference(m, 0.2)
+    exact = engine(m, 0.2)
+    assert ref["stops"][0] == pytest.approx(0.06885, abs=5e-6)   # 68.9 ms, as the issue's own integration
+    assert exact.stop_times[:2] == pytest.approx(ref["stops"][:2], rel=1e-7)
+    assert exact.restart_times[:1] == pytest.approx([0.06885 + (0.07651 - 0.06885)], abs=1e-4)
+    cavities = [p for p in exact.phases if p.kind == "cavity" and p.start < 0.2]
+    assert [p.end for p in cavities][:2] == pytest.approx(ref["refills"][:2], rel=1e-7)
+    assert [p.largest_cavity for p in cavities][:2] == pytest.approx(ref["voids"][:2], rel=1e-7)
+    volume, refilled = exact.largest_cavity
+    assert volume == pytest.approx(max(ref["voids"]), rel=1e-7) and volume == pytest.approx(3.2874e-6, rel=1e-4)
+    # the clamp (a load that yields) runs through: the optimism the cavity model removes
+    assert not engine(m, 0.2, "clamp").stop_times
+
+
+def test_the_void_volume_of_the_trace_is_the_integral_of_the_deficit() -> None:
+    exact = engine(Machine(), 0.07)
+    cavity = next(p for p in exact.phases if p.kind == "cavity")
+    t = np.linspace(cavity.start, cavity.end, 200_001)
+    speed, _, _ = exact.trace(t)
+    deficit = Machine().Q_B - speed * Machine().displacements[1] / TWO_PI
+    integral = np.concatenate([[0.0], np.cumsum((deficit[1:] + deficit[:-1]) / 2 * np.diff(t))])
+    # trapezoid rule on 200,000 steps of a smooth deficit: error ~ (h^2/12) max |V''| T ~ 1e-14 m^3
+    assert np.max(np.abs(exact.cavity_volume(t) - integral)) < 1e-12
+    assert abs(exact.cavity_volume(np.array([cavity.end]))[0]) < 1e-14
+
+
+@pytest.mark.parametrize(("T_c", "boundary"), [(2.0, 32.43), (None, 32.07)])
+def test_the_creep_boundary_moves_above_the_closed_form(T_c: float | None, boundary: float) -> None:
+    """32.07 L/min with T_c of Eq. 4 is the issue's independent number; both sides checked on
+    the reference and the engine, 0.02 L/min apart (the boundaries are printed to 0.01)."""
+    horizon = 0.2   # three natural periods of 64.2 ms: the nonlinear fidelity's horizon
+    for flow, stops in ((boundary - 0.02, True), (boundary + 0.02, False)):
+        m = Machine(Q_B=flow / 60000, T_c=T_c)
+        assert bool(reference(m, horizon)["stops"]) == stops, flow
+        assert bool(engine(m, horizon).stop_times) == stops, flow
+
+
+def test_the_nonlinear_margin_is_where_the_reference_starts_to_stop() -> None:
+    from hydrocreep.fidelity import nonlinear_judgement
+    from hydrocreep.sweep import solver_inputs
+    from hydrocreep.spec.loader import load_spec
+
+    spec = load_spec(CONFIGS / "prototype.yaml").spec
+    judged = nonlinear_judgement(*solver_inputs(spec, 0), cavitation="cavity")
+    assert judged.verdict == "creeps" and judged.limited_by == "creep" and 0.5 < judged.margin < 1.0
+    horizon = 3 * 0.06422030085
+    # the bisection's width is 1e-6; 1e-4 either side is decided by the reference
+    assert not reference(Machine(impulse_factor=judged.margin * (1 - 1e-4)), horizon)["stops"]
+    assert reference(Machine(impulse_factor=judged.margin * (1 + 1e-4)), horizon)["stops"]
+
+
+def _F(Z: float, zeta: float) -> float:
+    """ln(1 - omega_min/omega_0) of the first trough (Eq. 30 with atan2), written out here."""
+    root = math.sqrt(1 - zeta * zeta)
+    alpha = math.atan2(root, zeta)
+    theta = math.atan2(Z * root, 1 - zeta * Z)
+    return math.log(Z) - 0.5 * math.log(1 - 2 * zeta * Z + Z * Z) + zeta * (alpha + theta + math.pi) / root
+
+
+def test_the_linear_margin_is_k_star_of_the_closed_form() -> None:
+    """Z is proportional to 1/(T_s - T_c) (Eq. 25) and Z0 does not depend on it: scaling the
+    impulse by k turns Z into Z/k; the k where the trough F(Z/k, zeta) reaches 0 is Z/Z0."""
+    document = json.loads(runner.invoke(app, ["judge", str(CONFIGS / "prototype.yaml"), "-f", "json"]).stdout)
+    for point in document["points"]:
+        Z, zeta = point["creep_index"], point["damping_ratio"]
+        low, high = 1e-3, 1e3      # F(Z/low) > 0 (no creep), F(Z/high) < 0
+        for _ in range(200):
+            middle = math.sqrt(low * high)
+            low, high = (middle, high) if _F(Z / middle, zeta) > 0 else (low, middle)
+        assert point["margin"] == pytest.approx(low, rel=1e-9)
+        assert point["margins"] == {"linear": point["margin"]} and point["margin_limited_by"] == "creep"
+
+
+def test_the_rated_point_is_limited_by_breakaway_at_nonlinear_fidelity() -> None:
+    """At 40 L/min no impulse the supply can give stops the start-up: the margin is the
+    breakaway limit |V_A| P_A (1 - C_f)/2pi / (T_s - T_c) (Eq. 12 at rest with P_B = 0)."""
+    document = json.loads(runner.invoke(app, ["judge", str(CONFIGS / "prototype.yaml"), "-f", "json",
+                                              "--fidelity", "nonlinear"]).stdout)
+    rated = next(p for p in document["points"] if p["point"] == "rated")
+    a, _ = Machine().displacements
+    limit = a * 10e6 * (1 - 0.0537) / TWO_PI / (30.1 - 2.0)
+    assert rated["margin_limited_by"] == "breakaway"
+    assert rated["margin"] == pytest.approx(limit, rel=1e-9)
+    assert not reference(Machine(Q_B=40 / 60000, impulse_factor=limit * (1 - 1e-6)), 3 * 0.06422)["stops"]
+
+
+def test_simulate_headline_numbers_do_not_depend_on_the_samples() -> None:
+    def summary(*extra: str) -> dict:
+        result = runner.invoke(app, ["simulate", str(CONFIGS / "prototype.yaml"), "--point", "rated",
+                                     "--duration", "0.4 s", "-f", "json", *extra])
+        assert result.exit_code == 0, result.output
+        return json.loads(result.stdout)["summary"]
+
+    dense, sparse = summary(), summary("--samples", "3")
+    for name in ("peak_speed", "overshoot", "peak_time", "mean_speed", "min_load_pressure", "pressure_swing",
+                 "stick_fraction", "largest_cavity_volume", "cavity_refill_time", "settling_time"):
+        assert sparse[name] == dense[name], name
+    ref = reference(Machine(Q_B=40 / 60000), 0.4)
+    # the peak is the first maximum of the first slide after the cavity (the true extremum)
+    assert dense["peak_speed"] == pytest.approx(max(ref["peaks"]), rel=1e-9)
+    assert dense["largest_cavity_volume"] == pytest.approx(max(ref["voids"]), rel=1e-7)
+    assert dense["cavitation"] == "cavity"
+
+
+def test_a_settling_time_beyond_the_window_is_null_and_said() -> None:
+    result = runner.invoke(app, ["simulate", str(CONFIGS / "prototype.yaml"), "--point", "rated",
+                                 "--duration", "0.4 s", "-f", "json"])
+    summary = json.loads(result.stdout)["summary"]
+    # zeta = 0.012: the 2 % band is reached only after ln(50)/(zeta omega_n) ~ 3.3 s
+    assert summary["settling_time"] is None
+    assert any("beyond the window" in w for w in summary["warnings"])
+
+
+def test_the_spec_declares_the_cavitation_model(tmp_path: Path) -> None:
+    yielding = tmp_path / "yielding.yaml"
+    yielding.write_text((CONFIGS / "prototype.yaml").read_text() + "load: {type: constant-flow, cavitation: clamp}\n")
+    result = runner.invoke(app, ["simulate", str(yielding), "-f", "json"])
+    assert json.loads(result.stdout)["summary"]["cavitation"] == "clamp"
+    assert json.loads(result.stdout)["summary"]["verdict"] == "stable"
+    override = runner.invoke(app, ["simulate", str(yielding), "-f", "json", "--cavitation", "cavity"])
+    assert json.loads(override.stdout)["summary"]["verdict"] == "creeps"
+    throttled = tmp_path / "throttled.yaml"
+    text = (CONFIGS / "prototype.yaml").read_text().replace(", load_flow: 26 L/min", "").replace(", load_flow: 40 L/min", "")
+    throttled.write_text(text + "load:\n  type: throttle\n  coefficient: 1.3 L/min/bar^0.5\n  cavitation: cavity\n")
+    refused = runner.invoke(app, ["judge", str(throttled)])
+    assert refused.exit_code == 2
+    assert "throttled.yaml:" in refused.stderr and "takes no cavitation model" in refused.stderr
