@@ -291,8 +291,11 @@ def judge(
     max_creep_probability: Annotated[
         Optional[float],
         typer.Option("--max-creep-probability", min=0.0, max=1.0, metavar="P",
-                     help="With tolerances: pass only points where at most this fraction of units creeps (the upper "
-                          "end of the 95 % interval); overrides each spec's gate.max_creep_probability."),
+                     help="With tolerances: pass only points where at most this fraction of units creeps or cannot "
+                          "start (the upper end of the 95 % interval); overrides each spec's "
+                          "gate.max_creep_probability. Each unit is judged at the gating --fidelity: nonlinear "
+                          "simulates every unit drawn (gate.samples, 20,000 by default: about 5-20 ms each, "
+                          "minutes a point); piston is refused."),
     ] = None,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="Print only the failures and the summary line.")] = False,
     color: Annotated[

@@ -126,8 +126,9 @@ def _scaled(system: Any, factor: float) -> Any:
 
 
 def nonlinear_judgement(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
-                        cavitation: str = "cavity") -> EngineJudgement:
-    """Verdict and margin of one point (scalar inputs) on the exact stick-slip engine."""
+                        cavitation: str = "cavity", with_margin: bool = True) -> EngineJudgement:
+    """Verdict and margin of one point (scalar inputs) on the exact stick-slip engine; without
+    ``with_margin`` the verdict alone (one simulation instead of the bisection's ~25)."""
     from hydrocreep.stick_slip import SlideSystem, simulate_stick_slip
 
     system = SlideSystem.from_design(transformer, fluid, conditions)
@@ -136,6 +137,8 @@ def nonlinear_judgement(transformer: Transformer, fluid: Fluid, conditions: Oper
     def stops(factor: float) -> bool:
         return bool(simulate_stick_slip(_scaled(system, factor), horizon, cavitation, until_stop=True).stop_times)
 
+    if not with_margin:
+        return EngineJudgement("creeps" if stops(1.0) else "stable")
     margin, limited_by = engine_margin(stops, breakaway_limit(system))
     return EngineJudgement("stable" if margin >= 1.0 else "creeps", margin, limited_by)
 
@@ -151,13 +154,13 @@ def nonlinear_verdicts(
     cavitation: str | list[str] = "cavity",
 ) -> list[str]:
     """The verdict of each point (fields arrays of one length, or scalars) by the exact engine
-    (:func:`nonlinear_judgements`)."""
-    return [j.verdict for j in nonlinear_judgements(transformer, fluid, conditions, linear, cavitation)]
+    (:func:`nonlinear_judgements` without the margins)."""
+    return [j.verdict for j in nonlinear_judgements(transformer, fluid, conditions, linear, cavitation, False)]
 
 
 def nonlinear_judgements(
     transformer: Transformer, fluid: Fluid, conditions: OperatingConditions, linear: list[str],
-    cavitation: str | list[str] = "cavity",
+    cavitation: str | list[str] = "cavity", with_margin: bool = True,
 ) -> list[EngineJudgement]:
     """:func:`nonlinear_judgement` of each point; ``cavitation`` one model, or one a point.
     Points whose closed-form verdict is ``no-breakaway``, ``invalid-friction`` or ``unstable``
@@ -171,7 +174,7 @@ def nonlinear_judgements(
         if verdict in ("stable", "creeps"):
             wn = SlideSystem.from_design(*point).natural_frequency  # type: ignore[arg-type]
             if not _closed_form_only(verdict, wn):
-                out.append(nonlinear_judgement(*point, cavitation=models[index]))  # type: ignore[arg-type]
+                out.append(nonlinear_judgement(*point, cavitation=models[index], with_margin=with_margin))  # type: ignore[arg-type]
                 continue
         out.append(EngineJudgement(verdict))
     return out
@@ -184,7 +187,7 @@ def _throttle(coefficient: float | None) -> Any:
 
 
 def throttle_judgement(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
-                       coefficient: float) -> EngineJudgement:
+                       coefficient: float, with_margin: bool = True) -> EngineJudgement:
     """Verdict and margin of one point with a throttle load Q_B = K sqrt(P_B) (scalar inputs, the
     point's operating flow as its load flow) by the averaged numerical engine; a throttle needs
     no cavitation model (its orifice passes no flow at P_B = 0)."""
@@ -200,6 +203,8 @@ def throttle_judgement(transformer: Transformer, fluid: Fluid, conditions: Opera
     def stops(factor: float) -> bool:
         return bool(simulate_numerically(_scaled(system, factor), horizon, load=load).stop_times)
 
+    if not with_margin:
+        return EngineJudgement("creeps" if stops(1.0) else "stable")
     margin, limited_by = engine_margin(stops, breakaway_limit(system))
     return EngineJudgement("stable" if margin >= 1.0 else "creeps", margin, limited_by)
 
@@ -208,8 +213,8 @@ def throttle_verdict(transformer: Transformer, fluid: Fluid, conditions: Operati
                      pistons: bool = False) -> str:
     """The verdict of :func:`throttle_judgement`, or with ``pistons`` of :func:`piston_judgement`."""
     if pistons:
-        return piston_judgement(transformer, fluid, conditions, throttle=coefficient).verdict
-    return throttle_judgement(transformer, fluid, conditions, coefficient).verdict
+        return piston_judgement(transformer, fluid, conditions, throttle=coefficient, with_margin=False).verdict
+    return throttle_judgement(transformer, fluid, conditions, coefficient, with_margin=False).verdict
 
 
 def first_trough(time: np.ndarray, speed: np.ndarray, steady: float) -> float:
@@ -333,7 +338,8 @@ def worst_angle(transformer: Transformer, fluid: Fluid, conditions: OperatingCon
 
 
 def piston_judgement(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
-                     cavitation: str = "cavity", throttle: float | None = None) -> EngineJudgement:
+                     cavitation: str = "cavity", throttle: float | None = None,
+                     with_margin: bool = True) -> EngineJudgement:
     """Verdict and margin of one point with discrete pistons (scalar inputs): the worst breakaway
     angle (:func:`worst_angle`), the margin k* bisected at that angle (its breakaway limit is that
     of the pistons facing port A there), and the angles where the rotor cannot break away; a
@@ -345,6 +351,9 @@ def piston_judgement(transformer: Transformer, fluid: Fluid, conditions: Operati
     if fraction >= 1.0:
         return EngineJudgement("no-breakaway", 0.0, "breakaway", math.nan, ranges, fraction)
     angle, stops, _ = worst_angle(transformer, fluid, conditions, cavitation=cavitation, throttle=throttle)
+    if not with_margin:
+        verdict = "creeps" if stops else "no-breakaway" if fraction > 0 else "stable"
+        return EngineJudgement(verdict, angle=angle, no_breakaway=ranges, no_breakaway_fraction=fraction)
     system = SlideSystem.from_design(transformer, fluid, conditions)
     D_A, _ = PistonPorts(piston_layout(transformer, float(conditions.swash_angle)))(angle)
     limit = system.supply_pressure * D_A * (1.0 - system.mechanical_loss) / system.impulse_torque
@@ -358,7 +367,7 @@ def piston_judgement(transformer: Transformer, fluid: Fluid, conditions: Operati
 
 
 def piston_judgements(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions, linear: list[str],
-                      cavitation: str | list[str] = "cavity") -> list[EngineJudgement]:
+                      cavitation: str | list[str] = "cavity", with_margin: bool = True) -> list[EngineJudgement]:
     """:func:`piston_judgement` of each point (fields arrays of one length)."""
     models = [cavitation] * len(linear) if isinstance(cavitation, str) else cavitation
     out = []
@@ -367,14 +376,14 @@ def piston_judgements(transformer: Transformer, fluid: Fluid, conditions: Operat
             out.append(EngineJudgement(verdict))
             continue
         out.append(piston_judgement(point_of(transformer, index), point_of(fluid, index),  # type: ignore[arg-type]
-                                    point_of(conditions, index), models[index]))  # type: ignore[arg-type]
+                                    point_of(conditions, index), models[index], with_margin=with_margin))  # type: ignore[arg-type]
     return out
 
 
 def piston_verdicts(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
                     linear: list[str], cavitation: str | list[str] = "cavity") -> tuple[list[str], list[float]]:
     """The discrete-piston verdict of each point at its worst breakaway angle, and that angle."""
-    found = piston_judgements(transformer, fluid, conditions, linear, cavitation)
+    found = piston_judgements(transformer, fluid, conditions, linear, cavitation, with_margin=False)
     return [j.verdict for j in found], [j.angle for j in found]
 
 

@@ -81,10 +81,25 @@ class DesignJudgement:
         return self.loaded.spec.load_flows()
 
     def probability_passed(self, index: int) -> bool:
-        """Whether point ``index`` meets the creep-probability gate (True without one)."""
+        """Whether point ``index`` meets the creep-probability gate (True without one): the upper
+        end of the 95 % interval of the units that fail, those that creep and those that cannot
+        start (no breakaway, invalid friction: they fail as the nominal point would)."""
         if self.creep_probability is None or self.max_creep_probability is None:
             return True
-        return self.creep_probability[index].creep_probability_interval[1] <= self.max_creep_probability
+        return self.failing_units_interval(index)[1] <= self.max_creep_probability
+
+    def failing_units(self, index: int) -> tuple[int, int]:
+        """(units that creep, units that cannot start) among the point's draws."""
+        study = self.creep_probability[index]  # type: ignore[index]
+        counts = study.verdict_counts
+        return study.creeps, int(counts.get("no-breakaway", 0) + counts.get("invalid-friction", 0))
+
+    def failing_units_interval(self, index: int) -> tuple[float, float]:
+        """The Wilson 95 % interval of the fraction of units that fail the gate."""
+        from hydrocreep.uncertainty import wilson_interval
+
+        creeps, unstarted = self.failing_units(index)
+        return wilson_interval(creeps + unstarted, self.creep_probability[index].samples)  # type: ignore[index]
 
     def margin_of(self, index: int) -> float:
         """The point's margin at the fidelity the gate used (Z/Z0 at linear fidelity)."""
@@ -333,7 +348,8 @@ def judge_specs(
     if not loaded:
         return []
     transformer, fluid, conditions, counts = _stack(loaded)
-    assessment = assess(transformer, fluid, conditions)
+    assessment = _throttle_lowest_flows(loaded, counts, assess(transformer, fluid, conditions), transformer, fluid,
+                                        conditions)
     gates = [min_margin if min_margin is not None else item.spec.gate.min_margin for item in loaded]
     passed = assessment.passed(np.repeat(gates, counts))
     linear = [verdict.value for verdict in assessment.verdicts()]
@@ -385,10 +401,42 @@ def _probability_gate(design: DesignJudgement, override: float | None, map_chunk
         return dataclasses.replace(design, probability_not_applicable=True)
     from hydrocreep.uncertainty import uncertainty
 
-    study = uncertainty(design.loaded, samples=gate.samples, seed=gate.seed, map_chunks=map_chunks)
+    if design.fidelity == "piston":
+        raise InputError("the creep-probability gate does not run at piston fidelity: each unit drawn would need "
+                         "its own worst-angle search (about a second each, hours for the gate's "
+                         f"{gate.samples:,} units); gate the probability with --fidelity nonlinear or linear")
+    study = uncertainty(design.loaded, samples=gate.samples, seed=gate.seed, map_chunks=map_chunks,
+                        fidelity=design.fidelity)
     judged = dataclasses.replace(design, max_creep_probability=float(limit), creep_probability=study.points)
     within = np.array([judged.probability_passed(k) for k in range(len(study.points))], dtype=bool)
     return dataclasses.replace(judged, passed=design.passed & within)
+
+
+def _throttle_lowest_flows(loaded: Sequence[LoadedSpec], counts: list[int], assessment: CreepAssessment,
+                           transformer: Transformer, fluid: Fluid, conditions: OperatingConditions) -> CreepAssessment:
+    """The assessment with a throttle-loaded point's lowest stable flow as the throttle's own flow
+    at the boundary (:func:`hydrocreep.loads.throttle_flow_at`), not its linearised demand."""
+    if not any(item.spec.load.type == "throttle" for item in loaded):
+        return assessment
+    from hydrocreep.loads import throttle_flow_at
+
+    flows = np.array(assessment.lowest_stable_flow, dtype=float, copy=True)
+    offset = 0
+    for item, count in zip(loaded, counts):
+        if item.spec.load.type == "throttle":
+            rows = np.arange(offset, offset + count)
+            t, f = rows_of(transformer, rows), rows_of(fluid, rows)
+            points = item.spec.throttle_points()
+            point = type(points[0])(*(np.array([getattr(p, name) for p in points]) for name in
+                                      ("speed", "pressure", "flow", "leakage_coefficient", "demand")))
+            with np.errstate(invalid="ignore", divide="ignore"):
+                flows[rows] = throttle_flow_at(point, flows[rows], assessment.lowest_stable_speed[rows],
+                                               np.abs(assessment.displacement_A[rows]),
+                                               np.abs(assessment.displacement_B[rows]),
+                                               rows_of(conditions, rows).supply_pressure, f.viscosity,
+                                               t.mechanical_loss, t.viscous_loss)
+        offset += count
+    return dataclasses.replace(assessment, lowest_stable_flow=flows)
 
 
 def _throttle_fidelity(loaded: Sequence[LoadedSpec], counts: list[int], linear: list[str],

@@ -300,8 +300,8 @@ def _higher_fidelity(spec: DesignSpec, inputs: Inputs, judged: CreepAssessment, 
     count = len(linear)
     transformer, fluid, conditions = (_per_draw(item, count) for item in inputs)
     if fidelity == "nonlinear":
-        return nonlinear_verdicts(transformer, fluid, conditions, linear)
-    return piston_verdicts(transformer, fluid, conditions, linear)[0]
+        return nonlinear_verdicts(transformer, fluid, conditions, linear, spec.load.cavitation_model)
+    return piston_verdicts(transformer, fluid, conditions, linear, spec.load.cavitation_model)[0]
 
 
 def _per_draw(item: Any, count: int) -> Any:

@@ -131,8 +131,15 @@ def probability_text(design: DesignJudgement, index: int) -> str:
     study = design.creep_probability[index]  # type: ignore[index]
     low, high = study.creep_probability_interval
     relation = "within" if design.probability_passed(index) else "above"
-    return (f"creep probability {100 * study.creep_probability:.3g} % (95 %: {100 * low:.3g} – {100 * high:.3g} %, "
-            f"{study.samples:,} units) {relation} the gate's {100 * design.max_creep_probability:g} %")
+    _, unstarted = design.failing_units(index)
+    judged_by = "" if design.fidelity == "linear" else f", each unit judged {fidelity_phrase(design)}"
+    text = (f"creep probability {100 * study.creep_probability:.3g} % (95 %: {100 * low:.3g} – {100 * high:.3g} %, "
+            f"{study.samples:,} units{judged_by})")
+    if unstarted:
+        fail_low, fail_high = design.failing_units_interval(index)
+        text += (f", and {unstarted:,} units cannot break away: {100 * fail_low:.3g} – {100 * fail_high:.3g} % "
+                 "fail in all")
+    return f"{text} {relation} the gate's {100 * design.max_creep_probability:g} %"
 
 
 def fidelity_phrase(design: DesignJudgement) -> str:
