@@ -293,3 +293,38 @@ def test_the_spec_declares_the_cavitation_model(tmp_path: Path) -> None:
     refused = runner.invoke(app, ["judge", str(throttled)])
     assert refused.exit_code == 2
     assert "throttled.yaml:" in refused.stderr and "takes no cavitation model" in refused.stderr
+
+
+def test_the_angles_where_the_pistons_cannot_break_away() -> None:
+    """Checked by brute force: the displacements of the pistons facing each port summed at
+    200,001 rotor angles of one pitch (hydrocreep.hybrid.piston_displacements, the sum over the
+    pistons itself, not the fast segment form the search uses), and Eq. 12 at rest with P_B >= 0:
+    the rotor breaks away only where P_A D_A (1 - C_f) > T_s - T_c and D_B > 0."""
+    from hydrocreep.fidelity import no_breakaway_angles
+    from hydrocreep.hybrid import piston_displacements, piston_layout
+    from hydrocreep.spec.loader import load_spec
+    from hydrocreep.sweep import solver_inputs
+
+    spec = load_spec(CONFIGS / "prototype.yaml").spec
+    transformer, fluid, conditions = solver_inputs(spec, 0)
+    ranges, fraction = no_breakaway_angles(transformer, fluid, conditions)
+    pitch = TWO_PI / 9
+    phi = np.linspace(0.0, pitch, 200_001)
+    D_A, D_B = piston_displacements(piston_layout(transformer, conditions.swash_angle), phi)
+    blocked = (10e6 * D_A * (1 - 0.0537) <= 30.1 - 2.0) | (D_B <= 0)
+    # the grid's spacing is pitch/200,000: the fraction agrees to a few of them
+    assert fraction == pytest.approx(np.mean(blocked), abs=5e-5)
+    assert 0.2 < fraction < 0.45    # about a third of the pitch on the prototype
+    inside = np.zeros_like(phi, dtype=bool)
+    for low, high in ranges:
+        inside |= (phi > low) & (phi < high)
+    assert np.count_nonzero(inside != blocked) <= 2 * len(ranges) + 2   # only at the located edges
+
+
+def test_a_point_with_angles_that_cannot_break_away_is_never_stable() -> None:
+    document = json.loads(runner.invoke(app, ["judge", str(CONFIGS / "prototype.yaml"), "-f", "json",
+                                              "--fidelity", "piston"]).stdout)
+    for point in document["points"]:
+        assert point["no_breakaway_angles"]["fraction"] > 0.2
+        assert point["verdict"] in ("creeps", "no-breakaway") and not point["passed"]
+        assert point["margin_limited_by"] in ("creep", "breakaway")
