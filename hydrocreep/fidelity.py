@@ -51,9 +51,9 @@ ANGLE_GRID = 8
 _GOLDEN_STEPS = 12
 #: How long the nonlinear check simulates, in natural periods 2 pi/omega_n.
 HORIZON_PERIODS = 3.0
-#: Relative width to which an engine's margin k* is bisected: the gate compares it with
-#: ``min_margin`` given to two or three digits.
-MARGIN_RTOL = 1e-6
+#: Relative width to which an engine's margin k* is bisected: the tables print three digits,
+#: and the gate's own decision is one simulation at ``min_margin`` itself (:func:`engine_margin`).
+MARGIN_RTOL = 1e-4
 #: Below this factor of the impulse a start-up that still stops is given margin 0.
 _SMALLEST_MARGIN = 1e-6
 
@@ -82,34 +82,42 @@ def _pitch(transformer: Transformer) -> float:
     return 2.0 * math.pi / int(transformer.piston_count)  # type: ignore[arg-type]
 
 
-def engine_margin(stops: Callable[[float], bool], limit: float, rtol: float = MARGIN_RTOL) -> tuple[float, str]:
+def engine_margin(stops: Callable[[float], bool], limit: float, rtol: float = MARGIN_RTOL,
+                  gate: float | None = None) -> tuple[float, str]:
     """(k*, what limits it) for ``stops(k)``, whether the start-up with the impulse scaled by k
     stops, taken to be monotone in k (a larger impulse overshoots further: Z falls as 1/k); the
     impulse may grow at most to ``limit``.
 
-    Bisection in ln k on a bracket found by doubling or halving from k = 1 (so the nominal
-    verdict is one of its evaluations: the margin is below 1 exactly when the point creeps).
-    Returns the largest k known not to stop, within ``rtol`` of the transition.
+    k = 1 and the ``gate`` (``min_margin``) are tried first, so that the verdict and the gate's
+    decision are each one simulation's, exact; the rest is bisection in ln k on the bracket they
+    leave (widened by doubling or halving), to ``rtol``. Returns the largest k known not to stop:
+    below 1 exactly when the point creeps, at least the gate exactly when it passes.
     """
     top = limit * (1.0 - 1e-12)   # at the limit itself the start pressure is 0
     if not top > 0.0:
         return 0.0, "breakaway"
-    k = min(1.0, top)
-    if stops(k):
-        low, high = k / 2.0, k
-        while stops(low):
-            if low < _SMALLEST_MARGIN:
-                return 0.0, "creep"
-            low, high = low / 2.0, low
-    else:
-        low, high = k, min(2.0 * k, top)
-        while not stops(high):
-            if high >= top:
-                return top, "breakaway"
-            low, high = high, min(2.0 * high, top)
+    low, high = 0.0, math.inf
+
+    def probe(factor: float) -> None:
+        nonlocal low, high
+        if low < factor < high:
+            if stops(factor):
+                high = factor
+            else:
+                low = factor
+
+    for anchor in sorted({1.0, gate if gate is not None and gate > 0 else 1.0}):
+        probe(min(anchor, top))
+    while high == math.inf:
+        if low >= top:
+            return top, "breakaway"
+        probe(min(2.0 * low, top))
+    while low == 0.0:
+        if high < _SMALLEST_MARGIN:
+            return 0.0, "creep"
+        probe(high / 2.0)
     while high / low - 1.0 > rtol:
-        middle = math.sqrt(low * high)
-        low, high = (low, middle) if stops(middle) else (middle, high)
+        probe(math.sqrt(low * high))
     return low, "creep"
 
 
@@ -126,9 +134,11 @@ def _scaled(system: Any, factor: float) -> Any:
 
 
 def nonlinear_judgement(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
-                        cavitation: str = "cavity", with_margin: bool = True) -> EngineJudgement:
-    """Verdict and margin of one point (scalar inputs) on the exact stick-slip engine; without
-    ``with_margin`` the verdict alone (one simulation instead of the bisection's ~25)."""
+                        cavitation: str = "cavity", with_margin: bool = True,
+                        gate: float | None = None) -> EngineJudgement:
+    """Verdict and margin of one point (scalar inputs) on the exact stick-slip engine (``gate``:
+    the ``min_margin`` the margin is compared with, :func:`engine_margin`); without
+    ``with_margin`` the verdict alone (one simulation instead of the bisection's ~15)."""
     from hydrocreep.stick_slip import SlideSystem, simulate_stick_slip
 
     system = SlideSystem.from_design(transformer, fluid, conditions)
@@ -139,7 +149,7 @@ def nonlinear_judgement(transformer: Transformer, fluid: Fluid, conditions: Oper
 
     if not with_margin:
         return EngineJudgement("creeps" if stops(1.0) else "stable")
-    margin, limited_by = engine_margin(stops, breakaway_limit(system))
+    margin, limited_by = engine_margin(stops, breakaway_limit(system), gate=gate)
     return EngineJudgement("stable" if margin >= 1.0 else "creeps", margin, limited_by)
 
 
@@ -160,7 +170,7 @@ def nonlinear_verdicts(
 
 def nonlinear_judgements(
     transformer: Transformer, fluid: Fluid, conditions: OperatingConditions, linear: list[str],
-    cavitation: str | list[str] = "cavity", with_margin: bool = True,
+    cavitation: str | list[str] = "cavity", with_margin: bool = True, gates: list[float] | None = None,
 ) -> list[EngineJudgement]:
     """:func:`nonlinear_judgement` of each point; ``cavitation`` one model, or one a point.
     Points whose closed-form verdict is ``no-breakaway``, ``invalid-friction`` or ``unstable``
@@ -174,7 +184,8 @@ def nonlinear_judgements(
         if verdict in ("stable", "creeps"):
             wn = SlideSystem.from_design(*point).natural_frequency  # type: ignore[arg-type]
             if not _closed_form_only(verdict, wn):
-                out.append(nonlinear_judgement(*point, cavitation=models[index], with_margin=with_margin))  # type: ignore[arg-type]
+                out.append(nonlinear_judgement(*point, cavitation=models[index], with_margin=with_margin,  # type: ignore[arg-type]
+                                               gate=None if gates is None else gates[index]))
                 continue
         out.append(EngineJudgement(verdict))
     return out
@@ -187,7 +198,7 @@ def _throttle(coefficient: float | None) -> Any:
 
 
 def throttle_judgement(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
-                       coefficient: float, with_margin: bool = True) -> EngineJudgement:
+                       coefficient: float, with_margin: bool = True, gate: float | None = None) -> EngineJudgement:
     """Verdict and margin of one point with a throttle load Q_B = K sqrt(P_B) (scalar inputs, the
     point's operating flow as its load flow) by the averaged numerical engine; a throttle needs
     no cavitation model (its orifice passes no flow at P_B = 0)."""
@@ -205,7 +216,7 @@ def throttle_judgement(transformer: Transformer, fluid: Fluid, conditions: Opera
 
     if not with_margin:
         return EngineJudgement("creeps" if stops(1.0) else "stable")
-    margin, limited_by = engine_margin(stops, breakaway_limit(system))
+    margin, limited_by = engine_margin(stops, breakaway_limit(system), gate=gate)
     return EngineJudgement("stable" if margin >= 1.0 else "creeps", margin, limited_by)
 
 
@@ -339,7 +350,7 @@ def worst_angle(transformer: Transformer, fluid: Fluid, conditions: OperatingCon
 
 def piston_judgement(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
                      cavitation: str = "cavity", throttle: float | None = None,
-                     with_margin: bool = True) -> EngineJudgement:
+                     with_margin: bool = True, gate: float | None = None) -> EngineJudgement:
     """Verdict and margin of one point with discrete pistons (scalar inputs): the worst breakaway
     angle (:func:`worst_angle`), the margin k* bisected at that angle (its breakaway limit is that
     of the pistons facing port A there), and the angles where the rotor cannot break away; a
@@ -361,13 +372,14 @@ def piston_judgement(transformer: Transformer, fluid: Fluid, conditions: Operati
     def stops_at(factor: float) -> bool:
         return piston_start(transformer, fluid, conditions, angle, cavitation, factor, throttle)[0]
 
-    margin, limited_by = engine_margin(stops_at, limit)
+    margin, limited_by = engine_margin(stops_at, limit, gate=gate)
     verdict = "creeps" if stops or margin < 1.0 else "no-breakaway" if fraction > 0 else "stable"
     return EngineJudgement(verdict, margin, limited_by, angle, ranges, fraction)
 
 
 def piston_judgements(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions, linear: list[str],
-                      cavitation: str | list[str] = "cavity", with_margin: bool = True) -> list[EngineJudgement]:
+                      cavitation: str | list[str] = "cavity", with_margin: bool = True,
+                      gates: list[float] | None = None) -> list[EngineJudgement]:
     """:func:`piston_judgement` of each point (fields arrays of one length)."""
     models = [cavitation] * len(linear) if isinstance(cavitation, str) else cavitation
     out = []
@@ -376,7 +388,8 @@ def piston_judgements(transformer: Transformer, fluid: Fluid, conditions: Operat
             out.append(EngineJudgement(verdict))
             continue
         out.append(piston_judgement(point_of(transformer, index), point_of(fluid, index),  # type: ignore[arg-type]
-                                    point_of(conditions, index), models[index], with_margin=with_margin))  # type: ignore[arg-type]
+                                    point_of(conditions, index), models[index], with_margin=with_margin,  # type: ignore[arg-type]
+                                    gate=None if gates is None else gates[index]))
     return out
 
 
@@ -392,23 +405,25 @@ CLUSTER_BLOCK = 16
 
 
 def _block_judgements(fidelity: str, transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
-                      linear: list[str], cavitation: list[str]) -> list[EngineJudgement]:
+                      linear: list[str], cavitation: list[str], gates: list[float] | None = None) -> list[EngineJudgement]:
     if fidelity == "nonlinear":
-        return nonlinear_judgements(transformer, fluid, conditions, linear, cavitation)
-    return piston_judgements(transformer, fluid, conditions, linear, cavitation)
+        return nonlinear_judgements(transformer, fluid, conditions, linear, cavitation, gates=gates)
+    return piston_judgements(transformer, fluid, conditions, linear, cavitation, gates=gates)
 
 
 def fidelity_judgements(fidelity: str, transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
-                        linear: list[str], cavitation: list[str], map_chunks: Any = None) -> list[EngineJudgement]:
+                        linear: list[str], cavitation: list[str], map_chunks: Any = None,
+                        gates: list[float] | None = None) -> list[EngineJudgement]:
     """:func:`nonlinear_judgements` or :func:`piston_judgements` of points whose fields are arrays
-    of one length (``cavitation``: each point's model); with ``map_chunks`` (see
+    of one length (``cavitation``: each point's model, ``gates`` its ``min_margin``); with ``map_chunks`` (see
     :mod:`hydrocreep.cluster`) in blocks of :data:`CLUSTER_BLOCK` points on a cluster, in the
     points' order, the same as here (each point is judged on its own)."""
     if map_chunks is None:
-        return _block_judgements(fidelity, transformer, fluid, conditions, linear, cavitation)
+        return _block_judgements(fidelity, transformer, fluid, conditions, linear, cavitation, gates)
     blocks = [np.arange(start, min(start + CLUSTER_BLOCK, len(linear))) for start in range(0, len(linear), CLUSTER_BLOCK)]
     arguments = [(fidelity, rows_of(transformer, rows), rows_of(fluid, rows), rows_of(conditions, rows),
-                  [linear[k] for k in rows], [cavitation[k] for k in rows]) for rows in blocks]
+                  [linear[k] for k in rows], [cavitation[k] for k in rows],
+                  None if gates is None else [gates[k] for k in rows]) for rows in blocks]
     found: list[EngineJudgement] = []
     for block in map_chunks(_block_judgements, arguments):
         found.extend(block)

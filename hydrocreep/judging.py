@@ -361,14 +361,15 @@ def judge_specs(
         finite = ~assessment.non_finite()  # a point the closed form cannot assess is not simulated
         checked = [v if finite[k] else "unstable" for k, v in enumerate(linear)]
         cavitation = [item.spec.load.cavitation_model for item, count in zip(loaded, counts) for _ in range(count)]
-        engine = fidelity_judgements(fidelity, transformer, fluid, conditions, checked, cavitation, map_chunks)
+        gate_per_point = np.repeat(gates, counts)
+        engine = fidelity_judgements(fidelity, transformer, fluid, conditions, checked, cavitation, map_chunks,
+                                     [float(g) for g in gate_per_point])
         engine = [j if finite[k] else EngineJudgement(linear[k]) for k, j in enumerate(engine)]
-        _throttle_fidelity(loaded, counts, linear, engine, fidelity)
+        _throttle_fidelity(loaded, counts, linear, engine, fidelity, gates)
         verdicts[fidelity] = [j.verdict for j in engine]
         margins[fidelity] = np.array([j.margin for j in engine], dtype=float)
         if fidelity == "piston":
             worst_angles = [j.angle for j in engine]
-        gate_per_point = np.repeat(gates, counts)
         passed = np.array([j.verdict == "stable" and j.margin >= gate_per_point[k] for k, j in enumerate(engine)],
                           dtype=bool)
     judgements = []
@@ -440,20 +441,21 @@ def _throttle_lowest_flows(loaded: Sequence[LoadedSpec], counts: list[int], asse
 
 
 def _throttle_fidelity(loaded: Sequence[LoadedSpec], counts: list[int], linear: list[str],
-                       engine: list[EngineJudgement], fidelity: str) -> None:
+                       engine: list[EngineJudgement], fidelity: str, gates: Sequence[float]) -> None:
     """The nonlinear and piston judgements of throttle-loaded points, with the real throttle (the
     bulk check ran on the linearised inputs)."""
     from hydrocreep.sweep import solver_inputs
 
     offset = 0
-    for item, count in zip(loaded, counts):
+    for item, count, gate in zip(loaded, counts, gates):
         if item.spec.load.type == "throttle":
             coefficient = item.spec.load.throttle_coefficient
             for index in range(count):
                 if linear[offset + index] in ("stable", "creeps"):
                     point = solver_inputs(item.spec, index)
-                    engine[offset + index] = (piston_judgement(*point, throttle=coefficient) if fidelity == "piston"
-                                              else throttle_judgement(*point, coefficient))
+                    engine[offset + index] = (piston_judgement(*point, throttle=coefficient, gate=float(gate))
+                                              if fidelity == "piston"
+                                              else throttle_judgement(*point, coefficient, gate=float(gate)))
         offset += count
 
 
@@ -476,7 +478,8 @@ def _confirm_advice(judgements: list[DesignJudgement], inputs: tuple[Transformer
                     continue
                 changed = with_values(point, [(PARAMETERS[suggestion.parameter], suggestion.value)])
                 linear = assess(*changed).verdict().value
-                found = nonlinear_judgements(*changed, [linear], design.loaded.spec.load.cavitation_model)[0]
+                found = nonlinear_judgements(*changed, [linear], design.loaded.spec.load.cavitation_model,
+                                             gates=[design.min_margin])[0]
                 reaches = found.verdict == "stable" and found.margin >= design.min_margin
                 confirmed.append(dataclasses.replace(suggestion, confirmed=reaches))
             design.advice[index] = confirmed

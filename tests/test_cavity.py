@@ -212,9 +212,10 @@ def test_the_nonlinear_margin_is_where_the_reference_starts_to_stop() -> None:
     judged = nonlinear_judgement(*solver_inputs(spec, 0), cavitation="cavity")
     assert judged.verdict == "creeps" and judged.limited_by == "creep" and 0.5 < judged.margin < 1.0
     horizon = 3 * 0.06422030085
-    # the bisection's width is 1e-6; 1e-4 either side is decided by the reference
-    assert not reference(Machine(impulse_factor=judged.margin * (1 - 1e-4)), horizon)["stops"]
-    assert reference(Machine(impulse_factor=judged.margin * (1 + 1e-4)), horizon)["stops"]
+    # the margin is the largest factor known not to stop, within the bisection's width 1e-4 of
+    # the transition: just below it the reference runs through, 3e-4 above it the reference stops
+    assert not reference(Machine(impulse_factor=judged.margin * (1 - 1e-5)), horizon)["stops"]
+    assert reference(Machine(impulse_factor=judged.margin * (1 + 3e-4)), horizon)["stops"]
 
 
 def _F(Z: float, zeta: float) -> float:

@@ -23,9 +23,15 @@ def judged(path: str, *extra: str) -> dict:
 
 
 @pytest.mark.parametrize("config", sorted(p.name for p in CONFIGS.glob("*.yaml")))
-def test_the_nonlinear_verdict_is_that_of_simulate(config: str) -> None:
+def test_the_nonlinear_verdict_is_that_of_simulate(config: str, tmp_path) -> None:
     spec = load_spec(CONFIGS / config).spec
-    for point in judged(str(CONFIGS / config))["points"]:
+    path = CONFIGS / config
+    if spec.gate.max_creep_probability is not None:
+        # the probability gate simulates every unit drawn at this fidelity: 400 units, not 20,000
+        path = tmp_path / config
+        path.write_text(path_text := (CONFIGS / config).read_text().replace("gate:\n", "gate:\n  samples: 400\n", 1))
+        assert "samples: 400" in path_text
+    for point in judged(str(path))["points"]:
         assert point["fidelity"] == "nonlinear" and set(point["verdicts"]) == {"linear", "nonlinear"}
         if point["verdicts"]["linear"] not in ("stable", "creeps"):
             assert point["verdicts"]["nonlinear"] == point["verdicts"]["linear"]

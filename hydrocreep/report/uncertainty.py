@@ -121,8 +121,9 @@ def uncertainty_renderables(study: UncertaintyStudy, file: str) -> list[Any]:
     sensitivity ranking where it was computed; every table in the widest layout that fits."""
     from hydrocreep.report.table import FittedTables
 
-    judged_by = {"linear": "", "nonlinear": "; creep by the exact engine with the cavitation clamp",
-                 "piston": "; creep by the discrete pistons at the worst angle"}[study.fidelity]
+    model = "throttle load" if study.spec.load.type == "throttle" else f"{study.spec.load.cavitation_model} model"
+    judged_by = {"linear": "", "nonlinear": f"; creep by the exact engine ({model})",
+                 "piston": f"; creep by the discrete pistons at the worst angle ({model})"}[study.fidelity]
     heading = (f"{printable(study.spec.name)}  {printable(file)}: {study.samples:,} units drawn "
                f"({study.sampler}, seed {study.seed}) from {len(study.tolerances)} tolerance(s){judged_by}")
     points = study.points
