@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import json
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -439,3 +440,22 @@ def test_simulate_start_and_worst_angle_options() -> None:
     assert worst.exit_code == 0 and 0 <= json.loads(worst.stdout)["summary"]["start_angle"] < 2 * math.pi / 9
     assert runner.invoke(app, ["simulate", prototype, "--start-angle", "5 deg"]).exit_code == 2
     assert runner.invoke(app, ["simulate", prototype, "--model", "piston", "--start-angle", "15 deg"]).exit_code == 2
+
+
+@pytest.mark.parametrize("load", ["load: {type: throttle, rated_flow: 30 L/min, rated_pressure: 3 MPa}\n",
+                                  "simulation:\n  load: {model: throttle, rated_flow: 30 L/min, rated_pressure: 3 MPa}\n"])
+def test_the_piston_model_runs_a_throttle_load(tmp_path: Path, load: str) -> None:
+    """It crashed with a ZeroDivisionError in the step metrics (the steady speed of a throttle run
+    was taken from a few resampled trace points); the metrics now come from the engine's own
+    solution, and the steady speed is where the run ends up."""
+    text = (CONFIGS / "prototype.yaml").read_text()
+    if load.startswith("load:"):
+        text = text.replace(", load_flow: 26 L/min", "").replace(", load_flow: 40 L/min", "")
+    path = tmp_path / "throttle.yaml"
+    path.write_text(text + load)
+    result = CliRunner().invoke(app, ["simulate", str(path), "--model", "piston", "--duration", "0.1 s", "-f", "json",
+                                      "--samples", "3"])
+    assert result.exit_code == 0, result.output
+    summary = json.loads(result.stdout)["summary"]
+    assert summary["verdict"] in ("stable", "creeps") and summary["steady_speed"] > 0
+    assert summary["min_load_pressure"] >= 0.0   # a throttle passes no flow at P_B = 0: it never goes below
