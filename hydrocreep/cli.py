@@ -203,13 +203,22 @@ def _load(path: str, extends_root: Path | None = None) -> LoadedSpec:
     return load_spec(path, extends_root)
 
 
-def _check_outputs(inputs: set[str], **outputs: Path | str | None) -> None:
-    """Check each output file an option names (``csv=...``, ``plot=...``) before any work."""
-    from hydrocreep.outputs import check_output
+def _check_outputs(inputs: Iterable[str], output: str | None, **others: Path | str | None) -> None:
+    """Check, before any work, every destination of a command against every file it reads:
+    the report (``output``; standard output when None) and each file an option names
+    (``csv=...``, ``plot=...``, ``write=...``)."""
+    from hydrocreep.outputs import check_outputs
 
-    for option, path in outputs.items():
-        if path is not None:
-            check_output(path, f"--{option}", inputs)
+    check_outputs(_destinations(output, **others), inputs)
+
+
+def _destinations(output: str | None, **others: Path | str | None) -> dict[str, Path | str | None]:
+    """``{option: path}`` of a command's outputs, the report's first (standard output unless
+    ``--output`` names a file)."""
+    from hydrocreep.outputs import STDOUT
+
+    report = {"--output": output} if output is not None else {"the report": STDOUT}
+    return {**report, **{f"--{option}": path for option, path in others.items()}}
 
 
 def _check_plot(plot: Path | None) -> None:
@@ -328,22 +337,25 @@ def judge(
     2 when an input could not be read or validated.
     """
     from hydrocreep.judging import judge_paths
-    from hydrocreep.outputs import STDOUT, append_atomically, check_output, write_atomically
+    from hydrocreep.outputs import STDOUT, append_atomically, check_outputs, write_atomically
     from hydrocreep.report.text import render_problems, render_text
 
     if output_format is None:
         output_format = "github" if os.environ.get("GITHUB_ACTIONS") == "true" else "text"
-    with _cluster(workers, scheduler) as map_chunks:
-        report = judge_paths(paths, min_margin, extends_root, exclude=exclude or (), advise=advise, fidelity=fidelity,
-                             max_creep_probability=max_creep_probability, map_chunks=map_chunks)
-    # every output is checked before any is written: none over a spec, none half-done
-    inputs, folders = report.files_read(), [p for p in paths if os.path.isdir(p)]
     step_summary = os.environ.get("GITHUB_STEP_SUMMARY") if output_format == "github" else None
     to_file = output is not None and output != STDOUT
-    if to_file:
-        check_output(output, "--output", inputs, folders, force)  # type: ignore[arg-type]
-    if step_summary:
-        check_output(step_summary, "GITHUB_STEP_SUMMARY", inputs, folders, force=True)
+    folders = [p for p in paths if os.path.isdir(p)]
+
+    def check(inputs: set[str]) -> None:
+        # every output is checked once the specs are read and before any is judged: none over
+        # a spec, none half-done, none after the work
+        check_outputs({"--output": output}, inputs, folders, force)
+        if step_summary:
+            check_outputs({"GITHUB_STEP_SUMMARY": step_summary}, inputs, folders, force=True)
+
+    with _cluster(workers, scheduler) as map_chunks:
+        report = judge_paths(paths, min_margin, extends_root, exclude=exclude or (), advise=advise, fidelity=fidelity,
+                             max_creep_probability=max_creep_probability, map_chunks=map_chunks, before_work=check)
     out, err = _console(False, color), _console(True, color)
 
     if output_format in ("text", "github"):
@@ -717,7 +729,9 @@ def simulate(
 
     _check_plot(plot)
     loaded = _load(spec)
-    _check_outputs(loaded.files, csv=csv_file, plot=plot, output=output)
+    # the measured run is read as well: nothing may be written over it
+    _check_outputs(loaded.files | ({compare} if compare is not None else set()), csv=csv_file, plot=plot,
+                   output=output)
     measured = None
     if compare is not None:
         from hydrocreep.rig import read_run
@@ -827,7 +841,7 @@ def fit(
 
     from hydrocreep.errors import InputError
     from hydrocreep.fitting import fit_runs, fitted_spec_text
-    from hydrocreep.outputs import check_output, write_atomically
+    from hydrocreep.outputs import check_outputs, write_atomically
     from hydrocreep.report.rig import fit_renderables, render_fit_json
     from hydrocreep.rig import read_run, read_run_list
 
@@ -841,9 +855,7 @@ def fit(
     if not listed:
         raise InputError("name the runs: RUN.csv ... or --runs RUNS.yaml")
     files = {path for path, _, _ in listed} | ({run_list} if run_list else set())
-    _check_outputs(loaded.files | files, output=output)
-    if write is not None:
-        check_output(write, "--write", loaded.files | files, exists_ok=force)
+    check_outputs(_destinations(output, write=write), loaded.files | files, force=force, new_only={"--write"})
     measured = [read_run(path, named, when) for path, named, when in listed]
     names = [name for name in params.split(",") if name.strip()]
     # an instant detected from the speed is fitted with the coefficients, so that it biases none

@@ -11,7 +11,7 @@ import fnmatch
 import functools
 import math
 import os
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field, fields
 from typing import Any
 
@@ -431,11 +431,14 @@ def judge_paths(
     paths: Iterable[str | os.PathLike[str]], min_margin: float | None = None,
     extends_root: str | os.PathLike[str] | None = None, *, exclude: Sequence[str] = (), advise: bool | None = False,
     fidelity: str = "linear", max_creep_probability: float | None = None, map_chunks: Any = None,
+    before_work: Callable[[set[str]], None] | None = None,
 ) -> JudgeReport:
     """Find, load and judge the specs under ``paths``. ``extends`` in a spec reads only inside
     ``extends_root`` (default: the folder named, or the named file's own folder); ``exclude``
     globs leave files of a folder out; a spec marked ``partial: true`` (a base meant only to be
-    extended) is skipped, not judged."""
+    extended) is skipped, not judged. ``before_work`` is called with every file read (the
+    specs and the bases they extend) once they are loaded and before any is judged: the
+    command line checks its outputs there."""
     skipped: list[tuple[str, str]] = []
     roots: dict[str, str] = {}
     files, problems = find_spec_files(paths, skipped, roots, exclude)
@@ -455,6 +458,8 @@ def judge_paths(
             problems.extend(error.problems)
         except Exception as error:  # noqa: BLE001 - a fault on one file must not lose the others
             problems.append(SpecProblem(file, None, "", f"internal error: {type(error).__name__}: {str(error)[:200]}"))
+    if before_work is not None:
+        before_work(set(files) | {problem.file for problem in problems} | {f for spec in loaded for f in spec.files})
     designs = []
     for design in judge_specs(loaded, min_margin, advise, fidelity, probability=False, map_chunks=map_chunks):
         found = point_problems(design)  # before the study: its draws would start from these points

@@ -1,10 +1,13 @@
 """Writing output files safely: checked before any work, never over an input, never half-written.
 
-- :func:`check_output` runs before a command computes anything, so that a report, a CSV or a
-  plot that cannot be written stops the command at once, before another file was written.
-  It refuses a missing folder, a folder in place of a file, any file the command reads (the
-  spec judged and every base it ``extends``), and, unless forced, a ``.yaml`` report inside a
-  folder being judged (the next run would take it for a spec).
+- :func:`check_outputs` runs before a command computes anything, with every file the command
+  reads and every destination it writes, so that a report, a CSV or a plot that cannot be
+  written stops the command at once, before another file was written. Each destination goes
+  through :func:`check_output`, which refuses a missing folder, a folder in place of a file,
+  any file the command reads (the spec judged, every base it ``extends``, a measured run, a
+  list of runs), and, unless forced, a ``.yaml`` report inside a folder being judged (the next
+  run would take it for a spec); and no two destinations may be one file, or both standard
+  output (two documents mixed in one stream).
 - :func:`write_atomically` writes a temporary file beside the target and renames it into
   place when it is complete: a full disk or an interrupted run leaves the old file (or none),
   never a truncated one. :func:`append_atomically` does the same for a file that grows (the
@@ -17,12 +20,12 @@ import contextlib
 import os
 import stat
 import tempfile
-from collections.abc import Iterable, Iterator
+from collections.abc import Collection, Iterable, Iterator, Mapping
 
 from hydrocreep.errors import OutputError
 from hydrocreep.spec.yaml_source import is_spec_name
 
-__all__ = ["STDOUT", "check_output", "write_atomically", "append_atomically", "atomic_path"]
+__all__ = ["STDOUT", "check_output", "check_outputs", "write_atomically", "append_atomically", "atomic_path"]
 
 #: The path that means standard output.
 STDOUT = "-"
@@ -56,7 +59,7 @@ def check_output(
         raise OutputError(f"{shown}: is not a regular file")
     real = _real(name)
     if real in {_real(item) for item in inputs}:
-        raise OutputError(f"{shown}: refusing to write over a spec this command reads")
+        raise OutputError(f"{shown}: refusing to write over {_what_is_read(name)} this command reads")
     if not exists_ok and os.path.lexists(name):
         raise OutputError(f"{shown}: already exists; add --force to overwrite it")
     if not force and is_spec_name(name):
@@ -68,6 +71,39 @@ def check_output(
                     "next run would take it for a spec; write it elsewhere, or add --force")
     if os.path.exists(name) and not os.access(name, os.W_OK):
         raise OutputError(f"{shown}: is not writable")
+
+
+def _what_is_read(name: str) -> str:
+    return "a spec" if is_spec_name(name) else "a file"
+
+
+def check_outputs(
+    destinations: Mapping[str, str | os.PathLike[str] | None], inputs: Iterable[str] = (),
+    judged_folders: Iterable[str] = (), force: bool = False, *, new_only: Collection[str] = (),
+) -> None:
+    """Check every destination of a command at once, before it does any work.
+
+    ``destinations`` maps each option (``--output``, ``--csv``, ...) to the path it writes
+    (``-``: standard output; None: not asked for), including the report's own destination
+    (standard output unless ``--output`` names a file). Each is checked by
+    :func:`check_output` against ``inputs`` (every file the command reads); the options in
+    ``new_only`` may not replace an existing file unless ``force``. Two destinations that are
+    one file (by real path, so also through a link) or both standard output are refused.
+    """
+    inputs = list(inputs)
+    judged = list(judged_folders)
+    taken: dict[str, str] = {}
+    for option, path in destinations.items():
+        if path is None:
+            continue
+        name = os.fspath(path)
+        check_output(name, option, inputs, judged, force, exists_ok=force or option not in new_only)
+        key = STDOUT if name == STDOUT else _real(name)
+        if key in taken:
+            where = "standard output" if key == STDOUT else name
+            raise OutputError(f"{taken[key]} and {option} both write to {where}, which would keep only one of them "
+                              "or mix two documents; send one of them elsewhere")
+        taken[key] = option
 
 
 @contextlib.contextmanager

@@ -158,6 +158,65 @@ def test_nothing_overwrites_a_spec_being_read(tmp_path: Path, monkeypatch: pytes
     assert spec.read_bytes() == before
 
 
+RUN = (Path(__file__).resolve().parent.parent / "docs" / "rig" / "prototype-low-flow-synthetic.csv").read_text()
+
+
+@pytest.mark.parametrize("outputs", [["--csv", "RUN"], ["--output", "RUN", "-f", "json"], ["--output", "LINK"]])
+def test_nothing_overwrites_the_measured_run_being_compared(tmp_path: Path, outputs: list[str]) -> None:
+    """``simulate --compare run.csv --csv run.csv`` replaced the measured run with the simulated
+    trace (exit 0, "wrote run.csv"): --compare was not among the files the command reads."""
+    spec = spec_file(tmp_path)
+    run = tmp_path / "run.csv"
+    run.write_text(RUN)
+    (tmp_path / "link.csv").symlink_to(run)
+    arguments = [a.replace("RUN", str(run)).replace("LINK", str(tmp_path / "link.csv")) for a in outputs]
+    result = runner.invoke(app, ["simulate", str(spec), "--compare", str(run), "--breakaway-time", "0.05 s",
+                                 *arguments])
+    assert result.exit_code == 2, result.output
+    assert "refusing to write over a file this command reads" in result.stderr
+    assert run.read_text() == RUN
+
+
+@pytest.mark.parametrize("command", [
+    ["simulate", "SPEC", "--csv", "-", "-f", "json"],
+    ["simulate", "SPEC", "--csv", "-"],
+    ["simulate", "SPEC", "--csv", "OUT", "--output", "OUT"],
+    ["sweep", "SPEC", "--param", "load_flow", "--range", "10..50 L/min", "--csv", "-", "-f", "csv"],
+    ["sweep", "SPEC", "--param", "load_flow", "--range", "10..50 L/min", "--csv", "OUT", "-o", "LINK"],
+    ["fit", "SPEC", "RUN", "--params", "T_s", "--write", "OUT", "--output", "OUT"],
+])
+def test_two_outputs_to_one_destination_are_refused_before_any_work(tmp_path: Path, command: list[str]) -> None:
+    """``--csv - -f json`` mixed a CSV and a JSON document on standard output, and
+    ``fit --write X --output X`` kept only one of the two files."""
+    spec = spec_file(tmp_path)
+    run = tmp_path / "run.csv"
+    run.write_text(RUN)
+    out = tmp_path / "out.txt"
+    (tmp_path / "link.txt").symlink_to(out)
+    arguments = [a.replace("SPEC", str(spec)).replace("RUN", str(run)).replace("OUT", str(out)).replace(
+        "LINK", str(tmp_path / "link.txt")) for a in command]
+    result = runner.invoke(app, arguments)
+    assert result.exit_code == 2, result.output
+    assert "both write to" in result.stderr
+    assert result.stdout == "" and not out.exists()
+
+
+def test_judge_checks_its_output_before_the_work(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """judge checked --output only after judging every spec (minutes with --fidelity piston)."""
+    import hydrocreep.judging
+
+    def no_work(*args: object, **kwargs: object) -> None:
+        raise AssertionError("judged before the output was checked")
+
+    monkeypatch.setattr(hydrocreep.judging, "judge_specs", no_work)
+    spec = spec_file(tmp_path)
+    result = runner.invoke(app, ["judge", str(spec), "-f", "json", "-o", str(tmp_path / "missing" / "r.json")])
+    assert result.exit_code == 2 and "does not exist" in result.stderr, result.output
+    child = spec_file(tmp_path, "child.yaml", "extends: spec.yaml\nname: child\n")
+    result = runner.invoke(app, ["judge", str(child), "-f", "json", "-o", str(spec)])
+    assert result.exit_code == 2 and "refusing to write over a spec" in result.stderr, result.output
+
+
 def test_a_yaml_report_inside_the_judged_folder_needs_force(tmp_path: Path) -> None:
     spec_file(tmp_path / "designs")
     report = tmp_path / "designs" / "report.yaml"
