@@ -89,8 +89,12 @@ def _run_guarded(function: Callable[..., None], positional: tuple[Any, ...], nam
     from hydrocreep.errors import HydrocreepError
     from hydrocreep.report.safe_text import printable
 
+    from hydrocreep.outputs import tolerate_closed_stdout
+
     try:
-        with warnings.catch_warnings():
+        # a reader that stops early (| head -1) is not a failure: the command still writes
+        # its files and exits with its verdict
+        with warnings.catch_warnings(), tolerate_closed_stdout():
             # the core checks its results for overflow itself; numpy's floating-point warnings
             # (with install paths) are not for the user
             warnings.simplefilter("ignore", RuntimeWarning)
@@ -861,11 +865,7 @@ def fit(
     # an instant detected from the speed is fitted with the coefficients, so that it biases none
     result = fit_runs(loaded.spec, measured, names, cavitation=cavitation, loss=loss,
                       fit_breakaway=any(when == "auto" for _, _, when in listed))
-    if output_format == "json":
-        _emit(render_fit_json(result), output)
-    else:
-        _emit_renderables(fit_renderables(result), output)
-    if write is not None:
+    if write is not None:  # the file asked for first: a reader of the report that stops early loses nothing
         from hydrocreep.spec.yaml_source import read_text
 
         locations = {}
@@ -876,6 +876,10 @@ def fit(
                                 datetime.date.today().isoformat())
         write_atomically(write, text, "--write")
         _written(write)
+    if output_format == "json":
+        _emit(render_fit_json(result), output)
+    else:
+        _emit_renderables(fit_renderables(result), output)
 
 
 @_command()

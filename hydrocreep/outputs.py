@@ -12,6 +12,9 @@
   place when it is complete: a full disk or an interrupted run leaves the old file (or none),
   never a truncated one. :func:`append_atomically` does the same for a file that grows (the
   GitHub job summary).
+- :func:`tolerate_closed_stdout` lets a command finish when its reader stops reading
+  (``| head -1``): what is left for standard output is dropped, the files asked for are still
+  written and the exit code still reports the verdict.
 """
 
 from __future__ import annotations
@@ -19,13 +22,16 @@ from __future__ import annotations
 import contextlib
 import os
 import stat
+import sys
 import tempfile
 from collections.abc import Collection, Iterable, Iterator, Mapping
+from typing import IO, Any
 
 from hydrocreep.errors import OutputError
 from hydrocreep.spec.yaml_source import is_spec_name
 
-__all__ = ["STDOUT", "check_output", "check_outputs", "write_atomically", "append_atomically", "atomic_path"]
+__all__ = ["STDOUT", "check_output", "check_outputs", "write_atomically", "append_atomically", "atomic_path",
+           "tolerate_closed_stdout"]
 
 #: The path that means standard output.
 STDOUT = "-"
@@ -159,3 +165,53 @@ def append_atomically(path: str | os.PathLike[str], text: str, option: str = "")
     except OSError as error:
         raise OutputError(f"{option + ' ' if option else ''}{name}: cannot read: {error.strerror or error}") from None
     write_atomically(name, old + text, option)
+
+
+class _ClosedPipeTolerant:
+    """A text stream that forwards to ``stream`` until its reader has gone (a broken pipe),
+    and then drops what is written: a reader that stops early is not a failure."""
+
+    def __init__(self, stream: IO[str]) -> None:
+        self._stream = stream
+        self.reader_gone = False
+
+    def _gone(self) -> None:
+        self.reader_gone = True
+        # the interpreter flushes stdout once more at exit: let that go nowhere, quietly
+        with contextlib.suppress(OSError, ValueError, AttributeError):
+            devnull = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(devnull, self._stream.fileno())
+            os.close(devnull)
+
+    def write(self, text: str) -> int:
+        if not self.reader_gone:
+            try:
+                return self._stream.write(text)
+            except BrokenPipeError:
+                self._gone()
+        return len(text)
+
+    def flush(self) -> None:
+        if not self.reader_gone:
+            try:
+                self._stream.flush()
+            except BrokenPipeError:
+                self._gone()
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self._stream, name)
+
+
+@contextlib.contextmanager
+def tolerate_closed_stdout() -> Iterator[None]:
+    """Within the block, standard output whose reader has gone takes writes and drops them
+    (also at the final flush), instead of raising :class:`BrokenPipeError` in the middle of a
+    command."""
+    original = sys.stdout
+    guarded = _ClosedPipeTolerant(original)
+    sys.stdout = guarded  # type: ignore[assignment]
+    try:
+        yield
+    finally:
+        guarded.flush()  # before the exit code is settled: a pipe found closed here is dropped too
+        sys.stdout = original

@@ -242,6 +242,34 @@ def test_a_failed_write_leaves_the_old_file_and_no_temporary(tmp_path: Path, mon
     assert sorted(p.name for p in tmp_path.iterdir()) == ["report.csv"]
 
 
+@pytest.mark.parametrize("arguments, code", [
+    (["judge", "CONFIGS/flywheel-overdamped.yaml"], 0),
+    (["judge", "CONFIGS/prototype.yaml"], 1),
+    (["simulate", "CONFIGS/prototype.yaml", "-f", "json", "--trace"], 0),
+    (["uncertainty", "CONFIGS/prototype-tolerances.yaml", "--samples", "1000"], 0),
+    (["fit", "CONFIGS/prototype.yaml", "RUN", "--params", "T_s", "--breakaway-time", "0.05 s", "--write", "FITTED"], 0),
+])
+def test_a_reader_that_stops_early_is_not_a_failure(tmp_path: Path, arguments: list[str], code: int) -> None:
+    """``hydrocreep judge all-pass.yaml | head -1`` exited 1, as did simulate, uncertainty and
+    fit, and ``fit --write`` never wrote its file. A real pipe whose reader has gone before the
+    command writes: the exit code is the verdict's, the file asked for is written, and no
+    traceback or "Exception ignored" reaches stderr."""
+    run = tmp_path / "run.csv"
+    run.write_text(RUN)
+    fitted = tmp_path / "fitted.yaml"
+    command = [a.replace("CONFIGS", str(CONFIGS)).replace("RUN", str(run)).replace("FITTED", str(fitted))
+               for a in arguments]
+    process = subprocess.Popen([sys.executable, "-m", "hydrocreep", *command], stdout=subprocess.PIPE,
+                               stderr=subprocess.PIPE, text=True)
+    assert process.stdout is not None
+    process.stdout.close()  # the reader is gone before anything is written
+    _, stderr = process.communicate(timeout=300)
+    assert process.returncode == code, stderr
+    assert "Traceback" not in stderr and "Exception ignored" not in stderr and "internal error" not in stderr
+    if "--write" in command:
+        assert "fitted to run.csv" in fitted.read_text()
+
+
 # -- bounded work -------------------------------------------------------------------------
 
 @pytest.mark.parametrize("duration", ["1e9 s", "1e7 s"])
