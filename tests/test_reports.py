@@ -56,6 +56,25 @@ def test_junit_has_one_case_per_point_and_failures_with_verdicts() -> None:
     assert kinds == ["creeps", "creeps", None, "no-breakaway"]
 
 
+def test_junit_numbers_are_those_of_the_json_report() -> None:
+    """system-out printed ``margin = nan`` (no breakaway) and ``margin = inf`` (overdamped)
+    where the JSON report, the reference here, writes null; every number now reads as there,
+    null for null, and a finite one to the 6 significant digits it is printed with."""
+    files = (LIGHT, str(CONFIGS / "flywheel-overdamped.yaml"))
+    points = json.loads(invoke(*files, "-f", "json").stdout)["points"]
+    cases = ET.fromstring(invoke(*files, "-f", "junit").stdout).findall(".//testcase")
+    assert len(cases) == len(points) and any(p["margin"] is None for p in points)
+    for case, point in zip(cases, points):
+        text = case.find("system-out").text
+        assert "nan" not in text and "inf" not in text, text
+        printed = dict(line.split(" = ", 1) for line in text.splitlines() if " = " in line)
+        for name, value in printed.items():
+            if point[name] is None:
+                assert value == "null", (case.get("name"), name)
+            else:
+                assert float(value) == pytest.approx(point[name], rel=5e-6, abs=1e-300), (case.get("name"), name)
+
+
 def test_junit_reports_unreadable_specs_as_errors(tmp_path: Path) -> None:
     (tmp_path / "bad.yaml").write_text("name: [\n")
     root = ET.fromstring(invoke(str(tmp_path), "-f", "junit").stdout)

@@ -12,6 +12,7 @@ Written with the standard library's ElementTree.
 
 from __future__ import annotations
 
+import math
 import xml.etree.ElementTree as ET
 
 from hydrocreep.judging import DesignJudgement, JudgeReport
@@ -74,11 +75,17 @@ def render_junit(report: JudgeReport) -> str:
     return ET.tostring(suites, encoding="unicode", xml_declaration=True) + "\n"
 
 
+def _number(value: float) -> str:
+    """A value as the JSON report gives it: ``null`` where it is not finite (an infinite margin
+    of an overdamped point, no margin where the rotor never breaks away); the verdict says why."""
+    return f"{value:.6g}" if math.isfinite(value) else "null"
+
+
 def _numbers(design: DesignJudgement, index: int) -> str:
     a = design.assessment
     names = ("damping_ratio", "natural_frequency", "steady_speed", "creep_index", "creep_threshold",
              "margin", "lowest_stable_speed", "lowest_stable_flow")
-    lines = [f"{name} = {float(getattr(a, name)[index]):.6g}" for name in names]
+    lines = [f"{name} = {_number(float(getattr(a, name)[index]))}" for name in names]
     if design.creep_probability is not None:
         study = design.creep_probability[index]
         low, high = study.creep_probability_interval
