@@ -56,6 +56,9 @@ def parameter_path(name: str) -> str:
     parameter = parameter_named(name.strip(), action="fit", aliases=ALIASES)  # did-you-mean for an unknown name
     if parameter.field == "piston_count":
         raise InputError("transformer.pistons is a whole number of the design, not a coefficient to fit")
+    if parameter.target == "point":
+        raise InputError(f"{parameter.path.removeprefix('operating_points.')} is a condition of the run, set on "
+                         "its operating point, not a coefficient to fit")
     return path
 
 
@@ -112,6 +115,8 @@ def fit_runs(
     from hydrocreep.sweep import PARAMETERS, solver_inputs, with_values
 
     paths = [parameter_path(name) for name in parameters]
+    if not paths:
+        raise InputError(f"name the coefficients to fit, e.g. {', '.join(ALIASES)} (comma-separated)")
     if len(set(paths)) != len(paths):
         raise InputError("a parameter is named twice")
     if not runs:

@@ -25,7 +25,7 @@ from numpy.typing import NDArray
 
 from hydrocreep import dynamics
 from hydrocreep.dop853 import Event, solve
-from hydrocreep.errors import ModelDomainError
+from hydrocreep.errors import InputError, ModelDomainError
 from hydrocreep.stick_slip import CLAMP, SLIDE, STICK, SlideSystem
 
 __all__ = ["PistonLayout", "PistonPorts", "piston_layout", "piston_displacements", "Friction", "Load", "HybridResult", "simulate_numerically"]
@@ -183,8 +183,12 @@ def simulate_numerically(
     the cross-check of the fast path). ``start_angle`` [rad] is the rotor angle at breakaway
     (pistons only): the rotor breaks away there at the load pressure where the pistons' own
     torque reaches the breakaway level, so each angle starts in its own start state; None
-    starts at angle 0 in the averaged model's start state.
+    starts at angle 0 in the averaged model's start state; it must lie within one revolution
+    (an angle of 1e20 rad has no digits left below a piston pitch).
     """
+    if start_angle is not None and not abs(start_angle) <= TWO_PI:
+        raise InputError(f"the start angle must lie within one revolution, -360 to 360 deg; got "
+                         f"{math.degrees(start_angle):.6g} deg")
     s = system
     beta_V0 = s.compressibility * s.fluid_volume
     J, mu, C_f = s.rotor_inertia, s.viscosity, s.mechanical_loss
@@ -344,8 +348,6 @@ def simulate_numerically(
             else:
                 P_B = (P_A * D_A * (1 - C_f) - s.impulse_torque) / (D_B * (1 + C_f))
         if not (D_B > 0 and P_B > 0):
-            from hydrocreep.errors import InputError
-
             raise InputError(f"at a rotor angle of {math.degrees(phi):.4g} deg the pistons facing port A cannot "
                              "overcome the static friction with a positive load pressure: the rotor does not "
                              "break away there")

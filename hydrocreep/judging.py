@@ -162,6 +162,15 @@ def _excluded(path: str, folder: str, patterns: Sequence[str]) -> bool:
     return False
 
 
+def _check_patterns(patterns: Sequence[str]) -> None:
+    """Refuse an ``--exclude`` glob that names no file (empty, or only ``.`` and slashes)."""
+    from pathlib import PurePosixPath
+
+    for pattern in patterns:
+        if not PurePosixPath(pattern).parts or PurePosixPath(pattern).parts == ("/",):
+            raise InputError(f"--exclude {pattern!r}: names no file; give a glob such as 'drafts/*' or '*.draft.yaml'")
+
+
 def _walk_folder(folder: str, skipped: list[tuple[str, str]], exclude: Sequence[str] = ()) -> list[str]:
     """The spec files below ``folder``, sorted. Hidden files and folders (a leading dot),
     links that lead out of the folder and files matching ``exclude`` are left out, each
@@ -198,6 +207,7 @@ def find_spec_files(
 
     A path that does not exist, or a folder with no spec in it, is a problem, not silence.
     """
+    _check_patterns(exclude)
     files: list[str] = []
     roots = {} if roots is None else roots
     problems: list[SpecProblem] = []

@@ -395,6 +395,28 @@ def test_one_crashing_file_does_not_stop_a_folder(tmp_path: Path, monkeypatch: p
     assert "b.yaml: internal error" in result.stderr
 
 
+@pytest.mark.parametrize("arguments, message", [
+    (["fit", "SPEC", "RUN", "--params", ""], "name the coefficients to fit"),
+    (["fit", "SPEC", "RUN", "--params", ","], "name the coefficients to fit"),
+    (["fit", "SPEC", "RUN", "--params", "load_flow"], "load_flow is a condition of the run"),
+    (["fit", "SPEC", "RUN", "--params", "swash_angle"], "swash_angle is a condition of the run"),
+    (["fit", "SPEC", "RUN", "--params", "T_s,operating_points.supply_pressure"], "supply_pressure is a condition"),
+    (["judge", "SPEC", "--exclude", ""], "--exclude '': names no file"),
+    (["judge", "SPEC", "--exclude", "./"], "--exclude './': names no file"),
+    (["simulate", "SPEC", "--model", "piston", "--start-angle", "1e20 deg"], "within one revolution"),
+    (["simulate", "SPEC", "--model", "piston", "--start-angle", "-400 deg"], "within one revolution"),
+])
+def test_options_that_crashed_are_errors_of_the_input(tmp_path: Path, arguments: list[str], message: str) -> None:
+    """Each of these was an internal error (TypeError, AttributeError, "empty pattern", an
+    assertion of the piston engine)."""
+    run = tmp_path / "run.csv"
+    run.write_text(RUN)
+    result = runner.invoke(app, [a.replace("SPEC", str(CONFIGS / "prototype.yaml")).replace("RUN", str(run))
+                                 for a in arguments])
+    assert result.exit_code == 2, result.output
+    assert message in result.stderr and "internal error" not in result.stderr, result.stderr
+
+
 # -- fuzzing ------------------------------------------------------------------------------
 
 FUZZ_BUDGET = int(os.environ.get("HYDROCREEP_FUZZ_BUDGET", "300"))
