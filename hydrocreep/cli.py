@@ -746,8 +746,10 @@ def simulate(
         from hydrocreep.errors import InputError
 
         raise InputError("--duration must be positive")
-    if measured is not None and seconds is None:
-        seconds = float(measured.time[-1])
+    if measured is not None:
+        from hydrocreep.rig import comparison_duration
+
+        seconds = comparison_duration(measured, seconds)
     angle = _quantity_option(start_angle, "angle", "--start-angle") if start_angle is not None else None
     options = dict(point=point, model=model, cavitation=cavitation, duration=seconds, samples=samples,
                    start_angle=angle, worst_angle=worst_angle)

@@ -2,8 +2,11 @@
 
 A run is a CSV as a data-acquisition system exports it: optional comment lines (``#``), a
 header whose columns carry units in brackets (``t [s]``, ``speed [rpm]``, optionally
-``P_B [MPa]``, ``P_A [bar]``), comma- or semicolon-separated values (with semicolons a decimal
-comma is read too). Units are read as the spec reads them. Everything returned is SI.
+``P_B [MPa]``, ``P_A [bar]``), values separated by commas, semicolons or tabs (found from the
+header by the standard library's ``csv.Sniffer``; with semicolons or tabs a decimal comma is
+read too), cells optionally in double quotes. Every row has as many cells as the header. Units
+are read as the spec reads them. Everything returned is SI. A run may be at most
+:data:`MAX_RUN_BYTES` long.
 
 The time axis starts at breakaway (t = 0, the rotor at rest) unless told otherwise: a given
 breakaway time is subtracted; ``auto`` finds it from the speed leaving zero by fitting a
@@ -14,24 +17,38 @@ the rotor takes to reach the threshold).
 
 from __future__ import annotations
 
+import array
+import csv
+import io
 import math
 import os
 import re
+from collections.abc import Iterator
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from hydrocreep.errors import InputError
 from hydrocreep.spec.problems import SpecError, SpecProblem
+from hydrocreep.spec.yaml_source import TextKind
 
-__all__ = ["MIN_SAMPLES", "MeasuredRun", "read_run", "read_run_list", "detect_breakaway", "RunComparison",
+__all__ = ["MIN_SAMPLES", "MAX_RUN_BYTES", "SEPARATORS", "MeasuredRun", "read_run", "read_run_list", "detect_breakaway", "RunComparison", "comparison_duration",
            "compare_run"]
 
 FloatArray = NDArray[np.float64]
 
 #: Fewest samples a run may have: a start-up needs a few points per swing to be compared.
 MIN_SAMPLES = 10
+#: Largest run file [bytes]: a data-acquisition export of 60 s at 10 kHz with three channels is
+#: about 15 MB (0.6 million samples, read in seconds with about 130 MB of memory); this allows
+#: four times that.
+MAX_RUN_BYTES = 64 * 1024 * 1024
+#: The column separators a run may use, found from its header.
+SEPARATORS = ",;\t"
+RUN_TEXT = TextKind("run", "a CSV run", MAX_RUN_BYTES)
+RUN_LIST_TEXT = TextKind("list of runs", "a YAML list of runs")
 
 # Column names a rig may use, by the quantity they hold (compared in lower case).
 _ALIASES = {
@@ -74,50 +91,36 @@ def read_run(path: str | os.PathLike[str], point: str | None = None, breakaway_t
     from hydrocreep.spec.yaml_source import read_text
 
     name = os.fspath(path)
-    text = read_text(name)
+    text = read_text(name, RUN_TEXT)
 
     def problem(line: int | None, message: str) -> SpecError:
         return SpecError([SpecProblem(name, line, "", message)])
 
-    lines = [(number, line) for number, line in enumerate(text.splitlines(), start=1)
-             if line.strip() and not line.lstrip().startswith("#")]
-    if not lines:
+    rows = _rows(text)
+    header_line, header = next(rows, (None, ""))
+    if header_line is None:
         raise problem(None, "holds no header and no samples")
-    header_line, header = lines[0]
-    separator = ";" if ";" in header else ","
-    columns = _columns(header.split(separator), header_line, problem)
+    dialect = _dialect(header)
+    cells = next(csv.reader([header], dialect))
+    columns = _columns(cells, header_line, problem)
     for required in ("time", "speed"):
         if required not in columns:
             raise problem(header_line, f"no {required} column; the header needs e.g. "
                           f"'{'t [s]' if required == 'time' else 'speed [rpm]'}'")
-    rows: list[list[float]] = []
-    for number, line in lines[1:]:
-        cells = line.split(separator)
-        if len(cells) < len(header.split(separator)):
-            raise problem(number, f"{len(cells)} values where the header has {len(header.split(separator))} columns")
-        values = []
-        for index, factor in columns.values():
-            cell = cells[index].strip()
-            if separator == ";":
-                cell = cell.replace(",", ".")
-            try:
-                value = float(cell)
-            except ValueError:
-                raise problem(number, f"{cell[:20]!r} is not a number") from None
-            if not math.isfinite(value):
-                raise problem(number, f"{cell[:20]!r} is not a finite number")
-            values.append(value * factor)
-        rows.append(values)
-    if len(rows) < MIN_SAMPLES:
-        raise problem(None, f"{len(rows)} samples; a run needs at least {MIN_SAMPLES}")
-    data = dict(zip(columns, np.array(rows).T))
+    numbers, lines = _samples(rows, dialect, len(cells), columns, problem)
+    if lines.size < MIN_SAMPLES:
+        raise problem(None, f"{lines.size} samples; a run needs at least {MIN_SAMPLES}")
+    data = dict(zip(columns, numbers))
     time = data["time"]
     step = np.diff(time)
     if np.any(step <= 0):
         bad = int(np.nonzero(step <= 0)[0][0]) + 1
-        raise problem(lines[1 + bad][0], "time does not increase here")
+        raise problem(int(lines[bad]), "time does not increase here")
     if breakaway_time == "auto":
-        start = detect_breakaway(time, data["speed"])
+        try:
+            start = detect_breakaway(time, data["speed"])
+        except InputError as error:
+            raise problem(None, str(error)) from None
     elif breakaway_time is None:
         start = 0.0
     else:
@@ -133,6 +136,64 @@ def read_run(path: str | os.PathLike[str], point: str | None = None, breakaway_t
                        column("supply_pressure"), start)
 
 
+def _rows(text: str) -> Iterator[tuple[int, str]]:
+    """``(line number, line)`` of the lines that are neither blank nor a ``#`` comment."""
+    for number, line in enumerate(io.StringIO(text), start=1):
+        stripped = line.strip()
+        if stripped and stripped[0] != "#":
+            yield number, line
+
+
+def _dialect(header: str) -> type[csv.Dialect]:
+    """The CSV dialect of a run, sniffed from its header among comma, semicolon and tab (the
+    header holds no decimal commas, so its separator is unambiguous); quotes as in RFC 4180."""
+    try:
+        found = csv.Sniffer().sniff(header, delimiters=SEPARATORS)
+        separator = found.delimiter
+    except csv.Error:  # one column: the missing column is reported by name
+        separator = next((c for c in SEPARATORS if c in header), ",")
+
+    class Run(csv.excel):
+        delimiter = separator
+        skipinitialspace = True
+
+    return Run
+
+
+def _samples(rows: Iterator[tuple[int, str]], dialect: type[csv.Dialect], width: int,
+             columns: dict[str, tuple[int, float]], problem: Any) -> tuple[list[FloatArray], NDArray[np.int64]]:
+    """The columns of the samples, SI, and the line of each sample. A row must have as many
+    cells as the header: a decimal comma under a comma-separated header (``50,896,3``) would
+    otherwise be read as other numbers."""
+    decimal_comma = dialect.delimiter != ","
+    lines = array.array("q")
+
+    def text() -> Iterator[str]:
+        for number, line in rows:
+            lines.append(number)
+            yield line
+
+    picks = [(index, factor, array.array("d")) for index, factor in columns.values()]
+    for count, cells in enumerate(csv.reader(text(), dialect), start=1):
+        if len(cells) != width:
+            hint = (" (a decimal comma under a comma-separated header? write 50.896, or separate the columns with "
+                    "semicolons)") if not decimal_comma and len(cells) > width else ""
+            raise problem(lines[-1], f"{len(cells)} values where the header has {width} columns{hint}")
+        if len(lines) != count:
+            raise problem(lines[count - 1], "a quoted value spans lines; a sample is one line")
+        for index, factor, target in picks:
+            cell = cells[index]
+            try:
+                value = float(cell.replace(",", ".") if decimal_comma else cell)
+            except ValueError:
+                raise problem(lines[-1], f"{cell.strip()[:20]!r} is not a number") from None
+            if not math.isfinite(value):
+                raise problem(lines[-1], f"{cell.strip()[:20]!r} is not a finite number")
+            target.append(value * factor)
+    return ([np.frombuffer(target, dtype=np.float64).copy() for _, _, target in picks],
+            np.frombuffer(lines, dtype=np.int64).copy())
+
+
 def read_run_list(path: str | os.PathLike[str]) -> list[tuple[str, str | None, float | str | None]]:
     """A YAML list of runs, ``runs: [{file: a.csv, point: low-flow, breakaway_time: auto}]``
     (files relative to the list; ``breakaway_time`` a time with its unit or ``auto``), as
@@ -141,7 +202,7 @@ def read_run_list(path: str | os.PathLike[str]) -> list[tuple[str, str | None, f
     from hydrocreep.spec.yaml_source import parse_yaml, read_text
 
     name = os.fspath(path)
-    data, source = parse_yaml(read_text(name), name)
+    data, source = parse_yaml(read_text(name, RUN_LIST_TEXT), name)
 
     def problem(where: tuple[str | int, ...], message: str) -> SpecError:
         return SpecError([SpecProblem(name, source.line_of(where), ".".join(map(str, where)), message)])
@@ -195,30 +256,42 @@ def _columns(cells: list[str], line: int, problem: object) -> dict[str, tuple[in
 
 def detect_breakaway(time: FloatArray, speed: FloatArray) -> float:
     """The instant the speed leaves zero [s]: the root of a quadratic fitted to the first rise
-    (from where the speed clears the noise of the resting rotor to a third of the first peak).
+    (from where the speed clears the noise of the resting rotor to a third of the first peak),
+    bounded by the last sample at rest and the first moving one.
 
     The noise is estimated from the start of the record, where the rotor rests; the quadratic
-    follows the start-up's curvature, so the root is not late by the time to a threshold.
+    follows the start-up's curvature, so the root is not late by the time to a threshold. A
+    rise too fast for the samples (a step from rest to full speed) puts the root outside the
+    samples that bound it; the bound is taken then, never an instant before the record.
+    Raises :class:`InputError` when the record has no resting start or never moves.
     """
     peak_index = int(np.argmax(speed))
     peak = float(speed[peak_index])
     head = speed[: max(5, len(speed) // 20)]
-    noise = 1.4826 * float(np.median(np.abs(head - np.median(head)))) + 1e-12 * abs(peak)
-    rising = np.nonzero((speed[: peak_index + 1] > 5 * noise + float(np.median(head))))[0]
+    rest = float(np.median(head))
+    noise = 1.4826 * float(np.median(np.abs(head - rest))) + 1e-12 * abs(peak)
+    rising = np.nonzero((speed[: peak_index + 1] > 5 * noise + rest))[0]
     if peak <= 0 or rising.size == 0:
         raise InputError("cannot find the breakaway: the speed never leaves zero")
     first = int(rising[0])
+    resting = np.nonzero(speed[:first] <= rest + noise)[0]
+    if resting.size == 0 or abs(rest) > 0.05 * peak:  # a resting level of 5 % of the peak is no sensor offset
+        raise InputError("cannot find the breakaway: the record starts with the rotor already turning; give "
+                         "the breakaway time")
+    earliest, latest = float(time[int(resting[-1])]), float(time[first])
     window = np.nonzero((np.arange(len(speed)) >= first) & (np.arange(len(speed)) <= peak_index)
                         & (speed <= peak / 3))[0]
     if window.size < 3:
         window = np.arange(first, min(first + 3, len(speed)))
+    if window.size < 3:
+        return earliest
     c2, c1, c0 = np.polyfit(time[window], speed[window], 2)
     roots = np.roots([c2, c1, c0])
     real = roots[np.isreal(roots)].real
-    before = real[real <= time[first] + 1e-12]
+    before = real[real <= latest + 1e-12]
     if before.size == 0:
-        return float(time[max(first - 1, 0)])
-    return float(before.max())
+        return earliest
+    return min(max(float(before.max()), earliest), latest)
 
 
 @dataclass(frozen=True)
@@ -253,8 +326,23 @@ def _stops(time: FloatArray, speed: FloatArray, level: float) -> tuple[int, floa
     return int(falls.size), period
 
 
+def comparison_duration(run: MeasuredRun, requested: float | None = None) -> float:
+    """How long [s] to simulate to compare with ``run``: its length after breakaway, or the
+    ``requested`` duration, which may not be shorter (the rest of the run would be compared
+    with the last simulated value held flat)."""
+    length = float(run.time[-1])
+    if requested is None:
+        return length
+    if requested < length * (1 - 1e-12):
+        raise InputError(f"a simulation of {requested:.6g} s is shorter than the run {run.file} ({length:.6g} s after "
+                         "breakaway), which it is compared with; leave the duration out to simulate the run's length")
+    return requested
+
+
 def compare_run(run: MeasuredRun, time: FloatArray, speed: FloatArray, pressure: FloatArray) -> RunComparison:
-    """The run against a simulated trace (``time`` [s], ``speed`` [rad/s], ``pressure`` [Pa])."""
+    """The run against a simulated trace (``time`` [s], ``speed`` [rad/s], ``pressure`` [Pa]),
+    which must cover the run (see :func:`comparison_duration`)."""
+    comparison_duration(run, float(time[-1]))
     simulated = np.interp(run.time, time, speed)
     simulated_pressure = np.interp(run.time, time, pressure)
     residual = run.speed - simulated

@@ -73,6 +73,95 @@ def test_bad_runs_say_file_and_line(tmp_path: Path, header: str, rows: list[str]
     assert message in str(caught.value) and str(path) in str(caught.value)
 
 
+@pytest.mark.parametrize("header, rows, line, message", [
+    # a decimal comma under a comma-separated header: 50,896,3 was read as 50 ms and 896 rpm
+    ("t [ms],speed [rpm]", [f"{k},{600 + k}" for k in range(12)] + ["50,896,3"], 14, "3 values where the header has 2"),
+    ("t [ms],speed [rpm]", [f"{k},{600 + k}" for k in range(12)] + ["50"], 14, "1 values where the header has 2"),
+    ("t [s];speed [rpm];P_B [MPa]", [f"{k};1;2" for k in range(12)] + ["12;1;2;3"], 14, "4 values where the header has 3"),
+])
+def test_a_row_of_the_wrong_width_is_a_located_error(tmp_path: Path, header: str, rows: list[str], line: int,
+                                                      message: str) -> None:
+    path = write_csv(tmp_path / "run.csv", header, rows)
+    with pytest.raises(SpecError) as caught:
+        read_run(path)
+    assert f"{path}:{line}:" in str(caught.value) and message in str(caught.value)
+
+
+@pytest.mark.parametrize("header, row, decimal_comma", [
+    ("t [s]\tspeed [rpm]\tP_B [bar]", "{t}\t{w}\t{p}", False),             # tab-separated
+    ("t [s]\tspeed [rpm]\tP_B [bar]", "{t}\t{w}\t{p}", True),              # tabs and decimal commas
+    ('"t [s]","speed [rpm]","P_B [bar]"', '"{t}","{w}","{p}"', False),      # quoted, comma-separated
+    ('"t [s]";"speed [rpm]";"P_B [bar]"', '"{t}";"{w}";"{p}"', True),       # quoted, decimal commas
+])
+def test_tab_separated_and_quoted_runs(tmp_path: Path, header: str, row: str, decimal_comma: bool) -> None:
+    """The separator is found from the header by the csv module's sniffer, quotes are those of
+    RFC 4180; the reference is the numbers written, to the decimals they are written with."""
+    times, speed, pressure = simulated("low-flow", {}, 0.05)
+    rows = []
+    for t, w, p in zip(times, speed, pressure):
+        cells = dict(t=f"{t:.6f}", w=f"{w / RPM:.6f}", p=f"{p / 1e5:.6f}")
+        rows.append(row.format(**{k: v.replace(".", ",") if decimal_comma else v for k, v in cells.items()}))
+    run = read_run(write_csv(tmp_path / "run.csv", header, rows, ("# exported 2026-12-01, rig 3",)))
+    assert run.time.size == times.size
+    assert np.allclose(run.time, times, rtol=0, atol=1e-6)               # 6 decimals of s
+    assert np.allclose(run.speed, speed, rtol=0, atol=1e-6 * RPM)        # 6 decimals of rpm
+    assert np.allclose(run.load_pressure, pressure, rtol=0, atol=1e-1)   # 6 decimals of bar = 0.1 Pa
+
+
+def test_a_run_is_spoken_of_as_a_run_and_may_be_a_real_daq_file(tmp_path: Path) -> None:
+    """A run got a spec's wording ("a spec may be at most 1,048,576 bytes", "not a YAML spec")
+    and a spec's limit of 1 MiB, a tenth of a DAQ export of 60 s at 10 kHz (15 MB)."""
+    from hydrocreep.rig import MAX_RUN_BYTES
+
+    rows = [f"{k / 1e4:.4f},{k:.3f}" for k in range(20)]
+    large = write_csv(tmp_path / "large.csv", "t [s],speed [rpm]", rows, ("#" + " " * 998,) * 15_000)
+    assert large.stat().st_size > 15_000_000
+    assert read_run(large).time.size == 20  # a file of a real DAQ export's size is read
+    huge = tmp_path / "huge.csv"
+    with huge.open("wb") as handle:
+        handle.truncate(MAX_RUN_BYTES + 1)
+    binary = tmp_path / "binary.csv"
+    binary.write_bytes(b"t [s],speed [rpm]\n\x00\x01")
+    for path, message in ((huge, f"a run may be at most {MAX_RUN_BYTES:,} bytes"), (binary, "not a CSV run")):
+        with pytest.raises(SpecError) as caught:
+            read_run(path)
+        assert message in str(caught.value) and "spec" not in str(caught.value)
+
+
+def test_the_breakaway_of_a_step_lies_between_the_samples_that_bound_it(tmp_path: Path) -> None:
+    """A run sampled every 10 ms, at rest until 0.1 s and then at about 600 rpm: the quadratic
+    through the flat top had its root at t = -59.90 s, and simulate then ran 60 s. The instant
+    lies between the last resting sample (0.1 s) and the first moving one (0.11 s)."""
+    clock = np.arange(0.0, 1.0, 0.01)
+    speed = np.where(clock > 0.105, (600 + np.sin(clock * 50)) * RPM, 0.0)
+    assert 0.1 <= detect_breakaway(clock, speed) <= 0.11
+    path = write_csv(tmp_path / "step.csv", "t [s],speed [rpm]", [f"{t:.2f},{w / RPM:.3f}" for t, w in zip(clock, speed)])
+    result = runner.invoke(app, ["simulate", str(CONFIGS / "prototype.yaml"), "--compare", str(path),
+                                 "--breakaway-time", "auto", "-f", "json"])
+    assert result.exit_code == 0, result.output
+    comparison = json.loads(result.stdout)["comparison"]
+    assert 0.1 <= comparison["breakaway_time"] <= 0.11
+    moving = write_csv(tmp_path / "moving.csv", "t [s],speed [rpm]", [f"{k / 100:.2f},{600 + k}" for k in range(20)])
+    result = runner.invoke(app, ["simulate", str(CONFIGS / "prototype.yaml"), "--compare", str(moving),
+                                 "--breakaway-time", "auto"])
+    assert result.exit_code == 2 and f"{moving}: cannot find the breakaway" in result.stderr, result.output
+
+
+def test_compare_refuses_a_duration_shorter_than_the_run(tmp_path: Path) -> None:
+    """--duration 0.1 s against a run of 0.3 s compared the last 0.2 s of the run with the last
+    simulated value held flat."""
+    times, speed, _ = simulated("low-flow", {}, 0.3)
+    run = write_csv(tmp_path / "run.csv", "t [s],speed [rpm]", [f"{t:.4f},{w / RPM:.6f}" for t, w in zip(times, speed)])
+    arguments = ["simulate", str(CONFIGS / "prototype.yaml"), "--compare", str(run), "-f", "json"]
+    short = runner.invoke(app, [*arguments, "--duration", "0.1 s"])
+    assert short.exit_code == 2 and "shorter than the run" in short.stderr, short.output
+    assert short.stdout == ""
+    longer = runner.invoke(app, [*arguments, "--duration", "0.4 s"])
+    assert longer.exit_code == 0, longer.output
+    with pytest.raises(Exception, match="shorter than the run"):
+        compare_run(read_run(run), times[:100], speed[:100], speed[:100])
+
+
 def test_detected_breakaway_is_not_late() -> None:
     # a start-up sampled at 1 kHz whose breakaway falls between samples: the quadratic root
     # finds it to a tenth of a sample, where a threshold crossing would be several samples late

@@ -163,17 +163,30 @@ def is_spec_name(name: str) -> bool:
     return name.lower().endswith(SPEC_SUFFIXES)
 
 
-def read_stdin(name: str) -> str:
+@dataclass(frozen=True)
+class TextKind:
+    """What a text file read by :func:`read_text` is, for its limit and its messages."""
+
+    noun: str = "spec"               # "a spec may be at most ..."
+    described: str = "a YAML spec"   # "is a binary file ..., not a YAML spec"
+    max_bytes: int = MAX_BYTES
+
+
+SPEC_TEXT = TextKind()
+
+
+def read_stdin(name: str, kind: TextKind = SPEC_TEXT) -> str:
     """A spec from standard input, with the checks of :func:`read_text`; ``name`` names it."""
     import sys
 
-    data = sys.stdin.buffer.read(MAX_BYTES + 1) if hasattr(sys.stdin, "buffer") else sys.stdin.read(
-        MAX_BYTES + 1).encode("utf-8")
-    return _decode(data, name)
+    data = sys.stdin.buffer.read(kind.max_bytes + 1) if hasattr(sys.stdin, "buffer") else sys.stdin.read(
+        kind.max_bytes + 1).encode("utf-8")
+    return _decode(data, name, kind)
 
 
-def read_text(path: str | os.PathLike[str]) -> str:
-    """Read a spec file as text, refusing what is too large, binary or not UTF-8."""
+def read_text(path: str | os.PathLike[str], kind: TextKind = SPEC_TEXT) -> str:
+    """Read a spec file (or another ``kind`` of text file) as text, refusing what is too
+    large, binary or not UTF-8."""
     name = os.fspath(path)
 
     def problem(message: str, line: int | None = None) -> SpecError:
@@ -185,36 +198,36 @@ def read_text(path: str | os.PathLike[str]) -> str:
             raise problem("is not a regular file")
         with open(name, "rb") as handle:
             size = os.fstat(handle.fileno()).st_size
-            if size > MAX_BYTES:
-                raise problem(f"file is {size:,} bytes; a spec may be at most {MAX_BYTES:,} bytes")
-            data = handle.read(MAX_BYTES + 1)
+            if size > kind.max_bytes:
+                raise problem(f"file is {size:,} bytes; a {kind.noun} may be at most {kind.max_bytes:,} bytes")
+            data = handle.read(kind.max_bytes + 1)
     except IsADirectoryError:
-        raise problem("is a directory, not a spec file") from None
+        raise problem(f"is a directory, not {kind.described} file") from None
     except FileNotFoundError:
         raise problem("no such file") from None
     except PermissionError:
         raise problem("cannot be read: permission denied") from None
     except OSError as error:
         raise problem(f"cannot be read: {error.strerror or error}") from None
-    return _decode(data, name)
+    return _decode(data, name, kind)
 
 
-def _decode(data: bytes, name: str) -> str:
+def _decode(data: bytes, name: str, kind: TextKind = SPEC_TEXT) -> str:
     def problem(message: str, line: int | None = None) -> SpecError:
         return SpecError([SpecProblem(name, line, "", message)])
 
-    if len(data) > MAX_BYTES:  # grew while being read, or not a regular file
-        raise problem(f"file is larger than {MAX_BYTES:,} bytes, the limit for a spec")
+    if len(data) > kind.max_bytes:  # grew while being read, or not a regular file
+        raise problem(f"file is larger than {kind.max_bytes:,} bytes, the limit for a {kind.noun}")
     if b"\x00" in data:
         line = data.count(b"\n", 0, data.index(b"\x00")) + 1
-        raise problem("is a binary file (it contains NUL bytes), not a YAML spec", line)
+        raise problem(f"is a binary file (it contains NUL bytes), not {kind.described}", line)
     try:
         text = data.decode("utf-8-sig")
     except UnicodeDecodeError as error:
         line = data.count(b"\n", 0, error.start) + 1
         raise problem(
             f"is not UTF-8 text (byte 0x{data[error.start]:02x} at offset {error.start}); "
-            "save the spec as UTF-8",
+            f"save the {kind.noun} as UTF-8",
             line,
         ) from None
     return text
