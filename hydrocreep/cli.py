@@ -870,11 +870,7 @@ def fit(
     if write is not None:  # the file asked for first: a reader of the report that stops early loses nothing
         from hydrocreep.spec.yaml_source import read_text
 
-        locations = {}
-        for path in result.parameters:
-            where = loaded.source.locations.get(tuple(path.split(".")))
-            locations[path] = where[1] if where is not None and where[0] == loaded.path else None
-        text = fitted_spec_text(read_text(loaded.path), locations, result, [os.path.basename(r) for r, _, _ in listed],
+        text = fitted_spec_text(read_text(loaded.path), result, [os.path.basename(r) for r, _, _ in listed],
                                 datetime.date.today().isoformat())
         write_atomically(write, text, "--write")
         _written(write)

@@ -221,28 +221,14 @@ def fit_runs(
                      identifiable, not_identifiable, singular.tolist(), math.sqrt(variance))
 
 
-def fitted_spec_text(text: str, spec_locations: dict[str, int | None], result: FitResult, files: Sequence[str],
-                     date: str) -> str:
+def fitted_spec_text(text: str, result: FitResult, files: Sequence[str], date: str) -> str:
     """The spec's text with each fitted value in place of the old one, commented with where it
-    came from; ``spec_locations`` gives each path's line in this text (None: not in it)."""
-    import re
+    came from; everything else as written (a YAML round trip, :mod:`hydrocreep.spec.rewrite`)."""
+    from hydrocreep.spec.rewrite import Replacement, replace_values
 
-    lines = text.splitlines(keepends=True)
+    replacements = {}
     for path, value, error, unit in zip(result.parameters, result.values, result.stderr, result.units):
-        line = spec_locations.get(path)
-        key = path.rsplit(".", 1)[-1]
-        shown = f"{value:.6g} {unit}" if unit != "1" else f"{value:.6g}"
+        shown: str | float = f"{value:.6g} {unit}" if unit != "1" else float(f"{value:.6g}")
         note = f"fitted to {', '.join(files)} on {date}, standard error {error:.2g}{'' if unit == '1' else ' ' + unit}"
-        if line is None or not 1 <= line <= len(lines):
-            raise InputError(f"{path}: not written in this spec file (inherited or defaulted); give it here first")
-        old = lines[line - 1]
-        ending = "\n" if old.endswith("\n") else ""
-        block = re.match(rf"^(\s*{re.escape(key)}\s*:\s*)([^#{{}}\n]*?)(\s*(#.*)?)$", old.rstrip("\n"))
-        if block:
-            lines[line - 1] = f"{block.group(1)}{shown}   # {note}{ending}"
-            continue
-        flow = re.search(rf"(\b{re.escape(key)}\s*:\s*)([^,}}\n]+)", old)
-        if flow is None:
-            raise InputError(f"{path}: cannot find its value on line {line}")
-        lines[line - 1] = old[:flow.start(2)] + shown + old[flow.end(2):].rstrip("\n") + f"   # {key} {note}{ending}"
-    return "".join(lines)
+        replacements[path] = Replacement(shown, note)
+    return replace_values(text, replacements)

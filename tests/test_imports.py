@@ -46,3 +46,16 @@ def test_the_piston_model_needs_no_scipy() -> None:
         "from hydrocreep.spec.loader import load_spec; from hydrocreep.simulation import run_simulation; "
         "run_simulation(load_spec('configs/prototype.yaml').spec, duration=0.02, model='piston')")
     assert not {"scipy", "pint"} & loaded
+
+
+def test_ruamel_yaml_is_imported_only_to_rewrite_a_spec() -> None:
+    """fit --write rewrites a spec through ruamel.yaml's round trip; nothing else needs it."""
+    loaded = modules_after(
+        "from hydrocreep.cli import app; from typer.testing import CliRunner; "
+        "CliRunner().invoke(app, ['judge', 'configs/prototype.yaml']); "
+        "CliRunner().invoke(app, ['fit', 'configs/prototype.yaml', 'docs/rig/prototype-low-flow-synthetic.csv', "
+        "'--params', 'T_s', '--breakaway-time', '0.05 s'])")
+    assert "hydrocreep.fitting" in loaded and not any(name.startswith("ruamel") for name in loaded)
+    rewritten = modules_after("from hydrocreep.spec.rewrite import Replacement, replace_values; "
+                              "replace_values('a: 1\\n', {'a': Replacement(2.0, 'fitted')})")
+    assert "ruamel.yaml" in rewritten

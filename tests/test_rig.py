@@ -17,6 +17,7 @@ from hydrocreep.fitting import fit_runs
 from hydrocreep.rig import MeasuredRun, compare_run, detect_breakaway, read_run
 from hydrocreep.spec.loader import load_spec
 from hydrocreep.spec.problems import SpecError
+from hydrocreep.spec.yaml_source import parse_yaml
 from hydrocreep.stick_slip import SlideSystem, simulate_stick_slip
 from hydrocreep.sweep import PARAMETERS, solver_inputs, with_values
 
@@ -232,6 +233,56 @@ def test_fit_on_the_command_line_writes_a_spec_that_judges(tmp_path: Path) -> No
     # the input is never overwritten, and an existing output only with --force
     assert runner.invoke(app, ["fit", str(CONFIGS / "prototype.yaml"), str(run), "--params", "T_s",
                                "--write", str(fitted)]).exit_code == 2
+
+
+TS_LINE = "  static_friction_torque: 30.1 N*m    # T_s; paper, Sec. III.C.1 (measured breakaway torque)\n"
+
+
+@pytest.mark.parametrize("shape, written", [
+    ("  static_friction_torque: &ts 30.1 N*m    # T_s, anchored\n", "static_friction_torque: &ts "),
+    ("  static_friction_torque:\n    30.1 N*m    # on the next line\n", "static_friction_torque: "),
+    ("  static_friction_torque: >-\n    30.1 N*m\n", "static_friction_torque: "),
+])
+def test_fit_writes_anchored_next_line_and_block_values(tmp_path: Path, shape: str, written: str) -> None:
+    """The line-by-line rewrite dropped an anchor, left a value on the next line in place
+    (the key then held the note) and broke a >- block scalar. The round trip keeps every other
+    line as written; the fitted value is the one the JSON report gives (6 digits written)."""
+    text = (CONFIGS / "prototype.yaml").read_text()
+    assert TS_LINE in text
+    spec = tmp_path / "spec.yaml"
+    spec.write_text(text.replace(TS_LINE, shape))
+    fitted = tmp_path / "fitted.yaml"
+    run = CONFIGS.parent / "docs" / "rig" / "prototype-low-flow-synthetic.csv"
+    result = runner.invoke(app, ["fit", str(spec), str(run), "--params", "T_s", "--breakaway-time", "0.05 s",
+                                 "-f", "json", "--write", str(fitted)])
+    assert result.exit_code == 0, result.output
+    value = json.loads(result.stdout)["parameters"]["transformer.static_friction_torque"]["value"]
+    out = fitted.read_text()
+    assert load_spec(fitted).spec.transformer.static_friction_torque == pytest.approx(value, rel=1e-5)
+    line = next(line for line in out.splitlines() if "static_friction_torque" in line)
+    assert line.startswith("  " + written) and "# fitted to prototype-low-flow-synthetic.csv" in line
+    # every comment is kept, and every other value (ruamel.yaml normalises the spaces inside a
+    # flow mapping, which YAML does not distinguish)
+    comments = [line[line.index("#"):] for line in text.replace(TS_LINE, shape).splitlines() if "#" in line]
+    assert all(comment in out for comment in comments if "T_s" not in comment and "next line" not in comment)
+    before, _ = parse_yaml(text, "before")
+    after, _ = parse_yaml(out, "after")
+    before["transformer"].pop("static_friction_torque"), after["transformer"].pop("static_friction_torque")
+    assert after == before
+
+
+def test_a_value_shared_through_an_anchor_is_not_fitted_alone() -> None:
+    from hydrocreep.errors import InputError
+    from hydrocreep.spec.rewrite import Replacement, replace_values
+
+    text = "a:\n  b: &x 1 N*m   # b\n  c: *x\n"
+    with pytest.raises(InputError, match=r"a.b: its value is anchored \(&x\) and shared with a.c"):
+        replace_values(text, {"a.b": Replacement("2 N*m", "fitted")})
+    # the alias gets its own value; the anchored field keeps its own
+    lines = replace_values(text, {"a.c": Replacement("2 N*m", "fitted")}).splitlines()
+    assert lines[:2] == ["a:", "  b: &x 1 N*m   # b"] and lines[2].split() == ["c:", "2", "N*m", "#", "fitted"]
+    with pytest.raises(InputError, match="not written in this spec file"):
+        replace_values(text, {"a.d": Replacement("2 N*m", "fitted")})
 
 
 def test_an_unknown_fit_parameter_is_named_with_the_symbols_that_can_be_fitted() -> None:
