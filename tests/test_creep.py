@@ -180,3 +180,39 @@ def test_critical_line_command_outputs() -> None:
     text = runner.invoke(app, ["critical-line", "--spec", str(CONFIGS / "prototype.yaml")]).stdout
     assert "low-flow" in text and "creeps" in text
     assert runner.invoke(app, ["critical-line", "--zeta-min", "0.5", "--zeta-max", "0.1"]).exit_code == 2
+
+
+def test_a_long_critical_line_table_is_drawn_as_rich_draws_it_in_linear_time() -> None:
+    """critical-line --points allows 1,000,000 rows, but rich's table took 11 s for 20,000 and
+    did not finish 100,000 in 30 s. Beyond :data:`RICH_ROWS` the table is drawn line by line:
+    the same text as rich's own table (the reference), and 100,000 rows in well under the 30 s
+    of CPU time rich needed (the bound is 10x what it takes on a loaded 2-core machine)."""
+    import io
+    import time
+
+    from rich.console import Console
+    from rich.table import Table
+    from rich.text import Text
+    from typer.testing import CliRunner
+
+    from hydrocreep.cli import app
+    from hydrocreep.report.critical_line import LongTable
+
+    columns = ([f"{z:.5g}" for z in np.geomspace(1e-3, 0.99, 300)], [f"{z:.6g}" for z in np.linspace(9, 0, 300)])
+    reference = Table()
+    for header in ("ζ", "Z₀(ζ)"):
+        reference.add_column(Text(header), justify="right")
+    for row in zip(*columns):
+        reference.add_row(*row)
+
+    def drawn(renderable: object, width: int) -> str:
+        buffer = io.StringIO()
+        Console(file=buffer, width=width, no_color=True, color_system=None, force_terminal=False).print(renderable)
+        return buffer.getvalue()
+
+    for width in (160, 18):  # a console too narrow for the table: rich's own, which wraps
+        assert drawn(LongTable(("ζ", "Z₀(ζ)"), columns), width) == drawn(reference, width)
+    start = time.process_time()
+    result = CliRunner().invoke(app, ["critical-line", "--points", "100000"])
+    assert result.exit_code == 0 and result.stdout.count("\n") == 100_000 + 5
+    assert time.process_time() - start < 30.0

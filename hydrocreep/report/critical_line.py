@@ -11,7 +11,7 @@ from hydrocreep.judging import DesignJudgement
 from hydrocreep.report.display import json_number, significant
 from hydrocreep.report.safe_text import printable
 
-__all__ = ["design_marks", "render_critical_line_json", "render_critical_line_csv", "critical_line_table"]
+__all__ = ["design_marks", "render_critical_line_json", "render_critical_line_csv", "critical_line_table", "LongTable", "RICH_ROWS"]
 
 
 def design_marks(design: DesignJudgement) -> list[dict[str, Any]]:
@@ -44,17 +44,69 @@ def critical_line_renderables(zeta: np.ndarray, threshold: np.ndarray, marks: li
     return [critical_line_table(zeta, threshold, marks)]
 
 
+#: Rows up to which the table is laid out by rich itself; longer ones are drawn line by line
+#: as rich draws them (rich takes about 0.5 ms a row, a million rows would take minutes).
+RICH_ROWS = 1_000
+
+
 def critical_line_table(zeta: np.ndarray, threshold: np.ndarray, marks: list[dict[str, Any]]) -> Any:
     from rich.console import Group
     from rich.table import Table
     from rich.text import Text
 
     title = Text("critical line Z₀(ζ) (Eq. 33, Fig. 8): the rotor creeps when Z < Z₀", style="bold")
-    table = Table()
-    table.add_column(Text("ζ"), justify="right")
-    table.add_column(Text("Z₀(ζ)"), justify="right")
-    for z, t in zip(zeta, threshold):
-        table.add_row(significant(float(z), 5), significant(float(t), 6))
+    headers = ("ζ", "Z₀(ζ)")
+    columns = ([significant(float(z), 5) for z in zeta], [significant(float(t), 6) for t in threshold])
+    table: Any
+    if len(columns[0]) > RICH_ROWS:
+        table = LongTable(headers, columns)
+    else:
+        table = Table()
+        for header in headers:
+            table.add_column(Text(header), justify="right")
+        for row in zip(*columns):
+            table.add_row(*row)
     lines = [Text(f"{printable(m['point'])}: ζ = {significant(m['damping_ratio'])}, Z = {significant(m['creep_index'])}, "
                   f"Z₀ = {significant(m['creep_threshold'])}: {m['verdict']}") for m in marks]
     return Group(title, table, *lines)
+
+
+class LongTable:
+    """Columns of right-aligned cells, drawn as rich draws a default :class:`rich.table.Table`
+    (heavy head, header in the theme's ``table.header`` style), in time linear in the rows: a
+    line of text a row. On a console too narrow for it, rich's own table (which wraps) is used."""
+
+    def __init__(self, headers: tuple[str, ...], columns: tuple[list[str], ...]) -> None:
+        self.headers = headers
+        self.columns = columns
+
+    def __rich_console__(self, console: Any, options: Any) -> Any:
+        from rich.cells import cell_len
+        from rich.segment import Segment
+        from rich.table import Table
+        from rich.text import Text
+
+        widths = [max(cell_len(header), max(map(len, column), default=0))
+                  for header, column in zip(self.headers, self.columns)]
+        if sum(widths) + 3 * len(widths) + 1 > options.max_width:
+            table = Table()
+            for header in self.headers:
+                table.add_column(Text(header), justify="right")
+            for row in zip(*self.columns):
+                table.add_row(*row)
+            yield table
+            return
+
+        def rule(left: str, line: str, middle: str, right: str) -> Segment:
+            return Segment(left + middle.join(line * (width + 2) for width in widths) + right + "\n")
+
+        yield rule("┏", "━", "┳", "┓")
+        style = console.get_style("table.header")
+        for k, (header, width) in enumerate(zip(self.headers, widths)):
+            yield Segment("┃ " if k == 0 else " ┃ ")
+            yield Segment(" " * (width - cell_len(header)) + header, style)
+        yield Segment(" ┃\n")
+        yield rule("┡", "━", "╇", "┩")
+        for row in zip(*self.columns):  # a segment a line: rich splits a long one quadratically
+            yield Segment("│ " + " │ ".join(cell.rjust(width) for cell, width in zip(row, widths)) + " │\n")
+        yield rule("└", "─", "┴", "┘")
