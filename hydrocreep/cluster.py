@@ -11,6 +11,7 @@ gives the same numbers the second time, and nothing is lost.
 from __future__ import annotations
 
 import contextlib
+import logging
 from collections.abc import Callable, Iterator, Sequence
 from typing import Any
 
@@ -53,9 +54,13 @@ def chunk_mapper(workers: int | None = None, scheduler: str | None = None
         else:
             if not 1 <= workers <= 256:  # type: ignore[operator]
                 raise InputError(f"--workers takes 1 to 256 workers; got {workers}")
+            # the logs of distributed are not the user's: a chunk that fails reaches them as an
+            # error of the run, and a worker whose scheduler closes first at shutdown logs its
+            # failed heartbeat (CommClosedError) at ERROR, with a traceback, after a run that
+            # succeeded; only a critical one is shown
             cluster = stack.enter_context(distributed.LocalCluster(
                 n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None,
-                silence_logs=40))
+                silence_logs=logging.CRITICAL))
             client = stack.enter_context(distributed.Client(cluster))
 
         def map_chunks(function: Callable[..., Any], arguments: Sequence[tuple[Any, ...]],

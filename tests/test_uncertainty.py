@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import json
 import math
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -382,6 +384,30 @@ def test_a_higher_confidence_rates_a_higher_lowest_stable_flow() -> None:
     median = runner.invoke(app, ["nameplate", str(TOLERANCED), "--confidence", "0.5", "--samples", "400", "-f", "json"])
     assert document["confidence"]["lowest_stable_flow"] > json.loads(median.stdout)["confidence"]["lowest_stable_flow"]
     assert document["range"]["temperature"] == [293.15, 333.15]
+
+
+@pytest.mark.slow
+def test_a_cluster_run_that_succeeds_prints_nothing_on_stderr(tmp_path: Path) -> None:
+    """distributed printed a heartbeat traceback (CommClosedError, logged at ERROR by a worker
+    whose scheduler closed first) at the shutdown of a --workers 2 run that succeeded. Worker
+    logs are not the user's: a chunk that fails reaches them as an error of the run. Here a
+    chunk logs such an error on its worker, deterministically, and a real run is made."""
+    pytest.importorskip("distributed")
+    code = (
+        "import logging\n"
+        "from hydrocreep.cluster import chunk_mapper\n"
+        "def noisy(k):\n"
+        "    logging.getLogger('distributed.worker').error('Failed to communicate with scheduler during heartbeat.')\n"
+        "    return 2 * k\n"
+        "with chunk_mapper(workers=2) as map_chunks:\n"
+        "    print(map_chunks(noisy, [(1,), (2,), (3,)]))\n")
+    completed = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300, cwd=tmp_path)
+    assert completed.returncode == 0 and completed.stdout == "[2, 4, 6]\n", completed.stderr
+    assert completed.stderr == ""
+    run = subprocess.run([sys.executable, "-m", "hydrocreep", "uncertainty", str(TOLERANCED), "--samples", "2000",
+                          "--workers", "2"], capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0 and "2,000 units drawn" in run.stdout, run.stderr
+    assert run.stderr == ""
 
 
 @pytest.mark.slow
