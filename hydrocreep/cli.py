@@ -353,9 +353,7 @@ def judge(
     def check(inputs: set[str]) -> None:
         # every output is checked once the specs are read and before any is judged: none over
         # a spec, none half-done, none after the work
-        check_outputs({"--output": output}, inputs, folders, force)
-        if step_summary:
-            check_outputs({"GITHUB_STEP_SUMMARY": step_summary}, inputs, folders, force=True)
+        check_outputs({"--output": output, "GITHUB_STEP_SUMMARY": step_summary or None}, inputs, folders, force)
 
     with _cluster(workers, scheduler) as map_chunks:
         report = judge_paths(paths, min_margin, extends_root, exclude=exclude or (), advise=advise, fidelity=fidelity,
@@ -847,7 +845,7 @@ def fit(
 
     from hydrocreep.errors import InputError
     from hydrocreep.fitting import fit_runs, fitted_spec_text
-    from hydrocreep.outputs import check_outputs, write_atomically
+    from hydrocreep.outputs import check_outputs
     from hydrocreep.report.rig import fit_renderables, render_fit_json
     from hydrocreep.rig import read_run, read_run_list
 
@@ -872,8 +870,7 @@ def fit(
 
         text = fitted_spec_text(read_text(loaded.path), result, [os.path.basename(r) for r, _, _ in listed],
                                 datetime.date.today().isoformat())
-        write_atomically(write, text, "--write")
-        _written(write)
+        _emit(text, write, "--write")
     if output_format == "json":
         _emit(render_fit_json(result), output)
     else:

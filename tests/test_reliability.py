@@ -201,6 +201,27 @@ def test_two_outputs_to_one_destination_are_refused_before_any_work(tmp_path: Pa
     assert result.stdout == "" and not out.exists()
 
 
+def test_the_step_summary_and_the_output_are_two_destinations(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    out = tmp_path / "summary.md"
+    monkeypatch.setenv("GITHUB_STEP_SUMMARY", str(out))
+    result = runner.invoke(app, ["judge", str(spec_file(tmp_path)), "-f", "github", "-o", str(out)])
+    assert result.exit_code == 2 and "--output and GITHUB_STEP_SUMMARY both write to" in result.stderr
+    assert not out.exists()
+
+
+def test_fit_writes_the_fitted_spec_to_standard_output_when_asked(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """``--write -`` is standard output, as ``-`` is everywhere else, not a file named '-'."""
+    monkeypatch.chdir(tmp_path)
+    run = tmp_path / "run.csv"
+    run.write_text(RUN)
+    result = runner.invoke(app, ["fit", str(CONFIGS / "prototype.yaml"), str(run), "--params", "T_s",
+                                 "--breakaway-time", "0.05 s", "--write", "-", "-f", "json", "-o", "report.json"])
+    assert result.exit_code == 0, result.output
+    assert "# fitted to run.csv" in result.stdout and "static_friction_torque" in result.stdout
+    assert json.loads((tmp_path / "report.json").read_text())["parameters"]
+    assert not (tmp_path / "-").exists()
+
+
 def test_judge_checks_its_output_before_the_work(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     """judge checked --output only after judging every spec (minutes with --fidelity piston)."""
     import hydrocreep.judging
