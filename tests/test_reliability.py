@@ -158,6 +158,86 @@ def test_nothing_overwrites_a_spec_being_read(tmp_path: Path, monkeypatch: pytes
     assert spec.read_bytes() == before
 
 
+RUN = (Path(__file__).resolve().parent.parent / "docs" / "rig" / "prototype-low-flow-synthetic.csv").read_text()
+
+
+@pytest.mark.parametrize("outputs", [["--csv", "RUN"], ["--output", "RUN", "-f", "json"], ["--output", "LINK"]])
+def test_nothing_overwrites_the_measured_run_being_compared(tmp_path: Path, outputs: list[str]) -> None:
+    """``simulate --compare run.csv --csv run.csv`` replaced the measured run with the simulated
+    trace (exit 0, "wrote run.csv"): --compare was not among the files the command reads."""
+    spec = spec_file(tmp_path)
+    run = tmp_path / "run.csv"
+    run.write_text(RUN)
+    (tmp_path / "link.csv").symlink_to(run)
+    arguments = [a.replace("RUN", str(run)).replace("LINK", str(tmp_path / "link.csv")) for a in outputs]
+    result = runner.invoke(app, ["simulate", str(spec), "--compare", str(run), "--breakaway-time", "0.05 s",
+                                 *arguments])
+    assert result.exit_code == 2, result.output
+    assert "refusing to write over a file this command reads" in result.stderr
+    assert run.read_text() == RUN
+
+
+@pytest.mark.parametrize("command", [
+    ["simulate", "SPEC", "--csv", "-", "-f", "json"],
+    ["simulate", "SPEC", "--csv", "-"],
+    ["simulate", "SPEC", "--csv", "OUT", "--output", "OUT"],
+    ["sweep", "SPEC", "--param", "load_flow", "--range", "10..50 L/min", "--csv", "-", "-f", "csv"],
+    ["sweep", "SPEC", "--param", "load_flow", "--range", "10..50 L/min", "--csv", "OUT", "-o", "LINK"],
+    ["fit", "SPEC", "RUN", "--params", "T_s", "--write", "OUT", "--output", "OUT"],
+])
+def test_two_outputs_to_one_destination_are_refused_before_any_work(tmp_path: Path, command: list[str]) -> None:
+    """``--csv - -f json`` mixed a CSV and a JSON document on standard output, and
+    ``fit --write X --output X`` kept only one of the two files."""
+    spec = spec_file(tmp_path)
+    run = tmp_path / "run.csv"
+    run.write_text(RUN)
+    out = tmp_path / "out.txt"
+    (tmp_path / "link.txt").symlink_to(out)
+    arguments = [a.replace("SPEC", str(spec)).replace("RUN", str(run)).replace("OUT", str(out)).replace(
+        "LINK", str(tmp_path / "link.txt")) for a in command]
+    result = runner.invoke(app, arguments)
+    assert result.exit_code == 2, result.output
+    assert "both write to" in result.stderr
+    assert result.stdout == "" and not out.exists()
+
+
+def test_the_step_summary_and_the_output_are_two_destinations(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    out = tmp_path / "summary.md"
+    monkeypatch.setenv("GITHUB_STEP_SUMMARY", str(out))
+    result = runner.invoke(app, ["judge", str(spec_file(tmp_path)), "-f", "github", "-o", str(out)])
+    assert result.exit_code == 2 and "--output and GITHUB_STEP_SUMMARY both write to" in result.stderr
+    assert not out.exists()
+
+
+def test_fit_writes_the_fitted_spec_to_standard_output_when_asked(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """``--write -`` is standard output, as ``-`` is everywhere else, not a file named '-'."""
+    monkeypatch.chdir(tmp_path)
+    run = tmp_path / "run.csv"
+    run.write_text(RUN)
+    result = runner.invoke(app, ["fit", str(CONFIGS / "prototype.yaml"), str(run), "--params", "T_s",
+                                 "--breakaway-time", "0.05 s", "--write", "-", "-f", "json", "-o", "report.json"])
+    assert result.exit_code == 0, result.output
+    assert "# fitted to run.csv" in result.stdout and "static_friction_torque" in result.stdout
+    assert json.loads((tmp_path / "report.json").read_text())["parameters"]
+    assert not (tmp_path / "-").exists()
+
+
+def test_judge_checks_its_output_before_the_work(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """judge checked --output only after judging every spec (minutes with --fidelity piston)."""
+    import hydrocreep.judging
+
+    def no_work(*args: object, **kwargs: object) -> None:
+        raise AssertionError("judged before the output was checked")
+
+    monkeypatch.setattr(hydrocreep.judging, "judge_specs", no_work)
+    spec = spec_file(tmp_path)
+    result = runner.invoke(app, ["judge", str(spec), "-f", "json", "-o", str(tmp_path / "missing" / "r.json")])
+    assert result.exit_code == 2 and "does not exist" in result.stderr, result.output
+    child = spec_file(tmp_path, "child.yaml", "extends: spec.yaml\nname: child\n")
+    result = runner.invoke(app, ["judge", str(child), "-f", "json", "-o", str(spec)])
+    assert result.exit_code == 2 and "refusing to write over a spec" in result.stderr, result.output
+
+
 def test_a_yaml_report_inside_the_judged_folder_needs_force(tmp_path: Path) -> None:
     spec_file(tmp_path / "designs")
     report = tmp_path / "designs" / "report.yaml"
@@ -181,6 +261,34 @@ def test_a_failed_write_leaves_the_old_file_and_no_temporary(tmp_path: Path, mon
     monkeypatch.undo()
     assert target.read_text() == "old\n"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["report.csv"]
+
+
+@pytest.mark.parametrize("arguments, code", [
+    (["judge", "CONFIGS/flywheel-overdamped.yaml"], 0),
+    (["judge", "CONFIGS/prototype.yaml"], 1),
+    (["simulate", "CONFIGS/prototype.yaml", "-f", "json", "--trace"], 0),
+    (["uncertainty", "CONFIGS/prototype-tolerances.yaml", "--samples", "1000"], 0),
+    (["fit", "CONFIGS/prototype.yaml", "RUN", "--params", "T_s", "--breakaway-time", "0.05 s", "--write", "FITTED"], 0),
+])
+def test_a_reader_that_stops_early_is_not_a_failure(tmp_path: Path, arguments: list[str], code: int) -> None:
+    """``hydrocreep judge all-pass.yaml | head -1`` exited 1, as did simulate, uncertainty and
+    fit, and ``fit --write`` never wrote its file. A real pipe whose reader has gone before the
+    command writes: the exit code is the verdict's, the file asked for is written, and no
+    traceback or "Exception ignored" reaches stderr."""
+    run = tmp_path / "run.csv"
+    run.write_text(RUN)
+    fitted = tmp_path / "fitted.yaml"
+    command = [a.replace("CONFIGS", str(CONFIGS)).replace("RUN", str(run)).replace("FITTED", str(fitted))
+               for a in arguments]
+    process = subprocess.Popen([sys.executable, "-m", "hydrocreep", *command], stdout=subprocess.PIPE,
+                               stderr=subprocess.PIPE, text=True)
+    assert process.stdout is not None
+    process.stdout.close()  # the reader is gone before anything is written
+    _, stderr = process.communicate(timeout=300)
+    assert process.returncode == code, stderr
+    assert "Traceback" not in stderr and "Exception ignored" not in stderr and "internal error" not in stderr
+    if "--write" in command:
+        assert "fitted to run.csv" in fitted.read_text()
 
 
 # -- bounded work -------------------------------------------------------------------------
@@ -306,6 +414,28 @@ def test_one_crashing_file_does_not_stop_a_folder(tmp_path: Path, monkeypatch: p
     assert result.exit_code == 2
     assert "Flywheel, overdamped variant" in result.stdout
     assert "b.yaml: internal error" in result.stderr
+
+
+@pytest.mark.parametrize("arguments, message", [
+    (["fit", "SPEC", "RUN", "--params", ""], "name the coefficients to fit"),
+    (["fit", "SPEC", "RUN", "--params", ","], "name the coefficients to fit"),
+    (["fit", "SPEC", "RUN", "--params", "load_flow"], "load_flow is a condition of the run"),
+    (["fit", "SPEC", "RUN", "--params", "swash_angle"], "swash_angle is a condition of the run"),
+    (["fit", "SPEC", "RUN", "--params", "T_s,operating_points.supply_pressure"], "supply_pressure is a condition"),
+    (["judge", "SPEC", "--exclude", ""], "--exclude '': names no file"),
+    (["judge", "SPEC", "--exclude", "./"], "--exclude './': names no file"),
+    (["simulate", "SPEC", "--model", "piston", "--start-angle", "1e20 deg"], "within one revolution"),
+    (["simulate", "SPEC", "--model", "piston", "--start-angle", "-400 deg"], "within one revolution"),
+])
+def test_options_that_crashed_are_errors_of_the_input(tmp_path: Path, arguments: list[str], message: str) -> None:
+    """Each of these was an internal error (TypeError, AttributeError, "empty pattern", an
+    assertion of the piston engine)."""
+    run = tmp_path / "run.csv"
+    run.write_text(RUN)
+    result = runner.invoke(app, [a.replace("SPEC", str(CONFIGS / "prototype.yaml")).replace("RUN", str(run))
+                                 for a in arguments])
+    assert result.exit_code == 2, result.output
+    assert message in result.stderr and "internal error" not in result.stderr, result.stderr
 
 
 # -- fuzzing ------------------------------------------------------------------------------

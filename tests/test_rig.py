@@ -17,6 +17,7 @@ from hydrocreep.fitting import fit_runs
 from hydrocreep.rig import MeasuredRun, compare_run, detect_breakaway, read_run
 from hydrocreep.spec.loader import load_spec
 from hydrocreep.spec.problems import SpecError
+from hydrocreep.spec.yaml_source import parse_yaml
 from hydrocreep.stick_slip import SlideSystem, simulate_stick_slip
 from hydrocreep.sweep import PARAMETERS, solver_inputs, with_values
 
@@ -71,6 +72,95 @@ def test_bad_runs_say_file_and_line(tmp_path: Path, header: str, rows: list[str]
     with pytest.raises(SpecError) as caught:
         read_run(path)
     assert message in str(caught.value) and str(path) in str(caught.value)
+
+
+@pytest.mark.parametrize("header, rows, line, message", [
+    # a decimal comma under a comma-separated header: 50,896,3 was read as 50 ms and 896 rpm
+    ("t [ms],speed [rpm]", [f"{k},{600 + k}" for k in range(12)] + ["50,896,3"], 14, "3 values where the header has 2"),
+    ("t [ms],speed [rpm]", [f"{k},{600 + k}" for k in range(12)] + ["50"], 14, "1 values where the header has 2"),
+    ("t [s];speed [rpm];P_B [MPa]", [f"{k};1;2" for k in range(12)] + ["12;1;2;3"], 14, "4 values where the header has 3"),
+])
+def test_a_row_of_the_wrong_width_is_a_located_error(tmp_path: Path, header: str, rows: list[str], line: int,
+                                                      message: str) -> None:
+    path = write_csv(tmp_path / "run.csv", header, rows)
+    with pytest.raises(SpecError) as caught:
+        read_run(path)
+    assert f"{path}:{line}:" in str(caught.value) and message in str(caught.value)
+
+
+@pytest.mark.parametrize("header, row, decimal_comma", [
+    ("t [s]\tspeed [rpm]\tP_B [bar]", "{t}\t{w}\t{p}", False),             # tab-separated
+    ("t [s]\tspeed [rpm]\tP_B [bar]", "{t}\t{w}\t{p}", True),              # tabs and decimal commas
+    ('"t [s]","speed [rpm]","P_B [bar]"', '"{t}","{w}","{p}"', False),      # quoted, comma-separated
+    ('"t [s]";"speed [rpm]";"P_B [bar]"', '"{t}";"{w}";"{p}"', True),       # quoted, decimal commas
+])
+def test_tab_separated_and_quoted_runs(tmp_path: Path, header: str, row: str, decimal_comma: bool) -> None:
+    """The separator is found from the header by the csv module's sniffer, quotes are those of
+    RFC 4180; the reference is the numbers written, to the decimals they are written with."""
+    times, speed, pressure = simulated("low-flow", {}, 0.05)
+    rows = []
+    for t, w, p in zip(times, speed, pressure):
+        cells = dict(t=f"{t:.6f}", w=f"{w / RPM:.6f}", p=f"{p / 1e5:.6f}")
+        rows.append(row.format(**{k: v.replace(".", ",") if decimal_comma else v for k, v in cells.items()}))
+    run = read_run(write_csv(tmp_path / "run.csv", header, rows, ("# exported 2026-12-01, rig 3",)))
+    assert run.time.size == times.size
+    assert np.allclose(run.time, times, rtol=0, atol=1e-6)               # 6 decimals of s
+    assert np.allclose(run.speed, speed, rtol=0, atol=1e-6 * RPM)        # 6 decimals of rpm
+    assert np.allclose(run.load_pressure, pressure, rtol=0, atol=1e-1)   # 6 decimals of bar = 0.1 Pa
+
+
+def test_a_run_is_spoken_of_as_a_run_and_may_be_a_real_daq_file(tmp_path: Path) -> None:
+    """A run got a spec's wording ("a spec may be at most 1,048,576 bytes", "not a YAML spec")
+    and a spec's limit of 1 MiB, a tenth of a DAQ export of 60 s at 10 kHz (15 MB)."""
+    from hydrocreep.rig import MAX_RUN_BYTES
+
+    rows = [f"{k / 1e4:.4f},{k:.3f}" for k in range(20)]
+    large = write_csv(tmp_path / "large.csv", "t [s],speed [rpm]", rows, ("#" + " " * 998,) * 15_000)
+    assert large.stat().st_size > 15_000_000
+    assert read_run(large).time.size == 20  # a file of a real DAQ export's size is read
+    huge = tmp_path / "huge.csv"
+    with huge.open("wb") as handle:
+        handle.truncate(MAX_RUN_BYTES + 1)
+    binary = tmp_path / "binary.csv"
+    binary.write_bytes(b"t [s],speed [rpm]\n\x00\x01")
+    for path, message in ((huge, f"a run may be at most {MAX_RUN_BYTES:,} bytes"), (binary, "not a CSV run")):
+        with pytest.raises(SpecError) as caught:
+            read_run(path)
+        assert message in str(caught.value) and "spec" not in str(caught.value)
+
+
+def test_the_breakaway_of_a_step_lies_between_the_samples_that_bound_it(tmp_path: Path) -> None:
+    """A run sampled every 10 ms, at rest until 0.1 s and then at about 600 rpm: the quadratic
+    through the flat top had its root at t = -59.90 s, and simulate then ran 60 s. The instant
+    lies between the last resting sample (0.1 s) and the first moving one (0.11 s)."""
+    clock = np.arange(0.0, 1.0, 0.01)
+    speed = np.where(clock > 0.105, (600 + np.sin(clock * 50)) * RPM, 0.0)
+    assert 0.1 <= detect_breakaway(clock, speed) <= 0.11
+    path = write_csv(tmp_path / "step.csv", "t [s],speed [rpm]", [f"{t:.2f},{w / RPM:.3f}" for t, w in zip(clock, speed)])
+    result = runner.invoke(app, ["simulate", str(CONFIGS / "prototype.yaml"), "--compare", str(path),
+                                 "--breakaway-time", "auto", "-f", "json"])
+    assert result.exit_code == 0, result.output
+    comparison = json.loads(result.stdout)["comparison"]
+    assert 0.1 <= comparison["breakaway_time"] <= 0.11
+    moving = write_csv(tmp_path / "moving.csv", "t [s],speed [rpm]", [f"{k / 100:.2f},{600 + k}" for k in range(20)])
+    result = runner.invoke(app, ["simulate", str(CONFIGS / "prototype.yaml"), "--compare", str(moving),
+                                 "--breakaway-time", "auto"])
+    assert result.exit_code == 2 and f"{moving}: cannot find the breakaway" in result.stderr, result.output
+
+
+def test_compare_refuses_a_duration_shorter_than_the_run(tmp_path: Path) -> None:
+    """--duration 0.1 s against a run of 0.3 s compared the last 0.2 s of the run with the last
+    simulated value held flat."""
+    times, speed, _ = simulated("low-flow", {}, 0.3)
+    run = write_csv(tmp_path / "run.csv", "t [s],speed [rpm]", [f"{t:.4f},{w / RPM:.6f}" for t, w in zip(times, speed)])
+    arguments = ["simulate", str(CONFIGS / "prototype.yaml"), "--compare", str(run), "-f", "json"]
+    short = runner.invoke(app, [*arguments, "--duration", "0.1 s"])
+    assert short.exit_code == 2 and "shorter than the run" in short.stderr, short.output
+    assert short.stdout == ""
+    longer = runner.invoke(app, [*arguments, "--duration", "0.4 s"])
+    assert longer.exit_code == 0, longer.output
+    with pytest.raises(Exception, match="shorter than the run"):
+        compare_run(read_run(run), times[:100], speed[:100], speed[:100])
 
 
 def test_detected_breakaway_is_not_late() -> None:
@@ -143,6 +233,56 @@ def test_fit_on_the_command_line_writes_a_spec_that_judges(tmp_path: Path) -> No
     # the input is never overwritten, and an existing output only with --force
     assert runner.invoke(app, ["fit", str(CONFIGS / "prototype.yaml"), str(run), "--params", "T_s",
                                "--write", str(fitted)]).exit_code == 2
+
+
+TS_LINE = "  static_friction_torque: 30.1 N*m    # T_s; paper, Sec. III.C.1 (measured breakaway torque)\n"
+
+
+@pytest.mark.parametrize("shape, written", [
+    ("  static_friction_torque: &ts 30.1 N*m    # T_s, anchored\n", "static_friction_torque: &ts "),
+    ("  static_friction_torque:\n    30.1 N*m    # on the next line\n", "static_friction_torque: "),
+    ("  static_friction_torque: >-\n    30.1 N*m\n", "static_friction_torque: "),
+])
+def test_fit_writes_anchored_next_line_and_block_values(tmp_path: Path, shape: str, written: str) -> None:
+    """The line-by-line rewrite dropped an anchor, left a value on the next line in place
+    (the key then held the note) and broke a >- block scalar. The round trip keeps every other
+    line as written; the fitted value is the one the JSON report gives (6 digits written)."""
+    text = (CONFIGS / "prototype.yaml").read_text()
+    assert TS_LINE in text
+    spec = tmp_path / "spec.yaml"
+    spec.write_text(text.replace(TS_LINE, shape))
+    fitted = tmp_path / "fitted.yaml"
+    run = CONFIGS.parent / "docs" / "rig" / "prototype-low-flow-synthetic.csv"
+    result = runner.invoke(app, ["fit", str(spec), str(run), "--params", "T_s", "--breakaway-time", "0.05 s",
+                                 "-f", "json", "--write", str(fitted)])
+    assert result.exit_code == 0, result.output
+    value = json.loads(result.stdout)["parameters"]["transformer.static_friction_torque"]["value"]
+    out = fitted.read_text()
+    assert load_spec(fitted).spec.transformer.static_friction_torque == pytest.approx(value, rel=1e-5)
+    line = next(line for line in out.splitlines() if "static_friction_torque" in line)
+    assert line.startswith("  " + written) and "# fitted to prototype-low-flow-synthetic.csv" in line
+    # every comment is kept, and every other value (ruamel.yaml normalises the spaces inside a
+    # flow mapping, which YAML does not distinguish)
+    comments = [line[line.index("#"):] for line in text.replace(TS_LINE, shape).splitlines() if "#" in line]
+    assert all(comment in out for comment in comments if "T_s" not in comment and "next line" not in comment)
+    before, _ = parse_yaml(text, "before")
+    after, _ = parse_yaml(out, "after")
+    before["transformer"].pop("static_friction_torque"), after["transformer"].pop("static_friction_torque")
+    assert after == before
+
+
+def test_a_value_shared_through_an_anchor_is_not_fitted_alone() -> None:
+    from hydrocreep.errors import InputError
+    from hydrocreep.spec.rewrite import Replacement, replace_values
+
+    text = "a:\n  b: &x 1 N*m   # b\n  c: *x\n"
+    with pytest.raises(InputError, match=r"a.b: its value is anchored \(&x\) and shared with a.c"):
+        replace_values(text, {"a.b": Replacement("2 N*m", "fitted")})
+    # the alias gets its own value; the anchored field keeps its own
+    lines = replace_values(text, {"a.c": Replacement("2 N*m", "fitted")}).splitlines()
+    assert lines[:2] == ["a:", "  b: &x 1 N*m   # b"] and lines[2].split() == ["c:", "2", "N*m", "#", "fitted"]
+    with pytest.raises(InputError, match="not written in this spec file"):
+        replace_values(text, {"a.d": Replacement("2 N*m", "fitted")})
 
 
 def test_an_unknown_fit_parameter_is_named_with_the_symbols_that_can_be_fitted() -> None:
