@@ -324,9 +324,11 @@ def judge(
     fidelity: Annotated[
         str, typer.Option("--fidelity", metavar="[linear|nonlinear|piston]",
                           callback=_choice("--fidelity", ("linear", "nonlinear", "piston")),
-                          help="linear: the paper's closed-form criterion; nonlinear: every point also through the "
-                               "exact stick-slip engine with the cavitation clamp; piston: through the discrete-piston "
-                               "model at the worst breakaway angle. The chosen one gates.")
+                          help="linear: the paper's closed-form criterion (margin Z/Z0); nonlinear: every point "
+                               "also through the exact stick-slip engine with its load's cavitation model (cavity by "
+                               "default), its margin k* bisected (about 15 simulations, a few tenths of a second a "
+                               "point); piston: through the discrete-piston model at the worst breakaway angle "
+                               "(seconds a point). The chosen one's verdict and margin gate.")
     ] = "linear",
     workers: Annotated[Optional[int], _workers_option("Run the simulations of --fidelity and the creep-probability "
                                                       "study")] = None,
@@ -522,7 +524,8 @@ def uncertainty(
         str, typer.Option("--fidelity", metavar="[linear|nonlinear|piston]",
                           callback=_choice("--fidelity", ("linear", "nonlinear", "piston")),
                           help="Count creep by the closed form (linear), the exact stick-slip engine with the "
-                               "cavitation clamp (nonlinear, ms a draw) or the discrete pistons at the worst angle.")
+                               "load's cavitation model (nonlinear, ms a draw) or the discrete pistons at the worst "
+                               "angle.")
     ] = "linear",
     sensitivity: Annotated[bool, typer.Option("--sensitivity", help="Also rank the tolerances by their Sobol' "
                                               "indices of the margin.")] = False,
