@@ -39,7 +39,7 @@ from hydrocreep.design import Fluid, OperatingConditions, Transformer, point_of,
 from hydrocreep.errors import InputError
 
 __all__ = ["FIDELITIES", "HORIZON_PERIODS", "ANGLE_GRID", "MARGIN_RTOL", "EngineJudgement", "engine_margin",
-           "breakaway_limit", "nonlinear_judgement", "nonlinear_verdicts", "piston_start", "worst_angle",
+           "breakaway_limit", "nonlinear_judgement", "nonlinear_passes", "nonlinear_verdicts", "piston_start", "worst_angle",
            "no_breakaway_angles", "piston_judgement", "piston_verdicts", "throttle_verdict", "throttle_judgement",
            "fidelity_verdicts", "fidelity_judgements", "first_trough", "nonlinear_judgements",
            "piston_judgements", "CLUSTER_BLOCK"]
@@ -151,6 +151,22 @@ def nonlinear_judgement(transformer: Transformer, fluid: Fluid, conditions: Oper
         return EngineJudgement("creeps" if stops(1.0) else "stable")
     margin, limited_by = engine_margin(stops, breakaway_limit(system), gate=gate)
     return EngineJudgement("stable" if margin >= 1.0 else "creeps", margin, limited_by)
+
+
+def nonlinear_passes(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions, gate: float,
+                     cavitation: str = "cavity") -> bool:
+    """Whether one point (scalar inputs) is stable on the exact engine with margin at least
+    ``gate``, by one simulation instead of the margin's bisection: the start-up with the impulse
+    scaled by ``max(gate, 1)`` does not stop (the stop is monotone in the impulse), and that
+    impulse is within the breakaway limit (:func:`engine_margin` would return no more)."""
+    from hydrocreep.stick_slip import SlideSystem, simulate_stick_slip
+
+    system = SlideSystem.from_design(transformer, fluid, conditions)
+    factor = max(gate, 1.0)
+    if not (system.breaks_away and factor < breakaway_limit(system) * (1.0 - 1e-12)):
+        return False
+    horizon = _horizon(system.natural_frequency)
+    return not simulate_stick_slip(_scaled(system, factor), horizon, cavitation, until_stop=True).stop_times
 
 
 def _closed_form_only(verdict: str, natural_frequency: float) -> bool:

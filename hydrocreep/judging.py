@@ -20,7 +20,7 @@ import numpy as np
 from hydrocreep.assessment import CreepAssessment, Verdict, assess
 from hydrocreep.design import Fluid, OperatingConditions, Transformer, point_of, rows_of
 from hydrocreep.errors import HydrocreepError, InputError
-from hydrocreep.fidelity import (FIDELITIES, EngineJudgement, fidelity_judgements, nonlinear_judgements, piston_judgement,
+from hydrocreep.fidelity import (FIDELITIES, EngineJudgement, fidelity_judgements, nonlinear_passes, piston_judgement,
                                  throttle_judgement)
 from hydrocreep.spec.loader import STDIN, LoadedSpec, PartialSpec, load_spec
 from hydrocreep.spec.problems import SpecError, SpecProblem
@@ -488,9 +488,8 @@ def _confirm_advice(judgements: list[DesignJudgement], inputs: tuple[Transformer
                     continue
                 changed = with_values(point, [(PARAMETERS[suggestion.parameter], suggestion.value)])
                 linear = assess(*changed).verdict().value
-                found = nonlinear_judgements(*changed, [linear], design.loaded.spec.load.cavitation_model,
-                                             gates=[design.min_margin])[0]
-                reaches = found.verdict == "stable" and found.margin >= design.min_margin
+                reaches = linear in ("stable", "creeps") and nonlinear_passes(
+                    *changed, design.min_margin, design.loaded.spec.load.cavitation_model)
                 confirmed.append(dataclasses.replace(suggestion, confirmed=reaches))
             design.advice[index] = confirmed
         offset += count
