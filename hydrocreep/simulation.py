@@ -126,7 +126,6 @@ class _Response:
         return len([t for t in self.stop_times if t <= self.duration])
 
 
-
 def _linear_response(system: SlideSystem, duration: float, times: FloatArray) -> _Response:
     """The closed form of Eq. 18 from the start state, continued past a stop (negative speeds)."""
     wn, zeta, w0 = system.natural_frequency, system.damping_ratio, system.steady_speed
@@ -290,7 +289,7 @@ def run_simulation(
     _check_duration(duration, TWO_PI / wn if wn > 0 else math.inf, needs_numerical_engine(spec, model) and model != "linear")
     count = samples or int(min(max(2_001, duration / period * _SAMPLES_PER_PERIOD), MAX_SAMPLES))
     times = np.linspace(0.0, duration, count)
-    warnings: list[str] = []
+    warnings: list[SimulationNote] = []
     judge_verdict = judged.verdict().value
     if judge_verdict == "invalid-friction":
         raise InputError("the Coulomb torque at breakaway is not below the static friction torque "
