@@ -4,7 +4,9 @@ trying `simulate --compare` and `fit` without a rig.
 The prototype of configs/prototype.yaml at its low-flow point, with a static friction of
 28 N*m and a rotor inertia of 0.011 kg*m^2 (the spec says 30.1 and 0.01), sampled at 1 kHz for
 0.5 s, with Gaussian noise of 3 rpm on the speed and 0.02 MPa on the load pressure, and 0.05 s
-of the resting rotor recorded before the breakaway. Run from the repository root:
+of the resting rotor recorded before the breakaway. The load is the spec's, a constant flow, so
+the cavity model (docs/derivations.md, section 11) holds the load pressure at 0 until the void it
+draws has refilled. Run from the repository root:
 python docs/make_synthetic_run.py
 """
 
@@ -27,7 +29,7 @@ def main() -> None:
     transformer, fluid, conditions = with_values(solver_inputs(spec, 0), [(PARAMETERS[k], v) for k, v in TRUTH.items()])
     system = SlideSystem.from_design(transformer, fluid, conditions)
     after = np.arange(0.0, 0.5, 1e-3)
-    speed, pressure, _ = simulate_stick_slip(system, 0.5, "clamp").trace(after)
+    speed, pressure, _ = simulate_stick_slip(system, 0.5, spec.load.cavitation_model).trace(after)
     rng = np.random.default_rng(20261214)
     before = np.arange(-0.05, 0.0, 1e-3)
     time = np.concatenate([before, after]) + 0.05          # the recorder's own clock
@@ -35,6 +37,7 @@ def main() -> None:
     mpa = np.concatenate([np.full(before.size, system.start_pressure), pressure]) / 1e6 + rng.normal(0, 0.02, time.size)
     lines = ["# SYNTHETIC: simulated by hydrocreep (docs/make_synthetic_run.py), not measured on a rig.",
              "# configs/prototype.yaml, point low-flow, with T_s = 28 N*m and J = 0.011 kg*m^2; noise 3 rpm, 0.02 MPa.",
+             f"# The load keeps its flow: the {spec.load.cavitation_model} model of cavitation.",
              "# The rotor breaks away at t = 0.05 s of this record.",
              "t [s];speed [rpm];P_B [MPa]"]
     lines += [f"{t:.3f};{w:.3f};{p:.5f}".replace(".", ",") for t, w, p in zip(time, rpm, mpa)]
