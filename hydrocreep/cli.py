@@ -855,7 +855,7 @@ def fit(
     import datetime
 
     from hydrocreep.errors import InputError
-    from hydrocreep.fitting import fit_runs, fitted_spec_text
+    from hydrocreep.fitting import fit_runs, fitted_spec_problems, fitted_spec_text
     from hydrocreep.outputs import check_outputs
     from hydrocreep.report.rig import fit_renderables, render_fit_json
     from hydrocreep.rig import read_run, read_run_list
@@ -881,6 +881,9 @@ def fit(
 
         text = fitted_spec_text(read_text(loaded.path), result, [os.path.basename(r) for r, _, _ in listed],
                                 datetime.date.today().isoformat())
+        refused = fitted_spec_problems(text, loaded.path)
+        if refused:
+            raise InputError(f"--write: the fitted spec would not be judged, so it is not written: {'; '.join(refused)}")
         _emit(text, write, "--write")
     if output_format == "json":
         _emit(render_fit_json(result), output)

@@ -12,6 +12,13 @@ residual variance ``s^2 = SSR/(m - n)``. What the data cannot separate shows in 
 values of the same (already relative) Jacobian: a direction whose standard error ``s/sigma_i``
 exceeds :data:`IDENTIFIABLE_SPREAD` in log units is a combination the runs leave open. From one
 start-up, C_d and C_s enter mainly through ``2 zeta omega_n``: one run pins that sum, not both.
+
+Two things make those standard errors meaningless, and the result says so instead of printing
+them as certainty: a parameter that ends **at a bound** (least squares' active set, or the
+physical limit of the field, such as T_s at T_c, where the breakaway impulse vanishes) has no
+standard error, and a fit whose residual is far above the runs' own noise (a **reduced
+chi-square** above :data:`MAX_REDUCED_CHI_SQUARE`, the noise estimated from the runs' third
+differences) does not describe the runs, whatever its Jacobian says.
 """
 
 from __future__ import annotations
@@ -27,7 +34,8 @@ from hydrocreep.errors import InputError
 from hydrocreep.rig import MeasuredRun
 from hydrocreep.spec.models import DesignSpec
 
-__all__ = ["ALIASES", "IDENTIFIABLE_SPREAD", "FitResult", "parameter_path", "fit_runs"]
+__all__ = ["ALIASES", "IDENTIFIABLE_SPREAD", "MAX_REDUCED_CHI_SQUARE", "FitResult", "parameter_path", "fit_runs",
+           "noise_level", "fitted_spec_problems"]
 
 FloatArray = NDArray[np.float64]
 
@@ -44,6 +52,9 @@ ALIASES = {
 #: A combination known no better than this (standard error of its logarithm: a factor of
 #: e^0.5 = 1.65) is reported as not identifiable.
 IDENTIFIABLE_SPREAD = 0.5
+#: A fit whose residual variance exceeds this multiple of the runs' noise variance (a residual
+#: RMS above twice the noise) is said not to describe the runs.
+MAX_REDUCED_CHI_SQUARE = 4.0
 # Fields fitted linearly (they may be 0); the others as logarithms.
 _LINEAR = {"transformer.coulomb_friction_torque", "transformer.loss_coefficients.mechanical"}
 
@@ -77,6 +88,28 @@ class FitResult:
     not_identifiable: list[str]
     singular_values: list[float]
     residual_rms: float
+    #: per parameter: whether it ended at a bound of the fit (then its stderr is NaN)
+    at_bound: list[bool] | None = None
+    #: the runs' noise on the speed [rad/s] (:func:`noise_level`) and the reduced chi-square
+    #: of the residual against it
+    noise: float = math.nan
+    reduced_chi_square: float = math.nan
+
+    @property
+    def describes_runs(self) -> bool:
+        """Whether the residual is within :data:`MAX_REDUCED_CHI_SQUARE` of the noise."""
+        return not self.reduced_chi_square > MAX_REDUCED_CHI_SQUARE
+
+
+def noise_level(speed: FloatArray) -> float:
+    """The noise of a sampled speed [rad/s], from its third differences: for white noise of
+    variance s^2 they have variance 20 s^2, while a smooth start-up sampled finely adds little to
+    them (the third derivative of omega times dt^3); the median absolute deviation (x 1.4826) ignores the few samples at a
+    stop, where the speed has a kink."""
+    third = np.diff(np.asarray(speed, dtype=float), 3)
+    if third.size == 0:
+        return math.nan
+    return float(1.4826 * np.median(np.abs(third - np.median(third))) / math.sqrt(20.0))
 
 
 def _initial_value(spec: DesignSpec, path: str) -> float:
@@ -171,6 +204,11 @@ def fit_runs(
             lower[k], upper[k] = (0.0 - initial[k]) / scale, (0.999 - initial[k]) / scale
         elif path == "transformer.coulomb_friction_torque":
             lower[k] = -initial[k] / max(abs(initial[k]), 1.0)
+        elif path == "transformer.static_friction_torque":
+            # the breakaway impulse T_s - T_c must stay positive (invalid-friction below it)
+            T_c = spec.transformer.coulomb_friction_torque
+            if T_c is not None and "transformer.coulomb_friction_torque" not in paths and 0 < T_c < initial[k]:
+                lower[k] = math.log(T_c / initial[k])
     rng = np.random.default_rng(seed)
     best = None
     for attempt in range(max(1, starts)):
@@ -183,6 +221,8 @@ def fit_runs(
             best = result
     assert best is not None
     u, jacobian = best.x, best.jac
+    span = np.where(np.isfinite(upper - lower), upper - lower, 1.0)
+    at_bound = ((best.active_mask != 0) | (np.abs(u - lower) <= 1e-7 * span) | (np.abs(upper - u) <= 1e-7 * span))[:n]
     residual = residuals(u)
     m = residual.size
     variance = float(residual @ residual) / max(m - n - shifts, 1)
@@ -196,6 +236,7 @@ def fit_runs(
     u = u[:n]
     derivative = np.where(linear, np.maximum(np.abs(initial), 1.0), values)  # d value / d u
     stderr = np.sqrt(np.clip(np.diag(covariance_u), 0.0, None)) * np.abs(derivative)
+    stderr = np.where(at_bound, np.nan, stderr)   # a bound, not a minimum: no standard error
     spread_u = np.sqrt(np.clip(np.diag(covariance_u), 0.0, None))
     with np.errstate(divide="ignore", invalid="ignore"):
         correlation = covariance_u / np.outer(spread_u, spread_u)
@@ -208,7 +249,8 @@ def fit_runs(
         members = [k for k in np.argsort(-np.abs(direction)) if abs(direction[k]) > 0.3]
         terms = " ".join(f"{direction[k]:+.2f} ln {paths[k]}" for k in members)
         not_identifiable.append(f"{' and '.join(paths[k] for k in members)} (the combination {terms} is left open)")
-    identifiable = [paths[k] for k in range(n) if k not in involved and spread_u[k] <= IDENTIFIABLE_SPREAD]
+    identifiable = [paths[k] for k in range(n)
+                    if k not in involved and spread_u[k] <= IDENTIFIABLE_SPREAD and not at_bound[k]]
     units = []
     for path in paths:
         dimension = PARAMETERS[path].dimension
@@ -219,8 +261,12 @@ def fit_runs(
         part = residual[offset:offset + run.time.size]
         offset += run.time.size
         per_run.append((run.file, str(run.point), float(np.sqrt(np.mean(part**2)))))
+    # the noise of all runs together: each run's estimate weighted by its samples
+    noise = math.sqrt(sum(noise_level(run.speed) ** 2 * run.speed.size for run in runs) / sum(r.speed.size for r in runs))
+    chi_square = variance / noise**2 if noise > 0 else math.inf
     return FitResult(paths, initial.tolist(), values.tolist(), stderr.tolist(), units, correlation, per_run,
-                     identifiable, not_identifiable, singular.tolist(), math.sqrt(variance))
+                     identifiable, not_identifiable, singular.tolist(), math.sqrt(variance),
+                     [bool(b) for b in at_bound], noise, chi_square)
 
 
 def fitted_spec_text(text: str, result: FitResult, files: Sequence[str], date: str) -> str:
@@ -234,3 +280,24 @@ def fitted_spec_text(text: str, result: FitResult, files: Sequence[str], date: s
         note = f"fitted to {', '.join(files)} on {date}, standard error {error:.2g}{'' if unit == '1' else ' ' + unit}"
         replacements[path] = Replacement(shown, note)
     return replace_values(text, replacements)
+
+
+def fitted_spec_problems(text: str, file: str, extends_root: str | None = None) -> list[str]:
+    """Why ``judge`` would reject the fitted spec ``text`` (to be written as ``file``): it does not
+    validate, or a point has no start-up to judge (``invalid-friction``, ``no-breakaway``) or no
+    trustworthy verdict; [] when it would judge it."""
+    from hydrocreep.judging import judge_specs, point_problems
+    from hydrocreep.spec.loader import parse_spec
+    from hydrocreep.spec.problems import SpecError
+
+    try:
+        loaded = parse_spec(text, file, extends_root)
+    except SpecError as error:
+        return [str(problem) for problem in error.problems]
+    design = judge_specs([loaded], advise=None, probability=False)[0]
+    found = [str(problem) for problem in point_problems(design)]
+    for index, point in enumerate(loaded.spec.operating_points):
+        verdict = design.verdict_of(index)
+        if verdict in ("invalid-friction", "no-breakaway"):
+            found.append(f"{file}: operating point {point.name!r} would be {verdict} with the fitted values")
+    return found

@@ -5,6 +5,7 @@ known coefficients, with noise of a known level, so the truth is known."""
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
 
 import numpy as np
@@ -26,17 +27,19 @@ SPEC = load_spec(CONFIGS / "prototype.yaml").spec
 RPM = 2 * np.pi / 60
 
 
-def simulated(point: str, truth: dict[str, float], duration: float = 0.3, rate: float = 1e3):
+def simulated(point: str, truth: dict[str, float], duration: float = 0.3, rate: float = 1e3,
+              cavitation: str = SPEC.load.cavitation_model):
     index = [p.name for p in SPEC.operating_points].index(point)
     transformer, fluid, conditions = with_values(solver_inputs(SPEC, index), [(PARAMETERS[k], v) for k, v in truth.items()])
     system = SlideSystem.from_design(transformer, fluid, conditions)
     times = np.arange(0.0, duration, 1.0 / rate)
-    speed, pressure, _ = simulate_stick_slip(system, duration, "clamp").trace(times)
+    speed, pressure, _ = simulate_stick_slip(system, duration, cavitation).trace(times)
     return times, speed, pressure
 
 
-def synthetic(point: str, truth: dict[str, float], noise: float, seed: int, duration: float = 0.3) -> MeasuredRun:
-    times, speed, _ = simulated(point, truth, duration)
+def synthetic(point: str, truth: dict[str, float], noise: float, seed: int, duration: float = 0.3,
+              cavitation: str = SPEC.load.cavitation_model) -> MeasuredRun:
+    times, speed, _ = simulated(point, truth, duration, cavitation=cavitation)
     rng = np.random.default_rng(seed)
     return MeasuredRun(f"{point}-{seed}.csv", point, times, speed + rng.normal(0.0, noise, speed.size), None, None, 0.0)
 
@@ -194,7 +197,10 @@ def test_fit_recovers_the_coefficients_within_their_standard_errors() -> None:
 
 
 def test_standard_errors_agree_with_the_scatter_over_noise_seeds() -> None:
-    fits = [fit_runs(SPEC, [synthetic("low-flow", TRUTH, 0.3, seed)], ["T_s", "J"], starts=1) for seed in range(12)]
+    # three starts, as the command runs: the cavity's refill gives the residual local minima a
+    # single start can end in (T_s 26.4, J 0.0116 here, a residual 30 x the noise, which the fit
+    # reports as not describing the run)
+    fits = [fit_runs(SPEC, [synthetic("low-flow", TRUTH, 0.3, seed)], ["T_s", "J"]) for seed in range(12)]
     values = np.array([f.values for f in fits])
     reported = np.mean([f.stderr for f in fits], axis=0)
     scatter = values.std(axis=0, ddof=1)
@@ -203,12 +209,18 @@ def test_standard_errors_agree_with_the_scatter_over_noise_seeds() -> None:
 
 
 def test_one_run_leaves_a_combination_open_and_a_second_flow_separates_it() -> None:
-    one = fit_runs(SPEC, [synthetic("low-flow", {}, 4.0, 11)], ["C_d", "C_s"])
+    # with a load that yields (the clamp model) one noisy start-up pins only 2 zeta omega_n; with
+    # the cavity model the refill after breakaway already tells C_d from C_s at this noise
+    clamp = {"cavitation": "clamp"}
+    one = fit_runs(SPEC, [synthetic("low-flow", {}, 4.0, 11, **clamp)], ["C_d", "C_s"], **clamp)
     assert not one.identifiable and len(one.not_identifiable) == 1
     assert "viscous" in one.not_identifiable[0] and "leakage" in one.not_identifiable[0]
-    two = fit_runs(SPEC, [synthetic("low-flow", {}, 4.0, 11), synthetic("rated", {}, 4.0, 12)], ["C_d", "C_s"])
+    two = fit_runs(SPEC, [synthetic("low-flow", {}, 4.0, 11, **clamp), synthetic("rated", {}, 4.0, 12, **clamp)],
+                   ["C_d", "C_s"], **clamp)
     assert two.identifiable == ["transformer.loss_coefficients.viscous", "transformer.loss_coefficients.leakage"]
     assert not two.not_identifiable
+    cavity = fit_runs(SPEC, [synthetic("low-flow", {}, 4.0, 11)], ["C_d", "C_s"])
+    assert cavity.identifiable == two.identifiable and cavity.describes_runs
 
 
 def test_fit_on_the_command_line_writes_a_spec_that_judges(tmp_path: Path) -> None:
@@ -335,3 +347,48 @@ def test_the_piston_count_is_not_fitted() -> None:
 
     with pytest.raises(InputError, match="whole number"):
         parameter_path("transformer.pistons")
+
+
+def _fit_json(*params: str) -> dict:
+    from typer.testing import CliRunner
+
+    from hydrocreep.cli import app
+
+    result = CliRunner().invoke(app, ["fit", str(CONFIGS / "prototype.yaml"), "docs/rig/prototype-low-flow-synthetic.csv",
+                                      "--params", ",".join(params), "--point", "low-flow", "--breakaway-time", "0.05 s",
+                                      "-f", "json"])
+    assert result.exit_code == 0, result.output
+    return json.loads(result.stdout)
+
+
+def test_a_fit_that_does_not_describe_the_runs_says_so() -> None:
+    """The synthetic run has 3 rpm of Gaussian noise on the speed (its header and
+    docs/make_synthetic_run.py); its rotor inertia is 0.011, not the spec's 0.01. Fitting T_s
+    alone cannot describe it: the residual is about a hundred times the noise."""
+    bad = _fit_json("T_s")["goodness_of_fit"]
+    # the noise from third differences: within 10 % of the 3 rpm put in (500 samples: ~3 % scatter)
+    assert bad["noise"] == pytest.approx(3 * 2 * math.pi / 60, rel=0.1)
+    assert bad["reduced_chi_square"] > 100 and not bad["describes_runs"] and "not to be trusted" in bad["warning"]
+    good = _fit_json("T_s", "J")["goodness_of_fit"]
+    # with both free the residual is the noise: a reduced chi-square near 1 (0.5-2 for 500 samples)
+    assert 0.5 < good["reduced_chi_square"] < 2 and good["describes_runs"] and good["warning"] is None
+
+
+def test_a_parameter_at_a_bound_has_no_standard_error_and_is_not_identifiable() -> None:
+    found = _fit_json("C_s")   # the run pushes the leakage to the fit's lower bound (e^-8 of the spec's)
+    entry = found["parameters"]["transformer.loss_coefficients.leakage"]
+    assert found["at_bound"] == {"transformer.loss_coefficients.leakage": True}
+    assert entry["stderr"] is None and entry["value"] == pytest.approx(4.26e-9 * math.exp(-8), rel=1e-6)
+    assert "transformer.loss_coefficients.leakage" not in found["identifiable"]
+    assert "ended at a bound" in found["goodness_of_fit"]["warning"]
+
+
+def test_write_refuses_a_fitted_spec_that_judge_would_reject(tmp_path: Path) -> None:
+    from hydrocreep.fitting import fitted_spec_problems
+
+    text = (CONFIGS / "prototype.yaml").read_text()
+    assert fitted_spec_problems(text, str(tmp_path / "fitted.yaml")) == []
+    # a static friction fitted down to the Coulomb torque leaves no breakaway impulse
+    at_coulomb = text.replace("static_friction_torque: 30.1 N*m", "static_friction_torque: 2 N*m")
+    problems = fitted_spec_problems(at_coulomb, str(tmp_path / "fitted.yaml"))
+    assert problems and all("invalid-friction" in p for p in problems)

@@ -74,7 +74,25 @@ def fit_document(result: FitResult) -> dict[str, Any]:
         "singular_values": result.singular_values,
         "residual_rms": result.residual_rms,
         "suggestion": suggestion(result),
+        "at_bound": {path: bound for path, bound in zip(result.parameters, result.at_bound or [False] * len(result.parameters))},
+        "goodness_of_fit": {"noise": json_number(result.noise), "reduced_chi_square": json_number(result.reduced_chi_square),
+                            "describes_runs": result.describes_runs, "warning": fit_warning(result)},
     }
+
+
+def fit_warning(result: FitResult) -> str | None:
+    """The sentence for a fit that does not describe its runs, or whose parameters ended at a bound."""
+    parts = []
+    bound = [path for path, at in zip(result.parameters, result.at_bound or []) if at]
+    if bound:
+        parts.append(f"{', '.join(bound)} ended at a bound of the fit (no minimum there, so no standard error): "
+                     "the runs push it beyond what the model allows")
+    if not result.describes_runs:
+        parts.append(f"the residual ({significant(rpm(result.residual_rms))} rpm RMS) is "
+                     f"{result.residual_rms / result.noise:.3g} x the runs' noise ({significant(rpm(result.noise))} rpm, "
+                     "from their third differences): the model does not describe them with these parameters free, "
+                     "and the standard errors, which assume it does, are not to be trusted")
+    return "; ".join(parts) or None
 
 
 def render_fit_json(result: FitResult) -> str:
@@ -93,7 +111,8 @@ def fit_renderables(result: FitResult) -> list[Any]:
         "number": ("#", True, numbers),
         "spec": ("spec", True, [f"{initial:.5g}" for initial in result.initial]),
         "fitted": ("fitted", True, [f"{value:.5g}" for value in result.values]),
-        "error": ("standard\nerror", True, [f"{error:.2g}" for error in result.stderr]),
+        "error": ("standard\nerror", True, [f"{error:.2g}" if math.isfinite(error) else "at bound"
+                                             for error in result.stderr]),
         "unit": ("unit", False, list(result.units)),
     }
     run_names = [f"{k + 1}. {printable(file)}" for k, (file, _, _) in enumerate(result.runs)]
@@ -121,4 +140,7 @@ def fit_renderables(result: FitResult) -> list[Any]:
     advice = suggestion(result)
     if advice:
         out.append(advice)
+    warning = fit_warning(result)
+    if warning:
+        out.append(f"warning: {warning}")
     return out
