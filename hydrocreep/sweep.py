@@ -364,11 +364,13 @@ def _validated(path: str, text: str) -> float:
 
     parameter = PARAMETERS[path]
     raw: Any = text.strip()
-    if parameter.dimension is None:
+    if parameter.dimension is None:  # a plain number, read as the spec reads one
+        from hydrocreep.spec.numbers import NumberError, read_number
+
         try:
-            raw = float(raw) if "." in raw or "e" in raw.lower() else int(raw)
-        except ValueError:
-            raise SweepError(f"{path}: expected a plain number, got {text!r}") from None
+            raw = int(raw) if raw.lstrip("-+").isascii() and raw.lstrip("-+").isdigit() else read_number(raw)
+        except NumberError as error:
+            raise SweepError(f"{path}: {error}") from None
         except OverflowError:
             raise SweepError(f"{path}: {text[:40]!r} is not a finite number") from None
     try:

@@ -31,6 +31,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from hydrocreep.errors import InputError
+from hydrocreep.spec.numbers import DECIMAL
 
 __all__ = ["Tolerance", "tolerance_from_spec", "TOLERABLE", "TEMPERATURE", "CONDITIONS"]
 
@@ -39,7 +40,7 @@ FloatArray = NDArray[np.float64]
 #: The path of the oil temperature of every operating point.
 TEMPERATURE = "temperature"
 
-_PERCENT = re.compile(r"^\s*(?P<number>[-+]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][-+]?\d+)?)\s*%\s*$")
+_PERCENT = re.compile(rf"^\s*(?P<number>[-+]?{DECIMAL})\s*%\s*$")
 
 # The valid range of each field a tolerance can take, SI: (low, high, low included).
 _HALF_TURN = math.pi

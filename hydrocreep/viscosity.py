@@ -120,4 +120,8 @@ def kinematic_viscosity_100(iso_vg: float, index: float) -> float:
 
     if excess(low) > 0.0 or excess(high) < 0.0:
         raise ValueError(f"no oil of ISO VG {iso_vg:g} has a viscosity index of {index:g}")
-    return float(brentq(excess, low, high, xtol=1e-15, rtol=1e-13))
+    try:
+        return float(brentq(excess, low, high, xtol=1e-15, rtol=1e-13))
+    except (RuntimeError, ArithmeticError):  # no convergence, or the index overflows on the way
+        raise ValueError(f"no viscosity at 100 degC gives an oil of ISO VG {iso_vg:g} a viscosity index of "
+                         f"{index:g} (the ASTM D2270 relation cannot be solved there)") from None

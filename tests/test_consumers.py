@@ -175,6 +175,41 @@ def test_the_schema_refuses_what_the_tool_refuses(change: tuple[str, object], wh
     assert list(validator().iter_errors(document)), why
 
 
+@pytest.mark.parametrize("path, text", [
+    ("transformer.loss_coefficients.leakage", "4.26e-9"),
+    ("transformer.loss_coefficients.leakage", "4_26e-9"),  # Python's float() reads 4.26e-7
+    ("transformer.loss_coefficients.viscous", "\u0662\u0663\u0665\u0660\u0660"),  # Arabic-Indic 23500
+    ("gate.min_margin", "1_1"),
+    ("transformer.pitch_radius", "35 mm"),
+    ("transformer.pitch_radius", "7/200 m"),
+    ("transformer.pitch_radius", "3_5 mm"),
+    ("transformer.pitch_radius", "4_26e-9 m"),
+    ("transformer.pitch_radius", "\u0663\u0665 mm"),
+    ("transformer.pitch_radius", "\uff13\uff15 mm"),  # full-width digits
+    ("transformer.pitch_radius", "1/0 mm"),
+    ("operating_points.0.supply_pressure", "10 MPa"),
+])
+def test_the_schema_and_the_tool_read_numbers_by_one_grammar(path: str, text: str) -> None:
+    from hydrocreep.designs import as_design_spec
+    from hydrocreep.errors import HydrocreepError
+
+    document = as_json(CONFIGS / "prototype.yaml")
+    *parents, last = path.split(".")
+    target = document
+    for part in parents:
+        target = target[int(part)] if part.isdigit() else target[part]
+    target[last] = text
+    schema_accepts = not list(validator().iter_errors(document))
+    try:
+        as_design_spec(document)
+        tool_accepts = True
+    except HydrocreepError:
+        tool_accepts = False
+    assert schema_accepts == tool_accepts, (schema_accepts, tool_accepts)
+    # the reference: the ASCII digits of YAML 1.2's core schema, nothing else (written out here)
+    assert tool_accepts == (text in ("4.26e-9", "35 mm", "7/200 m", "10 MPa"))
+
+
 def test_a_child_spec_with_extends_validates() -> None:
     child = {"extends": "base/machine.yaml", "name": "child",
              "operating_points": [{"name": "p", "swash_angle": "45 deg", "supply_pressure": "21 MPa",

@@ -377,8 +377,16 @@ def test_fuzzed_configs_through_every_reporter_raise_only_documented_errors(tmp_
     (["nameplate", "SPEC", "--swash-angle", "1 sr"], "is not an angle"),
     (["sweep", "SPEC", "--param", "transformer.pitch_radius", "--values", "20 mm 5"], "one number and one unit"),
     (["simulate", "SPEC", "--duration", "1,5 s"], "comma"),
+    (["simulate", "SPEC", "--duration", "1/0 s"], "a fraction with a zero denominator"),
+    (["nameplate", "SPEC", "--swash-angle", "1/0 deg"], "a fraction with a zero denominator"),
+    (["sweep", "SPEC", "--param", "transformer.pistons", "--values", "9_0"], "an underscore is not part of a number"),
+    (["sweep", "SPEC", "--param", "transformer.loss_coefficients.viscous", "--values", "2_35e4"],
+     "an underscore is not part of a number"),
+    (["sweep", "SPEC", "--param", "transformer.loss_coefficients.viscous", "--values", "\u0662\u0663\u0665\u0660\u0660"],
+     "is not an ASCII digit"),
 ])
 def test_command_line_values_are_read_as_strictly_as_the_spec(arguments: list[str], message: str) -> None:
     result = runner.invoke(app, [a.replace("SPEC", str(CONFIGS / "prototype.yaml")) for a in arguments])
     assert result.exit_code == 2, result.output
     assert message in result.stderr and "Traceback" not in result.stderr
+

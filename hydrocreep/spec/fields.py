@@ -16,6 +16,7 @@ from typing import Annotated, Any, Callable
 from pydantic import BeforeValidator, ValidationError, WithJsonSchema
 from pydantic_core import PydanticCustomError
 
+from hydrocreep.spec.numbers import DECIMAL, NumberError, number_problem, read_number
 from hydrocreep.spec.units import DIMENSIONS, UnitError, parse_quantity
 
 __all__ = ["quantity", "quantity_range", "number", "quantity_pattern", "QUANTITY_PATTERN", "NUMBER_TEXT_PATTERN"]
@@ -23,12 +24,14 @@ __all__ = ["quantity", "quantity_range", "number", "quantity_pattern", "QUANTITY
 # What the JSON Schema says a value with a unit looks like: one number, then one unit
 # expression (names, * / and parentheses, powers, the 1 of 1/Pa), as
 # :func:`hydrocreep.spec.units.split_quantity` reads it (ECMA-262 regular expressions).
-_NUMBER = r"(\d+(\.\d*)?|\.\d+)([eE][-+]?\d+)?"
-_NAME = r"[A-Za-z_\u00b5\u00b0\u03a9%][A-Za-z0-9_\u00b5\u00b0\u03a9%]*"
-_POWER = r"((\^|\*\*)\s*([-+]?\d+(\.\d+)?|\(\s*[-+]?\d+(\s*/\s*\d+|\.\d+)?\s*\)))"
+# ASCII digits as [0-9], not \d: Python's re (which jsonschema uses) takes \d for the digits of
+# every script. A unit name does not begin with an underscore ('1_5 mm' is not 1 of '_5 mm').
+_NUMBER = DECIMAL
+_NAME = r"[A-Za-z\u00b5\u00b0\u03a9%][A-Za-z0-9_\u00b5\u00b0\u03a9%]*"
+_POWER = r"((\^|\*\*)\s*([-+]?[0-9]+(\.[0-9]+)?|\(\s*[-+]?[0-9]+(\s*/\s*[0-9]+|\.[0-9]+)?\s*\)))"
 _FACTOR = rf"\(?\s*{_NAME}\s*{_POWER}?\s*\)?\s*{_POWER}?"
 _UNIT = rf"(1\s*/\s*)?{_FACTOR}(\s*[*/\u00b7]?\s*{_FACTOR})*"
-_FRACTION = r"\d+/\d+\s"
+_FRACTION = r"[0-9]+/0*[1-9][0-9]*\s"  # no zero denominator
 
 
 def quantity_pattern(signed: bool) -> str:
@@ -124,16 +127,16 @@ def number(
         if isinstance(raw, bool) or not isinstance(raw, (int, float, str)):
             raise PydanticCustomError("number", "expected a number, got {value}", {"value": repr(raw)})
         try:
-            value = float(raw)
+            value = read_number(raw) if isinstance(raw, str) else float(raw)
         except OverflowError:  # an integer of hundreds of digits
             raise PydanticCustomError("number", "must be a finite number, got {value}",
                                       {"value": _short(raw)}) from None
-        except ValueError:
+        except NumberError as error:
+            problem = number_problem(raw)  # type: ignore[arg-type]
             raise PydanticCustomError(
-                "number",
-                "expected a plain number (this field has no unit), got {value}",
-                {"value": repr(raw)},
-            ) from None
+                "number", "{message}",
+                {"message": problem or f"expected a plain number (this field has no unit), got {_short(raw)}"},
+            ) from error
         if not math.isfinite(value):
             raise PydanticCustomError("number", "must be a finite number, got {value}", {"value": repr(raw)})
         _check_bounds(value, raw, minimum, maximum, exclusive_minimum, exclusive_maximum, lambda v: f"{v:g}")

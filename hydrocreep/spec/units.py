@@ -21,6 +21,7 @@ from fractions import Fraction
 from typing import TYPE_CHECKING, Any
 
 from hydrocreep.errors import HydrocreepError
+from hydrocreep.spec.numbers import DECIMAL, number_problem
 from hydrocreep.spec.problems import describe_value
 from hydrocreep.spec.unit_table import COMMON_UNITS
 
@@ -48,7 +49,7 @@ _CHAINED_POWER = re.compile(r"(\^|\*\*)\s*\(?\s*[-+]?\s*[0-9.]+\s*\)?\s*(\^|\*\*
 _BIG_DECIMAL_EXPONENT = re.compile(r"[0-9.][eE][-+]?[0-9]{4,}")
 _MAX_POWER = 12
 _NUMBER_AND_UNIT = re.compile(
-    r"^\s*(?P<number>[-+]?(?:[0-9]+/[0-9]+(?=\s)|(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][-+]?[0-9]+)?))"
+    rf"^\s*(?P<number>[-+]?(?:[0-9]+/[0-9]+(?=\s)|{DECIMAL}))"
     r"\s*(?P<unit>\S(?:.*\S)?)?\s*$"
 )
 # The tokens of a unit expression: names, the operators * / and ·, parentheses, a power with
@@ -56,7 +57,7 @@ _NUMBER_AND_UNIT = re.compile(
 _UNIT_TOKEN = re.compile(
     r"""\s*(?:
       (?P<power>(?:\^|\*\*)\s*(?:[-+]?[0-9]+(?:\.[0-9]+)?|\(\s*[-+]?[0-9]+(?:\s*/\s*[0-9]+|\.[0-9]+)?\s*\)))
-    | (?P<name>[^\W\d]\w*|[°%Ω])
+    | (?P<name>[^\W\d_]\w*|[°%Ω])
     | (?P<one>1(?=\s*/))
     | (?P<operator>[*/·])
     | (?P<open>\()
@@ -175,6 +176,9 @@ def parse_quantity(text: Any, dimension: Dimension) -> float:
         raise UnitError(f"value is {len(text)} characters long; at most {_MAX_TEXT_LENGTH}")
     if _NOT_FINITE.match(text):
         raise UnitError(f"{text!r} is not a finite number")
+    problem = number_problem(text)
+    if problem is not None:
+        raise UnitError(problem)
     if dimension.name in _TEMPERATURE_UNITS:
         return _temperature(text, dimension)
     number, unit = split_quantity(text, dimension)
@@ -201,6 +205,7 @@ def split_quantity(text: str, dimension: Dimension) -> tuple[str, str]:
     unit = match.group("unit")
     if unit is None:
         raise _missing_unit(text, dimension)
+    exact_number(match.group("number"), text)
     position, operand, depth = 0, False, 0
     while position < len(unit):
         token = _UNIT_TOKEN.match(unit, position)
@@ -222,7 +227,7 @@ def split_quantity(text: str, dimension: Dimension) -> tuple[str, str]:
     return match.group("number"), unit
 
 
-_PLAIN_NUMBER = re.compile(r"^\s*[-+]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][-+]?[0-9]+)?\s*$")
+_PLAIN_NUMBER = re.compile(rf"^\s*[-+]?{DECIMAL}\s*$")
 
 
 def split_range(text: str) -> tuple[str, str]:
@@ -247,6 +252,15 @@ def split_range(text: str) -> tuple[str, str]:
     return low, high
 
 
+def exact_number(number: str, text: str) -> Fraction:
+    """The number of a value (a decimal or a fraction ``1/12``) as an exact fraction; ``text``
+    is the value as written, for the message that refuses a zero denominator."""
+    try:
+        return Fraction(number)
+    except ZeroDivisionError:
+        raise UnitError(f"{text!r}: a fraction with a zero denominator is not a number") from None
+
+
 def _temperature(text: str, dimension: Dimension) -> float:
     """A temperature, a temperature difference or a coefficient per kelvin, in SI."""
     units = _TEMPERATURE_UNITS[dimension.name]
@@ -262,7 +276,10 @@ def _temperature(text: str, dimension: Dimension) -> float:
     if _BIG_DECIMAL_EXPONENT.search(text):
         raise UnitError(f"{text!r} is not a finite {dimension.name}")
     scale, offset = units[compact]
-    value = float(Fraction(match.group("number")) * scale + offset)
+    try:
+        value = float(exact_number(match.group("number"), text) * scale + offset)
+    except OverflowError:
+        raise UnitError(f"{text!r} is not a finite {dimension.name}") from None
     if dimension.name == "temperature" and value <= 0.0:
         raise UnitError(f"{text!r} is at or below absolute zero")
     return value
@@ -274,7 +291,7 @@ def _from_common_unit(number: str, unit: str, dimension: Dimension, text: str) -
     if entry is None or entry[0] != dimension.name:
         return None
     try:
-        value = float(Fraction(number) * Fraction(entry[1]))
+        value = float(exact_number(number, text) * Fraction(entry[1]))
     except OverflowError:
         raise UnitError(f"{text!r} is not a finite {dimension.name}") from None
     if not math.isfinite(value):

@@ -25,6 +25,7 @@ from typing import Any
 import yaml
 
 from hydrocreep.report.safe_text import excerpt
+from hydrocreep.spec.numbers import YAML12_FLOAT, YAML12_INT
 from hydrocreep.spec.problems import SpecError, SpecProblem, format_field
 
 __all__ = ["MAX_BYTES", "MAX_NODES", "MAX_DEPTH", "SourceMap", "read_text", "parse_yaml"]
@@ -57,14 +58,8 @@ _MAP_TAG = "tag:yaml.org,2002:map"
 _SEQ_TAG = "tag:yaml.org,2002:seq"
 _MERGE_TAG = "tag:yaml.org,2002:merge"
 
-# YAML 1.2 core schema (YAML 1.2.2, section 10.3.2): floats, integers and booleans.
-_YAML12_FLOAT = re.compile(
-    r"""^(?:[-+]?(?:\.[0-9]+|[0-9]+(?:\.[0-9]*)?)(?:[eE][-+]?[0-9]+)?
-    |[-+]?\.(?:inf|Inf|INF)
-    |\.(?:nan|NaN|NAN))$""",
-    re.VERBOSE,
-)
-_YAML12_INT = re.compile(r"^(?:[-+]?(?:0|[1-9][0-9]*)|0o[0-7]+|0x[0-9a-fA-F]+)$")
+# YAML 1.2 core schema (YAML 1.2.2, section 10.3.2): floats and integers as every number of a
+# spec is read (hydrocreep.spec.numbers), and booleans.
 _LEADING_ZERO_INT = re.compile(r"^[-+]?0[0-9]+$")
 _YAML12_BOOL = re.compile(r"^(?:true|True|TRUE|false|False|FALSE)$")
 
@@ -109,9 +104,9 @@ for _loader in (_SpecLoader, _MarkingLoader):
         for first, resolvers in yaml.SafeLoader.yaml_implicit_resolvers.items()
     }
     _loader.add_implicit_resolver(_BOOL_TAG, _YAML12_BOOL, list("tTfF"))
-    _loader.add_implicit_resolver(_INT_TAG, _YAML12_INT, list("-+0123456789"))
+    _loader.add_implicit_resolver(_INT_TAG, YAML12_INT, list("-+0123456789"))
     _loader.add_implicit_resolver(_AMBIGUOUS_INT_TAG, _LEADING_ZERO_INT, list("-+0"))
-    _loader.add_implicit_resolver(_FLOAT_TAG, _YAML12_FLOAT, list("-+0123456789."))
+    _loader.add_implicit_resolver(_FLOAT_TAG, YAML12_FLOAT, list("-+0123456789."))
     _loader.add_constructor(_INT_TAG, _construct_int)
     _loader.add_constructor(_BOOL_TAG, _construct_bool)
 
