@@ -384,9 +384,29 @@ def test_fuzzed_configs_through_every_reporter_raise_only_documented_errors(tmp_
      "an underscore is not part of a number"),
     (["sweep", "SPEC", "--param", "transformer.loss_coefficients.viscous", "--values", "\u0662\u0663\u0665\u0660\u0660"],
      "is not an ASCII digit"),
+    (["sweep", "SPEC", "--param", "supply_pressure", "--values", "10 MPa*deg"], "has no place in its unit"),
 ])
 def test_command_line_values_are_read_as_strictly_as_the_spec(arguments: list[str], message: str) -> None:
     result = runner.invoke(app, [a.replace("SPEC", str(CONFIGS / "prototype.yaml")) for a in arguments])
     assert result.exit_code == 2, result.output
     assert message in result.stderr and "Traceback" not in result.stderr
+
+
+# -- round three: what a spec names must be read as the user meant it, or refused ----------------
+
+RUN = Path(__file__).parents[1] / "docs" / "rig" / "prototype-low-flow-synthetic.csv"
+
+
+def test_a_rig_header_in_bare_1_per_minute_is_refused_as_ambiguous(tmp_path: Path) -> None:
+    # DIN's usual header n [1/min] is in revolutions per minute; pint reads 1/min as rad/min, and
+    # --compare reported an RMS 2 pi off (53.7 rad/s instead of 19.85)
+    text = RUN.read_text().replace("speed [rpm]", "n [1/min]", 1)
+    assert "n [1/min]" in text
+    run = tmp_path / "din.csv"
+    run.write_text(text)
+    header = next(k for k, line in enumerate(text.splitlines(), start=1) if line.startswith("t [s]"))
+    result = runner.invoke(app, ["simulate", str(CONFIGS / "prototype.yaml"), "--compare", str(run)])
+    assert result.exit_code == 2, result.output
+    assert f"din.csv:{header}: column 'n [1/min]'" in result.stderr and "ambiguous" in result.stderr
+    assert "write rpm or rad/s" in result.stderr
 

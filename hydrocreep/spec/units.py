@@ -324,6 +324,7 @@ def parse_with_pint(text: str, dimension: Dimension, shown: str | None = None) -
             f"{text!r} is not {dimension.article} (its unit {_unit_text(quantity)} "
             f"is {_dimension_text(quantity)}); expected something like '{dimension.example}'"
         )
+    _check_dimensionless_units(quantity, dimension, text)
     try:
         value = float(quantity.m_as(dimension.si_unit))
     except (OverflowError, ZeroDivisionError, ValueError, TypeError):
@@ -348,6 +349,39 @@ def _reject_huge_powers(text: str, dimension: Dimension) -> None:
             raise huge from None
         if exponent > _MAX_POWER:
             raise huge
+
+
+def _check_dimensionless_units(quantity: pint.Quantity, dimension: Dimension, text: str) -> None:
+    """Refuse what pint lets pass because it counts angles and ratios as dimensionless.
+
+    - An angular speed needs an angle over a time (``rpm``, ``rad/s``, ``deg/s``, ``turn/min``):
+      a bare 1/time (``1/min``, ``Hz``) may count revolutions (the DIN header ``n [1/min]`` is in
+      rpm) or radians (pint's reading, 2 pi times less), so it is refused as ambiguous.
+    - Any other quantity holds no angle (``10 MPa*deg`` is not a pressure) and no ratio such as
+      ``%`` (``10 MPa*%`` is not 0.1 MPa but a mistake).
+    """
+    units = registry()
+    names = [name for name, _ in quantity.unit_items()]
+    ratios = [name for name in names if not units.get_dimensionality(name) and not _radian_power(units.Quantity(1, name))]
+    if ratios:
+        raise UnitError(f"{text!r}: {ratios[0]!r} is a ratio, not part of a unit of {dimension.article}; "
+                        f"write {dimension.article} such as '{dimension.example}'")
+    power = _radian_power(quantity)
+    if dimension.name == "angular speed":
+        if power == 0:
+            raise UnitError(f"{text!r} is ambiguous as an angular speed: a bare 1/time may count revolutions "
+                            "(DIN's n [1/min] is in rpm) or radians (2 pi times less); write rpm or rad/s")
+        if power != 1:
+            raise UnitError(f"{text!r} is not an angular speed (an angle over a time); write rpm or rad/s")
+    elif dimension.pint_dimension and (power != 0 or any(_radian_power(units.Quantity(1, name)) for name in names)):
+        angle = next((name for name in names if _radian_power(units.Quantity(1, name))), "an angle")
+        raise UnitError(f"{text!r} is not {dimension.article}: the angle {angle!r} has no place in its unit; "
+                        f"write {dimension.article} such as '{dimension.example}'")
+
+
+def _radian_power(quantity: pint.Quantity) -> Fraction:
+    """The power of the radian in the quantity's root units (1 for an angle or ``rpm``)."""
+    return Fraction(dict(quantity.to_root_units().unit_items()).get("radian", 0))
 
 
 def _missing_unit(value: Any, dimension: Dimension) -> UnitError:
