@@ -394,7 +394,22 @@ def test_command_line_values_are_read_as_strictly_as_the_spec(arguments: list[st
 
 # -- round three: what a spec names must be read as the user meant it, or refused ----------------
 
+PARTIAL = PROTOTYPE.replace("name: BIT swash-plate-rotating prototype\n", "name: BIT machine\npartial: true\n")
 RUN = Path(__file__).parents[1] / "docs" / "rig" / "prototype-low-flow-synthetic.csv"
+
+
+@pytest.mark.parametrize("command", [
+    ["nameplate", "SPEC"], ["simulate", "SPEC"], ["sweep", "SPEC", "--param", "transformer.pistons", "--values", "9"],
+    ["uncertainty", "SPEC"], ["fit", "SPEC", "RUN", "--params", "transformer.static_friction_torque"],
+    ["critical-line", "--spec", "SPEC"], ["simulate", "SPEC", "--compare", "RUN"],
+])
+def test_a_partial_base_given_to_a_command_is_a_located_error(tmp_path: Path, command: list[str]) -> None:
+    path = spec_file(tmp_path, "machine.yaml", PARTIAL)
+    line = PARTIAL.splitlines().index("partial: true") + 1
+    result = runner.invoke(app, [{"SPEC": str(path), "RUN": str(RUN)}.get(a, a) for a in command])
+    assert result.exit_code == 2, result.output
+    assert f"machine.yaml:{line}: partial: this spec is a base meant only to be extended" in result.stderr
+    assert "internal error" not in result.stderr
 
 
 def test_a_rig_header_in_bare_1_per_minute_is_refused_as_ambiguous(tmp_path: Path) -> None:

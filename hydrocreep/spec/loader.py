@@ -59,9 +59,15 @@ STDIN = "-"
 STDIN_NAME = "<stdin>"
 
 
-class PartialSpec(Exception):
+class PartialSpec(SpecError):
     """Raised for a spec that says ``partial: true``: a base meant only to be extended, which
-    has no design of its own to judge. Not an error."""
+    has no design of its own. ``judge`` skips it (a folder of designs holds its bases); to any
+    other command, which was named this one spec to work on, it is a located error."""
+
+    def __init__(self, file: str, line: int | None) -> None:
+        super().__init__([SpecProblem(file, line, "partial", (
+            "this spec is a base meant only to be extended (partial: true) and has no design of its own; "
+            "name a spec that extends it"))])
 
 
 def load_spec(path: str | os.PathLike[str], extends_root: str | os.PathLike[str] | None = None) -> LoadedSpec:
@@ -84,7 +90,7 @@ def parse_spec(text: str, file: str = "<spec>", extends_root: str | os.PathLike[
     data, source = _document(text, file, ((os.path.realpath(file), file),), root)
     marker = data.pop("partial", False)
     if marker is True:
-        raise PartialSpec(file)
+        raise PartialSpec(*(source.location_of(("partial",)) or (file, None)))
     if marker is not False:
         raise SpecError([_problem(file, source, ("partial",), "expected true or false")])
     try:
