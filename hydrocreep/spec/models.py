@@ -11,7 +11,8 @@ import math
 from typing import Annotated, Any, Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, StrictBool, StrictInt, StrictStr, TypeAdapter, model_validator
+from pydantic import (BaseModel, BeforeValidator, ConfigDict, Field, StrictBool, StrictInt, StrictStr, TypeAdapter,
+                      model_validator)
 
 from hydrocreep.design import Fluid, OperatingConditions, Transformer
 from hydrocreep.spec.fields import number, quantity, quantity_range
@@ -370,14 +371,27 @@ class AdviseSpec(_SpecModel):
         return found
 
 
+def _not_a_boolean(raw: Any) -> Any:
+    """A width is a value, a percentage or a number: ``true`` is none of them (pydantic's float
+    would take it for 1.0)."""
+    if isinstance(raw, bool):
+        raise ValueError(f"expected a value with the field's unit (a number if it has none) or a percentage "
+                         f"such as '10 %', got the boolean {str(raw).lower()}")
+    return raw
+
+
+#: The width of a tolerance as written: a value with a unit, a percentage, or a plain number.
+_Width = Annotated[StrictStr | float | None, BeforeValidator(_not_a_boolean)]
+
+
 class ToleranceSpec(_SpecModel):
     """The distribution of one spec field about its nominal value (see
     :mod:`hydrocreep.tolerances`): ``normal`` with ``sigma``, ``uniform`` with ``half_width``
     (each a value with the field's unit, or a percentage), ``lognormal`` with ``factor``."""
 
     distribution: Literal["normal", "uniform", "lognormal"]
-    sigma: StrictStr | float | None = Field(None, description="normal: standard deviation ('0.001 kg*m^2' or '10 %')")
-    half_width: StrictStr | float | None = Field(None, description="uniform: half width ('3 N*m' or '10 %')")
+    sigma: _Width = Field(None, description="normal: standard deviation ('0.001 kg*m^2' or '10 %')")
+    half_width: _Width = Field(None, description="uniform: half width ('3 N*m' or '10 %')")
     factor: number("lognormal: ln X has standard deviation ln(factor), a number above 1",  # type: ignore[valid-type]
                    minimum=1.0, exclusive_minimum=True) | None = None
     truncate: StrictBool = Field(True, description="truncate to the field's valid range")
