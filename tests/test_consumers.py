@@ -210,6 +210,17 @@ def test_the_schema_and_the_tool_read_numbers_by_one_grammar(path: str, text: st
     assert tool_accepts == (text in ("4.26e-9", "35 mm", "7/200 m", "10 MPa"))
 
 
+def test_the_schema_refuses_a_second_load() -> None:
+    document = as_json(CONFIGS / "prototype.yaml")
+    for point in document["operating_points"]:
+        del point["load_flow"]
+    document["load"] = {"type": "throttle", "coefficient": "1.3 L/min/bar^0.5"}
+    assert not list(validator().iter_errors(document))
+    document["simulation"] = {"load": {"model": "throttle", "coefficient": "2.6 L/min/bar^0.5"}}
+    assert list(validator().iter_errors(document))
+    assert list(validator().iter_errors({"extends": "base.yaml", **{k: document[k] for k in ("load", "simulation")}}))
+
+
 def test_a_child_spec_with_extends_validates() -> None:
     child = {"extends": "base/machine.yaml", "name": "child",
              "operating_points": [{"name": "p", "swash_angle": "45 deg", "supply_pressure": "21 MPa",

@@ -238,6 +238,10 @@ def cross_check(spec: DesignSpec) -> list[tuple[tuple[str | int, ...], str]]:
                 f"{shown} is {word} {bound} (180 deg - alpha_T/2), where port B's displacement reaches "
                 f"zero and the load would drive the rotor; the model needs 0 < swash_angle < {bound}",
             ))
+    if spec.load.type == "throttle" and "load" in spec.simulation.model_fields_set:
+        found.append((("simulation", "load"),
+                      "a second load: the spec declares a throttle load ('load: {type: throttle}'), which every "
+                      "command uses, simulate included; give the load once (remove simulation.load)"))
     found.extend(_temperature_problems(spec))
     found.extend(_tolerance_problems(spec))
     if spec.rating is not None and spec.rating.swash_angle[1] >= limit:

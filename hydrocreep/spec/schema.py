@@ -8,7 +8,7 @@ pydantic writes the schema of each model; this module adds what it cannot know:
   the base's, it is not merged);
 - the rules that relate fields: exactly one of ``bulk_modulus`` and ``compressibility`` (in a
   child: not both); a Stribeck friction needs its speed; a throttle load its coefficient or its
-  rated pair, not both.
+  rated pair, not both; a declared throttle load leaves no ``simulation.load``.
 
 What JSON Schema cannot say is left to the tool: that ``9.0`` is not a whole number (JSON
 Schema calls it an integer), that ``.nan`` is not a number, the dimension of a unit, the wrap
@@ -87,6 +87,12 @@ def _add_cross_field_rules(definitions: dict[str, Any]) -> None:
         "then": {"required": ["stribeck_speed"]}, "x-full-only": True,
     }]
     definitions["LoadSpec"]["allOf"] = _throttle_rules("model")
+    # one load: a declared throttle is what simulate uses too, so simulation.load would be a second
+    definitions["DesignSpec"]["allOf"] = [{
+        "if": {"required": ["load"], "properties": {"load": {"required": ["type"], "properties": {
+            "type": {"const": "throttle"}}}}},
+        "then": {"properties": {"simulation": {"not": {"required": ["load"]}}}},
+    }]
     definitions["DeclaredLoadSpec"]["allOf"] = [
         *_throttle_rules("type"),
         {"if": {"not": {"required": ["type"], "properties": {"type": {"const": "throttle"}}}},
