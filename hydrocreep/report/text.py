@@ -15,6 +15,7 @@ from hydrocreep.report.display import degrees, litres_per_minute, megapascal, rp
 from hydrocreep.report.findings import NO_TOLERANCES_NOTE, advice_text, cavitation_note, probability_text
 from hydrocreep.report.safe_text import printable
 from hydrocreep.report.table import Cell, Styler, box_table, fitted_layout
+from hydrocreep.spec.problems import problem_count
 
 __all__ = ["VERDICT_STYLE", "COLUMNS", "design_tables", "render_text", "render_problems", "summary_line"]
 
@@ -192,6 +193,6 @@ def render_problems(report: JudgeReport, err: Console) -> None:
     for path, why in report.skipped:
         err.print(Text(f"note: skipped {printable(path)} ({why})", style="dim"), soft_wrap=True)
     if report.problems:
-        err.print(Text(f"{len(report.problems)} problem(s) in the input:", style="bold red"))
+        err.print(Text(f"{problem_count(report.problems)} problem(s) in the input:", style="bold red"))
         for problem in report.problems:
             err.print(Text(printable(str(problem))), soft_wrap=True)

@@ -113,7 +113,8 @@ def _capped(problems: list[SpecProblem]) -> list[SpecProblem]:
         return problems
     shown = problems[:MAX_PROBLEMS_PER_FILE]
     rest = len(problems) - len(shown)
-    return [*shown, SpecProblem(shown[-1].file, None, "", f"... and {rest} more problem(s); is this file a spec?")]
+    return [*shown, SpecProblem(shown[-1].file, None, "", f"... and {rest} more problem(s); is this file a spec?",
+                                omitted=rest)]
 
 
 def _problem(file: str, source: SourceMap, path: tuple[str | int, ...], message: str) -> SpecProblem:

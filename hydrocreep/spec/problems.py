@@ -7,7 +7,7 @@ from typing import Any
 
 from hydrocreep.errors import HydrocreepError
 
-__all__ = ["SpecProblem", "SpecError", "format_field", "describe_value"]
+__all__ = ["SpecProblem", "SpecError", "format_field", "describe_value", "problem_count"]
 
 
 def describe_value(value: Any) -> str:
@@ -45,12 +45,15 @@ class SpecProblem:
         the problem concerns the file as a whole
     field : dotted path of the field (``transformer.pistons``); empty for the whole file
     message : what is wrong and what is expected
+    omitted : for the last line of a capped list (``... and 21 more``), how many problems it
+        stands for; 0 for a problem itself
     """
 
     file: str
     line: int | None
     field: str
     message: str
+    omitted: int = 0
 
     def __str__(self) -> str:
         where = f"{self.file}:{self.line}" if self.line is not None else self.file
@@ -63,3 +66,8 @@ class SpecError(HydrocreepError, ValueError):
     def __init__(self, problems: list[SpecProblem]) -> None:
         self.problems = problems
         super().__init__("\n".join(str(p) for p in problems))
+
+
+def problem_count(problems: list[SpecProblem]) -> int:
+    """How many problems a list reports: a line standing for omitted ones counts as those."""
+    return sum(problem.omitted or 1 for problem in problems)
