@@ -480,7 +480,7 @@ def _uncertainty_curve(loaded: LoadedSpec, param: str, value_range: str | None, 
 
     found = axis_from_text(param, value_range, values, points).values  # checked as the spec checks the field
     with _cluster(workers, scheduler) as map_chunks:
-        curve = probability_curve(loaded.spec, param, found, point=point, samples=samples, seed=seed, sampler=sampler,
+        curve = probability_curve(loaded, param, found, point=point, samples=samples, seed=seed, sampler=sampler,
                                   fidelity=fidelity, map_chunks=map_chunks)
     if output_format == "json":
         _emit(render_curve_json(curve, loaded.spec.name, loaded.path), output)

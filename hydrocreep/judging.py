@@ -463,6 +463,8 @@ def judge_paths(
             continue
         try:
             designs.append(_probability_gate(design, max_creep_probability, map_chunks))
+        except SpecError as error:  # located by the study (a tolerance that cannot be drawn from)
+            problems.extend(error.problems)
         except HydrocreepError as error:  # a study that cannot run is this file's problem
             problems.append(SpecProblem(design.loaded.path, None, "tolerances", str(error)))
     return JudgeReport(designs, problems, skipped, files, partial_only=partial_only)

@@ -33,7 +33,7 @@ from numpy.typing import ArrayLike, NDArray
 from hydrocreep.errors import InputError
 from hydrocreep.spec.numbers import DECIMAL
 
-__all__ = ["Tolerance", "tolerance_from_spec", "TOLERABLE", "TEMPERATURE", "CONDITIONS"]
+__all__ = ["Tolerance", "DrawError", "tolerance_from_spec", "TOLERABLE", "TEMPERATURE", "CONDITIONS"]
 
 FloatArray = NDArray[np.float64]
 
@@ -73,6 +73,26 @@ for _name in CONDITIONS:
 
 #: The paths a tolerance may be given on.
 TOLERABLE: tuple[str, ...] = tuple(_RANGES)
+
+
+class DrawError(InputError):
+    """A tolerance that cannot be drawn from, found while drawing (draws outside the field's
+    range, a nominal value a relative width cannot scale, draws that overflow the model).
+    ``path`` is the tolerance's, or None for the tolerances as a whole; the study that draws
+    says where it stands in the spec."""
+
+    def __init__(self, path: str | None, message: str) -> None:
+        super().__init__(path, message)  # both in args: the error crosses to a cluster's workers and back
+        self.path = path
+        self.message = message
+
+    def __str__(self) -> str:
+        return self.message if self.path is None else f"tolerances.{self.path}: {self.message}"
+
+    @property
+    def where(self) -> tuple[str, ...]:
+        """The field of the spec it concerns: ``('tolerances', path)`` or ``('tolerances',)``."""
+        return ("tolerances",) if self.path is None else ("tolerances", self.path)
 
 
 @dataclass(frozen=True)
@@ -132,8 +152,8 @@ class Tolerance:
         """A relative width or a lognormal needs a nominal value away from 0; a truncated law
         needs its nominal value inside the range."""
         if (self.relative or self.kind == "lognormal") and not nominal > 0:
-            raise InputError(f"tolerances.{self.path}: a relative width or a lognormal needs a positive nominal "
-                             f"value; the spec's is {nominal:g}")
+            raise DrawError(self.path, f"a relative width or a lognormal needs a positive nominal value; the "
+                                       f"spec's is {nominal:g}")
 
 
 def _width(path: str, key: str, raw: Any) -> tuple[float, bool]:

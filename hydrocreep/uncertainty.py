@@ -38,7 +38,7 @@ from hydrocreep.assessment import VERDICTS, CreepAssessment, Verdict, assess
 from hydrocreep.design import Fluid, OperatingConditions, Transformer
 from hydrocreep.errors import InputError, LimitError
 from hydrocreep.spec.models import DesignSpec
-from hydrocreep.tolerances import Tolerance
+from hydrocreep.tolerances import DrawError, Tolerance
 
 __all__ = [
     "SAMPLERS", "CHUNK", "MAX_SAMPLES", "QUANTILES", "PointUncertainty", "Sensitivity", "UncertaintyStudy",
@@ -174,7 +174,7 @@ def _nominal(spec: DesignSpec, tolerance: Tolerance, index: int) -> float:
     for part in tolerance.path.split("."):
         holder = getattr(holder, part)
     if holder is None:
-        raise InputError(f"tolerances.{tolerance.path}: the spec gives no nominal value")
+        raise DrawError(tolerance.path, "the spec gives no nominal value")
     return float(holder)
 
 
@@ -215,8 +215,8 @@ def _draws(spec: DesignSpec, index: int, tolerances: Sequence[Tolerance],
         for column, (tolerance, parameter, nominal) in enumerate(zip(tolerances, parameters, nominals)):
             values = tolerance.values(u[:, column], nominal)
             if not tolerance.truncate and np.any((values <= tolerance.low) | (values > tolerance.high)):
-                raise InputError(f"tolerances.{tolerance.path}: draws fall outside the field's valid range; "
-                                 "keep truncate: true or narrow the tolerance")
+                raise DrawError(tolerance.path, "draws fall outside the field's valid range; keep truncate: true "
+                                                "or narrow the tolerance")
             settings.append((parameter, values))
         inputs = raw = with_values(base, settings)
         if throttle is not None:
@@ -224,7 +224,7 @@ def _draws(spec: DesignSpec, index: int, tolerances: Sequence[Tolerance],
         try:
             return raw, assess(*inputs)
         except ValueError as error:
-            raise InputError(f"point {spec.operating_points[index].name!r}: {error}; narrow the tolerances") from None
+            raise DrawError(None, f"point {spec.operating_points[index].name!r}: {error}; narrow the tolerances") from None
 
     return evaluate
 
@@ -272,8 +272,8 @@ def judge_chunk(spec: DesignSpec, tolerances: Sequence[Tolerance], sampler: str,
         inputs, judged = _draws(spec, point, tolerances, override)(u)
         bad = judged.non_finite()
         if np.any(bad):
-            raise InputError(f"point {spec.operating_points[point].name!r}: {int(bad.sum())} draw(s) give a model "
-                             "quantity that overflows; narrow the tolerances")
+            raise DrawError(None, f"point {spec.operating_points[point].name!r}: {int(bad.sum())} draw(s) give a "
+                                  "model quantity that overflows; narrow the tolerances")
         codes = judged.verdict_code.astype(np.int64)
         if fidelity != "linear":
             codes = np.array([VERDICTS.index(Verdict(v)) for v in _higher_fidelity(spec, inputs, judged, fidelity)],
@@ -323,6 +323,26 @@ def _quantiles(parts: list[FloatArray]) -> FloatArray:
     return np.quantile(values, QUANTILES, method="inverted_cdf")
 
 
+def _located_draws(study: Callable[..., Any]) -> Callable[..., Any]:
+    """``study(spec, ...)`` with a :class:`DrawError` raised as a :class:`SpecError` that names
+    the file, line and field of the tolerance (a spec without a file: its path only)."""
+    import functools
+
+    @functools.wraps(study)
+    def located(spec: Any, *args: Any, **options: Any) -> Any:
+        from hydrocreep.designs import as_loaded_spec
+        from hydrocreep.spec.problems import SpecError
+
+        loaded = as_loaded_spec(spec)
+        try:
+            return study(loaded, *args, **options)
+        except DrawError as error:
+            raise SpecError([loaded.problem_at(error.where, error.message)]) from None
+
+    return located
+
+
+@_located_draws
 def uncertainty(spec: Any, *, samples: int = 10_000, seed: int = 0, sampler: str = "random",
                 fidelity: str = "linear", sensitivity: bool = False, sensitivity_samples: int = 4_096,
                 map_chunks: Callable[..., Any] | None = None,
@@ -520,10 +540,12 @@ def probability_curve(spec: Any, parameter: str, values: Sequence[float], *, poi
     (a dotted path, as ``sweep`` takes, or ``temperature``) moved to each of ``values``; a
     tolerance on that field is centred on each value. The same seed at every value: the curve's
     steps are the field's effect, not the draws' noise."""
-    from hydrocreep.designs import as_design_spec
+    from hydrocreep.designs import as_loaded_spec
+    from hydrocreep.spec.loader import LoadedSpec
     from hydrocreep.sweep import parameter_of
 
-    spec = as_design_spec(spec)
+    loaded = as_loaded_spec(spec)
+    spec = loaded.spec
     names = [p.name for p in spec.operating_points]
     if point is not None and point not in names:
         raise InputError(f"no operating point {point!r}; the spec has {', '.join(map(repr, names))}")
@@ -539,7 +561,8 @@ def probability_curve(spec: Any, parameter: str, values: Sequence[float], *, poi
                          "another field")
     if not 2 <= len(values) <= MAX_CURVE_VALUES:
         raise LimitError(f"a curve takes 2 to {MAX_CURVE_VALUES} values; got {len(values)}")
-    one = spec.model_copy(update={"operating_points": [chosen]})
+    # the one point, with the spec's lines (a tolerance stands where it stood)
+    one = LoadedSpec(loaded.path, spec.model_copy(update={"operating_points": [chosen]}), loaded.source)
     studies = [uncertainty(one, samples=samples, seed=seed, sampler=sampler, fidelity=fidelity, map_chunks=map_chunks,
                            override=(parameter, float(v))).points[0] for v in values]
     return ProbabilityCurve(chosen.name, parameter, np.asarray(values, dtype=float), studies, samples, seed, sampler,

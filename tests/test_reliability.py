@@ -425,3 +425,33 @@ def test_a_rig_header_in_bare_1_per_minute_is_refused_as_ambiguous(tmp_path: Pat
     assert f"din.csv:{header}: column 'n [1/min]'" in result.stderr and "ambiguous" in result.stderr
     assert "write rpm or rad/s" in result.stderr
 
+
+
+TOLERANCED = (CONFIGS / "prototype-tolerances.yaml").read_text()
+
+
+@pytest.mark.parametrize("command, case", [
+    ("uncertainty", "outside the range"), ("judge", "outside the range"), ("curve", "outside the range"),
+    ("uncertainty", "relative width on zero"), ("judge", "relative width on zero"),
+])
+def test_a_tolerance_that_cannot_be_drawn_from_is_located(tmp_path: Path, command: str, case: str) -> None:
+    base, child = PROTOTYPE, TOLERANCED
+    if case == "relative width on zero":  # C_s = 0: 'factor: 2' of a lognormal scales nothing
+        base = PROTOTYPE.replace("leakage: 4.26e-9 ", "leakage: 0       ")
+        key, message = "transformer.loss_coefficients.leakage", "needs a positive nominal value; the spec's is 0"
+    else:  # sigma 20 mm about R = 35 mm, untruncated: some draws have a negative radius
+        child = TOLERANCED.rstrip("\n") + "\n  transformer.pitch_radius: {distribution: normal, sigma: 20 mm, truncate: false}\n"
+        key, message = "transformer.pitch_radius", "draws fall outside the field's valid range"
+    assert base != PROTOTYPE or child != TOLERANCED
+    spec_file(tmp_path, "prototype.yaml", base)
+    path = spec_file(tmp_path, "built.yaml", child)
+    line = next(k for k, text in enumerate(child.splitlines(), start=1) if text.strip().startswith(key + ":"))
+    arguments = {
+        "judge": ["judge", str(path)],
+        "uncertainty": ["uncertainty", str(path), "--samples", "1000"],
+        "curve": ["uncertainty", str(path), "--samples", "1000", "--param", "transformer.rotor_inertia",
+                  "--values", "0.01 kg*m^2, 0.02 kg*m^2"],
+    }[command]
+    result = runner.invoke(app, arguments)
+    assert result.exit_code == 2, result.output
+    assert f"built.yaml:{line}: tolerances.{key}: " in result.stderr and message in result.stderr, result.stderr

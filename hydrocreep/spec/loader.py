@@ -52,6 +52,10 @@ class LoadedSpec:
         """Line of the ``index``-th operating point in its file."""
         return self.point_location(index)[1]
 
+    def problem_at(self, path: tuple[str | int, ...], message: str) -> SpecProblem:
+        """A problem with the field at ``path``, located in the file that gives it."""
+        return _problem(self.path, self.source, path, message)
+
 
 #: The path that means standard input.
 STDIN = "-"
