@@ -313,7 +313,15 @@ def test_one_crashing_file_does_not_stop_a_folder(tmp_path: Path, monkeypatch: p
 FUZZ_BUDGET = int(os.environ.get("HYDROCREEP_FUZZ_BUDGET", "300"))
 _REPLACEMENTS = ["", " ", ":", "-", "[", "]", "{", "}", "\n", "'", '"', "0", "9" * 30, "e", "!", "&a", "*a", ",",
                  "..", "/", "1e308", "nan", ".inf", "~", "#", "\t", "\x1b", "[/]", "`", "%", "\\", "<<: *a",
-                 "extends: /etc/passwd\n", "!!bool maybe", "011", "1:30", " sr", " rad^2", " mm 5"]
+                 "extends: /etc/passwd\n", "!!bool maybe", "011", "1:30", " sr", " rad^2", " mm 5",
+                 # numbers Python reads and the spec's grammar does not, units 2 pi off, zero denominators
+                 "_", "1_5", "4_26e-9", "\u0662", "\u0663\u0665", "\uff11", " 1/min", " Hz", "*deg", "*rad", "1/0",
+                 "1e400", "true",
+                 # a base meant only to be extended, and a throttle load declared (twice)
+                 "\npartial: true\n", "partial: true", "type: throttle",
+                 "\nload: {type: throttle, coefficient: 1.3 L/min/bar^0.5}\n",
+                 "\nload: {type: throttle, rated_flow: 26 L/min, rated_pressure: 4 MPa}\n",
+                 "\nsimulation:\n  load: {model: throttle, coefficient: 2.6 L/min/bar^0.5}\n"]
 
 
 def _mutants(budget: int, seed: int = 20261214) -> list[tuple[str, str]]:
@@ -333,10 +341,12 @@ def _mutants(budget: int, seed: int = 20261214) -> list[tuple[str, str]]:
 
 def test_fuzzed_configs_through_every_reporter_raise_only_documented_errors(tmp_path: Path) -> None:
     """A fixed budget of random mutations of the shipped configs (HYDROCREEP_FUZZ_BUDGET, 300
-    in CI) through parse -> judge -> every reporter. Any exception but a HydrocreepError fails."""
+    in CI) through load (as every command reads a spec) and parse -> judge -> every reporter.
+    Any exception but a HydrocreepError fails."""
     from rich.console import Console
 
     from hydrocreep.judging import judge_paths
+    from hydrocreep.spec.loader import load_spec
     from hydrocreep.report.github import markdown_summary, render_github
     from hydrocreep.report.gitlab import render_gitlab
     from hydrocreep.report.json_report import render_json
@@ -357,6 +367,10 @@ def test_fuzzed_configs_through_every_reporter_raise_only_documented_errors(tmp_
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", RuntimeWarning)
             try:
+                try:  # what every other command reads: a partial base is refused there, located
+                    load_spec(path)
+                except HydrocreepError:
+                    pass
                 report = judge_paths([path])
                 buffer = io.StringIO()
                 console = Console(file=buffer, width=100, markup=False, emoji=False, highlight=False)
