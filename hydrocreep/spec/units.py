@@ -362,7 +362,8 @@ def _check_dimensionless_units(quantity: pint.Quantity, dimension: Dimension, te
     """
     units = registry()
     names = [name for name, _ in quantity.unit_items()]
-    ratios = [name for name in names if not units.get_dimensionality(name) and not _radian_power(units.Quantity(1, name))]
+    angles = [name for name in names if _radian_power(units.Quantity(1, name))]  # deg, turn, rpm, ...
+    ratios = [name for name in names if not units.get_dimensionality(name) and name not in angles]
     if ratios:
         raise UnitError(f"{text!r}: {ratios[0]!r} is a ratio, not part of a unit of {dimension.article}; "
                         f"write {dimension.article} such as '{dimension.example}'")
@@ -373,9 +374,8 @@ def _check_dimensionless_units(quantity: pint.Quantity, dimension: Dimension, te
                             "(DIN's n [1/min] is in rpm) or radians (2 pi times less); write rpm or rad/s")
         if power != 1:
             raise UnitError(f"{text!r} is not an angular speed (an angle over a time); write rpm or rad/s")
-    elif dimension.pint_dimension and (power != 0 or any(_radian_power(units.Quantity(1, name)) for name in names)):
-        angle = next((name for name in names if _radian_power(units.Quantity(1, name))), "an angle")
-        raise UnitError(f"{text!r} is not {dimension.article}: the angle {angle!r} has no place in its unit; "
+    elif dimension.pint_dimension and angles:
+        raise UnitError(f"{text!r} is not {dimension.article}: the angle {angles[0]!r} has no place in its unit; "
                         f"write {dimension.article} such as '{dimension.example}'")
 
 
