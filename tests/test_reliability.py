@@ -443,7 +443,15 @@ def test_options_that_crashed_are_errors_of_the_input(tmp_path: Path, arguments:
 FUZZ_BUDGET = int(os.environ.get("HYDROCREEP_FUZZ_BUDGET", "300"))
 _REPLACEMENTS = ["", " ", ":", "-", "[", "]", "{", "}", "\n", "'", '"', "0", "9" * 30, "e", "!", "&a", "*a", ",",
                  "..", "/", "1e308", "nan", ".inf", "~", "#", "\t", "\x1b", "[/]", "`", "%", "\\", "<<: *a",
-                 "extends: /etc/passwd\n", "!!bool maybe", "011", "1:30", " sr", " rad^2", " mm 5"]
+                 "extends: /etc/passwd\n", "!!bool maybe", "011", "1:30", " sr", " rad^2", " mm 5",
+                 # numbers Python reads and the spec's grammar does not, units 2 pi off, zero denominators
+                 "_", "1_5", "4_26e-9", "\u0662", "\u0663\u0665", "\uff11", " 1/min", " Hz", "*deg", "*rad", "1/0",
+                 "1e400", "true",
+                 # a base meant only to be extended, and a throttle load declared (twice)
+                 "\npartial: true\n", "partial: true", "type: throttle",
+                 "\nload: {type: throttle, coefficient: 1.3 L/min/bar^0.5}\n",
+                 "\nload: {type: throttle, rated_flow: 26 L/min, rated_pressure: 4 MPa}\n",
+                 "\nsimulation:\n  load: {model: throttle, coefficient: 2.6 L/min/bar^0.5}\n"]
 
 
 def _mutants(budget: int, seed: int = 20261214) -> list[tuple[str, str]]:
@@ -463,10 +471,12 @@ def _mutants(budget: int, seed: int = 20261214) -> list[tuple[str, str]]:
 
 def test_fuzzed_configs_through_every_reporter_raise_only_documented_errors(tmp_path: Path) -> None:
     """A fixed budget of random mutations of the shipped configs (HYDROCREEP_FUZZ_BUDGET, 300
-    in CI) through parse -> judge -> every reporter. Any exception but a HydrocreepError fails."""
+    in CI) through load (as every command reads a spec) and parse -> judge -> every reporter.
+    Any exception but a HydrocreepError fails."""
     from rich.console import Console
 
     from hydrocreep.judging import judge_paths
+    from hydrocreep.spec.loader import load_spec
     from hydrocreep.report.github import markdown_summary, render_github
     from hydrocreep.report.gitlab import render_gitlab
     from hydrocreep.report.json_report import render_json
@@ -487,6 +497,10 @@ def test_fuzzed_configs_through_every_reporter_raise_only_documented_errors(tmp_
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", RuntimeWarning)
             try:
+                try:  # what every other command reads: a partial base is refused there, located
+                    load_spec(path)
+                except HydrocreepError:
+                    pass
                 report = judge_paths([path])
                 buffer = io.StringIO()
                 console = Console(file=buffer, width=100, markup=False, emoji=False, highlight=False)
@@ -507,8 +521,81 @@ def test_fuzzed_configs_through_every_reporter_raise_only_documented_errors(tmp_
     (["nameplate", "SPEC", "--swash-angle", "1 sr"], "is not an angle"),
     (["sweep", "SPEC", "--param", "transformer.pitch_radius", "--values", "20 mm 5"], "one number and one unit"),
     (["simulate", "SPEC", "--duration", "1,5 s"], "comma"),
+    (["simulate", "SPEC", "--duration", "1/0 s"], "a fraction with a zero denominator"),
+    (["nameplate", "SPEC", "--swash-angle", "1/0 deg"], "a fraction with a zero denominator"),
+    (["sweep", "SPEC", "--param", "transformer.pistons", "--values", "9_0"], "an underscore is not part of a number"),
+    (["sweep", "SPEC", "--param", "transformer.loss_coefficients.viscous", "--values", "2_35e4"],
+     "an underscore is not part of a number"),
+    (["sweep", "SPEC", "--param", "transformer.loss_coefficients.viscous", "--values", "\u0662\u0663\u0665\u0660\u0660"],
+     "is not an ASCII digit"),
+    (["sweep", "SPEC", "--param", "supply_pressure", "--values", "10 MPa*deg"], "has no place in its unit"),
 ])
 def test_command_line_values_are_read_as_strictly_as_the_spec(arguments: list[str], message: str) -> None:
     result = runner.invoke(app, [a.replace("SPEC", str(CONFIGS / "prototype.yaml")) for a in arguments])
     assert result.exit_code == 2, result.output
     assert message in result.stderr and "Traceback" not in result.stderr
+
+
+# -- round three: what a spec names must be read as the user meant it, or refused ----------------
+
+PARTIAL = PROTOTYPE.replace("name: BIT swash-plate-rotating prototype\n", "name: BIT machine\npartial: true\n")
+RUN = Path(__file__).parents[1] / "docs" / "rig" / "prototype-low-flow-synthetic.csv"
+
+
+@pytest.mark.parametrize("command", [
+    ["nameplate", "SPEC"], ["simulate", "SPEC"], ["sweep", "SPEC", "--param", "transformer.pistons", "--values", "9"],
+    ["uncertainty", "SPEC"], ["fit", "SPEC", "RUN", "--params", "transformer.static_friction_torque"],
+    ["critical-line", "--spec", "SPEC"], ["simulate", "SPEC", "--compare", "RUN"],
+])
+def test_a_partial_base_given_to_a_command_is_a_located_error(tmp_path: Path, command: list[str]) -> None:
+    path = spec_file(tmp_path, "machine.yaml", PARTIAL)
+    line = PARTIAL.splitlines().index("partial: true") + 1
+    result = runner.invoke(app, [{"SPEC": str(path), "RUN": str(RUN)}.get(a, a) for a in command])
+    assert result.exit_code == 2, result.output
+    assert f"machine.yaml:{line}: partial: this spec is a base meant only to be extended" in result.stderr
+    assert "internal error" not in result.stderr
+
+
+def test_a_rig_header_in_bare_1_per_minute_is_refused_as_ambiguous(tmp_path: Path) -> None:
+    # DIN's usual header n [1/min] is in revolutions per minute; pint reads 1/min as rad/min, and
+    # --compare reported an RMS 2 pi off (53.7 rad/s instead of 19.85)
+    text = RUN.read_text().replace("speed [rpm]", "n [1/min]", 1)
+    assert "n [1/min]" in text
+    run = tmp_path / "din.csv"
+    run.write_text(text)
+    header = next(k for k, line in enumerate(text.splitlines(), start=1) if line.startswith("t [s]"))
+    result = runner.invoke(app, ["simulate", str(CONFIGS / "prototype.yaml"), "--compare", str(run)])
+    assert result.exit_code == 2, result.output
+    assert f"din.csv:{header}: column 'n [1/min]'" in result.stderr and "ambiguous" in result.stderr
+    assert "write rpm or rad/s" in result.stderr
+
+
+
+TOLERANCED = (CONFIGS / "prototype-tolerances.yaml").read_text()
+
+
+@pytest.mark.parametrize("command, case", [
+    ("uncertainty", "outside the range"), ("judge", "outside the range"), ("curve", "outside the range"),
+    ("uncertainty", "relative width on zero"), ("judge", "relative width on zero"),
+])
+def test_a_tolerance_that_cannot_be_drawn_from_is_located(tmp_path: Path, command: str, case: str) -> None:
+    base, child = PROTOTYPE, TOLERANCED
+    if case == "relative width on zero":  # C_s = 0: 'factor: 2' of a lognormal scales nothing
+        base = PROTOTYPE.replace("leakage: 4.26e-9 ", "leakage: 0       ")
+        key, message = "transformer.loss_coefficients.leakage", "needs a positive nominal value; the spec's is 0"
+    else:  # sigma 20 mm about R = 35 mm, untruncated: some draws have a negative radius
+        child = TOLERANCED.rstrip("\n") + "\n  transformer.pitch_radius: {distribution: normal, sigma: 20 mm, truncate: false}\n"
+        key, message = "transformer.pitch_radius", "draws fall outside the field's valid range"
+    assert base != PROTOTYPE or child != TOLERANCED
+    spec_file(tmp_path, "prototype.yaml", base)
+    path = spec_file(tmp_path, "built.yaml", child)
+    line = next(k for k, text in enumerate(child.splitlines(), start=1) if text.strip().startswith(key + ":"))
+    arguments = {
+        "judge": ["judge", str(path)],
+        "uncertainty": ["uncertainty", str(path), "--samples", "1000"],
+        "curve": ["uncertainty", str(path), "--samples", "1000", "--param", "transformer.rotor_inertia",
+                  "--values", "0.01 kg*m^2, 0.02 kg*m^2"],
+    }[command]
+    result = runner.invoke(app, arguments)
+    assert result.exit_code == 2, result.output
+    assert f"built.yaml:{line}: tolerances.{key}: " in result.stderr and message in result.stderr, result.stderr

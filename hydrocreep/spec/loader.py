@@ -52,6 +52,10 @@ class LoadedSpec:
         """Line of the ``index``-th operating point in its file."""
         return self.point_location(index)[1]
 
+    def problem_at(self, path: tuple[str | int, ...], message: str) -> SpecProblem:
+        """A problem with the field at ``path``, located in the file that gives it."""
+        return _problem(self.path, self.source, path, message)
+
 
 #: The path that means standard input.
 STDIN = "-"
@@ -59,9 +63,15 @@ STDIN = "-"
 STDIN_NAME = "<stdin>"
 
 
-class PartialSpec(Exception):
+class PartialSpec(SpecError):
     """Raised for a spec that says ``partial: true``: a base meant only to be extended, which
-    has no design of its own to judge. Not an error."""
+    has no design of its own. ``judge`` skips it (a folder of designs holds its bases); to any
+    other command, which was named this one spec to work on, it is a located error."""
+
+    def __init__(self, file: str, line: int | None) -> None:
+        super().__init__([SpecProblem(file, line, "partial", (
+            "this spec is a base meant only to be extended (partial: true) and has no design of its own; "
+            "name a spec that extends it"))])
 
 
 def load_spec(path: str | os.PathLike[str], extends_root: str | os.PathLike[str] | None = None) -> LoadedSpec:
@@ -84,7 +94,7 @@ def parse_spec(text: str, file: str = "<spec>", extends_root: str | os.PathLike[
     data, source = _document(text, file, ((os.path.realpath(file), file),), root)
     marker = data.pop("partial", False)
     if marker is True:
-        raise PartialSpec(file)
+        raise PartialSpec(*(source.location_of(("partial",)) or (file, None)))
     if marker is not False:
         raise SpecError([_problem(file, source, ("partial",), "expected true or false")])
     try:
@@ -107,7 +117,8 @@ def _capped(problems: list[SpecProblem]) -> list[SpecProblem]:
         return problems
     shown = problems[:MAX_PROBLEMS_PER_FILE]
     rest = len(problems) - len(shown)
-    return [*shown, SpecProblem(shown[-1].file, None, "", f"... and {rest} more problem(s); is this file a spec?")]
+    return [*shown, SpecProblem(shown[-1].file, None, "", f"... and {rest} more problem(s); is this file a spec?",
+                                omitted=rest)]
 
 
 def _problem(file: str, source: SourceMap, path: tuple[str | int, ...], message: str) -> SpecProblem:
@@ -232,6 +243,10 @@ def cross_check(spec: DesignSpec) -> list[tuple[tuple[str | int, ...], str]]:
                 f"{shown} is {word} {bound} (180 deg - alpha_T/2), where port B's displacement reaches "
                 f"zero and the load would drive the rotor; the model needs 0 < swash_angle < {bound}",
             ))
+    if spec.load.type == "throttle" and "load" in spec.simulation.model_fields_set:
+        found.append((("simulation", "load"),
+                      "a second load: the spec declares a throttle load ('load: {type: throttle}'), which every "
+                      "command uses, simulate included; give the load once (remove simulation.load)"))
     found.extend(_temperature_problems(spec))
     found.extend(_tolerance_problems(spec))
     if spec.rating is not None and spec.rating.swash_angle[1] >= limit:
