@@ -98,6 +98,9 @@ class JudgeReport:
     skipped: list[tuple[str, str]] = field(default_factory=list)  # (path, why) of files left out
     files: list[str] = field(default_factory=list)  # the spec files found, as named
     partial_only: bool = False  # every file named was a partial base: nothing to judge, nothing wrong
+    #: what the gate accepts of the failures (waivers, a baseline, --exit-zero):
+    #: a :class:`hydrocreep.adoption.Adoption`, or None
+    adoption: Any = None
 
     def files_read(self) -> set[str]:
         """Every file the run read: the specs found and the bases they extend."""
@@ -115,16 +118,25 @@ class JudgeReport:
         return sum(int(np.count_nonzero(~d.passed)) for d in self.designs)
 
     @property
+    def blocking_count(self) -> int:
+        """The failures that fail the run: the failing points, less those the adoption accepts
+        (waived, or known from a baseline), plus its strict unused waivers."""
+        return self.failed_count if self.adoption is None else self.adoption.blocking_count(self)
+
+    @property
     def passed(self) -> bool:
-        """True when every point passed and every file was valid."""
-        return not self.problems and self.failed_count == 0 and bool(self.designs or self.partial_only)
+        """True when every point passed (or its failure is accepted) and every file was valid."""
+        return not self.problems and self.blocking_count == 0 and bool(self.designs or self.partial_only)
 
     @property
     def exit_code(self) -> int:
-        """0 all passed; 1 a point failed the gate; 2 some input could not be read (the worst wins)."""
+        """0 all passed; 1 a point failed the gate; 2 some input could not be read (the worst
+        wins); ``--exit-zero`` turns 1 into 0."""
         if self.problems or not (self.designs or self.partial_only):
             return EXIT_INVALID
-        return EXIT_FAILED if self.failed_count else EXIT_PASSED
+        if self.adoption is not None and self.adoption.exit_zero:
+            return EXIT_PASSED
+        return EXIT_FAILED if self.blocking_count else EXIT_PASSED
 
     def cavitating_points(self) -> list[tuple[DesignJudgement, int, float]]:
         """Points whose closed-form start-up drives the load pressure below zero (cavitation),

@@ -9,6 +9,7 @@ from __future__ import annotations
 import hashlib
 import os
 from dataclasses import dataclass
+from typing import Any
 
 from hydrocreep.assessment import Verdict
 from hydrocreep.judging import DesignJudgement, JudgeReport
@@ -35,6 +36,8 @@ RULES: dict[str, Rule] = {
         Rule("creep-probability", "Creep probability", "Too many of the units built to the spec's tolerances "
              "creep: the upper end of the 95 % interval exceeds the gate's max_creep_probability."),
         Rule("invalid-spec", "Invalid spec", "The spec file cannot be read or validated."),
+        Rule("unused-waiver", "Unused waiver", "A waiver of the spec matches no failure: the point passes, fails by "
+             "another rule, or does not exist (a failure of the gate with --strict-waivers)."),
     )
 }
 
@@ -56,6 +59,13 @@ class Finding:
     title: str
     message: str
     fingerprint: str
+    #: ``error`` fails the run; ``note`` a failure the run accepts (waived, or known from the
+    #: baseline); ``warning`` an unused waiver without --strict-waivers
+    level: str = "error"
+    #: the waiver that accepts it (:class:`hydrocreep.waivers.Waiver`), or None
+    waiver: Any = None
+    #: against a baseline: ``new``, ``unchanged`` or ``updated`` (SARIF's baselineState), or None
+    baseline_state: str | None = None
 
 
 def _fingerprint(*parts: str) -> str:
@@ -173,6 +183,9 @@ def _verdict_failure(design: DesignJudgement, index: int) -> str:
 
 def findings(report: JudgeReport) -> list[Finding]:
     """Every failure in the report, points first, in file order."""
+    from hydrocreep.report.adoption_text import failure_note, unused_waiver_text
+
+    adoption = report.adoption
     found: list[Finding] = []
     for design in report.designs:
         loaded = design.loaded
@@ -181,10 +194,22 @@ def findings(report: JudgeReport) -> list[Finding]:
                 continue
             rule = failure_rule(design, index)
             file, line = loaded.point_location(index)
+            change = adoption.change_at(design, index) if adoption is not None else None
             found.append(Finding(
                 rule, relative_path(file), line, f"{loaded.spec.name} / {point.name}: {rule.name.lower()}",
-                failure_message(design, index), _fingerprint(rule.id, relative_path(loaded.path), loaded.spec.name, point.name),
+                failure_message(design, index) + failure_note(adoption, design, index),
+                _fingerprint(rule.id, relative_path(loaded.path), loaded.spec.name, point.name),
+                level="error" if adoption is None or adoption.blocks(design, index) else "note",
+                waiver=adoption.waived_at(design, index) if adoption is not None else None,
+                baseline_state=change.state if change is not None else None,
             ))
+    for unused in adoption.unused if adoption is not None else []:
+        found.append(Finding(
+            RULES["unused-waiver"], relative_path(unused.file), unused.line,
+            f"{unused.design} / {unused.point}: unused waiver", unused_waiver_text(unused),
+            _fingerprint("unused-waiver", relative_path(unused.file), unused.design, unused.point, unused.rule),
+            level="error" if adoption.strict_waivers else "warning",  # type: ignore[union-attr]
+        ))
     for problem in report.problems:
         found.append(Finding(
             RULES["invalid-spec"], relative_path(problem.file), problem.line,

@@ -6,12 +6,14 @@ values (wrap angles against the circle, swash angle against port T) are in
 :func:`hydrocreep.spec.loader.cross_check`.
 """
 
+import datetime
 import functools
 import math
+import re
 from typing import Annotated, Any, Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, StrictBool, StrictInt, StrictStr, TypeAdapter, model_validator
+from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, WithJsonSchema, StrictBool, StrictInt, StrictStr, TypeAdapter, model_validator
 
 from hydrocreep.design import Fluid, OperatingConditions, Transformer
 from hydrocreep.spec.fields import number, quantity, quantity_range
@@ -25,6 +27,7 @@ __all__ = [
     "GateSpec",
     "RatingSpec",
     "DesignSpec",
+    "WaiverSpec",
     "field_adapter",
     "nested_model",
 ]
@@ -389,6 +392,34 @@ class ToleranceSpec(_SpecModel):
         return tolerance_from_spec(path, self.model_dump(exclude_none=True, exclude_defaults=False))
 
 
+def _iso_date(raw: Any) -> datetime.date:
+    """A date written ``YYYY-MM-DD`` (YAML 1.2 reads it as text); nothing else, not a number of
+    seconds, is taken for one."""
+    if isinstance(raw, datetime.date) and not isinstance(raw, datetime.datetime):
+        return raw
+    if isinstance(raw, str) and re.fullmatch(r"\d{4}-\d{2}-\d{2}", raw.strip()):
+        try:
+            return datetime.date.fromisoformat(raw.strip())
+        except ValueError:
+            pass
+    raise ValueError(f"expected a date written YYYY-MM-DD, such as 2027-06-30, not {raw!r}")
+
+
+_Date = Annotated[datetime.date, BeforeValidator(_iso_date),
+                  WithJsonSchema({"type": "string", "format": "date", "description": "a date, YYYY-MM-DD"})]
+
+
+class WaiverSpec(_SpecModel):
+    """A known failure the gate accepts, with why and until when (:mod:`hydrocreep.waivers`)."""
+
+    point: Annotated[StrictStr, Field(min_length=1, description="the operating point's name")]
+    rule: Annotated[StrictStr, Field(min_length=1, description="the rule id of the failure, as the reports give it "
+                                     "(creep, low-margin, no-breakaway, unstable, invalid-friction, creep-probability)")]
+    reason: Annotated[StrictStr, Field(min_length=1, description="why the failure is accepted")]
+    owner: Annotated[StrictStr, Field(min_length=1, description="who answers for it")] | None = None
+    expires: Annotated[_Date, Field(description="the last day the waiver applies (YYYY-MM-DD)")]
+
+
 class DesignSpec(_SpecModel):
     """A hydraulic transformer design and the operating points to judge it at.
 
@@ -410,6 +441,8 @@ class DesignSpec(_SpecModel):
     load: DeclaredLoadSpec = Field(default_factory=DeclaredLoadSpec)
     tolerances: dict[StrictStr, ToleranceSpec] = Field(
         default_factory=dict, description="distributions of uncertain fields, by dotted path")
+    waivers: list[WaiverSpec] = Field(default_factory=list, description="known failures the gate accepts, "
+                                      "each with its reason and expiry date")
 
     def tolerance_list(self) -> list[Any]:
         """The tolerances, checked (an InputError names the first that is wrong)."""

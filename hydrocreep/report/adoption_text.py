@@ -1,0 +1,71 @@
+"""Sentences about waivers and the baseline, for every reporter."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from hydrocreep.judging import DesignJudgement
+from hydrocreep.waivers import UnusedWaiver, Waiver
+
+__all__ = ["waived_text", "expired_text", "unused_waiver_text", "failure_note", "change_text"]
+
+
+def _owner_and_date(waiver: Waiver) -> str:
+    owner = f"owner {waiver.owner}, " if waiver.owner else ""
+    return f"{owner}until {waiver.expires.isoformat()}"
+
+
+def waived_text(waiver: Waiver) -> str:
+    """``waived (creep): known since the rig runs (owner A. Chen, until 2027-06-30)``."""
+    return f"waived ({waiver.rule}): {waiver.reason} ({_owner_and_date(waiver)})"
+
+
+def expired_text(waiver: Waiver) -> str:
+    """The note on a failure whose waiver has run out."""
+    return f"its waiver ({waiver.rule}: {waiver.reason}) expired on {waiver.expires.isoformat()} and no longer applies"
+
+
+_WHY = {
+    "passes": "the point passes the gate",
+    "no-point": "the spec has no point of that name",
+}
+
+
+def unused_waiver_text(unused: UnusedWaiver) -> str:
+    """Why a waiver matches nothing."""
+    from hydrocreep.report.findings import RULES
+
+    if unused.why == "other-rule":
+        why = f"the point fails by {unused.actual_rule}, not {unused.rule}"
+    elif unused.why == "no-rule":
+        known = ", ".join(rule for rule in RULES if rule not in ("invalid-spec", "unused-waiver"))
+        why = f"there is no rule {unused.rule!r} (rules: {known})"
+    else:
+        why = _WHY[unused.why]
+    return f"unused waiver of {unused.rule} at point {unused.point!r}: {why}; remove it"
+
+
+def change_text(change: Any) -> str:
+    """A point against the baseline, for a message: ``new since the baseline``, ``margin -3.2 %
+    since the baseline``."""
+    if change.state == "new":
+        return "new since the baseline"
+    if change.old is not None and change.old.passed:
+        return "passed in the baseline"
+    if change.margin_change is not None:
+        return f"margin {100 * change.margin_change:+.3g} % since the baseline"
+    return f"{change.state} since the baseline"
+
+
+def failure_note(adoption: Any, design: DesignJudgement, index: int) -> str:
+    """What a failure message adds about waivers and the baseline (``; ...``), or nothing."""
+    if adoption is None:
+        return ""
+    notes = []
+    expired = adoption.expired_at(design, index)
+    if expired is not None:
+        notes.append(expired_text(expired))
+    change = adoption.change_at(design, index)
+    if change is not None:
+        notes.append(change_text(change))
+    return "".join(f"; {note}" for note in notes)
