@@ -84,8 +84,8 @@ def test_junit_with_control_characters_and_problems_is_well_formed_and_valid(awk
     root = validate_junit(text, junit_xsd)
     names = [case.get("name") for case in root.iter("testcase")]
     assert "tab\there\\x01" in names
-    suites = {suite.get("name") for suite in root.iter("testsuite")}
-    assert "bell\\x07 esc\\x1b nul-free \\u202e ]]> <&>" in suites
+    classnames = {case.get("classname") for case in root.iter("testcase")}
+    assert "my designs/a:b?.yaml :: bell\\x07 esc\\x1b nul-free \\u202e ]]> <&>" in classnames
     # the location lives where the schema allows it: the suite's file, the case's system-out
     case = next(case for case in root.iter("testcase") if case.get("name") == "low-flow")
     assert case.find("system-out").text.startswith("my designs/weird #1 100%.yaml:28")

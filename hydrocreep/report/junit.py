@@ -3,11 +3,16 @@
 GitLab, Jenkins and most CI systems show these as tests. A point that fails the gate is a
 ``<failure>`` whose type is its verdict (or ``low-margin``); a spec that cannot be read is a
 test case with an ``<error>``. The document is valid against ``junit-10.xsd``, the schema of
-the Jenkins xUnit plugin (and of pytest's own JUnit output): that schema has no ``file`` or
-``line`` on a test case, so the file is the ``file`` of the test suite and each case names its
-``file:line`` on the first line of its ``<system-out>``. Names from a spec are made XML-safe:
-a control character, which XML 1.0 cannot hold even escaped, is written as ``\\xNN``.
-Written with the standard library's ElementTree.
+the Jenkins xUnit plugin (and of pytest's own JUnit output).
+
+A test's identity is (suite, classname, name), the key by which GitLab and Jenkins tell cases
+apart: there is one ``<testsuite>`` per file, named by the file's path (and carrying it as its
+``file``), the ``classname`` is the path and the design name, and a case is named by its point
+(by its rule and field for a spec problem), so that variants which ``extends`` one base and keep
+its design and point names stay distinct cases. junit-10.xsd has no ``file`` or ``line`` on a
+test case, so each case names its ``file:line`` on the first line of its ``<system-out>``.
+Names from a spec are made XML-safe: a control character, which XML 1.0 cannot hold even
+escaped, is written as ``\\xNN``. Written with the standard library's ElementTree.
 """
 
 from __future__ import annotations
@@ -17,8 +22,9 @@ import xml.etree.ElementTree as ET
 from hydrocreep.judging import DesignJudgement, JudgeReport
 from hydrocreep.report.findings import failure_message, failure_rule, relative_path
 from hydrocreep.report.safe_text import printable
+from hydrocreep.spec.problems import SpecProblem
 
-__all__ = ["render_junit"]
+__all__ = ["render_junit", "case_identity"]
 
 
 def _xml(text: str) -> str:
@@ -32,46 +38,115 @@ def _location(file: str, line: int | None) -> str:
     return f"{relative_path(file)}:{line}" if line is not None else relative_path(file)
 
 
+def case_identity(path: str, design: str | None, name: str) -> tuple[str, str, str]:
+    """(suite, classname, name) of a case: the file's path; the path and the design name
+    (``spec`` for a file that could not be read); the point, or the rule and field."""
+    shown = relative_path(path)
+    return shown, f"{shown} :: {design if design is not None else 'spec'}", name
+
+
+class _Suites:
+    """The ``<testsuite>`` of each file, in order of first use, with its counts."""
+
+    def __init__(self, root: ET.Element) -> None:
+        self.root = root
+        self.suites: dict[str, ET.Element] = {}
+        self.counts: dict[str, list[int]] = {}  # tests, failures, errors, skipped
+
+    def case(self, path: str, design: str | None, name: str) -> ET.Element:
+        suite_name, classname, case_name = case_identity(path, design, name)
+        if suite_name not in self.suites:
+            self.suites[suite_name] = ET.SubElement(self.root, "testsuite", name=_xml(suite_name), file=_xml(suite_name))
+            self.counts[suite_name] = [0, 0, 0, 0]
+        self.counts[suite_name][0] += 1
+        return ET.SubElement(self.suites[suite_name], "testcase", classname=_xml(classname), name=_xml(case_name),
+                             time="0")
+
+    def count(self, path: str, kind: int) -> None:
+        self.counts[relative_path(path)][kind] += 1
+
+    def finish(self) -> tuple[int, int, int, int]:
+        totals = [0, 0, 0, 0]
+        for name, suite in self.suites.items():
+            tests, failures, errors, skipped = self.counts[name]
+            suite.set("tests", str(tests))
+            suite.set("failures", str(failures))
+            suite.set("errors", str(errors))
+            suite.set("skipped", str(skipped))
+            totals = [a + b for a, b in zip(totals, self.counts[name])]
+        return totals[0], totals[1], totals[2], totals[3]
+
+
 def render_junit(report: JudgeReport) -> str:
-    suites = ET.Element("testsuites", name="hydrocreep judge")
-    total = failed = errors = 0
+    from hydrocreep.report.adoption_text import failure_note, unused_waiver_text, waived_text
+
+    root = ET.Element("testsuites", name="hydrocreep judge")
+    suites = _Suites(root)
+    adoption = report.adoption
     for design in report.designs:
         loaded = design.loaded
-        suite = ET.SubElement(suites, "testsuite", name=_xml(loaded.spec.name), file=_xml(relative_path(loaded.path)))
-        count = suite_failed = 0
         for index, point in enumerate(loaded.spec.operating_points):
-            count += 1
             location = _xml(_location(*loaded.point_location(index)))
-            case = ET.SubElement(suite, "testcase", classname=_xml(loaded.spec.name), name=_xml(point.name), time="0")
-            if not design.passed[index]:
-                suite_failed += 1
+            case = suites.case(loaded.path, loaded.spec.name, point.name)
+            waived = adoption.waived_at(design, index) if adoption is not None else None
+            if design.passed[index]:
+                pass
+            elif waived is not None:
+                suites.count(loaded.path, 3)
+                ET.SubElement(case, "skipped", message=_xml(waived_text(waived)))
+            elif adoption is not None and not adoption.blocks(design, index):
+                suites.count(loaded.path, 3)
+                ET.SubElement(case, "skipped", message=_xml(
+                    f"known failure, no worse than the baseline: {failure_message(design, index)}"
+                    f"{failure_note(adoption, design, index)}"))
+            else:
+                suites.count(loaded.path, 1)
                 rule = failure_rule(design, index)
                 kind = design.verdict_of(index) if rule.id in ("creep", "no-breakaway", "unstable",
                                                                "invalid-friction") else rule.id
-                failure = ET.SubElement(case, "failure", type=kind, message=_xml(failure_message(design, index)))
+                message = failure_message(design, index) + failure_note(adoption, design, index)
+                failure = ET.SubElement(case, "failure", type=kind, message=_xml(message))
                 failure.text = f"{location}\n{_numbers(design, index)}"
             ET.SubElement(case, "system-out").text = f"{location}\n{_numbers(design, index)}"
-        suite.set("tests", str(count))
-        suite.set("failures", str(suite_failed))
-        suite.set("errors", "0")
-        total += count
-        failed += suite_failed
-    if report.problems:
-        suite = ET.SubElement(suites, "testsuite", name="spec files")
-        for problem in report.problems:
-            errors += 1
-            case = ET.SubElement(suite, "testcase", classname="spec", name=_xml(relative_path(problem.file)), time="0")
-            error = ET.SubElement(case, "error", type="invalid-spec", message=_xml(problem.message))
-            error.text = _xml(str(problem))
-            ET.SubElement(case, "system-out").text = _xml(_location(problem.file, problem.line))
-        suite.set("tests", str(len(report.problems)))
-        suite.set("failures", "0")
-        suite.set("errors", str(len(report.problems)))
-    suites.set("tests", str(total + errors))
-    suites.set("failures", str(failed))
-    suites.set("errors", str(errors))
-    ET.indent(suites)
-    return ET.tostring(suites, encoding="unicode", xml_declaration=True) + "\n"
+    for unused in adoption.unused if adoption is not None else []:
+        case = suites.case(unused.file, unused.design, f"unused-waiver: {unused.point} / {unused.rule}")
+        text = _xml(unused_waiver_text(unused))
+        if adoption.strict_waivers:  # type: ignore[union-attr]
+            suites.count(unused.file, 1)
+            ET.SubElement(case, "failure", type="unused-waiver", message=text).text = _xml(_location(unused.file, unused.line))
+        ET.SubElement(case, "system-out").text = f"{_xml(_location(unused.file, unused.line))}\nwarning: {text}"
+    for problem, name in _problem_names(report.problems):
+        case = suites.case(problem.file, None, name)
+        error = ET.SubElement(case, "error", type="invalid-spec", message=_xml(problem.message))
+        error.text = _xml(str(problem))
+        ET.SubElement(case, "system-out").text = _xml(_location(problem.file, problem.line))
+        suites.count(problem.file, 2)
+    tests, failures, errors, skipped = suites.finish()
+    root.set("tests", str(tests))
+    root.set("failures", str(failures))
+    root.set("errors", str(errors))
+    ET.indent(root)
+    return ET.tostring(root, encoding="unicode", xml_declaration=True) + "\n"
+
+
+def _problem_names(problems: list[SpecProblem]) -> list[tuple[SpecProblem, str]]:
+    """Each distinct problem with its case name, ``invalid-spec: FIELD (line N)``, numbered where
+    two problems of a file share field and line. A mistake in a base that several specs extend
+    is reported once for each of them: it is one problem of one file, and one case."""
+    named: list[tuple[SpecProblem, str]] = []
+    seen: set[tuple[str, int | None, str, str]] = set()
+    used: dict[tuple[str, str], int] = {}
+    for problem in problems:
+        key = (problem.file, problem.line, problem.field, problem.message)
+        if key in seen:
+            continue
+        seen.add(key)
+        name = f"invalid-spec: {problem.field or 'file'}" + (f" (line {problem.line})" if problem.line else "")
+        used[(problem.file, name)] = used.get((problem.file, name), 0) + 1
+        if used[(problem.file, name)] > 1:
+            name += f" #{used[(problem.file, name)]}"
+        named.append((problem, name))
+    return named
 
 
 def _numbers(design: DesignJudgement, index: int) -> str:

@@ -1,0 +1,74 @@
+"""Living with the gate in CI: JUnit identities, GitHub Actions output, waivers, baselines,
+--exit-zero, a project config, the Markdown diff, SARIF help and invocations, pre-commit.
+
+Every feature is checked through the command line against its real consumer: the official
+SARIF 2.1.0 schema with format checking, the junit-10.xsd of the Jenkins xUnit plugin, the
+actions/toolkit escaping rules, a real pre-commit run in a scratch git repository."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+from lxml import etree
+from typer.testing import CliRunner
+
+from conftest import CONFIGS, REPO
+from hydrocreep.cli import app
+
+runner = CliRunner()
+PROTOTYPE = (CONFIGS / "prototype.yaml").read_text()
+
+
+def invoke(*arguments: str, env: dict[str, str] | None = None):
+    return runner.invoke(app, ["judge", *arguments], env=env)
+
+
+@pytest.fixture
+def variants(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
+    """designs/: a partial base (the prototype: low-flow creeps, rated passes), three variants
+    that extend it and keep its design and point names, and a variant with two mistakes."""
+    monkeypatch.chdir(tmp_path)
+    folder = Path("designs")
+    (folder / "base").mkdir(parents=True)
+    (folder / "base" / "machine.yaml").write_text("partial: true\n" + PROTOTYPE)
+    for name, inertia in (("heavy", "0.011 kg*m^2"), ("light", "0.009 kg*m^2"), ("same", "0.01 kg*m^2")):
+        (folder / f"{name}.yaml").write_text(f"extends: base/machine.yaml\ntransformer:\n  rotor_inertia: {inertia}\n")
+    (folder / "broken.yaml").write_text("extends: base/machine.yaml\ntransformer:\n  pistons: 0\n"
+                                        "  piston_diameter: 20\n")
+    return folder
+
+
+# -- 6. JUnit identity -------------------------------------------------------------------------
+
+def test_junit_identity_is_unique_for_variants_of_one_base(variants: Path, junit_xsd: Path) -> None:
+    result = invoke(str(variants), "-f", "junit")
+    assert result.exit_code == 2, result.output  # the broken variant
+    root = etree.fromstring(result.stdout.encode())
+    etree.XMLSchema(etree.parse(str(junit_xsd))).assertValid(root)
+    identities = [(case.getparent().get("name"), case.get("classname"), case.get("name")) for case in root.iter("testcase")]
+    # 3 variants x 2 points, and the broken file's 2 problems: GitLab keys a case by this triple
+    assert len(identities) == 8
+    assert len(set(identities)) == len(identities), identities
+    suites = [suite.get("name") for suite in root.iter("testsuite")]
+    assert suites == ["designs/heavy.yaml", "designs/light.yaml", "designs/same.yaml", "designs/broken.yaml"]
+    heavy = [case for case in root.iter("testcase") if case.getparent().get("name") == "designs/heavy.yaml"]
+    assert [case.get("classname") for case in heavy] == ["designs/heavy.yaml :: BIT swash-plate-rotating prototype"] * 2
+    assert [case.get("name") for case in heavy] == ["low-flow", "rated"]
+    # each variant's low-flow point creeps: 3 failures, none lost to a collision
+    assert root.get("failures") == "3" and root.get("errors") == "2" and root.get("tests") == "8"
+    broken = [case.get("name") for case in root.iter("testcase") if case.getparent().get("name") == "designs/broken.yaml"]
+    assert all(name.startswith("invalid-spec: transformer.pist") for name in broken)
+
+
+def test_junit_a_base_mistake_shared_by_variants_is_one_case(variants: Path, junit_xsd: Path) -> None:
+    # the base's own mistake is inherited by every variant: one problem of one file, one case
+    base = variants / "base" / "machine.yaml"
+    base.write_text(base.read_text().replace("pistons: 9", "pistons: 0"))
+    root = etree.fromstring(invoke(str(variants), "-f", "junit").stdout.encode())
+    etree.XMLSchema(etree.parse(str(junit_xsd))).assertValid(root)
+    identities = [(case.getparent().get("name"), case.get("classname"), case.get("name")) for case in root.iter("testcase")]
+    assert len(set(identities)) == len(identities)
+    in_base = [identity for identity in identities if identity[0] == "designs/base/machine.yaml"]
+    assert len(in_base) == 1 and in_base[0][2].startswith("invalid-spec: transformer.pistons (line ")
