@@ -76,7 +76,10 @@ def _command(*args: Any, **kwargs: Any) -> Callable[[Callable[..., None]], Calla
     def register(function: Callable[..., None]) -> Callable[..., None]:
         @functools.wraps(function)
         def guarded(*positional: Any, **named: Any) -> None:
-            _run_guarded(function, positional, named)
+            from hydrocreep.report.workflow_log import guarded_output
+
+            with guarded_output():  # under GitHub Actions no line of a spec's text runs as a command
+                _run_guarded(function, positional, named)
 
         return app.command(*args, **kwargs)(guarded)
 
@@ -347,12 +350,13 @@ def judge(
     out, err = _console(False, color), _console(True, color)
 
     if output_format in ("text", "github"):
-        render_text(report, out, err, quiet=quiet)
+        render_text(report, out, err, quiet=quiet, groups=output_format == "github")
         if output_format == "github":
             from hydrocreep.report.github import markdown_summary, render_github
+            from hydrocreep.report.workflow_log import write_commands
 
             sys.stdout.flush()
-            out.file.write(render_github(report))
+            write_commands(render_github(report), out.file)
             summary = markdown_summary(report)
             if step_summary:
                 append_atomically(step_summary, summary, "GITHUB_STEP_SUMMARY")

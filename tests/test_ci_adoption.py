@@ -72,3 +72,77 @@ def test_junit_a_base_mistake_shared_by_variants_is_one_case(variants: Path, jun
     assert len(set(identities)) == len(identities)
     in_base = [identity for identity in identities if identity[0] == "designs/base/machine.yaml"]
     assert len(in_base) == 1 and in_base[0][2].startswith("invalid-spec: transformer.pistons (line ")
+
+
+# -- 8. GitHub Actions ------------------------------------------------------------------------
+
+ACTIONS = {"GITHUB_ACTIONS": "true", "GITHUB_STEP_SUMMARY": ""}
+OUR_COMMAND = r"^::(error|warning|notice) (file=[^,:]*)(,line=\d+)?,title=[^,:]*::[^\r\n]*$|^::group::[^\r\n]*$|^::endgroup::$"
+
+
+def toolkit_unescape(text: str) -> str:
+    """The runner's unescaping of a workflow command's property (actions/toolkit's
+    escapeProperty in reverse: %0D, %0A, %3A, %2C, and %25 last)."""
+    for escaped, raw in (("%0D", "\r"), ("%0A", "\n"), ("%3A", ":"), ("%2C", ","), ("%25", "%")):
+        text = text.replace(escaped, raw)
+    return text
+
+
+@pytest.fixture
+def hostile(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
+    """A design and a point named as workflow commands, with every character GitHub escapes."""
+    monkeypatch.chdir(tmp_path)
+    folder = Path("designs")
+    folder.mkdir()
+    (folder / "x.yaml").write_text(PROTOTYPE.replace(
+        "name: BIT swash-plate-rotating prototype", 'name: "::error file=x::pwned"').replace(
+        "name: low-flow,", 'name: "50%\\r\\n::add-mask::a,b:c",'))
+    return folder
+
+
+def command_lines(text: str) -> list[str]:
+    return [line for line in text.splitlines() if line.lstrip().startswith(("::", "##["))]
+
+
+def test_no_line_under_actions_starts_a_command_unless_it_is_ours(hostile: Path) -> None:
+    import re
+
+    result = invoke(str(hostile), env=ACTIONS)  # github, the default under Actions
+    assert result.exit_code == 1, result.output
+    commands = command_lines(result.stdout) + command_lines(result.stderr)
+    assert commands and all(re.match(OUR_COMMAND, line) for line in commands), commands
+    # the design's name still shows, escaped, at the start of its table's title
+    assert any(line.startswith("\\::error file=x::pwned") for line in result.stdout.splitlines())
+    error = next(line for line in commands if line.startswith("::error "))
+    properties = dict(part.split("=", 1) for part in error[len("::error "):].split("::", 1)[0].split(","))
+    assert toolkit_unescape(properties["title"]) == "::error file=x::pwned / 50%\r\n::add-mask::a,b:c: creep"
+    # the message escapes %, CR and LF only (escapeData): ':' stays as written
+    message = error.split("::", 2)[2]
+    assert "(-22.2 %25)" in message and "; to pass: lower" in message
+
+
+@pytest.mark.parametrize("output_format", ["text", "json", "sarif", "junit", "gitlab"])
+def test_other_formats_under_actions_start_no_command(hostile: Path, output_format: str) -> None:
+    result = invoke(str(hostile), "-f", output_format, env=ACTIONS)
+    assert result.exit_code == 1, result.output
+    assert command_lines(result.stdout) == [] and command_lines(result.stderr) == []
+
+
+def test_actions_notes_groups_and_the_limit_of_ten(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.chdir(tmp_path)
+    # 12 creeping points in one file, and the prototype's two cavitation notes in another
+    points = "\n".join(f"  - {{name: p{k}, swash_angle: 30 deg, supply_pressure: 10 MPa, load_flow: {20 + k / 10} L/min}}"
+                       for k in range(12))
+    many = PROTOTYPE.split("operating_points:")[0] + "operating_points:\n" + points + "\n"
+    Path("d").mkdir()
+    Path("d/many.yaml").write_text(many)
+    Path("d/prototype.yaml").write_text(PROTOTYPE)
+    result = invoke("d", env=ACTIONS)
+    lines = result.stdout.splitlines()
+    errors = [line for line in lines if line.startswith("::error ")]
+    assert len(errors) == 13  # 12 + the prototype's low-flow
+    assert [line for line in lines if line.startswith("::group::")] == ["::group::d/many.yaml", "::group::d/prototype.yaml"]
+    assert lines.count("::endgroup::") == 2
+    warnings = [line for line in lines if line.startswith("::warning ")]
+    assert sum("cavitation" in line for line in warnings) >= 2  # the prototype's two points at least
+    assert any(line.startswith("::notice ") and "13 errors" in line and "only 10" in line for line in lines)

@@ -15,7 +15,7 @@ from hydrocreep.assessment import Verdict
 from hydrocreep.judging import DesignJudgement, JudgeReport
 
 __all__ = ["Rule", "RULES", "Finding", "findings", "point_message", "failure_message", "probability_text",
-           "failure_rule", "NO_TOLERANCES_NOTE"]
+           "failure_rule", "NO_TOLERANCES_NOTE", "Note", "notes", "fidelity_difference"]
 
 
 @dataclass(frozen=True)
@@ -216,4 +216,49 @@ def findings(report: JudgeReport) -> list[Finding]:
             f"invalid spec: {problem.field}" if problem.field else "invalid spec",
             problem.message, _fingerprint("invalid-spec", relative_path(problem.file), problem.field, problem.message),
         ))
+    return found
+
+
+def fidelity_difference(design: DesignJudgement, index: int) -> str | None:
+    """Where the fidelity that gates says otherwise than the closed form, the sentence that
+    says so; None where they agree (or only the closed form ran)."""
+    if design.fidelity == "linear":
+        return None
+    linear, other = design.verdicts["linear"][index], design.verdicts[design.fidelity][index]
+    if linear == other:
+        return None
+    what = ("the nonlinear simulation (cavitation clamp)" if design.fidelity == "nonlinear"
+            else "the discrete pistons at the worst breakaway angle")
+    return f"the closed form says {linear}, {what} says {other}; the gate uses the {design.fidelity} verdict"
+
+
+@dataclass(frozen=True)
+class Note:
+    """Something a reader of the results should know that is not a failure: a point outside
+    the linear model's range, fidelities that disagree, a gate that does not apply."""
+
+    file: str
+    line: int | None
+    title: str
+    message: str
+
+
+def notes(report: JudgeReport) -> list[Note]:
+    """The report's notes, in file order: cavitation, differing fidelities, no tolerances."""
+    found = []
+    for design, index, pressure in report.cavitating_points():
+        file, line = design.loaded.point_location(index)
+        name = design.loaded.spec.operating_points[index].name
+        found.append(Note(relative_path(file), line, f"{design.loaded.spec.name} / {name}: cavitation",
+                          cavitation_note(pressure)))
+    for design in report.designs:
+        for index, point in enumerate(design.loaded.spec.operating_points):
+            difference = fidelity_difference(design, index)
+            if difference is not None:
+                file, line = design.loaded.point_location(index)
+                found.append(Note(relative_path(file), line, f"{design.loaded.spec.name} / {point.name}: fidelities "
+                                  "differ", difference))
+        if design.probability_not_applicable:
+            found.append(Note(relative_path(design.loaded.path), None, f"{design.loaded.spec.name}: no tolerances",
+                              NO_TOLERANCES_NOTE))
     return found

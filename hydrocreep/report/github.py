@@ -1,8 +1,12 @@
 """``judge --format github``: GitHub Actions workflow commands and a job summary.
 
 Each failing point becomes ``::error file=F,line=L,title=T::message`` at the line of its
-operating point, so the failure shows on the pull request's diff. With ``$GITHUB_STEP_SUMMARY``
-set, a Markdown table of all points is appended to the job summary.
+operating point, so the failure shows on the pull request's diff; a waived one ``::notice``, an
+unused waiver and each note (cavitation, differing fidelities) ``::warning``; each file's tables
+are a log group. GitHub shows 10 annotations of a kind per step: above that a notice says that
+the job summary has them all. With ``$GITHUB_STEP_SUMMARY`` set, a Markdown table of all
+points is appended to the job summary. Every line of output is kept from reading as a command
+(:mod:`hydrocreep.report.workflow_log`).
 """
 
 from __future__ import annotations
@@ -26,14 +30,44 @@ def escape_property(text: str) -> str:
     return escape_data(text).replace(":", "%3A").replace(",", "%2C")
 
 
+#: Annotations of one kind GitHub shows for a step; the rest are dropped from the run's page.
+ANNOTATIONS_SHOWN = 10
+
+
+def _command(kind: str, file: str, line: int | None, title: str, message: str) -> str:
+    properties = [f"file={escape_property(file)}"]
+    if line is not None:
+        properties.append(f"line={line}")
+    properties.append(f"title={escape_property(title)}")
+    return f"::{kind} {','.join(properties)}::{escape_data(message)}"
+
+
 def render_github(report: JudgeReport) -> str:
+    """The workflow commands of a report: ``::error`` for each failure that fails the run,
+    ``::notice`` for a waived one, ``::warning`` for an unused waiver and for the notes
+    (cavitation, differing fidelities, a gate that does not apply); above
+    :data:`ANNOTATIONS_SHOWN` of a kind, a notice that the job summary has them all."""
+    from hydrocreep.report.adoption_text import waived_text
+    from hydrocreep.report.findings import notes
+
     lines = []
+    counts = {"error": 0, "warning": 0}
     for finding in findings(report):
-        properties = [f"file={escape_property(finding.file)}"]
-        if finding.line is not None:
-            properties.append(f"line={finding.line}")
-        properties.append(f"title={escape_property(finding.title)}")
-        lines.append(f"::error {','.join(properties)}::{escape_data(finding.message)}")
+        if finding.level == "note" and finding.waiver is None:
+            continue  # a known failure no worse than the baseline: in the summary, not on the diff
+        kind = {"error": "error", "warning": "warning", "note": "notice"}[finding.level]
+        message = finding.message
+        title = finding.title
+        if finding.waiver is not None:
+            title, message = f"{finding.title} (waived)", f"{waived_text(finding.waiver)}; {finding.message}"
+        counts[kind] = counts.get(kind, 0) + 1
+        lines.append(_command(kind, finding.file, finding.line, title, message))
+    for note in notes(report):
+        counts["warning"] += 1
+        lines.append(_command("warning", note.file, note.line, note.title, note.message))
+    for kind in ("error", "warning"):
+        if counts[kind] > ANNOTATIONS_SHOWN:
+            lines.append(f"::notice title=hydrocreep::{escape_data(f'{counts[kind]} {kind}s: GitHub shows only {ANNOTATIONS_SHOWN} {kind} annotations of a step; the job summary lists them all')}")
     return "\n".join(lines) + ("\n" if lines else "")
 
 

@@ -12,7 +12,8 @@ from rich.text import Text
 from hydrocreep.assessment import Verdict
 from hydrocreep.judging import DesignJudgement, JudgeReport
 from hydrocreep.report.display import degrees, litres_per_minute, megapascal, rpm, significant
-from hydrocreep.report.findings import NO_TOLERANCES_NOTE, advice_text, cavitation_note, probability_text
+from hydrocreep.report.findings import (
+    NO_TOLERANCES_NOTE, advice_text, cavitation_note, fidelity_difference, probability_text)
 from hydrocreep.report.safe_text import printable
 from hydrocreep.report.table import Cell, Styler, box_table, fitted_layout
 
@@ -96,11 +97,16 @@ def _title(design: DesignJudgement) -> list[Cell]:
     return [Cell(printable(loaded.spec.name)), Cell("  " + printable(loaded.path), "dim")]
 
 
-def design_tables(design: DesignJudgement, width: int, style: Styler, only_failures: bool = False) -> str:
+def design_tables(design: DesignJudgement, width: int, style: Styler, only_failures: bool = False,
+                  accepted: dict[int, str] | None = None) -> str:
     """One design's points (or those failing the gate) as text, in the widest layout that fits
-    ``width`` columns without cutting a number or a verdict."""
+    ``width`` columns without cutting a number or a verdict; ``accepted`` gives the gate cell
+    of a failure the run accepts (``waived``, ``known``)."""
     rows = _rows(design, only_failures)
     cells = {key: [COLUMNS[key][2](design, index) for index in rows] for key in COLUMNS}
+    for position, index in enumerate(rows):
+        if accepted and index in accepted:
+            cells["gate"][position] = Cell(accepted[index], "yellow")
     caption = f"gate: stable with margin >= {design.min_margin:g}"
     if design.max_creep_probability is not None:
         caption += (f", and at most {100 * design.max_creep_probability:g} % of the units built creeping "
@@ -127,7 +133,13 @@ def summary_line(report: JudgeReport) -> Text:
     line.append(f"{len(report.designs)} design(s), {points} point(s): ")
     line.append(f"{points - failed} passed", style="green")
     line.append(", ")
+    waived, known = report.adoption.accepted_counts(report) if report.adoption is not None else (0, 0)
+    failed -= waived + known
     line.append(f"{failed} failed", style="bold red" if failed else "")
+    if waived:
+        line.append(f", {waived} waived", style="yellow")
+    if known:
+        line.append(f", {known} known from the baseline", style="yellow")
     details = [f"{count} {verdict.value}" for verdict, count in counts.items() if count and verdict is not Verdict.STABLE]
     if details:
         line.append(f" ({', '.join(details)})")
@@ -138,13 +150,16 @@ def summary_line(report: JudgeReport) -> Text:
     return line
 
 
-def render_text(report: JudgeReport, out: Console, err: Console, quiet: bool = False) -> None:
+def render_text(report: JudgeReport, out: Console, err: Console, quiet: bool = False, groups: bool = False) -> None:
     """Tables and summary to ``out``; the problem list, last, to ``err``.
 
-    ``quiet`` shows only the failing points, and nothing but the summary when all passed.
+    ``quiet`` shows only the failing points, and nothing but the summary when all passed;
+    ``groups`` folds each file's tables into a GitHub Actions log group.
     """
+    from hydrocreep.report.workflow_log import group_commands, write_commands
+
     style = Styler(out.color_system is not None and not out.no_color)
-    chunks: list[str] = []
+    adoption = report.adoption
     notes: dict[int, list[str]] = {}
     for design, index, pressure in report.cavitating_points():
         message = cavitation_note(pressure)
@@ -154,16 +169,16 @@ def render_text(report: JudgeReport, out: Console, err: Console, quiet: bool = F
     for design in report.designs:
         if quiet and design.all_passed:
             continue
-        chunks.append(design_tables(design, out.width, style, only_failures=quiet))
+        chunks: list[str] = []
+        accepted = _accepted_cells(report, design)
+        chunks.append(design_tables(design, out.width, style, only_failures=quiet, accepted=accepted))
+        chunks.extend(_adoption_lines(report, design, style))
         chunks.extend(style(note, "dim") + "\n" for note in notes.get(id(design), []))
-        if design.fidelity != "linear":
-            what = ("the nonlinear simulation (cavitation clamp)" if design.fidelity == "nonlinear"
-                    else "the discrete pistons at the worst breakaway angle")
-            for index, (linear, other) in enumerate(zip(design.verdicts["linear"], design.verdicts[design.fidelity])):
-                if linear != other and not (quiet and design.passed[index]):
-                    name = printable(design.loaded.spec.operating_points[index].name)
-                    chunks.append(style(f"fidelities differ at {name}: the closed form says {linear}, {what} says "
-                                        f"{other}; the gate uses the {design.fidelity} verdict", "bold") + "\n")
+        for index in range(len(design.passed)):
+            difference = fidelity_difference(design, index)
+            if difference is not None and not (quiet and design.passed[index]):
+                name = printable(design.loaded.spec.operating_points[index].name)
+                chunks.append(style(f"fidelities differ at {name}: {difference}", "bold") + "\n")
         if design.probability_not_applicable and not quiet:
             chunks.append(style(f"note: {printable(design.loaded.path)}: {NO_TOLERANCES_NOTE}", "dim") + "\n")
         if design.creep_probability is not None:
@@ -181,16 +196,100 @@ def render_text(report: JudgeReport, out: Console, err: Console, quiet: bool = F
                 name = printable(design.loaded.spec.operating_points[index].name)
                 chunks.append(f"to pass, {name}: " + "; or ".join(shown) + "\n")
         chunks.append("\n")
-    out.file.write("".join(chunks))
+        opening, closing = group_commands(design.loaded.path) if groups else ("", "")
+        write_commands(opening, out.file)
+        out.file.write("".join(chunks))
+        write_commands(closing, out.file)
+    if adoption is not None and adoption.baseline is not None:
+        out.file.write("".join(baseline_section(report, style)))
     out.print(summary_line(report))
     render_problems(report, err)
+
+
+def _accepted_cells(report: JudgeReport, design: DesignJudgement) -> dict[int, str]:
+    """The gate cell of each failure the run accepts: ``waived``, or ``known`` from the baseline."""
+    adoption = report.adoption
+    if adoption is None:
+        return {}
+    cells = {}
+    for index in range(len(design.passed)):
+        if design.passed[index]:
+            continue
+        if adoption.waived_at(design, index) is not None:
+            cells[index] = "waived"
+        elif adoption.known_at(design, index):
+            cells[index] = "known"
+    return cells
+
+
+def _adoption_lines(report: JudgeReport, design: DesignJudgement, style: Styler) -> list[str]:
+    """A design's waived points and why, its expired and unused waivers."""
+    from hydrocreep.report.adoption_text import expired_text, unused_waiver_text, waived_text
+
+    adoption = report.adoption
+    if adoption is None:
+        return []
+    lines = []
+    for index, point in enumerate(design.loaded.spec.operating_points):
+        name = printable(point.name)
+        waiver = adoption.waived_at(design, index)
+        if waiver is not None:
+            lines.append(style(printable(f"{name}: {waived_text(waiver)}"), "yellow") + "\n")
+        expired = adoption.expired_at(design, index)
+        if expired is not None:
+            lines.append(style(printable(f"{name}: fails: {expired_text(expired)}"), "bold red") + "\n")
+    for unused in adoption.unused:
+        if unused.design == design.loaded.spec.name and unused.file in design.loaded.files:
+            where = f"{unused.file}:{unused.line}" if unused.line else unused.file
+            level = "error" if adoption.strict_waivers else "warning"
+            lines.append(style(printable(f"{level}: {where}: {unused_waiver_text(unused)}"), "yellow") + "\n")
+    return lines
+
+
+def baseline_section(report: JudgeReport, style: Styler) -> list[str]:
+    """The section "against the baseline": new and worse failures, fixed ones, known ones."""
+    from hydrocreep.report.adoption_text import change_text
+
+    adoption = report.adoption
+    comparison = adoption.baseline
+    new, worse, known = [], [], []
+    for design in report.designs:
+        for index, point in enumerate(design.loaded.spec.operating_points):
+            change = comparison.changes.get((design.loaded.path, index))
+            if change is None or design.passed[index]:
+                continue
+            label = printable(f"{design.loaded.spec.name} / {point.name} ({design.loaded.path})")
+            if not change.blocks:
+                known.append(f"{label}: {change_text(change)}")
+            elif change.state == "new" or (change.old is not None and change.old.passed):
+                new.append(f"{label}: {change_text(change)}")
+            else:
+                worse.append(f"{label}: {change_text(change)}")
+    lines = [style(f"against the baseline {printable(comparison.path)} (ratchet {comparison.ratchet:g}): "
+                   f"{len(new)} new failure(s), {len(worse)} worse, {len(comparison.fixed)} fixed, "
+                   f"{len(known)} known and no worse, {len(comparison.absent)} point(s) no longer judged", "bold") + "\n"]
+    for title, items in (("new", new), ("worse", worse), ("known", known)):
+        lines.extend(f"  {title}: {item}\n" for item in items)
+    for old in comparison.fixed:
+        lines.append(f"  fixed: {printable(f'{old.design} / {old.point} ({old.file})')}\n")
+    for old in comparison.absent:
+        if old.passed:
+            lines.append(f"  absent: {printable(f'{old.design} / {old.point} ({old.file})')}\n")
+    return lines + ["\n"]
 
 
 def render_problems(report: JudgeReport, err: Console) -> None:
     """The files left out of the folders, then the list of spec problems, one per line,
     ``file:line: field: message``."""
+    from hydrocreep.report.not_checked import not_checked
+
     for path, why in report.skipped:
         err.print(Text(f"note: skipped {printable(path)} ({why})", style="dim"), soft_wrap=True)
+    config = report.adoption.config if report.adoption is not None else None
+    if config is not None:
+        err.print(Text(f"config: {printable(config.describe())}", style="dim"), soft_wrap=True)
+    for sentence in not_checked(report):
+        err.print(Text(f"note: {printable(sentence)}", style="dim"), soft_wrap=True)
     if report.problems:
         err.print(Text(f"{len(report.problems)} problem(s) in the input:", style="bold red"))
         for problem in report.problems:

@@ -1,0 +1,50 @@
+"""What a judge run did not check: the fidelities not run, the gates not set, the failures it
+accepted (waived, or known from a baseline), the files it left out. Every report says so, so
+that a green gate is never read as more than it is."""
+
+from __future__ import annotations
+
+from hydrocreep.judging import JudgeReport
+
+__all__ = ["not_checked"]
+
+_FIDELITY_NAMES = {"nonlinear": "the nonlinear start-up (exact stick-slip engine, cavitation clamp)",
+                   "piston": "the discrete-piston model at the worst breakaway angle"}
+
+
+def not_checked(report: JudgeReport) -> list[str]:
+    """One sentence for each kind of thing the run did not check (nothing when it checked all)."""
+    found: list[str] = []
+    run = {design.fidelity for design in report.designs}
+    missing = [name for name in ("nonlinear", "piston") if name not in run]
+    if report.designs and missing:
+        found.append("fidelities not run: " + "; ".join(_FIDELITY_NAMES[name] for name in missing)
+                     + f" (--fidelity {'|'.join(missing)})")
+    ungated = [d.loaded.spec.name for d in report.designs if d.loaded.spec.tolerances and d.max_creep_probability is None]
+    if ungated:
+        found.append(f"gate not set: the creep probability of {len(ungated)} design(s) with tolerances "
+                     f"({_names(ungated)}): no gate.max_creep_probability or --max-creep-probability")
+    untoleranced = [d.loaded.spec.name for d in report.designs if not d.loaded.spec.tolerances]
+    if untoleranced:
+        found.append(f"not checked: the spread of the units built, for {len(untoleranced)} design(s) without "
+                     "tolerances")
+    adoption = report.adoption
+    if adoption is not None:
+        waived = [f"{w.design} / {w.point} ({w.rule}, until {w.expires.isoformat()})" for w in adoption.waived.values()]
+        if waived:
+            found.append(f"waived: {len(waived)} failing point(s) not gated: {_names(waived)}")
+        _, known = adoption.accepted_counts(report)
+        if known:
+            found.append(f"baseline: {known} known failing point(s) not gated, no worse than in {adoption.baseline.path}")
+    if report.skipped:
+        found.append(f"skipped: {len(report.skipped)} file(s) or folder(s): "
+                     + _names([f"{path} ({why})" for path, why in report.skipped]))
+    invalid = sorted({problem.file for problem in report.problems})
+    if invalid:
+        found.append(f"not judged: {len(invalid)} file(s) that could not be read or validated: {_names(invalid)}")
+    return found
+
+
+def _names(items: list[str], shown: int = 5) -> str:
+    text = ", ".join(items[:shown])
+    return text + (f" and {len(items) - shown} more" if len(items) > shown else "")

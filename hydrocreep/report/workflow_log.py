@@ -1,0 +1,115 @@
+"""Output under GitHub Actions: no line the runner would execute unless it is one of ours.
+
+The Actions runner reads every line of a step's output and executes as a workflow command one
+that starts, after leading blanks, with ``::`` (``::error file=x::...``, ``::add-mask::``,
+``::stop-commands::``) or with the older prefix ``##[``. A spec is data: a design named
+``::error file=x::pwned`` printed at the start of a line would be run. Under Actions
+(``GITHUB_ACTIONS=true``) every command's standard output and error therefore pass through
+:class:`CommandGuard`, which writes a backslash before such a line's first character; the
+commands hydrocreep means to give are written with :func:`write_commands`, past the guard.
+Inside a command's message and properties, the reporters escape with GitHub's own rules
+(:func:`hydrocreep.report.github.escape_data`), so that no message can start a new line.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import re
+import sys
+from collections.abc import Iterator
+from typing import IO, Any
+
+__all__ = ["CommandGuard", "guarded_output", "neutralize", "write_commands", "under_actions", "group_commands"]
+
+_COMMAND_START = re.compile(r"^([ \t]*)(?=::|##\[)", re.MULTILINE)
+
+
+def under_actions() -> bool:
+    """Whether this process runs in a GitHub Actions step."""
+    return os.environ.get("GITHUB_ACTIONS") == "true"
+
+
+def neutralize(text: str) -> str:
+    r"""``text`` with a backslash before every line that the runner would read as a command.
+
+    >>> neutralize("ok\n  ::error file=x::pwned\n##[warning]x")
+    'ok\n  \\::error file=x::pwned\n\\##[warning]x'
+    """
+    return _COMMAND_START.sub(lambda match: match.group(1) + "\\", text)
+
+
+class CommandGuard:
+    """A text stream that neutralizes command lines (:func:`neutralize`) before they reach
+    ``stream``. Lines are held until complete, since a write may end mid-line."""
+
+    def __init__(self, stream: IO[str]) -> None:
+        self.stream = stream
+        self._pending = ""
+        self._at_line_start = True
+
+    def _out(self, text: str) -> None:
+        if text:
+            self.stream.write(text)
+            self._at_line_start = text.endswith("\n")
+
+    def write(self, text: str) -> int:
+        self._pending += text
+        complete, newline, rest = self._pending.rpartition("\n")
+        if newline:
+            self._out(neutralize(complete + newline))
+            self._pending = rest
+        return len(text)
+
+    def write_commands(self, text: str) -> None:
+        """Workflow commands hydrocreep means to give, written as they are, each at the start
+        of a line."""
+        self.flush()
+        if not self._at_line_start:
+            self._out("\n")
+        self._out(text)
+
+    def flush(self) -> None:
+        if self._pending:
+            self._out(neutralize(self._pending))
+            self._pending = ""
+        self.stream.flush()
+
+    def __getattr__(self, name: str) -> Any:  # isatty, encoding, fileno, buffer: the stream's
+        return getattr(self.stream, name)
+
+
+def write_commands(text: str, stream: Any = None) -> None:
+    """Write workflow commands to ``stream`` (standard output), past a :class:`CommandGuard`."""
+    stream = sys.stdout if stream is None else stream
+    if not text:
+        return
+    if isinstance(stream, CommandGuard):
+        stream.write_commands(text)
+    else:
+        stream.write(text)
+
+
+@contextlib.contextmanager
+def guarded_output() -> Iterator[None]:
+    """Standard output and error behind a :class:`CommandGuard` while in a GitHub Actions
+    step; as they are elsewhere."""
+    if not under_actions() or isinstance(sys.stdout, CommandGuard):
+        yield
+        return
+    saved = sys.stdout, sys.stderr
+    sys.stdout, sys.stderr = CommandGuard(sys.stdout), CommandGuard(sys.stderr)  # type: ignore[assignment]
+    try:
+        yield
+    finally:
+        guards = sys.stdout, sys.stderr
+        sys.stdout, sys.stderr = saved
+        for guard in guards:
+            guard.flush()
+
+
+def group_commands(title: str) -> tuple[str, str]:
+    """The lines that open and close a log group titled ``title`` (escaped as a message)."""
+    from hydrocreep.report.github import escape_data
+
+    return f"::group::{escape_data(title)}\n", "::endgroup::\n"
