@@ -14,11 +14,15 @@ import datetime
 from dataclasses import dataclass, field
 from typing import Any
 
-from hydrocreep.baseline import BaselineComparison, PointChange
+from collections.abc import Sequence
+
+from hydrocreep.baseline import (
+    DEFAULT_RATCHET, BaselineComparison, BaselinePoint, PointChange, compare_with_baseline, read_baseline)
+from hydrocreep.project_config import ProjectConfig, project_config
 from hydrocreep.judging import DesignJudgement, JudgeReport
 from hydrocreep.waivers import UnusedWaiver, Waiver, match_waivers
 
-__all__ = ["Adoption", "adopt"]
+__all__ = ["Adoption", "JudgeOptions", "adopt", "judge_options"]
 
 
 @dataclass
@@ -78,9 +82,63 @@ class Adoption:
 
 
 def adopt(report: JudgeReport, *, today: datetime.date | None = None, strict_waivers: bool = False,
-          baseline: BaselineComparison | None = None, exit_zero: bool = False, config: Any = None) -> JudgeReport:
+          baseline: dict[tuple[str, str], BaselinePoint] | None = None, baseline_path: str | None = None,
+          ratchet: float = DEFAULT_RATCHET, exit_zero: bool = False, config: Any = None) -> JudgeReport:
     """Attach to ``report`` what its gate accepts (its waivers matched on ``today``, the
-    baseline comparison) and return it."""
+    comparison with the ``baseline`` points read from ``baseline_path``) and return it."""
     match = match_waivers(report, today or datetime.date.today())
-    report.adoption = Adoption(match.applied, match.expired, match.unused, strict_waivers, baseline, exit_zero, config)
+    comparison = (compare_with_baseline(report, baseline, baseline_path or "baseline", ratchet)
+                  if baseline is not None else None)
+    report.adoption = Adoption(match.applied, match.expired, match.unused, strict_waivers, comparison, exit_zero,
+                               config)
     return report
+
+
+@dataclass(frozen=True)
+class JudgeOptions:
+    """The options of a judge run: the command line's, else the project config's, else the
+    defaults; with the config and the baseline they name, read."""
+
+    min_margin: float | None
+    max_creep_probability: float | None
+    fidelity: str
+    exclude: tuple[str, ...]
+    extends_root: str | None
+    baseline: str | None
+    baseline_points: dict[tuple[str, str], BaselinePoint] | None
+    config: ProjectConfig | None
+
+    def files_read(self) -> set[str]:
+        """The config and baseline files read (no output may be written over them)."""
+        return {path for path in (self.config.path if self.config else None, self.baseline) if path}
+
+
+def judge_options(paths: Sequence[str], config_file: str | None, no_config: bool, *, min_margin: float | None,
+                  max_creep_probability: float | None, fidelity: str | None, exclude: Sequence[str] | None,
+                  extends_root: Any, baseline: str | None) -> JudgeOptions:
+    """Resolve a judge run's options (see :class:`JudgeOptions`); the baseline is read here,
+    before any point is judged, so that a wrong file fails at once."""
+    from hydrocreep.errors import InputError
+
+    if config_file is not None and no_config:
+        raise InputError("--config and --no-config exclude each other")
+    config = project_config(paths, config_file, no_config)
+
+    def pick(given: Any, name: str, default: Any = None) -> Any:
+        if given is not None:
+            return given
+        value = getattr(config, name) if config is not None and name in config.given else None
+        return default if value is None else value
+
+    chosen_baseline = pick(baseline, "baseline")
+    root = pick(extends_root, "extends_root")
+    return JudgeOptions(
+        min_margin=pick(min_margin, "min_margin"),
+        max_creep_probability=pick(max_creep_probability, "max_creep_probability"),
+        fidelity=pick(fidelity, "fidelity", "linear"),
+        exclude=tuple(exclude) if exclude else (config.exclude if config is not None else ()),
+        extends_root=None if root is None else str(root),
+        baseline=chosen_baseline,
+        baseline_points=read_baseline(chosen_baseline) if chosen_baseline is not None else None,
+        config=config,
+    )

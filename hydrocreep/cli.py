@@ -60,7 +60,7 @@ _PIPE_WIDTH = 160
 DEBUG_VARIABLE = "HYDROCREEP_DEBUG"
 _debug = False
 
-JUDGE_FORMATS = ("text", "json", "github", "junit", "sarif", "gitlab")
+JUDGE_FORMATS = ("text", "json", "github", "junit", "sarif", "gitlab", "markdown")
 RATING_FORMATS = ("text", "json", "markdown")
 TABLE_FORMATS = ("text", "json", "csv")
 SUMMARY_FORMATS = ("text", "json")
@@ -279,7 +279,8 @@ def judge(
     output_format: Annotated[
         Optional[str],
         _format_option(JUDGE_FORMATS, "text: tables; json: one JSON document in SI units; github: tables plus "
-                       "workflow annotations (the default under GitHub Actions); junit, sarif, gitlab: CI reports.",
+                       "workflow annotations (the default under GitHub Actions); junit, sarif, gitlab: CI reports; "
+                       "markdown: the changes against --baseline (or the full result), for a pull request.",
                        default=None),
     ] = None,
     output: Annotated[
@@ -309,12 +310,12 @@ def judge(
     ] = None,
     advise: Annotated[bool, typer.Option("--advise", help="What to change for every point, not only the failing ones.")] = False,
     fidelity: Annotated[
-        str, typer.Option("--fidelity", metavar="[linear|nonlinear|piston]",
+        Optional[str], typer.Option("--fidelity", metavar="[linear|nonlinear|piston]",
                           callback=_choice("--fidelity", ("linear", "nonlinear", "piston")),
                           help="linear: the paper's closed-form criterion; nonlinear: every point also through the "
                                "exact stick-slip engine with the cavitation clamp; piston: through the discrete-piston "
-                               "model at the worst breakaway angle. The chosen one gates.")
-    ] = "linear",
+                               "model at the worst breakaway angle. The chosen one gates. [default: linear]")
+    ] = None,
     workers: Annotated[Optional[int], _workers_option("Run the simulations of --fidelity and the creep-probability "
                                                       "study")] = None,
     scheduler: Annotated[Optional[str], _scheduler_option()] = None,
@@ -324,23 +325,48 @@ def judge(
         typer.Option("--extends-root", metavar="DIR", help="Folder that 'extends' may read base specs from "
                      "(default: the folder judged, or a named file's own folder).", show_default=False),
     ] = None,
+    baseline: Annotated[
+        Optional[str], typer.Option("--baseline", metavar="OLD.json", help="An earlier 'judge --format json' report: "
+                                    "only new failures, and known ones whose margin fell by more than --ratchet, "
+                                    "fail.", show_default=False),
+    ] = None,
+    ratchet: Annotated[
+        float, typer.Option("--ratchet", min=0.0, metavar="NUMBER", help="With --baseline: the relative fall of a "
+                            "known failure's margin that fails the gate.")
+    ] = 1e-3,
+    strict_waivers: Annotated[bool, typer.Option("--strict-waivers", help="An unused waiver fails the gate (a warning "
+                                                 "without this).")] = False,
+    exit_zero: Annotated[bool, typer.Option("--exit-zero", help="Report, but exit with 0 when points fail the gate "
+                                            "(2 still means an input could not be read).")] = False,
+    config: Annotated[
+        Optional[str], typer.Option("--config", metavar="FILE", help="Read the defaults from this pyproject.toml "
+                                    "([tool.hydrocreep]) or hydrocreep.toml (default: the nearest above the paths).",
+                                    show_default=False),
+    ] = None,
+    no_config: Annotated[bool, typer.Option("--no-config", help="Read no project config.")] = False,
 ) -> None:
     """Judge each operating point of the designs: does the rotor creep, and by what margin?
 
     Exit code 0 when every point is stable with enough margin, 1 when a point fails the gate,
     2 when an input could not be read or validated.
     """
+    from hydrocreep.adoption import adopt, judge_options
     from hydrocreep.judging import judge_paths
     from hydrocreep.outputs import STDOUT, append_atomically, check_output, write_atomically
     from hydrocreep.report.text import render_problems, render_text
 
     if output_format is None:
         output_format = "github" if os.environ.get("GITHUB_ACTIONS") == "true" else "text"
+    options = judge_options(paths, config, no_config, min_margin=min_margin, max_creep_probability=max_creep_probability,
+                            fidelity=fidelity, exclude=exclude, extends_root=extends_root, baseline=baseline)
     with _cluster(workers, scheduler) as map_chunks:
-        report = judge_paths(paths, min_margin, extends_root, exclude=exclude or (), advise=advise, fidelity=fidelity,
-                             max_creep_probability=max_creep_probability, map_chunks=map_chunks)
+        report = judge_paths(paths, options.min_margin, options.extends_root, exclude=options.exclude, advise=advise,
+                             fidelity=options.fidelity, max_creep_probability=options.max_creep_probability,
+                             map_chunks=map_chunks)
+    adopt(report, strict_waivers=strict_waivers, baseline=options.baseline_points, baseline_path=options.baseline,
+          ratchet=ratchet, exit_zero=exit_zero, config=options.config)
     # every output is checked before any is written: none over a spec, none half-done
-    inputs, folders = report.files_read(), [p for p in paths if os.path.isdir(p)]
+    inputs, folders = report.files_read() | options.files_read(), [p for p in paths if os.path.isdir(p)]
     step_summary = os.environ.get("GITHUB_STEP_SUMMARY") if output_format == "github" else None
     to_file = output is not None and output != STDOUT
     if to_file:
@@ -386,6 +412,8 @@ def _render_machine(report: Any, output_format: str) -> str:
         from hydrocreep.report.junit import render_junit as render
     elif output_format == "sarif":
         from hydrocreep.report.sarif import render_sarif as render
+    elif output_format == "markdown":
+        from hydrocreep.report.markdown import render_markdown as render
     else:
         from hydrocreep.report.gitlab import render_gitlab as render
     return render(report)
@@ -506,7 +534,7 @@ def uncertainty(
                                          help="random: pseudo-random; sobol: scrambled Sobol' sequence; lhs: Latin "
                                          "hypercube.")] = "random",
     fidelity: Annotated[
-        str, typer.Option("--fidelity", metavar="[linear|nonlinear|piston]",
+        Optional[str], typer.Option("--fidelity", metavar="[linear|nonlinear|piston]",
                           callback=_choice("--fidelity", ("linear", "nonlinear", "piston")),
                           help="Count creep by the closed form (linear), the exact stick-slip engine with the "
                                "cavitation clamp (nonlinear, ms a draw) or the discrete pistons at the worst angle.")

@@ -146,3 +146,179 @@ def test_actions_notes_groups_and_the_limit_of_ten(tmp_path: Path, monkeypatch: 
     warnings = [line for line in lines if line.startswith("::warning ")]
     assert sum("cavitation" in line for line in warnings) >= 2  # the prototype's two points at least
     assert any(line.startswith("::notice ") and "13 errors" in line and "only 10" in line for line in lines)
+
+
+# -- 1. waivers --------------------------------------------------------------------------------
+
+def validate_sarif(text: str) -> dict:
+    import jsonschema
+
+    from conftest import sarif_schema
+
+    document = json.loads(text)
+    schema = sarif_schema()
+    validator_class = jsonschema.validators.validator_for(schema)
+    validator_class(schema, format_checker=validator_class.FORMAT_CHECKER).validate(document)
+    return document
+
+
+#: GitLab's code-quality report format (docs.gitlab.com/ci/testing/code_quality, "Code Quality
+#: report format"): a list of issues, each with these required fields; no schema file is published.
+GITLAB_CODE_QUALITY = {
+    "type": "array",
+    "items": {
+        "type": "object",
+        "required": ["description", "check_name", "fingerprint", "severity", "location"],
+        "properties": {
+            "description": {"type": "string", "minLength": 1},
+            "check_name": {"type": "string", "minLength": 1},
+            "fingerprint": {"type": "string", "minLength": 1},
+            "severity": {"enum": ["info", "minor", "major", "critical", "blocker"]},
+            "location": {"type": "object", "required": ["path", "lines"],
+                         "properties": {"path": {"type": "string"},
+                                        "lines": {"type": "object", "required": ["begin"],
+                                                  "properties": {"begin": {"type": "integer", "minimum": 1}}}}},
+        },
+    },
+}
+
+
+def validate_gitlab(text: str) -> list:
+    import jsonschema
+
+    issues = json.loads(text)
+    jsonschema.validate(issues, GITLAB_CODE_QUALITY)
+    # GitLab shows only the first issue of a fingerprint
+    assert len({issue["fingerprint"] for issue in issues}) == len(issues)
+    return issues
+
+
+WAIVERS = """waivers:
+  - {point: low-flow, rule: creep, reason: "accepted until the new rotor: creeps only at 26 L/min", owner: A. Chen, expires: 2099-06-30}
+"""
+
+
+@pytest.fixture
+def waived(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
+    """The prototype (low-flow creeps, rated passes) with a waiver of its creep."""
+    monkeypatch.chdir(tmp_path)
+    Path("d").mkdir()
+    Path("d/proto.yaml").write_text(PROTOTYPE + WAIVERS)
+    return Path("d/proto.yaml")
+
+
+def test_a_waived_failure_passes_the_gate_and_stays_visible(waived: Path, junit_xsd: Path) -> None:
+    text = invoke(str(waived))
+    assert text.exit_code == 0, text.output
+    assert "waived (creep): accepted until the new rotor" in text.stdout and "owner A. Chen, until 2099-06-30" in text.stdout
+    assert "1 passed, 0 failed, 1 waived" in text.stdout
+    document = json.loads(invoke(str(waived), "-f", "json").stdout)
+    low = next(p for p in document["points"] if p["point"] == "low-flow")
+    assert low["waived"] == {"rule": "creep", "reason": "accepted until the new rotor: creeps only at 26 L/min",
+                             "owner": "A. Chen", "expires": "2099-06-30"}
+    assert low["passed"] is False and document["passed"] is True and document["exit_code"] == 0
+    assert any(s.startswith("waived: 1 failing point(s) not gated") for s in document["not_checked"])
+    sarif = validate_sarif(invoke(str(waived), "-f", "sarif").stdout)
+    result = next(r for r in sarif["runs"][0]["results"] if r["ruleId"] == "creep")
+    assert result["suppressions"] == [{"kind": "inSource", "status": "accepted",
+                                       "justification": "waived (creep): accepted until the new rotor: creeps only at "
+                                                        "26 L/min (owner A. Chen, until 2099-06-30)"}]
+    root = etree.fromstring(invoke(str(waived), "-f", "junit").stdout.encode())
+    etree.XMLSchema(etree.parse(str(junit_xsd))).assertValid(root)
+    case = next(c for c in root.iter("testcase") if c.get("name") == "low-flow")
+    assert case.find("failure") is None and "accepted until the new rotor" in case.find("skipped").get("message")
+    assert root.get("failures") == "0"
+    github = invoke(str(waived), env=ACTIONS)
+    assert github.exit_code == 0
+    notices = [line for line in github.stdout.splitlines() if line.startswith("::notice ")]
+    assert len(notices) == 1 and "waived" in notices[0] and not any(
+        line.startswith("::error") for line in github.stdout.splitlines())
+    issues = validate_gitlab(invoke(str(waived), "-f", "gitlab").stdout)
+    assert [issue["severity"] for issue in issues] == ["info"]
+
+
+def test_an_expired_waiver_no_longer_applies(waived: Path) -> None:
+    waived.write_text(waived.read_text().replace("2099-06-30", "2020-01-31"))
+    result = invoke(str(waived))
+    assert result.exit_code == 1
+    assert "expired on 2020-01-31 and no longer applies" in result.stdout
+    document = json.loads(invoke(str(waived), "-f", "json").stdout)
+    low = next(p for p in document["points"] if p["point"] == "low-flow")
+    assert "waived" not in low and low["waiver_expired"]["expires"] == "2020-01-31"
+    errors = [line for line in invoke(str(waived), env=ACTIONS).stdout.splitlines() if line.startswith("::error ")]
+    assert len(errors) == 1 and "expired on 2020-01-31" in errors[0]
+
+
+@pytest.mark.parametrize("waiver, why", [
+    ("{point: rated, rule: creep, reason: r, expires: 2099-01-01}", "the point passes the gate"),
+    ("{point: no-such, rule: creep, reason: r, expires: 2099-01-01}", "the spec has no point of that name"),
+    ("{point: low-flow, rule: low-margin, reason: r, expires: 2099-01-01}", "the point fails by creep, not low-margin"),
+    ("{point: low-flow, rule: creeps, reason: r, expires: 2099-01-01}", "there is no rule 'creeps'"),
+])
+def test_an_unused_waiver_is_a_warning_or_with_strict_waivers_an_error(waived: Path, waiver: str, why: str,
+                                                                       junit_xsd: Path) -> None:
+    waived.write_text(PROTOTYPE + "waivers:\n  - " + waiver + "\n  - {point: low-flow, rule: creep, reason: known, "
+                      "expires: 2099-01-01}\n")
+    line = 36  # the unused waiver's line (the prototype has 34 lines, then "waivers:")
+    assert waived.read_text().splitlines()[line - 1].startswith("  - {point:")
+    relaxed = invoke(str(waived))
+    assert relaxed.exit_code == 0, relaxed.output
+    assert f"warning: d/proto.yaml:{line}: unused waiver" in relaxed.stdout and why in relaxed.stdout
+    strict = invoke(str(waived), "--strict-waivers")
+    assert strict.exit_code == 1 and f"error: d/proto.yaml:{line}: unused waiver" in strict.stdout
+    sarif = validate_sarif(invoke(str(waived), "-f", "sarif").stdout)
+    unused = [r for r in sarif["runs"][0]["results"] if r["ruleId"] == "unused-waiver"]
+    assert len(unused) == 1 and unused[0]["level"] == "warning"
+    assert unused[0]["locations"][0]["physicalLocation"]["region"]["startLine"] == line
+    document = json.loads(invoke(str(waived), "-f", "json", "--strict-waivers").stdout)
+    assert document["exit_code"] == 1 and document["unused_waivers"][0]["level"] == "error"
+    root = etree.fromstring(invoke(str(waived), "-f", "junit", "--strict-waivers").stdout.encode())
+    etree.XMLSchema(etree.parse(str(junit_xsd))).assertValid(root)
+    assert [f.get("type") for f in root.iter("failure")] == ["unused-waiver"]
+    warnings = [line for line in invoke(str(waived), env=ACTIONS).stdout.splitlines() if line.startswith("::warning ")]
+    assert any("unused waiver" in w for w in warnings)
+    validate_gitlab(invoke(str(waived), "-f", "gitlab").stdout)
+
+
+@pytest.mark.parametrize("entry, field, message", [
+    ("{point: low-flow, rule: creep, expires: 2099-01-01}", "waivers[0].reason", "missing"),
+    ("{point: low-flow, rule: creep, reason: r}", "waivers[0].expires", "missing"),
+    ("{point: low-flow, rule: creep, reason: r, expires: 20990101}", "waivers[0].expires", "YYYY-MM-DD"),
+    ("{point: low-flow, rule: creep, reason: r, expires: 2099-02-30}", "waivers[0].expires", "YYYY-MM-DD"),
+    ("{point: low-flow, rule: creep, reason: '', expires: 2099-01-01}", "waivers[0].reason", ""),
+])
+def test_a_waiver_needs_its_reason_and_a_real_date(waived: Path, entry: str, field: str, message: str) -> None:
+    waived.write_text(PROTOTYPE + "waivers:\n  - " + entry + "\n")
+    result = invoke(str(waived))
+    assert result.exit_code == 2
+    assert f"d/proto.yaml:36: {field}" in result.stderr and message in result.stderr
+
+
+def test_the_spec_schema_accepts_waivers() -> None:
+    import jsonschema
+
+    from hydrocreep.spec.schema import spec_json_schema
+    from hydrocreep.spec.yaml_source import parse_yaml
+
+    document = parse_yaml(PROTOTYPE + WAIVERS, "x.yaml")[0]
+    schema = spec_json_schema()
+    validator_class = jsonschema.validators.validator_for(schema)
+    validator_class(schema, format_checker=validator_class.FORMAT_CHECKER).validate(document)
+    document["waivers"][0]["expires"] = "2099-02-30"  # the format check is real
+    with pytest.raises(jsonschema.ValidationError):
+        validator_class(schema, format_checker=validator_class.FORMAT_CHECKER).validate(document)
+    del document["waivers"][0]["reason"]
+    document["waivers"][0]["expires"] = "2099-01-01"
+    with pytest.raises(jsonschema.ValidationError):
+        validator_class(schema).validate(document)
+
+
+# -- 5. --exit-zero ----------------------------------------------------------------------------
+
+def test_exit_zero_reports_but_never_fails(tmp_path: Path) -> None:
+    result = invoke(str(CONFIGS / "prototype.yaml"), "--exit-zero")
+    assert result.exit_code == 0 and "1 failed" in result.stdout and "FAIL" in result.stdout
+    document = json.loads(invoke(str(CONFIGS / "prototype.yaml"), "--exit-zero", "-f", "json").stdout)
+    assert document["exit_code"] == 0 and document["passed"] is False
+    (tmp_path / "bad.yaml").write_text("name: [\n")
+    assert invoke(str(tmp_path / "bad.yaml"), "--exit-zero").exit_code == 2  # an unreadable input is not a result

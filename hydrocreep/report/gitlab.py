@@ -9,21 +9,36 @@ from __future__ import annotations
 import json
 
 from hydrocreep.judging import JudgeReport
-from hydrocreep.report.findings import findings
+from hydrocreep.report.findings import Finding, findings
+from hydrocreep.report.safe_text import printable
 
 __all__ = ["render_gitlab"]
 
 _SEVERITY = {"creep": "major", "low-margin": "minor", "no-breakaway": "major", "unstable": "critical",
-             "invalid-friction": "major", "creep-probability": "major", "invalid-spec": "blocker"}
+             "invalid-friction": "major", "creep-probability": "major", "invalid-spec": "blocker",
+             "unused-waiver": "minor"}
+
+
+def _severity(finding: Finding) -> str:
+    """The rule's severity; ``info`` for a failure the run accepts (waived, or known from the
+    baseline), which stays visible."""
+    return "info" if finding.level == "note" else _SEVERITY[finding.rule.id]
+
+
+def _description(finding: Finding) -> str:
+    from hydrocreep.report.adoption_text import waived_text
+
+    text = f"{finding.title}: {finding.message}"
+    return printable(f"{waived_text(finding.waiver)}; {text}" if finding.waiver is not None else text)
 
 
 def render_gitlab(report: JudgeReport) -> str:
     issues = [
         {
-            "description": f"{finding.title}: {finding.message}",
+            "description": _description(finding),
             "check_name": finding.rule.id,
             "fingerprint": finding.fingerprint,
-            "severity": _SEVERITY[finding.rule.id],
+            "severity": _severity(finding),
             "location": {"path": finding.file, "lines": {"begin": finding.line or 1}},
         }
         for finding in findings(report)

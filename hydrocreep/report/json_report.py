@@ -13,6 +13,7 @@ from hydrocreep import __version__
 from hydrocreep.judging import JudgeReport
 from hydrocreep.report.display import json_number
 from hydrocreep.report.findings import NO_TOLERANCES_NOTE, cavitation_note
+from hydrocreep.report.not_checked import not_checked
 
 __all__ = ["POINT_QUANTITIES", "UNITS", "judge_document", "render_json"]
 
@@ -80,6 +81,7 @@ def judge_document(report: JudgeReport) -> dict[str, Any]:
                      "best_margin": json_number(s.best_margin),
                      **({"confirmed": s.confirmed} if s.confirmed is not None else {})}
                     for s in design.advice[index]]
+            entry.update(_adoption_entry(report, design, index))
             points.append(entry)
     return {
         "tool": "hydrocreep",
@@ -93,6 +95,7 @@ def judge_document(report: JudgeReport) -> dict[str, Any]:
             "failed_points": report.failed_count,
             "verdicts": {verdict.value: count for verdict, count in report.verdict_counts().items()},
             "invalid_files": len({p.file for p in report.problems}),
+            **_accepted_summary(report),
         },
         "units": UNITS,
         "points": points,
@@ -110,8 +113,62 @@ def judge_document(report: JudgeReport) -> dict[str, Any]:
             {"file": p.file, "line": p.line, "field": p.field, "message": p.message}
             for p in report.problems
         ],
+        **_adoption_document(report),
+        "not_checked": not_checked(report),
     }
+
+
+def _waiver(waiver: Any) -> dict[str, Any]:
+    return {"rule": waiver.rule, "reason": waiver.reason, "owner": waiver.owner, "expires": waiver.expires.isoformat()}
+
+
+def _adoption_entry(report: JudgeReport, design: Any, index: int) -> dict[str, Any]:
+    """A point's waiver (``waived``, or ``waiver_expired``) and its change against the baseline."""
+    adoption = report.adoption
+    if adoption is None:
+        return {}
+    entry: dict[str, Any] = {}
+    waived, expired = adoption.waived_at(design, index), adoption.expired_at(design, index)
+    if waived is not None:
+        entry["waived"] = _waiver(waived)
+    if expired is not None:
+        entry["waiver_expired"] = _waiver(expired)
+    change = adoption.change_at(design, index)
+    if change is not None:
+        entry.update(baseline_state=change.state, margin_change=json_number(change.margin_change)
+                     if change.margin_change is not None else None)
+    return entry
+
+
+def _adoption_document(report: JudgeReport) -> dict[str, Any]:
+    """The run's unused waivers, its baseline (fixed and absent points) and its config."""
+    from hydrocreep.report.adoption_text import unused_waiver_text
+
+    adoption = report.adoption
+    if adoption is None:
+        return {}
+    document: dict[str, Any] = {
+        "unused_waivers": [
+            {"file": u.file, "line": u.line, "design": u.design, "point": u.point, "rule": u.rule,
+             "level": "error" if adoption.strict_waivers else "warning", "message": unused_waiver_text(u)}
+            for u in adoption.unused],
+        "config": adoption.config.path if adoption.config is not None else None,
+    }
+    if adoption.baseline is not None:
+        def listed(points: list[Any]) -> list[dict[str, Any]]:
+            return [{"file": p.file, "design": p.design, "point": p.point, "verdict": p.verdict} for p in points]
+
+        document["baseline"] = {"file": adoption.baseline.path, "ratchet": adoption.baseline.ratchet,
+                                "fixed": listed(adoption.baseline.fixed), "absent": listed(adoption.baseline.absent)}
+    return document
 
 
 def render_json(report: JudgeReport) -> str:
     return json.dumps(judge_document(report), indent=2, allow_nan=False)
+
+
+def _accepted_summary(report: JudgeReport) -> dict[str, int]:
+    if report.adoption is None:
+        return {}
+    waived, known = report.adoption.accepted_counts(report)
+    return {"waived_points": waived, "known_failures": known, "blocking_failures": report.blocking_count}

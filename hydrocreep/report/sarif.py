@@ -1,8 +1,13 @@
 """``judge --format sarif``: SARIF 2.1.0, for code-scanning dashboards.
 
 Rule ids are stable (``creep``, ``low-margin``, ``no-breakaway``, ``unstable``,
-``invalid-friction``, ``invalid-spec``), and each result carries a partial fingerprint that
-does not depend on line numbers, so moving a point in its file does not make it a new alert.
+``invalid-friction``, ``creep-probability``, ``invalid-spec``, ``unused-waiver``), each with
+its help (the README's section), and each result carries a partial fingerprint that does not
+depend on line numbers, so moving a point in its file does not make it a new alert. A waived
+failure carries an accepted in-source suppression with its justification; against a baseline
+each result has its ``baselineState`` and a fixed failure is an ``absent`` result. The run's
+invocation gives the exit code and, as tool notifications, the notes and what was not checked.
+Text from a spec has its control and bidirectional characters escaped.
 """
 
 from __future__ import annotations
@@ -12,7 +17,9 @@ from typing import Any
 
 from hydrocreep import __version__
 from hydrocreep.judging import JudgeReport
+from hydrocreep.report.adoption_text import waived_text
 from hydrocreep.report.findings import RULES, findings
+from hydrocreep.report.safe_text import printable
 
 __all__ = ["SARIF_SCHEMA", "file_uri_reference", "render_sarif"]
 
@@ -35,21 +42,89 @@ def file_uri_reference(path: str) -> str:
     return quote(path, safe=_PATH_SAFE)
 
 
+#: Where the README explains each rule: (section title, its GitHub anchor).
+RULE_HELP: dict[str, tuple[str, str]] = {
+    "creep": ("Verdicts", "verdicts"),
+    "low-margin": ("What to change", "what-to-change"),
+    "no-breakaway": ("Verdicts", "verdicts"),
+    "unstable": ("Verdicts", "verdicts"),
+    "invalid-friction": ("Verdicts", "verdicts"),
+    "creep-probability": ("How sure is the verdict: tolerances, oil temperature, creep probability",
+                          "how-sure-is-the-verdict-tolerances-oil-temperature-creep-probability"),
+    "invalid-spec": ("The spec format (v1)", "the-spec-format-v1"),
+    "unused-waiver": ("Adopting the gate", "adopting-the-gate"),
+}
+
+
+def documentation_uri() -> str | None:
+    """The absolute address of the README the package's metadata names (a ``Documentation``
+    or ``Homepage`` project URL), or None: SARIF's ``helpUri`` must be an absolute URI, and
+    this project names no public address of its own."""
+    from importlib.metadata import PackageNotFoundError, metadata
+
+    try:
+        urls = metadata("hydrocreep").get_all("Project-URL") or []
+    except PackageNotFoundError:
+        return None
+    found = dict(url.split(", ", 1) for url in urls if ", " in url)
+    return found.get("Documentation") or found.get("Homepage")
+
+
+def _rule(rule: Any, base: str | None) -> dict[str, Any]:
+    title, anchor = RULE_HELP[rule.id]
+    entry: dict[str, Any] = {
+        "id": rule.id,
+        "name": rule.name.title().replace(" ", ""),
+        "shortDescription": {"text": rule.name},
+        "fullDescription": {"text": rule.description},
+        "help": {"text": f"{rule.description} See the README, section \"{title}\".",
+                 "markdown": f"{rule.description} See the README, section *{title}* (`#{anchor}`)."},
+        "defaultConfiguration": {"level": "warning" if rule.id == "unused-waiver" else "error"},
+    }
+    if base is not None:
+        entry["helpUri"] = f"{base.split('#')[0]}#{anchor}"
+    return entry
+
+
+def _result(finding: Any, rule_ids: list[str]) -> dict[str, Any]:
+    location: dict[str, Any] = {"artifactLocation": {"uri": file_uri_reference(finding.file)}}
+    if finding.line is not None:
+        location["region"] = {"startLine": finding.line}
+    result: dict[str, Any] = {
+        "ruleId": finding.rule.id,
+        "ruleIndex": rule_ids.index(finding.rule.id),
+        "level": "warning" if finding.level == "warning" else "error",
+        "message": {"text": printable(f"{finding.title}: {finding.message}")},
+        "locations": [{"physicalLocation": location}],
+        "partialFingerprints": {"hydrocreep/v1": finding.fingerprint},
+    }
+    if finding.waiver is not None:
+        result["suppressions"] = [{"kind": "inSource", "status": "accepted",
+                                   "justification": printable(waived_text(finding.waiver))}]
+    if finding.baseline_state is not None:
+        result["baselineState"] = finding.baseline_state
+    return result
+
+
+def _invocation(report: JudgeReport) -> dict[str, Any]:
+    """The run: its exit code, and as tool notifications the files left out and the notes."""
+    from hydrocreep.report.findings import notes
+    from hydrocreep.report.not_checked import not_checked
+
+    notifications = [{"level": "warning", "message": {"text": printable(f"{note.title}: {note.message}")},
+                      "locations": [{"physicalLocation": {"artifactLocation": {"uri": file_uri_reference(note.file)},
+                                                          **({"region": {"startLine": note.line}} if note.line else {})}}]}
+                     for note in notes(report)]
+    notifications += [{"level": "note", "message": {"text": printable(f"not checked: {sentence}")}}
+                      for sentence in not_checked(report)]
+    return {"executionSuccessful": True, "exitCode": report.exit_code, "toolExecutionNotifications": notifications}
+
+
 def sarif_document(report: JudgeReport) -> dict[str, Any]:
     rule_ids = list(RULES)
-    results = []
-    for finding in findings(report):
-        location: dict[str, Any] = {"artifactLocation": {"uri": file_uri_reference(finding.file)}}
-        if finding.line is not None:
-            location["region"] = {"startLine": finding.line}
-        results.append({
-            "ruleId": finding.rule.id,
-            "ruleIndex": rule_ids.index(finding.rule.id),
-            "level": "error",
-            "message": {"text": f"{finding.title}: {finding.message}"},
-            "locations": [{"physicalLocation": location}],
-            "partialFingerprints": {"hydrocreep/v1": finding.fingerprint},
-        })
+    base = documentation_uri()
+    results = [_result(finding, rule_ids) for finding in findings(report)]
+    results += _absent_results(report, rule_ids)
     return {
         "$schema": SARIF_SCHEMA,
         "version": "2.1.0",
@@ -57,20 +132,34 @@ def sarif_document(report: JudgeReport) -> dict[str, Any]:
             "tool": {"driver": {
                 "name": "hydrocreep",
                 "version": __version__,
-                "rules": [
-                    {
-                        "id": rule.id,
-                        "name": rule.name.title().replace(" ", ""),
-                        "shortDescription": {"text": rule.name},
-                        "fullDescription": {"text": rule.description},
-                        "defaultConfiguration": {"level": "error"},
-                    }
-                    for rule in RULES.values()
-                ],
+                "rules": [_rule(rule, base) for rule in RULES.values()],
             }},
+            "invocations": [_invocation(report)],
             "results": results,
         }],
     }
+
+
+def _absent_results(report: JudgeReport, rule_ids: list[str]) -> list[dict[str, Any]]:
+    """The baseline's failures this run no longer has (fixed, or their point gone), as SARIF
+    results in state ``absent``."""
+    adoption = report.adoption
+    if adoption is None or adoption.baseline is None:
+        return []
+    results = []
+    for old in adoption.baseline.fixed:
+        rule = "creep" if old.verdict == "creeps" else _VERDICT_RULE.get(old.verdict, "low-margin")
+        results.append({
+            "ruleId": rule, "ruleIndex": rule_ids.index(rule), "level": "none", "kind": "pass",
+            "message": {"text": printable(f"{old.design} / {old.point}: fixed since the baseline ({old.verdict} there)")},
+            "locations": [{"physicalLocation": {"artifactLocation": {"uri": file_uri_reference(old.file)}}}],
+            "baselineState": "absent",
+        })
+    return results
+
+
+_VERDICT_RULE = {"creeps": "creep", "no-breakaway": "no-breakaway", "unstable": "unstable",
+                 "invalid-friction": "invalid-friction"}
 
 
 def render_sarif(report: JudgeReport) -> str:

@@ -1,12 +1,13 @@
 """Safe reading of a YAML spec into plain data, remembering the line of every key.
 
 - Only the standard tags (mappings, sequences, strings, numbers, booleans, null) are accepted:
-  no ``!!python/...`` objects, no binary or timestamp values.
+  no ``!!python/...`` objects, no binary or timestamp values (an explicit ``!!timestamp``).
 - Scalars follow YAML 1.2's core schema, not PyYAML's YAML 1.1 rules: ``2.35e4`` and ``1e-9``
   are floats (1.1 makes them strings); ``0o11`` and ``0x1f`` are integers, while ``1:30`` and
   ``9_0`` are text (1.1 reads 90); only ``true``/``false`` are booleans (1.1 also takes
   ``yes``, ``no``, ``on``, ``off``). A decimal with a leading zero such as ``011`` is refused:
-  1.1 reads it as the octal 9, 1.2 as 11.
+  1.1 reads it as the octal 9, 1.2 as 11. A date such as ``2027-06-30`` is text, as in 1.2 (1.1
+  reads a timestamp); the field that takes a date checks it.
 - Duplicate keys are errors, not silently overwritten.
 - Anchors, aliases and merge keys (``<<``) work, but the document may expand to at most
   :data:`MAX_NODES` nodes, which defuses "billion laughs" alias bombs; an alias inside the
@@ -105,7 +106,8 @@ class _MarkingLoader(yaml.SafeLoader):
 
 for _loader in (_SpecLoader, _MarkingLoader):
     _loader.yaml_implicit_resolvers = {
-        first: [(tag, regexp) for tag, regexp in resolvers if tag not in (_FLOAT_TAG, _INT_TAG, _BOOL_TAG)]
+        first: [(tag, regexp) for tag, regexp in resolvers
+                if tag not in (_FLOAT_TAG, _INT_TAG, _BOOL_TAG, "tag:yaml.org,2002:timestamp")]
         for first, resolvers in yaml.SafeLoader.yaml_implicit_resolvers.items()
     }
     _loader.add_implicit_resolver(_BOOL_TAG, _YAML12_BOOL, list("tTfF"))

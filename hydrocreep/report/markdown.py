@@ -1,0 +1,92 @@
+"""``judge --format markdown``: the result for a pull-request comment or ``$GITHUB_STEP_SUMMARY``.
+
+Against a baseline, a table of what changed: the new and worse failures (which fail the gate),
+the known ones that moved, the fixed ones and the points no longer judged; without one, the full
+table of every point (:func:`hydrocreep.report.github.markdown_summary`). Both end with the
+waived points and what the run did not check. Names from a spec are Markdown-escaped.
+"""
+
+from __future__ import annotations
+
+from hydrocreep.judging import JudgeReport
+from hydrocreep.report.display import significant
+from hydrocreep.report.safe_text import markdown_code, markdown_text
+
+__all__ = ["render_markdown"]
+
+
+def render_markdown(report: JudgeReport) -> str:
+    from hydrocreep.report.github import markdown_summary
+
+    adoption = report.adoption
+    if adoption is None or adoption.baseline is None:
+        return markdown_summary(report) + _closing(report)
+    return _changes(report) + _closing(report)
+
+
+def _margin(value: float | None) -> str:
+    return "–" if value is None else significant(value, 3)
+
+
+def _changes(report: JudgeReport) -> str:
+    adoption = report.adoption
+    comparison = adoption.baseline  # type: ignore[union-attr]
+    status = "passed" if report.passed else "failed"
+    rows = []
+    for design in report.designs:
+        for index, point in enumerate(design.loaded.spec.operating_points):
+            change = comparison.changes.get((design.loaded.path, index))
+            if change is None or change.state == "unchanged":
+                continue
+            margin = float(design.assessment.margin[index])
+            old = change.old.margin if change.old is not None else None
+            moved = "–" if change.margin_change is None else f"{100 * change.margin_change:+.3g} %"
+            gate = "❌ fails" if adoption.blocks(design, index) else (  # type: ignore[union-attr]
+                "✅ passes" if design.passed[index] else "⚠️ accepted")
+            rows.append([markdown_text(design.loaded.spec.name), markdown_text(point.name), change.state,
+                         _margin(old), _margin(margin), moved, design.verdict_of(index), gate])
+    for old in comparison.absent:
+        rows.append([markdown_text(old.design), markdown_text(old.point), "absent", _margin(old.margin), "–", "–",
+                     "–", "fixed" if not old.passed else "–"])
+    waived, known = adoption.accepted_counts(report)  # type: ignore[union-attr]
+    out = [
+        f"## hydrocreep judge against the baseline: {status}",
+        "",
+        f"{report.point_count} point(s): {report.blocking_count} failure(s) new or worse, {len(comparison.fixed)} fixed, "
+        f"{known} known and no worse, {waived} waived (baseline {markdown_code(comparison.path)}, "
+        f"ratchet {comparison.ratchet:g})",
+        "",
+    ]
+    if rows:
+        out += ["| design | point | change | margin before | margin now | margin change | verdict | gate |",
+                "|---|---|---|--:|--:|--:|---|---|"]
+        out += ["| " + " | ".join(row) + " |" for row in rows]
+    else:
+        out.append("No point changed against the baseline.")
+    out.append("")
+    if report.problems:
+        out += ["### Problems in the input", "", *(f"- {markdown_code(str(p))}" for p in report.problems), ""]
+    return "\n".join(out) + "\n"
+
+
+def _closing(report: JudgeReport) -> str:
+    """The waived points, the unused waivers and what was not checked."""
+    from hydrocreep.report.adoption_text import unused_waiver_text, waived_text
+    from hydrocreep.report.not_checked import not_checked
+
+    out: list[str] = []
+    adoption = report.adoption
+    if adoption is not None and adoption.waived:
+        out += ["### Waived", ""]
+        out += [f"- {markdown_text(f'{w.design} / {w.point}: {waived_text(w)}')}" for w in adoption.waived.values()]
+        out.append("")
+    if adoption is not None and adoption.unused:
+        out += ["### Unused waivers", ""]
+        out += [f"- {markdown_text(f'{u.design}: {unused_waiver_text(u)}')}" for u in adoption.unused]
+        out.append("")
+    sentences = not_checked(report)
+    if sentences:
+        out += ["### Not checked", "", *(f"- {markdown_text(sentence)}" for sentence in sentences), ""]
+    if adoption is not None and adoption.config is not None:
+        out += [f"Config: {markdown_code(adoption.config.describe())}", ""]
+    return "\n".join(out) + ("\n" if out else "")
