@@ -322,3 +322,108 @@ def test_exit_zero_reports_but_never_fails(tmp_path: Path) -> None:
     assert document["exit_code"] == 0 and document["passed"] is False
     (tmp_path / "bad.yaml").write_text("name: [\n")
     assert invoke(str(tmp_path / "bad.yaml"), "--exit-zero").exit_code == 2  # an unreadable input is not a result
+
+
+# -- 2. baseline, 3. markdown ------------------------------------------------------------------
+
+@pytest.fixture
+def baselined(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> tuple[Path, Path]:
+    """d/proto.yaml (the prototype: low-flow creeps at margin 0.838, rated passes) and
+    old.json, the report of judging it."""
+    monkeypatch.chdir(tmp_path)
+    Path("d").mkdir()
+    spec = Path("d/proto.yaml")
+    spec.write_text(PROTOTYPE)
+    old = Path("old.json")
+    result = invoke("d", "-f", "json", "-o", str(old))
+    assert result.exit_code == 1 and old.exists()
+    return spec, old
+
+
+def margins(path: str) -> dict[str, float | None]:
+    """Each point's margin from a plain judge --format json of ``path``."""
+    return {p["point"]: p["margin"] for p in json.loads(invoke(path, "-f", "json").stdout)["points"]}
+
+
+def point(document: dict, name: str) -> dict:
+    return next(p for p in document["points"] if p["point"] == name)
+
+
+def test_a_known_failure_no_worse_passes_against_the_baseline(baselined: tuple[Path, Path]) -> None:
+    spec, old = baselined
+    result = invoke("d", "--baseline", str(old))
+    assert result.exit_code == 0, result.output
+    assert "against the baseline old.json (ratchet 0.001): 0 new failure(s), 0 worse, 0 fixed, 1 known" in result.stdout
+    assert "1 passed, 0 failed, 1 known from the baseline" in result.stdout
+    document = json.loads(invoke("d", "--baseline", str(old), "-f", "json").stdout)
+    assert [(p["point"], p["baseline_state"], p["margin_change"]) for p in document["points"]] == [
+        ("low-flow", "unchanged", 0.0), ("rated", "unchanged", 0.0)]
+    assert document["passed"] is True and document["summary"]["known_failures"] == 1
+
+
+def test_a_worse_margin_fails_and_says_by_how_much(baselined: tuple[Path, Path]) -> None:
+    spec, old = baselined
+    spec.write_text(PROTOTYPE.replace("load_flow: 26 L/min", "load_flow: 25 L/min"))
+    before = json.loads(old.read_text())
+    now = margins("d")
+    expected = (now["low-flow"] - point(before, "low-flow")["margin"]) / point(before, "low-flow")["margin"]
+    assert expected < -1e-3  # a lower load flow, a lower margin (about -4 %)
+    result = invoke("d", "--baseline", str(old), "-f", "json")
+    assert result.exit_code == 1
+    low = point(json.loads(result.stdout), "low-flow")
+    # the same arithmetic on the two reports' margins: equal to round-off (1e-12 relative)
+    assert low["baseline_state"] == "updated" and low["margin_change"] == pytest.approx(expected, rel=1e-12)
+    # a ratchet wider than the fall accepts it
+    assert invoke("d", "--baseline", str(old), "--ratchet", "0.5").exit_code == 0
+    text = invoke("d", "--baseline", str(old)).stdout
+    assert f"worse: BIT swash-plate-rotating prototype / low-flow (d/proto.yaml): margin {100 * expected:+.3g} %" in text
+
+
+def test_new_failures_fixed_ones_and_absent_points(baselined: tuple[Path, Path]) -> None:
+    spec, old = baselined
+    # low-flow fixed, rated gone, a new creeping point
+    spec.write_text(PROTOTYPE.replace("load_flow: 26 L/min", "load_flow: 40 L/min").replace(
+        "  - {name: rated,    swash_angle: 30 deg, supply_pressure: 100 bar, load_flow: 40 L/min}",
+        "  - {name: slow, swash_angle: 30 deg, supply_pressure: 10 MPa, load_flow: 20 L/min}"))
+    result = invoke("d", "--baseline", str(old), "-f", "json")
+    assert result.exit_code == 1
+    document = json.loads(result.stdout)
+    assert [(p["point"], p["baseline_state"], p["passed"]) for p in document["points"]] == [
+        ("low-flow", "updated", True), ("slow", "new", False)]
+    assert [p["point"] for p in document["baseline"]["fixed"]] == ["low-flow"]
+    assert [p["point"] for p in document["baseline"]["absent"]] == ["rated"]
+    sarif = validate_sarif(invoke("d", "--baseline", str(old), "-f", "sarif").stdout)
+    states = {(r["ruleId"], r["baselineState"]) for r in sarif["runs"][0]["results"]}
+    assert states == {("creep", "new"), ("creep", "absent")}
+    assert sarif["runs"][0]["invocations"][0]["exitCode"] == 1
+    markdown = invoke("d", "--baseline", str(old), "-f", "markdown").stdout
+    assert "## hydrocreep judge against the baseline: failed" in markdown
+    assert "| BIT swash-plate-rotating prototype | slow | new | – |" in markdown and "❌ fails |" in markdown
+    assert "| BIT swash-plate-rotating prototype | low-flow | updated | 0.838 | 1.29 |" in markdown
+    assert "| BIT swash-plate-rotating prototype | rated | absent | 1.29 |" in markdown
+
+
+def test_markdown_without_a_baseline_is_the_full_table() -> None:
+    result = invoke(str(CONFIGS / "prototype.yaml"), "-f", "markdown")
+    assert result.exit_code == 1
+    assert result.stdout.startswith("## hydrocreep judge: failed")
+    assert result.stdout.count("| BIT swash-plate-rotating prototype |") == 2 and "### Not checked" in result.stdout
+
+
+@pytest.mark.parametrize("content, message", [
+    ('{"tool": "hydrocreep",\n "points": [\n', "old.json:3: not JSON"),
+    ('{"tool": "other", "points": []}', "not a judge --format json report of hydrocreep"),
+    ('{"tool": "hydrocreep", "points": [{"file": "d/proto.yaml"}]}', "points[0] lacks a valid"),
+])
+def test_a_baseline_that_is_not_a_report_is_refused(baselined: tuple[Path, Path], content: str, message: str) -> None:
+    _, old = baselined
+    old.write_text(content)
+    result = invoke("d", "--baseline", str(old))
+    assert result.exit_code == 2 and message in result.stderr and "Traceback" not in result.output
+
+
+def test_the_baseline_is_not_overwritten_by_the_report(baselined: tuple[Path, Path]) -> None:
+    _, old = baselined
+    before = old.read_text()
+    result = invoke("d", "--baseline", str(old), "-f", "json", "-o", str(old))
+    assert result.exit_code == 2 and old.read_text() == before
