@@ -91,8 +91,11 @@ def find_config(paths: Sequence[str]) -> str | None:
 
 
 def _shown(path: str) -> str:
-    relative = os.path.relpath(path)
-    return relative if not relative.startswith("..") else path
+    """A path as messages give it: relative to the working folder (``../pyproject.toml``)."""
+    try:
+        return os.path.relpath(path)
+    except ValueError:  # another drive on Windows
+        return path
 
 
 def _key_lines(text: str, in_pyproject: bool) -> dict[str, int]:
@@ -164,7 +167,7 @@ def read_config(path: str) -> ProjectConfig:
     folder = os.path.dirname(path)
     for key in ("extends_root", "baseline"):
         if key in values:
-            values[key] = os.path.normpath(os.path.join(folder, values[key]))
+            values[key] = _shown(os.path.normpath(os.path.join(folder, values[key])))
     if "exclude" in values:
         values["exclude"] = tuple(values["exclude"])
     if "min_margin" in values:

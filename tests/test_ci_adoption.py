@@ -427,3 +427,77 @@ def test_the_baseline_is_not_overwritten_by_the_report(baselined: tuple[Path, Pa
     before = old.read_text()
     result = invoke("d", "--baseline", str(old), "-f", "json", "-o", str(old))
     assert result.exit_code == 2 and old.read_text() == before
+
+
+# -- 4. project config -------------------------------------------------------------------------
+
+@pytest.fixture
+def project(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
+    """A repository: .git, pyproject.toml, designs/proto.yaml and designs/base/x.yaml (invalid)."""
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / ".git").mkdir()
+    (tmp_path / "designs" / "base").mkdir(parents=True)
+    (tmp_path / "designs" / "proto.yaml").write_text(PROTOTYPE)
+    (tmp_path / "designs" / "base" / "x.yaml").write_text("name: [\n")
+    (tmp_path / "pyproject.toml").write_text('[project]\nname = "designs"\n\n[tool.hydrocreep]\nmin-margin = 1.5\n'
+                                            'exclude = ["base/**"]\n')
+    return tmp_path
+
+
+def test_the_nearest_pyproject_sets_the_defaults_and_the_command_line_wins(project: Path,
+                                                                          monkeypatch: pytest.MonkeyPatch) -> None:
+    result = invoke("designs")
+    # min-margin 1.5: rated (margin 1.29) fails too; base/x.yaml is excluded, so no exit 2
+    assert result.exit_code == 1, result.output
+    assert "0 passed, 2 failed" in result.stdout
+    assert "config: pyproject.toml [tool.hydrocreep]" in result.stderr
+    assert "note: skipped designs/base/x.yaml (--exclude)" in result.stderr
+    assert "1 passed, 1 failed" in invoke("designs", "--min-margin", "1.1").stdout
+    assert invoke("designs", "--exclude", "nothing").exit_code == 2  # the command line's exclude replaces it
+    document = json.loads(invoke("designs", "-f", "json").stdout)
+    assert document["config"] == "pyproject.toml" and point(document, "rated")["min_margin"] == 1.5
+    plain = invoke("designs", "--no-config")
+    assert plain.exit_code == 2 and "config:" not in plain.stderr
+    # from the folder below, the same config is found, and shown with the path to it
+    monkeypatch.chdir(project / "designs")
+    below = invoke(".")
+    assert below.exit_code == 1 and "config: ../pyproject.toml [tool.hydrocreep]" in below.stderr
+
+
+def test_hydrocreep_toml_and_config_option(project: Path) -> None:
+    (project / "designs" / "hydrocreep.toml").write_text('min-margin = 1.0\nexclude = ["base/*"]\nbaseline = "old.json"\n')
+    assert invoke("designs", "--no-config", "--exclude", "base/*", "-f", "json", "-o",
+                  "designs/old.json").exit_code == 1
+    result = invoke("designs")  # the nearer hydrocreep.toml, whose baseline knows the creeping point
+    assert result.exit_code == 0, result.output
+    assert "config: designs/hydrocreep.toml" in result.stderr and "against the baseline designs/old.json" in result.stdout
+    named = invoke("designs", "--config", "pyproject.toml")
+    assert named.exit_code == 1 and "config: pyproject.toml [tool.hydrocreep]" in named.stderr
+    both = invoke("designs", "--config", "pyproject.toml", "--no-config")
+    assert both.exit_code == 2 and "exclude each other" in both.stderr
+
+
+@pytest.mark.parametrize("table, message", [
+    ("min-margn = 1.5\n", "pyproject.toml:5: tool.hydrocreep.min-margn: unknown key 'min-margn'; did you mean "
+                          "'min-margin'?"),
+    ("min-margin = -1\n", "pyproject.toml:5: tool.hydrocreep.min-margin: expected a number above 0, not -1"),
+    ("fidelity = 'exact'\n", "pyproject.toml:5: tool.hydrocreep.fidelity: expected one of linear, nonlinear, piston"),
+    ("exclude = 'base'\n", "pyproject.toml:5: tool.hydrocreep.exclude: expected a list of globs"),
+    ("max-creep-probability = 2\n", "pyproject.toml:5: tool.hydrocreep.max-creep-probability: expected a number from "
+                                    "0 to 1"),
+    ("min-margin = 1.5\nmin-margin = 2\n", "pyproject.toml:6: not valid TOML"),
+    ("[tool.hydrocreep.gate]\nx = 1\n", "pyproject.toml:5: tool.hydrocreep.gate: unknown key 'gate'"),
+])
+def test_a_config_mistake_is_located(project: Path, table: str, message: str) -> None:
+    (project / "pyproject.toml").write_text('[project]\nname = "designs"\n\n[tool.hydrocreep]\n' + table)
+    result = invoke("designs")
+    assert result.exit_code == 2 and message in result.stderr, result.output
+    assert "Traceback" not in result.output
+
+
+def test_the_search_stops_at_the_repository_top(project: Path) -> None:
+    inner = project / "inner"
+    (inner / ".git").mkdir(parents=True)
+    (inner / "proto.yaml").write_text(PROTOTYPE)
+    result = invoke(str(inner))
+    assert result.exit_code == 1 and "config:" not in result.stderr  # the outer pyproject is another repository's
