@@ -22,7 +22,7 @@ from hydrocreep.project_config import ProjectConfig, project_config
 from hydrocreep.judging import DesignJudgement, JudgeReport
 from hydrocreep.waivers import UnusedWaiver, Waiver, match_waivers
 
-__all__ = ["Adoption", "JudgeOptions", "adopt", "judge_options"]
+__all__ = ["Adoption", "JudgeOptions", "adopt", "judge_options", "with_dependents"]
 
 
 @dataclass
@@ -142,3 +142,16 @@ def judge_options(paths: Sequence[str], config_file: str | None, no_config: bool
         baseline_points=read_baseline(chosen_baseline) if chosen_baseline is not None else None,
         config=config,
     )
+
+
+def with_dependents(paths: Sequence[str], options: JudgeOptions) -> list[str]:
+    """``paths`` and the specs under the extends root that extend one of them
+    (:mod:`hydrocreep.dependents`); an :class:`InputError` without an extends root."""
+    from hydrocreep.dependents import dependents
+    from hydrocreep.errors import InputError
+
+    if options.extends_root is None:
+        raise InputError("--dependents searches the specs under --extends-root; name the folder (the pre-commit hook "
+                         "passes --extends-root .)")
+    found = dependents(paths, options.extends_root, options.exclude)
+    return [*paths, *(path for path in found if path not in paths)]

@@ -344,6 +344,9 @@ def judge(
                                     show_default=False),
     ] = None,
     no_config: Annotated[bool, typer.Option("--no-config", help="Read no project config.")] = False,
+    dependents: Annotated[bool, typer.Option("--dependents", help="Also judge the specs under --extends-root that "
+                                             "extend a named file, directly or not (a base changed in a commit).")
+                          ] = False,
 ) -> None:
     """Judge each operating point of the designs: does the rotor creep, and by what margin?
 
@@ -359,6 +362,10 @@ def judge(
         output_format = "github" if os.environ.get("GITHUB_ACTIONS") == "true" else "text"
     options = judge_options(paths, config, no_config, min_margin=min_margin, max_creep_probability=max_creep_probability,
                             fidelity=fidelity, exclude=exclude, extends_root=extends_root, baseline=baseline)
+    if dependents:
+        from hydrocreep.adoption import with_dependents
+
+        paths = with_dependents(paths, options)
     with _cluster(workers, scheduler) as map_chunks:
         report = judge_paths(paths, options.min_margin, options.extends_root, exclude=options.exclude, advise=advise,
                              fidelity=options.fidelity, max_creep_probability=options.max_creep_probability,

@@ -501,3 +501,139 @@ def test_the_search_stops_at_the_repository_top(project: Path) -> None:
     (inner / "proto.yaml").write_text(PROTOTYPE)
     result = invoke(str(inner))
     assert result.exit_code == 1 and "config:" not in result.stderr  # the outer pyproject is another repository's
+
+
+# -- 7. pre-commit -----------------------------------------------------------------------------
+
+def _git(folder: Path, *arguments: str) -> str:
+    import subprocess
+
+    completed = subprocess.run(["git", *arguments], cwd=folder, capture_output=True, text=True, timeout=60,
+                               env={"GIT_AUTHOR_NAME": "t", "GIT_AUTHOR_EMAIL": "t@example.org", "GIT_COMMITTER_NAME": "t",
+                                    "GIT_COMMITTER_EMAIL": "t@example.org", "HOME": str(folder),
+                                    "PATH": __import__("os").environ["PATH"]})
+    assert completed.returncode == 0, completed.stderr
+    return completed.stdout
+
+
+def test_pre_commit_judges_the_specs_that_extend_a_staged_base(tmp_path: Path) -> None:
+    """A real pre-commit run in a scratch repository, with the hook exactly as shipped in
+    .pre-commit-hooks.yaml but as a ``repo: local`` hook of language ``system`` (the shipped
+    ``language: python`` would install hydrocreep from the network; this runs the installed
+    one): staging only a partial base must judge the variant that extends it."""
+    import os
+    import shutil
+    import subprocess
+    import sys
+
+    import yaml
+
+    if shutil.which("git") is None:
+        pytest.skip("git is not installed")
+    hook = yaml.safe_load((REPO / ".pre-commit-hooks.yaml").read_text())[0]
+    repository = tmp_path / "designs-repo"
+    (repository / "designs" / "base").mkdir(parents=True)
+    base = repository / "designs" / "base" / "machine.yaml"
+    base.write_text("partial: true\n" + PROTOTYPE.split("operating_points:")[0] + "gate:\n  min_margin: 1.1\n")
+    (repository / "designs" / "fast.yaml").write_text(
+        "extends: base/machine.yaml\nname: fast\noperating_points:\n"
+        "  - {name: rated, swash_angle: 30 deg, supply_pressure: 100 bar, load_flow: 40 L/min}\n")
+    local = {"id": hook["id"], "name": hook["name"], "entry": hook["entry"], "language": "system",
+             "types": hook["types"], "files": hook["files"], "require_serial": hook["require_serial"]}
+    (repository / ".pre-commit-config.yaml").write_text(yaml.safe_dump({"repos": [{"repo": "local", "hooks": [local]}]}))
+    _git(repository, "init", "-q")
+    _git(repository, "add", ".")
+    _git(repository, "commit", "-q", "-m", "designs")
+    env = {**os.environ, "PRE_COMMIT_HOME": str(tmp_path / "pre-commit-home"), "HOME": str(tmp_path),
+           "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}", "NO_COLOR": "1"}
+    env.pop("GITHUB_ACTIONS", None)
+
+    def run_hook() -> subprocess.CompletedProcess[str]:
+        return subprocess.run([sys.executable, "-m", "pre_commit", "run", "--verbose", "--color", "never"], cwd=repository,
+                              capture_output=True, text=True, timeout=300, env=env)
+
+    # a harmless change to the base: the hook judges fast.yaml through it, and passes
+    base.write_text(base.read_text() + "# reviewed\n")
+    _git(repository, "add", "designs/base/machine.yaml")
+    passed = run_hook()
+    assert passed.returncode == 0, passed.stdout + passed.stderr
+    assert "1 design(s), 1 point(s): 1 passed" in passed.stdout
+    # a static friction the supply cannot overcome, staged in the base alone: fast.yaml fails
+    base.write_text(base.read_text().replace("static_friction_torque: 30.1 N*m", "static_friction_torque: 40 N*m"))
+    _git(repository, "add", "designs/base/machine.yaml")
+    failed = run_hook()
+    assert failed.returncode == 1, failed.stdout + failed.stderr
+    assert "fast" in failed.stdout and "no-breakaway" in failed.stdout and "0 passed, 1 failed" in failed.stdout
+
+
+def test_the_readme_pins_no_tag_that_does_not_exist() -> None:
+    import re
+    import shutil
+    import subprocess
+
+    if shutil.which("git") is None:
+        pytest.skip("git is not installed")
+    tags = set(subprocess.run(["git", "tag", "-l"], cwd=REPO, capture_output=True, text=True, check=True).stdout.split())
+    for text in ((REPO / "README.md").read_text(), (REPO / ".pre-commit-hooks.yaml").read_text()):
+        revs = re.findall(r"^\W*rev:\s*(\S+)", text, re.MULTILINE)
+        assert revs
+        for rev in revs:
+            assert rev in tags or rev == "<commit>", f"rev: {rev} is neither a tag of this repository nor <commit>"
+
+
+# -- 9. SARIF help and invocations -------------------------------------------------------------
+
+def github_anchor(heading: str) -> str:
+    """GitHub's anchor of a Markdown heading: lower case, punctuation but '-' dropped, spaces as '-'."""
+    import re
+
+    return re.sub(r"[^\w\- ]", "", heading.strip().lower()).replace(" ", "-")
+
+
+def test_sarif_rules_have_help_at_the_readmes_sections_and_an_invocation() -> None:
+    import re
+
+    from hydrocreep.report.sarif import RULE_HELP
+
+    headings = {match.group(1): github_anchor(match.group(1))
+                for match in re.finditer(r"^#{2,4} (.+)$", (REPO / "README.md").read_text(), re.MULTILINE)}
+    document = validate_sarif(invoke(str(CONFIGS / "light-rotor.yaml"), "-f", "sarif").stdout)
+    run = document["runs"][0]
+    for rule in run["tool"]["driver"]["rules"]:
+        title, anchor = RULE_HELP[rule["id"]]
+        assert headings.get(title) == anchor, (title, anchor)
+        assert title in rule["help"]["text"] and f"#{anchor}" in rule["help"]["markdown"]
+    invocation = run["invocations"][0]
+    assert invocation["exitCode"] == 1 and invocation["executionSuccessful"] is True
+    texts = [n["message"]["text"] for n in invocation["toolExecutionNotifications"]]
+    assert any("cavitation" in t for t in texts) and any(t.startswith("not checked: fidelities not run") for t in texts)
+
+
+def test_sarif_and_gitlab_messages_escape_control_and_bidi_characters(tmp_path: Path,
+                                                                       monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.chdir(tmp_path)
+    Path("x.yaml").write_text(PROTOTYPE.replace("name: low-flow,", 'name: "evil\\u202e\\x1b[31m",'))
+    sarif = validate_sarif(invoke("x.yaml", "-f", "sarif").stdout)
+    message = next(r for r in sarif["runs"][0]["results"] if r["ruleId"] == "creep")["message"]["text"]
+    assert "evil\\u202e\\x1b[31m" in message and "\u202e" not in message and "\x1b" not in message
+    issues = validate_gitlab(invoke("x.yaml", "-f", "gitlab").stdout)
+    assert "evil\\u202e\\x1b[31m" in issues[0]["description"] and "\u202e" not in issues[0]["description"]
+
+
+# -- 10. what was not checked ------------------------------------------------------------------
+
+def test_every_report_says_what_was_not_checked(waived: Path) -> None:
+    Path("d/base.yaml").write_text("partial: true\n" + PROTOTYPE)
+    document = json.loads(invoke("d", "-f", "json").stdout)
+    sentences = document["not_checked"]
+    assert any(s.startswith("fidelities not run: the nonlinear start-up") and "piston" in s for s in sentences)
+    assert any(s.startswith("waived: 1 failing point(s) not gated: BIT swash-plate-rotating prototype / low-flow")
+               for s in sentences)
+    assert any(s.startswith("skipped: 1 file(s) or folder(s): d/base.yaml (partial: true") for s in sentences)
+    text = invoke("d")
+    assert "note: waived: 1 failing point(s) not gated" in text.stderr
+    assert "### Not checked" in invoke("d", "-f", "markdown").stdout
+    nonlinear = json.loads(invoke("d", "-f", "json", "--fidelity", "nonlinear").stdout)["not_checked"]
+    assert any(s.startswith("fidelities not run: the discrete-piston model") for s in nonlinear)
+    tolerances = json.loads(invoke(str(CONFIGS / "prototype-tolerances.yaml"), "-f", "json").stdout)["not_checked"]
+    assert not any("spread of the units" in s or "gate not set" in s for s in tolerances)
