@@ -121,7 +121,7 @@ def test_no_line_under_actions_starts_a_command_unless_it_is_ours(hostile: Path)
     assert "(-22.2 %25)" in message and "; to pass: lower" in message
 
 
-@pytest.mark.parametrize("output_format", ["text", "json", "sarif", "junit", "gitlab"])
+@pytest.mark.parametrize("output_format", ["text", "json", "sarif", "junit", "gitlab", "markdown"])
 def test_other_formats_under_actions_start_no_command(hostile: Path, output_format: str) -> None:
     result = invoke(str(hostile), "-f", output_format, env=ACTIONS)
     assert result.exit_code == 1, result.output
