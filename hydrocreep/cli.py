@@ -385,12 +385,13 @@ def judge(
     if output_format in ("text", "github"):
         render_text(report, out, err, quiet=quiet, groups=output_format == "github")
         if output_format == "github":
-            from hydrocreep.report.github import markdown_summary, render_github
+            from hydrocreep.report.github import render_github
+            from hydrocreep.report.markdown import render_markdown
             from hydrocreep.report.workflow_log import write_commands
 
             sys.stdout.flush()
             write_commands(render_github(report), out.file)
-            summary = markdown_summary(report)
+            summary = render_markdown(report)
             if step_summary:
                 append_atomically(step_summary, summary, "GITHUB_STEP_SUMMARY")
             if output is not None:

@@ -21,8 +21,10 @@ __all__ = ["Waiver", "UnusedWaiver", "WaiverMatch", "match_waivers"]
 
 @dataclass(frozen=True)
 class Waiver:
-    """One waiver of a spec, where it is written."""
+    """One waiver of a spec, where it is written (``file``, ``line``: the spec's own, or a base
+    it extends) and the spec judged with it (``spec``)."""
 
+    spec: str
     file: str
     line: int | None
     design: str
@@ -45,6 +47,10 @@ class UnusedWaiver:
     waiver: Waiver
     why: str
     actual_rule: str | None = None
+
+    @property
+    def spec(self) -> str:
+        return self.waiver.spec
 
     @property
     def file(self) -> str:
@@ -82,7 +88,7 @@ def waivers_of(design: DesignJudgement) -> list[Waiver]:
     found = []
     for position, entry in enumerate(loaded.spec.waivers):
         file, line = loaded.source.location_of(("waivers", position)) or (loaded.path, None)
-        found.append(Waiver(file, line, loaded.spec.name, entry.point, entry.rule, entry.reason, entry.owner,
+        found.append(Waiver(loaded.path, file, line, loaded.spec.name, entry.point, entry.rule, entry.reason, entry.owner,
                             entry.expires))
     return found
 

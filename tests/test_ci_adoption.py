@@ -637,3 +637,27 @@ def test_every_report_says_what_was_not_checked(waived: Path) -> None:
     assert any(s.startswith("fidelities not run: the discrete-piston model") for s in nonlinear)
     tolerances = json.loads(invoke(str(CONFIGS / "prototype-tolerances.yaml"), "-f", "json").stdout)["not_checked"]
     assert not any("spread of the units" in s or "gate not set" in s for s in tolerances)
+
+
+def test_a_base_waiver_unused_by_two_variants_keeps_identities_unique(variants: Path, junit_xsd: Path) -> None:
+    # the base waives its rated point, which passes in every variant: unused in each of them
+    (variants / "broken.yaml").unlink()
+    base = variants / "base" / "machine.yaml"
+    base.write_text(base.read_text() + "waivers:\n  - {point: rated, rule: low-margin, reason: r, expires: 2099-01-01}\n")
+    root = etree.fromstring(invoke(str(variants), "-f", "junit", "--strict-waivers").stdout.encode())
+    etree.XMLSchema(etree.parse(str(junit_xsd))).assertValid(root)
+    identities = [(case.getparent().get("name"), case.get("classname"), case.get("name")) for case in root.iter("testcase")]
+    assert len(identities) == 9 and len(set(identities)) == 9  # 3 variants x (2 points + 1 unused waiver)
+    issues = validate_gitlab(invoke(str(variants), "-f", "gitlab").stdout)  # fingerprints unique
+    assert sum(issue["check_name"] == "unused-waiver" for issue in issues) == 3
+    text = invoke(str(variants)).stdout
+    assert text.count("warning: designs/base/machine.yaml:37: unused waiver of low-margin") == 3
+
+
+def test_the_step_summary_shows_waived_points(waived: Path, tmp_path: Path) -> None:
+    summary = tmp_path / "summary.md"
+    result = invoke(str(waived), env={"GITHUB_ACTIONS": "true", "GITHUB_STEP_SUMMARY": str(summary)})
+    assert result.exit_code == 0
+    written = summary.read_text()
+    assert written.startswith("## hydrocreep judge: passed") and "1 passed, 0 failed, 1 waived" in written
+    assert "| ⚠️ waived |" in written and "### Waived" in written and "### Not checked" in written

@@ -207,7 +207,7 @@ def findings(report: JudgeReport) -> list[Finding]:
         found.append(Finding(
             RULES["unused-waiver"], relative_path(unused.file), unused.line,
             f"{unused.design} / {unused.point}: unused waiver", unused_waiver_text(unused),
-            _fingerprint("unused-waiver", relative_path(unused.file), unused.design, unused.point, unused.rule),
+            _fingerprint("unused-waiver", relative_path(unused.spec), unused.design, unused.point, unused.rule),
             level="error" if adoption.strict_waivers else "warning",  # type: ignore[union-attr]
         ))
     for problem in report.problems:

@@ -80,10 +80,14 @@ def markdown_summary(report: JudgeReport) -> str:
     """A Markdown report: a line of totals, a table of every point, and the spec problems."""
     failed, points = report.failed_count, report.point_count
     status = "passed" if report.passed else "failed"
+    adoption = report.adoption
+    waived, known = adoption.accepted_counts(report) if adoption is not None else (0, 0)
+    accepted = (f", {waived} waived" if waived else "") + (f", {known} known from the baseline" if known else "")
     out = [
         f"## hydrocreep judge: {status}",
         "",
-        f"{len(report.designs)} design(s), {points} point(s): {points - failed} passed, {failed} failed"
+        f"{len(report.designs)} design(s), {points} point(s): {points - failed} passed, {failed - waived - known} "
+        f"failed{accepted}"
         + (f"; {len({p.file for p in report.problems})} input(s) could not be judged" if report.problems else ""),
         "",
     ]
@@ -104,7 +108,7 @@ def markdown_summary(report: JudgeReport) -> str:
                     significant(float(a.margin[index]), 3), design.verdict_of(index),
                     significant(rpm(float(a.lowest_stable_speed[index]))),
                     significant(litres_per_minute(float(a.lowest_stable_flow[index]))),
-                    "✅ pass" if design.passed[index] else "❌ fail",
+                    _gate_cell(report, design, index),
                 ]
                 out.append("| " + " | ".join([*names, *(_cell(c) for c in cells)]) + " |")
         out.append("")
@@ -113,3 +117,15 @@ def markdown_summary(report: JudgeReport) -> str:
         out += [f"- {markdown_code(str(problem))}" for problem in report.problems]
         out.append("")
     return "\n".join(out) + "\n"
+
+
+def _gate_cell(report: JudgeReport, design: object, index: int) -> str:
+    """✅ pass, ❌ fail, or ⚠️ waived / known for a failure the run accepts."""
+    adoption = report.adoption
+    if design.passed[index]:  # type: ignore[attr-defined]
+        return "✅ pass"
+    if adoption is not None and adoption.waived_at(design, index) is not None:
+        return "⚠️ waived"
+    if adoption is not None and adoption.known_at(design, index):
+        return "⚠️ known"
+    return "❌ fail"

@@ -109,10 +109,11 @@ def render_junit(report: JudgeReport) -> str:
                 failure.text = f"{location}\n{_numbers(design, index)}"
             ET.SubElement(case, "system-out").text = f"{location}\n{_numbers(design, index)}"
     for unused in adoption.unused if adoption is not None else []:
-        case = suites.case(unused.file, unused.design, f"unused-waiver: {unused.point} / {unused.rule}")
+        # in the suite of the spec judged: a base's waiver unused by two variants is two cases
+        case = suites.case(unused.spec, unused.design, f"unused-waiver: {unused.point} / {unused.rule}")
         text = _xml(unused_waiver_text(unused))
         if adoption.strict_waivers:  # type: ignore[union-attr]
-            suites.count(unused.file, 1)
+            suites.count(unused.spec, 1)
             ET.SubElement(case, "failure", type="unused-waiver", message=text).text = _xml(_location(unused.file, unused.line))
         ET.SubElement(case, "system-out").text = f"{_xml(_location(unused.file, unused.line))}\nwarning: {text}"
     for problem, name in _problem_names(report.problems):

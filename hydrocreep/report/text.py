@@ -239,7 +239,7 @@ def _adoption_lines(report: JudgeReport, design: DesignJudgement, style: Styler)
         if expired is not None:
             lines.append(style(printable(f"{name}: fails: {expired_text(expired)}"), "bold red") + "\n")
     for unused in adoption.unused:
-        if unused.design == design.loaded.spec.name and unused.file in design.loaded.files:
+        if unused.spec == design.loaded.path:
             where = f"{unused.file}:{unused.line}" if unused.line else unused.file
             level = "error" if adoption.strict_waivers else "warning"
             lines.append(style(printable(f"{level}: {where}: {unused_waiver_text(unused)}"), "yellow") + "\n")
