@@ -100,15 +100,30 @@ def read_baseline(path: str) -> dict[tuple[str, str], BaselinePoint]:
                          "\"hydrocreep\" and \"points\" list)")
     points: dict[tuple[str, str], BaselinePoint] = {}
     for position, entry in enumerate(document["points"]):
-        try:
-            margin = entry["margin"]
-            found = BaselinePoint(str(entry["file"]), str(entry["design"]), str(entry["point"]), bool(entry["passed"]),
-                                  str(entry["verdict"]), None if margin is None else float(margin))
-        except (KeyError, TypeError, ValueError) as error:
-            raise InputError(f"--baseline {path}: points[{position}] lacks a valid {error}; expected a judge "
-                             "--format json report") from None
+        wrong = _wrong_field(entry)
+        if wrong is not None:
+            raise InputError(f"--baseline {path}: points[{position}] lacks a valid {wrong!r}; expected a judge "
+                             "--format json report")
+        margin = entry["margin"]
+        found = BaselinePoint(entry["file"], entry["design"], entry["point"], entry["passed"], entry["verdict"],
+                              None if margin is None else float(margin))
         points[point_key(found.file, found.point)] = found
     return points
+
+
+def _wrong_field(entry: object) -> str | None:
+    """The first field of a baseline point that is missing or of the wrong type, or None."""
+    if not isinstance(entry, dict):
+        return "point"
+    for name in ("file", "design", "point", "verdict"):
+        if not isinstance(entry.get(name), str):
+            return name
+    if not isinstance(entry.get("passed"), bool):
+        return "passed"
+    margin = entry.get("margin", "missing")
+    if margin is not None and (isinstance(margin, bool) or not isinstance(margin, (int, float))):
+        return "margin"
+    return None
 
 
 def compare_with_baseline(report: JudgeReport, baseline: dict[tuple[str, str], BaselinePoint], path: str,

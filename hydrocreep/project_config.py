@@ -17,6 +17,7 @@ An unknown key or a wrong value is an error located at its line, as a spec's are
 
 from __future__ import annotations
 
+import difflib
 import os
 import re
 from collections.abc import Sequence
@@ -153,7 +154,7 @@ def read_config(path: str) -> ProjectConfig:
     for key, value in table.items():
         line = lines.get(key)
         if key not in KEYS:
-            close = __import__("difflib").get_close_matches(key, KEYS, n=1)
+            close = difflib.get_close_matches(key, KEYS, n=1)
             hint = f"; did you mean {close[0]!r}?" if close else f" (keys: {', '.join(KEYS)})"
             problems.append(SpecProblem(shown, line, prefix + key, f"unknown key {key!r}{hint}"))
             continue

@@ -413,7 +413,9 @@ def test_markdown_without_a_baseline_is_the_full_table() -> None:
 @pytest.mark.parametrize("content, message", [
     ('{"tool": "hydrocreep",\n "points": [\n', "old.json:3: not JSON"),
     ('{"tool": "other", "points": []}', "not a judge --format json report of hydrocreep"),
-    ('{"tool": "hydrocreep", "points": [{"file": "d/proto.yaml"}]}', "points[0] lacks a valid"),
+    ('{"tool": "hydrocreep", "points": [{"file": "d/proto.yaml"}]}', "points[0] lacks a valid 'design'"),
+    ('{"tool": "hydrocreep", "points": [{"file": "f", "design": "d", "point": "p", "verdict": "stable", '
+     '"passed": "false", "margin": 1}]}', "points[0] lacks a valid 'passed'"),
 ])
 def test_a_baseline_that_is_not_a_report_is_refused(baselined: tuple[Path, Path], content: str, message: str) -> None:
     _, old = baselined
