@@ -350,8 +350,9 @@ def judge(
 ) -> None:
     """Judge each operating point of the designs: does the rotor creep, and by what margin?
 
-    Exit code 0 when every point is stable with enough margin, 1 when a point fails the gate,
-    2 when an input could not be read or validated.
+    Exit code 0 when every point is stable with enough margin (or its failure is waived, or
+    known from --baseline and no worse), 1 when a point fails the gate (never with
+    --exit-zero), 2 when an input could not be read or validated.
     """
     from hydrocreep.adoption import adopt, judge_options
     from hydrocreep.judging import judge_paths

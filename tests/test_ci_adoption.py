@@ -663,3 +663,19 @@ def test_the_step_summary_shows_waived_points(waived: Path, tmp_path: Path) -> N
     written = summary.read_text()
     assert written.startswith("## hydrocreep judge: passed") and "1 passed, 0 failed, 1 waived" in written
     assert "| ⚠️ waived |" in written and "### Waived" in written and "### Not checked" in written
+
+
+def test_dependents_follow_a_chain_of_extends_and_need_a_root(variants: Path) -> None:
+    (variants / "broken.yaml").unlink()
+    (variants / "sub").mkdir()
+    # a chain: sub/deep.yaml -> heavy.yaml -> base/machine.yaml; light and same extend the base directly
+    (variants / "sub" / "deep.yaml").write_text("extends: ../heavy.yaml\nname: deep\n")
+    document = json.loads(invoke(str(variants / "base" / "machine.yaml"), "--extends-root", str(variants),
+                                 "--dependents", "-f", "json").stdout)
+    assert sorted({p["file"] for p in document["points"]}) == [
+        "designs/heavy.yaml", "designs/light.yaml", "designs/same.yaml", "designs/sub/deep.yaml"]
+    only_heavy = json.loads(invoke(str(variants / "heavy.yaml"), "--extends-root", str(variants), "--dependents",
+                                   "-f", "json").stdout)
+    assert sorted({p["file"] for p in only_heavy["points"]}) == ["designs/heavy.yaml", "designs/sub/deep.yaml"]
+    result = invoke(str(variants / "heavy.yaml"), "--dependents")
+    assert result.exit_code == 2 and "--dependents searches the specs under --extends-root" in result.stderr

@@ -61,6 +61,10 @@ class CommandGuard:
             self._pending = rest
         return len(text)
 
+    def writelines(self, lines: Any) -> None:
+        for line in lines:
+            self.write(line)
+
     def write_commands(self, text: str) -> None:
         """Workflow commands hydrocreep means to give, written as they are, each at the start
         of a line."""
