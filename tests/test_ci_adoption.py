@@ -679,3 +679,11 @@ def test_dependents_follow_a_chain_of_extends_and_need_a_root(variants: Path) ->
     assert sorted({p["file"] for p in only_heavy["points"]}) == ["designs/heavy.yaml", "designs/sub/deep.yaml"]
     result = invoke(str(variants / "heavy.yaml"), "--dependents")
     assert result.exit_code == 2 and "--dependents searches the specs under --extends-root" in result.stderr
+
+
+def test_junit_suites_say_what_was_not_checked(waived: Path, junit_xsd: Path) -> None:
+    root = etree.fromstring(invoke(str(waived), "-f", "junit").stdout.encode())
+    etree.XMLSchema(etree.parse(str(junit_xsd))).assertValid(root)
+    suite = next(root.iter("testsuite"))
+    text = suite.find("system-out").text
+    assert "not checked: fidelities not run" in text and "not checked: waived: 1 failing point(s)" in text

@@ -10,8 +10,9 @@ apart: there is one ``<testsuite>`` per file, named by the file's path (and carr
 ``file``), the ``classname`` is the path and the design name, and a case is named by its point
 (by its rule and field for a spec problem), so that variants which ``extends`` one base and keep
 its design and point names stay distinct cases. junit-10.xsd has no ``file`` or ``line`` on a
-test case, so each case names its ``file:line`` on the first line of its ``<system-out>``.
-Names from a spec are made XML-safe: a control character, which XML 1.0 cannot hold even
+test case, so each case names its ``file:line`` on the first line of its ``<system-out>``; a
+suite's own ``<system-out>`` says what the run did not check. A waived failure, or one known
+from the baseline and no worse, is ``<skipped>`` with why. Names from a spec are made XML-safe: a control character, which XML 1.0 cannot hold even
 escaped, is written as ``\\xNN``. Written with the standard library's ElementTree.
 """
 
@@ -65,9 +66,12 @@ class _Suites:
     def count(self, path: str, kind: int) -> None:
         self.counts[relative_path(path)][kind] += 1
 
-    def finish(self) -> tuple[int, int, int, int]:
+    def finish(self, notes: list[str]) -> tuple[int, int, int, int]:
+        """Set each suite's counts, and give it the run's ``notes`` as its ``<system-out>``."""
         totals = [0, 0, 0, 0]
         for name, suite in self.suites.items():
+            if notes:
+                ET.SubElement(suite, "system-out").text = _xml("\n".join(f"not checked: {note}" for note in notes))
             tests, failures, errors, skipped = self.counts[name]
             suite.set("tests", str(tests))
             suite.set("failures", str(failures))
@@ -122,7 +126,9 @@ def render_junit(report: JudgeReport) -> str:
         error.text = _xml(str(problem))
         ET.SubElement(case, "system-out").text = _xml(_location(problem.file, problem.line))
         suites.count(problem.file, 2)
-    tests, failures, errors, skipped = suites.finish()
+    from hydrocreep.report.not_checked import not_checked
+
+    tests, failures, errors, skipped = suites.finish(not_checked(report))
     root.set("tests", str(tests))
     root.set("failures", str(failures))
     root.set("errors", str(errors))
