@@ -67,7 +67,9 @@ def render_github(report: JudgeReport) -> str:
         lines.append(_command("warning", note.file, note.line, note.title, note.message))
     for kind in ("error", "warning"):
         if counts[kind] > ANNOTATIONS_SHOWN:
-            lines.append(f"::notice title=hydrocreep::{escape_data(f'{counts[kind]} {kind}s: GitHub shows only {ANNOTATIONS_SHOWN} {kind} annotations of a step; the job summary lists them all')}")
+            message = (f"{counts[kind]} {kind}s: GitHub shows only {ANNOTATIONS_SHOWN} {kind} annotations of a step; "
+                       "the job summary lists them all")
+            lines.append(f"::notice title=hydrocreep::{escape_data(message)}")
     return "\n".join(lines) + ("\n" if lines else "")
 
 

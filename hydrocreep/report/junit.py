@@ -12,8 +12,9 @@ apart: there is one ``<testsuite>`` per file, named by the file's path (and carr
 its design and point names stay distinct cases. junit-10.xsd has no ``file`` or ``line`` on a
 test case, so each case names its ``file:line`` on the first line of its ``<system-out>``; a
 suite's own ``<system-out>`` says what the run did not check. A waived failure, or one known
-from the baseline and no worse, is ``<skipped>`` with why. Names from a spec are made XML-safe: a control character, which XML 1.0 cannot hold even
-escaped, is written as ``\\xNN``. Written with the standard library's ElementTree.
+from the baseline and no worse, is ``<skipped>`` with why. Names from a spec are made XML-safe:
+a control character, which XML 1.0 cannot hold even escaped, is written as ``\\xNN``. Written
+with the standard library's ElementTree.
 """
 
 from __future__ import annotations
@@ -118,7 +119,8 @@ def render_junit(report: JudgeReport) -> str:
         text = _xml(unused_waiver_text(unused))
         if adoption.strict_waivers:  # type: ignore[union-attr]
             suites.count(unused.spec, 1)
-            ET.SubElement(case, "failure", type="unused-waiver", message=text).text = _xml(_location(unused.file, unused.line))
+            failure = ET.SubElement(case, "failure", type="unused-waiver", message=text)
+            failure.text = _xml(_location(unused.file, unused.line))
         ET.SubElement(case, "system-out").text = f"{_xml(_location(unused.file, unused.line))}\nwarning: {text}"
     for problem, name in _problem_names(report.problems):
         case = suites.case(problem.file, None, name)

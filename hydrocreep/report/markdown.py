@@ -52,7 +52,8 @@ def _changes(report: JudgeReport) -> str:
     out = [
         f"## hydrocreep judge against the baseline: {status}",
         "",
-        f"{report.point_count} point(s): {report.blocking_count} failure(s) new or worse, {len(comparison.fixed)} fixed, "
+        f"{report.point_count} point(s): {report.blocking_count} failure(s) new or worse, "
+        f"{len(comparison.fixed)} fixed, "
         f"{known} known and no worse, {waived} waived (baseline {markdown_code(comparison.path)}, "
         f"ratchet {comparison.ratchet:g})",
         "",

@@ -20,7 +20,8 @@ def not_checked(report: JudgeReport) -> list[str]:
     if report.designs and missing:
         found.append("fidelities not run: " + "; ".join(_FIDELITY_NAMES[name] for name in missing)
                      + f" (--fidelity {'|'.join(missing)})")
-    ungated = [d.loaded.spec.name for d in report.designs if d.loaded.spec.tolerances and d.max_creep_probability is None]
+    ungated = [d.loaded.spec.name for d in report.designs
+               if d.loaded.spec.tolerances and d.max_creep_probability is None]
     if ungated:
         found.append(f"gate not set: the creep probability of {len(ungated)} design(s) with tolerances "
                      f"({_names(ungated)}): no gate.max_creep_probability or --max-creep-probability")
@@ -35,7 +36,8 @@ def not_checked(report: JudgeReport) -> list[str]:
             found.append(f"waived: {len(waived)} failing point(s) not gated: {_names(waived)}")
         _, known = adoption.accepted_counts(report)
         if known:
-            found.append(f"baseline: {known} known failing point(s) not gated, no worse than in {adoption.baseline.path}")
+            found.append(f"baseline: {known} known failing point(s) not gated, no worse than in "
+                         f"{adoption.baseline.path}")
     if report.skipped:
         found.append(f"skipped: {len(report.skipped)} file(s) or folder(s): "
                      + _names([f"{path} ({why})" for path, why in report.skipped]))

@@ -111,10 +111,13 @@ def _invocation(report: JudgeReport) -> dict[str, Any]:
     from hydrocreep.report.findings import notes
     from hydrocreep.report.not_checked import not_checked
 
-    notifications = [{"level": "warning", "message": {"text": printable(f"{note.title}: {note.message}")},
-                      "locations": [{"physicalLocation": {"artifactLocation": {"uri": file_uri_reference(note.file)},
-                                                          **({"region": {"startLine": note.line}} if note.line else {})}}]}
-                     for note in notes(report)]
+    notifications = []
+    for note in notes(report):
+        location: dict[str, Any] = {"artifactLocation": {"uri": file_uri_reference(note.file)}}
+        if note.line is not None:
+            location["region"] = {"startLine": note.line}
+        notifications.append({"level": "warning", "message": {"text": printable(f"{note.title}: {note.message}")},
+                              "locations": [{"physicalLocation": location}]})
     notifications += [{"level": "note", "message": {"text": printable(f"not checked: {sentence}")}}
                       for sentence in not_checked(report)]
     return {"executionSuccessful": True, "exitCode": report.exit_code, "toolExecutionNotifications": notifications}
@@ -151,7 +154,8 @@ def _absent_results(report: JudgeReport, rule_ids: list[str]) -> list[dict[str, 
         rule = "creep" if old.verdict == "creeps" else _VERDICT_RULE.get(old.verdict, "low-margin")
         results.append({
             "ruleId": rule, "ruleIndex": rule_ids.index(rule), "level": "none", "kind": "pass",
-            "message": {"text": printable(f"{old.design} / {old.point}: fixed since the baseline ({old.verdict} there)")},
+            "message": {"text": printable(f"{old.design} / {old.point}: fixed since the baseline "
+                                          f"({old.verdict} there)")},
             "locations": [{"physicalLocation": {"artifactLocation": {"uri": file_uri_reference(old.file)}}}],
             "baselineState": "absent",
         })

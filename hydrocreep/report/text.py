@@ -267,7 +267,8 @@ def baseline_section(report: JudgeReport, style: Styler) -> list[str]:
                 worse.append(f"{label}: {change_text(change)}")
     lines = [style(f"against the baseline {printable(comparison.path)} (ratchet {comparison.ratchet:g}): "
                    f"{len(new)} new failure(s), {len(worse)} worse, {len(comparison.fixed)} fixed, "
-                   f"{len(known)} known and no worse, {len(comparison.absent)} point(s) no longer judged", "bold") + "\n"]
+                   f"{len(known)} known and no worse, {len(comparison.absent)} point(s) no longer judged", "bold")
+             + "\n"]
     for title, items in (("new", new), ("worse", worse), ("known", known)):
         lines.extend(f"  {title}: {item}\n" for item in items)
     for old in comparison.fixed:
