@@ -10,13 +10,14 @@ import hashlib
 import math
 import os
 from dataclasses import dataclass
+from typing import Any
 
 from hydrocreep.assessment import Verdict
 from hydrocreep.judging import DesignJudgement, JudgeReport
 from hydrocreep.report.safe_text import printable
 
 __all__ = ["Rule", "RULES", "Finding", "findings", "point_message", "failure_message", "probability_text",
-           "failure_rule", "NO_TOLERANCES_NOTE"]
+           "failure_rule", "NO_TOLERANCES_NOTE", "Note", "notes", "fidelity_difference"]
 
 
 @dataclass(frozen=True)
@@ -37,6 +38,8 @@ RULES: dict[str, Rule] = {
         Rule("creep-probability", "Creep probability", "Too many of the units built to the spec's tolerances "
              "creep: the upper end of the 95 % interval exceeds the gate's max_creep_probability."),
         Rule("invalid-spec", "Invalid spec", "The spec file cannot be read or validated."),
+        Rule("unused-waiver", "Unused waiver", "A waiver of the spec matches no failure: the point passes, fails by "
+             "another rule, or does not exist (a failure of the gate with --strict-waivers)."),
     )
 }
 
@@ -58,6 +61,13 @@ class Finding:
     title: str
     message: str
     fingerprint: str
+    #: ``error`` fails the run; ``note`` a failure the run accepts (waived, or known from the
+    #: baseline); ``warning`` an unused waiver without --strict-waivers
+    level: str = "error"
+    #: the waiver that accepts it (:class:`hydrocreep.waivers.Waiver`), or None
+    waiver: Any = None
+    #: against a baseline: ``new``, ``unchanged`` or ``updated`` (SARIF's baselineState), or None
+    baseline_state: str | None = None
 
 
 def _fingerprint(*parts: str) -> str:
@@ -155,28 +165,32 @@ def fidelity_phrase(design: DesignJudgement) -> str:
     return f"with discrete pistons at the worst breakaway angle ({model})"
 
 
+def fidelity_findings(design: DesignJudgement, index: int) -> list[str]:
+    """What a higher fidelity found at a point beyond its verdict: a margin at the breakaway limit,
+    rotor angles at which the pistons cannot break away."""
+    found = []
+    if design.fidelity != "linear" and design.limited_by(index) == "breakaway":
+        found.append(f"the margin {design.margin_of(index):.3g} is the breakaway limit: no breakaway impulse the "
+                     "supply can give makes the start-up stop")
+    if design.no_breakaway_angles and design.no_breakaway_angles[index][1] > 0:
+        ranges, fraction = design.no_breakaway_angles[index]
+        shown = ", ".join(f"{math.degrees(low):.3g}-{math.degrees(high):.3g} deg" for low, high in ranges)
+        found.append(f"at {100 * fraction:.3g} % of the rotor angles of a piston pitch ({shown}) the pistons facing "
+                     "port A cannot overcome the static friction: a rotor resting there never starts")
+    return found
+
+
 def fidelity_lines(design: DesignJudgement, quiet: bool = False) -> list[str]:
-    """What a higher fidelity found that the closed form does not say: differing verdicts, margins
-    at the breakaway limit, rotor angles that cannot break away."""
+    """The text report's lines of :func:`fidelity_difference` and :func:`fidelity_findings`."""
     lines = []
-    how = fidelity_phrase(design)
-    for index, linear in enumerate(design.verdicts["linear"]):
+    for index, point in enumerate(design.loaded.spec.operating_points):
         if quiet and design.passed[index]:
             continue
-        name = printable(design.loaded.spec.operating_points[index].name)
-        other = design.verdicts[design.fidelity][index]
-        if linear != other:
-            lines.append(f"fidelities differ at {name}: the closed form says {linear}, {how} {other}; "
-                         f"the gate uses the {design.fidelity} verdict")
-        if design.limited_by(index) == "breakaway":
-            lines.append(f"{name}: the margin {design.margin_of(index):.3g} is the breakaway limit: no breakaway "
-                         "impulse the supply can give makes the start-up stop")
-        if design.no_breakaway_angles and design.no_breakaway_angles[index][1] > 0:
-            ranges, fraction = design.no_breakaway_angles[index]
-            shown = ", ".join(f"{math.degrees(low):.3g}-{math.degrees(high):.3g} deg" for low, high in ranges)
-            lines.append(f"{name}: at {100 * fraction:.3g} % of the rotor angles of a piston pitch ({shown}) the "
-                         "pistons facing port A cannot overcome the static friction: a rotor resting there never "
-                         "starts")
+        name = printable(point.name)
+        difference = fidelity_difference(design, index)
+        if difference is not None:
+            lines.append(f"fidelities differ at {name}: {difference}")
+        lines.extend(f"{name}: {finding}" for finding in fidelity_findings(design, index))
     return lines
 
 
@@ -225,6 +239,9 @@ def _verdict_failure(design: DesignJudgement, index: int) -> str:
 
 def findings(report: JudgeReport) -> list[Finding]:
     """Every failure in the report, points first, in file order."""
+    from hydrocreep.report.adoption_text import failure_note, unused_waiver_text
+
+    adoption = report.adoption
     found: list[Finding] = []
     for design in report.designs:
         loaded = design.loaded
@@ -233,14 +250,74 @@ def findings(report: JudgeReport) -> list[Finding]:
                 continue
             rule = failure_rule(design, index)
             file, line = loaded.point_location(index)
+            change = adoption.change_at(design, index) if adoption is not None else None
             found.append(Finding(
                 rule, relative_path(file), line, f"{loaded.spec.name} / {point.name}: {rule.name.lower()}",
-                failure_message(design, index), _fingerprint(rule.id, relative_path(loaded.path), loaded.spec.name, point.name),
+                failure_message(design, index) + failure_note(adoption, design, index),
+                _fingerprint(rule.id, relative_path(loaded.path), loaded.spec.name, point.name),
+                level="error" if adoption is None or adoption.blocks(design, index) else "note",
+                waiver=adoption.waived_at(design, index) if adoption is not None else None,
+                baseline_state=change.state if change is not None else None,
             ))
+    for unused in adoption.unused if adoption is not None else []:
+        found.append(Finding(
+            RULES["unused-waiver"], relative_path(unused.file), unused.line,
+            f"{unused.design} / {unused.point}: unused waiver", unused_waiver_text(unused),
+            _fingerprint("unused-waiver", relative_path(unused.spec), unused.design, unused.point, unused.rule),
+            level="error" if adoption.strict_waivers else "warning",  # type: ignore[union-attr]
+        ))
     for problem in report.problems:
         found.append(Finding(
             RULES["invalid-spec"], relative_path(problem.file), problem.line,
             f"invalid spec: {problem.field}" if problem.field else "invalid spec",
             problem.message, _fingerprint("invalid-spec", relative_path(problem.file), problem.field, problem.message),
         ))
+    return found
+
+
+def fidelity_difference(design: DesignJudgement, index: int) -> str | None:
+    """Where the fidelity that gates says otherwise than the closed form, the sentence that
+    says so; None where they agree (or only the closed form ran)."""
+    if design.fidelity == "linear":
+        return None
+    linear, other = design.verdicts["linear"][index], design.verdicts[design.fidelity][index]
+    if linear == other:
+        return None
+    return (f"the closed form says {linear}, {fidelity_phrase(design)} {other}; the gate uses the {design.fidelity} "
+            "verdict")
+
+
+@dataclass(frozen=True)
+class Note:
+    """Something a reader of the results should know that is not a failure: a point outside
+    the linear model's range, fidelities that disagree, a gate that does not apply."""
+
+    file: str
+    line: int | None
+    title: str
+    message: str
+
+
+def notes(report: JudgeReport) -> list[Note]:
+    """The report's notes, in file order: cavitation, differing fidelities, no tolerances."""
+    found = []
+    for design, index, pressure in report.cavitating_points():
+        file, line = design.loaded.point_location(index)
+        name = design.loaded.spec.operating_points[index].name
+        found.append(Note(relative_path(file), line, f"{design.loaded.spec.name} / {name}: cavitation",
+                          cavitation_note(pressure, design.loaded.spec.load.cavitation_model)))
+    for design in report.designs:
+        for index, point in enumerate(design.loaded.spec.operating_points):
+            difference = fidelity_difference(design, index)
+            if difference is not None:
+                file, line = design.loaded.point_location(index)
+                found.append(Note(relative_path(file), line, f"{design.loaded.spec.name} / {point.name}: fidelities "
+                                  "differ", difference))
+            for finding in fidelity_findings(design, index):
+                file, line = design.loaded.point_location(index)
+                found.append(Note(relative_path(file), line, f"{design.loaded.spec.name} / {point.name}: "
+                                  f"{design.fidelity} fidelity", finding))
+        if design.probability_not_applicable:
+            found.append(Note(relative_path(design.loaded.path), None, f"{design.loaded.spec.name}: no tolerances",
+                              NO_TOLERANCES_NOTE))
     return found

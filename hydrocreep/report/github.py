@@ -1,8 +1,12 @@
 """``judge --format github``: GitHub Actions workflow commands and a job summary.
 
 Each failing point becomes ``::error file=F,line=L,title=T::message`` at the line of its
-operating point, so the failure shows on the pull request's diff. With ``$GITHUB_STEP_SUMMARY``
-set, a Markdown table of all points is appended to the job summary.
+operating point, so the failure shows on the pull request's diff; a waived one ``::notice``, an
+unused waiver and each note (cavitation, differing fidelities) ``::warning``; each file's tables
+are a log group. GitHub shows 10 annotations of a kind per step: above that a notice says that
+the job summary has them all. With ``$GITHUB_STEP_SUMMARY`` set, a Markdown table of all
+points is appended to the job summary. Every line of output is kept from reading as a command
+(:mod:`hydrocreep.report.workflow_log`).
 """
 
 from __future__ import annotations
@@ -26,14 +30,46 @@ def escape_property(text: str) -> str:
     return escape_data(text).replace(":", "%3A").replace(",", "%2C")
 
 
+#: Annotations of one kind GitHub shows for a step; the rest are dropped from the run's page.
+ANNOTATIONS_SHOWN = 10
+
+
+def _command(kind: str, file: str, line: int | None, title: str, message: str) -> str:
+    properties = [f"file={escape_property(file)}"]
+    if line is not None:
+        properties.append(f"line={line}")
+    properties.append(f"title={escape_property(title)}")
+    return f"::{kind} {','.join(properties)}::{escape_data(message)}"
+
+
 def render_github(report: JudgeReport) -> str:
+    """The workflow commands of a report: ``::error`` for each failure that fails the run,
+    ``::notice`` for a waived one, ``::warning`` for an unused waiver and for the notes
+    (cavitation, differing fidelities, a gate that does not apply); above
+    :data:`ANNOTATIONS_SHOWN` of a kind, a notice that the job summary has them all."""
+    from hydrocreep.report.adoption_text import waived_text
+    from hydrocreep.report.findings import notes
+
     lines = []
+    counts = {"error": 0, "warning": 0}
     for finding in findings(report):
-        properties = [f"file={escape_property(finding.file)}"]
-        if finding.line is not None:
-            properties.append(f"line={finding.line}")
-        properties.append(f"title={escape_property(finding.title)}")
-        lines.append(f"::error {','.join(properties)}::{escape_data(finding.message)}")
+        if finding.level == "note" and finding.waiver is None:
+            continue  # a known failure no worse than the baseline: in the summary, not on the diff
+        kind = {"error": "error", "warning": "warning", "note": "notice"}[finding.level]
+        message = finding.message
+        title = finding.title
+        if finding.waiver is not None:
+            title, message = f"{finding.title} (waived)", f"{waived_text(finding.waiver)}; {finding.message}"
+        counts[kind] = counts.get(kind, 0) + 1
+        lines.append(_command(kind, finding.file, finding.line, title, message))
+    for note in notes(report):
+        counts["warning"] += 1
+        lines.append(_command("warning", note.file, note.line, note.title, note.message))
+    for kind in ("error", "warning"):
+        if counts[kind] > ANNOTATIONS_SHOWN:
+            message = (f"{counts[kind]} {kind}s: GitHub shows only {ANNOTATIONS_SHOWN} {kind} annotations of a step; "
+                       "the job summary lists them all")
+            lines.append(f"::notice title=hydrocreep::{escape_data(message)}")
     return "\n".join(lines) + ("\n" if lines else "")
 
 
@@ -46,10 +82,14 @@ def markdown_summary(report: JudgeReport) -> str:
     """A Markdown report: a line of totals, a table of every point, and the spec problems."""
     failed, points = report.failed_count, report.point_count
     status = "passed" if report.passed else "failed"
+    adoption = report.adoption
+    waived, known = adoption.accepted_counts(report) if adoption is not None else (0, 0)
+    accepted = (f", {waived} waived" if waived else "") + (f", {known} known from the baseline" if known else "")
     out = [
         f"## hydrocreep judge: {status}",
         "",
-        f"{len(report.designs)} design(s), {points} point(s): {points - failed} passed, {failed} failed"
+        f"{len(report.designs)} design(s), {points} point(s): {points - failed} passed, {failed - waived - known} "
+        f"failed{accepted}"
         + (f"; {len({p.file for p in report.problems})} input(s) could not be judged" if report.problems else ""),
         "",
     ]
@@ -70,7 +110,7 @@ def markdown_summary(report: JudgeReport) -> str:
                     significant(float(a.margin[index]), 3), design.verdict_of(index),
                     significant(rpm(float(a.lowest_stable_speed[index]))),
                     significant(litres_per_minute(float(a.lowest_stable_flow[index]))),
-                    "✅ pass" if design.passed[index] else "❌ fail",
+                    _gate_cell(report, design, index),
                 ]
                 out.append("| " + " | ".join([*names, *(_cell(c) for c in cells)]) + " |")
         out.append("")
@@ -79,3 +119,15 @@ def markdown_summary(report: JudgeReport) -> str:
         out += [f"- {markdown_code(str(problem))}" for problem in report.problems]
         out.append("")
     return "\n".join(out) + "\n"
+
+
+def _gate_cell(report: JudgeReport, design: object, index: int) -> str:
+    """✅ pass, ❌ fail, or ⚠️ waived / known for a failure the run accepts."""
+    adoption = report.adoption
+    if design.passed[index]:  # type: ignore[attr-defined]
+        return "✅ pass"
+    if adoption is not None and adoption.waived_at(design, index) is not None:
+        return "⚠️ waived"
+    if adoption is not None and adoption.known_at(design, index):
+        return "⚠️ known"
+    return "❌ fail"
