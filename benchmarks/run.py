@@ -339,6 +339,32 @@ def creep_probability(repeat: int, samples: int) -> list[tuple[str, str]]:
              f"(extrapolated from 200) = {looped / vectorised:.0f}x")]
 
 
+def creep_probability_memory(samples: int, count: int = 40) -> list[tuple[str, str]]:
+    """The peak traced memory of a study of ``count`` points, against the memory its draws would
+    keep were all the points judged on one pass (24 bytes a draw a point, the figure that grew
+    without bound before the points were judged in groups)."""
+    import tracemalloc
+
+    from hydrocreep.spec.loader import load_spec
+    from hydrocreep.uncertainty import KEPT_BYTES, MEMORY_LIMIT, uncertainty
+
+    spec = load_spec(REPO / "configs" / "prototype-tolerances.yaml").spec
+    base = spec.operating_points[0]
+    points = [base.model_copy(update={"name": f"p{k}", "load_flow": base.load_flow * (1 + k / count)})
+              for k in range(count)]
+    many = spec.model_copy(update={"operating_points": points})
+    uncertainty(many.model_copy(update={"operating_points": points[:1]}), samples=1_000)  # imports out
+    tracemalloc.start()
+    started = time.perf_counter()
+    uncertainty(many, samples=samples)
+    elapsed = time.perf_counter() - started
+    _, peak = tracemalloc.get_traced_memory()
+    tracemalloc.stop()
+    return [(f"`uncertainty` of {count} points x {samples:,} draws, in process: peak traced memory / the draws "
+             f"of every point at once (goal: under the limit of {MEMORY_LIMIT / 2**20:.0f} MiB whatever the points)",
+             f"{peak / 1e6:.0f} MB / {KEPT_BYTES * samples * count / 1e6:.0f} MB, {elapsed:.1f} s")]
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="smaller sizes, for a smoke test")
@@ -358,6 +384,7 @@ def main() -> None:
     rows += rig_fit(1 if quick else 3)
     rows += fidelity_cost(3 if quick else 5)
     rows += creep_probability(3 if quick else 5, 10**5 if quick else 10**6)
+    rows += creep_probability_memory(30_000 if quick else 300_000)
     print("| benchmark | result |\n|---|---|")
     for name, value in rows:
         print(f"| {name} | {value} |")

@@ -14,6 +14,12 @@ index only, never on which process or in which order it is judged:
 So the same seed gives the same numbers to the last bit, however the chunks are spread. Every
 point is judged on the same draws (common random numbers), so that points compare fairly.
 
+The memory a study holds is bounded in bytes, not by a count of draws or points: a point keeps
+:data:`KEPT_BYTES` a draw for its quantiles, the points are judged in groups that keep at most
+:data:`GROUP_BYTES` together (one pass over the chunks a group, the uniform numbers drawn again
+for each), and a study that would hold more than :data:`MEMORY_LIMIT` (one point's draws, a
+Latin hypercube of all draws, the chunk being judged) is refused before any work.
+
 The probability of creep is the fraction of draws whose verdict is ``creeps`` (or ``unstable``),
 with the Wilson score interval at 95 % (docs/derivations.md, section 10); the quantiles of the margin Z/Z0
 and of the lowest stable speed and flow (Eq. 35, 36) are over the draws where they are defined
@@ -41,7 +47,7 @@ from hydrocreep.spec.models import DesignSpec
 from hydrocreep.tolerances import Tolerance
 
 __all__ = [
-    "SAMPLERS", "CHUNK", "MAX_SAMPLES", "QUANTILES", "PointUncertainty", "Sensitivity", "UncertaintyStudy",
+    "SAMPLERS", "CHUNK", "MEMORY_LIMIT", "GROUP_BYTES", "KEPT_BYTES", "QUANTILES", "point_groups", "PointUncertainty", "Sensitivity", "UncertaintyStudy",
     "uncertainty", "uniform_chunk", "chunk_sizes", "wilson_interval", "sobol_indices", "ProbabilityCurve",
     "probability_curve", "require_salib",
 ]
@@ -53,9 +59,22 @@ SAMPLERS = ("random", "sobol", "lhs")
 CHUNK = 65_536
 #: Draws a work unit of the nonlinear and piston fidelities holds (each costs milliseconds).
 FIDELITY_BLOCK = 256
-#: Most draws one study may take (each costs ~150 bytes while its chunk is judged, and 24 bytes
-#: kept for the quantiles).
-MAX_SAMPLES = 20_000_000
+#: The most memory a study may hold at once [bytes]: 20,300,000 draws of any number of points
+#: with the ``random`` or ``sobol`` sampler fit (10,100,000 on a cluster, which hands a pass's
+#: results back at once), 2,790,000 of a Latin hypercube of 8 tolerances.
+MEMORY_LIMIT = 512 * 2**20
+#: The memory the draws of the points judged together may keep [bytes] (at least one point is).
+GROUP_BYTES = 64 * 2**20
+#: Memory a draw keeps at a point for the quantiles: its margin, lowest stable flow and speed
+#: (float64) [bytes].
+KEPT_BYTES = 24
+#: Memory a draw of the work unit being judged takes at one point, its inputs and every
+#: intermediate of Eq. 15-36 [bytes] (tracemalloc: about 500), and at each further point of its
+#: group (its results until they are kept, and what each point of a work unit leaves: about 75).
+JUDGING_BYTES, _JUDGED_BYTES = 640, 96
+#: Memory a draw takes a tolerance while the Latin hypercube of all draws is made (its numbers,
+#: its permutations and their difference, float64), and kept after (its numbers) [bytes].
+_HYPERCUBE_MADE_BYTES, _HYPERCUBE_KEPT_BYTES = 24, 8
 #: The quantiles reported, as the JSON keys write them.
 QUANTILES = (0.01, 0.05, 0.5, 0.95, 0.99)
 _CREEP_CODES = (VERDICTS.index(Verdict.CREEPS), VERDICTS.index(Verdict.UNSTABLE))
@@ -247,28 +266,80 @@ def _linearised_throttle(inputs: Inputs, coefficient: float) -> tuple[Inputs, In
 
 # --- the study ----------------------------------------------------------------------------------
 
+def study_bytes(samples: int, dimensions: int, sampler: str, together: int = 1, step: int = CHUNK,
+                copies: int = 1) -> int:
+    """The memory [bytes] a study of ``samples`` draws of ``dimensions`` tolerances holds while it
+    judges ``together`` points on each pass over the chunks, in work units of ``step`` draws: the
+    kept draws (``copies`` 2 where a cluster hands back a pass's results all at once), the chunk
+    being judged and, with ``lhs``, the hypercube of all draws (more while it is made than after)."""
+    unit = min(step, samples)
+    judging = JUDGING_BYTES * unit + _JUDGED_BYTES * unit * together
+    kept = KEPT_BYTES * copies * together * samples
+    if sampler != "lhs":
+        return kept + judging
+    made = _HYPERCUBE_MADE_BYTES * dimensions * samples
+    return max(made, _HYPERCUBE_KEPT_BYTES * dimensions * samples + kept + judging)
+
+
+def point_groups(samples: int, points: int, dimensions: int, sampler: str, step: int = CHUNK,
+                 copies: int = 1) -> list[range]:
+    """The operating points judged together on each pass over the draws: as many as keep at most
+    :data:`GROUP_BYTES` together (at least one), in groups of even size. A study that would hold
+    more than :data:`MEMORY_LIMIT` with one point a pass is refused, with the samples that fit."""
+    need = study_bytes(samples, dimensions, sampler, 1, step, copies)
+    if need > MEMORY_LIMIT:
+        fits = samples
+        while fits > 1 and study_bytes(fits, dimensions, sampler, 1, step, copies) > MEMORY_LIMIT:
+            fits = max(1, fits * MEMORY_LIMIT // study_bytes(fits, dimensions, sampler, 1, step, copies))
+        kept = f"{KEPT_BYTES * copies} bytes a draw for the quantiles"
+        if copies > 1:
+            kept += f", {copies} copies as a cluster hands back a pass's results at once"
+        if sampler == "lhs":
+            kept += f" and {_HYPERCUBE_MADE_BYTES * dimensions} while the Latin hypercube of {dimensions} tolerances is made"
+        raise LimitError(f"a study of {samples:,} samples needs {need / 2**20:,.0f} MiB ({kept}), more than its "
+                         f"limit of {MEMORY_LIMIT / 2**20:,.0f} MiB: take at most {fits:,} samples"
+                         + (" (or the random or sobol sampler, which draw by chunk)" if sampler == "lhs" else ""))
+    point_bytes = KEPT_BYTES * copies * samples
+    room = MEMORY_LIMIT - study_bytes(samples, dimensions, sampler, 0, step, copies)
+    together = max(1, min(points, GROUP_BYTES // point_bytes, room // point_bytes))
+    count = -(-points // together)
+    size = -(-points // count)
+    return [range(start, min(start + size, points)) for start in range(0, points, size)]
+
+
 @dataclass
-class _Tally:
-    """What a point keeps of its chunks: counts, and the per-draw values for the quantiles."""
+class _Kept:
+    """What one point keeps of its draws: the verdict counts, and each draw's values for the
+    quantiles, written at the draw's index (so the order the work units finish in is immaterial)."""
 
     counts: NDArray[np.int64]
-    margin: list[FloatArray]
-    flow: list[FloatArray]
-    speed: list[FloatArray]
+    margin: FloatArray
+    flow: FloatArray
+    speed: FloatArray
+
+    @classmethod
+    def empty(cls, samples: int) -> _Kept:
+        return cls(np.zeros(len(VERDICTS), dtype=np.int64), np.empty(samples), np.empty(samples), np.empty(samples))
+
+    def add(self, offset: int, found: tuple[NDArray[np.int64], FloatArray, FloatArray, FloatArray]) -> None:
+        counts, margin, flow, speed = found
+        self.counts += counts
+        for kept, values in ((self.margin, margin), (self.flow, flow), (self.speed, speed)):
+            kept[offset:offset + len(values)] = values
 
 
 def judge_chunk(spec: DesignSpec, tolerances: Sequence[Tolerance], sampler: str, seed: int, index: int, size: int,
                 block: FloatArray | None = None, rows: tuple[int, int] | None = None, fidelity: str = "linear",
-                override: tuple[str, float] | None = None,
+                override: tuple[str, float] | None = None, points: Sequence[int] | None = None,
                 ) -> list[tuple[NDArray[np.int64], FloatArray, FloatArray, FloatArray]]:
-    """The draws ``rows`` (default: all) of chunk ``index`` judged at every operating point: per
-    point the verdict counts (at ``fidelity``) and the closed form's margin, lowest stable flow
-    and speed of each draw. ``block`` is those rows of a Latin hypercube (``lhs``). A pure
-    function of its arguments (what a cluster worker runs)."""
+    """The draws ``rows`` (default: all) of chunk ``index`` judged at the operating points
+    ``points`` (default: every one): per point the verdict counts (at ``fidelity``) and the
+    closed form's margin, lowest stable flow and speed of each draw. ``block`` is those rows of a
+    Latin hypercube (``lhs``). A pure function of its arguments (what a cluster worker runs)."""
     start, stop = rows if rows is not None else (0, size)
     u = uniform_chunk(sampler, seed, index, stop, len(tolerances), block, start)
     found = []
-    for point in range(len(spec.operating_points)):
+    for point in range(len(spec.operating_points)) if points is None else points:
         inputs, judged = _draws(spec, point, tolerances, override)(u)
         bad = judged.non_finite()
         if np.any(bad):
@@ -312,15 +383,18 @@ def _per_draw(item: Any, count: int) -> Any:
         for f in dataclasses.fields(item)})
 
 
-def _quantiles(parts: list[FloatArray]) -> FloatArray:
-    values = np.concatenate(parts) if parts else np.empty(0)
-    values = values[~np.isnan(values)]
-    if values.size == 0:
+def _quantiles(values: FloatArray) -> FloatArray:
+    """The :data:`QUANTILES` of the draws where ``values`` is defined (not NaN), reordering
+    ``values`` in place rather than copying it."""
+    defined = values.size - int(np.count_nonzero(np.isnan(values)))
+    if defined == 0:
         return np.full(len(QUANTILES), np.nan)
+    if defined < values.size:
+        values.partition(defined)  # NaN sorts above inf: the defined values come first
     # the empirical quantile (the smallest draw with at least the fraction q at or below it): a
     # value some unit has, and defined where draws are infinite (an overdamped unit's margin),
     # which interpolation between inf and inf is not
-    return np.quantile(values, QUANTILES, method="inverted_cdf")
+    return np.quantile(values[:defined], QUANTILES, method="inverted_cdf", overwrite_input=True)
 
 
 def uncertainty(spec: Any, *, samples: int = 10_000, seed: int = 0, sampler: str = "random",
@@ -367,43 +441,48 @@ def uncertainty(spec: Any, *, samples: int = 10_000, seed: int = 0, sampler: str
 
     if fidelity not in FIDELITIES:
         raise InputError(f"fidelity is one of {', '.join(FIDELITIES)}; got {fidelity!r}")
-    if not 1 <= samples <= MAX_SAMPLES:
-        raise LimitError(f"a study takes 1 to {MAX_SAMPLES:,} samples; asked for {samples:,}")
+    if samples < 1:
+        raise InputError(f"a study takes at least 1 sample; asked for {samples:,}")
     if not 0 <= seed < 2**63:
         raise InputError(f"the seed is a whole number from 0 to 2^63 - 1; got {seed}")
-    sizes = chunk_sizes(samples)
-    whole = latin_hypercube(seed, samples, len(tolerances)) if sampler == "lhs" else None
     n_points = len(spec.operating_points)
-    tallies = [_Tally(np.zeros(len(VERDICTS), dtype=np.int64), [], [], []) for _ in range(n_points)]
-
-    def collect(results: list[tuple[NDArray[np.int64], FloatArray, FloatArray, FloatArray]]) -> None:
-        for tally, (counts, margin, flow, speed) in zip(tallies, results):
-            tally.counts += counts
-            tally.margin.append(margin)
-            tally.flow.append(flow)
-            tally.speed.append(speed)
-
     step = CHUNK if fidelity == "linear" else FIDELITY_BLOCK
-    arguments = [(spec, tolerances, sampler, seed, index, size,
-                  None if whole is None else whole[index * CHUNK + start:index * CHUNK + min(start + step, size)],
-                  (start, min(start + step, size)), fidelity, override)
-                 for index, size in enumerate(sizes) for start in range(0, size, step)]
-    if map_chunks is None:
-        for done, chunk in enumerate(arguments, start=1):
-            collect(judge_chunk(*chunk))
-            if progress is not None:
-                progress(done, len(arguments))
-    else:
-        for results in map_chunks(judge_chunk, arguments, progress):
-            collect(results)
+    groups = point_groups(samples, n_points, len(tolerances), sampler, step, 1 if map_chunks is None else 2)
+    whole = latin_hypercube(seed, samples, len(tolerances)) if sampler == "lhs" else None
+    units = [(index, size, start, min(start + step, size)) for index, size in enumerate(chunk_sizes(samples))
+             for start in range(0, size, step)]
+    found: list[tuple[NDArray[np.int64], FloatArray, FloatArray, FloatArray]] = []
+    for number, group in enumerate(groups):
+        kept = [_Kept.empty(samples) for _ in group]
+        arguments = [(spec, tolerances, sampler, seed, index, size,
+                      None if whole is None else whole[index * CHUNK + start:index * CHUNK + stop],
+                      (start, stop), fidelity, override, group)
+                     for index, size, start, stop in units]
+        offsets = [index * CHUNK + start for index, _, start, _ in units]
+        done_before = number * len(units)
+        told = None if progress is None else (
+            lambda done, total, before=done_before: progress(before + done, len(groups) * total))
+        if map_chunks is None:
+            results: Any = (judge_chunk(*unit) for unit in arguments)
+        else:
+            results = map_chunks(judge_chunk, arguments, told)
+        for done, (offset, unit_results) in enumerate(zip(offsets, results), start=1):
+            for point, point_results in zip(kept, unit_results):
+                point.add(offset, point_results)
+            if map_chunks is None and told is not None:
+                told(done, len(units))
+        del results
+        for point in kept:  # the quantiles sort the kept draws in place: no copy of them is made
+            found.append((point.counts, _quantiles(point.margin), _quantiles(point.flow), _quantiles(point.speed)))
+        del kept
     if nominal is not None:
         nominal_margin = nominal.margin
     else:
         nominal_margin = np.array([float(np.ravel(_draws(spec, k, [], override)(np.empty((1, 0)))[1].margin)[0])
                                    for k in range(n_points)])
     points = []
-    for index, (point, tally) in enumerate(zip(spec.operating_points, tallies)):
-        creeps = int(sum(tally.counts[code] for code in _CREEP_CODES))
+    for index, (point, (counts, margin, flow, speed)) in enumerate(zip(spec.operating_points, found)):
+        creeps = int(sum(counts[code] for code in _CREEP_CODES))
         found = None
         if sensitivity:
             found, of = sobol_sensitivity(spec, index, tolerances, sensitivity_samples, seed)
@@ -413,10 +492,10 @@ def uncertainty(spec: Any, *, samples: int = 10_000, seed: int = 0, sampler: str
             creeps=creeps,
             creep_probability=creeps / samples,
             creep_probability_interval=wilson_interval(creeps, samples),
-            verdict_counts={str(v): int(tally.counts[k]) for k, v in enumerate(VERDICTS) if tally.counts[k]},
-            margin_quantiles=_quantiles(tally.margin),
-            lowest_stable_flow_quantiles=_quantiles(tally.flow),
-            lowest_stable_speed_quantiles=_quantiles(tally.speed),
+            verdict_counts={str(v): int(counts[k]) for k, v in enumerate(VERDICTS) if counts[k]},
+            margin_quantiles=margin,
+            lowest_stable_flow_quantiles=flow,
+            lowest_stable_speed_quantiles=speed,
             nominal_margin=float(nominal_margin[index]),
             sensitivity=found,
             sensitivity_of=of if sensitivity else "margin",

@@ -587,9 +587,10 @@ def test_an_overdamped_design_has_infinite_margins_and_no_indices(recwarn: pytes
 def test_quantiles_are_values_of_drawn_units() -> None:
     from hydrocreep.uncertainty import _quantiles
 
-    values = np.array([5.0, 1.0, 4.0, 2.0, 3.0, np.inf, np.nan])
+    values = np.array([np.nan, 5.0, 1.0, np.nan, 4.0, 2.0, 3.0, np.inf, np.nan])
     # of the six defined draws: 1 % -> the smallest, 50 % -> the third, 99 % -> the largest (inf)
-    assert _quantiles([values]).tolist() == [1.0, 1.0, 3.0, math.inf, math.inf]
+    assert _quantiles(values).tolist() == [1.0, 1.0, 3.0, math.inf, math.inf]
+    assert np.isnan(_quantiles(np.full(3, np.nan))).all()
 
 
 def test_a_curve_against_the_viscosity_of_a_temperature_oil_is_refused() -> None:
@@ -704,3 +705,73 @@ def test_a_point_judge_cannot_trust_is_not_studied(tmp_path: Path) -> None:
     assert gated.exit_code == 2
     assert gated.stderr.count("the steady speed would be") == 1
     assert f"{spec}:{line}: operating_points[0]: the steady speed would be" in gated.stderr
+
+
+# --- memory bounded in bytes, whatever the number of points ---------------------------------------
+
+def _points(count: int):
+    """The tolerance spec with ``count`` operating points (load flows 26 to 40 L/min)."""
+    spec = load_spec(TOLERANCED).spec
+    base = spec.operating_points[0]
+    return spec.model_copy(update={"operating_points": [
+        base.model_copy(update={"name": f"p{k}", "load_flow": base.load_flow * (1 + 0.5 * k / count)})
+        for k in range(count)]})
+
+
+def test_the_memory_of_a_study_does_not_grow_with_its_points(monkeypatch: pytest.MonkeyPatch) -> None:
+    """With groups of two points, a study of ten points holds about what one of two holds: the
+    peak traced memory grows by less than two points' kept draws (24 bytes a draw, 3.2 MB; the
+    rest of a point's work, a few hundred kB, is the margin), where it used to grow by the eight
+    more points' draws (13 MB), and stays within the estimate the limit is checked against."""
+    import tracemalloc
+
+    import hydrocreep.uncertainty as module
+
+    samples = CHUNK + 1_000  # two work units
+    monkeypatch.setattr(module, "GROUP_BYTES", 2 * module.KEPT_BYTES * samples)
+    two, ten = _points(2), _points(10)
+    uncertainty(two, samples=100)  # imports and first-use caches out of the measurement
+    peaks = []
+    for spec in (two, ten):
+        tracemalloc.start()
+        try:
+            uncertainty(spec, samples=samples)
+            peaks.append(tracemalloc.get_traced_memory()[1])
+        finally:
+            tracemalloc.stop()
+    assert peaks[1] - peaks[0] < 2 * module.KEPT_BYTES * samples
+    assert peaks[1] <= module.study_bytes(samples, len(ten.tolerance_list()), "random", together=2)
+
+
+@pytest.mark.parametrize("sampler", ["random", "lhs"])
+def test_a_study_gives_the_same_numbers_however_its_points_are_grouped(monkeypatch: pytest.MonkeyPatch,
+                                                                       sampler: str) -> None:
+    import hydrocreep.uncertainty as module
+
+    spec = _points(3)
+    together = uncertainty(spec, samples=CHUNK + 123, seed=3, sampler=sampler)
+    monkeypatch.setattr(module, "GROUP_BYTES", 1)  # one point a pass
+    assert len(module.point_groups(CHUNK + 123, 3, len(spec.tolerance_list()), sampler)) == 3
+    for apart in (uncertainty(spec, samples=CHUNK + 123, seed=3, sampler=sampler),
+                  uncertainty(spec, samples=CHUNK + 123, seed=3, sampler=sampler, map_chunks=_in_order_reversed)):
+        for a, b in zip(together.points, apart.points):
+            assert a.verdict_counts == b.verdict_counts
+            for name in ("margin_quantiles", "lowest_stable_flow_quantiles", "lowest_stable_speed_quantiles"):
+                assert getattr(a, name).tobytes() == getattr(b, name).tobytes()
+
+
+def test_a_study_is_limited_by_its_bytes_not_by_its_counts() -> None:
+    """20,000,000 draws of 40 points used to need 20 GB; now one point a pass, within 512 MiB. A
+    study whose one point does not fit is refused before any work, in bytes, with the samples
+    that fit (24 bytes a draw: 512 MiB / 24 B is 22.4 million less the working memory)."""
+    from hydrocreep.errors import LimitError
+    from hydrocreep.uncertainty import MEMORY_LIMIT, point_groups, study_bytes
+
+    assert MEMORY_LIMIT == 512 * 2**20
+    assert [len(group) for group in point_groups(20_000_000, 40, 8, "random")] == [1] * 40
+    assert study_bytes(20_000_000, 8, "random") <= MEMORY_LIMIT
+    with pytest.raises(LimitError, match=r"30,000,000 samples needs 7\d\d MiB .* limit of 512 MiB: take at most "
+                                         r"20,[0-9,]+ samples"):
+        uncertainty(TOLERANCED, samples=30_000_000)
+    with pytest.raises(LimitError, match=r"Latin hypercube of 8 tolerances .* at most 2,[0-9,]+ samples"):
+        uncertainty(TOLERANCED, samples=5_000_000, sampler="lhs")
