@@ -509,8 +509,9 @@ def uncertainty(
     ] = "linear",
     sensitivity: Annotated[bool, typer.Option("--sensitivity", help="Also rank the tolerances by their Sobol' "
                                               "indices of the margin.")] = False,
-    sensitivity_samples: Annotated[int, typer.Option(metavar="N", min=64, max=1_048_576,
-                                                     help="Base draws of the Sobol' indices (N (d+2) runs).")] = 4_096,
+    sensitivity_samples: Annotated[int, typer.Option(metavar="N", min=64, max=65_536,
+                                                     help="Base draws of the Sobol' indices (N (d+2) runs; "
+                                                     "65,536 fit in memory with up to 9 tolerances).")] = 4_096,
     workers: Annotated[Optional[int], _workers_option("Judge the chunks of draws")] = None,
     scheduler: Annotated[Optional[str], _scheduler_option()] = None,
     param: Annotated[Optional[str], typer.Option(metavar="FIELD", help="Draw the creep probability against this "

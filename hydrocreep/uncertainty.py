@@ -35,7 +35,7 @@ import math
 import warnings
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -45,6 +45,9 @@ from hydrocreep.design import Fluid, OperatingConditions, Transformer
 from hydrocreep.errors import InputError, LimitError
 from hydrocreep.spec.models import DesignSpec
 from hydrocreep.tolerances import Tolerance
+
+if TYPE_CHECKING:
+    from hydrocreep.spec.loader import LoadedSpec
 
 __all__ = [
     "SAMPLERS", "CHUNK", "MEMORY_LIMIT", "GROUP_BYTES", "KEPT_BYTES", "QUANTILES", "point_groups", "PointUncertainty", "Sensitivity", "UncertaintyStudy",
@@ -75,6 +78,11 @@ JUDGING_BYTES, _JUDGED_BYTES = 640, 96
 #: Memory a draw takes a tolerance while the Latin hypercube of all draws is made (its numbers,
 #: its permutations and their difference, float64), and kept after (its numbers) [bytes].
 _HYPERCUBE_MADE_BYTES, _HYPERCUBE_KEPT_BYTES = 24, 8
+#: Memory a base draw of the Sobol' indices takes [bytes], with d tolerances ``_SALTELLI_BYTES +
+#: 10 d (d + 2)``: Saltelli's d + 2 rows of uniform numbers and their margins, and SALib's
+#: bootstrap of 100 resamples of each (tracemalloc: 6,500 + 10 d (d + 2)); 65,536 base draws of
+#: up to 9 tolerances fit in :data:`MEMORY_LIMIT`.
+_SALTELLI_BYTES = 7_000
 #: The quantiles reported, as the JSON keys write them.
 QUANTILES = (0.01, 0.05, 0.5, 0.95, 0.99)
 _CREEP_CODES = (VERDICTS.index(Verdict.CREEPS), VERDICTS.index(Verdict.UNSTABLE))
@@ -435,6 +443,7 @@ def uncertainty(spec: Any, *, samples: int = 10_000, seed: int = 0, sampler: str
             raise SpecError(problems)
     if sensitivity:
         require_salib()
+        check_sensitivity_memory(sensitivity_samples, len(tolerances))
     if sampler not in SAMPLERS:
         raise InputError(f"sampler is one of {', '.join(SAMPLERS)}; got {sampler!r}")
     from hydrocreep.fidelity import FIDELITIES
@@ -485,7 +494,7 @@ def uncertainty(spec: Any, *, samples: int = 10_000, seed: int = 0, sampler: str
         creeps = int(sum(counts[code] for code in _CREEP_CODES))
         found = None
         if sensitivity:
-            found, of = sobol_sensitivity(spec, index, tolerances, sensitivity_samples, seed)
+            found, of = sobol_sensitivity(spec, index, tolerances, sensitivity_samples, seed, loaded)
         points.append(PointUncertainty(
             point=point.name,
             samples=samples,
@@ -518,6 +527,30 @@ def require_salib() -> None:
         raise InputError("sensitivity indices need SALib: pip install 'hydrocreep[uncertainty]'")
 
 
+def sensitivity_bytes(samples: int, dimensions: int) -> int:
+    """The memory [bytes] the Sobol' indices of ``samples`` base draws of ``dimensions`` tolerances
+    take at most: SALib's bootstrap, or before it Saltelli's draws and their margins with the
+    chunk of them being judged."""
+    runs = samples * (dimensions + 2)
+    judging = 8 * (dimensions + 1) * runs + JUDGING_BYTES * min(CHUNK, runs)
+    return max(samples * _saltelli_bytes(dimensions), judging)
+
+
+def _saltelli_bytes(dimensions: int) -> int:
+    return _SALTELLI_BYTES + 10 * dimensions * (dimensions + 2)
+
+
+def check_sensitivity_memory(samples: int, dimensions: int) -> None:
+    """Refuse Sobol' indices that would take more than :data:`MEMORY_LIMIT`, with the base draws
+    that fit (checked before the study, not after its draws)."""
+    need = sensitivity_bytes(samples, dimensions)
+    if need > MEMORY_LIMIT:
+        fits = MEMORY_LIMIT // _saltelli_bytes(dimensions)
+        raise LimitError(f"the Sobol' indices of {samples:,} base draws of {dimensions} tolerances need "
+                         f"{need / 2**20:,.0f} MiB, more than their limit of {MEMORY_LIMIT / 2**20:,.0f} MiB: take at "
+                         f"most {fits:,} base draws")
+
+
 def sobol_indices(model: Callable[[FloatArray], FloatArray], names: Sequence[str], samples: int,
                   seed: int) -> list[Sensitivity]:
     """First-order and total Sobol' indices of ``model(u)`` (u: uniform numbers in (0, 1), one
@@ -543,34 +576,59 @@ def sobol_indices(model: Callable[[FloatArray], FloatArray], names: Sequence[str
 
 
 def sobol_sensitivity(spec: DesignSpec, index: int, tolerances: Sequence[Tolerance], samples: int,
-                      seed: int) -> tuple[list[Sensitivity], str]:
+                      seed: int, loaded: LoadedSpec | None = None) -> tuple[list[Sensitivity], str]:
     """The indices of one point's margin Z/Z0 over its tolerances, ranked by the total index.
     Where a draw has no finite margin (an overdamped unit's is infinite, a unit that never
-    breaks away has none) the indices are those of the creep indicator (1 creeps, 0 not)."""
+    breaks away has none) the indices are those of the creep indicator (1 creeps, 0 not).
+
+    The draws are judged :data:`CHUNK` at a time, and refused as the study's own are where a
+    model quantity overflows (:meth:`CreepAssessment.non_finite`), at the point's line of
+    ``loaded``: Saltelli's estimators combine each base draw with its d + 1 recombinations, so
+    leaving some draws out would not estimate the indices of the tolerances' laws at all."""
     evaluate = _evaluator(spec, index, tolerances)
-    judged: list[CreepAssessment] = []
+    judged: list[tuple[FloatArray, NDArray[np.bool_]]] = []
 
     def margin(u: FloatArray) -> FloatArray:
-        result = evaluate(u)
-        judged.append(result)
-        return result.margin
+        values, creeps, overflows = np.empty(len(u)), np.empty(len(u), dtype=bool), 0
+        for start in range(0, len(u), CHUNK):
+            part = evaluate(u[start:start + CHUNK])
+            overflows += int(np.count_nonzero(part.non_finite()))
+            values[start:start + CHUNK] = part.margin
+            creeps[start:start + CHUNK] = np.isin(part.verdict_code, _CREEP_CODES)
+        if overflows:
+            _refuse_overflow(spec, index, loaded, f"{overflows:,} of the {len(u):,} draws of the Sobol' indices give "
+                             "a model quantity that overflows (Saltelli's draws reach farther into the tails of the "
+                             "tolerances than the study's); narrow the tolerances")
+        judged.append((values, creeps))
+        return values
 
     names = [t.name for t in tolerances]
     found = sobol_indices(margin, names, samples, seed)
     of = "margin"
-    result = judged[-1]
-    if not np.all(np.isfinite(result.margin)):
+    margins, creeps = judged[-1]
+    if not np.all(np.isfinite(margins)):
         of = "creep indicator"
-        indicator_values = np.isin(result.verdict_code, _CREEP_CODES).astype(float)
+        indicator_values = creeps.astype(float)
         if np.all(indicator_values == indicator_values[0]):  # no variance to share out
             return [], "creep indicator (the same verdict at every draw)"
 
         def indicator(u: FloatArray) -> FloatArray:  # the same draws (same seed and size): reuse them
             return indicator_values
         found = sobol_indices(indicator, names, samples, seed)
-    elif np.all(result.margin == result.margin[0]):
+    elif np.all(margins == margins[0]):
         return [], "margin (the same at every draw)"
     return sorted(found, key=lambda s: -s.total), of
+
+
+def _refuse_overflow(spec: DesignSpec, index: int, loaded: LoadedSpec | None, message: str) -> None:
+    """Raise the problem ``message`` of operating point ``index``: a located SpecError where the
+    spec was loaded from a file, an InputError naming the point otherwise."""
+    if loaded is None:
+        raise InputError(f"point {spec.operating_points[index].name!r}: {message}")
+    from hydrocreep.spec.problems import SpecError, SpecProblem
+
+    file, line = loaded.point_location(index)
+    raise SpecError([SpecProblem(file, line, f"operating_points[{index}]", message)])
 
 
 @dataclass(frozen=True)

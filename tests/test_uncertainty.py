@@ -775,3 +775,38 @@ def test_a_study_is_limited_by_its_bytes_not_by_its_counts() -> None:
         uncertainty(TOLERANCED, samples=30_000_000)
     with pytest.raises(LimitError, match=r"Latin hypercube of 8 tolerances .* at most 2,[0-9,]+ samples"):
         uncertainty(TOLERANCED, samples=5_000_000, sampler="lhs")
+
+
+# --- the Sobol' indices: the study's validity rule, and memory -------------------------------------
+
+def test_sensitivity_draws_that_overflow_are_refused_as_the_study_refuses_its_own(tmp_path: Path) -> None:
+    """A viscous loss known to a factor of 1e100 overflows beyond about 3 standard deviations
+    (u > 0.9988): the study's 100 draws of seed 0 stay below, Saltelli's 3,072 draws do not. The
+    indices used to be computed over the overflowing draws (exit 0); they are refused at the
+    point's line, exit 2, nothing on stdout."""
+    text = spec_text({"transformer.loss_coefficients.viscous": {"distribution": "lognormal", "factor": 1e100}})
+    spec = tmp_path / "wide.yaml"
+    spec.write_text(text)
+    study = runner.invoke(app, ["uncertainty", str(spec), "--samples", "100"])
+    assert study.exit_code == 0, study.output  # the study itself is valid
+    result = runner.invoke(app, ["uncertainty", str(spec), "--samples", "100", "--sensitivity",
+                                 "--sensitivity-samples", "1024"])
+    line = next(k for k, row in enumerate(text.splitlines(), 1) if row.lstrip().startswith("- name:"))
+    assert result.exit_code == 2 and result.stdout == ""
+    assert f"{spec}:{line}: operating_points[0]: " in result.stderr
+    assert "draws of the Sobol' indices give a model quantity that overflows" in result.stderr
+    assert "Traceback" not in result.output
+
+
+def test_sensitivity_memory_is_limited_in_bytes() -> None:
+    """SALib's bootstrap takes about 7 kB a base draw (100 resamples of d + 2 rows): the indices
+    are refused before the study where they would exceed the study's 512 MiB, with what fits;
+    the 65,536 that --sensitivity-samples advertises fit with the shipped spec's 8 tolerances."""
+    from hydrocreep.errors import LimitError
+    from hydrocreep.uncertainty import MEMORY_LIMIT, check_sensitivity_memory, sensitivity_bytes
+
+    check_sensitivity_memory(65_536, 8)
+    assert sensitivity_bytes(65_536, 8) <= MEMORY_LIMIT
+    with pytest.raises(LimitError, match=r"1,048,576 base draws of 8 tolerances need 7,\d\d\d MiB, more than their "
+                                         r"limit of 512 MiB: take at most 6\d,\d\d\d base draws"):
+        uncertainty(TOLERANCED, samples=100, sensitivity=True, sensitivity_samples=1_048_576)
