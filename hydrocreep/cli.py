@@ -431,14 +431,18 @@ def nameplate(
         Optional[Path], typer.Option(metavar="FILE", help="Also plot omega_L and Q_BL against swash angle "
                                      "(.png, .svg, .pdf).")
     ] = None,
+    date: Annotated[bool, typer.Option("--date", help="Date the plate: today, or the UTC day of "
+                                       "SOURCE_DATE_EPOCH, which dates it when set even without --date (none "
+                                       "otherwise, so the same spec gives the same plate).")] = False,
 ) -> None:
     """Nameplate rating: the worst lowest stable speed and flow over the rated range (Sec. IV.E)."""
-    import datetime
+    import os
 
     from hydrocreep.rating import nameplate_rating, rating_ranges
-    from hydrocreep.report.nameplate import rating_renderables, render_rating_json, render_rating_markdown
+    from hydrocreep.report.nameplate import plate_date, rating_renderables, render_rating_json, render_rating_markdown
 
     _check_plot(plot)
+    generated = plate_date(date, os.environ)
     loaded = _load(spec)
     _check_outputs(loaded.files, plot=plot, output=output)
     P_range = _range_option(supply_pressure, "supply_pressure", "--supply-pressure") if supply_pressure else None
@@ -454,13 +458,12 @@ def nameplate(
 
         rating = dataclasses.replace(rating, confidence=confidence_rating(loaded.spec, rating, ranges, confidence,
                                                                           samples, seed))
-    today = datetime.date.today()
     if output_format == "json":
-        _emit(render_rating_json(rating, loaded.spec.name, today), output)
+        _emit(render_rating_json(rating, loaded.spec.name, generated), output)
     elif output_format == "markdown":
-        _emit(render_rating_markdown(rating, loaded.spec.name, today), output)
+        _emit(render_rating_markdown(rating, loaded.spec.name, generated), output)
     else:
-        _emit_renderables(rating_renderables(rating, loaded.spec.name, today, ranges.from_points), output)
+        _emit_renderables(rating_renderables(rating, loaded.spec.name, generated, ranges.from_points), output)
     if plot is not None:
         from hydrocreep.plots import plot_rating
 

@@ -239,7 +239,9 @@ def nameplate_rating(
         value, delta, t = _maximise(quantity(name), angles, (0.0, 1.0), first)
         if not np.isfinite(value):
             return value, np.nan, np.nan
-        return value, delta, float(feasible_pressure(np.asarray(delta), np.asarray(t)))
+        P_A = float(feasible_pressure(np.asarray(delta), np.asarray(t)))
+        return _at_range_ends((value, delta, P_A), t, angles, supply_pressure_range, feasible_pressure,
+                              lambda d, P: float(getattr(_evaluate(transformer, fluid, d, P), name)))
 
     speed, speed_delta, speed_P = worst("lowest_stable_speed", swash_angle_range, _FIRST_GRID)
     flow, flow_delta, flow_P = worst("lowest_stable_flow", swash_angle_range, _FIRST_GRID)
@@ -275,9 +277,35 @@ def nameplate_rating(
 
 
 
+def _at_range_ends(
+    found: tuple[float, float, float], t: float, angles: tuple[float, float], pressures: tuple[float, float],
+    pressure: Callable[[FloatArray, FloatArray], FloatArray], evaluate: Callable[[float, float], float],
+) -> tuple[float, float, float]:
+    """The worst ``found`` = (value, swash angle, supply pressure), found at the search
+    coordinate ``t`` of ``pressure(delta, t)``, moved to the ends of the rated ranges that lie
+    within the search's last cell around it, where the search cannot tell them from it: a plate
+    rated to 21 MPa then reads 21 MPa, not 20999999.9 Pa. The value is evaluated anew at the
+    place reported (it differs from the found one by the change across a cell, 1e-9 of the
+    range), and the place is kept only where the rotor breaks away."""
+    value, delta, P_A = found
+    cell = _CELL_TOLERANCE * (angles[1] - angles[0])
+    deltas = np.array([max(angles[0], delta - cell), min(angles[1], delta + cell)])
+    ts = np.clip(np.array([t - _CELL_TOLERANCE, t + _CELL_TOLERANCE]), 0.0, 1.0)
+    # where no pressure of the range breaks away (NaN), the one that would lies above the range
+    reached = np.nan_to_num(pressure(deltas[:, None], ts[None, :]), nan=np.inf)
+    delta = next((end for end in angles if abs(delta - end) <= cell), delta)
+    P_A = next((end for end in pressures if reached.min() <= end <= reached.max()), P_A)
+    if (delta, P_A) == (found[1], found[2]):
+        return found
+    lowest = float(pressure(np.asarray(delta), np.asarray(0.0)))  # the lowest pressure that breaks away
+    moved = evaluate(delta, P_A)
+    return (moved, delta, P_A) if np.isfinite(moved) and lowest <= P_A else found
+
+
 # Oil temperatures of the first pass over a rated temperature range; the worst is then refined
 # by Brent's bounded method between its neighbours to 0.01 K.
 _TEMPERATURE_GRID = 9
+_TEMPERATURE_XATOL = 0.01
 
 
 def _worst_over_temperature(spec: DesignSpec, transformer: Transformer, ranges: RatingRanges, rows: int) -> Rating:
@@ -305,9 +333,11 @@ def _worst_over_temperature(spec: DesignSpec, transformer: Transformer, ranges: 
         if len(grid) > 1:
             left, right = float(grid[max(k - 1, 0)]), float(grid[min(k + 1, len(grid) - 1)])
             found = minimize_scalar(lambda T: -getattr(rated(T, 0), name), bounds=(left, right), method="bounded",
-                                    options={"xatol": 0.01})
+                                    options={"xatol": _TEMPERATURE_XATOL})
             if -found.fun > values[k]:
-                return float(found.x), rated(float(found.x), 0)
+                # an end of the rated range within the method's tolerance is that end, as given
+                at = next((float(T) for T in (low, high) if abs(found.x - T) <= _TEMPERATURE_XATOL), float(found.x))
+                return at, rated(at, 0)
         return float(grid[k]), plates[k]
 
     speed_T, speed_plate = worst("lowest_stable_speed")

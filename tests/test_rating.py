@@ -129,3 +129,63 @@ def test_bad_ranges_exit_2(arguments: list[str], message: str) -> None:
     result = nameplate(str(CONFIGS / "prototype.yaml"), *arguments)
     assert result.exit_code == 2 and message in result.stderr
 
+
+
+# --- a reproducible plate: no date unless asked, range ends as given -----------------------------
+
+def test_the_plate_carries_no_date_unless_asked(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The same spec gives the same plate on any day (it used to carry today's date); --date
+    dates it today, SOURCE_DATE_EPOCH (reproducible-builds.org: whole seconds since 1970-01-01
+    UTC) dates it by that day, counted here by hand: 1,700,000,000 s is 19,675 whole days
+    (86,400 s each) after 1970-01-01, and 86,399 s is still the first day."""
+    import datetime
+    import re
+
+    monkeypatch.delenv("SOURCE_DATE_EPOCH", raising=False)
+    spec = str(CONFIGS / "prototype.yaml")
+    for form in ("text", "json", "markdown"):
+        result = nameplate(spec, "--format", form, "--rows", "3")
+        assert result.exit_code == 0, result.output
+        assert not re.search(r"\d{4}-\d\d-\d\d", result.stdout), form
+    assert json.loads(nameplate(spec, "--format", "json", "--rows", "3").stdout)["generated"] is None
+
+    before = datetime.date.today().isoformat()
+    dated = json.loads(nameplate(spec, "--format", "json", "--rows", "3", "--date").stdout)["generated"]
+    assert dated in {before, datetime.date.today().isoformat()}  # the test may straddle midnight
+
+    day = (datetime.date(1970, 1, 1) + datetime.timedelta(days=1_700_000_000 // 86_400)).isoformat()
+    assert day == "2023-11-14"
+    for epoch, expected in (("1700000000", day), ("86399", "1970-01-01"), ("86400", "1970-01-02")):
+        result = CliRunner().invoke(app, ["nameplate", spec, "--format", "markdown", "--rows", "3"],
+                                    env={"SOURCE_DATE_EPOCH": epoch})
+        assert result.exit_code == 0, result.output
+        assert f"| Generated | {expected}, hydrocreep " in result.stdout
+    for malformed in ("17e8", "-5", "", " 1700000000", "١٧٠٠"):
+        result = CliRunner().invoke(app, ["nameplate", spec], env={"SOURCE_DATE_EPOCH": malformed})
+        assert result.exit_code == 2 and result.stdout == "", malformed
+        assert "SOURCE_DATE_EPOCH is a whole number of seconds since 1970-01-01 00:00 UTC" in result.stderr
+
+
+@pytest.mark.parametrize("config", ["prototype.yaml", "prototype-tolerances.yaml"])
+def test_an_end_of_a_rated_range_is_reported_as_given(config: str) -> None:
+    """The prototype's worst flow lies where its breakaway pressure meets the top of the rated
+    range, 21 MPa: the plate used to read 20999999.909138195 Pa there. It reads the end as the
+    spec gives it (21 MPa = 21e6 Pa exactly, a float), and its value is the model's there."""
+    from hydrocreep.spec.loader import load_spec
+
+    document = json.loads(nameplate(str(CONFIGS / config), "--format", "json", "--rows", "3").stdout)
+    low, high = document["range"]["supply_pressure"]
+    assert (low, high) == (8e6, 21e6)
+    at = document["rating"]["lowest_stable_flow_at"]
+    assert at["supply_pressure"] == 21e6
+    spec = load_spec(CONFIGS / config).spec
+    fluid = spec.fluid_properties() if "temperature" not in at else None
+    if fluid is None:
+        from hydrocreep.design import Fluid
+
+        fluid = Fluid(float(spec.fluid.viscosity_at(at["temperature"])), spec.fluid.beta)
+    there = assess(spec.transformer_design(), fluid, OperatingConditions(at["swash_angle"], 21e6, 0.0))
+    assert float(there.lowest_stable_flow) == document["rating"]["lowest_stable_flow"]
+    # the speed's worst lies at the other ends, 80 deg and 8 MPa, as given too
+    assert document["rating"]["at"]["supply_pressure"] == 8e6
+    assert document["rating"]["at"]["swash_angle"] == document["range"]["swash_angle"][1]

@@ -5,6 +5,7 @@ from __future__ import annotations
 import datetime
 import json
 import math
+from collections.abc import Mapping
 from typing import Any
 
 from hydrocreep import __version__
@@ -13,7 +14,7 @@ from hydrocreep.report.display import degrees, json_number, litres_per_minute, m
 from hydrocreep.report.safe_text import markdown_text, printable
 
 __all__ = ["rating_document", "render_rating_json", "render_rating_markdown", "rating_panel", "rating_renderables",
-           "ANY_FLOW_NOTE"]
+           "ANY_FLOW_NOTE", "plate_date"]
 
 ANY_FLOW_NOTE = "any positive load flow is stable there: the leakage alone keeps the rotor above the lowest stable speed"
 
@@ -32,13 +33,38 @@ def _flow_text(flow: float) -> str:
 
 
 
-def rating_document(rating: Rating, design: str, generated: datetime.date) -> dict[str, Any]:
-    """The rating as JSON-ready data, SI units; per-angle rows use judge's key names."""
+def plate_date(asked: bool, environment: Mapping[str, str]) -> datetime.date | None:
+    """The date a plate carries, so that the same spec gives the same plate every day: none
+    unless ``asked`` or ``SOURCE_DATE_EPOCH`` is set in ``environment``; then the UTC date of
+    SOURCE_DATE_EPOCH (whole seconds since 1970-01-01 00:00 UTC, as
+    https://reproducible-builds.org/specs/source-date-epoch/ defines it), else today's."""
+    from hydrocreep.errors import InputError
+
+    epoch = environment.get("SOURCE_DATE_EPOCH")
+    if epoch is None:
+        return datetime.date.today() if asked else None
+    if not (epoch.isascii() and epoch.isdecimal()):
+        raise InputError(f"SOURCE_DATE_EPOCH is a whole number of seconds since 1970-01-01 00:00 UTC; got "
+                         f"{printable(epoch)!r}")
+    try:
+        return datetime.datetime.fromtimestamp(int(epoch), tz=datetime.timezone.utc).date()
+    except (OverflowError, OSError, ValueError):
+        raise InputError(f"SOURCE_DATE_EPOCH {epoch[:30]} is beyond the dates this system can write") from None
+
+
+def _generated(generated: datetime.date | None) -> str:
+    """The plate's 'generated' line: the tool's version, and the date where one was asked for."""
+    return f"{generated.isoformat()}, hydrocreep {__version__}" if generated is not None else f"hydrocreep {__version__}"
+
+
+def rating_document(rating: Rating, design: str, generated: datetime.date | None) -> dict[str, Any]:
+    """The rating as JSON-ready data, SI units; per-angle rows use judge's key names;
+    ``generated`` null unless a date was asked for (:func:`plate_date`)."""
     return {
         "tool": "hydrocreep",
         "version": __version__,
         "design": design,
-        "generated": generated.isoformat(),
+        "generated": generated.isoformat() if generated is not None else None,
         "range": {"supply_pressure": list(rating.supply_pressure_range), "swash_angle": list(rating.swash_angle_range),
                   **({"temperature": list(rating.temperature_range)} if rating.temperature_range is not None else {})},
         "rating": {
@@ -76,7 +102,7 @@ def rating_document(rating: Rating, design: str, generated: datetime.date) -> di
     }
 
 
-def render_rating_json(rating: Rating, design: str, generated: datetime.date) -> str:
+def render_rating_json(rating: Rating, design: str, generated: datetime.date | None) -> str:
     return json.dumps(rating_document(rating, design, generated), indent=2, allow_nan=False) + "\n"
 
 
@@ -126,7 +152,7 @@ def _temperature_rows(rating: Rating) -> list[tuple[str, str]]:
     return [("Oil temperature", _range_text(low, high, float, "degC"))]
 
 
-def render_rating_markdown(rating: Rating, design: str, generated: datetime.date) -> str:
+def render_rating_markdown(rating: Rating, design: str, generated: datetime.date | None) -> str:
     P, d = rating.supply_pressure_range, rating.swash_angle_range
     lines = [
         f"## Rating: {markdown_text(design)}",
@@ -138,7 +164,7 @@ def render_rating_markdown(rating: Rating, design: str, generated: datetime.date
         *(f"| {name} | {value} |" for name, value in _temperature_rows(rating)),
     ]
     lines += [f"| **{name}** | **{value}** |" for name, value in [*_headline(rating), *_confidence_rows(rating)]]
-    lines += [f"| Generated | {generated.isoformat()}, hydrocreep {__version__} |", ""]
+    lines += [f"| Generated | {_generated(generated)} |", ""]
     if math.isfinite(rating.lowest_stable_flow) and rating.lowest_stable_flow <= 0:
         lines += [f"A lowest stable flow of 0 means {ANY_FLOW_NOTE}.", ""]
     lines += ["| swash angle [deg] | ζ | lowest stable speed [rpm] | lowest stable flow [L/min] | breaks away |",
@@ -152,7 +178,8 @@ def render_rating_markdown(rating: Rating, design: str, generated: datetime.date
     return "\n".join(lines) + "\n"
 
 
-def rating_renderables(rating: Rating, design: str, generated: datetime.date, from_points: bool = False) -> list[Any]:
+def rating_renderables(rating: Rating, design: str, generated: datetime.date | None,
+                       from_points: bool = False) -> list[Any]:
     """What ``nameplate`` shows: a note when the range came from the operating points, the
     plate and the per-angle table."""
     from rich.text import Text
@@ -161,7 +188,7 @@ def rating_renderables(rating: Rating, design: str, generated: datetime.date, fr
     return [*note, rating_panel(rating, design, generated)]
 
 
-def rating_panel(rating: Rating, design: str, generated: datetime.date) -> Any:
+def rating_panel(rating: Rating, design: str, generated: datetime.date | None) -> Any:
     """A rich renderable that looks like a rating plate, with the per-angle table beneath."""
     from rich.console import Group
     from rich.panel import Panel
@@ -179,7 +206,7 @@ def rating_panel(rating: Rating, design: str, generated: datetime.date) -> Any:
         plate.add_row(name, value)
     for name, value in [*_headline(rating), *_confidence_rows(rating)]:
         plate.add_row(Text(name, style="bold cyan"), Text(value, style="bold"))
-    plate.add_row("Generated", f"{generated.isoformat()} · hydrocreep {__version__}")
+    plate.add_row("Generated", _generated(generated).replace(", ", " · "))
     notes = []
     if math.isfinite(rating.lowest_stable_flow) and rating.lowest_stable_flow <= 0:
         notes.append(Text(f"Lowest stable flow 0: {ANY_FLOW_NOTE}.", style="italic"))
