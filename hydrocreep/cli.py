@@ -129,6 +129,30 @@ def _choice(option: str, choices: Sequence[str]) -> Callable[[Any], Any]:
     return check
 
 
+def _interval(option: str, low: float, high: float, *, low_open: bool = False, high_open: bool = False
+              ) -> tuple[Callable[[Any], Any], str]:
+    """For a number whose range has an open end (typer's ``min`` and ``max`` are closed): a
+    callback that refuses a value outside it, and the range as typer writes its own
+    (``0<x<1``), to put in the option's help."""
+    text = f"{low:g}{'<' if low_open else '<='}x{'<' if high_open else '<='}{high:g}"
+
+    def check(value: Any) -> Any:
+        if value is None:
+            return value
+        above = low < value if low_open else low <= value
+        below = value < high if high_open else value <= high
+        if not (above and below):
+            raise typer.BadParameter(f"{value:g} is not in the range {text}", param_hint=option)
+        return value
+
+    return check, f"[{text}]"
+
+
+_ZETA_MIN_CHECK, _ZETA_RANGE = _interval("--zeta-min", 0.0, 1.0, low_open=True, high_open=True)
+_ZETA_MAX_CHECK, _ = _interval("--zeta-max", 0.0, 1.0, low_open=True, high_open=True)
+_CONFIDENCE_CHECK, _CONFIDENCE_RANGE = _interval("--confidence", 0.5, 1.0, high_open=True)
+
+
 def _format_option(choices: Sequence[str], what: str, default: str | None = "text") -> Any:
     return typer.Option("--format", "-f", metavar="[" + "|".join(choices) + "]", callback=_choice("--format", choices),
                         help=what, show_default=default is not None)
@@ -142,7 +166,8 @@ def _output_option(help_text: str = _OUTPUT_HELP) -> Any:
 
 
 def _workers_option(what: str) -> Any:
-    return typer.Option(metavar="N", help=f"{what} on a local Dask cluster of N workers (hydrocreep[cluster]).")
+    return typer.Option(metavar="N", min=1, max=256,  # as hydrocreep.cluster takes them
+                        help=f"{what} on a local Dask cluster of N workers (hydrocreep[cluster]).")
 
 
 def _scheduler_option() -> Any:
@@ -421,8 +446,10 @@ def nameplate(
                                     "viscosity follows temperature.")
     ] = None,
     rows: Annotated[int, typer.Option(min=2, max=500, metavar="N", help="Swash angles in the per-angle table.")] = 15,
-    confidence: Annotated[Optional[float], typer.Option(metavar="C", help="With tolerances: also rate the plate that "
-                                                        "this fraction of the units built meets, such as 0.99.")] = None,
+    confidence: Annotated[Optional[float], typer.Option(metavar="C", callback=_CONFIDENCE_CHECK,
+                                                        help="With tolerances: also rate the plate that this "
+                                                        "fraction of the units built meets, such as 0.99.  "
+                                                        f"{_CONFIDENCE_RANGE}")] = None,
     samples: Annotated[int, typer.Option(metavar="N", min=100, max=100_000, help="Units drawn for --confidence.")] = 2_000,
     seed: Annotated[int, typer.Option(metavar="S", min=0, help="Seed of the draws for --confidence.")] = 0,
     output_format: Annotated[str, _format_option(RATING_FORMATS, "text, json (SI) or markdown.")] = "text",
@@ -499,8 +526,10 @@ def _uncertainty_curve(loaded: LoadedSpec, param: str, value_range: str | None, 
 @_command()
 def uncertainty(
     spec: Annotated[str, _spec_argument()],
-    samples: Annotated[int, typer.Option(metavar="N", help="Units drawn from the tolerances.")] = 10_000,
-    seed: Annotated[int, typer.Option(metavar="S", help="Seed of the draws: the same seed gives the same numbers.")] = 0,
+    samples: Annotated[int, typer.Option(metavar="N", min=1, help="Units drawn from the tolerances (at most what "
+                                         "fits in 512 MiB: 20,300,000 draws, fewer with lhs or a cluster).")] = 10_000,
+    seed: Annotated[int, typer.Option(metavar="S", min=0, max=2**63 - 1,
+                                      help="Seed of the draws: the same seed gives the same numbers.")] = 0,
     sampler: Annotated[str, typer.Option(metavar="[random|sobol|lhs]", callback=_choice("--sampler", ("random", "sobol", "lhs")),
                                          help="random: pseudo-random; sobol: scrambled Sobol' sequence; lhs: Latin "
                                          "hypercube.")] = "random",
@@ -521,7 +550,8 @@ def uncertainty(
                                                  "field (as sweep takes it, or temperature) instead.")] = None,
     value_range: Annotated[Optional[str], typer.Option("--range", metavar="A..B", help="With --param: its range.")] = None,
     values: Annotated[Optional[str], typer.Option(metavar="LIST", help="With --param: its values, 'a, b, c'.")] = None,
-    points: Annotated[int, typer.Option(metavar="N", help="With --range: values in it.")] = 11,
+    points: Annotated[int, typer.Option(metavar="N", min=2, max=200,  # uncertainty.MAX_CURVE_VALUES
+                                        help="With --range: values in it.")] = 11,
     point: Annotated[Optional[str], typer.Option(metavar="NAME", help="With --param: the operating point (default: "
                                                  "the first).")] = None,
     output_format: Annotated[str, _format_option(UNCERTAINTY_FORMATS, "text or json (SI).")] = "text",
@@ -581,12 +611,14 @@ def sweep(
     ] = None,
     values: Annotated[Optional[str], typer.Option(metavar="LIST", help="Explicit values instead of a range: "
                                                   "'a, b, c'.")] = None,
-    points: Annotated[int, typer.Option(min=2, max=10_000_000, metavar="N", help="Values in the range.")] = 50,
+    points: Annotated[int, typer.Option(min=2, max=4_000_000, metavar="N",  # sweep.MAX_SWEEP_POINTS
+                                        help="Values in the range.")] = 50,
     log: Annotated[bool, typer.Option("--log", help="Space the range logarithmically.")] = False,
     param2: Annotated[Optional[str], typer.Option(metavar="FIELD", help="A second field, for a 2-D map.")] = None,
     range2: Annotated[Optional[str], typer.Option(metavar="A..B", help="Range of the second field.")] = None,
     values2: Annotated[Optional[str], typer.Option(metavar="LIST", help="Values of the second field.")] = None,
-    points2: Annotated[int, typer.Option(min=2, max=10_000_000, metavar="N", help="Values in the second range.")] = 50,
+    points2: Annotated[int, typer.Option(min=2, max=2_000_000, metavar="N",  # the grid's, over --points >= 2
+                                         help="Values in the second range.")] = 50,
     log2: Annotated[bool, typer.Option("--log2", help="Space the second range logarithmically.")] = False,
     point: Annotated[Optional[str], typer.Option(metavar="NAME", help="Operating point to sweep at (default: "
                                                  "the first).")] = None,
@@ -626,8 +658,10 @@ def sweep(
 
 @_command("critical-line")
 def critical_line(
-    zeta_min: Annotated[float, typer.Option(min=0.0, max=1.0, metavar="ZETA", help="Smallest damping ratio.")] = 1e-3,
-    zeta_max: Annotated[float, typer.Option(min=0.0, max=1.0, metavar="ZETA", help="Largest damping ratio.")] = 0.99,
+    zeta_min: Annotated[float, typer.Option(metavar="ZETA", callback=_ZETA_MIN_CHECK,
+                                            help=f"Smallest damping ratio.  {_ZETA_RANGE}")] = 1e-3,
+    zeta_max: Annotated[float, typer.Option(metavar="ZETA", callback=_ZETA_MAX_CHECK,
+                                            help=f"Largest damping ratio.  {_ZETA_RANGE}")] = 0.99,
     points: Annotated[int, typer.Option(min=2, max=1_000_000, metavar="N", help="Rows of the table.")] = 25,
     linear: Annotated[bool, typer.Option("--linear", help="Space zeta linearly (default: logarithmically).")] = False,
     spec: Annotated[Optional[str], typer.Option(metavar="SPEC", help="Mark the operating points of this design "
@@ -642,8 +676,8 @@ def critical_line(
         critical_line_renderables, design_marks, render_critical_line_csv, render_critical_line_json)
     from hydrocreep.creep import critical_line as critical_line_table
 
-    if not 0 < zeta_min < zeta_max < 1:
-        raise InputError("need 0 < --zeta-min < --zeta-max < 1")
+    if not zeta_min < zeta_max:
+        raise InputError(f"--zeta-min {zeta_min:g} is not below --zeta-max {zeta_max:g}")
     _check_plot(plot)
     design = None
     if spec is not None:
