@@ -219,13 +219,16 @@ def test_a_point_judge_refuses_for_its_speed_is_not_simulated_either(tmp_path: P
     assert result.stdout == ""
 
 
-@pytest.mark.parametrize("arguments", [
-    ["--points", "10000000"], ["--points", "100000", "--param2", "supply_pressure", "--range2", "8..21 MPa",
-                               "--points2", "100000"]])
-def test_sweeps_beyond_the_limit_are_refused_up_front(arguments: list[str]) -> None:
+@pytest.mark.parametrize(("arguments", "expected"), [
+    (["--points", "10000000"], "Invalid value for '--points': Input should be less than or equal to 4000000"),
+    (["--points", "100000", "--param2", "supply_pressure", "--range2", "8..21 MPa", "--points2", "100000"],
+     "more than a sweep takes (4,000,000)")])
+def test_sweeps_beyond_the_limit_are_refused_up_front(arguments: list[str], expected: str) -> None:
+    """One axis beyond the limit is refused by the range its option advertises, a grid beyond it
+    by the sweep."""
     result = runner.invoke(app, ["sweep", str(CONFIGS / "prototype.yaml"), "--param", "load_flow",
                                  "--range", "10..50 L/min", *arguments])
-    assert result.exit_code == 2 and "more than a sweep takes (4,000,000)" in result.stderr
+    assert result.exit_code == 2 and expected in result.stderr
 
 
 def test_the_light_rotor_clamp_no_longer_chatters() -> None:
