@@ -35,7 +35,7 @@ import math
 import warnings
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, NoReturn
 
 import numpy as np
 from numpy.typing import NDArray
@@ -620,7 +620,7 @@ def sobol_sensitivity(spec: DesignSpec, index: int, tolerances: Sequence[Toleran
     return sorted(found, key=lambda s: -s.total), of
 
 
-def _refuse_overflow(spec: DesignSpec, index: int, loaded: LoadedSpec | None, message: str) -> None:
+def _refuse_overflow(spec: DesignSpec, index: int, loaded: LoadedSpec | None, message: str) -> NoReturn:
     """Raise the problem ``message`` of operating point ``index``: a located SpecError where the
     spec was loaded from a file, an InputError naming the point otherwise."""
     if loaded is None:
