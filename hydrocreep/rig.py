@@ -31,6 +31,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hydrocreep.errors import InputError
+from hydrocreep.spec.numbers import number_problem
 from hydrocreep.spec.problems import SpecError, SpecProblem
 from hydrocreep.spec.yaml_source import TextKind
 
@@ -183,6 +184,8 @@ def _samples(rows: Iterator[tuple[int, str]], dialect: type[csv.Dialect], width:
             raise problem(lines[count - 1], "a quoted value spans lines; a sample is one line")
         for index, factor, target in picks:
             cell = cells[index]
+            if "_" in cell or not cell.isascii():   # what float() reads but the spec's grammar does not
+                raise problem(lines[-1], number_problem(cell.strip()[:20]) or f"{cell.strip()[:20]!r} is not a number")
             try:
                 value = float(cell.replace(",", ".") if decimal_comma else cell)
             except ValueError:

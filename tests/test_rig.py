@@ -392,3 +392,14 @@ def test_write_refuses_a_fitted_spec_that_judge_would_reject(tmp_path: Path) -> 
     at_coulomb = text.replace("static_friction_torque: 30.1 N*m", "static_friction_torque: 2 N*m")
     problems = fitted_spec_problems(at_coulomb, str(tmp_path / "fitted.yaml"))
     assert problems and all("invalid-friction" in p for p in problems)
+
+
+@pytest.mark.parametrize("cell", ["1_5", "\u0661\u0665"])
+def test_a_run_cell_follows_the_spec_number_grammar(tmp_path: Path, cell: str) -> None:
+    """float() reads '1_5' as 15 and Arabic-Indic digits as their value; a run is refused there,
+    at its line, as a spec is (hydrocreep/spec/numbers.py)."""
+    rows = [f"{k / 1000:.3f},{cell if k == 7 else '100.0'}" for k in range(20)]
+    path = write_csv(tmp_path / "run.csv", "t [s],speed [rpm]", rows)
+    with pytest.raises(SpecError) as caught:
+        read_run(path)
+    assert f"run.csv:{7 + 2}" in str(caught.value)
