@@ -198,6 +198,16 @@ class _ClosedPipeTolerant:
             except BrokenPipeError:
                 self._gone()
 
+    def write_commands(self, text: str) -> None:
+        """Workflow commands past the stream it wraps, when that is a guard of the Actions log
+        (:mod:`hydrocreep.report.workflow_log`); plain text otherwise."""
+        if not self.reader_gone:
+            try:
+                past_guard = getattr(self._stream, "write_commands", None)
+                past_guard(text) if callable(past_guard) else self._stream.write(text)
+            except BrokenPipeError:
+                self._gone()
+
     def __getattr__(self, name: str) -> Any:
         return getattr(self._stream, name)
 

@@ -8,7 +8,7 @@ from hydrocreep.judging import JudgeReport
 
 __all__ = ["not_checked"]
 
-_FIDELITY_NAMES = {"nonlinear": "the nonlinear start-up (exact stick-slip engine, cavitation clamp)",
+_FIDELITY_NAMES = {"nonlinear": "the nonlinear start-up (exact stick-slip engine, the load's cavitation model)",
                    "piston": "the discrete-piston model at the worst breakaway angle"}
 
 

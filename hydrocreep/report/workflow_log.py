@@ -88,8 +88,9 @@ def write_commands(text: str, stream: Any = None) -> None:
     stream = sys.stdout if stream is None else stream
     if not text:
         return
-    if isinstance(stream, CommandGuard):
-        stream.write_commands(text)
+    past_guard = getattr(stream, "write_commands", None)   # a guard, or a stream that wraps one
+    if callable(past_guard):
+        past_guard(text)
     else:
         stream.write(text)
 
