@@ -41,6 +41,7 @@ CONTEXTS: dict[tuple[str, str], tuple[list[str], set[int]]] = {
     ("judge", "--min-margin"): ([PROTOTYPE], {0, 1}),
     ("judge", "--max-creep-probability"): ([TOLERANCED], {0, 1}),
     ("judge", "--workers"): ([PROTOTYPE], {0, 1}),
+    ("judge", "--ratchet"): ([PROTOTYPE], {0, 1}),
     ("nameplate", "--rows"): ([PROTOTYPE, "--swash-angle", "30 deg", "-f", "json"], {0}),
     ("nameplate", "--confidence"): (["{one}", "--samples", "100", *ONE_UNIT], {0}),
     ("nameplate", "--samples"): (["{one}", "--confidence", "0.9", *ONE_UNIT], {0}),

@@ -353,7 +353,7 @@ def test_the_light_rotor_clamp_no_longer_chatters() -> None:
     point = spec.operating_points[1]
     conditions = OperatingConditions(point.swash_angle, point.supply_pressure, point.load_flow)
     system = SlideSystem.from_design(spec.transformer_design(), spec.fluid_properties(), conditions)
-    exact = simulate_stick_slip(system, 0.2)
+    exact = simulate_stick_slip(system, 0.2, "clamp")
     assert len(exact.phases) < 10
     times = np.linspace(0.0, 0.2, 4_001)
     speed, _, _ = exact.trace(times)
@@ -542,7 +542,7 @@ def test_command_line_values_are_read_as_strictly_as_the_spec(arguments: list[st
 # -- round three: what a spec names must be read as the user meant it, or refused ----------------
 
 PARTIAL = PROTOTYPE.replace("name: BIT swash-plate-rotating prototype\n", "name: BIT machine\npartial: true\n")
-RUN = Path(__file__).parents[1] / "docs" / "rig" / "prototype-low-flow-synthetic.csv"
+RUN_FILE = Path(__file__).parents[1] / "docs" / "rig" / "prototype-low-flow-synthetic.csv"
 
 
 @pytest.mark.parametrize("command", [
@@ -553,7 +553,7 @@ RUN = Path(__file__).parents[1] / "docs" / "rig" / "prototype-low-flow-synthetic
 def test_a_partial_base_given_to_a_command_is_a_located_error(tmp_path: Path, command: list[str]) -> None:
     path = spec_file(tmp_path, "machine.yaml", PARTIAL)
     line = PARTIAL.splitlines().index("partial: true") + 1
-    result = runner.invoke(app, [{"SPEC": str(path), "RUN": str(RUN)}.get(a, a) for a in command])
+    result = runner.invoke(app, [{"SPEC": str(path), "RUN": str(RUN_FILE)}.get(a, a) for a in command])
     assert result.exit_code == 2, result.output
     assert f"machine.yaml:{line}: partial: this spec is a base meant only to be extended" in result.stderr
     assert "internal error" not in result.stderr
@@ -562,7 +562,7 @@ def test_a_partial_base_given_to_a_command_is_a_located_error(tmp_path: Path, co
 def test_a_rig_header_in_bare_1_per_minute_is_refused_as_ambiguous(tmp_path: Path) -> None:
     # DIN's usual header n [1/min] is in revolutions per minute; pint reads 1/min as rad/min, and
     # --compare reported an RMS 2 pi off (53.7 rad/s instead of 19.85)
-    text = RUN.read_text().replace("speed [rpm]", "n [1/min]", 1)
+    text = RUN_FILE.read_text().replace("speed [rpm]", "n [1/min]", 1)
     assert "n [1/min]" in text
     run = tmp_path / "din.csv"
     run.write_text(text)

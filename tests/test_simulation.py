@@ -236,7 +236,8 @@ def simulate_cli(*arguments: str):
 
 
 def test_cli_summary_json_keys_and_clamp_note(tmp_path) -> None:
-    result = simulate_cli(str(CONFIGS / "prototype.yaml"), "--format", "json", "--duration", "200 ms")
+    result = simulate_cli(str(CONFIGS / "prototype.yaml"), "--format", "json", "--duration", "200 ms",
+                          "--cavitation", "clamp")
     summary = json.loads(result.stdout)["summary"]
     for key in ("steady_speed", "peak_speed", "overshoot", "peak_time", "settling_time", "stops", "creep_period",
                 "stick_fraction", "mean_speed", "verdict"):
@@ -246,6 +247,10 @@ def test_cli_summary_json_keys_and_clamp_note(tmp_path) -> None:
     ignore = json.loads(simulate_cli(str(CONFIGS / "prototype.yaml"), "-f", "json", "--cavitation", "ignore",
                                      "--duration", "0.2s").stdout)["summary"]
     assert ignore["verdict"] == "creeps" and ignore["agrees_with_judge"] is True
+    # the spec's constant-flow load keeps its flow: by default the cavity model, which creeps
+    cavity = json.loads(simulate_cli(str(CONFIGS / "prototype.yaml"), "-f", "json", "--duration", "0.2s").stdout)
+    assert cavity["summary"]["cavitation"] == "cavity" and cavity["summary"]["verdict"] == "creeps"
+    assert not any("does not creep" in w for w in cavity["summary"]["warnings"])
 
 
 def test_cli_csv_trace_and_bad_input(tmp_path) -> None:

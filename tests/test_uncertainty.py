@@ -473,12 +473,12 @@ def test_a_nonlinear_study_of_a_nearly_exact_design_is_the_nominal_nonlinear_ver
         assert point.verdict_counts == {verdict: 40}
 
 
-def test_judge_and_sweep_on_a_cluster_path_give_the_same_results() -> None:
+def test_judge_and_sweep_on_a_cluster_path_give_the_same_results(configs_few_units: Path) -> None:
     from hydrocreep.judging import judge_paths
     from hydrocreep.sweep import run_sweep
 
-    here = judge_paths([CONFIGS], fidelity="nonlinear")
-    there = judge_paths([CONFIGS], fidelity="nonlinear", map_chunks=_in_order_reversed)
+    here = judge_paths([configs_few_units], fidelity="nonlinear")
+    there = judge_paths([configs_few_units], fidelity="nonlinear", map_chunks=_in_order_reversed)
     assert [d.verdicts for d in here.designs] == [d.verdicts for d in there.designs]
     assert [d.passed.tolist() for d in here.designs] == [d.passed.tolist() for d in there.designs]
     axes = {"transformer.rotor_inertia": np.geomspace(0.002, 0.05, 700), "load_flow": np.linspace(1e-4, 1e-3, 600)}
@@ -489,9 +489,9 @@ def test_judge_and_sweep_on_a_cluster_path_give_the_same_results() -> None:
 
 
 @pytest.mark.slow
-def test_judge_with_workers_equals_judge_here() -> None:
+def test_judge_with_workers_equals_judge_here(configs_few_units: Path) -> None:
     pytest.importorskip("distributed")
-    arguments = ["judge", str(CONFIGS), "-f", "json", "--fidelity", "nonlinear"]
+    arguments = ["judge", str(configs_few_units), "-f", "json", "--fidelity", "nonlinear"]
     here = runner.invoke(app, arguments)
     there = runner.invoke(app, [*arguments, "--workers", "2"])
     assert there.exit_code == here.exit_code == 1
