@@ -25,6 +25,7 @@ from hydrocreep.fidelity import (FIDELITIES, EngineJudgement, fidelity_judgement
 from hydrocreep.spec.loader import STDIN, LoadedSpec, PartialSpec, load_spec
 from hydrocreep.spec.problems import SpecError, SpecProblem
 from hydrocreep.spec.yaml_source import SPEC_SUFFIXES, is_spec_name
+from hydrocreep.trust import MAX_STEADY_SPEED, assessment_problems
 
 __all__ = [
     "SPEC_SUFFIXES", "MAX_STEADY_SPEED", "DesignJudgement", "JudgeReport", "find_spec_files", "judge_specs",
@@ -34,13 +35,6 @@ __all__ = [
 
 #: Exit codes of ``hydrocreep judge``.
 EXIT_PASSED, EXIT_FAILED, EXIT_INVALID = 0, 1, 2
-
-#: Highest steady speed taken as physical, [rad/s] (20,000 rpm). Axial-piston machines of the
-#: size the model describes run below about 10,000 rpm; a steady speed above this ceiling means
-#: a port displacement near zero (a port wrap angle of a few thousandths of a degree, a swash
-#: angle at its limit): a mistake in the spec, reported as such rather than judged.
-MAX_STEADY_SPEED = 20_000.0 * 2.0 * np.pi / 60.0
-
 
 @dataclass(frozen=True)
 class DesignJudgement:
@@ -316,32 +310,6 @@ def point_problems(design: DesignJudgement) -> list[SpecProblem]:
     """Points of a judged design that have no trustworthy verdict: an intermediate result that
     overflowed, or a steady speed beyond :data:`MAX_STEADY_SPEED`. Located at the point's line."""
     return assessment_problems(design.loaded, design.assessment, range(design.assessment.verdict_code.size))
-
-
-def assessment_problems(loaded: LoadedSpec, a: CreepAssessment, points: Sequence[int]) -> list[SpecProblem]:
-    """:func:`point_problems` of an assessment whose k-th entry is the spec's point ``points[k]``
-    (a simulation checks the one point it runs)."""
-    overflow = np.atleast_1d(a.non_finite())
-    with np.errstate(invalid="ignore"):
-        too_fast = ~overflow & (np.abs(np.atleast_1d(a.steady_speed)) > MAX_STEADY_SPEED)
-    problems = []
-    for k in np.nonzero(overflow | too_fast)[0]:
-        index = points[int(k)]
-        file, line = loaded.point_location(index)
-        field_name = f"operating_points[{index}]"
-        if overflow[k]:
-            names = [name for name in ("natural_frequency", "damping_ratio", "steady_speed", "creep_index")
-                     if not np.isfinite(np.atleast_1d(getattr(a, name))[k])]
-            shown = ", ".join(names) or "an intermediate result"
-            message = (f"the model overflows at this point ({shown} not finite): a value of the spec is "
-                       "far outside any machine's range (a typo such as '0.04 Pa*s 1e308'?)")
-        else:
-            speed = float(np.atleast_1d(a.steady_speed)[k]) * 60.0 / (2.0 * np.pi)
-            message = (f"the steady speed would be {speed:.4g} rpm, beyond {MAX_STEADY_SPEED * 60 / (2 * np.pi):,.0f} rpm "
-                       "where no axial-piston machine runs: port B's displacement is nearly zero "
-                       "(check transformer.port_wrap_angles and swash_angle)")
-        problems.append(SpecProblem(file, line, field_name, message))
-    return problems
 
 
 def judge_specs(

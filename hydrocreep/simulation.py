@@ -275,7 +275,7 @@ def run_simulation(
     conditions = OperatingConditions(chosen.swash_angle, chosen.supply_pressure, spec.load_flow(index))
     judged = assess(transformer, fluid, conditions)
     # a point judge cannot trust (an overflow, a steady speed no machine reaches) is not simulated
-    from hydrocreep.judging import assessment_problems
+    from hydrocreep.trust import assessment_problems
     from hydrocreep.spec.problems import SpecError
 
     problems = assessment_problems(loaded, judged, [index])

@@ -454,7 +454,7 @@ def uncertainty(spec: Any, *, samples: int = 10_000, seed: int = 0, sampler: str
     nominal = None
     if override is None:
         # the points as the spec gives them: one judge cannot trust is not studied either
-        from hydrocreep.judging import assessment_problems
+        from hydrocreep.trust import assessment_problems
         from hydrocreep.spec.problems import SpecError
 
         nominal = assess(*spec.judge_inputs())

@@ -15,6 +15,7 @@ import datetime
 from dataclasses import dataclass
 
 from hydrocreep.judging import DesignJudgement, JudgeReport
+from hydrocreep.rules import RULE_IDS, failure_rule_id
 
 __all__ = ["Waiver", "UnusedWaiver", "WaiverMatch", "match_waivers"]
 
@@ -95,20 +96,18 @@ def waivers_of(design: DesignJudgement) -> list[Waiver]:
 
 def match_waivers(report: JudgeReport, today: datetime.date) -> WaiverMatch:
     """Match every spec's waivers against its failing points on ``today``."""
-    from hydrocreep.report.findings import RULES, failure_rule
-
     match = WaiverMatch({}, {}, [])
     for design in report.designs:
         names = {point.name: index for index, point in enumerate(design.loaded.spec.operating_points)}
         for waiver in waivers_of(design):
             index = names.get(waiver.point)
-            if waiver.rule not in RULES or waiver.rule == "invalid-spec":
+            if waiver.rule not in RULE_IDS or waiver.rule == "invalid-spec":
                 match.unused.append(UnusedWaiver(waiver, "no-rule"))
             elif index is None:
                 match.unused.append(UnusedWaiver(waiver, "no-point"))
             elif design.passed[index]:
                 match.unused.append(UnusedWaiver(waiver, "passes"))
-            elif (actual := failure_rule(design, index).id) != waiver.rule:
+            elif (actual := failure_rule_id(design, index)) != waiver.rule:
                 match.unused.append(UnusedWaiver(waiver, "other-rule", actual))
             elif waiver.expired(today):
                 match.expired[(design.loaded.path, index)] = waiver

@@ -5,6 +5,7 @@ from __future__ import annotations
 from typing import Any
 
 from hydrocreep.judging import DesignJudgement
+from hydrocreep.rules import RULE_IDS
 from hydrocreep.waivers import UnusedWaiver, Waiver
 
 __all__ = ["waived_text", "expired_text", "unused_waiver_text", "failure_note", "change_text"]
@@ -33,12 +34,10 @@ _WHY = {
 
 def unused_waiver_text(unused: UnusedWaiver) -> str:
     """Why a waiver matches nothing."""
-    from hydrocreep.report.findings import RULES
-
     if unused.why == "other-rule":
         why = f"the point fails by {unused.actual_rule}, not {unused.rule}"
     elif unused.why == "no-rule":
-        known = ", ".join(rule for rule in RULES if rule not in ("invalid-spec", "unused-waiver"))
+        known = ", ".join(rule for rule in RULE_IDS if rule not in ("invalid-spec", "unused-waiver"))
         why = f"there is no rule {unused.rule!r} (rules: {known})"
     else:
         why = _WHY[unused.why]

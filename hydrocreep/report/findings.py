@@ -15,6 +15,7 @@ from typing import Any
 from hydrocreep.assessment import Verdict
 from hydrocreep.judging import DesignJudgement, JudgeReport
 from hydrocreep.report.safe_text import printable
+from hydrocreep.rules import RULE_IDS, failure_rule_id, verdict_passed
 
 __all__ = ["Rule", "RULES", "Finding", "findings", "point_message", "failure_message", "probability_text",
            "failure_rule", "NO_TOLERANCES_NOTE", "Note", "notes", "fidelity_difference"]
@@ -42,13 +43,7 @@ RULES: dict[str, Rule] = {
              "another rule, or does not exist (a failure of the gate with --strict-waivers)."),
     )
 }
-
-_RULE_OF_VERDICT = {
-    Verdict.CREEPS: "creep",
-    Verdict.NO_BREAKAWAY: "no-breakaway",
-    Verdict.UNSTABLE: "unstable",
-    Verdict.INVALID_FRICTION: "invalid-friction",
-}
+assert tuple(RULES) == RULE_IDS   # one rule id list (hydrocreep.rules), its words here
 
 
 @dataclass(frozen=True)
@@ -195,24 +190,15 @@ def fidelity_lines(design: DesignJudgement, quiet: bool = False) -> list[str]:
 
 
 def failure_rule(design: DesignJudgement, index: int) -> Rule:
-    """The rule a failing point breaks: its verdict's, ``low-margin``, or ``creep-probability``
-    where only the probability gate fails."""
-    if _verdict_passed(design, index):
-        return RULES["creep-probability"]
-    return RULES[_RULE_OF_VERDICT.get(Verdict(design.verdict_of(index)), "low-margin")]
-
-
-def _verdict_passed(design: DesignJudgement, index: int) -> bool:
-    """Whether the point passes all but the creep-probability gate."""
-    return bool(design.passed[index]) or not design.probability_passed(index) and (
-        design.verdict_of(index) == "stable" and design.margin_of(index) >= design.min_margin)
+    """The rule a failing point breaks (:func:`hydrocreep.rules.failure_rule_id`)."""
+    return RULES[failure_rule_id(design, index)]
 
 
 def failure_message(design: DesignJudgement, index: int) -> str:
     """:func:`point_message` for the ``index``-th point of a judged design, with the two
     smallest changes that would make it pass; and the creep probability where it fails."""
     probability = "" if design.probability_passed(index) else probability_text(design, index)
-    if _verdict_passed(design, index):
+    if verdict_passed(design, index):
         return probability
     message = _verdict_failure(design, index)
     return f"{message}; and {probability}" if probability else message

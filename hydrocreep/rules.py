@@ -1,0 +1,40 @@
+"""The rules a judged point can break, by their stable ids: the rule ids of every report
+(SARIF, JUnit, GitLab, GitHub) and the ids a spec's waivers name. Their names and descriptions
+for people are in :mod:`hydrocreep.report.findings`."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+from hydrocreep.assessment import Verdict
+
+if TYPE_CHECKING:
+    from hydrocreep.judging import DesignJudgement
+
+__all__ = ["RULE_IDS", "failure_rule_id", "verdict_passed"]
+
+#: Every rule id, in the reports' order.
+RULE_IDS = ("creep", "low-margin", "no-breakaway", "unstable", "invalid-friction", "creep-probability",
+            "invalid-spec", "unused-waiver")
+
+_RULE_OF_VERDICT = {
+    Verdict.CREEPS: "creep",
+    Verdict.NO_BREAKAWAY: "no-breakaway",
+    Verdict.UNSTABLE: "unstable",
+    Verdict.INVALID_FRICTION: "invalid-friction",
+}
+
+
+def verdict_passed(design: DesignJudgement, index: int) -> bool:
+    """Whether the point passes all but the creep-probability gate: stable, with the gating
+    fidelity's margin at least ``min_margin``."""
+    return bool(design.passed[index]) or not design.probability_passed(index) and (
+        design.verdict_of(index) == "stable" and design.margin_of(index) >= design.min_margin)
+
+
+def failure_rule_id(design: DesignJudgement, index: int) -> str:
+    """The rule a failing point breaks: its verdict's, ``low-margin``, or ``creep-probability``
+    where only the probability gate fails."""
+    if verdict_passed(design, index):
+        return "creep-probability"
+    return _RULE_OF_VERDICT.get(Verdict(design.verdict_of(index)), "low-margin")
