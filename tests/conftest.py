@@ -119,6 +119,19 @@ def sarif_schema() -> dict[str, object]:
     return json.loads((base / "jsondata" / f"{index['by_name']['sarif-2.1.0']}.json").read_text())
 
 
+def validate_sarif(text: str) -> dict[str, object]:
+    """A SARIF log, validated against the official schema with format checking (URIs and all)."""
+    import json
+
+    import jsonschema
+
+    document: dict[str, object] = json.loads(text)
+    schema = sarif_schema()
+    validator_class = jsonschema.validators.validator_for(schema)
+    validator_class(schema, format_checker=validator_class.FORMAT_CHECKER).validate(document)
+    return document
+
+
 @pytest.fixture
 def configs_few_units(tmp_path: Path) -> Path:
     """The shipped configs, with a creep-probability gate of 400 units instead of 20,000: at

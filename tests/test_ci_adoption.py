@@ -14,7 +14,7 @@ import pytest
 from lxml import etree
 from typer.testing import CliRunner
 
-from conftest import CONFIGS, REPO
+from conftest import CONFIGS, REPO, validate_sarif
 from hydrocreep.cli import app
 
 runner = CliRunner()
@@ -149,18 +149,6 @@ def test_actions_notes_groups_and_the_limit_of_ten(tmp_path: Path, monkeypatch: 
 
 
 # -- 1. waivers --------------------------------------------------------------------------------
-
-def validate_sarif(text: str) -> dict:
-    import jsonschema
-
-    from conftest import sarif_schema
-
-    document = json.loads(text)
-    schema = sarif_schema()
-    validator_class = jsonschema.validators.validator_for(schema)
-    validator_class(schema, format_checker=validator_class.FORMAT_CHECKER).validate(document)
-    return document
-
 
 #: GitLab's code-quality report format (docs.gitlab.com/ci/testing/code_quality, "Code Quality
 #: report format"): a list of issues, each with these required fields; no schema file is published.

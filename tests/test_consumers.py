@@ -12,7 +12,7 @@ import pytest
 from lxml import etree
 from typer.testing import CliRunner
 
-from conftest import CONFIGS, REPO, sarif_schema
+from conftest import CONFIGS, REPO, validate_sarif
 from hydrocreep.cli import app
 
 runner = CliRunner()
@@ -40,12 +40,6 @@ def judge(*arguments: str) -> str:
     return result.stdout
 
 
-def validate_sarif(text: str) -> dict:
-    document = json.loads(text)
-    schema = sarif_schema()
-    validator_class = jsonschema.validators.validator_for(schema)
-    validator_class(schema, format_checker=validator_class.FORMAT_CHECKER).validate(document)
-    return document
 
 
 def test_sarif_of_the_shipped_configs_is_valid() -> None:
