@@ -518,8 +518,7 @@ def test_pre_commit_judges_the_specs_that_extend_a_staged_base(tmp_path: Path) -
 
     import yaml
 
-    if shutil.which("git") is None:
-        pytest.skip("git is not installed")
+    assert shutil.which("git"), "the pre-commit tests need git (a checkout of this repository has it)"
     hook = yaml.safe_load((REPO / ".pre-commit-hooks.yaml").read_text())[0]
     repository = tmp_path / "designs-repo"
     (repository / "designs" / "base").mkdir(parents=True)
@@ -561,8 +560,7 @@ def test_the_readme_pins_no_tag_that_does_not_exist() -> None:
     import shutil
     import subprocess
 
-    if shutil.which("git") is None:
-        pytest.skip("git is not installed")
+    assert shutil.which("git"), "the pre-commit tests need git (a checkout of this repository has it)"
     tags = set(subprocess.run(["git", "tag", "-l"], cwd=REPO, capture_output=True, text=True, check=True).stdout.split())
     for text in ((REPO / "README.md").read_text(), (REPO / ".pre-commit-hooks.yaml").read_text()):
         revs = re.findall(r"^\W*rev:\s*(\S+)", text, re.MULTILINE)
