@@ -139,9 +139,15 @@ def nonlinear_judgement(transformer: Transformer, fluid: Fluid, conditions: Oper
     """Verdict and margin of one point (scalar inputs) on the exact stick-slip engine (``gate``:
     the ``min_margin`` the margin is compared with, :func:`engine_margin`); without
     ``with_margin`` the verdict alone (one simulation instead of the bisection's ~15)."""
-    from hydrocreep.stick_slip import SlideSystem, simulate_stick_slip
+    from hydrocreep.stick_slip import SlideSystem
 
-    system = SlideSystem.from_design(transformer, fluid, conditions)
+    return _system_judgement(SlideSystem.from_design(transformer, fluid, conditions), cavitation, with_margin, gate)
+
+
+def _system_judgement(system: Any, cavitation: str, with_margin: bool, gate: float | None) -> EngineJudgement:
+    """:func:`nonlinear_judgement` of a :class:`~hydrocreep.stick_slip.SlideSystem` already built."""
+    from hydrocreep.stick_slip import simulate_stick_slip
+
     horizon = _horizon(system.natural_frequency)
 
     def stops(factor: float) -> bool:
@@ -169,12 +175,6 @@ def nonlinear_passes(transformer: Transformer, fluid: Fluid, conditions: Operati
     return not simulate_stick_slip(_scaled(system, factor), horizon, cavitation, until_stop=True).stop_times
 
 
-def _closed_form_only(verdict: str, natural_frequency: float) -> bool:
-    """Points with no start-up to simulate keep their closed-form verdict: ``no-breakaway``,
-    ``invalid-friction``, ``unstable``, or an undefined natural frequency."""
-    return verdict not in ("stable", "creeps") or not (natural_frequency > 0 and math.isfinite(natural_frequency))
-
-
 def nonlinear_verdicts(
     transformer: Transformer, fluid: Fluid, conditions: OperatingConditions, linear: list[str],
     cavitation: str | list[str] = "cavity",
@@ -189,19 +189,19 @@ def nonlinear_judgements(
     cavitation: str | list[str] = "cavity", with_margin: bool = True, gates: list[float] | None = None,
 ) -> list[EngineJudgement]:
     """:func:`nonlinear_judgement` of each point; ``cavitation`` one model, or one a point.
-    Points whose closed-form verdict is ``no-breakaway``, ``invalid-friction`` or ``unstable``
-    keep it (there is no start-up to simulate)."""
+    Points whose closed-form verdict is ``no-breakaway``, ``invalid-friction`` or ``unstable``,
+    or whose natural frequency is undefined, keep it (there is no start-up to simulate)."""
     from hydrocreep.stick_slip import SlideSystem
 
     models = [cavitation] * len(linear) if isinstance(cavitation, str) else cavitation
     out = []
     for index, verdict in enumerate(linear):
-        point = (point_of(transformer, index), point_of(fluid, index), point_of(conditions, index))
-        if verdict in ("stable", "creeps"):
-            wn = SlideSystem.from_design(*point).natural_frequency  # type: ignore[arg-type]
-            if not _closed_form_only(verdict, wn):
-                out.append(nonlinear_judgement(*point, cavitation=models[index], with_margin=with_margin,  # type: ignore[arg-type]
-                                               gate=None if gates is None else gates[index]))
+        if verdict in ("stable", "creeps"):   # the others have no start-up to simulate
+            system = SlideSystem.from_design(point_of(transformer, index), point_of(fluid, index),  # type: ignore[arg-type]
+                                             point_of(conditions, index))
+            wn = system.natural_frequency
+            if wn > 0 and math.isfinite(wn):
+                out.append(_system_judgement(system, models[index], with_margin, None if gates is None else gates[index]))
                 continue
         out.append(EngineJudgement(verdict))
     return out
