@@ -150,13 +150,16 @@ def response_metrics(simulation: Simulation, steady: float) -> ResponseMetrics:
     for phase in simulation.phases:
         if phase.start > duration:
             break
-        top, when, low, high = _extremes(phase, _length(phase, duration))
+        in_window = _length(phase, duration)
+        extremes = _extremes(phase, in_window)
+        top, when, low, _ = extremes
         if not math.isfinite(peak) or top > peak + 1e-12 * abs(peak):   # a later cycle's equal peak is not new
             peak, peak_time = top, phase.start + when
         window_lowest = min(window_lowest, low)
         if phase.start <= until:
             length = _length(phase, until)
-            _, _, low_cycle, high_cycle = _extremes(phase, length)
+            # the phase's part in the first cycle: all of its part in the window, unless it creeps
+            _, _, low_cycle, high_cycle = extremes if length == in_window else _extremes(phase, length)
             lowest, highest = min(lowest, low_cycle), max(highest, high_cycle)
             integral += _speed_integral(phase, length)
             stuck += length if phase.kind == STICK else 0.0
