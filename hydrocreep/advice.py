@@ -24,27 +24,15 @@ from numpy.typing import NDArray
 from hydrocreep import geometry
 from hydrocreep.assessment import VERDICTS, Verdict, assess
 from hydrocreep.design import Fluid, OperatingConditions, Transformer, rows_of
+from hydrocreep.parameters import BY_PATH, MAX_STEADY_SPEED, QUANTITIES
 
 __all__ = ["ADVISABLE", "Suggestion", "advise", "advise_points"]
 
 FloatArray = NDArray[np.float64]
 
 #: The parameters advice considers by default: every single design and operating parameter
-#: of the creep model.
-ADVISABLE = (
-    "transformer.rotor_inertia",
-    "transformer.fluid_volume",
-    "transformer.loss_coefficients.viscous",
-    "transformer.loss_coefficients.mechanical",
-    "transformer.loss_coefficients.leakage",
-    "transformer.static_friction_torque",
-    "transformer.coulomb_friction_torque",
-    "fluid.bulk_modulus",
-    "fluid.viscosity",
-    "load_flow",
-    "swash_angle",
-    "supply_pressure",
-)
+#: of the creep model (:mod:`hydrocreep.parameters`, role ``advice``), design changes first.
+ADVISABLE = tuple(q.path for q in QUANTITIES if "advice" in q.roles)
 _SPAN = 100.0          # the grid reaches from value/_SPAN to value*_SPAN
 _GRID = 401
 _BISECTIONS = 64
@@ -67,18 +55,32 @@ class Suggestion:
     relative_change: float
     reaches_gate: bool
     best_margin: float
-    #: with ``judge --fidelity nonlinear``: whether the exact stick-slip engine (cavitation
-    #: clamp) runs the changed point without a stop; None where not checked
+    #: with ``judge --fidelity nonlinear`` or ``piston``: whether that fidelity passes the changed
+    #: point at the gate (a suggestion it fails is never made); None where not checked
     confirmed: bool | None = None
 
+    @property
+    def kind(self) -> str:
+        """``design`` (the machine or its oil) or ``operation`` (how it is run)."""
+        return "operation" if BY_PATH[self.parameter].kind == "operation" else "design"
 
-def _field_limits(path: str, transformer: Transformer) -> tuple[float, float]:
-    """The open interval a parameter may take (SI)."""
-    if path == "transformer.loss_coefficients.mechanical":
-        return 0.0, 1.0
+
+def field_limits(path: str, wrap_angle_T: FloatArray | float) -> tuple[FloatArray, FloatArray]:
+    """The closed interval advice may suggest a value of ``path`` in (SI, as the spec writes it):
+    the quantity's valid interval (:mod:`hydrocreep.parameters`), its ends kept out where they
+    are excluded, within its typical physical range; the swash angle also short of port T's
+    limit pi - alpha_T/2 (Eq. 1)."""
+    q = BY_PATH[path]
+    low, high = q.low, q.high
+    if q.typical is not None:
+        low, high = max(low, q.typical[0]), min(high, q.typical[1])
+    high_end = np.asarray(high, dtype=float)
     if path == "swash_angle":
-        return 0.0, float(geometry.max_swash_angle(transformer.wrap_angle_T))
-    return 0.0, math.inf
+        high_end = np.minimum(high_end, geometry.max_swash_angle(wrap_angle_T))
+    open_high = np.where(np.isfinite(high_end), high_end * (1.0 - 1e-9), high_end)
+    shrink_high = not q.high_included or path == "swash_angle"
+    return (np.asarray(low * (1.0 + 1e-9) if not q.low_included else low, dtype=float),
+            open_high if shrink_high else high_end)
 
 
 def advise(
@@ -155,10 +157,9 @@ def _advise_block(
     wrap_T = points(transformer.wrap_angle_T)
     low, high = safe / _SPAN, safe * _SPAN
     for k, path in enumerate(parameters):
-        if path == "transformer.loss_coefficients.mechanical":      # 0 <= C_f < 1
-            high[:, k] = np.minimum(high[:, k], 1.0 - 1e-9)
-        if path == "swash_angle":                                   # 0 < delta < 180 deg - alpha_T/2
-            high[:, k] = np.minimum(high[:, k], geometry.max_swash_angle(wrap_T) * (1.0 - 1e-9))
+        valid_low, valid_high = field_limits(path, wrap_T)
+        low[:, k] = np.maximum(low[:, k], valid_low)
+        high[:, k] = np.minimum(high[:, k], valid_high)
         if path in bounds:
             low[:, k] = np.maximum(low[:, k], bounds[path][0])
             high[:, k] = np.minimum(high[:, k], bounds[path][1])
@@ -216,6 +217,8 @@ def _advise_block(
         # the margin where it means something (stable or creeping points); -inf where the
         # rotor never starts or the friction data contradict each other
         judged = np.isin(result.verdict_code, (_STABLE, _CREEPS))
+        if result.steady_speed is not None:  # a speed no machine runs at is no design (hydrocreep.validity)
+            judged &= np.abs(np.asarray(result.steady_speed)) <= MAX_STEADY_SPEED
         found_margin = np.where(judged, result.margin, -np.inf)
         return (result.verdict_code == _STABLE) & (found_margin >= gates[point, None]), found_margin
 
@@ -256,7 +259,7 @@ def _advise_block(
                 if not math.isfinite(margin):
                     continue  # no value of its range lets the rotor start: it cannot help
             suggestions.append(Suggestion(path, value, unit, float(value / present[f, k] - 1.0), reaches, margin))
-        suggestions.sort(key=lambda s: (not s.reaches_gate, abs(math.log1p(s.relative_change))))
+        suggestions.sort(key=lambda s: (s.kind != "design", not s.reaches_gate, abs(math.log1p(s.relative_change))))
         out.append(suggestions)
     return out
 

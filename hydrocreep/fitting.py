@@ -30,6 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from hydrocreep.parameters import BY_PATH, with_role
 from hydrocreep.errors import InputError
 from hydrocreep.rig import MeasuredRun
 from hydrocreep.spec.models import DesignSpec
@@ -40,15 +41,7 @@ __all__ = ["ALIASES", "IDENTIFIABLE_SPREAD", "MAX_REDUCED_CHI_SQUARE", "FitResul
 FloatArray = NDArray[np.float64]
 
 #: The paper's symbols as short names of the spec fields.
-ALIASES = {
-    "T_s": "transformer.static_friction_torque",
-    "T_c": "transformer.coulomb_friction_torque",
-    "C_f": "transformer.loss_coefficients.mechanical",
-    "C_s": "transformer.loss_coefficients.leakage",
-    "C_d": "transformer.loss_coefficients.viscous",
-    "J": "transformer.rotor_inertia",
-    "V0": "transformer.fluid_volume",
-}
+ALIASES = {q.symbol: q.path for q in with_role("fit")}
 #: A combination known no better than this (standard error of its logarithm: a factor of
 #: e^0.5 = 1.65) is reported as not identifiable.
 IDENTIFIABLE_SPREAD = 0.5
@@ -64,12 +57,22 @@ def parameter_path(name: str) -> str:
     from hydrocreep.sweep import parameter_named
 
     path = ALIASES.get(name.strip(), name.strip())
-    parameter = parameter_named(name.strip(), action="fit", aliases=ALIASES)  # did-you-mean for an unknown name
+    if path not in ALIASES.values() and path.removeprefix("operating_points.") not in BY_PATH:
+        import difflib
+
+        known = [*ALIASES, *ALIASES.values()]
+        hint = difflib.get_close_matches(name.strip(), known, n=1, cutoff=0.5)
+        suggestion = f"; did you mean {hint[0]!r}?" if hint else ""
+        raise InputError(f"cannot fit {name.strip()!r}{suggestion} (known: {', '.join(known)})")
+    parameter = parameter_named(name.strip(), action="fit", aliases=ALIASES)
     if parameter.field == "piston_count":
         raise InputError("transformer.pistons is a whole number of the design, not a coefficient to fit")
     if parameter.target == "point":
         raise InputError(f"{parameter.path.removeprefix('operating_points.')} is a condition of the run, set on "
                          "its operating point, not a coefficient to fit")
+    if "fit" not in parameter.roles:
+        raise InputError(f"{parameter.path} is not a coefficient a start-up run identifies; fit one of "
+                         f"{', '.join(ALIASES)}")
     return path
 
 
@@ -196,8 +199,17 @@ def fit_runs(
             parts.append(run.speed - speed)
         return np.concatenate(parts)
 
-    lower = np.concatenate([np.where(linear, -np.inf, -8.0), np.full(shifts, -5.0)])
-    upper = np.concatenate([np.where(linear, np.inf, 8.0), np.full(shifts, 5.0)])
+    # a linear field within its valid interval (C_f below 1, T_c from 0), a logarithmic one
+    # within e^-8 to e^8 of its start and its valid interval
+    scale = np.maximum(np.abs(initial), 1.0)
+    valid_low = np.array([BY_PATH[path].low for path in paths])
+    valid_high = np.array([BY_PATH[path].high for path in paths])
+    with np.errstate(divide="ignore"):
+        log_low = np.maximum(-8.0, np.log(np.maximum(valid_low, 0.0) / initial, where=~linear, out=np.full(n, -8.0)))
+        log_high = np.minimum(8.0, np.log(valid_high / initial, where=~linear, out=np.full(n, 8.0)))
+    lower = np.concatenate([np.where(linear, (valid_low - initial) / scale, log_low), np.full(shifts, -5.0)])
+    upper = np.concatenate([np.where(linear, np.nextafter((valid_high - initial) / scale, -np.inf), log_high),
+                            np.full(shifts, 5.0)])
     for k, path in enumerate(paths):
         if path == "transformer.loss_coefficients.mechanical":  # 0 <= C_f < 1
             scale = max(abs(initial[k]), 1.0)

@@ -23,6 +23,7 @@ from hydrocreep.errors import HydrocreepError, InputError
 from hydrocreep.fidelity import (FIDELITIES, EngineJudgement, fidelity_judgements, nonlinear_passes, piston_judgement,
                                  throttle_judgement)
 from hydrocreep.spec.loader import STDIN, LoadedSpec, PartialSpec, load_spec
+from hydrocreep.spec.models import DesignSpec
 from hydrocreep.spec.problems import SpecError, SpecProblem
 from hydrocreep.spec.yaml_source import SPEC_SUFFIXES, is_spec_name
 from hydrocreep.trust import MAX_STEADY_SPEED, assessment_problems
@@ -375,8 +376,8 @@ def judge_specs(
         start += count
     if advise is not None:
         _advise_all(judgements, (transformer, fluid, conditions), counts, advise)
-        if fidelity == "nonlinear":
-            _confirm_advice(judgements, (transformer, fluid, conditions), counts)
+        if fidelity in ("nonlinear", "piston"):
+            _confirm_advice(judgements, (transformer, fluid, conditions), counts, fidelity)
     if not probability:
         return judgements
     return [_probability_gate(design, max_creep_probability, map_chunks) for design in judgements]
@@ -450,8 +451,11 @@ def _throttle_fidelity(loaded: Sequence[LoadedSpec], counts: list[int], linear: 
 
 
 def _confirm_advice(judgements: list[DesignJudgement], inputs: tuple[Transformer, Fluid, OperatingConditions],
-                    counts: list[int]) -> None:
-    """Each suggestion that reaches the gate, checked by the exact stick-slip engine."""
+                    counts: list[int], fidelity: str) -> None:
+    """Each suggestion that reaches the gate, re-judged at the gating ``fidelity`` (the exact
+    stick-slip engine, or the discrete pistons at their worst angle); one that fails there (a
+    stop, a rotor that cannot break away) is dropped: advice never suggests a value that fails
+    the point another way."""
     from hydrocreep.sweep import PARAMETERS, with_values
 
     offset = 0
@@ -468,11 +472,30 @@ def _confirm_advice(judgements: list[DesignJudgement], inputs: tuple[Transformer
                     continue
                 changed = with_values(point, [(PARAMETERS[suggestion.parameter], suggestion.value)])
                 linear = assess(*changed).verdict().value
-                reaches = linear in ("stable", "creeps") and nonlinear_passes(
-                    *changed, design.min_margin, design.loaded.spec.load.cavitation_model)
-                confirmed.append(dataclasses.replace(suggestion, confirmed=reaches))
+                cavitation = design.loaded.spec.load.cavitation_model
+                if linear not in ("stable", "creeps"):
+                    continue
+                if fidelity == "piston":
+                    judged = piston_judgement(*changed, cavitation, gate=design.min_margin)  # type: ignore[arg-type]
+                    reaches = judged.verdict == "stable" and judged.margin >= design.min_margin
+                else:
+                    reaches = nonlinear_passes(*changed, design.min_margin, cavitation)  # type: ignore[arg-type]
+                if reaches:
+                    confirmed.append(dataclasses.replace(suggestion, confirmed=True))
             design.advice[index] = confirmed
         offset += count
+
+
+def advice_bounds(spec: DesignSpec) -> dict[str, tuple[float, float]]:
+    """The ranges advice stays in beyond each field's own (SI): the spec's ``advise.bounds``, and
+    for an operating field its ``rating:`` range (the machine is not rated outside it)."""
+    bounds = dict(spec.advise.bounds_si())
+    if spec.rating is not None:
+        for path in ("supply_pressure", "swash_angle"):
+            low, high = getattr(spec.rating, path)
+            given = bounds.get(path, (-math.inf, math.inf))
+            bounds[path] = (max(low, given[0]), min(high, given[1]))
+    return bounds
 
 
 def _advise_all(judgements: list[DesignJudgement], inputs: tuple[Transformer, Fluid, OperatingConditions],
@@ -487,7 +510,7 @@ def _advise_all(judgements: list[DesignJudgement], inputs: tuple[Transformer, Fl
         settings = design.loaded.spec.advise
         throttle = design.loaded.spec.load.type == "throttle"  # its flow is the throttle's, not a parameter
         key = (tuple(p for p in (settings.parameters or ADVISABLE) if not (throttle and p == "load_flow")),
-               tuple(sorted(settings.bounds_si().items())))
+               tuple(sorted(advice_bounds(design.loaded.spec).items())))
         finite = np.isfinite(design.assessment.natural_frequency) & np.isfinite(design.assessment.damping_ratio)
         for index in range(count):
             if (everywhere or not design.passed[index]) and finite[index]:

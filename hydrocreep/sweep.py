@@ -24,6 +24,7 @@ from numpy.typing import NDArray
 from hydrocreep.assessment import VERDICTS, CreepAssessment, Verdict, assess
 from hydrocreep.design import Fluid, OperatingConditions, Transformer
 from hydrocreep.errors import InputError, LimitError
+from hydrocreep.parameters import BY_PATH, Quantity
 from hydrocreep.spec.models import DesignSpec
 
 __all__ = [
@@ -46,63 +47,12 @@ class SweepError(InputError):
     """A sweep that cannot be run as asked; the message is for the user."""
 
 
-@dataclass(frozen=True)
-class Parameter:
-    """A sweepable spec field: where it goes in the solver, its dimension and display unit."""
+#: A sweepable spec field: the quantity declared in :mod:`hydrocreep.parameters`.
+Parameter = Quantity
 
-    path: str
-    target: str            # "transformer", "fluid" or "point"
-    field: str             # field of Transformer, Fluid or OperatingConditions
-    dimension: str | None  # spec dimension name, None for a plain number
-    display_unit: str
-    display_factor: float  # SI value / display_factor - display_offset = displayed value
-    inverse: bool = False  # stored as its reciprocal (bulk modulus -> compressibility)
-    display_offset: float = 0.0  # a temperature shown in degC
-    #: the solver's field as a function of the parameter's values, for a parameter that is not a
-    #: field of the solver itself (the oil temperature: the viscosity of the spec's oil there)
-    transform: Any = None
-
-    def shown(self, value: Any) -> Any:
-        """SI ``value`` in the display unit."""
-        return np.asarray(value) / self.display_factor - self.display_offset
-
-
-def _parameters() -> dict[str, Parameter]:
-    mm, deg = 1e-3, math.pi / 180
-    entries = [
-        ("transformer.pistons", "transformer", "piston_count", None, "", 1.0),
-        ("transformer.piston_diameter", "transformer", "piston_diameter", "length", "mm", mm),
-        ("transformer.pitch_radius", "transformer", "pitch_radius", "length", "mm", mm),
-        ("transformer.swash_inclination", "transformer", "swash_inclination", "angle", "deg", deg),
-        ("transformer.port_wrap_angles.A", "transformer", "wrap_angle_A", "angle", "deg", deg),
-        ("transformer.port_wrap_angles.B", "transformer", "wrap_angle_B", "angle", "deg", deg),
-        ("transformer.port_wrap_angles.T", "transformer", "wrap_angle_T", "angle", "deg", deg),
-        ("transformer.rotor_inertia", "transformer", "rotor_inertia", "moment of inertia", "kg*m^2", 1.0),
-        ("transformer.fluid_volume", "transformer", "fluid_volume", "volume", "L", 1e-3),
-        ("transformer.static_friction_torque", "transformer", "static_friction_torque", "torque", "N*m", 1.0),
-        ("transformer.coulomb_friction_torque", "transformer", "coulomb_friction_torque", "torque", "N*m", 1.0),
-        ("transformer.loss_coefficients.viscous", "transformer", "viscous_loss", None, "", 1.0),
-        ("transformer.loss_coefficients.mechanical", "transformer", "mechanical_loss", None, "", 1.0),
-        ("transformer.loss_coefficients.leakage", "transformer", "leakage_coefficient", None, "", 1.0),
-        ("fluid.viscosity", "fluid", "viscosity", "dynamic viscosity", "mPa*s", 1e-3),
-        ("fluid.compressibility", "fluid", "compressibility", "compressibility", "1/GPa", 1e-9),
-        ("swash_angle", "point", "swash_angle", "angle", "deg", deg),
-        ("supply_pressure", "point", "supply_pressure", "pressure", "MPa", 1e6),
-        ("load_flow", "point", "load_flow", "volume flow", "L/min", 1 / 60000),
-    ]
-    table = {path: Parameter(path, target, field, dim, unit, factor) for path, target, field, dim, unit, factor in entries}
-    table["fluid.bulk_modulus"] = Parameter("fluid.bulk_modulus", "fluid", "compressibility", "pressure", "GPa", 1e9,
-                                            inverse=True)
-    # the oil temperature of a spec whose viscosity follows it (run_sweep gives it the spec's oil)
-    table["temperature"] = Parameter("temperature", "fluid", "viscosity", "temperature", "degC", 1.0,
-                                     display_offset=273.15)
-    for name in ("swash_angle", "supply_pressure", "load_flow", "temperature"):
-        table[f"operating_points.{name}"] = table[name]
-    return table
-
-
-#: Every sweepable field, by its dotted path in the spec.
-PARAMETERS: dict[str, Parameter] = _parameters()
+#: Every sweepable field, by its dotted path in the spec (an operating point's fields also under
+#: ``operating_points.<name>``), from the one declaration of each quantity.
+PARAMETERS: dict[str, Parameter] = {path: q for path, q in BY_PATH.items() if "sweep" in q.roles}
 
 
 @dataclass(frozen=True)
@@ -329,20 +279,6 @@ def _axis(path: str, values: Any) -> SweepAxis:
     return SweepAxis(parameter, array)
 
 
-def _field_adapter(path: str) -> Any:
-    """The spec's validator of a sweepable field, to check values exactly as the spec would
-    (units, dimension, bounds)."""
-    from hydrocreep.spec.models import OperatingPointSpec, field_adapter, nested_model
-
-    parts = path.split(".")
-    if parts[0] == "operating_points":
-        parts = parts[1:]
-    model: Any = OperatingPointSpec if len(parts) == 1 else DesignSpec
-    for part in parts[:-1]:
-        model = nested_model(model.model_fields[part].annotation)
-    return field_adapter(model, parts[-1])
-
-
 def parameter_named(path: str, action: str = "sweep", aliases: Mapping[str, str] | None = None) -> Parameter:
     """The parameter at a dotted spec path, or a SweepError saying it cannot be ``action``-ed
     (swept, fitted) and listing the names that can: the ``aliases`` (short names of paths,
@@ -360,26 +296,9 @@ def parameter_named(path: str, action: str = "sweep", aliases: Mapping[str, str]
 
 
 def _validated(path: str, text: str) -> float:
-    from pydantic import ValidationError
+    from hydrocreep.spec.models import field_value
 
-    parameter = PARAMETERS[path]
-    raw: Any = text.strip()
-    if parameter.dimension is None:  # a plain number, read as the spec reads one
-        from hydrocreep.spec.numbers import NumberError, read_number
-
-        try:
-            raw = int(raw) if raw.lstrip("-+").isascii() and raw.lstrip("-+").isdigit() else read_number(raw)
-        except NumberError as error:
-            raise SweepError(f"{path}: {error}") from None
-        except OverflowError:
-            raise SweepError(f"{path}: {text[:40]!r} is not a finite number") from None
-    try:
-        value = _field_adapter(path).validate_python(raw)
-    except ValidationError as error:
-        raise SweepError(f"{path}: {error.errors()[0]['msg']}") from None
-    if value is None:
-        raise SweepError(f"{path}: expected a value, got {text!r}")
-    return float(value)
+    return field_value(path, text, SweepError)
 
 
 def axes_from_text(

@@ -31,48 +31,23 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from hydrocreep.errors import InputError
+from hydrocreep.parameters import BY_PATH, CONDITIONS, TEMPERATURE
 from hydrocreep.spec.numbers import DECIMAL
 
 __all__ = ["Tolerance", "DrawError", "tolerance_from_spec", "TOLERABLE", "TEMPERATURE", "CONDITIONS"]
 
 FloatArray = NDArray[np.float64]
 
-#: The path of the oil temperature of every operating point.
-TEMPERATURE = "temperature"
+
+#: Why a temperature takes no relative width: it would be a fraction of the absolute temperature.
+_RELATIVE_TEMPERATURE = ("a relative width on the temperature would be a fraction of the absolute temperature "
+                         "(10 % at 40 degC is +/- 31 K); give it as a temperature difference, such as '5 K'")
 
 _PERCENT = re.compile(rf"^\s*(?P<number>[-+]?{DECIMAL})\s*%\s*$")
 
-# The valid range of each field a tolerance can take, SI: (low, high, low included).
-_HALF_TURN = math.pi
-_RANGES: dict[str, tuple[float, float, bool]] = {
-    "transformer.piston_diameter": (0.0, math.inf, False),
-    "transformer.pitch_radius": (0.0, math.inf, False),
-    "transformer.swash_inclination": (0.0, _HALF_TURN / 2, False),
-    "transformer.port_wrap_angles.A": (0.0, _HALF_TURN, False),
-    "transformer.port_wrap_angles.B": (0.0, _HALF_TURN, False),
-    "transformer.port_wrap_angles.T": (0.0, _HALF_TURN, False),
-    "transformer.rotor_inertia": (0.0, math.inf, False),
-    "transformer.fluid_volume": (0.0, math.inf, False),
-    "transformer.static_friction_torque": (0.0, math.inf, False),
-    "transformer.coulomb_friction_torque": (0.0, math.inf, True),
-    "transformer.loss_coefficients.viscous": (0.0, math.inf, True),
-    "transformer.loss_coefficients.mechanical": (0.0, 1.0, True),
-    "transformer.loss_coefficients.leakage": (0.0, math.inf, True),
-    "fluid.viscosity": (0.0, math.inf, False),
-    "fluid.compressibility": (0.0, math.inf, False),
-    "fluid.bulk_modulus": (0.0, math.inf, False),
-    "swash_angle": (0.0, _HALF_TURN, False),
-    "supply_pressure": (0.0, math.inf, False),
-    "load_flow": (0.0, math.inf, True),
-    TEMPERATURE: (0.0, math.inf, False),
-}
-#: The fields of an operating point (its conditions, not the machine's design).
-CONDITIONS = ("swash_angle", "supply_pressure", "load_flow", TEMPERATURE)
-for _name in CONDITIONS:
-    _RANGES[f"operating_points.{_name}"] = _RANGES[_name]
-
-#: The paths a tolerance may be given on.
-TOLERABLE: tuple[str, ...] = tuple(_RANGES)
+#: The paths a tolerance may be given on (an operating point's fields also under
+#: ``operating_points.<name>``), from the one declaration of each quantity.
+TOLERABLE: tuple[str, ...] = tuple(path for path, q in BY_PATH.items() if "tolerance" in q.roles)
 
 
 class DrawError(InputError):
@@ -159,15 +134,16 @@ class Tolerance:
 def _width(path: str, key: str, raw: Any) -> tuple[float, bool]:
     """A width as (SI value, relative): ``10 %`` or a value with the field's unit."""
     from hydrocreep.spec.units import DIMENSIONS, UnitError, parse_quantity
-    from hydrocreep.sweep import PARAMETERS
 
+    name = path.removeprefix("operating_points.")
     if isinstance(raw, str) and _PERCENT.match(raw):
+        if name == TEMPERATURE:
+            raise InputError(_RELATIVE_TEMPERATURE)
         value = float(_PERCENT.match(raw).group("number")) / 100.0  # type: ignore[union-attr]
         if not value > 0:
             raise InputError(f"{key} must be positive, got {raw!r}")
         return value, True
-    name = path.removeprefix("operating_points.")
-    dimension = "temperature difference" if name == TEMPERATURE else PARAMETERS[path].dimension
+    dimension = "temperature difference" if name == TEMPERATURE else BY_PATH[path].dimension
     if dimension is None:  # a plain number
         if isinstance(raw, bool) or not isinstance(raw, (int, float)) or not math.isfinite(raw):
             raise InputError(f"{key}: expected a number (this field has no unit) or a percentage, got {raw!r}")
@@ -185,7 +161,7 @@ def _width(path: str, key: str, raw: Any) -> tuple[float, bool]:
 def tolerance_from_spec(path: str, spec: Mapping[str, Any]) -> Tolerance:
     """The :class:`Tolerance` of one entry of the spec's ``tolerances:`` (its keys as written),
     or an InputError naming what is wrong."""
-    if path not in _RANGES:
+    if path not in TOLERABLE:
         import difflib
 
         hint = difflib.get_close_matches(path, TOLERABLE, n=1, cutoff=0.5)
@@ -203,6 +179,8 @@ def tolerance_from_spec(path: str, spec: Mapping[str, Any]) -> Tolerance:
     if key not in spec:
         raise InputError(f"a {kind} tolerance needs {key!r}")
     raw = spec[key]
+    if kind == "lognormal" and path.removeprefix("operating_points.") == TEMPERATURE:
+        raise InputError(_RELATIVE_TEMPERATURE.replace("a relative width", "a lognormal law"))
     if kind == "lognormal":
         if isinstance(raw, bool) or not isinstance(raw, (int, float)) or not math.isfinite(raw) or not raw > 1:
             raise InputError(f"factor is a number above 1 (the spread of ln X is ln factor), got {raw!r}")
@@ -212,5 +190,5 @@ def tolerance_from_spec(path: str, spec: Mapping[str, Any]) -> Tolerance:
     truncate = spec.get("truncate", True)
     if not isinstance(truncate, bool):
         raise InputError(f"truncate is true or false, got {truncate!r}")
-    low, high, _ = _RANGES[path]
+    low, high = BY_PATH[path].low, BY_PATH[path].high
     return Tolerance(path, kind, width, relative, truncate, low, high)

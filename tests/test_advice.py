@@ -39,9 +39,14 @@ def test_each_suggested_value_meets_the_gate(config: str, index: int, gate: floa
         assert verdict == "stable", s
         # the bisection stops at a relative width of 1e-12; the margin is smooth there
         assert margin == pytest.approx(gate, rel=1e-6), s
-    ranked = [abs(np.log1p(s.relative_change)) for s in reaching]
-    assert ranked == sorted(ranked)
-    assert suggestions[: len(reaching)] == reaching  # those that reach the gate first
+    kinds = [s.kind for s in suggestions]
+    assert kinds == sorted(kinds)  # design changes ("design" < "operation") before operating ones
+    for kind in ("design", "operation"):
+        mine = [s for s in suggestions if s.kind == kind]
+        reaching_here = [s for s in mine if s.reaches_gate]
+        ranked = [abs(np.log1p(s.relative_change)) for s in reaching_here]
+        assert ranked == sorted(ranked)
+        assert mine[: len(reaching_here)] == reaching_here  # those that reach the gate first
 
 
 def test_where_nothing_reaches_the_gate_the_best_margin_is_the_largest() -> None:
@@ -49,7 +54,8 @@ def test_where_nothing_reaches_the_gate_the_best_margin_is_the_largest() -> None
     base = solver_inputs(spec, 0)
     (suggestion,) = [s for s in advise(*base, 1.1) if s.parameter == "transformer.loss_coefficients.mechanical"]
     assert not suggestion.reaches_gate
-    dense = np.linspace(0.0537 / 100, 1 - 1e-9, 200_001)  # the range advice searches, 40x finer
+    # the range advice searches (C_f's typical range ends at 0.2: hydrocreep.parameters), 40x finer
+    dense = np.linspace(0.0537 / 100, 0.2 * (1 - 1e-9), 200_001)
     result = assess(*with_values(base, [(PARAMETERS["transformer.loss_coefficients.mechanical"], dense)]))
     brute = float(np.max(result.margin))
     assert suggestion.best_margin >= brute - 1e-9
@@ -61,7 +67,8 @@ def test_judge_json_carries_the_advice_contract() -> None:
     points = {p["point"]: p for p in json.loads(result.stdout)["points"]}
     advice = points["low-flow"]["advice"]
     assert "advice" not in points["rated"]  # it passes: advice only with --advise
-    assert set(advice[0]) == {"parameter", "value", "unit", "relative_change", "reaches_gate", "best_margin"}
+    assert set(advice[0]) == {"parameter", "kind", "value", "unit", "relative_change", "reaches_gate", "best_margin"}
+    assert {a["kind"] for a in advice} <= {"design", "operation"}
     flow = next(a for a in advice if a["parameter"] == "load_flow")
     assert flow["unit"] == "m^3/s" and flow["reaches_gate"] and flow["relative_change"] > 0
     every = runner.invoke(app, ["judge", str(CONFIGS / "prototype.yaml"), "-f", "json", "--advise"])

@@ -302,7 +302,8 @@ def test_an_unknown_fit_parameter_is_named_with_the_symbols_that_can_be_fitted()
     result = runner.invoke(app, ["fit", str(CONFIGS / "prototype.yaml"), str(run), "--params", "T_s,T_x"])
     assert result.exit_code == 2
     assert "cannot fit 'T_x'; did you mean 'T_s'?" in result.output
-    assert "known: T_s, T_c, C_f, C_s, C_d, J, V0, transformer." in result.output
+    assert "known: J, V0, T_s, T_c, C_d, C_f, C_s, transformer.rotor_inertia," in result.output
+    assert "swash_angle" not in result.output  # only what a fit can take is offered
 
 
 def test_simulate_compare_reports_the_errors(tmp_path: Path) -> None:

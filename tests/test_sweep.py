@@ -148,10 +148,11 @@ def test_cli_two_dimensional_map_and_bad_input() -> None:
 
 
 def test_every_sweepable_path_names_a_spec_field() -> None:
-    from hydrocreep.sweep import PARAMETERS, _field_adapter
+    from hydrocreep.spec.models import field_validator
+    from hydrocreep.sweep import PARAMETERS
 
     for path in PARAMETERS:
-        assert _field_adapter(path) is not None, path
+        assert field_validator(path) is not None, path
 
 
 def test_the_csv_is_the_csv_module_writing_each_row(monkeypatch) -> None:

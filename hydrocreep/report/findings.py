@@ -88,9 +88,10 @@ def cavitation_note(lowest_pressure: float, model: str = "cavity") -> str:
             f"(judge --fidelity nonlinear and hydrocreep simulate hold P_B at 0 {held})")
 
 
-def advice_text(suggestion: object, with_unit: bool = True) -> str:
+def advice_text(suggestion: object, with_unit: bool = True, passing: bool = False) -> str:
     """``raise transformer.rotor_inertia to 0.0162 kg*m^2 (+62 %)`` in the field's display unit;
-    for a change that cannot reach the gate, the best margin it gives and where."""
+    for a change that cannot reach the gate, the best margin it gives and where. On a ``passing``
+    point the value is where the margin is lost: ``keep transformer.rotor_inertia above ...``."""
     from hydrocreep.sweep import PARAMETERS
 
     s = suggestion
@@ -101,9 +102,11 @@ def advice_text(suggestion: object, with_unit: bool = True) -> str:
     if not s.reaches_gate:  # type: ignore[attr-defined]
         return (f"{s.parameter} alone cannot reach the gate: at best margin {s.best_margin:.3g} "  # type: ignore[attr-defined]
                 f"at {shown:.4g}{unit} ({change})")
+    check = ", confirmed at the gating fidelity" if s.confirmed else ""  # type: ignore[attr-defined]
+    if passing:
+        side = "below" if s.relative_change > 0 else "above"  # type: ignore[attr-defined]
+        return f"keep {s.parameter} {side} {shown:.4g}{unit} ({change}{check})"  # type: ignore[attr-defined]
     verb = "raise" if s.relative_change > 0 else "lower"  # type: ignore[attr-defined]
-    check = {True: ", confirmed by the nonlinear simulation", False: ", not confirmed by the nonlinear simulation",
-             None: ""}[s.confirmed]  # type: ignore[attr-defined]
     return f"{verb} {s.parameter} to {shown:.4g}{unit} ({change}{check})"  # type: ignore[attr-defined]
 
 

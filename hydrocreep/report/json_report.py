@@ -88,7 +88,7 @@ def judge_document(report: JudgeReport) -> dict[str, Any]:
                              creep_probability_samples=study.samples, creep_probability_seed=loaded.spec.gate.seed)
             if index in design.advice:
                 entry["advice"] = [
-                    {"parameter": s.parameter, "value": s.value, "unit": s.unit,
+                    {"parameter": s.parameter, "kind": s.kind, "value": s.value, "unit": s.unit,
                      "relative_change": json_number(s.relative_change), "reaches_gate": s.reaches_gate,
                      "best_margin": json_number(s.best_margin),
                      **({"confirmed": s.confirmed} if s.confirmed is not None else {})}

@@ -190,10 +190,12 @@ def render_text(report: JudgeReport, out: Console, err: Console, quiet: bool = F
         for index, suggestions in sorted(design.advice.items()):
             if quiet and design.passed[index]:
                 continue
-            shown = [advice_text(s) for s in suggestions if s.reaches_gate][:3]
+            passing = bool(design.passed[index])
+            shown = [advice_text(s, passing=passing) for s in suggestions if s.reaches_gate][:3]
             if shown:
                 name = printable(design.loaded.spec.operating_points[index].name)
-                chunks.append(f"to pass, {name}: " + "; or ".join(shown) + "\n")
+                lead = "to keep the margin" if passing else "to pass"
+                chunks.append(f"{lead}, {name}: " + ("; and " if passing else "; or ").join(shown) + "\n")
         chunks.append("\n")
         opening, closing = group_commands(design.loaded.path) if groups else ("", "")
         write_commands(opening, out.file)

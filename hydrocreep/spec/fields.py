@@ -155,6 +155,29 @@ def number(
     return Annotated[float, BeforeValidator(validate), WithJsonSchema(schema)]
 
 
+def declared_bounds(path: str) -> dict[str, Any]:
+    """The bounds of the quantity declared at ``path`` (:mod:`hydrocreep.parameters`), as
+    :func:`quantity` and :func:`number` take them."""
+    from hydrocreep.parameters import BY_PATH
+
+    q = BY_PATH[path]
+    return {"minimum": q.low if math.isfinite(q.low) else None,
+            "maximum": q.high if math.isfinite(q.high) else None,
+            "exclusive_minimum": not q.low_included, "exclusive_maximum": not q.high_included}
+
+
+def declared(path: str, note: str = "") -> Any:
+    """The spec field of the quantity declared at ``path``: its dimension, description and valid
+    interval from :mod:`hydrocreep.parameters` (``note`` is added to the description)."""
+    from hydrocreep.parameters import BY_PATH
+
+    q = BY_PATH[path]
+    text = f"{q.description}{'; ' + note if note else ''}"
+    if q.dimension is None:
+        return number(text, **declared_bounds(path))
+    return quantity(q.dimension, text, **declared_bounds(path))
+
+
 def quantity_range(dimension: str, description: str, **bounds: Any) -> Any:
     """A field holding one value with a unit or a ``[min, max]`` pair, stored as an SI
     ``(min, max)`` tuple (a single value gives ``min == max``). Bounds as for :func:`quantity`."""

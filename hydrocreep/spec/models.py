@@ -17,7 +17,9 @@ from pydantic import (BaseModel, BeforeValidator, ConfigDict, Field, StrictBool,
                       WithJsonSchema, model_validator)
 
 from hydrocreep.design import Fluid, OperatingConditions, Transformer
-from hydrocreep.spec.fields import number, quantity, quantity_range
+from hydrocreep.errors import InputError
+from hydrocreep.parameters import BY_PATH
+from hydrocreep.spec.fields import declared, declared_bounds, number, quantity, quantity_range
 
 __all__ = [
     "PortWrapAngles",
@@ -30,13 +32,15 @@ __all__ = [
     "DesignSpec",
     "WaiverSpec",
     "field_adapter",
+    "field_validator",
+    "field_value",
     "nested_model",
 ]
 
 _HALF_TURN = math.pi
-#: Most pistons a spec may give: axial-piston machines have 5 to 13; the bound keeps a typo
-#: (a number of hundreds of digits) from reaching the solver.
-MAX_PISTONS = 100
+#: Most pistons a spec may give (:mod:`hydrocreep.parameters`): axial-piston machines have 5 to
+#: 13; the bound keeps a typo (a number of hundreds of digits) from reaching the solver.
+MAX_PISTONS = int(BY_PATH["transformer.pistons"].high)
 
 
 def nested_model(annotation: Any) -> type[BaseModel] | None:
@@ -65,39 +69,32 @@ class _SpecModel(BaseModel):
 class PortWrapAngles(_SpecModel):
     """Effective wrap angles of the valve-plate ports, alpha_A, alpha_B, alpha_T (Eq. 1)."""
 
-    A: quantity("angle", "wrap angle of supply port A", maximum=_HALF_TURN)  # type: ignore[valid-type]
-    B: quantity("angle", "wrap angle of load port B", maximum=_HALF_TURN)  # type: ignore[valid-type]
-    T: quantity("angle", "wrap angle of tank port T", maximum=_HALF_TURN)  # type: ignore[valid-type]
+    A: declared("transformer.port_wrap_angles.A")  # type: ignore[valid-type]
+    B: declared("transformer.port_wrap_angles.B")  # type: ignore[valid-type]
+    T: declared("transformer.port_wrap_angles.T")  # type: ignore[valid-type]
 
 
 class LossCoefficients(_SpecModel):
     """Loss coefficients of the friction and leakage models (Eq. 4, 5, 8), dimensionless."""
 
-    viscous: number("C_d, viscous friction torque loss coefficient (Eq. 5)")  # type: ignore[valid-type]
-    mechanical: number(  # type: ignore[valid-type]
-        "C_f, mechanical friction torque loss coefficient (Eq. 4)", maximum=1.0, exclusive_maximum=True
-    )
-    leakage: number("C_s, laminar leakage coefficient (Eq. 8)")  # type: ignore[valid-type]
+    viscous: declared("transformer.loss_coefficients.viscous")  # type: ignore[valid-type]
+    mechanical: declared("transformer.loss_coefficients.mechanical")  # type: ignore[valid-type]
+    leakage: declared("transformer.loss_coefficients.leakage")  # type: ignore[valid-type]
 
 
 class TransformerSpec(_SpecModel):
     """The machine: geometry, inertia, oil volume, friction and losses."""
 
     pistons: Annotated[StrictInt, Field(ge=1, le=MAX_PISTONS, description="N, number of pistons")]
-    piston_diameter: quantity("length", "d, piston diameter")  # type: ignore[valid-type]
-    pitch_radius: quantity("length", "R, radius of the piston pitch circle (Eq. 1)")  # type: ignore[valid-type]
-    swash_inclination: quantity(  # type: ignore[valid-type]
-        "angle", "gamma, inclination of the swash plate", maximum=_HALF_TURN / 2
-    )
+    piston_diameter: declared("transformer.piston_diameter")  # type: ignore[valid-type]
+    pitch_radius: declared("transformer.pitch_radius")  # type: ignore[valid-type]
+    swash_inclination: declared("transformer.swash_inclination")  # type: ignore[valid-type]
     port_wrap_angles: PortWrapAngles
-    rotor_inertia: quantity("moment of inertia", "J, rotor moment of inertia")  # type: ignore[valid-type]
-    fluid_volume: quantity("volume", "V0, oil volume between transformer and load")  # type: ignore[valid-type]
-    static_friction_torque: quantity("torque", "T_s, static (breakaway) friction torque")  # type: ignore[valid-type]
-    coulomb_friction_torque: quantity(  # type: ignore[valid-type]
-        "torque",
-        "T_c, Coulomb friction torque; omit to use Eq. 4 at the start state",
-        exclusive_minimum=False,
-    ) | None = None
+    rotor_inertia: declared("transformer.rotor_inertia")  # type: ignore[valid-type]
+    fluid_volume: declared("transformer.fluid_volume")  # type: ignore[valid-type]
+    static_friction_torque: declared("transformer.static_friction_torque")  # type: ignore[valid-type]
+    coulomb_friction_torque: declared(  # type: ignore[valid-type]
+        "transformer.coulomb_friction_torque", "omit to use Eq. 4 at the start state") | None = None
     loss_coefficients: LossCoefficients
 
 
@@ -112,7 +109,7 @@ class FluidSpec(_SpecModel):
     is given (then it is the density at ``density_temperature``, 15 degC unless said).
     """
 
-    viscosity: quantity("dynamic viscosity", "mu, dynamic viscosity") | None = None  # type: ignore[valid-type]
+    viscosity: declared("fluid.viscosity") | None = None  # type: ignore[valid-type]
     kinematic_viscosity: dict[StrictStr, StrictStr] | None = Field(
         None, description="two datasheet points, {temperature: kinematic viscosity}, such as "
                           "{40 degC: 46 mm^2/s, 100 degC: 6.8 mm^2/s}")
@@ -124,8 +121,8 @@ class FluidSpec(_SpecModel):
                                   minimum=None) | None = None
     thermal_expansion: quantity("thermal expansion", "alpha, volumetric thermal expansion coefficient",  # type: ignore[valid-type]
                                 exclusive_minimum=False) | None = None
-    bulk_modulus: quantity("pressure", "bulk modulus, 1/beta") | None = None  # type: ignore[valid-type]
-    compressibility: quantity("compressibility", "beta, oil compressibility") | None = None  # type: ignore[valid-type]
+    bulk_modulus: declared("fluid.bulk_modulus") | None = None  # type: ignore[valid-type]
+    compressibility: declared("fluid.compressibility") | None = None  # type: ignore[valid-type]
 
     @model_validator(mode="after")
     def _exactly_one_elasticity(self) -> "FluidSpec":
@@ -224,12 +221,10 @@ class OperatingPointSpec(_SpecModel):
     """One start-up case: the swash angle and the steps of supply pressure and load flow."""
 
     name: Annotated[StrictStr, Field(min_length=1, description="name shown in reports")]
-    swash_angle: quantity("angle", "delta, swash-plate rotation (control angle)", maximum=_HALF_TURN)  # type: ignore[valid-type]
-    supply_pressure: quantity("pressure", "P_A, supply pressure at port A")  # type: ignore[valid-type]
-    load_flow: quantity("volume flow", "Q_B, flow taken by the load at port B (a constant-flow load; a throttle "  # type: ignore[valid-type]
-                        "sets its own)", exclusive_minimum=False) | None = None
-    temperature: quantity("temperature", "oil temperature (with a viscosity-temperature fluid)",  # type: ignore[valid-type]
-                          minimum=None) | None = None
+    swash_angle: declared("swash_angle")  # type: ignore[valid-type]
+    supply_pressure: declared("supply_pressure")  # type: ignore[valid-type]
+    load_flow: declared("load_flow", "a constant-flow load (a throttle sets its own)") | None = None  # type: ignore[valid-type]
+    temperature: declared("temperature", "with a viscosity-temperature fluid") | None = None  # type: ignore[valid-type]
 
 
 class GateSpec(_SpecModel):
@@ -253,7 +248,7 @@ class RatingSpec(_SpecModel):
     swash_angle: quantity_range("angle", "delta range of the rating", maximum=_HALF_TURN)  # type: ignore[valid-type]
     temperature: quantity_range("temperature", "oil temperature range of the rating (with a "  # type: ignore[valid-type]
                                 "viscosity-temperature fluid); the plate is the worst case over it",
-                                minimum=None) | None = None
+                                **declared_bounds("temperature")) | None = None
 
 
 class FrictionSpec(_SpecModel):
@@ -348,6 +343,10 @@ class DeclaredLoadSpec(_ThrottleSize):
         return self.cavitation or "cavity"
 
 
+class _BoundError(ValueError):
+    """A bound of ``advise.bounds`` the field refuses (a ValueError: pydantic locates it)."""
+
+
 class AdviseSpec(_SpecModel):
     """What ``judge`` may suggest changing: ``parameters`` (dotted spec paths; default: every
     design and operating parameter) and ``bounds``, a ``[low, high]`` range with units for any
@@ -360,28 +359,24 @@ class AdviseSpec(_SpecModel):
     def _known_parameters(self) -> "AdviseSpec":
         import difflib
 
-        from hydrocreep.advice import ADVISABLE
+        from hydrocreep.parameters import QUANTITIES
 
+        advisable = [q.path for q in QUANTITIES if "advice" in q.roles]
         for path in [*(self.parameters or []), *self.bounds]:
-            if path not in ADVISABLE:
-                hint = difflib.get_close_matches(path, ADVISABLE, n=1, cutoff=0.5)
-                suggestion = f"; did you mean {hint[0]!r}?" if hint else f" (one of: {', '.join(ADVISABLE)})"
+            if path not in advisable:
+                hint = difflib.get_close_matches(path, advisable, n=1, cutoff=0.5)
+                suggestion = f"; did you mean {hint[0]!r}?" if hint else f" (one of: {', '.join(advisable)})"
                 raise ValueError(f"cannot advise on {path!r}{suggestion}")
         self.bounds_si()
         return self
 
     def bounds_si(self) -> dict[str, tuple[float, float]]:
         """The bounds in SI, each end checked as the field checks a value (units, dimension)."""
-        from hydrocreep.sweep import SweepError, _validated
-
         found = {}
         for path, pair in self.bounds.items():
             if not isinstance(pair, list) or len(pair) != 2 or not all(isinstance(x, (str, int, float)) for x in pair):
                 raise ValueError(f"{path}: bounds are [low, high] with units, such as ['0.005 kg*m^2', '0.05 kg*m^2']")
-            try:
-                low, high = (_validated(path, str(x)) for x in pair)
-            except SweepError as error:
-                raise ValueError(str(error)) from None
+            low, high = (field_value(path, str(x), _BoundError) for x in pair)
             if not low < high:
                 raise ValueError(f"{path}: the bounds [{pair[0]}, {pair[1]}] run backwards or are equal")
             found[path] = (low, high)
@@ -575,3 +570,38 @@ class DesignSpec(_SpecModel):
                 transformer, leakage_coefficient=np.array([p.leakage_coefficient for p in throttles]))
             conditions = dataclasses.replace(conditions, load_flow=np.array([p.demand for p in throttles]))
         return transformer, fluid, conditions
+
+
+def field_validator(path: str) -> Any:
+    """The spec's validator of the field at dotted ``path`` (an operating point's field also
+    under ``operating_points.``)."""
+    parts = path.split(".")
+    if parts[0] == "operating_points":
+        parts = parts[1:]
+    model: Any = OperatingPointSpec if len(parts) == 1 else DesignSpec
+    for part in parts[:-1]:
+        model = nested_model(model.model_fields[part].annotation)
+    return field_adapter(model, parts[-1])
+
+
+def field_value(path: str, text: str, error: type[Exception] = InputError) -> float:
+    """The SI value of ``text`` for the field at ``path``, or ``error`` naming the field."""
+    from pydantic import ValidationError
+
+    raw: Any = text.strip()
+    if BY_PATH[path].dimension is None:  # a plain number, read as the spec reads one
+        from hydrocreep.spec.numbers import NumberError, read_number
+
+        try:
+            raw = int(raw) if raw.lstrip("-+").isascii() and raw.lstrip("-+").isdigit() else read_number(raw)
+        except NumberError as problem:
+            raise error(f"{path}: {problem}") from None
+        except OverflowError:
+            raise error(f"{path}: {text[:40]!r} is not a finite number") from None
+    try:
+        value = field_validator(path).validate_python(raw)
+    except ValidationError as problem:
+        raise error(f"{path}: {problem.errors()[0]['msg']}") from None
+    if value is None:
+        raise error(f"{path}: expected a value, got {text!r}")
+    return float(value)
