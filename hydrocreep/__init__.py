@@ -48,7 +48,7 @@ _LAZY = {
     "Transformer": "hydrocreep.design",
     "Fluid": "hydrocreep.design",
     "OperatingConditions": "hydrocreep.design",
-    "assess": "hydrocreep.assessment",
+    "assess": "hydrocreep.api",
     "CreepAssessment": "hydrocreep.assessment",
     "Verdict": "hydrocreep.assessment",
     "creep_threshold": "hydrocreep.creep",
@@ -64,7 +64,8 @@ _LAZY = {
 }
 
 if TYPE_CHECKING:
-    from hydrocreep.assessment import CreepAssessment, Verdict, assess
+    from hydrocreep.api import assess
+    from hydrocreep.assessment import CreepAssessment, Verdict
     from hydrocreep.creep import creep_threshold, log_creep_threshold
     from hydrocreep.design import Fluid, OperatingConditions, Transformer
     from hydrocreep.errors import HydrocreepError

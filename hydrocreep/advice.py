@@ -67,20 +67,19 @@ class Suggestion:
 
 def field_limits(path: str, wrap_angle_T: FloatArray | float) -> tuple[FloatArray, FloatArray]:
     """The closed interval advice may suggest a value of ``path`` in (SI, as the spec writes it):
-    the quantity's valid interval (:mod:`hydrocreep.parameters`), its ends kept out where they
-    are excluded, within its typical physical range; the swash angle also short of port T's
+    the quantity's valid interval (:mod:`hydrocreep.parameters`), an excluded end kept out by a
+    relative 1e-9, within its typical physical range; the swash angle also short of port T's
     limit pi - alpha_T/2 (Eq. 1)."""
     q = BY_PATH[path]
-    low, high = q.low, q.high
+    inward = 1e-9
+    low = q.low if q.low_included else q.low * (1.0 + inward)
+    high = q.high if q.high_included else q.high * (1.0 - inward)
     if q.typical is not None:
         low, high = max(low, q.typical[0]), min(high, q.typical[1])
     high_end = np.asarray(high, dtype=float)
     if path == "swash_angle":
-        high_end = np.minimum(high_end, geometry.max_swash_angle(wrap_angle_T))
-    open_high = np.where(np.isfinite(high_end), high_end * (1.0 - 1e-9), high_end)
-    shrink_high = not q.high_included or path == "swash_angle"
-    return (np.asarray(low * (1.0 + 1e-9) if not q.low_included else low, dtype=float),
-            open_high if shrink_high else high_end)
+        high_end = np.minimum(high_end, geometry.max_swash_angle(wrap_angle_T) * (1.0 - inward))
+    return np.asarray(low, dtype=float), high_end
 
 
 def advise(
@@ -166,6 +165,7 @@ def _advise_block(
     high = np.maximum(high, low)
     fractions = np.linspace(0.0, 1.0, _GRID)
     grid = np.exp(np.log(low)[..., None] + (np.log(high) - np.log(low))[..., None] * fractions)
+    grid = np.clip(grid, low[..., None], high[..., None])  # exp(log x) may round past an end
     grid = np.sort(np.concatenate([grid, safe[..., None]], axis=-1), axis=-1)
 
     base = tuple(dataclasses.replace(item, **{

@@ -71,8 +71,8 @@ def parameter_path(name: str) -> str:
         raise InputError(f"{parameter.path.removeprefix('operating_points.')} is a condition of the run, set on "
                          "its operating point, not a coefficient to fit")
     if "fit" not in parameter.roles:
-        raise InputError(f"{parameter.path} is not a coefficient a start-up run identifies; fit one of "
-                         f"{', '.join(ALIASES)}")
+        raise InputError(f"{parameter.path} is not a coefficient to fit (a start-up run identifies "
+                         f"{', '.join(ALIASES)})")
     return path
 
 

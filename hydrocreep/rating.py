@@ -183,6 +183,10 @@ def _maximise(
     return best if np.isfinite(best[0]) else (np.nan, np.nan, np.nan)
 
 
+#: Rows of the per-angle table of a nameplate (``nameplate --rows``).
+MIN_ROWS, MAX_ROWS = 2, 500
+
+
 def nameplate_rating(
     design: Any, fluid: Fluid | None = None, *,
     supply_pressure_range: tuple[float, float] | None = None, swash_angle_range: tuple[float, float] | None = None,
@@ -201,6 +205,10 @@ def nameplate_rating(
         viscosity follows temperature: the plate is the worst over it too
     rows : number of evenly spaced swash angles in the per-angle table
     """
+    if not isinstance(rows, int) or isinstance(rows, bool) or not MIN_ROWS <= rows <= MAX_ROWS:
+        from hydrocreep.errors import InputError
+
+        raise InputError(f"the per-angle table takes {MIN_ROWS} to {MAX_ROWS} rows, not {rows!r}")
     if isinstance(design, Transformer):
         if fluid is None or supply_pressure_range is None or swash_angle_range is None:
             from hydrocreep.errors import InputError

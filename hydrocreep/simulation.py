@@ -220,6 +220,8 @@ def _sampled_metrics(time: FloatArray, speed: FloatArray, pressure: FloatArray, 
 def _check_duration(duration: float, period: float, numerical: bool) -> None:
     """Refuse, before any work, a duration beyond the engine's limit in natural periods."""
     limit = MAX_PERIODS_NUMERICAL if numerical else MAX_PERIODS_EXACT
+    if not duration > 0:
+        raise InputError(f"the duration must be positive, got {duration:.6g} s")
     if not math.isfinite(duration) or duration > limit * period:
         engine = "the numerical engine (piston model, Stribeck friction, throttle load)" if numerical else \
             "the exact engine"

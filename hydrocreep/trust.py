@@ -8,25 +8,21 @@ from collections.abc import Sequence
 import numpy as np
 
 from hydrocreep.assessment import CreepAssessment
+from hydrocreep.parameters import MAX_STEADY_SPEED
 from hydrocreep.spec.loader import LoadedSpec
 from hydrocreep.spec.problems import SpecProblem
+from hydrocreep.validity import OVERFLOW, TOO_FAST, check_assessment
 
 __all__ = ["MAX_STEADY_SPEED", "assessment_problems"]
 
-#: Highest steady speed taken as physical, [rad/s] (20,000 rpm). Axial-piston machines of the
-#: size the model describes run below about 10,000 rpm; a steady speed above this ceiling means
-#: a port displacement near zero (a port wrap angle of a few thousandths of a degree, a swash
-#: angle at its limit): a mistake in the spec, reported as such rather than judged.
-MAX_STEADY_SPEED = 20_000.0 * 2.0 * np.pi / 60.0
 
 
 def assessment_problems(loaded: LoadedSpec, a: CreepAssessment, points: Sequence[int]) -> list[SpecProblem]:
     """The points of an assessment with no trustworthy verdict (:func:`hydrocreep.judging.point_problems`), its
     k-th entry being the spec's point ``points[k]``
     (a simulation checks the one point it runs)."""
-    overflow = np.atleast_1d(a.non_finite())
-    with np.errstate(invalid="ignore"):
-        too_fast = ~overflow & (np.abs(np.atleast_1d(a.steady_speed)) > MAX_STEADY_SPEED)
+    reasons = {reason.path: np.atleast_1d(reason.mask) for reason in check_assessment(a).reasons}
+    overflow, too_fast = reasons[OVERFLOW], reasons[TOO_FAST]
     problems = []
     for k in np.nonzero(overflow | too_fast)[0]:
         index = points[int(k)]

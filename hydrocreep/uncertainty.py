@@ -45,6 +45,7 @@ from hydrocreep.design import Fluid, OperatingConditions, Transformer
 from hydrocreep.errors import InputError, LimitError
 from hydrocreep.spec.models import DesignSpec
 from hydrocreep.tolerances import DrawError, Tolerance
+from hydrocreep.validity import Validity, check, check_assessment
 
 if TYPE_CHECKING:
     from hydrocreep.spec.loader import LoadedSpec
@@ -116,6 +117,10 @@ class PointUncertainty:
     nominal_margin: float
     sensitivity: list[Sensitivity] | None = None
     sensitivity_of: str = "margin"
+    #: draws that were no machine the model holds for (hydrocreep.validity), drawn again: how
+    #: many times, and per reason (a quantity's path or a joint constraint) how many
+    rejected_draws: int = 0
+    rejection_reasons: dict[str, int] = dataclasses.field(default_factory=dict)
 
 
 @dataclass(frozen=True)
@@ -207,22 +212,88 @@ def _nominal(spec: DesignSpec, tolerance: Tolerance, index: int) -> float:
 
 def _evaluator(spec: DesignSpec, index: int, tolerances: Sequence[Tolerance]) -> Callable[[FloatArray], CreepAssessment]:
     """The closed-form judgement of point ``index`` at uniform numbers ``u`` (one column a
-    tolerance), a throttle load linearised at each draw's own operating point."""
+    tolerance), a throttle load linearised at each draw's own operating point; a draw that is no
+    machine is refused (the Sobol' indices cannot redraw: Saltelli's draws are a design)."""
     draws = _draws(spec, index, tolerances)
-    return lambda u: draws(u)[1]
+    return lambda u: draws(u).assessment
+
+
+#: Times a draw that is not a machine is drawn again before the study is refused.
+MAX_REDRAWS = 32
+
+#: A function giving fresh uniform numbers for some rows of a work unit: ``redraw(attempt, rows)``.
+Redraw = Callable[[int, NDArray[np.intp]], FloatArray]
+
+
+def redraws(seed: int, index: int, start: int, stop: int, dimensions: int, point: int) -> Redraw:
+    """Fresh uniform numbers for rows ``rows`` (relative to ``start``) of chunk ``index`` at
+    point ``point``, attempt ``attempt``: a stream of its own for each (chunk, point, attempt),
+    advanced to the row, so a draw's replacement does not depend on how the draws are batched."""
+    def redraw(attempt: int, rows: NDArray[np.intp]) -> FloatArray:
+        rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(index, point, attempt + 1, 0x7265)))
+        if start:
+            rng.bit_generator.advance(start * dimensions)
+        return rng.random((stop - start, dimensions))[rows]
+    return redraw
+
+
+@dataclass(frozen=True)
+class Draws:
+    """The judged draws of one point: their inputs (a throttle at its operating flow), the closed
+    form's judgement, and the draws rejected as no machine (``rejected``: how many times a draw
+    was drawn again; ``reasons``: per reason, the draws it rejected)."""
+
+    inputs: Inputs
+    assessment: CreepAssessment
+    rejected: int = 0
+    reasons: dict[str, int] = dataclasses.field(default_factory=dict)
+
+
+def _within_joint_limits(tolerance: Tolerance, base: Inputs) -> Tolerance:
+    """A tolerance truncated to its field's limit set by another field at its nominal value: the
+    swash angle short of pi - alpha_T/2 (Eq. 1). Where the other field is drawn too, a draw past
+    the limit is rejected and drawn again (:func:`hydrocreep.validity.check`)."""
+    from hydrocreep import geometry
+
+    if tolerance.name == "swash_angle":
+        limit = float(geometry.max_swash_angle(base[0].wrap_angle_T))
+        return dataclasses.replace(tolerance, high=min(tolerance.high, limit))
+    return tolerance
+
+
+def _moved_inputs(spec: DesignSpec, index: int, override: tuple[str, float] | None) -> Inputs:
+    """The solver inputs of point ``index``, with the field ``override`` names moved to its value."""
+    from hydrocreep.sweep import PARAMETERS, bind, solver_inputs, with_values
+
+    base = solver_inputs(spec, index)
+    if override is None:
+        return base
+    return with_values(base, [(bind(PARAMETERS[override[0]], spec), override[1])])
+
+
+def _nominal_validity(spec: DesignSpec, index: int, override: tuple[str, float] | None) -> Validity:
+    """Whether point ``index`` (moved by ``override``) is a machine with a trustworthy closed form."""
+    base = _moved_inputs(spec, index, override)
+    validity = check(*base)
+    if not validity.all_valid:
+        return validity
+    throttle = spec.load.throttle_coefficient if spec.load.type == "throttle" else None
+    return check_assessment(assess(*(_linearised_throttle(base, throttle)[1] if throttle is not None else base)))
 
 
 def _draws(spec: DesignSpec, index: int, tolerances: Sequence[Tolerance],
-           override: tuple[str, float] | None = None) -> Callable[[FloatArray], tuple[Inputs, CreepAssessment]]:
+           override: tuple[str, float] | None = None) -> Callable[..., Draws]:
     """For uniform numbers ``u``: each draw's inputs (a throttle load at its operating flow, as
     the numerical engine takes them) and their closed-form judgement (the throttle linearised).
     ``override`` (a field's path and SI value) moves that field's nominal value first. Each field
     acts through its sweep parameter bound to the spec (:func:`hydrocreep.sweep.bind`: the oil
-    temperature as the viscosity of the spec's oil)."""
-    from hydrocreep.sweep import PARAMETERS, bind, solver_inputs, with_values
+    temperature as the viscosity of the spec's oil). A draw that is not a machine
+    (:mod:`hydrocreep.validity`) is drawn again by ``redraw``, up to :data:`MAX_REDRAWS` times;
+    without ``redraw`` it is refused."""
+    from hydrocreep.sweep import PARAMETERS, bind, with_values
 
     parameters = [bind(PARAMETERS[t.path], spec) for t in tolerances]
-    base = solver_inputs(spec, index)
+    base = _moved_inputs(spec, index, override)
     nominals = [_nominal(spec, t, index) for t in tolerances]
     if override is not None:
         path, value = override
@@ -231,27 +302,60 @@ def _draws(spec: DesignSpec, index: int, tolerances: Sequence[Tolerance],
             if other.field == moved.field and other.target == moved.target and other.path != moved.path:
                 raise InputError(f"{path} and the tolerance on {t.path} are the same quantity; draw the curve "
                                  f"against {t.path}")
-        base = with_values(base, [(moved, value)])
         nominals = [value if other.path == moved.path else nominal for other, nominal in zip(parameters, nominals)]
+    tolerances = [_within_joint_limits(t, base) for t in tolerances]
     for tolerance, nominal in zip(tolerances, nominals):
         tolerance.check_nominal(nominal)
     throttle = spec.load.throttle_coefficient if spec.load.type == "throttle" else None
+    name = spec.operating_points[index].name
 
-    def evaluate(u: FloatArray) -> tuple[Inputs, CreepAssessment]:
-        settings = []
-        for column, (tolerance, parameter, nominal) in enumerate(zip(tolerances, parameters, nominals)):
+    def columns(u: FloatArray) -> list[FloatArray]:
+        found = []
+        for column, (tolerance, nominal) in enumerate(zip(tolerances, nominals)):
             values = tolerance.values(u[:, column], nominal)
             if not tolerance.truncate and np.any((values <= tolerance.low) | (values > tolerance.high)):
                 raise DrawError(tolerance.path, "draws fall outside the field's valid range; keep truncate: true "
                                                 "or narrow the tolerance")
-            settings.append((parameter, values))
-        inputs = raw = with_values(base, settings)
-        if throttle is not None:
-            raw, inputs = _linearised_throttle(inputs, throttle)
-        try:
-            return raw, assess(*inputs)
-        except ValueError as error:
-            raise DrawError(None, f"point {spec.operating_points[index].name!r}: {error}; narrow the tolerances") from None
+            found.append(values)
+        return found
+
+    def judged(values: list[FloatArray]) -> tuple[Inputs, CreepAssessment | None, Validity]:
+        """The draws' inputs, their judgement and validity (no judgement of draws that are no machine)."""
+        raw = with_values(base, list(zip(parameters, values)))
+        valid = check(*raw)
+        if not valid.all_valid:
+            return raw, None, valid
+        assessment = assess(*(_linearised_throttle(raw, throttle)[1] if throttle is not None else raw))
+        return raw, assessment, check_assessment(assessment)
+
+    def evaluate(u: FloatArray, redraw: Redraw | None = None) -> Draws:
+        values = columns(u)
+        raw, assessment, validity = judged(values)
+        if validity.all_valid and assessment is not None:
+            return Draws(raw, assessment)
+        rows = np.arange(len(u))
+        rejected, reasons = 0, dict[str, int]()
+        for attempt in range(MAX_REDRAWS + 1):
+            bad = ~np.broadcast_to(validity.valid, (len(rows),))
+            if not bad.any():
+                break
+            rejected += int(np.count_nonzero(bad))
+            for reason in validity.reasons:
+                hit = int(np.count_nonzero(np.broadcast_to(reason.mask, bad.shape) & bad))
+                if hit:
+                    reasons[reason.path] = reasons.get(reason.path, 0) + hit
+            rows = rows[bad]
+            if redraw is None or attempt == MAX_REDRAWS:
+                shown = ", ".join(f"{path} {count:,}" for path, count in sorted(reasons.items()))
+                raise DrawError(None, f"point {name!r}: {rejected:,} draw(s) are no machine the model holds for "
+                                      f"({shown}); narrow the tolerances")
+            fresh = columns(redraw(attempt, rows))
+            for column, replacement in zip(values, fresh):
+                column[rows] = replacement
+            _, _, validity = judged([column[rows] for column in values])
+        raw, assessment, _ = judged(values)
+        assert assessment is not None  # every draw is valid now
+        return Draws(raw, assessment, rejected, reasons)
 
     return evaluate
 
@@ -315,6 +419,11 @@ def point_groups(samples: int, points: int, dimensions: int, sampler: str, step:
     return [range(start, min(start + size, points)) for start in range(0, points, size)]
 
 
+#: What a work unit gives for one point: the verdict counts, each draw's margin, lowest stable
+#: flow and speed, and (how many draws were rejected as no machine, how many per reason).
+ChunkResult = tuple[NDArray[np.int64], FloatArray, FloatArray, FloatArray, tuple[int, dict[str, int]]]
+
+
 @dataclass
 class _Kept:
     """What one point keeps of its draws: the verdict counts, and each draw's values for the
@@ -324,14 +433,20 @@ class _Kept:
     margin: FloatArray
     flow: FloatArray
     speed: FloatArray
+    rejected: int
+    reasons: dict[str, int]
 
     @classmethod
     def empty(cls, samples: int) -> _Kept:
-        return cls(np.zeros(len(VERDICTS), dtype=np.int64), np.empty(samples), np.empty(samples), np.empty(samples))
+        return cls(np.zeros(len(VERDICTS), dtype=np.int64), np.empty(samples), np.empty(samples), np.empty(samples),
+                   0, {})
 
-    def add(self, offset: int, found: tuple[NDArray[np.int64], FloatArray, FloatArray, FloatArray]) -> None:
-        counts, margin, flow, speed = found
+    def add(self, offset: int, found: ChunkResult) -> None:
+        counts, margin, flow, speed, (rejected, reasons) = found
         self.counts += counts
+        self.rejected += rejected
+        for reason, count in reasons.items():
+            self.reasons[reason] = self.reasons.get(reason, 0) + count
         for kept, values in ((self.margin, margin), (self.flow, flow), (self.speed, speed)):
             kept[offset:offset + len(values)] = values
 
@@ -339,26 +454,25 @@ class _Kept:
 def judge_chunk(spec: DesignSpec, tolerances: Sequence[Tolerance], sampler: str, seed: int, index: int, size: int,
                 block: FloatArray | None = None, rows: tuple[int, int] | None = None, fidelity: str = "linear",
                 override: tuple[str, float] | None = None, points: Sequence[int] | None = None,
-                ) -> list[tuple[NDArray[np.int64], FloatArray, FloatArray, FloatArray]]:
+                ) -> list[ChunkResult]:
     """The draws ``rows`` (default: all) of chunk ``index`` judged at the operating points
     ``points`` (default: every one): per point the verdict counts (at ``fidelity``) and the
-    closed form's margin, lowest stable flow and speed of each draw. ``block`` is those rows of a
-    Latin hypercube (``lhs``). A pure function of its arguments (what a cluster worker runs)."""
+    closed form's margin, lowest stable flow and speed of each draw, and the draws rejected as no
+    machine (how many, and per reason) and drawn again. ``block`` is those rows of a Latin
+    hypercube (``lhs``). A pure function of its arguments (what a cluster worker runs)."""
     start, stop = rows if rows is not None else (0, size)
     u = uniform_chunk(sampler, seed, index, stop, len(tolerances), block, start)
     found = []
     for point in range(len(spec.operating_points)) if points is None else points:
-        inputs, judged = _draws(spec, point, tolerances, override)(u)
-        bad = judged.non_finite()
-        if np.any(bad):
-            raise DrawError(None, f"point {spec.operating_points[point].name!r}: {int(bad.sum())} draw(s) give a "
-                                  "model quantity that overflows; narrow the tolerances")
+        draws = _draws(spec, point, tolerances, override)(u, redraws(seed, index, start, stop, len(tolerances), point))
+        judged = draws.assessment
         codes = judged.verdict_code.astype(np.int64)
         if fidelity != "linear":
-            codes = np.array([VERDICTS.index(Verdict(v)) for v in _higher_fidelity(spec, inputs, judged, fidelity)],
-                             dtype=np.int64)
+            verdicts = _higher_fidelity(spec, draws.inputs, judged, fidelity)
+            codes = np.array([VERDICTS.index(Verdict(v)) for v in verdicts], dtype=np.int64)
         counts = np.bincount(codes, minlength=len(VERDICTS))
-        found.append((counts, judged.margin, judged.lowest_stable_flow, judged.lowest_stable_speed))
+        found.append((counts, judged.margin, judged.lowest_stable_flow, judged.lowest_stable_speed,
+                      (draws.rejected, draws.reasons)))
     return found
 
 
@@ -452,6 +566,11 @@ def uncertainty(spec: Any, *, samples: int = 10_000, seed: int = 0, sampler: str
     if not tolerances:
         raise InputError("the spec has no tolerances: add a 'tolerances:' section (see the README)")
     nominal = None
+    if override is not None:  # a curve's value moves the point: it must still be a machine judge would trust
+        for k in range(len(spec.operating_points)):
+            validity = _nominal_validity(spec, k, override)
+            if not validity.all_valid:
+                _refuse_overflow(spec, k, loaded, f"with {override[0]} at {override[1]:.6g} (SI): {validity.message()}")
     if override is None:
         # the points as the spec gives them: one judge cannot trust is not studied either
         from hydrocreep.trust import assessment_problems
@@ -480,7 +599,7 @@ def uncertainty(spec: Any, *, samples: int = 10_000, seed: int = 0, sampler: str
     whole = latin_hypercube(seed, samples, len(tolerances)) if sampler == "lhs" else None
     units = [(index, size, start, min(start + step, size)) for index, size in enumerate(chunk_sizes(samples))
              for start in range(0, size, step)]
-    found: list[tuple[NDArray[np.int64], FloatArray, FloatArray, FloatArray]] = []
+    found: list[tuple[NDArray[np.int64], FloatArray, FloatArray, FloatArray, int, dict[str, int]]] = []
     for number, group in enumerate(groups):
         kept = [_Kept.empty(samples) for _ in group]
         arguments = [(spec, tolerances, sampler, seed, index, size,
@@ -502,15 +621,16 @@ def uncertainty(spec: Any, *, samples: int = 10_000, seed: int = 0, sampler: str
                 told(done, len(units))
         del results
         for point in kept:  # the quantiles sort the kept draws in place: no copy of them is made
-            found.append((point.counts, _quantiles(point.margin), _quantiles(point.flow), _quantiles(point.speed)))
+            found.append((point.counts, _quantiles(point.margin), _quantiles(point.flow), _quantiles(point.speed),
+                          point.rejected, dict(sorted(point.reasons.items()))))
         del kept
     if nominal is not None:
         nominal_margin = nominal.margin
     else:
-        nominal_margin = np.array([float(np.ravel(_draws(spec, k, [], override)(np.empty((1, 0)))[1].margin)[0])
+        nominal_margin = np.array([float(np.ravel(_draws(spec, k, [], override)(np.empty((1, 0))).assessment.margin)[0])
                                    for k in range(n_points)])
     points = []
-    for index, (point, (counts, margin, flow, speed)) in enumerate(zip(spec.operating_points, found)):
+    for index, (point, (counts, margin, flow, speed, rejected, reasons)) in enumerate(zip(spec.operating_points, found)):
         creeps = int(sum(counts[code] for code in _CREEP_CODES))
         found = None
         if sensitivity:
@@ -528,6 +648,8 @@ def uncertainty(spec: Any, *, samples: int = 10_000, seed: int = 0, sampler: str
             nominal_margin=float(nominal_margin[index]),
             sensitivity=found,
             sensitivity_of=of if sensitivity else "margin",
+            rejected_draws=rejected,
+            rejection_reasons=reasons,
         ))
     return UncertaintyStudy(spec, tolerances, samples, seed, sampler, points, fidelity)
 

@@ -807,9 +807,10 @@ def test_a_study_is_limited_by_its_bytes_not_by_its_counts() -> None:
 
 def test_sensitivity_draws_that_overflow_are_refused_as_the_study_refuses_its_own(tmp_path: Path) -> None:
     """A viscous loss known to a factor of 1e100 overflows beyond about 3 standard deviations
-    (u > 0.9988): the study's 100 draws of seed 0 stay below, Saltelli's 3,072 draws do not. The
-    indices used to be computed over the overflowing draws (exit 0); they are refused at the
-    point's line, exit 2, nothing on stdout."""
+    (u > 0.9988): the study's 100 draws of seed 0 stay below, Saltelli's 3,072 draws do not (some
+    reach C_d = inf, no machine: hydrocreep.validity). The indices used to be computed over the
+    overflowing draws (exit 0); they are refused at the tolerances' line (Saltelli's draws are a
+    design: none can be drawn again), exit 2, nothing on stdout."""
     text = spec_text({"transformer.loss_coefficients.viscous": {"distribution": "lognormal", "factor": 1e100}})
     spec = tmp_path / "wide.yaml"
     spec.write_text(text)
@@ -817,10 +818,10 @@ def test_sensitivity_draws_that_overflow_are_refused_as_the_study_refuses_its_ow
     assert study.exit_code == 0, study.output  # the study itself is valid
     result = runner.invoke(app, ["uncertainty", str(spec), "--samples", "100", "--sensitivity",
                                  "--sensitivity-samples", "1024"])
-    line = next(k for k, row in enumerate(text.splitlines(), 1) if row.lstrip().startswith("- name:"))
+    line = next(k for k, row in enumerate(text.splitlines(), 1) if row.startswith("tolerances:"))
     assert result.exit_code == 2 and result.stdout == ""
-    assert f"{spec}:{line}: operating_points[0]: " in result.stderr
-    assert "draws of the Sobol' indices give a model quantity that overflows" in result.stderr
+    assert f"{spec}:{line}: tolerances: point 'low-flow': " in result.stderr
+    assert "draw(s) are no machine the model holds for (transformer.loss_coefficients.viscous" in result.stderr
     assert "Traceback" not in result.output
 
 

@@ -53,6 +53,8 @@ def _point_entry(point: PointUncertainty, study: UncertaintyStudy) -> dict[str, 
         "margin_quantiles": _quantiles(point.margin_quantiles),
         "lowest_stable_flow_quantiles": _quantiles(point.lowest_stable_flow_quantiles),
         "lowest_stable_speed_quantiles": _quantiles(point.lowest_stable_speed_quantiles),
+        "rejected_draws": point.rejected_draws,
+        "rejection_reasons": point.rejection_reasons,
     }
     if point.sensitivity is not None:
         entry["sensitivity_of"] = point.sensitivity_of
@@ -116,6 +118,13 @@ _STUDY_LAYOUTS = (
 _RANKING_LAYOUTS = ((("tolerance", "first", "total"),), (("tolerance",), ("rank", "first", "total")))
 
 
+def rejection_sentence(point: PointUncertainty) -> str:
+    """``low-flow: 312 draws were no machine the model holds for (...) and were drawn again``."""
+    reasons = ", ".join(f"{path}: {count:,}" for path, count in point.rejection_reasons.items())
+    return (f"note: {printable(point.point)}: {point.rejected_draws:,} draw(s) were no machine the model holds for "
+            f"({reasons}) and were drawn again; P(creep) is over machines only")
+
+
 def uncertainty_renderables(study: UncertaintyStudy, file: str) -> list[Any]:
     """What the terminal shows: the creep probability per point, the sentences, and the
     sensitivity ranking where it was computed; every table in the widest layout that fits."""
@@ -140,6 +149,7 @@ def uncertainty_renderables(study: UncertaintyStudy, file: str) -> list[Any]:
     }
     found: list[Any] = [heading, FittedTables(columns, _STUDY_LAYOUTS)]
     found.extend(smooth_flow_sentence(point) for point in points)
+    found.extend(rejection_sentence(point) for point in points if point.rejected_draws)
     for point in points:
         if point.sensitivity is None:
             continue
