@@ -35,8 +35,10 @@ from typing import Any
 
 import numpy as np
 
+from hydrocreep.assessment import Verdict
 from hydrocreep.design import Fluid, OperatingConditions, Transformer, point_of, rows_of
 from hydrocreep.errors import InputError
+from hydrocreep.simulation_options import FIDELITIES
 
 __all__ = ["FIDELITIES", "HORIZON_PERIODS", "ANGLE_GRID", "MARGIN_RTOL", "EngineJudgement", "engine_margin",
            "breakaway_limit", "nonlinear_judgement", "nonlinear_passes", "nonlinear_verdicts", "piston_start", "worst_angle",
@@ -44,8 +46,6 @@ __all__ = ["FIDELITIES", "HORIZON_PERIODS", "ANGLE_GRID", "MARGIN_RTOL", "Engine
            "fidelity_verdicts", "fidelity_judgements", "first_trough", "nonlinear_judgements",
            "piston_judgements", "CLUSTER_BLOCK"]
 
-#: The fidelities ``judge`` offers.
-FIDELITIES = ("linear", "nonlinear", "piston")
 #: Start angles a pitch in the first pass of the worst-angle search.
 ANGLE_GRID = 8
 _GOLDEN_STEPS = 12
@@ -64,12 +64,15 @@ class EngineJudgement:
     ``breakaway``, or ``""`` where there is no start-up); with pistons the worst breakaway
     angle [rad] and the angle ranges [rad, within one pitch] where the rotor cannot break away."""
 
-    verdict: str
+    verdict: Verdict
     margin: float = math.nan
     limited_by: str = ""
     angle: float = math.nan
     no_breakaway: tuple[tuple[float, float], ...] = ()
     no_breakaway_fraction: float = 0.0
+
+    def __post_init__(self) -> None:  # a verdict given by its value is the member (equal to it)
+        object.__setattr__(self, "verdict", Verdict(self.verdict))
 
 
 def _horizon(natural_frequency: float) -> float:

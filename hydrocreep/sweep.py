@@ -144,15 +144,14 @@ def with_values(inputs: tuple[Transformer, Fluid, OperatingConditions],
 
 def _assess_checked(inputs: tuple[Transformer, Fluid, OperatingConditions],
                     verdicts_only: bool = False) -> CreepAssessment:
-    transformer = inputs[0]
-    total = (np.asarray(transformer.wrap_angle_A) + np.asarray(transformer.wrap_angle_B)
-             + np.asarray(transformer.wrap_angle_T))
-    if np.any(total > 2 * math.pi * (1 + 1e-12)):
-        raise SweepError("the swept wrap angles add up to more than the full circle (360 deg)")
-    try:
-        return assess(*inputs, verdicts_only=verdicts_only)
-    except ValueError as error:
-        raise SweepError(f"{error}; narrow the range") from None
+    """The assessment of a grid whose every point is a machine (:func:`hydrocreep.validity.check`:
+    wrap angles within the circle, the swash angle short of port T's limit), or a SweepError."""
+    from hydrocreep.validity import check
+
+    validity = check(*inputs)
+    if not validity.all_valid:
+        raise SweepError(f"{validity.message()}; narrow the range")
+    return assess(*inputs, verdicts_only=verdicts_only)
 
 
 #: Grid points a block of a sweep on a cluster holds.

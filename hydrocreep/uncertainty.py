@@ -44,6 +44,7 @@ from hydrocreep.assessment import VERDICTS, CreepAssessment, Verdict, assess
 from hydrocreep.design import Fluid, OperatingConditions, Transformer
 from hydrocreep.errors import InputError, LimitError
 from hydrocreep.spec.models import DesignSpec
+from hydrocreep.simulation_options import SAMPLERS
 from hydrocreep.tolerances import DrawError, Tolerance
 from hydrocreep.validity import Validity, check, check_assessment
 
@@ -58,7 +59,6 @@ __all__ = [
 
 FloatArray = NDArray[np.float64]
 
-SAMPLERS = ("random", "sobol", "lhs")
 #: Draws judged in one vectorised call (and the unit of work of a cluster).
 CHUNK = 65_536
 #: Draws a work unit of the nonlinear and piston fidelities holds (each costs milliseconds).
