@@ -32,7 +32,7 @@ from numpy.typing import NDArray
 from hydrocreep.errors import InputError
 from hydrocreep.parameters import BY_PATH, MAX_STEADY_SPEED, QUANTITIES, Quantity
 
-__all__ = ["Validity", "Reason", "check", "check_assessment", "require_valid", "CIRCLE_TOLERANCE",
+__all__ = ["Validity", "Reason", "check", "joint_reasons", "check_assessment", "require_valid", "CIRCLE_TOLERANCE",
            "WRAP_SUM", "SWASH_LIMIT", "OVERFLOW", "TOO_FAST"]
 
 
@@ -122,29 +122,30 @@ def check(transformer: Any, fluid: Any, conditions: Any, values: Mapping[str, An
         if q.field == "piston_count":
             inside = inside & (v == np.round(v))
         reasons.append(Reason(path, np.broadcast_to(~inside, shape), f"the model needs {q.interval_text()}"))
-    reasons.extend(_joint_reasons(transformer, conditions, shape))
+    if transformer is not None:
+        joint = joint_reasons(transformer, None if conditions is None else conditions.swash_angle)
+        reasons.extend(dataclasses.replace(r, mask=np.broadcast_to(r.mask, shape)) for r in joint)
     invalid = np.zeros(shape, dtype=bool)
     for reason in reasons:
         invalid = invalid | reason.mask
     return Validity(~invalid, tuple(reasons))
 
 
-def _joint_reasons(transformer: Any, conditions: Any, shape: tuple[int, ...]) -> list[Reason]:
+def joint_reasons(transformer: Any, swash_angle: Any = None) -> list[Reason]:
+    """The joint constraints: the wrap angles within the circle and, with ``swash_angle`` [rad]
+    (a scalar or an array over points), the swash angle short of pi - alpha_T/2 (Eq. 1)."""
     from hydrocreep.geometry import max_swash_angle
 
-    found = []
-    if transformer is not None:
-        total = (np.asarray(transformer.wrap_angle_A, dtype=float) + np.asarray(transformer.wrap_angle_B, dtype=float)
-                 + np.asarray(transformer.wrap_angle_T, dtype=float))
+    total = (np.asarray(transformer.wrap_angle_A, dtype=float) + np.asarray(transformer.wrap_angle_B, dtype=float)
+             + np.asarray(transformer.wrap_angle_T, dtype=float))
+    with np.errstate(invalid="ignore"):
+        over = ~(total <= 2.0 * math.pi * (1.0 + CIRCLE_TOLERANCE))
+    found = [Reason(WRAP_SUM, over, "the wrap angles must add up to at most the full circle (360 deg)")]
+    if swash_angle is not None:
         with np.errstate(invalid="ignore"):
-            over = ~(total <= 2.0 * math.pi * (1.0 + CIRCLE_TOLERANCE))
-        found.append(Reason(WRAP_SUM, np.broadcast_to(over, shape),
-                            "the wrap angles must add up to at most the full circle (360 deg)"))
-        if conditions is not None:
-            with np.errstate(invalid="ignore"):
-                beyond = ~(np.asarray(conditions.swash_angle, dtype=float) < max_swash_angle(transformer.wrap_angle_T))
-            found.append(Reason(SWASH_LIMIT, np.broadcast_to(beyond, shape),
-                                "the model needs 0 < delta < 180 deg - alpha_T/2, where port B still pumps (Eq. 1)"))
+            beyond = ~(np.asarray(swash_angle, dtype=float) < max_swash_angle(transformer.wrap_angle_T))
+        found.append(Reason(SWASH_LIMIT, beyond,
+                            "the model needs 0 < delta < 180 deg - alpha_T/2, where port B still pumps (Eq. 1)"))
     return found
 
 

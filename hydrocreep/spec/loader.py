@@ -12,6 +12,8 @@ import os
 from dataclasses import dataclass
 from typing import Any
 
+import numpy as np
+
 from pydantic import ValidationError
 
 from hydrocreep import geometry
@@ -25,9 +27,6 @@ __all__ = ["STDIN", "LoadedSpec", "PartialSpec", "load_spec", "parse_spec", "cro
 # A design repository's specs share a few base files; a longer chain is a mistake.
 _MAX_EXTENDS_DEPTH = 16
 
-# Wrap angles are converted from text with one rounding each; their sum may exceed 2 pi by a
-# few ulps when they fill the circle exactly.
-_CIRCLE_TOLERANCE = 1e-12
 
 
 @dataclass(frozen=True)
@@ -212,9 +211,13 @@ def distinct_degrees(*radians: float) -> list[str]:
 def cross_check(spec: DesignSpec) -> list[tuple[tuple[str | int, ...], str]]:
     """Checks that relate several fields; returns ``(path, message)`` pairs."""
     found: list[tuple[tuple[str | int, ...], str]] = []
+    from hydrocreep.validity import SWASH_LIMIT, WRAP_SUM, joint_reasons
+
     wraps = spec.transformer.port_wrap_angles
     total = wraps.A + wraps.B + wraps.T
-    if total > 2.0 * math.pi * (1.0 + _CIRCLE_TOLERANCE):
+    joint = {r.path: np.atleast_1d(r.mask) for r in joint_reasons(
+        spec.transformer_design(), np.array([p.swash_angle for p in spec.operating_points]))}
+    if joint[WRAP_SUM].any():
         shown, circle = distinct_degrees(total, 2.0 * math.pi)
         found.append((
             ("transformer", "port_wrap_angles"),
@@ -235,7 +238,7 @@ def cross_check(spec: DesignSpec) -> list[tuple[tuple[str | int, ...], str]]:
         elif spec.load.type == "throttle" and point.load_flow is not None:
             found.append((("operating_points", index, "load_flow"),
                           "with a throttle load the flow follows from the throttle; remove load_flow"))
-        if point.swash_angle >= limit:
+        if joint[SWASH_LIMIT][index]:
             shown, bound = distinct_degrees(point.swash_angle, limit)
             word = "at" if point.swash_angle == limit else "beyond"
             found.append((

@@ -18,7 +18,7 @@ from pydantic import (BaseModel, BeforeValidator, ConfigDict, Field, StrictBool,
 
 from hydrocreep.design import Fluid, OperatingConditions, Transformer
 from hydrocreep.errors import InputError
-from hydrocreep.parameters import BY_PATH
+from hydrocreep.parameters import BY_PATH, QUANTITIES
 from hydrocreep.spec.fields import declared, declared_bounds, number, quantity, quantity_range
 
 __all__ = [
@@ -486,25 +486,17 @@ class DesignSpec(_SpecModel):
         return np.array([p.temperature for p in self.operating_points], dtype=float)
 
     def transformer_design(self) -> Transformer:
-        """The machine in SI, as the solver takes it."""
-        t = self.transformer
-        losses = t.loss_coefficients
-        return Transformer(
-            piston_count=t.pistons,
-            piston_diameter=t.piston_diameter,
-            pitch_radius=t.pitch_radius,
-            swash_inclination=t.swash_inclination,
-            wrap_angle_A=t.port_wrap_angles.A,
-            wrap_angle_B=t.port_wrap_angles.B,
-            wrap_angle_T=t.port_wrap_angles.T,
-            rotor_inertia=t.rotor_inertia,
-            fluid_volume=t.fluid_volume,
-            static_friction_torque=t.static_friction_torque,
-            viscous_loss=losses.viscous,
-            mechanical_loss=losses.mechanical,
-            leakage_coefficient=losses.leakage,
-            coulomb_friction_torque=t.coulomb_friction_torque,
-        )
+        """The machine in SI, as the solver takes it: each of its quantities
+        (:mod:`hydrocreep.parameters`, target ``transformer``) read at its dotted path."""
+        values: dict[str, Any] = {}
+        for q in QUANTITIES:
+            if q.target != "transformer":
+                continue
+            holder: Any = self
+            for part in q.path.split("."):
+                holder = getattr(holder, part)
+            values[q.field] = holder
+        return Transformer(**values)
 
     def fluid_properties(self, index: int | None = None) -> Fluid:
         """The oil in SI: at every operating point's temperature (one viscosity per point) or,
