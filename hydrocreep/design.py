@@ -31,7 +31,7 @@ class Transformer:
     swash_inclination : gamma, [rad]
     wrap_angle_A, wrap_angle_B, wrap_angle_T : effective port wrap angles, [rad]
     rotor_inertia : J, [kg*m^2]
-    fluid_volume : V0, oil volume between transformer and load (Eq. 9), [m^3]
+    fluid_volume : V0, oil volume between transformer and load (Eq. 10), [m^3]
     static_friction_torque : T_s, breakaway friction, [N*m]
     viscous_loss : C_d, viscous friction torque loss coefficient (Eq. 5), [-]
     mechanical_loss : C_f, mechanical friction torque loss coefficient (Eq. 4), [-]

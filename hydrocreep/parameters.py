@@ -84,7 +84,7 @@ class Quantity:
 
     @property
     def description(self) -> str:
-        """``J, rotor moment of inertia (Eq. 10)``: the spec schema's description."""
+        """``J, rotor moment of inertia (Eq. 12)``: the spec schema's description."""
         where = f" ({self.equation})" if self.equation else ""
         return f"{self.symbol}, {self.name}{where}"
 
@@ -151,17 +151,17 @@ QUANTITIES: tuple[Quantity, ...] = (
     Quantity("transformer.port_wrap_angles.T", "alpha_T", "wrap angle of tank port T", "transformer",
              "wrap_angle_T", "angle", "deg", _DEG, _D, frozenset({"sweep", "tolerance"}), high=math.pi, equation="Eq. 1"),
     Quantity("transformer.rotor_inertia", "J", "rotor moment of inertia", "transformer", "rotor_inertia",
-             "moment of inertia", "kg*m^2", 1.0, _D, _FIT, equation="Eq. 10", typical=(1e-4, 1.0),
+             "moment of inertia", "kg*m^2", 1.0, _D, _FIT, equation="Eq. 12", typical=(1e-4, 1.0),
              typical_source="rotary groups of " + _DATASHEETS),
     Quantity("transformer.fluid_volume", "V0", "oil volume between transformer and load", "transformer",
-             "fluid_volume", "volume", "L", 1e-3, _D, _FIT, equation="Eq. 12", typical=(0.05e-3, 50e-3),
+             "fluid_volume", "volume", "L", 1e-3, _D, _FIT, equation="Eq. 10", typical=(0.05e-3, 50e-3),
              typical_source="a transformer's chambers and the line to a load of 0.1 to 10 m (hydraulic circuits)"),
     Quantity("transformer.static_friction_torque", "T_s", "static (breakaway) friction torque", "transformer",
-             "static_friction_torque", "torque", "N*m", 1.0, _D, _FIT, equation="Eq. 13",
+             "static_friction_torque", "torque", "N*m", 1.0, _D, _FIT, equation="Eq. 14",
              typical=(0.1, 500.0), typical_source="breakaway torques of " + _DATASHEETS),
     Quantity("transformer.coulomb_friction_torque", "T_c", "Coulomb friction torque", "transformer",
              "coulomb_friction_torque", "torque", "N*m", 1.0, _D, _FIT, low_included=True, equation="Eq. 4",
-             typical=(0.0, 500.0), typical_source="at most the breakaway torque (Eq. 13)"),
+             typical=(0.0, 500.0), typical_source="at most the breakaway torque (Eq. 14)"),
     Quantity("transformer.loss_coefficients.viscous", "C_d", "viscous friction torque loss coefficient",
              "transformer", "viscous_loss", None, "", 1.0, _D, _FIT, low_included=True, equation="Eq. 5",
              typical=(1e3, 1e6), typical_source="Wilson-type coefficients of oil axial-piston units "
@@ -178,20 +178,20 @@ QUANTITIES: tuple[Quantity, ...] = (
              1e-3, _F, _ALL, equation="Eq. 5, 8", typical=(2e-3, 0.5),
              typical_source="hydraulic oils of ISO VG 10 to 100 between their cold start and 90 degC (ISO 3448)"),
     Quantity("fluid.compressibility", "beta", "oil compressibility", "fluid", "compressibility", "compressibility",
-             "1/GPa", 1e-9, _F, frozenset({"sweep", "tolerance"}), equation="Eq. 12", typical=(0.5e-9, 3.3e-9),
+             "1/GPa", 1e-9, _F, frozenset({"sweep", "tolerance"}), equation="Eq. 10", typical=(0.5e-9, 3.3e-9),
              typical_source="the reciprocal of the bulk modulus's range"),
     Quantity("fluid.bulk_modulus", "1/beta", "bulk modulus", "fluid", "compressibility", "pressure", "GPa", 1e9, _F,
-             _ALL, equation="Eq. 12", inverse=True, typical=(0.3e9, 2.0e9),
+             _ALL, equation="Eq. 10", inverse=True, typical=(0.3e9, 2.0e9),
              typical_source="mineral hydraulic oils: 1.4 to 1.8 GPa free of air, less with entrained air and "
                             "hoses (the effective bulk modulus of a circuit)"),
     Quantity("swash_angle", "delta", "swash-plate rotation (control angle)", "point", "swash_angle", "angle", "deg",
              _DEG, _O, _ALL, high=math.pi, equation="Eq. 1"),
     Quantity("supply_pressure", "P_A", "supply pressure at port A", "point", "supply_pressure", "pressure", "MPa",
-             1e6, _O, _ALL, equation="Eq. 2", typical=(0.5e6, 45e6),
+             1e6, _O, _ALL, equation="Eq. 12", typical=(0.5e6, 45e6),
              typical_source="axial-piston units are rated for nominal pressures up to 35-45 MPa "
                             "(manufacturers' data sheets)"),
     Quantity("load_flow", "Q_B", "flow taken by the load at port B", "point", "load_flow", "volume flow", "L/min",
-             _L_PER_MIN, _O, _ALL, low_included=True, equation="Eq. 12"),
+             _L_PER_MIN, _O, _ALL, low_included=True, equation="Eq. 10"),
     Quantity(TEMPERATURE, "theta", "oil temperature", "fluid", "viscosity", "temperature", "degC", 1.0, _O,
              frozenset({"sweep", "tolerance"}), low=MIN_OIL_TEMPERATURE, high=MAX_OIL_TEMPERATURE,
              low_included=True, high_included=True, display_offset=273.15,

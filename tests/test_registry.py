@@ -226,3 +226,10 @@ def test_advice_at_piston_fidelity_never_suggests_a_rotor_that_cannot_start(tmp_
             assert entry.get("confirmed") is True, entry
             changed = with_values(solver_inputs(spec, index), [(PARAMETERS[entry["parameter"]], entry["value"])])
             assert no_breakaway_angles(*changed)[1] == 0.0, entry
+
+
+def test_the_documented_table_is_the_registry() -> None:
+    from hydrocreep.report.quantities import quantities_markdown
+
+    text = (CONFIGS.parent / "docs" / "quantities.md").read_text(encoding="utf-8")
+    assert text.endswith(quantities_markdown())
