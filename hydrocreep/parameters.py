@@ -19,15 +19,26 @@ of every field together.
 
 from __future__ import annotations
 
+import dataclasses
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any, Literal
 
 import numpy as np
 
 __all__ = [
-    "Quantity", "QUANTITIES", "BY_PATH", "quantity_at", "with_role", "Kind", "Role",
-    "MAX_STEADY_SPEED", "CONDITIONS", "TEMPERATURE", "MIN_OIL_TEMPERATURE", "MAX_OIL_TEMPERATURE",
+    "BY_PATH",
+    "CONDITIONS",
+    "MAX_OIL_TEMPERATURE",
+    "MAX_STEADY_SPEED",
+    "MIN_OIL_TEMPERATURE",
+    "QUANTITIES",
+    "TEMPERATURE",
+    "Kind",
+    "Quantity",
+    "Role",
+    "quantity_at",
+    "with_role",
 ]
 
 Kind = Literal["design", "operation", "fluid"]
@@ -80,7 +91,7 @@ class Quantity:
     display_offset: float = 0.0    # a temperature shown in degC
     #: the solver's field as a function of the quantity's values, for one that is not a field
     #: of the solver itself (the oil temperature: the viscosity of the spec's oil there)
-    transform: Any = field(default=None, compare=False)
+    transform: Any = dataclasses.field(default=None, compare=False)
 
     @property
     def description(self) -> str:
@@ -126,7 +137,9 @@ MIN_OIL_TEMPERATURE, MAX_OIL_TEMPERATURE = 213.15, 473.15
 _OIL_TEMPERATURES = ("between the pour point of the most fluid hydraulic oils (about -60 degC) and the flash "
                      "point of mineral oils (above 200 degC)")
 
-_D, _O, _F = "design", "operation", "fluid"
+_D: Kind = "design"
+_O: Kind = "operation"
+_F: Kind = "fluid"
 _ALL = frozenset({"sweep", "tolerance", "advice"})
 _FIT = frozenset({"sweep", "tolerance", "advice", "fit"})
 _DATASHEETS = "axial-piston pumps and motors of 10 to 1,000 cm^3/rev (manufacturers' data sheets)"

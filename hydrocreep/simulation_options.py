@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import enum
 
-__all__ = ["Model", "Cavitation", "Fidelity", "Sampler", "MODELS", "CAVITATION_MODES", "FIDELITIES", "SAMPLERS"]
+__all__ = ["CAVITATION_MODES", "FIDELITIES", "MODELS", "SAMPLERS", "Cavitation", "Fidelity", "Model", "Sampler"]
 
 
 class Model(enum.StrEnum):

@@ -32,8 +32,19 @@ from numpy.typing import NDArray
 from hydrocreep.errors import InputError
 from hydrocreep.parameters import BY_PATH, MAX_STEADY_SPEED, QUANTITIES, Quantity
 
-__all__ = ["Validity", "Reason", "check", "joint_reasons", "check_assessment", "require_valid", "CIRCLE_TOLERANCE",
-           "WRAP_SUM", "SWASH_LIMIT", "OVERFLOW", "TOO_FAST"]
+__all__ = [
+    "CIRCLE_TOLERANCE",
+    "OVERFLOW",
+    "SWASH_LIMIT",
+    "TOO_FAST",
+    "WRAP_SUM",
+    "Reason",
+    "Validity",
+    "check",
+    "check_assessment",
+    "joint_reasons",
+    "require_valid",
+]
 
 
 BoolArray = NDArray[np.bool_]

@@ -69,7 +69,7 @@ def test_each_quantity_s_interval_holds_its_typical_range(q) -> None:  # type: i
 
 def test_the_api_refuses_inputs_no_spec_would_take() -> None:
     t, f, c = load_spec(PROTOTYPE).spec.judge_inputs()
-    with pytest.raises(HydrocreepError, match="loss_coefficients.mechanical: the model needs 0 <= C_f < 1"):
+    with pytest.raises(HydrocreepError, match=r"loss_coefficients\.mechanical: the model needs 0 <= C_f < 1"):
         hydrocreep.assess(dataclasses.replace(t, mechanical_loss=2.0), f, c)
     with pytest.raises(HydrocreepError, match="load_flow: the model needs 0 L/min <= Q_B"):
         hydrocreep.assess(t, f, dataclasses.replace(c, load_flow=-np.asarray(c.load_flow)))
