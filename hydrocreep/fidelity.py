@@ -37,7 +37,6 @@ import numpy as np
 
 from hydrocreep.assessment import Verdict
 from hydrocreep.design import Fluid, OperatingConditions, Transformer, point_of, rows_of
-from hydrocreep.errors import InputError
 from hydrocreep.simulation_options import FIDELITIES
 
 __all__ = ["FIDELITIES", "HORIZON_PERIODS", "ANGLE_GRID", "MARGIN_RTOL", "EngineJudgement", "engine_margin",
@@ -270,16 +269,16 @@ def piston_start(transformer: Transformer, fluid: Fluid, conditions: OperatingCo
     of the discrete-piston start-up from ``start_angle`` [rad], for three natural periods (scalar
     inputs), the breakaway impulse scaled by ``scale``; ``(False, inf)`` at an angle where the
     rotor cannot break away (no start-up to judge there: :func:`no_breakaway_angles` says so)."""
-    from hydrocreep.hybrid import piston_layout, simulate_numerically
+    from hydrocreep.hybrid import PistonPorts, piston_breakaway_pressure, piston_layout, simulate_numerically
     from hydrocreep.stick_slip import SlideSystem
 
     system = _scaled(SlideSystem.from_design(transformer, fluid, conditions), scale)
     horizon = _horizon(system.natural_frequency)
-    try:
-        result = simulate_numerically(system, horizon, layout=piston_layout(transformer, float(conditions.swash_angle)),
-                                      cavitation=cavitation, start_angle=start_angle, load=_throttle(throttle))
-    except InputError:
+    layout = piston_layout(transformer, float(conditions.swash_angle))
+    if piston_breakaway_pressure(system, PistonPorts(layout), float(start_angle)) is None:
         return False, math.inf
+    result = simulate_numerically(system, horizon, layout=layout, cavitation=cavitation, start_angle=start_angle,
+                                  load=_throttle(throttle))
     if result.stop_times:
         return True, 0.0
     order = np.argsort(result.time, kind="stable")

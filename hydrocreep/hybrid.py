@@ -182,6 +182,24 @@ class HybridResult:
     largest_cavity_refill: float = math.nan
 
 
+def piston_breakaway_pressure(system: SlideSystem, pistons: PistonPorts, angle: float,
+                              friction: Friction = Friction()) -> float | None:
+    """The load pressure [Pa] at which the pistons facing the ports at rotor ``angle`` [rad] break
+    the rotor away (Eq. 12 at rest with the pistons' displacements, linear in P_B), or None where
+    no positive load pressure does (port B's pistons displace nothing there, or port A's cannot
+    overcome the static friction)."""
+    s = system
+    D_A, D_B = pistons(angle)
+    if not D_B > 0:
+        return None
+    if friction.model == "stribeck":
+        pressure = (s.supply_pressure * D_A - s.static_friction_torque) / D_B
+    else:
+        C_f = s.mechanical_loss
+        pressure = (s.supply_pressure * D_A * (1 - C_f) - s.impulse_torque) / (D_B * (1 + C_f))
+    return pressure if pressure > 0 else None
+
+
 def simulate_numerically(
     system: SlideSystem, duration: float, *, layout: PistonLayout | None = None, friction: Friction = Friction(),
     load: Load = Load(), cavitation: str = "clamp", rtol: float = 1e-10, samples_per_period: int = 200,
@@ -362,17 +380,12 @@ def simulate_numerically(
     if friction.model == "stribeck":
         P_B = (P_A * s.a - TWO_PI * s.static_friction_torque) / s.b   # breaks away at T_s
     if pistons is not None and start_angle is not None:
-        # the load pressure at which breakaway_margin(start_angle, P_B) = 0, linear in P_B
-        D_A, D_B = pistons(phi)
-        if D_B > 0:
-            if friction.model == "stribeck":
-                P_B = (P_A * D_A - s.static_friction_torque) / D_B
-            else:
-                P_B = (P_A * D_A * (1 - C_f) - s.impulse_torque) / (D_B * (1 + C_f))
-        if not (D_B > 0 and P_B > 0):
+        found = piston_breakaway_pressure(s, pistons, phi, friction)
+        if found is None:
             raise InputError(f"at a rotor angle of {math.degrees(phi):.4g} deg the pistons facing port A cannot "
                              "overcome the static friction with a positive load pressure: the rotor does not "
                              "break away there")
+        P_B = found
     while t < duration:
         if mode == SLIDE:
             held = cavitation in ("cavity", "clamp") and load.model == "flow"
