@@ -50,8 +50,17 @@ def _argument_type_in_help(self: Any, ctx: Any) -> str | None:
     return None if self.metavar is not None else _typer_argument_type(self, ctx)
 
 
+def _argument_in_usage(self: Any) -> str:
+    """An argument in the usage line as Unix usage writes it: ``PATH...`` when required,
+    ``[RUN.csv]...`` when not (typer's own writes a required one ``{PATH}...``)."""
+    name = self.display_name_raw if self.required else f"[{self.display_name_raw}]"
+    return name + ("..." if self.nargs != 1 else "")
+
+
 _typer_argument_type = typer.core.TyperArgument.display_type_rich
 typer.core.TyperArgument.display_type_rich = _argument_type_in_help  # type: ignore[method-assign]
+if hasattr(typer.core.TyperArgument, "_usage_display_name"):
+    typer.core.TyperArgument._usage_display_name = _argument_in_usage  # type: ignore[method-assign]
 
 # Least width for tables when output is not a terminal (CI logs).
 _PIPE_WIDTH = 160
@@ -81,9 +90,18 @@ def _command(*args: Any, **kwargs: Any) -> Callable[[Callable[..., None]], Calla
             with guarded_output():  # under GitHub Actions no line of a spec's text runs as a command
                 _run_guarded(function, positional, named)
 
+        kwargs.setdefault("short_help", _summary(function.__doc__))
         return app.command(*args, **kwargs)(guarded)
 
     return register
+
+
+def _summary(docstring: str | None) -> str | None:
+    """A command's summary in the top-level help: the first paragraph of its docstring, whole
+    (click cuts its own at about 45 characters)."""
+    if not docstring:
+        return None
+    return " ".join(docstring.strip().split("\n\n")[0].split())
 
 
 def _run_guarded(function: Callable[..., None], positional: tuple[Any, ...], named: dict[str, Any]) -> None:
@@ -275,21 +293,22 @@ def _emit(text: str | Iterable[str], output: str | None, option: str = "--output
 
 
 def _emit_renderables(renderables: Sequence[Any], output: str | None) -> None:
-    """Rich renderables to the terminal, or as plain text to the ``--output`` file."""
+    """Rich renderables to the terminal, or as plain text to the ``--output`` file; their
+    sentences wrapped at the console's width, never inside a number."""
     from io import StringIO
 
     from hydrocreep.outputs import STDOUT
 
-    if output is None or output == STDOUT:
-        console = _console()
-        for renderable in renderables:
-            console.print(renderable, soft_wrap=isinstance(renderable, str))
-        return
+    from hydrocreep.report.wrapping import console_parts
+
+    to_terminal = output is None or output == STDOUT
     buffer = StringIO()
-    console = _console(file=buffer)
+    console = _console() if to_terminal else _console(file=buffer)
     for renderable in renderables:
-        console.print(renderable, soft_wrap=isinstance(renderable, str))
-    _emit(buffer.getvalue(), output)
+        for part, soft_wrap in console_parts(renderable, console.width):
+            console.print(part, soft_wrap=soft_wrap)
+    if not to_terminal:
+        _emit(buffer.getvalue(), output)
 
 
 def _cluster(workers: int | None, scheduler: str | None) -> Any:
@@ -339,7 +358,7 @@ def judge(
                           "simulates every unit drawn (gate.samples, 20,000 by default: about 5-20 ms each, "
                           "minutes a point); piston is refused."),
     ] = None,
-    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="Print only the failures and the summary line.")] = False,
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="Print only the failures and the summary line (no notes, no advice).")] = False,
     color: Annotated[
         str, typer.Option("--color", metavar="[auto|always|never]", callback=_choice("--color", COLOR_MODES),
                           help="Colour the tables (auto honours NO_COLOR).")
@@ -452,7 +471,7 @@ def judge(
         rendered = _render_machine(report, output_format)
         if not to_file:
             sys.stdout.write(rendered)
-            render_problems(report, err)
+            render_problems(report, err, quiet)
         else:
             write_atomically(output, rendered, "--output")  # type: ignore[arg-type]
             render_text(report, out, err, quiet=quiet)

@@ -15,6 +15,8 @@ from typing import Any
 
 from rich.cells import cell_len
 
+from hydrocreep.report.wrapping import wrap_lines
+
 __all__ = ["Cell", "Column", "FittedTables", "Styler", "box_table", "fitted_layout", "table_width"]
 
 # Select Graphic Rendition codes of the styles the reports use.
@@ -66,17 +68,18 @@ def _pad(text: str, width: int, right: bool) -> str:
 
 def box_table(
     headers: Sequence[str] | None, rows: Sequence[Sequence[str | Cell]], right: Sequence[bool], style: Styler,
-    title: Sequence[Cell] = (), caption: str | None = None,
+    title: Sequence[Cell] = (), caption: str | None = None, width: int | None = None,
 ) -> str:
     """The table as text, one line per row: ``headers`` (lines split at ``\\n``, aligned to the
     bottom) or None for none, ``right`` the columns justified right, ``title`` above it (the
-    cells joined), ``caption`` (dim) below it."""
+    cells joined), ``caption`` (dim) below it; the title and caption wrapped at ``width``
+    (one cell of the title a line when they do not fit together)."""
     columns = len(right)
     widths = _widths(headers or [""] * columns, rows)
     bar = [("━" if headers else "─") * (w + 2) for w in widths]
     lines = []
     if title:
-        lines.append("".join(style(cell.text, cell.style) for cell in title))
+        lines.extend(title_lines(title, style, width))
     if headers:
         lines.append("┏" + "┳".join(bar) + "┓")
         height = max(header.count("\n") + 1 for header in headers)
@@ -93,8 +96,16 @@ def box_table(
                                         for k, cell in enumerate(cells)) + " │")
     lines.append("└" + "┴".join("─" * (w + 2) for w in widths) + "┘")
     if caption:
-        lines.append(style(caption, "dim"))
+        lines.extend(style(line, "dim") for line in wrap_lines(caption, width or len(caption)))
     return "\n".join(lines) + "\n"
+
+
+def title_lines(title: Sequence[Cell], style: Styler, width: int | None = None) -> list[str]:
+    """A title's cells on one line, or when they are wider than ``width`` one a line (each
+    wrapped at ``width``)."""
+    if width is None or sum(cell_len(cell.text) for cell in title) <= width:
+        return ["".join(style(cell.text, cell.style) for cell in title)]
+    return [style(line, cell.style) for cell in title for line in wrap_lines(cell.text.strip(), width)]
 
 
 #: A column: its header (lines split at ``\n``), whether it is justified right, its cells.
@@ -115,7 +126,7 @@ def fitted_layout(
                 table_width(headers, body) <= width for headers, body, _ in tables):
             return "".join(
                 box_table(headers, body, right, style, title=title if k == 0 else (),
-                          caption=caption if k == len(tables) - 1 else None)
+                          caption=caption if k == len(tables) - 1 else None, width=width)
                 for k, (headers, body, right) in enumerate(tables))
     return None
 

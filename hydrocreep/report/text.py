@@ -15,7 +15,8 @@ from hydrocreep.report.display import degrees, litres_per_minute, megapascal, rp
 from hydrocreep.report.findings import (NO_TOLERANCES_NOTE, advice_text, cavitation_note, fidelity_lines,
                                         probability_text)
 from hydrocreep.report.safe_text import printable
-from hydrocreep.report.table import Cell, Styler, box_table, fitted_layout
+from hydrocreep.report.table import Cell, Styler, box_table, fitted_layout, title_lines
+from hydrocreep.report.wrapping import console_parts, wrap_lines
 from hydrocreep.spec.problems import problem_count
 
 __all__ = ["VERDICT_STYLE", "COLUMNS", "design_tables", "render_text", "render_problems", "summary_line"]
@@ -118,13 +119,13 @@ def design_tables(design: DesignJudgement, width: int, style: Styler, only_failu
     tables = fitted_layout(columns, _LAYOUTS, width, style, _title(design), caption)
     if tables is not None:
         return tables
-    blocks = ["".join(style(cell.text, cell.style) for cell in _title(design)) + "\n"]
+    blocks = [line + "\n" for line in title_lines(_title(design), style, width)]
     for position, index in enumerate(rows):
         verdict, gate = cells["verdict"][position], cells["gate"][position]
         heading = [Cell(cells["point"][position] + ": "), verdict, Cell(", "), gate]
         body = [[COLUMNS[key][0].replace("\n", " "), cells[key][position]] for key in _BLOCK_ROWS]
-        blocks.append(box_table(None, body, [False, True], style, title=heading))
-    blocks.append(style(caption, "dim") + "\n")
+        blocks.append(box_table(None, body, [False, True], style, title=heading, width=width))
+    blocks.extend(style(line, "dim") + "\n" for line in wrap_lines(caption, width))
     return "".join(blocks)
 
 
@@ -156,17 +157,18 @@ def summary_line(report: JudgeReport) -> Text:
 def render_text(report: JudgeReport, out: Console, err: Console, quiet: bool = False, groups: bool = False) -> None:
     """Tables and summary to ``out``; the problem list, last, to ``err``.
 
-    ``quiet`` shows only the failing points, and nothing but the summary when all passed;
-    ``groups`` folds each file's tables into a GitHub Actions log group.
+    ``quiet`` shows only the failing points and why they fail (no notes, no advice), and
+    nothing but the summary when all passed; ``groups`` folds each file's tables into a GitHub Actions log group.
     """
     from hydrocreep.report.workflow_log import group_commands, write_commands
 
     style = Styler(out.color_system is not None and not out.no_color)
+    wrap = Wrapper(style, out.width)
     adoption = report.adoption
     notes: dict[int, list[str]] = {}
     for design, index, pressure in report.cavitating_points():
         message = cavitation_note(pressure, design.loaded.spec.load.cavitation_model)
-        if not (quiet and design.passed[index]):
+        if not quiet:
             notes.setdefault(id(design), []).append(
                 f"note: {printable(design.loaded.spec.operating_points[index].name)}: {message}")
     for design in report.designs:
@@ -175,34 +177,51 @@ def render_text(report: JudgeReport, out: Console, err: Console, quiet: bool = F
         chunks: list[str] = []
         accepted = _accepted_cells(report, design)
         chunks.append(design_tables(design, out.width, style, only_failures=quiet, accepted=accepted))
-        chunks.extend(_adoption_lines(report, design, style))
-        chunks.extend(style(note, "dim") + "\n" for note in notes.get(id(design), []))
-        chunks.extend(style(line, "bold") + "\n" for line in fidelity_lines(design, quiet))
+        chunks.extend(_adoption_lines(report, design, wrap))
+        chunks.extend(wrap(note, "dim") for note in notes.get(id(design), []))
+        chunks.extend(wrap(line, "bold") for line in fidelity_lines(design, quiet))
         if design.probability_not_applicable and not quiet:
-            chunks.append(style(f"note: {printable(design.loaded.path)}: {NO_TOLERANCES_NOTE}", "dim") + "\n")
+            chunks.append(wrap(f"note: {printable(design.loaded.path)}: {NO_TOLERANCES_NOTE}", "dim"))
         if design.creep_probability is not None:
             for index in range(len(design.creep_probability)):
                 if quiet and design.passed[index]:
                     continue
                 name = printable(design.loaded.spec.operating_points[index].name)
                 line = f"{name}: {probability_text(design, index)}"
-                chunks.append((style(line, "bold") if not design.probability_passed(index) else line) + "\n")
+                chunks.append(wrap(line, "bold" if not design.probability_passed(index) else None))
         for index, suggestions in sorted(design.advice.items()):
-            if quiet and design.passed[index]:
-                continue
+            if quiet:
+                break
             shown = [advice_text(s) for s in suggestions if s.reaches_gate][:3]
             if shown:
                 name = printable(design.loaded.spec.operating_points[index].name)
-                chunks.append(f"to pass, {name}: " + "; or ".join(shown) + "\n")
+                chunks.append(wrap(f"to pass, {name}: " + "; or ".join(shown)))
         chunks.append("\n")
         opening, closing = group_commands(design.loaded.path) if groups else ("", "")
         write_commands(opening, out.file)
         out.file.write("".join(chunks))
         write_commands(closing, out.file)
     if adoption is not None and adoption.baseline is not None:
-        out.file.write("".join(baseline_section(report, style)))
-    out.print(summary_line(report))
-    render_problems(report, err)
+        out.file.write("".join(baseline_section(report, wrap)))
+    print_wrapped(out, summary_line(report))
+    render_problems(report, err, quiet)
+
+
+class Wrapper:
+    """A sentence as the lines of a console ``width`` wide (see :mod:`hydrocreep.report.wrapping`),
+    each styled, with its newline."""
+
+    def __init__(self, style: Styler, width: int) -> None:
+        self.style, self.width = style, width
+
+    def __call__(self, text: str, style: str | None = None) -> str:
+        return "".join(self.style(line, style) + "\n" for line in wrap_lines(text, self.width))
+
+
+def print_wrapped(console: Console, text: Text) -> None:
+    """A sentence printed on ``console``, wrapped at its width, never inside a number."""
+    for part, soft_wrap in console_parts(text, console.width):
+        console.print(part, soft_wrap=soft_wrap)
 
 
 def _accepted_cells(report: JudgeReport, design: DesignJudgement) -> dict[int, str]:
@@ -221,7 +240,7 @@ def _accepted_cells(report: JudgeReport, design: DesignJudgement) -> dict[int, s
     return cells
 
 
-def _adoption_lines(report: JudgeReport, design: DesignJudgement, style: Styler) -> list[str]:
+def _adoption_lines(report: JudgeReport, design: DesignJudgement, style: Wrapper) -> list[str]:
     """A design's waived points and why, its expired and unused waivers."""
     from hydrocreep.report.adoption_text import expired_text, unused_waiver_text, waived_text
 
@@ -233,19 +252,19 @@ def _adoption_lines(report: JudgeReport, design: DesignJudgement, style: Styler)
         name = printable(point.name)
         waiver = adoption.waived_at(design, index)
         if waiver is not None:
-            lines.append(style(printable(f"{name}: {waived_text(waiver)}"), "yellow") + "\n")
+            lines.append(style(printable(f"{name}: {waived_text(waiver)}"), "yellow"))
         expired = adoption.expired_at(design, index)
         if expired is not None:
-            lines.append(style(printable(f"{name}: fails: {expired_text(expired)}"), "bold red") + "\n")
+            lines.append(style(printable(f"{name}: fails: {expired_text(expired)}"), "bold red"))
     for unused in adoption.unused:
         if unused.spec == design.loaded.path:
             where = f"{unused.file}:{unused.line}" if unused.line else unused.file
             level = "error" if adoption.strict_waivers else "warning"
-            lines.append(style(printable(f"{level}: {where}: {unused_waiver_text(unused)}"), "yellow") + "\n")
+            lines.append(style(printable(f"{level}: {where}: {unused_waiver_text(unused)}"), "yellow"))
     return lines
 
 
-def baseline_section(report: JudgeReport, style: Styler) -> list[str]:
+def baseline_section(report: JudgeReport, style: Wrapper) -> list[str]:
     """The section "against the baseline": new and worse failures, fixed ones, known ones."""
     from hydrocreep.report.adoption_text import change_text
 
@@ -266,31 +285,37 @@ def baseline_section(report: JudgeReport, style: Styler) -> list[str]:
                 worse.append(f"{label}: {change_text(change)}")
     lines = [style(f"against the baseline {printable(comparison.path)} (ratchet {comparison.ratchet:g}): "
                    f"{len(new)} new failure(s), {len(worse)} worse, {len(comparison.fixed)} fixed, "
-                   f"{len(known)} known and no worse, {len(comparison.absent)} point(s) no longer judged", "bold")
-             + "\n"]
+                   f"{len(known)} known and no worse, {len(comparison.absent)} point(s) no longer judged", "bold")]
     for title, items in (("new", new), ("worse", worse), ("known", known)):
-        lines.extend(f"  {title}: {item}\n" for item in items)
+        lines.extend(style(f"  {title}: {item}") for item in items)
     for old in comparison.fixed:
-        lines.append(f"  fixed: {printable(f'{old.design} / {old.point} ({old.file})')}\n")
+        lines.append(style(f"  fixed: {printable(f'{old.design} / {old.point} ({old.file})')}"))
     for old in comparison.absent:
         if old.passed:
-            lines.append(f"  absent: {printable(f'{old.design} / {old.point} ({old.file})')}\n")
+            lines.append(style(f"  absent: {printable(f'{old.design} / {old.point} ({old.file})')}"))
     return lines + ["\n"]
 
 
-def render_problems(report: JudgeReport, err: Console) -> None:
-    """The files left out of the folders, then the list of spec problems, one per line,
-    ``file:line: field: message``."""
+def render_problems(report: JudgeReport, err: Console, quiet: bool = False) -> None:
+    """The files left out of the folders, the config read and what was not checked (not
+    when ``quiet``), then the list of spec problems, one per line, ``file:line: field: message``."""
     from hydrocreep.report.not_checked import not_checked
 
+    if quiet:
+        _problem_list(report, err)
+        return
     for path, why in report.skipped:
-        err.print(Text(f"note: skipped {printable(path)} ({why})", style="dim"), soft_wrap=True)
+        print_wrapped(err, Text(f"note: skipped {printable(path)} ({why})", style="dim"))
     config = report.adoption.config if report.adoption is not None else None
     if config is not None:
-        err.print(Text(f"config: {printable(config.describe())}", style="dim"), soft_wrap=True)
+        print_wrapped(err, Text(f"config: {printable(config.describe())}", style="dim"))
     for sentence in not_checked(report):
-        err.print(Text(f"note: {printable(sentence)}", style="dim"), soft_wrap=True)
+        print_wrapped(err, Text(f"note: {printable(sentence)}", style="dim"))
+    _problem_list(report, err)
+
+
+def _problem_list(report: JudgeReport, err: Console) -> None:
     if report.problems:
-        err.print(Text(f"{problem_count(report.problems)} problem(s) in the input:", style="bold red"))
+        print_wrapped(err, Text(f"{problem_count(report.problems)} problem(s) in the input:", style="bold red"))
         for problem in report.problems:
-            err.print(Text(printable(str(problem))), soft_wrap=True)
+            print_wrapped(err, Text(printable(str(problem))))

@@ -1,0 +1,167 @@
+"""What a terminal shows: every line of every command's text output wrapped at the width, never
+inside a number nor between a number and its unit (at 80 columns the notes read ``2.`` /
+``754 GPa`` and ``(+31`` / ``.5 %)`` as the terminal cut them); ``-q`` with only the failures and
+the summary; the whole summary of each command in the top-level help; usage without braces."""
+
+from __future__ import annotations
+
+import re
+
+import pytest
+from rich.cells import cell_len
+from typer.testing import CliRunner
+
+from conftest import CONFIGS, REPO
+from hydrocreep.cli import app
+from hydrocreep.report.wrapping import CONTINUATION, wrap_lines, wrap_text
+
+runner = CliRunner()
+PROTOTYPE = str(CONFIGS / "prototype.yaml")
+LIGHT = str(CONFIGS / "light-rotor.yaml")
+TOLERANCED = str(CONFIGS / "prototype-tolerances.yaml")
+RUN = str(REPO / "docs" / "rig" / "prototype-low-flow-synthetic.csv")
+
+#: The text output of every command that has one, each at its cheapest.
+COMMANDS = {
+    "judge": ["judge", PROTOTYPE, LIGHT],
+    "judge-tolerances": ["judge", TOLERANCED],
+    "nameplate": ["nameplate", PROTOTYPE, "--rows", "4"],
+    "uncertainty": ["uncertainty", TOLERANCED, "--samples", "200"],
+    "uncertainty-curve": ["uncertainty", TOLERANCED, "--samples", "200", "--param", "load_flow", "--range",
+                          "20..40 L/min", "--points", "3"],
+    "sweep": ["sweep", PROTOTYPE, "--param", "transformer.static_friction_torque", "--range", "15..35 N*m",
+              "--points", "5"],
+    "critical-line": ["critical-line", "--spec", PROTOTYPE, "--points", "5"],
+    "simulate": ["simulate", PROTOTYPE, "--duration", "0.1 s"],
+    "simulate-compare": ["simulate", PROTOTYPE, "--point", "low-flow", "--compare", RUN, "--breakaway-time", "0.05 s"],
+    "fit": ["fit", PROTOTYPE, RUN, "--params", "T_s,J", "--point", "low-flow", "--breakaway-time", "0.05 s"],
+}
+
+SENTENCE = ("to pass, low-flow: lower transformer.static_friction_torque to 23.4 N*m (-22.2 %); or raise load_flow "
+            "to 34.2 L/min (+31.5 %); or raise fluid.bulk_modulus to 2.754 GPa (+62 %)")
+_TABLE = re.compile(r"^\s*[│┃┏┗┡└┌╭╰|─━╷╵]")
+_NUMBER = re.compile(r"[-+]?\d+(?:[.,]\d+)*(?:e[-+]?\d+)?")
+
+
+def _numbers(text: str) -> list[str]:
+    return _NUMBER.findall(text)
+
+
+def test_a_number_keeps_its_unit_and_the_lines_their_width() -> None:
+    # the breaks worked out by hand at 30 columns: a space joining a number to its unit or
+    # percent sign is never a break, any other may be
+    assert wrap_lines(SENTENCE, 30) == [
+        "to pass, low-flow: lower",
+        "  transformer.static_friction_torque",  # one token wider than the width keeps its line
+        "  to 23.4 N*m (-22.2 %); or",
+        "  raise load_flow to",
+        "  34.2 L/min (+31.5 %); or",
+        "  raise fluid.bulk_modulus to",
+        "  2.754 GPa (+62 %)",
+    ]
+
+
+@pytest.mark.parametrize("width", [20, 40, 60, 80])
+def test_wrapping_loses_and_adds_nothing(width: int) -> None:
+    lines = wrap_lines(SENTENCE, width)
+    assert " ".join(line.strip() for line in lines) == SENTENCE
+    assert all(len(line) <= width or " " not in line.strip() or line.strip().count(" ") == 1 for line in lines)
+    for line in lines[1:]:
+        assert line.startswith(CONTINUATION) and not line.startswith(CONTINUATION + " ")
+
+
+def test_short_lines_indents_and_runs_of_spaces_are_kept() -> None:
+    assert wrap_text("a  b\nc\n", 80) == "a  b\nc\n"
+    assert wrap_lines("    new: one two three four", 16) == ["    new: one two", "      three four"]
+
+
+def _check_lines(text: str, width: int, where: str) -> list[str]:
+    """Each defect of wrapped output: a sentence's line wider than ``width`` where it had a
+    space to break at, a continuation line whose previous line ends in a number or which
+    starts with a unit after one."""
+    failures = []
+    lines = text.splitlines()
+    for number, line in enumerate(lines):
+        if _TABLE.match(line):
+            continue
+        if cell_len(line) > width and " " in line.strip():
+            failures.append(f"{where}: {cell_len(line)} > {width} columns: {line!r}")
+        continued = line.startswith(CONTINUATION) and number > 0 and not _TABLE.match(lines[number - 1])
+        if continued and re.search(r"\d$", lines[number - 1].rstrip()):
+            failures.append(f"{where}: a number ends a line before {line!r}: {lines[number - 1]!r}")
+    return failures
+
+
+@pytest.fixture(scope="module")
+def wide() -> dict[str, str]:
+    """Each command's output at 250 columns, where no sentence is wrapped."""
+    return {name: runner.invoke(app, command, env={"COLUMNS": "250"}).output for name, command in COMMANDS.items()}
+
+
+@pytest.mark.parametrize("width", [60, 80, 120])
+def test_every_line_of_every_command_fits_and_no_number_is_split(width: int, wide: dict[str, str]) -> None:
+    failures = []
+    for name, command in COMMANDS.items():
+        result = runner.invoke(app, command, env={"COLUMNS": str(width)})
+        assert result.exit_code in (0, 1), f"{name}: {result.output}"
+        failures += _check_lines(result.stdout, width, f"{name} stdout")
+        failures += _check_lines(result.stderr, width, f"{name} stderr")
+        # the numbers are those of the unwrapped output, each whole (a number cut by a break
+        # would read as two); tables may lay out their cells differently, so as a multiset
+        # only of the sentences' numbers
+        sentences = [line for line in result.output.splitlines() if not _TABLE.match(line)]
+        wide_sentences = [line for line in wide[name].splitlines() if not _TABLE.match(line)]
+        joined = " ".join(line.strip() for line in sentences)
+        for value in _numbers(" ".join(line.strip() for line in wide_sentences)):
+            if value not in joined:
+                failures.append(f"{name}: {value} of the wide output is not in the output at {width} columns")
+    assert not failures, "\n".join(failures)
+
+
+def test_the_advice_keeps_each_value_with_its_unit_at_80_columns() -> None:
+    result = runner.invoke(app, ["judge", PROTOTYPE], env={"COLUMNS": "80"})
+    text = result.stdout
+    for whole in ("2.754 GPa", "(+31.5 %)", "23.4 N*m", "34.2 L/min"):
+        assert whole in text, whole
+
+
+def test_quiet_prints_only_the_failures_and_the_summary() -> None:
+    loud = runner.invoke(app, ["judge", PROTOTYPE, LIGHT], env={"COLUMNS": "120"})
+    quiet = runner.invoke(app, ["judge", "-q", PROTOTYPE, LIGHT], env={"COLUMNS": "120"})
+    assert loud.exit_code == quiet.exit_code == 1
+    assert "note:" in loud.output and "to pass" in loud.output  # what -q leaves out is there without it
+    assert "note:" not in quiet.output and "to pass" not in quiet.output
+    assert "high-flow" not in quiet.stdout and "rated " not in quiet.stdout  # the passing points
+    for failing in ("low-flow", "test-26", "test-40", "low-supply"):
+        assert failing in quiet.stdout
+    assert quiet.stdout.rstrip().splitlines()[-1] == loud.stdout.rstrip().splitlines()[-1]  # the summary
+    assert quiet.stderr == ""
+    passing = runner.invoke(app, ["judge", "-q", str(CONFIGS / "flywheel-overdamped.yaml")], env={"COLUMNS": "120"})
+    assert passing.exit_code == 0 and passing.output.strip().splitlines() == [
+        "1 design(s), 3 point(s): 3 passed, 0 failed"]
+
+
+@pytest.mark.parametrize("width", [60, 80, 120])
+def test_the_top_level_help_gives_each_command_its_whole_summary(width: int) -> None:
+    import typer
+
+    help_text = runner.invoke(app, ["--help"], env={"COLUMNS": str(width)}).stdout
+    commands = help_text.split("Commands:")[1]
+    flowing = " ".join(commands.split())
+    for name, command in typer.main.get_command(app).commands.items():
+        summary = " ".join(command.callback.__doc__.strip().split("\n\n")[0].split())
+        assert f"{name} {summary}" in flowing
+    assert "..." not in commands.replace("[ARGS]...", "")
+    assert all(cell_len(line) <= max(width, 80) for line in help_text.splitlines())
+
+
+@pytest.mark.parametrize(("command", "usage"), [
+    ("judge", "Usage: hydrocreep judge [OPTIONS] PATH..."),
+    ("fit", "Usage: hydrocreep fit [OPTIONS] SPEC [RUN.csv]..."),
+    ("simulate", "Usage: hydrocreep simulate [OPTIONS] SPEC"),
+    ("init", "Usage: hydrocreep init [OPTIONS] [FILE]"),
+])
+def test_usage_names_the_arguments_without_braces(command: str, usage: str) -> None:
+    text = runner.invoke(app, [command, "--help"]).stdout
+    assert text.splitlines()[0] == usage
+    assert "{" not in text.splitlines()[0]
