@@ -322,6 +322,17 @@ def _cluster(workers: int | None, scheduler: str | None) -> Any:
     return chunk_mapper(workers, scheduler)
 
 
+def _working(description: str, when: bool = True) -> Any:
+    """A context showing a spinner and ``description`` on stderr while the work inside it runs,
+    for work of more than a second with no count to show; on a terminal only (never in a pipe,
+    a CI log or captured output), and only ``when``."""
+    import contextlib
+
+    if not (when and sys.stderr.isatty()):
+        return contextlib.nullcontext()
+    return _console(stderr=True).status(description)
+
+
 def _written(path: Path | str) -> None:
     typer.echo(f"wrote {path}", err=True)
 
@@ -439,7 +450,8 @@ def judge(
         check_outputs({"--output": output, "GITHUB_STEP_SUMMARY": step_summary or None},
                       inputs | options.files_read(), folders, force)
 
-    with _cluster(workers, scheduler) as map_chunks:
+    slow = options.fidelity in ("nonlinear", "piston") or options.max_creep_probability is not None
+    with _cluster(workers, scheduler) as map_chunks, _working(f"judging ({options.fidelity} fidelity)", slow):
         report = judge_paths(paths, options.min_margin, options.extends_root, exclude=options.exclude, advise=advise,
                              fidelity=options.fidelity, max_creep_probability=options.max_creep_probability,
                              map_chunks=map_chunks, before_work=check)
@@ -563,8 +575,9 @@ def nameplate(
 
         from hydrocreep.rating import confidence_rating
 
-        rating = dataclasses.replace(rating, confidence=confidence_rating(loaded.spec, rating, ranges, confidence,
-                                                                          samples, seed))
+        with _working(f"rating {samples:,} units drawn from the tolerances"):
+            rated = confidence_rating(loaded.spec, rating, ranges, confidence, samples, seed)
+        rating = dataclasses.replace(rating, confidence=rated)
     if output_format == "json":
         _emit(render_rating_json(rating, loaded.spec.name, generated), output)
     elif output_format == "markdown":
@@ -589,7 +602,7 @@ def _uncertainty_curve(loaded: LoadedSpec, param: str, value_range: str | None, 
     from hydrocreep.uncertainty import probability_curve
 
     found = axis_from_text(param, value_range, values, points).values  # checked as the spec checks the field
-    with _cluster(workers, scheduler) as map_chunks:
+    with _cluster(workers, scheduler) as map_chunks, _working(f"creep probability at {len(found)} values of {param}"):
         curve = probability_curve(loaded, param, found, point=point, samples=samples, seed=seed, sampler=sampler,
                                   fidelity=fidelity, map_chunks=map_chunks)
     if output_format == "json":
@@ -665,7 +678,8 @@ def uncertainty(
             from rich.progress import Progress
 
             bar = stack.enter_context(Progress(console=_console(stderr=True), transient=True))
-            task = bar.add_task("chunks", total=None)
+            task = bar.add_task("units drawn" + (", then Sobol' indices" if sensitivity or plot is not None
+                                                 else ""), total=None)
             progress = lambda done, total: bar.update(task, completed=done, total=total)  # noqa: E731
         study = study_of(loaded, samples=samples, seed=seed, sampler=sampler, fidelity=fidelity,
                          sensitivity=sensitivity or plot is not None, sensitivity_samples=sensitivity_samples,
@@ -973,8 +987,9 @@ def fit(
     measured = [read_run(path, named, when) for path, named, when in listed]
     names = [name for name in params.split(",") if name.strip()]
     # an instant detected from the speed is fitted with the coefficients, so that it biases none
-    result = fit_runs(loaded.spec, measured, names, cavitation=cavitation, loss=loss,
-                      fit_breakaway=any(when == "auto" for _, _, when in listed))
+    with _working(f"fitting {', '.join(names)} to {len(measured)} run(s)"):
+        result = fit_runs(loaded.spec, measured, names, cavitation=cavitation, loss=loss,
+                          fit_breakaway=any(when == "auto" for _, _, when in listed))
     if write is not None:  # the file asked for first: a reader of the report that stops early loses nothing
         from hydrocreep.spec.yaml_source import read_text
 

@@ -442,7 +442,8 @@ def uncertainty(spec: Any, *, samples: int = 10_000, seed: int = 0, sampler: str
     ``map_chunks(function, arguments, progress)`` judges the chunks elsewhere (a cluster; see
     :mod:`hydrocreep.cluster`): ``function(*arguments[k])`` for every chunk k, the results in the
     order of k; by default they are judged here. ``progress(done, total)`` is called as chunks
-    finish.
+    finish, and with ``sensitivity`` as each point's Sobol' indices are found after them (one
+    step a point, so that the count reaches its total only when the study is done).
     """
     from hydrocreep.designs import as_loaded_spec
 
@@ -481,6 +482,7 @@ def uncertainty(spec: Any, *, samples: int = 10_000, seed: int = 0, sampler: str
     units = [(index, size, start, min(start + step, size)) for index, size in enumerate(chunk_sizes(samples))
              for start in range(0, size, step)]
     found: list[tuple[NDArray[np.int64], FloatArray, FloatArray, FloatArray]] = []
+    sobol_steps = n_points if sensitivity else 0
     for number, group in enumerate(groups):
         kept = [_Kept.empty(samples) for _ in group]
         arguments = [(spec, tolerances, sampler, seed, index, size,
@@ -490,7 +492,7 @@ def uncertainty(spec: Any, *, samples: int = 10_000, seed: int = 0, sampler: str
         offsets = [index * CHUNK + start for index, _, start, _ in units]
         done_before = number * len(units)
         told = None if progress is None else (
-            lambda done, total, before=done_before: progress(before + done, len(groups) * total))
+            lambda done, total, before=done_before: progress(before + done, len(groups) * total + sobol_steps))
         if map_chunks is None:
             results: Any = (judge_chunk(*unit) for unit in arguments)
         else:
@@ -515,6 +517,8 @@ def uncertainty(spec: Any, *, samples: int = 10_000, seed: int = 0, sampler: str
         found = None
         if sensitivity:
             found, of = sobol_sensitivity(spec, index, tolerances, sensitivity_samples, seed, loaded)
+            if progress is not None:
+                progress(len(groups) * len(units) + index + 1, len(groups) * len(units) + sobol_steps)
         points.append(PointUncertainty(
             point=point.name,
             samples=samples,

@@ -5,7 +5,9 @@ the summary; the whole summary of each command in the top-level help; usage with
 
 from __future__ import annotations
 
+import io
 import re
+import sys
 
 import pytest
 from rich.cells import cell_len
@@ -165,3 +167,67 @@ def test_usage_names_the_arguments_without_braces(command: str, usage: str) -> N
     text = runner.invoke(app, [command, "--help"]).stdout
     assert text.splitlines()[0] == usage
     assert "{" not in text.splitlines()[0]
+
+
+class _Terminal(io.StringIO):
+    """A stream that says it is a terminal, as a person's stderr is."""
+
+    def isatty(self) -> bool:
+        return True
+
+
+def test_the_spinner_runs_on_a_terminal_and_leaves_nothing(monkeypatch: pytest.MonkeyPatch) -> None:
+    import time
+
+    from hydrocreep import cli
+
+    terminal = _Terminal()
+    monkeypatch.setattr(sys, "stderr", terminal)
+    with cli._working("fitting T_s to 1 run(s)"):
+        time.sleep(0.3)  # rich refreshes a status 12.5 times a second: more than one frame is drawn
+    shown = terminal.getvalue()
+    assert "fitting T_s to 1 run(s)" in shown
+    assert shown.rstrip().endswith("\x1b[2K")  # transient: the line is erased once the work is done
+    pipe = io.StringIO()
+    monkeypatch.setattr(sys, "stderr", pipe)
+    with cli._working("fitting T_s to 1 run(s)"):
+        time.sleep(0.1)
+    assert pipe.getvalue() == ""
+
+
+@pytest.mark.parametrize("command", [
+    ["fit", PROTOTYPE, RUN, "--params", "T_s", "--point", "low-flow", "--breakaway-time", "0.05 s"],
+    ["uncertainty", TOLERANCED, "--samples", "100", "--sensitivity", "--sensitivity-samples", "64"],
+    ["judge", PROTOTYPE, "--fidelity", "nonlinear"],
+])
+def test_no_progress_in_captured_output(command: list[str]) -> None:
+    result = runner.invoke(app, command)
+    assert result.exit_code in (0, 1), result.output
+    assert "\x1b[" not in result.stderr and "\r" not in result.stderr
+    assert "fitting" not in result.stderr and "Sobol' indices" not in result.stderr.split("\n")[0]
+
+
+def test_the_sobol_phase_is_counted(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The count reaches its total only after the Sobol' indices of every point (the bar sat at
+    100 % while they were found)."""
+    import hydrocreep.uncertainty as uncertainty
+
+    calls: list[tuple[int, int, int]] = []  # (done, total, Sobol' analyses finished by then)
+    finished = [0]
+    real = uncertainty.sobol_sensitivity
+
+    def counted(*arguments: object, **options: object) -> object:
+        found = real(*arguments, **options)
+        finished[0] += 1
+        return found
+
+    monkeypatch.setattr(uncertainty, "sobol_sensitivity", counted)
+    uncertainty.uncertainty(TOLERANCED, samples=100, sensitivity=True, sensitivity_samples=64,
+                            progress=lambda done, total: calls.append((done, total, finished[0])))
+    totals = {total for _, total, _ in calls}
+    assert len(totals) == 1
+    total = totals.pop()
+    points = 2  # the spec's operating points, each with its Sobol' analysis
+    assert [done for done, _, _ in calls][-points:] == [total - 1, total]
+    assert [sobol for done, _, sobol in calls if done < total - points + 1] == [0] * (total - points)
+    assert calls[-1][2] == points
