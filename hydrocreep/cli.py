@@ -612,7 +612,7 @@ def _uncertainty_curve(loaded: LoadedSpec, param: str, value_range: str | None, 
     if plot is not None:
         from hydrocreep.plots import plot_probability_curve
 
-        plot_probability_curve(curve, loaded.spec.name, plot)
+        plot_probability_curve(curve, loaded.spec.name, plot, loaded.spec)
         _written(plot)
 
 
