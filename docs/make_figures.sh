@@ -14,3 +14,10 @@ hydrocreep uncertainty configs/prototype-tolerances.yaml --samples 100000 --seed
     --plot docs/sensitivity.png > /dev/null
 hydrocreep uncertainty configs/prototype-tolerances.yaml --param load_flow --range "15..60 L/min" --points 10 \
     --samples 20000 --plot docs/creep-probability.png > /dev/null
+# the comparison with the synthetic rig run, after the fit of the README's rig section
+fitted="$(mktemp -d)/fitted.yaml"
+hydrocreep fit configs/prototype.yaml docs/rig/prototype-low-flow-synthetic.csv --params T_s,J \
+    --point low-flow --breakaway-time "0.05 s" --write "$fitted" > /dev/null
+hydrocreep simulate "$fitted" --compare docs/rig/prototype-low-flow-synthetic.csv --breakaway-time "0.05 s" \
+    --plot docs/rig/compare.png > /dev/null
+rm -r "$(dirname "$fitted")"
