@@ -127,9 +127,9 @@ def _run_guarded(function: Callable[..., None], positional: tuple[Any, ...], nam
 
         if isinstance(error, SpecError):
             for problem in error.problems:
-                typer.echo(printable(str(problem)), err=True)
+                _error_line(printable(str(problem)))
         else:
-            typer.echo(printable(f"{function.__name__.replace('_', '-')}: {error}"), err=True)
+            _error_line(printable(f"{function.__name__.replace('_', '-')}: {error}"))
         raise typer.Exit(2) from None
     except Exception as error:  # noqa: BLE001 - the last line of defence: never exit 0 or 1
         if hasattr(error, "exit_code") and hasattr(error, "show"):  # a usage error of the parser
@@ -141,6 +141,13 @@ def _run_guarded(function: Callable[..., None], positional: tuple[Any, ...], nam
         typer.echo(printable(f"internal error: {type(error).__name__}: {error}"[:500]), err=True)
         typer.echo(f"(this is a fault of hydrocreep; {DEBUG_VARIABLE}=1 shows the traceback)", err=True)
         raise typer.Exit(2) from None
+
+
+def _error_line(text: str) -> None:
+    """A message on stderr, wrapped at the console's width (never inside a number)."""
+    from hydrocreep.report.wrapping import wrap_text
+
+    typer.echo(wrap_text(text, _console(stderr=True).width), err=True)
 
 
 def _choice(option: str, choices: Sequence[str]) -> Callable[[Any], Any]:

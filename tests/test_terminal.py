@@ -231,3 +231,12 @@ def test_the_sobol_phase_is_counted(monkeypatch: pytest.MonkeyPatch) -> None:
     assert [done for done, _, _ in calls][-points:] == [total - 1, total]
     assert [sobol for done, _, sobol in calls if done < total - points + 1] == [0] * (total - points)
     assert calls[-1][2] == points
+
+
+@pytest.mark.parametrize("width", [60, 80])
+def test_an_error_message_is_wrapped_too(width: int) -> None:
+    result = runner.invoke(app, ["sweep", PROTOTYPE, "--param", "nope", "--range", "1..2"],
+                           env={"COLUMNS": str(width)})
+    assert result.exit_code == 2
+    assert result.stderr.startswith("sweep: cannot sweep 'nope'")
+    assert len(result.stderr.splitlines()) > 1 and not _check_lines(result.stderr, width, "sweep stderr")
