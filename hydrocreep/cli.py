@@ -144,10 +144,12 @@ def _run_guarded(function: Callable[..., None], positional: tuple[Any, ...], nam
 
 
 def _error_line(text: str) -> None:
-    """A message on stderr, wrapped at the console's width (never inside a number)."""
-    from hydrocreep.report.wrapping import wrap_text
+    """A message on stderr: wrapped at the width of a person's console (never inside a
+    number); on one line in a pipe or a CI log, for the tools that read it."""
+    from hydrocreep.report.wrapping import read_by_a_person, wrap_text
 
-    typer.echo(wrap_text(text, _console(stderr=True).width), err=True)
+    console = _console(stderr=True)
+    typer.echo(wrap_text(text, console.width) if read_by_a_person(console) else text, err=True)
 
 
 def _choice(option: str, choices: Sequence[str]) -> Callable[[Any], Any]:

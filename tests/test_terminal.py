@@ -240,3 +240,15 @@ def test_an_error_message_is_wrapped_too(width: int) -> None:
     assert result.exit_code == 2
     assert result.stderr.startswith("sweep: cannot sweep 'nope'")
     assert len(result.stderr.splitlines()) > 1 and not _check_lines(result.stderr, width, "sweep stderr")
+
+
+def test_in_a_pipe_a_located_message_keeps_its_line(tmp_path) -> None:
+    # no terminal and no COLUMNS: a CI log, read by tools line by line
+    bad = tmp_path / ("a-long-folder-name-" * 6) / "bad.yaml"
+    bad.parent.mkdir()
+    bad.write_text((CONFIGS / "prototype.yaml").read_text().replace("rotor_inertia: 0.01 kg*m^2",
+                                                                     "rotor_inertia: 0.01 kg"))
+    result = runner.invoke(app, ["judge", str(bad)])
+    assert result.exit_code == 2
+    located = [line for line in result.stderr.splitlines() if line.startswith(str(bad))]
+    assert len(located) == 1 and "rotor_inertia" in located[0] and len(located[0]) > 160

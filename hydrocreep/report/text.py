@@ -16,7 +16,7 @@ from hydrocreep.report.findings import (NO_TOLERANCES_NOTE, advice_text, cavitat
                                         probability_text)
 from hydrocreep.report.safe_text import printable
 from hydrocreep.report.table import Cell, Styler, box_table, fitted_layout, title_lines
-from hydrocreep.report.wrapping import console_parts, wrap_lines
+from hydrocreep.report.wrapping import console_parts, read_by_a_person, wrap_lines
 from hydrocreep.spec.problems import problem_count
 
 __all__ = ["VERDICT_STYLE", "COLUMNS", "design_tables", "render_text", "render_problems", "summary_line"]
@@ -315,7 +315,11 @@ def render_problems(report: JudgeReport, err: Console, quiet: bool = False) -> N
 
 
 def _problem_list(report: JudgeReport, err: Console) -> None:
+    """The spec problems, one a line, ``file:line: field: message`` (wrapped for a person only)."""
     if report.problems:
         print_wrapped(err, Text(f"{problem_count(report.problems)} problem(s) in the input:", style="bold red"))
         for problem in report.problems:
-            print_wrapped(err, Text(printable(str(problem))))
+            if read_by_a_person(err):
+                print_wrapped(err, Text(printable(str(problem))))
+            else:
+                err.print(Text(printable(str(problem))), soft_wrap=True)

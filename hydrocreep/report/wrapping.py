@@ -10,10 +10,11 @@ line, whole. Continuation lines are indented, so that a wrapped sentence reads a
 
 from __future__ import annotations
 
+import os
 import re
 from typing import Any
 
-__all__ = ["CONTINUATION", "wrap_lines", "wrap_text", "console_parts"]
+__all__ = ["CONTINUATION", "wrap_lines", "wrap_text", "console_parts", "read_by_a_person"]
 
 #: The indent of a wrapped sentence's continuation lines.
 CONTINUATION = "  "
@@ -111,3 +112,10 @@ def console_parts(renderable: Any, width: int) -> list[tuple[Any, bool]]:
     if isinstance(renderable, Group):
         return [part for inner in renderable.renderables for part in console_parts(inner, width)]
     return [(renderable, False)]
+
+
+def read_by_a_person(console: Any) -> bool:
+    """Whether ``console`` (a rich Console) is read by a person at its width: a terminal, or a
+    width set with $COLUMNS. A located message (``file:line: field: message``) is wrapped only
+    then: in a pipe or a CI log it stays on one line for the tools that read it."""
+    return bool(console.is_terminal or os.environ.get("COLUMNS"))
