@@ -247,5 +247,6 @@ def test_creep_map_axes_carry_units_and_the_title_the_fixed_values(monkeypatch: 
                         "transformer.rotor_inertia", "--range2", "0.002..0.05 kg*m^2", "--points2", "10",
                         "--plot", "x.png"])
     axes = figures[0].axes[0]
-    assert axes.get_xlabel() == "load_flow [L/min]" and axes.get_ylabel() == "transformer.rotor_inertia [kg*m^2]"
+    # the quantity, the paper's symbol and the unit, not the dotted path
+    assert axes.get_xlabel() == "load flow Q_B [L/min]" and axes.get_ylabel() == "rotor inertia J [kg*m^2]"
     assert "δ = 30.00 deg, P_A = 10.00 MPa" in axes.get_title()
