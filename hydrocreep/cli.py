@@ -50,8 +50,17 @@ def _argument_type_in_help(self: Any, ctx: Any) -> str | None:
     return None if self.metavar is not None else _typer_argument_type(self, ctx)
 
 
+def _argument_in_usage(self: Any) -> str:
+    """An argument in the usage line as Unix usage writes it: ``PATH...`` when required,
+    ``[RUN.csv]...`` when not (typer's own writes a required one ``{PATH}...``)."""
+    name = self.display_name_raw if self.required else f"[{self.display_name_raw}]"
+    return name + ("..." if self.nargs != 1 else "")
+
+
 _typer_argument_type = typer.core.TyperArgument.display_type_rich
 typer.core.TyperArgument.display_type_rich = _argument_type_in_help  # type: ignore[method-assign]
+if hasattr(typer.core.TyperArgument, "_usage_display_name"):
+    typer.core.TyperArgument._usage_display_name = _argument_in_usage  # type: ignore[method-assign]
 
 # Least width for tables when output is not a terminal (CI logs).
 _PIPE_WIDTH = 160
@@ -81,9 +90,18 @@ def _command(*args: Any, **kwargs: Any) -> Callable[[Callable[..., None]], Calla
             with guarded_output():  # under GitHub Actions no line of a spec's text runs as a command
                 _run_guarded(function, positional, named)
 
+        kwargs.setdefault("short_help", _summary(function.__doc__))
         return app.command(*args, **kwargs)(guarded)
 
     return register
+
+
+def _summary(docstring: str | None) -> str | None:
+    """A command's summary in the top-level help: the first paragraph of its docstring, whole
+    (click cuts its own at about 45 characters)."""
+    if not docstring:
+        return None
+    return " ".join(docstring.strip().split("\n\n")[0].split())
 
 
 def _run_guarded(function: Callable[..., None], positional: tuple[Any, ...], named: dict[str, Any]) -> None:
@@ -109,9 +127,9 @@ def _run_guarded(function: Callable[..., None], positional: tuple[Any, ...], nam
 
         if isinstance(error, SpecError):
             for problem in error.problems:
-                typer.echo(printable(str(problem)), err=True)
+                _error_line(printable(str(problem)))
         else:
-            typer.echo(printable(f"{function.__name__.replace('_', '-')}: {error}"), err=True)
+            _error_line(printable(f"{function.__name__.replace('_', '-')}: {error}"))
         raise typer.Exit(2) from None
     except Exception as error:  # noqa: BLE001 - the last line of defence: never exit 0 or 1
         if hasattr(error, "exit_code") and hasattr(error, "show"):  # a usage error of the parser
@@ -123,6 +141,15 @@ def _run_guarded(function: Callable[..., None], positional: tuple[Any, ...], nam
         typer.echo(printable(f"internal error: {type(error).__name__}: {error}"[:500]), err=True)
         typer.echo(f"(this is a fault of hydrocreep; {DEBUG_VARIABLE}=1 shows the traceback)", err=True)
         raise typer.Exit(2) from None
+
+
+def _error_line(text: str) -> None:
+    """A message on stderr: wrapped at the width of a person's console (never inside a
+    number); on one line in a pipe or a CI log, for the tools that read it."""
+    from hydrocreep.report.wrapping import read_by_a_person, wrap_text
+
+    console = _console(stderr=True)
+    typer.echo(wrap_text(text, console.width) if read_by_a_person(console) else text, err=True)
 
 
 def _choice(option: str, choices: Sequence[str]) -> Callable[[Any], Any]:
@@ -275,21 +302,22 @@ def _emit(text: str | Iterable[str], output: str | None, option: str = "--output
 
 
 def _emit_renderables(renderables: Sequence[Any], output: str | None) -> None:
-    """Rich renderables to the terminal, or as plain text to the ``--output`` file."""
+    """Rich renderables to the terminal, or as plain text to the ``--output`` file; their
+    sentences wrapped at the console's width, never inside a number."""
     from io import StringIO
 
     from hydrocreep.outputs import STDOUT
 
-    if output is None or output == STDOUT:
-        console = _console()
-        for renderable in renderables:
-            console.print(renderable, soft_wrap=isinstance(renderable, str))
-        return
+    from hydrocreep.report.wrapping import console_parts
+
+    to_terminal = output is None or output == STDOUT
     buffer = StringIO()
-    console = _console(file=buffer)
+    console = _console() if to_terminal else _console(file=buffer)
     for renderable in renderables:
-        console.print(renderable, soft_wrap=isinstance(renderable, str))
-    _emit(buffer.getvalue(), output)
+        for part, soft_wrap in console_parts(renderable, console.width):
+            console.print(part, soft_wrap=soft_wrap)
+    if not to_terminal:
+        _emit(buffer.getvalue(), output)
 
 
 def _cluster(workers: int | None, scheduler: str | None) -> Any:
@@ -301,6 +329,17 @@ def _cluster(workers: int | None, scheduler: str | None) -> Any:
     from hydrocreep.cluster import chunk_mapper
 
     return chunk_mapper(workers, scheduler)
+
+
+def _working(description: str, when: bool = True) -> Any:
+    """A context showing a spinner and ``description`` on stderr while the work inside it runs,
+    for work of more than a second with no count to show; on a terminal only (never in a pipe,
+    a CI log or captured output), and only ``when``."""
+    import contextlib
+
+    if not (when and sys.stderr.isatty()):
+        return contextlib.nullcontext()
+    return _console(stderr=True).status(description)
 
 
 def _written(path: Path | str) -> None:
@@ -339,7 +378,7 @@ def judge(
                           "simulates every unit drawn (gate.samples, 20,000 by default: about 5-20 ms each, "
                           "minutes a point); piston is refused."),
     ] = None,
-    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="Print only the failures and the summary line.")] = False,
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="Print only the failures and the summary line (no notes, no advice).")] = False,
     color: Annotated[
         str, typer.Option("--color", metavar="[auto|always|never]", callback=_choice("--color", COLOR_MODES),
                           help="Colour the tables (auto honours NO_COLOR).")
@@ -420,7 +459,8 @@ def judge(
         check_outputs({"--output": output, "GITHUB_STEP_SUMMARY": step_summary or None},
                       inputs | options.files_read(), folders, force)
 
-    with _cluster(workers, scheduler) as map_chunks:
+    slow = options.fidelity in ("nonlinear", "piston") or options.max_creep_probability is not None
+    with _cluster(workers, scheduler) as map_chunks, _working(f"judging ({options.fidelity} fidelity)", slow):
         report = judge_paths(paths, options.min_margin, options.extends_root, exclude=options.exclude, advise=advise,
                              fidelity=options.fidelity, max_creep_probability=options.max_creep_probability,
                              map_chunks=map_chunks, before_work=check)
@@ -452,7 +492,7 @@ def judge(
         rendered = _render_machine(report, output_format)
         if not to_file:
             sys.stdout.write(rendered)
-            render_problems(report, err)
+            render_problems(report, err, quiet)
         else:
             write_atomically(output, rendered, "--output")  # type: ignore[arg-type]
             render_text(report, out, err, quiet=quiet)
@@ -544,8 +584,9 @@ def nameplate(
 
         from hydrocreep.rating import confidence_rating
 
-        rating = dataclasses.replace(rating, confidence=confidence_rating(loaded.spec, rating, ranges, confidence,
-                                                                          samples, seed))
+        with _working(f"rating {samples:,} units drawn from the tolerances"):
+            rated = confidence_rating(loaded.spec, rating, ranges, confidence, samples, seed)
+        rating = dataclasses.replace(rating, confidence=rated)
     if output_format == "json":
         _emit(render_rating_json(rating, loaded.spec.name, generated), output)
     elif output_format == "markdown":
@@ -570,7 +611,7 @@ def _uncertainty_curve(loaded: LoadedSpec, param: str, value_range: str | None, 
     from hydrocreep.uncertainty import probability_curve
 
     found = axis_from_text(param, value_range, values, points).values  # checked as the spec checks the field
-    with _cluster(workers, scheduler) as map_chunks:
+    with _cluster(workers, scheduler) as map_chunks, _working(f"creep probability at {len(found)} values of {param}"):
         curve = probability_curve(loaded, param, found, point=point, samples=samples, seed=seed, sampler=sampler,
                                   fidelity=fidelity, map_chunks=map_chunks)
     if output_format == "json":
@@ -580,7 +621,7 @@ def _uncertainty_curve(loaded: LoadedSpec, param: str, value_range: str | None, 
     if plot is not None:
         from hydrocreep.plots import plot_probability_curve
 
-        plot_probability_curve(curve, loaded.spec.name, plot)
+        plot_probability_curve(curve, loaded.spec.name, plot, loaded.spec)
         _written(plot)
 
 
@@ -646,7 +687,8 @@ def uncertainty(
             from rich.progress import Progress
 
             bar = stack.enter_context(Progress(console=_console(stderr=True), transient=True))
-            task = bar.add_task("chunks", total=None)
+            task = bar.add_task("units drawn" + (", then Sobol' indices" if sensitivity or plot is not None
+                                                 else ""), total=None)
             progress = lambda done, total: bar.update(task, completed=done, total=total)  # noqa: E731
         study = study_of(loaded, samples=samples, seed=seed, sampler=sampler, fidelity=fidelity,
                          sensitivity=sensitivity or plot is not None, sensitivity_samples=sensitivity_samples,
@@ -954,8 +996,9 @@ def fit(
     measured = [read_run(path, named, when) for path, named, when in listed]
     names = [name for name in params.split(",") if name.strip()]
     # an instant detected from the speed is fitted with the coefficients, so that it biases none
-    result = fit_runs(loaded.spec, measured, names, cavitation=cavitation, loss=loss,
-                      fit_breakaway=any(when == "auto" for _, _, when in listed))
+    with _working(f"fitting {', '.join(names)} to {len(measured)} run(s)"):
+        result = fit_runs(loaded.spec, measured, names, cavitation=cavitation, loss=loss,
+                          fit_breakaway=any(when == "auto" for _, _, when in listed))
     if write is not None:  # the file asked for first: a reader of the report that stops early loses nothing
         from hydrocreep.spec.yaml_source import read_text
 

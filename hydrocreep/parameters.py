@@ -92,6 +92,9 @@ class Quantity:
     #: the solver's field as a function of the quantity's values, for one that is not a field
     #: of the solver itself (the oil temperature: the viscosity of the spec's oil there)
     transform: Any = dataclasses.field(default=None, compare=False)
+    #: a short name and the symbol as typeset, for an axis or a column (default: name, symbol)
+    short: str = ""
+    glyph: str = ""
 
     @property
     def description(self) -> str:
@@ -101,8 +104,9 @@ class Quantity:
 
     @property
     def label(self) -> str:
-        """``rotor moment of inertia J [kg*m^2]``: an axis label or a column header."""
-        return f"{self.name} {self.symbol} [{self.display_unit or '-'}]"
+        """``rotor inertia J [kg*m^2]``: an axis label (the short name, the typeset symbol, the
+        display unit)."""
+        return f"{self.short or self.name} {self.glyph or self.symbol} [{self.display_unit or '-'}]"
 
     def shown(self, value: Any) -> Any:
         """SI ``value`` in the display unit."""
@@ -147,68 +151,89 @@ _DATASHEETS = "axial-piston pumps and motors of 10 to 1,000 cm^3/rev (manufactur
 QUANTITIES: tuple[Quantity, ...] = (
     Quantity("transformer.pistons", "N", "number of pistons", "transformer", "piston_count", None, "", 1.0, _D,
              frozenset({"sweep"}), low=1.0, high=100.0, low_included=True, high_included=True,
-             typical=(5.0, 13.0), typical_source=_DATASHEETS),
+             typical=(5.0, 13.0), typical_source=_DATASHEETS,
+             short="number of pistons", glyph="N"),
     Quantity("transformer.piston_diameter", "d", "piston diameter", "transformer", "piston_diameter", "length", "mm",
-             _MM, _D, frozenset({"sweep", "tolerance"}), typical=(5e-3, 60e-3), typical_source=_DATASHEETS),
+             _MM, _D, frozenset({"sweep", "tolerance"}), typical=(5e-3, 60e-3), typical_source=_DATASHEETS,
+             short="piston diameter", glyph="d"),
     Quantity("transformer.pitch_radius", "R", "radius of the piston pitch circle", "transformer", "pitch_radius",
              "length", "mm", _MM, _D, frozenset({"sweep", "tolerance"}), equation="Eq. 1",
-             typical=(10e-3, 150e-3), typical_source=_DATASHEETS),
+             typical=(10e-3, 150e-3), typical_source=_DATASHEETS,
+             short="pitch radius", glyph="R"),
     Quantity("transformer.swash_inclination", "gamma", "inclination of the swash plate", "transformer",
              "swash_inclination", "angle", "deg", _DEG, _D, frozenset({"sweep", "tolerance"}), high=math.pi / 2,
              equation="Eq. 1", typical=(5 * _DEG, 21 * _DEG),
-             typical_source="swash plates of axial-piston units tilt up to 15-21 deg (manufacturers' data sheets)"),
+             typical_source="swash plates of axial-piston units tilt up to 15-21 deg (manufacturers' data sheets)",
+             short="swash-plate inclination", glyph="γ"),
     Quantity("transformer.port_wrap_angles.A", "alpha_A", "wrap angle of supply port A", "transformer",
-             "wrap_angle_A", "angle", "deg", _DEG, _D, frozenset({"sweep", "tolerance"}), high=math.pi, equation="Eq. 1"),
+             "wrap_angle_A", "angle", "deg", _DEG, _D, frozenset({"sweep", "tolerance"}), high=math.pi, equation="Eq. 1",
+             short="wrap angle of port A", glyph="α_A"),
     Quantity("transformer.port_wrap_angles.B", "alpha_B", "wrap angle of load port B", "transformer",
-             "wrap_angle_B", "angle", "deg", _DEG, _D, frozenset({"sweep", "tolerance"}), high=math.pi, equation="Eq. 1"),
+             "wrap_angle_B", "angle", "deg", _DEG, _D, frozenset({"sweep", "tolerance"}), high=math.pi, equation="Eq. 1",
+             short="wrap angle of port B", glyph="α_B"),
     Quantity("transformer.port_wrap_angles.T", "alpha_T", "wrap angle of tank port T", "transformer",
-             "wrap_angle_T", "angle", "deg", _DEG, _D, frozenset({"sweep", "tolerance"}), high=math.pi, equation="Eq. 1"),
+             "wrap_angle_T", "angle", "deg", _DEG, _D, frozenset({"sweep", "tolerance"}), high=math.pi, equation="Eq. 1",
+             short="wrap angle of port T", glyph="α_T"),
     Quantity("transformer.rotor_inertia", "J", "rotor moment of inertia", "transformer", "rotor_inertia",
              "moment of inertia", "kg*m^2", 1.0, _D, _FIT, equation="Eq. 12", typical=(1e-4, 1.0),
-             typical_source="rotary groups of " + _DATASHEETS),
+             typical_source="rotary groups of " + _DATASHEETS,
+             short="rotor inertia", glyph="J"),
     Quantity("transformer.fluid_volume", "V0", "oil volume between transformer and load", "transformer",
              "fluid_volume", "volume", "L", 1e-3, _D, _FIT, equation="Eq. 10", typical=(0.05e-3, 50e-3),
-             typical_source="a transformer's chambers and the line to a load of 0.1 to 10 m (hydraulic circuits)"),
+             typical_source="a transformer's chambers and the line to a load of 0.1 to 10 m (hydraulic circuits)",
+             short="oil volume of port B", glyph="V₀"),
     Quantity("transformer.static_friction_torque", "T_s", "static (breakaway) friction torque", "transformer",
              "static_friction_torque", "torque", "N*m", 1.0, _D, _FIT, equation="Eq. 14",
-             typical=(0.1, 500.0), typical_source="breakaway torques of " + _DATASHEETS),
+             typical=(0.1, 500.0), typical_source="breakaway torques of " + _DATASHEETS,
+             short="static friction torque", glyph="T_s"),
     Quantity("transformer.coulomb_friction_torque", "T_c", "Coulomb friction torque", "transformer",
              "coulomb_friction_torque", "torque", "N*m", 1.0, _D, _FIT, low_included=True, equation="Eq. 4",
-             typical=(0.0, 500.0), typical_source="at most the breakaway torque (Eq. 14)"),
+             typical=(0.0, 500.0), typical_source="at most the breakaway torque (Eq. 14)",
+             short="Coulomb friction torque", glyph="T_c"),
     Quantity("transformer.loss_coefficients.viscous", "C_d", "viscous friction torque loss coefficient",
              "transformer", "viscous_loss", None, "", 1.0, _D, _FIT, low_included=True, equation="Eq. 5",
              typical=(1e3, 1e6), typical_source="Wilson-type coefficients of oil axial-piston units "
-                                               "(Pourmovahed et al. 1992: about 2e4 to 3e5)"),
+                                               "(Pourmovahed et al. 1992: about 2e4 to 3e5)",
+             short="viscous loss coefficient", glyph="C_d"),
     Quantity("transformer.loss_coefficients.mechanical", "C_f", "mechanical friction torque loss coefficient",
              "transformer", "mechanical_loss", None, "", 1.0, _D, _FIT, low_included=True, high=1.0,
              equation="Eq. 4", typical=(0.0, 0.2),
-             typical_source="Wilson-type coefficients of oil axial-piston units (Pourmovahed et al. 1992: 0.02 to 0.1)"),
+             typical_source="Wilson-type coefficients of oil axial-piston units (Pourmovahed et al. 1992: 0.02 to 0.1)",
+             short="mechanical loss coefficient", glyph="C_f"),
     Quantity("transformer.loss_coefficients.leakage", "C_s", "laminar leakage coefficient", "transformer",
              "leakage_coefficient", None, "", 1.0, _D, _FIT, low_included=True, equation="Eq. 8",
              typical=(1e-10, 1e-7), typical_source="Wilson-type coefficients of oil axial-piston units "
-                                                  "(Pourmovahed et al. 1992: about 1e-9 to 1e-8)"),
+                                                  "(Pourmovahed et al. 1992: about 1e-9 to 1e-8)",
+             short="leakage coefficient", glyph="C_s"),
     Quantity("fluid.viscosity", "mu", "dynamic viscosity", "fluid", "viscosity", "dynamic viscosity", "mPa*s",
              1e-3, _F, _ALL, equation="Eq. 5, 8", typical=(2e-3, 0.5),
-             typical_source="hydraulic oils of ISO VG 10 to 100 between their cold start and 90 degC (ISO 3448)"),
+             typical_source="hydraulic oils of ISO VG 10 to 100 between their cold start and 90 degC (ISO 3448)",
+             short="oil viscosity", glyph="μ"),
     Quantity("fluid.compressibility", "beta", "oil compressibility", "fluid", "compressibility", "compressibility",
              "1/GPa", 1e-9, _F, frozenset({"sweep", "tolerance"}), equation="Eq. 10", typical=(0.5e-9, 3.3e-9),
-             typical_source="the reciprocal of the bulk modulus's range"),
+             typical_source="the reciprocal of the bulk modulus's range",
+             short="oil compressibility", glyph="β"),
     Quantity("fluid.bulk_modulus", "1/beta", "bulk modulus", "fluid", "compressibility", "pressure", "GPa", 1e9, _F,
              _ALL, equation="Eq. 10", inverse=True, typical=(0.3e9, 2.0e9),
              typical_source="mineral hydraulic oils: 1.4 to 1.8 GPa free of air, less with entrained air and "
-                            "hoses (the effective bulk modulus of a circuit)"),
+                            "hoses (the effective bulk modulus of a circuit)",
+             short="oil bulk modulus", glyph="1/β"),
     Quantity("swash_angle", "delta", "swash-plate rotation (control angle)", "point", "swash_angle", "angle", "deg",
-             _DEG, _O, _ALL, high=math.pi, equation="Eq. 1"),
+             _DEG, _O, _ALL, high=math.pi, equation="Eq. 1",
+             short="swash angle", glyph="δ"),
     Quantity("supply_pressure", "P_A", "supply pressure at port A", "point", "supply_pressure", "pressure", "MPa",
              1e6, _O, _ALL, equation="Eq. 12", typical=(0.5e6, 45e6),
              typical_source="axial-piston units are rated for nominal pressures up to 35-45 MPa "
-                            "(manufacturers' data sheets)"),
+                            "(manufacturers' data sheets)",
+             short="supply pressure", glyph="P_A"),
     Quantity("load_flow", "Q_B", "flow taken by the load at port B", "point", "load_flow", "volume flow", "L/min",
-             _L_PER_MIN, _O, _ALL, low_included=True, equation="Eq. 10"),
+             _L_PER_MIN, _O, _ALL, low_included=True, equation="Eq. 10",
+             short="load flow", glyph="Q_B"),
     Quantity(TEMPERATURE, "theta", "oil temperature", "fluid", "viscosity", "temperature", "degC", 1.0, _O,
              frozenset({"sweep", "tolerance"}), low=MIN_OIL_TEMPERATURE, high=MAX_OIL_TEMPERATURE,
              low_included=True, high_included=True, display_offset=273.15,
-             typical=(MIN_OIL_TEMPERATURE, MAX_OIL_TEMPERATURE), typical_source=_OIL_TEMPERATURES),
+             typical=(MIN_OIL_TEMPERATURE, MAX_OIL_TEMPERATURE), typical_source=_OIL_TEMPERATURES,
+             short="oil temperature", glyph="T"),
 )
 
 #: Each quantity by its dotted path; an operating point's fields also under
