@@ -25,6 +25,7 @@ os.environ.setdefault("PYDANTIC_DISABLE_PLUGINS", "__all__")
 import typer  # noqa: E402
 
 from hydrocreep import __version__  # noqa: E402
+from hydrocreep.report.registry import judge_formats  # noqa: E402
 from hydrocreep.simulation_options import CAVITATION_MODES, MODELS  # noqa: E402
 
 if TYPE_CHECKING:
@@ -60,8 +61,8 @@ _PIPE_WIDTH = 160
 DEBUG_VARIABLE = "HYDROCREEP_DEBUG"
 _debug = False
 
-JUDGE_FORMATS = ("text", "json", "github", "junit", "sarif", "gitlab", "markdown")
-RATING_FORMATS = ("text", "json", "markdown")
+JUDGE_FORMATS = judge_formats()
+RATING_FORMATS = ("text", "json", "csv", "markdown")
 TABLE_FORMATS = ("text", "json", "csv")
 SUMMARY_FORMATS = ("text", "json")
 COLOR_MODES = ("auto", "always", "never")
@@ -235,22 +236,34 @@ def _load(path: str, extends_root: Path | None = None) -> LoadedSpec:
     return load_spec(path, extends_root)
 
 
-def _check_outputs(inputs: Iterable[str], output: str | None, **others: Path | str | None) -> None:
+def _check_outputs(inputs: Iterable[str], output: str | None, report_on_stderr: bool = False,
+                   **others: Path | str | None) -> None:
     """Check, before any work, every destination of a command against every file it reads:
-    the report (``output``; standard output when None) and each file an option names
-    (``csv=...``, ``plot=...``, ``write=...``)."""
+    the report (``output``; standard output when None, nowhere to check when it goes to
+    stderr) and each file an option names (``csv=...``, ``plot=...``, ``write=...``)."""
     from hydrocreep.outputs import check_outputs
 
-    check_outputs(_destinations(output, **others), inputs)
+    check_outputs(_destinations(output, report_on_stderr, **others), inputs)
 
 
-def _destinations(output: str | None, **others: Path | str | None) -> dict[str, Path | str | None]:
+def _destinations(output: str | None, report_on_stderr: bool = False,
+                  **others: Path | str | None) -> dict[str, Path | str | None]:
     """``{option: path}`` of a command's outputs, the report's first (standard output unless
-    ``--output`` names a file)."""
+    ``--output`` names a file or it goes to stderr: see :func:`_report_on_stderr`)."""
     from hydrocreep.outputs import STDOUT
 
-    report = {"--output": output} if output is not None else {"the report": STDOUT}
+    report = {} if report_on_stderr else {"--output": output} if output is not None else {"the report": STDOUT}
     return {**report, **{f"--{option}": path for option, path in others.items()}}
+
+
+def _report_on_stderr(output: str | None, output_format: str, stream: str | None) -> bool:
+    """Whether a command's text report goes to stderr: when a machine stream (``--csv -``)
+    takes standard output, which then holds it alone. A document for programs stays where
+    ``--output`` says (two on standard output are refused by
+    :func:`~hydrocreep.outputs.check_outputs`)."""
+    from hydrocreep.outputs import STDOUT
+
+    return stream == STDOUT and output is None and output_format == "text"
 
 
 def _check_plot(plot: Path | None) -> None:
@@ -264,24 +277,24 @@ def _check_plot(plot: Path | None) -> None:
 def _emit(text: str | Iterable[str], output: str | None, option: str = "--output") -> None:
     """A rendered report (a string, or its pieces in order) to standard output, or to the
     ``--output`` file."""
-    from hydrocreep.outputs import STDOUT, write_atomically
+    from hydrocreep.outputs import STDOUT, write_output
 
     if output is None or output == STDOUT:
         for piece in ([text] if isinstance(text, str) else text):
             sys.stdout.write(piece)
     else:
-        write_atomically(output, text, option)
-        typer.echo(f"wrote {output}", err=True)
+        write_output(output, text, option)
 
 
-def _emit_renderables(renderables: Sequence[Any], output: str | None) -> None:
-    """Rich renderables to the terminal, or as plain text to the ``--output`` file."""
+def _emit_renderables(renderables: Sequence[Any], output: str | None, stderr: bool = False) -> None:
+    """Rich renderables to the terminal (stderr with ``stderr``, when standard output carries a
+    machine stream), or as plain text to the ``--output`` file."""
     from io import StringIO
 
     from hydrocreep.outputs import STDOUT
 
-    if output is None or output == STDOUT:
-        console = _console()
+    if output is None or output == STDOUT or stderr:
+        console = _console(stderr=stderr)
         for renderable in renderables:
             console.print(renderable, soft_wrap=isinstance(renderable, str))
         return
@@ -304,7 +317,9 @@ def _cluster(workers: int | None, scheduler: str | None) -> Any:
 
 
 def _written(path: Path | str) -> None:
-    typer.echo(f"wrote {path}", err=True)
+    from hydrocreep.outputs import announce_written
+
+    announce_written(path)
 
 
 @_command()
@@ -399,7 +414,8 @@ def judge(
     """
     from hydrocreep.adoption import adopt, judge_options
     from hydrocreep.judging import judge_paths
-    from hydrocreep.outputs import STDOUT, append_atomically, check_outputs, write_atomically
+    from hydrocreep.outputs import STDOUT, append_atomically, check_outputs, write_output
+    from hydrocreep.report.registry import reporter
     from hydrocreep.report.text import render_problems, render_text
 
     if output_format is None:
@@ -428,7 +444,7 @@ def judge(
           ratchet=ratchet, exit_zero=exit_zero, config=options.config)
     out, err = _console(False, color), _console(True, color)
 
-    if output_format in ("text", "github"):
+    if not reporter(output_format).document:
         render_text(report, out, err, quiet=quiet, groups=output_format == "github")
         if output_format == "github":
             from hydrocreep.report.github import render_github
@@ -447,30 +463,16 @@ def judge(
 
             buffer = StringIO()
             render_text(report, _console(file=buffer), _console(file=buffer), quiet=quiet)
-            write_atomically(output, buffer.getvalue(), "--output")  # type: ignore[arg-type]
+            write_output(output, buffer.getvalue(), "--output")  # type: ignore[arg-type]
     else:
-        rendered = _render_machine(report, output_format)
+        rendered = reporter(output_format).render(report)
         if not to_file:
             sys.stdout.write(rendered)
             render_problems(report, err)
         else:
-            write_atomically(output, rendered, "--output")  # type: ignore[arg-type]
+            write_output(output, rendered, "--output")  # type: ignore[arg-type]
             render_text(report, out, err, quiet=quiet)
     raise typer.Exit(report.exit_code)
-
-
-def _render_machine(report: Any, output_format: str) -> str:
-    if output_format == "json":
-        from hydrocreep.report.json_report import render_json as render
-    elif output_format == "junit":
-        from hydrocreep.report.junit import render_junit as render
-    elif output_format == "sarif":
-        from hydrocreep.report.sarif import render_sarif as render
-    elif output_format == "markdown":
-        from hydrocreep.report.markdown import render_markdown as render
-    else:
-        from hydrocreep.report.gitlab import render_gitlab as render
-    return render(report)
 
 
 def _range_option(text: str, field: str, option: str) -> tuple[float, float]:
@@ -513,7 +515,7 @@ def nameplate(
                                                         f"{_CONFIDENCE_RANGE}")] = None,
     samples: Annotated[int, typer.Option(metavar="N", min=100, max=100_000, help="Units drawn for --confidence.")] = 2_000,
     seed: Annotated[int, typer.Option(metavar="S", min=0, help="Seed of the draws for --confidence.")] = 0,
-    output_format: Annotated[str, _format_option(RATING_FORMATS, "text, json (SI) or markdown.")] = "text",
+    output_format: Annotated[str, _format_option(RATING_FORMATS, "text, json (SI), csv (SI, a row per swash angle) or markdown.")] = "text",
     output: Annotated[Optional[str], _output_option()] = None,
     plot: Annotated[
         Optional[Path], typer.Option(metavar="FILE", help="Also plot omega_L and Q_BL against swash angle "
@@ -527,7 +529,8 @@ def nameplate(
     import os
 
     from hydrocreep.rating import nameplate_rating, rating_ranges
-    from hydrocreep.report.nameplate import plate_date, rating_renderables, render_rating_json, render_rating_markdown
+    from hydrocreep.report.nameplate import (
+        plate_date, rating_renderables, render_rating_csv, render_rating_json, render_rating_markdown)
 
     _check_plot(plot)
     generated = plate_date(date, os.environ)
@@ -548,6 +551,8 @@ def nameplate(
                                                                           samples, seed))
     if output_format == "json":
         _emit(render_rating_json(rating, loaded.spec.name, generated), output)
+    elif output_format == "csv":
+        _emit(render_rating_csv(rating, loaded.spec.name, generated), output)
     elif output_format == "markdown":
         _emit(render_rating_markdown(rating, loaded.spec.name, generated), output)
     else:
@@ -699,7 +704,8 @@ def sweep(
 
     _check_plot(plot)
     loaded = _load(spec)
-    _check_outputs(loaded.files, csv=csv_file, plot=plot, output=output)
+    on_stderr = _report_on_stderr(output, output_format, csv_file)
+    _check_outputs(loaded.files, csv=csv_file, plot=plot, output=output, report_on_stderr=on_stderr)
     axes = axes_from_text(param, value_range, values, points, log, param2, range2, values2, points2, log2)
     with _cluster(workers, scheduler) as map_chunks:
         result = run_sweep(loaded.spec, axes, point=point, map_chunks=map_chunks)
@@ -710,7 +716,7 @@ def sweep(
     elif output_format == "csv":
         _emit(iter_sweep_csv(result), output)
     else:
-        _emit_renderables(sweep_renderables(result), output)
+        _emit_renderables(sweep_renderables(result), output, on_stderr)
     if plot is not None:
         from hydrocreep.plots import plot_creep_map, plot_sweep
 
@@ -821,9 +827,10 @@ def simulate(
 
     _check_plot(plot)
     loaded = _load(spec)
+    on_stderr = _report_on_stderr(output, output_format, csv_file)
     # the measured run is read as well: nothing may be written over it
     _check_outputs(loaded.files | ({compare} if compare is not None else set()), csv=csv_file, plot=plot,
-                   output=output)
+                   output=output, report_on_stderr=on_stderr)
     measured = None
     if compare is not None:
         from hydrocreep.rig import read_run
@@ -861,21 +868,14 @@ def simulate(
     if csv_file is not None:
         _emit(render_trace_csv(result), csv_file, "--csv")
     if output_format == "json":
-        import json
-
-        document = json.loads(render_simulation_json(result, loaded.spec.name, result.point, trace))
-        if comparison is not None:
-            from hydrocreep.report.rig import comparison_document
-
-            document["comparison"] = comparison_document(comparison)
-        _emit(json.dumps(document, indent=2, allow_nan=False) + "\n", output)
+        _emit(render_simulation_json(result, loaded.spec.name, result.point, trace, comparison), output)
     else:
         renderables = simulation_renderables(result, loaded.spec.name)
         if comparison is not None:
             from hydrocreep.report.rig import comparison_renderables
 
             renderables += comparison_renderables(comparison)
-        _emit_renderables(renderables, output)
+        _emit_renderables(renderables, output, on_stderr)
     if plot is not None:
         from hydrocreep.plots import plot_simulation
 
@@ -992,15 +992,15 @@ def init(
     """Write a commented example spec to start a design from."""
     from importlib.resources import files
 
-    from hydrocreep.outputs import STDOUT, check_output, write_atomically
+    from hydrocreep.outputs import STDOUT, check_output, write_output
 
     template = files("hydrocreep").joinpath("templates/spec.yaml").read_text(encoding="utf-8")
     if path == STDOUT:
         sys.stdout.write(template)
         return
     check_output(path, "", exists_ok=force)
-    write_atomically(path, template)
-    typer.echo(f"wrote {path}; judge it with: hydrocreep judge {path}")
+    write_output(path, template)
+    typer.echo(f"judge it with: hydrocreep judge {path}", err=True)
 
 
 def main() -> None:

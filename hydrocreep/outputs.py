@@ -12,6 +12,9 @@
   place when it is complete: a full disk or an interrupted run leaves the old file (or none),
   never a truncated one. :func:`append_atomically` does the same for a file that grows (the
   GitHub job summary).
+- :func:`write_output` writes a file the user asked for that way and says so on stderr
+  (``wrote FILE``, the one place that line comes from; :func:`announce_written` for a file
+  another library wrote, such as a plot).
 - :func:`tolerate_closed_stdout` lets a command finish when its reader stops reading
   (``| head -1``): what is left for standard output is dropped, the files asked for are still
   written and the exit code still reports the verdict.
@@ -30,8 +33,8 @@ from typing import IO, Any
 from hydrocreep.errors import OutputError
 from hydrocreep.spec.yaml_source import is_spec_name
 
-__all__ = ["STDOUT", "check_output", "check_outputs", "write_atomically", "append_atomically", "atomic_path",
-           "tolerate_closed_stdout"]
+__all__ = ["STDOUT", "check_output", "check_outputs", "write_atomically", "write_output", "announce_written",
+           "append_atomically", "atomic_path", "tolerate_closed_stdout"]
 
 #: The path that means standard output.
 STDOUT = "-"
@@ -151,6 +154,18 @@ def write_atomically(path: str | os.PathLike[str], text: str | Iterable[str], op
     except OSError as error:
         raise OutputError(f"{option + ' ' if option else ''}{os.fspath(path)}: cannot write: "
                           f"{error.strerror or error}") from None
+
+
+def announce_written(path: str | os.PathLike[str]) -> None:
+    """Say on stderr that ``path`` was written: ``wrote FILE`` (stdout may be a document)."""
+    sys.stderr.write(f"wrote {os.fspath(path)}\n")
+    sys.stderr.flush()
+
+
+def write_output(path: str | os.PathLike[str], text: str | Iterable[str], option: str = "") -> None:
+    """Write a file the user named (:func:`write_atomically`) and say so on stderr."""
+    write_atomically(path, text, option)
+    announce_written(path)
 
 
 def append_atomically(path: str | os.PathLike[str], text: str, option: str = "") -> None:

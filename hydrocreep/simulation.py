@@ -9,8 +9,8 @@ Three models (``model``):
   or integrated numerically (:mod:`hydrocreep.hybrid`) with a Stribeck friction or a throttle;
 - ``piston``: the stick-slip model with the N pistons resolved (:mod:`hydrocreep.hybrid`).
 
-The summary follows python-control's ``step_info`` conventions where they apply: overshoot in
-percent of the steady speed, settling time to a 2% band; quantities that do not apply are NaN
+The summary follows python-control's ``step_info`` conventions where they apply, in SI: overshoot
+as a fraction of the steady speed (``step_info`` gives percent), settling time to a 2% band; quantities that do not apply are NaN
 (null in JSON).
 """
 
@@ -59,7 +59,7 @@ class SimulationSummary:
     duration: float
     steady_speed: float
     peak_speed: float
-    overshoot: float           # percent of the steady speed
+    overshoot: float           # fraction of the steady speed (0.25: 25 % above it)
     peak_time: float
     settling_time: float       # last exit from the 2% band; NaN if it creeps or has not settled
     stops: int
@@ -92,7 +92,8 @@ class SimulationRun:
 
 
 def step_metrics(time: FloatArray, speed: FloatArray, steady: float) -> tuple[float, float, float, float]:
-    """(peak speed, overshoot [%], peak time, 2% settling time) of a sampled response."""
+    """(peak speed, overshoot [fraction of the steady speed], peak time, 2% settling time) of a
+    sampled response."""
     index = int(np.argmax(speed))
     peak = float(speed[index])
     outside = np.nonzero(np.abs(speed - steady) > SETTLING_BAND * abs(steady))[0]
@@ -102,7 +103,7 @@ def step_metrics(time: FloatArray, speed: FloatArray, steady: float) -> tuple[fl
         settling = math.nan
     else:
         settling = float(time[outside[-1] + 1])
-    return peak, 100.0 * (peak - steady) / steady, float(time[index]), settling
+    return peak, (peak - steady) / steady, float(time[index]), settling
 
 
 @dataclass
@@ -329,7 +330,7 @@ def run_simulation(
     m = run.metrics
     summary = SimulationSummary(
         model=model, cavitation=cavitation, duration=duration, steady_speed=run.steady,
-        peak_speed=m.peak_speed, overshoot=100.0 * (m.peak_speed - run.steady) / run.steady,
+        peak_speed=m.peak_speed, overshoot=(m.peak_speed - run.steady) / run.steady,
         peak_time=m.peak_time, settling_time=m.settling_time, stops=run.stops, creep_period=m.creep_period,
         stick_fraction=m.stick_fraction, mean_speed=m.mean_speed, pressure_swing=m.pressure_swing,
         min_load_pressure=m.min_load_pressure, clamped_time=run.clamped_time, verdict=verdict,

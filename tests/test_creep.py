@@ -175,7 +175,7 @@ def test_critical_line_command_outputs() -> None:
     assert marks["test-26"]["verdict"] == "creeps" and marks["low-supply"]["creep_index"] is None
     csv_text = runner.invoke(app, ["critical-line", "--format", "csv", "--points", "5", "--linear",
                                    "--zeta-min", "0.1", "--zeta-max", "0.5"]).stdout.splitlines()
-    assert csv_text[0] == "damping_ratio,creep_threshold" and len(csv_text) == 6
+    assert csv_text[0] == "damping_ratio [1],creep_threshold [1]" and len(csv_text) == 6
     assert float(csv_text[-1].split(",")[1]) == pytest.approx(0.08206310459, rel=1e-10)
     text = runner.invoke(app, ["critical-line", "--spec", str(CONFIGS / "prototype.yaml")]).stdout
     assert "low-flow" in text and "creeps" in text

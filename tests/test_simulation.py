@@ -190,7 +190,7 @@ def test_step_metrics_agree_with_scipy_signal() -> None:
     outside = np.nonzero(np.abs(response - w0) > 0.02 * w0)[0]
     dt = t[1] - t[0]
     assert summary.peak_speed == pytest.approx(response[peak], rel=1e-6)
-    assert summary.overshoot == pytest.approx(100 * (response[peak] - w0) / w0, rel=1e-5)
+    assert summary.overshoot == pytest.approx((response[peak] - w0) / w0, rel=1e-5)  # a fraction, SI
     assert summary.peak_time == pytest.approx(t[peak], abs=dt)
     assert summary.settling_time == pytest.approx(t[outside[-1] + 1], abs=2 * dt)
 
@@ -259,7 +259,7 @@ def test_cli_csv_trace_and_bad_input(tmp_path) -> None:
                           "--duration", "0.1 s", "--cavitation", "ignore")
     assert result.exit_code == 0
     lines = target.read_text().splitlines()
-    assert lines[0] == "t,omega,P_B,state,V_c" and len(lines) == 102
+    assert lines[0] == "time [s],speed [rad/s],load_pressure [Pa],state,cavity_volume [m^3]" and len(lines) == 102
     assert {line.split(",")[3] for line in lines[1:]} <= {"slide", "stick", "clamp"}
     assert simulate_cli(str(CONFIGS / "prototype.yaml"), "--duration", "0.1").exit_code == 2
     assert simulate_cli(str(CONFIGS / "prototype.yaml"), "--point", "nope").exit_code == 2

@@ -136,7 +136,8 @@ def test_cli_csv_file_has_every_row_and_the_table_is_thinned(tmp_path) -> None:
     assert "of 300 values shown" in result.stdout
     assert "creeps below transformer.rotor_inertia" in result.stdout
     rows = list(csv.DictReader(io.StringIO(target.read_text())))
-    assert len(rows) == 300 and float(rows[0]["value"]) == pytest.approx(1e-3)
+    # the swept column is named by its field and SI unit, not "value"
+    assert len(rows) == 300 and float(rows[0]["transformer.rotor_inertia [kg*m^2]"]) == pytest.approx(1e-3)
 
 
 def test_cli_two_dimensional_map_and_bad_input() -> None:
@@ -166,7 +167,12 @@ def test_the_csv_is_the_csv_module_writing_each_row(monkeypatch) -> None:
     rows = report.sweep_rows(s)
     expected = io.StringIO()
     writer = csv.DictWriter(expected, fieldnames=list(rows[0]), lineterminator="\n")
-    writer.writeheader()
+    # the header: each quantity by name with its SI unit (written out here, not taken from the code)
+    expected.write("load_flow [m^3/s],supply_pressure [Pa],verdict,damping_ratio [1],natural_frequency [rad/s],"
+                   "steady_speed [rad/s],steady_load_pressure [Pa],creep_index [1],creep_threshold [1],margin [1],"
+                   "trough_ratio [1],lowest_stable_speed [rad/s],lowest_stable_flow [m^3/s],"
+                   "displacement_A [m^3/rev],displacement_B [m^3/rev],displacement_T [m^3/rev],"
+                   "breakaway_pressure_B [Pa],coulomb_torque [N*m],startup_min_load_pressure [Pa]\n")
     writer.writerows({key: "" if value is None else value if isinstance(value, str) else repr(value)
                       for key, value in row.items()} for row in rows)
     text = report.render_sweep_csv(s)

@@ -2,13 +2,14 @@
 
 from __future__ import annotations
 
-import json
 from typing import Any
 
 import numpy as np
 
 from hydrocreep.judging import DesignJudgement
 from hydrocreep.report.display import json_number, significant
+from hydrocreep.report.envelope import render_envelope
+from hydrocreep.report.tidy import column_name, csv_line
 from hydrocreep.report.safe_text import printable
 
 __all__ = ["design_marks", "render_critical_line_json", "render_critical_line_csv", "critical_line_table", "LongTable", "RICH_ROWS"]
@@ -24,19 +25,25 @@ def design_marks(design: DesignJudgement) -> list[dict[str, Any]]:
     ]
 
 
+#: The critical line's quantities: all dimensionless (Eq. 33).
+CRITICAL_LINE_UNITS: dict[str, str] = {"damping_ratio": "1", "creep_threshold": "1", "creep_index": "1"}
+
+
 def render_critical_line_json(zeta: np.ndarray, threshold: np.ndarray, marks: list[dict[str, Any]]) -> str:
     document = {
         "rows": [{"damping_ratio": float(z), "creep_threshold": float(t)} for z, t in zip(zeta, threshold)],
         "points": [{key: json_number(value) for key, value in mark.items()} for mark in marks],
     }
-    return json.dumps(document, indent=2) + "\n"
+    return render_envelope("critical-line", CRITICAL_LINE_UNITS, document)
 
 
 def render_critical_line_csv(zeta: np.ndarray, threshold: np.ndarray) -> str:
+    """The table as CSV: ``damping_ratio [1]``, ``creep_threshold [1]``."""
     from hydrocreep.report.decimals import decimal_columns
 
     rows = decimal_columns([np.ravel(zeta), np.ravel(threshold)])
-    return "damping_ratio,creep_threshold\n" + "".join(row + "\n" for row in rows)
+    header = csv_line(column_name(name, CRITICAL_LINE_UNITS[name]) for name in ("damping_ratio", "creep_threshold"))
+    return header + "".join(row + "\n" for row in rows)
 
 
 def critical_line_renderables(zeta: np.ndarray, threshold: np.ndarray, marks: list[dict[str, Any]]) -> list[Any]:

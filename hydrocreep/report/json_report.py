@@ -9,9 +9,9 @@ from __future__ import annotations
 import json
 from typing import Any
 
-from hydrocreep import __version__
 from hydrocreep.judging import JudgeReport
 from hydrocreep.report.display import json_number
+from hydrocreep.report.envelope import envelope
 from hydrocreep.report.findings import NO_TOLERANCES_NOTE, cavitation_note
 from hydrocreep.report.not_checked import not_checked
 
@@ -40,13 +40,15 @@ POINT_QUANTITIES: dict[str, str] = {
 _INPUTS: dict[str, str] = {"swash_angle": "rad", "supply_pressure": "Pa", "load_flow": "m^3/s"}
 
 UNITS: dict[str, str] = {**_INPUTS, **POINT_QUANTITIES, "min_margin": "1", "margins": "1",
-                         "no_breakaway_angles": "rad"}
-
+                         "no_breakaway_angles": "rad", "worst_start_angle": "rad", "creep_probability": "1",
+                         "creep_probability_interval": "1", "failing_units_interval": "1",
+                         "max_creep_probability": "1", "relative_change": "1", "best_margin": "1",
+                         "margin_change": "1"}
 
 
 
 def judge_document(report: JudgeReport) -> dict[str, Any]:
-    """The judge report as JSON-ready data."""
+    """The judge report as JSON-ready data, in the envelope of every command (SI units)."""
     points = []
     for design in report.designs:
         loaded, assessment = design.loaded, design.assessment
@@ -95,9 +97,7 @@ def judge_document(report: JudgeReport) -> dict[str, Any]:
                     for s in design.advice[index]]
             entry.update(_adoption_entry(report, design, index))
             points.append(entry)
-    return {
-        "tool": "hydrocreep",
-        "version": __version__,
+    return envelope("judge", UNITS, {
         "passed": report.passed,
         "exit_code": report.exit_code,
         "summary": {
@@ -109,7 +109,6 @@ def judge_document(report: JudgeReport) -> dict[str, Any]:
             "invalid_files": len({p.file for p in report.problems}),
             **_accepted_summary(report),
         },
-        "units": UNITS,
         "points": points,
         "warnings": [
             {"file": design.loaded.point_location(index)[0], "line": design.loaded.point_line(index),
@@ -127,7 +126,7 @@ def judge_document(report: JudgeReport) -> dict[str, Any]:
         ],
         **_adoption_document(report),
         "not_checked": not_checked(report),
-    }
+    })
 
 
 def _waiver(waiver: Any) -> dict[str, Any]:
@@ -176,7 +175,7 @@ def _adoption_document(report: JudgeReport) -> dict[str, Any]:
 
 
 def render_json(report: JudgeReport) -> str:
-    return json.dumps(judge_document(report), indent=2, allow_nan=False)
+    return json.dumps(judge_document(report), indent=2, allow_nan=False) + "\n"
 
 
 def _accepted_summary(report: JudgeReport) -> dict[str, int]:

@@ -10,10 +10,11 @@ from typing import Any
 
 from hydrocreep import __version__
 from hydrocreep.rating import Rating
+from hydrocreep.report.envelope import envelope
 from hydrocreep.report.display import degrees, json_number, litres_per_minute, megapascal, rpm, significant
 from hydrocreep.report.safe_text import markdown_text, printable
 
-__all__ = ["rating_document", "render_rating_json", "render_rating_markdown", "rating_panel", "rating_renderables",
+__all__ = ["RATING_UNITS", "rating_document", "render_rating_json", "render_rating_csv", "render_rating_markdown", "rating_panel", "rating_renderables",
            "ANY_FLOW_NOTE", "plate_date"]
 
 ANY_FLOW_NOTE = "any positive load flow is stable there: the leakage alone keeps the rotor above the lowest stable speed"
@@ -57,12 +58,19 @@ def _generated(generated: datetime.date | None) -> str:
     return f"{generated.isoformat()}, hydrocreep {__version__}" if generated is not None else f"hydrocreep {__version__}"
 
 
+#: The SI unit of each quantity of the nameplate's document (``range`` and ``at`` hold the
+#: operating quantities by name).
+RATING_UNITS: dict[str, str] = {
+    "lowest_stable_speed": "rad/s", "lowest_stable_flow": "m^3/s", "swash_angle": "rad", "supply_pressure": "Pa",
+    "temperature": "K", "damping_ratio": "1", "natural_frequency": "rad/s", "breakaway_supply_pressure": "Pa",
+    "worst_at_supply_pressure": "Pa", "level": "1",
+}
+
+
 def rating_document(rating: Rating, design: str, generated: datetime.date | None) -> dict[str, Any]:
     """The rating as JSON-ready data, SI units; per-angle rows use judge's key names;
     ``generated`` null unless a date was asked for (:func:`plate_date`)."""
-    return {
-        "tool": "hydrocreep",
-        "version": __version__,
+    return envelope("nameplate", RATING_UNITS, {
         "design": design,
         "generated": generated.isoformat() if generated is not None else None,
         "range": {"supply_pressure": list(rating.supply_pressure_range), "swash_angle": list(rating.swash_angle_range),
@@ -83,9 +91,6 @@ def rating_document(rating: Rating, design: str, generated: datetime.date | None
                            "lowest_stable_speed": rating.confidence.lowest_stable_speed,
                            "lowest_stable_flow": rating.confidence.lowest_stable_flow}}
            if rating.confidence is not None else {}),
-        "units": {"lowest_stable_speed": "rad/s", "lowest_stable_flow": "m^3/s", "swash_angle": "rad",
-                  "supply_pressure": "Pa", "damping_ratio": "1", "natural_frequency": "rad/s",
-                  "breakaway_supply_pressure": "Pa"},
         "rows": [
             {
                 "swash_angle": row.swash_angle,
@@ -99,11 +104,19 @@ def rating_document(rating: Rating, design: str, generated: datetime.date | None
             }
             for row in rating.rows
         ],
-    }
+    })
 
 
 def render_rating_json(rating: Rating, design: str, generated: datetime.date | None) -> str:
     return json.dumps(rating_document(rating, design, generated), indent=2, allow_nan=False) + "\n"
+
+
+def render_rating_csv(rating: Rating, design: str, generated: datetime.date | None) -> str:
+    """The per-angle table as CSV, one row a swash angle (tidy), the JSON document's keys as
+    columns, each headed by its name and SI unit; the headline rating is in the JSON."""
+    from hydrocreep.report.tidy import tidy_csv
+
+    return tidy_csv(rating_document(rating, design, generated)["rows"], RATING_UNITS)
 
 
 def _breakaway_text(row: Any, P_min: float) -> str:

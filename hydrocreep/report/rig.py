@@ -9,10 +9,11 @@ from typing import Any
 
 from hydrocreep.fitting import FitResult
 from hydrocreep.report.display import json_number, megapascal, rpm, significant
+from hydrocreep.report.envelope import envelope
 from hydrocreep.report.safe_text import printable
 from hydrocreep.rig import RunComparison
 
-__all__ = ["comparison_document", "comparison_renderables", "fit_document", "render_fit_json", "fit_renderables",
+__all__ = ["comparison_document", "comparison_renderables", "fit_units", "fit_document", "render_fit_json", "fit_renderables",
            "suggestion"]
 
 
@@ -61,9 +62,16 @@ def suggestion(result: FitResult) -> str | None:
             "coefficients differently there")
 
 
+def fit_units(result: FitResult) -> dict[str, str]:
+    """The SI unit of each quantity of the fit's document: each fitted parameter's (by its
+    path, as ``parameters`` is keyed), and the speed errors'."""
+    return {**dict(zip(result.parameters, result.units)), "rms_speed": "rad/s", "residual_rms": "rad/s",
+            "noise": "rad/s", "reduced_chi_square": "1", "correlation": "1"}
+
+
 def fit_document(result: FitResult) -> dict[str, Any]:
-    """The fit as the JSON contract gives it, SI."""
-    return {
+    """The fit as the JSON contract gives it, SI, in the envelope of every command."""
+    return envelope("fit", fit_units(result), {
         "parameters": {path: {"value": value, "stderr": json_number(error), "unit": unit, "initial": initial}
                        for path, value, error, unit, initial in zip(result.parameters, result.values, result.stderr,
                                                                     result.units, result.initial)},
@@ -77,7 +85,7 @@ def fit_document(result: FitResult) -> dict[str, Any]:
         "at_bound": {path: bound for path, bound in zip(result.parameters, result.at_bound or [False] * len(result.parameters))},
         "goodness_of_fit": {"noise": json_number(result.noise), "reduced_chi_square": json_number(result.reduced_chi_square),
                             "describes_runs": result.describes_runs, "warning": fit_warning(result)},
-    }
+    })
 
 
 def fit_warning(result: FitResult) -> str | None:

@@ -2,15 +2,19 @@
 
 from __future__ import annotations
 
-import json
 import math
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from hydrocreep.report.display import json_number, megapascal, rpm, significant
+from hydrocreep.report.envelope import render_envelope
+from hydrocreep.report.tidy import column_name, csv_line
 from hydrocreep.report.safe_text import printable
 from hydrocreep.simulation import SimulationNote, SimulationRun, SimulationSummary
 
-__all__ = ["note_text", "summary_document", "summary_table", "simulation_renderables", "render_simulation_json",
+if TYPE_CHECKING:
+    from hydrocreep.rig import RunComparison
+
+__all__ = ["SIMULATION_UNITS", "note_text", "summary_document", "summary_table", "simulation_renderables", "render_simulation_json",
            "render_trace_csv"]
 
 _NOTES = {
@@ -49,25 +53,51 @@ def simulation_renderables(run: SimulationRun, design: str) -> list[Any]:
             *(f"note: {note_text(note)}" for note in run.summary.warnings)]
 
 
+#: The SI unit of each quantity of a simulation's document: the summary's, the trace's columns
+#: (t, omega, P_B, V_c) and those of a comparison with a measured run.
+SIMULATION_UNITS: dict[str, str] = {
+    "duration": "s", "steady_speed": "rad/s", "peak_speed": "rad/s", "overshoot": "1", "peak_time": "s",
+    "settling_time": "s", "stops": "1", "creep_period": "s", "stick_fraction": "1", "mean_speed": "rad/s",
+    "pressure_swing": "Pa", "min_load_pressure": "Pa", "clamped_time": "s", "start_angle": "rad",
+    "largest_cavity_volume": "m^3", "cavity_refill_time": "s",
+    "t": "s", "omega": "rad/s", "P_B": "Pa", "V_c": "m^3",
+    "breakaway_time": "s", "rms_speed": "rad/s", "peak_speed_error": "rad/s", "rms_load_pressure": "Pa",
+    "measured_peak_speed": "rad/s", "simulated_peak_speed": "rad/s", "measured_peak_time": "s",
+    "simulated_peak_time": "s", "measured_stops": "1", "simulated_stops": "1", "measured_creep_period": "s",
+    "simulated_creep_period": "s",
+}
+
+#: The trace's columns: (key, its column in words, SI unit; None: a word).
+_TRACE_COLUMNS = (("t", "time", "s"), ("omega", "speed", "rad/s"), ("P_B", "load_pressure", "Pa"),
+                  ("state", "state", None), ("V_c", "cavity_volume", "m^3"))
+
+
 def render_trace_csv(run: SimulationRun) -> str:
-    """The trace as CSV: t [s], omega [rad/s], P_B [Pa], state."""
+    """The trace as CSV, one row a sample, each column named by its quantity and SI unit:
+    ``time [s]``, ``speed [rad/s]``, ``load_pressure [Pa]``, ``state``, ``cavity_volume [m^3]``."""
     from hydrocreep.report.decimals import decimal_columns
 
     volume = run.cavity_volume if run.cavity_volume is not None else 0.0 * run.time
     numbers = decimal_columns([run.time, run.speed, run.pressure])
     cavities = decimal_columns([volume])
-    return "t,omega,P_B,state,V_c\n" + "".join(f"{row},{state},{void}\n"
-                                                for row, state, void in zip(numbers, run.state, cavities))
+    header = csv_line(column_name(name, unit) for _, name, unit in _TRACE_COLUMNS)
+    return header + "".join(f"{row},{state},{void}\n" for row, state, void in zip(numbers, run.state, cavities))
 
 
-def render_simulation_json(run: SimulationRun, design: str, point: str, trace: bool) -> str:
-    """The summary (SI; null where a quantity does not apply), with the trace if asked."""
+def render_simulation_json(run: SimulationRun, design: str, point: str, trace: bool,
+                           comparison: RunComparison | None = None) -> str:
+    """The summary (SI; null where a quantity does not apply), with the trace if asked and the
+    comparison with a measured run if there is one."""
     document: dict[str, Any] = {"design": design, "point": point, "summary": summary_document(run.summary)}
     if trace:
         document["trace"] = {"t": run.time.tolist(), "omega": run.speed.tolist(), "P_B": run.pressure.tolist(),
                              "state": run.state.tolist(),
                              "V_c": (run.cavity_volume if run.cavity_volume is not None else 0.0 * run.time).tolist()}
-    return json.dumps(document, indent=2, allow_nan=False) + "\n"
+    if comparison is not None:
+        from hydrocreep.report.rig import comparison_document
+
+        document["comparison"] = comparison_document(comparison)
+    return render_envelope("simulate", SIMULATION_UNITS, document)
 
 
 def summary_table(summary: SimulationSummary, design: str, point: str) -> Any:
@@ -90,7 +120,7 @@ def summary_table(summary: SimulationSummary, design: str, point: str) -> Any:
         ("judge (closed form)", f"{summary.judge_verdict} ({'agrees' if summary.agrees_with_judge else 'differs'})"),
         ("steady speed", f"{significant(rpm(summary.steady_speed))} rpm"),
         ("peak speed", f"{significant(rpm(summary.peak_speed))} rpm"),
-        ("overshoot", "–" if not math.isfinite(summary.overshoot) else f"{significant(summary.overshoot)} %"),
+        ("overshoot", "–" if not math.isfinite(summary.overshoot) else f"{significant(100 * summary.overshoot)} %"),
         ("peak time", seconds(summary.peak_time)),
         ("settling time (2%)", seconds(summary.settling_time)),
         ("stops", str(summary.stops)),

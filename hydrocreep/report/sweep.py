@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 from collections.abc import Iterator
 from typing import Any
 
@@ -11,12 +10,14 @@ import numpy as np
 from hydrocreep.assessment import VERDICTS, Verdict
 from hydrocreep.report.decimals import decimal_columns
 from hydrocreep.report.display import json_number, litres_per_minute, rpm, significant
+from hydrocreep.report.envelope import render_envelope
+from hydrocreep.report.tidy import column_name, csv_line
 from hydrocreep.report.json_report import POINT_QUANTITIES
 from hydrocreep.report.safe_text import printable
 from hydrocreep.sweep import Boundary, Sweep
 
-__all__ = ["MAX_TABLE_ROWS", "boundary_text", "sweep_rows", "render_sweep_json", "render_sweep_csv", "iter_sweep_csv",
-           "sweep_table",
+__all__ = ["MAX_TABLE_ROWS", "boundary_text", "sweep_rows", "sweep_units", "sweep_csv_header", "render_sweep_json",
+           "render_sweep_csv", "iter_sweep_csv", "sweep_table",
            "sweep_renderables"]
 
 #: Rows shown in the terminal; longer sweeps are thinned (every point is in --csv / --format json).
@@ -75,8 +76,7 @@ def _header(sweep: Sweep) -> dict[str, Any]:
         "design": sweep.spec.name,
         "point": sweep.point,
         "parameters": [
-            {"name": axis.parameter.path, "count": len(axis.values), "log": axis.log,
-             "unit": axis.parameter.dimension and _si_unit(axis.parameter.dimension)}
+            {"name": axis.parameter.path, "count": len(axis.values), "log": axis.log, "unit": _axis_unit(axis)}
             for axis in sweep.axes
         ],
         "boundaries": [
@@ -86,14 +86,30 @@ def _header(sweep: Sweep) -> dict[str, Any]:
     }
 
 
-def _si_unit(dimension: str) -> str:
+def _axis_unit(axis: Any) -> str:
+    """The SI unit of a swept field (``1`` for a number without one)."""
     from hydrocreep.spec.units import DIMENSIONS
 
-    return DIMENSIONS[dimension].si_unit
+    dimension = axis.parameter.dimension
+    return DIMENSIONS[dimension].si_unit if dimension else "1"
+
+
+def sweep_units(sweep: Sweep) -> dict[str, str]:
+    """The SI unit of each quantity of the sweep's rows: ``value`` (and ``value2``) the swept
+    fields', then judge's quantities."""
+    swept = {key: _axis_unit(axis) for key, axis in zip(("value", "value2"), sweep.axes)}
+    return {**swept, **POINT_QUANTITIES}
 
 
 def render_sweep_json(sweep: Sweep) -> str:
-    return json.dumps({**_header(sweep), "rows": sweep_rows(sweep)}, allow_nan=False) + "\n"
+    return render_envelope("sweep", sweep_units(sweep), {**_header(sweep), "rows": sweep_rows(sweep)}, indent=None)
+
+
+def sweep_csv_header(sweep: Sweep) -> list[str]:
+    """The CSV's columns: each swept field by its dotted path, the verdict, judge's quantities,
+    each with its SI unit (``load_flow [m^3/s]``)."""
+    swept = [column_name(axis.parameter.path, _axis_unit(axis)) for axis in sweep.axes]
+    return [*swept, "verdict", *(column_name(name, unit) for name, unit in POINT_QUANTITIES.items())]
 
 
 #: Rows formatted at a time when a sweep is written as CSV: the text of one block is all that
@@ -102,13 +118,12 @@ CSV_BLOCK_ROWS = 20_000
 
 
 def iter_sweep_csv(sweep: Sweep) -> Iterator[str]:
-    """The rows of :func:`sweep_rows` as CSV text, block by block: ``value`` (and ``value2``),
-    ``verdict`` and judge's keys, SI, shortest round-trip decimals (``repr``'s text,
+    """The rows of :func:`sweep_rows` as CSV text, block by block, under
+    :func:`sweep_csv_header`: SI, shortest round-trip decimals (``repr``'s text,
     :mod:`hydrocreep.report.decimals`), empty where not finite."""
     a = sweep.assessment
     size = int(np.prod(a.shape))
-    names = ["value", *(["value2"] if len(sweep.axes) == 2 else []), "verdict", *POINT_QUANTITIES]
-    yield ",".join(names) + "\n"
+    yield csv_line(sweep_csv_header(sweep))
     for start in range(0, size, CSV_BLOCK_ROWS):
         yield _csv_block(sweep, start)
 

@@ -14,8 +14,8 @@ import json
 import math
 from typing import Any
 
-from hydrocreep import __version__
 from hydrocreep.report.display import json_number, litres_per_minute, rpm, significant
+from hydrocreep.report.envelope import envelope
 from hydrocreep.report.safe_text import printable
 from hydrocreep.uncertainty import QUANTILES, PointUncertainty, ProbabilityCurve, UncertaintyStudy
 
@@ -34,9 +34,22 @@ def _quantiles(values: Any) -> dict[str, Any]:
 
 def _tolerance_entry(tolerance: Any) -> dict[str, Any]:
     width = {"normal": "sigma", "uniform": "half_width", "lognormal": "factor"}[tolerance.kind]
+    relative = tolerance.relative and tolerance.kind != "lognormal"
+    unit = _parameter_unit(tolerance.name)
     return {"parameter": tolerance.name, "distribution": tolerance.kind, width: tolerance.width,
-            "relative": tolerance.relative and tolerance.kind != "lognormal", "truncate": tolerance.truncate,
-            "range": [json_number(tolerance.low), json_number(tolerance.high)]}
+            "relative": relative, "truncate": tolerance.truncate,
+            "range": [json_number(tolerance.low), json_number(tolerance.high)],
+            # the width's unit (a fraction when relative, a factor when lognormal) and the range's
+            "width_unit": "1" if relative or tolerance.kind == "lognormal" else unit, "unit": unit}
+
+
+def _parameter_unit(name: str) -> str:
+    """The SI unit of a toleranced field, ``1`` for a number."""
+    from hydrocreep.spec.units import DIMENSIONS
+    from hydrocreep.sweep import PARAMETERS
+
+    dimension = PARAMETERS[name].dimension if name in PARAMETERS else None
+    return DIMENSIONS[dimension].si_unit if dimension else "1"
 
 
 def _point_entry(point: PointUncertainty, study: UncertaintyStudy) -> dict[str, Any]:
@@ -63,11 +76,18 @@ def _point_entry(point: PointUncertainty, study: UncertaintyStudy) -> dict[str, 
     return entry
 
 
+#: The SI unit of each quantity of the study's document; a tolerance's width and range are in
+#: its parameter's SI unit (a relative width and a lognormal factor are fractions).
+STUDY_UNITS: dict[str, str] = {
+    "lowest_stable_flow_quantiles": "m^3/s", "lowest_stable_speed_quantiles": "rad/s", "margin_quantiles": "1",
+    "nominal_margin": "1", "creep_probability": "1", "creep_probability_interval": "1", "confidence": "1",
+    "first_order": "1", "total": "1", "first_order_confidence": "1", "total_confidence": "1",
+}
+
+
 def uncertainty_document(study: UncertaintyStudy, file: str | None = None) -> dict[str, Any]:
     """The study as JSON-ready data, SI units."""
-    return {
-        "tool": "hydrocreep",
-        "version": __version__,
+    return envelope("uncertainty", STUDY_UNITS, {
         "design": study.spec.name,
         "file": file,
         "samples": study.samples,
@@ -76,10 +96,8 @@ def uncertainty_document(study: UncertaintyStudy, file: str | None = None) -> di
         "fidelity": study.fidelity,
         "confidence": 0.95,
         "tolerances": [_tolerance_entry(t) for t in study.tolerances],
-        "units": {"lowest_stable_flow_quantiles": "m^3/s", "lowest_stable_speed_quantiles": "rad/s",
-                  "margin_quantiles": "1", "creep_probability": "1"},
         "points": [_point_entry(point, study) for point in study.points],
-    }
+    })
 
 
 def render_uncertainty_json(study: UncertaintyStudy, file: str | None = None) -> str:
@@ -173,9 +191,7 @@ def _si_unit(curve: ProbabilityCurve) -> str:
 
 def curve_document(curve: ProbabilityCurve, design: str, file: str | None) -> dict[str, Any]:
     """The curve as JSON-ready data: the values in SI."""
-    return {
-        "tool": "hydrocreep",
-        "version": __version__,
+    return envelope("uncertainty", {**STUDY_UNITS, "value": _si_unit(curve)}, {
         "design": design,
         "file": file,
         "point": curve.point,
@@ -190,8 +206,7 @@ def curve_document(curve: ProbabilityCurve, design: str, file: str | None) -> di
              "margin_quantiles": _quantiles(s.margin_quantiles),
              "lowest_stable_flow_quantiles": _quantiles(s.lowest_stable_flow_quantiles)}
             for value, s in zip(curve.values, curve.studies)],
-        "units": {"value": _si_unit(curve), "lowest_stable_flow_quantiles": "m^3/s"},
-    }
+    })
 
 
 def render_curve_json(curve: ProbabilityCurve, design: str, file: str | None) -> str:

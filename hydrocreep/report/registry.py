@@ -1,0 +1,67 @@
+"""The reporters of ``judge``: each format's name, what it is, and the function that writes it.
+
+The command line takes ``--format``'s choices from :data:`JUDGE_REPORTERS` (as
+check-jsonschema builds its ``--output-format`` from its reporter registry): a new format is one
+entry here and its module. A reporter is found by name and imported only when chosen, so
+the registry costs nothing at start-up.
+"""
+
+from __future__ import annotations
+
+import importlib
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from hydrocreep.judging import JudgeReport
+
+__all__ = ["Reporter", "JUDGE_REPORTERS", "judge_formats", "reporter"]
+
+
+@dataclass(frozen=True)
+class Reporter:
+    """A format of the judge report.
+
+    ``document``: a file for a program (standard output then holds it alone, and the tables go
+    to the terminal only when the document goes to a file); otherwise the format writes tables
+    to the terminal itself (``text``, ``github``). ``writer`` is ``module:function``, a function
+    of the :class:`~hydrocreep.judging.JudgeReport` returning the document's text.
+    """
+
+    name: str
+    summary: str
+    document: bool
+    writer: str | None = None
+
+    def render(self, report: JudgeReport) -> str:
+        """The document's text (only for a ``document`` reporter)."""
+        if self.writer is None:
+            raise ValueError(f"the {self.name} format writes to the terminal, not a document")
+        module, function = self.writer.split(":")
+        text: str = getattr(importlib.import_module(module), function)(report)
+        return text
+
+
+JUDGE_REPORTERS: dict[str, Reporter] = {reporter.name: reporter for reporter in (
+    Reporter("text", "tables for a person", document=False),
+    Reporter("json", "one JSON document in SI units", document=True,
+             writer="hydrocreep.report.json_report:render_json"),
+    Reporter("csv", "one row per operating point, SI units in the headers", document=True,
+             writer="hydrocreep.report.csv_report:render_csv"),
+    Reporter("github", "tables plus GitHub workflow annotations and a job summary", document=False),
+    Reporter("junit", "JUnit XML for CI test reports", document=True, writer="hydrocreep.report.junit:render_junit"),
+    Reporter("sarif", "SARIF 2.1.0 for code scanning", document=True, writer="hydrocreep.report.sarif:render_sarif"),
+    Reporter("gitlab", "GitLab code quality report", document=True, writer="hydrocreep.report.gitlab:render_gitlab"),
+    Reporter("markdown", "the changes against a baseline (or the full result) for a pull request", document=True,
+             writer="hydrocreep.report.markdown:render_markdown"),
+)}
+
+
+def judge_formats() -> tuple[str, ...]:
+    """The names of the judge formats, in the order of the registry."""
+    return tuple(JUDGE_REPORTERS)
+
+
+def reporter(name: str) -> Reporter:
+    """The reporter of a format name (one of :func:`judge_formats`)."""
+    return JUDGE_REPORTERS[name]

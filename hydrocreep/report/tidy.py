@@ -1,0 +1,67 @@
+"""CSV for machines: tidy tables (one row an observation, one column a quantity) whose headers
+name each quantity and its SI unit, ``load_flow [m^3/s]``, written by the csv module."""
+
+from __future__ import annotations
+
+import csv
+import io
+import math
+from collections.abc import Iterable, Mapping, Sequence
+from typing import Any
+
+__all__ = ["column_name", "csv_line", "tidy_csv"]
+
+
+def column_name(quantity: str, unit: str | None) -> str:
+    """A CSV column's header: the quantity and its SI unit, ``load_flow [m^3/s]`` (``[1]``: a
+    dimensionless number; ``unit`` None: a column of words, such as ``verdict``)."""
+    return quantity if unit is None else f"{quantity} [{unit}]"
+
+
+def csv_line(cells: Iterable[Any]) -> str:
+    """One CSV record (quoted where a cell needs it, by the csv module), ``\\n``-terminated."""
+    buffer = io.StringIO()
+    csv.writer(buffer, lineterminator="\n").writerow(cells)
+    return buffer.getvalue()
+
+
+def _scalar(value: Any) -> bool:
+    return value is None or isinstance(value, (str, int, float, bool))
+
+
+def _flat(record: Mapping[str, Any]) -> dict[str, Any]:
+    """A record's scalars, and those of a mapping one level down as ``parent.key`` (such as
+    ``margins.linear``); lists and deeper structures are left to the JSON document."""
+    flat: dict[str, Any] = {}
+    for key, value in record.items():
+        if _scalar(value):
+            flat[key] = value
+        elif isinstance(value, Mapping):
+            flat.update({f"{key}.{inner}": item for inner, item in value.items() if _scalar(item)})
+    return flat
+
+
+def _cell(value: Any) -> str:
+    if value is None or (isinstance(value, float) and not math.isfinite(value)):
+        return ""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    return repr(value) if isinstance(value, float) else str(value)  # repr: the shortest round-trip decimal
+
+
+def tidy_csv(records: Sequence[Mapping[str, Any]], units: Mapping[str, str]) -> str:
+    """``records`` (JSON-ready dicts, one an observation) as one CSV table: a column for each
+    scalar key found in any record, in the order first seen, headed by its name and, for a
+    number, its SI unit from ``units`` (a ``parent.key`` column takes ``parent``'s); empty
+    cells where a record has no such key or the value is null."""
+    flats = [_flat(record) for record in records]
+    keys: dict[str, None] = {}
+    for flat in flats:
+        keys.update(dict.fromkeys(flat))
+
+    def unit(key: str) -> str | None:
+        numeric = any(isinstance(flat.get(key), (int, float)) and not isinstance(flat.get(key), bool) for flat in flats)
+        return units.get(key, units.get(key.split(".")[0])) if numeric else None
+
+    header = csv_line(column_name(key, unit(key)) for key in keys)
+    return header + "".join(csv_line(_cell(flat.get(key)) for key in keys) for flat in flats)
