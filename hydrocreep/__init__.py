@@ -12,6 +12,10 @@ a mapping as a spec file holds it, or the SI design objects::
     >>> rating = hydrocreep.nameplate_rating("configs/prototype.yaml")             # doctest: +SKIP
     >>> sweep = hydrocreep.run_sweep("configs/prototype.yaml", {"load_flow": "10..50 L/min"})  # doctest: +SKIP
     >>> run = hydrocreep.run_simulation("configs/prototype.yaml", point="rated", duration=0.5)  # doctest: +SKIP
+    >>> study = hydrocreep.uncertainty("configs/prototype-tolerances.yaml", samples=2_000)  # doctest: +SKIP
+    >>> fitted = hydrocreep.fit("configs/prototype.yaml", "docs/rig/prototype-low-flow-synthetic.csv", "J",  # doctest: +SKIP
+    ...                         breakaway_time=0.05)
+    >>> judged.to_dataframe(), study.to_dataframe(), fitted.to_dataframe()          # doctest: +SKIP
     >>> result = hydrocreep.assess(hydrocreep.Transformer(...), hydrocreep.Fluid(...),  # doctest: +SKIP
     ...                            hydrocreep.OperatingConditions(...))
 
@@ -41,6 +45,8 @@ __all__ = [
     "run_sweep",
     "nameplate_rating",
     "run_simulation",
+    "uncertainty",
+    "fit",
     "HydrocreepError",
 ]
 
@@ -60,6 +66,7 @@ _LAZY = {
     "run_sweep": "hydrocreep.sweep",
     "nameplate_rating": "hydrocreep.rating",
     "run_simulation": "hydrocreep.simulation",
+    "fit": "hydrocreep.fitting",
     "HydrocreepError": "hydrocreep.errors",
 }
 
@@ -74,14 +81,22 @@ if TYPE_CHECKING:
     from hydrocreep.sweep import run_sweep
     from hydrocreep.spec.loader import load_spec
     from hydrocreep.spec.problems import SpecError
+    from hydrocreep.fitting import fit
+    from hydrocreep.uncertainty import uncertainty
 
 
 def __getattr__(name: str) -> Any:
+    import importlib
+
+    if name == "uncertainty":
+        # the module of that name, callable as its study (importing it makes the package's
+        # attribute the module, so the function could not stay there)
+        value = importlib.import_module("hydrocreep.uncertainty")
+        globals()[name] = value
+        return value
     module = _LAZY.get(name)
     if module is None:
         raise AttributeError(f"module 'hydrocreep' has no attribute {name!r}")
-    import importlib
-
     value = getattr(importlib.import_module(module), name)
     globals()[name] = value
     return value

@@ -32,9 +32,30 @@ from numpy.typing import NDArray
 from hydrocreep import creep, dynamics, geometry
 from hydrocreep.design import Fluid, OperatingConditions, Transformer
 
-__all__ = ["Verdict", "CreepAssessment", "assess"]
+__all__ = ["Verdict", "CreepAssessment", "QUANTITY_UNITS", "assess"]
 
 FloatArray = NDArray[np.float64]
+
+#: The per-point quantities of a :class:`CreepAssessment` that the reports and data frames
+#: give, in their order, with their SI units (``1``: dimensionless).
+QUANTITY_UNITS: dict[str, str] = {
+    "damping_ratio": "1",
+    "natural_frequency": "rad/s",
+    "steady_speed": "rad/s",
+    "steady_load_pressure": "Pa",
+    "creep_index": "1",
+    "creep_threshold": "1",
+    "margin": "1",
+    "trough_ratio": "1",
+    "lowest_stable_speed": "rad/s",
+    "lowest_stable_flow": "m^3/s",
+    "displacement_A": "m^3/rev",
+    "displacement_B": "m^3/rev",
+    "displacement_T": "m^3/rev",
+    "breakaway_pressure_B": "Pa",
+    "coulomb_torque": "N*m",
+    "startup_min_load_pressure": "Pa",
+}
 
 
 class Verdict(str, enum.Enum):

@@ -24,8 +24,10 @@ differences) does not describe the runs, whatever its Jacobian says.
 from __future__ import annotations
 
 import math
+import os
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -34,7 +36,7 @@ from hydrocreep.errors import InputError
 from hydrocreep.rig import MeasuredRun
 from hydrocreep.spec.models import DesignSpec
 
-__all__ = ["ALIASES", "IDENTIFIABLE_SPREAD", "MAX_REDUCED_CHI_SQUARE", "FitResult", "parameter_path", "fit_runs",
+__all__ = ["ALIASES", "IDENTIFIABLE_SPREAD", "MAX_REDUCED_CHI_SQUARE", "FitResult", "parameter_path", "fit", "fit_runs",
            "noise_level", "fitted_spec_problems"]
 
 FloatArray = NDArray[np.float64]
@@ -95,6 +97,17 @@ class FitResult:
     noise: float = math.nan
     reduced_chi_square: float = math.nan
 
+    def __repr__(self) -> str:
+        from hydrocreep.frames import fit_repr
+
+        return fit_repr(self)
+
+    def to_dataframe(self) -> Any:
+        """The parameters as a pandas DataFrame (:func:`hydrocreep.frames.fit_frame`)."""
+        from hydrocreep.frames import fit_frame
+
+        return fit_frame(self)
+
     @property
     def describes_runs(self) -> bool:
         """Whether the residual is within :data:`MAX_REDUCED_CHI_SQUARE` of the noise."""
@@ -131,7 +144,7 @@ def _initial_value(spec: DesignSpec, path: str) -> float:
 
 
 def fit_runs(
-    spec: DesignSpec, runs: Sequence[MeasuredRun], parameters: Sequence[str], *, cavitation: str | None = None,
+    spec: DesignSpec | Any, runs: Sequence[MeasuredRun], parameters: Sequence[str], *, cavitation: str | None = None,
     loss: str = "linear", starts: int = 3, seed: int = 0, fit_breakaway: bool = False,
 ) -> FitResult:
     """Fit ``parameters`` (dotted spec paths or the symbols of :data:`ALIASES`) to the runs.
@@ -141,13 +154,17 @@ def fit_runs(
     coefficients: a start a sample late looks like another breakaway impulse, and with the
     instant free the static friction is often not identifiable at all (the fit says so). Use
     it when the instant was detected from the speed; a triggered recorder's t = 0 is exact.
-    ``cavitation`` defaults to the spec's declared load (``load.cavitation``)."""
+    ``cavitation`` defaults to the spec's declared load (``load.cavitation``). ``spec`` is
+    anything :func:`hydrocreep.designs.as_design_spec` takes (a path, a spec, a mapping)."""
     from scipy.optimize import least_squares
+
+    from hydrocreep.designs import as_design_spec
 
     from hydrocreep.spec.units import DIMENSIONS
     from hydrocreep.stick_slip import SlideSystem, simulate_stick_slip
     from hydrocreep.sweep import PARAMETERS, solver_inputs, with_values
 
+    spec = as_design_spec(spec)
     cavitation = spec.load.cavitation_model if cavitation is None else cavitation
     paths = [parameter_path(name) for name in parameters]
     if not paths:
@@ -301,3 +318,32 @@ def fitted_spec_problems(text: str, file: str, extends_root: str | None = None) 
         if verdict in ("invalid-friction", "no-breakaway"):
             found.append(f"{file}: operating point {point.name!r} would be {verdict} with the fitted values")
     return found
+
+
+def fit(spec: Any, runs: str | os.PathLike[str] | MeasuredRun | Sequence[str | os.PathLike[str] | MeasuredRun],
+        parameters: str | Sequence[str], *, point: str | None = None, breakaway_time: float | str | None = None,
+        cavitation: str | None = None, loss: str = "linear") -> FitResult:
+    """Fit ``parameters`` (``"T_s,J"`` or a list: dotted spec paths or the symbols of
+    :data:`ALIASES`) of ``spec`` (a path, a spec, a mapping or the SI design objects, as
+    :func:`hydrocreep.judge` takes) to measured start-ups, as ``hydrocreep fit`` does.
+
+    ``runs`` are CSV paths (read at ``point``, default the spec's first, with the breakaway at
+    ``breakaway_time``: None for the file's t = 0, a time [s], or ``"auto"``, which is then
+    fitted too) or runs already read (:func:`hydrocreep.rig.read_run`). A path that is not a
+    spec or not a run raises :class:`~hydrocreep.errors.HydrocreepError` naming it.
+
+    >>> import hydrocreep
+    >>> result = hydrocreep.fit("configs/prototype.yaml", "docs/rig/prototype-low-flow-synthetic.csv",
+    ...                         "J", breakaway_time=0.05)                         # doctest: +SKIP
+    >>> result.to_dataframe()                                                     # doctest: +SKIP
+    """
+    from hydrocreep.designs import as_design_spec
+    from hydrocreep.rig import read_run
+
+    design = as_design_spec(spec)
+    chosen = point if point is not None else design.operating_points[0].name
+    listed = [runs] if isinstance(runs, (str, os.PathLike, MeasuredRun)) else list(runs)
+    measured = [run if isinstance(run, MeasuredRun) else read_run(run, chosen, breakaway_time) for run in listed]
+    names = [name.strip() for name in parameters.split(",")] if isinstance(parameters, str) else list(parameters)
+    return fit_runs(design, measured, [name for name in names if name], cavitation=cavitation, loss=loss,
+                    fit_breakaway=breakaway_time == "auto")

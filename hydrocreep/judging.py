@@ -68,6 +68,27 @@ class DesignJudgement:
     #: tolerances to draw from: the gate does not apply to it, and the reports say so
     probability_not_applicable: bool = False
 
+    def __repr__(self) -> str:
+        from hydrocreep.frames import judgement_repr
+
+        return judgement_repr(self)
+
+    def to_dataframe(self) -> Any:
+        """The points as a pandas DataFrame (:func:`hydrocreep.frames.judgement_frame`)."""
+        from hydrocreep.frames import judgement_frame
+
+        return judgement_frame(self)
+
+    def plot(self, path: str | os.PathLike[str]) -> None:
+        """The critical line Z0(zeta) with the design's points (Fig. 8) to ``path`` (.png, .svg,
+        .pdf; needs hydrocreep[plot])."""
+        from pathlib import Path
+
+        from hydrocreep.plots import plot_critical_line, require_matplotlib
+
+        require_matplotlib(Path(path))
+        plot_critical_line(Path(path), self)
+
     @functools.cached_property
     def load_flows(self) -> np.ndarray:
         """Each point's load flow [m^3/s] (the spec's :meth:`load_flows`, computed once: the

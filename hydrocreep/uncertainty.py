@@ -32,6 +32,9 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import os
+import sys
+import types
 import warnings
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -129,6 +132,27 @@ class UncertaintyStudy:
     sampler: str
     points: list[PointUncertainty]
     fidelity: str = "linear"
+
+    def __repr__(self) -> str:
+        from hydrocreep.frames import study_repr
+
+        return study_repr(self)
+
+    def to_dataframe(self) -> Any:
+        """The points as a pandas DataFrame (:func:`hydrocreep.frames.study_frame`)."""
+        from hydrocreep.frames import study_frame
+
+        return study_frame(self)
+
+    def plot(self, path: str | os.PathLike[str]) -> None:
+        """The Sobol' indices of each point (a study run with ``sensitivity=True``) to ``path``
+        (.png, .svg, .pdf; needs hydrocreep[plot])."""
+        from pathlib import Path
+
+        from hydrocreep.plots import plot_sensitivity, require_matplotlib
+
+        require_matplotlib(Path(path))
+        plot_sensitivity(self, Path(path))
 
 
 def chunk_sizes(samples: int) -> list[int]:
@@ -705,3 +729,14 @@ def probability_curve(spec: Any, parameter: str, values: Sequence[float], *, poi
     return ProbabilityCurve(chosen.name, parameter, np.asarray(values, dtype=float), studies, samples, seed, sampler,
                             fidelity)
 
+
+class _CallableModule(types.ModuleType):
+    """This module, callable as :func:`uncertainty`: ``hydrocreep.uncertainty(spec)`` is the
+    study whether or not the module was imported before (importing it makes the package's
+    attribute the module)."""
+
+    def __call__(self, spec: Any, **options: Any) -> UncertaintyStudy:
+        return uncertainty(spec, **options)
+
+
+sys.modules[__name__].__class__ = _CallableModule

@@ -9,6 +9,7 @@ from __future__ import annotations
 import json
 from typing import Any
 
+from hydrocreep.assessment import QUANTITY_UNITS
 from hydrocreep.judging import JudgeReport
 from hydrocreep.report.display import json_number
 from hydrocreep.report.envelope import envelope
@@ -18,24 +19,7 @@ from hydrocreep.report.not_checked import not_checked
 __all__ = ["POINT_QUANTITIES", "UNITS", "judge_document", "render_json"]
 
 #: Per-point quantities of the assessment, in output order, with their SI units.
-POINT_QUANTITIES: dict[str, str] = {
-    "damping_ratio": "1",
-    "natural_frequency": "rad/s",
-    "steady_speed": "rad/s",
-    "steady_load_pressure": "Pa",
-    "creep_index": "1",
-    "creep_threshold": "1",
-    "margin": "1",
-    "trough_ratio": "1",
-    "lowest_stable_speed": "rad/s",
-    "lowest_stable_flow": "m^3/s",
-    "displacement_A": "m^3/rev",
-    "displacement_B": "m^3/rev",
-    "displacement_T": "m^3/rev",
-    "breakaway_pressure_B": "Pa",
-    "coulomb_torque": "N*m",
-    "startup_min_load_pressure": "Pa",
-}
+POINT_QUANTITIES: dict[str, str] = QUANTITY_UNITS
 
 _INPUTS: dict[str, str] = {"swash_angle": "rad", "supply_pressure": "Pa", "load_flow": "m^3/s"}
 

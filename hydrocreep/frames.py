@@ -1,0 +1,139 @@
+"""Results for a notebook: each as a pandas DataFrame (SI, the units in ``frame.attrs["units"]``)
+and a one-line repr.
+
+pandas is not a dependency of hydrocreep: it is imported only when a frame is asked for, and
+its absence is an :class:`~hydrocreep.errors.InputError` that says what to install. The point
+names (or a fit's parameter paths) are the index; every column is a number in SI or a word,
+and ``frame.attrs["units"]`` maps each numeric column to its unit (``1``: dimensionless).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from hydrocreep.assessment import QUANTITY_UNITS
+
+if TYPE_CHECKING:
+    from hydrocreep.fitting import FitResult
+    from hydrocreep.judging import DesignJudgement
+    from hydrocreep.uncertainty import UncertaintyStudy
+
+__all__ = ["judgement_frame", "judgement_repr", "study_frame", "study_repr", "fit_frame", "fit_repr"]
+
+_CONDITION_UNITS = {"swash_angle": "rad", "supply_pressure": "Pa", "load_flow": "m^3/s"}
+
+
+def _pandas() -> Any:
+    from hydrocreep.errors import InputError
+
+    try:
+        import pandas
+    except ImportError:
+        raise InputError("to_dataframe() needs pandas, which hydrocreep does not install: pip install pandas") from None
+    return pandas
+
+
+def _frame(rows: dict[str, list[Any]], index: list[str], index_name: str, units: dict[str, str]) -> Any:
+    pandas = _pandas()
+    frame = pandas.DataFrame(rows, index=pandas.Index(index, name=index_name))
+    frame.attrs["units"] = {name: unit for name, unit in units.items() if name in frame.columns}
+    return frame
+
+
+def judgement_frame(design: DesignJudgement) -> Any:
+    """A judged design's points: the operating conditions, the verdict of the gating fidelity,
+    whether each passed, its margin and every quantity of the assessment, SI."""
+    points = design.loaded.spec.operating_points
+    a = design.assessment
+    rows: dict[str, list[Any]] = {
+        "swash_angle": [p.swash_angle for p in points],
+        "supply_pressure": [p.supply_pressure for p in points],
+        "load_flow": [float(q) for q in np.ravel(design.load_flows)],
+        "verdict": [design.verdict_of(k) for k in range(len(points))],
+        "passed": [bool(x) for x in np.ravel(design.passed)],
+        **{name: [float(x) for x in np.ravel(getattr(a, name))] for name in QUANTITY_UNITS},
+    }
+    rows["margin"] = [float(design.margin_of(k)) for k in range(len(points))]  # the gating fidelity's k*
+    return _frame(rows, [p.name for p in points], "point", {**_CONDITION_UNITS, **QUANTITY_UNITS})
+
+
+def judgement_repr(design: DesignJudgement) -> str:
+    """``<DesignJudgement 'name' (file): 2 points, 1 passed; low-flow creeps (margin 0.838); gate 1.1, linear>``."""
+    points = design.loaded.spec.operating_points
+    failed = [k for k in range(len(points)) if not design.passed[k]]
+    shown = "; ".join(f"{points[k].name} {design.verdict_of(k)} (margin {_number(design.margin_of(k))})"
+                      for k in failed[:3]) + ("; ..." if len(failed) > 3 else "")
+    return (f"<DesignJudgement {design.loaded.spec.name!r} ({design.loaded.path}): {len(points)} points, "
+            f"{len(points) - len(failed)} passed{'; ' + shown if shown else ''}; gate {design.min_margin:g}, "
+            f"{design.fidelity}>")
+
+
+def _number(value: float) -> str:
+    return f"{value:.3g}" if math.isfinite(value) else str(value)
+
+
+def _quantile_columns(name: str, values: Any) -> dict[str, list[float]]:
+    from hydrocreep.uncertainty import QUANTILES
+
+    return {f"{name}_q{q:g}": [float(v[k]) for v in values] for k, q in enumerate(QUANTILES)}
+
+
+def study_frame(study: UncertaintyStudy) -> Any:
+    """A creep-probability study per point: the probability with its 95 % interval, the draws,
+    the nominal margin and the quantiles of the margin and the lowest stable flow and speed
+    (``margin_q0.01`` ... ``margin_q0.99``), SI."""
+    points = study.points
+    rows: dict[str, list[Any]] = {
+        "creep_probability": [p.creep_probability for p in points],
+        "creep_probability_low": [p.creep_probability_interval[0] for p in points],
+        "creep_probability_high": [p.creep_probability_interval[1] for p in points],
+        "samples": [p.samples for p in points],
+        "creeps": [p.creeps for p in points],
+        "nominal_margin": [p.nominal_margin for p in points],
+        **_quantile_columns("margin", [p.margin_quantiles for p in points]),
+        **_quantile_columns("lowest_stable_flow", [p.lowest_stable_flow_quantiles for p in points]),
+        **_quantile_columns("lowest_stable_speed", [p.lowest_stable_speed_quantiles for p in points]),
+    }
+    units = {"creep_probability": "1", "creep_probability_low": "1", "creep_probability_high": "1",
+             "nominal_margin": "1",
+             **{column: unit for stem, unit in (("margin", "1"), ("lowest_stable_flow", "m^3/s"),
+                                                ("lowest_stable_speed", "rad/s"))
+                for column in rows if column.startswith(stem + "_q")}}
+    return _frame(rows, [p.point for p in points], "point", units)
+
+
+def study_repr(study: UncertaintyStudy) -> str:
+    """``<UncertaintyStudy 'name': 10000 draws (random, seed 0, linear); P(creep) low-flow 0.61, rated 0>``."""
+    shown = ", ".join(f"{p.point} {p.creep_probability:.3g}" for p in study.points[:4])
+    more = ", ..." if len(study.points) > 4 else ""
+    return (f"<UncertaintyStudy {study.spec.name!r}: {study.samples} draws ({study.sampler}, seed {study.seed}, "
+            f"{study.fidelity}) of {len(study.tolerances)} tolerances; P(creep) {shown}{more}>")
+
+
+def fit_frame(result: FitResult) -> Any:
+    """A fit per parameter (its dotted path the index): the spec's value, the fitted one and its
+    standard error (NaN at a bound), whether it ended at a bound, whether the runs identify
+    it, and its SI unit (column ``unit``; also in ``attrs``)."""
+    at_bound = result.at_bound or [False] * len(result.parameters)
+    rows: dict[str, list[Any]] = {
+        "initial": list(result.initial), "value": list(result.values), "stderr": list(result.stderr),
+        "at_bound": list(at_bound), "identifiable": [path in result.identifiable for path in result.parameters],
+        "unit": list(result.units),
+    }
+    frame = _frame(rows, list(result.parameters), "parameter", {})
+    frame.attrs["units"] = dict(zip(result.parameters, result.units))
+    return frame
+
+
+def fit_repr(result: FitResult) -> str:
+    """``<FitResult J = 0.011 +/- 4.1e-05 kg*m^2; residual 1.2 rad/s RMS, 1.1 x the noise>``."""
+    parts = []
+    for path, value, error, unit in zip(result.parameters, result.values, result.stderr, result.units):
+        spread = f" +/- {error:.2g}" if math.isfinite(error) else " (at a bound)"
+        parts.append(f"{path.rsplit('.', 1)[-1]} = {value:.5g}{spread} {unit}")
+    ratio = result.residual_rms / result.noise if result.noise > 0 else math.nan
+    return (f"<FitResult {'; '.join(parts)}; residual {_number(result.residual_rms)} rad/s RMS, "
+            f"{_number(ratio)} x the noise>")

@@ -1,0 +1,93 @@
+"""The library from a notebook: hydrocreep.uncertainty and hydrocreep.fit take what judge takes,
+results have one-line reprs, DataFrames (pandas imported lazily) and plots."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from conftest import CONFIGS, REPO
+
+import hydrocreep
+
+PROTOTYPE = CONFIGS / "prototype.yaml"
+TOLERANCED = CONFIGS / "prototype-tolerances.yaml"
+RUN = REPO / "docs" / "rig" / "prototype-low-flow-synthetic.csv"
+
+
+def test_a_judged_spec_has_a_short_repr_and_a_frame_indexed_by_point() -> None:
+    pandas = pytest.importorskip("pandas")
+    judged = hydrocreep.judge(str(PROTOTYPE))
+    text = repr(judged)
+    assert "\n" not in text and len(text) < 300 and "low-flow creeps" in text   # it was 8,000 characters
+    frame = judged.to_dataframe()
+    assert isinstance(frame, pandas.DataFrame) and list(frame.index) == ["low-flow", "rated"]
+    assert frame.index.name == "point" and frame.loc["low-flow", "verdict"] == "creeps"
+    assert frame.loc["low-flow", "load_flow"] == pytest.approx(26 / 60000, rel=1e-15)  # 26 L/min in m^3/s
+    assert frame.loc["rated", "swash_angle"] == pytest.approx(math.radians(30), rel=1e-15)
+    assert frame.attrs["units"]["load_flow"] == "m^3/s" and frame.attrs["units"]["margin"] == "1"
+    assert bool(frame.loc["rated", "passed"]) and not bool(frame.loc["low-flow", "passed"])
+
+
+def test_uncertainty_takes_a_path_a_mapping_or_a_spec_and_gives_a_frame() -> None:
+    pytest.importorskip("pandas")
+    from hydrocreep.spec.loader import load_spec
+
+    loaded = load_spec(TOLERANCED)
+    by_path = hydrocreep.uncertainty(str(TOLERANCED), samples=300, seed=1)
+    by_spec = hydrocreep.uncertainty(loaded.spec, samples=300, seed=1)
+    assert [p.creep_probability for p in by_path.points] == [p.creep_probability for p in by_spec.points]
+    text = repr(by_path)
+    assert "\n" not in text and len(text) < 300 and "300 draws" in text
+    frame = by_path.to_dataframe()
+    assert list(frame.index) == [p.name for p in loaded.spec.operating_points]
+    assert frame.loc["low-flow", "creeps"] / frame.loc["low-flow", "samples"] == pytest.approx(
+        frame.loc["low-flow", "creep_probability"], rel=1e-15)    # a count over the draws
+    assert frame.attrs["units"]["lowest_stable_flow_q0.5"] == "m^3/s"
+    with pytest.raises(hydrocreep.HydrocreepError):
+        hydrocreep.uncertainty(str(PROTOTYPE), samples=100)   # no tolerances: refused as the CLI refuses it
+
+
+@pytest.mark.parametrize("entry", ["uncertainty", "fit"])
+def test_a_path_that_is_not_a_spec_is_a_hydrocreep_error(tmp_path, entry: str) -> None:
+    not_a_spec = tmp_path / "notes.yaml"
+    not_a_spec.write_text("just a sentence\n")
+    call = (lambda: hydrocreep.uncertainty(str(not_a_spec), samples=10)) if entry == "uncertainty" else (
+        lambda: hydrocreep.fit(str(not_a_spec), str(RUN), "J"))
+    with pytest.raises(hydrocreep.HydrocreepError) as caught:
+        call()
+    assert str(not_a_spec) in str(caught.value)
+
+
+def test_fit_runs_takes_a_path_too_and_refuses_one_that_is_not_a_spec(tmp_path) -> None:
+    from hydrocreep.fitting import fit_runs
+
+    with pytest.raises(hydrocreep.HydrocreepError):   # it was AttributeError: 'str' has no 'load'
+        fit_runs(str(tmp_path / "missing.yaml"), [], ["J"])
+
+
+def test_fit_from_a_path_with_a_frame_indexed_by_parameter() -> None:
+    pytest.importorskip("pandas")
+    fitted = hydrocreep.fit(str(PROTOTYPE), str(RUN), "J", breakaway_time=0.05)
+    text = repr(fitted)
+    assert "\n" not in text and len(text) < 300 and "kg*m^2" in text
+    frame = fitted.to_dataframe()
+    assert list(frame.index) == ["transformer.rotor_inertia"] and frame.loc["transformer.rotor_inertia", "unit"] == "kg*m^2"
+    # the README fits the run to J = 0.011002 kg*m^2 (with T_s free as well): within 2 % with J alone
+    assert frame.loc["transformer.rotor_inertia", "value"] == pytest.approx(0.011, rel=0.02)
+    assert frame.attrs["units"] == {"transformer.rotor_inertia": "kg*m^2"}
+
+
+def test_plot_writes_the_figure(tmp_path) -> None:
+    pytest.importorskip("matplotlib")
+    target = tmp_path / "line.png"
+    hydrocreep.judge(str(PROTOTYPE)).plot(target)
+    assert target.read_bytes().startswith(b"\x89PNG")
+
+
+def test_uncertainty_is_callable_whether_or_not_its_module_was_imported() -> None:
+    import hydrocreep.uncertainty as module
+
+    assert callable(hydrocreep.uncertainty) and hydrocreep.uncertainty is module
+    assert module.uncertainty is not module and callable(module.uncertainty)
