@@ -12,9 +12,9 @@ from pathlib import Path
 
 import jsonschema
 import pytest
+from conftest import CONFIGS, REPO
 from typer.testing import CliRunner
 
-from conftest import CONFIGS, REPO
 from hydrocreep.cli import app
 
 runner = CliRunner()
@@ -130,7 +130,7 @@ def test_units_are_si_and_overshoot_is_a_fraction(documents) -> None:
 
 
 def test_the_report_json_of_judge_keeps_its_payload(documents) -> None:
-    judge, stderr = documents["judge"]
+    judge, _ = documents["judge"]
     assert judge["passed"] is False and judge["exit_code"] == 1 and len(judge["points"]) == 2
 
 
@@ -239,4 +239,4 @@ def test_judge_formats_come_from_the_reporter_registry() -> None:
     assert JUDGE_FORMATS == tuple(JUDGE_REPORTERS)
     assert {"text", "json", "csv", "sarif", "junit", "github", "gitlab", "markdown"} <= set(JUDGE_FORMATS)
     refused = runner.invoke(app, ["judge", PROTOTYPE, "--format", "yaml"])
-    assert refused.exit_code == 2 and "is not one of text, json, csv" in refused.stderr
+    assert refused.exit_code == 2 and "is not one of text, json, github, junit, sarif, gitlab, markdown, csv" in refused.stderr

@@ -46,14 +46,14 @@ JUDGE_REPORTERS: dict[str, Reporter] = {reporter.name: reporter for reporter in 
     Reporter("text", "tables for a person", document=False),
     Reporter("json", "one JSON document in SI units", document=True,
              writer="hydrocreep.report.json_report:render_json"),
-    Reporter("csv", "one row per operating point, SI units in the headers", document=True,
-             writer="hydrocreep.report.csv_report:render_csv"),
     Reporter("github", "tables plus GitHub workflow annotations and a job summary", document=False),
     Reporter("junit", "JUnit XML for CI test reports", document=True, writer="hydrocreep.report.junit:render_junit"),
     Reporter("sarif", "SARIF 2.1.0 for code scanning", document=True, writer="hydrocreep.report.sarif:render_sarif"),
     Reporter("gitlab", "GitLab code quality report", document=True, writer="hydrocreep.report.gitlab:render_gitlab"),
     Reporter("markdown", "the changes against a baseline (or the full result) for a pull request", document=True,
              writer="hydrocreep.report.markdown:render_markdown"),
+    Reporter("csv", "one row per operating point, SI units in the headers", document=True,
+             writer="hydrocreep.report.csv_report:render_csv"),
 )}
 
 
