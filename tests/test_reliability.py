@@ -179,7 +179,6 @@ def test_nothing_overwrites_the_measured_run_being_compared(tmp_path: Path, outp
 
 @pytest.mark.parametrize("command", [
     ["simulate", "SPEC", "--csv", "-", "-f", "json"],
-    ["simulate", "SPEC", "--csv", "-"],
     ["simulate", "SPEC", "--csv", "OUT", "--output", "OUT"],
     ["sweep", "SPEC", "--param", "load_flow", "--range", "10..50 L/min", "--csv", "-", "-f", "csv"],
     ["sweep", "SPEC", "--param", "load_flow", "--range", "10..50 L/min", "--csv", "OUT", "-o", "LINK"],
@@ -187,7 +186,8 @@ def test_nothing_overwrites_the_measured_run_being_compared(tmp_path: Path, outp
 ])
 def test_two_outputs_to_one_destination_are_refused_before_any_work(tmp_path: Path, command: list[str]) -> None:
     """``--csv - -f json`` mixed a CSV and a JSON document on standard output, and
-    ``fit --write X --output X`` kept only one of the two files."""
+    ``fit --write X --output X`` kept only one of the two files. (``--csv -`` with the text
+    report is not two documents: the report goes to stderr, tests/test_outputs.py.)"""
     spec = spec_file(tmp_path)
     run = tmp_path / "run.csv"
     run.write_text(RUN)
