@@ -137,3 +137,74 @@ def fit_repr(result: FitResult) -> str:
     ratio = result.residual_rms / result.noise if result.noise > 0 else math.nan
     return (f"<FitResult {'; '.join(parts)}; residual {_number(result.residual_rms)} rad/s RMS, "
             f"{_number(ratio)} x the noise>")
+
+
+def sweep_frame(sweep: Any) -> Any:
+    """A sweep per grid point: the swept fields (by dotted path) as the index, the verdict and
+    every quantity of the assessment, SI."""
+    from hydrocreep.spec.units import DIMENSIONS
+
+    pandas = _pandas()
+    a = sweep.assessment
+    names = [axis.parameter.path for axis in sweep.axes]
+    grids = np.meshgrid(*(axis.values for axis in sweep.axes), indexing="ij")
+    index = (pandas.Index(np.ravel(grids[0]), name=names[0]) if len(grids) == 1 else
+             pandas.MultiIndex.from_arrays([np.ravel(g) for g in grids], names=names))
+    rows = {"verdict": [v.value for v in np.ravel(a.verdicts())],
+            **{name: np.ravel(getattr(a, name)).astype(float) for name in QUANTITY_UNITS}}
+    frame = pandas.DataFrame(rows, index=index)
+    swept = {axis.parameter.path: DIMENSIONS[axis.parameter.dimension].si_unit if axis.parameter.dimension else "1"
+             for axis in sweep.axes}
+    frame.attrs["units"] = {**swept, **QUANTITY_UNITS}
+    return frame
+
+
+def sweep_repr(sweep: Any) -> str:
+    """``<Sweep 'name' at 'low-flow': load_flow x 50; creeps below load_flow = 0.000518>``."""
+    axes = " x ".join(f"{axis.parameter.path} ({len(axis.values)})" for axis in sweep.axes)
+    found = sweep.boundaries()
+    shown = f"; {len(found)} boundaries" if len(found) != 1 else (
+        f"; {found[0].below.value} below, {found[0].above.value} above {found[0].value:.6g}")
+    return f"<Sweep {sweep.spec.name!r} at {sweep.point!r}: {axes}{shown}>"
+
+
+_RATING_UNITS = {"swash_angle": "rad", "damping_ratio": "1", "natural_frequency": "rad/s",
+                 "lowest_stable_speed": "rad/s", "lowest_stable_flow": "m^3/s", "worst_speed_pressure": "Pa",
+                 "worst_flow_pressure": "Pa", "breakaway_pressure": "Pa"}
+
+
+def rating_frame(rating: Any) -> Any:
+    """A nameplate's per-angle table: the swash angle [rad] as the index, the worst lowest stable
+    speed and flow over the pressure range and where they occur, SI."""
+    import dataclasses
+
+    pandas = _pandas()
+    records = [dataclasses.asdict(row) for row in rating.rows]
+    frame = pandas.DataFrame.from_records(records).set_index("swash_angle")
+    frame.attrs["units"] = {name: unit for name, unit in _RATING_UNITS.items() if name in frame.columns
+                            or name == "swash_angle"}
+    return frame
+
+
+def rating_repr(rating: Any) -> str:
+    """``<Rating: lowest stable speed 71.3 rad/s, flow 0.000518 m^3/s over 15 swash angles>``."""
+    return (f"<Rating: lowest stable speed {_number(rating.lowest_stable_speed)} rad/s, flow "
+            f"{_number(rating.lowest_stable_flow)} m^3/s over {len(rating.rows)} swash angles>")
+
+
+def run_frame(run: Any) -> Any:
+    """A simulated trace: the time [s] as the index, speed [rad/s], load pressure [Pa], the
+    phase (``slide``, ``stick``, ...) and the void the load drew [m^3]."""
+    pandas = _pandas()
+    volume = run.cavity_volume if run.cavity_volume is not None else np.zeros_like(run.time)
+    frame = pandas.DataFrame({"speed": run.speed, "load_pressure": run.pressure, "state": run.state,
+                              "cavity_volume": volume}, index=pandas.Index(run.time, name="time"))
+    frame.attrs["units"] = {"time": "s", "speed": "rad/s", "load_pressure": "Pa", "cavity_volume": "m^3"}
+    return frame
+
+
+def run_repr(run: Any) -> str:
+    """``<SimulationRun 'low-flow': stick-slip, 0.5 s, creeps (12 stops), 1251 samples>``."""
+    s = run.summary
+    return (f"<SimulationRun {run.point!r}: {s.model}, {s.duration:g} s, {s.verdict} ({s.stops} stops), "
+            f"{run.time.size} samples>")

@@ -136,6 +136,17 @@ class Rating:
     #: with ``--confidence``: the plate that fraction of the units built meets
     confidence: Any = None
 
+    def __repr__(self) -> str:
+        from hydrocreep.frames import rating_repr
+
+        return rating_repr(self)
+
+    def to_dataframe(self) -> Any:
+        """The per-angle table as a pandas DataFrame (:func:`hydrocreep.frames.rating_frame`)."""
+        from hydrocreep.frames import rating_frame
+
+        return rating_frame(self)
+
 
 def breakaway_supply_pressure(transformer: Transformer, swash_angle: FloatArray) -> FloatArray:
     """Supply pressure at which the resting rotor breaks away, ``2 pi T_s / |V_A|`` [Pa]."""

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import os
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -89,6 +90,27 @@ class SimulationRun:
     pressure: FloatArray
     state: NDArray[np.object_]
     cavity_volume: FloatArray | None = None   # the void the load drew, V_c [m^3] (cavity model)
+
+    def __repr__(self) -> str:
+        from hydrocreep.frames import run_repr
+
+        return run_repr(self)
+
+    def to_dataframe(self) -> Any:
+        """The trace as a pandas DataFrame indexed by time (:func:`hydrocreep.frames.run_frame`)."""
+        from hydrocreep.frames import run_frame
+
+        return run_frame(self)
+
+    def plot(self, path: str | os.PathLike[str], design: str = "") -> None:
+        """Speed and load pressure against time to ``path`` (.png, .svg, .pdf; needs
+        hydrocreep[plot])."""
+        from pathlib import Path
+
+        from hydrocreep.plots import plot_simulation, require_matplotlib
+
+        require_matplotlib(Path(path))
+        plot_simulation(self, design, Path(path))
 
 
 def step_metrics(time: FloatArray, speed: FloatArray, steady: float) -> tuple[float, float, float, float]:

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import os
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -158,6 +159,27 @@ class Sweep:
 
     def boundaries(self) -> tuple[Boundary, ...]:
         return self.found
+
+    def __repr__(self) -> str:
+        from hydrocreep.frames import sweep_repr
+
+        return sweep_repr(self)
+
+    def to_dataframe(self) -> Any:
+        """The grid as a pandas DataFrame (:func:`hydrocreep.frames.sweep_frame`)."""
+        from hydrocreep.frames import sweep_frame
+
+        return sweep_frame(self)
+
+    def plot(self, path: str | os.PathLike[str]) -> None:
+        """Z and Z0 against the swept field (1-D) or the creep map (2-D) to ``path`` (.png,
+        .svg, .pdf; needs hydrocreep[plot])."""
+        from pathlib import Path
+
+        from hydrocreep.plots import plot_creep_map, plot_sweep, require_matplotlib
+
+        require_matplotlib(Path(path))
+        (plot_sweep if len(self.axes) == 1 else plot_creep_map)(self, Path(path))
 
 
 def solver_inputs(spec: DesignSpec, point_index: int) -> tuple[Transformer, Fluid, OperatingConditions]:

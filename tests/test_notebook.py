@@ -90,3 +90,21 @@ def test_uncertainty_is_callable_whether_or_not_its_module_was_imported() -> Non
 
     assert callable(hydrocreep.uncertainty) and hydrocreep.uncertainty is module
     assert module.uncertainty is not module and callable(module.uncertainty)
+
+
+def test_sweeps_ratings_and_runs_have_short_reprs_and_frames(tmp_path) -> None:
+    pytest.importorskip("pandas")
+    sweep = hydrocreep.run_sweep(str(PROTOTYPE), {"load_flow": "10..50 L/min"})
+    rating = hydrocreep.nameplate_rating(str(PROTOTYPE))
+    run = hydrocreep.run_simulation(str(PROTOTYPE), duration=0.2)
+    for result in (sweep, rating, run):   # the sweep's and the rating's were 16,000 and 19,000 characters
+        assert "\n" not in repr(result) and len(repr(result)) < 300
+    frame = sweep.to_dataframe()
+    assert frame.index.name == "load_flow" and frame.attrs["units"]["load_flow"] == "m^3/s"
+    # 50 values from 10 to 50 L/min (sweep's default count), in m^3/s
+    assert frame.index[0] == pytest.approx(10 / 60000, rel=1e-12) and frame.index[-1] == pytest.approx(50 / 60000, rel=1e-12)
+    assert set(frame["verdict"]) == {"creeps", "stable"}   # the boundary at 31.07 L/min is inside
+    plate = rating.to_dataframe()
+    assert plate.index.name == "swash_angle" and len(plate) == len(rating.rows)
+    trace = run.to_dataframe()
+    assert trace.index.name == "time" and trace.index[0] == 0.0 and trace.attrs["units"]["speed"] == "rad/s"
