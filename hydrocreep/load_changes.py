@@ -1,0 +1,183 @@
+"""A running rotor meets a load change: the step-down floor of the linear model (Eq. 10 + 12).
+
+From the steady state at a load flow ``Q1`` (speed ``omega_1``, Eq. 17; load pressure ``P_B1``,
+Eq. 12) the demand steps to ``Q2 < Q1``. Eq. 12 does not contain ``Q_B``, so the rotor's
+acceleration is still 0 just after the step, and the speed is the free response of Eq. 18
+about the new steady speed ``omega_2``: ``x(0) = omega_1 - omega_2``, ``x'(0) = 0``. Its lowest
+value is its first trough (docs/derivations.md, section 13)::
+
+    omega_min = omega_2 - (omega_1 - omega_2) M,   M = exp(-pi zeta / sqrt(1 - zeta^2))
+
+(``M = 0`` for ``zeta >= 1``: no undershoot). The rotor stops iff ``omega_min <= 0``, so the
+lowest flow it can step to and keep running is where ``omega_2 = omega_1 M / (1 + M)``, the
+step-down floor speed; ``omega_0`` is affine in ``Q_B`` (Eq. 17), which gives the floor flow.
+
+The closed form is the linear model's. The cavitation models of the load (``cavity``, ``clamp``)
+act only where ``P_B`` would fall below 0, so the closed form holds for them exactly where the
+linear response from the step never takes ``P_B`` below 0; elsewhere the floor is not reported
+(NaN, reason ``cavitates``). All quantities SI; every function works on arrays of points.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from hydrocreep import dynamics
+from hydrocreep.assessment import CreepAssessment
+from hydrocreep.design import Fluid, OperatingConditions, Transformer
+
+__all__ = ["StepResponse", "StepDownFloor", "undershoot_factor", "step_response", "step_down_floor",
+           "FLOOR_REASONS"]
+
+FloatArray = NDArray[np.float64]
+TWO_PI = 2.0 * np.pi
+
+#: Why a point has no step-down floor (its value is NaN): ``unstable`` (zeta <= 0, no steady
+#: running), ``not-running`` (no positive steady speed or load pressure at the point itself),
+#: ``cavitates`` (the linear response from the step to the floor takes P_B below 0, where the
+#: load's cavitation model, not the closed form, decides). ``""``: the floor is valid.
+FLOOR_REASONS = ("", "unstable", "not-running", "cavitates")
+
+
+def undershoot_factor(zeta: ArrayLike) -> FloatArray:
+    """``M = exp(-pi zeta / sqrt(1 - zeta^2))`` [-], the first trough of a step response over
+    its step (0 for zeta >= 1, NaN for zeta <= 0)."""
+    z = np.asarray(zeta, dtype=float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        factor = np.exp(-np.pi * z / np.sqrt((1.0 - z) * (1.0 + z)))
+    return np.where(z >= 1.0, 0.0, np.where(z > 0.0, factor, np.nan))
+
+
+@dataclass(frozen=True)
+class _Point:
+    """The constants of the points that a step response needs (arrays, SI)."""
+
+    a: FloatArray
+    b: FloatArray
+    supply_pressure: FloatArray
+    load_flow: FloatArray
+    natural_frequency: FloatArray
+    damping_ratio: FloatArray
+    steady_speed: FloatArray
+    steady_load_pressure: FloatArray
+    speed_per_flow: FloatArray     # d omega_0 / d Q_B of Eq. 17, [rad/m^3]
+    pressure_per_speed: FloatArray  # c_w = dP_B/d omega of Eq. 12 solved, [Pa*s/rad]
+    pressure_per_rate: FloatArray   # c_a = dP_B/d omega', [Pa*s^2/rad]
+
+    @classmethod
+    def of(cls, assessment: CreepAssessment, transformer: Transformer, fluid: Fluid,
+           conditions: OperatingConditions) -> _Point:
+        t, f = transformer, fluid
+        a, b = np.abs(assessment.displacement_A), np.abs(assessment.displacement_B)
+        shape = a.shape
+        C_f, C_d, C_s = (np.broadcast_to(np.asarray(x, dtype=float), shape)
+                         for x in (t.mechanical_loss, t.viscous_loss, t.leakage_coefficient))
+        mu, J = (np.broadcast_to(np.asarray(x, dtype=float), shape) for x in (f.viscosity, t.rotor_inertia))
+        denominator = b * (1.0 + C_f)
+        return cls(
+            a=a, b=b, supply_pressure=np.broadcast_to(np.asarray(conditions.supply_pressure, dtype=float), shape),
+            load_flow=np.broadcast_to(np.asarray(conditions.load_flow, dtype=float), shape),
+            natural_frequency=np.asarray(assessment.natural_frequency, dtype=float),
+            damping_ratio=np.asarray(assessment.damping_ratio, dtype=float),
+            steady_speed=np.asarray(assessment.steady_speed, dtype=float),
+            steady_load_pressure=np.asarray(assessment.steady_load_pressure, dtype=float),
+            speed_per_flow=TWO_PI * (1.0 + C_f) / (b * (1.0 + C_f) + C_d * C_s * (a + b)),
+            pressure_per_speed=-C_d * mu * (a + b) / denominator,
+            pressure_per_rate=-TWO_PI * J / denominator,
+        )
+
+
+@dataclass(frozen=True)
+class StepResponse:
+    """The linear response to a step of the demand from the steady state (arrays, SI):
+    ``lowest_speed`` [rad/s] (the first trough; the new steady speed for zeta >= 1) and
+    ``lowest_load_pressure`` [Pa] (the lowest P_B of the whole response), ``final_speed`` [rad/s]."""
+
+    final_speed: FloatArray
+    lowest_speed: FloatArray
+    lowest_load_pressure: FloatArray
+
+    @property
+    def stops(self) -> NDArray[np.bool_]:
+        return np.asarray(self.lowest_speed <= 0.0)
+
+
+def _lowest_pressure(p: _Point, excursion: FloatArray) -> FloatArray:
+    """The lowest P_B [Pa] of the linear response with ``x(0) = excursion = omega_1 - omega_2``,
+    ``x'(0) = 0`` about the new steady state (docs/derivations.md, section 13).
+
+    ``y = P_B - P_B2 = c_w x + c_a x'`` is a free response of Eq. 18 with ``y(0) = c_w x0`` and
+    ``y'(0) = -c_a omega_n^2 x0``. Its extrema are the zeros of ``y'`` (one spacing apart), and
+    an extremum's excursion shrinks from each one to the next of its kind, so the lowest value
+    is the least of ``y(0)`` and the first two extrema (one of them the first minimum).
+    """
+    wn, zeta = p.natural_frequency, p.damping_ratio
+    y0 = p.pressure_per_speed * excursion
+    y1 = -p.pressure_per_rate * wn * wn * excursion
+    y2 = -2.0 * zeta * wn * y1 - wn * wn * y0
+    first, spacing = dynamics.first_free_zero(y1, y2, wn, zeta)
+    lowest = np.array(y0, dtype=float, copy=True)
+    for time in (first, first + spacing):
+        finite = np.isfinite(time)
+        if finite.any():
+            value = dynamics.sliding_speed(time[finite], wn[finite], zeta[finite], 0.0, y1[finite], y0[finite])
+            lowest[finite] = np.minimum(lowest[finite], value)
+    pressure_after = p.steady_load_pressure - p.pressure_per_speed * excursion  # P_B2: c_w (omega_2 - omega_1)
+    return pressure_after + lowest
+
+
+def _step(p: _Point, new_flow: FloatArray) -> StepResponse:
+    final = p.steady_speed + p.speed_per_flow * (new_flow - p.load_flow)
+    excursion = p.steady_speed - final
+    lowest = final - excursion * undershoot_factor(p.damping_ratio)
+    return StepResponse(final, lowest, _lowest_pressure(p, excursion))
+
+
+def step_response(assessment: CreepAssessment, transformer: Transformer, fluid: Fluid,
+                  conditions: OperatingConditions, new_flow: ArrayLike) -> StepResponse:
+    """The linear response of each point, running steadily at its load flow, to a step of the
+    demand to ``new_flow`` [m^3/s] (at most the point's flow)."""
+    p = _Point.of(assessment, transformer, fluid, conditions)
+    return _step(p, np.broadcast_to(np.asarray(new_flow, dtype=float), p.a.shape))
+
+
+@dataclass(frozen=True)
+class StepDownFloor:
+    """Each point's step-down floor at linear fidelity (arrays, SI; NaN where ``reason`` says why).
+
+    ``flow`` [m^3/s]: the lowest load flow to which the demand can step from the point's steady
+    state without the rotor stopping (0 where even a step to no flow keeps it turning: the
+    leakage alone holds ``omega_0`` above the undershoot); ``speed`` [rad/s]: the steady speed
+    there; ``undershoot`` M [-]; ``lowest_load_pressure`` [Pa] of the step to the floor.
+    """
+
+    flow: FloatArray
+    speed: FloatArray
+    undershoot: FloatArray
+    lowest_load_pressure: FloatArray
+    reason: NDArray[np.object_]
+
+
+def step_down_floor(assessment: CreepAssessment, transformer: Transformer, fluid: Fluid,
+                    conditions: OperatingConditions, cavitation: ArrayLike = "cavity") -> StepDownFloor:
+    """The step-down floor of every point (module docstring), for the load's cavitation model
+    per point (``ignore``, ``clamp`` or ``cavity``)."""
+    p = _Point.of(assessment, transformer, fluid, conditions)
+    M = undershoot_factor(p.damping_ratio)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        floor_speed = p.steady_speed * M / (1.0 + M)
+        flow = p.load_flow + (floor_speed - p.steady_speed) / p.speed_per_flow
+    flow = np.maximum(flow, 0.0)
+    response = _step(p, flow)
+    speed = response.final_speed
+    reason = np.full(p.a.shape, "", dtype=object)
+    held = np.broadcast_to(np.asarray(cavitation, dtype=object), p.a.shape) != "ignore"
+    reason[held & (response.lowest_load_pressure < 0.0)] = "cavitates"
+    reason[~((p.steady_speed > 0.0) & (p.steady_load_pressure > 0.0))] = "not-running"
+    reason[~(p.damping_ratio > 0.0)] = "unstable"
+    invalid = reason != ""
+    return StepDownFloor(np.where(invalid, np.nan, flow), np.where(invalid, np.nan, speed), M,
+                         response.lowest_load_pressure, reason)

@@ -1,0 +1,156 @@
+"""The step-down floor (hydrocreep.load_changes) against an independent integration.
+
+The reference integrates Eq. 10 + 12 (sliding, the paper's linear model) with scipy's
+``solve_ivp`` (DOP853, rtol 1e-12) from the steady state at Q1, found by solving the two steady
+equations with numpy, written from the paper's equations alone (Eq. 1, 4, 5, 10, 12), not from
+hydrocreep's code. The demand steps to Q2 at t = 0; the first trough of the speed is the event
+d omega/dt = 0 (rising), the lowest load pressure the events dP_B/dt = 0 (rising) over the first
+three natural periods (later minima are smaller excursions of a damped response). The reference
+floor is the Q2 at which the trough is 0, located by Brent's method to 1e-14 m^3/s.
+
+Tolerance 1e-6 relative (the issue's): the integration is good to ~1e-10 in the trough, so the
+reference floor to ~1e-9; the closed form is exact, and a wrong undershoot factor (M against M^2,
+or the overshoot of a start-up in place of a step) would differ by percent.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+from scipy.optimize import brentq
+
+TWO_PI = 2.0 * math.pi
+
+
+@dataclasses.dataclass(frozen=True)
+class Machine:
+    """configs/prototype.yaml in SI, the paper's symbols; keyword arguments change a value."""
+
+    Q_B: float = 40 / 60000
+    P_A: float = 10e6
+    delta: float = math.radians(30)
+    J: float = 0.01
+    V0: float = 1e-3
+    beta: float = 1 / 1.7e9
+    mu: float = 0.04
+    C_d: float = 2.35e4
+    C_f: float = 0.0537
+    C_s: float = 4.26e-9
+
+    @property
+    def displacements(self) -> tuple[float, float]:
+        """Eq. 1: |V_A|, |V_B| [m^3/rev] for 9 pistons of 20 mm on R = 35 mm, gamma = 15 deg, equal ports."""
+        k = 2 * (math.pi * 0.020**2 / 4) * 9 * 0.035 * math.tan(math.radians(15))
+        alpha = math.radians(120)
+        return k * math.sin(alpha / 2) * math.sin(self.delta), k * math.sin(alpha / 2) * math.sin(alpha / 2 + self.delta)
+
+    def rates(self, omega: float, P_B: float, Q_B: float) -> tuple[float, float]:
+        """(domega/dt, dP_B/dt) of Eq. 12 and Eq. 10."""
+        a, b = self.displacements
+        torque = (a * self.P_A * (1 - self.C_f) - b * P_B * (1 + self.C_f) - self.C_d * self.mu * omega * (a + b)) / TWO_PI
+        flow = omega * b / TWO_PI - self.C_s * b * P_B / (TWO_PI * self.mu) - Q_B
+        return torque / self.J, flow / (self.beta * self.V0)
+
+    def steady(self, Q_B: float) -> tuple[float, float]:
+        """(omega, P_B) with both rates zero: the two equations are linear, solved by numpy."""
+        a, b = self.displacements
+        matrix = np.array([[self.C_d * self.mu * (a + b), b * (1 + self.C_f)],
+                           [b, -self.C_s * b / self.mu]])
+        rhs = np.array([a * self.P_A * (1 - self.C_f), TWO_PI * Q_B])
+        omega, P_B = np.linalg.solve(matrix, rhs)
+        return float(omega), float(P_B)
+
+    def inputs(self):  # noqa: ANN201 - the three design records of hydrocreep
+        from hydrocreep.design import Fluid, OperatingConditions, Transformer
+
+        return (Transformer(9, 0.020, 0.035, math.radians(15), *(math.radians(120),) * 3, self.J, self.V0, 30.1,
+                            self.C_d, self.C_f, self.C_s, 2.0),
+                Fluid(self.mu, self.beta), OperatingConditions(self.delta, self.P_A, self.Q_B))
+
+
+def reference_step(m: Machine, Q2: float) -> tuple[float, float]:
+    """(first trough of the speed [rad/s], lowest load pressure [Pa]) after the step Q1 -> Q2."""
+    start = m.steady(m.Q_B)
+    a, b = m.displacements
+    wn = math.sqrt(b * b * (1 + m.C_f) / (TWO_PI**2 * m.J * m.beta * m.V0))   # the order of the period only
+
+    def f(_: float, y: np.ndarray) -> tuple[float, float]:
+        return m.rates(y[0], y[1], Q2)
+
+    def trough(_: float, y: np.ndarray) -> float:
+        return m.rates(y[0], y[1], Q2)[0]
+
+    def pressure_minimum(_: float, y: np.ndarray) -> float:
+        return m.rates(y[0], y[1], Q2)[1]
+
+    trough.direction = 1.0
+    pressure_minimum.direction = 1.0
+    sol = solve_ivp(f, (0.0, 3 * TWO_PI / wn), list(start), events=[trough, pressure_minimum], method="DOP853",
+                    rtol=1e-12, atol=[1e-9, 1e-3])
+    troughs, minima = (np.reshape(found, (-1, 2)) for found in sol.y_events)
+    lowest_pressure = min([start[1], *minima[:, 1]])
+    # without a trough (no undershoot) the speed falls monotonically to its last value
+    return (float(troughs[0, 0]) if len(troughs) else float(sol.y[0, -1])), float(lowest_pressure)
+
+
+def reference_floor(m: Machine) -> float:
+    return float(brentq(lambda Q2: reference_step(m, Q2)[0], 1e-9, m.Q_B * (1 - 1e-9), xtol=1e-14))
+
+
+def closed_form(m: Machine, cavitation: str = "ignore"):  # noqa: ANN201
+    from hydrocreep.assessment import assess
+    from hydrocreep.load_changes import step_down_floor
+
+    t, f, c = m.inputs()
+    return step_down_floor(assess(t, f, c), t, f, c, cavitation)
+
+
+DESIGNS = {
+    "prototype at 40 L/min": Machine(),
+    "prototype at 26 L/min": Machine(Q_B=26 / 60000),
+    "a tenth of the oil volume (zeta 0.04)": Machine(V0=1e-4),
+    "a heavier rotor at 80 bar": Machine(J=0.05, P_A=8e6),
+}
+
+
+@pytest.mark.parametrize("name", list(DESIGNS))
+def test_the_floor_is_where_the_integrated_step_response_first_touches_zero(name: str) -> None:
+    m = DESIGNS[name]
+    floor = closed_form(m)
+    assert floor.reason[()] == ""
+    expected = reference_floor(m)
+    assert float(floor.flow) == pytest.approx(expected, rel=1e-6)
+    assert float(floor.speed) == pytest.approx(m.steady(expected)[0], rel=1e-6)
+    # and the lowest load pressure of that step, the test of the closed form's validity
+    assert float(floor.lowest_load_pressure) == pytest.approx(reference_step(m, expected)[1], rel=1e-6)
+
+
+def test_the_prototype_floor_is_the_issues_19_5_l_min() -> None:
+    """The issue's number, from M = 0.96 at zeta = 0.012: about 19.5 L/min from 40 L/min."""
+    assert float(closed_form(Machine()).flow) * 60000 == pytest.approx(19.5, abs=0.05)
+
+
+def test_a_floor_whose_step_cavitates_is_not_reported_for_a_cavitating_load() -> None:
+    """From 40 L/min the linear response to the floor takes P_B to -1.2 MPa (the reference says
+    so independently): for the cavity and clamp models the closed form does not hold there."""
+    m = Machine()
+    assert reference_step(m, reference_floor(m))[1] < -1e6
+    for model in ("cavity", "clamp"):
+        floor = closed_form(m, model)
+        assert math.isnan(float(floor.flow)) and floor.reason[()] == "cavitates"
+    # at 26 L/min the step to the floor keeps P_B above 0: the same value for every model
+    low = Machine(Q_B=26 / 60000)
+    assert float(closed_form(low, "cavity").flow) == float(closed_form(low, "ignore").flow)
+
+
+def test_an_overdamped_point_steps_to_no_flow_without_stopping() -> None:
+    """zeta >= 1: no undershoot, so any step down keeps the rotor turning: the floor is 0 flow,
+    where the reference's speed stays positive (leakage alone keeps it turning)."""
+    m = Machine(C_s=1e-6)   # 235 times the leakage: zeta > 1
+    floor = closed_form(m)
+    assert float(floor.undershoot) == 0.0 and float(floor.flow) == 0.0
+    assert reference_step(m, 0.0)[0] > 0.0
