@@ -25,6 +25,7 @@ from hydrocreep.fidelity import (FIDELITIES, EngineJudgement, fidelity_judgement
 from hydrocreep.spec.loader import STDIN, LoadedSpec, PartialSpec, load_spec
 from hydrocreep.spec.problems import SpecError, SpecProblem
 from hydrocreep.spec.yaml_source import SPEC_SUFFIXES, is_spec_name
+from hydrocreep.rules import verdict_passed
 from hydrocreep.trust import MAX_STEADY_SPEED, assessment_problems
 
 __all__ = [
@@ -67,6 +68,15 @@ class DesignJudgement:
     #: a creep-probability gate was asked for (on the command line) but the spec has no
     #: tolerances to draw from: the gate does not apply to it, and the reports say so
     probability_not_applicable: bool = False
+    #: each point's step-down floor at linear fidelity (:class:`hydrocreep.load_changes.StepDownFloor`)
+    step_down: Any = None
+    #: with ``gate.min_step_down``: each point's step to that fraction of its flow
+    #: (:class:`hydrocreep.load_changes.StepDownGate`); a point passes only if the rotor keeps turning
+    step_down_gate: Any = None
+
+    def step_down_passed(self, index: int) -> bool:
+        """Whether point ``index`` survives the gate's step down (True without one)."""
+        return self.step_down_gate is None or bool(self.step_down_gate.passed[index])
 
     @functools.cached_property
     def load_flows(self) -> np.ndarray:
@@ -362,12 +372,15 @@ def judge_specs(
             worst_angles = [j.angle for j in engine]
         passed = np.array([j.verdict == "stable" and j.margin >= gate_per_point[k] for k, j in enumerate(engine)],
                           dtype=bool)
+    floor, step_gates = _step_down(loaded, counts, assessment, transformer, fluid, conditions)
     judgements = []
     start = 0
-    for item, count, gate in zip(loaded, counts, gates):
+    for item, count, gate, step_gate in zip(loaded, counts, gates, step_gates):
         part = slice(start, start + count)
+        within = np.ones(count, dtype=bool) if step_gate is None else step_gate.passed
         judgements.append(DesignJudgement(
-            item, assessment[part], float(gate), passed[part], fidelity=fidelity,
+            item, assessment[part], float(gate), passed[part] & within, step_down=floor[part], step_down_gate=step_gate,
+            fidelity=fidelity,
             verdicts={name: values[part] for name, values in verdicts.items()}, worst_angles=worst_angles[part],
             margins={name: values[part] for name, values in margins.items()},
             margin_limited_by=[j.limited_by for j in engine[part]],
@@ -380,6 +393,27 @@ def judge_specs(
     if not probability:
         return judgements
     return [_probability_gate(design, max_creep_probability, map_chunks) for design in judgements]
+
+
+def _step_down(loaded: Sequence[LoadedSpec], counts: list[int], assessment: CreepAssessment, transformer: Transformer,
+               fluid: Fluid, conditions: OperatingConditions) -> tuple[Any, list[Any]]:
+    """Every point's step-down floor (:mod:`hydrocreep.load_changes`, the load's cavitation
+    model; none for a throttle load), and per design its ``gate.min_step_down`` step (or None)."""
+    from hydrocreep.load_changes import step_down_floor, step_down_gate
+
+    cavitation = np.repeat([item.spec.load.cavitation_model for item in loaded], counts)
+    constant = np.repeat([item.spec.load.type != "throttle" for item in loaded], counts)
+    floor = step_down_floor(assessment, transformer, fluid, conditions, cavitation, constant)
+    gates: list[Any] = []
+    start = 0
+    for item, count in zip(loaded, counts):
+        fraction = item.spec.gate.min_step_down
+        rows = np.arange(start, start + count)
+        gates.append(None if fraction is None else step_down_gate(
+            assessment[rows], rows_of(transformer, rows), rows_of(fluid, rows), rows_of(conditions, rows),
+            float(fraction), cavitation[rows], constant[rows]))
+        start += count
+    return floor, gates
 
 
 def _probability_gate(design: DesignJudgement, override: float | None, map_chunks: Any = None) -> DesignJudgement:
@@ -490,7 +524,7 @@ def _advise_all(judgements: list[DesignJudgement], inputs: tuple[Transformer, Fl
                tuple(sorted(settings.bounds_si().items())))
         finite = np.isfinite(design.assessment.natural_frequency) & np.isfinite(design.assessment.damping_ratio)
         for index in range(count):
-            if (everywhere or not design.passed[index]) and finite[index]:
+            if (everywhere or not verdict_passed(design, index)) and finite[index]:  # the margin's advice
                 groups.setdefault(key, []).append((offset + index, design, index))
         offset += count
     for (parameters, bounds), members in groups.items():

@@ -29,17 +29,17 @@ from hydrocreep import dynamics
 from hydrocreep.assessment import CreepAssessment
 from hydrocreep.design import Fluid, OperatingConditions, Transformer
 
-__all__ = ["StepResponse", "StepDownFloor", "undershoot_factor", "step_response", "step_down_floor",
-           "FLOOR_REASONS"]
+__all__ = ["StepResponse", "StepDownFloor", "StepDownGate", "undershoot_factor", "step_response",
+           "step_down_floor", "step_down_gate", "FLOOR_REASONS"]
 
 FloatArray = NDArray[np.float64]
 TWO_PI = 2.0 * np.pi
 
 #: Why a point has no step-down floor (its value is NaN): ``unstable`` (zeta <= 0, no steady
-#: running), ``not-running`` (no positive steady speed or load pressure at the point itself),
+#: running), ``throttle`` (the closed form is for a constant-flow load), ``not-running`` (no positive steady speed or load pressure at the point itself),
 #: ``cavitates`` (the linear response from the step to the floor takes P_B below 0, where the
 #: load's cavitation model, not the closed form, decides). ``""``: the floor is valid.
-FLOOR_REASONS = ("", "unstable", "not-running", "cavitates")
+FLOOR_REASONS = ("", "unstable", "throttle", "not-running", "cavitates")
 
 
 def undershoot_factor(zeta: ArrayLike) -> FloatArray:
@@ -160,11 +160,30 @@ class StepDownFloor:
     lowest_load_pressure: FloatArray
     reason: NDArray[np.object_]
 
+    def __getitem__(self, index: object) -> StepDownFloor:
+        return StepDownFloor(*(np.asarray(getattr(self, name))[index] for name in
+                               ("flow", "speed", "undershoot", "lowest_load_pressure", "reason")))
+
+
+def _reasons(p: _Point, response: StepResponse, cavitation: ArrayLike, constant_flow: ArrayLike) -> NDArray[np.object_]:
+    """Why the closed form does not hold for a step (FLOOR_REASONS; ``""`` where it does), the
+    most basic reason winning."""
+    shape = p.a.shape
+    reason = np.full(shape, "", dtype=object)
+    held = np.broadcast_to(np.asarray(cavitation, dtype=object), shape) != "ignore"
+    reason[held & ~(response.lowest_load_pressure >= 0.0)] = "cavitates"
+    reason[~((p.steady_speed > 0.0) & (p.steady_load_pressure > 0.0))] = "not-running"
+    reason[~np.broadcast_to(np.asarray(constant_flow, dtype=bool), shape)] = "throttle"
+    reason[~(p.damping_ratio > 0.0)] = "unstable"
+    return reason
+
 
 def step_down_floor(assessment: CreepAssessment, transformer: Transformer, fluid: Fluid,
-                    conditions: OperatingConditions, cavitation: ArrayLike = "cavity") -> StepDownFloor:
+                    conditions: OperatingConditions, cavitation: ArrayLike = "cavity",
+                    constant_flow: ArrayLike = True) -> StepDownFloor:
     """The step-down floor of every point (module docstring), for the load's cavitation model
-    per point (``ignore``, ``clamp`` or ``cavity``)."""
+    per point (``ignore``, ``clamp`` or ``cavity``); ``constant_flow`` False marks a throttle
+    load, for which the closed form does not hold."""
     p = _Point.of(assessment, transformer, fluid, conditions)
     M = undershoot_factor(p.damping_ratio)
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -172,12 +191,36 @@ def step_down_floor(assessment: CreepAssessment, transformer: Transformer, fluid
         flow = p.load_flow + (floor_speed - p.steady_speed) / p.speed_per_flow
     flow = np.maximum(flow, 0.0)
     response = _step(p, flow)
-    speed = response.final_speed
-    reason = np.full(p.a.shape, "", dtype=object)
-    held = np.broadcast_to(np.asarray(cavitation, dtype=object), p.a.shape) != "ignore"
-    reason[held & (response.lowest_load_pressure < 0.0)] = "cavitates"
-    reason[~((p.steady_speed > 0.0) & (p.steady_load_pressure > 0.0))] = "not-running"
-    reason[~(p.damping_ratio > 0.0)] = "unstable"
+    reason = _reasons(p, response, cavitation, constant_flow)
     invalid = reason != ""
-    return StepDownFloor(np.where(invalid, np.nan, flow), np.where(invalid, np.nan, speed), M,
+    return StepDownFloor(np.where(invalid, np.nan, flow), np.where(invalid, np.nan, response.final_speed), M,
                          response.lowest_load_pressure, reason)
+
+
+@dataclass(frozen=True)
+class StepDownGate:
+    """``gate.min_step_down`` per point: the step from the point's flow to ``fraction`` of it.
+    ``lowest_speed`` [rad/s] of the response (NaN where ``reason`` says the closed form does not
+    hold); ``passed`` where the rotor keeps turning (False where it cannot be decided)."""
+
+    fraction: float
+    lowest_speed: FloatArray
+    reason: NDArray[np.object_]
+
+    @property
+    def passed(self) -> NDArray[np.bool_]:
+        return np.asarray((self.reason == "") & (self.lowest_speed > 0.0), dtype=bool)
+
+    def __getitem__(self, index: object) -> StepDownGate:
+        return StepDownGate(self.fraction, self.lowest_speed[index], self.reason[index])  # type: ignore[index]
+
+
+def step_down_gate(assessment: CreepAssessment, transformer: Transformer, fluid: Fluid,
+                   conditions: OperatingConditions, fraction: float, cavitation: ArrayLike = "cavity",
+                   constant_flow: ArrayLike = True) -> StepDownGate:
+    """Whether each point, running steadily, survives a step of the demand to ``fraction`` of its
+    load flow at linear fidelity (the first trough of section 13 above 0)."""
+    p = _Point.of(assessment, transformer, fluid, conditions)
+    response = _step(p, p.load_flow * fraction)
+    reason = _reasons(p, response, cavitation, constant_flow)
+    return StepDownGate(fraction, np.where(reason == "", response.lowest_speed, np.nan), reason)

@@ -15,7 +15,7 @@ __all__ = ["RULE_IDS", "failure_rule_id", "verdict_passed"]
 
 #: Every rule id, in the reports' order.
 RULE_IDS = ("creep", "low-margin", "no-breakaway", "unstable", "invalid-friction", "creep-probability",
-            "invalid-spec", "unused-waiver")
+            "step-down", "invalid-spec", "unused-waiver")
 
 _RULE_OF_VERDICT = {
     Verdict.CREEPS: "creep",
@@ -26,15 +26,16 @@ _RULE_OF_VERDICT = {
 
 
 def verdict_passed(design: DesignJudgement, index: int) -> bool:
-    """Whether the point passes all but the creep-probability gate: stable, with the gating
-    fidelity's margin at least ``min_margin``."""
-    return bool(design.passed[index]) or not design.probability_passed(index) and (
+    """Whether the point passes all but the creep-probability and step-down gates: stable, with
+    the gating fidelity's margin at least ``min_margin``."""
+    other_gates = design.probability_passed(index) and design.step_down_passed(index)
+    return bool(design.passed[index]) or not other_gates and (
         design.verdict_of(index) == "stable" and design.margin_of(index) >= design.min_margin)
 
 
 def failure_rule_id(design: DesignJudgement, index: int) -> str:
-    """The rule a failing point breaks: its verdict's, ``low-margin``, or ``creep-probability``
-    where only the probability gate fails."""
+    """The rule a failing point breaks: its verdict's, ``low-margin``, or, where only those gates
+    fail, ``creep-probability`` (first) or ``step-down``."""
     if verdict_passed(design, index):
-        return "creep-probability"
+        return "creep-probability" if not design.probability_passed(index) else "step-down"
     return _RULE_OF_VERDICT.get(Verdict(design.verdict_of(index)), "low-margin")

@@ -154,3 +154,59 @@ def test_an_overdamped_point_steps_to_no_flow_without_stopping() -> None:
     floor = closed_form(m)
     assert float(floor.undershoot) == 0.0 and float(floor.flow) == 0.0
     assert reference_step(m, 0.0)[0] > 0.0
+
+
+def _leaky_spec(tmp_path, fraction: str) -> str:  # noqa: ANN001
+    """The prototype with 1e-7 leakage (zeta 0.16: both points stable, their steps keep P_B above 0)."""
+    from conftest import CONFIGS
+
+    text = (CONFIGS / "prototype.yaml").read_text(encoding="utf-8").replace("leakage: 4.26e-9", "leakage: 1.0e-7")
+    text = text.replace("  min_margin: 1.1 ", f"  min_step_down: {fraction}\n  min_margin: 1.1 ")
+    path = tmp_path / "leaky.yaml"
+    path.write_text(text, encoding="utf-8")
+    return str(path)
+
+
+@pytest.mark.parametrize("fraction", ["0.24", "0.27", "0.5"])
+def test_the_step_down_gate_fails_where_the_integrated_step_stops_with_its_own_rule(tmp_path, fraction: str) -> None:  # noqa: ANN001
+    import json
+
+    from typer.testing import CliRunner
+
+    from hydrocreep.cli import app
+
+    path = _leaky_spec(tmp_path, fraction)
+    expected = {}
+    for name, flow in (("low-flow", 26 / 60000), ("rated", 40 / 60000)):
+        m = Machine(C_s=1e-7, Q_B=flow)
+        trough, lowest_pressure = reference_step(m, flow * float(fraction))
+        assert lowest_pressure > 0.0     # the step is inside the closed form's validity for a cavity load
+        expected[name] = trough > 0.0
+    # the floors are 25.4 % and 29.5 % of the flow: 0.24 stops both, 0.27 the rated point only, 0.5 neither
+    assert list(expected.values()) == {"0.24": [False, False], "0.27": [True, False], "0.5": [True, True]}[fraction]
+    result = CliRunner().invoke(app, ["judge", path, "--format", "json"])
+    points = {p["point"]: p for p in json.loads(result.stdout)["points"]}
+    assert {name: p["step_down_passed"] for name, p in points.items()} == expected
+    assert result.exit_code == (0 if all(expected.values()) else 1)
+    sarif = json.loads(CliRunner().invoke(app, ["judge", path, "--format", "sarif"]).stdout)
+    rules = {r["ruleId"] for r in sarif["runs"][0]["results"]}
+    assert rules == ({"step-down"} if not all(expected.values()) else set())
+
+
+def test_a_step_down_fraction_out_of_range_is_refused_at_its_line(tmp_path) -> None:  # noqa: ANN001
+    from typer.testing import CliRunner
+
+    from hydrocreep.cli import app
+
+    path = _leaky_spec(tmp_path, "1.5")
+    result = CliRunner().invoke(app, ["judge", path])
+    line = next(k for k, text in enumerate(open(path, encoding="utf-8"), 1) if "min_step_down" in text)
+    assert result.exit_code == 2 and f"leaky.yaml:{line}: gate.min_step_down" in result.output
+    assert "Traceback" not in result.output
+
+
+def test_the_schema_knows_the_step_down_gate() -> None:
+    from hydrocreep.spec.schema import spec_json_schema
+
+    gate = spec_json_schema()["$defs"]["GateSpec"]["properties"]["min_step_down"]
+    assert "step" in str(gate)

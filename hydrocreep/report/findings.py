@@ -18,7 +18,7 @@ from hydrocreep.report.safe_text import printable
 from hydrocreep.rules import RULE_IDS, failure_rule_id, verdict_passed
 
 __all__ = ["Rule", "RULES", "Finding", "findings", "point_message", "failure_message", "probability_text",
-           "failure_rule", "NO_TOLERANCES_NOTE", "Note", "notes", "fidelity_difference"]
+           "failure_rule", "step_down_text", "step_down_floor_text", "STEP_DOWN_REASONS", "NO_TOLERANCES_NOTE", "Note", "notes", "fidelity_difference"]
 
 
 @dataclass(frozen=True)
@@ -38,6 +38,8 @@ RULES: dict[str, Rule] = {
         Rule("invalid-friction", "Invalid friction data", "The Coulomb torque at breakaway is at least the static friction torque."),
         Rule("creep-probability", "Creep probability", "Too many of the units built to the spec's tolerances "
              "creep: the upper end of the 95 % interval exceeds the gate's max_creep_probability."),
+        Rule("step-down", "Stops after a step down", "The running rotor stops when the demand steps from the "
+             "point's load flow down to the gate's min_step_down fraction of it (the step-down floor is above it)."),
         Rule("invalid-spec", "Invalid spec", "The spec file cannot be read or validated."),
         Rule("unused-waiver", "Unused waiver", "A waiver of the spec matches no failure: the point passes, fails by "
              "another rule, or does not exist (a failure of the gate with --strict-waivers)."),
@@ -198,10 +200,48 @@ def failure_message(design: DesignJudgement, index: int) -> str:
     """:func:`point_message` for the ``index``-th point of a judged design, with the two
     smallest changes that would make it pass; and the creep probability where it fails."""
     probability = "" if design.probability_passed(index) else probability_text(design, index)
+    step = "" if design.step_down_passed(index) else step_down_text(design, index)
+    extra = "; and ".join(part for part in (probability, step) if part)
     if verdict_passed(design, index):
-        return probability
+        return extra
     message = _verdict_failure(design, index)
-    return f"{message}; and {probability}" if probability else message
+    return f"{message}; and {extra}" if extra else message
+
+
+#: Why a step-down is not judged at linear fidelity, by :data:`hydrocreep.load_changes.FLOOR_REASONS`.
+STEP_DOWN_REASONS = {
+    "unstable": "the point has no stable running (zeta <= 0)",
+    "throttle": "the closed form is for a constant-flow load, not a throttle",
+    "not-running": "the point has no positive steady speed and load pressure to step from",
+    "cavitates": "the linear response takes the load pressure below 0, where the load's cavitation model decides",
+}
+
+
+def step_down_floor_text(floor: Any, index: int, flow: float, cavitation: str) -> str:
+    """A point's step-down floor with its conditions, or why it is not given (``flow``: the
+    point's load flow [m^3/s])."""
+    conditions = f"from the steady state at {flow * 60_000.0:.4g} L/min; linear model, {cavitation} load"
+    reason = str(floor.reason[index])
+    if reason:
+        return f"step-down floor not given ({conditions}): {STEP_DOWN_REASONS[reason]}"
+    speed = float(floor.speed[index]) * 60.0 / (2.0 * math.pi)
+    return (f"step-down floor {float(floor.flow[index]) * 60_000.0:.4g} L/min at {speed:.4g} rpm ({conditions}): "
+            "a step of the demand below it stops the running rotor")
+
+
+def step_down_text(design: DesignJudgement, index: int) -> str:
+    """Why point ``index`` fails ``gate.min_step_down``: the step stops the rotor, or cannot be
+    judged at linear fidelity."""
+    gate = design.step_down_gate
+    flow = float(design.load_flows[index]) * 60_000.0
+    step = f"a step of the demand from {flow:.4g} to {flow * gate.fraction:.4g} L/min (min_step_down {gate.fraction:g})"
+    reason = str(gate.reason[index])
+    if reason:
+        return f"{step} cannot be judged: {STEP_DOWN_REASONS[reason]}"
+    floor = float(design.step_down.flow[index]) * 60_000.0
+    floor_text = f"; the step-down floor is {floor:.4g} L/min" if math.isfinite(floor) else ""
+    return (f"{step} stops the running rotor (its speed would undershoot to "
+            f"{float(gate.lowest_speed[index]):.3g} rad/s){floor_text}")
 
 
 def _verdict_failure(design: DesignJudgement, index: int) -> str:

@@ -15,7 +15,7 @@ from hydrocreep.report.safe_text import printable
 __all__ = ["render_gitlab"]
 
 _SEVERITY = {"creep": "major", "low-margin": "minor", "no-breakaway": "major", "unstable": "critical",
-             "invalid-friction": "major", "creep-probability": "major", "invalid-spec": "blocker",
+             "invalid-friction": "major", "creep-probability": "major", "step-down": "major", "invalid-spec": "blocker",
              "unused-waiver": "minor"}
 
 

@@ -15,7 +15,7 @@ from hydrocreep.report.display import json_number
 from hydrocreep.report.findings import NO_TOLERANCES_NOTE, cavitation_note
 from hydrocreep.report.not_checked import not_checked
 
-__all__ = ["POINT_QUANTITIES", "UNITS", "judge_document", "render_json"]
+__all__ = ["POINT_QUANTITIES", "STEP_DOWN_QUANTITIES", "UNITS", "judge_document", "render_json", "step_down_entry"]
 
 #: Per-point quantities of the assessment, in output order, with their SI units.
 POINT_QUANTITIES: dict[str, str] = {
@@ -39,8 +39,24 @@ POINT_QUANTITIES: dict[str, str] = {
 
 _INPUTS: dict[str, str] = {"swash_angle": "rad", "supply_pressure": "Pa", "load_flow": "m^3/s"}
 
+#: The step-down floor of a point (:mod:`hydrocreep.load_changes`) and the gate's step, with their SI units.
+STEP_DOWN_QUANTITIES: dict[str, str] = {"step_down_floor": "m^3/s", "step_down_floor_speed": "rad/s",
+                                        "step_down_undershoot": "1", "min_step_down": "1",
+                                        "step_down_lowest_speed": "rad/s"}
+
 UNITS: dict[str, str] = {**_INPUTS, **POINT_QUANTITIES, "min_margin": "1", "margins": "1",
-                         "no_breakaway_angles": "rad"}
+                         "no_breakaway_angles": "rad", **STEP_DOWN_QUANTITIES}
+
+
+def step_down_entry(floor: Any, index: int, cavitation: str) -> dict[str, Any]:
+    """A point's step-down floor as JSON, with the conditions it holds for: the fidelity (the
+    closed form of the linear model), the load's cavitation model, and why it is ``null``."""
+    reason = str(floor.reason[index])
+    return {"step_down_floor": json_number(floor.flow[index]), "step_down_floor_speed": json_number(floor.speed[index]),
+            "step_down_undershoot": json_number(floor.undershoot[index]),
+            "step_down_floor_conditions": {"fidelity": "linear", "cavitation": cavitation,
+                                           "from": "the steady state at the point's load flow"},
+            "step_down_floor_not_reported": reason or None}
 
 
 
@@ -73,6 +89,13 @@ def judge_document(report: JudgeReport) -> dict[str, Any]:
             entry["margin"] = json_number(design.margin_of(index))
             entry["margins"] = {name: json_number(values[index]) for name, values in design.margins.items()}
             entry["margin_limited_by"] = design.limited_by(index) or None
+            if design.step_down is not None:
+                entry.update(step_down_entry(design.step_down, index, loaded.spec.load.cavitation_model))
+            if design.step_down_gate is not None:
+                gate = design.step_down_gate
+                entry.update(min_step_down=gate.fraction, step_down_lowest_speed=json_number(gate.lowest_speed[index]),
+                             step_down_passed=design.step_down_passed(index),
+                             step_down_not_judged=str(gate.reason[index]) or None)
             if design.fidelity == "piston" and design.no_breakaway_angles:
                 ranges, fraction = design.no_breakaway_angles[index]
                 entry["no_breakaway_angles"] = {"fraction": fraction, "ranges": [list(r) for r in ranges]}

@@ -1,7 +1,7 @@
 """``judge --format sarif``: SARIF 2.1.0, for code-scanning dashboards.
 
 Rule ids are stable (``creep``, ``low-margin``, ``no-breakaway``, ``unstable``,
-``invalid-friction``, ``creep-probability``, ``invalid-spec``, ``unused-waiver``), each with
+``invalid-friction``, ``creep-probability``, ``step-down``, ``invalid-spec``, ``unused-waiver``), each with
 its help (the README's section), and each result carries a partial fingerprint that does not
 depend on line numbers, so moving a point in its file does not make it a new alert. A waived
 failure carries an accepted in-source suppression with its justification; against a baseline
@@ -51,6 +51,7 @@ RULE_HELP: dict[str, tuple[str, str]] = {
     "invalid-friction": ("Verdicts", "verdicts"),
     "creep-probability": ("How sure is the verdict: tolerances, oil temperature, creep probability",
                           "how-sure-is-the-verdict-tolerances-oil-temperature-creep-probability"),
+    "step-down": ("A running machine: the step-down floor", "a-running-machine-the-step-down-floor"),
     "invalid-spec": ("The spec format (v1)", "the-spec-format-v1"),
     "unused-waiver": ("Adopting the gate", "adopting-the-gate"),
 }

@@ -13,7 +13,7 @@ from hydrocreep.assessment import Verdict
 from hydrocreep.judging import DesignJudgement, JudgeReport
 from hydrocreep.report.display import degrees, litres_per_minute, megapascal, rpm, significant
 from hydrocreep.report.findings import (NO_TOLERANCES_NOTE, advice_text, cavitation_note, fidelity_lines,
-                                        probability_text)
+                                        probability_text, step_down_floor_text, step_down_text)
 from hydrocreep.report.safe_text import printable
 from hydrocreep.report.table import Cell, Styler, box_table, fitted_layout
 from hydrocreep.spec.problems import problem_count
@@ -187,6 +187,7 @@ def render_text(report: JudgeReport, out: Console, err: Console, quiet: bool = F
                 name = printable(design.loaded.spec.operating_points[index].name)
                 line = f"{name}: {probability_text(design, index)}"
                 chunks.append((style(line, "bold") if not design.probability_passed(index) else line) + "\n")
+        chunks.extend(_step_down_lines(design, style, quiet))
         for index, suggestions in sorted(design.advice.items()):
             if quiet and design.passed[index]:
                 continue
@@ -203,6 +204,22 @@ def render_text(report: JudgeReport, out: Console, err: Console, quiet: bool = F
         out.file.write("".join(baseline_section(report, style)))
     out.print(summary_line(report))
     render_problems(report, err)
+
+
+def _step_down_lines(design: DesignJudgement, style: Styler, quiet: bool) -> list[str]:
+    """Each point's step-down floor with its conditions, and the gate's step where it fails (bold)."""
+    lines = []
+    for index, point in enumerate(design.loaded.spec.operating_points):
+        if quiet and design.passed[index]:
+            continue
+        name = printable(point.name)
+        if design.step_down is not None and not quiet:
+            floor = step_down_floor_text(design.step_down, index, float(design.load_flows[index]),
+                                         design.loaded.spec.load.cavitation_model)
+            lines.append(style(f"{name}: {floor}", "dim") + "\n")
+        if not design.step_down_passed(index):
+            lines.append(style(f"{name}: {step_down_text(design, index)}", "bold") + "\n")
+    return lines
 
 
 def _accepted_cells(report: JudgeReport, design: DesignJudgement) -> dict[int, str]:

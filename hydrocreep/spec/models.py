@@ -242,6 +242,10 @@ class GateSpec(_SpecModel):
     max_creep_probability: number(  # type: ignore[valid-type]
         "with tolerances: at most this fraction of the units built may creep at a point (judged on the upper "
         "end of the 95 % interval of the estimate)", maximum=1.0) | None = None
+    min_step_down: number(  # type: ignore[valid-type]
+        "a running rotor must survive a step of the demand from each point's load flow down to this fraction of it "
+        "without stopping (the step-down floor, docs/derivations.md section 13)", maximum=1.0,
+        exclusive_maximum=True) | None = None
     samples: Annotated[StrictInt, Field(ge=100, le=10_000_000, description="units drawn for the creep probability")] = 20_000
     seed: Annotated[StrictInt, Field(ge=0, description="seed of the draws")] = 0
 
@@ -442,7 +446,7 @@ class WaiverSpec(_SpecModel):
 
     point: Annotated[StrictStr, Field(min_length=1, description="the operating point's name")]
     rule: Annotated[StrictStr, Field(min_length=1, description="the rule id of the failure, as the reports give it "
-                                     "(creep, low-margin, no-breakaway, unstable, invalid-friction, creep-probability)")]
+                                     "(creep, low-margin, no-breakaway, unstable, invalid-friction, creep-probability, step-down)")]
     reason: Annotated[StrictStr, Field(min_length=1, description="why the failure is accepted")]
     owner: Annotated[StrictStr, Field(min_length=1, description="who answers for it")] | None = None
     expires: Annotated[_Date, Field(description="the last day the waiver applies (YYYY-MM-DD)")]
