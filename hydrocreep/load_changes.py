@@ -21,6 +21,7 @@ linear response from the step never takes ``P_B`` below 0; elsewhere the floor i
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -30,7 +31,7 @@ from hydrocreep.assessment import CreepAssessment
 from hydrocreep.design import Fluid, OperatingConditions, Transformer
 
 __all__ = ["StepResponse", "StepDownFloor", "StepDownGate", "undershoot_factor", "step_response",
-           "step_down_floor", "step_down_gate", "FLOOR_REASONS"]
+           "step_down_floor", "step_down_gate", "PointFloors", "point_floors", "FLOOR_REASONS"]
 
 FloatArray = NDArray[np.float64]
 TWO_PI = 2.0 * np.pi
@@ -224,3 +225,33 @@ def step_down_gate(assessment: CreepAssessment, transformer: Transformer, fluid:
     response = _step(p, p.load_flow * fraction)
     reason = _reasons(p, response, cavitation, constant_flow)
     return StepDownGate(fraction, np.where(reason == "", response.lowest_speed, np.nan), reason)
+
+
+@dataclass(frozen=True)
+class PointFloors:
+    """The step-down floor of each operating point of a spec, with the point's conditions:
+    ``names``, ``load_flows`` [m^3/s], ``supply_pressures`` [Pa], ``swash_angles`` [rad] and the
+    load's ``cavitation`` model, the conditions the floor holds for (at linear fidelity)."""
+
+    names: tuple[str, ...]
+    load_flows: FloatArray
+    supply_pressures: FloatArray
+    swash_angles: FloatArray
+    cavitation: str
+    floor: StepDownFloor
+
+
+def point_floors(spec: Any) -> PointFloors:
+    """:func:`step_down_floor` of every operating point of a validated spec
+    (:class:`hydrocreep.spec.models.DesignSpec`)."""
+    from hydrocreep.assessment import assess
+
+    transformer, fluid, conditions = spec.judge_inputs()
+    count = len(spec.operating_points)
+    assessment = assess(transformer, fluid, conditions)
+    cavitation = spec.load.cavitation_model
+    floor = step_down_floor(assessment, transformer, fluid, conditions, cavitation, spec.load.type != "throttle")
+    return PointFloors(tuple(point.name for point in spec.operating_points),
+                       np.broadcast_to(np.asarray(spec.load_flows(), dtype=float), (count,)),
+                       np.broadcast_to(np.asarray(conditions.supply_pressure, dtype=float), (count,)),
+                       np.broadcast_to(np.asarray(conditions.swash_angle, dtype=float), (count,)), cavitation, floor)

@@ -11,6 +11,7 @@ they are reported per swash angle.
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
@@ -135,6 +136,8 @@ class Rating:
     flow_temperature: float | None = None
     #: with ``--confidence``: the plate that fraction of the units built meets
     confidence: Any = None
+    #: for a spec: each operating point's step-down floor (:class:`hydrocreep.load_changes.PointFloors`)
+    step_down: Any = None
 
 
 def breakaway_supply_pressure(transformer: Transformer, swash_angle: FloatArray) -> FloatArray:
@@ -210,13 +213,17 @@ def nameplate_rating(
     else:
         from hydrocreep.designs import as_design_spec
 
+        from hydrocreep.load_changes import point_floors
+
         spec = as_design_spec(design)
         ranges = rating_ranges(spec, supply_pressure_range, swash_angle_range, temperature_range)
         transformer = spec.transformer_design()
-        supply_pressure_range, swash_angle_range = ranges.supply_pressure, ranges.swash_angle
         if ranges.temperature is not None:
-            return _worst_over_temperature(spec, transformer, ranges, rows)
-        fluid = spec.fluid_properties()
+            plate = _worst_over_temperature(spec, transformer, ranges, rows)
+        else:
+            plate = nameplate_rating(transformer, spec.fluid_properties(), supply_pressure_range=ranges.supply_pressure,
+                                     swash_angle_range=ranges.swash_angle, rows=rows)
+        return dataclasses.replace(plate, step_down=point_floors(spec))
 
     P_min, P_max = supply_pressure_range
 

@@ -210,3 +210,24 @@ def test_the_schema_knows_the_step_down_gate() -> None:
 
     gate = spec_json_schema()["$defs"]["GateSpec"]["properties"]["min_step_down"]
     assert "step" in str(gate)
+
+
+def test_the_nameplate_gives_each_points_floor_with_its_conditions() -> None:
+    """configs/prototype.yaml: the low-flow point's floor is the reference's (1e-6, as above);
+    the rated point's step to its linear floor cavitates, so the cavity load has none given."""
+    import json
+
+    from typer.testing import CliRunner
+
+    from conftest import CONFIGS
+    from hydrocreep.cli import app
+
+    result = CliRunner().invoke(app, ["nameplate", str(CONFIGS / "prototype.yaml"), "--format", "json"])
+    assert result.exit_code == 0
+    floors = {p["point"]: p for p in json.loads(result.stdout)["step_down"]}
+    assert floors["low-flow"]["step_down_floor"] == pytest.approx(reference_floor(Machine(Q_B=26 / 60000)), rel=1e-6)
+    assert floors["low-flow"]["conditions"] == {"fidelity": "linear", "cavitation": "cavity",
+                                                "from": "the steady state at the point's load flow"}
+    assert floors["rated"]["step_down_floor"] is None and floors["rated"]["not_reported"] == "cavitates"
+    text = CliRunner().invoke(app, ["nameplate", str(CONFIGS / "prototype.yaml")]).stdout
+    assert "step-down floor 12.65 L/min" in text and "linear model, cavity load" in text

@@ -92,7 +92,7 @@ def test_sarif_structure_and_rule_ids() -> None:
     run = document["runs"][0]
     rules = [rule["id"] for rule in run["tool"]["driver"]["rules"]]
     assert rules == ["creep", "low-margin", "no-breakaway", "unstable", "invalid-friction", "creep-probability",
-                     "invalid-spec", "unused-waiver"]
+                     "step-down", "invalid-spec", "unused-waiver"]
     results = run["results"]
     assert [r["ruleId"] for r in results] == ["creep", "creep", "no-breakaway"]
     for result in results:

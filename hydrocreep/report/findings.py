@@ -14,11 +14,12 @@ from typing import Any
 
 from hydrocreep.assessment import Verdict
 from hydrocreep.judging import DesignJudgement, JudgeReport
+from hydrocreep.report.load_changes import STEP_DOWN_REASONS
 from hydrocreep.report.safe_text import printable
 from hydrocreep.rules import RULE_IDS, failure_rule_id, verdict_passed
 
 __all__ = ["Rule", "RULES", "Finding", "findings", "point_message", "failure_message", "probability_text",
-           "failure_rule", "step_down_text", "step_down_floor_text", "STEP_DOWN_REASONS", "NO_TOLERANCES_NOTE", "Note", "notes", "fidelity_difference"]
+           "failure_rule", "step_down_text", "NO_TOLERANCES_NOTE", "Note", "notes", "fidelity_difference"]
 
 
 @dataclass(frozen=True)
@@ -206,27 +207,6 @@ def failure_message(design: DesignJudgement, index: int) -> str:
         return extra
     message = _verdict_failure(design, index)
     return f"{message}; and {extra}" if extra else message
-
-
-#: Why a step-down is not judged at linear fidelity, by :data:`hydrocreep.load_changes.FLOOR_REASONS`.
-STEP_DOWN_REASONS = {
-    "unstable": "the point has no stable running (zeta <= 0)",
-    "throttle": "the closed form is for a constant-flow load, not a throttle",
-    "not-running": "the point has no positive steady speed and load pressure to step from",
-    "cavitates": "the linear response takes the load pressure below 0, where the load's cavitation model decides",
-}
-
-
-def step_down_floor_text(floor: Any, index: int, flow: float, cavitation: str) -> str:
-    """A point's step-down floor with its conditions, or why it is not given (``flow``: the
-    point's load flow [m^3/s])."""
-    conditions = f"from the steady state at {flow * 60_000.0:.4g} L/min; linear model, {cavitation} load"
-    reason = str(floor.reason[index])
-    if reason:
-        return f"step-down floor not given ({conditions}): {STEP_DOWN_REASONS[reason]}"
-    speed = float(floor.speed[index]) * 60.0 / (2.0 * math.pi)
-    return (f"step-down floor {float(floor.flow[index]) * 60_000.0:.4g} L/min at {speed:.4g} rpm ({conditions}): "
-            "a step of the demand below it stops the running rotor")
 
 
 def step_down_text(design: DesignJudgement, index: int) -> str:

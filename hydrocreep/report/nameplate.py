@@ -10,6 +10,7 @@ from typing import Any
 
 from hydrocreep import __version__
 from hydrocreep.rating import Rating
+from hydrocreep.report.load_changes import step_down_floor_text
 from hydrocreep.report.display import degrees, json_number, litres_per_minute, megapascal, rpm, significant
 from hydrocreep.report.safe_text import markdown_text, printable
 
@@ -85,7 +86,9 @@ def rating_document(rating: Rating, design: str, generated: datetime.date | None
            if rating.confidence is not None else {}),
         "units": {"lowest_stable_speed": "rad/s", "lowest_stable_flow": "m^3/s", "swash_angle": "rad",
                   "supply_pressure": "Pa", "damping_ratio": "1", "natural_frequency": "rad/s",
-                  "breakaway_supply_pressure": "Pa"},
+                  "breakaway_supply_pressure": "Pa", "step_down_floor": "m^3/s", "step_down_floor_speed": "rad/s",
+                  "load_flow": "m^3/s"},
+        **({"step_down": _step_down_document(rating.step_down)} if rating.step_down is not None else {}),
         "rows": [
             {
                 "swash_angle": row.swash_angle,
@@ -100,6 +103,29 @@ def rating_document(rating: Rating, design: str, generated: datetime.date | None
             for row in rating.rows
         ],
     }
+
+
+def _step_down_document(points: Any) -> list[dict[str, Any]]:
+    """Each operating point's step-down floor with its conditions (:mod:`hydrocreep.load_changes`)."""
+    floor = points.floor
+    return [{"point": name, "load_flow": float(points.load_flows[k]), "supply_pressure": float(points.supply_pressures[k]),
+             "swash_angle": float(points.swash_angles[k]), "step_down_floor": json_number(floor.flow[k]),
+             "step_down_floor_speed": json_number(floor.speed[k]),
+             "conditions": {"fidelity": "linear", "cavitation": points.cavitation,
+                            "from": "the steady state at the point's load flow"},
+             "not_reported": str(floor.reason[k]) or None}
+            for k, name in enumerate(points.names)]
+
+
+def step_down_lines(rating: Rating) -> list[str]:
+    """The step-down floor of each operating point, a sentence each (none without a spec)."""
+    points = rating.step_down
+    if points is None:
+        return []
+    return [f"{printable(name)} ({significant(degrees(points.swash_angles[k]))} deg, "
+            f"{significant(megapascal(points.supply_pressures[k]))} MPa): "
+            + step_down_floor_text(points.floor, k, float(points.load_flows[k]), points.cavitation)
+            for k, name in enumerate(points.names)]
 
 
 def render_rating_json(rating: Rating, design: str, generated: datetime.date | None) -> str:
@@ -175,6 +201,10 @@ def render_rating_markdown(rating: Rating, design: str, generated: datetime.date
             f"{significant(rpm(row.lowest_stable_speed))} | {_flow_text(row.lowest_stable_flow).removesuffix(' L/min')} | "
             f"{_breakaway_text(row, P[0])} |"
         )
+    floors = step_down_lines(rating)
+    if floors:
+        lines += ["", "Step-down floor per operating point (a running rotor stops if the demand steps below it):", ""]
+        lines += [f"- {markdown_text(line)}" for line in floors]
     return "\n".join(lines) + "\n"
 
 
@@ -228,4 +258,6 @@ def rating_panel(rating: Rating, design: str, generated: datetime.date | None) -
     table = FittedTables(columns, ((("delta", "zeta", "speed", "flow", "away"),),
                                    (("delta", "zeta", "speed", "flow"), ("delta", "away"))))
     panel = Panel(plate, title=Text("hydrocreep rating plate", style="bold"), expand=False, border_style="cyan")
-    return Group(panel, *notes, Text("per swash angle (worst over the pressure range)"), table)
+    floors = [Text("step-down floor per operating point (a running rotor stops if the demand steps below it):"),
+              *(Text(f"  {line}") for line in step_down_lines(rating))] if rating.step_down is not None else []
+    return Group(panel, *notes, Text("per swash angle (worst over the pressure range)"), table, *floors)

@@ -13,7 +13,8 @@ from hydrocreep.assessment import Verdict
 from hydrocreep.judging import DesignJudgement, JudgeReport
 from hydrocreep.report.display import degrees, litres_per_minute, megapascal, rpm, significant
 from hydrocreep.report.findings import (NO_TOLERANCES_NOTE, advice_text, cavitation_note, fidelity_lines,
-                                        probability_text, step_down_floor_text, step_down_text)
+                                        probability_text, step_down_text)
+from hydrocreep.report.load_changes import step_down_floor_text
 from hydrocreep.report.safe_text import printable
 from hydrocreep.report.table import Cell, Styler, box_table, fitted_layout
 from hydrocreep.spec.problems import problem_count
