@@ -815,6 +815,12 @@ def simulate(
         Optional[str], typer.Option(metavar="TIME|auto", help="Breakaway on the run's time axis ('0.12 s', or auto "
                                     "from the speed leaving zero; default: the run's t = 0).")
     ] = None,
+    step: Annotated[
+        Optional[list[str]], typer.Option("--step", metavar="'TIME: FLOW'", help="Step the load flow at a time, "
+                                          "such as '0.5 s: 20 L/min' (repeatable; the exact engine).")
+    ] = None,
+    from_steady: Annotated[bool, typer.Option("--from-steady", help="Start from the steady state at the point's "
+                                              "load flow instead of breakaway (a running machine).")] = False,
 ) -> None:
     """Time response after breakaway: the start-up curve, and creep as it happens."""
     from hydrocreep.simulation import needs_numerical_engine, run_simulation
@@ -839,8 +845,11 @@ def simulate(
 
         seconds = comparison_duration(measured, seconds)
     angle = _quantity_option(start_angle, "angle", "--start-angle") if start_angle is not None else None
+    from hydrocreep.load_changes import parse_load_step
+
+    steps = [parse_load_step(text) for text in step or []]
     options = dict(point=point, model=model, cavitation=cavitation, duration=seconds, samples=samples,
-                   start_angle=angle, worst_angle=worst_angle)
+                   start_angle=angle, worst_angle=worst_angle, steady_start=from_steady, load_steps=steps)
     if needs_numerical_engine(loaded.spec, model) and sys.stderr.isatty():
         from rich.progress import Progress
 

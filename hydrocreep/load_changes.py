@@ -31,7 +31,7 @@ from hydrocreep.assessment import CreepAssessment
 from hydrocreep.design import Fluid, OperatingConditions, Transformer
 
 __all__ = ["StepResponse", "StepDownFloor", "StepDownGate", "undershoot_factor", "step_response",
-           "step_down_floor", "step_down_gate", "PointFloors", "point_floors", "FLOOR_REASONS"]
+           "step_down_floor", "step_down_gate", "PointFloors", "point_floors", "parse_load_step", "FLOOR_REASONS"]
 
 FloatArray = NDArray[np.float64]
 TWO_PI = 2.0 * np.pi
@@ -255,3 +255,26 @@ def point_floors(spec: Any) -> PointFloors:
                        np.broadcast_to(np.asarray(spec.load_flows(), dtype=float), (count,)),
                        np.broadcast_to(np.asarray(conditions.supply_pressure, dtype=float), (count,)),
                        np.broadcast_to(np.asarray(conditions.swash_angle, dtype=float), (count,)), cavitation, floor)
+
+
+def parse_load_step(text: str, option: str = "--step") -> tuple[float, float]:
+    """``"0.5 s: 20 L/min"`` as (time [s], load flow [m^3/s]), read with the spec's unit layer;
+    an :class:`~hydrocreep.errors.InputError` naming ``option`` and the text otherwise. A ramp
+    (``"... over 0.2 s"``) is refused: this version steps the demand only."""
+    from hydrocreep.errors import InputError
+    from hydrocreep.spec.units import DIMENSIONS, UnitError, parse_quantity
+
+    when, colon, what = text.partition(":")
+    if not colon:
+        raise InputError(f"{option} {text!r}: write the time and the new load flow as '0.5 s: 20 L/min'")
+    if " over " in f" {what} ":
+        raise InputError(f"{option} {text!r}: a ramp ('over ...') is not supported yet; give a step, such as "
+                         f"'{when.strip()}: {what.split(' over ')[0].strip()}'")
+    try:
+        time = parse_quantity(when.strip(), DIMENSIONS["time"])
+        flow = parse_quantity(what.strip(), DIMENSIONS["volume flow"])
+    except UnitError as error:
+        raise InputError(f"{option} {text!r}: {error}") from None
+    if time < 0.0 or flow < 0.0:
+        raise InputError(f"{option} {text!r}: the time and the load flow must not be negative")
+    return time, flow

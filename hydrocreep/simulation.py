@@ -19,6 +19,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass, field
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
@@ -76,6 +77,10 @@ class SimulationSummary:
     start_angle: float = math.nan  # rotor angle at breakaway [rad], piston model only
     largest_cavity_volume: float = 0.0   # the largest void the load drew (cavity model) [m^3]
     cavity_refill_time: float = math.nan  # when that void refilled [s]; inf: not in the window
+    #: the run started from the steady state at the point's flow (not at breakaway)
+    steady_start: bool = False
+    #: per load change: (time [s], new load flow [m^3/s], lowest speed after it [rad/s], stops it caused)
+    load_changes: list[tuple[float, float, float, int]] = field(default_factory=list)
 
 
 @dataclass
@@ -240,7 +245,8 @@ def run_simulation(
     spec: Any, fluid: Fluid | None = None, conditions: OperatingConditions | None = None, *,
     point: str | None = None, model: str = "stick-slip", cavitation: str | None = None,
     duration: float | None = None, samples: int | None = None, progress: object | None = None,
-    start_angle: float | None = None, worst_angle: bool = False,
+    start_angle: float | None = None, worst_angle: bool = False, steady_start: bool = False,
+    load_steps: Sequence[tuple[float, float]] = (),
 ) -> SimulationRun:
     """Simulate the operating point ``point`` (default: the first) of a design.
 
@@ -249,7 +255,8 @@ def run_simulation(
     :class:`Transformer` with its ``fluid`` and ``conditions`` (SI). ``duration`` [s]
     defaults to the spec's, ``cavitation`` (:data:`CAVITATION_MODES`) to the spec's declared
     load (``load.cavitation``, ``cavity`` by default); ``progress`` may be a callable taking the
-    fraction done.
+    fraction done. ``steady_start`` starts from the steady state at the point's load flow, and
+    ``load_steps`` ((time [s], load flow [m^3/s]) each) step the demand (the exact engine only).
     """
     from hydrocreep.designs import as_loaded_spec
 
@@ -295,7 +302,7 @@ def run_simulation(
         raise InputError("the Coulomb torque at breakaway is not below the static friction torque "
                          "(invalid-friction): there is no breakaway impulse to simulate")
 
-    if not system.breaks_away:
+    if not system.breaks_away and not steady_start:
         summary = SimulationSummary(model, cavitation, duration, w0, 0.0, math.nan, math.nan, math.nan, 0,
                                     math.nan, 1.0, 0.0, 0.0, system.start_pressure, 0.0, "no-breakaway",
                                     judge_verdict, judge_verdict == "no-breakaway",
@@ -305,6 +312,10 @@ def run_simulation(
                              np.full(times.shape, STICK, dtype=object), zeros)
 
     numerical = needs_numerical_engine(spec, model)
+    if (load_steps or steady_start) and (numerical or model != "stick-slip"):
+        raise InputError("load steps and a steady start need the exact engine (--model stick-slip, with Coulomb "
+                         "friction and a constant-flow load); the linear and numerical engines do not take them yet")
+    changes: list[tuple[float, float, float, int]] = []
     if model == "linear":
         if numerical:
             warnings.append(SimulationNote("linear-ignores-options"))
@@ -312,7 +323,9 @@ def run_simulation(
         if run.stop_times:
             warnings.append(SimulationNote("linear-past-stop", (("time", run.stop_times[0]),)))
     elif not numerical:
-        simulation = simulate_stick_slip(system, duration, cavitation)
+        simulation = simulate_stick_slip(system, duration, cavitation, steady_start=steady_start,
+                                         load_steps=load_steps)
+        changes = simulation.load_change_responses()
         warnings += simulation.warnings
         run = _exact_response(simulation, times)
         run.cavity_volume = simulation.cavity_volume(times)
@@ -336,6 +349,7 @@ def run_simulation(
         judge_verdict=judge_verdict, agrees_with_judge=verdict == judge_verdict, warnings=warnings,
         start_angle=(float(start_angle or 0.0) if model == "piston" else math.nan),
         largest_cavity_volume=run.largest_cavity[0], cavity_refill_time=run.largest_cavity[1],
+        steady_start=steady_start, load_changes=changes,
     )
     volume = np.zeros_like(times) if run.cavity_volume is None else run.cavity_volume
     return SimulationRun(chosen.name, summary, times, run.speed, run.pressure, run.state, volume)

@@ -33,8 +33,10 @@ pressure that gives that impulse, the paper's reading of T_s - T_c as a design c
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -47,8 +49,8 @@ from hydrocreep.design import Fluid, OperatingConditions, Transformer
 from hydrocreep.errors import InputError, LimitError, ModelDomainError
 from hydrocreep.simulation_options import CAVITATION_MODES
 
-__all__ = ["SlideSystem", "Phase", "Simulation", "SimulationNote", "simulate_stick_slip", "SLIDE", "STICK", "CLAMP",
-           "CAVITY", "CAVITATION_MODES"]
+__all__ = ["SlideSystem", "Phase", "Simulation", "SimulationNote", "simulate_stick_slip", "LoadStep", "SLIDE", "STICK",
+           "CLAMP", "CAVITY", "CAVITATION_MODES"]
 
 FloatArray = NDArray[np.float64]
 TWO_PI = 2.0 * math.pi
@@ -258,6 +260,7 @@ class Phase:
     speed: float          # omega at the start [rad/s]
     pressure: float       # P_B at the start [Pa]
     system: SlideSystem = field(repr=False)
+    volume: float = 0.0   # V_c at the start of a cavity [m^3] (not 0 only where the demand changed in one)
 
     def evaluate(self, times: FloatArray) -> tuple[FloatArray, FloatArray]:
         """omega [rad/s] and P_B [Pa] at absolute ``times`` inside the phase."""
@@ -276,7 +279,7 @@ class Phase:
         tau = np.asarray(times, dtype=float) - self.start
         if self.kind != CAVITY:
             return np.zeros_like(tau)
-        return _cavity_volume(self.system, self.speed, tau)
+        return _cavity_volume(self.system, self.speed, tau, self.volume)
 
     @property
     def largest_cavity(self) -> float:
@@ -289,7 +292,7 @@ class Phase:
             peak = min(peak, self.end - self.start)
         elif not math.isfinite(peak):
             return math.inf
-        return float(_cavity_volume(self.system, self.speed, np.asarray(peak)))
+        return float(_cavity_volume(self.system, self.speed, np.asarray(peak), self.volume))
 
 
 def slide_signals(s: SlideSystem, speed: float, pressure: float) -> tuple[ResponseSignal, ResponseSignal]:
@@ -363,22 +366,26 @@ def _clamp_duration(s: SlideSystem, start: float) -> float:
     return -J / D * math.log1p(-(target - start) / (final - start))
 
 
-def _cavity_volume(s: SlideSystem, start: float, tau: FloatArray) -> FloatArray:
-    """V_c(tau) = Q_B tau - (b/2pi) int_0^tau omega, omega of :func:`_clamp_speed` [m^3]:
+def _cavity_volume(s: SlideSystem, start: float, tau: FloatArray, volume: float = 0.0) -> FloatArray:
+    """V_c(tau) = volume + Q_B tau - (b/2pi) int_0^tau omega, omega of :func:`_clamp_speed` [m^3]
+    (``volume``: the void at the phase's start, 0 but after a load change inside a cavity):
     ``(Q_B - b omega_f/2pi) tau + (b/2pi)(omega_f - omega_s)(J/D)(1 - exp(-D tau/J))`` with
     ``omega_f = K/D`` (``Q_B tau - (b/2pi)(omega_s tau + K tau^2/2J)`` without viscous loss)."""
     K, D, J = _clamp_torques(s)
     tau = np.asarray(tau, dtype=float)
     per_radian = s.b / TWO_PI
     if D == 0.0:
-        return (s.load_flow - per_radian * start) * tau - per_radian * K / (2.0 * J) * tau * tau
+        return volume + (s.load_flow - per_radian * start) * tau - per_radian * K / (2.0 * J) * tau * tau
     final = K / D
-    return (s.load_flow - per_radian * final) * tau + per_radian * (final - start) * (J / D) * -np.expm1(-D / J * tau)
+    return volume + (s.load_flow - per_radian * final) * tau + per_radian * (final - start) * (J / D) * -np.expm1(
+        -D / J * tau)
 
 
-def _cavity_duration(s: SlideSystem, start: float) -> float:
+def _cavity_duration(s: SlideSystem, start: float, volume: float = 0.0) -> float:
     """Time for the rotor to refill the cavity it opened at speed ``start`` (V_c back to 0), [s];
-    inf where its delivery can never exceed the demand.
+    inf where its delivery can never exceed the demand. ``volume`` is the void at the start
+    (not 0 after a load change inside a cavity): V_c then starts above 0, and the bound
+    ``tau_max`` grows by it.
 
     V_c rises while the delivery is below the demand and falls after (it is concave: the rotor
     accelerates), so its one positive root lies beyond the peak (where the delivery equals the
@@ -387,28 +394,30 @@ def _cavity_duration(s: SlideSystem, start: float) -> float:
     """
     K, D, J = _clamp_torques(s)
     per_radian = s.b / TWO_PI
-    deficit = s.load_flow - per_radian * start          # dV_c/dt at the start, > 0
-    if deficit <= 0.0:
+    deficit = s.load_flow - per_radian * start          # dV_c/dt at the start, > 0 without a void
+    if deficit <= 0.0 and volume <= 0.0:
         return 0.0
-    if D == 0.0:   # V_c = deficit tau - per_radian K tau^2/2J
-        return 2.0 * deficit * J / (per_radian * K) if K > 0 else math.inf
+    if D == 0.0:   # V_c = volume + deficit tau - per_radian K tau^2/2J
+        if K <= 0:
+            return math.inf
+        curvature = per_radian * K / (2.0 * J)
+        return (deficit + math.sqrt(deficit * deficit + 4.0 * curvature * volume)) / (2.0 * curvature)
     final = K / D
     surplus = per_radian * final - s.load_flow         # -dV_c/dt as tau -> inf
     if surplus <= 0.0:
         return math.inf
     peak = _clamp_duration(s, start)
-    upper = per_radian * (final - start) * (J / D) / surplus
+    slope, scale, rate = s.load_flow - per_radian * final, per_radian * (final - start) * (J / D), D / J
+    upper = (volume + max(scale, 0.0)) / surplus
     if not upper > peak:
         return upper
 
-    slope, scale, rate = s.load_flow - per_radian * final, per_radian * (final - start) * (J / D), D / J
+    def void(tau: float) -> float:   # _cavity_volume in floats: Brent calls it many times
+        return volume + slope * tau - scale * math.expm1(-rate * tau)
 
-    def volume(tau: float) -> float:   # _cavity_volume in floats: Brent calls it many times
-        return slope * tau - scale * math.expm1(-rate * tau)
-
-    if volume(upper) >= 0.0:   # the exponential part underflowed at the bound: that is the root
+    if void(upper) >= 0.0:   # the exponential part underflowed at the bound: that is the root
         return upper
-    return float(brentq(volume, peak, upper, xtol=1e-15, rtol=4 * np.finfo(float).eps, maxiter=200))
+    return float(brentq(void, peak, upper, xtol=1e-15, rtol=4 * np.finfo(float).eps, maxiter=200))
 
 
 def _horizon(signal: ResponseSignal, remaining: float, period: float) -> float:
@@ -446,6 +455,8 @@ class Simulation:
     cavitation: str
     phases: list[Phase]
     warnings: list[SimulationNote]
+    #: the load changes of the run, (time [s], new load flow [m^3/s]), in time order
+    load_steps: list[LoadStep] = field(default_factory=list)
 
     def trace(self, times: FloatArray) -> tuple[FloatArray, FloatArray, NDArray[np.object_]]:
         """omega [rad/s], P_B [Pa] and the phase kind at ``times`` in ``[0, duration]``."""
@@ -485,6 +496,36 @@ class Simulation:
         largest = max(cavities, key=lambda p: p.largest_cavity)
         return largest.largest_cavity, largest.end
 
+    def lowest_speed(self, start: float, end: float) -> float:
+        """The lowest rotor speed [rad/s] over ``[start, end]`` (inside the duration), exactly:
+        at the ends of the window and of its phases, and at each slide's extrema in it (a clamp's
+        or cavity's speed is monotone, a stick's 0)."""
+        times = [start, end]
+        for phase in self.phases:
+            if phase.end < start or phase.start > end:
+                continue
+            if phase.kind == STICK:
+                return 0.0
+            first, last = max(phase.start, start), min(phase.end, end)
+            times += [first, last]
+            if phase.kind == SLIDE:
+                omega, _ = slide_signals(phase.system, phase.speed, phase.pressure)
+                extrema = phase.start + omega.derivative().free_zeros(last - phase.start)
+                times += [float(x) for x in extrema if x >= first]
+        speed, _, _ = self.trace(np.array(times))
+        return float(np.min(speed))
+
+    def load_change_responses(self) -> list[tuple[float, float, float, int]]:
+        """Per load change inside the duration: (time [s], new load flow [m^3/s], the lowest speed
+        after it until the next change or the end [rad/s], the stops in that time)."""
+        steps = [step for step in self.load_steps if step[0] < self.duration]
+        found = []
+        for k, (time, flow) in enumerate(steps):
+            end = steps[k + 1][0] if k + 1 < len(steps) else self.duration
+            stops = sum(1 for stop in self.stop_times if time <= stop < end or (stop == end == self.duration))
+            found.append((time, flow, self.lowest_speed(time, end), stops))
+        return found
+
     @property
     def stop_times(self) -> list[float]:
         return [p.start for p in self.phases if p.kind == STICK]
@@ -494,76 +535,139 @@ class Simulation:
         return [p.end for p in self.phases if p.kind == STICK and math.isfinite(p.end) and p.end <= self.duration]
 
 
+#: A load change of the exact engine: (time [s], new load flow Q_B [m^3/s]), a step of the demand.
+LoadStep = tuple[float, float]
+
+
+def _state_at(kind: str, s: SlideSystem, speed: float, pressure: float, volume: float,
+              tau: float) -> tuple[float, float, float]:
+    """(omega [rad/s], P_B [Pa], V_c [m^3]) a time ``tau`` [s] into a phase that started in
+    ``(speed, pressure, volume)``: where a load change cuts the phase."""
+    if kind == SLIDE:
+        omega, p = slide_signals(s, speed, pressure)
+        return float(omega(tau)), float(p(tau)), 0.0
+    if kind == STICK:
+        return 0.0, float(_stick_pressure(s, pressure, np.asarray(tau))), 0.0
+    end_speed = float(_clamp_speed(s, speed, np.asarray(tau)))
+    return end_speed, 0.0, float(_cavity_volume(s, speed, np.asarray(tau), volume)) if kind == CAVITY else 0.0
+
+
+def _start_state(system: SlideSystem, steady_start: bool) -> tuple[float, float]:
+    """(omega [rad/s], P_B [Pa]) at t = 0: breakaway (Eq. 14), or the steady state (Eq. 17 and
+    Eq. 12 at omega' = 0)."""
+    if not steady_start:
+        if not system.breaks_away:
+            raise InputError("the rotor never breaks away at this operating point")
+        return 0.0, system.start_pressure
+    speed = system.steady_speed
+    pressure = float(system.pressure_for(speed, 0.0))
+    if not (speed > 0.0 and math.isfinite(pressure)):
+        raise InputError("the point has no steady running to start from (its steady speed is not positive)")
+    return speed, pressure
+
+
+def _checked_steps(load_steps: Sequence[LoadStep]) -> list[LoadStep]:
+    steps = sorted((float(time), float(flow)) for time, flow in load_steps)
+    for time, flow in steps:
+        if not (math.isfinite(time) and time >= 0.0 and math.isfinite(flow) and flow >= 0.0):
+            raise InputError(f"a load step needs a time >= 0 and a load flow >= 0, not ({time:g} s, {flow:g} m^3/s)")
+    return steps
+
+
 def simulate_stick_slip(system: SlideSystem, duration: float, cavitation: str = "cavity", *,
-                        until_stop: bool = False) -> Simulation:
-    """The hybrid response from the start state (breakaway at t = 0) over ``[0, duration]`` [s].
+                        until_stop: bool = False, steady_start: bool = False,
+                        load_steps: Sequence[LoadStep] = ()) -> Simulation:
+    """The hybrid response over ``[0, duration]`` [s], from the start state (breakaway at t = 0)
+    or, with ``steady_start``, from the steady state at the point's load flow.
 
     ``cavitation`` (module docstring): ``"cavity"`` holds P_B at 0 where the linear model would
     go below it until the rotor has refilled the void the load drew (mass-conserving);
     ``"clamp"`` holds it only until the rotor delivers the demand (a load that yields);
     ``"ignore"`` keeps the paper's linear model as written (P_B may go negative).
     ``until_stop`` ends the response at the first stop (a check that asks only whether it stops).
+    ``load_steps`` changes the demand: at each ``(time, flow)`` the load flow steps to ``flow``;
+    the phase running then is cut there and goes on from its state (a void included) with the
+    new demand, each phase in closed form.
     """
     if cavitation not in CAVITATION_MODES:
         raise InputError(f"cavitation is one of {', '.join(map(repr, CAVITATION_MODES))}, not {cavitation!r}")
-    if not system.breaks_away:
-        raise InputError("the rotor never breaks away at this operating point")
-    restart = system.start_pressure
+    pending = _checked_steps(load_steps)
+    steps = list(pending)
+    speed, pressure = _start_state(system, steady_start)
+    point = system
     phases: list[Phase] = []
     warnings: list[SimulationNote] = []
-    t, kind, speed, pressure = 0.0, SLIDE, 0.0, restart
-    wn = system.natural_frequency
+    t, kind, volume = 0.0, SLIDE, 0.0
     for _ in range(MAX_PHASES):
+        while pending and pending[0][0] <= t:
+            system = dataclasses.replace(system, load_flow=pending.pop(0)[1])
         if t >= duration:
             break
-        remaining = duration - t
-        if kind == SLIDE:
-            omega, p = slide_signals(system, speed, pressure)
-            # Look ahead only as far as a crossing can be: past the time at which the free
-            # response's envelope is below the offset, the signal keeps the offset's sign (a
-            # look-ahead over the whole remaining time made long runs quadratic in time).
-            period = TWO_PI / wn if wn > 0 else remaining
-            stop = omega.first_downward_crossing(_horizon(omega, remaining, period))
-            held = cavitation != "ignore"
-            cavitate = p.first_downward_crossing(_horizon(p, remaining, period)) if held else None
-            if pressure <= 0.0 and held and _falls_at_start(system, speed, pressure, p):
-                cavitate = 0.0
-            hold = CAVITY if cavitation == "cavity" else CLAMP
-            events = [(time, name) for time, name in ((stop, STICK), (cavitate, hold)) if time is not None]
-            if not events:
-                phases.append(Phase(SLIDE, t, math.inf, speed, pressure, system))
-                break
-            elapsed, following = min(events)
-            phases.append(Phase(SLIDE, t, t + elapsed, speed, pressure, system))
-            end_speed = 0.0 if following == STICK else float(omega(elapsed))
-            end_pressure = float(p(elapsed)) if following == STICK else 0.0
-            t, kind, speed, pressure = t + elapsed, following, end_speed, end_pressure
-            if following == STICK and until_stop:
-                phases.append(Phase(STICK, t, math.inf, 0.0, pressure, system))
-                break
-            if following == STICK:
-                driving = float(dynamics.driving_torque(system.a, system.b, system.supply_pressure, pressure))
-                if driving < -system.static_friction_torque:
-                    warnings.append(SimulationNote("load-drives-backwards", (("time", t), ("torque", driving))))
-        elif kind == STICK:
-            elapsed = _stick_duration(system, pressure, restart)
-            phases.append(Phase(STICK, t, t + elapsed, 0.0, pressure, system))
-            t, kind, speed, pressure = t + elapsed, SLIDE, 0.0, restart
-        elif kind == CLAMP:
-            elapsed = _clamp_duration(system, speed)
-            phases.append(Phase(CLAMP, t, t + elapsed, speed, 0.0, system))
-            if not math.isfinite(elapsed):
-                warnings.append(SimulationNote("clamp-never-ends"))
-            # the clamp ends when the rotor delivers the demand: omega b/2pi = Q_B, P_B = 0
-            t, kind, speed, pressure = t + elapsed, SLIDE, TWO_PI * system.load_flow / system.b, 0.0
-        else:
-            elapsed = _cavity_duration(system, speed)
-            phases.append(Phase(CAVITY, t, t + elapsed, speed, 0.0, system))
-            if not math.isfinite(elapsed):
-                warnings.append(SimulationNote("cavity-never-refills"))
-            # the cavity ends refilled: the rotor, faster than the demand, raises P_B from 0
-            t, kind, speed, pressure = t + elapsed, SLIDE, float(_clamp_speed(system, speed, np.asarray(elapsed))), 0.0
+        change = pending[0][0] if pending and pending[0][0] < duration else None
+        elapsed, following, after = _next_phase(system, kind, t, speed, pressure, volume,
+                                                (change if change is not None else duration) - t, cavitation, warnings)
+        if change is not None and not t + elapsed <= change:   # the demand changes first: cut the phase there
+            elapsed = change - t
+            following, after = kind, _state_at(kind, system, speed, pressure, volume, elapsed)
+        phases.append(Phase(kind, t, t + elapsed, speed, pressure, system, volume))
+        t, kind, (speed, pressure, volume) = t + elapsed, following, after
+        if kind == STICK and until_stop:
+            phases.append(Phase(STICK, t, math.inf, 0.0, pressure, system))
+            break
+        if not math.isfinite(t):
+            break
     else:
         raise LimitError(f"the response needs more than {MAX_PHASES:,} phases before t = {duration:.6g} s "
                          "(the limit of one simulation); simulate a shorter duration")
-    return Simulation(system, duration, cavitation, phases, warnings)
+    return Simulation(point, duration, cavitation, phases, warnings, steps)
+
+
+def _next_phase(system: SlideSystem, kind: str, t: float, speed: float, pressure: float, volume: float,
+                remaining: float, cavitation: str,
+                warnings: list[SimulationNote]) -> tuple[float, str, tuple[float, float, float]]:
+    """How long the phase that starts at ``t`` in ``(speed, pressure, volume)`` lasts [s] (inf if
+    it never ends), the phase after it, and the state it hands over."""
+    if kind == SLIDE:
+        return _next_after_slide(system, t, speed, pressure, remaining, cavitation, warnings)
+    if kind == STICK:
+        return _stick_duration(system, pressure, system.start_pressure), SLIDE, (0.0, system.start_pressure, 0.0)
+    if kind == CLAMP:
+        elapsed = _clamp_duration(system, speed)
+        if not math.isfinite(elapsed):
+            warnings.append(SimulationNote("clamp-never-ends"))
+        # the clamp ends when the rotor delivers the demand: omega b/2pi = Q_B, P_B = 0 (at once
+        # where it already does: a step down of the demand during a clamp)
+        return elapsed, SLIDE, (TWO_PI * system.load_flow / system.b if elapsed > 0.0 else speed, 0.0, 0.0)
+    elapsed = _cavity_duration(system, speed, volume)
+    if not math.isfinite(elapsed):
+        warnings.append(SimulationNote("cavity-never-refills"))
+    # the cavity ends refilled: the rotor, faster than the demand, raises P_B from 0
+    return elapsed, SLIDE, (float(_clamp_speed(system, speed, np.asarray(elapsed))), 0.0, 0.0)
+
+
+def _next_after_slide(system: SlideSystem, t: float, speed: float, pressure: float, remaining: float,
+                      cavitation: str, warnings: list[SimulationNote]) -> tuple[float, str, tuple[float, float, float]]:
+    """:func:`_next_phase` of a slide: it ends at a stop or where P_B falls to 0 (a held load)."""
+    omega, p = slide_signals(system, speed, pressure)
+    wn = system.natural_frequency
+    # Look ahead only as far as a crossing can be: past the time at which the free response's
+    # envelope is below the offset, the signal keeps the offset's sign (a look-ahead over the
+    # whole remaining time made long runs quadratic in time).
+    period = TWO_PI / wn if wn > 0 else remaining
+    stop = omega.first_downward_crossing(_horizon(omega, remaining, period))
+    held = cavitation != "ignore"
+    cavitate = p.first_downward_crossing(_horizon(p, remaining, period)) if held else None
+    if pressure <= 0.0 and held and _falls_at_start(system, speed, pressure, p):
+        cavitate = 0.0
+    hold = CAVITY if cavitation == "cavity" else CLAMP
+    events = [(time, name) for time, name in ((stop, STICK), (cavitate, hold)) if time is not None]
+    if not events:
+        return math.inf, SLIDE, (speed, pressure, 0.0)
+    elapsed, following = min(events)
+    if following != STICK:
+        return elapsed, following, (float(omega(elapsed)), 0.0, 0.0)
+    end_pressure = float(p(elapsed))
+    driving = float(dynamics.driving_torque(system.a, system.b, system.supply_pressure, end_pressure))
+    if driving < -system.static_friction_torque:
+        warnings.append(SimulationNote("load-drives-backwards", (("time", t + elapsed), ("torque", driving))))
+    return elapsed, STICK, (0.0, end_pressure, 0.0)

@@ -231,3 +231,53 @@ def test_the_nameplate_gives_each_points_floor_with_its_conditions() -> None:
     assert floors["rated"]["step_down_floor"] is None and floors["rated"]["not_reported"] == "cavitates"
     text = CliRunner().invoke(app, ["nameplate", str(CONFIGS / "prototype.yaml")]).stdout
     assert "step-down floor 12.65 L/min" in text and "linear model, cavity load" in text
+
+
+def _simulate(args: list[str]) -> tuple[int, dict]:  # noqa: ANN001
+    import json
+
+    from typer.testing import CliRunner
+
+    from conftest import CONFIGS
+    from hydrocreep.cli import app
+
+    result = CliRunner().invoke(app, ["simulate", str(CONFIGS / "prototype.yaml"), "--format", "json", *args])
+    return result.exit_code, (json.loads(result.stdout) if result.exit_code == 0 else {"output": result.output})
+
+
+@pytest.mark.parametrize("margin", [-0.01, 0.01])
+def test_a_step_below_the_floor_stops_the_rotor_in_simulate_and_one_above_does_not(margin: float) -> None:
+    """The low-flow point (26 L/min, a cavity load): the floor from the reference integration,
+    12.65 L/min; a step 0.01 L/min below it stops the running rotor, 0.01 L/min above it not.
+    The step's response keeps P_B above 0, so the cavity model's engine meets the same floor."""
+    floor = reference_floor(Machine(Q_B=26 / 60000)) * 60000
+    target = floor + margin
+    code, document = _simulate(["--point", "low-flow", "--from-steady", "--step", f"0.2 s: {target:.6f} L/min",
+                                "--duration", "1.5 s"])
+    assert code == 0, document
+    (change,) = document["summary"]["load_changes"]
+    assert change["time"] == pytest.approx(0.2, rel=1e-12)
+    assert change["load_flow"] == pytest.approx(target / 60000, rel=1e-6)   # written to 1e-6 L/min
+    assert (change["stops"] > 0) == (margin < 0) and (document["summary"]["stops"] > 0) == (margin < 0)
+
+
+def test_the_engine_after_a_step_meets_the_integrated_trough() -> None:
+    """From the steady state at 26 L/min to 18 L/min: the exact engine's lowest speed after the
+    step is the reference's first trough (1e-9 relative: closed forms against rtol 1e-12)."""
+    from hydrocreep.stick_slip import SlideSystem, simulate_stick_slip
+
+    m = Machine(Q_B=26 / 60000)
+    trough, lowest_pressure = reference_step(m, 18 / 60000)
+    assert lowest_pressure > 0.0   # no cavity: the engine's slide is the reference's whole response
+    run = simulate_stick_slip(SlideSystem.from_design(*m.inputs()), 0.5, "cavity", steady_start=True,
+                              load_steps=[(0.1, 18 / 60000)])
+    ((time, flow, lowest, stops),) = run.load_change_responses()
+    assert stops == 0 and lowest == pytest.approx(trough, rel=1e-9)
+    speed, _, state = run.trace(np.array([0.0, 0.05, 0.0999]))
+    assert speed == pytest.approx([m.steady(m.Q_B)[0]] * 3, rel=1e-12) and set(state) == {"slide"}
+
+
+@pytest.mark.parametrize("text", ["1 s 20 L/min", "1 s: 20 bar", "-1 s: 20 L/min", "1 s: 30 L/min over 0.2 s"])
+def test_a_step_that_cannot_be_read_is_refused_with_exit_2(text: str) -> None:
+    code, document = _simulate(["--step", text])
+    assert code == 2 and "--step" in document["output"] and "Traceback" not in document["output"]

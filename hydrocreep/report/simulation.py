@@ -38,14 +38,27 @@ def note_text(note: SimulationNote) -> str:
 
 def summary_document(summary: SimulationSummary) -> dict[str, Any]:
     """The summary as JSON-ready data (NaN and inf as None; notes as sentences)."""
-    document = {name: json_number(getattr(summary, name)) for name in summary.__dataclass_fields__}
+    document = {name: json_number(getattr(summary, name)) for name in summary.__dataclass_fields__
+                if name != "load_changes"}
     document["warnings"] = [note_text(note) for note in summary.warnings]
+    document["load_changes"] = [{"time": time, "load_flow": flow, "lowest_speed": json_number(lowest), "stops": stops}
+                                for time, flow, lowest, stops in summary.load_changes]
     return document
+
+
+def load_change_lines(summary: SimulationSummary) -> list[str]:
+    """Each load change of the run: when, to which flow, the lowest speed after it and the stops."""
+    lines = []
+    for time, flow, lowest, stops in summary.load_changes:
+        outcome = (f"the rotor stops {stops} time(s)" if stops else
+                   f"it keeps turning, at {significant(rpm(lowest))} rpm at the lowest")
+        lines.append(f"load step at {significant(time * 1000)} ms to {significant(flow * 60_000)} L/min: {outcome}")
+    return lines
 
 
 def simulation_renderables(run: SimulationRun, design: str) -> list[Any]:
     """What ``simulate`` shows: the summary table and its notes."""
-    return [summary_table(run.summary, design, run.point),
+    return [summary_table(run.summary, design, run.point), *load_change_lines(run.summary),
             *(f"note: {note_text(note)}" for note in run.summary.warnings)]
 
 
@@ -80,7 +93,8 @@ def summary_table(summary: SimulationSummary, design: str, point: str) -> Any:
     from rich.console import Group
 
     title = Text(f"{printable(design)}, point {printable(repr(point))}: {summary.model} model, cavitation {summary.cavitation}, "
-                 f"{significant(summary.duration)} s after breakaway", style="bold")
+                 f"{significant(summary.duration)} s "
+                 + ("from the steady state" if summary.steady_start else "after breakaway"), style="bold")
     table = Table(show_header=False)
     table.add_column(style="bold")
     table.add_column(justify="right")
