@@ -372,7 +372,8 @@ def judge_specs(
             worst_angles = [j.angle for j in engine]
         passed = np.array([j.verdict == "stable" and j.margin >= gate_per_point[k] for k, j in enumerate(engine)],
                           dtype=bool)
-    floor, step_gates = _step_down(loaded, counts, assessment, transformer, fluid, conditions)
+    floor, step_gates = _step_down(loaded, counts, assessment, transformer, fluid, conditions,
+                                   fidelity == "nonlinear")
     judgements = []
     start = 0
     for item, count, gate, step_gate in zip(loaded, counts, gates, step_gates):
@@ -396,22 +397,33 @@ def judge_specs(
 
 
 def _step_down(loaded: Sequence[LoadedSpec], counts: list[int], assessment: CreepAssessment, transformer: Transformer,
-               fluid: Fluid, conditions: OperatingConditions) -> tuple[Any, list[Any]]:
+               fluid: Fluid, conditions: OperatingConditions, on_engine: bool) -> tuple[Any, list[Any]]:
     """Every point's step-down floor (:mod:`hydrocreep.load_changes`, the load's cavitation
-    model; none for a throttle load), and per design its ``gate.min_step_down`` step (or None)."""
-    from hydrocreep.load_changes import step_down_floor, step_down_gate
+    model; none for a throttle load), and per design its ``gate.min_step_down`` step (or None).
+    ``on_engine`` (nonlinear fidelity): both on the exact engine, where the closed form's
+    validity ends at a cavitating load."""
+    from hydrocreep.load_changes import engine_floors, step_down_floor, step_down_gate
+    from hydrocreep.stick_slip import SlideSystem
 
     cavitation = np.repeat([item.spec.load.cavitation_model for item in loaded], counts)
     constant = np.repeat([item.spec.load.type != "throttle" for item in loaded], counts)
     floor = step_down_floor(assessment, transformer, fluid, conditions, cavitation, constant)
+    systems: list[Any] = [None] * len(cavitation)
+    if on_engine:
+        systems = [SlideSystem.from_design(point_of(transformer, k), point_of(fluid, k), point_of(conditions, k))
+                   if floor.reason[k] in ("", "cavitates") else None for k in range(len(cavitation))]
+        floor = engine_floors(floor, systems, cavitation)
     gates: list[Any] = []
     start = 0
     for item, count in zip(loaded, counts):
         fraction = item.spec.gate.min_step_down
         rows = np.arange(start, start + count)
-        gates.append(None if fraction is None else step_down_gate(
+        gate = None if fraction is None else step_down_gate(
             assessment[rows], rows_of(transformer, rows), rows_of(fluid, rows), rows_of(conditions, rows),
-            float(fraction), cavitation[rows], constant[rows]))
+            float(fraction), cavitation[rows], constant[rows])
+        if gate is not None and on_engine:
+            gate = gate.on_engine(systems[start:start + count], cavitation[rows])
+        gates.append(gate)
         start += count
     return floor, gates
 

@@ -20,6 +20,8 @@ linear response from the step never takes ``P_B`` below 0; elsewhere the floor i
 
 from __future__ import annotations
 
+import dataclasses
+import math
 from dataclasses import dataclass
 from typing import Any
 
@@ -31,7 +33,8 @@ from hydrocreep.assessment import CreepAssessment
 from hydrocreep.design import Fluid, OperatingConditions, Transformer
 
 __all__ = ["StepResponse", "StepDownFloor", "StepDownGate", "undershoot_factor", "step_response",
-           "step_down_floor", "step_down_gate", "PointFloors", "point_floors", "parse_load_step", "FLOOR_REASONS"]
+           "step_down_floor", "step_down_gate", "PointFloors", "point_floors", "parse_load_step", "FLOOR_REASONS",
+           "engine_stops_after_step", "engine_step_down_floor", "engine_floors", "ENGINE_TOLERANCE"]
 
 FloatArray = NDArray[np.float64]
 TWO_PI = 2.0 * np.pi
@@ -160,10 +163,13 @@ class StepDownFloor:
     undershoot: FloatArray
     lowest_load_pressure: FloatArray
     reason: NDArray[np.object_]
+    #: ``linear`` (the closed form) or ``nonlinear`` (the exact engine, :func:`engine_step_down_floor`)
+    fidelity: str = "linear"
 
     def __getitem__(self, index: object) -> StepDownFloor:
         return StepDownFloor(*(np.asarray(getattr(self, name))[index] for name in
-                               ("flow", "speed", "undershoot", "lowest_load_pressure", "reason")))
+                               ("flow", "speed", "undershoot", "lowest_load_pressure", "reason")),
+                             fidelity=self.fidelity)
 
 
 def _reasons(p: _Point, response: StepResponse, cavitation: ArrayLike, constant_flow: ArrayLike) -> NDArray[np.object_]:
@@ -207,13 +213,32 @@ class StepDownGate:
     fraction: float
     lowest_speed: FloatArray
     reason: NDArray[np.object_]
+    #: whether the step stops the rotor (decided where ``reason`` is ``""``)
+    stops: NDArray[np.bool_]
+    #: ``linear`` (the closed form; ``lowest_speed`` its trough) or ``nonlinear`` (the exact
+    #: engine; ``lowest_speed`` NaN, the engine decides only whether it stops)
+    fidelity: str = "linear"
 
     @property
     def passed(self) -> NDArray[np.bool_]:
-        return np.asarray((self.reason == "") & (self.lowest_speed > 0.0), dtype=bool)
+        return np.asarray((self.reason == "") & ~self.stops, dtype=bool)
 
     def __getitem__(self, index: object) -> StepDownGate:
-        return StepDownGate(self.fraction, self.lowest_speed[index], self.reason[index])  # type: ignore[index]
+        return StepDownGate(self.fraction, self.lowest_speed[index], self.reason[index],  # type: ignore[index]
+                            self.stops[index], self.fidelity)  # type: ignore[index]
+
+    def on_engine(self, systems: list[Any], cavitation: Any) -> StepDownGate:
+        """The same steps decided by the exact engine for the points with a slide system
+        (``systems``, None to keep the closed form's reason)."""
+        lowest = np.array(self.lowest_speed, dtype=float, copy=True)
+        reason = np.array(self.reason, dtype=object, copy=True)
+        stops = np.array(self.stops, dtype=bool, copy=True)
+        models = np.broadcast_to(np.asarray(cavitation, dtype=object), lowest.shape)
+        for k, system in enumerate(systems):
+            if system is not None:
+                stops[k] = engine_stops_after_step(system, self.fraction * system.load_flow, str(models[k]))
+                lowest[k], reason[k] = math.nan, ""
+        return StepDownGate(self.fraction, lowest, reason, stops, "nonlinear")
 
 
 def step_down_gate(assessment: CreepAssessment, transformer: Transformer, fluid: Fluid,
@@ -224,7 +249,8 @@ def step_down_gate(assessment: CreepAssessment, transformer: Transformer, fluid:
     p = _Point.of(assessment, transformer, fluid, conditions)
     response = _step(p, p.load_flow * fraction)
     reason = _reasons(p, response, cavitation, constant_flow)
-    return StepDownGate(fraction, np.where(reason == "", response.lowest_speed, np.nan), reason)
+    return StepDownGate(fraction, np.where(reason == "", response.lowest_speed, np.nan), reason,
+                        np.asarray(response.lowest_speed <= 0.0, dtype=bool))
 
 
 @dataclass(frozen=True)
@@ -278,3 +304,57 @@ def parse_load_step(text: str, option: str = "--step") -> tuple[float, float]:
     if time < 0.0 or flow < 0.0:
         raise InputError(f"{option} {text!r}: the time and the load flow must not be negative")
     return time, flow
+
+
+#: Relative width (of the point's load flow) to which :func:`engine_step_down_floor` bisects.
+ENGINE_TOLERANCE = 1e-6
+
+
+def _engine_horizon(system: Any) -> float:
+    """How long a step's response is followed for a stop [s]: three natural periods and three
+    decay times ``1/(zeta omega_n)`` of the slide (the linear excursion is then below 5 % of the
+    step's, and its first trough, the deepest, long past)."""
+    wn, zeta = system.natural_frequency, system.damping_ratio
+    return 3.0 * TWO_PI / wn + 3.0 / (zeta * wn)
+
+
+def engine_stops_after_step(system: Any, flow: float, cavitation: str) -> bool:
+    """Whether the exact engine's rotor, running steadily at the point's load flow, stops after a
+    step of the demand to ``flow`` [m^3/s] (with the load's cavitation model)."""
+    from hydrocreep.stick_slip import simulate_stick_slip
+
+    run = simulate_stick_slip(system, _engine_horizon(system), cavitation, until_stop=True, steady_start=True,
+                              load_steps=[(0.0, flow)])
+    return bool(run.stop_times)
+
+
+def engine_step_down_floor(system: Any, cavitation: str) -> float:
+    """The step-down floor on the exact engine [m^3/s] (:class:`hydrocreep.stick_slip.SlideSystem`):
+    the lowest flow a step to which does not stop the rotor, by bisection between no flow and the
+    point's flow to :data:`ENGINE_TOLERANCE` of it, taking the stop to be monotone in the flow
+    (a larger step undershoots further). The upper end of the last bracket is reported: a flow
+    known not to stop the rotor."""
+    Q1 = system.load_flow
+    if not engine_stops_after_step(system, 0.0, cavitation):
+        return 0.0
+    low, high = 0.0, Q1
+    while high - low > ENGINE_TOLERANCE * Q1:
+        middle = 0.5 * (low + high)
+        low, high = (middle, high) if engine_stops_after_step(system, middle, cavitation) else (low, middle)
+    return high
+
+
+def engine_floors(linear: StepDownFloor, systems: list[Any], cavitation: Any) -> StepDownFloor:
+    """The floors of ``linear`` recomputed on the exact engine where the point can step at all
+    (``systems``: each point's slide system, or None to keep the closed form's reason)."""
+    flow = np.array(linear.flow, dtype=float, copy=True)
+    speed = np.array(linear.speed, dtype=float, copy=True)
+    reason = np.array(linear.reason, dtype=object, copy=True)
+    models = np.broadcast_to(np.asarray(cavitation, dtype=object), flow.shape)
+    for k, system in enumerate(systems):
+        if system is None or reason[k] not in ("", "cavitates"):
+            continue
+        flow[k] = engine_step_down_floor(system, str(models[k]))
+        speed[k] = dataclasses.replace(system, load_flow=float(flow[k])).steady_speed   # Eq. 17 at the floor
+        reason[k] = ""
+    return StepDownFloor(flow, speed, linear.undershoot, linear.lowest_load_pressure, reason, fidelity="nonlinear")

@@ -281,3 +281,26 @@ def test_the_engine_after_a_step_meets_the_integrated_trough() -> None:
 def test_a_step_that_cannot_be_read_is_refused_with_exit_2(text: str) -> None:
     code, document = _simulate(["--step", text])
     assert code == 2 and "--step" in document["output"] and "Traceback" not in document["output"]
+
+
+def test_at_nonlinear_fidelity_the_floor_is_bisected_on_the_exact_engine() -> None:
+    """judge --fidelity nonlinear: the low-flow point's floor (its step keeps P_B above 0) is the
+    reference's within the bisection's width, 1e-6 of the point's flow, and never below it (the
+    upper end of the bracket, a flow known not to stop); the rated point, whose linear floor
+    cavitates, now has one from the engine with the cavity model."""
+    import json
+
+    from typer.testing import CliRunner
+
+    from conftest import CONFIGS
+    from hydrocreep.cli import app
+
+    result = CliRunner().invoke(app, ["judge", str(CONFIGS / "prototype.yaml"), "--fidelity", "nonlinear",
+                                      "--format", "json"])
+    points = {p["point"]: p for p in json.loads(result.stdout)["points"]}
+    low = points["low-flow"]
+    expected = reference_floor(Machine(Q_B=26 / 60000))
+    assert expected - 1e-12 <= low["step_down_floor"] <= expected + 1e-6 * 26 / 60000 + 1e-12
+    assert low["step_down_floor_conditions"]["fidelity"] == "nonlinear"
+    rated = points["rated"]
+    assert rated["step_down_floor_not_reported"] is None and 0 < rated["step_down_floor"] < 40 / 60000

@@ -220,8 +220,9 @@ def step_down_text(design: DesignJudgement, index: int) -> str:
         return f"{step} cannot be judged: {STEP_DOWN_REASONS[reason]}"
     floor = float(design.step_down.flow[index]) * 60_000.0
     floor_text = f"; the step-down floor is {floor:.4g} L/min" if math.isfinite(floor) else ""
-    return (f"{step} stops the running rotor (its speed would undershoot to "
-            f"{float(gate.lowest_speed[index]):.3g} rad/s){floor_text}")
+    how = (f"its speed would undershoot to {float(gate.lowest_speed[index]):.3g} rad/s" if gate.fidelity == "linear"
+           else f"the exact engine, {design.loaded.spec.load.cavitation_model} load")
+    return f"{step} stops the running rotor ({how}){floor_text}"
 
 
 def _verdict_failure(design: DesignJudgement, index: int) -> str:

@@ -50,11 +50,12 @@ UNITS: dict[str, str] = {**_INPUTS, **POINT_QUANTITIES, "min_margin": "1", "marg
 
 def step_down_entry(floor: Any, index: int, cavitation: str) -> dict[str, Any]:
     """A point's step-down floor as JSON, with the conditions it holds for: the fidelity (the
-    closed form of the linear model), the load's cavitation model, and why it is ``null``."""
+    closed form of the linear model, or the exact engine), the load's cavitation model, and why
+    it is ``null``."""
     reason = str(floor.reason[index])
     return {"step_down_floor": json_number(floor.flow[index]), "step_down_floor_speed": json_number(floor.speed[index]),
             "step_down_undershoot": json_number(floor.undershoot[index]),
-            "step_down_floor_conditions": {"fidelity": "linear", "cavitation": cavitation,
+            "step_down_floor_conditions": {"fidelity": floor.fidelity, "cavitation": cavitation,
                                            "from": "the steady state at the point's load flow"},
             "step_down_floor_not_reported": reason or None}
 
@@ -94,7 +95,7 @@ def judge_document(report: JudgeReport) -> dict[str, Any]:
             if design.step_down_gate is not None:
                 gate = design.step_down_gate
                 entry.update(min_step_down=gate.fraction, step_down_lowest_speed=json_number(gate.lowest_speed[index]),
-                             step_down_passed=design.step_down_passed(index),
+                             step_down_passed=design.step_down_passed(index), step_down_fidelity=gate.fidelity,
                              step_down_not_judged=str(gate.reason[index]) or None)
             if design.fidelity == "piston" and design.no_breakaway_angles:
                 ranges, fraction = design.no_breakaway_angles[index]

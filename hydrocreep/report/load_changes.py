@@ -17,15 +17,18 @@ STEP_DOWN_REASONS = {
 }
 
 
-def step_down_conditions(flow: float, cavitation: str) -> str:
+_FIDELITY_WORDS = {"linear": "linear model", "nonlinear": "exact stick-slip engine"}
+
+
+def step_down_conditions(flow: float, cavitation: str, fidelity: str = "linear") -> str:
     """The conditions of a step-down floor: where the step starts, the fidelity, the load model."""
-    return f"from the steady state at {flow * 60_000.0:.4g} L/min; linear model, {cavitation} load"
+    return f"from the steady state at {flow * 60_000.0:.4g} L/min; {_FIDELITY_WORDS[fidelity]}, {cavitation} load"
 
 
 def step_down_floor_text(floor: Any, index: int, flow: float, cavitation: str) -> str:
     """A point's step-down floor with its conditions, or why it is not given (``flow``: the
     point's load flow [m^3/s])."""
-    conditions = step_down_conditions(flow, cavitation)
+    conditions = step_down_conditions(flow, cavitation, getattr(floor, "fidelity", "linear"))
     reason = str(floor.reason[index])
     if reason:
         return f"step-down floor not given ({conditions}): {STEP_DOWN_REASONS[reason]}"
