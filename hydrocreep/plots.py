@@ -228,13 +228,18 @@ def plot_simulation(run: Any, design: str, path: Path, comparison: Any = None) -
     if stuck.any():
         top.fill_between(t_ms, 0, 1, where=stuck, transform=top.get_xaxis_transform(), color="tab:red", alpha=0.15,
                          label="stuck")
+    for k, (time, flow, _, stops) in enumerate(run.summary.load_changes):
+        top.axvline(time * 1000.0, color="tab:purple", linestyle="--", linewidth=0.8,
+                    label="load step" if k == 0 else None)
+        top.annotate(f"{flow * 60_000.0:.4g} L/min" + (f", {stops} stop(s)" if stops else ""), (time * 1000.0, 1.0),
+                     xycoords=("data", "axes fraction"), fontsize=7, va="top", ha="left", color="tab:purple")
     top.set_ylabel("speed [rpm]")
     top.set_title(f"{_design_title(design, run.point)}: {run.summary.model}, {run.summary.verdict}")
     top.grid(True, alpha=0.3)
     top.legend(fontsize=8, loc="lower right")
     bottom.plot(t_ms, run.pressure / 1e6, color="tab:orange")
     bottom.axhline(0.0, color="black", linewidth=0.8)
-    panels[-1].set_xlabel("time since breakaway [ms]")
+    panels[-1].set_xlabel("time from the steady state [ms]" if run.summary.steady_start else "time since breakaway [ms]")
     bottom.set_ylabel("load pressure P_B [MPa]")
     bottom.grid(True, alpha=0.3)
     _save(figure, path)
