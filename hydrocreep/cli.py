@@ -817,7 +817,8 @@ def simulate(
     ] = None,
     step: Annotated[
         Optional[list[str]], typer.Option("--step", metavar="'TIME: FLOW'", help="Step the load flow at a time, "
-                                          "such as '0.5 s: 20 L/min' (repeatable; the exact engine).")
+                                          "such as '0.5 s: 20 L/min' (repeatable; the exact engine; replaces the "
+                                          "point's load_steps).")
     ] = None,
     from_steady: Annotated[bool, typer.Option("--from-steady", help="Start from the steady state at the point's "
                                               "load flow instead of breakaway (a running machine).")] = False,
@@ -847,7 +848,7 @@ def simulate(
     angle = _quantity_option(start_angle, "angle", "--start-angle") if start_angle is not None else None
     from hydrocreep.load_changes import parse_load_step
 
-    steps = [parse_load_step(text) for text in step or []]
+    steps = [parse_load_step(text) for text in step] if step else None   # None: the point's own load_steps
     options = dict(point=point, model=model, cavitation=cavitation, duration=seconds, samples=samples,
                    start_angle=angle, worst_angle=worst_angle, steady_start=from_steady, load_steps=steps)
     if needs_numerical_engine(loaded.spec, model) and sys.stderr.isatty():

@@ -246,7 +246,7 @@ def run_simulation(
     point: str | None = None, model: str = "stick-slip", cavitation: str | None = None,
     duration: float | None = None, samples: int | None = None, progress: object | None = None,
     start_angle: float | None = None, worst_angle: bool = False, steady_start: bool = False,
-    load_steps: Sequence[tuple[float, float]] = (),
+    load_steps: Sequence[tuple[float, float]] | None = None,
 ) -> SimulationRun:
     """Simulate the operating point ``point`` (default: the first) of a design.
 
@@ -256,7 +256,8 @@ def run_simulation(
     defaults to the spec's, ``cavitation`` (:data:`CAVITATION_MODES`) to the spec's declared
     load (``load.cavitation``, ``cavity`` by default); ``progress`` may be a callable taking the
     fraction done. ``steady_start`` starts from the steady state at the point's load flow, and
-    ``load_steps`` ((time [s], load flow [m^3/s]) each) step the demand (the exact engine only).
+    ``load_steps`` ((time [s], load flow [m^3/s]) each; default: the point's ``load_steps``) step
+    the demand (the exact engine only).
     """
     from hydrocreep.designs import as_loaded_spec
 
@@ -312,6 +313,8 @@ def run_simulation(
                              np.full(times.shape, STICK, dtype=object), zeros)
 
     numerical = needs_numerical_engine(spec, model)
+    if load_steps is None:
+        load_steps = [(step.at, step.load_flow) for step in chosen.load_steps]
     if (load_steps or steady_start) and (numerical or model != "stick-slip"):
         raise InputError("load steps and a steady start need the exact engine (--model stick-slip, with Coulomb "
                          "friction and a constant-flow load); the linear and numerical engines do not take them yet")

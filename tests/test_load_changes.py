@@ -304,3 +304,60 @@ def test_at_nonlinear_fidelity_the_floor_is_bisected_on_the_exact_engine() -> No
     assert low["step_down_floor_conditions"]["fidelity"] == "nonlinear"
     rated = points["rated"]
     assert rated["step_down_floor_not_reported"] is None and 0 < rated["step_down_floor"] < 40 / 60000
+
+
+def _point_with_steps(tmp_path, steps: str) -> str:  # noqa: ANN001
+    from conftest import CONFIGS
+
+    text = (CONFIGS / "prototype.yaml").read_text(encoding="utf-8").replace(
+        "  - {name: rated,    swash_angle: 30 deg, supply_pressure: 100 bar, load_flow: 40 L/min}",
+        "  - name: rated\n    swash_angle: 30 deg\n    supply_pressure: 100 bar\n    load_flow: 40 L/min\n"
+        f"    load_steps: {steps}")
+    path = tmp_path / "steps.yaml"
+    path.write_text(text, encoding="utf-8")
+    return str(path)
+
+
+def test_a_points_load_steps_drive_simulate(tmp_path) -> None:  # noqa: ANN001
+    """The spec's steps are the --step ones: the same summary of the change."""
+    import json
+
+    from typer.testing import CliRunner
+
+    from hydrocreep.cli import app
+
+    path = _point_with_steps(tmp_path, "[{at: 0.2 s, load_flow: 19 L/min, over: 0 s}]")
+    runner = CliRunner()
+    from_spec = runner.invoke(app, ["simulate", path, "--point", "rated", "--from-steady", "--duration", "0.6 s",
+                                    "--format", "json"])
+    from_option = runner.invoke(app, ["simulate", path, "--point", "rated", "--from-steady", "--duration", "0.6 s",
+                                      "--format", "json", "--step", "0.2 s: 19 L/min"])
+    assert from_spec.exit_code == 0 and from_option.exit_code == 0
+    changes = json.loads(from_spec.stdout)["summary"]["load_changes"]
+    assert changes == json.loads(from_option.stdout)["summary"]["load_changes"]
+    assert changes[0]["stops"] > 0    # 19 L/min is below the rated point's floor (19.52 L/min)
+
+
+@pytest.mark.parametrize(("steps", "field", "words"), [
+    ("[{at: 0.2 s, load_flow: 19 L/min, over: 0.1 s}]", "load_steps[0].over", "ramp"),
+    ("[{at: 0.2 s, load_flow: 19 bar}]", "load_steps[0].load_flow", "volume flow"),
+    ("[{at: -1 s, load_flow: 19 L/min}]", "load_steps[0].at", ">= 0"),
+    ("[{load_flow: 19 L/min}]", "load_steps[0].at", ""),
+])
+def test_a_load_step_that_cannot_be_read_is_refused_at_its_line(tmp_path, steps: str, field: str, words: str) -> None:  # noqa: ANN001
+    from typer.testing import CliRunner
+
+    from hydrocreep.cli import app
+
+    path = _point_with_steps(tmp_path, steps)
+    line = next(k for k, text in enumerate(open(path, encoding="utf-8"), 1) if "load_steps" in text)
+    result = CliRunner().invoke(app, ["simulate", path])
+    assert result.exit_code == 2 and "Traceback" not in result.output
+    assert f"steps.yaml:{line}: operating_points[1].{field}" in result.output and words in result.output
+
+
+def test_the_schema_knows_a_points_load_steps() -> None:
+    from hydrocreep.spec.schema import spec_json_schema
+
+    step = spec_json_schema()["$defs"]["LoadStepSpec"]
+    assert set(step["properties"]) == {"at", "load_flow", "over"} and set(step["required"]) == {"at", "load_flow"}

@@ -14,7 +14,7 @@ from typing import Annotated, Any, Literal
 
 import numpy as np
 from pydantic import (BaseModel, BeforeValidator, ConfigDict, Field, StrictBool, StrictInt, StrictStr, TypeAdapter,
-                      WithJsonSchema, model_validator)
+                      WithJsonSchema, field_validator, model_validator)
 
 from hydrocreep.design import Fluid, OperatingConditions, Transformer
 from hydrocreep.spec.fields import number, quantity, quantity_range
@@ -220,6 +220,22 @@ def _walther_oil(points: tuple[tuple[float, float], ...] | None, iso_vg: float |
                                  else density_temperature, expansion or 0.0)
 
 
+class LoadStepSpec(_SpecModel):
+    """A change of the load flow during ``hydrocreep simulate`` (:mod:`hydrocreep.load_changes`)."""
+
+    at: quantity("time", "when the demand changes, from the start of the run", exclusive_minimum=False)  # type: ignore[valid-type]
+    load_flow: quantity("volume flow", "Q_B after the change", exclusive_minimum=False)  # type: ignore[valid-type]
+    over: quantity("time", "the change's ramp time; 0 for a step (ramps are not supported yet)",  # type: ignore[valid-type]
+                   exclusive_minimum=False) = 0.0
+
+    @field_validator("over")
+    @classmethod
+    def _a_step(cls, value: float) -> float:
+        if value > 0.0:
+            raise ValueError("a ramp (over > 0) is not supported yet; give a step, over: 0 s")
+        return value
+
+
 class OperatingPointSpec(_SpecModel):
     """One start-up case: the swash angle and the steps of supply pressure and load flow."""
 
@@ -230,6 +246,8 @@ class OperatingPointSpec(_SpecModel):
                         "sets its own)", exclusive_minimum=False) | None = None
     temperature: quantity("temperature", "oil temperature (with a viscosity-temperature fluid)",  # type: ignore[valid-type]
                           minimum=None) | None = None
+    load_steps: list[LoadStepSpec] = Field(default_factory=list, description="changes of the load flow during "
+                                           "hydrocreep simulate (the exact engine)")
 
 
 class GateSpec(_SpecModel):
