@@ -241,6 +241,90 @@ def needs_numerical_engine(spec: DesignSpec, model: str) -> bool:
             or spec.load.type == "throttle")
 
 
+def _checked_cavitation(spec: DesignSpec, model: str, cavitation: str | None, start_angle: float | None,
+                        worst_angle: bool, samples: int | None) -> str:
+    """The run's cavitation model (the spec's load's by default), after the options are checked."""
+    if (start_angle is not None or worst_angle) and model != "piston":
+        raise InputError("a start angle needs the piston model (--model piston)")
+    if start_angle is not None and worst_angle:
+        raise InputError("give a start angle or ask for the worst one, not both")
+    if model not in MODELS:
+        raise InputError(f"model is one of {', '.join(MODELS)}")
+    cavitation = spec.load.cavitation_model if cavitation is None else cavitation
+    if cavitation not in CAVITATION_MODES:
+        raise InputError(f"cavitation is one of {', '.join(CAVITATION_MODES)}, not {cavitation!r}")
+    if samples is not None and not 2 <= samples <= MAX_SAMPLES:
+        raise LimitError(f"a trace takes 2 to {MAX_SAMPLES:,} samples; asked for {samples:,}")
+    return cavitation
+
+
+def _trusted_point(loaded: Any, point: str | None) -> tuple[int, Any, tuple[Any, Fluid, OperatingConditions], Any]:
+    """(index, the point's spec, its design inputs, its closed-form assessment) of the named
+    point (default: the first); a point judge cannot trust (an overflow, a steady speed no
+    machine reaches) is refused at its line."""
+    from hydrocreep.spec.problems import SpecError
+    from hydrocreep.trust import assessment_problems
+
+    spec = loaded.spec
+    names = [p.name for p in spec.operating_points]
+    if point is not None and point not in names:
+        raise InputError(f"no operating point {point!r}; the spec has {', '.join(map(repr, names))}")
+    index = names.index(point) if point else 0
+    chosen = spec.operating_points[index]
+    inputs = (spec.transformer_design(), spec.fluid_properties(index),
+              OperatingConditions(chosen.swash_angle, chosen.supply_pressure, spec.load_flow(index)))
+    judged = assess(*inputs)
+    problems = assessment_problems(loaded, judged, [index])
+    if problems:
+        raise SpecError(problems)
+    return index, chosen, inputs, judged
+
+
+def _sample_times(system: SlideSystem, duration: float, samples: int | None, numerical: bool) -> FloatArray:
+    """The trace's times [s] (400 per damped period by default), after the duration is checked
+    against the engine's limit."""
+    wn, zeta = system.natural_frequency, system.damping_ratio
+    period = TWO_PI / (wn * math.sqrt(max(1 - zeta * zeta, 1e-12))) if wn > 0 else duration
+    _check_duration(duration, TWO_PI / wn if wn > 0 else math.inf, numerical)
+    count = samples or int(min(max(2_001, duration / period * _SAMPLES_PER_PERIOD), MAX_SAMPLES))
+    return np.linspace(0.0, duration, count)
+
+
+def _no_breakaway_run(name: str, model: str, cavitation: str, duration: float, system: SlideSystem,
+                      times: FloatArray, judge_verdict: str) -> SimulationRun:
+    """The run of a rotor that never breaks away: at rest, P_B at the start pressure."""
+    summary = SimulationSummary(model, cavitation, duration, system.steady_speed, 0.0, math.nan, math.nan, math.nan, 0,
+                                math.nan, 1.0, 0.0, 0.0, system.start_pressure, 0.0, "no-breakaway",
+                                judge_verdict, judge_verdict == "no-breakaway", [SimulationNote("no-breakaway")])
+    zeros = np.zeros_like(times)
+    return SimulationRun(name, summary, times, zeros, np.full_like(times, system.start_pressure),
+                         np.full(times.shape, STICK, dtype=object), zeros)
+
+
+def _summary(model: str, cavitation: str, duration: float, run: _Response, judge_verdict: str,
+             warnings: list[SimulationNote], start_angle: float | None, steady_start: bool,
+             changes: list[tuple[float, float, float, int]]) -> SimulationSummary:
+    """The run's summary, with the notes its response calls for."""
+    verdict = "creeps" if run.stops else "stable"
+    if cavitation == "clamp" and run.clamped_time > 0 and model != "linear":
+        if judge_verdict == "creeps" and verdict == "stable":
+            warnings.append(SimulationNote("cavitation-prevents-creep"))
+    if run.metrics.settled_beyond_window and not run.stops:
+        warnings.append(SimulationNote("settling-beyond-window"))
+    m = run.metrics
+    return SimulationSummary(
+        model=model, cavitation=cavitation, duration=duration, steady_speed=run.steady,
+        peak_speed=m.peak_speed, overshoot=100.0 * (m.peak_speed - run.steady) / run.steady,
+        peak_time=m.peak_time, settling_time=m.settling_time, stops=run.stops, creep_period=m.creep_period,
+        stick_fraction=m.stick_fraction, mean_speed=m.mean_speed, pressure_swing=m.pressure_swing,
+        min_load_pressure=m.min_load_pressure, clamped_time=run.clamped_time, verdict=verdict,
+        judge_verdict=judge_verdict, agrees_with_judge=verdict == judge_verdict, warnings=warnings,
+        start_angle=(float(start_angle or 0.0) if model == "piston" else math.nan),
+        largest_cavity_volume=run.largest_cavity[0], cavity_refill_time=run.largest_cavity[1],
+        steady_start=steady_start, load_changes=changes,
+    )
+
+
 def run_simulation(
     spec: Any, fluid: Fluid | None = None, conditions: OperatingConditions | None = None, *,
     point: str | None = None, model: str = "stick-slip", cavitation: str | None = None,
@@ -263,56 +347,20 @@ def run_simulation(
 
     loaded = as_loaded_spec(spec, fluid, conditions)
     spec = loaded.spec
-    if (start_angle is not None or worst_angle) and model != "piston":
-        raise InputError("a start angle needs the piston model (--model piston)")
-    if start_angle is not None and worst_angle:
-        raise InputError("give a start angle or ask for the worst one, not both")
-    if model not in MODELS:
-        raise InputError(f"model is one of {', '.join(MODELS)}")
-    cavitation = spec.load.cavitation_model if cavitation is None else cavitation
-    if cavitation not in CAVITATION_MODES:
-        raise InputError(f"cavitation is one of {', '.join(CAVITATION_MODES)}, not {cavitation!r}")
-    names = [p.name for p in spec.operating_points]
-    if point is not None and point not in names:
-        raise InputError(f"no operating point {point!r}; the spec has {', '.join(map(repr, names))}")
-    if samples is not None and not 2 <= samples <= MAX_SAMPLES:
-        raise LimitError(f"a trace takes 2 to {MAX_SAMPLES:,} samples; asked for {samples:,}")
-    index = names.index(point) if point else 0
-    chosen = spec.operating_points[index]
-    transformer, fluid = spec.transformer_design(), spec.fluid_properties(index)
-    conditions = OperatingConditions(chosen.swash_angle, chosen.supply_pressure, spec.load_flow(index))
-    judged = assess(transformer, fluid, conditions)
-    # a point judge cannot trust (an overflow, a steady speed no machine reaches) is not simulated
-    from hydrocreep.trust import assessment_problems
-    from hydrocreep.spec.problems import SpecError
-
-    problems = assessment_problems(loaded, judged, [index])
-    if problems:
-        raise SpecError(problems)
-    options = spec.simulation
-    duration = float(options.duration if duration is None else duration)
-    system = SlideSystem.from_design(transformer, fluid, conditions)
-    wn, zeta, w0 = system.natural_frequency, system.damping_ratio, system.steady_speed
-    period = TWO_PI / (wn * math.sqrt(max(1 - zeta * zeta, 1e-12))) if wn > 0 else duration
-    _check_duration(duration, TWO_PI / wn if wn > 0 else math.inf, needs_numerical_engine(spec, model) and model != "linear")
-    count = samples or int(min(max(2_001, duration / period * _SAMPLES_PER_PERIOD), MAX_SAMPLES))
-    times = np.linspace(0.0, duration, count)
+    cavitation = _checked_cavitation(spec, model, cavitation, start_angle, worst_angle, samples)
+    index, chosen, inputs, judged = _trusted_point(loaded, point)
+    duration = float(spec.simulation.duration if duration is None else duration)
+    system = SlideSystem.from_design(*inputs)
+    numerical = needs_numerical_engine(spec, model)
+    times = _sample_times(system, duration, samples, numerical and model != "linear")
     warnings: list[SimulationNote] = []
     judge_verdict = judged.verdict().value
     if judge_verdict == "invalid-friction":
         raise InputError("the Coulomb torque at breakaway is not below the static friction torque "
                          "(invalid-friction): there is no breakaway impulse to simulate")
-
     if not system.breaks_away and not steady_start:
-        summary = SimulationSummary(model, cavitation, duration, w0, 0.0, math.nan, math.nan, math.nan, 0,
-                                    math.nan, 1.0, 0.0, 0.0, system.start_pressure, 0.0, "no-breakaway",
-                                    judge_verdict, judge_verdict == "no-breakaway",
-                                    [SimulationNote("no-breakaway")])
-        zeros = np.zeros_like(times)
-        return SimulationRun(chosen.name, summary, times, zeros, np.full_like(times, system.start_pressure),
-                             np.full(times.shape, STICK, dtype=object), zeros)
+        return _no_breakaway_run(chosen.name, model, cavitation, duration, system, times, judge_verdict)
 
-    numerical = needs_numerical_engine(spec, model)
     if load_steps is None:
         load_steps = [(step.at, step.load_flow) for step in chosen.load_steps]
     if (load_steps or steady_start) and (numerical or model != "stick-slip"):
@@ -334,25 +382,8 @@ def run_simulation(
         run.cavity_volume = simulation.cavity_volume(times)
     else:
         run = _numerical_response(spec, model, system, duration, times, cavitation, progress, chosen.swash_angle,
-                                  start_angle, (transformer, fluid, conditions) if worst_angle else None)
+                                  start_angle, inputs if worst_angle else None)
         start_angle = run.start_angle
-    verdict = "creeps" if run.stops else "stable"
-    if cavitation == "clamp" and run.clamped_time > 0 and model != "linear":
-        if judge_verdict == "creeps" and verdict == "stable":
-            warnings.append(SimulationNote("cavitation-prevents-creep"))
-    if run.metrics.settled_beyond_window and not run.stops:
-        warnings.append(SimulationNote("settling-beyond-window"))
-    m = run.metrics
-    summary = SimulationSummary(
-        model=model, cavitation=cavitation, duration=duration, steady_speed=run.steady,
-        peak_speed=m.peak_speed, overshoot=100.0 * (m.peak_speed - run.steady) / run.steady,
-        peak_time=m.peak_time, settling_time=m.settling_time, stops=run.stops, creep_period=m.creep_period,
-        stick_fraction=m.stick_fraction, mean_speed=m.mean_speed, pressure_swing=m.pressure_swing,
-        min_load_pressure=m.min_load_pressure, clamped_time=run.clamped_time, verdict=verdict,
-        judge_verdict=judge_verdict, agrees_with_judge=verdict == judge_verdict, warnings=warnings,
-        start_angle=(float(start_angle or 0.0) if model == "piston" else math.nan),
-        largest_cavity_volume=run.largest_cavity[0], cavity_refill_time=run.largest_cavity[1],
-        steady_start=steady_start, load_changes=changes,
-    )
+    summary = _summary(model, cavitation, duration, run, judge_verdict, warnings, start_angle, steady_start, changes)
     volume = np.zeros_like(times) if run.cavity_volume is None else run.cavity_volume
     return SimulationRun(chosen.name, summary, times, run.speed, run.pressure, run.state, volume)
