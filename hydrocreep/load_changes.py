@@ -265,6 +265,8 @@ class PointFloors:
     swash_angles: FloatArray
     cavitation: str
     floor: StepDownFloor
+    #: the oil's viscosity at each point [Pa*s] (at its temperature with a viscosity-temperature oil)
+    viscosities: FloatArray = dataclasses.field(default_factory=lambda: np.empty(0))
 
 
 def point_floors(spec: Any) -> PointFloors:
@@ -280,7 +282,8 @@ def point_floors(spec: Any) -> PointFloors:
     return PointFloors(tuple(point.name for point in spec.operating_points),
                        np.broadcast_to(np.asarray(spec.load_flows(), dtype=float), (count,)),
                        np.broadcast_to(np.asarray(conditions.supply_pressure, dtype=float), (count,)),
-                       np.broadcast_to(np.asarray(conditions.swash_angle, dtype=float), (count,)), cavitation, floor)
+                       np.broadcast_to(np.asarray(conditions.swash_angle, dtype=float), (count,)), cavitation, floor,
+                       np.broadcast_to(np.asarray(fluid.viscosity, dtype=float), (count,)))
 
 
 def parse_load_step(text: str, option: str = "--step") -> tuple[float, float]:

@@ -138,6 +138,9 @@ class Rating:
     confidence: Any = None
     #: for a spec: each operating point's step-down floor (:class:`hydrocreep.load_changes.PointFloors`)
     step_down: Any = None
+    #: for a spec: the oil's viscosity where the lowest stable flow is worst [Pa*s], and the load's type
+    flow_viscosity: float = float("nan")
+    load_type: str = ""
 
 
 def breakaway_supply_pressure(transformer: Transformer, swash_angle: FloatArray) -> FloatArray:
@@ -223,7 +226,10 @@ def nameplate_rating(
         else:
             plate = nameplate_rating(transformer, spec.fluid_properties(), supply_pressure_range=ranges.supply_pressure,
                                      swash_angle_range=ranges.swash_angle, rows=rows)
-        return dataclasses.replace(plate, step_down=point_floors(spec))
+        at = plate.flow_temperature
+        viscosity = float(spec.fluid.viscosity_at(at) if at is not None else np.max(spec.fluid_properties().viscosity))
+        return dataclasses.replace(plate, step_down=point_floors(spec), flow_viscosity=viscosity,
+                                   load_type=spec.load.type)
 
     P_min, P_max = supply_pressure_range
 

@@ -224,13 +224,21 @@ def test_the_nameplate_gives_each_points_floor_with_its_conditions() -> None:
 
     result = CliRunner().invoke(app, ["nameplate", str(CONFIGS / "prototype.yaml"), "--format", "json"])
     assert result.exit_code == 0
-    floors = {p["point"]: p for p in json.loads(result.stdout)["step_down"]}
+    low_speed = json.loads(result.stdout)["low_speed"]
+    floors = {p["point"]: p for p in low_speed["step_down"]["points"]}
     assert floors["low-flow"]["step_down_floor"] == pytest.approx(reference_floor(Machine(Q_B=26 / 60000)), rel=1e-6)
-    assert floors["low-flow"]["conditions"] == {"fidelity": "linear", "cavitation": "cavity",
+    assert floors["low-flow"]["conditions"] == {"fidelity": "linear", "cavitation": "cavity", "viscosity": 0.04,
                                                 "from": "the steady state at the point's load flow"}
+    # the data sheet: each use's floor with its conditions; the smoothness is said not to be rated
+    starting = low_speed["starting"]
+    assert starting["conditions"]["viscosity"] == 0.04 and starting["conditions"]["load"] == "constant-flow"
+    assert starting["lowest_stable_flow"] == json.loads(result.stdout)["rating"]["lowest_stable_flow"]
+    assert low_speed["smooth_running"]["rated"] is False
     assert floors["rated"]["step_down_floor"] is None and floors["rated"]["not_reported"] == "cavitates"
-    text = CliRunner().invoke(app, ["nameplate", str(CONFIGS / "prototype.yaml")]).stdout
-    assert "step-down floor 12.65 L/min" in text and "linear model, cavity load" in text
+    for output in ("text", "markdown"):
+        text = CliRunner().invoke(app, ["nameplate", str(CONFIGS / "prototype.yaml"), "--format", output]).stdout
+        assert "step-down floor 12.65 L/min" in text and "linear model, cavity load" in text
+        assert "Starting from standstill" in text and "oil 40.00 mPa*s" in text.replace("\\*", "*")
 
 
 def _simulate(args: list[str]) -> tuple[int, dict]:  # noqa: ANN001

@@ -15,7 +15,7 @@ from hydrocreep.report.display import degrees, json_number, litres_per_minute, m
 from hydrocreep.report.safe_text import markdown_text, printable
 
 __all__ = ["rating_document", "render_rating_json", "render_rating_markdown", "rating_panel", "rating_renderables",
-           "ANY_FLOW_NOTE", "plate_date"]
+           "ANY_FLOW_NOTE", "plate_date", "low_speed_block", "step_down_lines", "SMOOTHNESS_NOT_RATED"]
 
 ANY_FLOW_NOTE = "any positive load flow is stable there: the leakage alone keeps the rotor above the lowest stable speed"
 
@@ -87,8 +87,8 @@ def rating_document(rating: Rating, design: str, generated: datetime.date | None
         "units": {"lowest_stable_speed": "rad/s", "lowest_stable_flow": "m^3/s", "swash_angle": "rad",
                   "supply_pressure": "Pa", "damping_ratio": "1", "natural_frequency": "rad/s",
                   "breakaway_supply_pressure": "Pa", "step_down_floor": "m^3/s", "step_down_floor_speed": "rad/s",
-                  "load_flow": "m^3/s"},
-        **({"step_down": _step_down_document(rating.step_down)} if rating.step_down is not None else {}),
+                  "load_flow": "m^3/s", "viscosity": "Pa*s"},
+        **({"low_speed": _low_speed_document(rating)} if rating.step_down is not None else {}),
         "rows": [
             {
                 "swash_angle": row.swash_angle,
@@ -112,9 +112,57 @@ def _step_down_document(points: Any) -> list[dict[str, Any]]:
              "swash_angle": float(points.swash_angles[k]), "step_down_floor": json_number(floor.flow[k]),
              "step_down_floor_speed": json_number(floor.speed[k]),
              "conditions": {"fidelity": "linear", "cavitation": points.cavitation,
-                            "from": "the steady state at the point's load flow"},
+                            "from": "the steady state at the point's load flow",
+                            "viscosity": float(points.viscosities[k])},
              "not_reported": str(floor.reason[k]) or None}
             for k, name in enumerate(points.names)]
+
+
+#: Why the nameplate has no running-smoothness rating yet.
+SMOOTHNESS_NOT_RATED = ("not rated: the speed ripple of the discrete pistons at a steady point is not computed by "
+                        "this version")
+
+
+def _oil_text(viscosity: float) -> str:
+    return f"oil {significant(viscosity * 1000)} mPa*s" if math.isfinite(viscosity) else "oil viscosity not known"
+
+
+def low_speed_block(rating: Rating) -> list[tuple[str, str]]:
+    """The data sheet's low-speed block: which floor governs which use, each value with its
+    conditions (where it is worst or from which point, supply pressure, swash angle, the oil's
+    viscosity, the load and its cavitation model, the fidelity); empty without a spec."""
+    if rating.step_down is None:
+        return []
+    load = f"{rating.load_type} load"
+    starting = (f"lowest stable flow {_flow_text(rating.lowest_stable_flow)} (worst over the rated range, at "
+                f"{significant(degrees(rating.flow_at[0]))} deg, {significant(megapascal(rating.flow_at[1]))} MPa, "
+                f"{_oil_text(rating.flow_viscosity)}; {load}; closed form of the linear model, Eq. 35-36)"
+                if math.isfinite(rating.lowest_stable_flow) else "– (the rotor breaks away nowhere in the range)")
+    points = rating.step_down
+    steps = [
+        f"from {printable(name)} ({significant(degrees(points.swash_angles[k]))} deg, "
+        f"{significant(megapascal(points.supply_pressures[k]))} MPa, {_oil_text(float(points.viscosities[k]))}): "
+        + step_down_floor_text(points.floor, k, float(points.load_flows[k]), points.cavitation)
+        for k, name in enumerate(points.names)]
+    return [("Starting from standstill (start-up creep)", starting),
+            *((("Running through a step down of the demand" if k == 0 else ""), line) for k, line in enumerate(steps)),
+            ("Running smoothly (speed ripple)", SMOOTHNESS_NOT_RATED)]
+
+
+def _low_speed_document(rating: Rating) -> dict[str, Any]:
+    """:func:`low_speed_block` as JSON: every value with its conditions, SI."""
+    return {
+        "starting": {"governs": "a start from standstill (start-up creep)",
+                     "lowest_stable_flow": json_number(rating.lowest_stable_flow),
+                     "conditions": {"swash_angle": json_number(rating.flow_at[0]),
+                                    "supply_pressure": json_number(rating.flow_at[1]),
+                                    "viscosity": json_number(rating.flow_viscosity), "load": rating.load_type,
+                                    "fidelity": "linear", "worst_over": "the rated range"}},
+        "step_down": {"governs": "a running rotor meeting a step down of the demand",
+                      "points": _step_down_document(rating.step_down)},
+        "smooth_running": {"governs": "running smoothly (speed ripple)", "rated": False,
+                           "why": SMOOTHNESS_NOT_RATED},
+    }
 
 
 def step_down_lines(rating: Rating) -> list[str]:
@@ -201,10 +249,11 @@ def render_rating_markdown(rating: Rating, design: str, generated: datetime.date
             f"{significant(rpm(row.lowest_stable_speed))} | {_flow_text(row.lowest_stable_flow).removesuffix(' L/min')} | "
             f"{_breakaway_text(row, P[0])} |"
         )
-    floors = step_down_lines(rating)
-    if floors:
-        lines += ["", "Step-down floor per operating point (a running rotor stops if the demand steps below it):", ""]
-        lines += [f"- {markdown_text(line)}" for line in floors]
+    block = low_speed_block(rating)
+    if block:
+        lines += ["", "### Low-speed data: which floor governs which use", "", "| use | rated value and its conditions |",
+                  "|---|---|"]
+        lines += [f"| {markdown_text(use)} | {markdown_text(value)} |" for use, value in block]
     return "\n".join(lines) + "\n"
 
 
@@ -258,6 +307,7 @@ def rating_panel(rating: Rating, design: str, generated: datetime.date | None) -
     table = FittedTables(columns, ((("delta", "zeta", "speed", "flow", "away"),),
                                    (("delta", "zeta", "speed", "flow"), ("delta", "away"))))
     panel = Panel(plate, title=Text("hydrocreep rating plate", style="bold"), expand=False, border_style="cyan")
-    floors = [Text("step-down floor per operating point (a running rotor stops if the demand steps below it):"),
-              *(Text(f"  {line}") for line in step_down_lines(rating))] if rating.step_down is not None else []
+    block = low_speed_block(rating)
+    floors = [Text("low-speed data: which floor governs which use", style="bold"),
+              *(Text(f"  {use + ': ' if use else '  '}{value}") for use, value in block)] if block else []
     return Group(panel, *notes, Text("per swash angle (worst over the pressure range)"), table, *floors)
