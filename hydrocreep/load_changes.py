@@ -32,9 +32,23 @@ from hydrocreep import dynamics
 from hydrocreep.assessment import CreepAssessment
 from hydrocreep.design import Fluid, OperatingConditions, Transformer
 
-__all__ = ["StepResponse", "StepDownFloor", "StepDownGate", "undershoot_factor", "step_response",
-           "step_down_floor", "step_down_gate", "PointFloors", "point_floors", "parse_load_step", "FLOOR_REASONS",
-           "engine_stops_after_step", "engine_step_down_floor", "engine_floors", "ENGINE_TOLERANCE"]
+__all__ = [
+    "ENGINE_TOLERANCE",
+    "FLOOR_REASONS",
+    "PointFloors",
+    "StepDownFloor",
+    "StepDownGate",
+    "StepResponse",
+    "engine_floors",
+    "engine_step_down_floor",
+    "engine_stops_after_step",
+    "parse_load_step",
+    "point_floors",
+    "step_down_floor",
+    "step_down_gate",
+    "step_response",
+    "undershoot_factor",
+]
 
 FloatArray = NDArray[np.float64]
 TWO_PI = 2.0 * np.pi
@@ -166,10 +180,10 @@ class StepDownFloor:
     #: ``linear`` (the closed form) or ``nonlinear`` (the exact engine, :func:`engine_step_down_floor`)
     fidelity: str = "linear"
 
-    def __getitem__(self, index: object) -> StepDownFloor:
-        return StepDownFloor(*(np.asarray(getattr(self, name))[index] for name in
-                               ("flow", "speed", "undershoot", "lowest_load_pressure", "reason")),
-                             fidelity=self.fidelity)
+    def __getitem__(self, index: Any) -> StepDownFloor:
+        return StepDownFloor(np.asarray(self.flow)[index], np.asarray(self.speed)[index],
+                             np.asarray(self.undershoot)[index], np.asarray(self.lowest_load_pressure)[index],
+                             np.asarray(self.reason)[index], fidelity=self.fidelity)
 
 
 def _reasons(p: _Point, response: StepResponse, cavitation: ArrayLike, constant_flow: ArrayLike) -> NDArray[np.object_]:
@@ -223,9 +237,9 @@ class StepDownGate:
     def passed(self) -> NDArray[np.bool_]:
         return np.asarray((self.reason == "") & ~self.stops, dtype=bool)
 
-    def __getitem__(self, index: object) -> StepDownGate:
-        return StepDownGate(self.fraction, self.lowest_speed[index], self.reason[index],  # type: ignore[index]
-                            self.stops[index], self.fidelity)  # type: ignore[index]
+    def __getitem__(self, index: Any) -> StepDownGate:
+        return StepDownGate(self.fraction, self.lowest_speed[index], self.reason[index], self.stops[index],
+                            self.fidelity)
 
     def on_engine(self, systems: list[Any], cavitation: Any) -> StepDownGate:
         """The same steps decided by the exact engine for the points with a slide system

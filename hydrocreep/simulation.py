@@ -306,9 +306,9 @@ def _summary(model: str, cavitation: str, duration: float, run: _Response, judge
              changes: list[tuple[float, float, float, int]]) -> SimulationSummary:
     """The run's summary, with the notes its response calls for."""
     verdict = "creeps" if run.stops else "stable"
-    if cavitation == "clamp" and run.clamped_time > 0 and model != "linear":
-        if judge_verdict == "creeps" and verdict == "stable":
-            warnings.append(SimulationNote("cavitation-prevents-creep"))
+    if (cavitation == "clamp" and run.clamped_time > 0 and model != "linear" and judge_verdict == "creeps"
+            and verdict == "stable"):
+        warnings.append(SimulationNote("cavitation-prevents-creep"))
     if run.metrics.settled_beyond_window and not run.stops:
         warnings.append(SimulationNote("settling-beyond-window"))
     m = run.metrics
@@ -348,7 +348,7 @@ def run_simulation(
     loaded = as_loaded_spec(spec, fluid, conditions)
     spec = loaded.spec
     cavitation = _checked_cavitation(spec, model, cavitation, start_angle, worst_angle, samples)
-    index, chosen, inputs, judged = _trusted_point(loaded, point)
+    _, chosen, inputs, judged = _trusted_point(loaded, point)
     duration = float(spec.simulation.duration if duration is None else duration)
     system = SlideSystem.from_design(*inputs)
     numerical = needs_numerical_engine(spec, model)

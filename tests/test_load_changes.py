@@ -17,6 +17,8 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -64,7 +66,7 @@ class Machine:
         omega, P_B = np.linalg.solve(matrix, rhs)
         return float(omega), float(P_B)
 
-    def inputs(self):  # noqa: ANN201 - the three design records of hydrocreep
+    def inputs(self) -> tuple[Any, Any, Any]:
         from hydrocreep.design import Fluid, OperatingConditions, Transformer
 
         return (Transformer(9, 0.020, 0.035, math.radians(15), *(math.radians(120),) * 3, self.J, self.V0, 30.1,
@@ -75,7 +77,7 @@ class Machine:
 def reference_step(m: Machine, Q2: float) -> tuple[float, float]:
     """(first trough of the speed [rad/s], lowest load pressure [Pa]) after the step Q1 -> Q2."""
     start = m.steady(m.Q_B)
-    a, b = m.displacements
+    _, b = m.displacements
     wn = math.sqrt(b * b * (1 + m.C_f) / (TWO_PI**2 * m.J * m.beta * m.V0))   # the order of the period only
 
     def f(_: float, y: np.ndarray) -> tuple[float, float]:
@@ -101,7 +103,7 @@ def reference_floor(m: Machine) -> float:
     return float(brentq(lambda Q2: reference_step(m, Q2)[0], 1e-9, m.Q_B * (1 - 1e-9), xtol=1e-14))
 
 
-def closed_form(m: Machine, cavitation: str = "ignore"):  # noqa: ANN201
+def closed_form(m: Machine, cavitation: str = "ignore") -> Any:
     from hydrocreep.assessment import assess
     from hydrocreep.load_changes import step_down_floor
 
@@ -156,7 +158,7 @@ def test_an_overdamped_point_steps_to_no_flow_without_stopping() -> None:
     assert reference_step(m, 0.0)[0] > 0.0
 
 
-def _leaky_spec(tmp_path, fraction: str) -> str:  # noqa: ANN001
+def _leaky_spec(tmp_path, fraction: str) -> str:
     """The prototype with 1e-7 leakage (zeta 0.16: both points stable, their steps keep P_B above 0)."""
     from conftest import CONFIGS
 
@@ -168,7 +170,7 @@ def _leaky_spec(tmp_path, fraction: str) -> str:  # noqa: ANN001
 
 
 @pytest.mark.parametrize("fraction", ["0.24", "0.27", "0.5"])
-def test_the_step_down_gate_fails_where_the_integrated_step_stops_with_its_own_rule(tmp_path, fraction: str) -> None:  # noqa: ANN001
+def test_the_step_down_gate_fails_where_the_integrated_step_stops_with_its_own_rule(tmp_path: Path, fraction: str) -> None:
     import json
 
     from typer.testing import CliRunner
@@ -193,14 +195,15 @@ def test_the_step_down_gate_fails_where_the_integrated_step_stops_with_its_own_r
     assert rules == ({"step-down"} if not all(expected.values()) else set())
 
 
-def test_a_step_down_fraction_out_of_range_is_refused_at_its_line(tmp_path) -> None:  # noqa: ANN001
+def test_a_step_down_fraction_out_of_range_is_refused_at_its_line(tmp_path: Path) -> None:
     from typer.testing import CliRunner
 
     from hydrocreep.cli import app
 
     path = _leaky_spec(tmp_path, "1.5")
     result = CliRunner().invoke(app, ["judge", path])
-    line = next(k for k, text in enumerate(open(path, encoding="utf-8"), 1) if "min_step_down" in text)
+    line = next(k for k, text in enumerate(Path(path).read_text(encoding="utf-8").splitlines(), 1)
+                if "min_step_down" in text)
     assert result.exit_code == 2 and f"leaky.yaml:{line}: gate.min_step_down" in result.output
     assert "Traceback" not in result.output
 
@@ -217,9 +220,9 @@ def test_the_nameplate_gives_each_points_floor_with_its_conditions() -> None:
     the rated point's step to its linear floor cavitates, so the cavity load has none given."""
     import json
 
+    from conftest import CONFIGS
     from typer.testing import CliRunner
 
-    from conftest import CONFIGS
     from hydrocreep.cli import app
 
     result = CliRunner().invoke(app, ["nameplate", str(CONFIGS / "prototype.yaml"), "--format", "json"])
@@ -241,12 +244,12 @@ def test_the_nameplate_gives_each_points_floor_with_its_conditions() -> None:
         assert "Starting from standstill" in text and "oil 40.00 mPa*s" in text.replace("\\*", "*")
 
 
-def _simulate(args: list[str]) -> tuple[int, dict]:  # noqa: ANN001
+def _simulate(args: list[str]) -> tuple[int, dict[str, Any]]:
     import json
 
+    from conftest import CONFIGS
     from typer.testing import CliRunner
 
-    from conftest import CONFIGS
     from hydrocreep.cli import app
 
     result = CliRunner().invoke(app, ["simulate", str(CONFIGS / "prototype.yaml"), "--format", "json", *args])
@@ -279,7 +282,7 @@ def test_the_engine_after_a_step_meets_the_integrated_trough() -> None:
     assert lowest_pressure > 0.0   # no cavity: the engine's slide is the reference's whole response
     run = simulate_stick_slip(SlideSystem.from_design(*m.inputs()), 0.5, "cavity", steady_start=True,
                               load_steps=[(0.1, 18 / 60000)])
-    ((time, flow, lowest, stops),) = run.load_change_responses()
+    ((_, _, lowest, stops),) = run.load_change_responses()
     assert stops == 0 and lowest == pytest.approx(trough, rel=1e-9)
     speed, _, state = run.trace(np.array([0.0, 0.05, 0.0999]))
     assert speed == pytest.approx([m.steady(m.Q_B)[0]] * 3, rel=1e-12) and set(state) == {"slide"}
@@ -298,9 +301,9 @@ def test_at_nonlinear_fidelity_the_floor_is_bisected_on_the_exact_engine() -> No
     cavitates, now has one from the engine with the cavity model."""
     import json
 
+    from conftest import CONFIGS
     from typer.testing import CliRunner
 
-    from conftest import CONFIGS
     from hydrocreep.cli import app
 
     result = CliRunner().invoke(app, ["judge", str(CONFIGS / "prototype.yaml"), "--fidelity", "nonlinear",
@@ -314,7 +317,7 @@ def test_at_nonlinear_fidelity_the_floor_is_bisected_on_the_exact_engine() -> No
     assert rated["step_down_floor_not_reported"] is None and 0 < rated["step_down_floor"] < 40 / 60000
 
 
-def _point_with_steps(tmp_path, steps: str) -> str:  # noqa: ANN001
+def _point_with_steps(tmp_path, steps: str) -> str:
     from conftest import CONFIGS
 
     text = (CONFIGS / "prototype.yaml").read_text(encoding="utf-8").replace(
@@ -326,7 +329,7 @@ def _point_with_steps(tmp_path, steps: str) -> str:  # noqa: ANN001
     return str(path)
 
 
-def test_a_points_load_steps_drive_simulate(tmp_path) -> None:  # noqa: ANN001
+def test_a_points_load_steps_drive_simulate(tmp_path: Path) -> None:
     """The spec's steps are the --step ones: the same summary of the change."""
     import json
 
@@ -352,13 +355,14 @@ def test_a_points_load_steps_drive_simulate(tmp_path) -> None:  # noqa: ANN001
     ("[{at: -1 s, load_flow: 19 L/min}]", "load_steps[0].at", ">= 0"),
     ("[{load_flow: 19 L/min}]", "load_steps[0].at", ""),
 ])
-def test_a_load_step_that_cannot_be_read_is_refused_at_its_line(tmp_path, steps: str, field: str, words: str) -> None:  # noqa: ANN001
+def test_a_load_step_that_cannot_be_read_is_refused_at_its_line(tmp_path: Path, steps: str, field: str, words: str) -> None:
     from typer.testing import CliRunner
 
     from hydrocreep.cli import app
 
     path = _point_with_steps(tmp_path, steps)
-    line = next(k for k, text in enumerate(open(path, encoding="utf-8"), 1) if "load_steps" in text)
+    line = next(k for k, text in enumerate(Path(path).read_text(encoding="utf-8").splitlines(), 1)
+                if "load_steps" in text)
     result = CliRunner().invoke(app, ["simulate", path])
     assert result.exit_code == 2 and "Traceback" not in result.output
     assert f"steps.yaml:{line}: operating_points[1].{field}" in result.output and words in result.output

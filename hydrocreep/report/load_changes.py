@@ -6,7 +6,7 @@ from __future__ import annotations
 import math
 from typing import Any
 
-__all__ = ["STEP_DOWN_REASONS", "step_down_floor_text", "step_down_conditions"]
+__all__ = ["STEP_DOWN_REASONS", "step_down_conditions", "step_down_floor_text"]
 
 #: Why a step down is not judged at linear fidelity, by :data:`hydrocreep.load_changes.FLOOR_REASONS`.
 STEP_DOWN_REASONS = {

@@ -140,8 +140,8 @@ def low_speed_block(rating: Rating) -> list[tuple[str, str]]:
                 if math.isfinite(rating.lowest_stable_flow) else "– (the rotor breaks away nowhere in the range)")
     points = rating.step_down
     steps = [
-        f"from {printable(name)} ({significant(degrees(points.swash_angles[k]))} deg, "
-        f"{significant(megapascal(points.supply_pressures[k]))} MPa, {_oil_text(float(points.viscosities[k]))}): "
+        (f"from {printable(name)} ({significant(degrees(points.swash_angles[k]))} deg, "
+         f"{significant(megapascal(points.supply_pressures[k]))} MPa, {_oil_text(float(points.viscosities[k]))}): ")
         + step_down_floor_text(points.floor, k, float(points.load_flows[k]), points.cavitation)
         for k, name in enumerate(points.names)]
     return [("Starting from standstill (start-up creep)", starting),
@@ -170,8 +170,8 @@ def step_down_lines(rating: Rating) -> list[str]:
     points = rating.step_down
     if points is None:
         return []
-    return [f"{printable(name)} ({significant(degrees(points.swash_angles[k]))} deg, "
-            f"{significant(megapascal(points.supply_pressures[k]))} MPa): "
+    return [(f"{printable(name)} ({significant(degrees(points.swash_angles[k]))} deg, "
+             f"{significant(megapascal(points.supply_pressures[k]))} MPa): ")
             + step_down_floor_text(points.floor, k, float(points.load_flows[k]), points.cavitation)
             for k, name in enumerate(points.names)]
 
