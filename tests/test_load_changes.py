@@ -373,3 +373,30 @@ def test_the_schema_knows_a_points_load_steps() -> None:
 
     step = spec_json_schema()["$defs"]["LoadStepSpec"]
     assert set(step["properties"]) == {"at", "load_flow", "over"} and set(step["required"]) == {"at", "load_flow"}
+
+
+@pytest.mark.parametrize("new_flow", [30 / 60000, 10 / 60000])
+def test_a_step_inside_a_cavity_carries_the_void_on(new_flow: float) -> None:
+    """The rated point stepped to 20 L/min opens a cavity at 541.8 ms; a second step at 548 ms,
+    inside it, goes on from the void the load had drawn: V_c is the integral of the deficit
+    Q_B(t) - omega b/2pi over the cavity (trapezoid rule on 200,000 steps: error ~1e-14 m^3),
+    across the change, and continuous at it."""
+    from hydrocreep.stick_slip import SlideSystem, simulate_stick_slip
+
+    m = Machine()
+    system = SlideSystem.from_design(*m.inputs())
+    run = simulate_stick_slip(system, 0.7, "cavity", steady_start=True,
+                              load_steps=[(0.5, 20 / 60000), (0.548, new_flow)])
+    cavity = next(p for p in run.phases if p.kind == "cavity")
+    assert cavity.start < 0.548 == cavity.end   # cut by the change
+    later = next(p for p in run.phases if p.start == 0.548)
+    assert later.kind == "cavity" and later.volume > 0.0
+    end = later.end if math.isfinite(later.end) else 0.7
+    t = np.linspace(cavity.start, min(end, 0.7), 200_001)
+    speed, _, _ = run.trace(t)
+    demand = np.where(t < 0.548, 20 / 60000, new_flow)
+    deficit = demand - speed * m.displacements[1] / TWO_PI
+    integral = np.concatenate([[0.0], np.cumsum((deficit[1:] + deficit[:-1]) / 2 * np.diff(t))])
+    # one step of the grid straddles the change, where the deficit jumps: its trapezoid is off by
+    # at most (jump/2) dt ~ 1e-4 m^3/s x 4e-8 s
+    assert np.max(np.abs(run.cavity_volume(t) - integral)) < 1e-11
