@@ -35,6 +35,7 @@ from hydrocreep.design import Fluid, OperatingConditions, Transformer
 __all__ = [
     "ENGINE_TOLERANCE",
     "FLOOR_REASONS",
+    "MAX_HORIZON_PERIODS",
     "PointFloors",
     "StepDownFloor",
     "StepDownGate",
@@ -327,12 +328,18 @@ def parse_load_step(text: str, option: str = "--step") -> tuple[float, float]:
 ENGINE_TOLERANCE = 1e-6
 
 
+#: Most natural periods a step's response is followed for (the bound on the decay times below).
+MAX_HORIZON_PERIODS = 30.0
+
+
 def _engine_horizon(system: Any) -> float:
-    """How long a step's response is followed for a stop [s]: three natural periods and three
-    decay times ``1/(zeta omega_n)`` of the slide (the linear excursion is then below 5 % of the
-    step's, and its first trough, the deepest, long past)."""
+    """How long a step's response is followed for a stop [s]: three natural periods (as the
+    nonlinear start-up check) and three decay times ``1/(zeta omega_n)`` of the slide, at most
+    :data:`MAX_HORIZON_PERIODS` periods in all (the linear excursion is then below 5 % of the
+    step's, or 30 troughs past the first, the deepest of the linear response)."""
     wn, zeta = system.natural_frequency, system.damping_ratio
-    return 3.0 * TWO_PI / wn + 3.0 / (zeta * wn)
+    period = TWO_PI / wn
+    return min(3.0 * period + 3.0 / (zeta * wn), MAX_HORIZON_PERIODS * period)
 
 
 def engine_stops_after_step(system: Any, flow: float, cavitation: str) -> bool:
