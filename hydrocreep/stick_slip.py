@@ -25,6 +25,11 @@ two consecutive extrema, whose times are known analytically, a phase's speed or 
 monotone, so a sign change between them is the only crossing; it is then located by
 ``brentq`` to ~1e-13 s. Nothing is stepped over, and no regularised sign() is involved.
 
+A run starts at breakaway or, for a running machine, in the steady state at the point's load
+flow, and the demand may step during it (``load_steps``): the phase running at a step is cut
+there and the next goes on from its state (a cavity with the void it has drawn), with the new
+Q_B, so a load change is exact too (docs/derivations.md, section 13).
+
 The breakaway level: the rotor restarts when the torque of Eq. 12 at rest reaches
 ``T_s - T_c``, the impulse of Eq. 14. With T_c from Eq. 4 this is exactly "the driving torque
 reaches T_s", at ``P_B0 = (a P_A - 2 pi T_s)/b``; with a T_c given in the spec it is the start
