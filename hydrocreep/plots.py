@@ -397,12 +397,18 @@ def plot_simulation(run: Any, design: str, path: Path, comparison: Any = None) -
             for panel in (top, bottom):
                 panel.fill_between(t_ms, 0, 1, where=inside, transform=panel.get_xaxis_transform(), color=colour,
                                    alpha=0.15, gid=state, label=label if panel is top else None)
+    for k, (time, flow, _, stops) in enumerate(run.summary.load_changes):
+        top.axvline(time * 1000.0, color=PALETTE["black"], linestyle="--", linewidth=0.8,
+                    label="load step" if k == 0 else None, gid="load-step")
+        top.annotate(f"{flow * 60_000.0:.4g} L/min" + (f", {stops} stop(s)" if stops else ""), (time * 1000.0, 1.0),
+                     xycoords=("data", "axes fraction"), fontsize=7, va="top", ha="left", color=PALETTE["black"])
     top.set_ylabel("speed ω [rpm]")
     top.set_title(f"{_design_title(design, run.point)}: {run.summary.model}, {run.summary.verdict}")
     top.grid(True, alpha=0.3)
     top.legend(fontsize=8, loc="lower right")
     bottom.axhline(0.0, color=PALETTE["black"], linewidth=0.8)
-    panels[-1].set_xlabel("time since breakaway t [ms]")
+    panels[-1].set_xlabel("time from the steady state t [ms]" if run.summary.steady_start
+                          else "time since breakaway t [ms]")
     bottom.set_ylabel("load pressure P_B [MPa]")
     bottom.grid(True, alpha=0.3)
     bottom.legend(fontsize=8, loc="lower right")

@@ -14,11 +14,12 @@ from typing import Any
 
 from hydrocreep.assessment import Verdict
 from hydrocreep.judging import DesignJudgement, JudgeReport
+from hydrocreep.report.load_changes import STEP_DOWN_REASONS
 from hydrocreep.report.safe_text import printable
 from hydrocreep.rules import RULE_IDS, failure_rule_id, verdict_passed
 
 __all__ = ["Rule", "RULES", "Finding", "findings", "point_message", "failure_message", "probability_text",
-           "failure_rule", "NO_TOLERANCES_NOTE", "Note", "notes", "fidelity_difference"]
+           "failure_rule", "step_down_text", "NO_TOLERANCES_NOTE", "Note", "notes", "fidelity_difference"]
 
 
 @dataclass(frozen=True)
@@ -38,6 +39,8 @@ RULES: dict[str, Rule] = {
         Rule("invalid-friction", "Invalid friction data", "The Coulomb torque at breakaway is at least the static friction torque."),
         Rule("creep-probability", "Creep probability", "Too many of the units built to the spec's tolerances "
              "creep: the upper end of the 95 % interval exceeds the gate's max_creep_probability."),
+        Rule("step-down", "Stops after a step down", "The running rotor stops when the demand steps from the "
+             "point's load flow down to the gate's min_step_down fraction of it (the step-down floor is above it)."),
         Rule("invalid-spec", "Invalid spec", "The spec file cannot be read or validated."),
         Rule("unused-waiver", "Unused waiver", "A waiver of the spec matches no failure: the point passes, fails by "
              "another rule, or does not exist (a failure of the gate with --strict-waivers)."),
@@ -201,10 +204,28 @@ def failure_message(design: DesignJudgement, index: int) -> str:
     """:func:`point_message` for the ``index``-th point of a judged design, with the two
     smallest changes that would make it pass; and the creep probability where it fails."""
     probability = "" if design.probability_passed(index) else probability_text(design, index)
+    step = "" if design.step_down_passed(index) else step_down_text(design, index)
+    extra = "; and ".join(part for part in (probability, step) if part)
     if verdict_passed(design, index):
-        return probability
+        return extra
     message = _verdict_failure(design, index)
-    return f"{message}; and {probability}" if probability else message
+    return f"{message}; and {extra}" if extra else message
+
+
+def step_down_text(design: DesignJudgement, index: int) -> str:
+    """Why point ``index`` fails ``gate.min_step_down``: the step stops the rotor, or cannot be
+    judged at linear fidelity."""
+    gate = design.step_down_gate
+    flow = float(design.load_flows[index]) * 60_000.0
+    step = f"a step of the demand from {flow:.4g} to {flow * gate.fraction:.4g} L/min (min_step_down {gate.fraction:g})"
+    reason = str(gate.reason[index])
+    if reason:
+        return f"{step} cannot be judged: {STEP_DOWN_REASONS[reason]}"
+    floor = float(design.step_down.flow[index]) * 60_000.0
+    floor_text = f"; the step-down floor is {floor:.4g} L/min" if math.isfinite(floor) else ""
+    how = (f"its speed would undershoot to {float(gate.lowest_speed[index]):.3g} rad/s" if gate.fidelity == "linear"
+           else f"the exact engine, {design.loaded.spec.load.cavitation_model} load")
+    return f"{step} stops the running rotor ({how}){floor_text}"
 
 
 def _verdict_failure(design: DesignJudgement, index: int) -> str:

@@ -13,7 +13,8 @@ from hydrocreep.assessment import Verdict
 from hydrocreep.judging import DesignJudgement, JudgeReport
 from hydrocreep.report.display import degrees, litres_per_minute, megapascal, rpm, significant
 from hydrocreep.report.findings import (NO_TOLERANCES_NOTE, advice_text, cavitation_note, fidelity_lines,
-                                        probability_text)
+                                        probability_text, step_down_text)
+from hydrocreep.report.load_changes import step_down_floor_text
 from hydrocreep.report.safe_text import printable
 from hydrocreep.report.table import Cell, Styler, box_table, fitted_layout, title_lines
 from hydrocreep.report.wrapping import console_parts, read_by_a_person, wrap_lines
@@ -189,6 +190,7 @@ def render_text(report: JudgeReport, out: Console, err: Console, quiet: bool = F
                 name = printable(design.loaded.spec.operating_points[index].name)
                 line = f"{name}: {probability_text(design, index)}"
                 chunks.append(wrap(line, "bold" if not design.probability_passed(index) else None))
+        chunks.extend(_step_down_lines(design, wrap, quiet))
         for index, suggestions in sorted(design.advice.items()):
             if quiet:
                 break
@@ -224,6 +226,23 @@ def print_wrapped(console: Console, text: Text) -> None:
     """A sentence printed on ``console``, wrapped at its width, never inside a number."""
     for part, soft_wrap in console_parts(text, console.width):
         console.print(part, soft_wrap=soft_wrap)
+
+
+def _step_down_lines(design: DesignJudgement, wrap: Wrapper, quiet: bool) -> list[str]:
+    """Each point's step-down floor with its conditions, and the gate's step where it fails (bold),
+    each wrapped at the width by ``wrap(line, style)``."""
+    lines = []
+    for index, point in enumerate(design.loaded.spec.operating_points):
+        if quiet and design.passed[index]:
+            continue
+        name = printable(point.name)
+        if design.step_down is not None and not quiet:
+            floor = step_down_floor_text(design.step_down, index, float(design.load_flows[index]),
+                                         design.loaded.spec.load.cavitation_model)
+            lines.append(wrap(f"{name}: {floor}", "dim"))
+        if not design.step_down_passed(index):
+            lines.append(wrap(f"{name}: {step_down_text(design, index)}", "bold"))
+    return lines
 
 
 def _accepted_cells(report: JudgeReport, design: DesignJudgement) -> dict[int, str]:

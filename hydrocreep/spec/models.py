@@ -14,7 +14,7 @@ from typing import Annotated, Any, Literal
 
 import numpy as np
 from pydantic import (BaseModel, BeforeValidator, ConfigDict, Field, StrictBool, StrictInt, StrictStr, TypeAdapter,
-                      WithJsonSchema, model_validator)
+                      WithJsonSchema, field_validator, model_validator)
 
 from hydrocreep.design import Fluid, OperatingConditions, Transformer
 from hydrocreep.errors import InputError
@@ -217,6 +217,22 @@ def _walther_oil(points: tuple[tuple[float, float], ...] | None, iso_vg: float |
                                  else density_temperature, expansion or 0.0)
 
 
+class LoadStepSpec(_SpecModel):
+    """A change of the load flow during ``hydrocreep simulate`` (:mod:`hydrocreep.load_changes`)."""
+
+    at: quantity("time", "when the demand changes, from the start of the run", exclusive_minimum=False)  # type: ignore[valid-type]
+    load_flow: quantity("volume flow", "Q_B after the change", exclusive_minimum=False)  # type: ignore[valid-type]
+    over: quantity("time", "the change's ramp time; 0 for a step (ramps are not supported yet)",  # type: ignore[valid-type]
+                   exclusive_minimum=False) = 0.0
+
+    @field_validator("over")
+    @classmethod
+    def _a_step(cls, value: float) -> float:
+        if value > 0.0:
+            raise ValueError("a ramp (over > 0) is not supported yet; give a step, over: 0 s")
+        return value
+
+
 class OperatingPointSpec(_SpecModel):
     """One start-up case: the swash angle and the steps of supply pressure and load flow."""
 
@@ -225,6 +241,8 @@ class OperatingPointSpec(_SpecModel):
     supply_pressure: declared("supply_pressure")  # type: ignore[valid-type]
     load_flow: declared("load_flow", "a constant-flow load (a throttle sets its own)") | None = None  # type: ignore[valid-type]
     temperature: declared("temperature", "with a viscosity-temperature fluid") | None = None  # type: ignore[valid-type]
+    load_steps: list[LoadStepSpec] = Field(default_factory=list, description="changes of the load flow during "
+                                           "hydrocreep simulate (the exact engine)")
 
 
 class GateSpec(_SpecModel):
@@ -237,6 +255,10 @@ class GateSpec(_SpecModel):
     max_creep_probability: number(  # type: ignore[valid-type]
         "with tolerances: at most this fraction of the units built may creep at a point (judged on the upper "
         "end of the 95 % interval of the estimate)", maximum=1.0) | None = None
+    min_step_down: number(  # type: ignore[valid-type]
+        "a running rotor must survive a step of the demand from each point's load flow down to this fraction of it "
+        "without stopping (the step-down floor, docs/derivations.md section 13)", maximum=1.0,
+        exclusive_maximum=True) | None = None
     samples: Annotated[StrictInt, Field(ge=100, le=10_000_000, description="units drawn for the creep probability")] = 20_000
     seed: Annotated[StrictInt, Field(ge=0, description="seed of the draws")] = 0
 
@@ -437,7 +459,7 @@ class WaiverSpec(_SpecModel):
 
     point: Annotated[StrictStr, Field(min_length=1, description="the operating point's name")]
     rule: Annotated[StrictStr, Field(min_length=1, description="the rule id of the failure, as the reports give it "
-                                     "(creep, low-margin, no-breakaway, unstable, invalid-friction, creep-probability)")]
+                                     "(creep, low-margin, no-breakaway, unstable, invalid-friction, creep-probability, step-down)")]
     reason: Annotated[StrictStr, Field(min_length=1, description="why the failure is accepted")]
     owner: Annotated[StrictStr, Field(min_length=1, description="who answers for it")] | None = None
     expires: Annotated[_Date, Field(description="the last day the waiver applies (YYYY-MM-DD)")]

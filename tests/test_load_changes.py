@@ -1,0 +1,402 @@
+"""The step-down floor (hydrocreep.load_changes) against an independent integration.
+
+The reference integrates Eq. 10 + 12 (sliding, the paper's linear model) with scipy's
+``solve_ivp`` (DOP853, rtol 1e-12) from the steady state at Q1, found by solving the two steady
+equations with numpy, written from the paper's equations alone (Eq. 1, 4, 5, 10, 12), not from
+hydrocreep's code. The demand steps to Q2 at t = 0; the first trough of the speed is the event
+d omega/dt = 0 (rising), the lowest load pressure the events dP_B/dt = 0 (rising) over the first
+three natural periods (later minima are smaller excursions of a damped response). The reference
+floor is the Q2 at which the trough is 0, located by Brent's method to 1e-14 m^3/s.
+
+Tolerance 1e-6 relative (the issue's): the integration is good to ~1e-10 in the trough, so the
+reference floor to ~1e-9; the closed form is exact, and a wrong undershoot factor (M against M^2,
+or the overshoot of a start-up in place of a step) would differ by percent.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+from scipy.optimize import brentq
+
+TWO_PI = 2.0 * math.pi
+
+
+@dataclasses.dataclass(frozen=True)
+class Machine:
+    """configs/prototype.yaml in SI, the paper's symbols; keyword arguments change a value."""
+
+    Q_B: float = 40 / 60000
+    P_A: float = 10e6
+    delta: float = math.radians(30)
+    J: float = 0.01
+    V0: float = 1e-3
+    beta: float = 1 / 1.7e9
+    mu: float = 0.04
+    C_d: float = 2.35e4
+    C_f: float = 0.0537
+    C_s: float = 4.26e-9
+
+    @property
+    def displacements(self) -> tuple[float, float]:
+        """Eq. 1: |V_A|, |V_B| [m^3/rev] for 9 pistons of 20 mm on R = 35 mm, gamma = 15 deg, equal ports."""
+        k = 2 * (math.pi * 0.020**2 / 4) * 9 * 0.035 * math.tan(math.radians(15))
+        alpha = math.radians(120)
+        return k * math.sin(alpha / 2) * math.sin(self.delta), k * math.sin(alpha / 2) * math.sin(alpha / 2 + self.delta)
+
+    def rates(self, omega: float, P_B: float, Q_B: float) -> tuple[float, float]:
+        """(domega/dt, dP_B/dt) of Eq. 12 and Eq. 10."""
+        a, b = self.displacements
+        torque = (a * self.P_A * (1 - self.C_f) - b * P_B * (1 + self.C_f) - self.C_d * self.mu * omega * (a + b)) / TWO_PI
+        flow = omega * b / TWO_PI - self.C_s * b * P_B / (TWO_PI * self.mu) - Q_B
+        return torque / self.J, flow / (self.beta * self.V0)
+
+    def steady(self, Q_B: float) -> tuple[float, float]:
+        """(omega, P_B) with both rates zero: the two equations are linear, solved by numpy."""
+        a, b = self.displacements
+        matrix = np.array([[self.C_d * self.mu * (a + b), b * (1 + self.C_f)],
+                           [b, -self.C_s * b / self.mu]])
+        rhs = np.array([a * self.P_A * (1 - self.C_f), TWO_PI * Q_B])
+        omega, P_B = np.linalg.solve(matrix, rhs)
+        return float(omega), float(P_B)
+
+    def inputs(self) -> tuple[Any, Any, Any]:
+        from hydrocreep.design import Fluid, OperatingConditions, Transformer
+
+        return (Transformer(9, 0.020, 0.035, math.radians(15), *(math.radians(120),) * 3, self.J, self.V0, 30.1,
+                            self.C_d, self.C_f, self.C_s, 2.0),
+                Fluid(self.mu, self.beta), OperatingConditions(self.delta, self.P_A, self.Q_B))
+
+
+def reference_step(m: Machine, Q2: float) -> tuple[float, float]:
+    """(first trough of the speed [rad/s], lowest load pressure [Pa]) after the step Q1 -> Q2."""
+    start = m.steady(m.Q_B)
+    _, b = m.displacements
+    wn = math.sqrt(b * b * (1 + m.C_f) / (TWO_PI**2 * m.J * m.beta * m.V0))   # the order of the period only
+
+    def f(_: float, y: np.ndarray) -> tuple[float, float]:
+        return m.rates(y[0], y[1], Q2)
+
+    def trough(_: float, y: np.ndarray) -> float:
+        return m.rates(y[0], y[1], Q2)[0]
+
+    def pressure_minimum(_: float, y: np.ndarray) -> float:
+        return m.rates(y[0], y[1], Q2)[1]
+
+    trough.direction = 1.0
+    pressure_minimum.direction = 1.0
+    sol = solve_ivp(f, (0.0, 3 * TWO_PI / wn), list(start), events=[trough, pressure_minimum], method="DOP853",
+                    rtol=1e-12, atol=[1e-9, 1e-3])
+    troughs, minima = (np.reshape(found, (-1, 2)) for found in sol.y_events)
+    lowest_pressure = min([start[1], *minima[:, 1]])
+    # without a trough (no undershoot) the speed falls monotonically to its last value
+    return (float(troughs[0, 0]) if len(troughs) else float(sol.y[0, -1])), float(lowest_pressure)
+
+
+def reference_floor(m: Machine) -> float:
+    return float(brentq(lambda Q2: reference_step(m, Q2)[0], 1e-9, m.Q_B * (1 - 1e-9), xtol=1e-14))
+
+
+def closed_form(m: Machine, cavitation: str = "ignore") -> Any:
+    from hydrocreep.assessment import assess
+    from hydrocreep.load_changes import step_down_floor
+
+    t, f, c = m.inputs()
+    return step_down_floor(assess(t, f, c), t, f, c, cavitation)
+
+
+DESIGNS = {
+    "prototype at 40 L/min": Machine(),
+    "prototype at 26 L/min": Machine(Q_B=26 / 60000),
+    "a tenth of the oil volume (zeta 0.04)": Machine(V0=1e-4),
+    "a heavier rotor at 80 bar": Machine(J=0.05, P_A=8e6),
+}
+
+
+@pytest.mark.parametrize("name", list(DESIGNS))
+def test_the_floor_is_where_the_integrated_step_response_first_touches_zero(name: str) -> None:
+    m = DESIGNS[name]
+    floor = closed_form(m)
+    assert floor.reason[()] == ""
+    expected = reference_floor(m)
+    assert float(floor.flow) == pytest.approx(expected, rel=1e-6)
+    assert float(floor.speed) == pytest.approx(m.steady(expected)[0], rel=1e-6)
+    # and the lowest load pressure of that step, the test of the closed form's validity
+    assert float(floor.lowest_load_pressure) == pytest.approx(reference_step(m, expected)[1], rel=1e-6)
+
+
+def test_the_prototype_floor_is_the_issues_19_5_l_min() -> None:
+    """The issue's number, from M = 0.96 at zeta = 0.012: about 19.5 L/min from 40 L/min."""
+    assert float(closed_form(Machine()).flow) * 60000 == pytest.approx(19.5, abs=0.05)
+
+
+def test_a_floor_whose_step_cavitates_is_not_reported_for_a_cavitating_load() -> None:
+    """From 40 L/min the linear response to the floor takes P_B to -1.2 MPa (the reference says
+    so independently): for the cavity and clamp models the closed form does not hold there."""
+    m = Machine()
+    assert reference_step(m, reference_floor(m))[1] < -1e6
+    for model in ("cavity", "clamp"):
+        floor = closed_form(m, model)
+        assert math.isnan(float(floor.flow)) and floor.reason[()] == "cavitates"
+    # at 26 L/min the step to the floor keeps P_B above 0: the same value for every model
+    low = Machine(Q_B=26 / 60000)
+    assert float(closed_form(low, "cavity").flow) == float(closed_form(low, "ignore").flow)
+
+
+def test_an_overdamped_point_steps_to_no_flow_without_stopping() -> None:
+    """zeta >= 1: no undershoot, so any step down keeps the rotor turning: the floor is 0 flow,
+    where the reference's speed stays positive (leakage alone keeps it turning)."""
+    m = Machine(C_s=1e-6)   # 235 times the leakage: zeta > 1
+    floor = closed_form(m)
+    assert float(floor.undershoot) == 0.0 and float(floor.flow) == 0.0
+    assert reference_step(m, 0.0)[0] > 0.0
+
+
+def _leaky_spec(tmp_path, fraction: str) -> str:
+    """The prototype with 1e-7 leakage (zeta 0.16: both points stable, their steps keep P_B above 0)."""
+    from conftest import CONFIGS
+
+    text = (CONFIGS / "prototype.yaml").read_text(encoding="utf-8").replace("leakage: 4.26e-9", "leakage: 1.0e-7")
+    text = text.replace("  min_margin: 1.1 ", f"  min_step_down: {fraction}\n  min_margin: 1.1 ")
+    path = tmp_path / "leaky.yaml"
+    path.write_text(text, encoding="utf-8")
+    return str(path)
+
+
+@pytest.mark.parametrize("fraction", ["0.24", "0.27", "0.5"])
+def test_the_step_down_gate_fails_where_the_integrated_step_stops_with_its_own_rule(tmp_path: Path, fraction: str) -> None:
+    import json
+
+    from typer.testing import CliRunner
+
+    from hydrocreep.cli import app
+
+    path = _leaky_spec(tmp_path, fraction)
+    expected = {}
+    for name, flow in (("low-flow", 26 / 60000), ("rated", 40 / 60000)):
+        m = Machine(C_s=1e-7, Q_B=flow)
+        trough, lowest_pressure = reference_step(m, flow * float(fraction))
+        assert lowest_pressure > 0.0     # the step is inside the closed form's validity for a cavity load
+        expected[name] = trough > 0.0
+    # the floors are 25.4 % and 29.5 % of the flow: 0.24 stops both, 0.27 the rated point only, 0.5 neither
+    assert list(expected.values()) == {"0.24": [False, False], "0.27": [True, False], "0.5": [True, True]}[fraction]
+    result = CliRunner().invoke(app, ["judge", path, "--format", "json"])
+    points = {p["point"]: p for p in json.loads(result.stdout)["points"]}
+    assert {name: p["step_down_passed"] for name, p in points.items()} == expected
+    assert result.exit_code == (0 if all(expected.values()) else 1)
+    sarif = json.loads(CliRunner().invoke(app, ["judge", path, "--format", "sarif"]).stdout)
+    rules = {r["ruleId"] for r in sarif["runs"][0]["results"]}
+    assert rules == ({"step-down"} if not all(expected.values()) else set())
+
+
+def test_a_step_down_fraction_out_of_range_is_refused_at_its_line(tmp_path: Path) -> None:
+    from typer.testing import CliRunner
+
+    from hydrocreep.cli import app
+
+    path = _leaky_spec(tmp_path, "1.5")
+    result = CliRunner().invoke(app, ["judge", path])
+    line = next(k for k, text in enumerate(Path(path).read_text(encoding="utf-8").splitlines(), 1)
+                if "min_step_down" in text)
+    assert result.exit_code == 2 and f"leaky.yaml:{line}: gate.min_step_down" in result.output
+    assert "Traceback" not in result.output
+
+
+def test_the_schema_knows_the_step_down_gate() -> None:
+    from hydrocreep.spec.schema import spec_json_schema
+
+    gate = spec_json_schema()["$defs"]["GateSpec"]["properties"]["min_step_down"]
+    assert "step" in str(gate)
+
+
+def test_the_nameplate_gives_each_points_floor_with_its_conditions() -> None:
+    """configs/prototype.yaml: the low-flow point's floor is the reference's (1e-6, as above);
+    the rated point's step to its linear floor cavitates, so the cavity load has none given."""
+    import json
+
+    from conftest import CONFIGS
+    from typer.testing import CliRunner
+
+    from hydrocreep.cli import app
+
+    result = CliRunner().invoke(app, ["nameplate", str(CONFIGS / "prototype.yaml"), "--format", "json"])
+    assert result.exit_code == 0
+    low_speed = json.loads(result.stdout)["low_speed"]
+    floors = {p["point"]: p for p in low_speed["step_down"]["points"]}
+    assert floors["low-flow"]["step_down_floor"] == pytest.approx(reference_floor(Machine(Q_B=26 / 60000)), rel=1e-6)
+    assert floors["low-flow"]["conditions"] == {"fidelity": "linear", "cavitation": "cavity", "viscosity": 0.04,
+                                                "from": "the steady state at the point's load flow"}
+    # the data sheet: each use's floor with its conditions; the smoothness is said not to be rated
+    starting = low_speed["starting"]
+    assert starting["conditions"]["viscosity"] == 0.04 and starting["conditions"]["load"] == "constant-flow"
+    assert starting["lowest_stable_flow"] == json.loads(result.stdout)["rating"]["lowest_stable_flow"]
+    assert low_speed["smooth_running"]["rated"] is False
+    assert floors["rated"]["step_down_floor"] is None and floors["rated"]["not_reported"] == "cavitates"
+    for output in ("text", "markdown"):
+        text = CliRunner().invoke(app, ["nameplate", str(CONFIGS / "prototype.yaml"), "--format", output]).stdout
+        assert "step-down floor 12.65 L/min" in text and "linear model, cavity load" in text
+        assert "Starting from standstill" in text and "oil 40.00 mPa*s" in text.replace("\\*", "*")
+
+
+def _simulate(args: list[str]) -> tuple[int, dict[str, Any]]:
+    import json
+
+    from conftest import CONFIGS
+    from typer.testing import CliRunner
+
+    from hydrocreep.cli import app
+
+    result = CliRunner().invoke(app, ["simulate", str(CONFIGS / "prototype.yaml"), "--format", "json", *args])
+    return result.exit_code, (json.loads(result.stdout) if result.exit_code == 0 else {"output": result.output})
+
+
+@pytest.mark.parametrize("margin", [-0.01, 0.01])
+def test_a_step_below_the_floor_stops_the_rotor_in_simulate_and_one_above_does_not(margin: float) -> None:
+    """The low-flow point (26 L/min, a cavity load): the floor from the reference integration,
+    12.65 L/min; a step 0.01 L/min below it stops the running rotor, 0.01 L/min above it not.
+    The step's response keeps P_B above 0, so the cavity model's engine meets the same floor."""
+    floor = reference_floor(Machine(Q_B=26 / 60000)) * 60000
+    target = floor + margin
+    code, document = _simulate(["--point", "low-flow", "--from-steady", "--step", f"0.2 s: {target:.6f} L/min",
+                                "--duration", "1.5 s"])
+    assert code == 0, document
+    (change,) = document["summary"]["load_changes"]
+    assert change["time"] == pytest.approx(0.2, rel=1e-12)
+    assert change["load_flow"] == pytest.approx(target / 60000, rel=1e-6)   # written to 1e-6 L/min
+    assert (change["stops"] > 0) == (margin < 0) and (document["summary"]["stops"] > 0) == (margin < 0)
+
+
+def test_the_engine_after_a_step_meets_the_integrated_trough() -> None:
+    """From the steady state at 26 L/min to 18 L/min: the exact engine's lowest speed after the
+    step is the reference's first trough (1e-9 relative: closed forms against rtol 1e-12)."""
+    from hydrocreep.stick_slip import SlideSystem, simulate_stick_slip
+
+    m = Machine(Q_B=26 / 60000)
+    trough, lowest_pressure = reference_step(m, 18 / 60000)
+    assert lowest_pressure > 0.0   # no cavity: the engine's slide is the reference's whole response
+    run = simulate_stick_slip(SlideSystem.from_design(*m.inputs()), 0.5, "cavity", steady_start=True,
+                              load_steps=[(0.1, 18 / 60000)])
+    ((_, _, lowest, stops),) = run.load_change_responses()
+    assert stops == 0 and lowest == pytest.approx(trough, rel=1e-9)
+    speed, _, state = run.trace(np.array([0.0, 0.05, 0.0999]))
+    assert speed == pytest.approx([m.steady(m.Q_B)[0]] * 3, rel=1e-12) and set(state) == {"slide"}
+
+
+@pytest.mark.parametrize("text", ["1 s 20 L/min", "1 s: 20 bar", "-1 s: 20 L/min", "1 s: 30 L/min over 0.2 s"])
+def test_a_step_that_cannot_be_read_is_refused_with_exit_2(text: str) -> None:
+    code, document = _simulate(["--step", text])
+    assert code == 2 and "--step" in document["output"] and "Traceback" not in document["output"]
+
+
+def test_at_nonlinear_fidelity_the_floor_is_bisected_on_the_exact_engine() -> None:
+    """judge --fidelity nonlinear: the low-flow point's floor (its step keeps P_B above 0) is the
+    reference's within the bisection's width, 1e-6 of the point's flow, and never below it (the
+    upper end of the bracket, a flow known not to stop); the rated point, whose linear floor
+    cavitates, now has one from the engine with the cavity model."""
+    import json
+
+    from conftest import CONFIGS
+    from typer.testing import CliRunner
+
+    from hydrocreep.cli import app
+
+    result = CliRunner().invoke(app, ["judge", str(CONFIGS / "prototype.yaml"), "--fidelity", "nonlinear",
+                                      "--format", "json"])
+    points = {p["point"]: p for p in json.loads(result.stdout)["points"]}
+    low = points["low-flow"]
+    expected = reference_floor(Machine(Q_B=26 / 60000))
+    assert expected - 1e-12 <= low["step_down_floor"] <= expected + 1e-6 * 26 / 60000 + 1e-12
+    assert low["step_down_floor_conditions"]["fidelity"] == "nonlinear"
+    rated = points["rated"]
+    assert rated["step_down_floor_not_reported"] is None and 0 < rated["step_down_floor"] < 40 / 60000
+
+
+def _point_with_steps(tmp_path, steps: str) -> str:
+    from conftest import CONFIGS
+
+    text = (CONFIGS / "prototype.yaml").read_text(encoding="utf-8").replace(
+        "  - {name: rated,    swash_angle: 30 deg, supply_pressure: 100 bar, load_flow: 40 L/min}",
+        "  - name: rated\n    swash_angle: 30 deg\n    supply_pressure: 100 bar\n    load_flow: 40 L/min\n"
+        f"    load_steps: {steps}")
+    path = tmp_path / "steps.yaml"
+    path.write_text(text, encoding="utf-8")
+    return str(path)
+
+
+def test_a_points_load_steps_drive_simulate(tmp_path: Path) -> None:
+    """The spec's steps are the --step ones: the same summary of the change."""
+    import json
+
+    from typer.testing import CliRunner
+
+    from hydrocreep.cli import app
+
+    path = _point_with_steps(tmp_path, "[{at: 0.2 s, load_flow: 19 L/min, over: 0 s}]")
+    runner = CliRunner()
+    from_spec = runner.invoke(app, ["simulate", path, "--point", "rated", "--from-steady", "--duration", "0.6 s",
+                                    "--format", "json"])
+    from_option = runner.invoke(app, ["simulate", path, "--point", "rated", "--from-steady", "--duration", "0.6 s",
+                                      "--format", "json", "--step", "0.2 s: 19 L/min"])
+    assert from_spec.exit_code == 0 and from_option.exit_code == 0
+    changes = json.loads(from_spec.stdout)["summary"]["load_changes"]
+    assert changes == json.loads(from_option.stdout)["summary"]["load_changes"]
+    assert changes[0]["stops"] > 0    # 19 L/min is below the rated point's floor (19.52 L/min)
+
+
+@pytest.mark.parametrize(("steps", "field", "words"), [
+    ("[{at: 0.2 s, load_flow: 19 L/min, over: 0.1 s}]", "load_steps[0].over", "ramp"),
+    ("[{at: 0.2 s, load_flow: 19 bar}]", "load_steps[0].load_flow", "volume flow"),
+    ("[{at: -1 s, load_flow: 19 L/min}]", "load_steps[0].at", ">= 0"),
+    ("[{load_flow: 19 L/min}]", "load_steps[0].at", ""),
+])
+def test_a_load_step_that_cannot_be_read_is_refused_at_its_line(tmp_path: Path, steps: str, field: str, words: str) -> None:
+    from typer.testing import CliRunner
+
+    from hydrocreep.cli import app
+
+    path = _point_with_steps(tmp_path, steps)
+    line = next(k for k, text in enumerate(Path(path).read_text(encoding="utf-8").splitlines(), 1)
+                if "load_steps" in text)
+    result = CliRunner().invoke(app, ["simulate", path])
+    assert result.exit_code == 2 and "Traceback" not in result.output
+    assert f"steps.yaml:{line}: operating_points[1].{field}" in result.output and words in result.output
+
+
+def test_the_schema_knows_a_points_load_steps() -> None:
+    from hydrocreep.spec.schema import spec_json_schema
+
+    step = spec_json_schema()["$defs"]["LoadStepSpec"]
+    assert set(step["properties"]) == {"at", "load_flow", "over"} and set(step["required"]) == {"at", "load_flow"}
+
+
+@pytest.mark.parametrize("new_flow", [30 / 60000, 10 / 60000])
+def test_a_step_inside_a_cavity_carries_the_void_on(new_flow: float) -> None:
+    """The rated point stepped to 20 L/min opens a cavity at 541.8 ms; a second step at 548 ms,
+    inside it, goes on from the void the load had drawn: V_c is the integral of the deficit
+    Q_B(t) - omega b/2pi over the cavity (trapezoid rule on 200,000 steps: error ~1e-14 m^3),
+    across the change, and continuous at it."""
+    from hydrocreep.stick_slip import SlideSystem, simulate_stick_slip
+
+    m = Machine()
+    system = SlideSystem.from_design(*m.inputs())
+    run = simulate_stick_slip(system, 0.7, "cavity", steady_start=True,
+                              load_steps=[(0.5, 20 / 60000), (0.548, new_flow)])
+    cavity = next(p for p in run.phases if p.kind == "cavity")
+    assert cavity.start < 0.548 == cavity.end   # cut by the change
+    later = next(p for p in run.phases if p.start == 0.548)
+    assert later.kind == "cavity" and later.volume > 0.0
+    end = later.end if math.isfinite(later.end) else 0.7
+    t = np.linspace(cavity.start, min(end, 0.7), 200_001)
+    speed, _, _ = run.trace(t)
+    demand = np.where(t < 0.548, 20 / 60000, new_flow)
+    deficit = demand - speed * m.displacements[1] / TWO_PI
+    integral = np.concatenate([[0.0], np.cumsum((deficit[1:] + deficit[:-1]) / 2 * np.diff(t))])
+    # one step of the grid straddles the change, where the deficit jumps: its trapezoid is off by
+    # at most (jump/2) dt ~ 1e-4 m^3/s x 4e-8 s
+    assert np.max(np.abs(run.cavity_volume(t) - integral)) < 1e-11
