@@ -252,3 +252,20 @@ def test_in_a_pipe_a_located_message_keeps_its_line(tmp_path) -> None:
     assert result.exit_code == 2
     located = [line for line in result.stderr.splitlines() if line.startswith(str(bad))]
     assert len(located) == 1 and "rotor_inertia" in located[0] and len(located[0]) > 160
+
+
+def test_an_indented_sentence_with_double_spaces_keeps_its_styles_when_wrapped() -> None:
+    """The nameplate's data-sheet block is indented: its continuation lines used to be searched
+    in the text with the wrapper's indent, which is not there (ValueError: an internal error)."""
+    from rich.text import Text
+
+    from hydrocreep.report.wrapping import console_parts
+
+    text = Text("  Starting:  lowest stable flow 32.63 L/min (worst over the rated range, at 11.31 deg)")
+    text.stylize("bold", 2, 11)
+    ((wrapped, _),) = console_parts(text, 40)
+    lines = wrapped.plain.split("\n")
+    assert all(len(line) <= 40 for line in lines)
+    assert " ".join(" ".join(lines).split()) == " ".join(text.plain.split())
+    assert "32.63 L/min" in wrapped.plain
+    assert any(span.style == "bold" for span in wrapped.spans)

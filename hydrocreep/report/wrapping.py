@@ -85,12 +85,24 @@ def _wrap_rich_text(text: Any, width: int) -> Any:
     for line in plain.split("\n"):
         lines = wrap_lines(line, width)
         position = start
+        indent = len(line) - len(line.lstrip(" "))
         for number, part in enumerate(lines):
-            body = part[len(CONTINUATION):] if number else part
-            found = plain.index(body, position) if body else position
-            piece = text[found: found + len(body)]
-            pieces.append(Text(CONTINUATION) + piece if number else piece)
-            position = found + len(body)
+            # the part's words, found in order in the plain text: the piece keeps the text's own
+            # spacing (two spaces stay two) and a continuation's indent is the wrapper's
+            found = position if number == 0 else None
+            end = position
+            for word in part.split():
+                at = plain.index(word, end)
+                found = at if found is None else found
+                end = at + len(word)
+            if found is None:
+                continue
+            if number == 0:
+                found = min(found, start + indent) if indent else found
+            piece = text[found:end]
+            prefix = " " * indent + CONTINUATION
+            pieces.append(Text(prefix) + piece if number else piece)
+            position = end
         start += len(line) + 1
     joined = Text("\n").join(pieces)
     joined.end = text.end
