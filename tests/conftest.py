@@ -9,6 +9,8 @@ from pathlib import Path
 import pytest
 from hypothesis import settings
 
+from hydrocreep.design import Fluid, OperatingConditions, Transformer
+
 # Hypothesis: CI runs a fixed, derandomized set of examples, so that a run can be repeated
 # exactly; a developer's run explores new examples each time (HYPOTHESIS_PROFILE=explore or
 # =deep to choose).
@@ -16,8 +18,6 @@ settings.register_profile("ci", max_examples=150, derandomize=True, print_blob=T
 settings.register_profile("explore", max_examples=150)
 settings.register_profile("deep", max_examples=2_000)
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci" if os.environ.get("CI") else "explore"))
-
-from hydrocreep.design import Fluid, OperatingConditions, Transformer
 
 REPO = Path(__file__).resolve().parent.parent
 CONFIGS = REPO / "configs"
@@ -27,35 +27,35 @@ DEG = math.pi / 180.0
 
 def prototype_transformer(**changes: object) -> Transformer:
     """configs/prototype.yaml in SI; keyword arguments replace fields."""
-    values: dict[str, object] = dict(
-        piston_count=9,
-        piston_diameter=0.020,
-        pitch_radius=0.035,
-        swash_inclination=15 * DEG,
-        wrap_angle_A=120 * DEG,
-        wrap_angle_B=120 * DEG,
-        wrap_angle_T=120 * DEG,
-        rotor_inertia=0.01,
-        fluid_volume=1e-3,
-        static_friction_torque=30.1,
-        viscous_loss=2.35e4,
-        mechanical_loss=0.0537,
-        leakage_coefficient=4.26e-9,
-        coulomb_friction_torque=2.0,
-    )
+    values: dict[str, object] = {
+        "piston_count": 9,
+        "piston_diameter": 0.020,
+        "pitch_radius": 0.035,
+        "swash_inclination": 15 * DEG,
+        "wrap_angle_A": 120 * DEG,
+        "wrap_angle_B": 120 * DEG,
+        "wrap_angle_T": 120 * DEG,
+        "rotor_inertia": 0.01,
+        "fluid_volume": 1e-3,
+        "static_friction_torque": 30.1,
+        "viscous_loss": 2.35e4,
+        "mechanical_loss": 0.0537,
+        "leakage_coefficient": 4.26e-9,
+        "coulomb_friction_torque": 2.0,
+    }
     values.update(changes)
     return Transformer(**values)  # type: ignore[arg-type]
 
 
 def prototype_fluid(**changes: object) -> Fluid:
-    values: dict[str, object] = dict(viscosity=0.04, compressibility=1.0 / 1.7e9)
+    values: dict[str, object] = {"viscosity": 0.04, "compressibility": 1.0 / 1.7e9}
     values.update(changes)
     return Fluid(**values)  # type: ignore[arg-type]
 
 
 def low_flow_point(**changes: object) -> OperatingConditions:
     """The prototype's 26 L/min point: delta = 30 deg, P_A = 10 MPa."""
-    values: dict[str, object] = dict(swash_angle=30 * DEG, supply_pressure=10e6, load_flow=26.0 / 60000.0)
+    values: dict[str, object] = {"swash_angle": 30 * DEG, "supply_pressure": 10e6, "load_flow": 26.0 / 60000.0}
     values.update(changes)
     return OperatingConditions(**values)  # type: ignore[arg-type]
 
@@ -70,43 +70,15 @@ def fluid() -> Fluid:
     return prototype_fluid()
 
 
-def _cache_folder() -> Path:
-    folder = Path(os.environ.get("HYDROCREEP_TEST_CACHE", Path.home() / ".cache" / "hydrocreep-tests"))
-    folder.mkdir(parents=True, exist_ok=True)
-    return folder
+#: ``junit-10.xsd``, the JUnit schema of the Jenkins xUnit plugin, as pytest tests its own JUnit
+#: output against it; where it comes from: tests/schemas/README.md.
+JUNIT_XSD = Path(__file__).resolve().parent / "schemas" / "junit-10.xsd"
 
 
 @pytest.fixture(scope="session")
 def junit_xsd() -> Path:
-    """``junit-10.xsd``, the JUnit schema of the Jenkins xUnit plugin, as pytest ships it in its
-    source distribution (``testing/example_scripts/junit-10.xsd``, which pytest's own JUnit
-    output is tested against). Taken once from PyPI with pip and cached; in CI a failure to
-    get it fails the tests, elsewhere it skips them."""
-    import subprocess
-    import sys
-    import tarfile
-    import tempfile
-    from importlib.metadata import version
-
-    target = _cache_folder() / "junit-10.xsd"
-    if target.exists():
-        return target
-    pytest_version = version("pytest")
-    with tempfile.TemporaryDirectory() as download:
-        completed = subprocess.run(
-            [sys.executable, "-m", "pip", "download", "--quiet", "--no-deps", "--no-binary", ":all:",
-             f"pytest=={pytest_version}", "-d", download], capture_output=True, text=True, timeout=300)
-        archives = list(Path(download).glob("pytest-*.tar.gz"))
-        if completed.returncode != 0 or not archives:
-            message = f"cannot download pytest's sdist for junit-10.xsd: {completed.stderr[-500:]}"
-            if os.environ.get("CI"):
-                pytest.fail(message)
-            pytest.skip(message)
-        with tarfile.open(archives[0]) as archive:
-            member = archive.getmember(f"pytest-{pytest_version}/testing/example_scripts/junit-10.xsd")
-            data = archive.extractfile(member).read()  # type: ignore[union-attr]
-    target.write_bytes(data)
-    return target
+    """The committed ``junit-10.xsd`` (no network at test time)."""
+    return JUNIT_XSD
 
 
 def sarif_schema() -> dict[str, object]:
