@@ -59,8 +59,9 @@ def chunk_mapper(workers: int | None = None, scheduler: str | None = None
             # failed heartbeat (CommClosedError) at ERROR, with a traceback, after a run that
             # succeeded; only a critical one is shown
             cluster = stack.enter_context(distributed.LocalCluster(
-                n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None,
-                silence_logs=logging.CRITICAL))
+                n_workers=workers, threads_per_worker=1, processes=True, silence_logs=logging.CRITICAL,
+                # ports the system chooses and no dashboards: runs on one machine never contend
+                scheduler_port=0, dashboard_address=None, worker_dashboard_address=None))
             client = stack.enter_context(distributed.Client(cluster))
 
         def map_chunks(function: Callable[..., Any], arguments: Sequence[tuple[Any, ...]],

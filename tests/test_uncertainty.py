@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import math
+import socket
 import subprocess
 import sys
 from pathlib import Path
@@ -109,7 +110,8 @@ def test_throttle_operating_point_solves_the_flow_balance() -> None:
         P_A, K, mu = rng.uniform(5e6, 2e7), rng.uniform(5e-9, 5e-8), rng.uniform(0.01, 0.1)
         C_f, C_d, C_s = rng.uniform(0, 0.1), rng.uniform(0, 5e4), rng.uniform(1e-9, 1e-7)
 
-        def balance(w: float) -> float:
+        def balance(w: float, a: float = a, b: float = b, P_A: float = P_A, mu: float = mu, C_f: float = C_f,
+                    C_d: float = C_d, C_s: float = C_s, K: float = K) -> float:
             p = float(dynamics.load_pressure_from_motion(a, b, P_A, w, 0.0, 0.0, mu, C_f, C_d))
             return w * b / (2 * math.pi) - C_s * b * p / (2 * math.pi * mu) - K * math.sqrt(max(p, 0.0))
 
@@ -303,12 +305,12 @@ def test_uncertainty_json_has_the_contracts_keys() -> None:
 def test_judge_gates_the_creep_probability() -> None:
     result = runner.invoke(app, ["judge", str(TOLERANCED), "-f", "json"])
     assert result.exit_code == 1
-    rated = [p for p in json.loads(result.stdout)["points"] if p["point"] == "rated"][0]
+    rated = next(p for p in json.loads(result.stdout)["points"] if p["point"] == "rated")
     assert rated["verdict"] == "stable" and rated["margin"] > 1.1  # the nominal design passes
     assert rated["creep_probability_interval"][1] > rated["max_creep_probability"] == 0.05
     assert rated["passed"] is False
     loose = runner.invoke(app, ["judge", str(TOLERANCED), "-f", "json", "--max-creep-probability", "0.5"])
-    rated = [p for p in json.loads(loose.stdout)["points"] if p["point"] == "rated"][0]
+    rated = next(p for p in json.loads(loose.stdout)["points"] if p["point"] == "rated")
     assert rated["passed"] is True
 
 
@@ -318,10 +320,43 @@ def test_a_spec_without_tolerances_says_so() -> None:
 
 
 def test_a_scheduler_that_does_not_answer_exits_2() -> None:
+    """The address is a port this test holds, bound and not listening (the system chose it):
+    nothing can answer there, whatever else runs on the machine, and a connection to it is
+    refused at once."""
     pytest.importorskip("distributed")
-    result = runner.invoke(app, ["uncertainty", str(TOLERANCED), "--samples", "100", "--scheduler",
-                                 "tcp://127.0.0.1:9"])
+    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as held:
+        held.bind(("127.0.0.1", 0))
+        port = held.getsockname()[1]
+        result = runner.invoke(app, ["uncertainty", str(TOLERANCED), "--samples", "100", "--scheduler",
+                                     f"tcp://127.0.0.1:{port}"])
     assert result.exit_code == 2 and "no Dask scheduler answers" in result.output
+
+
+def test_a_local_cluster_takes_no_fixed_port(monkeypatch: pytest.MonkeyPatch) -> None:
+    """--workers N starts its scheduler on a port the system chooses and no dashboard, so that
+    two runs (or test sessions) on one machine never contend for a port."""
+    import contextlib
+    import types
+
+    import hydrocreep.cluster as cluster
+
+    started: dict[str, object] = {}
+
+    @contextlib.contextmanager
+    def local_cluster(**options: object):
+        started.update(options)
+        yield object()
+
+    @contextlib.contextmanager
+    def client(_cluster: object):
+        yield object()
+
+    fake = types.SimpleNamespace(LocalCluster=local_cluster, Client=client, as_completed=iter)
+    monkeypatch.setattr(cluster, "_distributed", lambda: fake)
+    with cluster.chunk_mapper(workers=2):
+        pass
+    assert started["scheduler_port"] == 0 and started["dashboard_address"] is None
+    assert started.get("worker_dashboard_address") is None
 
 
 @pytest.mark.slow
@@ -401,11 +436,11 @@ def test_a_cluster_run_that_succeeds_prints_nothing_on_stderr(tmp_path: Path) ->
         "    return 2 * k\n"
         "with chunk_mapper(workers=2) as map_chunks:\n"
         "    print(map_chunks(noisy, [(1,), (2,), (3,)]))\n")
-    completed = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300, cwd=tmp_path)
+    completed = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300, cwd=tmp_path, check=False)
     assert completed.returncode == 0 and completed.stdout == "[2, 4, 6]\n", completed.stderr
     assert completed.stderr == ""
     run = subprocess.run([sys.executable, "-m", "hydrocreep", "uncertainty", str(TOLERANCED), "--samples", "2000",
-                          "--workers", "2"], capture_output=True, text=True, timeout=300)
+                          "--workers", "2"], capture_output=True, text=True, timeout=300, check=False)
     assert run.returncode == 0 and "2,000 units drawn" in run.stdout, run.stderr
     assert run.stderr == ""
 
@@ -648,7 +683,7 @@ def test_every_judge_format_carries_a_creep_probability_failure(output_format: s
     assert "internal error" not in result.output
     text = result.stdout
     if output_format == "json":
-        rated = [p for p in json.loads(text)["points"] if p["point"] == "rated"][0]
+        rated = next(p for p in json.loads(text)["points"] if p["point"] == "rated")
         assert rated["creep_probability"] > 0.05 and rated["passed"] is False
     elif output_format == "gitlab":
         issues = json.loads(text)
