@@ -107,17 +107,17 @@ def advise_points(
     if not parameters:
         return [[] for _ in range(F)]
 
-    def points(item: object) -> object:
-        return dataclasses.replace(item, **{  # type: ignore[type-var]
+    def points(item: Any) -> Any:
+        return dataclasses.replace(item, **{
             f.name: np.broadcast_to(np.asarray(getattr(item, f.name), dtype=float), (F,))
-            for f in dataclasses.fields(item) if getattr(item, f.name) is not None})  # type: ignore[arg-type]
+            for f in dataclasses.fields(item) if getattr(item, f.name) is not None})
 
     inputs = [points(item) for item in (transformer, fluid, conditions)]
     out: list[list[Suggestion]] = []
     for start in range(0, F, _BLOCK):
         rows = np.arange(start, min(start + _BLOCK, F))
-        out.extend(_advise_block(*(rows_of(item, rows) for item in inputs), gates[rows], parameters,  # type: ignore[arg-type]
-                                 bounds or {}))
+        out.extend(_advise_block(rows_of(inputs[0], rows), rows_of(inputs[1], rows), rows_of(inputs[2], rows),
+                                 gates[rows], parameters, bounds or {}))
     return out
 
 
@@ -148,8 +148,8 @@ def _advise_block(
     for k, path in enumerate(parameters):
         parameter = PARAMETERS[path]
         holder = {"transformer": transformer, "fluid": fluid, "point": conditions}[parameter.target]
-        value = points(getattr(holder, parameter.field))
-        present[:, k] = 1.0 / value if parameter.inverse else value
+        given = points(getattr(holder, parameter.field))
+        present[:, k] = 1.0 / given if parameter.inverse else given
     usable = np.isfinite(present) & (present > 0)  # a ratio about 0 means nothing
     safe = np.where(usable, present, 1.0)
     wrap_T = points(transformer.wrap_angle_T)
@@ -167,9 +167,10 @@ def _advise_block(
     grid = np.exp(np.log(low)[..., None] + (np.log(high) - np.log(low))[..., None] * fractions)
     grid = np.sort(np.concatenate([grid, safe[..., None]], axis=-1), axis=-1)
 
+    items: tuple[Any, ...] = (transformer, fluid, conditions)
     base = tuple(dataclasses.replace(item, **{
         f.name: points(getattr(item, f.name))[:, None] for f in dataclasses.fields(item)
-        if getattr(item, f.name) is not None}) for item in (transformer, fluid, conditions))
+        if getattr(item, f.name) is not None}) for item in items)
     targets = {"transformer": 0, "fluid": 1, "point": 2}
 
     def evaluate(values: FloatArray, where: NDArray[np.bool_]) -> tuple[FloatArray, FloatArray]:
@@ -192,7 +193,7 @@ def _advise_block(
     def assess_pairs(values: FloatArray, point: NDArray[np.intp],
                      column: NDArray[np.intp]) -> tuple[NDArray[np.bool_], FloatArray]:
         n = values.shape[-1]
-        inputs = [rows_of(item, point) for item in base]
+        inputs: list[Any] = [rows_of(item, point) for item in base]
         fields: dict[tuple[int, str], FloatArray] = {}
         for k, path in enumerate(parameters):
             mine = column == k
@@ -212,7 +213,7 @@ def _advise_block(
         for (target, name), array in fields.items():
             inputs[target] = dataclasses.replace(inputs[target], **{name: array})
         with np.errstate(all="ignore"):
-            result = assess(*inputs, verdicts_only=True)  # type: ignore[arg-type]
+            result = assess(*inputs, verdicts_only=True)
         # the margin where it means something (stable or creeping points); -inf where the
         # rotor never starts or the friction data contradict each other
         judged = np.isin(result.verdict_code, (_STABLE, _CREEPS))

@@ -27,7 +27,7 @@ from dataclasses import dataclass, fields
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from hydrocreep import creep, dynamics, geometry
 from hydrocreep.design import Fluid, OperatingConditions, Transformer
@@ -37,7 +37,7 @@ __all__ = ["Verdict", "CreepAssessment", "assess"]
 FloatArray = NDArray[np.float64]
 
 
-class Verdict(str, enum.Enum):
+class Verdict(str, enum.Enum):  # noqa: UP042 - StrEnum would change str(Verdict.X) in every report
     """Outcome of the creep test at one operating point."""
 
     STABLE = "stable"
@@ -150,8 +150,8 @@ def _expanded(values: FloatArray, shape: tuple[int, ...]) -> FloatArray:
 
 
 def _startup_min_load_pressure(
-    a: FloatArray, b: FloatArray, P_A: FloatArray, Q_B: object, J: FloatArray, beta: object, V0: object,
-    mu: object, C_f: object, C_d: object, C_s: object, impulse: FloatArray, omega_n: FloatArray, zeta: FloatArray,
+    a: FloatArray, b: FloatArray, P_A: FloatArray, Q_B: ArrayLike, J: FloatArray, beta: ArrayLike, V0: ArrayLike,
+    mu: ArrayLike, C_f: ArrayLike, C_d: ArrayLike, C_s: ArrayLike, impulse: FloatArray, omega_n: FloatArray, zeta: FloatArray,
     P_B_steady: FloatArray,
 ) -> FloatArray:
     """Lowest P_B of the closed-form start-up: ``P_B - P_B(steady)`` is a free response of
@@ -195,7 +195,8 @@ def assess(
     # blocks and their concatenation.
     result: CreepAssessment | None = None
     for start in range(0, shape[0], rows):
-        part = _assess(*(_block(item, shape, start, start + rows) for item in inputs), verdicts_only)
+        part = _assess(_block(transformer, shape, start, start + rows), _block(fluid, shape, start, start + rows),
+                       _block(conditions, shape, start, start + rows), verdicts_only)
         if result is None:
             result = CreepAssessment(**{
                 f.name: np.empty(shape, dtype=getattr(part, f.name).dtype) for f in fields(CreepAssessment)})
@@ -205,7 +206,7 @@ def assess(
     return result
 
 
-def _values(item: Transformer | Fluid | OperatingConditions) -> list[object]:
+def _values(item: Transformer | Fluid | OperatingConditions) -> list[ArrayLike]:
     return [getattr(item, f.name) for f in fields(item) if getattr(item, f.name) is not None]
 
 
@@ -248,11 +249,11 @@ def _assess(transformer: Transformer, fluid: Fluid, conditions: OperatingConditi
     a, b = np.abs(V_A), np.abs(V_B)
     P_A = np.asarray(c.supply_pressure, dtype=float)
     J, T_s = np.asarray(t.rotor_inertia, dtype=float), np.asarray(t.static_friction_torque, dtype=float)
-    losses = dict(
-        mechanical_loss=t.mechanical_loss,
-        viscous_loss=t.viscous_loss,
-        leakage_coefficient=t.leakage_coefficient,
-    )
+    losses = {
+        "mechanical_loss": t.mechanical_loss,
+        "viscous_loss": t.viscous_loss,
+        "leakage_coefficient": t.leakage_coefficient,
+    }
 
     omega_n = dynamics.natural_frequency(a, b, J, f.compressibility, t.fluid_volume, **losses)
     zeta = dynamics.damping_ratio(

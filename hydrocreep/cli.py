@@ -202,7 +202,7 @@ def _root(
     ] = False,
 ) -> None:
     """Creep (stick-slip) check of hydraulic transformer designs."""
-    global _debug
+    global _debug  # noqa: PLW0603 - the callback's one way to hand --debug to main()'s handler
     _debug = debug
 
 
@@ -595,7 +595,7 @@ def uncertainty(
                                          help="random: pseudo-random; sobol: scrambled Sobol' sequence; lhs: Latin "
                                          "hypercube.")] = "random",
     fidelity: Annotated[
-        Optional[str], typer.Option("--fidelity", metavar="[linear|nonlinear|piston]",
+        str, typer.Option("--fidelity", metavar="[linear|nonlinear|piston]",
                           callback=_choice("--fidelity", ("linear", "nonlinear", "piston")),
                           help="Count creep by the closed form (linear), the exact stick-slip engine with the "
                                "load's cavitation model (nonlinear, ms a draw) or the discrete pistons at the worst "
@@ -839,8 +839,8 @@ def simulate(
 
         seconds = comparison_duration(measured, seconds)
     angle = _quantity_option(start_angle, "angle", "--start-angle") if start_angle is not None else None
-    options = dict(point=point, model=model, cavitation=cavitation, duration=seconds, samples=samples,
-                   start_angle=angle, worst_angle=worst_angle)
+    options: dict[str, Any] = {"point": point, "model": model, "cavitation": cavitation, "duration": seconds, "samples": samples,
+               "start_angle": angle, "worst_angle": worst_angle}
     if needs_numerical_engine(loaded.spec, model) and sys.stderr.isatty():
         from rich.progress import Progress
 

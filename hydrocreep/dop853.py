@@ -121,10 +121,7 @@ def _initial_step(fun: RightHandSide, t0: float, y0: Vector, t_end: float, max_s
     y1 = [v + h0 * d for v, d in zip(y0, f0)]
     f1 = fun(t0 + h0, y1)
     d2 = _rms([(b - a) / s for a, b, s in zip(f0, f1, scale)]) / h0
-    if d1 <= 1e-15 and d2 <= 1e-15:
-        h1 = max(1e-6, h0 * 1e-3)
-    else:
-        h1 = (0.01 / max(d1, d2)) ** (1.0 / 8.0)
+    h1 = max(1e-6, h0 * 1e-3) if d1 <= 1e-15 and d2 <= 1e-15 else (0.01 / max(d1, d2)) ** (1.0 / 8.0)
     return min(100 * h0, h1, interval, max_step)
 
 
@@ -262,7 +259,7 @@ def solve(fun: RightHandSide, t0: float, y0: Sequence[float], t_end: float, *, r
             active = [k for k, (_, direction) in enumerate(events) if _crosses(g[k], g_new[k], direction)]
             if active:
                 interpolant = Interpolant(fun, t_old, h, y_old, y, f, K)
-                stop = min((brentq(lambda s, k=k: events[k][0](s, interpolant(s)), t_old, t,  # type: ignore[misc]
+                stop = min((brentq(lambda s, k=k, dense=interpolant: events[k][0](s, dense(s)), t_old, t,  # type: ignore[misc]
                                    xtol=4 * EPS, rtol=4 * EPS), k) for k in active)
             g = g_new
         finished = stop is not None or t - t_end >= 0
@@ -272,9 +269,9 @@ def solve(fun: RightHandSide, t0: float, y0: Sequence[float], t_end: float, *, r
             if last > next_sample:
                 if interpolant is None:
                     interpolant = Interpolant(fun, t_old, h, y_old, y, f, K)
-                for s in samples[next_sample:last]:
-                    sample_times.append(s)
-                    sampled.append(interpolant(s))
+                for sample in samples[next_sample:last]:
+                    sample_times.append(sample)
+                    sampled.append(interpolant(sample))
                 next_sample = last
         if stop is not None:
             assert interpolant is not None

@@ -197,7 +197,7 @@ def nonlinear_judgements(
     out = []
     for index, verdict in enumerate(linear):
         if verdict in ("stable", "creeps"):   # the others have no start-up to simulate
-            system = SlideSystem.from_design(point_of(transformer, index), point_of(fluid, index),  # type: ignore[arg-type]
+            system = SlideSystem.from_design(point_of(transformer, index), point_of(fluid, index),
                                              point_of(conditions, index))
             wn = system.natural_frequency
             if wn > 0 and math.isfinite(wn):
@@ -273,7 +273,7 @@ def piston_start(transformer: Transformer, fluid: Fluid, conditions: OperatingCo
     system = _scaled(SlideSystem.from_design(transformer, fluid, conditions), scale)
     horizon = _horizon(system.natural_frequency)
     try:
-        result = simulate_numerically(system, horizon, layout=piston_layout(transformer, float(conditions.swash_angle)),
+        result = simulate_numerically(system, horizon, layout=piston_layout(transformer, float(np.asarray(conditions.swash_angle))),
                                       cavitation=cavitation, start_angle=start_angle, load=_throttle(throttle))
     except InputError:
         return False, math.inf
@@ -296,7 +296,7 @@ def no_breakaway_angles(transformer: Transformer, fluid: Fluid, conditions: Oper
     from hydrocreep.stick_slip import SlideSystem
 
     system = _scaled(SlideSystem.from_design(transformer, fluid, conditions), scale)
-    ports = PistonPorts(piston_layout(transformer, float(conditions.swash_angle)))
+    ports = PistonPorts(piston_layout(transformer, float(np.asarray(conditions.swash_angle))))
     P_A, C_f, impulse = system.supply_pressure, system.mechanical_loss, system.impulse_torque
 
     def margin(phi: float) -> float:
@@ -382,7 +382,7 @@ def piston_judgement(transformer: Transformer, fluid: Fluid, conditions: Operati
         verdict = "creeps" if stops else "no-breakaway" if fraction > 0 else "stable"
         return EngineJudgement(verdict, angle=angle, no_breakaway=ranges, no_breakaway_fraction=fraction)
     system = SlideSystem.from_design(transformer, fluid, conditions)
-    D_A, _ = PistonPorts(piston_layout(transformer, float(conditions.swash_angle)))(angle)
+    D_A, _ = PistonPorts(piston_layout(transformer, float(np.asarray(conditions.swash_angle))))(angle)
     limit = system.supply_pressure * D_A * (1.0 - system.mechanical_loss) / system.impulse_torque
 
     def stops_at(factor: float) -> bool:
@@ -403,8 +403,8 @@ def piston_judgements(transformer: Transformer, fluid: Fluid, conditions: Operat
         if verdict not in ("stable", "creeps"):
             out.append(EngineJudgement(verdict))
             continue
-        out.append(piston_judgement(point_of(transformer, index), point_of(fluid, index),  # type: ignore[arg-type]
-                                    point_of(conditions, index), models[index], with_margin=with_margin,  # type: ignore[arg-type]
+        out.append(piston_judgement(point_of(transformer, index), point_of(fluid, index),
+                                    point_of(conditions, index), models[index], with_margin=with_margin,
                                     gate=None if gates is None else gates[index]))
     return out
 

@@ -33,6 +33,7 @@ from hydrocreep import dynamics
 from hydrocreep.dop853 import Event, solve
 from hydrocreep.errors import InputError, ModelDomainError
 from hydrocreep.stick_slip import CAVITY, CLAMP, SLIDE, STICK, SlideSystem
+import itertools
 
 __all__ = ["PistonLayout", "PistonPorts", "piston_layout", "piston_displacements", "Friction", "Load", "HybridResult", "simulate_numerically"]
 
@@ -114,7 +115,7 @@ class PistonPorts:
         self.starts = cuts
         bounds = [*cuts, self.pitch]
         self.coefficients = []
-        for low, high in zip(bounds[:-1], bounds[1:]):
+        for low, high in itertools.pairwise(bounds):
             probe = np.array([low + 0.25 * (high - low), low + 0.75 * (high - low)])
             D_A, D_B = piston_displacements(layout, probe)
             basis = np.column_stack([np.sin(probe), np.cos(probe)])
@@ -285,7 +286,7 @@ def simulate_numerically(
         return y[2]
 
     def delivers(_: float, y: list[float]) -> float:
-        D_A, D_B = ports(y[0])
+        _D_A, D_B = ports(y[0])
         return y[1] * D_B - demand(0.0)
 
     def refills(_: float, y: list[float]) -> float:
@@ -322,6 +323,7 @@ def simulate_numerically(
         """One solve from t0: (times, states (one row a state variable), end time, end state,
         index of the event that ended it)."""
         if segmented and phi0 is not None:
+            assert pistons is not None  # segmented only with pistons
             edge = next_edge(phi0)
             current[0] = pistons.segment(0.5 * (phi0 + edge))
 
@@ -378,7 +380,10 @@ def simulate_numerically(
             held = cavitation in ("cavity", "clamp") and load.model == "flow"
             events: list[Event] = [(stops, -1), (cavitates, -1)] if held else [(stops, -1)]
             t_s, y_s, t, end, which = integrate(slide, t, [phi, omega, P_B], events, [1e-9, 1e-9, 1e-3], phi)
-            times.append(t_s), speeds.append(y_s[1]), pressures.append(y_s[2]), volumes.append(np.zeros_like(t_s))
+            times.append(t_s)
+            speeds.append(y_s[1])
+            pressures.append(y_s[2])
+            volumes.append(np.zeros_like(t_s))
             states.append(np.full(t_s.shape, SLIDE, dtype=object))
             phi, omega, P_B = end
             if which == 0:
@@ -395,7 +400,9 @@ def simulate_numerically(
             if stuck.status == -1:
                 raise ModelDomainError(f"the numerical integration failed at t = {stuck.t_final:.6g} s: {stuck.message}")
             t_s = np.array(stuck.times)
-            times.append(t_s), speeds.append(np.zeros_like(t_s)), pressures.append(np.array(stuck.states)[:, 0])
+            times.append(t_s)
+            speeds.append(np.zeros_like(t_s))
+            pressures.append(np.array(stuck.states)[:, 0])
             volumes.append(np.zeros_like(t_s))
             states.append(np.full(t_s.shape, STICK, dtype=object))
             t, P_B = stuck.t_final, stuck.y_final[0]
@@ -405,7 +412,9 @@ def simulate_numerically(
         elif mode == CLAMP:
             start = t
             t_s, y_s, t, end, which = integrate(clamp, t, [phi, omega], [(delivers, 1)], [1e-9, 1e-9], phi)
-            times.append(t_s), speeds.append(y_s[1]), pressures.append(np.zeros_like(t_s))
+            times.append(t_s)
+            speeds.append(y_s[1])
+            pressures.append(np.zeros_like(t_s))
             volumes.append(np.zeros_like(t_s))
             states.append(np.full(t_s.shape, CLAMP, dtype=object))
             clamped += t - start
@@ -423,7 +432,10 @@ def simulate_numerically(
                 direction = 1 if delivers(t, [phi, omega]) < 0.0 else -1
             t_s, y_s, t, end, which = integrate(clamp, t, [phi, omega, void], [(refills, -1), (delivers, direction)],
                                                 [1e-9, 1e-9, 1e-12], phi)
-            times.append(t_s), speeds.append(y_s[1]), pressures.append(np.zeros_like(t_s)), volumes.append(y_s[2])
+            times.append(t_s)
+            speeds.append(y_s[1])
+            pressures.append(np.zeros_like(t_s))
+            volumes.append(y_s[2])
             states.append(np.full(t_s.shape, CAVITY, dtype=object))
             clamped += t - start
             phi, omega, void = end

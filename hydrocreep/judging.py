@@ -460,7 +460,8 @@ def _confirm_advice(judgements: list[DesignJudgement], inputs: tuple[Transformer
             offset += count
             continue
         for index, suggestions in design.advice.items():
-            point = tuple(point_of(item, offset + index) for item in inputs)
+            point = (point_of(inputs[0], offset + index), point_of(inputs[1], offset + index),
+                     point_of(inputs[2], offset + index))
             confirmed = []
             for suggestion in suggestions:
                 if not suggestion.reaches_gate:
@@ -481,7 +482,8 @@ def _advise_all(judgements: list[DesignJudgement], inputs: tuple[Transformer, Fl
     batch (:func:`hydrocreep.advice.advise_points`)."""
     from hydrocreep.advice import ADVISABLE, advise_points
 
-    groups: dict[tuple[object, ...], list[tuple[int, DesignJudgement, int]]] = {}
+    groups: dict[tuple[tuple[str, ...], tuple[tuple[str, tuple[float, float]], ...]],
+                 list[tuple[int, DesignJudgement, int]]] = {}
     offset = 0
     for design, count in zip(judgements, counts):
         settings = design.loaded.spec.advise
@@ -496,7 +498,8 @@ def _advise_all(judgements: list[DesignJudgement], inputs: tuple[Transformer, Fl
     for (parameters, bounds), members in groups.items():
         rows = np.array([row for row, _, _ in members])
         gates = np.array([design.min_margin for _, design, _ in members])
-        found = advise_points(*(rows_of(item, rows) for item in inputs), gates, list(parameters), dict(bounds))
+        found = advise_points(rows_of(inputs[0], rows), rows_of(inputs[1], rows), rows_of(inputs[2], rows), gates,
+                              list(parameters), dict(bounds))
         for (_, design, index), suggestions in zip(members, found):
             design.advice[index] = suggestions
 

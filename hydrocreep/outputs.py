@@ -142,12 +142,12 @@ def write_atomically(path: str | os.PathLike[str], text: str | Iterable[str], op
     """Write ``text`` (UTF-8; a string, or its pieces one after the other, so that a large
     output is never held whole) to ``path`` all at once, or leave ``path`` as it was."""
     try:
-        with atomic_path(path) as temporary:
-            with open(temporary, "w", encoding="utf-8", errors="surrogateescape", newline="") as handle:
-                for piece in ([text] if isinstance(text, str) else text):
-                    handle.write(piece)
-                handle.flush()
-                os.fsync(handle.fileno())
+        with atomic_path(path) as temporary, \
+                open(temporary, "w", encoding="utf-8", errors="surrogateescape", newline="") as handle:
+            for piece in ([text] if isinstance(text, str) else text):
+                handle.write(piece)
+            handle.flush()
+            os.fsync(handle.fileno())
     except OSError as error:
         raise OutputError(f"{option + ' ' if option else ''}{os.fspath(path)}: cannot write: "
                           f"{error.strerror or error}") from None
@@ -219,7 +219,7 @@ def tolerate_closed_stdout() -> Iterator[None]:
     command."""
     original = sys.stdout
     guarded = _ClosedPipeTolerant(original)
-    sys.stdout = guarded  # type: ignore[assignment]
+    sys.stdout = guarded
     try:
         yield
     finally:

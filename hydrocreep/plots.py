@@ -74,7 +74,7 @@ def _fixed_values_text(sweep: Sweep) -> str:
     shown = [(field, text) for field, text in (
         ("swash_angle", f"δ = {significant(degrees(point.swash_angle))} deg"),
         ("supply_pressure", f"P_A = {significant(megapascal(point.supply_pressure))} MPa"),
-        ("load_flow", f"Q_B = {significant(litres_per_minute(float(sweep.spec.operating_conditions().load_flow[index])))} L/min"),
+        ("load_flow", f"Q_B = {significant(litres_per_minute(float(np.asarray(sweep.spec.operating_conditions().load_flow)[index])))} L/min"),
     ) if field not in swept]
     return ", ".join(text for _, text in shown)
 
@@ -97,9 +97,9 @@ def plot_critical_line(path: Path, design: Any = None, zeta_min: float = 1e-3, z
     if design is not None:
         a = design.assessment
         for k, point in enumerate(design.loaded.spec.operating_points):
-            zeta, Z = float(a.damping_ratio[k]), float(a.creep_index[k])
-            if np.isfinite(Z) and 0 < zeta < 1 and Z > 0:
-                marks.append((point.name, zeta, Z, a.verdict(k).value == "creeps"))
+            point_zeta, Z = float(a.damping_ratio[k]), float(a.creep_index[k])
+            if np.isfinite(Z) and 0 < point_zeta < 1 and Z > 0:
+                marks.append((point.name, point_zeta, Z, a.verdict(k).value == "creeps"))
     if marks:  # around the design's points, so that their distance to the line shows
         damping = [z for _, z, _, _ in marks]
         low, high = min(damping) / 4, min(max(damping) * 4, 0.999)
@@ -186,7 +186,7 @@ def plot_creep_map(sweep: Sweep, path: Path) -> None:
     if np.isfinite(log_margin).sum() > 3:
         axes.contour(X, Y, np.where(np.isfinite(log_margin), log_margin, np.nan), levels=[0.0], colors="black",
                      linewidths=1.2)
-    present = sorted(set(int(c) for c in np.unique(sweep.assessment.verdict_code)))
+    present = sorted({int(c) for c in np.unique(sweep.assessment.verdict_code)})
     handles = [plt.Rectangle((0, 0), 1, 1, color=colours[VERDICTS[c].value]) for c in present]
     labels = [VERDICTS[c].value for c in present]
     handles.append(plt.Line2D([0], [0], color="black"))

@@ -145,7 +145,8 @@ def breakaway_supply_pressure(transformer: Transformer, swash_angle: FloatArray)
     return dynamics.breakaway_supply_pressure(np.abs(V_A), t.static_friction_torque)
 
 
-def _evaluate(transformer: Transformer, fluid: Fluid, swash_angle: FloatArray, supply_pressure: FloatArray) -> CreepAssessment:
+def _evaluate(transformer: Transformer, fluid: Fluid, swash_angle: float | FloatArray,
+              supply_pressure: float | FloatArray) -> CreepAssessment:
     # omega_L and Q_BL do not depend on the load flow; any value will do
     return assess(transformer, fluid, OperatingConditions(swash_angle, supply_pressure, 0.0))
 
@@ -287,7 +288,7 @@ def _at_range_ends(
     rated to 21 MPa then reads 21 MPa, not 20999999.9 Pa. The value is evaluated anew at the
     place reported (it differs from the found one by the change across a cell, 1e-9 of the
     range), and the place is kept only where the rotor breaks away."""
-    value, delta, P_A = found
+    _value, delta, P_A = found
     cell = _CELL_TOLERANCE * (angles[1] - angles[0])
     deltas = np.array([max(angles[0], delta - cell), min(angles[1], delta + cell)])
     ts = np.clip(np.array([t - _CELL_TOLERANCE, t + _CELL_TOLERANCE]), 0.0, 1.0)
@@ -398,7 +399,11 @@ def confidence_rating(spec: DesignSpec, nominal: Rating, ranges: RatingRanges, c
     base_transformer = spec.transformer_design()
 
     def units(temperature: Any) -> tuple[Transformer, Fluid]:
-        viscosity = spec.fluid.viscosity if temperature is None else spec.fluid.viscosity_at(temperature)
+        if temperature is None:  # a fluid without a temperature relation: its one viscosity (validated)
+            assert spec.fluid.viscosity is not None
+            viscosity = spec.fluid.viscosity
+        else:
+            viscosity = spec.fluid.viscosity_at(temperature)
         transformer, fluid, _ = with_values((base_transformer, Fluid(viscosity, spec.fluid.beta),
                                              OperatingConditions(0.0, 0.0, 0.0)), settings)
         return transformer, fluid

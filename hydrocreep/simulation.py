@@ -321,9 +321,9 @@ def run_simulation(
                                   start_angle, (transformer, fluid, conditions) if worst_angle else None)
         start_angle = run.start_angle
     verdict = "creeps" if run.stops else "stable"
-    if cavitation == "clamp" and run.clamped_time > 0 and model != "linear":
-        if judge_verdict == "creeps" and verdict == "stable":
-            warnings.append(SimulationNote("cavitation-prevents-creep"))
+    if (cavitation == "clamp" and run.clamped_time > 0 and model != "linear"
+            and judge_verdict == "creeps" and verdict == "stable"):
+        warnings.append(SimulationNote("cavitation-prevents-creep"))
     if run.metrics.settled_beyond_window and not run.stops:
         warnings.append(SimulationNote("settling-beyond-window"))
     m = run.metrics

@@ -38,7 +38,7 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 from hydrocreep.roots import brentq
 
 from hydrocreep import dynamics
@@ -61,6 +61,11 @@ _START_GUARD = 1e-12
 #: Most phases one simulation may have (about three per creep cycle); reaching it is an
 #: error (:class:`~hydrocreep.errors.LimitError`), never a result.
 MAX_PHASES = 1_000_000
+
+
+def _scalar(value: ArrayLike) -> float:
+    """A field of one operating point (a scalar or a one-element array) as a float."""
+    return float(np.asarray(value, dtype=float))
 
 
 @dataclass(frozen=True)
@@ -109,13 +114,13 @@ class SlideSystem:
                                    "finite): a value of the spec is far outside any machine's range")
         t = transformer
         return cls(
-            a=abs(float(point.displacement_A)), b=abs(float(point.displacement_B)),
-            supply_pressure=float(conditions.supply_pressure), load_flow=float(conditions.load_flow),
-            rotor_inertia=float(t.rotor_inertia), compressibility=float(fluid.compressibility),
-            fluid_volume=float(t.fluid_volume), viscosity=float(fluid.viscosity),
-            mechanical_loss=float(t.mechanical_loss), viscous_loss=float(t.viscous_loss),
-            leakage_coefficient=float(t.leakage_coefficient), static_friction_torque=float(t.static_friction_torque),
-            impulse_torque=float(t.static_friction_torque) - float(point.coulomb_torque),
+            a=abs(_scalar(point.displacement_A)), b=abs(_scalar(point.displacement_B)),
+            supply_pressure=_scalar(conditions.supply_pressure), load_flow=_scalar(conditions.load_flow),
+            rotor_inertia=_scalar(t.rotor_inertia), compressibility=_scalar(fluid.compressibility),
+            fluid_volume=_scalar(t.fluid_volume), viscosity=_scalar(fluid.viscosity),
+            mechanical_loss=_scalar(t.mechanical_loss), viscous_loss=_scalar(t.viscous_loss),
+            leakage_coefficient=_scalar(t.leakage_coefficient), static_friction_torque=_scalar(t.static_friction_torque),
+            impulse_torque=_scalar(t.static_friction_torque) - _scalar(point.coulomb_torque),
         )
 
     @property
@@ -204,7 +209,7 @@ class ResponseSignal:
         if not math.isfinite(spacing):
             return np.array([first])
         count = int((horizon - first) / spacing) + 1
-        times = first + spacing * np.arange(count)
+        times = first + spacing * np.arange(count, dtype=np.float64)
         return times[times <= horizon]
 
     def settled_after(self, level: float) -> float:
@@ -264,7 +269,7 @@ class Phase:
         tau = np.asarray(times, dtype=float) - self.start
         s = self.system
         if self.kind == SLIDE:
-            speed, pressure = slide_signals(s, self.speed, self.pressure)
+            speed, _pressure = slide_signals(s, self.speed, self.pressure)
             omega = speed(tau)
             return omega, s.pressure_for(omega, speed.derivative()(tau))
         if self.kind == STICK:

@@ -146,10 +146,10 @@ def uniform_chunk(sampler: str, seed: int, index: int, size: int, dimensions: in
     be drawn by chunk)."""
     rows = size - start
     if sampler == "random":
-        rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(index,)))
+        stream = np.random.PCG64(np.random.SeedSequence(seed, spawn_key=(index,)))  # default_rng's
         if start:
-            rng.bit_generator.advance(start * dimensions)
-        return rng.random((rows, dimensions))
+            stream.advance(start * dimensions)
+        return np.random.Generator(stream).random((rows, dimensions))
     if sampler == "sobol":
         from scipy.stats import qmc
 
@@ -373,7 +373,7 @@ def _higher_fidelity(spec: DesignSpec, inputs: Inputs, judged: CreepAssessment, 
     transformer, fluid, conditions = inputs
     if spec.load.type == "throttle":
         return [v if v not in ("stable", "creeps") else throttle_verdict(
-                    point_of(transformer, k), point_of(fluid, k), point_of(conditions, k),  # type: ignore[arg-type]
+                    point_of(transformer, k), point_of(fluid, k), point_of(conditions, k),
                     spec.load.throttle_coefficient, fidelity == "piston")
                 for k, v in enumerate(linear)]
     count = len(linear)
@@ -512,9 +512,9 @@ def uncertainty(spec: Any, *, samples: int = 10_000, seed: int = 0, sampler: str
     points = []
     for index, (point, (counts, margin, flow, speed)) in enumerate(zip(spec.operating_points, found)):
         creeps = int(sum(counts[code] for code in _CREEP_CODES))
-        found = None
+        ranking: list[Sensitivity] | None = None
         if sensitivity:
-            found, of = sobol_sensitivity(spec, index, tolerances, sensitivity_samples, seed, loaded)
+            ranking, of = sobol_sensitivity(spec, index, tolerances, sensitivity_samples, seed, loaded)
         points.append(PointUncertainty(
             point=point.name,
             samples=samples,
@@ -526,7 +526,7 @@ def uncertainty(spec: Any, *, samples: int = 10_000, seed: int = 0, sampler: str
             lowest_stable_flow_quantiles=flow,
             lowest_stable_speed_quantiles=speed,
             nominal_margin=float(nominal_margin[index]),
-            sensitivity=found,
+            sensitivity=ranking,
             sensitivity_of=of if sensitivity else "margin",
         ))
     return UncertaintyStudy(spec, tolerances, samples, seed, sampler, points, fidelity)
@@ -670,7 +670,7 @@ class ProbabilityCurve:
 MAX_CURVE_VALUES = 200
 
 
-def probability_curve(spec: Any, parameter: str, values: Sequence[float], *, point: str | None = None,
+def probability_curve(spec: Any, parameter: str, values: Sequence[float] | FloatArray, *, point: str | None = None,
                       samples: int = 10_000, seed: int = 0, sampler: str = "random", fidelity: str = "linear",
                       map_chunks: Callable[..., Any] | None = None) -> ProbabilityCurve:
     """The creep probability of ``point`` (default: the first) with the field ``parameter``

@@ -111,7 +111,7 @@ def reference(m: Machine, duration: float) -> dict[str, list[float]]:
     restarts = terminal(lambda t, y: y[0] - m.start_pressure, -1)
     found: dict[str, list[float]] = {"stops": [], "refills": [], "voids": [], "peaks": [], "peak_times": []}
     t, mode, state = 0.0, "slide", [0.0, m.start_pressure]
-    options = dict(method="DOP853", rtol=1e-12, atol=[1e-10, 1e-4])
+    options = {"method": "DOP853", "rtol": 1e-12, "atol": [1e-10, 1e-4]}
     while t < duration:
         if mode == "slide":
             sol = solve_ivp(slide, (t, duration), state, events=[stops, cavitates, peaks, troughs],
@@ -122,7 +122,7 @@ def reference(m: Machine, duration: float) -> dict[str, list[float]]:
             dipped = [float(x) for x, y in zip(sol.t_events[3], sol.y_events[3]) if y[0] <= 0.0]
             if dipped and dipped[0] < end:
                 left = max([t] + [float(x) for x in sol.t_events[2] if x < dipped[0]])
-                end = brentq(lambda s: float(sol.sol(s)[0]), left, dipped[0], xtol=1e-15)
+                end = brentq(lambda s, dense=sol.sol: float(dense(s)[0]), left, dipped[0], xtol=1e-15)
                 found["peaks"] += [float(y[0]) for x, y in zip(sol.t_events[2], sol.y_events[2]) if x < end]
                 found["peak_times"] += [float(x) for x in sol.t_events[2] if x < end]
                 t, mode, state = end, "stick", [float(sol.sol(end)[1])]
@@ -174,7 +174,7 @@ def test_the_prototype_at_26_l_min_stops_at_68_9_ms_with_the_cavity_model() -> N
     cavities = [p for p in exact.phases if p.kind == "cavity" and p.start < 0.2]
     assert [p.end for p in cavities][:2] == pytest.approx(ref["refills"][:2], rel=1e-7)
     assert [p.largest_cavity for p in cavities][:2] == pytest.approx(ref["voids"][:2], rel=1e-7)
-    volume, refilled = exact.largest_cavity
+    volume, _refilled = exact.largest_cavity
     assert volume == pytest.approx(max(ref["voids"]), rel=1e-7) and volume == pytest.approx(3.2874e-6, rel=1e-4)
     # the clamp (a load that yields) runs through: the optimism the cavity model removes
     assert not engine(m, 0.2, "clamp").stop_times

@@ -338,7 +338,7 @@ def point(document: dict, name: str) -> dict:
 
 
 def test_a_known_failure_no_worse_passes_against_the_baseline(baselined: tuple[Path, Path]) -> None:
-    spec, old = baselined
+    _spec, old = baselined
     result = invoke("d", "--baseline", str(old))
     assert result.exit_code == 0, result.output
     assert "against the baseline old.json (ratchet 0.001): 0 new failure(s), 0 worse, 0 fixed, 1 known" in result.stdout
@@ -402,8 +402,8 @@ def test_markdown_without_a_baseline_is_the_full_table() -> None:
     ('{"tool": "hydrocreep",\n "points": [\n', "old.json:3: not JSON"),
     ('{"tool": "other", "points": []}', "not a judge --format json report of hydrocreep"),
     ('{"tool": "hydrocreep", "points": [{"file": "d/proto.yaml"}]}', "points[0] lacks a valid 'design'"),
-    ('{"tool": "hydrocreep", "points": [{"file": "f", "design": "d", "point": "p", "verdict": "stable", '
-     '"passed": "false", "margin": 1}]}', "points[0] lacks a valid 'passed'"),
+    (('{"tool": "hydrocreep", "points": [{"file": "f", "design": "d", "point": "p", "verdict": "stable", '
+      '"passed": "false", "margin": 1}]}'), "points[0] lacks a valid 'passed'"),
 ])
 def test_a_baseline_that_is_not_a_report_is_refused(baselined: tuple[Path, Path], content: str, message: str) -> None:
     _, old = baselined
@@ -430,7 +430,7 @@ def project(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
     (tmp_path / "designs" / "proto.yaml").write_text(PROTOTYPE)
     (tmp_path / "designs" / "base" / "x.yaml").write_text("name: [\n")
     (tmp_path / "pyproject.toml").write_text('[project]\nname = "designs"\n\n[tool.hydrocreep]\nmin-margin = 1.5\n'
-                                            'exclude = ["base/**"]\n')
+                                             'exclude = ["base/**"]\n')
     return tmp_path
 
 
@@ -468,13 +468,13 @@ def test_hydrocreep_toml_and_config_option(project: Path) -> None:
 
 
 @pytest.mark.parametrize("table, message", [
-    ("min-margn = 1.5\n", "pyproject.toml:5: tool.hydrocreep.min-margn: unknown key 'min-margn'; did you mean "
-                          "'min-margin'?"),
+    ("min-margn = 1.5\n", ("pyproject.toml:5: tool.hydrocreep.min-margn: unknown key 'min-margn'; did you mean "
+                           "'min-margin'?")),
     ("min-margin = -1\n", "pyproject.toml:5: tool.hydrocreep.min-margin: expected a number above 0, not -1"),
     ("fidelity = 'exact'\n", "pyproject.toml:5: tool.hydrocreep.fidelity: expected one of linear, nonlinear, piston"),
     ("exclude = 'base'\n", "pyproject.toml:5: tool.hydrocreep.exclude: expected a list of globs"),
-    ("max-creep-probability = 2\n", "pyproject.toml:5: tool.hydrocreep.max-creep-probability: expected a number from "
-                                    "0 to 1"),
+    ("max-creep-probability = 2\n", ("pyproject.toml:5: tool.hydrocreep.max-creep-probability: expected a number from "
+                                     "0 to 1")),
     ("min-margin = 1.5\nmin-margin = 2\n", "pyproject.toml:6: not valid TOML"),
     ("[tool.hydrocreep.gate]\nx = 1\n", "pyproject.toml:5: tool.hydrocreep.gate: unknown key 'gate'"),
 ])
@@ -501,7 +501,7 @@ def _git(folder: Path, *arguments: str) -> str:
     completed = subprocess.run(["git", *arguments], cwd=folder, capture_output=True, text=True, timeout=60,
                                env={"GIT_AUTHOR_NAME": "t", "GIT_AUTHOR_EMAIL": "t@example.org", "GIT_COMMITTER_NAME": "t",
                                     "GIT_COMMITTER_EMAIL": "t@example.org", "HOME": str(folder),
-                                    "PATH": __import__("os").environ["PATH"]})
+                                    "PATH": __import__("os").environ["PATH"]}, check=False)
     assert completed.returncode == 0, completed.stderr
     return completed.stdout
 
@@ -539,7 +539,7 @@ def test_pre_commit_judges_the_specs_that_extend_a_staged_base(tmp_path: Path) -
 
     def run_hook() -> subprocess.CompletedProcess[str]:
         return subprocess.run([sys.executable, "-m", "pre_commit", "run", "--verbose", "--color", "never"], cwd=repository,
-                              capture_output=True, text=True, timeout=300, env=env)
+                              capture_output=True, text=True, timeout=300, env=env, check=False)
 
     # a harmless change to the base: the hook judges fast.yaml through it, and passes
     base.write_text(base.read_text() + "# reviewed\n")

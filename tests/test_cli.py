@@ -130,7 +130,7 @@ def test_init_writes_a_spec_that_judges(tmp_path: Path) -> None:
 
 def run_cli(*arguments: str, cwd: Path = REPO) -> subprocess.CompletedProcess[str]:
     return subprocess.run([sys.executable, "-m", "hydrocreep", *arguments], cwd=cwd, capture_output=True,
-                          text=True, timeout=120)
+                          text=True, timeout=120, check=False)
 
 
 def test_python_dash_m_entry_point_judges_the_shipped_config() -> None:

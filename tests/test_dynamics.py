@@ -43,8 +43,8 @@ def forcing(t: Transformer, f: Fluid, a: float, P_A: float, Q_B: float) -> np.nd
 
 
 def second_order(t: Transformer, f: Fluid, a: float, b: float, P_A: float, Q_B: float) -> tuple[float, float, float]:
-    losses = dict(mechanical_loss=t.mechanical_loss, viscous_loss=t.viscous_loss,
-                  leakage_coefficient=t.leakage_coefficient)
+    losses = {"mechanical_loss": t.mechanical_loss, "viscous_loss": t.viscous_loss,
+              "leakage_coefficient": t.leakage_coefficient}
     wn = float(dynamics.natural_frequency(a, b, t.rotor_inertia, f.compressibility, t.fluid_volume, **losses))
     zeta = float(dynamics.damping_ratio(a, b, t.rotor_inertia, f.compressibility, t.fluid_volume, f.viscosity, **losses))
     w0 = float(dynamics.steady_speed(a, b, P_A, Q_B, f.viscosity, **losses))

@@ -27,7 +27,7 @@ def expectations() -> dict[str, tuple[int, str]]:
 
 def judge(*arguments: str) -> subprocess.CompletedProcess[str]:
     return subprocess.run([sys.executable, "-m", "hydrocreep", "judge", *arguments], cwd=REPO,
-                          capture_output=True, text=True, timeout=120)
+                          capture_output=True, text=True, timeout=120, check=False)
 
 
 def test_every_negative_example_has_an_expectation() -> None:

@@ -187,7 +187,7 @@ def test_the_pre_commit_hook_runs_on_a_design_repository(tmp_path: Path) -> None
     (designs / "draft.yaml").unlink()
     files = ["designs/fast.yaml", "designs/base/machine.yaml"]
     completed = subprocess.run([sys.executable, "-m", "hydrocreep", *entry[1:], *files], cwd=tmp_path,
-                               capture_output=True, text=True, timeout=120)
+                               capture_output=True, text=True, timeout=120, check=False)
     assert completed.returncode == 0, completed.stdout + completed.stderr
 
 

@@ -160,7 +160,7 @@ def test_the_plate_carries_no_date_unless_asked(monkeypatch: pytest.MonkeyPatch)
                                     env={"SOURCE_DATE_EPOCH": epoch})
         assert result.exit_code == 0, result.output
         assert f"| Generated | {expected}, hydrocreep " in result.stdout
-    for malformed in ("17e8", "-5", "", " 1700000000", "١٧٠٠"):
+    for malformed in ("17e8", "-5", "", " 1700000000", "١٧٠٠"):  # noqa: RUF001 - Arabic-Indic digits, on purpose
         result = CliRunner().invoke(app, ["nameplate", spec], env={"SOURCE_DATE_EPOCH": malformed})
         assert result.exit_code == 2 and result.stdout == "", malformed
         assert "SOURCE_DATE_EPOCH is a whole number of seconds since 1970-01-01 00:00 UTC" in result.stderr

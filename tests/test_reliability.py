@@ -6,6 +6,7 @@ Each test here failed before the change that it guards; the negative corpus in
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import subprocess
@@ -63,7 +64,7 @@ def test_an_internal_fault_exits_2_with_one_line(monkeypatch: pytest.MonkeyPatch
 def test_numpy_warnings_never_reach_the_user(tmp_path: Path) -> None:
     spec = spec_file(tmp_path, text=PROTOTYPE.replace("viscosity: 0.04 Pa*s", "viscosity: 4e306 Pa*s"))
     completed = subprocess.run([sys.executable, "-m", "hydrocreep", "judge", str(spec)], capture_output=True,
-                               text=True, timeout=120)
+                               text=True, timeout=120, check=False)
     assert completed.returncode == 2
     assert "RuntimeWarning" not in completed.stderr and "site-packages" not in completed.stderr
     assert "the model overflows" in completed.stderr
@@ -500,10 +501,9 @@ def test_fuzzed_configs_through_every_reporter_raise_only_documented_errors(tmp_
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", RuntimeWarning)
             try:
-                try:  # what every other command reads: a partial base is refused there, located
+                # what every other command reads: a partial base is refused there, located
+                with contextlib.suppress(HydrocreepError):
                     load_spec(path)
-                except HydrocreepError:
-                    pass
                 report = judge_paths([path])
                 buffer = io.StringIO()
                 console = Console(file=buffer, width=100, markup=False, emoji=False, highlight=False)

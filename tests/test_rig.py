@@ -103,7 +103,7 @@ def test_tab_separated_and_quoted_runs(tmp_path: Path, header: str, row: str, de
     times, speed, pressure = simulated("low-flow", {}, 0.05)
     rows = []
     for t, w, p in zip(times, speed, pressure):
-        cells = dict(t=f"{t:.6f}", w=f"{w / RPM:.6f}", p=f"{p / 1e5:.6f}")
+        cells = {"t": f"{t:.6f}", "w": f"{w / RPM:.6f}", "p": f"{p / 1e5:.6f}"}
         rows.append(row.format(**{k: v.replace(".", ",") if decimal_comma else v for k, v in cells.items()}))
     run = read_run(write_csv(tmp_path / "run.csv", header, rows, ("# exported 2026-12-01, rig 3",)))
     assert run.time.size == times.size

@@ -33,4 +33,4 @@ def test_no_sign_change_and_no_convergence() -> None:
     with pytest.raises(ValueError):
         brentq(lambda x: x * x + 1.0, -1.0, 1.0)
     with pytest.raises(LimitError):
-        brentq(lambda x: math.tan(x), 1.0, 2.0, xtol=0.0, rtol=0.0, maxiter=3)
+        brentq(math.tan, 1.0, 2.0, xtol=0.0, rtol=0.0, maxiter=3)

@@ -23,6 +23,7 @@ from hydrocreep.hybrid import Friction, Load, PistonLayout, piston_displacements
 from hydrocreep.simulation import run_simulation
 from hydrocreep.spec.loader import load_spec
 from hydrocreep.stick_slip import SlideSystem, simulate_stick_slip
+import itertools
 
 TWO_PI = 2 * math.pi
 
@@ -98,15 +99,15 @@ def random_designs(count: int, seed: int = 7):
     rng = np.random.default_rng(seed)
     designs = []
     while len(designs) < count:
-        changes = dict(
-            rotor_inertia=float(np.exp(rng.uniform(math.log(1e-3), math.log(0.3)))),
-            fluid_volume=float(np.exp(rng.uniform(math.log(2e-4), math.log(5e-3)))),
-            leakage_coefficient=float(np.exp(rng.uniform(math.log(1e-9), math.log(2e-7)))),
-            coulomb_friction_torque=float(rng.uniform(0.5, 20)) if rng.random() < 0.5 else None,
-            swash_angle=float(rng.uniform(30, 100)) * DEG,
-            supply_pressure=float(rng.uniform(9e6, 25e6)),
-            load_flow=float(rng.uniform(1, 80)) / 60000,
-        )
+        changes = {
+            "rotor_inertia": float(np.exp(rng.uniform(math.log(1e-3), math.log(0.3)))),
+            "fluid_volume": float(np.exp(rng.uniform(math.log(2e-4), math.log(5e-3)))),
+            "leakage_coefficient": float(np.exp(rng.uniform(math.log(1e-9), math.log(2e-7)))),
+            "coulomb_friction_torque": float(rng.uniform(0.5, 20)) if rng.random() < 0.5 else None,
+            "swash_angle": float(rng.uniform(30, 100)) * DEG,
+            "supply_pressure": float(rng.uniform(9e6, 25e6)),
+            "load_flow": float(rng.uniform(1, 80)) / 60000,
+        }
         conditions = {k: changes[k] for k in ("swash_angle", "supply_pressure", "load_flow")}
         transformer = prototype_transformer(**{k: v for k, v in changes.items() if k not in conditions})
         judged = assess(transformer, prototype_fluid(), low_flow_point(**conditions))
@@ -375,7 +376,7 @@ def test_a_port_spanning_half_a_turn_has_the_classic_flow_ripple(N: int) -> None
     ports = PistonPorts(L)
     bounds = [*ports.starts, ports.pitch]
     values = []
-    for (low, high), (p_A, q_A, _, _) in zip(zip(bounds[:-1], bounds[1:]), ports.coefficients):
+    for (low, high), (p_A, q_A, _, _) in zip(itertools.pairwise(bounds), ports.coefficients):
         candidates = [low, high]
         stationary = m.atan2(p_A, q_A)
         for k in range(-3, 4):
@@ -385,7 +386,7 @@ def test_a_port_spanning_half_a_turn_has_the_classic_flow_ripple(N: int) -> None
         values += [p_A * m.sin(x) + q_A * m.cos(x) for x in candidates]
     # the piston sum agrees with the segment formula inside the segments (the reference for
     # the ripple is the textbook formula below, not either implementation)
-    inside = np.array([0.5 * (low + high) for low, high in zip(bounds[:-1], bounds[1:])])
+    inside = np.array([0.5 * (low + high) for low, high in itertools.pairwise(bounds)])
     D_A, _ = piston_displacements(L, inside)
     formula = np.array([p_A * m.sin(x) + q_A * m.cos(x) for x, (p_A, q_A, _, _) in zip(inside, ports.coefficients)])
     assert np.allclose(D_A, formula, rtol=1e-12, atol=0)

@@ -101,11 +101,11 @@ def test_two_dimensional_boundary_agrees_with_the_nameplate() -> None:
 
 
 def test_sweep_errors_are_clear() -> None:
-    with pytest.raises(SweepError, match="did you mean 'transformer.rotor_inertia'"):
+    with pytest.raises(SweepError, match=r"did you mean 'transformer\.rotor_inertia'"):
         axis_from_text("transformer.rotor_inerta", "1 kg*m^2..2 kg*m^2")
     with pytest.raises(SweepError, match="has no unit"):
         axis_from_text("load_flow", "5..6")
-    with pytest.raises(SweepError, match="'A..B'"):
+    with pytest.raises(SweepError, match=r"'A\.\.B'"):
         axis_from_text("load_flow", "5 L/min-6 L/min")
     with pytest.raises(SweepError, match="narrow the range"):
         sweep("swash_angle", "10 deg..170 deg")

@@ -42,7 +42,7 @@ def _column(values: np.ndarray) -> list[str]:
     distinct, inverse = np.unique(values, return_inverse=True)
     if distinct.size * 4 <= values.size:
         shown = np.array(_column_values(distinct), dtype=object)
-        return shown[inverse].tolist()  # type: ignore[no-any-return]
+        return shown[inverse].tolist()
     return _column_values(values)
 
 
@@ -64,8 +64,8 @@ def decimal_columns(columns: Sequence[np.ndarray]) -> list[str]:
         return []
     pieces: list[list[str]] = []
     plain: list[np.ndarray] = []
-    for values in columns:
-        values = np.asarray(values, dtype=np.float64)
+    for column in columns:
+        values = np.asarray(column, dtype=np.float64)
         if _written_by_repr(values).any():
             if plain:
                 pieces.append(_rows(np.column_stack(plain)))

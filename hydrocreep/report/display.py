@@ -11,7 +11,7 @@ def json_number(value: object) -> object:
     """A value as JSON can hold it: numpy scalars become Python numbers, and non-finite floats
     (NaN, inf) become None (null); the verdict beside them says why."""
     if hasattr(value, "item") and hasattr(value, "dtype"):  # a numpy scalar
-        value = value.item()  # type: ignore[attr-defined]
+        value = value.item()
     if isinstance(value, float) and not math.isfinite(value):
         return None
     return value

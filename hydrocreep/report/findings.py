@@ -144,6 +144,7 @@ def probability_text(design: DesignJudgement, index: int) -> str:
         fail_low, fail_high = design.failing_units_interval(index)
         text += (f", and {unstarted:,} units cannot break away: {100 * fail_low:.3g} – {100 * fail_high:.3g} % "
                  "fail in all")
+    assert design.max_creep_probability is not None  # a probability is judged only against a gate
     return f"{text} {relation} the gate's {100 * design.max_creep_probability:g} %"
 
 
@@ -250,7 +251,7 @@ def findings(report: JudgeReport) -> list[Finding]:
             RULES["unused-waiver"], relative_path(unused.file), unused.line,
             f"{unused.design} / {unused.point}: unused waiver", unused_waiver_text(unused),
             _fingerprint("unused-waiver", relative_path(unused.spec), unused.design, unused.point, unused.rule),
-            level="error" if adoption.strict_waivers else "warning",  # type: ignore[union-attr]
+            level="error" if adoption.strict_waivers else "warning",
         ))
     for problem in report.problems:
         found.append(Finding(

@@ -78,7 +78,7 @@ def judge_document(report: JudgeReport) -> dict[str, Any]:
                 entry["no_breakaway_angles"] = {"fraction": fraction, "ranges": [list(r) for r in ranges]}
             if design.creep_probability is not None:
                 study = design.creep_probability[index]
-                creeping, unstarted = design.failing_units(index)
+                _creeping, unstarted = design.failing_units(index)
                 entry.update(creep_probability=study.creep_probability,
                              creep_probability_interval=list(study.creep_probability_interval),
                              creep_probability_fidelity=design.fidelity,

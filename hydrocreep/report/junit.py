@@ -118,7 +118,7 @@ def render_junit(report: JudgeReport) -> str:
         # in the suite of the spec judged: a base's waiver unused by two variants is two cases
         case = suites.case(unused.spec, unused.design, f"unused-waiver: {unused.point} / {unused.rule}")
         text = _xml(unused_waiver_text(unused))
-        if adoption.strict_waivers:  # type: ignore[union-attr]
+        if adoption.strict_waivers:
             suites.count(unused.spec, 1)
             failure = ET.SubElement(case, "failure", type="unused-waiver", message=text)
             failure.text = _xml(_location(unused.file, unused.line))
@@ -131,7 +131,7 @@ def render_junit(report: JudgeReport) -> str:
         suites.count(problem.file, 2)
     from hydrocreep.report.not_checked import not_checked
 
-    tests, failures, errors, skipped = suites.finish(not_checked(report))
+    tests, failures, errors, _skipped = suites.finish(not_checked(report))
     root.set("tests", str(tests))
     root.set("failures", str(failures))
     root.set("errors", str(errors))

@@ -30,7 +30,7 @@ def _margin(value: float | None) -> str:
 
 def _changes(report: JudgeReport) -> str:
     adoption = report.adoption
-    comparison = adoption.baseline  # type: ignore[union-attr]
+    comparison = adoption.baseline
     status = "passed" if report.passed else "failed"
     rows = []
     for design in report.designs:
@@ -41,21 +41,21 @@ def _changes(report: JudgeReport) -> str:
             margin = float(design.assessment.margin[index])
             old = change.old.margin if change.old is not None else None
             moved = "–" if change.margin_change is None else f"{100 * change.margin_change:+.3g} %"
-            gate = "❌ fails" if adoption.blocks(design, index) else (  # type: ignore[union-attr]
+            gate = "❌ fails" if adoption.blocks(design, index) else (
                 "✅ passes" if design.passed[index] else "⚠️ accepted")
             rows.append([markdown_text(design.loaded.spec.name), markdown_text(point.name), change.state,
                          _margin(old), _margin(margin), moved, design.verdict_of(index), gate])
     for old in comparison.absent:
         rows.append([markdown_text(old.design), markdown_text(old.point), "absent", _margin(old.margin), "–", "–",
                      "–", "fixed" if not old.passed else "–"])
-    waived, known = adoption.accepted_counts(report)  # type: ignore[union-attr]
+    waived, known = adoption.accepted_counts(report)
     out = [
         f"## hydrocreep judge against the baseline: {status}",
         "",
-        f"{report.point_count} point(s): {report.blocking_count} failure(s) new or worse, "
-        f"{len(comparison.fixed)} fixed, "
-        f"{known} known and no worse, {waived} waived (baseline {markdown_code(comparison.path)}, "
-        f"ratchet {comparison.ratchet:g})",
+        (f"{report.point_count} point(s): {report.blocking_count} failure(s) new or worse, "
+         f"{len(comparison.fixed)} fixed, "
+         f"{known} known and no worse, {waived} waived (baseline {markdown_code(comparison.path)}, "
+         f"ratchet {comparison.ratchet:g})"),
         "",
     ]
     if rows:

@@ -123,12 +123,12 @@ def _headline(rating: Rating) -> list[tuple[str, str]]:
         return "" if temperature is None else f", {significant(temperature - _CELSIUS_ZERO)} degC"
 
     return [
-        ("Lowest stable speed", f"{significant(rpm(speed))} rpm  "
+        ("Lowest stable speed", (f"{significant(rpm(speed))} rpm  "
          f"(at {significant(degrees(rating.speed_at[0]))} deg, {significant(megapascal(rating.speed_at[1]))} MPa"
-         f"{oil(rating.speed_temperature)})"),
-        ("Lowest stable flow", f"{_flow_text(flow)}  "
+         f"{oil(rating.speed_temperature)})")),
+        ("Lowest stable flow", (f"{_flow_text(flow)}  "
          f"(at {significant(degrees(rating.flow_at[0]))} deg, {significant(megapascal(rating.flow_at[1]))} MPa"
-         f"{oil(rating.flow_temperature)})"),
+         f"{oil(rating.flow_temperature)})")),
     ]
 
 
@@ -141,8 +141,8 @@ def _confidence_rows(rating: Rating) -> list[tuple[str, str]]:
         return []
     share = f"{100 * c.confidence:g} % of units"
     return [(f"Lowest stable speed, {share}", f"{significant(rpm(c.lowest_stable_speed))} rpm"),
-            (f"Lowest stable flow, {share}", f"{_flow_text(c.lowest_stable_flow)}  ({c.samples:,} units drawn, "
-                                             f"seed {c.seed})")]
+            (f"Lowest stable flow, {share}", (f"{_flow_text(c.lowest_stable_flow)}  ({c.samples:,} units drawn, "
+                                              f"seed {c.seed})"))]
 
 
 def _temperature_rows(rating: Rating) -> list[tuple[str, str]]:

@@ -46,8 +46,8 @@ def comparison_renderables(comparison: RunComparison) -> list[Any]:
     table.add_row("peak time", ms(c.measured_peak_time), ms(c.simulated_peak_time))
     table.add_row("stops", str(c.measured_stops), str(c.simulated_stops))
     table.add_row("creep period", ms(c.measured_creep_period), ms(c.simulated_creep_period))
-    lines = [f"speed error: RMS {significant(rpm(c.rms_speed))} rpm, largest {significant(rpm(c.peak_speed_error))} rpm "
-             f"over {c.run.time.size} samples (breakaway at t = {significant(c.run.breakaway_time)} s of the file)"]
+    lines = [(f"speed error: RMS {significant(rpm(c.rms_speed))} rpm, largest {significant(rpm(c.peak_speed_error))} rpm "
+              f"over {c.run.time.size} samples (breakaway at t = {significant(c.run.breakaway_time)} s of the file)")]
     if math.isfinite(c.rms_load_pressure):
         lines.append(f"load-pressure error: RMS {significant(megapascal(c.rms_load_pressure))} MPa")
     return [heading, table, *lines]
@@ -74,7 +74,7 @@ def fit_document(result: FitResult) -> dict[str, Any]:
         "singular_values": result.singular_values,
         "residual_rms": result.residual_rms,
         "suggestion": suggestion(result),
-        "at_bound": {path: bound for path, bound in zip(result.parameters, result.at_bound or [False] * len(result.parameters))},
+        "at_bound": dict(zip(result.parameters, result.at_bound or [False] * len(result.parameters))),
         "goodness_of_fit": {"noise": json_number(result.noise), "reduced_chi_square": json_number(result.reduced_chi_square),
                             "describes_runs": result.describes_runs, "warning": fit_warning(result)},
     }

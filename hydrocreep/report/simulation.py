@@ -85,7 +85,7 @@ def summary_table(summary: SimulationSummary, design: str, point: str) -> Any:
     table.add_column(style="bold")
     table.add_column(justify="right")
     style = "bold red" if summary.verdict == "creeps" else "green" if summary.verdict == "stable" else "magenta"
-    rows = [
+    rows: list[tuple[str, str | Text]] = [
         ("verdict", Text(summary.verdict, style=style)),
         ("judge (closed form)", f"{summary.judge_verdict} ({'agrees' if summary.agrees_with_judge else 'differs'})"),
         ("steady speed", f"{significant(rpm(summary.steady_speed))} rpm"),

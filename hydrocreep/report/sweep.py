@@ -53,6 +53,7 @@ def sweep_rows(sweep: Sweep) -> list[dict[str, Any]]:
     flat = {name: np.ravel(getattr(a, name)) for name in POINT_QUANTITIES}
     verdicts = np.ravel(a.verdicts())
     first = sweep.axes[0].values
+    values: list[tuple[float, float | None]]
     if len(sweep.axes) == 1:
         values = [(float(v), None) for v in first]
     else:
@@ -200,6 +201,7 @@ def sweep_table(sweep: Sweep) -> Any:
     by_row: dict[int, list[str]] = {}
     index_of = {float(v): j for j, v in enumerate(second.values)}
     for boundary in sweep.boundaries():
+        assert boundary.value2 is not None  # every boundary of a map has its second axis's value
         by_row.setdefault(index_of[float(boundary.value2)], []).append(boundary_text(boundary, with_second=False))
     shown = _shown_indices(len(second.values), set())
     for j in shown:

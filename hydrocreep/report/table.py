@@ -66,7 +66,7 @@ def _pad(text: str, width: int, right: bool) -> str:
 
 def box_table(
     headers: Sequence[str] | None, rows: Sequence[Sequence[str | Cell]], right: Sequence[bool], style: Styler,
-    title: Sequence[Cell] = (), caption: str | None = None,
+    title: Sequence[str | Cell] = (), caption: str | None = None,
 ) -> str:
     """The table as text, one line per row: ``headers`` (lines split at ``\\n``, aligned to the
     bottom) or None for none, ``right`` the columns justified right, ``title`` above it (the
@@ -76,14 +76,14 @@ def box_table(
     bar = [("━" if headers else "─") * (w + 2) for w in widths]
     lines = []
     if title:
-        lines.append("".join(style(cell.text, cell.style) for cell in title))
+        lines.append("".join(style(cell.text, cell.style) for cell in map(_cell, title)))
     if headers:
         lines.append("┏" + "┳".join(bar) + "┓")
         height = max(header.count("\n") + 1 for header in headers)
         stacked = [[""] * (height - header.count("\n") - 1) + header.split("\n") for header in headers]
         for level in range(height):
-            cells = [_pad(stacked[k][level], widths[k], right[k]) for k in range(columns)]
-            lines.append("┃ " + " ┃ ".join(style(cell, "bold") for cell in cells) + " ┃")
+            padded = [_pad(stacked[k][level], widths[k], right[k]) for k in range(columns)]
+            lines.append("┃ " + " ┃ ".join(style(text, "bold") for text in padded) + " ┃")
         lines.append("┡" + "╇".join(bar) + "┩")
     else:
         lines.append("┌" + "┬".join(bar) + "┐")

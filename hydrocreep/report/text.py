@@ -121,7 +121,7 @@ def design_tables(design: DesignJudgement, width: int, style: Styler, only_failu
     blocks = ["".join(style(cell.text, cell.style) for cell in _title(design)) + "\n"]
     for position, index in enumerate(rows):
         verdict, gate = cells["verdict"][position], cells["gate"][position]
-        heading = [Cell(cells["point"][position] + ": "), verdict, Cell(", "), gate]
+        heading = [Cell(_point_name(design, index) + ": "), verdict, Cell(", "), gate]
         body = [[COLUMNS[key][0].replace("\n", " "), cells[key][position]] for key in _BLOCK_ROWS]
         blocks.append(box_table(None, body, [False, True], style, title=heading))
     blocks.append(style(caption, "dim") + "\n")
@@ -275,7 +275,7 @@ def baseline_section(report: JudgeReport, style: Styler) -> list[str]:
     for old in comparison.absent:
         if old.passed:
             lines.append(f"  absent: {printable(f'{old.design} / {old.point} ({old.file})')}\n")
-    return lines + ["\n"]
+    return [*lines, "\n"]
 
 
 def render_problems(report: JudgeReport, err: Console) -> None:

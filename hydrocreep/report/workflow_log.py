@@ -103,7 +103,7 @@ def guarded_output() -> Iterator[None]:
         yield
         return
     saved = sys.stdout, sys.stderr
-    sys.stdout, sys.stderr = CommandGuard(sys.stdout), CommandGuard(sys.stderr)  # type: ignore[assignment]
+    sys.stdout, sys.stderr = CommandGuard(sys.stdout), CommandGuard(sys.stderr)
     try:
         yield
     finally:

@@ -240,21 +240,21 @@ def cross_check(spec: DesignSpec) -> list[tuple[tuple[str | int, ...], str]]:
             word = "at" if point.swash_angle == limit else "beyond"
             found.append((
                 ("operating_points", index, "swash_angle"),
-                f"{shown} is {word} {bound} (180 deg - alpha_T/2), where port B's displacement reaches "
-                f"zero and the load would drive the rotor; the model needs 0 < swash_angle < {bound}",
+                (f"{shown} is {word} {bound} (180 deg - alpha_T/2), where port B's displacement reaches "
+                 f"zero and the load would drive the rotor; the model needs 0 < swash_angle < {bound}"),
             ))
     if spec.load.type == "throttle" and "load" in spec.simulation.model_fields_set:
         found.append((("simulation", "load"),
-                      "a second load: the spec declares a throttle load ('load: {type: throttle}'), which every "
-                      "command uses, simulate included; give the load once (remove simulation.load)"))
+                      ("a second load: the spec declares a throttle load ('load: {type: throttle}'), which every "
+                       "command uses, simulate included; give the load once (remove simulation.load)")))
     found.extend(_temperature_problems(spec))
     found.extend(_tolerance_problems(spec))
     if spec.rating is not None and spec.rating.swash_angle[1] >= limit:
         shown, bound = distinct_degrees(spec.rating.swash_angle[1], limit)
         found.append((
             ("rating", "swash_angle"),
-            f"the rating reaches {shown}, {'at' if spec.rating.swash_angle[1] == limit else 'beyond'} "
-            f"{bound} (180 deg - alpha_T/2), where port B stops pumping",
+            (f"the rating reaches {shown}, {'at' if spec.rating.swash_angle[1] == limit else 'beyond'} "
+             f"{bound} (180 deg - alpha_T/2), where port B stops pumping"),
         ))
     return found
 
@@ -270,8 +270,8 @@ def _temperature_problems(spec: DesignSpec) -> list[tuple[tuple[str | int, ...],
                           "missing required key 'temperature' (the fluid's viscosity follows the oil temperature)"))
         elif not follows and point.temperature is not None:
             found.append((("operating_points", index, "temperature"),
-                          "a temperature needs a fluid whose viscosity follows it: give fluid.kinematic_viscosity "
-                          "(two points) and fluid.density, or fluid.iso_vg and fluid.viscosity_index"))
+                          ("a temperature needs a fluid whose viscosity follows it: give fluid.kinematic_viscosity "
+                           "(two points) and fluid.density, or fluid.iso_vg and fluid.viscosity_index")))
     if spec.rating is not None and spec.rating.temperature is not None and not follows:
         found.append((("rating", "temperature"),
                       "a temperature range needs a fluid whose viscosity follows temperature (fluid.kinematic_viscosity)"))
@@ -285,8 +285,8 @@ def _tolerance_problems(spec: DesignSpec) -> list[tuple[tuple[str | int, ...], s
     found: list[tuple[tuple[str | int, ...], str]] = []
     if spec.gate.max_creep_probability is not None and not spec.tolerances:
         found.append((("gate", "max_creep_probability"),
-                      "a creep-probability gate needs tolerances to draw the units from: add a 'tolerances:' "
-                      "section, or remove the gate"))
+                      ("a creep-probability gate needs tolerances to draw the units from: add a 'tolerances:' "
+                       "section, or remove the gate")))
     names: dict[str, str] = {}
     for path, entry in spec.tolerances.items():
         try:
@@ -302,14 +302,14 @@ def _tolerance_problems(spec: DesignSpec) -> list[tuple[tuple[str | int, ...], s
             other = "compressibility" if path == "fluid.bulk_modulus" else "bulk_modulus"
             found.append((("tolerances", path), f"the fluid gives its {other}; put the tolerance on fluid.{other}"))
         if path == "fluid.viscosity" and spec.fluid.temperature_dependent:
-            found.append((("tolerances", path), "the viscosity follows the oil temperature here; put the tolerance "
-                                                "on 'temperature'"))
+            found.append((("tolerances", path), ("the viscosity follows the oil temperature here; put the tolerance "
+                                                 "on 'temperature'")))
         if tolerance.name == TEMPERATURE and not spec.fluid.temperature_dependent:
-            found.append((("tolerances", path), "a tolerance on the temperature needs a fluid whose viscosity "
-                                                "follows it (fluid.kinematic_viscosity)"))
+            found.append((("tolerances", path), ("a tolerance on the temperature needs a fluid whose viscosity "
+                                                 "follows it (fluid.kinematic_viscosity)")))
         if path == "transformer.coulomb_friction_torque" and spec.transformer.coulomb_friction_torque is None:
-            found.append((("tolerances", path), "the spec gives no Coulomb torque (Eq. 4 is used); give one to "
-                                                "put a tolerance on it"))
+            found.append((("tolerances", path), ("the spec gives no Coulomb torque (Eq. 4 is used); give one to "
+                                                 "put a tolerance on it")))
     return found
 
 
@@ -318,7 +318,7 @@ def validation_problems(error: ValidationError, file: str, source: SourceMap) ->
     items = [(tuple(item["loc"]), item) for item in error.errors(include_url=False)]
     # A misspelt key shows up twice: as unknown, and its right spelling as missing. Say it once.
     suggested = {
-        path[:-1] + (hint,)
+        (*path[:-1], hint)
         for path, item in items
         if item["type"] == "extra_forbidden"
         for hint in difflib.get_close_matches(str(path[-1]), _known_keys(path[:-1]), n=1, cutoff=0.6)

@@ -54,7 +54,8 @@ def field_adapter(model: type[BaseModel], name: str) -> TypeAdapter[Any]:
     """A validator for one field of a spec model, with its units and bounds (for values given
     on the command line)."""
     info = model.model_fields[name]
-    return TypeAdapter(Annotated[(info.annotation, *info.metadata)] if info.metadata else info.annotation)
+    annotation: Any = Annotated[(info.annotation, *info.metadata)] if info.metadata else info.annotation
+    return TypeAdapter(annotation)
 
 
 class _SpecModel(BaseModel):
@@ -515,6 +516,7 @@ class DesignSpec(_SpecModel):
         """The oil in SI: at every operating point's temperature (one viscosity per point) or,
         with ``index``, at that point's."""
         if not self.fluid.temperature_dependent:
+            assert self.fluid.viscosity is not None  # a fluid without temperatures gives it (validated)
             return Fluid(viscosity=self.fluid.viscosity, compressibility=self.fluid.beta)
         if index is not None:  # one point's: without the temperatures of all the others
             return Fluid(viscosity=float(self.fluid.viscosity_at(self.operating_points[index].temperature)),

@@ -31,7 +31,7 @@ def spec_json_schema() -> dict[str, Any]:
 
     document = DesignSpec.model_json_schema()
     definitions: dict[str, Any] = document.pop("$defs")
-    top = {key: value for key, value in document.items()}
+    top = dict(document.items())
     top["properties"] = {
         "extends": {"type": "string", "minLength": 1,
                     "description": "base spec to deep-merge this file over (a .yaml/.yml path relative to this file)"},

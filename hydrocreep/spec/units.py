@@ -18,7 +18,7 @@ import math
 import re
 from dataclasses import dataclass
 from fractions import Fraction
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, cast
 
 from hydrocreep.errors import HydrocreepError
 from hydrocreep.spec.numbers import DECIMAL, number_problem
@@ -146,7 +146,7 @@ def registry() -> pint.UnitRegistry:
     import pint
 
     try:
-        units = pint.UnitRegistry(non_int_type=Fraction, cache_folder=":auto:")
+        units: pint.UnitRegistry = pint.UnitRegistry(non_int_type=Fraction, cache_folder=":auto:")
     except OSError:  # an unwritable cache folder only costs start-up time
         units = pint.UnitRegistry(non_int_type=Fraction)
     for definition in _EXTRA_DEFINITIONS:
@@ -309,7 +309,7 @@ def parse_with_pint(text: str, dimension: Dimension, shown: str | None = None) -
 
     units = registry()
     try:
-        quantity = units.Quantity(original)
+        quantity: pint.Quantity = units.Quantity(original)
     except pint.UndefinedUnitError as error:
         raise UnitError(f"unknown unit {_unknown_unit_name(error)} in {text!r}") from None
     except Exception:  # pint raises many kinds for text it cannot parse
@@ -381,7 +381,7 @@ def _check_dimensionless_units(quantity: pint.Quantity, dimension: Dimension, te
 
 def _radian_power(quantity: pint.Quantity) -> Fraction:
     """The power of the radian in the quantity's root units (1 for an angle or ``rpm``)."""
-    return Fraction(dict(quantity.to_root_units().unit_items()).get("radian", 0))
+    return Fraction(cast(Fraction, dict(quantity.to_root_units().unit_items()).get("radian", 0)))
 
 
 def _missing_unit(value: Any, dimension: Dimension) -> UnitError:
@@ -398,16 +398,16 @@ def _has_dimension(quantity: pint.Quantity, dimension: Dimension) -> bool:
     # so that a percentage or a ratio is not taken for an angle.
     # (compared as unit items: pint's str() of an exact registry's Fraction exponents fails)
     root = quantity.to_root_units()
-    return bool(quantity.dimensionless and [(name, Fraction(power)) for name, power in root.unit_items()]
-                == [("radian", 1)])
+    powers = [(name, Fraction(cast(Fraction, power))) for name, power in root.unit_items()]
+    return bool(quantity.dimensionless and powers == [("radian", Fraction(1))])
 
 
 def _format_powers(powers: Any) -> str:
     """``{'kilogram': 1, 'meter': 2}`` as ``kilogram*meter^2`` (pint's own formatter cannot
     print the Fraction exponents of an exact registry)."""
     parts = []
-    for name, exponent in dict(powers).items():
-        exponent = Fraction(exponent)
+    for name, given in dict(powers).items():
+        exponent = Fraction(given)
         power = "" if exponent == 1 else f"^{exponent}" if exponent.denominator == 1 else f"^({exponent})"
         parts.append(f"{name}{power}")
     return "*".join(parts) if parts else "dimensionless"

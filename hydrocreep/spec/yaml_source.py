@@ -80,7 +80,7 @@ def _construct_bool(loader: Any, node: yaml.ScalarNode) -> bool:
     return text == "true"
 
 
-class _SpecLoader(_BaseLoader):  # type: ignore[misc, valid-type]
+class _SpecLoader(_BaseLoader):
     """Safe loader with YAML 1.2's core schema (libyaml's parser where installed)."""
 
 
@@ -304,8 +304,8 @@ class _Builder:
                 raise self.fail(node, path, f"the tag {node.tag!r} is not allowed in a spec")
             items = []
             for index, item in enumerate(node.value):
-                self.source.locations.setdefault(path + (index,), (self.file, item.start_mark.line + 1))
-                items.append(self.build(item, path + (index,)))
+                self.source.locations.setdefault((*path, index), (self.file, item.start_mark.line + 1))
+                items.append(self.build(item, (*path, index)))
             return items
         return self.build_scalar(node, path)
 
@@ -337,18 +337,18 @@ class _Builder:
             aliased = id(key_node) in self.keys_built
             key = self.build_key(key_node, path)
             if key in explicit:
-                first = self.source.line_of(path + (key,))
+                first = self.source.line_of((*path, key))
                 line = key_node.start_mark.line + 1
                 if aliased:
                     if alias_lines is None:
                         raise _AliasedDuplicate
                     line = alias_lines.get((id(node), position), line)
                 raise SpecError([SpecProblem(
-                    self.file, line, format_field(path + (key,)),
+                    self.file, line, format_field((*path, key)),
                     f"duplicate key {excerpt(key)!r} (first given on line {first})",
                 )])
-            self.source.locations[path + (key,)] = (self.file, key_node.start_mark.line + 1)
-            explicit[key] = self.build(value_node, path + (key,))
+            self.source.locations[(*path, key)] = (self.file, key_node.start_mark.line + 1)
+            explicit[key] = self.build(value_node, (*path, key))
         return {**merged, **explicit}
 
     def build_key(self, node: yaml.Node, path: Path) -> str:
