@@ -35,11 +35,11 @@ from hydrocreep.creep import log_creep_threshold  # noqa: E402
 from hydrocreep.design import Fluid, OperatingConditions, Transformer  # noqa: E402
 
 DEG = math.pi / 180
-PROTOTYPE = dict(piston_count=9, piston_diameter=0.02, pitch_radius=0.035, swash_inclination=15 * DEG,
-                 wrap_angle_A=120 * DEG, wrap_angle_B=120 * DEG, wrap_angle_T=120 * DEG, rotor_inertia=0.01,
-                 fluid_volume=1e-3, static_friction_torque=30.1, viscous_loss=2.35e4, mechanical_loss=0.0537,
-                 leakage_coefficient=4.26e-9, coulomb_friction_torque=2.0)
-FLUID = dict(viscosity=0.04, compressibility=1 / 1.7e9)
+PROTOTYPE = {"piston_count": 9, "piston_diameter": 0.02, "pitch_radius": 0.035, "swash_inclination": 15 * DEG,
+              "wrap_angle_A": 120 * DEG, "wrap_angle_B": 120 * DEG, "wrap_angle_T": 120 * DEG, "rotor_inertia": 0.01,
+              "fluid_volume": 1e-3, "static_friction_torque": 30.1, "viscous_loss": 2.35e4, "mechanical_loss": 0.0537,
+              "leakage_coefficient": 4.26e-9, "coulomb_friction_torque": 2.0}
+FLUID = {"viscosity": 0.04, "compressibility": 1 / 1.7e9}
 
 
 def median_time(function: Callable[[], object], repeat: int) -> float:
@@ -122,8 +122,8 @@ def simulation(repeat: int) -> list[tuple[str, str]]:
         ("speed ratio; largest difference in the stop times of the solve_ivp run",
          f"{naive / exact:.0f}x; {error:.1e} s"),
         ("piston model (9 pistons), 1 s, numerical engine, median of 3", f"{piston:.3f} s"),
-        ("same with a straightforward solve_ivp (DOP853, rtol 1e-10) stepping over the piston-port transitions "
-         "(goal: 10x); relative difference of the speed at 1 s",
+        (("same with a straightforward solve_ivp (DOP853, rtol 1e-10) stepping over the piston-port transitions "
+          "(goal: 10x); relative difference of the speed at 1 s"),
          f"{plain:.2f} s = {plain / piston:.0f}x; {abs(result.speed[-1] - plain_speed) / abs(plain_speed):.1e}"),
     ]
 
@@ -169,12 +169,12 @@ def command_line(repeat: int) -> list[tuple[str, str]]:
         times = []
         for _ in range(repeat):
             start = time.perf_counter()
-            subprocess.run(arguments, cwd=REPO, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+            subprocess.run(arguments, cwd=REPO, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=False)
             times.append(time.perf_counter() - start)
         return statistics.median(times)
 
-    run(command + ["judge", "configs/prototype.yaml"])  # warm the file cache
-    judge = run(command + ["judge", "configs/prototype.yaml"])
+    run([*command, "judge", "configs/prototype.yaml"])  # warm the file cache
+    judge = run([*command, "judge", "configs/prototype.yaml"])
     numpy_only = run([sys.executable, "-c", "import numpy"])
     rows = [
         (f"`hydrocreep judge configs/prototype.yaml`, median of {repeat}", f"{judge:.3f} s"),
@@ -188,9 +188,33 @@ def command_line(repeat: int) -> list[tuple[str, str]]:
             text = template.replace("rotor_inertia: 0.01 kg*m^2", f"rotor_inertia: {rng.uniform(0.002, 0.2):.5f} kg*m^2")
             text = text.replace("name: BIT swash-plate-rotating prototype", f"name: design {i}")
             Path(folder, f"design-{i:04d}.yaml").write_text(text)
-        many = run(command + ["judge", folder, "--format", "json"])
+        many = run([*command, "judge", folder, "--format", "json"])
     rows.append((f"`hydrocreep judge` of 1,000 spec files (2,000 points), median of {repeat}", f"{many:.3f} s"))
+    one = run([*command, "judge", "configs/prototype.yaml", "--format", "json"])
+    rows.append(("`judge` of 1,000 spec files / of one, JSON, advice included (goal: within 4x)",
+                 f"{many:.2f} s / {one:.2f} s = {many / one:.1f}x"))
+    rows += _against_a_schema_validator(run, command, judge)
     return rows
+
+
+def _against_a_schema_validator(run: Callable[[list[str]], float], command: list[str],
+                                judge: float) -> list[tuple[str, str]]:
+    """The start-up of ``judge`` on one spec against that of ``check-jsonschema`` validating the
+    same file against the spec's JSON Schema (``hydrocreep schema``), the least a checker of
+    the file must do; in the same run, so on the same machine and load."""
+    validator = shutil.which("check-jsonschema")
+    if validator is None:
+        return [("`check-jsonschema` on the same spec", "not installed (pip install '.[bench]')")]
+    with tempfile.TemporaryDirectory() as folder:
+        schema = str(Path(folder, "spec.schema.json"))
+        subprocess.run([*command, "schema", "-o", schema], cwd=REPO, check=True, stdout=subprocess.DEVNULL)
+        checked = [validator, "--schemafile", schema, "configs/prototype.yaml"]
+        subprocess.run(checked, cwd=REPO, check=True, stdout=subprocess.DEVNULL)  # the file is valid
+        baseline = run(checked)
+    return [("`check-jsonschema --schemafile SCHEMA configs/prototype.yaml` (the schema of `hydrocreep schema`)",
+             f"{baseline:.3f} s"),
+            ("`judge` of one spec against `check-jsonschema` on it (goal: within)",
+             f"{judge:.2f} s / {baseline:.2f} s = {judge / baseline:.2f}x")]
 
 
 def _cli(arguments: list[str], repeat: int, stdin: str | None = None) -> tuple[float, float]:
@@ -203,7 +227,7 @@ def _cli(arguments: list[str], repeat: int, stdin: str | None = None) -> tuple[f
     for _ in range(repeat):
         start = time.perf_counter()
         completed = subprocess.run([sys.executable, "-c", probe, *arguments], cwd=REPO, stdout=subprocess.DEVNULL,
-                                   stderr=subprocess.PIPE, text=True, input=stdin)
+                                   stderr=subprocess.PIPE, text=True, input=stdin, check=False)
         times.append(time.perf_counter() - start)
         peaks.append(int(completed.stderr.rsplit("maxrss ", 1)[1]) / 1024)
     return statistics.median(times), max(peaks)
@@ -239,10 +263,10 @@ def user_paths(repeat: int, quick: bool) -> list[tuple[str, str]]:
     long = 200.0 if quick else 1000.0
     short = median_time(lambda: run_simulation(spec, cavitation="ignore", duration=long / 10), repeat)
     whole = median_time(lambda: run_simulation(spec, cavitation="ignore", duration=long), max(1, repeat // 2))
-    rows.append((f"simulate the creeping prototype, {long:g} s / {long / 10:g} s, trace included (goal: at most 12x; "
-                 "1,000 s under 10 s)", f"{whole:.2f} s / {short:.2f} s = {whole / short:.1f}x"))
+    rows.append(((f"simulate the creeping prototype, {long:g} s / {long / 10:g} s, trace included (goal: at most 12x; "
+                  "1,000 s under 10 s)"), f"{whole:.2f} s / {short:.2f} s = {whole / short:.1f}x"))
     startup, _ = _cli(["simulate", "configs/prototype.yaml", "--duration", "1 s"], repeat)
-    numpy_only = median_time(lambda: subprocess.run([sys.executable, "-c", "import numpy"]), repeat)
+    numpy_only = median_time(lambda: subprocess.run([sys.executable, "-c", "import numpy"], check=False), repeat)
     rows.append(("`simulate` (exact engine, 1 s) against `python -c \"import numpy\"` (goal: within 0.35 s)",
                  f"{startup:.2f} s / {numpy_only:.2f} s = {startup - numpy_only:+.2f} s"))
     piston, _ = _cli(["simulate", "configs/prototype.yaml", "--duration", "1 s", "--model", "piston"], max(1, repeat // 2))
@@ -296,8 +320,8 @@ def rig_fit(repeat: int) -> list[tuple[str, str]]:
     elapsed = median_time(lambda: fit_runs(spec, runs, ["T_s", "C_f", "C_s", "C_d"]), repeat)
     result = fit_runs(spec, runs, ["T_s", "C_f", "C_s", "C_d"])
     worst = max(abs(v - truth[p]) / e for p, v, e in zip(result.parameters, result.values, result.stderr))
-    return [("`fit` of T_s, C_f, C_s, C_d to two runs of 1 s at 1 kHz (3 starts), median of "
-             f"{repeat}", f"{elapsed:.2f} s; every value within {worst:.1f} standard errors of the truth")]
+    return [(("`fit` of T_s, C_f, C_s, C_d to two runs of 1 s at 1 kHz (3 starts), median of "
+              f"{repeat}"), f"{elapsed:.2f} s; every value within {worst:.1f} standard errors of the truth")]
 
 
 def fidelity_cost(repeat: int) -> list[tuple[str, str]]:
@@ -308,8 +332,8 @@ def fidelity_cost(repeat: int) -> list[tuple[str, str]]:
     shipped = ["judge", "configs", "--format", "json", "--exclude", "prototype-tolerances.yaml"]
     linear, _ = _cli(shipped, repeat)
     nonlinear, _ = _cli([*shipped, "--fidelity", "nonlinear"], repeat)
-    rows.append(("`judge configs/ --fidelity nonlinear` (margins bisected) against linear, the spec with a "
-                 "probability gate left out (goal: at most +0.3 s)",
+    rows.append((("`judge configs/ --fidelity nonlinear` (margins bisected) against linear, the spec with a "
+                  "probability gate left out (goal: at most +0.3 s)"),
                  f"{nonlinear:.2f} s / {linear:.2f} s = {nonlinear - linear:+.2f} s"))
     with tempfile.TemporaryDirectory() as folder:
         template = (REPO / "configs" / "prototype.yaml").read_text()
@@ -339,9 +363,9 @@ def creep_probability(repeat: int, samples: int) -> list[tuple[str, str]]:
     evaluate = _evaluator(one, 0, one.tolerance_list())
     u = uniform_chunk("random", 0, 0, 200, len(one.tolerance_list()))
     looped = median_time(lambda: [evaluate(u[k:k + 1]) for k in range(len(u))], 3) / len(u) * samples
-    return [(f"`uncertainty` of one point, {samples:,} draws of 8 tolerances, in process, median of {repeat} "
-             f"(goal: under 1 s)", f"{vectorised:.2f} s; a loop of single draws: {looped:.0f} s "
-             f"(extrapolated from 200) = {looped / vectorised:.0f}x")]
+    return [((f"`uncertainty` of one point, {samples:,} draws of 8 tolerances, in process, median of {repeat} "
+              f"(goal: under 1 s)"), (f"{vectorised:.2f} s; a loop of single draws: {looped:.0f} s "
+             f"(extrapolated from 200) = {looped / vectorised:.0f}x"))]
 
 
 def creep_probability_memory(samples: int, count: int = 40) -> list[tuple[str, str]]:
@@ -365,8 +389,8 @@ def creep_probability_memory(samples: int, count: int = 40) -> list[tuple[str, s
     elapsed = time.perf_counter() - started
     _, peak = tracemalloc.get_traced_memory()
     tracemalloc.stop()
-    return [(f"`uncertainty` of {count} points x {samples:,} draws, in process: peak traced memory / the draws "
-             f"of every point at once (goal: under the limit of {MEMORY_LIMIT / 2**20:.0f} MiB whatever the points)",
+    return [((f"`uncertainty` of {count} points x {samples:,} draws, in process: peak traced memory / the draws "
+              f"of every point at once (goal: under the limit of {MEMORY_LIMIT / 2**20:.0f} MiB whatever the points)"),
              f"{peak / 1e6:.0f} MB / {KEPT_BYTES * samples * count / 1e6:.0f} MB, {elapsed:.1f} s")]
 
 
