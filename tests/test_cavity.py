@@ -322,6 +322,7 @@ def test_the_angles_where_the_pistons_cannot_break_away() -> None:
     assert np.count_nonzero(inside != blocked) <= 2 * len(ranges) + 2   # only at the located edges
 
 
+@pytest.mark.slow
 def test_a_point_with_angles_that_cannot_break_away_is_never_stable() -> None:
     document = json.loads(runner.invoke(app, ["judge", str(CONFIGS / "prototype.yaml"), "-f", "json",
                                               "--fidelity", "piston"]).stdout)

@@ -506,6 +506,7 @@ def _git(folder: Path, *arguments: str) -> str:
     return completed.stdout
 
 
+@pytest.mark.slow
 def test_pre_commit_judges_the_specs_that_extend_a_staged_base(tmp_path: Path) -> None:
     """A real pre-commit run in a scratch repository, with the hook exactly as shipped in
     .pre-commit-hooks.yaml but as a ``repo: local`` hook of language ``system`` (the shipped

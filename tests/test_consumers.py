@@ -204,6 +204,7 @@ def test_the_schema_and_the_tool_read_numbers_by_one_grammar(path: str, text: st
     assert tool_accepts == (text in ("4.26e-9", "35 mm", "7/200 m", "10 MPa"))
 
 
+@pytest.mark.slow
 def test_the_schema_refuses_a_second_load() -> None:
     document = as_json(CONFIGS / "prototype.yaml")
     for point in document["operating_points"]:
@@ -215,6 +216,7 @@ def test_the_schema_refuses_a_second_load() -> None:
     assert list(validator().iter_errors({"extends": "base.yaml", **{k: document[k] for k in ("load", "simulation")}}))
 
 
+@pytest.mark.slow
 def test_a_child_spec_with_extends_validates() -> None:
     child = {"extends": "base/machine.yaml", "name": "child",
              "operating_points": [{"name": "p", "swash_angle": "45 deg", "supply_pressure": "21 MPa",

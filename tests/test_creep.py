@@ -182,6 +182,7 @@ def test_critical_line_command_outputs() -> None:
     assert runner.invoke(app, ["critical-line", "--zeta-min", "0.5", "--zeta-max", "0.1"]).exit_code == 2
 
 
+@pytest.mark.slow
 def test_a_long_critical_line_table_is_drawn_as_rich_draws_it_in_linear_time() -> None:
     """critical-line --points allows 1,000,000 rows, but rich's table took 11 s for 20,000 and
     did not finish 100,000 in 30 s. Beyond :data:`RICH_ROWS` the table is drawn line by line:

@@ -18,6 +18,7 @@ def random_doubles(rng: np.random.Generator, count: int) -> np.ndarray:
     return rng.integers(0, 2**64, size=count, dtype=np.uint64).view(np.float64)
 
 
+@pytest.mark.slow
 def test_random_bit_patterns_are_written_as_repr_writes_them() -> None:
     rng = np.random.default_rng(20261214)
     columns = [random_doubles(rng, 200_000) for _ in range(4)]

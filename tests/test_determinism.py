@@ -6,6 +6,7 @@ from __future__ import annotations
 import dataclasses
 
 import numpy as np
+import pytest
 
 from conftest import CONFIGS, low_flow_point, prototype_fluid, prototype_transformer
 from hydrocreep.assessment import assess
@@ -40,6 +41,7 @@ def test_a_point_alone_and_in_a_million_point_sweep_are_identical() -> None:
         assert alone.verdict() is big.verdict(int(k))
 
 
+@pytest.mark.slow
 def test_a_design_judged_alone_and_in_a_folder_of_thousands_is_identical(tmp_path) -> None:
     text = (CONFIGS / "prototype.yaml").read_text()
     for k in range(2_500):  # 5,000 points: more than any size-dependent path needed

@@ -50,6 +50,7 @@ def test_positive_example(path: Path) -> None:
     assert completed.returncode == 0, completed.stdout + completed.stderr
 
 
+@pytest.mark.slow
 def test_the_whole_corpus_in_one_run_reports_the_worst_exit_code() -> None:
     completed = judge(str(EXAMPLES))
     assert completed.returncode == 2

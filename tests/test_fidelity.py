@@ -53,6 +53,7 @@ def yielding_prototype(tmp_path) -> str:
     return str(path)
 
 
+@pytest.mark.slow
 def test_agreement_and_disagreement_are_both_reported(tmp_path) -> None:
     prototype = {p["point"]: p for p in judged(str(CONFIGS / "prototype.yaml"))["points"]}
     # a constant-flow load keeps drawing its flow while P_B is at 0: the cavity it opens must
@@ -77,6 +78,7 @@ def test_the_linear_fidelity_is_the_default_and_a_bad_one_is_refused() -> None:
     assert bad.exit_code == 2 and "'exact' is not one of linear, nonlinear, piston" in bad.output
 
 
+@pytest.mark.slow
 def test_the_piston_fidelity_is_the_worst_angle_simulation() -> None:
     from hydrocreep.simulation import run_simulation
 

@@ -5,6 +5,8 @@ from __future__ import annotations
 import subprocess
 import sys
 
+import pytest
+
 from conftest import REPO
 
 
@@ -48,6 +50,7 @@ def test_the_piston_model_needs_no_scipy() -> None:
     assert not {"scipy", "pint"} & loaded
 
 
+@pytest.mark.slow
 def test_ruamel_yaml_is_imported_only_to_rewrite_a_spec() -> None:
     """fit --write rewrites a spec through ruamel.yaml's round trip; nothing else needs it."""
     loaded = modules_after(

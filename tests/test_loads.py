@@ -79,6 +79,7 @@ def test_a_flow_with_a_throttle_and_no_flow_without_one_are_errors(tmp_path: Pat
     assert result.exit_code == 2 and "missing required key 'load_flow'" in result.stderr
 
 
+@pytest.mark.slow
 def test_the_lowest_stable_flow_of_a_throttle_is_its_flow_on_the_boundary(tmp_path) -> None:
     """A throttle sized so that its point lies exactly on the critical line (margin 1, found by
     bisecting the throttle's coefficient on the margin alone) passes exactly its lowest stable flow:

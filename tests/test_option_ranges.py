@@ -146,6 +146,7 @@ def test_every_numeric_option_is_known_here() -> None:
     assert options == set(CONTEXTS), "a numeric option without a command line to try its range in CONTEXTS"
 
 
+@pytest.mark.slow
 def test_every_advertised_end_is_what_the_command_accepts(tmp_path: Path, fake_cluster: None,
                                                           monkeypatch: pytest.MonkeyPatch) -> None:
     import hydrocreep.rating as rating

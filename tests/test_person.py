@@ -56,6 +56,7 @@ def test_sweep_tables_never_cut_a_number_or_a_verdict(width: int) -> None:
 
 
 @pytest.mark.parametrize("width", [45, 60, 80, 120])
+@pytest.mark.slow
 def test_the_nameplate_table_never_cuts_or_wraps_a_cell(width: int) -> None:
     wide = runner.invoke(app, ["nameplate", PROTOTYPE], env={"COLUMNS": "250"}).stdout
     result = runner.invoke(app, ["nameplate", PROTOTYPE], env={"COLUMNS": str(width)})
@@ -69,6 +70,7 @@ def test_the_nameplate_table_never_cuts_or_wraps_a_cell(width: int) -> None:
 
 
 @pytest.mark.parametrize("width", [50, 80, 120])
+@pytest.mark.slow
 def test_the_fit_tables_never_cut_a_cell(width: int) -> None:
     command = ["fit", PROTOTYPE, str(REPO / "docs" / "rig" / "prototype-low-flow-synthetic.csv"), "--params", "T_s,J",
                "--point", "low-flow", "--breakaway-time", "0.05 s"]

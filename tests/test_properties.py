@@ -6,6 +6,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pytest
 import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
@@ -80,6 +81,7 @@ def valid_specs(draw: st.DrawFn) -> str:
 
 @SETTINGS
 @given(valid_specs())
+@pytest.mark.slow
 def test_random_valid_specs_give_documented_verdicts(text: str) -> None:
     spec = parse_spec(text, "random.yaml").spec
     result = assess(spec.transformer_design(), spec.fluid_properties(), spec.operating_conditions())
@@ -127,6 +129,7 @@ def test_random_bytes_never_raise_anything_but_spec_errors(data: bytes) -> None:
 
 @SETTINGS
 @given(st.text(alphabet=st.characters(codec="utf-8"), max_size=300))
+@pytest.mark.slow
 def test_random_text_never_raises_anything_but_spec_errors(text: str) -> None:
     only_spec_errors(text)
 
@@ -143,12 +146,14 @@ yaml_values = st.recursive(
 
 @SETTINGS
 @given(yaml_values)
+@pytest.mark.slow
 def test_random_yaml_documents_never_raise_anything_but_spec_errors(value: object) -> None:
     only_spec_errors(yaml.safe_dump(value))
 
 
 @SETTINGS
 @given(valid_specs(), st.data())
+@pytest.mark.slow
 def test_mutated_valid_specs_never_raise_anything_but_spec_errors(text: str, data: st.DataObject) -> None:
     position = data.draw(st.integers(0, len(text) - 1))
     replacement = data.draw(st.sampled_from(["", " ", ":", "-", "[", "{", "\n", "'", "0", "e", "!", "&a", "*a"]))

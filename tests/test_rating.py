@@ -32,6 +32,7 @@ def brute_force(transformer, name: str, n: int = 801) -> float:
 
 
 @pytest.mark.parametrize("design", DESIGNS)
+@pytest.mark.slow
 def test_worst_case_agrees_with_a_dense_brute_force_grid(design: str) -> None:
     transformer = DESIGNS[design]
     rating = nameplate_rating(transformer, prototype_fluid(), supply_pressure_range=P_RANGE, swash_angle_range=DELTA_RANGE)
@@ -104,6 +105,7 @@ def test_command_line_ranges_override_the_spec() -> None:
     assert document["rating"]["lowest_stable_flow"] == pytest.approx(float(point.lowest_stable_flow), rel=1e-12)
 
 
+@pytest.mark.slow
 def test_negative_flow_is_shown_as_zero_with_the_reason() -> None:
     result = nameplate(str(CONFIGS / "flywheel-overdamped.yaml"))
     assert result.exit_code == 0
@@ -112,6 +114,7 @@ def test_negative_flow_is_shown_as_zero_with_the_reason() -> None:
     assert document["rating"]["lowest_stable_flow"] < 0 and document["rating"]["any_flow_stable"] is True
 
 
+@pytest.mark.slow
 def test_markdown_and_text_plate() -> None:
     markdown = nameplate(str(CONFIGS / "prototype.yaml"), "--format", "markdown").stdout
     assert markdown.startswith("## Rating: BIT swash-plate-rotating prototype")
@@ -133,6 +136,7 @@ def test_bad_ranges_exit_2(arguments: list[str], message: str) -> None:
 
 # --- a reproducible plate: no date unless asked, range ends as given -----------------------------
 
+@pytest.mark.slow
 def test_the_plate_carries_no_date_unless_asked(monkeypatch: pytest.MonkeyPatch) -> None:
     """The same spec gives the same plate on any day (it used to carry today's date); --date
     dates it today, SOURCE_DATE_EPOCH (reproducible-builds.org: whole seconds since 1970-01-01
@@ -167,6 +171,7 @@ def test_the_plate_carries_no_date_unless_asked(monkeypatch: pytest.MonkeyPatch)
 
 
 @pytest.mark.parametrize("config", ["prototype.yaml", "prototype-tolerances.yaml"])
+@pytest.mark.slow
 def test_an_end_of_a_rated_range_is_reported_as_given(config: str) -> None:
     """The prototype's worst flow lies where its breakaway pressure meets the top of the rated
     range, 21 MPa: the plate used to read 20999999.909138195 Pa there. It reads the end as the

@@ -61,6 +61,7 @@ def test_an_internal_fault_exits_2_with_one_line(monkeypatch: pytest.MonkeyPatch
     assert result.exit_code == 2 and "Traceback" in result.stderr
 
 
+@pytest.mark.slow
 def test_numpy_warnings_never_reach_the_user(tmp_path: Path) -> None:
     spec = spec_file(tmp_path, text=PROTOTYPE.replace("viscosity: 0.04 Pa*s", "viscosity: 4e306 Pa*s"))
     completed = subprocess.run([sys.executable, "-m", "hydrocreep", "judge", str(spec)], capture_output=True,
@@ -78,6 +79,7 @@ MARKUP = PROTOTYPE.replace("name: BIT swash-plate-rotating prototype", 'name: "[
 
 @pytest.mark.parametrize("arguments", [["judge"], ["judge", "-f", "github"], ["nameplate"], ["critical-line", "--spec"],
                                        ["simulate"], ["sweep", "--param", "load_flow", "--range", "10..50 L/min"]])
+@pytest.mark.slow
 def test_markup_in_names_is_shown_as_written(tmp_path: Path, arguments: list[str]) -> None:
     spec = spec_file(tmp_path, text=MARKUP)
     command = [*arguments, str(spec)] if arguments[0] != "sweep" else [arguments[0], str(spec), *arguments[1:]]
@@ -87,6 +89,7 @@ def test_markup_in_names_is_shown_as_written(tmp_path: Path, arguments: list[str
     assert ("[/]: ζ" if arguments[0] == "critical-line" else "[/] [bold red]x[/bold red]") in result.stdout
 
 
+@pytest.mark.slow
 def test_control_characters_in_names_never_reach_the_terminal(tmp_path: Path) -> None:
     spec = spec_file(tmp_path, text=PROTOTYPE.replace(
         "name: BIT swash-plate-rotating prototype", 'name: "evil\\e[2J\\a\\u202e design"'))
@@ -210,6 +213,7 @@ def test_the_step_summary_and_the_output_are_two_destinations(tmp_path: Path, mo
     assert not out.exists()
 
 
+@pytest.mark.slow
 def test_fit_writes_the_fitted_spec_to_standard_output_when_asked(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     """``--write -`` is standard output, as ``-`` is everywhere else, not a file named '-'."""
     monkeypatch.chdir(tmp_path)
@@ -271,6 +275,7 @@ def test_a_failed_write_leaves_the_old_file_and_no_temporary(tmp_path: Path, mon
     (["uncertainty", "CONFIGS/prototype-tolerances.yaml", "--samples", "1000"], 0),
     (["fit", "CONFIGS/prototype.yaml", "RUN", "--params", "T_s", "--breakaway-time", "0.05 s", "--write", "FITTED"], 0),
 ])
+@pytest.mark.slow
 def test_a_reader_that_stops_early_is_not_a_failure(tmp_path: Path, arguments: list[str], code: int) -> None:
     """``hydrocreep judge all-pass.yaml | head -1`` exited 1, as did simulate, uncertainty and
     fit, and ``fit --write`` never wrote its file. A real pipe whose reader has gone before the
@@ -473,6 +478,7 @@ def _mutants(budget: int, seed: int = 20261214) -> list[tuple[str, str]]:
     return out
 
 
+@pytest.mark.slow
 def test_fuzzed_configs_through_every_reporter_raise_only_documented_errors(tmp_path: Path) -> None:
     """A fixed budget of random mutations of the shipped configs (HYDROCREEP_FUZZ_BUDGET, 300
     in CI) through load (as every command reads a spec) and parse -> judge -> every reporter.

@@ -142,6 +142,7 @@ def test_output_file_gets_the_report_and_the_terminal_the_table(tmp_path: Path, 
         assert "Light-rotor variant" in written and "\x1b[" not in written
 
 
+@pytest.mark.slow
 def test_colour_modes() -> None:
     assert "\x1b[" in invoke(LIGHT, "--color", "always").stdout
     assert "\x1b[" not in invoke(LIGHT, "--color", "never").stdout

@@ -188,6 +188,7 @@ def test_compare_with_the_model_itself_has_no_error() -> None:
 TRUTH = {"transformer.static_friction_torque": 28.0, "transformer.rotor_inertia": 0.011}
 
 
+@pytest.mark.slow
 def test_fit_recovers_the_coefficients_within_their_standard_errors() -> None:
     result = fit_runs(SPEC, [synthetic("low-flow", TRUTH, 0.3, 1)], ["T_s", "J"])
     assert result.identifiable == list(TRUTH)
@@ -196,6 +197,7 @@ def test_fit_recovers_the_coefficients_within_their_standard_errors() -> None:
     assert result.residual_rms == pytest.approx(0.3, rel=0.15)
 
 
+@pytest.mark.slow
 def test_standard_errors_agree_with_the_scatter_over_noise_seeds() -> None:
     # three starts, as the command runs: the cavity's refill gives the residual local minima a
     # single start can end in (T_s 26.4, J 0.0116 here, a residual 30 x the noise, which the fit
@@ -208,6 +210,7 @@ def test_standard_errors_agree_with_the_scatter_over_noise_seeds() -> None:
     assert np.all(scatter / reported < 1.5) and np.all(reported / scatter < 1.5), (scatter, reported)
 
 
+@pytest.mark.slow
 def test_one_run_leaves_a_combination_open_and_a_second_flow_separates_it() -> None:
     # with a load that yields (the clamp model) one noisy start-up pins only 2 zeta omega_n; with
     # the cavity model the refill after breakaway already tells C_d from C_s at this noise
@@ -223,6 +226,7 @@ def test_one_run_leaves_a_combination_open_and_a_second_flow_separates_it() -> N
     assert cavity.identifiable == two.identifiable and cavity.describes_runs
 
 
+@pytest.mark.slow
 def test_fit_on_the_command_line_writes_a_spec_that_judges(tmp_path: Path) -> None:
     times, speed, _ = simulated("low-flow", TRUTH, 0.3)
     rng = np.random.default_rng(5)
@@ -255,6 +259,7 @@ TS_LINE = "  static_friction_torque: 30.1 N*m    # T_s; paper, Sec. III.C.1 (mea
     ("  static_friction_torque:\n    30.1 N*m    # on the next line\n", "static_friction_torque: "),
     ("  static_friction_torque: >-\n    30.1 N*m\n", "static_friction_torque: "),
 ])
+@pytest.mark.slow
 def test_fit_writes_anchored_next_line_and_block_values(tmp_path: Path, shape: str, written: str) -> None:
     """The line-by-line rewrite dropped an anchor, left a value on the next line in place
     (the key then held the note) and broke a >- block scalar. The round trip keeps every other
@@ -322,6 +327,7 @@ def test_the_shipped_synthetic_run_is_labelled_and_readable() -> None:
     assert run.breakaway_time == pytest.approx(0.05, abs=5e-4)
 
 
+@pytest.mark.slow
 def test_a_run_list_names_files_points_and_breakaways(tmp_path: Path) -> None:
     for point, seed in (("low-flow", 1), ("rated", 2)):
         times, speed, _ = simulated(point, TRUTH, 0.3)
@@ -361,6 +367,7 @@ def _fit_json(*params: str) -> dict:
     return json.loads(result.stdout)
 
 
+@pytest.mark.slow
 def test_a_fit_that_does_not_describe_the_runs_says_so() -> None:
     """The synthetic run has 3 rpm of Gaussian noise on the speed (its header and
     docs/make_synthetic_run.py); its rotor inertia is 0.011, not the spec's 0.01. Fitting T_s
@@ -374,6 +381,7 @@ def test_a_fit_that_does_not_describe_the_runs_says_so() -> None:
     assert 0.5 < good["reduced_chi_square"] < 2 and good["describes_runs"] and good["warning"] is None
 
 
+@pytest.mark.slow
 def test_a_parameter_at_a_bound_has_no_standard_error_and_is_not_identifiable() -> None:
     found = _fit_json("C_s")   # the run pushes the leakage to the fit's lower bound (e^-8 of the spec's)
     entry = found["parameters"]["transformer.loss_coefficients.leakage"]

@@ -173,6 +173,7 @@ def test_piston_model_converges_to_the_averaged_model() -> None:
     assert deviations[2] < 0.02
 
 
+@pytest.mark.slow
 def test_step_metrics_agree_with_scipy_signal() -> None:
     # a better-damped design, so that the response settles within the simulation
     spec = load_spec(CONFIGS / "prototype.yaml").spec
@@ -327,6 +328,7 @@ def test_fast_piston_ports_equal_the_piston_sum(N: int, swash: float) -> None:
 
 
 @pytest.mark.parametrize("config, point, cavitation", [("prototype.yaml", 0, "ignore"), ("light-rotor.yaml", 1, "clamp")])
+@pytest.mark.slow
 def test_piston_model_stopping_at_each_transition_equals_stepping_over_them(config: str, point: int,
                                                                             cavitation: str) -> None:
     """The fast path (integration stopped at every piston-port transition, the segment's smooth

@@ -193,6 +193,7 @@ def test_probability_equals_the_cdf_at_the_creep_boundary() -> None:
     assert abs(rated.creep_probability - exact) < 0.005  # 200,000 draws: the standard error is 0.001
 
 
+@pytest.mark.slow
 def test_the_interval_covers_the_truth_at_its_nominal_rate() -> None:
     """Over 200 seeds of 400 draws, the 95 % Wilson interval covers the exact probability about
     95 % of the time: the count of misses is near binomial(200, 0.05), mean 10, and more than 22
@@ -319,6 +320,7 @@ def test_a_spec_without_tolerances_says_so() -> None:
     assert result.exit_code == 2 and "no tolerances" in result.output
 
 
+@pytest.mark.slow
 def test_a_scheduler_that_does_not_answer_exits_2() -> None:
     """The address is a port this test holds, bound and not listening (the system chose it):
     nothing can answer there, whatever else runs on the machine, and a connection to it is
@@ -374,6 +376,7 @@ def test_a_local_dask_cluster_gives_the_in_process_numbers() -> None:
 
 # --- nameplate over temperature and at a confidence level ----------------------------------------
 
+@pytest.mark.slow
 def test_nameplate_is_the_worst_over_the_rated_temperatures() -> None:
     """Against a brute force over 81 temperatures (each the rating of one viscosity): the plate
     is at least every one of them (to the rating's own relative resolution, 1e-6), and found
@@ -412,6 +415,7 @@ def test_a_confidence_plate_of_a_nearly_exact_design_is_the_nominal_plate() -> N
     assert found.lowest_stable_flow == pytest.approx(plate.lowest_stable_flow, rel=1e-6)
 
 
+@pytest.mark.slow
 def test_a_higher_confidence_rates_a_higher_lowest_stable_flow() -> None:
     result = runner.invoke(app, ["nameplate", str(TOLERANCED), "--confidence", "0.99", "--samples", "400", "-f", "json"])
     assert result.exit_code == 0, result.output
@@ -484,6 +488,7 @@ def _in_order_reversed(function, arguments, progress=None):
 
 
 @pytest.mark.parametrize("sampler", ["random", "sobol", "lhs"])
+@pytest.mark.slow
 def test_a_nonlinear_study_judges_the_draws_of_the_linear_one(sampler: str) -> None:
     linear = uncertainty(TOLERANCED, samples=300, seed=2, sampler=sampler)
     nonlinear = uncertainty(TOLERANCED, samples=300, seed=2, sampler=sampler, fidelity="nonlinear",
@@ -508,6 +513,7 @@ def test_a_nonlinear_study_of_a_nearly_exact_design_is_the_nominal_nonlinear_ver
         assert point.verdict_counts == {verdict: 40}
 
 
+@pytest.mark.slow
 def test_judge_and_sweep_on_a_cluster_path_give_the_same_results(configs_few_units: Path) -> None:
     from hydrocreep.judging import judge_paths
     from hydrocreep.sweep import run_sweep
@@ -779,6 +785,7 @@ def _points(count: int):
         for k in range(count)]})
 
 
+@pytest.mark.slow
 def test_the_memory_of_a_study_does_not_grow_with_its_points(monkeypatch: pytest.MonkeyPatch) -> None:
     """With groups of two points, a study of ten points holds about what one of two holds: the
     peak traced memory grows by less than two points' kept draws (24 bytes a draw, 3.2 MB; the
