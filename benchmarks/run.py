@@ -207,7 +207,8 @@ def _against_a_schema_validator(run: Callable[[list[str]], float], command: list
         return [("`check-jsonschema` on the same spec", "not installed (pip install '.[bench]')")]
     with tempfile.TemporaryDirectory() as folder:
         schema = str(Path(folder, "spec.schema.json"))
-        subprocess.run([*command, "schema", "-o", schema], cwd=REPO, check=True, stdout=subprocess.DEVNULL)
+        subprocess.run([*command, "schema", "-o", schema], cwd=REPO, check=True, stdout=subprocess.DEVNULL,
+                       stderr=subprocess.DEVNULL)
         checked = [validator, "--schemafile", schema, "configs/prototype.yaml"]
         subprocess.run(checked, cwd=REPO, check=True, stdout=subprocess.DEVNULL)  # the file is valid
         baseline = run(checked)
