@@ -230,7 +230,7 @@ def _root(
     ] = False,
 ) -> None:
     """Creep (stick-slip) check of hydraulic transformer designs."""
-    global _debug
+    global _debug  # noqa: PLW0603 - the callback's one way to hand --debug to main()'s handler
     _debug = debug
 
 
@@ -640,7 +640,7 @@ def uncertainty(
                                          help="random: pseudo-random; sobol: scrambled Sobol' sequence; lhs: Latin "
                                          "hypercube.")] = "random",
     fidelity: Annotated[
-        Optional[str], typer.Option("--fidelity", metavar="[linear|nonlinear|piston]",
+        str, typer.Option("--fidelity", metavar="[linear|nonlinear|piston]",
                           callback=_choice("--fidelity", ("linear", "nonlinear", "piston")),
                           help="Count creep by the closed form (linear), the exact stick-slip engine with the "
                                "load's cavitation model (nonlinear, ms a draw) or the discrete pistons at the worst "

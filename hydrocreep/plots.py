@@ -115,7 +115,7 @@ def _fixed_values_text(sweep: Sweep) -> str:
     shown = [(field, text) for field, text in (
         ("swash_angle", f"δ = {significant(degrees(point.swash_angle))} deg"),
         ("supply_pressure", f"P_A = {significant(megapascal(point.supply_pressure))} MPa"),
-        ("load_flow", f"Q_B = {significant(litres_per_minute(float(sweep.spec.operating_conditions().load_flow[index])))} L/min"),
+        ("load_flow", f"Q_B = {significant(litres_per_minute(float(np.asarray(sweep.spec.operating_conditions().load_flow)[index])))} L/min"),
     ) if field not in swept]
     return ", ".join(text for _, text in shown)
 

@@ -27,7 +27,7 @@ def expectations() -> dict[str, tuple[int, str]]:
 
 def judge(*arguments: str) -> subprocess.CompletedProcess[str]:
     return subprocess.run([sys.executable, "-m", "hydrocreep", "judge", *arguments], cwd=REPO,
-                          capture_output=True, text=True, timeout=120)
+                          capture_output=True, text=True, timeout=120, check=False)
 
 
 def test_every_negative_example_has_an_expectation() -> None:
@@ -50,6 +50,7 @@ def test_positive_example(path: Path) -> None:
     assert completed.returncode == 0, completed.stdout + completed.stderr
 
 
+@pytest.mark.slow
 def test_the_whole_corpus_in_one_run_reports_the_worst_exit_code() -> None:
     completed = judge(str(EXAMPLES))
     assert completed.returncode == 2

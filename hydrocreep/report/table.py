@@ -85,8 +85,8 @@ def box_table(
         height = max(header.count("\n") + 1 for header in headers)
         stacked = [[""] * (height - header.count("\n") - 1) + header.split("\n") for header in headers]
         for level in range(height):
-            cells = [_pad(stacked[k][level], widths[k], right[k]) for k in range(columns)]
-            lines.append("┃ " + " ┃ ".join(style(cell, "bold") for cell in cells) + " ┃")
+            padded = [_pad(stacked[k][level], widths[k], right[k]) for k in range(columns)]
+            lines.append("┃ " + " ┃ ".join(style(text, "bold") for text in padded) + " ┃")
         lines.append("┡" + "╇".join(bar) + "┩")
     else:
         lines.append("┌" + "┬".join(bar) + "┐")

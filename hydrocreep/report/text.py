@@ -123,7 +123,7 @@ def design_tables(design: DesignJudgement, width: int, style: Styler, only_failu
     blocks = [line + "\n" for line in title_lines(_title(design), style, width)]
     for position, index in enumerate(rows):
         verdict, gate = cells["verdict"][position], cells["gate"][position]
-        heading = [Cell(cells["point"][position] + ": "), verdict, Cell(", "), gate]
+        heading = [Cell(_point_name(design, index) + ": "), verdict, Cell(", "), gate]
         body = [[COLUMNS[key][0].replace("\n", " "), cells[key][position]] for key in _BLOCK_ROWS]
         blocks.append(box_table(None, body, [False, True], style, title=heading, width=width))
     blocks.extend(style(line, "dim") + "\n" for line in wrap_lines(caption, width))
