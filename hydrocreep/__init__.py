@@ -29,25 +29,25 @@ from typing import TYPE_CHECKING, Any
 __version__ = "0.1.0"
 
 __all__ = [
-    "__version__",
-    "Transformer",
-    "Fluid",
-    "OperatingConditions",
-    "assess",
     "CreepAssessment",
-    "Verdict",
-    "creep_threshold",
-    "log_creep_threshold",
-    "load_spec",
+    "Fluid",
+    "HydrocreepError",
+    "OperatingConditions",
     "SpecError",
+    "Transformer",
+    "Verdict",
+    "__version__",
+    "assess",
+    "creep_threshold",
+    "fit",
     "judge",
     "judge_paths",
-    "run_sweep",
+    "load_spec",
+    "log_creep_threshold",
     "nameplate_rating",
     "run_simulation",
+    "run_sweep",
     "uncertainty",
-    "fit",
-    "HydrocreepError",
 ]
 
 _LAZY = {
@@ -76,13 +76,13 @@ if TYPE_CHECKING:
     from hydrocreep.creep import creep_threshold, log_creep_threshold
     from hydrocreep.design import Fluid, OperatingConditions, Transformer
     from hydrocreep.errors import HydrocreepError
+    from hydrocreep.fitting import fit
     from hydrocreep.judging import judge, judge_paths
     from hydrocreep.rating import nameplate_rating
     from hydrocreep.simulation import run_simulation
-    from hydrocreep.sweep import run_sweep
     from hydrocreep.spec.loader import load_spec
     from hydrocreep.spec.problems import SpecError
-    from hydrocreep.fitting import fit
+    from hydrocreep.sweep import run_sweep
     from hydrocreep.uncertainty import uncertainty
 
 

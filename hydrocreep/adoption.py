@@ -11,15 +11,20 @@ cannot be read still exits with 2).
 from __future__ import annotations
 
 import datetime
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
-from collections.abc import Sequence
-
 from hydrocreep.baseline import (
-    DEFAULT_RATCHET, BaselineComparison, BaselinePoint, PointChange, compare_with_baseline, read_baseline)
-from hydrocreep.project_config import ProjectConfig, project_config
+    DEFAULT_RATCHET,
+    BaselineComparison,
+    BaselinePoint,
+    PointChange,
+    compare_with_baseline,
+    read_baseline,
+)
 from hydrocreep.judging import DesignJudgement, JudgeReport
+from hydrocreep.project_config import ProjectConfig, project_config
 from hydrocreep.waivers import UnusedWaiver, Waiver, match_waivers
 
 __all__ = ["Adoption", "JudgeOptions", "adopt", "judge_options", "with_dependents"]

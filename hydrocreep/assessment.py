@@ -32,7 +32,7 @@ from numpy.typing import ArrayLike, NDArray
 from hydrocreep import creep, dynamics, geometry
 from hydrocreep.design import Fluid, OperatingConditions, Transformer
 
-__all__ = ["Verdict", "CreepAssessment", "QUANTITY_UNITS", "assess"]
+__all__ = ["QUANTITY_UNITS", "CreepAssessment", "Verdict", "assess"]
 
 FloatArray = NDArray[np.float64]
 

@@ -24,8 +24,14 @@ from dataclasses import dataclass, field
 from hydrocreep.errors import InputError
 from hydrocreep.judging import JudgeReport
 
-__all__ = ["DEFAULT_RATCHET", "BaselinePoint", "PointChange", "BaselineComparison", "read_baseline",
-           "compare_with_baseline"]
+__all__ = [
+    "DEFAULT_RATCHET",
+    "BaselineComparison",
+    "BaselinePoint",
+    "PointChange",
+    "compare_with_baseline",
+    "read_baseline",
+]
 
 #: Relative fall of a known failure's margin that counts as worse (1e-3: well above the
 #: round-off of a margin, ~1e-15, and below any change of a design worth reviewing).

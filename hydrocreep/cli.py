@@ -16,17 +16,17 @@ import os
 import sys
 from collections.abc import Callable, Iterable, Sequence
 from pathlib import Path
-from typing import IO, TYPE_CHECKING, Annotated, Any, Optional
+from typing import IO, TYPE_CHECKING, Annotated, Any
 
 # The command line uses no pydantic plugins; skipping their discovery (a scan of every
 # installed package's metadata) saves start-up time. A library user's setting is kept.
 os.environ.setdefault("PYDANTIC_DISABLE_PLUGINS", "__all__")
 
-import typer  # noqa: E402
+import typer
 
-from hydrocreep import __version__  # noqa: E402
-from hydrocreep.report.registry import judge_formats  # noqa: E402
-from hydrocreep.simulation_options import CAVITATION_MODES, MODELS  # noqa: E402
+from hydrocreep import __version__
+from hydrocreep.report.registry import judge_formats
+from hydrocreep.simulation_options import CAVITATION_MODES, MODELS
 
 if TYPE_CHECKING:
     from rich.console import Console
@@ -109,9 +109,8 @@ def _run_guarded(function: Callable[..., None], positional: tuple[Any, ...], nam
     import warnings
 
     from hydrocreep.errors import HydrocreepError
-    from hydrocreep.report.safe_text import printable
-
     from hydrocreep.outputs import tolerate_closed_stdout
+    from hydrocreep.report.safe_text import printable
 
     try:
         # a reader that stops early (| head -1) is not a failure: the command still writes
@@ -132,7 +131,7 @@ def _run_guarded(function: Callable[..., None], positional: tuple[Any, ...], nam
         else:
             _error_line(printable(f"{function.__name__.replace('_', '-')}: {error}"))
         raise typer.Exit(2) from None
-    except Exception as error:  # noqa: BLE001 - the last line of defence: never exit 0 or 1
+    except Exception as error:
         if hasattr(error, "exit_code") and hasattr(error, "show"):  # a usage error of the parser
             raise
         if _debug or os.environ.get(DEBUG_VARIABLE, "") not in ("", "0"):
@@ -368,23 +367,23 @@ def judge(
                        "('-' reads one spec from standard input).", show_default=False),
     ],
     output_format: Annotated[
-        Optional[str],
+        str | None,
         _format_option(JUDGE_FORMATS, "text: tables; json: one JSON document in SI units; github: tables plus "
                        "workflow annotations (the default under GitHub Actions); junit, sarif, gitlab: CI reports; "
                        "markdown: the changes against --baseline (or the full result), for a pull request.",
                        default=None),
     ] = None,
     output: Annotated[
-        Optional[str], _output_option("Write the report to FILE ('-': standard output); the terminal still gets "
+        str | None, _output_option("Write the report to FILE ('-': standard output); the terminal still gets "
                                       "the tables.")
     ] = None,
     min_margin: Annotated[
-        Optional[float],
+        float | None,
         typer.Option("--min-margin", min=0.0, metavar="NUMBER",
                      help="Pass only points with Z/Z0 >= this; overrides each spec's gate."),
     ] = None,
     max_creep_probability: Annotated[
-        Optional[float],
+        float | None,
         typer.Option("--max-creep-probability", min=0.0, max=1.0, metavar="P",
                      help="With tolerances: pass only points where at most this fraction of units creeps or cannot "
                           "start (the upper end of the 95 % interval); overrides each spec's "
@@ -398,13 +397,13 @@ def judge(
                           help="Colour the tables (auto honours NO_COLOR).")
     ] = "auto",
     exclude: Annotated[
-        Optional[list[str]],
+        list[str] | None,
         typer.Option("--exclude", metavar="GLOB", help="Leave out files whose path (relative to the folder "
                      "judged) or name matches GLOB; repeatable.", show_default=False),
     ] = None,
     advise: Annotated[bool, typer.Option("--advise", help="What to change for every point, not only the failing ones.")] = False,
     fidelity: Annotated[
-        Optional[str], typer.Option("--fidelity", metavar="[linear|nonlinear|piston]",
+        str | None, typer.Option("--fidelity", metavar="[linear|nonlinear|piston]",
                           callback=_choice("--fidelity", ("linear", "nonlinear", "piston")),
                           help="linear: the paper's closed-form criterion (margin Z/Z0); nonlinear: every point "
                                "also through the exact stick-slip engine with its load's cavitation model (cavity by "
@@ -412,17 +411,17 @@ def judge(
                                "point); piston: through the discrete-piston model at the worst breakaway angle "
                                "(seconds a point). The chosen one's verdict and margin gate. [default: linear]")
     ] = None,
-    workers: Annotated[Optional[int], _workers_option("Run the simulations of --fidelity and the creep-probability "
+    workers: Annotated[int | None, _workers_option("Run the simulations of --fidelity and the creep-probability "
                                                       "study")] = None,
-    scheduler: Annotated[Optional[str], _scheduler_option()] = None,
+    scheduler: Annotated[str | None, _scheduler_option()] = None,
     force: Annotated[bool, typer.Option("--force", help="Allow writing a .yaml report into a folder being judged.")] = False,
     extends_root: Annotated[
-        Optional[Path],
+        Path | None,
         typer.Option("--extends-root", metavar="DIR", help="Folder that 'extends' may read base specs from "
                      "(default: the folder judged, or a named file's own folder).", show_default=False),
     ] = None,
     baseline: Annotated[
-        Optional[str], typer.Option("--baseline", metavar="OLD.json", help="An earlier 'judge --format json' report: "
+        str | None, typer.Option("--baseline", metavar="OLD.json", help="An earlier 'judge --format json' report: "
                                     "only new failures, and known ones whose margin fell by more than --ratchet, "
                                     "fail.", show_default=False),
     ] = None,
@@ -435,7 +434,7 @@ def judge(
     exit_zero: Annotated[bool, typer.Option("--exit-zero", help="Report, but exit with 0 when points fail the gate "
                                             "(2 still means an input could not be read).")] = False,
     config: Annotated[
-        Optional[str], typer.Option("--config", metavar="FILE", help="Read the defaults from this pyproject.toml "
+        str | None, typer.Option("--config", metavar="FILE", help="Read the defaults from this pyproject.toml "
                                     "([tool.hydrocreep]) or hydrocreep.toml (default: the nearest above the paths).",
                                     show_default=False),
     ] = None,
@@ -535,29 +534,29 @@ def _range_option(text: str, field: str, option: str) -> tuple[float, float]:
 def nameplate(
     spec: Annotated[str, _spec_argument()],
     supply_pressure: Annotated[
-        Optional[str], typer.Option(metavar="PRESSURE", help="Rated supply pressure: '10 MPa' or a range "
+        str | None, typer.Option(metavar="PRESSURE", help="Rated supply pressure: '10 MPa' or a range "
                                     "'8..21 MPa' (default: the spec's rating).")
     ] = None,
     swash_angle: Annotated[
-        Optional[str], typer.Option(metavar="ANGLE", help="Rated swash angles: '30 deg' or a range '10..80 deg' "
+        str | None, typer.Option(metavar="ANGLE", help="Rated swash angles: '30 deg' or a range '10..80 deg' "
                                     "(default: the spec's rating).")
     ] = None,
     temperature: Annotated[
-        Optional[str], typer.Option(metavar="TEMPERATURE", help="Rated oil temperatures: '60 degC' or a range "
+        str | None, typer.Option(metavar="TEMPERATURE", help="Rated oil temperatures: '60 degC' or a range "
                                     "'20..80 degC' (default: the spec's rating, else its points), for a fluid whose "
                                     "viscosity follows temperature.")
     ] = None,
     rows: Annotated[int, typer.Option(min=2, max=500, metavar="N", help="Swash angles in the per-angle table.")] = 15,
-    confidence: Annotated[Optional[float], typer.Option(metavar="C", callback=_CONFIDENCE_CHECK,
+    confidence: Annotated[float | None, typer.Option(metavar="C", callback=_CONFIDENCE_CHECK,
                                                         help="With tolerances: also rate the plate that this "
                                                         "fraction of the units built meets, such as 0.99.  "
                                                         f"{_CONFIDENCE_RANGE}")] = None,
     samples: Annotated[int, typer.Option(metavar="N", min=100, max=100_000, help="Units drawn for --confidence.")] = 2_000,
     seed: Annotated[int, typer.Option(metavar="S", min=0, help="Seed of the draws for --confidence.")] = 0,
     output_format: Annotated[str, _format_option(RATING_FORMATS, "text, json (SI), csv (SI, a row per swash angle) or markdown.")] = "text",
-    output: Annotated[Optional[str], _output_option()] = None,
+    output: Annotated[str | None, _output_option()] = None,
     plot: Annotated[
-        Optional[Path], typer.Option(metavar="FILE", help="Also plot omega_L and Q_BL against swash angle "
+        Path | None, typer.Option(metavar="FILE", help="Also plot omega_L and Q_BL against swash angle "
                                      "(.png, .svg, .pdf).")
     ] = None,
     date: Annotated[bool, typer.Option("--date", help="Date the plate: today, or the UTC day of "
@@ -569,7 +568,12 @@ def nameplate(
 
     from hydrocreep.rating import nameplate_rating, rating_ranges
     from hydrocreep.report.nameplate import (
-        plate_date, rating_renderables, render_rating_csv, render_rating_json, render_rating_markdown)
+        plate_date,
+        rating_renderables,
+        render_rating_csv,
+        render_rating_json,
+        render_rating_markdown,
+    )
 
     _check_plot(plot)
     generated = plate_date(date, os.environ)
@@ -651,19 +655,19 @@ def uncertainty(
     sensitivity_samples: Annotated[int, typer.Option(metavar="N", min=64, max=65_536,
                                                      help="Base draws of the Sobol' indices (N (d+2) runs; "
                                                      "65,536 fit in memory with up to 9 tolerances).")] = 4_096,
-    workers: Annotated[Optional[int], _workers_option("Judge the chunks of draws")] = None,
-    scheduler: Annotated[Optional[str], _scheduler_option()] = None,
-    param: Annotated[Optional[str], typer.Option(metavar="FIELD", help="Draw the creep probability against this "
+    workers: Annotated[int | None, _workers_option("Judge the chunks of draws")] = None,
+    scheduler: Annotated[str | None, _scheduler_option()] = None,
+    param: Annotated[str | None, typer.Option(metavar="FIELD", help="Draw the creep probability against this "
                                                  "field (as sweep takes it, or temperature) instead.")] = None,
-    value_range: Annotated[Optional[str], typer.Option("--range", metavar="A..B", help="With --param: its range.")] = None,
-    values: Annotated[Optional[str], typer.Option(metavar="LIST", help="With --param: its values, 'a, b, c'.")] = None,
+    value_range: Annotated[str | None, typer.Option("--range", metavar="A..B", help="With --param: its range.")] = None,
+    values: Annotated[str | None, typer.Option(metavar="LIST", help="With --param: its values, 'a, b, c'.")] = None,
     points: Annotated[int, typer.Option(metavar="N", min=2, max=200,  # uncertainty.MAX_CURVE_VALUES
                                         help="With --range: values in it.")] = 11,
-    point: Annotated[Optional[str], typer.Option(metavar="NAME", help="With --param: the operating point (default: "
+    point: Annotated[str | None, typer.Option(metavar="NAME", help="With --param: the operating point (default: "
                                                  "the first).")] = None,
     output_format: Annotated[str, _format_option(UNCERTAINTY_FORMATS, "text or json (SI).")] = "text",
-    output: Annotated[Optional[str], _output_option()] = None,
-    plot: Annotated[Optional[Path], typer.Option(metavar="FILE", help="Plot the Sobol' indices of each point, or "
+    output: Annotated[str | None, _output_option()] = None,
+    plot: Annotated[Path | None, typer.Option(metavar="FILE", help="Plot the Sobol' indices of each point, or "
                                                  "with --param the curve (.png, .svg, .pdf).")] = None,
 ) -> None:
     """Creep probability of the units built to a spec with tolerances, per operating point."""
@@ -714,30 +718,30 @@ def sweep(
     param: Annotated[str, typer.Option(metavar="FIELD", help="Dotted spec field to sweep, e.g. "
                                        "transformer.rotor_inertia or load_flow.")],
     value_range: Annotated[
-        Optional[str], typer.Option("--range", metavar="A..B", help="'A..B UNIT' or 'A UNIT..B UNIT', e.g. "
+        str | None, typer.Option("--range", metavar="A..B", help="'A..B UNIT' or 'A UNIT..B UNIT', e.g. "
                                     "'1e-4..1 kg*m^2'.")
     ] = None,
-    values: Annotated[Optional[str], typer.Option(metavar="LIST", help="Explicit values instead of a range: "
+    values: Annotated[str | None, typer.Option(metavar="LIST", help="Explicit values instead of a range: "
                                                   "'a, b, c'.")] = None,
     points: Annotated[int, typer.Option(min=2, max=4_000_000, metavar="N",  # sweep.MAX_SWEEP_POINTS
                                         help="Values in the range.")] = 50,
     log: Annotated[bool, typer.Option("--log", help="Space the range logarithmically.")] = False,
-    param2: Annotated[Optional[str], typer.Option(metavar="FIELD", help="A second field, for a 2-D map.")] = None,
-    range2: Annotated[Optional[str], typer.Option(metavar="A..B", help="Range of the second field.")] = None,
-    values2: Annotated[Optional[str], typer.Option(metavar="LIST", help="Values of the second field.")] = None,
+    param2: Annotated[str | None, typer.Option(metavar="FIELD", help="A second field, for a 2-D map.")] = None,
+    range2: Annotated[str | None, typer.Option(metavar="A..B", help="Range of the second field.")] = None,
+    values2: Annotated[str | None, typer.Option(metavar="LIST", help="Values of the second field.")] = None,
     points2: Annotated[int, typer.Option(min=2, max=2_000_000, metavar="N",  # the grid's, over --points >= 2
                                          help="Values in the second range.")] = 50,
     log2: Annotated[bool, typer.Option("--log2", help="Space the second range logarithmically.")] = False,
-    point: Annotated[Optional[str], typer.Option(metavar="NAME", help="Operating point to sweep at (default: "
+    point: Annotated[str | None, typer.Option(metavar="NAME", help="Operating point to sweep at (default: "
                                                  "the first).")] = None,
     output_format: Annotated[str, _format_option(TABLE_FORMATS, "text, json or csv (SI).")] = "text",
-    output: Annotated[Optional[str], _output_option()] = None,
-    csv_file: Annotated[Optional[str], typer.Option("--csv", metavar="FILE", help="Also write every row as CSV "
+    output: Annotated[str | None, _output_option()] = None,
+    csv_file: Annotated[str | None, typer.Option("--csv", metavar="FILE", help="Also write every row as CSV "
                                                     "(SI) to FILE ('-': standard output).")] = None,
-    plot: Annotated[Optional[Path], typer.Option(metavar="FILE", help="Plot Z and Z0 (1-D) or the creep map (2-D) "
+    plot: Annotated[Path | None, typer.Option(metavar="FILE", help="Plot Z and Z0 (1-D) or the creep map (2-D) "
                                                  "to .png, .svg or .pdf.")] = None,
-    workers: Annotated[Optional[int], _workers_option("Assess the grid in blocks of rows")] = None,
-    scheduler: Annotated[Optional[str], _scheduler_option()] = None,
+    workers: Annotated[int | None, _workers_option("Assess the grid in blocks of rows")] = None,
+    scheduler: Annotated[str | None, _scheduler_option()] = None,
 ) -> None:
     """Sweep one or two spec fields and show where the design starts or stops creeping."""
     from hydrocreep.report.sweep import iter_sweep_csv, render_sweep_json, sweep_renderables
@@ -773,17 +777,21 @@ def critical_line(
                                             help=f"Largest damping ratio.  {_ZETA_RANGE}")] = 0.99,
     points: Annotated[int, typer.Option(min=2, max=1_000_000, metavar="N", help="Rows of the table.")] = 25,
     linear: Annotated[bool, typer.Option("--linear", help="Space zeta linearly (default: logarithmically).")] = False,
-    spec: Annotated[Optional[str], typer.Option(metavar="SPEC", help="Mark the operating points of this design "
+    spec: Annotated[str | None, typer.Option(metavar="SPEC", help="Mark the operating points of this design "
                                                 "('-': standard input).")] = None,
     output_format: Annotated[str, _format_option(TABLE_FORMATS, "text, json or csv.")] = "text",
-    output: Annotated[Optional[str], _output_option()] = None,
-    plot: Annotated[Optional[Path], typer.Option(metavar="FILE", help="Plot the diagram to .png, .svg or .pdf.")] = None,
+    output: Annotated[str | None, _output_option()] = None,
+    plot: Annotated[Path | None, typer.Option(metavar="FILE", help="Plot the diagram to .png, .svg or .pdf.")] = None,
 ) -> None:
     """The critical line Z0(zeta) of the paper's Figure 8: below it the rotor creeps."""
+    from hydrocreep.creep import critical_line as critical_line_table
     from hydrocreep.errors import InputError
     from hydrocreep.report.critical_line import (
-        critical_line_renderables, design_marks, render_critical_line_csv, render_critical_line_json)
-    from hydrocreep.creep import critical_line as critical_line_table
+        critical_line_renderables,
+        design_marks,
+        render_critical_line_csv,
+        render_critical_line_json,
+    )
 
     if not zeta_min < zeta_max:
         raise InputError(f"--zeta-min {zeta_min:g} is not below --zeta-max {zeta_max:g}")
@@ -815,9 +823,9 @@ def critical_line(
 @_command()
 def simulate(
     spec: Annotated[str, _spec_argument()],
-    point: Annotated[Optional[str], typer.Option(metavar="NAME", help="Operating point (default: the first).")] = None,
+    point: Annotated[str | None, typer.Option(metavar="NAME", help="Operating point (default: the first).")] = None,
     duration: Annotated[
-        Optional[str], typer.Option(metavar="TIME", help="Simulated time with its unit, e.g. '0.5 s' (default: "
+        str | None, typer.Option(metavar="TIME", help="Simulated time with its unit, e.g. '0.5 s' (default: "
                                     "the spec's).")
     ] = None,
     model: Annotated[
@@ -826,7 +834,7 @@ def simulate(
                                "(discrete pistons).")
     ] = "stick-slip",
     cavitation: Annotated[
-        Optional[str], typer.Option(metavar="[" + "|".join(CAVITATION_MODES) + "]",
+        str | None, typer.Option(metavar="[" + "|".join(CAVITATION_MODES) + "]",
                                     callback=_choice("--cavitation", CAVITATION_MODES),
                                     help="While P_B is at tank pressure: cavity (the load keeps drawing its flow, the "
                                          "void must refill: mass-conserving), clamp (the load yields its flow), "
@@ -834,36 +842,36 @@ def simulate(
                                          "load.cavitation (cavity).")
     ] = None,
     output_format: Annotated[str, _format_option(SUMMARY_FORMATS, "text or json (SI).")] = "text",
-    output: Annotated[Optional[str], _output_option()] = None,
+    output: Annotated[str | None, _output_option()] = None,
     trace: Annotated[bool, typer.Option("--trace", help="Include the time trace in the JSON output.")] = False,
     samples: Annotated[
-        Optional[int], typer.Option(min=2, max=2_000_001, metavar="N", help="Samples in the trace (default: "
+        int | None, typer.Option(min=2, max=2_000_001, metavar="N", help="Samples in the trace (default: "
                                     "400 per period, at most 2,000,001).")
     ] = None,
     csv_file: Annotated[
-        Optional[str], typer.Option("--csv", metavar="FILE", help="Write the trace (t, omega, P_B, state) as CSV, "
+        str | None, typer.Option("--csv", metavar="FILE", help="Write the trace (t, omega, P_B, state) as CSV, "
                                     "SI ('-': standard output).")
     ] = None,
     plot: Annotated[
-        Optional[Path], typer.Option(metavar="FILE", help="Plot speed [rpm] and load pressure against time "
+        Path | None, typer.Option(metavar="FILE", help="Plot speed [rpm] and load pressure against time "
                                      "(.png, .svg, .pdf).")
     ] = None,
     start_angle: Annotated[
-        Optional[str], typer.Option(metavar="ANGLE", help="Piston model: the rotor angle at breakaway, e.g. '10 deg' "
+        str | None, typer.Option(metavar="ANGLE", help="Piston model: the rotor angle at breakaway, e.g. '10 deg' "
                                     "(the rotor breaks away there in its own start state).")
     ] = None,
     worst_angle: Annotated[bool, typer.Option("--worst-angle", help="Piston model: break away at the angle with the "
                                               "deepest first trough (searched over one piston pitch).")] = False,
     compare: Annotated[
-        Optional[str], typer.Option(metavar="RUN.csv", help="A start-up measured on the rig at this point: overlay it "
+        str | None, typer.Option(metavar="RUN.csv", help="A start-up measured on the rig at this point: overlay it "
                                     "and report the errors (the simulation runs as long as the run).")
     ] = None,
     breakaway_time: Annotated[
-        Optional[str], typer.Option(metavar="TIME|auto", help="Breakaway on the run's time axis ('0.12 s', or auto "
+        str | None, typer.Option(metavar="TIME|auto", help="Breakaway on the run's time axis ('0.12 s', or auto "
                                     "from the speed leaving zero; default: the run's t = 0).")
     ] = None,
     step: Annotated[
-        Optional[list[str]], typer.Option("--step", metavar="'TIME: FLOW'", help="Step the load flow at a time, "
+        list[str] | None, typer.Option("--step", metavar="'TIME: FLOW'", help="Step the load flow at a time, "
                                           "such as '0.5 s: 20 L/min' (repeatable; the exact engine; replaces the "
                                           "point's load_steps).")
     ] = None,
@@ -897,8 +905,9 @@ def simulate(
     from hydrocreep.load_changes import parse_load_step
 
     steps = [parse_load_step(text) for text in step] if step else None   # None: the point's own load_steps
-    options = dict(point=point, model=model, cavitation=cavitation, duration=seconds, samples=samples,
-                   start_angle=angle, worst_angle=worst_angle, steady_start=from_steady, load_steps=steps)
+    options: dict[str, Any] = {"point": point, "model": model, "cavitation": cavitation, "duration": seconds,
+                               "samples": samples, "start_angle": angle, "worst_angle": worst_angle,
+                               "steady_start": from_steady, "load_steps": steps}
     if needs_numerical_engine(loaded.spec, model) and sys.stderr.isatty():
         from rich.progress import Progress
 
@@ -957,15 +966,15 @@ def fit(
     spec: Annotated[str, _spec_argument()],
     params: Annotated[str, typer.Option(metavar="LIST", help="Fields to fit, comma-separated: dotted spec paths "
                                         "or the paper's symbols T_s, T_c, C_f, C_s, C_d, J, V0.")],
-    runs: Annotated[Optional[list[str]], typer.Argument(metavar="RUN.csv", help="Start-ups measured on the rig.",
+    runs: Annotated[list[str] | None, typer.Argument(metavar="RUN.csv", help="Start-ups measured on the rig.",
                                                         show_default=False)] = None,
-    point: Annotated[Optional[str], typer.Option(metavar="NAME", help="Operating point of the runs (default: "
+    point: Annotated[str | None, typer.Option(metavar="NAME", help="Operating point of the runs (default: "
                                                  "the spec's first).")] = None,
     breakaway_time: Annotated[
-        Optional[str], typer.Option(metavar="TIME|auto", help="Breakaway on the runs' time axes (default: t = 0).")
+        str | None, typer.Option(metavar="TIME|auto", help="Breakaway on the runs' time axes (default: t = 0).")
     ] = None,
     cavitation: Annotated[
-        Optional[str], typer.Option(metavar="[" + "|".join(CAVITATION_MODES) + "]",
+        str | None, typer.Option(metavar="[" + "|".join(CAVITATION_MODES) + "]",
                                     callback=_choice("--cavitation", CAVITATION_MODES),
                                     help="As in simulate (default: the spec's load.cavitation).")
     ] = None,
@@ -974,12 +983,12 @@ def fit(
                           callback=_choice("--loss", ("linear", "soft_l1", "huber", "cauchy")),
                           help="Loss of the least squares (robust ones resist outlying samples).")
     ] = "linear",
-    run_list: Annotated[Optional[str], typer.Option("--runs", metavar="RUNS.yaml", help="Runs with their points: "
+    run_list: Annotated[str | None, typer.Option("--runs", metavar="RUNS.yaml", help="Runs with their points: "
                                                     "runs: [{file: a.csv, point: low-flow, breakaway_time: auto}].")] = None,
-    write: Annotated[Optional[str], typer.Option(metavar="FITTED.yaml", help="Write the spec with the fitted values, "
+    write: Annotated[str | None, typer.Option(metavar="FITTED.yaml", help="Write the spec with the fitted values, "
                                                  "each commented with where it came from.")] = None,
     output_format: Annotated[str, _format_option(SUMMARY_FORMATS, "text or json (SI).")] = "text",
-    output: Annotated[Optional[str], _output_option()] = None,
+    output: Annotated[str | None, _output_option()] = None,
     force: Annotated[bool, typer.Option("--force", help="Overwrite an existing FITTED.yaml.")] = False,
 ) -> None:
     """Fit unknown coefficients to start-ups measured on the rig, with their uncertainty."""
@@ -1024,7 +1033,7 @@ def fit(
 
 
 @_command()
-def schema(output: Annotated[Optional[str], _output_option("Write the schema to FILE ('-': standard output).")] = None) -> None:
+def schema(output: Annotated[str | None, _output_option("Write the schema to FILE ('-': standard output).")] = None) -> None:
     """Print the JSON Schema of the spec format (for editors and validators)."""
     import json
 

@@ -17,7 +17,7 @@ from typing import Any
 
 from hydrocreep.errors import InputError
 
-__all__ = ["INSTALL_HINT", "chunk_mapper", "RETRIES"]
+__all__ = ["INSTALL_HINT", "RETRIES", "chunk_mapper"]
 
 INSTALL_HINT = "pip install 'hydrocreep[cluster]'"
 #: Times a chunk is run again after its worker died.

@@ -26,15 +26,15 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 __all__ = [
-    "creep_index",
-    "log_creep_threshold",
-    "creep_threshold",
-    "trough_speed_ratio",
-    "first_trough_time",
-    "lowest_stable_speed",
-    "lowest_stable_flow",
     "CriticalLine",
+    "creep_index",
+    "creep_threshold",
     "critical_line",
+    "first_trough_time",
+    "log_creep_threshold",
+    "lowest_stable_flow",
+    "lowest_stable_speed",
+    "trough_speed_ratio",
 ]
 
 FloatArray = NDArray[np.float64]

@@ -14,7 +14,7 @@ from typing import Any, TypeVar
 import numpy as np
 from numpy.typing import ArrayLike
 
-__all__ = ["Transformer", "Fluid", "OperatingConditions", "point_of", "rows_of"]
+__all__ = ["Fluid", "OperatingConditions", "Transformer", "point_of", "rows_of"]
 
 _Item = TypeVar("_Item")
 

@@ -18,7 +18,7 @@ if TYPE_CHECKING:
     from hydrocreep.spec.loader import LoadedSpec
     from hydrocreep.spec.models import DesignSpec
 
-__all__ = ["SpecLike", "as_loaded_spec", "as_design_spec", "spec_from_design"]
+__all__ = ["SpecLike", "as_design_spec", "as_loaded_spec", "spec_from_design"]
 
 #: Anything an entry point takes as a design.
 SpecLike = Union[str, "os.PathLike[str]", "LoadedSpec", "DesignSpec", Mapping[str, Any]]

@@ -132,7 +132,7 @@ def _combine(K: list[Sequence[float]], row: tuple[tuple[int, float], ...], i: in
 class Interpolant:
     """The order-7 dense output of one accepted step, from ``t_old`` to ``t_old + h``."""
 
-    __slots__ = ("t_old", "h", "y_old", "F")
+    __slots__ = ("F", "h", "t_old", "y_old")
 
     def __init__(self, fun: RightHandSide, t_old: float, h: float, y_old: Vector, y: Vector, f: Sequence[float],
                  K: list[Sequence[float]]) -> None:

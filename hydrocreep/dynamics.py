@@ -32,23 +32,23 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 __all__ = [
-    "coulomb_friction_torque",
-    "viscous_friction_torque",
-    "driving_torque",
-    "breakaway_supply_pressure",
-    "breakaway_load_pressure",
-    "free_response_basis_at",
-    "first_free_zero",
-    "first_extremum",
     "CRITICAL_BAND",
-    "natural_frequency",
+    "breakaway_load_pressure",
+    "breakaway_supply_pressure",
+    "coulomb_friction_torque",
     "damping_ratio",
-    "steady_speed",
-    "steady_load_pressure",
+    "driving_torque",
+    "first_extremum",
+    "first_free_zero",
+    "free_response_basis_at",
     "load_pressure_from_motion",
-    "sliding_speed",
+    "natural_frequency",
     "sliding_acceleration",
     "sliding_rates",
+    "sliding_speed",
+    "steady_load_pressure",
+    "steady_speed",
+    "viscous_friction_torque",
 ]
 
 TWO_PI = 2.0 * np.pi

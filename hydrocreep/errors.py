@@ -13,8 +13,8 @@ from __future__ import annotations
 __all__ = [
     "HydrocreepError",
     "InputError",
-    "ModelDomainError",
     "LimitError",
+    "ModelDomainError",
     "OutputError",
 ]
 

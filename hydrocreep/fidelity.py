@@ -39,11 +39,31 @@ from hydrocreep.assessment import Verdict
 from hydrocreep.design import Fluid, OperatingConditions, Transformer, point_of, rows_of
 from hydrocreep.simulation_options import FIDELITIES
 
-__all__ = ["FIDELITIES", "HORIZON_PERIODS", "ANGLE_GRID", "MARGIN_RTOL", "EngineJudgement", "engine_margin",
-           "breakaway_limit", "nonlinear_judgement", "nonlinear_passes", "nonlinear_verdicts", "piston_start", "worst_angle",
-           "no_breakaway_angles", "piston_judgement", "piston_verdicts", "throttle_verdict", "throttle_judgement",
-           "fidelity_verdicts", "fidelity_judgements", "first_trough", "nonlinear_judgements",
-           "piston_judgements", "CLUSTER_BLOCK"]
+__all__ = [
+    "ANGLE_GRID",
+    "CLUSTER_BLOCK",
+    "FIDELITIES",
+    "HORIZON_PERIODS",
+    "MARGIN_RTOL",
+    "EngineJudgement",
+    "breakaway_limit",
+    "engine_margin",
+    "fidelity_judgements",
+    "fidelity_verdicts",
+    "first_trough",
+    "no_breakaway_angles",
+    "nonlinear_judgement",
+    "nonlinear_judgements",
+    "nonlinear_passes",
+    "nonlinear_verdicts",
+    "piston_judgement",
+    "piston_judgements",
+    "piston_start",
+    "piston_verdicts",
+    "throttle_judgement",
+    "throttle_verdict",
+    "worst_angle",
+]
 
 #: Start angles a pitch in the first pass of the worst-angle search.
 ANGLE_GRID = 8
@@ -63,7 +83,7 @@ class EngineJudgement:
     ``breakaway``, or ``""`` where there is no start-up); with pistons the worst breakaway
     angle [rad] and the angle ranges [rad, within one pitch] where the rotor cannot break away."""
 
-    verdict: Verdict
+    verdict: Verdict | str  # given by its value or as the member; always the member after __post_init__
     margin: float = math.nan
     limited_by: str = ""
     angle: float = math.nan
@@ -274,7 +294,7 @@ def piston_start(transformer: Transformer, fluid: Fluid, conditions: OperatingCo
 
     system = _scaled(SlideSystem.from_design(transformer, fluid, conditions), scale)
     horizon = _horizon(system.natural_frequency)
-    layout = piston_layout(transformer, float(conditions.swash_angle))
+    layout = piston_layout(transformer, float(np.asarray(conditions.swash_angle)))
     if piston_breakaway_pressure(system, PistonPorts(layout), float(start_angle)) is None:
         return False, math.inf
     result = simulate_numerically(system, horizon, layout=layout, cavitation=cavitation, start_angle=start_angle,

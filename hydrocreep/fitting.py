@@ -32,13 +32,22 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from hydrocreep.parameters import BY_PATH, with_role
 from hydrocreep.errors import InputError
+from hydrocreep.parameters import BY_PATH, with_role
 from hydrocreep.rig import MeasuredRun
 from hydrocreep.spec.models import DesignSpec
 
-__all__ = ["ALIASES", "IDENTIFIABLE_SPREAD", "MAX_REDUCED_CHI_SQUARE", "FitResult", "parameter_path", "fit", "fit_runs",
-           "noise_level", "fitted_spec_problems"]
+__all__ = [
+    "ALIASES",
+    "IDENTIFIABLE_SPREAD",
+    "MAX_REDUCED_CHI_SQUARE",
+    "FitResult",
+    "fit",
+    "fit_runs",
+    "fitted_spec_problems",
+    "noise_level",
+    "parameter_path",
+]
 
 FloatArray = NDArray[np.float64]
 
@@ -162,7 +171,6 @@ def fit_runs(
     from scipy.optimize import least_squares
 
     from hydrocreep.designs import as_design_spec
-
     from hydrocreep.spec.units import DIMENSIONS
     from hydrocreep.stick_slip import SlideSystem, simulate_stick_slip
     from hydrocreep.sweep import PARAMETERS, solver_inputs, with_values

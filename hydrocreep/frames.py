@@ -21,7 +21,7 @@ if TYPE_CHECKING:
     from hydrocreep.judging import DesignJudgement
     from hydrocreep.uncertainty import UncertaintyStudy
 
-__all__ = ["judgement_frame", "judgement_repr", "study_frame", "study_repr", "fit_frame", "fit_repr"]
+__all__ = ["fit_frame", "fit_repr", "judgement_frame", "judgement_repr", "study_frame", "study_repr"]
 
 _CONDITION_UNITS = {"swash_angle": "rad", "supply_pressure": "Pa", "load_flow": "m^3/s"}
 

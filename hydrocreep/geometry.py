@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-__all__ = ["displacement_scale", "port_displacements", "max_swash_angle"]
+__all__ = ["displacement_scale", "max_swash_angle", "port_displacements"]
 
 
 def displacement_scale(

@@ -22,6 +22,7 @@ drives the load pressure below zero.
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass
 from typing import Any
@@ -33,9 +34,8 @@ from hydrocreep import dynamics
 from hydrocreep.dop853 import Event, solve
 from hydrocreep.errors import InputError, ModelDomainError
 from hydrocreep.stick_slip import CAVITY, CLAMP, SLIDE, STICK, SlideSystem
-import itertools
 
-__all__ = ["PistonLayout", "PistonPorts", "piston_layout", "piston_displacements", "Friction", "Load", "HybridResult", "simulate_numerically"]
+__all__ = ["Friction", "HybridResult", "Load", "PistonLayout", "PistonPorts", "piston_displacements", "piston_layout", "simulate_numerically"]
 
 FloatArray = NDArray[np.float64]
 TWO_PI = 2.0 * math.pi

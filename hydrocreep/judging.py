@@ -20,18 +20,33 @@ import numpy as np
 from hydrocreep.assessment import CreepAssessment, Verdict, assess
 from hydrocreep.design import Fluid, OperatingConditions, Transformer, point_of, rows_of
 from hydrocreep.errors import HydrocreepError, InputError
-from hydrocreep.fidelity import (FIDELITIES, EngineJudgement, fidelity_judgements, nonlinear_passes, piston_judgement,
-                                 throttle_judgement)
+from hydrocreep.fidelity import (
+    FIDELITIES,
+    EngineJudgement,
+    fidelity_judgements,
+    nonlinear_passes,
+    piston_judgement,
+    throttle_judgement,
+)
+from hydrocreep.rules import verdict_passed
 from hydrocreep.spec.loader import STDIN, LoadedSpec, PartialSpec, load_spec
 from hydrocreep.spec.models import DesignSpec
 from hydrocreep.spec.problems import SpecError, SpecProblem
 from hydrocreep.spec.yaml_source import SPEC_SUFFIXES, is_spec_name
-from hydrocreep.rules import verdict_passed
 from hydrocreep.trust import MAX_STEADY_SPEED, assessment_problems
 
 __all__ = [
-    "SPEC_SUFFIXES", "MAX_STEADY_SPEED", "DesignJudgement", "JudgeReport", "find_spec_files", "judge_specs",
-    "judge", "judge_paths", "judge_loaded", "point_problems", "assessment_problems",
+    "MAX_STEADY_SPEED",
+    "SPEC_SUFFIXES",
+    "DesignJudgement",
+    "JudgeReport",
+    "assessment_problems",
+    "find_spec_files",
+    "judge",
+    "judge_loaded",
+    "judge_paths",
+    "judge_specs",
+    "point_problems",
 ]
 
 
@@ -212,7 +227,7 @@ class JudgeReport:
         return found
 
     def verdict_counts(self) -> dict[Verdict, int]:
-        counts = {verdict: 0 for verdict in Verdict}
+        counts = dict.fromkeys(Verdict, 0)
         for design in self.designs:
             for index in range(len(design.passed)):
                 counts[Verdict(design.verdict_of(index))] += 1
@@ -544,10 +559,10 @@ def _confirm_advice(judgements: list[DesignJudgement], inputs: tuple[Transformer
                 if linear not in ("stable", "creeps"):
                     continue
                 if fidelity == "piston":
-                    judged = piston_judgement(*changed, cavitation, gate=design.min_margin)  # type: ignore[arg-type]
+                    judged = piston_judgement(*changed, cavitation, gate=design.min_margin)
                     reaches = judged.verdict == "stable" and judged.margin >= design.min_margin
                 else:
-                    reaches = nonlinear_passes(*changed, design.min_margin, cavitation)  # type: ignore[arg-type]
+                    reaches = nonlinear_passes(*changed, design.min_margin, cavitation)
                 if reaches:
                     confirmed.append(dataclasses.replace(suggestion, confirmed=True))
             design.advice[index] = confirmed
@@ -623,7 +638,7 @@ def judge_paths(
         except SpecError as error:
             partial_only = False
             problems.extend(error.problems)
-        except Exception as error:  # noqa: BLE001 - a fault on one file must not lose the others
+        except Exception as error:
             problems.append(SpecProblem(file, None, "", f"internal error: {type(error).__name__}: {str(error)[:200]}"))
     if before_work is not None:
         before_work(set(files) | {problem.file for problem in problems} | {f for spec in loaded for f in spec.files})

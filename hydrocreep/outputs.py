@@ -33,8 +33,17 @@ from typing import IO, Any
 from hydrocreep.errors import OutputError
 from hydrocreep.spec.yaml_source import is_spec_name
 
-__all__ = ["STDOUT", "check_output", "check_outputs", "write_atomically", "write_output", "announce_written",
-           "append_atomically", "atomic_path", "tolerate_closed_stdout"]
+__all__ = [
+    "STDOUT",
+    "announce_written",
+    "append_atomically",
+    "atomic_path",
+    "check_output",
+    "check_outputs",
+    "tolerate_closed_stdout",
+    "write_atomically",
+    "write_output",
+]
 
 #: The path that means standard output.
 STDOUT = "-"

@@ -25,8 +25,17 @@ if TYPE_CHECKING:
     from hydrocreep.rating import Rating
     from hydrocreep.sweep import Sweep
 
-__all__ = ["PlotUnavailable", "require_matplotlib", "plot_critical_line", "plot_sweep", "plot_creep_map",
-           "plot_rating", "plot_simulation", "plot_sensitivity", "plot_probability_curve"]
+__all__ = [
+    "PlotUnavailable",
+    "plot_creep_map",
+    "plot_critical_line",
+    "plot_probability_curve",
+    "plot_rating",
+    "plot_sensitivity",
+    "plot_simulation",
+    "plot_sweep",
+    "require_matplotlib",
+]
 
 SUFFIXES = (".png", ".svg", ".pdf")
 
@@ -328,7 +337,7 @@ def plot_creep_map(sweep: Sweep, path: Path) -> None:
             contour.set_gid(GATE_GID)
             contour.set_label(f"gate Z/Z₀ = {gate:g} (min_margin)")
             drawn_gate = True
-    present = sorted(set(int(c) for c in np.unique(sweep.assessment.verdict_code)))
+    present = sorted({int(c) for c in np.unique(sweep.assessment.verdict_code)})
     handles = [plt.Rectangle((0, 0), 1, 1, color=MAP_COLOURS[VERDICTS[c].value], alpha=MAP_ALPHA) for c in present]
     labels = [VERDICTS[c].value for c in present]
     handles.append(plt.Line2D([0], [0], color=PALETTE["black"]))

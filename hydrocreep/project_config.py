@@ -26,7 +26,7 @@ from typing import Any
 
 from hydrocreep.spec.problems import SpecError, SpecProblem
 
-__all__ = ["KEYS", "ProjectConfig", "find_config", "read_config", "project_config"]
+__all__ = ["KEYS", "ProjectConfig", "find_config", "project_config", "read_config"]
 
 KEYS = ("min-margin", "max-creep-probability", "fidelity", "exclude", "extends-root", "baseline")
 PYPROJECT, OWN_FILE = "pyproject.toml", "hydrocreep.toml"

@@ -26,8 +26,16 @@ from hydrocreep.design import Fluid, OperatingConditions, Transformer
 if TYPE_CHECKING:
     from hydrocreep.spec.models import DesignSpec
 
-__all__ = ["RatingRow", "Rating", "RatingRanges", "rating_ranges", "nameplate_rating", "breakaway_supply_pressure",
-           "ConfidenceRating", "confidence_rating"]
+__all__ = [
+    "ConfidenceRating",
+    "Rating",
+    "RatingRanges",
+    "RatingRow",
+    "breakaway_supply_pressure",
+    "confidence_rating",
+    "nameplate_rating",
+    "rating_ranges",
+]
 
 FloatArray = NDArray[np.float64]
 
@@ -235,7 +243,6 @@ def nameplate_rating(
         transformer = design
     else:
         from hydrocreep.designs import as_design_spec
-
         from hydrocreep.load_changes import point_floors
 
         spec = as_design_spec(design)

@@ -23,7 +23,7 @@ import numpy as np
 from hydrocreep.roots import brentq
 from hydrocreep.stick_slip import CAVITY, CLAMP, SLIDE, STICK, Phase, ResponseSignal, Simulation, slide_signals
 
-__all__ = ["ResponseMetrics", "response_metrics", "SETTLING_BAND"]
+__all__ = ["SETTLING_BAND", "ResponseMetrics", "response_metrics"]
 
 #: The settling band, a fraction of the steady speed (python-control's ``step_info`` default).
 SETTLING_BAND = 0.02

@@ -35,8 +35,18 @@ from hydrocreep.spec.numbers import number_problem
 from hydrocreep.spec.problems import SpecError, SpecProblem
 from hydrocreep.spec.yaml_source import TextKind
 
-__all__ = ["MIN_SAMPLES", "MAX_RUN_BYTES", "SEPARATORS", "MeasuredRun", "read_run", "read_run_list", "detect_breakaway", "RunComparison", "comparison_duration",
-           "compare_run"]
+__all__ = [
+    "MAX_RUN_BYTES",
+    "MIN_SAMPLES",
+    "SEPARATORS",
+    "MeasuredRun",
+    "RunComparison",
+    "compare_run",
+    "comparison_duration",
+    "detect_breakaway",
+    "read_run",
+    "read_run_list",
+]
 
 FloatArray = NDArray[np.float64]
 
@@ -273,7 +283,7 @@ def detect_breakaway(time: FloatArray, speed: FloatArray) -> float:
     head = speed[: max(5, len(speed) // 20)]
     rest = float(np.median(head))
     noise = 1.4826 * float(np.median(np.abs(head - rest))) + 1e-12 * abs(peak)
-    rising = np.nonzero((speed[: peak_index + 1] > 5 * noise + rest))[0]
+    rising = np.nonzero(speed[: peak_index + 1] > 5 * noise + rest)[0]
     if peak <= 0 or rising.size == 0:
         raise InputError("cannot find the breakaway: the speed never leaves zero")
     first = int(rising[0])

@@ -29,8 +29,8 @@ def verdict_passed(design: DesignJudgement, index: int) -> bool:
     """Whether the point passes all but the creep-probability and step-down gates: stable, with
     the gating fidelity's margin at least ``min_margin``."""
     other_gates = design.probability_passed(index) and design.step_down_passed(index)
-    return bool(design.passed[index]) or not other_gates and (
-        design.verdict_of(index) == "stable" and design.margin_of(index) >= design.min_margin)
+    return bool(design.passed[index]) or (not other_gates and (
+        design.verdict_of(index) == "stable" and design.margin_of(index) >= design.min_margin))
 
 
 def failure_rule_id(design: DesignJudgement, index: int) -> str:

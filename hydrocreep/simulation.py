@@ -19,8 +19,8 @@ from __future__ import annotations
 import dataclasses
 import math
 import os
-from dataclasses import dataclass, field
 from collections.abc import Sequence
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -30,13 +30,23 @@ from hydrocreep import dynamics
 from hydrocreep.assessment import assess
 from hydrocreep.design import Fluid, OperatingConditions
 from hydrocreep.errors import InputError, LimitError
+from hydrocreep.response_metrics import SETTLING_BAND, ResponseMetrics, response_metrics
 from hydrocreep.simulation_options import CAVITATION_MODES, MODELS
 from hydrocreep.spec.models import DesignSpec
-from hydrocreep.response_metrics import SETTLING_BAND, ResponseMetrics, response_metrics
-from hydrocreep.stick_slip import (CAVITY, CLAMP, SLIDE, STICK, Phase, ResponseSignal, Simulation, SimulationNote,
-                                   SlideSystem, simulate_stick_slip)
+from hydrocreep.stick_slip import (
+    CAVITY,
+    CLAMP,
+    SLIDE,
+    STICK,
+    Phase,
+    ResponseSignal,
+    Simulation,
+    SimulationNote,
+    SlideSystem,
+    simulate_stick_slip,
+)
 
-__all__ = ["MODELS", "CAVITATION_MODES", "SimulationNote", "SimulationSummary", "SimulationRun", "run_simulation", "step_metrics", "needs_numerical_engine"]
+__all__ = ["CAVITATION_MODES", "MODELS", "SimulationNote", "SimulationRun", "SimulationSummary", "needs_numerical_engine", "run_simulation", "step_metrics"]
 
 FloatArray = NDArray[np.float64]
 TWO_PI = 2.0 * math.pi

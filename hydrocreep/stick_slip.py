@@ -46,16 +46,27 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from hydrocreep.roots import brentq
 
 from hydrocreep import dynamics
 from hydrocreep.assessment import assess
 from hydrocreep.design import Fluid, OperatingConditions, Transformer
 from hydrocreep.errors import InputError, LimitError, ModelDomainError
+from hydrocreep.roots import brentq
 from hydrocreep.simulation_options import CAVITATION_MODES
 
-__all__ = ["SlideSystem", "Phase", "Simulation", "SimulationNote", "simulate_stick_slip", "LoadStep", "SLIDE", "STICK",
-           "CLAMP", "CAVITY", "CAVITATION_MODES"]
+__all__ = [
+    "CAVITATION_MODES",
+    "CAVITY",
+    "CLAMP",
+    "SLIDE",
+    "STICK",
+    "LoadStep",
+    "Phase",
+    "Simulation",
+    "SimulationNote",
+    "SlideSystem",
+    "simulate_stick_slip",
+]
 
 FloatArray = NDArray[np.float64]
 TWO_PI = 2.0 * math.pi

@@ -29,9 +29,22 @@ from hydrocreep.parameters import BY_PATH, Quantity
 from hydrocreep.spec.models import DesignSpec
 
 __all__ = [
-    "PARAMETERS", "Parameter", "SweepAxis", "Boundary", "Sweep", "SweepError",
-    "MAX_SWEEP_POINTS", "stored_values", "with_values", "solver_inputs", "run_sweep", "axis_from_text", "axes_from_text", "parameter_named",
-    "parameter_of", "bind",
+    "MAX_SWEEP_POINTS",
+    "PARAMETERS",
+    "Boundary",
+    "Parameter",
+    "Sweep",
+    "SweepAxis",
+    "SweepError",
+    "axes_from_text",
+    "axis_from_text",
+    "bind",
+    "parameter_named",
+    "parameter_of",
+    "run_sweep",
+    "solver_inputs",
+    "stored_values",
+    "with_values",
 ]
 
 FloatArray = NDArray[np.float64]

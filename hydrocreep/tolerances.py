@@ -34,7 +34,7 @@ from hydrocreep.errors import InputError
 from hydrocreep.parameters import BY_PATH, CONDITIONS, TEMPERATURE
 from hydrocreep.spec.numbers import DECIMAL
 
-__all__ = ["Tolerance", "DrawError", "tolerance_from_spec", "TOLERABLE", "TEMPERATURE", "CONDITIONS"]
+__all__ = ["CONDITIONS", "TEMPERATURE", "TOLERABLE", "DrawError", "Tolerance", "tolerance_from_spec"]
 
 FloatArray = NDArray[np.float64]
 

@@ -46,8 +46,8 @@ from numpy.typing import NDArray
 from hydrocreep.assessment import VERDICTS, CreepAssessment, Verdict, assess
 from hydrocreep.design import Fluid, OperatingConditions, Transformer
 from hydrocreep.errors import InputError, LimitError
-from hydrocreep.spec.models import DesignSpec
 from hydrocreep.simulation_options import SAMPLERS
+from hydrocreep.spec.models import DesignSpec
 from hydrocreep.tolerances import DrawError, Tolerance
 from hydrocreep.validity import Validity, check, check_assessment
 
@@ -55,9 +55,24 @@ if TYPE_CHECKING:
     from hydrocreep.spec.loader import LoadedSpec
 
 __all__ = [
-    "SAMPLERS", "CHUNK", "MEMORY_LIMIT", "GROUP_BYTES", "KEPT_BYTES", "QUANTILES", "point_groups", "PointUncertainty", "Sensitivity", "UncertaintyStudy",
-    "uncertainty", "uniform_chunk", "chunk_sizes", "wilson_interval", "sobol_indices", "ProbabilityCurve",
-    "probability_curve", "require_salib",
+    "CHUNK",
+    "GROUP_BYTES",
+    "KEPT_BYTES",
+    "MEMORY_LIMIT",
+    "QUANTILES",
+    "SAMPLERS",
+    "PointUncertainty",
+    "ProbabilityCurve",
+    "Sensitivity",
+    "UncertaintyStudy",
+    "chunk_sizes",
+    "point_groups",
+    "probability_curve",
+    "require_salib",
+    "sobol_indices",
+    "uncertainty",
+    "uniform_chunk",
+    "wilson_interval",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -254,10 +269,10 @@ def redraws(seed: int, index: int, start: int, stop: int, dimensions: int, point
     point ``point``, attempt ``attempt``: a stream of its own for each (chunk, point, attempt),
     advanced to the row, so a draw's replacement does not depend on how the draws are batched."""
     def redraw(attempt: int, rows: NDArray[np.intp]) -> FloatArray:
-        rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(index, point, attempt + 1, 0x7265)))
+        bits = np.random.PCG64(np.random.SeedSequence(seed, spawn_key=(index, point, attempt + 1, 0x7265)))
         if start:
-            rng.bit_generator.advance(start * dimensions)
-        return rng.random((stop - start, dimensions))[rows]
+            bits.advance(start * dimensions)  # a double takes one 64-bit draw
+        return np.random.Generator(bits).random((stop - start, dimensions))[rows]
     return redraw
 
 
@@ -598,8 +613,8 @@ def uncertainty(spec: Any, *, samples: int = 10_000, seed: int = 0, sampler: str
                 _refuse_overflow(spec, k, loaded, f"with {override[0]} at {override[1]:.6g} (SI): {validity.message()}")
     if override is None:
         # the points as the spec gives them: one judge cannot trust is not studied either
-        from hydrocreep.trust import assessment_problems
         from hydrocreep.spec.problems import SpecError
+        from hydrocreep.trust import assessment_problems
 
         nominal = assess(*spec.judge_inputs())
         problems = assessment_problems(loaded, nominal, range(len(spec.operating_points)))
@@ -660,7 +675,7 @@ def uncertainty(spec: Any, *, samples: int = 10_000, seed: int = 0, sampler: str
         creeps = int(sum(counts[code] for code in _CREEP_CODES))
         ranking: list[Sensitivity] | None = None
         if sensitivity:
-            found, of = sobol_sensitivity(spec, index, tolerances, sensitivity_samples, seed, loaded)
+            ranking, of = sobol_sensitivity(spec, index, tolerances, sensitivity_samples, seed, loaded)
             if progress is not None:
                 progress(len(groups) * len(units) + index + 1, len(groups) * len(units) + sobol_steps)
         points.append(PointUncertainty(

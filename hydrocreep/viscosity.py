@@ -22,7 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-__all__ = ["WaltherOil", "walther_oil", "kinematic_viscosity_100", "viscosity_index", "STANDARD_DENSITY_TEMPERATURE"]
+__all__ = ["STANDARD_DENSITY_TEMPERATURE", "WaltherOil", "kinematic_viscosity_100", "viscosity_index", "walther_oil"]
 
 FloatArray = NDArray[np.float64]
 

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 from hydrocreep.judging import DesignJudgement, JudgeReport
 from hydrocreep.rules import RULE_IDS, failure_rule_id
 
-__all__ = ["Waiver", "UnusedWaiver", "WaiverMatch", "match_waivers"]
+__all__ = ["UnusedWaiver", "Waiver", "WaiverMatch", "match_waivers"]
 
 
 @dataclass(frozen=True)

@@ -95,7 +95,7 @@ def reference(m: Machine, duration: float) -> dict[str, list[float]]:
     def stick(_: float, y: np.ndarray) -> list[float]:
         return [(-leak * y[0] - m.Q_B) / bV0]
 
-    def terminal(f, direction):  # noqa: ANN001 - a solve_ivp event
+    def terminal(f, direction):
         f.terminal, f.direction = True, direction
         return f
 
@@ -153,7 +153,7 @@ def reference(m: Machine, duration: float) -> dict[str, list[float]]:
     return found
 
 
-def engine(m: Machine, duration: float, cavitation: str = "cavity"):  # noqa: ANN201
+def engine(m: Machine, duration: float, cavitation: str = "cavity"):
     from hydrocreep.design import Fluid, OperatingConditions, Transformer
     from hydrocreep.stick_slip import SlideSystem, simulate_stick_slip
 
@@ -205,8 +205,8 @@ def test_the_creep_boundary_moves_above_the_closed_form(T_c: float | None, bound
 
 def test_the_nonlinear_margin_is_where_the_reference_starts_to_stop() -> None:
     from hydrocreep.fidelity import nonlinear_judgement
-    from hydrocreep.sweep import solver_inputs
     from hydrocreep.spec.loader import load_spec
+    from hydrocreep.sweep import solver_inputs
 
     spec = load_spec(CONFIGS / "prototype.yaml").spec
     judged = nonlinear_judgement(*solver_inputs(spec, 0), cavitation="cavity")

@@ -49,7 +49,7 @@ def test_json_document_has_the_keys_in_si() -> None:
     assert document["passed"] is False and document["exit_code"] == 1
     assert len(document["points"]) == 11
     for point in document["points"]:
-        assert REQUIRED_POINT_KEYS <= set(point)
+        assert set(point) >= REQUIRED_POINT_KEYS
         assert point["verdict"] in VERDICTS
     by_name = {(p["design"], p["point"]): p for p in document["points"]}
     low = by_name[("BIT swash-plate-rotating prototype", "low-flow")]

@@ -72,7 +72,7 @@ def test_second_order_parameters_match_the_state_matrix(name: str) -> None:
     steady = np.linalg.solve(M, -forcing(t, f, a, P_A, Q_B))
     assert w0 == pytest.approx(steady[0], rel=1e-12)
     P_B = dynamics.steady_load_pressure(a, b, P_A, w0, f.viscosity, t.mechanical_loss, t.viscous_loss)
-    assert P_B == pytest.approx(steady[1], rel=1e-12)
+    assert pytest.approx(steady[1], rel=1e-12) == P_B
 
 
 def test_sliding_rates_are_eq_10_and_12() -> None:

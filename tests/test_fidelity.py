@@ -98,9 +98,9 @@ def judged_with(path: str, fidelity: str) -> dict:
 
 
 def test_advice_is_confirmed_at_the_nonlinear_fidelity() -> None:
+    from hydrocreep.design import OperatingConditions
     from hydrocreep.simulation import run_simulation
     from hydrocreep.sweep import PARAMETERS, solver_inputs, with_values
-    from hydrocreep.design import OperatingConditions
 
     document = judged(str(CONFIGS / "light-rotor.yaml"))
     point = next(p for p in document["points"] if p["point"] == "test-26")

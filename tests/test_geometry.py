@@ -24,9 +24,9 @@ def test_prototype_displacements_by_hand() -> None:
     V_A, V_B, V_T = port_displacements(scale, 120 * DEG, 120 * DEG, 120 * DEG, 30 * DEG)
     # rel 1e-14: the two routes differ only in the rounding of a handful of operations
     assert scale == pytest.approx(k, rel=1e-14)
-    assert V_A == pytest.approx(k * math.sqrt(3) / 4, rel=1e-14)
-    assert V_B == pytest.approx(-k * math.sqrt(3) / 2, rel=1e-14)
-    assert V_T == pytest.approx(k * math.sqrt(3) / 4, rel=1e-14)
+    assert pytest.approx(k * math.sqrt(3) / 4, rel=1e-14) == V_A
+    assert pytest.approx(-k * math.sqrt(3) / 2, rel=1e-14) == V_B
+    assert pytest.approx(k * math.sqrt(3) / 4, rel=1e-14) == V_T
 
 
 def test_displacements_close_when_ports_fill_the_circle() -> None:

@@ -220,9 +220,9 @@ def test_the_nameplate_gives_each_points_floor_with_its_conditions() -> None:
     the rated point's step to its linear floor cavitates, so the cavity load has none given."""
     import json
 
-    from conftest import CONFIGS
     from typer.testing import CliRunner
 
+    from conftest import CONFIGS
     from hydrocreep.cli import app
 
     result = CliRunner().invoke(app, ["nameplate", str(CONFIGS / "prototype.yaml"), "--format", "json"])
@@ -247,9 +247,9 @@ def test_the_nameplate_gives_each_points_floor_with_its_conditions() -> None:
 def _simulate(args: list[str]) -> tuple[int, dict[str, Any]]:
     import json
 
-    from conftest import CONFIGS
     from typer.testing import CliRunner
 
+    from conftest import CONFIGS
     from hydrocreep.cli import app
 
     result = CliRunner().invoke(app, ["simulate", str(CONFIGS / "prototype.yaml"), "--format", "json", *args])
@@ -301,9 +301,9 @@ def test_at_nonlinear_fidelity_the_floor_is_bisected_on_the_exact_engine() -> No
     cavitates, now has one from the engine with the cavity model."""
     import json
 
-    from conftest import CONFIGS
     from typer.testing import CliRunner
 
+    from conftest import CONFIGS
     from hydrocreep.cli import app
 
     result = CliRunner().invoke(app, ["judge", str(CONFIGS / "prototype.yaml"), "--fidelity", "nonlinear",

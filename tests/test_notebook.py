@@ -6,9 +6,9 @@ from __future__ import annotations
 import math
 
 import pytest
-from conftest import CONFIGS, REPO
 
 import hydrocreep
+from conftest import CONFIGS, REPO
 
 PROTOTYPE = CONFIGS / "prototype.yaml"
 TOLERANCED = CONFIGS / "prototype-tolerances.yaml"

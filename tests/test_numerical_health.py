@@ -8,11 +8,11 @@ import math
 import mpmath as mp
 import numpy as np
 import pytest
+from test_creep import paper_critical_line
 
 from conftest import low_flow_point, prototype_fluid, prototype_transformer
 from hydrocreep import creep
 from hydrocreep.assessment import Verdict, assess
-from test_creep import paper_critical_line
 
 
 def trough_ratio_mp(Z: float, zeta: float) -> float:

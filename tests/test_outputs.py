@@ -12,9 +12,9 @@ from pathlib import Path
 
 import jsonschema
 import pytest
-from conftest import CONFIGS, REPO
 from typer.testing import CliRunner
 
+from conftest import CONFIGS, REPO
 from hydrocreep.cli import app
 
 runner = CliRunner()
@@ -236,7 +236,7 @@ def test_judge_formats_come_from_the_reporter_registry() -> None:
     from hydrocreep.cli import JUDGE_FORMATS
     from hydrocreep.report.registry import JUDGE_REPORTERS
 
-    assert JUDGE_FORMATS == tuple(JUDGE_REPORTERS)
+    assert tuple(JUDGE_REPORTERS) == JUDGE_FORMATS
     assert {"text", "json", "csv", "sarif", "junit", "github", "gitlab", "markdown"} <= set(JUDGE_FORMATS)
     refused = runner.invoke(app, ["judge", PROTOTYPE, "--format", "yaml"])
     assert refused.exit_code == 2 and "is not one of text, json, github, junit, sarif, gitlab, markdown, csv" in refused.stderr

@@ -483,19 +483,19 @@ def test_fuzzed_configs_through_every_reporter_raise_only_documented_errors(tmp_
     """A fixed budget of random mutations of the shipped configs (HYDROCREEP_FUZZ_BUDGET, 300
     in CI) through load (as every command reads a spec) and parse -> judge -> every reporter.
     Any exception but a HydrocreepError fails."""
+    import io
+    import warnings
+
     from rich.console import Console
 
     from hydrocreep.judging import judge_paths
-    from hydrocreep.spec.loader import load_spec
     from hydrocreep.report.github import markdown_summary, render_github
     from hydrocreep.report.gitlab import render_gitlab
     from hydrocreep.report.json_report import render_json
     from hydrocreep.report.junit import render_junit
     from hydrocreep.report.sarif import render_sarif
     from hydrocreep.report.text import render_text
-
-    import io
-    import warnings
+    from hydrocreep.spec.loader import load_spec
 
     folder = tmp_path / "fuzz"
     folder.mkdir()

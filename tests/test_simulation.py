@@ -4,6 +4,7 @@ a peer check of the step metrics with scipy.signal."""
 
 from __future__ import annotations
 
+import itertools
 import json
 import math
 from pathlib import Path
@@ -16,14 +17,13 @@ from typer.testing import CliRunner
 
 from conftest import CONFIGS, DEG, low_flow_point, prototype_fluid, prototype_transformer
 from hydrocreep import dynamics
-from hydrocreep.design import OperatingConditions
 from hydrocreep.assessment import Verdict, assess
 from hydrocreep.cli import app
+from hydrocreep.design import OperatingConditions
 from hydrocreep.hybrid import Friction, Load, PistonLayout, piston_displacements, simulate_numerically
 from hydrocreep.simulation import run_simulation
 from hydrocreep.spec.loader import load_spec
 from hydrocreep.stick_slip import SlideSystem, simulate_stick_slip
-import itertools
 
 TWO_PI = 2 * math.pi
 

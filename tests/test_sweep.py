@@ -10,9 +10,9 @@ import json
 
 import numpy as np
 import pytest
-from conftest import CONFIGS, DEG
 from typer.testing import CliRunner
 
+from conftest import CONFIGS, DEG
 from hydrocreep.assessment import assess
 from hydrocreep.cli import app
 from hydrocreep.design import OperatingConditions
@@ -149,11 +149,11 @@ def test_cli_two_dimensional_map_and_bad_input() -> None:
 
 
 def test_every_sweepable_path_names_a_spec_field() -> None:
-    from hydrocreep.spec.models import field_validator
+    from hydrocreep.spec.models import path_validator
     from hydrocreep.sweep import PARAMETERS
 
     for path in PARAMETERS:
-        assert field_validator(path) is not None, path
+        assert path_validator(path) is not None, path
 
 
 def test_the_csv_is_the_csv_module_writing_each_row(monkeypatch) -> None:

@@ -8,7 +8,7 @@ from hydrocreep.judging import DesignJudgement
 from hydrocreep.rules import RULE_IDS
 from hydrocreep.waivers import UnusedWaiver, Waiver
 
-__all__ = ["waived_text", "expired_text", "unused_waiver_text", "failure_note", "change_text"]
+__all__ = ["change_text", "expired_text", "failure_note", "unused_waiver_text", "waived_text"]
 
 
 def _owner_and_date(waiver: Waiver) -> str:

@@ -9,10 +9,10 @@ import numpy as np
 from hydrocreep.judging import DesignJudgement
 from hydrocreep.report.display import json_number, significant
 from hydrocreep.report.envelope import render_envelope
-from hydrocreep.report.tidy import column_name, csv_line
 from hydrocreep.report.safe_text import printable
+from hydrocreep.report.tidy import column_name, csv_line
 
-__all__ = ["design_marks", "render_critical_line_json", "render_critical_line_csv", "critical_line_table", "LongTable", "RICH_ROWS"]
+__all__ = ["RICH_ROWS", "LongTable", "critical_line_table", "design_marks", "render_critical_line_csv", "render_critical_line_json"]
 
 
 def design_marks(design: DesignJudgement) -> list[dict[str, Any]]:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 
-__all__ = ["rpm", "degrees", "megapascal", "litres_per_minute", "significant", "json_number"]
+__all__ = ["degrees", "json_number", "litres_per_minute", "megapascal", "rpm", "significant"]
 
 
 def json_number(value: object) -> object:

@@ -23,7 +23,7 @@ from typing import Any
 
 from hydrocreep import __version__
 
-__all__ = ["ENVELOPE_KEYS", "SCHEMA_VERSION", "envelope", "render_envelope", "output_schema"]
+__all__ = ["ENVELOPE_KEYS", "SCHEMA_VERSION", "envelope", "output_schema", "render_envelope"]
 
 #: Incompatible changes of the documents' shape so far (1: the first enveloped documents).
 SCHEMA_VERSION = 1

@@ -18,8 +18,21 @@ from hydrocreep.report.load_changes import STEP_DOWN_REASONS
 from hydrocreep.report.safe_text import printable
 from hydrocreep.rules import RULE_IDS, failure_rule_id, verdict_passed
 
-__all__ = ["Rule", "RULES", "Finding", "findings", "point_message", "failure_message", "probability_text",
-           "failure_rule", "step_down_text", "NO_TOLERANCES_NOTE", "Note", "notes", "fidelity_difference"]
+__all__ = [
+    "NO_TOLERANCES_NOTE",
+    "RULES",
+    "Finding",
+    "Note",
+    "Rule",
+    "failure_message",
+    "failure_rule",
+    "fidelity_difference",
+    "findings",
+    "notes",
+    "point_message",
+    "probability_text",
+    "step_down_text",
+]
 
 
 @dataclass(frozen=True)

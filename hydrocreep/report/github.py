@@ -16,7 +16,7 @@ from hydrocreep.report.display import degrees, litres_per_minute, megapascal, rp
 from hydrocreep.report.findings import findings
 from hydrocreep.report.safe_text import markdown_code, markdown_text, printable
 
-__all__ = ["escape_data", "escape_property", "render_github", "markdown_summary"]
+__all__ = ["escape_data", "escape_property", "markdown_summary", "render_github"]
 
 
 def escape_data(text: str) -> str:

@@ -27,7 +27,7 @@ from hydrocreep.report.findings import failure_message, failure_rule, relative_p
 from hydrocreep.report.safe_text import printable
 from hydrocreep.spec.problems import SpecProblem
 
-__all__ = ["render_junit", "case_identity"]
+__all__ = ["case_identity", "render_junit"]
 
 
 def _xml(text: str) -> str:

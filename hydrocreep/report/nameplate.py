@@ -15,9 +15,20 @@ from hydrocreep.report.envelope import envelope
 from hydrocreep.report.load_changes import step_down_floor_text
 from hydrocreep.report.safe_text import markdown_text, printable
 
-__all__ = ["RATING_UNITS", "rating_document", "render_rating_json", "render_rating_csv", "render_rating_markdown",
-           "rating_panel", "rating_renderables", "ANY_FLOW_NOTE", "plate_date", "low_speed_block", "step_down_lines",
-           "SMOOTHNESS_NOT_RATED"]
+__all__ = [
+    "ANY_FLOW_NOTE",
+    "RATING_UNITS",
+    "SMOOTHNESS_NOT_RATED",
+    "low_speed_block",
+    "plate_date",
+    "rating_document",
+    "rating_panel",
+    "rating_renderables",
+    "render_rating_csv",
+    "render_rating_json",
+    "render_rating_markdown",
+    "step_down_lines",
+]
 
 ANY_FLOW_NOTE = "any positive load flow is stable there: the leakage alone keeps the rotor above the lowest stable speed"
 
@@ -50,7 +61,7 @@ def plate_date(asked: bool, environment: Mapping[str, str]) -> datetime.date | N
         raise InputError(f"SOURCE_DATE_EPOCH is a whole number of seconds since 1970-01-01 00:00 UTC; got "
                          f"{printable(epoch)!r}")
     try:
-        return datetime.datetime.fromtimestamp(int(epoch), tz=datetime.timezone.utc).date()
+        return datetime.datetime.fromtimestamp(int(epoch), tz=datetime.UTC).date()
     except (OverflowError, OSError, ValueError):
         raise InputError(f"SOURCE_DATE_EPOCH {epoch[:30]} is beyond the dates this system can write") from None
 

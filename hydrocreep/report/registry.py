@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING
 if TYPE_CHECKING:
     from hydrocreep.judging import JudgeReport
 
-__all__ = ["Reporter", "JUDGE_REPORTERS", "judge_formats", "reporter"]
+__all__ = ["JUDGE_REPORTERS", "Reporter", "judge_formats", "reporter"]
 
 
 @dataclass(frozen=True)

@@ -13,8 +13,15 @@ from hydrocreep.report.envelope import envelope
 from hydrocreep.report.safe_text import printable
 from hydrocreep.rig import RunComparison
 
-__all__ = ["comparison_document", "comparison_renderables", "fit_units", "fit_document", "render_fit_json", "fit_renderables",
-           "suggestion"]
+__all__ = [
+    "comparison_document",
+    "comparison_renderables",
+    "fit_document",
+    "fit_renderables",
+    "fit_units",
+    "render_fit_json",
+    "suggestion",
+]
 
 
 def comparison_document(comparison: RunComparison) -> dict[str, Any]:

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import re
 
-__all__ = ["printable", "markdown_text", "markdown_code", "excerpt"]
+__all__ = ["excerpt", "markdown_code", "markdown_text", "printable"]
 
 # C0 controls (but tab), DEL, C1 controls, and the bidirectional overrides and isolates that
 # reorder what a terminal or a browser shows.

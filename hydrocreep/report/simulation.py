@@ -7,15 +7,22 @@ from typing import TYPE_CHECKING, Any
 
 from hydrocreep.report.display import json_number, megapascal, rpm, significant
 from hydrocreep.report.envelope import render_envelope
-from hydrocreep.report.tidy import column_name, csv_line
 from hydrocreep.report.safe_text import printable
+from hydrocreep.report.tidy import column_name, csv_line
 from hydrocreep.simulation import SimulationNote, SimulationRun, SimulationSummary
 
 if TYPE_CHECKING:
     from hydrocreep.rig import RunComparison
 
-__all__ = ["SIMULATION_UNITS", "note_text", "summary_document", "summary_table", "simulation_renderables", "render_simulation_json",
-           "render_trace_csv"]
+__all__ = [
+    "SIMULATION_UNITS",
+    "note_text",
+    "render_simulation_json",
+    "render_trace_csv",
+    "simulation_renderables",
+    "summary_document",
+    "summary_table",
+]
 
 _NOTES = {
     "load-drives-backwards": "at t = {time:.6g} s the load would drive the rotor backwards (torque {torque:.4g} N*m); "

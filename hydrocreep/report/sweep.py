@@ -11,14 +11,23 @@ from hydrocreep.assessment import VERDICTS, Verdict
 from hydrocreep.report.decimals import decimal_columns
 from hydrocreep.report.display import json_number, litres_per_minute, rpm, significant
 from hydrocreep.report.envelope import render_envelope
-from hydrocreep.report.tidy import column_name, csv_line
 from hydrocreep.report.json_report import POINT_QUANTITIES
 from hydrocreep.report.safe_text import printable
+from hydrocreep.report.tidy import column_name, csv_line
 from hydrocreep.sweep import Boundary, Sweep
 
-__all__ = ["MAX_TABLE_ROWS", "boundary_text", "sweep_rows", "sweep_units", "sweep_csv_header", "render_sweep_json",
-           "render_sweep_csv", "iter_sweep_csv", "sweep_table",
-           "sweep_renderables"]
+__all__ = [
+    "MAX_TABLE_ROWS",
+    "boundary_text",
+    "iter_sweep_csv",
+    "render_sweep_csv",
+    "render_sweep_json",
+    "sweep_csv_header",
+    "sweep_renderables",
+    "sweep_rows",
+    "sweep_table",
+    "sweep_units",
+]
 
 #: Rows shown in the terminal; longer sweeps are thinned (every point is in --csv / --format json).
 MAX_TABLE_ROWS = 40

@@ -12,15 +12,21 @@ from rich.text import Text
 from hydrocreep.assessment import Verdict
 from hydrocreep.judging import DesignJudgement, JudgeReport
 from hydrocreep.report.display import degrees, litres_per_minute, megapascal, rpm, significant
-from hydrocreep.report.findings import (NO_TOLERANCES_NOTE, advice_text, cavitation_note, fidelity_lines,
-                                        probability_text, step_down_text)
+from hydrocreep.report.findings import (
+    NO_TOLERANCES_NOTE,
+    advice_text,
+    cavitation_note,
+    fidelity_lines,
+    probability_text,
+    step_down_text,
+)
 from hydrocreep.report.load_changes import step_down_floor_text
 from hydrocreep.report.safe_text import printable
 from hydrocreep.report.table import Cell, Styler, box_table, fitted_layout, title_lines
 from hydrocreep.report.wrapping import console_parts, read_by_a_person, wrap_lines
 from hydrocreep.spec.problems import problem_count
 
-__all__ = ["VERDICT_STYLE", "COLUMNS", "design_tables", "render_text", "render_problems", "summary_line"]
+__all__ = ["COLUMNS", "VERDICT_STYLE", "design_tables", "render_problems", "render_text", "summary_line"]
 
 VERDICT_STYLE: dict[Verdict, str] = {
     Verdict.STABLE: "green",
@@ -123,7 +129,7 @@ def design_tables(design: DesignJudgement, width: int, style: Styler, only_failu
     blocks = [line + "\n" for line in title_lines(_title(design), style, width)]
     for position, index in enumerate(rows):
         verdict, gate = cells["verdict"][position], cells["gate"][position]
-        heading = [Cell(_point_name(design, index) + ": "), verdict, Cell(", "), gate]
+        heading = [Cell(_point_name(design, index) + ": "), _as_cell(verdict), Cell(", "), _as_cell(gate)]
         body = [[COLUMNS[key][0].replace("\n", " "), cells[key][position]] for key in _BLOCK_ROWS]
         blocks.append(box_table(None, body, [False, True], style, title=heading, width=width))
     blocks.extend(style(line, "dim") + "\n" for line in wrap_lines(caption, width))
@@ -209,6 +215,10 @@ def render_text(report: JudgeReport, out: Console, err: Console, quiet: bool = F
         out.file.write("".join(baseline_section(report, wrap)))
     print_wrapped(out, summary_line(report))
     render_problems(report, err, quiet)
+
+
+def _as_cell(value: str | Cell) -> Cell:
+    return value if isinstance(value, Cell) else Cell(value)
 
 
 class Wrapper:
@@ -314,7 +324,7 @@ def baseline_section(report: JudgeReport, style: Wrapper) -> list[str]:
     for old in comparison.absent:
         if old.passed:
             lines.append(style(f"  absent: {printable(f'{old.design} / {old.point} ({old.file})')}"))
-    return lines + ["\n"]
+    return [*lines, "\n"]
 
 
 def render_problems(report: JudgeReport, err: Console, quiet: bool = False) -> None:

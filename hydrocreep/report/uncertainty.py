@@ -19,8 +19,16 @@ from hydrocreep.report.envelope import envelope
 from hydrocreep.report.safe_text import printable
 from hydrocreep.uncertainty import QUANTILES, PointUncertainty, ProbabilityCurve, UncertaintyStudy
 
-__all__ = ["uncertainty_document", "render_uncertainty_json", "uncertainty_renderables", "quantile_key",
-           "smooth_flow_sentence", "curve_document", "render_curve_json", "curve_renderables"]
+__all__ = [
+    "curve_document",
+    "curve_renderables",
+    "quantile_key",
+    "render_curve_json",
+    "render_uncertainty_json",
+    "smooth_flow_sentence",
+    "uncertainty_document",
+    "uncertainty_renderables",
+]
 
 
 def quantile_key(q: float) -> str:

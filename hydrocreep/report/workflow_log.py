@@ -20,7 +20,7 @@ import sys
 from collections.abc import Iterator
 from typing import IO, Any
 
-__all__ = ["CommandGuard", "guarded_output", "neutralize", "write_commands", "under_actions", "group_commands"]
+__all__ = ["CommandGuard", "group_commands", "guarded_output", "neutralize", "under_actions", "write_commands"]
 
 _COMMAND_START = re.compile(r"^([ \t]*)(?=::|##\[)", re.MULTILINE)
 

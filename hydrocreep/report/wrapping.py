@@ -14,7 +14,7 @@ import os
 import re
 from typing import Any
 
-__all__ = ["CONTINUATION", "wrap_lines", "wrap_text", "console_parts", "read_by_a_person"]
+__all__ = ["CONTINUATION", "console_parts", "read_by_a_person", "wrap_lines", "wrap_text"]
 
 #: The indent of a wrapped sentence's continuation lines.
 CONTINUATION = "  "

@@ -11,7 +11,8 @@ from __future__ import annotations
 import functools
 import math
 import sys
-from typing import Annotated, Any, Callable
+from collections.abc import Callable
+from typing import Annotated, Any
 
 from pydantic import BeforeValidator, ValidationError, WithJsonSchema
 from pydantic_core import PydanticCustomError
@@ -19,7 +20,7 @@ from pydantic_core import PydanticCustomError
 from hydrocreep.spec.numbers import DECIMAL, NumberError, number_problem, read_number
 from hydrocreep.spec.units import DIMENSIONS, UnitError, parse_quantity
 
-__all__ = ["quantity", "quantity_range", "number", "quantity_pattern", "QUANTITY_PATTERN", "NUMBER_TEXT_PATTERN"]
+__all__ = ["NUMBER_TEXT_PATTERN", "QUANTITY_PATTERN", "number", "quantity", "quantity_pattern", "quantity_range"]
 
 # What the JSON Schema says a value with a unit looks like: one number, then one unit
 # expression (names, * / and parentheses, powers, the 1 of 1/Pa), as

@@ -13,16 +13,15 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-
 from pydantic import ValidationError
 
 from hydrocreep import geometry
-from hydrocreep.spec.models import DesignSpec, nested_model
 from hydrocreep.report.safe_text import excerpt
+from hydrocreep.spec.models import DesignSpec, nested_model
 from hydrocreep.spec.problems import SpecError, SpecProblem, describe_value, format_field
 from hydrocreep.spec.yaml_source import SourceMap, is_spec_name, parse_yaml, read_stdin, read_text
 
-__all__ = ["STDIN", "LoadedSpec", "PartialSpec", "load_spec", "parse_spec", "cross_check"]
+__all__ = ["STDIN", "LoadedSpec", "PartialSpec", "cross_check", "load_spec", "parse_spec"]
 
 # A design repository's specs share a few base files; a longer chain is a mistake.
 _MAX_EXTENDS_DEPTH = 16

@@ -13,8 +13,19 @@ import re
 from typing import Annotated, Any, Literal
 
 import numpy as np
-from pydantic import (BaseModel, BeforeValidator, ConfigDict, Field, StrictBool, StrictInt, StrictStr, TypeAdapter,
-                      WithJsonSchema, field_validator, model_validator)
+from pydantic import (
+    BaseModel,
+    BeforeValidator,
+    ConfigDict,
+    Field,
+    StrictBool,
+    StrictInt,
+    StrictStr,
+    TypeAdapter,
+    WithJsonSchema,
+    field_validator,
+    model_validator,
+)
 
 from hydrocreep.design import Fluid, OperatingConditions, Transformer
 from hydrocreep.errors import InputError
@@ -22,19 +33,19 @@ from hydrocreep.parameters import BY_PATH, QUANTITIES
 from hydrocreep.spec.fields import declared, declared_bounds, number, quantity, quantity_range
 
 __all__ = [
-    "PortWrapAngles",
-    "LossCoefficients",
-    "TransformerSpec",
-    "FluidSpec",
-    "OperatingPointSpec",
-    "GateSpec",
-    "RatingSpec",
     "DesignSpec",
+    "FluidSpec",
+    "GateSpec",
+    "LossCoefficients",
+    "OperatingPointSpec",
+    "PortWrapAngles",
+    "RatingSpec",
+    "TransformerSpec",
     "WaiverSpec",
     "field_adapter",
-    "field_validator",
     "field_value",
     "nested_model",
+    "path_validator",
 ]
 
 _HALF_TURN = math.pi
@@ -588,7 +599,7 @@ class DesignSpec(_SpecModel):
         return transformer, fluid, conditions
 
 
-def field_validator(path: str) -> Any:
+def path_validator(path: str) -> Any:
     """The spec's validator of the field at dotted ``path`` (an operating point's field also
     under ``operating_points.``)."""
     parts = path.split(".")
@@ -615,7 +626,7 @@ def field_value(path: str, text: str, error: type[Exception] = InputError) -> fl
         except OverflowError:
             raise error(f"{path}: {text[:40]!r} is not a finite number") from None
     try:
-        value = field_validator(path).validate_python(raw)
+        value = path_validator(path).validate_python(raw)
     except ValidationError as problem:
         raise error(f"{path}: {problem.errors()[0]['msg']}") from None
     if value is None:

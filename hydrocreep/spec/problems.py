@@ -7,7 +7,7 @@ from typing import Any
 
 from hydrocreep.errors import HydrocreepError
 
-__all__ = ["SpecProblem", "SpecError", "format_field", "describe_value", "problem_count"]
+__all__ = ["SpecError", "SpecProblem", "describe_value", "format_field", "problem_count"]
 
 
 def describe_value(value: Any) -> str:

@@ -28,7 +28,7 @@ from hydrocreep.spec.unit_table import COMMON_UNITS
 if TYPE_CHECKING:
     import pint
 
-__all__ = ["Dimension", "DIMENSIONS", "UnitError", "parse_quantity", "split_quantity", "split_range", "registry"]
+__all__ = ["DIMENSIONS", "Dimension", "UnitError", "parse_quantity", "registry", "split_quantity", "split_range"]
 
 # Longest value text accepted: a unit expression needs far less, and pint's parser is not
 # meant for adversarial input.

@@ -29,7 +29,7 @@ from hydrocreep.report.safe_text import excerpt
 from hydrocreep.spec.numbers import YAML12_FLOAT, YAML12_INT
 from hydrocreep.spec.problems import SpecError, SpecProblem, format_field
 
-__all__ = ["MAX_BYTES", "MAX_NODES", "MAX_DEPTH", "SourceMap", "read_text", "parse_yaml"]
+__all__ = ["MAX_BYTES", "MAX_DEPTH", "MAX_NODES", "SourceMap", "parse_yaml", "read_text"]
 
 #: Largest spec file read [bytes]. A design with hundreds of operating points fits in a few
 #: tens of kilobytes.
@@ -318,7 +318,7 @@ class _Builder:
             raise self.fail(node, path, f"the tag {excerpt(node.tag)!r} is not allowed in a spec")
         try:
             return self.loader.construct_object(node, deep=True)
-        except Exception:  # noqa: BLE001 - PyYAML's constructors raise many kinds for bad text
+        except Exception:
             kind = node.tag.rsplit(":", 1)[-1]
             raise self.fail(node, path, f"cannot read {excerpt(node.value)!r} as {kind}") from None
 
