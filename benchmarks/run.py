@@ -88,7 +88,7 @@ def throughput(points: int, naive_points: int, repeat: int) -> list[tuple[str, s
 
 
 def sweep_map(side: int, repeat: int) -> list[tuple[str, str]]:
-    from hydrocreep.spec.loader import load_spec
+    from hydrocreep.specfile.loader import load_spec
     from hydrocreep.sweep import axis_from_text, run_sweep
 
     spec = load_spec(REPO / "configs" / "prototype.yaml").spec
@@ -239,7 +239,7 @@ def user_paths(repeat: int, quick: bool) -> list[tuple[str, str]]:
     import tracemalloc
 
     from hydrocreep.simulation import run_simulation
-    from hydrocreep.spec.loader import load_spec
+    from hydrocreep.specfile.loader import load_spec
 
     rows: list[tuple[str, str]] = []
     with tempfile.TemporaryDirectory() as folder:
@@ -302,7 +302,7 @@ def rig_fit(repeat: int) -> list[tuple[str, str]]:
     """A fit of four coefficients to three runs of 1 s at 1 kHz (synthetic, known truth)."""
     from hydrocreep.fitting import fit_runs
     from hydrocreep.rig import MeasuredRun
-    from hydrocreep.spec.loader import load_spec
+    from hydrocreep.specfile.loader import load_spec
     from hydrocreep.stick_slip import SlideSystem, simulate_stick_slip
     from hydrocreep.sweep import PARAMETERS, solver_inputs, with_values
 
@@ -352,7 +352,7 @@ def fidelity_cost(repeat: int) -> list[tuple[str, str]]:
 def creep_probability(repeat: int, samples: int) -> list[tuple[str, str]]:
     """The closed form over toleranced draws, in process (the issue's goal: 10^6 draws of one
     point under 1 s), against the same draws judged one at a time in a loop of scalar calls."""
-    from hydrocreep.spec.loader import load_spec
+    from hydrocreep.specfile.loader import load_spec
     from hydrocreep.uncertainty import uncertainty
 
     spec = load_spec(REPO / "configs" / "prototype-tolerances.yaml").spec
@@ -375,7 +375,7 @@ def creep_probability_memory(samples: int, count: int = 40) -> list[tuple[str, s
     without bound before the points were judged in groups)."""
     import tracemalloc
 
-    from hydrocreep.spec.loader import load_spec
+    from hydrocreep.specfile.loader import load_spec
     from hydrocreep.uncertainty import KEPT_BYTES, MEMORY_LIMIT, uncertainty
 
     spec = load_spec(REPO / "configs" / "prototype-tolerances.yaml").spec

@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from hydrocreep.spec.loader import load_spec
+from hydrocreep.specfile.loader import load_spec
 from hydrocreep.stick_slip import SlideSystem, simulate_stick_slip
 from hydrocreep.sweep import PARAMETERS, solver_inputs, with_values
 

@@ -59,8 +59,8 @@ _LAZY = {
     "Verdict": "hydrocreep.assessment",
     "creep_threshold": "hydrocreep.creep",
     "log_creep_threshold": "hydrocreep.creep",
-    "load_spec": "hydrocreep.spec.loader",
-    "SpecError": "hydrocreep.spec.problems",
+    "load_spec": "hydrocreep.specfile.loader",
+    "SpecError": "hydrocreep.specfile.problems",
     "judge": "hydrocreep.judging",
     "judge_paths": "hydrocreep.judging",
     "run_sweep": "hydrocreep.sweep",
@@ -80,8 +80,8 @@ if TYPE_CHECKING:
     from hydrocreep.judging import judge, judge_paths
     from hydrocreep.rating import nameplate_rating
     from hydrocreep.simulation import run_simulation
-    from hydrocreep.spec.loader import load_spec
-    from hydrocreep.spec.problems import SpecError
+    from hydrocreep.specfile.loader import load_spec
+    from hydrocreep.specfile.problems import SpecError
     from hydrocreep.sweep import run_sweep
     from hydrocreep.uncertainty import uncertainty
 

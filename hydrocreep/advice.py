@@ -137,7 +137,7 @@ def _advise_block(
     """:func:`advise_points` of one block (every field an array of F)."""
     import dataclasses
 
-    from hydrocreep.spec.units import DIMENSIONS
+    from hydrocreep.specfile.units import DIMENSIONS
     from hydrocreep.sweep import PARAMETERS, stored_values
 
     F, P = gates.size, len(parameters)

@@ -31,7 +31,7 @@ from hydrocreep.simulation_options import CAVITATION_MODES, MODELS
 if TYPE_CHECKING:
     from rich.console import Console
 
-    from hydrocreep.spec.loader import LoadedSpec
+    from hydrocreep.specfile.loader import LoadedSpec
 
 __all__ = ["app", "main"]
 
@@ -123,7 +123,7 @@ def _run_guarded(function: Callable[..., None], positional: tuple[Any, ...], nam
     except (typer.Exit, typer.Abort, KeyboardInterrupt):
         raise
     except HydrocreepError as error:
-        from hydrocreep.spec.problems import SpecError
+        from hydrocreep.specfile.problems import SpecError
 
         if isinstance(error, SpecError):
             for problem in error.problems:
@@ -257,7 +257,7 @@ def _console(stderr: bool = False, color: str = "auto", file: IO[str] | None = N
 
 
 def _load(path: str, extends_root: Path | None = None) -> LoadedSpec:
-    from hydrocreep.spec.loader import load_spec
+    from hydrocreep.specfile.loader import load_spec
 
     return load_spec(path, extends_root)
 
@@ -519,8 +519,8 @@ def _range_option(text: str, field: str, option: str) -> tuple[float, float]:
     from pydantic import ValidationError
 
     from hydrocreep.errors import InputError
-    from hydrocreep.spec.models import RatingSpec, field_adapter
-    from hydrocreep.spec.units import split_range
+    from hydrocreep.specfile.models import RatingSpec, field_adapter
+    from hydrocreep.specfile.units import split_range
 
     adapter = field_adapter(RatingSpec, field)
     parts: Any = list(split_range(text)) if ".." in text else [part.strip() for part in text.split(":")]
@@ -946,7 +946,7 @@ def simulate(
 def _quantity_option(text: str, dimension: str, option: str) -> float:
     """An option's value with its unit, in SI, read as the spec reads values."""
     from hydrocreep.errors import InputError
-    from hydrocreep.spec.units import DIMENSIONS, UnitError, parse_quantity
+    from hydrocreep.specfile.units import DIMENSIONS, UnitError, parse_quantity
 
     try:
         return parse_quantity(text, DIMENSIONS[dimension])
@@ -1018,7 +1018,7 @@ def fit(
         result = fit_runs(loaded.spec, measured, names, cavitation=cavitation, loss=loss,
                           fit_breakaway=any(when == "auto" for _, _, when in listed))
     if write is not None:  # the file asked for first: a reader of the report that stops early loses nothing
-        from hydrocreep.spec.yaml_source import read_text
+        from hydrocreep.specfile.yaml_source import read_text
 
         text = fitted_spec_text(read_text(loaded.path), result, [os.path.basename(r) for r, _, _ in listed],
                                 datetime.date.today().isoformat())
@@ -1037,7 +1037,7 @@ def schema(output: Annotated[str | None, _output_option("Write the schema to FIL
     """Print the JSON Schema of the spec format (for editors and validators)."""
     import json
 
-    from hydrocreep.spec.schema import spec_json_schema
+    from hydrocreep.specfile.schema import spec_json_schema
 
     if output is not None:
         _check_outputs(set(), output=output)

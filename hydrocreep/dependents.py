@@ -12,8 +12,8 @@ import os
 from collections.abc import Sequence
 
 from hydrocreep.judging import find_spec_files
-from hydrocreep.spec.problems import SpecError
-from hydrocreep.spec.yaml_source import parse_yaml, read_text
+from hydrocreep.specfile.problems import SpecError
+from hydrocreep.specfile.yaml_source import parse_yaml, read_text
 
 __all__ = ["dependents"]
 

@@ -1,6 +1,6 @@
 """A transformer design and its operating points, in SI units, as plain data.
 
-These are what the solver works on; the spec layer (:mod:`hydrocreep.spec`) builds them from
+These are what the solver works on; the spec layer (:mod:`hydrocreep.specfile`) builds them from
 YAML with units. Every field may be a scalar or a numpy array: arrays broadcast against each
 other, so a sweep over a design parameter is a design whose field is an array.
 """

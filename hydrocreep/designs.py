@@ -1,6 +1,6 @@
 """What the library's entry points accept as a design: a spec file's path, a loaded or
 validated spec, a mapping as a spec file holds it, or the SI design objects of
-:mod:`hydrocreep.design`. Each becomes one validated :class:`~hydrocreep.spec.models.DesignSpec`,
+:mod:`hydrocreep.design`. Each becomes one validated :class:`~hydrocreep.specfile.models.DesignSpec`,
 so every entry point checks its input the same way as ``hydrocreep judge`` does.
 """
 
@@ -15,8 +15,8 @@ import numpy as np
 from hydrocreep.design import Fluid, OperatingConditions, Transformer
 
 if TYPE_CHECKING:
-    from hydrocreep.spec.loader import LoadedSpec
-    from hydrocreep.spec.models import DesignSpec
+    from hydrocreep.specfile.loader import LoadedSpec
+    from hydrocreep.specfile.models import DesignSpec
 
 __all__ = ["SpecLike", "as_design_spec", "as_loaded_spec", "spec_from_design"]
 
@@ -25,12 +25,12 @@ SpecLike = Union[str, "os.PathLike[str]", "LoadedSpec", "DesignSpec", Mapping[st
 
 
 def as_loaded_spec(design: Any, fluid: Fluid | None = None, conditions: OperatingConditions | None = None) -> LoadedSpec:
-    """A :class:`~hydrocreep.spec.loader.LoadedSpec` of ``design`` (see the module's docstring);
+    """A :class:`~hydrocreep.specfile.loader.LoadedSpec` of ``design`` (see the module's docstring);
     with a :class:`Transformer`, ``fluid`` and ``conditions`` complete it."""
     from hydrocreep.errors import InputError
-    from hydrocreep.spec.loader import LoadedSpec, load_spec
-    from hydrocreep.spec.models import DesignSpec
-    from hydrocreep.spec.yaml_source import SourceMap
+    from hydrocreep.specfile.loader import LoadedSpec, load_spec
+    from hydrocreep.specfile.models import DesignSpec
+    from hydrocreep.specfile.yaml_source import SourceMap
 
     if isinstance(design, LoadedSpec):
         return design
@@ -55,10 +55,10 @@ def as_design_spec(design: Any, fluid: Fluid | None = None, conditions: Operatin
 def _validated_mapping(data: Mapping[str, Any]) -> LoadedSpec:
     from pydantic import ValidationError
 
-    from hydrocreep.spec.loader import LoadedSpec, cross_check, validation_problems
-    from hydrocreep.spec.models import DesignSpec
-    from hydrocreep.spec.problems import SpecError, SpecProblem, format_field
-    from hydrocreep.spec.yaml_source import SourceMap
+    from hydrocreep.specfile.loader import LoadedSpec, cross_check, validation_problems
+    from hydrocreep.specfile.models import DesignSpec
+    from hydrocreep.specfile.problems import SpecError, SpecProblem, format_field
+    from hydrocreep.specfile.yaml_source import SourceMap
 
     source = SourceMap()
     try:

@@ -35,7 +35,7 @@ from numpy.typing import NDArray
 from hydrocreep.errors import InputError
 from hydrocreep.parameters import BY_PATH, with_role
 from hydrocreep.rig import MeasuredRun
-from hydrocreep.spec.models import DesignSpec
+from hydrocreep.specfile.models import DesignSpec
 
 __all__ = [
     "ALIASES",
@@ -171,7 +171,7 @@ def fit_runs(
     from scipy.optimize import least_squares
 
     from hydrocreep.designs import as_design_spec
-    from hydrocreep.spec.units import DIMENSIONS
+    from hydrocreep.specfile.units import DIMENSIONS
     from hydrocreep.stick_slip import SlideSystem, simulate_stick_slip
     from hydrocreep.sweep import PARAMETERS, solver_inputs, with_values
 
@@ -308,8 +308,8 @@ def fit_runs(
 
 def fitted_spec_text(text: str, result: FitResult, files: Sequence[str], date: str) -> str:
     """The spec's text with each fitted value in place of the old one, commented with where it
-    came from; everything else as written (a YAML round trip, :mod:`hydrocreep.spec.rewrite`)."""
-    from hydrocreep.spec.rewrite import Replacement, replace_values
+    came from; everything else as written (a YAML round trip, :mod:`hydrocreep.specfile.rewrite`)."""
+    from hydrocreep.specfile.rewrite import Replacement, replace_values
 
     replacements = {}
     for path, value, error, unit in zip(result.parameters, result.values, result.stderr, result.units):
@@ -324,8 +324,8 @@ def fitted_spec_problems(text: str, file: str, extends_root: str | None = None) 
     validate, or a point has no start-up to judge (``invalid-friction``, ``no-breakaway``) or no
     trustworthy verdict; [] when it would judge it."""
     from hydrocreep.judging import judge_specs, point_problems
-    from hydrocreep.spec.loader import parse_spec
-    from hydrocreep.spec.problems import SpecError
+    from hydrocreep.specfile.loader import parse_spec
+    from hydrocreep.specfile.problems import SpecError
 
     try:
         loaded = parse_spec(text, file, extends_root)

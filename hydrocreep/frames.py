@@ -142,7 +142,7 @@ def fit_repr(result: FitResult) -> str:
 def sweep_frame(sweep: Any) -> Any:
     """A sweep per grid point: the swept fields (by dotted path) as the index, the verdict and
     every quantity of the assessment, SI."""
-    from hydrocreep.spec.units import DIMENSIONS
+    from hydrocreep.specfile.units import DIMENSIONS
 
     pandas = _pandas()
     a = sweep.assessment

@@ -29,10 +29,10 @@ from hydrocreep.fidelity import (
     throttle_judgement,
 )
 from hydrocreep.rules import verdict_passed
-from hydrocreep.spec.loader import STDIN, LoadedSpec, PartialSpec, load_spec
-from hydrocreep.spec.models import DesignSpec
-from hydrocreep.spec.problems import SpecError, SpecProblem
-from hydrocreep.spec.yaml_source import SPEC_SUFFIXES, is_spec_name
+from hydrocreep.specfile.loader import STDIN, LoadedSpec, PartialSpec, load_spec
+from hydrocreep.specfile.models import DesignSpec
+from hydrocreep.specfile.problems import SpecError, SpecProblem
+from hydrocreep.specfile.yaml_source import SPEC_SUFFIXES, is_spec_name
 from hydrocreep.trust import MAX_STEADY_SPEED, assessment_problems
 
 __all__ = [

@@ -286,7 +286,7 @@ class PointFloors:
 
 def point_floors(spec: Any) -> PointFloors:
     """:func:`step_down_floor` of every operating point of a validated spec
-    (:class:`hydrocreep.spec.models.DesignSpec`)."""
+    (:class:`hydrocreep.specfile.models.DesignSpec`)."""
     from hydrocreep.assessment import assess
 
     transformer, fluid, conditions = spec.judge_inputs()
@@ -306,7 +306,7 @@ def parse_load_step(text: str, option: str = "--step") -> tuple[float, float]:
     an :class:`~hydrocreep.errors.InputError` naming ``option`` and the text otherwise. A ramp
     (``"... over 0.2 s"``) is refused: this version steps the demand only."""
     from hydrocreep.errors import InputError
-    from hydrocreep.spec.units import DIMENSIONS, UnitError, parse_quantity
+    from hydrocreep.specfile.units import DIMENSIONS, UnitError, parse_quantity
 
     when, colon, what = text.partition(":")
     if not colon:

@@ -31,7 +31,7 @@ from collections.abc import Collection, Iterable, Iterator, Mapping
 from typing import IO, Any
 
 from hydrocreep.errors import OutputError
-from hydrocreep.spec.yaml_source import is_spec_name
+from hydrocreep.specfile.yaml_source import is_spec_name
 
 __all__ = [
     "STDOUT",

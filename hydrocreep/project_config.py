@@ -24,7 +24,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
-from hydrocreep.spec.problems import SpecError, SpecProblem
+from hydrocreep.specfile.problems import SpecError, SpecProblem
 
 __all__ = ["KEYS", "ProjectConfig", "find_config", "project_config", "read_config"]
 

@@ -24,7 +24,7 @@ from hydrocreep.assessment import CreepAssessment, assess
 from hydrocreep.design import Fluid, OperatingConditions, Transformer
 
 if TYPE_CHECKING:
-    from hydrocreep.spec.models import DesignSpec
+    from hydrocreep.specfile.models import DesignSpec
 
 __all__ = [
     "ConfidenceRating",
@@ -60,7 +60,7 @@ def rating_ranges(
     operating points (the temperature too, with a viscosity-temperature fluid). Raises :class:`~hydrocreep.errors.InputError` for a swash range that
     reaches 180 deg - alpha_T/2, where port B stops pumping."""
     from hydrocreep.errors import InputError
-    from hydrocreep.spec.loader import distinct_degrees
+    from hydrocreep.specfile.loader import distinct_degrees
 
     points = spec.operating_points
     if spec.rating is not None:

@@ -31,9 +31,9 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hydrocreep.errors import InputError
-from hydrocreep.spec.numbers import number_problem
-from hydrocreep.spec.problems import SpecError, SpecProblem
-from hydrocreep.spec.yaml_source import TextKind
+from hydrocreep.specfile.numbers import number_problem
+from hydrocreep.specfile.problems import SpecError, SpecProblem
+from hydrocreep.specfile.yaml_source import TextKind
 
 __all__ = [
     "MAX_RUN_BYTES",
@@ -99,7 +99,7 @@ def read_run(path: str | os.PathLike[str], point: str | None = None, breakaway_t
     """Read a measured run (see the module's docstring). ``breakaway_time`` is None (the file's
     t = 0), a time [s] on the file's axis, or ``"auto"``. Raises :class:`SpecError` naming the
     file and line of what is wrong."""
-    from hydrocreep.spec.yaml_source import read_text
+    from hydrocreep.specfile.yaml_source import read_text
 
     name = os.fspath(path)
     text = read_text(name, RUN_TEXT)
@@ -211,8 +211,8 @@ def read_run_list(path: str | os.PathLike[str]) -> list[tuple[str, str | None, f
     """A YAML list of runs, ``runs: [{file: a.csv, point: low-flow, breakaway_time: auto}]``
     (files relative to the list; ``breakaway_time`` a time with its unit or ``auto``), as
     ``(file, point, breakaway)``; read with the spec's safe loader and its located messages."""
-    from hydrocreep.spec.units import DIMENSIONS, UnitError, parse_quantity
-    from hydrocreep.spec.yaml_source import parse_yaml, read_text
+    from hydrocreep.specfile.units import DIMENSIONS, UnitError, parse_quantity
+    from hydrocreep.specfile.yaml_source import parse_yaml, read_text
 
     name = os.fspath(path)
     data, source = parse_yaml(read_text(name, RUN_LIST_TEXT), name)
@@ -244,7 +244,7 @@ def read_run_list(path: str | os.PathLike[str]) -> list[tuple[str, str | None, f
 
 def _columns(cells: list[str], line: int, problem: object) -> dict[str, tuple[int, float]]:
     """``{quantity: (column index, SI factor)}`` of a header's cells."""
-    from hydrocreep.spec.units import DIMENSIONS, UnitError, parse_quantity
+    from hydrocreep.specfile.units import DIMENSIONS, UnitError, parse_quantity
 
     found: dict[str, tuple[int, float]] = {}
     for index, cell in enumerate(cells):

@@ -32,7 +32,7 @@ from hydrocreep.design import Fluid, OperatingConditions
 from hydrocreep.errors import InputError, LimitError
 from hydrocreep.response_metrics import SETTLING_BAND, ResponseMetrics, response_metrics
 from hydrocreep.simulation_options import CAVITATION_MODES, MODELS
-from hydrocreep.spec.models import DesignSpec
+from hydrocreep.specfile.models import DesignSpec
 from hydrocreep.stick_slip import (
     CAVITY,
     CLAMP,
@@ -297,7 +297,7 @@ def _trusted_point(loaded: Any, point: str | None) -> tuple[int, Any, tuple[Any,
     """(index, the point's spec, its design inputs, its closed-form assessment) of the named
     point (default: the first); a point judge cannot trust (an overflow, a steady speed no
     machine reaches) is refused at its line."""
-    from hydrocreep.spec.problems import SpecError
+    from hydrocreep.specfile.problems import SpecError
     from hydrocreep.trust import assessment_problems
 
     spec = loaded.spec

@@ -26,7 +26,7 @@ from hydrocreep.assessment import VERDICTS, CreepAssessment, Verdict, assess
 from hydrocreep.design import Fluid, OperatingConditions, Transformer
 from hydrocreep.errors import InputError, LimitError
 from hydrocreep.parameters import BY_PATH, Quantity
-from hydrocreep.spec.models import DesignSpec
+from hydrocreep.specfile.models import DesignSpec
 
 __all__ = [
     "MAX_SWEEP_POINTS",
@@ -330,7 +330,7 @@ def parameter_named(path: str, action: str = "sweep", aliases: Mapping[str, str]
 
 
 def _validated(path: str, text: str) -> float:
-    from hydrocreep.spec.models import field_value
+    from hydrocreep.specfile.models import field_value
 
     return field_value(path, text, SweepError)
 
@@ -361,7 +361,7 @@ def axis_from_text(path: str, range_text: str | None = None, values_text: str | 
         if values.size == 0:
             raise SweepError(f"{path}: no values given")
     else:
-        from hydrocreep.spec.units import UnitError, split_range
+        from hydrocreep.specfile.units import UnitError, split_range
 
         try:
             ends = split_range(range_text)  # type: ignore[arg-type]

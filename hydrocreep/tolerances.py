@@ -32,7 +32,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from hydrocreep.errors import InputError
 from hydrocreep.parameters import BY_PATH, CONDITIONS, TEMPERATURE
-from hydrocreep.spec.numbers import DECIMAL
+from hydrocreep.specfile.numbers import DECIMAL
 
 __all__ = ["CONDITIONS", "TEMPERATURE", "TOLERABLE", "DrawError", "Tolerance", "tolerance_from_spec"]
 
@@ -133,7 +133,7 @@ class Tolerance:
 
 def _width(path: str, key: str, raw: Any) -> tuple[float, bool]:
     """A width as (SI value, relative): ``10 %`` or a value with the field's unit."""
-    from hydrocreep.spec.units import DIMENSIONS, UnitError, parse_quantity
+    from hydrocreep.specfile.units import DIMENSIONS, UnitError, parse_quantity
 
     name = path.removeprefix("operating_points.")
     if isinstance(raw, str) and _PERCENT.match(raw):

@@ -9,8 +9,8 @@ import numpy as np
 
 from hydrocreep.assessment import CreepAssessment
 from hydrocreep.parameters import MAX_STEADY_SPEED
-from hydrocreep.spec.loader import LoadedSpec
-from hydrocreep.spec.problems import SpecProblem
+from hydrocreep.specfile.loader import LoadedSpec
+from hydrocreep.specfile.problems import SpecProblem
 from hydrocreep.validity import OVERFLOW, TOO_FAST, check_assessment
 
 __all__ = ["MAX_STEADY_SPEED", "assessment_problems"]

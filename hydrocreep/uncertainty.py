@@ -47,12 +47,12 @@ from hydrocreep.assessment import VERDICTS, CreepAssessment, Verdict, assess
 from hydrocreep.design import Fluid, OperatingConditions, Transformer
 from hydrocreep.errors import InputError, LimitError
 from hydrocreep.simulation_options import SAMPLERS
-from hydrocreep.spec.models import DesignSpec
+from hydrocreep.specfile.models import DesignSpec
 from hydrocreep.tolerances import DrawError, Tolerance
 from hydrocreep.validity import Validity, check, check_assessment
 
 if TYPE_CHECKING:
-    from hydrocreep.spec.loader import LoadedSpec
+    from hydrocreep.specfile.loader import LoadedSpec
 
 __all__ = [
     "CHUNK",
@@ -566,7 +566,7 @@ def _located_draws(study: Callable[..., Any]) -> Callable[..., Any]:
     @functools.wraps(study)
     def located(spec: Any, *args: Any, **options: Any) -> Any:
         from hydrocreep.designs import as_loaded_spec
-        from hydrocreep.spec.problems import SpecError
+        from hydrocreep.specfile.problems import SpecError
 
         loaded = as_loaded_spec(spec)
         try:
@@ -613,7 +613,7 @@ def uncertainty(spec: Any, *, samples: int = 10_000, seed: int = 0, sampler: str
                 _refuse_overflow(spec, k, loaded, f"with {override[0]} at {override[1]:.6g} (SI): {validity.message()}")
     if override is None:
         # the points as the spec gives them: one judge cannot trust is not studied either
-        from hydrocreep.spec.problems import SpecError
+        from hydrocreep.specfile.problems import SpecError
         from hydrocreep.trust import assessment_problems
 
         nominal = assess(*spec.judge_inputs())
@@ -810,7 +810,7 @@ def _refuse_overflow(spec: DesignSpec, index: int, loaded: LoadedSpec | None, me
     spec was loaded from a file, an InputError naming the point otherwise."""
     if loaded is None:
         raise InputError(f"point {spec.operating_points[index].name!r}: {message}")
-    from hydrocreep.spec.problems import SpecError, SpecProblem
+    from hydrocreep.specfile.problems import SpecError, SpecProblem
 
     file, line = loaded.point_location(index)
     raise SpecError([SpecProblem(file, line, f"operating_points[{index}]", message)])
@@ -843,7 +843,7 @@ def probability_curve(spec: Any, parameter: str, values: Sequence[float] | Float
     tolerance on that field is centred on each value. The same seed at every value: the curve's
     steps are the field's effect, not the draws' noise."""
     from hydrocreep.designs import as_loaded_spec
-    from hydrocreep.spec.loader import LoadedSpec
+    from hydrocreep.specfile.loader import LoadedSpec
     from hydrocreep.sweep import parameter_of
 
     loaded = as_loaded_spec(spec)

@@ -14,7 +14,7 @@ from conftest import CONFIGS
 from hydrocreep.advice import ADVISABLE, advise
 from hydrocreep.assessment import assess
 from hydrocreep.cli import app
-from hydrocreep.spec.loader import load_spec
+from hydrocreep.specfile.loader import load_spec
 from hydrocreep.sweep import PARAMETERS, solver_inputs, with_values
 
 runner = CliRunner()
@@ -112,7 +112,7 @@ def test_every_advisable_parameter_is_sweepable() -> None:
 def test_advice_keeps_eq_4_where_the_spec_gives_no_coulomb_torque() -> None:
     """Without T_c the model takes Eq. 4 at breakaway; every other parameter's suggestion must be
     judged that way too (it was once judged with T_c set to 1 N*m, off by 9 % in margin)."""
-    from hydrocreep.spec.loader import parse_spec
+    from hydrocreep.specfile.loader import parse_spec
 
     text = "\n".join(line for line in PROTOTYPE.splitlines() if "coulomb_friction_torque" not in line)
     spec = parse_spec(text, str(CONFIGS / "no-coulomb.yaml")).spec

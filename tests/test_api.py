@@ -22,7 +22,7 @@ def test_judge_takes_a_path_a_spec_a_mapping_and_design_objects() -> None:
     loaded = hydrocreep.load_spec(PATH)
     import yaml
 
-    from hydrocreep.spec.yaml_source import parse_yaml
+    from hydrocreep.specfile.yaml_source import parse_yaml
 
     mapping = parse_yaml((CONFIGS / "prototype.yaml").read_text(), PATH)[0]
     for form in (PATH, loaded, loaded.spec, mapping):

@@ -205,7 +205,7 @@ def test_the_creep_boundary_moves_above_the_closed_form(T_c: float | None, bound
 
 def test_the_nonlinear_margin_is_where_the_reference_starts_to_stop() -> None:
     from hydrocreep.fidelity import nonlinear_judgement
-    from hydrocreep.spec.loader import load_spec
+    from hydrocreep.specfile.loader import load_spec
     from hydrocreep.sweep import solver_inputs
 
     spec = load_spec(CONFIGS / "prototype.yaml").spec
@@ -303,7 +303,7 @@ def test_the_angles_where_the_pistons_cannot_break_away() -> None:
     the rotor breaks away only where P_A D_A (1 - C_f) > T_s - T_c and D_B > 0."""
     from hydrocreep.fidelity import no_breakaway_angles
     from hydrocreep.hybrid import piston_displacements, piston_layout
-    from hydrocreep.spec.loader import load_spec
+    from hydrocreep.specfile.loader import load_spec
     from hydrocreep.sweep import solver_inputs
 
     spec = load_spec(CONFIGS / "prototype.yaml").spec

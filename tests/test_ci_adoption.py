@@ -285,8 +285,8 @@ def test_a_waiver_needs_its_reason_and_a_real_date(waived: Path, entry: str, fie
 def test_the_spec_schema_accepts_waivers() -> None:
     import jsonschema
 
-    from hydrocreep.spec.schema import spec_json_schema
-    from hydrocreep.spec.yaml_source import parse_yaml
+    from hydrocreep.specfile.schema import spec_json_schema
+    from hydrocreep.specfile.yaml_source import parse_yaml
 
     document = parse_yaml(PROTOTYPE + WAIVERS, "x.yaml")[0]
     schema = spec_json_schema()

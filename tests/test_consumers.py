@@ -115,7 +115,7 @@ def validator() -> jsonschema.protocols.Validator:
 
 def as_json(path: Path) -> object:
     """The document as a YAML 1.2 reader sees it (as the tool does: 2.35e4 is a number)."""
-    from hydrocreep.spec.yaml_source import parse_yaml
+    from hydrocreep.specfile.yaml_source import parse_yaml
 
     return parse_yaml(path.read_text(), str(path))[0]
 

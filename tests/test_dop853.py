@@ -194,7 +194,7 @@ def test_the_hybrid_engine_is_the_one_it_was_with_scipy(monkeypatch, config: str
     1e-15 s; required: 1e-8 of the scale (100x rtol) and 1e-9 s."""
     from hydrocreep import hybrid
     from hydrocreep.design import OperatingConditions
-    from hydrocreep.spec.loader import load_spec
+    from hydrocreep.specfile.loader import load_spec
     from hydrocreep.stick_slip import SlideSystem
 
     spec = load_spec(f"configs/{config}").spec

@@ -8,8 +8,8 @@ from pathlib import Path
 import pytest
 
 from conftest import CONFIGS
-from hydrocreep.spec.loader import load_spec
-from hydrocreep.spec.problems import SpecError
+from hydrocreep.specfile.loader import load_spec
+from hydrocreep.specfile.problems import SpecError
 
 BASE = (CONFIGS / "prototype.yaml").read_text()
 

@@ -12,7 +12,7 @@ from typer.testing import CliRunner
 from conftest import CONFIGS
 from hydrocreep.cli import app
 from hydrocreep.simulation import run_simulation
-from hydrocreep.spec.loader import load_spec
+from hydrocreep.specfile.loader import load_spec
 
 runner = CliRunner()
 

@@ -85,7 +85,7 @@ def cycles(graph: dict[str, set[str]]) -> list[list[str]]:
 def test_the_graph_sees_imports_inside_functions() -> None:
     graph = import_graph()
     # hydrocreep.judging imports hydrocreep.designs only inside functions
-    assert "hydrocreep.spec.models" in graph["hydrocreep.spec.loader"]
+    assert "hydrocreep.specfile.models" in graph["hydrocreep.specfile.loader"]
     assert any("hydrocreep.designs" in edges for edges in graph.values())
 
 

@@ -35,8 +35,8 @@ def test_spec_loading_does_not_need_the_cli_or_scipy_integrators() -> None:
 
 def test_the_exact_engine_needs_neither_the_integrators_nor_pint() -> None:
     loaded = modules_after(
-        "from hydrocreep.spec.loader import load_spec; from hydrocreep.simulation import run_simulation; "
-        "from hydrocreep.spec.units import parse_quantity, DIMENSIONS; "
+        "from hydrocreep.specfile.loader import load_spec; from hydrocreep.simulation import run_simulation; "
+        "from hydrocreep.specfile.units import parse_quantity, DIMENSIONS; "
         "run_simulation(load_spec('configs/prototype.yaml').spec, duration=parse_quantity('1 s', DIMENSIONS['time']))")
     assert not {"scipy.integrate", "scipy.optimize", "pint"} & loaded
 
@@ -45,7 +45,7 @@ def test_the_piston_model_needs_no_scipy() -> None:
     """Why :mod:`hydrocreep.dop853` is written out: ``import scipy.integrate`` alone costs more
     than the piston model's budget over the exact engine (benchmarks/run.py)."""
     loaded = modules_after(
-        "from hydrocreep.spec.loader import load_spec; from hydrocreep.simulation import run_simulation; "
+        "from hydrocreep.specfile.loader import load_spec; from hydrocreep.simulation import run_simulation; "
         "run_simulation(load_spec('configs/prototype.yaml').spec, duration=0.02, model='piston')")
     assert not {"scipy", "pint"} & loaded
 
@@ -59,6 +59,6 @@ def test_ruamel_yaml_is_imported_only_to_rewrite_a_spec() -> None:
         "CliRunner().invoke(app, ['fit', 'configs/prototype.yaml', 'docs/rig/prototype-low-flow-synthetic.csv', "
         "'--params', 'T_s', '--breakaway-time', '0.05 s'])")
     assert "hydrocreep.fitting" in loaded and not any(name.startswith("ruamel") for name in loaded)
-    rewritten = modules_after("from hydrocreep.spec.rewrite import Replacement, replace_values; "
+    rewritten = modules_after("from hydrocreep.specfile.rewrite import Replacement, replace_values; "
                               "replace_values('a: 1\\n', {'a': Replacement(2.0, 'fitted')})")
     assert "ruamel.yaml" in rewritten

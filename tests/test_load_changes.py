@@ -209,7 +209,7 @@ def test_a_step_down_fraction_out_of_range_is_refused_at_its_line(tmp_path: Path
 
 
 def test_the_schema_knows_the_step_down_gate() -> None:
-    from hydrocreep.spec.schema import spec_json_schema
+    from hydrocreep.specfile.schema import spec_json_schema
 
     gate = spec_json_schema()["$defs"]["GateSpec"]["properties"]["min_step_down"]
     assert "step" in str(gate)
@@ -369,7 +369,7 @@ def test_a_load_step_that_cannot_be_read_is_refused_at_its_line(tmp_path: Path, 
 
 
 def test_the_schema_knows_a_points_load_steps() -> None:
-    from hydrocreep.spec.schema import spec_json_schema
+    from hydrocreep.specfile.schema import spec_json_schema
 
     step = spec_json_schema()["$defs"]["LoadStepSpec"]
     assert set(step["properties"]) == {"at", "load_flow", "over"} and set(step["required"]) == {"at", "load_flow"}

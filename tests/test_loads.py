@@ -15,7 +15,7 @@ from conftest import CONFIGS
 from hydrocreep.assessment import assess
 from hydrocreep.cli import app
 from hydrocreep.hybrid import Load, simulate_numerically
-from hydrocreep.spec.loader import parse_spec
+from hydrocreep.specfile.loader import parse_spec
 from hydrocreep.stick_slip import SlideSystem
 from hydrocreep.sweep import solver_inputs
 

@@ -31,7 +31,7 @@ def test_a_judged_spec_has_a_short_repr_and_a_frame_indexed_by_point() -> None:
 
 def test_uncertainty_takes_a_path_a_mapping_or_a_spec_and_gives_a_frame() -> None:
     pytest.importorskip("pandas")
-    from hydrocreep.spec.loader import load_spec
+    from hydrocreep.specfile.loader import load_spec
 
     loaded = load_spec(TOLERANCED)
     by_path = hydrocreep.uncertainty(str(TOLERANCED), samples=300, seed=1)

@@ -195,7 +195,7 @@ def test_the_pre_commit_hook_runs_on_a_design_repository(tmp_path: Path) -> None
 
 def test_the_piston_model_progress_advances_with_simulated_time() -> None:
     from hydrocreep.simulation import run_simulation
-    from hydrocreep.spec.loader import load_spec
+    from hydrocreep.specfile.loader import load_spec
 
     seen: list[float] = []
     run_simulation(load_spec(PROTOTYPE).spec, model="piston", duration=0.1, progress=seen.append)

@@ -146,7 +146,7 @@ def test_the_nominal_creep_is_shaded_to_its_located_boundary(monkeypatch: pytest
     assert len(spans) == 1
     right_edge = spans[0].get_x() + spans[0].get_width()  # axvspan: a rectangle, x in data
     from hydrocreep.assessment import assess
-    from hydrocreep.spec.loader import load_spec
+    from hydrocreep.specfile.loader import load_spec
 
     spec = load_spec(TOLERANCED).spec
     assert spec.operating_points[0].name == "low-flow"

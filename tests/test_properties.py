@@ -12,8 +12,8 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from hydrocreep.assessment import Verdict, assess
-from hydrocreep.spec.loader import parse_spec
-from hydrocreep.spec.problems import SpecError
+from hydrocreep.specfile.loader import parse_spec
+from hydrocreep.specfile.problems import SpecError
 
 # The example budget comes from the profile (tests/conftest.py): fixed and derandomized in CI.
 SETTINGS = settings(deadline=None, suppress_health_check=[HealthCheck.too_slow])

@@ -176,7 +176,7 @@ def test_an_end_of_a_rated_range_is_reported_as_given(config: str) -> None:
     """The prototype's worst flow lies where its breakaway pressure meets the top of the rated
     range, 21 MPa: the plate used to read 20999999.909138195 Pa there. It reads the end as the
     spec gives it (21 MPa = 21e6 Pa exactly, a float), and its value is the model's there."""
-    from hydrocreep.spec.loader import load_spec
+    from hydrocreep.specfile.loader import load_spec
 
     document = json.loads(nameplate(str(CONFIGS / config), "--format", "json", "--rows", "3").stdout)
     low, high = document["range"]["supply_pressure"]

@@ -19,7 +19,7 @@ from conftest import CONFIGS
 from hydrocreep.cli import app
 from hydrocreep.errors import HydrocreepError
 from hydrocreep.parameters import BY_PATH, QUANTITIES, with_role
-from hydrocreep.spec.loader import load_spec
+from hydrocreep.specfile.loader import load_spec
 from hydrocreep.validity import check
 
 runner = CliRunner()
@@ -40,7 +40,7 @@ def prototype_with(tmp_path: Path, name: str = "spec.yaml", **changes: object) -
 def test_every_table_is_the_registry_s() -> None:
     from hydrocreep.advice import ADVISABLE
     from hydrocreep.fitting import ALIASES
-    from hydrocreep.spec.models import DesignSpec
+    from hydrocreep.specfile.models import DesignSpec
     from hydrocreep.sweep import PARAMETERS
     from hydrocreep.tolerances import TOLERABLE
 

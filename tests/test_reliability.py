@@ -37,8 +37,8 @@ def spec_file(tmp_path: Path, name: str = "spec.yaml", text: str = PROTOTYPE) ->
 
 def test_every_user_error_is_a_hydrocreep_error() -> None:
     from hydrocreep.plots import PlotUnavailable
-    from hydrocreep.spec.problems import SpecError
-    from hydrocreep.spec.units import UnitError
+    from hydrocreep.specfile.problems import SpecError
+    from hydrocreep.specfile.units import UnitError
     from hydrocreep.sweep import SweepError
 
     for kind in (SpecError, UnitError, SweepError, PlotUnavailable, OutputError):
@@ -352,7 +352,7 @@ def test_the_light_rotor_clamp_no_longer_chatters() -> None:
     accuracy of the integrator's event location over 0.2 s."""
     from hydrocreep.design import OperatingConditions
     from hydrocreep.hybrid import Friction, Load, simulate_numerically
-    from hydrocreep.spec.loader import load_spec
+    from hydrocreep.specfile.loader import load_spec
     from hydrocreep.stick_slip import SlideSystem, simulate_stick_slip
 
     spec = load_spec(CONFIGS / "light-rotor.yaml").spec
@@ -495,7 +495,7 @@ def test_fuzzed_configs_through_every_reporter_raise_only_documented_errors(tmp_
     from hydrocreep.report.junit import render_junit
     from hydrocreep.report.sarif import render_sarif
     from hydrocreep.report.text import render_text
-    from hydrocreep.spec.loader import load_spec
+    from hydrocreep.specfile.loader import load_spec
 
     folder = tmp_path / "fuzz"
     folder.mkdir()

@@ -16,9 +16,9 @@ from conftest import CONFIGS
 from hydrocreep.cli import app
 from hydrocreep.fitting import fit_runs
 from hydrocreep.rig import MeasuredRun, compare_run, detect_breakaway, read_run
-from hydrocreep.spec.loader import load_spec
-from hydrocreep.spec.problems import SpecError
-from hydrocreep.spec.yaml_source import parse_yaml
+from hydrocreep.specfile.loader import load_spec
+from hydrocreep.specfile.problems import SpecError
+from hydrocreep.specfile.yaml_source import parse_yaml
 from hydrocreep.stick_slip import SlideSystem, simulate_stick_slip
 from hydrocreep.sweep import PARAMETERS, solver_inputs, with_values
 
@@ -290,7 +290,7 @@ def test_fit_writes_anchored_next_line_and_block_values(tmp_path: Path, shape: s
 
 def test_a_value_shared_through_an_anchor_is_not_fitted_alone() -> None:
     from hydrocreep.errors import InputError
-    from hydrocreep.spec.rewrite import Replacement, replace_values
+    from hydrocreep.specfile.rewrite import Replacement, replace_values
 
     text = "a:\n  b: &x 1 N*m   # b\n  c: *x\n"
     with pytest.raises(InputError, match=r"a.b: its value is anchored \(&x\) and shared with a.c"):
@@ -406,7 +406,7 @@ def test_write_refuses_a_fitted_spec_that_judge_would_reject(tmp_path: Path) -> 
 @pytest.mark.parametrize("cell", ["1_5", "\u0661\u0665"])
 def test_a_run_cell_follows_the_spec_number_grammar(tmp_path: Path, cell: str) -> None:
     """float() reads '1_5' as 15 and Arabic-Indic digits as their value; a run is refused there,
-    at its line, as a spec is (hydrocreep/spec/numbers.py)."""
+    at its line, as a spec is (hydrocreep/specfile/numbers.py)."""
     rows = [f"{k / 1000:.3f},{cell if k == 7 else '100.0'}" for k in range(20)]
     path = write_csv(tmp_path / "run.csv", "t [s],speed [rpm]", rows)
     with pytest.raises(SpecError) as caught:

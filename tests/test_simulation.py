@@ -22,7 +22,7 @@ from hydrocreep.cli import app
 from hydrocreep.design import OperatingConditions
 from hydrocreep.hybrid import Friction, Load, PistonLayout, piston_displacements, simulate_numerically
 from hydrocreep.simulation import run_simulation
-from hydrocreep.spec.loader import load_spec
+from hydrocreep.specfile.loader import load_spec
 from hydrocreep.stick_slip import SlideSystem, simulate_stick_slip
 
 TWO_PI = 2 * math.pi
@@ -281,8 +281,8 @@ def test_cli_json_trace_starts_in_the_start_state() -> None:
 
 
 def test_throttle_coefficient_given_directly_or_by_a_rated_pair() -> None:
-    from hydrocreep.spec.loader import parse_spec
-    from hydrocreep.spec.problems import SpecError
+    from hydrocreep.specfile.loader import parse_spec
+    from hydrocreep.specfile.problems import SpecError
 
     base = (CONFIGS / "prototype.yaml").read_text()
     pair = parse_spec(base + "simulation:\n  load: {model: throttle, rated_flow: 26 L/min, rated_pressure: 4 MPa}\n")
@@ -337,7 +337,7 @@ def test_piston_model_stopping_at_each_transition_equals_stepping_over_them(conf
     path's samples agrees to 1e-6 of the peak (3-5e-7 measured, mostly the linear interpolation
     of the reference), stop and restart times to 1e-7 s. The light rotor at test-40 creeps and
     cavitates, so every switching of the hybrid model is crossed."""
-    from hydrocreep.spec.loader import load_spec
+    from hydrocreep.specfile.loader import load_spec
     from hydrocreep.stick_slip import SlideSystem
 
     spec = load_spec(CONFIGS / config).spec
@@ -414,7 +414,7 @@ def test_a_start_angle_breaks_away_in_its_own_start_state(angle_degrees: float) 
 
 def test_the_worst_angle_search_finds_a_creeping_angle_that_a_dense_grid_finds() -> None:
     from hydrocreep.fidelity import piston_start, worst_angle
-    from hydrocreep.spec.loader import load_spec
+    from hydrocreep.specfile.loader import load_spec
     from hydrocreep.sweep import solver_inputs
 
     spec = load_spec(CONFIGS / "prototype.yaml").spec

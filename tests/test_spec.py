@@ -10,9 +10,9 @@ import pytest
 
 from conftest import CONFIGS, low_flow_point, prototype_fluid, prototype_transformer
 from hydrocreep.assessment import assess
-from hydrocreep.spec.loader import load_spec, parse_spec
-from hydrocreep.spec.problems import SpecError
-from hydrocreep.spec.yaml_source import MAX_BYTES, parse_yaml, read_text
+from hydrocreep.specfile.loader import load_spec, parse_spec
+from hydrocreep.specfile.problems import SpecError
+from hydrocreep.specfile.yaml_source import MAX_BYTES, parse_yaml, read_text
 
 PROTOTYPE = (CONFIGS / "prototype.yaml").read_text()
 

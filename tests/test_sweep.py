@@ -18,7 +18,7 @@ from hydrocreep.cli import app
 from hydrocreep.design import OperatingConditions
 from hydrocreep.rating import nameplate_rating
 from hydrocreep.report.sweep import boundary_text
-from hydrocreep.spec.loader import load_spec
+from hydrocreep.specfile.loader import load_spec
 from hydrocreep.sweep import SweepError, axis_from_text, run_sweep
 
 SPEC = load_spec(CONFIGS / "prototype.yaml").spec
@@ -149,7 +149,7 @@ def test_cli_two_dimensional_map_and_bad_input() -> None:
 
 
 def test_every_sweepable_path_names_a_spec_field() -> None:
-    from hydrocreep.spec.models import path_validator
+    from hydrocreep.specfile.models import path_validator
     from hydrocreep.sweep import PARAMETERS
 
     for path in PARAMETERS:

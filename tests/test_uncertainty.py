@@ -17,8 +17,8 @@ from typer.testing import CliRunner
 
 from conftest import CONFIGS
 from hydrocreep.cli import app
-from hydrocreep.spec.loader import load_spec, parse_spec
-from hydrocreep.spec.problems import SpecError
+from hydrocreep.specfile.loader import load_spec, parse_spec
+from hydrocreep.specfile.problems import SpecError
 from hydrocreep.uncertainty import CHUNK, QUANTILES, sobol_indices, uncertainty, wilson_interval
 
 runner = CliRunner()

@@ -6,8 +6,8 @@ from fractions import Fraction
 
 import pytest
 
-from hydrocreep.spec.unit_table import COMMON_UNITS
-from hydrocreep.spec.units import DIMENSIONS, UnitError, parse_quantity, parse_with_pint, registry
+from hydrocreep.specfile.unit_table import COMMON_UNITS
+from hydrocreep.specfile.units import DIMENSIONS, UnitError, parse_quantity, parse_with_pint, registry
 
 
 @pytest.mark.parametrize("unit", sorted(COMMON_UNITS))

@@ -25,7 +25,7 @@ import xml.etree.ElementTree as ET
 from hydrocreep.judging import DesignJudgement, JudgeReport
 from hydrocreep.report.findings import failure_message, failure_rule, relative_path
 from hydrocreep.report.safe_text import printable
-from hydrocreep.spec.problems import SpecProblem
+from hydrocreep.specfile.problems import SpecProblem
 
 __all__ = ["case_identity", "render_junit"]
 

@@ -98,7 +98,7 @@ def _header(sweep: Sweep) -> dict[str, Any]:
 
 def _axis_unit(axis: Any) -> str:
     """The SI unit of a swept field (``1`` for a number without one)."""
-    from hydrocreep.spec.units import DIMENSIONS
+    from hydrocreep.specfile.units import DIMENSIONS
 
     dimension = axis.parameter.dimension
     return DIMENSIONS[dimension].si_unit if dimension else "1"

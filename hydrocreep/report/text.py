@@ -24,7 +24,7 @@ from hydrocreep.report.load_changes import step_down_floor_text
 from hydrocreep.report.safe_text import printable
 from hydrocreep.report.table import Cell, Styler, box_table, fitted_layout, title_lines
 from hydrocreep.report.wrapping import console_parts, read_by_a_person, wrap_lines
-from hydrocreep.spec.problems import problem_count
+from hydrocreep.specfile.problems import problem_count
 
 __all__ = ["COLUMNS", "VERDICT_STYLE", "design_tables", "render_problems", "render_text", "summary_line"]
 

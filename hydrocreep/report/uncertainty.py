@@ -53,7 +53,7 @@ def _tolerance_entry(tolerance: Any) -> dict[str, Any]:
 
 def _parameter_unit(name: str) -> str:
     """The SI unit of a toleranced field, ``1`` for a number."""
-    from hydrocreep.spec.units import DIMENSIONS
+    from hydrocreep.specfile.units import DIMENSIONS
     from hydrocreep.sweep import PARAMETERS
 
     dimension = PARAMETERS[name].dimension if name in PARAMETERS else None
@@ -201,7 +201,7 @@ def _field(curve: ProbabilityCurve) -> Any:
 
 
 def _si_unit(curve: ProbabilityCurve) -> str:
-    from hydrocreep.spec.units import DIMENSIONS
+    from hydrocreep.specfile.units import DIMENSIONS
 
     dimension = _field(curve).dimension
     return DIMENSIONS[dimension].si_unit if dimension else "1"

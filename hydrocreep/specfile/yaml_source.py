@@ -26,8 +26,8 @@ from typing import Any
 import yaml
 
 from hydrocreep.report.safe_text import excerpt
-from hydrocreep.spec.numbers import YAML12_FLOAT, YAML12_INT
-from hydrocreep.spec.problems import SpecError, SpecProblem, format_field
+from hydrocreep.specfile.numbers import YAML12_FLOAT, YAML12_INT
+from hydrocreep.specfile.problems import SpecError, SpecProblem, format_field
 
 __all__ = ["MAX_BYTES", "MAX_DEPTH", "MAX_NODES", "SourceMap", "parse_yaml", "read_text"]
 
@@ -60,7 +60,7 @@ _SEQ_TAG = "tag:yaml.org,2002:seq"
 _MERGE_TAG = "tag:yaml.org,2002:merge"
 
 # YAML 1.2 core schema (YAML 1.2.2, section 10.3.2): floats and integers as every number of a
-# spec is read (hydrocreep.spec.numbers), and booleans.
+# spec is read (hydrocreep.specfile.numbers), and booleans.
 _LEADING_ZERO_INT = re.compile(r"^[-+]?0[0-9]+$")
 _YAML12_BOOL = re.compile(r"^(?:true|True|TRUE|false|False|FALSE)$")
 

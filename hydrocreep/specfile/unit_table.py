@@ -2,7 +2,7 @@
 
 Each entry maps a unit, written exactly as in a spec after the number, to its dimension and the
 exact (rational) number of SI units it stands for. The factors are pint's own: they were read
-off the exact registry of :mod:`hydrocreep.spec.units`, and ``tests/test_units.py`` recomputes
+off the exact registry of :mod:`hydrocreep.specfile.units`, and ``tests/test_units.py`` recomputes
 every one of them with pint and fails on any difference. A unit not listed here, or listed
 with another dimension than the field needs, goes through pint as before, so this table
 changes speed only, never a result or a message.

@@ -1,9 +1,9 @@
 """The design spec (format v1) as pydantic models.
 
-Every dimensional field is stored in SI after validation (see :mod:`hydrocreep.spec.fields`);
+Every dimensional field is stored in SI after validation (see :mod:`hydrocreep.specfile.fields`);
 unknown keys are rejected. The models check each value on its own; checks that relate several
 values (wrap angles against the circle, swash angle against port T) are in
-:func:`hydrocreep.spec.loader.cross_check`.
+:func:`hydrocreep.specfile.loader.cross_check`.
 """
 
 import datetime
@@ -30,7 +30,7 @@ from pydantic import (
 from hydrocreep.design import Fluid, OperatingConditions, Transformer
 from hydrocreep.errors import InputError
 from hydrocreep.parameters import BY_PATH, QUANTITIES
-from hydrocreep.spec.fields import declared, declared_bounds, number, quantity, quantity_range
+from hydrocreep.specfile.fields import declared, declared_bounds, number, quantity, quantity_range
 
 __all__ = [
     "DesignSpec",
@@ -173,7 +173,7 @@ class FluidSpec(_SpecModel):
         """The two datasheet points in SI, ``((T [K], nu [m^2/s]), ...)``, checked."""
         if self.kinematic_viscosity is None:
             return None
-        from hydrocreep.spec.units import DIMENSIONS, UnitError, parse_quantity
+        from hydrocreep.specfile.units import DIMENSIONS, UnitError, parse_quantity
 
         if len(self.kinematic_viscosity) != 2:
             raise ValueError(f"'kinematic_viscosity' takes two datasheet points, {len(self.kinematic_viscosity)} given")
@@ -617,7 +617,7 @@ def field_value(path: str, text: str, error: type[Exception] = InputError) -> fl
 
     raw: Any = text.strip()
     if BY_PATH[path].dimension is None:  # a plain number, read as the spec reads one
-        from hydrocreep.spec.numbers import NumberError, read_number
+        from hydrocreep.specfile.numbers import NumberError, read_number
 
         try:
             raw = int(raw) if raw.lstrip("-+").isascii() and raw.lstrip("-+").isdigit() else read_number(raw)

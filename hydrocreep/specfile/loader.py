@@ -17,9 +17,9 @@ from pydantic import ValidationError
 
 from hydrocreep import geometry
 from hydrocreep.report.safe_text import excerpt
-from hydrocreep.spec.models import DesignSpec, nested_model
-from hydrocreep.spec.problems import SpecError, SpecProblem, describe_value, format_field
-from hydrocreep.spec.yaml_source import SourceMap, is_spec_name, parse_yaml, read_stdin, read_text
+from hydrocreep.specfile.models import DesignSpec, nested_model
+from hydrocreep.specfile.problems import SpecError, SpecProblem, describe_value, format_field
+from hydrocreep.specfile.yaml_source import SourceMap, is_spec_name, parse_yaml, read_stdin, read_text
 
 __all__ = ["STDIN", "LoadedSpec", "PartialSpec", "cross_check", "load_spec", "parse_spec"]
 

@@ -2,7 +2,7 @@
 
 A dimensional field takes text such as ``"20 mm"`` and stores the SI float (``0.02``); a
 number without a unit is refused. A dimensionless field takes a number; YAML 1.2 forms such
-as ``2.35e4`` are numbers (see :mod:`hydrocreep.spec.yaml_source`), and so is the same text
+as ``2.35e4`` are numbers (see :mod:`hydrocreep.specfile.yaml_source`), and so is the same text
 quoted.
 """
 
@@ -17,14 +17,14 @@ from typing import Annotated, Any
 from pydantic import BeforeValidator, ValidationError, WithJsonSchema
 from pydantic_core import PydanticCustomError
 
-from hydrocreep.spec.numbers import DECIMAL, NumberError, number_problem, read_number
-from hydrocreep.spec.units import DIMENSIONS, UnitError, parse_quantity
+from hydrocreep.specfile.numbers import DECIMAL, NumberError, number_problem, read_number
+from hydrocreep.specfile.units import DIMENSIONS, UnitError, parse_quantity
 
 __all__ = ["NUMBER_TEXT_PATTERN", "QUANTITY_PATTERN", "number", "quantity", "quantity_pattern", "quantity_range"]
 
 # What the JSON Schema says a value with a unit looks like: one number, then one unit
 # expression (names, * / and parentheses, powers, the 1 of 1/Pa), as
-# :func:`hydrocreep.spec.units.split_quantity` reads it (ECMA-262 regular expressions).
+# :func:`hydrocreep.specfile.units.split_quantity` reads it (ECMA-262 regular expressions).
 # ASCII digits as [0-9], not \d: Python's re (which jsonschema uses) takes \d for the digits of
 # every script. A unit name does not begin with an underscore ('1_5 mm' is not 1 of '_5 mm').
 _NUMBER = DECIMAL

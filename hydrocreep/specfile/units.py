@@ -6,7 +6,7 @@ same rational number of cubic metres before the single rounding to a float, so a
 written in different units gives bit-identical results.
 
 pint is imported on first use only; building its registry is cached on disk by pint itself.
-The units specs use most are looked up in :data:`hydrocreep.spec.unit_table.COMMON_UNITS`
+The units specs use most are looked up in :data:`hydrocreep.specfile.unit_table.COMMON_UNITS`
 (pint's own factors, kept equal to pint by a test), so a typical spec is read without
 importing pint at all.
 """
@@ -21,9 +21,9 @@ from fractions import Fraction
 from typing import TYPE_CHECKING, Any, cast
 
 from hydrocreep.errors import HydrocreepError
-from hydrocreep.spec.numbers import DECIMAL, number_problem
-from hydrocreep.spec.problems import describe_value
-from hydrocreep.spec.unit_table import COMMON_UNITS
+from hydrocreep.specfile.numbers import DECIMAL, number_problem
+from hydrocreep.specfile.problems import describe_value
+from hydrocreep.specfile.unit_table import COMMON_UNITS
 
 if TYPE_CHECKING:
     import pint

@@ -27,7 +27,7 @@ _PARTIAL = "Partial"
 
 def spec_json_schema() -> dict[str, Any]:
     """The JSON Schema (draft 2020-12) of a spec file, full and partial (with ``extends``)."""
-    from hydrocreep.spec.models import DesignSpec
+    from hydrocreep.specfile.models import DesignSpec
 
     document = DesignSpec.model_json_schema()
     definitions: dict[str, Any] = document.pop("$defs")
@@ -61,7 +61,7 @@ def _given(*keys: str) -> dict[str, Any]:
 
 
 def _add_cross_field_rules(definitions: dict[str, Any]) -> None:
-    from hydrocreep.spec.fields import quantity_pattern
+    from hydrocreep.specfile.fields import quantity_pattern
     from hydrocreep.tolerances import TOLERABLE
 
     fluid = definitions["FluidSpec"]
