@@ -370,7 +370,8 @@ def judge(
         str | None,
         _format_option(JUDGE_FORMATS, "text: tables; json: one JSON document in SI units; github: tables plus "
                        "workflow annotations (the default under GitHub Actions); junit, sarif, gitlab: CI reports; "
-                       "markdown: the changes against --baseline (or the full result), for a pull request.",
+                       "markdown: the changes against --baseline (or the full result), for a pull request; csv: a row "
+                       "per point (SI, units in the header).",
                        default=None),
     ] = None,
     output: Annotated[

@@ -17,6 +17,11 @@ from hydrocreep.design import Fluid, OperatingConditions, Transformer
 settings.register_profile("ci", max_examples=150, derandomize=True, print_blob=True)
 settings.register_profile("explore", max_examples=150)
 settings.register_profile("deep", max_examples=2_000)
+# The terminal width is the user's to set: a library loaded by the test runner puts COLUMNS=80
+# in the process's C environment (not in os.environ), which the commands the tests spawn would
+# inherit and read as a person's terminal width (wrapping what a pipe keeps on one line).
+if "COLUMNS" not in os.environ:
+    os.unsetenv("COLUMNS")
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci" if os.environ.get("CI") else "explore"))
 
 REPO = Path(__file__).resolve().parent.parent
