@@ -75,10 +75,8 @@ def _number(value: float) -> str:
     return f"{value:.3g}" if math.isfinite(value) else str(value)
 
 
-def _quantile_columns(name: str, values: Any) -> dict[str, list[float]]:
-    from hydrocreep.uncertainty import QUANTILES
-
-    return {f"{name}_q{q:g}": [float(v[k]) for v in values] for k, q in enumerate(QUANTILES)}
+def _quantile_columns(name: str, values: Any, quantiles: Any) -> dict[str, list[float]]:
+    return {f"{name}_q{q:g}": [float(v[k]) for v in values] for k, q in enumerate(quantiles)}
 
 
 def study_frame(study: UncertaintyStudy) -> Any:
@@ -93,9 +91,9 @@ def study_frame(study: UncertaintyStudy) -> Any:
         "samples": [p.samples for p in points],
         "creeps": [p.creeps for p in points],
         "nominal_margin": [p.nominal_margin for p in points],
-        **_quantile_columns("margin", [p.margin_quantiles for p in points]),
-        **_quantile_columns("lowest_stable_flow", [p.lowest_stable_flow_quantiles for p in points]),
-        **_quantile_columns("lowest_stable_speed", [p.lowest_stable_speed_quantiles for p in points]),
+        **_quantile_columns("margin", [p.margin_quantiles for p in points], study.quantiles),
+        **_quantile_columns("lowest_stable_flow", [p.lowest_stable_flow_quantiles for p in points], study.quantiles),
+        **_quantile_columns("lowest_stable_speed", [p.lowest_stable_speed_quantiles for p in points], study.quantiles),
     }
     units = {"creep_probability": "1", "creep_probability_low": "1", "creep_probability_high": "1",
              "nominal_margin": "1",

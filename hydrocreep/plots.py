@@ -217,12 +217,10 @@ def plot_critical_line(path: Path, design: Any = None, zeta_min: float = 1e-3, z
 def _spec_value(spec: Any, point: str, parameter: Any) -> float | None:
     """The spec's own value of a swept ``parameter`` at ``point``, SI as the spec writes it
     (None for the oil temperature, which the solver does not hold)."""
-    from hydrocreep.sweep import solver_inputs
-
     if parameter.transform is not None or parameter.path == "temperature":
         return None
     index = [p.name for p in spec.operating_points].index(point)
-    transformer, fluid, conditions = solver_inputs(spec, index)
+    transformer, fluid, conditions = spec.point_inputs(index)
     held = {"transformer": transformer, "fluid": fluid, "point": conditions}[parameter.target]
     value = np.ravel(np.asarray(getattr(held, parameter.field), dtype=float))
     if value.size != 1 or not np.isfinite(value[0]):
@@ -271,7 +269,7 @@ def plot_sweep(sweep: Sweep, path: Path) -> None:
     """Z and Z0 against the swept parameter (1-D sweep), and the gate Z = min_margin * Z0; each
     boundary is a vertical line at its located value, the creeping spans shaded up to it, the
     spec's own value marked; labels above the plot so that they cross no curve."""
-    from hydrocreep.report.sweep import boundary_text
+    from hydrocreep.report.boundaries import boundary_text
 
     plt = _pyplot()
     axis = sweep.axes[0]
@@ -500,10 +498,10 @@ def plot_probability_curve(curve: Any, design: str, path: Path, spec: Any = None
     line, and where the nominal design creeps (its margin below 1) shaded up to the located
     boundary (a sweep of the nominal ``spec`` over the same values locates it, as ``sweep``
     reports it), not to the nearest value of the curve."""
-    from hydrocreep.sweep import PARAMETERS
+    from hydrocreep.parameters import BY_PATH
 
     plt = _pyplot()
-    field = PARAMETERS[curve.parameter]
+    field = BY_PATH[curve.parameter]
     x = np.asarray(field.shown(curve.values), dtype=float)
     p = np.array([s.creep_probability for s in curve.studies]) * 100
     low = np.array([s.creep_probability_interval[0] for s in curve.studies]) * 100
@@ -518,7 +516,7 @@ def plot_probability_curve(curve: Any, design: str, path: Path, spec: Any = None
                    label=f"gate: at most {100 * gate:g} % (max_creep_probability)")
     creeps = nominal < 1.0
     if creeps.any():
-        located = _located_boundaries(spec, curve) if spec is not None else []
+        located = [float(field.shown(value)) for value in curve.boundaries]
         for number, (start, end) in enumerate(located_intervals(x, creeps, located)):
             ax.axvspan(start, end, color="gray", alpha=0.15, gid="nominal-creeps",
                        label="the nominal design creeps (Z/Z₀ < 1)" if number == 0 else None)
@@ -530,13 +528,3 @@ def plot_probability_curve(curve: Any, design: str, path: Path, spec: Any = None
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=2)
     _save(figure, path)
-
-
-def _located_boundaries(spec: Any, curve: Any) -> list[float]:
-    """The nominal design's creep boundaries along the curve's field, located by a sweep of
-    ``spec`` over the curve's values, in the field's display unit."""
-    from hydrocreep.sweep import PARAMETERS, SweepAxis, run_sweep
-
-    axis = SweepAxis(PARAMETERS[curve.parameter], np.asarray(curve.values, dtype=float))
-    sweep = run_sweep(spec, (axis,), point=curve.point)
-    return [float(axis.to_display(boundary.value)) for boundary in sweep.boundaries()]

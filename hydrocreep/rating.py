@@ -231,10 +231,10 @@ def nameplate_rating(
         viscosity follows temperature: the plate is the worst over it too
     rows : number of evenly spaced swash angles in the per-angle table
     """
-    if not isinstance(rows, int) or isinstance(rows, bool) or not MIN_ROWS <= rows <= MAX_ROWS:
+    if not isinstance(rows, int) or isinstance(rows, bool) or not (rows == 0 or MIN_ROWS <= rows <= MAX_ROWS):
         from hydrocreep.errors import InputError
 
-        raise InputError(f"the per-angle table takes {MIN_ROWS} to {MAX_ROWS} rows, not {rows!r}")
+        raise InputError(f"the per-angle table takes {MIN_ROWS} to {MAX_ROWS} rows (or 0: no table), not {rows!r}")
     if isinstance(design, Transformer):
         if fluid is None or supply_pressure_range is None or swash_angle_range is None:
             from hydrocreep.errors import InputError

@@ -146,9 +146,8 @@ class Sweep:
 
 
 def solver_inputs(spec: DesignSpec, point_index: int) -> tuple[Transformer, Fluid, OperatingConditions]:
-    point = spec.operating_points[point_index]
-    return (spec.transformer_design(), spec.fluid_properties(point_index),
-            OperatingConditions(point.swash_angle, point.supply_pressure, spec.load_flow(point_index)))
+    """The solver's SI inputs at operating point ``point_index`` of ``spec``."""
+    return spec.point_inputs(point_index)
 
 
 def stored_values(parameter: Parameter, values: Any) -> Any:

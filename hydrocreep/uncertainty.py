@@ -153,6 +153,11 @@ class UncertaintyStudy:
     points: list[PointUncertainty]
     fidelity: str = "linear"
 
+    @property
+    def quantiles(self) -> tuple[float, ...]:
+        """The levels of the quantile arrays of each point (:data:`QUANTILES`)."""
+        return QUANTILES
+
     def __repr__(self) -> str:
         from hydrocreep.frames import study_repr
 
@@ -829,6 +834,9 @@ class ProbabilityCurve:
     seed: int
     sampler: str
     fidelity: str
+    #: where the nominal design's verdict changes along the field (SI), located by a sweep of
+    #: the nominal spec over the same values (what ``sweep`` reports), for the plot's shading
+    boundaries: tuple[float, ...] = ()
 
 
 #: Most values a probability curve takes.
@@ -867,8 +875,12 @@ def probability_curve(spec: Any, parameter: str, values: Sequence[float] | Float
     one = LoadedSpec(loaded.path, spec.model_copy(update={"operating_points": [chosen]}), loaded.source)
     studies = [uncertainty(one, samples=samples, seed=seed, sampler=sampler, fidelity=fidelity, map_chunks=map_chunks,
                            override=(parameter, float(v))).points[0] for v in values]
+    from hydrocreep.sweep import PARAMETERS, SweepAxis, run_sweep
+
+    axis = SweepAxis(PARAMETERS[parameter], np.sort(np.asarray(values, dtype=float)))
+    located = tuple(float(b.value) for b in run_sweep(one, (axis,), point=chosen.name).boundaries())
     return ProbabilityCurve(chosen.name, parameter, np.asarray(values, dtype=float), studies, samples, seed, sampler,
-                            fidelity)
+                            fidelity, located)
 
 
 class _CallableModule(types.ModuleType):

@@ -73,7 +73,7 @@ def test_the_api_refuses_inputs_no_spec_would_take() -> None:
         hydrocreep.assess(dataclasses.replace(t, mechanical_loss=2.0), f, c)
     with pytest.raises(HydrocreepError, match="load_flow: the model needs 0 L/min <= Q_B"):
         hydrocreep.assess(t, f, dataclasses.replace(c, load_flow=-np.asarray(c.load_flow)))
-    with pytest.raises(HydrocreepError, match="2 to 500 rows"):
+    with pytest.raises(HydrocreepError, match=r"2 to 500 rows \(or 0: no table\), not 1000000000"):
         hydrocreep.nameplate_rating(PROTOTYPE, rows=10**9)
     with pytest.raises(HydrocreepError, match="duration must be positive"):
         hydrocreep.run_simulation(PROTOTYPE, duration=-1.0)

@@ -8,13 +8,14 @@ from typing import Any
 import numpy as np
 
 from hydrocreep.assessment import VERDICTS, Verdict
+from hydrocreep.report.boundaries import boundary_text
 from hydrocreep.report.decimals import decimal_columns
 from hydrocreep.report.display import json_number, litres_per_minute, rpm, significant
 from hydrocreep.report.envelope import render_envelope
 from hydrocreep.report.json_report import POINT_QUANTITIES
 from hydrocreep.report.safe_text import printable
 from hydrocreep.report.tidy import column_name, csv_line
-from hydrocreep.sweep import Boundary, Sweep
+from hydrocreep.sweep import Sweep
 
 __all__ = [
     "MAX_TABLE_ROWS",
@@ -33,18 +34,6 @@ __all__ = [
 MAX_TABLE_ROWS = 40
 
 
-
-
-def boundary_text(boundary: Boundary, with_second: bool = True) -> str:
-    """A verdict change as a sentence: ``creeps below load_flow = 31.072 L/min``."""
-    at = f"{boundary.axis.parameter.path} = {boundary.axis.format(boundary.value)}"
-    if {boundary.below, boundary.above} == {Verdict.CREEPS, Verdict.STABLE}:
-        sentence = f"creeps {'below' if boundary.below is Verdict.CREEPS else 'above'} {at}"
-    else:
-        sentence = f"{boundary.below.value} below, {boundary.above.value} above {at}"
-    if with_second and boundary.value2 is not None and boundary.axis2 is not None:
-        sentence += f" (at {boundary.axis2.parameter.path} = {boundary.axis2.format(boundary.value2)})"
-    return sentence
 
 
 def sweep_renderables(sweep: Sweep) -> list[Any]:

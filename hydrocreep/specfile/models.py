@@ -532,6 +532,12 @@ class DesignSpec(_SpecModel):
             values[q.field] = holder
         return Transformer(**values)
 
+    def point_inputs(self, index: int) -> tuple[Transformer, Fluid, OperatingConditions]:
+        """The solver's SI inputs at operating point ``index`` (a throttle at its operating flow)."""
+        point = self.operating_points[index]
+        return (self.transformer_design(), self.fluid_properties(index),
+                OperatingConditions(point.swash_angle, point.supply_pressure, self.load_flow(index)))
+
     def fluid_properties(self, index: int | None = None) -> Fluid:
         """The oil in SI: at every operating point's temperature (one viscosity per point) or,
         with ``index``, at that point's."""
