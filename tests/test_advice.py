@@ -125,6 +125,7 @@ def test_advice_keeps_eq_4_where_the_spec_gives_no_coulomb_torque() -> None:
         assert verdict == "stable" and margin == pytest.approx(1.1, rel=1e-6), s
 
 
+@pytest.mark.slow
 def test_a_points_advice_does_not_depend_on_the_others_advised_with_it() -> None:
     from hydrocreep.advice import advise_points
     from hydrocreep.design import rows_of

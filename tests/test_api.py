@@ -17,6 +17,7 @@ from hydrocreep.judging import judge_paths
 PATH = str(CONFIGS / "prototype.yaml")
 
 
+@pytest.mark.slow
 def test_judge_takes_a_path_a_spec_a_mapping_and_design_objects() -> None:
     reference = judge_paths([PATH]).designs[0].assessment
     loaded = hydrocreep.load_spec(PATH)

@@ -349,6 +349,7 @@ def test_a_known_failure_no_worse_passes_against_the_baseline(baselined: tuple[P
     assert document["passed"] is True and document["summary"]["known_failures"] == 1
 
 
+@pytest.mark.slow
 def test_a_worse_margin_fails_and_says_by_how_much(baselined: tuple[Path, Path]) -> None:
     spec, old = baselined
     spec.write_text(PROTOTYPE.replace("load_flow: 26 L/min", "load_flow: 25 L/min"))
@@ -434,6 +435,7 @@ def project(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
     return tmp_path
 
 
+@pytest.mark.slow
 def test_the_nearest_pyproject_sets_the_defaults_and_the_command_line_wins(project: Path,
                                                                           monkeypatch: pytest.MonkeyPatch) -> None:
     result = invoke("designs")
@@ -611,6 +613,7 @@ def test_sarif_and_gitlab_messages_escape_control_and_bidi_characters(tmp_path: 
 
 # -- 10. what was not checked ------------------------------------------------------------------
 
+@pytest.mark.slow
 def test_every_report_says_what_was_not_checked(waived: Path) -> None:
     Path("d/base.yaml").write_text("partial: true\n" + PROTOTYPE)
     document = json.loads(invoke("d", "-f", "json").stdout)

@@ -133,6 +133,7 @@ def run_cli(*arguments: str, cwd: Path = REPO) -> subprocess.CompletedProcess[st
                           text=True, timeout=120, check=False)
 
 
+@pytest.mark.slow
 def test_python_dash_m_entry_point_judges_the_shipped_config() -> None:
     completed = run_cli("judge", "configs/prototype.yaml")
     assert completed.returncode == 1
@@ -145,6 +146,7 @@ def test_python_dash_m_entry_point_judges_the_shipped_config() -> None:
      b"name: !!python/object/apply:os.system ['echo hacked']\n"],
     ids=["empty", "binary", "latin-1", "syntax", "list", "python-tag"],
 )
+@pytest.mark.slow
 def test_bad_files_through_the_real_cli_exit_2_without_traceback(tmp_path: Path, content: bytes) -> None:
     spec = tmp_path / "spec.yaml"
     spec.write_bytes(content)

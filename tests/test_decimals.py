@@ -28,6 +28,7 @@ def test_random_bit_patterns_are_written_as_repr_writes_them() -> None:
 
 
 @pytest.mark.parametrize("low, high", [(-12.0, -2.0), (-6.0, -3.0), (-10.0, -8.0), (14.0, 18.0)])
+@pytest.mark.slow
 def test_magnitudes_about_the_edges_of_the_repr_band(low: float, high: float) -> None:
     """Where orjson's text and repr's differ (below 1e-4, down to 1e-9) and where repr turns to
     exponents (1e16): log-uniform values of both signs, with the edges themselves."""

@@ -35,6 +35,7 @@ def test_every_negative_example_has_an_expectation() -> None:
     assert on_disk == set(expectations())
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", sorted(expectations()))
 def test_negative_example(name: str) -> None:
     code, message = expectations()[name]
@@ -44,10 +45,37 @@ def test_negative_example(name: str) -> None:
     assert "Traceback" not in completed.stderr
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("path", sorted(EXAMPLES.glob("positive/*.yaml")), ids=lambda p: p.name)
 def test_positive_example(path: Path) -> None:
     completed = judge(str(path))
     assert completed.returncode == 0, completed.stdout + completed.stderr
+
+
+# The same corpus in this process (the fast tier): the command's own code path, without the
+# 1.5 s a fresh interpreter takes to start; the tests above run it through the real process.
+
+@pytest.mark.parametrize("name", sorted(expectations()))
+def test_negative_example_in_process(name: str) -> None:
+    from typer.testing import CliRunner
+
+    from hydrocreep.cli import app
+
+    code, message = expectations()[name]
+    result = CliRunner().invoke(app, ["judge", str(NEGATIVE / name)])
+    assert result.exit_code == code, result.output
+    assert message in (result.stderr if code == 2 else result.stdout), result.output
+    assert result.exception is None or isinstance(result.exception, SystemExit)
+
+
+@pytest.mark.parametrize("path", sorted(EXAMPLES.glob("positive/*.yaml")), ids=lambda p: p.name)
+def test_positive_example_in_process(path: Path) -> None:
+    from typer.testing import CliRunner
+
+    from hydrocreep.cli import app
+
+    result = CliRunner().invoke(app, ["judge", str(path)])
+    assert result.exit_code == 0, result.output
 
 
 @pytest.mark.slow

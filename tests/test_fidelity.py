@@ -23,6 +23,7 @@ def judged(path: str, *extra: str) -> dict:
 
 
 @pytest.mark.parametrize("config", sorted(p.name for p in CONFIGS.glob("*.yaml")))
+@pytest.mark.slow
 def test_the_nonlinear_verdict_is_that_of_simulate(config: str, tmp_path) -> None:
     spec = load_spec(CONFIGS / config).spec
     path = CONFIGS / config

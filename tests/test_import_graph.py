@@ -16,12 +16,20 @@ def _module_name(path: Path) -> str:
     return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
 
 
-def _type_checking_only(node: ast.AST, parents: dict[ast.AST, ast.AST]) -> bool:
-    while node in parents:
-        node = parents[node]
-        if isinstance(node, ast.If) and "TYPE_CHECKING" in ast.unparse(node.test):
-            return True
-    return False
+def _imports(node: ast.AST) -> list[ast.AST]:
+    """The import statements under ``node``, leaving out the bodies of ``if TYPE_CHECKING:``
+    (read by type checkers only, never run)."""
+    found: list[ast.AST] = []
+    for child in ast.iter_child_nodes(node):
+        if isinstance(child, ast.If) and "TYPE_CHECKING" in ast.unparse(child.test):
+            for other in child.orelse:
+                found.extend([other] if isinstance(other, (ast.Import, ast.ImportFrom)) else _imports(other))
+            continue
+        if isinstance(child, (ast.Import, ast.ImportFrom)):
+            found.append(child)
+        else:
+            found.extend(_imports(child))
+    return found
 
 
 def import_graph() -> dict[str, set[str]]:
@@ -29,12 +37,8 @@ def import_graph() -> dict[str, set[str]]:
     files = {_module_name(path): path for path in PACKAGE.rglob("*.py")}
     graph: dict[str, set[str]] = {}
     for name, path in files.items():
-        tree = ast.parse(path.read_text(encoding="utf-8"))
-        parents = {child: node for node in ast.walk(tree) for child in ast.iter_child_nodes(node)}
         found: set[str] = set()
-        for node in ast.walk(tree):
-            if _type_checking_only(node, parents):
-                continue
+        for node in _imports(ast.parse(path.read_text(encoding="utf-8"))):
             if isinstance(node, ast.Import):
                 found.update(alias.name for alias in node.names if alias.name in files)
             elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:

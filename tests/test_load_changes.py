@@ -215,6 +215,7 @@ def test_the_schema_knows_the_step_down_gate() -> None:
     assert "step" in str(gate)
 
 
+@pytest.mark.slow
 def test_the_nameplate_gives_each_points_floor_with_its_conditions() -> None:
     """configs/prototype.yaml: the low-flow point's floor is the reference's (1e-6, as above);
     the rated point's step to its linear floor cavitates, so the cavity load has none given."""

@@ -66,6 +66,7 @@ def test_fit_runs_takes_a_path_too_and_refuses_one_that_is_not_a_spec(tmp_path) 
         fit_runs(str(tmp_path / "missing.yaml"), [], ["J"])
 
 
+@pytest.mark.slow
 def test_fit_from_a_path_with_a_frame_indexed_by_parameter() -> None:
     pytest.importorskip("pandas")
     fitted = hydrocreep.fit(str(PROTOTYPE), str(RUN), "J", breakaway_time=0.05)
@@ -78,6 +79,7 @@ def test_fit_from_a_path_with_a_frame_indexed_by_parameter() -> None:
     assert frame.attrs["units"] == {"transformer.rotor_inertia": "kg*m^2"}
 
 
+@pytest.mark.slow
 def test_plot_writes_the_figure(tmp_path) -> None:
     pytest.importorskip("matplotlib")
     target = tmp_path / "line.png"

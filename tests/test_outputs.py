@@ -88,6 +88,7 @@ def documents() -> dict[str, tuple[dict, str]]:
 
 
 @pytest.mark.parametrize("name", list(COMMANDS))
+@pytest.mark.slow
 def test_every_command_writes_one_envelope_valid_against_the_shipped_schema(documents, name: str) -> None:
     from hydrocreep import __version__
 

@@ -104,6 +104,7 @@ def test_one_range_syntax_on_every_subcommand(text: str) -> None:
     ["simulate", PROTOTYPE, "--duration", "0.1 s"],
     ["sweep", PROTOTYPE, "--param", "load_flow", "--range", "10..50 L/min"], ["schema"],
 ])
+@pytest.mark.slow
 def test_every_reporting_command_has_json_and_output(tmp_path: Path, command: list[str]) -> None:
     target = tmp_path / "report.json"
     extra = ["-f", "json"] if command[0] != "schema" else []
@@ -182,6 +183,7 @@ def test_a_design_repository_with_a_partial_base_is_judgeable(tmp_path: Path) ->
     assert only_base.exit_code == 0  # a changed base alone: nothing to judge, nothing wrong
 
 
+@pytest.mark.slow
 def test_the_pre_commit_hook_runs_on_a_design_repository(tmp_path: Path) -> None:
     hooks = (REPO / ".pre-commit-hooks.yaml").read_text()
     entry = re.search(r"entry: (.*)", hooks).group(1).split()  # type: ignore[union-attr]
@@ -228,6 +230,7 @@ def test_critical_line_plot_shows_the_margins(monkeypatch: pytest.MonkeyPatch) -
     assert legend.get_bbox_to_anchor().x0 >= axes.get_window_extent().x1 - 1  # outside the axes
 
 
+@pytest.mark.slow
 def test_nameplate_plot_does_not_hide_the_plate_worst_case(monkeypatch: pytest.MonkeyPatch) -> None:
     figures = capture_figure(monkeypatch)
     runner.invoke(app, ["nameplate", PROTOTYPE, "--plot", "x.png"])

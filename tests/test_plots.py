@@ -25,6 +25,7 @@ COMMANDS = {
 
 @pytest.mark.parametrize("suffix", sorted(MAGIC))
 @pytest.mark.parametrize("command", sorted(COMMANDS))
+@pytest.mark.slow
 def test_plot_files_have_the_requested_format(tmp_path: Path, command: str, suffix: str) -> None:
     pytest.importorskip("matplotlib", reason="plots need the [plot] extra")
     target = tmp_path / f"plot{suffix}"
@@ -50,6 +51,7 @@ def test_unknown_plot_format_is_refused(tmp_path: Path) -> None:
     assert result.exit_code == 2 and ".png, .svg, .pdf" in result.stderr
 
 
+@pytest.mark.slow
 def test_simulate_compare_plot_has_both_curves_and_the_residual(tmp_path: Path) -> None:
     pytest.importorskip("matplotlib", reason="plots need the [plot] extra")
     run = CONFIGS.parent / "docs" / "rig" / "prototype-low-flow-synthetic.csv"
@@ -122,6 +124,7 @@ def _overlaps(labels: list) -> list[tuple[str, str]]:
 
 
 @pytest.mark.parametrize("spec", [PROTOTYPE, LIGHT, str(CONFIGS / "flywheel-overdamped.yaml")])
+@pytest.mark.slow
 def test_critical_line_tick_labels_do_not_collide(monkeypatch: pytest.MonkeyPatch, spec: str) -> None:
     figure = _figures(monkeypatch, ["critical-line", "--spec", spec])[0]
     axes = figure.axes[0]
@@ -158,6 +161,7 @@ def test_the_nominal_creep_is_shaded_to_its_located_boundary(monkeypatch: pytest
     assert abs(right_edge - 30.0) > 1.0
 
 
+@pytest.mark.slow
 def test_axes_are_named_by_quantity_symbol_and_unit_and_the_spec_value_marked(monkeypatch: pytest.MonkeyPatch) -> None:
     figure = _figures(monkeypatch, GATED["sweep"])[0]
     axes = figure.axes[0]

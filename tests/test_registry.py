@@ -130,6 +130,7 @@ def test_draws_whose_wrap_angles_exceed_the_circle_are_drawn_again_and_counted(t
     assert "drawn again" in text.output
 
 
+@pytest.mark.slow
 def test_the_redrawn_study_does_not_depend_on_its_batching(tmp_path: Path) -> None:
     from hydrocreep.uncertainty import uncertainty
 
@@ -212,6 +213,7 @@ def test_advice_lists_design_changes_first_and_keeps_the_margin_on_a_passing_poi
     assert "to pass, rated" not in text  # the rated point passes: no change is needed "to pass"
 
 
+@pytest.mark.slow
 def test_advice_at_piston_fidelity_never_suggests_a_rotor_that_cannot_start(tmp_path: Path) -> None:
     from hydrocreep.fidelity import no_breakaway_angles
     from hydrocreep.sweep import PARAMETERS, solver_inputs, with_values

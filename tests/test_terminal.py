@@ -101,6 +101,7 @@ def wide() -> dict[str, str]:
 
 
 @pytest.mark.parametrize("width", [60, 80, 120])
+@pytest.mark.slow
 def test_every_line_of_every_command_fits_and_no_number_is_split(width: int, wide: dict[str, str]) -> None:
     failures = []
     for name, command in COMMANDS.items():
@@ -200,6 +201,7 @@ def test_the_spinner_runs_on_a_terminal_and_leaves_nothing(monkeypatch: pytest.M
     ["uncertainty", TOLERANCED, "--samples", "100", "--sensitivity", "--sensitivity-samples", "64"],
     ["judge", PROTOTYPE, "--fidelity", "nonlinear"],
 ])
+@pytest.mark.slow
 def test_no_progress_in_captured_output(command: list[str]) -> None:
     result = runner.invoke(app, command)
     assert result.exit_code in (0, 1), result.output
