@@ -10,16 +10,17 @@ and ``frame.attrs["units"]`` maps each numeric column to its unit (``1``: dimens
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
 from hydrocreep.assessment import QUANTITY_UNITS
 
-if TYPE_CHECKING:
-    from hydrocreep.fitting import FitResult
-    from hydrocreep.judging import DesignJudgement
-    from hydrocreep.uncertainty import UncertaintyStudy
+# The results drawn here, by name only: their modules import this one (for their methods
+# to_dataframe and __repr__), so importing them back, even for type checking, would tie both ways.
+FitResult = Any          # hydrocreep.fitting.FitResult
+DesignJudgement = Any    # hydrocreep.judging.DesignJudgement
+UncertaintyStudy = Any   # hydrocreep.uncertainty.UncertaintyStudy
 
 __all__ = ["fit_frame", "fit_repr", "judgement_frame", "judgement_repr", "study_frame", "study_repr"]
 

@@ -15,15 +15,16 @@ the design; the gate is drawn wherever a margin or a probability is (its artist'
 from __future__ import annotations
 
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
 from hydrocreep.errors import HydrocreepError
 
-if TYPE_CHECKING:
-    from hydrocreep.rating import Rating
-    from hydrocreep.sweep import Sweep
+# The results drawn here, by name only: their modules import this one (for their plot method),
+# so importing them back, even for type checking, would tie both ways.
+Rating = Any   # hydrocreep.rating.Rating
+Sweep = Any    # hydrocreep.sweep.Sweep
 
 __all__ = [
     "PlotUnavailable",

@@ -4,12 +4,12 @@ for people are in :mod:`hydrocreep.report.findings`."""
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import Any
 
 from hydrocreep.assessment import Verdict
 
-if TYPE_CHECKING:
-    from hydrocreep.judging import DesignJudgement
+# hydrocreep.judging.DesignJudgement, by name only: judging imports this module
+DesignJudgement = Any
 
 __all__ = ["RULE_IDS", "failure_rule_id", "verdict_passed"]
 

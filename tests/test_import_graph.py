@@ -1,5 +1,5 @@
-"""The package's import graph has no cycles, imports inside functions included (an import in a
-function still ties the two modules together: neither can be read, tested or moved alone)."""
+"""The package's import graph has no cycles, imports inside functions and type-only imports
+included (either still ties the two modules together: neither can be read, tested or moved alone)."""
 
 from __future__ import annotations
 
@@ -16,20 +16,10 @@ def _module_name(path: Path) -> str:
     return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
 
 
-def _imports(node: ast.AST) -> list[ast.AST]:
-    """The import statements under ``node``, leaving out the bodies of ``if TYPE_CHECKING:``
-    (read by type checkers only, never run)."""
-    found: list[ast.AST] = []
-    for child in ast.iter_child_nodes(node):
-        if isinstance(child, ast.If) and "TYPE_CHECKING" in ast.unparse(child.test):
-            for other in child.orelse:
-                found.extend([other] if isinstance(other, (ast.Import, ast.ImportFrom)) else _imports(other))
-            continue
-        if isinstance(child, (ast.Import, ast.ImportFrom)):
-            found.append(child)
-        else:
-            found.extend(_imports(child))
-    return found
+def _imports(tree: ast.AST) -> list[ast.AST]:
+    """Every import statement of a module: at its top, inside functions, and under ``if
+    TYPE_CHECKING:`` (a type-only import still ties the two modules for a reader and a checker)."""
+    return [node for node in ast.walk(tree) if isinstance(node, (ast.Import, ast.ImportFrom))]
 
 
 def import_graph() -> dict[str, set[str]]:

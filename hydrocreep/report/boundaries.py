@@ -2,12 +2,12 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import Any
 
 from hydrocreep.assessment import Verdict
 
-if TYPE_CHECKING:
-    from hydrocreep.sweep import Boundary
+# hydrocreep.sweep.Boundary, by name only: the sweep's plot reaches this module
+Boundary = Any
 
 __all__ = ["boundary_text"]
 
