@@ -28,51 +28,10 @@ from typer.testing import CliRunner
 
 from conftest import CONFIGS
 from hydrocreep.cli import app
+from reference_machine import Machine
 
 runner = CliRunner()
 TWO_PI = 2.0 * math.pi
-
-
-@dataclasses.dataclass(frozen=True)
-class Machine:
-    """The shipped prototype (configs/prototype.yaml), SI, as the paper's symbols."""
-
-    Q_B: float = 26 / 60000          # [m^3/s]
-    P_A: float = 10e6                # [Pa]
-    delta: float = math.radians(30)
-    T_s: float = 30.1                # [N*m]
-    T_c: float | None = 2.0          # [N*m]; None: Eq. 4 at breakaway
-    J: float = 0.01
-    V0: float = 1e-3
-    beta: float = 1 / 1.7e9
-    mu: float = 0.04
-    C_d: float = 2.35e4
-    C_f: float = 0.0537
-    C_s: float = 4.26e-9
-    impulse_factor: float = 1.0      # k: the breakaway impulse T_s - T_c scaled
-
-    @property
-    def displacements(self) -> tuple[float, float]:
-        """Eq. 1: |V_A|, |V_B| [m^3/rev] for 9 pistons of 20 mm on R = 35 mm, gamma = 15 deg, equal ports."""
-        k = 2 * (math.pi * 0.020**2 / 4) * 9 * 0.035 * math.tan(math.radians(15))
-        alpha = math.radians(120)
-        return k * math.sin(alpha / 2) * math.sin(self.delta), k * math.sin(alpha / 2) * math.sin(alpha / 2 + self.delta)
-
-    @property
-    def impulse(self) -> float:
-        """k (T_s - T_c) [N*m]; T_c from Eq. 4 at the breakaway pressure of Eq. 14 if not given."""
-        a, b = self.displacements
-        T_c = self.T_c
-        if T_c is None:
-            P_B0 = (a * self.P_A - TWO_PI * self.T_s) / b
-            T_c = self.C_f * (self.P_A * a + P_B0 * b) / TWO_PI
-        return self.impulse_factor * (self.T_s - T_c)
-
-    @property
-    def start_pressure(self) -> float:
-        """Eq. 12 at rest with J omega' = impulse: P_B0 [Pa]."""
-        a, b = self.displacements
-        return (a * self.P_A * (1 - self.C_f) - TWO_PI * self.impulse) / (b * (1 + self.C_f))
 
 
 def reference(m: Machine, duration: float) -> dict[str, list[float]]:

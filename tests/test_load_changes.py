@@ -15,7 +15,6 @@ or the overshoot of a start-up in place of a step) would differ by percent.
 
 from __future__ import annotations
 
-import dataclasses
 import math
 from pathlib import Path
 from typing import Any
@@ -25,53 +24,11 @@ import pytest
 from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
+from reference_machine import Machine
+
 TWO_PI = 2.0 * math.pi
-
-
-@dataclasses.dataclass(frozen=True)
-class Machine:
-    """configs/prototype.yaml in SI, the paper's symbols; keyword arguments change a value."""
-
-    Q_B: float = 40 / 60000
-    P_A: float = 10e6
-    delta: float = math.radians(30)
-    J: float = 0.01
-    V0: float = 1e-3
-    beta: float = 1 / 1.7e9
-    mu: float = 0.04
-    C_d: float = 2.35e4
-    C_f: float = 0.0537
-    C_s: float = 4.26e-9
-
-    @property
-    def displacements(self) -> tuple[float, float]:
-        """Eq. 1: |V_A|, |V_B| [m^3/rev] for 9 pistons of 20 mm on R = 35 mm, gamma = 15 deg, equal ports."""
-        k = 2 * (math.pi * 0.020**2 / 4) * 9 * 0.035 * math.tan(math.radians(15))
-        alpha = math.radians(120)
-        return k * math.sin(alpha / 2) * math.sin(self.delta), k * math.sin(alpha / 2) * math.sin(alpha / 2 + self.delta)
-
-    def rates(self, omega: float, P_B: float, Q_B: float) -> tuple[float, float]:
-        """(domega/dt, dP_B/dt) of Eq. 12 and Eq. 10."""
-        a, b = self.displacements
-        torque = (a * self.P_A * (1 - self.C_f) - b * P_B * (1 + self.C_f) - self.C_d * self.mu * omega * (a + b)) / TWO_PI
-        flow = omega * b / TWO_PI - self.C_s * b * P_B / (TWO_PI * self.mu) - Q_B
-        return torque / self.J, flow / (self.beta * self.V0)
-
-    def steady(self, Q_B: float) -> tuple[float, float]:
-        """(omega, P_B) with both rates zero: the two equations are linear, solved by numpy."""
-        a, b = self.displacements
-        matrix = np.array([[self.C_d * self.mu * (a + b), b * (1 + self.C_f)],
-                           [b, -self.C_s * b / self.mu]])
-        rhs = np.array([a * self.P_A * (1 - self.C_f), TWO_PI * Q_B])
-        omega, P_B = np.linalg.solve(matrix, rhs)
-        return float(omega), float(P_B)
-
-    def inputs(self) -> tuple[Any, Any, Any]:
-        from hydrocreep.design import Fluid, OperatingConditions, Transformer
-
-        return (Transformer(9, 0.020, 0.035, math.radians(15), *(math.radians(120),) * 3, self.J, self.V0, 30.1,
-                            self.C_d, self.C_f, self.C_s, 2.0),
-                Fluid(self.mu, self.beta), OperatingConditions(self.delta, self.P_A, self.Q_B))
+#: the rated point's load flow, where the steps of these tests start [m^3/s]
+RATED = 40 / 60000
 
 
 def reference_step(m: Machine, Q2: float) -> tuple[float, float]:
@@ -112,7 +69,7 @@ def closed_form(m: Machine, cavitation: str = "ignore") -> Any:
 
 
 DESIGNS = {
-    "prototype at 40 L/min": Machine(),
+    "prototype at 40 L/min": Machine(Q_B=RATED),
     "prototype at 26 L/min": Machine(Q_B=26 / 60000),
     "a tenth of the oil volume (zeta 0.04)": Machine(V0=1e-4),
     "a heavier rotor at 80 bar": Machine(J=0.05, P_A=8e6),
@@ -133,13 +90,13 @@ def test_the_floor_is_where_the_integrated_step_response_first_touches_zero(name
 
 def test_the_prototype_floor_is_the_issues_19_5_l_min() -> None:
     """The issue's number, from M = 0.96 at zeta = 0.012: about 19.5 L/min from 40 L/min."""
-    assert float(closed_form(Machine()).flow) * 60000 == pytest.approx(19.5, abs=0.05)
+    assert float(closed_form(Machine(Q_B=RATED)).flow) * 60000 == pytest.approx(19.5, abs=0.05)
 
 
 def test_a_floor_whose_step_cavitates_is_not_reported_for_a_cavitating_load() -> None:
     """From 40 L/min the linear response to the floor takes P_B to -1.2 MPa (the reference says
     so independently): for the cavity and clamp models the closed form does not hold there."""
-    m = Machine()
+    m = Machine(Q_B=RATED)
     assert reference_step(m, reference_floor(m))[1] < -1e6
     for model in ("cavity", "clamp"):
         floor = closed_form(m, model)
@@ -384,7 +341,7 @@ def test_a_step_inside_a_cavity_carries_the_void_on(new_flow: float) -> None:
     across the change, and continuous at it."""
     from hydrocreep.stick_slip import SlideSystem, simulate_stick_slip
 
-    m = Machine()
+    m = Machine(Q_B=RATED)
     system = SlideSystem.from_design(*m.inputs())
     run = simulate_stick_slip(system, 0.7, "cavity", steady_start=True,
                               load_steps=[(0.5, 20 / 60000), (0.548, new_flow)])

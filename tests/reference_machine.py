@@ -1,0 +1,79 @@
+"""The shipped prototype written out from the paper's equations alone (Eq. 1, 4, 5, 10, 12, 14),
+not from hydrocreep's code: the machine the independent reference integrations of the tests
+(tests/test_cavity.py, tests/test_load_changes.py) start from."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from typing import Any
+
+import numpy as np
+
+TWO_PI = 2.0 * math.pi
+
+
+@dataclasses.dataclass(frozen=True)
+class Machine:
+    """The shipped prototype (configs/prototype.yaml) at its low-flow point, SI, in the paper's
+    symbols; keyword arguments change a value."""
+
+    Q_B: float = 26 / 60000          # [m^3/s]
+    P_A: float = 10e6                # [Pa]
+    delta: float = math.radians(30)
+    T_s: float = 30.1                # [N*m]
+    T_c: float | None = 2.0          # [N*m]; None: Eq. 4 at breakaway
+    J: float = 0.01
+    V0: float = 1e-3
+    beta: float = 1 / 1.7e9
+    mu: float = 0.04
+    C_d: float = 2.35e4
+    C_f: float = 0.0537
+    C_s: float = 4.26e-9
+    impulse_factor: float = 1.0      # k: the breakaway impulse T_s - T_c scaled
+
+    @property
+    def displacements(self) -> tuple[float, float]:
+        """Eq. 1: |V_A|, |V_B| [m^3/rev] for 9 pistons of 20 mm on R = 35 mm, gamma = 15 deg, equal ports."""
+        k = 2 * (math.pi * 0.020**2 / 4) * 9 * 0.035 * math.tan(math.radians(15))
+        alpha = math.radians(120)
+        return k * math.sin(alpha / 2) * math.sin(self.delta), k * math.sin(alpha / 2) * math.sin(alpha / 2 + self.delta)
+
+    @property
+    def impulse(self) -> float:
+        """k (T_s - T_c) [N*m]; T_c from Eq. 4 at the breakaway pressure of Eq. 14 if not given."""
+        a, b = self.displacements
+        T_c = self.T_c
+        if T_c is None:
+            P_B0 = (a * self.P_A - TWO_PI * self.T_s) / b
+            T_c = self.C_f * (self.P_A * a + P_B0 * b) / TWO_PI
+        return self.impulse_factor * (self.T_s - T_c)
+
+    @property
+    def start_pressure(self) -> float:
+        """Eq. 12 at rest with J omega' = impulse: P_B0 [Pa]."""
+        a, b = self.displacements
+        return (a * self.P_A * (1 - self.C_f) - TWO_PI * self.impulse) / (b * (1 + self.C_f))
+
+    def rates(self, omega: float, P_B: float, Q_B: float) -> tuple[float, float]:
+        """(domega/dt, dP_B/dt) of Eq. 12 and Eq. 10."""
+        a, b = self.displacements
+        torque = (a * self.P_A * (1 - self.C_f) - b * P_B * (1 + self.C_f) - self.C_d * self.mu * omega * (a + b)) / TWO_PI
+        flow = omega * b / TWO_PI - self.C_s * b * P_B / (TWO_PI * self.mu) - Q_B
+        return torque / self.J, flow / (self.beta * self.V0)
+
+    def steady(self, Q_B: float) -> tuple[float, float]:
+        """(omega, P_B) with both rates zero: the two equations are linear, solved by numpy."""
+        a, b = self.displacements
+        matrix = np.array([[self.C_d * self.mu * (a + b), b * (1 + self.C_f)],
+                           [b, -self.C_s * b / self.mu]])
+        rhs = np.array([a * self.P_A * (1 - self.C_f), TWO_PI * Q_B])
+        omega, P_B = np.linalg.solve(matrix, rhs)
+        return float(omega), float(P_B)
+
+    def inputs(self) -> tuple[Any, Any, Any]:
+        from hydrocreep.design import Fluid, OperatingConditions, Transformer
+
+        return (Transformer(9, 0.020, 0.035, math.radians(15), *(math.radians(120),) * 3, self.J, self.V0, self.T_s,
+                            self.C_d, self.C_f, self.C_s, self.T_c),
+                Fluid(self.mu, self.beta), OperatingConditions(self.delta, self.P_A, self.Q_B))
