@@ -28,11 +28,24 @@ TOLERANCED = CONFIGS / "prototype-tolerances.yaml"
 
 
 def prototype_with(tmp_path: Path, name: str = "spec.yaml", **changes: object) -> Path:
+    """configs/prototype.yaml with top-level keys replaced, written to ``tmp_path / name``."""
     data = yaml.safe_load(PROTOTYPE.read_text())
     data.update(changes)
     path = tmp_path / name
     path.write_text(yaml.safe_dump(data, sort_keys=False))
     return path
+
+
+def toleranced_with(tmp_path: Path, name: str, old: str, new: str) -> tuple[str, Path]:
+    """configs/prototype-tolerances.yaml with ``old`` replaced by ``new``, beside the base it
+    extends: its text and its path."""
+    text = TOLERANCED.read_text()
+    assert old in text
+    text = text.replace(old, new)
+    path = tmp_path / name
+    path.write_text(text)
+    (tmp_path / "prototype.yaml").write_text(PROTOTYPE.read_text())
+    return text, path
 
 
 # --- the tables derive from the one declaration ------------------------------------------------
@@ -97,12 +110,10 @@ def test_the_wrap_angles_sum_and_the_swash_limit_are_joint_constraints() -> None
 def test_a_swash_angle_tolerance_is_truncated_to_the_model_s_limit(tmp_path: Path) -> None:
     """Before: truncated to (0, 180 deg) although the model ends at 180 - alpha_T/2 = 120 deg, so
     the study failed with "... narrow the tolerances" against its promise to truncate."""
-    data = yaml.safe_load(PROTOTYPE.read_text())
-    data["operating_points"] = [{"name": "steep", "swash_angle": "110 deg", "supply_pressure": "10 MPa",
-                                 "load_flow": "26 L/min"}]
-    data["tolerances"] = {"swash_angle": {"distribution": "normal", "sigma": "10 deg"}}
-    path = tmp_path / "steep.yaml"
-    path.write_text(yaml.safe_dump(data, sort_keys=False))
+    path = prototype_with(tmp_path, "steep.yaml",
+                          operating_points=[{"name": "steep", "swash_angle": "110 deg", "supply_pressure": "10 MPa",
+                                             "load_flow": "26 L/min"}],
+                          tolerances={"swash_angle": {"distribution": "normal", "sigma": "10 deg"}})
     result = runner.invoke(app, ["uncertainty", str(path), "--samples", "2000", "--format", "json"])
     assert result.exit_code == 0, result.output
     (point,) = json.loads(result.stdout)["points"]
@@ -117,10 +128,8 @@ def test_draws_whose_wrap_angles_exceed_the_circle_are_drawn_again_and_counted(t
     ports fill the circle (3 x 120 deg), so a normal tolerance on alpha_A puts half of the draws
     beyond it: each draw is rejected with probability 1/2 per attempt, so the expected number of
     rejections is the number of draws (a geometric count), 2,000 +/- 45 here (4.5 sigma band)."""
-    data = yaml.safe_load(PROTOTYPE.read_text())
-    data["tolerances"] = {"transformer.port_wrap_angles.A": {"distribution": "normal", "sigma": "2 deg"}}
-    path = tmp_path / "wraps.yaml"
-    path.write_text(yaml.safe_dump(data, sort_keys=False))
+    path = prototype_with(tmp_path, "wraps.yaml",
+                          tolerances={"transformer.port_wrap_angles.A": {"distribution": "normal", "sigma": "2 deg"}})
     result = runner.invoke(app, ["uncertainty", str(path), "--samples", "2000", "--format", "json"])
     assert result.exit_code == 0, result.output
     for point in json.loads(result.stdout)["points"]:
@@ -134,11 +143,9 @@ def test_draws_whose_wrap_angles_exceed_the_circle_are_drawn_again_and_counted(t
 def test_the_redrawn_study_does_not_depend_on_its_batching(tmp_path: Path) -> None:
     from hydrocreep.uncertainty import uncertainty
 
-    data = yaml.safe_load(PROTOTYPE.read_text())
-    data["tolerances"] = {"transformer.port_wrap_angles.A": {"distribution": "normal", "sigma": "2 deg"},
-                          "transformer.rotor_inertia": {"distribution": "normal", "sigma": "10 %"}}
-    path = tmp_path / "wraps.yaml"
-    path.write_text(yaml.safe_dump(data, sort_keys=False))
+    path = prototype_with(tmp_path, "wraps.yaml",
+                          tolerances={"transformer.port_wrap_angles.A": {"distribution": "normal", "sigma": "2 deg"},
+                                      "transformer.rotor_inertia": {"distribution": "normal", "sigma": "10 %"}})
     linear = uncertainty(path, samples=600, seed=3)
     blocks = uncertainty(path, samples=600, seed=3, fidelity="nonlinear").points
     # the nonlinear study judges the same draws in blocks of 256: the closed form's quantiles,
@@ -149,22 +156,16 @@ def test_the_redrawn_study_does_not_depend_on_its_batching(tmp_path: Path) -> No
 
 
 def test_a_relative_width_on_the_temperature_is_refused(tmp_path: Path) -> None:
-    text = TOLERANCED.read_text().replace("temperature: {distribution: normal, sigma: 5 K}",
-                                          "temperature: {distribution: normal, sigma: 10 %}")
-    path = tmp_path / "relative.yaml"
-    path.write_text(text)
-    (tmp_path / "prototype.yaml").write_text(PROTOTYPE.read_text())
+    _, path = toleranced_with(tmp_path, "relative.yaml", "temperature: {distribution: normal, sigma: 5 K}",
+                              "temperature: {distribution: normal, sigma: 10 %}")
     result = runner.invoke(app, ["judge", str(path)])
     assert result.exit_code == 2
     assert "fraction of the absolute temperature" in result.output
 
 
 def test_a_temperature_outside_the_viscosity_relation_is_a_located_error(tmp_path: Path) -> None:
-    text = TOLERANCED.read_text().replace("load_flow: 26 L/min, temperature: 40 degC",
-                                          "load_flow: 26 L/min, temperature: 1e300 K")
-    path = tmp_path / "hot.yaml"
-    path.write_text(text)
-    (tmp_path / "prototype.yaml").write_text(PROTOTYPE.read_text())
+    text, path = toleranced_with(tmp_path, "hot.yaml", "load_flow: 26 L/min, temperature: 40 degC",
+                                 "load_flow: 26 L/min, temperature: 1e300 K")
     result = runner.invoke(app, ["judge", str(path)])
     assert result.exit_code == 2, result.output
     line = next(k for k, row in enumerate(text.splitlines(), 1) if "1e300 K" in row)
