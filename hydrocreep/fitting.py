@@ -68,14 +68,7 @@ def parameter_path(name: str) -> str:
     from hydrocreep.sweep import parameter_named
 
     path = ALIASES.get(name.strip(), name.strip())
-    if path not in ALIASES.values() and path.removeprefix("operating_points.") not in BY_PATH:
-        import difflib
-
-        known = [*ALIASES, *ALIASES.values()]
-        hint = difflib.get_close_matches(name.strip(), known, n=1, cutoff=0.5)
-        suggestion = f"; did you mean {hint[0]!r}?" if hint else ""
-        raise InputError(f"cannot fit {name.strip()!r}{suggestion} (known: {', '.join(known)})")
-    parameter = parameter_named(name.strip(), action="fit", aliases=ALIASES)
+    parameter = parameter_named(name.strip(), action="fit", aliases=ALIASES, known=list(ALIASES.values()))
     if parameter.field == "piston_count":
         raise InputError("transformer.pistons is a whole number of the design, not a coefficient to fit")
     if parameter.target == "point":

@@ -312,19 +312,20 @@ def _axis(path: str, values: Any) -> SweepAxis:
     return SweepAxis(parameter, array)
 
 
-def parameter_named(path: str, action: str = "sweep", aliases: Mapping[str, str] | None = None) -> Parameter:
+def parameter_named(path: str, action: str = "sweep", aliases: Mapping[str, str] | None = None,
+                    known: Sequence[str] | None = None) -> Parameter:
     """The parameter at a dotted spec path, or a SweepError saying it cannot be ``action``-ed
     (swept, fitted) and listing the names that can: the ``aliases`` (short names of paths,
-    resolved here) and the paths."""
+    resolved here) and the paths, ``known`` (default: every sweepable path)."""
     aliases = aliases or {}
     parameter = PARAMETERS.get(aliases.get(path, path))
     if parameter is None:
         import difflib
 
-        names = [*aliases, *(p for p in PARAMETERS if not p.startswith("operating_points."))]
-        hint = difflib.get_close_matches(path, [*aliases, *PARAMETERS], n=1, cutoff=0.5)
+        paths = list(known) if known is not None else [p for p in PARAMETERS if not p.startswith("operating_points.")]
+        hint = difflib.get_close_matches(path, [*aliases, *paths], n=1, cutoff=0.5)
         suggestion = f"; did you mean {hint[0]!r}?" if hint else ""
-        raise SweepError(f"cannot {action} {path!r}{suggestion} (known: {', '.join(names)})")
+        raise SweepError(f"cannot {action} {path!r}{suggestion} (known: {', '.join([*aliases, *paths])})")
     return parameter
 
 
