@@ -37,6 +37,10 @@ _SPAN = 100.0          # the grid reaches from value/_SPAN to value*_SPAN
 _GRID = 401
 _BISECTIONS = 64
 _GOLDEN_STEPS = 80
+#: Where the golden section stops, in the logarithm of the value: a smooth maximum's place is
+#: known only to about the square root of the margin's rounding (f(x*(1 + h)) - f(x*) ~ h^2),
+#: so narrowing it past 1e-8 moves the value by rounding alone (and cost a fifth of the advice).
+_GOLDEN_WIDTH = 1e-8
 _STABLE = VERDICTS.index(Verdict.STABLE)
 _CREEPS = VERDICTS.index(Verdict.CREEPS)
 
@@ -283,7 +287,7 @@ def _best(evaluate: Any, grid: FloatArray, margins: FloatArray,
     c, d = b - ratio * (b - a), a + ratio * (b - a)
     fc, fd = at(c, wanted), at(d, wanted)
     for _ in range(_GOLDEN_STEPS):
-        active = wanted & (b - a >= 1e-12)  # each pair stops at its own width
+        active = wanted & (b - a >= _GOLDEN_WIDTH)  # each pair stops at its own width
         if not active.any():
             break
         keep_left = fc > fd  # the maximum lies in [a, d]: d moves to c, a new c; else [c, b]

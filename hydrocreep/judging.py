@@ -663,6 +663,11 @@ def _stack(loaded: Sequence[LoadedSpec]) -> tuple[Transformer, Fluid, OperatingC
     inputs = [item.spec.judge_inputs() for item in loaded]  # a throttle linearised at its operating point
 
     def per_point(position: int, name: str) -> np.ndarray:
+        values = [getattr(parts[position], name) for parts in inputs]
+        if all(value is None or type(value) in (int, float) for value in values):
+            # the common case, one number a design: one array (a broadcast per design and field
+            # cost 6 % of judging 1,000 specs)
+            return np.repeat(np.array([np.nan if value is None else value for value in values], dtype=float), counts)
         return np.concatenate([
             np.broadcast_to(np.asarray(np.nan if getattr(parts[position], name) is None else getattr(parts[position], name),
                                        dtype=float), (count,))

@@ -88,8 +88,8 @@ def load_spec(path: str | os.PathLike[str], extends_root: str | os.PathLike[str]
 def parse_spec(text: str, file: str = "<spec>", extends_root: str | os.PathLike[str] | None = None) -> LoadedSpec:
     """Parse and validate spec text; ``file`` names it in messages and anchors ``extends``,
     which stays inside ``extends_root`` (default: the folder of ``file``)."""
-    root = os.path.realpath(os.fspath(extends_root) if extends_root is not None else os.path.dirname(file) or ".")
-    data, source = _document(text, file, ((os.path.realpath(file), file),), root)
+    root = os.fspath(extends_root) if extends_root is not None else os.path.dirname(file) or "."
+    data, source = _document(text, file, None, root)
     marker = data.pop("partial", False)
     if marker is True:
         raise PartialSpec(*(source.location_of(("partial",)) or (file, None)))
@@ -125,12 +125,14 @@ def _problem(file: str, source: SourceMap, path: tuple[str | int, ...], message:
 
 
 def _document(
-    text: str, file: str, chain: tuple[tuple[str, str], ...], root: str
+    text: str, file: str, chain: tuple[tuple[str, str], ...] | None, root: str
 ) -> tuple[dict[str, Any], SourceMap]:
     """The parsed mapping of ``file``, deep-merged over the file it ``extends``, if any.
 
-    ``chain`` holds ``(real path, path as named)`` of the files that led here; ``root`` is the
-    real path of the folder that ``extends`` may not leave.
+    ``chain`` holds ``(real path, path as named)`` of the files that led here (None: ``file`` is
+    the spec named); ``root`` is the folder that ``extends`` may not leave (its real path below
+    the spec named). Real paths are resolved only where a spec extends another: resolving two a
+    file cost 4 % of judging 1,000 specs.
     """
     data, source = parse_yaml(text, file)
     if not isinstance(data, dict):
@@ -138,6 +140,8 @@ def _document(
         raise SpecError([SpecProblem(file, 1, "", f"a spec is a YAML mapping of keys, but the file holds {kind}")])
     if "extends" not in data:
         return data, source
+    if chain is None:
+        chain, root = ((os.path.realpath(file), file),), os.path.realpath(root)
     base = data.pop("extends")
     line = source.line_of(("extends",))
 

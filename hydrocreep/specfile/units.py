@@ -172,6 +172,16 @@ def parse_quantity(text: Any, dimension: Dimension) -> float:
         )
     if isinstance(text, (int, float)):
         raise _missing_unit(text, dimension)
+    return _parse_text(text, dimension)
+
+
+#: Parsed texts: a folder of specs repeats the same few values ("30.1 N*m") thousands of
+#: times, and parsing one exactly (fractions, the unit table) cost a quarter of judging 1,000
+#: specs (benchmarks/run.py). The value depends on the text and the dimension alone; a text
+#: that fails is not kept (its error is raised again on every call).
+@functools.lru_cache(maxsize=4096)
+def _parse_text(text: str, dimension: Dimension) -> float:
+    """:func:`parse_quantity` of a text."""
     if len(text) > _MAX_TEXT_LENGTH:
         raise UnitError(f"value is {len(text)} characters long; at most {_MAX_TEXT_LENGTH}")
     if _NOT_FINITE.match(text):

@@ -56,6 +56,7 @@ _ALLOWED_SCALAR_TAGS = {
     "tag:yaml.org,2002:null",
 }
 _MAP_TAG = "tag:yaml.org,2002:map"
+_STR_TAG = "tag:yaml.org,2002:str"
 _SEQ_TAG = "tag:yaml.org,2002:seq"
 _MERGE_TAG = "tag:yaml.org,2002:merge"
 
@@ -314,6 +315,10 @@ class _Builder:
             raise self.fail(node, path, (
                 f"{excerpt(node.value)} is ambiguous: YAML 1.1 reads a leading zero as octal, YAML 1.2 "
                 f"as decimal; write it without the leading zero, or as 0o... for octal"))
+        if node.tag == _STR_TAG:
+            # what SafeConstructor.construct_yaml_str returns, without its bookkeeping (most of a
+            # spec's scalars are texts, and constructing each cost a tenth of judging 1,000 specs)
+            return node.value
         if node.tag not in _ALLOWED_SCALAR_TAGS:
             raise self.fail(node, path, f"the tag {excerpt(node.tag)!r} is not allowed in a spec")
         try:
