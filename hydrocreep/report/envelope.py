@@ -22,6 +22,7 @@ from collections.abc import Mapping
 from typing import Any
 
 from hydrocreep import __version__
+from hydrocreep.report.json_text import json_text
 
 __all__ = ["ENVELOPE_KEYS", "SCHEMA_VERSION", "envelope", "output_schema", "render_envelope"]
 
@@ -43,10 +44,10 @@ def envelope(command: str, units: Mapping[str, str], payload: Mapping[str, Any])
 
 
 def render_envelope(command: str, units: Mapping[str, str], payload: Mapping[str, Any], *,
-                    indent: int | None = 2) -> str:
-    """:func:`envelope` as JSON text with a final newline; NaN and infinity are refused (the
-    renderers write them as null)."""
-    return json.dumps(envelope(command, units, payload), indent=indent, allow_nan=False) + "\n"
+                    indent: bool = True) -> str:
+    """:func:`envelope` as JSON text with a final newline (:func:`json_text`; ``indent=False``:
+    on one line)."""
+    return json_text(envelope(command, units, payload), indent=indent)
 
 
 def output_schema() -> dict[str, Any]:

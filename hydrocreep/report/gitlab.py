@@ -6,10 +6,9 @@ See GitLab's "Code Quality" report format: ``description``, ``check_name``, ``fi
 
 from __future__ import annotations
 
-import json
-
 from hydrocreep.judging import JudgeReport
 from hydrocreep.report.findings import Finding, findings
+from hydrocreep.report.json_text import json_text
 from hydrocreep.report.safe_text import printable
 
 __all__ = ["render_gitlab"]
@@ -43,4 +42,4 @@ def render_gitlab(report: JudgeReport) -> str:
         }
         for finding in findings(report)
     ]
-    return json.dumps(issues, indent=2) + "\n"
+    return json_text(issues)

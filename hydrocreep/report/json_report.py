@@ -6,7 +6,6 @@ verdict makes meaningless are written as ``null``; the verdict says which it is.
 
 from __future__ import annotations
 
-import json
 from typing import Any
 
 from hydrocreep.assessment import QUANTITY_UNITS
@@ -14,6 +13,7 @@ from hydrocreep.judging import JudgeReport
 from hydrocreep.report.display import json_number
 from hydrocreep.report.envelope import envelope
 from hydrocreep.report.findings import NO_TOLERANCES_NOTE, cavitation_note
+from hydrocreep.report.json_text import json_text
 from hydrocreep.report.not_checked import not_checked
 
 __all__ = ["POINT_QUANTITIES", "STEP_DOWN_QUANTITIES", "UNITS", "judge_document", "render_json", "step_down_entry"]
@@ -184,7 +184,7 @@ def _adoption_document(report: JudgeReport) -> dict[str, Any]:
 
 
 def render_json(report: JudgeReport) -> str:
-    return json.dumps(judge_document(report), indent=2, allow_nan=False) + "\n"
+    return json_text(judge_document(report))
 
 
 def _accepted_summary(report: JudgeReport) -> dict[str, int]:

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import datetime
-import json
 import math
 from collections.abc import Mapping
 from typing import Any
@@ -12,6 +11,7 @@ from hydrocreep import __version__
 from hydrocreep.rating import Rating
 from hydrocreep.report.display import degrees, json_number, litres_per_minute, megapascal, rpm, significant
 from hydrocreep.report.envelope import envelope
+from hydrocreep.report.json_text import json_text
 from hydrocreep.report.load_changes import step_down_floor_text
 from hydrocreep.report.safe_text import markdown_text, printable
 
@@ -194,7 +194,7 @@ def step_down_lines(rating: Rating) -> list[str]:
 
 
 def render_rating_json(rating: Rating, design: str, generated: datetime.date | None) -> str:
-    return json.dumps(rating_document(rating, design, generated), indent=2, allow_nan=False) + "\n"
+    return json_text(rating_document(rating, design, generated))
 
 
 def render_rating_csv(rating: Rating, design: str, generated: datetime.date | None) -> str:

@@ -3,13 +3,13 @@ of coefficients to runs (``hydrocreep fit``)."""
 
 from __future__ import annotations
 
-import json
 import math
 from typing import Any
 
 from hydrocreep.fitting import FitResult
 from hydrocreep.report.display import json_number, megapascal, rpm, significant
 from hydrocreep.report.envelope import envelope
+from hydrocreep.report.json_text import json_text
 from hydrocreep.report.safe_text import printable
 from hydrocreep.rig import RunComparison
 
@@ -111,7 +111,7 @@ def fit_warning(result: FitResult) -> str | None:
 
 
 def render_fit_json(result: FitResult) -> str:
-    return json.dumps(fit_document(result), indent=2, allow_nan=False) + "\n"
+    return json_text(fit_document(result))
 
 
 def fit_renderables(result: FitResult) -> list[Any]:

@@ -12,13 +12,13 @@ Text from a spec has its control and bidirectional characters escaped.
 
 from __future__ import annotations
 
-import json
 from typing import Any
 
 from hydrocreep import __version__
 from hydrocreep.judging import JudgeReport
 from hydrocreep.report.adoption_text import waived_text
 from hydrocreep.report.findings import RULES, findings
+from hydrocreep.report.json_text import json_text
 from hydrocreep.report.safe_text import printable
 
 __all__ = ["SARIF_SCHEMA", "file_uri_reference", "render_sarif"]
@@ -168,4 +168,4 @@ _VERDICT_RULE = {"creeps": "creep", "no-breakaway": "no-breakaway", "unstable": 
 
 
 def render_sarif(report: JudgeReport) -> str:
-    return json.dumps(sarif_document(report), indent=2) + "\n"
+    return json_text(sarif_document(report))

@@ -101,7 +101,7 @@ def sweep_units(sweep: Sweep) -> dict[str, str]:
 
 
 def render_sweep_json(sweep: Sweep) -> str:
-    return render_envelope("sweep", sweep_units(sweep), {**_header(sweep), "rows": sweep_rows(sweep)}, indent=None)
+    return render_envelope("sweep", sweep_units(sweep), {**_header(sweep), "rows": sweep_rows(sweep)}, indent=False)
 
 
 def sweep_csv_header(sweep: Sweep) -> list[str]:

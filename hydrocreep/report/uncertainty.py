@@ -10,12 +10,12 @@ total index. An infinite quantile (overdamped units have an infinite margin) is 
 
 from __future__ import annotations
 
-import json
 import math
 from typing import Any
 
 from hydrocreep.report.display import json_number, litres_per_minute, rpm, significant
 from hydrocreep.report.envelope import envelope
+from hydrocreep.report.json_text import json_text
 from hydrocreep.report.safe_text import printable
 from hydrocreep.uncertainty import QUANTILES, PointUncertainty, ProbabilityCurve, UncertaintyStudy
 
@@ -111,7 +111,7 @@ def uncertainty_document(study: UncertaintyStudy, file: str | None = None) -> di
 
 
 def render_uncertainty_json(study: UncertaintyStudy, file: str | None = None) -> str:
-    return json.dumps(uncertainty_document(study, file), indent=2, allow_nan=False) + "\n"
+    return json_text(uncertainty_document(study, file))
 
 
 def _percent(p: float) -> str:
@@ -228,7 +228,7 @@ def curve_document(curve: ProbabilityCurve, design: str, file: str | None) -> di
 
 
 def render_curve_json(curve: ProbabilityCurve, design: str, file: str | None) -> str:
-    return json.dumps(curve_document(curve, design, file), indent=2, allow_nan=False) + "\n"
+    return json_text(curve_document(curve, design, file))
 
 
 def curve_renderables(curve: ProbabilityCurve, design: str, file: str) -> list[Any]:

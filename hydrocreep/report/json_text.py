@@ -1,0 +1,39 @@
+"""The JSON text of every document hydrocreep writes: orjson, indented by two spaces, ASCII.
+
+The standard library's encoder is written in Python once it indents, and took a fifth of
+``judge`` on 1,000 specs (4.4 MB of JSON, 1.1 s; orjson 0.04 s, benchmarks/run.py). orjson
+writes the same layout (two spaces, ``[]`` and ``{}`` for empty containers) and the same
+shortest round-trip digits (a magnitude below 1e-4 as ``0.00001`` rather than ``1e-05``: the
+same number to every reader). It writes a NaN or an infinity as ``null``, the value the
+renderers already give an unknown number. Text other than ASCII is escaped as ``\\uXXXX``, as
+the standard library does, so that the document is the same bytes in every encoding.
+"""
+
+from __future__ import annotations
+
+import re
+from typing import Any
+
+__all__ = ["json_text"]
+
+_NON_ASCII = re.compile(r"[^\x00-\x7f]")
+
+
+def _escaped(match: re.Match[str]) -> str:
+    code = ord(match.group())
+    if code < 0x10000:
+        return f"\\u{code:04x}"
+    code -= 0x10000  # beyond the basic plane: a UTF-16 surrogate pair, as JSON writes it
+    return f"\\u{0xD800 + (code >> 10):04x}\\u{0xDC00 + (code & 0x3FF):04x}"
+
+
+def json_text(document: Any, *, indent: bool = True) -> str:
+    """``document`` (dicts, lists, strings, numbers, numpy scalars) as JSON text with a final
+    newline; ``indent=False`` writes it on one line."""
+    import orjson
+
+    option = orjson.OPT_SERIALIZE_NUMPY | (orjson.OPT_INDENT_2 if indent else 0)
+    text = orjson.dumps(document, option=option).decode("utf-8")
+    if not text.isascii():
+        text = _NON_ASCII.sub(_escaped, text)
+    return text + "\n"
