@@ -440,13 +440,14 @@ def _step_down(loaded: Sequence[LoadedSpec], counts: list[int], assessment: Cree
     ``on_engine`` (nonlinear fidelity): both on the exact engine, where the closed form's
     validity ends at a cavitating load."""
     from hydrocreep.load_changes import engine_floors, step_down_floor, step_down_gate
-    from hydrocreep.stick_slip import SlideSystem
 
     cavitation = np.repeat([item.spec.load.cavitation_model for item in loaded], counts)
     constant = np.repeat([item.spec.load.type != "throttle" for item in loaded], counts)
     floor = step_down_floor(assessment, transformer, fluid, conditions, cavitation, constant)
     systems: list[Any] = [None] * len(cavitation)
     if on_engine:
+        from hydrocreep.stick_slip import SlideSystem  # the engine: at nonlinear fidelity only
+
         systems = [SlideSystem.from_design(point_of(transformer, k), point_of(fluid, k), point_of(conditions, k))
                    if floor.reason[k] in ("", "cavitates") else None for k in range(len(cavitation))]
         floor = engine_floors(floor, systems, cavitation)
