@@ -36,6 +36,10 @@ ADVISABLE = tuple(q.path for q in QUANTITIES if "advice" in q.roles)
 _SPAN = 100.0          # the grid reaches from value/_SPAN to value*_SPAN
 _GRID = 401
 _BISECTIONS = 64
+#: Points a step of the boundary's search puts in each bracket: the bracket shrinks 4x a
+#: vectorised assessment instead of 2x, halving the assessments (their fixed cost, not their
+#: points, is what advice on a few points costs) for 1.5x the points.
+_SECTIONS = 3
 _GOLDEN_STEPS = 80
 #: Where the golden section stops, in the logarithm of the value: a smooth maximum's place is
 #: known only to about the square root of the margin's rounding (f(x*(1 + h)) - f(x*) ~ h^2),
@@ -236,15 +240,24 @@ def _advise_block(
     left = np.take_along_axis(grid, nearest[..., None], axis=-1)[..., 0]
     right = np.take_along_axis(grid, nearest[..., None] + 1, axis=-1)[..., 0]
     left, right = np.where(found, left, safe), np.where(found, right, safe)
-    left_pass = evaluate(left[..., None], found)[0][..., 0]
+    left_pass = np.take_along_axis(passes, nearest[..., None], axis=-1)[..., 0]
+    fractions = np.arange(1, _SECTIONS + 1) / (_SECTIONS + 1)
     for _ in range(_BISECTIONS):
         active = found & (right / left - 1.0 >= 1e-12)  # each pair stops at its own width
         if not active.any():
             break
-        middle = np.where(active, np.sqrt(left * right), safe)
-        same = evaluate(middle[..., None], active)[0][..., 0] == left_pass
-        left = np.where(active & same, middle, left)
-        right = np.where(active & ~same, middle, right)
+        # _SECTIONS points inside the bracket (in the logarithm); the first change from the
+        # left is the new bracket (with one point: bisection)
+        inside = np.exp(np.log(left)[..., None] + np.log(right / left)[..., None] * fractions)
+        inside = np.clip(inside, left[..., None], right[..., None])
+        same = evaluate(np.where(active[..., None], inside, safe[..., None]), active)[0] == left_pass[..., None]
+        first = np.argmin(same, axis=-1)   # the first point on the other side (0 if none ...)
+        crossed = ~np.all(same, axis=-1)   # ... so: whether there is one
+        new_left = np.where(first > 0, np.take_along_axis(inside, np.maximum(first - 1, 0)[..., None], axis=-1)[..., 0],
+                            left)
+        new_left = np.where(crossed, new_left, inside[..., -1])
+        new_right = np.where(crossed, np.take_along_axis(inside, first[..., None], axis=-1)[..., 0], right)
+        left, right = np.where(active, new_left, left), np.where(active, new_right, right)
     boundary = np.where(found, np.where(left_pass, left, right), safe)  # the side that passes
     boundary_margin = evaluate(boundary[..., None], found)[1][..., 0]
     best_margin, best_value = _best(evaluate, grid, margins, usable & ~found)
