@@ -9,8 +9,9 @@ Exit codes of ``judge``: 0 every point passed, 1 a point failed the gate, 2 some
 not be read or validated (the other files are still judged).
 """
 
-from __future__ import annotations
-
+# No ``from __future__ import annotations`` here: typer reads every command's annotations at
+# every start (typing.get_type_hints), and annotations kept as strings were compiled anew in
+# each run, 5 % of a judge; evaluated once at import, they come from the bytecode.
 import functools
 import os
 import sys
@@ -233,7 +234,7 @@ def _root(
     _debug = debug
 
 
-def _console(stderr: bool = False, color: str = "auto", file: IO[str] | None = None) -> Console:
+def _console(stderr: bool = False, color: str = "auto", file: IO[str] | None = None) -> "Console":
     """A console for stdout, stderr or a file. On a pipe or in a CI log (coloured or not) it is
     at least _PIPE_WIDTH wide, so that tables keep one row per line. ``auto`` styles a
     terminal unless NO_COLOR is set (then no escape codes at all, not even bold). Names in a
@@ -256,7 +257,7 @@ def _console(stderr: bool = False, color: str = "auto", file: IO[str] | None = N
     return console
 
 
-def _load(path: str, extends_root: Path | None = None) -> LoadedSpec:
+def _load(path: str, extends_root: Path | None = None) -> "LoadedSpec":
     from hydrocreep.specfile.loader import load_spec
 
     return load_spec(path, extends_root)
@@ -612,7 +613,7 @@ def nameplate(
 UNCERTAINTY_FORMATS = ("text", "json")
 
 
-def _uncertainty_curve(loaded: LoadedSpec, param: str, value_range: str | None, values: str | None, points: int,
+def _uncertainty_curve(loaded: "LoadedSpec", param: str, value_range: str | None, values: str | None, points: int,
                        point: str | None, samples: int, seed: int, sampler: str, fidelity: str, workers: int | None,
                        scheduler: str | None, output_format: str, output: str | None, plot: Path | None) -> None:
     from hydrocreep.report.uncertainty import curve_renderables, render_curve_json
