@@ -18,24 +18,27 @@ event location (terminal events, located to a few ulps of the time on the step's
 
 A throttle load needs neither: its orifice passes no flow at ``P_B = 0``, so Eq. 10 never
 drives the load pressure below zero.
+
+:class:`NumericalModel` holds the right-hand sides (callable without the loop); the loop that
+solves mode after mode and switches between them is :func:`simulate_numerically`'s.
 """
 
 from __future__ import annotations
 
 import itertools
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from hydrocreep import dynamics
-from hydrocreep.dop853 import Event, solve
+from hydrocreep.dop853 import Event, Solution, solve
 from hydrocreep.errors import InputError, ModelDomainError
 from hydrocreep.stick_slip import CAVITY, CLAMP, SLIDE, STICK, SlideSystem
 
-__all__ = ["Friction", "HybridResult", "Load", "PistonLayout", "PistonPorts", "piston_displacements", "piston_layout", "simulate_numerically"]
+__all__ = ["Friction", "HybridResult", "Load", "NumericalModel", "PistonLayout", "PistonPorts", "piston_displacements", "piston_layout", "simulate_numerically"]
 
 FloatArray = NDArray[np.float64]
 TWO_PI = 2.0 * math.pi
@@ -201,6 +204,365 @@ def piston_breakaway_pressure(system: SlideSystem, pistons: PistonPorts, angle: 
     return pressure if pressure > 0 else None
 
 
+class NumericalModel:
+    """The right-hand sides of the hybrid system at one operating point, without the integration
+    loop: the rates of each mode, the port displacements, the demand, the friction torque and
+    the breakaway margin, in SI units, each callable on its own (say, for a periodic steady
+    state with the pistons resolved).
+
+    ``layout`` selects the discrete-piston model (None: the averaged displacements of Eq. 1).
+    While an integration steps through one piston segment it sets :attr:`segment`, and the
+    displacements are that segment's formula continued (no jump inside a step); None (the
+    default) evaluates the pistons at the angle itself.
+    """
+
+    def __init__(self, system: SlideSystem, layout: PistonLayout | None = None, friction: Friction = Friction(),
+                 load: Load = Load()) -> None:
+        s = system
+        self.system, self.friction, self.load = s, friction, load
+        self.beta_V0 = s.compressibility * s.fluid_volume          # [m^3/Pa]
+        #: the viscous torque per speed (Eq. 5) [N*m*s/rad]
+        self.viscous = float(dynamics.viscous_friction_torque(s.a, s.b, 1.0, s.viscosity, s.viscous_loss))
+        #: port B's leakage per load pressure (Eq. 10) [m^3/(s*Pa)]
+        self.leak = s.leakage_coefficient * s.b / (TWO_PI * s.viscosity)
+        self.averaged = (s.a / TWO_PI, s.b / TWO_PI)
+        self.pistons = PistonPorts(layout) if layout is not None else None
+        self.segment: tuple[float, float, float, float, float] | None = None
+
+    def ports(self, phi: float) -> tuple[float, float]:
+        """(D_A, D_B) [m^3/rad] at the rotor angle ``phi`` [rad]: ``|V|/2pi`` averaged (Eq. 1), or
+        the pistons facing each port (:class:`PistonPorts`)."""
+        if self.pistons is None:
+            return self.averaged
+        if self.segment is None:
+            return self.pistons(phi)
+        return PistonPorts.continued(self.segment, phi)
+
+    def demand(self, P_B: float, t: float) -> float:
+        """The load's flow Q_B [m^3/s] at the load pressure ``P_B`` [Pa] and time ``t`` [s]: the
+        point's constant flow, or a throttle's ``K sqrt(P_B)``."""
+        if self.load.model == "throttle":
+            return self.load.throttle_coefficient * math.sqrt(max(P_B, 0.0))
+        return self.system.load_flow
+
+    def friction_torque(self, omega: float, D_A: float, D_B: float, P_B: float) -> float:
+        """The friction torque [N*m] while sliding at ``omega`` [rad/s]: Coulomb (Eq. 4) plus
+        viscous (Eq. 5); with Stribeck friction the Coulomb part rises to T_s at rest."""
+        s = self.system
+        coulomb = s.mechanical_loss * (s.supply_pressure * D_A + P_B * D_B)
+        if self.friction.model == "stribeck":
+            try:
+                weight = math.exp(-((abs(omega) / self.friction.stribeck_speed) ** self.friction.exponent))
+            except OverflowError:  # a trial stage far beyond the Stribeck speed
+                weight = 0.0
+            coulomb = coulomb + (s.static_friction_torque - coulomb) * weight
+        return coulomb + self.viscous * omega
+
+    def slide_rates(self, phi: float, omega: float, P_B: float, t: float) -> list[float]:
+        """(dphi/dt [rad/s], domega/dt [rad/s^2], dP_B/dt [Pa/s]) while sliding: Eq. 12 for the
+        rotor, Eq. 10 for port B."""
+        s = self.system
+        D_A, D_B = self.ports(phi)
+        torque = s.supply_pressure * D_A - P_B * D_B - self.friction_torque(omega, D_A, D_B, P_B)
+        return [omega, torque / s.rotor_inertia, (omega * D_B - self.leak * P_B - self.demand(P_B, t)) / self.beta_V0]
+
+    def held_rates(self, phi: float, omega: float, t: float, cavity: bool = False) -> list[float]:
+        """(dphi/dt, domega/dt) while P_B is held at 0 (clamp or cavity: Eq. 12 at P_B = 0), and
+        with ``cavity`` the void's growth dV_c/dt [m^3/s], the demand the rotor does not meet."""
+        s = self.system
+        D_A, D_B = self.ports(phi)
+        rates = [omega, (s.supply_pressure * D_A - self.friction_torque(omega, D_A, D_B, 0.0)) / s.rotor_inertia]
+        if cavity:
+            rates.append(self.demand(0.0, t) - omega * D_B)
+        return rates
+
+    def stick_rate(self, P_B: float, t: float) -> float:
+        """dP_B/dt [Pa/s] with the rotor at rest: Eq. 10 without the rotor's flow."""
+        return (-self.leak * P_B - self.demand(P_B, t)) / self.beta_V0
+
+    def delivery_balance(self, phi: float, omega: float, t: float) -> float:
+        """What the rotor delivers over the demand at P_B = 0, ``omega D_B - Q_B`` [m^3/s]: a
+        clamp ends where it turns positive."""
+        _D_A, D_B = self.ports(phi)
+        return omega * D_B - self.demand(0.0, t)
+
+    def breakaway_margin(self, phi: float, P_B: float) -> float:
+        """The torque [N*m] by which the rotor at rest at ``phi`` exceeds its breakaway level:
+        Eq. 12 at rest against the impulse ``T_s - T_c`` (Coulomb, Eq. 4), or the driving torque
+        against T_s (Stribeck, continuous at rest). It breaks away where this turns positive."""
+        s = self.system
+        D_A, D_B = self.ports(phi)
+        P_A = s.supply_pressure
+        if self.friction.model == "stribeck":
+            return P_A * D_A - P_B * D_B - s.static_friction_torque
+        C_f = s.mechanical_loss
+        return P_A * D_A * (1 - C_f) - P_B * D_B * (1 + C_f) - s.impulse_torque
+
+    def start_state(self, start_angle: float | None) -> tuple[float, float]:
+        """(phi [rad], P_B [Pa]) at breakaway, t = 0 (Eq. 14): the averaged start state, or with
+        the pistons and a ``start_angle`` the load pressure at which the pistons there break
+        the rotor away."""
+        s = self.system
+        phi, P_B = float(start_angle or 0.0), s.start_pressure
+        if self.friction.model == "stribeck":
+            P_B = (s.supply_pressure * s.a - TWO_PI * s.static_friction_torque) / s.b   # breaks away at T_s
+        if self.pistons is not None and start_angle is not None:
+            found = piston_breakaway_pressure(s, self.pistons, phi, self.friction)
+            if found is None:
+                raise InputError(f"at a rotor angle of {math.degrees(phi):.4g} deg the pistons facing port A cannot "
+                                 "overcome the static friction with a positive load pressure: the rotor does not "
+                                 "break away there")
+            P_B = found
+        return phi, P_B
+
+
+class _Progress:
+    """The progress callback, advanced with the simulated time: the right-hand sides see every
+    time the integrator reaches, so each 1/200 of the duration is reported as it is passed.
+    Trial times of a step can run ahead of the accepted ones: what is reported only grows."""
+
+    def __init__(self, progress: object | None, duration: float) -> None:
+        self.progress, self.duration = progress, duration
+        self.next_report = duration / 200.0
+        self.reported = 0.0
+
+    def report(self, t: float) -> None:
+        if self.progress is not None and t > self.reported:
+            self.reported = t
+            self.progress(min(t / self.duration, 1.0))  # type: ignore[operator]
+
+    def tick(self, t: float) -> None:
+        if t >= self.next_report:
+            self.report(t)
+            self.next_report = t + self.duration / 200.0
+
+
+@dataclass
+class _Trace:
+    """The samples of the modes as the integration hands them over, one array per solve."""
+
+    times: list[FloatArray] = field(default_factory=list)
+    speeds: list[FloatArray] = field(default_factory=list)
+    pressures: list[FloatArray] = field(default_factory=list)
+    volumes: list[FloatArray] = field(default_factory=list)
+    states: list[NDArray[np.object_]] = field(default_factory=list)
+
+    def add(self, kind: str, times: FloatArray, speed: FloatArray | None = None,
+            pressure: FloatArray | None = None, volume: FloatArray | None = None) -> None:
+        """One solve's samples in mode ``kind``; what is not given is 0 there."""
+        self.times.append(times)
+        self.speeds.append(np.zeros_like(times) if speed is None else speed)
+        self.pressures.append(np.zeros_like(times) if pressure is None else pressure)
+        self.volumes.append(np.zeros_like(times) if volume is None else volume)
+        self.states.append(np.full(times.shape, kind, dtype=object))
+
+
+_Solved = tuple[FloatArray, FloatArray, float, list[float], int | None]
+
+
+class _Integration:
+    """The integration loop of :func:`simulate_numerically`: one solve per mode and piston
+    segment, switched by the events of each mode (the module docstring)."""
+
+    def __init__(self, model: NumericalModel, duration: float, cavitation: str, rtol: float,
+                 samples_per_period: int, progress: _Progress, locate_transitions: bool) -> None:
+        s, pistons = model.system, model.pistons
+        self.model, self.duration, self.cavitation, self.rtol, self.progress = model, duration, cavitation, rtol, progress
+        self.period = TWO_PI / max(s.natural_frequency, 1e-9)
+        self.max_step = self.period / samples_per_period
+        # With pistons, D_A and D_B jump where a piston crosses a port edge. Those angles are
+        # located as events and the integration restarts there, so that no step straddles a jump
+        # (stepping over them cost ~8 rejected steps each, and a step of an eighth of the pitch
+        # throughout); the samples come from the integrator's dense output on a fixed grid.
+        self.segmented = pistons is not None and locate_transitions
+        if pistons is not None and not self.segmented:
+            # resolve each piston's passage over a port edge: a step of a fraction of the pitch
+            self.max_step = min(self.max_step, pistons.pitch / max(abs(s.steady_speed), 1.0) / 8)
+        self.grid = np.append(np.arange(0.0, duration, self.max_step), duration).tolist() if self.segmented else None
+        self.step_size: float | None = None
+        self.trace = _Trace()
+        self.stop_times: list[float] = []
+        self.restart_times: list[float] = []
+        self.clamped = 0.0
+        self.void = self.peak = self.largest = 0.0   # the open void, its largest so far, the largest of the run [m^3]
+        self.direction = 0                 # the delivery-demand crossing the cavity waits for (0: from its sign)
+        self.refilled = math.nan
+
+    # the right-hand sides and events of the modes, in the integrator's (t, y) form
+    def _slide(self, t: float, y: list[float]) -> list[float]:
+        self.progress.tick(t)
+        return self.model.slide_rates(y[0], y[1], y[2], t)
+
+    def _held(self, t: float, y: list[float]) -> list[float]:
+        self.progress.tick(t)
+        return self.model.held_rates(y[0], y[1], t, cavity=len(y) == 3)
+
+    def _stick(self, t: float, y: list[float]) -> list[float]:
+        self.progress.tick(t)
+        return [self.model.stick_rate(y[0], t)]
+
+    def _delivers(self, t: float, y: list[float]) -> float:
+        return self.model.delivery_balance(y[0], y[1], t)
+
+    def next_edge(self, phi: float) -> float:
+        """The first transition angle beyond phi (one just reached, within rounding, is past)."""
+        pistons = self.model.pistons
+        assert pistons is not None
+        margin = 1e-9 * pistons.pitch
+        turns = math.floor(phi / pistons.pitch)
+        for shift in (0, 1, 2):
+            for start in pistons.starts:
+                edge = (turns + shift) * pistons.pitch + start
+                if edge > phi + margin:
+                    return edge
+        raise AssertionError("unreachable: every pitch holds a transition")
+
+    def integrate(self, fun: Any, t0: float, y0: list[float], events: list[Event], atol: list[float]) -> _Solved:
+        """One solve from t0 in a mode whose first state is the rotor angle: (times, states (one
+        row a state variable), end time, end state, index of the event that ended it)."""
+        if self.segmented:
+            solution, times, states = self._integrate_segment(fun, t0, y0, events, atol)
+        else:
+            solution = solve(fun, t0, y0, self.duration, rtol=self.rtol, atol=atol, max_step=self.max_step,
+                             events=events)
+            times, states = solution.times, solution.states
+        self.model.segment = None
+        _check(solution)
+        return np.array(times), np.array(states).T, solution.t_final, solution.y_final, solution.event
+
+    def _integrate_segment(self, fun: Any, t0: float, y0: list[float], events: list[Event],
+                           atol: list[float]) -> tuple[Solution, list[float], list[list[float]]]:
+        """One solve up to the next piston transition at most, sampled on the fixed grid."""
+        pistons = self.model.pistons
+        assert pistons is not None  # segmented only with pistons
+        phi0 = y0[0]
+        edge = self.next_edge(phi0)
+        self.model.segment = pistons.segment(0.5 * (phi0 + edge))
+
+        def crossing(_: float, y: list[float]) -> float:
+            return y[0] - edge
+
+        # restart with the step size the last segment ended with: a fresh start would
+        # guess small and climb, with rejected steps, at every one of the transitions
+        first = None if self.step_size is None else min(self.step_size, self.duration - t0)
+        solution = solve(fun, t0, y0, self.duration, rtol=self.rtol, atol=atol, max_step=self.period / 4,
+                         events=[*events, (crossing, 1)], samples=self.grid, first_step=first)
+        if len(solution.times) >= 3:
+            self.step_size = min(solution.times[-2] - solution.times[-3], self.period / 4)
+        # each segment's samples begin with its start state and end with its end state, so
+        # the trace holds t = 0 and every transition
+        return solution, [t0, *solution.sample_times, solution.t_final], [y0, *solution.samples, solution.y_final]
+
+    def slide(self, t: float, phi: float, omega: float, P_B: float) -> tuple[str, float, list[float]]:
+        """Slide from ``t`` until a stop, the load pressure reaching 0 (a held load) or the end:
+        (the next mode, its start time, its state)."""
+        held = self.cavitation in ("cavity", "clamp") and self.model.load.model == "flow"
+        events: list[Event] = [(_stops, -1), (_cavitates, -1)] if held else [(_stops, -1)]
+        t_s, y_s, t, end, which = self.integrate(self._slide, t, [phi, omega, P_B], events, [1e-9, 1e-9, 1e-3])
+        self.trace.add(SLIDE, t_s, y_s[1], y_s[2])
+        if which == 0:
+            self.stop_times.append(t)
+            return STICK, t, [end[0], 0.0, end[2]]
+        if which is not None and which < len(events):
+            self.void = 0.0
+            return (CAVITY if self.cavitation == "cavity" else CLAMP), t, [end[0], end[1], 0.0]
+        return SLIDE, t, list(end)
+
+    def stick(self, t: float, phi: float, P_B: float) -> tuple[str, float, list[float]]:
+        """At rest at ``phi`` from ``t`` until the breakaway margin turns positive or the end."""
+        model = self.model
+
+        def released(_: float, y: list[float]) -> float:
+            return model.breakaway_margin(phi, y[0])
+
+        stuck = solve(self._stick, t, [P_B], self.duration, rtol=self.rtol, atol=[1e-3],
+                      max_step=max(self.max_step, self.period / 20), events=[(released, 1)])
+        _check(stuck)
+        t_s = np.array(stuck.times)
+        self.trace.add(STICK, t_s, pressure=np.array(stuck.states)[:, 0])
+        t, P_B = stuck.t_final, stuck.y_final[0]
+        if stuck.status == 1:
+            self.restart_times.append(t)
+            return SLIDE, t, [phi, 0.0, P_B]
+        return STICK, t, [phi, 0.0, P_B]
+
+    def clamp(self, t: float, phi: float, omega: float) -> tuple[str, float, list[float]]:
+        """P_B held at 0 from ``t`` until the rotor delivers the demand (the load yields)."""
+        start = t
+        t_s, y_s, t, end, which = self.integrate(self._held, t, [phi, omega], [(self._delivers, 1)], [1e-9, 1e-9])
+        self.trace.add(CLAMP, t_s, y_s[1])
+        self.clamped += t - start
+        return (SLIDE if which == 0 else CLAMP), t, [end[0], end[1], 0.0]
+
+    def cavity(self, t: float, phi: float, omega: float) -> tuple[str, float, list[float]]:
+        """P_B at 0 with a void open from ``t`` until the rotor has refilled it.
+
+        The void's local maxima are where the delivery overtakes the demand (an upward crossing
+        of omega D_B - Q_B) or at a piston transition, where D_B jumps: both end a solve, so the
+        largest is taken from the engine's own ends, never from samples. The crossing event is
+        armed in the direction the balance can next cross, so that a restart at the crossing
+        just found does not stop again at once.
+        """
+        start = t
+        if self.direction == 0:   # entering the cavity, or past a piston transition
+            self.direction = 1 if self._delivers(t, [phi, omega]) < 0.0 else -1
+        t_s, y_s, t, end, which = self.integrate(self._held, t, [phi, omega, self.void],
+                                                 [(_refills, -1), (self._delivers, self.direction)],
+                                                 [1e-9, 1e-9, 1e-12])
+        self.trace.add(CAVITY, t_s, y_s[1], volume=y_s[2])
+        self.clamped += t - start
+        phi, omega, self.void = end
+        self.peak = max(self.peak, self.void)
+        # at the crossing just found the balance is zero to rounding: the next is the other way
+        self.direction = -self.direction if which == 1 else 0
+        if which != 0:
+            return CAVITY, t, [phi, omega, 0.0]
+        if self.peak > self.largest:
+            self.largest, self.refilled = self.peak, t
+        self.void = self.peak = 0.0
+        return SLIDE, t, [phi, omega, 0.0]
+
+    def run(self, phi: float, P_B: float) -> HybridResult:
+        """From breakaway at ``(phi, P_B)``, t = 0, to the end of the duration."""
+        t, mode, y = 0.0, SLIDE, [phi, 0.0, P_B]
+        while t < self.duration:
+            if mode == SLIDE:
+                mode, t, y = self.slide(t, *y)
+            elif mode == STICK:
+                mode, t, y = self.stick(t, y[0], y[2])
+            elif mode == CLAMP:
+                mode, t, y = self.clamp(t, y[0], y[1])
+            else:
+                mode, t, y = self.cavity(t, y[0], y[1])
+            self.progress.report(t)
+        return self._result(mode)
+
+    def _result(self, mode: str) -> HybridResult:
+        if mode == CAVITY and self.peak > self.largest:   # a cavity still open at the end
+            self.largest, self.refilled = self.peak, math.inf
+        trace = self.trace
+        return HybridResult(np.concatenate(trace.times), np.concatenate(trace.speeds), np.concatenate(trace.pressures),
+                            np.concatenate(trace.states), self.stop_times, self.restart_times, self.clamped,
+                            np.concatenate(trace.volumes), self.largest, self.refilled)
+
+
+def _stops(_: float, y: list[float]) -> float:
+    return y[1]
+
+
+def _cavitates(_: float, y: list[float]) -> float:
+    return y[2]
+
+
+def _refills(_: float, y: list[float]) -> float:
+    return y[2]
+
+
+def _check(solution: Solution) -> None:
+    if solution.status == -1:
+        raise ModelDomainError(f"the numerical integration failed at t = {solution.t_final:.6g} s: {solution.message}")
+
+
 def simulate_numerically(
     system: SlideSystem, duration: float, *, layout: PistonLayout | None = None, friction: Friction = Friction(),
     load: Load = Load(), cavitation: str = "clamp", rtol: float = 1e-10, samples_per_period: int = 200,
@@ -220,248 +582,8 @@ def simulate_numerically(
     if start_angle is not None and not abs(start_angle) <= TWO_PI:
         raise InputError(f"the start angle must lie within one revolution, -360 to 360 deg; got "
                          f"{math.degrees(start_angle):.6g} deg")
-    s = system
-    beta_V0 = s.compressibility * s.fluid_volume
-    J, mu, C_f = s.rotor_inertia, s.viscosity, s.mechanical_loss
-    viscous = float(dynamics.viscous_friction_torque(s.a, s.b, 1.0, mu, s.viscous_loss))  # per rad/s (Eq. 5)
-    leak = s.leakage_coefficient * s.b / (TWO_PI * mu)
-    P_A = s.supply_pressure
-
-    averaged = (s.a / TWO_PI, s.b / TWO_PI)
-    pistons = PistonPorts(layout) if layout is not None else None
-
-    # the segment the integration is in: its formula holds, continued, until the transition
-    current: list[Any] = [None]
-
-    def ports(phi: float) -> tuple[float, float]:
-        if pistons is None:
-            return averaged
-        if current[0] is None:
-            return pistons(phi)
-        return PistonPorts.continued(current[0], phi)
-
-    def demand(P_B: float) -> float:
-        if load.model == "throttle":
-            return load.throttle_coefficient * math.sqrt(max(P_B, 0.0))
-        return s.load_flow
-
-    def friction_torque(omega: float, D_A: float, D_B: float, P_B: float) -> float:
-        coulomb = C_f * (P_A * D_A + P_B * D_B)
-        if friction.model == "stribeck":
-            try:
-                weight = math.exp(-((abs(omega) / friction.stribeck_speed) ** friction.exponent))
-            except OverflowError:  # a trial stage far beyond the Stribeck speed
-                weight = 0.0
-            coulomb = coulomb + (s.static_friction_torque - coulomb) * weight
-        return coulomb + viscous * omega
-
-    # The progress advances with the simulated time: the right-hand side sees every time the
-    # integrator reaches, so it reports each 1/200 of the duration as it is passed.
-    # Trial times of a step can run ahead of the accepted ones: what is reported only grows.
-    next_report = [duration / 200.0]
-    reported = [0.0]
-
-    def report(t: float) -> None:
-        if progress is not None and t > reported[0]:
-            reported[0] = t
-            progress(min(t / duration, 1.0))  # type: ignore[operator]
-
-    def tick(t: float) -> None:
-        if t >= next_report[0]:
-            report(t)
-            next_report[0] = t + duration / 200.0
-
-    def slide(t: float, y: list[float]) -> list[float]:
-        tick(t)
-        phi, omega, P_B = y
-        D_A, D_B = ports(phi)
-        torque = P_A * D_A - P_B * D_B - friction_torque(omega, D_A, D_B, P_B)
-        return [omega, torque / J, (omega * D_B - leak * P_B - demand(P_B)) / beta_V0]
-
-    def clamp(t: float, y: list[float]) -> list[float]:
-        tick(t)
-        phi, omega = y[0], y[1]
-        D_A, D_B = ports(phi)
-        rates = [omega, (P_A * D_A - friction_torque(omega, D_A, D_B, 0.0)) / J]
-        if len(y) == 3:   # the cavity: its void grows by the demand the rotor does not meet
-            rates.append(demand(0.0) - omega * D_B)
-        return rates
-
-    def stick(t: float, y: list[float]) -> list[float]:
-        tick(t)
-        return [(-leak * y[0] - demand(y[0])) / beta_V0]
-
-    def breakaway_margin(phi: float, P_B: float) -> float:
-        D_A, D_B = ports(phi)
-        if friction.model == "stribeck":
-            return P_A * D_A - P_B * D_B - s.static_friction_torque
-        return P_A * D_A * (1 - C_f) - P_B * D_B * (1 + C_f) - s.impulse_torque
-
-    def stops(_: float, y: list[float]) -> float:
-        return y[1]
-
-    def cavitates(_: float, y: list[float]) -> float:
-        return y[2]
-
-    def delivers(_: float, y: list[float]) -> float:
-        _D_A, D_B = ports(y[0])
-        return y[1] * D_B - demand(0.0)
-
-    def refills(_: float, y: list[float]) -> float:
-        return y[2]
-
-    period = TWO_PI / max(s.natural_frequency, 1e-9)
-    max_step = period / samples_per_period
-    # With pistons, D_A and D_B jump where a piston crosses a port edge. Those angles are
-    # located as events and the integration restarts there, so that no step straddles a jump
-    # (stepping over them cost ~8 rejected steps each, and a step of an eighth of the pitch
-    # throughout); the samples come from the integrator's dense output on a fixed grid.
-    segmented = pistons is not None and locate_transitions
-    if pistons is not None and not segmented:
-        # resolve each piston's passage over a port edge: a step of a fraction of the pitch
-        max_step = min(max_step, pistons.pitch / max(abs(s.steady_speed), 1.0) / 8)
-    grid = np.append(np.arange(0.0, duration, max_step), duration).tolist() if segmented else None
-
-    def next_edge(phi: float) -> float:
-        """The first transition angle beyond phi (one just reached, within rounding, is past)."""
-        assert pistons is not None
-        margin = 1e-9 * pistons.pitch
-        turns = math.floor(phi / pistons.pitch)
-        for shift in (0, 1, 2):
-            for start in pistons.starts:
-                edge = (turns + shift) * pistons.pitch + start
-                if edge > phi + margin:
-                    return edge
-        raise AssertionError("unreachable: every pitch holds a transition")
-
-    step_size: list[float | None] = [None]
-
-    def integrate(fun: Any, t0: float, y0: list[float], events: list[Event], atol: list[float],
-                  phi0: float | None = None) -> tuple[FloatArray, FloatArray, float, list[float], int | None]:
-        """One solve from t0: (times, states (one row a state variable), end time, end state,
-        index of the event that ended it)."""
-        if segmented and phi0 is not None:
-            assert pistons is not None  # segmented only with pistons
-            edge = next_edge(phi0)
-            current[0] = pistons.segment(0.5 * (phi0 + edge))
-
-            def crossing(_: float, y: list[float]) -> float:
-                return y[0] - edge
-
-            # restart with the step size the last segment ended with: a fresh start would
-            # guess small and climb, with rejected steps, at every one of the transitions
-            solution = solve(fun, t0, y0, duration, rtol=rtol, atol=atol, max_step=period / 4,
-                             events=[*events, (crossing, 1)], samples=grid,
-                             first_step=None if step_size[0] is None else min(step_size[0], duration - t0))
-            if len(solution.times) >= 3:
-                step_size[0] = min(solution.times[-2] - solution.times[-3], period / 4)
-            # each segment's samples begin with its start state and end with its end state, so
-            # the trace holds t = 0 and every transition
-            times = [t0, *solution.sample_times, solution.t_final]
-            states = [y0, *solution.samples, solution.y_final]
-        else:
-            solution = solve(fun, t0, y0, duration, rtol=rtol, atol=atol, max_step=max_step, events=events)
-            times, states = solution.times, solution.states
-        current[0] = None
-        if solution.status == -1:
-            raise ModelDomainError(f"the numerical integration failed at t = {solution.t_final:.6g} s: {solution.message}")
-        return np.array(times), np.array(states).T, solution.t_final, solution.y_final, solution.event
-
-    times: list[FloatArray] = []
-    speeds: list[FloatArray] = []
-    pressures: list[FloatArray] = []
-    states: list[NDArray[np.object_]] = []
-    stop_times: list[float] = []
-    restart_times: list[float] = []
-    clamped = 0.0
-    volumes: list[FloatArray] = []
-    void = peak = largest = 0.0   # the open void, its largest so far, the largest of the run [m^3]
-    direction = 0                 # the delivery-demand crossing the cavity waits for (0: from its sign)
-    refilled = math.nan
-    t, phi, omega, P_B, mode = 0.0, float(start_angle or 0.0), 0.0, s.start_pressure, SLIDE
-    if friction.model == "stribeck":
-        P_B = (P_A * s.a - TWO_PI * s.static_friction_torque) / s.b   # breaks away at T_s
-    if pistons is not None and start_angle is not None:
-        found = piston_breakaway_pressure(s, pistons, phi, friction)
-        if found is None:
-            raise InputError(f"at a rotor angle of {math.degrees(phi):.4g} deg the pistons facing port A cannot "
-                             "overcome the static friction with a positive load pressure: the rotor does not "
-                             "break away there")
-        P_B = found
-    while t < duration:
-        if mode == SLIDE:
-            held = cavitation in ("cavity", "clamp") and load.model == "flow"
-            events: list[Event] = [(stops, -1), (cavitates, -1)] if held else [(stops, -1)]
-            t_s, y_s, t, end, which = integrate(slide, t, [phi, omega, P_B], events, [1e-9, 1e-9, 1e-3], phi)
-            times.append(t_s)
-            speeds.append(y_s[1])
-            pressures.append(y_s[2])
-            volumes.append(np.zeros_like(t_s))
-            states.append(np.full(t_s.shape, SLIDE, dtype=object))
-            phi, omega, P_B = end
-            if which == 0:
-                mode, omega = STICK, 0.0
-                stop_times.append(t)
-            elif which is not None and which < len(events):
-                mode, P_B, void = (CAVITY if cavitation == "cavity" else CLAMP), 0.0, 0.0
-        elif mode == STICK:
-            def released(_: float, y: list[float], phi: float = phi) -> float:
-                return breakaway_margin(phi, y[0])
-
-            stuck = solve(stick, t, [P_B], duration, rtol=rtol, atol=[1e-3], max_step=max(max_step, period / 20),
-                          events=[(released, 1)])
-            if stuck.status == -1:
-                raise ModelDomainError(f"the numerical integration failed at t = {stuck.t_final:.6g} s: {stuck.message}")
-            t_s = np.array(stuck.times)
-            times.append(t_s)
-            speeds.append(np.zeros_like(t_s))
-            pressures.append(np.array(stuck.states)[:, 0])
-            volumes.append(np.zeros_like(t_s))
-            states.append(np.full(t_s.shape, STICK, dtype=object))
-            t, P_B = stuck.t_final, stuck.y_final[0]
-            if stuck.status == 1:
-                mode = SLIDE
-                restart_times.append(t)
-        elif mode == CLAMP:
-            start = t
-            t_s, y_s, t, end, which = integrate(clamp, t, [phi, omega], [(delivers, 1)], [1e-9, 1e-9], phi)
-            times.append(t_s)
-            speeds.append(y_s[1])
-            pressures.append(np.zeros_like(t_s))
-            volumes.append(np.zeros_like(t_s))
-            states.append(np.full(t_s.shape, CLAMP, dtype=object))
-            clamped += t - start
-            phi, omega = end
-            if which == 0:
-                mode, P_B = SLIDE, 0.0
-        else:
-            # The void's local maxima are where the delivery overtakes the demand (an upward
-            # crossing of omega D_B - Q_B) or at a piston transition, where D_B jumps: both end
-            # a solve, so the largest is taken from the engine's own ends, never from samples.
-            # The crossing event is armed in the direction the balance can next cross, so that a
-            # restart at the crossing just found does not stop again at once.
-            start = t
-            if direction == 0:   # entering the cavity, or past a piston transition
-                direction = 1 if delivers(t, [phi, omega]) < 0.0 else -1
-            t_s, y_s, t, end, which = integrate(clamp, t, [phi, omega, void], [(refills, -1), (delivers, direction)],
-                                                [1e-9, 1e-9, 1e-12], phi)
-            times.append(t_s)
-            speeds.append(y_s[1])
-            pressures.append(np.zeros_like(t_s))
-            volumes.append(y_s[2])
-            states.append(np.full(t_s.shape, CAVITY, dtype=object))
-            clamped += t - start
-            phi, omega, void = end
-            peak = max(peak, void)
-            # at the crossing just found the balance is zero to rounding: the next is the other way
-            direction = -direction if which == 1 else 0
-            if which == 0:
-                if peak > largest:
-                    largest, refilled = peak, t
-                mode, P_B, void, peak = SLIDE, 0.0, 0.0, 0.0
-        report(t)
-    if mode == CAVITY and peak > largest:   # a cavity still open at the end
-        largest, refilled = peak, math.inf
-    return HybridResult(np.concatenate(times), np.concatenate(speeds), np.concatenate(pressures),
-                        np.concatenate(states), stop_times, restart_times, clamped, np.concatenate(volumes),
-                        largest, refilled)
+    model = NumericalModel(system, layout, friction, load)
+    phi, P_B = model.start_state(start_angle)
+    integration = _Integration(model, duration, cavitation, rtol, samples_per_period, _Progress(progress, duration),
+                               locate_transitions)
+    return integration.run(phi, P_B)
