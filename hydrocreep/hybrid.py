@@ -25,8 +25,10 @@ solves mode after mode and switches between them is :func:`simulate_numerically`
 
 from __future__ import annotations
 
+import bisect
 import itertools
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -38,7 +40,7 @@ from hydrocreep.dop853 import Event, Solution, solve
 from hydrocreep.errors import InputError, ModelDomainError
 from hydrocreep.stick_slip import CAVITY, CLAMP, SLIDE, STICK, SlideSystem
 
-__all__ = ["Friction", "HybridResult", "Load", "NumericalModel", "PistonLayout", "PistonPorts", "piston_displacements", "piston_layout", "simulate_numerically"]
+__all__ = ["DemandSchedule", "Friction", "HybridResult", "Load", "LoadChange", "NumericalModel", "PistonLayout", "PistonPorts", "piston_displacements", "piston_layout", "simulate_numerically"]
 
 FloatArray = NDArray[np.float64]
 TWO_PI = 2.0 * math.pi
@@ -184,6 +186,8 @@ class HybridResult:
     #: transition) and the time that cavity refilled [s] (inf: never; NaN: no cavity)
     largest_cavity: float = 0.0
     largest_cavity_refill: float = math.nan
+    #: per load change: (time [s], new load flow [m^3/s], lowest speed after it [rad/s], stops it caused)
+    load_changes: list[tuple[float, float, float, int]] = field(default_factory=list)
 
 
 def piston_breakaway_pressure(system: SlideSystem, pistons: PistonPorts, angle: float,
@@ -204,22 +208,87 @@ def piston_breakaway_pressure(system: SlideSystem, pistons: PistonPorts, angle: 
     return pressure if pressure > 0 else None
 
 
+#: A load change of the numerical engine: (time [s], new load flow Q_B [m^3/s], ramp time [s]):
+#: from ``time`` the demand moves linearly to the new flow over the ramp time (0: a step).
+LoadChange = tuple[float, float, float]
+
+
+@dataclass(frozen=True)
+class DemandSchedule:
+    """The load's demand Q_B(t) [m^3/s] of a flow load with load changes: piecewise linear,
+    one piece ``(start [s], flow at start [m^3/s], slope [m^3/s^2])`` from each knot to the next.
+
+    A step's instant starts the piece after it; a ramp starts one piece and ends where the next
+    starts. The integration never lets a step straddle a knot (:meth:`DemandSchedule.knots`).
+    """
+
+    pieces: tuple[tuple[float, float, float], ...]
+
+    @classmethod
+    def of(cls, initial_flow: float, changes: Sequence[LoadChange]) -> DemandSchedule:
+        """From the point's flow [m^3/s] at t = 0 and the changes (in any order; a change at the
+        time of another replaces it, as in the exact engine)."""
+        pieces = [(0.0, float(initial_flow), 0.0)]
+        for at, flow, over in sorted(_checked_change(change) for change in changes):
+            start, value, slope = pieces[-1]
+            if at < start:
+                raise InputError(f"a load change at {at:.6g} s begins before the ramp before it ends, at {start:.6g} s")
+            now = value + slope * (at - start) if slope else value
+            if at == start and slope == 0.0:
+                pieces.pop()
+            if over > 0.0:
+                pieces += [(at, now, (flow - now) / over), (at + over, flow, 0.0)]
+            else:
+                pieces.append((at, flow, 0.0))
+        return cls(tuple(pieces))
+
+    def piece_at(self, t: float) -> int:
+        """The piece that holds ``t`` [s] (the one that starts there, at a knot)."""
+        return max(bisect.bisect_right([piece[0] for piece in self.pieces], t) - 1, 0)
+
+    def flow(self, t: float, piece: int | None = None) -> float:
+        """Q_B [m^3/s] at ``t`` [s]; in ``piece``, its formula continued past its ends."""
+        start, value, slope = self.pieces[self.piece_at(t) if piece is None else piece]
+        return value + slope * (t - start) if slope else value
+
+    def knots(self) -> list[float]:
+        """The instants [s] after 0 where the demand's formula changes."""
+        return [piece[0] for piece in self.pieces if piece[0] > 0.0]
+
+
+def _checked_change(change: Sequence[float]) -> LoadChange:
+    at, flow, over = (float(x) for x in change)
+    if not (math.isfinite(at) and at >= 0.0 and math.isfinite(flow) and flow >= 0.0 and math.isfinite(over)
+            and over >= 0.0):
+        raise InputError(f"a load change needs a time >= 0, a load flow >= 0 and a ramp time >= 0, not "
+                         f"({at:g} s, {flow:g} m^3/s, {over:g} s)")
+    return at, flow, over
+
+
 class NumericalModel:
     """The right-hand sides of the hybrid system at one operating point, without the integration
     loop: the rates of each mode, the port displacements, the demand, the friction torque and
     the breakaway margin, in SI units, each callable on its own (say, for a periodic steady
     state with the pistons resolved).
 
-    ``layout`` selects the discrete-piston model (None: the averaged displacements of Eq. 1).
+    ``layout`` selects the discrete-piston model (None: the averaged displacements of Eq. 1);
+    ``changes`` change a flow load's demand over time (:class:`DemandSchedule`).
     While an integration steps through one piston segment it sets :attr:`segment`, and the
     displacements are that segment's formula continued (no jump inside a step); None (the
-    default) evaluates the pistons at the angle itself.
+    default) evaluates the pistons at the angle itself. :attr:`piece` does the same for the
+    demand's pieces.
     """
 
     def __init__(self, system: SlideSystem, layout: PistonLayout | None = None, friction: Friction = Friction(),
-                 load: Load = Load()) -> None:
+                 load: Load = Load(), changes: Sequence[LoadChange] = ()) -> None:
         s = system
         self.system, self.friction, self.load = s, friction, load
+        if changes and load.model != "flow":
+            raise InputError("load changes change a flow load's demand; a throttle load takes none")
+        self.schedule = DemandSchedule.of(s.load_flow, changes) if changes else None
+        #: the load changes, checked, in time order
+        self.changes = sorted(_checked_change(change) for change in changes)
+        self.piece: int | None = None
         self.beta_V0 = s.compressibility * s.fluid_volume          # [m^3/Pa]
         #: the viscous torque per speed (Eq. 5) [N*m*s/rad]
         self.viscous = float(dynamics.viscous_friction_torque(s.a, s.b, 1.0, s.viscosity, s.viscous_loss))
@@ -240,9 +309,12 @@ class NumericalModel:
 
     def demand(self, P_B: float, t: float) -> float:
         """The load's flow Q_B [m^3/s] at the load pressure ``P_B`` [Pa] and time ``t`` [s]: the
-        point's constant flow, or a throttle's ``K sqrt(P_B)``."""
+        point's constant flow, the load changes' :class:`DemandSchedule`, or a throttle's
+        ``K sqrt(P_B)``."""
         if self.load.model == "throttle":
             return self.load.throttle_coefficient * math.sqrt(max(P_B, 0.0))
+        if self.schedule is not None:
+            return self.schedule.flow(t, self.piece)
         return self.system.load_flow
 
     def friction_torque(self, omega: float, D_A: float, D_B: float, P_B: float) -> float:
@@ -297,6 +369,30 @@ class NumericalModel:
             return P_A * D_A - P_B * D_B - s.static_friction_torque
         C_f = s.mechanical_loss
         return P_A * D_A * (1 - C_f) - P_B * D_B * (1 + C_f) - s.impulse_torque
+
+    def steady_state(self) -> tuple[float, float]:
+        """(omega [rad/s], P_B [Pa]) of the averaged model's steady running at the point's flow
+        (Eq. 17, and Eq. 12 at omega' = 0), for a flow load (with the pistons, the averaged steady
+        state at the start angle; their ripple grows from it). A Stribeck friction has the same
+        steady state where its excess over the Coulomb level has died out at the steady speed
+        (below 1e-15 of T_s - T_c, under the rounding of the torques); elsewhere it has no closed
+        form and is refused."""
+        s = self.system
+        if self.load.model != "flow":
+            raise InputError("a steady start needs a constant-flow load (a throttle's steady state has no closed form "
+                             "here)")
+        speed = s.steady_speed
+        pressure = float(s.pressure_for(speed, 0.0))
+        if not (speed > 0.0 and math.isfinite(pressure)):
+            raise InputError("the point has no steady running to start from (its steady speed is not positive)")
+        if self.friction.model == "stribeck":
+            ratio = speed / self.friction.stribeck_speed
+            if not (ratio > 1.0 and self.friction.exponent * math.log(ratio) >= math.log(15 * math.log(10))):
+                raise InputError(f"a steady start with Stribeck friction needs a steady speed ({speed:.4g} rad/s) where "
+                                 f"the Stribeck excess has died out (the Stribeck speed is "
+                                 f"{self.friction.stribeck_speed:.4g} rad/s): the steady state is the Coulomb one only "
+                                 "there")
+        return speed, pressure
 
     def start_state(self, start_angle: float | None) -> tuple[float, float]:
         """(phi [rad], P_B [Pa]) at breakaway, t = 0 (Eq. 14): the averaged start state, or with
@@ -387,6 +483,15 @@ class _Integration:
         self.void = self.peak = self.largest = 0.0   # the open void, its largest so far, the largest of the run [m^3]
         self.direction = 0                 # the delivery-demand crossing the cavity waits for (0: from its sign)
         self.refilled = math.nan
+        # With load changes, each knot of the demand ends a solve, and the speed's turning points
+        # (domega/dt = 0) are located as events too, armed like the cavity's crossing: the
+        # lowest speed after a change is then the least of the solves' ends, never of samples.
+        schedule = model.schedule
+        self.knots = [k for k in schedule.knots() if k < duration] if schedule is not None else []
+        self.turning = schedule is not None
+        self.held_mode = False
+        self.turn = 0                      # the turning point armed for (+1: a minimum, -1: a maximum)
+        self.ends: list[tuple[float, float]] = []   # (t [s], omega [rad/s]) at the start and each solve's end
 
     # the right-hand sides and events of the modes, in the integrator's (t, y) form
     def _slide(self, t: float, y: list[float]) -> list[float]:
@@ -404,6 +509,38 @@ class _Integration:
     def _delivers(self, t: float, y: list[float]) -> float:
         return self.model.delivery_balance(y[0], y[1], t)
 
+    def horizon(self, t0: float) -> float:
+        """Where a solve from ``t0`` [s] ends at the latest: the next knot of the demand, or the
+        end; and the demand's piece it runs in."""
+        if self.model.schedule is not None:
+            self.model.piece = self.model.schedule.piece_at(t0)
+        later = bisect.bisect_right(self.knots, t0)
+        return self.knots[later] if later < len(self.knots) else self.duration
+
+    def _turns(self, t: float, y: list[float]) -> float:
+        """domega/dt [rad/s^2] in the mode of ``y`` (slide: 3 states; held: 2 or 3 with the
+        void, told apart by :attr:`held_mode`)."""
+        if self.held_mode:
+            return self.model.held_rates(y[0], y[1], t)[1]
+        return self.model.slide_rates(y[0], y[1], y[2], t)[1]
+
+    def armed(self, events: list[Event], t0: float, y0: list[float], held: bool) -> list[Event]:
+        """``events`` and, with load changes, the next turning point of the speed."""
+        if not self.turning:
+            return events
+        self.held_mode = held
+        if self.turn == 0:
+            self.turn = 1 if self._turns(t0, y0) < 0.0 else -1
+        return [*events, (self._turns, self.turn)]
+
+    def turned(self, which: int | None, count: int, t: float, omega: float) -> bool:
+        """Record a solve's end at ``t``; whether its event ``which`` was the turning point (of
+        ``count`` events before it); the next turning point is the other kind."""
+        self.ends.append((t, omega))
+        turned = self.turning and which == count
+        self.turn = -self.turn if turned else 0
+        return turned
+
     def next_edge(self, phi: float) -> float:
         """The first transition angle beyond phi (one just reached, within rounding, is past)."""
         pistons = self.model.pistons
@@ -420,17 +557,17 @@ class _Integration:
     def integrate(self, fun: Any, t0: float, y0: list[float], events: list[Event], atol: list[float]) -> _Solved:
         """One solve from t0 in a mode whose first state is the rotor angle: (times, states (one
         row a state variable), end time, end state, index of the event that ended it)."""
+        end = self.horizon(t0)
         if self.segmented:
-            solution, times, states = self._integrate_segment(fun, t0, y0, events, atol)
+            solution, times, states = self._integrate_segment(fun, t0, y0, end, events, atol)
         else:
-            solution = solve(fun, t0, y0, self.duration, rtol=self.rtol, atol=atol, max_step=self.max_step,
-                             events=events)
+            solution = solve(fun, t0, y0, end, rtol=self.rtol, atol=atol, max_step=self.max_step, events=events)
             times, states = solution.times, solution.states
-        self.model.segment = None
+        self.model.segment = self.model.piece = None
         _check(solution)
         return np.array(times), np.array(states).T, solution.t_final, solution.y_final, solution.event
 
-    def _integrate_segment(self, fun: Any, t0: float, y0: list[float], events: list[Event],
+    def _integrate_segment(self, fun: Any, t0: float, y0: list[float], end: float, events: list[Event],
                            atol: list[float]) -> tuple[Solution, list[float], list[list[float]]]:
         """One solve up to the next piston transition at most, sampled on the fixed grid."""
         pistons = self.model.pistons
@@ -444,8 +581,8 @@ class _Integration:
 
         # restart with the step size the last segment ended with: a fresh start would
         # guess small and climb, with rejected steps, at every one of the transitions
-        first = None if self.step_size is None else min(self.step_size, self.duration - t0)
-        solution = solve(fun, t0, y0, self.duration, rtol=self.rtol, atol=atol, max_step=self.period / 4,
+        first = None if self.step_size is None else min(self.step_size, end - t0)
+        solution = solve(fun, t0, y0, end, rtol=self.rtol, atol=atol, max_step=self.period / 4,
                          events=[*events, (crossing, 1)], samples=self.grid, first_step=first)
         if len(solution.times) >= 3:
             self.step_size = min(solution.times[-2] - solution.times[-3], self.period / 4)
@@ -458,8 +595,12 @@ class _Integration:
         (the next mode, its start time, its state)."""
         held = self.cavitation in ("cavity", "clamp") and self.model.load.model == "flow"
         events: list[Event] = [(_stops, -1), (_cavitates, -1)] if held else [(_stops, -1)]
-        t_s, y_s, t, end, which = self.integrate(self._slide, t, [phi, omega, P_B], events, [1e-9, 1e-9, 1e-3])
+        y0 = [phi, omega, P_B]
+        t_s, y_s, t, end, which = self.integrate(self._slide, t, y0, self.armed(events, t, y0, False),
+                                                 [1e-9, 1e-9, 1e-3])
         self.trace.add(SLIDE, t_s, y_s[1], y_s[2])
+        if self.turned(which, len(events), t, 0.0 if which == 0 else end[1]):
+            return SLIDE, t, list(end)
         if which == 0:
             self.stop_times.append(t)
             return STICK, t, [end[0], 0.0, end[2]]
@@ -475,12 +616,14 @@ class _Integration:
         def released(_: float, y: list[float]) -> float:
             return model.breakaway_margin(phi, y[0])
 
-        stuck = solve(self._stick, t, [P_B], self.duration, rtol=self.rtol, atol=[1e-3],
+        stuck = solve(self._stick, t, [P_B], self.horizon(t), rtol=self.rtol, atol=[1e-3],
                       max_step=max(self.max_step, self.period / 20), events=[(released, 1)])
+        self.model.piece = None
         _check(stuck)
         t_s = np.array(stuck.times)
         self.trace.add(STICK, t_s, pressure=np.array(stuck.states)[:, 0])
         t, P_B = stuck.t_final, stuck.y_final[0]
+        self.turned(None, 0, t, 0.0)
         if stuck.status == 1:
             self.restart_times.append(t)
             return SLIDE, t, [phi, 0.0, P_B]
@@ -488,10 +631,13 @@ class _Integration:
 
     def clamp(self, t: float, phi: float, omega: float) -> tuple[str, float, list[float]]:
         """P_B held at 0 from ``t`` until the rotor delivers the demand (the load yields)."""
-        start = t
-        t_s, y_s, t, end, which = self.integrate(self._held, t, [phi, omega], [(self._delivers, 1)], [1e-9, 1e-9])
+        start, y0 = t, [phi, omega]
+        events: list[Event] = [(self._delivers, 1)]
+        t_s, y_s, t, end, which = self.integrate(self._held, t, y0, self.armed(events, t, y0, True), [1e-9, 1e-9])
         self.trace.add(CLAMP, t_s, y_s[1])
         self.clamped += t - start
+        if self.turned(which, len(events), t, end[1]):
+            which = None
         return (SLIDE if which == 0 else CLAMP), t, [end[0], end[1], 0.0]
 
     def cavity(self, t: float, phi: float, omega: float) -> tuple[str, float, list[float]]:
@@ -506,15 +652,20 @@ class _Integration:
         start = t
         if self.direction == 0:   # entering the cavity, or past a piston transition
             self.direction = 1 if self._delivers(t, [phi, omega]) < 0.0 else -1
-        t_s, y_s, t, end, which = self.integrate(self._held, t, [phi, omega, self.void],
-                                                 [(_refills, -1), (self._delivers, self.direction)],
+        y0 = [phi, omega, self.void]
+        events: list[Event] = [(_refills, -1), (self._delivers, self.direction)]
+        t_s, y_s, t, end, which = self.integrate(self._held, t, y0, self.armed(events, t, y0, True),
                                                  [1e-9, 1e-9, 1e-12])
         self.trace.add(CAVITY, t_s, y_s[1], volume=y_s[2])
+        turned = self.turned(which, len(events), t, end[1])
+        if turned:
+            which = None
         self.clamped += t - start
         phi, omega, self.void = end
         self.peak = max(self.peak, self.void)
-        # at the crossing just found the balance is zero to rounding: the next is the other way
-        self.direction = -self.direction if which == 1 else 0
+        # at the crossing just found the balance is zero to rounding: the next is the other way;
+        # past a turning point of the speed it is still the one armed
+        self.direction = -self.direction if which == 1 else (self.direction if turned else 0)
         if which != 0:
             return CAVITY, t, [phi, omega, 0.0]
         if self.peak > self.largest:
@@ -522,9 +673,11 @@ class _Integration:
         self.void = self.peak = 0.0
         return SLIDE, t, [phi, omega, 0.0]
 
-    def run(self, phi: float, P_B: float) -> HybridResult:
-        """From breakaway at ``(phi, P_B)``, t = 0, to the end of the duration."""
-        t, mode, y = 0.0, SLIDE, [phi, 0.0, P_B]
+    def run(self, phi: float, omega: float, P_B: float) -> HybridResult:
+        """From ``(phi, omega, P_B)`` sliding at t = 0 (breakaway or the steady state) to the end
+        of the duration."""
+        t, mode, y = 0.0, SLIDE, [phi, omega, P_B]
+        self.ends.append((0.0, omega))
         while t < self.duration:
             if mode == SLIDE:
                 mode, t, y = self.slide(t, *y)
@@ -543,7 +696,21 @@ class _Integration:
         trace = self.trace
         return HybridResult(np.concatenate(trace.times), np.concatenate(trace.speeds), np.concatenate(trace.pressures),
                             np.concatenate(trace.states), self.stop_times, self.restart_times, self.clamped,
-                            np.concatenate(trace.volumes), self.largest, self.refilled)
+                            np.concatenate(trace.volumes), self.largest, self.refilled, self.load_change_responses())
+
+    def load_change_responses(self) -> list[tuple[float, float, float, int]]:
+        """Per load change inside the duration: (time [s], new load flow [m^3/s], the lowest speed
+        after it until the next change or the end [rad/s], the stops in that time), as the exact
+        engine's. The lowest speed is the least of the solves' ends in the window: its ends,
+        the demand's knots, the stops and the speed's turning points all end a solve."""
+        changes = [change for change in self.model.changes if change[0] < self.duration]
+        found = []
+        for k, (time, flow, _over) in enumerate(changes):
+            end = changes[k + 1][0] if k + 1 < len(changes) else self.duration
+            lowest = min(omega for t, omega in self.ends if time <= t <= end)
+            stops = sum(1 for stop in self.stop_times if time <= stop < end or (stop == end == self.duration))
+            found.append((time, flow, lowest, stops))
+        return found
 
 
 def _stops(_: float, y: list[float]) -> float:
@@ -567,6 +734,7 @@ def simulate_numerically(
     system: SlideSystem, duration: float, *, layout: PistonLayout | None = None, friction: Friction = Friction(),
     load: Load = Load(), cavitation: str = "clamp", rtol: float = 1e-10, samples_per_period: int = 200,
     progress: object | None = None, locate_transitions: bool = True, start_angle: float | None = None,
+    load_changes: Sequence[LoadChange] = (), steady_start: bool = False,
 ) -> HybridResult:
     """Integrate the hybrid system from the start state (breakaway at t = 0) to ``duration`` [s].
 
@@ -578,12 +746,19 @@ def simulate_numerically(
     torque reaches the breakaway level, so each angle starts in its own start state; None
     starts at angle 0 in the averaged model's start state; it must lie within one revolution
     (an angle of 1e20 rad has no digits left below a piston pitch).
+
+    ``load_changes`` ((time [s], new load flow [m^3/s], ramp time [s]) each) change a flow
+    load's demand (:class:`DemandSchedule`); ``steady_start`` starts from the averaged model's
+    steady state (:meth:`NumericalModel.steady_state`) instead of breakaway.
     """
     if start_angle is not None and not abs(start_angle) <= TWO_PI:
         raise InputError(f"the start angle must lie within one revolution, -360 to 360 deg; got "
                          f"{math.degrees(start_angle):.6g} deg")
-    model = NumericalModel(system, layout, friction, load)
-    phi, P_B = model.start_state(start_angle)
+    model = NumericalModel(system, layout, friction, load, load_changes)
+    if steady_start:
+        (omega, P_B), phi = model.steady_state(), float(start_angle or 0.0)
+    else:
+        (phi, P_B), omega = model.start_state(start_angle), 0.0
     integration = _Integration(model, duration, cavitation, rtol, samples_per_period, _Progress(progress, duration),
                                locate_transitions)
-    return integration.run(phi, P_B)
+    return integration.run(phi, omega, P_B)

@@ -1,0 +1,99 @@
+"""Load changes in the numerical engine (hydrocreep.hybrid): with the averaged displacements and
+Coulomb friction its step response is the exact engine's closed form (hydrocreep.stick_slip,
+each phase of Eq. 18 and the stick's exponential); a sharp Stribeck curve keeps the step-down
+floor of the linear model (docs/derivations.md, section 13); the demand's schedule."""
+
+from __future__ import annotations
+
+import pytest
+
+from hydrocreep.errors import InputError
+from hydrocreep.hybrid import DemandSchedule, Friction, Load, simulate_numerically
+from hydrocreep.load_changes import undershoot_factor
+from hydrocreep.stick_slip import SlideSystem, simulate_stick_slip
+from reference_machine import Machine
+
+RATED = 40 / 60000   # [m^3/s]
+
+
+def rated() -> tuple[Machine, SlideSystem]:
+    machine = Machine(Q_B=RATED)
+    return machine, SlideSystem.from_design(*machine.inputs())
+
+
+def floor_flow(machine: Machine, system: SlideSystem) -> float:
+    """The step-down floor of the linear model from the rated steady state: the flow whose new
+    steady speed is omega_1 M / (1 + M) (docs/derivations.md, section 13); omega_0 is affine in
+    Q_B (Eq. 17), so from the reference machine's steady states at two flows."""
+    M = float(undershoot_factor(system.damping_ratio))
+    omega_1 = machine.steady(RATED)[0]
+    slope = (omega_1 - machine.steady(0.0)[0]) / RATED
+    return (omega_1 * M / (1 + M) - machine.steady(0.0)[0]) / slope
+
+
+@pytest.mark.parametrize("cavitation", ["cavity", "clamp"])
+@pytest.mark.parametrize("fraction", [0.25, 0.75, 1.25])
+def test_an_averaged_coulomb_step_is_the_exact_engines(cavitation: str, fraction: float) -> None:
+    machine, system = rated()
+    flow = fraction * floor_flow(machine, system)
+    exact = simulate_stick_slip(system, 0.6, cavitation, steady_start=True, load_steps=[(0.05, flow)])
+    numerical = simulate_numerically(system, 0.6, cavitation=cavitation, steady_start=True,
+                                     load_changes=[(0.05, flow, 0.0)])
+    (time, new_flow, lowest, stops), = numerical.load_changes
+    (_, _, exact_lowest, exact_stops), = exact.load_change_responses()
+    assert (time, new_flow) == (0.05, flow)
+    assert stops == exact_stops
+    assert (stops > 0) == (fraction < 1)
+    # integration error at rtol 1e-10 over ~9 cycles, as the engines' agreement from breakaway
+    # (tests/test_simulation.py): 1e-9 s on the stops, 1e-6 of the steady speed on the speed
+    assert numerical.stop_times == pytest.approx(exact.stop_times, rel=0, abs=1e-9)
+    assert lowest == pytest.approx(exact_lowest, rel=0, abs=1e-6 * system.steady_speed)
+
+
+def test_the_lowest_speed_above_the_floor_is_the_first_trough() -> None:
+    """omega_min = omega_2 - (omega_1 - omega_2) M (docs/derivations.md, section 13), the
+    linear model's, where the response keeps P_B above 0."""
+    machine, system = rated()
+    flow = 1.25 * floor_flow(machine, system)
+    numerical = simulate_numerically(system, 0.2, cavitation="ignore", steady_start=True,
+                                     load_changes=[(0.05, flow, 0.0)])
+    omega_1, omega_2 = machine.steady(RATED)[0], machine.steady(flow)[0]
+    expected = omega_2 - (omega_1 - omega_2) * float(undershoot_factor(system.damping_ratio))
+    # the turning point located by the engine's event: its error is the integration's, 1e-6 of
+    # the steady speed; a sample-grid minimum would be off by ~omega_n^2 dt^2/2 of the swing
+    assert numerical.load_changes[0][2] == pytest.approx(expected, rel=0, abs=1e-6 * system.steady_speed)
+
+
+@pytest.mark.parametrize(("fraction", "stops"), [(0.9, True), (1.1, False)])
+def test_a_sharp_stribeck_step_stops_below_the_floor_only(fraction: float, stops: bool) -> None:
+    """A Stribeck curve of 1e-3 rad/s is Coulomb's above a hundred-thousandth of the speeds of
+    the step, so the floor of the linear model holds: 10 % below it the rotor stops, above it not."""
+    machine, system = rated()
+    flow = fraction * floor_flow(machine, system)
+    result = simulate_numerically(system, 0.4, cavitation="ignore", friction=Friction("stribeck", 1e-3, 2.0),
+                                  steady_start=True, load_changes=[(0.05, flow, 0.0)])
+    assert (result.load_changes[0][3] > 0) == stops
+    assert bool(result.stop_times) == stops
+
+
+def test_a_stopped_rotor_restarts_when_the_breakaway_condition_holds_again() -> None:
+    """Stick-slip after a stop: the stick ends at the breakaway margin, P_B back at the start pressure."""
+    machine, system = rated()
+    result = simulate_numerically(system, 0.6, cavitation="cavity", steady_start=True,
+                                  load_changes=[(0.05, 0.25 * floor_flow(machine, system), 0.0)])
+    assert result.restart_times and result.restart_times[0] > result.stop_times[0] > 0.05
+    restart = list(result.time).index(result.restart_times[0])
+    # the stick's solve ends at its event, located to ~4 ulps of the time: P_B to 1e-6 of itself
+    assert result.pressure[restart] == pytest.approx(machine.start_pressure, rel=1e-6)
+
+
+def test_the_schedule_is_piecewise_linear_and_refuses_overlapping_ramps() -> None:
+    schedule = DemandSchedule.of(4e-4, [(0.3, 1e-4, 0.0), (0.1, 2e-4, 0.1)])
+    # hand values: 4e-4 until 0.1 s, a ramp to 2e-4 by 0.2 s, flat, a step to 1e-4 at 0.3 s
+    assert [schedule.flow(t) for t in (0.0, 0.1, 0.15, 0.2, 0.29, 0.3)] == pytest.approx(
+        [4e-4, 4e-4, 3e-4, 2e-4, 2e-4, 1e-4], rel=1e-12)
+    assert schedule.knots() == [0.1, 0.2, 0.3]
+    with pytest.raises(InputError, match="before the ramp before it ends"):
+        DemandSchedule.of(4e-4, [(0.1, 2e-4, 0.1), (0.15, 1e-4, 0.0)])
+    with pytest.raises(InputError, match="throttle"):
+        simulate_numerically(rated()[1], 0.1, load=Load("throttle", 1e-8), load_changes=[(0.05, 1e-4, 0.0)])
