@@ -39,6 +39,7 @@ from hydrocreep import dynamics
 from hydrocreep.dop853 import Event, Solution, solve
 from hydrocreep.errors import InputError, ModelDomainError
 from hydrocreep.stick_slip import CAVITY, CLAMP, SLIDE, STICK, SlideSystem
+from hydrocreep.trace import TraceResult
 
 __all__ = ["DemandSchedule", "Friction", "HybridResult", "Load", "LoadChange", "NumericalModel", "PistonLayout", "PistonPorts", "piston_displacements", "piston_layout", "simulate_numerically"]
 
@@ -188,6 +189,19 @@ class HybridResult:
     largest_cavity_refill: float = math.nan
     #: per load change: (time [s], new load flow [m^3/s], lowest speed after it [rad/s], stops it caused)
     load_changes: list[tuple[float, float, float, int]] = field(default_factory=list)
+    #: the rotor angle phi at ``time`` [rad]
+    rotor_angle: FloatArray | None = None
+
+    def trace_result(self, start_angle: float | None = None) -> TraceResult:
+        """The response as a :class:`~hydrocreep.trace.TraceResult`, at the engine's own
+        solution points (:meth:`~hydrocreep.trace.TraceResult.resampled` puts it on a grid)."""
+        states = {"speed": self.speed, "load_pressure": self.pressure,
+                  "cavity_volume": np.zeros_like(self.time) if self.cavity_volume is None else self.cavity_volume}
+        if self.rotor_angle is not None:
+            states["rotor_angle"] = self.rotor_angle
+        return TraceResult("numerical", self.time, states, self.state, self.stop_times, self.restart_times,
+                           self.load_changes, self.clamped_time, (self.largest_cavity, self.largest_cavity_refill),
+                           start_angle)
 
 
 def piston_breakaway_pressure(system: SlideSystem, pistons: PistonPorts, angle: float,
@@ -442,11 +456,13 @@ class _Trace:
     pressures: list[FloatArray] = field(default_factory=list)
     volumes: list[FloatArray] = field(default_factory=list)
     states: list[NDArray[np.object_]] = field(default_factory=list)
+    angles: list[FloatArray] = field(default_factory=list)
 
-    def add(self, kind: str, times: FloatArray, speed: FloatArray | None = None,
+    def add(self, kind: str, times: FloatArray, angle: FloatArray, speed: FloatArray | None = None,
             pressure: FloatArray | None = None, volume: FloatArray | None = None) -> None:
         """One solve's samples in mode ``kind``; what is not given is 0 there."""
         self.times.append(times)
+        self.angles.append(angle)
         self.speeds.append(np.zeros_like(times) if speed is None else speed)
         self.pressures.append(np.zeros_like(times) if pressure is None else pressure)
         self.volumes.append(np.zeros_like(times) if volume is None else volume)
@@ -598,7 +614,7 @@ class _Integration:
         y0 = [phi, omega, P_B]
         t_s, y_s, t, end, which = self.integrate(self._slide, t, y0, self.armed(events, t, y0, False),
                                                  [1e-9, 1e-9, 1e-3])
-        self.trace.add(SLIDE, t_s, y_s[1], y_s[2])
+        self.trace.add(SLIDE, t_s, y_s[0], y_s[1], y_s[2])
         if self.turned(which, len(events), t, 0.0 if which == 0 else end[1]):
             return SLIDE, t, list(end)
         if which == 0:
@@ -621,7 +637,7 @@ class _Integration:
         self.model.piece = None
         _check(stuck)
         t_s = np.array(stuck.times)
-        self.trace.add(STICK, t_s, pressure=np.array(stuck.states)[:, 0])
+        self.trace.add(STICK, t_s, np.full_like(t_s, phi), pressure=np.array(stuck.states)[:, 0])
         t, P_B = stuck.t_final, stuck.y_final[0]
         self.turned(None, 0, t, 0.0)
         if stuck.status == 1:
@@ -634,7 +650,7 @@ class _Integration:
         start, y0 = t, [phi, omega]
         events: list[Event] = [(self._delivers, 1)]
         t_s, y_s, t, end, which = self.integrate(self._held, t, y0, self.armed(events, t, y0, True), [1e-9, 1e-9])
-        self.trace.add(CLAMP, t_s, y_s[1])
+        self.trace.add(CLAMP, t_s, y_s[0], y_s[1])
         self.clamped += t - start
         if self.turned(which, len(events), t, end[1]):
             which = None
@@ -656,7 +672,7 @@ class _Integration:
         events: list[Event] = [(_refills, -1), (self._delivers, self.direction)]
         t_s, y_s, t, end, which = self.integrate(self._held, t, y0, self.armed(events, t, y0, True),
                                                  [1e-9, 1e-9, 1e-12])
-        self.trace.add(CAVITY, t_s, y_s[1], volume=y_s[2])
+        self.trace.add(CAVITY, t_s, y_s[0], y_s[1], volume=y_s[2])
         turned = self.turned(which, len(events), t, end[1])
         if turned:
             which = None
@@ -696,7 +712,8 @@ class _Integration:
         trace = self.trace
         return HybridResult(np.concatenate(trace.times), np.concatenate(trace.speeds), np.concatenate(trace.pressures),
                             np.concatenate(trace.states), self.stop_times, self.restart_times, self.clamped,
-                            np.concatenate(trace.volumes), self.largest, self.refilled, self.load_change_responses())
+                            np.concatenate(trace.volumes), self.largest, self.refilled, self.load_change_responses(),
+                            np.concatenate(trace.angles))
 
     def load_change_responses(self) -> list[tuple[float, float, float, int]]:
         """Per load change inside the duration: (time [s], new load flow [m^3/s], the lowest speed

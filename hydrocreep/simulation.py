@@ -21,7 +21,7 @@ import math
 import os
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
@@ -34,8 +34,6 @@ from hydrocreep.response_metrics import SETTLING_BAND, ResponseMetrics, response
 from hydrocreep.simulation_options import CAVITATION_MODES, MODELS
 from hydrocreep.specfile.models import DesignSpec
 from hydrocreep.stick_slip import (
-    CAVITY,
-    CLAMP,
     SLIDE,
     STICK,
     Phase,
@@ -45,6 +43,7 @@ from hydrocreep.stick_slip import (
     SlideSystem,
     simulate_stick_slip,
 )
+from hydrocreep.trace import TraceResult
 
 __all__ = ["CAVITATION_MODES", "MODELS", "SimulationNote", "SimulationRun", "SimulationSummary", "needs_numerical_engine", "run_simulation", "step_metrics"]
 
@@ -96,15 +95,36 @@ class SimulationSummary:
 
 @dataclass
 class SimulationRun:
-    """A simulated response: the summary, and the trace sampled at ``time`` [s]."""
+    """A simulated response: the summary, and the trace (:class:`~hydrocreep.trace.TraceResult`,
+    sampled at ``time`` [s])."""
 
     point: str
     summary: SimulationSummary
-    time: FloatArray
-    speed: FloatArray
-    pressure: FloatArray
-    state: NDArray[np.object_]
-    cavity_volume: FloatArray | None = None   # the void the load drew, V_c [m^3] (cavity model)
+    trace: TraceResult
+
+    @property
+    def time(self) -> FloatArray:
+        return self.trace.time
+
+    @property
+    def speed(self) -> FloatArray:
+        """omega [rad/s]."""
+        return self.trace.speed
+
+    @property
+    def pressure(self) -> FloatArray:
+        """P_B [Pa]."""
+        return self.trace.load_pressure
+
+    @property
+    def state(self) -> NDArray[np.object_]:
+        """The phase of each sample."""
+        return self.trace.phase
+
+    @property
+    def cavity_volume(self) -> FloatArray:
+        """The void the load drew, V_c [m^3] (0 outside a cavity)."""
+        return self.trace.cavity_volume
 
     def __repr__(self) -> str:
         from hydrocreep.frames import run_repr
@@ -143,29 +163,36 @@ def step_metrics(time: FloatArray, speed: FloatArray, steady: float) -> tuple[fl
     return peak, (peak - steady) / steady, float(time[index]), settling
 
 
-@dataclass
-class _Response:
-    """One engine's response: the trace at the asked times and what the engine found."""
+class _Outcome(NamedTuple):
+    """One engine's response: its trace at the asked times, the summary's quantities (from the
+    engine's own solution, not the trace) and the speed it settles to [rad/s]."""
 
-    speed: FloatArray
-    pressure: FloatArray
-    state: NDArray[np.object_]
+    trace: TraceResult
     metrics: ResponseMetrics
-    stop_times: list[float]
+    steady: float
+
+
+@dataclass(frozen=True)
+class _Request:
+    """What a run asks of its engine (SI)."""
+
+    spec: DesignSpec
+    model: str
+    system: SlideSystem
     duration: float
-    steady: float                        # the speed the response settles to [rad/s]
-    clamped_time: float = 0.0            # time with P_B held at 0 (clamp or cavity) [s]
-    largest_cavity: tuple[float, float] = (0.0, math.nan)   # [m^3], time it refilled [s]
+    times: FloatArray
+    cavitation: str
+    progress: object | None = None
+    swash_angle: float = 0.0
     start_angle: float | None = None
-    cavity_volume: FloatArray | None = None   # the void V_c at the trace's times [m^3]
-
-    @property
-    def stops(self) -> int:
-        return len([t for t in self.stop_times if t <= self.duration])
+    worst_of: tuple[Any, Any, Any] | None = None   # the design inputs, to search the worst start angle
+    steady_start: bool = False
+    load_steps: tuple[tuple[float, float], ...] = ()
 
 
-def _linear_response(system: SlideSystem, duration: float, times: FloatArray) -> _Response:
+def _linear_response(request: _Request) -> _Outcome:
     """The closed form of Eq. 18 from the start state, continued past a stop (negative speeds)."""
+    system, duration, times = request.system, request.duration, request.times
     wn, zeta, w0 = system.natural_frequency, system.damping_ratio, system.steady_speed
     impulse = system.impulse_torque / system.rotor_inertia
     speed = dynamics.sliding_speed(times, wn, zeta, w0, impulse)
@@ -177,25 +204,22 @@ def _linear_response(system: SlideSystem, duration: float, times: FloatArray) ->
     metrics = response_metrics(one_slide, w0)
     if stops:
         metrics = dataclasses.replace(metrics, settling_time=math.nan, settled_beyond_window=False)
-    return _Response(speed, pressure, state, metrics, stops, duration, w0)
+    trace = TraceResult("linear", times, {"speed": speed, "load_pressure": pressure}, state, stops)
+    return _Outcome(trace, metrics, w0)
 
 
-def _exact_response(simulation: Simulation, times: FloatArray) -> _Response:
+def _exact_response(request: _Request, warnings: list[SimulationNote]) -> _Outcome:
     """The exact stick-slip engine's response (:mod:`hydrocreep.response_metrics`)."""
-    speed, pressure, state = simulation.trace(times)
-    held = sum(min(p.end, simulation.duration) - p.start for p in simulation.phases if p.kind in (CLAMP, CAVITY))
+    simulation = simulate_stick_slip(request.system, request.duration, request.cavitation,
+                                     steady_start=request.steady_start, load_steps=request.load_steps)
+    warnings += simulation.warnings
     w0 = simulation.system.steady_speed
-    metrics = response_metrics(simulation, w0)
-    return _Response(speed, pressure, state, metrics, simulation.stop_times, simulation.duration, w0, held,
-                     simulation.largest_cavity)
+    return _Outcome(simulation.trace_result(request.times), response_metrics(simulation, w0), w0)
 
 
-def _numerical_response(spec: DesignSpec, model: str, system: SlideSystem, duration: float, times: FloatArray,
-                        cavitation: str, progress: object | None, swash_angle: float, start_angle: float | None,
-                        worst_of: tuple[Any, Any, Any] | None) -> _Response:
-    """The numerical engine's response (pistons, Stribeck friction, a throttle): its metrics from
-    the engine's own solution points (a grid fixed by the natural period, whatever ``times``)."""
-    from hydrocreep.hybrid import Friction, Load, PistonLayout, simulate_numerically
+def _numerical_models(spec: DesignSpec, model: str, swash_angle: float) -> tuple[Any, Any, Any]:
+    """(friction, load, piston layout or None) of the numerical engine, from the spec."""
+    from hydrocreep.hybrid import Friction, Load, PistonLayout
 
     options = spec.simulation
     friction = Friction(options.friction.model, options.friction.stribeck_speed or 1.0, options.friction.exponent)
@@ -208,26 +232,32 @@ def _numerical_response(spec: DesignSpec, model: str, system: SlideSystem, durat
         t = spec.transformer
         layout = PistonLayout(t.pistons, math.pi * t.piston_diameter**2 / 4, t.pitch_radius * math.tan(t.swash_inclination),
                               t.port_wrap_angles.A, t.port_wrap_angles.B, t.port_wrap_angles.T, swash_angle)
-    if worst_of is not None:
+    return friction, load, layout
+
+
+def _numerical_response(request: _Request) -> _Outcome:
+    """The numerical engine's response (pistons, Stribeck friction, a throttle): its metrics from
+    the engine's own solution points (a grid fixed by the natural period, whatever ``times``)."""
+    from hydrocreep.hybrid import simulate_numerically
+
+    r, system = request, request.system
+    friction, load, layout = _numerical_models(r.spec, r.model, r.swash_angle)
+    start_angle = r.start_angle
+    if r.worst_of is not None:
         from hydrocreep.fidelity import worst_angle as search
 
-        start_angle, _, _ = search(*worst_of, cavitation=cavitation)
-    result = simulate_numerically(system, duration, layout=layout, friction=friction, load=load,
-                                  cavitation=cavitation, progress=progress, start_angle=start_angle)
+        start_angle, _, _ = search(*r.worst_of, cavitation=r.cavitation)
+    result = simulate_numerically(system, r.duration, layout=layout, friction=friction, load=load,
+                                  cavitation=r.cavitation, progress=r.progress, start_angle=start_angle,
+                                  load_changes=[(at, flow, 0.0) for at, flow in r.load_steps],
+                                  steady_start=r.steady_start)
     order = np.argsort(result.time, kind="stable")
     engine_time, engine_speed = result.time[order], result.speed[order]
-    engine_pressure = result.pressure[order]
-    speed = np.interp(times, engine_time, engine_speed)
-    pressure = np.interp(times, engine_time, engine_pressure)
-    volume = np.interp(times, engine_time, result.cavity_volume[order]) if result.cavity_volume is not None else None
-    state = result.state[order][np.clip(np.searchsorted(engine_time, times), 0, engine_time.size - 1)]
-    flow_load = options.load.model == "flow" and spec.load.type != "throttle"
     count = engine_time.size
-    steady = system.steady_speed if flow_load else float(np.mean(engine_speed[-max(count // 20, 1):]))
-    metrics = _sampled_metrics(engine_time, engine_speed, engine_pressure, result.state[order], result.stop_times,
-                               result.restart_times, steady, duration)
-    return _Response(speed, pressure, state, metrics, result.stop_times, duration, steady, result.clamped_time,
-                     (result.largest_cavity, result.largest_cavity_refill), start_angle, volume)
+    steady = system.steady_speed if load.model == "flow" else float(np.mean(engine_speed[-max(count // 20, 1):]))
+    metrics = _sampled_metrics(engine_time, engine_speed, result.pressure[order], result.state[order],
+                               result.stop_times, result.restart_times, steady, r.duration)
+    return _Outcome(result.trace_result(start_angle).resampled(r.times), metrics, steady)
 
 
 def _sampled_metrics(time: FloatArray, speed: FloatArray, pressure: FloatArray, state: NDArray[np.object_],
@@ -326,38 +356,77 @@ def _sample_times(system: SlideSystem, duration: float, samples: int | None, num
 
 
 def _no_breakaway_run(name: str, model: str, cavitation: str, duration: float, system: SlideSystem,
-                      times: FloatArray, judge_verdict: str) -> SimulationRun:
+                      times: FloatArray, judge_verdict: str, numerical: bool) -> SimulationRun:
     """The run of a rotor that never breaks away: at rest, P_B at the start pressure."""
     summary = SimulationSummary(model, cavitation, duration, system.steady_speed, 0.0, math.nan, math.nan, math.nan, 0,
                                 math.nan, 1.0, 0.0, 0.0, system.start_pressure, 0.0, "no-breakaway",
                                 judge_verdict, judge_verdict == "no-breakaway", [SimulationNote("no-breakaway")])
     zeros = np.zeros_like(times)
-    return SimulationRun(name, summary, times, zeros, np.full_like(times, system.start_pressure),
-                         np.full(times.shape, STICK, dtype=object), zeros)
+    states = {"speed": zeros, "load_pressure": np.full_like(times, system.start_pressure), "cavity_volume": zeros}
+    engine = "linear" if model == "linear" else "numerical" if numerical else "exact"
+    return SimulationRun(name, summary, TraceResult(engine, times, states, np.full(times.shape, STICK, dtype=object)))
 
 
-def _summary(model: str, cavitation: str, duration: float, run: _Response, judge_verdict: str,
-             warnings: list[SimulationNote], start_angle: float | None, steady_start: bool,
-             changes: list[tuple[float, float, float, int]]) -> SimulationSummary:
+def _summary(request: _Request, outcome: _Outcome, judge_verdict: str,
+             warnings: list[SimulationNote]) -> SimulationSummary:
     """The run's summary, with the notes its response calls for."""
-    verdict = "creeps" if run.stops else "stable"
-    if (cavitation == "clamp" and run.clamped_time > 0 and model != "linear" and judge_verdict == "creeps"
+    model, cavitation, trace, m, steady = request.model, request.cavitation, outcome.trace, outcome.metrics, outcome.steady
+    stops = trace.stops_within(request.duration)
+    verdict = "creeps" if stops else "stable"
+    if (cavitation == "clamp" and trace.clamped_time > 0 and model != "linear" and judge_verdict == "creeps"
             and verdict == "stable"):
         warnings.append(SimulationNote("cavitation-prevents-creep"))
-    if run.metrics.settled_beyond_window and not run.stops:
+    if m.settled_beyond_window and not stops:
         warnings.append(SimulationNote("settling-beyond-window"))
-    m = run.metrics
     return SimulationSummary(
-        model=model, cavitation=cavitation, duration=duration, steady_speed=run.steady,
-        peak_speed=m.peak_speed, overshoot=(m.peak_speed - run.steady) / run.steady,
-        peak_time=m.peak_time, settling_time=m.settling_time, stops=run.stops, creep_period=m.creep_period,
+        model=model, cavitation=cavitation, duration=request.duration, steady_speed=steady,
+        peak_speed=m.peak_speed, overshoot=(m.peak_speed - steady) / steady,
+        peak_time=m.peak_time, settling_time=m.settling_time, stops=stops, creep_period=m.creep_period,
         stick_fraction=m.stick_fraction, mean_speed=m.mean_speed, pressure_swing=m.pressure_swing,
-        min_load_pressure=m.min_load_pressure, clamped_time=run.clamped_time, verdict=verdict,
+        min_load_pressure=m.min_load_pressure, clamped_time=trace.clamped_time, verdict=verdict,
         judge_verdict=judge_verdict, agrees_with_judge=verdict == judge_verdict, warnings=warnings,
-        start_angle=(float(start_angle or 0.0) if model == "piston" else math.nan),
-        largest_cavity_volume=run.largest_cavity[0], cavity_refill_time=run.largest_cavity[1],
-        steady_start=steady_start, load_changes=changes,
+        start_angle=(float(trace.start_angle or 0.0) if model == "piston" else math.nan),
+        largest_cavity_volume=trace.largest_cavity[0], cavity_refill_time=trace.largest_cavity[1],
+        steady_start=request.steady_start, load_changes=list(trace.load_changes),
     )
+
+
+def _checked_changes(chosen: Any, model: str, load_steps: Sequence[tuple[float, float]] | None,
+                     steady_start: bool, worst_angle: bool) -> tuple[tuple[float, float], ...]:
+    """The run's load steps ((time [s], load flow [m^3/s]); default: the point's ``load_steps``),
+    refused where the engine takes none."""
+    if load_steps is None:
+        load_steps = [(step.at, step.load_flow) for step in chosen.load_steps]
+    if (load_steps or steady_start) and model == "linear":
+        raise InputError("load steps and a steady start need a stick-slip engine (--model stick-slip or piston); "
+                         "the linear model's closed form is of the start-up from breakaway")
+    if steady_start and worst_angle:
+        raise InputError("the worst angle is searched at breakaway; a steady start does not break away (give a "
+                         "start angle, the rotor angle the steady state starts at)")
+    return tuple((float(at), float(flow)) for at, flow in load_steps)
+
+
+def _respond(request: _Request, numerical: bool, warnings: list[SimulationNote]) -> _Outcome:
+    """The response of the engine the run needs: linear, exact or numerical."""
+    if request.model == "linear":
+        if numerical:
+            warnings.append(SimulationNote("linear-ignores-options"))
+        outcome = _linear_response(request)
+        if outcome.trace.stop_times:
+            warnings.append(SimulationNote("linear-past-stop", (("time", outcome.trace.stop_times[0]),)))
+        return outcome
+    if not numerical:
+        return _exact_response(request, warnings)
+    return _numerical_response(request)
+
+
+def _judge_verdict(judged: Any) -> str:
+    """The judge's verdict of the point, refused where there is no breakaway impulse to simulate."""
+    verdict: str = judged.verdict().value
+    if verdict == "invalid-friction":
+        raise InputError("the Coulomb torque at breakaway is not below the static friction torque "
+                         "(invalid-friction): there is no breakaway impulse to simulate")
+    return verdict
 
 
 def run_simulation(
@@ -374,9 +443,10 @@ def run_simulation(
     :class:`Transformer` with its ``fluid`` and ``conditions`` (SI). ``duration`` [s]
     defaults to the spec's, ``cavitation`` (:data:`CAVITATION_MODES`) to the spec's declared
     load (``load.cavitation``, ``cavity`` by default); ``progress`` may be a callable taking the
-    fraction done. ``steady_start`` starts from the steady state at the point's load flow, and
-    ``load_steps`` ((time [s], load flow [m^3/s]) each; default: the point's ``load_steps``) step
-    the demand (the exact engine only).
+    fraction done. ``steady_start`` starts from the steady state at the point's load flow (the
+    averaged model's; with the pistons, at the start angle, 0 by default), and ``load_steps``
+    ((time [s], load flow [m^3/s]) each; default: the point's ``load_steps``) step the demand
+    (both with the stick-slip engines, exact or numerical, not the linear model).
     """
     from hydrocreep.designs import as_loaded_spec
 
@@ -388,37 +458,12 @@ def run_simulation(
     system = SlideSystem.from_design(*inputs)
     numerical = needs_numerical_engine(spec, model)
     times = _sample_times(system, duration, samples, numerical and model != "linear")
-    warnings: list[SimulationNote] = []
-    judge_verdict = judged.verdict().value
-    if judge_verdict == "invalid-friction":
-        raise InputError("the Coulomb torque at breakaway is not below the static friction torque "
-                         "(invalid-friction): there is no breakaway impulse to simulate")
+    judge_verdict = _judge_verdict(judged)
     if not system.breaks_away and not steady_start:
-        return _no_breakaway_run(chosen.name, model, cavitation, duration, system, times, judge_verdict)
-
-    if load_steps is None:
-        load_steps = [(step.at, step.load_flow) for step in chosen.load_steps]
-    if (load_steps or steady_start) and (numerical or model != "stick-slip"):
-        raise InputError("load steps and a steady start need the exact engine (--model stick-slip, with Coulomb "
-                         "friction and a constant-flow load); the linear and numerical engines do not take them yet")
-    changes: list[tuple[float, float, float, int]] = []
-    if model == "linear":
-        if numerical:
-            warnings.append(SimulationNote("linear-ignores-options"))
-        run = _linear_response(system, duration, times)
-        if run.stop_times:
-            warnings.append(SimulationNote("linear-past-stop", (("time", run.stop_times[0]),)))
-    elif not numerical:
-        simulation = simulate_stick_slip(system, duration, cavitation, steady_start=steady_start,
-                                         load_steps=load_steps)
-        changes = simulation.load_change_responses()
-        warnings += simulation.warnings
-        run = _exact_response(simulation, times)
-        run.cavity_volume = simulation.cavity_volume(times)
-    else:
-        run = _numerical_response(spec, model, system, duration, times, cavitation, progress, chosen.swash_angle,
-                                  start_angle, inputs if worst_angle else None)
-        start_angle = run.start_angle
-    summary = _summary(model, cavitation, duration, run, judge_verdict, warnings, start_angle, steady_start, changes)
-    volume = np.zeros_like(times) if run.cavity_volume is None else run.cavity_volume
-    return SimulationRun(chosen.name, summary, times, run.speed, run.pressure, run.state, volume)
+        return _no_breakaway_run(chosen.name, model, cavitation, duration, system, times, judge_verdict, numerical)
+    steps = _checked_changes(chosen, model, load_steps, steady_start, worst_angle)
+    request = _Request(spec, model, system, duration, times, cavitation, progress, chosen.swash_angle, start_angle,
+                       inputs if worst_angle else None, steady_start, steps)
+    warnings: list[SimulationNote] = []
+    outcome = _respond(request, numerical, warnings)
+    return SimulationRun(chosen.name, _summary(request, outcome, judge_verdict, warnings), outcome.trace)

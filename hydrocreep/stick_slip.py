@@ -53,6 +53,7 @@ from hydrocreep.design import Fluid, OperatingConditions, Transformer
 from hydrocreep.errors import InputError, LimitError, ModelDomainError
 from hydrocreep.roots import brentq
 from hydrocreep.simulation_options import CAVITATION_MODES
+from hydrocreep.trace import TraceResult
 
 __all__ = [
     "CAVITATION_MODES",
@@ -496,6 +497,16 @@ class Simulation:
             omega[chosen], pressure[chosen] = self.phases[k].evaluate(times[chosen])
             state[chosen] = self.phases[k].kind
         return omega, pressure, state
+
+    def trace_result(self, times: FloatArray) -> TraceResult:
+        """The response at ``times`` in ``[0, duration]`` as a :class:`~hydrocreep.trace.TraceResult`
+        (no rotor angle: the phases' closed forms are of the speed and the pressures)."""
+        times = np.asarray(times, dtype=float)
+        speed, pressure, state = self.trace(times)
+        held = sum(min(p.end, self.duration) - p.start for p in self.phases if p.kind in (CLAMP, CAVITY))
+        states = {"speed": speed, "load_pressure": pressure, "cavity_volume": self.cavity_volume(times)}
+        return TraceResult("exact", times, states, state, self.stop_times, self.restart_times,
+                           self.load_change_responses(), held, self.largest_cavity)
 
     def cavity_volume(self, times: FloatArray) -> FloatArray:
         """The void volume V_c [m^3] at ``times`` (0 outside the cavities)."""

@@ -5,6 +5,10 @@ floor of the linear model (docs/derivations.md, section 13); the demand's schedu
 
 from __future__ import annotations
 
+import json
+from typing import Any
+
+import numpy as np
 import pytest
 
 from hydrocreep.errors import InputError
@@ -97,3 +101,71 @@ def test_the_schedule_is_piecewise_linear_and_refuses_overlapping_ramps() -> Non
         DemandSchedule.of(4e-4, [(0.1, 2e-4, 0.1), (0.15, 1e-4, 0.0)])
     with pytest.raises(InputError, match="throttle"):
         simulate_numerically(rated()[1], 0.1, load=Load("throttle", 1e-8), load_changes=[(0.05, 1e-4, 0.0)])
+
+
+def _simulate(*args: str) -> tuple[int, dict[str, Any] | str]:
+    from typer.testing import CliRunner
+
+    from conftest import CONFIGS
+    from hydrocreep.cli import app
+
+    result = CliRunner().invoke(app, ["simulate", str(CONFIGS / "prototype.yaml"), "--format", "json", *args])
+    return result.exit_code, (json.loads(result.stdout) if result.exit_code == 0 else result.output)
+
+
+def test_a_piston_step_is_the_same_whatever_the_samples() -> None:
+    """The summary, the load change's lowest speed and stops included, comes from the engine's
+    own solution (a grid fixed by the natural period), not from the trace: exactly equal."""
+    common = ("--point", "low-flow", "--model", "piston", "--from-steady", "--step", "0.05 s: 8 L/min",
+              "--duration", "0.3 s")
+    documents = []
+    for samples in ("500", "4999"):
+        code, document = _simulate(*common, "--samples", samples)
+        assert code == 0, document
+        assert isinstance(document, dict)
+        documents.append(document["summary"])
+    assert documents[0] == documents[1]
+    (change,) = documents[0]["load_changes"]
+    assert change["time"] == 0.05 and change["stops"] == documents[0]["stops"]
+
+
+def test_a_piston_step_below_the_floor_stops_the_rotor_as_the_averaged_one_does() -> None:
+    """8 L/min from 26 L/min is far below the floor (12.65 L/min, tests/test_load_changes.py):
+    the piston ripple does not keep the rotor turning; the stop is in the trace as a stick."""
+    code, document = _simulate("--point", "low-flow", "--model", "piston", "--from-steady", "--step",
+                               "0.05 s: 8 L/min", "--duration", "0.3 s", "--trace")
+    assert code == 0, document
+    assert isinstance(document, dict)
+    (change,) = document["summary"]["load_changes"]
+    assert change["stops"] > 0 and change["lowest_speed"] == 0.0
+    assert "stick" in document["trace"]["state"]
+
+
+def test_the_linear_model_refuses_a_step_with_a_clear_message() -> None:
+    code, output = _simulate("--model", "linear", "--step", "0.05 s: 8 L/min")
+    assert code == 2 and isinstance(output, str)
+    assert "linear model" in output and "Traceback" not in output
+
+
+@pytest.mark.parametrize("model", ["linear", "stick-slip", "piston"])
+def test_every_engine_returns_one_trace_type(model: str) -> None:
+    """The state labels each engine has, and, where the engine integrates the rotor angle, the
+    angle is the integral of the speed (trapezoids over the engine's own points, whose spacing
+    of a 200th of a period bounds the rule's error to ~1e-5 of the angle travelled)."""
+    from conftest import CONFIGS
+    from hydrocreep.hybrid import simulate_numerically
+    from hydrocreep.simulation import run_simulation
+
+    run = run_simulation(str(CONFIGS / "prototype.yaml"), model=model, duration=0.2)
+    expected = {"linear": ["speed", "load_pressure"], "stick-slip": ["speed", "load_pressure", "cavity_volume"],
+                "piston": ["speed", "load_pressure", "cavity_volume", "rotor_angle"]}[model]
+    assert run.trace.state_labels == expected
+    assert run.trace.engine == {"linear": "linear", "stick-slip": "exact", "piston": "numerical"}[model]
+    assert run.trace.speed is run.speed and run.trace.time.shape == run.state.shape
+    if model == "piston":
+        _, system = rated()
+        result = simulate_numerically(system, 0.1, cavitation="cavity").trace_result()
+        order = np.argsort(result.time, kind="stable")
+        travelled = float(np.trapezoid(result.speed[order], result.time[order]))
+        assert result.rotor_angle is not None
+        assert result.rotor_angle[order][-1] - result.rotor_angle[order][0] == pytest.approx(travelled, rel=1e-5)

@@ -1,0 +1,93 @@
+"""One result type for a simulated time response, whatever engine made it (the linear closed
+form of Eq. 18, the exact stick-slip engine, the numerical engine), after python-control's
+``TimeResponseData``: the time, the states by name, the phase of each sample and the instants
+the engine found (stops, restarts, load changes). SI units throughout; numpy only.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+__all__ = ["STATE_UNITS", "LoadChangeResponse", "TraceResult"]
+
+FloatArray = NDArray[np.float64]
+
+#: The states a trace may hold, by name, with their SI units: every engine has the speed and
+#: the load pressure; the cavity volume is 0 outside a cavity; the rotor angle only where the
+#: engine integrates it (the numerical engine).
+STATE_UNITS: dict[str, str] = {"speed": "rad/s", "load_pressure": "Pa", "cavity_volume": "m^3", "rotor_angle": "rad"}
+
+#: Per load change: (time [s], new load flow [m^3/s], lowest speed after it [rad/s], stops it caused).
+LoadChangeResponse = tuple[float, float, float, int]
+
+
+@dataclass(frozen=True)
+class TraceResult:
+    """A time response: ``states[name]`` at ``time`` (names of :data:`STATE_UNITS`), the phase
+    of each sample (``slide``, ``stick``, ``clamp``, ``cavity``; ``reversed`` for the linear
+    model past a stop), and what the engine found, exactly rather than from the samples."""
+
+    engine: str                                   # linear, exact or numerical
+    time: FloatArray                              # [s]
+    states: Mapping[str, FloatArray]
+    phase: NDArray[np.object_]
+    stop_times: list[float] = field(default_factory=list)       # [s]
+    restart_times: list[float] = field(default_factory=list)    # [s]
+    load_changes: list[LoadChangeResponse] = field(default_factory=list)
+    clamped_time: float = 0.0                     # time with P_B held at 0 (clamp or cavity) [s]
+    #: the largest void the load drew [m^3] and the time it refilled [s] (inf: never; NaN: no cavity)
+    largest_cavity: tuple[float, float] = (0.0, math.nan)
+    start_angle: float | None = None              # the rotor angle at breakaway [rad] (pistons)
+
+    def __post_init__(self) -> None:
+        unknown = set(self.states) - set(STATE_UNITS)
+        if unknown or not {"speed", "load_pressure"} <= set(self.states):
+            raise ValueError(f"a trace holds the speed, the load pressure and some of {sorted(STATE_UNITS)}; "
+                             f"got {sorted(self.states)}")
+
+    @property
+    def state_labels(self) -> list[str]:
+        """The names of the states this trace holds (python-control's ``state_labels``)."""
+        return list(self.states)
+
+    @property
+    def speed(self) -> FloatArray:
+        """omega [rad/s]."""
+        return self.states["speed"]
+
+    @property
+    def load_pressure(self) -> FloatArray:
+        """P_B [Pa]."""
+        return self.states["load_pressure"]
+
+    @property
+    def cavity_volume(self) -> FloatArray:
+        """The void V_c [m^3] (zeros where the engine has no cavity)."""
+        volume = self.states.get("cavity_volume")
+        return np.zeros_like(self.time) if volume is None else volume
+
+    @property
+    def rotor_angle(self) -> FloatArray | None:
+        """phi [rad] where the engine has it, else None."""
+        return self.states.get("rotor_angle")
+
+    def stops_within(self, duration: float) -> int:
+        """The stops at or before ``duration`` [s]."""
+        return len([t for t in self.stop_times if t <= duration])
+
+    def resampled(self, times: FloatArray) -> TraceResult:
+        """The trace at ``times`` [s]: each state linearly between the samples (in time order,
+        the first of equal times first), the phase of the first sample at or after each time;
+        the engine's findings unchanged."""
+        order = np.argsort(self.time, kind="stable")
+        own = self.time[order]
+        states = {name: np.interp(times, own, values[order]) for name, values in self.states.items()}
+        phase = self.phase[order][np.clip(np.searchsorted(own, times), 0, own.size - 1)]
+        return TraceResult(self.engine, np.asarray(times, dtype=float), states, phase, self.stop_times,
+                           self.restart_times, self.load_changes, self.clamped_time, self.largest_cavity,
+                           self.start_angle)
