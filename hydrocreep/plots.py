@@ -367,7 +367,7 @@ _PHASES = (("stick", CREEPS, "stuck"), ("clamp", PALETTE["bluish green"], "clamp
 
 def plot_simulation(run: Any, design: str, path: Path, comparison: Any = None) -> None:
     """Speed [rpm] and load pressure [MPa] against time, the stuck, clamped and cavity
-    intervals shaded; with a ``comparison`` (``simulate --compare``) the measured run beside
+    intervals shaded, each stop marked; with a ``comparison`` (``simulate --compare``) the measured run beside
     it on each panel (each with its legend), the speed residual below and the RMS and peak
     errors written on the figure."""
     from hydrocreep.report.display import megapascal, rpm, significant
@@ -405,6 +405,10 @@ def plot_simulation(run: Any, design: str, path: Path, comparison: Any = None) -
             for panel in (top, bottom):
                 panel.fill_between(t_ms, 0, 1, where=inside, transform=panel.get_xaxis_transform(), color=colour,
                                    alpha=0.15, gid=state, label=label if panel is top else None)
+    stopped = [t for t in run.trace.stop_times if t <= run.summary.duration]
+    if stopped:   # each stop the engine found, at its instant (the stuck shading follows it)
+        top.plot(np.array(stopped) * 1000.0, np.zeros(len(stopped)), linestyle="none", marker="v", color=CREEPS,
+                 zorder=4, gid="stop", label="stop")
     for k, (time, flow, _, stops) in enumerate(run.summary.load_changes):
         top.axvline(time * 1000.0, color=PALETTE["black"], linestyle="--", linewidth=0.8,
                     label="load step" if k == 0 else None, gid="load-step")

@@ -169,3 +169,26 @@ def test_every_engine_returns_one_trace_type(model: str) -> None:
         travelled = float(np.trapezoid(result.speed[order], result.time[order]))
         assert result.rotor_angle is not None
         assert result.rotor_angle[order][-1] - result.rotor_angle[order][0] == pytest.approx(travelled, rel=1e-5)
+
+
+def test_the_stops_after_a_step_are_marked_in_the_plot(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Each stop the engine found is a marker at its instant, on the speed's zero."""
+    pytest.importorskip("matplotlib", reason="plots need the [plot] extra")
+    from typer.testing import CliRunner
+
+    import hydrocreep.plots
+    from conftest import CONFIGS
+    from hydrocreep.cli import app
+
+    figures: list[Any] = []
+    monkeypatch.setattr(hydrocreep.plots, "_save", lambda figure, path: figures.append(figure))
+    args = ["simulate", str(CONFIGS / "prototype.yaml"), "--point", "low-flow", "--model", "piston", "--from-steady",
+            "--step", "0.05 s: 8 L/min", "--duration", "0.3 s"]
+    result = CliRunner().invoke(app, [*args, "--plot", "x.png"])
+    assert result.exit_code == 0, result.output
+    document = json.loads(CliRunner().invoke(app, [*args, "--format", "json"]).stdout)
+    markers = [line for line in figures[0].axes[0].lines if line.get_gid() == "stop"]
+    assert len(markers) == 1
+    x, y = markers[0].get_data()
+    assert len(x) == document["summary"]["stops"] > 0 and not np.any(y)
+    assert all(x > 50.0)   # [ms]: after the step
