@@ -13,6 +13,7 @@ import argparse
 import compileall
 import math
 import os
+import resource
 import shutil
 import statistics
 import subprocess
@@ -21,6 +22,7 @@ import tempfile
 import time
 from collections.abc import Callable
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 
@@ -161,25 +163,45 @@ def threshold_accuracy(count: int) -> list[tuple[str, str]]:
     ]
 
 
+class Timing(NamedTuple):
+    """Medians of a command's wall time and of the CPU time (user + system) its process used [s].
+    On a shared machine the wall time also counts the time the process waited for a core; its
+    CPU time does not, so the two together tell a cost from a queue."""
+
+    wall: float
+    cpu: float
+
+    def __str__(self) -> str:
+        return f"{self.wall:.3f} s (CPU {self.cpu:.3f} s)"
+
+
+def ratio(numerator: Timing, denominator: Timing) -> str:
+    """Both ratios of two timings measured in one run."""
+    return f"{numerator.wall / denominator.wall:.2f}x wall, {numerator.cpu / denominator.cpu:.2f}x CPU"
+
+
 def command_line(repeat: int) -> list[tuple[str, str]]:
     executable = shutil.which("hydrocreep")
     command = [executable] if executable else [sys.executable, "-m", "hydrocreep"]
 
-    def run(arguments: list[str]) -> float:
-        times = []
+    def run(arguments: list[str]) -> Timing:
+        walls, cpus = [], []
         for _ in range(repeat):
+            before = resource.getrusage(resource.RUSAGE_CHILDREN)
             start = time.perf_counter()
             subprocess.run(arguments, cwd=REPO, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=False)
-            times.append(time.perf_counter() - start)
-        return statistics.median(times)
+            walls.append(time.perf_counter() - start)
+            after = resource.getrusage(resource.RUSAGE_CHILDREN)
+            cpus.append(after.ru_utime + after.ru_stime - before.ru_utime - before.ru_stime)
+        return Timing(statistics.median(walls), statistics.median(cpus))
 
     run([*command, "judge", "configs/prototype.yaml"])  # warm the file cache
     judge = run([*command, "judge", "configs/prototype.yaml"])
     numpy_only = run([sys.executable, "-c", "import numpy"])
     rows = [
-        (f"`hydrocreep judge configs/prototype.yaml`, median of {repeat}", f"{judge:.3f} s"),
-        (f"`python -c \"import numpy\"`, median of {repeat}", f"{numpy_only:.3f} s"),
-        ("difference (goal: within 0.3 s)", f"{judge - numpy_only:+.3f} s"),
+        (f"`hydrocreep judge configs/prototype.yaml`, median of {repeat}", str(judge)),
+        (f"`python -c \"import numpy\"`, median of {repeat}", str(numpy_only)),
+        ("difference (goal: within 0.3 s)", f"{judge.wall - numpy_only.wall:+.3f} s"),
     ]
     with tempfile.TemporaryDirectory() as folder:
         template = (REPO / "configs" / "prototype.yaml").read_text()
@@ -189,16 +211,15 @@ def command_line(repeat: int) -> list[tuple[str, str]]:
             text = text.replace("name: BIT swash-plate-rotating prototype", f"name: design {i}")
             Path(folder, f"design-{i:04d}.yaml").write_text(text)
         many = run([*command, "judge", folder, "--format", "json"])
-    rows.append((f"`hydrocreep judge` of 1,000 spec files (2,000 points), median of {repeat}", f"{many:.3f} s"))
+    rows.append((f"`hydrocreep judge` of 1,000 spec files (2,000 points), median of {repeat}", str(many)))
     one = run([*command, "judge", "configs/prototype.yaml", "--format", "json"])
-    rows.append(("`judge` of 1,000 spec files / of one, JSON, advice included (goal: within 4x)",
-                 f"{many:.2f} s / {one:.2f} s = {many / one:.1f}x"))
+    rows.append(("`judge` of 1,000 spec files / of one, JSON, advice included (goal: within 4x)", ratio(many, one)))
     rows += _against_a_schema_validator(run, command, judge)
     return rows
 
 
-def _against_a_schema_validator(run: Callable[[list[str]], float], command: list[str],
-                                judge: float) -> list[tuple[str, str]]:
+def _against_a_schema_validator(run: Callable[[list[str]], Timing], command: list[str],
+                                judge: Timing) -> list[tuple[str, str]]:
     """The start-up of ``judge`` on one spec against that of ``check-jsonschema`` validating the
     same file against the spec's JSON Schema (``hydrocreep schema``), the least a checker of
     the file must do; in the same run, so on the same machine and load."""
@@ -213,9 +234,8 @@ def _against_a_schema_validator(run: Callable[[list[str]], float], command: list
         subprocess.run(checked, cwd=REPO, check=True, stdout=subprocess.DEVNULL)  # the file is valid
         baseline = run(checked)
     return [("`check-jsonschema --schemafile SCHEMA configs/prototype.yaml` (the schema of `hydrocreep schema`)",
-             f"{baseline:.3f} s"),
-            ("`judge` of one spec against `check-jsonschema` on it (goal: within)",
-             f"{judge:.2f} s / {baseline:.2f} s = {judge / baseline:.2f}x")]
+             str(baseline)),
+            ("`judge` of one spec against `check-jsonschema` on it (goal: within)", ratio(judge, baseline))]
 
 
 def _cli(arguments: list[str], repeat: int, stdin: str | None = None) -> tuple[float, float]:
