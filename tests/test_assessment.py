@@ -195,6 +195,7 @@ def test_threshold_follows_eq_16_and_33_not_the_papers_sentences(fluid) -> None:
     assert np.all(np.diff(by_inertia[: peak + 1]) > 0) and np.all(np.diff(by_inertia[peak:]) < 0)
 
 
+@pytest.mark.slow
 def test_large_arrays_assessed_in_blocks_equal_one_pass(fluid) -> None:
     from hydrocreep import assessment
 

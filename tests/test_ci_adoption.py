@@ -237,6 +237,7 @@ def test_an_expired_waiver_no_longer_applies(waived: Path) -> None:
     assert len(errors) == 1 and "expired on 2020-01-31" in errors[0]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("waiver, why", [
     ("{point: rated, rule: creep, reason: r, expires: 2099-01-01}", "the point passes the gate"),
     ("{point: no-such, rule: creep, reason: r, expires: 2099-01-01}", "the spec has no point of that name"),
@@ -631,6 +632,7 @@ def test_every_report_says_what_was_not_checked(waived: Path) -> None:
     assert not any("spread of the units" in s or "gate not set" in s for s in tolerances)
 
 
+@pytest.mark.slow
 def test_a_base_waiver_unused_by_two_variants_keeps_identities_unique(variants: Path, junit_xsd: Path) -> None:
     # the base waives its rated point, which passes in every variant: unused in each of them
     (variants / "broken.yaml").unlink()

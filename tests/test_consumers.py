@@ -4,6 +4,7 @@ junitparser, the spec's JSON Schema by a validator, against valid and invalid sp
 
 from __future__ import annotations
 
+import functools
 import json
 from pathlib import Path
 
@@ -100,13 +101,17 @@ def test_junit_xsd_rejects_what_it_should(junit_xsd: Path) -> None:
         validate_junit(text, junit_xsd)
 
 
+@functools.cache
 def spec_schema() -> dict:
     result = runner.invoke(app, ["schema"])
     assert result.exit_code == 0
     return json.loads(result.stdout)
 
 
+@functools.cache
 def validator() -> jsonschema.protocols.Validator:
+    """The spec's JSON Schema as a validator, built once (2 s: the schema command and the
+    metaschema check) and shared by the tests, which change documents, never the schema."""
     schema = spec_schema()
     validator_class = jsonschema.validators.validator_for(schema)
     validator_class.check_schema(schema)

@@ -89,6 +89,7 @@ def test_the_whole_corpus_in_one_run_reports_the_worst_exit_code() -> None:
     assert "Flywheel design in inches and psi" in completed.stdout
 
 
+@pytest.mark.slow
 def test_file_larger_than_the_limit(tmp_path: Path) -> None:
     huge = tmp_path / "huge.yaml"
     huge.write_text("# padding\n" * 120_000)
@@ -96,6 +97,7 @@ def test_file_larger_than_the_limit(tmp_path: Path) -> None:
     assert completed.returncode == 2 and "a spec may be at most 1,048,576 bytes" in completed.stderr
 
 
+@pytest.mark.slow
 def test_unreadable_and_special_files(tmp_path: Path) -> None:
     dangling = tmp_path / "dangling.yaml"
     dangling.symlink_to(tmp_path / "gone.yaml")
@@ -134,6 +136,7 @@ def test_file_without_read_permission(tmp_path: Path, monkeypatch: pytest.Monkey
     assert f"{locked}: cannot be read: permission denied" in result.output
 
 
+@pytest.mark.slow
 def test_directory_with_no_specs(tmp_path: Path) -> None:
     (tmp_path / "readme.txt").write_text("no specs here")
     completed = judge(str(tmp_path))

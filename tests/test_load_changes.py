@@ -252,6 +252,7 @@ def test_a_step_that_cannot_be_read_is_refused_with_exit_2(text: str) -> None:
     assert code == 2 and "--step" in document["output"] and "Traceback" not in document["output"]
 
 
+@pytest.mark.slow
 def test_at_nonlinear_fidelity_the_floor_is_bisected_on_the_exact_engine() -> None:
     """judge --fidelity nonlinear: the low-flow point's floor (its step keeps P_B above 0) is the
     reference's within the bisection's width, 1e-6 of the point's flow, and never below it (the

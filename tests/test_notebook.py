@@ -15,6 +15,7 @@ TOLERANCED = CONFIGS / "prototype-tolerances.yaml"
 RUN = REPO / "docs" / "rig" / "prototype-low-flow-synthetic.csv"
 
 
+@pytest.mark.slow
 def test_a_judged_spec_has_a_short_repr_and_a_frame_indexed_by_point() -> None:
     pandas = pytest.importorskip("pandas")
     judged = hydrocreep.judge(str(PROTOTYPE))
@@ -94,6 +95,7 @@ def test_uncertainty_is_callable_whether_or_not_its_module_was_imported() -> Non
     assert module.uncertainty is not module and callable(module.uncertainty)
 
 
+@pytest.mark.slow
 def test_sweeps_ratings_and_runs_have_short_reprs_and_frames(tmp_path) -> None:
     pytest.importorskip("pandas")
     sweep = hydrocreep.run_sweep(str(PROTOTYPE), {"load_flow": "10..50 L/min"})

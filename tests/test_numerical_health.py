@@ -74,6 +74,7 @@ def design_with_damping(target: float):
     return prototype_transformer(leakage_coefficient=high, viscous_loss=0.0), fluid
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("target", [1 - 1e-7, 1 - 1e-10, 1 + 1e-10, 1 + 1e-7])
 def test_assessment_either_side_of_critical_damping(target: float) -> None:
     transformer, fluid = design_with_damping(target)
@@ -87,6 +88,7 @@ def test_assessment_either_side_of_critical_damping(target: float) -> None:
         assert math.isfinite(float(getattr(result, name))), name
 
 
+@pytest.mark.slow
 def test_assessment_with_almost_no_damping_creeps_with_finite_numbers() -> None:
     transformer, fluid = design_with_damping(1e-9)
     result = assess(transformer, fluid, low_flow_point(load_flow=np.array([26, 1e4]) / 60000))

@@ -17,6 +17,9 @@ from typer.testing import CliRunner
 from conftest import CONFIGS, REPO
 from hydrocreep.cli import app
 
+# end-to-end walks through the commands as a person runs them (processes, figures): the slow tier
+pytestmark = pytest.mark.slow
+
 runner = CliRunner()
 PROTOTYPE = str(CONFIGS / "prototype.yaml")
 LIGHT = str(CONFIGS / "light-rotor.yaml")

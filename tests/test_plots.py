@@ -11,6 +11,9 @@ from typer.testing import CliRunner
 from conftest import CONFIGS
 from hydrocreep.cli import app
 
+# figures drawn with matplotlib, a second or more each: the slow tier
+pytestmark = pytest.mark.slow
+
 runner = CliRunner()
 PROTOTYPE = str(CONFIGS / "prototype.yaml")
 MAGIC = {".png": b"\x89PNG\r\n\x1a\n", ".pdf": b"%PDF", ".svg": b"<?xml"}

@@ -49,6 +49,7 @@ def test_worst_case_agrees_with_a_dense_brute_force_grid(design: str) -> None:
         assert DELTA_RANGE[0] <= delta <= DELTA_RANGE[1] and P_RANGE[0] <= P <= P_RANGE[1]
 
 
+@pytest.mark.slow
 def test_rated_flow_lies_exactly_on_the_critical_line() -> None:
     transformer = DESIGNS["eq-4-coulomb"]
     rating = nameplate_rating(transformer, prototype_fluid(), supply_pressure_range=P_RANGE, swash_angle_range=DELTA_RANGE)

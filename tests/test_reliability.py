@@ -317,6 +317,7 @@ def test_an_overflowing_point_is_not_simulated(tmp_path: Path) -> None:
     assert result.exit_code == 2 and "overflows" in result.stderr
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("model", ["stick-slip", "linear", "piston"])
 def test_a_point_judge_refuses_for_its_speed_is_not_simulated_either(tmp_path: Path, model: str) -> None:
     """A load flow of 2.5e7 L/min asks for a steady speed of 5e8 rpm: judge refuses the point
@@ -386,6 +387,7 @@ def test_an_internal_limit_is_an_error_not_a_result(monkeypatch: pytest.MonkeyPa
 
 # -- no false passes, no silent misreading ------------------------------------------------
 
+@pytest.mark.slow
 def test_reversed_and_malformed_ranges() -> None:
     spec = str(CONFIGS / "prototype.yaml")
     forward = runner.invoke(app, ["sweep", spec, "--param", "load_flow", "--range", "10 L/min..50 L/min"])

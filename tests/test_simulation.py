@@ -116,6 +116,7 @@ def random_designs(count: int, seed: int = 7):
     return designs
 
 
+@pytest.mark.slow
 def test_simulated_creep_agrees_with_the_judge_on_random_designs() -> None:
     # Excluded band: |margin - 1| < 1e-6. There the trough of omega lies within ~1e-6 omega_0 of
     # zero; the judge decides from Z vs Z0 (both to ~1e-12), the simulation from whether the
@@ -149,6 +150,7 @@ def layout(N: int, swash: float = 30 * DEG) -> PistonLayout:
                         120 * DEG, swash)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("N, swash", [(9, 30), (7, 55), (11, 80), (9, 100)])
 def test_piston_displacements_average_to_eq_1(N: int, swash: float) -> None:
     s = system(swash_angle=swash * DEG)
@@ -412,6 +414,7 @@ def test_a_start_angle_breaks_away_in_its_own_start_state(angle_degrees: float) 
     assert w[-1] / t[-1] == pytest.approx(system.impulse_torque / system.rotor_inertia, rel=1e-3)
 
 
+@pytest.mark.slow
 def test_the_worst_angle_search_finds_a_creeping_angle_that_a_dense_grid_finds() -> None:
     from hydrocreep.fidelity import piston_start, worst_angle
     from hydrocreep.specfile.loader import load_spec
@@ -436,6 +439,7 @@ def test_no_breakaway_at_an_angle_whose_pistons_cannot_overcome_the_friction() -
         simulate_numerically(system, 0.01, layout=layout(9, 30 * DEG), start_angle=15 * DEG)
 
 
+@pytest.mark.slow
 def test_simulate_start_and_worst_angle_options() -> None:
     runner = CliRunner()
     prototype = str(CONFIGS / "prototype.yaml")

@@ -128,6 +128,7 @@ def test_the_advice_keeps_each_value_with_its_unit_at_80_columns() -> None:
         assert whole in text, whole
 
 
+@pytest.mark.slow
 def test_quiet_prints_only_the_failures_and_the_summary() -> None:
     loud = runner.invoke(app, ["judge", PROTOTYPE, LIGHT], env={"COLUMNS": "120"})
     quiet = runner.invoke(app, ["judge", "-q", PROTOTYPE, LIGHT], env={"COLUMNS": "120"})

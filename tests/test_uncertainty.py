@@ -214,6 +214,7 @@ def test_wilson_interval_is_scipys() -> None:
         assert wilson_interval(k, n) == pytest.approx((ci.low, ci.high), abs=1e-14)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("sampler", ["random", "sobol", "lhs"])
 def test_the_same_seed_gives_the_same_numbers_whatever_the_order_of_the_chunks(sampler: str) -> None:
     samples = 2 * CHUNK + 123
