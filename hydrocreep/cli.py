@@ -873,8 +873,8 @@ def simulate(
     ] = None,
     step: Annotated[
         list[str] | None, typer.Option("--step", metavar="'TIME: FLOW'", help="Step the load flow at a time, "
-                                          "such as '0.5 s: 20 L/min' (repeatable; the exact engine; replaces the "
-                                          "point's load_steps).")
+                                          "such as '0.5 s: 20 L/min', or ramp it, '1 s: 30 L/min over 0.2 s' "
+                                          "(repeatable; the exact engine; replaces the point's load_steps).")
     ] = None,
     from_steady: Annotated[bool, typer.Option("--from-steady", help="Start from the steady state at the point's "
                                               "load flow instead of breakaway (a running machine).")] = False,

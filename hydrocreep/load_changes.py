@@ -301,27 +301,30 @@ def point_floors(spec: Any) -> PointFloors:
                        np.broadcast_to(np.asarray(fluid.viscosity, dtype=float), (count,)))
 
 
-def parse_load_step(text: str, option: str = "--step") -> tuple[float, float]:
-    """``"0.5 s: 20 L/min"`` as (time [s], load flow [m^3/s]), read with the spec's unit layer;
-    an :class:`~hydrocreep.errors.InputError` naming ``option`` and the text otherwise. A ramp
-    (``"... over 0.2 s"``) is refused: this version steps the demand only."""
+def parse_load_step(text: str, option: str = "--step") -> tuple[float, float, float]:
+    """``"0.5 s: 20 L/min"`` (a step) or ``"1 s: 30 L/min over 0.2 s"`` (a linear ramp from the
+    demand then to 30 L/min, starting at 1 s) as (time [s], load flow [m^3/s], ramp time [s],
+    0 for a step), read with the spec's unit layer; an :class:`~hydrocreep.errors.InputError`
+    naming ``option`` and the text otherwise."""
     from hydrocreep.errors import InputError
     from hydrocreep.specfile.units import DIMENSIONS, UnitError, parse_quantity
 
     when, colon, what = text.partition(":")
     if not colon:
-        raise InputError(f"{option} {text!r}: write the time and the new load flow as '0.5 s: 20 L/min'")
-    if " over " in f" {what} ":
-        raise InputError(f"{option} {text!r}: a ramp ('over ...') is not supported yet; give a step, such as "
-                         f"'{when.strip()}: {what.split(' over ')[0].strip()}'")
+        raise InputError(f"{option} {text!r}: write the time and the new load flow as '0.5 s: 20 L/min' "
+                         "(or a ramp, '0.5 s: 20 L/min over 0.2 s')")
+    flow_text, over_word, over_text = what.partition(" over ")
+    if over_word and not over_text.strip():
+        raise InputError(f"{option} {text!r}: give the ramp time after 'over', such as 'over 0.2 s'")
     try:
         time = parse_quantity(when.strip(), DIMENSIONS["time"])
-        flow = parse_quantity(what.strip(), DIMENSIONS["volume flow"])
+        flow = parse_quantity(flow_text.strip(), DIMENSIONS["volume flow"])
+        over = parse_quantity(over_text.strip(), DIMENSIONS["time"]) if over_word else 0.0
     except UnitError as error:
         raise InputError(f"{option} {text!r}: {error}") from None
-    if time < 0.0 or flow < 0.0:
-        raise InputError(f"{option} {text!r}: the time and the load flow must not be negative")
-    return time, flow
+    if time < 0.0 or flow < 0.0 or over < 0.0:
+        raise InputError(f"{option} {text!r}: the time, the load flow and the ramp time must not be negative")
+    return time, flow, over
 
 
 #: Relative width (of the point's load flow) to which :func:`engine_step_down_floor` bisects.

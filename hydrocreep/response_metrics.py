@@ -4,7 +4,9 @@ Every phase of :func:`hydrocreep.stick_slip.simulate_stick_slip` has a closed fo
 everything the summary of ``simulate`` reports: a slide's speed and load pressure are a free
 response of Eq. 18 plus a constant, whose extrema lie at the zeros of its derivative (known
 analytically, :meth:`~hydrocreep.stick_slip.ResponseSignal.free_zeros`); a stick, a clamp and a
-cavity are monotone exponentials. So the peak speed, the lowest load pressure, the mean speed
+cavity are monotone exponentials. During a ramp of the demand a slide's signals gain an affine
+part (``ResponseSignal.slope``), and their extrema are located between the closed-form extrema
+of their derivatives (:meth:`~hydrocreep.stick_slip.ResponseSignal.extrema`). So the peak speed, the lowest load pressure, the mean speed
 (an integral of closed forms) and the settling time do not depend on how densely the trace is
 sampled (``simulate --samples``).
 
@@ -50,7 +52,7 @@ def _length(phase: Phase, until: float) -> float:
 
 def _knots(signal: ResponseSignal, length: float) -> np.ndarray:
     """0, the signal's extrema in (0, length) and length: between two, the signal is monotone."""
-    extrema = signal.derivative().free_zeros(length)
+    extrema = signal.extrema(length)
     return np.unique(np.concatenate([[0.0], extrema[(extrema > 0) & (extrema < length)], [length]]))
 
 
@@ -72,8 +74,11 @@ def _speed_integral(phase: Phase, length: float) -> float:
     omega, _ = slide_signals(phase.system, phase.speed, phase.pressure)
     wn, zeta = omega.omega_n, omega.zeta
     accel = omega.derivative()
-    y_change = float(omega(length)) - omega.offset - omega.y0
-    return omega.offset * length - (float(accel(length)) - accel.y0 + 2.0 * zeta * wn * y_change) / wn**2
+    # the free parts of omega and omega' (a ramp's affine part, slope t, taken out)
+    y_change = float(omega(length)) - omega.offset - omega.slope * length - omega.y0
+    rate_change = float(accel(length)) - accel.offset - accel.y0
+    affine = omega.offset * length + 0.5 * omega.slope * length * length
+    return affine - (rate_change + 2.0 * zeta * wn * y_change) / wn**2
 
 
 def _extremes(phase: Phase, length: float) -> tuple[float, float, float, float]:
@@ -123,7 +128,8 @@ def _settling(simulation: Simulation, steady: float) -> tuple[float, bool]:
     duration, band = simulation.duration, SETTLING_BAND * abs(steady)
     inside = [p for p in simulation.phases if p.start <= duration]
     last = inside[-1]
-    if any(p.kind == STICK for p in inside) or last.kind != SLIDE or math.isfinite(last.end):
+    if (any(p.kind == STICK for p in inside) or last.kind != SLIDE or math.isfinite(last.end)
+            or last.system.load_flow_rate != 0.0):   # still ramping at the window's end: not settled
         return math.nan, True
     omega, _ = slide_signals(last.system, last.speed, last.pressure)
     # past this, the free response's envelope is inside the band for good

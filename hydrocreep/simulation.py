@@ -90,8 +90,9 @@ class SimulationSummary:
     cavity_refill_time: float = math.nan  # when that void refilled [s]; inf: not in the window
     #: the run started from the steady state at the point's flow (not at breakaway)
     steady_start: bool = False
-    #: per load change: (time [s], new load flow [m^3/s], lowest speed after it [rad/s], stops it caused)
-    load_changes: list[tuple[float, float, float, int]] = field(default_factory=list)
+    #: per load change: (time [s], new load flow [m^3/s], lowest speed after it [rad/s], stops it
+    #: caused, ramp time [s], 0 for a step)
+    load_changes: list[tuple[float, float, float, int, float]] = field(default_factory=list)
 
 
 @dataclass
@@ -338,7 +339,7 @@ def _no_breakaway_run(name: str, model: str, cavitation: str, duration: float, s
 
 def _summary(model: str, cavitation: str, duration: float, run: _Response, judge_verdict: str,
              warnings: list[SimulationNote], start_angle: float | None, steady_start: bool,
-             changes: list[tuple[float, float, float, int]]) -> SimulationSummary:
+             changes: list[tuple[float, float, float, int, float]]) -> SimulationSummary:
     """The run's summary, with the notes its response calls for."""
     verdict = "creeps" if run.stops else "stable"
     if (cavitation == "clamp" and run.clamped_time > 0 and model != "linear" and judge_verdict == "creeps"
@@ -365,7 +366,7 @@ def run_simulation(
     point: str | None = None, model: str = "stick-slip", cavitation: str | None = None,
     duration: float | None = None, samples: int | None = None, progress: object | None = None,
     start_angle: float | None = None, worst_angle: bool = False, steady_start: bool = False,
-    load_steps: Sequence[tuple[float, float]] | None = None,
+    load_steps: Sequence[tuple[float, float] | tuple[float, float, float]] | None = None,
 ) -> SimulationRun:
     """Simulate the operating point ``point`` (default: the first) of a design.
 
@@ -375,8 +376,8 @@ def run_simulation(
     defaults to the spec's, ``cavitation`` (:data:`CAVITATION_MODES`) to the spec's declared
     load (``load.cavitation``, ``cavity`` by default); ``progress`` may be a callable taking the
     fraction done. ``steady_start`` starts from the steady state at the point's load flow, and
-    ``load_steps`` ((time [s], load flow [m^3/s]) each; default: the point's ``load_steps``) step
-    the demand (the exact engine only).
+    ``load_steps`` ((time [s], load flow [m^3/s]) each, or (time, flow, ramp time [s]) for a
+    linear ramp; default: the point's ``load_steps``) change the demand (the exact engine only).
     """
     from hydrocreep.designs import as_loaded_spec
 
@@ -397,11 +398,11 @@ def run_simulation(
         return _no_breakaway_run(chosen.name, model, cavitation, duration, system, times, judge_verdict)
 
     if load_steps is None:
-        load_steps = [(step.at, step.load_flow) for step in chosen.load_steps]
+        load_steps = [(step.at, step.load_flow, step.over) for step in chosen.load_steps]
     if (load_steps or steady_start) and (numerical or model != "stick-slip"):
         raise InputError("load steps and a steady start need the exact engine (--model stick-slip, with Coulomb "
                          "friction and a constant-flow load); the linear and numerical engines do not take them yet")
-    changes: list[tuple[float, float, float, int]] = []
+    changes: list[tuple[float, float, float, int, float]] = []
     if model == "linear":
         if numerical:
             warnings.append(SimulationNote("linear-ignores-options"))

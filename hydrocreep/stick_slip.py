@@ -26,9 +26,12 @@ monotone, so a sign change between them is the only crossing; it is then located
 ``brentq`` to ~1e-13 s. Nothing is stepped over, and no regularised sign() is involved.
 
 A run starts at breakaway or, for a running machine, in the steady state at the point's load
-flow, and the demand may step during it (``load_steps``): the phase running at a step is cut
-there and the next goes on from its state (a cavity with the void it has drawn), with the new
-Q_B, so a load change is exact too (docs/derivations.md, section 13).
+flow, and the demand may step or ramp during it (``load_steps``): the phase running at a step,
+or at a ramp's start or end, is cut there and the next goes on from its state (a cavity with
+the void it has drawn), with the new Q_B, so a load change is exact too (docs/derivations.md,
+section 13). During a ramp Q_B is affine in time, and so is each phase's forcing: a slide's
+forced response is affine (the free response of Eq. 18 plus ``offset + slope t``), a stick's
+pressure and a cavity's void gain a ramp term (docs/derivations.md, section 14).
 
 The breakaway level: the rotor restarts when the torque of Eq. 12 at rest reaches
 ``T_s - T_c``, the impulse of Eq. 14. With T_c from Eq. 4 this is exactly "the driving torque
@@ -40,8 +43,9 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+import itertools
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -121,6 +125,9 @@ class SlideSystem:
     leakage_coefficient: float
     static_friction_torque: float
     impulse_torque: float  # T_s - T_c at breakaway, [N*m]
+    #: dQ_B/dt during a ramp of the demand [m^3/s^2]: Q_B = load_flow + load_flow_rate tau, tau
+    #: from the start of the phase (0 for a constant demand)
+    load_flow_rate: float = 0.0
 
     @classmethod
     def from_design(cls, transformer: Transformer, fluid: Fluid, conditions: OperatingConditions) -> SlideSystem:
@@ -161,6 +168,12 @@ class SlideSystem:
         return float(dynamics.steady_speed(self.a, self.b, self.supply_pressure, self.load_flow,
                                            self.viscosity, **self.losses))
 
+    @functools.cached_property
+    def speed_per_flow(self) -> float:
+        """d omega_0 / d Q_B of Eq. 17 [rad/m^3]: the steady speed is affine in the demand."""
+        C_f, C_d, C_s = self.mechanical_loss, self.viscous_loss, self.leakage_coefficient
+        return TWO_PI * (1.0 + C_f) / (self.b * (1.0 + C_f) + C_d * C_s * (self.a + self.b))
+
     def acceleration(self, speed: float, load_pressure: float) -> float:
         """Eq. 12 while sliding, [rad/s^2]."""
         rates = dynamics.sliding_rates(speed, load_pressure, self.a, self.b, self.supply_pressure, self.load_flow,
@@ -198,25 +211,54 @@ class SlideSystem:
 
 @dataclass(frozen=True)
 class ResponseSignal:
-    """``f(t) = offset + y(t)``, y the free response of Eq. 18 with ``y(0) = y0``, ``y'(0) = y1``."""
+    """``f(t) = offset + slope t + y(t)``, y the free response of Eq. 18 with ``y(0) = y0``,
+    ``y'(0) = y1``; ``slope`` [unit/s] is not 0 only during a ramp of the demand, whose forced
+    response is affine in t (docs/derivations.md, section 14)."""
 
     offset: float
     y0: float
     y1: float
     omega_n: float
     zeta: float
+    slope: float = 0.0
 
     def __call__(self, t: FloatArray | float) -> FloatArray:
-        return self.offset + dynamics.sliding_speed(t, self.omega_n, self.zeta, 0.0, self.y1, self.y0)
+        free = dynamics.sliding_speed(t, self.omega_n, self.zeta, 0.0, self.y1, self.y0)
+        return self.offset + free if self.slope == 0.0 else self.offset + self.slope * np.asarray(t) + free
 
     def at(self, t: float) -> float:
         """``f(t)`` for one time, in plain floats (the root finder calls it many times)."""
         E_C, E_S = dynamics.free_response_basis_at(t, self.omega_n, self.zeta)
-        return self.offset + self.y0 * E_C + (self.y1 + self.zeta * self.omega_n * self.y0) * E_S
+        return self.offset + self.slope * t + self.y0 * E_C + (self.y1 + self.zeta * self.omega_n * self.y0) * E_S
 
     def derivative(self) -> ResponseSignal:
         y2 = -2.0 * self.zeta * self.omega_n * self.y1 - self.omega_n**2 * self.y0
-        return ResponseSignal(0.0, self.y1, y2, self.omega_n, self.zeta)
+        return ResponseSignal(self.slope, self.y1, y2, self.omega_n, self.zeta)
+
+    def extrema(self, horizon: float) -> FloatArray:
+        """Times in (0, horizon] where ``f' = 0``: the free zeros of ``f'`` (closed form) for a
+        constant offset; during a ramp ``f' = slope + y'``, whose zeros are located between
+        the free zeros of ``f''`` (where ``f'`` is monotone)."""
+        if self.slope == 0.0:
+            return self.derivative().free_zeros(horizon)
+        return self.derivative().zeros(horizon)
+
+    def zeros(self, horizon: float) -> FloatArray:
+        """Every time in (0, horizon] where ``f`` changes sign or reaches 0 from either side:
+        one root at most between consecutive extrema (``f`` monotone there), by ``brentq``."""
+        if self.offset == 0.0 and self.slope == 0.0:
+            return self.free_zeros(horizon)
+        extrema = self.extrema(horizon)
+        knots = np.unique(np.concatenate([[0.0], extrema[extrema < horizon], [horizon]]))
+        values = self(knots)
+        found = []
+        for left, right, f_left, f_right in zip(knots[:-1], knots[1:], values[:-1], values[1:]):
+            if f_right == 0.0 and f_left != 0.0:
+                found.append(float(right))
+            elif f_left * f_right < 0.0:
+                found.append(float(brentq(self.at, left, right, xtol=1e-15, rtol=4 * np.finfo(float).eps,
+                                          maxiter=200)))
+        return np.array(found, dtype=np.float64)
 
     def free_zeros(self, horizon: float) -> FloatArray:
         """Times in (0, horizon] where the free part y vanishes (:func:`dynamics.first_free_zero`
@@ -260,7 +302,7 @@ class ResponseSignal:
     def first_downward_crossing(self, horizon: float) -> float | None:
         """First time in (0, horizon] where f goes from positive to zero, located to ~1e-13 s."""
         scale = horizon * _START_GUARD
-        extrema = self.derivative().free_zeros(horizon)
+        extrema = self.extrema(horizon)
         knots = np.unique(np.concatenate([[scale], extrema[extrema > scale], [horizon]]))
         values = self(knots)
         for left, right, f_left, f_right in zip(knots[:-1], knots[1:], values[:-1], values[1:]):
@@ -308,6 +350,8 @@ class Phase:
         caught up with the demand, dV_c/dt = 0 (0 for any other phase)."""
         if self.kind != CAVITY:
             return 0.0
+        if self.system.load_flow_rate != 0.0:   # a ramp's phases end at the ramp's end at the latest
+            return self._largest_ramp_cavity()
         peak = _clamp_duration(self.system, self.speed)
         if math.isfinite(self.end):
             peak = min(peak, self.end - self.start)
@@ -316,17 +360,33 @@ class Phase:
         return float(_cavity_volume(self.system, self.speed, np.asarray(peak), self.volume))
 
 
+    def _largest_ramp_cavity(self) -> float:
+        """:attr:`largest_cavity` during a ramp: V_c at the phase's ends and where its rate
+        ``-h`` vanishes (:func:`_delivery_surplus`, monotone between :func:`_surplus_knots`)."""
+        length = self.end - self.start
+        times = np.array([0.0, *_surplus_zeros(self.system, self.speed, length), length])
+        return float(np.max(_cavity_volume(self.system, self.speed, times, self.volume)))
+
+
 def slide_signals(s: SlideSystem, speed: float, pressure: float) -> tuple[ResponseSignal, ResponseSignal]:
-    """omega(t) [rad/s] and P_B(t) [Pa] of a slide from ``(speed, pressure)`` as closed-form signals."""
+    """omega(t) [rad/s] and P_B(t) [Pa] of a slide from ``(speed, pressure)`` as closed-form signals.
+
+    Eq. 18 is forced by ``omega_n^2 omega_0(Q_B(t))``; during a ramp ``omega_0`` rises at
+    ``g = (d omega_0/d Q_B) dQ_B/dt`` and the forced response is ``omega_0(t) - 2 zeta g/omega_n``
+    (docs/derivations.md, section 14), the free response carrying the rest of the start state.
+    """
     wn, zeta, w0 = s.natural_frequency, s.damping_ratio, s.steady_speed
     v0 = s.acceleration(speed, pressure)
-    omega = ResponseSignal(w0, speed - w0, v0, wn, zeta)
-    # P_B = c0 + c_w omega + c_a omega' (Eq. 12 solved): also a free response plus a constant
+    g = s.speed_per_flow * s.load_flow_rate if s.load_flow_rate != 0.0 else 0.0
+    forced = w0 - 2.0 * zeta * g / wn if g != 0.0 else w0
+    omega = ResponseSignal(forced, speed - forced, v0 - g, wn, zeta, g)
+    # P_B = c0 + c_w omega + c_a omega' (Eq. 12 solved): also a free response plus an affine part
     c_w = float(s.pressure_for(1.0, 0.0) - s.pressure_for(0.0, 0.0))
     c_a = float(s.pressure_for(0.0, 1.0) - s.pressure_for(0.0, 0.0))
     c0 = float(s.pressure_for(0.0, 0.0))
     accel = omega.derivative()
-    p = ResponseSignal(c0 + c_w * w0, c_w * omega.y0 + c_a * accel.y0, c_w * omega.y1 + c_a * accel.y1, wn, zeta)
+    p = ResponseSignal(c0 + c_w * forced + c_a * g, c_w * omega.y0 + c_a * accel.y0, c_w * omega.y1 + c_a * accel.y1,
+                       wn, zeta, c_w * g)
     return omega, p
 
 
@@ -339,19 +399,40 @@ def _stick_time_constants(s: SlideSystem) -> tuple[float, float]:
 
 def _stick_pressure(s: SlideSystem, start: float, tau: FloatArray) -> FloatArray:
     """P_B(t) while stuck: beta V0 P_B' = -C_s b P_B/(2 pi mu) - Q_B (exponential, or linear
-    without leakage), written with expm1 so that it stays exact as C_s -> 0."""
+    without leakage), written with expm1 so that it stays exact as C_s -> 0. During a ramp
+    ``Q_B = Q + r tau`` adds ``-(r/beta V0) phi(tau)``, ``phi = (k tau + expm1(-k tau))/k^2``
+    (``tau^2/2`` without leakage; docs/derivations.md, section 14)."""
     leak, drift = _stick_time_constants(s)
-    if leak == 0.0:
-        return start - drift * tau
-    return start + (start + drift / leak) * np.expm1(-leak * tau)
+    tau = np.asarray(tau, dtype=float)
+    pressure = start - drift * tau if leak == 0.0 else start + (start + drift / leak) * np.expm1(-leak * tau)
+    if s.load_flow_rate != 0.0:
+        pressure = pressure - s.load_flow_rate / (s.compressibility * s.fluid_volume) * _ramp_integral(leak, tau)
+    return pressure
 
 
-def _stick_duration(s: SlideSystem, stop_pressure: float, restart_pressure: float) -> float:
-    """Time for P_B to fall from the stop pressure to the restart pressure (inf if never)."""
+def _ramp_integral(rate: float, tau: FloatArray) -> FloatArray:
+    """``phi(tau) = int_0^tau (1 - exp(-rate (tau - u))) / rate du = (rate tau + expm1(-rate tau))/rate^2``
+    [s^2]: how a ramp's demand accumulates against a first-order decay at ``rate`` [1/s]; its
+    series ``tau^2/2 - rate tau^3/6 + rate^2 tau^4/24`` where ``rate tau`` is small (the closed
+    form cancels there)."""
+    x = rate * np.asarray(tau, dtype=float)
+    small = np.abs(x) < 1e-3
+    with np.errstate(divide="ignore", invalid="ignore"):
+        closed = (x + np.expm1(-x)) / (rate * rate) if rate != 0.0 else np.zeros_like(x)
+    series = tau * tau * (0.5 - x / 6.0 + x * x / 24.0)
+    return np.where(small, series, closed)
+
+
+def _stick_duration(s: SlideSystem, stop_pressure: float, restart_pressure: float, remaining: float = math.inf) -> float:
+    """Time for P_B to fall from the stop pressure to the restart pressure (inf if never; during
+    a ramp, inf if not within ``remaining`` [s], where the ramp's end cuts the phase)."""
     leak, drift = _stick_time_constants(s)
     drop = stop_pressure - restart_pressure
     if drop <= 0.0:
         return 0.0
+    if s.load_flow_rate != 0.0:
+        return _first_fall(lambda tau: float(_stick_pressure(s, stop_pressure, np.asarray(tau))) - restart_pressure,
+                           np.array([0.0, remaining]))
     if leak == 0.0:
         return drop / drift if drift > 0 else math.inf
     floor_gap = restart_pressure + drift / leak   # restart pressure above the asymptote P_inf
@@ -373,11 +454,16 @@ def _clamp_speed(s: SlideSystem, start: float, tau: FloatArray) -> FloatArray:
     return start + (K / D - start) * -np.expm1(-D / J * tau)
 
 
-def _clamp_duration(s: SlideSystem, start: float) -> float:
-    """Time for the rotor's delivery omega b/2pi to reach the demand Q_B while clamped."""
+def _clamp_duration(s: SlideSystem, start: float, remaining: float = math.inf) -> float:
+    """Time for the rotor's delivery omega b/2pi to reach the demand Q_B while clamped (during a
+    ramp: the first rise of :func:`_delivery_surplus` through 0 within ``remaining`` [s], inf
+    if none, where the ramp's end cuts the phase)."""
     target = TWO_PI * s.load_flow / s.b
     if start >= target:
         return 0.0
+    if s.load_flow_rate != 0.0:
+        return _first_fall(lambda tau: -float(_delivery_surplus(s, start, np.asarray(tau))),
+                           _surplus_knots(s, start, remaining))
     K, D, J = _clamp_torques(s)
     if D == 0.0:
         return (target - start) * J / K
@@ -395,14 +481,69 @@ def _cavity_volume(s: SlideSystem, start: float, tau: FloatArray, volume: float 
     K, D, J = _clamp_torques(s)
     tau = np.asarray(tau, dtype=float)
     per_radian = s.b / TWO_PI
+    ramp = 0.5 * s.load_flow_rate * tau * tau   # a ramp's demand, int_0^tau r u du (docs/derivations.md, section 14)
     if D == 0.0:
-        return volume + (s.load_flow - per_radian * start) * tau - per_radian * K / (2.0 * J) * tau * tau
+        return volume + (s.load_flow - per_radian * start) * tau - per_radian * K / (2.0 * J) * tau * tau + ramp
     final = K / D
     return volume + (s.load_flow - per_radian * final) * tau + per_radian * (final - start) * (J / D) * -np.expm1(
-        -D / J * tau)
+        -D / J * tau) + ramp
 
 
-def _cavity_duration(s: SlideSystem, start: float, volume: float = 0.0) -> float:
+def _delivery_surplus(s: SlideSystem, start: float, tau: FloatArray) -> FloatArray:
+    """``h(tau) = omega(tau) b/2pi - Q_B(tau)`` [m^3/s] while P_B is held at 0: the rotor's
+    delivery over the demand (``-dV_c/dt`` in a cavity)."""
+    return s.b / TWO_PI * _clamp_speed(s, start, tau) - s.load_flow - s.load_flow_rate * np.asarray(tau, dtype=float)
+
+
+def _surplus_knots(s: SlideSystem, start: float, remaining: float) -> FloatArray:
+    """0, the one extremum of :func:`_delivery_surplus` in (0, remaining) if any, and ``remaining``:
+    ``h' = (b/2pi) (K - D omega_s)/J exp(-D tau/J) - r`` vanishes at most once."""
+    K, D, J = _clamp_torques(s)
+    knots = [0.0, remaining]
+    initial = s.b / TWO_PI * (K - D * start) / J   # h' + r at tau = 0
+    ratio = s.load_flow_rate / initial if initial != 0.0 else math.inf
+    if D > 0.0 and 0.0 < ratio < 1.0:
+        extremum = -J / D * math.log(ratio)
+        if extremum < remaining:
+            knots.insert(1, extremum)
+    return np.array(knots)
+
+
+def _first_fall(f: Callable[[float], float], knots: FloatArray) -> float:
+    """The first time, between consecutive ``knots`` [s] (``f`` monotone between them), at which
+    ``f`` goes from above 0 to 0, located by ``brentq``; inf if it does not in the knots' span."""
+    values = [f(float(x)) for x in knots]
+    for left, right, f_left, f_right in zip(knots[:-1], knots[1:], values[:-1], values[1:]):
+        if f_left > 0.0 and f_right <= 0.0:
+            if f_right == 0.0:
+                return float(right)
+            return float(brentq(f, float(left), float(right), xtol=1e-15, rtol=4 * np.finfo(float).eps, maxiter=200))
+    return math.inf
+
+
+def _surplus_zeros(s: SlideSystem, start: float, length: float) -> list[float]:
+    """Where :func:`_delivery_surplus` changes sign in (0, length) [s]: at most one between
+    consecutive :func:`_surplus_knots`, located by ``brentq``. In a cavity these are the
+    extrema of V_c."""
+    knots = _surplus_knots(s, start, length)
+    surplus = _delivery_surplus(s, start, knots)
+
+    def h(tau: float) -> float:
+        return float(_delivery_surplus(s, start, np.asarray(tau)))
+
+    return [float(brentq(h, float(left), float(right), xtol=1e-15, rtol=4 * np.finfo(float).eps, maxiter=200))
+            for left, right, h_left, h_right in zip(knots[:-1], knots[1:], surplus[:-1], surplus[1:])
+            if h_left * h_right < 0.0]
+
+
+def _ramp_cavity_duration(s: SlideSystem, start: float, volume: float, remaining: float) -> float:
+    """:func:`_cavity_duration` during a ramp: V_c is monotone between the zeros of its rate
+    ``-h`` (:func:`_surplus_zeros`), so its first fall to 0 is bracketed by them."""
+    return _first_fall(lambda tau: float(_cavity_volume(s, start, np.asarray(tau), volume)),
+                       np.unique(np.array([0.0, *_surplus_zeros(s, start, remaining), remaining])))
+
+
+def _cavity_duration(s: SlideSystem, start: float, volume: float = 0.0, remaining: float = math.inf) -> float:
     """Time for the rotor to refill the cavity it opened at speed ``start`` (V_c back to 0), [s];
     inf where its delivery can never exceed the demand. ``volume`` is the void at the start
     (not 0 after a load change inside a cavity): V_c then starts above 0, and the bound
@@ -418,6 +559,8 @@ def _cavity_duration(s: SlideSystem, start: float, volume: float = 0.0) -> float
     deficit = s.load_flow - per_radian * start          # dV_c/dt at the start, > 0 without a void
     if deficit <= 0.0 and volume <= 0.0:
         return 0.0
+    if s.load_flow_rate != 0.0:
+        return _ramp_cavity_duration(s, start, volume, remaining)
     if D == 0.0:   # V_c = volume + deficit tau - per_radian K tau^2/2J
         if K <= 0:
             return math.inf
@@ -443,7 +586,10 @@ def _cavity_duration(s: SlideSystem, start: float, volume: float = 0.0) -> float
 
 def _horizon(signal: ResponseSignal, remaining: float, period: float) -> float:
     """How far ahead a downward zero crossing of ``signal`` can lie, at most ``remaining``: two
-    periods past the envelope bound (an undamped signal is periodic, so two periods)."""
+    periods past the envelope bound (an undamped signal is periodic, so two periods); during a
+    ramp (an affine part) all of ``remaining``, which the ramp's end bounds."""
+    if signal.slope != 0.0:
+        return remaining
     settled = signal.settled_after(abs(signal.offset))
     if not math.isfinite(settled):
         return remaining if signal.zeta > 0 and signal.offset == 0 else min(remaining, 2.0 * period)
@@ -476,8 +622,9 @@ class Simulation:
     cavitation: str
     phases: list[Phase]
     warnings: list[SimulationNote]
-    #: the load changes of the run, (time [s], new load flow [m^3/s]), in time order
-    load_steps: list[LoadStep] = field(default_factory=list)
+    #: the load changes of the run, (time [s], new load flow [m^3/s], ramp time [s], 0 for a step),
+    #: in time order
+    load_steps: list[tuple[float, float, float]] = field(default_factory=list)
 
     def trace(self, times: FloatArray) -> tuple[FloatArray, FloatArray, NDArray[np.object_]]:
         """omega [rad/s], P_B [Pa] and the phase kind at ``times`` in ``[0, duration]``."""
@@ -531,33 +678,51 @@ class Simulation:
             times += [first, last]
             if phase.kind == SLIDE:
                 omega, _ = slide_signals(phase.system, phase.speed, phase.pressure)
-                extrema = phase.start + omega.derivative().free_zeros(last - phase.start)
+                extrema = phase.start + omega.extrema(last - phase.start)
                 times += [float(x) for x in extrema if x >= first]
         speed, _, _ = self.trace(np.array(times))
         return float(np.min(speed))
 
-    def load_change_responses(self) -> list[tuple[float, float, float, int]]:
+    def load_change_responses(self) -> list[tuple[float, float, float, int, float]]:
         """Per load change inside the duration: (time [s], new load flow [m^3/s], the lowest speed
-        after it until the next change or the end [rad/s], the stops in that time)."""
+        from its start until the next change or the end [rad/s], the stops in that time, its ramp
+        time [s], 0 for a step)."""
         steps = [step for step in self.load_steps if step[0] < self.duration]
         found = []
-        for k, (time, flow) in enumerate(steps):
+        for k, (time, flow, over) in enumerate(steps):
             end = steps[k + 1][0] if k + 1 < len(steps) else self.duration
             stops = sum(1 for stop in self.stop_times if time <= stop < end or (stop == end == self.duration))
-            found.append((time, flow, self.lowest_speed(time, end), stops))
+            found.append((time, flow, self.lowest_speed(time, end), stops, over))
         return found
+
+    def _rests(self) -> list[tuple[float, float]]:
+        """(stop, restart) [s] of each rest of the rotor: a run of stick phases (a load change
+        during a rest cuts its stick phase in two, and the rest goes on)."""
+        rests: list[tuple[float, float]] = []
+        for k, phase in enumerate(self.phases):
+            if phase.kind != STICK:
+                continue
+            if k > 0 and self.phases[k - 1].kind == STICK:
+                rests[-1] = (rests[-1][0], phase.end)
+            else:
+                rests.append((phase.start, phase.end))
+        return rests
 
     @property
     def stop_times(self) -> list[float]:
-        return [p.start for p in self.phases if p.kind == STICK]
+        return [stop for stop, _ in self._rests()]
 
     @property
     def restart_times(self) -> list[float]:
-        return [p.end for p in self.phases if p.kind == STICK and math.isfinite(p.end) and p.end <= self.duration]
+        return [end for _, end in self._rests() if math.isfinite(end) and end <= self.duration]
 
 
-#: A load change of the exact engine: (time [s], new load flow Q_B [m^3/s]), a step of the demand.
-LoadStep = tuple[float, float]
+#: A load change of the exact engine: (time [s], new load flow Q_B [m^3/s]), a step of the demand,
+#: or (time [s], new load flow [m^3/s], ramp time [s]): a linear ramp from the demand then to the
+#: new flow (a ramp time of 0 is a step).
+LoadStep = tuple[float, float] | tuple[float, float, float]
+#: Where the demand's course changes: (time [s], Q_B there [m^3/s], dQ_B/dt after it [m^3/s^2]).
+_Breakpoint = tuple[float, float, float]
 
 
 def _state_at(kind: str, s: SlideSystem, speed: float, pressure: float, volume: float,
@@ -587,12 +752,33 @@ def _start_state(system: SlideSystem, steady_start: bool) -> tuple[float, float]
     return speed, pressure
 
 
-def _checked_steps(load_steps: Sequence[LoadStep]) -> list[LoadStep]:
-    steps = sorted((float(time), float(flow)) for time, flow in load_steps)
-    for time, flow in steps:
+def _checked_steps(load_steps: Sequence[LoadStep]) -> list[tuple[float, float, float]]:
+    """The load changes as (time, flow, ramp time) in time order, each checked; a ramp must end
+    before the next change starts."""
+    steps = sorted((float(step[0]), float(step[1]), float(step[2]) if len(step) > 2 else 0.0) for step in load_steps)
+    for time, flow, over in steps:
         if not (math.isfinite(time) and time >= 0.0 and math.isfinite(flow) and flow >= 0.0):
             raise InputError(f"a load step needs a time >= 0 and a load flow >= 0, not ({time:g} s, {flow:g} m^3/s)")
+        if not (math.isfinite(over) and over >= 0.0):
+            raise InputError(f"a load ramp needs a ramp time >= 0, not {over:g} s (at {time:g} s)")
+    for (time, _, over), (following, _, _) in itertools.pairwise(steps):
+        if time + over > following:
+            raise InputError(f"the ramp from {time:g} s over {over:g} s ends after the next load change starts "
+                             f"({following:g} s): let each ramp end first")
     return steps
+
+
+def _breakpoints(load_flow: float, steps: list[tuple[float, float, float]]) -> list[_Breakpoint]:
+    """The demand's course from ``load_flow`` [m^3/s] through the load changes: a step is one
+    breakpoint, a ramp two (its start, rising at ``(flow - Q_B then)/over``, and its end)."""
+    points: list[_Breakpoint] = []
+    for time, flow, over in steps:
+        if over > 0.0:
+            points += [(time, load_flow, (flow - load_flow) / over), (time + over, flow, 0.0)]
+        else:
+            points.append((time, flow, 0.0))
+        load_flow = flow
+    return points
 
 
 def simulate_stick_slip(system: SlideSystem, duration: float, cavitation: str = "cavity", *,
@@ -606,25 +792,33 @@ def simulate_stick_slip(system: SlideSystem, duration: float, cavitation: str = 
     ``"clamp"`` holds it only until the rotor delivers the demand (a load that yields);
     ``"ignore"`` keeps the paper's linear model as written (P_B may go negative).
     ``until_stop`` ends the response at the first stop (a check that asks only whether it stops).
-    ``load_steps`` changes the demand: at each ``(time, flow)`` the load flow steps to ``flow``;
-    the phase running then is cut there and goes on from its state (a void included) with the
-    new demand, each phase in closed form.
+    ``load_steps`` changes the demand: at each ``(time, flow)`` the load flow steps to ``flow``,
+    at each ``(time, flow, over)`` it ramps linearly to ``flow`` over ``over`` seconds; the phase
+    running at a step or at a ramp's start or end is cut there and goes on from its state (a
+    void included) with the new demand, each phase in closed form (a ramp's forced response is
+    affine in time, docs/derivations.md, section 14).
     """
     if cavitation not in CAVITATION_MODES:
         raise InputError(f"cavitation is one of {', '.join(map(repr, CAVITATION_MODES))}, not {cavitation!r}")
-    pending = _checked_steps(load_steps)
-    steps = list(pending)
+    steps = _checked_steps(load_steps)
+    pending = _breakpoints(system.load_flow, steps)
     speed, pressure = _start_state(system, steady_start)
     point = system
     phases: list[Phase] = []
     warnings: list[SimulationNote] = []
     t, kind, volume = 0.0, SLIDE, 0.0
+    ramp: _Breakpoint | None = None   # the ramp under way: its start, flow there, rate
     for _ in range(MAX_PHASES):
         while pending and pending[0][0] <= t:
-            system = dataclasses.replace(system, load_flow=pending.pop(0)[1])
+            ramp = pending.pop(0)
+            system = dataclasses.replace(system, load_flow=ramp[1], load_flow_rate=ramp[2])
+            ramp = ramp if ramp[2] != 0.0 else None
+        if ramp is not None and t > ramp[0]:   # a phase inside a ramp starts from the demand then
+            system = dataclasses.replace(system, load_flow=ramp[1] + ramp[2] * (t - ramp[0]))
         if t >= duration:
             break
-        change = pending[0][0] if pending and pending[0][0] < duration else None
+        # a ramp's end always cuts its phase (the phase's closed form holds only while it rises)
+        change = pending[0][0] if pending and (pending[0][0] < duration or ramp is not None) else None
         elapsed, following, after = _next_phase(system, kind, t, speed, pressure, volume,
                                                 (change if change is not None else duration) - t, cavitation, warnings)
         if change is not None and not t + elapsed <= change:   # the demand changes first: cut the phase there
@@ -651,16 +845,18 @@ def _next_phase(system: SlideSystem, kind: str, t: float, speed: float, pressure
     if kind == SLIDE:
         return _next_after_slide(system, t, speed, pressure, remaining, cavitation, warnings)
     if kind == STICK:
-        return _stick_duration(system, pressure, system.start_pressure), SLIDE, (0.0, system.start_pressure, 0.0)
+        return (_stick_duration(system, pressure, system.start_pressure, remaining), SLIDE,
+                (0.0, system.start_pressure, 0.0))
     if kind == CLAMP:
-        elapsed = _clamp_duration(system, speed)
-        if not math.isfinite(elapsed):
+        elapsed = _clamp_duration(system, speed, remaining)
+        if not math.isfinite(elapsed) and system.load_flow_rate == 0.0:
             warnings.append(SimulationNote("clamp-never-ends"))
         # the clamp ends when the rotor delivers the demand: omega b/2pi = Q_B, P_B = 0 (at once
         # where it already does: a step down of the demand during a clamp)
-        return elapsed, SLIDE, (TWO_PI * system.load_flow / system.b if elapsed > 0.0 else speed, 0.0, 0.0)
-    elapsed = _cavity_duration(system, speed, volume)
-    if not math.isfinite(elapsed):
+        demand = system.load_flow + system.load_flow_rate * elapsed if math.isfinite(elapsed) else system.load_flow
+        return elapsed, SLIDE, (TWO_PI * demand / system.b if elapsed > 0.0 else speed, 0.0, 0.0)
+    elapsed = _cavity_duration(system, speed, volume, remaining)
+    if not math.isfinite(elapsed) and system.load_flow_rate == 0.0:
         warnings.append(SimulationNote("cavity-never-refills"))
     # the cavity ends refilled: the rotor, faster than the demand, raises P_B from 0
     return elapsed, SLIDE, (float(_clamp_speed(system, speed, np.asarray(elapsed))), 0.0, 0.0)

@@ -240,13 +240,14 @@ def test_the_engine_after_a_step_meets_the_integrated_trough() -> None:
     assert lowest_pressure > 0.0   # no cavity: the engine's slide is the reference's whole response
     run = simulate_stick_slip(SlideSystem.from_design(*m.inputs()), 0.5, "cavity", steady_start=True,
                               load_steps=[(0.1, 18 / 60000)])
-    ((_, _, lowest, stops),) = run.load_change_responses()
+    ((_, _, lowest, stops, _),) = run.load_change_responses()
     assert stops == 0 and lowest == pytest.approx(trough, rel=1e-9)
     speed, _, state = run.trace(np.array([0.0, 0.05, 0.0999]))
     assert speed == pytest.approx([m.steady(m.Q_B)[0]] * 3, rel=1e-12) and set(state) == {"slide"}
 
 
-@pytest.mark.parametrize("text", ["1 s 20 L/min", "1 s: 20 bar", "-1 s: 20 L/min", "1 s: 30 L/min over 0.2 s"])
+@pytest.mark.parametrize("text", ["1 s 20 L/min", "1 s: 20 bar", "-1 s: 20 L/min", "1 s: 30 L/min over",
+                                  "1 s: 30 L/min over 2 bar", "1 s: 30 L/min over -0.2 s"])
 def test_a_step_that_cannot_be_read_is_refused_with_exit_2(text: str) -> None:
     code, document = _simulate(["--step", text])
     assert code == 2 and "--step" in document["output"] and "Traceback" not in document["output"]
@@ -308,7 +309,7 @@ def test_a_points_load_steps_drive_simulate(tmp_path: Path) -> None:
 
 
 @pytest.mark.parametrize(("steps", "field", "words"), [
-    ("[{at: 0.2 s, load_flow: 19 L/min, over: 0.1 s}]", "load_steps[0].over", "ramp"),
+    ("[{at: 0.2 s, load_flow: 19 L/min, over: -0.1 s}]", "load_steps[0].over", ">= 0"),
     ("[{at: 0.2 s, load_flow: 19 bar}]", "load_steps[0].load_flow", "volume flow"),
     ("[{at: -1 s, load_flow: 19 L/min}]", "load_steps[0].at", ">= 0"),
     ("[{load_flow: 19 L/min}]", "load_steps[0].at", ""),

@@ -52,18 +52,21 @@ def summary_document(summary: SimulationSummary) -> dict[str, Any]:
     document = {name: json_number(getattr(summary, name)) for name in summary.__dataclass_fields__
                 if name != "load_changes"}
     document["warnings"] = [note_text(note) for note in summary.warnings]
-    document["load_changes"] = [{"time": time, "load_flow": flow, "lowest_speed": json_number(lowest), "stops": stops}
-                                for time, flow, lowest, stops in summary.load_changes]
+    document["load_changes"] = [{"time": time, "load_flow": flow, "over": over, "lowest_speed": json_number(lowest),
+                                 "stops": stops} for time, flow, lowest, stops, over in summary.load_changes]
     return document
 
 
 def load_change_lines(summary: SimulationSummary) -> list[str]:
-    """Each load change of the run: when, to which flow, the lowest speed after it and the stops."""
+    """Each load change of the run: when, to which flow (over which ramp time), the lowest speed
+    after it and the stops."""
     lines = []
-    for time, flow, lowest, stops in summary.load_changes:
+    for time, flow, lowest, stops, over in summary.load_changes:
         outcome = (f"the rotor stops {stops} time(s)" if stops else
                    f"it keeps turning, at {significant(rpm(lowest))} rpm at the lowest")
-        lines.append(f"load step at {significant(time * 1000)} ms to {significant(flow * 60_000)} L/min: {outcome}")
+        change = (f"load ramp at {significant(time * 1000)} ms over {significant(over * 1000)} ms" if over > 0 else
+                  f"load step at {significant(time * 1000)} ms")
+        lines.append(f"{change} to {significant(flow * 60_000)} L/min: {outcome}")
     return lines
 
 
@@ -80,6 +83,7 @@ SIMULATION_UNITS: dict[str, str] = {
     "settling_time": "s", "stops": "1", "creep_period": "s", "stick_fraction": "1", "mean_speed": "rad/s",
     "pressure_swing": "Pa", "min_load_pressure": "Pa", "clamped_time": "s", "start_angle": "rad",
     "largest_cavity_volume": "m^3", "cavity_refill_time": "s",
+    "time": "s", "load_flow": "m^3/s", "over": "s", "lowest_speed": "rad/s",   # each of load_changes
     "t": "s", "omega": "rad/s", "P_B": "Pa", "V_c": "m^3",
     "breakaway_time": "s", "rms_speed": "rad/s", "peak_speed_error": "rad/s", "rms_load_pressure": "Pa",
     "measured_peak_speed": "rad/s", "simulated_peak_speed": "rad/s", "measured_peak_time": "s",

@@ -8,6 +8,7 @@ values (wrap angles against the circle, swash angle against port T) are in
 
 import datetime
 import functools
+import itertools
 import math
 import re
 from typing import Annotated, Any, Literal
@@ -23,7 +24,6 @@ from pydantic import (
     StrictStr,
     TypeAdapter,
     WithJsonSchema,
-    field_validator,
     model_validator,
 )
 
@@ -234,15 +234,8 @@ class LoadStepSpec(_SpecModel):
 
     at: quantity("time", "when the demand changes, from the start of the run", exclusive_minimum=False)  # type: ignore[valid-type]
     load_flow: quantity("volume flow", "Q_B after the change", exclusive_minimum=False)  # type: ignore[valid-type]
-    over: quantity("time", "the change's ramp time; 0 for a step (ramps are not supported yet)",  # type: ignore[valid-type]
-                   exclusive_minimum=False) = 0.0
-
-    @field_validator("over")
-    @classmethod
-    def _a_step(cls, value: float) -> float:
-        if value > 0.0:
-            raise ValueError("a ramp (over > 0) is not supported yet; give a step, over: 0 s")
-        return value
+    over: quantity("time", "the change's ramp time: the demand goes linearly from its value at `at` to `load_flow` "  # type: ignore[valid-type]
+                   "over it; 0 for a step", exclusive_minimum=False) = 0.0
 
 
 class OperatingPointSpec(_SpecModel):
@@ -254,7 +247,17 @@ class OperatingPointSpec(_SpecModel):
     load_flow: declared("load_flow", "a constant-flow load (a throttle sets its own)") | None = None  # type: ignore[valid-type]
     temperature: declared("temperature", "with a viscosity-temperature fluid") | None = None  # type: ignore[valid-type]
     load_steps: list[LoadStepSpec] = Field(default_factory=list, description="changes of the load flow during "
-                                           "hydrocreep simulate (the exact engine)")
+                                           "hydrocreep simulate (the exact engine); a ramp ends before the next "
+                                           "change starts")
+
+    @model_validator(mode="after")
+    def _ramps_end_in_turn(self) -> "OperatingPointSpec":
+        steps = sorted(self.load_steps, key=lambda step: step.at)
+        for step, following in itertools.pairwise(steps):
+            if step.at + step.over > following.at:
+                raise ValueError(f"load_steps: the ramp at {step.at:g} s over {step.over:g} s ends after the next "
+                                 f"change starts ({following.at:g} s); let each ramp end first")
+        return self
 
 
 class GateSpec(_SpecModel):

@@ -1,0 +1,292 @@
+"""Ramps of the demand in the exact engine, against an independent integration.
+
+The reference integrates Eq. 10 + 12 with scipy's ``solve_ivp`` (DOP853, rtol 1e-12), written
+from the paper's equations alone (tests/reference_machine.py), with the demand Q_B(t) piecewise
+linear: a slide until the speed reaches 0 (a stop) or the load pressure reaches 0 (a cavity);
+in the cavity P_B = 0 and the void grows as ``dV_c/dt = Q_B(t) - omega b/2pi`` until it is
+refilled; a stick until the load pressure has fallen back to the start pressure. Each piece of
+the demand is integrated on its own (the integrator never steps across a ramp's start or end).
+Extrema come from events on the derivatives (d omega/dt = 0 rising, a trough; dV_c/dt = 0),
+never from the largest sample.
+
+Tolerances: the engine is exact (closed forms, roots to ~1e-13 s) and the reference is good to
+about 1e-10 relative at rtol 1e-12, so lowest speeds, stop times and void volumes agree to
+1e-8 relative (1e-9 s on times, 1e-12 m^3 on volumes), room for the accumulation over a few
+phases; a wrong forced response (omega_0(t) without its lag 2 zeta g/omega_n, or a ramp taken
+as a step) differs by percent.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from reference_machine import Machine
+
+TWO_PI = 2.0 * math.pi
+RATED = 40 / 60000
+LOW = 26 / 60000
+
+
+def demand_of(m: Machine, changes: list[tuple[float, float, float]]) -> tuple[Callable[[float], float], list[float]]:
+    """Q_B(t) [m^3/s] of the load changes (time, flow, ramp time) from m.Q_B, and its kinks."""
+    knots_t, knots_q = [0.0], [m.Q_B]
+    for time, flow, over in changes:
+        knots_t += [time, time + over]
+        knots_q += [knots_q[-1], flow]
+    kinks = sorted(set(knots_t[1:]))
+
+    def demand(t: float) -> float:
+        # the last knot at or before t: a step is two knots at one time, the later one wins
+        k = max(i for i, x in enumerate(knots_t) if x <= t)
+        if k + 1 < len(knots_t) and knots_t[k + 1] > knots_t[k]:
+            fraction = (t - knots_t[k]) / (knots_t[k + 1] - knots_t[k])
+            return knots_q[k] + fraction * (knots_q[k + 1] - knots_q[k])
+        return knots_q[k]
+
+    return demand, kinks
+
+
+def reference(m: Machine, changes: list[tuple[float, float, float]], duration: float) -> dict[str, list]:
+    """From the steady state at m.Q_B: stop, restart and refill times, the troughs (time, speed)
+    of the slides, the largest void of each cavity, and the speed at each kink of the demand."""
+    a, b = m.displacements
+    bV0 = m.beta * m.V0
+    leak = m.C_s * b / (TWO_PI * m.mu)
+    demand, kinks = demand_of(m, changes)
+
+    def torque(omega: float, P_B: float) -> float:       # Eq. 12 (with Eq. 4 and 5), [N*m]
+        return (a * m.P_A * (1 - m.C_f) - b * P_B * (1 + m.C_f) - m.C_d * m.mu * omega * (a + b)) / TWO_PI
+
+    def slide(t: float, y: np.ndarray) -> list[float]:
+        omega, P_B = y
+        return [torque(omega, P_B) / m.J, (omega * b / TWO_PI - leak * P_B - demand(t)) / bV0]   # Eq. 12, Eq. 10
+
+    def cavity(t: float, y: np.ndarray) -> list[float]:
+        return [torque(y[0], 0.0) / m.J, demand(t) - y[0] * b / TWO_PI]
+
+    def stick(t: float, y: np.ndarray) -> list[float]:
+        return [(-leak * y[0] - demand(t)) / bV0]
+
+    def event(f: Callable[[float, np.ndarray], float], direction: float, terminal: bool) -> Callable:
+        f.terminal, f.direction = terminal, direction   # type: ignore[attr-defined]
+        return f
+
+    period = TWO_PI / math.sqrt(b * b * (1 + m.C_f) / (TWO_PI**2 * m.J * bV0))
+    events = {
+        "slide": [event(lambda t, y: y[0], -1, True), event(lambda t, y: y[1], -1, True),
+                  event(lambda t, y: slide(t, y)[0], 1, False)],
+        "cavity": [event(lambda t, y: y[1], -1, True), event(lambda t, y: cavity(t, y)[1], -1, False)],
+        "stick": [event(lambda t, y: y[0] - m.start_pressure, -1, True)],
+    }
+    rates = {"slide": slide, "cavity": cavity, "stick": stick}
+    found: dict[str, list] = {"stops": [], "restarts": [], "refills": [], "troughs": [], "voids": [], "at_kinks": []}
+    t, mode, state = 0.0, "slide", list(m.steady(m.Q_B))
+    ends = [x for x in kinks if x < duration] + [duration]
+    while t < duration:
+        end = next(x for x in ends if x > t)
+        atol = {"slide": [1e-10, 1e-4], "cavity": [1e-10, 1e-16], "stick": [1e-4]}[mode]
+        sol = solve_ivp(rates[mode], (t, end), state, events=events[mode], method="DOP853", rtol=1e-12, atol=atol,
+                        max_step=period / 50)
+        if mode == "slide":
+            found["troughs"] += [(float(x), float(y[0])) for x, y in zip(sol.t_events[2], sol.y_events[2])]
+        if mode == "cavity":
+            found["voids"] += [float(y[1]) for y in sol.y_events[1]]
+        if sol.status == 1:   # a terminal event
+            k = next(i for i, e in enumerate(sol.t_events) if events[mode][i].terminal and e.size)
+            t, y = float(sol.t_events[k][0]), sol.y_events[k][0]
+            if mode == "slide" and k == 0:
+                mode, state = "stick", [float(y[1])]
+                found["stops"].append(t)
+            elif mode == "slide":
+                mode, state = "cavity", [float(y[0]), 0.0]
+            elif mode == "cavity":
+                mode, state = "slide", [float(y[0]), 0.0]
+                found["refills"].append(t)
+            else:
+                mode, state = "slide", [0.0, m.start_pressure]
+                found["restarts"].append(t)
+        else:
+            t, state = end, [float(x) for x in sol.y[:, -1]]
+            found["at_kinks"].append((t, state[0] if mode != "stick" else 0.0))
+    return found
+
+
+def engine(m: Machine, changes: list[tuple[float, float, float]], duration: float, cavitation: str = "cavity"):
+    from hydrocreep.stick_slip import SlideSystem, simulate_stick_slip
+
+    return simulate_stick_slip(SlideSystem.from_design(*m.inputs()), duration, cavitation, steady_start=True,
+                               load_steps=changes)
+
+
+def reference_lowest(found: dict[str, list], start: float, end: float) -> float:
+    """The lowest speed over [start, end] from the reference: its troughs and the kinks' speeds
+    (0 if it stopped)."""
+    if any(start <= x < end for x in found["stops"]):
+        return 0.0
+    values = [w for x, w in found["troughs"] + found["at_kinks"] if start <= x <= end]
+    return min(values)
+
+
+def test_a_ramp_down_that_keeps_the_rotor_turning_meets_the_integrated_trough() -> None:
+    """26 -> 18 L/min over 20 ms (a third of the damped period): the lowest speed after the
+    change is the reference's lowest trough, and it is well above the step's (the ramp shrinks
+    the undershoot), so a ramp taken as a step would fail by percent."""
+    m = Machine(Q_B=LOW)
+    changes = [(0.1, 18 / 60000, 0.02)]
+    run = engine(m, changes, 0.5)
+    ((time, flow, lowest, stops, over),) = run.load_change_responses()
+    found = reference(m, changes, 0.5)
+    assert not found["stops"] and stops == 0 and (time, flow, over) == changes[0]
+    assert lowest == pytest.approx(reference_lowest(found, 0.1, 0.5), rel=1e-8)
+    step = engine(m, [(0.1, 18 / 60000, 0.0)], 0.5).load_change_responses()[0][2]
+    assert lowest > step * 1.05
+
+
+def test_the_trace_during_a_ramp_is_the_integrated_response() -> None:
+    """Speed and load pressure at times inside and after the ramp (1e-8 relative)."""
+    m = Machine(Q_B=LOW)
+    changes = [(0.05, 30 / 60000, 0.013)]
+    run = engine(m, changes, 0.2, "ignore")
+    demand, _ = demand_of(m, changes)
+    times = np.array([0.055, 0.06, 0.063, 0.07, 0.15])
+
+    def rates(t: float, y: np.ndarray) -> tuple[float, float]:
+        return m.rates(y[0], y[1], demand(t))
+
+    sol = solve_ivp(rates, (0.0, 0.2), list(m.steady(m.Q_B)), method="DOP853", rtol=1e-12, atol=[1e-10, 1e-4],
+                    t_eval=times, max_step=1e-4)
+    speed, pressure, state = run.trace(times)
+    assert set(state) == {"slide"}
+    assert speed == pytest.approx(sol.y[0], rel=1e-8) and pressure == pytest.approx(sol.y[1], rel=1e-8)
+
+
+def test_a_ramp_that_stops_the_rotor_creeps_after_it_as_the_integration_does() -> None:
+    """26 -> 5 L/min over 20 ms: the rotor stops and creeps at the new flow; every stop and
+    restart time of the first 0.4 s is the reference's (1e-9 s)."""
+    m = Machine(Q_B=LOW)
+    changes = [(0.1, 5 / 60000, 0.02)]
+    run = engine(m, changes, 0.4)
+    found = reference(m, changes, 0.4)
+    assert len(found["stops"]) >= 3
+    assert run.stop_times[: len(found["stops"])] == pytest.approx(found["stops"], abs=1e-9)
+    assert run.restart_times[: len(found["restarts"])] == pytest.approx(found["restarts"], abs=1e-9)
+    ((_, _, lowest, stops, _),) = run.load_change_responses()
+    assert lowest == 0.0 and stops == len(found["stops"])
+
+
+def test_a_creeping_rotor_ramped_up_restarts_during_the_ramp() -> None:
+    """A step to 2 L/min makes the rotor creep; a ramp back to 26 L/min over 0.2 s then finds it
+    stuck, and its stick phases end while the demand rises (the stick pressure's ramp term) and
+    the slides between them are forced by the ramp: every stop and restart time as the
+    reference's (1e-9 s), and the stops per change."""
+    m = Machine(Q_B=LOW)
+    changes = [(0.05, 2 / 60000, 0.0), (0.2, LOW, 0.2)]
+    run = engine(m, changes, 0.5)
+    found = reference(m, changes, 0.5)
+    assert [x for x in found["restarts"] if 0.2 < x < 0.4]   # restarts during the ramp
+    assert run.stop_times == pytest.approx(found["stops"], abs=1e-9)
+    assert run.restart_times == pytest.approx(found["restarts"], abs=1e-9)
+    counts = [stops for _, _, _, stops, _ in run.load_change_responses()]
+    assert counts == [sum(1 for x in found["stops"] if x < 0.2), sum(1 for x in found["stops"] if x >= 0.2)]
+
+
+def test_a_ramp_up_through_a_cavity_draws_and_refills_the_integrated_void() -> None:
+    """The rated point ramped 40 -> 80 L/min over 50 ms: the demand outruns the rotor, P_B
+    reaches 0 and the void opens and refills while the demand still rises (the ramp's quadratic
+    term in V_c, the moving target of the refill); the refill time and the void are the
+    reference's (1e-9 s, 1e-12 m^3), and the lowest speed after the change (1e-8)."""
+    m = Machine(Q_B=RATED)
+    changes = [(0.05, 80 / 60000, 0.05)]
+    run = engine(m, changes, 0.3)
+    found = reference(m, changes, 0.3)
+    cavities = [p for p in run.phases if p.kind == "cavity"]
+    assert cavities and 0.05 < cavities[0].start < cavities[0].end < 0.1   # inside the ramp
+    assert [p.end for p in cavities] == pytest.approx(found["refills"], abs=1e-9)
+    assert run.largest_cavity[0] == pytest.approx(max(found["voids"]), abs=1e-12, rel=1e-8)
+    ((_, _, lowest, stops, _),) = run.load_change_responses()
+    assert stops == len(found["stops"]) == 0
+    assert lowest == pytest.approx(reference_lowest(found, 0.05, 0.3), rel=1e-8)
+
+
+def test_a_ramp_down_through_a_cavity_meets_the_integration() -> None:
+    """The rated point ramped 40 -> 20 L/min over 10 ms: P_B overshoots below 0 after the ramp
+    (a cavity) and the rotor stops; stops, refills and the void as the reference's."""
+    m = Machine(Q_B=RATED)
+    changes = [(0.05, 20 / 60000, 0.01)]
+    run = engine(m, changes, 0.3)
+    found = reference(m, changes, 0.3)
+    assert found["refills"]
+    refills = [p.end for p in run.phases if p.kind == "cavity" and p.end < 0.3]
+    assert refills[: len(found["refills"])] == pytest.approx(found["refills"], abs=1e-9)
+    assert run.stop_times[: len(found["stops"])] == pytest.approx(found["stops"], abs=1e-9)
+    assert run.largest_cavity[0] == pytest.approx(max(found["voids"]), abs=1e-12, rel=1e-8)
+
+
+def _simulate(args: list[str], output_format: str = "json") -> tuple[int, str]:
+    from typer.testing import CliRunner
+
+    from hydrocreep.cli import app
+
+    result = CliRunner().invoke(app, ["simulate", *args, "--format", output_format])
+    return result.exit_code, result.stdout if result.exit_code == 0 else result.output
+
+
+def test_simulate_ramps_from_the_option_and_from_the_spec_alike(tmp_path) -> None:
+    """`--step "0.1 s: 18 L/min over 20 ms"` and the spec's `over: 20 ms` give the same change,
+    whose lowest speed is the reference's (1e-8); the document validates against the schema,
+    and every number in it has a unit; the text says it was a ramp."""
+    import json
+
+    from test_outputs import _unitless_quantities, _validator
+
+    from conftest import CONFIGS
+
+    common = ["--point", "low-flow", "--from-steady", "--duration", "0.5 s"]
+    code, text = _simulate([str(CONFIGS / "prototype.yaml"), *common, "--step", "0.1 s: 18 L/min over 20 ms"])
+    assert code == 0, text
+    document = json.loads(text)
+    _validator().validate(document)
+    assert not _unitless_quantities(document)
+    (change,) = document["summary"]["load_changes"]
+    assert change["over"] == pytest.approx(0.02, rel=1e-12) and change["stops"] == 0
+    m = Machine(Q_B=LOW)
+    expected = reference_lowest(reference(m, [(0.1, 18 / 60000, 0.02)], 0.5), 0.1, 0.5)
+    assert change["lowest_speed"] == pytest.approx(expected, rel=1e-8)
+
+    spec = (CONFIGS / "prototype.yaml").read_text(encoding="utf-8").replace(
+        "  - {name: low-flow, ", "  - {load_steps: [{at: 0.1 s, load_flow: 18 L/min, over: 20 ms}], name: low-flow, ")
+    assert "load_steps" in spec
+    path = tmp_path / "ramp.yaml"
+    path.write_text(spec, encoding="utf-8")
+    code, text = _simulate([str(path), *common])
+    assert code == 0, text
+    assert json.loads(text)["summary"]["load_changes"] == [change]
+    code, text = _simulate([str(path), *common], "text")
+    assert code == 0 and "load ramp at 100.0 ms over 20.00 ms to 18.00 L/min: it keeps turning" in text
+
+
+def test_a_ramp_that_overlaps_the_next_change_is_refused_with_exit_2() -> None:
+    from conftest import CONFIGS
+
+    code, output = _simulate([str(CONFIGS / "prototype.yaml"), "--from-steady", "--step", "0.1 s: 18 L/min over 0.2 s",
+                              "--step", "0.2 s: 30 L/min"])
+    assert code == 2 and "Traceback" not in output and "ramp" in output
+
+
+def test_a_spec_ramp_that_overlaps_the_next_change_is_refused_at_its_point(tmp_path) -> None:
+    from conftest import CONFIGS
+
+    spec = (CONFIGS / "prototype.yaml").read_text(encoding="utf-8").replace(
+        "  - {name: low-flow, ", "  - {load_steps: [{at: 0.1 s, load_flow: 18 L/min, over: 0.2 s}, "
+        "{at: 0.2 s, load_flow: 30 L/min}], name: low-flow, ")
+    path = tmp_path / "overlap.yaml"
+    path.write_text(spec, encoding="utf-8")
+    line = next(k for k, text in enumerate(spec.splitlines(), 1) if "load_steps" in text)
+    code, output = _simulate([str(path)])
+    assert code == 2 and "Traceback" not in output
+    assert f"overlap.yaml:{line}: operating_points[0]" in output and "ends after the next change" in output
