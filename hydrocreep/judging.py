@@ -89,6 +89,9 @@ class DesignJudgement:
     #: with ``gate.min_step_down``: each point's step to that fraction of its flow
     #: (:class:`hydrocreep.load_changes.StepDownGate`); a point passes only if the rotor keeps turning
     step_down_gate: Any = None
+    #: each point's ``min_ramp_down_time`` at linear fidelity, at every fidelity
+    #: (:class:`hydrocreep.load_changes.RampDownTime`)
+    ramp_down: Any = None
 
     def step_down_passed(self, index: int) -> bool:
         """Whether point ``index`` survives the gate's step down (True without one)."""
@@ -409,8 +412,8 @@ def judge_specs(
             worst_angles = [j.angle for j in engine]
         passed = np.array([j.verdict == "stable" and j.margin >= gate_per_point[k] for k, j in enumerate(engine)],
                           dtype=bool)
-    floor, step_gates = _step_down(loaded, counts, assessment, transformer, fluid, conditions,
-                                   fidelity == "nonlinear")
+    floor, step_gates, ramp = _step_down(loaded, counts, assessment, transformer, fluid, conditions,
+                                         fidelity == "nonlinear")
     judgements = []
     start = 0
     for item, count, gate, step_gate in zip(loaded, counts, gates, step_gates):
@@ -418,7 +421,7 @@ def judge_specs(
         within = np.ones(count, dtype=bool) if step_gate is None else step_gate.passed
         judgements.append(DesignJudgement(
             item, assessment[part], float(gate), passed[part] & within, step_down=floor[part], step_down_gate=step_gate,
-            fidelity=fidelity,
+            ramp_down=ramp[part], fidelity=fidelity,
             verdicts={name: values[part] for name, values in verdicts.items()}, worst_angles=worst_angles[part],
             margins={name: values[part] for name, values in margins.items()},
             margin_limited_by=[j.limited_by for j in engine[part]],
@@ -434,12 +437,13 @@ def judge_specs(
 
 
 def _step_down(loaded: Sequence[LoadedSpec], counts: list[int], assessment: CreepAssessment, transformer: Transformer,
-               fluid: Fluid, conditions: OperatingConditions, on_engine: bool) -> tuple[Any, list[Any]]:
+               fluid: Fluid, conditions: OperatingConditions, on_engine: bool) -> tuple[Any, list[Any], Any]:
     """Every point's step-down floor (:mod:`hydrocreep.load_changes`, the load's cavitation
-    model; none for a throttle load), and per design its ``gate.min_step_down`` step (or None).
-    ``on_engine`` (nonlinear fidelity): both on the exact engine, where the closed form's
-    validity ends at a cavitating load."""
-    from hydrocreep.load_changes import engine_floors, step_down_floor, step_down_gate
+    model; none for a throttle load), per design its ``gate.min_step_down`` step (or None), and
+    every point's ``min_ramp_down_time`` (the linear model's at every fidelity).
+    ``on_engine`` (nonlinear fidelity): the floor and the step on the exact engine, where the
+    closed form's validity ends at a cavitating load."""
+    from hydrocreep.load_changes import engine_floors, ramp_down_time, step_down_floor, step_down_gate
     from hydrocreep.stick_slip import SlideSystem
 
     cavitation = np.repeat([item.spec.load.cavitation_model for item in loaded], counts)
@@ -462,7 +466,7 @@ def _step_down(loaded: Sequence[LoadedSpec], counts: list[int], assessment: Cree
             gate = gate.on_engine(systems[start:start + count], cavitation[rows])
         gates.append(gate)
         start += count
-    return floor, gates
+    return floor, gates, ramp_down_time(assessment, transformer, fluid, conditions, cavitation, constant)
 
 
 def _probability_gate(design: DesignJudgement, override: float | None, map_chunks: Any = None) -> DesignJudgement:

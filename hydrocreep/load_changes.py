@@ -36,7 +36,9 @@ __all__ = [
     "ENGINE_TOLERANCE",
     "FLOOR_REASONS",
     "MAX_HORIZON_PERIODS",
+    "RAMP_REASONS",
     "PointFloors",
+    "RampDownTime",
     "StepDownFloor",
     "StepDownGate",
     "StepResponse",
@@ -45,6 +47,9 @@ __all__ = [
     "engine_stops_after_step",
     "parse_load_step",
     "point_floors",
+    "ramp_down_time",
+    "ramp_lowest_speed",
+    "shortest_safe_ramp",
     "step_down_floor",
     "step_down_gate",
     "step_response",
@@ -282,6 +287,8 @@ class PointFloors:
     floor: StepDownFloor
     #: the oil's viscosity at each point [Pa*s] (at its temperature with a viscosity-temperature oil)
     viscosities: FloatArray = dataclasses.field(default_factory=lambda: np.empty(0))
+    #: each point's ``min_ramp_down_time`` (:class:`RampDownTime`, linear fidelity)
+    ramp: RampDownTime | None = None
 
 
 def point_floors(spec: Any) -> PointFloors:
@@ -293,12 +300,14 @@ def point_floors(spec: Any) -> PointFloors:
     count = len(spec.operating_points)
     assessment = assess(transformer, fluid, conditions)
     cavitation = spec.load.cavitation_model
-    floor = step_down_floor(assessment, transformer, fluid, conditions, cavitation, spec.load.type != "throttle")
+    constant = spec.load.type != "throttle"
+    floor = step_down_floor(assessment, transformer, fluid, conditions, cavitation, constant)
+    ramp = ramp_down_time(assessment, transformer, fluid, conditions, cavitation, constant)
     return PointFloors(tuple(point.name for point in spec.operating_points),
                        np.broadcast_to(np.asarray(spec.load_flows(), dtype=float), (count,)),
                        np.broadcast_to(np.asarray(conditions.supply_pressure, dtype=float), (count,)),
                        np.broadcast_to(np.asarray(conditions.swash_angle, dtype=float), (count,)), cavitation, floor,
-                       np.broadcast_to(np.asarray(fluid.viscosity, dtype=float), (count,)))
+                       np.broadcast_to(np.asarray(fluid.viscosity, dtype=float), (count,)), ramp)
 
 
 def parse_load_step(text: str, option: str = "--step") -> tuple[float, float, float]:
@@ -385,3 +394,182 @@ def engine_floors(linear: StepDownFloor, systems: list[Any], cavitation: Any) ->
         speed[k] = dataclasses.replace(system, load_flow=float(flow[k])).steady_speed   # Eq. 17 at the floor
         reason[k] = ""
     return StepDownFloor(flow, speed, linear.undershoot, linear.lowest_load_pressure, reason, fidelity="nonlinear")
+
+
+#: Why a point has no shortest ramp-down time (NaN): :data:`FLOOR_REASONS`, and
+#: ``below-lowest-stable-flow`` (the point's flow is at or below its lowest stable flow Q_BL, Eq. 36:
+#: there is nothing to ramp down to) or ``no-lowest-stable-flow`` (Eq. 36 gives no Q_BL there).
+RAMP_REASONS = (*FLOOR_REASONS, "below-lowest-stable-flow", "no-lowest-stable-flow")
+
+#: Samples per damped period of the search for the stop windows of :func:`shortest_safe_ramp`.
+RAMP_SAMPLES_PER_PERIOD = 64
+#: Most samples that search may take (a point whose lowest stable speed is a tiny fraction of
+#: its speed needs very long ramps); past it the value is refused (LimitError), never guessed.
+MAX_RAMP_SAMPLES = 1_000_000
+
+
+def _free_lowest(x0: float, x1: float, wn: float, zeta: float) -> float:
+    """The lowest value over t >= 0 of a free response of Eq. 18 with ``x(0) = x0``,
+    ``x'(0) = x1``: the least of x0 and its first two extrema (its extrema alternate in sign and
+    shrink, docs/derivations.md section 13)."""
+    x2 = -2.0 * zeta * wn * x1 - wn * wn * x0
+    first, spacing = (float(v) for v in dynamics.first_free_zero(x1, x2, wn, zeta))
+    lowest = x0
+    for time in (first, first + spacing):
+        if math.isfinite(time):
+            lowest = min(lowest, float(dynamics.sliding_speed(time, wn, zeta, 0.0, x1, x0)))
+    return lowest
+
+
+def _ramp_end_state(w1: float, w2: float, wn: float, zeta: float, duration: float) -> tuple[float, float, float]:
+    """(x(T), x'(T), g): the excursion ``omega - omega_2`` [rad/s] and its rate [rad/s^2] at the end
+    of a linear ramp of omega_0 from w1 to w2 over ``duration`` T [s] from the steady state, and
+    the ramp's rate g [rad/s^2] (docs/derivations.md, section 14): during it omega is
+    ``omega_0(t) - 2 zeta g/omega_n + e(t)``, e the free response with ``e(0) = 2 zeta g/omega_n``,
+    ``e'(0) = -g``."""
+    g = (w2 - w1) / duration
+    lag = 2.0 * zeta * g / wn
+    e = float(dynamics.sliding_speed(duration, wn, zeta, 0.0, -g, lag))
+    de = float(dynamics.sliding_acceleration(duration, wn, zeta, 0.0, -g, lag))
+    return e - lag, g + de, g
+
+
+def ramp_lowest_speed(w1: float, w2: float, wn: float, zeta: float, duration: float) -> float:
+    """The lowest speed [rad/s] of the linear response (Eq. 18) to a linear ramp of the demand,
+    from the steady state at ``w1`` down to the steady speed ``w2`` over ``duration`` [s] (0: a
+    step), over all later time. The speed falls monotonically during the ramp (its rate is g
+    times a step response from rest, which never changes sign), so the lowest value is the
+    free response's from the ramp's end (docs/derivations.md, section 14)."""
+    if duration <= 0.0:
+        return w2 + _free_lowest(w1 - w2, 0.0, wn, zeta)
+    x0, x1, _ = _ramp_end_state(w1, w2, wn, zeta, duration)
+    return w2 + _free_lowest(x0, x1, wn, zeta)
+
+
+def safe_ramp_bound(w1: float, w2: float, wn: float, zeta: float) -> float:
+    """A ramp time [s] beyond which no ramp from w1 to w2 > 0 stops the rotor: the free response
+    after the ramp is bounded by its amplitude, at most ``2 |g| a`` with
+    ``a = hypot(2 zeta/omega_n, (1 - 2 zeta^2)/omega_d)`` and ``|g| = (w1 - w2)/T``, which is
+    below w2 for ``T > 2 a (w1 - w2)/w2`` (docs/derivations.md, section 14; zeta < 1)."""
+    wd = wn * math.sqrt((1.0 - zeta) * (1.0 + zeta))
+    a = math.hypot(2.0 * zeta / wn, (1.0 - 2.0 * zeta * zeta) / wd)
+    return 2.0 * a * (w1 - w2) / w2
+
+
+def shortest_safe_ramp(w1: float, w2: float, wn: float, zeta: float) -> float:
+    """The shortest ramp time T [s] such that every linear ramp of the demand from the steady
+    state at ``w1`` down to the steady speed ``w2`` (> 0) lasting T or longer keeps the rotor
+    turning at linear fidelity (its lowest speed, :func:`ramp_lowest_speed`, above 0).
+
+    The lowest speed is not monotone in T (the residual oscillation nearly vanishes where T is
+    close to a multiple of the damped period), so this is the end of the last stop window: 0 if
+    a step does not stop the rotor (a ramp is an average of delayed steps, so then no ramp
+    does); otherwise the windows are located on the closed form sampled at
+    :data:`RAMP_SAMPLES_PER_PERIOD` per damped period, downwards from :func:`safe_ramp_bound`
+    (a sampled local minimum is also tried at its parabola's vertex), and the last window's end
+    is the root of the closed form on its bracket (Brent's method, to 1e-12 relative).
+    """
+    from hydrocreep.errors import LimitError
+    from hydrocreep.roots import brentq
+
+    def lowest(duration: float) -> float:
+        return ramp_lowest_speed(w1, w2, wn, zeta, duration)
+
+    if lowest(0.0) > 0.0:
+        return 0.0
+    bound = safe_ramp_bound(w1, w2, wn, zeta)
+    h = TWO_PI / (wn * math.sqrt((1.0 - zeta) * (1.0 + zeta))) / RAMP_SAMPLES_PER_PERIOD
+    count = math.ceil(bound / h)
+    if count > MAX_RAMP_SAMPLES:
+        raise LimitError(f"the shortest safe ramp needs more than {MAX_RAMP_SAMPLES:,} samples of its closed form "
+                         f"(ramps up to {bound:.3g} s can stop the rotor)")
+    right, right_value = bound, lowest(bound)
+    previous = math.nan   # the value one sample to the right of ``right``
+    for k in range(count - 1, -1, -1):
+        left = k * h
+        left_value = lowest(left)
+        if left_value <= 0.0:
+            return float(brentq(lowest, left, right, xtol=1e-15, rtol=1e-12, maxiter=200)) if right_value > 0.0 \
+                else right
+        if right_value < left_value and right_value < previous:   # a local minimum at ``right``: its vertex
+            vertex = right + h * 0.5 * (left_value - previous) / (left_value - 2.0 * right_value + previous)
+            if lowest(vertex) <= 0.0:
+                return float(brentq(lowest, vertex, right + h, xtol=1e-15, rtol=1e-12, maxiter=200))
+        previous, right, right_value = right_value, left, left_value
+    return 0.0
+
+
+def _ramp_lowest_pressure(w1: float, w2: float, wn: float, zeta: float, duration: float, c_w: float, c_a: float,
+                          pressure_after: float) -> float:
+    """The lowest load pressure [Pa] of the linear response to the ramp of :func:`ramp_lowest_speed`
+    (``duration > 0``): ``P_B = P_B2 + c_w (omega - omega_2) + c_a omega'`` (Eq. 12 solved), an affine
+    part plus a free response during the ramp (its extrema located between the closed-form ones
+    of its derivative), a free response about ``pressure_after`` = P_B2 after it."""
+    from hydrocreep.stick_slip import ResponseSignal
+
+    x0, x1, g = _ramp_end_state(w1, w2, wn, zeta, duration)
+    lag = 2.0 * zeta * g / wn
+    e0, e1 = lag, -g
+    e2 = -2.0 * zeta * wn * e1 - wn * wn * e0
+    during = ResponseSignal(pressure_after + c_w * (w1 - w2 - lag) + c_a * g, c_w * e0 + c_a * e1, c_w * e1 + c_a * e2,
+                            wn, zeta, c_w * g)
+    times = np.concatenate([[0.0, duration], during.extrema(duration)])
+    x2 = -2.0 * zeta * wn * x1 - wn * wn * x0
+    after = pressure_after + _free_lowest(c_w * x0 + c_a * x1, c_w * x1 + c_a * x2, wn, zeta)
+    return min(float(np.min(during(times))), after)
+
+
+@dataclass(frozen=True)
+class RampDownTime:
+    """Each point's ``min_ramp_down_time`` at linear fidelity (arrays, SI; NaN where ``reason``,
+    one of :data:`RAMP_REASONS`, says why): ``time`` [s], the shortest duration T such that every
+    linear ramp of the demand from the point's steady state down to its lowest stable flow
+    (``to_flow`` [m^3/s], Q_BL of Eq. 36, or 0 where every flow is stable) lasting T or longer
+    keeps the rotor turning (:func:`shortest_safe_ramp`; 0 where a step does not stop it);
+    ``lowest_load_pressure`` [Pa] of the ramp of that duration, the test of the closed form's
+    validity for a cavitating load. Always the linear model's value, at every fidelity."""
+
+    time: FloatArray
+    to_flow: FloatArray
+    lowest_load_pressure: FloatArray
+    reason: NDArray[np.object_]
+    fidelity: str = "linear"
+
+    def __getitem__(self, index: Any) -> RampDownTime:
+        return RampDownTime(np.asarray(self.time)[index], np.asarray(self.to_flow)[index],
+                            np.asarray(self.lowest_load_pressure)[index], np.asarray(self.reason)[index])
+
+
+def ramp_down_time(assessment: CreepAssessment, transformer: Transformer, fluid: Fluid,
+                   conditions: OperatingConditions, cavitation: ArrayLike = "cavity",
+                   constant_flow: ArrayLike = True) -> RampDownTime:
+    """:class:`RampDownTime` of every point, for the load's cavitation model per point and
+    ``constant_flow`` False for a throttle load (as :func:`step_down_floor`)."""
+    p = _Point.of(assessment, transformer, fluid, conditions)
+    shape = p.a.shape
+    lowest_stable = np.broadcast_to(np.asarray(assessment.lowest_stable_flow, dtype=float), shape)
+    to_flow = np.maximum(lowest_stable, 0.0)
+    final_speed = p.steady_speed + p.speed_per_flow * (to_flow - p.load_flow)
+    time = np.full(shape, np.nan)
+    lowest_pressure = np.full(shape, np.nan)
+    reason = np.full(shape, "", dtype=object)
+    held = np.broadcast_to(np.asarray(cavitation, dtype=object), shape) != "ignore"
+    reason[~(np.isfinite(lowest_stable) & (final_speed > 0.0))] = "no-lowest-stable-flow"
+    reason[np.isfinite(lowest_stable) & ~(p.load_flow > to_flow)] = "below-lowest-stable-flow"
+    reason[~((p.steady_speed > 0.0) & (p.steady_load_pressure > 0.0))] = "not-running"
+    reason[~np.broadcast_to(np.asarray(constant_flow, dtype=bool), shape)] = "throttle"
+    reason[~(p.damping_ratio > 0.0)] = "unstable"
+    step = _step(p, to_flow)
+    for k in np.ndindex(shape):
+        if reason[k]:
+            continue
+        w1, w2, wn, zeta = (float(x[k]) for x in (p.steady_speed, final_speed, p.natural_frequency, p.damping_ratio))
+        time[k] = 0.0 if zeta >= 1.0 else shortest_safe_ramp(w1, w2, wn, zeta)
+        pressure_after = float(p.steady_load_pressure[k] - p.pressure_per_speed[k] * (w1 - w2))
+        lowest_pressure[k] = (float(step.lowest_load_pressure[k]) if time[k] == 0.0 else _ramp_lowest_pressure(
+            w1, w2, wn, zeta, float(time[k]), float(p.pressure_per_speed[k]), float(p.pressure_per_rate[k]),
+            pressure_after))
+        if held[k] and not lowest_pressure[k] >= 0.0:
+            reason[k] = "cavitates"
+    time[reason != ""] = np.nan
+    return RampDownTime(time, to_flow, lowest_pressure, reason)

@@ -290,3 +290,139 @@ def test_a_spec_ramp_that_overlaps_the_next_change_is_refused_at_its_point(tmp_p
     code, output = _simulate([str(path)])
     assert code == 2 and "Traceback" not in output
     assert f"overlap.yaml:{line}: operating_points[0]" in output and "ends after the next change" in output
+
+
+# -- min_ramp_down_time: the shortest ramp down to the lowest stable flow after which no longer ramp stops
+
+
+def reference_ramp_lowest(m: Machine, Q2: float, duration: float) -> float:
+    """The lowest speed of the paper's linear model (Eq. 10 + 12, P_B may go negative) after a
+    linear ramp of the demand from m.Q_B to Q2 over ``duration`` [s] from the steady state: the
+    least of its troughs (events d omega/dt = 0, rising) over the ramp and three natural periods
+    after it, and the speed at the end of the ramp."""
+    _, b = m.displacements
+    period = TWO_PI / math.sqrt(b * b * (1 + m.C_f) / (TWO_PI**2 * m.J * m.beta * m.V0))
+    rate = (Q2 - m.Q_B) / duration if duration > 0 else 0.0
+
+    def ramp(t: float, y: np.ndarray) -> tuple[float, float]:
+        return m.rates(y[0], y[1], m.Q_B + rate * t)
+
+    def after(_: float, y: np.ndarray) -> tuple[float, float]:
+        return m.rates(y[0], y[1], Q2)
+
+    def trough_of(f: Callable) -> Callable:
+        def trough(t: float, y: np.ndarray) -> float:
+            return f(t, y)[0]
+        trough.direction = 1.0   # type: ignore[attr-defined]
+        return trough
+
+    options = {"method": "DOP853", "rtol": 1e-12, "atol": [1e-10, 1e-4]}
+    state = list(m.steady(m.Q_B))
+    values = []
+    if duration > 0:
+        sol = solve_ivp(ramp, (0.0, duration), state, events=[trough_of(ramp)], **options)
+        values += [float(y[0]) for y in sol.y_events[0]]
+        state = list(sol.y[:, -1])
+    values.append(state[0])
+    sol = solve_ivp(after, (0.0, 3 * period), state, events=[trough_of(after)], **options)
+    values += [float(y[0]) for y in sol.y_events[0]]
+    return min(values)
+
+
+def _ramp_time(m: Machine, cavitation: str = "ignore", constant_flow: bool = True):
+    from hydrocreep.assessment import assess
+    from hydrocreep.load_changes import ramp_down_time
+
+    t, f, c = m.inputs()
+    assessment = assess(t, f, c)
+    return ramp_down_time(assessment, t, f, c, cavitation, constant_flow), float(assessment.lowest_stable_flow)
+
+
+RAMP_DESIGNS = {
+    "prototype at 80 L/min (zeta 0.012)": Machine(Q_B=80 / 60000),
+    "2.3 times the leakage at 60 L/min (zeta 0.021)": Machine(Q_B=60 / 60000, C_s=1e-8),
+}
+
+
+@pytest.mark.parametrize("name", list(RAMP_DESIGNS))
+def test_the_min_ramp_down_time_is_where_the_integrated_ramps_stop_stopping(name: str) -> None:
+    """The reference's lowest speed changes sign at the reported T (its own root by Brent's
+    method, 1e-6 relative on T: the integration is good to ~1e-10 in the trough), a step stops
+    the rotor, and every sampled longer ramp up to twice T keeps it turning."""
+    from scipy.optimize import brentq
+
+    m = RAMP_DESIGNS[name]
+    ramp, Q_BL = _ramp_time(m)
+    assert ramp.reason[()] == ""
+    shortest = float(ramp.time)
+    assert shortest > 0 and reference_ramp_lowest(m, Q_BL, 0.0) < 0.0
+    expected = brentq(lambda d: reference_ramp_lowest(m, Q_BL, d), shortest * (1 - 1e-3), shortest * (1 + 1e-3), xtol=1e-14)
+    assert shortest == pytest.approx(expected, rel=1e-6)
+    assert all(reference_ramp_lowest(m, Q_BL, d) > 0.0 for d in np.linspace(shortest * (1 + 1e-5), 2 * shortest, 15))
+
+
+@pytest.mark.parametrize(("w2", "bracket"), [(30.0, (1e-9, math.pi)), (10.0, (2.5 * math.pi, 3 * math.pi))])
+def test_without_damping_the_ramp_residual_is_the_step_times_a_sinc(w2: float, bracket: tuple[float, float]) -> None:
+    """zeta -> 0 (1e-9): after a ramp of T from w1 to w2 the speed swings about w2 with amplitude
+    (w1 - w2) |sin(u)|/u, u = omega_n T/2 (docs/derivations.md, section 14), so the rotor stops
+    iff |sin u|/u >= rho = w2/(w1 - w2), and T = 2 u/omega_n at the largest root. rho = 3/7:
+    |sin u|/u falls from 1 to 0 on (0, pi) and stays below 1/pi < rho beyond; rho = 1/9: the
+    largest root is on the falling side of the third lobe, (2.5 pi, 3 pi), the fourth peaking
+    below 1/(3.5 pi) < rho. Tolerance 1e-7 relative: the damping of 1e-9 moves it by ~1e-8."""
+    from scipy.optimize import brentq
+
+    from hydrocreep.load_changes import ramp_lowest_speed, shortest_safe_ramp
+
+    w1, wn = 100.0, 100.0
+    rho = w2 / (w1 - w2)
+    u = brentq(lambda x: abs(math.sin(x)) - rho * x, *bracket, xtol=1e-15)
+    assert shortest_safe_ramp(w1, w2, wn, 1e-9) == pytest.approx(2 * u / wn, rel=1e-7)
+    for T in (0.013, 0.05, 0.123):   # and the lowest speed itself
+        x = wn * T / 2
+        assert ramp_lowest_speed(w1, w2, wn, 1e-9, T) == pytest.approx(w2 - (w1 - w2) * abs(math.sin(x)) / x,
+                                                                         rel=1e-7, abs=1e-7)
+
+
+def test_the_min_ramp_down_time_states_why_it_is_not_given() -> None:
+    """The prototype: at 26 L/min below its lowest stable flow (31.07 L/min); at 40 L/min a step
+    to it keeps the rotor turning (the reference's trough is above 0): 0; at 80 L/min the
+    linear ramp takes P_B below 0, so a cavity load has none; a throttle load none."""
+    low, Q_BL = _ramp_time(Machine(Q_B=LOW))
+    assert Q_BL > LOW and low.reason[()] == "below-lowest-stable-flow" and math.isnan(float(low.time))
+    rated, Q_BL = _ramp_time(Machine(Q_B=RATED))
+    assert reference_ramp_lowest(Machine(Q_B=RATED), Q_BL, 0.0) > 0.0 and float(rated.time) == 0.0
+    fast, _ = _ramp_time(Machine(Q_B=80 / 60000), "cavity")
+    assert fast.reason[()] == "cavitates" and float(fast.lowest_load_pressure) < 0.0
+    throttle, _ = _ramp_time(Machine(Q_B=RATED), constant_flow=False)
+    assert throttle.reason[()] == "throttle"
+
+
+def test_judge_and_nameplate_give_the_min_ramp_down_time_with_its_conditions() -> None:
+    """In JSON (valid against the schema, every number with its unit) and in text, beside the
+    step-down floor, and in the nameplate's low-speed data sheet."""
+    import json
+
+    from test_outputs import _unitless_quantities, _validator
+    from typer.testing import CliRunner
+
+    from conftest import CONFIGS
+    from hydrocreep.cli import app
+
+    runner = CliRunner()
+    spec = str(CONFIGS / "prototype.yaml")
+    for command in ("judge", "nameplate"):
+        document = json.loads(runner.invoke(app, [command, spec, "--format", "json"]).stdout)
+        _validator().validate(document)
+        assert not _unitless_quantities(document)
+        if command == "judge":
+            points = {p["point"]: p for p in document["points"]}
+        else:
+            points = {p["point"]: p for p in document["low_speed"]["step_down"]["points"]}
+        assert points["rated"]["min_ramp_down_time"] == 0.0
+        assert points["rated"]["min_ramp_down_time_conditions"]["fidelity"] == "linear"
+        assert points["low-flow"]["min_ramp_down_time"] is None
+        assert points["low-flow"]["min_ramp_down_time_not_reported"] == "below-lowest-stable-flow"
+    text = runner.invoke(app, ["judge", spec, "--format", "text"]).stdout
+    assert "min ramp-down time 0 (from the steady state at 40 L/min down to 31.07 L/min" in " ".join(text.split())
+    sheet = " ".join(runner.invoke(app, ["nameplate", spec, "--format", "markdown"]).stdout.split())
+    assert "Running through a ramp down of the demand" in sheet and "linear model at every fidelity" in sheet

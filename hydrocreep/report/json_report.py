@@ -14,6 +14,7 @@ from hydrocreep.judging import JudgeReport
 from hydrocreep.report.display import json_number
 from hydrocreep.report.envelope import envelope
 from hydrocreep.report.findings import NO_TOLERANCES_NOTE, cavitation_note
+from hydrocreep.report.load_changes import ramp_down_entry
 from hydrocreep.report.not_checked import not_checked
 
 __all__ = ["POINT_QUANTITIES", "STEP_DOWN_QUANTITIES", "UNITS", "judge_document", "render_json", "step_down_entry"]
@@ -26,7 +27,8 @@ _INPUTS: dict[str, str] = {"swash_angle": "rad", "supply_pressure": "Pa", "load_
 #: The step-down floor of a point (:mod:`hydrocreep.load_changes`) and the gate's step, with their SI units.
 STEP_DOWN_QUANTITIES: dict[str, str] = {"step_down_floor": "m^3/s", "step_down_floor_speed": "rad/s",
                                         "step_down_undershoot": "1", "min_step_down": "1",
-                                        "step_down_lowest_speed": "rad/s"}
+                                        "step_down_lowest_speed": "rad/s", "min_ramp_down_time": "s",
+                                        "min_ramp_down_to_flow": "m^3/s"}
 
 UNITS: dict[str, str] = {**_INPUTS, **POINT_QUANTITIES, "min_margin": "1", "margins": "1",
                          "no_breakaway_angles": "rad", "worst_start_angle": "rad", "creep_probability": "1",
@@ -79,6 +81,8 @@ def judge_document(report: JudgeReport) -> dict[str, Any]:
             entry["margin_limited_by"] = design.limited_by(index) or None
             if design.step_down is not None:
                 entry.update(step_down_entry(design.step_down, index, loaded.spec.load.cavitation_model))
+            if design.ramp_down is not None:
+                entry.update(ramp_down_entry(design.ramp_down, index, loaded.spec.load.cavitation_model))
             if design.step_down_gate is not None:
                 gate = design.step_down_gate
                 entry.update(min_step_down=gate.fraction, step_down_lowest_speed=json_number(gate.lowest_speed[index]),

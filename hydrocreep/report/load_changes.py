@@ -6,7 +6,8 @@ from __future__ import annotations
 import math
 from typing import Any
 
-__all__ = ["STEP_DOWN_REASONS", "step_down_conditions", "step_down_floor_text"]
+__all__ = ["RAMP_DOWN_REASONS", "STEP_DOWN_REASONS", "ramp_down_conditions", "ramp_down_entry", "ramp_down_text",
+           "step_down_conditions", "step_down_floor_text"]
 
 #: Why a step down is not judged at linear fidelity, by :data:`hydrocreep.load_changes.FLOOR_REASONS`.
 STEP_DOWN_REASONS = {
@@ -16,6 +17,20 @@ STEP_DOWN_REASONS = {
     "cavitates": "the linear response takes the load pressure below 0, where the load's cavitation model decides",
 }
 
+
+#: Why a point has no shortest safe ramp-down time, by :data:`hydrocreep.load_changes.RAMP_REASONS`.
+RAMP_DOWN_REASONS = {
+    **STEP_DOWN_REASONS,
+    "below-lowest-stable-flow": "the point's flow is not above its lowest stable flow (Eq. 36): there is no ramp "
+                                "down to it",
+    "no-lowest-stable-flow": "the point has no lowest stable flow (Eq. 36) with a positive steady speed to ramp to",
+}
+
+#: What the value means, said wherever it is printed or written.
+RAMP_DOWN_MEANING = ("the shortest time such that every linear ramp of the demand from the point's steady state down "
+                     "to its lowest stable flow lasting at least that long keeps the rotor turning (shorter ramps "
+                     "may stop it, and so may some a little shorter: the lowest speed is not monotone in the ramp "
+                     "time); 0 where even a step does not stop it")
 
 _FIDELITY_WORDS = {"linear": "linear model", "nonlinear": "exact stick-slip engine"}
 
@@ -35,3 +50,38 @@ def step_down_floor_text(floor: Any, index: int, flow: float, cavitation: str) -
     speed = float(floor.speed[index]) * 60.0 / (2.0 * math.pi)
     return (f"step-down floor {float(floor.flow[index]) * 60_000.0:.4g} L/min at {speed:.4g} rpm ({conditions}): "
             "a step of the demand below it stops the running rotor")
+
+
+def ramp_down_conditions(flow: float, to_flow: float, cavitation: str) -> str:
+    """The conditions of a ramp-down time: from where, down to which flow, fidelity and load model
+    (always the linear model's)."""
+    return (f"from the steady state at {flow * 60_000.0:.4g} L/min down to {to_flow * 60_000.0:.4g} L/min; "
+            f"linear model at every fidelity, {cavitation} load")
+
+
+def ramp_down_text(ramp: Any, index: int, flow: float, cavitation: str) -> str:
+    """A point's shortest safe ramp-down time with its conditions, or why it is not given
+    (``flow``: the point's load flow [m^3/s])."""
+    conditions = ramp_down_conditions(flow, float(ramp.to_flow[index]), cavitation)
+    reason = str(ramp.reason[index])
+    if reason:
+        return f"min ramp-down time not given ({conditions}): {RAMP_DOWN_REASONS[reason]}"
+    time = float(ramp.time[index])
+    if time == 0.0:
+        return f"min ramp-down time 0 ({conditions}): even a step down to the lowest stable flow keeps it turning"
+    return (f"min ramp-down time {time * 1000.0:.4g} ms ({conditions}): every ramp down to the lowest stable flow "
+            "lasting at least this keeps the running rotor turning; shorter ones may stop it")
+
+
+def ramp_down_entry(ramp: Any, index: int, cavitation: str) -> dict[str, Any]:
+    """A point's ``min_ramp_down_time`` as JSON with its conditions and why it is ``null``."""
+    from hydrocreep.report.display import json_number
+
+    reason = str(ramp.reason[index])
+    return {"min_ramp_down_time": json_number(ramp.time[index]),
+            "min_ramp_down_to_flow": json_number(ramp.to_flow[index]),
+            "min_ramp_down_time_conditions": {"fidelity": "linear", "cavitation": cavitation,
+                                              "from": "the steady state at the point's load flow",
+                                              "to": "the point's lowest stable flow (Eq. 36; 0 where every flow "
+                                                    "is stable)", "meaning": RAMP_DOWN_MEANING},
+            "min_ramp_down_time_not_reported": reason or None}

@@ -12,7 +12,7 @@ from hydrocreep import __version__
 from hydrocreep.rating import Rating
 from hydrocreep.report.display import degrees, json_number, litres_per_minute, megapascal, rpm, significant
 from hydrocreep.report.envelope import envelope
-from hydrocreep.report.load_changes import step_down_floor_text
+from hydrocreep.report.load_changes import ramp_down_entry, ramp_down_text, step_down_floor_text
 from hydrocreep.report.safe_text import markdown_text, printable
 
 __all__ = [
@@ -77,7 +77,7 @@ RATING_UNITS: dict[str, str] = {
     "lowest_stable_speed": "rad/s", "lowest_stable_flow": "m^3/s", "swash_angle": "rad", "supply_pressure": "Pa",
     "temperature": "K", "damping_ratio": "1", "natural_frequency": "rad/s", "breakaway_supply_pressure": "Pa",
     "worst_at_supply_pressure": "Pa", "level": "1", "step_down_floor": "m^3/s", "step_down_floor_speed": "rad/s",
-    "load_flow": "m^3/s", "viscosity": "Pa*s",
+    "load_flow": "m^3/s", "viscosity": "Pa*s", "min_ramp_down_time": "s", "min_ramp_down_to_flow": "m^3/s",
 }
 
 
@@ -131,8 +131,16 @@ def _step_down_document(points: Any) -> list[dict[str, Any]]:
              "conditions": {"fidelity": "linear", "cavitation": points.cavitation,
                             "from": "the steady state at the point's load flow",
                             "viscosity": float(points.viscosities[k])},
-             "not_reported": str(floor.reason[k]) or None}
+             "not_reported": str(floor.reason[k]) or None,
+             **(_ramp_document(points, k) if points.ramp is not None else {})}
             for k, name in enumerate(points.names)]
+
+
+def _ramp_document(points: Any, k: int) -> dict[str, Any]:
+    """A point's ``min_ramp_down_time`` beside its floor, with its conditions."""
+    entry = ramp_down_entry(points.ramp, k, points.cavitation)
+    entry["min_ramp_down_time_conditions"]["viscosity"] = float(points.viscosities[k])
+    return entry
 
 
 #: Why the nameplate has no running-smoothness rating yet.
@@ -161,8 +169,14 @@ def low_speed_block(rating: Rating) -> list[tuple[str, str]]:
          f"{significant(megapascal(points.supply_pressures[k]))} MPa, {_oil_text(float(points.viscosities[k]))}): ")
         + step_down_floor_text(points.floor, k, float(points.load_flows[k]), points.cavitation)
         for k, name in enumerate(points.names)]
+    ramps = [] if points.ramp is None else [
+        (f"from {printable(name)} ({significant(degrees(points.swash_angles[k]))} deg, "
+         f"{significant(megapascal(points.supply_pressures[k]))} MPa, {_oil_text(float(points.viscosities[k]))}): ")
+        + ramp_down_text(points.ramp, k, float(points.load_flows[k]), points.cavitation)
+        for k, name in enumerate(points.names)]
     return [("Starting from standstill (start-up creep)", starting),
             *((("Running through a step down of the demand" if k == 0 else ""), line) for k, line in enumerate(steps)),
+            *((("Running through a ramp down of the demand" if k == 0 else ""), line) for k, line in enumerate(ramps)),
             ("Running smoothly (speed ripple)", SMOOTHNESS_NOT_RATED)]
 
 

@@ -20,7 +20,7 @@ from hydrocreep.report.findings import (
     probability_text,
     step_down_text,
 )
-from hydrocreep.report.load_changes import step_down_floor_text
+from hydrocreep.report.load_changes import ramp_down_text, step_down_floor_text
 from hydrocreep.report.safe_text import printable
 from hydrocreep.report.table import Cell, Styler, box_table, fitted_layout, title_lines
 from hydrocreep.report.wrapping import console_parts, read_by_a_person, wrap_lines
@@ -250,6 +250,10 @@ def _step_down_lines(design: DesignJudgement, wrap: Wrapper, quiet: bool) -> lis
             floor = step_down_floor_text(design.step_down, index, float(design.load_flows[index]),
                                          design.loaded.spec.load.cavitation_model)
             lines.append(wrap(f"{name}: {floor}", "dim"))
+        if design.ramp_down is not None and not quiet:
+            ramp = ramp_down_text(design.ramp_down, index, float(design.load_flows[index]),
+                                  design.loaded.spec.load.cavitation_model)
+            lines.append(wrap(f"{name}: {ramp}", "dim"))
         if not design.step_down_passed(index):
             lines.append(wrap(f"{name}: {step_down_text(design, index)}", "bold"))
     return lines
