@@ -413,11 +413,19 @@ def _free_lowest(x0: float, x1: float, wn: float, zeta: float) -> float:
     ``x'(0) = x1``: the least of x0 and its first two extrema (its extrema alternate in sign and
     shrink, docs/derivations.md section 13)."""
     x2 = -2.0 * zeta * wn * x1 - wn * wn * x0
-    first, spacing = (float(v) for v in dynamics.first_free_zero(x1, x2, wn, zeta))
+    if zeta < 1.0 and abs(zeta * zeta - 1.0) >= dynamics.CRITICAL_BAND:   # in plain floats (the search calls it often)
+        wd = wn * math.sqrt((1.0 - zeta) * (1.0 + zeta))
+        phase = math.fmod(math.atan2((x2 + zeta * wn * x1) / wd, x1) + math.pi / 2, math.pi)   # dynamics.first_free_zero
+        first = (phase if phase > 0.0 else phase + math.pi) / wd
+        times = (first, first + math.pi / wd)
+    else:
+        first, spacing = (float(v) for v in dynamics.first_free_zero(x1, x2, wn, zeta))
+        times = (first, first + spacing)
     lowest = x0
-    for time in (first, first + spacing):
+    for time in times:
         if math.isfinite(time):
-            lowest = min(lowest, float(dynamics.sliding_speed(time, wn, zeta, 0.0, x1, x0)))
+            E_C, E_S = dynamics.free_response_basis_at(time, wn, zeta)
+            lowest = min(lowest, x0 * E_C + (x1 + zeta * wn * x0) * E_S)
     return lowest
 
 
@@ -429,8 +437,10 @@ def _ramp_end_state(w1: float, w2: float, wn: float, zeta: float, duration: floa
     ``e'(0) = -g``."""
     g = (w2 - w1) / duration
     lag = 2.0 * zeta * g / wn
-    e = float(dynamics.sliding_speed(duration, wn, zeta, 0.0, -g, lag))
-    de = float(dynamics.sliding_acceleration(duration, wn, zeta, 0.0, -g, lag))
+    E_C, E_S = dynamics.free_response_basis_at(duration, wn, zeta)
+    e = lag * E_C + (-g + zeta * wn * lag) * E_S
+    e2 = 2.0 * zeta * wn * g - wn * wn * lag     # e''(0) from Eq. 18
+    de = -g * E_C + (e2 - zeta * wn * g) * E_S   # e' is the free response from (e'(0), e''(0))
     return e - lag, g + de, g
 
 
