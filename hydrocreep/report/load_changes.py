@@ -28,9 +28,14 @@ RAMP_DOWN_REASONS = {
 
 #: What the value means, said wherever it is printed or written.
 RAMP_DOWN_MEANING = ("the shortest time such that every linear ramp of the demand from the point's steady state down "
-                     "to its lowest stable flow lasting at least that long keeps the rotor turning (shorter ramps "
-                     "may stop it, and so may some a little shorter: the lowest speed is not monotone in the ramp "
-                     "time); 0 where even a step does not stop it")
+                     "to its lowest stable flow lasting at least that long keeps the rotor turning (the lowest "
+                     "speed is not monotone in the ramp time: some shorter ramps keep it turning too, not all); 0 "
+                     "where even a step does not stop it")
+
+#: Why the value is the linear model's at every fidelity, said beside it.
+RAMP_DOWN_VALIDITY = ("the linear model's value (Eq. 10 + 12) at every fidelity: the exact engine's is not computed "
+                      "by this version; it holds for a cavitating load because the linear response to the ramp keeps "
+                      "the load pressure above 0 (otherwise it is not given)")
 
 _FIDELITY_WORDS = {"linear": "linear model", "nonlinear": "exact stick-slip engine"}
 
@@ -83,5 +88,6 @@ def ramp_down_entry(ramp: Any, index: int, cavitation: str) -> dict[str, Any]:
             "min_ramp_down_time_conditions": {"fidelity": "linear", "cavitation": cavitation,
                                               "from": "the steady state at the point's load flow",
                                               "to": "the point's lowest stable flow (Eq. 36; 0 where every flow "
-                                                    "is stable)", "meaning": RAMP_DOWN_MEANING},
+                                                    "is stable)", "meaning": RAMP_DOWN_MEANING,
+                                              "validity": RAMP_DOWN_VALIDITY},
             "min_ramp_down_time_not_reported": reason or None}
