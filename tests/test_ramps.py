@@ -4,7 +4,8 @@ The reference integrates Eq. 10 + 12 with scipy's ``solve_ivp`` (DOP853, rtol 1e
 from the paper's equations alone (tests/reference_machine.py), with the demand Q_B(t) piecewise
 linear: a slide until the speed reaches 0 (a stop) or the load pressure reaches 0 (a cavity);
 in the cavity P_B = 0 and the void grows as ``dV_c/dt = Q_B(t) - omega b/2pi`` until it is
-refilled; a stick until the load pressure has fallen back to the start pressure. Each piece of
+refilled (with the clamp model: P_B held at 0 until the rotor's delivery reaches the demand); a
+stick until the load pressure has fallen back to the start pressure. Each piece of
 the demand is integrated on its own (the integrator never steps across a ramp's start or end).
 Extrema come from events on the derivatives (d omega/dt = 0 rising, a trough; dV_c/dt = 0),
 never from the largest sample.
@@ -51,9 +52,11 @@ def demand_of(m: Machine, changes: list[tuple[float, float, float]]) -> tuple[Ca
     return demand, kinks
 
 
-def reference(m: Machine, changes: list[tuple[float, float, float]], duration: float) -> dict[str, list]:
+def reference(m: Machine, changes: list[tuple[float, float, float]], duration: float,
+              cavitation: str = "cavity") -> dict[str, list]:
     """From the steady state at m.Q_B: stop, restart and refill times, the troughs (time, speed)
-    of the slides, the largest void of each cavity, and the speed at each kink of the demand."""
+    of the slides, the largest void of each cavity, and the speed at each kink of the demand.
+    ``cavitation="clamp"``: P_B held at 0 only until the rotor delivers the demand (no void)."""
     a, b = m.displacements
     bV0 = m.beta * m.V0
     leak = m.C_s * b / (TWO_PI * m.mu)
@@ -72,6 +75,9 @@ def reference(m: Machine, changes: list[tuple[float, float, float]], duration: f
     def stick(t: float, y: np.ndarray) -> list[float]:
         return [(-leak * y[0] - demand(t)) / bV0]
 
+    def clamp(_: float, y: np.ndarray) -> list[float]:
+        return [torque(y[0], 0.0) / m.J]
+
     def event(f: Callable[[float, np.ndarray], float], direction: float, terminal: bool) -> Callable:
         f.terminal, f.direction = terminal, direction   # type: ignore[attr-defined]
         return f
@@ -82,14 +88,15 @@ def reference(m: Machine, changes: list[tuple[float, float, float]], duration: f
                   event(lambda t, y: slide(t, y)[0], 1, False)],
         "cavity": [event(lambda t, y: y[1], -1, True), event(lambda t, y: cavity(t, y)[1], -1, False)],
         "stick": [event(lambda t, y: y[0] - m.start_pressure, -1, True)],
+        "clamp": [event(lambda t, y: y[0] * b / TWO_PI - demand(t), 1, True)],
     }
-    rates = {"slide": slide, "cavity": cavity, "stick": stick}
+    rates = {"slide": slide, "cavity": cavity, "stick": stick, "clamp": clamp}
     found: dict[str, list] = {"stops": [], "restarts": [], "refills": [], "troughs": [], "voids": [], "at_kinks": []}
     t, mode, state = 0.0, "slide", list(m.steady(m.Q_B))
     ends = [x for x in kinks if x < duration] + [duration]
     while t < duration:
         end = next(x for x in ends if x > t)
-        atol = {"slide": [1e-10, 1e-4], "cavity": [1e-10, 1e-16], "stick": [1e-4]}[mode]
+        atol = {"slide": [1e-10, 1e-4], "cavity": [1e-10, 1e-16], "stick": [1e-4], "clamp": [1e-10]}[mode]
         sol = solve_ivp(rates[mode], (t, end), state, events=events[mode], method="DOP853", rtol=1e-12, atol=atol,
                         max_step=period / 50)
         if mode == "slide":
@@ -103,8 +110,8 @@ def reference(m: Machine, changes: list[tuple[float, float, float]], duration: f
                 mode, state = "stick", [float(y[1])]
                 found["stops"].append(t)
             elif mode == "slide":
-                mode, state = "cavity", [float(y[0]), 0.0]
-            elif mode == "cavity":
+                mode, state = ("cavity", [float(y[0]), 0.0]) if cavitation == "cavity" else ("clamp", [float(y[0])])
+            elif mode in ("clamp", "cavity"):   # the rotor has caught up: P_B rises from 0
                 mode, state = "slide", [float(y[0]), 0.0]
                 found["refills"].append(t)
             else:
@@ -426,3 +433,18 @@ def test_judge_and_nameplate_give_the_min_ramp_down_time_with_its_conditions() -
     assert "min ramp-down time 0 (from the steady state at 40 L/min down to 31.07 L/min" in " ".join(text.split())
     sheet = " ".join(runner.invoke(app, ["nameplate", spec, "--format", "markdown"]).stdout.split())
     assert "Running through a ramp down of the demand" in sheet and "linear model at every fidelity" in sheet
+
+
+def test_a_ramp_up_with_a_yielding_load_clamps_until_the_rotor_delivers_the_rising_demand() -> None:
+    """The clamp model: the ramp of the cavity test, 40 -> 80 L/min over 50 ms; P_B is held at 0
+    until the rotor's delivery catches up with the still rising demand (a moving target): the
+    clamp's end times are the reference's (1e-9 s), and the lowest speed after the change (1e-8)."""
+    m = Machine(Q_B=RATED)
+    changes = [(0.05, 80 / 60000, 0.05)]
+    run = engine(m, changes, 0.3, "clamp")
+    found = reference(m, changes, 0.3, "clamp")
+    clamps = [p for p in run.phases if p.kind == "clamp"]
+    assert clamps and 0.05 < clamps[0].start < clamps[0].end < 0.1   # inside the ramp
+    assert [p.end for p in clamps if p.end < 0.3] == pytest.approx(found["refills"], abs=1e-9)
+    ((_, _, lowest, _, _),) = run.load_change_responses()
+    assert lowest == pytest.approx(reference_lowest(found, 0.05, 0.3), rel=1e-8)
