@@ -405,9 +405,11 @@ def plot_simulation(run: Any, design: str, path: Path, comparison: Any = None) -
             for panel in (top, bottom):
                 panel.fill_between(t_ms, 0, 1, where=inside, transform=panel.get_xaxis_transform(), color=colour,
                                    alpha=0.15, gid=state, label=label if panel is top else None)
-    for k, (time, flow, _, stops, _over) in enumerate(run.summary.load_changes):
+    for k, (time, flow, _, stops, over) in enumerate(run.summary.load_changes):
         top.axvline(time * 1000.0, color=PALETTE["black"], linestyle="--", linewidth=0.8,
-                    label="load step" if k == 0 else None, gid="load-step")
+                    label="load change" if k == 0 else None, gid="load-step")
+        if over > 0:   # a ramp: its span shaded up to its end
+            top.axvspan(time * 1000.0, (time + over) * 1000.0, color=PALETTE["black"], alpha=0.08, gid="load-ramp")
         top.annotate(f"{flow * 60_000.0:.4g} L/min" + (f", {stops} stop(s)" if stops else ""), (time * 1000.0, 1.0),
                      xycoords=("data", "axes fraction"), fontsize=7, va="top", ha="left", color=PALETTE["black"])
     top.set_ylabel("speed ω [rpm]")
