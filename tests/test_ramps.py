@@ -448,3 +448,13 @@ def test_a_ramp_up_with_a_yielding_load_clamps_until_the_rotor_delivers_the_risi
     assert [p.end for p in clamps if p.end < 0.3] == pytest.approx(found["refills"], abs=1e-9)
     ((_, _, lowest, _, _),) = run.load_change_responses()
     assert lowest == pytest.approx(reference_lowest(found, 0.05, 0.3), rel=1e-8)
+
+
+def test_a_very_short_ramp_is_the_step() -> None:
+    """Over 1 us (1.6e-5 of the period) the ramp's response is the step's (the step path is
+    checked against the integration in tests/test_load_changes.py): to 1e-4 relative (the ramp's
+    delay of half its time shifts the response by ~1e-5 of a period)."""
+    m = Machine(Q_B=LOW)
+    ramp = engine(m, [(0.1, 18 / 60000, 1e-6)], 0.5).load_change_responses()[0][2]
+    step = engine(m, [(0.1, 18 / 60000, 0.0)], 0.5).load_change_responses()[0][2]
+    assert ramp == pytest.approx(step, rel=1e-4) and ramp != step
