@@ -188,7 +188,7 @@ class HybridResult:
     largest_cavity: float = 0.0
     largest_cavity_refill: float = math.nan
     #: per load change: (time [s], new load flow [m^3/s], lowest speed after it [rad/s], stops it caused)
-    load_changes: list[tuple[float, float, float, int]] = field(default_factory=list)
+    load_changes: list[tuple[float, float, float, int, float]] = field(default_factory=list)
     #: the rotor angle phi at ``time`` [rad]
     rotor_angle: FloatArray | None = None
 
@@ -715,18 +715,18 @@ class _Integration:
                             np.concatenate(trace.volumes), self.largest, self.refilled, self.load_change_responses(),
                             np.concatenate(trace.angles))
 
-    def load_change_responses(self) -> list[tuple[float, float, float, int]]:
+    def load_change_responses(self) -> list[tuple[float, float, float, int, float]]:
         """Per load change inside the duration: (time [s], new load flow [m^3/s], the lowest speed
-        after it until the next change or the end [rad/s], the stops in that time), as the exact
-        engine's. The lowest speed is the least of the solves' ends in the window: its ends,
+        after it until the next change or the end [rad/s], the stops in that time, its ramp time
+        [s], 0 for a step), as the exact engine's. The lowest speed is the least of the solves' ends in the window: its ends,
         the demand's knots, the stops and the speed's turning points all end a solve."""
         changes = [change for change in self.model.changes if change[0] < self.duration]
         found = []
-        for k, (time, flow, _over) in enumerate(changes):
+        for k, (time, flow, over) in enumerate(changes):
             end = changes[k + 1][0] if k + 1 < len(changes) else self.duration
             lowest = min(omega for t, omega in self.ends if time <= t <= end)
             stops = sum(1 for stop in self.stop_times if time <= stop < end or (stop == end == self.duration))
-            found.append((time, flow, lowest, stops))
+            found.append((time, flow, lowest, stops, over))
         return found
 
 

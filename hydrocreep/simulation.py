@@ -89,8 +89,9 @@ class SimulationSummary:
     cavity_refill_time: float = math.nan  # when that void refilled [s]; inf: not in the window
     #: the run started from the steady state at the point's flow (not at breakaway)
     steady_start: bool = False
-    #: per load change: (time [s], new load flow [m^3/s], lowest speed after it [rad/s], stops it caused)
-    load_changes: list[tuple[float, float, float, int]] = field(default_factory=list)
+    #: per load change: (time [s], new load flow [m^3/s], lowest speed after it [rad/s], stops it
+    #: caused, ramp time [s], 0 for a step)
+    load_changes: list[tuple[float, float, float, int, float]] = field(default_factory=list)
 
 
 @dataclass
@@ -187,7 +188,7 @@ class _Request:
     start_angle: float | None = None
     worst_of: tuple[Any, Any, Any] | None = None   # the design inputs, to search the worst start angle
     steady_start: bool = False
-    load_steps: tuple[tuple[float, float], ...] = ()
+    load_steps: tuple[tuple[float, float, float], ...] = ()   # (time [s], flow [m^3/s], ramp time [s])
 
 
 def _linear_response(request: _Request) -> _Outcome:
@@ -249,7 +250,7 @@ def _numerical_response(request: _Request) -> _Outcome:
         start_angle, _, _ = search(*r.worst_of, cavitation=r.cavitation)
     result = simulate_numerically(system, r.duration, layout=layout, friction=friction, load=load,
                                   cavitation=r.cavitation, progress=r.progress, start_angle=start_angle,
-                                  load_changes=[(at, flow, 0.0) for at, flow in r.load_steps],
+                                  load_changes=list(r.load_steps),
                                   steady_start=r.steady_start)
     order = np.argsort(result.time, kind="stable")
     engine_time, engine_speed = result.time[order], result.speed[order]
@@ -391,19 +392,20 @@ def _summary(request: _Request, outcome: _Outcome, judge_verdict: str,
     )
 
 
-def _checked_changes(chosen: Any, model: str, load_steps: Sequence[tuple[float, float]] | None,
-                     steady_start: bool, worst_angle: bool) -> tuple[tuple[float, float], ...]:
-    """The run's load steps ((time [s], load flow [m^3/s]); default: the point's ``load_steps``),
-    refused where the engine takes none."""
+def _checked_changes(chosen: Any, model: str, load_steps: Sequence[tuple[float, ...]] | None,
+                     steady_start: bool, worst_angle: bool) -> tuple[tuple[float, float, float], ...]:
+    """The run's load changes ((time [s], load flow [m^3/s], ramp time [s], 0 for a step);
+    default: the point's ``load_steps``), refused where the engine takes none."""
     if load_steps is None:
-        load_steps = [(step.at, step.load_flow) for step in chosen.load_steps]
+        load_steps = [(step.at, step.load_flow, step.over) for step in chosen.load_steps]
     if (load_steps or steady_start) and model == "linear":
         raise InputError("load steps and a steady start need a stick-slip engine (--model stick-slip or piston); "
                          "the linear model's closed form is of the start-up from breakaway")
     if steady_start and worst_angle:
         raise InputError("the worst angle is searched at breakaway; a steady start does not break away (give a "
                          "start angle, the rotor angle the steady state starts at)")
-    return tuple((float(at), float(flow)) for at, flow in load_steps)
+    return tuple((float(change[0]), float(change[1]), float(change[2]) if len(change) > 2 else 0.0)
+                 for change in load_steps)
 
 
 def _respond(request: _Request, numerical: bool, warnings: list[SimulationNote]) -> _Outcome:
@@ -434,7 +436,7 @@ def run_simulation(
     point: str | None = None, model: str = "stick-slip", cavitation: str | None = None,
     duration: float | None = None, samples: int | None = None, progress: object | None = None,
     start_angle: float | None = None, worst_angle: bool = False, steady_start: bool = False,
-    load_steps: Sequence[tuple[float, float]] | None = None,
+    load_steps: Sequence[tuple[float, float] | tuple[float, float, float]] | None = None,
 ) -> SimulationRun:
     """Simulate the operating point ``point`` (default: the first) of a design.
 
@@ -445,8 +447,9 @@ def run_simulation(
     load (``load.cavitation``, ``cavity`` by default); ``progress`` may be a callable taking the
     fraction done. ``steady_start`` starts from the steady state at the point's load flow (the
     averaged model's; with the pistons, at the start angle, 0 by default), and ``load_steps``
-    ((time [s], load flow [m^3/s]) each; default: the point's ``load_steps``) step the demand
-    (both with the stick-slip engines, exact or numerical, not the linear model).
+    ((time [s], load flow [m^3/s]) each, or (time, flow, ramp time [s]) for a linear ramp;
+    default: the point's ``load_steps``) change the demand (both with the stick-slip engines,
+    exact or numerical, not the linear model).
     """
     from hydrocreep.designs import as_loaded_spec
 

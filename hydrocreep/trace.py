@@ -23,7 +23,7 @@ FloatArray = NDArray[np.float64]
 STATE_UNITS: dict[str, str] = {"speed": "rad/s", "load_pressure": "Pa", "cavity_volume": "m^3", "rotor_angle": "rad"}
 
 #: Per load change: (time [s], new load flow [m^3/s], lowest speed after it [rad/s], stops it caused).
-LoadChangeResponse = tuple[float, float, float, int]
+LoadChangeResponse = tuple[float, float, float, int, float]
 
 
 @dataclass(frozen=True)

@@ -37,17 +37,21 @@ def floor_flow(machine: Machine, system: SlideSystem) -> float:
 
 @pytest.mark.parametrize("cavitation", ["cavity", "clamp"])
 @pytest.mark.parametrize("fraction", [0.25, 0.75, 1.25])
-def test_an_averaged_coulomb_step_is_the_exact_engines(cavitation: str, fraction: float) -> None:
+@pytest.mark.parametrize("over", [0.0, 0.02])
+def test_an_averaged_coulomb_step_or_ramp_is_the_exact_engines(cavitation: str, fraction: float, over: float) -> None:
+    # a ramp of 20 ms, a third of the natural period: the exact engine's closed form of a ramp
+    # (docs/derivations.md, section 16) against the numerical engine's piecewise-linear demand
     machine, system = rated()
     flow = fraction * floor_flow(machine, system)
-    exact = simulate_stick_slip(system, 0.6, cavitation, steady_start=True, load_steps=[(0.05, flow)])
+    exact = simulate_stick_slip(system, 0.6, cavitation, steady_start=True, load_steps=[(0.05, flow, over)])
     numerical = simulate_numerically(system, 0.6, cavitation=cavitation, steady_start=True,
-                                     load_changes=[(0.05, flow, 0.0)])
-    (time, new_flow, lowest, stops), = numerical.load_changes
-    (_, _, exact_lowest, exact_stops), = exact.load_change_responses()
-    assert (time, new_flow) == (0.05, flow)
+                                     load_changes=[(0.05, flow, over)])
+    (time, new_flow, lowest, stops, ramp), = numerical.load_changes
+    (_, _, exact_lowest, exact_stops, _), = exact.load_change_responses()
+    assert (time, new_flow, ramp) == (0.05, flow, over)
     assert stops == exact_stops
-    assert (stops > 0) == (fraction < 1)
+    if over == 0:
+        assert (stops > 0) == (fraction < 1)
     # integration error at rtol 1e-10 over ~9 cycles, as the engines' agreement from breakaway
     # (tests/test_simulation.py): 1e-9 s on the stops, 1e-6 of the steady speed on the speed
     assert numerical.stop_times == pytest.approx(exact.stop_times, rel=0, abs=1e-9)
