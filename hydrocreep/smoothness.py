@@ -1,0 +1,233 @@
+"""Running smoothness: the speed ripple of the discrete pistons at a steady point
+(docs/derivations.md, "The periodic steady state of the pistons").
+
+At a constant load flow the averaged model settles at the steady state of Eq. 17; with the
+discrete pistons the displacements D_A(phi), D_B(phi) of port A and B vary with the rotor
+angle, so the rotor settles on a periodic orbit instead. With the rotor angle phi as the
+independent variable (the rotor turns one way while it slides) the forcing is periodic in phi
+with the pattern's period (one piston pitch 2 pi/N, or half of it for a symmetric layout:
+:func:`pattern_period` finds which from the displacements), and the orbit is a fixed point of
+the period map of the state ``(omega, P_B)``. It is found by shooting: Newton's method
+(``scipy.optimize.root``) on ``map(x) - x``, from the averaged steady state.
+
+The speed ripple is ``(max - min)/mean`` of the speed over one revolution of that orbit, the
+mean the time average ``2 pi / t_rev``; the extrema are where Eq. 12's torque vanishes (located
+as events of the integration) or at a piston-port transition (where the torque jumps), never
+the largest of a set of samples.
+
+The model is the numerical engine's slide mode (:mod:`hydrocreep.hybrid`), Coulomb friction
+and a flow load: Eq. 12 for the rotor with Eq. 4 and 5 for the friction, Eq. 10 for port B,
+the displacements summed over the pistons facing each port (:class:`hydrocreep.hybrid.PistonPorts`).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from hydrocreep import dynamics
+from hydrocreep.dop853 import Event, solve
+from hydrocreep.hybrid import PistonLayout, PistonPorts, piston_displacements
+from hydrocreep.stick_slip import SlideSystem
+
+__all__ = ["SteadyRipple", "pattern_period", "steady_ripple"]
+
+TWO_PI = 2.0 * math.pi
+
+#: Relative error per step of the integration over the angle (DOP853).
+RTOL = 1e-10
+#: The rotor counts as stopping where its speed falls below this share of the averaged steady
+#: speed: the orbit (if any) is stick-slip there, with a ripple of 100 % or more.
+STOP_FRACTION = 1e-3
+#: Relative residual of the period map at which the shooting has converged, and the most
+#: evaluations of the map it may take.
+PERIODIC_TOLERANCE = 1e-9
+MAX_MAP_EVALUATIONS = 60
+
+
+@dataclass(frozen=True)
+class SteadyRipple:
+    """The periodic steady state of the pistons at one point, SI.
+
+    ``speed_ripple`` is ``(highest - lowest)/mean_speed`` [-]; all speeds [rad/s], ``period``
+    [rad] of rotor angle, ``start`` the orbit's ``(omega [rad/s], P_B [Pa])`` at angle 0.
+    Where there is no orbit the numbers are NaN and ``reason`` says why ("" where there is one).
+    ``periodicity`` is the largest relative change of the state over one period on the orbit.
+    """
+
+    speed_ripple: float
+    mean_speed: float
+    lowest_speed: float
+    highest_speed: float
+    period: float
+    start: tuple[float, float]
+    periodicity: float
+    map_evaluations: int
+    reason: str = ""
+
+    @property
+    def exists(self) -> bool:
+        return not self.reason
+
+
+def _none(reason: str, period: float, evaluations: int) -> SteadyRipple:
+    nan = math.nan
+    return SteadyRipple(nan, nan, nan, nan, period, (nan, nan), nan, evaluations, reason)
+
+
+def pattern_period(layout: PistonLayout) -> float:
+    """The period [rad] of the displacement pattern of both ports: half a piston pitch where
+    the displacements repeat after it (a layout symmetric about the pitch's middle), else the
+    pitch; checked on the displacements themselves (:func:`piston_displacements`), at 97
+    angles a pitch, to 1e-9 of the largest displacement. Never more than a pitch: the
+    pistons are alike, so one pitch on the same set faces each port again."""
+    pitch = TWO_PI / layout.pistons
+    angles = (np.arange(97) + 0.318) * pitch / 97
+    D_A, D_B = piston_displacements(layout, angles)
+    scale = max(float(np.max(np.abs(D_A))), float(np.max(np.abs(D_B))), 1e-300)
+    for period in (pitch / 2, pitch):
+        A, B = piston_displacements(layout, angles + period)
+        if max(float(np.max(np.abs(A - D_A))), float(np.max(np.abs(B - D_B)))) <= 1e-9 * scale:
+            return period
+    raise AssertionError("the piston pattern does not repeat after a pitch")
+
+
+class _Orbit:
+    """The slide mode over the rotor angle: state ``(omega, P_B, t)``, rates per radian.
+
+    The one place of the rates: Eq. 12 (torque from :func:`dynamics.driving_torque`, friction
+    from :func:`dynamics.coulomb_friction_torque` and :func:`dynamics.viscous_friction_torque`,
+    as the numerical engine's slide mode) and Eq. 10 with the constant demand Q_B, each divided
+    by omega = dphi/dt.
+    """
+
+    def __init__(self, system: SlideSystem, layout: PistonLayout) -> None:
+        s = system
+        self.system = s
+        self.ports = PistonPorts(layout)
+        self.beta_V0 = s.compressibility * s.fluid_volume
+        self.viscous = float(dynamics.viscous_friction_torque(s.a, s.b, 1.0, s.viscosity, s.viscous_loss))  # per rad/s
+        self.leak = s.leakage_coefficient * s.b / (TWO_PI * s.viscosity)   # [m^3/s/Pa], Eq. 10
+        self.floor = STOP_FRACTION * s.steady_speed
+        self.segment: tuple[float, float, float, float, float] | None = None
+
+    def torque(self, phi: float, omega: float, P_B: float) -> float:
+        """Eq. 12's net torque [N*m] with the pistons' displacements at ``phi``."""
+        assert self.segment is not None
+        D_A, D_B = PistonPorts.continued(self.segment, phi)
+        P_A, C_f = self.system.supply_pressure, self.system.mechanical_loss
+        driving = float(dynamics.driving_torque(TWO_PI * D_A, TWO_PI * D_B, P_A, P_B))
+        coulomb = float(dynamics.coulomb_friction_torque(TWO_PI * D_A, TWO_PI * D_B, P_A, P_B, C_f))
+        return driving - coulomb - self.viscous * omega
+
+    def rates(self, phi: float, y: Sequence[float]) -> list[float]:
+        """``d(omega, P_B, t)/dphi`` [1/s, Pa/rad, s/rad]."""
+        omega, P_B = y[0], y[1]
+        assert self.segment is not None
+        _D_A, D_B = PistonPorts.continued(self.segment, phi)
+        flow = omega * D_B - self.leak * P_B - self.system.load_flow
+        return [self.torque(phi, omega, P_B) / (self.system.rotor_inertia * omega), flow / (self.beta_V0 * omega), 1.0 / omega]
+
+    def boundaries(self, start: float, end: float) -> list[float]:
+        """The piston-port transitions in ``(start, end)`` and ``end`` [rad]: the integration
+        restarts at each, so that no step straddles a jump of the displacements."""
+        pitch = self.ports.pitch
+        cuts = [k * pitch + s for k in range(math.floor(start / pitch), math.ceil(end / pitch) + 1)
+                for s in self.ports.starts]
+        margin = 1e-9 * pitch
+        return [*sorted(c for c in cuts if start + margin < c < end - margin), end]
+
+    def sweep(self, start: float, end: float, y0: Sequence[float], extrema: bool) -> tuple[list[float], list[float]]:
+        """Integrate from ``start`` to ``end`` [rad]; the end state and, with ``extrema``, the
+        speed at every candidate extremum (each transition and each zero of the torque).
+        Raises :class:`_NoOrbit` where the rotor stops, P_B reaches 0 or the integration fails."""
+        y = [float(v) for v in y0]
+        speeds = [y[0]]
+        phi = start
+        for edge in self.boundaries(start, end):
+            self.segment = self.ports.segment(0.5 * (phi + edge))
+            # the torque's next zero in this segment: falling while it accelerates; after a zero
+            # is found, the other way (at the zero itself its sign is rounding)
+            direction = -1 if self.torque(phi, y[0], y[1]) > 0 else 1
+            while phi < edge:
+                events: list[Event] = [(lambda _, v: v[0] - self.floor, -1), (lambda _, v: v[1], -1)]
+                if extrema:
+                    events.append((lambda p, v: self.torque(p, v[0], v[1]), direction))
+                solution = solve(self.rates, phi, y, edge, rtol=RTOL, atol=[1e-9 * self.system.steady_speed, 1e-3, 1e-12],
+                                 events=events)
+                if solution.status == -1:
+                    raise _NoOrbit(f"the integration over the rotor angle failed: {solution.message}")
+                if solution.event == 0:
+                    raise _NoOrbit(f"the rotor stops within the revolution (its speed falls below {STOP_FRACTION:.0%} "
+                                   "of the averaged steady speed): it runs in stick-slip there, with no smooth orbit")
+                if solution.event == 1:
+                    raise _NoOrbit("the load pressure P_B would fall to 0 (cavitation) within the revolution")
+                phi, y = solution.t_final, solution.y_final
+                speeds.append(y[0])
+                if solution.event is None:
+                    phi = edge
+                direction = -direction
+        self.segment = None
+        return y, speeds
+
+
+class _NoOrbit(Exception):
+    """The slide over the angle cannot continue: no smooth periodic orbit there."""
+
+
+def _shoot(orbit: _Orbit, period: float, guess: tuple[float, float]) -> tuple[tuple[float, float], int, str]:
+    """The orbit's state at angle 0 by Newton's method on the period map (scipy.optimize.root,
+    Powell's hybrid method with a finite-difference Jacobian), in units of the averaged steady
+    state; the count of map evaluations and a reason where it failed ("" where not)."""
+    from scipy.optimize import root
+
+    scale = (abs(guess[0]), max(abs(guess[1]), 1.0))
+    calls = [0]
+    failure: list[str] = []
+
+    def residual(x: Sequence[float]) -> list[float]:
+        calls[0] += 1
+        start = [x[0] * scale[0], x[1] * scale[1], 0.0]
+        try:
+            end, _ = orbit.sweep(0.0, period, start, extrema=False)
+        except _NoOrbit as why:
+            failure.append(str(why))
+            return [1e3, 1e3]   # far from a fixed point: the method steps back
+        return [(end[0] - start[0]) / scale[0], (end[1] - start[1]) / scale[1]]
+
+    found = root(residual, [guess[0] / scale[0], guess[1] / scale[1]], method="hybr",
+                 options={"xtol": PERIODIC_TOLERANCE, "maxfev": MAX_MAP_EVALUATIONS})
+    x = (float(found.x[0] * scale[0]), float(found.x[1] * scale[1]))
+    if not found.success or max(abs(r) for r in found.fun) > 10 * PERIODIC_TOLERANCE:
+        why = failure[-1] if failure else f"the shooting did not converge within {MAX_MAP_EVALUATIONS} evaluations of the period map"
+        return x, calls[0], why
+    return x, calls[0], ""
+
+
+def steady_ripple(system: SlideSystem, layout: PistonLayout) -> SteadyRipple:
+    """The pistons' periodic steady state at ``system``'s constant load flow (Coulomb friction,
+    a flow load) and its speed ripple over one revolution; no numbers, with the reason, where
+    there is no smooth orbit (see :class:`SteadyRipple`)."""
+    period = pattern_period(layout)
+    omega_0 = system.steady_speed
+    if not omega_0 > 0:
+        return _none("the point has no steady running (its averaged steady speed, Eq. 17, is not positive)", period, 0)
+    P_B0 = float(system.pressure_for(omega_0, 0.0))   # Eq. 12 at omega' = 0
+    orbit = _Orbit(system, layout)
+    start, calls, reason = _shoot(orbit, period, (omega_0, P_B0))
+    if reason:
+        return _none(reason, period, calls)
+    try:
+        end, speeds = orbit.sweep(0.0, period, [*start, 0.0], extrema=True)
+    except _NoOrbit as why:
+        return _none(str(why), period, calls)
+    # the orbit repeats every period, a whole number of which make the revolution: its
+    # extremes and its time average over the revolution are those over one period
+    periodicity = max(abs(end[0] - start[0]) / abs(start[0]), abs(end[1] - start[1]) / max(abs(start[1]), 1.0))
+    mean = period / end[2]
+    high, low = max(speeds), min(speeds)
+    return SteadyRipple((high - low) / mean, mean, low, high, period, start, periodicity, calls + 1)
+
