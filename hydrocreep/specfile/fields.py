@@ -20,7 +20,8 @@ from pydantic_core import PydanticCustomError
 from hydrocreep.specfile.numbers import DECIMAL, NumberError, number_problem, read_number
 from hydrocreep.specfile.units import DIMENSIONS, UnitError, parse_quantity
 
-__all__ = ["NUMBER_TEXT_PATTERN", "QUANTITY_PATTERN", "number", "quantity", "quantity_pattern", "quantity_range"]
+__all__ = ["NUMBER_TEXT_PATTERN", "PERCENT_PATTERN", "QUANTITY_PATTERN", "fraction", "number", "quantity", "quantity_pattern",
+           "quantity_range"]
 
 # What the JSON Schema says a value with a unit looks like: one number, then one unit
 # expression (names, * / and parentheses, powers, the 1 of 1/Pa), as
@@ -152,6 +153,47 @@ def number(
     schema: dict[str, Any] = {
         "description": description,
         "anyOf": [numeric, {"type": "string", "pattern": NUMBER_TEXT_PATTERN}],
+    }
+    return Annotated[float, BeforeValidator(validate), WithJsonSchema(schema)]
+
+
+#: A percentage as written: ``10 %``.
+PERCENT_PATTERN = rf"^\s*[-+]?{_NUMBER}\s*%\s*$"
+
+
+def fraction(description: str) -> Any:
+    """A positive share: a plain number (0.1) or a percentage ("10 %"), stored as the fraction.
+    A number without ``%`` is the fraction itself, never a percentage (a bare 10 is 1000 %)."""
+    plain = number(description, exclusive_minimum=True)
+
+    @functools.cache
+    def adapter() -> Any:  # built on first use: a TypeAdapter costs milliseconds at import
+        from pydantic import TypeAdapter
+
+        return TypeAdapter(plain)
+
+    def validate(raw: Any) -> float:
+        if isinstance(raw, str) and raw.strip().endswith("%"):
+            text = raw.strip()[:-1].strip()
+            try:
+                value = read_number(text) / 100.0
+            except NumberError:
+                raise PydanticCustomError("fraction", "expected a percentage such as '10 %', got {value}",
+                                          {"value": _short(raw)}) from None
+            if not (math.isfinite(value) and value > 0.0):
+                raise PydanticCustomError("fraction", "must be a finite percentage above 0 %, got {value}", {"value": _short(raw)})
+            return value
+        try:
+            return float(adapter().validate_python(raw))
+        except ValidationError as error:
+            detail = error.errors()[0]
+            raise PydanticCustomError("fraction", "{message} (or a percentage such as '10 %')",
+                                      {"message": detail["msg"]}) from None
+
+    schema: dict[str, Any] = {
+        "description": f"{description} (a fraction such as 0.1, or a percentage such as '10 %')",
+        "anyOf": [{"type": "number", "exclusiveMinimum": 0, "maximum": sys.float_info.max},
+                  {"type": "string", "pattern": NUMBER_TEXT_PATTERN}, {"type": "string", "pattern": PERCENT_PATTERN}],
     }
     return Annotated[float, BeforeValidator(validate), WithJsonSchema(schema)]
 

@@ -30,7 +30,7 @@ from pydantic import (
 from hydrocreep.design import Fluid, OperatingConditions, Transformer
 from hydrocreep.errors import InputError
 from hydrocreep.parameters import BY_PATH, QUANTITIES
-from hydrocreep.specfile.fields import declared, declared_bounds, number, quantity, quantity_range
+from hydrocreep.specfile.fields import declared, declared_bounds, fraction, number, quantity, quantity_range
 
 __all__ = [
     "DesignSpec",
@@ -283,6 +283,9 @@ class RatingSpec(_SpecModel):
     temperature: quantity_range("temperature", "oil temperature range of the rating (with a "  # type: ignore[valid-type]
                                 "viscosity-temperature fluid); the plate is the worst case over it",
                                 **declared_bounds("temperature")) | None = None
+    max_speed_ripple: fraction(  # type: ignore[valid-type]
+        "running smoothly: the largest speed ripple (max - min)/mean over a revolution of the discrete "
+        "pistons' steady running; the plate states the lowest steady flow where it stays within") = 0.1
 
 
 class FrictionSpec(_SpecModel):
