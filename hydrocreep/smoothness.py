@@ -22,8 +22,9 @@ the displacements summed over the pistons facing each port (:class:`hydrocreep.h
 
 from __future__ import annotations
 
+import itertools
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -33,7 +34,7 @@ from hydrocreep.dop853 import Event, solve
 from hydrocreep.hybrid import PistonLayout, PistonPorts, piston_displacements
 from hydrocreep.stick_slip import SlideSystem
 
-__all__ = ["SteadyRipple", "pattern_period", "steady_ripple"]
+__all__ = ["SmoothFlow", "SteadyRipple", "lowest_smooth_flow", "pattern_period", "steady_ripple"]
 
 TWO_PI = 2.0 * math.pi
 
@@ -231,3 +232,81 @@ def steady_ripple(system: SlideSystem, layout: PistonLayout) -> SteadyRipple:
     high, low = max(speeds), min(speeds)
     return SteadyRipple((high - low) / mean, mean, low, high, period, start, periodicity, calls + 1)
 
+
+
+#: The flows of the scan for the lowest smooth flow: the top flow halved this many times.
+SCAN_HALVINGS = 8
+#: Relative width (of the top flow) to which the crossing of the limit is located, and the
+#: most bisections that look for a flow with an orbit in a bracket whose low end has none.
+FLOW_XTOL = 1e-6
+MAX_BISECTIONS = 30
+
+
+@dataclass(frozen=True)
+class SmoothFlow:
+    """The lowest steady load flow [m^3/s] from which up to ``top`` [m^3/s] the speed ripple
+    stays within ``limit`` [-] at one set of conditions; NaN with a ``reason`` where it is not
+    located. ``monotone`` says whether the scanned ripple fell with the flow throughout;
+    ``ripple`` is the orbit at the flow found."""
+
+    flow: float
+    limit: float
+    top: float
+    monotone: bool
+    ripple: SteadyRipple | None
+    reason: str = ""
+
+
+def lowest_smooth_flow(ripple_at: Callable[[float], SteadyRipple], limit: float, top: float) -> SmoothFlow:
+    """Scan down from ``top`` by halving to the first flow whose ripple exceeds ``limit`` (or has
+    no smooth orbit), then locate the crossing in that bracket by Brent's method on
+    ``ripple(Q) - limit``; a bracket whose low end has no orbit is first narrowed by bisection
+    to a flow with an orbit above the limit."""
+    from hydrocreep.errors import LimitError
+    from hydrocreep.roots import brentq
+
+    within: list[float] = []   # the scanned ripples, falling flows
+    high, low = top, math.nan
+    for k in range(SCAN_HALVINGS + 1):
+        flow = top / 2.0**k
+        found = ripple_at(flow)
+        if not found.exists or found.speed_ripple > limit:
+            if k == 0:
+                why = found.reason or f"the speed ripple is {found.speed_ripple:.3g} at the top flow"
+                return SmoothFlow(math.nan, limit, top, True, found, f"not within the limit up to the top flow: {why}")
+            low, low_found = flow, found
+            break
+        within.append(found.speed_ripple)
+        high = flow
+    else:
+        return SmoothFlow(math.nan, limit, top, _falling(within), None,
+                          f"within the limit at every flow scanned, down to 1/{2**SCAN_HALVINGS} of the top flow")
+    for _ in range(MAX_BISECTIONS):
+        if low_found.exists:
+            break
+        middle = math.sqrt(low * high)
+        probe = ripple_at(middle)
+        if probe.exists and probe.speed_ripple <= limit:
+            high = middle
+        else:
+            low, low_found = middle, probe
+    else:
+        return SmoothFlow(math.nan, limit, top, _falling(within), None,
+                          f"the ripple stays within the limit down to where the smooth orbit ends: {low_found.reason}")
+
+    def excess(flow: float) -> float:
+        found = ripple_at(flow)
+        if not found.exists:
+            raise _NoOrbit(found.reason)
+        return found.speed_ripple - limit
+
+    try:
+        flow = brentq(excess, low, high, xtol=FLOW_XTOL * top)
+    except (_NoOrbit, LimitError) as why:
+        return SmoothFlow(math.nan, limit, top, _falling(within), None, f"within the bracket of the limit: {why}")
+    return SmoothFlow(flow, limit, top, _falling(within), ripple_at(flow))
+
+
+def _falling(ripples: Sequence[float]) -> bool:
+    """Whether the ripples of falling flows rise throughout (the ripple falls with the flow)."""
+    return all(b >= a for a, b in itertools.pairwise(ripples))
