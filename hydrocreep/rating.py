@@ -149,6 +149,9 @@ class Rating:
     #: for a spec: the oil's viscosity where the lowest stable flow is worst [Pa*s], and the load's type
     flow_viscosity: float = float("nan")
     load_type: str = ""
+    #: for a spec with a flow load: running smoothly, the lowest steady flow whose speed ripple
+    #: stays within ``rating.max_speed_ripple`` (:class:`hydrocreep.smoothness.SmoothRunning`)
+    smooth: Any = None
 
     def __repr__(self) -> str:
         from hydrocreep.frames import rating_repr
@@ -256,7 +259,7 @@ def nameplate_rating(
         at = plate.flow_temperature
         viscosity = float(spec.fluid.viscosity_at(at) if at is not None else np.max(spec.fluid_properties().viscosity))
         return dataclasses.replace(plate, step_down=point_floors(spec), flow_viscosity=viscosity,
-                                   load_type=spec.load.type)
+                                   load_type=spec.load.type, smooth=_smooth_running(spec, transformer, ranges))
 
     P_min, P_max = supply_pressure_range
 
@@ -315,6 +318,32 @@ def nameplate_rating(
         breakaway_curve=(dense, breakaway_supply_pressure(transformer, dense)),
     )
 
+
+
+def _smooth_running(spec: DesignSpec, transformer: Transformer, ranges: RatingRanges) -> Any:
+    """The running-smoothness rating (:func:`hydrocreep.smoothness.smooth_running`) at the ends
+    of the rated ranges (each corner of swash angle and supply pressure, at the oil of each end
+    of a rated temperature range), up to the largest load flow of the points; None for a
+    throttle load, whose demand is no constant flow."""
+    if spec.load.type == "throttle":
+        return None
+    from hydrocreep.smoothness import smooth_running
+
+    flows = np.asarray(spec.load_flows(), dtype=float)
+    if ranges.temperature is not None:
+        viscosities = [float(spec.fluid.viscosity_at(T)) for T in ranges.temperature]
+    else:
+        viscosities = [float(np.max(spec.fluid_properties().viscosity))]
+    limit = spec.rating.max_speed_ripple if spec.rating is not None else _default_max_speed_ripple()
+    return smooth_running(transformer, float(spec.fluid.beta), viscosities, ranges.swash_angle,
+                          ranges.supply_pressure, limit, float(np.max(flows[np.isfinite(flows)])))
+
+
+def _default_max_speed_ripple() -> float:
+    """``rating.max_speed_ripple``'s default, for a spec without ``rating:``."""
+    from hydrocreep.specfile.models import RatingSpec
+
+    return float(RatingSpec.model_fields["max_speed_ripple"].default)
 
 
 def _at_range_ends(

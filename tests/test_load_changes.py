@@ -190,11 +190,13 @@ def test_the_nameplate_gives_each_points_floor_with_its_conditions() -> None:
     assert floors["low-flow"]["step_down_floor"] == pytest.approx(reference_floor(Machine(Q_B=26 / 60000)), rel=1e-6)
     assert floors["low-flow"]["conditions"] == {"fidelity": "linear", "cavitation": "cavity", "viscosity": 0.04,
                                                 "from": "the steady state at the point's load flow"}
-    # the data sheet: each use's floor with its conditions; the smoothness is said not to be rated
+    # the data sheet: each use's floor with its conditions
     starting = low_speed["starting"]
     assert starting["conditions"]["viscosity"] == 0.04 and starting["conditions"]["load"] == "constant-flow"
     assert starting["lowest_stable_flow"] == json.loads(result.stdout)["rating"]["lowest_stable_flow"]
-    assert low_speed["smooth_running"]["rated"] is False
+    smooth = low_speed["smooth_running"]
+    assert smooth["rated"] is True and smooth["conditions"]["load"] == "constant-flow"
+    assert smooth["conditions"]["fidelity"] == "piston" and smooth["max_speed_ripple"] == 0.1
     assert floors["rated"]["step_down_floor"] is None and floors["rated"]["not_reported"] == "cavitates"
     for output in ("text", "markdown"):
         text = CliRunner().invoke(app, ["nameplate", str(CONFIGS / "prototype.yaml"), "--format", output]).stdout

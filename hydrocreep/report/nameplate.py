@@ -18,6 +18,7 @@ from hydrocreep.report.safe_text import markdown_text, printable
 __all__ = [
     "ANY_FLOW_NOTE",
     "RATING_UNITS",
+    "SMOOTHNESS_MODEL",
     "SMOOTHNESS_NOT_RATED",
     "low_speed_block",
     "plate_date",
@@ -27,6 +28,7 @@ __all__ = [
     "render_rating_csv",
     "render_rating_json",
     "render_rating_markdown",
+    "smooth_running_text",
     "step_down_lines",
 ]
 
@@ -77,7 +79,8 @@ RATING_UNITS: dict[str, str] = {
     "lowest_stable_speed": "rad/s", "lowest_stable_flow": "m^3/s", "swash_angle": "rad", "supply_pressure": "Pa",
     "temperature": "K", "damping_ratio": "1", "natural_frequency": "rad/s", "breakaway_supply_pressure": "Pa",
     "worst_at_supply_pressure": "Pa", "level": "1", "step_down_floor": "m^3/s", "step_down_floor_speed": "rad/s",
-    "load_flow": "m^3/s", "viscosity": "Pa*s",
+    "load_flow": "m^3/s", "viscosity": "Pa*s", "lowest_smooth_flow": "m^3/s", "max_speed_ripple": "1",
+    "speed_ripple": "1", "mean_speed": "rad/s", "top_flow": "m^3/s",
 }
 
 
@@ -135,9 +138,36 @@ def _step_down_document(points: Any) -> list[dict[str, Any]]:
             for k, name in enumerate(points.names)]
 
 
-#: Why the nameplate has no running-smoothness rating yet.
-SMOOTHNESS_NOT_RATED = ("not rated: the speed ripple of the discrete pistons at a steady point is not computed by "
-                        "this version")
+#: Why a throttle-loaded plate has no running-smoothness rating.
+SMOOTHNESS_NOT_RATED = ("not rated: the speed ripple is that of the pistons' steady running at a constant load flow, "
+                        "and this load is a throttle")
+
+#: The model of the running-smoothness rating, said with every value of it.
+SMOOTHNESS_MODEL = ("discrete pistons, Coulomb friction; the periodic steady state at a constant load flow, "
+                    "which must not cavitate (P_B > 0 throughout)")
+
+
+def _smooth_conditions_text(smooth: Any, load: str) -> str:
+    """Where the smoothness rating is worst and under which conditions, as a clause."""
+    return (f"at {significant(degrees(smooth.swash_angle))} deg, {significant(megapascal(smooth.supply_pressure))} MPa, "
+            f"{_oil_text(smooth.viscosity)}; {load}; {SMOOTHNESS_MODEL}")
+
+
+def smooth_running_text(rating: Rating) -> str:
+    """The data sheet's running-smoothness line: the lowest smooth flow with its limit and its
+    conditions, or why it is not rated."""
+    smooth = rating.smooth
+    if smooth is None:
+        return SMOOTHNESS_NOT_RATED
+    load = f"{rating.load_type} load"
+    limit = f"{significant(100 * smooth.limit)} %"
+    if smooth.reason:
+        return (f"not rated for a speed ripple within {limit}: {smooth.reason} "
+                f"({_smooth_conditions_text(smooth, load)})")
+    note = "" if smooth.monotone else "; the ripple does not fall with the flow throughout the scan above it"
+    return (f"lowest smooth flow {_flow_text(smooth.flow)} (speed ripple (max - min)/mean within {limit} from there up "
+            f"to {_flow_text(smooth.top)}, the largest load flow of the points; worst of {smooth.conditions} ends of the "
+            f"rated range, {_smooth_conditions_text(smooth, load)}{note})")
 
 
 def _oil_text(viscosity: float) -> str:
@@ -163,7 +193,7 @@ def low_speed_block(rating: Rating) -> list[tuple[str, str]]:
         for k, name in enumerate(points.names)]
     return [("Starting from standstill (start-up creep)", starting),
             *((("Running through a step down of the demand" if k == 0 else ""), line) for k, line in enumerate(steps)),
-            ("Running smoothly (speed ripple)", SMOOTHNESS_NOT_RATED)]
+            ("Running smoothly (speed ripple)", smooth_running_text(rating))]
 
 
 def _low_speed_document(rating: Rating) -> dict[str, Any]:
@@ -177,9 +207,28 @@ def _low_speed_document(rating: Rating) -> dict[str, Any]:
                                     "fidelity": "linear", "worst_over": "the rated range"}},
         "step_down": {"governs": "a running rotor meeting a step down of the demand",
                       "points": _step_down_document(rating.step_down)},
-        "smooth_running": {"governs": "running smoothly (speed ripple)", "rated": False,
-                           "why": SMOOTHNESS_NOT_RATED},
+        "smooth_running": _smooth_document(rating),
     }
+
+
+def _smooth_document(rating: Rating) -> dict[str, Any]:
+    """The running-smoothness rating as JSON, with its conditions, SI."""
+    smooth = rating.smooth
+    governs = "running smoothly (speed ripple)"
+    if smooth is None:
+        return {"governs": governs, "rated": False, "why": SMOOTHNESS_NOT_RATED}
+    ripple = smooth.ripple
+    return {"governs": governs, "rated": not smooth.reason,
+            "lowest_smooth_flow": json_number(smooth.flow),
+            "max_speed_ripple": smooth.limit,
+            "speed_ripple": json_number(ripple.speed_ripple) if ripple is not None else None,
+            "mean_speed": json_number(ripple.mean_speed) if ripple is not None else None,
+            "monotone": smooth.monotone,
+            "why": smooth.reason or None,
+            "conditions": {"swash_angle": smooth.swash_angle, "supply_pressure": smooth.supply_pressure,
+                           "viscosity": smooth.viscosity, "load": rating.load_type, "top_flow": smooth.top,
+                           "fidelity": "piston", "friction": "coulomb", "cavitation": "none (P_B > 0 throughout)",
+                           "worst_over": f"{smooth.conditions} ends of the rated range"}}
 
 
 def step_down_lines(rating: Rating) -> list[str]:
