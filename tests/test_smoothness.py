@@ -1,0 +1,206 @@
+"""Running smoothness (hydrocreep.smoothness): the discrete pistons' periodic steady state at a
+constant load flow, its speed ripple, and the nameplate's lowest smooth flow.
+
+The references are independent of the code under test: port B's displacement written out here
+as a sum over the pistons (Eq. 1's kinematics, as tests/test_simulation.py does for port A),
+the time-domain engine (hydrocreep.hybrid.simulate_numerically, a different formulation: time
+as the variable, integrated from breakaway), and the limit's own definition.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+from reference_machine import Machine
+
+TWO_PI = 2 * math.pi
+
+
+def _ripple(machine: Machine, **ports: float):  # type: ignore[no-untyped-def]
+    from hydrocreep.hybrid import piston_layout
+    from hydrocreep.smoothness import steady_ripple
+    from hydrocreep.stick_slip import SlideSystem
+
+    transformer, fluid, conditions = machine.inputs()
+    transformer = dataclasses.replace(transformer, **ports)
+    system = SlideSystem.from_design(transformer, fluid, conditions)
+    return steady_ripple(system, piston_layout(transformer, conditions.swash_angle)), system
+
+
+#: A two-port layout whose port edges are the dead centres (each port half a turn, swash angle
+#: 90 deg): both displacements are continuous in the rotor angle, as a limit of incompressible
+#: oil needs (a jump of D_B would be a jump of the flow the rotor must meet at once).
+DEAD_CENTRE_PORTS = {"wrap_angle_A": math.pi, "wrap_angle_B": math.pi, "wrap_angle_T": 0.0}
+
+
+def _port_B_speed_ripple(pistons: int, delta: float, count: int = 400_001) -> float:
+    """The speed ripple of omega D_B(phi) = Q_B: D_B summed over the pistons facing port B (the
+    half turn after the dead centre delta, where each piston delivers A R tan(gamma) sin(theta - delta)),
+    on a dense grid over a pitch; the mean speed is the time average Q_B / mean(D_B). The grid
+    misses the kinks of D_B by at most half a spacing: 1e-11 relative here."""
+    phi = np.linspace(0.0, TWO_PI / pistons, count)[:, None]
+    theta = phi + TWO_PI * np.arange(pistons) / pistons
+    rate = np.sin(theta - delta)                    # the common factor A R tan(gamma) cancels
+    D_B = np.sum(rate * (np.mod(theta - delta, TWO_PI) < math.pi), axis=1)
+    mean = pistons / math.pi                        # each piston delivers 2 per revolution, over 2 pi
+    return float(mean * (1 / D_B.min() - 1 / D_B.max()))
+
+
+@pytest.mark.slow
+def test_with_stiffer_oil_the_ripple_tends_to_port_Bs_displacement_ripple() -> None:
+    """docs/derivations.md section "The periodic steady state of the pistons": as the bulk
+    modulus grows the ripple approaches its limit as O(beta^(1/2)) (the fast mode of the oil
+    is near critical damping over these factors, where its response to a kink of D_B scales with
+    1/omega_n); the measured shrinking of successive differences is that law's to 20 %. The
+    limit, extrapolated with that law, is port B's displacement ripple less the smoothing of the
+    rotor's lag tau = J C_s b/(2 pi mu D_B^2 (1 + C_f)) (leakage makes the incompressible rotor
+    a first-order lag): within 3 * 2 pi tau / T_pitch of it (0.5 % for this light rotor)."""
+    machine = Machine(delta=math.radians(90), J=0.001)
+    factors = (1e4, 3e4, 1e5)
+    ripples = []
+    for factor in factors:
+        found, system = _ripple(dataclasses.replace(machine, beta=machine.beta / factor), **DEAD_CENTRE_PORTS)
+        assert found.exists, found.reason
+        ripples.append(found.speed_ripple)
+    law = [1 / math.sqrt(k) for k in factors]
+    predicted = (law[1] - law[2]) / (law[0] - law[1])
+    measured = (ripples[1] - ripples[2]) / (ripples[0] - ripples[1])
+    assert measured == pytest.approx(predicted, rel=0.2)
+    limit = ripples[2] - (ripples[1] - ripples[2]) / (law[1] - law[2]) * law[2]
+    reference = _port_B_speed_ripple(9, machine.delta)
+    D_B = system.b / TWO_PI
+    leak = machine.C_s * system.b / (TWO_PI * machine.mu)
+    lag = machine.J * leak / (D_B**2 * (1 + machine.C_f))
+    pitch_time = TWO_PI / 9 / found.mean_speed
+    assert abs(limit / reference - 1) <= 3 * TWO_PI * lag / pitch_time
+
+
+def test_the_displacement_reference_is_the_textbook_ripple() -> None:
+    """The reference above: (max - min)/max of D_B is 1 - cos(90 deg/N) for odd N (textbook), to
+    the grid's 1e-9, and the speed ripple is that over the ratio min/mean of D_B."""
+    N, delta = 9, math.radians(90)
+    phi = np.linspace(0.0, TWO_PI / N, 400_001)[:, None]
+    theta = phi + TWO_PI * np.arange(N) / N
+    D_B = np.sum(np.sin(theta - delta) * (np.mod(theta - delta, TWO_PI) < math.pi), axis=1)
+    assert (D_B.max() - D_B.min()) / D_B.max() == pytest.approx(1 - math.cos(math.pi / (2 * N)), abs=1e-9)
+    assert _port_B_speed_ripple(N, delta) == pytest.approx((D_B.max() - D_B.min()) / D_B.min() * (N / math.pi) / D_B.max(),
+                                                           rel=1e-12)
+
+
+def test_a_heavier_rotor_never_raises_the_ripple() -> None:
+    """The prototype at its low-flow point, five rotor inertias: the pitch frequency N omega_0
+    (540 rad/s) lies above the natural frequency at every one of them (140 to 30 rad/s), where
+    more inertia filters more; strictly falling, each step by more than the shooting's 1e-9."""
+    ripples = []
+    for J in (0.005, 0.01, 0.02, 0.05, 0.1):
+        found, _ = _ripple(Machine(J=J))
+        assert found.exists, found.reason
+        ripples.append(found.speed_ripple)
+    assert all(later < earlier - 1e-9 for earlier, later in zip(ripples, ripples[1:], strict=False))
+
+
+def test_the_orbit_is_periodic_and_is_where_the_time_domain_engine_settles() -> None:
+    """The orbit repeats after its period to 1e-9 (the shooting's tolerance); and the numerical
+    engine, integrating in time from breakaway, settles on it: with 30 times the leakage the
+    transient decays as exp(-zeta omega_n t) = exp(-20 t/s), to 1e-13 of itself in 1.5 s, after
+    which the speed's extremes over the last revolution of samples lie within the orbit's, no
+    further inside than the samples' spacing times the largest acceleration (and no further out
+    than 1e-6 relative, the engines' integration error)."""
+    from hydrocreep.hybrid import piston_layout, simulate_numerically
+
+    machine = Machine(C_s=30 * Machine.C_s, Q_B=40 / 60000)
+    found, system = _ripple(machine)
+    assert found.exists and found.periodicity <= 1e-9
+    transformer, _, conditions = machine.inputs()
+    duration = 1.6
+    result = simulate_numerically(system, duration, layout=piston_layout(transformer, conditions.swash_angle))
+    assert not result.stop_times
+    last = result.time >= duration - TWO_PI / found.mean_speed
+    speed, time = result.speed[last], result.time[last]
+    step = np.diff(time)
+    apart = step > 0   # each piston transition is in the trace twice, as a segment's end and the next's start
+    spacing = float(np.max(step))
+    acceleration = float(np.max(np.abs(np.diff(speed)[apart] / step[apart])))
+    slack = acceleration * spacing + 1e-6 * found.mean_speed
+    assert found.highest_speed - slack <= speed.max() <= found.highest_speed + 1e-6 * found.mean_speed
+    assert found.lowest_speed - 1e-6 * found.mean_speed <= speed.min() <= found.lowest_speed + slack
+    # the time average over that revolution: the orbit's mean, to the samples' spacing
+    assert np.trapezoid(speed, time) / (time[-1] - time[0]) == pytest.approx(found.mean_speed, rel=1e-3)
+
+
+def test_the_period_is_found_from_the_displacements() -> None:
+    """Nine pistons and three equal ports: the pattern repeats every pitch (40 deg). Two ports of
+    half a turn each between the dead centres: with an odd count a piston enters one port as
+    its opposite neighbour, half a pitch away, leaves it, so both displacements repeat after half
+    a pitch (the textbook's 2N ripple periods a revolution); with an even count pistons enter
+    and leave in opposite pairs together, and the pattern repeats per pitch only."""
+    from hydrocreep.hybrid import PistonLayout
+    from hydrocreep.smoothness import pattern_period
+
+    three = PistonLayout(9, 1e-4, 0.01, *(math.radians(120),) * 3, math.radians(30))
+    assert pattern_period(three) == pytest.approx(TWO_PI / 9, rel=1e-15)
+    odd = PistonLayout(9, 1e-4, 0.01, math.pi, math.pi, 0.0, math.pi / 2)
+    assert pattern_period(odd) == pytest.approx(TWO_PI / 18, rel=1e-15)
+    even = PistonLayout(10, 1e-4, 0.01, math.pi, math.pi, 0.0, math.pi / 2)
+    assert pattern_period(even) == pytest.approx(TWO_PI / 10, rel=1e-15)
+
+
+def test_where_the_rotor_stops_no_ripple_is_reported() -> None:
+    """Far below the lowest stable flow (1 L/min at the prototype's low-flow conditions) the
+    rotor cannot run smoothly: no number, and the reason."""
+    found, _ = _ripple(Machine(Q_B=1 / 60000))
+    assert not found.exists and math.isnan(found.speed_ripple)
+    assert found.reason
+
+
+def test_the_lowest_smooth_flow_is_where_the_ripple_crosses_the_limit() -> None:
+    """The prototype at 30 deg and 10 MPa, limit 10 %: the ripple 0.01 % of the flow below the
+    value found exceeds the limit, 0.01 % above it is within (the root is located to 1e-6 of
+    the top flow, far inside that)."""
+    from hydrocreep.design import OperatingConditions
+    from hydrocreep.hybrid import piston_layout
+    from hydrocreep.smoothness import lowest_smooth_flow, steady_ripple
+    from hydrocreep.stick_slip import SlideSystem
+
+    transformer, fluid, conditions = Machine().inputs()
+    layout = piston_layout(transformer, conditions.swash_angle)
+
+    def at(flow: float):  # type: ignore[no-untyped-def]
+        point = OperatingConditions(conditions.swash_angle, conditions.supply_pressure, flow)
+        return steady_ripple(SlideSystem.from_design(transformer, fluid, point), layout)
+
+    found = lowest_smooth_flow(at, 0.1, 40 / 60000)
+    assert not found.reason and found.monotone
+    assert at(found.flow * (1 - 1e-4)).speed_ripple > 0.1 > at(found.flow * (1 + 1e-4)).speed_ripple
+    assert found.ripple is not None and found.ripple.speed_ripple == pytest.approx(0.1, abs=1e-5)
+
+
+@pytest.mark.parametrize(("written", "expected"), [("10 %", 0.1), ("2.5%", 0.025), (0.05, 0.05), ("0.2", 0.2)])
+def test_the_ripple_limit_is_a_fraction_or_a_percentage(written: object, expected: float) -> None:
+    from conftest import CONFIGS
+    from hydrocreep.specfile.loader import parse_spec
+
+    text = (CONFIGS / "prototype.yaml").read_text()
+    text = text.replace("rating:", f"rating:\n  max_speed_ripple: {written}", 1)
+    assert parse_spec(text, "design.yaml").spec.rating.max_speed_ripple == pytest.approx(expected, rel=1e-15)
+
+
+@pytest.mark.parametrize(("written", "words"), [("0 %", "above 0 %"), (-0.1, "> 0"), ("ten", "percentage"),
+                                                ("true", "expected a number")])
+def test_a_bad_ripple_limit_names_file_line_and_field(written: object, words: str) -> None:
+    from conftest import CONFIGS
+    from hydrocreep.specfile.loader import parse_spec
+    from hydrocreep.specfile.problems import SpecError
+
+    text = (CONFIGS / "prototype.yaml").read_text()
+    text = text.replace("rating:", f"rating:\n  max_speed_ripple: {written}", 1)
+    line = next(k for k, row in enumerate(text.splitlines(), 1) if row.startswith("  max_speed_ripple:"))
+    with pytest.raises(SpecError) as caught:
+        parse_spec(text, "design.yaml")
+    (problem,) = caught.value.problems
+    assert (problem.line, problem.field) == (line, "rating.max_speed_ripple") and words in problem.message
+    assert str(problem).startswith(f"design.yaml:{line}: rating.max_speed_ripple: ")
