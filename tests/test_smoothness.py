@@ -10,6 +10,7 @@ as the variable, integrated from breakaway), and the limit's own definition.
 from __future__ import annotations
 
 import dataclasses
+import itertools
 import math
 
 import numpy as np
@@ -100,7 +101,7 @@ def test_a_heavier_rotor_never_raises_the_ripple() -> None:
         found, _ = _ripple(Machine(J=J))
         assert found.exists, found.reason
         ripples.append(found.speed_ripple)
-    assert all(later < earlier - 1e-9 for earlier, later in zip(ripples, ripples[1:], strict=False))
+    assert all(later < earlier - 1e-9 for earlier, later in itertools.pairwise(ripples))
 
 
 def test_the_orbit_is_periodic_and_is_where_the_time_domain_engine_settles() -> None:
@@ -186,7 +187,8 @@ def test_the_ripple_limit_is_a_fraction_or_a_percentage(written: object, expecte
 
     text = (CONFIGS / "prototype.yaml").read_text()
     text = text.replace("rating:", f"rating:\n  max_speed_ripple: {written}", 1)
-    assert parse_spec(text, "design.yaml").spec.rating.max_speed_ripple == pytest.approx(expected, rel=1e-15)
+    rating = parse_spec(text, "design.yaml").spec.rating
+    assert rating is not None and rating.max_speed_ripple == pytest.approx(expected, rel=1e-15)
 
 
 @pytest.mark.parametrize(("written", "words"), [("0 %", "above 0 %"), (-0.1, "> 0"), ("ten", "percentage"),
