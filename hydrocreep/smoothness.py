@@ -208,17 +208,18 @@ def _shoot(orbit: _Orbit, period: float, guess: tuple[float, float]) -> tuple[tu
     return x, calls[0], ""
 
 
-def steady_ripple(system: SlideSystem, layout: PistonLayout) -> SteadyRipple:
+def steady_ripple(system: SlideSystem, layout: PistonLayout, guess: tuple[float, float] | None = None) -> SteadyRipple:
     """The pistons' periodic steady state at ``system``'s constant load flow (Coulomb friction,
     a flow load) and its speed ripple over one revolution; no numbers, with the reason, where
-    there is no smooth orbit (see :class:`SteadyRipple`)."""
+    there is no smooth orbit (see :class:`SteadyRipple`). The shooting starts from ``guess``
+    (``(omega [rad/s], P_B [Pa])`` at angle 0, such as a nearby point's orbit), else from the
+    averaged steady state (Eq. 17, and Eq. 12 at omega' = 0)."""
     period = pattern_period(layout)
     omega_0 = system.steady_speed
     if not omega_0 > 0:
         return _none("the point has no steady running (its averaged steady speed, Eq. 17, is not positive)", period, 0)
-    P_B0 = float(system.pressure_for(omega_0, 0.0))   # Eq. 12 at omega' = 0
     orbit = _Orbit(system, layout)
-    start, calls, reason = _shoot(orbit, period, (omega_0, P_B0))
+    start, calls, reason = _shoot(orbit, period, guess or (omega_0, float(system.pressure_for(omega_0, 0.0))))
     if reason:
         return _none(reason, period, calls)
     try:
@@ -265,11 +266,18 @@ def lowest_smooth_flow(ripple_at: Callable[[float], SteadyRipple], limit: float,
     from hydrocreep.errors import LimitError
     from hydrocreep.roots import brentq
 
+    evaluated: dict[float, SteadyRipple] = {}
+
+    def ripple_of(flow: float) -> SteadyRipple:   # Brent's method ends on a flow it evaluated
+        if flow not in evaluated:
+            evaluated[flow] = ripple_at(flow)
+        return evaluated[flow]
+
     within: list[float] = []   # the scanned ripples, falling flows
     high, low = top, math.nan
     for k in range(SCAN_HALVINGS + 1):
         flow = top / 2.0**k
-        found = ripple_at(flow)
+        found = ripple_of(flow)
         if not found.exists or found.speed_ripple > limit:
             if k == 0:
                 why = found.reason or f"the speed ripple is {found.speed_ripple:.3g} at the top flow"
@@ -285,7 +293,7 @@ def lowest_smooth_flow(ripple_at: Callable[[float], SteadyRipple], limit: float,
         if low_found.exists:
             break
         middle = math.sqrt(low * high)
-        probe = ripple_at(middle)
+        probe = ripple_of(middle)
         if probe.exists and probe.speed_ripple <= limit:
             high = middle
         else:
@@ -295,7 +303,7 @@ def lowest_smooth_flow(ripple_at: Callable[[float], SteadyRipple], limit: float,
                           f"the ripple stays within the limit down to where the smooth orbit ends: {low_found.reason}")
 
     def excess(flow: float) -> float:
-        found = ripple_at(flow)
+        found = ripple_of(flow)
         if not found.exists:
             raise _NoOrbit(found.reason)
         return found.speed_ripple - limit
@@ -304,9 +312,88 @@ def lowest_smooth_flow(ripple_at: Callable[[float], SteadyRipple], limit: float,
         flow = brentq(excess, low, high, xtol=FLOW_XTOL * top)
     except (_NoOrbit, LimitError) as why:
         return SmoothFlow(math.nan, limit, top, _falling(within), None, f"within the bracket of the limit: {why}")
-    return SmoothFlow(flow, limit, top, _falling(within), ripple_at(flow))
+    return SmoothFlow(flow, limit, top, _falling(within), ripple_of(flow))
 
 
 def _falling(ripples: Sequence[float]) -> bool:
     """Whether the ripples of falling flows rise throughout (the ripple falls with the flow)."""
     return all(b >= a for a, b in itertools.pairwise(ripples))
+
+
+@dataclass(frozen=True)
+class SmoothRunning:
+    """The plate's running-smoothness rating: the worst (largest) lowest smooth flow [m^3/s]
+    over the conditions rated, and where: swash angle [rad], supply pressure [Pa], viscosity
+    [Pa*s]; ``ripple`` the orbit there. NaN with a ``reason`` where it is not rated (the reason
+    names the conditions). ``conditions`` is how many sets of conditions were rated."""
+
+    flow: float
+    limit: float
+    top: float
+    swash_angle: float
+    supply_pressure: float
+    viscosity: float
+    monotone: bool
+    ripple: SteadyRipple | None
+    conditions: int
+    reason: str = ""
+
+
+def smooth_running(transformer: object, compressibility: float, viscosities: Sequence[float],
+                   swash_angles: Sequence[float], supply_pressures: Sequence[float], limit: float,
+                   top: float) -> SmoothRunning:
+    """:func:`lowest_smooth_flow` at every combination of the given conditions (the ends of
+    the rated ranges), the worst of them; not rated where any is not located."""
+    worst: SmoothRunning | None = None
+    count = 0
+    for viscosity in dict.fromkeys(viscosities):
+        for delta in dict.fromkeys(swash_angles):
+            for P_A in dict.fromkeys(supply_pressures):
+                count += 1
+                found = lowest_smooth_flow(_ripple_at(transformer, viscosity, compressibility, delta, P_A), limit, top)
+                rated = SmoothRunning(found.flow, limit, top, delta, P_A, viscosity, found.monotone, found.ripple, 0,
+                                      found.reason)
+                if found.reason:
+                    return _with_count(rated, count)
+                if worst is None or rated.flow > worst.flow:
+                    worst = rated
+    assert worst is not None
+    return _with_count(worst, count)
+
+
+def _ripple_at(transformer: object, viscosity: float, compressibility: float, swash_angle: float,
+               supply_pressure: float) -> Callable[[float], SteadyRipple]:
+    """The ripple at a load flow [m^3/s] under fixed conditions (SI), each shooting started from
+    the orbit found last (:func:`_nearby`)."""
+    from hydrocreep.design import Fluid, OperatingConditions
+    from hydrocreep.hybrid import piston_layout
+
+    fluid = Fluid(viscosity, compressibility)
+    layout = piston_layout(transformer, swash_angle)
+    last: list[tuple[SlideSystem, SteadyRipple]] = []
+
+    def at(flow: float) -> SteadyRipple:
+        conditions = OperatingConditions(swash_angle, supply_pressure, flow)
+        system = SlideSystem.from_design(transformer, fluid, conditions)  # type: ignore[arg-type]
+        found = steady_ripple(system, layout, _nearby(system, last))
+        last.append((system, found))
+        return found
+
+    return at
+
+
+def _nearby(system: SlideSystem, last: list[tuple[SlideSystem, SteadyRipple]]) -> tuple[float, float] | None:
+    """A start for the shooting from the last orbit found at other flows of the same conditions:
+    its state at angle 0 moved by the change of the averaged steady state (Eq. 17)."""
+    if not last or not last[-1][1].exists:
+        return None
+    before, orbit = last[-1]
+    omega, P_B = orbit.start
+    shift = system.steady_speed - before.steady_speed
+    return omega + shift, P_B + float(system.pressure_for(system.steady_speed, 0.0) - before.pressure_for(before.steady_speed, 0.0))
+
+
+def _with_count(rated: SmoothRunning, count: int) -> SmoothRunning:
+    import dataclasses
+
+    return dataclasses.replace(rated, conditions=count)
