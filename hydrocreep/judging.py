@@ -76,6 +76,9 @@ class DesignJudgement:
     #: with the piston fidelity, each point's (angle ranges [rad], fraction of a pitch) at which
     #: the rotor cannot break away
     no_breakaway_angles: list[tuple[tuple[tuple[float, float], ...], float]] = field(default_factory=list)
+    #: with the piston fidelity, each point's periodic steady state at its load flow
+    #: (:class:`hydrocreep.smoothness.SteadyRipple`; None for a throttle load)
+    speed_ripples: list[Any] = field(default_factory=list)
     #: with tolerances and a creep-probability gate: the gate, and each point's study
     #: (:class:`hydrocreep.uncertainty.PointUncertainty`); a point passes only when the upper end
     #: of its 95 % interval is at most the gate
@@ -328,6 +331,17 @@ def find_spec_files(
     return files, problems
 
 
+
+def _speed_ripples(loaded: Sequence[LoadedSpec], counts: Sequence[int], transformer: Transformer, fluid: Fluid,
+                   conditions: OperatingConditions) -> list[Any]:
+    """Each point's periodic steady state with the pistons (:func:`hydrocreep.smoothness.point_ripples`),
+    None for a throttle-loaded design."""
+    from hydrocreep.smoothness import point_ripples
+
+    flow_load = [item.spec.load.type != "throttle" for item, count in zip(loaded, counts) for _ in range(count)]
+    return point_ripples(transformer, fluid, conditions, flow_load)
+
+
 def judge(spec: Any, *, min_margin: float | None = None) -> DesignJudgement:
     """Judge one design: a spec path, a loaded or validated spec, a mapping as a spec file
     holds it (:mod:`hydrocreep.designs`). Raises :class:`SpecError` for a spec that is not
@@ -394,6 +408,7 @@ def judge_specs(
     worst_angles: list[float] = [math.nan] * len(linear)
     margins = {"linear": np.asarray(assessment.margin, dtype=float)}
     engine: list[EngineJudgement] = []
+    ripples: list[Any] = []
     if fidelity != "linear":
         finite = ~assessment.non_finite()  # a point the closed form cannot assess is not simulated
         checked = [v if finite[k] else "unstable" for k, v in enumerate(linear)]
@@ -407,6 +422,7 @@ def judge_specs(
         margins[fidelity] = np.array([j.margin for j in engine], dtype=float)
         if fidelity == "piston":
             worst_angles = [j.angle for j in engine]
+            ripples = _speed_ripples(loaded, counts, transformer, fluid, conditions)
         passed = np.array([j.verdict == "stable" and j.margin >= gate_per_point[k] for k, j in enumerate(engine)],
                           dtype=bool)
     floor, step_gates = _step_down(loaded, counts, assessment, transformer, fluid, conditions,
@@ -422,7 +438,8 @@ def judge_specs(
             verdicts={name: values[part] for name, values in verdicts.items()}, worst_angles=worst_angles[part],
             margins={name: values[part] for name, values in margins.items()},
             margin_limited_by=[j.limited_by for j in engine[part]],
-            no_breakaway_angles=[(j.no_breakaway, j.no_breakaway_fraction) for j in engine[part]]))
+            no_breakaway_angles=[(j.no_breakaway, j.no_breakaway_fraction) for j in engine[part]],
+            speed_ripples=ripples[part]))
         start += count
     if advise is not None:
         _advise_all(judgements, (transformer, fluid, conditions), counts, advise)

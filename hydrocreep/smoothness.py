@@ -30,11 +30,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from hydrocreep import dynamics
+from hydrocreep.design import Fluid, OperatingConditions, Transformer
 from hydrocreep.dop853 import Event, solve
 from hydrocreep.hybrid import PistonLayout, PistonPorts, piston_displacements
 from hydrocreep.stick_slip import SlideSystem
 
-__all__ = ["SmoothFlow", "SteadyRipple", "lowest_smooth_flow", "pattern_period", "steady_ripple"]
+__all__ = ["SmoothFlow", "SmoothRunning", "SteadyRipple", "lowest_smooth_flow", "pattern_period", "point_ripples",
+           "smooth_running", "steady_ripple"]
 
 TWO_PI = 2.0 * math.pi
 
@@ -365,7 +367,6 @@ def _ripple_at(transformer: object, viscosity: float, compressibility: float, sw
                supply_pressure: float) -> Callable[[float], SteadyRipple]:
     """The ripple at a load flow [m^3/s] under fixed conditions (SI), each shooting started from
     the orbit found last (:func:`_nearby`)."""
-    from hydrocreep.design import Fluid, OperatingConditions
     from hydrocreep.hybrid import piston_layout
 
     fluid = Fluid(viscosity, compressibility)
@@ -397,3 +398,21 @@ def _with_count(rated: SmoothRunning, count: int) -> SmoothRunning:
     import dataclasses
 
     return dataclasses.replace(rated, conditions=count)
+
+
+def point_ripples(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
+                  flow_load: Sequence[bool]) -> list[SteadyRipple | None]:
+    """:func:`steady_ripple` of each point (fields arrays of one length, as ``judge`` stacks
+    them; None where ``flow_load`` is false: a throttle's demand is no constant flow)."""
+    from hydrocreep.design import point_of
+    from hydrocreep.hybrid import piston_layout
+
+    found: list[SteadyRipple | None] = []
+    for index, constant in enumerate(flow_load):
+        if not constant:
+            found.append(None)
+            continue
+        point, design = point_of(conditions, index), point_of(transformer, index)
+        system = SlideSystem.from_design(design, point_of(fluid, index), point)
+        found.append(steady_ripple(system, piston_layout(design, float(point.swash_angle))))  # type: ignore[arg-type]
+    return found

@@ -75,6 +75,7 @@ def test_agreement_and_disagreement_are_both_reported(tmp_path) -> None:
 def test_the_linear_fidelity_is_the_default_and_a_bad_one_is_refused() -> None:
     point = json.loads(runner.invoke(app, ["judge", str(CONFIGS / "prototype.yaml"), "-f", "json"]).stdout)["points"][0]
     assert point["fidelity"] == "linear" and point["verdicts"] == {"linear": "creeps"}
+    assert "speed_ripple" not in point   # the pistons' steady state costs 0.06 s a point: piston fidelity only
     bad = runner.invoke(app, ["judge", str(CONFIGS / "prototype.yaml"), "--fidelity", "exact"])
     assert bad.exit_code == 2 and "'exact' is not one of linear, nonlinear, piston" in bad.output
 
@@ -91,6 +92,11 @@ def test_the_piston_fidelity_is_the_worst_angle_simulation() -> None:
         assert 0 <= angle < 2 * 3.141592653589793 / 9
         run = run_simulation(spec, point=point["point"], model="piston", start_angle=angle, duration=0.2)
         assert run.summary.verdict == point["verdict"]
+    # running smoothness per point, only at this fidelity: both points are at 30 deg and 10 MPa,
+    # where the ripple crosses 10 % at 27.2 L/min (tests/test_smoothness.py), so the 26 L/min
+    # point's ripple is above it and the 40 L/min point's below
+    ripples = {point["point"]: point["speed_ripple"] for point in document["points"]}
+    assert ripples["low-flow"] > 0.1 > ripples["rated"]
 
 
 def judged_with(path: str, fidelity: str) -> dict:

@@ -176,6 +176,7 @@ def test_the_lowest_smooth_flow_is_where_the_ripple_crosses_the_limit() -> None:
 
     found = lowest_smooth_flow(at, 0.1, 40 / 60000)
     assert not found.reason and found.monotone
+    assert found.flow == pytest.approx(27.2 / 60000, rel=1e-3)   # as tests/test_fidelity.py takes it
     assert at(found.flow * (1 - 1e-4)).speed_ripple > 0.1 > at(found.flow * (1 + 1e-4)).speed_ripple
     assert found.ripple is not None and found.ripple.speed_ripple == pytest.approx(0.1, abs=1e-5)
 
@@ -206,3 +207,21 @@ def test_a_bad_ripple_limit_names_file_line_and_field(written: object, words: st
     (problem,) = caught.value.problems
     assert (problem.line, problem.field) == (line, "rating.max_speed_ripple") and words in problem.message
     assert str(problem).startswith(f"design.yaml:{line}: rating.max_speed_ripple: ")
+
+
+def test_judge_takes_each_points_ripple_and_none_for_a_throttle() -> None:
+    """point_ripples on judge's stacked inputs: each flow-loaded point's orbit is that of its own
+    point (the same shooting, to the last bit), a point marked as a throttle has none."""
+    from conftest import CONFIGS
+    from hydrocreep.design import point_of
+    from hydrocreep.hybrid import piston_layout
+    from hydrocreep.smoothness import point_ripples, steady_ripple
+    from hydrocreep.specfile.loader import load_spec
+    from hydrocreep.stick_slip import SlideSystem
+
+    transformer, fluid, conditions = load_spec(CONFIGS / "prototype.yaml").spec.judge_inputs()
+    found = point_ripples(transformer, fluid, conditions, [True, False])
+    point = point_of(conditions, 0)
+    alone = steady_ripple(SlideSystem.from_design(point_of(transformer, 0), point_of(fluid, 0), point),
+                          piston_layout(point_of(transformer, 0), float(point.swash_angle)))
+    assert found[0] is not None and found[0].speed_ripple == alone.speed_ripple and found[1] is None

@@ -29,10 +29,19 @@ STEP_DOWN_QUANTITIES: dict[str, str] = {"step_down_floor": "m^3/s", "step_down_f
                                         "step_down_lowest_speed": "rad/s"}
 
 UNITS: dict[str, str] = {**_INPUTS, **POINT_QUANTITIES, "min_margin": "1", "margins": "1",
-                         "no_breakaway_angles": "rad", "worst_start_angle": "rad", "creep_probability": "1",
+                         "no_breakaway_angles": "rad", "worst_start_angle": "rad", "speed_ripple": "1", "creep_probability": "1",
                          "creep_probability_interval": "1", "failing_units_interval": "1",
                          "max_creep_probability": "1", "relative_change": "1", "best_margin": "1",
                          "margin_change": "1", **STEP_DOWN_QUANTITIES}
+
+
+def _speed_ripple_entry(ripple: Any) -> dict[str, Any]:
+    """A point's running smoothness at piston fidelity: the speed ripple (max - min)/mean of the
+    pistons' periodic steady state at its load flow, or why there is none."""
+    if ripple is None:
+        return {"speed_ripple": None, "speed_ripple_not_reported": "the ripple is computed for a constant load flow, "
+                "and this load is a throttle"}
+    return {"speed_ripple": json_number(ripple.speed_ripple), "speed_ripple_not_reported": ripple.reason or None}
 
 
 def step_down_entry(floor: Any, index: int, cavitation: str) -> dict[str, Any]:
@@ -87,6 +96,8 @@ def judge_document(report: JudgeReport) -> dict[str, Any]:
             if design.fidelity == "piston" and design.no_breakaway_angles:
                 ranges, fraction = design.no_breakaway_angles[index]
                 entry["no_breakaway_angles"] = {"fraction": fraction, "ranges": [list(r) for r in ranges]}
+            if design.fidelity == "piston" and design.speed_ripples:
+                entry.update(_speed_ripple_entry(design.speed_ripples[index]))
             if design.creep_probability is not None:
                 study = design.creep_probability[index]
                 _creeping, unstarted = design.failing_units(index)
