@@ -15,9 +15,10 @@ mean the time average ``2 pi / t_rev``; the extrema are where Eq. 12's torque va
 as events of the integration) or at a piston-port transition (where the torque jumps), never
 the largest of a set of samples.
 
-The model is the numerical engine's slide mode (:mod:`hydrocreep.hybrid`), Coulomb friction
-and a flow load: Eq. 12 for the rotor with Eq. 4 and 5 for the friction, Eq. 10 for port B,
-the displacements summed over the pistons facing each port (:class:`hydrocreep.hybrid.PistonPorts`).
+The model is the numerical engine's slide mode (:class:`hydrocreep.hybrid.NumericalModel`),
+Coulomb friction and a flow load: Eq. 12 for the rotor with Eq. 4 and 5 for the friction, Eq. 10
+for port B, the displacements summed over the pistons facing each port
+(:class:`hydrocreep.hybrid.PistonPorts`).
 """
 
 from __future__ import annotations
@@ -29,10 +30,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hydrocreep import dynamics
 from hydrocreep.design import Fluid, OperatingConditions, Transformer
 from hydrocreep.dop853 import Event, solve
-from hydrocreep.hybrid import PistonLayout, PistonPorts, piston_displacements
+from hydrocreep.hybrid import NumericalModel, PistonLayout, piston_displacements
 from hydrocreep.stick_slip import SlideSystem
 
 __all__ = ["SmoothFlow", "SmoothRunning", "SteadyRipple", "lowest_smooth_flow", "pattern_period", "point_ripples",
@@ -101,38 +101,35 @@ def pattern_period(layout: PistonLayout) -> float:
 class _Orbit:
     """The slide mode over the rotor angle: state ``(omega, P_B, t)``, rates per radian.
 
-    The one place of the rates: Eq. 12 (torque from :func:`dynamics.driving_torque`, friction
-    from :func:`dynamics.coulomb_friction_torque` and :func:`dynamics.viscous_friction_torque`,
-    as the numerical engine's slide mode) and Eq. 10 with the constant demand Q_B, each divided
+    The rates are the numerical engine's own (:meth:`hydrocreep.hybrid.NumericalModel.slide_rates`:
+    Eq. 12 with the friction of Eq. 4 and 5, Eq. 10 with the constant demand Q_B), each divided
     by omega = dphi/dt.
     """
 
     def __init__(self, system: SlideSystem, layout: PistonLayout) -> None:
-        s = system
-        self.system = s
-        self.ports = PistonPorts(layout)
-        self.beta_V0 = s.compressibility * s.fluid_volume
-        self.viscous = float(dynamics.viscous_friction_torque(s.a, s.b, 1.0, s.viscosity, s.viscous_loss))  # per rad/s
-        self.leak = s.leakage_coefficient * s.b / (TWO_PI * s.viscosity)   # [m^3/s/Pa], Eq. 10
-        self.floor = STOP_FRACTION * s.steady_speed
-        self.segment: tuple[float, float, float, float, float] | None = None
+        self.system = system
+        self.model = NumericalModel(system, layout)
+        assert self.model.pistons is not None
+        self.ports = self.model.pistons
+        self.floor = STOP_FRACTION * system.steady_speed
 
-    def torque(self, phi: float, omega: float, P_B: float) -> float:
-        """Eq. 12's net torque [N*m] with the pistons' displacements at ``phi``."""
-        assert self.segment is not None
-        D_A, D_B = PistonPorts.continued(self.segment, phi)
-        P_A, C_f = self.system.supply_pressure, self.system.mechanical_loss
-        driving = float(dynamics.driving_torque(TWO_PI * D_A, TWO_PI * D_B, P_A, P_B))
-        coulomb = float(dynamics.coulomb_friction_torque(TWO_PI * D_A, TWO_PI * D_B, P_A, P_B, C_f))
-        return driving - coulomb - self.viscous * omega
+    @property
+    def segment(self) -> tuple[float, float, float, float, float] | None:
+        return self.model.segment
+
+    @segment.setter
+    def segment(self, value: tuple[float, float, float, float, float] | None) -> None:
+        self.model.segment = value
+
+    def acceleration(self, phi: float, omega: float, P_B: float) -> float:
+        """domega/dt [rad/s^2] of Eq. 12 at ``phi``: zero at the speed's extrema."""
+        return self.model.slide_rates(phi, omega, P_B, 0.0)[1]
 
     def rates(self, phi: float, y: Sequence[float]) -> list[float]:
         """``d(omega, P_B, t)/dphi`` [1/s, Pa/rad, s/rad]."""
-        omega, P_B = y[0], y[1]
-        assert self.segment is not None
-        _D_A, D_B = PistonPorts.continued(self.segment, phi)
-        flow = omega * D_B - self.leak * P_B - self.system.load_flow
-        return [self.torque(phi, omega, P_B) / (self.system.rotor_inertia * omega), flow / (self.beta_V0 * omega), 1.0 / omega]
+        omega = y[0]
+        _, acceleration, pressure_rate = self.model.slide_rates(phi, omega, y[1], 0.0)
+        return [acceleration / omega, pressure_rate / omega, 1.0 / omega]
 
     def boundaries(self, start: float, end: float) -> list[float]:
         """The piston-port transitions in ``(start, end)`` and ``end`` [rad]: the integration
@@ -152,13 +149,13 @@ class _Orbit:
         phi = start
         for edge in self.boundaries(start, end):
             self.segment = self.ports.segment(0.5 * (phi + edge))
-            # the torque's next zero in this segment: falling while it accelerates; after a zero
+            # the acceleration's next zero in this segment: falling while it accelerates; after a zero
             # is found, the other way (at the zero itself its sign is rounding)
-            direction = -1 if self.torque(phi, y[0], y[1]) > 0 else 1
+            direction = -1 if self.acceleration(phi, y[0], y[1]) > 0 else 1
             while phi < edge:
                 events: list[Event] = [(lambda _, v: v[0] - self.floor, -1), (lambda _, v: v[1], -1)]
                 if extrema:
-                    events.append((lambda p, v: self.torque(p, v[0], v[1]), direction))
+                    events.append((lambda p, v: self.acceleration(p, v[0], v[1]), direction))
                 solution = solve(self.rates, phi, y, edge, rtol=RTOL, atol=[1e-9 * self.system.steady_speed, 1e-3, 1e-12],
                                  events=events)
                 if solution.status == -1:
