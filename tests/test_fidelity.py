@@ -75,7 +75,9 @@ def test_agreement_and_disagreement_are_both_reported(tmp_path) -> None:
 def test_the_linear_fidelity_is_the_default_and_a_bad_one_is_refused() -> None:
     point = json.loads(runner.invoke(app, ["judge", str(CONFIGS / "prototype.yaml"), "-f", "json"]).stdout)["points"][0]
     assert point["fidelity"] == "linear" and point["verdicts"] == {"linear": "creeps"}
-    assert "speed_ripple" not in point   # the pistons' steady state costs 0.05 s a point: piston fidelity only
+    # piston fidelity only: the shooting (0.02 s a point) needs scipy.optimize, 0.25 s to import, which a
+    # linear judge never loads (tests/test_imports.py)
+    assert "speed_ripple" not in point
     bad = runner.invoke(app, ["judge", str(CONFIGS / "prototype.yaml"), "--fidelity", "exact"])
     assert bad.exit_code == 2 and "'exact' is not one of linear, nonlinear, piston" in bad.output
 
