@@ -161,7 +161,7 @@ class _Orbit:
                 if solution.status == -1:
                     raise _NoOrbit(f"the integration over the rotor angle failed: {solution.message}")
                 if solution.event == 0:
-                    raise _NoOrbit(f"the rotor stops within the revolution (its speed falls below {STOP_FRACTION:.0%} "
+                    raise _NoOrbit(f"the rotor stops within the revolution (its speed falls below {STOP_FRACTION:.1%} "
                                    "of the averaged steady speed): it runs in stick-slip there, with no smooth orbit")
                 if solution.event == 1:
                     raise _NoOrbit("the load pressure P_B would fall to 0 (cavitation) within the revolution")

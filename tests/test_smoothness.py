@@ -155,7 +155,7 @@ def test_where_the_rotor_stops_no_ripple_is_reported() -> None:
     rotor cannot run smoothly: no number, and the reason."""
     found, _ = _ripple(Machine(Q_B=1 / 60000))
     assert not found.exists and math.isnan(found.speed_ripple)
-    assert found.reason
+    assert found.reason.startswith("the rotor stops within the revolution (its speed falls below 0.1% of")
 
 
 def test_the_lowest_smooth_flow_is_where_the_ripple_crosses_the_limit() -> None:
