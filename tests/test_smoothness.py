@@ -59,7 +59,8 @@ def test_with_stiffer_oil_the_ripple_tends_to_port_Bs_displacement_ripple() -> N
     1/omega_n); the measured shrinking of successive differences is that law's to 20 %. The
     limit, extrapolated with that law, is port B's displacement ripple less the smoothing of the
     rotor's lag tau = J C_s b/(2 pi mu D_B^2 (1 + C_f)) (leakage makes the incompressible rotor
-    a first-order lag): within 3 * 2 pi tau / T_pitch of it (0.5 % for this light rotor)."""
+    a first-order lag): within 3 * 2 pi tau / T_pitch of it (2 pi tau / T_pitch is 0.5 % for this
+    light rotor; the extrapolated limit lies 0.7 % below the displacement ripple)."""
     machine = Machine(delta=math.radians(90), J=0.001)
     factors = (1e4, 3e4, 1e5)
     ripples = []
