@@ -321,10 +321,10 @@ def nameplate_rating(
 
 
 def _smooth_running(spec: DesignSpec, transformer: Transformer, ranges: RatingRanges) -> Any:
-    """The running-smoothness rating (:func:`hydrocreep.smoothness.smooth_running`) at the ends
-    of the rated ranges (each corner of swash angle and supply pressure, at the oil of each end
-    of a rated temperature range), up to the largest load flow of the points; None for a
-    throttle load, whose demand is no constant flow."""
+    """The running-smoothness rating (:func:`hydrocreep.smoothness.smooth_running`) over the
+    rated ranges of swash angle and supply pressure, at the oil of each end of a rated
+    temperature range, up to the largest load flow of the points; None for a throttle load,
+    whose demand is no constant flow."""
     if spec.load.type == "throttle":
         return None
     from hydrocreep.smoothness import smooth_running

@@ -338,26 +338,59 @@ class SmoothRunning:
     reason: str = ""
 
 
+#: The grid of the rated range the smoothness rating is sought on (swash angles, supply
+#: pressures), and the width in swash angle [rad] to which the worst grid cell is refined.
+RATING_GRID = (5, 3)
+SWASH_XTOL = 1e-3
+
+
+class _Unrated(Exception):
+    """A set of conditions of the rated range where the lowest smooth flow is not located."""
+
+    def __init__(self, rated: SmoothRunning) -> None:
+        super().__init__(rated.reason)
+        self.rated = rated
+
+
 def smooth_running(transformer: object, compressibility: float, viscosities: Sequence[float],
-                   swash_angles: Sequence[float], supply_pressures: Sequence[float], limit: float,
+                   swash_angles: tuple[float, float], supply_pressures: tuple[float, float], limit: float,
                    top: float) -> SmoothRunning:
-    """:func:`lowest_smooth_flow` at every combination of the given conditions (the ends of
-    the rated ranges), the worst of them; not rated where any is not located."""
-    worst: SmoothRunning | None = None
-    count = 0
-    for viscosity in dict.fromkeys(viscosities):
-        for delta in dict.fromkeys(swash_angles):
-            for P_A in dict.fromkeys(supply_pressures):
-                count += 1
-                found = lowest_smooth_flow(_ripple_at(transformer, viscosity, compressibility, delta, P_A), limit, top)
-                rated = SmoothRunning(found.flow, limit, top, delta, P_A, viscosity, found.monotone, found.ripple, 0,
-                                      found.reason)
-                if found.reason:
-                    return _with_count(rated, count)
-                if worst is None or rated.flow > worst.flow:
-                    worst = rated
-    assert worst is not None
-    return _with_count(worst, count)
+    """The worst (largest) :func:`lowest_smooth_flow` over the rated range [rad, Pa], at each of
+    the given oil viscosities [Pa*s]: on a grid of :data:`RATING_GRID`, then refined in swash
+    angle around the worst grid point (Brent's bounded method, to :data:`SWASH_XTOL`) at its
+    pressure and oil; not rated where the flow is not located at any of the conditions tried."""
+    from scipy.optimize import minimize_scalar
+
+    count = [0]
+
+    def rated_at(viscosity: float, delta: float, P_A: float) -> SmoothRunning:
+        count[0] += 1
+        found = lowest_smooth_flow(_ripple_at(transformer, viscosity, compressibility, delta, P_A), limit, top)
+        rated = SmoothRunning(found.flow, limit, top, delta, P_A, viscosity, found.monotone, found.ripple, 0, found.reason)
+        if found.reason:
+            raise _Unrated(rated)
+        return rated
+
+    deltas = sorted({float(x) for x in np.linspace(*swash_angles, RATING_GRID[0])})  # one where the range is one value
+    pressures = sorted({float(x) for x in np.linspace(*supply_pressures, RATING_GRID[1])})
+    try:
+        grid = [rated_at(mu, delta, P_A) for mu in dict.fromkeys(viscosities) for delta in deltas
+                for P_A in pressures]
+        worst = max(grid, key=lambda rated: rated.flow)
+        k = deltas.index(worst.swash_angle)
+        if len(deltas) > 1:
+            low, high = deltas[max(k - 1, 0)], deltas[min(k + 1, len(deltas) - 1)]
+            refined: list[SmoothRunning] = []
+
+            def negative_flow(delta: float) -> float:
+                refined.append(rated_at(worst.viscosity, float(delta), worst.supply_pressure))
+                return -refined[-1].flow
+
+            minimize_scalar(negative_flow, bounds=(low, high), method="bounded", options={"xatol": SWASH_XTOL})
+            worst = max([worst, *refined], key=lambda rated: rated.flow)
+    except _Unrated as unrated:
+        return _with_count(unrated.rated, count[0])
+    return _with_count(worst, count[0])
 
 
 def _ripple_at(transformer: object, viscosity: float, compressibility: float, swash_angle: float,

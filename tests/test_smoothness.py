@@ -226,3 +226,29 @@ def test_judge_takes_each_points_ripple_and_none_for_a_throttle() -> None:
     alone = steady_ripple(SlideSystem.from_design(point_of(transformer, 0), point_of(fluid, 0), point),
                           piston_layout(point_of(transformer, 0), float(point.swash_angle)))
     assert found[0] is not None and found[0].speed_ripple == alone.speed_ripple and found[1] is None
+
+
+@pytest.mark.slow
+def test_the_plates_smooth_flow_is_the_worst_over_the_rated_range() -> None:
+    """configs/prototype.yaml (8-21 MPa, 10-80 deg): no swash angle of a dense grid (every 2.5 deg)
+    at the highest pressure, where the prototype's smooth flow is largest, nor any corner of the
+    range, needs a higher flow than the plate states, to 1e-4 (the refinement's 1e-3 rad moves the
+    value near its maximum by far less); and the plate's ripple there is the limit."""
+    from conftest import CONFIGS
+    from hydrocreep.rating import nameplate_rating
+    from hydrocreep.smoothness import _ripple_at, lowest_smooth_flow
+    from hydrocreep.specfile.loader import load_spec
+
+    spec = load_spec(CONFIGS / "prototype.yaml").spec
+    plate = nameplate_rating(spec, rows=0).smooth
+    assert plate is not None and not plate.reason
+    assert plate.ripple.speed_ripple == pytest.approx(0.1, abs=1e-5)
+    transformer = spec.transformer_design()
+
+    def flow(delta: float, P_A: float) -> float:
+        return lowest_smooth_flow(_ripple_at(transformer, 0.04, spec.fluid.beta, delta, P_A), 0.1, plate.top).flow
+
+    dense = [flow(math.radians(d), 21e6) for d in np.arange(10.0, 80.01, 2.5)]
+    corners = [flow(math.radians(d), P) for d in (10.0, 80.0) for P in (8e6, 21e6)]
+    assert max(dense + corners) <= plate.flow * (1 + 1e-4)
+    assert plate.flow > max(corners)   # the refinement found more than the corners give

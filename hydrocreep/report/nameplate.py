@@ -166,8 +166,8 @@ def smooth_running_text(rating: Rating) -> str:
                 f"({_smooth_conditions_text(smooth, load)})")
     note = "" if smooth.monotone else "; the ripple does not fall with the flow throughout the scan above it"
     return (f"lowest smooth flow {_flow_text(smooth.flow)} (speed ripple (max - min)/mean within {limit} from there up "
-            f"to {_flow_text(smooth.top)}, the largest load flow of the points; worst of {smooth.conditions} ends of the "
-            f"rated range, {_smooth_conditions_text(smooth, load)}{note})")
+            f"to {_flow_text(smooth.top)}, the largest load flow of the points; worst over the rated range ({smooth.conditions} "
+            f"conditions: a grid, refined in swash angle), {_smooth_conditions_text(smooth, load)}{note})")
 
 
 def _oil_text(viscosity: float) -> str:
@@ -228,7 +228,7 @@ def _smooth_document(rating: Rating) -> dict[str, Any]:
             "conditions": {"swash_angle": smooth.swash_angle, "supply_pressure": smooth.supply_pressure,
                            "viscosity": smooth.viscosity, "load": rating.load_type, "top_flow": smooth.top,
                            "fidelity": "piston", "friction": "coulomb", "cavitation": "none (P_B > 0 throughout)",
-                           "worst_over": f"{smooth.conditions} ends of the rated range"}}
+                           "worst_over": f"the rated range ({smooth.conditions} conditions: a grid, refined in swash angle)"}}
 
 
 def step_down_lines(rating: Rating) -> list[str]:
