@@ -201,10 +201,15 @@ def _shoot(orbit: _Orbit, period: float, guess: tuple[float, float]) -> tuple[tu
     found = root(residual, [guess[0] / scale[0], guess[1] / scale[1]], method="hybr",
                  options={"xtol": PERIODIC_TOLERANCE, "maxfev": MAX_MAP_EVALUATIONS})
     x = (float(found.x[0] * scale[0]), float(found.x[1] * scale[1]))
-    if not found.success or max(abs(r) for r in found.fun) > 10 * PERIODIC_TOLERANCE:
-        why = failure[-1] if failure else f"the shooting did not converge within {MAX_MAP_EVALUATIONS} evaluations of the period map"
-        return x, calls[0], why
-    return x, calls[0], ""
+    if found.success and max(abs(r) for r in found.fun) <= 10 * PERIODIC_TOLERANCE:
+        return x, calls[0], ""
+    try:   # why: the state it ended at cannot go round (the rotor stops, P_B cavitates), or no convergence
+        orbit.sweep(0.0, period, [*x, 0.0], extrema=False)
+    except _NoOrbit as why:
+        return x, calls[0] + 1, str(why)
+    trials = f" (on the way: {failure[-1]})" if failure else ""
+    return x, calls[0] + 1, (f"the shooting did not converge within {MAX_MAP_EVALUATIONS} evaluations of the period "
+                             f"map{trials}")
 
 
 def steady_ripple(system: SlideSystem, layout: PistonLayout, guess: tuple[float, float] | None = None) -> SteadyRipple:

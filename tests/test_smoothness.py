@@ -153,10 +153,11 @@ def test_the_period_is_found_from_the_displacements() -> None:
 
 def test_where_the_rotor_stops_no_ripple_is_reported() -> None:
     """Far below the lowest stable flow (1 L/min at the prototype's low-flow conditions) the
-    rotor cannot run smoothly: no number, and the reason."""
+    rotor cannot run smoothly: no number, and the reason (the shooting's trials stop the rotor
+    within the period and it finds no orbit)."""
     found, _ = _ripple(Machine(Q_B=1 / 60000))
     assert not found.exists and math.isnan(found.speed_ripple)
-    assert found.reason.startswith("the rotor stops within the revolution (its speed falls below 0.1% of")
+    assert "the rotor stops within the revolution (its speed falls below 0.1% of" in found.reason
 
 
 def test_the_lowest_smooth_flow_is_where_the_ripple_crosses_the_limit() -> None:
