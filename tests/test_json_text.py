@@ -49,3 +49,17 @@ def test_a_number_that_is_not_finite_is_written_as_null_and_numpy_scalars_as_num
 def test_a_code_point_beyond_the_basic_plane_is_a_surrogate_pair_as_json_writes_it() -> None:
     assert json_text("\U0001F600 \u03b4") == '"\\ud83d\\ude00 \\u03b4"\n'
     assert json.dumps("\U0001F600 \u03b4") == '"\\ud83d\\ude00 \\u03b4"'
+
+
+def test_a_file_name_that_is_not_utf8_is_written_as_json_writes_it() -> None:
+    # os.fsdecode(b"a\xff.yaml"): the byte becomes the lone surrogate U+DCFF, which UTF-8
+    # cannot encode; JSON can, as an escape (what the standard library writes)
+    document = {"file": "a\udcff.yaml", "values": [1.5, np.float64(0.25)]}
+    assert json_text(document) == json.dumps({"file": "a\udcff.yaml", "values": [1.5, 0.25]}, indent=2) + "\n"
+    assert json.loads(json_text(document, indent=False)) == {"file": "a\udcff.yaml", "values": [1.5, 0.25]}
+
+
+def test_the_fingerprint_of_a_finding_takes_a_file_name_that_is_not_utf8() -> None:
+    from hydrocreep.report.findings import _fingerprint
+
+    assert _fingerprint("creep", "a\udcff.yaml") != _fingerprint("creep", "a\udcfe.yaml")

@@ -82,7 +82,8 @@ class Finding:
 
 
 def _fingerprint(*parts: str) -> str:
-    return hashlib.sha256("\x1f".join(parts).encode("utf-8")).hexdigest()
+    # a file name that is not UTF-8 reaches Python as lone surrogates: their bytes, as named
+    return hashlib.sha256("\x1f".join(parts).encode("utf-8", "surrogateescape")).hexdigest()
 
 
 def relative_path(path: str) -> str:

@@ -27,13 +27,31 @@ def _escaped(match: re.Match[str]) -> str:
     return f"\\u{0xD800 + (code >> 10):04x}\\u{0xDC00 + (code & 0x3FF):04x}"
 
 
+def _number(value: Any) -> Any:
+    """A numpy scalar as the Python number it holds (what orjson writes of it)."""
+    import numpy as np
+
+    if isinstance(value, np.generic):
+        return value.item()
+    raise TypeError(f"{type(value).__name__} is not JSON serializable")
+
+
 def json_text(document: Any, *, indent: bool = True) -> str:
     """``document`` (dicts, lists, strings, numbers, numpy scalars) as JSON text with a final
     newline; ``indent=False`` writes it on one line."""
     import orjson
 
     option = orjson.OPT_SERIALIZE_NUMPY | (orjson.OPT_INDENT_2 if indent else 0)
-    text = orjson.dumps(document, option=option).decode("utf-8")
+    try:
+        text = orjson.dumps(document, option=option).decode("utf-8")
+    except TypeError:
+        # a text orjson refuses: a lone surrogate (a file name that is not UTF-8, as Python
+        # reads it), which JSON writes as its \uXXXX escape; the standard library does, in the
+        # same layout. Anything else it refuses, it refuses too.
+        import json
+
+        return json.dumps(document, indent=2 if indent else None, separators=None if indent else (",", ":"),
+                          allow_nan=False, default=_number) + "\n"
     if not text.isascii():
         text = _NON_ASCII.sub(_escaped, text)
     return text + "\n"
