@@ -407,6 +407,12 @@ RAMP_SAMPLES_PER_PERIOD = 64
 #: its speed needs very long ramps); past it the value is refused (LimitError), never guessed.
 MAX_RAMP_SAMPLES = 1_000_000
 
+#: Relative steps past the last stop window's edge (Brent's root, where the lowest speed only
+#: touches 0, so a stop) at which the reported ramp time must keep the rotor turning: the value
+#: reported is one known not to stop, as the step-down floor's is; 1e-9 is a thousand times the
+#: closed form's rounding there and far below the 1e-6 the value is checked to.
+RAMP_MARGINS = (1e-9, 1e-7, 1e-5)
+
 
 def _free_lowest(x0: float, x1: float, wn: float, zeta: float) -> float:
     """The lowest value over t >= 0 of a free response of Eq. 18 with ``x(0) = x0``,
@@ -493,18 +499,26 @@ def shortest_safe_ramp(w1: float, w2: float, wn: float, zeta: float) -> float:
     if count > MAX_RAMP_SAMPLES:
         raise LimitError(f"the shortest safe ramp needs more than {MAX_RAMP_SAMPLES:,} samples of its closed form "
                          f"(ramps up to {bound:.3g} s can stop the rotor)")
+    def turning(edge: float, beyond: float) -> float:
+        """A duration just past the window's edge (a root of the closed form, where the lowest
+        speed touches 0: a stop) at which the rotor keeps turning, ``beyond`` known to."""
+        root = float(brentq(lowest, edge, beyond, xtol=1e-15, rtol=1e-12, maxiter=200))
+        for step in RAMP_MARGINS:
+            if lowest(root * (1.0 + step)) > 0.0:
+                return root * (1.0 + step)
+        return beyond
+
     right, right_value = bound, lowest(bound)
     previous = math.nan   # the value one sample to the right of ``right``
     for k in range(count - 1, -1, -1):
         left = k * h
         left_value = lowest(left)
         if left_value <= 0.0:
-            return float(brentq(lowest, left, right, xtol=1e-15, rtol=1e-12, maxiter=200)) if right_value > 0.0 \
-                else right
+            return turning(left, right) if right_value > 0.0 else right
         if right_value < left_value and right_value < previous:   # a local minimum at ``right``: its vertex
             vertex = right + h * 0.5 * (left_value - previous) / (left_value - 2.0 * right_value + previous)
             if lowest(vertex) <= 0.0:
-                return float(brentq(lowest, vertex, right + h, xtol=1e-15, rtol=1e-12, maxiter=200))
+                return turning(vertex, right + h)
         previous, right, right_value = right_value, left, left_value
     return 0.0
 

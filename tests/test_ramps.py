@@ -458,3 +458,31 @@ def test_a_very_short_ramp_is_the_step() -> None:
     ramp = engine(m, [(0.1, 18 / 60000, 1e-6)], 0.5).load_change_responses()[0][2]
     step = engine(m, [(0.1, 18 / 60000, 0.0)], 0.5).load_change_responses()[0][2]
     assert ramp == pytest.approx(step, rel=1e-4) and ramp != step
+
+
+def test_the_reported_min_ramp_down_time_keeps_the_rotor_turning_on_the_exact_engine(tmp_path) -> None:
+    """At the last stop window's edge the lowest speed only touches 0 (a stop): the value
+    reported lies just past it, where the exact engine, a route of its own through the same
+    equations, keeps turning (a nearly frictionless rotor whose window ends at 7.6 s)."""
+    import json
+
+    from typer.testing import CliRunner
+
+    from conftest import CONFIGS
+    from hydrocreep.cli import app
+
+    text = (CONFIGS / "prototype.yaml").read_text()
+    text = text.replace("static_friction_torque: 30.1 N*m", "static_friction_torque: 0.5 N*m")
+    text = text.replace("coulomb_friction_torque: 2 N*m", "coulomb_friction_torque: 0.001 N*m")
+    text = text.replace("supply_pressure: 100 bar, load_flow: 40 L/min", "supply_pressure: 50 MPa, load_flow: 800 L/min")
+    spec = tmp_path / "light-friction.yaml"
+    spec.write_text(text)
+    judged = CliRunner().invoke(app, ["judge", str(spec), "--format", "json"])
+    (rated,) = [p for p in json.loads(judged.stdout)["points"] if p["point"] == "rated"]
+    ramp = rated["min_ramp_down_time"]
+    assert ramp > 1.0
+    code, out = _simulate([str(spec), "--point", "rated", "--from-steady", "--step", f"0.05 s: 0 L/min over {ramp!r} s",
+                           "--duration", f"{ramp + 3.0} s"])
+    assert code == 0, out
+    (change,) = json.loads(out)["summary"]["load_changes"]
+    assert change["stops"] == 0 and change["lowest_speed"] > 0
