@@ -486,3 +486,16 @@ def test_the_reported_min_ramp_down_time_keeps_the_rotor_turning_on_the_exact_en
     assert code == 0, out
     (change,) = json.loads(out)["summary"]["load_changes"]
     assert change["stops"] == 0 and change["lowest_speed"] > 0
+
+
+@pytest.mark.parametrize("spec", ["configs/light-rotor.yaml", "tests/examples/negative/zero-damping.yaml"])
+def test_a_ramp_down_without_a_lowest_stable_flow_prints_no_nan_or_inf(spec: str) -> None:
+    from typer.testing import CliRunner
+
+    from conftest import REPO
+    from hydrocreep.cli import app
+
+    result = CliRunner().invoke(app, ["judge", str(REPO / spec)], env={"COLUMNS": "200"})
+    lines = [line for line in result.output.splitlines() if "ramp-down" in line]
+    assert lines and any("its lowest stable flow (none found)" in line for line in lines)
+    assert not any(word in line for line in lines for word in ("nan", "inf L/min"))

@@ -60,15 +60,16 @@ def step_down_floor_text(floor: Any, index: int, flow: float, cavitation: str) -
 def ramp_down_conditions(flow: float, to_flow: float, cavitation: str) -> str:
     """The conditions of a ramp-down time: from where, down to which flow, fidelity and load model
     (always the linear model's)."""
-    return (f"from the steady state at {flow * 60_000.0:.4g} L/min down to {to_flow * 60_000.0:.4g} L/min; "
+    target = f"{to_flow * 60_000.0:.4g} L/min" if math.isfinite(to_flow) else "its lowest stable flow (none found)"
+    return (f"from the steady state at {flow * 60_000.0:.4g} L/min down to {target}; "
             f"linear model at every fidelity, {cavitation} load")
 
 
 def ramp_down_text(ramp: Any, index: int, flow: float, cavitation: str) -> str:
     """A point's shortest safe ramp-down time with its conditions, or why it is not given
     (``flow``: the point's load flow [m^3/s])."""
-    conditions = ramp_down_conditions(flow, float(ramp.to_flow[index]), cavitation)
     reason = str(ramp.reason[index])
+    conditions = ramp_down_conditions(flow, float(ramp.to_flow[index]), "throttle" if reason == "throttle" else cavitation)
     if reason:
         return f"min ramp-down time not given ({conditions}): {RAMP_DOWN_REASONS[reason]}"
     time = float(ramp.time[index])
