@@ -36,6 +36,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hydrocreep import dynamics
+from hydrocreep.demand import LoadChange, ordered_changes
 from hydrocreep.dop853 import Event, Solution, solve
 from hydrocreep.errors import InputError, ModelDomainError
 from hydrocreep.stick_slip import CAVITY, CLAMP, SLIDE, STICK, SlideSystem
@@ -222,9 +223,6 @@ def piston_breakaway_pressure(system: SlideSystem, pistons: PistonPorts, angle: 
     return pressure if pressure > 0 else None
 
 
-#: A load change of the numerical engine: (time [s], new load flow Q_B [m^3/s], ramp time [s]):
-#: from ``time`` the demand moves linearly to the new flow over the ramp time (0: a step).
-LoadChange = tuple[float, float, float]
 
 
 @dataclass(frozen=True)
@@ -240,10 +238,10 @@ class DemandSchedule:
 
     @classmethod
     def of(cls, initial_flow: float, changes: Sequence[LoadChange]) -> DemandSchedule:
-        """From the point's flow [m^3/s] at t = 0 and the changes (in any order; a change at the
-        time of another replaces it, as in the exact engine)."""
+        """From the point's flow [m^3/s] at t = 0 and the changes (in any order; checked by
+        :func:`hydrocreep.demand.ordered_changes`)."""
         pieces = [(0.0, float(initial_flow), 0.0)]
-        for at, flow, over in sorted(_checked_change(change) for change in changes):
+        for at, flow, over in ordered_changes(changes):
             start, value, slope = pieces[-1]
             if at < start:
                 raise InputError(f"a load change at {at:.6g} s begins before the ramp before it ends, at {start:.6g} s")
@@ -270,15 +268,6 @@ class DemandSchedule:
         return [piece[0] for piece in self.pieces if piece[0] > 0.0]
 
 
-def _checked_change(change: Sequence[float]) -> LoadChange:
-    at, flow, over = (float(x) for x in change)
-    if not (math.isfinite(at) and at >= 0.0 and math.isfinite(flow) and flow >= 0.0 and math.isfinite(over)
-            and over >= 0.0):
-        raise InputError(f"a load change needs a time >= 0, a load flow >= 0 and a ramp time >= 0, not "
-                         f"({at:g} s, {flow:g} m^3/s, {over:g} s)")
-    return at, flow, over
-
-
 class NumericalModel:
     """The right-hand sides of the hybrid system at one operating point, without the integration
     loop: the rates of each mode, the port displacements, the demand, the friction torque and
@@ -301,7 +290,7 @@ class NumericalModel:
             raise InputError("load changes change a flow load's demand; a throttle load takes none")
         self.schedule = DemandSchedule.of(s.load_flow, changes) if changes else None
         #: the load changes, checked, in time order
-        self.changes = sorted(_checked_change(change) for change in changes)
+        self.changes = ordered_changes(changes)
         self.piece: int | None = None
         self.beta_V0 = s.compressibility * s.fluid_volume          # [m^3/Pa]
         #: the viscous torque per speed (Eq. 5) [N*m*s/rad]

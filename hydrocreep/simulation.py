@@ -393,19 +393,29 @@ def _summary(request: _Request, outcome: _Outcome, judge_verdict: str,
 
 
 def _checked_changes(chosen: Any, model: str, load_steps: Sequence[tuple[float, ...]] | None,
-                     steady_start: bool, worst_angle: bool) -> tuple[tuple[float, float, float], ...]:
+                     steady_start: bool, worst_angle: bool, duration: float) -> tuple[tuple[float, float, float], ...]:
     """The run's load changes ((time [s], load flow [m^3/s], ramp time [s], 0 for a step);
-    default: the point's ``load_steps``), refused where the engine takes none."""
+    default: the point's ``load_steps``) in time order (:func:`hydrocreep.demand.ordered_changes`),
+    refused where the engine takes none or where one would not be over within the run's
+    ``duration`` [s] (its numbers would be those of a change half made)."""
+    from hydrocreep.demand import ordered_changes
+
+    given = "--step" if load_steps is not None else f"point {chosen.name}'s load_steps"
     if load_steps is None:
         load_steps = [(step.at, step.load_flow, step.over) for step in chosen.load_steps]
+    changes = ordered_changes(load_steps)
+    for time, _, over in changes:
+        if time + over >= duration:
+            what = f"the ramp from {time:g} s over {over:g} s ends" if over else f"the load step at {time:g} s is"
+            raise InputError(f"{given}: {what} at or after the end of the run ({duration:g} s); lengthen the "
+                             "duration (--duration) or move the change")
     if (load_steps or steady_start) and model == "linear":
         raise InputError("load steps and a steady start need a stick-slip engine (--model stick-slip or piston); "
                          "the linear model's closed form is of the start-up from breakaway")
     if steady_start and worst_angle:
         raise InputError("the worst angle is searched at breakaway; a steady start does not break away (give a "
                          "start angle, the rotor angle the steady state starts at)")
-    return tuple((float(change[0]), float(change[1]), float(change[2]) if len(change) > 2 else 0.0)
-                 for change in load_steps)
+    return tuple(changes)
 
 
 def _respond(request: _Request, numerical: bool, warnings: list[SimulationNote]) -> _Outcome:
@@ -464,7 +474,7 @@ def run_simulation(
     judge_verdict = _judge_verdict(judged)
     if not system.breaks_away and not steady_start:
         return _no_breakaway_run(chosen.name, model, cavitation, duration, system, times, judge_verdict, numerical)
-    steps = _checked_changes(chosen, model, load_steps, steady_start, worst_angle)
+    steps = _checked_changes(chosen, model, load_steps, steady_start, worst_angle, duration)
     request = _Request(spec, model, system, duration, times, cavitation, progress, chosen.swash_angle, start_angle,
                        inputs if worst_angle else None, steady_start, steps)
     warnings: list[SimulationNote] = []

@@ -43,7 +43,6 @@ from __future__ import annotations
 
 import dataclasses
 import functools
-import itertools
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -764,19 +763,11 @@ def _start_state(system: SlideSystem, steady_start: bool) -> tuple[float, float]
 
 
 def _checked_steps(load_steps: Sequence[LoadStep]) -> list[tuple[float, float, float]]:
-    """The load changes as (time, flow, ramp time) in time order, each checked; a ramp must end
-    before the next change starts."""
-    steps = sorted((float(step[0]), float(step[1]), float(step[2]) if len(step) > 2 else 0.0) for step in load_steps)
-    for time, flow, over in steps:
-        if not (math.isfinite(time) and time >= 0.0 and math.isfinite(flow) and flow >= 0.0):
-            raise InputError(f"a load step needs a time >= 0 and a load flow >= 0, not ({time:g} s, {flow:g} m^3/s)")
-        if not (math.isfinite(over) and over >= 0.0):
-            raise InputError(f"a load ramp needs a ramp time >= 0, not {over:g} s (at {time:g} s)")
-    for (time, _, over), (following, _, _) in itertools.pairwise(steps):
-        if time + over > following:
-            raise InputError(f"the ramp from {time:g} s over {over:g} s ends after the next load change starts "
-                             f"({following:g} s): let each ramp end first")
-    return steps
+    """The load changes as (time, flow, ramp time) in time order, checked
+    (:func:`hydrocreep.demand.ordered_changes`)."""
+    from hydrocreep.demand import ordered_changes
+
+    return ordered_changes(load_steps)
 
 
 def _breakpoints(load_flow: float, steps: list[tuple[float, float, float]]) -> list[_Breakpoint]:

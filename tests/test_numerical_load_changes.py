@@ -101,7 +101,7 @@ def test_the_schedule_is_piecewise_linear_and_refuses_overlapping_ramps() -> Non
     assert [schedule.flow(t) for t in (0.0, 0.1, 0.15, 0.2, 0.29, 0.3)] == pytest.approx(
         [4e-4, 4e-4, 3e-4, 2e-4, 2e-4, 1e-4], rel=1e-12)
     assert schedule.knots() == [0.1, 0.2, 0.3]
-    with pytest.raises(InputError, match="before the ramp before it ends"):
+    with pytest.raises(InputError, match="ends after the next load change starts"):
         DemandSchedule.of(4e-4, [(0.1, 2e-4, 0.1), (0.15, 1e-4, 0.0)])
     with pytest.raises(InputError, match="throttle"):
         simulate_numerically(rated()[1], 0.1, load=Load("throttle", 1e-8), load_changes=[(0.05, 1e-4, 0.0)])

@@ -296,7 +296,7 @@ def test_a_spec_ramp_that_overlaps_the_next_change_is_refused_at_its_point(tmp_p
     line = next(k for k, text in enumerate(spec.splitlines(), 1) if "load_steps" in text)
     code, output = _simulate([str(path)])
     assert code == 2 and "Traceback" not in output
-    assert f"overlap.yaml:{line}: operating_points[0]" in output and "ends after the next change" in output
+    assert f"overlap.yaml:{line}: operating_points[0]" in output and "ends after the next load change starts" in output
 
 
 # -- min_ramp_down_time: the shortest ramp down to the lowest stable flow after which no longer ramp stops

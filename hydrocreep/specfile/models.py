@@ -8,7 +8,6 @@ values (wrap angles against the circle, swash angle against port T) are in
 
 import datetime
 import functools
-import itertools
 import math
 import re
 from typing import Annotated, Any, Literal
@@ -252,11 +251,13 @@ class OperatingPointSpec(_SpecModel):
 
     @model_validator(mode="after")
     def _ramps_end_in_turn(self) -> "OperatingPointSpec":
-        steps = sorted(self.load_steps, key=lambda step: step.at)
-        for step, following in itertools.pairwise(steps):
-            if step.at + step.over > following.at:
-                raise ValueError(f"load_steps: the ramp at {step.at:g} s over {step.over:g} s ends after the next "
-                                 f"change starts ({following.at:g} s); let each ramp end first")
+        from hydrocreep.demand import ordered_changes
+        from hydrocreep.errors import InputError
+
+        try:
+            ordered_changes([(step.at, step.load_flow, step.over) for step in self.load_steps])
+        except InputError as error:
+            raise ValueError(f"load_steps: {error}") from None
         return self
 
 
