@@ -188,7 +188,7 @@ class HybridResult:
     #: transition) and the time that cavity refilled [s] (inf: never; NaN: no cavity)
     largest_cavity: float = 0.0
     largest_cavity_refill: float = math.nan
-    #: per load change: (time [s], new load flow [m^3/s], lowest speed after it [rad/s], stops it caused)
+    #: per load change: (time [s], new load flow [m^3/s], lowest speed after it [rad/s], stops, each until the next change or the end)
     load_changes: list[tuple[float, float, float, int, float]] = field(default_factory=list)
     #: the rotor angle phi at ``time`` [rad]
     rotor_angle: FloatArray | None = None

@@ -368,6 +368,17 @@ def _no_breakaway_run(name: str, model: str, cavitation: str, duration: float, s
     return SimulationRun(name, summary, TraceResult(engine, times, states, np.full(times.shape, STICK, dtype=object)))
 
 
+def _without_start_up(metrics: ResponseMetrics) -> ResponseMetrics:
+    """The metrics without those of a start-up from breakaway (its peak, settling and first
+    creep cycle), which a run from the steady state, or one whose demand changes, does not
+    have: measured as if it had, they mixed the running before a change with the creep after
+    it (a 539 ms "creep period" for cycles of 71 ms). Its stops, lowest load pressure and load
+    changes stay."""
+    nan = math.nan
+    return dataclasses.replace(metrics, peak_speed=nan, peak_time=nan, settling_time=nan, mean_speed=nan,
+                               pressure_swing=nan, stick_fraction=nan, creep_period=nan, settled_beyond_window=False)
+
+
 def _summary(request: _Request, outcome: _Outcome, judge_verdict: str,
              warnings: list[SimulationNote]) -> SimulationSummary:
     """The run's summary, with the notes its response calls for."""
@@ -379,6 +390,9 @@ def _summary(request: _Request, outcome: _Outcome, judge_verdict: str,
         warnings.append(SimulationNote("cavitation-prevents-creep"))
     if m.settled_beyond_window and not stops:
         warnings.append(SimulationNote("settling-beyond-window"))
+    if request.steady_start or request.load_steps:
+        m = _without_start_up(m)
+        warnings.append(SimulationNote("start-up-metrics-not-given"))
     return SimulationSummary(
         model=model, cavitation=cavitation, duration=request.duration, steady_speed=steady,
         peak_speed=m.peak_speed, overshoot=(m.peak_speed - steady) / steady,

@@ -22,7 +22,7 @@ FloatArray = NDArray[np.float64]
 #: engine integrates it (the numerical engine).
 STATE_UNITS: dict[str, str] = {"speed": "rad/s", "load_pressure": "Pa", "cavity_volume": "m^3", "rotor_angle": "rad"}
 
-#: Per load change: (time [s], new load flow [m^3/s], lowest speed after it [rad/s], stops it caused).
+#: Per load change: (time [s], new load flow [m^3/s], lowest speed after it [rad/s], stops, each until the next change or the end).
 LoadChangeResponse = tuple[float, float, float, int, float]
 
 

@@ -274,7 +274,7 @@ def test_simulate_ramps_from_the_option_and_from_the_spec_alike(tmp_path) -> Non
     assert code == 0, text
     assert json.loads(text)["summary"]["load_changes"] == [change]
     code, text = _simulate([str(path), *common], "text")
-    assert code == 0 and "load ramp at 100.0 ms over 20.00 ms to 18.00 L/min: it keeps turning" in text
+    assert code == 0 and "load ramp at 100.0 ms over 20.00 ms to 18.00 L/min, until the end of the run: it keeps turning" in text
 
 
 def test_a_ramp_that_overlaps_the_next_change_is_refused_with_exit_2() -> None:

@@ -39,6 +39,9 @@ _NOTES = {
                             "draws never refills",
     "settling-beyond-window": "the response has not provably settled within the simulated time (settling time "
                               "beyond the window); simulate longer to see it",
+    "start-up-metrics-not-given": "a run from the steady state or with load changes has no start-up: its peak, "
+                                  "settling, creep period, mean speed, stick fraction and pressure swing are not "
+                                  "given; each load change's lowest speed and stops are",
 }
 
 
@@ -61,12 +64,17 @@ def load_change_lines(summary: SimulationSummary) -> list[str]:
     """Each load change of the run: when, to which flow (over which ramp time), the lowest speed
     after it and the stops."""
     lines = []
-    for time, flow, lowest, stops, over in summary.load_changes:
+    changes = summary.load_changes
+    for k, (time, flow, lowest, stops, over) in enumerate(changes):
+        # the window of a change ends where the next starts: what happens in it is the rotor's
+        # answer to every change so far, which a close next change shares
+        until = (f"until the next change at {significant(changes[k + 1][0] * 1000)} ms" if k + 1 < len(changes)
+                 else "until the end of the run")
         outcome = (f"the rotor stops {stops} time(s)" if stops else
                    f"it keeps turning, at {significant(rpm(lowest))} rpm at the lowest")
         change = (f"load ramp at {significant(time * 1000)} ms over {significant(over * 1000)} ms" if over > 0 else
                   f"load step at {significant(time * 1000)} ms")
-        lines.append(f"{change} to {significant(flow * 60_000)} L/min: {outcome}")
+        lines.append(f"{change} to {significant(flow * 60_000)} L/min, {until}: {outcome}")
     return lines
 
 
