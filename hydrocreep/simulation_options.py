@@ -6,8 +6,14 @@ compares members; the tuples of values are what messages and ``--help`` list."""
 from __future__ import annotations
 
 import enum
+from typing import TypeVar
 
-__all__ = ["CAVITATION_MODES", "FIDELITIES", "MODELS", "SAMPLERS", "Cavitation", "Fidelity", "Model", "Sampler"]
+from hydrocreep.errors import InputError
+
+__all__ = ["CAVITATION_MODES", "FIDELITIES", "MODELS", "SAMPLERS", "Cavitation", "Fidelity", "FrictionLaw",
+           "LoadModel", "Model", "Sampler", "mode"]
+
+_Mode = TypeVar("_Mode", bound=enum.StrEnum)
 
 
 class Model(enum.StrEnum):
@@ -41,6 +47,31 @@ class Sampler(enum.StrEnum):
     RANDOM = "random"
     SOBOL = "sobol"
     LHS = "lhs"
+
+
+class FrictionLaw(enum.StrEnum):
+    """The sliding friction of the numerical engine (:class:`hydrocreep.hybrid.Friction`)."""
+
+    COULOMB = "coulomb"    #: Eq. 4 + 5, as Eq. 12
+    STRIBECK = "stribeck"  #: T_s at rest falling to the Coulomb level over a Stribeck speed
+
+
+class LoadModel(enum.StrEnum):
+    """The load at port B in the numerical engine (:class:`hydrocreep.hybrid.Load`)."""
+
+    FLOW = "flow"          #: the operating point's flow demand Q_B
+    THROTTLE = "throttle"  #: a throttle valve, Q_B = K sqrt(P_B)
+
+
+def mode(kind: type[_Mode], value: str, what: str, separator: str = ", not") -> _Mode:
+    """The member of ``kind`` that a user's ``value`` names (a member passes through), for the
+    edges that take plain strings; an unknown value is an :class:`InputError` naming ``what``
+    and the allowed values, ``separator`` joining them to the value given."""
+    try:
+        return kind(value)
+    except ValueError:
+        allowed = ", ".join(member.value for member in kind)
+        raise InputError(f"{what} is one of {allowed}{separator} {value!r}") from None
 
 
 MODELS: tuple[str, ...] = tuple(m.value for m in Model)
