@@ -37,7 +37,7 @@ import numpy as np
 
 from hydrocreep.assessment import Verdict
 from hydrocreep.design import Fluid, OperatingConditions, Transformer, point_of, rows_of
-from hydrocreep.simulation_options import FIDELITIES
+from hydrocreep.simulation_options import FIDELITIES, Cavitation, Fidelity, LoadModel
 
 __all__ = [
     "ANGLE_GRID",
@@ -156,7 +156,7 @@ def _scaled(system: Any, factor: float) -> Any:
 
 
 def nonlinear_judgement(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
-                        cavitation: str = "cavity", with_margin: bool = True,
+                        cavitation: Cavitation = Cavitation.CAVITY, with_margin: bool = True,
                         gate: float | None = None) -> EngineJudgement:
     """Verdict and margin of one point (scalar inputs) on the exact stick-slip engine (``gate``:
     the ``min_margin`` the margin is compared with, :func:`engine_margin`); without
@@ -166,7 +166,7 @@ def nonlinear_judgement(transformer: Transformer, fluid: Fluid, conditions: Oper
     return _system_judgement(SlideSystem.from_design(transformer, fluid, conditions), cavitation, with_margin, gate)
 
 
-def _system_judgement(system: Any, cavitation: str, with_margin: bool, gate: float | None) -> EngineJudgement:
+def _system_judgement(system: Any, cavitation: Cavitation, with_margin: bool, gate: float | None) -> EngineJudgement:
     """:func:`nonlinear_judgement` of a :class:`~hydrocreep.stick_slip.SlideSystem` already built."""
     from hydrocreep.stick_slip import simulate_stick_slip
 
@@ -182,7 +182,7 @@ def _system_judgement(system: Any, cavitation: str, with_margin: bool, gate: flo
 
 
 def nonlinear_passes(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions, gate: float,
-                     cavitation: str = "cavity") -> bool:
+                     cavitation: Cavitation = Cavitation.CAVITY) -> bool:
     """Whether one point (scalar inputs) is stable on the exact engine with margin at least
     ``gate``, by one simulation instead of the margin's bisection: the start-up with the impulse
     scaled by ``max(gate, 1)`` does not stop (the stop is monotone in the impulse), and that
@@ -199,7 +199,7 @@ def nonlinear_passes(transformer: Transformer, fluid: Fluid, conditions: Operati
 
 def nonlinear_verdicts(
     transformer: Transformer, fluid: Fluid, conditions: OperatingConditions, linear: list[str],
-    cavitation: str | list[str] = "cavity",
+    cavitation: Cavitation | list[Cavitation] = Cavitation.CAVITY,
 ) -> list[str]:
     """The verdict of each point (fields arrays of one length, or scalars) by the exact engine
     (:func:`nonlinear_judgements` without the margins)."""
@@ -208,7 +208,7 @@ def nonlinear_verdicts(
 
 def nonlinear_judgements(
     transformer: Transformer, fluid: Fluid, conditions: OperatingConditions, linear: list[str],
-    cavitation: str | list[str] = "cavity", with_margin: bool = True, gates: list[float] | None = None,
+    cavitation: Cavitation | list[Cavitation] = Cavitation.CAVITY, with_margin: bool = True, gates: list[float] | None = None,
 ) -> list[EngineJudgement]:
     """:func:`nonlinear_judgement` of each point; ``cavitation`` one model, or one a point.
     Points whose closed-form verdict is ``no-breakaway``, ``invalid-friction`` or ``unstable``,
@@ -232,7 +232,7 @@ def nonlinear_judgements(
 def _throttle(coefficient: float | None) -> Any:
     from hydrocreep.hybrid import Load
 
-    return Load() if coefficient is None else Load("throttle", coefficient)
+    return Load() if coefficient is None else Load(LoadModel.THROTTLE, coefficient)
 
 
 def throttle_judgement(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
@@ -283,7 +283,7 @@ def first_trough(time: np.ndarray, speed: np.ndarray, steady: float) -> float:
 
 
 def piston_start(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
-                 start_angle: float, cavitation: str = "cavity", scale: float = 1.0,
+                 start_angle: float, cavitation: Cavitation = Cavitation.CAVITY, scale: float = 1.0,
                  throttle: float | None = None) -> tuple[bool, float]:
     """(whether the rotor stops, first-trough speed over the steady speed, :func:`first_trough`)
     of the discrete-piston start-up from ``start_angle`` [rad], for three natural periods (scalar
@@ -346,7 +346,7 @@ def _alternating(first: bool, count: int) -> list[bool]:
 
 
 def worst_angle(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
-                grid: int = ANGLE_GRID, cavitation: str = "cavity", scale: float = 1.0,
+                grid: int = ANGLE_GRID, cavitation: Cavitation = Cavitation.CAVITY, scale: float = 1.0,
                 throttle: float | None = None) -> tuple[float, bool, float]:
     """(angle [rad], stops, trough ratio) of the breakaway angle with the deepest first trough
     (:func:`piston_start`); angles where the rotor cannot break away have no trough and are left
@@ -387,7 +387,7 @@ def worst_angle(transformer: Transformer, fluid: Fluid, conditions: OperatingCon
 
 
 def piston_judgement(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
-                     cavitation: str = "cavity", throttle: float | None = None,
+                     cavitation: Cavitation = Cavitation.CAVITY, throttle: float | None = None,
                      with_margin: bool = True, gate: float | None = None) -> EngineJudgement:
     """Verdict and margin of one point with discrete pistons (scalar inputs): the worst breakaway
     angle (:func:`worst_angle`), the margin k* bisected at that angle (its breakaway limit is that
@@ -416,7 +416,7 @@ def piston_judgement(transformer: Transformer, fluid: Fluid, conditions: Operati
 
 
 def piston_judgements(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions, linear: list[str],
-                      cavitation: str | list[str] = "cavity", with_margin: bool = True,
+                      cavitation: Cavitation | list[Cavitation] = Cavitation.CAVITY, with_margin: bool = True,
                       gates: list[float] | None = None) -> list[EngineJudgement]:
     """:func:`piston_judgement` of each point (fields arrays of one length)."""
     models = [cavitation] * len(linear) if isinstance(cavitation, str) else cavitation
@@ -432,7 +432,7 @@ def piston_judgements(transformer: Transformer, fluid: Fluid, conditions: Operat
 
 
 def piston_verdicts(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
-                    linear: list[str], cavitation: str | list[str] = "cavity") -> tuple[list[str], list[float]]:
+                    linear: list[str], cavitation: Cavitation | list[Cavitation] = Cavitation.CAVITY) -> tuple[list[str], list[float]]:
     """The discrete-piston verdict of each point at its worst breakaway angle, and that angle."""
     found = piston_judgements(transformer, fluid, conditions, linear, cavitation, with_margin=False)
     return [j.verdict for j in found], [j.angle for j in found]
@@ -442,15 +442,15 @@ def piston_verdicts(transformer: Transformer, fluid: Fluid, conditions: Operatin
 CLUSTER_BLOCK = 16
 
 
-def _block_judgements(fidelity: str, transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
-                      linear: list[str], cavitation: list[str], gates: list[float] | None = None) -> list[EngineJudgement]:
+def _block_judgements(fidelity: Fidelity, transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
+                      linear: list[str], cavitation: list[Cavitation], gates: list[float] | None = None) -> list[EngineJudgement]:
     if fidelity == "nonlinear":
         return nonlinear_judgements(transformer, fluid, conditions, linear, cavitation, gates=gates)
     return piston_judgements(transformer, fluid, conditions, linear, cavitation, gates=gates)
 
 
-def fidelity_judgements(fidelity: str, transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
-                        linear: list[str], cavitation: list[str], map_chunks: Any = None,
+def fidelity_judgements(fidelity: Fidelity, transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
+                        linear: list[str], cavitation: list[Cavitation], map_chunks: Any = None,
                         gates: list[float] | None = None) -> list[EngineJudgement]:
     """:func:`nonlinear_judgements` or :func:`piston_judgements` of points whose fields are arrays
     of one length (``cavitation``: each point's model, ``gates`` its ``min_margin``); with ``map_chunks`` (see
@@ -468,10 +468,10 @@ def fidelity_judgements(fidelity: str, transformer: Transformer, fluid: Fluid, c
     return found
 
 
-def fidelity_verdicts(fidelity: str, transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
+def fidelity_verdicts(fidelity: Fidelity, transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
                       linear: list[str], map_chunks: Any = None,
-                      cavitation: list[str] | None = None) -> tuple[list[str], list[float]]:
+                      cavitation: list[Cavitation] | None = None) -> tuple[list[str], list[float]]:
     """The verdicts and worst angles (NaN for ``nonlinear``) of :func:`fidelity_judgements`."""
-    models = cavitation if cavitation is not None else ["cavity"] * len(linear)
+    models = cavitation if cavitation is not None else [Cavitation.CAVITY] * len(linear)
     found = fidelity_judgements(fidelity, transformer, fluid, conditions, linear, models, map_chunks)
     return [j.verdict for j in found], [j.angle for j in found]

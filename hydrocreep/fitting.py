@@ -35,6 +35,7 @@ from numpy.typing import NDArray
 from hydrocreep.errors import InputError
 from hydrocreep.parameters import BY_PATH, with_role
 from hydrocreep.rig import MeasuredRun
+from hydrocreep.simulation_options import Cavitation, mode
 from hydrocreep.specfile.models import DesignSpec
 
 __all__ = [
@@ -149,7 +150,7 @@ def _initial_value(spec: DesignSpec, path: str) -> float:
 
 
 def fit_runs(
-    spec: DesignSpec | Any, runs: Sequence[MeasuredRun], parameters: Sequence[str], *, cavitation: str | None = None,
+    spec: DesignSpec | Any, runs: Sequence[MeasuredRun], parameters: Sequence[str], *, cavitation: Cavitation | str | None = None,
     loss: str = "linear", starts: int = 3, seed: int = 0, fit_breakaway: bool = False,
 ) -> FitResult:
     """Fit ``parameters`` (dotted spec paths or the symbols of :data:`ALIASES`) to the runs.
@@ -169,7 +170,7 @@ def fit_runs(
     from hydrocreep.sweep import PARAMETERS, solver_inputs, with_values
 
     spec = as_design_spec(spec)
-    cavitation = spec.load.cavitation_model if cavitation is None else cavitation
+    held = spec.load.cavitation_model if cavitation is None else mode(Cavitation, cavitation, "cavitation")
     paths = [parameter_path(name) for name in parameters]
     if not paths:
         raise InputError(f"name the coefficients to fit, e.g. {', '.join(ALIASES)} (comma-separated)")
@@ -209,7 +210,7 @@ def fit_runs(
                 if not system.breaks_away:
                     parts.append(run.speed)  # the model never starts: all of the speed is error
                     continue
-                speed, _, _ = simulate_stick_slip(system, float(local[-1]), cavitation).trace(np.maximum(local, 0.0))
+                speed, _, _ = simulate_stick_slip(system, float(local[-1]), held).trace(np.maximum(local, 0.0))
                 speed = np.where(local < 0.0, 0.0, speed)
             except InputError:
                 parts.append(run.speed)
@@ -335,7 +336,7 @@ def fitted_spec_problems(text: str, file: str, extends_root: str | None = None) 
 
 def fit(spec: Any, runs: str | os.PathLike[str] | MeasuredRun | Sequence[str | os.PathLike[str] | MeasuredRun],
         parameters: str | Sequence[str], *, point: str | None = None, breakaway_time: float | str | None = None,
-        cavitation: str | None = None, loss: str = "linear") -> FitResult:
+        cavitation: Cavitation | str | None = None, loss: str = "linear") -> FitResult:
     """Fit ``parameters`` (``"T_s,J"`` or a list: dotted spec paths or the symbols of
     :data:`ALIASES`) of ``spec`` (a path, a spec, a mapping or the SI design objects, as
     :func:`hydrocreep.judge` takes) to measured start-ups, as ``hydrocreep fit`` does.

@@ -38,6 +38,7 @@ from numpy.typing import NDArray
 from hydrocreep import dynamics
 from hydrocreep.dop853 import Event, Solution, solve
 from hydrocreep.errors import InputError, ModelDomainError
+from hydrocreep.simulation_options import Cavitation, FrictionLaw, LoadModel
 from hydrocreep.stick_slip import CAVITY, CLAMP, SLIDE, STICK, SlideSystem
 from hydrocreep.trace import TraceResult
 
@@ -157,7 +158,7 @@ class Friction:
     """Sliding friction: ``coulomb`` (Eq. 4 + 5, as Eq. 12) or ``stribeck``: the friction falls
     from T_s at rest to the Coulomb level as ``exp(-(omega/stribeck_speed)^exponent)``."""
 
-    model: str = "coulomb"
+    model: FrictionLaw = FrictionLaw.COULOMB
     stribeck_speed: float = 1.0   # [rad/s]
     exponent: float = 2.0
 
@@ -166,7 +167,7 @@ class Friction:
 class Load:
     """The load at port B: a ``flow`` demand Q_B, or a ``throttle`` Q_B = K sqrt(P_B)."""
 
-    model: str = "flow"
+    model: LoadModel = LoadModel.FLOW
     throttle_coefficient: float = 0.0   # K [m^3/s/Pa^0.5]
 
 
@@ -476,7 +477,7 @@ class _Integration:
     """The integration loop of :func:`simulate_numerically`: one solve per mode and piston
     segment, switched by the events of each mode (the module docstring)."""
 
-    def __init__(self, model: NumericalModel, duration: float, cavitation: str, rtol: float,
+    def __init__(self, model: NumericalModel, duration: float, cavitation: Cavitation, rtol: float,
                  samples_per_period: int, progress: _Progress, locate_transitions: bool) -> None:
         s, pistons = model.system, model.pistons
         self.model, self.duration, self.cavitation, self.rtol, self.progress = model, duration, cavitation, rtol, progress
@@ -749,7 +750,7 @@ def _check(solution: Solution) -> None:
 
 def simulate_numerically(
     system: SlideSystem, duration: float, *, layout: PistonLayout | None = None, friction: Friction = Friction(),
-    load: Load = Load(), cavitation: str = "clamp", rtol: float = 1e-10, samples_per_period: int = 200,
+    load: Load = Load(), cavitation: Cavitation = Cavitation.CLAMP, rtol: float = 1e-10, samples_per_period: int = 200,
     progress: object | None = None, locate_transitions: bool = True, start_angle: float | None = None,
     load_changes: Sequence[LoadChange] = (), steady_start: bool = False,
 ) -> HybridResult:

@@ -31,6 +31,7 @@ from numpy.typing import ArrayLike, NDArray
 from hydrocreep import dynamics
 from hydrocreep.assessment import CreepAssessment
 from hydrocreep.design import Fluid, OperatingConditions, Transformer
+from hydrocreep.simulation_options import Cavitation, Fidelity
 
 __all__ = [
     "ENGINE_TOLERANCE",
@@ -184,7 +185,7 @@ class StepDownFloor:
     lowest_load_pressure: FloatArray
     reason: NDArray[np.object_]
     #: ``linear`` (the closed form) or ``nonlinear`` (the exact engine, :func:`engine_step_down_floor`)
-    fidelity: str = "linear"
+    fidelity: Fidelity = Fidelity.LINEAR
 
     def __getitem__(self, index: Any) -> StepDownFloor:
         return StepDownFloor(np.asarray(self.flow)[index], np.asarray(self.speed)[index],
@@ -237,7 +238,7 @@ class StepDownGate:
     stops: NDArray[np.bool_]
     #: ``linear`` (the closed form; ``lowest_speed`` its trough) or ``nonlinear`` (the exact
     #: engine; ``lowest_speed`` NaN, the engine decides only whether it stops)
-    fidelity: str = "linear"
+    fidelity: Fidelity = Fidelity.LINEAR
 
     @property
     def passed(self) -> NDArray[np.bool_]:
@@ -256,9 +257,9 @@ class StepDownGate:
         models = np.broadcast_to(np.asarray(cavitation, dtype=object), lowest.shape)
         for k, system in enumerate(systems):
             if system is not None:
-                stops[k] = engine_stops_after_step(system, self.fraction * system.load_flow, str(models[k]))
+                stops[k] = engine_stops_after_step(system, self.fraction * system.load_flow, Cavitation(models[k]))
                 lowest[k], reason[k] = math.nan, ""
-        return StepDownGate(self.fraction, lowest, reason, stops, "nonlinear")
+        return StepDownGate(self.fraction, lowest, reason, stops, Fidelity.NONLINEAR)
 
 
 def step_down_gate(assessment: CreepAssessment, transformer: Transformer, fluid: Fluid,
@@ -283,7 +284,7 @@ class PointFloors:
     load_flows: FloatArray
     supply_pressures: FloatArray
     swash_angles: FloatArray
-    cavitation: str
+    cavitation: Cavitation
     floor: StepDownFloor
     #: the oil's viscosity at each point [Pa*s] (at its temperature with a viscosity-temperature oil)
     viscosities: FloatArray = dataclasses.field(default_factory=lambda: np.empty(0))
@@ -354,7 +355,7 @@ def _engine_horizon(system: Any) -> float:
     return min(3.0 * period + 3.0 / (zeta * wn), MAX_HORIZON_PERIODS * period)
 
 
-def engine_stops_after_step(system: Any, flow: float, cavitation: str) -> bool:
+def engine_stops_after_step(system: Any, flow: float, cavitation: Cavitation) -> bool:
     """Whether the exact engine's rotor, running steadily at the point's load flow, stops after a
     step of the demand to ``flow`` [m^3/s] (with the load's cavitation model)."""
     from hydrocreep.stick_slip import simulate_stick_slip
@@ -364,7 +365,7 @@ def engine_stops_after_step(system: Any, flow: float, cavitation: str) -> bool:
     return bool(run.stop_times)
 
 
-def engine_step_down_floor(system: Any, cavitation: str) -> float:
+def engine_step_down_floor(system: Any, cavitation: Cavitation) -> float:
     """The step-down floor on the exact engine [m^3/s] (:class:`hydrocreep.stick_slip.SlideSystem`):
     the lowest flow a step to which does not stop the rotor, by bisection between no flow and the
     point's flow to :data:`ENGINE_TOLERANCE` of it, taking the stop to be monotone in the flow
@@ -390,10 +391,10 @@ def engine_floors(linear: StepDownFloor, systems: list[Any], cavitation: Any) ->
     for k, system in enumerate(systems):
         if system is None or reason[k] not in ("", "cavitates"):
             continue
-        flow[k] = engine_step_down_floor(system, str(models[k]))
+        flow[k] = engine_step_down_floor(system, Cavitation(models[k]))
         speed[k] = dataclasses.replace(system, load_flow=float(flow[k])).steady_speed   # Eq. 17 at the floor
         reason[k] = ""
-    return StepDownFloor(flow, speed, linear.undershoot, linear.lowest_load_pressure, reason, fidelity="nonlinear")
+    return StepDownFloor(flow, speed, linear.undershoot, linear.lowest_load_pressure, reason, fidelity=Fidelity.NONLINEAR)
 
 
 #: Why a point has no shortest ramp-down time (NaN): :data:`FLOOR_REASONS`, and
@@ -543,7 +544,7 @@ class RampDownTime:
     to_flow: FloatArray
     lowest_load_pressure: FloatArray
     reason: NDArray[np.object_]
-    fidelity: str = "linear"
+    fidelity: Fidelity = Fidelity.LINEAR
 
     def __getitem__(self, index: Any) -> RampDownTime:
         return RampDownTime(np.asarray(self.time)[index], np.asarray(self.to_flow)[index],

@@ -22,6 +22,7 @@ from numpy.typing import NDArray
 from hydrocreep import dynamics, geometry
 from hydrocreep.assessment import CreepAssessment, assess
 from hydrocreep.design import Fluid, OperatingConditions, Transformer
+from hydrocreep.simulation_options import Sampler
 
 if TYPE_CHECKING:
     from hydrocreep.specfile.models import DesignSpec
@@ -453,7 +454,7 @@ def confidence_rating(spec: DesignSpec, nominal: Rating, ranges: RatingRanges, c
     design = [t for t in spec.tolerance_list() if not t.condition]
     if not design:
         raise InputError("--confidence needs tolerances on the design (transformer or fluid fields) in the spec")
-    u = uniform_chunk("random", seed, 0, samples, len(design))
+    u = uniform_chunk(Sampler.RANDOM, seed, 0, samples, len(design))
     settings = []
     for column, tolerance in enumerate(design):
         holder: Any = spec

@@ -27,11 +27,11 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hydrocreep import dynamics
-from hydrocreep.assessment import assess
+from hydrocreep.assessment import Verdict, assess
 from hydrocreep.design import Fluid, OperatingConditions
 from hydrocreep.errors import InputError, LimitError
 from hydrocreep.response_metrics import SETTLING_BAND, ResponseMetrics, response_metrics
-from hydrocreep.simulation_options import CAVITATION_MODES, MODELS
+from hydrocreep.simulation_options import CAVITATION_MODES, MODELS, Cavitation, FrictionLaw, LoadModel, Model, mode
 from hydrocreep.specfile.models import DesignSpec
 from hydrocreep.stick_slip import (
     SLIDE,
@@ -65,8 +65,8 @@ MAX_PERIODS_NUMERICAL = 500
 class SimulationSummary:
     """What the response shows, SI units; NaN where a quantity does not apply."""
 
-    model: str
-    cavitation: str
+    model: Model
+    cavitation: Cavitation
     duration: float
     steady_speed: float
     peak_speed: float
@@ -80,8 +80,8 @@ class SimulationSummary:
     pressure_swing: float
     min_load_pressure: float
     clamped_time: float        # time with P_B held at 0, clamp or cavity [s]
-    verdict: str               # creeps, stable, no-breakaway
-    judge_verdict: str
+    verdict: Verdict               # creeps, stable, no-breakaway
+    judge_verdict: Verdict
     agrees_with_judge: bool
     warnings: list[SimulationNote] = field(default_factory=list)
     start_angle: float = math.nan  # rotor angle at breakaway [rad], piston model only
@@ -178,11 +178,11 @@ class _Request:
     """What a run asks of its engine (SI)."""
 
     spec: DesignSpec
-    model: str
+    model: Model
     system: SlideSystem
     duration: float
     times: FloatArray
-    cavitation: str
+    cavitation: Cavitation
     progress: object | None = None
     swash_angle: float = 0.0
     start_angle: float | None = None
@@ -201,7 +201,7 @@ def _linear_response(request: _Request) -> _Outcome:
     state = np.where(speed > 0, SLIDE, "reversed").astype(object)
     crossing = ResponseSignal(w0, -w0, impulse, wn, zeta).first_downward_crossing(max(duration, 1e-12))
     stops = [crossing] if crossing is not None else []
-    one_slide = Simulation(system, duration, "ignore", [Phase(SLIDE, 0.0, math.inf, 0.0, system.start_pressure, system)], [])
+    one_slide = Simulation(system, duration, Cavitation.IGNORE, [Phase(SLIDE, 0.0, math.inf, 0.0, system.start_pressure, system)], [])
     metrics = response_metrics(one_slide, w0)
     if stops:
         metrics = dataclasses.replace(metrics, settling_time=math.nan, settled_beyond_window=False)
@@ -218,16 +218,18 @@ def _exact_response(request: _Request, warnings: list[SimulationNote]) -> _Outco
     return _Outcome(simulation.trace_result(request.times), response_metrics(simulation, w0), w0)
 
 
-def _numerical_models(spec: DesignSpec, model: str, swash_angle: float) -> tuple[Any, Any, Any]:
+def _numerical_models(spec: DesignSpec, model: Model, swash_angle: float) -> tuple[Any, Any, Any]:
     """(friction, load, piston layout or None) of the numerical engine, from the spec."""
     from hydrocreep.hybrid import Friction, Load, PistonLayout
 
     options = spec.simulation
-    friction = Friction(options.friction.model, options.friction.stribeck_speed or 1.0, options.friction.exponent)
+    law = FrictionLaw(options.friction.model)
+    friction = Friction(law, options.friction.stribeck_speed or 1.0, options.friction.exponent)
     if spec.load.type == "throttle":  # the declared load
-        load = Load("throttle", spec.load.throttle_coefficient)
+        load = Load(LoadModel.THROTTLE, spec.load.throttle_coefficient)
     else:
-        load = Load(options.load.model, options.load.throttle_coefficient if options.load.model == "throttle" else 0.0)
+        kind = LoadModel(options.load.model)
+        load = Load(kind, options.load.throttle_coefficient if kind == LoadModel.THROTTLE else 0.0)
     layout = None
     if model == "piston":
         t = spec.transformer
@@ -300,28 +302,24 @@ def _check_duration(duration: float, period: float, numerical: bool) -> None:
             f"({limit * period:.6g} s here)")
 
 
-def needs_numerical_engine(spec: DesignSpec, model: str) -> bool:
+def needs_numerical_engine(spec: DesignSpec, model: Model) -> bool:
     """Whether the run has no closed form: the piston model, a Stribeck friction or a throttle."""
     options = spec.simulation
     return (model == "piston" or options.friction.model != "coulomb" or options.load.model != "flow"
             or spec.load.type == "throttle")
 
 
-def _checked_cavitation(spec: DesignSpec, model: str, cavitation: str | None, start_angle: float | None,
-                        worst_angle: bool, samples: int | None) -> str:
+def _checked_cavitation(spec: DesignSpec, model: Model, cavitation: Cavitation | str | None,
+                        start_angle: float | None, worst_angle: bool, samples: int | None) -> Cavitation:
     """The run's cavitation model (the spec's load's by default), after the options are checked."""
-    if (start_angle is not None or worst_angle) and model != "piston":
+    if (start_angle is not None or worst_angle) and model != Model.PISTON:
         raise InputError("a start angle needs the piston model (--model piston)")
     if start_angle is not None and worst_angle:
         raise InputError("give a start angle or ask for the worst one, not both")
-    if model not in MODELS:
-        raise InputError(f"model is one of {', '.join(MODELS)}")
-    cavitation = spec.load.cavitation_model if cavitation is None else cavitation
-    if cavitation not in CAVITATION_MODES:
-        raise InputError(f"cavitation is one of {', '.join(CAVITATION_MODES)}, not {cavitation!r}")
+    chosen = spec.load.cavitation_model if cavitation is None else mode(Cavitation, cavitation, "cavitation")
     if samples is not None and not 2 <= samples <= MAX_SAMPLES:
         raise LimitError(f"a trace takes 2 to {MAX_SAMPLES:,} samples; asked for {samples:,}")
-    return cavitation
+    return chosen
 
 
 def _trusted_point(loaded: Any, point: str | None) -> tuple[int, Any, tuple[Any, Fluid, OperatingConditions], Any]:
@@ -356,24 +354,24 @@ def _sample_times(system: SlideSystem, duration: float, samples: int | None, num
     return np.linspace(0.0, duration, count)
 
 
-def _no_breakaway_run(name: str, model: str, cavitation: str, duration: float, system: SlideSystem,
-                      times: FloatArray, judge_verdict: str, numerical: bool) -> SimulationRun:
+def _no_breakaway_run(name: str, model: Model, cavitation: Cavitation, duration: float, system: SlideSystem,
+                      times: FloatArray, judge_verdict: Verdict, numerical: bool) -> SimulationRun:
     """The run of a rotor that never breaks away: at rest, P_B at the start pressure."""
     summary = SimulationSummary(model, cavitation, duration, system.steady_speed, 0.0, math.nan, math.nan, math.nan, 0,
-                                math.nan, 1.0, 0.0, 0.0, system.start_pressure, 0.0, "no-breakaway",
-                                judge_verdict, judge_verdict == "no-breakaway", [SimulationNote("no-breakaway")])
+                                math.nan, 1.0, 0.0, 0.0, system.start_pressure, 0.0, Verdict.NO_BREAKAWAY,
+                                judge_verdict, judge_verdict == Verdict.NO_BREAKAWAY, [SimulationNote("no-breakaway")])
     zeros = np.zeros_like(times)
     states = {"speed": zeros, "load_pressure": np.full_like(times, system.start_pressure), "cavity_volume": zeros}
     engine = "linear" if model == "linear" else "numerical" if numerical else "exact"
     return SimulationRun(name, summary, TraceResult(engine, times, states, np.full(times.shape, STICK, dtype=object)))
 
 
-def _summary(request: _Request, outcome: _Outcome, judge_verdict: str,
+def _summary(request: _Request, outcome: _Outcome, judge_verdict: Verdict,
              warnings: list[SimulationNote]) -> SimulationSummary:
     """The run's summary, with the notes its response calls for."""
     model, cavitation, trace, m, steady = request.model, request.cavitation, outcome.trace, outcome.metrics, outcome.steady
     stops = trace.stops_within(request.duration)
-    verdict = "creeps" if stops else "stable"
+    verdict = Verdict.CREEPS if stops else Verdict.STABLE
     if (cavitation == "clamp" and trace.clamped_time > 0 and model != "linear" and judge_verdict == "creeps"
             and verdict == "stable"):
         warnings.append(SimulationNote("cavitation-prevents-creep"))
@@ -392,7 +390,7 @@ def _summary(request: _Request, outcome: _Outcome, judge_verdict: str,
     )
 
 
-def _checked_changes(chosen: Any, model: str, load_steps: Sequence[tuple[float, ...]] | None,
+def _checked_changes(chosen: Any, model: Model, load_steps: Sequence[tuple[float, ...]] | None,
                      steady_start: bool, worst_angle: bool) -> tuple[tuple[float, float, float], ...]:
     """The run's load changes ((time [s], load flow [m^3/s], ramp time [s], 0 for a step);
     default: the point's ``load_steps``), refused where the engine takes none."""
@@ -422,10 +420,10 @@ def _respond(request: _Request, numerical: bool, warnings: list[SimulationNote])
     return _numerical_response(request)
 
 
-def _judge_verdict(judged: Any) -> str:
+def _judge_verdict(judged: Any) -> Verdict:
     """The judge's verdict of the point, refused where there is no breakaway impulse to simulate."""
-    verdict: str = judged.verdict().value
-    if verdict == "invalid-friction":
+    verdict: Verdict = judged.verdict()
+    if verdict == Verdict.INVALID_FRICTION:
         raise InputError("the Coulomb torque at breakaway is not below the static friction torque "
                          "(invalid-friction): there is no breakaway impulse to simulate")
     return verdict
@@ -433,7 +431,7 @@ def _judge_verdict(judged: Any) -> str:
 
 def run_simulation(
     spec: Any, fluid: Fluid | None = None, conditions: OperatingConditions | None = None, *,
-    point: str | None = None, model: str = "stick-slip", cavitation: str | None = None,
+    point: str | None = None, model: Model | str = Model.STICK_SLIP, cavitation: Cavitation | str | None = None,
     duration: float | None = None, samples: int | None = None, progress: object | None = None,
     start_angle: float | None = None, worst_angle: bool = False, steady_start: bool = False,
     load_steps: Sequence[tuple[float, float] | tuple[float, float, float]] | None = None,
@@ -455,17 +453,18 @@ def run_simulation(
 
     loaded = as_loaded_spec(spec, fluid, conditions)
     spec = loaded.spec
-    cavitation = _checked_cavitation(spec, model, cavitation, start_angle, worst_angle, samples)
+    engine = mode(Model, model, "model")
+    held = _checked_cavitation(spec, engine, cavitation, start_angle, worst_angle, samples)
     _, chosen, inputs, judged = _trusted_point(loaded, point)
     duration = float(spec.simulation.duration if duration is None else duration)
     system = SlideSystem.from_design(*inputs)
-    numerical = needs_numerical_engine(spec, model)
-    times = _sample_times(system, duration, samples, numerical and model != "linear")
+    numerical = needs_numerical_engine(spec, engine)
+    times = _sample_times(system, duration, samples, numerical and engine != "linear")
     judge_verdict = _judge_verdict(judged)
     if not system.breaks_away and not steady_start:
-        return _no_breakaway_run(chosen.name, model, cavitation, duration, system, times, judge_verdict, numerical)
-    steps = _checked_changes(chosen, model, load_steps, steady_start, worst_angle)
-    request = _Request(spec, model, system, duration, times, cavitation, progress, chosen.swash_angle, start_angle,
+        return _no_breakaway_run(chosen.name, engine, held, duration, system, times, judge_verdict, numerical)
+    steps = _checked_changes(chosen, engine, load_steps, steady_start, worst_angle)
+    request = _Request(spec, engine, system, duration, times, held, progress, chosen.swash_angle, start_angle,
                        inputs if worst_angle else None, steady_start, steps)
     warnings: list[SimulationNote] = []
     outcome = _respond(request, numerical, warnings)

@@ -56,7 +56,7 @@ from hydrocreep.assessment import assess
 from hydrocreep.design import Fluid, OperatingConditions, Transformer
 from hydrocreep.errors import InputError, LimitError, ModelDomainError
 from hydrocreep.roots import brentq
-from hydrocreep.simulation_options import CAVITATION_MODES
+from hydrocreep.simulation_options import CAVITATION_MODES, Cavitation
 from hydrocreep.trace import TraceResult
 
 __all__ = [
@@ -620,7 +620,7 @@ class Simulation:
 
     system: SlideSystem
     duration: float
-    cavitation: str
+    cavitation: Cavitation
     phases: list[Phase]
     warnings: list[SimulationNote]
     #: the load changes of the run, (time [s], new load flow [m^3/s], ramp time [s], 0 for a step),
@@ -792,7 +792,7 @@ def _breakpoints(load_flow: float, steps: list[tuple[float, float, float]]) -> l
     return points
 
 
-def simulate_stick_slip(system: SlideSystem, duration: float, cavitation: str = "cavity", *,
+def simulate_stick_slip(system: SlideSystem, duration: float, cavitation: Cavitation = Cavitation.CAVITY, *,
                         until_stop: bool = False, steady_start: bool = False,
                         load_steps: Sequence[LoadStep] = ()) -> Simulation:
     """The hybrid response over ``[0, duration]`` [s], from the start state (breakaway at t = 0)
@@ -811,6 +811,7 @@ def simulate_stick_slip(system: SlideSystem, duration: float, cavitation: str = 
     """
     if cavitation not in CAVITATION_MODES:
         raise InputError(f"cavitation is one of {', '.join(map(repr, CAVITATION_MODES))}, not {cavitation!r}")
+    cavitation = Cavitation(cavitation)  # a plain string a caller gave, as its member
     steps = _checked_steps(load_steps)
     pending = _breakpoints(system.load_flow, steps)
     speed, pressure = _start_state(system, steady_start)
@@ -849,7 +850,7 @@ def simulate_stick_slip(system: SlideSystem, duration: float, cavitation: str = 
 
 
 def _next_phase(system: SlideSystem, kind: str, t: float, speed: float, pressure: float, volume: float,
-                remaining: float, cavitation: str,
+                remaining: float, cavitation: Cavitation,
                 warnings: list[SimulationNote]) -> tuple[float, str, tuple[float, float, float]]:
     """How long the phase that starts at ``t`` in ``(speed, pressure, volume)`` lasts [s] (inf if
     it never ends), the phase after it, and the state it hands over."""
@@ -874,7 +875,7 @@ def _next_phase(system: SlideSystem, kind: str, t: float, speed: float, pressure
 
 
 def _next_after_slide(system: SlideSystem, t: float, speed: float, pressure: float, remaining: float,
-                      cavitation: str, warnings: list[SimulationNote]) -> tuple[float, str, tuple[float, float, float]]:
+                      cavitation: Cavitation, warnings: list[SimulationNote]) -> tuple[float, str, tuple[float, float, float]]:
     """:func:`_next_phase` of a slide: it ends at a stop or where P_B falls to 0 (a held load)."""
     omega, p = slide_signals(system, speed, pressure)
     wn = system.natural_frequency

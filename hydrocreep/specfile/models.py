@@ -30,6 +30,7 @@ from pydantic import (
 from hydrocreep.design import Fluid, OperatingConditions, Transformer
 from hydrocreep.errors import InputError
 from hydrocreep.parameters import BY_PATH, QUANTITIES
+from hydrocreep.simulation_options import Cavitation
 from hydrocreep.specfile.fields import declared, declared_bounds, fraction, number, quantity, quantity_range
 
 __all__ = [
@@ -376,11 +377,11 @@ class DeclaredLoadSpec(_ThrottleSize):
         return self
 
     @property
-    def cavitation_model(self) -> str:
+    def cavitation_model(self) -> Cavitation:
         """How the engines hold a load pressure at 0 (:data:`hydrocreep.simulation_options.CAVITATION_MODES`):
         the declared model, ``cavity`` by default; a throttle needs none (``cavity``: the engines
         never reach it)."""
-        return self.cavitation or "cavity"
+        return Cavitation(self.cavitation or "cavity")
 
 
 class _BoundError(ValueError):
