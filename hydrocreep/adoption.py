@@ -25,6 +25,7 @@ from hydrocreep.baseline import (
 )
 from hydrocreep.judging import DesignJudgement, JudgeReport
 from hydrocreep.project_config import ProjectConfig, project_config
+from hydrocreep.simulation_options import Fidelity, mode
 from hydrocreep.waivers import UnusedWaiver, Waiver, match_waivers
 
 __all__ = ["Adoption", "JudgeOptions", "adopt", "judge_options", "with_dependents"]
@@ -106,7 +107,7 @@ class JudgeOptions:
 
     min_margin: float | None
     max_creep_probability: float | None
-    fidelity: str
+    fidelity: Fidelity
     exclude: tuple[str, ...]
     extends_root: str | None
     baseline: str | None
@@ -119,7 +120,7 @@ class JudgeOptions:
 
 
 def judge_options(paths: Sequence[str], config_file: str | None, no_config: bool, *, min_margin: float | None,
-                  max_creep_probability: float | None, fidelity: str | None, exclude: Sequence[str] | None,
+                  max_creep_probability: float | None, fidelity: Fidelity | str | None, exclude: Sequence[str] | None,
                   extends_root: Any, baseline: str | None) -> JudgeOptions:
     """Resolve a judge run's options (see :class:`JudgeOptions`); the baseline is read here,
     before any point is judged, so that a wrong file fails at once."""
@@ -140,7 +141,7 @@ def judge_options(paths: Sequence[str], config_file: str | None, no_config: bool
     return JudgeOptions(
         min_margin=pick(min_margin, "min_margin"),
         max_creep_probability=pick(max_creep_probability, "max_creep_probability"),
-        fidelity=pick(fidelity, "fidelity", "linear"),
+        fidelity=mode(Fidelity, pick(fidelity, "fidelity", Fidelity.LINEAR), "fidelity"),
         exclude=tuple(exclude) if exclude else (config.exclude if config is not None else ()),
         extends_root=None if root is None else str(root),
         baseline=chosen_baseline,

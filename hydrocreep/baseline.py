@@ -21,6 +21,7 @@ import math
 import os
 from dataclasses import dataclass, field
 
+from hydrocreep.assessment import VERDICTS, Verdict
 from hydrocreep.errors import InputError
 from hydrocreep.judging import JudgeReport
 
@@ -50,7 +51,7 @@ class BaselinePoint:
     design: str
     point: str
     passed: bool
-    verdict: str
+    verdict: Verdict
     margin: float | None
 
 
@@ -111,7 +112,7 @@ def read_baseline(path: str) -> dict[tuple[str, str], BaselinePoint]:
             raise InputError(f"--baseline {path}: points[{position}] lacks a valid {wrong!r}; expected a judge "
                              "--format json report")
         margin = entry["margin"]
-        found = BaselinePoint(entry["file"], entry["design"], entry["point"], entry["passed"], entry["verdict"],
+        found = BaselinePoint(entry["file"], entry["design"], entry["point"], entry["passed"], Verdict(entry["verdict"]),
                               None if margin is None else float(margin))
         points[point_key(found.file, found.point)] = found
     return points
@@ -124,6 +125,8 @@ def _wrong_field(entry: object) -> str | None:
     for name in ("file", "design", "point", "verdict"):
         if not isinstance(entry.get(name), str):
             return name
+    if entry["verdict"] not in VERDICTS:
+        return "verdict"
     if not isinstance(entry.get("passed"), bool):
         return "passed"
     margin = entry.get("margin", "missing")
@@ -162,7 +165,7 @@ def _relative_change(old: float | None, new: float) -> float | None:
     return (new - old) / abs(old)
 
 
-def _change(old: BaselinePoint | None, passed: bool, margin: float, verdict: str, ratchet: float) -> PointChange:
+def _change(old: BaselinePoint | None, passed: bool, margin: float, verdict: Verdict, ratchet: float) -> PointChange:
     if old is None:
         return PointChange("new", None, None, not passed)
     change = _relative_change(old.margin, margin)

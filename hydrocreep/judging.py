@@ -21,7 +21,6 @@ from hydrocreep.assessment import CreepAssessment, Verdict, assess
 from hydrocreep.design import Fluid, OperatingConditions, Transformer, point_of, rows_of
 from hydrocreep.errors import HydrocreepError, InputError
 from hydrocreep.fidelity import (
-    FIDELITIES,
     EngineJudgement,
     fidelity_judgements,
     nonlinear_passes,
@@ -29,6 +28,7 @@ from hydrocreep.fidelity import (
     throttle_judgement,
 )
 from hydrocreep.rules import verdict_passed
+from hydrocreep.simulation_options import Fidelity, mode
 from hydrocreep.specfile.loader import STDIN, LoadedSpec, PartialSpec, load_spec
 from hydrocreep.specfile.models import DesignSpec
 from hydrocreep.specfile.problems import SpecError, SpecProblem
@@ -65,7 +65,7 @@ class DesignJudgement:
     #: points that fail it, or for all with ``advise``
     advice: dict[int, list[Any]] = field(default_factory=dict)
     #: the fidelity the gate used, and each computed fidelity's verdict per point
-    fidelity: str = "linear"
+    fidelity: Fidelity = Fidelity.LINEAR
     verdicts: dict[str, list[str]] = field(default_factory=dict)
     #: with the piston fidelity, each point's worst breakaway angle [rad] (NaN elsewhere)
     worst_angles: list[float] = field(default_factory=list)
@@ -161,11 +161,11 @@ class DesignJudgement:
             return self.margin_limited_by[index]
         return "creep" if self.assessment.verdict(index).value in ("stable", "creeps") else ""
 
-    def verdict_of(self, index: int) -> str:
+    def verdict_of(self, index: int) -> Verdict:
         """The point's verdict at the fidelity the gate used."""
         if self.fidelity in self.verdicts:
-            return self.verdicts[self.fidelity][index]
-        return self.assessment.verdict(index).value
+            return Verdict(self.verdicts[self.fidelity][index])
+        return self.assessment.verdict(index)
 
     @property
     def all_passed(self) -> bool:
@@ -378,7 +378,7 @@ def point_problems(design: DesignJudgement) -> list[SpecProblem]:
 
 def judge_specs(
     loaded: Sequence[LoadedSpec], min_margin: float | None = None, advise: bool | None = False,
-    fidelity: str = "linear", max_creep_probability: float | None = None, probability: bool = True,
+    fidelity: Fidelity | str = Fidelity.LINEAR, max_creep_probability: float | None = None, probability: bool = True,
     map_chunks: Any = None,
 ) -> list[DesignJudgement]:
     """Assess every operating point of the loaded specs in one vectorised pass.
@@ -397,8 +397,7 @@ def judge_specs(
     leaves that to the caller). ``map_chunks`` runs the higher-fidelity simulations and the
     creep-probability study on a cluster (:mod:`hydrocreep.cluster`), with the same results.
     """
-    if fidelity not in FIDELITIES:
-        raise InputError(f"fidelity is one of {', '.join(FIDELITIES)}, not {fidelity!r}")
+    fidelity = mode(Fidelity, fidelity, "fidelity")
     if not loaded:
         return []
     transformer, fluid, conditions, counts = _stack(loaded)
@@ -421,8 +420,8 @@ def judge_specs(
                                      [float(g) for g in gate_per_point])
         engine = [j if finite[k] else EngineJudgement(linear[k]) for k, j in enumerate(engine)]
         _throttle_fidelity(loaded, counts, linear, engine, fidelity, gates)
-        verdicts[fidelity] = [j.verdict for j in engine]
-        margins[fidelity] = np.array([j.margin for j in engine], dtype=float)
+        verdicts[fidelity.value] = [j.verdict for j in engine]
+        margins[fidelity.value] = np.array([j.margin for j in engine], dtype=float)
         if fidelity == "piston":
             worst_angles = [j.angle for j in engine]
             ripples = _speed_ripples(loaded, counts, transformer, fluid, conditions)
@@ -536,7 +535,7 @@ def _throttle_lowest_flows(loaded: Sequence[LoadedSpec], counts: list[int], asse
 
 
 def _throttle_fidelity(loaded: Sequence[LoadedSpec], counts: list[int], linear: list[str],
-                       engine: list[EngineJudgement], fidelity: str, gates: Sequence[float]) -> None:
+                       engine: list[EngineJudgement], fidelity: Fidelity, gates: Sequence[float]) -> None:
     """The nonlinear and piston judgements of throttle-loaded points, with the real throttle (the
     bulk check ran on the linearised inputs)."""
     from hydrocreep.sweep import solver_inputs
@@ -555,7 +554,7 @@ def _throttle_fidelity(loaded: Sequence[LoadedSpec], counts: list[int], linear: 
 
 
 def _confirm_advice(judgements: list[DesignJudgement], inputs: tuple[Transformer, Fluid, OperatingConditions],
-                    counts: list[int], fidelity: str) -> None:
+                    counts: list[int], fidelity: Fidelity) -> None:
     """Each suggestion that reaches the gate, re-judged at the gating ``fidelity`` (the exact
     stick-slip engine, or the discrete pistons at their worst angle); one that fails there (a
     stop, a rotor that cannot break away) is dropped: advice never suggests a value that fails
@@ -580,7 +579,7 @@ def _confirm_advice(judgements: list[DesignJudgement], inputs: tuple[Transformer
                 cavitation = design.loaded.spec.load.cavitation_model
                 if linear not in ("stable", "creeps"):
                     continue
-                if fidelity == "piston":
+                if fidelity == Fidelity.PISTON:
                     judged = piston_judgement(*changed, cavitation, gate=design.min_margin)
                     reaches = judged.verdict == "stable" and judged.margin >= design.min_margin
                 else:
@@ -634,7 +633,7 @@ def _advise_all(judgements: list[DesignJudgement], inputs: tuple[Transformer, Fl
 def judge_paths(
     paths: Iterable[str | os.PathLike[str]], min_margin: float | None = None,
     extends_root: str | os.PathLike[str] | None = None, *, exclude: Sequence[str] = (), advise: bool | None = False,
-    fidelity: str = "linear", max_creep_probability: float | None = None, map_chunks: Any = None,
+    fidelity: Fidelity | str = Fidelity.LINEAR, max_creep_probability: float | None = None, map_chunks: Any = None,
     before_work: Callable[[set[str]], None] | None = None,
 ) -> JudgeReport:
     """Find, load and judge the specs under ``paths``. ``extends`` in a spec reads only inside

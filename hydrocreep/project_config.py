@@ -24,6 +24,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
+from hydrocreep.simulation_options import Fidelity
 from hydrocreep.specfile.problems import SpecError, SpecProblem
 
 __all__ = ["KEYS", "ProjectConfig", "find_config", "project_config", "read_config"]
@@ -43,7 +44,7 @@ class ProjectConfig:
     in_pyproject: bool
     min_margin: float | None = None
     max_creep_probability: float | None = None
-    fidelity: str | None = None
+    fidelity: Fidelity | None = None
     exclude: tuple[str, ...] = ()
     extends_root: str | None = None
     baseline: str | None = None
@@ -173,6 +174,8 @@ def read_config(path: str) -> ProjectConfig:
         values["exclude"] = tuple(values["exclude"])
     if "min_margin" in values:
         values["min_margin"] = float(values["min_margin"])
+    if "fidelity" in values:
+        values["fidelity"] = Fidelity(values["fidelity"])
     if "max_creep_probability" in values:
         values["max_creep_probability"] = float(values["max_creep_probability"])
     return ProjectConfig(shown, in_pyproject, **values, given=tuple(values))
@@ -186,7 +189,7 @@ def _number(value: Any) -> bool:
 
 def _check(key: str, value: Any) -> str | None:
     """What is wrong with a config value, or None."""
-    from hydrocreep.fidelity import FIDELITIES
+    from hydrocreep.simulation_options import FIDELITIES
 
     if key == "min-margin":
         return None if _number(value) and value > 0 else f"expected a number above 0, not {value!r}"

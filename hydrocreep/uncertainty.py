@@ -46,7 +46,7 @@ from numpy.typing import NDArray
 from hydrocreep.assessment import VERDICTS, CreepAssessment, Verdict, assess
 from hydrocreep.design import Fluid, OperatingConditions, Transformer
 from hydrocreep.errors import InputError, LimitError
-from hydrocreep.simulation_options import SAMPLERS
+from hydrocreep.simulation_options import SAMPLERS, Fidelity, Sampler, mode
 from hydrocreep.specfile.models import DesignSpec
 from hydrocreep.tolerances import DrawError, Tolerance
 from hydrocreep.validity import Validity, check, check_assessment
@@ -149,9 +149,9 @@ class UncertaintyStudy:
     tolerances: list[Tolerance]
     samples: int
     seed: int
-    sampler: str
+    sampler: Sampler
     points: list[PointUncertainty]
-    fidelity: str = "linear"
+    fidelity: Fidelity = Fidelity.LINEAR
 
     @property
     def quantiles(self) -> tuple[float, ...]:
@@ -186,7 +186,7 @@ def chunk_sizes(samples: int) -> list[int]:
     return [CHUNK] * full + ([rest] if rest else [])
 
 
-def uniform_chunk(sampler: str, seed: int, index: int, size: int, dimensions: int,
+def uniform_chunk(sampler: Sampler, seed: int, index: int, size: int, dimensions: int,
                   block: FloatArray | None = None, start: int = 0) -> FloatArray:
     """Rows ``start .. size - 1`` of chunk ``index`` of the uniform numbers in (0, 1), shape
     ``(size - start, dimensions)``, drawn without drawing the rows before them: the random
@@ -422,7 +422,7 @@ def _linearised_throttle(inputs: Inputs, coefficient: float) -> tuple[Inputs, In
 
 # --- the study ----------------------------------------------------------------------------------
 
-def study_bytes(samples: int, dimensions: int, sampler: str, together: int = 1, step: int = CHUNK,
+def study_bytes(samples: int, dimensions: int, sampler: Sampler, together: int = 1, step: int = CHUNK,
                 copies: int = 1) -> int:
     """The memory [bytes] a study of ``samples`` draws of ``dimensions`` tolerances holds while it
     judges ``together`` points on each pass over the chunks, in work units of ``step`` draws: the
@@ -437,7 +437,7 @@ def study_bytes(samples: int, dimensions: int, sampler: str, together: int = 1, 
     return max(made, _HYPERCUBE_KEPT_BYTES * dimensions * samples + kept + judging)
 
 
-def point_groups(samples: int, points: int, dimensions: int, sampler: str, step: int = CHUNK,
+def point_groups(samples: int, points: int, dimensions: int, sampler: Sampler, step: int = CHUNK,
                  copies: int = 1) -> list[range]:
     """The operating points judged together on each pass over the draws: as many as keep at most
     :data:`GROUP_BYTES` together (at least one), in groups of even size. A study that would hold
@@ -495,8 +495,8 @@ class _Kept:
             kept[offset:offset + len(values)] = values
 
 
-def judge_chunk(spec: DesignSpec, tolerances: Sequence[Tolerance], sampler: str, seed: int, index: int, size: int,
-                block: FloatArray | None = None, rows: tuple[int, int] | None = None, fidelity: str = "linear",
+def judge_chunk(spec: DesignSpec, tolerances: Sequence[Tolerance], sampler: Sampler, seed: int, index: int, size: int,
+                block: FloatArray | None = None, rows: tuple[int, int] | None = None, fidelity: Fidelity = Fidelity.LINEAR,
                 override: tuple[str, float] | None = None, points: Sequence[int] | None = None,
                 ) -> list[ChunkResult]:
     """The draws ``rows`` (default: all) of chunk ``index`` judged at the operating points
@@ -520,7 +520,7 @@ def judge_chunk(spec: DesignSpec, tolerances: Sequence[Tolerance], sampler: str,
     return found
 
 
-def _higher_fidelity(spec: DesignSpec, inputs: Inputs, judged: CreepAssessment, fidelity: str) -> list[str]:
+def _higher_fidelity(spec: DesignSpec, inputs: Inputs, judged: CreepAssessment, fidelity: Fidelity) -> list[str]:
     """Each draw's verdict by the exact engine (``nonlinear``) or the discrete-piston model at
     its worst breakaway angle (``piston``), as ``judge --fidelity`` gives it; a throttle load
     through the numerical engine with the real throttle (:mod:`hydrocreep.fidelity`)."""
@@ -583,8 +583,8 @@ def _located_draws(study: Callable[..., Any]) -> Callable[..., Any]:
 
 
 @_located_draws
-def uncertainty(spec: Any, *, samples: int = 10_000, seed: int = 0, sampler: str = "random",
-                fidelity: str = "linear", sensitivity: bool = False, sensitivity_samples: int = 4_096,
+def uncertainty(spec: Any, *, samples: int = 10_000, seed: int = 0, sampler: Sampler | str = Sampler.RANDOM,
+                fidelity: Fidelity | str = Fidelity.LINEAR, sensitivity: bool = False, sensitivity_samples: int = 4_096,
                 map_chunks: Callable[..., Any] | None = None,
                 progress: Callable[[int, int], None] | None = None,
                 override: tuple[str, float] | None = None) -> UncertaintyStudy:
@@ -628,12 +628,8 @@ def uncertainty(spec: Any, *, samples: int = 10_000, seed: int = 0, sampler: str
     if sensitivity:
         require_salib()
         check_sensitivity_memory(sensitivity_samples, len(tolerances))
-    if sampler not in SAMPLERS:
-        raise InputError(f"sampler is one of {', '.join(SAMPLERS)}; got {sampler!r}")
-    from hydrocreep.fidelity import FIDELITIES
-
-    if fidelity not in FIDELITIES:
-        raise InputError(f"fidelity is one of {', '.join(FIDELITIES)}; got {fidelity!r}")
+    sampler = mode(Sampler, sampler, "sampler", "; got")
+    fidelity = mode(Fidelity, fidelity, "fidelity", "; got")
     if samples < 1:
         raise InputError(f"a study takes at least 1 sample; asked for {samples:,}")
     if not 0 <= seed < 2**63:
@@ -832,8 +828,8 @@ class ProbabilityCurve:
     studies: list[PointUncertainty]
     samples: int
     seed: int
-    sampler: str
-    fidelity: str
+    sampler: Sampler
+    fidelity: Fidelity
     #: where the nominal design's verdict changes along the field (SI), located by a sweep of
     #: the nominal spec over the same values (what ``sweep`` reports), for the plot's shading
     boundaries: tuple[float, ...] = ()
@@ -844,8 +840,8 @@ MAX_CURVE_VALUES = 200
 
 
 def probability_curve(spec: Any, parameter: str, values: Sequence[float] | FloatArray, *, point: str | None = None,
-                      samples: int = 10_000, seed: int = 0, sampler: str = "random", fidelity: str = "linear",
-                      map_chunks: Callable[..., Any] | None = None) -> ProbabilityCurve:
+                      samples: int = 10_000, seed: int = 0, sampler: Sampler | str = Sampler.RANDOM,
+                      fidelity: Fidelity | str = Fidelity.LINEAR, map_chunks: Callable[..., Any] | None = None) -> ProbabilityCurve:
     """The creep probability of ``point`` (default: the first) with the field ``parameter``
     (a dotted path, as ``sweep`` takes, or ``temperature``) moved to each of ``values``; a
     tolerance on that field is centred on each value. The same seed at every value: the curve's
@@ -854,6 +850,8 @@ def probability_curve(spec: Any, parameter: str, values: Sequence[float] | Float
     from hydrocreep.specfile.loader import LoadedSpec
     from hydrocreep.sweep import parameter_of
 
+    sampler = mode(Sampler, sampler, "sampler", "; got")
+    fidelity = mode(Fidelity, fidelity, "fidelity", "; got")
     loaded = as_loaded_spec(spec)
     spec = loaded.spec
     names = [p.name for p in spec.operating_points]
