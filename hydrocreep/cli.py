@@ -27,7 +27,7 @@ import typer
 
 from hydrocreep import __version__
 from hydrocreep.report.registry import judge_formats
-from hydrocreep.simulation_options import CAVITATION_MODES, MODELS
+from hydrocreep.simulation_options import CAVITATION_MODES, MODELS, Model
 
 if TYPE_CHECKING:
     from rich.console import Console
@@ -910,7 +910,7 @@ def simulate(
     options: dict[str, Any] = {"point": point, "model": model, "cavitation": cavitation, "duration": seconds,
                                "samples": samples, "start_angle": angle, "worst_angle": worst_angle,
                                "steady_start": from_steady, "load_steps": steps}
-    if needs_numerical_engine(loaded.spec, model) and sys.stderr.isatty():
+    if needs_numerical_engine(loaded.spec, Model(model)) and sys.stderr.isatty():
         from rich.progress import Progress
 
         # on stderr, so that stdout (a JSON document, a CSV) stays clean; it advances with

@@ -17,6 +17,7 @@ from hydrocreep.judging import DesignJudgement, JudgeReport
 from hydrocreep.report.load_changes import STEP_DOWN_REASONS
 from hydrocreep.report.safe_text import printable
 from hydrocreep.rules import RULE_IDS, failure_rule_id, verdict_passed
+from hydrocreep.simulation_options import Cavitation
 
 __all__ = [
     "NO_TOLERANCES_NOTE",
@@ -94,7 +95,7 @@ def relative_path(path: str) -> str:
     return relative.replace(os.sep, "/")
 
 
-def cavitation_note(lowest_pressure: float, model: str = "cavity") -> str:
+def cavitation_note(lowest_pressure: float, model: Cavitation = Cavitation.CAVITY) -> str:
     """The note on a point whose closed-form start-up needs the oil to carry tension; ``model``
     the load's cavitation model."""
     held = ("until the rotor has refilled the void the load draws meanwhile (cavity model)" if model == "cavity"

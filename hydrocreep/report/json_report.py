@@ -16,6 +16,7 @@ from hydrocreep.report.findings import NO_TOLERANCES_NOTE, cavitation_note
 from hydrocreep.report.json_text import json_text
 from hydrocreep.report.load_changes import ramp_down_entry
 from hydrocreep.report.not_checked import not_checked
+from hydrocreep.simulation_options import Cavitation
 
 __all__ = ["POINT_QUANTITIES", "STEP_DOWN_QUANTITIES", "UNITS", "judge_document", "render_json", "step_down_entry"]
 
@@ -46,7 +47,7 @@ def _speed_ripple_entry(ripple: Any) -> dict[str, Any]:
     return {"speed_ripple": json_number(ripple.speed_ripple), "speed_ripple_not_reported": ripple.reason or None}
 
 
-def step_down_entry(floor: Any, index: int, cavitation: str) -> dict[str, Any]:
+def step_down_entry(floor: Any, index: int, cavitation: Cavitation) -> dict[str, Any]:
     """A point's step-down floor as JSON, with the conditions it holds for: the fidelity (the
     closed form of the linear model, or the exact engine), the load's cavitation model, and why
     it is ``null``."""

@@ -6,6 +6,8 @@ from __future__ import annotations
 import math
 from typing import Any
 
+from hydrocreep.simulation_options import Cavitation, Fidelity
+
 __all__ = ["RAMP_DOWN_REASONS", "STEP_DOWN_REASONS", "ramp_down_conditions", "ramp_down_entry", "ramp_down_text",
            "step_down_conditions", "step_down_floor_text"]
 
@@ -40,15 +42,15 @@ RAMP_DOWN_VALIDITY = ("the linear model's value (Eq. 10 + 12) at every fidelity:
 _FIDELITY_WORDS = {"linear": "linear model", "nonlinear": "exact stick-slip engine"}
 
 
-def step_down_conditions(flow: float, cavitation: str, fidelity: str = "linear") -> str:
+def step_down_conditions(flow: float, cavitation: Cavitation, fidelity: Fidelity = Fidelity.LINEAR) -> str:
     """The conditions of a step-down floor: where the step starts, the fidelity, the load model."""
     return f"from the steady state at {flow * 60_000.0:.4g} L/min; {_FIDELITY_WORDS[fidelity]}, {cavitation} load"
 
 
-def step_down_floor_text(floor: Any, index: int, flow: float, cavitation: str) -> str:
+def step_down_floor_text(floor: Any, index: int, flow: float, cavitation: Cavitation) -> str:
     """A point's step-down floor with its conditions, or why it is not given (``flow``: the
     point's load flow [m^3/s])."""
-    conditions = step_down_conditions(flow, cavitation, getattr(floor, "fidelity", "linear"))
+    conditions = step_down_conditions(flow, cavitation, getattr(floor, "fidelity", Fidelity.LINEAR))
     reason = str(floor.reason[index])
     if reason:
         return f"step-down floor not given ({conditions}): {STEP_DOWN_REASONS[reason]}"
@@ -57,14 +59,14 @@ def step_down_floor_text(floor: Any, index: int, flow: float, cavitation: str) -
             "a step of the demand below it stops the running rotor")
 
 
-def ramp_down_conditions(flow: float, to_flow: float, cavitation: str) -> str:
+def ramp_down_conditions(flow: float, to_flow: float, cavitation: Cavitation) -> str:
     """The conditions of a ramp-down time: from where, down to which flow, fidelity and load model
     (always the linear model's)."""
     return (f"from the steady state at {flow * 60_000.0:.4g} L/min down to {to_flow * 60_000.0:.4g} L/min; "
             f"linear model at every fidelity, {cavitation} load")
 
 
-def ramp_down_text(ramp: Any, index: int, flow: float, cavitation: str) -> str:
+def ramp_down_text(ramp: Any, index: int, flow: float, cavitation: Cavitation) -> str:
     """A point's shortest safe ramp-down time with its conditions, or why it is not given
     (``flow``: the point's load flow [m^3/s])."""
     conditions = ramp_down_conditions(flow, float(ramp.to_flow[index]), cavitation)
@@ -78,7 +80,7 @@ def ramp_down_text(ramp: Any, index: int, flow: float, cavitation: str) -> str:
             "lasting at least this keeps the running rotor turning; shorter ones may stop it")
 
 
-def ramp_down_entry(ramp: Any, index: int, cavitation: str) -> dict[str, Any]:
+def ramp_down_entry(ramp: Any, index: int, cavitation: Cavitation) -> dict[str, Any]:
     """A point's ``min_ramp_down_time`` as JSON with its conditions and why it is ``null``."""
     from hydrocreep.report.display import json_number
 
