@@ -406,6 +406,8 @@ def test_markdown_without_a_baseline_is_the_full_table() -> None:
     ('{"tool": "hydrocreep", "points": [{"file": "d/proto.yaml"}]}', "points[0] lacks a valid 'design'"),
     (('{"tool": "hydrocreep", "points": [{"file": "f", "design": "d", "point": "p", "verdict": "stable", '
       '"passed": "false", "margin": 1}]}'), "points[0] lacks a valid 'passed'"),
+    (('{"tool": "hydrocreep", "points": [{"file": "f", "design": "d", "point": "p", "verdict": "wobbles", '
+      '"passed": false, "margin": 1}]}'), "points[0] lacks a valid 'verdict'"),
 ])
 def test_a_baseline_that_is_not_a_report_is_refused(baselined: tuple[Path, Path], content: str, message: str) -> None:
     _, old = baselined
