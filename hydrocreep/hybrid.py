@@ -193,6 +193,9 @@ class HybridResult:
     load_changes: list[tuple[float, float, float, int, float]] = field(default_factory=list)
     #: the rotor angle phi at ``time`` [rad]
     rotor_angle: FloatArray | None = None
+    #: (time [s], rotor angle [rad]) where the stuck rotor's load pressure reached 0 before the
+    #: pistons there could break it away: it stays at rest from then on (None: no stall)
+    stalled: tuple[float, float] | None = None
 
     def trace_result(self, start_angle: float | None = None) -> TraceResult:
         """The response as a :class:`~hydrocreep.trace.TraceResult`, at the engine's own
@@ -489,6 +492,7 @@ class _Integration:
         self.void = self.peak = self.largest = 0.0   # the open void, its largest so far, the largest of the run [m^3]
         self.direction = 0                 # the delivery-demand crossing the cavity waits for (0: from its sign)
         self.refilled = math.nan
+        self.stalled: tuple[float, float] | None = None   # (time [s], rotor angle [rad]) of a stall at P_B = 0
         # With load changes, each knot of the demand ends a solve, and the speed's turning points
         # (domega/dt = 0) are located as events too, armed like the cavity's crossing: the
         # lowest speed after a change is then the least of the solves' ends, never of samples.
@@ -622,18 +626,41 @@ class _Integration:
         def released(_: float, y: list[float]) -> float:
             return model.breakaway_margin(phi, y[0])
 
+        held = self.cavitation in ("cavity", "clamp") and model.load.model == "flow"
+        events: list[Event] = [(released, 1), (_empty, -1)] if held else [(released, 1)]
         stuck = solve(self._stick, t, [P_B], self.horizon(t), rtol=self.rtol, atol=[1e-3],
-                      max_step=max(self.max_step, self.period / 20), events=[(released, 1)])
+                      max_step=max(self.max_step, self.period / 20), events=events)
         self.model.piece = None
         _check(stuck)
         t_s = np.array(stuck.times)
         self.trace.add(STICK, t_s, np.full_like(t_s, phi), pressure=np.array(stuck.states)[:, 0])
         t, P_B = stuck.t_final, stuck.y_final[0]
         self.turned(None, 0, t, 0.0)
+        if stuck.status == 1 and stuck.event == 1:
+            return self.stall(t, phi)
         if stuck.status == 1:
             self.restart_times.append(t)
             return SLIDE, t, [phi, 0.0, P_B]
         return STICK, t, [phi, 0.0, P_B]
+
+    def stall(self, t: float, phi: float) -> tuple[str, float, list[float]]:
+        """The stuck rotor's load pressure has fallen to 0 (the load's cavitation model holds it
+        there) before the pistons at ``phi`` could break it away: the breakaway margin at rest
+        grows as P_B falls, so at P_B = 0 it is still not positive and can grow no more. The
+        rotor stays at rest to the end of the run; with the cavity model the void grows by the
+        demand (piecewise linear, so the trapezoid over its knots is exact)."""
+        self.stalled = (t, phi)
+        knots = [k for k in self.knots if t < k < self.duration]
+        times = np.unique(np.concatenate([np.linspace(t, self.duration, 65), knots]))
+        demand = np.array([self.model.demand(0.0, time) for time in times])
+        volume = None
+        if self.cavitation == "cavity":
+            volume = np.concatenate([[0.0], np.cumsum(0.5 * (demand[1:] + demand[:-1]) * np.diff(times))])
+            self.peak, self.refilled = float(volume[-1]), math.inf
+            self.largest = max(self.largest, self.peak)
+        self.trace.add(STICK, times, np.full_like(times, phi), volume=volume)
+        self.clamped += self.duration - t
+        return STICK, self.duration, [phi, 0.0, 0.0]
 
     def clamp(self, t: float, phi: float, omega: float) -> tuple[str, float, list[float]]:
         """P_B held at 0 from ``t`` until the rotor delivers the demand (the load yields)."""
@@ -703,7 +730,7 @@ class _Integration:
         return HybridResult(np.concatenate(trace.times), np.concatenate(trace.speeds), np.concatenate(trace.pressures),
                             np.concatenate(trace.states), self.stop_times, self.restart_times, self.clamped,
                             np.concatenate(trace.volumes), self.largest, self.refilled, self.load_change_responses(),
-                            np.concatenate(trace.angles))
+                            np.concatenate(trace.angles), self.stalled)
 
     def load_change_responses(self) -> list[tuple[float, float, float, int, float]]:
         """Per load change inside the duration: (time [s], new load flow [m^3/s], the lowest speed
@@ -730,6 +757,11 @@ def _cavitates(_: float, y: list[float]) -> float:
 
 def _refills(_: float, y: list[float]) -> float:
     return y[2]
+
+
+def _empty(_: float, y: list[float]) -> float:
+    """The stuck rotor's load pressure, reaching 0 (a stick phase's state is [P_B])."""
+    return y[0]
 
 
 def _check(solution: Solution) -> None:

@@ -238,7 +238,7 @@ def _numerical_models(spec: DesignSpec, model: Model, swash_angle: float) -> tup
     return friction, load, layout
 
 
-def _numerical_response(request: _Request) -> _Outcome:
+def _numerical_response(request: _Request, warnings: list[SimulationNote]) -> _Outcome:
     """The numerical engine's response (pistons, Stribeck friction, a throttle): its metrics from
     the engine's own solution points (a grid fixed by the natural period, whatever ``times``)."""
     from hydrocreep.hybrid import simulate_numerically
@@ -260,6 +260,9 @@ def _numerical_response(request: _Request) -> _Outcome:
     steady = system.steady_speed if load.model == "flow" else float(np.mean(engine_speed[-max(count // 20, 1):]))
     metrics = _sampled_metrics(engine_time, engine_speed, result.pressure[order], result.state[order],
                                result.stop_times, result.restart_times, steady, r.duration)
+    if result.stalled is not None:
+        warnings.append(SimulationNote("stalled", (("time", result.stalled[0]),
+                                                   ("angle", math.degrees(result.stalled[1]) % 360.0))))
     return _Outcome(result.trace_result(start_angle).resampled(r.times), metrics, steady)
 
 
@@ -441,7 +444,7 @@ def _respond(request: _Request, numerical: bool, warnings: list[SimulationNote])
         return outcome
     if not numerical:
         return _exact_response(request, warnings)
-    return _numerical_response(request)
+    return _numerical_response(request, warnings)
 
 
 def _judge_verdict(judged: Any) -> Verdict:

@@ -289,3 +289,28 @@ def test_a_point_with_angles_that_cannot_break_away_is_never_stable() -> None:
         assert point["no_breakaway_angles"]["fraction"] > 0.2
         assert point["verdict"] in ("creeps", "no-breakaway") and not point["passed"]
         assert point["margin_limited_by"] in ("creep", "breakaway")
+
+
+@pytest.mark.parametrize("cavitation", ["cavity", "clamp"])
+def test_the_piston_models_load_pressure_never_falls_below_zero_at_rest_either(cavitation: str) -> None:
+    """A stuck rotor's load pressure falls while the load draws: where it reaches 0 before the
+    pistons at the rotor's angle can break it away, the cavitation model holds it at 0 and the
+    rotor cannot restart (the breakaway margin at rest only grows as P_B falls). Before, the
+    stick phase had no such event, and the prototype's load pressure fell to -5.8 MPa."""
+    from hydrocreep.hybrid import PistonPorts, piston_breakaway_pressure, piston_layout
+    from hydrocreep.simulation import run_simulation
+    from hydrocreep.specfile.loader import load_spec
+    from hydrocreep.stick_slip import SlideSystem
+
+    run = run_simulation(str(CONFIGS / "prototype.yaml"), point="low-flow", model="piston", duration=1.5,
+                         cavitation=cavitation)
+    assert float(np.min(run.pressure)) >= 0.0
+    stalls = [note for note in run.summary.warnings if note.code == "stalled"]
+    if stalls:
+        loaded = load_spec(CONFIGS / "prototype.yaml")
+        transformer, fluid, conditions = loaded.spec.point_inputs(0)
+        system = SlideSystem.from_design(transformer, fluid, conditions)
+        pistons = PistonPorts(piston_layout(transformer, conditions.swash_angle))
+        angle = math.radians(dict(stalls[0].values)["angle"])
+        assert piston_breakaway_pressure(system, pistons, angle) is None
+        assert run.trace.restart_times == [] or run.trace.restart_times[-1] < dict(stalls[0].values)["time"]

@@ -39,6 +39,9 @@ _NOTES = {
                             "draws never refills",
     "settling-beyond-window": "the response has not provably settled within the simulated time (settling time "
                               "beyond the window); simulate longer to see it",
+    "stalled": "at t = {time:.6g} s the stuck rotor's load pressure fell to 0 at rotor angle {angle:.4g} deg, "
+               "where the pistons facing port A cannot break it away even at zero load pressure: it stays at rest "
+               "to the end of the run (the load draws a void meanwhile)",
     "start-up-metrics-not-given": "a run from the steady state or with load changes has no start-up: its peak, "
                                   "settling, creep period, mean speed, stick fraction and pressure swing are not "
                                   "given; each load change's lowest speed and stops are",
