@@ -324,6 +324,8 @@ def parse_load_step(text: str, option: str = "--step") -> tuple[float, float, fl
         raise InputError(f"{option} {text!r}: write the time and the new load flow as '0.5 s: 20 L/min' "
                          "(or a ramp, '0.5 s: 20 L/min over 0.2 s')")
     flow_text, over_word, over_text = what.partition(" over ")
+    if not over_word and what.rstrip().endswith(" over"):   # "20 L/min over", the ramp time left out
+        flow_text, over_word, over_text = what.rstrip()[:-len(" over")], " over ", ""
     if over_word and not over_text.strip():
         raise InputError(f"{option} {text!r}: give the ramp time after 'over', such as 'over 0.2 s'")
     try:

@@ -71,3 +71,11 @@ def test_a_spec_with_two_changes_at_one_instant_is_refused_at_its_point(tmp_path
     result = CliRunner().invoke(app, ["simulate", str(spec), "--point", "rated", "--from-steady"])
     assert result.exit_code == 2
     assert f"{spec}:29: operating_points[1]: load_steps: two load changes at 0.5 s" in result.output
+
+
+@pytest.mark.parametrize("text", ["0.5 s: 10 L/min over", "0.5 s: 10 L/min over ", "0.5 s: 10 L/min over  "])
+def test_a_ramp_without_its_time_is_told_to_give_it(text: str) -> None:
+    from hydrocreep.load_changes import parse_load_step
+
+    with pytest.raises(InputError, match="give the ramp time after 'over'"):
+        parse_load_step(text)
