@@ -554,7 +554,9 @@ class RampDownTime:
     (``to_flow`` [m^3/s], Q_BL of Eq. 36, or 0 where every flow is stable) lasting T or longer
     keeps the rotor turning (:func:`shortest_safe_ramp`; 0 where a step does not stop it);
     ``lowest_load_pressure`` [Pa] of the ramp of that duration, the test of the closed form's
-    validity for a cavitating load. Always the linear model's value, at every fidelity."""
+    validity for a cavitating load (where the step's own lowest stays above 0, that one: a lower
+    bound of the ramp's, as its mean over the delays). Always the linear model's value, at every
+    fidelity."""
 
     time: FloatArray
     to_flow: FloatArray
@@ -593,7 +595,12 @@ def ramp_down_time(assessment: CreepAssessment, transformer: Transformer, fluid:
         w1, w2, wn, zeta = (float(x[k]) for x in (p.steady_speed, final_speed, p.natural_frequency, p.damping_ratio))
         time[k] = 0.0 if zeta >= 1.0 else shortest_safe_ramp(w1, w2, wn, zeta)
         pressure_after = float(p.steady_load_pressure[k] - p.pressure_per_speed[k] * (w1 - w2))
-        lowest_pressure[k] = (float(step.lowest_load_pressure[k]) if time[k] == 0.0 else _ramp_lowest_pressure(
+        # The ramp's response is the mean of the step's delayed over the ramp (the model is
+        # linear), and P_B is affine in it: its lowest is at least the least of the step's and
+        # the steady P_B1 > 0 before it. Where the step's stays above 0, so does the ramp's, and
+        # the ramp's own extrema (the cost of this loop) are not needed to know it.
+        step_pressure = float(step.lowest_load_pressure[k])
+        lowest_pressure[k] = (step_pressure if time[k] == 0.0 or step_pressure >= 0.0 else _ramp_lowest_pressure(
             w1, w2, wn, zeta, float(time[k]), float(p.pressure_per_speed[k]), float(p.pressure_per_rate[k]),
             pressure_after))
         if held[k] and not lowest_pressure[k] >= 0.0:

@@ -499,3 +499,39 @@ def test_a_ramp_down_without_a_lowest_stable_flow_prints_no_nan_or_inf(spec: str
     lines = [line for line in result.output.splitlines() if "ramp-down" in line]
     assert lines and any("its lowest stable flow (none found)" in line for line in lines)
     assert not any(word in line for line in lines for word in ("nan", "inf L/min"))
+
+
+def test_a_ramps_lowest_load_pressure_is_above_the_steps_or_the_steady_one() -> None:
+    """What min_ramp_down_time's validity check relies on: the linear response to a ramp is the
+    step's averaged over the ramp's delays, so its lowest P_B is at least the least of the step's
+    lowest and the steady P_B1 before it (40 rotors, every ramp time tried)."""
+    import dataclasses
+
+    from conftest import CONFIGS
+    from hydrocreep import load_changes as lc
+    from hydrocreep.assessment import assess
+    from hydrocreep.specfile.loader import load_spec
+
+    transformer, fluid, conditions = load_spec(CONFIGS / "prototype.yaml").spec.judge_inputs()
+    checked = 0
+    for inertia in np.random.default_rng(3).uniform(0.002, 0.2, 40):
+        design = dataclasses.replace(transformer, rotor_inertia=float(inertia))
+        judged = assess(design, fluid, conditions)
+        p = lc._Point.of(judged, design, fluid, conditions)
+        to_flow = np.maximum(np.asarray(judged.lowest_stable_flow, dtype=float), 0.0)
+        step = lc._step(p, to_flow)
+        for k in range(to_flow.size):
+            w1 = float(p.steady_speed[k])
+            w2 = float(p.steady_speed[k] + p.speed_per_flow[k] * (to_flow[k] - p.load_flow[k]))
+            if not (w2 > 0.0 and p.load_flow[k] > to_flow[k]):
+                continue
+            after = float(p.steady_load_pressure[k] - p.pressure_per_speed[k] * (w1 - w2))
+            bound = min(float(step.lowest_load_pressure[k]), float(p.steady_load_pressure[k]))
+            for duration in (0.005, 0.02, 0.05, 0.2):
+                lowest = lc._ramp_lowest_pressure(w1, w2, float(p.natural_frequency[k]), float(p.damping_ratio[k]),
+                                                  duration, float(p.pressure_per_speed[k]),
+                                                  float(p.pressure_per_rate[k]), after)
+                # rounding of the closed forms, ~1e-9 of the 4 MPa pressures
+                assert lowest >= bound - 1e-6 * abs(bound)
+                checked += 1
+    assert checked > 100
