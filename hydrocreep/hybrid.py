@@ -246,9 +246,7 @@ class DemandSchedule:
         :func:`hydrocreep.demand.ordered_changes`)."""
         pieces = [(0.0, float(initial_flow), 0.0)]
         for at, flow, over in ordered_changes(changes):
-            start, value, slope = pieces[-1]
-            if at < start:
-                raise InputError(f"a load change at {at:.6g} s begins before the ramp before it ends, at {start:.6g} s")
+            start, value, slope = pieces[-1]   # at >= start: ordered_changes ends each ramp in time
             now = value + slope * (at - start) if slope else value
             if at == start and slope == 0.0:
                 pieces.pop()

@@ -23,7 +23,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, TypeVar
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -169,6 +169,15 @@ def step_response(assessment: CreepAssessment, transformer: Transformer, fluid: 
     return _step(p, np.broadcast_to(np.asarray(new_flow, dtype=float), p.a.shape))
 
 
+_Indexed = TypeVar("_Indexed", "StepDownFloor", "RampDownTime")
+
+
+def _points_of(result: _Indexed, index: Any) -> _Indexed:
+    """The points ``index`` of a per-point result: each array field indexed, the rest kept."""
+    return dataclasses.replace(result, **{f.name: np.asarray(getattr(result, f.name))[index]
+                                          for f in dataclasses.fields(result) if f.name != "fidelity"})
+
+
 @dataclass(frozen=True)
 class StepDownFloor:
     """Each point's step-down floor at linear fidelity (arrays, SI; NaN where ``reason`` says why).
@@ -188,9 +197,7 @@ class StepDownFloor:
     fidelity: Fidelity = Fidelity.LINEAR
 
     def __getitem__(self, index: Any) -> StepDownFloor:
-        return StepDownFloor(np.asarray(self.flow)[index], np.asarray(self.speed)[index],
-                             np.asarray(self.undershoot)[index], np.asarray(self.lowest_load_pressure)[index],
-                             np.asarray(self.reason)[index], fidelity=self.fidelity)
+        return _points_of(self, index)
 
 
 def _reasons(p: _Point, response: StepResponse, cavitation: ArrayLike, constant_flow: ArrayLike) -> NDArray[np.object_]:
@@ -565,8 +572,7 @@ class RampDownTime:
     fidelity: Fidelity = Fidelity.LINEAR
 
     def __getitem__(self, index: Any) -> RampDownTime:
-        return RampDownTime(np.asarray(self.time)[index], np.asarray(self.to_flow)[index],
-                            np.asarray(self.lowest_load_pressure)[index], np.asarray(self.reason)[index])
+        return _points_of(self, index)
 
 
 def ramp_down_time(assessment: CreepAssessment, transformer: Transformer, fluid: Fluid,

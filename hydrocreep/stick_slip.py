@@ -762,14 +762,6 @@ def _start_state(system: SlideSystem, steady_start: bool) -> tuple[float, float]
     return speed, pressure
 
 
-def _checked_steps(load_steps: Sequence[LoadStep]) -> list[tuple[float, float, float]]:
-    """The load changes as (time, flow, ramp time) in time order, checked
-    (:func:`hydrocreep.demand.ordered_changes`)."""
-    from hydrocreep.demand import ordered_changes
-
-    return ordered_changes(load_steps)
-
-
 def _breakpoints(load_flow: float, steps: list[tuple[float, float, float]]) -> list[_Breakpoint]:
     """The demand's course from ``load_flow`` [m^3/s] through the load changes: a step is one
     breakpoint, a ramp two (its start, rising at ``(flow - Q_B then)/over``, and its end)."""
@@ -803,7 +795,9 @@ def simulate_stick_slip(system: SlideSystem, duration: float, cavitation: Cavita
     if cavitation not in CAVITATION_MODES:
         raise InputError(f"cavitation is one of {', '.join(map(repr, CAVITATION_MODES))}, not {cavitation!r}")
     cavitation = Cavitation(cavitation)  # a plain string a caller gave, as its member
-    steps = _checked_steps(load_steps)
+    from hydrocreep.demand import ordered_changes
+
+    steps = ordered_changes(load_steps)
     pending = _breakpoints(system.load_flow, steps)
     speed, pressure = _start_state(system, steady_start)
     point = system
