@@ -44,7 +44,7 @@ _NOTES = {
                "to the end of the run (the load draws a void meanwhile)",
     "start-up-metrics-not-given": "a run from the steady state or with load changes has no start-up: its peak, "
                                   "settling, creep period, mean speed, stick fraction and pressure swing are not "
-                                  "given; each load change's lowest speed and stops are",
+                                  "given; each load change's lowest speed and stops are given instead",
 }
 
 
