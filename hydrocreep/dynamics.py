@@ -40,6 +40,7 @@ __all__ = [
     "driving_torque",
     "first_extremum",
     "first_free_zero",
+    "free_response_basis",
     "free_response_basis_at",
     "load_pressure_from_motion",
     "natural_frequency",
@@ -253,7 +254,7 @@ def _basis_overdamped(t: Any, omega_n: Any, zeta: Any, q: Any, m: Any) -> tuple[
 
 
 def free_response_basis_at(t: float, omega_n: float, zeta: float) -> tuple[float, float]:
-    """:func:`_free_response_basis` for one time and one system, in plain floats."""
+    """:func:`free_response_basis` for one time and one system, in plain floats."""
     q = (zeta * zeta - 1.0) * omega_n * omega_n
     p = q * t * t
     if abs(p) < _SERIES_LIMIT:
@@ -263,7 +264,7 @@ def free_response_basis_at(t: float, omega_n: float, zeta: float) -> tuple[float
     return _basis_overdamped(t, omega_n, zeta, q, math)
 
 
-def _free_response_basis(
+def free_response_basis(
     t: FloatArray, omega_n: FloatArray, zeta: FloatArray
 ) -> tuple[FloatArray, FloatArray]:
     """``E C`` and ``E S`` for the free response ``x = E [x0 C + (v0 + zeta omega_n x0) S]``.
@@ -276,14 +277,15 @@ def _free_response_basis(
     q = (zeta * zeta - 1.0) * omega_n * omega_n
     p = q * t * t
     decay = np.exp(-zeta * omega_n * t)
+    near = np.abs(p) < _SERIES_LIMIT
+    under = ~near & (q < 0)
+    if under.all():   # the common case, without the masked copies (the same values)
+        return _basis_underdamped(t, q, decay, np)
     E_C = np.empty(np.broadcast(t, omega_n, zeta).shape)
     E_S = np.empty_like(E_C)
-    t, omega_n, zeta, q, p, decay = np.broadcast_arrays(t, omega_n, zeta, q, p, decay)
-
-    near = np.abs(p) < _SERIES_LIMIT
+    t, omega_n, zeta, q, p, decay, near, under = np.broadcast_arrays(t, omega_n, zeta, q, p, decay, near, under)
     if near.any():
         E_C[near], E_S[near] = _basis_near_critical(t[near], p[near], decay[near])
-    under = ~near & (q < 0)
     if under.any():
         E_C[under], E_S[under] = _basis_underdamped(t[under], q[under], decay[under], np)
     over = ~near & (q > 0)
@@ -319,7 +321,7 @@ def sliding_speed(
     """
     omega_n, zeta, omega_0 = _f(omega_n), _f(zeta), _f(steady_speed)
     x0 = _f(initial_speed) - omega_0
-    E_C, E_S = _free_response_basis(_f(t), omega_n, zeta)
+    E_C, E_S = free_response_basis(_f(t), omega_n, zeta)
     return omega_0 + x0 * E_C + (_f(initial_acceleration) + zeta * omega_n * x0) * E_S
 
 
@@ -336,7 +338,7 @@ def sliding_acceleration(
     x0 = _f(initial_speed) - omega_0
     s0 = _f(initial_acceleration)
     jerk0 = -2.0 * zeta * omega_n * s0 - omega_n * omega_n * x0
-    E_C, E_S = _free_response_basis(_f(t), omega_n, zeta)
+    E_C, E_S = free_response_basis(_f(t), omega_n, zeta)
     return s0 * E_C + (jerk0 + zeta * omega_n * s0) * E_S
 
 
@@ -367,6 +369,15 @@ def sliding_rates(
 CRITICAL_BAND = 1e-9
 
 
+def _first_zero_underdamped(g0: FloatArray, g1: FloatArray, wn: FloatArray,
+                            z: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """:func:`first_free_zero` where zeta < 1: ``phi = (atan2(B, y0) + pi/2) mod pi`` in (0, pi]."""
+    wd = wn * np.sqrt((1.0 - z) * (1.0 + z))
+    phase = np.mod(np.arctan2((g1 + z * wn * g0) / wd, g0) + np.pi / 2, np.pi)
+    phase = np.where(phase <= 0.0, phase + np.pi, phase)
+    return phase / wd, np.pi / wd
+
+
 def first_free_zero(
     value: ArrayLike, rate: ArrayLike, omega_n: ArrayLike, zeta: ArrayLike
 ) -> tuple[FloatArray, FloatArray]:
@@ -387,11 +398,11 @@ def first_free_zero(
     near_critical = np.abs(z * z - 1.0) < CRITICAL_BAND
     under = (z < 1.0) & ~near_critical
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        if under.all():   # the common case, without the masked copies (the same values)
+            first, step = _first_zero_underdamped(g0, g1, wn, z)
+            return first.reshape(shape), step.reshape(shape)
         if under.any():
-            wd = wn[under] * np.sqrt((1.0 - z[under]) * (1.0 + z[under]))
-            phase = np.mod(np.arctan2((g1[under] + z[under] * wn[under] * g0[under]) / wd, g0[under]) + np.pi / 2, np.pi)
-            phase = np.where(phase <= 0.0, phase + np.pi, phase)
-            time[under], spacing[under] = phase / wd, np.pi / wd
+            time[under], spacing[under] = _first_zero_underdamped(g0[under], g1[under], wn[under], z[under])
         if near_critical.any():
             slope = g1[near_critical] + wn[near_critical] * g0[near_critical]
             t = -g0[near_critical] / slope

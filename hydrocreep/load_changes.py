@@ -30,7 +30,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from hydrocreep import dynamics
 from hydrocreep.assessment import CreepAssessment
-from hydrocreep.design import Fluid, OperatingConditions, Transformer
+from hydrocreep.design import Fluid, OperatingConditions, Transformer, field_names
 from hydrocreep.simulation_options import Cavitation, Fidelity
 
 __all__ = [
@@ -135,23 +135,12 @@ def _lowest_pressure(p: _Point, excursion: FloatArray) -> FloatArray:
     ``x'(0) = 0`` about the new steady state (docs/derivations.md, section 13).
 
     ``y = P_B - P_B2 = c_w x + c_a x'`` is a free response of Eq. 18 with ``y(0) = c_w x0`` and
-    ``y'(0) = -c_a omega_n^2 x0``. Its extrema are the zeros of ``y'`` (one spacing apart), and
-    an extremum's excursion shrinks from each one to the next of its kind, so the lowest value
-    is the least of ``y(0)`` and the first two extrema (one of them the first minimum).
+    ``y'(0) = -c_a omega_n^2 x0``, whose lowest value is :func:`free_lowest`'s.
     """
-    wn, zeta = p.natural_frequency, p.damping_ratio
-    y0 = p.pressure_per_speed * excursion
-    y1 = -p.pressure_per_rate * wn * wn * excursion
-    y2 = -2.0 * zeta * wn * y1 - wn * wn * y0
-    first, spacing = dynamics.first_free_zero(y1, y2, wn, zeta)
-    lowest = np.array(y0, dtype=float, copy=True)
-    for time in (first, first + spacing):
-        finite = np.isfinite(time)
-        if finite.any():
-            value = dynamics.sliding_speed(time[finite], wn[finite], zeta[finite], 0.0, y1[finite], y0[finite])
-            lowest[finite] = np.minimum(lowest[finite], value)
+    wn = p.natural_frequency
     pressure_after = p.steady_load_pressure - p.pressure_per_speed * excursion  # P_B2: c_w (omega_2 - omega_1)
-    return pressure_after + lowest
+    return pressure_after + free_lowest(p.pressure_per_speed * excursion, -p.pressure_per_rate * wn * wn * excursion,
+                                        wn, p.damping_ratio)
 
 
 def _step(p: _Point, new_flow: FloatArray) -> StepResponse:
@@ -174,8 +163,8 @@ _Indexed = TypeVar("_Indexed", "StepDownFloor", "RampDownTime")
 
 def _points_of(result: _Indexed, index: Any) -> _Indexed:
     """The points ``index`` of a per-point result: each array field indexed, the rest kept."""
-    return dataclasses.replace(result, **{f.name: np.asarray(getattr(result, f.name))[index]
-                                          for f in dataclasses.fields(result) if f.name != "fidelity"})
+    return dataclasses.replace(result, **{name: np.asarray(getattr(result, name))[index]
+                                          for name in field_names(type(result)) if name != "fidelity"})
 
 
 @dataclass(frozen=True)
@@ -413,39 +402,52 @@ RAMP_REASONS = (*FLOOR_REASONS, "below-lowest-stable-flow", "no-lowest-stable-fl
 
 #: Samples per damped period of the search for the stop windows of :func:`shortest_safe_ramp`.
 RAMP_SAMPLES_PER_PERIOD = 64
+#: Samples each point takes at once in that search (half a damped period); a point's samples are
+#: the same whatever the block, only how many are taken together.
+RAMP_SCAN_BLOCK = 32
 #: Most samples that search may take (a point whose lowest stable speed is a tiny fraction of
 #: its speed needs very long ramps); past it the value is refused (LimitError), never guessed.
 MAX_RAMP_SAMPLES = 1_000_000
-
-#: Relative steps past the last stop window's edge (Brent's root, where the lowest speed only
-#: touches 0, so a stop) at which the reported ramp time must keep the rotor turning: the value
-#: reported is one known not to stop, as the step-down floor's is; 1e-9 is a thousand times the
-#: closed form's rounding there and far below the 1e-6 the value is checked to.
+#: Relative width to which the last stop window's end is located; the bracket's upper end, a
+#: duration known to keep the rotor turning, is reported (as the step-down floor's is).
+RAMP_RTOL = 1e-12
+#: Halvings of the bracket of :func:`safe_ramp_bound` (to 2^-30 of it: a sample or less of the scan).
+BOUND_HALVINGS = 30
+#: Sections a bracket of that end is cut into in each round of the search.
+RAMP_SECTIONS = 4
+#: Relative steps past the last stop window's end (where the lowest speed only touches 0, so the
+#: rotor is at the edge of a stop) at which the reported ramp time must keep the rotor turning:
+#: 1e-9 is a thousand times the closed form's rounding there (the exact engine, another route
+#: through the same equations, must agree that it turns) and far below the 1e-6 the value is
+#: checked to; the first that turns is reported, or the scan's sample above the window.
 RAMP_MARGINS = (1e-9, 1e-7, 1e-5)
+#: Halvings of a bracket (at most half a damped period) between zeros of f'' that locate an
+#: extremum of the ramp's load pressure: 30 leave ``dt <= T_d 2^-31``, and f at its flat extremum
+#: is then within ``(omega_d dt)^2 / 2 < 1e-16`` of its swing of the true least value.
+EXTREMUM_HALVINGS = 30
 
 
-def _free_lowest(x0: float, x1: float, wn: float, zeta: float) -> float:
+def _free(t: FloatArray, x0: FloatArray, x1: FloatArray, wn: FloatArray, zeta: FloatArray) -> FloatArray:
+    """The free response of Eq. 18 at ``t`` [s] with ``x(0) = x0``, ``x'(0) = x1`` (arrays)."""
+    E_C, E_S = dynamics.free_response_basis(t, wn, zeta)
+    return x0 * E_C + (x1 + zeta * wn * x0) * E_S
+
+
+def free_lowest(x0: ArrayLike, x1: ArrayLike, wn: ArrayLike, zeta: ArrayLike) -> FloatArray:
     """The lowest value over t >= 0 of a free response of Eq. 18 with ``x(0) = x0``,
-    ``x'(0) = x1``: the least of x0 and its first two extrema (its extrema alternate in sign and
-    shrink, docs/derivations.md section 13)."""
+    ``x'(0) = x1`` (arrays): the least of x0 and its first two extrema (its extrema alternate in
+    sign and shrink, docs/derivations.md section 13)."""
+    x0, x1, wn, zeta = np.broadcast_arrays(*(np.asarray(x, dtype=float) for x in (x0, x1, wn, zeta)))
     x2 = -2.0 * zeta * wn * x1 - wn * wn * x0
-    if zeta < 1.0 and abs(zeta * zeta - 1.0) >= dynamics.CRITICAL_BAND:   # in plain floats (the search calls it often)
-        wd = wn * math.sqrt((1.0 - zeta) * (1.0 + zeta))
-        phase = math.fmod(math.atan2((x2 + zeta * wn * x1) / wd, x1) + math.pi / 2, math.pi)   # dynamics.first_free_zero
-        first = (phase if phase > 0.0 else phase + math.pi) / wd
-        times = (first, first + math.pi / wd)
-    else:
-        first, spacing = (float(v) for v in dynamics.first_free_zero(x1, x2, wn, zeta))
-        times = (first, first + spacing)
-    lowest = x0
-    for time in times:
-        if math.isfinite(time):
-            E_C, E_S = dynamics.free_response_basis_at(time, wn, zeta)
-            lowest = min(lowest, x0 * E_C + (x1 + zeta * wn * x0) * E_S)
-    return lowest
+    first, spacing = dynamics.first_free_zero(x1, x2, wn, zeta)
+    times = np.stack([first, first + spacing]).reshape((2, *x0.shape))
+    finite = np.isfinite(times)
+    extrema = np.where(finite, _free(np.where(finite, times, 0.0), x0, x1, wn, zeta), np.inf)
+    return np.minimum(x0, extrema.min(axis=0))
 
 
-def _ramp_end_state(w1: float, w2: float, wn: float, zeta: float, duration: float) -> tuple[float, float, float]:
+def _ramp_end_state(w1: FloatArray, w2: FloatArray, wn: FloatArray, zeta: FloatArray,
+                    duration: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
     """(x(T), x'(T), g): the excursion ``omega - omega_2`` [rad/s] and its rate [rad/s^2] at the end
     of a linear ramp of omega_0 from w1 to w2 over ``duration`` T [s] from the steady state, and
     the ramp's rate g [rad/s^2] (docs/derivations.md, section 16): during it omega is
@@ -453,39 +455,52 @@ def _ramp_end_state(w1: float, w2: float, wn: float, zeta: float, duration: floa
     ``e'(0) = -g``."""
     g = (w2 - w1) / duration
     lag = 2.0 * zeta * g / wn
-    E_C, E_S = dynamics.free_response_basis_at(duration, wn, zeta)
-    e = lag * E_C + (-g + zeta * wn * lag) * E_S
     e2 = 2.0 * zeta * wn * g - wn * wn * lag     # e''(0) from Eq. 18
+    E_C, E_S = dynamics.free_response_basis(duration, wn, zeta)
+    e = lag * E_C + (-g + zeta * wn * lag) * E_S
     de = -g * E_C + (e2 - zeta * wn * g) * E_S   # e' is the free response from (e'(0), e''(0))
     return e - lag, g + de, g
 
 
-def ramp_lowest_speed(w1: float, w2: float, wn: float, zeta: float, duration: float) -> float:
+def ramp_lowest_speed(w1: ArrayLike, w2: ArrayLike, wn: ArrayLike, zeta: ArrayLike,
+                      duration: ArrayLike) -> FloatArray:
     """The lowest speed [rad/s] of the linear response (Eq. 18) to a linear ramp of the demand,
     from the steady state at ``w1`` down to the steady speed ``w2`` over ``duration`` [s] (0: a
-    step), over all later time. The speed falls monotonically during the ramp (its rate is g
-    times a step response from rest, which never changes sign), so the lowest value is the
+    step), over all later time (arrays). The speed falls monotonically during the ramp (its rate
+    is g times a step response from rest, which never changes sign), so the lowest value is the
     free response's from the ramp's end (docs/derivations.md, section 16)."""
-    if duration <= 0.0:
-        return w2 + _free_lowest(w1 - w2, 0.0, wn, zeta)
-    x0, x1, _ = _ramp_end_state(w1, w2, wn, zeta, duration)
-    return w2 + _free_lowest(x0, x1, wn, zeta)
+    w1, w2, wn, zeta, duration = np.broadcast_arrays(*(np.asarray(x, dtype=float)
+                                                       for x in (w1, w2, wn, zeta, duration)))
+    step = ~(duration > 0.0)
+    x0, x1, _ = _ramp_end_state(w1, w2, wn, zeta, np.where(step, 1.0, duration))
+    return w2 + free_lowest(np.where(step, w1 - w2, x0), np.where(step, 0.0, x1), wn, zeta)
 
 
-def safe_ramp_bound(w1: float, w2: float, wn: float, zeta: float) -> float:
-    """A ramp time [s] beyond which no ramp from w1 to w2 > 0 stops the rotor: the free response
-    after the ramp is bounded by its amplitude, at most ``2 |g| a`` with
-    ``a = hypot(2 zeta/omega_n, (1 - 2 zeta^2)/omega_d)`` and ``|g| = (w1 - w2)/T``, which is
-    below w2 for ``T > 2 a (w1 - w2)/w2`` (docs/derivations.md, section 16; zeta < 1)."""
-    wd = wn * math.sqrt((1.0 - zeta) * (1.0 + zeta))
-    a = math.hypot(2.0 * zeta / wn, (1.0 - 2.0 * zeta * zeta) / wd)
-    return 2.0 * a * (w1 - w2) / w2
+def safe_ramp_bound(w1: ArrayLike, w2: ArrayLike, wn: ArrayLike, zeta: ArrayLike) -> FloatArray:
+    """A ramp time [s] beyond which no ramp from w1 to w2 > 0 stops the rotor (arrays, zeta < 1).
+
+    The residual free response after a ramp of T has at most the amplitude
+    ``|g| a (1 + exp(-zeta omega_n T))``, ``a = hypot(2 zeta/omega_n, (1 - 2 zeta^2)/omega_d)`` and
+    ``|g| = (w1 - w2)/T`` (docs/derivations.md, section 16), below w2 for every T beyond the root
+    of ``T w2 = a (w1 - w2) (1 + exp(-zeta omega_n T))``, which lies between ``a (w1 - w2)/w2`` and
+    twice that: bisected there (:data:`BOUND_HALVINGS`), its upper end returned.
+    """
+    w1, w2, wn, zeta = (np.asarray(x, dtype=float) for x in (w1, w2, wn, zeta))
+    wd = wn * np.sqrt((1.0 - zeta) * (1.0 + zeta))
+    reach = np.hypot(2.0 * zeta / wn, (1.0 - 2.0 * zeta * zeta) / wd) * (w1 - w2)
+    low, high = reach / w2, 2.0 * reach / w2
+    for _ in range(BOUND_HALVINGS):
+        middle = 0.5 * (low + high)
+        safe = middle * w2 > reach * (1.0 + np.exp(-zeta * wn * middle))
+        low, high = np.where(safe, low, middle), np.where(safe, middle, high)
+    return high
 
 
-def shortest_safe_ramp(w1: float, w2: float, wn: float, zeta: float) -> float:
+def shortest_safe_ramp(w1: ArrayLike, w2: ArrayLike, wn: ArrayLike, zeta: ArrayLike) -> FloatArray:
     """The shortest ramp time T [s] such that every linear ramp of the demand from the steady
     state at ``w1`` down to the steady speed ``w2`` (> 0) lasting T or longer keeps the rotor
-    turning at linear fidelity (its lowest speed, :func:`ramp_lowest_speed`, above 0).
+    turning at linear fidelity (its lowest speed, :func:`ramp_lowest_speed`, above 0); arrays of
+    points with zeta < 1, each computed on its own (the same whatever its company).
 
     The lowest speed is not monotone in T (the residual oscillation nearly vanishes where T is
     close to a multiple of the damped period), so this is the end of the last stop window: 0 if
@@ -493,64 +508,157 @@ def shortest_safe_ramp(w1: float, w2: float, wn: float, zeta: float) -> float:
     does); otherwise the windows are located on the closed form sampled at
     :data:`RAMP_SAMPLES_PER_PERIOD` per damped period, downwards from :func:`safe_ramp_bound`
     (a sampled local minimum is also tried at its parabola's vertex), and the last window's end
-    is the root of the closed form on its bracket (Brent's method, to 1e-12 relative).
+    is located to :data:`RAMP_RTOL` (:func:`_window_end`) and stepped past by the least of
+    :data:`RAMP_MARGINS` at which the rotor keeps turning.
     """
     from hydrocreep.errors import LimitError
-    from hydrocreep.roots import brentq
 
-    def lowest(duration: float) -> float:
-        return ramp_lowest_speed(w1, w2, wn, zeta, duration)
-
-    if lowest(0.0) > 0.0:
-        return 0.0
-    bound = safe_ramp_bound(w1, w2, wn, zeta)
-    h = TWO_PI / (wn * math.sqrt((1.0 - zeta) * (1.0 + zeta))) / RAMP_SAMPLES_PER_PERIOD
-    count = math.ceil(bound / h)
-    if count > MAX_RAMP_SAMPLES:
+    shape = np.broadcast_shapes(*(np.shape(x) for x in (w1, w2, wn, zeta)))
+    w1, w2, wn, zeta = (np.broadcast_to(np.asarray(x, dtype=float), shape).ravel() for x in (w1, w2, wn, zeta))
+    time = np.zeros(w1.shape)
+    (stop,) = np.nonzero(ramp_lowest_speed(w1, w2, wn, zeta, 0.0) <= 0.0)
+    if stop.size == 0:
+        return time.reshape(shape)
+    bound = safe_ramp_bound(w1[stop], w2[stop], wn[stop], zeta[stop])
+    h = TWO_PI / (wn[stop] * np.sqrt((1.0 - zeta[stop]) * (1.0 + zeta[stop]))) / RAMP_SAMPLES_PER_PERIOD
+    count = np.ceil(bound / h)
+    if not np.all(count <= MAX_RAMP_SAMPLES):
         raise LimitError(f"the shortest safe ramp needs more than {MAX_RAMP_SAMPLES:,} samples of its closed form "
-                         f"(ramps up to {bound:.3g} s can stop the rotor)")
-    def turning(edge: float, beyond: float) -> float:
-        """A duration just past the window's edge (a root of the closed form, where the lowest
-        speed touches 0: a stop) at which the rotor keeps turning, ``beyond`` known to."""
-        root = float(brentq(lowest, edge, beyond, xtol=1e-15, rtol=1e-12, maxiter=200))
-        for step in RAMP_MARGINS:
-            if lowest(root * (1.0 + step)) > 0.0:
-                return root * (1.0 + step)
-        return beyond
+                         f"(ramps up to {float(np.max(bound)):.3g} s can stop the rotor)")
 
-    right, right_value = bound, lowest(bound)
-    previous = math.nan   # the value one sample to the right of ``right``
-    for k in range(count - 1, -1, -1):
-        left = k * h
-        left_value = lowest(left)
-        if left_value <= 0.0:
-            return turning(left, right) if right_value > 0.0 else right
-        if right_value < left_value and right_value < previous:   # a local minimum at ``right``: its vertex
-            vertex = right + h * 0.5 * (left_value - previous) / (left_value - 2.0 * right_value + previous)
-            if lowest(vertex) <= 0.0:
-                return turning(vertex, right + h)
-        previous, right, right_value = right_value, left, left_value
-    return 0.0
+    def lowest(rows: NDArray[np.intp], duration: FloatArray) -> FloatArray:
+        k = stop[rows].reshape(rows.shape + (1,) * (duration.ndim - rows.ndim))
+        return ramp_lowest_speed(w1[k], w2[k], wn[k], zeta[k], duration)
+
+    low, high, known = _last_stop_window(lowest, bound, h, count.astype(np.intp))
+    end = _window_end(lowest, low, high, known)
+    reported = high                                  # the scan's sample above the window: it turns
+    for margin in reversed(RAMP_MARGINS):            # the smallest margin that turns wins
+        longer = end * (1.0 + margin)
+        reported = np.where(~known & (longer < high) & (lowest(np.arange(stop.size), longer) > 0.0), longer, reported)
+    time[stop] = reported
+    return time.reshape(shape)
 
 
-def _ramp_lowest_pressure(w1: float, w2: float, wn: float, zeta: float, duration: float, c_w: float, c_a: float,
-                          pressure_after: float) -> float:
-    """The lowest load pressure [Pa] of the linear response to the ramp of :func:`ramp_lowest_speed`
-    (``duration > 0``): ``P_B = P_B2 + c_w (omega - omega_2) + c_a omega'`` (Eq. 12 solved), an affine
-    part plus a free response during the ramp (its extrema located between the closed-form ones
-    of its derivative), a free response about ``pressure_after`` = P_B2 after it."""
-    from hydrocreep.stick_slip import ResponseSignal
+def _last_stop_window(lowest: Any, bound: FloatArray, h: FloatArray,
+                      count: NDArray[np.intp]) -> tuple[FloatArray, FloatArray, NDArray[np.bool_]]:
+    """The bracket (low, high) of each point's last stop window's end, scanning the closed form
+    ``lowest(rows, T)`` down from ``bound`` at the spacing ``h``, :data:`RAMP_SCAN_BLOCK` samples
+    at a time; ``known`` marks the points whose ``high`` is already the answer (the sample above
+    the first stopping one did not keep the rotor turning either: only ``bound`` can)."""
+    n, width = bound.size, RAMP_SCAN_BLOCK
+    low, high, known = np.zeros(n), np.zeros(n), np.zeros(n, dtype=bool)
+    k = count - 1                                   # the next sample's index: T = k h
+    right_t, right_v = bound.copy(), lowest(np.arange(n), bound)
+    prev_t, prev_v = np.full(n, np.nan), np.full(n, np.nan)
+    rows = np.arange(n)
+    while rows.size:
+        ks = k[rows, None] - np.arange(width)[None, :]
+        valid = ks >= 0
+        left_t = np.maximum(ks, 0) * h[rows, None]
+        left_v = lowest(rows, left_t)
+        r_t = np.concatenate([right_t[rows, None], left_t[:, :-1]], axis=1)
+        r_v = np.concatenate([right_v[rows, None], left_v[:, :-1]], axis=1)
+        p_t = np.concatenate([prev_t[rows, None], r_t[:, :-1]], axis=1)
+        p_v = np.concatenate([prev_v[rows, None], r_v[:, :-1]], axis=1)
+        stops = valid & (left_v <= 0.0)
+        dip = valid & ~stops & (r_v < left_v) & (r_v < p_v)            # a sampled local minimum at r_t
+        vertex = np.zeros(left_t.shape)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            guess = r_t + h[rows, None] * 0.5 * (left_v - p_v) / (left_v - 2.0 * r_v + p_v)
+        vertex[dip] = np.clip(guess[dip], left_t[dip], p_t[dip])
+        vertex_stops = np.zeros(left_t.shape, dtype=bool)
+        if dip.any():
+            vertex_stops[dip] = lowest(np.broadcast_to(rows[:, None], dip.shape)[dip], vertex[dip]) <= 0.0
+        event = stops | vertex_stops
+        found = event.any(axis=1)
+        col = np.argmax(event, axis=1)
+        f, c = np.nonzero(found)[0], col[found]
+        at_left = stops[f, c]
+        done = rows[f]
+        low[done] = np.where(at_left, left_t[f, c], vertex[f, c])
+        high[done] = np.where(at_left, r_t[f, c], p_t[f, c])
+        known[done] = at_left & ~(r_v[f, c] > 0.0)
+        rest = ~found & valid[:, -1]
+        moving = rows[rest]
+        k[moving] -= width
+        right_t[moving], right_v[moving] = left_t[rest, -1], left_v[rest, -1]
+        prev_t[moving], prev_v[moving] = left_t[rest, -2], left_v[rest, -2]
+        rows = moving
+    return low, high, known
 
+
+def _window_end(lowest: Any, low: FloatArray, high: FloatArray, known: NDArray[np.bool_]) -> FloatArray:
+    """The end of each last stop window to :data:`RAMP_RTOL` of it, from a bracket with
+    ``lowest(low) <= 0 < lowest(high)`` (``known``: ``high`` returned as given): each round
+    samples :data:`RAMP_SECTIONS` - 1 interior durations and keeps the section right of the last
+    one that stops the rotor, so the invariant holds and the ``high`` returned keeps it turning.
+    Written here, not scipy.optimize's root finders, for two measured reasons: its bracketing
+    solvers are scalar (a point's Brent search took 2.5 ms in a Python loop) and
+    ``scipy.optimize.elementwise``, the array one, costs a second to import; a round advances
+    every point at once, and ten reach 1e-12 (16^-10)."""
+    from hydrocreep.errors import LimitError
+
+    low, high = low.copy(), high.copy()
+    inner = np.arange(1, RAMP_SECTIONS) / RAMP_SECTIONS
+    for _ in range(100):
+        (rows,) = np.nonzero(~known & (high - low > RAMP_RTOL * high))
+        if rows.size == 0:
+            return high
+        samples = low[rows, None] + (high[rows] - low[rows])[:, None] * inner
+        stops = lowest(rows, samples) <= 0.0
+        last = inner.size - 1 - np.argmax(stops[:, ::-1], axis=1)      # the last interior sample that stops
+        some, index = stops.any(axis=1), np.arange(rows.size)
+        after = np.where(last + 1 < inner.size, samples[index, np.minimum(last + 1, inner.size - 1)], high[rows])
+        low[rows] = np.where(some, samples[index, last], low[rows])
+        high[rows] = np.where(some, after, samples[:, 0])
+    raise LimitError("the shortest safe ramp's search did not converge in 100 rounds")
+
+
+def _ramp_lowest_pressure(w1: FloatArray, w2: FloatArray, wn: FloatArray, zeta: FloatArray, duration: FloatArray,
+                          c_w: FloatArray, c_a: FloatArray, pressure_after: FloatArray) -> FloatArray:
+    """The lowest load pressure [Pa] of the linear response to the ramp down of
+    :func:`ramp_lowest_speed` (arrays; ``duration > 0``, w2 < w1, zeta < 1):
+    ``P_B = P_B2 + c_w (omega - omega_2) + c_a omega'`` (Eq. 12 solved), during the ramp an
+    affine part of slope ``c_w g >= 0`` plus a free response, whose lowest value lies within the
+    ramp's first damped period (docs/derivations.md, section 16), at an end or at a zero of its
+    derivative between the closed-form zeros of its second; after it a free response about
+    ``pressure_after`` = P_B2."""
+    w1, w2, wn, zeta, duration, c_w, c_a, pressure_after = np.broadcast_arrays(
+        *(np.atleast_1d(np.asarray(x, dtype=float)) for x in (w1, w2, wn, zeta, duration, c_w, c_a, pressure_after)))
     x0, x1, g = _ramp_end_state(w1, w2, wn, zeta, duration)
     lag = 2.0 * zeta * g / wn
     e0, e1 = lag, -g
     e2 = -2.0 * zeta * wn * e1 - wn * wn * e0
-    during = ResponseSignal(pressure_after + c_w * (w1 - w2 - lag) + c_a * g, c_w * e0 + c_a * e1, c_w * e1 + c_a * e2,
-                            wn, zeta, c_w * g)
-    times = np.concatenate([[0.0, duration], during.extrema(duration)])
+    offset, slope = pressure_after + c_w * (w1 - w2 - lag) + c_a * g, c_w * g
+    y0, y1 = c_w * e0 + c_a * e1, c_w * e1 + c_a * e2
+    y2 = -2.0 * zeta * wn * y1 - wn * wn * y0
+    y3 = -2.0 * zeta * wn * y2 - wn * wn * y1
+
+    def value(t: FloatArray) -> FloatArray:
+        return offset + slope * t + _free(t, y0, y1, wn, zeta)
+
+    def rate(t: FloatArray) -> FloatArray:
+        return slope + _free(t, y1, y2, wn, zeta)
+
+    window = np.minimum(duration, TWO_PI / (wn * np.sqrt((1.0 - zeta) * (1.0 + zeta))))
+    first, spacing = dynamics.first_free_zero(y2, y3, wn, zeta)   # f'' = y'' vanishes there
+    knots = np.stack([np.zeros(window.shape), np.minimum(first, window), np.minimum(first + spacing, window), window])
+    rates = rate(knots)
+    lowest = np.minimum(offset + y0, value(window))          # at the ramp's start and the window's end
+    dips = (rates[:-1] < 0.0) & (rates[1:] >= 0.0)            # f' rises through 0 between knots: a minimum
+    if dips.any():                                           # f' is monotone between the knots: bisected
+        (_, row) = np.nonzero(dips)
+        low, high = knots[:-1][dips], knots[1:][dips]
+        for _ in range(EXTREMUM_HALVINGS):
+            middle = 0.5 * (low + high)
+            rising = slope[row] + _free(middle, y1[row], y2[row], wn[row], zeta[row]) > 0.0
+            low, high = np.where(rising, low, middle), np.where(rising, middle, high)
+        middle = 0.5 * (low + high)
+        inside = offset[row] + slope[row] * middle + _free(middle, y0[row], y1[row], wn[row], zeta[row])
+        np.minimum.at(lowest, row, inside)
     x2 = -2.0 * zeta * wn * x1 - wn * wn * x0
-    after = pressure_after + _free_lowest(c_w * x0 + c_a * x1, c_w * x1 + c_a * x2, wn, zeta)
-    return min(float(np.min(during(times))), after)
+    return np.minimum(lowest, pressure_after + free_lowest(c_w * x0 + c_a * x1, c_w * x1 + c_a * x2, wn, zeta))
 
 
 @dataclass(frozen=True)
@@ -595,21 +703,23 @@ def ramp_down_time(assessment: CreepAssessment, transformer: Transformer, fluid:
     reason[~np.broadcast_to(np.asarray(constant_flow, dtype=bool), shape)] = "throttle"
     reason[~(p.damping_ratio > 0.0)] = "unstable"
     step = _step(p, to_flow)
-    for k in np.ndindex(shape):
-        if reason[k]:
-            continue
-        w1, w2, wn, zeta = (float(x[k]) for x in (p.steady_speed, final_speed, p.natural_frequency, p.damping_ratio))
-        time[k] = 0.0 if zeta >= 1.0 else shortest_safe_ramp(w1, w2, wn, zeta)
-        pressure_after = float(p.steady_load_pressure[k] - p.pressure_per_speed[k] * (w1 - w2))
-        # The ramp's response is the mean of the step's delayed over the ramp (the model is
-        # linear), and P_B is affine in it: its lowest is at least the least of the step's and
-        # the steady P_B1 > 0 before it. Where the step's stays above 0, so does the ramp's, and
-        # the ramp's own extrema (the cost of this loop) are not needed to know it.
-        step_pressure = float(step.lowest_load_pressure[k])
-        lowest_pressure[k] = (step_pressure if time[k] == 0.0 or step_pressure >= 0.0 else _ramp_lowest_pressure(
-            w1, w2, wn, zeta, float(time[k]), float(p.pressure_per_speed[k]), float(p.pressure_per_rate[k]),
-            pressure_after))
-        if held[k] and not lowest_pressure[k] >= 0.0:
-            reason[k] = "cavitates"
+    valid = (reason == "").ravel()
+    time.flat[np.nonzero(valid & (p.damping_ratio >= 1.0).ravel())[0]] = 0.0   # no undershoot: a step keeps it turning
+    lowest_pressure.flat[np.nonzero(valid)[0]] = step.lowest_load_pressure.ravel()[valid]
+    (under,) = np.nonzero(valid & (p.damping_ratio < 1.0).ravel())
+    w1, w2, wn, zeta = (np.ravel(x)[under] for x in (p.steady_speed, final_speed, p.natural_frequency, p.damping_ratio))
+    shortest = shortest_safe_ramp(w1, w2, wn, zeta)
+    time.flat[under] = shortest
+    # The ramp's response is the mean of the step's delayed over the ramp (the model is linear),
+    # and P_B is affine in it: its lowest is at least the least of the step's and the steady
+    # P_B1 > 0 before it. Where the step's stays above 0, so does the ramp's, and the ramp's own
+    # extrema are not needed to know it.
+    own = (shortest > 0.0) & ~(np.ravel(step.lowest_load_pressure)[under] >= 0.0)
+    if own.any():
+        c_w, c_a, P_B1 = (np.ravel(x)[under][own] for x in (p.pressure_per_speed, p.pressure_per_rate,
+                                                             p.steady_load_pressure))
+        lowest_pressure.flat[under[own]] = _ramp_lowest_pressure(
+            w1[own], w2[own], wn[own], zeta[own], shortest[own], c_w, c_a, P_B1 - c_w * (w1[own] - w2[own]))
+    reason[held & (reason == "") & ~(lowest_pressure >= 0.0)] = "cavitates"
     time[reason != ""] = np.nan
     return RampDownTime(time, to_flow, lowest_pressure, reason)

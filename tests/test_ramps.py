@@ -535,3 +535,56 @@ def test_a_ramps_lowest_load_pressure_is_above_the_steps_or_the_steady_one() -> 
                 assert lowest >= bound - 1e-6 * abs(bound)
                 checked += 1
     assert checked > 100
+
+
+def reference_ramp_lowest_pressure(m: Machine, Q2: float, duration: float) -> float:
+    """The lowest load pressure of the linear model (Eq. 10 + 12, P_B free to go negative) over a
+    linear ramp of the demand from m.Q_B to Q2 lasting ``duration`` and three natural periods
+    after it, from the steady state: the least of P_B at the ramp's ends and at its troughs
+    (events dP_B/dt = 0, rising), integrated with solve_ivp (DOP853, rtol 1e-12)."""
+    _, b = m.displacements
+    period = TWO_PI / math.sqrt(b * b * (1 + m.C_f) / (TWO_PI**2 * m.J * m.beta * m.V0))
+    rate = (Q2 - m.Q_B) / duration
+
+    def during(t: float, y: np.ndarray) -> tuple[float, float]:
+        return m.rates(y[0], y[1], m.Q_B + rate * t)
+
+    def after(_: float, y: np.ndarray) -> tuple[float, float]:
+        return m.rates(y[0], y[1], Q2)
+
+    def trough_of(f: Callable) -> Callable:
+        def trough(t: float, y: np.ndarray) -> float:
+            return f(t, y)[1]
+        trough.direction = 1.0   # type: ignore[attr-defined]
+        return trough
+
+    options = {"method": "DOP853", "rtol": 1e-12, "atol": [1e-10, 1e-4]}
+    start = list(m.steady(m.Q_B))
+    ramp = solve_ivp(during, (0.0, duration), start, events=[trough_of(during)], **options)
+    rest = solve_ivp(after, (0.0, 3 * period), list(ramp.y[:, -1]), events=[trough_of(after)], **options)
+    return min([start[1], float(ramp.y[1, -1]), *(float(y[1]) for y in ramp.y_events[0]),
+                *(float(y[1]) for y in rest.y_events[0])])
+
+
+@pytest.mark.parametrize("periods", [0.3, 0.8, 1.7, 4.2])
+def test_a_ramps_lowest_load_pressure_is_the_integrated_one(periods: float) -> None:
+    """The lowest P_B of a ramp down, taken within the ramp's first damped period and after it
+    (docs/derivations.md, section 16), against the integration over the whole ramp: ramps of a
+    fraction of a period to four periods, from 80 L/min to 20 L/min, where the step takes P_B
+    below 0. Tolerance 1e-8 of the 13 MPa swing: the integration's troughs are good to ~1e-10."""
+    from hydrocreep import load_changes as lc
+    from hydrocreep.assessment import assess
+
+    m = Machine(Q_B=80 / 60000)
+    Q2 = 20 / 60000
+    t, f, c = m.inputs()
+    p = lc._Point.of(assess(t, f, c), t, f, c)
+    w1 = float(p.steady_speed)
+    w2 = float(p.steady_speed + p.speed_per_flow * (Q2 - p.load_flow))
+    wn, zeta = float(p.natural_frequency), float(p.damping_ratio)
+    duration = periods * TWO_PI / (wn * math.sqrt(1 - zeta * zeta))
+    after = float(p.steady_load_pressure - p.pressure_per_speed * (w1 - w2))
+    lowest = lc._ramp_lowest_pressure(w1, w2, wn, zeta, duration, float(p.pressure_per_speed),
+                                      float(p.pressure_per_rate), after)
+    expected = reference_ramp_lowest_pressure(m, Q2, duration)
+    assert float(lowest[0]) == pytest.approx(expected, abs=1e-8 * 13e6)
