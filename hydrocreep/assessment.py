@@ -30,7 +30,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from hydrocreep import creep, dynamics, geometry
-from hydrocreep.design import Fluid, OperatingConditions, Transformer
+from hydrocreep.design import Fluid, OperatingConditions, Transformer, field_names
 
 __all__ = ["QUANTITY_UNITS", "CreepAssessment", "Verdict", "assess"]
 
@@ -155,14 +155,14 @@ class CreepAssessment:
         bad = np.zeros(self.shape, dtype=bool)
         for values in core:
             bad |= ~np.isfinite(values)
-        judged = np.isin(self.verdict_code, (_CODE[Verdict.STABLE], _CODE[Verdict.CREEPS]))
+        judged = (self.verdict_code == _CODE[Verdict.STABLE]) | (self.verdict_code == _CODE[Verdict.CREEPS])
         with np.errstate(invalid="ignore"):
             underdamped = judged & (self.damping_ratio < 1.0)
         bad |= underdamped & ~np.isfinite(self.creep_index)
         return bad
 
     def __getitem__(self, index: object) -> CreepAssessment:
-        return CreepAssessment(**{f.name: getattr(self, f.name)[index] for f in fields(self)})
+        return CreepAssessment(**{name: getattr(self, name)[index] for name in field_names(CreepAssessment)})
 
 
 def _expanded(values: FloatArray, shape: tuple[int, ...]) -> FloatArray:

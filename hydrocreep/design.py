@@ -14,7 +14,7 @@ from typing import Any, TypeVar
 import numpy as np
 from numpy.typing import ArrayLike
 
-__all__ = ["Fluid", "OperatingConditions", "Transformer", "point_of", "rows_of"]
+__all__ = ["Fluid", "OperatingConditions", "Transformer", "field_names", "point_of", "rows_of"]
 
 _Item = TypeVar("_Item")
 
@@ -86,6 +86,18 @@ class OperatingConditions:
     load_flow: ArrayLike
 
 
+_FIELD_NAMES: dict[type, tuple[str, ...]] = {}
+
+
+def field_names(cls: type) -> tuple[str, ...]:
+    """The field names of a dataclass, once per class (``dataclasses.fields`` filters them anew
+    at every call, which slicing per-point results for 1,000 designs paid for thousands of times)."""
+    names = _FIELD_NAMES.get(cls)
+    if names is None:
+        names = _FIELD_NAMES[cls] = tuple(f.name for f in dataclasses.fields(cls))
+    return names
+
+
 def point_of(item: _Item, index: int) -> _Item:
     """Point ``index`` of an input whose fields hold one value per point, as floats; a field
     given once (a scalar or a one-element array) is every point's, and ``None`` stays ``None``."""
@@ -95,8 +107,8 @@ def point_of(item: _Item, index: int) -> _Item:
         flat = np.asarray(field, dtype=float).ravel()
         return float(flat[index if flat.size > 1 else 0])
 
-    return dataclasses.replace(item, **{f.name: value(getattr(item, f.name))  # type: ignore[type-var]
-                                        for f in dataclasses.fields(item)})  # type: ignore[arg-type]
+    return dataclasses.replace(item, **{name: value(getattr(item, name))  # type: ignore[type-var]
+                                        for name in field_names(type(item))})
 
 
 def rows_of(item: _Item, rows: Any) -> _Item:
@@ -105,5 +117,5 @@ def rows_of(item: _Item, rows: Any) -> _Item:
     def value(field: Any) -> Any:
         return np.asarray(field)[rows] if field is not None and np.ndim(field) else field
 
-    return dataclasses.replace(item, **{f.name: value(getattr(item, f.name))  # type: ignore[type-var]
-                                        for f in dataclasses.fields(item)})  # type: ignore[arg-type]
+    return dataclasses.replace(item, **{name: value(getattr(item, name))  # type: ignore[type-var]
+                                        for name in field_names(type(item))})

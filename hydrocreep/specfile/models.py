@@ -32,6 +32,10 @@ from hydrocreep.parameters import BY_PATH, QUANTITIES
 from hydrocreep.simulation_options import Cavitation
 from hydrocreep.specfile.fields import declared, declared_bounds, fraction, number, quantity, quantity_range
 
+#: Each transformer quantity's solver field and the parts of its dotted path in a spec
+#: (:mod:`hydrocreep.parameters`, target ``transformer``), split once.
+_TRANSFORMER_PATHS = tuple((q.field, tuple(q.path.split("."))) for q in QUANTITIES if q.target == "transformer")
+
 __all__ = [
     "DesignSpec",
     "FluidSpec",
@@ -531,13 +535,11 @@ class DesignSpec(_SpecModel):
         """The machine in SI, as the solver takes it: each of its quantities
         (:mod:`hydrocreep.parameters`, target ``transformer``) read at its dotted path."""
         values: dict[str, Any] = {}
-        for q in QUANTITIES:
-            if q.target != "transformer":
-                continue
+        for name, parts in _TRANSFORMER_PATHS:
             holder: Any = self
-            for part in q.path.split("."):
+            for part in parts:
                 holder = getattr(holder, part)
-            values[q.field] = holder
+            values[name] = holder
         return Transformer(**values)
 
     def point_inputs(self, index: int) -> tuple[Transformer, Fluid, OperatingConditions]:

@@ -81,11 +81,31 @@ def _construct_bool(loader: Any, node: yaml.ScalarNode) -> bool:
     return text == "true"
 
 
-class _SpecLoader(_BaseLoader):
+#: The tags resolved so far, by (node kind, plain value, implicit flags): the resolvers below
+#: depend on nothing else (no path resolvers), and libyaml's composer calls back into Python's
+#: regular expressions for every key and value (a tenth of reading a spec). Bounded.
+_RESOLVED: dict[tuple[Any, Any, Any], str] = {}
+_RESOLVED_MAX = 4096
+
+
+class _CachedResolver:
+    """``resolve`` of PyYAML's resolver, remembered (:data:`_RESOLVED`)."""
+
+    def resolve(self, kind: Any, value: Any, implicit: Any) -> str:
+        key = (kind, value, implicit)
+        tag = _RESOLVED.get(key)
+        if tag is None:
+            tag = super().resolve(kind, value, implicit)  # type: ignore[misc]
+            if len(_RESOLVED) < _RESOLVED_MAX:
+                _RESOLVED[key] = tag
+        return tag
+
+
+class _SpecLoader(_CachedResolver, _BaseLoader):
     """Safe loader with YAML 1.2's core schema (libyaml's parser where installed)."""
 
 
-class _MarkingLoader(yaml.SafeLoader):
+class _MarkingLoader(_CachedResolver, yaml.SafeLoader):
     """The same schema in PyYAML's Python composer, which also records where each alias used
     as a mapping key stands (libyaml's composer hands back the anchored node and forgets the
     alias). Used only to locate a duplicate key made through an alias."""
@@ -191,8 +211,10 @@ def read_text(path: str | os.PathLike[str], kind: TextKind = SPEC_TEXT) -> str:
         return SpecError([SpecProblem(name, line, "", message)])
 
     try:
-        if os.path.exists(name) and not os.path.isdir(name) and not stat.S_ISREG(os.stat(name).st_mode):
-            # a FIFO or a device would block or never end
+        mode = os.stat(name).st_mode
+        if stat.S_ISDIR(mode):
+            raise IsADirectoryError
+        if not stat.S_ISREG(mode):  # a FIFO or a device would block or never end
             raise problem("is not a regular file")
         with open(name, "rb") as handle:
             size = os.fstat(handle.fileno()).st_size
@@ -277,6 +299,9 @@ class _Builder:
         return SpecError([SpecProblem(self.file, node.start_mark.line + 1, format_field(path), message)])
 
     def build(self, node: yaml.Node, path: Path) -> Any:
+        if node.tag == _STR_TAG and type(node) is yaml.ScalarNode and self.nodes < MAX_NODES:
+            self.nodes += 1  # a text, most of a spec's values: :meth:`_build` in short
+            return node.value
         if isinstance(node, yaml.CollectionNode):
             if id(node) in self.active:
                 raise self.fail(node, path, "an alias refers to the value that contains it (a recursive document)")
@@ -341,24 +366,27 @@ class _Builder:
                 continue
             aliased = id(key_node) in self.keys_built
             key = self.build_key(key_node, path)
+            child = (*path, key)
             if key in explicit:
-                first = self.source.line_of((*path, key))
+                first = self.source.line_of(child)
                 line = key_node.start_mark.line + 1
                 if aliased:
                     if alias_lines is None:
                         raise _AliasedDuplicate
                     line = alias_lines.get((id(node), position), line)
                 raise SpecError([SpecProblem(
-                    self.file, line, format_field((*path, key)),
+                    self.file, line, format_field(child),
                     f"duplicate key {excerpt(key)!r} (first given on line {first})",
                 )])
-            self.source.locations[(*path, key)] = (self.file, key_node.start_mark.line + 1)
-            explicit[key] = self.build(value_node, (*path, key))
+            self.source.locations[child] = (self.file, key_node.start_mark.line + 1)
+            explicit[key] = self.build(value_node, child)
         return {**merged, **explicit}
 
     def build_key(self, node: yaml.Node, path: Path) -> str:
         self.nodes += 1
         self.keys_built.add(id(node))
+        if node.tag == _STR_TAG and type(node) is yaml.ScalarNode:  # a plain text key, nearly all of them
+            return str(node.value)
         if not isinstance(node, yaml.ScalarNode):
             raise self.fail(node, path, "a key must be plain text, not a mapping or a list")
         key = self.build_scalar(node, path)
