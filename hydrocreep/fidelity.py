@@ -29,7 +29,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -39,12 +39,16 @@ from hydrocreep.assessment import Verdict
 from hydrocreep.design import Fluid, OperatingConditions, Transformer, point_of, rows_of
 from hydrocreep.simulation_options import FIDELITIES, Cavitation, Fidelity, LoadModel
 
+#: The verdicts with a start-up to simulate (the others say there is none).
+STARTING = (Verdict.STABLE, Verdict.CREEPS)
+
 __all__ = [
     "ANGLE_GRID",
     "CLUSTER_BLOCK",
     "FIDELITIES",
     "HORIZON_PERIODS",
     "MARGIN_RTOL",
+    "STARTING",
     "EngineJudgement",
     "breakaway_limit",
     "engine_margin",
@@ -83,15 +87,12 @@ class EngineJudgement:
     ``breakaway``, or ``""`` where there is no start-up); with pistons the worst breakaway
     angle [rad] and the angle ranges [rad, within one pitch] where the rotor cannot break away."""
 
-    verdict: Verdict | str  # given by its value or as the member; always the member after __post_init__
+    verdict: Verdict
     margin: float = math.nan
     limited_by: str = ""
     angle: float = math.nan
     no_breakaway: tuple[tuple[float, float], ...] = ()
     no_breakaway_fraction: float = 0.0
-
-    def __post_init__(self) -> None:  # a verdict given by its value is the member (equal to it)
-        object.__setattr__(self, "verdict", Verdict(self.verdict))
 
 
 def _horizon(natural_frequency: float) -> float:
@@ -176,9 +177,9 @@ def _system_judgement(system: Any, cavitation: Cavitation, with_margin: bool, ga
         return bool(simulate_stick_slip(_scaled(system, factor), horizon, cavitation, until_stop=True).stop_times)
 
     if not with_margin:
-        return EngineJudgement("creeps" if stops(1.0) else "stable")
+        return EngineJudgement(Verdict.CREEPS if stops(1.0) else Verdict.STABLE)
     margin, limited_by = engine_margin(stops, breakaway_limit(system), gate=gate)
-    return EngineJudgement("stable" if margin >= 1.0 else "creeps", margin, limited_by)
+    return EngineJudgement(Verdict.STABLE if margin >= 1.0 else Verdict.CREEPS, margin, limited_by)
 
 
 def nonlinear_passes(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions, gate: float,
@@ -198,16 +199,16 @@ def nonlinear_passes(transformer: Transformer, fluid: Fluid, conditions: Operati
 
 
 def nonlinear_verdicts(
-    transformer: Transformer, fluid: Fluid, conditions: OperatingConditions, linear: list[str],
+    transformer: Transformer, fluid: Fluid, conditions: OperatingConditions, linear: Sequence[Verdict],
     cavitation: Cavitation | list[Cavitation] = Cavitation.CAVITY,
-) -> list[str]:
+) -> list[Verdict]:
     """The verdict of each point (fields arrays of one length, or scalars) by the exact engine
     (:func:`nonlinear_judgements` without the margins)."""
     return [j.verdict for j in nonlinear_judgements(transformer, fluid, conditions, linear, cavitation, False)]
 
 
 def nonlinear_judgements(
-    transformer: Transformer, fluid: Fluid, conditions: OperatingConditions, linear: list[str],
+    transformer: Transformer, fluid: Fluid, conditions: OperatingConditions, linear: Sequence[Verdict],
     cavitation: Cavitation | list[Cavitation] = Cavitation.CAVITY, with_margin: bool = True, gates: list[float] | None = None,
 ) -> list[EngineJudgement]:
     """:func:`nonlinear_judgement` of each point; ``cavitation`` one model, or one a point.
@@ -218,7 +219,7 @@ def nonlinear_judgements(
     models = [cavitation] * len(linear) if isinstance(cavitation, str) else cavitation
     out = []
     for index, verdict in enumerate(linear):
-        if verdict in ("stable", "creeps"):   # the others have no start-up to simulate
+        if verdict in STARTING:   # the others have no start-up to simulate
             system = SlideSystem.from_design(point_of(transformer, index), point_of(fluid, index),
                                              point_of(conditions, index))
             wn = system.natural_frequency
@@ -245,7 +246,7 @@ def throttle_judgement(transformer: Transformer, fluid: Fluid, conditions: Opera
 
     system = SlideSystem.from_design(transformer, fluid, conditions)
     if not system.breaks_away:
-        return EngineJudgement("no-breakaway")
+        return EngineJudgement(Verdict.NO_BREAKAWAY)
     horizon = _horizon(system.natural_frequency)
     load = _throttle(coefficient)
 
@@ -253,13 +254,13 @@ def throttle_judgement(transformer: Transformer, fluid: Fluid, conditions: Opera
         return bool(simulate_numerically(_scaled(system, factor), horizon, load=load).stop_times)
 
     if not with_margin:
-        return EngineJudgement("creeps" if stops(1.0) else "stable")
+        return EngineJudgement(Verdict.CREEPS if stops(1.0) else Verdict.STABLE)
     margin, limited_by = engine_margin(stops, breakaway_limit(system), gate=gate)
-    return EngineJudgement("stable" if margin >= 1.0 else "creeps", margin, limited_by)
+    return EngineJudgement(Verdict.STABLE if margin >= 1.0 else Verdict.CREEPS, margin, limited_by)
 
 
 def throttle_verdict(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions, coefficient: float,
-                     pistons: bool = False) -> str:
+                     pistons: bool = False) -> Verdict:
     """The verdict of :func:`throttle_judgement`, or with ``pistons`` of :func:`piston_judgement`."""
     if pistons:
         return piston_judgement(transformer, fluid, conditions, throttle=coefficient, with_margin=False).verdict
@@ -398,10 +399,10 @@ def piston_judgement(transformer: Transformer, fluid: Fluid, conditions: Operati
 
     ranges, fraction = no_breakaway_angles(transformer, fluid, conditions)
     if fraction >= 1.0:
-        return EngineJudgement("no-breakaway", 0.0, "breakaway", math.nan, ranges, fraction)
+        return EngineJudgement(Verdict.NO_BREAKAWAY, 0.0, "breakaway", math.nan, ranges, fraction)
     angle, stops, _ = worst_angle(transformer, fluid, conditions, cavitation=cavitation, throttle=throttle)
     if not with_margin:
-        verdict = "creeps" if stops else "no-breakaway" if fraction > 0 else "stable"
+        verdict = Verdict.CREEPS if stops else Verdict.NO_BREAKAWAY if fraction > 0 else Verdict.STABLE
         return EngineJudgement(verdict, angle=angle, no_breakaway=ranges, no_breakaway_fraction=fraction)
     system = SlideSystem.from_design(transformer, fluid, conditions)
     D_A, _ = PistonPorts(piston_layout(transformer, float(np.asarray(conditions.swash_angle))))(angle)
@@ -411,18 +412,18 @@ def piston_judgement(transformer: Transformer, fluid: Fluid, conditions: Operati
         return piston_start(transformer, fluid, conditions, angle, cavitation, factor, throttle)[0]
 
     margin, limited_by = engine_margin(stops_at, limit, gate=gate)
-    verdict = "creeps" if stops or margin < 1.0 else "no-breakaway" if fraction > 0 else "stable"
+    verdict = Verdict.CREEPS if stops or margin < 1.0 else Verdict.NO_BREAKAWAY if fraction > 0 else Verdict.STABLE
     return EngineJudgement(verdict, margin, limited_by, angle, ranges, fraction)
 
 
-def piston_judgements(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions, linear: list[str],
+def piston_judgements(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions, linear: Sequence[Verdict],
                       cavitation: Cavitation | list[Cavitation] = Cavitation.CAVITY, with_margin: bool = True,
                       gates: list[float] | None = None) -> list[EngineJudgement]:
     """:func:`piston_judgement` of each point (fields arrays of one length)."""
     models = [cavitation] * len(linear) if isinstance(cavitation, str) else cavitation
     out = []
     for index, verdict in enumerate(linear):
-        if verdict not in ("stable", "creeps"):
+        if verdict not in STARTING:
             out.append(EngineJudgement(verdict))
             continue
         out.append(piston_judgement(point_of(transformer, index), point_of(fluid, index),
@@ -432,7 +433,7 @@ def piston_judgements(transformer: Transformer, fluid: Fluid, conditions: Operat
 
 
 def piston_verdicts(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
-                    linear: list[str], cavitation: Cavitation | list[Cavitation] = Cavitation.CAVITY) -> tuple[list[str], list[float]]:
+                    linear: Sequence[Verdict], cavitation: Cavitation | list[Cavitation] = Cavitation.CAVITY) -> tuple[list[Verdict], list[float]]:
     """The discrete-piston verdict of each point at its worst breakaway angle, and that angle."""
     found = piston_judgements(transformer, fluid, conditions, linear, cavitation, with_margin=False)
     return [j.verdict for j in found], [j.angle for j in found]
@@ -443,14 +444,14 @@ CLUSTER_BLOCK = 16
 
 
 def _block_judgements(fidelity: Fidelity, transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
-                      linear: list[str], cavitation: list[Cavitation], gates: list[float] | None = None) -> list[EngineJudgement]:
+                      linear: Sequence[Verdict], cavitation: list[Cavitation], gates: list[float] | None = None) -> list[EngineJudgement]:
     if fidelity == "nonlinear":
         return nonlinear_judgements(transformer, fluid, conditions, linear, cavitation, gates=gates)
     return piston_judgements(transformer, fluid, conditions, linear, cavitation, gates=gates)
 
 
 def fidelity_judgements(fidelity: Fidelity, transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
-                        linear: list[str], cavitation: list[Cavitation], map_chunks: Any = None,
+                        linear: Sequence[Verdict], cavitation: list[Cavitation], map_chunks: Any = None,
                         gates: list[float] | None = None) -> list[EngineJudgement]:
     """:func:`nonlinear_judgements` or :func:`piston_judgements` of points whose fields are arrays
     of one length (``cavitation``: each point's model, ``gates`` its ``min_margin``); with ``map_chunks`` (see
@@ -460,8 +461,8 @@ def fidelity_judgements(fidelity: Fidelity, transformer: Transformer, fluid: Flu
         return _block_judgements(fidelity, transformer, fluid, conditions, linear, cavitation, gates)
     blocks = [np.arange(start, min(start + CLUSTER_BLOCK, len(linear))) for start in range(0, len(linear), CLUSTER_BLOCK)]
     arguments = [(fidelity, rows_of(transformer, rows), rows_of(fluid, rows), rows_of(conditions, rows),
-                  [linear[k] for k in rows], [cavitation[k] for k in rows],
-                  None if gates is None else [gates[k] for k in rows]) for rows in blocks]
+                  [linear[int(k)] for k in rows], [cavitation[int(k)] for k in rows],
+                  None if gates is None else [gates[int(k)] for k in rows]) for rows in blocks]
     found: list[EngineJudgement] = []
     for block in map_chunks(_block_judgements, arguments):
         found.extend(block)
@@ -469,8 +470,8 @@ def fidelity_judgements(fidelity: Fidelity, transformer: Transformer, fluid: Flu
 
 
 def fidelity_verdicts(fidelity: Fidelity, transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
-                      linear: list[str], map_chunks: Any = None,
-                      cavitation: list[Cavitation] | None = None) -> tuple[list[str], list[float]]:
+                      linear: Sequence[Verdict], map_chunks: Any = None,
+                      cavitation: list[Cavitation] | None = None) -> tuple[list[Verdict], list[float]]:
     """The verdicts and worst angles (NaN for ``nonlinear``) of :func:`fidelity_judgements`."""
     models = cavitation if cavitation is not None else [Cavitation.CAVITY] * len(linear)
     found = fidelity_judgements(fidelity, transformer, fluid, conditions, linear, models, map_chunks)

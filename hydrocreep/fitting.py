@@ -32,6 +32,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from hydrocreep.assessment import Verdict
 from hydrocreep.errors import InputError
 from hydrocreep.parameters import BY_PATH, with_role
 from hydrocreep.rig import MeasuredRun
@@ -329,7 +330,7 @@ def fitted_spec_problems(text: str, file: str, extends_root: str | None = None) 
     found = [str(problem) for problem in point_problems(design)]
     for index, point in enumerate(loaded.spec.operating_points):
         verdict = design.verdict_of(index)
-        if verdict in ("invalid-friction", "no-breakaway"):
+        if verdict in (Verdict.INVALID_FRICTION, Verdict.NO_BREAKAWAY):
             found.append(f"{file}: operating point {point.name!r} would be {verdict} with the fitted values")
     return found
 

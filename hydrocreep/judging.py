@@ -21,6 +21,7 @@ from hydrocreep.assessment import CreepAssessment, Verdict, assess
 from hydrocreep.design import Fluid, OperatingConditions, Transformer, point_of, rows_of
 from hydrocreep.errors import HydrocreepError, InputError
 from hydrocreep.fidelity import (
+    STARTING,
     EngineJudgement,
     fidelity_judgements,
     nonlinear_passes,
@@ -66,12 +67,12 @@ class DesignJudgement:
     advice: dict[int, list[Any]] = field(default_factory=dict)
     #: the fidelity the gate used, and each computed fidelity's verdict per point
     fidelity: Fidelity = Fidelity.LINEAR
-    verdicts: dict[str, list[str]] = field(default_factory=dict)
+    verdicts: dict[Fidelity, list[Verdict]] = field(default_factory=dict)
     #: with the piston fidelity, each point's worst breakaway angle [rad] (NaN elsewhere)
     worst_angles: list[float] = field(default_factory=list)
     #: each computed fidelity's margin k* per point (:mod:`hydrocreep.fidelity`; the linear one is
     #: Z/Z0), and what limits the gating fidelity's: ``creep``, ``breakaway`` or ``""``
-    margins: dict[str, np.ndarray] = field(default_factory=dict)
+    margins: dict[Fidelity, np.ndarray] = field(default_factory=dict)
     margin_limited_by: list[str] = field(default_factory=list)
     #: with the piston fidelity, each point's (angle ranges [rad], fraction of a pitch) at which
     #: the rotor cannot break away
@@ -159,12 +160,12 @@ class DesignJudgement:
         (the rotor cannot break away with a larger impulse); ``""`` without a start-up."""
         if self.margin_limited_by:
             return self.margin_limited_by[index]
-        return "creep" if self.assessment.verdict(index).value in ("stable", "creeps") else ""
+        return "creep" if self.assessment.verdict(index) in STARTING else ""
 
     def verdict_of(self, index: int) -> Verdict:
         """The point's verdict at the fidelity the gate used."""
         if self.fidelity in self.verdicts:
-            return Verdict(self.verdicts[self.fidelity][index])
+            return self.verdicts[self.fidelity][index]
         return self.assessment.verdict(index)
 
     @property
@@ -405,27 +406,27 @@ def judge_specs(
                                         conditions)
     gates = [min_margin if min_margin is not None else item.spec.gate.min_margin for item in loaded]
     passed = assessment.passed(np.repeat(gates, counts))
-    linear = [verdict.value for verdict in assessment.verdicts()]
-    verdicts = {"linear": linear}
+    linear: list[Verdict] = list(assessment.verdicts())
+    verdicts = {Fidelity.LINEAR: linear}
     worst_angles: list[float] = [math.nan] * len(linear)
-    margins = {"linear": np.asarray(assessment.margin, dtype=float)}
+    margins = {Fidelity.LINEAR: np.asarray(assessment.margin, dtype=float)}
     engine: list[EngineJudgement] = []
     ripples: list[Any] = []
     if fidelity != "linear":
         finite = ~assessment.non_finite()  # a point the closed form cannot assess is not simulated
-        checked = [v if finite[k] else "unstable" for k, v in enumerate(linear)]
+        checked = [v if finite[k] else Verdict.UNSTABLE for k, v in enumerate(linear)]
         cavitation = [item.spec.load.cavitation_model for item, count in zip(loaded, counts) for _ in range(count)]
         gate_per_point = np.repeat(gates, counts)
         engine = fidelity_judgements(fidelity, transformer, fluid, conditions, checked, cavitation, map_chunks,
                                      [float(g) for g in gate_per_point])
         engine = [j if finite[k] else EngineJudgement(linear[k]) for k, j in enumerate(engine)]
         _throttle_fidelity(loaded, counts, linear, engine, fidelity, gates)
-        verdicts[fidelity.value] = [j.verdict for j in engine]
-        margins[fidelity.value] = np.array([j.margin for j in engine], dtype=float)
+        verdicts[fidelity] = [j.verdict for j in engine]
+        margins[fidelity] = np.array([j.margin for j in engine], dtype=float)
         if fidelity == "piston":
             worst_angles = [j.angle for j in engine]
             ripples = _speed_ripples(loaded, counts, transformer, fluid, conditions)
-        passed = np.array([j.verdict == "stable" and j.margin >= gate_per_point[k] for k, j in enumerate(engine)],
+        passed = np.array([j.verdict is Verdict.STABLE and j.margin >= gate_per_point[k] for k, j in enumerate(engine)],
                           dtype=bool)
     floor, step_gates, ramp = _step_down(loaded, counts, assessment, transformer, fluid, conditions,
                                          fidelity == "nonlinear")
@@ -534,7 +535,7 @@ def _throttle_lowest_flows(loaded: Sequence[LoadedSpec], counts: list[int], asse
     return dataclasses.replace(assessment, lowest_stable_flow=flows)
 
 
-def _throttle_fidelity(loaded: Sequence[LoadedSpec], counts: list[int], linear: list[str],
+def _throttle_fidelity(loaded: Sequence[LoadedSpec], counts: list[int], linear: Sequence[Verdict],
                        engine: list[EngineJudgement], fidelity: Fidelity, gates: Sequence[float]) -> None:
     """The nonlinear and piston judgements of throttle-loaded points, with the real throttle (the
     bulk check ran on the linearised inputs)."""
@@ -545,7 +546,7 @@ def _throttle_fidelity(loaded: Sequence[LoadedSpec], counts: list[int], linear: 
         if item.spec.load.type == "throttle":
             coefficient = item.spec.load.throttle_coefficient
             for index in range(count):
-                if linear[offset + index] in ("stable", "creeps"):
+                if linear[offset + index] in STARTING:
                     point = solver_inputs(item.spec, index)
                     engine[offset + index] = (piston_judgement(*point, throttle=coefficient, gate=float(gate))
                                               if fidelity == "piston"
@@ -581,7 +582,7 @@ def _confirm_advice(judgements: list[DesignJudgement], inputs: tuple[Transformer
                     continue
                 if fidelity == Fidelity.PISTON:
                     judged = piston_judgement(*changed, cavitation, gate=design.min_margin)
-                    reaches = judged.verdict == "stable" and judged.margin >= design.min_margin
+                    reaches = judged.verdict is Verdict.STABLE and judged.margin >= design.min_margin
                 else:
                     reaches = nonlinear_passes(*changed, design.min_margin, cavitation)
                 if reaches:

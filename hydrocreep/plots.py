@@ -19,6 +19,7 @@ from typing import Any
 
 import numpy as np
 
+from hydrocreep.assessment import Verdict
 from hydrocreep.errors import HydrocreepError
 
 # The results drawn here, by name only: their modules import this one (for their plot method),
@@ -285,7 +286,7 @@ def plot_sweep(sweep: Sweep, path: Path) -> None:
     for boundary in boundaries:
         at = float(axis.to_display(boundary.value))
         axes.axvline(at, color=CREEPS, alpha=0.7, label=boundary_text(boundary))
-    creeping = np.array([v.value == "creeps" for v in np.ravel(sweep.assessment.verdicts())])
+    creeping = np.array([v is Verdict.CREEPS for v in np.ravel(sweep.assessment.verdicts())])
     spans = located_intervals(x, creeping, [axis.to_display(b.value) for b in boundaries])
     for number, (start, end) in enumerate(spans):
         axes.axvspan(start, end, color=CREEPS, alpha=0.1, gid="creeps", label="creeps" if number == 0 else None)

@@ -30,7 +30,7 @@ def verdict_passed(design: DesignJudgement, index: int) -> bool:
     the gating fidelity's margin at least ``min_margin``."""
     other_gates = design.probability_passed(index) and design.step_down_passed(index)
     return bool(design.passed[index]) or (not other_gates and (
-        design.verdict_of(index) == "stable" and design.margin_of(index) >= design.min_margin))
+        design.verdict_of(index) is Verdict.STABLE and design.margin_of(index) >= design.min_margin))
 
 
 def failure_rule_id(design: DesignJudgement, index: int) -> str:

@@ -386,8 +386,8 @@ def _summary(request: _Request, outcome: _Outcome, judge_verdict: Verdict,
     model, cavitation, trace, m, steady = request.model, request.cavitation, outcome.trace, outcome.metrics, outcome.steady
     stops = trace.stops_within(request.duration)
     verdict = Verdict.CREEPS if stops else Verdict.STABLE
-    if (cavitation == "clamp" and trace.clamped_time > 0 and model != "linear" and judge_verdict == "creeps"
-            and verdict == "stable"):
+    if (cavitation is Cavitation.CLAMP and trace.clamped_time > 0 and model is not Model.LINEAR
+            and judge_verdict is Verdict.CREEPS and verdict is Verdict.STABLE):
         warnings.append(SimulationNote("cavitation-prevents-creep"))
     if m.settled_beyond_window and not stops:
         warnings.append(SimulationNote("settling-beyond-window"))

@@ -513,24 +513,24 @@ def judge_chunk(spec: DesignSpec, tolerances: Sequence[Tolerance], sampler: Samp
         codes = judged.verdict_code.astype(np.int64)
         if fidelity != "linear":
             verdicts = _higher_fidelity(spec, draws.inputs, judged, fidelity)
-            codes = np.array([VERDICTS.index(Verdict(v)) for v in verdicts], dtype=np.int64)
+            codes = np.array([VERDICTS.index(v) for v in verdicts], dtype=np.int64)
         counts = np.bincount(codes, minlength=len(VERDICTS))
         found.append((counts, judged.margin, judged.lowest_stable_flow, judged.lowest_stable_speed,
                       (draws.rejected, draws.reasons)))
     return found
 
 
-def _higher_fidelity(spec: DesignSpec, inputs: Inputs, judged: CreepAssessment, fidelity: Fidelity) -> list[str]:
+def _higher_fidelity(spec: DesignSpec, inputs: Inputs, judged: CreepAssessment, fidelity: Fidelity) -> list[Verdict]:
     """Each draw's verdict by the exact engine (``nonlinear``) or the discrete-piston model at
     its worst breakaway angle (``piston``), as ``judge --fidelity`` gives it; a throttle load
     through the numerical engine with the real throttle (:mod:`hydrocreep.fidelity`)."""
     from hydrocreep.design import point_of
-    from hydrocreep.fidelity import nonlinear_verdicts, piston_verdicts, throttle_verdict
+    from hydrocreep.fidelity import STARTING, nonlinear_verdicts, piston_verdicts, throttle_verdict
 
-    linear = [v.value for v in judged.verdicts()]
+    linear = list(judged.verdicts())
     transformer, fluid, conditions = inputs
     if spec.load.type == "throttle":
-        return [v if v not in ("stable", "creeps") else throttle_verdict(
+        return [v if v not in STARTING else throttle_verdict(
                     point_of(transformer, k), point_of(fluid, k), point_of(conditions, k),
                     spec.load.throttle_coefficient, fidelity == "piston")
                 for k, v in enumerate(linear)]

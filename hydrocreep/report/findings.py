@@ -17,7 +17,7 @@ from hydrocreep.judging import DesignJudgement, JudgeReport
 from hydrocreep.report.load_changes import STEP_DOWN_REASONS
 from hydrocreep.report.safe_text import printable
 from hydrocreep.rules import RULE_IDS, failure_rule_id, verdict_passed
-from hydrocreep.simulation_options import Cavitation
+from hydrocreep.simulation_options import Cavitation, Fidelity
 
 __all__ = [
     "NO_TOLERANCES_NOTE",
@@ -304,9 +304,9 @@ def findings(report: JudgeReport) -> list[Finding]:
 def fidelity_difference(design: DesignJudgement, index: int) -> str | None:
     """Where the fidelity that gates says otherwise than the closed form, the sentence that
     says so; None where they agree (or only the closed form ran)."""
-    if design.fidelity == "linear":
+    if design.fidelity is Fidelity.LINEAR:
         return None
-    linear, other = design.verdicts["linear"][index], design.verdicts[design.fidelity][index]
+    linear, other = design.verdicts[Fidelity.LINEAR][index], design.verdicts[design.fidelity][index]
     if linear == other:
         return None
     return (f"the closed form says {linear}, {fidelity_phrase(design)} {other}; the gate uses the {design.fidelity} "

@@ -74,7 +74,7 @@ def judge_document(report: JudgeReport) -> dict[str, Any]:
                 "point": point.name,
                 "verdict": design.verdict_of(index),
                 "fidelity": design.fidelity,
-                "verdicts": {name: values[index] for name, values in design.verdicts.items()},
+                "verdicts": {name.value: values[index] for name, values in design.verdicts.items()},
                 **({"worst_start_angle": json_number(design.worst_angles[index])} if design.fidelity == "piston" else {}),
                 "passed": bool(design.passed[index]),
                 "min_margin": design.min_margin,
@@ -87,7 +87,7 @@ def judge_document(report: JudgeReport) -> dict[str, Any]:
                 entry[name] = json_number(getattr(assessment, name)[index])
             # the gating fidelity's margin k* (Z/Z0 at linear fidelity), and each computed one's
             entry["margin"] = json_number(design.margin_of(index))
-            entry["margins"] = {name: json_number(values[index]) for name, values in design.margins.items()}
+            entry["margins"] = {name.value: json_number(values[index]) for name, values in design.margins.items()}
             entry["margin_limited_by"] = design.limited_by(index) or None
             if design.step_down is not None:
                 entry.update(step_down_entry(design.step_down, index, loaded.spec.load.cavitation_model))
