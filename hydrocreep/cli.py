@@ -13,6 +13,7 @@ not be read or validated (the other files are still judged).
 # every start (typing.get_type_hints), and annotations kept as strings were compiled anew in
 # each run, 5 % of a judge; evaluated once at import, they come from the bytecode.
 import functools
+import gc
 import os
 import sys
 from collections.abc import Callable, Iterable, Sequence
@@ -1066,5 +1067,13 @@ def init(
     typer.echo(f"judge it with: hydrocreep judge {path}", err=True)
 
 
+#: The collector's first-generation threshold for a command (Python's default is 700). A judge of
+#: a folder keeps every spec it reads, tens of thousands of long-lived objects, and the default
+#: collected them over and over: a fifth of judging 1,000 specs (benchmarks/run.py). The objects
+#: are acyclic data, so collecting less often costs little memory.
+GC_THRESHOLD = (50_000, 20, 20)
+
+
 def main() -> None:
+    gc.set_threshold(*GC_THRESHOLD)
     app()

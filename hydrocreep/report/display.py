@@ -10,9 +10,9 @@ __all__ = ["degrees", "json_number", "litres_per_minute", "megapascal", "rpm", "
 def json_number(value: object) -> object:
     """A value as JSON can hold it: numpy scalars become Python numbers, and non-finite floats
     (NaN, inf) become None (null); the verdict beside them says why."""
+    if isinstance(value, float):  # a float or a numpy.float64 (a subclass), the common cases first
+        return float(value) if math.isfinite(value) else None
     kind = type(value)
-    if kind is float:  # the common case first (a report writes tens of thousands)
-        return value if math.isfinite(value) else None  # type: ignore[arg-type]
     if kind is int or kind is str or value is None:
         return value
     if hasattr(value, "item") and hasattr(value, "dtype"):  # a numpy scalar
