@@ -180,62 +180,66 @@ def ratio(numerator: Timing, denominator: Timing) -> str:
     return f"{numerator.wall / denominator.wall:.2f}x wall, {numerator.cpu / denominator.cpu:.2f}x CPU"
 
 
-def command_line(repeat: int) -> list[tuple[str, str]]:
-    executable = shutil.which("hydrocreep")
-    command = [executable] if executable else [sys.executable, "-m", "hydrocreep"]
-
-    def run(arguments: list[str]) -> Timing:
-        walls, cpus = [], []
-        for _ in range(repeat):
+def _interleaved(commands: dict[str, list[str]], repeat: int) -> dict[str, Timing]:
+    """:class:`Timing` of each command, run ``repeat`` times in turn (A, B, C, A, B, C, ...): the
+    machine's speed drifts over a minute, and commands timed one after the other would each
+    meet a different machine; taken in turn, every ratio compares runs of the same moments."""
+    walls: dict[str, list[float]] = {name: [] for name in commands}
+    cpus: dict[str, list[float]] = {name: [] for name in commands}
+    for _ in range(repeat):
+        for name, arguments in commands.items():
             before = resource.getrusage(resource.RUSAGE_CHILDREN)
             start = time.perf_counter()
             subprocess.run(arguments, cwd=REPO, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=False)
-            walls.append(time.perf_counter() - start)
+            walls[name].append(time.perf_counter() - start)
             after = resource.getrusage(resource.RUSAGE_CHILDREN)
-            cpus.append(after.ru_utime + after.ru_stime - before.ru_utime - before.ru_stime)
-        return Timing(statistics.median(walls), statistics.median(cpus))
+            cpus[name].append(after.ru_utime + after.ru_stime - before.ru_utime - before.ru_stime)
+    return {name: Timing(statistics.median(walls[name]), statistics.median(cpus[name])) for name in commands}
 
-    run([*command, "judge", "configs/prototype.yaml"])  # warm the file cache
-    judge = run([*command, "judge", "configs/prototype.yaml"])
-    numpy_only = run([sys.executable, "-c", "import numpy"])
+
+def command_line(repeat: int) -> list[tuple[str, str]]:
+    """The start-up rows: ``judge`` of one spec against ``import numpy`` and against
+    ``check-jsonschema`` validating the same file against the spec's JSON Schema (``hydrocreep
+    schema``, the least a checker of the file must do), and ``judge`` of 1,000 specs against
+    one; all taken in turn (:func:`_interleaved`)."""
+    executable = shutil.which("hydrocreep")
+    command = [executable] if executable else [sys.executable, "-m", "hydrocreep"]
+    validator = shutil.which("check-jsonschema")
+    with tempfile.TemporaryDirectory() as folder:
+        template = (REPO / "configs" / "prototype.yaml").read_text()
+        rng = np.random.default_rng(1)
+        designs = Path(folder, "designs")
+        designs.mkdir()
+        for i in range(1000):
+            text = template.replace("rotor_inertia: 0.01 kg*m^2", f"rotor_inertia: {rng.uniform(0.002, 0.2):.5f} kg*m^2")
+            text = text.replace("name: BIT swash-plate-rotating prototype", f"name: design {i}")
+            Path(designs, f"design-{i:04d}.yaml").write_text(text)
+        commands = {"judge": [*command, "judge", "configs/prototype.yaml"],
+                    "numpy": [sys.executable, "-c", "import numpy"],
+                    "many": [*command, "judge", str(designs), "--format", "json"],
+                    "one": [*command, "judge", "configs/prototype.yaml", "--format", "json"]}
+        if validator is not None:
+            schema = str(Path(folder, "spec.schema.json"))
+            subprocess.run([*command, "schema", "-o", schema], cwd=REPO, check=True, stdout=subprocess.DEVNULL,
+                           stderr=subprocess.DEVNULL)
+            commands["validator"] = [validator, "--schemafile", schema, "configs/prototype.yaml"]
+            subprocess.run(commands["validator"], cwd=REPO, check=True, stdout=subprocess.DEVNULL)  # the file is valid
+        _interleaved(commands, 1)  # warm the file cache
+        found = _interleaved(commands, repeat)
+    judge, numpy_only, many, one = found["judge"], found["numpy"], found["many"], found["one"]
     rows = [
         (f"`hydrocreep judge configs/prototype.yaml`, median of {repeat}", str(judge)),
         (f"`python -c \"import numpy\"`, median of {repeat}", str(numpy_only)),
         ("difference (goal: within 0.3 s)", f"{judge.wall - numpy_only.wall:+.3f} s"),
+        (f"`hydrocreep judge` of 1,000 spec files (2,000 points), median of {repeat}", str(many)),
+        ("`judge` of 1,000 spec files / of one, JSON, advice included (goal: within 4x)", ratio(many, one)),
     ]
-    with tempfile.TemporaryDirectory() as folder:
-        template = (REPO / "configs" / "prototype.yaml").read_text()
-        rng = np.random.default_rng(1)
-        for i in range(1000):
-            text = template.replace("rotor_inertia: 0.01 kg*m^2", f"rotor_inertia: {rng.uniform(0.002, 0.2):.5f} kg*m^2")
-            text = text.replace("name: BIT swash-plate-rotating prototype", f"name: design {i}")
-            Path(folder, f"design-{i:04d}.yaml").write_text(text)
-        many = run([*command, "judge", folder, "--format", "json"])
-    rows.append((f"`hydrocreep judge` of 1,000 spec files (2,000 points), median of {repeat}", str(many)))
-    one = run([*command, "judge", "configs/prototype.yaml", "--format", "json"])
-    rows.append(("`judge` of 1,000 spec files / of one, JSON, advice included (goal: within 4x)", ratio(many, one)))
-    rows += _against_a_schema_validator(run, command, judge)
-    return rows
-
-
-def _against_a_schema_validator(run: Callable[[list[str]], Timing], command: list[str],
-                                judge: Timing) -> list[tuple[str, str]]:
-    """The start-up of ``judge`` on one spec against that of ``check-jsonschema`` validating the
-    same file against the spec's JSON Schema (``hydrocreep schema``), the least a checker of
-    the file must do; in the same run, so on the same machine and load."""
-    validator = shutil.which("check-jsonschema")
     if validator is None:
-        return [("`check-jsonschema` on the same spec", "not installed (pip install '.[bench]')")]
-    with tempfile.TemporaryDirectory() as folder:
-        schema = str(Path(folder, "spec.schema.json"))
-        subprocess.run([*command, "schema", "-o", schema], cwd=REPO, check=True, stdout=subprocess.DEVNULL,
-                       stderr=subprocess.DEVNULL)
-        checked = [validator, "--schemafile", schema, "configs/prototype.yaml"]
-        subprocess.run(checked, cwd=REPO, check=True, stdout=subprocess.DEVNULL)  # the file is valid
-        baseline = run(checked)
-    return [("`check-jsonschema --schemafile SCHEMA configs/prototype.yaml` (the schema of `hydrocreep schema`)",
-             str(baseline)),
-            ("`judge` of one spec against `check-jsonschema` on it (goal: within)", ratio(judge, baseline))]
+        return [*rows, ("`check-jsonschema` on the same spec", "not installed (pip install '.[bench]')")]
+    return [*rows,
+            ("`check-jsonschema --schemafile SCHEMA configs/prototype.yaml` (the schema of `hydrocreep schema`)",
+             str(found["validator"])),
+            ("`judge` of one spec against `check-jsonschema` on it (goal: within)", ratio(judge, found["validator"]))]
 
 
 def _cli(arguments: list[str], repeat: int, stdin: str | None = None) -> tuple[float, float]:
