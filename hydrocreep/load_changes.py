@@ -510,13 +510,18 @@ def shortest_safe_ramp(w1: ArrayLike, w2: ArrayLike, wn: ArrayLike, zeta: ArrayL
     (a sampled local minimum is also tried at its parabola's vertex), and the last window's end
     is located to :data:`RAMP_RTOL` (:func:`_window_end`) and stepped past by the least of
     :data:`RAMP_MARGINS` at which the rotor keeps turning.
+
+    NaN where the point is outside the model's reach (:func:`_outside_ramp_model`): no value
+    rather than a 0 that says a step is safe.
     """
     from hydrocreep.errors import LimitError
 
     shape = np.broadcast_shapes(*(np.shape(x) for x in (w1, w2, wn, zeta)))
     w1, w2, wn, zeta = (np.broadcast_to(np.asarray(x, dtype=float), shape).ravel() for x in (w1, w2, wn, zeta))
-    time = np.zeros(w1.shape)
-    (stop,) = np.nonzero(ramp_lowest_speed(w1, w2, wn, zeta, 0.0) <= 0.0)
+    outside = _outside_ramp_model(w1, w2, wn, zeta)
+    time = np.where(outside, np.nan, 0.0)
+    (inside,) = np.nonzero(~outside)
+    stop = inside[~(ramp_lowest_speed(w1[inside], w2[inside], wn[inside], zeta[inside], 0.0) > 0.0)]
     if stop.size == 0:
         return time.reshape(shape)
     bound = safe_ramp_bound(w1[stop], w2[stop], wn[stop], zeta[stop])
@@ -538,6 +543,15 @@ def shortest_safe_ramp(w1: ArrayLike, w2: ArrayLike, wn: ArrayLike, zeta: ArrayL
         reported = np.where(~known & (longer < high) & (lowest(np.arange(stop.size), longer) > 0.0), longer, reported)
     time[stop] = reported
     return time.reshape(shape)
+
+
+def _outside_ramp_model(w1: FloatArray, w2: FloatArray, wn: FloatArray, zeta: FloatArray) -> NDArray[np.bool_]:
+    """The points :func:`shortest_safe_ramp` has no value for: an input not finite, a rotor not
+    turning before (w1 <= 0) or after (w2 <= 0: every ramp to it stops the rotor), no natural
+    frequency (omega_n <= 0), or no damping to settle with (zeta < 0: the response grows, and
+    the lowest speed of section 16's closed form, the least of its first extrema, does not hold)."""
+    finite = np.isfinite(w1) & np.isfinite(w2) & np.isfinite(wn) & np.isfinite(zeta)
+    return np.asarray(~(finite & (w1 > 0.0) & (w2 > 0.0) & (wn > 0.0) & (zeta >= 0.0)))
 
 
 def _last_stop_window(lowest: Any, bound: FloatArray, h: FloatArray,

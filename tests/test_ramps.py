@@ -588,3 +588,23 @@ def test_a_ramps_lowest_load_pressure_is_the_integrated_one(periods: float) -> N
                                       float(p.pressure_per_rate), after)
     expected = reference_ramp_lowest_pressure(m, Q2, duration)
     assert float(lowest[0]) == pytest.approx(expected, abs=1e-8 * 13e6)
+
+
+@pytest.mark.parametrize(("w1", "w2", "wn", "zeta"), [
+    (math.nan, 50.0, 10.0, 0.1), (100.0, math.nan, 10.0, 0.1), (100.0, 50.0, math.nan, 0.1),
+    (100.0, 50.0, 10.0, math.nan), (math.inf, 50.0, 10.0, 0.1), (100.0, 50.0, math.inf, 0.1),
+    (100.0, -1.0, 10.0, 0.1), (100.0, 0.0, 10.0, 0.1), (-100.0, -150.0, 10.0, 0.1),
+    (100.0, 50.0, 0.0, 0.1), (100.0, 50.0, 10.0, -0.1),
+])
+def test_no_shortest_safe_ramp_outside_the_model(w1: float, w2: float, wn: float, zeta: float) -> None:
+    """A point outside the closed form's reach has no shortest safe ramp: NaN, never 0 (which
+    says a step is safe; a ramp to w2 <= 0 always stops the rotor) nor a number from a growing
+    response (zeta < 0), nor a refusal of the points beside it. Beside it, the prototype-like
+    point (100 -> 20 rad/s, omega_n 100 rad/s, zeta 0.1: a step's trough 100 - 80 (1 + 0.73) < 0
+    stops it, so its value is positive) keeps its own value bit for bit."""
+    from hydrocreep.load_changes import shortest_safe_ramp
+
+    assert math.isnan(float(shortest_safe_ramp(w1, w2, wn, zeta)))
+    alone = shortest_safe_ramp(100.0, 20.0, 100.0, 0.1)
+    both = shortest_safe_ramp([100.0, w1], [20.0, w2], [100.0, wn], [0.1, zeta])
+    assert float(alone) > 0.0 and np.array_equal(both[:1], np.atleast_1d(alone)) and math.isnan(both[1])
