@@ -610,7 +610,7 @@ def _window_end(lowest: Any, low: FloatArray, high: FloatArray, known: NDArray[n
     Written here, not scipy.optimize's root finders, for two measured reasons: its bracketing
     solvers are scalar (a point's Brent search took 2.5 ms in a Python loop) and
     ``scipy.optimize.elementwise``, the array one, costs a second to import; a round advances
-    every point at once, and ten reach 1e-12 (16^-10)."""
+    every point at once, and about twenty reach 1e-12 (4^-20 = 9e-13)."""
     from hydrocreep.errors import LimitError
 
     low, high = low.copy(), high.copy()
