@@ -191,3 +191,24 @@ def test_file_level_problems(tmp_path: Path) -> None:
             read_text(path)
         for word in words:
             assert word in str(caught.value)
+
+
+def test_reading_specs_keeps_none_of_their_long_texts() -> None:
+    """A spec's tag resolution is remembered for the process's later specs, but not a long
+    text's: 20 specs each with a distinct 200 kB note (4 MB of text) leave well under 1 MB
+    allocated once parsed and dropped (tracemalloc counts Python's own allocations; the bound
+    leaves room for the interpreter's small caches, 4x below the texts' total)."""
+    import gc
+    import tracemalloc
+
+    gc.collect()
+    tracemalloc.start()
+    try:
+        before = tracemalloc.get_traced_memory()[0]
+        for number in range(20):
+            parse_yaml(f"name: d{number}\nnotes: " + f"text {number} " * 25_000 + "\n", f"d{number}.yaml")
+        gc.collect()
+        kept = tracemalloc.get_traced_memory()[0] - before
+    finally:
+        tracemalloc.stop()
+    assert kept < 1_000_000

@@ -83,9 +83,13 @@ def _construct_bool(loader: Any, node: yaml.ScalarNode) -> bool:
 
 #: The tags resolved so far, by (node kind, plain value, implicit flags): the resolvers below
 #: depend on nothing else (no path resolvers), and libyaml's composer calls back into Python's
-#: regular expressions for every key and value (a tenth of reading a spec). Bounded.
+#: regular expressions for every key and value (a tenth of reading a spec). Bounded in entries
+#: and in each one's text: a long text (a note of a megabyte) is resolved anew, not kept for the
+#: rest of the process (a judge of a folder reads thousands of specs).
 _RESOLVED: dict[tuple[Any, Any, Any], str] = {}
 _RESOLVED_MAX = 4096
+#: Longest value remembered [characters]: keys, numbers with units and names are far shorter.
+_RESOLVED_MAX_TEXT = 128
 
 
 class _CachedResolver:
@@ -96,7 +100,7 @@ class _CachedResolver:
         tag = _RESOLVED.get(key)
         if tag is None:
             tag = super().resolve(kind, value, implicit)  # type: ignore[misc]
-            if len(_RESOLVED) < _RESOLVED_MAX:
+            if len(_RESOLVED) < _RESOLVED_MAX and (value is None or len(value) <= _RESOLVED_MAX_TEXT):
                 _RESOLVED[key] = tag
         return tag
 
