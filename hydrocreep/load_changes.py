@@ -421,10 +421,6 @@ RAMP_SECTIONS = 4
 #: through the same equations, must agree that it turns) and far below the 1e-6 the value is
 #: checked to; the first that turns is reported, or the scan's sample above the window.
 RAMP_MARGINS = (1e-9, 1e-7, 1e-5)
-#: Halvings of a bracket (at most half a damped period) between zeros of f'' that locate an
-#: extremum of the ramp's load pressure: 30 leave ``dt <= T_d 2^-31``, and f at its flat extremum
-#: is then within ``(omega_d dt)^2 / 2 < 1e-16`` of its swing of the true least value.
-EXTREMUM_HALVINGS = 30
 
 
 def _free(t: FloatArray, x0: FloatArray, x1: FloatArray, wn: FloatArray, zeta: FloatArray) -> FloatArray:
@@ -632,47 +628,16 @@ def _window_end(lowest: Any, low: FloatArray, high: FloatArray, known: NDArray[n
 def _ramp_lowest_pressure(w1: FloatArray, w2: FloatArray, wn: FloatArray, zeta: FloatArray, duration: FloatArray,
                           c_w: FloatArray, c_a: FloatArray, pressure_after: FloatArray) -> FloatArray:
     """The lowest load pressure [Pa] of the linear response to the ramp down of
-    :func:`ramp_lowest_speed` (arrays; ``duration > 0``, w2 < w1, zeta < 1):
-    ``P_B = P_B2 + c_w (omega - omega_2) + c_a omega'`` (Eq. 12 solved), during the ramp an
-    affine part of slope ``c_w g >= 0`` plus a free response, whose lowest value lies within the
-    ramp's first damped period (docs/derivations.md, section 16), at an end or at a zero of its
-    derivative between the closed-form zeros of its second; after it a free response about
-    ``pressure_after`` = P_B2."""
+    :func:`ramp_lowest_speed` (arrays; ``duration > 0``): ``P_B = P_B2 + c_w (omega - omega_2) +
+    c_a omega'`` (Eq. 12 solved, ``c_w``, ``c_a`` <= 0). During the ramp the speed falls
+    monotonically, so P_B never goes below its steady P_B1 at the start (docs/derivations.md,
+    section 16); after it P_B is a free response about ``pressure_after`` = P_B2."""
     w1, w2, wn, zeta, duration, c_w, c_a, pressure_after = np.broadcast_arrays(
         *(np.atleast_1d(np.asarray(x, dtype=float)) for x in (w1, w2, wn, zeta, duration, c_w, c_a, pressure_after)))
-    x0, x1, g = _ramp_end_state(w1, w2, wn, zeta, duration)
-    lag = 2.0 * zeta * g / wn
-    e0, e1 = lag, -g
-    e2 = -2.0 * zeta * wn * e1 - wn * wn * e0
-    offset, slope = pressure_after + c_w * (w1 - w2 - lag) + c_a * g, c_w * g
-    y0, y1 = c_w * e0 + c_a * e1, c_w * e1 + c_a * e2
-    y2 = -2.0 * zeta * wn * y1 - wn * wn * y0
-    y3 = -2.0 * zeta * wn * y2 - wn * wn * y1
-
-    def value(t: FloatArray) -> FloatArray:
-        return offset + slope * t + _free(t, y0, y1, wn, zeta)
-
-    def rate(t: FloatArray) -> FloatArray:
-        return slope + _free(t, y1, y2, wn, zeta)
-
-    window = np.minimum(duration, TWO_PI / (wn * np.sqrt((1.0 - zeta) * (1.0 + zeta))))
-    first, spacing = dynamics.first_free_zero(y2, y3, wn, zeta)   # f'' = y'' vanishes there
-    knots = np.stack([np.zeros(window.shape), np.minimum(first, window), np.minimum(first + spacing, window), window])
-    rates = rate(knots)
-    lowest = np.minimum(offset + y0, value(window))          # at the ramp's start and the window's end
-    dips = (rates[:-1] < 0.0) & (rates[1:] >= 0.0)            # f' rises through 0 between knots: a minimum
-    if dips.any():                                           # f' is monotone between the knots: bisected
-        (_, row) = np.nonzero(dips)
-        low, high = knots[:-1][dips], knots[1:][dips]
-        for _ in range(EXTREMUM_HALVINGS):
-            middle = 0.5 * (low + high)
-            rising = slope[row] + _free(middle, y1[row], y2[row], wn[row], zeta[row]) > 0.0
-            low, high = np.where(rising, low, middle), np.where(rising, middle, high)
-        middle = 0.5 * (low + high)
-        inside = offset[row] + slope[row] * middle + _free(middle, y0[row], y1[row], wn[row], zeta[row])
-        np.minimum.at(lowest, row, inside)
+    x0, x1, _ = _ramp_end_state(w1, w2, wn, zeta, duration)
     x2 = -2.0 * zeta * wn * x1 - wn * wn * x0
-    return np.minimum(lowest, pressure_after + free_lowest(c_w * x0 + c_a * x1, c_w * x1 + c_a * x2, wn, zeta))
+    after = pressure_after + free_lowest(c_w * x0 + c_a * x1, c_w * x1 + c_a * x2, wn, zeta)
+    return np.minimum(pressure_after + c_w * (w1 - w2), after)   # P_B1 = P_B2 + c_w (omega_1 - omega_2)
 
 
 @dataclass(frozen=True)

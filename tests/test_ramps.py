@@ -537,11 +537,12 @@ def test_a_ramps_lowest_load_pressure_is_above_the_steps_or_the_steady_one() -> 
     assert checked > 100
 
 
-def reference_ramp_lowest_pressure(m: Machine, Q2: float, duration: float) -> float:
+def reference_ramp_lowest_pressure(m: Machine, Q2: float, duration: float) -> tuple[float, float]:
     """The lowest load pressure of the linear model (Eq. 10 + 12, P_B free to go negative) over a
     linear ramp of the demand from m.Q_B to Q2 lasting ``duration`` and three natural periods
     after it, from the steady state: the least of P_B at the ramp's ends and at its troughs
-    (events dP_B/dt = 0, rising), integrated with solve_ivp (DOP853, rtol 1e-12)."""
+    (events dP_B/dt = 0, rising), integrated with solve_ivp (DOP853, rtol 1e-12); and the least
+    of the troughs inside the ramp alone (inf without one)."""
     _, b = m.displacements
     period = TWO_PI / math.sqrt(b * b * (1 + m.C_f) / (TWO_PI**2 * m.J * m.beta * m.V0))
     rate = (Q2 - m.Q_B) / duration
@@ -562,16 +563,19 @@ def reference_ramp_lowest_pressure(m: Machine, Q2: float, duration: float) -> fl
     start = list(m.steady(m.Q_B))
     ramp = solve_ivp(during, (0.0, duration), start, events=[trough_of(during)], **options)
     rest = solve_ivp(after, (0.0, 3 * period), list(ramp.y[:, -1]), events=[trough_of(after)], **options)
-    return min([start[1], float(ramp.y[1, -1]), *(float(y[1]) for y in ramp.y_events[0]),
-                *(float(y[1]) for y in rest.y_events[0])])
+    inside = [float(y[1]) for y in ramp.y_events[0]]
+    return (min([start[1], float(ramp.y[1, -1]), *inside, *(float(y[1]) for y in rest.y_events[0])]),
+            min(inside, default=math.inf))
 
 
-@pytest.mark.parametrize("periods", [0.3, 0.8, 1.7, 4.2])
+@pytest.mark.parametrize("periods", [0.3, 0.8, 1.7, 4.2, 40.0])
 def test_a_ramps_lowest_load_pressure_is_the_integrated_one(periods: float) -> None:
-    """The lowest P_B of a ramp down, taken within the ramp's first damped period and after it
-    (docs/derivations.md, section 16), against the integration over the whole ramp: ramps of a
-    fraction of a period to four periods, from 80 L/min to 20 L/min, where the step takes P_B
-    below 0. Tolerance 1e-8 of the 13 MPa swing: the integration's troughs are good to ~1e-10."""
+    """The lowest P_B of a ramp down, the least of the steady P_B1 at its start and the free
+    response's after it (docs/derivations.md, section 16), against the integration over the whole
+    ramp: ramps of a fraction of a period to forty periods (there the start is the lowest), from
+    80 L/min to 20 L/min, where the step takes P_B below 0. Tolerance 1e-8 of the 13 MPa swing:
+    the integration's troughs are good to ~1e-10. No trough inside the ramp lies below P_B1 (the
+    section's monotone argument)."""
     from hydrocreep import load_changes as lc
     from hydrocreep.assessment import assess
 
@@ -586,8 +590,9 @@ def test_a_ramps_lowest_load_pressure_is_the_integrated_one(periods: float) -> N
     after = float(p.steady_load_pressure - p.pressure_per_speed * (w1 - w2))
     lowest = lc._ramp_lowest_pressure(w1, w2, wn, zeta, duration, float(p.pressure_per_speed),
                                       float(p.pressure_per_rate), after)
-    expected = reference_ramp_lowest_pressure(m, Q2, duration)
+    expected, inside = reference_ramp_lowest_pressure(m, Q2, duration)
     assert float(lowest[0]) == pytest.approx(expected, abs=1e-8 * 13e6)
+    assert inside >= float(p.steady_load_pressure) - 1e-8 * 13e6
 
 
 @pytest.mark.parametrize(("w1", "w2", "wn", "zeta"), [
