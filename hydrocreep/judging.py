@@ -140,7 +140,7 @@ class DesignJudgement:
         """(units that creep, units that cannot start) among the point's draws."""
         study = self.creep_probability[index]  # type: ignore[index]
         counts = study.verdict_counts
-        return study.creeps, int(counts.get("no-breakaway", 0) + counts.get("invalid-friction", 0))
+        return study.creeps, int(counts.get(Verdict.NO_BREAKAWAY, 0) + counts.get(Verdict.INVALID_FRICTION, 0))
 
     def failing_units_interval(self, index: int) -> tuple[float, float]:
         """The Wilson 95 % interval of the fraction of units that fail the gate."""

@@ -128,7 +128,7 @@ class PointUncertainty:
     creeps: int
     creep_probability: float
     creep_probability_interval: tuple[float, float]
-    verdict_counts: dict[str, int]
+    verdict_counts: dict[Verdict, int]
     margin_quantiles: FloatArray
     lowest_stable_flow_quantiles: FloatArray
     lowest_stable_speed_quantiles: FloatArray
@@ -685,7 +685,7 @@ def uncertainty(spec: Any, *, samples: int = 10_000, seed: int = 0, sampler: Sam
             creeps=creeps,
             creep_probability=creeps / samples,
             creep_probability_interval=wilson_interval(creeps, samples),
-            verdict_counts={str(v): int(counts[k]) for k, v in enumerate(VERDICTS) if counts[k]},
+            verdict_counts={v: int(counts[k]) for k, v in enumerate(VERDICTS) if counts[k]},
             margin_quantiles=margin,
             lowest_stable_flow_quantiles=flow,
             lowest_stable_speed_quantiles=speed,
