@@ -302,16 +302,18 @@ def test_a_spec_ramp_that_overlaps_the_next_change_is_refused_at_its_point(tmp_p
 # -- min_ramp_down_time: the shortest ramp down to the lowest stable flow after which no longer ramp stops
 
 
-def reference_ramp_lowest(m: Machine, Q2: float, duration: float) -> float:
-    """The lowest speed of the paper's linear model (Eq. 10 + 12, P_B may go negative) after a
-    linear ramp of the demand from m.Q_B to Q2 over ``duration`` [s] from the steady state: the
-    least of its troughs (events d omega/dt = 0, rising) over the ramp and three natural periods
-    after it, and the speed at the end of the ramp."""
+def integrated_ramp(m: Machine, Q2: float, duration: float,
+                    component: int) -> tuple[list[float], list[float], list[float], list[float]]:
+    """The paper's linear model (Eq. 10 + 12, P_B may go negative) from the steady state at m.Q_B
+    through a linear ramp of the demand to Q2 over ``duration`` [s] (0: a step) and three natural
+    periods after it, integrated with solve_ivp (DOP853, rtol 1e-12): the state (omega, P_B) at
+    the start and at the ramp's end, and the troughs of ``component`` (0: omega, 1: P_B; events on
+    its rate, rising) during the ramp and after it."""
     _, b = m.displacements
     period = TWO_PI / math.sqrt(b * b * (1 + m.C_f) / (TWO_PI**2 * m.J * m.beta * m.V0))
     rate = (Q2 - m.Q_B) / duration if duration > 0 else 0.0
 
-    def ramp(t: float, y: np.ndarray) -> tuple[float, float]:
+    def during(t: float, y: np.ndarray) -> tuple[float, float]:
         return m.rates(y[0], y[1], m.Q_B + rate * t)
 
     def after(_: float, y: np.ndarray) -> tuple[float, float]:
@@ -319,21 +321,27 @@ def reference_ramp_lowest(m: Machine, Q2: float, duration: float) -> float:
 
     def trough_of(f: Callable) -> Callable:
         def trough(t: float, y: np.ndarray) -> float:
-            return f(t, y)[0]
+            return f(t, y)[component]
         trough.direction = 1.0   # type: ignore[attr-defined]
         return trough
 
     options = {"method": "DOP853", "rtol": 1e-12, "atol": [1e-10, 1e-4]}
-    state = list(m.steady(m.Q_B))
-    values = []
+    start = list(m.steady(m.Q_B))
+    end, inside = start, []
     if duration > 0:
-        sol = solve_ivp(ramp, (0.0, duration), state, events=[trough_of(ramp)], **options)
-        values += [float(y[0]) for y in sol.y_events[0]]
-        state = list(sol.y[:, -1])
-    values.append(state[0])
-    sol = solve_ivp(after, (0.0, 3 * period), state, events=[trough_of(after)], **options)
-    values += [float(y[0]) for y in sol.y_events[0]]
-    return min(values)
+        sol = solve_ivp(during, (0.0, duration), start, events=[trough_of(during)], **options)
+        inside = [float(y[component]) for y in sol.y_events[0]]
+        end = [float(x) for x in sol.y[:, -1]]
+    sol = solve_ivp(after, (0.0, 3 * period), end, events=[trough_of(after)], **options)
+    return start, end, inside, [float(y[component]) for y in sol.y_events[0]]
+
+
+def reference_ramp_lowest(m: Machine, Q2: float, duration: float) -> float:
+    """The lowest speed after a linear ramp of the demand from m.Q_B to Q2 over ``duration`` [s]
+    from the steady state (:func:`integrated_ramp`): the least of its troughs over the ramp and
+    three natural periods after it, and the speed at the end of the ramp."""
+    _, end, inside, later = integrated_ramp(m, Q2, duration, 0)
+    return min([*inside, end[0], *later])
 
 
 def _ramp_time(m: Machine, cavitation: str = "ignore", constant_flow: bool = True):
@@ -538,34 +546,12 @@ def test_a_ramps_lowest_load_pressure_is_above_the_steps_or_the_steady_one() -> 
 
 
 def reference_ramp_lowest_pressure(m: Machine, Q2: float, duration: float) -> tuple[float, float]:
-    """The lowest load pressure of the linear model (Eq. 10 + 12, P_B free to go negative) over a
-    linear ramp of the demand from m.Q_B to Q2 lasting ``duration`` and three natural periods
-    after it, from the steady state: the least of P_B at the ramp's ends and at its troughs
-    (events dP_B/dt = 0, rising), integrated with solve_ivp (DOP853, rtol 1e-12); and the least
-    of the troughs inside the ramp alone (inf without one)."""
-    _, b = m.displacements
-    period = TWO_PI / math.sqrt(b * b * (1 + m.C_f) / (TWO_PI**2 * m.J * m.beta * m.V0))
-    rate = (Q2 - m.Q_B) / duration
-
-    def during(t: float, y: np.ndarray) -> tuple[float, float]:
-        return m.rates(y[0], y[1], m.Q_B + rate * t)
-
-    def after(_: float, y: np.ndarray) -> tuple[float, float]:
-        return m.rates(y[0], y[1], Q2)
-
-    def trough_of(f: Callable) -> Callable:
-        def trough(t: float, y: np.ndarray) -> float:
-            return f(t, y)[1]
-        trough.direction = 1.0   # type: ignore[attr-defined]
-        return trough
-
-    options = {"method": "DOP853", "rtol": 1e-12, "atol": [1e-10, 1e-4]}
-    start = list(m.steady(m.Q_B))
-    ramp = solve_ivp(during, (0.0, duration), start, events=[trough_of(during)], **options)
-    rest = solve_ivp(after, (0.0, 3 * period), list(ramp.y[:, -1]), events=[trough_of(after)], **options)
-    inside = [float(y[1]) for y in ramp.y_events[0]]
-    return (min([start[1], float(ramp.y[1, -1]), *inside, *(float(y[1]) for y in rest.y_events[0])]),
-            min(inside, default=math.inf))
+    """The lowest load pressure over a linear ramp of the demand from m.Q_B to Q2 lasting
+    ``duration`` and three natural periods after it, from the steady state (:func:`integrated_ramp`):
+    the least of P_B at the ramp's ends and at its troughs; and the least of the troughs inside
+    the ramp alone (inf without one)."""
+    start, end, inside, later = integrated_ramp(m, Q2, duration, 1)
+    return min([start[1], end[1], *inside, *later]), min(inside, default=math.inf)
 
 
 @pytest.mark.parametrize("periods", [0.3, 0.8, 1.7, 4.2, 40.0])
