@@ -626,18 +626,19 @@ def _window_end(lowest: Any, low: FloatArray, high: FloatArray, known: NDArray[n
 
 
 def _ramp_lowest_pressure(w1: FloatArray, w2: FloatArray, wn: FloatArray, zeta: FloatArray, duration: FloatArray,
-                          c_w: FloatArray, c_a: FloatArray, pressure_after: FloatArray) -> FloatArray:
+                          c_w: FloatArray, c_a: FloatArray, steady_pressure: FloatArray) -> FloatArray:
     """The lowest load pressure [Pa] of the linear response to the ramp down of
-    :func:`ramp_lowest_speed` (arrays; ``duration > 0``): ``P_B = P_B2 + c_w (omega - omega_2) +
-    c_a omega'`` (Eq. 12 solved, ``c_w``, ``c_a`` <= 0). During the ramp the speed falls
-    monotonically, so P_B never goes below its steady P_B1 at the start (docs/derivations.md,
-    section 16); after it P_B is a free response about ``pressure_after`` = P_B2."""
-    w1, w2, wn, zeta, duration, c_w, c_a, pressure_after = np.broadcast_arrays(
-        *(np.atleast_1d(np.asarray(x, dtype=float)) for x in (w1, w2, wn, zeta, duration, c_w, c_a, pressure_after)))
+    :func:`ramp_lowest_speed` (arrays; ``duration > 0``) from the steady state at
+    ``steady_pressure`` P_B1: ``P_B = P_B2 + c_w (omega - omega_2) + c_a omega'`` (Eq. 12 solved,
+    ``c_w``, ``c_a`` <= 0, ``P_B2 = P_B1 - c_w (omega_1 - omega_2)``). During the ramp the speed
+    falls monotonically, so P_B never goes below P_B1 (docs/derivations.md, section 16); after it
+    P_B is a free response about P_B2."""
+    w1, w2, wn, zeta, duration, c_w, c_a, steady_pressure = np.broadcast_arrays(
+        *(np.atleast_1d(np.asarray(x, dtype=float)) for x in (w1, w2, wn, zeta, duration, c_w, c_a, steady_pressure)))
     x0, x1, _ = _ramp_end_state(w1, w2, wn, zeta, duration)
     x2 = -2.0 * zeta * wn * x1 - wn * wn * x0
-    after = pressure_after + free_lowest(c_w * x0 + c_a * x1, c_w * x1 + c_a * x2, wn, zeta)
-    return np.minimum(pressure_after + c_w * (w1 - w2), after)   # P_B1 = P_B2 + c_w (omega_1 - omega_2)
+    pressure_after = steady_pressure - c_w * (w1 - w2)
+    return np.minimum(steady_pressure, pressure_after + free_lowest(c_w * x0 + c_a * x1, c_w * x1 + c_a * x2, wn, zeta))
 
 
 @dataclass(frozen=True)
@@ -648,9 +649,8 @@ class RampDownTime:
     (``to_flow`` [m^3/s], Q_BL of Eq. 36, or 0 where every flow is stable) lasting T or longer
     keeps the rotor turning (:func:`shortest_safe_ramp`; 0 where a step does not stop it);
     ``lowest_load_pressure`` [Pa] of the ramp of that duration, the test of the closed form's
-    validity for a cavitating load (where the step's own lowest stays above 0, that one: a lower
-    bound of the ramp's, as its mean over the delays). Always the linear model's value, at every
-    fidelity."""
+    validity for a cavitating load (the step's where the time is 0). Always the linear model's
+    value, at every fidelity."""
 
     time: FloatArray
     to_flow: FloatArray
@@ -689,16 +689,12 @@ def ramp_down_time(assessment: CreepAssessment, transformer: Transformer, fluid:
     w1, w2, wn, zeta = (np.ravel(x)[under] for x in (p.steady_speed, final_speed, p.natural_frequency, p.damping_ratio))
     shortest = shortest_safe_ramp(w1, w2, wn, zeta)
     time.flat[under] = shortest
-    # The ramp's response is the mean of the step's delayed over the ramp (the model is linear),
-    # and P_B is affine in it: its lowest is at least the least of the step's and the steady
-    # P_B1 > 0 before it. Where the step's stays above 0, so does the ramp's, and the ramp's own
-    # extrema are not needed to know it.
-    own = (shortest > 0.0) & ~(np.ravel(step.lowest_load_pressure)[under] >= 0.0)
-    if own.any():
-        c_w, c_a, P_B1 = (np.ravel(x)[under][own] for x in (p.pressure_per_speed, p.pressure_per_rate,
-                                                             p.steady_load_pressure))
-        lowest_pressure.flat[under[own]] = _ramp_lowest_pressure(
-            w1[own], w2[own], wn[own], zeta[own], shortest[own], c_w, c_a, P_B1 - c_w * (w1[own] - w2[own]))
+    ramps = shortest > 0.0
+    if ramps.any():
+        c_w, c_a, P_B1 = (np.ravel(x)[under][ramps] for x in (p.pressure_per_speed, p.pressure_per_rate,
+                                                               p.steady_load_pressure))
+        lowest_pressure.flat[under[ramps]] = _ramp_lowest_pressure(w1[ramps], w2[ramps], wn[ramps], zeta[ramps],
+                                                                   shortest[ramps], c_w, c_a, P_B1)
     reason[held & (reason == "") & ~(lowest_pressure >= 0.0)] = "cavitates"
     time[reason != ""] = np.nan
     return RampDownTime(time, to_flow, lowest_pressure, reason)

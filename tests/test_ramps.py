@@ -510,9 +510,9 @@ def test_a_ramp_down_without_a_lowest_stable_flow_prints_no_nan_or_inf(spec: str
 
 
 def test_a_ramps_lowest_load_pressure_is_above_the_steps_or_the_steady_one() -> None:
-    """What min_ramp_down_time's validity check relies on: the linear response to a ramp is the
-    step's averaged over the ramp's delays, so its lowest P_B is at least the least of the step's
-    lowest and the steady P_B1 before it (40 rotors, every ramp time tried)."""
+    """The linear response to a ramp is the step's averaged over the ramp's delays, so its lowest
+    P_B is at least the least of the step's lowest and the steady P_B1 before it (40 rotors,
+    every ramp time tried)."""
     import dataclasses
 
     from conftest import CONFIGS
@@ -533,12 +533,11 @@ def test_a_ramps_lowest_load_pressure_is_above_the_steps_or_the_steady_one() -> 
             w2 = float(p.steady_speed[k] + p.speed_per_flow[k] * (to_flow[k] - p.load_flow[k]))
             if not (w2 > 0.0 and p.load_flow[k] > to_flow[k]):
                 continue
-            after = float(p.steady_load_pressure[k] - p.pressure_per_speed[k] * (w1 - w2))
             bound = min(float(step.lowest_load_pressure[k]), float(p.steady_load_pressure[k]))
             for duration in (0.005, 0.02, 0.05, 0.2):
                 lowest = lc._ramp_lowest_pressure(w1, w2, float(p.natural_frequency[k]), float(p.damping_ratio[k]),
                                                   duration, float(p.pressure_per_speed[k]),
-                                                  float(p.pressure_per_rate[k]), after)
+                                                  float(p.pressure_per_rate[k]), float(p.steady_load_pressure[k]))
                 # rounding of the closed forms, ~1e-9 of the 4 MPa pressures
                 assert lowest >= bound - 1e-6 * abs(bound)
                 checked += 1
@@ -573,9 +572,8 @@ def test_a_ramps_lowest_load_pressure_is_the_integrated_one(periods: float) -> N
     w2 = float(p.steady_speed + p.speed_per_flow * (Q2 - p.load_flow))
     wn, zeta = float(p.natural_frequency), float(p.damping_ratio)
     duration = periods * TWO_PI / (wn * math.sqrt(1 - zeta * zeta))
-    after = float(p.steady_load_pressure - p.pressure_per_speed * (w1 - w2))
     lowest = lc._ramp_lowest_pressure(w1, w2, wn, zeta, duration, float(p.pressure_per_speed),
-                                      float(p.pressure_per_rate), after)
+                                      float(p.pressure_per_rate), float(p.steady_load_pressure))
     expected, inside = reference_ramp_lowest_pressure(m, Q2, duration)
     assert float(lowest[0]) == pytest.approx(expected, abs=1e-8 * 13e6)
     assert inside >= float(p.steady_load_pressure) - 1e-8 * 13e6
