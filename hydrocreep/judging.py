@@ -576,9 +576,8 @@ def _confirm_advice(judgements: list[DesignJudgement], inputs: tuple[Transformer
                     confirmed.append(suggestion)
                     continue
                 changed = with_values(point, [(PARAMETERS[suggestion.parameter], suggestion.value)])
-                linear = assess(*changed).verdict().value
                 cavitation = design.loaded.spec.load.cavitation_model
-                if linear not in ("stable", "creeps"):
+                if assess(*changed).verdict() not in STARTING:
                     continue
                 if fidelity == Fidelity.PISTON:
                     judged = piston_judgement(*changed, cavitation, gate=design.min_margin)
