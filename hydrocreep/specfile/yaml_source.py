@@ -389,8 +389,6 @@ class _Builder:
     def build_key(self, node: yaml.Node, path: Path) -> str:
         self.nodes += 1
         self.keys_built.add(id(node))
-        if node.tag == _STR_TAG and type(node) is yaml.ScalarNode:  # a plain text key, nearly all of them
-            return str(node.value)
         if not isinstance(node, yaml.ScalarNode):
             raise self.fail(node, path, "a key must be plain text, not a mapping or a list")
         key = self.build_scalar(node, path)
