@@ -32,9 +32,9 @@ sys.path.insert(0, str(REPO / "benchmarks"))
 
 import straightforward  # noqa: E402
 
-from hydrocreep.assessment import assess  # noqa: E402
-from hydrocreep.creep import log_creep_threshold  # noqa: E402
-from hydrocreep.design import Fluid, OperatingConditions, Transformer  # noqa: E402
+from hydrocreep.model.assessment import assess  # noqa: E402
+from hydrocreep.model.creep import log_creep_threshold  # noqa: E402
+from hydrocreep.model.design import Fluid, OperatingConditions, Transformer  # noqa: E402
 
 DEG = math.pi / 180
 PROTOTYPE = {"piston_count": 9, "piston_diameter": 0.02, "pitch_radius": 0.035, "swash_inclination": 15 * DEG,
@@ -91,7 +91,7 @@ def throughput(points: int, naive_points: int, repeat: int) -> list[tuple[str, s
 
 def sweep_map(side: int, repeat: int) -> list[tuple[str, str]]:
     from hydrocreep.specfile.loader import load_spec
-    from hydrocreep.sweep import axis_from_text, run_sweep
+    from hydrocreep.studies.sweep import axis_from_text, run_sweep
 
     spec = load_spec(REPO / "configs" / "prototype.yaml").spec
     axes = [axis_from_text("load_flow", "1 L/min..100 L/min", points=side),
@@ -102,8 +102,8 @@ def sweep_map(side: int, repeat: int) -> list[tuple[str, str]]:
 
 
 def simulation(repeat: int) -> list[tuple[str, str]]:
-    from hydrocreep.hybrid import PistonLayout, simulate_numerically
-    from hydrocreep.stick_slip import SlideSystem, simulate_stick_slip
+    from hydrocreep.engines.exact import SlideSystem, simulate_stick_slip
+    from hydrocreep.engines.numerical import PistonLayout, simulate_numerically
 
     transformer, fluid = Transformer(**PROTOTYPE), Fluid(**FLUID)
     system = SlideSystem.from_design(transformer, fluid, OperatingConditions(30 * DEG, 10e6, 26 / 60000))
@@ -262,8 +262,8 @@ def user_paths(repeat: int, quick: bool) -> list[tuple[str, str]]:
     """The paths a user feels, each beside the baseline its goal is stated against."""
     import tracemalloc
 
-    from hydrocreep.simulation import run_simulation
     from hydrocreep.specfile.loader import load_spec
+    from hydrocreep.studies.simulate import run_simulation
 
     rows: list[tuple[str, str]] = []
     with tempfile.TemporaryDirectory() as folder:
@@ -324,11 +324,11 @@ def user_paths(repeat: int, quick: bool) -> list[tuple[str, str]]:
 
 def rig_fit(repeat: int) -> list[tuple[str, str]]:
     """A fit of four coefficients to three runs of 1 s at 1 kHz (synthetic, known truth)."""
-    from hydrocreep.fitting import fit_runs
-    from hydrocreep.rig import MeasuredRun
+    from hydrocreep.engines.exact import SlideSystem, simulate_stick_slip
     from hydrocreep.specfile.loader import load_spec
-    from hydrocreep.stick_slip import SlideSystem, simulate_stick_slip
-    from hydrocreep.sweep import PARAMETERS, solver_inputs, with_values
+    from hydrocreep.studies.fit import fit_runs
+    from hydrocreep.studies.rig import MeasuredRun
+    from hydrocreep.studies.sweep import PARAMETERS, solver_inputs, with_values
 
     spec = load_spec(REPO / "configs" / "prototype.yaml").spec
     truth = {"transformer.static_friction_torque": 28.0, "transformer.loss_coefficients.mechanical": 0.06,
@@ -377,13 +377,13 @@ def creep_probability(repeat: int, samples: int) -> list[tuple[str, str]]:
     """The closed form over toleranced draws, in process (the issue's goal: 10^6 draws of one
     point under 1 s), against the same draws judged one at a time in a loop of scalar calls."""
     from hydrocreep.specfile.loader import load_spec
-    from hydrocreep.uncertainty import uncertainty
+    from hydrocreep.studies.uncertainty import uncertainty
 
     spec = load_spec(REPO / "configs" / "prototype-tolerances.yaml").spec
     one = spec.model_copy(update={"operating_points": spec.operating_points[:1]})
     uncertainty(one, samples=1_000)  # imports and first-use costs out of the timing
     vectorised = median_time(lambda: uncertainty(one, samples=samples), repeat)
-    from hydrocreep.uncertainty import _evaluator, uniform_chunk
+    from hydrocreep.studies.uncertainty import _evaluator, uniform_chunk
 
     evaluate = _evaluator(one, 0, one.tolerance_list())
     u = uniform_chunk("random", 0, 0, 200, len(one.tolerance_list()))
@@ -400,7 +400,7 @@ def creep_probability_memory(samples: int, count: int = 40) -> list[tuple[str, s
     import tracemalloc
 
     from hydrocreep.specfile.loader import load_spec
-    from hydrocreep.uncertainty import KEPT_BYTES, MEMORY_LIMIT, uncertainty
+    from hydrocreep.studies.uncertainty import KEPT_BYTES, MEMORY_LIMIT, uncertainty
 
     spec = load_spec(REPO / "configs" / "prototype-tolerances.yaml").spec
     base = spec.operating_points[0]

@@ -113,7 +113,7 @@ def simulate_pistons_ivp(system, layout, duration: float) -> tuple[float, float]
     import numpy as np
     from scipy.integrate import solve_ivp
 
-    from hydrocreep.hybrid import piston_displacements
+    from hydrocreep.engines.numerical import piston_displacements
 
     s = system
     beta_V0 = s.compressibility * s.fluid_volume

@@ -16,9 +16,9 @@ from pathlib import Path
 
 import numpy as np
 
+from hydrocreep.engines.exact import SlideSystem, simulate_stick_slip
 from hydrocreep.specfile.loader import load_spec
-from hydrocreep.stick_slip import SlideSystem, simulate_stick_slip
-from hydrocreep.sweep import PARAMETERS, solver_inputs, with_values
+from hydrocreep.studies.sweep import PARAMETERS, solver_inputs, with_values
 
 REPO = Path(__file__).resolve().parent.parent
 TRUTH = {"transformer.static_friction_torque": 28.0, "transformer.rotor_inertia": 0.011}

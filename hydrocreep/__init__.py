@@ -51,39 +51,39 @@ __all__ = [
 ]
 
 _LAZY = {
-    "Transformer": "hydrocreep.design",
-    "Fluid": "hydrocreep.design",
-    "OperatingConditions": "hydrocreep.design",
+    "Transformer": "hydrocreep.model.design",
+    "Fluid": "hydrocreep.model.design",
+    "OperatingConditions": "hydrocreep.model.design",
     "assess": "hydrocreep.api",
-    "CreepAssessment": "hydrocreep.assessment",
-    "Verdict": "hydrocreep.assessment",
-    "creep_threshold": "hydrocreep.creep",
-    "log_creep_threshold": "hydrocreep.creep",
+    "CreepAssessment": "hydrocreep.model.assessment",
+    "Verdict": "hydrocreep.model.assessment",
+    "creep_threshold": "hydrocreep.model.creep",
+    "log_creep_threshold": "hydrocreep.model.creep",
     "load_spec": "hydrocreep.specfile.loader",
     "SpecError": "hydrocreep.specfile.problems",
-    "judge": "hydrocreep.judging",
-    "judge_paths": "hydrocreep.judging",
-    "run_sweep": "hydrocreep.sweep",
-    "nameplate_rating": "hydrocreep.rating",
-    "run_simulation": "hydrocreep.simulation",
-    "fit": "hydrocreep.fitting",
+    "judge": "hydrocreep.gate.judge",
+    "judge_paths": "hydrocreep.gate.judge",
+    "run_sweep": "hydrocreep.studies.sweep",
+    "nameplate_rating": "hydrocreep.studies.nameplate",
+    "run_simulation": "hydrocreep.studies.simulate",
+    "fit": "hydrocreep.studies.fit",
     "HydrocreepError": "hydrocreep.errors",
 }
 
 if TYPE_CHECKING:
     from hydrocreep.api import assess
-    from hydrocreep.assessment import CreepAssessment, Verdict
-    from hydrocreep.creep import creep_threshold, log_creep_threshold
-    from hydrocreep.design import Fluid, OperatingConditions, Transformer
     from hydrocreep.errors import HydrocreepError
-    from hydrocreep.fitting import fit
-    from hydrocreep.judging import judge, judge_paths
-    from hydrocreep.rating import nameplate_rating
-    from hydrocreep.simulation import run_simulation
+    from hydrocreep.gate.judge import judge, judge_paths
+    from hydrocreep.model.assessment import CreepAssessment, Verdict
+    from hydrocreep.model.creep import creep_threshold, log_creep_threshold
+    from hydrocreep.model.design import Fluid, OperatingConditions, Transformer
     from hydrocreep.specfile.loader import load_spec
     from hydrocreep.specfile.problems import SpecError
-    from hydrocreep.sweep import run_sweep
-    from hydrocreep.uncertainty import uncertainty
+    from hydrocreep.studies.fit import fit
+    from hydrocreep.studies.nameplate import nameplate_rating
+    from hydrocreep.studies.simulate import run_simulation
+    from hydrocreep.studies.sweep import run_sweep
+    from hydrocreep.studies.uncertainty import uncertainty
 
 
 def __getattr__(name: str) -> Any:
@@ -92,7 +92,7 @@ def __getattr__(name: str) -> Any:
     if name == "uncertainty":
         # the module of that name, callable as its study (importing it makes the package's
         # attribute the module, so the function could not stay there)
-        value = importlib.import_module("hydrocreep.uncertainty")
+        value = importlib.import_module("hydrocreep.studies.uncertainty")
         globals()[name] = value
         return value
     module = _LAZY.get(name)

@@ -1,6 +1,6 @@
 """``python -m hydrocreep``: the command line."""
 
-from hydrocreep.cli import main
+from hydrocreep.cli.app import main
 
 if __name__ == "__main__":
     main()

@@ -4,18 +4,18 @@ from __future__ import annotations
 
 from typing import Any
 
-from hydrocreep.assessment import CreepAssessment
-from hydrocreep.assessment import assess as _assess
-from hydrocreep.design import Fluid, OperatingConditions, Transformer
 from hydrocreep.errors import InputError
-from hydrocreep.validity import check_assessment, require_valid
+from hydrocreep.model.assessment import CreepAssessment
+from hydrocreep.model.assessment import assess as _assess
+from hydrocreep.model.design import Fluid, OperatingConditions, Transformer
+from hydrocreep.model.validity import check_assessment, require_valid
 
 __all__ = ["assess"]
 
 
 def assess(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions, **options: Any) -> CreepAssessment:
-    """:func:`hydrocreep.assessment.assess` (Eq. 15-36) of SI inputs that are first checked by
-    :func:`hydrocreep.validity.check`: a point outside a quantity's valid interval (C_f >= 1, a
+    """:func:`hydrocreep.model.assessment.assess` (Eq. 15-36) of SI inputs that are first checked by
+    :func:`hydrocreep.model.validity.check`: a point outside a quantity's valid interval (C_f >= 1, a
     negative load flow) or a joint constraint raises an :class:`~hydrocreep.errors.InputError`
     naming each reason, never a verdict; so does a result judge would not trust (a model quantity
     that overflows, a steady speed beyond 20,000 rpm)."""

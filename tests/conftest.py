@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 from hypothesis import settings
 
-from hydrocreep.design import Fluid, OperatingConditions, Transformer
+from hydrocreep.model.design import Fluid, OperatingConditions, Transformer
 
 # Hypothesis: CI runs a fixed, derandomized set of examples, so that a run can be repeated
 # exactly; a developer's run explores new examples each time (HYPOTHESIS_PROFILE=explore or

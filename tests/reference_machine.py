@@ -72,7 +72,7 @@ class Machine:
         return float(omega), float(P_B)
 
     def inputs(self) -> tuple[Any, Any, Any]:
-        from hydrocreep.design import Fluid, OperatingConditions, Transformer
+        from hydrocreep.model.design import Fluid, OperatingConditions, Transformer
 
         return (Transformer(9, 0.020, 0.035, math.radians(15), *(math.radians(120),) * 3, self.J, self.V0, self.T_s,
                             self.C_d, self.C_f, self.C_s, self.T_c),

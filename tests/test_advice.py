@@ -11,11 +11,11 @@ import pytest
 from typer.testing import CliRunner
 
 from conftest import CONFIGS
-from hydrocreep.advice import ADVISABLE, advise
-from hydrocreep.assessment import assess
-from hydrocreep.cli import app
+from hydrocreep.cli.app import app
+from hydrocreep.model.assessment import assess
 from hydrocreep.specfile.loader import load_spec
-from hydrocreep.sweep import PARAMETERS, solver_inputs, with_values
+from hydrocreep.studies.advice import ADVISABLE, advise
+from hydrocreep.studies.sweep import PARAMETERS, solver_inputs, with_values
 
 runner = CliRunner()
 PROTOTYPE = (CONFIGS / "prototype.yaml").read_text()
@@ -54,7 +54,7 @@ def test_where_nothing_reaches_the_gate_the_best_margin_is_the_largest() -> None
     base = solver_inputs(spec, 0)
     (suggestion,) = [s for s in advise(*base, 1.1) if s.parameter == "transformer.loss_coefficients.mechanical"]
     assert not suggestion.reaches_gate
-    # the range advice searches (C_f's typical range ends at 0.2: hydrocreep.parameters), 40x finer
+    # the range advice searches (C_f's typical range ends at 0.2: hydrocreep.model.parameters), 40x finer
     dense = np.linspace(0.0537 / 100, 0.2 * (1 - 1e-9), 200_001)
     result = assess(*with_values(base, [(PARAMETERS["transformer.loss_coefficients.mechanical"], dense)]))
     brute = float(np.max(result.margin))
@@ -127,9 +127,9 @@ def test_advice_keeps_eq_4_where_the_spec_gives_no_coulomb_torque() -> None:
 
 @pytest.mark.slow
 def test_a_points_advice_does_not_depend_on_the_others_advised_with_it() -> None:
-    from hydrocreep.advice import advise_points
-    from hydrocreep.design import rows_of
-    from hydrocreep.judging import _stack
+    from hydrocreep.gate.judge import _stack
+    from hydrocreep.model.design import rows_of
+    from hydrocreep.studies.advice import advise_points
 
     spec = load_spec(CONFIGS / "light-rotor.yaml")
     transformer, fluid, conditions, _ = _stack([spec, load_spec(CONFIGS / "prototype.yaml")])

@@ -10,9 +10,9 @@ import pytest
 
 import hydrocreep
 from conftest import CONFIGS, DEG, prototype_fluid, prototype_transformer
-from hydrocreep.design import OperatingConditions
-from hydrocreep.designs import spec_from_design
-from hydrocreep.judging import judge_paths
+from hydrocreep.gate.judge import judge_paths
+from hydrocreep.model.design import OperatingConditions
+from hydrocreep.specfile.coercion import spec_from_design
 
 PATH = str(CONFIGS / "prototype.yaml")
 

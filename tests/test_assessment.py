@@ -11,8 +11,8 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from conftest import DEG, low_flow_point, prototype_fluid, prototype_transformer
-from hydrocreep.assessment import Verdict, assess
-from hydrocreep.design import OperatingConditions
+from hydrocreep.model.assessment import Verdict, assess
+from hydrocreep.model.design import OperatingConditions
 
 TWO_PI = 2 * math.pi
 
@@ -197,7 +197,7 @@ def test_threshold_follows_eq_16_and_33_not_the_papers_sentences(fluid) -> None:
 
 @pytest.mark.slow
 def test_large_arrays_assessed_in_blocks_equal_one_pass(fluid) -> None:
-    from hydrocreep import assessment
+    from hydrocreep.model import assessment
 
     rng = np.random.default_rng(11)
     n = 150_000  # more than two blocks of 65,536

@@ -27,7 +27,7 @@ from scipy.optimize import brentq
 from typer.testing import CliRunner
 
 from conftest import CONFIGS
-from hydrocreep.cli import app
+from hydrocreep.cli.app import app
 from reference_machine import Machine
 
 runner = CliRunner()
@@ -113,8 +113,8 @@ def reference(m: Machine, duration: float) -> dict[str, list[float]]:
 
 
 def engine(m: Machine, duration: float, cavitation: str = "cavity"):
-    from hydrocreep.design import Fluid, OperatingConditions, Transformer
-    from hydrocreep.stick_slip import SlideSystem, simulate_stick_slip
+    from hydrocreep.engines.exact import SlideSystem, simulate_stick_slip
+    from hydrocreep.model.design import Fluid, OperatingConditions, Transformer
 
     transformer = Transformer(9, 0.020, 0.035, math.radians(15), *(math.radians(120),) * 3, m.J, m.V0, m.T_s,
                               m.C_d, m.C_f, m.C_s, m.T_c)
@@ -163,9 +163,9 @@ def test_the_creep_boundary_moves_above_the_closed_form(T_c: float | None, bound
 
 
 def test_the_nonlinear_margin_is_where_the_reference_starts_to_stop() -> None:
-    from hydrocreep.fidelity import nonlinear_judgement
+    from hydrocreep.engines.fidelity import nonlinear_judgement
     from hydrocreep.specfile.loader import load_spec
-    from hydrocreep.sweep import solver_inputs
+    from hydrocreep.studies.sweep import solver_inputs
 
     spec = load_spec(CONFIGS / "prototype.yaml").spec
     judged = nonlinear_judgement(*solver_inputs(spec, 0), cavitation="cavity")
@@ -257,13 +257,13 @@ def test_the_spec_declares_the_cavitation_model(tmp_path: Path) -> None:
 
 def test_the_angles_where_the_pistons_cannot_break_away() -> None:
     """Checked by brute force: the displacements of the pistons facing each port summed at
-    200,001 rotor angles of one pitch (hydrocreep.hybrid.piston_displacements, the sum over the
+    200,001 rotor angles of one pitch (hydrocreep.engines.numerical.piston_displacements, the sum over the
     pistons itself, not the fast segment form the search uses), and Eq. 12 at rest with P_B >= 0:
     the rotor breaks away only where P_A D_A (1 - C_f) > T_s - T_c and D_B > 0."""
-    from hydrocreep.fidelity import no_breakaway_angles
-    from hydrocreep.hybrid import piston_displacements, piston_layout
+    from hydrocreep.engines.fidelity import no_breakaway_angles
+    from hydrocreep.engines.numerical import piston_displacements, piston_layout
     from hydrocreep.specfile.loader import load_spec
-    from hydrocreep.sweep import solver_inputs
+    from hydrocreep.studies.sweep import solver_inputs
 
     spec = load_spec(CONFIGS / "prototype.yaml").spec
     transformer, fluid, conditions = solver_inputs(spec, 0)
@@ -297,10 +297,10 @@ def test_the_piston_models_load_pressure_never_falls_below_zero_at_rest_either(c
     pistons at the rotor's angle can break it away, the cavitation model holds it at 0 and the
     rotor cannot restart (the breakaway margin at rest only grows as P_B falls). Before, the
     stick phase had no such event, and the prototype's load pressure fell to -5.8 MPa."""
-    from hydrocreep.hybrid import PistonPorts, piston_breakaway_pressure, piston_layout
-    from hydrocreep.simulation import run_simulation
+    from hydrocreep.engines.exact import SlideSystem
+    from hydrocreep.engines.numerical import PistonPorts, piston_breakaway_pressure, piston_layout
     from hydrocreep.specfile.loader import load_spec
-    from hydrocreep.stick_slip import SlideSystem
+    from hydrocreep.studies.simulate import run_simulation
 
     run = run_simulation(str(CONFIGS / "prototype.yaml"), point="low-flow", model="piston", duration=1.5,
                          cavitation=cavitation)

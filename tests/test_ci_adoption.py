@@ -15,7 +15,7 @@ from lxml import etree
 from typer.testing import CliRunner
 
 from conftest import CONFIGS, REPO, validate_sarif
-from hydrocreep.cli import app
+from hydrocreep.cli.app import app
 
 runner = CliRunner()
 PROTOTYPE = (CONFIGS / "prototype.yaml").read_text()

@@ -13,7 +13,7 @@ import pytest
 from typer.testing import CliRunner
 
 from conftest import CONFIGS, REPO
-from hydrocreep.cli import app
+from hydrocreep.cli.app import app
 
 runner = CliRunner()
 

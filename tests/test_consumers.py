@@ -14,7 +14,7 @@ from lxml import etree
 from typer.testing import CliRunner
 
 from conftest import CONFIGS, REPO, validate_sarif
-from hydrocreep.cli import app
+from hydrocreep.cli.app import app
 
 runner = CliRunner()
 EXAMPLES = REPO / "tests" / "examples"
@@ -189,8 +189,8 @@ def test_the_schema_refuses_what_the_tool_refuses(change: tuple[str, object], wh
     ("operating_points.0.supply_pressure", "10 MPa"),
 ])
 def test_the_schema_and_the_tool_read_numbers_by_one_grammar(path: str, text: str) -> None:
-    from hydrocreep.designs import as_design_spec
     from hydrocreep.errors import HydrocreepError
+    from hydrocreep.specfile.coercion import as_design_spec
 
     document = as_json(CONFIGS / "prototype.yaml")
     *parents, last = path.split(".")
@@ -254,6 +254,6 @@ def test_a_full_spec_with_an_oil_line_and_tolerances_validates() -> None:
     document["tolerances"] = {"transformer.rotor_inertia": {"distribution": "normal", "sigma": "5 %"},
                               "temperature": {"distribution": "uniform", "half_width": "5 K", "truncate": False}}
     assert not list(validator().iter_errors(document))
-    from hydrocreep.designs import as_design_spec
+    from hydrocreep.specfile.coercion import as_design_spec
 
     assert as_design_spec(document).fluid.temperature_dependent  # and the tool takes it too

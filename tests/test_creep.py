@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from scipy.optimize import minimize_scalar
 
-from hydrocreep import creep, dynamics
+from hydrocreep.model import creep, dynamics
 
 
 def paper_critical_line(zeta: float, dps: int = 50) -> mp.mpf:
@@ -163,7 +163,7 @@ def test_critical_line_command_outputs() -> None:
     from typer.testing import CliRunner
 
     from conftest import CONFIGS
-    from hydrocreep.cli import app
+    from hydrocreep.cli.app import app
 
     runner = CliRunner()
     document = json_module.loads(runner.invoke(app, ["critical-line", "--format", "json", "--points", "7",
@@ -196,7 +196,7 @@ def test_a_long_critical_line_table_is_drawn_as_rich_draws_it_in_linear_time() -
     from rich.text import Text
     from typer.testing import CliRunner
 
-    from hydrocreep.cli import app
+    from hydrocreep.cli.app import app
     from hydrocreep.report.critical_line import LongTable
 
     columns = ([f"{z:.5g}" for z in np.geomspace(1e-3, 0.99, 300)], [f"{z:.6g}" for z in np.linspace(9, 0, 300)])

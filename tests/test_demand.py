@@ -1,4 +1,4 @@
-"""The load changes of a run as one schedule (hydrocreep/demand.py), for every engine and the spec."""
+"""The load changes of a run as one schedule (hydrocreep/model/demand.py), for every engine and the spec."""
 
 from __future__ import annotations
 
@@ -8,9 +8,9 @@ import pytest
 from typer.testing import CliRunner
 
 from conftest import CONFIGS
-from hydrocreep.cli import app
-from hydrocreep.demand import ordered_changes
+from hydrocreep.cli.app import app
 from hydrocreep.errors import InputError
+from hydrocreep.model.demand import ordered_changes
 
 
 def test_the_changes_come_in_time_order_whatever_the_order_given() -> None:
@@ -75,7 +75,7 @@ def test_a_spec_with_two_changes_at_one_instant_is_refused_at_its_point(tmp_path
 
 @pytest.mark.parametrize("text", ["0.5 s: 10 L/min over", "0.5 s: 10 L/min over ", "0.5 s: 10 L/min over  "])
 def test_a_ramp_without_its_time_is_told_to_give_it(text: str) -> None:
-    from hydrocreep.load_changes import parse_load_step
+    from hydrocreep.engines.load_changes import parse_load_step
 
     with pytest.raises(InputError, match="give the ramp time after 'over'"):
         parse_load_step(text)

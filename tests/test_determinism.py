@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 
 from conftest import CONFIGS, low_flow_point, prototype_fluid, prototype_transformer
-from hydrocreep.assessment import assess
-from hydrocreep.creep import log_creep_threshold
-from hydrocreep.judging import judge_paths
+from hydrocreep.gate.judge import judge_paths
+from hydrocreep.model.assessment import assess
+from hydrocreep.model.creep import log_creep_threshold
 
 FIELDS = ("natural_frequency", "damping_ratio", "steady_speed", "creep_index", "creep_threshold", "margin",
           "trough_ratio", "lowest_stable_speed", "lowest_stable_flow", "startup_min_load_pressure")

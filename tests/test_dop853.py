@@ -1,4 +1,4 @@
-"""The hand-written DOP853 (hydrocreep.dop853) against its properties, closed forms, and
+"""The hand-written DOP853 (hydrocreep.engines.dop853) against its properties, closed forms, and
 scipy.integrate.solve_ivp(method="DOP853"), whose algorithm it follows."""
 
 from __future__ import annotations
@@ -11,8 +11,8 @@ import pytest
 from scipy.integrate import solve_ivp
 from scipy.integrate._ivp import dop853_coefficients as scipy_table
 
-from hydrocreep import dop853
-from hydrocreep.dop853 import Solution, solve
+from hydrocreep.engines import dop853
+from hydrocreep.engines.dop853 import Solution, solve
 
 
 def dense(rows: Sequence[tuple[tuple[int, float], ...]], columns: int) -> np.ndarray:
@@ -164,7 +164,7 @@ def test_bad_arguments_are_refused() -> None:
 
 
 def scipy_solve(fun, t0, y0, t_end, *, rtol, atol, max_step=math.inf, first_step=None, events=(), samples=None):
-    """:func:`hydrocreep.dop853.solve` done by scipy's solve_ivp, as the engine did before."""
+    """:func:`hydrocreep.engines.dop853.solve` done by scipy's solve_ivp, as the engine did before."""
     wrapped = []
     for g, direction in events:
         def event(t, y, g=g):
@@ -192,10 +192,10 @@ def test_the_hybrid_engine_is_the_one_it_was_with_scipy(monkeypatch, config: str
     cavitation clamp on the light rotor; Stribeck friction) with this integrator and with
     scipy's. Measured: the traces agree to 1e-13-1e-9 of their scale, the stop times to
     1e-15 s; required: 1e-8 of the scale (100x rtol) and 1e-9 s."""
-    from hydrocreep import hybrid
-    from hydrocreep.design import OperatingConditions
+    from hydrocreep.engines import numerical as hybrid
+    from hydrocreep.engines.exact import SlideSystem
+    from hydrocreep.model.design import OperatingConditions
     from hydrocreep.specfile.loader import load_spec
-    from hydrocreep.stick_slip import SlideSystem
 
     spec = load_spec(f"configs/{config}").spec
     chosen = spec.operating_points[point]

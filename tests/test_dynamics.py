@@ -13,9 +13,9 @@ from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
 from conftest import DEG, prototype_fluid, prototype_transformer
-from hydrocreep import dynamics
-from hydrocreep.design import Fluid, Transformer
-from hydrocreep.geometry import displacement_scale, port_displacements
+from hydrocreep.model import dynamics
+from hydrocreep.model.design import Fluid, Transformer
+from hydrocreep.model.geometry import displacement_scale, port_displacements
 
 TWO_PI = 2 * math.pi
 

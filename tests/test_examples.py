@@ -59,7 +59,7 @@ def test_positive_example(path: Path) -> None:
 def test_negative_example_in_process(name: str) -> None:
     from typer.testing import CliRunner
 
-    from hydrocreep.cli import app
+    from hydrocreep.cli.app import app
 
     code, message = expectations()[name]
     result = CliRunner().invoke(app, ["judge", str(NEGATIVE / name)])
@@ -72,7 +72,7 @@ def test_negative_example_in_process(name: str) -> None:
 def test_positive_example_in_process(path: Path) -> None:
     from typer.testing import CliRunner
 
-    from hydrocreep.cli import app
+    from hydrocreep.cli.app import app
 
     result = CliRunner().invoke(app, ["judge", str(path)])
     assert result.exit_code == 0, result.output
@@ -121,7 +121,7 @@ def test_file_without_read_permission(tmp_path: Path, monkeypatch: pytest.Monkey
 
     from typer.testing import CliRunner
 
-    from hydrocreep.cli import app
+    from hydrocreep.cli.app import app
 
     real_open = builtins.open
 

@@ -10,9 +10,9 @@ import pytest
 from typer.testing import CliRunner
 
 from conftest import CONFIGS
-from hydrocreep.cli import app
-from hydrocreep.simulation import run_simulation
+from hydrocreep.cli.app import app
 from hydrocreep.specfile.loader import load_spec
+from hydrocreep.studies.simulate import run_simulation
 
 runner = CliRunner()
 
@@ -84,7 +84,7 @@ def test_the_linear_fidelity_is_the_default_and_a_bad_one_is_refused() -> None:
 
 @pytest.mark.slow
 def test_the_piston_fidelity_is_the_worst_angle_simulation() -> None:
-    from hydrocreep.simulation import run_simulation
+    from hydrocreep.studies.simulate import run_simulation
 
     document = judged_with(str(CONFIGS / "prototype.yaml"), "piston")
     spec = load_spec(CONFIGS / "prototype.yaml").spec
@@ -107,9 +107,9 @@ def judged_with(path: str, fidelity: str) -> dict:
 
 
 def test_advice_is_confirmed_at_the_nonlinear_fidelity() -> None:
-    from hydrocreep.design import OperatingConditions
-    from hydrocreep.simulation import run_simulation
-    from hydrocreep.sweep import PARAMETERS, solver_inputs, with_values
+    from hydrocreep.model.design import OperatingConditions
+    from hydrocreep.studies.simulate import run_simulation
+    from hydrocreep.studies.sweep import PARAMETERS, solver_inputs, with_values
 
     document = judged(str(CONFIGS / "light-rotor.yaml"))
     point = next(p for p in document["points"] if p["point"] == "test-26")

@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from hydrocreep.geometry import displacement_scale, max_swash_angle, port_displacements
+from hydrocreep.model.geometry import displacement_scale, max_swash_angle, port_displacements
 
 DEG = math.pi / 180.0
 

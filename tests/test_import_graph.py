@@ -78,9 +78,9 @@ def cycles(graph: dict[str, set[str]]) -> list[list[str]]:
 
 def test_the_graph_sees_imports_inside_functions() -> None:
     graph = import_graph()
-    # hydrocreep.judging imports hydrocreep.designs only inside functions
+    # hydrocreep.gate.judge imports hydrocreep.specfile.coercion only inside functions
     assert "hydrocreep.specfile.models" in graph["hydrocreep.specfile.loader"]
-    assert any("hydrocreep.designs" in edges for edges in graph.values())
+    assert any("hydrocreep.specfile.coercion" in edges for edges in graph.values())
 
 
 def test_a_cycle_would_be_found() -> None:

@@ -1,4 +1,4 @@
-"""The step-down floor (hydrocreep.load_changes) against an independent integration.
+"""The step-down floor (hydrocreep.engines.load_changes) against an independent integration.
 
 The reference integrates Eq. 10 + 12 (sliding, the paper's linear model) with scipy's
 ``solve_ivp`` (DOP853, rtol 1e-12) from the steady state at Q1, found by solving the two steady
@@ -61,8 +61,8 @@ def reference_floor(m: Machine) -> float:
 
 
 def closed_form(m: Machine, cavitation: str = "ignore") -> Any:
-    from hydrocreep.assessment import assess
-    from hydrocreep.load_changes import step_down_floor
+    from hydrocreep.engines.load_changes import step_down_floor
+    from hydrocreep.model.assessment import assess
 
     t, f, c = m.inputs()
     return step_down_floor(assess(t, f, c), t, f, c, cavitation)
@@ -132,7 +132,7 @@ def test_the_step_down_gate_fails_where_the_integrated_step_stops_with_its_own_r
 
     from typer.testing import CliRunner
 
-    from hydrocreep.cli import app
+    from hydrocreep.cli.app import app
 
     path = _leaky_spec(tmp_path, fraction)
     expected = {}
@@ -155,7 +155,7 @@ def test_the_step_down_gate_fails_where_the_integrated_step_stops_with_its_own_r
 def test_a_step_down_fraction_out_of_range_is_refused_at_its_line(tmp_path: Path) -> None:
     from typer.testing import CliRunner
 
-    from hydrocreep.cli import app
+    from hydrocreep.cli.app import app
 
     path = _leaky_spec(tmp_path, "1.5")
     result = CliRunner().invoke(app, ["judge", path])
@@ -181,7 +181,7 @@ def test_the_nameplate_gives_each_points_floor_with_its_conditions() -> None:
     from typer.testing import CliRunner
 
     from conftest import CONFIGS
-    from hydrocreep.cli import app
+    from hydrocreep.cli.app import app
 
     result = CliRunner().invoke(app, ["nameplate", str(CONFIGS / "prototype.yaml"), "--format", "json"])
     assert result.exit_code == 0
@@ -210,7 +210,7 @@ def _simulate(args: list[str]) -> tuple[int, dict[str, Any]]:
     from typer.testing import CliRunner
 
     from conftest import CONFIGS
-    from hydrocreep.cli import app
+    from hydrocreep.cli.app import app
 
     result = CliRunner().invoke(app, ["simulate", str(CONFIGS / "prototype.yaml"), "--format", "json", *args])
     return result.exit_code, (json.loads(result.stdout) if result.exit_code == 0 else {"output": result.output})
@@ -235,7 +235,7 @@ def test_a_step_below_the_floor_stops_the_rotor_in_simulate_and_one_above_does_n
 def test_the_engine_after_a_step_meets_the_integrated_trough() -> None:
     """From the steady state at 26 L/min to 18 L/min: the exact engine's lowest speed after the
     step is the reference's first trough (1e-9 relative: closed forms against rtol 1e-12)."""
-    from hydrocreep.stick_slip import SlideSystem, simulate_stick_slip
+    from hydrocreep.engines.exact import SlideSystem, simulate_stick_slip
 
     m = Machine(Q_B=26 / 60000)
     trough, lowest_pressure = reference_step(m, 18 / 60000)
@@ -266,7 +266,7 @@ def test_at_nonlinear_fidelity_the_floor_is_bisected_on_the_exact_engine() -> No
     from typer.testing import CliRunner
 
     from conftest import CONFIGS
-    from hydrocreep.cli import app
+    from hydrocreep.cli.app import app
 
     result = CliRunner().invoke(app, ["judge", str(CONFIGS / "prototype.yaml"), "--fidelity", "nonlinear",
                                       "--format", "json"])
@@ -297,7 +297,7 @@ def test_a_points_load_steps_drive_simulate(tmp_path: Path) -> None:
 
     from typer.testing import CliRunner
 
-    from hydrocreep.cli import app
+    from hydrocreep.cli.app import app
 
     path = _point_with_steps(tmp_path, "[{at: 0.2 s, load_flow: 19 L/min, over: 0 s}]")
     runner = CliRunner()
@@ -320,7 +320,7 @@ def test_a_points_load_steps_drive_simulate(tmp_path: Path) -> None:
 def test_a_load_step_that_cannot_be_read_is_refused_at_its_line(tmp_path: Path, steps: str, field: str, words: str) -> None:
     from typer.testing import CliRunner
 
-    from hydrocreep.cli import app
+    from hydrocreep.cli.app import app
 
     path = _point_with_steps(tmp_path, steps)
     line = next(k for k, text in enumerate(Path(path).read_text(encoding="utf-8").splitlines(), 1)
@@ -343,7 +343,7 @@ def test_a_step_inside_a_cavity_carries_the_void_on(new_flow: float) -> None:
     inside it, goes on from the void the load had drawn: V_c is the integral of the deficit
     Q_B(t) - omega b/2pi over the cavity (trapezoid rule on 200,000 steps: error ~1e-14 m^3),
     across the change, and continuous at it."""
-    from hydrocreep.stick_slip import SlideSystem, simulate_stick_slip
+    from hydrocreep.engines.exact import SlideSystem, simulate_stick_slip
 
     m = Machine(Q_B=RATED)
     system = SlideSystem.from_design(*m.inputs())

@@ -12,12 +12,12 @@ import pytest
 from typer.testing import CliRunner
 
 from conftest import CONFIGS
-from hydrocreep.assessment import assess
-from hydrocreep.cli import app
-from hydrocreep.hybrid import Load, simulate_numerically
+from hydrocreep.cli.app import app
+from hydrocreep.engines.exact import SlideSystem
+from hydrocreep.engines.numerical import Load, simulate_numerically
+from hydrocreep.model.assessment import assess
 from hydrocreep.specfile.loader import parse_spec
-from hydrocreep.stick_slip import SlideSystem
-from hydrocreep.sweep import solver_inputs
+from hydrocreep.studies.sweep import solver_inputs
 
 runner = CliRunner()
 HEAD = (CONFIGS / "prototype.yaml").read_text().split("operating_points:")[0]
@@ -90,7 +90,7 @@ def test_the_lowest_stable_flow_of_a_throttle_is_its_flow_on_the_boundary(tmp_pa
     from typer.testing import CliRunner
 
     from conftest import CONFIGS
-    from hydrocreep.cli import app
+    from hydrocreep.cli.app import app
 
     base = (CONFIGS / "prototype.yaml").read_text().replace(", load_flow: 26 L/min", "").replace(", load_flow: 40 L/min", "")
 

@@ -11,16 +11,16 @@ from pathlib import Path
 import pytest
 
 from conftest import CONFIGS
-from hydrocreep.assessment import Verdict
+from hydrocreep.engines.numerical import Friction, Load
 from hydrocreep.errors import InputError
-from hydrocreep.hybrid import Friction, Load
-from hydrocreep.judging import judge_specs
-from hydrocreep.project_config import read_config
+from hydrocreep.gate.judge import judge_specs
+from hydrocreep.gate.project_config import read_config
+from hydrocreep.model.assessment import Verdict
+from hydrocreep.model.modes import Cavitation, Fidelity, FrictionLaw, LoadModel, Model, Sampler, mode
 from hydrocreep.report.json_text import json_text
-from hydrocreep.simulation import run_simulation
-from hydrocreep.simulation_options import Cavitation, Fidelity, FrictionLaw, LoadModel, Model, Sampler, mode
 from hydrocreep.specfile.loader import load_spec
-from hydrocreep.uncertainty import uncertainty
+from hydrocreep.studies.simulate import run_simulation
+from hydrocreep.studies.uncertainty import uncertainty
 
 PROTOTYPE = CONFIGS / "prototype.yaml"
 

@@ -61,7 +61,7 @@ def test_a_path_that_is_not_a_spec_is_a_hydrocreep_error(tmp_path, entry: str) -
 
 
 def test_fit_runs_takes_a_path_too_and_refuses_one_that_is_not_a_spec(tmp_path) -> None:
-    from hydrocreep.fitting import fit_runs
+    from hydrocreep.studies.fit import fit_runs
 
     with pytest.raises(hydrocreep.HydrocreepError):   # it was AttributeError: 'str' has no 'load'
         fit_runs(str(tmp_path / "missing.yaml"), [], ["J"])
@@ -89,7 +89,7 @@ def test_plot_writes_the_figure(tmp_path) -> None:
 
 
 def test_uncertainty_is_callable_whether_or_not_its_module_was_imported() -> None:
-    import hydrocreep.uncertainty as module
+    import hydrocreep.studies.uncertainty as module
 
     assert callable(hydrocreep.uncertainty) and hydrocreep.uncertainty is module
     assert module.uncertainty is not module and callable(module.uncertainty)

@@ -11,8 +11,8 @@ import pytest
 from test_creep import paper_critical_line
 
 from conftest import low_flow_point, prototype_fluid, prototype_transformer
-from hydrocreep import creep
-from hydrocreep.assessment import Verdict, assess
+from hydrocreep.model import creep
+from hydrocreep.model.assessment import Verdict, assess
 
 
 def trough_ratio_mp(Z: float, zeta: float) -> float:

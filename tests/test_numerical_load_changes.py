@@ -1,5 +1,5 @@
-"""Load changes in the numerical engine (hydrocreep.hybrid): with the averaged displacements and
-Coulomb friction its step response is the exact engine's closed form (hydrocreep.stick_slip,
+"""Load changes in the numerical engine (hydrocreep.engines.numerical): with the averaged displacements and
+Coulomb friction its step response is the exact engine's closed form (hydrocreep.engines.exact,
 each phase of Eq. 18 and the stick's exponential); a sharp Stribeck curve keeps the step-down
 floor of the linear model (docs/derivations.md, section 13); the demand's schedule."""
 
@@ -11,10 +11,10 @@ from typing import Any
 import numpy as np
 import pytest
 
+from hydrocreep.engines.exact import SlideSystem, simulate_stick_slip
+from hydrocreep.engines.load_changes import undershoot_factor
+from hydrocreep.engines.numerical import DemandSchedule, Friction, Load, simulate_numerically
 from hydrocreep.errors import InputError
-from hydrocreep.hybrid import DemandSchedule, Friction, Load, simulate_numerically
-from hydrocreep.load_changes import undershoot_factor
-from hydrocreep.stick_slip import SlideSystem, simulate_stick_slip
 from reference_machine import Machine
 
 RATED = 40 / 60000   # [m^3/s]
@@ -111,7 +111,7 @@ def _simulate(*args: str) -> tuple[int, dict[str, Any] | str]:
     from typer.testing import CliRunner
 
     from conftest import CONFIGS
-    from hydrocreep.cli import app
+    from hydrocreep.cli.app import app
 
     result = CliRunner().invoke(app, ["simulate", str(CONFIGS / "prototype.yaml"), "--format", "json", *args])
     return result.exit_code, (json.loads(result.stdout) if result.exit_code == 0 else result.output)
@@ -157,8 +157,8 @@ def test_every_engine_returns_one_trace_type(model: str) -> None:
     angle is the integral of the speed (trapezoids over the engine's own points, whose spacing
     of a 200th of a period bounds the rule's error to ~1e-5 of the angle travelled)."""
     from conftest import CONFIGS
-    from hydrocreep.hybrid import simulate_numerically
-    from hydrocreep.simulation import run_simulation
+    from hydrocreep.engines.numerical import simulate_numerically
+    from hydrocreep.studies.simulate import run_simulation
 
     run = run_simulation(str(CONFIGS / "prototype.yaml"), model=model, duration=0.2)
     expected = {"linear": ["speed", "load_pressure"], "stick-slip": ["speed", "load_pressure", "cavity_volume"],
@@ -180,12 +180,12 @@ def test_the_stops_after_a_step_are_marked_in_the_plot(monkeypatch: pytest.Monke
     pytest.importorskip("matplotlib", reason="plots need the [plot] extra")
     from typer.testing import CliRunner
 
-    import hydrocreep.plots
+    import hydrocreep.report.plots
     from conftest import CONFIGS
-    from hydrocreep.cli import app
+    from hydrocreep.cli.app import app
 
     figures: list[Any] = []
-    monkeypatch.setattr(hydrocreep.plots, "_save", lambda figure, path: figures.append(figure))
+    monkeypatch.setattr(hydrocreep.report.plots, "_save", lambda figure, path: figures.append(figure))
     args = ["simulate", str(CONFIGS / "prototype.yaml"), "--point", "low-flow", "--model", "piston", "--from-steady",
             "--step", "0.05 s: 8 L/min", "--duration", "0.3 s"]
     result = CliRunner().invoke(app, [*args, "--plot", "x.png"])

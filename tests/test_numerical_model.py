@@ -1,4 +1,4 @@
-"""The numerical engine's right-hand sides on their own (hydrocreep.hybrid.NumericalModel),
+"""The numerical engine's right-hand sides on their own (hydrocreep.engines.numerical.NumericalModel),
 against Eq. 10 and 12 written out in tests/reference_machine.py."""
 
 from __future__ import annotations
@@ -7,8 +7,8 @@ import math
 
 import pytest
 
-from hydrocreep.hybrid import NumericalModel
-from hydrocreep.stick_slip import SlideSystem
+from hydrocreep.engines.exact import SlideSystem
+from hydrocreep.engines.numerical import NumericalModel
 from reference_machine import Machine
 
 TWO_PI = 2.0 * math.pi

@@ -17,7 +17,7 @@ import yaml
 from typer.testing import CliRunner
 
 from conftest import CONFIGS
-from hydrocreep.cli import app
+from hydrocreep.cli.app import app
 
 PROTOTYPE = str(CONFIGS / "prototype.yaml")
 TOLERANCED = str(CONFIGS / "prototype-tolerances.yaml")
@@ -109,7 +109,7 @@ def _beside(value: float, kind: type, towards: int) -> float:
 def fake_cluster(monkeypatch: pytest.MonkeyPatch) -> None:
     """A dask.distributed stand-in that runs each chunk here: --workers 256 is checked by the
     cluster module as it is, without starting 256 processes."""
-    import hydrocreep.cluster as cluster
+    import hydrocreep.studies.cluster as cluster
 
     class Future:
         def __init__(self, value: object, key: str) -> None:
@@ -149,7 +149,7 @@ def test_every_numeric_option_is_known_here() -> None:
 @pytest.mark.slow
 def test_every_advertised_end_is_what_the_command_accepts(tmp_path: Path, fake_cluster: None,
                                                           monkeypatch: pytest.MonkeyPatch) -> None:
-    import hydrocreep.rating as rating
+    import hydrocreep.studies.nameplate as rating
 
     real_confidence = rating.confidence_rating
     one = _one_tolerance(tmp_path)
@@ -166,7 +166,7 @@ def test_every_advertised_end_is_what_the_command_accepts(tmp_path: Path, fake_c
                     monkeypatch.setattr(rating, "confidence_rating", lambda spec, nominal, ranges, level, samples,
                                         seed: real_confidence(spec, nominal, ranges, level, 100, seed))
                 else:
-                    from hydrocreep.sweep import MAX_SWEEP_POINTS
+                    from hydrocreep.studies.sweep import MAX_SWEEP_POINTS
 
                     assert end * 2 == MAX_SWEEP_POINTS  # the smallest --points (2) times this end
                     continue

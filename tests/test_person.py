@@ -15,7 +15,7 @@ import pytest
 from typer.testing import CliRunner
 
 from conftest import CONFIGS, REPO
-from hydrocreep.cli import app
+from hydrocreep.cli.app import app
 
 # end-to-end walks through the commands as a person runs them (processes, figures): the slow tier
 pytestmark = pytest.mark.slow
@@ -199,8 +199,8 @@ def test_the_pre_commit_hook_runs_on_a_design_repository(tmp_path: Path) -> None
 
 
 def test_the_piston_model_progress_advances_with_simulated_time() -> None:
-    from hydrocreep.simulation import run_simulation
     from hydrocreep.specfile.loader import load_spec
+    from hydrocreep.studies.simulate import run_simulation
 
     seen: list[float] = []
     run_simulation(load_spec(PROTOTYPE).spec, model="piston", duration=0.1, progress=seen.append)
@@ -208,7 +208,7 @@ def test_the_piston_model_progress_advances_with_simulated_time() -> None:
 
 
 def test_every_progress_bar_draws_on_stderr() -> None:
-    source = (REPO / "hydrocreep" / "cli.py").read_text()
+    source = (REPO / "hydrocreep" / "cli" / "app.py").read_text()
     calls = [source[start:source.index("transient=True)", start)]
              for start in (m.start() for m in re.finditer(r"Progress\(console=", source))]
     assert len(calls) >= 2 and all("stderr=True" in call for call in calls)
@@ -216,10 +216,10 @@ def test_every_progress_bar_draws_on_stderr() -> None:
 
 def capture_figure(monkeypatch: pytest.MonkeyPatch) -> list:
     pytest.importorskip("matplotlib")
-    import hydrocreep.plots
+    import hydrocreep.report.plots
 
     figures: list = []
-    monkeypatch.setattr(hydrocreep.plots, "_save", lambda figure, path: figures.append(figure))
+    monkeypatch.setattr(hydrocreep.report.plots, "_save", lambda figure, path: figures.append(figure))
     return figures
 
 

@@ -9,7 +9,7 @@ import pytest
 from typer.testing import CliRunner
 
 from conftest import CONFIGS
-from hydrocreep.cli import app
+from hydrocreep.cli.app import app
 
 # figures drawn with matplotlib, a second or more each: the slow tier
 pytestmark = pytest.mark.slow
@@ -75,7 +75,7 @@ RUN = str(CONFIGS.parent / "docs" / "rig" / "prototype-low-flow-synthetic.csv")
 def _figures(monkeypatch: pytest.MonkeyPatch, command: list[str]) -> list:
     """The figures a command draws, laid out as saved (the file itself is not written)."""
     pytest.importorskip("matplotlib", reason="plots need the [plot] extra")
-    import hydrocreep.plots
+    import hydrocreep.report.plots
 
     figures: list = []
 
@@ -84,7 +84,7 @@ def _figures(monkeypatch: pytest.MonkeyPatch, command: list[str]) -> list:
         figure.canvas.draw()
         figures.append(figure)
 
-    monkeypatch.setattr(hydrocreep.plots, "_save", keep)
+    monkeypatch.setattr(hydrocreep.report.plots, "_save", keep)
     result = runner.invoke(app, [*command, "--plot", "x.png"])
     assert result.exit_code in (0, 1), result.output
     assert figures
@@ -151,7 +151,7 @@ def test_the_nominal_creep_is_shaded_to_its_located_boundary(monkeypatch: pytest
     spans = _with_gid(figure, "nominal-creeps")
     assert len(spans) == 1
     right_edge = spans[0].get_x() + spans[0].get_width()  # axvspan: a rectangle, x in data
-    from hydrocreep.assessment import assess
+    from hydrocreep.model.assessment import assess
     from hydrocreep.specfile.loader import load_spec
 
     spec = load_spec(TOLERANCED).spec
@@ -182,7 +182,7 @@ def test_axes_are_named_by_quantity_symbol_and_unit_and_the_spec_value_marked(mo
 def _colour_vision_safe(rgba) -> bool:
     from matplotlib.colors import to_rgb
 
-    from hydrocreep.plots import PALETTE
+    from hydrocreep.report.plots import PALETTE
 
     rgb = tuple(round(c, 3) for c in rgba[:3])
     palette = {tuple(round(c, 3) for c in to_rgb(colour)) for colour in PALETTE.values()}

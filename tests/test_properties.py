@@ -11,7 +11,7 @@ import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from hydrocreep.assessment import Verdict, assess
+from hydrocreep.model.assessment import Verdict, assess
 from hydrocreep.specfile.loader import parse_spec
 from hydrocreep.specfile.problems import SpecError
 

@@ -124,7 +124,7 @@ def reference(m: Machine, changes: list[tuple[float, float, float]], duration: f
 
 
 def engine(m: Machine, changes: list[tuple[float, float, float]], duration: float, cavitation: str = "cavity"):
-    from hydrocreep.stick_slip import SlideSystem, simulate_stick_slip
+    from hydrocreep.engines.exact import SlideSystem, simulate_stick_slip
 
     return simulate_stick_slip(SlideSystem.from_design(*m.inputs()), duration, cavitation, steady_start=True,
                                load_steps=changes)
@@ -237,7 +237,7 @@ def test_a_ramp_down_through_a_cavity_meets_the_integration() -> None:
 def _simulate(args: list[str], output_format: str = "json") -> tuple[int, str]:
     from typer.testing import CliRunner
 
-    from hydrocreep.cli import app
+    from hydrocreep.cli.app import app
 
     result = CliRunner().invoke(app, ["simulate", *args, "--format", output_format])
     return result.exit_code, result.stdout if result.exit_code == 0 else result.output
@@ -345,8 +345,8 @@ def reference_ramp_lowest(m: Machine, Q2: float, duration: float) -> float:
 
 
 def _ramp_time(m: Machine, cavitation: str = "ignore", constant_flow: bool = True):
-    from hydrocreep.assessment import assess
-    from hydrocreep.load_changes import ramp_down_time
+    from hydrocreep.engines.load_changes import ramp_down_time
+    from hydrocreep.model.assessment import assess
 
     t, f, c = m.inputs()
     assessment = assess(t, f, c)
@@ -386,7 +386,7 @@ def test_without_damping_the_ramp_residual_is_the_step_times_a_sinc(w2: float, b
     below 1/(3.5 pi) < rho. Tolerance 1e-7 relative: the damping of 1e-9 moves it by ~1e-8."""
     from scipy.optimize import brentq
 
-    from hydrocreep.load_changes import ramp_lowest_speed, shortest_safe_ramp
+    from hydrocreep.engines.load_changes import ramp_lowest_speed, shortest_safe_ramp
 
     w1, wn = 100.0, 100.0
     rho = w2 / (w1 - w2)
@@ -421,7 +421,7 @@ def test_judge_and_nameplate_give_the_min_ramp_down_time_with_its_conditions() -
     from typer.testing import CliRunner
 
     from conftest import CONFIGS
-    from hydrocreep.cli import app
+    from hydrocreep.cli.app import app
 
     runner = CliRunner()
     spec = str(CONFIGS / "prototype.yaml")
@@ -477,7 +477,7 @@ def test_the_reported_min_ramp_down_time_keeps_the_rotor_turning_on_the_exact_en
     from typer.testing import CliRunner
 
     from conftest import CONFIGS
-    from hydrocreep.cli import app
+    from hydrocreep.cli.app import app
 
     text = (CONFIGS / "prototype.yaml").read_text()
     text = text.replace("static_friction_torque: 30.1 N*m", "static_friction_torque: 0.5 N*m")
@@ -501,7 +501,7 @@ def test_a_ramp_down_without_a_lowest_stable_flow_prints_no_nan_or_inf(spec: str
     from typer.testing import CliRunner
 
     from conftest import REPO
-    from hydrocreep.cli import app
+    from hydrocreep.cli.app import app
 
     result = CliRunner().invoke(app, ["judge", str(REPO / spec)], env={"COLUMNS": "200"})
     lines = [line for line in result.output.splitlines() if "ramp-down" in line]
@@ -516,8 +516,8 @@ def test_a_ramps_lowest_load_pressure_is_above_the_steps_or_the_steady_one() -> 
     import dataclasses
 
     from conftest import CONFIGS
-    from hydrocreep import load_changes as lc
-    from hydrocreep.assessment import assess
+    from hydrocreep.engines import load_changes as lc
+    from hydrocreep.model.assessment import assess
     from hydrocreep.specfile.loader import load_spec
 
     transformer, fluid, conditions = load_spec(CONFIGS / "prototype.yaml").spec.judge_inputs()
@@ -561,8 +561,8 @@ def test_a_ramps_lowest_load_pressure_is_the_integrated_one(periods: float) -> N
     80 L/min to 20 L/min, where the step takes P_B below 0. Tolerance 1e-8 of the 13 MPa swing:
     the integration's troughs are good to ~1e-10. No trough inside the ramp lies below P_B1 (the
     section's monotone argument)."""
-    from hydrocreep import load_changes as lc
-    from hydrocreep.assessment import assess
+    from hydrocreep.engines import load_changes as lc
+    from hydrocreep.model.assessment import assess
 
     m = Machine(Q_B=80 / 60000)
     Q2 = 20 / 60000
@@ -591,7 +591,7 @@ def test_no_shortest_safe_ramp_outside_the_model(w1: float, w2: float, wn: float
     response (zeta < 0), nor a refusal of the points beside it. Beside it, the prototype-like
     point (100 -> 20 rad/s, omega_n 100 rad/s, zeta 0.1: a step's trough 100 - 80 (1 + 0.73) < 0
     stops it, so its value is positive) keeps its own value bit for bit."""
-    from hydrocreep.load_changes import shortest_safe_ramp
+    from hydrocreep.engines.load_changes import shortest_safe_ramp
 
     assert math.isnan(float(shortest_safe_ramp(w1, w2, wn, zeta)))
     alone = shortest_safe_ramp(100.0, 20.0, 100.0, 0.1)

@@ -11,10 +11,10 @@ import pytest
 from typer.testing import CliRunner
 
 from conftest import CONFIGS, DEG, prototype_fluid, prototype_transformer
-from hydrocreep.assessment import assess
-from hydrocreep.cli import app
-from hydrocreep.design import OperatingConditions
-from hydrocreep.rating import breakaway_supply_pressure, nameplate_rating
+from hydrocreep.cli.app import app
+from hydrocreep.model.assessment import assess
+from hydrocreep.model.design import OperatingConditions
+from hydrocreep.studies.nameplate import breakaway_supply_pressure, nameplate_rating
 
 P_RANGE, DELTA_RANGE = (8e6, 21e6), (10 * DEG, 80 * DEG)
 DESIGNS = {
@@ -187,7 +187,7 @@ def test_an_end_of_a_rated_range_is_reported_as_given(config: str) -> None:
     spec = load_spec(CONFIGS / config).spec
     fluid = spec.fluid_properties() if "temperature" not in at else None
     if fluid is None:
-        from hydrocreep.design import Fluid
+        from hydrocreep.model.design import Fluid
 
         fluid = Fluid(float(spec.fluid.viscosity_at(at["temperature"])), spec.fluid.beta)
     there = assess(spec.transformer_design(), fluid, OperatingConditions(at["swash_angle"], 21e6, 0.0))

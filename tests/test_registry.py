@@ -1,5 +1,5 @@
-"""One declaration per quantity (hydrocreep.parameters) and the one validity check
-(hydrocreep.validity): the tables derive from it, and the defects of copies that disagreed at
+"""One declaration per quantity (hydrocreep.model.parameters) and the one validity check
+(hydrocreep.model.validity): the tables derive from it, and the defects of copies that disagreed at
 the edges stay fixed. Each test below failed before the registry."""
 
 from __future__ import annotations
@@ -16,11 +16,11 @@ from typer.testing import CliRunner
 
 import hydrocreep
 from conftest import CONFIGS
-from hydrocreep.cli import app
+from hydrocreep.cli.app import app
 from hydrocreep.errors import HydrocreepError
-from hydrocreep.parameters import BY_PATH, QUANTITIES, with_role
+from hydrocreep.model.parameters import BY_PATH, QUANTITIES, with_role
+from hydrocreep.model.validity import check
 from hydrocreep.specfile.loader import load_spec
-from hydrocreep.validity import check
 
 runner = CliRunner()
 PROTOTYPE = CONFIGS / "prototype.yaml"
@@ -51,11 +51,11 @@ def toleranced_with(tmp_path: Path, name: str, old: str, new: str) -> tuple[str,
 # --- the tables derive from the one declaration ------------------------------------------------
 
 def test_every_table_is_the_registry_s() -> None:
-    from hydrocreep.advice import ADVISABLE
-    from hydrocreep.fitting import ALIASES
     from hydrocreep.specfile.models import DesignSpec
-    from hydrocreep.sweep import PARAMETERS
-    from hydrocreep.tolerances import TOLERABLE
+    from hydrocreep.specfile.tolerances import TOLERABLE
+    from hydrocreep.studies.advice import ADVISABLE
+    from hydrocreep.studies.fit import ALIASES
+    from hydrocreep.studies.sweep import PARAMETERS
 
     assert set(ADVISABLE) == {q.path for q in with_role("advice")}
     assert set(ALIASES.values()) == {q.path for q in with_role("fit")}
@@ -141,7 +141,7 @@ def test_draws_whose_wrap_angles_exceed_the_circle_are_drawn_again_and_counted(t
 
 @pytest.mark.slow
 def test_the_redrawn_study_does_not_depend_on_its_batching(tmp_path: Path) -> None:
-    from hydrocreep.uncertainty import uncertainty
+    from hydrocreep.studies.uncertainty import uncertainty
 
     path = prototype_with(tmp_path, "wraps.yaml",
                           tolerances={"transformer.port_wrap_angles.A": {"distribution": "normal", "sigma": "2 deg"},
@@ -216,8 +216,8 @@ def test_advice_lists_design_changes_first_and_keeps_the_margin_on_a_passing_poi
 
 @pytest.mark.slow
 def test_advice_at_piston_fidelity_never_suggests_a_rotor_that_cannot_start(tmp_path: Path) -> None:
-    from hydrocreep.fidelity import no_breakaway_angles
-    from hydrocreep.sweep import PARAMETERS, solver_inputs, with_values
+    from hydrocreep.engines.fidelity import no_breakaway_angles
+    from hydrocreep.studies.sweep import PARAMETERS, solver_inputs, with_values
 
     spec = load_spec(PROTOTYPE).spec
     result = runner.invoke(app, ["judge", str(PROTOTYPE), "--advise", "-f", "json", "--fidelity", "piston"])

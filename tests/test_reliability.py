@@ -18,9 +18,9 @@ import pytest
 from typer.testing import CliRunner
 
 from conftest import CONFIGS
-from hydrocreep.cli import app
+from hydrocreep.cli.app import app
 from hydrocreep.errors import HydrocreepError, OutputError
-from hydrocreep.outputs import write_atomically
+from hydrocreep.report.outputs import write_atomically
 
 runner = CliRunner()
 PROTOTYPE = (CONFIGS / "prototype.yaml").read_text()
@@ -36,22 +36,22 @@ def spec_file(tmp_path: Path, name: str = "spec.yaml", text: str = PROTOTYPE) ->
 # -- one error contract -------------------------------------------------------------------
 
 def test_every_user_error_is_a_hydrocreep_error() -> None:
-    from hydrocreep.plots import PlotUnavailable
+    from hydrocreep.report.plots import PlotUnavailable
     from hydrocreep.specfile.problems import SpecError
     from hydrocreep.specfile.units import UnitError
-    from hydrocreep.sweep import SweepError
+    from hydrocreep.studies.sweep import SweepError
 
     for kind in (SpecError, UnitError, SweepError, PlotUnavailable, OutputError):
         assert issubclass(kind, HydrocreepError)
 
 
 def test_an_internal_fault_exits_2_with_one_line(monkeypatch: pytest.MonkeyPatch) -> None:
-    import hydrocreep.judging
+    import hydrocreep.gate.judge
 
     def broken(*args: object, **kwargs: object) -> None:
         raise KeyError("a fault of our own")
 
-    monkeypatch.setattr(hydrocreep.judging, "judge_paths", broken)
+    monkeypatch.setattr(hydrocreep.gate.judge, "judge_paths", broken)
     result = runner.invoke(app, ["judge", str(CONFIGS / "prototype.yaml")])
     assert result.exit_code == 2
     assert result.stderr.startswith("internal error: KeyError")
@@ -229,12 +229,12 @@ def test_fit_writes_the_fitted_spec_to_standard_output_when_asked(tmp_path: Path
 
 def test_judge_checks_its_output_before_the_work(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     """judge checked --output only after judging every spec (minutes with --fidelity piston)."""
-    import hydrocreep.judging
+    import hydrocreep.gate.judge
 
     def no_work(*args: object, **kwargs: object) -> None:
         raise AssertionError("judged before the output was checked")
 
-    monkeypatch.setattr(hydrocreep.judging, "judge_specs", no_work)
+    monkeypatch.setattr(hydrocreep.gate.judge, "judge_specs", no_work)
     spec = spec_file(tmp_path)
     result = runner.invoke(app, ["judge", str(spec), "-f", "json", "-o", str(tmp_path / "missing" / "r.json")])
     assert result.exit_code == 2 and "does not exist" in result.stderr, result.output
@@ -351,10 +351,10 @@ def test_the_light_rotor_clamp_no_longer_chatters() -> None:
     and re-entered it at once, 200,000 times. The exact engine now agrees with the numerical
     integration of the same hybrid model (DOP853, rtol 1e-9): to 1e-4 of the peak speed, the
     accuracy of the integrator's event location over 0.2 s."""
-    from hydrocreep.design import OperatingConditions
-    from hydrocreep.hybrid import Friction, Load, simulate_numerically
+    from hydrocreep.engines.exact import SlideSystem, simulate_stick_slip
+    from hydrocreep.engines.numerical import Friction, Load, simulate_numerically
+    from hydrocreep.model.design import OperatingConditions
     from hydrocreep.specfile.loader import load_spec
-    from hydrocreep.stick_slip import SlideSystem, simulate_stick_slip
 
     spec = load_spec(CONFIGS / "light-rotor.yaml").spec
     point = spec.operating_points[1]
@@ -377,9 +377,9 @@ def test_the_light_rotor_clamp_no_longer_chatters() -> None:
 
 
 def test_an_internal_limit_is_an_error_not_a_result(monkeypatch: pytest.MonkeyPatch) -> None:
-    import hydrocreep.stick_slip
+    import hydrocreep.engines.exact
 
-    monkeypatch.setattr(hydrocreep.stick_slip, "MAX_PHASES", 5)
+    monkeypatch.setattr(hydrocreep.engines.exact, "MAX_PHASES", 5)
     result = runner.invoke(app, ["simulate", str(CONFIGS / "prototype.yaml"), "--cavitation", "ignore",
                                  "--duration", "1 s"])
     assert result.exit_code == 2 and "more than 5 phases" in result.stderr
@@ -409,18 +409,18 @@ def test_a_folder_judges_upper_case_suffixes_and_says_what_it_skipped(tmp_path: 
 
 
 def test_one_crashing_file_does_not_stop_a_folder(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    import hydrocreep.judging
+    import hydrocreep.gate.judge
 
     spec_file(tmp_path, "a.yaml", (CONFIGS / "flywheel-overdamped.yaml").read_text())
     spec_file(tmp_path, "b.yaml")
-    real = hydrocreep.judging.load_spec
+    real = hydrocreep.gate.judge.load_spec
 
     def flaky(path: object, *args: object) -> object:
         if str(path).endswith("b.yaml"):
             raise RecursionError("deep")
         return real(path, *args)  # type: ignore[arg-type]
 
-    monkeypatch.setattr(hydrocreep.judging, "load_spec", flaky)
+    monkeypatch.setattr(hydrocreep.gate.judge, "load_spec", flaky)
     result = runner.invoke(app, ["judge", str(tmp_path)])
     assert result.exit_code == 2
     assert "Flywheel, overdamped variant" in result.stdout
@@ -490,7 +490,7 @@ def test_fuzzed_configs_through_every_reporter_raise_only_documented_errors(tmp_
 
     from rich.console import Console
 
-    from hydrocreep.judging import judge_paths
+    from hydrocreep.gate.judge import judge_paths
     from hydrocreep.report.github import markdown_summary, render_github
     from hydrocreep.report.gitlab import render_gitlab
     from hydrocreep.report.json_report import render_json

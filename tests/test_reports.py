@@ -11,7 +11,7 @@ import pytest
 from typer.testing import CliRunner
 
 from conftest import CONFIGS
-from hydrocreep.cli import app
+from hydrocreep.cli.app import app
 from hydrocreep.report.github import escape_data, escape_property
 
 runner = CliRunner()

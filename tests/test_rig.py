@@ -13,14 +13,14 @@ import pytest
 from typer.testing import CliRunner
 
 from conftest import CONFIGS
-from hydrocreep.cli import app
-from hydrocreep.fitting import fit_runs
-from hydrocreep.rig import MeasuredRun, compare_run, detect_breakaway, read_run
+from hydrocreep.cli.app import app
+from hydrocreep.engines.exact import SlideSystem, simulate_stick_slip
 from hydrocreep.specfile.loader import load_spec
 from hydrocreep.specfile.problems import SpecError
 from hydrocreep.specfile.yaml_source import parse_yaml
-from hydrocreep.stick_slip import SlideSystem, simulate_stick_slip
-from hydrocreep.sweep import PARAMETERS, solver_inputs, with_values
+from hydrocreep.studies.fit import fit_runs
+from hydrocreep.studies.rig import MeasuredRun, compare_run, detect_breakaway, read_run
+from hydrocreep.studies.sweep import PARAMETERS, solver_inputs, with_values
 
 runner = CliRunner()
 SPEC = load_spec(CONFIGS / "prototype.yaml").spec
@@ -115,7 +115,7 @@ def test_tab_separated_and_quoted_runs(tmp_path: Path, header: str, row: str, de
 def test_a_run_is_spoken_of_as_a_run_and_may_be_a_real_daq_file(tmp_path: Path) -> None:
     """A run got a spec's wording ("a spec may be at most 1,048,576 bytes", "not a YAML spec")
     and a spec's limit of 1 MiB, a tenth of a DAQ export of 60 s at 10 kHz (15 MB)."""
-    from hydrocreep.rig import MAX_RUN_BYTES
+    from hydrocreep.studies.rig import MAX_RUN_BYTES
 
     rows = [f"{k / 1e4:.4f},{k:.3f}" for k in range(20)]
     large = write_csv(tmp_path / "large.csv", "t [s],speed [rpm]", rows, ("#" + " " * 998,) * 15_000)
@@ -350,7 +350,7 @@ def test_a_run_list_names_files_points_and_breakaways(tmp_path: Path) -> None:
 
 def test_the_piston_count_is_not_fitted() -> None:
     from hydrocreep.errors import InputError
-    from hydrocreep.fitting import parameter_path
+    from hydrocreep.studies.fit import parameter_path
 
     with pytest.raises(InputError, match="whole number"):
         parameter_path("transformer.pistons")
@@ -359,7 +359,7 @@ def test_the_piston_count_is_not_fitted() -> None:
 def _fit_json(*params: str) -> dict:
     from typer.testing import CliRunner
 
-    from hydrocreep.cli import app
+    from hydrocreep.cli.app import app
 
     result = CliRunner().invoke(app, ["fit", str(CONFIGS / "prototype.yaml"), "docs/rig/prototype-low-flow-synthetic.csv",
                                       "--params", ",".join(params), "--point", "low-flow", "--breakaway-time", "0.05 s",
@@ -393,7 +393,7 @@ def test_a_parameter_at_a_bound_has_no_standard_error_and_is_not_identifiable() 
 
 
 def test_write_refuses_a_fitted_spec_that_judge_would_reject(tmp_path: Path) -> None:
-    from hydrocreep.fitting import fitted_spec_problems
+    from hydrocreep.studies.fit import fitted_spec_problems
 
     text = (CONFIGS / "prototype.yaml").read_text()
     assert fitted_spec_problems(text, str(tmp_path / "fitted.yaml")) == []

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq as scipy_brentq
 
+from hydrocreep.engines.roots import brentq
 from hydrocreep.errors import LimitError
-from hydrocreep.roots import brentq
 
 FUNCTIONS = [
     (lambda x: x * x - 2.0, 0.0, 2.0),

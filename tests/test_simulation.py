@@ -16,14 +16,14 @@ from scipy.optimize import brentq
 from typer.testing import CliRunner
 
 from conftest import CONFIGS, DEG, low_flow_point, prototype_fluid, prototype_transformer
-from hydrocreep import dynamics
-from hydrocreep.assessment import Verdict, assess
-from hydrocreep.cli import app
-from hydrocreep.design import OperatingConditions
-from hydrocreep.hybrid import Friction, Load, PistonLayout, piston_displacements, simulate_numerically
-from hydrocreep.simulation import run_simulation
+from hydrocreep.cli.app import app
+from hydrocreep.engines.exact import SlideSystem, simulate_stick_slip
+from hydrocreep.engines.numerical import Friction, Load, PistonLayout, piston_displacements, simulate_numerically
+from hydrocreep.model import dynamics
+from hydrocreep.model.assessment import Verdict, assess
+from hydrocreep.model.design import OperatingConditions
 from hydrocreep.specfile.loader import load_spec
-from hydrocreep.stick_slip import SlideSystem, simulate_stick_slip
+from hydrocreep.studies.simulate import run_simulation
 
 TWO_PI = 2 * math.pi
 
@@ -314,7 +314,7 @@ def test_fast_piston_ports_equal_the_piston_sum(N: int, swash: float) -> None:
     largest displacement, over many turns and beside every port edge (the rounding of the two
     sums; a membership decided differently at an edge would show as a jump of a whole
     piston's share)."""
-    from hydrocreep.hybrid import PistonPorts
+    from hydrocreep.engines.numerical import PistonPorts
 
     L = layout(N, swash * DEG)
     fast = PistonPorts(L)
@@ -339,8 +339,8 @@ def test_piston_model_stopping_at_each_transition_equals_stepping_over_them(conf
     path's samples agrees to 1e-6 of the peak (3-5e-7 measured, mostly the linear interpolation
     of the reference), stop and restart times to 1e-7 s. The light rotor at test-40 creeps and
     cavitates, so every switching of the hybrid model is crossed."""
+    from hydrocreep.engines.exact import SlideSystem
     from hydrocreep.specfile.loader import load_spec
-    from hydrocreep.stick_slip import SlideSystem
 
     spec = load_spec(CONFIGS / config).spec
     chosen = spec.operating_points[point]
@@ -374,7 +374,7 @@ def test_a_port_spanning_half_a_turn_has_the_classic_flow_ripple(N: int) -> None
     displacement is p sin + q cos (at a stationary point inside, or at an end)."""
     import math as m
 
-    from hydrocreep.hybrid import PistonPorts
+    from hydrocreep.engines.numerical import PistonPorts
 
     L = PistonLayout(N, 1e-4, 0.01, m.pi, 0.1, 0.1, m.pi / 2)
     ports = PistonPorts(L)
@@ -404,7 +404,7 @@ def test_a_start_angle_breaks_away_in_its_own_start_state(angle_degrees: float) 
     """From any rotor angle the pistons' own torque at breakaway leaves the impulse T_s - T_c:
     the speed leaves zero with the acceleration (T_s - T_c)/J, to 1e-3 over the first 2 us
     (over 0.1 ms the falling load pressure already adds 1 %)."""
-    from hydrocreep.stick_slip import SlideSystem
+    from hydrocreep.engines.exact import SlideSystem
 
     system = SlideSystem.from_design(prototype_transformer(), prototype_fluid(), low_flow_point())
     result = simulate_numerically(system, 2e-6, layout=layout(9, 30 * DEG), cavitation="clamp",
@@ -416,9 +416,9 @@ def test_a_start_angle_breaks_away_in_its_own_start_state(angle_degrees: float) 
 
 @pytest.mark.slow
 def test_the_worst_angle_search_finds_a_creeping_angle_that_a_dense_grid_finds() -> None:
-    from hydrocreep.fidelity import piston_start, worst_angle
+    from hydrocreep.engines.fidelity import piston_start, worst_angle
     from hydrocreep.specfile.loader import load_spec
-    from hydrocreep.sweep import solver_inputs
+    from hydrocreep.studies.sweep import solver_inputs
 
     spec = load_spec(CONFIGS / "prototype.yaml").spec
     inputs = solver_inputs(spec, 1)
@@ -431,8 +431,8 @@ def test_the_worst_angle_search_finds_a_creeping_angle_that_a_dense_grid_finds()
 
 
 def test_no_breakaway_at_an_angle_whose_pistons_cannot_overcome_the_friction() -> None:
+    from hydrocreep.engines.exact import SlideSystem
     from hydrocreep.errors import InputError
-    from hydrocreep.stick_slip import SlideSystem
 
     system = SlideSystem.from_design(prototype_transformer(), prototype_fluid(), low_flow_point())
     with pytest.raises(InputError, match="does not break away there"):

@@ -1,9 +1,9 @@
-"""Running smoothness (hydrocreep.smoothness): the discrete pistons' periodic steady state at a
+"""Running smoothness (hydrocreep.engines.smoothness): the discrete pistons' periodic steady state at a
 constant load flow, its speed ripple, and the nameplate's lowest smooth flow.
 
 The references are independent of the code under test: port B's displacement written out here
 as a sum over the pistons (Eq. 1's kinematics, as tests/test_simulation.py does for port A),
-the time-domain engine (hydrocreep.hybrid.simulate_numerically, a different formulation: time
+the time-domain engine (hydrocreep.engines.numerical.simulate_numerically, a different formulation: time
 as the variable, integrated from breakaway), and the limit's own definition.
 """
 
@@ -22,9 +22,9 @@ TWO_PI = 2 * math.pi
 
 
 def _ripple(machine: Machine, **ports: float):  # type: ignore[no-untyped-def]
-    from hydrocreep.hybrid import piston_layout
-    from hydrocreep.smoothness import steady_ripple
-    from hydrocreep.stick_slip import SlideSystem
+    from hydrocreep.engines.exact import SlideSystem
+    from hydrocreep.engines.numerical import piston_layout
+    from hydrocreep.engines.smoothness import steady_ripple
 
     transformer, fluid, conditions = machine.inputs()
     transformer = dataclasses.replace(transformer, **ports)
@@ -112,7 +112,7 @@ def test_the_orbit_is_periodic_and_is_where_the_time_domain_engine_settles() -> 
     which the speed's extremes over the last revolution of samples lie within the orbit's, no
     further inside than the samples' spacing times the largest acceleration (and no further out
     than 1e-6 relative, the engines' integration error)."""
-    from hydrocreep.hybrid import piston_layout, simulate_numerically
+    from hydrocreep.engines.numerical import piston_layout, simulate_numerically
 
     machine = Machine(C_s=30 * Machine.C_s, Q_B=40 / 60000)
     found, system = _ripple(machine)
@@ -140,8 +140,8 @@ def test_the_period_is_found_from_the_displacements() -> None:
     its opposite neighbour, half a pitch away, leaves it, so both displacements repeat after half
     a pitch (the textbook's 2N ripple periods a revolution); with an even count pistons enter
     and leave in opposite pairs together, and the pattern repeats per pitch only."""
-    from hydrocreep.hybrid import PistonLayout
-    from hydrocreep.smoothness import pattern_period
+    from hydrocreep.engines.numerical import PistonLayout
+    from hydrocreep.engines.smoothness import pattern_period
 
     three = PistonLayout(9, 1e-4, 0.01, *(math.radians(120),) * 3, math.radians(30))
     assert pattern_period(three) == pytest.approx(TWO_PI / 9, rel=1e-15)
@@ -164,10 +164,10 @@ def test_the_lowest_smooth_flow_is_where_the_ripple_crosses_the_limit() -> None:
     """The prototype at 30 deg and 10 MPa, limit 10 %: the ripple 0.01 % of the flow below the
     value found exceeds the limit, 0.01 % above it is within (the root is located to 1e-6 of
     the top flow, far inside that)."""
-    from hydrocreep.design import OperatingConditions
-    from hydrocreep.hybrid import piston_layout
-    from hydrocreep.smoothness import lowest_smooth_flow, steady_ripple
-    from hydrocreep.stick_slip import SlideSystem
+    from hydrocreep.engines.exact import SlideSystem
+    from hydrocreep.engines.numerical import piston_layout
+    from hydrocreep.engines.smoothness import lowest_smooth_flow, steady_ripple
+    from hydrocreep.model.design import OperatingConditions
 
     transformer, fluid, conditions = Machine().inputs()
     layout = piston_layout(transformer, conditions.swash_angle)
@@ -215,11 +215,11 @@ def test_judge_takes_each_points_ripple_and_none_for_a_throttle() -> None:
     """point_ripples on judge's stacked inputs: each flow-loaded point's orbit is that of its own
     point (the same shooting, to the last bit), a point marked as a throttle has none."""
     from conftest import CONFIGS
-    from hydrocreep.design import point_of
-    from hydrocreep.hybrid import piston_layout
-    from hydrocreep.smoothness import point_ripples, steady_ripple
+    from hydrocreep.engines.exact import SlideSystem
+    from hydrocreep.engines.numerical import piston_layout
+    from hydrocreep.engines.smoothness import point_ripples, steady_ripple
+    from hydrocreep.model.design import point_of
     from hydrocreep.specfile.loader import load_spec
-    from hydrocreep.stick_slip import SlideSystem
 
     transformer, fluid, conditions = load_spec(CONFIGS / "prototype.yaml").spec.judge_inputs()
     found = point_ripples(transformer, fluid, conditions, [True, False])
@@ -236,9 +236,9 @@ def test_the_plates_smooth_flow_is_the_worst_over_the_rated_range() -> None:
     range, needs a higher flow than the plate states, to 1e-4 (the refinement's 1e-3 rad moves the
     value near its maximum by far less); and the plate's ripple there is the limit."""
     from conftest import CONFIGS
-    from hydrocreep.rating import nameplate_rating
-    from hydrocreep.smoothness import _ripple_at, lowest_smooth_flow
+    from hydrocreep.engines.smoothness import _ripple_at, lowest_smooth_flow
     from hydrocreep.specfile.loader import load_spec
+    from hydrocreep.studies.nameplate import nameplate_rating
 
     spec = load_spec(CONFIGS / "prototype.yaml").spec
     plate = nameplate_rating(spec, rows=0).smooth

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from conftest import CONFIGS, low_flow_point, prototype_fluid, prototype_transformer
-from hydrocreep.assessment import assess
+from hydrocreep.model.assessment import assess
 from hydrocreep.specfile.loader import load_spec, parse_spec
 from hydrocreep.specfile.problems import SpecError
 from hydrocreep.specfile.yaml_source import MAX_BYTES, parse_yaml, read_text

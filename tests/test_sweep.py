@@ -13,13 +13,13 @@ import pytest
 from typer.testing import CliRunner
 
 from conftest import CONFIGS, DEG
-from hydrocreep.assessment import assess
-from hydrocreep.cli import app
-from hydrocreep.design import OperatingConditions
-from hydrocreep.rating import nameplate_rating
+from hydrocreep.cli.app import app
+from hydrocreep.model.assessment import assess
+from hydrocreep.model.design import OperatingConditions
 from hydrocreep.report.sweep import boundary_text
 from hydrocreep.specfile.loader import load_spec
-from hydrocreep.sweep import SweepError, axis_from_text, run_sweep
+from hydrocreep.studies.nameplate import nameplate_rating
+from hydrocreep.studies.sweep import SweepError, axis_from_text, run_sweep
 
 SPEC = load_spec(CONFIGS / "prototype.yaml").spec
 
@@ -150,7 +150,7 @@ def test_cli_two_dimensional_map_and_bad_input() -> None:
 
 def test_every_sweepable_path_names_a_spec_field() -> None:
     from hydrocreep.specfile.models import path_validator
-    from hydrocreep.sweep import PARAMETERS
+    from hydrocreep.studies.sweep import PARAMETERS
 
     for path in PARAMETERS:
         assert path_validator(path) is not None, path

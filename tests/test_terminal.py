@@ -14,7 +14,7 @@ from rich.cells import cell_len
 from typer.testing import CliRunner
 
 from conftest import CONFIGS, REPO
-from hydrocreep.cli import app
+from hydrocreep.cli.app import app
 from hydrocreep.report.wrapping import CONTINUATION, wrap_lines, wrap_text
 
 runner = CliRunner()
@@ -181,7 +181,7 @@ class _Terminal(io.StringIO):
 def test_the_spinner_runs_on_a_terminal_and_leaves_nothing(monkeypatch: pytest.MonkeyPatch) -> None:
     import time
 
-    from hydrocreep import cli
+    from hydrocreep.cli import app as cli
 
     terminal = _Terminal()
     monkeypatch.setattr(sys, "stderr", terminal)
@@ -213,7 +213,7 @@ def test_no_progress_in_captured_output(command: list[str]) -> None:
 def test_the_sobol_phase_is_counted(monkeypatch: pytest.MonkeyPatch) -> None:
     """The count reaches its total only after the Sobol' indices of every point (the bar sat at
     100 % while they were found)."""
-    import hydrocreep.uncertainty as uncertainty
+    import hydrocreep.studies.uncertainty as uncertainty
 
     calls: list[tuple[int, int, int]] = []  # (done, total, Sobol' analyses finished by then)
     finished = [0]

@@ -16,10 +16,10 @@ import yaml
 from typer.testing import CliRunner
 
 from conftest import CONFIGS
-from hydrocreep.cli import app
+from hydrocreep.cli.app import app
 from hydrocreep.specfile.loader import load_spec, parse_spec
 from hydrocreep.specfile.problems import SpecError
-from hydrocreep.uncertainty import CHUNK, QUANTILES, sobol_indices, uncertainty, wilson_interval
+from hydrocreep.studies.uncertainty import CHUNK, QUANTILES, sobol_indices, uncertainty, wilson_interval
 
 runner = CliRunner()
 PROTOTYPE = CONFIGS / "prototype.yaml"
@@ -43,7 +43,7 @@ DATASHEETS = [(338.0, 32.0, 5.4), (580.0, 46.0, 6.8)]
 
 @pytest.mark.parametrize(("nu_0", "nu_40", "nu_100"), DATASHEETS)
 def test_walther_predicts_the_third_datasheet_viscosity(nu_0: float, nu_40: float, nu_100: float) -> None:
-    from hydrocreep.viscosity import walther_oil
+    from hydrocreep.model.viscosity import walther_oil
 
     oil = walther_oil({313.15: nu_40 * 1e-6, 373.15: nu_100 * 1e-6}, 870.0)
     # the datasheet's 0 degC value has 2-3 significant figures (580 is 575..585): 1 %
@@ -54,7 +54,7 @@ def test_walther_predicts_the_third_datasheet_viscosity(nu_0: float, nu_40: floa
 
 
 def test_walther_line_is_straight_in_loglog_against_log_temperature() -> None:
-    from hydrocreep.viscosity import walther_oil
+    from hydrocreep.model.viscosity import walther_oil
 
     oil = walther_oil({313.15: 46e-6, 373.15: 6.8e-6}, 870.0)
     T = np.array([280.0, 300.0, 330.0, 360.0])
@@ -67,7 +67,7 @@ def test_walther_line_is_straight_in_loglog_against_log_temperature() -> None:
 @pytest.mark.parametrize(("nu_0", "nu_40", "nu_100"), DATASHEETS)
 def test_iso_vg_and_viscosity_index_agree_with_the_two_points(nu_0: float, nu_40: float, nu_100: float) -> None:
     chemicals = pytest.importorskip("chemicals.viscosity")
-    from hydrocreep.viscosity import kinematic_viscosity_100, walther_oil
+    from hydrocreep.model.viscosity import kinematic_viscosity_100, walther_oil
 
     index = round(chemicals.viscosity_index(nu_40 * 1e-6, nu_100 * 1e-6))  # as a datasheet rounds it
     nu = kinematic_viscosity_100(nu_40, index)
@@ -89,7 +89,7 @@ def test_a_fluid_with_a_viscosity_line_gives_each_point_its_viscosity(tmp_path: 
 
 
 def test_thermal_expansion_lowers_the_density_when_hot() -> None:
-    from hydrocreep.viscosity import walther_oil
+    from hydrocreep.model.viscosity import walther_oil
 
     oil = walther_oil({313.15: 46e-6, 373.15: 6.8e-6}, 870.0, 288.15, 7e-4)
     assert float(oil.density_at(288.15)) == 870.0
@@ -101,8 +101,8 @@ def test_thermal_expansion_lowers_the_density_when_hot() -> None:
 def test_throttle_operating_point_solves_the_flow_balance() -> None:
     from scipy.optimize import brentq
 
-    from hydrocreep import dynamics
-    from hydrocreep.loads import throttle_operating_points
+    from hydrocreep.model import dynamics
+    from hydrocreep.model.loads import throttle_operating_points
 
     rng = np.random.default_rng(5)
     for _ in range(50):
@@ -172,7 +172,7 @@ def _inertia_case(sigma: float = 0.003) -> tuple[object, float]:
     the rotor creeps below the sweep's boundary J*, so P = (Phi(z*) - Phi(z0)) / (1 - Phi(z0))."""
     from scipy.stats import norm
 
-    from hydrocreep.sweep import run_sweep
+    from hydrocreep.studies.sweep import run_sweep
 
     spec = parse_spec(spec_text({"transformer.rotor_inertia": {"distribution": "normal",
                                                                "sigma": f"{sigma} kg*m^2"}}), "one.yaml").spec
@@ -236,7 +236,7 @@ def test_the_same_seed_gives_the_same_numbers_whatever_the_order_of_the_chunks(s
 def test_truncated_draws_stay_in_the_field_range_and_follow_the_truncated_law() -> None:
     from scipy.stats import truncnorm
 
-    from hydrocreep.tolerances import tolerance_from_spec
+    from hydrocreep.specfile.tolerances import tolerance_from_spec
 
     tolerance = tolerance_from_spec("transformer.loss_coefficients.mechanical",
                                     {"distribution": "normal", "sigma": "100 %"})
@@ -254,7 +254,7 @@ def test_a_throttle_load_is_linearised_at_each_draw() -> None:
         point.pop("load_flow")
     data["tolerances"] = {"transformer.rotor_inertia": {"distribution": "normal", "sigma": "1e-9 %"}}
     spec = parse_spec(yaml.safe_dump(data), "throttle.yaml").spec
-    from hydrocreep.assessment import assess
+    from hydrocreep.model.assessment import assess
 
     nominal = assess(*spec.judge_inputs())
     study = uncertainty(spec, samples=200, seed=0)
@@ -341,7 +341,7 @@ def test_a_local_cluster_takes_no_fixed_port(monkeypatch: pytest.MonkeyPatch) ->
     import contextlib
     import types
 
-    import hydrocreep.cluster as cluster
+    import hydrocreep.studies.cluster as cluster
 
     started: dict[str, object] = {}
 
@@ -365,7 +365,7 @@ def test_a_local_cluster_takes_no_fixed_port(monkeypatch: pytest.MonkeyPatch) ->
 @pytest.mark.slow
 def test_a_local_dask_cluster_gives_the_in_process_numbers() -> None:
     pytest.importorskip("distributed")
-    from hydrocreep.cluster import chunk_mapper
+    from hydrocreep.studies.cluster import chunk_mapper
 
     samples = 3 * CHUNK // 2
     here = uncertainty(TOLERANCED, samples=samples, seed=5)
@@ -382,8 +382,8 @@ def test_nameplate_is_the_worst_over_the_rated_temperatures() -> None:
     """Against a brute force over 81 temperatures (each the rating of one viscosity): the plate
     is at least every one of them (to the rating's own relative resolution, 1e-6), and found
     inside the range where the worst lies inside."""
-    from hydrocreep.design import Fluid
-    from hydrocreep.rating import nameplate_rating, rating_ranges
+    from hydrocreep.model.design import Fluid
+    from hydrocreep.studies.nameplate import nameplate_rating, rating_ranges
 
     spec = load_spec(TOLERANCED).spec
     ranges = rating_ranges(spec)
@@ -404,7 +404,7 @@ def test_nameplate_is_the_worst_over_the_rated_temperatures() -> None:
 
 
 def test_a_confidence_plate_of_a_nearly_exact_design_is_the_nominal_plate() -> None:
-    from hydrocreep.rating import confidence_rating, nameplate_rating, rating_ranges
+    from hydrocreep.studies.nameplate import confidence_rating, nameplate_rating, rating_ranges
 
     spec = parse_spec(spec_text({"transformer.rotor_inertia": {"distribution": "normal", "sigma": "1e-7 %"}}),
                       "exact.yaml").spec
@@ -435,7 +435,7 @@ def test_a_cluster_run_that_succeeds_prints_nothing_on_stderr(tmp_path: Path) ->
     pytest.importorskip("distributed")
     code = (
         "import logging\n"
-        "from hydrocreep.cluster import chunk_mapper\n"
+        "from hydrocreep.studies.cluster import chunk_mapper\n"
         "def noisy(k):\n"
         "    logging.getLogger('distributed.worker').error('Failed to communicate with scheduler during heartbeat.')\n"
         "    return 2 * k\n"
@@ -456,8 +456,8 @@ def test_a_worker_killed_mid_run_changes_nothing(tmp_path: Path) -> None:
     atomically); the nanny restarts the worker, the scheduler runs the chunk again, and the
     result is the in-process one bit for bit."""
     pytest.importorskip("distributed")
-    from hydrocreep.cluster import chunk_mapper
-    from hydrocreep.uncertainty import judge_chunk
+    from hydrocreep.studies.cluster import chunk_mapper
+    from hydrocreep.studies.uncertainty import judge_chunk
 
     flag = str(tmp_path / "killed")
 
@@ -502,10 +502,10 @@ def test_a_nonlinear_study_judges_the_draws_of_the_linear_one(sampler: str) -> N
 def test_a_nonlinear_study_of_a_nearly_exact_design_is_the_nominal_nonlinear_verdict() -> None:
     spec = parse_spec(spec_text({"transformer.rotor_inertia": {"distribution": "normal", "sigma": "1e-9 %"}}),
                       "exact.yaml").spec
-    from hydrocreep.judging import judge
+    from hydrocreep.gate.judge import judge
 
     nominal = judge(spec)
-    from hydrocreep.fidelity import nonlinear_verdicts
+    from hydrocreep.engines.fidelity import nonlinear_verdicts
 
     inputs = spec.judge_inputs()
     expected = nonlinear_verdicts(*inputs, [v.value for v in nominal.assessment.verdicts()])
@@ -516,8 +516,8 @@ def test_a_nonlinear_study_of_a_nearly_exact_design_is_the_nominal_nonlinear_ver
 
 @pytest.mark.slow
 def test_judge_and_sweep_on_a_cluster_path_give_the_same_results(configs_few_units: Path) -> None:
-    from hydrocreep.judging import judge_paths
-    from hydrocreep.sweep import run_sweep
+    from hydrocreep.gate.judge import judge_paths
+    from hydrocreep.studies.sweep import run_sweep
 
     here = judge_paths([configs_few_units], fidelity="nonlinear")
     there = judge_paths([configs_few_units], fidelity="nonlinear", map_chunks=_in_order_reversed)
@@ -543,7 +543,7 @@ def test_judge_with_workers_equals_judge_here(configs_few_units: Path) -> None:
 # --- the creep probability against a field ----------------------------------------------------------
 
 def test_a_curve_value_is_the_study_of_the_spec_written_with_that_value() -> None:
-    from hydrocreep.uncertainty import probability_curve
+    from hydrocreep.studies.uncertainty import probability_curve
 
     curve = probability_curve(TOLERANCED, "load_flow", [30 / 60000, 45 / 60000], point="low-flow", samples=3000, seed=6)
     text = TOLERANCED.read_text().replace("load_flow: 26 L/min", "load_flow: 45 L/min")
@@ -569,8 +569,8 @@ def test_each_units_worst_is_the_one_its_own_nameplate_finds() -> None:
     confidence plate at 0.5 (to 1e-6: both searches stop far finer than that)."""
     import dataclasses
 
-    from hydrocreep.rating import confidence_rating, nameplate_rating, rating_ranges
-    from hydrocreep.uncertainty import uniform_chunk
+    from hydrocreep.studies.nameplate import confidence_rating, nameplate_rating, rating_ranges
+    from hydrocreep.studies.uncertainty import uniform_chunk
 
     spec = parse_spec(spec_text({"transformer.rotor_inertia": {"distribution": "normal", "sigma": "20 %"},
                                  "transformer.loss_coefficients.leakage": {"distribution": "lognormal", "factor": 2}}),
@@ -653,7 +653,7 @@ def test_an_overdamped_design_has_infinite_margins_and_no_indices(recwarn: pytes
 
 
 def test_quantiles_are_values_of_drawn_units() -> None:
-    from hydrocreep.uncertainty import _quantiles
+    from hydrocreep.studies.uncertainty import _quantiles
 
     values = np.array([np.nan, 5.0, 1.0, np.nan, 4.0, 2.0, 3.0, np.inf, np.nan])
     # of the six defined draws: 1 % -> the smallest, 50 % -> the third, 99 % -> the largest (inf)
@@ -707,8 +707,8 @@ def test_every_judge_format_carries_a_creep_probability_failure(output_format: s
 def test_a_sweep_of_the_oil_temperature_finds_where_the_judge_turns() -> None:
     """The boundaries of a temperature sweep, written back as the point's temperature, judge to a
     margin of 1 (the bisection's 1e-12 relative width in T moves the margin by far less than 1e-6)."""
-    from hydrocreep.judging import judge
-    from hydrocreep.sweep import run_sweep
+    from hydrocreep.gate.judge import judge
+    from hydrocreep.studies.sweep import run_sweep
 
     found = run_sweep(TOLERANCED, {"temperature": np.linspace(293.15, 333.15, 41)}, point="low-flow")
     boundaries = sorted(b.value for b in found.boundaries())
@@ -747,7 +747,7 @@ def test_a_probability_gate_without_tolerances_is_refused_in_a_spec_and_noted_on
 def test_a_work_unit_draws_the_rows_of_its_chunk(sampler: str) -> None:
     """Rows drawn from the middle of a chunk (the stream advanced past the rows before them) are
     those rows of the whole chunk, bit for bit."""
-    from hydrocreep.uncertainty import uniform_chunk
+    from hydrocreep.studies.uncertainty import uniform_chunk
 
     whole = uniform_chunk(sampler, 7, 2, 1000, 5)
     part = uniform_chunk(sampler, 7, 2, 700, 5, start=256)
@@ -794,7 +794,7 @@ def test_the_memory_of_a_study_does_not_grow_with_its_points(monkeypatch: pytest
     more points' draws (13 MB), and stays within the estimate the limit is checked against."""
     import tracemalloc
 
-    import hydrocreep.uncertainty as module
+    import hydrocreep.studies.uncertainty as module
 
     samples = CHUNK + 1_000  # two work units
     monkeypatch.setattr(module, "GROUP_BYTES", 2 * module.KEPT_BYTES * samples)
@@ -815,7 +815,7 @@ def test_the_memory_of_a_study_does_not_grow_with_its_points(monkeypatch: pytest
 @pytest.mark.parametrize("sampler", ["random", "lhs"])
 def test_a_study_gives_the_same_numbers_however_its_points_are_grouped(monkeypatch: pytest.MonkeyPatch,
                                                                        sampler: str) -> None:
-    import hydrocreep.uncertainty as module
+    import hydrocreep.studies.uncertainty as module
 
     spec = _points(3)
     together = uncertainty(spec, samples=CHUNK + 123, seed=3, sampler=sampler)
@@ -834,7 +834,7 @@ def test_a_study_is_limited_by_its_bytes_not_by_its_counts() -> None:
     study whose one point does not fit is refused before any work, in bytes, with the samples
     that fit (24 bytes a draw: 512 MiB / 24 B is 22.4 million less the working memory)."""
     from hydrocreep.errors import LimitError
-    from hydrocreep.uncertainty import MEMORY_LIMIT, point_groups, study_bytes
+    from hydrocreep.studies.uncertainty import MEMORY_LIMIT, point_groups, study_bytes
 
     assert MEMORY_LIMIT == 512 * 2**20
     assert [len(group) for group in point_groups(20_000_000, 40, 8, "random")] == [1] * 40
@@ -851,7 +851,7 @@ def test_a_study_is_limited_by_its_bytes_not_by_its_counts() -> None:
 def test_sensitivity_draws_that_overflow_are_refused_as_the_study_refuses_its_own(tmp_path: Path) -> None:
     """A viscous loss known to a factor of 1e100 overflows beyond about 3 standard deviations
     (u > 0.9988): the study's 100 draws of seed 0 stay below, Saltelli's 3,072 draws do not (some
-    reach C_d = inf, no machine: hydrocreep.validity). The indices used to be computed over the
+    reach C_d = inf, no machine: hydrocreep.model.validity). The indices used to be computed over the
     overflowing draws (exit 0); they are refused at the tolerances' line (Saltelli's draws are a
     design: none can be drawn again), exit 2, nothing on stdout."""
     text = spec_text({"transformer.loss_coefficients.viscous": {"distribution": "lognormal", "factor": 1e100}})
@@ -873,7 +873,7 @@ def test_sensitivity_memory_is_limited_in_bytes() -> None:
     are refused before the study where they would exceed the study's 512 MiB, with what fits;
     the 65,536 that --sensitivity-samples advertises fit with the shipped spec's 8 tolerances."""
     from hydrocreep.errors import LimitError
-    from hydrocreep.uncertainty import MEMORY_LIMIT, check_sensitivity_memory, sensitivity_bytes
+    from hydrocreep.studies.uncertainty import MEMORY_LIMIT, check_sensitivity_memory, sensitivity_bytes
 
     check_sensitivity_memory(65_536, 8)
     assert sensitivity_bytes(65_536, 8) <= MEMORY_LIMIT

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 from typing import Any
 
-from hydrocreep.judging import DesignJudgement
-from hydrocreep.rules import RULE_IDS
-from hydrocreep.waivers import UnusedWaiver, Waiver
+from hydrocreep.gate.judge import DesignJudgement
+from hydrocreep.gate.rules import RULE_IDS
+from hydrocreep.gate.waivers import UnusedWaiver, Waiver
 
 __all__ = ["change_text", "expired_text", "failure_note", "unused_waiver_text", "waived_text"]
 

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 from typing import Any
 
-from hydrocreep.assessment import Verdict
+from hydrocreep.model.assessment import Verdict
 
-# hydrocreep.sweep.Boundary, by name only: the sweep's plot reaches this module
+# hydrocreep.studies.sweep.Boundary, by name only: the sweep's plot reaches this module
 Boundary = Any
 
 __all__ = ["boundary_text"]

@@ -6,11 +6,11 @@ from typing import Any
 
 import numpy as np
 
-from hydrocreep.judging import DesignJudgement
+from hydrocreep.gate.judge import DesignJudgement
 from hydrocreep.report.display import json_number, significant
 from hydrocreep.report.envelope import render_envelope
-from hydrocreep.report.safe_text import printable
 from hydrocreep.report.tidy import column_name, csv_line
+from hydrocreep.specfile.safe_text import printable
 
 __all__ = ["RICH_ROWS", "LongTable", "critical_line_table", "design_marks", "render_critical_line_csv", "render_critical_line_json"]
 

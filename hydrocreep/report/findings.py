@@ -12,12 +12,12 @@ import os
 from dataclasses import dataclass
 from typing import Any
 
-from hydrocreep.assessment import Verdict
-from hydrocreep.judging import DesignJudgement, JudgeReport
+from hydrocreep.gate.judge import DesignJudgement, JudgeReport
+from hydrocreep.gate.rules import RULE_IDS, failure_rule_id, verdict_passed
+from hydrocreep.model.assessment import Verdict
+from hydrocreep.model.modes import Cavitation, Fidelity
 from hydrocreep.report.load_changes import STEP_DOWN_REASONS
-from hydrocreep.report.safe_text import printable
-from hydrocreep.rules import RULE_IDS, failure_rule_id, verdict_passed
-from hydrocreep.simulation_options import Cavitation, Fidelity
+from hydrocreep.specfile.safe_text import printable
 
 __all__ = [
     "NO_TOLERANCES_NOTE",
@@ -60,7 +60,7 @@ RULES: dict[str, Rule] = {
              "another rule, or does not exist (a failure of the gate with --strict-waivers)."),
     )
 }
-assert tuple(RULES) == RULE_IDS   # one rule id list (hydrocreep.rules), its words here
+assert tuple(RULES) == RULE_IDS   # one rule id list (hydrocreep.gate.rules), its words here
 
 
 @dataclass(frozen=True)
@@ -76,7 +76,7 @@ class Finding:
     #: ``error`` fails the run; ``note`` a failure the run accepts (waived, or known from the
     #: baseline); ``warning`` an unused waiver without --strict-waivers
     level: str = "error"
-    #: the waiver that accepts it (:class:`hydrocreep.waivers.Waiver`), or None
+    #: the waiver that accepts it (:class:`hydrocreep.gate.waivers.Waiver`), or None
     waiver: Any = None
     #: against a baseline: ``new``, ``unchanged`` or ``updated`` (SARIF's baselineState), or None
     baseline_state: str | None = None
@@ -110,7 +110,7 @@ def advice_text(suggestion: object, with_unit: bool = True, passing: bool = Fals
     """``raise transformer.rotor_inertia to 0.0162 kg*m^2 (+62 %)`` in the field's display unit;
     for a change that cannot reach the gate, the best margin it gives and where. On a ``passing``
     point the value is where the margin is lost: ``keep transformer.rotor_inertia above ...``."""
-    from hydrocreep.sweep import PARAMETERS
+    from hydrocreep.studies.sweep import PARAMETERS
 
     s = suggestion
     parameter = PARAMETERS[s.parameter]  # type: ignore[attr-defined]
@@ -212,7 +212,7 @@ def fidelity_lines(design: DesignJudgement, quiet: bool = False) -> list[str]:
 
 
 def failure_rule(design: DesignJudgement, index: int) -> Rule:
-    """The rule a failing point breaks (:func:`hydrocreep.rules.failure_rule_id`)."""
+    """The rule a failing point breaks (:func:`hydrocreep.gate.rules.failure_rule_id`)."""
     return RULES[failure_rule_id(design, index)]
 
 

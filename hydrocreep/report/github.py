@@ -11,10 +11,10 @@ points is appended to the job summary. Every line of output is kept from reading
 
 from __future__ import annotations
 
-from hydrocreep.judging import JudgeReport
+from hydrocreep.gate.judge import JudgeReport
 from hydrocreep.report.display import degrees, litres_per_minute, megapascal, rpm, significant
 from hydrocreep.report.findings import findings
-from hydrocreep.report.safe_text import markdown_code, markdown_text, printable
+from hydrocreep.specfile.safe_text import markdown_code, markdown_text, printable
 
 __all__ = ["escape_data", "escape_property", "markdown_summary", "render_github"]
 

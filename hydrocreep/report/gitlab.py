@@ -6,10 +6,10 @@ See GitLab's "Code Quality" report format: ``description``, ``check_name``, ``fi
 
 from __future__ import annotations
 
-from hydrocreep.judging import JudgeReport
+from hydrocreep.gate.judge import JudgeReport
 from hydrocreep.report.findings import Finding, findings
 from hydrocreep.report.json_text import json_text
-from hydrocreep.report.safe_text import printable
+from hydrocreep.specfile.safe_text import printable
 
 __all__ = ["render_gitlab"]
 

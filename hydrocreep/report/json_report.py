@@ -8,15 +8,15 @@ from __future__ import annotations
 
 from typing import Any
 
-from hydrocreep.assessment import QUANTITY_UNITS
-from hydrocreep.judging import JudgeReport
+from hydrocreep.gate.judge import JudgeReport
+from hydrocreep.model.assessment import QUANTITY_UNITS
+from hydrocreep.model.modes import Cavitation
 from hydrocreep.report.display import json_number
 from hydrocreep.report.envelope import envelope
 from hydrocreep.report.findings import NO_TOLERANCES_NOTE, cavitation_note
 from hydrocreep.report.json_text import json_text
 from hydrocreep.report.load_changes import ramp_down_entry
 from hydrocreep.report.not_checked import not_checked
-from hydrocreep.simulation_options import Cavitation
 
 __all__ = ["POINT_QUANTITIES", "STEP_DOWN_QUANTITIES", "UNITS", "judge_document", "render_json", "step_down_entry"]
 
@@ -25,7 +25,7 @@ POINT_QUANTITIES: dict[str, str] = QUANTITY_UNITS
 
 _INPUTS: dict[str, str] = {"swash_angle": "rad", "supply_pressure": "Pa", "load_flow": "m^3/s"}
 
-#: The step-down floor of a point (:mod:`hydrocreep.load_changes`) and the gate's step, with their SI units.
+#: The step-down floor of a point (:mod:`hydrocreep.engines.load_changes`) and the gate's step, with their SI units.
 STEP_DOWN_QUANTITIES: dict[str, str] = {"step_down_floor": "m^3/s", "step_down_floor_speed": "rad/s",
                                         "step_down_undershoot": "1", "min_step_down": "1",
                                         "step_down_lowest_speed": "rad/s", "min_ramp_down_time": "s",

@@ -22,10 +22,10 @@ from __future__ import annotations
 import math
 import xml.etree.ElementTree as ET
 
-from hydrocreep.judging import DesignJudgement, JudgeReport
+from hydrocreep.gate.judge import DesignJudgement, JudgeReport
 from hydrocreep.report.findings import failure_message, failure_rule, relative_path
-from hydrocreep.report.safe_text import printable
 from hydrocreep.specfile.problems import SpecProblem
+from hydrocreep.specfile.safe_text import printable
 
 __all__ = ["case_identity", "render_junit"]
 

@@ -1,4 +1,4 @@
-"""Sentences about load changes (:mod:`hydrocreep.load_changes`): the step-down floor of a point
+"""Sentences about load changes (:mod:`hydrocreep.engines.load_changes`): the step-down floor of a point
 with the conditions it holds for, or why it is not given."""
 
 from __future__ import annotations
@@ -6,12 +6,12 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from hydrocreep.simulation_options import Cavitation, Fidelity
+from hydrocreep.model.modes import Cavitation, Fidelity
 
 __all__ = ["RAMP_DOWN_REASONS", "STEP_DOWN_REASONS", "ramp_down_conditions", "ramp_down_entry", "ramp_down_text",
            "step_down_conditions", "step_down_floor_text"]
 
-#: Why a step down is not judged at linear fidelity, by :data:`hydrocreep.load_changes.FLOOR_REASONS`.
+#: Why a step down is not judged at linear fidelity, by :data:`hydrocreep.engines.load_changes.FLOOR_REASONS`.
 STEP_DOWN_REASONS = {
     "unstable": "the point has no stable running (zeta <= 0)",
     "throttle": "the closed form is for a constant-flow load, not a throttle",
@@ -20,7 +20,7 @@ STEP_DOWN_REASONS = {
 }
 
 
-#: Why a point has no shortest safe ramp-down time, by :data:`hydrocreep.load_changes.RAMP_REASONS`.
+#: Why a point has no shortest safe ramp-down time, by :data:`hydrocreep.engines.load_changes.RAMP_REASONS`.
 RAMP_DOWN_REASONS = {
     **STEP_DOWN_REASONS,
     "below-lowest-stable-flow": "the point's flow is not above its lowest stable flow (Eq. 36): there is no ramp "

@@ -8,9 +8,9 @@ waived points and what the run did not check. Names from a spec are Markdown-esc
 
 from __future__ import annotations
 
-from hydrocreep.judging import JudgeReport
+from hydrocreep.gate.judge import JudgeReport
 from hydrocreep.report.display import significant
-from hydrocreep.report.safe_text import markdown_code, markdown_text
+from hydrocreep.specfile.safe_text import markdown_code, markdown_text
 
 __all__ = ["render_markdown"]
 

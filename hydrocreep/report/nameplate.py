@@ -8,12 +8,12 @@ from collections.abc import Mapping
 from typing import Any
 
 from hydrocreep import __version__
-from hydrocreep.rating import Rating
 from hydrocreep.report.display import degrees, json_number, litres_per_minute, megapascal, rpm, significant
 from hydrocreep.report.envelope import envelope
 from hydrocreep.report.json_text import json_text
 from hydrocreep.report.load_changes import ramp_down_entry, ramp_down_text, step_down_floor_text
-from hydrocreep.report.safe_text import markdown_text, printable
+from hydrocreep.specfile.safe_text import markdown_text, printable
+from hydrocreep.studies.nameplate import Rating
 
 __all__ = [
     "ANY_FLOW_NOTE",
@@ -126,7 +126,7 @@ def rating_document(rating: Rating, design: str, generated: datetime.date | None
 
 
 def _step_down_document(points: Any) -> list[dict[str, Any]]:
-    """Each operating point's step-down floor with its conditions (:mod:`hydrocreep.load_changes`)."""
+    """Each operating point's step-down floor with its conditions (:mod:`hydrocreep.engines.load_changes`)."""
     floor = points.floor
     return [{"point": name, "load_flow": float(points.load_flows[k]), "supply_pressure": float(points.supply_pressures[k]),
              "swash_angle": float(points.swash_angles[k]), "step_down_floor": json_number(floor.flow[k]),

@@ -4,7 +4,7 @@ that a green gate is never read as more than it is."""
 
 from __future__ import annotations
 
-from hydrocreep.judging import JudgeReport
+from hydrocreep.gate.judge import JudgeReport
 
 __all__ = ["not_checked"]
 

@@ -1,10 +1,10 @@
-"""The table of every declared quantity (:mod:`hydrocreep.parameters`) for docs/quantities.md."""
+"""The table of every declared quantity (:mod:`hydrocreep.model.parameters`) for docs/quantities.md."""
 
 from __future__ import annotations
 
 import math
 
-from hydrocreep.parameters import QUANTITIES, Quantity
+from hydrocreep.model.parameters import QUANTITIES, Quantity
 
 __all__ = ["quantities_markdown"]
 

@@ -6,12 +6,12 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from hydrocreep.fitting import FitResult
 from hydrocreep.report.display import json_number, megapascal, rpm, significant
 from hydrocreep.report.envelope import envelope
 from hydrocreep.report.json_text import json_text
-from hydrocreep.report.safe_text import printable
-from hydrocreep.rig import RunComparison
+from hydrocreep.specfile.safe_text import printable
+from hydrocreep.studies.fit import FitResult
+from hydrocreep.studies.rig import RunComparison
 
 __all__ = [
     "comparison_document",

@@ -15,11 +15,11 @@ from __future__ import annotations
 from typing import Any
 
 from hydrocreep import __version__
-from hydrocreep.judging import JudgeReport
+from hydrocreep.gate.judge import JudgeReport
 from hydrocreep.report.adoption_text import waived_text
 from hydrocreep.report.findings import RULES, findings
 from hydrocreep.report.json_text import json_text
-from hydrocreep.report.safe_text import printable
+from hydrocreep.specfile.safe_text import printable
 
 __all__ = ["SARIF_SCHEMA", "file_uri_reference", "render_sarif"]
 

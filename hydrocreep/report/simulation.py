@@ -7,12 +7,12 @@ from typing import TYPE_CHECKING, Any
 
 from hydrocreep.report.display import json_number, megapascal, rpm, significant
 from hydrocreep.report.envelope import render_envelope
-from hydrocreep.report.safe_text import printable
 from hydrocreep.report.tidy import column_name, csv_line
-from hydrocreep.simulation import SimulationNote, SimulationRun, SimulationSummary
+from hydrocreep.specfile.safe_text import printable
+from hydrocreep.studies.simulate import SimulationNote, SimulationRun, SimulationSummary
 
 if TYPE_CHECKING:
-    from hydrocreep.rig import RunComparison
+    from hydrocreep.studies.rig import RunComparison
 
 __all__ = [
     "SIMULATION_UNITS",

@@ -7,15 +7,15 @@ from typing import Any
 
 import numpy as np
 
-from hydrocreep.assessment import VERDICTS, Verdict
+from hydrocreep.model.assessment import VERDICTS, Verdict
 from hydrocreep.report.boundaries import boundary_text
 from hydrocreep.report.decimals import decimal_columns
 from hydrocreep.report.display import json_number, litres_per_minute, rpm, significant
 from hydrocreep.report.envelope import render_envelope
 from hydrocreep.report.json_report import POINT_QUANTITIES
-from hydrocreep.report.safe_text import printable
 from hydrocreep.report.tidy import column_name, csv_line
-from hydrocreep.sweep import Sweep
+from hydrocreep.specfile.safe_text import printable
+from hydrocreep.studies.sweep import Sweep
 
 __all__ = [
     "MAX_TABLE_ROWS",

@@ -9,8 +9,8 @@ from collections.abc import Callable
 from rich.console import Console
 from rich.text import Text
 
-from hydrocreep.assessment import Verdict
-from hydrocreep.judging import DesignJudgement, JudgeReport
+from hydrocreep.gate.judge import DesignJudgement, JudgeReport
+from hydrocreep.model.assessment import Verdict
 from hydrocreep.report.display import degrees, litres_per_minute, megapascal, rpm, significant
 from hydrocreep.report.findings import (
     NO_TOLERANCES_NOTE,
@@ -21,10 +21,10 @@ from hydrocreep.report.findings import (
     step_down_text,
 )
 from hydrocreep.report.load_changes import ramp_down_text, step_down_floor_text
-from hydrocreep.report.safe_text import printable
 from hydrocreep.report.table import Cell, Styler, box_table, fitted_layout, title_lines
 from hydrocreep.report.wrapping import console_parts, read_by_a_person, wrap_lines
 from hydrocreep.specfile.problems import problem_count
+from hydrocreep.specfile.safe_text import printable
 
 __all__ = ["COLUMNS", "VERDICT_STYLE", "design_tables", "render_problems", "render_text", "summary_line"]
 

@@ -16,8 +16,8 @@ from typing import Any
 from hydrocreep.report.display import json_number, litres_per_minute, rpm, significant
 from hydrocreep.report.envelope import envelope
 from hydrocreep.report.json_text import json_text
-from hydrocreep.report.safe_text import printable
-from hydrocreep.uncertainty import QUANTILES, PointUncertainty, ProbabilityCurve, UncertaintyStudy
+from hydrocreep.specfile.safe_text import printable
+from hydrocreep.studies.uncertainty import QUANTILES, PointUncertainty, ProbabilityCurve, UncertaintyStudy
 
 __all__ = [
     "curve_document",
@@ -54,7 +54,7 @@ def _tolerance_entry(tolerance: Any) -> dict[str, Any]:
 def _parameter_unit(name: str) -> str:
     """The SI unit of a toleranced field, ``1`` for a number."""
     from hydrocreep.specfile.units import DIMENSIONS
-    from hydrocreep.sweep import PARAMETERS
+    from hydrocreep.studies.sweep import PARAMETERS
 
     dimension = PARAMETERS[name].dimension if name in PARAMETERS else None
     return DIMENSIONS[dimension].si_unit if dimension else "1"
@@ -195,7 +195,7 @@ def uncertainty_renderables(study: UncertaintyStudy, file: str) -> list[Any]:
 
 def _field(curve: ProbabilityCurve) -> Any:
     """The curve's field as sweep knows it: its display unit and its SI unit."""
-    from hydrocreep.sweep import PARAMETERS
+    from hydrocreep.studies.sweep import PARAMETERS
 
     return PARAMETERS[curve.parameter]
 

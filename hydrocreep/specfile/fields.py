@@ -199,9 +199,9 @@ def fraction(description: str) -> Any:
 
 
 def declared_bounds(path: str) -> dict[str, Any]:
-    """The bounds of the quantity declared at ``path`` (:mod:`hydrocreep.parameters`), as
+    """The bounds of the quantity declared at ``path`` (:mod:`hydrocreep.model.parameters`), as
     :func:`quantity` and :func:`number` take them."""
-    from hydrocreep.parameters import BY_PATH
+    from hydrocreep.model.parameters import BY_PATH
 
     q = BY_PATH[path]
     return {"minimum": q.low if math.isfinite(q.low) else None,
@@ -211,8 +211,8 @@ def declared_bounds(path: str) -> dict[str, Any]:
 
 def declared(path: str, note: str = "") -> Any:
     """The spec field of the quantity declared at ``path``: its dimension, description and valid
-    interval from :mod:`hydrocreep.parameters` (``note`` is added to the description)."""
-    from hydrocreep.parameters import BY_PATH
+    interval from :mod:`hydrocreep.model.parameters` (``note`` is added to the description)."""
+    from hydrocreep.model.parameters import BY_PATH
 
     q = BY_PATH[path]
     text = f"{q.description}{'; ' + note if note else ''}"

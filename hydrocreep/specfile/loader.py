@@ -15,10 +15,10 @@ from typing import Any
 import numpy as np
 from pydantic import ValidationError
 
-from hydrocreep import geometry
-from hydrocreep.report.safe_text import excerpt
+from hydrocreep.model import geometry
 from hydrocreep.specfile.models import DesignSpec, nested_model
 from hydrocreep.specfile.problems import SpecError, SpecProblem, describe_value, format_field
+from hydrocreep.specfile.safe_text import excerpt
 from hydrocreep.specfile.yaml_source import SourceMap, is_spec_name, parse_yaml, read_stdin, read_text
 
 __all__ = ["STDIN", "LoadedSpec", "PartialSpec", "cross_check", "load_spec", "parse_spec"]
@@ -214,7 +214,7 @@ def distinct_degrees(*radians: float) -> list[str]:
 def cross_check(spec: DesignSpec) -> list[tuple[tuple[str | int, ...], str]]:
     """Checks that relate several fields; returns ``(path, message)`` pairs."""
     found: list[tuple[tuple[str | int, ...], str]] = []
-    from hydrocreep.validity import SWASH_LIMIT, WRAP_SUM, joint_reasons
+    from hydrocreep.model.validity import SWASH_LIMIT, WRAP_SUM, joint_reasons
 
     wraps = spec.transformer.port_wrap_angles
     total = wraps.A + wraps.B + wraps.T
@@ -286,7 +286,7 @@ def _temperature_problems(spec: DesignSpec) -> list[tuple[tuple[str | int, ...],
 
 def _tolerance_problems(spec: DesignSpec) -> list[tuple[tuple[str | int, ...], str]]:
     from hydrocreep.errors import InputError
-    from hydrocreep.tolerances import TEMPERATURE
+    from hydrocreep.specfile.tolerances import TEMPERATURE
 
     found: list[tuple[tuple[str | int, ...], str]] = []
     if spec.gate.max_creep_probability is not None and not spec.tolerances:

@@ -26,14 +26,14 @@ from pydantic import (
     model_validator,
 )
 
-from hydrocreep.design import Fluid, OperatingConditions, Transformer
 from hydrocreep.errors import InputError
-from hydrocreep.parameters import BY_PATH, QUANTITIES
-from hydrocreep.simulation_options import Cavitation
+from hydrocreep.model.design import Fluid, OperatingConditions, Transformer
+from hydrocreep.model.modes import Cavitation
+from hydrocreep.model.parameters import BY_PATH, QUANTITIES
 from hydrocreep.specfile.fields import declared, declared_bounds, fraction, number, quantity, quantity_range
 
 #: Each transformer quantity's solver field and the parts of its dotted path in a spec
-#: (:mod:`hydrocreep.parameters`, target ``transformer``), split once.
+#: (:mod:`hydrocreep.model.parameters`, target ``transformer``), split once.
 _TRANSFORMER_PATHS = tuple((q.field, tuple(q.path.split("."))) for q in QUANTITIES if q.target == "transformer")
 
 __all__ = [
@@ -53,7 +53,7 @@ __all__ = [
 ]
 
 _HALF_TURN = math.pi
-#: Most pistons a spec may give (:mod:`hydrocreep.parameters`): axial-piston machines have 5 to
+#: Most pistons a spec may give (:mod:`hydrocreep.model.parameters`): axial-piston machines have 5 to
 #: 13; the bound keeps a typo (a number of hundreds of digits) from reaching the solver.
 MAX_PISTONS = int(BY_PATH["transformer.pistons"].high)
 
@@ -120,7 +120,7 @@ class FluidSpec(_SpecModel):
     The viscosity is one dynamic ``viscosity``, or follows the oil's temperature: two
     ``kinematic_viscosity`` points (``{40 degC: 46 mm^2/s, 100 degC: 6.8 mm^2/s}``) or an
     ``iso_vg`` grade and ``viscosity_index``, with the ``density``, through the Walther relation
-    of ASTM D341 (:mod:`hydrocreep.viscosity`); each operating point then gives its
+    of ASTM D341 (:mod:`hydrocreep.model.viscosity`); each operating point then gives its
     ``temperature``. The density is as given at every temperature unless ``thermal_expansion``
     is given (then it is the density at ``density_temperature``, 15 degC unless said).
     """
@@ -167,7 +167,7 @@ class FluidSpec(_SpecModel):
         return self
 
     def oil(self) -> Any:
-        """The :class:`~hydrocreep.viscosity.WaltherOil` of a viscosity-temperature fluid, else None."""
+        """The :class:`~hydrocreep.model.viscosity.WaltherOil` of a viscosity-temperature fluid, else None."""
         if self.viscosity is not None:
             return None
         return _walther_oil(self.kinematic_viscosity_points(), self.iso_vg, self.viscosity_index, self.density,
@@ -218,7 +218,7 @@ def _walther_oil(points: tuple[tuple[float, float], ...] | None, iso_vg: float |
                  density: float, density_temperature: float | None, expansion: float | None) -> Any:
     """The oil of a fluid spec, built once per set of values (the ISO VG path solves for the
     viscosity at 100 degC)."""
-    from hydrocreep import viscosity
+    from hydrocreep.model import viscosity
 
     if points is None:
         try:
@@ -234,7 +234,7 @@ def _walther_oil(points: tuple[tuple[float, float], ...] | None, iso_vg: float |
 
 
 class LoadStepSpec(_SpecModel):
-    """A change of the load flow during ``hydrocreep simulate`` (:mod:`hydrocreep.load_changes`)."""
+    """A change of the load flow during ``hydrocreep simulate`` (:mod:`hydrocreep.engines.load_changes`)."""
 
     at: quantity("time", "when the demand changes, from the start of the run", exclusive_minimum=False)  # type: ignore[valid-type]
     load_flow: quantity("volume flow", "Q_B after the change", exclusive_minimum=False)  # type: ignore[valid-type]
@@ -256,8 +256,8 @@ class OperatingPointSpec(_SpecModel):
 
     @model_validator(mode="after")
     def _ramps_end_in_turn(self) -> "OperatingPointSpec":
-        from hydrocreep.demand import ordered_changes
         from hydrocreep.errors import InputError
+        from hydrocreep.model.demand import ordered_changes
 
         try:
             ordered_changes([(step.at, step.load_flow, step.over) for step in self.load_steps])
@@ -383,7 +383,7 @@ class DeclaredLoadSpec(_ThrottleSize):
 
     @property
     def cavitation_model(self) -> Cavitation:
-        """How the engines hold a load pressure at 0 (:data:`hydrocreep.simulation_options.CAVITATION_MODES`):
+        """How the engines hold a load pressure at 0 (:data:`hydrocreep.model.modes.CAVITATION_MODES`):
         the declared model, ``cavity`` by default; a throttle needs none (``cavity``: the engines
         never reach it)."""
         return Cavitation(self.cavitation or "cavity")
@@ -405,7 +405,7 @@ class AdviseSpec(_SpecModel):
     def _known_parameters(self) -> "AdviseSpec":
         import difflib
 
-        from hydrocreep.parameters import QUANTITIES
+        from hydrocreep.model.parameters import QUANTITIES
 
         advisable = [q.path for q in QUANTITIES if "advice" in q.roles]
         for path in [*(self.parameters or []), *self.bounds]:
@@ -444,7 +444,7 @@ _Width = Annotated[StrictStr | float | None, BeforeValidator(_not_a_boolean)]
 
 class ToleranceSpec(_SpecModel):
     """The distribution of one spec field about its nominal value (see
-    :mod:`hydrocreep.tolerances`): ``normal`` with ``sigma``, ``uniform`` with ``half_width``
+    :mod:`hydrocreep.specfile.tolerances`): ``normal`` with ``sigma``, ``uniform`` with ``half_width``
     (each a value with the field's unit, or a percentage), ``lognormal`` with ``factor``."""
 
     distribution: Literal["normal", "uniform", "lognormal"]
@@ -455,8 +455,8 @@ class ToleranceSpec(_SpecModel):
     truncate: StrictBool = Field(True, description="truncate to the field's valid range")
 
     def tolerance(self, path: str) -> Any:
-        """The :class:`~hydrocreep.tolerances.Tolerance` of this entry at ``path``."""
-        from hydrocreep.tolerances import tolerance_from_spec
+        """The :class:`~hydrocreep.specfile.tolerances.Tolerance` of this entry at ``path``."""
+        from hydrocreep.specfile.tolerances import tolerance_from_spec
 
         return tolerance_from_spec(path, self.model_dump(exclude_none=True, exclude_defaults=False))
 
@@ -479,7 +479,7 @@ _Date = Annotated[datetime.date, BeforeValidator(_iso_date),
 
 
 class WaiverSpec(_SpecModel):
-    """A known failure the gate accepts, with why and until when (:mod:`hydrocreep.waivers`)."""
+    """A known failure the gate accepts, with why and until when (:mod:`hydrocreep.gate.waivers`)."""
 
     point: Annotated[StrictStr, Field(min_length=1, description="the operating point's name")]
     rule: Annotated[StrictStr, Field(min_length=1, description="the rule id of the failure, as the reports give it "
@@ -533,7 +533,7 @@ class DesignSpec(_SpecModel):
 
     def transformer_design(self) -> Transformer:
         """The machine in SI, as the solver takes it: each of its quantities
-        (:mod:`hydrocreep.parameters`, target ``transformer``) read at its dotted path."""
+        (:mod:`hydrocreep.model.parameters`, target ``transformer``) read at its dotted path."""
         values: dict[str, Any] = {}
         for name, parts in _TRANSFORMER_PATHS:
             holder: Any = self
@@ -560,11 +560,11 @@ class DesignSpec(_SpecModel):
         return Fluid(viscosity=self.fluid.viscosity_at(self.temperatures()), compressibility=self.fluid.beta)
 
     def throttle_points(self) -> list[Any]:
-        """With a throttle load, each point's :class:`~hydrocreep.loads.ThrottlePoint`; else []."""
+        """With a throttle load, each point's :class:`~hydrocreep.model.loads.ThrottlePoint`; else []."""
         if self.load.type != "throttle":
             return []
-        from hydrocreep import geometry
-        from hydrocreep.loads import ThrottlePoint, throttle_operating_points
+        from hydrocreep.model import geometry
+        from hydrocreep.model.loads import ThrottlePoint, throttle_operating_points
 
         t, count = self.transformer_design(), len(self.operating_points)
         scale = geometry.displacement_scale(t.piston_count, t.piston_diameter, t.pitch_radius, t.swash_inclination)
@@ -603,7 +603,7 @@ class DesignSpec(_SpecModel):
 
     def judge_inputs(self) -> tuple[Transformer, Fluid, OperatingConditions]:
         """What the closed form judges, per point: the design and its points, with a throttle
-        linearised at its operating point (:mod:`hydrocreep.loads`)."""
+        linearised at its operating point (:mod:`hydrocreep.model.loads`)."""
         transformer, fluid, conditions = self.transformer_design(), self.fluid_properties(), self.operating_conditions()
         throttles = self.throttle_points()
         if throttles:

@@ -62,7 +62,7 @@ def _given(*keys: str) -> dict[str, Any]:
 
 def _add_cross_field_rules(definitions: dict[str, Any]) -> None:
     from hydrocreep.specfile.fields import quantity_pattern
-    from hydrocreep.tolerances import TOLERABLE
+    from hydrocreep.specfile.tolerances import TOLERABLE
 
     fluid = definitions["FluidSpec"]
     ways = ("viscosity", "kinematic_viscosity", "iso_vg")

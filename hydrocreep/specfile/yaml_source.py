@@ -25,9 +25,9 @@ from typing import Any
 
 import yaml
 
-from hydrocreep.report.safe_text import excerpt
 from hydrocreep.specfile.numbers import YAML12_FLOAT, YAML12_INT
 from hydrocreep.specfile.problems import SpecError, SpecProblem, format_field
+from hydrocreep.specfile.safe_text import excerpt
 
 __all__ = ["MAX_BYTES", "MAX_DEPTH", "MAX_NODES", "SourceMap", "parse_yaml", "read_text"]
 

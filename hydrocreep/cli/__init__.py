@@ -1,0 +1,1 @@
+"""The ``hydrocreep`` command line: a thin layer over the library and the reporters."""

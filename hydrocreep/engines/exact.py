@@ -1,0 +1,887 @@
+"""Stick-slip time response of the averaged model, exact: Eq. 10 + 12 with static friction.
+
+The hybrid system is piecewise linear, and every phase has a closed form:
+
+- **slide** (omega > 0): Eq. 10 + 12, the second-order system of Eq. 18, from any state
+  ``(omega, P_B)`` (:func:`hydrocreep.model.dynamics.sliding_speed`);
+- **stick** (omega = 0): the rotor rests while the driving torque is below the breakaway
+  level; the load pressure follows ``beta V0 dP_B/dt = -C_s b P_B/(2 pi mu) - Q_B``, an
+  exponential, until it falls back to the start pressure and the rotor breaks away again in the
+  start state (docs/derivations.md, section 6), so a creeping rotor repeats the same cycle;
+- **cavity** (``cavitation="cavity"``, mass-conserving): where Eq. 10 would drive ``P_B`` below
+  zero, which no oil can do, ``P_B`` is held at 0 (tank) and the load goes on drawing its
+  ``Q_B``: the deficit opens a void of volume ``V_c``, ``dV_c/dt = Q_B - omega b/2pi``, and
+  ``P_B`` can rise again only once the rotor has refilled it (``V_c`` back to 0). Meanwhile the
+  rotor obeys ``J omega' = [a P_A (1 - C_f) - C_d mu omega (a + b)]/2pi`` (Eq. 12 at
+  ``P_B = 0``), so ``V_c`` is a closed form too (docs/derivations.md, section 11);
+- **clamp** (``cavitation="clamp"``, a load that yields): ``P_B`` is held at 0 as in the cavity,
+  but the load takes only what the rotor delivers, so ``P_B`` rises as soon as the delivery
+  ``omega b/2pi`` reaches the demand ``Q_B``: no volume is owed. Right for a load that gives up
+  its flow when its pressure is lost; optimistic for a constant-flow load;
+- ``cavitation="ignore"``: the paper's linear model as written (``P_B`` may go negative).
+
+Switching instants are roots of closed-form functions. Each is bracketed exactly: between
+two consecutive extrema, whose times are known analytically, a phase's speed or pressure is
+monotone, so a sign change between them is the only crossing; it is then located by
+``brentq`` to ~1e-13 s. Nothing is stepped over, and no regularised sign() is involved.
+
+A run starts at breakaway or, for a running machine, in the steady state at the point's load
+flow, and the demand may step or ramp during it (``load_steps``): the phase running at a step,
+or at a ramp's start or end, is cut there and the next goes on from its state (a cavity with
+the void it has drawn), with the new Q_B, so a load change is exact too (docs/derivations.md,
+section 13). During a ramp Q_B is affine in time, and so is each phase's forcing: a slide's
+forced response is affine (the free response of Eq. 18 plus ``offset + slope t``), a stick's
+pressure and a cavity's void gain a ramp term (docs/derivations.md, section 16).
+
+The breakaway level: the rotor restarts when the torque of Eq. 12 at rest reaches
+``T_s - T_c``, the impulse of Eq. 14. With T_c from Eq. 4 this is exactly "the driving torque
+reaches T_s", at ``P_B0 = (a P_A - 2 pi T_s)/b``; with a T_c given in the spec it is the start
+pressure that gives that impulse, the paper's reading of T_s - T_c as a design constant.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from hydrocreep.engines.roots import brentq
+from hydrocreep.engines.trace import TraceResult
+from hydrocreep.errors import InputError, LimitError, ModelDomainError
+from hydrocreep.model import dynamics
+from hydrocreep.model.assessment import assess
+from hydrocreep.model.design import Fluid, OperatingConditions, Transformer
+from hydrocreep.model.modes import CAVITATION_MODES, Cavitation
+
+__all__ = [
+    "CAVITATION_MODES",
+    "CAVITY",
+    "CLAMP",
+    "SLIDE",
+    "STICK",
+    "LoadStep",
+    "Phase",
+    "Simulation",
+    "SimulationNote",
+    "SlideSystem",
+    "simulate_stick_slip",
+]
+
+FloatArray = NDArray[np.float64]
+TWO_PI = 2.0 * math.pi
+
+SLIDE, STICK, CLAMP, CAVITY = "slide", "stick", "clamp", "cavity"
+
+# Crossings closer than this (relative to the phase's time scale) to the phase start are the
+# start itself, where the signal is zero by construction.
+_START_GUARD = 1e-12
+#: Most phases one simulation may have (about three per creep cycle); reaching it is an
+#: error (:class:`~hydrocreep.errors.LimitError`), never a result.
+MAX_PHASES = 1_000_000
+
+
+def _scalar(value: ArrayLike) -> float:
+    """A field of one operating point (a scalar or a one-element array) as a float."""
+    return float(np.asarray(value, dtype=float))
+
+
+@dataclass(frozen=True)
+class SimulationNote:
+    """Something a simulation found that its reader should know, as data: ``code`` names it,
+    ``values`` holds its numbers (SI); :mod:`hydrocreep.report.simulation` says it in words.
+
+    Codes: ``load-drives-backwards`` (``time`` [s], ``torque`` [N*m]), ``clamp-never-ends``,
+    ``cavity-never-refills``,
+    ``no-breakaway``, ``linear-ignores-options``, ``linear-past-stop`` (``time``),
+    ``cavitation-prevents-creep``.
+    """
+
+    code: str
+    values: tuple[tuple[str, float], ...] = ()
+
+    def value(self, name: str) -> float:
+        return dict(self.values)[name]
+
+
+@dataclass(frozen=True)
+class SlideSystem:
+    """One operating point's constants, SI (a and b are ``|V_A|``, ``|V_B|`` [m^3/rev])."""
+
+    a: float
+    b: float
+    supply_pressure: float
+    load_flow: float
+    rotor_inertia: float
+    compressibility: float
+    fluid_volume: float
+    viscosity: float
+    mechanical_loss: float
+    viscous_loss: float
+    leakage_coefficient: float
+    static_friction_torque: float
+    impulse_torque: float  # T_s - T_c at breakaway, [N*m]
+    #: dQ_B/dt during a ramp of the demand [m^3/s^2]: Q_B = load_flow + load_flow_rate tau, tau
+    #: from the start of the phase (0 for a constant demand)
+    load_flow_rate: float = 0.0
+
+    @classmethod
+    def from_design(cls, transformer: Transformer, fluid: Fluid, conditions: OperatingConditions) -> SlideSystem:
+        point = assess(transformer, fluid, conditions)
+        if point.shape != ():
+            raise InputError("a simulation takes one operating point")
+        if bool(point.non_finite()):
+            raise ModelDomainError("the model overflows at this operating point (an intermediate result is not "
+                                   "finite): a value of the spec is far outside any machine's range")
+        t = transformer
+        return cls(
+            a=abs(_scalar(point.displacement_A)), b=abs(_scalar(point.displacement_B)),
+            supply_pressure=_scalar(conditions.supply_pressure), load_flow=_scalar(conditions.load_flow),
+            rotor_inertia=_scalar(t.rotor_inertia), compressibility=_scalar(fluid.compressibility),
+            fluid_volume=_scalar(t.fluid_volume), viscosity=_scalar(fluid.viscosity),
+            mechanical_loss=_scalar(t.mechanical_loss), viscous_loss=_scalar(t.viscous_loss),
+            leakage_coefficient=_scalar(t.leakage_coefficient), static_friction_torque=_scalar(t.static_friction_torque),
+            impulse_torque=_scalar(t.static_friction_torque) - _scalar(point.coulomb_torque),
+        )
+
+    @property
+    def losses(self) -> dict[str, float]:
+        return {"mechanical_loss": self.mechanical_loss, "viscous_loss": self.viscous_loss,
+                "leakage_coefficient": self.leakage_coefficient}
+
+    @functools.cached_property
+    def natural_frequency(self) -> float:
+        return float(dynamics.natural_frequency(self.a, self.b, self.rotor_inertia, self.compressibility,
+                                                self.fluid_volume, **self.losses))
+
+    @functools.cached_property
+    def damping_ratio(self) -> float:
+        return float(dynamics.damping_ratio(self.a, self.b, self.rotor_inertia, self.compressibility,
+                                            self.fluid_volume, self.viscosity, **self.losses))
+
+    @functools.cached_property
+    def steady_speed(self) -> float:
+        return float(dynamics.steady_speed(self.a, self.b, self.supply_pressure, self.load_flow,
+                                           self.viscosity, **self.losses))
+
+    @functools.cached_property
+    def speed_per_flow(self) -> float:
+        """d omega_0 / d Q_B of Eq. 17 [rad/m^3]: the steady speed is affine in the demand."""
+        C_f, C_d, C_s = self.mechanical_loss, self.viscous_loss, self.leakage_coefficient
+        return TWO_PI * (1.0 + C_f) / (self.b * (1.0 + C_f) + C_d * C_s * (self.a + self.b))
+
+    def acceleration(self, speed: float, load_pressure: float) -> float:
+        """Eq. 12 while sliding, [rad/s^2]."""
+        rates = dynamics.sliding_rates(speed, load_pressure, self.a, self.b, self.supply_pressure, self.load_flow,
+                                       self.rotor_inertia, self.compressibility, self.fluid_volume, self.viscosity,
+                                       **self.losses)
+        return float(rates[0])
+
+    def pressure_for(self, speed: FloatArray | float, acceleration: FloatArray | float) -> FloatArray:
+        """Eq. 12 solved for P_B, [Pa]."""
+        return dynamics.load_pressure_from_motion(self.a, self.b, self.supply_pressure, speed, acceleration,
+                                                  self.rotor_inertia, self.viscosity, self.mechanical_loss,
+                                                  self.viscous_loss)
+
+    @functools.cached_property
+    def start_pressure(self) -> float:
+        """Load pressure of the start state: Eq. 12 at rest gives the impulse (T_s - T_c)/J."""
+        return float(self.pressure_for(0.0, self.impulse_torque / self.rotor_inertia))
+
+    @functools.cached_property
+    def held_torques(self) -> tuple[float, float, float]:
+        """(K [N*m], D [N*m*s], J [kg*m^2]) of ``J omega' = K - D omega`` while P_B is held at 0:
+        the supply's torque less its Coulomb friction (Eq. 11 and 4), and the viscous torque per
+        speed (Eq. 5)."""
+        driving = float(dynamics.driving_torque(self.a, self.b, self.supply_pressure, 0.0))
+        coulomb = float(dynamics.coulomb_friction_torque(self.a, self.b, self.supply_pressure, 0.0, self.mechanical_loss))
+        viscous = float(dynamics.viscous_friction_torque(self.a, self.b, 1.0, self.viscosity, self.viscous_loss))
+        return driving - coulomb, viscous, self.rotor_inertia
+
+    @property
+    def breaks_away(self) -> bool:
+        """Whether the supply overcomes the static friction (P_B0 > 0 in Eq. 14) with an impulse left."""
+        return bool(dynamics.breakaway_load_pressure(self.a, self.b, self.supply_pressure,
+                                                     self.static_friction_torque) > 0) and self.impulse_torque > 0
+
+
+@dataclass(frozen=True)
+class ResponseSignal:
+    """``f(t) = offset + slope t + y(t)``, y the free response of Eq. 18 with ``y(0) = y0``,
+    ``y'(0) = y1``; ``slope`` [unit/s] is not 0 only during a ramp of the demand, whose forced
+    response is affine in t (docs/derivations.md, section 16)."""
+
+    offset: float
+    y0: float
+    y1: float
+    omega_n: float
+    zeta: float
+    slope: float = 0.0
+
+    def __call__(self, t: FloatArray | float) -> FloatArray:
+        free = dynamics.sliding_speed(t, self.omega_n, self.zeta, 0.0, self.y1, self.y0)
+        return self.offset + free if self.slope == 0.0 else self.offset + self.slope * np.asarray(t) + free
+
+    def at(self, t: float) -> float:
+        """``f(t)`` for one time, in plain floats (the root finder calls it many times)."""
+        E_C, E_S = dynamics.free_response_basis_at(t, self.omega_n, self.zeta)
+        return self.offset + self.slope * t + self.y0 * E_C + (self.y1 + self.zeta * self.omega_n * self.y0) * E_S
+
+    def derivative(self) -> ResponseSignal:
+        y2 = -2.0 * self.zeta * self.omega_n * self.y1 - self.omega_n**2 * self.y0
+        return ResponseSignal(self.slope, self.y1, y2, self.omega_n, self.zeta)
+
+    def extrema(self, horizon: float) -> FloatArray:
+        """Times in (0, horizon] where ``f' = 0``: the free zeros of ``f'`` (closed form) for a
+        constant offset; during a ramp ``f' = slope + y'``, whose zeros are located between
+        the free zeros of ``f''`` (where ``f'`` is monotone)."""
+        if self.slope == 0.0:
+            return self.derivative().free_zeros(horizon)
+        return self.derivative().zeros(horizon)
+
+    def zeros(self, horizon: float) -> FloatArray:
+        """Every time in (0, horizon] where ``f`` changes sign or reaches 0 from either side:
+        one root at most between consecutive extrema (``f`` monotone there), by ``brentq``."""
+        if self.offset == 0.0 and self.slope == 0.0:
+            return self.free_zeros(horizon)
+        extrema = self.extrema(horizon)
+        knots = np.unique(np.concatenate([[0.0], extrema[extrema < horizon], [horizon]]))
+        values = self(knots)
+        found = []
+        for left, right, f_left, f_right in zip(knots[:-1], knots[1:], values[:-1], values[1:]):
+            if f_right == 0.0 and f_left != 0.0:
+                found.append(float(right))
+            elif f_left * f_right < 0.0:
+                found.append(float(brentq(self.at, left, right, xtol=1e-15, rtol=4 * np.finfo(float).eps,
+                                          maxiter=200)))
+        return np.array(found, dtype=np.float64)
+
+    def free_zeros(self, horizon: float) -> FloatArray:
+        """Times in (0, horizon] where the free part y vanishes (:func:`dynamics.first_free_zero`
+        and, underdamped, every half period after it)."""
+        first, spacing = (float(x) for x in dynamics.first_free_zero(self.y0, self.y1, self.omega_n, self.zeta))
+        if not first <= horizon:
+            return np.empty(0)
+        if not math.isfinite(spacing):
+            return np.array([first])
+        count = int((horizon - first) / spacing) + 1
+        times = first + spacing * np.arange(count, dtype=np.float64)
+        return times[times <= horizon]
+
+    def settled_after(self, level: float) -> float:
+        """A time after which ``|y(t)| < level`` for certain (so ``f`` keeps the sign of the
+        offset if ``level = |offset|``), from the envelope of the free response, [s]; inf
+        without damping or for ``level <= 0``.
+
+        - underdamped: ``|y| <= A exp(-zeta omega_n t)``, ``A = sqrt(y0^2 + ((y1 + zeta omega_n y0)/omega_d)^2)``;
+        - near critical: ``|y| <= (|y0| + |y1 + omega_n y0| t) exp(-omega_n t)
+          <= (|y0| + 2 |y1 + omega_n y0| / (e omega_n)) exp(-omega_n t / 2)``;
+        - overdamped: ``|c1| e^{r1 t} + |c2| e^{r2 t} <= (|c1| + |c2|) e^{r1 t}``, r1 the slow root.
+        """
+        wn, z, g0, g1 = self.omega_n, self.zeta, self.y0, self.y1
+        if level <= 0.0 or z <= 0.0 or wn <= 0.0:
+            return math.inf
+        if abs(z * z - 1.0) < dynamics.CRITICAL_BAND:
+            amplitude, rate = abs(g0) + 2.0 * abs(g1 + wn * g0) / (math.e * wn), 0.5 * wn
+        elif z < 1.0:
+            wd = wn * math.sqrt((1.0 - z) * (1.0 + z))
+            amplitude, rate = math.hypot(g0, (g1 + z * wn * g0) / wd), z * wn
+        else:
+            root = math.sqrt(z * z - 1.0)
+            r1, r2 = -wn / (z + root), -wn * (z + root)
+            c1 = (g1 - r2 * g0) / (r1 - r2)
+            amplitude, rate = abs(c1) + abs(g0 - c1), -r1
+        if amplitude < level:
+            return 0.0
+        return math.log(amplitude / level) / rate
+
+    def first_downward_crossing(self, horizon: float) -> float | None:
+        """First time in (0, horizon] where f goes from positive to zero, located to ~1e-13 s."""
+        scale = horizon * _START_GUARD
+        extrema = self.extrema(horizon)
+        knots = np.unique(np.concatenate([[scale], extrema[extrema > scale], [horizon]]))
+        values = self(knots)
+        for left, right, f_left, f_right in zip(knots[:-1], knots[1:], values[:-1], values[1:]):
+            if f_left > 0.0 and f_right <= 0.0:
+                if f_right == 0.0:
+                    return float(right)
+                return float(brentq(self.at, left, right, xtol=1e-15, rtol=4 * np.finfo(float).eps, maxiter=200))
+        return None
+
+
+@dataclass(frozen=True)
+class Phase:
+    """One phase of the hybrid response, from ``start`` to ``end`` [s] (``end`` may be inf)."""
+
+    kind: str
+    start: float
+    end: float
+    speed: float          # omega at the start [rad/s]
+    pressure: float       # P_B at the start [Pa]
+    system: SlideSystem = field(repr=False)
+    volume: float = 0.0   # V_c at the start of a cavity [m^3] (not 0 only where the demand changed in one)
+
+    def evaluate(self, times: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """omega [rad/s] and P_B [Pa] at absolute ``times`` inside the phase."""
+        tau = np.asarray(times, dtype=float) - self.start
+        s = self.system
+        if self.kind == SLIDE:
+            speed, _pressure = slide_signals(s, self.speed, self.pressure)
+            omega = speed(tau)
+            return omega, s.pressure_for(omega, speed.derivative()(tau))
+        if self.kind == STICK:
+            return np.zeros_like(tau), _stick_pressure(s, self.pressure, tau)
+        return _clamp_speed(s, self.speed, tau), np.zeros_like(tau)
+
+    def cavity_volume(self, times: FloatArray) -> FloatArray:
+        """The void volume V_c [m^3] at absolute ``times`` inside the phase (0 but in a cavity)."""
+        tau = np.asarray(times, dtype=float) - self.start
+        if self.kind != CAVITY:
+            return np.zeros_like(tau)
+        return _cavity_volume(self.system, self.speed, tau, self.volume)
+
+    @property
+    def largest_cavity(self) -> float:
+        """The largest void volume of a cavity phase [m^3]: V_c where the rotor's delivery has
+        caught up with the demand, dV_c/dt = 0 (0 for any other phase)."""
+        if self.kind != CAVITY:
+            return 0.0
+        if self.system.load_flow_rate != 0.0:   # a ramp's phases end at the ramp's end at the latest
+            return self._largest_ramp_cavity()
+        peak = _clamp_duration(self.system, self.speed)
+        if math.isfinite(self.end):
+            peak = min(peak, self.end - self.start)
+        elif not math.isfinite(peak):
+            return math.inf
+        return float(_cavity_volume(self.system, self.speed, np.asarray(peak), self.volume))
+
+
+    def _largest_ramp_cavity(self) -> float:
+        """:attr:`largest_cavity` during a ramp: V_c at the phase's ends and where its rate
+        ``-h`` vanishes (:func:`_delivery_surplus`, monotone between :func:`_surplus_knots`)."""
+        length = self.end - self.start
+        times = np.array([0.0, *_surplus_zeros(self.system, self.speed, length), length])
+        return float(np.max(_cavity_volume(self.system, self.speed, times, self.volume)))
+
+
+def slide_signals(s: SlideSystem, speed: float, pressure: float) -> tuple[ResponseSignal, ResponseSignal]:
+    """omega(t) [rad/s] and P_B(t) [Pa] of a slide from ``(speed, pressure)`` as closed-form signals.
+
+    Eq. 18 is forced by ``omega_n^2 omega_0(Q_B(t))``; during a ramp ``omega_0`` rises at
+    ``g = (d omega_0/d Q_B) dQ_B/dt`` and the forced response is ``omega_0(t) - 2 zeta g/omega_n``
+    (docs/derivations.md, section 16), the free response carrying the rest of the start state.
+    """
+    wn, zeta, w0 = s.natural_frequency, s.damping_ratio, s.steady_speed
+    v0 = s.acceleration(speed, pressure)
+    g = s.speed_per_flow * s.load_flow_rate if s.load_flow_rate != 0.0 else 0.0
+    forced = w0 - 2.0 * zeta * g / wn if g != 0.0 else w0
+    omega = ResponseSignal(forced, speed - forced, v0 - g, wn, zeta, g)
+    # P_B = c0 + c_w omega + c_a omega' (Eq. 12 solved): also a free response plus an affine part
+    c_w = float(s.pressure_for(1.0, 0.0) - s.pressure_for(0.0, 0.0))
+    c_a = float(s.pressure_for(0.0, 1.0) - s.pressure_for(0.0, 0.0))
+    c0 = float(s.pressure_for(0.0, 0.0))
+    accel = omega.derivative()
+    p = ResponseSignal(c0 + c_w * forced + c_a * g, c_w * omega.y0 + c_a * accel.y0, c_w * omega.y1 + c_a * accel.y1,
+                       wn, zeta, c_w * g)
+    return omega, p
+
+
+def _stick_time_constants(s: SlideSystem) -> tuple[float, float]:
+    """(leak rate 1/tau [1/s], pressure drift at P_B = 0 [Pa/s]) of the stick phase."""
+    beta_V0 = s.compressibility * s.fluid_volume
+    leak = s.leakage_coefficient * s.b / (TWO_PI * s.viscosity * beta_V0)
+    return leak, s.load_flow / beta_V0
+
+
+def _stick_pressure(s: SlideSystem, start: float, tau: FloatArray) -> FloatArray:
+    """P_B(t) while stuck: beta V0 P_B' = -C_s b P_B/(2 pi mu) - Q_B (exponential, or linear
+    without leakage), written with expm1 so that it stays exact as C_s -> 0. During a ramp
+    ``Q_B = Q + r tau`` adds ``-(r/beta V0) phi(tau)``, ``phi = (k tau + expm1(-k tau))/k^2``
+    (``tau^2/2`` without leakage; docs/derivations.md, section 16)."""
+    leak, drift = _stick_time_constants(s)
+    tau = np.asarray(tau, dtype=float)
+    pressure = start - drift * tau if leak == 0.0 else start + (start + drift / leak) * np.expm1(-leak * tau)
+    if s.load_flow_rate != 0.0:
+        pressure = pressure - s.load_flow_rate / (s.compressibility * s.fluid_volume) * _ramp_integral(leak, tau)
+    return pressure
+
+
+def _ramp_integral(rate: float, tau: FloatArray) -> FloatArray:
+    """``phi(tau) = int_0^tau (1 - exp(-rate (tau - u))) / rate du = (rate tau + expm1(-rate tau))/rate^2``
+    [s^2]: how a ramp's demand accumulates against a first-order decay at ``rate`` [1/s]; its
+    series ``tau^2/2 - rate tau^3/6 + rate^2 tau^4/24`` where ``rate tau`` is small (the closed
+    form cancels there)."""
+    x = rate * np.asarray(tau, dtype=float)
+    small = np.abs(x) < 1e-3
+    with np.errstate(divide="ignore", invalid="ignore"):
+        closed = (x + np.expm1(-x)) / (rate * rate) if rate != 0.0 else np.zeros_like(x)
+    series = tau * tau * (0.5 - x / 6.0 + x * x / 24.0)
+    return np.where(small, series, closed)
+
+
+def _stick_duration(s: SlideSystem, stop_pressure: float, restart_pressure: float, remaining: float = math.inf) -> float:
+    """Time for P_B to fall from the stop pressure to the restart pressure (inf if never; during
+    a ramp, inf if not within ``remaining`` [s], where the ramp's end cuts the phase)."""
+    leak, drift = _stick_time_constants(s)
+    drop = stop_pressure - restart_pressure
+    if drop <= 0.0:
+        return 0.0
+    if s.load_flow_rate != 0.0:
+        return _first_fall(lambda tau: float(_stick_pressure(s, stop_pressure, np.asarray(tau))) - restart_pressure,
+                           np.array([0.0, remaining]))
+    if leak == 0.0:
+        return drop / drift if drift > 0 else math.inf
+    floor_gap = restart_pressure + drift / leak   # restart pressure above the asymptote P_inf
+    if floor_gap <= 0.0:
+        return math.inf
+    return math.log1p(drop / floor_gap) / leak
+
+
+def _clamp_torques(s: SlideSystem) -> tuple[float, float, float]:
+    """(K [N*m], D [N*m*s], J [kg*m^2]) of ``J omega' = K - D omega`` at P_B = 0 (:attr:`SlideSystem.held_torques`)."""
+    return s.held_torques
+
+
+def _clamp_speed(s: SlideSystem, start: float, tau: FloatArray) -> FloatArray:
+    """omega(t) while P_B is held at 0: J omega' = K - D omega."""
+    K, D, J = _clamp_torques(s)
+    if D == 0.0:
+        return start + K / J * tau
+    return start + (K / D - start) * -np.expm1(-D / J * tau)
+
+
+def _clamp_duration(s: SlideSystem, start: float, remaining: float = math.inf) -> float:
+    """Time for the rotor's delivery omega b/2pi to reach the demand Q_B while clamped (during a
+    ramp: the first rise of :func:`_delivery_surplus` through 0 within ``remaining`` [s], inf
+    if none, where the ramp's end cuts the phase)."""
+    target = TWO_PI * s.load_flow / s.b
+    if start >= target:
+        return 0.0
+    if s.load_flow_rate != 0.0:
+        return _first_fall(lambda tau: -float(_delivery_surplus(s, start, np.asarray(tau))),
+                           _surplus_knots(s, start, remaining))
+    K, D, J = _clamp_torques(s)
+    if D == 0.0:
+        return (target - start) * J / K
+    final = K / D
+    if target >= final:
+        return math.inf
+    return -J / D * math.log1p(-(target - start) / (final - start))
+
+
+def _cavity_volume(s: SlideSystem, start: float, tau: FloatArray, volume: float = 0.0) -> FloatArray:
+    """V_c(tau) = volume + Q_B tau - (b/2pi) int_0^tau omega, omega of :func:`_clamp_speed` [m^3]
+    (``volume``: the void at the phase's start, 0 but after a load change inside a cavity):
+    ``(Q_B - b omega_f/2pi) tau + (b/2pi)(omega_f - omega_s)(J/D)(1 - exp(-D tau/J))`` with
+    ``omega_f = K/D`` (``Q_B tau - (b/2pi)(omega_s tau + K tau^2/2J)`` without viscous loss)."""
+    K, D, J = _clamp_torques(s)
+    tau = np.asarray(tau, dtype=float)
+    per_radian = s.b / TWO_PI
+    ramp = 0.5 * s.load_flow_rate * tau * tau   # a ramp's demand, int_0^tau r u du (docs/derivations.md, section 16)
+    if D == 0.0:
+        return volume + (s.load_flow - per_radian * start) * tau - per_radian * K / (2.0 * J) * tau * tau + ramp
+    final = K / D
+    return volume + (s.load_flow - per_radian * final) * tau + per_radian * (final - start) * (J / D) * -np.expm1(
+        -D / J * tau) + ramp
+
+
+def _delivery_surplus(s: SlideSystem, start: float, tau: FloatArray) -> FloatArray:
+    """``h(tau) = omega(tau) b/2pi - Q_B(tau)`` [m^3/s] while P_B is held at 0: the rotor's
+    delivery over the demand (``-dV_c/dt`` in a cavity)."""
+    return s.b / TWO_PI * _clamp_speed(s, start, tau) - s.load_flow - s.load_flow_rate * np.asarray(tau, dtype=float)
+
+
+def _surplus_knots(s: SlideSystem, start: float, remaining: float) -> FloatArray:
+    """0, the one extremum of :func:`_delivery_surplus` in (0, remaining) if any, and ``remaining``:
+    ``h' = (b/2pi) (K - D omega_s)/J exp(-D tau/J) - r`` vanishes at most once."""
+    K, D, J = _clamp_torques(s)
+    knots = [0.0, remaining]
+    initial = s.b / TWO_PI * (K - D * start) / J   # h' + r at tau = 0
+    ratio = s.load_flow_rate / initial if initial != 0.0 else math.inf
+    if D > 0.0 and 0.0 < ratio < 1.0:
+        extremum = -J / D * math.log(ratio)
+        if extremum < remaining:
+            knots.insert(1, extremum)
+    return np.array(knots)
+
+
+def _first_fall(f: Callable[[float], float], knots: FloatArray) -> float:
+    """The first time, between consecutive ``knots`` [s] (``f`` monotone between them), at which
+    ``f`` goes from above 0 to 0, located by ``brentq``; inf if it does not in the knots' span."""
+    values = [f(float(x)) for x in knots]
+    for left, right, f_left, f_right in zip(knots[:-1], knots[1:], values[:-1], values[1:]):
+        if f_left > 0.0 and f_right <= 0.0:
+            if f_right == 0.0:
+                return float(right)
+            return float(brentq(f, float(left), float(right), xtol=1e-15, rtol=4 * np.finfo(float).eps, maxiter=200))
+    return math.inf
+
+
+def _surplus_zeros(s: SlideSystem, start: float, length: float) -> list[float]:
+    """Where :func:`_delivery_surplus` changes sign in (0, length) [s]: at most one between
+    consecutive :func:`_surplus_knots`, located by ``brentq``. In a cavity these are the
+    extrema of V_c."""
+    knots = _surplus_knots(s, start, length)
+    surplus = _delivery_surplus(s, start, knots)
+
+    def h(tau: float) -> float:
+        return float(_delivery_surplus(s, start, np.asarray(tau)))
+
+    return [float(brentq(h, float(left), float(right), xtol=1e-15, rtol=4 * np.finfo(float).eps, maxiter=200))
+            for left, right, h_left, h_right in zip(knots[:-1], knots[1:], surplus[:-1], surplus[1:])
+            if h_left * h_right < 0.0]
+
+
+def _ramp_cavity_duration(s: SlideSystem, start: float, volume: float, remaining: float) -> float:
+    """:func:`_cavity_duration` during a ramp: V_c is monotone between the zeros of its rate
+    ``-h`` (:func:`_surplus_zeros`), so its first fall to 0 is bracketed by them."""
+    return _first_fall(lambda tau: float(_cavity_volume(s, start, np.asarray(tau), volume)),
+                       np.unique(np.array([0.0, *_surplus_zeros(s, start, remaining), remaining])))
+
+
+def _cavity_duration(s: SlideSystem, start: float, volume: float = 0.0, remaining: float = math.inf) -> float:
+    """Time for the rotor to refill the cavity it opened at speed ``start`` (V_c back to 0), [s];
+    inf where its delivery can never exceed the demand. ``volume`` is the void at the start
+    (not 0 after a load change inside a cavity): V_c then starts above 0, and the bound
+    ``tau_max`` grows by it.
+
+    V_c rises while the delivery is below the demand and falls after (it is concave: the rotor
+    accelerates), so its one positive root lies beyond the peak (where the delivery equals the
+    demand, :func:`_clamp_duration`) and before ``tau_max``, where the bounded exponential part
+    can no longer outweigh the linear one; Brent's method locates it to ~1e-13 s.
+    """
+    K, D, J = _clamp_torques(s)
+    per_radian = s.b / TWO_PI
+    deficit = s.load_flow - per_radian * start          # dV_c/dt at the start, > 0 without a void
+    if deficit <= 0.0 and volume <= 0.0:
+        return 0.0
+    if s.load_flow_rate != 0.0:
+        return _ramp_cavity_duration(s, start, volume, remaining)
+    if D == 0.0:   # V_c = volume + deficit tau - per_radian K tau^2/2J
+        if K <= 0:
+            return math.inf
+        curvature = per_radian * K / (2.0 * J)
+        return (deficit + math.sqrt(deficit * deficit + 4.0 * curvature * volume)) / (2.0 * curvature)
+    final = K / D
+    surplus = per_radian * final - s.load_flow         # -dV_c/dt as tau -> inf
+    if surplus <= 0.0:
+        return math.inf
+    peak = _clamp_duration(s, start)
+    slope, scale, rate = s.load_flow - per_radian * final, per_radian * (final - start) * (J / D), D / J
+    upper = (volume + max(scale, 0.0)) / surplus
+    if not upper > peak:
+        return upper
+
+    def void(tau: float) -> float:   # _cavity_volume in floats: Brent calls it many times
+        return volume + slope * tau - scale * math.expm1(-rate * tau)
+
+    if void(upper) >= 0.0:   # the exponential part underflowed at the bound: that is the root
+        return upper
+    return float(brentq(void, peak, upper, xtol=1e-15, rtol=4 * np.finfo(float).eps, maxiter=200))
+
+
+def _horizon(signal: ResponseSignal, remaining: float, period: float) -> float:
+    """How far ahead a downward zero crossing of ``signal`` can lie, at most ``remaining``: two
+    periods past the envelope bound (an undamped signal is periodic, so two periods); during a
+    ramp (an affine part) all of ``remaining``, which the ramp's end bounds."""
+    if signal.slope != 0.0:
+        return remaining
+    settled = signal.settled_after(abs(signal.offset))
+    if not math.isfinite(settled):
+        return remaining if signal.zeta > 0 and signal.offset == 0 else min(remaining, 2.0 * period)
+    return min(remaining, settled + 2.0 * period)
+
+
+def _falls_at_start(s: SlideSystem, speed: float, pressure: float, p: ResponseSignal) -> bool:
+    """Whether P_B, at or below 0 at the start of a slide, is falling there (the clamp holds).
+
+    Leaving the clamp, the rotor delivers exactly the demand, so ``dP_B/dt`` is zero in exact
+    arithmetic and its computed value only rounding noise: deciding on its sign chattered
+    between clamp and slide without end. The flow balance of Eq. 10 is compared with the size
+    of its terms instead, and a balance within rounding is decided by ``d^2P_B/dt^2``, which
+    has the sign of the rotor's acceleration (positive when the clamp ends).
+    """
+    delivered = speed * s.b / TWO_PI
+    leaked = s.leakage_coefficient * s.b * pressure / (TWO_PI * s.viscosity)
+    balance = delivered - s.load_flow - leaked
+    if abs(balance) > 64 * np.finfo(float).eps * (abs(delivered) + abs(s.load_flow) + abs(leaked)):
+        return balance < 0.0
+    return float(p.derivative().derivative()(0.0)) < 0.0
+
+
+@dataclass
+class Simulation:
+    """The phases of a stick-slip response over ``[0, duration]``."""
+
+    system: SlideSystem
+    duration: float
+    cavitation: Cavitation
+    phases: list[Phase]
+    warnings: list[SimulationNote]
+    #: the load changes of the run, (time [s], new load flow [m^3/s], ramp time [s], 0 for a step),
+    #: in time order
+    load_steps: list[tuple[float, float, float]] = field(default_factory=list)
+
+    def trace(self, times: FloatArray) -> tuple[FloatArray, FloatArray, NDArray[np.object_]]:
+        """omega [rad/s], P_B [Pa] and the phase kind at ``times`` in ``[0, duration]``."""
+        times = np.asarray(times, dtype=float)
+        omega = np.empty_like(times)
+        pressure = np.empty_like(times)
+        state = np.empty(times.shape, dtype=object)
+        starts = np.array([p.start for p in self.phases])
+        index = np.clip(np.searchsorted(starts, times, side="right") - 1, 0, len(self.phases) - 1)
+        # the samples of each phase, found by sorting once: the work grows with phases plus
+        # samples (a mask over every sample for every phase grew with their product)
+        order = np.argsort(index, kind="stable")
+        bounds = np.searchsorted(index[order], np.arange(len(self.phases) + 1))
+        for k in np.nonzero(np.diff(bounds))[0]:
+            chosen = order[bounds[k]:bounds[k + 1]]
+            omega[chosen], pressure[chosen] = self.phases[k].evaluate(times[chosen])
+            state[chosen] = self.phases[k].kind
+        return omega, pressure, state
+
+    def trace_result(self, times: FloatArray) -> TraceResult:
+        """The response at ``times`` in ``[0, duration]`` as a :class:`~hydrocreep.engines.trace.TraceResult`
+        (no rotor angle: the phases' closed forms are of the speed and the pressures)."""
+        times = np.asarray(times, dtype=float)
+        speed, pressure, state = self.trace(times)
+        held = sum(min(p.end, self.duration) - p.start for p in self.phases if p.kind in (CLAMP, CAVITY))
+        states = {"speed": speed, "load_pressure": pressure, "cavity_volume": self.cavity_volume(times)}
+        return TraceResult("exact", times, states, state, self.stop_times, self.restart_times,
+                           self.load_change_responses(), held, self.largest_cavity)
+
+    def cavity_volume(self, times: FloatArray) -> FloatArray:
+        """The void volume V_c [m^3] at ``times`` (0 outside the cavities)."""
+        times = np.asarray(times, dtype=float)
+        volume = np.zeros_like(times)
+        for phase in self.phases:
+            if phase.kind == CAVITY:
+                inside = (times >= phase.start) & (times < phase.end)
+                volume[inside] = phase.cavity_volume(times[inside])
+        return volume
+
+    @property
+    def largest_cavity(self) -> tuple[float, float]:
+        """(largest void volume [m^3], time it refilled [s]; inf if it never did) over the
+        phases that start inside the duration; (0, NaN) without a cavity."""
+        cavities = [p for p in self.phases if p.kind == CAVITY and p.start <= self.duration]
+        if not cavities:
+            return 0.0, math.nan
+        largest = max(cavities, key=lambda p: p.largest_cavity)
+        return largest.largest_cavity, largest.end
+
+    def lowest_speed(self, start: float, end: float) -> float:
+        """The lowest rotor speed [rad/s] over ``[start, end]`` (inside the duration), exactly:
+        at the ends of the window and of its phases, and at each slide's extrema in it (a clamp's
+        or cavity's speed is monotone, a stick's 0)."""
+        times = [start, end]
+        for phase in self.phases:
+            if phase.end < start or phase.start > end:
+                continue
+            if phase.kind == STICK:
+                return 0.0
+            first, last = max(phase.start, start), min(phase.end, end)
+            times += [first, last]
+            if phase.kind == SLIDE:
+                omega, _ = slide_signals(phase.system, phase.speed, phase.pressure)
+                extrema = phase.start + omega.extrema(last - phase.start)
+                times += [float(x) for x in extrema if x >= first]
+        speed, _, _ = self.trace(np.array(times))
+        return float(np.min(speed))
+
+    def load_change_responses(self) -> list[tuple[float, float, float, int, float]]:
+        """Per load change inside the duration: (time [s], new load flow [m^3/s], the lowest speed
+        from its start until the next change or the end [rad/s], the stops in that time, its ramp
+        time [s], 0 for a step)."""
+        steps = [step for step in self.load_steps if step[0] < self.duration]
+        found = []
+        for k, (time, flow, over) in enumerate(steps):
+            end = steps[k + 1][0] if k + 1 < len(steps) else self.duration
+            stops = sum(1 for stop in self.stop_times if time <= stop < end or (stop == end == self.duration))
+            found.append((time, flow, self.lowest_speed(time, end), stops, over))
+        return found
+
+    def _rests(self) -> list[tuple[float, float]]:
+        """(stop, restart) [s] of each rest of the rotor: a run of stick phases (a load change
+        during a rest cuts its stick phase in two, and the rest goes on)."""
+        rests: list[tuple[float, float]] = []
+        for k, phase in enumerate(self.phases):
+            if phase.kind != STICK:
+                continue
+            if k > 0 and self.phases[k - 1].kind == STICK:
+                rests[-1] = (rests[-1][0], phase.end)
+            else:
+                rests.append((phase.start, phase.end))
+        return rests
+
+    @property
+    def stop_times(self) -> list[float]:
+        return [stop for stop, _ in self._rests()]
+
+    @property
+    def restart_times(self) -> list[float]:
+        return [end for _, end in self._rests() if math.isfinite(end) and end <= self.duration]
+
+
+#: A load change of the exact engine: (time [s], new load flow Q_B [m^3/s]), a step of the demand,
+#: or (time [s], new load flow [m^3/s], ramp time [s]): a linear ramp from the demand then to the
+#: new flow (a ramp time of 0 is a step).
+LoadStep = tuple[float, float] | tuple[float, float, float]
+#: Where the demand's course changes: (time [s], Q_B there [m^3/s], dQ_B/dt after it [m^3/s^2]).
+_Breakpoint = tuple[float, float, float]
+
+
+def _state_at(kind: str, s: SlideSystem, speed: float, pressure: float, volume: float,
+              tau: float) -> tuple[float, float, float]:
+    """(omega [rad/s], P_B [Pa], V_c [m^3]) a time ``tau`` [s] into a phase that started in
+    ``(speed, pressure, volume)``: where a load change cuts the phase."""
+    if kind == SLIDE:
+        omega, p = slide_signals(s, speed, pressure)
+        return float(omega(tau)), float(p(tau)), 0.0
+    if kind == STICK:
+        return 0.0, float(_stick_pressure(s, pressure, np.asarray(tau))), 0.0
+    end_speed = float(_clamp_speed(s, speed, np.asarray(tau)))
+    return end_speed, 0.0, float(_cavity_volume(s, speed, np.asarray(tau), volume)) if kind == CAVITY else 0.0
+
+
+def _start_state(system: SlideSystem, steady_start: bool) -> tuple[float, float]:
+    """(omega [rad/s], P_B [Pa]) at t = 0: breakaway (Eq. 14), or the steady state (Eq. 17 and
+    Eq. 12 at omega' = 0)."""
+    if not steady_start:
+        if not system.breaks_away:
+            raise InputError("the rotor never breaks away at this operating point")
+        return 0.0, system.start_pressure
+    speed = system.steady_speed
+    pressure = float(system.pressure_for(speed, 0.0))
+    if not (speed > 0.0 and math.isfinite(pressure)):
+        raise InputError("the point has no steady running to start from (its steady speed is not positive)")
+    return speed, pressure
+
+
+def _breakpoints(load_flow: float, steps: list[tuple[float, float, float]]) -> list[_Breakpoint]:
+    """The demand's course from ``load_flow`` [m^3/s] through the load changes: a step is one
+    breakpoint, a ramp two (its start, rising at ``(flow - Q_B then)/over``, and its end)."""
+    points: list[_Breakpoint] = []
+    for time, flow, over in steps:
+        if over > 0.0:
+            points += [(time, load_flow, (flow - load_flow) / over), (time + over, flow, 0.0)]
+        else:
+            points.append((time, flow, 0.0))
+        load_flow = flow
+    return points
+
+
+def simulate_stick_slip(system: SlideSystem, duration: float, cavitation: Cavitation = Cavitation.CAVITY, *,
+                        until_stop: bool = False, steady_start: bool = False,
+                        load_steps: Sequence[LoadStep] = ()) -> Simulation:
+    """The hybrid response over ``[0, duration]`` [s], from the start state (breakaway at t = 0)
+    or, with ``steady_start``, from the steady state at the point's load flow.
+
+    ``cavitation`` (module docstring): ``"cavity"`` holds P_B at 0 where the linear model would
+    go below it until the rotor has refilled the void the load drew (mass-conserving);
+    ``"clamp"`` holds it only until the rotor delivers the demand (a load that yields);
+    ``"ignore"`` keeps the paper's linear model as written (P_B may go negative).
+    ``until_stop`` ends the response at the first stop (a check that asks only whether it stops).
+    ``load_steps`` changes the demand: at each ``(time, flow)`` the load flow steps to ``flow``,
+    at each ``(time, flow, over)`` it ramps linearly to ``flow`` over ``over`` seconds; the phase
+    running at a step or at a ramp's start or end is cut there and goes on from its state (a
+    void included) with the new demand, each phase in closed form (a ramp's forced response is
+    affine in time, docs/derivations.md, section 16).
+    """
+    if cavitation not in CAVITATION_MODES:
+        raise InputError(f"cavitation is one of {', '.join(map(repr, CAVITATION_MODES))}, not {cavitation!r}")
+    cavitation = Cavitation(cavitation)  # a plain string a caller gave, as its member
+    from hydrocreep.model.demand import ordered_changes
+
+    steps = ordered_changes(load_steps)
+    pending = _breakpoints(system.load_flow, steps)
+    speed, pressure = _start_state(system, steady_start)
+    point = system
+    phases: list[Phase] = []
+    warnings: list[SimulationNote] = []
+    t, kind, volume = 0.0, SLIDE, 0.0
+    ramp: _Breakpoint | None = None   # the ramp under way: its start, flow there, rate
+    for _ in range(MAX_PHASES):
+        while pending and pending[0][0] <= t:
+            ramp = pending.pop(0)
+            system = dataclasses.replace(system, load_flow=ramp[1], load_flow_rate=ramp[2])
+            ramp = ramp if ramp[2] != 0.0 else None
+        if ramp is not None and t > ramp[0]:   # a phase inside a ramp starts from the demand then
+            system = dataclasses.replace(system, load_flow=ramp[1] + ramp[2] * (t - ramp[0]))
+        if t >= duration:
+            break
+        # a ramp's end always cuts its phase (the phase's closed form holds only while it rises)
+        change = pending[0][0] if pending and (pending[0][0] < duration or ramp is not None) else None
+        elapsed, following, after = _next_phase(system, kind, t, speed, pressure, volume,
+                                                (change if change is not None else duration) - t, cavitation, warnings)
+        if change is not None and not t + elapsed <= change:   # the demand changes first: cut the phase there
+            elapsed = change - t
+            following, after = kind, _state_at(kind, system, speed, pressure, volume, elapsed)
+        phases.append(Phase(kind, t, t + elapsed, speed, pressure, system, volume))
+        t, kind, (speed, pressure, volume) = t + elapsed, following, after
+        if kind == STICK and until_stop:
+            phases.append(Phase(STICK, t, math.inf, 0.0, pressure, system))
+            break
+        if not math.isfinite(t):
+            break
+    else:
+        raise LimitError(f"the response needs more than {MAX_PHASES:,} phases before t = {duration:.6g} s "
+                         "(the limit of one simulation); simulate a shorter duration")
+    return Simulation(point, duration, cavitation, phases, warnings, steps)
+
+
+def _next_phase(system: SlideSystem, kind: str, t: float, speed: float, pressure: float, volume: float,
+                remaining: float, cavitation: Cavitation,
+                warnings: list[SimulationNote]) -> tuple[float, str, tuple[float, float, float]]:
+    """How long the phase that starts at ``t`` in ``(speed, pressure, volume)`` lasts [s] (inf if
+    it never ends), the phase after it, and the state it hands over."""
+    if kind == SLIDE:
+        return _next_after_slide(system, t, speed, pressure, remaining, cavitation, warnings)
+    if kind == STICK:
+        return (_stick_duration(system, pressure, system.start_pressure, remaining), SLIDE,
+                (0.0, system.start_pressure, 0.0))
+    if kind == CLAMP:
+        elapsed = _clamp_duration(system, speed, remaining)
+        if not math.isfinite(elapsed) and system.load_flow_rate == 0.0:
+            warnings.append(SimulationNote("clamp-never-ends"))
+        # the clamp ends when the rotor delivers the demand: omega b/2pi = Q_B, P_B = 0 (at once
+        # where it already does: a step down of the demand during a clamp)
+        demand = system.load_flow + system.load_flow_rate * elapsed if math.isfinite(elapsed) else system.load_flow
+        return elapsed, SLIDE, (TWO_PI * demand / system.b if elapsed > 0.0 else speed, 0.0, 0.0)
+    elapsed = _cavity_duration(system, speed, volume, remaining)
+    if not math.isfinite(elapsed) and system.load_flow_rate == 0.0:
+        warnings.append(SimulationNote("cavity-never-refills"))
+    # the cavity ends refilled: the rotor, faster than the demand, raises P_B from 0
+    return elapsed, SLIDE, (float(_clamp_speed(system, speed, np.asarray(elapsed))), 0.0, 0.0)
+
+
+def _next_after_slide(system: SlideSystem, t: float, speed: float, pressure: float, remaining: float,
+                      cavitation: Cavitation, warnings: list[SimulationNote]) -> tuple[float, str, tuple[float, float, float]]:
+    """:func:`_next_phase` of a slide: it ends at a stop or where P_B falls to 0 (a held load)."""
+    omega, p = slide_signals(system, speed, pressure)
+    wn = system.natural_frequency
+    # Look ahead only as far as a crossing can be: past the time at which the free response's
+    # envelope is below the offset, the signal keeps the offset's sign (a look-ahead over the
+    # whole remaining time made long runs quadratic in time).
+    period = TWO_PI / wn if wn > 0 else remaining
+    stop = omega.first_downward_crossing(_horizon(omega, remaining, period))
+    held = cavitation != "ignore"
+    cavitate = p.first_downward_crossing(_horizon(p, remaining, period)) if held else None
+    if pressure <= 0.0 and held and _falls_at_start(system, speed, pressure, p):
+        cavitate = 0.0
+    hold = CAVITY if cavitation == "cavity" else CLAMP
+    events = [(time, name) for time, name in ((stop, STICK), (cavitate, hold)) if time is not None]
+    if not events:
+        return math.inf, SLIDE, (speed, pressure, 0.0)
+    elapsed, following = min(events)
+    if following != STICK:
+        return elapsed, following, (float(omega(elapsed)), 0.0, 0.0)
+    end_pressure = float(p(elapsed))
+    driving = float(dynamics.driving_torque(system.a, system.b, system.supply_pressure, end_pressure))
+    if driving < -system.static_friction_torque:
+        warnings.append(SimulationNote("load-drives-backwards", (("time", t + elapsed), ("torque", driving))))
+    return elapsed, STICK, (0.0, end_pressure, 0.0)

@@ -1,0 +1,478 @@
+"""Verdicts and margins of higher fidelity than the paper's closed form, for ``judge --fidelity``.
+
+``nonlinear``: each point through the exact stick-slip engine (:mod:`hydrocreep.engines.exact`)
+with the cavitation model its load declares (``cavity``, mass-conserving, by default), from the
+start state for three natural periods: long enough for the first trough (about half a damped
+period after the first peak) and, when the rotor sticks, for the restart that follows. The
+rotor creeps when it stops; it is stable when it runs through the horizon without a stop.
+
+``piston``: the same with the N pistons resolved (:mod:`hydrocreep.engines.numerical`). With discrete
+pistons the start-up depends on the rotor angle at breakaway, through the displacement ripple,
+and the pattern repeats every pitch 2 pi/N. The verdict is that of the worst angle: the one
+whose first trough (the first minimum after the first peak) is deepest relative to the steady
+speed, found on a grid of :data:`ANGLE_GRID` angles a pitch and refined by golden section between
+the neighbours of the deepest. Angles at which the pistons facing port A cannot overcome the
+static friction are found from the displacements alone (:func:`no_breakaway_angles`): a rotor
+resting there never starts, so such a point is ``no-breakaway``, never stable.
+
+**One margin at every fidelity** (docs/derivations.md, section 12): the margin k* is the factor
+by which the breakaway impulse ``T_s - T_c`` may grow, everything else as the point has it (T_c
+included; the start state follows the impulse through Eq. 12 at rest), before the start-up first
+reaches zero speed within the horizon. At linear fidelity it is the paper's Z/Z0 exactly (Z is
+proportional to 1/(T_s - T_c), Z0 does not depend on it). On an engine it is found by bisection;
+an engine cannot start a rotor beyond the breakaway limit, the impulse at which the start pressure
+reaches 0 (``|V_A| P_A (1 - C_f)/2pi``); where no impulse up to it makes the start-up stop, the
+margin is that limit, ``limited_by = "breakaway"``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from hydrocreep.model.assessment import Verdict
+from hydrocreep.model.design import Fluid, OperatingConditions, Transformer, point_of, rows_of
+from hydrocreep.model.modes import FIDELITIES, Cavitation, Fidelity, LoadModel
+
+#: The verdicts with a start-up to simulate (the others say there is none).
+STARTING = (Verdict.STABLE, Verdict.CREEPS)
+
+__all__ = [
+    "ANGLE_GRID",
+    "CLUSTER_BLOCK",
+    "FIDELITIES",
+    "HORIZON_PERIODS",
+    "MARGIN_RTOL",
+    "STARTING",
+    "EngineJudgement",
+    "breakaway_limit",
+    "engine_margin",
+    "fidelity_judgements",
+    "fidelity_verdicts",
+    "first_trough",
+    "no_breakaway_angles",
+    "nonlinear_judgement",
+    "nonlinear_judgements",
+    "nonlinear_passes",
+    "nonlinear_verdicts",
+    "piston_judgement",
+    "piston_judgements",
+    "piston_start",
+    "piston_verdicts",
+    "throttle_judgement",
+    "throttle_verdict",
+    "worst_angle",
+]
+
+#: Start angles a pitch in the first pass of the worst-angle search.
+ANGLE_GRID = 8
+_GOLDEN_STEPS = 12
+#: How long the nonlinear check simulates, in natural periods 2 pi/omega_n.
+HORIZON_PERIODS = 3.0
+#: Relative width to which an engine's margin k* is bisected: the tables print three digits,
+#: and the gate's own decision is one simulation at ``min_margin`` itself (:func:`engine_margin`).
+MARGIN_RTOL = 1e-4
+#: Below this factor of the impulse a start-up that still stops is given margin 0.
+_SMALLEST_MARGIN = 1e-6
+
+
+@dataclass(frozen=True)
+class EngineJudgement:
+    """One point judged on an engine: verdict, margin k* [-] and what limits it (``creep``,
+    ``breakaway``, or ``""`` where there is no start-up); with pistons the worst breakaway
+    angle [rad] and the angle ranges [rad, within one pitch] where the rotor cannot break away."""
+
+    verdict: Verdict
+    margin: float = math.nan
+    limited_by: str = ""
+    angle: float = math.nan
+    no_breakaway: tuple[tuple[float, float], ...] = ()
+    no_breakaway_fraction: float = 0.0
+
+
+def _horizon(natural_frequency: float) -> float:
+    """The simulated time [s] of a check: :data:`HORIZON_PERIODS` natural periods."""
+    return HORIZON_PERIODS * 2.0 * math.pi / natural_frequency
+
+
+def _pitch(transformer: Transformer) -> float:
+    """The piston pitch 2 pi/N [rad], the period of the start-up in the breakaway angle."""
+    return 2.0 * math.pi / int(transformer.piston_count)  # type: ignore[arg-type]
+
+
+def engine_margin(stops: Callable[[float], bool], limit: float, rtol: float = MARGIN_RTOL,
+                  gate: float | None = None) -> tuple[float, str]:
+    """(k*, what limits it) for ``stops(k)``, whether the start-up with the impulse scaled by k
+    stops, taken to be monotone in k (a larger impulse overshoots further: Z falls as 1/k); the
+    impulse may grow at most to ``limit``.
+
+    k = 1 and the ``gate`` (``min_margin``) are tried first, so that the verdict and the gate's
+    decision are each one simulation's, exact; the rest is bisection in ln k on the bracket they
+    leave (widened by doubling or halving), to ``rtol``. Returns the largest k known not to stop:
+    below 1 exactly when the point creeps, at least the gate exactly when it passes.
+    """
+    top = limit * (1.0 - 1e-12)   # at the limit itself the start pressure is 0
+    if not top > 0.0:
+        return 0.0, "breakaway"
+    low, high = 0.0, math.inf
+
+    def probe(factor: float) -> None:
+        nonlocal low, high
+        if low < factor < high:
+            if stops(factor):
+                high = factor
+            else:
+                low = factor
+
+    for anchor in sorted({1.0, gate if gate is not None and gate > 0 else 1.0}):
+        probe(min(anchor, top))
+    while high == math.inf:
+        if low >= top:
+            return top, "breakaway"
+        probe(min(2.0 * low, top))
+    while low == 0.0:
+        if high < _SMALLEST_MARGIN:
+            return 0.0, "creep"
+        probe(high / 2.0)
+    while high / low - 1.0 > rtol:
+        probe(math.sqrt(low * high))
+    return low, "creep"
+
+
+def breakaway_limit(system: Any) -> float:
+    """The factor on the breakaway impulse at which the start pressure of Eq. 12 at rest falls
+    to 0 (a :class:`~hydrocreep.engines.exact.SlideSystem`): beyond it the rotor cannot break away."""
+    at_rest = float(system.pressure_for(0.0, 0.0))
+    per_impulse = at_rest - float(system.pressure_for(0.0, system.impulse_torque / system.rotor_inertia))
+    return at_rest / per_impulse if per_impulse > 0 else math.inf
+
+
+def _scaled(system: Any, factor: float) -> Any:
+    return dataclasses.replace(system, impulse_torque=factor * system.impulse_torque)
+
+
+def nonlinear_judgement(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
+                        cavitation: Cavitation = Cavitation.CAVITY, with_margin: bool = True,
+                        gate: float | None = None) -> EngineJudgement:
+    """Verdict and margin of one point (scalar inputs) on the exact stick-slip engine (``gate``:
+    the ``min_margin`` the margin is compared with, :func:`engine_margin`); without
+    ``with_margin`` the verdict alone (one simulation instead of the bisection's ~15)."""
+    from hydrocreep.engines.exact import SlideSystem
+
+    return _system_judgement(SlideSystem.from_design(transformer, fluid, conditions), cavitation, with_margin, gate)
+
+
+def _system_judgement(system: Any, cavitation: Cavitation, with_margin: bool, gate: float | None) -> EngineJudgement:
+    """:func:`nonlinear_judgement` of a :class:`~hydrocreep.engines.exact.SlideSystem` already built."""
+    from hydrocreep.engines.exact import simulate_stick_slip
+
+    horizon = _horizon(system.natural_frequency)
+
+    def stops(factor: float) -> bool:
+        return bool(simulate_stick_slip(_scaled(system, factor), horizon, cavitation, until_stop=True).stop_times)
+
+    if not with_margin:
+        return EngineJudgement(Verdict.CREEPS if stops(1.0) else Verdict.STABLE)
+    margin, limited_by = engine_margin(stops, breakaway_limit(system), gate=gate)
+    return EngineJudgement(Verdict.STABLE if margin >= 1.0 else Verdict.CREEPS, margin, limited_by)
+
+
+def nonlinear_passes(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions, gate: float,
+                     cavitation: Cavitation = Cavitation.CAVITY) -> bool:
+    """Whether one point (scalar inputs) is stable on the exact engine with margin at least
+    ``gate``, by one simulation instead of the margin's bisection: the start-up with the impulse
+    scaled by ``max(gate, 1)`` does not stop (the stop is monotone in the impulse), and that
+    impulse is within the breakaway limit (:func:`engine_margin` would return no more)."""
+    from hydrocreep.engines.exact import SlideSystem, simulate_stick_slip
+
+    system = SlideSystem.from_design(transformer, fluid, conditions)
+    factor = max(gate, 1.0)
+    if not (system.breaks_away and factor < breakaway_limit(system) * (1.0 - 1e-12)):
+        return False
+    horizon = _horizon(system.natural_frequency)
+    return not simulate_stick_slip(_scaled(system, factor), horizon, cavitation, until_stop=True).stop_times
+
+
+def nonlinear_verdicts(
+    transformer: Transformer, fluid: Fluid, conditions: OperatingConditions, linear: Sequence[Verdict],
+    cavitation: Cavitation | list[Cavitation] = Cavitation.CAVITY,
+) -> list[Verdict]:
+    """The verdict of each point (fields arrays of one length, or scalars) by the exact engine
+    (:func:`nonlinear_judgements` without the margins)."""
+    return [j.verdict for j in nonlinear_judgements(transformer, fluid, conditions, linear, cavitation, False)]
+
+
+def nonlinear_judgements(
+    transformer: Transformer, fluid: Fluid, conditions: OperatingConditions, linear: Sequence[Verdict],
+    cavitation: Cavitation | list[Cavitation] = Cavitation.CAVITY, with_margin: bool = True, gates: list[float] | None = None,
+) -> list[EngineJudgement]:
+    """:func:`nonlinear_judgement` of each point; ``cavitation`` one model, or one a point.
+    Points whose closed-form verdict is ``no-breakaway``, ``invalid-friction`` or ``unstable``,
+    or whose natural frequency is undefined, keep it (there is no start-up to simulate)."""
+    from hydrocreep.engines.exact import SlideSystem
+
+    models = [cavitation] * len(linear) if isinstance(cavitation, str) else cavitation
+    out = []
+    for index, verdict in enumerate(linear):
+        if verdict in STARTING:   # the others have no start-up to simulate
+            system = SlideSystem.from_design(point_of(transformer, index), point_of(fluid, index),
+                                             point_of(conditions, index))
+            wn = system.natural_frequency
+            if wn > 0 and math.isfinite(wn):
+                out.append(_system_judgement(system, models[index], with_margin, None if gates is None else gates[index]))
+                continue
+        out.append(EngineJudgement(verdict))
+    return out
+
+
+def _throttle(coefficient: float | None) -> Any:
+    from hydrocreep.engines.numerical import Load
+
+    return Load() if coefficient is None else Load(LoadModel.THROTTLE, coefficient)
+
+
+def throttle_judgement(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
+                       coefficient: float, with_margin: bool = True, gate: float | None = None) -> EngineJudgement:
+    """Verdict and margin of one point with a throttle load Q_B = K sqrt(P_B) (scalar inputs, the
+    point's operating flow as its load flow) by the averaged numerical engine; a throttle needs
+    no cavitation model (its orifice passes no flow at P_B = 0)."""
+    from hydrocreep.engines.exact import SlideSystem
+    from hydrocreep.engines.numerical import simulate_numerically
+
+    system = SlideSystem.from_design(transformer, fluid, conditions)
+    if not system.breaks_away:
+        return EngineJudgement(Verdict.NO_BREAKAWAY)
+    horizon = _horizon(system.natural_frequency)
+    load = _throttle(coefficient)
+
+    def stops(factor: float) -> bool:
+        return bool(simulate_numerically(_scaled(system, factor), horizon, load=load).stop_times)
+
+    if not with_margin:
+        return EngineJudgement(Verdict.CREEPS if stops(1.0) else Verdict.STABLE)
+    margin, limited_by = engine_margin(stops, breakaway_limit(system), gate=gate)
+    return EngineJudgement(Verdict.STABLE if margin >= 1.0 else Verdict.CREEPS, margin, limited_by)
+
+
+def throttle_verdict(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions, coefficient: float,
+                     pistons: bool = False) -> Verdict:
+    """The verdict of :func:`throttle_judgement`, or with ``pistons`` of :func:`piston_judgement`."""
+    if pistons:
+        return piston_judgement(transformer, fluid, conditions, throttle=coefficient, with_margin=False).verdict
+    return throttle_judgement(transformer, fluid, conditions, coefficient, with_margin=False).verdict
+
+
+def first_trough(time: np.ndarray, speed: np.ndarray, steady: float) -> float:
+    """The first trough after the first peak of a start-up [rad/s]: the lowest speed between the
+    first fall below the steady speed (after first exceeding it) and the next rise above it; inf
+    without an overshoot (no trough follows). ``time`` sorted, the engine's own solution points."""
+    above = speed > steady
+    rise = np.argmax(above) if above.any() else None
+    if rise is None:
+        return math.inf
+    fall = rise + np.argmax(~above[rise:]) if (~above[rise:]).any() else None
+    if fall is None:
+        return math.inf
+    after = above[fall:]
+    again = fall + int(np.argmax(after)) if after.any() else speed.size
+    return float(np.min(speed[fall:again]))
+
+
+def piston_start(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
+                 start_angle: float, cavitation: Cavitation = Cavitation.CAVITY, scale: float = 1.0,
+                 throttle: float | None = None) -> tuple[bool, float]:
+    """(whether the rotor stops, first-trough speed over the steady speed, :func:`first_trough`)
+    of the discrete-piston start-up from ``start_angle`` [rad], for three natural periods (scalar
+    inputs), the breakaway impulse scaled by ``scale``; ``(False, inf)`` at an angle where the
+    rotor cannot break away (no start-up to judge there: :func:`no_breakaway_angles` says so)."""
+    from hydrocreep.engines.exact import SlideSystem
+    from hydrocreep.engines.numerical import PistonPorts, piston_breakaway_pressure, piston_layout, simulate_numerically
+
+    system = _scaled(SlideSystem.from_design(transformer, fluid, conditions), scale)
+    horizon = _horizon(system.natural_frequency)
+    layout = piston_layout(transformer, float(np.asarray(conditions.swash_angle)))
+    if piston_breakaway_pressure(system, PistonPorts(layout), float(start_angle)) is None:
+        return False, math.inf
+    result = simulate_numerically(system, horizon, layout=layout, cavitation=cavitation, start_angle=start_angle,
+                                  load=_throttle(throttle))
+    if result.stop_times:
+        return True, 0.0
+    order = np.argsort(result.time, kind="stable")
+    return False, first_trough(result.time[order], result.speed[order], system.steady_speed) / system.steady_speed
+
+
+def no_breakaway_angles(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
+                        scale: float = 1.0) -> tuple[tuple[tuple[float, float], ...], float]:
+    """The rotor angles (ranges within one pitch [rad], and their fraction of it) at which the
+    pistons facing port A cannot overcome the static friction with a positive load pressure: Eq. 12
+    at rest, ``P_A D_A (1 - C_f) - (T_s - T_c) <= 0`` or ``D_B <= 0`` with the displacements of the
+    pistons at that angle (:func:`hydrocreep.engines.numerical.piston_displacements`). Found on a grid of
+    4,096 angles a pitch and located by Brent's method to ~1e-12 rad (each edge is a root or a
+    port-edge jump of the displacements)."""
+    from hydrocreep.engines.exact import SlideSystem
+    from hydrocreep.engines.numerical import PistonPorts, piston_layout
+    from hydrocreep.engines.roots import brentq
+
+    system = _scaled(SlideSystem.from_design(transformer, fluid, conditions), scale)
+    ports = PistonPorts(piston_layout(transformer, float(np.asarray(conditions.swash_angle))))
+    P_A, C_f, impulse = system.supply_pressure, system.mechanical_loss, system.impulse_torque
+
+    def margin(phi: float) -> float:
+        D_A, D_B = ports(phi)
+        return min(P_A * D_A * (1.0 - C_f) - impulse, D_B * P_A) if impulse > 0 else -1.0
+
+    pitch = ports.pitch
+    grid = np.linspace(0.0, pitch, 4097)
+    values = np.array([margin(float(phi)) for phi in grid])
+    blocked = values <= 0.0
+    if not blocked.any():
+        return (), 0.0
+    edges = [0.0]
+    for k in np.nonzero(blocked[:-1] != blocked[1:])[0]:
+        edges.append(brentq(margin, float(grid[k]), float(grid[k + 1]), xtol=1e-12) if values[k] * values[k + 1] < 0
+                     else float(grid[k + 1] if values[k] != 0 else grid[k]))
+    edges.append(pitch)
+    ranges = [(low, high) for low, high, inside in zip(edges[:-1], edges[1:], _alternating(bool(blocked[0]), len(edges) - 1))
+              if inside and high > low]
+    return tuple(ranges), sum(high - low for low, high in ranges) / pitch
+
+
+def _alternating(first: bool, count: int) -> list[bool]:
+    return [first if k % 2 == 0 else not first for k in range(count)]
+
+
+def worst_angle(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
+                grid: int = ANGLE_GRID, cavitation: Cavitation = Cavitation.CAVITY, scale: float = 1.0,
+                throttle: float | None = None) -> tuple[float, bool, float]:
+    """(angle [rad], stops, trough ratio) of the breakaway angle with the deepest first trough
+    (:func:`piston_start`); angles where the rotor cannot break away have no trough and are left
+    to :func:`no_breakaway_angles`."""
+    def start(angle: float) -> tuple[bool, float]:
+        return piston_start(transformer, fluid, conditions, angle, cavitation, scale, throttle)
+
+    pitch = _pitch(transformer)
+    angles = [pitch * k / grid for k in range(grid)]
+    results = [start(angle) for angle in angles]
+    troughs = [trough if not stops else -math.inf for stops, trough in results]
+    k = int(np.argmin(troughs))
+    if any(stops for stops, _ in results):
+        return angles[k], True, results[k][1]
+    a, b = angles[k] - pitch / grid, angles[k] + pitch / grid
+    # Golden section written out rather than scipy.optimize.minimize_scalar: every evaluation is
+    # a whole simulation, and the first angle at which the rotor stops decides the verdict, so the
+    # search returns there; scipy's minimisers run to their tolerance.
+    ratio = (math.sqrt(5.0) - 1.0) / 2.0
+    c, d = b - ratio * (b - a), a + ratio * (b - a)
+    fc, fd = start(c), start(d)
+    best = (results[k][1], angles[k], False)
+    for _ in range(_GOLDEN_STEPS):
+        for (stops, trough), angle in ((fc, c), (fd, d)):
+            if stops:
+                return angle % pitch, True, trough
+            if trough < best[0]:
+                best = (trough, angle % pitch, False)
+        if fc[1] < fd[1]:
+            b, d, fd = d, c, fc
+            c = b - ratio * (b - a)
+            fc = start(c)
+        else:
+            a, c, fc = c, d, fd
+            d = a + ratio * (b - a)
+            fd = start(d)
+    return best[1], best[2], best[0]
+
+
+def piston_judgement(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
+                     cavitation: Cavitation = Cavitation.CAVITY, throttle: float | None = None,
+                     with_margin: bool = True, gate: float | None = None) -> EngineJudgement:
+    """Verdict and margin of one point with discrete pistons (scalar inputs): the worst breakaway
+    angle (:func:`worst_angle`), the margin k* bisected at that angle (its breakaway limit is that
+    of the pistons facing port A there), and the angles where the rotor cannot break away; a
+    point with such angles and no stop is ``no-breakaway``."""
+    from hydrocreep.engines.exact import SlideSystem
+    from hydrocreep.engines.numerical import PistonPorts, piston_layout
+
+    ranges, fraction = no_breakaway_angles(transformer, fluid, conditions)
+    if fraction >= 1.0:
+        return EngineJudgement(Verdict.NO_BREAKAWAY, 0.0, "breakaway", math.nan, ranges, fraction)
+    angle, stops, _ = worst_angle(transformer, fluid, conditions, cavitation=cavitation, throttle=throttle)
+    if not with_margin:
+        verdict = Verdict.CREEPS if stops else Verdict.NO_BREAKAWAY if fraction > 0 else Verdict.STABLE
+        return EngineJudgement(verdict, angle=angle, no_breakaway=ranges, no_breakaway_fraction=fraction)
+    system = SlideSystem.from_design(transformer, fluid, conditions)
+    D_A, _ = PistonPorts(piston_layout(transformer, float(np.asarray(conditions.swash_angle))))(angle)
+    limit = system.supply_pressure * D_A * (1.0 - system.mechanical_loss) / system.impulse_torque
+
+    def stops_at(factor: float) -> bool:
+        return piston_start(transformer, fluid, conditions, angle, cavitation, factor, throttle)[0]
+
+    margin, limited_by = engine_margin(stops_at, limit, gate=gate)
+    verdict = Verdict.CREEPS if stops or margin < 1.0 else Verdict.NO_BREAKAWAY if fraction > 0 else Verdict.STABLE
+    return EngineJudgement(verdict, margin, limited_by, angle, ranges, fraction)
+
+
+def piston_judgements(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions, linear: Sequence[Verdict],
+                      cavitation: Cavitation | list[Cavitation] = Cavitation.CAVITY, with_margin: bool = True,
+                      gates: list[float] | None = None) -> list[EngineJudgement]:
+    """:func:`piston_judgement` of each point (fields arrays of one length)."""
+    models = [cavitation] * len(linear) if isinstance(cavitation, str) else cavitation
+    out = []
+    for index, verdict in enumerate(linear):
+        if verdict not in STARTING:
+            out.append(EngineJudgement(verdict))
+            continue
+        out.append(piston_judgement(point_of(transformer, index), point_of(fluid, index),
+                                    point_of(conditions, index), models[index], with_margin=with_margin,
+                                    gate=None if gates is None else gates[index]))
+    return out
+
+
+def piston_verdicts(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
+                    linear: Sequence[Verdict], cavitation: Cavitation | list[Cavitation] = Cavitation.CAVITY) -> tuple[list[Verdict], list[float]]:
+    """The discrete-piston verdict of each point at its worst breakaway angle, and that angle."""
+    found = piston_judgements(transformer, fluid, conditions, linear, cavitation, with_margin=False)
+    return [j.verdict for j in found], [j.angle for j in found]
+
+
+#: Points a work unit of :func:`fidelity_verdicts` holds on a cluster.
+CLUSTER_BLOCK = 16
+
+
+def _block_judgements(fidelity: Fidelity, transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
+                      linear: Sequence[Verdict], cavitation: list[Cavitation], gates: list[float] | None = None) -> list[EngineJudgement]:
+    if fidelity == "nonlinear":
+        return nonlinear_judgements(transformer, fluid, conditions, linear, cavitation, gates=gates)
+    return piston_judgements(transformer, fluid, conditions, linear, cavitation, gates=gates)
+
+
+def fidelity_judgements(fidelity: Fidelity, transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
+                        linear: Sequence[Verdict], cavitation: list[Cavitation], map_chunks: Any = None,
+                        gates: list[float] | None = None) -> list[EngineJudgement]:
+    """:func:`nonlinear_judgements` or :func:`piston_judgements` of points whose fields are arrays
+    of one length (``cavitation``: each point's model, ``gates`` its ``min_margin``); with ``map_chunks`` (see
+    :mod:`hydrocreep.studies.cluster`) in blocks of :data:`CLUSTER_BLOCK` points on a cluster, in the
+    points' order, the same as here (each point is judged on its own)."""
+    if map_chunks is None:
+        return _block_judgements(fidelity, transformer, fluid, conditions, linear, cavitation, gates)
+    blocks = [np.arange(start, min(start + CLUSTER_BLOCK, len(linear))) for start in range(0, len(linear), CLUSTER_BLOCK)]
+    arguments = [(fidelity, rows_of(transformer, rows), rows_of(fluid, rows), rows_of(conditions, rows),
+                  [linear[int(k)] for k in rows], [cavitation[int(k)] for k in rows],
+                  None if gates is None else [gates[int(k)] for k in rows]) for rows in blocks]
+    found: list[EngineJudgement] = []
+    for block in map_chunks(_block_judgements, arguments):
+        found.extend(block)
+    return found
+
+
+def fidelity_verdicts(fidelity: Fidelity, transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
+                      linear: Sequence[Verdict], map_chunks: Any = None,
+                      cavitation: list[Cavitation] | None = None) -> tuple[list[Verdict], list[float]]:
+    """The verdicts and worst angles (NaN for ``nonlinear``) of :func:`fidelity_judgements`."""
+    models = cavitation if cavitation is not None else [Cavitation.CAVITY] * len(linear)
+    found = fidelity_judgements(fidelity, transformer, fluid, conditions, linear, models, map_chunks)
+    return [j.verdict for j in found], [j.angle for j in found]

@@ -1,0 +1,453 @@
+"""Running smoothness: the speed ripple of the discrete pistons at a steady point
+(docs/derivations.md, "The periodic steady state of the pistons").
+
+At a constant load flow the averaged model settles at the steady state of Eq. 17; with the
+discrete pistons the displacements D_A(phi), D_B(phi) of port A and B vary with the rotor
+angle, so the rotor settles on a periodic orbit instead. With the rotor angle phi as the
+independent variable (the rotor turns one way while it slides) the forcing is periodic in phi
+with the pattern's period (one piston pitch 2 pi/N, or half of it for a symmetric layout:
+:func:`pattern_period` finds which from the displacements), and the orbit is a fixed point of
+the period map of the state ``(omega, P_B)``. It is found by shooting: Newton's method
+(``scipy.optimize.root``) on ``map(x) - x``, from the averaged steady state.
+
+The speed ripple is ``(max - min)/mean`` of the speed over one revolution of that orbit, the
+mean the time average ``2 pi / t_rev``; the extrema are where Eq. 12's torque vanishes (located
+as events of the integration) or at a piston-port transition (where the torque jumps), never
+the largest of a set of samples.
+
+The model is the numerical engine's slide mode (:class:`hydrocreep.engines.numerical.NumericalModel`),
+Coulomb friction and a flow load: Eq. 12 for the rotor with Eq. 4 and 5 for the friction, Eq. 10
+for port B, the displacements summed over the pistons facing each port
+(:class:`hydrocreep.engines.numerical.PistonPorts`).
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from hydrocreep.engines.dop853 import Event, solve
+from hydrocreep.engines.exact import SlideSystem
+from hydrocreep.engines.numerical import NumericalModel, PistonLayout, piston_displacements
+from hydrocreep.model.design import Fluid, OperatingConditions, Transformer
+
+__all__ = ["SmoothFlow", "SmoothRunning", "SteadyRipple", "lowest_smooth_flow", "pattern_period", "point_ripples",
+           "smooth_running", "steady_ripple"]
+
+TWO_PI = 2.0 * math.pi
+
+#: Relative error per step of the integration over the angle (DOP853).
+RTOL = 1e-10
+#: The rotor counts as stopping where its speed falls below this share of the averaged steady
+#: speed: the orbit (if any) is stick-slip there, with a ripple of 100 % or more.
+STOP_FRACTION = 1e-3
+#: Relative residual of the period map at which the shooting has converged, and the most
+#: evaluations of the map it may take.
+PERIODIC_TOLERANCE = 1e-9
+MAX_MAP_EVALUATIONS = 60
+
+
+@dataclass(frozen=True)
+class SteadyRipple:
+    """The periodic steady state of the pistons at one point, SI.
+
+    ``speed_ripple`` is ``(highest - lowest)/mean_speed`` [-]; all speeds [rad/s], ``period``
+    [rad] of rotor angle, ``start`` the orbit's ``(omega [rad/s], P_B [Pa])`` at angle 0.
+    Where there is no orbit the numbers are NaN and ``reason`` says why ("" where there is one).
+    ``periodicity`` is the largest relative change of the state over one period on the orbit.
+    """
+
+    speed_ripple: float
+    mean_speed: float
+    lowest_speed: float
+    highest_speed: float
+    period: float
+    start: tuple[float, float]
+    periodicity: float
+    map_evaluations: int
+    reason: str = ""
+
+    @property
+    def exists(self) -> bool:
+        return not self.reason
+
+
+def _none(reason: str, period: float, evaluations: int) -> SteadyRipple:
+    nan = math.nan
+    return SteadyRipple(nan, nan, nan, nan, period, (nan, nan), nan, evaluations, reason)
+
+
+def pattern_period(layout: PistonLayout) -> float:
+    """The period [rad] of the displacement pattern of both ports: half a piston pitch where
+    the displacements repeat after it (a layout symmetric about the pitch's middle), else the
+    pitch; checked on the displacements themselves (:func:`piston_displacements`), at 97
+    angles a pitch, to 1e-9 of the largest displacement. Never more than a pitch: the
+    pistons are alike, so one pitch on the same set faces each port again."""
+    pitch = TWO_PI / layout.pistons
+    angles = (np.arange(97) + 0.318) * pitch / 97
+    D_A, D_B = piston_displacements(layout, angles)
+    scale = max(float(np.max(np.abs(D_A))), float(np.max(np.abs(D_B))), 1e-300)
+    for period in (pitch / 2, pitch):
+        A, B = piston_displacements(layout, angles + period)
+        if max(float(np.max(np.abs(A - D_A))), float(np.max(np.abs(B - D_B)))) <= 1e-9 * scale:
+            return period
+    raise AssertionError("the piston pattern does not repeat after a pitch")
+
+
+class _Orbit:
+    """The slide mode over the rotor angle: state ``(omega, P_B, t)``, rates per radian.
+
+    The rates are the numerical engine's own (:meth:`hydrocreep.engines.numerical.NumericalModel.slide_rates`:
+    Eq. 12 with the friction of Eq. 4 and 5, Eq. 10 with the constant demand Q_B), each divided
+    by omega = dphi/dt.
+    """
+
+    def __init__(self, system: SlideSystem, layout: PistonLayout) -> None:
+        self.system = system
+        self.model = NumericalModel(system, layout)
+        assert self.model.pistons is not None
+        self.ports = self.model.pistons
+        self.floor = STOP_FRACTION * system.steady_speed
+
+    @property
+    def segment(self) -> tuple[float, float, float, float, float] | None:
+        return self.model.segment
+
+    @segment.setter
+    def segment(self, value: tuple[float, float, float, float, float] | None) -> None:
+        self.model.segment = value
+
+    def acceleration(self, phi: float, omega: float, P_B: float) -> float:
+        """domega/dt [rad/s^2] of Eq. 12 at ``phi``: zero at the speed's extrema."""
+        return self.model.slide_rates(phi, omega, P_B, 0.0)[1]
+
+    def rates(self, phi: float, y: Sequence[float]) -> list[float]:
+        """``d(omega, P_B, t)/dphi`` [1/s, Pa/rad, s/rad]."""
+        omega = y[0]
+        _, acceleration, pressure_rate = self.model.slide_rates(phi, omega, y[1], 0.0)
+        return [acceleration / omega, pressure_rate / omega, 1.0 / omega]
+
+    def boundaries(self, start: float, end: float) -> list[float]:
+        """The piston-port transitions in ``(start, end)`` and ``end`` [rad]: the integration
+        restarts at each, so that no step straddles a jump of the displacements."""
+        pitch = self.ports.pitch
+        cuts = [k * pitch + s for k in range(math.floor(start / pitch), math.ceil(end / pitch) + 1)
+                for s in self.ports.starts]
+        margin = 1e-9 * pitch
+        return [*sorted(c for c in cuts if start + margin < c < end - margin), end]
+
+    def sweep(self, start: float, end: float, y0: Sequence[float], extrema: bool) -> tuple[list[float], list[float]]:
+        """Integrate from ``start`` to ``end`` [rad]; the end state and, with ``extrema``, the
+        speed at every candidate extremum (each transition and each zero of the torque).
+        Raises :class:`_NoOrbit` where the rotor stops, P_B reaches 0 or the integration fails."""
+        y = [float(v) for v in y0]
+        speeds = [y[0]]
+        phi = start
+        for edge in self.boundaries(start, end):
+            self.segment = self.ports.segment(0.5 * (phi + edge))
+            # the acceleration's next zero in this segment: falling while it accelerates; after a zero
+            # is found, the other way (at the zero itself its sign is rounding)
+            direction = -1 if self.acceleration(phi, y[0], y[1]) > 0 else 1
+            while phi < edge:
+                events: list[Event] = [(lambda _, v: v[0] - self.floor, -1), (lambda _, v: v[1], -1)]
+                if extrema:
+                    events.append((lambda p, v: self.acceleration(p, v[0], v[1]), direction))
+                solution = solve(self.rates, phi, y, edge, rtol=RTOL, atol=[1e-9 * self.system.steady_speed, 1e-3, 1e-12],
+                                 events=events)
+                if solution.status == -1:
+                    raise _NoOrbit(f"the integration over the rotor angle failed: {solution.message}")
+                if solution.event == 0:
+                    raise _NoOrbit(f"the rotor stops within the revolution (its speed falls below {STOP_FRACTION:.1%} "
+                                   "of the averaged steady speed): it runs in stick-slip there, with no smooth orbit")
+                if solution.event == 1:
+                    raise _NoOrbit("the load pressure P_B would fall to 0 (cavitation) within the revolution")
+                phi, y = solution.t_final, solution.y_final
+                speeds.append(y[0])
+                if solution.event is None:
+                    phi = edge
+                direction = -direction
+        self.segment = None
+        return y, speeds
+
+
+class _NoOrbit(Exception):
+    """The slide over the angle cannot continue: no smooth periodic orbit there."""
+
+
+def _shoot(orbit: _Orbit, period: float, guess: tuple[float, float]) -> tuple[tuple[float, float], int, str]:
+    """The orbit's state at angle 0 by Newton's method on the period map (scipy.optimize.root,
+    Powell's hybrid method with a finite-difference Jacobian), in units of the averaged steady
+    state; the count of map evaluations and a reason where it failed ("" where not)."""
+    from scipy.optimize import root
+
+    scale = (abs(guess[0]), max(abs(guess[1]), 1.0))
+    calls = [0]
+    failure: list[str] = []
+
+    def residual(x: Sequence[float]) -> list[float]:
+        calls[0] += 1
+        start = [x[0] * scale[0], x[1] * scale[1], 0.0]
+        try:
+            end, _ = orbit.sweep(0.0, period, start, extrema=False)
+        except _NoOrbit as why:
+            failure.append(str(why))
+            return [1e3, 1e3]   # far from a fixed point: the method steps back
+        return [(end[0] - start[0]) / scale[0], (end[1] - start[1]) / scale[1]]
+
+    found = root(residual, [guess[0] / scale[0], guess[1] / scale[1]], method="hybr",
+                 options={"xtol": PERIODIC_TOLERANCE, "maxfev": MAX_MAP_EVALUATIONS})
+    x = (float(found.x[0] * scale[0]), float(found.x[1] * scale[1]))
+    if found.success and max(abs(r) for r in found.fun) <= 10 * PERIODIC_TOLERANCE:
+        return x, calls[0], ""
+    try:   # why: the state it ended at cannot go round (the rotor stops, P_B cavitates), or no convergence
+        orbit.sweep(0.0, period, [*x, 0.0], extrema=False)
+    except _NoOrbit as why:
+        return x, calls[0] + 1, str(why)
+    trials = f" (on the way: {failure[-1]})" if failure else ""
+    return x, calls[0] + 1, (f"the shooting did not converge within {MAX_MAP_EVALUATIONS} evaluations of the period "
+                             f"map{trials}")
+
+
+def steady_ripple(system: SlideSystem, layout: PistonLayout, guess: tuple[float, float] | None = None) -> SteadyRipple:
+    """The pistons' periodic steady state at ``system``'s constant load flow (Coulomb friction,
+    a flow load) and its speed ripple over one revolution; no numbers, with the reason, where
+    there is no smooth orbit (see :class:`SteadyRipple`). The shooting starts from ``guess``
+    (``(omega [rad/s], P_B [Pa])`` at angle 0, such as a nearby point's orbit), else from the
+    averaged steady state (Eq. 17, and Eq. 12 at omega' = 0)."""
+    period = pattern_period(layout)
+    omega_0 = system.steady_speed
+    if not omega_0 > 0:
+        return _none("the point has no steady running (its averaged steady speed, Eq. 17, is not positive)", period, 0)
+    orbit = _Orbit(system, layout)
+    start, calls, reason = _shoot(orbit, period, guess or (omega_0, float(system.pressure_for(omega_0, 0.0))))
+    if reason:
+        return _none(reason, period, calls)
+    try:
+        end, speeds = orbit.sweep(0.0, period, [*start, 0.0], extrema=True)
+    except _NoOrbit as why:
+        return _none(str(why), period, calls)
+    # the orbit repeats every period, a whole number of which make the revolution: its
+    # extremes and its time average over the revolution are those over one period
+    periodicity = max(abs(end[0] - start[0]) / abs(start[0]), abs(end[1] - start[1]) / max(abs(start[1]), 1.0))
+    mean = period / end[2]
+    high, low = max(speeds), min(speeds)
+    return SteadyRipple((high - low) / mean, mean, low, high, period, start, periodicity, calls + 1)
+
+
+
+#: The flows of the scan for the lowest smooth flow: the top flow halved this many times.
+SCAN_HALVINGS = 8
+#: Relative width (of the top flow) to which the crossing of the limit is located, and the
+#: most bisections that look for a flow with an orbit in a bracket whose low end has none.
+FLOW_XTOL = 1e-6
+MAX_BISECTIONS = 30
+
+
+@dataclass(frozen=True)
+class SmoothFlow:
+    """The lowest steady load flow [m^3/s] from which up to ``top`` [m^3/s] the speed ripple
+    stays within ``limit`` [-] at one set of conditions; NaN with a ``reason`` where it is not
+    located. ``monotone`` says whether the scanned ripple fell with the flow throughout;
+    ``ripple`` is the orbit at the flow found."""
+
+    flow: float
+    limit: float
+    top: float
+    monotone: bool
+    ripple: SteadyRipple | None
+    reason: str = ""
+
+
+def lowest_smooth_flow(ripple_at: Callable[[float], SteadyRipple], limit: float, top: float) -> SmoothFlow:
+    """Scan down from ``top`` by halving to the first flow whose ripple exceeds ``limit`` (or has
+    no smooth orbit), then locate the crossing in that bracket by Brent's method on
+    ``ripple(Q) - limit``; a bracket whose low end has no orbit is first narrowed by bisection
+    to a flow with an orbit above the limit."""
+    from hydrocreep.engines.roots import brentq
+    from hydrocreep.errors import LimitError
+
+    evaluated: dict[float, SteadyRipple] = {}
+
+    def ripple_of(flow: float) -> SteadyRipple:   # Brent's method ends on a flow it evaluated
+        if flow not in evaluated:
+            evaluated[flow] = ripple_at(flow)
+        return evaluated[flow]
+
+    within: list[float] = []   # the scanned ripples, falling flows
+    high, low = top, math.nan
+    for k in range(SCAN_HALVINGS + 1):
+        flow = top / 2.0**k
+        found = ripple_of(flow)
+        if not found.exists or found.speed_ripple > limit:
+            if k == 0:
+                why = found.reason or f"the speed ripple is {found.speed_ripple:.3g} at the top flow"
+                return SmoothFlow(math.nan, limit, top, True, found, f"not within the limit up to the top flow: {why}")
+            low, low_found = flow, found
+            break
+        within.append(found.speed_ripple)
+        high = flow
+    else:
+        return SmoothFlow(math.nan, limit, top, _falling(within), None,
+                          f"within the limit at every flow scanned, down to 1/{2**SCAN_HALVINGS} of the top flow")
+    for _ in range(MAX_BISECTIONS):
+        if low_found.exists:
+            break
+        middle = math.sqrt(low * high)
+        probe = ripple_of(middle)
+        if probe.exists and probe.speed_ripple <= limit:
+            high = middle
+        else:
+            low, low_found = middle, probe
+    else:
+        return SmoothFlow(math.nan, limit, top, _falling(within), None,
+                          f"the ripple stays within the limit down to where the smooth orbit ends: {low_found.reason}")
+
+    def excess(flow: float) -> float:
+        found = ripple_of(flow)
+        if not found.exists:
+            raise _NoOrbit(found.reason)
+        return found.speed_ripple - limit
+
+    try:
+        flow = brentq(excess, low, high, xtol=FLOW_XTOL * top)
+    except (_NoOrbit, LimitError) as why:
+        return SmoothFlow(math.nan, limit, top, _falling(within), None, f"within the bracket of the limit: {why}")
+    return SmoothFlow(flow, limit, top, _falling(within), ripple_of(flow))
+
+
+def _falling(ripples: Sequence[float]) -> bool:
+    """Whether the ripples of falling flows rise throughout (the ripple falls with the flow)."""
+    return all(b >= a for a, b in itertools.pairwise(ripples))
+
+
+@dataclass(frozen=True)
+class SmoothRunning:
+    """The plate's running-smoothness rating: the worst (largest) lowest smooth flow [m^3/s]
+    over the conditions rated, and where: swash angle [rad], supply pressure [Pa], viscosity
+    [Pa*s]; ``ripple`` the orbit there. NaN with a ``reason`` where it is not rated (the reason
+    names the conditions). ``conditions`` is how many sets of conditions were rated."""
+
+    flow: float
+    limit: float
+    top: float
+    swash_angle: float
+    supply_pressure: float
+    viscosity: float
+    monotone: bool
+    ripple: SteadyRipple | None
+    conditions: int
+    reason: str = ""
+
+
+#: The grid of the rated range the smoothness rating is sought on (swash angles, supply
+#: pressures), and the width in swash angle [rad] to which the worst grid cell is refined.
+RATING_GRID = (5, 3)
+SWASH_XTOL = 1e-3
+
+
+class _Unrated(Exception):
+    """A set of conditions of the rated range where the lowest smooth flow is not located."""
+
+    def __init__(self, rated: SmoothRunning) -> None:
+        super().__init__(rated.reason)
+        self.rated = rated
+
+
+def smooth_running(transformer: object, compressibility: float, viscosities: Sequence[float],
+                   swash_angles: tuple[float, float], supply_pressures: tuple[float, float], limit: float,
+                   top: float) -> SmoothRunning:
+    """The worst (largest) :func:`lowest_smooth_flow` over the rated range [rad, Pa], at each of
+    the given oil viscosities [Pa*s]: on a grid of :data:`RATING_GRID`, then refined in swash
+    angle around the worst grid point (Brent's bounded method, to :data:`SWASH_XTOL`) at its
+    pressure and oil; not rated where the flow is not located at any of the conditions tried."""
+    from scipy.optimize import minimize_scalar
+
+    count = [0]
+
+    def rated_at(viscosity: float, delta: float, P_A: float) -> SmoothRunning:
+        count[0] += 1
+        found = lowest_smooth_flow(_ripple_at(transformer, viscosity, compressibility, delta, P_A), limit, top)
+        rated = SmoothRunning(found.flow, limit, top, delta, P_A, viscosity, found.monotone, found.ripple, 0, found.reason)
+        if found.reason:
+            raise _Unrated(rated)
+        return rated
+
+    deltas = sorted({float(x) for x in np.linspace(*swash_angles, RATING_GRID[0])})  # one where the range is one value
+    pressures = sorted({float(x) for x in np.linspace(*supply_pressures, RATING_GRID[1])})
+    try:
+        grid = [rated_at(mu, delta, P_A) for mu in dict.fromkeys(viscosities) for delta in deltas
+                for P_A in pressures]
+        worst = max(grid, key=lambda rated: rated.flow)
+        k = deltas.index(worst.swash_angle)
+        if len(deltas) > 1:
+            low, high = deltas[max(k - 1, 0)], deltas[min(k + 1, len(deltas) - 1)]
+            refined: list[SmoothRunning] = []
+
+            def negative_flow(delta: float) -> float:
+                refined.append(rated_at(worst.viscosity, float(delta), worst.supply_pressure))
+                return -refined[-1].flow
+
+            minimize_scalar(negative_flow, bounds=(low, high), method="bounded", options={"xatol": SWASH_XTOL})
+            worst = max([worst, *refined], key=lambda rated: rated.flow)
+    except _Unrated as unrated:
+        return _with_count(unrated.rated, count[0])
+    return _with_count(worst, count[0])
+
+
+def _ripple_at(transformer: object, viscosity: float, compressibility: float, swash_angle: float,
+               supply_pressure: float) -> Callable[[float], SteadyRipple]:
+    """The ripple at a load flow [m^3/s] under fixed conditions (SI), each shooting started from
+    the orbit found last (:func:`_nearby`)."""
+    from hydrocreep.engines.numerical import piston_layout
+
+    fluid = Fluid(viscosity, compressibility)
+    layout = piston_layout(transformer, swash_angle)
+    last: list[tuple[SlideSystem, SteadyRipple]] = []
+
+    def at(flow: float) -> SteadyRipple:
+        conditions = OperatingConditions(swash_angle, supply_pressure, flow)
+        system = SlideSystem.from_design(transformer, fluid, conditions)  # type: ignore[arg-type]
+        found = steady_ripple(system, layout, _nearby(system, last))
+        last.append((system, found))
+        return found
+
+    return at
+
+
+def _nearby(system: SlideSystem, last: list[tuple[SlideSystem, SteadyRipple]]) -> tuple[float, float] | None:
+    """A start for the shooting from the last orbit found at other flows of the same conditions:
+    its state at angle 0 moved by the change of the averaged steady state (Eq. 17)."""
+    if not last or not last[-1][1].exists:
+        return None
+    before, orbit = last[-1]
+    omega, P_B = orbit.start
+    shift = system.steady_speed - before.steady_speed
+    return omega + shift, P_B + float(system.pressure_for(system.steady_speed, 0.0) - before.pressure_for(before.steady_speed, 0.0))
+
+
+def _with_count(rated: SmoothRunning, count: int) -> SmoothRunning:
+    import dataclasses
+
+    return dataclasses.replace(rated, conditions=count)
+
+
+def point_ripples(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
+                  flow_load: Sequence[bool]) -> list[SteadyRipple | None]:
+    """:func:`steady_ripple` of each point (fields arrays of one length, as ``judge`` stacks
+    them; None where ``flow_load`` is false: a throttle's demand is no constant flow)."""
+    from hydrocreep.engines.numerical import piston_layout
+    from hydrocreep.model.design import point_of
+
+    found: list[SteadyRipple | None] = []
+    for index, constant in enumerate(flow_load):
+        if not constant:
+            found.append(None)
+            continue
+        point, design = point_of(conditions, index), point_of(transformer, index)
+        system = SlideSystem.from_design(design, point_of(fluid, index), point)
+        found.append(steady_ripple(system, piston_layout(design, float(point.swash_angle))))  # type: ignore[arg-type]
+    return found

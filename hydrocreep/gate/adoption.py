@@ -1,0 +1,163 @@
+"""What the gate accepts of a report's failures: waivers, a baseline, ``--exit-zero``.
+
+A judged report (:class:`~hydrocreep.gate.judge.JudgeReport`) says which points fail the gate;
+an :class:`Adoption` attached to it says which of those failures still fail the *run*: a
+failure is accepted when a waiver of its spec applies (:mod:`hydrocreep.gate.waivers`) or when the
+baseline knew it and it got no worse (:mod:`hydrocreep.gate.baseline`). An unused waiver fails the
+run with ``strict_waivers``. ``exit_zero`` reports everything and never fails (an input that
+cannot be read still exits with 2).
+"""
+
+from __future__ import annotations
+
+import datetime
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+from hydrocreep.gate.baseline import (
+    DEFAULT_RATCHET,
+    BaselineComparison,
+    BaselinePoint,
+    PointChange,
+    compare_with_baseline,
+    read_baseline,
+)
+from hydrocreep.gate.judge import DesignJudgement, JudgeReport
+from hydrocreep.gate.project_config import ProjectConfig, project_config
+from hydrocreep.gate.waivers import UnusedWaiver, Waiver, match_waivers
+from hydrocreep.model.modes import Fidelity, mode
+
+__all__ = ["Adoption", "JudgeOptions", "adopt", "judge_options", "with_dependents"]
+
+
+@dataclass
+class Adoption:
+    """How the gate treats a report's failures (see the module's docstring)."""
+
+    waived: dict[tuple[str, int], Waiver] = field(default_factory=dict)
+    expired: dict[tuple[str, int], Waiver] = field(default_factory=dict)
+    unused: list[UnusedWaiver] = field(default_factory=list)
+    strict_waivers: bool = False
+    baseline: BaselineComparison | None = None
+    exit_zero: bool = False
+    #: the project config the run used (:mod:`hydrocreep.gate.project_config`), or None
+    config: Any = None
+
+    def waived_at(self, design: DesignJudgement, index: int) -> Waiver | None:
+        """The waiver that accepts the point's failure, or None."""
+        return self.waived.get((design.loaded.path, index))
+
+    def expired_at(self, design: DesignJudgement, index: int) -> Waiver | None:
+        """The expired waiver of the point's failure, or None."""
+        return self.expired.get((design.loaded.path, index))
+
+    def change_at(self, design: DesignJudgement, index: int) -> PointChange | None:
+        """The point against the baseline, or None without one."""
+        return None if self.baseline is None else self.baseline.changes.get((design.loaded.path, index))
+
+    def known_at(self, design: DesignJudgement, index: int) -> bool:
+        """Whether the point's failure is one the baseline knew and that got no worse."""
+        change = self.change_at(design, index)
+        return change is not None and not design.passed[index] and not change.blocks
+
+    def blocks(self, design: DesignJudgement, index: int) -> bool:
+        """Whether the point fails the run: it fails the gate, no waiver applies, and the
+        baseline (if any) does not know it."""
+        if design.passed[index] or self.waived_at(design, index) is not None:
+            return False
+        return not self.known_at(design, index)
+
+    def blocking_count(self, report: JudgeReport) -> int:
+        """Failures that fail the run: points, and unused waivers with ``strict_waivers``."""
+        points = sum(self.blocks(design, index) for design in report.designs for index in range(len(design.passed)))
+        return points + (len(self.unused) if self.strict_waivers else 0)
+
+    def accepted_counts(self, report: JudgeReport) -> tuple[int, int]:
+        """(waived, known from the baseline) failing points."""
+        waived = known = 0
+        for design in report.designs:
+            for index in range(len(design.passed)):
+                if design.passed[index]:
+                    continue
+                if self.waived_at(design, index) is not None:
+                    waived += 1
+                elif self.known_at(design, index):
+                    known += 1
+        return waived, known
+
+
+def adopt(report: JudgeReport, *, today: datetime.date | None = None, strict_waivers: bool = False,
+          baseline: dict[tuple[str, str], BaselinePoint] | None = None, baseline_path: str | None = None,
+          ratchet: float = DEFAULT_RATCHET, exit_zero: bool = False, config: Any = None) -> JudgeReport:
+    """Attach to ``report`` what its gate accepts (its waivers matched on ``today``, the
+    comparison with the ``baseline`` points read from ``baseline_path``) and return it."""
+    match = match_waivers(report, today or datetime.date.today())
+    comparison = (compare_with_baseline(report, baseline, baseline_path or "baseline", ratchet)
+                  if baseline is not None else None)
+    report.adoption = Adoption(match.applied, match.expired, match.unused, strict_waivers, comparison, exit_zero,
+                               config)
+    return report
+
+
+@dataclass(frozen=True)
+class JudgeOptions:
+    """The options of a judge run: the command line's, else the project config's, else the
+    defaults; with the config and the baseline they name, read."""
+
+    min_margin: float | None
+    max_creep_probability: float | None
+    fidelity: Fidelity
+    exclude: tuple[str, ...]
+    extends_root: str | None
+    baseline: str | None
+    baseline_points: dict[tuple[str, str], BaselinePoint] | None
+    config: ProjectConfig | None
+
+    def files_read(self) -> set[str]:
+        """The config and baseline files read (no output may be written over them)."""
+        return {path for path in (self.config.path if self.config else None, self.baseline) if path}
+
+
+def judge_options(paths: Sequence[str], config_file: str | None, no_config: bool, *, min_margin: float | None,
+                  max_creep_probability: float | None, fidelity: Fidelity | str | None, exclude: Sequence[str] | None,
+                  extends_root: Any, baseline: str | None) -> JudgeOptions:
+    """Resolve a judge run's options (see :class:`JudgeOptions`); the baseline is read here,
+    before any point is judged, so that a wrong file fails at once."""
+    from hydrocreep.errors import InputError
+
+    if config_file is not None and no_config:
+        raise InputError("--config and --no-config exclude each other")
+    config = project_config(paths, config_file, no_config)
+
+    def pick(given: Any, name: str, default: Any = None) -> Any:
+        if given is not None:
+            return given
+        value = getattr(config, name) if config is not None and name in config.given else None
+        return default if value is None else value
+
+    chosen_baseline = pick(baseline, "baseline")
+    root = pick(extends_root, "extends_root")
+    return JudgeOptions(
+        min_margin=pick(min_margin, "min_margin"),
+        max_creep_probability=pick(max_creep_probability, "max_creep_probability"),
+        fidelity=mode(Fidelity, pick(fidelity, "fidelity", Fidelity.LINEAR), "fidelity"),
+        exclude=tuple(exclude) if exclude else (config.exclude if config is not None else ()),
+        extends_root=None if root is None else str(root),
+        baseline=chosen_baseline,
+        baseline_points=read_baseline(chosen_baseline) if chosen_baseline is not None else None,
+        config=config,
+    )
+
+
+def with_dependents(paths: Sequence[str], options: JudgeOptions) -> list[str]:
+    """``paths`` and the specs under the extends root that extend one of them
+    (:mod:`hydrocreep.gate.dependents`); an :class:`InputError` without an extends root."""
+    from hydrocreep.errors import InputError
+    from hydrocreep.gate.dependents import dependents
+
+    if options.extends_root is None:
+        raise InputError("--dependents searches the specs under --extends-root; name the folder (the pre-commit hook "
+                         "passes --extends-root .)")
+    found = dependents(paths, options.extends_root, options.exclude)
+    return [*paths, *(path for path in found if path not in paths)]

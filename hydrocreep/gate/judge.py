@@ -1,0 +1,700 @@
+"""Judge spec files: find them, load them, assess every operating point, apply the gate.
+
+All operating points of all readable files are assessed in one vectorised call. A file that
+cannot be read or validated contributes its problems and no points; the others are judged.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import fnmatch
+import functools
+import math
+import os
+from collections.abc import Callable, Iterable, Sequence
+from dataclasses import dataclass, field, fields
+from typing import Any
+
+import numpy as np
+
+from hydrocreep.engines.fidelity import (
+    STARTING,
+    EngineJudgement,
+    fidelity_judgements,
+    nonlinear_passes,
+    piston_judgement,
+    throttle_judgement,
+)
+from hydrocreep.errors import HydrocreepError, InputError
+from hydrocreep.gate.rules import verdict_passed
+from hydrocreep.model.assessment import CreepAssessment, Verdict, assess
+from hydrocreep.model.design import Fluid, OperatingConditions, Transformer, point_of, rows_of
+from hydrocreep.model.modes import Fidelity, mode
+from hydrocreep.specfile.loader import STDIN, LoadedSpec, PartialSpec, load_spec
+from hydrocreep.specfile.models import DesignSpec
+from hydrocreep.specfile.problems import SpecError, SpecProblem
+from hydrocreep.specfile.trust import MAX_STEADY_SPEED, assessment_problems
+from hydrocreep.specfile.yaml_source import SPEC_SUFFIXES, is_spec_name
+
+__all__ = [
+    "MAX_STEADY_SPEED",
+    "SPEC_SUFFIXES",
+    "DesignJudgement",
+    "JudgeReport",
+    "assessment_problems",
+    "find_spec_files",
+    "judge",
+    "judge_loaded",
+    "judge_paths",
+    "judge_specs",
+    "point_problems",
+]
+
+
+#: Exit codes of ``hydrocreep judge``.
+EXIT_PASSED, EXIT_FAILED, EXIT_INVALID = 0, 1, 2
+
+@dataclass(frozen=True)
+class DesignJudgement:
+    """One spec file's operating points, assessed and gated."""
+
+    loaded: LoadedSpec
+    assessment: CreepAssessment
+    min_margin: float
+    passed: np.ndarray
+    #: per point index, what to change to pass the gate (:mod:`hydrocreep.studies.advice`): for the
+    #: points that fail it, or for all with ``advise``
+    advice: dict[int, list[Any]] = field(default_factory=dict)
+    #: the fidelity the gate used, and each computed fidelity's verdict per point
+    fidelity: Fidelity = Fidelity.LINEAR
+    verdicts: dict[Fidelity, list[Verdict]] = field(default_factory=dict)
+    #: with the piston fidelity, each point's worst breakaway angle [rad] (NaN elsewhere)
+    worst_angles: list[float] = field(default_factory=list)
+    #: each computed fidelity's margin k* per point (:mod:`hydrocreep.engines.fidelity`; the linear one is
+    #: Z/Z0), and what limits the gating fidelity's: ``creep``, ``breakaway`` or ``""``
+    margins: dict[Fidelity, np.ndarray] = field(default_factory=dict)
+    margin_limited_by: list[str] = field(default_factory=list)
+    #: with the piston fidelity, each point's (angle ranges [rad], fraction of a pitch) at which
+    #: the rotor cannot break away
+    no_breakaway_angles: list[tuple[tuple[tuple[float, float], ...], float]] = field(default_factory=list)
+    #: with the piston fidelity, each point's periodic steady state at its load flow
+    #: (:class:`hydrocreep.engines.smoothness.SteadyRipple`; None for a throttle load)
+    speed_ripples: list[Any] = field(default_factory=list)
+    #: with tolerances and a creep-probability gate: the gate, and each point's study
+    #: (:class:`hydrocreep.studies.uncertainty.PointUncertainty`); a point passes only when the upper end
+    #: of its 95 % interval is at most the gate
+    max_creep_probability: float | None = None
+    creep_probability: list[Any] | None = None
+    #: a creep-probability gate was asked for (on the command line) but the spec has no
+    #: tolerances to draw from: the gate does not apply to it, and the reports say so
+    probability_not_applicable: bool = False
+    #: each point's step-down floor at linear fidelity (:class:`hydrocreep.engines.load_changes.StepDownFloor`)
+    step_down: Any = None
+    #: with ``gate.min_step_down``: each point's step to that fraction of its flow
+    #: (:class:`hydrocreep.engines.load_changes.StepDownGate`); a point passes only if the rotor keeps turning
+    step_down_gate: Any = None
+    #: each point's ``min_ramp_down_time`` at linear fidelity, at every fidelity
+    #: (:class:`hydrocreep.engines.load_changes.RampDownTime`)
+    ramp_down: Any = None
+
+    def step_down_passed(self, index: int) -> bool:
+        """Whether point ``index`` survives the gate's step down (True without one)."""
+        return self.step_down_gate is None or bool(self.step_down_gate.passed[index])
+
+    def __repr__(self) -> str:
+        from hydrocreep.report.dataframes import judgement_repr
+
+        return judgement_repr(self)
+
+    def to_dataframe(self) -> Any:
+        """The points as a pandas DataFrame (:func:`hydrocreep.report.dataframes.judgement_frame`)."""
+        from hydrocreep.report.dataframes import judgement_frame
+
+        return judgement_frame(self)
+
+    def plot(self, path: str | os.PathLike[str]) -> None:
+        """The critical line Z0(zeta) with the design's points (Fig. 8) to ``path`` (.png, .svg,
+        .pdf; needs hydrocreep[plot])."""
+        from pathlib import Path
+
+        from hydrocreep.report.plots import plot_critical_line, require_matplotlib
+
+        require_matplotlib(Path(path))
+        plot_critical_line(Path(path), self)
+
+    @functools.cached_property
+    def load_flows(self) -> np.ndarray:
+        """Each point's load flow [m^3/s] (the spec's :meth:`load_flows`, computed once: the
+        reporters ask for it point by point)."""
+        return self.loaded.spec.load_flows()
+
+    def probability_passed(self, index: int) -> bool:
+        """Whether point ``index`` meets the creep-probability gate (True without one): the upper
+        end of the 95 % interval of the units that fail, those that creep and those that cannot
+        start (no breakaway, invalid friction: they fail as the nominal point would)."""
+        if self.creep_probability is None or self.max_creep_probability is None:
+            return True
+        return self.failing_units_interval(index)[1] <= self.max_creep_probability
+
+    def failing_units(self, index: int) -> tuple[int, int]:
+        """(units that creep, units that cannot start) among the point's draws."""
+        study = self.creep_probability[index]  # type: ignore[index]
+        counts = study.verdict_counts
+        return study.creeps, int(counts.get(Verdict.NO_BREAKAWAY, 0) + counts.get(Verdict.INVALID_FRICTION, 0))
+
+    def failing_units_interval(self, index: int) -> tuple[float, float]:
+        """The Wilson 95 % interval of the fraction of units that fail the gate."""
+        from hydrocreep.studies.uncertainty import wilson_interval
+
+        creeps, unstarted = self.failing_units(index)
+        return wilson_interval(creeps + unstarted, self.creep_probability[index].samples)  # type: ignore[index]
+
+    def margin_of(self, index: int) -> float:
+        """The point's margin at the fidelity the gate used (Z/Z0 at linear fidelity)."""
+        if self.fidelity in self.margins:
+            return float(self.margins[self.fidelity][index])
+        return float(self.assessment.margin[index])
+
+    def limited_by(self, index: int) -> str:
+        """What limits the gating margin: ``creep`` (the start-up stops beyond it) or ``breakaway``
+        (the rotor cannot break away with a larger impulse); ``""`` without a start-up."""
+        if self.margin_limited_by:
+            return self.margin_limited_by[index]
+        return "creep" if self.assessment.verdict(index) in STARTING else ""
+
+    def verdict_of(self, index: int) -> Verdict:
+        """The point's verdict at the fidelity the gate used."""
+        if self.fidelity in self.verdicts:
+            return self.verdicts[self.fidelity][index]
+        return self.assessment.verdict(index)
+
+    @property
+    def all_passed(self) -> bool:
+        return bool(np.all(self.passed))
+
+
+@dataclass
+class JudgeReport:
+    """Everything ``judge`` found: judged designs and the problems of unreadable files."""
+
+    designs: list[DesignJudgement] = field(default_factory=list)
+    problems: list[SpecProblem] = field(default_factory=list)
+    skipped: list[tuple[str, str]] = field(default_factory=list)  # (path, why) of files left out
+    files: list[str] = field(default_factory=list)  # the spec files found, as named
+    partial_only: bool = False  # every file named was a partial base: nothing to judge, nothing wrong
+    #: what the gate accepts of the failures (waivers, a baseline, --exit-zero):
+    #: a :class:`hydrocreep.gate.adoption.Adoption`, or None
+    adoption: Any = None
+
+    def files_read(self) -> set[str]:
+        """Every file the run read: the specs found and the bases they extend."""
+        found = set(self.files) | {problem.file for problem in self.problems}
+        for design in self.designs:
+            found |= design.loaded.files
+        return found
+
+    @property
+    def point_count(self) -> int:
+        return sum(len(d.passed) for d in self.designs)
+
+    @property
+    def failed_count(self) -> int:
+        return sum(int(np.count_nonzero(~d.passed)) for d in self.designs)
+
+    @property
+    def blocking_count(self) -> int:
+        """The failures that fail the run: the failing points, less those the adoption accepts
+        (waived, or known from a baseline), plus its strict unused waivers."""
+        return self.failed_count if self.adoption is None else self.adoption.blocking_count(self)
+
+    @property
+    def passed(self) -> bool:
+        """True when every point passed (or its failure is accepted) and every file was valid."""
+        return not self.problems and self.blocking_count == 0 and bool(self.designs or self.partial_only)
+
+    @property
+    def exit_code(self) -> int:
+        """0 all passed; 1 a point failed the gate; 2 some input could not be read (the worst
+        wins); ``--exit-zero`` turns 1 into 0."""
+        if self.problems or not (self.designs or self.partial_only):
+            return EXIT_INVALID
+        if self.adoption is not None and self.adoption.exit_zero:
+            return EXIT_PASSED
+        return EXIT_FAILED if self.blocking_count else EXIT_PASSED
+
+    def cavitating_points(self) -> list[tuple[DesignJudgement, int, float]]:
+        """Points whose closed-form start-up drives the load pressure below zero (cavitation),
+        where the linear model of Eq. 10 is outside its range: (design, point index, lowest
+        load pressure [Pa])."""
+        found = []
+        for design in self.designs:
+            lowest = design.assessment.startup_min_load_pressure
+            for index in np.nonzero(lowest < 0.0)[0]:
+                found.append((design, int(index), float(lowest[index])))
+        return found
+
+    def verdict_counts(self) -> dict[Verdict, int]:
+        counts = dict.fromkeys(Verdict, 0)
+        for design in self.designs:
+            for index in range(len(design.passed)):
+                counts[Verdict(design.verdict_of(index))] += 1
+        return counts
+
+
+def _excluded(path: str, folder: str, patterns: Sequence[str]) -> bool:
+    """Whether ``path`` (below ``folder``) matches an ``--exclude`` glob: by its path relative to
+    the folder (forward slashes; ``*`` does not cross ``/``, ``**/`` spans folders) or its name."""
+    if not patterns:
+        return False
+    from pathlib import PurePosixPath
+
+    relative = PurePosixPath(os.path.relpath(path, folder).replace(os.sep, "/"))
+    for pattern in patterns:
+        if relative.match(pattern) or fnmatch.fnmatchcase(relative.name, pattern) or fnmatch.fnmatchcase(
+                str(relative), pattern):
+            return True
+        if pattern.startswith("**/") and relative.match(pattern[3:]):
+            return True
+    return False
+
+
+def _check_patterns(patterns: Sequence[str]) -> None:
+    """Refuse an ``--exclude`` glob that names no file (empty, or only ``.`` and slashes)."""
+    from pathlib import PurePosixPath
+
+    for pattern in patterns:
+        if not PurePosixPath(pattern).parts or PurePosixPath(pattern).parts == ("/",):
+            raise InputError(f"--exclude {pattern!r}: names no file; give a glob such as 'drafts/*' or '*.draft.yaml'")
+
+
+def _walk_folder(folder: str, skipped: list[tuple[str, str]], exclude: Sequence[str] = ()) -> list[str]:
+    """The spec files below ``folder``, sorted. Hidden files and folders (a leading dot),
+    links that lead out of the folder and files matching ``exclude`` are left out, each
+    recorded in ``skipped`` with why."""
+    top = os.path.realpath(folder)
+    found = []
+    for root, dirs, names in os.walk(folder):
+        hidden = sorted(d for d in dirs if d.startswith("."))
+        dirs[:] = sorted(d for d in dirs if not d.startswith("."))
+        skipped.extend((os.path.join(root, d), "hidden folder") for d in hidden)
+        for name in names:
+            if not is_spec_name(name):
+                continue
+            path = os.path.join(root, name)
+            if _excluded(path, folder, exclude):
+                skipped.append((path, "--exclude"))
+            elif name.startswith("."):
+                skipped.append((path, "hidden file"))
+            elif os.path.commonpath([top, os.path.realpath(path)]) != top:
+                skipped.append((path, "a link to a file outside the folder"))
+            else:
+                found.append(path)
+    return sorted(found)
+
+
+def find_spec_files(
+    paths: Iterable[str | os.PathLike[str]], skipped: list[tuple[str, str]] | None = None,
+    roots: dict[str, str] | None = None, exclude: Sequence[str] = (),
+) -> tuple[list[str], list[SpecProblem]]:
+    """Expand files and folders (recursively, ``*.yaml``/``*.yml`` in any case) into spec files,
+    in order; what a folder holds but is left out is appended to ``skipped``, and ``roots``
+    receives for each file the folder its ``extends`` may read from: the folder named on the
+    command line, or a named file's own folder.
+
+    A path that does not exist, or a folder with no spec in it, is a problem, not silence.
+    """
+    _check_patterns(exclude)
+    files: list[str] = []
+    roots = {} if roots is None else roots
+    problems: list[SpecProblem] = []
+    seen: set[str] = set()
+    skipped = [] if skipped is None else skipped
+    for raw in paths:
+        path = os.fspath(raw)
+        if os.path.isdir(path):
+            found = _walk_folder(path, skipped, exclude)
+            if not found:
+                problems.append(SpecProblem(path, None, "", "folder holds no *.yaml or *.yml spec files"))
+            candidates = found
+            for candidate in found:
+                roots.setdefault(candidate, path)
+        elif path == STDIN:
+            candidates = [path]
+            roots.setdefault(path, ".")
+        elif os.path.exists(path) or os.path.islink(path):
+            candidates = [path]
+            roots.setdefault(path, os.path.dirname(path) or ".")
+        else:
+            problems.append(SpecProblem(path, None, "", "no such file or folder"))
+            candidates = []
+        for candidate in candidates:
+            key = candidate if candidate == STDIN else os.path.realpath(candidate)
+            if key not in seen:
+                seen.add(key)
+                files.append(candidate)
+    return files, problems
+
+
+
+def _speed_ripples(loaded: Sequence[LoadedSpec], counts: Sequence[int], transformer: Transformer, fluid: Fluid,
+                   conditions: OperatingConditions) -> list[Any]:
+    """Each point's periodic steady state with the pistons (:func:`hydrocreep.engines.smoothness.point_ripples`),
+    None for a throttle-loaded design."""
+    from hydrocreep.engines.smoothness import point_ripples
+
+    flow_load = [item.spec.load.type != "throttle" for item, count in zip(loaded, counts) for _ in range(count)]
+    return point_ripples(transformer, fluid, conditions, flow_load)
+
+
+def judge(spec: Any, *, min_margin: float | None = None) -> DesignJudgement:
+    """Judge one design: a spec path, a loaded or validated spec, a mapping as a spec file
+    holds it (:mod:`hydrocreep.specfile.coercion`). Raises :class:`SpecError` for a spec that is not
+    valid or a point without a trustworthy verdict.
+
+    >>> import hydrocreep
+    >>> result = hydrocreep.judge("configs/prototype.yaml")          # doctest: +SKIP
+    >>> result.all_passed, [v.value for v in result.assessment.verdicts()]  # doctest: +SKIP
+    (False, ['creeps', 'stable'])
+    """
+    from hydrocreep.specfile.coercion import as_loaded_spec
+
+    return judge_loaded(as_loaded_spec(spec), min_margin)
+
+
+def judge_loaded(loaded: LoadedSpec, min_margin: float | None = None) -> DesignJudgement:
+    """Judge one loaded spec; raise :class:`SpecError` for points without a trustworthy
+    verdict (:func:`point_problems`)."""
+    design = judge_specs([loaded], min_margin)[0]
+    problems = point_problems(design)
+    if problems:
+        raise SpecError(problems)
+    return design
+
+
+def point_problems(design: DesignJudgement) -> list[SpecProblem]:
+    """Points of a judged design that have no trustworthy verdict: an intermediate result that
+    overflowed, or a steady speed beyond :data:`MAX_STEADY_SPEED`. Located at the point's line."""
+    return assessment_problems(design.loaded, design.assessment, range(design.assessment.verdict_code.size))
+
+
+def judge_specs(
+    loaded: Sequence[LoadedSpec], min_margin: float | None = None, advise: bool | None = False,
+    fidelity: Fidelity | str = Fidelity.LINEAR, max_creep_probability: float | None = None, probability: bool = True,
+    map_chunks: Any = None,
+) -> list[DesignJudgement]:
+    """Assess every operating point of the loaded specs in one vectorised pass.
+
+    ``min_margin`` overrides each spec's ``gate.min_margin``. Advice (what to change) is
+    computed for the points that fail the gate, for every point with ``advise=True``, and for
+    none with ``advise=None``. With ``fidelity="nonlinear"`` every point is also run through
+    the exact stick-slip engine, with ``"piston"`` through the discrete-piston model at its
+    worst breakaway angle (:mod:`hydrocreep.engines.fidelity`), and a point passes when that verdict is
+    ``stable`` (the margin is the closed form's and gates the linear fidelity).
+
+    A spec with tolerances and a creep-probability gate (``gate.max_creep_probability``, or
+    ``max_creep_probability`` over every spec) has each point's probability of creep estimated
+    (:mod:`hydrocreep.studies.uncertainty`, ``gate.samples`` draws of ``gate.seed``); a point passes
+    only when the upper end of the 95 % interval is within the gate as well (``probability=False``
+    leaves that to the caller). ``map_chunks`` runs the higher-fidelity simulations and the
+    creep-probability study on a cluster (:mod:`hydrocreep.studies.cluster`), with the same results.
+    """
+    fidelity = mode(Fidelity, fidelity, "fidelity")
+    if not loaded:
+        return []
+    transformer, fluid, conditions, counts = _stack(loaded)
+    assessment = _throttle_lowest_flows(loaded, counts, assess(transformer, fluid, conditions), transformer, fluid,
+                                        conditions)
+    gates = [min_margin if min_margin is not None else item.spec.gate.min_margin for item in loaded]
+    passed = assessment.passed(np.repeat(gates, counts))
+    linear: list[Verdict] = list(assessment.verdicts())
+    verdicts = {Fidelity.LINEAR: linear}
+    worst_angles: list[float] = [math.nan] * len(linear)
+    margins = {Fidelity.LINEAR: np.asarray(assessment.margin, dtype=float)}
+    engine: list[EngineJudgement] = []
+    ripples: list[Any] = []
+    if fidelity != "linear":
+        finite = ~assessment.non_finite()  # a point the closed form cannot assess is not simulated
+        checked = [v if finite[k] else Verdict.UNSTABLE for k, v in enumerate(linear)]
+        cavitation = [item.spec.load.cavitation_model for item, count in zip(loaded, counts) for _ in range(count)]
+        gate_per_point = np.repeat(gates, counts)
+        engine = fidelity_judgements(fidelity, transformer, fluid, conditions, checked, cavitation, map_chunks,
+                                     [float(g) for g in gate_per_point])
+        engine = [j if finite[k] else EngineJudgement(linear[k]) for k, j in enumerate(engine)]
+        _throttle_fidelity(loaded, counts, linear, engine, fidelity, gates)
+        verdicts[fidelity] = [j.verdict for j in engine]
+        margins[fidelity] = np.array([j.margin for j in engine], dtype=float)
+        if fidelity == "piston":
+            worst_angles = [j.angle for j in engine]
+            ripples = _speed_ripples(loaded, counts, transformer, fluid, conditions)
+        passed = np.array([j.verdict is Verdict.STABLE and j.margin >= gate_per_point[k] for k, j in enumerate(engine)],
+                          dtype=bool)
+    floor, step_gates, ramp = _step_down(loaded, counts, assessment, transformer, fluid, conditions,
+                                         fidelity == "nonlinear")
+    judgements = []
+    start = 0
+    for item, count, gate, step_gate in zip(loaded, counts, gates, step_gates):
+        part = slice(start, start + count)
+        within = np.ones(count, dtype=bool) if step_gate is None else step_gate.passed
+        judgements.append(DesignJudgement(
+            item, assessment[part], float(gate), passed[part] & within, step_down=floor[part], step_down_gate=step_gate,
+            ramp_down=ramp[part], fidelity=fidelity,
+            verdicts={name: values[part] for name, values in verdicts.items()}, worst_angles=worst_angles[part],
+            margins={name: values[part] for name, values in margins.items()},
+            margin_limited_by=[j.limited_by for j in engine[part]],
+            no_breakaway_angles=[(j.no_breakaway, j.no_breakaway_fraction) for j in engine[part]],
+            speed_ripples=ripples[part]))
+        start += count
+    if advise is not None:
+        _advise_all(judgements, (transformer, fluid, conditions), counts, advise)
+        if fidelity in ("nonlinear", "piston"):
+            _confirm_advice(judgements, (transformer, fluid, conditions), counts, fidelity)
+    if not probability:
+        return judgements
+    return [_probability_gate(design, max_creep_probability, map_chunks) for design in judgements]
+
+
+def _step_down(loaded: Sequence[LoadedSpec], counts: list[int], assessment: CreepAssessment, transformer: Transformer,
+               fluid: Fluid, conditions: OperatingConditions, on_engine: bool) -> tuple[Any, list[Any], Any]:
+    """Every point's step-down floor (:mod:`hydrocreep.engines.load_changes`, the load's cavitation
+    model; none for a throttle load), per design its ``gate.min_step_down`` step (or None), and
+    every point's ``min_ramp_down_time`` (the linear model's at every fidelity).
+    ``on_engine`` (nonlinear fidelity): the floor and the step on the exact engine, where the
+    closed form's validity ends at a cavitating load."""
+    from hydrocreep.engines.load_changes import engine_floors, ramp_down_time, step_down_floor, step_down_gate
+
+    cavitation = np.repeat([item.spec.load.cavitation_model for item in loaded], counts)
+    constant = np.repeat([item.spec.load.type != "throttle" for item in loaded], counts)
+    floor = step_down_floor(assessment, transformer, fluid, conditions, cavitation, constant)
+    systems: list[Any] = [None] * len(cavitation)
+    if on_engine:
+        from hydrocreep.engines.exact import SlideSystem  # the engine: at nonlinear fidelity only
+
+        systems = [SlideSystem.from_design(point_of(transformer, k), point_of(fluid, k), point_of(conditions, k))
+                   if floor.reason[k] in ("", "cavitates") else None for k in range(len(cavitation))]
+        floor = engine_floors(floor, systems, cavitation)
+    gates: list[Any] = []
+    start = 0
+    for item, count in zip(loaded, counts):
+        fraction = item.spec.gate.min_step_down
+        rows = np.arange(start, start + count)
+        gate = None if fraction is None else step_down_gate(
+            assessment[rows], rows_of(transformer, rows), rows_of(fluid, rows), rows_of(conditions, rows),
+            float(fraction), cavitation[rows], constant[rows])
+        if gate is not None and on_engine:
+            gate = gate.on_engine(systems[start:start + count], cavitation[rows])
+        gates.append(gate)
+        start += count
+    return floor, gates, ramp_down_time(assessment, transformer, fluid, conditions, cavitation, constant)
+
+
+def _probability_gate(design: DesignJudgement, override: float | None, map_chunks: Any = None) -> DesignJudgement:
+    """The design with its creep probability judged, where it has tolerances and a gate."""
+    gate = design.loaded.spec.gate
+    limit = override if override is not None else gate.max_creep_probability
+    if limit is None:
+        return design
+    if not design.loaded.spec.tolerances:  # only a command-line gate: the spec's own is refused
+        return dataclasses.replace(design, probability_not_applicable=True)
+    from hydrocreep.studies.uncertainty import uncertainty
+
+    if design.fidelity == "piston":
+        raise InputError("the creep-probability gate does not run at piston fidelity: each unit drawn would need "
+                         "its own worst-angle search (about a second each, hours for the gate's "
+                         f"{gate.samples:,} units); gate the probability with --fidelity nonlinear or linear")
+    study = uncertainty(design.loaded, samples=gate.samples, seed=gate.seed, map_chunks=map_chunks,
+                        fidelity=design.fidelity)
+    judged = dataclasses.replace(design, max_creep_probability=float(limit), creep_probability=study.points)
+    within = np.array([judged.probability_passed(k) for k in range(len(study.points))], dtype=bool)
+    return dataclasses.replace(judged, passed=design.passed & within)
+
+
+def _throttle_lowest_flows(loaded: Sequence[LoadedSpec], counts: list[int], assessment: CreepAssessment,
+                           transformer: Transformer, fluid: Fluid, conditions: OperatingConditions) -> CreepAssessment:
+    """The assessment with a throttle-loaded point's lowest stable flow as the throttle's own flow
+    at the boundary (:func:`hydrocreep.model.loads.throttle_flow_at`), not its linearised demand."""
+    if not any(item.spec.load.type == "throttle" for item in loaded):
+        return assessment
+    from hydrocreep.model.loads import throttle_flow_at
+
+    flows = np.array(assessment.lowest_stable_flow, dtype=float, copy=True)
+    offset = 0
+    for item, count in zip(loaded, counts):
+        if item.spec.load.type == "throttle":
+            rows = np.arange(offset, offset + count)
+            t, f = rows_of(transformer, rows), rows_of(fluid, rows)
+            points = item.spec.throttle_points()
+            point = type(points[0])(*(np.array([getattr(p, name) for p in points]) for name in
+                                      ("speed", "pressure", "flow", "leakage_coefficient", "demand")))
+            with np.errstate(invalid="ignore", divide="ignore"):
+                flows[rows] = throttle_flow_at(point, flows[rows], assessment.lowest_stable_speed[rows],
+                                               np.abs(assessment.displacement_A[rows]),
+                                               np.abs(assessment.displacement_B[rows]),
+                                               rows_of(conditions, rows).supply_pressure, f.viscosity,
+                                               t.mechanical_loss, t.viscous_loss)
+        offset += count
+    return dataclasses.replace(assessment, lowest_stable_flow=flows)
+
+
+def _throttle_fidelity(loaded: Sequence[LoadedSpec], counts: list[int], linear: Sequence[Verdict],
+                       engine: list[EngineJudgement], fidelity: Fidelity, gates: Sequence[float]) -> None:
+    """The nonlinear and piston judgements of throttle-loaded points, with the real throttle (the
+    bulk check ran on the linearised inputs)."""
+    from hydrocreep.studies.sweep import solver_inputs
+
+    offset = 0
+    for item, count, gate in zip(loaded, counts, gates):
+        if item.spec.load.type == "throttle":
+            coefficient = item.spec.load.throttle_coefficient
+            for index in range(count):
+                if linear[offset + index] in STARTING:
+                    point = solver_inputs(item.spec, index)
+                    engine[offset + index] = (piston_judgement(*point, throttle=coefficient, gate=float(gate))
+                                              if fidelity == "piston"
+                                              else throttle_judgement(*point, coefficient, gate=float(gate)))
+        offset += count
+
+
+def _confirm_advice(judgements: list[DesignJudgement], inputs: tuple[Transformer, Fluid, OperatingConditions],
+                    counts: list[int], fidelity: Fidelity) -> None:
+    """Each suggestion that reaches the gate, re-judged at the gating ``fidelity`` (the exact
+    stick-slip engine, or the discrete pistons at their worst angle); one that fails there (a
+    stop, a rotor that cannot break away) is dropped: advice never suggests a value that fails
+    the point another way."""
+    from hydrocreep.studies.sweep import PARAMETERS, with_values
+
+    offset = 0
+    for design, count in zip(judgements, counts):
+        if design.loaded.spec.load.type == "throttle":  # confirmed only for a constant-flow load
+            offset += count
+            continue
+        for index, suggestions in design.advice.items():
+            point = (point_of(inputs[0], offset + index), point_of(inputs[1], offset + index),
+                     point_of(inputs[2], offset + index))
+            confirmed = []
+            for suggestion in suggestions:
+                if not suggestion.reaches_gate:
+                    confirmed.append(suggestion)
+                    continue
+                changed = with_values(point, [(PARAMETERS[suggestion.parameter], suggestion.value)])
+                cavitation = design.loaded.spec.load.cavitation_model
+                if assess(*changed).verdict() not in STARTING:
+                    continue
+                if fidelity == Fidelity.PISTON:
+                    judged = piston_judgement(*changed, cavitation, gate=design.min_margin)
+                    reaches = judged.verdict is Verdict.STABLE and judged.margin >= design.min_margin
+                else:
+                    reaches = nonlinear_passes(*changed, design.min_margin, cavitation)
+                if reaches:
+                    confirmed.append(dataclasses.replace(suggestion, confirmed=True))
+            design.advice[index] = confirmed
+        offset += count
+
+
+def advice_bounds(spec: DesignSpec) -> dict[str, tuple[float, float]]:
+    """The ranges advice stays in beyond each field's own (SI): the spec's ``advise.bounds``, and
+    for an operating field its ``rating:`` range (the machine is not rated outside it)."""
+    bounds = dict(spec.advise.bounds_si())
+    if spec.rating is not None:
+        for path in ("supply_pressure", "swash_angle"):
+            low, high = getattr(spec.rating, path)
+            given = bounds.get(path, (-math.inf, math.inf))
+            bounds[path] = (max(low, given[0]), min(high, given[1]))
+    return bounds
+
+
+def _advise_all(judgements: list[DesignJudgement], inputs: tuple[Transformer, Fluid, OperatingConditions],
+                counts: list[int], everywhere: bool) -> None:
+    """Advice for the points that need it, all designs that share their advice settings in one
+    batch (:func:`hydrocreep.studies.advice.advise_points`)."""
+    from hydrocreep.studies.advice import ADVISABLE, advise_points
+
+    groups: dict[tuple[tuple[str, ...], tuple[tuple[str, tuple[float, float]], ...]],
+                 list[tuple[int, DesignJudgement, int]]] = {}
+    offset = 0
+    for design, count in zip(judgements, counts):
+        settings = design.loaded.spec.advise
+        throttle = design.loaded.spec.load.type == "throttle"  # its flow is the throttle's, not a parameter
+        key = (tuple(p for p in (settings.parameters or ADVISABLE) if not (throttle and p == "load_flow")),
+               tuple(sorted(advice_bounds(design.loaded.spec).items())))
+        finite = np.isfinite(design.assessment.natural_frequency) & np.isfinite(design.assessment.damping_ratio)
+        for index in range(count):
+            if (everywhere or not verdict_passed(design, index)) and finite[index]:  # the margin's advice
+                groups.setdefault(key, []).append((offset + index, design, index))
+        offset += count
+    for (parameters, bounds), members in groups.items():
+        rows = np.array([row for row, _, _ in members])
+        gates = np.array([design.min_margin for _, design, _ in members])
+        found = advise_points(rows_of(inputs[0], rows), rows_of(inputs[1], rows), rows_of(inputs[2], rows), gates,
+                              list(parameters), dict(bounds))
+        for (_, design, index), suggestions in zip(members, found):
+            design.advice[index] = suggestions
+
+
+def judge_paths(
+    paths: Iterable[str | os.PathLike[str]], min_margin: float | None = None,
+    extends_root: str | os.PathLike[str] | None = None, *, exclude: Sequence[str] = (), advise: bool | None = False,
+    fidelity: Fidelity | str = Fidelity.LINEAR, max_creep_probability: float | None = None, map_chunks: Any = None,
+    before_work: Callable[[set[str]], None] | None = None,
+) -> JudgeReport:
+    """Find, load and judge the specs under ``paths``. ``extends`` in a spec reads only inside
+    ``extends_root`` (default: the folder named, or the named file's own folder); ``exclude``
+    globs leave files of a folder out; a spec marked ``partial: true`` (a base meant only to be
+    extended) is skipped, not judged. ``before_work`` is called with every file read (the
+    specs and the bases they extend) once they are loaded and before any is judged: the
+    command line checks its outputs there."""
+    skipped: list[tuple[str, str]] = []
+    roots: dict[str, str] = {}
+    files, problems = find_spec_files(paths, skipped, roots, exclude)
+    if not files and skipped and not problems:
+        problems.append(SpecProblem(", ".join(os.fspath(p) for p in paths), None, "",
+                                    "every spec file was skipped (see above); nothing to judge"))
+    loaded: list[LoadedSpec] = []
+    partial_only = bool(files)
+    for file in files:
+        try:
+            loaded.append(load_spec(file, extends_root if extends_root is not None else roots[file]))
+            partial_only = False
+        except PartialSpec:
+            skipped.append((file, "partial: true, a base meant only to be extended"))
+        except SpecError as error:
+            partial_only = False
+            problems.extend(error.problems)
+        except Exception as error:
+            problems.append(SpecProblem(file, None, "", f"internal error: {type(error).__name__}: {str(error)[:200]}"))
+    if before_work is not None:
+        before_work(set(files) | {problem.file for problem in problems} | {f for spec in loaded for f in spec.files})
+    designs = []
+    for design in judge_specs(loaded, min_margin, advise, fidelity, probability=False, map_chunks=map_chunks):
+        found = point_problems(design)  # before the study: its draws would start from these points
+        if found:
+            problems.extend(found)
+            continue
+        try:
+            designs.append(_probability_gate(design, max_creep_probability, map_chunks))
+        except SpecError as error:  # located by the study (a tolerance that cannot be drawn from)
+            problems.extend(error.problems)
+        except HydrocreepError as error:  # a study that cannot run is this file's problem
+            problems.append(SpecProblem(design.loaded.path, None, "tolerances", str(error)))
+    return JudgeReport(designs, problems, skipped, files, partial_only=partial_only)
+
+
+def _stack(loaded: Sequence[LoadedSpec]) -> tuple[Transformer, Fluid, OperatingConditions, list[int]]:
+    """Designs repeated once per operating point, so all points form one set of arrays."""
+    counts = [len(item.spec.operating_points) for item in loaded]
+    inputs = [item.spec.judge_inputs() for item in loaded]  # a throttle linearised at its operating point
+
+    def per_point(position: int, name: str) -> np.ndarray:
+        values = [getattr(parts[position], name) for parts in inputs]
+        if all(value is None or type(value) in (int, float) for value in values):
+            # the common case, one number a design: one array (a broadcast per design and field
+            # cost 6 % of judging 1,000 specs)
+            return np.repeat(np.array([np.nan if value is None else value for value in values], dtype=float), counts)
+        return np.concatenate([
+            np.broadcast_to(np.asarray(np.nan if getattr(parts[position], name) is None else getattr(parts[position], name),
+                                       dtype=float), (count,))
+            for parts, count in zip(inputs, counts)])
+
+    transformer = Transformer(**{f.name: per_point(0, f.name) for f in fields(Transformer)})
+    fluid = Fluid(**{f.name: per_point(1, f.name) for f in fields(Fluid)})
+    conditions = OperatingConditions(**{f.name: per_point(2, f.name) for f in fields(OperatingConditions)})
+    return transformer, fluid, conditions, counts

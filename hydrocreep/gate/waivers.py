@@ -1,0 +1,116 @@
+"""Waivers: known failures a spec accepts, each with its reason and expiry date.
+
+A spec's ``waivers: [{point, rule, reason, owner, expires}]`` names a point and the rule id of
+its failure as the reports give it (``creep``, ``low-margin``, ...). A waiver applies while
+today is on or before ``expires``: the point's failure is reported as waived and does not fail
+the gate. An expired waiver no longer applies (the point fails, and the reports say the waiver
+expired). A waiver that matches no failure (the point passes, fails by another rule, or does not
+exist) is *unused*, as ruff's RUF100 reports an unused ``noqa``: a warning, or a failure of the
+gate with ``--strict-waivers``.
+"""
+
+from __future__ import annotations
+
+import datetime
+from dataclasses import dataclass
+
+from hydrocreep.gate.judge import DesignJudgement, JudgeReport
+from hydrocreep.gate.rules import RULE_IDS, failure_rule_id
+
+__all__ = ["UnusedWaiver", "Waiver", "WaiverMatch", "match_waivers"]
+
+
+@dataclass(frozen=True)
+class Waiver:
+    """One waiver of a spec, where it is written (``file``, ``line``: the spec's own, or a base
+    it extends) and the spec judged with it (``spec``)."""
+
+    spec: str
+    file: str
+    line: int | None
+    design: str
+    point: str
+    rule: str
+    reason: str
+    owner: str | None
+    expires: datetime.date
+
+    def expired(self, today: datetime.date) -> bool:
+        """Whether the waiver has run out: ``expires`` is the last day it applies."""
+        return today > self.expires
+
+
+@dataclass(frozen=True)
+class UnusedWaiver:
+    """A waiver that matches no failure, and why: ``passes``, ``other-rule`` (with the rule the
+    point fails by), ``no-point``, ``no-rule``."""
+
+    waiver: Waiver
+    why: str
+    actual_rule: str | None = None
+
+    @property
+    def spec(self) -> str:
+        return self.waiver.spec
+
+    @property
+    def file(self) -> str:
+        return self.waiver.file
+
+    @property
+    def line(self) -> int | None:
+        return self.waiver.line
+
+    @property
+    def design(self) -> str:
+        return self.waiver.design
+
+    @property
+    def point(self) -> str:
+        return self.waiver.point
+
+    @property
+    def rule(self) -> str:
+        return self.waiver.rule
+
+
+@dataclass
+class WaiverMatch:
+    """The waivers of a report matched against its failures, by (spec path, point index)."""
+
+    applied: dict[tuple[str, int], Waiver]
+    expired: dict[tuple[str, int], Waiver]
+    unused: list[UnusedWaiver]
+
+
+def waivers_of(design: DesignJudgement) -> list[Waiver]:
+    """The waivers a judged spec holds (its own, or its base's), located at their lines."""
+    loaded = design.loaded
+    found = []
+    for position, entry in enumerate(loaded.spec.waivers):
+        file, line = loaded.source.location_of(("waivers", position)) or (loaded.path, None)
+        found.append(Waiver(loaded.path, file, line, loaded.spec.name, entry.point, entry.rule, entry.reason, entry.owner,
+                            entry.expires))
+    return found
+
+
+def match_waivers(report: JudgeReport, today: datetime.date) -> WaiverMatch:
+    """Match every spec's waivers against its failing points on ``today``."""
+    match = WaiverMatch({}, {}, [])
+    for design in report.designs:
+        names = {point.name: index for index, point in enumerate(design.loaded.spec.operating_points)}
+        for waiver in waivers_of(design):
+            index = names.get(waiver.point)
+            if waiver.rule not in RULE_IDS or waiver.rule == "invalid-spec":
+                match.unused.append(UnusedWaiver(waiver, "no-rule"))
+            elif index is None:
+                match.unused.append(UnusedWaiver(waiver, "no-point"))
+            elif design.passed[index]:
+                match.unused.append(UnusedWaiver(waiver, "passes"))
+            elif (actual := failure_rule_id(design, index)) != waiver.rule:
+                match.unused.append(UnusedWaiver(waiver, "other-rule", actual))
+            elif waiver.expired(today):
+                match.expired[(design.loaded.path, index)] = waiver
+            else:
+                match.applied[(design.loaded.path, index)] = waiver
+    return match

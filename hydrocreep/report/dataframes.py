@@ -1,0 +1,209 @@
+"""Results for a notebook: each as a pandas DataFrame (SI, the units in ``frame.attrs["units"]``)
+and a one-line repr.
+
+pandas is not a dependency of hydrocreep: it is imported only when a frame is asked for, and
+its absence is an :class:`~hydrocreep.errors.InputError` that says what to install. The point
+names (or a fit's parameter paths) are the index; every column is a number in SI or a word,
+and ``frame.attrs["units"]`` maps each numeric column to its unit (``1``: dimensionless).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from hydrocreep.model.assessment import QUANTITY_UNITS
+
+# The results drawn here, by name only: their modules import this one (for their methods
+# to_dataframe and __repr__), so importing them back, even for type checking, would tie both ways.
+FitResult = Any          # hydrocreep.studies.fit.FitResult
+DesignJudgement = Any    # hydrocreep.gate.judge.DesignJudgement
+UncertaintyStudy = Any   # hydrocreep.studies.uncertainty.UncertaintyStudy
+
+__all__ = ["fit_frame", "fit_repr", "judgement_frame", "judgement_repr", "study_frame", "study_repr"]
+
+_CONDITION_UNITS = {"swash_angle": "rad", "supply_pressure": "Pa", "load_flow": "m^3/s"}
+
+
+def _pandas() -> Any:
+    from hydrocreep.errors import InputError
+
+    try:
+        import pandas
+    except ImportError:
+        raise InputError("to_dataframe() needs pandas, which hydrocreep does not install: pip install pandas") from None
+    return pandas
+
+
+def _frame(rows: dict[str, list[Any]], index: list[str], index_name: str, units: dict[str, str]) -> Any:
+    pandas = _pandas()
+    frame = pandas.DataFrame(rows, index=pandas.Index(index, name=index_name))
+    frame.attrs["units"] = {name: unit for name, unit in units.items() if name in frame.columns}
+    return frame
+
+
+def judgement_frame(design: DesignJudgement) -> Any:
+    """A judged design's points: the operating conditions, the verdict of the gating fidelity,
+    whether each passed, its margin and every quantity of the assessment, SI."""
+    points = design.loaded.spec.operating_points
+    a = design.assessment
+    rows: dict[str, list[Any]] = {
+        "swash_angle": [p.swash_angle for p in points],
+        "supply_pressure": [p.supply_pressure for p in points],
+        "load_flow": [float(q) for q in np.ravel(design.load_flows)],
+        "verdict": [design.verdict_of(k) for k in range(len(points))],
+        "passed": [bool(x) for x in np.ravel(design.passed)],
+        **{name: [float(x) for x in np.ravel(getattr(a, name))] for name in QUANTITY_UNITS},
+    }
+    rows["margin"] = [float(design.margin_of(k)) for k in range(len(points))]  # the gating fidelity's k*
+    return _frame(rows, [p.name for p in points], "point", {**_CONDITION_UNITS, **QUANTITY_UNITS})
+
+
+def judgement_repr(design: DesignJudgement) -> str:
+    """``<DesignJudgement 'name' (file): 2 points, 1 passed; low-flow creeps (margin 0.838); gate 1.1, linear>``."""
+    points = design.loaded.spec.operating_points
+    failed = [k for k in range(len(points)) if not design.passed[k]]
+    shown = "; ".join(f"{points[k].name} {design.verdict_of(k)} (margin {_number(design.margin_of(k))})"
+                      for k in failed[:3]) + ("; ..." if len(failed) > 3 else "")
+    return (f"<DesignJudgement {design.loaded.spec.name!r} ({design.loaded.path}): {len(points)} points, "
+            f"{len(points) - len(failed)} passed{'; ' + shown if shown else ''}; gate {design.min_margin:g}, "
+            f"{design.fidelity}>")
+
+
+def _number(value: float) -> str:
+    return f"{value:.3g}" if math.isfinite(value) else str(value)
+
+
+def _quantile_columns(name: str, values: Any, quantiles: Any) -> dict[str, list[float]]:
+    return {f"{name}_q{q:g}": [float(v[k]) for v in values] for k, q in enumerate(quantiles)}
+
+
+def study_frame(study: UncertaintyStudy) -> Any:
+    """A creep-probability study per point: the probability with its 95 % interval, the draws,
+    the nominal margin and the quantiles of the margin and the lowest stable flow and speed
+    (``margin_q0.01`` ... ``margin_q0.99``), SI."""
+    points = study.points
+    rows: dict[str, list[Any]] = {
+        "creep_probability": [p.creep_probability for p in points],
+        "creep_probability_low": [p.creep_probability_interval[0] for p in points],
+        "creep_probability_high": [p.creep_probability_interval[1] for p in points],
+        "samples": [p.samples for p in points],
+        "creeps": [p.creeps for p in points],
+        "nominal_margin": [p.nominal_margin for p in points],
+        **_quantile_columns("margin", [p.margin_quantiles for p in points], study.quantiles),
+        **_quantile_columns("lowest_stable_flow", [p.lowest_stable_flow_quantiles for p in points], study.quantiles),
+        **_quantile_columns("lowest_stable_speed", [p.lowest_stable_speed_quantiles for p in points], study.quantiles),
+    }
+    units = {"creep_probability": "1", "creep_probability_low": "1", "creep_probability_high": "1",
+             "nominal_margin": "1",
+             **{column: unit for stem, unit in (("margin", "1"), ("lowest_stable_flow", "m^3/s"),
+                                                ("lowest_stable_speed", "rad/s"))
+                for column in rows if column.startswith(stem + "_q")}}
+    return _frame(rows, [p.point for p in points], "point", units)
+
+
+def study_repr(study: UncertaintyStudy) -> str:
+    """``<UncertaintyStudy 'name': 10000 draws (random, seed 0, linear); P(creep) low-flow 0.61, rated 0>``."""
+    shown = ", ".join(f"{p.point} {p.creep_probability:.3g}" for p in study.points[:4])
+    more = ", ..." if len(study.points) > 4 else ""
+    return (f"<UncertaintyStudy {study.spec.name!r}: {study.samples} draws ({study.sampler}, seed {study.seed}, "
+            f"{study.fidelity}) of {len(study.tolerances)} tolerances; P(creep) {shown}{more}>")
+
+
+def fit_frame(result: FitResult) -> Any:
+    """A fit per parameter (its dotted path the index): the spec's value, the fitted one and its
+    standard error (NaN at a bound), whether it ended at a bound, whether the runs identify
+    it, and its SI unit (column ``unit``; also in ``attrs``)."""
+    at_bound = result.at_bound or [False] * len(result.parameters)
+    rows: dict[str, list[Any]] = {
+        "initial": list(result.initial), "value": list(result.values), "stderr": list(result.stderr),
+        "at_bound": list(at_bound), "identifiable": [path in result.identifiable for path in result.parameters],
+        "unit": list(result.units),
+    }
+    frame = _frame(rows, list(result.parameters), "parameter", {})
+    frame.attrs["units"] = dict(zip(result.parameters, result.units))
+    return frame
+
+
+def fit_repr(result: FitResult) -> str:
+    """``<FitResult J = 0.011 +/- 4.1e-05 kg*m^2; residual 1.2 rad/s RMS, 1.1 x the noise>``."""
+    parts = []
+    for path, value, error, unit in zip(result.parameters, result.values, result.stderr, result.units):
+        spread = f" +/- {error:.2g}" if math.isfinite(error) else " (at a bound)"
+        parts.append(f"{path.rsplit('.', 1)[-1]} = {value:.5g}{spread} {unit}")
+    ratio = result.residual_rms / result.noise if result.noise > 0 else math.nan
+    return (f"<FitResult {'; '.join(parts)}; residual {_number(result.residual_rms)} rad/s RMS, "
+            f"{_number(ratio)} x the noise>")
+
+
+def sweep_frame(sweep: Any) -> Any:
+    """A sweep per grid point: the swept fields (by dotted path) as the index, the verdict and
+    every quantity of the assessment, SI."""
+    from hydrocreep.specfile.units import DIMENSIONS
+
+    pandas = _pandas()
+    a = sweep.assessment
+    names = [axis.parameter.path for axis in sweep.axes]
+    grids = np.meshgrid(*(axis.values for axis in sweep.axes), indexing="ij")
+    index = (pandas.Index(np.ravel(grids[0]), name=names[0]) if len(grids) == 1 else
+             pandas.MultiIndex.from_arrays([np.ravel(g) for g in grids], names=names))
+    rows = {"verdict": [v.value for v in np.ravel(a.verdicts())],
+            **{name: np.ravel(getattr(a, name)).astype(float) for name in QUANTITY_UNITS}}
+    frame = pandas.DataFrame(rows, index=index)
+    swept = {axis.parameter.path: DIMENSIONS[axis.parameter.dimension].si_unit if axis.parameter.dimension else "1"
+             for axis in sweep.axes}
+    frame.attrs["units"] = {**swept, **QUANTITY_UNITS}
+    return frame
+
+
+def sweep_repr(sweep: Any) -> str:
+    """``<Sweep 'name' at 'low-flow': load_flow x 50; creeps below load_flow = 0.000518>``."""
+    axes = " x ".join(f"{axis.parameter.path} ({len(axis.values)})" for axis in sweep.axes)
+    found = sweep.boundaries()
+    shown = f"; {len(found)} boundaries" if len(found) != 1 else (
+        f"; {found[0].below.value} below, {found[0].above.value} above {found[0].value:.6g}")
+    return f"<Sweep {sweep.spec.name!r} at {sweep.point!r}: {axes}{shown}>"
+
+
+_RATING_UNITS = {"swash_angle": "rad", "damping_ratio": "1", "natural_frequency": "rad/s",
+                 "lowest_stable_speed": "rad/s", "lowest_stable_flow": "m^3/s", "worst_speed_pressure": "Pa",
+                 "worst_flow_pressure": "Pa", "breakaway_pressure": "Pa"}
+
+
+def rating_frame(rating: Any) -> Any:
+    """A nameplate's per-angle table: the swash angle [rad] as the index, the worst lowest stable
+    speed and flow over the pressure range and where they occur, SI."""
+    import dataclasses
+
+    pandas = _pandas()
+    records = [dataclasses.asdict(row) for row in rating.rows]
+    frame = pandas.DataFrame.from_records(records).set_index("swash_angle")
+    frame.attrs["units"] = {name: unit for name, unit in _RATING_UNITS.items() if name in frame.columns
+                            or name == "swash_angle"}
+    return frame
+
+
+def rating_repr(rating: Any) -> str:
+    """``<Rating: lowest stable speed 71.3 rad/s, flow 0.000518 m^3/s over 15 swash angles>``."""
+    return (f"<Rating: lowest stable speed {_number(rating.lowest_stable_speed)} rad/s, flow "
+            f"{_number(rating.lowest_stable_flow)} m^3/s over {len(rating.rows)} swash angles>")
+
+
+def run_frame(run: Any) -> Any:
+    """A simulated trace: the time [s] as the index, speed [rad/s], load pressure [Pa], the
+    phase (``slide``, ``stick``, ...) and the void the load drew [m^3]."""
+    pandas = _pandas()
+    volume = run.cavity_volume if run.cavity_volume is not None else np.zeros_like(run.time)
+    frame = pandas.DataFrame({"speed": run.speed, "load_pressure": run.pressure, "state": run.state,
+                              "cavity_volume": volume}, index=pandas.Index(run.time, name="time"))
+    frame.attrs["units"] = {"time": "s", "speed": "rad/s", "load_pressure": "Pa", "cavity_volume": "m^3"}
+    return frame
+
+
+def run_repr(run: Any) -> str:
+    """``<SimulationRun 'low-flow': stick-slip, 0.5 s, creeps (12 stops), 1251 samples>``."""
+    s = run.summary
+    return (f"<SimulationRun {run.point!r}: {s.model}, {s.duration:g} s, {s.verdict} ({s.stops} stops), "
+            f"{run.time.size} samples>")

@@ -1,0 +1,118 @@
+"""What the library's entry points accept as a design: a spec file's path, a loaded or
+validated spec, a mapping as a spec file holds it, or the SI design objects of
+:mod:`hydrocreep.model.design`. Each becomes one validated :class:`~hydrocreep.specfile.models.DesignSpec`,
+so every entry point checks its input the same way as ``hydrocreep judge`` does.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Mapping
+from typing import TYPE_CHECKING, Any, Union
+
+import numpy as np
+
+from hydrocreep.model.design import Fluid, OperatingConditions, Transformer
+
+if TYPE_CHECKING:
+    from hydrocreep.specfile.loader import LoadedSpec
+    from hydrocreep.specfile.models import DesignSpec
+
+__all__ = ["SpecLike", "as_design_spec", "as_loaded_spec", "spec_from_design"]
+
+#: Anything an entry point takes as a design.
+SpecLike = Union[str, "os.PathLike[str]", "LoadedSpec", "DesignSpec", Mapping[str, Any]]
+
+
+def as_loaded_spec(design: Any, fluid: Fluid | None = None, conditions: OperatingConditions | None = None) -> LoadedSpec:
+    """A :class:`~hydrocreep.specfile.loader.LoadedSpec` of ``design`` (see the module's docstring);
+    with a :class:`Transformer`, ``fluid`` and ``conditions`` complete it."""
+    from hydrocreep.errors import InputError
+    from hydrocreep.specfile.loader import LoadedSpec, load_spec
+    from hydrocreep.specfile.models import DesignSpec
+    from hydrocreep.specfile.yaml_source import SourceMap
+
+    if isinstance(design, LoadedSpec):
+        return design
+    if isinstance(design, DesignSpec):
+        return LoadedSpec("<spec>", design, SourceMap())
+    if isinstance(design, (str, os.PathLike)):
+        return load_spec(design)
+    if isinstance(design, Transformer):
+        if fluid is None or conditions is None:
+            raise InputError("a Transformer needs its Fluid and OperatingConditions beside it")
+        return as_loaded_spec(spec_from_design(design, fluid, conditions))
+    if isinstance(design, Mapping):
+        return _validated_mapping(design)
+    raise InputError(f"expected a spec path, a spec or design objects, got {type(design).__name__}")
+
+
+def as_design_spec(design: Any, fluid: Fluid | None = None, conditions: OperatingConditions | None = None) -> DesignSpec:
+    """The validated spec of ``design`` (as :func:`as_loaded_spec`)."""
+    return as_loaded_spec(design, fluid, conditions).spec
+
+
+def _validated_mapping(data: Mapping[str, Any]) -> LoadedSpec:
+    from pydantic import ValidationError
+
+    from hydrocreep.specfile.loader import LoadedSpec, cross_check, validation_problems
+    from hydrocreep.specfile.models import DesignSpec
+    from hydrocreep.specfile.problems import SpecError, SpecProblem, format_field
+    from hydrocreep.specfile.yaml_source import SourceMap
+
+    source = SourceMap()
+    try:
+        spec = DesignSpec.model_validate(dict(data))
+    except ValidationError as error:
+        raise SpecError(validation_problems(error, "<mapping>", source)) from None
+    problems = [SpecProblem("<mapping>", None, format_field(path), message) for path, message in cross_check(spec)]
+    if problems:
+        raise SpecError(problems)
+    return LoadedSpec("<mapping>", spec, source)
+
+
+def spec_from_design(
+    transformer: Transformer, fluid: Fluid, conditions: OperatingConditions, name: str = "design",
+) -> DesignSpec:
+    """The spec of SI design objects (scalars; the conditions may hold several points, named
+    ``p0``, ``p1``, ...). Values are written as their shortest decimal in SI units, which the
+    exact unit conversion reads back as the same floats."""
+    from hydrocreep.errors import InputError
+
+    def scalar(value: Any, what: str) -> float:
+        array = np.asarray(value, dtype=float)
+        if array.size != 1:
+            raise InputError(f"{what}: a design object for one machine holds scalars, got {array.size} values")
+        return float(array.reshape(()))
+
+    def si(value: Any, unit: str, what: str) -> str:
+        return f"{scalar(value, what)!r} {unit}"
+
+    t = transformer
+    machine: dict[str, Any] = {
+        "pistons": int(scalar(t.piston_count, "piston_count")),
+        "piston_diameter": si(t.piston_diameter, "m", "piston_diameter"),
+        "pitch_radius": si(t.pitch_radius, "m", "pitch_radius"),
+        "swash_inclination": si(t.swash_inclination, "rad", "swash_inclination"),
+        "port_wrap_angles": {"A": si(t.wrap_angle_A, "rad", "wrap_angle_A"), "B": si(t.wrap_angle_B, "rad", "wrap_angle_B"),
+                             "T": si(t.wrap_angle_T, "rad", "wrap_angle_T")},
+        "rotor_inertia": si(t.rotor_inertia, "kg*m^2", "rotor_inertia"),
+        "fluid_volume": si(t.fluid_volume, "m^3", "fluid_volume"),
+        "static_friction_torque": si(t.static_friction_torque, "N*m", "static_friction_torque"),
+        "loss_coefficients": {"viscous": scalar(t.viscous_loss, "viscous_loss"),
+                              "mechanical": scalar(t.mechanical_loss, "mechanical_loss"),
+                              "leakage": scalar(t.leakage_coefficient, "leakage_coefficient")},
+    }
+    if t.coulomb_friction_torque is not None and np.isfinite(scalar(t.coulomb_friction_torque, "coulomb_friction_torque")):
+        machine["coulomb_friction_torque"] = si(t.coulomb_friction_torque, "N*m", "coulomb_friction_torque")
+    deltas, pressures, flows = np.broadcast_arrays(*(np.atleast_1d(np.asarray(x, dtype=float)) for x in (
+        conditions.swash_angle, conditions.supply_pressure, conditions.load_flow)))
+    points = [{"name": f"p{k}", "swash_angle": f"{float(d)!r} rad", "supply_pressure": f"{float(p)!r} Pa",
+               "load_flow": f"{float(q)!r} m^3/s"} for k, (d, p, q) in enumerate(zip(deltas, pressures, flows))]
+    document = {
+        "name": name, "transformer": machine,
+        "fluid": {"viscosity": si(fluid.viscosity, "Pa*s", "viscosity"),
+                  "compressibility": si(fluid.compressibility, "1/Pa", "compressibility")},
+        "operating_points": points,
+    }
+    return _validated_mapping(document).spec

@@ -1,0 +1,43 @@
+"""Whether a point's closed-form assessment can be trusted at all, before any verdict: every
+command (judge, simulate, uncertainty) refuses the same points with the same located message."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from hydrocreep.model.assessment import CreepAssessment
+from hydrocreep.model.parameters import MAX_STEADY_SPEED
+from hydrocreep.model.validity import OVERFLOW, TOO_FAST, check_assessment
+from hydrocreep.specfile.loader import LoadedSpec
+from hydrocreep.specfile.problems import SpecProblem
+
+__all__ = ["MAX_STEADY_SPEED", "assessment_problems"]
+
+
+
+def assessment_problems(loaded: LoadedSpec, a: CreepAssessment, points: Sequence[int]) -> list[SpecProblem]:
+    """The points of an assessment with no trustworthy verdict (:func:`hydrocreep.gate.judge.point_problems`), its
+    k-th entry being the spec's point ``points[k]``
+    (a simulation checks the one point it runs)."""
+    reasons = {reason.path: np.atleast_1d(reason.mask) for reason in check_assessment(a).reasons}
+    overflow, too_fast = reasons[OVERFLOW], reasons[TOO_FAST]
+    problems = []
+    for k in np.nonzero(overflow | too_fast)[0]:
+        index = points[int(k)]
+        file, line = loaded.point_location(index)
+        field_name = f"operating_points[{index}]"
+        if overflow[k]:
+            names = [name for name in ("natural_frequency", "damping_ratio", "steady_speed", "creep_index")
+                     if not np.isfinite(np.atleast_1d(getattr(a, name))[k])]
+            shown = ", ".join(names) or "an intermediate result"
+            message = (f"the model overflows at this point ({shown} not finite): a value of the spec is "
+                       "far outside any machine's range (a typo such as '0.04 Pa*s 1e308'?)")
+        else:
+            speed = float(np.atleast_1d(a.steady_speed)[k]) * 60.0 / (2.0 * np.pi)
+            message = (f"the steady speed would be {speed:.4g} rpm, beyond {MAX_STEADY_SPEED * 60 / (2 * np.pi):,.0f} rpm "
+                       "where no axial-piston machine runs: port B's displacement is nearly zero "
+                       "(check transformer.port_wrap_angles and swash_angle)")
+        problems.append(SpecProblem(file, line, field_name, message))
+    return problems

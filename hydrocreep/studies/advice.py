@@ -1,0 +1,320 @@
+"""What to change: for a point, the smallest change of each single parameter that makes it
+pass the gate (stable, with ``Z/Z0 >= min_margin``), on the closed form.
+
+Each parameter is scanned over a wide geometric grid about its value (a hundredth to a
+hundred times, within the field's own bounds), every parameter of a block of points in one
+vectorised assessment a step;
+the pass/fail boundary nearest to the present value (in ratio) is then bisected, all parameters
+together, to a relative width of 1e-12. Where no value of the grid passes, the margin has no
+crossing: the best margin and where it is reached are reported instead, refined by golden
+section on the grid cell around the maximum, since some parameters (J, V0, beta, mu) raise the
+margin only up to an interior maximum.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from hydrocreep.model import geometry
+from hydrocreep.model.assessment import VERDICTS, Verdict, assess
+from hydrocreep.model.design import Fluid, OperatingConditions, Transformer, rows_of
+from hydrocreep.model.parameters import BY_PATH, MAX_STEADY_SPEED, QUANTITIES
+
+__all__ = ["ADVISABLE", "Suggestion", "advise", "advise_points"]
+
+FloatArray = NDArray[np.float64]
+
+#: The parameters advice considers by default: every single design and operating parameter
+#: of the creep model (:mod:`hydrocreep.model.parameters`, role ``advice``), design changes first.
+ADVISABLE = tuple(q.path for q in QUANTITIES if "advice" in q.roles)
+_SPAN = 100.0          # the grid reaches from value/_SPAN to value*_SPAN
+_GRID = 401
+_BISECTIONS = 64
+#: Points a step of the boundary's search puts in each bracket: the bracket shrinks 4x a
+#: vectorised assessment instead of 2x, halving the assessments (their fixed cost, not their
+#: points, is what advice on a few points costs) for 1.5x the points.
+_SECTIONS = 3
+_GOLDEN_STEPS = 80
+#: Where the golden section stops, in the logarithm of the value: a smooth maximum's place is
+#: known only to about the square root of the margin's rounding (f(x*(1 + h)) - f(x*) ~ h^2),
+#: so narrowing it past 1e-8 moves the value by rounding alone (and cost a fifth of the advice).
+_GOLDEN_WIDTH = 1e-8
+_STABLE = VERDICTS.index(Verdict.STABLE)
+_CREEPS = VERDICTS.index(Verdict.CREEPS)
+
+
+@dataclass(frozen=True)
+class Suggestion:
+    """One parameter's smallest change to the gate, SI.
+
+    ``value`` meets the gate exactly (or, where nothing does, gives the best margin);
+    ``relative_change`` is ``value / present - 1``.
+    """
+
+    parameter: str
+    value: float
+    unit: str
+    relative_change: float
+    reaches_gate: bool
+    best_margin: float
+    #: with ``judge --fidelity nonlinear`` or ``piston``: whether that fidelity passes the changed
+    #: point at the gate (a suggestion it fails is never made); None where not checked
+    confirmed: bool | None = None
+
+    @property
+    def kind(self) -> str:
+        """``design`` (the machine or its oil) or ``operation`` (how it is run)."""
+        return "operation" if BY_PATH[self.parameter].kind == "operation" else "design"
+
+
+def field_limits(path: str, wrap_angle_T: FloatArray | float) -> tuple[FloatArray, FloatArray]:
+    """The closed interval advice may suggest a value of ``path`` in (SI, as the spec writes it):
+    the quantity's valid interval (:mod:`hydrocreep.model.parameters`), an excluded end kept out by a
+    relative 1e-9, within its typical physical range; the swash angle also short of port T's
+    limit pi - alpha_T/2 (Eq. 1)."""
+    q = BY_PATH[path]
+    inward = 1e-9
+    low = q.low if q.low_included else q.low * (1.0 + inward)
+    high = q.high if q.high_included else q.high * (1.0 - inward)
+    if q.typical is not None:
+        low, high = max(low, q.typical[0]), min(high, q.typical[1])
+    high_end = np.asarray(high, dtype=float)
+    if path == "swash_angle":
+        high_end = np.minimum(high_end, geometry.max_swash_angle(wrap_angle_T) * (1.0 - inward))
+    return np.asarray(low, dtype=float), high_end
+
+
+def advise(
+    transformer: Transformer, fluid: Fluid, conditions: OperatingConditions, gate: float,
+    parameters: Sequence[str] = ADVISABLE, bounds: dict[str, tuple[float, float]] | None = None,
+) -> list[Suggestion]:
+    """Suggestions for one operating point (scalar inputs): :func:`advise_points` of one."""
+    return advise_points(transformer, fluid, conditions, np.array([gate]), parameters, bounds)[0]
+
+
+def advise_points(
+    transformer: Transformer, fluid: Fluid, conditions: OperatingConditions, gates: FloatArray,
+    parameters: Sequence[str] = ADVISABLE, bounds: dict[str, tuple[float, float]] | None = None,
+) -> list[list[Suggestion]]:
+    """Suggestions for F operating points at once (every field a scalar or an array of F; each
+    point its own gate), each list smallest relative change first, those that reach the gate
+    before those that do not. ``bounds`` limits a parameter's range (SI, as the spec writes it:
+    a bulk modulus, not its inverse). The points are advised in blocks of :data:`_BLOCK`, every
+    (point, parameter) pair still refining in one vectorised assessment a step (in chunks of
+    :data:`_CALL_POINTS`), and every pair stops refining on its own, so a point's advice does
+    not depend on which others are advised with it, and the memory stays that of a block."""
+    import dataclasses
+
+    gates = np.asarray(gates, dtype=float).ravel()
+    F = gates.size
+    if not parameters:
+        return [[] for _ in range(F)]
+
+    def points(item: Any) -> Any:
+        return dataclasses.replace(item, **{
+            f.name: np.broadcast_to(np.asarray(getattr(item, f.name), dtype=float), (F,))
+            for f in dataclasses.fields(item) if getattr(item, f.name) is not None})
+
+    inputs = [points(item) for item in (transformer, fluid, conditions)]
+    out: list[list[Suggestion]] = []
+    for start in range(0, F, _BLOCK):
+        rows = np.arange(start, min(start + _BLOCK, F))
+        out.extend(_advise_block(rows_of(inputs[0], rows), rows_of(inputs[1], rows), rows_of(inputs[2], rows),
+                                 gates[rows], parameters, bounds or {}))
+    return out
+
+
+#: Points advised in one block: the grid of one parameter is 1,024 x 402 = 400,000 points
+#: (about 60 MB of an assessment), and a step of the refinements up to 1,024 points a
+#: parameter, large enough that numpy's per-call overhead does not dominate.
+_BLOCK = 1024
+#: Points of one assessment of the advice at most: a block's grid of one parameter.
+_CALL_POINTS = _BLOCK * (_GRID + 1)
+
+
+def _advise_block(
+    transformer: Transformer, fluid: Fluid, conditions: OperatingConditions, gates: FloatArray,
+    parameters: Sequence[str], bounds: dict[str, tuple[float, float]],
+) -> list[list[Suggestion]]:
+    """:func:`advise_points` of one block (every field an array of F)."""
+    import dataclasses
+
+    from hydrocreep.specfile.units import DIMENSIONS
+    from hydrocreep.studies.sweep import PARAMETERS, stored_values
+
+    F, P = gates.size, len(parameters)
+
+    def points(value: object) -> FloatArray:
+        return np.broadcast_to(np.asarray(np.nan if value is None else value, dtype=float), (F,)).astype(float)
+
+    present = np.empty((F, P))
+    for k, path in enumerate(parameters):
+        parameter = PARAMETERS[path]
+        holder = {"transformer": transformer, "fluid": fluid, "point": conditions}[parameter.target]
+        given = points(getattr(holder, parameter.field))
+        present[:, k] = 1.0 / given if parameter.inverse else given
+    usable = np.isfinite(present) & (present > 0)  # a ratio about 0 means nothing
+    safe = np.where(usable, present, 1.0)
+    wrap_T = points(transformer.wrap_angle_T)
+    low, high = safe / _SPAN, safe * _SPAN
+    for k, path in enumerate(parameters):
+        valid_low, valid_high = field_limits(path, wrap_T)
+        low[:, k] = np.maximum(low[:, k], valid_low)
+        high[:, k] = np.minimum(high[:, k], valid_high)
+        if path in bounds:
+            low[:, k] = np.maximum(low[:, k], bounds[path][0])
+            high[:, k] = np.minimum(high[:, k], bounds[path][1])
+    high = np.maximum(high, low)
+    fractions = np.linspace(0.0, 1.0, _GRID)
+    grid = np.exp(np.log(low)[..., None] + (np.log(high) - np.log(low))[..., None] * fractions)
+    grid = np.clip(grid, low[..., None], high[..., None])  # exp(log x) may round past an end
+    grid = np.sort(np.concatenate([grid, safe[..., None]], axis=-1), axis=-1)
+
+    items: tuple[Any, ...] = (transformer, fluid, conditions)
+    base = tuple(dataclasses.replace(item, **{
+        f.name: points(getattr(item, f.name))[:, None] for f in dataclasses.fields(item)
+        if getattr(item, f.name) is not None}) for item in items)
+    targets = {"transformer": 0, "fluid": 1, "point": 2}
+
+    def evaluate(values: FloatArray, where: NDArray[np.bool_]) -> tuple[FloatArray, FloatArray]:
+        """(passes, margin) of ``values`` (shape (F, P, n)): at [f, k, j] point f with parameter
+        k set to ``values[f, k, j]`` and every other input as the point has it; only the pairs
+        ``where`` (F, P) is true are assessed (the others: fails, margin NaN), all in one
+        vectorised assessment (per-call overhead, not points, is the cost of a small block)."""
+        passes = np.zeros(values.shape, dtype=bool)
+        margin = np.full(values.shape, np.nan)
+        # parameter by parameter, so that a chunk of the grid changes one field
+        column_major = np.nonzero(where.T)
+        pairs = (column_major[1], column_major[0])
+        n = values.shape[-1]
+        size = max(1, _CALL_POINTS // n)   # the memory of one assessment stays bounded
+        for start in range(0, pairs[0].size, size):
+            point, column = pairs[0][start:start + size], pairs[1][start:start + size]
+            passes[point, column, :], margin[point, column, :] = assess_pairs(values, point, column)
+        return passes, margin
+
+    def assess_pairs(values: FloatArray, point: NDArray[np.intp],
+                     column: NDArray[np.intp]) -> tuple[NDArray[np.bool_], FloatArray]:
+        n = values.shape[-1]
+        inputs: list[Any] = [rows_of(item, point) for item in base]
+        fields: dict[tuple[int, str], FloatArray] = {}
+        for k, path in enumerate(parameters):
+            mine = column == k
+            if not mine.any():
+                continue
+            parameter = PARAMETERS[path]
+            key = (targets[parameter.target], parameter.field)
+            stored = stored_values(parameter, values[point[mine], k, :])
+            if mine.all():
+                fields[key] = np.asarray(stored, dtype=float)
+                continue
+            if key not in fields:
+                present_field = getattr(inputs[key[0]], parameter.field)
+                assert present_field is not None  # a field the point lacks is not usable, never assessed
+                fields[key] = np.array(np.broadcast_to(present_field, (point.size, n)), dtype=float)
+            fields[key][mine] = stored
+        for (target, name), array in fields.items():
+            inputs[target] = dataclasses.replace(inputs[target], **{name: array})
+        with np.errstate(all="ignore"):
+            result = assess(*inputs, verdicts_only=True)
+        # the margin where it means something (stable or creeping points); -inf where the
+        # rotor never starts or the friction data contradict each other
+        judged = np.isin(result.verdict_code, (_STABLE, _CREEPS))
+        if result.steady_speed is not None:  # a speed no machine runs at is no design (hydrocreep.model.validity)
+            judged &= np.abs(np.asarray(result.steady_speed)) <= MAX_STEADY_SPEED
+        found_margin = np.where(judged, result.margin, -np.inf)
+        return (result.verdict_code == _STABLE) & (found_margin >= gates[point, None]), found_margin
+
+    passes, margins = evaluate(grid, usable)
+    change = passes[..., 1:] != passes[..., :-1]
+    middles = np.sqrt(grid[..., 1:] * grid[..., :-1])
+    distance = np.where(change, np.abs(np.log(middles / safe[..., None])), np.inf)
+    nearest = np.argmin(distance, axis=-1)
+    found = np.isfinite(np.take_along_axis(distance, nearest[..., None], axis=-1)[..., 0]) & usable
+    left = np.take_along_axis(grid, nearest[..., None], axis=-1)[..., 0]
+    right = np.take_along_axis(grid, nearest[..., None] + 1, axis=-1)[..., 0]
+    left, right = np.where(found, left, safe), np.where(found, right, safe)
+    left_pass = np.take_along_axis(passes, nearest[..., None], axis=-1)[..., 0]
+    fractions = np.arange(1, _SECTIONS + 1) / (_SECTIONS + 1)
+    for _ in range(_BISECTIONS):
+        active = found & (right / left - 1.0 >= 1e-12)  # each pair stops at its own width
+        if not active.any():
+            break
+        # _SECTIONS points inside the bracket (in the logarithm); the first change from the
+        # left is the new bracket (with one point: bisection)
+        inside = np.exp(np.log(left)[..., None] + np.log(right / left)[..., None] * fractions)
+        inside = np.clip(inside, left[..., None], right[..., None])
+        same = evaluate(np.where(active[..., None], inside, safe[..., None]), active)[0] == left_pass[..., None]
+        first = np.argmin(same, axis=-1)   # the first point on the other side (0 if none ...)
+        crossed = ~np.all(same, axis=-1)   # ... so: whether there is one
+        new_left = np.where(first > 0, np.take_along_axis(inside, np.maximum(first - 1, 0)[..., None], axis=-1)[..., 0],
+                            left)
+        new_left = np.where(crossed, new_left, inside[..., -1])
+        new_right = np.where(crossed, np.take_along_axis(inside, first[..., None], axis=-1)[..., 0], right)
+        left, right = np.where(active, new_left, left), np.where(active, new_right, right)
+    boundary = np.where(found, np.where(left_pass, left, right), safe)  # the side that passes
+    boundary_margin = evaluate(boundary[..., None], found)[1][..., 0]
+    best_margin, best_value = _best(evaluate, grid, margins, usable & ~found)
+    out: list[list[Suggestion]] = []
+    for f in range(F):
+        suggestions = []
+        for k, path in enumerate(parameters):
+            if not usable[f, k]:
+                continue
+            parameter = PARAMETERS[path]
+            unit = DIMENSIONS[parameter.dimension].si_unit if parameter.dimension else "1"
+            if found[f, k]:
+                value, margin, reaches = float(boundary[f, k]), float(boundary_margin[f, k]), True
+            else:
+                value, margin = float(best_value[f, k]), float(best_margin[f, k])
+                reaches = bool(margin >= gates[f])
+                if not math.isfinite(margin):
+                    continue  # no value of its range lets the rotor start: it cannot help
+            suggestions.append(Suggestion(path, value, unit, float(value / present[f, k] - 1.0), reaches, margin))
+        suggestions.sort(key=lambda s: (s.kind != "design", not s.reaches_gate, abs(math.log1p(s.relative_change))))
+        out.append(suggestions)
+    return out
+
+
+def _best(evaluate: Any, grid: FloatArray, margins: FloatArray,
+          wanted: NDArray[np.bool_]) -> tuple[FloatArray, FloatArray]:
+    """The largest margin of each ``wanted`` (point, parameter) pair and where: the grid's best
+    cell refined by golden section in the logarithm of the value, all pairs at once (written
+    out because scipy.optimize.minimize_scalar takes one scalar function at a time: here each
+    step is one vectorised assessment of every pair still refining)."""
+    index = np.argmax(np.where(np.isnan(margins), -np.inf, margins), axis=-1)
+    last = grid.shape[-1] - 1
+    a = np.log(np.take_along_axis(grid, np.maximum(index - 1, 0)[..., None], axis=-1)[..., 0])
+    b = np.log(np.take_along_axis(grid, np.minimum(index + 1, last)[..., None], axis=-1)[..., 0])
+    ratio = (math.sqrt(5.0) - 1.0) / 2.0
+
+    def at(x: FloatArray, where: NDArray[np.bool_]) -> FloatArray:
+        return evaluate(np.exp(x)[..., None], where)[1][..., 0]
+
+    c, d = b - ratio * (b - a), a + ratio * (b - a)
+    fc, fd = at(c, wanted), at(d, wanted)
+    for _ in range(_GOLDEN_STEPS):
+        active = wanted & (b - a >= _GOLDEN_WIDTH)  # each pair stops at its own width
+        if not active.any():
+            break
+        keep_left = fc > fd  # the maximum lies in [a, d]: d moves to c, a new c; else [c, b]
+        new_a, new_b = np.where(keep_left, a, c), np.where(keep_left, d, b)
+        x = np.where(keep_left, new_b - ratio * (new_b - new_a), new_a + ratio * (new_b - new_a))
+        fx = at(np.where(active, x, c), active)
+        new_c, new_d = np.where(keep_left, x, d), np.where(keep_left, c, x)
+        new_fc, new_fd = np.where(keep_left, fx, fd), np.where(keep_left, fc, fx)
+        a, b = np.where(active, new_a, a), np.where(active, new_b, b)
+        c, d = np.where(active, new_c, c), np.where(active, new_d, d)
+        fc, fd = np.where(active, new_fc, fc), np.where(active, new_fd, fd)
+    grid_best = np.take_along_axis(margins, index[..., None], axis=-1)[..., 0]
+    grid_value = np.take_along_axis(grid, index[..., None], axis=-1)[..., 0]
+    refined = np.where(wanted, np.fmax(fc, fd), -np.inf)
+    refined_value = np.where(fc >= fd, np.exp(c), np.exp(d))
+    better = refined > grid_best
+    return np.where(better, refined, grid_best), np.where(better, refined_value, grid_value)

@@ -1,0 +1,364 @@
+"""Identify the coefficients nobody knows from start-ups measured on a rig.
+
+The chosen spec fields are fitted to all runs at once by bounded least squares
+(``scipy.optimize.least_squares``) on the exact stick-slip engine, evaluated at the measured
+sample times. Strictly positive fields are fitted as the logarithm of their ratio to the spec's
+value, so that a step means the same relative change for every parameter and the fit cannot
+leave their domain; fields that may be 0 (the Coulomb torque, C_f) are fitted as they are,
+bounded.
+
+Uncertainty follows from the Jacobian at the optimum: ``cov = s^2 (J^T J)^-1`` with the
+residual variance ``s^2 = SSR/(m - n)``. What the data cannot separate shows in the singular
+values of the same (already relative) Jacobian: a direction whose standard error ``s/sigma_i``
+exceeds :data:`IDENTIFIABLE_SPREAD` in log units is a combination the runs leave open. From one
+start-up, C_d and C_s enter mainly through ``2 zeta omega_n``: one run pins that sum, not both.
+
+Two things make those standard errors meaningless, and the result says so instead of printing
+them as certainty: a parameter that ends **at a bound** (least squares' active set, or the
+physical limit of the field, such as T_s at T_c, where the breakaway impulse vanishes) has no
+standard error, and a fit whose residual is far above the runs' own noise (a **reduced
+chi-square** above :data:`MAX_REDUCED_CHI_SQUARE`, the noise estimated from the runs' third
+differences) does not describe the runs, whatever its Jacobian says.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from hydrocreep.errors import InputError
+from hydrocreep.model.assessment import Verdict
+from hydrocreep.model.modes import Cavitation, mode
+from hydrocreep.model.parameters import BY_PATH, with_role
+from hydrocreep.specfile.models import DesignSpec
+from hydrocreep.studies.rig import MeasuredRun
+
+__all__ = [
+    "ALIASES",
+    "IDENTIFIABLE_SPREAD",
+    "MAX_REDUCED_CHI_SQUARE",
+    "FitResult",
+    "fit",
+    "fit_runs",
+    "fitted_spec_problems",
+    "noise_level",
+    "parameter_path",
+]
+
+FloatArray = NDArray[np.float64]
+
+#: The paper's symbols as short names of the spec fields.
+ALIASES = {q.symbol: q.path for q in with_role("fit")}
+#: A combination known no better than this (standard error of its logarithm: a factor of
+#: e^0.5 = 1.65) is reported as not identifiable.
+IDENTIFIABLE_SPREAD = 0.5
+#: A fit whose residual variance exceeds this multiple of the runs' noise variance (a residual
+#: RMS above twice the noise) is said not to describe the runs.
+MAX_REDUCED_CHI_SQUARE = 4.0
+# Fields fitted linearly (they may be 0); the others as logarithms.
+_LINEAR = {"transformer.coulomb_friction_torque", "transformer.loss_coefficients.mechanical"}
+
+
+def parameter_path(name: str) -> str:
+    """The dotted spec path of a fit parameter given by path or by the paper's symbol."""
+    from hydrocreep.studies.sweep import parameter_named
+
+    path = ALIASES.get(name.strip(), name.strip())
+    parameter = parameter_named(name.strip(), action="fit", aliases=ALIASES, known=list(ALIASES.values()))
+    if parameter.field == "piston_count":
+        raise InputError("transformer.pistons is a whole number of the design, not a coefficient to fit")
+    if parameter.target == "point":
+        raise InputError(f"{parameter.path.removeprefix('operating_points.')} is a condition of the run, set on "
+                         "its operating point, not a coefficient to fit")
+    if "fit" not in parameter.roles:
+        raise InputError(f"{parameter.path} is not a coefficient to fit (a start-up run identifies "
+                         f"{', '.join(ALIASES)})")
+    return path
+
+
+@dataclass(frozen=True)
+class FitResult:
+    """Fitted values (SI) with standard errors, their correlations, and what the runs decide."""
+
+    parameters: list[str]
+    initial: list[float]
+    values: list[float]
+    stderr: list[float]
+    units: list[str]
+    correlation: FloatArray
+    runs: list[tuple[str, str, float]]      # (file, point, rms speed error [rad/s])
+    identifiable: list[str]
+    not_identifiable: list[str]
+    singular_values: list[float]
+    residual_rms: float
+    #: per parameter: whether it ended at a bound of the fit (then its stderr is NaN)
+    at_bound: list[bool] | None = None
+    #: the runs' noise on the speed [rad/s] (:func:`noise_level`) and the reduced chi-square
+    #: of the residual against it
+    noise: float = math.nan
+    reduced_chi_square: float = math.nan
+
+    def __repr__(self) -> str:
+        from hydrocreep.report.dataframes import fit_repr
+
+        return fit_repr(self)
+
+    def to_dataframe(self) -> Any:
+        """The parameters as a pandas DataFrame (:func:`hydrocreep.report.dataframes.fit_frame`)."""
+        from hydrocreep.report.dataframes import fit_frame
+
+        return fit_frame(self)
+
+    @property
+    def describes_runs(self) -> bool:
+        """Whether the residual is within :data:`MAX_REDUCED_CHI_SQUARE` of the noise."""
+        return not self.reduced_chi_square > MAX_REDUCED_CHI_SQUARE
+
+
+def noise_level(speed: FloatArray) -> float:
+    """The noise of a sampled speed [rad/s], from its third differences: for white noise of
+    variance s^2 they have variance 20 s^2, while a smooth start-up sampled finely adds little to
+    them (the third derivative of omega times dt^3); the median absolute deviation (x 1.4826) ignores the few samples at a
+    stop, where the speed has a kink."""
+    third = np.diff(np.asarray(speed, dtype=float), 3)
+    if third.size == 0:
+        return math.nan
+    return float(1.4826 * np.median(np.abs(third - np.median(third))) / math.sqrt(20.0))
+
+
+def _initial_value(spec: DesignSpec, path: str) -> float:
+    from hydrocreep.studies.sweep import PARAMETERS
+
+    parameter = PARAMETERS[path]
+    transformer, fluid = spec.transformer_design(), spec.fluid_properties(0)
+    if path.removeprefix("operating_points.") == "temperature":
+        raise InputError("the oil temperature is a condition of the run, not a coefficient to fit")
+    if path == "fluid.viscosity" and spec.fluid.temperature_dependent:
+        raise InputError("fluid.viscosity follows the oil temperature in this spec; fit it on a spec that gives "
+                         "one viscosity")
+    if path == "transformer.coulomb_friction_torque" and transformer.coulomb_friction_torque is None:
+        raise InputError("transformer.coulomb_friction_torque: the spec gives none (Eq. 4 is used); give a "
+                         "starting value in the spec to fit it")
+    holder = transformer if parameter.target == "transformer" else fluid
+    value = float(getattr(holder, parameter.field))
+    return 1.0 / value if parameter.inverse else value
+
+
+def fit_runs(
+    spec: DesignSpec | Any, runs: Sequence[MeasuredRun], parameters: Sequence[str], *, cavitation: Cavitation | str | None = None,
+    loss: str = "linear", starts: int = 3, seed: int = 0, fit_breakaway: bool = False,
+) -> FitResult:
+    """Fit ``parameters`` (dotted spec paths or the symbols of :data:`ALIASES`) to the runs.
+
+    With ``fit_breakaway`` each run's breakaway instant is fitted too (a shift of its time axis,
+    within ±5 ms of where it was put), so that how the instant was found cannot bias the
+    coefficients: a start a sample late looks like another breakaway impulse, and with the
+    instant free the static friction is often not identifiable at all (the fit says so). Use
+    it when the instant was detected from the speed; a triggered recorder's t = 0 is exact.
+    ``cavitation`` defaults to the spec's declared load (``load.cavitation``). ``spec`` is
+    anything :func:`hydrocreep.specfile.coercion.as_design_spec` takes (a path, a spec, a mapping)."""
+    from scipy.optimize import least_squares
+
+    from hydrocreep.engines.exact import SlideSystem, simulate_stick_slip
+    from hydrocreep.specfile.coercion import as_design_spec
+    from hydrocreep.specfile.units import DIMENSIONS
+    from hydrocreep.studies.sweep import PARAMETERS, solver_inputs, with_values
+
+    spec = as_design_spec(spec)
+    held = spec.load.cavitation_model if cavitation is None else mode(Cavitation, cavitation, "cavitation")
+    paths = [parameter_path(name) for name in parameters]
+    if not paths:
+        raise InputError(f"name the coefficients to fit, e.g. {', '.join(ALIASES)} (comma-separated)")
+    if len(set(paths)) != len(paths):
+        raise InputError("a parameter is named twice")
+    if not runs:
+        raise InputError("no measured run to fit to")
+    names = [p.name for p in spec.operating_points]
+    bases = []
+    for run in runs:
+        if run.point not in names:
+            raise InputError(f"{run.file}: no operating point {run.point!r}; the spec has {', '.join(map(repr, names))}")
+        bases.append(solver_inputs(spec, names.index(run.point)))
+    initial = np.array([_initial_value(spec, path) for path in paths])
+    linear = np.array([path in _LINEAR for path in paths])
+    if np.any(~linear & (initial <= 0)):
+        raise InputError("a fitted field that must be positive starts at 0 in the spec")
+
+    n = len(paths)
+    shift_scale = 1e-3  # [s] per unit of a breakaway shift in the fit
+    shifts = len(runs) if fit_breakaway else 0
+
+    def values_of(u: FloatArray) -> FloatArray:
+        u = u[:n]
+        return np.where(linear, initial + u * np.maximum(np.abs(initial), 1.0), initial * np.exp(u))
+
+    def residuals(u: FloatArray) -> FloatArray:
+        values = values_of(u)
+        offsets = u[n:] * shift_scale if shifts else np.zeros(len(runs))
+        settings = [(PARAMETERS[path], float(v)) for path, v in zip(paths, values)]
+        parts = []
+        for run, base, offset in zip(runs, bases, offsets):
+            transformer, fluid, conditions = with_values(base, settings)
+            local = run.time - offset
+            try:
+                system = SlideSystem.from_design(transformer, fluid, conditions)
+                if not system.breaks_away:
+                    parts.append(run.speed)  # the model never starts: all of the speed is error
+                    continue
+                speed, _, _ = simulate_stick_slip(system, float(local[-1]), held).trace(np.maximum(local, 0.0))
+                speed = np.where(local < 0.0, 0.0, speed)
+            except InputError:
+                parts.append(run.speed)
+                continue
+            parts.append(run.speed - speed)
+        return np.concatenate(parts)
+
+    # a linear field within its valid interval (C_f below 1, T_c from 0), a logarithmic one
+    # within e^-8 to e^8 of its start and its valid interval
+    scale = np.maximum(np.abs(initial), 1.0)
+    valid_low = np.array([BY_PATH[path].low for path in paths])
+    valid_high = np.array([BY_PATH[path].high for path in paths])
+    with np.errstate(divide="ignore"):
+        log_low = np.maximum(-8.0, np.log(np.maximum(valid_low, 0.0) / initial, where=~linear, out=np.full(n, -8.0)))
+        log_high = np.minimum(8.0, np.log(valid_high / initial, where=~linear, out=np.full(n, 8.0)))
+    lower = np.concatenate([np.where(linear, (valid_low - initial) / scale, log_low), np.full(shifts, -5.0)])
+    upper = np.concatenate([np.where(linear, np.nextafter((valid_high - initial) / scale, -np.inf), log_high),
+                            np.full(shifts, 5.0)])
+    for k, path in enumerate(paths):
+        if path == "transformer.loss_coefficients.mechanical":  # 0 <= C_f < 1
+            scale = max(abs(initial[k]), 1.0)
+            lower[k], upper[k] = (0.0 - initial[k]) / scale, (0.999 - initial[k]) / scale
+        elif path == "transformer.coulomb_friction_torque":
+            lower[k] = -initial[k] / max(abs(initial[k]), 1.0)
+        elif path == "transformer.static_friction_torque":
+            # the breakaway impulse T_s - T_c must stay positive (invalid-friction below it)
+            T_c = spec.transformer.coulomb_friction_torque
+            if T_c is not None and "transformer.coulomb_friction_torque" not in paths and 0 < T_c < initial[k]:
+                lower[k] = math.log(T_c / initial[k])
+    rng = np.random.default_rng(seed)
+    best = None
+    for attempt in range(max(1, starts)):
+        start = np.zeros(n + shifts)
+        if attempt:
+            start[:n] = np.clip(rng.normal(0.0, 0.3, n), lower[:n] + 1e-9, upper[:n] - 1e-9)
+        result = least_squares(residuals, start, bounds=(lower, upper), loss=loss, x_scale=1.0, diff_step=1e-6,
+                               xtol=1e-12, ftol=1e-12, gtol=1e-12, max_nfev=200)
+        if best is None or result.cost < best.cost:
+            best = result
+    assert best is not None
+    u, jacobian = best.x, best.jac
+    span = np.where(np.isfinite(upper - lower), upper - lower, 1.0)
+    at_bound = ((best.active_mask != 0) | (np.abs(u - lower) <= 1e-7 * span) | (np.abs(upper - u) <= 1e-7 * span))[:n]
+    residual = residuals(u)
+    m = residual.size
+    variance = float(residual @ residual) / max(m - n - shifts, 1)
+    # the covariance of the coefficients with the breakaway shifts accounted for (the block of
+    # the full inverse), and the identifiability of the coefficients alone
+    covariance_u = (variance * np.linalg.pinv(jacobian.T @ jacobian))[:n, :n]
+    jacobian = jacobian[:, :n]
+    singular = np.linalg.svd(jacobian, compute_uv=False)
+    _, _, vt = np.linalg.svd(jacobian, full_matrices=False)
+    values = values_of(u)
+    u = u[:n]
+    derivative = np.where(linear, np.maximum(np.abs(initial), 1.0), values)  # d value / d u
+    stderr = np.sqrt(np.clip(np.diag(covariance_u), 0.0, None)) * np.abs(derivative)
+    stderr = np.where(at_bound, np.nan, stderr)   # a bound, not a minimum: no standard error
+    spread_u = np.sqrt(np.clip(np.diag(covariance_u), 0.0, None))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        correlation = covariance_u / np.outer(spread_u, spread_u)
+    correlation = np.where(np.isfinite(correlation), correlation, 0.0)
+    open_directions = [vt[k] for k in range(len(singular))
+                       if singular[k] == 0 or math.sqrt(variance) / singular[k] > IDENTIFIABLE_SPREAD]
+    involved = {k for direction in open_directions for k in np.nonzero(np.abs(direction) > 0.3)[0]}
+    not_identifiable = []
+    for direction in open_directions:
+        members = [k for k in np.argsort(-np.abs(direction)) if abs(direction[k]) > 0.3]
+        terms = " ".join(f"{direction[k]:+.2f} ln {paths[k]}" for k in members)
+        not_identifiable.append(f"{' and '.join(paths[k] for k in members)} (the combination {terms} is left open)")
+    identifiable = [paths[k] for k in range(n)
+                    if k not in involved and spread_u[k] <= IDENTIFIABLE_SPREAD and not at_bound[k]]
+    units = []
+    for path in paths:
+        dimension = PARAMETERS[path].dimension
+        units.append(DIMENSIONS[dimension].si_unit if dimension else "1")
+    per_run = []
+    offset = 0
+    for run in runs:
+        part = residual[offset:offset + run.time.size]
+        offset += run.time.size
+        per_run.append((run.file, str(run.point), float(np.sqrt(np.mean(part**2)))))
+    # the noise of all runs together: each run's estimate weighted by its samples
+    noise = math.sqrt(sum(noise_level(run.speed) ** 2 * run.speed.size for run in runs) / sum(r.speed.size for r in runs))
+    chi_square = variance / noise**2 if noise > 0 else math.inf
+    return FitResult(paths, initial.tolist(), values.tolist(), stderr.tolist(), units, correlation, per_run,
+                     identifiable, not_identifiable, singular.tolist(), math.sqrt(variance),
+                     [bool(b) for b in at_bound], noise, chi_square)
+
+
+def fitted_spec_text(text: str, result: FitResult, files: Sequence[str], date: str) -> str:
+    """The spec's text with each fitted value in place of the old one, commented with where it
+    came from; everything else as written (a YAML round trip, :mod:`hydrocreep.specfile.rewrite`)."""
+    from hydrocreep.specfile.rewrite import Replacement, replace_values
+
+    replacements = {}
+    for path, value, error, unit in zip(result.parameters, result.values, result.stderr, result.units):
+        shown: str | float = f"{value:.6g} {unit}" if unit != "1" else float(f"{value:.6g}")
+        note = f"fitted to {', '.join(files)} on {date}, standard error {error:.2g}{'' if unit == '1' else ' ' + unit}"
+        replacements[path] = Replacement(shown, note)
+    return replace_values(text, replacements)
+
+
+def fitted_spec_problems(text: str, file: str, extends_root: str | None = None) -> list[str]:
+    """Why ``judge`` would reject the fitted spec ``text`` (to be written as ``file``): it does not
+    validate, or a point has no start-up to judge (``invalid-friction``, ``no-breakaway``) or no
+    trustworthy verdict; [] when it would judge it."""
+    from hydrocreep.gate.judge import judge_specs, point_problems
+    from hydrocreep.specfile.loader import parse_spec
+    from hydrocreep.specfile.problems import SpecError
+
+    try:
+        loaded = parse_spec(text, file, extends_root)
+    except SpecError as error:
+        return [str(problem) for problem in error.problems]
+    design = judge_specs([loaded], advise=None, probability=False)[0]
+    found = [str(problem) for problem in point_problems(design)]
+    for index, point in enumerate(loaded.spec.operating_points):
+        verdict = design.verdict_of(index)
+        if verdict in (Verdict.INVALID_FRICTION, Verdict.NO_BREAKAWAY):
+            found.append(f"{file}: operating point {point.name!r} would be {verdict} with the fitted values")
+    return found
+
+
+def fit(spec: Any, runs: str | os.PathLike[str] | MeasuredRun | Sequence[str | os.PathLike[str] | MeasuredRun],
+        parameters: str | Sequence[str], *, point: str | None = None, breakaway_time: float | str | None = None,
+        cavitation: Cavitation | str | None = None, loss: str = "linear") -> FitResult:
+    """Fit ``parameters`` (``"T_s,J"`` or a list: dotted spec paths or the symbols of
+    :data:`ALIASES`) of ``spec`` (a path, a spec, a mapping or the SI design objects, as
+    :func:`hydrocreep.judge` takes) to measured start-ups, as ``hydrocreep fit`` does.
+
+    ``runs`` are CSV paths (read at ``point``, default the spec's first, with the breakaway at
+    ``breakaway_time``: None for the file's t = 0, a time [s], or ``"auto"``, which is then
+    fitted too) or runs already read (:func:`hydrocreep.studies.rig.read_run`). A path that is not a
+    spec or not a run raises :class:`~hydrocreep.errors.HydrocreepError` naming it.
+
+    >>> import hydrocreep
+    >>> result = hydrocreep.fit("configs/prototype.yaml", "docs/rig/prototype-low-flow-synthetic.csv",
+    ...                         "J", breakaway_time=0.05)                         # doctest: +SKIP
+    >>> result.to_dataframe()                                                     # doctest: +SKIP
+    """
+    from hydrocreep.specfile.coercion import as_design_spec
+    from hydrocreep.studies.rig import read_run
+
+    design = as_design_spec(spec)
+    chosen = point if point is not None else design.operating_points[0].name
+    listed = [runs] if isinstance(runs, (str, os.PathLike, MeasuredRun)) else list(runs)
+    measured = [run if isinstance(run, MeasuredRun) else read_run(run, chosen, breakaway_time) for run in listed]
+    names = [name.strip() for name in parameters.split(",")] if isinstance(parameters, str) else list(parameters)
+    return fit_runs(design, measured, [name for name in names if name], cavitation=cavitation, loss=loss,
+                    fit_breakaway=breakaway_time == "auto")

@@ -1,0 +1,498 @@
+"""``hydrocreep simulate``: the time response of an operating point and what it shows.
+
+Three models (``model``):
+
+- ``linear``: the closed-form speed of Eq. 18 from the start state (the paper's theory curve,
+  corrected Eq. 20-22), valid until the first stop; past it the curve is the linear model's
+  continuation, with negative speeds;
+- ``stick-slip``: the hybrid system with static friction (:mod:`hydrocreep.engines.exact`, exact),
+  or integrated numerically (:mod:`hydrocreep.engines.numerical`) with a Stribeck friction or a throttle;
+- ``piston``: the stick-slip model with the N pistons resolved (:mod:`hydrocreep.engines.numerical`).
+
+The summary follows python-control's ``step_info`` conventions where they apply, in SI: overshoot
+as a fraction of the steady speed (``step_info`` gives percent), settling time to a 2% band; quantities that do not apply are NaN
+(null in JSON).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import os
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any, NamedTuple
+
+import numpy as np
+from numpy.typing import NDArray
+
+from hydrocreep.engines.exact import (
+    SLIDE,
+    STICK,
+    Phase,
+    ResponseSignal,
+    Simulation,
+    SimulationNote,
+    SlideSystem,
+    simulate_stick_slip,
+)
+from hydrocreep.engines.response_metrics import SETTLING_BAND, ResponseMetrics, response_metrics
+from hydrocreep.engines.trace import TraceResult
+from hydrocreep.errors import InputError, LimitError
+from hydrocreep.model import dynamics
+from hydrocreep.model.assessment import Verdict, assess
+from hydrocreep.model.design import Fluid, OperatingConditions
+from hydrocreep.model.modes import CAVITATION_MODES, MODELS, Cavitation, FrictionLaw, LoadModel, Model, mode
+from hydrocreep.specfile.models import DesignSpec
+
+__all__ = ["CAVITATION_MODES", "MODELS", "SimulationNote", "SimulationRun", "SimulationSummary", "needs_numerical_engine", "run_simulation", "step_metrics"]
+
+FloatArray = NDArray[np.float64]
+TWO_PI = 2.0 * math.pi
+
+# Samples per damped period in the trace (and for the metrics of numerical runs).
+_SAMPLES_PER_PERIOD = 400
+#: Most samples in a trace (about 64 MB of arrays).
+MAX_SAMPLES = 2_000_001
+#: Longest simulation, in natural periods 2 pi/omega_n of the point: the exact engine's work
+#: grows with the creep cycles (a few phases each), the numerical engine's with its steps
+#: (about 2 s of computing per simulated second of the piston model).
+MAX_PERIODS_EXACT = 250_000
+MAX_PERIODS_NUMERICAL = 500
+
+
+@dataclass
+class SimulationSummary:
+    """What the response shows, SI units; NaN where a quantity does not apply."""
+
+    model: Model
+    cavitation: Cavitation
+    duration: float
+    steady_speed: float
+    peak_speed: float
+    overshoot: float           # fraction of the steady speed (0.25: 25 % above it)
+    peak_time: float
+    settling_time: float       # last exit from the 2% band; NaN if it creeps or has not settled
+    stops: int
+    creep_period: float
+    stick_fraction: float
+    mean_speed: float
+    pressure_swing: float
+    min_load_pressure: float
+    clamped_time: float        # time with P_B held at 0, clamp or cavity [s]
+    verdict: Verdict               # creeps, stable, no-breakaway
+    judge_verdict: Verdict
+    agrees_with_judge: bool
+    warnings: list[SimulationNote] = field(default_factory=list)
+    start_angle: float = math.nan  # rotor angle at breakaway [rad], piston model only
+    largest_cavity_volume: float = 0.0   # the largest void the load drew (cavity model) [m^3]
+    cavity_refill_time: float = math.nan  # when that void refilled [s]; inf: not in the window
+    #: the run started from the steady state at the point's flow (not at breakaway)
+    steady_start: bool = False
+    #: per load change: (time [s], new load flow [m^3/s], lowest speed after it [rad/s], stops it
+    #: caused, ramp time [s], 0 for a step)
+    load_changes: list[tuple[float, float, float, int, float]] = field(default_factory=list)
+
+
+@dataclass
+class SimulationRun:
+    """A simulated response: the summary, and the trace (:class:`~hydrocreep.engines.trace.TraceResult`,
+    sampled at ``time`` [s])."""
+
+    point: str
+    summary: SimulationSummary
+    trace: TraceResult
+
+    @property
+    def time(self) -> FloatArray:
+        return self.trace.time
+
+    @property
+    def speed(self) -> FloatArray:
+        """omega [rad/s]."""
+        return self.trace.speed
+
+    @property
+    def pressure(self) -> FloatArray:
+        """P_B [Pa]."""
+        return self.trace.load_pressure
+
+    @property
+    def state(self) -> NDArray[np.object_]:
+        """The phase of each sample."""
+        return self.trace.phase
+
+    @property
+    def cavity_volume(self) -> FloatArray:
+        """The void the load drew, V_c [m^3] (0 outside a cavity)."""
+        return self.trace.cavity_volume
+
+    def __repr__(self) -> str:
+        from hydrocreep.report.dataframes import run_repr
+
+        return run_repr(self)
+
+    def to_dataframe(self) -> Any:
+        """The trace as a pandas DataFrame indexed by time (:func:`hydrocreep.report.dataframes.run_frame`)."""
+        from hydrocreep.report.dataframes import run_frame
+
+        return run_frame(self)
+
+    def plot(self, path: str | os.PathLike[str], design: str = "") -> None:
+        """Speed and load pressure against time to ``path`` (.png, .svg, .pdf; needs
+        hydrocreep[plot])."""
+        from pathlib import Path
+
+        from hydrocreep.report.plots import plot_simulation, require_matplotlib
+
+        require_matplotlib(Path(path))
+        plot_simulation(self, design, Path(path))
+
+
+def step_metrics(time: FloatArray, speed: FloatArray, steady: float) -> tuple[float, float, float, float]:
+    """(peak speed, overshoot [fraction of the steady speed], peak time, 2% settling time) of a
+    sampled response."""
+    index = int(np.argmax(speed))
+    peak = float(speed[index])
+    outside = np.nonzero(np.abs(speed - steady) > SETTLING_BAND * abs(steady))[0]
+    if outside.size == 0:
+        settling = 0.0
+    elif outside[-1] == speed.size - 1:
+        settling = math.nan
+    else:
+        settling = float(time[outside[-1] + 1])
+    return peak, (peak - steady) / steady, float(time[index]), settling
+
+
+class _Outcome(NamedTuple):
+    """One engine's response: its trace at the asked times, the summary's quantities (from the
+    engine's own solution, not the trace) and the speed it settles to [rad/s]."""
+
+    trace: TraceResult
+    metrics: ResponseMetrics
+    steady: float
+
+
+@dataclass(frozen=True)
+class _Request:
+    """What a run asks of its engine (SI)."""
+
+    spec: DesignSpec
+    model: Model
+    system: SlideSystem
+    duration: float
+    times: FloatArray
+    cavitation: Cavitation
+    progress: object | None = None
+    swash_angle: float = 0.0
+    start_angle: float | None = None
+    worst_of: tuple[Any, Any, Any] | None = None   # the design inputs, to search the worst start angle
+    steady_start: bool = False
+    load_steps: tuple[tuple[float, float, float], ...] = ()   # (time [s], flow [m^3/s], ramp time [s])
+
+
+def _linear_response(request: _Request) -> _Outcome:
+    """The closed form of Eq. 18 from the start state, continued past a stop (negative speeds)."""
+    system, duration, times = request.system, request.duration, request.times
+    wn, zeta, w0 = system.natural_frequency, system.damping_ratio, system.steady_speed
+    impulse = system.impulse_torque / system.rotor_inertia
+    speed = dynamics.sliding_speed(times, wn, zeta, w0, impulse)
+    pressure = system.pressure_for(speed, dynamics.sliding_acceleration(times, wn, zeta, w0, impulse))
+    state = np.where(speed > 0, SLIDE, "reversed").astype(object)
+    crossing = ResponseSignal(w0, -w0, impulse, wn, zeta).first_downward_crossing(max(duration, 1e-12))
+    stops = [crossing] if crossing is not None else []
+    one_slide = Simulation(system, duration, Cavitation.IGNORE, [Phase(SLIDE, 0.0, math.inf, 0.0, system.start_pressure, system)], [])
+    metrics = response_metrics(one_slide, w0)
+    if stops:
+        metrics = dataclasses.replace(metrics, settling_time=math.nan, settled_beyond_window=False)
+    trace = TraceResult("linear", times, {"speed": speed, "load_pressure": pressure}, state, stops)
+    return _Outcome(trace, metrics, w0)
+
+
+def _exact_response(request: _Request, warnings: list[SimulationNote]) -> _Outcome:
+    """The exact stick-slip engine's response (:mod:`hydrocreep.engines.response_metrics`)."""
+    simulation = simulate_stick_slip(request.system, request.duration, request.cavitation,
+                                     steady_start=request.steady_start, load_steps=request.load_steps)
+    warnings += simulation.warnings
+    w0 = simulation.system.steady_speed
+    return _Outcome(simulation.trace_result(request.times), response_metrics(simulation, w0), w0)
+
+
+def _numerical_models(spec: DesignSpec, model: Model, swash_angle: float) -> tuple[Any, Any, Any]:
+    """(friction, load, piston layout or None) of the numerical engine, from the spec."""
+    from hydrocreep.engines.numerical import Friction, Load, PistonLayout
+
+    options = spec.simulation
+    law = FrictionLaw(options.friction.model)
+    friction = Friction(law, options.friction.stribeck_speed or 1.0, options.friction.exponent)
+    if spec.load.type == "throttle":  # the declared load
+        load = Load(LoadModel.THROTTLE, spec.load.throttle_coefficient)
+    else:
+        kind = LoadModel(options.load.model)
+        load = Load(kind, options.load.throttle_coefficient if kind == LoadModel.THROTTLE else 0.0)
+    layout = None
+    if model == "piston":
+        t = spec.transformer
+        layout = PistonLayout(t.pistons, math.pi * t.piston_diameter**2 / 4, t.pitch_radius * math.tan(t.swash_inclination),
+                              t.port_wrap_angles.A, t.port_wrap_angles.B, t.port_wrap_angles.T, swash_angle)
+    return friction, load, layout
+
+
+def _numerical_response(request: _Request, warnings: list[SimulationNote]) -> _Outcome:
+    """The numerical engine's response (pistons, Stribeck friction, a throttle): its metrics from
+    the engine's own solution points (a grid fixed by the natural period, whatever ``times``)."""
+    from hydrocreep.engines.numerical import simulate_numerically
+
+    r, system = request, request.system
+    friction, load, layout = _numerical_models(r.spec, r.model, r.swash_angle)
+    start_angle = r.start_angle
+    if r.worst_of is not None:
+        from hydrocreep.engines.fidelity import worst_angle as search
+
+        start_angle, _, _ = search(*r.worst_of, cavitation=r.cavitation)
+    result = simulate_numerically(system, r.duration, layout=layout, friction=friction, load=load,
+                                  cavitation=r.cavitation, progress=r.progress, start_angle=start_angle,
+                                  load_changes=list(r.load_steps),
+                                  steady_start=r.steady_start)
+    order = np.argsort(result.time, kind="stable")
+    engine_time, engine_speed = result.time[order], result.speed[order]
+    count = engine_time.size
+    steady = system.steady_speed if load.model == "flow" else float(np.mean(engine_speed[-max(count // 20, 1):]))
+    metrics = _sampled_metrics(engine_time, engine_speed, result.pressure[order], result.state[order],
+                               result.stop_times, result.restart_times, steady, r.duration)
+    if result.stalled is not None:
+        warnings.append(SimulationNote("stalled", (("time", result.stalled[0]),
+                                                   ("angle", math.degrees(result.stalled[1]) % 360.0))))
+    return _Outcome(result.trace_result(start_angle).resampled(r.times), metrics, steady)
+
+
+def _sampled_metrics(time: FloatArray, speed: FloatArray, pressure: FloatArray, state: NDArray[np.object_],
+                     stop_times: list[float], restart_times: list[float], steady: float,
+                     duration: float) -> ResponseMetrics:
+    """The summary quantities of a numerical run, over the engine's own solution points."""
+    stopped = [t for t in stop_times if t <= duration]
+    # a creeping run repeats its first cycle: the peak from the first slide
+    first = time <= stopped[0] if stopped else np.ones(time.shape, dtype=bool)
+    peak, _, peak_time, settling = step_metrics(time[first], speed[first], steady)
+    if stopped:
+        settling = math.nan
+    if restart_times:
+        period = float(np.mean(np.diff([0.0, *restart_times])))
+        cycle = time <= period
+        stick = float(np.trapezoid((state[cycle] == STICK).astype(float), time[cycle]) / period)
+        mean_speed = float(np.trapezoid(speed[cycle], time[cycle]) / period)
+        swing = float(np.ptp(pressure[cycle]))
+    else:
+        period = math.nan
+        stick = float(np.trapezoid((state == STICK).astype(float), time) / duration)
+        mean_speed = float(np.trapezoid(speed, time) / duration)
+        swing = float(np.ptp(pressure))
+    return ResponseMetrics(peak, peak_time, settling, mean_speed, float(np.min(pressure)), swing, stick, period,
+                           settled_beyond_window=bool(math.isnan(settling) and not stopped))
+
+
+def _check_duration(duration: float, period: float, numerical: bool) -> None:
+    """Refuse, before any work, a duration beyond the engine's limit in natural periods."""
+    limit = MAX_PERIODS_NUMERICAL if numerical else MAX_PERIODS_EXACT
+    if not duration > 0:
+        raise InputError(f"the duration must be positive, got {duration:.6g} s")
+    if not math.isfinite(duration) or duration > limit * period:
+        engine = "the numerical engine (piston model, Stribeck friction, throttle load)" if numerical else \
+            "the exact engine"
+        raise LimitError(
+            f"a duration of {duration:.6g} s is {duration / period:.3g} natural periods of this point "
+            f"({period * 1e3:.4g} ms each); {engine} simulates at most {limit:,} periods "
+            f"({limit * period:.6g} s here)")
+
+
+def needs_numerical_engine(spec: DesignSpec, model: Model) -> bool:
+    """Whether the run has no closed form: the piston model, a Stribeck friction or a throttle."""
+    options = spec.simulation
+    return (model == "piston" or options.friction.model != "coulomb" or options.load.model != "flow"
+            or spec.load.type == "throttle")
+
+
+def _checked_cavitation(spec: DesignSpec, model: Model, cavitation: Cavitation | str | None,
+                        start_angle: float | None, worst_angle: bool, samples: int | None) -> Cavitation:
+    """The run's cavitation model (the spec's load's by default), after the options are checked."""
+    if (start_angle is not None or worst_angle) and model != Model.PISTON:
+        raise InputError("a start angle needs the piston model (--model piston)")
+    if start_angle is not None and worst_angle:
+        raise InputError("give a start angle or ask for the worst one, not both")
+    chosen = spec.load.cavitation_model if cavitation is None else mode(Cavitation, cavitation, "cavitation")
+    if samples is not None and not 2 <= samples <= MAX_SAMPLES:
+        raise LimitError(f"a trace takes 2 to {MAX_SAMPLES:,} samples; asked for {samples:,}")
+    return chosen
+
+
+def _trusted_point(loaded: Any, point: str | None) -> tuple[int, Any, tuple[Any, Fluid, OperatingConditions], Any]:
+    """(index, the point's spec, its design inputs, its closed-form assessment) of the named
+    point (default: the first); a point judge cannot trust (an overflow, a steady speed no
+    machine reaches) is refused at its line."""
+    from hydrocreep.specfile.problems import SpecError
+    from hydrocreep.specfile.trust import assessment_problems
+
+    spec = loaded.spec
+    names = [p.name for p in spec.operating_points]
+    if point is not None and point not in names:
+        raise InputError(f"no operating point {point!r}; the spec has {', '.join(map(repr, names))}")
+    index = names.index(point) if point else 0
+    chosen = spec.operating_points[index]
+    inputs = (spec.transformer_design(), spec.fluid_properties(index),
+              OperatingConditions(chosen.swash_angle, chosen.supply_pressure, spec.load_flow(index)))
+    judged = assess(*inputs)
+    problems = assessment_problems(loaded, judged, [index])
+    if problems:
+        raise SpecError(problems)
+    return index, chosen, inputs, judged
+
+
+def _sample_times(system: SlideSystem, duration: float, samples: int | None, numerical: bool) -> FloatArray:
+    """The trace's times [s] (400 per damped period by default), after the duration is checked
+    against the engine's limit."""
+    wn, zeta = system.natural_frequency, system.damping_ratio
+    period = TWO_PI / (wn * math.sqrt(max(1 - zeta * zeta, 1e-12))) if wn > 0 else duration
+    _check_duration(duration, TWO_PI / wn if wn > 0 else math.inf, numerical)
+    count = samples or int(min(max(2_001, duration / period * _SAMPLES_PER_PERIOD), MAX_SAMPLES))
+    return np.linspace(0.0, duration, count)
+
+
+def _no_breakaway_run(name: str, model: Model, cavitation: Cavitation, duration: float, system: SlideSystem,
+                      times: FloatArray, judge_verdict: Verdict, numerical: bool) -> SimulationRun:
+    """The run of a rotor that never breaks away: at rest, P_B at the start pressure."""
+    summary = SimulationSummary(model, cavitation, duration, system.steady_speed, 0.0, math.nan, math.nan, math.nan, 0,
+                                math.nan, 1.0, 0.0, 0.0, system.start_pressure, 0.0, Verdict.NO_BREAKAWAY,
+                                judge_verdict, judge_verdict == Verdict.NO_BREAKAWAY, [SimulationNote("no-breakaway")])
+    zeros = np.zeros_like(times)
+    states = {"speed": zeros, "load_pressure": np.full_like(times, system.start_pressure), "cavity_volume": zeros}
+    engine = "linear" if model == "linear" else "numerical" if numerical else "exact"
+    return SimulationRun(name, summary, TraceResult(engine, times, states, np.full(times.shape, STICK, dtype=object)))
+
+
+def _without_start_up(metrics: ResponseMetrics) -> ResponseMetrics:
+    """The metrics without those of a start-up from breakaway (its peak, settling and first
+    creep cycle), which a run from the steady state, or one whose demand changes, does not
+    have: measured as if it had, they mixed the running before a change with the creep after
+    it (a 539 ms "creep period" for cycles of 71 ms). Its stops, lowest load pressure and load
+    changes stay."""
+    nan = math.nan
+    return dataclasses.replace(metrics, peak_speed=nan, peak_time=nan, settling_time=nan, mean_speed=nan,
+                               pressure_swing=nan, stick_fraction=nan, creep_period=nan, settled_beyond_window=False)
+
+
+def _summary(request: _Request, outcome: _Outcome, judge_verdict: Verdict,
+             warnings: list[SimulationNote]) -> SimulationSummary:
+    """The run's summary, with the notes its response calls for."""
+    model, cavitation, trace, m, steady = request.model, request.cavitation, outcome.trace, outcome.metrics, outcome.steady
+    stops = trace.stops_within(request.duration)
+    verdict = Verdict.CREEPS if stops else Verdict.STABLE
+    if (cavitation is Cavitation.CLAMP and trace.clamped_time > 0 and model is not Model.LINEAR
+            and judge_verdict is Verdict.CREEPS and verdict is Verdict.STABLE):
+        warnings.append(SimulationNote("cavitation-prevents-creep"))
+    if m.settled_beyond_window and not stops:
+        warnings.append(SimulationNote("settling-beyond-window"))
+    if request.steady_start or request.load_steps:
+        m = _without_start_up(m)
+        warnings.append(SimulationNote("start-up-metrics-not-given"))
+    return SimulationSummary(
+        model=model, cavitation=cavitation, duration=request.duration, steady_speed=steady,
+        peak_speed=m.peak_speed, overshoot=(m.peak_speed - steady) / steady,
+        peak_time=m.peak_time, settling_time=m.settling_time, stops=stops, creep_period=m.creep_period,
+        stick_fraction=m.stick_fraction, mean_speed=m.mean_speed, pressure_swing=m.pressure_swing,
+        min_load_pressure=m.min_load_pressure, clamped_time=trace.clamped_time, verdict=verdict,
+        judge_verdict=judge_verdict, agrees_with_judge=verdict == judge_verdict, warnings=warnings,
+        start_angle=(float(trace.start_angle or 0.0) if model == "piston" else math.nan),
+        largest_cavity_volume=trace.largest_cavity[0], cavity_refill_time=trace.largest_cavity[1],
+        steady_start=request.steady_start, load_changes=list(trace.load_changes),
+    )
+
+
+def _checked_changes(chosen: Any, model: Model, load_steps: Sequence[tuple[float, ...]] | None,
+                     steady_start: bool, worst_angle: bool, duration: float) -> tuple[tuple[float, float, float], ...]:
+    """The run's load changes ((time [s], load flow [m^3/s], ramp time [s], 0 for a step);
+    default: the point's ``load_steps``) in time order (:func:`hydrocreep.model.demand.ordered_changes`),
+    refused where the engine takes none or where one would not be over within the run's
+    ``duration`` [s] (its numbers would be those of a change half made)."""
+    from hydrocreep.model.demand import ordered_changes
+
+    given = "--step" if load_steps is not None else f"point {chosen.name}'s load_steps"
+    if load_steps is None:
+        load_steps = [(step.at, step.load_flow, step.over) for step in chosen.load_steps]
+    changes = ordered_changes(load_steps)
+    for time, _, over in changes:
+        if time + over >= duration:
+            what = f"the ramp from {time:g} s over {over:g} s ends" if over else f"the load step at {time:g} s is"
+            raise InputError(f"{given}: {what} at or after the end of the run ({duration:g} s); lengthen the "
+                             "duration (--duration) or move the change")
+    if (load_steps or steady_start) and model == "linear":
+        raise InputError("load steps and a steady start need a stick-slip engine (--model stick-slip or piston); "
+                         "the linear model's closed form is of the start-up from breakaway")
+    if steady_start and worst_angle:
+        raise InputError("the worst angle is searched at breakaway; a steady start does not break away (give a "
+                         "start angle, the rotor angle the steady state starts at)")
+    return tuple(changes)
+
+
+def _respond(request: _Request, numerical: bool, warnings: list[SimulationNote]) -> _Outcome:
+    """The response of the engine the run needs: linear, exact or numerical."""
+    if request.model == "linear":
+        if numerical:
+            warnings.append(SimulationNote("linear-ignores-options"))
+        outcome = _linear_response(request)
+        if outcome.trace.stop_times:
+            warnings.append(SimulationNote("linear-past-stop", (("time", outcome.trace.stop_times[0]),)))
+        return outcome
+    if not numerical:
+        return _exact_response(request, warnings)
+    return _numerical_response(request, warnings)
+
+
+def _judge_verdict(judged: Any) -> Verdict:
+    """The judge's verdict of the point, refused where there is no breakaway impulse to simulate."""
+    verdict: Verdict = judged.verdict()
+    if verdict == Verdict.INVALID_FRICTION:
+        raise InputError("the Coulomb torque at breakaway is not below the static friction torque "
+                         "(invalid-friction): there is no breakaway impulse to simulate")
+    return verdict
+
+
+def run_simulation(
+    spec: Any, fluid: Fluid | None = None, conditions: OperatingConditions | None = None, *,
+    point: str | None = None, model: Model | str = Model.STICK_SLIP, cavitation: Cavitation | str | None = None,
+    duration: float | None = None, samples: int | None = None, progress: object | None = None,
+    start_angle: float | None = None, worst_angle: bool = False, steady_start: bool = False,
+    load_steps: Sequence[tuple[float, float] | tuple[float, float, float]] | None = None,
+) -> SimulationRun:
+    """Simulate the operating point ``point`` (default: the first) of a design.
+
+    ``spec`` is anything :func:`hydrocreep.specfile.coercion.as_loaded_spec` takes: a spec path, a loaded
+    spec (whose lines locate a point that cannot be simulated), a spec, or a
+    :class:`Transformer` with its ``fluid`` and ``conditions`` (SI). ``duration`` [s]
+    defaults to the spec's, ``cavitation`` (:data:`CAVITATION_MODES`) to the spec's declared
+    load (``load.cavitation``, ``cavity`` by default); ``progress`` may be a callable taking the
+    fraction done. ``steady_start`` starts from the steady state at the point's load flow (the
+    averaged model's; with the pistons, at the start angle, 0 by default), and ``load_steps``
+    ((time [s], load flow [m^3/s]) each, or (time, flow, ramp time [s]) for a linear ramp;
+    default: the point's ``load_steps``) change the demand (both with the stick-slip engines,
+    exact or numerical, not the linear model).
+    """
+    from hydrocreep.specfile.coercion import as_loaded_spec
+
+    loaded = as_loaded_spec(spec, fluid, conditions)
+    spec = loaded.spec
+    engine = mode(Model, model, "model")
+    held = _checked_cavitation(spec, engine, cavitation, start_angle, worst_angle, samples)
+    _, chosen, inputs, judged = _trusted_point(loaded, point)
+    duration = float(spec.simulation.duration if duration is None else duration)
+    system = SlideSystem.from_design(*inputs)
+    numerical = needs_numerical_engine(spec, engine)
+    times = _sample_times(system, duration, samples, numerical and engine != "linear")
+    judge_verdict = _judge_verdict(judged)
+    if not system.breaks_away and not steady_start:
+        return _no_breakaway_run(chosen.name, engine, held, duration, system, times, judge_verdict, numerical)
+    steps = _checked_changes(chosen, engine, load_steps, steady_start, worst_angle, duration)
+    request = _Request(spec, engine, system, duration, times, held, progress, chosen.swash_angle, start_angle,
+                       inputs if worst_angle else None, steady_start, steps)
+    warnings: list[SimulationNote] = []
+    outcome = _respond(request, numerical, warnings)
+    return SimulationRun(chosen.name, _summary(request, outcome, judge_verdict, warnings), outcome.trace)

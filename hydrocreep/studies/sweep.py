@@ -1,0 +1,385 @@
+"""Parameter sweeps (Sec. IV.D, Fig. 9-10): the creep assessment along one or two spec fields.
+
+A sweep takes an operating point of a spec, replaces one numeric field (or two, for a map) by
+arrays of values and assesses every combination in one vectorised call. Where the verdict
+changes between neighbouring values, the boundary is located by bisection on the parameter
+(to ~1e-12 relative), e.g. "creeps below load_flow = 31.07 L/min".
+
+Fields are named by their dotted path in the spec: ``transformer.rotor_inertia``,
+``transformer.loss_coefficients.mechanical``, ``fluid.bulk_modulus``, or an operating-point
+field: ``swash_angle``, ``supply_pressure``, ``load_flow``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import os
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from hydrocreep.errors import InputError, LimitError
+from hydrocreep.model.assessment import VERDICTS, CreepAssessment, Verdict, assess
+from hydrocreep.model.design import Fluid, OperatingConditions, Transformer
+from hydrocreep.model.parameters import BY_PATH, Quantity
+from hydrocreep.specfile.models import DesignSpec
+
+__all__ = [
+    "MAX_SWEEP_POINTS",
+    "PARAMETERS",
+    "Boundary",
+    "Parameter",
+    "Sweep",
+    "SweepAxis",
+    "SweepError",
+    "axes_from_text",
+    "axis_from_text",
+    "bind",
+    "parameter_named",
+    "parameter_of",
+    "run_sweep",
+    "solver_inputs",
+    "stored_values",
+    "with_values",
+]
+
+FloatArray = NDArray[np.float64]
+
+_BISECTION_STEPS = 60
+
+
+#: Most grid points one sweep may assess (1-D, or the product of both axes of a 2-D map):
+#: the results take about 130 bytes a point, so 4 million fit in about half a gigabyte.
+MAX_SWEEP_POINTS = 4_000_000
+
+
+class SweepError(InputError):
+    """A sweep that cannot be run as asked; the message is for the user."""
+
+
+#: A sweepable spec field: the quantity declared in :mod:`hydrocreep.model.parameters`.
+Parameter = Quantity
+
+#: Every sweepable field, by its dotted path in the spec (an operating point's fields also under
+#: ``operating_points.<name>``), from the one declaration of each quantity.
+PARAMETERS: dict[str, Parameter] = {path: q for path, q in BY_PATH.items() if "sweep" in q.roles}
+
+
+@dataclass(frozen=True)
+class SweepAxis:
+    """The values of one swept parameter, SI (as written in the spec: a bulk modulus stays a
+    bulk modulus here; the solver gets its reciprocal)."""
+
+    parameter: Parameter
+    values: FloatArray
+    log: bool = False
+
+    def to_display(self, value: Any) -> Any:
+        return self.parameter.shown(value)
+
+    def display_values(self) -> FloatArray:
+        return self.to_display(self.values)
+
+    def label(self) -> str:
+        unit = f" [{self.parameter.display_unit}]" if self.parameter.display_unit else " [-]"
+        return f"{self.parameter.path}{unit}"
+
+    def format(self, value: float, unit: bool = True) -> str:
+        """``value`` (SI) in the display unit, with the unit unless ``unit`` is False."""
+        from hydrocreep.report.display import significant
+
+        unit_text = f" {self.parameter.display_unit}" if self.parameter.display_unit and unit else ""
+        return f"{significant(float(self.to_display(value)), 5)}{unit_text}"
+
+
+@dataclass(frozen=True)
+class Boundary:
+    """A change of verdict along the first axis: below ``value`` one verdict, above another.
+    ``value2`` is the second axis's value for a 2-D sweep."""
+
+    axis: SweepAxis
+    value: float
+    below: Verdict
+    above: Verdict
+    value2: float | None = None
+    axis2: SweepAxis | None = None
+
+
+
+@dataclass(frozen=True)
+class Sweep:
+    """Assessment over the grid of the axes: shape ``(n,)`` or ``(n, m)``."""
+
+    spec: DesignSpec
+    point: str
+    axes: tuple[SweepAxis, ...]
+    assessment: CreepAssessment
+    found: tuple[Boundary, ...]
+
+    def boundaries(self) -> tuple[Boundary, ...]:
+        return self.found
+
+    def __repr__(self) -> str:
+        from hydrocreep.report.dataframes import sweep_repr
+
+        return sweep_repr(self)
+
+    def to_dataframe(self) -> Any:
+        """The grid as a pandas DataFrame (:func:`hydrocreep.report.dataframes.sweep_frame`)."""
+        from hydrocreep.report.dataframes import sweep_frame
+
+        return sweep_frame(self)
+
+    def plot(self, path: str | os.PathLike[str]) -> None:
+        """Z and Z0 against the swept field (1-D) or the creep map (2-D) to ``path`` (.png,
+        .svg, .pdf; needs hydrocreep[plot])."""
+        from pathlib import Path
+
+        from hydrocreep.report.plots import plot_creep_map, plot_sweep, require_matplotlib
+
+        require_matplotlib(Path(path))
+        (plot_sweep if len(self.axes) == 1 else plot_creep_map)(self, Path(path))
+
+
+def solver_inputs(spec: DesignSpec, point_index: int) -> tuple[Transformer, Fluid, OperatingConditions]:
+    """The solver's SI inputs at operating point ``point_index`` of ``spec``."""
+    return spec.point_inputs(point_index)
+
+
+def stored_values(parameter: Parameter, values: Any) -> Any:
+    """The parameter's values (SI, as the spec writes them) as its solver field holds them:
+    transformed (the oil temperature to a viscosity), inverted (a bulk modulus to the
+    compressibility), or as they are."""
+    if parameter.transform is not None:
+        return parameter.transform(np.asarray(values, dtype=float))
+    if parameter.inverse:
+        return 1.0 / np.asarray(values, dtype=float)
+    return values
+
+
+def with_values(inputs: tuple[Transformer, Fluid, OperatingConditions],
+                settings: Sequence[tuple[Parameter, Any]]) -> tuple[Transformer, Fluid, OperatingConditions]:
+    """The solver's inputs with each parameter set to its values (SI, as the spec writes it)."""
+    transformer, fluid, conditions = inputs
+    for parameter, values in settings:
+        stored = stored_values(parameter, values)
+        if parameter.target == "transformer":
+            transformer = dataclasses.replace(transformer, **{parameter.field: stored})
+        elif parameter.target == "fluid":
+            fluid = dataclasses.replace(fluid, **{parameter.field: stored})
+        else:
+            conditions = dataclasses.replace(conditions, **{parameter.field: stored})
+    return transformer, fluid, conditions
+
+
+def _assess_checked(inputs: tuple[Transformer, Fluid, OperatingConditions],
+                    verdicts_only: bool = False) -> CreepAssessment:
+    """The assessment of a grid whose every point is a machine (:func:`hydrocreep.model.validity.check`:
+    wrap angles within the circle, the swash angle short of port T's limit), or a SweepError."""
+    from hydrocreep.model.validity import check
+
+    validity = check(*inputs)
+    if not validity.all_valid:
+        raise SweepError(f"{validity.message()}; narrow the range")
+    return assess(*inputs, verdicts_only=verdicts_only)
+
+
+#: Grid points a block of a sweep on a cluster holds.
+_CLUSTER_POINTS = 262_144
+
+
+def _assess_rows(inputs: tuple[Transformer, Fluid, OperatingConditions], axes: Sequence[SweepAxis],
+                 first: FloatArray) -> CreepAssessment:
+    """The assessment at the first axis's values ``first`` (and all of the second's)."""
+    if len(axes) == 1:
+        settings = [(axes[0].parameter, first)]
+    else:
+        settings = [(axes[0].parameter, first[:, None]), (axes[1].parameter, axes[1].values[None, :])]
+    return _assess_checked(with_values(inputs, settings))
+
+
+def _bisect_boundaries(inputs: tuple[Transformer, Fluid, OperatingConditions], first: SweepAxis,
+                       codes: NDArray[np.int8], second: SweepAxis | None) -> list[Boundary]:
+    """Locate every verdict change along the first axis (for each value of the second)."""
+    codes_2d = codes.reshape(len(first.values), -1)
+    i, j = np.nonzero(codes_2d[1:, :] != codes_2d[:-1, :])
+    if i.size == 0:
+        return []
+    low, high = first.values[i].astype(float), first.values[i + 1].astype(float)
+    low_code, high_code = codes_2d[i, j], codes_2d[i + 1, j]
+    # "below" and "above" are by value, whichever way the axis runs (a range given high..low)
+    ascending = low < high
+    settings: list[tuple[Parameter, Any]] = []
+    if second is not None:
+        settings.append((second.parameter, second.values[j]))
+    for _ in range(_BISECTION_STEPS):
+        middle = np.sqrt(low * high) if first.log else 0.5 * (low + high)
+        code = _assess_checked(with_values(inputs, [(first.parameter, middle), *settings]), verdicts_only=True).verdict_code
+        same_as_low = code == low_code
+        low = np.where(same_as_low, middle, low)
+        high = np.where(same_as_low, high, middle)
+    values = np.sqrt(low * high) if first.log else 0.5 * (low + high)
+    below_code, above_code = np.where(ascending, low_code, high_code), np.where(ascending, high_code, low_code)
+    order = np.lexsort((values, j))  # by the second axis, then along the first
+    j, values, below_code, above_code = j[order], values[order], below_code[order], above_code[order]
+    return [
+        Boundary(first, float(values[k]), VERDICTS[int(below_code[k])], VERDICTS[int(above_code[k])],
+                 float(second.values[j[k]]) if second is not None else None, second)
+        for k in range(values.size)
+    ]
+
+
+def run_sweep(spec: Any, axes: Sequence[SweepAxis] | Mapping[str, Any], *, point: str | None = None,
+              map_chunks: Any = None) -> Sweep:
+    """Assess the spec's operating point ``point`` (default: the first) over the axes' grid.
+
+    ``spec`` is anything :func:`hydrocreep.specfile.coercion.as_design_spec` takes; ``axes`` one or two
+    :class:`SweepAxis`, or a mapping of dotted field paths to a range text (``"10..50 L/min"``)
+    or values in SI. ``map_chunks`` (:mod:`hydrocreep.studies.cluster`) assesses the grid in blocks of
+    rows on a cluster; the assessment is elementwise, so the result is the same bit for bit.
+    """
+    from hydrocreep.specfile.coercion import as_design_spec
+
+    spec = as_design_spec(spec)
+    if isinstance(axes, Mapping):
+        axes = [_axis(path, values) for path, values in axes.items()]
+    names = [p.name for p in spec.operating_points]
+    if point is None:
+        index = 0
+    elif point in names:
+        index = names.index(point)
+    else:
+        raise SweepError(f"no operating point {point!r}; the spec has {', '.join(map(repr, names))}")
+    if not 1 <= len(axes) <= 2:
+        raise SweepError("a sweep takes one or two parameters")
+    if len(axes) == 2 and axes[0].parameter.field == axes[1].parameter.field and axes[0].parameter.target == axes[1].parameter.target:
+        raise SweepError("the two swept parameters must differ (the temperature sets the viscosity)"
+                         if "temperature" in {axes[0].parameter.path, axes[1].parameter.path}
+                         else "the two swept parameters must differ")
+    axes = [_with_the_oil(axis, spec) for axis in axes]
+    size = math.prod(len(axis.values) for axis in axes)
+    if size > MAX_SWEEP_POINTS:
+        shape = " x ".join(f"{len(axis.values):,}" for axis in axes)
+        raise LimitError(f"a sweep of {shape} = {size:,} points is more than a sweep takes ({MAX_SWEEP_POINTS:,}); "
+                         "use fewer points")
+    inputs = solver_inputs(spec, index)
+    if map_chunks is None:
+        assessment = _assess_rows(inputs, axes, axes[0].values)
+    else:
+        rows = max(1, _CLUSTER_POINTS // (len(axes[1].values) if len(axes) == 2 else 1))
+        blocks = [axes[0].values[start:start + rows] for start in range(0, len(axes[0].values), rows)]
+        parts = map_chunks(_assess_rows, [(inputs, axes, block) for block in blocks])
+        assessment = CreepAssessment(**{f.name: np.concatenate([getattr(part, f.name) for part in parts])
+                                        for f in dataclasses.fields(CreepAssessment)})
+    boundaries = _bisect_boundaries(inputs, axes[0], assessment.verdict_code, axes[1] if len(axes) == 2 else None)
+    return Sweep(spec, names[index], tuple(axes), assessment, tuple(boundaries))
+
+
+def _with_the_oil(axis: SweepAxis, spec: DesignSpec) -> SweepAxis:
+    """The axis with its parameter bound to the spec (:func:`parameter_of`)."""
+    return dataclasses.replace(axis, parameter=bind(axis.parameter, spec))
+
+
+def bind(parameter: Parameter, spec: DesignSpec) -> Parameter:
+    """The parameter as it acts on this spec's solver inputs: the oil temperature becomes the
+    viscosity of the spec's oil at each value (a SweepError where the fluid has one viscosity);
+    every other parameter is a field of the solver and stays as it is."""
+    if parameter.path != "temperature":
+        return parameter
+    if not spec.fluid.temperature_dependent:
+        raise SweepError("the temperature needs a fluid whose viscosity follows it "
+                         "(fluid.kinematic_viscosity and density, or iso_vg and viscosity_index)")
+    return dataclasses.replace(parameter, transform=spec.fluid.viscosity_at)
+
+
+def parameter_of(path: str, spec: DesignSpec, action: str = "sweep") -> Parameter:
+    """:func:`parameter_named` bound to ``spec`` (:func:`bind`)."""
+    return bind(parameter_named(path, action), spec)
+
+
+def _axis(path: str, values: Any) -> SweepAxis:
+    """An axis from a range text, or from SI values (checked against the field's bounds)."""
+    if isinstance(values, str):
+        return axis_from_text(path, range_text=values)
+    parameter = parameter_named(path)
+    array = np.atleast_1d(np.asarray(values, dtype=float))
+    if array.ndim != 1 or array.size == 0 or not np.all(np.isfinite(array)):
+        raise SweepError(f"{path}: expected finite values")
+    return SweepAxis(parameter, array)
+
+
+def parameter_named(path: str, action: str = "sweep", aliases: Mapping[str, str] | None = None,
+                    known: Sequence[str] | None = None) -> Parameter:
+    """The parameter at a dotted spec path, or a SweepError saying it cannot be ``action``-ed
+    (swept, fitted) and listing the names that can: the ``aliases`` (short names of paths,
+    resolved here) and the paths, ``known`` (default: every sweepable path)."""
+    aliases = aliases or {}
+    parameter = PARAMETERS.get(aliases.get(path, path))
+    if parameter is None:
+        import difflib
+
+        paths = list(known) if known is not None else [p for p in PARAMETERS if not p.startswith("operating_points.")]
+        hint = difflib.get_close_matches(path, [*aliases, *paths], n=1, cutoff=0.5)
+        suggestion = f"; did you mean {hint[0]!r}?" if hint else ""
+        raise SweepError(f"cannot {action} {path!r}{suggestion} (known: {', '.join([*aliases, *paths])})")
+    return parameter
+
+
+def _validated(path: str, text: str) -> float:
+    from hydrocreep.specfile.models import field_value
+
+    return field_value(path, text, SweepError)
+
+
+def axes_from_text(
+    param: str, range_text: str | None = None, values_text: str | None = None, points: int = 50, log: bool = False,
+    param2: str | None = None, range2: str | None = None, values2: str | None = None, points2: int = 50,
+    log2: bool = False,
+) -> list[SweepAxis]:
+    """The one or two axes of a sweep as the command line gives them (see :func:`axis_from_text`)."""
+    axes = [axis_from_text(param, range_text, values_text, points, log)]
+    if param2 is not None:
+        axes.append(axis_from_text(param2, range2, values2, points2, log2))
+    elif range2 is not None or values2 is not None:
+        raise SweepError("--range2/--values2 need --param2")
+    return axes
+
+
+def axis_from_text(path: str, range_text: str | None = None, values_text: str | None = None,
+                   points: int = 50, log: bool = False) -> SweepAxis:
+    """A sweep axis from the command line: ``--range "1e-4 kg*m^2..1 kg*m^2" --points 50 [--log]``
+    or ``--values "10 MPa, 15 MPa, 21 MPa"``; every value is checked as the spec checks it."""
+    parameter = parameter_named(path)
+    if (range_text is None) == (values_text is None):
+        raise SweepError(f"{path}: give either a range ('A..B') or a list of values ('a, b, c')")
+    if values_text is not None:
+        values = np.array([_validated(path, item) for item in values_text.split(",") if item.strip()])
+        if values.size == 0:
+            raise SweepError(f"{path}: no values given")
+    else:
+        from hydrocreep.specfile.units import UnitError, split_range
+
+        try:
+            ends = split_range(range_text)  # type: ignore[arg-type]
+        except UnitError as error:
+            raise SweepError(f"{path}: {error}") from None
+        low, high = (_validated(path, end) for end in ends)
+        if low == high:
+            raise SweepError(f"{path}: the range {range_text!r} has equal ends")
+        if points < 2:
+            raise SweepError("a range needs at least 2 points")
+        if points > MAX_SWEEP_POINTS:
+            raise LimitError(f"{path}: {points:,} points is more than a sweep takes ({MAX_SWEEP_POINTS:,})")
+        if log:
+            if low <= 0 or high <= 0:
+                raise SweepError(f"{path}: a logarithmic range needs positive ends")
+            values = np.geomspace(low, high, points)
+        else:
+            values = np.linspace(low, high, points)
+    if parameter.field == "piston_count" and not np.all(values == np.round(values)):
+        raise SweepError("transformer.pistons takes whole numbers: use --values, such as '5, 7, 9, 11'")
+    return SweepAxis(parameter, values, log)

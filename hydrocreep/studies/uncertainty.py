@@ -1,0 +1,893 @@
+"""How sure a verdict is: the creep probability of the units built to a spec with tolerances.
+
+Each operating point is judged by the closed form (Eq. 15-36, :func:`hydrocreep.model.assessment.assess`)
+at ``samples`` draws of the toleranced fields (:mod:`hydrocreep.specfile.tolerances`), vectorised, in
+chunks of :data:`CHUNK` draws. A chunk's uniform numbers depend on the seed and the chunk's
+index only, never on which process or in which order it is judged:
+
+- ``random``: chunk k draws from ``numpy.random.default_rng(SeedSequence(seed, spawn_key=(k,)))``,
+  the k-th child that ``SeedSequence(seed).spawn`` gives;
+- ``sobol``: one scrambled Sobol' sequence (scipy.stats.qmc) of the seed, chunk k its points
+  ``k CHUNK .. (k+1) CHUNK - 1`` (fast-forwarded); a power of two of samples keeps its balance;
+- ``lhs``: one Latin hypercube of all the samples (scipy.stats.qmc), cut into the chunks.
+
+So the same seed gives the same numbers to the last bit, however the chunks are spread. Every
+point is judged on the same draws (common random numbers), so that points compare fairly.
+
+The memory a study holds is bounded in bytes, not by a count of draws or points: a point keeps
+:data:`KEPT_BYTES` a draw for its quantiles, the points are judged in groups that keep at most
+:data:`GROUP_BYTES` together (one pass over the chunks a group, the uniform numbers drawn again
+for each), and a study that would hold more than :data:`MEMORY_LIMIT` (one point's draws, a
+Latin hypercube of all draws, the chunk being judged) is refused before any work.
+
+The probability of creep is the fraction of draws whose verdict is ``creeps`` (or ``unstable``),
+with the Wilson score interval at 95 % (docs/derivations.md, section 10); the quantiles of the margin Z/Z0
+and of the lowest stable speed and flow (Eq. 35, 36) are over the draws where they are defined
+(a unit that never breaks away has none); a quantile is the empirical one, a value a drawn
+unit has ("99 % of units run smoothly above X": at least 99 % of the draws have a lowest stable
+flow at or below X).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import os
+import sys
+import types
+import warnings
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any, NoReturn
+
+import numpy as np
+from numpy.typing import NDArray
+
+from hydrocreep.errors import InputError, LimitError
+from hydrocreep.model.assessment import VERDICTS, CreepAssessment, Verdict, assess
+from hydrocreep.model.design import Fluid, OperatingConditions, Transformer
+from hydrocreep.model.modes import SAMPLERS, Fidelity, Sampler, mode
+from hydrocreep.model.validity import Validity, check, check_assessment
+from hydrocreep.specfile.models import DesignSpec
+from hydrocreep.specfile.tolerances import DrawError, Tolerance
+
+if TYPE_CHECKING:
+    from hydrocreep.specfile.loader import LoadedSpec
+
+__all__ = [
+    "CHUNK",
+    "GROUP_BYTES",
+    "KEPT_BYTES",
+    "MEMORY_LIMIT",
+    "QUANTILES",
+    "SAMPLERS",
+    "PointUncertainty",
+    "ProbabilityCurve",
+    "Sensitivity",
+    "UncertaintyStudy",
+    "chunk_sizes",
+    "point_groups",
+    "probability_curve",
+    "require_salib",
+    "sobol_indices",
+    "uncertainty",
+    "uniform_chunk",
+    "wilson_interval",
+]
+
+FloatArray = NDArray[np.float64]
+
+#: Draws judged in one vectorised call (and the unit of work of a cluster).
+CHUNK = 65_536
+#: Draws a work unit of the nonlinear and piston fidelities holds (each costs milliseconds).
+FIDELITY_BLOCK = 256
+#: The most memory a study may hold at once [bytes]: 20,300,000 draws of any number of points
+#: with the ``random`` or ``sobol`` sampler fit (10,100,000 on a cluster, which hands a pass's
+#: results back at once), 2,790,000 of a Latin hypercube of 8 tolerances.
+MEMORY_LIMIT = 512 * 2**20
+#: The memory the draws of the points judged together may keep [bytes] (at least one point is).
+GROUP_BYTES = 64 * 2**20
+#: Memory a draw keeps at a point for the quantiles: its margin, lowest stable flow and speed
+#: (float64) [bytes].
+KEPT_BYTES = 24
+#: Memory a draw of the work unit being judged takes at one point, its inputs and every
+#: intermediate of Eq. 15-36 [bytes] (tracemalloc: about 500), and at each further point of its
+#: group (its results until they are kept, and what each point of a work unit leaves: about 75).
+JUDGING_BYTES, _JUDGED_BYTES = 640, 96
+#: Memory a draw takes a tolerance while the Latin hypercube of all draws is made (its numbers,
+#: its permutations and their difference, float64), and kept after (its numbers) [bytes].
+_HYPERCUBE_MADE_BYTES, _HYPERCUBE_KEPT_BYTES = 24, 8
+#: Memory a base draw of the Sobol' indices takes [bytes], with d tolerances ``_SALTELLI_BYTES +
+#: 10 d (d + 2)``: Saltelli's d + 2 rows of uniform numbers and their margins, and SALib's
+#: bootstrap of 100 resamples of each (tracemalloc: 6,500 + 10 d (d + 2)); 65,536 base draws of
+#: up to 9 tolerances fit in :data:`MEMORY_LIMIT`.
+_SALTELLI_BYTES = 7_000
+#: The quantiles reported, as the JSON keys write them.
+QUANTILES = (0.01, 0.05, 0.5, 0.95, 0.99)
+_CREEP_CODES = (VERDICTS.index(Verdict.CREEPS), VERDICTS.index(Verdict.UNSTABLE))
+
+
+@dataclass(frozen=True)
+class Sensitivity:
+    """Variance-based (Sobol') indices of the margin for one toleranced field, with their 95 %
+    bootstrap half widths."""
+
+    parameter: str
+    first_order: float
+    total: float
+    first_order_confidence: float
+    total_confidence: float
+
+
+@dataclass(frozen=True)
+class PointUncertainty:
+    """One operating point over the draws. Quantile arrays follow :data:`QUANTILES`, SI."""
+
+    point: str
+    samples: int
+    creeps: int
+    creep_probability: float
+    creep_probability_interval: tuple[float, float]
+    verdict_counts: dict[Verdict, int]
+    margin_quantiles: FloatArray
+    lowest_stable_flow_quantiles: FloatArray
+    lowest_stable_speed_quantiles: FloatArray
+    nominal_margin: float
+    sensitivity: list[Sensitivity] | None = None
+    sensitivity_of: str = "margin"
+    #: draws that were no machine the model holds for (hydrocreep.model.validity), drawn again: how
+    #: many times, and per reason (a quantity's path or a joint constraint) how many
+    rejected_draws: int = 0
+    rejection_reasons: dict[str, int] = dataclasses.field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class UncertaintyStudy:
+    """Every operating point of a spec over the same draws."""
+
+    spec: DesignSpec
+    tolerances: list[Tolerance]
+    samples: int
+    seed: int
+    sampler: Sampler
+    points: list[PointUncertainty]
+    fidelity: Fidelity = Fidelity.LINEAR
+
+    @property
+    def quantiles(self) -> tuple[float, ...]:
+        """The levels of the quantile arrays of each point (:data:`QUANTILES`)."""
+        return QUANTILES
+
+    def __repr__(self) -> str:
+        from hydrocreep.report.dataframes import study_repr
+
+        return study_repr(self)
+
+    def to_dataframe(self) -> Any:
+        """The points as a pandas DataFrame (:func:`hydrocreep.report.dataframes.study_frame`)."""
+        from hydrocreep.report.dataframes import study_frame
+
+        return study_frame(self)
+
+    def plot(self, path: str | os.PathLike[str]) -> None:
+        """The Sobol' indices of each point (a study run with ``sensitivity=True``) to ``path``
+        (.png, .svg, .pdf; needs hydrocreep[plot])."""
+        from pathlib import Path
+
+        from hydrocreep.report.plots import plot_sensitivity, require_matplotlib
+
+        require_matplotlib(Path(path))
+        plot_sensitivity(self, Path(path))
+
+
+def chunk_sizes(samples: int) -> list[int]:
+    """The sizes of the chunks of ``samples`` draws: full chunks and the rest."""
+    full, rest = divmod(samples, CHUNK)
+    return [CHUNK] * full + ([rest] if rest else [])
+
+
+def uniform_chunk(sampler: Sampler, seed: int, index: int, size: int, dimensions: int,
+                  block: FloatArray | None = None, start: int = 0) -> FloatArray:
+    """Rows ``start .. size - 1`` of chunk ``index`` of the uniform numbers in (0, 1), shape
+    ``(size - start, dimensions)``, drawn without drawing the rows before them: the random
+    stream is advanced past them (a PCG64 double takes one 64-bit draw) and the Sobol' sequence
+    fast-forwarded. ``block`` is those rows of the Latin hypercube of all draws (``lhs`` cannot
+    be drawn by chunk)."""
+    rows = size - start
+    if sampler == "random":
+        stream = np.random.PCG64(np.random.SeedSequence(seed, spawn_key=(index,)))  # default_rng's
+        if start:
+            stream.advance(start * dimensions)
+        return np.random.Generator(stream).random((rows, dimensions))
+    if sampler == "sobol":
+        from scipy.stats import qmc
+
+        engine = qmc.Sobol(dimensions, scramble=True, seed=np.random.default_rng(np.random.SeedSequence(seed)))
+        if index * CHUNK + start:
+            engine.fast_forward(index * CHUNK + start)
+        with warnings.catch_warnings():  # the balance warning is about the whole, said in the docs
+            warnings.simplefilter("ignore", UserWarning)
+            return engine.random(rows)
+    if sampler == "lhs":
+        assert block is not None and block.shape == (rows, dimensions)
+        return block
+    raise InputError(f"sampler is one of {', '.join(SAMPLERS)}; got {sampler!r}")
+
+
+def latin_hypercube(seed: int, samples: int, dimensions: int) -> FloatArray:
+    """All the draws of the ``lhs`` sampler."""
+    from scipy.stats import qmc
+
+    return qmc.LatinHypercube(dimensions, seed=np.random.default_rng(np.random.SeedSequence(seed))).random(samples)
+
+
+def wilson_interval(successes: int, trials: int, confidence: float = 0.95) -> tuple[float, float]:
+    """The Wilson score interval of a binomial proportion k/n:
+    ``(k + z^2/2 ± z sqrt(k (n-k)/n + z^2/4)) / (n + z^2)``, z the normal quantile of
+    (1 + confidence)/2. Written out rather than taken from ``scipy.stats.binomtest``, which gives
+    the same interval (the tests compare them), because importing scipy.stats costs 0.9 s here,
+    longer than judging a million draws."""
+    from scipy.special import ndtri
+
+    z = float(ndtri(0.5 + confidence / 2.0))
+    k, n = float(successes), float(trials)
+    centre, half = k + z * z / 2.0, z * math.sqrt(k * (n - k) / n + z * z / 4.0)
+    return max(0.0, (centre - half) / (n + z * z)), min(1.0, (centre + half) / (n + z * z))
+
+
+# --- the model at a set of draws ---------------------------------------------------------------
+
+Inputs = tuple[Transformer, Fluid, OperatingConditions]
+
+
+def _nominal(spec: DesignSpec, tolerance: Tolerance, index: int) -> float:
+    """The field's value in the spec (at point ``index`` for a field of the points), SI."""
+    if tolerance.condition:
+        if tolerance.name == "load_flow":
+            return spec.load_flow(index)  # a throttle's operating flow where it sets the flow
+        return float(getattr(spec.operating_points[index], tolerance.name))
+    holder: Any = spec
+    for part in tolerance.path.split("."):
+        holder = getattr(holder, part)
+    if holder is None:
+        raise DrawError(tolerance.path, "the spec gives no nominal value")
+    return float(holder)
+
+
+def _evaluator(spec: DesignSpec, index: int, tolerances: Sequence[Tolerance]) -> Callable[[FloatArray], CreepAssessment]:
+    """The closed-form judgement of point ``index`` at uniform numbers ``u`` (one column a
+    tolerance), a throttle load linearised at each draw's own operating point; a draw that is no
+    machine is refused (the Sobol' indices cannot redraw: Saltelli's draws are a design)."""
+    draws = _draws(spec, index, tolerances)
+    return lambda u: draws(u).assessment
+
+
+#: Times a draw that is not a machine is drawn again before the study is refused.
+MAX_REDRAWS = 32
+
+#: A function giving fresh uniform numbers for some rows of a work unit: ``redraw(attempt, rows)``.
+Redraw = Callable[[int, NDArray[np.intp]], FloatArray]
+
+
+def redraws(seed: int, index: int, start: int, stop: int, dimensions: int, point: int) -> Redraw:
+    """Fresh uniform numbers for rows ``rows`` (relative to ``start``) of chunk ``index`` at
+    point ``point``, attempt ``attempt``: a stream of its own for each (chunk, point, attempt),
+    advanced to the row, so a draw's replacement does not depend on how the draws are batched."""
+    def redraw(attempt: int, rows: NDArray[np.intp]) -> FloatArray:
+        bits = np.random.PCG64(np.random.SeedSequence(seed, spawn_key=(index, point, attempt + 1, 0x7265)))
+        if start:
+            bits.advance(start * dimensions)  # a double takes one 64-bit draw
+        return np.random.Generator(bits).random((stop - start, dimensions))[rows]
+    return redraw
+
+
+@dataclass(frozen=True)
+class Draws:
+    """The judged draws of one point: their inputs (a throttle at its operating flow), the closed
+    form's judgement, and the draws rejected as no machine (``rejected``: how many times a draw
+    was drawn again; ``reasons``: per reason, the draws it rejected)."""
+
+    inputs: Inputs
+    assessment: CreepAssessment
+    rejected: int = 0
+    reasons: dict[str, int] = dataclasses.field(default_factory=dict)
+
+
+def _within_joint_limits(tolerance: Tolerance, base: Inputs) -> Tolerance:
+    """A tolerance truncated to its field's limit set by another field at its nominal value: the
+    swash angle short of pi - alpha_T/2 (Eq. 1). Where the other field is drawn too, a draw past
+    the limit is rejected and drawn again (:func:`hydrocreep.model.validity.check`)."""
+    from hydrocreep.model import geometry
+
+    if tolerance.name == "swash_angle":
+        limit = float(geometry.max_swash_angle(base[0].wrap_angle_T))
+        return dataclasses.replace(tolerance, high=min(tolerance.high, limit))
+    return tolerance
+
+
+def _moved_inputs(spec: DesignSpec, index: int, override: tuple[str, float] | None) -> Inputs:
+    """The solver inputs of point ``index``, with the field ``override`` names moved to its value."""
+    from hydrocreep.studies.sweep import PARAMETERS, bind, solver_inputs, with_values
+
+    base = solver_inputs(spec, index)
+    if override is None:
+        return base
+    return with_values(base, [(bind(PARAMETERS[override[0]], spec), override[1])])
+
+
+def _nominal_validity(spec: DesignSpec, index: int, override: tuple[str, float] | None) -> Validity:
+    """Whether point ``index`` (moved by ``override``) is a machine with a trustworthy closed form."""
+    base = _moved_inputs(spec, index, override)
+    validity = check(*base)
+    if not validity.all_valid:
+        return validity
+    throttle = spec.load.throttle_coefficient if spec.load.type == "throttle" else None
+    return check_assessment(assess(*(_linearised_throttle(base, throttle)[1] if throttle is not None else base)))
+
+
+def _draws(spec: DesignSpec, index: int, tolerances: Sequence[Tolerance],
+           override: tuple[str, float] | None = None) -> Callable[..., Draws]:
+    """For uniform numbers ``u``: each draw's inputs (a throttle load at its operating flow, as
+    the numerical engine takes them) and their closed-form judgement (the throttle linearised).
+    ``override`` (a field's path and SI value) moves that field's nominal value first. Each field
+    acts through its sweep parameter bound to the spec (:func:`hydrocreep.studies.sweep.bind`: the oil
+    temperature as the viscosity of the spec's oil). A draw that is not a machine
+    (:mod:`hydrocreep.model.validity`) is drawn again by ``redraw``, up to :data:`MAX_REDRAWS` times;
+    without ``redraw`` it is refused."""
+    from hydrocreep.studies.sweep import PARAMETERS, bind, with_values
+
+    parameters = [bind(PARAMETERS[t.path], spec) for t in tolerances]
+    base = _moved_inputs(spec, index, override)
+    nominals = [_nominal(spec, t, index) for t in tolerances]
+    if override is not None:
+        path, value = override
+        moved = bind(PARAMETERS[path], spec)
+        for t, other in zip(tolerances, parameters):
+            if other.field == moved.field and other.target == moved.target and other.path != moved.path:
+                raise InputError(f"{path} and the tolerance on {t.path} are the same quantity; draw the curve "
+                                 f"against {t.path}")
+        nominals = [value if other.path == moved.path else nominal for other, nominal in zip(parameters, nominals)]
+    tolerances = [_within_joint_limits(t, base) for t in tolerances]
+    for tolerance, nominal in zip(tolerances, nominals):
+        tolerance.check_nominal(nominal)
+    throttle = spec.load.throttle_coefficient if spec.load.type == "throttle" else None
+    name = spec.operating_points[index].name
+
+    def columns(u: FloatArray) -> list[FloatArray]:
+        found = []
+        for column, (tolerance, nominal) in enumerate(zip(tolerances, nominals)):
+            values = tolerance.values(u[:, column], nominal)
+            if not tolerance.truncate and np.any((values <= tolerance.low) | (values > tolerance.high)):
+                raise DrawError(tolerance.path, "draws fall outside the field's valid range; keep truncate: true "
+                                                "or narrow the tolerance")
+            found.append(values)
+        return found
+
+    def judged(values: list[FloatArray]) -> tuple[Inputs, CreepAssessment | None, Validity]:
+        """The draws' inputs, their judgement and validity (no judgement of draws that are no machine)."""
+        raw = with_values(base, list(zip(parameters, values)))
+        valid = check(*raw)
+        if not valid.all_valid:
+            return raw, None, valid
+        assessment = assess(*(_linearised_throttle(raw, throttle)[1] if throttle is not None else raw))
+        return raw, assessment, check_assessment(assessment)
+
+    def evaluate(u: FloatArray, redraw: Redraw | None = None) -> Draws:
+        values = columns(u)
+        raw, assessment, validity = judged(values)
+        if validity.all_valid and assessment is not None:
+            return Draws(raw, assessment)
+        rows = np.arange(len(u))
+        rejected, reasons = 0, dict[str, int]()
+        for attempt in range(MAX_REDRAWS + 1):
+            bad = ~np.broadcast_to(validity.valid, (len(rows),))
+            if not bad.any():
+                break
+            rejected += int(np.count_nonzero(bad))
+            for reason in validity.reasons:
+                hit = int(np.count_nonzero(np.broadcast_to(reason.mask, bad.shape) & bad))
+                if hit:
+                    reasons[reason.path] = reasons.get(reason.path, 0) + hit
+            rows = rows[bad]
+            if redraw is None or attempt == MAX_REDRAWS:
+                shown = ", ".join(f"{path} {count:,}" for path, count in sorted(reasons.items()))
+                raise DrawError(None, f"point {name!r}: {rejected:,} draw(s) are no machine the model holds for "
+                                      f"({shown}); narrow the tolerances")
+            fresh = columns(redraw(attempt, rows))
+            for column, replacement in zip(values, fresh):
+                column[rows] = replacement
+            _, _, validity = judged([column[rows] for column in values])
+        raw, assessment, _ = judged(values)
+        assert assessment is not None  # every draw is valid now
+        return Draws(raw, assessment, rejected, reasons)
+
+    return evaluate
+
+
+def _linearised_throttle(inputs: Inputs, coefficient: float) -> tuple[Inputs, Inputs]:
+    """The inputs with the load flow at each draw's throttle operating flow, and with the
+    throttle linearised there (:mod:`hydrocreep.model.loads`, docs/derivations.md section 9)."""
+    from hydrocreep.model import geometry
+    from hydrocreep.model.loads import throttle_operating_points
+
+    t, f, c = inputs
+    scale = geometry.displacement_scale(t.piston_count, t.piston_diameter, t.pitch_radius, t.swash_inclination)
+    V_A, V_B, _ = geometry.port_displacements(scale, t.wrap_angle_A, t.wrap_angle_B, t.wrap_angle_T, c.swash_angle)
+    found = throttle_operating_points(np.abs(V_A), np.abs(V_B), c.supply_pressure, coefficient, f.viscosity,
+                                      t.mechanical_loss, t.viscous_loss, t.leakage_coefficient)
+    return ((t, f, dataclasses.replace(c, load_flow=found.flow)),
+            (dataclasses.replace(t, leakage_coefficient=found.leakage_coefficient), f,
+             dataclasses.replace(c, load_flow=found.demand)))
+
+
+# --- the study ----------------------------------------------------------------------------------
+
+def study_bytes(samples: int, dimensions: int, sampler: Sampler, together: int = 1, step: int = CHUNK,
+                copies: int = 1) -> int:
+    """The memory [bytes] a study of ``samples`` draws of ``dimensions`` tolerances holds while it
+    judges ``together`` points on each pass over the chunks, in work units of ``step`` draws: the
+    kept draws (``copies`` 2 where a cluster hands back a pass's results all at once), the chunk
+    being judged and, with ``lhs``, the hypercube of all draws (more while it is made than after)."""
+    unit = min(step, samples)
+    judging = JUDGING_BYTES * unit + _JUDGED_BYTES * unit * together
+    kept = KEPT_BYTES * copies * together * samples
+    if sampler != "lhs":
+        return kept + judging
+    made = _HYPERCUBE_MADE_BYTES * dimensions * samples
+    return max(made, _HYPERCUBE_KEPT_BYTES * dimensions * samples + kept + judging)
+
+
+def point_groups(samples: int, points: int, dimensions: int, sampler: Sampler, step: int = CHUNK,
+                 copies: int = 1) -> list[range]:
+    """The operating points judged together on each pass over the draws: as many as keep at most
+    :data:`GROUP_BYTES` together (at least one), in groups of even size. A study that would hold
+    more than :data:`MEMORY_LIMIT` with one point a pass is refused, with the samples that fit."""
+    need = study_bytes(samples, dimensions, sampler, 1, step, copies)
+    if need > MEMORY_LIMIT:
+        fits = samples
+        while fits > 1 and study_bytes(fits, dimensions, sampler, 1, step, copies) > MEMORY_LIMIT:
+            fits = max(1, fits * MEMORY_LIMIT // study_bytes(fits, dimensions, sampler, 1, step, copies))
+        kept = f"{KEPT_BYTES * copies} bytes a draw for the quantiles"
+        if copies > 1:
+            kept += f", {copies} copies as a cluster hands back a pass's results at once"
+        if sampler == "lhs":
+            kept += f" and {_HYPERCUBE_MADE_BYTES * dimensions} while the Latin hypercube of {dimensions} tolerances is made"
+        raise LimitError(f"a study of {samples:,} samples needs {need / 2**20:,.0f} MiB ({kept}), more than its "
+                         f"limit of {MEMORY_LIMIT / 2**20:,.0f} MiB: take at most {fits:,} samples"
+                         + (" (or the random or sobol sampler, which draw by chunk)" if sampler == "lhs" else ""))
+    point_bytes = KEPT_BYTES * copies * samples
+    room = MEMORY_LIMIT - study_bytes(samples, dimensions, sampler, 0, step, copies)
+    together = max(1, min(points, GROUP_BYTES // point_bytes, room // point_bytes))
+    count = -(-points // together)
+    size = -(-points // count)
+    return [range(start, min(start + size, points)) for start in range(0, points, size)]
+
+
+#: What a work unit gives for one point: the verdict counts, each draw's margin, lowest stable
+#: flow and speed, and (how many draws were rejected as no machine, how many per reason).
+ChunkResult = tuple[NDArray[np.int64], FloatArray, FloatArray, FloatArray, tuple[int, dict[str, int]]]
+
+
+@dataclass
+class _Kept:
+    """What one point keeps of its draws: the verdict counts, and each draw's values for the
+    quantiles, written at the draw's index (so the order the work units finish in is immaterial)."""
+
+    counts: NDArray[np.int64]
+    margin: FloatArray
+    flow: FloatArray
+    speed: FloatArray
+    rejected: int
+    reasons: dict[str, int]
+
+    @classmethod
+    def empty(cls, samples: int) -> _Kept:
+        return cls(np.zeros(len(VERDICTS), dtype=np.int64), np.empty(samples), np.empty(samples), np.empty(samples),
+                   0, {})
+
+    def add(self, offset: int, found: ChunkResult) -> None:
+        counts, margin, flow, speed, (rejected, reasons) = found
+        self.counts += counts
+        self.rejected += rejected
+        for reason, count in reasons.items():
+            self.reasons[reason] = self.reasons.get(reason, 0) + count
+        for kept, values in ((self.margin, margin), (self.flow, flow), (self.speed, speed)):
+            kept[offset:offset + len(values)] = values
+
+
+def judge_chunk(spec: DesignSpec, tolerances: Sequence[Tolerance], sampler: Sampler, seed: int, index: int, size: int,
+                block: FloatArray | None = None, rows: tuple[int, int] | None = None, fidelity: Fidelity = Fidelity.LINEAR,
+                override: tuple[str, float] | None = None, points: Sequence[int] | None = None,
+                ) -> list[ChunkResult]:
+    """The draws ``rows`` (default: all) of chunk ``index`` judged at the operating points
+    ``points`` (default: every one): per point the verdict counts (at ``fidelity``) and the
+    closed form's margin, lowest stable flow and speed of each draw, and the draws rejected as no
+    machine (how many, and per reason) and drawn again. ``block`` is those rows of a Latin
+    hypercube (``lhs``). A pure function of its arguments (what a cluster worker runs)."""
+    start, stop = rows if rows is not None else (0, size)
+    u = uniform_chunk(sampler, seed, index, stop, len(tolerances), block, start)
+    found = []
+    for point in range(len(spec.operating_points)) if points is None else points:
+        draws = _draws(spec, point, tolerances, override)(u, redraws(seed, index, start, stop, len(tolerances), point))
+        judged = draws.assessment
+        codes = judged.verdict_code.astype(np.int64)
+        if fidelity != "linear":
+            verdicts = _higher_fidelity(spec, draws.inputs, judged, fidelity)
+            codes = np.array([VERDICTS.index(v) for v in verdicts], dtype=np.int64)
+        counts = np.bincount(codes, minlength=len(VERDICTS))
+        found.append((counts, judged.margin, judged.lowest_stable_flow, judged.lowest_stable_speed,
+                      (draws.rejected, draws.reasons)))
+    return found
+
+
+def _higher_fidelity(spec: DesignSpec, inputs: Inputs, judged: CreepAssessment, fidelity: Fidelity) -> list[Verdict]:
+    """Each draw's verdict by the exact engine (``nonlinear``) or the discrete-piston model at
+    its worst breakaway angle (``piston``), as ``judge --fidelity`` gives it; a throttle load
+    through the numerical engine with the real throttle (:mod:`hydrocreep.engines.fidelity`)."""
+    from hydrocreep.engines.fidelity import STARTING, nonlinear_verdicts, piston_verdicts, throttle_verdict
+    from hydrocreep.model.design import point_of
+
+    linear = list(judged.verdicts())
+    transformer, fluid, conditions = inputs
+    if spec.load.type == "throttle":
+        return [v if v not in STARTING else throttle_verdict(
+                    point_of(transformer, k), point_of(fluid, k), point_of(conditions, k),
+                    spec.load.throttle_coefficient, fidelity == "piston")
+                for k, v in enumerate(linear)]
+    count = len(linear)
+    transformer, fluid, conditions = (_per_draw(item, count) for item in inputs)
+    if fidelity == "nonlinear":
+        return nonlinear_verdicts(transformer, fluid, conditions, linear, spec.load.cavitation_model)
+    return piston_verdicts(transformer, fluid, conditions, linear, spec.load.cavitation_model)[0]
+
+
+def _per_draw(item: Any, count: int) -> Any:
+    """An input whose array fields are broadcast to ``count`` draws (scalars stay)."""
+    return dataclasses.replace(item, **{
+        f.name: np.broadcast_to(np.asarray(getattr(item, f.name), dtype=float), (count,))
+        if getattr(item, f.name) is not None and np.ndim(getattr(item, f.name)) else getattr(item, f.name)
+        for f in dataclasses.fields(item)})
+
+
+def _quantiles(values: FloatArray) -> FloatArray:
+    """The :data:`QUANTILES` of the draws where ``values`` is defined (not NaN), reordering
+    ``values`` in place rather than copying it."""
+    defined = values.size - int(np.count_nonzero(np.isnan(values)))
+    if defined == 0:
+        return np.full(len(QUANTILES), np.nan)
+    if defined < values.size:
+        values.partition(defined)  # NaN sorts above inf: the defined values come first
+    # the empirical quantile (the smallest draw with at least the fraction q at or below it): a
+    # value some unit has, and defined where draws are infinite (an overdamped unit's margin),
+    # which interpolation between inf and inf is not
+    return np.quantile(values[:defined], QUANTILES, method="inverted_cdf", overwrite_input=True)
+
+
+def _located_draws(study: Callable[..., Any]) -> Callable[..., Any]:
+    """``study(spec, ...)`` with a :class:`DrawError` raised as a :class:`SpecError` that names
+    the file, line and field of the tolerance (a spec without a file: its path only)."""
+    import functools
+
+    @functools.wraps(study)
+    def located(spec: Any, *args: Any, **options: Any) -> Any:
+        from hydrocreep.specfile.coercion import as_loaded_spec
+        from hydrocreep.specfile.problems import SpecError
+
+        loaded = as_loaded_spec(spec)
+        try:
+            return study(loaded, *args, **options)
+        except DrawError as error:
+            raise SpecError([loaded.problem_at(error.where, error.message)]) from None
+
+    return located
+
+
+@_located_draws
+def uncertainty(spec: Any, *, samples: int = 10_000, seed: int = 0, sampler: Sampler | str = Sampler.RANDOM,
+                fidelity: Fidelity | str = Fidelity.LINEAR, sensitivity: bool = False, sensitivity_samples: int = 4_096,
+                map_chunks: Callable[..., Any] | None = None,
+                progress: Callable[[int, int], None] | None = None,
+                override: tuple[str, float] | None = None) -> UncertaintyStudy:
+    """The creep probability of every operating point of ``spec`` (anything
+    :func:`hydrocreep.specfile.coercion.as_loaded_spec` takes; a loaded spec's lines locate a point judge
+    cannot trust, which is refused) over its tolerances.
+
+    ``fidelity`` ``nonlinear`` or ``piston`` counts creep by each draw's verdict of that
+    fidelity (milliseconds a draw; the margin and lowest-stable quantiles stay the closed
+    form's), in work units of :data:`FIDELITY_BLOCK` draws of the same chunks, so the draws are
+    those of the linear study of the same seed.
+
+    ``map_chunks(function, arguments, progress)`` judges the chunks elsewhere (a cluster; see
+    :mod:`hydrocreep.studies.cluster`): ``function(*arguments[k])`` for every chunk k, the results in the
+    order of k; by default they are judged here. ``progress(done, total)`` is called as chunks
+    finish, and with ``sensitivity`` as each point's Sobol' indices are found after them (one
+    step a point, so that the count reaches its total only when the study is done).
+    """
+    from hydrocreep.specfile.coercion import as_loaded_spec
+
+    loaded = as_loaded_spec(spec)
+    spec = loaded.spec
+    tolerances = spec.tolerance_list()
+    if not tolerances:
+        raise InputError("the spec has no tolerances: add a 'tolerances:' section (see the README)")
+    nominal = None
+    if override is not None:  # a curve's value moves the point: it must still be a machine judge would trust
+        for k in range(len(spec.operating_points)):
+            validity = _nominal_validity(spec, k, override)
+            if not validity.all_valid:
+                _refuse_overflow(spec, k, loaded, f"with {override[0]} at {override[1]:.6g} (SI): {validity.message()}")
+    if override is None:
+        # the points as the spec gives them: one judge cannot trust is not studied either
+        from hydrocreep.specfile.problems import SpecError
+        from hydrocreep.specfile.trust import assessment_problems
+
+        nominal = assess(*spec.judge_inputs())
+        problems = assessment_problems(loaded, nominal, range(len(spec.operating_points)))
+        if problems:
+            raise SpecError(problems)
+    if sensitivity:
+        require_salib()
+        check_sensitivity_memory(sensitivity_samples, len(tolerances))
+    sampler = mode(Sampler, sampler, "sampler", "; got")
+    fidelity = mode(Fidelity, fidelity, "fidelity", "; got")
+    if samples < 1:
+        raise InputError(f"a study takes at least 1 sample; asked for {samples:,}")
+    if not 0 <= seed < 2**63:
+        raise InputError(f"the seed is a whole number from 0 to 2^63 - 1; got {seed}")
+    n_points = len(spec.operating_points)
+    step = CHUNK if fidelity == "linear" else FIDELITY_BLOCK
+    groups = point_groups(samples, n_points, len(tolerances), sampler, step, 1 if map_chunks is None else 2)
+    whole = latin_hypercube(seed, samples, len(tolerances)) if sampler == "lhs" else None
+    units = [(index, size, start, min(start + step, size)) for index, size in enumerate(chunk_sizes(samples))
+             for start in range(0, size, step)]
+    found: list[tuple[NDArray[np.int64], FloatArray, FloatArray, FloatArray, int, dict[str, int]]] = []
+    sobol_steps = n_points if sensitivity else 0
+    for number, group in enumerate(groups):
+        kept = [_Kept.empty(samples) for _ in group]
+        arguments = [(spec, tolerances, sampler, seed, index, size,
+                      None if whole is None else whole[index * CHUNK + start:index * CHUNK + stop],
+                      (start, stop), fidelity, override, group)
+                     for index, size, start, stop in units]
+        offsets = [index * CHUNK + start for index, _, start, _ in units]
+        done_before = number * len(units)
+        told = None if progress is None else (
+            lambda done, total, before=done_before: progress(before + done, len(groups) * total + sobol_steps))
+        if map_chunks is None:
+            results: Any = (judge_chunk(*unit) for unit in arguments)
+        else:
+            results = map_chunks(judge_chunk, arguments, told)
+        for done, (offset, unit_results) in enumerate(zip(offsets, results), start=1):
+            for point, point_results in zip(kept, unit_results):
+                point.add(offset, point_results)
+            if map_chunks is None and told is not None:
+                told(done, len(units))
+        del results
+        for point in kept:  # the quantiles sort the kept draws in place: no copy of them is made
+            found.append((point.counts, _quantiles(point.margin), _quantiles(point.flow), _quantiles(point.speed),
+                          point.rejected, dict(sorted(point.reasons.items()))))
+        del kept
+    if nominal is not None:
+        nominal_margin = nominal.margin
+    else:
+        nominal_margin = np.array([float(np.ravel(_draws(spec, k, [], override)(np.empty((1, 0))).assessment.margin)[0])
+                                   for k in range(n_points)])
+    points = []
+    for index, (point, (counts, margin, flow, speed, rejected, reasons)) in enumerate(zip(spec.operating_points, found)):
+        creeps = int(sum(counts[code] for code in _CREEP_CODES))
+        ranking: list[Sensitivity] | None = None
+        if sensitivity:
+            ranking, of = sobol_sensitivity(spec, index, tolerances, sensitivity_samples, seed, loaded)
+            if progress is not None:
+                progress(len(groups) * len(units) + index + 1, len(groups) * len(units) + sobol_steps)
+        points.append(PointUncertainty(
+            point=point.name,
+            samples=samples,
+            creeps=creeps,
+            creep_probability=creeps / samples,
+            creep_probability_interval=wilson_interval(creeps, samples),
+            verdict_counts={v: int(counts[k]) for k, v in enumerate(VERDICTS) if counts[k]},
+            margin_quantiles=margin,
+            lowest_stable_flow_quantiles=flow,
+            lowest_stable_speed_quantiles=speed,
+            nominal_margin=float(nominal_margin[index]),
+            sensitivity=ranking,
+            sensitivity_of=of if sensitivity else "margin",
+            rejected_draws=rejected,
+            rejection_reasons=reasons,
+        ))
+    return UncertaintyStudy(spec, tolerances, samples, seed, sampler, points, fidelity)
+
+
+# --- sensitivity ---------------------------------------------------------------------------------
+
+def require_salib() -> None:
+    """Raise an InputError saying how to install SALib unless it can be imported (checked
+    before a study starts, not after its draws)."""
+    import importlib.util
+
+    try:
+        found = importlib.util.find_spec("SALib") is not None
+    except ValueError:  # a module entry without a spec (a hidden module in a test)
+        found = False
+    if not found:
+        raise InputError("sensitivity indices need SALib: pip install 'hydrocreep[uncertainty]'")
+
+
+def sensitivity_bytes(samples: int, dimensions: int) -> int:
+    """The memory [bytes] the Sobol' indices of ``samples`` base draws of ``dimensions`` tolerances
+    take at most: SALib's bootstrap, or before it Saltelli's draws and their margins with the
+    chunk of them being judged."""
+    runs = samples * (dimensions + 2)
+    judging = 8 * (dimensions + 1) * runs + JUDGING_BYTES * min(CHUNK, runs)
+    return max(samples * _saltelli_bytes(dimensions), judging)
+
+
+def _saltelli_bytes(dimensions: int) -> int:
+    return _SALTELLI_BYTES + 10 * dimensions * (dimensions + 2)
+
+
+def check_sensitivity_memory(samples: int, dimensions: int) -> None:
+    """Refuse Sobol' indices that would take more than :data:`MEMORY_LIMIT`, with the base draws
+    that fit (checked before the study, not after its draws)."""
+    need = sensitivity_bytes(samples, dimensions)
+    if need > MEMORY_LIMIT:
+        fits = MEMORY_LIMIT // _saltelli_bytes(dimensions)
+        raise LimitError(f"the Sobol' indices of {samples:,} base draws of {dimensions} tolerances need "
+                         f"{need / 2**20:,.0f} MiB, more than their limit of {MEMORY_LIMIT / 2**20:,.0f} MiB: take at "
+                         f"most {fits:,} base draws")
+
+
+def sobol_indices(model: Callable[[FloatArray], FloatArray], names: Sequence[str], samples: int,
+                  seed: int) -> list[Sensitivity]:
+    """First-order and total Sobol' indices of ``model(u)`` (u: uniform numbers in (0, 1), one
+    column an input, mapped to the inputs' laws by the model itself), by SALib: Saltelli's
+    sampling (a scrambled Sobol' sequence, ``samples`` base draws, ``samples (d + 2)`` model runs)
+    and the estimators of Saltelli (2010) and Jansen (1999), with 95 % bootstrap intervals."""
+    try:
+        from SALib.analyze import sobol as analyze
+        from SALib.sample import sobol as sample
+    except ModuleNotFoundError:
+        raise InputError("sensitivity indices need SALib: pip install 'hydrocreep[uncertainty]'") from None
+    problem = {"num_vars": len(names), "names": list(names), "bounds": [[0.0, 1.0]] * len(names)}
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        u = sample.sample(problem, samples, calc_second_order=False, scramble=True, seed=seed)
+    u = np.clip(u, 1e-12, 1.0 - 1e-12)  # a Sobol' point may sit on the cube's face, where a normal's ppf is infinite
+    y = np.asarray(model(u), dtype=float)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        found = analyze.analyze(problem, y, calc_second_order=False, seed=seed, print_to_console=False)
+    return [Sensitivity(name, float(found["S1"][k]), float(found["ST"][k]), float(found["S1_conf"][k]),
+                        float(found["ST_conf"][k])) for k, name in enumerate(names)]
+
+
+def sobol_sensitivity(spec: DesignSpec, index: int, tolerances: Sequence[Tolerance], samples: int,
+                      seed: int, loaded: LoadedSpec | None = None) -> tuple[list[Sensitivity], str]:
+    """The indices of one point's margin Z/Z0 over its tolerances, ranked by the total index.
+    Where a draw has no finite margin (an overdamped unit's is infinite, a unit that never
+    breaks away has none) the indices are those of the creep indicator (1 creeps, 0 not).
+
+    The draws are judged :data:`CHUNK` at a time, and refused as the study's own are where a
+    model quantity overflows (:meth:`CreepAssessment.non_finite`), at the point's line of
+    ``loaded``: Saltelli's estimators combine each base draw with its d + 1 recombinations, so
+    leaving some draws out would not estimate the indices of the tolerances' laws at all."""
+    evaluate = _evaluator(spec, index, tolerances)
+    judged: list[tuple[FloatArray, NDArray[np.bool_]]] = []
+
+    def margin(u: FloatArray) -> FloatArray:
+        values, creeps, overflows = np.empty(len(u)), np.empty(len(u), dtype=bool), 0
+        for start in range(0, len(u), CHUNK):
+            part = evaluate(u[start:start + CHUNK])
+            overflows += int(np.count_nonzero(part.non_finite()))
+            values[start:start + CHUNK] = part.margin
+            creeps[start:start + CHUNK] = np.isin(part.verdict_code, _CREEP_CODES)
+        if overflows:
+            _refuse_overflow(spec, index, loaded, f"{overflows:,} of the {len(u):,} draws of the Sobol' indices give "
+                             "a model quantity that overflows (Saltelli's draws reach farther into the tails of the "
+                             "tolerances than the study's); narrow the tolerances")
+        judged.append((values, creeps))
+        return values
+
+    names = [t.name for t in tolerances]
+    found = sobol_indices(margin, names, samples, seed)
+    of = "margin"
+    margins, creeps = judged[-1]
+    if not np.all(np.isfinite(margins)):
+        of = "creep indicator"
+        indicator_values = creeps.astype(float)
+        if np.all(indicator_values == indicator_values[0]):  # no variance to share out
+            return [], "creep indicator (the same verdict at every draw)"
+
+        def indicator(u: FloatArray) -> FloatArray:  # the same draws (same seed and size): reuse them
+            return indicator_values
+        found = sobol_indices(indicator, names, samples, seed)
+    elif np.all(margins == margins[0]):
+        return [], "margin (the same at every draw)"
+    return sorted(found, key=lambda s: -s.total), of
+
+
+def _refuse_overflow(spec: DesignSpec, index: int, loaded: LoadedSpec | None, message: str) -> NoReturn:
+    """Raise the problem ``message`` of operating point ``index``: a located SpecError where the
+    spec was loaded from a file, an InputError naming the point otherwise."""
+    if loaded is None:
+        raise InputError(f"point {spec.operating_points[index].name!r}: {message}")
+    from hydrocreep.specfile.problems import SpecError, SpecProblem
+
+    file, line = loaded.point_location(index)
+    raise SpecError([SpecProblem(file, line, f"operating_points[{index}]", message)])
+
+
+@dataclass(frozen=True)
+class ProbabilityCurve:
+    """The creep probability of one operating point against one field's value (SI), every
+    value on the same draws."""
+
+    point: str
+    parameter: str
+    values: FloatArray
+    studies: list[PointUncertainty]
+    samples: int
+    seed: int
+    sampler: Sampler
+    fidelity: Fidelity
+    #: where the nominal design's verdict changes along the field (SI), located by a sweep of
+    #: the nominal spec over the same values (what ``sweep`` reports), for the plot's shading
+    boundaries: tuple[float, ...] = ()
+
+
+#: Most values a probability curve takes.
+MAX_CURVE_VALUES = 200
+
+
+def probability_curve(spec: Any, parameter: str, values: Sequence[float] | FloatArray, *, point: str | None = None,
+                      samples: int = 10_000, seed: int = 0, sampler: Sampler | str = Sampler.RANDOM,
+                      fidelity: Fidelity | str = Fidelity.LINEAR, map_chunks: Callable[..., Any] | None = None) -> ProbabilityCurve:
+    """The creep probability of ``point`` (default: the first) with the field ``parameter``
+    (a dotted path, as ``sweep`` takes, or ``temperature``) moved to each of ``values``; a
+    tolerance on that field is centred on each value. The same seed at every value: the curve's
+    steps are the field's effect, not the draws' noise."""
+    from hydrocreep.specfile.coercion import as_loaded_spec
+    from hydrocreep.specfile.loader import LoadedSpec
+    from hydrocreep.studies.sweep import parameter_of
+
+    sampler = mode(Sampler, sampler, "sampler", "; got")
+    fidelity = mode(Fidelity, fidelity, "fidelity", "; got")
+    loaded = as_loaded_spec(spec)
+    spec = loaded.spec
+    names = [p.name for p in spec.operating_points]
+    if point is not None and point not in names:
+        raise InputError(f"no operating point {point!r}; the spec has {', '.join(map(repr, names))}")
+    chosen = spec.operating_points[names.index(point) if point else 0]
+    found = parameter_of(parameter, spec, "draw a curve of")  # the temperature needs an oil that follows it
+    if found.field == "piston_count":
+        raise InputError("transformer.pistons takes whole numbers; a curve needs a continuous field")
+    if found.path == "fluid.viscosity" and spec.fluid.temperature_dependent:
+        raise InputError("the viscosity follows the oil temperature in this spec; draw the curve against "
+                         "temperature")
+    if found.field == "load_flow" and spec.load.type == "throttle":
+        raise InputError("with a throttle load the flow follows from the throttle; draw the curve against "
+                         "another field")
+    if not 2 <= len(values) <= MAX_CURVE_VALUES:
+        raise LimitError(f"a curve takes 2 to {MAX_CURVE_VALUES} values; got {len(values)}")
+    # the one point, with the spec's lines (a tolerance stands where it stood)
+    one = LoadedSpec(loaded.path, spec.model_copy(update={"operating_points": [chosen]}), loaded.source)
+    studies = [uncertainty(one, samples=samples, seed=seed, sampler=sampler, fidelity=fidelity, map_chunks=map_chunks,
+                           override=(parameter, float(v))).points[0] for v in values]
+    from hydrocreep.studies.sweep import PARAMETERS, SweepAxis, run_sweep
+
+    axis = SweepAxis(PARAMETERS[parameter], np.sort(np.asarray(values, dtype=float)))
+    located = tuple(float(b.value) for b in run_sweep(one, (axis,), point=chosen.name).boundaries())
+    return ProbabilityCurve(chosen.name, parameter, np.asarray(values, dtype=float), studies, samples, seed, sampler,
+                            fidelity, located)
+
+
+class _CallableModule(types.ModuleType):
+    """This module, callable as :func:`uncertainty`: ``hydrocreep.uncertainty(spec)`` is the
+    study whether or not the module was imported before (importing it makes the package's
+    attribute the module)."""
+
+    def __call__(self, spec: Any, **options: Any) -> UncertaintyStudy:
+        return uncertainty(spec, **options)
+
+
+sys.modules[__name__].__class__ = _CallableModule
