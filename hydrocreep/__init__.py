@@ -9,9 +9,9 @@ a mapping as a spec file holds it, or the SI design objects::
 
     >>> import hydrocreep
     >>> judged = hydrocreep.judge("configs/prototype.yaml")                        # doctest: +SKIP
-    >>> rating = hydrocreep.nameplate_rating("configs/prototype.yaml")             # doctest: +SKIP
-    >>> sweep = hydrocreep.run_sweep("configs/prototype.yaml", {"load_flow": "10..50 L/min"})  # doctest: +SKIP
-    >>> run = hydrocreep.run_simulation("configs/prototype.yaml", point="rated", duration=0.5)  # doctest: +SKIP
+    >>> rating = hydrocreep.nameplate("configs/prototype.yaml")                    # doctest: +SKIP
+    >>> sweep = hydrocreep.sweep("configs/prototype.yaml", {"load_flow": "10..50 L/min"})  # doctest: +SKIP
+    >>> run = hydrocreep.simulate("configs/prototype.yaml", point="rated", duration=0.5)  # doctest: +SKIP
     >>> study = hydrocreep.uncertainty("configs/prototype-tolerances.yaml", samples=2_000)  # doctest: +SKIP
     >>> fitted = hydrocreep.fit("configs/prototype.yaml", "docs/rig/prototype-low-flow-synthetic.csv", "J",  # doctest: +SKIP
     ...                         breakaway_time=0.05)
@@ -44,9 +44,12 @@ __all__ = [
     "judge_paths",
     "load_spec",
     "log_creep_threshold",
+    "nameplate",
     "nameplate_rating",
     "run_simulation",
     "run_sweep",
+    "simulate",
+    "sweep",
     "uncertainty",
 ]
 
@@ -61,40 +64,44 @@ _LAZY = {
     "log_creep_threshold": "hydrocreep.model.creep",
     "load_spec": "hydrocreep.specfile.loader",
     "SpecError": "hydrocreep.specfile.problems",
-    "judge": "hydrocreep.gate.judge",
+    "judge": "hydrocreep.api",
     "judge_paths": "hydrocreep.gate.judge",
-    "run_sweep": "hydrocreep.studies.sweep",
-    "nameplate_rating": "hydrocreep.studies.nameplate",
-    "run_simulation": "hydrocreep.studies.simulate",
-    "fit": "hydrocreep.studies.fit",
+    "sweep": "hydrocreep.api",
+    "nameplate": "hydrocreep.api",
+    "simulate": "hydrocreep.api",
+    "uncertainty": "hydrocreep.api",
+    "fit": "hydrocreep.api",
+    "run_sweep": "hydrocreep.api",
+    "nameplate_rating": "hydrocreep.api",
+    "run_simulation": "hydrocreep.api",
     "HydrocreepError": "hydrocreep.errors",
 }
 
 if TYPE_CHECKING:
-    from hydrocreep.api import assess
+    from hydrocreep.api import (
+        assess,
+        fit,
+        judge,
+        nameplate,
+        nameplate_rating,
+        run_simulation,
+        run_sweep,
+        simulate,
+        sweep,
+        uncertainty,
+    )
     from hydrocreep.errors import HydrocreepError
-    from hydrocreep.gate.judge import judge, judge_paths
+    from hydrocreep.gate.judge import judge_paths
     from hydrocreep.model.assessment import CreepAssessment, Verdict
     from hydrocreep.model.creep import creep_threshold, log_creep_threshold
     from hydrocreep.model.design import Fluid, OperatingConditions, Transformer
     from hydrocreep.specfile.loader import load_spec
     from hydrocreep.specfile.problems import SpecError
-    from hydrocreep.studies.fit import fit
-    from hydrocreep.studies.nameplate import nameplate_rating
-    from hydrocreep.studies.simulate import run_simulation
-    from hydrocreep.studies.sweep import run_sweep
-    from hydrocreep.studies.uncertainty import uncertainty
 
 
 def __getattr__(name: str) -> Any:
     import importlib
 
-    if name == "uncertainty":
-        # the module of that name, callable as its study (importing it makes the package's
-        # attribute the module, so the function could not stay there)
-        value = importlib.import_module("hydrocreep.studies.uncertainty")
-        globals()[name] = value
-        return value
     module = _LAZY.get(name)
     if module is None:
         raise AttributeError(f"module 'hydrocreep' has no attribute {name!r}")

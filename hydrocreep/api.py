@@ -1,16 +1,61 @@
-"""The library's entry points that take SI design objects, checked as a spec is checked."""
+"""The library's face for a notebook: the commands as functions, whose results show themselves.
+
+Each function runs the study of the command it is named after and returns its result as the
+study made it, with three things a notebook wants added: a one-line ``repr``, a pandas
+``to_dataframe()`` and, where the result has a figure, ``plot(path)``. Those come from the
+report layer (:mod:`hydrocreep.report.dataframes`, :mod:`hydrocreep.report.plots`), which the
+studies and the gate never import: this module stands above both, so the results of the lower
+layers stay plain data, and a command pays for neither pandas nor matplotlib.
+
+:func:`assess` takes the SI design objects, checked as a spec is checked.
+"""
 
 from __future__ import annotations
 
-from typing import Any
+import functools
+import os
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any, TypeVar
 
 from hydrocreep.errors import InputError
+from hydrocreep.gate.judge import DesignJudgement
+from hydrocreep.gate.judge import judge as _judge
 from hydrocreep.model.assessment import CreepAssessment
 from hydrocreep.model.assessment import assess as _assess
 from hydrocreep.model.design import Fluid, OperatingConditions, Transformer
 from hydrocreep.model.validity import check_assessment, require_valid
+from hydrocreep.studies.fit import FitResult
+from hydrocreep.studies.fit import fit as _fit
+from hydrocreep.studies.nameplate import Rating
+from hydrocreep.studies.nameplate import nameplate_rating as _nameplate_rating
+from hydrocreep.studies.simulate import SimulationRun
+from hydrocreep.studies.simulate import run_simulation as _run_simulation
+from hydrocreep.studies.sweep import Sweep
+from hydrocreep.studies.sweep import run_sweep as _run_sweep
+from hydrocreep.studies.uncertainty import UncertaintyStudy
+from hydrocreep.studies.uncertainty import uncertainty as _uncertainty
 
-__all__ = ["assess"]
+__all__ = [
+    "FitSummary",
+    "JudgedDesign",
+    "NameplateResult",
+    "SimulationResult",
+    "SweepResult",
+    "UncertaintyResult",
+    "assess",
+    "fit",
+    "judge",
+    "nameplate",
+    "nameplate_rating",
+    "run_simulation",
+    "run_sweep",
+    "simulate",
+    "sweep",
+    "uncertainty",
+]
+
+_Result = TypeVar("_Result")
 
 
 def assess(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions, **options: Any) -> CreepAssessment:
@@ -25,3 +70,162 @@ def assess(transformer: Transformer, fluid: Fluid, conditions: OperatingConditio
     if not trusted.all_valid:
         raise InputError(f"no trustworthy result: {trusted.message()}")
     return result
+
+
+def _figure_path(path: str | os.PathLike[str]) -> Path:
+    """``path`` as a Path, once matplotlib is known to be there (hydrocreep[plot])."""
+    from hydrocreep.report.plots import require_matplotlib
+
+    target = Path(path)
+    require_matplotlib(target)
+    return target
+
+
+class JudgedDesign(DesignJudgement):
+    """A judged design (:class:`hydrocreep.gate.judge.DesignJudgement`) in a notebook."""
+
+    def __repr__(self) -> str:
+        from hydrocreep.report.dataframes import judgement_repr
+
+        return judgement_repr(self)
+
+    def to_dataframe(self) -> Any:
+        """The points as a pandas DataFrame (:func:`hydrocreep.report.dataframes.judgement_frame`)."""
+        from hydrocreep.report.dataframes import judgement_frame
+
+        return judgement_frame(self)
+
+    def plot(self, path: str | os.PathLike[str]) -> None:
+        """The critical line Z0(zeta) with the design's points (Fig. 8) to ``path`` (.png, .svg,
+        .pdf; needs hydrocreep[plot])."""
+        from hydrocreep.report.plots import plot_critical_line
+
+        plot_critical_line(_figure_path(path), self)
+
+
+class SweepResult(Sweep):
+    """A sweep (:class:`hydrocreep.studies.sweep.Sweep`) in a notebook."""
+
+    def __repr__(self) -> str:
+        from hydrocreep.report.dataframes import sweep_repr
+
+        return sweep_repr(self)
+
+    def to_dataframe(self) -> Any:
+        """The grid as a pandas DataFrame (:func:`hydrocreep.report.dataframes.sweep_frame`)."""
+        from hydrocreep.report.dataframes import sweep_frame
+
+        return sweep_frame(self)
+
+    def plot(self, path: str | os.PathLike[str]) -> None:
+        """Z and Z0 against the swept field (1-D) or the creep map (2-D) to ``path`` (.png,
+        .svg, .pdf; needs hydrocreep[plot])."""
+        from hydrocreep.report.plots import plot_creep_map, plot_sweep
+
+        target = _figure_path(path)
+        (plot_sweep if len(self.axes) == 1 else plot_creep_map)(self, target)
+
+
+class NameplateResult(Rating):
+    """A nameplate rating (:class:`hydrocreep.studies.nameplate.Rating`) in a notebook."""
+
+    def __repr__(self) -> str:
+        from hydrocreep.report.dataframes import rating_repr
+
+        return rating_repr(self)
+
+    def to_dataframe(self) -> Any:
+        """The per-angle table as a pandas DataFrame (:func:`hydrocreep.report.dataframes.rating_frame`)."""
+        from hydrocreep.report.dataframes import rating_frame
+
+        return rating_frame(self)
+
+
+class SimulationResult(SimulationRun):
+    """A simulated response (:class:`hydrocreep.studies.simulate.SimulationRun`) in a notebook."""
+
+    def __repr__(self) -> str:
+        from hydrocreep.report.dataframes import run_repr
+
+        return run_repr(self)
+
+    def to_dataframe(self) -> Any:
+        """The trace as a pandas DataFrame indexed by time (:func:`hydrocreep.report.dataframes.run_frame`)."""
+        from hydrocreep.report.dataframes import run_frame
+
+        return run_frame(self)
+
+    def plot(self, path: str | os.PathLike[str], design: str = "") -> None:
+        """Speed and load pressure against time to ``path`` (.png, .svg, .pdf; needs
+        hydrocreep[plot])."""
+        from hydrocreep.report.plots import plot_simulation
+
+        plot_simulation(self, design, _figure_path(path))
+
+
+class UncertaintyResult(UncertaintyStudy):
+    """A tolerance study (:class:`hydrocreep.studies.uncertainty.UncertaintyStudy`) in a notebook."""
+
+    def __repr__(self) -> str:
+        from hydrocreep.report.dataframes import study_repr
+
+        return study_repr(self)
+
+    def to_dataframe(self) -> Any:
+        """The points as a pandas DataFrame (:func:`hydrocreep.report.dataframes.study_frame`)."""
+        from hydrocreep.report.dataframes import study_frame
+
+        return study_frame(self)
+
+    def plot(self, path: str | os.PathLike[str]) -> None:
+        """The Sobol' indices of each point (a study run with ``sensitivity=True``) to ``path``
+        (.png, .svg, .pdf; needs hydrocreep[plot])."""
+        from hydrocreep.report.plots import plot_sensitivity
+
+        plot_sensitivity(self, _figure_path(path))
+
+
+class FitSummary(FitResult):
+    """A rig fit (:class:`hydrocreep.studies.fit.FitResult`) in a notebook."""
+
+    def __repr__(self) -> str:
+        from hydrocreep.report.dataframes import fit_repr
+
+        return fit_repr(self)
+
+    def to_dataframe(self) -> Any:
+        """The parameters as a pandas DataFrame (:func:`hydrocreep.report.dataframes.fit_frame`)."""
+        from hydrocreep.report.dataframes import fit_frame
+
+        return fit_frame(self)
+
+
+def _shown_as(name: str, face: type[_Result], study: Callable[..., Any]) -> Callable[..., _Result]:
+    """``study`` as the entry point ``name``, returning its result as ``face``, a subclass that
+    only adds how it shows.
+
+    The result's fields are taken over as they are (``face`` adds no field, so the result's
+    state is the whole of the new one's; nothing is computed again)."""
+
+    @functools.wraps(study)
+    def shown(*args: Any, **options: Any) -> _Result:
+        result = study(*args, **options)
+        presented: _Result = object.__new__(face)
+        vars(presented).update(vars(result))
+        return presented
+
+    shown.__name__ = shown.__qualname__ = name
+    return shown
+
+
+judge = _shown_as("judge", JudgedDesign, _judge)
+sweep = _shown_as("sweep", SweepResult, _run_sweep)
+nameplate = _shown_as("nameplate", NameplateResult, _nameplate_rating)
+simulate = _shown_as("simulate", SimulationResult, _run_simulation)
+uncertainty = _shown_as("uncertainty", UncertaintyResult, _uncertainty)
+fit = _shown_as("fit", FitSummary, _fit)
+
+# the names of the first releases, kept
+run_sweep = sweep
+nameplate_rating = nameplate
+run_simulation = simulate

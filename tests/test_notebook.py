@@ -88,11 +88,27 @@ def test_plot_writes_the_figure(tmp_path) -> None:
     assert target.read_bytes().startswith(b"\x89PNG")
 
 
-def test_uncertainty_is_callable_whether_or_not_its_module_was_imported() -> None:
+def test_the_entry_points_are_functions_named_as_the_commands_whether_or_not_their_modules_were_imported() -> None:
+    import types
+
     import hydrocreep.studies.uncertainty as module
 
-    assert callable(hydrocreep.uncertainty) and hydrocreep.uncertainty is module
-    assert module.uncertainty is not module and callable(module.uncertainty)
+    for name in ("judge", "sweep", "nameplate", "simulate", "uncertainty", "fit"):
+        entry = getattr(hydrocreep, name)
+        assert isinstance(entry, types.FunctionType) and entry.__name__ == name
+    assert hydrocreep.uncertainty.__wrapped__ is module.uncertainty   # the study itself, its signature shown
+    assert (hydrocreep.run_sweep, hydrocreep.nameplate_rating, hydrocreep.run_simulation) == (
+        hydrocreep.sweep, hydrocreep.nameplate, hydrocreep.simulate)   # the first releases' names, kept
+
+
+def test_the_studies_results_are_plain_data_and_the_notebook_adds_how_they_show() -> None:
+    from hydrocreep.gate.judge import DesignJudgement, judge
+
+    plain = judge(str(PROTOTYPE))
+    shown = hydrocreep.judge(str(PROTOTYPE))
+    assert not hasattr(plain, "to_dataframe") and isinstance(shown, DesignJudgement)
+    assert shown.all_passed == plain.all_passed and shown.assessment.margin.tobytes() == plain.assessment.margin.tobytes()
+    assert "low-flow creeps" in repr(shown) and "low-flow creeps" not in repr(plain)
 
 
 @pytest.mark.slow

@@ -393,7 +393,7 @@ def test_a_parameter_at_a_bound_has_no_standard_error_and_is_not_identifiable() 
 
 
 def test_write_refuses_a_fitted_spec_that_judge_would_reject(tmp_path: Path) -> None:
-    from hydrocreep.studies.fit import fitted_spec_problems
+    from hydrocreep.gate.fitted_spec import fitted_spec_problems
 
     text = (CONFIGS / "prototype.yaml").read_text()
     assert fitted_spec_problems(text, str(tmp_path / "fitted.yaml")) == []

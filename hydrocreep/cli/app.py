@@ -1002,9 +1002,10 @@ def fit(
     import datetime
 
     from hydrocreep.errors import InputError
+    from hydrocreep.gate.fitted_spec import fitted_spec_problems
     from hydrocreep.report.outputs import check_outputs
     from hydrocreep.report.rig import fit_renderables, render_fit_json
-    from hydrocreep.studies.fit import fit_runs, fitted_spec_problems, fitted_spec_text
+    from hydrocreep.studies.fit import fit_runs, fitted_spec_text
     from hydrocreep.studies.rig import read_run, read_run_list
 
     loaded = _load(spec)

@@ -101,27 +101,6 @@ class DesignJudgement:
         """Whether point ``index`` survives the gate's step down (True without one)."""
         return self.step_down_gate is None or bool(self.step_down_gate.passed[index])
 
-    def __repr__(self) -> str:
-        from hydrocreep.report.dataframes import judgement_repr
-
-        return judgement_repr(self)
-
-    def to_dataframe(self) -> Any:
-        """The points as a pandas DataFrame (:func:`hydrocreep.report.dataframes.judgement_frame`)."""
-        from hydrocreep.report.dataframes import judgement_frame
-
-        return judgement_frame(self)
-
-    def plot(self, path: str | os.PathLike[str]) -> None:
-        """The critical line Z0(zeta) with the design's points (Fig. 8) to ``path`` (.png, .svg,
-        .pdf; needs hydrocreep[plot])."""
-        from pathlib import Path
-
-        from hydrocreep.report.plots import plot_critical_line, require_matplotlib
-
-        require_matplotlib(Path(path))
-        plot_critical_line(Path(path), self)
-
     @functools.cached_property
     def load_flows(self) -> np.ndarray:
         """Each point's load flow [m^3/s] (the spec's :meth:`load_flows`, computed once: the
@@ -333,7 +312,6 @@ def find_spec_files(
                 seen.add(key)
                 files.append(candidate)
     return files, problems
-
 
 
 def _speed_ripples(loaded: Sequence[LoadedSpec], counts: Sequence[int], transformer: Transformer, fluid: Fluid,

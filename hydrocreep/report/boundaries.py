@@ -2,23 +2,30 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING
 
 from hydrocreep.model.assessment import Verdict
+from hydrocreep.report.display import significant
 
-# hydrocreep.studies.sweep.Boundary, by name only: the sweep's plot reaches this module
-Boundary = Any
+if TYPE_CHECKING:
+    from hydrocreep.studies.sweep import Boundary, SweepAxis
 
-__all__ = ["boundary_text"]
+__all__ = ["axis_value_text", "boundary_text"]
+
+
+def axis_value_text(axis: SweepAxis, value: float, unit: bool = True) -> str:
+    """``value`` (SI) of a swept field in its display unit, with the unit unless ``unit`` is False."""
+    unit_text = f" {axis.parameter.display_unit}" if axis.parameter.display_unit and unit else ""
+    return f"{significant(float(axis.to_display(value)), 5)}{unit_text}"
 
 
 def boundary_text(boundary: Boundary, with_second: bool = True) -> str:
     """A verdict change as a sentence: ``creeps below load_flow = 31.072 L/min``."""
-    at = f"{boundary.axis.parameter.path} = {boundary.axis.format(boundary.value)}"
+    at = f"{boundary.axis.parameter.path} = {axis_value_text(boundary.axis, boundary.value)}"
     if {boundary.below, boundary.above} == {Verdict.CREEPS, Verdict.STABLE}:
         sentence = f"creeps {'below' if boundary.below is Verdict.CREEPS else 'above'} {at}"
     else:
         sentence = f"{boundary.below.value} below, {boundary.above.value} above {at}"
     if with_second and boundary.value2 is not None and boundary.axis2 is not None:
-        sentence += f" (at {boundary.axis2.parameter.path} = {boundary.axis2.format(boundary.value2)})"
+        sentence += f" (at {boundary.axis2.parameter.path} = {axis_value_text(boundary.axis2, boundary.value2)})"
     return sentence

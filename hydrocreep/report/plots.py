@@ -15,17 +15,17 @@ the design; the gate is drawn wherever a margin or a probability is (its artist'
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from hydrocreep.errors import HydrocreepError
 from hydrocreep.model.assessment import Verdict
+from hydrocreep.report.boundaries import axis_value_text
 
-# The results drawn here, by name only: their modules import this one (for their plot method),
-# so importing them back, even for type checking, would tie both ways.
-Rating = Any   # hydrocreep.studies.nameplate.Rating
-Sweep = Any    # hydrocreep.studies.sweep.Sweep
+if TYPE_CHECKING:
+    from hydrocreep.studies.nameplate import Rating
+    from hydrocreep.studies.sweep import Sweep
 
 __all__ = [
     "PlotUnavailable",
@@ -235,7 +235,7 @@ def _mark_spec_value(axes: Any, sweep: Sweep, axis: Any) -> None:
     value = _spec_value(sweep.spec, sweep.point, axis.parameter)
     if value is not None:
         axes.axvline(float(axis.to_display(value)), color=PALETTE["black"], linestyle=":", linewidth=1.2,
-                     gid="spec-value", label=f"the spec's value: {axis.format(value)}")
+                     gid="spec-value", label=f"the spec's value: {axis_value_text(axis, value)}")
 
 
 def located_intervals(x: Any, flags: Any, boundaries: Any) -> list[tuple[float, float]]:
@@ -349,7 +349,7 @@ def plot_creep_map(sweep: Sweep, path: Path) -> None:
     if at_x is not None and at_y is not None:
         handles.append(axes.scatter([float(first.to_display(at_x))], [float(second.to_display(at_y))],
                                     marker="P", s=90, color=PALETTE["black"], zorder=4, gid="spec-value"))
-        labels.append(f"the spec: {first.format(at_x)}, {second.format(at_y)}")
+        labels.append(f"the spec: {axis_value_text(first, at_x)}, {axis_value_text(second, at_y)}")
     axes.legend(handles, labels, fontsize=8, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0)
     if first.log:
         axes.set_xscale("log")

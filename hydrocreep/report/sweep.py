@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 
 from hydrocreep.model.assessment import VERDICTS, Verdict
-from hydrocreep.report.boundaries import boundary_text
+from hydrocreep.report.boundaries import axis_value_text, boundary_text
 from hydrocreep.report.decimals import decimal_columns
 from hydrocreep.report.display import json_number, litres_per_minute, rpm, significant
 from hydrocreep.report.envelope import render_envelope
@@ -194,7 +194,7 @@ def sweep_table(sweep: Sweep) -> Any:
         caption = (f"{len(shown)} of {len(first.values)} values shown; --csv or --format json for all"
                    if len(shown) < len(first.values) else None)
         columns: dict[str, Column] = {
-            "value": (_stacked_label(first), True, [first.format(first.values[k], unit=False) for k in shown]),
+            "value": (_stacked_label(first), True, [axis_value_text(first, first.values[k], unit=False) for k in shown]),
             "zeta": ("ζ", True, [significant(float(a.damping_ratio[k])) for k in shown]),
             "Z": ("Z", True, [significant(float(a.creep_index[k])) for k in shown]),
             "Z0": ("Z₀", True, [significant(float(a.creep_threshold[k])) for k in shown]),
@@ -221,7 +221,7 @@ def sweep_table(sweep: Sweep) -> Any:
         column = a.verdict_code[:, j]
         stable = int(np.count_nonzero(column == VERDICTS.index(Verdict.STABLE)))
         creeps = int(np.count_nonzero(column == VERDICTS.index(Verdict.CREEPS)))
-        table.add_row(second.format(second.values[j]), "; ".join(by_row.get(j, [])) or "none",
+        table.add_row(axis_value_text(second, second.values[j]), "; ".join(by_row.get(j, [])) or "none",
                       str(stable), str(creeps), str(column.size - stable - creeps))
     if len(shown) < len(second.values):
         table.caption = f"{len(shown)} of {len(second.values)} rows shown; --csv or --format json for all"

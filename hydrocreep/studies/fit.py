@@ -33,7 +33,6 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hydrocreep.errors import InputError
-from hydrocreep.model.assessment import Verdict
 from hydrocreep.model.modes import Cavitation, mode
 from hydrocreep.model.parameters import BY_PATH, with_role
 from hydrocreep.specfile.models import DesignSpec
@@ -46,7 +45,6 @@ __all__ = [
     "FitResult",
     "fit",
     "fit_runs",
-    "fitted_spec_problems",
     "noise_level",
     "parameter_path",
 ]
@@ -103,17 +101,6 @@ class FitResult:
     #: of the residual against it
     noise: float = math.nan
     reduced_chi_square: float = math.nan
-
-    def __repr__(self) -> str:
-        from hydrocreep.report.dataframes import fit_repr
-
-        return fit_repr(self)
-
-    def to_dataframe(self) -> Any:
-        """The parameters as a pandas DataFrame (:func:`hydrocreep.report.dataframes.fit_frame`)."""
-        from hydrocreep.report.dataframes import fit_frame
-
-        return fit_frame(self)
 
     @property
     def describes_runs(self) -> bool:
@@ -312,27 +299,6 @@ def fitted_spec_text(text: str, result: FitResult, files: Sequence[str], date: s
         note = f"fitted to {', '.join(files)} on {date}, standard error {error:.2g}{'' if unit == '1' else ' ' + unit}"
         replacements[path] = Replacement(shown, note)
     return replace_values(text, replacements)
-
-
-def fitted_spec_problems(text: str, file: str, extends_root: str | None = None) -> list[str]:
-    """Why ``judge`` would reject the fitted spec ``text`` (to be written as ``file``): it does not
-    validate, or a point has no start-up to judge (``invalid-friction``, ``no-breakaway``) or no
-    trustworthy verdict; [] when it would judge it."""
-    from hydrocreep.gate.judge import judge_specs, point_problems
-    from hydrocreep.specfile.loader import parse_spec
-    from hydrocreep.specfile.problems import SpecError
-
-    try:
-        loaded = parse_spec(text, file, extends_root)
-    except SpecError as error:
-        return [str(problem) for problem in error.problems]
-    design = judge_specs([loaded], advise=None, probability=False)[0]
-    found = [str(problem) for problem in point_problems(design)]
-    for index, point in enumerate(loaded.spec.operating_points):
-        verdict = design.verdict_of(index)
-        if verdict in (Verdict.INVALID_FRICTION, Verdict.NO_BREAKAWAY):
-            found.append(f"{file}: operating point {point.name!r} would be {verdict} with the fitted values")
-    return found
 
 
 def fit(spec: Any, runs: str | os.PathLike[str] | MeasuredRun | Sequence[str | os.PathLike[str] | MeasuredRun],

@@ -154,17 +154,6 @@ class Rating:
     #: stays within ``rating.max_speed_ripple`` (:class:`hydrocreep.engines.smoothness.SmoothRunning`)
     smooth: Any = None
 
-    def __repr__(self) -> str:
-        from hydrocreep.report.dataframes import rating_repr
-
-        return rating_repr(self)
-
-    def to_dataframe(self) -> Any:
-        """The per-angle table as a pandas DataFrame (:func:`hydrocreep.report.dataframes.rating_frame`)."""
-        from hydrocreep.report.dataframes import rating_frame
-
-        return rating_frame(self)
-
 
 def breakaway_supply_pressure(transformer: Transformer, swash_angle: FloatArray) -> FloatArray:
     """Supply pressure at which the resting rotor breaks away, ``2 pi T_s / |V_A|`` [Pa]."""
@@ -318,7 +307,6 @@ def nameplate_rating(
         rows=table,
         breakaway_curve=(dense, breakaway_supply_pressure(transformer, dense)),
     )
-
 
 
 def _smooth_running(spec: DesignSpec, transformer: Transformer, ranges: RatingRanges) -> Any:

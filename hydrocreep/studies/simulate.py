@@ -18,7 +18,6 @@ from __future__ import annotations
 
 import dataclasses
 import math
-import os
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any, NamedTuple
@@ -126,27 +125,6 @@ class SimulationRun:
     def cavity_volume(self) -> FloatArray:
         """The void the load drew, V_c [m^3] (0 outside a cavity)."""
         return self.trace.cavity_volume
-
-    def __repr__(self) -> str:
-        from hydrocreep.report.dataframes import run_repr
-
-        return run_repr(self)
-
-    def to_dataframe(self) -> Any:
-        """The trace as a pandas DataFrame indexed by time (:func:`hydrocreep.report.dataframes.run_frame`)."""
-        from hydrocreep.report.dataframes import run_frame
-
-        return run_frame(self)
-
-    def plot(self, path: str | os.PathLike[str], design: str = "") -> None:
-        """Speed and load pressure against time to ``path`` (.png, .svg, .pdf; needs
-        hydrocreep[plot])."""
-        from pathlib import Path
-
-        from hydrocreep.report.plots import plot_simulation, require_matplotlib
-
-        require_matplotlib(Path(path))
-        plot_simulation(self, design, Path(path))
 
 
 def step_metrics(time: FloatArray, speed: FloatArray, steady: float) -> tuple[float, float, float, float]:

@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import dataclasses
 import math
-import os
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -88,13 +87,6 @@ class SweepAxis:
         unit = f" [{self.parameter.display_unit}]" if self.parameter.display_unit else " [-]"
         return f"{self.parameter.path}{unit}"
 
-    def format(self, value: float, unit: bool = True) -> str:
-        """``value`` (SI) in the display unit, with the unit unless ``unit`` is False."""
-        from hydrocreep.report.display import significant
-
-        unit_text = f" {self.parameter.display_unit}" if self.parameter.display_unit and unit else ""
-        return f"{significant(float(self.to_display(value)), 5)}{unit_text}"
-
 
 @dataclass(frozen=True)
 class Boundary:
@@ -109,7 +101,6 @@ class Boundary:
     axis2: SweepAxis | None = None
 
 
-
 @dataclass(frozen=True)
 class Sweep:
     """Assessment over the grid of the axes: shape ``(n,)`` or ``(n, m)``."""
@@ -122,27 +113,6 @@ class Sweep:
 
     def boundaries(self) -> tuple[Boundary, ...]:
         return self.found
-
-    def __repr__(self) -> str:
-        from hydrocreep.report.dataframes import sweep_repr
-
-        return sweep_repr(self)
-
-    def to_dataframe(self) -> Any:
-        """The grid as a pandas DataFrame (:func:`hydrocreep.report.dataframes.sweep_frame`)."""
-        from hydrocreep.report.dataframes import sweep_frame
-
-        return sweep_frame(self)
-
-    def plot(self, path: str | os.PathLike[str]) -> None:
-        """Z and Z0 against the swept field (1-D) or the creep map (2-D) to ``path`` (.png,
-        .svg, .pdf; needs hydrocreep[plot])."""
-        from pathlib import Path
-
-        from hydrocreep.report.plots import plot_creep_map, plot_sweep, require_matplotlib
-
-        require_matplotlib(Path(path))
-        (plot_sweep if len(self.axes) == 1 else plot_creep_map)(self, Path(path))
 
 
 def solver_inputs(spec: DesignSpec, point_index: int) -> tuple[Transformer, Fluid, OperatingConditions]:

@@ -32,9 +32,6 @@ from __future__ import annotations
 
 import dataclasses
 import math
-import os
-import sys
-import types
 import warnings
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -157,27 +154,6 @@ class UncertaintyStudy:
     def quantiles(self) -> tuple[float, ...]:
         """The levels of the quantile arrays of each point (:data:`QUANTILES`)."""
         return QUANTILES
-
-    def __repr__(self) -> str:
-        from hydrocreep.report.dataframes import study_repr
-
-        return study_repr(self)
-
-    def to_dataframe(self) -> Any:
-        """The points as a pandas DataFrame (:func:`hydrocreep.report.dataframes.study_frame`)."""
-        from hydrocreep.report.dataframes import study_frame
-
-        return study_frame(self)
-
-    def plot(self, path: str | os.PathLike[str]) -> None:
-        """The Sobol' indices of each point (a study run with ``sensitivity=True``) to ``path``
-        (.png, .svg, .pdf; needs hydrocreep[plot])."""
-        from pathlib import Path
-
-        from hydrocreep.report.plots import plot_sensitivity, require_matplotlib
-
-        require_matplotlib(Path(path))
-        plot_sensitivity(self, Path(path))
 
 
 def chunk_sizes(samples: int) -> list[int]:
@@ -880,14 +856,3 @@ def probability_curve(spec: Any, parameter: str, values: Sequence[float] | Float
     return ProbabilityCurve(chosen.name, parameter, np.asarray(values, dtype=float), studies, samples, seed, sampler,
                             fidelity, located)
 
-
-class _CallableModule(types.ModuleType):
-    """This module, callable as :func:`uncertainty`: ``hydrocreep.uncertainty(spec)`` is the
-    study whether or not the module was imported before (importing it makes the package's
-    attribute the module)."""
-
-    def __call__(self, spec: Any, **options: Any) -> UncertaintyStudy:
-        return uncertainty(spec, **options)
-
-
-sys.modules[__name__].__class__ = _CallableModule

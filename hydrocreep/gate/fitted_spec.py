@@ -1,0 +1,27 @@
+"""The gate's word on a spec that ``fit --write`` is about to write: would ``judge`` take it?"""
+
+from __future__ import annotations
+
+from hydrocreep.gate.judge import judge_specs, point_problems
+from hydrocreep.model.assessment import Verdict
+from hydrocreep.specfile.loader import parse_spec
+from hydrocreep.specfile.problems import SpecError
+
+__all__ = ["fitted_spec_problems"]
+
+
+def fitted_spec_problems(text: str, file: str, extends_root: str | None = None) -> list[str]:
+    """Why ``judge`` would reject the fitted spec ``text`` (to be written as ``file``): it does not
+    validate, or a point has no start-up to judge (``invalid-friction``, ``no-breakaway``) or no
+    trustworthy verdict; [] when it would judge it."""
+    try:
+        loaded = parse_spec(text, file, extends_root)
+    except SpecError as error:
+        return [str(problem) for problem in error.problems]
+    design = judge_specs([loaded], advise=None, probability=False)[0]
+    found = [str(problem) for problem in point_problems(design)]
+    for index, point in enumerate(loaded.spec.operating_points):
+        verdict = design.verdict_of(index)
+        if verdict in (Verdict.INVALID_FRICTION, Verdict.NO_BREAKAWAY):
+            found.append(f"{file}: operating point {point.name!r} would be {verdict} with the fitted values")
+    return found
