@@ -89,3 +89,70 @@ def test_a_cycle_would_be_found() -> None:
 
 def test_no_import_cycles() -> None:
     assert cycles(import_graph()) == []
+
+
+#: The layers, lowest first: a module imports only from its own layer or the ones before it.
+LAYERS = ("hydrocreep.errors", "hydrocreep.model", "hydrocreep.specfile", "hydrocreep.engines", "hydrocreep.studies",
+          "hydrocreep.gate", "hydrocreep.report", "hydrocreep.cli", "hydrocreep.api", "hydrocreep.__main__")
+
+
+def layer(module: str) -> int:
+    """The rank of a module's layer in :data:`LAYERS` (the package's ``__init__``, whose entry points
+    are found on first use, stands above them all)."""
+    if module == "hydrocreep":
+        return len(LAYERS)
+    for rank, prefix in enumerate(LAYERS):
+        if module == prefix or module.startswith(prefix + "."):
+            return rank
+    raise AssertionError(f"{module} is in no layer")
+
+
+def _edges(type_only: bool) -> set[tuple[str, str]]:
+    """(importer, imported) of every import in the package's modules: those made at run time (at
+    a module's top or inside a function), or those under ``if TYPE_CHECKING:`` alone."""
+    files = {_module_name(path): path for path in PACKAGE.rglob("*.py")}
+    edges = set()
+    for name, path in files.items():
+        tree = ast.parse(path.read_text(encoding="utf-8"))
+        typing_only = {id(node) for block in ast.walk(tree) if isinstance(block, ast.If)
+                       and ast.unparse(block.test) in ("TYPE_CHECKING", "typing.TYPE_CHECKING")
+                       for statement in block.body for node in ast.walk(statement)}
+        for node in _imports(tree):
+            if (id(node) in typing_only) != type_only:
+                continue
+            if isinstance(node, ast.Import):
+                targets = [alias.name for alias in node.names]
+            elif node.level == 0 and node.module:
+                targets = [node.module] + [f"{node.module}.{alias.name}" for alias in node.names]
+            else:
+                targets = []
+            # the package's own __init__ (its __version__) is imported before any of its modules
+            edges.update((name, t) for t in targets if t in files and t not in ("hydrocreep", name))
+    return edges
+
+
+def _upward(edges: set[tuple[str, str]]) -> list[str]:
+    return sorted(f"{a} -> {b}" for a, b in edges if layer(b) > layer(a))
+
+
+def test_the_layer_test_sees_an_import_from_a_later_layer() -> None:
+    assert _upward({("hydrocreep.model.creep", "hydrocreep.report.display")}) == [
+        "hydrocreep.model.creep -> hydrocreep.report.display"]
+    assert _upward({("hydrocreep.report.display", "hydrocreep.model.creep")}) == []
+    assert ("hydrocreep.studies.sweep", "hydrocreep.model.parameters") in _edges(type_only=False)
+
+
+def test_no_module_imports_from_a_later_layer() -> None:
+    """Imports at a module's top and inside functions alike."""
+    assert _upward(_edges(type_only=False)) == []
+
+
+def test_no_type_only_import_reaches_a_later_layer() -> None:
+    assert _upward(_edges(type_only=True)) == []
+
+
+def test_the_top_level_holds_only_the_faces_and_the_layers() -> None:
+    top = {path.name for path in PACKAGE.iterdir() if path.suffix == ".py"}
+    assert top == {"__init__.py", "__main__.py", "api.py", "errors.py"}
+    packages = {path.name for path in PACKAGE.iterdir() if (path / "__init__.py").is_file()}
+    assert packages == {prefix.split(".")[1] for prefix in LAYERS if "__" not in prefix} - {"errors", "api"}

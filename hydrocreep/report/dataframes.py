@@ -10,17 +10,16 @@ and ``frame.attrs["units"]`` maps each numeric column to its unit (``1``: dimens
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from hydrocreep.model.assessment import QUANTITY_UNITS
 
-# The results drawn here, by name only: their modules import this one (for their methods
-# to_dataframe and __repr__), so importing them back, even for type checking, would tie both ways.
-FitResult = Any          # hydrocreep.studies.fit.FitResult
-DesignJudgement = Any    # hydrocreep.gate.judge.DesignJudgement
-UncertaintyStudy = Any   # hydrocreep.studies.uncertainty.UncertaintyStudy
+if TYPE_CHECKING:
+    from hydrocreep.gate.judge import DesignJudgement
+    from hydrocreep.studies.fit import FitResult
+    from hydrocreep.studies.uncertainty import UncertaintyStudy
 
 __all__ = ["fit_frame", "fit_repr", "judgement_frame", "judgement_repr", "study_frame", "study_repr"]
 
