@@ -566,7 +566,8 @@ def test_the_readme_pins_no_tag_that_does_not_exist() -> None:
     import shutil
     import subprocess
 
-    assert shutil.which("git"), "the pre-commit tests need git (a checkout of this repository has it)"
+    if shutil.which("git") is None or not (REPO / ".git").exists():
+        pytest.skip("an export without the repository's history (an sdist, a git archive) has no tags to check")
     tags = set(subprocess.run(["git", "tag", "-l"], cwd=REPO, capture_output=True, text=True, check=True).stdout.split())
     for text in ((REPO / "README.md").read_text(), (REPO / ".pre-commit-hooks.yaml").read_text()):
         revs = re.findall(r"^\W*rev:\s*(\S+)", text, re.MULTILINE)
