@@ -32,7 +32,7 @@ sys.path.insert(0, str(REPO / "benchmarks"))
 
 import straightforward  # noqa: E402
 
-from hydrocreep.model.assessment import assess  # noqa: E402
+from hydrocreep.model.assessment import assess_points  # noqa: E402
 from hydrocreep.model.creep import log_creep_threshold  # noqa: E402
 from hydrocreep.model.design import Fluid, OperatingConditions, Transformer  # noqa: E402
 
@@ -68,7 +68,7 @@ def throughput(points: int, naive_points: int, repeat: int) -> list[tuple[str, s
     transformer = Transformer(**{**PROTOTYPE, "rotor_inertia": sample["rotor_inertia"]})
     conditions = OperatingConditions(sample["swash_angle"], sample["supply_pressure"], sample["load_flow"])
     fluid = Fluid(**FLUID)
-    vectorised = median_time(lambda: assess(transformer, fluid, conditions), repeat)
+    vectorised = median_time(lambda: assess_points(transformer, fluid, conditions), repeat)
 
     def loop() -> None:
         for i in range(naive_points):
@@ -311,9 +311,9 @@ def user_paths(repeat: int, quick: bool) -> list[tuple[str, str]]:
     transformer = Transformer(**{**PROTOTYPE, "rotor_inertia": rng.uniform(1e-3, 0.1, count)})
     conditions = OperatingConditions(30 * DEG, 10e6, 26 / 60000)
     fluid = Fluid(**FLUID)
-    elapsed = median_time(lambda: assess(transformer, fluid, conditions), max(1, repeat // 2))
+    elapsed = median_time(lambda: assess_points(transformer, fluid, conditions), max(1, repeat // 2))
     tracemalloc.start()
-    result = assess(transformer, fluid, conditions)
+    result = assess_points(transformer, fluid, conditions)
     _, peak = tracemalloc.get_traced_memory()
     tracemalloc.stop()
     output = sum(getattr(result, name).nbytes for name in result.__dataclass_fields__)

@@ -12,7 +12,7 @@ from typer.testing import CliRunner
 
 from conftest import CONFIGS
 from hydrocreep.cli.app import app
-from hydrocreep.model.assessment import assess
+from hydrocreep.model.assessment import assess_points
 from hydrocreep.specfile.loader import load_spec
 from hydrocreep.studies.advice import ADVISABLE, advise
 from hydrocreep.studies.sweep import PARAMETERS, solver_inputs, with_values
@@ -22,7 +22,7 @@ PROTOTYPE = (CONFIGS / "prototype.yaml").read_text()
 
 
 def margin_with(base: tuple, path: str, value: float) -> tuple[str, float]:
-    result = assess(*with_values(base, [(PARAMETERS[path], value)]))
+    result = assess_points(*with_values(base, [(PARAMETERS[path], value)]))
     return result.verdict().value, float(result.margin)
 
 
@@ -56,7 +56,7 @@ def test_where_nothing_reaches_the_gate_the_best_margin_is_the_largest() -> None
     assert not suggestion.reaches_gate
     # the range advice searches (C_f's typical range ends at 0.2: hydrocreep.model.parameters), 40x finer
     dense = np.linspace(0.0537 / 100, 0.2 * (1 - 1e-9), 200_001)
-    result = assess(*with_values(base, [(PARAMETERS["transformer.loss_coefficients.mechanical"], dense)]))
+    result = assess_points(*with_values(base, [(PARAMETERS["transformer.loss_coefficients.mechanical"], dense)]))
     brute = float(np.max(result.margin))
     assert suggestion.best_margin >= brute - 1e-9
     assert margin_with(base, suggestion.parameter, suggestion.value)[1] == pytest.approx(suggestion.best_margin, rel=1e-12)

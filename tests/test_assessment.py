@@ -1,4 +1,4 @@
-"""The verdicts of assess(): each class at its boundary, Eq. 35-36 through the whole chain,
+"""The verdicts of assess_points(): each class at its boundary, Eq. 35-36 through the whole chain,
 and the creep verdict against a direct integration of Eq. 10 + 12."""
 
 from __future__ import annotations
@@ -11,26 +11,26 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from conftest import DEG, low_flow_point, prototype_fluid, prototype_transformer
-from hydrocreep.model.assessment import Verdict, assess
+from hydrocreep.model.assessment import Verdict, assess_points
 from hydrocreep.model.design import OperatingConditions
 
 TWO_PI = 2 * math.pi
 
 
 def test_prototype_low_flow_creeps_and_rated_is_stable(transformer, fluid) -> None:
-    result = assess(transformer, fluid, low_flow_point(load_flow=np.array([26, 40]) / 60000))
+    result = assess_points(transformer, fluid, low_flow_point(load_flow=np.array([26, 40]) / 60000))
     assert [v.value for v in result.verdicts()] == ["creeps", "stable"]
     assert result.margin[0] < 1 < result.margin[1]
     assert result.trough_ratio[0] < 0 < result.trough_ratio[1]
 
 
 def test_verdict_flips_exactly_at_the_lowest_stable_flow(transformer, fluid) -> None:
-    Q_BL = float(assess(transformer, fluid, low_flow_point()).lowest_stable_flow)
+    Q_BL = float(assess_points(transformer, fluid, low_flow_point()).lowest_stable_flow)
     # Z is affine in Q_B; at Q_BL the creep index equals the threshold (to rounding)
-    at = assess(transformer, fluid, low_flow_point(load_flow=Q_BL))
+    at = assess_points(transformer, fluid, low_flow_point(load_flow=Q_BL))
     assert float(at.creep_index) == pytest.approx(float(at.creep_threshold), rel=1e-12)
     assert float(at.steady_speed) == pytest.approx(float(at.lowest_stable_speed), rel=1e-12)
-    around = assess(transformer, fluid, low_flow_point(load_flow=Q_BL * np.array([1 - 1e-9, 1 + 1e-9])))
+    around = assess_points(transformer, fluid, low_flow_point(load_flow=Q_BL * np.array([1 - 1e-9, 1 + 1e-9])))
     assert [v.value for v in around.verdicts()] == ["creeps", "stable"]
 
 
@@ -39,17 +39,17 @@ def test_no_breakaway_below_the_static_friction(transformer, fluid) -> None:
     k = 2 * (math.pi * 0.02**2 / 4) * 9 * 0.035 * (2 - math.sqrt(3))
     a = k * math.sqrt(3) / 4
     threshold = TWO_PI * 30.1 / a  # about 8.24 MPa
-    result = assess(transformer, fluid, low_flow_point(supply_pressure=threshold * np.array([0.999, 1.001])))
+    result = assess_points(transformer, fluid, low_flow_point(supply_pressure=threshold * np.array([0.999, 1.001])))
     assert result.verdict(0) is Verdict.NO_BREAKAWAY
     assert result.verdict(1) is not Verdict.NO_BREAKAWAY
     assert np.isnan(result.margin[0]) and np.isnan(result.lowest_stable_flow[0])
 
 
 def test_invalid_friction_when_coulomb_torque_reaches_static(fluid) -> None:
-    result = assess(prototype_transformer(coulomb_friction_torque=30.1), fluid, low_flow_point())
+    result = assess_points(prototype_transformer(coulomb_friction_torque=30.1), fluid, low_flow_point())
     assert result.verdict() is Verdict.INVALID_FRICTION
     # and from Eq. 4 itself: a large C_f makes T_c exceed T_s at high supply pressure
-    result = assess(prototype_transformer(coulomb_friction_torque=None, mechanical_loss=0.5), fluid,
+    result = assess_points(prototype_transformer(coulomb_friction_torque=None, mechanical_loss=0.5), fluid,
                     low_flow_point(supply_pressure=20e6))
     assert float(result.coulomb_torque) >= 30.1
     assert result.verdict() is Verdict.INVALID_FRICTION
@@ -57,7 +57,7 @@ def test_invalid_friction_when_coulomb_torque_reaches_static(fluid) -> None:
 
 def test_no_damping_at_all_creeps_with_margin_zero(fluid) -> None:
     # zeta = 0: the undamped spring-block stick-slips for ever; Z0 -> inf as zeta -> 0
-    result = assess(prototype_transformer(viscous_loss=0.0, leakage_coefficient=0.0), fluid, low_flow_point())
+    result = assess_points(prototype_transformer(viscous_loss=0.0, leakage_coefficient=0.0), fluid, low_flow_point())
     assert float(result.damping_ratio) == 0.0
     assert result.verdict() is Verdict.CREEPS
     assert float(result.margin) == 0.0
@@ -67,7 +67,7 @@ def test_no_damping_at_all_creeps_with_margin_zero(fluid) -> None:
 
 def test_negative_damping_is_unstable(fluid) -> None:
     # only reachable with a negative loss coefficient, which the spec refuses
-    result = assess(prototype_transformer(viscous_loss=-1e5, leakage_coefficient=0.0), fluid, low_flow_point())
+    result = assess_points(prototype_transformer(viscous_loss=-1e5, leakage_coefficient=0.0), fluid, low_flow_point())
     assert float(result.damping_ratio) < 0.0
     assert result.verdict() is Verdict.UNSTABLE
 
@@ -75,15 +75,15 @@ def test_negative_damping_is_unstable(fluid) -> None:
 def test_overflow_is_flagged_not_judged(fluid) -> None:
     # a typo such as '0.04 Pa*s 1e308' would give zeta = inf: no verdict, an error
     previous = np.seterr(over="ignore", invalid="ignore")
-    result = assess(prototype_transformer(), prototype_fluid(viscosity=1e308), low_flow_point())
+    result = assess_points(prototype_transformer(), prototype_fluid(viscosity=1e308), low_flow_point())
     assert bool(result.non_finite())
-    result = assess(prototype_transformer(pitch_radius=3.5e303), fluid, low_flow_point())
+    result = assess_points(prototype_transformer(pitch_radius=3.5e303), fluid, low_flow_point())
     np.seterr(**previous)
     assert bool(result.non_finite())
 
 
 def test_overdamped_design_is_stable_with_infinite_margin(fluid) -> None:
-    result = assess(prototype_transformer(rotor_inertia=0.2, leakage_coefficient=3e-7), fluid, low_flow_point())
+    result = assess_points(prototype_transformer(rotor_inertia=0.2, leakage_coefficient=3e-7), fluid, low_flow_point())
     assert float(result.damping_ratio) > 1
     assert result.verdict() is Verdict.STABLE
     assert float(result.margin) == math.inf
@@ -93,12 +93,12 @@ def test_overdamped_design_is_stable_with_infinite_margin(fluid) -> None:
 
 
 def test_gate_requires_margin(transformer, fluid) -> None:
-    result = assess(transformer, fluid, low_flow_point(load_flow=40 / 60000))  # margin ~ 1.29
+    result = assess_points(transformer, fluid, low_flow_point(load_flow=40 / 60000))  # margin ~ 1.29
     assert result.passed(1.0) and result.passed(1.2) and not result.passed(1.3)
 
 
 def test_coulomb_torque_defaults_to_eq_4_at_breakaway(fluid) -> None:
-    result = assess(prototype_transformer(coulomb_friction_torque=None), fluid, low_flow_point())
+    result = assess_points(prototype_transformer(coulomb_friction_torque=None), fluid, low_flow_point())
     a, b = abs(float(result.displacement_A)), abs(float(result.displacement_B))
     P_B0 = (a * 10e6 - TWO_PI * 30.1) / b
     assert float(result.breakaway_pressure_B) == pytest.approx(P_B0, rel=1e-13)
@@ -106,7 +106,7 @@ def test_coulomb_torque_defaults_to_eq_4_at_breakaway(fluid) -> None:
 
 
 def test_steady_load_pressure_balances_the_flow(transformer, fluid) -> None:
-    result = assess(transformer, fluid, low_flow_point())
+    result = assess_points(transformer, fluid, low_flow_point())
     b = abs(float(result.displacement_B))
     omega, P_B = float(result.steady_speed), float(result.steady_load_pressure)
     # Eq. 10 with dP_B/dt = 0: Q_B = omega b/2pi - C_s b P_B/(2 pi mu)
@@ -117,11 +117,11 @@ def test_steady_load_pressure_balances_the_flow(transformer, fluid) -> None:
 def test_arrays_broadcast_and_match_scalar_calls(fluid) -> None:
     inertias = np.geomspace(1e-3, 1.0, 7)[:, None]
     flows = np.linspace(5, 80, 5)[None, :] / 60000
-    grid = assess(prototype_transformer(rotor_inertia=inertias), fluid, low_flow_point(load_flow=flows))
+    grid = assess_points(prototype_transformer(rotor_inertia=inertias), fluid, low_flow_point(load_flow=flows))
     assert grid.shape == (7, 5)
     for i in range(7):
         for j in range(5):
-            single = assess(prototype_transformer(rotor_inertia=float(inertias[i, 0])), fluid,
+            single = assess_points(prototype_transformer(rotor_inertia=float(inertias[i, 0])), fluid,
                             low_flow_point(load_flow=float(flows[0, j])))
             for field in dataclasses.fields(single):
                 assert np.array_equal(getattr(grid, field.name)[i, j], getattr(single, field.name), equal_nan=True), field.name
@@ -129,12 +129,12 @@ def test_arrays_broadcast_and_match_scalar_calls(fluid) -> None:
 
 def test_swash_angle_beyond_port_T_is_refused(transformer, fluid) -> None:
     with pytest.raises(ValueError, match="swash angle"):
-        assess(transformer, fluid, low_flow_point(swash_angle=125 * DEG))
+        assess_points(transformer, fluid, low_flow_point(swash_angle=125 * DEG))
 
 
 def speed_returns_to_zero(transformer, fluid, conditions: OperatingConditions) -> bool:
     """Integrate Eq. 10 + 12 from the breakaway state until omega first returns to zero."""
-    result = assess(transformer, fluid, conditions)
+    result = assess_points(transformer, fluid, conditions)
     a, b = abs(float(result.displacement_A)), abs(float(result.displacement_B))
     t, f, c = transformer, fluid, conditions
     J, C_f, mu = t.rotor_inertia, t.mechanical_loss, f.viscosity
@@ -169,12 +169,12 @@ def test_creep_verdict_agrees_with_integration(seed: int) -> None:
         coulomb_friction_torque=float(rng.uniform(0.5, 10.0)),
     )
     fluid = prototype_fluid()
-    Q_BL = float(assess(transformer, fluid, low_flow_point(supply_pressure=12e6)).lowest_stable_flow)
+    Q_BL = float(assess_points(transformer, fluid, low_flow_point(supply_pressure=12e6)).lowest_stable_flow)
     assert Q_BL > 0
     # 2% either side of the critical flow: the trough is then clearly below or above zero
     for factor, creeps in [(0.98, True), (1.02, False)]:
         conditions = low_flow_point(supply_pressure=12e6, load_flow=Q_BL * factor)
-        verdict = assess(transformer, fluid, conditions).verdict()
+        verdict = assess_points(transformer, fluid, conditions).verdict()
         assert (verdict is Verdict.CREEPS) is creeps
         assert speed_returns_to_zero(transformer, fluid, conditions) is creeps
 
@@ -183,7 +183,7 @@ def test_threshold_follows_eq_16_and_33_not_the_papers_sentences(fluid) -> None:
     # Sec. IV.D says Z0 falls as C_f rises and rises with C_s; Eq. 16 + 33 say the opposite
     # (C_f lowers zeta slightly through omega_n; C_s adds leakage damping).
     def threshold(**changes: float) -> np.ndarray:
-        return assess(prototype_transformer(**changes), fluid, low_flow_point()).creep_threshold
+        return assess_points(prototype_transformer(**changes), fluid, low_flow_point()).creep_threshold
 
     assert np.all(np.diff(threshold(mechanical_loss=np.linspace(0.0, 0.5, 11))) > 0)
     assert np.all(np.diff(threshold(leakage_coefficient=np.geomspace(1e-10, 1e-7, 11))) < 0)
@@ -204,14 +204,14 @@ def test_large_arrays_assessed_in_blocks_equal_one_pass(fluid) -> None:
     transformer = prototype_transformer(rotor_inertia=rng.uniform(0.002, 0.2, n))
     conditions = low_flow_point(swash_angle=rng.uniform(20, 100, n) * DEG, supply_pressure=rng.uniform(9e6, 25e6, n),
                                 load_flow=rng.uniform(1, 80, n) / 60000)
-    blocks = assess(transformer, fluid, conditions)
+    blocks = assess_points(transformer, fluid, conditions)
     whole = assessment._assess(transformer, fluid, conditions)
     for field in dataclasses.fields(whole):
         # the same formulas elementwise; only the critical line's starting guess may differ
         # between a short last block and the whole, which moves Z0 by at most a few ulps
         assert np.allclose(getattr(blocks, field.name), getattr(whole, field.name), rtol=1e-14, atol=0,
                            equal_nan=True), field.name
-    grid = assess(prototype_transformer(rotor_inertia=np.geomspace(1e-3, 1, 300)[:, None]), fluid,
+    grid = assess_points(prototype_transformer(rotor_inertia=np.geomspace(1e-3, 1, 300)[:, None]), fluid,
                   low_flow_point(load_flow=np.linspace(1, 80, 400)[None, :] / 60000))
     assert grid.shape == (300, 400)
     assert np.array_equal(grid.verdict_code, assessment._assess(

@@ -10,7 +10,7 @@ import pytest
 
 from conftest import CONFIGS, low_flow_point, prototype_fluid, prototype_transformer
 from hydrocreep.gate.judge import judge_paths
-from hydrocreep.model.assessment import assess
+from hydrocreep.model.assessment import assess_points
 from hydrocreep.model.creep import log_creep_threshold
 
 FIELDS = ("natural_frequency", "damping_ratio", "steady_speed", "creep_index", "creep_threshold", "margin",
@@ -32,9 +32,9 @@ def test_a_point_alone_and_in_a_million_point_sweep_are_identical() -> None:
     n = 300_000  # above the block size of assess, so the large array is assessed in blocks
     inertia = 10 ** rng.uniform(-3, -1, n)
     flow = rng.uniform(5, 60, n) / 60_000
-    big = assess(prototype_transformer(rotor_inertia=inertia), prototype_fluid(), low_flow_point(load_flow=flow))
+    big = assess_points(prototype_transformer(rotor_inertia=inertia), prototype_fluid(), low_flow_point(load_flow=flow))
     for k in rng.choice(n, 200, replace=False):
-        alone = assess(prototype_transformer(rotor_inertia=float(inertia[k])), prototype_fluid(),
+        alone = assess_points(prototype_transformer(rotor_inertia=float(inertia[k])), prototype_fluid(),
                        low_flow_point(load_flow=float(flow[k])))
         for name in FIELDS:
             assert np.array_equal(getattr(alone, name), getattr(big, name)[k], equal_nan=True), name

@@ -62,10 +62,10 @@ def reference_floor(m: Machine) -> float:
 
 def closed_form(m: Machine, cavitation: str = "ignore") -> Any:
     from hydrocreep.engines.load_changes import step_down_floor
-    from hydrocreep.model.assessment import assess
+    from hydrocreep.model.assessment import assess_points
 
     t, f, c = m.inputs()
-    return step_down_floor(assess(t, f, c), t, f, c, cavitation)
+    return step_down_floor(assess_points(t, f, c), t, f, c, cavitation)
 
 
 DESIGNS = {

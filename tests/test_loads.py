@@ -15,7 +15,7 @@ from conftest import CONFIGS
 from hydrocreep.cli.app import app
 from hydrocreep.engines.exact import SlideSystem
 from hydrocreep.engines.numerical import Load, simulate_numerically
-from hydrocreep.model.assessment import assess
+from hydrocreep.model.assessment import assess_points
 from hydrocreep.specfile.loader import parse_spec
 from hydrocreep.studies.sweep import solver_inputs
 
@@ -32,7 +32,7 @@ def throttled(rated: str) -> str:
 def test_the_linearised_closed_form_against_the_numerical_engine(rated: str, tolerance: float) -> None:
     spec = parse_spec(throttled(rated), "t.yaml").spec
     (point,) = spec.throttle_points()
-    closed = assess(*spec.judge_inputs())
+    closed = assess_points(*spec.judge_inputs())
     assert float(closed.steady_speed[0]) == pytest.approx(point.speed, rel=1e-12)  # the operating point exactly
     system = SlideSystem.from_design(*solver_inputs(spec, 0))
     result = simulate_numerically(system, 1.0, load=Load("throttle", spec.load.throttle_coefficient), cavitation="ignore")

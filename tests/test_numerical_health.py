@@ -12,7 +12,7 @@ from test_creep import paper_critical_line
 
 from conftest import low_flow_point, prototype_fluid, prototype_transformer
 from hydrocreep.model import creep
-from hydrocreep.model.assessment import Verdict, assess
+from hydrocreep.model.assessment import Verdict, assess_points
 
 
 def trough_ratio_mp(Z: float, zeta: float) -> float:
@@ -60,7 +60,7 @@ def design_with_damping(target: float):
     fluid = prototype_fluid()
 
     def zeta_of(C_s: float) -> float:
-        return float(assess(prototype_transformer(leakage_coefficient=C_s, viscous_loss=0.0), fluid,
+        return float(assess_points(prototype_transformer(leakage_coefficient=C_s, viscous_loss=0.0), fluid,
                             low_flow_point()).damping_ratio)
 
     # zeta grows monotonically with C_s; bisect in log space
@@ -78,7 +78,7 @@ def design_with_damping(target: float):
 @pytest.mark.parametrize("target", [1 - 1e-7, 1 - 1e-10, 1 + 1e-10, 1 + 1e-7])
 def test_assessment_either_side_of_critical_damping(target: float) -> None:
     transformer, fluid = design_with_damping(target)
-    result = assess(transformer, fluid, low_flow_point())
+    result = assess_points(transformer, fluid, low_flow_point())
     assert float(result.damping_ratio) == pytest.approx(target, abs=1e-12)
     assert result.verdict() is Verdict.STABLE
     assert float(result.margin) == math.inf  # Z0 underflows below zeta = 1 - 9e-6, margin overflows
@@ -91,7 +91,7 @@ def test_assessment_either_side_of_critical_damping(target: float) -> None:
 @pytest.mark.slow
 def test_assessment_with_almost_no_damping_creeps_with_finite_numbers() -> None:
     transformer, fluid = design_with_damping(1e-9)
-    result = assess(transformer, fluid, low_flow_point(load_flow=np.array([26, 1e4]) / 60000))
+    result = assess_points(transformer, fluid, low_flow_point(load_flow=np.array([26, 1e4]) / 60000))
     assert float(result.damping_ratio[0]) == pytest.approx(1e-9, rel=1e-6)
     assert [v.value for v in result.verdicts()] == ["creeps", "creeps"]
     for name in ("creep_index", "creep_threshold", "margin", "trough_ratio", "lowest_stable_speed",

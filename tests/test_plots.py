@@ -151,7 +151,7 @@ def test_the_nominal_creep_is_shaded_to_its_located_boundary(monkeypatch: pytest
     spans = _with_gid(figure, "nominal-creeps")
     assert len(spans) == 1
     right_edge = spans[0].get_x() + spans[0].get_width()  # axvspan: a rectangle, x in data
-    from hydrocreep.model.assessment import assess
+    from hydrocreep.model.assessment import assess_points
     from hydrocreep.specfile.loader import load_spec
 
     spec = load_spec(TOLERANCED).spec
@@ -159,7 +159,7 @@ def test_the_nominal_creep_is_shaded_to_its_located_boundary(monkeypatch: pytest
     # the closed form's lowest stable flow of the point (Q_BL, 31.07 L/min, the flow at which
     # Z = Z0), not the grid's 30; the sweep locates the same boundary by a root finder that
     # stops within 1e-9 relative
-    q_bl = float(assess(*spec.judge_inputs()).lowest_stable_flow[0]) * 60_000
+    q_bl = float(assess_points(*spec.judge_inputs()).lowest_stable_flow[0]) * 60_000
     assert right_edge == pytest.approx(q_bl, rel=1e-6)
     assert abs(right_edge - 30.0) > 1.0
 

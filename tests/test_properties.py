@@ -11,7 +11,7 @@ import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from hydrocreep.model.assessment import Verdict, assess
+from hydrocreep.model.assessment import Verdict, assess_points
 from hydrocreep.specfile.loader import parse_spec
 from hydrocreep.specfile.problems import SpecError
 
@@ -84,7 +84,7 @@ def valid_specs(draw: st.DrawFn) -> str:
 @pytest.mark.slow
 def test_random_valid_specs_give_documented_verdicts(text: str) -> None:
     spec = parse_spec(text, "random.yaml").spec
-    result = assess(spec.transformer_design(), spec.fluid_properties(), spec.operating_conditions())
+    result = assess_points(spec.transformer_design(), spec.fluid_properties(), spec.operating_conditions())
     always_finite = ("displacement_A", "displacement_B", "displacement_T", "natural_frequency",
                      "damping_ratio", "steady_speed", "steady_load_pressure", "breakaway_pressure_B",
                      "coulomb_torque")

@@ -346,10 +346,10 @@ def reference_ramp_lowest(m: Machine, Q2: float, duration: float) -> float:
 
 def _ramp_time(m: Machine, cavitation: str = "ignore", constant_flow: bool = True):
     from hydrocreep.engines.load_changes import ramp_down_time
-    from hydrocreep.model.assessment import assess
+    from hydrocreep.model.assessment import assess_points
 
     t, f, c = m.inputs()
-    assessment = assess(t, f, c)
+    assessment = assess_points(t, f, c)
     return ramp_down_time(assessment, t, f, c, cavitation, constant_flow), float(assessment.lowest_stable_flow)
 
 
@@ -517,14 +517,14 @@ def test_a_ramps_lowest_load_pressure_is_above_the_steps_or_the_steady_one() -> 
 
     from conftest import CONFIGS
     from hydrocreep.engines import load_changes as lc
-    from hydrocreep.model.assessment import assess
+    from hydrocreep.model.assessment import assess_points
     from hydrocreep.specfile.loader import load_spec
 
     transformer, fluid, conditions = load_spec(CONFIGS / "prototype.yaml").spec.judge_inputs()
     checked = 0
     for inertia in np.random.default_rng(3).uniform(0.002, 0.2, 40):
         design = dataclasses.replace(transformer, rotor_inertia=float(inertia))
-        judged = assess(design, fluid, conditions)
+        judged = assess_points(design, fluid, conditions)
         p = lc._Point.of(judged, design, fluid, conditions)
         to_flow = np.maximum(np.asarray(judged.lowest_stable_flow, dtype=float), 0.0)
         step = lc._step(p, to_flow)
@@ -562,12 +562,12 @@ def test_a_ramps_lowest_load_pressure_is_the_integrated_one(periods: float) -> N
     the integration's troughs are good to ~1e-10. No trough inside the ramp lies below P_B1 (the
     section's monotone argument)."""
     from hydrocreep.engines import load_changes as lc
-    from hydrocreep.model.assessment import assess
+    from hydrocreep.model.assessment import assess_points
 
     m = Machine(Q_B=80 / 60000)
     Q2 = 20 / 60000
     t, f, c = m.inputs()
-    p = lc._Point.of(assess(t, f, c), t, f, c)
+    p = lc._Point.of(assess_points(t, f, c), t, f, c)
     w1 = float(p.steady_speed)
     w2 = float(p.steady_speed + p.speed_per_flow * (Q2 - p.load_flow))
     wn, zeta = float(p.natural_frequency), float(p.damping_ratio)

@@ -12,7 +12,7 @@ from typer.testing import CliRunner
 
 from conftest import CONFIGS, DEG, prototype_fluid, prototype_transformer
 from hydrocreep.cli.app import app
-from hydrocreep.model.assessment import assess
+from hydrocreep.model.assessment import assess_points
 from hydrocreep.model.design import OperatingConditions
 from hydrocreep.studies.nameplate import breakaway_supply_pressure, nameplate_rating
 
@@ -27,7 +27,7 @@ DESIGNS = {
 def brute_force(transformer, name: str, n: int = 801) -> float:
     delta = np.linspace(*DELTA_RANGE, n)[:, None]
     pressure = np.linspace(*P_RANGE, n)[None, :]
-    values = getattr(assess(transformer, prototype_fluid(), OperatingConditions(delta, pressure, 0.0)), name)
+    values = getattr(assess_points(transformer, prototype_fluid(), OperatingConditions(delta, pressure, 0.0)), name)
     return float(np.nanmax(values))
 
 
@@ -44,7 +44,7 @@ def test_worst_case_agrees_with_a_dense_brute_force_grid(design: str) -> None:
         assert value >= dense * (1 - 1e-12)
         assert value <= dense * (1 + 1e-3)
         # and it is an actual evaluation at the reported place, inside the range
-        at = assess(transformer, prototype_fluid(), OperatingConditions(delta, P, 0.0))
+        at = assess_points(transformer, prototype_fluid(), OperatingConditions(delta, P, 0.0))
         assert float(getattr(at, name)) == value
         assert DELTA_RANGE[0] <= delta <= DELTA_RANGE[1] and P_RANGE[0] <= P <= P_RANGE[1]
 
@@ -55,9 +55,9 @@ def test_rated_flow_lies_exactly_on_the_critical_line() -> None:
     rating = nameplate_rating(transformer, prototype_fluid(), supply_pressure_range=P_RANGE, swash_angle_range=DELTA_RANGE)
     delta, P = rating.flow_at
     Q = rating.lowest_stable_flow
-    at = assess(transformer, prototype_fluid(), OperatingConditions(delta, P, Q))
+    at = assess_points(transformer, prototype_fluid(), OperatingConditions(delta, P, Q))
     assert float(at.creep_index) == pytest.approx(float(at.creep_threshold), rel=1e-12)
-    around = assess(transformer, prototype_fluid(), OperatingConditions(delta, P, Q * np.array([1 - 1e-9, 1 + 1e-9])))
+    around = assess_points(transformer, prototype_fluid(), OperatingConditions(delta, P, Q * np.array([1 - 1e-9, 1 + 1e-9])))
     assert [v.value for v in around.verdicts()] == ["creeps", "stable"]
 
 
@@ -102,7 +102,7 @@ def test_command_line_ranges_override_the_spec() -> None:
     document = json.loads(result.stdout)
     assert document["range"] == {"supply_pressure": [1e7, 1e7], "swash_angle": [pytest.approx(30 * DEG)] * 2}
     # a single point: the rating is that point's omega_L and Q_BL
-    point = assess(prototype_transformer(), prototype_fluid(), OperatingConditions(30 * DEG, 1e7, 0.0))
+    point = assess_points(prototype_transformer(), prototype_fluid(), OperatingConditions(30 * DEG, 1e7, 0.0))
     assert document["rating"]["lowest_stable_flow"] == pytest.approx(float(point.lowest_stable_flow), rel=1e-12)
 
 
@@ -190,7 +190,7 @@ def test_an_end_of_a_rated_range_is_reported_as_given(config: str) -> None:
         from hydrocreep.model.design import Fluid
 
         fluid = Fluid(float(spec.fluid.viscosity_at(at["temperature"])), spec.fluid.beta)
-    there = assess(spec.transformer_design(), fluid, OperatingConditions(at["swash_angle"], 21e6, 0.0))
+    there = assess_points(spec.transformer_design(), fluid, OperatingConditions(at["swash_angle"], 21e6, 0.0))
     assert float(there.lowest_stable_flow) == document["rating"]["lowest_stable_flow"]
     # the speed's worst lies at the other ends, 80 deg and 8 MPa, as given too
     assert document["rating"]["at"]["supply_pressure"] == 8e6

@@ -20,7 +20,7 @@ from hydrocreep.cli.app import app
 from hydrocreep.engines.exact import SlideSystem, simulate_stick_slip
 from hydrocreep.engines.numerical import Friction, Load, PistonLayout, piston_displacements, simulate_numerically
 from hydrocreep.model import dynamics
-from hydrocreep.model.assessment import Verdict, assess
+from hydrocreep.model.assessment import Verdict, assess_points
 from hydrocreep.model.design import OperatingConditions
 from hydrocreep.specfile.loader import load_spec
 from hydrocreep.studies.simulate import run_simulation
@@ -110,7 +110,7 @@ def random_designs(count: int, seed: int = 7):
         }
         conditions = {k: changes[k] for k in ("swash_angle", "supply_pressure", "load_flow")}
         transformer = prototype_transformer(**{k: v for k, v in changes.items() if k not in conditions})
-        judged = assess(transformer, prototype_fluid(), low_flow_point(**conditions))
+        judged = assess_points(transformer, prototype_fluid(), low_flow_point(**conditions))
         if judged.verdict() in (Verdict.STABLE, Verdict.CREEPS) and float(judged.damping_ratio) < 1:
             designs.append((changes, judged))
     return designs
@@ -136,7 +136,7 @@ def test_simulated_creep_agrees_with_the_judge_on_random_designs() -> None:
 
 def test_numerical_engine_agrees_with_the_judge_near_the_critical_line() -> None:
     s = system()
-    Q_BL = float(assess(prototype_transformer(), prototype_fluid(), low_flow_point()).lowest_stable_flow)
+    Q_BL = float(assess_points(prototype_transformer(), prototype_fluid(), low_flow_point()).lowest_stable_flow)
     for factor, creeps in [(0.999, True), (1.001, False)]:
         near = system(load_flow=Q_BL * factor)
         result = simulate_numerically(near, 1.2 * TWO_PI / near.natural_frequency, cavitation="ignore", rtol=1e-12)
@@ -226,7 +226,7 @@ def test_throttle_load_settles_where_eq_10_and_12_balance() -> None:
 
 
 def test_judge_startup_pressure_matches_the_simulated_minimum() -> None:
-    judged = assess(prototype_transformer(), prototype_fluid(), low_flow_point())
+    judged = assess_points(prototype_transformer(), prototype_fluid(), low_flow_point())
     simulated = simulate_stick_slip(system(), 0.03, "ignore")
     _, pressure, _ = simulated.trace(np.linspace(0, 0.03, 300_001))
     # the judge takes the first extremum analytically; the sampled minimum is at most a

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from conftest import CONFIGS, low_flow_point, prototype_fluid, prototype_transformer
-from hydrocreep.model.assessment import assess
+from hydrocreep.model.assessment import assess_points
 from hydrocreep.specfile.loader import load_spec, parse_spec
 from hydrocreep.specfile.problems import SpecError
 from hydrocreep.specfile.yaml_source import MAX_BYTES, parse_yaml, read_text
@@ -46,7 +46,7 @@ operating_points:
 def assessment_of(text: str):
     loaded = parse_spec(text, "spec.yaml")
     spec = loaded.spec
-    return assess(spec.transformer_design(), spec.fluid_properties(), spec.operating_conditions())
+    return assess_points(spec.transformer_design(), spec.fluid_properties(), spec.operating_conditions())
 
 
 def test_same_design_in_other_units_gives_identical_results() -> None:
@@ -59,7 +59,7 @@ def test_same_design_in_other_units_gives_identical_results() -> None:
 
 def test_spec_values_are_the_hand_entered_si_values() -> None:
     from_spec = assessment_of(PROTOTYPE)
-    by_hand = assess(prototype_transformer(), prototype_fluid(), low_flow_point(load_flow=np.array([26, 40]) / 60000))
+    by_hand = assess_points(prototype_transformer(), prototype_fluid(), low_flow_point(load_flow=np.array([26, 40]) / 60000))
     for field in dataclasses.fields(from_spec):
         # identical up to the rounding of 30 deg and 26 L/min, entered differently (rel 1e-15)
         assert np.allclose(getattr(from_spec, field.name), getattr(by_hand, field.name), rtol=1e-14, equal_nan=True)

@@ -14,7 +14,7 @@ from typer.testing import CliRunner
 
 from conftest import CONFIGS, DEG
 from hydrocreep.cli.app import app
-from hydrocreep.model.assessment import assess
+from hydrocreep.model.assessment import assess_points
 from hydrocreep.model.design import OperatingConditions
 from hydrocreep.report.sweep import boundary_text
 from hydrocreep.specfile.loader import load_spec
@@ -72,7 +72,7 @@ def test_load_flow_boundary_is_the_lowest_stable_flow() -> None:
     result = sweep("load_flow", "5 L/min..60 L/min", points=12)
     (boundary,) = result.boundaries()
     point = SPEC.operating_points[0]
-    expected = float(assess(SPEC.transformer_design(), SPEC.fluid_properties(),
+    expected = float(assess_points(SPEC.transformer_design(), SPEC.fluid_properties(),
                             OperatingConditions(point.swash_angle, point.supply_pressure, 0.0)).lowest_stable_flow)
     # 60 bisection steps of a 5 L/min bracket: far below 1e-9 relative
     assert boundary.value == pytest.approx(expected, rel=1e-9)
@@ -81,7 +81,7 @@ def test_load_flow_boundary_is_the_lowest_stable_flow() -> None:
 
 def test_supply_pressure_boundary_is_the_breakaway_pressure() -> None:
     (boundary,) = sweep("supply_pressure", "5 MPa..25 MPa").boundaries()
-    a = abs(float(assess(SPEC.transformer_design(), SPEC.fluid_properties(),
+    a = abs(float(assess_points(SPEC.transformer_design(), SPEC.fluid_properties(),
                          OperatingConditions(30 * DEG, 1e7, 0.0)).displacement_A))
     assert boundary.below.value == "no-breakaway" and boundary.above.value == "creeps"
     assert boundary.value == pytest.approx(2 * np.pi * 30.1 / a, rel=1e-9)

@@ -254,9 +254,9 @@ def test_a_throttle_load_is_linearised_at_each_draw() -> None:
         point.pop("load_flow")
     data["tolerances"] = {"transformer.rotor_inertia": {"distribution": "normal", "sigma": "1e-9 %"}}
     spec = parse_spec(yaml.safe_dump(data), "throttle.yaml").spec
-    from hydrocreep.model.assessment import assess
+    from hydrocreep.model.assessment import assess_points
 
-    nominal = assess(*spec.judge_inputs())
+    nominal = assess_points(*spec.judge_inputs())
     study = uncertainty(spec, samples=200, seed=0)
     for index, point in enumerate(study.points):  # a tolerance of 1e-11: every draw is the nominal design
         assert point.margin_quantiles == pytest.approx(float(nominal.margin[index]), rel=1e-9)

@@ -54,7 +54,7 @@ from hydrocreep.engines.roots import brentq
 from hydrocreep.engines.trace import TraceResult
 from hydrocreep.errors import InputError, LimitError, ModelDomainError
 from hydrocreep.model import dynamics
-from hydrocreep.model.assessment import assess
+from hydrocreep.model.assessment import assess_points
 from hydrocreep.model.design import Fluid, OperatingConditions, Transformer
 from hydrocreep.model.modes import CAVITATION_MODES, Cavitation
 
@@ -131,7 +131,7 @@ class SlideSystem:
 
     @classmethod
     def from_design(cls, transformer: Transformer, fluid: Fluid, conditions: OperatingConditions) -> SlideSystem:
-        point = assess(transformer, fluid, conditions)
+        point = assess_points(transformer, fluid, conditions)
         if point.shape != ():
             raise InputError("a simulation takes one operating point")
         if bool(point.non_finite()):

@@ -291,11 +291,11 @@ class PointFloors:
 def point_floors(spec: Any) -> PointFloors:
     """:func:`step_down_floor` of every operating point of a validated spec
     (:class:`hydrocreep.specfile.models.DesignSpec`)."""
-    from hydrocreep.model.assessment import assess
+    from hydrocreep.model.assessment import assess_points
 
     transformer, fluid, conditions = spec.judge_inputs()
     count = len(spec.operating_points)
-    assessment = assess(transformer, fluid, conditions)
+    assessment = assess_points(transformer, fluid, conditions)
     cavitation = spec.load.cavitation_model
     constant = spec.load.type != "throttle"
     floor = step_down_floor(assessment, transformer, fluid, conditions, cavitation, constant)

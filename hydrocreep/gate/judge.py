@@ -27,7 +27,7 @@ from hydrocreep.engines.fidelity import (
 )
 from hydrocreep.errors import HydrocreepError, InputError
 from hydrocreep.gate.rules import verdict_passed
-from hydrocreep.model.assessment import CreepAssessment, Verdict, assess
+from hydrocreep.model.assessment import CreepAssessment, Verdict, assess_points
 from hydrocreep.model.design import Fluid, OperatingConditions, Transformer, point_of, rows_of
 from hydrocreep.model.modes import Fidelity, mode
 from hydrocreep.specfile.loader import STDIN, LoadedSpec, PartialSpec, load_spec
@@ -380,7 +380,7 @@ def judge_specs(
     if not loaded:
         return []
     transformer, fluid, conditions, counts = _stack(loaded)
-    assessment = _throttle_lowest_flows(loaded, counts, assess(transformer, fluid, conditions), transformer, fluid,
+    assessment = _throttle_lowest_flows(loaded, counts, assess_points(transformer, fluid, conditions), transformer, fluid,
                                         conditions)
     gates = [min_margin if min_margin is not None else item.spec.gate.min_margin for item in loaded]
     passed = assessment.passed(np.repeat(gates, counts))
@@ -555,7 +555,7 @@ def _confirm_advice(judgements: list[DesignJudgement], inputs: tuple[Transformer
                     continue
                 changed = with_values(point, [(PARAMETERS[suggestion.parameter], suggestion.value)])
                 cavitation = design.loaded.spec.load.cavitation_model
-                if assess(*changed).verdict() not in STARTING:
+                if assess_points(*changed).verdict() not in STARTING:
                     continue
                 if fidelity == Fidelity.PISTON:
                     judged = piston_judgement(*changed, cavitation, gate=design.min_margin)

@@ -1,6 +1,6 @@
 """The creep assessment of operating points: every quantity of Sec. II-IV and a verdict.
 
-:func:`assess` chains the model functions (:mod:`geometry`, :mod:`dynamics`, :mod:`creep`)
+:func:`assess_points` chains the model functions (:mod:`geometry`, :mod:`dynamics`, :mod:`creep`)
 over arrays of operating points in one vectorised pass and classifies each point:
 
 - ``stable``: the rotor runs without creep (``Z >= Z0(zeta)``, or ``zeta >= 1`` where creep
@@ -32,7 +32,7 @@ from numpy.typing import ArrayLike, NDArray
 from hydrocreep.model import creep, dynamics, geometry
 from hydrocreep.model.design import Fluid, OperatingConditions, Transformer, field_names
 
-__all__ = ["QUANTITY_UNITS", "CreepAssessment", "Verdict", "assess"]
+__all__ = ["QUANTITY_UNITS", "CreepAssessment", "Verdict", "assess_points"]
 
 FloatArray = NDArray[np.float64]
 
@@ -185,7 +185,7 @@ def _startup_min_load_pressure(
     return np.where(np.isfinite(t_min), np.minimum(P_B_steady + deviation, start), np.minimum(start, P_B_steady))
 
 
-def assess(
+def assess_points(
     transformer: Transformer, fluid: Fluid, conditions: OperatingConditions, *, verdicts_only: bool = False,
 ) -> CreepAssessment:
     """Evaluate the creep model at every operating point.

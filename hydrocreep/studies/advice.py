@@ -22,7 +22,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hydrocreep.model import geometry
-from hydrocreep.model.assessment import VERDICTS, Verdict, assess
+from hydrocreep.model.assessment import VERDICTS, Verdict, assess_points
 from hydrocreep.model.design import Fluid, OperatingConditions, Transformer, rows_of
 from hydrocreep.model.parameters import BY_PATH, MAX_STEADY_SPEED, QUANTITIES
 
@@ -222,7 +222,7 @@ def _advise_block(
         for (target, name), array in fields.items():
             inputs[target] = dataclasses.replace(inputs[target], **{name: array})
         with np.errstate(all="ignore"):
-            result = assess(*inputs, verdicts_only=True)
+            result = assess_points(*inputs, verdicts_only=True)
         # the margin where it means something (stable or creeping points); -inf where the
         # rotor never starts or the friction data contradict each other
         judged = np.isin(result.verdict_code, (_STABLE, _CREEPS))

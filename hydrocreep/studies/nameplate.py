@@ -20,7 +20,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hydrocreep.model import dynamics, geometry
-from hydrocreep.model.assessment import CreepAssessment, assess
+from hydrocreep.model.assessment import CreepAssessment, assess_points
 from hydrocreep.model.design import Fluid, OperatingConditions, Transformer
 from hydrocreep.model.modes import Sampler
 
@@ -166,7 +166,7 @@ def breakaway_supply_pressure(transformer: Transformer, swash_angle: FloatArray)
 def _evaluate(transformer: Transformer, fluid: Fluid, swash_angle: float | FloatArray,
               supply_pressure: float | FloatArray) -> CreepAssessment:
     # omega_L and Q_BL do not depend on the load flow; any value will do
-    return assess(transformer, fluid, OperatingConditions(swash_angle, supply_pressure, 0.0))
+    return assess_points(transformer, fluid, OperatingConditions(swash_angle, supply_pressure, 0.0))
 
 
 def _grid(low: float, high: float, count: int) -> FloatArray:
@@ -474,7 +474,7 @@ def confidence_rating(spec: DesignSpec, nominal: Rating, ranges: RatingRanges, c
     best = {name: np.full(samples, -np.inf) for name in names}
     where = {name: np.zeros((3, samples)) for name in names}  # delta, P_A, temperature of each unit's best
     for temperature in temperatures:  # one assessment a temperature gives both quantities
-        judged = assess(*units(temperature), OperatingConditions(D, P, 0.0))
+        judged = assess_points(*units(temperature), OperatingConditions(D, P, 0.0))
         for name in names:
             values = getattr(judged, name)
             values = np.where(np.isfinite(values), values, -np.inf)
@@ -518,7 +518,7 @@ def _zoom_units(name: str, best: FloatArray, where: FloatArray, units: Callable[
     for _ in range(_UNIT_ZOOMS):
         D = np.clip(centre_d[:, None] + half_d[:, None] * offsets_d, *delta_range)
         P = np.clip(centre_p[:, None] + half_p[:, None] * offsets_p, *pressure_range)
-        judged = getattr(assess(transformer, fluid, OperatingConditions(D, P, 0.0)), name)
+        judged = getattr(assess_points(transformer, fluid, OperatingConditions(D, P, 0.0)), name)
         values = np.where(np.isfinite(judged), judged, -np.inf)
         k = np.argmax(values, axis=1)
         rows = np.arange(best.size)

@@ -39,7 +39,7 @@ from hydrocreep.engines.response_metrics import SETTLING_BAND, ResponseMetrics, 
 from hydrocreep.engines.trace import TraceResult
 from hydrocreep.errors import InputError, LimitError
 from hydrocreep.model import dynamics
-from hydrocreep.model.assessment import Verdict, assess
+from hydrocreep.model.assessment import Verdict, assess_points
 from hydrocreep.model.design import Fluid, OperatingConditions
 from hydrocreep.model.modes import CAVITATION_MODES, MODELS, Cavitation, FrictionLaw, LoadModel, Model, mode
 from hydrocreep.specfile.models import DesignSpec
@@ -318,7 +318,7 @@ def _trusted_point(loaded: Any, point: str | None) -> tuple[int, Any, tuple[Any,
     chosen = spec.operating_points[index]
     inputs = (spec.transformer_design(), spec.fluid_properties(index),
               OperatingConditions(chosen.swash_angle, chosen.supply_pressure, spec.load_flow(index)))
-    judged = assess(*inputs)
+    judged = assess_points(*inputs)
     problems = assessment_problems(loaded, judged, [index])
     if problems:
         raise SpecError(problems)

@@ -22,7 +22,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hydrocreep.errors import InputError, LimitError
-from hydrocreep.model.assessment import VERDICTS, CreepAssessment, Verdict, assess
+from hydrocreep.model.assessment import VERDICTS, CreepAssessment, Verdict, assess_points
 from hydrocreep.model.design import Fluid, OperatingConditions, Transformer
 from hydrocreep.model.parameters import BY_PATH, Quantity
 from hydrocreep.specfile.models import DesignSpec
@@ -155,7 +155,7 @@ def _assess_checked(inputs: tuple[Transformer, Fluid, OperatingConditions],
     validity = check(*inputs)
     if not validity.all_valid:
         raise SweepError(f"{validity.message()}; narrow the range")
-    return assess(*inputs, verdicts_only=verdicts_only)
+    return assess_points(*inputs, verdicts_only=verdicts_only)
 
 
 #: Grid points a block of a sweep on a cluster holds.

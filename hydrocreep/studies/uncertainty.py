@@ -1,6 +1,6 @@
 """How sure a verdict is: the creep probability of the units built to a spec with tolerances.
 
-Each operating point is judged by the closed form (Eq. 15-36, :func:`hydrocreep.model.assessment.assess`)
+Each operating point is judged by the closed form (Eq. 15-36, :func:`hydrocreep.model.assessment.assess_points`)
 at ``samples`` draws of the toleranced fields (:mod:`hydrocreep.specfile.tolerances`), vectorised, in
 chunks of :data:`CHUNK` draws. A chunk's uniform numbers depend on the seed and the chunk's
 index only, never on which process or in which order it is judged:
@@ -41,7 +41,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hydrocreep.errors import InputError, LimitError
-from hydrocreep.model.assessment import VERDICTS, CreepAssessment, Verdict, assess
+from hydrocreep.model.assessment import VERDICTS, CreepAssessment, Verdict, assess_points
 from hydrocreep.model.design import Fluid, OperatingConditions, Transformer
 from hydrocreep.model.modes import SAMPLERS, Fidelity, Sampler, mode
 from hydrocreep.model.validity import Validity, check, check_assessment
@@ -298,7 +298,7 @@ def _nominal_validity(spec: DesignSpec, index: int, override: tuple[str, float] 
     if not validity.all_valid:
         return validity
     throttle = spec.load.throttle_coefficient if spec.load.type == "throttle" else None
-    return check_assessment(assess(*(_linearised_throttle(base, throttle)[1] if throttle is not None else base)))
+    return check_assessment(assess_points(*(_linearised_throttle(base, throttle)[1] if throttle is not None else base)))
 
 
 def _draws(spec: DesignSpec, index: int, tolerances: Sequence[Tolerance],
@@ -345,7 +345,7 @@ def _draws(spec: DesignSpec, index: int, tolerances: Sequence[Tolerance],
         valid = check(*raw)
         if not valid.all_valid:
             return raw, None, valid
-        assessment = assess(*(_linearised_throttle(raw, throttle)[1] if throttle is not None else raw))
+        assessment = assess_points(*(_linearised_throttle(raw, throttle)[1] if throttle is not None else raw))
         return raw, assessment, check_assessment(assessment)
 
     def evaluate(u: FloatArray, redraw: Redraw | None = None) -> Draws:
@@ -597,7 +597,7 @@ def uncertainty(spec: Any, *, samples: int = 10_000, seed: int = 0, sampler: Sam
         from hydrocreep.specfile.problems import SpecError
         from hydrocreep.specfile.trust import assessment_problems
 
-        nominal = assess(*spec.judge_inputs())
+        nominal = assess_points(*spec.judge_inputs())
         problems = assessment_problems(loaded, nominal, range(len(spec.operating_points)))
         if problems:
             raise SpecError(problems)
