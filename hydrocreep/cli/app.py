@@ -18,7 +18,7 @@ import os
 import sys
 from collections.abc import Callable, Iterable, Sequence
 from pathlib import Path
-from typing import IO, TYPE_CHECKING, Annotated, Any
+from typing import IO, TYPE_CHECKING, Annotated, Any, cast
 
 # The command line uses no pydantic plugins; skipping their discovery (a scan of every
 # installed package's metadata) saves start-up time. A library user's setting is kept.
@@ -532,7 +532,7 @@ def _range_option(text: str, field: str, option: str) -> tuple[float, float]:
     adapter = field_adapter(RatingSpec, field)
     parts: Any = list(split_range(text)) if ".." in text else [part.strip() for part in text.split(":")]
     try:
-        return adapter.validate_python(parts if len(parts) > 1 else parts[0])
+        return cast("tuple[float, float]", adapter.validate_python(parts if len(parts) > 1 else parts[0]))
     except ValidationError as error:
         raise InputError(f"{option} {text!r}: {error.errors()[0]['msg']}") from None
 

@@ -23,7 +23,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass
-from typing import Any, TypeVar
+from typing import Any, TypeVar, cast
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -350,7 +350,7 @@ def _engine_horizon(system: Any) -> float:
     step's, or 30 troughs past the first, the deepest of the linear response)."""
     wn, zeta = system.natural_frequency, system.damping_ratio
     period = TWO_PI / wn
-    return min(3.0 * period + 3.0 / (zeta * wn), MAX_HORIZON_PERIODS * period)
+    return cast(float, min(3.0 * period + 3.0 / (zeta * wn), MAX_HORIZON_PERIODS * period))
 
 
 def engine_stops_after_step(system: Any, flow: float, cavitation: Cavitation) -> bool:
@@ -376,7 +376,7 @@ def engine_step_down_floor(system: Any, cavitation: Cavitation) -> float:
     while high - low > ENGINE_TOLERANCE * Q1:
         middle = 0.5 * (low + high)
         low, high = (middle, high) if engine_stops_after_step(system, middle, cavitation) else (low, middle)
-    return high
+    return cast(float, high)
 
 
 def engine_floors(linear: StepDownFloor, systems: list[Any], cavitation: Any) -> StepDownFloor:
@@ -439,7 +439,7 @@ def free_lowest(x0: ArrayLike, x1: ArrayLike, wn: ArrayLike, zeta: ArrayLike) ->
     times = np.stack([first, first + spacing]).reshape((2, *x0.shape))
     finite = np.isfinite(times)
     extrema = np.where(finite, _free(np.where(finite, times, 0.0), x0, x1, wn, zeta), np.inf)
-    return np.minimum(x0, extrema.min(axis=0))
+    return cast(FloatArray, np.minimum(x0, extrema.min(axis=0)))
 
 
 def _ramp_end_state(w1: FloatArray, w2: FloatArray, wn: FloatArray, zeta: FloatArray,
@@ -489,7 +489,7 @@ def safe_ramp_bound(w1: ArrayLike, w2: ArrayLike, wn: ArrayLike, zeta: ArrayLike
         middle = 0.5 * (low + high)
         safe = middle * w2 > reach * (1.0 + np.exp(-zeta * wn * middle))
         low, high = np.where(safe, low, middle), np.where(safe, middle, high)
-    return high
+    return cast(FloatArray, high)
 
 
 def shortest_safe_ramp(w1: ArrayLike, w2: ArrayLike, wn: ArrayLike, zeta: ArrayLike) -> FloatArray:

@@ -24,7 +24,7 @@ import dataclasses
 import enum
 import math
 from dataclasses import dataclass, fields
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -142,7 +142,7 @@ class CreepAssessment:
     def passed(self, min_margin: float | FloatArray = 1.0) -> NDArray[np.bool_]:
         """Whether each point passes a gate: verdict ``stable`` and ``margin >= min_margin``."""
         with np.errstate(invalid="ignore"):
-            return (self.verdict_code == _CODE[Verdict.STABLE]) & (self.margin >= min_margin)
+            return cast("NDArray[np.bool_]", (self.verdict_code == _CODE[Verdict.STABLE]) & (self.margin >= min_margin))
 
     def non_finite(self) -> NDArray[np.bool_]:
         """Points where an intermediate result of the model overflowed or is undefined (a value

@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import functools
 from dataclasses import dataclass
+from typing import cast
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -69,12 +70,13 @@ def creep_index(
     impulse = np.asarray(static_friction_torque, dtype=float) - np.asarray(
         coulomb_friction_torque, dtype=float
     )
-    return (
+    index: FloatArray = (
         np.asarray(rotor_inertia, dtype=float)
         * np.asarray(natural_frequency, dtype=float)
         * np.asarray(steady_speed, dtype=float)
         / impulse
     )
+    return index
 
 
 def _sqrt_one_minus_square(zeta: FloatArray) -> FloatArray:
@@ -277,11 +279,12 @@ def lowest_stable_speed(
     impulse = np.asarray(static_friction_torque, dtype=float) - np.asarray(
         coulomb_friction_torque, dtype=float
     )
-    return (
+    speed: FloatArray = (
         np.asarray(threshold, dtype=float)
         * impulse
         / (np.asarray(rotor_inertia, dtype=float) * np.asarray(natural_frequency, dtype=float))
     )
+    return speed
 
 
 def lowest_stable_flow(
@@ -309,4 +312,4 @@ def lowest_stable_flow(
         np.asarray(supply_pressure, dtype=float) * (1.0 - C_f) * C_s * a
         / (np.asarray(viscosity, dtype=float) * (1.0 + C_f))
     )
-    return (swept - leakage_driven) / TWO_PI
+    return cast(FloatArray, (swept - leakage_driven) / TWO_PI)

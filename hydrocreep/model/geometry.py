@@ -40,9 +40,10 @@ def displacement_scale(
     swash_inclination : gamma, inclination of the swash plate, [rad]
     """
     area = np.pi * np.asarray(piston_diameter, dtype=float) ** 2 / 4.0
-    return 2.0 * area * np.asarray(piston_count, dtype=float) * np.asarray(
+    scale: NDArray[np.float64] = 2.0 * area * np.asarray(piston_count, dtype=float) * np.asarray(
         pitch_radius, dtype=float
     ) * np.tan(np.asarray(swash_inclination, dtype=float))
+    return scale
 
 
 def port_displacements(

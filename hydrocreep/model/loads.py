@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -89,4 +89,4 @@ def throttle_flow_at(point: ThrottlePoint, demand: ArrayLike, speed: ArrayLike, 
         a, b, supply_pressure, viscosity, mechanical_loss, viscous_loss))
     conductance = np.asarray(point.flow, dtype=float) / (2.0 * np.asarray(point.pressure, dtype=float))
     pressure = (a * P_A * (1.0 - C_f) - C_d * mu * np.asarray(speed, dtype=float) * (a + b)) / (b * (1.0 + C_f))
-    return np.asarray(demand, dtype=float) + conductance * pressure
+    return cast(FloatArray, np.asarray(demand, dtype=float) + conductance * pressure)

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import cast
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -34,7 +35,7 @@ _T40, _T100 = 313.15, 373.15
 
 def _z(nu_mm2: ArrayLike) -> FloatArray:
     nu = np.asarray(nu_mm2, dtype=float)
-    return nu + 0.7 + np.exp(-1.47 - 1.84 * nu - 0.51 * nu * nu)
+    return cast(FloatArray, nu + 0.7 + np.exp(-1.47 - 1.84 * nu - 0.51 * nu * nu))
 
 
 def _nu_from_z(z: ArrayLike) -> FloatArray:

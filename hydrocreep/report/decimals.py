@@ -12,6 +12,7 @@ Not finite values are written empty.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import cast
 
 import numpy as np
 
@@ -24,7 +25,7 @@ _REPR_FROM = 1e-9
 
 def _written_by_repr(values: np.ndarray) -> np.ndarray:
     magnitude = np.abs(values)
-    return (magnitude < _REPR_BELOW) & (magnitude >= _REPR_FROM)
+    return cast(np.ndarray, (magnitude < _REPR_BELOW) & (magnitude >= _REPR_FROM))
 
 
 def _rows(matrix: np.ndarray) -> list[str]:
@@ -42,7 +43,7 @@ def _column(values: np.ndarray) -> list[str]:
     distinct, inverse = np.unique(values, return_inverse=True)
     if distinct.size * 4 <= values.size:
         shown = np.array(_column_values(distinct), dtype=object)
-        return shown[inverse].tolist()
+        return cast("list[str]", shown[inverse].tolist())
     return _column_values(values)
 
 

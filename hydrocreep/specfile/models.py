@@ -10,7 +10,7 @@ import datetime
 import functools
 import math
 import re
-from typing import Annotated, Any, Literal
+from typing import Annotated, Any, Literal, cast
 
 import numpy as np
 from pydantic import (
@@ -334,7 +334,7 @@ class _ThrottleSize(_SpecModel):
     def throttle_coefficient(self) -> float:
         """K [m^3/s/Pa^0.5]: as given, or Q_rated / sqrt(P_rated)."""
         if self.coefficient is not None:
-            return self.coefficient
+            return cast(float, self.coefficient)
         return self.rated_flow / math.sqrt(self.rated_pressure)  # type: ignore[operator, arg-type]
 
 

@@ -41,7 +41,7 @@ def spec_json_schema() -> dict[str, Any]:
     _add_cross_field_rules(definitions)
     full = copy.deepcopy(definitions)
     partial = {name + _PARTIAL: _partial(schema) for name, schema in definitions.items()}
-    return _strip_markers({
+    schema: dict[str, Any] = _strip_markers({
         "$schema": "https://json-schema.org/draft/2020-12/schema",
         "title": "hydrocreep design spec (format v1)",
         "description": top.get("description", ""),
@@ -53,6 +53,7 @@ def spec_json_schema() -> dict[str, Any]:
         "else": {"$ref": "#/$defs/DesignSpec"},
         "$defs": {**full, **partial},
     })
+    return schema
 
 
 def _given(*keys: str) -> dict[str, Any]:

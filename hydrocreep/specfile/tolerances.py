@@ -25,7 +25,7 @@ import math
 import re
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -121,7 +121,7 @@ class Tolerance:
             p_low, p_high = float(ndtr(standard(self.low))), float(ndtr(standard(self.high)))
             u = p_low + u * (p_high - p_low)
         z = centre + s * ndtri(u)
-        return np.exp(z) if self.kind == "lognormal" else z
+        return cast(FloatArray, np.exp(z) if self.kind == "lognormal" else z)
 
     def check_nominal(self, nominal: float) -> None:
         """A relative width or a lognormal needs a nominal value away from 0; a truncated law

@@ -141,12 +141,12 @@ _TEMPERATURE_UNITS: dict[str, dict[str, tuple[Fraction, Fraction]]] = {
 
 
 @functools.cache
-def registry() -> pint.UnitRegistry:
+def registry() -> pint.UnitRegistry[Any]:
     """The shared pint registry, exact (``Fraction``) arithmetic, built once per process."""
     import pint
 
     try:
-        units: pint.UnitRegistry = pint.UnitRegistry(non_int_type=Fraction, cache_folder=":auto:")
+        units: pint.UnitRegistry[Any] = pint.UnitRegistry(non_int_type=Fraction, cache_folder=":auto:")
     except OSError:  # an unwritable cache folder only costs start-up time
         units = pint.UnitRegistry(non_int_type=Fraction)
     for definition in _EXTRA_DEFINITIONS:
@@ -319,7 +319,7 @@ def parse_with_pint(text: str, dimension: Dimension, shown: str | None = None) -
 
     units = registry()
     try:
-        quantity: pint.Quantity = units.Quantity(original)
+        quantity: pint.Quantity[Any] = units.Quantity(original)
     except pint.UndefinedUnitError as error:
         raise UnitError(f"unknown unit {_unknown_unit_name(error)} in {text!r}") from None
     except Exception:  # pint raises many kinds for text it cannot parse
@@ -361,7 +361,7 @@ def _reject_huge_powers(text: str, dimension: Dimension) -> None:
             raise huge
 
 
-def _check_dimensionless_units(quantity: pint.Quantity, dimension: Dimension, text: str) -> None:
+def _check_dimensionless_units(quantity: pint.Quantity[Any], dimension: Dimension, text: str) -> None:
     """Refuse what pint lets pass because it counts angles and ratios as dimensionless.
 
     - An angular speed needs an angle over a time (``rpm``, ``rad/s``, ``deg/s``, ``turn/min``):
@@ -389,7 +389,7 @@ def _check_dimensionless_units(quantity: pint.Quantity, dimension: Dimension, te
                         f"write {dimension.article} such as '{dimension.example}'")
 
 
-def _radian_power(quantity: pint.Quantity) -> Fraction:
+def _radian_power(quantity: pint.Quantity[Any]) -> Fraction:
     """The power of the radian in the quantity's root units (1 for an angle or ``rpm``)."""
     return Fraction(cast(Fraction, dict(quantity.to_root_units().unit_items()).get("radian", 0)))
 
@@ -401,7 +401,7 @@ def _missing_unit(value: Any, dimension: Dimension) -> UnitError:
     )
 
 
-def _has_dimension(quantity: pint.Quantity, dimension: Dimension) -> bool:
+def _has_dimension(quantity: pint.Quantity[Any], dimension: Dimension) -> bool:
     if dimension.pint_dimension:
         return bool(quantity.check(dimension.pint_dimension))
     # Angles are dimensionless in pint; accept only units that reduce to the radian,
@@ -423,11 +423,11 @@ def _format_powers(powers: Any) -> str:
     return "*".join(parts) if parts else "dimensionless"
 
 
-def _unit_text(quantity: pint.Quantity) -> str:
+def _unit_text(quantity: pint.Quantity[Any]) -> str:
     return repr(_format_powers(quantity.unit_items()))
 
 
-def _dimension_text(quantity: pint.Quantity) -> str:
+def _dimension_text(quantity: pint.Quantity[Any]) -> str:
     return _format_powers(quantity.dimensionality)
 
 

@@ -21,7 +21,7 @@ import os
 import re
 import stat
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any, cast
 
 import yaml
 
@@ -41,7 +41,10 @@ MAX_DEPTH = 32
 
 Path = tuple[str | int, ...]
 
-_BaseLoader: type = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+if TYPE_CHECKING:
+    _BaseLoader = yaml.SafeLoader
+else:  # libyaml's parser where installed
+    _BaseLoader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 
 _FLOAT_TAG = "tag:yaml.org,2002:float"
 _INT_TAG = "tag:yaml.org,2002:int"
@@ -120,7 +123,7 @@ class _MarkingLoader(_CachedResolver, yaml.SafeLoader):
 
     def compose_node(self, parent: Any, index: Any) -> Any:
         if index is None and isinstance(parent, yaml.MappingNode) and self.check_event(yaml.AliasEvent):
-            self.key_alias_lines[(id(parent), len(parent.value))] = self.peek_event().start_mark.line + 1
+            self.key_alias_lines[(id(parent), len(parent.value))] = cast(Any, self).peek_event().start_mark.line + 1
         return super().compose_node(parent, index)
 
 

@@ -16,7 +16,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 from numpy.typing import NDArray
@@ -295,7 +295,7 @@ def _best(evaluate: Any, grid: FloatArray, margins: FloatArray,
     ratio = (math.sqrt(5.0) - 1.0) / 2.0
 
     def at(x: FloatArray, where: NDArray[np.bool_]) -> FloatArray:
-        return evaluate(np.exp(x)[..., None], where)[1][..., 0]
+        return cast(FloatArray, evaluate(np.exp(x)[..., None], where)[1][..., 0])
 
     c, d = b - ratio * (b - a), a + ratio * (b - a)
     fc, fd = at(c, wanted), at(d, wanted)

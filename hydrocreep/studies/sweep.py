@@ -16,7 +16,7 @@ import dataclasses
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 from numpy.typing import NDArray
@@ -81,7 +81,7 @@ class SweepAxis:
         return self.parameter.shown(value)
 
     def display_values(self) -> FloatArray:
-        return self.to_display(self.values)
+        return cast(FloatArray, self.to_display(self.values))
 
     def label(self) -> str:
         unit = f" [{self.parameter.display_unit}]" if self.parameter.display_unit else " [-]"

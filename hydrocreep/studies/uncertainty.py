@@ -35,7 +35,7 @@ import math
 import warnings
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, NoReturn
+from typing import TYPE_CHECKING, Any, NoReturn, cast
 
 import numpy as np
 from numpy.typing import NDArray
@@ -183,7 +183,7 @@ def uniform_chunk(sampler: Sampler, seed: int, index: int, size: int, dimensions
             engine.fast_forward(index * CHUNK + start)
         with warnings.catch_warnings():  # the balance warning is about the whole, said in the docs
             warnings.simplefilter("ignore", UserWarning)
-            return engine.random(rows)
+            return cast(FloatArray, engine.random(rows))
     if sampler == "lhs":
         assert block is not None and block.shape == (rows, dimensions)
         return block
@@ -194,7 +194,7 @@ def latin_hypercube(seed: int, samples: int, dimensions: int) -> FloatArray:
     """All the draws of the ``lhs`` sampler."""
     from scipy.stats import qmc
 
-    return qmc.LatinHypercube(dimensions, seed=np.random.default_rng(np.random.SeedSequence(seed))).random(samples)
+    return cast(FloatArray, qmc.LatinHypercube(dimensions, seed=np.random.default_rng(np.random.SeedSequence(seed))).random(samples))
 
 
 def wilson_interval(successes: int, trials: int, confidence: float = 0.95) -> tuple[float, float]:
