@@ -13,7 +13,7 @@ import math
 import os
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field, fields
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -35,6 +35,9 @@ from hydrocreep.specfile.models import DesignSpec
 from hydrocreep.specfile.problems import SpecError, SpecProblem
 from hydrocreep.specfile.trust import MAX_STEADY_SPEED, assessment_problems
 from hydrocreep.specfile.yaml_source import SPEC_SUFFIXES, is_spec_name
+
+if TYPE_CHECKING:
+    from hydrocreep.studies.uncertainty import PointUncertainty
 
 __all__ = [
     "MAX_STEADY_SPEED",
@@ -84,7 +87,7 @@ class DesignJudgement:
     #: (:class:`hydrocreep.studies.uncertainty.PointUncertainty`); a point passes only when the upper end
     #: of its 95 % interval is at most the gate
     max_creep_probability: float | None = None
-    creep_probability: list[Any] | None = None
+    creep_probability: list[PointUncertainty] | None = None
     #: a creep-probability gate was asked for (on the command line) but the spec has no
     #: tolerances to draw from: the gate does not apply to it, and the reports say so
     probability_not_applicable: bool = False
@@ -115,9 +118,15 @@ class DesignJudgement:
             return True
         return self.failing_units_interval(index)[1] <= self.max_creep_probability
 
+    def probability_study(self, index: int) -> PointUncertainty:
+        """Point ``index``'s creep-probability study (a design judged under that gate only)."""
+        if self.creep_probability is None:
+            raise ValueError("this design was judged without the creep-probability gate")
+        return self.creep_probability[index]
+
     def failing_units(self, index: int) -> tuple[int, int]:
         """(units that creep, units that cannot start) among the point's draws."""
-        study = self.creep_probability[index]  # type: ignore[index]
+        study = self.probability_study(index)
         counts = study.verdict_counts
         return study.creeps, int(counts.get(Verdict.NO_BREAKAWAY, 0) + counts.get(Verdict.INVALID_FRICTION, 0))
 
@@ -126,7 +135,7 @@ class DesignJudgement:
         from hydrocreep.studies.uncertainty import wilson_interval
 
         creeps, unstarted = self.failing_units(index)
-        return wilson_interval(creeps + unstarted, self.creep_probability[index].samples)  # type: ignore[index]
+        return wilson_interval(creeps + unstarted, self.probability_study(index).samples)
 
     def margin_of(self, index: int) -> float:
         """The point's margin at the fidelity the gate used (Z/Z0 at linear fidelity)."""

@@ -10,7 +10,7 @@ import hashlib
 import math
 import os
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from hydrocreep.gate.judge import DesignJudgement, JudgeReport
 from hydrocreep.gate.rules import RULE_IDS, failure_rule_id, verdict_passed
@@ -18,6 +18,9 @@ from hydrocreep.model.assessment import Verdict
 from hydrocreep.model.modes import Cavitation, Fidelity
 from hydrocreep.report.load_changes import STEP_DOWN_REASONS
 from hydrocreep.specfile.safe_text import printable
+
+if TYPE_CHECKING:
+    from hydrocreep.studies.advice import Suggestion
 
 __all__ = [
     "NO_TOLERANCES_NOTE",
@@ -106,26 +109,26 @@ def cavitation_note(lowest_pressure: float, model: Cavitation = Cavitation.CAVIT
             f"(judge --fidelity nonlinear and hydrocreep simulate hold P_B at 0 {held})")
 
 
-def advice_text(suggestion: object, with_unit: bool = True, passing: bool = False) -> str:
+def advice_text(suggestion: Suggestion, with_unit: bool = True, passing: bool = False) -> str:
     """``raise transformer.rotor_inertia to 0.0162 kg*m^2 (+62 %)`` in the field's display unit;
     for a change that cannot reach the gate, the best margin it gives and where. On a ``passing``
     point the value is where the margin is lost: ``keep transformer.rotor_inertia above ...``."""
     from hydrocreep.studies.sweep import PARAMETERS
 
     s = suggestion
-    parameter = PARAMETERS[s.parameter]  # type: ignore[attr-defined]
-    shown = s.value / parameter.display_factor  # type: ignore[attr-defined]
+    parameter = PARAMETERS[s.parameter]
+    shown = s.value / parameter.display_factor
     unit = f" {parameter.display_unit}" if parameter.display_unit and with_unit else ""
-    change = f"{s.relative_change * 100:+.3g} %"  # type: ignore[attr-defined]
-    if not s.reaches_gate:  # type: ignore[attr-defined]
-        return (f"{s.parameter} alone cannot reach the gate: at best margin {s.best_margin:.3g} "  # type: ignore[attr-defined]
+    change = f"{s.relative_change * 100:+.3g} %"
+    if not s.reaches_gate:
+        return (f"{s.parameter} alone cannot reach the gate: at best margin {s.best_margin:.3g} "
                 f"at {shown:.4g}{unit} ({change})")
-    check = ", confirmed at the gating fidelity" if s.confirmed else ""  # type: ignore[attr-defined]
+    check = ", confirmed at the gating fidelity" if s.confirmed else ""
     if passing:
-        side = "below" if s.relative_change > 0 else "above"  # type: ignore[attr-defined]
-        return f"keep {s.parameter} {side} {shown:.4g}{unit} ({change}{check})"  # type: ignore[attr-defined]
-    verb = "raise" if s.relative_change > 0 else "lower"  # type: ignore[attr-defined]
-    return f"{verb} {s.parameter} to {shown:.4g}{unit} ({change}{check})"  # type: ignore[attr-defined]
+        side = "below" if s.relative_change > 0 else "above"
+        return f"keep {s.parameter} {side} {shown:.4g}{unit} ({change}{check})"
+    verb = "raise" if s.relative_change > 0 else "lower"
+    return f"{verb} {s.parameter} to {shown:.4g}{unit} ({change}{check})"
 
 
 def advice_summary(design: DesignJudgement, index: int, count: int = 2) -> str:
@@ -154,7 +157,7 @@ NO_TOLERANCES_NOTE = "the spec has no tolerances, so the creep-probability gate 
 
 def probability_text(design: DesignJudgement, index: int) -> str:
     """``creep probability 10.6 % (95 %: 10.4 – 10.8 %, 20,000 units) above the gate's 5 %``."""
-    study = design.creep_probability[index]  # type: ignore[index]
+    study = design.probability_study(index)
     low, high = study.creep_probability_interval
     relation = "within" if design.probability_passed(index) else "above"
     _, unstarted = design.failing_units(index)

@@ -12,15 +12,17 @@ import functools
 import math
 import sys
 from collections.abc import Callable
+from dataclasses import dataclass
 from typing import Annotated, Any
 
-from pydantic import BeforeValidator, ValidationError, WithJsonSchema
-from pydantic_core import PydanticCustomError
+from pydantic import BeforeValidator, GetCoreSchemaHandler, GetJsonSchemaHandler, ValidationError, WithJsonSchema
+from pydantic.json_schema import JsonSchemaValue
+from pydantic_core import CoreSchema, PydanticCustomError
 
 from hydrocreep.specfile.numbers import DECIMAL, NumberError, number_problem, read_number
 from hydrocreep.specfile.units import DIMENSIONS, UnitError, parse_quantity
 
-__all__ = ["NUMBER_TEXT_PATTERN", "PERCENT_PATTERN", "QUANTITY_PATTERN", "fraction", "number", "quantity", "quantity_pattern",
+__all__ = ["NUMBER_TEXT_PATTERN", "PERCENT_PATTERN", "QUANTITY_PATTERN", "SpecValue", "fraction", "number", "quantity", "quantity_pattern",
            "quantity_range"]
 
 # What the JSON Schema says a value with a unit looks like: one number, then one unit
@@ -82,6 +84,24 @@ def _degrees(radians: float) -> str:
     return f"{math.degrees(radians):g} deg"
 
 
+@dataclass(frozen=True, eq=False)   # hashed by identity: pydantic hashes its metadata, and a dict is not hashable
+class SpecValue:
+    """How pydantic reads and documents one spec field, written as ``Annotated[float,
+    quantity(...)]``: ``validate`` runs before pydantic's own check of the type (a
+    ``BeforeValidator``) and ``json_schema`` stands for the field in the spec's JSON Schema (a
+    ``WithJsonSchema``). A marker, not a ready ``Annotated`` type, so that the field's type (a
+    float, or an SI ``(min, max)`` pair) is written where the field is declared, and checked."""
+
+    validate: Callable[[Any], Any]
+    json_schema: dict[str, Any]
+
+    def __get_pydantic_core_schema__(self, source: Any, handler: GetCoreSchemaHandler) -> CoreSchema:
+        return BeforeValidator(self.validate).__get_pydantic_core_schema__(source, handler)
+
+    def __get_pydantic_json_schema__(self, schema: CoreSchema, handler: GetJsonSchemaHandler) -> JsonSchemaValue:
+        return WithJsonSchema(self.json_schema).__get_pydantic_json_schema__(schema, handler)
+
+
 def quantity(
     dimension: str,
     description: str,
@@ -90,7 +110,7 @@ def quantity(
     maximum: float | None = None,
     exclusive_minimum: bool = True,
     exclusive_maximum: bool = True,
-) -> Any:
+) -> SpecValue:
     """A field holding a value with a unit of ``dimension``, stored as an SI float.
 
     Bounds are in SI; by default the value must be strictly positive.
@@ -112,7 +132,7 @@ def quantity(
         "description": f"{description} ({kind.name}, with a unit)",
         "examples": [kind.example],
     }
-    return Annotated[float, BeforeValidator(validate), WithJsonSchema(schema)]
+    return SpecValue(validate, schema)
 
 
 def number(
@@ -122,7 +142,7 @@ def number(
     maximum: float | None = None,
     exclusive_minimum: bool = False,
     exclusive_maximum: bool = False,
-) -> Any:
+) -> SpecValue:
     """A dimensionless field: a finite number (by default >= 0)."""
 
     def validate(raw: Any) -> float:
@@ -154,14 +174,14 @@ def number(
         "description": description,
         "anyOf": [numeric, {"type": "string", "pattern": NUMBER_TEXT_PATTERN}],
     }
-    return Annotated[float, BeforeValidator(validate), WithJsonSchema(schema)]
+    return SpecValue(validate, schema)
 
 
 #: A percentage as written: ``10 %``.
 PERCENT_PATTERN = rf"^\s*[-+]?{_NUMBER}\s*%\s*$"
 
 
-def fraction(description: str) -> Any:
+def fraction(description: str) -> SpecValue:
     """A positive share: a plain number (0.1) or a percentage ("10 %"), stored as the fraction.
     A number without ``%`` is the fraction itself, never a percentage (a bare 10 is 1000 %)."""
     plain = number(description, exclusive_minimum=True)
@@ -170,7 +190,7 @@ def fraction(description: str) -> Any:
     def adapter() -> Any:  # built on first use: a TypeAdapter costs milliseconds at import
         from pydantic import TypeAdapter
 
-        return TypeAdapter(plain)
+        return TypeAdapter(Annotated[float, plain])
 
     def validate(raw: Any) -> float:
         if isinstance(raw, str) and raw.strip().endswith("%"):
@@ -195,7 +215,7 @@ def fraction(description: str) -> Any:
         "anyOf": [{"type": "number", "exclusiveMinimum": 0, "maximum": sys.float_info.max},
                   {"type": "string", "pattern": NUMBER_TEXT_PATTERN}, {"type": "string", "pattern": PERCENT_PATTERN}],
     }
-    return Annotated[float, BeforeValidator(validate), WithJsonSchema(schema)]
+    return SpecValue(validate, schema)
 
 
 def declared_bounds(path: str) -> dict[str, Any]:
@@ -209,7 +229,7 @@ def declared_bounds(path: str) -> dict[str, Any]:
             "exclusive_minimum": not q.low_included, "exclusive_maximum": not q.high_included}
 
 
-def declared(path: str, note: str = "") -> Any:
+def declared(path: str, note: str = "") -> SpecValue:
     """The spec field of the quantity declared at ``path``: its dimension, description and valid
     interval from :mod:`hydrocreep.model.parameters` (``note`` is added to the description)."""
     from hydrocreep.model.parameters import BY_PATH
@@ -221,7 +241,7 @@ def declared(path: str, note: str = "") -> Any:
     return quantity(q.dimension, text, **declared_bounds(path))
 
 
-def quantity_range(dimension: str, description: str, **bounds: Any) -> Any:
+def quantity_range(dimension: str, description: str, **bounds: Any) -> SpecValue:
     """A field holding one value with a unit or a ``[min, max]`` pair, stored as an SI
     ``(min, max)`` tuple (a single value gives ``min == max``). Bounds as for :func:`quantity`."""
     kind = DIMENSIONS[dimension]
@@ -231,7 +251,7 @@ def quantity_range(dimension: str, description: str, **bounds: Any) -> Any:
     def adapter() -> Any:  # built on first use: a TypeAdapter costs milliseconds at import
         from pydantic import TypeAdapter
 
-        return TypeAdapter(single)
+        return TypeAdapter(Annotated[float, single])
 
     def validate(raw: Any) -> tuple[float, float]:
         items = raw if isinstance(raw, list) else [raw]
@@ -259,4 +279,4 @@ def quantity_range(dimension: str, description: str, **bounds: Any) -> Any:
         "description": f"{description} ({kind.name}: a value with a unit, or [min, max])",
         "anyOf": [item_schema, {"type": "array", "items": item_schema, "minItems": 1, "maxItems": 2}],
     }
-    return Annotated[tuple[float, float], BeforeValidator(validate), WithJsonSchema(schema)]
+    return SpecValue(validate, schema)

@@ -10,7 +10,7 @@ import datetime
 import functools
 import math
 import re
-from typing import Annotated, Any, Literal, cast
+from typing import Annotated, Any, Literal
 
 import numpy as np
 from pydantic import (
@@ -85,32 +85,32 @@ class _SpecModel(BaseModel):
 class PortWrapAngles(_SpecModel):
     """Effective wrap angles of the valve-plate ports, alpha_A, alpha_B, alpha_T (Eq. 1)."""
 
-    A: declared("transformer.port_wrap_angles.A")  # type: ignore[valid-type]
-    B: declared("transformer.port_wrap_angles.B")  # type: ignore[valid-type]
-    T: declared("transformer.port_wrap_angles.T")  # type: ignore[valid-type]
+    A: Annotated[float, declared("transformer.port_wrap_angles.A")]
+    B: Annotated[float, declared("transformer.port_wrap_angles.B")]
+    T: Annotated[float, declared("transformer.port_wrap_angles.T")]
 
 
 class LossCoefficients(_SpecModel):
     """Loss coefficients of the friction and leakage models (Eq. 4, 5, 8), dimensionless."""
 
-    viscous: declared("transformer.loss_coefficients.viscous")  # type: ignore[valid-type]
-    mechanical: declared("transformer.loss_coefficients.mechanical")  # type: ignore[valid-type]
-    leakage: declared("transformer.loss_coefficients.leakage")  # type: ignore[valid-type]
+    viscous: Annotated[float, declared("transformer.loss_coefficients.viscous")]
+    mechanical: Annotated[float, declared("transformer.loss_coefficients.mechanical")]
+    leakage: Annotated[float, declared("transformer.loss_coefficients.leakage")]
 
 
 class TransformerSpec(_SpecModel):
     """The machine: geometry, inertia, oil volume, friction and losses."""
 
     pistons: Annotated[StrictInt, Field(ge=1, le=MAX_PISTONS, description="N, number of pistons")]
-    piston_diameter: declared("transformer.piston_diameter")  # type: ignore[valid-type]
-    pitch_radius: declared("transformer.pitch_radius")  # type: ignore[valid-type]
-    swash_inclination: declared("transformer.swash_inclination")  # type: ignore[valid-type]
+    piston_diameter: Annotated[float, declared("transformer.piston_diameter")]
+    pitch_radius: Annotated[float, declared("transformer.pitch_radius")]
+    swash_inclination: Annotated[float, declared("transformer.swash_inclination")]
     port_wrap_angles: PortWrapAngles
-    rotor_inertia: declared("transformer.rotor_inertia")  # type: ignore[valid-type]
-    fluid_volume: declared("transformer.fluid_volume")  # type: ignore[valid-type]
-    static_friction_torque: declared("transformer.static_friction_torque")  # type: ignore[valid-type]
-    coulomb_friction_torque: declared(  # type: ignore[valid-type]
-        "transformer.coulomb_friction_torque", "omit to use Eq. 4 at the start state") | None = None
+    rotor_inertia: Annotated[float, declared("transformer.rotor_inertia")]
+    fluid_volume: Annotated[float, declared("transformer.fluid_volume")]
+    static_friction_torque: Annotated[float, declared("transformer.static_friction_torque")]
+    coulomb_friction_torque: Annotated[float, declared(
+        "transformer.coulomb_friction_torque", "omit to use Eq. 4 at the start state")] | None = None
     loss_coefficients: LossCoefficients
 
 
@@ -125,20 +125,20 @@ class FluidSpec(_SpecModel):
     is given (then it is the density at ``density_temperature``, 15 degC unless said).
     """
 
-    viscosity: declared("fluid.viscosity") | None = None  # type: ignore[valid-type]
+    viscosity: Annotated[float, declared("fluid.viscosity")] | None = None
     kinematic_viscosity: dict[StrictStr, StrictStr] | None = Field(
         None, description="two datasheet points, {temperature: kinematic viscosity}, such as "
                           "{40 degC: 46 mm^2/s, 100 degC: 6.8 mm^2/s}")
-    iso_vg: number("ISO 3448 viscosity grade: the kinematic viscosity at 40 degC in mm^2/s",  # type: ignore[valid-type]
-                   exclusive_minimum=True) | None = None
-    viscosity_index: number("ASTM D2270 viscosity index (with iso_vg)", minimum=None) | None = None  # type: ignore[valid-type]
-    density: quantity("density", "rho, the oil's density (with a viscosity-temperature oil)") | None = None  # type: ignore[valid-type]
-    density_temperature: quantity("temperature", "the temperature the density is given at",  # type: ignore[valid-type]
-                                  minimum=None) | None = None
-    thermal_expansion: quantity("thermal expansion", "alpha, volumetric thermal expansion coefficient",  # type: ignore[valid-type]
-                                exclusive_minimum=False) | None = None
-    bulk_modulus: declared("fluid.bulk_modulus") | None = None  # type: ignore[valid-type]
-    compressibility: declared("fluid.compressibility") | None = None  # type: ignore[valid-type]
+    iso_vg: Annotated[float, number("ISO 3448 viscosity grade: the kinematic viscosity at 40 degC in mm^2/s",
+                   exclusive_minimum=True)] | None = None
+    viscosity_index: Annotated[float, number("ASTM D2270 viscosity index (with iso_vg)", minimum=None)] | None = None
+    density: Annotated[float, quantity("density", "rho, the oil's density (with a viscosity-temperature oil)")] | None = None
+    density_temperature: Annotated[float, quantity("temperature", "the temperature the density is given at",
+                                  minimum=None)] | None = None
+    thermal_expansion: Annotated[float, quantity("thermal expansion", "alpha, volumetric thermal expansion coefficient",
+                                exclusive_minimum=False)] | None = None
+    bulk_modulus: Annotated[float, declared("fluid.bulk_modulus")] | None = None
+    compressibility: Annotated[float, declared("fluid.compressibility")] | None = None
 
     @model_validator(mode="after")
     def _exactly_one_elasticity(self) -> "FluidSpec":
@@ -210,7 +210,10 @@ class FluidSpec(_SpecModel):
     @property
     def beta(self) -> float:
         """Compressibility beta, [1/Pa]."""
-        return self.compressibility if self.compressibility is not None else 1.0 / self.bulk_modulus  # type: ignore[operator]
+        if self.compressibility is not None:
+            return self.compressibility
+        assert self.bulk_modulus is not None  # the fluid's validator asks for one of the two
+        return 1.0 / self.bulk_modulus
 
 
 @functools.lru_cache(maxsize=64)
@@ -221,13 +224,14 @@ def _walther_oil(points: tuple[tuple[float, float], ...] | None, iso_vg: float |
     from hydrocreep.model import viscosity
 
     if points is None:
+        assert iso_vg is not None and index is not None  # the fluid's validator asks for both
         try:
-            nu_100 = viscosity.kinematic_viscosity_100(iso_vg, index)  # type: ignore[arg-type]
+            nu_100 = viscosity.kinematic_viscosity_100(iso_vg, index)
         except ModuleNotFoundError:
             raise ValueError("an ISO VG grade with a viscosity index needs the ASTM D2270 tables of the "
                              "'chemicals' library: pip install 'hydrocreep[oil]', or give two "
                              "kinematic_viscosity points") from None
-        points = ((313.15, iso_vg * 1e-6), (373.15, nu_100))  # type: ignore[operator]
+        points = ((313.15, iso_vg * 1e-6), (373.15, nu_100))
     return viscosity.walther_oil(dict(points), density,
                                  viscosity.STANDARD_DENSITY_TEMPERATURE if density_temperature is None
                                  else density_temperature, expansion or 0.0)
@@ -236,20 +240,20 @@ def _walther_oil(points: tuple[tuple[float, float], ...] | None, iso_vg: float |
 class LoadStepSpec(_SpecModel):
     """A change of the load flow during ``hydrocreep simulate`` (:mod:`hydrocreep.engines.load_changes`)."""
 
-    at: quantity("time", "when the demand changes, from the start of the run", exclusive_minimum=False)  # type: ignore[valid-type]
-    load_flow: quantity("volume flow", "Q_B after the change", exclusive_minimum=False)  # type: ignore[valid-type]
-    over: quantity("time", "the change's ramp time: the demand goes linearly from its value at `at` to `load_flow` "  # type: ignore[valid-type]
-                   "over it; 0 for a step", exclusive_minimum=False) = 0.0
+    at: Annotated[float, quantity("time", "when the demand changes, from the start of the run", exclusive_minimum=False)]
+    load_flow: Annotated[float, quantity("volume flow", "Q_B after the change", exclusive_minimum=False)]
+    over: Annotated[float, quantity("time", "the change's ramp time: the demand goes linearly from its value at `at` to `load_flow` "
+                   "over it; 0 for a step", exclusive_minimum=False)] = 0.0
 
 
 class OperatingPointSpec(_SpecModel):
     """One start-up case: the swash angle and the steps of supply pressure and load flow."""
 
     name: Annotated[StrictStr, Field(min_length=1, description="name shown in reports")]
-    swash_angle: declared("swash_angle")  # type: ignore[valid-type]
-    supply_pressure: declared("supply_pressure")  # type: ignore[valid-type]
-    load_flow: declared("load_flow", "a constant-flow load (a throttle sets its own)") | None = None  # type: ignore[valid-type]
-    temperature: declared("temperature", "with a viscosity-temperature fluid") | None = None  # type: ignore[valid-type]
+    swash_angle: Annotated[float, declared("swash_angle")]
+    supply_pressure: Annotated[float, declared("supply_pressure")]
+    load_flow: Annotated[float, declared("load_flow", "a constant-flow load (a throttle sets its own)")] | None = None
+    temperature: Annotated[float, declared("temperature", "with a viscosity-temperature fluid")] | None = None
     load_steps: list[LoadStepSpec] = Field(default_factory=list, description="changes of the load flow during "
                                            "hydrocreep simulate (the exact engine); a ramp ends before the next "
                                            "change starts")
@@ -269,17 +273,17 @@ class OperatingPointSpec(_SpecModel):
 class GateSpec(_SpecModel):
     """Pass criterion used by ``hydrocreep judge``."""
 
-    min_margin: number(  # type: ignore[valid-type]
+    min_margin: Annotated[float, number(
         "creep index must be at least this multiple of the threshold at every point",
         exclusive_minimum=True,
-    ) = 1.0
-    max_creep_probability: number(  # type: ignore[valid-type]
+    )] = 1.0
+    max_creep_probability: Annotated[float, number(
         "with tolerances: at most this fraction of the units built may creep at a point (judged on the upper "
-        "end of the 95 % interval of the estimate)", maximum=1.0) | None = None
-    min_step_down: number(  # type: ignore[valid-type]
+        "end of the 95 % interval of the estimate)", maximum=1.0)] | None = None
+    min_step_down: Annotated[float, number(
         "a running rotor must survive a step of the demand from each point's load flow down to this fraction of it "
         "without stopping (the step-down floor, docs/derivations.md section 13)", maximum=1.0,
-        exclusive_maximum=True) | None = None
+        exclusive_maximum=True)] | None = None
     samples: Annotated[StrictInt, Field(ge=100, le=10_000_000, description="units drawn for the creep probability")] = 20_000
     seed: Annotated[StrictInt, Field(ge=0, description="seed of the draws")] = 0
 
@@ -287,14 +291,14 @@ class GateSpec(_SpecModel):
 class RatingSpec(_SpecModel):
     """The range of operation a nameplate rating covers (Sec. IV.E)."""
 
-    supply_pressure: quantity_range("pressure", "P_A range of the rating")  # type: ignore[valid-type]
-    swash_angle: quantity_range("angle", "delta range of the rating", maximum=_HALF_TURN)  # type: ignore[valid-type]
-    temperature: quantity_range("temperature", "oil temperature range of the rating (with a "  # type: ignore[valid-type]
+    supply_pressure: Annotated[tuple[float, float], quantity_range("pressure", "P_A range of the rating")]
+    swash_angle: Annotated[tuple[float, float], quantity_range("angle", "delta range of the rating", maximum=_HALF_TURN)]
+    temperature: Annotated[tuple[float, float], quantity_range("temperature", "oil temperature range of the rating (with a "
                                 "viscosity-temperature fluid); the plate is the worst case over it",
-                                **declared_bounds("temperature")) | None = None
-    max_speed_ripple: fraction(  # type: ignore[valid-type]
+                                **declared_bounds("temperature"))] | None = None
+    max_speed_ripple: Annotated[float, fraction(
         "running smoothly: the largest speed ripple (max - min)/mean over a revolution of the discrete "
-        "pistons' steady running; the plate states the lowest steady flow where it stays within") = 0.1
+        "pistons' steady running; the plate states the lowest steady flow where it stays within")] = 0.1
 
 
 class FrictionSpec(_SpecModel):
@@ -302,8 +306,8 @@ class FrictionSpec(_SpecModel):
     ``stribeck`` (T_s at rest falling to the Coulomb level over ``stribeck_speed``)."""
 
     model: Literal["coulomb", "stribeck"] = "coulomb"
-    stribeck_speed: quantity("angular speed", "speed over which the friction falls from T_s") | None = None  # type: ignore[valid-type]
-    exponent: number("shape exponent of the Stribeck curve", exclusive_minimum=True) = 2.0  # type: ignore[valid-type]
+    stribeck_speed: Annotated[float, quantity("angular speed", "speed over which the friction falls from T_s")] | None = None
+    exponent: Annotated[float, number("shape exponent of the Stribeck curve", exclusive_minimum=True)] = 2.0
 
     @model_validator(mode="after")
     def _speed_for_stribeck(self) -> "FrictionSpec":
@@ -316,9 +320,9 @@ class _ThrottleSize(_SpecModel):
     """The size of a throttle valve Q_B = K sqrt(P_B): K given (``coefficient``) or sized by one
     rated (flow, pressure) pair; shared by the simulated and the declared load."""
 
-    coefficient: quantity("throttle coefficient", "throttle: K in Q_B = K sqrt(P_B)") | None = None  # type: ignore[valid-type]
-    rated_flow: quantity("volume flow", "throttle: flow at the rated pressure") | None = None  # type: ignore[valid-type]
-    rated_pressure: quantity("pressure", "throttle: pressure drop at the rated flow") | None = None  # type: ignore[valid-type]
+    coefficient: Annotated[float, quantity("throttle coefficient", "throttle: K in Q_B = K sqrt(P_B)")] | None = None
+    rated_flow: Annotated[float, quantity("volume flow", "throttle: flow at the rated pressure")] | None = None
+    rated_pressure: Annotated[float, quantity("pressure", "throttle: pressure drop at the rated flow")] | None = None
 
     def _check_throttle(self, throttle: bool) -> None:
         """A throttle is sized by its coefficient or by one rated (flow, pressure) pair."""
@@ -334,8 +338,9 @@ class _ThrottleSize(_SpecModel):
     def throttle_coefficient(self) -> float:
         """K [m^3/s/Pa^0.5]: as given, or Q_rated / sqrt(P_rated)."""
         if self.coefficient is not None:
-            return cast(float, self.coefficient)
-        return self.rated_flow / math.sqrt(self.rated_pressure)  # type: ignore[operator, arg-type]
+            return self.coefficient
+        assert self.rated_flow is not None and self.rated_pressure is not None  # _check_throttle's pair
+        return self.rated_flow / math.sqrt(self.rated_pressure)
 
 
 class LoadSpec(_ThrottleSize):
@@ -354,7 +359,7 @@ class LoadSpec(_ThrottleSize):
 class SimulationSpec(_SpecModel):
     """Options of ``hydrocreep simulate`` (the command line overrides the duration)."""
 
-    duration: quantity("time", "simulated time after breakaway") = 0.5  # type: ignore[valid-type]
+    duration: Annotated[float, quantity("time", "simulated time after breakaway")] = 0.5
     friction: FrictionSpec = Field(default_factory=FrictionSpec)
     load: LoadSpec = Field(default_factory=LoadSpec)
 
@@ -450,8 +455,8 @@ class ToleranceSpec(_SpecModel):
     distribution: Literal["normal", "uniform", "lognormal"]
     sigma: _Width = Field(None, description="normal: standard deviation ('0.001 kg*m^2' or '10 %')")
     half_width: _Width = Field(None, description="uniform: half width ('3 N*m' or '10 %')")
-    factor: number("lognormal: ln X has standard deviation ln(factor), a number above 1",  # type: ignore[valid-type]
-                   minimum=1.0, exclusive_minimum=True) | None = None
+    factor: Annotated[float, number("lognormal: ln X has standard deviation ln(factor), a number above 1",
+                   minimum=1.0, exclusive_minimum=True)] | None = None
     truncate: StrictBool = Field(True, description="truncate to the field's valid range")
 
     def tolerance(self, path: str) -> Any:
