@@ -508,14 +508,14 @@ def judge(
 
             buffer = StringIO()
             render_text(report, _console(file=buffer), _console(file=buffer), quiet=quiet)
-            write_output(output, buffer.getvalue(), "--output")  # type: ignore[arg-type]
+            write_output(cast(str, output), buffer.getvalue(), "--output")
     else:
         rendered = reporter(output_format).render(report)
         if not to_file:
             sys.stdout.write(rendered)
             render_problems(report, err, quiet)
         else:
-            write_output(output, rendered, "--output")  # type: ignore[arg-type]
+            write_output(cast(str, output), rendered, "--output")
             render_text(report, out, err, quiet=quiet)
     raise typer.Exit(report.exit_code)
 

@@ -31,7 +31,7 @@ import dataclasses
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import Any, cast
+from typing import Any
 
 import numpy as np
 
@@ -102,7 +102,7 @@ def _horizon(natural_frequency: float) -> float:
 
 def _pitch(transformer: Transformer) -> float:
     """The piston pitch 2 pi/N [rad], the period of the start-up in the breakaway angle."""
-    return cast(float, 2.0 * math.pi / int(transformer.piston_count))  # type: ignore[arg-type]
+    return 2.0 * math.pi / int(np.asarray(transformer.piston_count))
 
 
 def engine_margin(stops: Callable[[float], bool], limit: float, rtol: float = MARGIN_RTOL,

@@ -28,12 +28,12 @@ from __future__ import annotations
 import bisect
 import itertools
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from hydrocreep.engines.dop853 import Event, Solution, solve
 from hydrocreep.engines.exact import CAVITY, CLAMP, SLIDE, STICK, SlideSystem
@@ -41,6 +41,7 @@ from hydrocreep.engines.trace import TraceResult
 from hydrocreep.errors import InputError, ModelDomainError
 from hydrocreep.model import dynamics
 from hydrocreep.model.demand import LoadChange, ordered_changes
+from hydrocreep.model.design import Transformer
 from hydrocreep.model.modes import Cavitation, FrictionLaw, LoadModel
 
 __all__ = ["DemandSchedule", "Friction", "HybridResult", "Load", "LoadChange", "NumericalModel", "PistonLayout", "PistonPorts", "piston_displacements", "piston_layout", "simulate_numerically"]
@@ -66,12 +67,17 @@ class PistonLayout:
     swash_angle: float
 
 
-def piston_layout(transformer: object, swash_angle: float) -> PistonLayout:
+def piston_layout(transformer: Transformer, swash_angle: float) -> PistonLayout:
     """The piston layout of a design (a :class:`~hydrocreep.model.design.Transformer`, SI scalars)."""
     t = transformer
-    return PistonLayout(int(t.piston_count), math.pi * float(t.piston_diameter) ** 2 / 4,  # type: ignore[attr-defined]
-                        float(t.pitch_radius) * math.tan(float(t.swash_inclination)),  # type: ignore[attr-defined]
-                        float(t.wrap_angle_A), float(t.wrap_angle_B), float(t.wrap_angle_T), float(swash_angle))  # type: ignore[attr-defined]
+    return PistonLayout(int(_scalar(t.piston_count)), math.pi * _scalar(t.piston_diameter) ** 2 / 4,
+                        _scalar(t.pitch_radius) * math.tan(_scalar(t.swash_inclination)),
+                        _scalar(t.wrap_angle_A), _scalar(t.wrap_angle_B), _scalar(t.wrap_angle_T), float(swash_angle))
+
+
+def _scalar(value: ArrayLike) -> float:
+    """One SI value of a design's field (a float, or an array of one element)."""
+    return float(np.asarray(value, dtype=float))
 
 
 def piston_displacements(layout: PistonLayout, rotor_angle: float | FloatArray) -> tuple[FloatArray, FloatArray]:
@@ -422,7 +428,7 @@ class _Progress:
     time the integrator reaches, so each 1/200 of the duration is reported as it is passed.
     Trial times of a step can run ahead of the accepted ones: what is reported only grows."""
 
-    def __init__(self, progress: object | None, duration: float) -> None:
+    def __init__(self, progress: Callable[[float], object] | None, duration: float) -> None:
         self.progress, self.duration = progress, duration
         self.next_report = duration / 200.0
         self.reported = 0.0
@@ -430,7 +436,7 @@ class _Progress:
     def report(self, t: float) -> None:
         if self.progress is not None and t > self.reported:
             self.reported = t
-            self.progress(min(t / self.duration, 1.0))  # type: ignore[operator]
+            self.progress(min(t / self.duration, 1.0))
 
     def tick(self, t: float) -> None:
         if t >= self.next_report:
@@ -770,7 +776,7 @@ def _check(solution: Solution) -> None:
 def simulate_numerically(
     system: SlideSystem, duration: float, *, layout: PistonLayout | None = None, friction: Friction = Friction(),
     load: Load = Load(), cavitation: Cavitation = Cavitation.CLAMP, rtol: float = 1e-10, samples_per_period: int = 200,
-    progress: object | None = None, locate_transitions: bool = True, start_angle: float | None = None,
+    progress: Callable[[float], object] | None = None, locate_transitions: bool = True, start_angle: float | None = None,
     load_changes: Sequence[LoadChange] = (), steady_start: bool = False,
 ) -> HybridResult:
     """Integrate the hybrid system from the start state (breakaway at t = 0) to ``duration`` [s].

@@ -357,7 +357,7 @@ class _Unrated(Exception):
         self.rated = rated
 
 
-def smooth_running(transformer: object, compressibility: float, viscosities: Sequence[float],
+def smooth_running(transformer: Transformer, compressibility: float, viscosities: Sequence[float],
                    swash_angles: tuple[float, float], supply_pressures: tuple[float, float], limit: float,
                    top: float) -> SmoothRunning:
     """The worst (largest) :func:`lowest_smooth_flow` over the rated range [rad, Pa], at each of
@@ -398,7 +398,7 @@ def smooth_running(transformer: object, compressibility: float, viscosities: Seq
     return _with_count(worst, count[0])
 
 
-def _ripple_at(transformer: object, viscosity: float, compressibility: float, swash_angle: float,
+def _ripple_at(transformer: Transformer, viscosity: float, compressibility: float, swash_angle: float,
                supply_pressure: float) -> Callable[[float], SteadyRipple]:
     """The ripple at a load flow [m^3/s] under fixed conditions (SI), each shooting started from
     the orbit found last (:func:`_nearby`)."""
@@ -410,7 +410,7 @@ def _ripple_at(transformer: object, viscosity: float, compressibility: float, sw
 
     def at(flow: float) -> SteadyRipple:
         conditions = OperatingConditions(swash_angle, supply_pressure, flow)
-        system = SlideSystem.from_design(transformer, fluid, conditions)  # type: ignore[arg-type]
+        system = SlideSystem.from_design(transformer, fluid, conditions)
         found = steady_ripple(system, layout, _nearby(system, last))
         last.append((system, found))
         return found
@@ -449,5 +449,5 @@ def point_ripples(transformer: Transformer, fluid: Fluid, conditions: OperatingC
             continue
         point, design = point_of(conditions, index), point_of(transformer, index)
         system = SlideSystem.from_design(design, point_of(fluid, index), point)
-        found.append(steady_ripple(system, piston_layout(design, float(point.swash_angle))))  # type: ignore[arg-type]
+        found.append(steady_ripple(system, piston_layout(design, float(np.asarray(point.swash_angle)))))
     return found

@@ -9,14 +9,17 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass
-from typing import Any, TypeVar
+from typing import TYPE_CHECKING, Any, TypeVar
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 __all__ = ["Fluid", "OperatingConditions", "Transformer", "field_names", "point_of", "rows_of"]
 
-_Item = TypeVar("_Item")
+if TYPE_CHECKING:
+    from _typeshed import DataclassInstance
+
+_Item = TypeVar("_Item", bound="DataclassInstance")
 
 
 @dataclass(frozen=True)
@@ -107,7 +110,7 @@ def point_of(item: _Item, index: int) -> _Item:
         flat = np.asarray(field, dtype=float).ravel()
         return float(flat[index if flat.size > 1 else 0])
 
-    return dataclasses.replace(item, **{name: value(getattr(item, name))  # type: ignore[type-var]
+    return dataclasses.replace(item, **{name: value(getattr(item, name))
                                         for name in field_names(type(item))})
 
 
@@ -117,5 +120,5 @@ def rows_of(item: _Item, rows: Any) -> _Item:
     def value(field: Any) -> Any:
         return np.asarray(field)[rows] if field is not None and np.ndim(field) else field
 
-    return dataclasses.replace(item, **{name: value(getattr(item, name))  # type: ignore[type-var]
+    return dataclasses.replace(item, **{name: value(getattr(item, name))
                                         for name in field_names(type(item))})

@@ -11,7 +11,7 @@ points is appended to the job summary. Every line of output is kept from reading
 
 from __future__ import annotations
 
-from hydrocreep.gate.judge import JudgeReport
+from hydrocreep.gate.judge import DesignJudgement, JudgeReport
 from hydrocreep.report.display import degrees, litres_per_minute, megapascal, rpm, significant
 from hydrocreep.report.findings import findings
 from hydrocreep.specfile.safe_text import markdown_code, markdown_text, printable
@@ -121,10 +121,10 @@ def markdown_summary(report: JudgeReport) -> str:
     return "\n".join(out) + "\n"
 
 
-def _gate_cell(report: JudgeReport, design: object, index: int) -> str:
+def _gate_cell(report: JudgeReport, design: DesignJudgement, index: int) -> str:
     """✅ pass, ❌ fail, or ⚠️ waived / known for a failure the run accepts."""
     adoption = report.adoption
-    if design.passed[index]:  # type: ignore[attr-defined]
+    if design.passed[index]:
         return "✅ pass"
     if adoption is not None and adoption.waived_at(design, index) is not None:
         return "⚠️ waived"

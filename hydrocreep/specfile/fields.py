@@ -154,7 +154,7 @@ def number(
             raise PydanticCustomError("number", "must be a finite number, got {value}",
                                       {"value": _short(raw)}) from None
         except NumberError as error:
-            problem = number_problem(raw)  # type: ignore[arg-type]
+            problem = number_problem(raw) if isinstance(raw, str) else None
             raise PydanticCustomError(
                 "number", "{message}",
                 {"message": problem or f"expected a plain number (this field has no unit), got {_short(raw)}"},

@@ -136,10 +136,11 @@ def _width(path: str, key: str, raw: Any) -> tuple[float, bool]:
     from hydrocreep.specfile.units import DIMENSIONS, UnitError, parse_quantity
 
     name = path.removeprefix("operating_points.")
-    if isinstance(raw, str) and _PERCENT.match(raw):
+    percent = _PERCENT.match(raw) if isinstance(raw, str) else None
+    if percent is not None:
         if name == TEMPERATURE:
             raise InputError(_RELATIVE_TEMPERATURE)
-        value = float(_PERCENT.match(raw).group("number")) / 100.0  # type: ignore[union-attr]
+        value = float(percent.group("number")) / 100.0
         if not value > 0:
             raise InputError(f"{key} must be positive, got {raw!r}")
         return value, True

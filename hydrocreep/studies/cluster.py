@@ -52,7 +52,8 @@ def chunk_mapper(workers: int | None = None, scheduler: str | None = None
                 raise InputError(f"--scheduler {scheduler!r}: not a scheduler address ({error}); write "
                                  "tcp://HOST:8786") from None
         else:
-            if not 1 <= workers <= 256:  # type: ignore[operator]
+            assert workers is not None  # one of the two, checked above
+            if not 1 <= workers <= 256:
                 raise InputError(f"--workers takes 1 to 256 workers; got {workers}")
             # the logs of distributed are not the user's: a chunk that fails reaches them as an
             # error of the run, and a worker whose scheduler closes first at shutdown logs its

@@ -374,7 +374,8 @@ def _worst_over_temperature(spec: DesignSpec, transformer: Transformer, ranges: 
 
     from scipy.optimize import minimize_scalar
 
-    low, high = ranges.temperature  # type: ignore[misc]
+    assert ranges.temperature is not None  # a viscosity-temperature oil is rated over a temperature range
+    low, high = ranges.temperature
 
     def rated(temperature: float, count: int) -> Rating:
         fluid = Fluid(float(spec.fluid.viscosity_at(temperature)), spec.fluid.beta)

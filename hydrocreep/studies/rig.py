@@ -23,7 +23,7 @@ import io
 import math
 import os
 import re
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from typing import Any
 
@@ -242,7 +242,7 @@ def read_run_list(path: str | os.PathLike[str]) -> list[tuple[str, str | None, f
     return found
 
 
-def _columns(cells: list[str], line: int, problem: object) -> dict[str, tuple[int, float]]:
+def _columns(cells: list[str], line: int, problem: Callable[[int, str], Exception]) -> dict[str, tuple[int, float]]:
     """``{quantity: (column index, SI factor)}`` of a header's cells."""
     from hydrocreep.specfile.units import DIMENSIONS, UnitError, parse_quantity
 
@@ -255,14 +255,14 @@ def _columns(cells: list[str], line: int, problem: object) -> dict[str, tuple[in
         if known is None:
             continue
         if match is None:
-            raise problem(line, f"column {cell.strip()!r} has no unit; write it as '{cell.strip()} [unit]'")  # type: ignore[operator]
+            raise problem(line, f"column {cell.strip()!r} has no unit; write it as '{cell.strip()} [unit]'")
         unit = match.group("unit").strip()
         try:
             factor = parse_quantity(f"1 {unit}", DIMENSIONS[_DIMENSION[known]])
         except UnitError as error:
-            raise problem(line, f"column {cell.strip()!r}: {error}") from None  # type: ignore[operator]
+            raise problem(line, f"column {cell.strip()!r}: {error}") from None
         if known in found:
-            raise problem(line, f"two {known} columns")  # type: ignore[operator]
+            raise problem(line, f"two {known} columns")
         found[known] = (index, factor)
     return found
 

@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any, NamedTuple
 
@@ -161,7 +161,7 @@ class _Request:
     duration: float
     times: FloatArray
     cavitation: Cavitation
-    progress: object | None = None
+    progress: Callable[[float], object] | None = None
     swash_angle: float = 0.0
     start_angle: float | None = None
     worst_of: tuple[Any, Any, Any] | None = None   # the design inputs, to search the worst start angle
@@ -437,7 +437,7 @@ def _judge_verdict(judged: Any) -> Verdict:
 def run_simulation(
     spec: Any, fluid: Fluid | None = None, conditions: OperatingConditions | None = None, *,
     point: str | None = None, model: Model | str = Model.STICK_SLIP, cavitation: Cavitation | str | None = None,
-    duration: float | None = None, samples: int | None = None, progress: object | None = None,
+    duration: float | None = None, samples: int | None = None, progress: Callable[[float], object] | None = None,
     start_angle: float | None = None, worst_angle: bool = False, steady_start: bool = False,
     load_steps: Sequence[tuple[float, float] | tuple[float, float, float]] | None = None,
 ) -> SimulationRun:

@@ -334,7 +334,8 @@ def axis_from_text(path: str, range_text: str | None = None, values_text: str | 
         from hydrocreep.specfile.units import UnitError, split_range
 
         try:
-            ends = split_range(range_text)  # type: ignore[arg-type]
+            assert range_text is not None  # one of the two, checked above
+            ends = split_range(range_text)
         except UnitError as error:
             raise SweepError(f"{path}: {error}") from None
         low, high = (_validated(path, end) for end in ends)
