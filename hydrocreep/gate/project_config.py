@@ -3,8 +3,8 @@
 
 The config is the nearest one above the judged paths (their common folder, then its parents,
 up to the top of the git repository that holds them, or of the file system): in each folder a
-``hydrocreep.toml`` first, then a ``pyproject.toml`` that has a ``[tool.hydrocreep]`` table.
-``--config FILE`` names one instead and ``--no-config`` reads none. A value is taken as if it
+``hydrocreep.toml`` first, then a ``pyproject.toml`` that has a ``[tool.hydrocreep]`` table
+(parsed as TOML: a header, an inline table or dotted keys alike). ``--config FILE`` names one instead and ``--no-config`` reads none. A value is taken as if it
 were given on the command line, and the command line overrides it. Keys:
 
 - ``min-margin`` (number > 0), ``max-creep-probability`` (0..1), ``fidelity`` (linear,
@@ -20,12 +20,13 @@ from __future__ import annotations
 import difflib
 import os
 import re
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
 from hydrocreep.model.modes import Fidelity
 from hydrocreep.specfile.problems import SpecError, SpecProblem
+from hydrocreep.specfile.yaml_source import TextKind, read_text
 
 __all__ = ["KEYS", "ProjectConfig", "find_config", "project_config", "read_config"]
 
@@ -34,6 +35,7 @@ PYPROJECT, OWN_FILE = "pyproject.toml", "hydrocreep.toml"
 _TABLE = "tool.hydrocreep"
 #: Largest config file read [bytes]; a pyproject.toml is a few kB.
 MAX_CONFIG_BYTES = 1024 * 1024
+CONFIG_TEXT = TextKind("config", "a TOML config", MAX_CONFIG_BYTES)
 
 
 @dataclass(frozen=True)
@@ -67,13 +69,28 @@ def _start_folder(paths: Sequence[str]) -> str:
     return os.path.commonpath(folders) if folders else os.path.abspath(os.curdir)
 
 
-def _has_table(path: str) -> bool:
+def _parsed(path: str) -> dict[str, Any] | None:
+    """A TOML file parsed (None: unreadable, or not valid TOML)."""
+    import tomllib
+
     try:
-        with open(path, encoding="utf-8", errors="replace") as handle:
-            text = handle.read(MAX_CONFIG_BYTES)
-    except OSError:
-        return False
-    return re.search(r"^\s*\[\s*tool\s*\.\s*hydrocreep\s*[\].]", text, re.MULTILINE) is not None
+        return tomllib.loads(read_text(path, CONFIG_TEXT))
+    except (SpecError, tomllib.TOMLDecodeError):
+        return None
+
+
+def _has_table(path: str) -> bool:
+    """Whether a pyproject.toml has a ``[tool.hydrocreep]`` table, however TOML writes it (a
+    header, an inline table, dotted keys); one that cannot be parsed but names hydrocreep is
+    taken, so that reading it reports its mistake."""
+    document = _parsed(path)
+    if document is None:
+        try:
+            return "hydrocreep" in read_text(path, CONFIG_TEXT)
+        except SpecError:
+            return False
+    tool = document.get("tool")
+    return isinstance(tool, dict) and "hydrocreep" in tool
 
 
 def find_config(paths: Sequence[str]) -> str | None:
@@ -100,55 +117,92 @@ def _shown(path: str) -> str:
         return path
 
 
-def _key_lines(text: str, in_pyproject: bool) -> dict[str, int]:
-    """The line of each key of the hydrocreep table (tomllib gives no locations)."""
-    lines: dict[str, int] = {}
-    inside = not in_pyproject
+_KEY_PART = r"""(?:[A-Za-z0-9_-]+|"[^"]*"|'[^']*')"""
+_KEY = re.compile(rf"^\s*({_KEY_PART}(?:\s*\.\s*{_KEY_PART})*)\s*=")
+_HEADER = re.compile(rf"^\s*\[\[?\s*({_KEY_PART}(?:\s*\.\s*{_KEY_PART})*)\s*\]")
+
+
+def _dotted(key: str) -> tuple[str, ...]:
+    """A TOML key's parts, unquoted: ``tool . "hydrocreep"`` is ("tool", "hydrocreep")."""
+    return tuple(part.strip().strip("\"'") for part in re.findall(_KEY_PART, key))
+
+
+def _key_paths(text: str) -> Iterator[tuple[int, tuple[str, ...], str]]:
+    """Each table header and key of a TOML text: (line, its full dotted path, the line)."""
+    current: tuple[str, ...] = ()
     for number, line in enumerate(text.splitlines(), start=1):
-        header = re.match(r"^\s*\[\s*([^\]]+?)\s*\]", line)
+        header = _HEADER.match(line)
         if header:
-            name = re.sub(r"\s+", "", header.group(1))
-            if in_pyproject:
-                inside = name == _TABLE
-                if name.startswith(_TABLE + "."):
-                    lines.setdefault(name[len(_TABLE) + 1:].split(".")[0], number)
-            else:
-                lines.setdefault(name.split(".")[0], number)
-                inside = False
+            current = _dotted(header.group(1))
+            yield number, current, line
             continue
-        key = re.match(r"""^\s*["']?([A-Za-z0-9_-]+)["']?\s*[=.]""", line)
-        if inside and key:
-            lines.setdefault(key.group(1), number)
+        key = _KEY.match(line)
+        if key is not None:
+            yield number, current + _dotted(key.group(1)), line
+
+
+def _line_of(text: str, path: tuple[str, ...]) -> int | None:
+    """The first line that writes ``path`` (its header, or its key)."""
+    return next((number for number, found, _ in _key_paths(text) if found == path), None)
+
+
+def _key_lines(text: str, in_pyproject: bool) -> dict[str, int]:
+    """The line of each key of the hydrocreep table (tomllib gives no locations), however the
+    table is written: ``[tool.hydrocreep]``, dotted keys (``hydrocreep.min-margin = 1`` under
+    ``[tool]``), an inline table (``hydrocreep = {min-margin = 1}``: each key at that line)."""
+    table = ("tool", "hydrocreep") if in_pyproject else ()
+    lines: dict[str, int] = {}
+    for number, path, line in _key_paths(text):
+        if path[:len(table)] == table and len(path) > len(table):
+            lines.setdefault(path[len(table)], number)
+        elif path == table:  # an inline table: its keys are on this line
+            for inner in re.finditer(rf"[{{,]\s*({_KEY_PART})(?:\s*\.\s*{_KEY_PART})*\s*=", line):
+                lines.setdefault(_dotted(inner.group(1))[0], number)
     return lines
+
+
+def _problem(shown: str, message: str, line: int | None = None, key: str = "") -> SpecError:
+    return SpecError([SpecProblem(shown, line, key, message)])
+
+
+def _document(path: str, shown: str) -> tuple[dict[str, Any], str]:
+    """The parsed TOML of a config file, and its text; a :class:`SpecError` when it cannot be
+    read (missing, not a regular file, too large, not UTF-8) or is not TOML."""
+    import tomllib
+
+    try:
+        text = read_text(path, CONFIG_TEXT)
+    except SpecError as error:
+        raise _problem(shown, error.problems[0].message, error.problems[0].line) from None
+    try:
+        return tomllib.loads(text), text
+    except tomllib.TOMLDecodeError as error:
+        found = re.search(r"at line (\d+)", str(error))
+        raise _problem(shown, f"not valid TOML: {str(error).split(' (at line')[0]}",
+                       int(found.group(1)) if found else None) from None
+
+
+def _table(document: dict[str, Any], text: str, in_pyproject: bool, shown: str) -> dict[str, Any]:
+    """The hydrocreep table of a parsed config (``tool.hydrocreep`` of a pyproject.toml, the
+    whole of a hydrocreep.toml); a located :class:`SpecError` when ``tool`` or it is no table."""
+    if not in_pyproject:
+        return document
+    tool = document.get("tool", {})
+    if not isinstance(tool, dict):
+        raise _problem(shown, f"expected a table, not {tool!r}", _line_of(text, ("tool",)), "tool")
+    table = tool.get("hydrocreep", {})
+    if not isinstance(table, dict):
+        raise _problem(shown, f"expected a table, not {table!r}", _line_of(text, ("tool", "hydrocreep")), _TABLE)
+    return table
 
 
 def read_config(path: str) -> ProjectConfig:
     """Read and check a config file; a :class:`SpecError` locates each mistake."""
-    import tomllib
-
     shown = _shown(path)
     in_pyproject = os.path.basename(path) == PYPROJECT
-    try:
-        if os.path.getsize(path) > MAX_CONFIG_BYTES:
-            raise SpecError([SpecProblem(shown, None, "", f"larger than {MAX_CONFIG_BYTES // 1024} kB; not a config")])
-        with open(path, "rb") as handle:
-            text = handle.read().decode("utf-8")
-    except FileNotFoundError:
-        raise SpecError([SpecProblem(shown, None, "", "no such config file")]) from None
-    except UnicodeDecodeError:
-        raise SpecError([SpecProblem(shown, None, "", "not UTF-8 text; a TOML file is")]) from None
-    except OSError as error:
-        raise SpecError([SpecProblem(shown, None, "", f"cannot be read ({error.strerror or error})")]) from None
-    try:
-        document = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as error:
-        found = re.search(r"at line (\d+)", str(error))
-        raise SpecError([SpecProblem(shown, int(found.group(1)) if found else None, "",
-                                     f"not valid TOML: {str(error).split(' (at line')[0]}")]) from None
-    table: Any = document.get("tool", {}).get("hydrocreep", {}) if in_pyproject else document
+    document, text = _document(path, shown)
+    table = _table(document, text, in_pyproject, shown)
     prefix = f"{_TABLE}." if in_pyproject else ""
-    if not isinstance(table, dict):
-        raise SpecError([SpecProblem(shown, None, _TABLE, "expected a table")])
     lines = _key_lines(text, in_pyproject)
     problems = []
     values: dict[str, Any] = {}
@@ -166,7 +220,11 @@ def read_config(path: str) -> ProjectConfig:
             values[key.replace("-", "_")] = value
     if problems:
         raise SpecError(problems)
-    folder = os.path.dirname(path)
+    return ProjectConfig(shown, in_pyproject, **_converted(values, os.path.dirname(path)), given=tuple(values))
+
+
+def _converted(values: dict[str, Any], folder: str) -> dict[str, Any]:
+    """A config's checked values as :class:`ProjectConfig` holds them: paths from ``folder``."""
     for key in ("extends_root", "baseline"):
         if key in values:
             values[key] = _shown(os.path.normpath(os.path.join(folder, values[key])))
@@ -178,7 +236,7 @@ def read_config(path: str) -> ProjectConfig:
         values["fidelity"] = Fidelity(values["fidelity"])
     if "max_creep_probability" in values:
         values["max_creep_probability"] = float(values["max_creep_probability"])
-    return ProjectConfig(shown, in_pyproject, **values, given=tuple(values))
+    return values
 
 
 def _number(value: Any) -> bool:

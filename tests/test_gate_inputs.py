@@ -1,0 +1,83 @@
+"""What the gate reads besides the specs: the project config and the baseline.
+
+Each test goes through the command line (or the API the command line calls) with files written
+in a scratch folder: configs that TOML writes in any of its forms, configs outside the project,
+baselines that are not what they claim, baselines judged from another folder or at another
+fidelity. The reference of every comparison is the arithmetic on two reports' numbers, or a
+count made by hand from the prototype (configs/prototype.yaml: low-flow creeps at margin
+0.838, rated passes at 1.29, at linear fidelity)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+from conftest import CONFIGS
+from hydrocreep.cli.app import app
+
+runner = CliRunner()
+PROTOTYPE = (CONFIGS / "prototype.yaml").read_text()
+
+
+def invoke(*arguments: str, env: dict[str, str] | None = None):
+    return runner.invoke(app, ["judge", *arguments], env=env)
+
+
+def point(document: dict, name: str) -> dict:
+    return next(p for p in document["points"] if p["point"] == name)
+
+
+@pytest.fixture
+def repository(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
+    """A repository (.git) holding designs/proto.yaml, the prototype."""
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / ".git").mkdir()
+    (tmp_path / "designs").mkdir()
+    (tmp_path / "designs" / "proto.yaml").write_text(PROTOTYPE)
+    return tmp_path
+
+
+# -- 9. the [tool.hydrocreep] table in every form TOML allows ----------------------------------
+
+@pytest.mark.parametrize("table", [
+    '[tool]\nhydrocreep = {min-margin = 1.5, fidelity = "linear"}\n',   # an inline table
+    "[tool]\nhydrocreep.min-margin = 1.5\n",                           # dotted keys under [tool]
+    '[tool . "hydrocreep"]\nmin-margin = 1.5\n',                       # a quoted, spaced header
+    'tool.hydrocreep.min-margin = 1.5\n[project]\nname = "designs"\n',  # dotted keys at the top
+])
+def test_the_table_is_found_however_toml_writes_it(repository: Path, table: str) -> None:
+    (repository / "pyproject.toml").write_text(table if table.startswith("tool.") else
+                                               '[project]\nname = "designs"\n' + table)
+    result = invoke("designs")
+    # min-margin 1.5: the rated point (margin 1.29) fails as well as low-flow (0.838)
+    assert result.exit_code == 1, result.output
+    assert "0 passed, 2 failed" in result.stdout
+    assert "config: pyproject.toml [tool.hydrocreep]" in result.stderr
+
+
+@pytest.mark.parametrize("table, message", [
+    ("[tool]\nhydrocreep = {min-margn = 1.5}\n",
+     "pyproject.toml:3: tool.hydrocreep.min-margn: unknown key 'min-margn'; did you mean 'min-margin'?"),
+    ("[tool]\nhydrocreep.min-margin = -1\n",
+     "pyproject.toml:3: tool.hydrocreep.min-margin: expected a number above 0, not -1"),
+    ("[tool]\n\nhydrocreep . 'fidelity' = 'exact'\n",
+     "pyproject.toml:4: tool.hydrocreep.fidelity: expected one of linear, nonlinear, piston"),
+    ("[tool]\nhydrocreep = 5\n", "pyproject.toml:3: tool.hydrocreep: expected a table, not 5"),
+])
+def test_a_mistake_in_any_form_is_located(repository: Path, table: str, message: str) -> None:
+    (repository / "pyproject.toml").write_text('[project]\n' + table)
+    for arguments in (("designs",), ("designs", "--config", "pyproject.toml")):
+        result = invoke(*arguments)
+        assert result.exit_code == 2 and message in result.stderr, result.output
+        assert "internal error" not in result.output and "Traceback" not in result.output
+
+
+def test_a_named_config_whose_tool_is_no_table_is_located(repository: Path) -> None:
+    (repository / "pyproject.toml").write_text('name = "x"\n\n\ntool = 5\n')
+    # found by the search it is no config (no [tool.hydrocreep]); named, it is a mistake
+    assert invoke("designs").exit_code == 1
+    result = invoke("designs", "--config", "pyproject.toml")
+    assert result.exit_code == 2 and "pyproject.toml:4: tool: expected a table, not 5" in result.stderr, result.output
+    assert "internal error" not in result.output
