@@ -9,6 +9,9 @@ count made by hand from the prototype (configs/prototype.yaml: low-flow creeps a
 
 from __future__ import annotations
 
+import os
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -81,3 +84,37 @@ def test_a_named_config_whose_tool_is_no_table_is_located(repository: Path) -> N
     result = invoke("designs", "--config", "pyproject.toml")
     assert result.exit_code == 2 and "pyproject.toml:4: tool: expected a table, not 5" in result.stderr, result.output
     assert "internal error" not in result.output
+
+
+# -- 8. only regular files, read with a bound --------------------------------------------------
+
+def _judge_in_a_process(folder: Path, *arguments: str) -> subprocess.CompletedProcess[str]:
+    """``hydrocreep judge`` in its own process: a read that blocks (a FIFO with no writer) ends
+    the test at the timeout (120 s, far above the second the run takes) instead of hanging it."""
+    return subprocess.run([sys.executable, "-m", "hydrocreep", "judge", *arguments], cwd=folder, capture_output=True,
+                          text=True, timeout=120, check=False)
+
+
+@pytest.mark.skipif(not os.path.exists("/dev/zero"), reason="no /dev/zero on this system")
+@pytest.mark.parametrize("option", ["--baseline", "--config"])
+def test_a_device_is_refused_not_read(repository: Path, option: str) -> None:
+    result = invoke("designs", option, "/dev/zero")  # endless: read whole, it fills the memory
+    assert result.exit_code == 2, result.output
+    assert "/dev/zero: is not a regular file" in result.stderr and "Traceback" not in result.output
+
+
+@pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="no FIFOs on this system")
+@pytest.mark.parametrize("config", [None, 'baseline = "pipe.json"\n'])
+def test_a_fifo_is_refused_not_waited_for(repository: Path, config: str | None) -> None:
+    os.mkfifo(repository / "pipe.json")
+    if config is None:
+        result = _judge_in_a_process(repository, "designs", "--baseline", "pipe.json")
+    else:  # the project config names the FIFO as its baseline
+        (repository / "hydrocreep.toml").write_text(config)
+        result = _judge_in_a_process(repository, "designs")
+    assert result.returncode == 2, result.stderr
+    assert "pipe.json: is not a regular file" in result.stderr
+    os.mkfifo(repository / "pipe.toml")
+    named = _judge_in_a_process(repository, "designs", "--config", "pipe.toml")
+    assert named.returncode == 2 and "pipe.toml: is not a regular file" in named.stderr
+

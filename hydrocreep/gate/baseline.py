@@ -24,6 +24,8 @@ from dataclasses import dataclass, field
 from hydrocreep.errors import InputError
 from hydrocreep.gate.judge import JudgeReport
 from hydrocreep.model.assessment import VERDICTS, Verdict
+from hydrocreep.specfile.problems import SpecError
+from hydrocreep.specfile.yaml_source import TextKind, read_text
 
 __all__ = [
     "DEFAULT_RATCHET",
@@ -41,6 +43,7 @@ DEFAULT_RATCHET = 1e-3
 #: Largest baseline read [bytes]: a report of 100,000 points is about 150 MB; a file beyond this
 #: is not a report.
 MAX_BASELINE_BYTES = 512 * 1024 * 1024
+BASELINE_TEXT = TextKind("baseline", "a judge --format json report", MAX_BASELINE_BYTES)
 
 
 @dataclass(frozen=True)
@@ -87,20 +90,14 @@ def point_key(file: str, point: str) -> tuple[str, str]:
 def read_baseline(path: str) -> dict[tuple[str, str], BaselinePoint]:
     """The points of a ``judge --format json`` report; an :class:`InputError` naming the file
     (and the line) when it is not one."""
-    try:
-        if os.path.getsize(path) > MAX_BASELINE_BYTES:
-            raise InputError(f"--baseline {path}: larger than {MAX_BASELINE_BYTES // 2**20} MiB; not a judge report")
-        with open(path, encoding="utf-8") as handle:
-            document = json.load(handle)
-    except FileNotFoundError:
-        raise InputError(f"--baseline {path}: no such file") from None
-    except IsADirectoryError:
-        raise InputError(f"--baseline {path}: a folder, not a judge --format json report") from None
+    try:  # a regular file only (a FIFO would block, /dev/zero never end), at most MAX_BASELINE_BYTES
+        document = json.loads(read_text(path, BASELINE_TEXT))
+    except SpecError as error:
+        problem = error.problems[0]
+        raise InputError(f"--baseline {path}: {problem.message}") from None
     except json.JSONDecodeError as error:
         raise InputError(f"--baseline {path}:{error.lineno}: not JSON ({error.msg}); expected a judge --format json "
                          "report") from None
-    except (OSError, UnicodeDecodeError) as error:
-        raise InputError(f"--baseline {path}: cannot be read ({error})") from None
     if not isinstance(document, dict) or document.get("tool") != "hydrocreep" or not isinstance(
             document.get("points"), list):
         raise InputError(f"--baseline {path}: not a judge --format json report of hydrocreep (no \"tool\": "
