@@ -118,3 +118,58 @@ def test_a_fifo_is_refused_not_waited_for(repository: Path, config: str | None) 
     named = _judge_in_a_process(repository, "designs", "--config", "pipe.toml")
     assert named.returncode == 2 and "pipe.toml: is not a regular file" in named.stderr
 
+
+# -- 3. the config search stays inside the project ---------------------------------------------
+
+#: the prototype's rated point alone (stable, margin 1.29), gated by the spec at 1.5: it fails
+RATED_AT_1_5 = PROTOTYPE.replace("min_margin: 1.1", "min_margin: 1.5").replace(
+    "  - {name: low-flow, swash_angle: 30 deg, supply_pressure: 10 MPa, load_flow: 26 L/min}\n", "")
+
+
+@pytest.mark.parametrize("table", [
+    "min-margin = 0.5\n",                # would pass the rated point (1.29 >= 0.5)
+    'exclude = ["rated.yaml"]\n',        # would leave the failing file out
+    'extends-root = "/"\n',              # would let the spec extend a file outside the export
+])
+def test_a_config_above_an_export_without_git_is_not_read(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+                                                         table: str) -> None:
+    # a `git archive` export (no .git) unpacked in a home folder whose pyproject has a table
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "pyproject.toml").write_text("[tool.hydrocreep]\n" + table)
+    export = tmp_path / "export"
+    export.mkdir()
+    (tmp_path / "outside.yaml").write_text("partial: true\n" + RATED_AT_1_5)
+    (export / "rated.yaml").write_text(RATED_AT_1_5)
+    (export / "variant.yaml").write_text("extends: ../outside.yaml\nname: variant\n")
+    result = invoke("export")
+    assert "config:" not in result.stderr, result.stderr
+    # rated fails its own gate 1.5; the variant may not extend a file above the folder judged
+    assert result.exit_code == 2 and "1 failed" in result.stdout, result.output
+    assert "export/variant.yaml" in result.stderr and "extends" in result.stderr
+    # a config in the folder judged is the export's own, and is read
+    (export / "hydrocreep.toml").write_text("min-margin = 0.5\nexclude = [\"variant.yaml\"]\n")
+    own = invoke("export")
+    assert own.exit_code == 0 and "config: export/hydrocreep.toml" in own.stderr, own.output
+
+
+def test_folders_of_two_repositories_have_no_one_config(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "pyproject.toml").write_text("[tool.hydrocreep]\nmin-margin = 0.5\n")
+    for name in ("a", "b"):
+        (tmp_path / name / ".git").mkdir(parents=True)
+        (tmp_path / name / "rated.yaml").write_text(RATED_AT_1_5)
+    result = invoke("a", "b")
+    assert result.exit_code == 2 and "different repositories (a, b)" in result.stderr, result.output
+    assert invoke("a", "b", "--no-config").exit_code == 1  # each spec's own gate 1.5: rated fails
+
+
+def test_a_config_that_lowers_a_specs_gate_says_so(repository: Path) -> None:
+    (repository / "designs" / "proto.yaml").write_text(RATED_AT_1_5)
+    (repository / "pyproject.toml").write_text("[tool.hydrocreep]\nmin-margin = 0.5\n")
+    result = invoke("designs")
+    assert result.exit_code == 0, result.output
+    assert "gate: stable with margin >= 0.5 (linear; spec asks 1.5, config sets 0.5)" in result.stdout
+    # the command line's gate is the user's own choice, and a config that raises the gate lowers nothing
+    assert "spec asks" not in invoke("designs", "--min-margin", "0.5").stdout
+    (repository / "pyproject.toml").write_text("[tool.hydrocreep]\nmin-margin = 2\n")
+    assert "spec asks" not in invoke("designs").stdout

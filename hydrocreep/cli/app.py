@@ -486,7 +486,7 @@ def judge(
                              fidelity=options.fidelity, max_creep_probability=options.max_creep_probability,
                              map_chunks=map_chunks, before_work=check)
     adopt(report, strict_waivers=strict_waivers, baseline=options.baseline_points, baseline_path=options.baseline,
-          ratchet=ratchet, exit_zero=exit_zero, config=options.config)
+          ratchet=ratchet, exit_zero=exit_zero, config=options.config, config_min_margin=options.config_min_margin)
     out, err = _console(False, color), _console(True, color)
 
     if not reporter(output_format).document:

@@ -43,6 +43,17 @@ class Adoption:
     exit_zero: bool = False
     #: the project config the run used (:mod:`hydrocreep.gate.project_config`), or None
     config: Any = None
+    #: the config's ``min-margin`` when it set every spec's gate (not overridden by the command line)
+    config_min_margin: float | None = None
+
+    def lowered_gate(self, design: DesignJudgement) -> tuple[float, float] | None:
+        """(the spec's own ``gate.min_margin``, the config's) when the config lowers a gate the
+        spec writes (itself or in a base it extends), else None."""
+        gate = design.loaded.spec.gate
+        if self.config_min_margin is None or "min_margin" not in gate.model_fields_set:
+            return None
+        own = float(gate.min_margin)
+        return (own, self.config_min_margin) if self.config_min_margin < own else None
 
     def waived_at(self, design: DesignJudgement, index: int) -> Waiver | None:
         """The waiver that accepts the point's failure, or None."""
@@ -89,14 +100,16 @@ class Adoption:
 
 def adopt(report: JudgeReport, *, today: datetime.date | None = None, strict_waivers: bool = False,
           baseline: dict[tuple[str, str], BaselinePoint] | None = None, baseline_path: str | None = None,
-          ratchet: float = DEFAULT_RATCHET, exit_zero: bool = False, config: Any = None) -> JudgeReport:
+          ratchet: float = DEFAULT_RATCHET, exit_zero: bool = False, config: Any = None,
+          config_min_margin: float | None = None) -> JudgeReport:
     """Attach to ``report`` what its gate accepts (its waivers matched on ``today``, the
-    comparison with the ``baseline`` points read from ``baseline_path``) and return it."""
+    comparison with the ``baseline`` points read from ``baseline_path``) and return it;
+    ``config_min_margin``: the gate the project ``config`` set for every spec, if it did."""
     match = match_waivers(report, today or datetime.date.today())
     comparison = (compare_with_baseline(report, baseline, baseline_path or "baseline", ratchet)
                   if baseline is not None else None)
     report.adoption = Adoption(match.applied, match.expired, match.unused, strict_waivers, comparison, exit_zero,
-                               config)
+                               config, config_min_margin)
     return report
 
 
@@ -113,6 +126,8 @@ class JudgeOptions:
     baseline: str | None
     baseline_points: dict[tuple[str, str], BaselinePoint] | None
     config: ProjectConfig | None
+    #: the config's min-margin, when it is the gate (the command line gave none)
+    config_min_margin: float | None = None
 
     def files_read(self) -> set[str]:
         """The config and baseline files read (no output may be written over them)."""
@@ -147,6 +162,7 @@ def judge_options(paths: Sequence[str], config_file: str | None, no_config: bool
         baseline=chosen_baseline,
         baseline_points=read_baseline(chosen_baseline) if chosen_baseline is not None else None,
         config=config,
+        config_min_margin=config.min_margin if min_margin is None and config is not None else None,
     )
 
 

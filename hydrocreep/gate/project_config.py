@@ -1,8 +1,10 @@
 """A project's defaults for ``judge``: ``[tool.hydrocreep]`` in a ``pyproject.toml``, or a
 ``hydrocreep.toml`` (its keys at the top level), set once per repository.
 
-The config is the nearest one above the judged paths (their common folder, then its parents,
-up to the top of the git repository that holds them, or of the file system): in each folder a
+The config is the nearest one above the judged paths: their common folder, then its parents up
+to the top of the git repository that holds them; without a repository, the common folder
+alone (never a folder above the project, such as the home folder above an unpacked export). In
+each folder a
 ``hydrocreep.toml`` first, then a ``pyproject.toml`` that has a ``[tool.hydrocreep]`` table
 (parsed as TOML: a header, an inline table or dotted keys alike). ``--config FILE`` names one instead and ``--no-config`` reads none. A value is taken as if it
 were given on the command line, and the command line overrides it. Keys:
@@ -24,11 +26,12 @@ from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
+from hydrocreep.errors import InputError
 from hydrocreep.model.modes import Fidelity
 from hydrocreep.specfile.problems import SpecError, SpecProblem
 from hydrocreep.specfile.yaml_source import TextKind, read_text
 
-__all__ = ["KEYS", "ProjectConfig", "find_config", "project_config", "read_config"]
+__all__ = ["KEYS", "ProjectConfig", "find_config", "judged_folders", "project_config", "read_config", "repository_top"]
 
 KEYS = ("min-margin", "max-creep-probability", "fidelity", "exclude", "extends-root", "baseline")
 PYPROJECT, OWN_FILE = "pyproject.toml", "hydrocreep.toml"
@@ -57,7 +60,9 @@ class ProjectConfig:
         return f"{self.path} [{_TABLE}]" if self.in_pyproject else self.path
 
 
-def _start_folder(paths: Sequence[str]) -> str:
+def judged_folders(paths: Sequence[str]) -> list[str]:
+    """The folder of each judged path, absolute: a folder itself, a file's folder, the working
+    folder for standard input (``-``) or for no path."""
     folders = []
     for path in paths:
         if path == "-":
@@ -66,7 +71,35 @@ def _start_folder(paths: Sequence[str]) -> str:
             folders.append(os.path.abspath(path))
         else:
             folders.append(os.path.dirname(os.path.abspath(path)))
-    return os.path.commonpath(folders) if folders else os.path.abspath(os.curdir)
+    return folders or [os.path.abspath(os.curdir)]
+
+
+def repository_top(folder: str) -> str | None:
+    """The top of the git repository that holds ``folder`` (the nearest folder, itself or
+    above, with a ``.git``), or None outside any."""
+    while True:
+        if os.path.exists(os.path.join(folder, ".git")):
+            return folder
+        parent = os.path.dirname(folder)
+        if parent == folder:
+            return None
+        folder = parent
+
+
+def _search_bounds(paths: Sequence[str]) -> tuple[str, str]:
+    """Where the config search starts (the judged paths' common folder) and the last folder it
+    looks in: their repository's top, or without a repository the common folder itself (a
+    ``git archive`` export, an unpacked sdist: what lies above is not the project's). Paths in
+    two repositories, or in one and outside it, have no one config: an :class:`InputError`."""
+    folders = judged_folders(paths)
+    tops = {repository_top(folder) for folder in folders}
+    if len(tops) > 1:
+        named = ", ".join(sorted(_shown(top) if top else "outside any" for top in tops))
+        raise InputError(f"the paths judged lie in different repositories ({named}): no one project config applies; "
+                         "judge each apart, name the config with --config, or read none with --no-config")
+    start = os.path.commonpath(folders)
+    top = tops.pop()
+    return start, top if top is not None else start
 
 
 def _parsed(path: str) -> dict[str, Any] | None:
@@ -95,7 +128,7 @@ def _has_table(path: str) -> bool:
 
 def find_config(paths: Sequence[str]) -> str | None:
     """The config file for ``paths``, or None (see the module's docstring)."""
-    folder = _start_folder(paths)
+    folder, last = _search_bounds(paths)
     while True:
         own = os.path.join(folder, OWN_FILE)
         if os.path.isfile(own):
@@ -103,10 +136,9 @@ def find_config(paths: Sequence[str]) -> str | None:
         pyproject = os.path.join(folder, PYPROJECT)
         if os.path.isfile(pyproject) and _has_table(pyproject):
             return pyproject
-        parent = os.path.dirname(folder)
-        if os.path.exists(os.path.join(folder, ".git")) or parent == folder:
+        if folder == last:
             return None
-        folder = parent
+        folder = os.path.dirname(folder)
 
 
 def _shown(path: str) -> str:

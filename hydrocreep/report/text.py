@@ -107,16 +107,18 @@ def _title(design: DesignJudgement) -> list[Cell]:
 
 
 def design_tables(design: DesignJudgement, width: int, style: Styler, only_failures: bool = False,
-                  accepted: dict[int, str] | None = None) -> str:
+                  accepted: dict[int, str] | None = None, lowered: tuple[float, float] | None = None) -> str:
     """One design's points (or those failing the gate) as text, in the widest layout that fits
     ``width`` columns without cutting a number or a verdict; ``accepted`` gives the gate cell
-    of a failure the run accepts (``waived``, ``known``)."""
+    of a failure the run accepts (``waived``, ``known``), ``lowered`` the spec's own gate and
+    the project config's lower one that replaced it."""
     rows = _rows(design, only_failures)
     cells = {key: [COLUMNS[key][2](design, index) for index in rows] for key in COLUMNS}
     for position, index in enumerate(rows):
         if accepted and index in accepted:
             cells["gate"][position] = Cell(accepted[index], "yellow")
-    caption = f"gate: stable with margin >= {design.min_margin:g} ({design.fidelity})"
+    caption = f"gate: stable with margin >= {design.min_margin:g} ({design.fidelity}"
+    caption += f"; spec asks {lowered[0]:g}, config sets {lowered[1]:g})" if lowered is not None else ")"
     if design.max_creep_probability is not None:
         caption += (f", and at most {100 * design.max_creep_probability:g} % of the units built creeping "
                     "(the 95 % upper bound)")
@@ -183,7 +185,8 @@ def render_text(report: JudgeReport, out: Console, err: Console, quiet: bool = F
             continue
         chunks: list[str] = []
         accepted = _accepted_cells(report, design)
-        chunks.append(design_tables(design, out.width, style, only_failures=quiet, accepted=accepted))
+        lowered = adoption.lowered_gate(design) if adoption is not None else None
+        chunks.append(design_tables(design, out.width, style, only_failures=quiet, accepted=accepted, lowered=lowered))
         chunks.extend(_adoption_lines(report, design, wrap))
         chunks.extend(wrap(note, "dim") for note in notes.get(id(design), []))
         chunks.extend(wrap(line, "bold") for line in fidelity_lines(design, quiet))
