@@ -403,11 +403,14 @@ def test_markdown_without_a_baseline_is_the_full_table() -> None:
 @pytest.mark.parametrize("content, message", [
     ('{"tool": "hydrocreep",\n "points": [\n', "old.json:3: not JSON"),
     ('{"tool": "other", "points": []}', "not a judge --format json report of hydrocreep"),
-    ('{"tool": "hydrocreep", "points": [{"file": "d/proto.yaml"}]}', "points[0] lacks a valid 'design'"),
-    (('{"tool": "hydrocreep", "points": [{"file": "f", "design": "d", "point": "p", "verdict": "stable", '
-      '"passed": "false", "margin": 1}]}'), "points[0] lacks a valid 'passed'"),
-    (('{"tool": "hydrocreep", "points": [{"file": "f", "design": "d", "point": "p", "verdict": "wobbles", '
-      '"passed": false, "margin": 1}]}'), "points[0] lacks a valid 'verdict'"),
+    ('{"tool": "hydrocreep", "command": "judge", "schema_version": 1, "points": [{"file": "d/proto.yaml"}]}',
+     "points[0] lacks a valid 'design'"),
+    (('{"tool": "hydrocreep", "command": "judge", "schema_version": 1, "points": [{"file": "f", "design": "d", '
+      '"point": "p", "verdict": "stable", "fidelity": "linear", "passed": "false", "margin": 1}]}'),
+     "points[0] lacks a valid 'passed'"),
+    (('{"tool": "hydrocreep", "command": "judge", "schema_version": 1, "points": [{"file": "f", "design": "d", '
+      '"point": "p", "verdict": "wobbles", "fidelity": "linear", "passed": false, "margin": 1}]}'),
+     "points[0] lacks a valid 'verdict'"),
 ])
 def test_a_baseline_that_is_not_a_report_is_refused(baselined: tuple[Path, Path], content: str, message: str) -> None:
     _, old = baselined

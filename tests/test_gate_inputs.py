@@ -9,6 +9,7 @@ count made by hand from the prototype (configs/prototype.yaml: low-flow creeps a
 
 from __future__ import annotations
 
+import json
 import os
 import subprocess
 import sys
@@ -173,3 +174,179 @@ def test_a_config_that_lowers_a_specs_gate_says_so(repository: Path) -> None:
     assert "spec asks" not in invoke("designs", "--min-margin", "0.5").stdout
     (repository / "pyproject.toml").write_text("[tool.hydrocreep]\nmin-margin = 2\n")
     assert "spec asks" not in invoke("designs").stdout
+
+
+# -- the baseline ------------------------------------------------------------------------------
+
+@pytest.fixture
+def baselined(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
+    """d/proto.yaml and d/other.yaml (each the prototype: low-flow creeps, rated passes), no
+    .git, and old.json, the report of judging d from the scratch folder."""
+    monkeypatch.chdir(tmp_path)
+    Path("d").mkdir()
+    Path("d/proto.yaml").write_text(PROTOTYPE)
+    Path("d/other.yaml").write_text(PROTOTYPE)
+    result = invoke("d", "-f", "json", "-o", "old.json")
+    assert result.exit_code == 1, result.output
+    return tmp_path / "old.json"
+
+
+def _edited(path: Path, edit) -> None:
+    document = json.loads(path.read_text())
+    edit(document)
+    path.write_text(json.dumps(document))
+
+
+def _states(document: dict) -> list[tuple[str, str, str]]:
+    return [(p["file"], p["point"], p["baseline_state"]) for p in document["points"]]
+
+
+# -- 7. a baseline is read only when it is what it claims ---------------------------------------
+
+def _low_flow(margin: object):
+    def edit(document: dict) -> None:
+        next(p for p in document["points"] if p["point"] == "low-flow")["margin"] = margin
+    return edit
+
+
+@pytest.mark.parametrize("edit, message", [
+    (_low_flow(float("nan")), "points[0] lacks a valid 'margin' (a number, finite and at least 0, or null)"),
+    (_low_flow(float("inf")), "points[0] lacks a valid 'margin'"),
+    (_low_flow(-1e300), "points[0] lacks a valid 'margin'"),
+    (lambda d: d.update(command="uncertainty"), "a report of hydrocreep 'uncertainty', not of judge"),
+    (lambda d: d.pop("command"), "a report of hydrocreep None, not of judge"),
+    (lambda d: d.update(schema_version=99), "schema_version 99, which this version of hydrocreep does not read"),
+    (lambda d: d.update(schema_version=True), "schema_version True"),
+    (lambda d: d["points"][0].update(fidelity="exact"), "points[0] lacks a valid 'fidelity'"),
+    (lambda d: d["points"][3].update(fidelity="nonlinear"), "its points are of different fidelities"),
+])
+def test_a_baseline_that_is_not_what_it_claims_is_refused(baselined: Path, edit, message: str) -> None:
+    _edited(baselined, edit)  # json.dumps writes NaN and Infinity, as a hand edit would
+    result = invoke("d", "--baseline", "old.json")
+    assert result.exit_code == 2 and message in result.stderr, result.output
+    assert "Traceback" not in result.output
+
+
+def test_another_projects_design_is_not_a_known_failure(baselined: Path) -> None:
+    # the same file names and point names, another design: nothing of it is known
+    _edited(baselined, lambda d: [p.update(design="another machine") for p in d["points"]])
+    result = invoke("d", "--baseline", "old.json", "-f", "json")
+    assert result.exit_code == 1, result.output
+    document = json.loads(result.stdout)
+    assert {state for _, _, state in _states(document)} == {"new"}
+    assert document["summary"]["known_failures"] == 0 and document["summary"]["blocking_failures"] == 2
+
+
+def test_the_known_schema_versions_are_the_envelopes() -> None:
+    from hydrocreep.gate.baseline import BASELINE_SCHEMA_VERSIONS
+    from hydrocreep.report.envelope import SCHEMA_VERSION
+
+    # a report this version writes can be its next run's baseline
+    assert SCHEMA_VERSION in BASELINE_SCHEMA_VERSIONS
+
+
+# -- 6. points matched by their path in the project, not as typed ------------------------------
+
+def test_the_same_folder_from_elsewhere_matches_its_baseline(baselined: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    absolute = invoke(str(baselined.parent / "d"), "--baseline", "old.json", "-f", "json")
+    assert absolute.exit_code == 0, absolute.output
+    assert {state for _, _, state in _states(json.loads(absolute.stdout))} == {"unchanged"}
+    monkeypatch.chdir(baselined.parent / "d")
+    below = invoke(".", "--baseline", "../old.json", "-f", "json")
+    assert below.exit_code == 0, below.output
+    document = json.loads(below.stdout)
+    assert [(p["project_file"], p["point"], p["baseline_state"]) for p in document["points"]] == [
+        ("other.yaml", "low-flow", "unchanged"), ("other.yaml", "rated", "unchanged"),
+        ("proto.yaml", "low-flow", "unchanged"), ("proto.yaml", "rated", "unchanged")]
+
+
+def test_a_file_not_judged_is_neither_absent_nor_fixed(baselined: Path) -> None:
+    result = invoke("d/proto.yaml", "--baseline", "old.json", "-f", "json")
+    assert result.exit_code == 0, result.output
+    section = json.loads(result.stdout)["baseline"]
+    assert section["fixed"] == [] and section["absent"] == []
+    assert [(p["project_file"], p["point"]) for p in section["not_judged"]] == [
+        ("other.yaml", "low-flow"), ("other.yaml", "rated")]
+    markdown = invoke("d/proto.yaml", "--baseline", "old.json", "-f", "markdown").stdout
+    assert "0 fixed" in markdown and "2 point(s) of the baseline in files not judged in this run" in markdown
+    text = " ".join(invoke("d/proto.yaml", "--baseline", "old.json").stdout.split())  # unwrapped
+    assert "0 fixed, 1 known and no worse, 0 point(s) no longer judged, 2 of files not judged in this run" in text
+    # a point removed from a file judged is absent, and its failure fixed
+    Path("d/other.yaml").write_text(PROTOTYPE.replace(
+        "  - {name: low-flow, swash_angle: 30 deg, supply_pressure: 10 MPa, load_flow: 26 L/min}\n", ""))
+    section = json.loads(invoke("d", "--baseline", "old.json", "-f", "json").stdout)["baseline"]
+    assert [(p["project_file"], p["point"]) for p in section["fixed"]] == [("other.yaml", "low-flow")]
+    assert section["absent"] == section["fixed"] and section["not_judged"] == []
+
+
+def test_one_file_of_a_repository_matches_the_baseline_of_its_folder(repository: Path) -> None:
+    # the pre-commit hook judges the files a commit changes, from the repository's top
+    (repository / "designs" / "sub").mkdir()
+    (repository / "designs" / "sub" / "x.yaml").write_text(PROTOTYPE)
+    assert invoke("designs", "-f", "json", "-o", "old.json").exit_code == 1
+    result = invoke("designs/sub/x.yaml", "--baseline", "old.json", "-f", "json")
+    assert result.exit_code == 0, result.output
+    document = json.loads(result.stdout)
+    assert [(p["project_file"], p["baseline_state"]) for p in document["points"]] == [
+        ("designs/sub/x.yaml", "unchanged")] * 2
+    assert [p["project_file"] for p in document["baseline"]["not_judged"]] == ["designs/proto.yaml"] * 2
+
+
+def test_a_baseline_written_before_project_file_is_matched_as_typed(baselined: Path) -> None:
+    # a report of this schema_version written without project_file: its file from the working folder
+    _edited(baselined, lambda d: [p.pop("project_file") for p in d["points"]])
+    result = invoke("d", "--baseline", "old.json", "-f", "json")
+    assert result.exit_code == 0, result.output
+    assert {state for _, _, state in _states(json.loads(result.stdout))} == {"unchanged"}
+
+
+# -- 1. the margins compared are of one fidelity -----------------------------------------------
+
+def test_a_nonlinear_baseline_compares_nonlinear_margins(baselined: Path) -> None:
+    assert invoke("d", "--fidelity", "nonlinear", "-f", "json", "-o", "nonlinear.json").exit_code == 1
+    before = json.loads(Path("nonlinear.json").read_text())
+    same = invoke("d", "--fidelity", "nonlinear", "--baseline", "nonlinear.json", "-f", "json")
+    assert same.exit_code == 0, same.output
+    document = json.loads(same.stdout)
+    assert {(p["baseline_state"], p["margin_change"]) for p in document["points"]} == {("unchanged", 0.0)}
+    # an earlier design whose nonlinear margin at low-flow was 5 % higher: the known failure got worse
+    _edited(Path("nonlinear.json"), lambda d: [p.update(margin=p["margin"] * 1.05) for p in d["points"]
+                                               if p["point"] == "low-flow" and p["file"] == "d/proto.yaml"])
+    worse = invoke("d", "--fidelity", "nonlinear", "--baseline", "nonlinear.json", "-f", "json")
+    assert worse.exit_code == 1, worse.output
+    low = next(p for p in json.loads(worse.stdout)["points"] if p["point"] == "low-flow" and p["file"] == "d/proto.yaml")
+    old = point(before, "low-flow")["margin"] * 1.05
+    assert low["margins"]["nonlinear"] != low["margins"]["linear"]  # else the test would not tell them apart
+    # the same arithmetic on the two reports' nonlinear margins: equal to round-off (1e-12 relative)
+    assert low["baseline_state"] == "updated"
+    assert low["margin_change"] == pytest.approx((low["margins"]["nonlinear"] - old) / old, rel=1e-12)
+
+
+def test_a_baseline_of_another_fidelity_is_refused(baselined: Path) -> None:
+    result = invoke("d", "--fidelity", "nonlinear", "--baseline", "old.json")
+    assert result.exit_code == 2, result.output
+    assert ("its margins are of the linear fidelity and this run judges at nonlinear; margins of two fidelities do "
+            "not compare") in result.stderr
+
+
+# -- 5. a failure the baseline held by a waiver is not known ----------------------------------
+
+WAIVER = """waivers:
+  - {point: low-flow, rule: creep, reason: "until the new rotor", owner: A. Chen, expires: 2099-06-30}
+"""
+
+
+@pytest.mark.parametrize("now", ["deleted", "expired"])
+def test_a_waiver_gone_since_the_baseline_fails_the_run(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+                                                        now: str) -> None:
+    monkeypatch.chdir(tmp_path)
+    Path("d").mkdir()
+    Path("d/proto.yaml").write_text(PROTOTYPE + WAIVER)
+    assert invoke("d", "-f", "json", "-o", "old.json").exit_code == 0  # the creep waived
+    assert invoke("d", "--baseline", "old.json").exit_code == 0       # still waived: accepted
+    Path("d/proto.yaml").write_text(PROTOTYPE if now == "deleted" else PROTOTYPE + WAIVER.replace("2099", "2020"))
+    result = invoke("d", "--baseline", "old.json")
+    assert result.exit_code == 1, result.output
+    assert ("new: BIT swash-plate-rotating prototype / low-flow (d/proto.yaml): waived in the baseline, and no "
+            "waiver applies now") in result.stdout
+    assert "1 passed, 1 failed" in result.stdout

@@ -485,8 +485,8 @@ def judge(
         report = judge_paths(paths, options.min_margin, options.extends_root, exclude=options.exclude, advise=advise,
                              fidelity=options.fidelity, max_creep_probability=options.max_creep_probability,
                              map_chunks=map_chunks, before_work=check)
-    adopt(report, strict_waivers=strict_waivers, baseline=options.baseline_points, baseline_path=options.baseline,
-          ratchet=ratchet, exit_zero=exit_zero, config=options.config, config_min_margin=options.config_min_margin)
+    adopt(report, strict_waivers=strict_waivers, baseline=options.baseline_points, root=options.root, ratchet=ratchet,
+          exit_zero=exit_zero, config=options.config, config_min_margin=options.config_min_margin)
     out, err = _console(False, color), _console(True, color)
 
     if not reporter(output_format).document:

@@ -17,14 +17,15 @@ from typing import Any
 
 from hydrocreep.gate.baseline import (
     DEFAULT_RATCHET,
+    Baseline,
     BaselineComparison,
-    BaselinePoint,
     PointChange,
     compare_with_baseline,
+    project_path,
     read_baseline,
 )
 from hydrocreep.gate.judge import DesignJudgement, JudgeReport
-from hydrocreep.gate.project_config import ProjectConfig, project_config
+from hydrocreep.gate.project_config import ProjectConfig, project_config, project_root
 from hydrocreep.gate.waivers import UnusedWaiver, Waiver, match_waivers
 from hydrocreep.model.modes import Fidelity, mode
 
@@ -45,6 +46,12 @@ class Adoption:
     config: Any = None
     #: the config's ``min-margin`` when it set every spec's gate (not overridden by the command line)
     config_min_margin: float | None = None
+    #: the project root the points' ``project_file`` is relative to (None: not known)
+    root: str | None = None
+
+    def project_file(self, design: DesignJudgement) -> str | None:
+        """The spec's path relative to the project root, as a baseline matches it."""
+        return None if self.root is None else project_path(design.loaded.path, self.root)
 
     def lowered_gate(self, design: DesignJudgement) -> tuple[float, float] | None:
         """(the spec's own ``gate.min_margin``, the config's) when the config lowers a gate the
@@ -99,17 +106,15 @@ class Adoption:
 
 
 def adopt(report: JudgeReport, *, today: datetime.date | None = None, strict_waivers: bool = False,
-          baseline: dict[tuple[str, str], BaselinePoint] | None = None, baseline_path: str | None = None,
-          ratchet: float = DEFAULT_RATCHET, exit_zero: bool = False, config: Any = None,
-          config_min_margin: float | None = None) -> JudgeReport:
+          baseline: Baseline | None = None, root: str | None = None, ratchet: float = DEFAULT_RATCHET,
+          exit_zero: bool = False, config: Any = None, config_min_margin: float | None = None) -> JudgeReport:
     """Attach to ``report`` what its gate accepts (its waivers matched on ``today``, the
-    comparison with the ``baseline`` points read from ``baseline_path``) and return it;
+    comparison with the ``baseline``, its paths from the project ``root``) and return it;
     ``config_min_margin``: the gate the project ``config`` set for every spec, if it did."""
     match = match_waivers(report, today or datetime.date.today())
-    comparison = (compare_with_baseline(report, baseline, baseline_path or "baseline", ratchet)
-                  if baseline is not None else None)
+    comparison = compare_with_baseline(report, baseline, root, ratchet) if baseline is not None else None
     report.adoption = Adoption(match.applied, match.expired, match.unused, strict_waivers, comparison, exit_zero,
-                               config, config_min_margin)
+                               config, config_min_margin, root)
     return report
 
 
@@ -124,8 +129,10 @@ class JudgeOptions:
     exclude: tuple[str, ...]
     extends_root: str | None
     baseline: str | None
-    baseline_points: dict[tuple[str, str], BaselinePoint] | None
+    baseline_points: Baseline | None
     config: ProjectConfig | None
+    #: the folder the baseline's paths are relative to (:func:`project_root`)
+    root: str
     #: the config's min-margin, when it is the gate (the command line gave none)
     config_min_margin: float | None = None
 
@@ -153,17 +160,33 @@ def judge_options(paths: Sequence[str], config_file: str | None, no_config: bool
 
     chosen_baseline = pick(baseline, "baseline")
     root = pick(extends_root, "extends_root")
+    chosen_fidelity = mode(Fidelity, pick(fidelity, "fidelity", Fidelity.LINEAR), "fidelity")
+    top = project_root(paths, config)
     return JudgeOptions(
         min_margin=pick(min_margin, "min_margin"),
         max_creep_probability=pick(max_creep_probability, "max_creep_probability"),
-        fidelity=mode(Fidelity, pick(fidelity, "fidelity", Fidelity.LINEAR), "fidelity"),
+        fidelity=chosen_fidelity,
         exclude=tuple(exclude) if exclude else (config.exclude if config is not None else ()),
         extends_root=None if root is None else str(root),
         baseline=chosen_baseline,
-        baseline_points=read_baseline(chosen_baseline) if chosen_baseline is not None else None,
+        baseline_points=_baseline(chosen_baseline, top, chosen_fidelity) if chosen_baseline is not None else None,
         config=config,
+        root=top,
         config_min_margin=config.min_margin if min_margin is None and config is not None else None,
     )
+
+
+def _baseline(path: str, root: str, fidelity: Fidelity) -> Baseline:
+    """The baseline read, refused when its margins are of another fidelity than the run's."""
+    from hydrocreep.errors import InputError
+
+    found = read_baseline(path, root)
+    if found.fidelity is not None and found.fidelity != fidelity:
+        raise InputError(f"--baseline {path}: its margins are of the {found.fidelity} fidelity and this run judges at "
+                         f"{fidelity}; margins of two fidelities do not compare (the linear one is Z/Z0, the others the "
+                         f"engine's k*): judge with --fidelity {found.fidelity}, or write the baseline again at "
+                         f"{fidelity}")
+    return found
 
 
 def with_dependents(paths: Sequence[str], options: JudgeOptions) -> list[str]:

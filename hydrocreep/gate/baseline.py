@@ -1,17 +1,30 @@
 """A baseline: an earlier ``judge --format json`` report, to gate only what a change made worse.
 
-Each point of the run is compared with the baseline's point of the same file and name:
+A point is recognised across runs by its file's path relative to the project root (the
+config file's folder, else the git top, else the judged paths' common folder:
+:func:`hydrocreep.gate.project_config.project_root`), its design's name and its own name;
+the report writes that path as each point's ``project_file``, so that a run from another
+working folder, or with the paths typed otherwise, matches it. Each point of the run is compared
+with the baseline's point of the same key:
 
 - ``new``: the baseline has no such point;
 - ``unchanged``: it passed or failed there as now, its margin within the ratchet;
 - ``updated``: it passes where it failed, fails where it passed, or its margin moved by more
   than the ratchet;
-- ``absent``: a point of the baseline that this run does not have (listed, not gated).
+- ``absent``: a point of the baseline, in a file this run judged, that the run does not have
+  (listed, not gated). A point of a file the run did not judge is *not judged*: neither absent
+  nor fixed.
 
-The words are SARIF's ``baselineState``. ``margin_change`` is relative, (new - old) / |old|.
-Only new failures, points that passed in the baseline and fail now, and known failures whose
-margin fell by more than ``ratchet`` (relative) fail the gate; a known failure that did not get
-worse is accepted, and a fixed one is listed.
+The words are SARIF's ``baselineState``. ``margin_change`` is relative, (new - old) / |old|, on
+the margin of the fidelity that gates (the baseline records its fidelity; a run at another one
+is refused: the linear margin Z/Z0 and the engine's k* do not compare). Only new failures,
+points that passed in the baseline and fail now, failures the baseline held only by a waiver,
+and known failures whose margin fell by more than ``ratchet`` (relative) fail the gate; a known
+failure that did not get worse is accepted, and a fixed one is listed.
+
+A baseline is read only from a regular file of at most :data:`MAX_BASELINE_BYTES`, and only
+when it is what it claims: a ``judge`` report of a known ``schema_version``, each margin finite
+and at least 0 (or ``null``: a point that never breaks away, or an infinite margin).
 """
 
 from __future__ import annotations
@@ -20,19 +33,24 @@ import json
 import math
 import os
 from dataclasses import dataclass, field
+from typing import Any
 
 from hydrocreep.errors import InputError
 from hydrocreep.gate.judge import JudgeReport
 from hydrocreep.model.assessment import VERDICTS, Verdict
+from hydrocreep.model.modes import FIDELITIES, Fidelity
 from hydrocreep.specfile.problems import SpecError
 from hydrocreep.specfile.yaml_source import TextKind, read_text
 
 __all__ = [
+    "BASELINE_SCHEMA_VERSIONS",
     "DEFAULT_RATCHET",
+    "Baseline",
     "BaselineComparison",
     "BaselinePoint",
     "PointChange",
     "compare_with_baseline",
+    "project_path",
     "read_baseline",
 ]
 
@@ -45,10 +63,18 @@ DEFAULT_RATCHET = 1e-3
 MAX_BASELINE_BYTES = 512 * 1024 * 1024
 BASELINE_TEXT = TextKind("baseline", "a judge --format json report", MAX_BASELINE_BYTES)
 
+#: The ``schema_version`` of the reports a baseline may be (the envelope's,
+#: :data:`hydrocreep.report.envelope.SCHEMA_VERSION`, and those read the same way).
+BASELINE_SCHEMA_VERSIONS = (1,)
+
+#: How a point is recognised: (its file relative to the project root, its design, its name).
+PointKey = tuple[str, str, str]
+
 
 @dataclass(frozen=True)
 class BaselinePoint:
-    """A point as the baseline report gives it."""
+    """A point as the baseline report gives it; ``waived``: its failure was accepted by a
+    waiver then (not by an earlier baseline)."""
 
     file: str
     design: str
@@ -56,6 +82,18 @@ class BaselinePoint:
     passed: bool
     verdict: Verdict
     margin: float | None
+    project_file: str = ""
+    waived: bool = False
+
+
+@dataclass(frozen=True)
+class Baseline:
+    """A baseline report read: its path as named, the fidelity its margins are of (None: it
+    has no points) and its points by key."""
+
+    path: str
+    fidelity: Fidelity | None
+    points: dict[PointKey, BaselinePoint]
 
 
 @dataclass(frozen=True)
@@ -71,30 +109,36 @@ class PointChange:
 @dataclass
 class BaselineComparison:
     """The run against a baseline file: each point's change, the baseline's points the run
-    lacks, and the known failures that are fixed."""
+    lacks in the files it judged (``absent``), those of files it did not judge
+    (``not_judged``), and the known failures that are fixed."""
 
     path: str
     ratchet: float
     changes: dict[tuple[str, int], PointChange] = field(default_factory=dict)
     absent: list[BaselinePoint] = field(default_factory=list)
     fixed: list[BaselinePoint] = field(default_factory=list)
+    not_judged: list[BaselinePoint] = field(default_factory=list)
+    fidelity: Fidelity | None = None
 
 
-def point_key(file: str, point: str) -> tuple[str, str]:
-    """How a point is recognised across runs: its file, as a relative path with forward
-    slashes, and its name."""
-    path = os.path.relpath(file) if os.path.isabs(file) else file
-    return os.path.normpath(path).replace(os.sep, "/"), point
+def project_path(file: str, root: str) -> str:
+    """A spec's path relative to the project ``root``, with forward slashes (``-``, standard
+    input, as it is)."""
+    if file == "-":
+        return file
+    try:
+        relative = os.path.relpath(os.path.abspath(file), root)
+    except ValueError:  # another drive on Windows
+        relative = os.path.abspath(file)
+    return relative.replace(os.sep, "/")
 
 
-def read_baseline(path: str) -> dict[tuple[str, str], BaselinePoint]:
-    """The points of a ``judge --format json`` report; an :class:`InputError` naming the file
-    (and the line) when it is not one."""
+def _document(path: str) -> dict[str, Any]:
+    """The baseline's JSON document, checked to be a judge report of a known schema_version."""
     try:  # a regular file only (a FIFO would block, /dev/zero never end), at most MAX_BASELINE_BYTES
         document = json.loads(read_text(path, BASELINE_TEXT))
     except SpecError as error:
-        problem = error.problems[0]
-        raise InputError(f"--baseline {path}: {problem.message}") from None
+        raise InputError(f"--baseline {path}: {error.problems[0].message}") from None
     except json.JSONDecodeError as error:
         raise InputError(f"--baseline {path}:{error.lineno}: not JSON ({error.msg}); expected a judge --format json "
                          "report") from None
@@ -102,57 +146,94 @@ def read_baseline(path: str) -> dict[tuple[str, str], BaselinePoint]:
             document.get("points"), list):
         raise InputError(f"--baseline {path}: not a judge --format json report of hydrocreep (no \"tool\": "
                          "\"hydrocreep\" and \"points\" list)")
-    points: dict[tuple[str, str], BaselinePoint] = {}
+    if document.get("command") != "judge":
+        raise InputError(f"--baseline {path}: a report of hydrocreep {document.get('command')!r}, not of judge; "
+                         "write the baseline with 'hydrocreep judge PATH --format json --output FILE'")
+    version = document.get("schema_version")
+    if isinstance(version, bool) or version not in BASELINE_SCHEMA_VERSIONS:
+        raise InputError(f"--baseline {path}: schema_version {version!r}, which this version of hydrocreep does not "
+                         f"read (it reads {', '.join(map(str, BASELINE_SCHEMA_VERSIONS))}); write the baseline again "
+                         "with this version")
+    return document
+
+
+def read_baseline(path: str, root: str | None = None) -> Baseline:
+    """The points of a ``judge --format json`` report, keyed from the project ``root`` (default:
+    the working folder); an :class:`InputError` naming the file (and the line, or the point)
+    when it is not one."""
+    root = os.path.abspath(os.curdir) if root is None else root
+    document = _document(path)
+    points: dict[PointKey, BaselinePoint] = {}
+    fidelities: set[str] = set()
     for position, entry in enumerate(document["points"]):
         wrong = _wrong_field(entry)
         if wrong is not None:
-            raise InputError(f"--baseline {path}: points[{position}] lacks a valid {wrong!r}; expected a judge "
+            raise InputError(f"--baseline {path}: points[{position}] lacks a valid {wrong}; expected a judge "
                              "--format json report")
+        fidelities.add(entry["fidelity"])
+        # a report written before project_file: its file as typed, from the working folder
+        where = entry.get("project_file") or project_path(entry["file"], root)
         margin = entry["margin"]
         found = BaselinePoint(entry["file"], entry["design"], entry["point"], entry["passed"], Verdict(entry["verdict"]),
-                              None if margin is None else float(margin))
-        points[point_key(found.file, found.point)] = found
-    return points
+                              None if margin is None else float(margin), where, isinstance(entry.get("waived"), dict))
+        points[(where, found.design, found.point)] = found
+    if len(fidelities) > 1:
+        raise InputError(f"--baseline {path}: its points are of different fidelities ({', '.join(sorted(fidelities))}); "
+                         "a judge report has one")
+    return Baseline(path, Fidelity(fidelities.pop()) if fidelities else None, points)
 
 
 def _wrong_field(entry: object) -> str | None:
-    """The first field of a baseline point that is missing or of the wrong type, or None."""
+    """What is missing or wrong in a baseline point (``'margin' (finite, at least 0, or null)``),
+    or None."""
     if not isinstance(entry, dict):
         return "point"
-    for name in ("file", "design", "point", "verdict"):
+    for name in ("file", "design", "point", "verdict", "fidelity"):
         if not isinstance(entry.get(name), str):
-            return name
+            return repr(name)
     if entry["verdict"] not in VERDICTS:
-        return "verdict"
+        return "'verdict'"
+    if entry["fidelity"] not in FIDELITIES:
+        return "'fidelity'"
     if not isinstance(entry.get("passed"), bool):
-        return "passed"
+        return "'passed'"
+    if not isinstance(entry.get("project_file", ""), str):
+        return "'project_file'"
     margin = entry.get("margin", "missing")
-    if margin is not None and (isinstance(margin, bool) or not isinstance(margin, (int, float))):
-        return "margin"
+    if margin is not None and (isinstance(margin, bool) or not isinstance(margin, (int, float))
+                               or not math.isfinite(margin) or margin < 0):
+        return "'margin' (a number, finite and at least 0, or null)"
     return None
 
 
-def compare_with_baseline(report: JudgeReport, baseline: dict[tuple[str, str], BaselinePoint], path: str,
+def compare_with_baseline(report: JudgeReport, baseline: Baseline, root: str | None = None,
                           ratchet: float = DEFAULT_RATCHET) -> BaselineComparison:
-    """Each point of ``report`` against the ``baseline``'s point of the same file and name."""
-    comparison = BaselineComparison(path, ratchet)
-    seen: set[tuple[str, str]] = set()
+    """Each point of ``report`` against the ``baseline``'s point of the same key, the paths taken
+    from the project ``root`` (default: the working folder)."""
+    root = os.path.abspath(os.curdir) if root is None else root
+    comparison = BaselineComparison(baseline.path, ratchet, fidelity=baseline.fidelity)
+    seen: set[PointKey] = set()
     for design in report.designs:
+        where = project_path(design.loaded.path, root)
         for index, point in enumerate(design.loaded.spec.operating_points):
-            key = point_key(design.loaded.path, point.name)
+            key = (where, design.loaded.spec.name, point.name)
             seen.add(key)
-            old = baseline.get(key)
+            old = baseline.points.get(key)
             passed = bool(design.passed[index])
-            margin = float(design.assessment.margin[index])
-            comparison.changes[(design.loaded.path, index)] = _change(old, passed, margin, design.verdict_of(index),
-                                                                       ratchet)
+            comparison.changes[(design.loaded.path, index)] = _change(old, passed, design.margin_of(index),
+                                                                       design.verdict_of(index), ratchet)
             if old is not None and not old.passed and passed:
                 comparison.fixed.append(old)
-    for key, old in baseline.items():
-        if key not in seen:
-            comparison.absent.append(old)
-            if not old.passed:
-                comparison.fixed.append(old)
+    judged = {project_path(file, root) for file in report.files}
+    for key, old in baseline.points.items():
+        if key in seen:
+            continue
+        if old.project_file not in judged:
+            comparison.not_judged.append(old)
+            continue
+        comparison.absent.append(old)
+        if not old.passed:
+            comparison.fixed.append(old)
     return comparison
 
 
@@ -168,9 +249,10 @@ def _change(old: BaselinePoint | None, passed: bool, margin: float, verdict: Ver
     change = _relative_change(old.margin, margin)
     if old.passed != passed:
         return PointChange("updated", change, old, not passed)
+    excused = old.passed or not old.waived  # a failure the baseline held only by its waiver is not known
     if change is None:  # no margin to compare (a point that never breaks away): its verdict
         moved = verdict != old.verdict
-        return PointChange("updated" if moved else "unchanged", None, old, moved and not passed)
+        return PointChange("updated" if moved else "unchanged", None, old, not passed and (moved or not excused))
     if abs(change) > ratchet:
-        return PointChange("updated", change, old, not passed and change < -ratchet)
-    return PointChange("unchanged", change, old, False)
+        return PointChange("updated", change, old, not passed and (change < -ratchet or not excused))
+    return PointChange("unchanged", change, old, not passed and not excused)

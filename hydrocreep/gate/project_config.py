@@ -31,7 +31,7 @@ from hydrocreep.model.modes import Fidelity
 from hydrocreep.specfile.problems import SpecError, SpecProblem
 from hydrocreep.specfile.yaml_source import TextKind, read_text
 
-__all__ = ["KEYS", "ProjectConfig", "find_config", "judged_folders", "project_config", "read_config", "repository_top"]
+__all__ = ["KEYS", "ProjectConfig", "find_config", "judged_folders", "project_config", "project_root", "read_config", "repository_top"]
 
 KEYS = ("min-margin", "max-creep-probability", "fidelity", "exclude", "extends-root", "baseline")
 PYPROJECT, OWN_FILE = "pyproject.toml", "hydrocreep.toml"
@@ -291,6 +291,24 @@ def _check(key: str, value: Any) -> str | None:
         ok = isinstance(value, list) and all(isinstance(item, str) and item for item in value)
         return None if ok else "expected a list of globs, such as [\"designs/base/**\"]"
     return None if isinstance(value, str) and value else f"expected a path (text), not {value!r}"
+
+
+def project_root(paths: Sequence[str], config: ProjectConfig | None) -> str:
+    """The folder a baseline's paths are relative to, absolute: the config's folder (the one the
+    search finds, when none is read: a baseline written with ``--no-config`` matches a run with
+    the config); else the top of the paths' repository; else their common folder."""
+    if config is not None:
+        return os.path.dirname(os.path.abspath(config.path))
+    try:
+        found = find_config(paths)
+    except InputError:  # paths in two repositories: no config, no one top
+        found = None
+    if found is not None:
+        return os.path.dirname(os.path.abspath(found))
+    folders = judged_folders(paths)
+    tops = {repository_top(folder) for folder in folders}
+    top = tops.pop() if len(tops) == 1 else None
+    return top if top is not None else os.path.commonpath(folders)
 
 
 def project_config(paths: Sequence[str], config: str | None = None, no_config: bool = False) -> ProjectConfig | None:

@@ -49,6 +49,8 @@ def change_text(change: Any) -> str:
     since the baseline``."""
     if change.state == "new":
         return "new since the baseline"
+    if change.old is not None and change.old.waived and not change.old.passed:
+        return "waived in the baseline, and no waiver applies now"
     if change.old is not None and change.old.passed:
         return "passed in the baseline"
     if change.margin_change is not None:

@@ -169,6 +169,9 @@ def _adoption_entry(report: JudgeReport, design: Any, index: int) -> dict[str, A
         entry["waived"] = _waiver(waived)
     if expired is not None:
         entry["waiver_expired"] = _waiver(expired)
+    where = adoption.project_file(design)
+    if where is not None:
+        entry["project_file"] = where
     change = adoption.change_at(design, index)
     if change is not None:
         entry.update(baseline_state=change.state, margin_change=json_number(change.margin_change)
@@ -192,10 +195,13 @@ def _adoption_document(report: JudgeReport) -> dict[str, Any]:
     }
     if adoption.baseline is not None:
         def listed(points: list[Any]) -> list[dict[str, Any]]:
-            return [{"file": p.file, "design": p.design, "point": p.point, "verdict": p.verdict} for p in points]
+            return [{"file": p.file, "project_file": p.project_file, "design": p.design, "point": p.point,
+                     "verdict": p.verdict} for p in points]
 
-        document["baseline"] = {"file": adoption.baseline.path, "ratchet": adoption.baseline.ratchet,
-                                "fixed": listed(adoption.baseline.fixed), "absent": listed(adoption.baseline.absent)}
+        comparison = adoption.baseline
+        document["baseline"] = {"file": comparison.path, "ratchet": comparison.ratchet, "fidelity": comparison.fidelity,
+                                "fixed": listed(comparison.fixed), "absent": listed(comparison.absent),
+                                "not_judged": listed(comparison.not_judged)}
     return document
 
 

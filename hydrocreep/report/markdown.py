@@ -38,7 +38,7 @@ def _changes(report: JudgeReport) -> str:
             change = comparison.changes.get((design.loaded.path, index))
             if change is None or change.state == "unchanged":
                 continue
-            margin = float(design.assessment.margin[index])
+            margin = design.margin_of(index)
             old = change.old.margin if change.old is not None else None
             moved = "–" if change.margin_change is None else f"{100 * change.margin_change:+.3g} %"
             gate = "❌ fails" if adoption.blocks(design, index) else (
@@ -55,7 +55,9 @@ def _changes(report: JudgeReport) -> str:
         (f"{report.point_count} point(s): {report.blocking_count} failure(s) new or worse, "
          f"{len(comparison.fixed)} fixed, "
          f"{known} known and no worse, {waived} waived (baseline {markdown_code(comparison.path)}, "
-         f"ratchet {comparison.ratchet:g})"),
+         f"ratchet {comparison.ratchet:g})"
+         + (f"; {len(comparison.not_judged)} point(s) of the baseline in files not judged in this run"
+            if comparison.not_judged else "")),
         "",
     ]
     if rows:

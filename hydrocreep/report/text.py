@@ -315,15 +315,17 @@ def baseline_section(report: JudgeReport, style: Wrapper) -> list[str]:
             if change is None or design.passed[index]:
                 continue
             label = printable(f"{design.loaded.spec.name} / {point.name} ({design.loaded.path})")
-            if not change.blocks:
+            if not adoption.blocks(design, index):
                 known.append(f"{label}: {change_text(change)}")
-            elif change.state == "new" or (change.old is not None and change.old.passed):
+            elif change.state == "new" or (change.old is not None and (change.old.passed or change.old.waived)):
                 new.append(f"{label}: {change_text(change)}")
             else:
                 worse.append(f"{label}: {change_text(change)}")
     lines = [style(f"against the baseline {printable(comparison.path)} (ratchet {comparison.ratchet:g}): "
                    f"{len(new)} new failure(s), {len(worse)} worse, {len(comparison.fixed)} fixed, "
-                   f"{len(known)} known and no worse, {len(comparison.absent)} point(s) no longer judged", "bold")]
+                   f"{len(known)} known and no worse, {len(comparison.absent)} point(s) no longer judged"
+                   + (f", {len(comparison.not_judged)} of files not judged in this run" if comparison.not_judged else ""),
+                   "bold")]
     for title, items in (("new", new), ("worse", worse), ("known", known)):
         lines.extend(style(f"  {title}: {item}") for item in items)
     for old in comparison.fixed:
