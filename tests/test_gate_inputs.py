@@ -350,3 +350,23 @@ def test_a_waiver_gone_since_the_baseline_fails_the_run(tmp_path: Path, monkeypa
     assert ("new: BIT swash-plate-rotating prototype / low-flow (d/proto.yaml): waived in the baseline, and no "
             "waiver applies now") in result.stdout
     assert "1 passed, 1 failed" in result.stdout
+
+
+def test_a_report_against_a_baseline_is_valid_against_the_shipped_schema(baselined: Path) -> None:
+    import jsonschema
+
+    from hydrocreep.report.envelope import output_schema
+
+    validator = jsonschema.Draft202012Validator(output_schema())
+    Path("d/other.yaml").unlink()  # its points not judged
+    document = json.loads(invoke("d/proto.yaml", "--baseline", "old.json", "-f", "json").stdout)
+    validator.validate(document)
+    assert document["baseline"]["fidelity"] == "linear" and len(document["baseline"]["not_judged"]) == 2
+    # the new keys are checked, not merely allowed
+    document["points"][0]["baseline_state"] = "fixed"
+    with pytest.raises(jsonschema.ValidationError):
+        validator.validate(document)
+    del document["baseline"]["not_judged"]
+    document["points"][0]["baseline_state"] = "new"
+    with pytest.raises(jsonschema.ValidationError):
+        validator.validate(document)
