@@ -170,8 +170,12 @@ def test_a_config_that_lowers_a_specs_gate_says_so(repository: Path) -> None:
     result = invoke("designs")
     assert result.exit_code == 0, result.output
     assert "gate: stable with margin >= 0.5 (linear; spec asks 1.5, config sets 0.5)" in result.stdout
+    rated = point(json.loads(invoke("designs", "-f", "json").stdout), "rated")
+    assert rated["min_margin"] == 0.5 and rated["spec_min_margin"] == 1.5
     # the command line's gate is the user's own choice, and a config that raises the gate lowers nothing
     assert "spec asks" not in invoke("designs", "--min-margin", "0.5").stdout
+    assert "spec_min_margin" not in point(json.loads(invoke("designs", "--min-margin", "0.5", "-f", "json").stdout),
+                                          "rated")
     (repository / "pyproject.toml").write_text("[tool.hydrocreep]\nmin-margin = 2\n")
     assert "spec asks" not in invoke("designs").stdout
 

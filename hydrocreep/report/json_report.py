@@ -34,7 +34,7 @@ STEP_DOWN_QUANTITIES: dict[str, str] = {"step_down_floor": "m^3/s", "step_down_f
 UNITS: dict[str, str] = {**_INPUTS, **POINT_QUANTITIES, "min_margin": "1", "margins": "1",
                          "no_breakaway_angles": "rad", "worst_start_angle": "rad", "speed_ripple": "1", "creep_probability": "1",
                          "creep_probability_interval": "1", "failing_units_interval": "1",
-                         "max_creep_probability": "1", "relative_change": "1", "best_margin": "1",
+                         "max_creep_probability": "1", "relative_change": "1", "best_margin": "1", "spec_min_margin": "1",
                          "margin_change": "1", **STEP_DOWN_QUANTITIES}
 
 
@@ -172,6 +172,9 @@ def _adoption_entry(report: JudgeReport, design: Any, index: int) -> dict[str, A
     where = adoption.project_file(design)
     if where is not None:
         entry["project_file"] = where
+    lowered = adoption.lowered_gate(design)
+    if lowered is not None:  # min_margin is the config's, below the spec's own
+        entry["spec_min_margin"] = lowered[0]
     change = adoption.change_at(design, index)
     if change is not None:
         entry.update(baseline_state=change.state, margin_change=json_number(change.margin_change)
