@@ -374,3 +374,12 @@ def test_a_report_against_a_baseline_is_valid_against_the_shipped_schema(baselin
     document["points"][0]["baseline_state"] = "new"
     with pytest.raises(jsonschema.ValidationError):
         validator.validate(document)
+
+
+def test_a_file_that_cannot_be_read_now_fixes_nothing(baselined: Path) -> None:
+    Path("d/other.yaml").write_text("name: [\n")  # its creeping point is not judged, not fixed
+    document = json.loads(invoke("d", "--baseline", "old.json", "-f", "json").stdout)
+    assert document["exit_code"] == 2
+    section = document["baseline"]
+    assert section["fixed"] == [] and section["absent"] == []
+    assert [p["point"] for p in section["not_judged"]] == ["low-flow", "rated"]

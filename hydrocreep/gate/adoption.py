@@ -159,7 +159,7 @@ def judge_options(paths: Sequence[str], config_file: str | None, no_config: bool
         return default if value is None else value
 
     chosen_baseline = pick(baseline, "baseline")
-    root = pick(extends_root, "extends_root")
+    extends = pick(extends_root, "extends_root")
     chosen_fidelity = mode(Fidelity, pick(fidelity, "fidelity", Fidelity.LINEAR), "fidelity")
     top = project_root(paths, config)
     return JudgeOptions(
@@ -167,7 +167,7 @@ def judge_options(paths: Sequence[str], config_file: str | None, no_config: bool
         max_creep_probability=pick(max_creep_probability, "max_creep_probability"),
         fidelity=chosen_fidelity,
         exclude=tuple(exclude) if exclude else (config.exclude if config is not None else ()),
-        extends_root=None if root is None else str(root),
+        extends_root=None if extends is None else str(extends),
         baseline=chosen_baseline,
         baseline_points=_baseline(chosen_baseline, top, chosen_fidelity) if chosen_baseline is not None else None,
         config=config,

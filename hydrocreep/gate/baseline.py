@@ -12,8 +12,8 @@ with the baseline's point of the same key:
 - ``updated``: it passes where it failed, fails where it passed, or its margin moved by more
   than the ratchet;
 - ``absent``: a point of the baseline, in a file this run judged, that the run does not have
-  (listed, not gated). A point of a file the run did not judge is *not judged*: neither absent
-  nor fixed.
+  (listed, not gated). A point of a file the run judged nothing of (not named, left out,
+  deleted, or unreadable now) is *not judged*: neither absent nor fixed.
 
 The words are SARIF's ``baselineState``. ``margin_change`` is relative, (new - old) / |old|, on
 the margin of the fidelity that gates (the baseline records its fidelity; a run at another one
@@ -224,7 +224,8 @@ def compare_with_baseline(report: JudgeReport, baseline: Baseline, root: str | N
                                                                        design.verdict_of(index), ratchet)
             if old is not None and not old.passed and passed:
                 comparison.fixed.append(old)
-    judged = {project_path(file, root) for file in report.files}
+    # a file the run judged no point of (deleted, left out, unreadable now) tells nothing of its points
+    judged = {project_path(design.loaded.path, root) for design in report.designs}
     for key, old in baseline.points.items():
         if key in seen:
             continue
