@@ -383,3 +383,12 @@ def test_a_file_that_cannot_be_read_now_fixes_nothing(baselined: Path) -> None:
     section = document["baseline"]
     assert section["fixed"] == [] and section["absent"] == []
     assert [p["point"] for p in section["not_judged"]] == ["low-flow", "rated"]
+
+
+def test_a_pyproject_too_large_to_read_is_an_error_not_no_config(repository: Path) -> None:
+    from hydrocreep.gate.project_config import MAX_CONFIG_BYTES
+
+    (repository / "pyproject.toml").write_text("[tool.hydrocreep]\nmin-margin = 1.5\n" + "#" * MAX_CONFIG_BYTES + "\n")
+    result = invoke("designs")
+    assert result.exit_code == 2 and "pyproject.toml: file is" in result.stderr, result.output
+    assert "a config may be at most 1,048,576 bytes" in result.stderr

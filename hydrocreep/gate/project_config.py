@@ -114,14 +114,15 @@ def _parsed(path: str) -> dict[str, Any] | None:
 
 def _has_table(path: str) -> bool:
     """Whether a pyproject.toml has a ``[tool.hydrocreep]`` table, however TOML writes it (a
-    header, an inline table, dotted keys); one that cannot be parsed but names hydrocreep is
-    taken, so that reading it reports its mistake."""
+    header, an inline table, dotted keys); one that cannot be parsed but names hydrocreep, or
+    cannot be read at all (too large, not UTF-8), is taken, so that reading it reports its
+    mistake rather than the run going on without the project's config."""
     document = _parsed(path)
     if document is None:
         try:
             return "hydrocreep" in read_text(path, CONFIG_TEXT)
         except SpecError:
-            return False
+            return True
     tool = document.get("tool")
     return isinstance(tool, dict) and "hydrocreep" in tool
 
