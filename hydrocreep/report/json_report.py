@@ -34,7 +34,7 @@ STEP_DOWN_QUANTITIES: dict[str, str] = {"step_down_floor": "m^3/s", "step_down_f
 UNITS: dict[str, str] = {**_INPUTS, **POINT_QUANTITIES, "min_margin": "1", "margins": "1",
                          "no_breakaway_angles": "rad", "worst_start_angle": "rad", "speed_ripple": "1", "creep_probability": "1",
                          "creep_probability_interval": "1", "failing_units_interval": "1",
-                         "max_creep_probability": "1", "relative_change": "1", "best_margin": "1",
+                         "max_creep_probability": "1", "relative_change": "1", "best_margin": "1", "spec_min_margin": "1",
                          "margin_change": "1", **STEP_DOWN_QUANTITIES}
 
 
@@ -169,6 +169,12 @@ def _adoption_entry(report: JudgeReport, design: Any, index: int) -> dict[str, A
         entry["waived"] = _waiver(waived)
     if expired is not None:
         entry["waiver_expired"] = _waiver(expired)
+    where = adoption.project_file(design)
+    if where is not None:
+        entry["project_file"] = where
+    lowered = adoption.lowered_gate(design)
+    if lowered is not None:  # min_margin is the config's, below the spec's own
+        entry["spec_min_margin"] = lowered[0]
     change = adoption.change_at(design, index)
     if change is not None:
         entry.update(baseline_state=change.state, margin_change=json_number(change.margin_change)
@@ -192,10 +198,13 @@ def _adoption_document(report: JudgeReport) -> dict[str, Any]:
     }
     if adoption.baseline is not None:
         def listed(points: list[Any]) -> list[dict[str, Any]]:
-            return [{"file": p.file, "design": p.design, "point": p.point, "verdict": p.verdict} for p in points]
+            return [{"file": p.file, "project_file": p.project_file, "design": p.design, "point": p.point,
+                     "verdict": p.verdict} for p in points]
 
-        document["baseline"] = {"file": adoption.baseline.path, "ratchet": adoption.baseline.ratchet,
-                                "fixed": listed(adoption.baseline.fixed), "absent": listed(adoption.baseline.absent)}
+        comparison = adoption.baseline
+        document["baseline"] = {"file": comparison.path, "ratchet": comparison.ratchet, "fidelity": comparison.fidelity,
+                                "fixed": listed(comparison.fixed), "absent": listed(comparison.absent),
+                                "not_judged": listed(comparison.not_judged)}
     return document
 
 
