@@ -96,6 +96,9 @@ class DesignJudgement:
     #: each point's ``min_ramp_down_time`` at linear fidelity, at every fidelity
     #: (:class:`hydrocreep.engines.load_changes.RampDownTime`)
     ramp_down: Any = None
+    #: with a throttle load, each point's throttle on its creep boundary, where the lowest stable
+    #: flow and speed come from (:class:`hydrocreep.model.throttle_boundary.ThrottleBoundary`)
+    throttle_boundary: Any = None
 
     def step_down_passed(self, index: int) -> bool:
         """Whether point ``index`` survives the gate's step down (True without one)."""
@@ -402,8 +405,8 @@ def judge_specs(
     if not loaded:
         return []
     transformer, fluid, conditions, counts = _stack(loaded)
-    assessment = _throttle_lowest_flows(loaded, counts, assess(transformer, fluid, conditions), transformer, fluid,
-                                        conditions)
+    assessment, boundaries = _throttle_lowest_flows(loaded, counts, assess(transformer, fluid, conditions), transformer,
+                                                    fluid, conditions)
     gates = [min_margin if min_margin is not None else item.spec.gate.min_margin for item in loaded]
     passed = assessment.passed(np.repeat(gates, counts))
     linear: list[Verdict] = list(assessment.verdicts())
@@ -432,7 +435,7 @@ def judge_specs(
                                          fidelity == "nonlinear")
     judgements = []
     start = 0
-    for item, count, gate, step_gate in zip(loaded, counts, gates, step_gates):
+    for item, count, gate, step_gate, boundary in zip(loaded, counts, gates, step_gates, boundaries):
         part = slice(start, start + count)
         within = np.ones(count, dtype=bool) if step_gate is None else step_gate.passed
         judgements.append(DesignJudgement(
@@ -442,7 +445,7 @@ def judge_specs(
             margins={name: values[part] for name, values in margins.items()},
             margin_limited_by=[j.limited_by for j in engine[part]],
             no_breakaway_angles=[(j.no_breakaway, j.no_breakaway_fraction) for j in engine[part]],
-            speed_ripples=ripples[part]))
+            speed_ripples=ripples[part], throttle_boundary=boundary))
         start += count
     if advise is not None:
         _advise_all(judgements, (transformer, fluid, conditions), counts, advise)
@@ -509,30 +512,34 @@ def _probability_gate(design: DesignJudgement, override: float | None, map_chunk
 
 
 def _throttle_lowest_flows(loaded: Sequence[LoadedSpec], counts: list[int], assessment: CreepAssessment,
-                           transformer: Transformer, fluid: Fluid, conditions: OperatingConditions) -> CreepAssessment:
-    """The assessment with a throttle-loaded point's lowest stable flow as the throttle's own flow
-    at the boundary (:func:`hydrocreep.model.loads.throttle_flow_at`), not its linearised demand."""
-    if not any(item.spec.load.type == "throttle" for item in loaded):
-        return assessment
-    from hydrocreep.model.loads import throttle_flow_at
+                           transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
+                           ) -> tuple[CreepAssessment, list[Any]]:
+    """The assessment with a throttle-loaded point's lowest stable flow and speed those of the
+    throttle's opening on the creep boundary (:func:`hydrocreep.model.throttle_boundary.throttle_boundary`,
+    the throttle re-linearised there), all throttle points in one search; and per design that
+    :class:`~hydrocreep.model.throttle_boundary.ThrottleBoundary` (None for a constant-flow load)."""
+    throttled = [item.spec.load.type == "throttle" for item in loaded]
+    if not any(throttled):
+        return assessment, [None] * len(loaded)
+    from hydrocreep.model.throttle_boundary import throttle_boundary
 
-    flows = np.array(assessment.lowest_stable_flow, dtype=float, copy=True)
+    rows = np.nonzero(np.repeat(throttled, counts))[0]
+    specs = [item.spec for item, throttle in zip(loaded, throttled) if throttle]
+    sizes = [count for count, throttle in zip(counts, throttled) if throttle]
+    # the machine's own leakage (read from the spec: the stacked inputs hold the linearised C_s')
+    leakage = np.repeat([float(spec.transformer.loss_coefficients.leakage) for spec in specs], sizes)
+    boundary = throttle_boundary(assessment[rows], dataclasses.replace(rows_of(transformer, rows), leakage_coefficient=leakage),
+                                 rows_of(fluid, rows), rows_of(conditions, rows).supply_pressure,
+                                 np.repeat([spec.load.throttle_coefficient for spec in specs], sizes))
+    flows, speeds = (np.array(values, dtype=float, copy=True)
+                     for values in (assessment.lowest_stable_flow, assessment.lowest_stable_speed))
+    flows[rows], speeds[rows] = boundary.flow, boundary.speed
+    per_design: list[Any] = []
     offset = 0
-    for item, count in zip(loaded, counts):
-        if item.spec.load.type == "throttle":
-            rows = np.arange(offset, offset + count)
-            t, f = rows_of(transformer, rows), rows_of(fluid, rows)
-            points = item.spec.throttle_points()
-            point = type(points[0])(*(np.array([getattr(p, name) for p in points]) for name in
-                                      ("speed", "pressure", "flow", "leakage_coefficient", "demand")))
-            with np.errstate(invalid="ignore", divide="ignore"):
-                flows[rows] = throttle_flow_at(point, flows[rows], assessment.lowest_stable_speed[rows],
-                                               np.abs(assessment.displacement_A[rows]),
-                                               np.abs(assessment.displacement_B[rows]),
-                                               rows_of(conditions, rows).supply_pressure, f.viscosity,
-                                               t.mechanical_loss, t.viscous_loss)
-        offset += count
-    return dataclasses.replace(assessment, lowest_stable_flow=flows)
+    for throttle, count in zip(throttled, counts):
+        per_design.append(boundary[offset:offset + count] if throttle else None)
+        offset += count if throttle else 0
+    return dataclasses.replace(assessment, lowest_stable_flow=flows, lowest_stable_speed=speeds), per_design
 
 
 def _throttle_fidelity(loaded: Sequence[LoadedSpec], counts: list[int], linear: Sequence[Verdict],

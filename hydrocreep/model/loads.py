@@ -73,20 +73,3 @@ def throttle_operating_points(
     conductance = flow / (2.0 * pressure)
     return ThrottlePoint(speed, pressure, flow, C_s + TWO_PI * mu * conductance / b, flow / 2.0)
 
-
-def throttle_flow_at(point: ThrottlePoint, demand: ArrayLike, speed: ArrayLike, a: ArrayLike, b: ArrayLike,
-                     supply_pressure: ArrayLike, viscosity: ArrayLike, mechanical_loss: ArrayLike,
-                     viscous_loss: ArrayLike) -> FloatArray:
-    """The throttle's own flow [m^3/s] at a steady state of its linearisation: ``Q = Q_d + G P_B``,
-    ``G = Q*/(2 P*)`` the conductance of the linearisation, ``Q_d`` the linearised demand (Q*/2 at
-    the operating point itself) and ``P_B`` the steady load pressure at ``speed`` from Eq. 12,
-    ``b P_B (1 + C_f) = a P_A (1 - C_f) - C_d mu omega (a + b)``.
-
-    The closed form's lowest stable flow (Eq. 36) is a value of the linearised demand ``Q_d``;
-    this turns it into what the throttle passes there: at a point exactly on the boundary, the
-    throttle's flow Q* itself (its demand is Q*/2 and G P* = Q*/2)."""
-    a, b, P_A, mu, C_f, C_d = (np.asarray(x, dtype=float) for x in (
-        a, b, supply_pressure, viscosity, mechanical_loss, viscous_loss))
-    conductance = np.asarray(point.flow, dtype=float) / (2.0 * np.asarray(point.pressure, dtype=float))
-    pressure = (a * P_A * (1.0 - C_f) - C_d * mu * np.asarray(speed, dtype=float) * (a + b)) / (b * (1.0 + C_f))
-    return np.asarray(demand, dtype=float) + conductance * pressure

@@ -47,6 +47,19 @@ def _speed_ripple_entry(ripple: Any) -> dict[str, Any]:
     return {"speed_ripple": json_number(ripple.speed_ripple), "speed_ripple_not_reported": ripple.reason or None}
 
 
+#: Why a throttle point has no lowest stable flow (:data:`hydrocreep.model.throttle_boundary.BOUNDARY_REASONS`).
+_NO_LOWEST_FLOW = {
+    "no-opening-creeps": "no opening of the throttle creeps: the closed throttle and the openings up to this one keep "
+                         "the rotor turning (the leakage alone holds it above the critical line), so no flow is the lowest",
+    "not-judged": "the point has no creep margin (see its verdict)",
+}
+
+
+def _throttle_boundary_entry(boundary: Any, index: int) -> dict[str, Any]:
+    """A throttle point's reason for a ``null`` lowest stable flow and speed (``null`` where they are reported)."""
+    return {"lowest_stable_flow_not_reported": _NO_LOWEST_FLOW.get(str(boundary.reason[index]))}
+
+
 def step_down_entry(floor: Any, index: int, cavitation: Cavitation) -> dict[str, Any]:
     """A point's step-down floor as JSON, with the conditions it holds for: the fidelity (the
     closed form of the linear model, or the exact engine), the load's cavitation model, and why
@@ -89,6 +102,8 @@ def judge_document(report: JudgeReport) -> dict[str, Any]:
             entry["margin"] = json_number(design.margin_of(index))
             entry["margins"] = {name.value: json_number(values[index]) for name, values in design.margins.items()}
             entry["margin_limited_by"] = design.limited_by(index) or None
+            if design.throttle_boundary is not None:
+                entry.update(_throttle_boundary_entry(design.throttle_boundary, index))
             if design.step_down is not None:
                 entry.update(step_down_entry(design.step_down, index, loaded.spec.load.cavitation_model))
             if design.ramp_down is not None:
