@@ -182,3 +182,19 @@ def test_the_numerical_engine_with_the_real_throttle_either_side_of_the_boundary
     spec = parse_spec(HEAD + f"load: {{type: throttle, coefficient: {K_L * factor!r} m^3/s/Pa^0.5}}\n" + POINT,
                       "t.yaml").spec
     assert throttle_verdict(*spec.point_inputs(0), spec.load.throttle_coefficient).value == verdict
+
+
+def test_the_creep_probability_study_draws_the_same_boundary() -> None:
+    """A study whose tolerance is 1e-11 draws the nominal design every time: each draw's lowest
+    stable flow and speed are the boundary's (Eq. 36 of the linearised demand was -4.3 L/min)."""
+    from hydrocreep.studies.uncertainty import uncertainty
+
+    _, Q_L, omega_L = boundary(Machine(), 1e-8, OPENING)
+    text = (HEAD + f"load: {{type: throttle, coefficient: {OPENING!r} m^3/s/Pa^0.5}}\n" + POINT
+            + "tolerances:\n  transformer.rotor_inertia: {distribution: normal, sigma: 1e-9 %}\n")
+    from hydrocreep.specfile.loader import parse_spec
+
+    (point,) = uncertainty(parse_spec(text, "t.yaml").spec, samples=64, seed=0).points
+    # 1e-9 as above; the draws move the inertia by 1e-11 and the boundary with it by about as much
+    assert point.lowest_stable_flow_quantiles == pytest.approx(Q_L, rel=1e-9)
+    assert point.lowest_stable_speed_quantiles == pytest.approx(omega_L, rel=1e-9)

@@ -11,11 +11,10 @@ of ``K_L``. Eq. 36 with the conductance of the judged point kept instead answers
 The search is on the opening, over every point at once: the opening is written
 ``K = K* t/(1 - t)`` between the closed throttle (t = 0) and the judged opening K* (t = 1/2) for
 a point that turns, and ``K = K* (1 - t)/t`` between the wide open throttle (t = 0, where the
-throttle's conductance makes zeta infinite: it turns) and K* for a point that creeps. The first
-round samples :data:`SCAN_SECTIONS` - 1 openings in each point's bracket and keeps the section next
-to the judged point's side of the last sample that behaves otherwise than the judged point, so the
-crossing found is the one nearest the judged point; later rounds halve it, and the end of the
-bracket that turns is reported.
+throttle's conductance makes zeta infinite: it turns) and K* for a point that creeps. A point
+that turns with its throttle closed too is first scanned (:data:`SCAN_SECTIONS`) for an opening
+that creeps, the nearest to K*; then every bracket is narrowed by the Illinois variant of regula
+falsi on ``ln(Z/Z0)`` against ``ln K``, and the end of the bracket that turns is reported.
 """
 
 from __future__ import annotations
@@ -31,19 +30,17 @@ from hydrocreep.model.assessment import CreepAssessment, Verdict
 from hydrocreep.model.design import Fluid, Transformer
 from hydrocreep.model.loads import throttle_operating_points
 
-__all__ = ["BOUNDARY_REASONS", "SCAN_SECTIONS", "SECTIONS", "ThrottleBoundary", "throttle_boundary"]
+__all__ = ["BOUNDARY_REASONS", "SCAN_SECTIONS", "ThrottleBoundary", "throttle_boundary"]
 
 FloatArray = NDArray[np.float64]
 
-#: Sections the first round cuts each point's bracket into (a scan of the openings between the
-#: judged one and the other end), and every later round (a bisection: fewest evaluations, measured
-#: against 4 and 8 sections a round).
+#: Sections the openings between the judged one and the closed throttle are cut into to find
+#: one that creeps, for a point whose closed throttle turns too.
 SCAN_SECTIONS = 16
-SECTIONS = 2
 #: Relative width of the final bracket of the opening. The operating flow moves less than the
 #: opening (``Q* = K sqrt(P*)`` with ``P*`` falling as K rises), so the flow is as close.
 OPENING_RTOL = 1e-12
-_MAX_ROUNDS = 200
+_MAX_STEPS = 200
 
 #: Why a point has no lowest stable flow: ``""`` it has one; ``no-opening-creeps``: the closed
 #: throttle and every opening sampled between it and the judged one turn (the leakage alone
@@ -83,15 +80,20 @@ class _Machine:
     static_friction_torque: FloatArray
     coulomb_torque: FloatArray
 
+    def take(self, rows: NDArray[Any]) -> _Machine:
+        """The points ``rows`` (indices or a mask)."""
+        return _Machine(*(getattr(self, name)[rows] for name in self.__dataclass_fields__))
+
     def rows(self, rows: NDArray[np.intp]) -> _Machine:
         """The points ``rows``, as columns that broadcast against samples of shape (rows, n)."""
         return _Machine(*(getattr(self, name)[rows, None] for name in self.__dataclass_fields__))
 
 
-def _creeps(machine: _Machine, coefficient: FloatArray) -> NDArray[np.bool_]:
-    """Whether the closed form, with the throttle linearised at the operating point of each
-    opening ``coefficient`` [m^3/s/Pa^0.5], creeps there: ``Z < Z0(zeta)`` (Eq. 25, 33) with
-    ``omega_0 = omega*`` and ``C_s' = C_s + 2 pi mu G/b`` (docs/derivations.md, section 9)."""
+def _log_margin(machine: _Machine, coefficient: FloatArray) -> FloatArray:
+    """``ln(Z/Z0)`` (Eq. 25, 33) of the closed form with the throttle linearised at the operating
+    point of each opening ``coefficient`` [m^3/s/Pa^0.5]: ``omega_0 = omega*`` and
+    ``C_s' = C_s + 2 pi mu G/b`` (docs/derivations.md, section 9). Negative where it creeps,
+    ``+inf`` for ``zeta >= 1``, as :func:`hydrocreep.model.assessment.assess` judges."""
     m = machine
     point = throttle_operating_points(m.a, m.b, m.supply_pressure, coefficient, m.viscosity, m.mechanical_loss,
                                       m.viscous_loss, m.leakage_coefficient)
@@ -99,10 +101,10 @@ def _creeps(machine: _Machine, coefficient: FloatArray) -> NDArray[np.bool_]:
               "leakage_coefficient": point.leakage_coefficient}
     omega_n = dynamics.natural_frequency(m.a, m.b, m.rotor_inertia, m.compressibility, m.fluid_volume, **losses)
     zeta = dynamics.damping_ratio(m.a, m.b, m.rotor_inertia, m.compressibility, m.fluid_volume, m.viscosity, **losses)
-    with np.errstate(divide="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore"):
         log_z = np.log(creep.creep_index(m.rotor_inertia, omega_n, point.speed, m.static_friction_torque,
                                          m.coulomb_torque))
-    return np.asarray((zeta < 1.0) & (log_z < creep.log_creep_threshold(zeta)), dtype=bool)
+        return np.asarray(np.where(zeta >= 1.0, np.inf, log_z - creep.log_creep_threshold(zeta)), dtype=float)
 
 
 def _opening(judged: FloatArray, t: FloatArray, creeping: NDArray[np.bool_]) -> FloatArray:
@@ -110,6 +112,11 @@ def _opening(judged: FloatArray, t: FloatArray, creeping: NDArray[np.bool_]) -> 
     closed throttle to K* for a point that turns, from the wide open one to K* for one that creeps."""
     with np.errstate(divide="ignore"):
         return np.where(creeping, judged * (1.0 - t) / t, judged * t / (1.0 - t))
+
+
+def _position(judged: FloatArray, opening: FloatArray, creeping: NDArray[np.bool_]) -> FloatArray:
+    """The search variable t of an opening, the inverse of :func:`_opening`."""
+    return np.where(creeping, judged, opening) / (opening + judged)
 
 
 def _machine(assessment: CreepAssessment, transformer: Transformer, fluid: Fluid, supply_pressure: ArrayLike) -> _Machine:
@@ -141,26 +148,19 @@ def throttle_boundary(assessment: CreepAssessment, transformer: Transformer, flu
     Raises
     ------
     LimitError
-        If a bracket does not converge in 200 rounds (an opening that double precision cannot resolve).
+        If a bracket does not converge in 200 steps (an opening that double precision cannot resolve).
     """
     shape = assessment.shape
     machine = _machine(assessment, transformer, fluid, supply_pressure)
     judged = np.array(np.broadcast_to(np.asarray(coefficient, dtype=float), shape), dtype=float).ravel()
     codes = assessment.verdict_code.ravel()
-    creeping = codes == list(Verdict).index(Verdict.CREEPS)
-    searched = (creeping | (codes == list(Verdict).index(Verdict.STABLE))) & np.isfinite(judged) & (judged > 0.0)
-    low, high = np.zeros(judged.size), np.full(judged.size, 0.5)
-    # the low end behaves otherwise than the judged point: known for the wide open throttle (it
-    # turns), to be found for the closed one (K = 0)
-    known = creeping.copy()
-    turning = np.nonzero(searched & ~creeping)[0]
-    known[turning] = _creeps(machine.rows(turning), np.zeros((turning.size, 1)))[:, 0]
-    reason = np.where(searched, "", "not-judged").astype(object)
-    low, high, known = _bracket(machine, judged, creeping, low, high, known, searched)
-    reason[searched & ~known] = "no-opening-creeps"
-    found = searched & known
-    opening = np.full(judged.size, np.nan)
-    opening[found] = _opening(judged[found], np.where(creeping, low, high)[found], creeping[found])
+    searched = ((codes == _STABLE) | (codes == _CREEPS)) & np.isfinite(judged) & (judged > 0.0)
+    bracket = _Bracket.around(machine, judged, searched)
+    crossed = bracket.scan(machine, searched & ~bracket.creeping & ~(bracket.g_other < 0.0))
+    bracket.narrow(machine, searched & crossed)
+    found = searched & crossed
+    reason = np.where(searched, np.where(crossed, "", "no-opening-creeps"), "not-judged").astype(object)
+    opening = np.where(found, bracket.turning_opening(), np.nan)
     point = throttle_operating_points(machine.a, machine.b, machine.supply_pressure, np.where(found, opening, 0.0),
                                       machine.viscosity, machine.mechanical_loss, machine.viscous_loss,
                                       machine.leakage_coefficient)
@@ -172,37 +172,104 @@ def throttle_boundary(assessment: CreepAssessment, transformer: Transformer, flu
                             reason.reshape(shape))
 
 
-def _bracket(machine: _Machine, judged: FloatArray, creeping: NDArray[np.bool_], low: FloatArray, high: FloatArray,
-             known: NDArray[np.bool_], searched: NDArray[np.bool_]) -> tuple[FloatArray, FloatArray, NDArray[np.bool_]]:
-    """The brackets ``(low, high)`` of t narrowed to :data:`OPENING_RTOL` of the opening, with
-    ``high`` behaving as the judged point and ``low`` otherwise where ``known``. A point whose
-    low end is not known and whose first round finds no sample behaving otherwise has no
-    crossing (``known`` stays False for it). Each point stops on its own bracket, so its result
-    does not depend on the other points searched with it."""
-    from hydrocreep.errors import LimitError
+_STABLE, _CREEPS = list(Verdict).index(Verdict.STABLE), list(Verdict).index(Verdict.CREEPS)
 
-    low, high, known = low.copy(), high.copy(), known.copy()
-    active = searched.copy()
-    for round_ in range(_MAX_ROUNDS):
-        inner = np.arange(1, SCAN_SECTIONS if round_ == 0 else SECTIONS) / (SCAN_SECTIONS if round_ == 0 else SECTIONS)
-        k_low = _opening(judged, low, creeping)
-        k_high = _opening(judged, high, creeping)
-        with np.errstate(invalid="ignore"):
-            close = np.abs(k_high - k_low) <= OPENING_RTOL * np.maximum(k_low, k_high)
-        wide = ~(close & np.isfinite(k_low))   # the wide open end (K = inf) is never close
-        (rows,) = np.nonzero(active & wide)
-        if rows.size == 0:
-            return low, high, known
-        samples = low[rows, None] + (high[rows] - low[rows])[:, None] * inner
-        other = _creeps(machine.rows(rows), _opening(judged[rows, None], samples, creeping[rows, None]))
-        other ^= creeping[rows, None]
-        last = inner.size - 1 - np.argmax(other[:, ::-1], axis=1)   # the last sample behaving otherwise
-        some, index = other.any(axis=1), np.arange(rows.size)
-        after = np.where(last + 1 < inner.size, samples[index, np.minimum(last + 1, inner.size - 1)], high[rows])
-        low[rows] = np.where(some, samples[index, last], low[rows])
-        high[rows] = np.where(some, after, samples[:, 0])
-        lost = ~some & ~known[rows]        # nothing behaves otherwise, from the closed throttle up
-        active[rows[lost]] = False
-        high[rows[lost]] = 0.5
-        known[rows] |= some
-    raise LimitError("the search for a throttle's lowest stable flow did not converge in 200 rounds")
+
+@dataclass
+class _Bracket:
+    """Each point's bracket of the search variable t (the module's docstring): ``t_same`` behaves
+    as the judged opening (t = 1/2), ``t_other`` otherwise, with ``ln(Z/Z0)`` at both (``g``)."""
+
+    judged: FloatArray
+    creeping: NDArray[np.bool_]
+    t_other: FloatArray
+    g_other: FloatArray
+    t_same: FloatArray
+    g_same: FloatArray
+
+    @classmethod
+    def around(cls, machine: _Machine, judged: FloatArray, searched: NDArray[np.bool_]) -> _Bracket:
+        """From the judged opening to the far end: the wide open throttle (it turns) for a point
+        that creeps, the closed one (K = 0, to be judged) for a point that turns."""
+        g_judged = np.full(judged.size, np.nan)
+        g_judged[searched] = _log_margin(machine.rows(np.nonzero(searched)[0]), judged[searched, None])[:, 0]
+        creeping = g_judged < 0.0
+        g_far = np.full(judged.size, np.inf)
+        (turning,) = np.nonzero(searched & ~creeping)
+        g_far[turning] = _log_margin(machine.rows(turning), np.zeros((turning.size, 1)))[:, 0]
+        return cls(judged, creeping, np.zeros(judged.size), g_far, np.full(judged.size, 0.5), g_judged)
+
+    def opening(self, rows: Any, t: FloatArray) -> FloatArray:
+        return _opening(self.judged[rows], t, self.creeping[rows])
+
+    def turning_opening(self) -> FloatArray:
+        """The end of each bracket that keeps the rotor turning [m^3/s/Pa^0.5]."""
+        return _opening(self.judged, np.where(self.creeping, self.t_other, self.t_same), self.creeping)
+
+    def scan(self, machine: _Machine, scanned: NDArray[np.bool_]) -> NDArray[np.bool_]:
+        """For the points ``scanned`` (they turn, and so does their closed throttle), the section
+        of :data:`SCAN_SECTIONS` next to the judged opening's side of the last sampled opening that
+        creeps; whether each point has a crossing (False for a scanned point where none creeps)."""
+        (rows,) = np.nonzero(scanned)
+        inner = np.arange(1, SCAN_SECTIONS) / SCAN_SECTIONS
+        samples = np.broadcast_to(0.5 * inner, (rows.size, inner.size))
+        g = _log_margin(machine.rows(rows), self.opening((rows, None), samples))
+        creeps = g < 0.0
+        last = inner.size - 1 - np.argmax(creeps[:, ::-1], axis=1)
+        some, index = creeps.any(axis=1), np.arange(rows.size)
+        beyond = last + 1 < inner.size
+        following = np.minimum(last + 1, inner.size - 1)
+        hit = rows[some]
+        self.t_other[hit], self.g_other[hit] = samples[index, last][some], g[index, last][some]
+        self.t_same[hit] = np.where(beyond, samples[index, following], self.t_same[rows])[some]
+        self.g_same[hit] = np.where(beyond, g[index, following], self.g_same[rows])[some]
+        crossed = np.ones(scanned.size, dtype=bool)
+        crossed[rows[~some]] = False
+        return crossed
+
+    def narrow(self, machine: _Machine, active: NDArray[np.bool_]) -> None:
+        """Narrows the brackets of the points ``active`` to :data:`OPENING_RTOL` of the opening by
+        the Illinois variant of regula falsi on ``g`` against ``ln K``, where g is nearly straight
+        (a halving in t where an end is the closed or wide open throttle or its g infinite, and
+        every eighth step, so that the bracket shrinks whatever the shape of g). Each point stops
+        on its own bracket, so its result does not depend on the points searched with it; the
+        points still searching are kept compact, so a step costs what they cost."""
+        from hydrocreep.errors import LimitError
+
+        (rows,) = np.nonzero(active)
+        m = machine.take(rows)
+        judged, creeping = self.judged[rows], self.creeping[rows]
+        t_a, g_a, t_b, g_b = self.t_other[rows], self.g_other[rows], self.t_same[rows], self.g_same[rows]
+        moved = np.zeros(rows.size, dtype=np.int8)   # which end the last step moved: 1 same, -1 other
+        for step in range(_MAX_STEPS):
+            k_a, k_b = _opening(judged, t_a, creeping), _opening(judged, t_b, creeping)
+            with np.errstate(invalid="ignore"):
+                close = np.isfinite(k_a) & (np.abs(k_b - k_a) <= OPENING_RTOL * np.maximum(k_a, k_b))
+            if close.any():
+                done = rows[close]
+                self.t_other[done], self.g_other[done], self.t_same[done], self.g_same[done] = (
+                    t_a[close], g_a[close], t_b[close], g_b[close])
+                keep = ~close
+                rows, m, judged, creeping, moved = rows[keep], m.take(keep), judged[keep], creeping[keep], moved[keep]
+                t_a, g_a, t_b, g_b, k_a, k_b = t_a[keep], g_a[keep], t_b[keep], g_b[keep], k_a[keep], k_b[keep]
+            if rows.size == 0:
+                return
+            with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+                u_a, u_b = np.log(k_a), np.log(k_b)
+                secant = _position(judged, np.exp(u_b - g_b * (u_b - u_a) / (g_b - g_a)), creeping)
+            # kept a quarter of the tolerance inside the bracket: a secant onto the end that is
+            # already at the root would move the other end only by halvings
+            low, high = np.minimum(t_a, t_b), np.maximum(t_a, t_b)
+            margin_t = 0.25 * OPENING_RTOL * high * (1.0 - low)
+            by_secant = (np.isfinite(g_a) & np.isfinite(g_b) & np.isfinite(u_a) & np.isfinite(secant)
+                         & (high - low > 2.0 * margin_t) & (step % 8 != 7))
+            t = np.where(by_secant, np.clip(secant, low + margin_t, high - margin_t), 0.5 * (t_a + t_b))
+            g = _log_margin(m, _opening(judged, t, creeping))
+            same = (g < 0.0) == creeping
+            # Illinois: an end kept by two secant steps running has its g halved, so that it moves
+            # next (not after a halving step, whose g would then pull the secant onto that end)
+            g_a, g_b = (np.where(same, np.where(moved == 1, 0.5 * g_a, g_a), g),
+                        np.where(same, g, np.where(moved == -1, 0.5 * g_b, g_b)))
+            t_a, t_b = np.where(same, t_a, t), np.where(same, t, t_b)
+            moved = np.where(by_secant, np.where(same, 1, -1), 0).astype(np.int8)
+        raise LimitError(f"the search for a throttle's lowest stable flow did not converge in {_MAX_STEPS} steps")

@@ -369,7 +369,10 @@ def _draws(spec: DesignSpec, index: int, tolerances: Sequence[Tolerance],
         valid = check(*raw)
         if not valid.all_valid:
             return raw, None, valid
-        assessment = assess(*(_linearised_throttle(raw, throttle)[1] if throttle is not None else raw))
+        if throttle is None:
+            assessment = assess(*raw)
+        else:
+            assessment = _with_throttle_boundary(assess(*_linearised_throttle(raw, throttle)[1]), raw, throttle)
         return raw, assessment, check_assessment(assessment)
 
     def evaluate(u: FloatArray, redraw: Redraw | None = None) -> Draws:
@@ -402,6 +405,18 @@ def _draws(spec: DesignSpec, index: int, tolerances: Sequence[Tolerance],
         return Draws(raw, assessment, rejected, reasons)
 
     return evaluate
+
+
+def _with_throttle_boundary(assessment: CreepAssessment, raw: Inputs, coefficient: float) -> CreepAssessment:
+    """The draws' closed-form judgement with a throttle's lowest stable flow and speed those of the
+    opening at which each draw's margin, re-linearised there, is 1 (:mod:`hydrocreep.model.throttle_boundary`);
+    ``raw`` the draws' own inputs (their leakage, not the linearised one)."""
+    from hydrocreep.model.throttle_boundary import throttle_boundary
+
+    transformer, fluid, conditions = raw
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+        found = throttle_boundary(assessment, transformer, fluid, conditions.supply_pressure, coefficient)
+    return dataclasses.replace(assessment, lowest_stable_flow=found.flow, lowest_stable_speed=found.speed)
 
 
 def _linearised_throttle(inputs: Inputs, coefficient: float) -> tuple[Inputs, Inputs]:
