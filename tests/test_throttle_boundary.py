@@ -198,3 +198,26 @@ def test_the_creep_probability_study_draws_the_same_boundary() -> None:
     # 1e-9 as above; the draws move the inertia by 1e-11 and the boundary with it by about as much
     assert point.lowest_stable_flow_quantiles == pytest.approx(Q_L, rel=1e-9)
     assert point.lowest_stable_speed_quantiles == pytest.approx(omega_L, rel=1e-9)
+
+
+def test_a_throttle_point_without_a_margin_says_why_it_has_no_lowest_stable_flow(tmp_path: Path) -> None:
+    """The light rotor at 8 MPa (configs/light-rotor.yaml) has no margin with this throttle: no
+    boundary is searched, and the null says why."""
+    head = (CONFIGS / "light-rotor.yaml").read_text().split("operating_points:")[0]
+    (point,) = judged(tmp_path, 1e-7, head=head, point=POINT.replace("10 MPa", "8 MPa"))
+    assert point["margin"] is None and point["lowest_stable_flow"] is None
+    assert point["lowest_stable_flow_not_reported"] == "the point has no creep margin (see its verdict)"
+
+
+@pytest.mark.parametrize("factor, verdict", [(1 + 1e-9, "stable"), (0.9, "creeps")])
+def test_simulate_at_the_lowest_stable_flow_and_below_it(tmp_path: Path, factor: float, verdict: str) -> None:
+    """simulate runs the real throttle (the numerical engine) and states judge's verdict beside its
+    own: the throttle linearised at its operating point, as judge judges it (it was the throttle's
+    flow as a constant demand, which creeps at 7 L/min on the prototype: 'differs' at the boundary).
+    Just above the boundary (1e-9: the reference's K_L is good to 1e-15, judge's margin moves by
+    about as much as K there) both turn; 10 % below it both creep."""
+    K_L, _, _ = boundary(Machine(), 1e-8, OPENING)
+    path = tmp_path / "t.yaml"
+    path.write_text(HEAD + f"load: {{type: throttle, coefficient: {K_L * factor!r} m^3/s/Pa^0.5}}\n" + POINT)
+    summary = json.loads(runner.invoke(app, ["simulate", str(path), "--format", "json"]).stdout)["summary"]
+    assert summary["verdict"] == verdict and summary["judge_verdict"] == verdict and summary["agrees_with_judge"]

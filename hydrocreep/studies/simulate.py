@@ -340,11 +340,23 @@ def _trusted_point(loaded: Any, point: str | None) -> tuple[int, Any, tuple[Any,
     chosen = spec.operating_points[index]
     inputs = (spec.transformer_design(), spec.fluid_properties(index),
               OperatingConditions(chosen.swash_angle, chosen.supply_pressure, spec.load_flow(index)))
-    judged = assess(*inputs)
+    judged = assess(*_as_judged(spec, index, inputs))
     problems = assessment_problems(loaded, judged, [index])
     if problems:
         raise SpecError(problems)
     return index, chosen, inputs, judged
+
+
+def _as_judged(spec: DesignSpec, index: int, inputs: tuple[Any, Fluid, OperatingConditions],
+               ) -> tuple[Any, Fluid, OperatingConditions]:
+    """The point's inputs as judge judges them: a throttle linearised at its operating point
+    (:meth:`hydrocreep.specfile.models.DesignSpec.judge_inputs`), not its flow as a constant demand."""
+    if spec.load.type != "throttle":
+        return inputs
+    throttle = spec.throttle_points()[index]
+    transformer, fluid, conditions = inputs
+    return (dataclasses.replace(transformer, leakage_coefficient=throttle.leakage_coefficient), fluid,
+            dataclasses.replace(conditions, load_flow=throttle.demand))
 
 
 def _sample_times(system: SlideSystem, duration: float, samples: int | None, numerical: bool) -> FloatArray:
