@@ -325,10 +325,10 @@ def user_paths(repeat: int, quick: bool) -> list[tuple[str, str]]:
 def rig_fit(repeat: int) -> list[tuple[str, str]]:
     """A fit of four coefficients to three runs of 1 s at 1 kHz (synthetic, known truth)."""
     from hydrocreep.engines.exact import SlideSystem, simulate_stick_slip
+    from hydrocreep.model.parameters import SWEEPABLE, with_values
     from hydrocreep.specfile.loader import load_spec
     from hydrocreep.studies.fit import fit_runs
     from hydrocreep.studies.rig import MeasuredRun
-    from hydrocreep.studies.sweep import PARAMETERS, solver_inputs, with_values
 
     spec = load_spec(REPO / "configs" / "prototype.yaml").spec
     truth = {"transformer.static_friction_torque": 28.0, "transformer.loss_coefficients.mechanical": 0.06,
@@ -336,7 +336,7 @@ def rig_fit(repeat: int) -> list[tuple[str, str]]:
     rng = np.random.default_rng(4)
     runs = []
     for index in (0, 1):  # the spec's two points, 26 and 40 L/min
-        inputs = with_values(solver_inputs(spec, index), [(PARAMETERS[k], v) for k, v in truth.items()])
+        inputs = with_values(spec.point_inputs(index), [(SWEEPABLE[k], v) for k, v in truth.items()])
         system = SlideSystem.from_design(*inputs)
         times = np.arange(0.0, 1.0, 1e-3)
         speed, _, _ = simulate_stick_slip(system, 1.0, "clamp").trace(times)

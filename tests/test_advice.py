@@ -13,16 +13,16 @@ from typer.testing import CliRunner
 from conftest import CONFIGS
 from hydrocreep.cli.app import app
 from hydrocreep.model.assessment import assess_points
+from hydrocreep.model.parameters import SWEEPABLE, with_values
 from hydrocreep.specfile.loader import load_spec
 from hydrocreep.studies.advice import ADVISABLE, advise
-from hydrocreep.studies.sweep import PARAMETERS, solver_inputs, with_values
 
 runner = CliRunner()
 PROTOTYPE = (CONFIGS / "prototype.yaml").read_text()
 
 
 def margin_with(base: tuple, path: str, value: float) -> tuple[str, float]:
-    result = assess_points(*with_values(base, [(PARAMETERS[path], value)]))
+    result = assess_points(*with_values(base, [(SWEEPABLE[path], value)]))
     return result.verdict().value, float(result.margin)
 
 
@@ -30,7 +30,7 @@ def margin_with(base: tuple, path: str, value: float) -> tuple[str, float]:
                                                  ("prototype.yaml", 1, 2.0)])
 def test_each_suggested_value_meets_the_gate(config: str, index: int, gate: float) -> None:
     spec = load_spec(CONFIGS / config).spec
-    base = solver_inputs(spec, index)
+    base = spec.point_inputs(index)
     suggestions = advise(*base, gate)
     reaching = [s for s in suggestions if s.reaches_gate]
     assert len(reaching) >= 5
@@ -51,12 +51,12 @@ def test_each_suggested_value_meets_the_gate(config: str, index: int, gate: floa
 
 def test_where_nothing_reaches_the_gate_the_best_margin_is_the_largest() -> None:
     spec = load_spec(CONFIGS / "prototype.yaml").spec
-    base = solver_inputs(spec, 0)
+    base = spec.point_inputs(0)
     (suggestion,) = [s for s in advise(*base, 1.1) if s.parameter == "transformer.loss_coefficients.mechanical"]
     assert not suggestion.reaches_gate
     # the range advice searches (C_f's typical range ends at 0.2: hydrocreep.model.parameters), 40x finer
     dense = np.linspace(0.0537 / 100, 0.2 * (1 - 1e-9), 200_001)
-    result = assess_points(*with_values(base, [(PARAMETERS["transformer.loss_coefficients.mechanical"], dense)]))
+    result = assess_points(*with_values(base, [(SWEEPABLE["transformer.loss_coefficients.mechanical"], dense)]))
     brute = float(np.max(result.margin))
     assert suggestion.best_margin >= brute - 1e-9
     assert margin_with(base, suggestion.parameter, suggestion.value)[1] == pytest.approx(suggestion.best_margin, rel=1e-12)
@@ -106,7 +106,7 @@ def test_bad_advice_settings_are_located_errors(tmp_path: Path, block: str, mess
 
 
 def test_every_advisable_parameter_is_sweepable() -> None:
-    assert set(ADVISABLE) <= set(PARAMETERS)
+    assert set(ADVISABLE) <= set(SWEEPABLE)
 
 
 def test_advice_keeps_eq_4_where_the_spec_gives_no_coulomb_torque() -> None:
@@ -116,7 +116,7 @@ def test_advice_keeps_eq_4_where_the_spec_gives_no_coulomb_torque() -> None:
 
     text = "\n".join(line for line in PROTOTYPE.splitlines() if "coulomb_friction_torque" not in line)
     spec = parse_spec(text, str(CONFIGS / "no-coulomb.yaml")).spec
-    base = solver_inputs(spec, 0)
+    base = spec.point_inputs(0)
     assert base[0].coulomb_friction_torque is None
     reaching = [s for s in advise(*base, 1.1) if s.reaches_gate]
     assert len(reaching) >= 5 and "transformer.coulomb_friction_torque" not in [s.parameter for s in reaching]

@@ -165,10 +165,9 @@ def test_the_creep_boundary_moves_above_the_closed_form(T_c: float | None, bound
 def test_the_nonlinear_margin_is_where_the_reference_starts_to_stop() -> None:
     from hydrocreep.engines.fidelity import nonlinear_judgement
     from hydrocreep.specfile.loader import load_spec
-    from hydrocreep.studies.sweep import solver_inputs
 
     spec = load_spec(CONFIGS / "prototype.yaml").spec
-    judged = nonlinear_judgement(*solver_inputs(spec, 0), cavitation="cavity")
+    judged = nonlinear_judgement(*spec.point_inputs(0), cavitation="cavity")
     assert judged.verdict == "creeps" and judged.limited_by == "creep" and 0.5 < judged.margin < 1.0
     horizon = 3 * 0.06422030085
     # the margin is the largest factor known not to stop, within the bisection's width 1e-4 of
@@ -263,10 +262,9 @@ def test_the_angles_where_the_pistons_cannot_break_away() -> None:
     from hydrocreep.engines.fidelity import no_breakaway_angles
     from hydrocreep.engines.numerical import piston_displacements, piston_layout
     from hydrocreep.specfile.loader import load_spec
-    from hydrocreep.studies.sweep import solver_inputs
 
     spec = load_spec(CONFIGS / "prototype.yaml").spec
-    transformer, fluid, conditions = solver_inputs(spec, 0)
+    transformer, fluid, conditions = spec.point_inputs(0)
     ranges, fraction = no_breakaway_angles(transformer, fluid, conditions)
     pitch = TWO_PI / 9
     phi = np.linspace(0.0, pitch, 200_001)

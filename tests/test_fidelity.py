@@ -108,20 +108,20 @@ def judged_with(path: str, fidelity: str) -> dict:
 
 def test_advice_is_confirmed_at_the_nonlinear_fidelity() -> None:
     from hydrocreep.model.design import OperatingConditions
+    from hydrocreep.model.parameters import SWEEPABLE, with_values
     from hydrocreep.studies.simulate import run_simulation
-    from hydrocreep.studies.sweep import PARAMETERS, solver_inputs, with_values
 
     document = judged(str(CONFIGS / "light-rotor.yaml"))
     point = next(p for p in document["points"] if p["point"] == "test-26")
     advice = [a for a in point["advice"] if a["reaches_gate"]]
     assert advice and all("confirmed" in a for a in advice)
     spec = load_spec(CONFIGS / "light-rotor.yaml").spec
-    base = solver_inputs(spec, 0)
+    base = spec.point_inputs(0)
     gate = point["min_margin"]
     for entry in advice[:3]:
         # confirmed: the changed point's start-up on the exact engine does not stop even with the
         # breakaway impulse T_s - T_c (T_c given in the spec) raised by the gate's factor
-        transformer, fluid, conditions = with_values(base, [(PARAMETERS[entry["parameter"]], entry["value"])])
+        transformer, fluid, conditions = with_values(base, [(SWEEPABLE[entry["parameter"]], entry["value"])])
         T_c = float(transformer.coulomb_friction_torque)
         raised = dataclasses.replace(transformer, static_friction_torque=T_c + gate * (float(transformer.static_friction_torque) - T_c))
         run = run_simulation(raised, fluid, OperatingConditions(conditions.swash_angle, conditions.supply_pressure,

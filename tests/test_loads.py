@@ -17,7 +17,6 @@ from hydrocreep.engines.exact import SlideSystem
 from hydrocreep.engines.numerical import Load, simulate_numerically
 from hydrocreep.model.assessment import assess_points
 from hydrocreep.specfile.loader import parse_spec
-from hydrocreep.studies.sweep import solver_inputs
 
 runner = CliRunner()
 HEAD = (CONFIGS / "prototype.yaml").read_text().split("operating_points:")[0]
@@ -34,7 +33,7 @@ def test_the_linearised_closed_form_against_the_numerical_engine(rated: str, tol
     (point,) = spec.throttle_points()
     closed = assess_points(*spec.judge_inputs())
     assert float(closed.steady_speed[0]) == pytest.approx(point.speed, rel=1e-12)  # the operating point exactly
-    system = SlideSystem.from_design(*solver_inputs(spec, 0))
+    system = SlideSystem.from_design(*spec.point_inputs(0))
     result = simulate_numerically(system, 1.0, load=Load("throttle", spec.load.throttle_coefficient), cavitation="ignore")
     order = np.argsort(result.time, kind="stable")
     time, speed = result.time[order], result.speed[order]

@@ -51,17 +51,17 @@ def toleranced_with(tmp_path: Path, name: str, old: str, new: str) -> tuple[str,
 # --- the tables derive from the one declaration ------------------------------------------------
 
 def test_every_table_is_the_registry_s() -> None:
+    from hydrocreep.model.parameters import SWEEPABLE
     from hydrocreep.specfile.models import DesignSpec
     from hydrocreep.specfile.tolerances import TOLERABLE
     from hydrocreep.studies.advice import ADVISABLE
     from hydrocreep.studies.fit import ALIASES
-    from hydrocreep.studies.sweep import PARAMETERS
 
     assert set(ADVISABLE) == {q.path for q in with_role("advice")}
     assert set(ALIASES.values()) == {q.path for q in with_role("fit")}
     assert set(TOLERABLE) >= {q.path for q in with_role("tolerance")}
     assert all("tolerance" in BY_PATH[path].roles for path in TOLERABLE)
-    assert all(PARAMETERS[path] is BY_PATH[path] for path in PARAMETERS)
+    assert all(SWEEPABLE[path] is BY_PATH[path] for path in SWEEPABLE)
     # the spec schema's bounds are the declared interval: C_f < 1 exclusive, J > 0
     schema = DesignSpec.model_json_schema()
     text = json.dumps(schema)
@@ -217,7 +217,7 @@ def test_advice_lists_design_changes_first_and_keeps_the_margin_on_a_passing_poi
 @pytest.mark.slow
 def test_advice_at_piston_fidelity_never_suggests_a_rotor_that_cannot_start(tmp_path: Path) -> None:
     from hydrocreep.engines.fidelity import no_breakaway_angles
-    from hydrocreep.studies.sweep import PARAMETERS, solver_inputs, with_values
+    from hydrocreep.model.parameters import SWEEPABLE, with_values
 
     spec = load_spec(PROTOTYPE).spec
     result = runner.invoke(app, ["judge", str(PROTOTYPE), "--advise", "-f", "json", "--fidelity", "piston"])
@@ -227,7 +227,7 @@ def test_advice_at_piston_fidelity_never_suggests_a_rotor_that_cannot_start(tmp_
             if not entry["reaches_gate"]:
                 continue  # where nothing reaches the gate: the best margin and where, not a suggestion
             assert entry.get("confirmed") is True, entry
-            changed = with_values(solver_inputs(spec, index), [(PARAMETERS[entry["parameter"]], entry["value"])])
+            changed = with_values(spec.point_inputs(index), [(SWEEPABLE[entry["parameter"]], entry["value"])])
             assert no_breakaway_angles(*changed)[1] == 0.0, entry
 
 
@@ -236,3 +236,36 @@ def test_the_documented_table_is_the_registry() -> None:
 
     text = (CONFIGS.parent / "docs" / "quantities.md").read_text(encoding="utf-8")
     assert text.endswith(quantities_markdown())
+
+
+def test_every_quantity_is_read_and_set_on_the_solver_inputs_through_the_registry_alone() -> None:
+    """Setting a quantity and reading it back gives the value set (SI as the spec writes it: the
+    bulk modulus, not the compressibility the solver holds), and no other field of the inputs moves."""
+    from hydrocreep.model.parameters import SWEEPABLE
+
+    inputs = load_spec(PROTOTYPE).spec.point_inputs(0)
+    for path, quantity in SWEEPABLE.items():
+        if quantity.transform is not None or quantity.path == "temperature":
+            continue   # the oil temperature acts through the viscosity of the spec's oil
+        present = quantity.value_in(inputs)
+        value = 1.37 * (float(np.ravel(present)[0]) if present is not None else 1.0)
+        changed = quantity.with_value(inputs, value)
+        assert quantity.value_in(changed) == pytest.approx(value, rel=1e-15), path   # a reciprocal's rounding
+        for before, after in zip(inputs, changed):
+            moved = {f.name for f in dataclasses.fields(before) if getattr(before, f.name) is not getattr(after, f.name)}
+            assert moved <= {quantity.field}, (path, moved)
+    bulk = BY_PATH["fluid.bulk_modulus"]
+    assert bulk.value_in(bulk.with_value(inputs, 1.5e9))[()] == pytest.approx(1.5e9, rel=1e-15)
+    assert bulk.with_value(inputs, 1.5e9)[1].compressibility == pytest.approx(1 / 1.5e9, rel=1e-15)
+
+
+def test_no_module_but_the_registry_picks_a_quantity_s_holder_among_the_solver_inputs() -> None:
+    """Reading or setting a quantity on the solver's inputs is written once (Quantity.solver_field,
+    value_in, with_value): no other module spells out which of transformer, fluid and point holds it."""
+    import re
+
+    package = Path(hydrocreep.__file__).parent
+    spelled = re.compile(r"\{\s*\"transformer\"\s*:\s*\w+\s*,\s*\"fluid\"\s*:\s*\w+\s*,\s*\"point\"")
+    found = [str(path.relative_to(package)) for path in package.rglob("*.py") if spelled.search(path.read_text())]
+    assert found == []
+    assert spelled.search('holder = {"transformer": transformer, "fluid": fluid, "point": conditions}[target]')

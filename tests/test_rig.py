@@ -15,12 +15,12 @@ from typer.testing import CliRunner
 from conftest import CONFIGS
 from hydrocreep.cli.app import app
 from hydrocreep.engines.exact import SlideSystem, simulate_stick_slip
+from hydrocreep.model.parameters import SWEEPABLE, with_values
 from hydrocreep.specfile.loader import load_spec
 from hydrocreep.specfile.problems import SpecError
 from hydrocreep.specfile.yaml_source import parse_yaml
 from hydrocreep.studies.fit import fit_runs
 from hydrocreep.studies.rig import MeasuredRun, compare_run, detect_breakaway, read_run
-from hydrocreep.studies.sweep import PARAMETERS, solver_inputs, with_values
 
 runner = CliRunner()
 SPEC = load_spec(CONFIGS / "prototype.yaml").spec
@@ -30,7 +30,7 @@ RPM = 2 * np.pi / 60
 def simulated(point: str, truth: dict[str, float], duration: float = 0.3, rate: float = 1e3,
               cavitation: str = SPEC.load.cavitation_model):
     index = [p.name for p in SPEC.operating_points].index(point)
-    transformer, fluid, conditions = with_values(solver_inputs(SPEC, index), [(PARAMETERS[k], v) for k, v in truth.items()])
+    transformer, fluid, conditions = with_values(SPEC.point_inputs(index), [(SWEEPABLE[k], v) for k, v in truth.items()])
     system = SlideSystem.from_design(transformer, fluid, conditions)
     times = np.arange(0.0, duration, 1.0 / rate)
     speed, pressure, _ = simulate_stick_slip(system, duration, cavitation).trace(times)

@@ -418,10 +418,9 @@ def test_a_start_angle_breaks_away_in_its_own_start_state(angle_degrees: float) 
 def test_the_worst_angle_search_finds_a_creeping_angle_that_a_dense_grid_finds() -> None:
     from hydrocreep.engines.fidelity import piston_start, worst_angle
     from hydrocreep.specfile.loader import load_spec
-    from hydrocreep.studies.sweep import solver_inputs
 
     spec = load_spec(CONFIGS / "prototype.yaml").spec
-    inputs = solver_inputs(spec, 1)
+    inputs = spec.point_inputs(1)
     pitch = 2 * math.pi / 9
     dense = [piston_start(*inputs, pitch * k / 16) for k in range(16)]
     angle, stops, trough = worst_angle(*inputs)

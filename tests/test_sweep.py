@@ -149,10 +149,10 @@ def test_cli_two_dimensional_map_and_bad_input() -> None:
 
 
 def test_every_sweepable_path_names_a_spec_field() -> None:
+    from hydrocreep.model.parameters import SWEEPABLE
     from hydrocreep.specfile.models import path_validator
-    from hydrocreep.studies.sweep import PARAMETERS
 
-    for path in PARAMETERS:
+    for path in SWEEPABLE:
         assert path_validator(path) is not None, path
 
 

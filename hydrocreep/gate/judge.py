@@ -533,7 +533,6 @@ def _throttle_fidelity(loaded: Sequence[LoadedSpec], counts: list[int], linear: 
                        engine: list[EngineJudgement], fidelity: Fidelity, gates: Sequence[float]) -> None:
     """The nonlinear and piston judgements of throttle-loaded points, with the real throttle (the
     bulk check ran on the linearised inputs)."""
-    from hydrocreep.studies.sweep import solver_inputs
 
     offset = 0
     for item, count, gate in zip(loaded, counts, gates):
@@ -541,7 +540,7 @@ def _throttle_fidelity(loaded: Sequence[LoadedSpec], counts: list[int], linear: 
             coefficient = item.spec.load.throttle_coefficient
             for index in range(count):
                 if linear[offset + index] in STARTING:
-                    point = solver_inputs(item.spec, index)
+                    point = item.spec.point_inputs(index)
                     engine[offset + index] = (piston_judgement(*point, throttle=coefficient, gate=float(gate))
                                               if fidelity == "piston"
                                               else throttle_judgement(*point, coefficient, gate=float(gate)))
@@ -554,7 +553,7 @@ def _confirm_advice(judgements: list[DesignJudgement], inputs: tuple[Transformer
     stick-slip engine, or the discrete pistons at their worst angle); one that fails there (a
     stop, a rotor that cannot break away) is dropped: advice never suggests a value that fails
     the point another way."""
-    from hydrocreep.studies.sweep import PARAMETERS, with_values
+    from hydrocreep.model.parameters import SWEEPABLE, with_values
 
     offset = 0
     for design, count in zip(judgements, counts):
@@ -569,7 +568,7 @@ def _confirm_advice(judgements: list[DesignJudgement], inputs: tuple[Transformer
                 if not suggestion.reaches_gate:
                     confirmed.append(suggestion)
                     continue
-                changed = with_values(point, [(PARAMETERS[suggestion.parameter], suggestion.value)])
+                changed = with_values(point, [(SWEEPABLE[suggestion.parameter], suggestion.value)])
                 cavitation = design.loaded.spec.load.cavitation_model
                 if assess_points(*changed).verdict() not in STARTING:
                     continue

@@ -21,27 +21,40 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from hydrocreep.model.design import Fluid, OperatingConditions, Transformer
+
+    #: The solver's inputs: the machine, the oil, the operating points (SI).
+    SolverInputs = tuple[Transformer, Fluid, OperatingConditions]
 
 __all__ = [
     "BY_PATH",
     "CONDITIONS",
+    "INPUTS",
     "MAX_OIL_TEMPERATURE",
     "MAX_STEADY_SPEED",
     "MIN_OIL_TEMPERATURE",
     "QUANTITIES",
+    "SWEEPABLE",
     "TEMPERATURE",
     "Kind",
     "Quantity",
     "Role",
     "quantity_at",
     "with_role",
+    "with_values",
 ]
 
 Kind = Literal["design", "operation", "fluid"]
+
+#: The solver's inputs in their order (:data:`SolverInputs`), by the name a quantity's ``target`` gives.
+INPUTS = ("transformer", "fluid", "point")
 Role = Literal["sweep", "tolerance", "advice", "fit"]
 
 _DEG = math.pi / 180.0
@@ -111,6 +124,42 @@ class Quantity:
     def shown(self, value: Any) -> Any:
         """SI ``value`` in the display unit."""
         return np.asarray(value) / self.display_factor - self.display_offset
+
+    @property
+    def input_index(self) -> int:
+        """Where the input holding this quantity stands among the solver's inputs (:data:`INPUTS`)."""
+        return INPUTS.index(self.target)
+
+    def solver_field(self, inputs: SolverInputs) -> Any:
+        """The solver's field this quantity acts through, as the inputs hold it (SI; an inverse
+        quantity's reciprocal, the compressibility for the bulk modulus; None where it is not given)."""
+        return getattr(inputs[self.input_index], self.field, None)
+
+    def value_in(self, inputs: SolverInputs) -> Any:
+        """The quantity's value(s) in the solver's inputs, SI as the spec writes it (the bulk
+        modulus, not the compressibility); None where the inputs do not hold it (a field not
+        given, or one the solver sees only through another, as the oil temperature)."""
+        field = None if self.transform is not None else self.solver_field(inputs)
+        if field is None:
+            return None
+        return 1.0 / np.asarray(field, dtype=float) if self.inverse else field
+
+    def stored(self, values: Any) -> Any:
+        """The quantity's values (SI, as the spec writes them) as its solver field holds them:
+        transformed (the oil temperature to a viscosity), inverted (a bulk modulus to the
+        compressibility), or as they are."""
+        if self.transform is not None:
+            return self.transform(np.asarray(values, dtype=float))
+        if self.inverse:
+            return 1.0 / np.asarray(values, dtype=float)
+        return values
+
+    def with_value(self, inputs: SolverInputs, values: Any) -> SolverInputs:
+        """The solver's inputs with this quantity set to ``values`` (SI, as the spec writes it)."""
+        changed: list[Any] = list(inputs)
+        changed[self.input_index] = dataclasses.replace(changed[self.input_index], **{self.field: self.stored(values)})
+        transformer, fluid, conditions = changed
+        return transformer, fluid, conditions
 
     def contains(self, value: Any) -> Any:
         """Whether SI ``value`` (array) lies in the valid interval (NaN does not)."""
@@ -251,3 +300,15 @@ def quantity_at(path: str) -> Quantity:
 def with_role(role: Role) -> tuple[Quantity, ...]:
     """The quantities that can take ``role``, in declaration order."""
     return tuple(q for q in QUANTITIES if role in q.roles)
+
+
+#: Every sweepable quantity (and so every one a tolerance, the advice or a fit may move), by its
+#: dotted path in the spec.
+SWEEPABLE: dict[str, Quantity] = {path: q for path, q in BY_PATH.items() if "sweep" in q.roles}
+
+
+def with_values(inputs: SolverInputs, settings: Sequence[tuple[Quantity, Any]]) -> SolverInputs:
+    """The solver's inputs with each quantity set to its values (:meth:`Quantity.with_value`)."""
+    for quantity, values in settings:
+        inputs = quantity.with_value(inputs, values)
+    return inputs

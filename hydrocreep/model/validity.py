@@ -99,12 +99,6 @@ class Validity:
                          for r in self.reasons if r.count)
 
 
-def _field_value(inputs: tuple[Any, Any, Any], q: Quantity) -> Any:
-    transformer, fluid, conditions = inputs
-    holder = {"transformer": transformer, "fluid": fluid, "point": conditions}[q.target]
-    return getattr(holder, q.field, None)
-
-
 def _solver_quantities() -> tuple[Quantity, ...]:
     """One quantity per solver field (the bulk modulus is the compressibility's reciprocal, the
     temperature acts through the viscosity: the solver sees neither)."""
@@ -119,7 +113,7 @@ def check(transformer: Any, fluid: Any, conditions: Any, values: Mapping[str, An
     Coulomb torque, where it means "Eq. 4 at the start state" (:class:`~hydrocreep.model.design.
     Transformer`)."""
     inputs = (transformer, fluid, conditions)
-    given = {q.path: _field_value(inputs, q) for q in _solver_quantities()}
+    given = {q.path: q.solver_field(inputs) for q in _solver_quantities()}
     given = {path: value for path, value in given.items() if value is not None}
     given.update(values or {})
     shape = np.broadcast_shapes(*(np.shape(v) for v in given.values()))

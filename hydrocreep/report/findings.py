@@ -113,10 +113,10 @@ def advice_text(suggestion: Suggestion, with_unit: bool = True, passing: bool = 
     """``raise transformer.rotor_inertia to 0.0162 kg*m^2 (+62 %)`` in the field's display unit;
     for a change that cannot reach the gate, the best margin it gives and where. On a ``passing``
     point the value is where the margin is lost: ``keep transformer.rotor_inertia above ...``."""
-    from hydrocreep.studies.sweep import PARAMETERS
+    from hydrocreep.model.parameters import SWEEPABLE
 
     s = suggestion
-    parameter = PARAMETERS[s.parameter]
+    parameter = SWEEPABLE[s.parameter]
     shown = s.value / parameter.display_factor
     unit = f" {parameter.display_unit}" if parameter.display_unit and with_unit else ""
     change = f"{s.relative_change * 100:+.3g} %"

@@ -222,12 +222,11 @@ def _spec_value(spec: Any, point: str, parameter: Any) -> float | None:
     if parameter.transform is not None or parameter.path == "temperature":
         return None
     index = [p.name for p in spec.operating_points].index(point)
-    transformer, fluid, conditions = spec.point_inputs(index)
-    held = {"transformer": transformer, "fluid": fluid, "point": conditions}[parameter.target]
-    value = np.ravel(np.asarray(getattr(held, parameter.field), dtype=float))
+    given = parameter.value_in(spec.point_inputs(index))
+    value = np.ravel(np.asarray(np.nan if given is None else given, dtype=float))
     if value.size != 1 or not np.isfinite(value[0]):
         return None
-    return float(1.0 / value[0]) if parameter.inverse else float(value[0])
+    return float(value[0])
 
 
 def _mark_spec_value(axes: Any, sweep: Sweep, axis: Any) -> None:

@@ -53,10 +53,10 @@ def _tolerance_entry(tolerance: Any) -> dict[str, Any]:
 
 def _parameter_unit(name: str) -> str:
     """The SI unit of a toleranced field, ``1`` for a number."""
+    from hydrocreep.model.parameters import SWEEPABLE
     from hydrocreep.specfile.units import DIMENSIONS
-    from hydrocreep.studies.sweep import PARAMETERS
 
-    dimension = PARAMETERS[name].dimension if name in PARAMETERS else None
+    dimension = SWEEPABLE[name].dimension if name in SWEEPABLE else None
     return DIMENSIONS[dimension].si_unit if dimension else "1"
 
 
@@ -195,9 +195,9 @@ def uncertainty_renderables(study: UncertaintyStudy, file: str) -> list[Any]:
 
 def _field(curve: ProbabilityCurve) -> Any:
     """The curve's field as sweep knows it: its display unit and its SI unit."""
-    from hydrocreep.studies.sweep import PARAMETERS
+    from hydrocreep.model.parameters import SWEEPABLE
 
-    return PARAMETERS[curve.parameter]
+    return SWEEPABLE[curve.parameter]
 
 
 def _si_unit(curve: ProbabilityCurve) -> str:

@@ -145,8 +145,8 @@ def _advise_block(
     """:func:`advise_points` of one block (every field an array of F)."""
     import dataclasses
 
+    from hydrocreep.model.parameters import SWEEPABLE
     from hydrocreep.specfile.units import DIMENSIONS
-    from hydrocreep.studies.sweep import PARAMETERS, stored_values
 
     F, P = gates.size, len(parameters)
 
@@ -155,10 +155,8 @@ def _advise_block(
 
     present = np.empty((F, P))
     for k, path in enumerate(parameters):
-        parameter = PARAMETERS[path]
-        holder = {"transformer": transformer, "fluid": fluid, "point": conditions}[parameter.target]
-        given = points(getattr(holder, parameter.field))
-        present[:, k] = 1.0 / given if parameter.inverse else given
+        parameter = SWEEPABLE[path]
+        present[:, k] = points(parameter.value_in((transformer, fluid, conditions)))
     usable = np.isfinite(present) & (present > 0)  # a ratio about 0 means nothing
     safe = np.where(usable, present, 1.0)
     wrap_T = points(transformer.wrap_angle_T)
@@ -180,7 +178,6 @@ def _advise_block(
     base = tuple(dataclasses.replace(item, **{
         f.name: points(getattr(item, f.name))[:, None] for f in dataclasses.fields(item)
         if getattr(item, f.name) is not None}) for item in items)
-    targets = {"transformer": 0, "fluid": 1, "point": 2}
 
     def evaluate(values: FloatArray, where: NDArray[np.bool_]) -> tuple[FloatArray, FloatArray]:
         """(passes, margin) of ``values`` (shape (F, P, n)): at [f, k, j] point f with parameter
@@ -208,14 +205,14 @@ def _advise_block(
             mine = column == k
             if not mine.any():
                 continue
-            parameter = PARAMETERS[path]
-            key = (targets[parameter.target], parameter.field)
-            stored = stored_values(parameter, values[point[mine], k, :])
+            parameter = SWEEPABLE[path]
+            key = (parameter.input_index, parameter.field)
+            stored = parameter.stored(values[point[mine], k, :])
             if mine.all():
                 fields[key] = np.asarray(stored, dtype=float)
                 continue
             if key not in fields:
-                present_field = getattr(inputs[key[0]], parameter.field)
+                present_field = parameter.solver_field((inputs[0], inputs[1], inputs[2]))
                 assert present_field is not None  # a field the point lacks is not usable, never assessed
                 fields[key] = np.array(np.broadcast_to(present_field, (point.size, n)), dtype=float)
             fields[key][mine] = stored
@@ -267,7 +264,7 @@ def _advise_block(
         for k, path in enumerate(parameters):
             if not usable[f, k]:
                 continue
-            parameter = PARAMETERS[path]
+            parameter = SWEEPABLE[path]
             unit = DIMENSIONS[parameter.dimension].si_unit if parameter.dimension else "1"
             if found[f, k]:
                 value, margin, reaches = float(boundary[f, k]), float(boundary_margin[f, k]), True

@@ -120,10 +120,11 @@ def noise_level(speed: FloatArray) -> float:
 
 
 def _initial_value(spec: DesignSpec, path: str) -> float:
-    from hydrocreep.studies.sweep import PARAMETERS
+    from hydrocreep.model.parameters import SWEEPABLE
 
-    parameter = PARAMETERS[path]
-    transformer, fluid = spec.transformer_design(), spec.fluid_properties(0)
+    parameter = SWEEPABLE[path]
+    inputs = spec.point_inputs(0)
+    transformer = inputs[0]
     if path.removeprefix("operating_points.") == "temperature":
         raise InputError("the oil temperature is a condition of the run, not a coefficient to fit")
     if path == "fluid.viscosity" and spec.fluid.temperature_dependent:
@@ -132,9 +133,7 @@ def _initial_value(spec: DesignSpec, path: str) -> float:
     if path == "transformer.coulomb_friction_torque" and transformer.coulomb_friction_torque is None:
         raise InputError("transformer.coulomb_friction_torque: the spec gives none (Eq. 4 is used); give a "
                          "starting value in the spec to fit it")
-    holder = transformer if parameter.target == "transformer" else fluid
-    value = float(getattr(holder, parameter.field))
-    return 1.0 / value if parameter.inverse else value
+    return float(parameter.value_in(inputs))
 
 
 def fit_runs(
@@ -153,9 +152,9 @@ def fit_runs(
     from scipy.optimize import least_squares
 
     from hydrocreep.engines.exact import SlideSystem, simulate_stick_slip
+    from hydrocreep.model.parameters import SWEEPABLE, with_values
     from hydrocreep.specfile.coercion import as_design_spec
     from hydrocreep.specfile.units import DIMENSIONS
-    from hydrocreep.studies.sweep import PARAMETERS, solver_inputs, with_values
 
     spec = as_design_spec(spec)
     held = spec.load.cavitation_model if cavitation is None else mode(Cavitation, cavitation, "cavitation")
@@ -171,7 +170,7 @@ def fit_runs(
     for run in runs:
         if run.point not in names:
             raise InputError(f"{run.file}: no operating point {run.point!r}; the spec has {', '.join(map(repr, names))}")
-        bases.append(solver_inputs(spec, names.index(run.point)))
+        bases.append(spec.point_inputs(names.index(run.point)))
     initial = np.array([_initial_value(spec, path) for path in paths])
     linear = np.array([path in _LINEAR for path in paths])
     if np.any(~linear & (initial <= 0)):
@@ -188,7 +187,7 @@ def fit_runs(
     def residuals(u: FloatArray) -> FloatArray:
         values = values_of(u)
         offsets = u[n:] * shift_scale if shifts else np.zeros(len(runs))
-        settings = [(PARAMETERS[path], float(v)) for path, v in zip(paths, values)]
+        settings = [(SWEEPABLE[path], float(v)) for path, v in zip(paths, values)]
         parts = []
         for run, base, offset in zip(runs, bases, offsets):
             transformer, fluid, conditions = with_values(base, settings)
@@ -272,7 +271,7 @@ def fit_runs(
                     if k not in involved and spread_u[k] <= IDENTIFIABLE_SPREAD and not at_bound[k]]
     units = []
     for path in paths:
-        dimension = PARAMETERS[path].dimension
+        dimension = SWEEPABLE[path].dimension
         units.append(DIMENSIONS[dimension].si_unit if dimension else "1")
     per_run = []
     offset = 0

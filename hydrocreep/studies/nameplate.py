@@ -435,7 +435,7 @@ def confidence_rating(spec: DesignSpec, nominal: Rating, ranges: RatingRanges, c
     operating point (swash angle, supply pressure, load flow, temperature) have no part: the
     rated ranges span those."""
     from hydrocreep.errors import InputError
-    from hydrocreep.studies.sweep import PARAMETERS, with_values
+    from hydrocreep.model.parameters import SWEEPABLE, with_values
     from hydrocreep.studies.uncertainty import uniform_chunk
 
     if not 0.5 <= confidence < 1.0:
@@ -449,7 +449,7 @@ def confidence_rating(spec: DesignSpec, nominal: Rating, ranges: RatingRanges, c
         holder: Any = spec
         for part in tolerance.path.split("."):
             holder = getattr(holder, part)
-        settings.append((PARAMETERS[tolerance.path], tolerance.values(u[:, column], float(holder))[:, None]))
+        settings.append((SWEEPABLE[tolerance.path], tolerance.values(u[:, column], float(holder))[:, None]))
     temperatures: list[float | None] = [None]
     if ranges.temperature is not None:
         temperatures = [*map(float, _grid(*ranges.temperature, _CONFIDENCE_GRID[2])),

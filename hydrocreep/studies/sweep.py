@@ -24,12 +24,11 @@ from numpy.typing import NDArray
 from hydrocreep.errors import InputError, LimitError
 from hydrocreep.model.assessment import VERDICTS, CreepAssessment, Verdict, assess_points
 from hydrocreep.model.design import Fluid, OperatingConditions, Transformer
-from hydrocreep.model.parameters import BY_PATH, Quantity
+from hydrocreep.model.parameters import SWEEPABLE, Quantity, with_values
 from hydrocreep.specfile.models import DesignSpec
 
 __all__ = [
     "MAX_SWEEP_POINTS",
-    "PARAMETERS",
     "Boundary",
     "Parameter",
     "Sweep",
@@ -41,9 +40,6 @@ __all__ = [
     "parameter_named",
     "parameter_of",
     "run_sweep",
-    "solver_inputs",
-    "stored_values",
-    "with_values",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -62,10 +58,6 @@ class SweepError(InputError):
 
 #: A sweepable spec field: the quantity declared in :mod:`hydrocreep.model.parameters`.
 Parameter = Quantity
-
-#: Every sweepable field, by its dotted path in the spec (an operating point's fields also under
-#: ``operating_points.<name>``), from the one declaration of each quantity.
-PARAMETERS: dict[str, Parameter] = {path: q for path, q in BY_PATH.items() if "sweep" in q.roles}
 
 
 @dataclass(frozen=True)
@@ -113,37 +105,6 @@ class Sweep:
 
     def boundaries(self) -> tuple[Boundary, ...]:
         return self.found
-
-
-def solver_inputs(spec: DesignSpec, point_index: int) -> tuple[Transformer, Fluid, OperatingConditions]:
-    """The solver's SI inputs at operating point ``point_index`` of ``spec``."""
-    return spec.point_inputs(point_index)
-
-
-def stored_values(parameter: Parameter, values: Any) -> Any:
-    """The parameter's values (SI, as the spec writes them) as its solver field holds them:
-    transformed (the oil temperature to a viscosity), inverted (a bulk modulus to the
-    compressibility), or as they are."""
-    if parameter.transform is not None:
-        return parameter.transform(np.asarray(values, dtype=float))
-    if parameter.inverse:
-        return 1.0 / np.asarray(values, dtype=float)
-    return values
-
-
-def with_values(inputs: tuple[Transformer, Fluid, OperatingConditions],
-                settings: Sequence[tuple[Parameter, Any]]) -> tuple[Transformer, Fluid, OperatingConditions]:
-    """The solver's inputs with each parameter set to its values (SI, as the spec writes it)."""
-    transformer, fluid, conditions = inputs
-    for parameter, values in settings:
-        stored = stored_values(parameter, values)
-        if parameter.target == "transformer":
-            transformer = dataclasses.replace(transformer, **{parameter.field: stored})
-        elif parameter.target == "fluid":
-            fluid = dataclasses.replace(fluid, **{parameter.field: stored})
-        else:
-            conditions = dataclasses.replace(conditions, **{parameter.field: stored})
-    return transformer, fluid, conditions
 
 
 def _assess_checked(inputs: tuple[Transformer, Fluid, OperatingConditions],
@@ -236,7 +197,7 @@ def run_sweep(spec: Any, axes: Sequence[SweepAxis] | Mapping[str, Any], *, point
         shape = " x ".join(f"{len(axis.values):,}" for axis in axes)
         raise LimitError(f"a sweep of {shape} = {size:,} points is more than a sweep takes ({MAX_SWEEP_POINTS:,}); "
                          "use fewer points")
-    inputs = solver_inputs(spec, index)
+    inputs = spec.point_inputs(index)
     if map_chunks is None:
         assessment = _assess_rows(inputs, axes, axes[0].values)
     else:
@@ -288,11 +249,11 @@ def parameter_named(path: str, action: str = "sweep", aliases: Mapping[str, str]
     (swept, fitted) and listing the names that can: the ``aliases`` (short names of paths,
     resolved here) and the paths, ``known`` (default: every sweepable path)."""
     aliases = aliases or {}
-    parameter = PARAMETERS.get(aliases.get(path, path))
+    parameter = SWEEPABLE.get(aliases.get(path, path))
     if parameter is None:
         import difflib
 
-        paths = list(known) if known is not None else [p for p in PARAMETERS if not p.startswith("operating_points.")]
+        paths = list(known) if known is not None else [p for p in SWEEPABLE if not p.startswith("operating_points.")]
         hint = difflib.get_close_matches(path, [*aliases, *paths], n=1, cutoff=0.5)
         suggestion = f"; did you mean {hint[0]!r}?" if hint else ""
         raise SweepError(f"cannot {action} {path!r}{suggestion} (known: {', '.join([*aliases, *paths])})")

@@ -283,12 +283,13 @@ def _within_joint_limits(tolerance: Tolerance, base: Inputs) -> Tolerance:
 
 def _moved_inputs(spec: DesignSpec, index: int, override: tuple[str, float] | None) -> Inputs:
     """The solver inputs of point ``index``, with the field ``override`` names moved to its value."""
-    from hydrocreep.studies.sweep import PARAMETERS, bind, solver_inputs, with_values
+    from hydrocreep.model.parameters import SWEEPABLE, with_values
+    from hydrocreep.studies.sweep import bind
 
-    base = solver_inputs(spec, index)
+    base = spec.point_inputs(index)
     if override is None:
         return base
-    return with_values(base, [(bind(PARAMETERS[override[0]], spec), override[1])])
+    return with_values(base, [(bind(SWEEPABLE[override[0]], spec), override[1])])
 
 
 def _nominal_validity(spec: DesignSpec, index: int, override: tuple[str, float] | None) -> Validity:
@@ -310,14 +311,15 @@ def _draws(spec: DesignSpec, index: int, tolerances: Sequence[Tolerance],
     temperature as the viscosity of the spec's oil). A draw that is not a machine
     (:mod:`hydrocreep.model.validity`) is drawn again by ``redraw``, up to :data:`MAX_REDRAWS` times;
     without ``redraw`` it is refused."""
-    from hydrocreep.studies.sweep import PARAMETERS, bind, with_values
+    from hydrocreep.model.parameters import SWEEPABLE, with_values
+    from hydrocreep.studies.sweep import bind
 
-    parameters = [bind(PARAMETERS[t.path], spec) for t in tolerances]
+    parameters = [bind(SWEEPABLE[t.path], spec) for t in tolerances]
     base = _moved_inputs(spec, index, override)
     nominals = [_nominal(spec, t, index) for t in tolerances]
     if override is not None:
         path, value = override
-        moved = bind(PARAMETERS[path], spec)
+        moved = bind(SWEEPABLE[path], spec)
         for t, other in zip(tolerances, parameters):
             if other.field == moved.field and other.target == moved.target and other.path != moved.path:
                 raise InputError(f"{path} and the tolerance on {t.path} are the same quantity; draw the curve "
@@ -864,9 +866,10 @@ def probability_curve(spec: Any, parameter: str, values: Sequence[float] | Float
     one = LoadedSpec(loaded.path, spec.model_copy(update={"operating_points": [chosen]}), loaded.source)
     studies = [uncertainty(one, samples=samples, seed=seed, sampler=sampler, fidelity=fidelity, map_chunks=map_chunks,
                            override=(parameter, float(v))).points[0] for v in values]
-    from hydrocreep.studies.sweep import PARAMETERS, SweepAxis, run_sweep
+    from hydrocreep.model.parameters import SWEEPABLE
+    from hydrocreep.studies.sweep import SweepAxis, run_sweep
 
-    axis = SweepAxis(PARAMETERS[parameter], np.sort(np.asarray(values, dtype=float)))
+    axis = SweepAxis(SWEEPABLE[parameter], np.sort(np.asarray(values, dtype=float)))
     located = tuple(float(b.value) for b in run_sweep(one, (axis,), point=chosen.name).boundaries())
     return ProbabilityCurve(chosen.name, parameter, np.asarray(values, dtype=float), studies, samples, seed, sampler,
                             fidelity, located)
