@@ -21,8 +21,10 @@ __all__ = ["escape_data", "escape_property", "markdown_summary", "render_github"
 
 def escape_data(text: str) -> str:
     """Escape a workflow command's message (GitHub's own rules: %, CR, LF; other controls as
-    escapes, so that nothing from a spec reaches the log raw)."""
-    return printable(text, keep_newlines=True).replace("\t", " ").replace("%", "%25").replace("\r", "%0D").replace("\n", "%0A")
+    escapes, so that nothing from a spec reaches the log raw; and a backslash inside ``##[``,
+    the older command prefix the runner looks for anywhere in a line)."""
+    escaped = printable(text, keep_newlines=True).replace("\t", " ").replace("%", "%25")
+    return escaped.replace("\r", "%0D").replace("\n", "%0A").replace("##[", "##\\[")
 
 
 def escape_property(text: str) -> str:

@@ -1,5 +1,7 @@
 """CSV for machines: tidy tables (one row an observation, one column a quantity) whose headers
-name each quantity and its SI unit, ``load_flow [m^3/s]``, written by the csv module."""
+name each quantity and its SI unit, ``load_flow [m^3/s]``, written by the csv module. A text
+cell that a spreadsheet would read as a formula (a design named ``=HYPERLINK(...)``) is
+written with a ``'`` before it (:func:`~hydrocreep.specfile.safe_text.spreadsheet_text`)."""
 
 from __future__ import annotations
 
@@ -8,6 +10,8 @@ import io
 import math
 from collections.abc import Iterable, Mapping, Sequence
 from typing import Any
+
+from hydrocreep.specfile.safe_text import spreadsheet_text
 
 __all__ = ["column_name", "csv_line", "tidy_csv"]
 
@@ -19,10 +23,14 @@ def column_name(quantity: str, unit: str | None) -> str:
 
 
 def csv_line(cells: Iterable[Any]) -> str:
-    """One CSV record (quoted where a cell needs it, by the csv module), ``\\n``-terminated."""
+    """One CSV record (quoted where a cell needs it, by the csv module), ``\\n``-terminated;
+    a text cell (a ``str``; numbers are given as numbers) made safe for a spreadsheet. The
+    record is written ending in CR LF and given its LF after: the csv module quotes a cell
+    holding a character of its line terminator, and a reader ends a record at a bare CR too."""
     buffer = io.StringIO()
-    csv.writer(buffer, lineterminator="\n").writerow(cells)
-    return buffer.getvalue()
+    csv.writer(buffer, lineterminator="\r\n").writerow(
+        spreadsheet_text(cell) if isinstance(cell, str) else cell for cell in cells)
+    return buffer.getvalue().removesuffix("\r\n") + "\n"
 
 
 def _scalar(value: Any) -> bool:
@@ -41,12 +49,14 @@ def _flat(record: Mapping[str, Any]) -> dict[str, Any]:
     return flat
 
 
-def _cell(value: Any) -> str:
+def _cell(value: Any) -> Any:
+    """A cell's value for :func:`csv_line`: a number as it is (the csv module writes a float's
+    ``repr``, the shortest round-trip decimal), a word or a text as text."""
     if value is None or (isinstance(value, float) and not math.isfinite(value)):
         return ""
     if isinstance(value, bool):
         return "true" if value else "false"
-    return repr(value) if isinstance(value, float) else str(value)  # repr: the shortest round-trip decimal
+    return value
 
 
 def tidy_csv(records: Sequence[Mapping[str, Any]], units: Mapping[str, str]) -> str:

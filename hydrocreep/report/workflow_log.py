@@ -1,12 +1,14 @@
 """Output under GitHub Actions: no line the runner would execute unless it is one of ours.
 
-The Actions runner reads every line of a step's output and executes as a workflow command one
-that starts, after leading blanks, with ``::`` (``::error file=x::...``, ``::add-mask::``,
-``::stop-commands::``) or with the older prefix ``##[``. A spec is data: a design named
-``::error file=x::pwned`` printed at the start of a line would be run. Under Actions
-(``GITHUB_ACTIONS=true``) every command's standard output and error therefore pass through
-:class:`CommandGuard`, which writes a backslash before such a line's first character; the
-commands hydrocreep means to give are written with :func:`write_commands`, past the guard.
+The Actions runner reads every line of a step's output (a line ends at LF or CR) and executes
+as a workflow command one that starts, after any leading white space (.NET's ``Trim``: every
+Unicode space, U+00A0 and U+3000 as well as blanks), with ``::`` (``::error file=x::...``,
+``::add-mask::``, ``::stop-commands::``), or one that holds the older prefix ``##[`` anywhere.
+A spec is data: a design named ``::error file=x::pwned`` printed at the start of a line would
+be run. Under Actions (``GITHUB_ACTIONS=true``) every command's standard output and error
+therefore pass through :class:`CommandGuard`, which writes a backslash before the ``::`` of
+such a line and inside every ``##[`` (``##\\[``); the commands hydrocreep means to give are
+written with :func:`write_commands`, past the guard.
 Inside a command's message and properties, the reporters escape with GitHub's own rules
 (:func:`hydrocreep.report.github.escape_data`), so that no message can start a new line.
 """
@@ -22,7 +24,12 @@ from typing import IO, Any
 
 __all__ = ["CommandGuard", "group_commands", "guarded_output", "neutralize", "under_actions", "write_commands"]
 
-_COMMAND_START = re.compile(r"^([ \t]*)(?=::|##\[)", re.MULTILINE)
+# A line's start (after LF or CR), its white space, then ``::``. White space: Python's \s but
+# the line breaks (Unicode's White_Space, a superset of .NET's), and the zero-width characters
+# that older runtimes also trimmed.
+_BLANK = r"(?:[^\S\r\n]|[\u180e\u200b\ufeff])"
+_COMMAND_START = re.compile(rf"(?:^|(?<=\r))({_BLANK}*)(?=::)", re.MULTILINE)
+_OLD_PREFIX = "##["
 
 
 def under_actions() -> bool:
@@ -31,12 +38,13 @@ def under_actions() -> bool:
 
 
 def neutralize(text: str) -> str:
-    r"""``text`` with a backslash before every line that the runner would read as a command.
+    r"""``text`` with a backslash where the runner would read a command: before the ``::`` that
+    starts a line after white space, and inside every ``##[``.
 
-    >>> neutralize("ok\n  ::error file=x::pwned\n##[warning]x")
-    'ok\n  \\::error file=x::pwned\n\\##[warning]x'
+    >>> neutralize("ok\n \u3000::error file=x::pwned\nsee ##[warning]x")
+    'ok\n \u3000\\::error file=x::pwned\nsee ##\\[warning]x'
     """
-    return _COMMAND_START.sub(lambda match: match.group(1) + "\\", text)
+    return _COMMAND_START.sub(lambda match: match.group(1) + "\\", text).replace(_OLD_PREFIX, "##\\[")
 
 
 class CommandGuard:

@@ -3,14 +3,15 @@
 A spec is data: a design called ``[bold]x[/bold]`` is shown as written, an ESC in a point name
 never reaches the terminal, a backtick never ends a Markdown code span. Each output escapes
 for its own reader: :func:`printable` for terminals and one-line messages,
-:func:`markdown_text` and :func:`markdown_code` for Markdown.
+:func:`markdown_text` and :func:`markdown_code` for Markdown, :func:`spreadsheet_text` for a
+CSV cell a spreadsheet opens.
 """
 
 from __future__ import annotations
 
 import re
 
-__all__ = ["excerpt", "markdown_code", "markdown_text", "printable"]
+__all__ = ["excerpt", "markdown_code", "markdown_text", "printable", "spreadsheet_text"]
 
 # C0 controls (but tab), DEL, C1 controls, and the bidirectional overrides and isolates that
 # reorder what a terminal or a browser shows.
@@ -45,10 +46,19 @@ def excerpt(text: str, limit: int = 40) -> str:
 _MARKDOWN_PUNCTUATION = re.compile(r"([\\`*_\[\]<>|~!&$])")
 
 
+# What GitHub links by itself in text, where no backslash escape stops it (its mentions are
+# found after the Markdown is parsed): an ``@`` (``@team``, ``a@b.example``), a URL's ``://``
+# and a ``www.`` (the GFM extended autolinks). A zero-width space, written as its entity,
+# goes after each: the text reads the same and is no longer a mention or a link.
+_AUTOLINKED = re.compile(r"(@|:(?=//)|\bwww(?=\.))", re.IGNORECASE)
+ZERO_WIDTH_SPACE = "&#8203;"
+
+
 def markdown_text(text: str) -> str:
     """``text`` for a Markdown paragraph or table cell: every markup character backslash-escaped,
-    line breaks as spaces, controls escaped."""
-    return _MARKDOWN_PUNCTUATION.sub(r"\\\1", printable(text).replace("\t", " "))
+    line breaks as spaces, controls escaped, mentions and autolinks broken by a zero-width space."""
+    escaped = _MARKDOWN_PUNCTUATION.sub(r"\\\1", printable(text).replace("\t", " "))
+    return _AUTOLINKED.sub(lambda match: match.group() + ZERO_WIDTH_SPACE, escaped)
 
 
 def markdown_code(text: str) -> str:
@@ -59,3 +69,18 @@ def markdown_code(text: str) -> str:
     fence = "`" * (longest + 1)
     pad = " " if text.startswith("`") or text.endswith("`") or not text.strip() else ""
     return f"{fence}{pad}{text}{pad}{fence}"
+
+
+# The first characters by which a spreadsheet reads a cell as a formula (OWASP, CSV injection):
+# ``=``, ``+``, ``-``, ``@``, and tab and CR, which some of them skip before looking.
+_FORMULA_START = ("=", "+", "-", "@", "\t", "\r")
+
+
+def spreadsheet_text(text: str) -> str:
+    """``text`` as a CSV text cell: with a ``'`` before it when it starts as a formula would
+    (OWASP's advice), so that a spreadsheet shows it instead of evaluating it.
+
+    >>> spreadsheet_text("=1+2"), spreadsheet_text("low-flow")
+    ("'=1+2", 'low-flow')
+    """
+    return "'" + text if text.startswith(_FORMULA_START) else text
