@@ -618,14 +618,17 @@ class _Integration:
         return SLIDE, t, list(end)
 
     def stick(self, t: float, phi: float, P_B: float) -> tuple[str, float, list[float]]:
-        """At rest at ``phi`` from ``t`` until the breakaway margin turns positive or the end."""
+        """At rest at ``phi`` from ``t`` until the breakaway margin turns positive, the load
+        pressure falls to 0 (a held load, or a throttle, which passes nothing there: a stall)
+        or the end."""
         model = self.model
 
         def released(_: float, y: list[float]) -> float:
             return model.breakaway_margin(phi, y[0])
 
         held = self.cavitation in ("cavity", "clamp") and model.load.model == "flow"
-        events: list[Event] = [(released, 1), (_empty, -1)] if held else [(released, 1)]
+        drained = held or model.load.model == "throttle"
+        events: list[Event] = [(released, 1), (_empty, -1)] if drained else [(released, 1)]
         stuck = solve(self._stick, t, [P_B], self.horizon(t), rtol=self.rtol, atol=[1e-3],
                       max_step=max(self.max_step, self.period / 20), events=events)
         self.model.piece = None
@@ -643,21 +646,25 @@ class _Integration:
 
     def stall(self, t: float, phi: float) -> tuple[str, float, list[float]]:
         """The stuck rotor's load pressure has fallen to 0 (the load's cavitation model holds it
-        there) before the pistons at ``phi`` could break it away: the breakaway margin at rest
-        grows as P_B falls, so at P_B = 0 it is still not positive and can grow no more. The
-        rotor stays at rest to the end of the run; with the cavity model the void grows by the
-        demand (piecewise linear, so the trapezoid over its knots is exact)."""
+        there; a throttle, K sqrt(P_B) = 0, and the leakage let nothing more out) before the
+        pistons at ``phi`` could break it away: the breakaway margin at rest grows as P_B
+        falls, so at P_B = 0 it is still not positive and can grow no more. The rotor stays at
+        rest to the end of the run; with the cavity model the void grows by the demand
+        (piecewise linear, so the trapezoid over its knots is exact). Integrating on instead
+        took P_B below 0, where the throttle's law does not hold."""
         self.stalled = (t, phi)
+        held = self.model.load.model == "flow"  # held at 0 by the cavitation model; a throttle's own P_B is 0
         knots = [k for k in self.knots if t < k < self.duration]
         times = np.unique(np.concatenate([np.linspace(t, self.duration, 65), knots]))
         demand = np.array([self.model.demand(0.0, time) for time in times])
         volume = None
-        if self.cavitation == "cavity":
+        if self.cavitation == "cavity" and held:
             volume = np.concatenate([[0.0], np.cumsum(0.5 * (demand[1:] + demand[:-1]) * np.diff(times))])
             self.peak, self.refilled = float(volume[-1]), math.inf
             self.largest = max(self.largest, self.peak)
         self.trace.add(STICK, times, np.full_like(times, phi), volume=volume)
-        self.clamped += self.duration - t
+        if held:
+            self.clamped += self.duration - t
         return STICK, self.duration, [phi, 0.0, 0.0]
 
     def clamp(self, t: float, phi: float, omega: float) -> tuple[str, float, list[float]]:

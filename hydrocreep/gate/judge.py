@@ -25,7 +25,7 @@ from hydrocreep.engines.fidelity import (
     piston_judgement,
     throttle_judgement,
 )
-from hydrocreep.errors import HydrocreepError, InputError
+from hydrocreep.errors import HydrocreepError, InputError, LimitError
 from hydrocreep.gate.rules import verdict_passed
 from hydrocreep.model.assessment import CreepAssessment, Verdict, assess
 from hydrocreep.model.design import Fluid, OperatingConditions, Transformer, point_of, rows_of
@@ -660,11 +660,13 @@ def judge_paths(
             partial_only = False
             problems.extend(error.problems)
         except Exception as error:
-            problems.append(SpecProblem(file, None, "", f"internal error: {type(error).__name__}: {str(error)[:200]}"))
+            problems.append(internal_problem(file, error))
     if before_work is not None:
         before_work(set(files) | {problem.file for problem in problems} | {f for spec in loaded for f in spec.files})
     designs = []
-    for design in judge_specs(loaded, min_margin, advise, fidelity, probability=False, map_chunks=map_chunks):
+    judged, faults = _judge_isolated(loaded, min_margin, advise, mode(Fidelity, fidelity, "fidelity"), map_chunks)
+    problems.extend(faults)
+    for design in judged:
         found = point_problems(design)  # before the study: its draws would start from these points
         if found:
             problems.extend(found)
@@ -676,6 +678,42 @@ def judge_paths(
         except HydrocreepError as error:  # a study that cannot run is this file's problem
             problems.append(SpecProblem(design.loaded.path, None, "tolerances", str(error)))
     return JudgeReport(designs, problems, skipped, files, partial_only=partial_only)
+
+
+def internal_problem(file: str, error: Exception) -> SpecProblem:
+    """A fault of hydrocreep on one file, as that file's problem: ``internal error: ...``."""
+    return SpecProblem(file, None, "", f"internal error: {type(error).__name__}: {str(error)[:200]}")
+
+
+def _judge_isolated(loaded: Sequence[LoadedSpec], min_margin: float | None, advise: bool | None, fidelity: Fidelity,
+                    map_chunks: Any) -> tuple[list[DesignJudgement], list[SpecProblem]]:
+    """:func:`judge_specs` of every spec in one batch; if the batch fails, each spec alone, so
+    that one spec's fault (its input, or hydrocreep's on it) is that spec's problem and the
+    others are judged all the same (a point's results do not depend on its batch). A limit
+    reached still ends the run: nothing is reported after one."""
+    def judged(specs: Sequence[LoadedSpec]) -> list[DesignJudgement]:
+        return judge_specs(specs, min_margin, advise, fidelity, probability=False, map_chunks=map_chunks)
+
+    try:
+        return judged(loaded), []
+    except LimitError:
+        raise
+    except Exception:
+        pass  # found again below, spec by spec, where it is located
+    designs: list[DesignJudgement] = []
+    problems: list[SpecProblem] = []
+    for item in loaded:
+        try:
+            designs.extend(judged([item]))
+        except LimitError:
+            raise
+        except SpecError as error:
+            problems.extend(error.problems)
+        except HydrocreepError as error:
+            problems.append(SpecProblem(item.path, None, "", str(error)))
+        except Exception as error:  # a fault of hydrocreep on this spec, not the run's
+            problems.append(internal_problem(item.path, error))
+    return designs, problems
 
 
 def _stack(loaded: Sequence[LoadedSpec]) -> tuple[Transformer, Fluid, OperatingConditions, list[int]]:

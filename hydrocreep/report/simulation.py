@@ -42,6 +42,10 @@ _NOTES = {
     "stalled": "at t = {time:.6g} s the stuck rotor's load pressure fell to 0 at rotor angle {angle:.4g} deg, "
                "where the pistons facing port A cannot break it away even at zero load pressure: it stays at rest "
                "to the end of the run (the load draws a void meanwhile)",
+    "throttle-stalled": "at t = {time:.6g} s the stuck rotor's load pressure fell to 0 at rotor angle {angle:.4g} deg, "
+                        "where the pistons facing port A cannot break it away even at zero load pressure: it stays "
+                        "at rest to the end of the run (the throttle passes nothing at zero load pressure), so the "
+                        "steady speed is 0 and the overshoot is not given",
     "start-up-metrics-not-given": "a run from the steady state or with load changes has no start-up: its peak, "
                                   "settling, creep period, mean speed, stick fraction and pressure swing are not "
                                   "given; each load change's lowest speed and stops are given instead",

@@ -76,18 +76,28 @@ class Suggestion:
 def field_limits(path: str, wrap_angle_T: FloatArray | float) -> tuple[FloatArray, FloatArray]:
     """The closed interval advice may suggest a value of ``path`` in (SI, as the spec writes it):
     the quantity's valid interval (:mod:`hydrocreep.model.parameters`), an excluded end kept out by a
-    relative 1e-9, within its typical physical range; the swash angle also short of port T's
-    limit pi - alpha_T/2 (Eq. 1)."""
+    relative 1e-9 (an excluded 0 by the least positive number: no relative step leaves it),
+    within its typical physical range; the swash angle also short of port T's limit
+    pi - alpha_T/2 (Eq. 1)."""
     q = BY_PATH[path]
     inward = 1e-9
-    low = q.low if q.low_included else q.low * (1.0 + inward)
-    high = q.high if q.high_included else q.high * (1.0 - inward)
+    low = q.low if q.low_included else _inside(q.low, inward, math.inf)
+    high = q.high if q.high_included else _inside(q.high, inward, -math.inf)
     if q.typical is not None:
         low, high = max(low, q.typical[0]), min(high, q.typical[1])
     high_end = np.asarray(high, dtype=float)
     if path == "swash_angle":
         high_end = np.minimum(high_end, geometry.max_swash_angle(wrap_angle_T) * (1.0 - inward))
     return np.asarray(low, dtype=float), high_end
+
+
+def _inside(end: float, inward: float, towards: float) -> float:
+    """The excluded ``end`` of an interval moved ``inward`` (relative) towards ``towards``, by at
+    least one representable step (0 * (1 + 1e-9) is still 0); an infinite end stays."""
+    if not math.isfinite(end):
+        return end
+    moved = end + math.copysign(abs(end) * inward, towards - end)
+    return moved if moved != end else float(np.nextafter(end, towards))
 
 
 def advise(

@@ -161,7 +161,13 @@ def step_metrics(time: FloatArray, speed: FloatArray, steady: float) -> tuple[fl
         settling = math.nan
     else:
         settling = float(time[outside[-1] + 1])
-    return peak, (peak - steady) / steady, float(time[index]), settling
+    return peak, overshoot(peak, steady), float(time[index]), settling
+
+
+def overshoot(peak: float, steady: float) -> float:
+    """The peak speed's excess over the steady speed, as a fraction of it; NaN where the rotor
+    settles at rest (a throttle-loaded rotor that stalled: no fraction of 0 rad/s)."""
+    return (peak - steady) / steady if steady != 0.0 else math.nan
 
 
 class _Outcome(NamedTuple):
@@ -261,8 +267,9 @@ def _numerical_response(request: _Request, warnings: list[SimulationNote]) -> _O
     metrics = _sampled_metrics(engine_time, engine_speed, result.pressure[order], result.state[order],
                                result.stop_times, result.restart_times, steady, r.duration)
     if result.stalled is not None:
-        warnings.append(SimulationNote("stalled", (("time", result.stalled[0]),
-                                                   ("angle", math.degrees(result.stalled[1]) % 360.0))))
+        code = "stalled" if load.model == "flow" else "throttle-stalled"
+        warnings.append(SimulationNote(code, (("time", result.stalled[0]),
+                                              ("angle", math.degrees(result.stalled[1]) % 360.0))))
     return _Outcome(result.trace_result(start_angle).resampled(r.times), metrics, steady)
 
 
@@ -396,7 +403,7 @@ def _summary(request: _Request, outcome: _Outcome, judge_verdict: Verdict,
         warnings.append(SimulationNote("start-up-metrics-not-given"))
     return SimulationSummary(
         model=model, cavitation=cavitation, duration=request.duration, steady_speed=steady,
-        peak_speed=m.peak_speed, overshoot=(m.peak_speed - steady) / steady,
+        peak_speed=m.peak_speed, overshoot=overshoot(m.peak_speed, steady),
         peak_time=m.peak_time, settling_time=m.settling_time, stops=stops, creep_period=m.creep_period,
         stick_fraction=m.stick_fraction, mean_speed=m.mean_speed, pressure_swing=m.pressure_swing,
         min_load_pressure=m.min_load_pressure, clamped_time=trace.clamped_time, verdict=verdict,
