@@ -265,6 +265,19 @@ def parse_yaml(text: str, file: str) -> tuple[Any, SourceMap]:
         return _parse(text, file, _MarkingLoader)
 
 
+def _unreadable_character(text: str, file: str, error: yaml.reader.ReaderError) -> SpecProblem:
+    """The first character YAML refuses (a control character: ESC, BEL, ...; PyYAML checks the
+    whole text before parsing), at its line, with its column: a message gave only its offset."""
+    position = int(error.position)
+    line = text.count("\n", 0, position) + 1
+    column = position - (text.rfind("\n", 0, position) + 1) + 1
+    code = error.character if isinstance(error.character, int) else ord(str(error.character))
+    shown = f"\\x{code:02x}" if code < 0x100 else f"\\u{code:04x}"
+    return SpecProblem(file, line, "", f"column {column}: control character {shown} (U+{code:04X}): {error.reason}; "
+                                       "a spec is text, remove it (or write it as an escape in a double-quoted "
+                                       "string)")
+
+
 def _parse(text: str, file: str, loader_class: type) -> tuple[Any, SourceMap]:
     loader = loader_class(text)
     try:
@@ -276,6 +289,8 @@ def _parse(text: str, file: str, loader_class: type) -> tuple[Any, SourceMap]:
             what = error.problem or error.context or "invalid YAML"
             context = f" ({error.context})" if error.context and error.problem else ""
             raise SpecError([SpecProblem(file, line, "", f"YAML syntax error: {what}{context}")]) from None
+        except yaml.reader.ReaderError as error:  # a character YAML does not allow
+            raise SpecError([_unreadable_character(text, file, error)]) from None
         except yaml.YAMLError as error:
             raise SpecError([SpecProblem(file, None, "", f"YAML error: {error}")]) from None
         if root is None:
