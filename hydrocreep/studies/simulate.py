@@ -354,6 +354,39 @@ def _trusted_point(loaded: Any, point: str | None) -> tuple[int, Any, tuple[Any,
     return index, chosen, inputs, judged
 
 
+def _trusted_flows(loaded: Any, index: int, inputs: tuple[Any, Fluid, OperatingConditions],
+                   load_steps: Sequence[tuple[float, ...]] | None) -> None:
+    """Refuse a load change to a flow that judge would refuse as the point's ``load_flow``: one
+    outside its valid interval, or where the closed form overflows or the steady speed passes
+    20,000 rpm (:mod:`hydrocreep.model.validity`); at the change's line for the point's own
+    ``load_steps``, naming ``--step`` for ``load_steps`` given (None: the point's own). The
+    engines otherwise ran such a demand to a load pressure of -3e19 MPa and an infinite void."""
+    from hydrocreep.model.validity import check, check_assessment
+    from hydrocreep.specfile.problems import SpecError, SpecProblem
+
+    spec_steps = load_steps is None
+    if spec_steps:
+        load_steps = [(step.at, step.load_flow, step.over) for step in loaded.spec.operating_points[index].load_steps]
+    if not load_steps:
+        return
+    transformer, fluid, conditions = inputs
+    changed = dataclasses.replace(conditions, load_flow=np.array([float(step[1]) for step in load_steps]))
+    validity = check(transformer, fluid, changed)
+    if validity.all_valid:
+        with np.errstate(all="ignore"):
+            validity = check_assessment(assess(transformer, fluid, changed))
+    if validity.all_valid:
+        return
+    k = int(np.argmin(validity.valid))
+    rules = "; ".join(reason.rule for reason in validity.reasons_at(k))
+    time, flow = float(load_steps[k][0]), float(load_steps[k][1])
+    what = f"the load change at {time:g} s to {flow * 60_000:.6g} L/min: at that load flow {rules}"
+    if not spec_steps:
+        raise InputError(f"--step: {what}")
+    file, line = loaded.source.location_of(("operating_points", index, "load_steps", k)) or loaded.point_location(index)
+    raise SpecError([SpecProblem(file, line, f"operating_points[{index}].load_steps[{k}].load_flow", what)])
+
+
 def _sample_times(system: SlideSystem, duration: float, samples: int | None, numerical: bool) -> FloatArray:
     """The trace's times [s] (400 per damped period by default), after the duration is checked
     against the engine's limit."""
@@ -489,7 +522,7 @@ def run_simulation(
     spec = loaded.spec
     engine = mode(Model, model, "model")
     held = _checked_cavitation(spec, engine, cavitation, start_angle, worst_angle, samples)
-    _, chosen, inputs, judged = _trusted_point(loaded, point)
+    index, chosen, inputs, judged = _trusted_point(loaded, point)
     duration = float(spec.simulation.duration if duration is None else duration)
     system = SlideSystem.from_design(*inputs)
     numerical = needs_numerical_engine(spec, engine)
@@ -498,6 +531,7 @@ def run_simulation(
     if not system.breaks_away and not steady_start:
         return _no_breakaway_run(chosen.name, engine, held, duration, system, times, judge_verdict, numerical)
     steps = _checked_changes(chosen, engine, load_steps, steady_start, worst_angle, duration)
+    _trusted_flows(loaded, index, inputs, load_steps)
     request = _Request(spec, engine, system, duration, times, held, progress, chosen.swash_angle, start_angle,
                        inputs if worst_angle else None, steady_start, steps)
     warnings: list[SimulationNote] = []
