@@ -29,6 +29,7 @@ from typing import TYPE_CHECKING, Any
 __version__ = "0.1.0"
 
 __all__ = [
+    "ArgumentError",
     "CreepAssessment",
     "Fluid",
     "HydrocreepError",
@@ -68,11 +69,12 @@ _LAZY = {
     "run_simulation": "hydrocreep.studies.simulate",
     "fit": "hydrocreep.studies.fit",
     "HydrocreepError": "hydrocreep.errors",
+    "ArgumentError": "hydrocreep.errors",
 }
 
 if TYPE_CHECKING:
     from hydrocreep.api import assess
-    from hydrocreep.errors import HydrocreepError
+    from hydrocreep.errors import ArgumentError, HydrocreepError
     from hydrocreep.gate.judge import judge, judge_paths
     from hydrocreep.model.assessment import CreepAssessment, Verdict
     from hydrocreep.model.creep import creep_threshold, log_creep_threshold

@@ -11,6 +11,7 @@ The classes also derive from the built-in exception that describes them (``Value
 from __future__ import annotations
 
 __all__ = [
+    "ArgumentError",
     "HydrocreepError",
     "InputError",
     "LimitError",
@@ -25,6 +26,16 @@ class HydrocreepError(Exception):
 
 class InputError(HydrocreepError, ValueError):
     """A value given by the user (an option, a range, a point name) that cannot be used."""
+
+
+class ArgumentError(InputError, TypeError):
+    """An argument of a library call of the wrong type or value (``min_margin="1.2"``,
+    ``samples=1.5``); ``argument`` names it, as the message does. Also a ``TypeError``, which
+    such a call raised before."""
+
+    def __init__(self, argument: str, message: str) -> None:
+        self.argument = argument
+        super().__init__(f"{argument}: {message}")
 
 
 class ModelDomainError(HydrocreepError, ArithmeticError):

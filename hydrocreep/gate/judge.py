@@ -356,8 +356,10 @@ def judge(spec: Any, *, min_margin: float | None = None) -> DesignJudgement:
     >>> result.all_passed, [v.value for v in result.assessment.verdicts()]  # doctest: +SKIP
     (False, ['creeps', 'stable'])
     """
+    from hydrocreep.model.arguments import number
     from hydrocreep.specfile.coercion import as_loaded_spec
 
+    number("min_margin", min_margin, low=0.0, none=True)  # as --min-margin takes it
     return judge_loaded(as_loaded_spec(spec), min_margin)
 
 
@@ -642,6 +644,8 @@ def judge_paths(
     extended) is skipped, not judged. ``before_work`` is called with every file read (the
     specs and the bases they extend) once they are loaded and before any is judged: the
     command line checks its outputs there."""
+    paths = _checked_arguments(paths, min_margin, extends_root, exclude, advise, max_creep_probability,
+                               (map_chunks, before_work))
     skipped: list[tuple[str, str]] = []
     roots: dict[str, str] = {}
     files, problems = find_spec_files(paths, skipped, roots, exclude)
@@ -678,6 +682,24 @@ def judge_paths(
         except HydrocreepError as error:  # a study that cannot run is this file's problem
             problems.append(SpecProblem(design.loaded.path, None, "tolerances", str(error)))
     return JudgeReport(designs, problems, skipped, files, partial_only=partial_only)
+
+
+def _checked_arguments(paths: Any, min_margin: Any, extends_root: Any, exclude: Any, advise: Any,
+                       max_creep_probability: Any, functions: tuple[Any, Any]) -> list[Any]:
+    """:func:`judge_paths`'s arguments checked (:mod:`hydrocreep.model.arguments`); the paths as a list."""
+    from hydrocreep.model import arguments
+
+    found = arguments.paths("paths", paths)
+    arguments.number("min_margin", min_margin, low=0.0, none=True)  # as --min-margin takes it
+    arguments.path("extends_root", extends_root, none=True)
+    for index, pattern in enumerate(arguments.paths("exclude", exclude)):
+        arguments.text(f"exclude[{index}]", pattern)
+    if advise is not None:
+        arguments.flag("advise", advise)
+    arguments.number("max_creep_probability", max_creep_probability, low=0.0, high=1.0, none=True)
+    for name, function in zip(("map_chunks", "before_work"), functions):
+        arguments.callable_or_none(name, function)
+    return found
 
 
 def internal_problem(file: str, error: Exception) -> SpecProblem:

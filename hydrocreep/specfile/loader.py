@@ -79,7 +79,10 @@ def load_spec(path: str | os.PathLike[str], extends_root: str | os.PathLike[str]
     ``extends`` may name only files inside ``extends_root`` (default: the spec's own folder,
     and the folders below it). Raises :class:`PartialSpec` for a spec marked ``partial: true``.
     """
-    name = os.fspath(path)
+    from hydrocreep.model.arguments import path as checked_path
+
+    name = os.fspath(checked_path("path", path))
+    checked_path("extends_root", extends_root, none=True)
     if name == STDIN:
         return parse_spec(read_stdin(STDIN_NAME), STDIN_NAME, extends_root if extends_root is not None else os.curdir)
     return parse_spec(read_text(name), name, extends_root)

@@ -335,6 +335,32 @@ def fitted_spec_problems(text: str, file: str, extends_root: str | None = None) 
     return found
 
 
+def _check_arguments(runs: Any, parameters: Any, point: Any, breakaway_time: Any, loss: Any) -> None:
+    """:func:`fit`'s arguments of the wrong type, refused naming each (:mod:`hydrocreep.model.arguments`)."""
+    from hydrocreep.errors import ArgumentError
+    from hydrocreep.model import arguments
+
+    if not isinstance(runs, (str, os.PathLike, MeasuredRun)):
+        if not isinstance(runs, Sequence) or isinstance(runs, bytes):
+            raise ArgumentError("runs", f"expected a CSV path, a measured run or a list of them, got {runs!r:.80}")
+        for k, run in enumerate(runs):
+            if not isinstance(run, MeasuredRun):
+                arguments.path(f"runs[{k}]", run)
+    if not isinstance(parameters, str):
+        if not isinstance(parameters, Sequence):
+            raise ArgumentError("parameters", f"expected 'T_s,J' or a list of names, got {parameters!r:.80}")
+        for k, name in enumerate(parameters):
+            arguments.text(f"parameters[{k}]", name)
+    arguments.text("point", point, none=True)
+    arguments.text("loss", loss)
+    if breakaway_time != "auto":
+        try:
+            arguments.number("breakaway_time", breakaway_time, low=0.0, none=True, unit="s")
+        except ArgumentError:
+            raise ArgumentError("breakaway_time", "expected the breakaway's time in the run, a number of seconds "
+                                                  f"(0.05), 'auto' or None, got {breakaway_time!r:.80}") from None
+
+
 def fit(spec: Any, runs: str | os.PathLike[str] | MeasuredRun | Sequence[str | os.PathLike[str] | MeasuredRun],
         parameters: str | Sequence[str], *, point: str | None = None, breakaway_time: float | str | None = None,
         cavitation: Cavitation | str | None = None, loss: str = "linear") -> FitResult:
@@ -355,6 +381,7 @@ def fit(spec: Any, runs: str | os.PathLike[str] | MeasuredRun | Sequence[str | o
     from hydrocreep.specfile.coercion import as_design_spec
     from hydrocreep.studies.rig import read_run
 
+    _check_arguments(runs, parameters, point, breakaway_time, loss)
     design = as_design_spec(spec)
     chosen = point if point is not None else design.operating_points[0].name
     listed = [runs] if isinstance(runs, (str, os.PathLike, MeasuredRun)) else list(runs)

@@ -235,10 +235,19 @@ def nameplate_rating(
         viscosity follows temperature: the plate is the worst over it too
     rows : number of evenly spaced swash angles in the per-angle table
     """
-    if not isinstance(rows, int) or isinstance(rows, bool) or not (rows == 0 or MIN_ROWS <= rows <= MAX_ROWS):
-        from hydrocreep.errors import InputError
+    from hydrocreep.model.arguments import number_range
 
-        raise InputError(f"the per-angle table takes {MIN_ROWS} to {MAX_ROWS} rows (or 0: no table), not {rows!r}")
+    supply_pressure_range = number_range("supply_pressure_range", supply_pressure_range, low=0.0,
+                                         low_included=False, none=True, unit="Pa")
+    swash_angle_range = number_range("swash_angle_range", swash_angle_range, low=0.0, low_included=False, none=True,
+                                     unit="rad")
+    temperature_range = number_range("temperature_range", temperature_range, low=0.0, low_included=False, none=True,
+                                     unit="K")
+    if not isinstance(rows, int) or isinstance(rows, bool) or not (rows == 0 or MIN_ROWS <= rows <= MAX_ROWS):
+        from hydrocreep.errors import ArgumentError
+
+        raise ArgumentError("rows", f"the per-angle table takes {MIN_ROWS} to {MAX_ROWS} rows (or 0: no table), "
+                                    f"not {rows!r}")
     if isinstance(design, Transformer):
         if fluid is None or supply_pressure_range is None or swash_angle_range is None:
             from hydrocreep.errors import InputError

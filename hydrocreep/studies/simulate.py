@@ -38,7 +38,7 @@ from hydrocreep.engines.exact import (
 )
 from hydrocreep.engines.response_metrics import SETTLING_BAND, ResponseMetrics, response_metrics
 from hydrocreep.engines.trace import TraceResult
-from hydrocreep.errors import InputError, LimitError
+from hydrocreep.errors import ArgumentError, InputError, LimitError
 from hydrocreep.model import dynamics
 from hydrocreep.model.assessment import Verdict, assess
 from hydrocreep.model.design import Fluid, OperatingConditions
@@ -354,6 +354,32 @@ def _trusted_point(loaded: Any, point: str | None) -> tuple[int, Any, tuple[Any,
     return index, chosen, inputs, judged
 
 
+def _check_arguments(point: Any, duration: Any, samples: Any, progress: Any, start_angle: Any, flags: tuple[Any, Any],
+                     load_steps: Any) -> None:
+    """:func:`run_simulation`'s arguments of the wrong type or value, refused naming each
+    (:mod:`hydrocreep.model.arguments`); the limits of a run are checked with its engine."""
+    from hydrocreep.model import arguments
+
+    arguments.text("point", point, none=True)
+    arguments.number("duration", duration, none=True, unit="s")  # its value: with the engine's limit
+    arguments.whole("samples", samples, low=2, none=True)
+    arguments.callable_or_none("progress", progress)
+    arguments.number("start_angle", start_angle, none=True, unit="rad")
+    for name, value in zip(("worst_angle", "steady_start"), flags):
+        arguments.flag(name, value)
+    if load_steps is None:
+        return
+    if isinstance(load_steps, (str, bytes)) or not isinstance(load_steps, Sequence):
+        raise ArgumentError("load_steps", f"expected a list of (time [s], load flow [m^3/s]) or (time, flow, ramp "
+                                          f"time [s]) tuples, got {load_steps!r:.80}")
+    for k, step in enumerate(load_steps):
+        if isinstance(step, (str, bytes)) or not isinstance(step, Sequence) or len(step) not in (2, 3):
+            raise ArgumentError(f"load_steps[{k}]", f"expected (time [s], load flow [m^3/s]) or (time, flow, ramp "
+                                                    f"time [s]), got {step!r:.80}")
+        for value, unit in zip(step, ("s", "m^3/s", "s")):
+            arguments.number(f"load_steps[{k}]", value, low=0.0, unit=unit)
+
+
 def _trusted_flows(loaded: Any, index: int, inputs: tuple[Any, Fluid, OperatingConditions],
                    load_steps: Sequence[tuple[float, ...]] | None) -> None:
     """Refuse a load change to a flow that judge would refuse as the point's ``load_flow``: one
@@ -518,6 +544,7 @@ def run_simulation(
     """
     from hydrocreep.specfile.coercion import as_loaded_spec
 
+    _check_arguments(point, duration, samples, progress, start_angle, (worst_angle, steady_start), load_steps)
     loaded = as_loaded_spec(spec, fluid, conditions)
     spec = loaded.spec
     engine = mode(Model, model, "model")

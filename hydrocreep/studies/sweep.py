@@ -22,7 +22,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from hydrocreep.errors import InputError, LimitError
+from hydrocreep.errors import ArgumentError, InputError, LimitError
+from hydrocreep.model.arguments import callable_or_none, text
 from hydrocreep.model.assessment import VERDICTS, CreepAssessment, Verdict, assess
 from hydrocreep.model.design import Fluid, OperatingConditions, Transformer
 from hydrocreep.model.parameters import BY_PATH, Quantity
@@ -245,8 +246,9 @@ def run_sweep(spec: Any, axes: Sequence[SweepAxis] | Mapping[str, Any], *, point
     from hydrocreep.specfile.coercion import as_design_spec
 
     spec = as_design_spec(spec)
-    if isinstance(axes, Mapping):
-        axes = [_axis(path, values) for path, values in axes.items()]
+    axes = _checked_axes(axes)
+    text("point", point, none=True)
+    callable_or_none("map_chunks", map_chunks)
     names = [p.name for p in spec.operating_points]
     if point is None:
         index = 0
@@ -299,6 +301,19 @@ def bind(parameter: Parameter, spec: DesignSpec) -> Parameter:
 def parameter_of(path: str, spec: DesignSpec, action: str = "sweep") -> Parameter:
     """:func:`parameter_named` bound to ``spec`` (:func:`bind`)."""
     return bind(parameter_named(path, action), spec)
+
+
+def _checked_axes(axes: Any) -> list[SweepAxis]:
+    """:func:`run_sweep`'s ``axes``: a mapping of dotted paths to ranges, or SweepAxis objects."""
+    if isinstance(axes, Mapping):
+        for path in axes:
+            text("axes (a key)", path)
+        return [_axis(path, values) for path, values in axes.items()]
+    if isinstance(axes, (str, bytes)) or not isinstance(axes, Sequence) or not all(
+            isinstance(axis, SweepAxis) for axis in axes):
+        raise ArgumentError("axes", "expected a mapping of dotted field paths to ranges ({'load_flow': '10..50 L/min'})"
+                                    f" or a list of SweepAxis, got {axes!r:.80}")
+    return list(axes)
 
 
 def _axis(path: str, values: Any) -> SweepAxis:

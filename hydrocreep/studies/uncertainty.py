@@ -603,8 +603,15 @@ def uncertainty(spec: Any, *, samples: int = 10_000, seed: int = 0, sampler: Sam
     finish, and with ``sensitivity`` as each point's Sobol' indices are found after them (one
     step a point, so that the count reaches its total only when the study is done).
     """
+    from hydrocreep.model import arguments as checks
     from hydrocreep.specfile.coercion import as_loaded_spec
 
+    checks.whole("samples", samples, low=1)
+    checks.whole("seed", seed, low=0, high=2**63 - 1)
+    checks.flag("sensitivity", sensitivity)
+    checks.whole("sensitivity_samples", sensitivity_samples, low=1)
+    for name, function in (("map_chunks", map_chunks), ("progress", progress)):
+        checks.callable_or_none(name, function)
     loaded = as_loaded_spec(spec)
     spec = loaded.spec
     tolerances = spec.tolerance_list()
