@@ -217,6 +217,16 @@ def _maximise(
 MIN_ROWS, MAX_ROWS = 2, 500
 
 
+def _checked_ranges(*ranges: Any) -> list[tuple[float, float] | None]:
+    """:func:`nameplate_rating`'s ranges (P_A [Pa], delta [rad], the temperature [K]), each
+    None or two positive numbers in order (:func:`hydrocreep.model.arguments.number_range`)."""
+    from hydrocreep.model.arguments import number_range
+
+    names = (("supply_pressure_range", "Pa"), ("swash_angle_range", "rad"), ("temperature_range", "K"))
+    return [number_range(name, value, low=0.0, low_included=False, none=True, unit=unit)
+            for (name, unit), value in zip(names, ranges)]
+
+
 def nameplate_rating(
     design: Any, fluid: Fluid | None = None, *,
     supply_pressure_range: tuple[float, float] | None = None, swash_angle_range: tuple[float, float] | None = None,
@@ -235,14 +245,8 @@ def nameplate_rating(
         viscosity follows temperature: the plate is the worst over it too
     rows : number of evenly spaced swash angles in the per-angle table
     """
-    from hydrocreep.model.arguments import number_range
-
-    supply_pressure_range = number_range("supply_pressure_range", supply_pressure_range, low=0.0,
-                                         low_included=False, none=True, unit="Pa")
-    swash_angle_range = number_range("swash_angle_range", swash_angle_range, low=0.0, low_included=False, none=True,
-                                     unit="rad")
-    temperature_range = number_range("temperature_range", temperature_range, low=0.0, low_included=False, none=True,
-                                     unit="K")
+    supply_pressure_range, swash_angle_range, temperature_range = _checked_ranges(
+        supply_pressure_range, swash_angle_range, temperature_range)
     if not isinstance(rows, int) or isinstance(rows, bool) or not (rows == 0 or MIN_ROWS <= rows <= MAX_ROWS):
         from hydrocreep.errors import ArgumentError
 

@@ -582,6 +582,20 @@ def _located_draws(study: Callable[..., Any]) -> Callable[..., Any]:
     return located
 
 
+def _check_arguments(samples: Any, seed: Any, sensitivity: Any, sensitivity_samples: Any,
+                     functions: tuple[Any, Any]) -> None:
+    """:func:`uncertainty`'s arguments of the wrong type, refused naming each
+    (:mod:`hydrocreep.model.arguments`)."""
+    from hydrocreep.model import arguments
+
+    arguments.whole("samples", samples, low=1)
+    arguments.whole("seed", seed, low=0, high=2**63 - 1)
+    arguments.flag("sensitivity", sensitivity)
+    arguments.whole("sensitivity_samples", sensitivity_samples, low=1)
+    for name, function in zip(("map_chunks", "progress"), functions):
+        arguments.callable_or_none(name, function)
+
+
 @_located_draws
 def uncertainty(spec: Any, *, samples: int = 10_000, seed: int = 0, sampler: Sampler | str = Sampler.RANDOM,
                 fidelity: Fidelity | str = Fidelity.LINEAR, sensitivity: bool = False, sensitivity_samples: int = 4_096,
@@ -603,15 +617,9 @@ def uncertainty(spec: Any, *, samples: int = 10_000, seed: int = 0, sampler: Sam
     finish, and with ``sensitivity`` as each point's Sobol' indices are found after them (one
     step a point, so that the count reaches its total only when the study is done).
     """
-    from hydrocreep.model import arguments as checks
     from hydrocreep.specfile.coercion import as_loaded_spec
 
-    checks.whole("samples", samples, low=1)
-    checks.whole("seed", seed, low=0, high=2**63 - 1)
-    checks.flag("sensitivity", sensitivity)
-    checks.whole("sensitivity_samples", sensitivity_samples, low=1)
-    for name, function in (("map_chunks", map_chunks), ("progress", progress)):
-        checks.callable_or_none(name, function)
+    _check_arguments(samples, seed, sensitivity, sensitivity_samples, (map_chunks, progress))
     loaded = as_loaded_spec(spec)
     spec = loaded.spec
     tolerances = spec.tolerance_list()
