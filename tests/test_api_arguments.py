@@ -55,6 +55,12 @@ WRONG: list[tuple[str, Callable[[], Any], str]] = [
     ("assess text in a field",
      lambda: hydrocreep.assess(prototype_transformer(rotor_inertia="0.01"), prototype_fluid(), POINT),
      "transformer.rotor_inertia"),
+    ("judge a number as the spec", lambda: hydrocreep.judge(5), "spec"),
+    ("simulate a Transformer without its Fluid",
+     lambda: hydrocreep.run_simulation(prototype_transformer(), None, POINT), "fluid"),
+    ("simulate text in a Transformer's field",
+     lambda: hydrocreep.run_simulation(prototype_transformer(rotor_inertia="0.01"), prototype_fluid(), POINT),
+     "rotor_inertia"),
     ("load_spec a number", lambda: hydrocreep.load_spec(3), "path"),
     ("load_spec None", lambda: hydrocreep.load_spec(None), "path"),
 ]

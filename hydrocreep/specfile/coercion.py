@@ -26,8 +26,9 @@ SpecLike = Union[str, "os.PathLike[str]", "LoadedSpec", "DesignSpec", Mapping[st
 
 def as_loaded_spec(design: Any, fluid: Fluid | None = None, conditions: OperatingConditions | None = None) -> LoadedSpec:
     """A :class:`~hydrocreep.specfile.loader.LoadedSpec` of ``design`` (see the module's docstring);
-    with a :class:`Transformer`, ``fluid`` and ``conditions`` complete it."""
-    from hydrocreep.errors import InputError
+    with a :class:`Transformer`, ``fluid`` and ``conditions`` complete it. Anything else is an
+    :class:`~hydrocreep.errors.ArgumentError` naming ``spec``, the entry points' argument."""
+    from hydrocreep.errors import ArgumentError
     from hydrocreep.specfile.loader import LoadedSpec, load_spec
     from hydrocreep.specfile.models import DesignSpec
     from hydrocreep.specfile.yaml_source import SourceMap
@@ -39,12 +40,14 @@ def as_loaded_spec(design: Any, fluid: Fluid | None = None, conditions: Operatin
     if isinstance(design, (str, os.PathLike)):
         return load_spec(design)
     if isinstance(design, Transformer):
-        if fluid is None or conditions is None:
-            raise InputError("a Transformer needs its Fluid and OperatingConditions beside it")
+        if not isinstance(fluid, Fluid) or not isinstance(conditions, OperatingConditions):
+            name, value = ("fluid", fluid) if not isinstance(fluid, Fluid) else ("conditions", conditions)
+            raise ArgumentError(name, f"a Transformer needs its Fluid and OperatingConditions beside it, got "
+                                      f"{type(value).__name__} for {name}")
         return as_loaded_spec(spec_from_design(design, fluid, conditions))
     if isinstance(design, Mapping):
         return _validated_mapping(design)
-    raise InputError(f"expected a spec path, a spec or design objects, got {type(design).__name__}")
+    raise ArgumentError("spec", f"expected a spec path, a spec or design objects, got {type(design).__name__}")
 
 
 def as_design_spec(design: Any, fluid: Fluid | None = None, conditions: OperatingConditions | None = None) -> DesignSpec:
@@ -77,9 +80,11 @@ def spec_from_design(
     """The spec of SI design objects (scalars; the conditions may hold several points, named
     ``p0``, ``p1``, ...). Values are written as their shortest decimal in SI units, which the
     exact unit conversion reads back as the same floats."""
-    from hydrocreep.errors import InputError
+    from hydrocreep.errors import ArgumentError, InputError
 
     def scalar(value: Any, what: str) -> float:
+        if isinstance(value, (str, bytes)) or np.asarray(value).dtype.kind not in "iuf":
+            raise ArgumentError(what, f"expected a number (SI), got {value!r:.60} ({type(value).__name__})")
         array = np.asarray(value, dtype=float)
         if array.size != 1:
             raise InputError(f"{what}: a design object for one machine holds scalars, got {array.size} values")
