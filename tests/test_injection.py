@@ -130,3 +130,30 @@ def test_markdown_mentions_and_autolinks_from_a_spec_are_broken(tmp_path: Path) 
     html = MarkdownIt("commonmark").enable("table").render(markdown)
     assert "@\u200boctocat" in html and "https:\u200b//e.test/why" in html and "www\u200b.e.test" in html
     assert "<a " not in html
+
+
+@pytest.mark.parametrize("output_format", ["json", "sarif", "gitlab", "junit"])
+def test_an_old_style_command_in_a_document_stays_the_same_text(tmp_path: Path, output_format: str) -> None:
+    # JSON and XML have their own escapes for '[': the document under Actions is still valid
+    # and gives its reader the name as written, and the runner finds no ##[ in it
+    from lxml import etree
+
+    result = runner.invoke(app, ["judge", "-f", output_format, str(hostile_spec(tmp_path))], env=ACTIONS)
+    assert result.exit_code == 0, result.output
+    assert "##[" not in result.stdout
+    if output_format == "junit":
+        names = {case.get("classname") for case in etree.fromstring(result.stdout.encode()).iter("testcase")}
+        assert any(DESIGN in name for name in names), names
+    else:
+        assert any(DESIGN in text for text in strings(json.loads(result.stdout)))
+
+
+def strings(value: object) -> list[str]:
+    """Every string of a JSON document, keys and values."""
+    if isinstance(value, str):
+        return [value]
+    if isinstance(value, dict):
+        return [text for key, item in value.items() for text in (key, *strings(item))]
+    if isinstance(value, list):
+        return [text for item in value for text in strings(item)]
+    return []

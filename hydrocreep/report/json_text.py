@@ -6,7 +6,10 @@ writes the same layout (two spaces, ``[]`` and ``{}`` for empty containers) and 
 shortest round-trip digits (a magnitude below 1e-4 as ``0.00001`` rather than ``1e-05``: the
 same number to every reader). It writes a NaN or an infinity as ``null``, the value the
 renderers already give an unknown number. Text other than ASCII is escaped as ``\\uXXXX``, as
-the standard library does, so that the document is the same bytes in every encoding.
+the standard library does, so that the document is the same bytes in every encoding. A
+``##[`` (in a string: nowhere else can it stand) is written ``##\\u005b``, the same text to a
+reader, which the GitHub Actions runner, finding ``##[`` anywhere in a line of the log, does
+not take for a command (:mod:`hydrocreep.report.workflow_log` need not touch the document).
 """
 
 from __future__ import annotations
@@ -50,8 +53,8 @@ def json_text(document: Any, *, indent: bool = True) -> str:
         # same layout. Anything else it refuses, it refuses too.
         import json
 
-        return json.dumps(document, indent=2 if indent else None, separators=None if indent else (",", ":"),
-                          allow_nan=False, default=_number) + "\n"
+        text = json.dumps(document, indent=2 if indent else None, separators=None if indent else (",", ":"),
+                          allow_nan=False, default=_number)
     if not text.isascii():
         text = _NON_ASCII.sub(_escaped, text)
-    return text + "\n"
+    return text.replace("##[", "##\\u005b") + "\n"

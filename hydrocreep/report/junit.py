@@ -136,7 +136,9 @@ def render_junit(report: JudgeReport) -> str:
     root.set("failures", str(failures))
     root.set("errors", str(errors))
     ET.indent(root)
-    return ET.tostring(root, encoding="unicode", xml_declaration=True) + "\n"
+    # "##[" (in a text or an attribute: nowhere else) as its character reference: the same
+    # text to a reader, no command to the GitHub Actions runner, which finds "##[" anywhere
+    return ET.tostring(root, encoding="unicode", xml_declaration=True).replace("##[", "##&#91;") + "\n"
 
 
 def _problem_names(problems: list[SpecProblem]) -> list[tuple[SpecProblem, str]]:
