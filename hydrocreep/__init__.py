@@ -29,6 +29,7 @@ from typing import TYPE_CHECKING, Any
 __version__ = "0.1.0"
 
 __all__ = [
+    "ArgumentError",
     "CreepAssessment",
     "Fluid",
     "HydrocreepError",
@@ -75,6 +76,7 @@ _LAZY = {
     "nameplate_rating": "hydrocreep.api",
     "run_simulation": "hydrocreep.api",
     "HydrocreepError": "hydrocreep.errors",
+    "ArgumentError": "hydrocreep.errors",
 }
 
 if TYPE_CHECKING:
@@ -90,7 +92,7 @@ if TYPE_CHECKING:
         sweep,
         uncertainty,
     )
-    from hydrocreep.errors import HydrocreepError
+    from hydrocreep.errors import ArgumentError, HydrocreepError
     from hydrocreep.gate.judge import judge_paths
     from hydrocreep.model.assessment import CreepAssessment, Verdict
     from hydrocreep.model.creep import creep_threshold, log_creep_threshold

@@ -12,13 +12,16 @@ layers stay plain data, and a command pays for neither pandas nor matplotlib.
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import os
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any, TypeVar
 
-from hydrocreep.errors import InputError
+import numpy as np
+
+from hydrocreep.errors import ArgumentError, InputError
 from hydrocreep.gate.judge import DesignJudgement
 from hydrocreep.gate.judge import judge as _judge
 from hydrocreep.model.assessment import CreepAssessment, assess_points
@@ -62,7 +65,12 @@ def assess(transformer: Transformer, fluid: Fluid, conditions: OperatingConditio
     :func:`hydrocreep.model.validity.check`: a point outside a quantity's valid interval (C_f >= 1, a
     negative load flow) or a joint constraint raises an :class:`~hydrocreep.errors.InputError`
     naming each reason, never a verdict; so does a result judge would not trust (a model quantity
-    that overflows, a steady speed beyond 20,000 rpm)."""
+    that overflows, a steady speed beyond 20,000 rpm). An argument of the wrong type (a
+    string for a Transformer, text in one of its fields) is an
+    :class:`~hydrocreep.errors.ArgumentError` naming it."""
+    for name, value, kind in (("transformer", transformer, Transformer), ("fluid", fluid, Fluid),
+                              ("conditions", conditions, OperatingConditions)):
+        _check_object(name, value, kind)
     require_valid(transformer, fluid, conditions)
     result = assess_points(transformer, fluid, conditions, **options)
     trusted = check_assessment(result)
@@ -228,3 +236,17 @@ fit = _shown_as("fit", FitSummary, _fit)
 run_sweep = sweep
 nameplate_rating = nameplate
 run_simulation = simulate
+
+
+def _check_object(name: str, value: Any, kind: type[Any]) -> None:
+    """``value`` is a ``kind`` whose fields are numbers or arrays of numbers (or None), SI."""
+    if not isinstance(value, kind):
+        raise ArgumentError(name, f"expected a hydrocreep.{kind.__name__}, got {type(value).__name__}")
+    for field in dataclasses.fields(value):
+        item = getattr(value, field.name)
+        if item is None:
+            continue
+        array = np.asarray(item) if not isinstance(item, (str, bytes)) else None
+        if array is None or array.dtype.kind not in "iuf":
+            raise ArgumentError(f"{name}.{field.name}", f"expected a number or an array of numbers (SI), "
+                                                         f"got {item!r:.60} ({type(item).__name__})")

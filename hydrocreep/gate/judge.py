@@ -25,7 +25,7 @@ from hydrocreep.engines.fidelity import (
     piston_judgement,
     throttle_judgement,
 )
-from hydrocreep.errors import HydrocreepError, InputError
+from hydrocreep.errors import HydrocreepError, InputError, LimitError
 from hydrocreep.gate.rules import verdict_passed
 from hydrocreep.model.assessment import CreepAssessment, Verdict, assess_points
 from hydrocreep.model.design import Fluid, OperatingConditions, Transformer, point_of, rows_of
@@ -346,8 +346,10 @@ def judge(spec: Any, *, min_margin: float | None = None) -> DesignJudgement:
     >>> result.all_passed, [v.value for v in result.assessment.verdicts()]  # doctest: +SKIP
     (False, ['creeps', 'stable'])
     """
+    from hydrocreep.model.arguments import number
     from hydrocreep.specfile.coercion import as_loaded_spec
 
+    number("min_margin", min_margin, low=0.0, none=True)  # as --min-margin takes it
     return judge_loaded(as_loaded_spec(spec), min_margin)
 
 
@@ -635,6 +637,8 @@ def judge_paths(
     extended) is skipped, not judged. ``before_work`` is called with every file read (the
     specs and the bases they extend) once they are loaded and before any is judged: the
     command line checks its outputs there."""
+    paths = _checked_arguments(paths, min_margin, extends_root, exclude, advise, max_creep_probability,
+                               (map_chunks, before_work))
     skipped: list[tuple[str, str]] = []
     roots: dict[str, str] = {}
     files, problems = find_spec_files(paths, skipped, roots, exclude)
@@ -653,11 +657,13 @@ def judge_paths(
             partial_only = False
             problems.extend(error.problems)
         except Exception as error:
-            problems.append(SpecProblem(file, None, "", f"internal error: {type(error).__name__}: {str(error)[:200]}"))
+            problems.append(internal_problem(file, error))
     if before_work is not None:
         before_work(set(files) | {problem.file for problem in problems} | {f for spec in loaded for f in spec.files})
     designs = []
-    for design in judge_specs(loaded, min_margin, advise, fidelity, probability=False, map_chunks=map_chunks):
+    judged, faults = _judge_isolated(loaded, min_margin, advise, mode(Fidelity, fidelity, "fidelity"), map_chunks)
+    problems.extend(faults)
+    for design in judged:
         found = point_problems(design)  # before the study: its draws would start from these points
         if found:
             problems.extend(found)
@@ -669,6 +675,60 @@ def judge_paths(
         except HydrocreepError as error:  # a study that cannot run is this file's problem
             problems.append(SpecProblem(design.loaded.path, None, "tolerances", str(error)))
     return JudgeReport(designs, problems, skipped, files, partial_only=partial_only)
+
+
+def _checked_arguments(paths: Any, min_margin: Any, extends_root: Any, exclude: Any, advise: Any,
+                       max_creep_probability: Any, functions: tuple[Any, Any]) -> list[Any]:
+    """:func:`judge_paths`'s arguments checked (:mod:`hydrocreep.model.arguments`); the paths as a list."""
+    from hydrocreep.model import arguments
+
+    found = arguments.paths("paths", paths)
+    arguments.number("min_margin", min_margin, low=0.0, none=True)  # as --min-margin takes it
+    arguments.path("extends_root", extends_root, none=True)
+    for index, pattern in enumerate(arguments.paths("exclude", exclude)):
+        arguments.text(f"exclude[{index}]", pattern)
+    if advise is not None:
+        arguments.flag("advise", advise)
+    arguments.number("max_creep_probability", max_creep_probability, low=0.0, high=1.0, none=True)
+    for name, function in zip(("map_chunks", "before_work"), functions):
+        arguments.callable_or_none(name, function)
+    return found
+
+
+def internal_problem(file: str, error: Exception) -> SpecProblem:
+    """A fault of hydrocreep on one file, as that file's problem: ``internal error: ...``."""
+    return SpecProblem(file, None, "", f"internal error: {type(error).__name__}: {str(error)[:200]}")
+
+
+def _judge_isolated(loaded: Sequence[LoadedSpec], min_margin: float | None, advise: bool | None, fidelity: Fidelity,
+                    map_chunks: Any) -> tuple[list[DesignJudgement], list[SpecProblem]]:
+    """:func:`judge_specs` of every spec in one batch; if the batch fails, each spec alone, so
+    that one spec's fault (its input, or hydrocreep's on it) is that spec's problem and the
+    others are judged all the same (a point's results do not depend on its batch). A limit
+    reached still ends the run: nothing is reported after one."""
+    def judged(specs: Sequence[LoadedSpec]) -> list[DesignJudgement]:
+        return judge_specs(specs, min_margin, advise, fidelity, probability=False, map_chunks=map_chunks)
+
+    try:
+        return judged(loaded), []
+    except LimitError:
+        raise
+    except Exception:
+        pass  # found again below, spec by spec, where it is located
+    designs: list[DesignJudgement] = []
+    problems: list[SpecProblem] = []
+    for item in loaded:
+        try:
+            designs.extend(judged([item]))
+        except LimitError:
+            raise
+        except SpecError as error:
+            problems.extend(error.problems)
+        except HydrocreepError as error:
+            problems.append(SpecProblem(item.path, None, "", str(error)))
+        except Exception as error:  # a fault of hydrocreep on this spec, not the run's
+            problems.append(internal_problem(item.path, error))
+    return designs, problems
 
 
 def _stack(loaded: Sequence[LoadedSpec]) -> tuple[Transformer, Fluid, OperatingConditions, list[int]]:

@@ -37,7 +37,7 @@ from hydrocreep.engines.exact import (
 )
 from hydrocreep.engines.response_metrics import SETTLING_BAND, ResponseMetrics, response_metrics
 from hydrocreep.engines.trace import TraceResult
-from hydrocreep.errors import InputError, LimitError
+from hydrocreep.errors import ArgumentError, InputError, LimitError
 from hydrocreep.model import dynamics
 from hydrocreep.model.assessment import Verdict, assess_points
 from hydrocreep.model.design import Fluid, OperatingConditions
@@ -139,7 +139,13 @@ def step_metrics(time: FloatArray, speed: FloatArray, steady: float) -> tuple[fl
         settling = math.nan
     else:
         settling = float(time[outside[-1] + 1])
-    return peak, (peak - steady) / steady, float(time[index]), settling
+    return peak, overshoot(peak, steady), float(time[index]), settling
+
+
+def overshoot(peak: float, steady: float) -> float:
+    """The peak speed's excess over the steady speed, as a fraction of it; NaN where the rotor
+    settles at rest (a throttle-loaded rotor that stalled: no fraction of 0 rad/s)."""
+    return (peak - steady) / steady if steady != 0.0 else math.nan
 
 
 class _Outcome(NamedTuple):
@@ -239,8 +245,9 @@ def _numerical_response(request: _Request, warnings: list[SimulationNote]) -> _O
     metrics = _sampled_metrics(engine_time, engine_speed, result.pressure[order], result.state[order],
                                result.stop_times, result.restart_times, steady, r.duration)
     if result.stalled is not None:
-        warnings.append(SimulationNote("stalled", (("time", result.stalled[0]),
-                                                   ("angle", math.degrees(result.stalled[1]) % 360.0))))
+        code = "stalled" if load.model == "flow" else "throttle-stalled"
+        warnings.append(SimulationNote(code, (("time", result.stalled[0]),
+                                              ("angle", math.degrees(result.stalled[1]) % 360.0))))
     return _Outcome(result.trace_result(start_angle).resampled(r.times), metrics, steady)
 
 
@@ -337,6 +344,65 @@ def _as_judged(spec: DesignSpec, index: int, inputs: tuple[Any, Fluid, Operating
             dataclasses.replace(conditions, load_flow=throttle.demand))
 
 
+def _check_arguments(point: Any, duration: Any, samples: Any, progress: Any, start_angle: Any, flags: tuple[Any, Any],
+                     load_steps: Any) -> None:
+    """:func:`run_simulation`'s arguments of the wrong type or value, refused naming each
+    (:mod:`hydrocreep.model.arguments`); the limits of a run are checked with its engine."""
+    from hydrocreep.model import arguments
+
+    arguments.text("point", point, none=True)
+    arguments.number("duration", duration, none=True, unit="s")  # its value: with the engine's limit
+    arguments.whole("samples", samples, low=2, none=True)
+    arguments.callable_or_none("progress", progress)
+    arguments.number("start_angle", start_angle, none=True, unit="rad")
+    for name, value in zip(("worst_angle", "steady_start"), flags):
+        arguments.flag(name, value)
+    if load_steps is None:
+        return
+    if isinstance(load_steps, (str, bytes)) or not isinstance(load_steps, Sequence):
+        raise ArgumentError("load_steps", f"expected a list of (time [s], load flow [m^3/s]) or (time, flow, ramp "
+                                          f"time [s]) tuples, got {load_steps!r:.80}")
+    for k, step in enumerate(load_steps):
+        if isinstance(step, (str, bytes)) or not isinstance(step, Sequence) or len(step) not in (2, 3):
+            raise ArgumentError(f"load_steps[{k}]", f"expected (time [s], load flow [m^3/s]) or (time, flow, ramp "
+                                                    f"time [s]), got {step!r:.80}")
+        for value, unit in zip(step, ("s", "m^3/s", "s")):
+            arguments.number(f"load_steps[{k}]", value, low=0.0, unit=unit)
+
+
+def _trusted_flows(loaded: Any, index: int, inputs: tuple[Any, Fluid, OperatingConditions],
+                   load_steps: Sequence[tuple[float, ...]] | None) -> None:
+    """Refuse a load change to a flow that judge would refuse as the point's ``load_flow``: one
+    outside its valid interval, or where the closed form overflows or the steady speed passes
+    20,000 rpm (:mod:`hydrocreep.model.validity`); at the change's line for the point's own
+    ``load_steps``, naming ``--step`` for ``load_steps`` given (None: the point's own). The
+    engines otherwise ran such a demand to a load pressure of -3e19 MPa and an infinite void."""
+    from hydrocreep.model.validity import check, check_assessment
+    from hydrocreep.specfile.problems import SpecError, SpecProblem
+
+    spec_steps = load_steps is None
+    if spec_steps:
+        load_steps = [(step.at, step.load_flow, step.over) for step in loaded.spec.operating_points[index].load_steps]
+    if not load_steps:
+        return
+    transformer, fluid, conditions = inputs
+    changed = dataclasses.replace(conditions, load_flow=np.array([float(step[1]) for step in load_steps]))
+    validity = check(transformer, fluid, changed)
+    if validity.all_valid:
+        with np.errstate(all="ignore"):
+            validity = check_assessment(assess_points(transformer, fluid, changed))
+    if validity.all_valid:
+        return
+    k = int(np.argmin(validity.valid))
+    rules = "; ".join(reason.rule for reason in validity.reasons_at(k))
+    time, flow = float(load_steps[k][0]), float(load_steps[k][1])
+    what = f"the load change at {time:g} s to {flow * 60_000:.6g} L/min: at that load flow {rules}"
+    if not spec_steps:
+        raise InputError(f"--step: {what}")
+    file, line = loaded.source.location_of(("operating_points", index, "load_steps", k)) or loaded.point_location(index)
+    raise SpecError([SpecProblem(file, line, f"operating_points[{index}].load_steps[{k}].load_flow", what)])
+
+
 def _sample_times(system: SlideSystem, duration: float, samples: int | None, numerical: bool) -> FloatArray:
     """The trace's times [s] (400 per damped period by default), after the duration is checked
     against the engine's limit."""
@@ -386,7 +452,7 @@ def _summary(request: _Request, outcome: _Outcome, judge_verdict: Verdict,
         warnings.append(SimulationNote("start-up-metrics-not-given"))
     return SimulationSummary(
         model=model, cavitation=cavitation, duration=request.duration, steady_speed=steady,
-        peak_speed=m.peak_speed, overshoot=(m.peak_speed - steady) / steady,
+        peak_speed=m.peak_speed, overshoot=overshoot(m.peak_speed, steady),
         peak_time=m.peak_time, settling_time=m.settling_time, stops=stops, creep_period=m.creep_period,
         stick_fraction=m.stick_fraction, mean_speed=m.mean_speed, pressure_swing=m.pressure_swing,
         min_load_pressure=m.min_load_pressure, clamped_time=trace.clamped_time, verdict=verdict,
@@ -468,11 +534,12 @@ def run_simulation(
     """
     from hydrocreep.specfile.coercion import as_loaded_spec
 
+    _check_arguments(point, duration, samples, progress, start_angle, (worst_angle, steady_start), load_steps)
     loaded = as_loaded_spec(spec, fluid, conditions)
     spec = loaded.spec
     engine = mode(Model, model, "model")
     held = _checked_cavitation(spec, engine, cavitation, start_angle, worst_angle, samples)
-    _, chosen, inputs, judged = _trusted_point(loaded, point)
+    index, chosen, inputs, judged = _trusted_point(loaded, point)
     duration = float(spec.simulation.duration if duration is None else duration)
     system = SlideSystem.from_design(*inputs)
     numerical = needs_numerical_engine(spec, engine)
@@ -481,6 +548,7 @@ def run_simulation(
     if not system.breaks_away and not steady_start:
         return _no_breakaway_run(chosen.name, engine, held, duration, system, times, judge_verdict, numerical)
     steps = _checked_changes(chosen, engine, load_steps, steady_start, worst_angle, duration)
+    _trusted_flows(loaded, index, inputs, load_steps)
     request = _Request(spec, engine, system, duration, times, held, progress, chosen.swash_angle, start_angle,
                        inputs if worst_angle else None, steady_start, steps)
     warnings: list[SimulationNote] = []
