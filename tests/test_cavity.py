@@ -314,3 +314,87 @@ def test_the_piston_models_load_pressure_never_falls_below_zero_at_rest_either(c
         angle = math.radians(dict(stalls[0].values)["angle"])
         assert piston_breakaway_pressure(system, pistons, angle) is None
         assert run.trace.restart_times == [] or run.trace.restart_times[-1] < dict(stalls[0].values)["time"]
+
+
+def _clamp_reference_stops(m: Machine, duration: float) -> bool:
+    """Whether the start-up stops within ``duration`` with the clamp model (a load that yields),
+    written from Eq. 10 + 12 alone: a slide until the speed reaches 0 (a stop) or the load
+    pressure reaches 0; there P_B is held at 0 and the rotor accelerates by Eq. 12 at P_B = 0
+    until it delivers the demand (omega b/2pi = Q_B), then slides again from P_B = 0."""
+    _a, b = m.displacements
+
+    def slide(_: float, y: np.ndarray) -> list[float]:
+        return list(m.rates(y[0], y[1], m.Q_B))
+
+    def held(_: float, y: np.ndarray) -> list[float]:
+        return [m.rates(y[0], 0.0, m.Q_B)[0]]
+
+    def terminal(f, direction):
+        f.terminal, f.direction = True, direction
+        return f
+
+    stops = terminal(lambda t, y: y[0], -1)
+    cavitates = terminal(lambda t, y: y[1], -1)
+    delivers = terminal(lambda t, y: y[0] * b / TWO_PI - m.Q_B, 1)
+    t, state, mode = 0.0, [0.0, m.start_pressure], "slide"
+    while t < duration:
+        if mode == "slide":
+            sol = solve_ivp(slide, (t, duration), state, events=[stops, cavitates], method="DOP853", rtol=1e-12,
+                            atol=[1e-10, 1e-4], max_step=duration / 2000)
+            if sol.status != 1:
+                return False
+            if sol.t_events[0].size:
+                return True
+            t, state, mode = float(sol.t_events[1][0]), [float(sol.y_events[1][0][0])], "held"
+        else:
+            sol = solve_ivp(held, (t, duration), state, events=[delivers], method="DOP853", rtol=1e-12, atol=[1e-10])
+            if sol.status != 1:
+                return False
+            t, state, mode = float(sol.t_events[0][0]), [float(sol.y_events[0][0][0]), 0.0], "slide"
+    return False
+
+
+def test_a_margin_with_no_stop_below_the_breakaway_limit_is_limited_by_breakaway(tmp_path: Path) -> None:
+    """The prototype's 26 L/min point with a load that yields (clamp): no impulse below the
+    breakaway limit stops the start-up (the independent clamp reference above, at impulses up to
+    1e-6 below the limit), and the bisection's last bracket ends at the limit itself. The margin
+    is the breakaway limit's, not a creep margin: before, it was labelled ``creep``."""
+    yielding = tmp_path / "yielding.yaml"
+    yielding.write_text((CONFIGS / "prototype.yaml").read_text() + "load: {type: constant-flow, cavitation: clamp}\n")
+    document = json.loads(runner.invoke(app, ["judge", str(yielding), "-f", "json", "--fidelity", "nonlinear"]).stdout)
+    low_flow = next(p for p in document["points"] if p["point"] == "low-flow")
+    a, _ = Machine().displacements
+    limit = a * 10e6 * (1 - 0.0537) / TWO_PI / (30.1 - 2.0)   # Eq. 12 at rest with P_B = 0
+    horizon = 3 * 0.06422030085
+    for factor in (1.0, 1.1, 1.2, 1.23, limit * (1 - 1e-4), limit * (1 - 1e-6)):
+        assert not _clamp_reference_stops(Machine(impulse_factor=factor), horizon), factor
+    assert low_flow["margin_limited_by"] == "breakaway"
+    assert low_flow["breakaway_margin"] == pytest.approx(limit, rel=1e-12)
+    # the largest factor known not to stop, within the bisection's relative width of the limit
+    assert limit * (1 - 1e-4) <= low_flow["margin"] <= limit
+
+
+def test_a_margin_limited_by_breakaway_is_gated_by_its_own_key(tmp_path: Path) -> None:
+    """configs/flywheel-overdamped.yaml: its margins at nonlinear fidelity are breakaway limits
+    (1.24 at 10 MPa, 7.02 at 20.7 MPa: a_A P_A (1 - C_f)/2pi/(T_s - T_c), T_c of Eq. 4), below its
+    min_margin 1.5. They are no creep margins, so min_margin passes them; min_breakaway_margin
+    1.3 fails the two at 10 MPa with rule low-breakaway-margin, and the gate line says so."""
+    spec = (CONFIGS / "flywheel-overdamped.yaml").read_text()
+    passing = runner.invoke(app, ["judge", str(CONFIGS / "flywheel-overdamped.yaml"), "--fidelity", "nonlinear",
+                                  "-f", "json"])
+    assert passing.exit_code == 0, passing.output
+    points = json.loads(passing.stdout)["points"]
+    assert [p["margin_limited_by"] for p in points] == ["breakaway"] * 3
+    assert all(p["margin"] < 1.5 and p["passed"] for p in points[:2])
+    strict = tmp_path / "strict.yaml"
+    strict.write_text(spec.replace("  min_margin: 1.5", "  min_margin: 1.5\n  min_breakaway_margin: 1.3"))
+    failing = runner.invoke(app, ["judge", str(strict), "--fidelity", "nonlinear", "-f", "json"])
+    assert failing.exit_code == 1, failing.output
+    judged = json.loads(failing.stdout)["points"]
+    assert [p["passed"] for p in judged] == [False, False, True]
+    assert all(p["min_breakaway_margin"] == 1.3 for p in judged)
+    junit = runner.invoke(app, ["judge", str(strict), "--fidelity", "nonlinear", "-f", "junit"]).stdout
+    assert junit.count('type="low-breakaway-margin"') == 2 and 'type="low-margin"' not in junit
+    text = runner.invoke(app, ["judge", str(strict), "--fidelity", "nonlinear"], env={"COLUMNS": "200"}).stdout
+    assert ("gate: stable with margin >= 1.5 and breakaway margin >= 1.3 (nonlinear); below it: "
+            "low-flow (breakaway margin), test-26 (breakaway margin)") in text

@@ -91,8 +91,8 @@ def test_sarif_structure_and_rule_ids() -> None:
     assert document["version"] == "2.1.0"
     run = document["runs"][0]
     rules = [rule["id"] for rule in run["tool"]["driver"]["rules"]]
-    assert rules == ["creep", "low-margin", "no-breakaway", "unstable", "invalid-friction", "creep-probability",
-                     "step-down", "invalid-spec", "unused-waiver"]
+    assert rules == ["creep", "low-margin", "low-breakaway-margin", "no-breakaway", "unstable", "invalid-friction",
+                     "creep-probability", "step-down", "invalid-spec", "unused-waiver"]
     results = run["results"]
     assert [r["ruleId"] for r in results] == ["creep", "creep", "no-breakaway"]
     for result in results:

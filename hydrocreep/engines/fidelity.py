@@ -35,6 +35,7 @@ from typing import Any
 
 import numpy as np
 
+from hydrocreep.model import dynamics
 from hydrocreep.model.assessment import Verdict
 from hydrocreep.model.design import Fluid, OperatingConditions, Transformer, point_of, rows_of
 from hydrocreep.model.modes import FIDELITIES, Cavitation, Fidelity, LoadModel
@@ -93,6 +94,9 @@ class EngineJudgement:
     angle: float = math.nan
     no_breakaway: tuple[tuple[float, float], ...] = ()
     no_breakaway_fraction: float = 0.0
+    #: the breakaway margin [-]: the factor on the impulse at which the rotor could no longer break
+    #: away (:func:`breakaway_limit`; with pistons, at the worst angle); NaN without a start-up
+    breakaway_margin: float = math.nan
 
 
 def _horizon(natural_frequency: float) -> float:
@@ -114,7 +118,10 @@ def engine_margin(stops: Callable[[float], bool], limit: float, rtol: float = MA
     k = 1 and the ``gate`` (``min_margin``) are tried first, so that the verdict and the gate's
     decision are each one simulation's, exact; the rest is bisection in ln k on the bracket they
     leave (widened by doubling or halving), to ``rtol``. Returns the largest k known not to stop:
-    below 1 exactly when the point creeps, at least the gate exactly when it passes.
+    below 1 exactly when the point creeps, at least the gate exactly when it passes. It is limited
+    by ``breakaway`` wherever no stop was found below the limit: the bisection's upper bracket is
+    still the limit itself (a start-up that stops only at the limit, where the start pressure is 0
+    to rounding, is no creep boundary).
     """
     top = limit * (1.0 - 1e-12)   # at the limit itself the start pressure is 0
     if not top > 0.0:
@@ -141,15 +148,17 @@ def engine_margin(stops: Callable[[float], bool], limit: float, rtol: float = MA
         probe(high / 2.0)
     while high / low - 1.0 > rtol:
         probe(math.sqrt(low * high))
-    return low, "creep"
+    return low, "breakaway" if high >= top else "creep"
 
 
 def breakaway_limit(system: Any) -> float:
     """The factor on the breakaway impulse at which the start pressure of Eq. 12 at rest falls
-    to 0 (a :class:`~hydrocreep.engines.exact.SlideSystem`): beyond it the rotor cannot break away."""
-    at_rest = float(system.pressure_for(0.0, 0.0))
-    per_impulse = at_rest - float(system.pressure_for(0.0, system.impulse_torque / system.rotor_inertia))
-    return at_rest / per_impulse if per_impulse > 0 else math.inf
+    to 0 (a :class:`~hydrocreep.engines.exact.SlideSystem`; :func:`hydrocreep.model.dynamics.breakaway_limit`):
+    beyond it the rotor cannot break away."""
+    if not system.impulse_torque > 0:
+        return math.inf
+    return float(dynamics.breakaway_limit(system.a, system.supply_pressure, system.mechanical_loss,
+                                          system.impulse_torque))
 
 
 def _scaled(system: Any, factor: float) -> Any:
@@ -178,8 +187,10 @@ def _system_judgement(system: Any, cavitation: Cavitation, with_margin: bool, ga
 
     if not with_margin:
         return EngineJudgement(Verdict.CREEPS if stops(1.0) else Verdict.STABLE)
-    margin, limited_by = engine_margin(stops, breakaway_limit(system), gate=gate)
-    return EngineJudgement(Verdict.STABLE if margin >= 1.0 else Verdict.CREEPS, margin, limited_by)
+    limit = breakaway_limit(system)
+    margin, limited_by = engine_margin(stops, limit, gate=gate)
+    return EngineJudgement(Verdict.STABLE if margin >= 1.0 else Verdict.CREEPS, margin, limited_by,
+                           breakaway_margin=limit)
 
 
 def nonlinear_passes(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions, gate: float,
@@ -255,8 +266,10 @@ def throttle_judgement(transformer: Transformer, fluid: Fluid, conditions: Opera
 
     if not with_margin:
         return EngineJudgement(Verdict.CREEPS if stops(1.0) else Verdict.STABLE)
-    margin, limited_by = engine_margin(stops, breakaway_limit(system), gate=gate)
-    return EngineJudgement(Verdict.STABLE if margin >= 1.0 else Verdict.CREEPS, margin, limited_by)
+    limit = breakaway_limit(system)
+    margin, limited_by = engine_margin(stops, limit, gate=gate)
+    return EngineJudgement(Verdict.STABLE if margin >= 1.0 else Verdict.CREEPS, margin, limited_by,
+                           breakaway_margin=limit)
 
 
 def throttle_verdict(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions, coefficient: float,
@@ -406,14 +419,15 @@ def piston_judgement(transformer: Transformer, fluid: Fluid, conditions: Operati
         return EngineJudgement(verdict, angle=angle, no_breakaway=ranges, no_breakaway_fraction=fraction)
     system = SlideSystem.from_design(transformer, fluid, conditions)
     D_A, _ = PistonPorts(piston_layout(transformer, float(np.asarray(conditions.swash_angle))))(angle)
-    limit = system.supply_pressure * D_A * (1.0 - system.mechanical_loss) / system.impulse_torque
+    limit = float(dynamics.breakaway_limit(2.0 * math.pi * D_A, system.supply_pressure, system.mechanical_loss,
+                                           system.impulse_torque))
 
     def stops_at(factor: float) -> bool:
         return piston_start(transformer, fluid, conditions, angle, cavitation, factor, throttle)[0]
 
     margin, limited_by = engine_margin(stops_at, limit, gate=gate)
     verdict = Verdict.CREEPS if stops or margin < 1.0 else Verdict.NO_BREAKAWAY if fraction > 0 else Verdict.STABLE
-    return EngineJudgement(verdict, margin, limited_by, angle, ranges, fraction)
+    return EngineJudgement(verdict, margin, limited_by, angle, ranges, fraction, limit)
 
 
 def piston_judgements(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions, linear: Sequence[Verdict],

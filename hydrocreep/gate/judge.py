@@ -26,7 +26,7 @@ from hydrocreep.engines.fidelity import (
     throttle_judgement,
 )
 from hydrocreep.errors import HydrocreepError, InputError
-from hydrocreep.gate.rules import verdict_passed
+from hydrocreep.gate.rules import margins_passed, verdict_passed
 from hydrocreep.model.assessment import CreepAssessment, Verdict, assess
 from hydrocreep.model.design import Fluid, OperatingConditions, Transformer, point_of, rows_of
 from hydrocreep.model.modes import Fidelity, mode
@@ -74,6 +74,11 @@ class DesignJudgement:
     #: Z/Z0), and what limits the gating fidelity's: ``creep``, ``breakaway`` or ``""``
     margins: dict[Fidelity, np.ndarray] = field(default_factory=dict)
     margin_limited_by: list[str] = field(default_factory=list)
+    #: the gate's ``min_breakaway_margin``, and each point's breakaway margin at the gating fidelity
+    #: (the factor on T_s - T_c at which the rotor could no longer break away; NaN without a
+    #: start-up; docs/derivations.md section 12)
+    min_breakaway_margin: float = 1.0
+    breakaway_margins: np.ndarray | None = None
     #: with the piston fidelity, each point's (angle ranges [rad], fraction of a pitch) at which
     #: the rotor cannot break away
     no_breakaway_angles: list[tuple[tuple[tuple[float, float], ...], float]] = field(default_factory=list)
@@ -161,6 +166,10 @@ class DesignJudgement:
         if self.margin_limited_by:
             return self.margin_limited_by[index]
         return "creep" if self.assessment.verdict(index) in STARTING else ""
+
+    def breakaway_margin_of(self, index: int) -> float:
+        """The point's breakaway margin at the gating fidelity (NaN without a start-up)."""
+        return math.nan if self.breakaway_margins is None else float(self.breakaway_margins[index])
 
     def verdict_of(self, index: int) -> Verdict:
         """The point's verdict at the fidelity the gate used."""
@@ -405,8 +414,11 @@ def judge_specs(
     assessment = _throttle_lowest_flows(loaded, counts, assess(transformer, fluid, conditions), transformer, fluid,
                                         conditions)
     gates = [min_margin if min_margin is not None else item.spec.gate.min_margin for item in loaded]
-    passed = assessment.passed(np.repeat(gates, counts))
+    breakaway_gates = np.repeat([item.spec.gate.min_breakaway_margin for item in loaded], counts)
     linear: list[Verdict] = list(assessment.verdicts())
+    breakaway = _breakaway_margins(assessment, transformer, conditions)
+    passed = margins_passed(np.array(linear, dtype=object), np.asarray(assessment.margin, dtype=float),
+                            ["creep"] * len(linear), breakaway, np.repeat(gates, counts), breakaway_gates)
     verdicts = {Fidelity.LINEAR: linear}
     worst_angles: list[float] = [math.nan] * len(linear)
     margins = {Fidelity.LINEAR: np.asarray(assessment.margin, dtype=float)}
@@ -426,8 +438,9 @@ def judge_specs(
         if fidelity == "piston":
             worst_angles = [j.angle for j in engine]
             ripples = _speed_ripples(loaded, counts, transformer, fluid, conditions)
-        passed = np.array([j.verdict is Verdict.STABLE and j.margin >= gate_per_point[k] for k, j in enumerate(engine)],
-                          dtype=bool)
+        breakaway = np.array([j.breakaway_margin for j in engine], dtype=float)
+        passed = margins_passed(np.array([j.verdict for j in engine], dtype=object), margins[fidelity],
+                                [j.limited_by for j in engine], breakaway, gate_per_point, breakaway_gates)
     floor, step_gates, ramp = _step_down(loaded, counts, assessment, transformer, fluid, conditions,
                                          fidelity == "nonlinear")
     judgements = []
@@ -437,6 +450,7 @@ def judge_specs(
         within = np.ones(count, dtype=bool) if step_gate is None else step_gate.passed
         judgements.append(DesignJudgement(
             item, assessment[part], float(gate), passed[part] & within, step_down=floor[part], step_down_gate=step_gate,
+            min_breakaway_margin=float(item.spec.gate.min_breakaway_margin), breakaway_margins=breakaway[part],
             ramp_down=ramp[part], fidelity=fidelity,
             verdicts={name: values[part] for name, values in verdicts.items()}, worst_angles=worst_angles[part],
             margins={name: values[part] for name, values in margins.items()},
@@ -451,6 +465,20 @@ def judge_specs(
     if not probability:
         return judgements
     return [_probability_gate(design, max_creep_probability, map_chunks) for design in judgements]
+
+
+def _breakaway_margins(assessment: CreepAssessment, transformer: Transformer,
+                       conditions: OperatingConditions) -> np.ndarray:
+    """Each point's breakaway margin with the averaged displacements (Eq. 12 at rest,
+    :func:`hydrocreep.model.dynamics.breakaway_limit`), NaN where there is no start-up."""
+    from hydrocreep.model import dynamics
+
+    starting = np.array([verdict in STARTING for verdict in assessment.verdicts()], dtype=bool)
+    impulse = np.asarray(transformer.static_friction_torque, dtype=float) - np.asarray(assessment.coulomb_torque)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        found = dynamics.breakaway_limit(np.abs(assessment.displacement_A), conditions.supply_pressure,
+                                         transformer.mechanical_loss, impulse)
+    return np.where(starting, found, np.nan)
 
 
 def _step_down(loaded: Sequence[LoadedSpec], counts: list[int], assessment: CreepAssessment, transformer: Transformer,

@@ -4,17 +4,20 @@ for people are in :mod:`hydrocreep.report.findings`."""
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import Any
+
+import numpy as np
 
 from hydrocreep.model.assessment import Verdict
 
 # hydrocreep.gate.judge.DesignJudgement, by name only: judging imports this module
 DesignJudgement = Any
 
-__all__ = ["RULE_IDS", "failure_rule_id", "verdict_passed"]
+__all__ = ["RULE_IDS", "failure_rule_id", "margins_passed", "verdict_passed"]
 
 #: Every rule id, in the reports' order.
-RULE_IDS = ("creep", "low-margin", "no-breakaway", "unstable", "invalid-friction", "creep-probability",
+RULE_IDS = ("creep", "low-margin", "low-breakaway-margin", "no-breakaway", "unstable", "invalid-friction", "creep-probability",
             "step-down", "invalid-spec", "unused-waiver")
 
 _RULE_OF_VERDICT = {
@@ -25,17 +28,52 @@ _RULE_OF_VERDICT = {
 }
 
 
+def creep_margin_passed(margin: Any, limited_by: Sequence[str], min_margin: Any) -> np.ndarray:
+    """Whether each creep margin meets ``min_margin``; a margin limited by ``breakaway`` is no
+    creep margin (no impulse the rotor can start with makes it creep) and meets it."""
+    return (np.asarray(limited_by, dtype=object) == "breakaway") | (np.asarray(margin, dtype=float) >= min_margin)
+
+
+def breakaway_margin_passed(breakaway_margin: Any, min_breakaway_margin: Any) -> np.ndarray:
+    """Whether each breakaway margin meets ``min_breakaway_margin`` (NaN, without a start-up,
+    is left to the verdict)."""
+    return ~(np.asarray(breakaway_margin, dtype=float) < min_breakaway_margin)
+
+
+def margins_passed(verdicts: Any, margin: Any, limited_by: Sequence[str], breakaway_margin: Any, min_margin: Any,
+                   min_breakaway_margin: Any) -> np.ndarray:
+    """Whether each point passes the margins' gates: verdict ``stable``, the creep margin at least
+    ``min_margin`` (:func:`creep_margin_passed`) and the breakaway margin at least
+    ``min_breakaway_margin``; arrays of the points."""
+    stable = np.asarray(verdicts, dtype=object) == Verdict.STABLE
+    return stable & creep_margin_passed(margin, limited_by, min_margin) & breakaway_margin_passed(
+        breakaway_margin, min_breakaway_margin)
+
+
+def _creep_margin_ok(design: DesignJudgement, index: int) -> bool:
+    return bool(creep_margin_passed(design.margin_of(index), [design.limited_by(index)], design.min_margin)[0])
+
+
+def _breakaway_margin_ok(design: DesignJudgement, index: int) -> bool:
+    return bool(breakaway_margin_passed(design.breakaway_margin_of(index), design.min_breakaway_margin))
+
+
 def verdict_passed(design: DesignJudgement, index: int) -> bool:
     """Whether the point passes all but the creep-probability and step-down gates: stable, with
-    the gating fidelity's margin at least ``min_margin``."""
+    the gating fidelity's creep margin at least ``min_margin`` and its breakaway margin at least
+    ``min_breakaway_margin``."""
     other_gates = design.probability_passed(index) and design.step_down_passed(index)
     return bool(design.passed[index]) or (not other_gates and (
-        design.verdict_of(index) is Verdict.STABLE and design.margin_of(index) >= design.min_margin))
+        design.verdict_of(index) is Verdict.STABLE and _creep_margin_ok(design, index)
+        and _breakaway_margin_ok(design, index)))
 
 
 def failure_rule_id(design: DesignJudgement, index: int) -> str:
-    """The rule a failing point breaks: its verdict's, ``low-margin``, or, where only those gates
-    fail, ``creep-probability`` (first) or ``step-down``."""
+    """The rule a failing point breaks: its verdict's, ``low-margin`` (the creep margin),
+    ``low-breakaway-margin``, or, where only those gates fail, ``creep-probability`` (first) or
+    ``step-down``."""
     if verdict_passed(design, index):
         return "creep-probability" if not design.probability_passed(index) else "step-down"
-    return _RULE_OF_VERDICT.get(Verdict(design.verdict_of(index)), "low-margin")
+    if Verdict(design.verdict_of(index)) in _RULE_OF_VERDICT:
+        return _RULE_OF_VERDICT[Verdict(design.verdict_of(index))]
+    return "low-margin" if not _creep_margin_ok(design, index) else "low-breakaway-margin"

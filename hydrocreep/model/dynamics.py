@@ -107,6 +107,17 @@ def breakaway_load_pressure(
     return TWO_PI * (driving_torque(a, 0.0, supply_pressure, 0.0) - _f(static_friction_torque)) / _f(b)
 
 
+def breakaway_limit(a: ArrayLike, supply_pressure: ArrayLike, mechanical_loss: ArrayLike,
+                    impulse_torque: ArrayLike) -> FloatArray:
+    """The breakaway margin: the factor on the breakaway impulse ``T_s - T_c`` at which the start
+    pressure falls to 0, ``a P_A (1 - C_f) / (2pi (T_s - T_c))`` [-] (Eq. 12 at rest,
+    ``J omega' = k (T_s - T_c)`` with ``omega = 0``, ``P_B = 0``); a rotor whose impulse is that
+    many times larger cannot break away at all. ``a`` [m^3/rev] (with discrete pistons, 2 pi
+    times the displacement per radian of those facing port A), ``supply_pressure`` [Pa],
+    ``impulse_torque`` [N*m]."""
+    return driving_torque(a, 0.0, supply_pressure, 0.0) * (1.0 - _f(mechanical_loss)) / _f(impulse_torque)
+
+
 def _stiffness_numerator(
     a: FloatArray, b: FloatArray, mechanical_loss: FloatArray, viscous_loss: FloatArray,
     leakage_coefficient: FloatArray,

@@ -48,6 +48,9 @@ RULES: dict[str, Rule] = {
     for rule in (
         Rule("creep", "Creep", "The rotor creeps: the creep index Z is below the threshold Z0(zeta) (Eq. 25, 33)."),
         Rule("low-margin", "Low creep margin", "The rotor runs without creep, but Z/Z0 is below the gate's min_margin."),
+        Rule("low-breakaway-margin", "Low breakaway margin", "No breakaway impulse the rotor can start with makes "
+             "it creep, but the breakaway margin (the factor by which T_s - T_c may grow before the rotor cannot "
+             "break away at all) is below the gate's min_breakaway_margin."),
         Rule("no-breakaway", "No breakaway", "The supply torque |V_A| P_A / 2pi cannot overcome the static friction T_s."),
         Rule("unstable", "Unstable", "The damping ratio zeta is not positive: no stable running at all."),
         Rule("invalid-friction", "Invalid friction data", "The Coulomb torque at breakaway is at least the static friction torque."),
@@ -244,9 +247,19 @@ def step_down_text(design: DesignJudgement, index: int) -> str:
     return f"{step} stops the running rotor ({how}){floor_text}"
 
 
+def _breakaway_failure(design: DesignJudgement, index: int) -> str:
+    """Why a stable point fails ``min_breakaway_margin``."""
+    limited = " (the creep margin is limited by it: no impulse it can start with makes it creep)" if (
+        design.limited_by(index) == "breakaway") else f" (creep margin {design.margin_of(index):.3g})"
+    return (f"breakaway margin {design.breakaway_margin_of(index):.3g} {fidelity_phrase(design)} is below the gate's "
+            f"min_breakaway_margin {design.min_breakaway_margin:g}{limited}")
+
+
 def _verdict_failure(design: DesignJudgement, index: int) -> str:
     a = design.assessment
     chosen = Verdict(design.verdict_of(index))
+    if failure_rule_id(design, index) == "low-breakaway-margin":
+        return _breakaway_failure(design, index)
     if design.fidelity != "linear" and (chosen is not a.verdict(index) or chosen is Verdict.STABLE):
         how = fidelity_phrase(design)
         if chosen is Verdict.STABLE:

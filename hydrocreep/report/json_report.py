@@ -31,7 +31,8 @@ STEP_DOWN_QUANTITIES: dict[str, str] = {"step_down_floor": "m^3/s", "step_down_f
                                         "step_down_lowest_speed": "rad/s", "min_ramp_down_time": "s",
                                         "min_ramp_down_to_flow": "m^3/s"}
 
-UNITS: dict[str, str] = {**_INPUTS, **POINT_QUANTITIES, "min_margin": "1", "margins": "1",
+UNITS: dict[str, str] = {**_INPUTS, **POINT_QUANTITIES, "min_margin": "1", "margins": "1", "min_breakaway_margin": "1",
+                         "breakaway_margin": "1",
                          "no_breakaway_angles": "rad", "worst_start_angle": "rad", "speed_ripple": "1", "creep_probability": "1",
                          "creep_probability_interval": "1", "failing_units_interval": "1",
                          "max_creep_probability": "1", "relative_change": "1", "best_margin": "1",
@@ -89,6 +90,8 @@ def judge_document(report: JudgeReport) -> dict[str, Any]:
             entry["margin"] = json_number(design.margin_of(index))
             entry["margins"] = {name.value: json_number(values[index]) for name, values in design.margins.items()}
             entry["margin_limited_by"] = design.limited_by(index) or None
+            entry["min_breakaway_margin"] = design.min_breakaway_margin
+            entry["breakaway_margin"] = json_number(design.breakaway_margin_of(index))
             if design.step_down is not None:
                 entry.update(step_down_entry(design.step_down, index, loaded.spec.load.cavitation_model))
             if design.ramp_down is not None:

@@ -46,6 +46,8 @@ def file_uri_reference(path: str) -> str:
 RULE_HELP: dict[str, tuple[str, str]] = {
     "creep": ("Verdicts", "verdicts"),
     "low-margin": ("What to change", "what-to-change"),
+    "low-breakaway-margin": ("Fidelity: the closed form, or the nonlinear start-up",
+                             "fidelity-the-closed-form-or-the-nonlinear-start-up"),
     "no-breakaway": ("Verdicts", "verdicts"),
     "unstable": ("Verdicts", "verdicts"),
     "invalid-friction": ("Verdicts", "verdicts"),

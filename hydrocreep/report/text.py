@@ -10,6 +10,7 @@ from rich.console import Console
 from rich.text import Text
 
 from hydrocreep.gate.judge import DesignJudgement, JudgeReport
+from hydrocreep.gate.rules import failure_rule_id
 from hydrocreep.model.assessment import Verdict
 from hydrocreep.report.display import degrees, litres_per_minute, megapascal, rpm, significant
 from hydrocreep.report.findings import (
@@ -116,7 +117,7 @@ def design_tables(design: DesignJudgement, width: int, style: Styler, only_failu
     for position, index in enumerate(rows):
         if accepted and index in accepted:
             cells["gate"][position] = Cell(accepted[index], "yellow")
-    caption = f"gate: stable with margin >= {design.min_margin:g} ({design.fidelity})"
+    caption = gate_caption(design)
     if design.max_creep_probability is not None:
         caption += (f", and at most {100 * design.max_creep_probability:g} % of the units built creeping "
                     "(the 95 % upper bound)")
@@ -134,6 +135,26 @@ def design_tables(design: DesignJudgement, width: int, style: Styler, only_failu
         blocks.append(box_table(None, body, [False, True], style, title=heading, width=width))
     blocks.extend(style(line, "dim") + "\n" for line in wrap_lines(caption, width))
     return "".join(blocks)
+
+
+def gate_caption(design: DesignJudgement) -> str:
+    """``gate: stable with margin >= 1.1 (linear)``; the breakaway margin's gate where the spec
+    sets one or a point fails it, and the stable points that fail a margin, with which."""
+    breakaway = design.min_breakaway_margin
+    failing = [index for index in range(len(design.passed))
+               if not design.passed[index] and failure_rule_id(design, index) in _MARGIN_RULES]
+    shown = breakaway != 1.0 or any(failure_rule_id(design, k) == "low-breakaway-margin" for k in failing)
+    caption = f"gate: stable with margin >= {design.min_margin:g}"
+    caption += f" and breakaway margin >= {breakaway:g}" if shown else ""
+    caption += f" ({design.fidelity})"
+    if failing:
+        caption += "; below it: " + ", ".join(f"{_point_name(design, k)} ({_MARGIN_RULES[failure_rule_id(design, k)]})"
+                                              for k in failing)
+    return caption
+
+
+#: The margin rules, and the margin each names in the gate line.
+_MARGIN_RULES = {"low-margin": "margin", "low-breakaway-margin": "breakaway margin"}
 
 
 def summary_line(report: JudgeReport) -> Text:

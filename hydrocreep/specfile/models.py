@@ -273,6 +273,12 @@ class GateSpec(_SpecModel):
         "creep index must be at least this multiple of the threshold at every point",
         exclusive_minimum=True,
     ) = 1.0
+    min_breakaway_margin: number(  # type: ignore[valid-type]
+        "where no impulse the supply can break the rotor away with makes the start-up stop, the margin is the "
+        "breakaway limit (the factor by which T_s - T_c may grow before the rotor cannot start at all): it must be "
+        "at least this (docs/derivations.md section 12); 1 asks only that the rotor breaks away",
+        exclusive_minimum=True,
+    ) = 1.0
     max_creep_probability: number(  # type: ignore[valid-type]
         "with tolerances: at most this fraction of the units built may creep at a point (judged on the upper "
         "end of the 95 % interval of the estimate)", maximum=1.0) | None = None
@@ -483,7 +489,8 @@ class WaiverSpec(_SpecModel):
 
     point: Annotated[StrictStr, Field(min_length=1, description="the operating point's name")]
     rule: Annotated[StrictStr, Field(min_length=1, description="the rule id of the failure, as the reports give it "
-                                     "(creep, low-margin, no-breakaway, unstable, invalid-friction, creep-probability, step-down)")]
+                                     "(creep, low-margin, low-breakaway-margin, no-breakaway, unstable, invalid-friction, creep-probability, "
+                                     "step-down)")]
     reason: Annotated[StrictStr, Field(min_length=1, description="why the failure is accepted")]
     owner: Annotated[StrictStr, Field(min_length=1, description="who answers for it")] | None = None
     expires: Annotated[_Date, Field(description="the last day the waiver applies (YYYY-MM-DD)")]
