@@ -6,7 +6,7 @@ event location (terminal events, located to a few ulps of the time on the step's
 
 - slide: state ``(phi, omega, P_B)``; Eq. 12 for the rotor and Eq. 10 for port B, with the
   port displacements either averaged (``|V|/2pi``, Eq. 1) or summed over the pistons facing
-  each port at the rotor angle phi (:func:`piston_displacements`);
+  each port at the rotor angle phi (:func:`hydrocreep.model.pistons.piston_displacements`);
 - stick: ``omega = 0``, phi fixed, ``P_B`` from Eq. 10 without the rotor's flow; the rotor
   breaks away when the torque of Eq. 12 at rest reaches the impulse ``T_s - T_c`` (Coulomb
   friction) or the driving torque reaches ``T_s`` (Stribeck friction, continuous at rest);
@@ -42,56 +42,12 @@ from hydrocreep.errors import InputError, ModelDomainError
 from hydrocreep.model import dynamics
 from hydrocreep.model.demand import LoadChange, ordered_changes
 from hydrocreep.model.modes import Cavitation, FrictionLaw, LoadModel
+from hydrocreep.model.pistons import PistonLayout, piston_displacements, piston_layout
 
 __all__ = ["DemandSchedule", "Friction", "HybridResult", "Load", "LoadChange", "NumericalModel", "PistonLayout", "PistonPorts", "piston_displacements", "piston_layout", "simulate_numerically"]
 
 FloatArray = NDArray[np.float64]
 TWO_PI = 2.0 * math.pi
-
-
-@dataclass(frozen=True)
-class PistonLayout:
-    """Geometry for the discrete-piston model: N pistons of area pi d^2/4 on radius R.
-
-    Port sectors, angles from the centre of port A (as Eq. 1 places them): A centred on 0,
-    B centred on ``pi - alpha_T/2``, T on ``pi + alpha_B/2``.
-    """
-
-    pistons: int
-    piston_area: float
-    stroke_radius: float          # R tan(gamma) [m]
-    wrap_angle_A: float
-    wrap_angle_B: float
-    wrap_angle_T: float
-    swash_angle: float
-
-
-def piston_layout(transformer: object, swash_angle: float) -> PistonLayout:
-    """The piston layout of a design (a :class:`~hydrocreep.model.design.Transformer`, SI scalars)."""
-    t = transformer
-    return PistonLayout(int(t.piston_count), math.pi * float(t.piston_diameter) ** 2 / 4,  # type: ignore[attr-defined]
-                        float(t.pitch_radius) * math.tan(float(t.swash_inclination)),  # type: ignore[attr-defined]
-                        float(t.wrap_angle_A), float(t.wrap_angle_B), float(t.wrap_angle_T), float(swash_angle))  # type: ignore[attr-defined]
-
-
-def piston_displacements(layout: PistonLayout, rotor_angle: float | FloatArray) -> tuple[FloatArray, FloatArray]:
-    """Instantaneous displacement per radian of ports A and B, ``(D_A, D_B)`` [m^3/rad].
-
-    Each piston at angle ``theta = phi + 2 pi i/N`` moves as ``x = R tan(gamma) cos(theta - delta)``;
-    while it faces a port it exchanges ``A dx/dphi`` with it. Signs are those of Eq. 1's V_A and
-    -V_B, so both are positive on average, and their means over a revolution are exactly
-    ``|V_A|/2pi`` and ``|V_B|/2pi``.
-    """
-    L = layout
-    phi = np.asarray(rotor_angle, dtype=float)[..., None]
-    theta = phi + TWO_PI * np.arange(L.pistons) / L.pistons
-    rate = -L.piston_area * L.stroke_radius * np.sin(theta - L.swash_angle)   # A dx/dphi
-    # angle measured from the centre of port A into [-pi, pi)
-    relative = np.mod(theta + math.pi, TWO_PI) - math.pi
-    in_A = np.abs(relative) < L.wrap_angle_A / 2
-    centre_B = math.pi - L.wrap_angle_T / 2
-    in_B = np.abs(np.mod(theta - centre_B + math.pi, TWO_PI) - math.pi) < L.wrap_angle_B / 2
-    return np.sum(rate * in_A, axis=-1), -np.sum(rate * in_B, axis=-1)
 
 
 class PistonPorts:

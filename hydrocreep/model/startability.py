@@ -1,0 +1,200 @@
+"""Startability: the rotor angles at which the pistons facing port A cannot break the rotor
+away (docs/derivations.md, section 17), a static torque balance, no simulation.
+
+At rest at the rotor angle phi the driving torque of Eq. 11 with the discrete pistons'
+displacements (:func:`hydrocreep.model.pistons.piston_displacements`) is
+``T(phi) = P_A D_A(phi) - P_B D_B(phi)``; the rotor breaks away where it reaches the static
+friction T_s (Eq. 14). Between two angles at which a piston crosses a port edge the pistons facing
+each port are fixed, so ``T = c sin(phi) + d cos(phi) = R cos(phi - psi)``, and ``T = T_s`` has the
+closed-form roots ``psi +- arccos(T_s/R)``: the ends of the angle intervals are those roots and
+the port edges, never samples of a grid. The pattern repeats every piston pitch 2 pi/N.
+
+Two load pressures are judged: 0, the most a stuck rotor can get (the load pressure of a
+stuck rotor falls, and the load's cavitation holds it at 0): an angle that cannot break away
+there never restarts (rule ``cannot-start``); and the point's breakaway pressure P_B0 of Eq. 14,
+where the averaged model starts it.
+
+Every function takes arrays of points (the fields of a :class:`~hydrocreep.model.design.Transformer`
+and of the conditions) and works on all of them at once.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from hydrocreep.model import dynamics
+from hydrocreep.model.pistons import PistonLayouts, piston_displacements, piston_layouts
+
+__all__ = ["Startability", "startability"]
+
+FloatArray = NDArray[np.float64]
+TWO_PI = 2.0 * math.pi
+#: Segments (between port-edge crossings) shorter than this share of the pitch are edges that
+#: fall together (equal ports), not segments: their pistons are decided at the edge itself.
+_SLIVER = 1e-9
+
+
+@dataclass(frozen=True)
+class Startability:
+    """The angles at which the rotor cannot break away, for each point, SI.
+
+    ``fraction`` [-] of the rotor angles; ``worst_angle`` [rad, within the first pitch] where the
+    driving torque ``P_A D_A - P_B D_B`` is least, ``worst_torque`` [N*m] that least torque (a
+    one-sided limit where it falls at a port edge), ``mean_torque`` [N*m] its mean over a
+    revolution, ``(|V_A| P_A - |V_B| P_B)/2pi``; ``load_pressure`` [Pa] the P_B it holds for. NaN
+    where it is not judged. :meth:`angles` gives a point's intervals.
+    """
+
+    fraction: FloatArray
+    worst_angle: FloatArray
+    worst_torque: FloatArray
+    mean_torque: FloatArray
+    load_pressure: FloatArray
+    #: flat intervals within the first pitch [rad]: the point's row, start and end
+    rows: NDArray[np.int64]
+    starts: FloatArray
+    ends: FloatArray
+    pitch: FloatArray
+
+    def angles(self, index: int) -> list[tuple[float, float]]:
+        """The rotor angles [rad] of point ``index`` at which the rotor cannot break away, as
+        intervals ``(from, to)`` over one revolution ``[0, 2 pi]``, each pitch's repeated; an
+        interval across the pitch's end joins the next pitch's first, and one across angle 0 is
+        given as two (one from 0, one to 2 pi)."""
+        mine = self.rows == index
+        starts, ends, pitch = self.starts[mine], self.ends[mine], float(self.pitch[index])
+        if not math.isfinite(pitch) or not starts.size:
+            return []
+        count = round(TWO_PI / pitch)
+        found: list[tuple[float, float]] = []
+        for turn in range(count):
+            for low, high in zip(starts + turn * pitch, ends + turn * pitch):
+                if found and low <= found[-1][1]:   # across a pitch's end
+                    found[-1] = (found[-1][0], float(high))
+                else:
+                    found.append((float(low), float(high)))
+        return [(low, min(high, TWO_PI)) for low, high in found]
+
+
+def _segments(layout: PistonLayouts, pitch: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """The ends ``(low, high)`` of the segments of one pitch between port-edge crossings,
+    ``(points, 5)`` each (some of zero length): the four port edges taken into the pitch, and 0."""
+    centre_B = math.pi - layout.wrap_angle_T / 2
+    edges = np.stack([-layout.wrap_angle_A / 2, layout.wrap_angle_A / 2, centre_B - layout.wrap_angle_B / 2,
+                      centre_B + layout.wrap_angle_B / 2], axis=-1)
+    cuts = np.sort(np.concatenate([np.zeros_like(pitch)[:, None], np.mod(edges, pitch[:, None])], axis=1), axis=1)
+    bounds = np.concatenate([cuts, pitch[:, None]], axis=1)
+    return bounds[:, :-1], bounds[:, 1:]
+
+
+def _torque_waves(layout: PistonLayouts, middle: FloatArray, supply_pressure: FloatArray,
+                  load_pressure: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """Amplitude R [N*m] and phase psi [rad] of ``P_A D_A - P_B D_B = R cos(phi - psi)`` on each
+    segment (``middle``: ``(points, segments)``), with the pistons facing the ports at its middle."""
+    quarter = np.stack([np.zeros_like(middle), np.full_like(middle, math.pi / 2)], axis=-1)
+    D_A, D_B = piston_displacements(layout.expanded(2), quarter, np.repeat(middle[..., None], 2, axis=-1))
+    torque = supply_pressure[:, None, None] * D_A - load_pressure[:, None, None] * D_B
+    cosine, sine = torque[..., 0], torque[..., 1]
+    return np.hypot(sine, cosine), np.arctan2(sine, cosine)
+
+
+def _filled(values: NDArray[np.bool_], valid: NDArray[np.bool_]) -> NDArray[np.bool_]:
+    """``values`` with each invalid entry replaced by the valid one before it on its row (the
+    first valid one for those before any)."""
+    positions = np.where(valid, np.arange(values.shape[1]), -1)
+    positions = np.maximum.accumulate(positions, axis=1)
+    positions = np.where(positions < 0, np.argmax(valid, axis=1)[:, None], positions)
+    return np.take_along_axis(values, positions, axis=1)
+
+
+def startability(transformer: object, swash_angle: ArrayLike, supply_pressure: ArrayLike,
+                 load_pressure: ArrayLike, static_friction_torque: ArrayLike, displacement_A: ArrayLike,
+                 displacement_B: ArrayLike) -> Startability:
+    """Where the pistons facing port A cannot break the rotor away against ``static_friction_torque``
+    T_s [N*m], at rest with ``load_pressure`` P_B [Pa] (arrays of the points, or scalars; a point
+    with a non-finite value or no piston is not judged: NaN). ``displacement_A``, ``displacement_B``
+    are Eq. 1's V_A, V_B [m^3/rev], for the mean torque."""
+    P_A = np.atleast_1d(np.asarray(supply_pressure, dtype=float))
+    if not P_A.size:
+        empty = np.zeros(0)
+        return Startability(empty, empty, empty, empty, empty, np.zeros(0, dtype=np.int64), empty, empty, empty)
+    P_B = np.broadcast_to(np.asarray(load_pressure, dtype=float), P_A.shape)
+    T_s = np.broadcast_to(np.asarray(static_friction_torque, dtype=float), P_A.shape)
+    raw = piston_layouts(transformer, np.broadcast_to(np.asarray(swash_angle, dtype=float), P_A.shape))
+    fields = (raw.pistons, raw.piston_area, raw.stroke_radius, raw.wrap_angle_A, raw.wrap_angle_B, raw.wrap_angle_T,
+              raw.swash_angle, P_A, P_B, T_s)
+    judged = np.all(np.isfinite(np.stack(fields)), axis=0) & (np.nan_to_num(raw.pistons) >= 1)
+    layout = _sane(raw, judged)
+    P_A, P_B, T_s = (np.where(judged, value, 0.0) for value in (P_A, P_B, T_s))
+    pitch = TWO_PI / layout.pistons
+    low, high = _segments(layout, pitch)
+    real = (high - low) > _SLIVER * pitch[:, None]
+    amplitude, phase = _torque_waves(layout, 0.5 * (low + high), P_A, P_B)
+    breaks = _breakpoints(low, high, real, amplitude, phase, T_s[:, None])
+    # which pieces between breakpoints cannot break away: the torque at their middle (the pistons' sum itself)
+    D_A, D_B = piston_displacements(layout.expanded(1), 0.5 * (breaks[:, 1:] + breaks[:, :-1]))
+    lengths = np.diff(breaks, axis=1)
+    present = lengths > _SLIVER * pitch[:, None]
+    blocked = _filled(P_A[:, None] * D_A - P_B[:, None] * D_B < T_s[:, None], present)
+    fraction = np.sum(np.where(present & blocked, lengths, 0.0), axis=1) / pitch
+    worst_angle, worst_torque = _least_torque(low, high, real, amplitude, phase, pitch)
+    mean = dynamics.driving_torque(np.abs(np.asarray(displacement_A, dtype=float)),
+                                   np.abs(np.asarray(displacement_B, dtype=float)), P_A, P_B)
+    rows, starts, ends = _intervals(breaks, blocked)
+    keep = judged[rows]
+
+    def only_judged(values: FloatArray) -> FloatArray:
+        return np.where(judged, values, np.nan)
+
+    return Startability(only_judged(fraction), only_judged(worst_angle), only_judged(worst_torque), only_judged(mean),
+                        only_judged(P_B), rows[keep], starts[keep], ends[keep], only_judged(pitch))
+
+
+def _sane(layout: PistonLayouts, judged: NDArray[np.bool_]) -> PistonLayouts:
+    """The layouts with a point that is not judged replaced by one piston of no stroke (so that
+    no NaN or zero count reaches the sums; its numbers are discarded)."""
+    return PistonLayouts(np.where(judged, np.nan_to_num(layout.pistons), 1.0).astype(np.int64),
+                         np.where(judged, layout.piston_area, 0.0), np.where(judged, layout.stroke_radius, 0.0),
+                         np.where(judged, layout.wrap_angle_A, 1.0), np.where(judged, layout.wrap_angle_B, 1.0),
+                         np.where(judged, layout.wrap_angle_T, 1.0), np.where(judged, layout.swash_angle, 0.0))
+
+
+def _breakpoints(low: FloatArray, high: FloatArray, real: NDArray[np.bool_], amplitude: FloatArray,
+                 phase: FloatArray, threshold: FloatArray) -> FloatArray:
+    """The sorted angles of one pitch where the breakaway can change, ``(points, 16)``: the
+    segments' ends and, inside each segment, the roots ``psi +- arccos(T_s/R)`` of ``R cos(phi - psi)
+    = T_s`` (a missing root is the pitch's end again)."""
+    with np.errstate(invalid="ignore", divide="ignore"):
+        width = np.arccos(threshold / amplitude)
+    roots = []
+    for sign in (-1.0, 1.0):
+        root = low + np.mod(phase + sign * width - low, TWO_PI)
+        inside = real & np.isfinite(root) & (root > low) & (root < high)
+        roots.append(np.where(inside, root, high[:, -1:]))
+    return np.sort(np.concatenate([low, high[:, -1:], *roots], axis=1), axis=1)
+
+
+def _least_torque(low: FloatArray, high: FloatArray, real: NDArray[np.bool_], amplitude: FloatArray,
+                  phase: FloatArray, pitch: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """The angle [rad, in the first pitch] and value [N*m] of the least driving torque: at a
+    segment's ends (the one-sided limits at a port edge) or at its wave's trough ``psi + pi``."""
+    trough = low + np.mod(phase + math.pi - low, TWO_PI)
+    candidates = np.stack([low, high, np.where((trough > low) & (trough < high), trough, low)], axis=-1)
+    values = np.where(real[..., None], amplitude[..., None] * np.cos(candidates - phase[..., None]), np.inf)
+    flat = values.reshape(values.shape[0], -1)
+    best = np.argmin(flat, axis=1)
+    angle = np.take_along_axis(candidates.reshape(flat.shape), best[:, None], axis=1)[:, 0]
+    return np.mod(angle, pitch), np.take_along_axis(flat, best[:, None], axis=1)[:, 0]
+
+
+def _intervals(breaks: FloatArray, blocked: NDArray[np.bool_]) -> tuple[NDArray[np.int64], FloatArray, FloatArray]:
+    """The runs of blocked pieces of each row, flat: (row, start, end) [rad] in the first pitch."""
+    padded = np.pad(blocked, ((0, 0), (1, 1)), constant_values=False).astype(np.int8)
+    change = np.diff(padded, axis=1)
+    start_rows, start_at = np.nonzero(change == 1)
+    _end_rows, end_at = np.nonzero(change == -1)
+    return start_rows, breaks[start_rows, start_at], breaks[start_rows, end_at]

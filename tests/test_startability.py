@@ -1,0 +1,146 @@
+"""Startability (docs/derivations.md, section 17): the rotor angles at which the pistons facing
+port A cannot break the rotor away, against a brute force written here.
+
+The reference sums the pistons itself, from the geometry alone (N pistons at phi + 2 pi i/N, each
+moving as x = R tan(gamma) cos(theta - delta), exchanging A dx/dphi with the port it faces; port A
+centred on 0, B on pi - alpha_T/2), at 400,001 rotor angles of one pitch, and applies Eq. 14's
+static balance: the rotor breaks away where P_A D_A - P_B D_B reaches T_s.
+
+Tolerances: the grid's spacing is pitch/400,000 (1e-7 of a turn of the pitch); a fraction counted
+on it is within a few spacings per interval end of the exact one, so 2e-5 absolute; the least
+torque sampled is above the exact infimum by at most its slope times a spacing (~1e-4 N*m), and
+the mean of the samples is the integral's to the grid's rectangle error (~1e-9 relative at a
+jump per edge), so 1e-6 relative.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from conftest import DEG, prototype_transformer
+from hydrocreep.model.design import Transformer
+from hydrocreep.model.geometry import displacement_scale, port_displacements
+from hydrocreep.model.startability import startability
+
+TWO_PI = 2.0 * math.pi
+GRID = 400_000
+
+
+def brute_torque(transformer: Transformer, delta: float, P_A: float, P_B: float, phi: np.ndarray) -> np.ndarray:
+    """P_A D_A(phi) - P_B D_B(phi) [N*m], the pistons summed one by one (written from the geometry)."""
+    t = transformer
+    N = int(t.piston_count)
+    area = math.pi * float(t.piston_diameter) ** 2 / 4
+    stroke = float(t.pitch_radius) * math.tan(float(t.swash_inclination))
+    wA, wB, wT = float(t.wrap_angle_A), float(t.wrap_angle_B), float(t.wrap_angle_T)
+    D_A = np.zeros_like(phi)
+    D_B = np.zeros_like(phi)
+    for i in range(N):
+        theta = phi + TWO_PI * i / N
+        rate = -area * stroke * np.sin(theta - delta)        # A dx/dphi
+        from_A = (theta + math.pi) % TWO_PI - math.pi
+        from_B = (theta - (math.pi - wT / 2) + math.pi) % TWO_PI - math.pi
+        D_A += np.where(np.abs(from_A) < wA / 2, rate, 0.0)
+        D_B -= np.where(np.abs(from_B) < wB / 2, rate, 0.0)
+    return P_A * D_A - P_B * D_B
+
+
+def judged(transformer: Transformer, delta: float, P_A: float, P_B: float, T_s: float):
+    t = transformer
+    V_A, V_B, _ = port_displacements(displacement_scale(t.piston_count, t.piston_diameter, t.pitch_radius,
+                                                        t.swash_inclination),
+                                     t.wrap_angle_A, t.wrap_angle_B, t.wrap_angle_T, delta)
+    return startability(t, delta, P_A, P_B, T_s, V_A, V_B)
+
+
+def test_the_prototype_at_10_mpa_cannot_start_at_a_third_of_its_angles() -> None:
+    """The issue's numbers, from the brute force and from the closed form: at zero load pressure
+    the pistons facing A give 13 to 57 N*m around a mean of 36.5 N*m against T_s = 30.1 N*m, and
+    cannot break the rotor away at 34 % of the angles."""
+    t = prototype_transformer()
+    pitch = TWO_PI / 9
+    phi = np.linspace(0.0, pitch, GRID + 1)[:-1]
+    torque = brute_torque(t, 30 * DEG, 10e6, 0.0, phi)
+    assert round(100 * float(np.mean(torque < 30.1))) == 34
+    assert (round(float(torque.min())), round(float(torque.max()))) == (13, 57)
+    assert round(float(torque.mean()), 1) == 36.5
+    found = judged(t, 30 * DEG, 10e6, 0.0, 30.1)
+    assert float(found.fraction[0]) == pytest.approx(float(np.mean(torque < 30.1)), abs=2e-5)
+    assert float(found.worst_torque[0]) == pytest.approx(float(torque.min()), abs=1e-3)
+    assert float(found.worst_torque[0]) <= float(torque.min())
+    assert float(found.mean_torque[0]) == pytest.approx(float(torque.mean()), abs=1e-4)
+    # the least torque is at the angle found (within the grid's spacing, modulo the pitch)
+    at = float(phi[np.argmin(torque)])
+    assert min(abs(at - float(found.worst_angle[0])), pitch - abs(at - float(found.worst_angle[0]))) < 2 * pitch / GRID
+
+
+LAYOUTS = [
+    # (changes to the prototype, swash angle [deg], P_A [Pa], P_B [Pa], T_s [N*m])
+    ({}, 30.0, 10e6, 0.0, 30.1),
+    ({}, 30.0, 10e6, 882127.8599863208, 30.1),                  # the prototype's breakaway pressure P_B0
+    ({"piston_count": 7}, 45.0, 12e6, 0.5e6, 40.0),
+    ({"piston_count": 11, "wrap_angle_A": 110 * DEG, "wrap_angle_B": 130 * DEG, "wrap_angle_T": 100 * DEG},
+     20.0, 15e6, 0.0, 25.0),                                    # lands on both sides of A
+    ({"piston_count": 9}, 60.0, 21e6, 2e6, 60.0),
+    ({}, 30.0, 30e6, 0.0, 30.1),                                # every angle breaks away
+    ({}, 30.0, 1e6, 0.0, 30.1),                                 # no angle does
+]
+
+
+@pytest.mark.parametrize(("changes", "delta", "P_A", "P_B", "T_s"), LAYOUTS)
+def test_the_angles_agree_with_the_brute_force(changes: dict, delta: float, P_A: float, P_B: float,
+                                               T_s: float) -> None:
+    t = prototype_transformer(**changes)
+    N = int(t.piston_count)
+    found = judged(t, delta * DEG, P_A, P_B, T_s)
+    pitch_grid = np.linspace(0.0, TWO_PI / N, GRID + 1)[:-1]
+    torque = brute_torque(t, delta * DEG, P_A, P_B, pitch_grid)
+    assert float(found.fraction[0]) == pytest.approx(float(np.mean(torque < T_s)), abs=2e-5)
+    phi = np.linspace(0.0, TWO_PI, N * 20_000 + 1)[:-1]     # the whole revolution, coarser
+    blocked = brute_torque(t, delta * DEG, P_A, P_B, phi) < T_s
+    inside = np.zeros_like(blocked)
+    intervals = found.angles(0)
+    for low, high in intervals:
+        assert 0.0 <= low < high <= TWO_PI
+        inside |= (phi > low) & (phi < high)
+    # the intervals are the blocked angles, up to the grid points at their ends
+    assert np.count_nonzero(inside != blocked) <= 2 * len(intervals) + 2
+    assert float(np.sum([high - low for low, high in intervals])) / TWO_PI == pytest.approx(
+        float(found.fraction[0]), abs=1e-12)
+    # each end inside the pitch pattern is a root of T = T_s or a port edge (a jump): the
+    # brute-force torque crosses T_s there within 1e-9 rad
+    for low, high in intervals:
+        for end in (low, high):
+            if end in (0.0, TWO_PI):
+                continue
+            side = brute_torque(t, delta * DEG, P_A, P_B, np.array([end - 1e-9, end + 1e-9]))
+            assert (side[0] < T_s) != (side[1] < T_s), end
+    assert float(found.worst_torque[0]) <= float(torque.min()) + 1e-9
+    assert float(found.worst_torque[0]) == pytest.approx(float(torque.min()), abs=1e-3)
+    assert len(intervals) <= 4 * N + 1
+
+
+def test_a_batch_is_bit_for_bit_each_point_alone() -> None:
+    """Points of different layouts judged together give exactly what each gives alone."""
+    points = [(prototype_transformer(**changes), delta * DEG, P_A, P_B, T_s) for changes, delta, P_A, P_B, T_s in LAYOUTS]
+    alone = [judged(*point) for point in points]
+    fields = ("piston_count", "piston_diameter", "pitch_radius", "swash_inclination", "wrap_angle_A", "wrap_angle_B",
+              "wrap_angle_T", "rotor_inertia", "fluid_volume", "static_friction_torque", "viscous_loss",
+              "mechanical_loss", "leakage_coefficient", "coulomb_friction_torque")
+    stacked = Transformer(**{name: np.array([float(getattr(p[0], name)) for p in points]) for name in fields})
+    together = judged(stacked, np.array([p[1] for p in points]), np.array([p[2] for p in points]),
+                      np.array([p[3] for p in points]), np.array([p[4] for p in points]))
+    for k, single in enumerate(alone):
+        for name in ("fraction", "worst_angle", "worst_torque", "mean_torque"):
+            assert getattr(together, name)[k] == getattr(single, name)[0], (k, name)
+        assert together.angles(k) == single.angles(0)
+
+
+def test_a_point_that_cannot_be_judged_is_nan() -> None:
+    t = prototype_transformer(piston_count=np.array([9.0, math.nan]))
+    found = startability(t, 30 * DEG, np.array([10e6, 10e6]), 0.0, 30.1, 2.3e-5, -4.6e-5)
+    assert math.isfinite(found.fraction[0]) and math.isnan(found.fraction[1])
+    assert found.angles(1) == []
