@@ -376,25 +376,28 @@ def test_a_margin_with_no_stop_below_the_breakaway_limit_is_limited_by_breakaway
 
 def test_a_margin_limited_by_breakaway_is_gated_by_its_own_key(tmp_path: Path) -> None:
     """configs/flywheel-overdamped.yaml: its margins at nonlinear fidelity are breakaway limits
-    (1.24 at 10 MPa, 7.02 at 20.7 MPa: a_A P_A (1 - C_f)/2pi/(T_s - T_c), T_c of Eq. 4), below its
-    min_margin 1.5. They are no creep margins, so min_margin passes them; min_breakaway_margin
-    1.3 fails the two at 10 MPa with rule low-breakaway-margin, and the gate line says so."""
+    (1.24 at 10 MPa, 7.02 at 20.7 MPa: a_A P_A (1 - C_f)/2pi/(T_s - T_c), T_c of Eq. 4), the first
+    two below its min_margin 1.5. They are no creep margins, so min_margin does not fail them (the
+    10 MPa points fail cannot-start only: their pistons cannot break the rotor away at a third of
+    the angles); min_breakaway_margin 1.3 fails them with rule low-breakaway-margin, and the gate
+    line says so."""
     spec = (CONFIGS / "flywheel-overdamped.yaml").read_text()
-    passing = runner.invoke(app, ["judge", str(CONFIGS / "flywheel-overdamped.yaml"), "--fidelity", "nonlinear",
-                                  "-f", "json"])
-    assert passing.exit_code == 0, passing.output
-    points = json.loads(passing.stdout)["points"]
+
+    def judged(path: Path, output: str) -> str:
+        return runner.invoke(app, ["judge", str(path), "--fidelity", "nonlinear", "-f", output],
+                             env={"COLUMNS": "200"}).stdout
+
+    points = json.loads(judged(CONFIGS / "flywheel-overdamped.yaml", "json"))["points"]
     assert [p["margin_limited_by"] for p in points] == ["breakaway"] * 3
-    assert all(p["margin"] < 1.5 and p["passed"] for p in points[:2])
+    assert all(p["margin"] < 1.5 for p in points[:2]) and points[2]["passed"]
+    junit = judged(CONFIGS / "flywheel-overdamped.yaml", "junit")
+    assert junit.count('type="cannot-start"') == 2 and 'type="low-margin"' not in junit
     strict = tmp_path / "strict.yaml"
     strict.write_text(spec.replace("  min_margin: 1.5", "  min_margin: 1.5\n  min_breakaway_margin: 1.3"))
-    failing = runner.invoke(app, ["judge", str(strict), "--fidelity", "nonlinear", "-f", "json"])
-    assert failing.exit_code == 1, failing.output
-    judged = json.loads(failing.stdout)["points"]
-    assert [p["passed"] for p in judged] == [False, False, True]
-    assert all(p["min_breakaway_margin"] == 1.3 for p in judged)
-    junit = runner.invoke(app, ["judge", str(strict), "--fidelity", "nonlinear", "-f", "junit"]).stdout
+    judged_strict = json.loads(judged(strict, "json"))["points"]
+    assert [p["passed"] for p in judged_strict] == [False, False, True]
+    assert all(p["min_breakaway_margin"] == 1.3 for p in judged_strict)
+    junit = judged(strict, "junit")
     assert junit.count('type="low-breakaway-margin"') == 2 and 'type="low-margin"' not in junit
-    text = runner.invoke(app, ["judge", str(strict), "--fidelity", "nonlinear"], env={"COLUMNS": "200"}).stdout
     assert ("gate: stable with margin >= 1.5 and breakaway margin >= 1.3 (nonlinear); below it: "
-            "low-flow (breakaway margin), test-26 (breakaway margin)") in text
+            "low-flow (breakaway margin), test-26 (breakaway margin)") in judged(strict, "text")

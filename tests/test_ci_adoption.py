@@ -18,7 +18,9 @@ from conftest import CONFIGS, REPO, validate_sarif
 from hydrocreep.cli.app import app
 
 runner = CliRunner()
-PROTOTYPE = (CONFIGS / "prototype.yaml").read_text()
+#: The prototype at a swash angle of 45 deg, where its pistons break the rotor away at every rotor
+#: angle (at 30 deg they cannot at a third of them): its low-flow point creeps, rated passes.
+PROTOTYPE = (CONFIGS / "prototype.yaml").read_text().replace("swash_angle: 30 deg", "swash_angle: 45 deg")
 
 
 def invoke(*arguments: str, env: dict[str, str] | None = None):
@@ -118,7 +120,7 @@ def test_no_line_under_actions_starts_a_command_unless_it_is_ours(hostile: Path)
     assert toolkit_unescape(properties["title"]) == "::error file=x::pwned / 50%\r\n::add-mask::a,b:c: creep"
     # the message escapes %, CR and LF only (escapeData): ':' stays as written
     message = error.split("::", 2)[2]
-    assert "(-22.2 %25)" in message and "; to pass: lower" in message
+    assert "(-19.5 %25)" in message and "; to pass: lower" in message
 
 
 @pytest.mark.parametrize("output_format", ["text", "json", "sarif", "junit", "gitlab", "markdown"])
@@ -306,7 +308,7 @@ def test_the_spec_schema_accepts_waivers() -> None:
 
 def test_exit_zero_reports_but_never_fails(tmp_path: Path) -> None:
     result = invoke(str(CONFIGS / "prototype.yaml"), "--exit-zero")
-    assert result.exit_code == 0 and "1 failed" in result.stdout and "FAIL" in result.stdout
+    assert result.exit_code == 0 and "2 failed" in result.stdout and "FAIL" in result.stdout
     document = json.loads(invoke(str(CONFIGS / "prototype.yaml"), "--exit-zero", "-f", "json").stdout)
     assert document["exit_code"] == 0 and document["passed"] is False
     (tmp_path / "bad.yaml").write_text("name: [\n")
@@ -373,8 +375,8 @@ def test_new_failures_fixed_ones_and_absent_points(baselined: tuple[Path, Path])
     spec, old = baselined
     # low-flow fixed, rated gone, a new creeping point
     spec.write_text(PROTOTYPE.replace("load_flow: 26 L/min", "load_flow: 40 L/min").replace(
-        "  - {name: rated,    swash_angle: 30 deg, supply_pressure: 100 bar, load_flow: 40 L/min}",
-        "  - {name: slow, swash_angle: 30 deg, supply_pressure: 10 MPa, load_flow: 20 L/min}"))
+        "  - {name: rated,    swash_angle: 45 deg, supply_pressure: 100 bar, load_flow: 40 L/min}",
+        "  - {name: slow, swash_angle: 45 deg, supply_pressure: 10 MPa, load_flow: 20 L/min}"))
     result = invoke("d", "--baseline", str(old), "-f", "json")
     assert result.exit_code == 1
     document = json.loads(result.stdout)
@@ -389,8 +391,8 @@ def test_new_failures_fixed_ones_and_absent_points(baselined: tuple[Path, Path])
     markdown = invoke("d", "--baseline", str(old), "-f", "markdown").stdout
     assert "## hydrocreep judge against the baseline: failed" in markdown
     assert "| BIT swash-plate-rotating prototype | slow | new | – |" in markdown and "❌ fails |" in markdown
-    assert "| BIT swash-plate-rotating prototype | low-flow | updated | 0.838 | 1.29 |" in markdown
-    assert "| BIT swash-plate-rotating prototype | rated | absent | 1.29 |" in markdown
+    assert "| BIT swash-plate-rotating prototype | low-flow | updated | 0.871 | 1.33 |" in markdown
+    assert "| BIT swash-plate-rotating prototype | rated | absent | 1.33 |" in markdown
 
 
 def test_markdown_without_a_baseline_is_the_full_table() -> None:
@@ -532,7 +534,7 @@ def test_pre_commit_judges_the_specs_that_extend_a_staged_base(tmp_path: Path) -
     base.write_text("partial: true\n" + PROTOTYPE.split("operating_points:")[0] + "gate:\n  min_margin: 1.1\n")
     (repository / "designs" / "fast.yaml").write_text(
         "extends: base/machine.yaml\nname: fast\noperating_points:\n"
-        "  - {name: rated, swash_angle: 30 deg, supply_pressure: 100 bar, load_flow: 40 L/min}\n")
+        "  - {name: rated, swash_angle: 45 deg, supply_pressure: 100 bar, load_flow: 40 L/min}\n")
     local = {"id": hook["id"], "name": hook["name"], "entry": hook["entry"], "language": "system",
              "types": hook["types"], "files": hook["files"], "require_serial": hook["require_serial"]}
     (repository / ".pre-commit-config.yaml").write_text(yaml.safe_dump({"repos": [{"repo": "local", "hooks": [local]}]}))
@@ -554,7 +556,7 @@ def test_pre_commit_judges_the_specs_that_extend_a_staged_base(tmp_path: Path) -
     assert passed.returncode == 0, passed.stdout + passed.stderr
     assert "1 design(s), 1 point(s): 1 passed" in passed.stdout
     # a static friction the supply cannot overcome, staged in the base alone: fast.yaml fails
-    base.write_text(base.read_text().replace("static_friction_torque: 30.1 N*m", "static_friction_torque: 40 N*m"))
+    base.write_text(base.read_text().replace("static_friction_torque: 30.1 N*m", "static_friction_torque: 60 N*m"))
     _git(repository, "add", "designs/base/machine.yaml")
     failed = run_hook()
     assert failed.returncode == 1, failed.stdout + failed.stderr

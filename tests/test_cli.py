@@ -35,11 +35,18 @@ def test_folder_with_a_creeping_design_exits_1() -> None:
     assert result.exit_code == 1, result.output
     assert "creeps" in result.stdout and "FAIL" in result.stdout
     assert "\x1b[" not in result.stdout  # no colour codes when not a terminal
-    assert "4 design(s), 11 point(s): 5 passed, 6 failed" in result.stdout
+    # at 10 MPa none of the shipped 9-piston designs can break away at every rotor angle
+    assert "4 design(s), 11 point(s): 1 passed, 10 failed (4 creeps, 1 no-breakaway, 4 cannot start)" in result.stdout
 
 
-def test_overdamped_design_passes() -> None:
+def test_overdamped_design_passes_where_its_pistons_can_start_it() -> None:
+    """configs/flywheel-overdamped.yaml cannot creep, but at 10 MPa its pistons cannot break the
+    rotor away at a third of the angles (its 20.7 MPa point can); the same design at 25 MPa
+    (tests/examples/positive/overdamped.yaml) passes."""
     result = runner.invoke(app, ["judge", str(CONFIGS / "flywheel-overdamped.yaml")])
+    assert result.exit_code == 1, result.output
+    assert "1 passed, 2 failed (2 cannot start)" in result.stdout
+    result = runner.invoke(app, ["judge", str(CONFIGS.parent / "tests" / "examples" / "positive" / "overdamped.yaml")])
     assert result.exit_code == 0, result.output
 
 
@@ -57,7 +64,8 @@ def test_json_document_has_the_keys_in_si() -> None:
     assert low["load_flow"] == pytest.approx(26 / 60000, rel=1e-15)  # SI: m^3/s
     assert low["margin"] < 1
     overdamped = by_name[("Flywheel, overdamped variant", "test-26")]
-    assert overdamped["margin"] is None and overdamped["verdict"] == "stable" and overdamped["passed"] is True
+    assert overdamped["margin"] is None and overdamped["verdict"] == "stable" and overdamped["passed"] is False
+    assert overdamped["startability"]["fraction_no_breakaway"] > 0.3   # it cannot start at a third of the angles
     no_start = by_name[("Light-rotor variant", "low-supply")]
     assert no_start["verdict"] == "no-breakaway" and no_start["creep_index"] is None
     assert math.isfinite(no_start["damping_ratio"])
@@ -67,10 +75,13 @@ def test_min_margin_overrides_the_spec_gate() -> None:
     spec = str(CONFIGS / "light-rotor.yaml")
     _, document, _ = judge_json(spec)
     high = next(p for p in document["points"] if p["point"] == "high-flow")
-    assert high["passed"] and 1.1 < high["margin"] < 1.2
+    assert high["min_margin"] == 1.0 and 1.1 < high["margin"] < 1.2
+    assert "below it: high-flow" not in runner.invoke(app, ["judge", spec], env={"COLUMNS": "200"}).stdout
     _, document, _ = judge_json(spec, "--min-margin", "1.2")
     high = next(p for p in document["points"] if p["point"] == "high-flow")
     assert not high["passed"] and high["min_margin"] == 1.2
+    text = runner.invoke(app, ["judge", spec, "--min-margin", "1.2"], env={"COLUMNS": "200"}).stdout
+    assert "gate: stable with margin >= 1.2 (linear); below it: high-flow (margin)" in text
 
 
 def test_invalid_file_is_reported_last_and_the_others_are_still_judged(tmp_path: Path) -> None:

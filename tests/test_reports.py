@@ -35,7 +35,7 @@ def test_github_annotations_point_at_the_operating_point_lines(tmp_path: Path) -
     assert result.exit_code == 1
     commands = [line for line in result.stdout.splitlines() if line.startswith("::error ")]
     lines = (CONFIGS / "light-rotor.yaml").read_text().splitlines()
-    assert len(commands) == 3
+    assert len(commands) == 4   # high-flow: stable, but it cannot start at 16.9 % of its rotor angles
     for command in commands:
         properties = dict(part.split("=", 1) for part in command[len("::error "):].split("::", 1)[0].split(","))
         assert properties["file"].endswith("configs/light-rotor.yaml")
@@ -51,9 +51,9 @@ def test_junit_has_one_case_per_point_and_failures_with_verdicts() -> None:
     root = ET.fromstring(result.stdout)
     cases = root.findall(".//testcase")
     assert [case.get("name") for case in cases] == ["test-26", "test-40", "high-flow", "low-supply"]
-    assert root.get("tests") == "4" and root.get("failures") == "3"
+    assert root.get("tests") == "4" and root.get("failures") == "4"
     kinds = [case.find("failure").get("type") if case.find("failure") is not None else None for case in cases]
-    assert kinds == ["creeps", "creeps", None, "no-breakaway"]
+    assert kinds == ["creeps", "creeps", "cannot-start", "no-breakaway"]
 
 
 def test_junit_numbers_are_those_of_the_json_report() -> None:
@@ -91,10 +91,10 @@ def test_sarif_structure_and_rule_ids() -> None:
     assert document["version"] == "2.1.0"
     run = document["runs"][0]
     rules = [rule["id"] for rule in run["tool"]["driver"]["rules"]]
-    assert rules == ["creep", "low-margin", "low-breakaway-margin", "no-breakaway", "unstable", "invalid-friction",
-                     "creep-probability", "step-down", "invalid-spec", "unused-waiver"]
+    assert rules == ["creep", "low-margin", "low-breakaway-margin", "no-breakaway", "cannot-start", "unstable",
+                     "invalid-friction", "creep-probability", "step-down", "invalid-spec", "unused-waiver"]
     results = run["results"]
-    assert [r["ruleId"] for r in results] == ["creep", "creep", "no-breakaway"]
+    assert [r["ruleId"] for r in results] == ["creep", "creep", "cannot-start", "no-breakaway"]
     for result in results:
         assert rules[result["ruleIndex"]] == result["ruleId"]
         assert result["locations"][0]["physicalLocation"]["region"]["startLine"] >= 1
@@ -109,7 +109,7 @@ def test_sarif_fingerprints_do_not_depend_on_lines(tmp_path: Path) -> None:
     assert [r["partialFingerprints"] for r in before] == [r["partialFingerprints"] for r in after]
     lines = lambda results: [r["locations"][0]["physicalLocation"]["region"]["startLine"] for r in results]  # noqa: E731
     assert [line + 2 for line in lines(before)] == lines(after)
-    assert len({r["partialFingerprints"]["hydrocreep/v1"] for r in before}) == 3
+    assert len({r["partialFingerprints"]["hydrocreep/v1"] for r in before}) == 4
 
 
 def test_sarif_low_margin_and_invalid_spec(tmp_path: Path) -> None:
@@ -121,7 +121,7 @@ def test_sarif_low_margin_and_invalid_spec(tmp_path: Path) -> None:
 
 def test_gitlab_code_quality_entries() -> None:
     issues = json.loads(invoke(LIGHT, "--format", "gitlab").stdout)
-    assert len(issues) == 3
+    assert len(issues) == 4
     for issue in issues:
         assert set(issue) == {"description", "check_name", "fingerprint", "severity", "location"}
         assert issue["location"]["path"].endswith("light-rotor.yaml") and issue["location"]["lines"]["begin"] > 1
@@ -152,8 +152,9 @@ def test_colour_modes() -> None:
 
 def test_quiet_prints_only_failures() -> None:
     quiet = invoke(str(CONFIGS), "-q", "--exclude", "prototype-tolerances.yaml").stdout
-    assert "high-flow" not in quiet and "rated" not in quiet and "Flywheel" not in quiet
-    assert "test-26" in quiet and "low-flow" in quiet
+    # the one point that passes (the flywheel's at 20.7 MPa) is left out; those that cannot start are shown
+    assert "high-pressure" not in quiet
+    assert "test-26" in quiet and "low-flow" in quiet and "high-flow" in quiet and "rated" in quiet
     assert quiet.strip().splitlines()[-1].startswith("3 design(s), 9 point(s)")
-    passing = invoke(str(CONFIGS / "flywheel-overdamped.yaml"), "-q")
+    passing = invoke(str(CONFIGS.parent / "tests" / "examples" / "positive" / "overdamped.yaml"), "-q")
     assert passing.exit_code == 0 and passing.stdout.strip().count("\n") == 0

@@ -144,3 +144,77 @@ def test_a_point_that_cannot_be_judged_is_nan() -> None:
     found = startability(t, 30 * DEG, np.array([10e6, 10e6]), 0.0, 30.1, 2.3e-5, -4.6e-5)
     assert math.isfinite(found.fraction[0]) and math.isnan(found.fraction[1])
     assert found.angles(1) == []
+
+
+def test_judge_fails_the_prototypes_rated_point_with_cannot_start() -> None:
+    """configs/prototype.yaml: the rated point (40 L/min, margin 1.29 >= 1.1) passed the default
+    gate; at 10 MPa its pistons cannot break the rotor away at 34.5 % of the angles even at zero
+    load pressure, so it now fails with rule cannot-start (exit 1 stays exit 1)."""
+    import json
+
+    from typer.testing import CliRunner
+
+    from conftest import CONFIGS
+    from hydrocreep.cli.app import app
+
+    runner = CliRunner()
+    result = runner.invoke(app, ["judge", str(CONFIGS / "prototype.yaml"), "-f", "json"])
+    assert result.exit_code == 1, result.output
+    rated = next(p for p in json.loads(result.stdout)["points"] if p["point"] == "rated")
+    assert rated["verdict"] == "stable" and rated["margin"] > 1.1 and rated["passed"] is False
+    start = rated["startability"]
+    t = prototype_transformer()
+    phi = np.linspace(0.0, TWO_PI / 9, GRID + 1)[:-1]
+    torque = brute_torque(t, 30 * DEG, 10e6, 0.0, phi)
+    assert start["fraction_no_breakaway"] == pytest.approx(float(np.mean(torque < 30.1)), abs=2e-5)
+    assert start["worst_torque"] == pytest.approx(float(torque.min()), abs=1e-3)
+    assert len(start["angles"]) == 9 and start["at_breakaway_pressure"]["fraction_no_breakaway"] > 0.45
+    sarif = json.loads(runner.invoke(app, ["judge", str(CONFIGS / "prototype.yaml"), "-f", "sarif"]).stdout)
+    rules = {r["message"]["text"].split(":")[0]: r["ruleId"] for r in sarif["runs"][0]["results"]}
+    assert sorted(rules.values()) == ["cannot-start", "creep"]
+
+
+def test_the_piston_engine_stalls_inside_the_reported_angles() -> None:
+    """The discrete-piston simulation of the rated point (hydrocreep simulate --model piston, the
+    engine itself) stops at 95 ms and never restarts: the rotor angle where its load pressure
+    reached 0 at rest lies inside the angles judge reports."""
+    import json
+
+    from typer.testing import CliRunner
+
+    from conftest import CONFIGS
+    from hydrocreep.cli.app import app
+    from hydrocreep.engines.exact import SlideSystem
+    from hydrocreep.engines.numerical import piston_layout, simulate_numerically
+    from hydrocreep.specfile.loader import load_spec
+    from hydrocreep.studies.sweep import solver_inputs
+
+    spec = load_spec(CONFIGS / "prototype.yaml").spec
+    transformer, fluid, conditions = solver_inputs(spec, 1)
+    system = SlideSystem.from_design(transformer, fluid, conditions)
+    result = simulate_numerically(system, 0.5, layout=piston_layout(transformer, float(conditions.swash_angle)),
+                                  cavitation="cavity")   # as simulate: angle 0, the averaged start state
+    assert result.stop_times and not result.restart_times and result.stalled is not None
+    stalled_at = result.stalled[1] % TWO_PI
+    assert math.degrees(stalled_at) == pytest.approx(136.1, abs=0.05)
+    document = json.loads(CliRunner().invoke(app, ["judge", str(CONFIGS / "prototype.yaml"), "-f", "json"]).stdout)
+    angles = document["points"][1]["startability"]["angles"]
+    assert any(low < stalled_at < high for low, high in angles)
+
+
+@pytest.mark.slow
+def test_the_piston_fidelity_agrees() -> None:
+    """``judge --fidelity piston`` fails the rated point too, and the simulation of its start-up
+    from angle 0 stalls inside the angles reported."""
+    import json
+
+    from typer.testing import CliRunner
+
+    from conftest import CONFIGS
+    from hydrocreep.cli.app import app
+
+    runner = CliRunner()
+    result = runner.invoke(app, ["judge", str(CONFIGS / "prototype.yaml"), "-f", "json", "--fidelity", "piston"])
+    assert result.exit_code == 1
+    rated = json.loads(result.stdout)["points"][1]
+    assert rated["passed"] is False and rated["startability"]["fraction_no_breakaway"] > 0.3

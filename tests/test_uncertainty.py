@@ -313,7 +313,11 @@ def test_judge_gates_the_creep_probability() -> None:
     assert rated["passed"] is False
     loose = runner.invoke(app, ["judge", str(TOLERANCED), "-f", "json", "--max-creep-probability", "0.5"])
     rated = next(p for p in json.loads(loose.stdout)["points"] if p["point"] == "rated")
-    assert rated["passed"] is True
+    assert rated["failing_units_interval"][1] <= rated["max_creep_probability"] == 0.5
+    # it now fails only because its pistons cannot break the rotor away at a third of its angles
+    sarif = json.loads(runner.invoke(app, ["judge", str(TOLERANCED), "-f", "sarif", "--max-creep-probability",
+                                           "0.5"]).stdout)
+    assert {r["ruleId"] for r in sarif["runs"][0]["results"]} == {"creep", "cannot-start"}
 
 
 def test_a_spec_without_tolerances_says_so() -> None:

@@ -30,6 +30,7 @@ from hydrocreep.gate.rules import margins_passed, verdict_passed
 from hydrocreep.model.assessment import CreepAssessment, Verdict, assess
 from hydrocreep.model.design import Fluid, OperatingConditions, Transformer, point_of, rows_of
 from hydrocreep.model.modes import Fidelity, mode
+from hydrocreep.model.startability import Startability
 from hydrocreep.specfile.loader import STDIN, LoadedSpec, PartialSpec, load_spec
 from hydrocreep.specfile.models import DesignSpec
 from hydrocreep.specfile.problems import SpecError, SpecProblem
@@ -79,6 +80,11 @@ class DesignJudgement:
     #: start-up; docs/derivations.md section 12)
     min_breakaway_margin: float = 1.0
     breakaway_margins: np.ndarray | None = None
+    #: each point's startability (:mod:`hydrocreep.model.startability`): the rotor angles at which
+    #: the pistons facing port A cannot break the rotor away at zero load pressure (a point with
+    #: any fails ``cannot-start``), and at its breakaway pressure P_B0 (NaN where P_B0 <= 0)
+    startability: Startability | None = None
+    startability_at_breakaway: Startability | None = None
     #: with the piston fidelity, each point's (angle ranges [rad], fraction of a pitch) at which
     #: the rotor cannot break away
     no_breakaway_angles: list[tuple[tuple[tuple[float, float], ...], float]] = field(default_factory=list)
@@ -170,6 +176,11 @@ class DesignJudgement:
     def breakaway_margin_of(self, index: int) -> float:
         """The point's breakaway margin at the gating fidelity (NaN without a start-up)."""
         return math.nan if self.breakaway_margins is None else float(self.breakaway_margins[index])
+
+    def starts_everywhere(self, index: int) -> bool:
+        """Whether the rotor breaks away at every rotor angle at zero load pressure (True where
+        not judged): the ``cannot-start`` rule's gate."""
+        return self.startability is None or not float(self.startability.fraction[index]) > 0.0
 
     def verdict_of(self, index: int) -> Verdict:
         """The point's verdict at the fidelity the gate used."""
@@ -441,6 +452,8 @@ def judge_specs(
         breakaway = np.array([j.breakaway_margin for j in engine], dtype=float)
         passed = margins_passed(np.array([j.verdict for j in engine], dtype=object), margins[fidelity],
                                 [j.limited_by for j in engine], breakaway, gate_per_point, breakaway_gates)
+    starting, at_breakaway = _startability(assessment, transformer, conditions)
+    passed = passed & ~(starting.fraction > 0.0)
     floor, step_gates, ramp = _step_down(loaded, counts, assessment, transformer, fluid, conditions,
                                          fidelity == "nonlinear")
     judgements = []
@@ -451,6 +464,8 @@ def judge_specs(
         judgements.append(DesignJudgement(
             item, assessment[part], float(gate), passed[part] & within, step_down=floor[part], step_down_gate=step_gate,
             min_breakaway_margin=float(item.spec.gate.min_breakaway_margin), breakaway_margins=breakaway[part],
+            startability=starting.part(start, start + count),
+            startability_at_breakaway=at_breakaway.part(start, start + count),
             ramp_down=ramp[part], fidelity=fidelity,
             verdicts={name: values[part] for name, values in verdicts.items()}, worst_angles=worst_angles[part],
             margins={name: values[part] for name, values in margins.items()},
@@ -465,6 +480,20 @@ def judge_specs(
     if not probability:
         return judgements
     return [_probability_gate(design, max_creep_probability, map_chunks) for design in judgements]
+
+
+def _startability(assessment: CreepAssessment, transformer: Transformer,
+                  conditions: OperatingConditions) -> tuple[Startability, Startability]:
+    """Every point's startability at zero load pressure and at its breakaway pressure P_B0 of
+    Eq. 14 (not judged where P_B0 <= 0: the averaged model does not start it)."""
+    from hydrocreep.model.startability import startability
+
+    P_B0 = np.asarray(assessment.breakaway_pressure_B, dtype=float)
+    common = (transformer, conditions.swash_angle, conditions.supply_pressure)
+    torque = transformer.static_friction_torque
+    V_A, V_B = assessment.displacement_A, assessment.displacement_B
+    return (startability(*common, 0.0, torque, V_A, V_B),
+            startability(*common, np.where(P_B0 > 0.0, P_B0, np.nan), torque, V_A, V_B))
 
 
 def _breakaway_margins(assessment: CreepAssessment, transformer: Transformer,

@@ -17,8 +17,8 @@ DesignJudgement = Any
 __all__ = ["RULE_IDS", "failure_rule_id", "margins_passed", "verdict_passed"]
 
 #: Every rule id, in the reports' order.
-RULE_IDS = ("creep", "low-margin", "low-breakaway-margin", "no-breakaway", "unstable", "invalid-friction", "creep-probability",
-            "step-down", "invalid-spec", "unused-waiver")
+RULE_IDS = ("creep", "low-margin", "low-breakaway-margin", "no-breakaway", "cannot-start", "unstable", "invalid-friction",
+            "creep-probability", "step-down", "invalid-spec", "unused-waiver")
 
 _RULE_OF_VERDICT = {
     Verdict.CREEPS: "creep",
@@ -62,7 +62,7 @@ def verdict_passed(design: DesignJudgement, index: int) -> bool:
     """Whether the point passes all but the creep-probability and step-down gates: stable, with
     the gating fidelity's creep margin at least ``min_margin`` and its breakaway margin at least
     ``min_breakaway_margin``."""
-    other_gates = design.probability_passed(index) and design.step_down_passed(index)
+    other_gates = design.probability_passed(index) and design.step_down_passed(index) and design.starts_everywhere(index)
     return bool(design.passed[index]) or (not other_gates and (
         design.verdict_of(index) is Verdict.STABLE and _creep_margin_ok(design, index)
         and _breakaway_margin_ok(design, index)))
@@ -70,10 +70,12 @@ def verdict_passed(design: DesignJudgement, index: int) -> bool:
 
 def failure_rule_id(design: DesignJudgement, index: int) -> str:
     """The rule a failing point breaks: its verdict's, ``low-margin`` (the creep margin),
-    ``low-breakaway-margin``, or, where only those gates fail, ``creep-probability`` (first) or
-    ``step-down``."""
+    ``low-breakaway-margin``, or, where only those gates fail, ``creep-probability``, ``step-down``
+    or ``cannot-start``, the first that fails (the message says each)."""
     if verdict_passed(design, index):
-        return "creep-probability" if not design.probability_passed(index) else "step-down"
+        if not design.probability_passed(index):
+            return "creep-probability"
+        return "step-down" if not design.step_down_passed(index) else "cannot-start"
     if Verdict(design.verdict_of(index)) in _RULE_OF_VERDICT:
         return _RULE_OF_VERDICT[Verdict(design.verdict_of(index))]
     return "low-margin" if not _creep_margin_ok(design, index) else "low-breakaway-margin"

@@ -45,7 +45,8 @@ class Startability:
     ``fraction`` [-] of the rotor angles; ``worst_angle`` [rad, within the first pitch] where the
     driving torque ``P_A D_A - P_B D_B`` is least, ``worst_torque`` [N*m] that least torque (a
     one-sided limit where it falls at a port edge), ``mean_torque`` [N*m] its mean over a
-    revolution, ``(|V_A| P_A - |V_B| P_B)/2pi``; ``load_pressure`` [Pa] the P_B it holds for. NaN
+    revolution, ``(|V_A| P_A - |V_B| P_B)/2pi``; ``load_pressure`` [Pa] the P_B and
+    ``static_friction_torque`` [N*m] the T_s it holds for. NaN
     where it is not judged. :meth:`angles` gives a point's intervals.
     """
 
@@ -54,30 +55,36 @@ class Startability:
     worst_torque: FloatArray
     mean_torque: FloatArray
     load_pressure: FloatArray
+    static_friction_torque: FloatArray
     #: flat intervals within the first pitch [rad]: the point's row, start and end
     rows: NDArray[np.int64]
     starts: FloatArray
     ends: FloatArray
     pitch: FloatArray
 
+    def part(self, start: int, stop: int) -> Startability:
+        """The points ``start`` to ``stop - 1``, numbered from 0."""
+        mine = (self.rows >= start) & (self.rows < stop)
+        return Startability(self.fraction[start:stop], self.worst_angle[start:stop], self.worst_torque[start:stop],
+                            self.mean_torque[start:stop], self.load_pressure[start:stop],
+                            self.static_friction_torque[start:stop], self.rows[mine] - start,
+                            self.starts[mine], self.ends[mine], self.pitch[start:stop])
+
     def angles(self, index: int) -> list[tuple[float, float]]:
         """The rotor angles [rad] of point ``index`` at which the rotor cannot break away, as
         intervals ``(from, to)`` over one revolution ``[0, 2 pi]``, each pitch's repeated; an
         interval across the pitch's end joins the next pitch's first, and one across angle 0 is
         given as two (one from 0, one to 2 pi)."""
-        mine = self.rows == index
-        starts, ends, pitch = self.starts[mine], self.ends[mine], float(self.pitch[index])
+        first, last = np.searchsorted(self.rows, [index, index + 1])   # the rows are in order
+        starts, ends, pitch = self.starts[first:last], self.ends[first:last], float(self.pitch[index])
         if not math.isfinite(pitch) or not starts.size:
             return []
-        count = round(TWO_PI / pitch)
-        found: list[tuple[float, float]] = []
-        for turn in range(count):
-            for low, high in zip(starts + turn * pitch, ends + turn * pitch):
-                if found and low <= found[-1][1]:   # across a pitch's end
-                    found[-1] = (found[-1][0], float(high))
-                else:
-                    found.append((float(low), float(high)))
-        return [(low, min(high, TWO_PI)) for low, high in found]
+        turns = np.arange(round(TWO_PI / pitch))[:, None] * pitch
+        lows, highs = (starts[None, :] + turns).ravel(), (ends[None, :] + turns).ravel()
+        opens = np.concatenate([[True], lows[1:] > highs[:-1]])   # an interval not joined to the one before
+        firsts = np.flatnonzero(opens)
+        merged_highs = np.minimum(np.maximum.reduceat(highs, firsts), TWO_PI)
+        return list(zip(lows[firsts].tolist(), merged_highs.tolist()))
 
 
 def _segments(layout: PistonLayouts, pitch: FloatArray) -> tuple[FloatArray, FloatArray]:
@@ -96,7 +103,7 @@ def _torque_waves(layout: PistonLayouts, middle: FloatArray, supply_pressure: Fl
     """Amplitude R [N*m] and phase psi [rad] of ``P_A D_A - P_B D_B = R cos(phi - psi)`` on each
     segment (``middle``: ``(points, segments)``), with the pistons facing the ports at its middle."""
     quarter = np.stack([np.zeros_like(middle), np.full_like(middle, math.pi / 2)], axis=-1)
-    D_A, D_B = piston_displacements(layout.expanded(2), quarter, np.repeat(middle[..., None], 2, axis=-1))
+    D_A, D_B = piston_displacements(layout.expanded(2), quarter, middle[..., None])
     torque = supply_pressure[:, None, None] * D_A - load_pressure[:, None, None] * D_B
     cosine, sine = torque[..., 0], torque[..., 1]
     return np.hypot(sine, cosine), np.arctan2(sine, cosine)
@@ -121,7 +128,7 @@ def startability(transformer: object, swash_angle: ArrayLike, supply_pressure: A
     P_A = np.atleast_1d(np.asarray(supply_pressure, dtype=float))
     if not P_A.size:
         empty = np.zeros(0)
-        return Startability(empty, empty, empty, empty, empty, np.zeros(0, dtype=np.int64), empty, empty, empty)
+        return Startability(empty, empty, empty, empty, empty, empty, np.zeros(0, dtype=np.int64), empty, empty, empty)
     P_B = np.broadcast_to(np.asarray(load_pressure, dtype=float), P_A.shape)
     T_s = np.broadcast_to(np.asarray(static_friction_torque, dtype=float), P_A.shape)
     raw = piston_layouts(transformer, np.broadcast_to(np.asarray(swash_angle, dtype=float), P_A.shape))
@@ -151,7 +158,7 @@ def startability(transformer: object, swash_angle: ArrayLike, supply_pressure: A
         return np.where(judged, values, np.nan)
 
     return Startability(only_judged(fraction), only_judged(worst_angle), only_judged(worst_torque), only_judged(mean),
-                        only_judged(P_B), rows[keep], starts[keep], ends[keep], only_judged(pitch))
+                        only_judged(P_B), only_judged(T_s), rows[keep], starts[keep], ends[keep], only_judged(pitch))
 
 
 def _sane(layout: PistonLayouts, judged: NDArray[np.bool_]) -> PistonLayouts:

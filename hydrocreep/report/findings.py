@@ -32,6 +32,8 @@ __all__ = [
     "notes",
     "point_message",
     "probability_text",
+    "startability_lines",
+    "startability_text",
     "step_down_text",
 ]
 
@@ -52,6 +54,9 @@ RULES: dict[str, Rule] = {
              "it creep, but the breakaway margin (the factor by which T_s - T_c may grow before the rotor cannot "
              "break away at all) is below the gate's min_breakaway_margin."),
         Rule("no-breakaway", "No breakaway", "The supply torque |V_A| P_A / 2pi cannot overcome the static friction T_s."),
+        Rule("cannot-start", "Cannot start", "At some rotor angles the pistons facing port A cannot break the "
+             "rotor away against T_s even at zero load pressure (the torque of the discrete pistons, Eq. 14): a rotor "
+             "that comes to rest there never restarts."),
         Rule("unstable", "Unstable", "The damping ratio zeta is not positive: no stable running at all."),
         Rule("invalid-friction", "Invalid friction data", "The Coulomb torque at breakaway is at least the static friction torque."),
         Rule("creep-probability", "Creep probability", "Too many of the units built to the spec's tolerances "
@@ -200,6 +205,38 @@ def fidelity_findings(design: DesignJudgement, index: int) -> list[str]:
     return found
 
 
+def _pitch_text(pitch: float) -> str:
+    return f"{math.degrees(pitch):.4g} deg"
+
+
+def startability_text(design: DesignJudgement, index: int) -> str:
+    """Why a point fails ``cannot-start``: the share of the rotor angles, the pistons' torque and
+    where, in degrees within the first piston pitch."""
+    found = design.startability
+    assert found is not None   # judged at every point
+    T_s = float(found.static_friction_torque[index])
+    pitch = float(found.pitch[index])
+    first = [(low, high) for low, high in found.angles(index) if low < pitch]
+    where = ", ".join(f"{math.degrees(low):.4g}-{math.degrees(high):.4g} deg" for low, high in first)
+    text = (f"cannot start at {100 * float(found.fraction[index]):.3g} % of the rotor angles ({where}, and every "
+            f"{_pitch_text(pitch)} on): at rest there with no load pressure the pistons facing port A give as "
+            f"little as {float(found.worst_torque[index]):.4g} N*m (at {math.degrees(float(found.worst_angle[index])):.4g} "
+            f"deg; {float(found.mean_torque[index]):.4g} N*m on average) against T_s = {T_s:.4g} N*m, so a rotor "
+            "that comes to rest there never restarts")
+    later = design.startability_at_breakaway
+    if later is not None and math.isfinite(float(later.fraction[index])):
+        text += (f"; at the breakaway pressure {float(later.load_pressure[index]) / 1e6:.4g} MPa they cannot break it "
+                 f"away at {100 * float(later.fraction[index]):.3g} % of the angles")
+    return text
+
+
+def startability_lines(design: DesignJudgement, quiet: bool = False) -> list[str]:
+    """The text report's line of each point that cannot start at every rotor angle."""
+    return [f"{printable(point.name)}: {startability_text(design, index)}"
+            for index, point in enumerate(design.loaded.spec.operating_points)
+            if not design.starts_everywhere(index) and not (quiet and design.passed[index])]
+
+
 def fidelity_lines(design: DesignJudgement, quiet: bool = False) -> list[str]:
     """The text report's lines of :func:`fidelity_difference` and :func:`fidelity_findings`."""
     lines = []
@@ -222,9 +259,10 @@ def failure_rule(design: DesignJudgement, index: int) -> Rule:
 def failure_message(design: DesignJudgement, index: int) -> str:
     """:func:`point_message` for the ``index``-th point of a judged design, with the two
     smallest changes that would make it pass; and the creep probability where it fails."""
+    start = "" if design.starts_everywhere(index) else startability_text(design, index)
     probability = "" if design.probability_passed(index) else probability_text(design, index)
     step = "" if design.step_down_passed(index) else step_down_text(design, index)
-    extra = "; and ".join(part for part in (probability, step) if part)
+    extra = "; and ".join(part for part in (start, probability, step) if part)
     if verdict_passed(design, index):
         return extra
     message = _verdict_failure(design, index)

@@ -13,7 +13,7 @@ from hydrocreep.specfile.safe_text import printable
 
 __all__ = ["render_gitlab"]
 
-_SEVERITY = {"creep": "major", "low-margin": "minor", "low-breakaway-margin": "minor", "no-breakaway": "major", "unstable": "critical",
+_SEVERITY = {"creep": "major", "low-margin": "minor", "low-breakaway-margin": "minor", "no-breakaway": "major", "cannot-start": "major", "unstable": "critical",
              "invalid-friction": "major", "creep-probability": "major", "step-down": "major", "invalid-spec": "blocker",
              "unused-waiver": "minor"}
 

@@ -32,7 +32,8 @@ STEP_DOWN_QUANTITIES: dict[str, str] = {"step_down_floor": "m^3/s", "step_down_f
                                         "min_ramp_down_to_flow": "m^3/s"}
 
 UNITS: dict[str, str] = {**_INPUTS, **POINT_QUANTITIES, "min_margin": "1", "margins": "1", "min_breakaway_margin": "1",
-                         "breakaway_margin": "1",
+                         "breakaway_margin": "1", "fraction_no_breakaway": "1", "angles": "rad", "worst_angle": "rad",
+                         "worst_torque": "N*m", "mean_torque": "N*m", "load_pressure": "Pa",
                          "no_breakaway_angles": "rad", "worst_start_angle": "rad", "speed_ripple": "1", "creep_probability": "1",
                          "creep_probability_interval": "1", "failing_units_interval": "1",
                          "max_creep_probability": "1", "relative_change": "1", "best_margin": "1",
@@ -60,6 +61,20 @@ def step_down_entry(floor: Any, index: int, cavitation: Cavitation) -> dict[str,
             "step_down_floor_not_reported": reason or None}
 
 
+
+
+def _startability_entry(found: Any, index: int, with_pressure: bool = False) -> dict[str, Any] | None:
+    """A point's startability (:class:`hydrocreep.model.startability.Startability`) as JSON: the
+    fraction of the rotor angles at which the rotor cannot break away, those angles over a
+    revolution [rad], the least driving torque [N*m] and where [rad], the mean one; None where it
+    is not judged (at the breakaway pressure: where the averaged model does not start the rotor)."""
+    fraction = float(found.fraction[index])
+    if fraction != fraction:   # NaN: not judged
+        return None
+    entry = {"fraction_no_breakaway": fraction, "angles": [list(interval) for interval in found.angles(index)],
+             "worst_angle": json_number(found.worst_angle[index]), "worst_torque": json_number(found.worst_torque[index]),
+             "mean_torque": json_number(found.mean_torque[index])}
+    return {**entry, "load_pressure": json_number(found.load_pressure[index])} if with_pressure else entry
 
 
 def judge_document(report: JudgeReport) -> dict[str, Any]:
@@ -92,6 +107,11 @@ def judge_document(report: JudgeReport) -> dict[str, Any]:
             entry["margin_limited_by"] = design.limited_by(index) or None
             entry["min_breakaway_margin"] = design.min_breakaway_margin
             entry["breakaway_margin"] = json_number(design.breakaway_margin_of(index))
+            if design.startability is not None and design.startability_at_breakaway is not None:
+                at_rest = _startability_entry(design.startability, index)
+                entry["startability"] = None if at_rest is None else {
+                    **at_rest, "at_breakaway_pressure": _startability_entry(design.startability_at_breakaway, index,
+                                                                            with_pressure=True)}
             if design.step_down is not None:
                 entry.update(step_down_entry(design.step_down, index, loaded.spec.load.cavitation_model))
             if design.ramp_down is not None:

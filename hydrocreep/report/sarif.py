@@ -49,6 +49,7 @@ RULE_HELP: dict[str, tuple[str, str]] = {
     "low-breakaway-margin": ("Fidelity: the closed form, or the nonlinear start-up",
                              "fidelity-the-closed-form-or-the-nonlinear-start-up"),
     "no-breakaway": ("Verdicts", "verdicts"),
+    "cannot-start": ("Verdicts", "verdicts"),
     "unstable": ("Verdicts", "verdicts"),
     "invalid-friction": ("Verdicts", "verdicts"),
     "creep-probability": ("How sure is the verdict: tolerances, oil temperature, creep probability",

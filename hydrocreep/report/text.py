@@ -10,7 +10,7 @@ from rich.console import Console
 from rich.text import Text
 
 from hydrocreep.gate.judge import DesignJudgement, JudgeReport
-from hydrocreep.gate.rules import failure_rule_id
+from hydrocreep.gate.rules import failure_rule_id, verdict_passed
 from hydrocreep.model.assessment import Verdict
 from hydrocreep.report.display import degrees, litres_per_minute, megapascal, rpm, significant
 from hydrocreep.report.findings import (
@@ -19,6 +19,7 @@ from hydrocreep.report.findings import (
     cavitation_note,
     fidelity_lines,
     probability_text,
+    startability_lines,
     step_down_text,
 )
 from hydrocreep.report.load_changes import ramp_down_text, step_down_floor_text
@@ -63,6 +64,16 @@ def _input(name: str, convert: Callable[[float], float]) -> Callable[[DesignJudg
     return lambda design, index: significant(convert(getattr(design.loaded.spec.operating_points[index], name)))
 
 
+def _no_start_text(design: DesignJudgement, index: int) -> str | Cell:
+    """The share of the rotor angles at which the rotor cannot start at zero load pressure [%]."""
+    if design.startability is None:
+        return ""
+    fraction = float(design.startability.fraction[index])
+    if not math.isfinite(fraction):
+        return "–"
+    return Cell(significant(100 * fraction, 3), "bold red") if fraction > 0 else "0"
+
+
 COLUMNS: dict[str, _Column] = {
     "point": ("point", False, _point_name),
     "delta": ("δ\n[deg]", True, _input("swash_angle", degrees)),
@@ -75,6 +86,7 @@ COLUMNS: dict[str, _Column] = {
     "Z0": ("Z₀", True, _quantity("creep_threshold")),
     "margin": ("margin\nZ/Z₀", True, lambda design, index: significant(design.margin_of(index), 3)),
     "verdict": ("verdict", False, _verdict),
+    "no_start": ("no start\n[%]", True, _no_start_text),
     "omega_L": ("ω_L\n[rpm]", True, _quantity("lowest_stable_speed", rpm)),
     "Q_BL": ("Q_BL\n[L/min]", True, lambda design, index: _flow_text(float(design.assessment.lowest_stable_flow[index]))),
     "gate": ("gate", False, _gate),
@@ -85,10 +97,10 @@ COLUMNS: dict[str, _Column] = {
 #: The first that fits the console is used, so that no number or verdict is ever cut.
 _LAYOUTS: tuple[tuple[tuple[str, ...], ...], ...] = (
     (tuple(COLUMNS),),
-    (("point", "delta", "P_A", "Q_B", "omega_0", "verdict", "gate"),
+    (("point", "delta", "P_A", "Q_B", "omega_0", "verdict", "no_start", "gate"),
      ("point", "zeta", "Z", "Z0", "margin", "omega_L", "Q_BL")),
 )
-_BLOCK_ROWS = ("delta", "P_A", "Q_B", "zeta", "omega_0", "Z", "Z0", "margin", "omega_L", "Q_BL")
+_BLOCK_ROWS = ("delta", "P_A", "Q_B", "zeta", "omega_0", "Z", "Z0", "margin", "no_start", "omega_L", "Q_BL")
 
 
 def _flow_text(flow: float) -> str:
@@ -173,6 +185,10 @@ def summary_line(report: JudgeReport) -> Text:
     if known:
         line.append(f", {known} known from the baseline", style="yellow")
     details = [f"{count} {verdict.value}" for verdict, count in counts.items() if count and verdict is not Verdict.STABLE]
+    unstartable = sum(1 for design in report.designs for index in range(len(design.passed))
+                      if not design.passed[index] and failure_rule_id(design, index) == "cannot-start")
+    if unstartable:
+        details.append(f"{unstartable} cannot start")
     if details:
         line.append(f" ({', '.join(details)})")
     invalid = len({p.file for p in report.problems})
@@ -208,6 +224,7 @@ def render_text(report: JudgeReport, out: Console, err: Console, quiet: bool = F
         chunks.extend(_adoption_lines(report, design, wrap))
         chunks.extend(wrap(note, "dim") for note in notes.get(id(design), []))
         chunks.extend(wrap(line, "bold") for line in fidelity_lines(design, quiet))
+        chunks.extend(wrap(line, "bold") for line in startability_lines(design, quiet))
         if design.probability_not_applicable and not quiet:
             chunks.append(wrap(f"note: {printable(design.loaded.path)}: {NO_TOLERANCES_NOTE}", "dim"))
         if design.creep_probability is not None:
@@ -221,7 +238,7 @@ def render_text(report: JudgeReport, out: Console, err: Console, quiet: bool = F
         for index, suggestions in sorted(design.advice.items()):
             if quiet:
                 break
-            passing = bool(design.passed[index])
+            passing = verdict_passed(design, index)   # the margin's advice: passing on verdict and margins
             shown = [advice_text(s, passing=passing) for s in suggestions if s.reaches_gate][:3]
             if shown:
                 name = printable(design.loaded.spec.operating_points[index].name)

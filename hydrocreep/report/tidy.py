@@ -52,7 +52,7 @@ def _cell(value: Any) -> str:
 def tidy_csv(records: Sequence[Mapping[str, Any]], units: Mapping[str, str]) -> str:
     """``records`` (JSON-ready dicts, one an observation) as one CSV table: a column for each
     scalar key found in any record, in the order first seen, headed by its name and, for a
-    number, its SI unit from ``units`` (a ``parent.key`` column takes ``parent``'s); empty
+    number, its SI unit from ``units`` (a ``parent.key`` column takes ``key``'s, else ``parent``'s); empty
     cells where a record has no such key or the value is null."""
     flats = [_flat(record) for record in records]
     keys: dict[str, None] = {}
@@ -61,7 +61,8 @@ def tidy_csv(records: Sequence[Mapping[str, Any]], units: Mapping[str, str]) -> 
 
     def unit(key: str) -> str | None:
         numeric = any(isinstance(flat.get(key), (int, float)) and not isinstance(flat.get(key), bool) for flat in flats)
-        return units.get(key, units.get(key.split(".")[0])) if numeric else None
+        parts = key.split(".")
+        return units.get(key, units.get(parts[-1], units.get(parts[0]))) if numeric else None
 
     header = csv_line(column_name(key, unit(key)) for key in keys)
     return header + "".join(csv_line(_cell(flat.get(key)) for key in keys) for flat in flats)

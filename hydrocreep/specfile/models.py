@@ -489,8 +489,8 @@ class WaiverSpec(_SpecModel):
 
     point: Annotated[StrictStr, Field(min_length=1, description="the operating point's name")]
     rule: Annotated[StrictStr, Field(min_length=1, description="the rule id of the failure, as the reports give it "
-                                     "(creep, low-margin, low-breakaway-margin, no-breakaway, unstable, invalid-friction, creep-probability, "
-                                     "step-down)")]
+                                     "(creep, low-margin, low-breakaway-margin, no-breakaway, cannot-start, unstable, invalid-friction, "
+                                     "creep-probability, step-down)")]
     reason: Annotated[StrictStr, Field(min_length=1, description="why the failure is accepted")]
     owner: Annotated[StrictStr, Field(min_length=1, description="who answers for it")] | None = None
     expires: Annotated[_Date, Field(description="the last day the waiver applies (YYYY-MM-DD)")]

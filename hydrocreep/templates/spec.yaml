@@ -38,10 +38,11 @@ operating_points:                    # at least one; names must be unique
   # swash_angle: delta, 0 < delta < 180 deg - alpha_T/2
   # supply_pressure: P_A, stepped on at start-up; load_flow: Q_B taken by the load (>= 0)
   # Both points pass. To see a creeping design, set the first load_flow to 26 L/min: below
-  # the lowest stable flow (about 31 L/min here) the rotor stalls and restarts, and judge
-  # exits with 1.
-  - {name: low-flow, swash_angle: 30 deg, supply_pressure: 10 MPa, load_flow: 36 L/min}
-  - {name: rated,    swash_angle: 30 deg, supply_pressure: 10 MPa, load_flow: 40 L/min}
+  # the lowest stable flow (about 30 L/min here) the rotor stalls and restarts, and judge
+  # exits with 1. (At a swash angle of 30 deg the nine pistons facing port A could not break
+  # this rotor away at a third of its angles: judge fails that with rule cannot-start.)
+  - {name: low-flow, swash_angle: 45 deg, supply_pressure: 10 MPa, load_flow: 36 L/min}
+  - {name: rated,    swash_angle: 45 deg, supply_pressure: 10 MPa, load_flow: 40 L/min}
 
 gate:                                # optional
   min_margin: 1.1                    # pass only if Z >= 1.1 x Z0 at every point (default 1.0)

@@ -13,6 +13,8 @@ transformer:
 fluid:
   viscosity: 40 mPa*s
   bulk_modulus: 1.7 GPa
+# supply raised from 10 MPa: there the pistons facing port A cannot break the rotor away at a third
+# of its angles (rule cannot-start)
 operating_points:
-  - &rated {name: rated, swash_angle: 30 deg, supply_pressure: 10 MPa, load_flow: 26 L/min}
+  - &rated {name: rated, swash_angle: 30 deg, supply_pressure: 25 MPa, load_flow: 26 L/min}
   - {<<: *rated, name: more-flow, load_flow: 40 L/min}

@@ -22,9 +22,11 @@ transformer:
 fluid:
   viscosity: 40 mPa*s             # ISO VG 46 at 40 C
   compressibility: 5.9e-10 1/Pa   # beta = 1 / (1.7 GPa), written as a compressibility
+# supply raised from 10 MPa: there the pistons facing port A cannot break the rotor away at a third
+# of its angles (rule cannot-start)
 operating_points:
-  - {name: low-flow, swash_angle: 30 deg, supply_pressure: 100 bar, load_flow: 10 L/min}
-  - {name: test-26, swash_angle: 30 deg, supply_pressure: 100 bar, load_flow: 26 L/min}
+  - {name: low-flow, swash_angle: 30 deg, supply_pressure: 250 bar, load_flow: 10 L/min}
+  - {name: test-26, swash_angle: 30 deg, supply_pressure: 250 bar, load_flow: 26 L/min}
   - {name: high-pressure, swash_angle: 60 deg, supply_pressure: 3000 psi, load_flow: 15.85 gpm}
 gate:
   min_margin: 15e-1

@@ -13,6 +13,8 @@ transformer:
 fluid:
   viscosity: 40 cP
   bulk_modulus: 246500 psi
+# supply raised from 10 MPa: there the pistons facing port A cannot break the rotor away at a third
+# of its angles (rule cannot-start)
 operating_points:
-  - {name: low-flow, swash_angle: 30 deg, supply_pressure: 1450 psi, load_flow: 2.64 gpm}
-  - {name: test-26, swash_angle: 30 deg, supply_pressure: 1450 psi, load_flow: 6.87 gpm}
+  - {name: low-flow, swash_angle: 30 deg, supply_pressure: 3626 psi, load_flow: 2.64 gpm}
+  - {name: test-26, swash_angle: 30 deg, supply_pressure: 3626 psi, load_flow: 6.87 gpm}
