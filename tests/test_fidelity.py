@@ -44,7 +44,11 @@ def test_the_nonlinear_verdict_is_that_of_simulate(config: str, tmp_path) -> Non
         # the margin is below 1 exactly where the start-up stops (k = 1 is the nominal impulse)
         assert (point["margin"] < 1.0) == (simulated == "creeps")
         probable = point.get("creep_probability_interval", [0.0, 0.0])[1] <= point.get("max_creep_probability", 1.0)
-        assert point["passed"] == (simulated == "stable" and point["margin"] >= point["min_margin"] and probable)
+        # a margin limited by breakaway is no creep margin: min_breakaway_margin gates it instead
+        margins = (point["margin"] >= point["min_margin"] if point["margin_limited_by"] == "creep"
+                   else point["breakaway_margin"] >= point["min_breakaway_margin"])
+        starts = point["startability"]["fraction_no_breakaway"] == 0.0   # rule cannot-start
+        assert point["passed"] == (simulated == "stable" and margins and probable and starts)
 
 
 def yielding_prototype(tmp_path) -> str:

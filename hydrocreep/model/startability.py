@@ -81,7 +81,9 @@ class Startability:
             return []
         turns = np.arange(round(TWO_PI / pitch))[:, None] * pitch
         lows, highs = (starts[None, :] + turns).ravel(), (ends[None, :] + turns).ravel()
-        opens = np.concatenate([[True], lows[1:] > highs[:-1]])   # an interval not joined to the one before
+        # an interval not joined to the one before (one pitch's end and the next one's start are
+        # the same angle, up to the rounding of the turns)
+        opens = np.concatenate([[True], lows[1:] > highs[:-1] + _SLIVER * pitch])
         firsts = np.flatnonzero(opens)
         merged_highs = np.minimum(np.maximum.reduceat(highs, firsts), TWO_PI)
         return list(zip(lows[firsts].tolist(), merged_highs.tolist()))
