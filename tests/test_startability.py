@@ -218,3 +218,19 @@ def test_the_piston_fidelity_agrees() -> None:
     assert result.exit_code == 1
     rated = json.loads(result.stdout)["points"][1]
     assert rated["passed"] is False and rated["startability"]["fraction_no_breakaway"] > 0.3
+
+
+def test_cannot_start_is_waivable_like_the_other_rules(tmp_path) -> None:
+    from typer.testing import CliRunner
+
+    from conftest import CONFIGS
+    from hydrocreep.cli.app import app
+
+    spec = tmp_path / "waived.yaml"
+    spec.write_text((CONFIGS / "prototype.yaml").read_text() + (
+        "waivers:\n"
+        "  - {point: rated, rule: cannot-start, reason: turned by hand to a startable angle, expires: 2099-06-30}\n"
+        "  - {point: low-flow, rule: creep, reason: known, expires: 2099-06-30}\n"))
+    result = CliRunner().invoke(app, ["judge", str(spec)], env={"COLUMNS": "200"})
+    assert result.exit_code == 0, result.output
+    assert "rated: waived (cannot-start): turned by hand to a startable angle" in result.stdout
