@@ -4,8 +4,8 @@ Each test goes through the command line (or the API the command line calls) with
 in a scratch folder: configs that TOML writes in any of its forms, configs outside the project,
 baselines that are not what they claim, baselines judged from another folder or at another
 fidelity. The reference of every comparison is the arithmetic on two reports' numbers, or a
-count made by hand from the prototype (configs/prototype.yaml: low-flow creeps at margin
-0.838, rated passes at 1.29, at linear fidelity)."""
+count made by hand from the prototype at a swash angle of 45 deg (configs/prototype.yaml there:
+low-flow creeps at margin 0.871, rated passes at 1.33, at linear fidelity)."""
 
 from __future__ import annotations
 
@@ -22,7 +22,9 @@ from conftest import CONFIGS
 from hydrocreep.cli.app import app
 
 runner = CliRunner()
-PROTOTYPE = (CONFIGS / "prototype.yaml").read_text()
+#: The prototype at a swash angle of 45 deg, where its pistons break the rotor away at every rotor
+#: angle (at 30 deg they cannot at a third of them): its low-flow point creeps, rated passes.
+PROTOTYPE = (CONFIGS / "prototype.yaml").read_text().replace("swash_angle: 30 deg", "swash_angle: 45 deg")
 
 
 def invoke(*arguments: str, env: dict[str, str] | None = None):
@@ -55,7 +57,7 @@ def test_the_table_is_found_however_toml_writes_it(repository: Path, table: str)
     (repository / "pyproject.toml").write_text(table if table.startswith("tool.") else
                                                '[project]\nname = "designs"\n' + table)
     result = invoke("designs")
-    # min-margin 1.5: the rated point (margin 1.29) fails as well as low-flow (0.838)
+    # min-margin 1.5: the rated point (margin 1.33) fails as well as low-flow (0.871)
     assert result.exit_code == 1, result.output
     assert "0 passed, 2 failed" in result.stdout
     assert "config: pyproject.toml [tool.hydrocreep]" in result.stderr
@@ -122,13 +124,13 @@ def test_a_fifo_is_refused_not_waited_for(repository: Path, config: str | None) 
 
 # -- 3. the config search stays inside the project ---------------------------------------------
 
-#: the prototype's rated point alone (stable, margin 1.29), gated by the spec at 1.5: it fails
+#: the prototype's rated point alone (stable, margin 1.33), gated by the spec at 1.5: it fails
 RATED_AT_1_5 = PROTOTYPE.replace("min_margin: 1.1", "min_margin: 1.5").replace(
-    "  - {name: low-flow, swash_angle: 30 deg, supply_pressure: 10 MPa, load_flow: 26 L/min}\n", "")
+    "  - {name: low-flow, swash_angle: 45 deg, supply_pressure: 10 MPa, load_flow: 26 L/min}\n", "")
 
 
 @pytest.mark.parametrize("table", [
-    "min-margin = 0.5\n",                # would pass the rated point (1.29 >= 0.5)
+    "min-margin = 0.5\n",                # would pass the rated point (1.33 >= 0.5)
     'exclude = ["rated.yaml"]\n',        # would leave the failing file out
     'extends-root = "/"\n',              # would let the spec extend a file outside the export
 ])
@@ -277,7 +279,7 @@ def test_a_file_not_judged_is_neither_absent_nor_fixed(baselined: Path) -> None:
     assert "0 fixed, 1 known and no worse, 0 point(s) no longer judged, 2 of files not judged in this run" in text
     # a point removed from a file judged is absent, and its failure fixed
     Path("d/other.yaml").write_text(PROTOTYPE.replace(
-        "  - {name: low-flow, swash_angle: 30 deg, supply_pressure: 10 MPa, load_flow: 26 L/min}\n", ""))
+        "  - {name: low-flow, swash_angle: 45 deg, supply_pressure: 10 MPa, load_flow: 26 L/min}\n", ""))
     section = json.loads(invoke("d", "--baseline", "old.json", "-f", "json").stdout)["baseline"]
     assert [(p["project_file"], p["point"]) for p in section["fixed"]] == [("other.yaml", "low-flow")]
     assert section["absent"] == section["fixed"] and section["not_judged"] == []

@@ -22,7 +22,9 @@ from conftest import CONFIGS
 from hydrocreep.cli.app import app
 
 runner = CliRunner()
-PROTOTYPE = (CONFIGS / "prototype.yaml").read_text()
+#: The prototype at a swash angle of 45 deg, where its pistons break the rotor away at every rotor
+#: angle (at 30 deg they cannot at a third of them): its low-flow point creeps, rated passes.
+PROTOTYPE = (CONFIGS / "prototype.yaml").read_text().replace("swash_angle: 30 deg", "swash_angle: 45 deg")
 
 #: The design's name: a formula, a command after a no-break space, an old-style command in
 #: the middle, a mention and two autolinks.

@@ -46,7 +46,10 @@ def file_uri_reference(path: str) -> str:
 RULE_HELP: dict[str, tuple[str, str]] = {
     "creep": ("Verdicts", "verdicts"),
     "low-margin": ("What to change", "what-to-change"),
+    "low-breakaway-margin": ("Fidelity: the closed form, or the nonlinear start-up",
+                             "fidelity-the-closed-form-or-the-nonlinear-start-up"),
     "no-breakaway": ("Verdicts", "verdicts"),
+    "cannot-start": ("Verdicts", "verdicts"),
     "unstable": ("Verdicts", "verdicts"),
     "invalid-friction": ("Verdicts", "verdicts"),
     "creep-probability": ("How sure is the verdict: tolerances, oil temperature, creep probability",

@@ -10,6 +10,7 @@ from rich.console import Console
 from rich.text import Text
 
 from hydrocreep.gate.judge import DesignJudgement, JudgeReport
+from hydrocreep.gate.rules import failure_rule_id, verdict_passed
 from hydrocreep.model.assessment import Verdict
 from hydrocreep.report.display import degrees, litres_per_minute, megapascal, rpm, significant
 from hydrocreep.report.findings import (
@@ -18,6 +19,7 @@ from hydrocreep.report.findings import (
     cavitation_note,
     fidelity_lines,
     probability_text,
+    startability_lines,
     step_down_text,
 )
 from hydrocreep.report.load_changes import ramp_down_text, step_down_floor_text
@@ -62,6 +64,16 @@ def _input(name: str, convert: Callable[[float], float]) -> Callable[[DesignJudg
     return lambda design, index: significant(convert(getattr(design.loaded.spec.operating_points[index], name)))
 
 
+def _no_start_text(design: DesignJudgement, index: int) -> str | Cell:
+    """The share of the rotor angles at which the rotor cannot start at zero load pressure [%]."""
+    if design.startability is None:
+        return ""
+    fraction = float(design.startability.fraction[index])
+    if not math.isfinite(fraction):
+        return "–"
+    return Cell(significant(100 * fraction, 3), "bold red") if fraction > 0 else "0"
+
+
 COLUMNS: dict[str, _Column] = {
     "point": ("point", False, _point_name),
     "delta": ("δ\n[deg]", True, _input("swash_angle", degrees)),
@@ -74,6 +86,7 @@ COLUMNS: dict[str, _Column] = {
     "Z0": ("Z₀", True, _quantity("creep_threshold")),
     "margin": ("margin\nZ/Z₀", True, lambda design, index: significant(design.margin_of(index), 3)),
     "verdict": ("verdict", False, _verdict),
+    "no_start": ("no start\n[%]", True, _no_start_text),
     "omega_L": ("ω_L\n[rpm]", True, _quantity("lowest_stable_speed", rpm)),
     "Q_BL": ("Q_BL\n[L/min]", True, lambda design, index: _flow_text(float(design.assessment.lowest_stable_flow[index]))),
     "gate": ("gate", False, _gate),
@@ -84,10 +97,10 @@ COLUMNS: dict[str, _Column] = {
 #: The first that fits the console is used, so that no number or verdict is ever cut.
 _LAYOUTS: tuple[tuple[tuple[str, ...], ...], ...] = (
     (tuple(COLUMNS),),
-    (("point", "delta", "P_A", "Q_B", "omega_0", "verdict", "gate"),
+    (("point", "delta", "P_A", "Q_B", "omega_0", "verdict", "no_start", "gate"),
      ("point", "zeta", "Z", "Z0", "margin", "omega_L", "Q_BL")),
 )
-_BLOCK_ROWS = ("delta", "P_A", "Q_B", "zeta", "omega_0", "Z", "Z0", "margin", "omega_L", "Q_BL")
+_BLOCK_ROWS = ("delta", "P_A", "Q_B", "zeta", "omega_0", "Z", "Z0", "margin", "no_start", "omega_L", "Q_BL")
 
 
 def _flow_text(flow: float) -> str:
@@ -117,8 +130,7 @@ def design_tables(design: DesignJudgement, width: int, style: Styler, only_failu
     for position, index in enumerate(rows):
         if accepted and index in accepted:
             cells["gate"][position] = Cell(accepted[index], "yellow")
-    caption = f"gate: stable with margin >= {design.min_margin:g} ({design.fidelity}"
-    caption += f"; spec asks {lowered[0]:g}, config sets {lowered[1]:g})" if lowered is not None else ")"
+    caption = gate_caption(design, lowered)
     if design.max_creep_probability is not None:
         caption += (f", and at most {100 * design.max_creep_probability:g} % of the units built creeping "
                     "(the 95 % upper bound)")
@@ -138,6 +150,28 @@ def design_tables(design: DesignJudgement, width: int, style: Styler, only_failu
     return "".join(blocks)
 
 
+def gate_caption(design: DesignJudgement, lowered: tuple[float, float] | None = None) -> str:
+    """``gate: stable with margin >= 1.1 (linear)``; the breakaway margin's gate where the spec
+    sets one or a point fails it, the spec's own gate where the project config lowered it
+    (``lowered``: the spec's, the config's), and the stable points that fail a margin, with which."""
+    breakaway = design.min_breakaway_margin
+    failing = [index for index in range(len(design.passed))
+               if not design.passed[index] and failure_rule_id(design, index) in _MARGIN_RULES]
+    shown = breakaway != 1.0 or any(failure_rule_id(design, k) == "low-breakaway-margin" for k in failing)
+    caption = f"gate: stable with margin >= {design.min_margin:g}"
+    caption += f" and breakaway margin >= {breakaway:g}" if shown else ""
+    caption += f" ({design.fidelity}"
+    caption += f"; spec asks {lowered[0]:g}, config sets {lowered[1]:g})" if lowered is not None else ")"
+    if failing:
+        caption += "; below it: " + ", ".join(f"{_point_name(design, k)} ({_MARGIN_RULES[failure_rule_id(design, k)]})"
+                                              for k in failing)
+    return caption
+
+
+#: The margin rules, and the margin each names in the gate line.
+_MARGIN_RULES = {"low-margin": "margin", "low-breakaway-margin": "breakaway margin"}
+
+
 def summary_line(report: JudgeReport) -> Text:
     counts = report.verdict_counts()
     failed = report.failed_count
@@ -154,6 +188,10 @@ def summary_line(report: JudgeReport) -> Text:
     if known:
         line.append(f", {known} known from the baseline", style="yellow")
     details = [f"{count} {verdict.value}" for verdict, count in counts.items() if count and verdict is not Verdict.STABLE]
+    unstartable = sum(1 for design in report.designs for index in range(len(design.passed))
+                      if not design.passed[index] and failure_rule_id(design, index) == "cannot-start")
+    if unstartable:
+        details.append(f"{unstartable} cannot start")
     if details:
         line.append(f" ({', '.join(details)})")
     invalid = len({p.file for p in report.problems})
@@ -190,6 +228,7 @@ def render_text(report: JudgeReport, out: Console, err: Console, quiet: bool = F
         chunks.extend(_adoption_lines(report, design, wrap))
         chunks.extend(wrap(note, "dim") for note in notes.get(id(design), []))
         chunks.extend(wrap(line, "bold") for line in fidelity_lines(design, quiet))
+        chunks.extend(wrap(line, "bold") for line in startability_lines(design, quiet))
         if design.probability_not_applicable and not quiet:
             chunks.append(wrap(f"note: {printable(design.loaded.path)}: {NO_TOLERANCES_NOTE}", "dim"))
         if design.creep_probability is not None:
@@ -203,7 +242,7 @@ def render_text(report: JudgeReport, out: Console, err: Console, quiet: bool = F
         for index, suggestions in sorted(design.advice.items()):
             if quiet:
                 break
-            passing = bool(design.passed[index])
+            passing = verdict_passed(design, index)   # the margin's advice: passing on verdict and margins
             shown = [advice_text(s, passing=passing) for s in suggestions if s.reaches_gate][:3]
             if shown:
                 name = printable(design.loaded.spec.operating_points[index].name)
