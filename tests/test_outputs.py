@@ -234,7 +234,7 @@ def test_every_file_written_is_named_on_stderr(tmp_path: Path) -> None:
 # -- the reporter registry ------------------------------------------------------------------------
 
 def test_judge_formats_come_from_the_reporter_registry() -> None:
-    from hydrocreep.cli.app import JUDGE_FORMATS
+    from hydrocreep.cli.options import JUDGE_FORMATS
     from hydrocreep.report.registry import JUDGE_REPORTERS
 
     assert tuple(JUDGE_REPORTERS) == JUDGE_FORMATS

@@ -208,7 +208,7 @@ def test_the_piston_model_progress_advances_with_simulated_time() -> None:
 
 
 def test_every_progress_bar_draws_on_stderr() -> None:
-    source = (REPO / "hydrocreep" / "cli" / "app.py").read_text()
+    source = "\n".join(path.read_text() for path in sorted((REPO / "hydrocreep" / "cli").glob("*.py")))
     calls = [source[start:source.index("transient=True)", start)]
              for start in (m.start() for m in re.finditer(r"Progress\(console=", source))]
     assert len(calls) >= 2 and all("stderr=True" in call for call in calls)

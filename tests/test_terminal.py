@@ -181,7 +181,7 @@ class _Terminal(io.StringIO):
 def test_the_spinner_runs_on_a_terminal_and_leaves_nothing(monkeypatch: pytest.MonkeyPatch) -> None:
     import time
 
-    from hydrocreep.cli import app as cli
+    from hydrocreep.cli import options as cli
 
     terminal = _Terminal()
     monkeypatch.setattr(sys, "stderr", terminal)

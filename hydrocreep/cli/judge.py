@@ -1,0 +1,181 @@
+"""``hydrocreep judge``: judge spec files and apply the gate."""
+
+# No ``from __future__ import annotations`` here: typer reads every command's annotations at
+# every start (typing.get_type_hints), and annotations kept as strings were compiled anew in
+# each run, 5 % of a judge; evaluated once at import, they come from the bytecode.
+import os
+import sys
+from pathlib import Path
+from typing import Annotated, cast
+
+import typer
+
+from hydrocreep.cli.base import _command
+from hydrocreep.cli.options import (
+    COLOR_MODES,
+    JUDGE_FORMATS,
+    _choice,
+    _cluster,
+    _console,
+    _emit,
+    _format_option,
+    _output_option,
+    _scheduler_option,
+    _workers_option,
+    _working,
+)
+
+
+@_command()
+def judge(
+    paths: Annotated[
+        list[str],
+        typer.Argument(metavar="PATH", help="Spec files, or folders searched recursively for *.yaml / *.yml "
+                       "('-' reads one spec from standard input).", show_default=False),
+    ],
+    output_format: Annotated[
+        str | None,
+        _format_option(JUDGE_FORMATS, "text: tables; json: one JSON document in SI units; github: tables plus "
+                       "workflow annotations (the default under GitHub Actions); junit, sarif, gitlab: CI reports; "
+                       "markdown: the changes against --baseline (or the full result), for a pull request; csv: a row "
+                       "per point (SI, units in the header).",
+                       default=None),
+    ] = None,
+    output: Annotated[
+        str | None, _output_option("Write the report to FILE ('-': standard output); the terminal still gets "
+                                      "the tables.")
+    ] = None,
+    min_margin: Annotated[
+        float | None,
+        typer.Option("--min-margin", min=0.0, metavar="NUMBER",
+                     help="Pass only points with Z/Z0 >= this; overrides each spec's gate."),
+    ] = None,
+    max_creep_probability: Annotated[
+        float | None,
+        typer.Option("--max-creep-probability", min=0.0, max=1.0, metavar="P",
+                     help="With tolerances: pass only points where at most this fraction of units creeps or cannot "
+                          "start (the upper end of the 95 % interval); overrides each spec's "
+                          "gate.max_creep_probability. Each unit is judged at the gating --fidelity: nonlinear "
+                          "simulates every unit drawn (gate.samples, 20,000 by default: about 5-20 ms each, "
+                          "minutes a point); piston is refused."),
+    ] = None,
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="Print only the failures and the summary line (no notes, no advice).")] = False,
+    color: Annotated[
+        str, typer.Option("--color", metavar="[auto|always|never]", callback=_choice("--color", COLOR_MODES),
+                          help="Colour the tables (auto honours NO_COLOR).")
+    ] = "auto",
+    exclude: Annotated[
+        list[str] | None,
+        typer.Option("--exclude", metavar="GLOB", help="Leave out files whose path (relative to the folder "
+                     "judged) or name matches GLOB; repeatable.", show_default=False),
+    ] = None,
+    advise: Annotated[bool, typer.Option("--advise", help="What to change for every point, not only the failing ones.")] = False,
+    fidelity: Annotated[
+        str | None, typer.Option("--fidelity", metavar="[linear|nonlinear|piston]",
+                          callback=_choice("--fidelity", ("linear", "nonlinear", "piston")),
+                          help="linear: the paper's closed-form criterion (margin Z/Z0); nonlinear: every point "
+                               "also through the exact stick-slip engine with its load's cavitation model (cavity by "
+                               "default), its margin k* bisected (about 15 simulations, a few tenths of a second a "
+                               "point); piston: through the discrete-piston model at the worst breakaway angle "
+                               "(seconds a point). The chosen one's verdict and margin gate. [default: linear]")
+    ] = None,
+    workers: Annotated[int | None, _workers_option("Run the simulations of --fidelity and the creep-probability "
+                                                      "study")] = None,
+    scheduler: Annotated[str | None, _scheduler_option()] = None,
+    force: Annotated[bool, typer.Option("--force", help="Allow writing a .yaml report into a folder being judged.")] = False,
+    extends_root: Annotated[
+        Path | None,
+        typer.Option("--extends-root", metavar="DIR", help="Folder that 'extends' may read base specs from "
+                     "(default: the folder judged, or a named file's own folder).", show_default=False),
+    ] = None,
+    baseline: Annotated[
+        str | None, typer.Option("--baseline", metavar="OLD.json", help="An earlier 'judge --format json' report: "
+                                    "only new failures, and known ones whose margin fell by more than --ratchet, "
+                                    "fail.", show_default=False),
+    ] = None,
+    ratchet: Annotated[
+        float, typer.Option("--ratchet", min=0.0, metavar="NUMBER", help="With --baseline: the relative fall of a "
+                            "known failure's margin that fails the gate.")
+    ] = 1e-3,
+    strict_waivers: Annotated[bool, typer.Option("--strict-waivers", help="An unused waiver fails the gate (a warning "
+                                                 "without this).")] = False,
+    exit_zero: Annotated[bool, typer.Option("--exit-zero", help="Report, but exit with 0 when points fail the gate "
+                                            "(2 still means an input could not be read).")] = False,
+    config: Annotated[
+        str | None, typer.Option("--config", metavar="FILE", help="Read the defaults from this pyproject.toml "
+                                    "([tool.hydrocreep]) or hydrocreep.toml (default: the nearest above the paths).",
+                                    show_default=False),
+    ] = None,
+    no_config: Annotated[bool, typer.Option("--no-config", help="Read no project config.")] = False,
+    dependents: Annotated[bool, typer.Option("--dependents", help="Also judge the specs under --extends-root that "
+                                             "extend a named file, directly or not (a base changed in a commit).")
+                          ] = False,
+) -> None:
+    """Judge each operating point of the designs: does the rotor creep, and by what margin?
+
+    Exit code 0 when every point is stable with enough margin (or its failure is waived, or
+    known from --baseline and no worse), 1 when a point fails the gate (never with
+    --exit-zero), 2 when an input could not be read or validated.
+    """
+    from hydrocreep.gate.adoption import adopt, judge_options
+    from hydrocreep.gate.judge import judge_paths
+    from hydrocreep.report.outputs import STDOUT, append_atomically, check_outputs, write_output
+    from hydrocreep.report.registry import reporter
+    from hydrocreep.report.text import render_problems, render_text
+
+    if output_format is None:
+        output_format = "github" if os.environ.get("GITHUB_ACTIONS") == "true" else "text"
+    options = judge_options(paths, config, no_config, min_margin=min_margin, max_creep_probability=max_creep_probability,
+                            fidelity=fidelity, exclude=exclude, extends_root=extends_root, baseline=baseline)
+    if dependents:
+        from hydrocreep.gate.adoption import with_dependents
+
+        paths = with_dependents(paths, options)
+    step_summary = os.environ.get("GITHUB_STEP_SUMMARY") if output_format == "github" else None
+    to_file = output is not None and output != STDOUT
+    folders = [p for p in paths if os.path.isdir(p)]
+
+    def check(inputs: set[str]) -> None:
+        # every output is checked once the specs are read and before any is judged: none over
+        # a spec (nor the baseline or config read), none half-done, none after the work
+        check_outputs({"--output": output, "GITHUB_STEP_SUMMARY": step_summary or None},
+                      inputs | options.files_read(), folders, force)
+
+    slow = options.fidelity in ("nonlinear", "piston") or options.max_creep_probability is not None
+    with _cluster(workers, scheduler) as map_chunks, _working(f"judging ({options.fidelity} fidelity)", slow):
+        report = judge_paths(paths, options.min_margin, options.extends_root, exclude=options.exclude, advise=advise,
+                             fidelity=options.fidelity, max_creep_probability=options.max_creep_probability,
+                             map_chunks=map_chunks, before_work=check)
+    adopt(report, strict_waivers=strict_waivers, baseline=options.baseline_points, root=options.root, ratchet=ratchet,
+          exit_zero=exit_zero, config=options.config, config_min_margin=options.config_min_margin)
+    out, err = _console(False, color), _console(True, color)
+
+    if not reporter(output_format).document:
+        render_text(report, out, err, quiet=quiet, groups=output_format == "github")
+        if output_format == "github":
+            from hydrocreep.report.github import render_github
+            from hydrocreep.report.markdown import render_markdown
+            from hydrocreep.report.workflow_log import write_commands
+
+            sys.stdout.flush()
+            write_commands(render_github(report), out.file)
+            summary = render_markdown(report)
+            if step_summary:
+                append_atomically(step_summary, summary, "GITHUB_STEP_SUMMARY")
+            if output is not None:
+                _emit(summary, output)
+        elif to_file:
+            from io import StringIO
+
+            buffer = StringIO()
+            render_text(report, _console(file=buffer), _console(file=buffer), quiet=quiet)
+            write_output(cast(str, output), buffer.getvalue(), "--output")
+    else:
+        rendered = reporter(output_format).render(report)
+        if not to_file:
+            sys.stdout.write(rendered)
+            render_problems(report, err, quiet)
+        else:
+            write_output(cast(str, output), rendered, "--output")
+            render_text(report, out, err, quiet=quiet)
+    raise typer.Exit(report.exit_code)

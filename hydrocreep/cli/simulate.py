@@ -1,0 +1,153 @@
+"""``hydrocreep simulate``: the time response of an operating point."""
+
+# No ``from __future__ import annotations`` here: typer reads every command's annotations at
+# every start (typing.get_type_hints), and annotations kept as strings were compiled anew in
+# each run, 5 % of a judge; evaluated once at import, they come from the bytecode.
+import sys
+from pathlib import Path
+from typing import Annotated, Any
+
+import typer
+
+from hydrocreep.cli.base import _command
+from hydrocreep.cli.options import (
+    SUMMARY_FORMATS,
+    _breakaway_option,
+    _check_outputs,
+    _check_plot,
+    _choice,
+    _console,
+    _emit,
+    _emit_renderables,
+    _format_option,
+    _load,
+    _output_option,
+    _quantity_option,
+    _report_on_stderr,
+    _spec_argument,
+    _written,
+)
+from hydrocreep.model.modes import CAVITATION_MODES, MODELS, Model
+
+
+@_command()
+def simulate(
+    spec: Annotated[str, _spec_argument()],
+    point: Annotated[str | None, typer.Option(metavar="NAME", help="Operating point (default: the first).")] = None,
+    duration: Annotated[
+        str | None, typer.Option(metavar="TIME", help="Simulated time with its unit, e.g. '0.5 s' (default: "
+                                    "the spec's).")
+    ] = None,
+    model: Annotated[
+        str, typer.Option(metavar="[" + "|".join(MODELS) + "]", callback=_choice("--model", MODELS),
+                          help="stick-slip (hybrid, static friction), linear (the closed form) or piston "
+                               "(discrete pistons).")
+    ] = "stick-slip",
+    cavitation: Annotated[
+        str | None, typer.Option(metavar="[" + "|".join(CAVITATION_MODES) + "]",
+                                    callback=_choice("--cavitation", CAVITATION_MODES),
+                                    help="While P_B is at tank pressure: cavity (the load keeps drawing its flow, the "
+                                         "void must refill: mass-conserving), clamp (the load yields its flow), "
+                                         "ignore (the paper's linear model as written). Default: the spec's "
+                                         "load.cavitation (cavity).")
+    ] = None,
+    output_format: Annotated[str, _format_option(SUMMARY_FORMATS, "text or json (SI).")] = "text",
+    output: Annotated[str | None, _output_option()] = None,
+    trace: Annotated[bool, typer.Option("--trace", help="Include the time trace in the JSON output.")] = False,
+    samples: Annotated[
+        int | None, typer.Option(min=2, max=2_000_001, metavar="N", help="Samples in the trace (default: "
+                                    "400 per period, at most 2,000,001).")
+    ] = None,
+    csv_file: Annotated[
+        str | None, typer.Option("--csv", metavar="FILE", help="Write the trace (t, omega, P_B, state) as CSV, "
+                                    "SI ('-': standard output).")
+    ] = None,
+    plot: Annotated[
+        Path | None, typer.Option(metavar="FILE", help="Plot speed [rpm] and load pressure against time "
+                                     "(.png, .svg, .pdf).")
+    ] = None,
+    start_angle: Annotated[
+        str | None, typer.Option(metavar="ANGLE", help="Piston model: the rotor angle at breakaway, e.g. '10 deg' "
+                                    "(the rotor breaks away there in its own start state).")
+    ] = None,
+    worst_angle: Annotated[bool, typer.Option("--worst-angle", help="Piston model: break away at the angle with the "
+                                              "deepest first trough (searched over one piston pitch).")] = False,
+    compare: Annotated[
+        str | None, typer.Option(metavar="RUN.csv", help="A start-up measured on the rig at this point: overlay it "
+                                    "and report the errors (the simulation runs as long as the run).")
+    ] = None,
+    breakaway_time: Annotated[
+        str | None, typer.Option(metavar="TIME|auto", help="Breakaway on the run's time axis ('0.12 s', or auto "
+                                    "from the speed leaving zero; default: the run's t = 0).")
+    ] = None,
+    step: Annotated[
+        list[str] | None, typer.Option("--step", metavar="'TIME: FLOW'", help="Step the load flow at a time, "
+                                          "such as '0.5 s: 20 L/min', or ramp it, '1 s: 30 L/min over 0.2 s' "
+                                          "(repeatable; the stick-slip and piston models; replaces the point's load_steps).")
+    ] = None,
+    from_steady: Annotated[bool, typer.Option("--from-steady", help="Start from the steady state at the point's "
+                                              "load flow instead of breakaway (a running machine).")] = False,
+) -> None:
+    """Time response after breakaway: the start-up curve, and creep as it happens."""
+    from hydrocreep.studies.simulate import needs_numerical_engine, run_simulation
+
+    _check_plot(plot)
+    loaded = _load(spec)
+    on_stderr = _report_on_stderr(output, output_format, csv_file)
+    # the measured run is read as well: nothing may be written over it
+    _check_outputs(loaded.files | ({compare} if compare is not None else set()), csv=csv_file, plot=plot,
+                   output=output, report_on_stderr=on_stderr)
+    measured = None
+    if compare is not None:
+        from hydrocreep.studies.rig import read_run
+
+        measured = read_run(compare, point, _breakaway_option(breakaway_time))
+    seconds = _quantity_option(duration, "time", "--duration") if duration is not None else None
+    if seconds is not None and seconds <= 0:
+        from hydrocreep.errors import InputError
+
+        raise InputError("--duration must be positive")
+    if measured is not None:
+        from hydrocreep.studies.rig import comparison_duration
+
+        seconds = comparison_duration(measured, seconds)
+    angle = _quantity_option(start_angle, "angle", "--start-angle") if start_angle is not None else None
+    from hydrocreep.engines.load_changes import parse_load_step
+
+    steps = [parse_load_step(text) for text in step] if step else None   # None: the point's own load_steps
+    options: dict[str, Any] = {"point": point, "model": model, "cavitation": cavitation, "duration": seconds,
+                               "samples": samples, "start_angle": angle, "worst_angle": worst_angle,
+                               "steady_start": from_steady, "load_steps": steps}
+    if needs_numerical_engine(loaded.spec, Model(model)) and sys.stderr.isatty():
+        from rich.progress import Progress
+
+        # on stderr, so that stdout (a JSON document, a CSV) stays clean; it advances with
+        # the simulated time
+        with Progress(console=_console(stderr=True), transient=True) as bar:
+            task = bar.add_task("simulating", total=1.0)
+            result = run_simulation(loaded, **options, progress=lambda done: bar.update(task, completed=done))
+    else:
+        result = run_simulation(loaded, **options)
+    from hydrocreep.report.simulation import render_simulation_json, render_trace_csv, simulation_renderables
+
+    comparison = None
+    if measured is not None:
+        from hydrocreep.studies.rig import compare_run
+
+        comparison = compare_run(measured, result.time, result.speed, result.pressure)
+    if csv_file is not None:
+        _emit(render_trace_csv(result), csv_file, "--csv")
+    if output_format == "json":
+        _emit(render_simulation_json(result, loaded.spec.name, result.point, trace, comparison), output)
+    else:
+        renderables = simulation_renderables(result, loaded.spec.name)
+        if comparison is not None:
+            from hydrocreep.report.rig import comparison_renderables
+
+            renderables += comparison_renderables(comparison)
+        _emit_renderables(renderables, output, on_stderr)
+    if plot is not None:
+        from hydrocreep.report.plots import plot_simulation
+
+        plot_simulation(result, loaded.spec.name, plot, comparison)
+        _written(plot)

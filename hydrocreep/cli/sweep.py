@@ -1,0 +1,84 @@
+"""``hydrocreep sweep``: one or two spec fields swept, and where the verdict changes."""
+
+# No ``from __future__ import annotations`` here: typer reads every command's annotations at
+# every start (typing.get_type_hints), and annotations kept as strings were compiled anew in
+# each run, 5 % of a judge; evaluated once at import, they come from the bytecode.
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from hydrocreep.cli.base import _command
+from hydrocreep.cli.options import (
+    TABLE_FORMATS,
+    _check_outputs,
+    _check_plot,
+    _cluster,
+    _emit,
+    _emit_renderables,
+    _format_option,
+    _load,
+    _output_option,
+    _report_on_stderr,
+    _scheduler_option,
+    _spec_argument,
+    _workers_option,
+    _written,
+)
+
+
+@_command()
+def sweep(
+    spec: Annotated[str, _spec_argument()],
+    param: Annotated[str, typer.Option(metavar="FIELD", help="Dotted spec field to sweep, e.g. "
+                                       "transformer.rotor_inertia or load_flow.")],
+    value_range: Annotated[
+        str | None, typer.Option("--range", metavar="A..B", help="'A..B UNIT' or 'A UNIT..B UNIT', e.g. "
+                                    "'1e-4..1 kg*m^2'.")
+    ] = None,
+    values: Annotated[str | None, typer.Option(metavar="LIST", help="Explicit values instead of a range: "
+                                                  "'a, b, c'.")] = None,
+    points: Annotated[int, typer.Option(min=2, max=4_000_000, metavar="N",  # sweep.MAX_SWEEP_POINTS
+                                        help="Values in the range.")] = 50,
+    log: Annotated[bool, typer.Option("--log", help="Space the range logarithmically.")] = False,
+    param2: Annotated[str | None, typer.Option(metavar="FIELD", help="A second field, for a 2-D map.")] = None,
+    range2: Annotated[str | None, typer.Option(metavar="A..B", help="Range of the second field.")] = None,
+    values2: Annotated[str | None, typer.Option(metavar="LIST", help="Values of the second field.")] = None,
+    points2: Annotated[int, typer.Option(min=2, max=2_000_000, metavar="N",  # the grid's, over --points >= 2
+                                         help="Values in the second range.")] = 50,
+    log2: Annotated[bool, typer.Option("--log2", help="Space the second range logarithmically.")] = False,
+    point: Annotated[str | None, typer.Option(metavar="NAME", help="Operating point to sweep at (default: "
+                                                 "the first).")] = None,
+    output_format: Annotated[str, _format_option(TABLE_FORMATS, "text, json or csv (SI).")] = "text",
+    output: Annotated[str | None, _output_option()] = None,
+    csv_file: Annotated[str | None, typer.Option("--csv", metavar="FILE", help="Also write every row as CSV "
+                                                    "(SI) to FILE ('-': standard output).")] = None,
+    plot: Annotated[Path | None, typer.Option(metavar="FILE", help="Plot Z and Z0 (1-D) or the creep map (2-D) "
+                                                 "to .png, .svg or .pdf.")] = None,
+    workers: Annotated[int | None, _workers_option("Assess the grid in blocks of rows")] = None,
+    scheduler: Annotated[str | None, _scheduler_option()] = None,
+) -> None:
+    """Sweep one or two spec fields and show where the design starts or stops creeping."""
+    from hydrocreep.report.sweep import iter_sweep_csv, render_sweep_json, sweep_renderables
+    from hydrocreep.studies.sweep import axes_from_text, run_sweep
+
+    _check_plot(plot)
+    loaded = _load(spec)
+    on_stderr = _report_on_stderr(output, output_format, csv_file)
+    _check_outputs(loaded.files, csv=csv_file, plot=plot, output=output, report_on_stderr=on_stderr)
+    axes = axes_from_text(param, value_range, values, points, log, param2, range2, values2, points2, log2)
+    with _cluster(workers, scheduler) as map_chunks:
+        result = run_sweep(loaded.spec, axes, point=point, map_chunks=map_chunks)
+    if csv_file is not None:
+        _emit(iter_sweep_csv(result), csv_file, "--csv")
+    if output_format == "json":
+        _emit(render_sweep_json(result), output)
+    elif output_format == "csv":
+        _emit(iter_sweep_csv(result), output)
+    else:
+        _emit_renderables(sweep_renderables(result), output, on_stderr)
+    if plot is not None:
+        from hydrocreep.report.plots import plot_creep_map, plot_sweep
+
+        (plot_sweep if len(axes) == 1 else plot_creep_map)(result, plot)
+        _written(plot)
