@@ -29,7 +29,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Generator, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -52,9 +52,11 @@ __all__ = [
     "EngineJudgement",
     "breakaway_limit",
     "engine_margin",
+    "engine_margins",
     "fidelity_judgements",
     "fidelity_verdicts",
     "first_trough",
+    "margin_search",
     "no_breakaway_angles",
     "nonlinear_judgement",
     "nonlinear_judgements",
@@ -109,7 +111,21 @@ def engine_margin(stops: Callable[[float], bool], limit: float, rtol: float = MA
                   gate: float | None = None) -> tuple[float, str]:
     """(k*, what limits it) for ``stops(k)``, whether the start-up with the impulse scaled by k
     stops, taken to be monotone in k (a larger impulse overshoots further: Z falls as 1/k); the
-    impulse may grow at most to ``limit``.
+    impulse may grow at most to ``limit``. The search is :func:`margin_search`'s."""
+    search = margin_search(limit, rtol, gate)
+    try:
+        factor = next(search)
+        while True:
+            factor = search.send(stops(factor))
+    except StopIteration as finished:
+        return finished.value
+
+
+def margin_search(limit: float, rtol: float = MARGIN_RTOL,
+                  gate: float | None = None) -> Generator[float, bool, tuple[float, str]]:
+    """The search of :func:`engine_margin` as a generator: it yields each factor k to try, is
+    sent whether the start-up with the impulse scaled by k stops, and returns (k*, what limits it),
+    so that many points' searches can advance together (:func:`engine_margins`).
 
     k = 1 and the ``gate`` (``min_margin``) are tried first, so that the verdict and the gate's
     decision are each one simulation's, exact; the rest is bisection in ln k on the bracket they
@@ -119,29 +135,51 @@ def engine_margin(stops: Callable[[float], bool], limit: float, rtol: float = MA
     top = limit * (1.0 - 1e-12)   # at the limit itself the start pressure is 0
     if not top > 0.0:
         return 0.0, "breakaway"
-    low, high = 0.0, math.inf
+    bracket = [0.0, math.inf]   # the largest k known not to stop, the least known to stop
 
-    def probe(factor: float) -> None:
-        nonlocal low, high
-        if low < factor < high:
-            if stops(factor):
-                high = factor
-            else:
-                low = factor
+    def probe(factor: float) -> Generator[float, bool, None]:
+        if bracket[0] < factor < bracket[1]:
+            bracket[1 if (yield factor) else 0] = factor
 
     for anchor in sorted({1.0, gate if gate is not None and gate > 0 else 1.0}):
-        probe(min(anchor, top))
-    while high == math.inf:
-        if low >= top:
+        yield from probe(min(anchor, top))
+    while bracket[1] == math.inf:
+        if bracket[0] >= top:
             return top, "breakaway"
-        probe(min(2.0 * low, top))
-    while low == 0.0:
-        if high < _SMALLEST_MARGIN:
+        yield from probe(min(2.0 * bracket[0], top))
+    while bracket[0] == 0.0:
+        if bracket[1] < _SMALLEST_MARGIN:
             return 0.0, "creep"
-        probe(high / 2.0)
-    while high / low - 1.0 > rtol:
-        probe(math.sqrt(low * high))
-    return low, "creep"
+        yield from probe(bracket[1] / 2.0)
+    while bracket[1] / bracket[0] - 1.0 > rtol:
+        yield from probe(math.sqrt(bracket[0] * bracket[1]))
+    return bracket[0], "creep"
+
+
+def engine_margins(stops: Callable[[np.ndarray, np.ndarray], np.ndarray], limits: Sequence[float],
+                   gates: Sequence[float | None], rtol: float = MARGIN_RTOL) -> list[tuple[float, str]]:
+    """:func:`engine_margin` of many points at once: ``stops(points, factors)`` says for each
+    point (an index array) whether its start-up with the impulse scaled by its factor stops; each
+    round asks it once for every point whose search goes on, so each point's search is the one
+    it would run alone."""
+    found: list[tuple[float, str]] = [(math.nan, "")] * len(limits)
+    searches = {k: margin_search(limit, rtol, gate) for k, (limit, gate) in enumerate(zip(limits, gates))}
+    pending: dict[int, float] = {}
+    for k, search in searches.items():
+        try:
+            pending[k] = next(search)
+        except StopIteration as finished:
+            found[k] = finished.value
+    while pending:
+        points = np.fromiter(pending, dtype=np.intp, count=len(pending))
+        outcomes = stops(points, np.array([pending[int(k)] for k in points], dtype=float))
+        for k, outcome in zip(points.tolist(), outcomes.tolist()):
+            try:
+                pending[k] = searches[k].send(bool(outcome))
+            except StopIteration as finished:
+                found[k] = finished.value
+                del pending[k]
+    return found
 
 
 def breakaway_limit(system: Any) -> float:

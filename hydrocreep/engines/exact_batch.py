@@ -1,0 +1,505 @@
+"""The exact stick-slip engine for many points at once, up to each point's first stop.
+
+The same hybrid system as :mod:`hydrocreep.engines.exact` (Eq. 10 + 12 with static friction,
+docs/derivations.md sections 6, 7 and 11), at a constant demand, evaluated on arrays: every
+point runs its own sequence of phases, and one pass of the loop advances every point by one
+phase, all points in a slide together, all in a cavity together, all in a clamp together:
+
+- **slide**: the closed form of Eq. 18 for the speed and, through Eq. 12 solved for P_B, the
+  load pressure (:func:`hydrocreep.engines.exact.slide_signals`); it ends at the first downward
+  zero of the speed (a stop) or, with a held load, of P_B;
+- **cavity**: P_B held at 0 while the void ``V_c`` the load draws is open; it ends when the
+  rotor has refilled it (docs/derivations.md, section 11);
+- **clamp**: P_B held at 0 until the rotor's delivery ``omega b/2pi`` reaches the demand.
+
+A point's run ends at its first stop (the check asks only whether, and when, the rotor stops)
+or at its duration. The events are bracketed as the scalar engine brackets them (between the
+closed-form extrema of a slide's signal, where it is monotone; between a cavity's peak and its
+bound ``tau_max``) and located by :func:`brentq_arrays`, Brent's method advancing every point
+at once. It is written here rather than taken from scipy.optimize for two measured reasons:
+scipy's bracketing solvers are scalar (one call a point and event, in a Python loop, is what
+made a nonlinear point cost ~80 ms), and ``scipy.optimize.elementwise``, its array solver,
+takes 1.4 s to import. Its iteration is that of :func:`hydrocreep.engines.roots.brentq` (scipy's
+``brentq.c``) step for step, element by element, and every closed form is evaluated with the
+scalar engine's expressions in the same order, so where numpy's transcendental functions give
+the C library's values (they do for float64 on x86-64 without AVX-512) a point's event times
+are bit-identical to :func:`hydrocreep.engines.exact.simulate_stick_slip`'s, and in any case
+the same whatever company the point keeps in the arrays.
+
+The scalar engine stays the reference (it also runs load changes, ramps, every phase after a
+stop, and the trace); this module answers only "does the rotor stop, and when".
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from hydrocreep.engines.exact import _START_GUARD, MAX_PHASES, SlideSystem
+from hydrocreep.errors import LimitError
+from hydrocreep.model import dynamics
+from hydrocreep.model.assessment import assess_points
+from hydrocreep.model.design import Fluid, OperatingConditions, Transformer
+from hydrocreep.model.modes import Cavitation
+
+__all__ = ["BRENT_MAXITER", "SlideSystems", "brentq_arrays", "cavitation_codes", "first_stops", "start_up_stops"]
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.intp]
+BoolArray = NDArray[np.bool_]
+TWO_PI = 2.0 * math.pi
+
+#: Brent's tolerances of the scalar engine's event search: ~1e-15 s, 4 ulp relative.
+BRENT_XTOL = 1e-15
+BRENT_RTOL = 4 * np.finfo(float).eps
+BRENT_MAXITER = 200
+
+# The load's cavitation model per point, as a code, and the phase kinds of a run.
+_IGNORE, _CLAMP, _CAVITY = 0, 1, 2
+_IN_SLIDE, _IN_CAVITY, _IN_CLAMP, _STUCK = 0, 1, 2, 3
+_CODES = {Cavitation.IGNORE: _IGNORE, Cavitation.CLAMP: _CLAMP, Cavitation.CAVITY: _CAVITY}
+
+
+def cavitation_codes(models: Sequence[str] | str, count: int) -> IntArray:
+    """Each point's cavitation model (one for all, or one a point) as this module's code."""
+    listed = [models] * count if isinstance(models, str) else list(models)
+    return np.array([_CODES[Cavitation(m)] for m in listed], dtype=np.intp)
+
+
+@dataclass(frozen=True)
+class SlideSystems:
+    """The constants of many operating points (:class:`~hydrocreep.engines.exact.SlideSystem`,
+    one array a field, SI), with the derived constants of the phases' closed forms."""
+
+    a: FloatArray
+    b: FloatArray
+    supply_pressure: FloatArray
+    load_flow: FloatArray
+    rotor_inertia: FloatArray
+    compressibility: FloatArray
+    fluid_volume: FloatArray
+    viscosity: FloatArray
+    mechanical_loss: FloatArray
+    viscous_loss: FloatArray
+    leakage_coefficient: FloatArray
+    static_friction_torque: FloatArray
+    impulse_torque: FloatArray
+
+    @classmethod
+    def of(cls, systems: Sequence[SlideSystem]) -> SlideSystems:
+        """The points of scalar slide systems (all at a constant demand)."""
+        return cls(**{f.name: np.array([getattr(s, f.name) for s in systems], dtype=float)
+                      for f in dataclasses.fields(cls)})
+
+    @classmethod
+    def from_design(cls, transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
+                    count: int) -> SlideSystems:
+        """``count`` points whose fields are arrays of that length or scalars, as
+        :meth:`SlideSystem.from_design` builds each (no checks: the caller picks the points
+        that have a start-up to simulate)."""
+        point = assess_points(transformer, fluid, conditions)
+
+        def each(value: Any) -> FloatArray:
+            return np.ascontiguousarray(np.broadcast_to(np.asarray(value, dtype=float), (count,)))
+
+        t = transformer
+        return cls(
+            a=np.abs(each(point.displacement_A)), b=np.abs(each(point.displacement_B)),
+            supply_pressure=each(conditions.supply_pressure), load_flow=each(conditions.load_flow),
+            rotor_inertia=each(t.rotor_inertia), compressibility=each(fluid.compressibility),
+            fluid_volume=each(t.fluid_volume), viscosity=each(fluid.viscosity), mechanical_loss=each(t.mechanical_loss),
+            viscous_loss=each(t.viscous_loss), leakage_coefficient=each(t.leakage_coefficient),
+            static_friction_torque=each(t.static_friction_torque),
+            impulse_torque=each(t.static_friction_torque) - each(point.coulomb_torque))
+
+    def __len__(self) -> int:
+        return int(self.a.size)
+
+    def take(self, rows: IntArray, **changes: FloatArray) -> SlideSystems:
+        """The points ``rows``, with the fields in ``changes`` replaced (arrays of ``len(rows)``)."""
+        values = {f.name: getattr(self, f.name)[rows] for f in dataclasses.fields(self)}
+        return SlideSystems(**{**values, **changes})
+
+    def system(self, k: int) -> SlideSystem:
+        """Point ``k`` as a scalar slide system."""
+        return SlideSystem(**{f.name: float(getattr(self, f.name)[k]) for f in dataclasses.fields(self)})
+
+    def pressure_for(self, speed: FloatArray | float, acceleration: FloatArray | float) -> FloatArray:
+        """Eq. 12 solved for P_B, [Pa] (:meth:`SlideSystem.pressure_for`)."""
+        return dynamics.load_pressure_from_motion(self.a, self.b, self.supply_pressure, speed, acceleration,
+                                                  self.rotor_inertia, self.viscosity, self.mechanical_loss,
+                                                  self.viscous_loss)
+
+    @property
+    def natural_frequency(self) -> FloatArray:
+        return dynamics.natural_frequency(self.a, self.b, self.rotor_inertia, self.compressibility, self.fluid_volume,
+                                          self.mechanical_loss, self.viscous_loss, self.leakage_coefficient)
+
+    @property
+    def steady_speed(self) -> FloatArray:
+        return dynamics.steady_speed(self.a, self.b, self.supply_pressure, self.load_flow, self.viscosity,
+                                     self.mechanical_loss, self.viscous_loss, self.leakage_coefficient)
+
+    @property
+    def start_pressure(self) -> FloatArray:
+        """Load pressure of the start state, Eq. 12 at rest with the impulse (T_s - T_c)/J (Eq. 14)."""
+        return self.pressure_for(0.0, self.impulse_torque / self.rotor_inertia)
+
+    @property
+    def breakaway_limit(self) -> FloatArray:
+        """The factor on the impulse at which the start pressure falls to 0
+        (:func:`hydrocreep.engines.fidelity.breakaway_limit`)."""
+        at_rest = self.pressure_for(0.0, 0.0)
+        per_impulse = at_rest - self.pressure_for(0.0, self.impulse_torque / self.rotor_inertia)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return np.where(per_impulse > 0, at_rest / per_impulse, np.inf)
+
+
+@dataclass(frozen=True)
+class _Constants:
+    """What the phases of :func:`first_stops` need of each point, arrays (SI)."""
+
+    wn: FloatArray
+    zeta: FloatArray
+    w0: FloatArray              # steady speed omega_0, Eq. 17
+    c0: FloatArray              # P_B = c0 + c_w omega + c_a omega' (Eq. 12 solved)
+    c_w: FloatArray
+    c_a: FloatArray
+    K: FloatArray               # J omega' = K - D omega while P_B is held at 0
+    D: FloatArray
+    J: FloatArray
+    b: FloatArray
+    Q: FloatArray
+    C_s: FloatArray
+    mu: FloatArray
+    s: SlideSystems
+
+    @classmethod
+    def of(cls, s: SlideSystems) -> _Constants:
+        losses = (s.mechanical_loss, s.viscous_loss, s.leakage_coefficient)
+        at_rest = s.pressure_for(0.0, 0.0)
+        driving = dynamics.driving_torque(s.a, s.b, s.supply_pressure, 0.0)
+        coulomb = dynamics.coulomb_friction_torque(s.a, s.b, s.supply_pressure, 0.0, s.mechanical_loss)
+        return cls(
+            wn=s.natural_frequency,
+            zeta=dynamics.damping_ratio(s.a, s.b, s.rotor_inertia, s.compressibility, s.fluid_volume, s.viscosity,
+                                        *losses),
+            w0=s.steady_speed, c0=at_rest, c_w=s.pressure_for(1.0, 0.0) - at_rest, c_a=s.pressure_for(0.0, 1.0) - at_rest,
+            K=driving - coulomb, D=dynamics.viscous_friction_torque(s.a, s.b, 1.0, s.viscosity, s.viscous_loss),
+            J=s.rotor_inertia, b=s.b, Q=s.load_flow, C_s=s.leakage_coefficient, mu=s.viscosity, s=s)
+
+    def acceleration(self, rows: IntArray, speed: FloatArray, pressure: FloatArray) -> FloatArray:
+        """Eq. 12 while sliding [rad/s^2] (:meth:`SlideSystem.acceleration`)."""
+        s = self.s
+        return dynamics.sliding_rates(speed, pressure, s.a[rows], s.b[rows], s.supply_pressure[rows], s.load_flow[rows],
+                                      s.rotor_inertia[rows], s.compressibility[rows], s.fluid_volume[rows],
+                                      s.viscosity[rows], s.mechanical_loss[rows], s.viscous_loss[rows],
+                                      s.leakage_coefficient[rows])[0]
+
+
+def brentq_arrays(f: Callable[[IntArray, FloatArray], FloatArray], a: FloatArray, b: FloatArray,
+                  xtol: float = BRENT_XTOL, rtol: float = BRENT_RTOL, maxiter: int = BRENT_MAXITER) -> FloatArray:
+    """A root of each ``f`` in ``[a_k, b_k]`` (``f(a_k)`` and ``f(b_k)`` of opposite signs),
+    ``f(rows, x)`` the functions of the elements ``rows`` at ``x``: the iteration of
+    :func:`hydrocreep.engines.roots.brentq`, each element on its own (an element that has
+    converged is left alone), every open element advanced at once. Raises
+    :class:`~hydrocreep.errors.LimitError` after ``maxiter`` steps."""
+    x_pre, x_cur = np.array(a, dtype=float), np.array(b, dtype=float)
+    every = np.arange(x_pre.size)
+    f_pre, f_cur = f(every, x_pre), f(every, x_cur)
+    root = np.where(f_pre == 0.0, x_pre, x_cur)
+    x_blk, f_blk, s_pre, s_cur = (np.zeros(x_pre.size) for _ in range(4))
+    (open_,) = np.nonzero((f_pre != 0.0) & (f_cur != 0.0))
+    for _ in range(maxiter):
+        if open_.size == 0:
+            return root
+        xp, xc, fp, fc, xb, fb, sp, sc = (v[open_] for v in (x_pre, x_cur, f_pre, f_cur, x_blk, f_blk, s_pre, s_cur))
+        flip = (fp != 0.0) & (fc != 0.0) & (np.signbit(fp) != np.signbit(fc))
+        xb, fb = np.where(flip, xp, xb), np.where(flip, fp, fb)
+        sp, sc = np.where(flip, xc - xp, sp), np.where(flip, xc - xp, sc)
+        swap = np.abs(fb) < np.abs(fc)
+        xp, xc, xb = np.where(swap, xc, xp), np.where(swap, xb, xc), np.where(swap, xc, xb)
+        fp, fc, fb = np.where(swap, fc, fp), np.where(swap, fb, fc), np.where(swap, fc, fb)
+        delta = (xtol + rtol * np.abs(xc)) / 2.0
+        s_bis = (xb - xc) / 2.0
+        done = (fc == 0.0) | (np.abs(s_bis) < delta)
+        root[open_[done]] = xc[done]
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            secant = -fc * (xc - xp) / (fc - fp)
+            d_pre, d_blk = (fp - fc) / (xp - xc), (fb - fc) / (xb - xc)
+            inverse = -fc * (fb * d_blk - fp * d_pre) / (d_blk * d_pre * (fb - fp))
+        s_try = np.where(xp == xb, secant, inverse)
+        short = ((np.abs(sp) > delta) & (np.abs(fc) < np.abs(fp))
+                 & (2.0 * np.abs(s_try) < np.minimum(np.abs(sp), 3.0 * np.abs(s_bis) - delta)))
+        sp, sc = np.where(short, sc, s_bis), np.where(short, s_try, s_bis)
+        step = np.where(np.abs(sc) > delta, sc, np.where(s_bis > 0, delta, -delta))
+        keep = ~done
+        open_ = open_[keep]
+        x_pre[open_], f_pre[open_], x_blk[open_], f_blk[open_] = xc[keep], fc[keep], xb[keep], fb[keep]
+        s_pre[open_], s_cur[open_] = sp[keep], sc[keep]
+        x_cur[open_] = xc[keep] + step[keep]
+        f_cur[open_] = f(open_, x_cur[open_])
+    raise LimitError(f"the root finder did not converge in {maxiter} steps")
+
+
+@dataclass(frozen=True)
+class _Signal:
+    """``f(t) = offset + slope t + y(t)`` of many points, y the free response of Eq. 18 with
+    ``y(0) = y0``, ``y'(0) = y1`` (:class:`hydrocreep.engines.exact.ResponseSignal`, whose
+    expressions each method repeats in the same order); ``slope`` is a signed zero here."""
+
+    offset: FloatArray
+    y0: FloatArray
+    y1: FloatArray
+    wn: FloatArray
+    zeta: FloatArray
+    slope: FloatArray
+
+    def rows(self, index: IntArray) -> _Signal:
+        """The elements ``index``."""
+        return _Signal(*(getattr(self, f.name)[index] for f in dataclasses.fields(self)))
+
+    def __call__(self, t: FloatArray) -> FloatArray:
+        """``ResponseSignal.__call__``: the free part by :func:`dynamics.sliding_speed`'s expression."""
+        wn, z, y0, y1 = (_column(x, t) for x in (self.wn, self.zeta, self.y0, self.y1))
+        E_C, E_S = dynamics.free_response_basis(t, wn, z)
+        return _column(self.offset, t) + (0.0 + y0 * E_C + (y1 + z * wn * y0) * E_S)
+
+    def at(self, rows: IntArray, t: FloatArray) -> FloatArray:
+        """``ResponseSignal.at`` of the elements ``rows`` (the expression the root finder calls)."""
+        wn, z, y0 = self.wn[rows], self.zeta[rows], self.y0[rows]
+        E_C, E_S = dynamics.free_response_basis(t, wn, z)
+        return self.offset[rows] + self.slope[rows] * t + y0 * E_C + (self.y1[rows] + z * wn * y0) * E_S
+
+    def second_rate(self) -> FloatArray:
+        """``f''`` of the free part's derivative at 0: ``y'' (0)`` by Eq. 18."""
+        return -2.0 * self.zeta * self.wn * self.y1 - self.wn**2 * self.y0
+
+    def settled_after(self, level: FloatArray) -> FloatArray:
+        """``ResponseSignal.settled_after`` of each element [s]: past it ``|y| < level``."""
+        wn, z, g0, g1 = self.wn, self.zeta, self.y0, self.y1
+        amplitude, rate = np.full(wn.shape, np.nan), np.full(wn.shape, np.nan)
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            near = np.abs(z * z - 1.0) < dynamics.CRITICAL_BAND
+            amplitude[near] = np.abs(g0[near]) + 2.0 * np.abs(g1[near] + wn[near] * g0[near]) / (math.e * wn[near])
+            rate[near] = 0.5 * wn[near]
+            under = ~near & (z < 1.0)
+            wd = wn[under] * np.sqrt((1.0 - z[under]) * (1.0 + z[under]))
+            # math.hypot, not np.hypot: Python's is its own (correctly rounded) and differs in the last bit
+            amplitude[under] = [math.hypot(u, v) for u, v in zip(g0[under], (g1[under] + z[under] * wn[under] * g0[under]) / wd)]
+            rate[under] = z[under] * wn[under]
+            over = ~near & ~under
+            zo, wo = z[over], wn[over]
+            root = np.sqrt(zo * zo - 1.0)
+            r1, r2 = -wo / (zo + root), -wo * (zo + root)
+            c1 = (g1[over] - r2 * g0[over]) / (r1 - r2)
+            amplitude[over], rate[over] = np.abs(c1) + np.abs(g0[over] - c1), -r1
+            settled = np.where(amplitude < level, 0.0, np.log(amplitude / level) / rate)
+        return np.where((level <= 0.0) | (z <= 0.0) | (wn <= 0.0), np.inf, settled)
+
+    def look_ahead(self, remaining: FloatArray, period: FloatArray) -> FloatArray:
+        """How far ahead a downward zero crossing can lie [s] (``exact._horizon`` of a constant demand)."""
+        settled = self.settled_after(np.abs(self.offset))
+        endless = np.where((self.zeta > 0) & (self.offset == 0), remaining, np.minimum(remaining, 2.0 * period))
+        return np.where(np.isfinite(settled), np.minimum(remaining, settled + 2.0 * period), endless)
+
+    def first_downward_crossing(self, horizon: FloatArray) -> FloatArray:
+        """Each element's first time in (0, horizon] where f goes from positive to zero, inf if
+        none: between the closed-form extrema (f monotone there) the first interval whose left
+        end is positive and right end not, then Brent's method
+        (``ResponseSignal.first_downward_crossing``)."""
+        scale = horizon * _START_GUARD
+        first, spacing = dynamics.first_free_zero(self.y1, self.second_rate(), self.wn, self.zeta)
+        spaced = np.isfinite(spacing)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            count = np.where(first <= horizon, np.where(spaced, np.floor((horizon - first) / spacing) + 1.0, 1.0), 0.0)
+        width = int(count.max()) if count.size else 0
+        k = np.arange(width, dtype=np.float64)
+        with np.errstate(invalid="ignore"):
+            times = np.where(spaced[:, None], first[:, None] + spacing[:, None] * k, first[:, None])
+        listed = k < count[:, None]
+        valid = listed & (times <= horizon[:, None]) & (times > scale[:, None])
+        filler = np.where(listed & (times <= scale[:, None]), scale[:, None], horizon[:, None])
+        knots = np.concatenate([scale[:, None], np.where(valid, times, filler), horizon[:, None]], axis=1)
+        values = self(knots)
+        falls = (values[:, :-1] > 0.0) & (values[:, 1:] <= 0.0)
+        found = falls.any(axis=1)
+        j = np.argmax(falls, axis=1)
+        index = np.arange(j.size)
+        left, right, right_value = knots[index, j], knots[index, j + 1], values[index, j + 1]
+        crossing = np.where(found, right, np.inf)
+        (search,) = np.nonzero(found & (right_value != 0.0))
+        if search.size:
+            crossing[search] = brentq_arrays(lambda rows, t: self.at(search[rows], t), left[search], right[search])
+        return crossing
+
+
+def _column(x: FloatArray, t: FloatArray) -> FloatArray:
+    """``x`` shaped to broadcast against ``t`` (one row a point)."""
+    return x[:, None] if t.ndim == 2 else x
+
+
+def _slide_signals(c: _Constants, rows: IntArray, speed: FloatArray, pressure: FloatArray) -> tuple[_Signal, _Signal]:
+    """omega(t) and P_B(t) of the slides of ``rows`` from ``(speed, pressure)`` (constant demand:
+    :func:`hydrocreep.engines.exact.slide_signals` with no ramp)."""
+    wn, zeta, w0, c_w, c_a = c.wn[rows], c.zeta[rows], c.w0[rows], c.c_w[rows], c.c_a[rows]
+    v0 = c.acceleration(rows, speed, pressure)
+    no_ramp = np.zeros(rows.size)
+    omega = _Signal(w0, speed - w0, v0 - no_ramp, wn, zeta, no_ramp)
+    accel_y0, accel_y1 = omega.y1, omega.second_rate()
+    p = _Signal(c.c0[rows] + c_w * w0 + c_a * no_ramp, c_w * omega.y0 + c_a * accel_y0, c_w * omega.y1 + c_a * accel_y1,
+                wn, zeta, c_w * no_ramp)
+    return omega, p
+
+
+def _falls_at_start(c: _Constants, rows: IntArray, speed: FloatArray, pressure: FloatArray, p: _Signal) -> BoolArray:
+    """``exact._falls_at_start``: whether P_B, at or below 0 at a slide's start, is falling there."""
+    b, Q = c.b[rows], c.Q[rows]
+    delivered = speed * b / TWO_PI
+    leaked = c.C_s[rows] * b * pressure / (TWO_PI * c.mu[rows])
+    balance = delivered - Q - leaked
+    clear = np.abs(balance) > 64 * np.finfo(float).eps * (np.abs(delivered) + np.abs(Q) + np.abs(leaked))
+    y2 = p.second_rate()
+    y3 = -2.0 * p.zeta * p.wn * y2 - p.wn**2 * p.y1
+    curvature = 0.0 + y2 * 1.0 + (y3 + p.zeta * p.wn * y2) * 0.0   # p''(0) as ResponseSignal evaluates it
+    return np.where(clear, balance < 0.0, curvature < 0.0)
+
+
+@dataclass
+class _Run:
+    """The state of every point of :func:`first_stops` between phases."""
+
+    t: FloatArray
+    kind: IntArray
+    speed: FloatArray
+    pressure: FloatArray
+    stop: FloatArray
+
+
+def _slide(c: _Constants, run: _Run, rows: IntArray, remaining: FloatArray, codes: IntArray) -> None:
+    """One slide of each of ``rows``: to the first stop or, with a held load, where P_B falls to 0."""
+    speed, pressure = run.speed[rows], run.pressure[rows]
+    omega, p = _slide_signals(c, rows, speed, pressure)
+    period = np.where(omega.wn > 0, TWO_PI / omega.wn, remaining)
+    stop = omega.first_downward_crossing(omega.look_ahead(remaining, period))
+    held = codes[rows] != _IGNORE
+    cavitate = np.full(rows.size, np.inf)
+    (h,) = np.nonzero(held)
+    if h.size:
+        p_held = p.rows(h)
+        cavitate[h] = p_held.first_downward_crossing(p_held.look_ahead(remaining[h], period[h]))
+        (low,) = np.nonzero(pressure[h] <= 0.0)
+        if low.size:
+            p_low = p_held.rows(low)
+            falls = _falls_at_start(c, rows[h[low]], speed[h[low]], pressure[h[low]], p_low)
+            cavitate[h[low[falls]]] = 0.0
+    sticks = stop < cavitate            # a tie goes to the held load, as min() of (time, name) does
+    holds = ~sticks & np.isfinite(cavitate)
+    elapsed = np.minimum(stop, cavitate)
+    run.t[rows] += elapsed
+    run.stop[rows[sticks]] = run.t[rows[sticks]]
+    run.kind[rows[sticks]] = _STUCK
+    held_rows = rows[holds]
+    run.speed[held_rows] = omega.rows(np.nonzero(holds)[0])(elapsed[holds])
+    run.pressure[held_rows] = 0.0
+    run.kind[held_rows] = np.where(codes[held_rows] == _CAVITY, _IN_CAVITY, _IN_CLAMP)
+
+
+def _clamp_speed(c: _Constants, rows: IntArray, start: FloatArray, tau: FloatArray) -> FloatArray:
+    """omega(tau) while P_B is held at 0, ``J omega' = K - D omega`` (``exact._clamp_speed``)."""
+    K, D, J = c.K[rows], c.D[rows], c.J[rows]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        viscous = start + (K / D - start) * -np.expm1(-D / J * tau)
+    return np.where(D == 0.0, start + K / J * tau, viscous)
+
+
+def _clamp_duration(c: _Constants, rows: IntArray, start: FloatArray) -> FloatArray:
+    """Time for the delivery to reach the demand while clamped, [s] (``exact._clamp_duration``)."""
+    K, D, J = c.K[rows], c.D[rows], c.J[rows]
+    target = TWO_PI * c.Q[rows] / c.b[rows]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        final = K / D
+        viscous = np.where(target >= final, np.inf, -J / D * np.log1p(-(target - start) / (final - start)))
+        elapsed = np.where(D == 0.0, (target - start) * J / K, viscous)
+    return np.where(start >= target, 0.0, elapsed)
+
+
+def _cavity_duration(c: _Constants, rows: IntArray, start: FloatArray) -> FloatArray:
+    """Time for the rotor to refill the void it opened at ``start`` [s] (``exact._cavity_duration``
+    from no void): V_c is concave, so its root lies between its peak and the bound ``upper``."""
+    K, D, J, Q = c.K[rows], c.D[rows], c.J[rows], c.Q[rows]
+    per_radian = c.b[rows] / TWO_PI
+    volume = np.zeros(rows.size)
+    deficit = Q - per_radian * start
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        curvature = per_radian * K / (2.0 * J)
+        inviscid = np.where(K <= 0, np.inf,
+                            (deficit + np.sqrt(deficit * deficit + 4.0 * curvature * volume)) / (2.0 * curvature))
+        final = K / D
+        surplus = per_radian * final - Q
+        peak = _clamp_duration(c, rows, start)
+        slope, scale, rate = Q - per_radian * final, per_radian * (final - start) * (J / D), D / J
+        upper = (volume + np.maximum(scale, 0.0)) / surplus
+
+        def void(k: IntArray, tau: FloatArray) -> FloatArray:
+            return volume[k] + slope[k] * tau - scale[k] * np.expm1(-rate[k] * tau)
+
+        bounded = (D != 0.0) & (surplus > 0.0) & (upper > peak)
+        elapsed = np.where(D == 0.0, inviscid, np.where(surplus <= 0.0, np.inf, upper))
+        (search,) = np.nonzero(bounded)
+        search = search[~(void(search, upper[search]) >= 0.0)]
+    if search.size:
+        elapsed[search] = brentq_arrays(lambda k, tau: void(search[k], tau), peak[search], upper[search])
+    return np.where((deficit <= 0.0) & (volume <= 0.0), 0.0, elapsed)
+
+
+def _hold(c: _Constants, run: _Run, rows: IntArray, cavity: bool) -> None:
+    """One cavity (``cavity``) or clamp phase of each of ``rows``; a slide from P_B = 0 follows."""
+    start = run.speed[rows]
+    if cavity:
+        elapsed = _cavity_duration(c, rows, start)
+        run.speed[rows] = _clamp_speed(c, rows, start, elapsed)
+    else:
+        elapsed = _clamp_duration(c, rows, start)
+        run.speed[rows] = np.where(elapsed > 0.0, TWO_PI * c.Q[rows] / c.b[rows], start)
+    run.t[rows] += elapsed
+    run.pressure[rows] = 0.0
+    run.kind[rows] = _IN_SLIDE
+
+
+def first_stops(systems: SlideSystems, speed: FloatArray, pressure: FloatArray, duration: FloatArray,
+                codes: IntArray) -> FloatArray:
+    """The time of each point's first stop [s] from the state ``(speed, pressure)`` at t = 0 with
+    its constant demand, inf where the rotor runs through ``duration`` [s] without one (the
+    response of :func:`hydrocreep.engines.exact.simulate_stick_slip` with ``until_stop``;
+    ``codes``: the load's cavitation model, :func:`cavitation_codes`)."""
+    c = _Constants.of(systems)
+    n = len(systems)
+    run = _Run(np.zeros(n), np.full(n, _IN_SLIDE, dtype=np.intp), np.array(speed, dtype=float),
+               np.array(pressure, dtype=float), np.full(n, np.inf))
+    live = np.arange(n)
+    for _ in range(MAX_PHASES):
+        live = live[(run.kind[live] != _STUCK) & (run.t[live] < duration[live])]
+        if live.size == 0:
+            return run.stop
+        kinds = run.kind[live]
+        slides, cavities, clamps = (live[kinds == kind] for kind in (_IN_SLIDE, _IN_CAVITY, _IN_CLAMP))
+        if slides.size:
+            _slide(c, run, slides, duration[slides] - run.t[slides], codes)
+        if cavities.size:
+            _hold(c, run, cavities, cavity=True)
+        if clamps.size:
+            _hold(c, run, clamps, cavity=False)
+    raise LimitError(f"a start-up needs more than {MAX_PHASES:,} phases before its first stop")
+
+
+def start_up_stops(systems: SlideSystems, duration: FloatArray, codes: IntArray) -> BoolArray:
+    """Whether each point's start-up from breakaway (Eq. 14) stops within ``duration`` [s]."""
+    return np.asarray(np.isfinite(first_stops(systems, np.zeros(len(systems)), systems.start_pressure, duration,
+                                              codes)), dtype=bool)

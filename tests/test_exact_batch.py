@@ -1,0 +1,330 @@
+"""The exact engine on arrays (hydrocreep.engines.exact_batch) against the scalar engine, an
+independent integration, and itself however the points are batched.
+
+The scalar engine (hydrocreep.engines.exact.simulate_stick_slip) is the reference of the first
+tests: the batch evaluates the same closed forms with the same expressions and locates the events
+by the same Brent iteration, so its first stop times are expected bit-identical where numpy's
+float64 transcendental functions are the C library's (x86-64 without AVX-512); the tolerance
+asserted is 1e-12 relative, a thousand times the Brent tolerance (4 ulp), so that a last-bit
+difference of exp or sin elsewhere passes and a wrong phase (a time off by a fraction of a
+period) fails. Verdicts (stop or not) and the margins k* are asserted equal: each k* is a probe
+of a bisection whose every step is decided by a stop that is the same in both engines.
+
+The independent reference integrates Eq. 10 + 12 with the cavity and clamp models by scipy's
+solve_ivp (DOP853, rtol 1e-11) with events, from the paper's equations alone (tests/reference_machine.py).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from typing import Any
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+from scipy.optimize import brentq as scipy_brentq
+
+from hydrocreep.engines.exact import SlideSystem, simulate_stick_slip
+from hydrocreep.engines.exact_batch import SlideSystems, brentq_arrays, cavitation_codes, first_stops, start_up_stops
+from hydrocreep.engines.fidelity import (
+    HORIZON_PERIODS,
+    breakaway_limit,
+    engine_margin,
+    engine_margins,
+    nonlinear_judgement,
+    nonlinear_judgements,
+    nonlinear_passes,
+)
+from hydrocreep.model.assessment import Verdict
+from hydrocreep.model.design import Fluid, OperatingConditions, Transformer
+from reference_machine import Machine
+
+DEG = math.pi / 180
+TWO_PI = 2.0 * math.pi
+
+
+def random_designs(count: int, seed: int) -> tuple[Transformer, Fluid, OperatingConditions]:
+    """Designs drawn within the typical ranges of docs/quantities.md (log-uniform where a range
+    spans decades), on the prototype's geometry (9 pistons of 20 mm on 35 mm, 15 deg, 120 deg ports)."""
+    rng = np.random.default_rng(seed)
+
+    def log_uniform(low: float, high: float) -> np.ndarray:
+        return np.exp(rng.uniform(math.log(low), math.log(high), count))
+
+    transformer = Transformer(
+        piston_count=9, piston_diameter=0.02, pitch_radius=0.035, swash_inclination=15 * DEG,
+        wrap_angle_A=120 * DEG, wrap_angle_B=120 * DEG, wrap_angle_T=120 * DEG, rotor_inertia=log_uniform(1e-3, 0.3),
+        fluid_volume=log_uniform(1e-4, 1e-2), static_friction_torque=rng.uniform(5.0, 60.0, count),
+        viscous_loss=log_uniform(3e3, 3e5), mechanical_loss=rng.uniform(0.0, 0.15, count),
+        leakage_coefficient=log_uniform(1e-10, 1e-7), coulomb_friction_torque=rng.uniform(0.0, 5.0, count))
+    fluid = Fluid(viscosity=log_uniform(0.005, 0.2), compressibility=1.0 / rng.uniform(0.5e9, 2e9, count))
+    conditions = OperatingConditions(rng.uniform(10.0, 100.0, count) * DEG, rng.uniform(5e6, 30e6, count),
+                                     rng.uniform(2.0, 80.0, count) / 60000)
+    return transformer, fluid, conditions
+
+
+def starting(count: int, seed: int) -> SlideSystems:
+    """The random designs whose rotor breaks away (the ones with a start-up to simulate)."""
+    systems = SlideSystems.from_design(*random_designs(count, seed), count)
+    keep = [k for k in range(count) if systems.system(k).breaks_away and math.isfinite(systems.natural_frequency[k])]
+    return systems.take(np.array(keep, dtype=np.intp))
+
+
+def horizon(systems: SlideSystems) -> np.ndarray:
+    return HORIZON_PERIODS * 2.0 * math.pi / systems.natural_frequency
+
+
+def scalar_stop(system: SlideSystem, cavitation: str) -> float:
+    """The scalar engine's first stop of the start-up [s], inf without one."""
+    run = simulate_stick_slip(system, HORIZON_PERIODS * 2.0 * math.pi / system.natural_frequency, cavitation,
+                              until_stop=True)
+    return run.stop_times[0] if run.stop_times else math.inf
+
+
+@pytest.fixture(scope="module")
+def designs() -> SlideSystems:
+    systems = starting(320, seed=7)
+    assert len(systems) >= 250
+    return systems
+
+
+def test_the_batch_systems_are_the_scalar_ones() -> None:
+    """Built from arrays in one go, each point's constants are those SlideSystem.from_design gives it alone."""
+    from hydrocreep.model.design import point_of
+
+    inputs = random_designs(50, seed=3)
+    systems = SlideSystems.from_design(*inputs, 50)
+    for k in range(50):
+        assert systems.system(k) == SlideSystem.from_design(*(point_of(item, k) for item in inputs))
+
+
+@pytest.mark.parametrize("cavitation", ["cavity", "clamp", "ignore"])
+@pytest.mark.parametrize("factor", [1.0, 0.5, 2.0])
+def test_first_stops_are_the_scalar_engines(designs: SlideSystems, cavitation: str, factor: float) -> None:
+    """>= 250 random designs, the start-up with the impulse scaled by ``factor``: the same stops at the same times."""
+    limit = designs.breakaway_limit
+    rows = np.nonzero(factor < limit * (1 - 1e-12))[0]
+    systems = designs.take(rows, impulse_torque=factor * designs.impulse_torque[rows])
+    found = first_stops(systems, np.zeros(len(systems)), systems.start_pressure, horizon(systems),
+                        cavitation_codes(cavitation, len(systems)))
+    reference = np.array([scalar_stop(systems.system(k), cavitation) for k in range(len(systems))])
+    assert np.array_equal(np.isfinite(found), np.isfinite(reference))
+    stopped = np.isfinite(reference)
+    assert 0.1 < stopped.mean() < 0.9    # both outcomes are exercised
+    np.testing.assert_allclose(found[stopped], reference[stopped], rtol=1e-12, atol=0)
+
+
+def reference_margin(system: SlideSystem, cavitation: str, gate: float | None) -> tuple[float, str]:
+    """The margin of one point bisected with the scalar engine deciding every probe (the code
+    nonlinear_judgement ran before the batch engine)."""
+    def stops(factor: float) -> bool:
+        return math.isfinite(scalar_stop(dataclasses.replace(system, impulse_torque=factor * system.impulse_torque),
+                                         cavitation))
+
+    return engine_margin(stops, breakaway_limit(system), gate=gate)
+
+
+def margins(systems: SlideSystems, cavitation: str, gates: list[float | None]) -> list[tuple[float, str]]:
+    codes = cavitation_codes(cavitation, len(systems))
+    span = horizon(systems)
+
+    def stops(points: np.ndarray, factors: np.ndarray) -> np.ndarray:
+        scaled = systems.take(points, impulse_torque=factors * systems.impulse_torque[points])
+        return start_up_stops(scaled, span[points], codes[points])
+
+    return engine_margins(stops, systems.breakaway_limit.tolist(), gates)
+
+
+@pytest.mark.parametrize("cavitation", ["cavity", "clamp"])
+def test_margins_are_the_scalar_engines_on_a_sample(designs: SlideSystems, cavitation: str) -> None:
+    """40 of the designs (the rest in the slow test): k* identical to the bit, and what limits it."""
+    sample = designs.take(np.arange(40))
+    gates = [1.1 if k % 2 else None for k in range(40)]
+    found = margins(sample, cavitation, gates)
+    assert found == [reference_margin(sample.system(k), cavitation, gates[k]) for k in range(40)]
+    assert {by for _, by in found} == {"creep", "breakaway"}
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("cavitation", ["cavity", "clamp"])
+def test_margins_are_the_scalar_engines(designs: SlideSystems, cavitation: str) -> None:
+    """Every design (>= 250): k* identical to the bit, and what limits it."""
+    gates = [1.1] * len(designs)
+    found = margins(designs, cavitation, gates)
+    assert found == [reference_margin(designs.system(k), cavitation, 1.1) for k in range(len(designs))]
+
+
+def test_a_point_alone_is_the_point_among_a_thousand() -> None:
+    """Bit-identical stop times and margins for a point judged alone and among 1,000 others."""
+    systems = starting(1200, seed=11).take(np.arange(1000))
+    codes = cavitation_codes(["cavity", "clamp"] * 500, 1000)
+    together = first_stops(systems, np.zeros(1000), systems.start_pressure, horizon(systems), codes)
+    assert np.isfinite(together).any() and not np.isfinite(together).all()
+    for k in (0, 1, 2, 3, 500, 999):
+        one = systems.take(np.array([k]))
+        alone = first_stops(one, np.zeros(1), one.start_pressure, horizon(one), codes[[k]])
+        assert alone[0] == together[k] or (math.isinf(alone[0]) and math.isinf(together[k]))
+    sample = systems.take(np.arange(60))
+    gates: list[float | None] = [1.1] * 60
+    many = margins(sample, "cavity", gates)
+    for k in (0, 7, 31, 59):
+        assert margins(sample.take(np.array([k])), "cavity", [1.1]) == [many[k]]
+
+
+def test_judgements_of_many_points_are_each_points_alone() -> None:
+    """nonlinear_judgements (the arrays) against nonlinear_judgement of each point: the same judgements."""
+    from hydrocreep.model.assessment import assess_points
+    from hydrocreep.model.design import point_of
+
+    inputs = random_designs(30, seed=5)
+    linear = list(assess_points(*inputs).verdicts())
+    together = nonlinear_judgements(*inputs, linear, ["cavity", "clamp"] * 15, gates=[1.1] * 30)
+    simulated = 0
+    for k in range(30):
+        point = [point_of(item, k) for item in inputs]
+        if linear[k] in (Verdict.STABLE, Verdict.CREEPS):
+            assert together[k] == nonlinear_judgement(*point, ["cavity", "clamp"][k % 2], gate=1.1)
+            simulated += 1
+        else:
+            assert together[k].verdict is linear[k] and math.isnan(together[k].margin)
+    assert simulated > 15
+
+
+# --- an independent integration of Eq. 10 + 12 with the cavitation models ---------------------
+
+def integrated_first_stop(m: Machine, model: str) -> float:
+    """The first stop [s] of the start-up of ``m`` within three natural periods by solve_ivp,
+    inf without one: slides (Eq. 10 + 12) until omega = 0 (the stop) or P_B = 0 falling; then
+    P_B held at 0, the rotor by Eq. 12 at P_B = 0, until the void the load draws,
+    V_c' = Q_B - omega b/2pi, is refilled (``cavity``) or the delivery omega b/2pi reaches Q_B
+    (``clamp``); then a slide from P_B = 0 again."""
+    a, b = m.displacements
+    wn = math.sqrt((b * b * (1 + m.C_f) + m.C_d * m.C_s * (a + b) * b) / (TWO_PI**2 * m.J * m.beta * m.V0))  # Eq. 15
+    end = 3.0 * TWO_PI / wn
+    t, omega, pressure = 0.0, 0.0, m.start_pressure
+    options: dict[str, Any] = {"method": "DOP853", "rtol": 1e-11, "atol": 1e-12}
+    while t < end:
+        def slide(_: float, y: np.ndarray) -> tuple[float, float]:
+            return m.rates(y[0], y[1], m.Q_B)
+
+        def stop(_: float, y: np.ndarray) -> float:
+            return float(y[0])
+
+        def empty(_: float, y: np.ndarray) -> float:
+            return float(y[1])
+
+        for event in (stop, empty):
+            event.terminal, event.direction = True, -1   # type: ignore[attr-defined]
+        run = solve_ivp(slide, (t, end), [omega, pressure], events=[stop, empty], **options)
+        if run.t_events[0].size:
+            return float(run.t_events[0][0])
+        if not run.t_events[1].size:
+            return math.inf
+        t, omega = float(run.t_events[1][0]), float(run.y_events[1][0][0])
+
+        def held(_: float, y: np.ndarray) -> tuple[float, float]:
+            torque = (a * m.P_A * (1 - m.C_f) - m.C_d * m.mu * y[0] * (a + b)) / TWO_PI
+            return torque / m.J, m.Q_B - y[0] * b / TWO_PI
+
+        def refilled(_: float, y: np.ndarray) -> float:
+            return float(y[1]) if model == "cavity" else float(y[0] * b / TWO_PI - m.Q_B)
+
+        refilled.terminal, refilled.direction = True, -1 if model == "cavity" else 1   # type: ignore[attr-defined]
+        run = solve_ivp(held, (t, end), [omega, 0.0], events=[refilled], **options)
+        if not run.t_events[0].size:
+            return math.inf
+        t, omega, pressure = float(run.t_events[0][0]), float(run.y_events[0][0][0]), 0.0
+    return math.inf
+
+
+POINTS = [Machine(), Machine(Q_B=40 / 60000), Machine(Q_B=10 / 60000), Machine(impulse_factor=0.6),
+          Machine(J=0.004), Machine(Q_B=30 / 60000, impulse_factor=1.2)]
+
+
+@pytest.mark.parametrize("model", ["cavity", "clamp"])
+def test_first_stops_against_an_integration(model: str) -> None:
+    """Six points of the prototype (creeping and not, cavitating in each model): the same verdict,
+    the stop time to 1e-7 relative (the integration's events are good to ~1e-9; a phase model
+    that is wrong, a void not refilled or refilled twice, moves the stop by percent)."""
+    systems = SlideSystems.of([dataclasses.replace(SlideSystem.from_design(*m.inputs()),
+                                                   impulse_torque=m.impulse) for m in POINTS])
+    found = first_stops(systems, np.zeros(len(POINTS)), systems.start_pressure, horizon(systems),
+                        cavitation_codes(model, len(POINTS)))
+    reference = np.array([integrated_first_stop(m, model) for m in POINTS])
+    assert np.array_equal(np.isfinite(found), np.isfinite(reference))
+    assert 0 < np.isfinite(reference).sum() < len(POINTS)
+    stopped = np.isfinite(reference)
+    np.testing.assert_allclose(found[stopped], reference[stopped], rtol=1e-7)
+
+
+# --- edge cases -------------------------------------------------------------------------------
+
+def test_a_start_up_that_never_stops_is_limited_by_breakaway() -> None:
+    """An overdamped flywheel: no impulse up to the breakaway limit stops it, so k* is that limit,
+    a P_A (1 - C_f)/(2 pi (T_s - T_c)) by Eq. 12 at rest with P_B = 0 (written out here)."""
+    m = Machine(J=2.0, C_d=2e6, Q_B=40 / 60000)
+    system = dataclasses.replace(SlideSystem.from_design(*m.inputs()), impulse_torque=m.impulse)
+    systems = SlideSystems.of([system])
+    assert not start_up_stops(systems, horizon(systems), cavitation_codes("cavity", 1))[0]
+    a, _ = m.displacements
+    limit = a * m.P_A * (1 - m.C_f) / (TWO_PI * m.impulse)
+    (margin, limited_by), = margins(systems, "cavity", [None])
+    assert limited_by == "breakaway"
+    assert margin == pytest.approx(limit, rel=1e-11)
+    assert (margin, limited_by) == reference_margin(system, "cavity", None)
+
+
+def test_a_start_up_that_stops_in_its_first_slide() -> None:
+    """Without a held load (``ignore``) the creeping prototype stops in its first slide: at the first
+    zero of Eq. 18's closed form from the start state (0, (T_s - T_c)/J), located here by scipy."""
+    m = Machine()
+    system = dataclasses.replace(SlideSystem.from_design(*m.inputs()), impulse_torque=m.impulse)
+    systems = SlideSystems.of([system])
+    (found,) = first_stops(systems, np.zeros(1), systems.start_pressure, horizon(systems), cavitation_codes("ignore", 1))
+    wn, zeta, w0 = system.natural_frequency, system.damping_ratio, system.steady_speed
+    wd = wn * math.sqrt(1 - zeta * zeta)
+    s0 = m.impulse / m.J
+
+    def speed(t: float) -> float:   # Eq. 20 corrected: x = e^(-zeta wn t) [x0 cos + (s0 + zeta wn x0)/wd sin]
+        return w0 + math.exp(-zeta * wn * t) * (-w0 * math.cos(wd * t) + (s0 - zeta * wn * w0) / wd * math.sin(wd * t))
+
+    trough = math.pi / wd + math.atan2(s0 - zeta * wn * w0, -w0 * wd) / wd   # past the first peak
+    reference = scipy_brentq(speed, 0.6 * math.pi / wd, trough, xtol=1e-15)
+    assert found == pytest.approx(reference, rel=1e-12)
+
+
+def test_the_margin_search_of_many_is_that_of_one() -> None:
+    """engine_margins against engine_margin on stops given by a known threshold: 0 below 1e-6,
+    the breakaway limit above it, and the threshold to the bisection's width between."""
+    thresholds = [1e-7, 0.3, 0.999, 1.0, 1.05, 1.1, 2.5, 7.0, 50.0]
+    limits = [10.0] * len(thresholds)
+    gates: list[float | None] = [1.1, None, 1.1, 1.1, None, 1.1, 1.1, None, 1.1]
+    found = engine_margins(lambda rows, k: k > np.array(thresholds)[rows], limits, gates)
+    alone = [engine_margin(lambda k, c=c: k > c, 10.0, gate=g) for c, g in zip(thresholds, gates)]
+    assert found == alone
+    assert found[0] == (0.0, "creep") and found[-1][1] == "breakaway"
+    for (margin, _), threshold in zip(found[1:-1], thresholds[1:-1]):
+        assert threshold / (1 + 1e-4) <= margin <= threshold
+
+
+def test_passes_is_one_simulation_at_the_gate() -> None:
+    """nonlinear_passes: the point passes where its bisected margin is at least the gate."""
+    for m in POINTS:
+        judged = nonlinear_judgement(*m.inputs(), gate=1.1)
+        assert nonlinear_passes(*m.inputs(), 1.1) == (judged.verdict is Verdict.STABLE and judged.margin >= 1.1)
+
+
+def test_brent_on_arrays_is_scipys() -> None:
+    """brentq_arrays against scipy.optimize.brentq on 200 cubics: the same roots, to the bit (the
+    same iteration), with the scalar engine's tolerances."""
+    rng = np.random.default_rng(2)
+    shift, scale = rng.uniform(-1.0, 1.0, 200), rng.uniform(0.1, 10.0, 200)
+
+    def f(rows: np.ndarray, x: np.ndarray) -> np.ndarray:
+        return scale[rows] * (x - shift[rows]) ** 3 + (x - shift[rows])
+
+    found = brentq_arrays(f, np.full(200, -2.0), np.full(200, 2.5))
+    reference = [scipy_brentq(lambda x, k=k: float(f(np.array([k]), np.array([x]))[0]), -2.0, 2.5,
+                              xtol=1e-15, rtol=4 * np.finfo(float).eps, maxiter=200) for k in range(200)]
+    assert found.tolist() == reference
