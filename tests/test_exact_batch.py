@@ -328,3 +328,68 @@ def test_brent_on_arrays_is_scipys() -> None:
     reference = [scipy_brentq(lambda x, k=k: float(f(np.array([k]), np.array([x]))[0]), -2.0, 2.5,
                               xtol=1e-15, rtol=4 * np.finfo(float).eps, maxiter=200) for k in range(200)]
     assert found.tolist() == reference
+
+
+# --- the step-down floor on the engine --------------------------------------------------------
+
+def step_horizon(system: SlideSystem) -> float:
+    """Three natural periods and three decay times, at most 30 periods (load_changes' horizon)."""
+    period = TWO_PI / system.natural_frequency
+    return min(3.0 * period + 3.0 / (system.damping_ratio * system.natural_frequency), 30.0 * period)
+
+
+def reference_floor(system: SlideSystem, cavitation: str) -> float:
+    """The floor bisected with the scalar engine deciding every step (the code engine_floors ran
+    before the batch engine): from the steady state, the demand stepped at t = 0."""
+    def stops(flow: float) -> bool:
+        return bool(simulate_stick_slip(system, step_horizon(system), cavitation, until_stop=True, steady_start=True,
+                                        load_steps=[(0.0, flow)]).stop_times)
+
+    if not stops(0.0):
+        return 0.0
+    low, high = 0.0, system.load_flow
+    while high - low > 1e-6 * system.load_flow:
+        middle = 0.5 * (low + high)
+        low, high = (middle, high) if stops(middle) else (low, middle)
+    return high
+
+
+def running(count: int, seed: int) -> SlideSystems:
+    """Random designs that run steadily at their load flow with a positive load pressure."""
+    systems = SlideSystems.from_design(*random_designs(count, seed), count)
+    speed = systems.steady_speed
+    keep = np.nonzero((speed > 0) & (systems.pressure_for(speed, 0.0) > 0) & (systems.damping_ratio > 0)
+                      & np.isfinite(systems.natural_frequency))[0]
+    return systems.take(keep)
+
+
+@pytest.mark.parametrize("cavitation", ["cavity", "clamp"])
+def test_step_down_floors_are_the_scalar_engines(cavitation: str) -> None:
+    """24 random running designs: each floor the same to the bit (the same bisection, each step
+    decided by the same stop), some 0 (no step stops the rotor) and some not."""
+    from hydrocreep.engines.load_changes import engine_step_down_floors
+
+    systems = running(40, seed=13).take(np.arange(24))
+    found = engine_step_down_floors(systems, cavitation_codes(cavitation, 24))
+    reference = [reference_floor(systems.system(k), cavitation) for k in range(24)]
+    assert found.tolist() == reference
+    assert 0 < np.count_nonzero(found) < 24
+
+
+def test_the_step_down_gate_on_the_engine_is_the_scalar_engines() -> None:
+    """StepDownGate.on_engine: whether a step to 40 % of the flow stops each point, as the scalar engine says."""
+    from hydrocreep.engines.load_changes import StepDownGate
+
+    systems = running(40, seed=17).take(np.arange(20))
+    scalars: list[Any] = [systems.system(k) for k in range(20)]
+    scalars[3] = None   # a point the closed form's reason keeps
+    gate = StepDownGate(0.4, np.zeros(20), np.full(20, "not-running", dtype=object), np.zeros(20, dtype=bool))
+    decided = gate.on_engine(scalars, ["cavity", "clamp"] * 10)
+    for k, system in enumerate(scalars):
+        if system is None:
+            assert decided.reason[k] == "not-running"
+            continue
+        run = simulate_stick_slip(system, step_horizon(system), ["cavity", "clamp"][k % 2], until_stop=True,
+                                  steady_start=True, load_steps=[(0.0, 0.4 * system.load_flow)])
+        assert bool(decided.stops[k]) == bool(run.stop_times) and decided.reason[k] == ""
+    assert 0 < np.count_nonzero(decided.stops) < 19

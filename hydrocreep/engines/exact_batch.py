@@ -142,6 +142,11 @@ class SlideSystems:
                                           self.mechanical_loss, self.viscous_loss, self.leakage_coefficient)
 
     @property
+    def damping_ratio(self) -> FloatArray:
+        return dynamics.damping_ratio(self.a, self.b, self.rotor_inertia, self.compressibility, self.fluid_volume,
+                                      self.viscosity, self.mechanical_loss, self.viscous_loss, self.leakage_coefficient)
+
+    @property
     def steady_speed(self) -> FloatArray:
         return dynamics.steady_speed(self.a, self.b, self.supply_pressure, self.load_flow, self.viscosity,
                                      self.mechanical_loss, self.viscous_loss, self.leakage_coefficient)
@@ -182,14 +187,12 @@ class _Constants:
 
     @classmethod
     def of(cls, s: SlideSystems) -> _Constants:
-        losses = (s.mechanical_loss, s.viscous_loss, s.leakage_coefficient)
         at_rest = s.pressure_for(0.0, 0.0)
         driving = dynamics.driving_torque(s.a, s.b, s.supply_pressure, 0.0)
         coulomb = dynamics.coulomb_friction_torque(s.a, s.b, s.supply_pressure, 0.0, s.mechanical_loss)
         return cls(
             wn=s.natural_frequency,
-            zeta=dynamics.damping_ratio(s.a, s.b, s.rotor_inertia, s.compressibility, s.fluid_volume, s.viscosity,
-                                        *losses),
+            zeta=s.damping_ratio,
             w0=s.steady_speed, c0=at_rest, c_w=s.pressure_for(1.0, 0.0) - at_rest, c_a=s.pressure_for(0.0, 1.0) - at_rest,
             K=driving - coulomb, D=dynamics.viscous_friction_torque(s.a, s.b, 1.0, s.viscosity, s.viscous_loss),
             J=s.rotor_inertia, b=s.b, Q=s.load_flow, C_s=s.leakage_coefficient, mu=s.viscosity, s=s)

@@ -97,8 +97,8 @@ class EngineJudgement:
     no_breakaway_fraction: float = 0.0
 
 
-def _horizon(natural_frequency: float) -> float:
-    """The simulated time [s] of a check: :data:`HORIZON_PERIODS` natural periods."""
+def _horizon(natural_frequency: Any) -> Any:
+    """The simulated time [s] of a check: :data:`HORIZON_PERIODS` natural periods (a float or an array)."""
     return HORIZON_PERIODS * 2.0 * math.pi / natural_frequency
 
 
@@ -201,23 +201,31 @@ def nonlinear_judgement(transformer: Transformer, fluid: Fluid, conditions: Oper
     the ``min_margin`` the margin is compared with, :func:`engine_margin`); without
     ``with_margin`` the verdict alone (one simulation instead of the bisection's ~15)."""
     from hydrocreep.engines.exact import SlideSystem
+    from hydrocreep.engines.exact_batch import SlideSystems, cavitation_codes
 
-    return _system_judgement(SlideSystem.from_design(transformer, fluid, conditions), cavitation, with_margin, gate)
+    systems = SlideSystems.of([SlideSystem.from_design(transformer, fluid, conditions)])
+    return _start_up_judgements(systems, cavitation_codes(cavitation, 1), with_margin, [gate])[0]
 
 
-def _system_judgement(system: Any, cavitation: Cavitation, with_margin: bool, gate: float | None) -> EngineJudgement:
-    """:func:`nonlinear_judgement` of a :class:`~hydrocreep.engines.exact.SlideSystem` already built."""
-    from hydrocreep.engines.exact import simulate_stick_slip
+def _start_up_judgements(systems: Any, codes: np.ndarray, with_margin: bool,
+                         gates: Sequence[float | None]) -> list[EngineJudgement]:
+    """:func:`nonlinear_judgement` of every point of a :class:`~hydrocreep.engines.exact_batch.SlideSystems`
+    (``codes``: each point's cavitation model), all simulated at once, each point's margin
+    bisected on its own (:func:`engine_margins`)."""
+    from hydrocreep.engines.exact_batch import start_up_stops
 
-    horizon = _horizon(system.natural_frequency)
+    horizon = _horizon(systems.natural_frequency)
 
-    def stops(factor: float) -> bool:
-        return bool(simulate_stick_slip(_scaled(system, factor), horizon, cavitation, until_stop=True).stop_times)
+    def stops(points: np.ndarray, factors: np.ndarray) -> np.ndarray:
+        scaled = systems.take(points, impulse_torque=factors * systems.impulse_torque[points])
+        return start_up_stops(scaled, horizon[points], codes[points])
 
     if not with_margin:
-        return EngineJudgement(Verdict.CREEPS if stops(1.0) else Verdict.STABLE)
-    margin, limited_by = engine_margin(stops, breakaway_limit(system), gate=gate)
-    return EngineJudgement(Verdict.STABLE if margin >= 1.0 else Verdict.CREEPS, margin, limited_by)
+        stopped = stops(np.arange(len(systems)), np.ones(len(systems)))
+        return [EngineJudgement(Verdict.CREEPS if stop else Verdict.STABLE) for stop in stopped.tolist()]
+    found = engine_margins(stops, systems.breakaway_limit.tolist(), gates)
+    return [EngineJudgement(Verdict.STABLE if margin >= 1.0 else Verdict.CREEPS, margin, limited_by)
+            for margin, limited_by in found]
 
 
 def nonlinear_passes(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions, gate: float,
@@ -226,14 +234,15 @@ def nonlinear_passes(transformer: Transformer, fluid: Fluid, conditions: Operati
     ``gate``, by one simulation instead of the margin's bisection: the start-up with the impulse
     scaled by ``max(gate, 1)`` does not stop (the stop is monotone in the impulse), and that
     impulse is within the breakaway limit (:func:`engine_margin` would return no more)."""
-    from hydrocreep.engines.exact import SlideSystem, simulate_stick_slip
+    from hydrocreep.engines.exact import SlideSystem
+    from hydrocreep.engines.exact_batch import SlideSystems, cavitation_codes, start_up_stops
 
     system = SlideSystem.from_design(transformer, fluid, conditions)
     factor = max(gate, 1.0)
     if not (system.breaks_away and factor < breakaway_limit(system) * (1.0 - 1e-12)):
         return False
-    horizon = _horizon(system.natural_frequency)
-    return not simulate_stick_slip(_scaled(system, factor), horizon, cavitation, until_stop=True).stop_times
+    scaled = SlideSystems.of([_scaled(system, factor)])
+    return not bool(start_up_stops(scaled, _horizon(scaled.natural_frequency), cavitation_codes(cavitation, 1))[0])
 
 
 def nonlinear_verdicts(
@@ -249,22 +258,26 @@ def nonlinear_judgements(
     transformer: Transformer, fluid: Fluid, conditions: OperatingConditions, linear: Sequence[Verdict],
     cavitation: Cavitation | list[Cavitation] = Cavitation.CAVITY, with_margin: bool = True, gates: list[float] | None = None,
 ) -> list[EngineJudgement]:
-    """:func:`nonlinear_judgement` of each point; ``cavitation`` one model, or one a point.
-    Points whose closed-form verdict is ``no-breakaway``, ``invalid-friction`` or ``unstable``,
-    or whose natural frequency is undefined, keep it (there is no start-up to simulate)."""
-    from hydrocreep.engines.exact import SlideSystem
+    """:func:`nonlinear_judgement` of each point, all points on the engine at once
+    (:mod:`hydrocreep.engines.exact_batch`; each point's result is the one it has alone);
+    ``cavitation`` one model, or one a point. Points whose closed-form verdict is
+    ``no-breakaway``, ``invalid-friction`` or ``unstable``, or whose natural frequency is
+    undefined, keep it (there is no start-up to simulate)."""
+    from hydrocreep.engines.exact_batch import SlideSystems, cavitation_codes
 
-    models = [cavitation] * len(linear) if isinstance(cavitation, str) else cavitation
-    out = []
-    for index, verdict in enumerate(linear):
-        if verdict in STARTING:   # the others have no start-up to simulate
-            system = SlideSystem.from_design(point_of(transformer, index), point_of(fluid, index),
-                                             point_of(conditions, index))
-            wn = system.natural_frequency
-            if wn > 0 and math.isfinite(wn):
-                out.append(_system_judgement(system, models[index], with_margin, None if gates is None else gates[index]))
-                continue
-        out.append(EngineJudgement(verdict))
+    count = len(linear)
+    out = [EngineJudgement(verdict) for verdict in linear]
+    with np.errstate(all="ignore"):   # the points with no start-up may not be finite
+        systems = SlideSystems.from_design(transformer, fluid, conditions, count)
+        wn = systems.natural_frequency
+    rows = np.array([k for k, verdict in enumerate(linear)
+                     if verdict in STARTING and wn[k] > 0 and math.isfinite(wn[k])], dtype=np.intp)
+    if rows.size == 0:
+        return out
+    codes = cavitation_codes(cavitation, count)[rows]
+    chosen = [None if gates is None else gates[k] for k in rows.tolist()]
+    for k, judged in zip(rows.tolist(), _start_up_judgements(systems.take(rows), codes, with_margin, chosen)):
+        out[k] = judged
     return out
 
 

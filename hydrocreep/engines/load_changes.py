@@ -45,6 +45,7 @@ __all__ = [
     "StepResponse",
     "engine_floors",
     "engine_step_down_floor",
+    "engine_step_down_floors",
     "engine_stops_after_step",
     "parse_load_step",
     "point_floors",
@@ -251,10 +252,14 @@ class StepDownGate:
         reason = np.array(self.reason, dtype=object, copy=True)
         stops = np.array(self.stops, dtype=bool, copy=True)
         models = np.broadcast_to(np.asarray(cavitation, dtype=object), lowest.shape)
-        for k, system in enumerate(systems):
-            if system is not None:
-                stops[k] = engine_stops_after_step(system, self.fraction * system.load_flow, Cavitation(models[k]))
-                lowest[k], reason[k] = math.nan, ""
+        rows = [k for k, system in enumerate(systems) if system is not None]
+        if rows:
+            from hydrocreep.engines.exact_batch import SlideSystems, cavitation_codes
+
+            chosen = SlideSystems.of([systems[k] for k in rows])
+            step = _StepStops(chosen, cavitation_codes([models[k] for k in rows], len(rows)))
+            stops[rows] = step(np.arange(len(rows)), self.fraction * chosen.load_flow)
+            lowest[rows], reason[rows] = math.nan, ""
         return StepDownGate(self.fraction, lowest, reason, stops, Fidelity.NONLINEAR)
 
 
@@ -343,54 +348,91 @@ ENGINE_TOLERANCE = 1e-6
 MAX_HORIZON_PERIODS = 30.0
 
 
-def _engine_horizon(system: Any) -> float:
-    """How long a step's response is followed for a stop [s]: three natural periods (as the
-    nonlinear start-up check) and three decay times ``1/(zeta omega_n)`` of the slide, at most
-    :data:`MAX_HORIZON_PERIODS` periods in all (the linear excursion is then below 5 % of the
-    step's, or 30 troughs past the first, the deepest of the linear response)."""
+def _engine_horizon(system: Any) -> Any:
+    """How long a step's response is followed for a stop [s] (a slide system, or one of many
+    points: an array): three natural periods (as the nonlinear start-up check) and three decay
+    times ``1/(zeta omega_n)`` of the slide, at most :data:`MAX_HORIZON_PERIODS` periods in all
+    (the linear excursion is then below 5 % of the step's, or 30 troughs past the first, the
+    deepest of the linear response)."""
     wn, zeta = system.natural_frequency, system.damping_ratio
     period = TWO_PI / wn
-    return min(3.0 * period + 3.0 / (zeta * wn), MAX_HORIZON_PERIODS * period)
+    return np.minimum(3.0 * period + 3.0 / (zeta * wn), MAX_HORIZON_PERIODS * period)
 
 
 def engine_stops_after_step(system: Any, flow: float, cavitation: Cavitation) -> bool:
     """Whether the exact engine's rotor, running steadily at the point's load flow, stops after a
     step of the demand to ``flow`` [m^3/s] (with the load's cavitation model)."""
-    from hydrocreep.engines.exact import simulate_stick_slip
+    from hydrocreep.engines.exact_batch import SlideSystems, cavitation_codes
 
-    run = simulate_stick_slip(system, _engine_horizon(system), cavitation, until_stop=True, steady_start=True,
-                              load_steps=[(0.0, flow)])
-    return bool(run.stop_times)
+    stops = _StepStops(SlideSystems.of([system]), cavitation_codes(cavitation, 1))
+    return bool(stops(np.zeros(1, dtype=np.intp), np.array([flow]))[0])
+
+
+class _StepStops:
+    """Whether each of many points (:class:`~hydrocreep.engines.exact_batch.SlideSystems`), running
+    steadily at its load flow (Eq. 17, and Eq. 12 at omega' = 0), stops after a step of the
+    demand: ``stops(points, flows)``, all on the exact engine at once."""
+
+    def __init__(self, systems: Any, codes: NDArray[np.intp]) -> None:
+        self.systems, self.codes = systems, codes
+        self.speed = systems.steady_speed
+        self.pressure = systems.pressure_for(self.speed, 0.0)
+        self.horizon = _engine_horizon(systems)
+
+    def __call__(self, points: NDArray[np.intp], flows: FloatArray) -> NDArray[np.bool_]:
+        from hydrocreep.engines.exact_batch import first_stops
+
+        stepped = self.systems.take(points, load_flow=flows)
+        return np.isfinite(first_stops(stepped, self.speed[points], self.pressure[points], self.horizon[points],
+                                       self.codes[points]))
 
 
 def engine_step_down_floor(system: Any, cavitation: Cavitation) -> float:
-    """The step-down floor on the exact engine [m^3/s] (:class:`hydrocreep.engines.exact.SlideSystem`):
-    the lowest flow a step to which does not stop the rotor, by bisection between no flow and the
+    """The step-down floor on the exact engine [m^3/s] of one point
+    (:class:`hydrocreep.engines.exact.SlideSystem`, :func:`engine_step_down_floors`)."""
+    from hydrocreep.engines.exact_batch import SlideSystems, cavitation_codes
+
+    return float(engine_step_down_floors(SlideSystems.of([system]), cavitation_codes(cavitation, 1))[0])
+
+
+def engine_step_down_floors(systems: Any, codes: NDArray[np.intp]) -> FloatArray:
+    """The step-down floor on the exact engine [m^3/s] of each point
+    (:class:`hydrocreep.engines.exact_batch.SlideSystems`, ``codes`` its cavitation model): the
+    lowest flow a step to which does not stop the rotor, by bisection between no flow and the
     point's flow to :data:`ENGINE_TOLERANCE` of it, taking the stop to be monotone in the flow
-    (a larger step undershoots further). The upper end of the last bracket is reported: a flow
-    known not to stop the rotor."""
-    Q1 = system.load_flow
-    if not engine_stops_after_step(system, 0.0, cavitation):
-        return 0.0
-    low, high = 0.0, Q1
-    while high - low > ENGINE_TOLERANCE * Q1:
-        middle = 0.5 * (low + high)
-        low, high = (middle, high) if engine_stops_after_step(system, middle, cavitation) else (low, middle)
-    return high
+    (a larger step undershoots further); every point's bisection advances at once, each on its
+    own brackets. The upper end of the last bracket is reported: a flow known not to stop the rotor."""
+    stops = _StepStops(systems, codes)
+    Q1 = np.asarray(systems.load_flow, dtype=float)
+    floor = np.zeros(Q1.size)
+    (rows,) = np.nonzero(stops(np.arange(Q1.size), np.zeros(Q1.size)))
+    low, high = np.zeros(rows.size), Q1[rows].copy()
+    while True:
+        (moving,) = np.nonzero(high - low > ENGINE_TOLERANCE * Q1[rows])
+        if moving.size == 0:
+            break
+        middle = 0.5 * (low[moving] + high[moving])
+        stopped = stops(rows[moving], middle)
+        low[moving], high[moving] = np.where(stopped, middle, low[moving]), np.where(stopped, high[moving], middle)
+    floor[rows] = high
+    return floor
 
 
 def engine_floors(linear: StepDownFloor, systems: list[Any], cavitation: Any) -> StepDownFloor:
     """The floors of ``linear`` recomputed on the exact engine where the point can step at all
     (``systems``: each point's slide system, or None to keep the closed form's reason)."""
+    from hydrocreep.engines.exact_batch import SlideSystems, cavitation_codes
+
     flow = np.array(linear.flow, dtype=float, copy=True)
     speed = np.array(linear.speed, dtype=float, copy=True)
     reason = np.array(linear.reason, dtype=object, copy=True)
     models = np.broadcast_to(np.asarray(cavitation, dtype=object), flow.shape)
-    for k, system in enumerate(systems):
-        if system is None or reason[k] not in ("", "cavitates"):
-            continue
-        flow[k] = engine_step_down_floor(system, Cavitation(models[k]))
-        speed[k] = dataclasses.replace(system, load_flow=float(flow[k])).steady_speed   # Eq. 17 at the floor
+    rows = [k for k, system in enumerate(systems) if system is not None and reason[k] in ("", "cavitates")]
+    if rows:
+        chosen = SlideSystems.of([systems[k] for k in rows])
+        flow[rows] = engine_step_down_floors(chosen, cavitation_codes([models[k] for k in rows], len(rows)))
+    for k in rows:
+        speed[k] = dataclasses.replace(systems[k], load_flow=float(flow[k])).steady_speed   # Eq. 17 at the floor
         reason[k] = ""
     return StepDownFloor(flow, speed, linear.undershoot, linear.lowest_load_pressure, reason, fidelity=Fidelity.NONLINEAR)
 
