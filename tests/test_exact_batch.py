@@ -115,6 +115,19 @@ def test_first_stops_are_the_scalar_engines(designs: SlideSystems, cavitation: s
     np.testing.assert_allclose(found[stopped], reference[stopped], rtol=1e-12, atol=0)
 
 
+@pytest.mark.parametrize("cavitation", ["cavity", "clamp"])
+def test_stops_within_decides_as_the_located_stops(designs: SlideSystems, cavitation: str) -> None:
+    """stops_within locates only the roots that decide a stop; it says the same as first_stops,
+    from the start-ups and from a state the rotor is running in (half its steady speed)."""
+    from hydrocreep.engines.exact_batch import stops_within
+
+    codes = cavitation_codes(cavitation, len(designs))
+    for speed, pressure in ((np.zeros(len(designs)), designs.start_pressure),
+                            (0.5 * designs.steady_speed, designs.pressure_for(0.5 * designs.steady_speed, 0.0))):
+        located = first_stops(designs, speed, pressure, horizon(designs), codes)
+        assert np.array_equal(stops_within(designs, speed, pressure, horizon(designs), codes), np.isfinite(located))
+
+
 def reference_margin(system: SlideSystem, cavitation: str, gate: float | None) -> tuple[float, str]:
     """The margin of one point bisected with the scalar engine deciding every probe (the code
     nonlinear_judgement ran before the batch engine)."""
@@ -384,7 +397,7 @@ def test_the_step_down_gate_on_the_engine_is_the_scalar_engines() -> None:
     scalars: list[Any] = [systems.system(k) for k in range(20)]
     scalars[3] = None   # a point the closed form's reason keeps
     gate = StepDownGate(0.4, np.zeros(20), np.full(20, "not-running", dtype=object), np.zeros(20, dtype=bool))
-    decided = gate.on_engine(scalars, ["cavity", "clamp"] * 10)
+    decided = gate.on_engine(systems, np.array([s is not None for s in scalars]), ["cavity", "clamp"] * 10)
     for k, system in enumerate(scalars):
         if system is None:
             assert decided.reason[k] == "not-running"

@@ -48,7 +48,8 @@ from hydrocreep.model.assessment import assess_points
 from hydrocreep.model.design import Fluid, OperatingConditions, Transformer
 from hydrocreep.model.modes import Cavitation
 
-__all__ = ["BRENT_MAXITER", "SlideSystems", "brentq_arrays", "cavitation_codes", "first_stops", "start_up_stops"]
+__all__ = ["BRENT_MAXITER", "SlideSystems", "brentq_arrays", "cavitation_codes", "first_stops", "start_up_stops",
+           "stops_within"]
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.intp]
@@ -59,6 +60,8 @@ TWO_PI = 2.0 * math.pi
 BRENT_XTOL = 1e-15
 BRENT_RTOL = 4 * np.finfo(float).eps
 BRENT_MAXITER = 200
+#: Knots (extrema of a slide's signal) evaluated at a time in the search for its first crossing.
+_KNOT_BLOCK = 6
 
 # The load's cavitation model per point, as a code, and the phase kinds of a run.
 _IGNORE, _CLAMP, _CAVITY = 0, 1, 2
@@ -157,6 +160,12 @@ class SlideSystems:
         return self.pressure_for(0.0, self.impulse_torque / self.rotor_inertia)
 
     @property
+    def breaks_away(self) -> BoolArray:
+        """Whether the supply overcomes the static friction (P_B0 > 0 in Eq. 14) with an impulse left."""
+        return np.asarray((dynamics.breakaway_load_pressure(self.a, self.b, self.supply_pressure,
+                                                           self.static_friction_torque) > 0) & (self.impulse_torque > 0))
+
+    @property
     def breakaway_limit(self) -> FloatArray:
         """The factor on the impulse at which the start pressure falls to 0
         (:func:`hydrocreep.engines.fidelity.breakaway_limit`)."""
@@ -211,28 +220,36 @@ def brentq_arrays(f: Callable[[IntArray, FloatArray], FloatArray], a: FloatArray
     """A root of each ``f`` in ``[a_k, b_k]`` (``f(a_k)`` and ``f(b_k)`` of opposite signs),
     ``f(rows, x)`` the functions of the elements ``rows`` at ``x``: the iteration of
     :func:`hydrocreep.engines.roots.brentq`, each element on its own (an element that has
-    converged is left alone), every open element advanced at once. Raises
+    converged leaves the arrays), every open element advanced at once. Raises
     :class:`~hydrocreep.errors.LimitError` after ``maxiter`` steps."""
     x_pre, x_cur = np.array(a, dtype=float), np.array(b, dtype=float)
     every = np.arange(x_pre.size)
     f_pre, f_cur = f(every, x_pre), f(every, x_cur)
     root = np.where(f_pre == 0.0, x_pre, x_cur)
-    x_blk, f_blk, s_pre, s_cur = (np.zeros(x_pre.size) for _ in range(4))
     (open_,) = np.nonzero((f_pre != 0.0) & (f_cur != 0.0))
+    xp, xc, fp, fc = x_pre[open_], x_cur[open_], f_pre[open_], f_cur[open_]
+    xb, fb, sp, sc = (np.zeros(open_.size) for _ in range(4))
     for _ in range(maxiter):
         if open_.size == 0:
             return root
-        xp, xc, fp, fc, xb, fb, sp, sc = (v[open_] for v in (x_pre, x_cur, f_pre, f_cur, x_blk, f_blk, s_pre, s_cur))
         flip = (fp != 0.0) & (fc != 0.0) & (np.signbit(fp) != np.signbit(fc))
-        xb, fb = np.where(flip, xp, xb), np.where(flip, fp, fb)
-        sp, sc = np.where(flip, xc - xp, sp), np.where(flip, xc - xp, sc)
+        if flip.any():
+            xb, fb = np.where(flip, xp, xb), np.where(flip, fp, fb)
+            sp, sc = np.where(flip, xc - xp, sp), np.where(flip, xc - xp, sc)
         swap = np.abs(fb) < np.abs(fc)
-        xp, xc, xb = np.where(swap, xc, xp), np.where(swap, xb, xc), np.where(swap, xc, xb)
-        fp, fc, fb = np.where(swap, fc, fp), np.where(swap, fb, fc), np.where(swap, fc, fb)
+        if swap.any():
+            xp, xc, xb = np.where(swap, xc, xp), np.where(swap, xb, xc), np.where(swap, xc, xb)
+            fp, fc, fb = np.where(swap, fc, fp), np.where(swap, fb, fc), np.where(swap, fc, fb)
         delta = (xtol + rtol * np.abs(xc)) / 2.0
         s_bis = (xb - xc) / 2.0
         done = (fc == 0.0) | (np.abs(s_bis) < delta)
-        root[open_[done]] = xc[done]
+        if done.any():
+            root[open_[done]] = xc[done]
+            keep = ~done
+            open_ = open_[keep]
+            xp, xc, fp, fc, xb, fb, sp, sc, delta, s_bis = (v[keep] for v in (xp, xc, fp, fc, xb, fb, sp, sc, delta, s_bis))
+            if open_.size == 0:
+                return root
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             secant = -fc * (xc - xp) / (fc - fp)
             d_pre, d_blk = (fp - fc) / (xp - xc), (fb - fc) / (xb - xc)
@@ -241,13 +258,9 @@ def brentq_arrays(f: Callable[[IntArray, FloatArray], FloatArray], a: FloatArray
         short = ((np.abs(sp) > delta) & (np.abs(fc) < np.abs(fp))
                  & (2.0 * np.abs(s_try) < np.minimum(np.abs(sp), 3.0 * np.abs(s_bis) - delta)))
         sp, sc = np.where(short, sc, s_bis), np.where(short, s_try, s_bis)
-        step = np.where(np.abs(sc) > delta, sc, np.where(s_bis > 0, delta, -delta))
-        keep = ~done
-        open_ = open_[keep]
-        x_pre[open_], f_pre[open_], x_blk[open_], f_blk[open_] = xc[keep], fc[keep], xb[keep], fb[keep]
-        s_pre[open_], s_cur[open_] = sp[keep], sc[keep]
-        x_cur[open_] = xc[keep] + step[keep]
-        f_cur[open_] = f(open_, x_cur[open_])
+        xp, fp = xc, fc
+        xc = xc + np.where(np.abs(sc) > delta, sc, np.where(s_bis > 0, delta, -delta))
+        fc = f(open_, xc)
     raise LimitError(f"the root finder did not converge in {maxiter} steps")
 
 
@@ -312,11 +325,10 @@ class _Signal:
         endless = np.where((self.zeta > 0) & (self.offset == 0), remaining, np.minimum(remaining, 2.0 * period))
         return np.where(np.isfinite(settled), np.minimum(remaining, settled + 2.0 * period), endless)
 
-    def first_downward_crossing(self, horizon: FloatArray) -> FloatArray:
-        """Each element's first time in (0, horizon] where f goes from positive to zero, inf if
-        none: between the closed-form extrema (f monotone there) the first interval whose left
-        end is positive and right end not, then Brent's method
-        (``ResponseSignal.first_downward_crossing``)."""
+    def crossing_bracket(self, horizon: FloatArray) -> _Bracket:
+        """Where each element's first downward zero crossing in (0, horizon] lies: between the
+        closed-form extrema (f monotone there) the first interval whose left end is positive and
+        right end not (``ResponseSignal.first_downward_crossing`` up to its Brent search)."""
         scale = horizon * _START_GUARD
         first, spacing = dynamics.first_free_zero(self.y1, self.second_rate(), self.wn, self.zeta)
         spaced = np.isfinite(spacing)
@@ -330,17 +342,48 @@ class _Signal:
         valid = listed & (times <= horizon[:, None]) & (times > scale[:, None])
         filler = np.where(listed & (times <= scale[:, None]), scale[:, None], horizon[:, None])
         knots = np.concatenate([scale[:, None], np.where(valid, times, filler), horizon[:, None]], axis=1)
-        values = self(knots)
-        falls = (values[:, :-1] > 0.0) & (values[:, 1:] <= 0.0)
-        found = falls.any(axis=1)
-        j = np.argmax(falls, axis=1)
-        index = np.arange(j.size)
-        left, right, right_value = knots[index, j], knots[index, j + 1], values[index, j + 1]
-        crossing = np.where(found, right, np.inf)
-        (search,) = np.nonzero(found & (right_value != 0.0))
-        if search.size:
-            crossing[search] = brentq_arrays(lambda rows, t: self.at(search[rows], t), left[search], right[search])
-        return crossing
+        return self._first_fall(knots)
+
+    def _first_fall(self, knots: FloatArray) -> _Bracket:
+        """The first interval between consecutive ``knots`` (a row an element) whose left end is
+        positive and right end not; the knots are evaluated :data:`_KNOT_BLOCK` at a time, and
+        an element whose interval is found takes no more (the first crossing usually lies
+        within the first extrema of a horizon of many periods)."""
+        n, last = knots.shape[0], knots.shape[1] - 1
+        j, right_value = np.zeros(n, dtype=np.intp), np.ones(n)
+        found = np.zeros(n, dtype=bool)
+        previous = self(knots[:, :1])[:, 0]
+        live, start = np.arange(n), 0
+        while live.size and start < last:
+            end = min(start + _KNOT_BLOCK, last)
+            values = self.rows(live)(knots[live, start + 1:end + 1])
+            left = np.concatenate([previous[live, None], values[:, :-1]], axis=1)
+            falls = (left > 0.0) & (values <= 0.0)
+            hit = falls.any(axis=1)
+            column = np.argmax(falls, axis=1)[hit]
+            done = live[hit]
+            found[done], j[done], right_value[done] = True, start + column, values[hit, column]
+            previous[live] = values[:, -1]
+            live, start = live[~hit], end
+        index = np.arange(n)
+        return _Bracket(found, np.where(found, knots[index, j], np.inf), np.where(found, knots[index, j + 1], np.inf),
+                        right_value)
+
+
+@dataclass(frozen=True)
+class _Bracket:
+    """Where a signal's first downward crossing lies, per element: ``found``, in ``(left, right]``
+    (inf where not found), and the signal's value at ``right`` (0: ``right`` is the crossing)."""
+
+    found: BoolArray
+    left: FloatArray
+    right: FloatArray
+    right_value: FloatArray
+
+
+def _stacked(first: _Signal, second: _Signal) -> _Signal:
+    """The elements of two signals as one."""
+    return _Signal(*(np.concatenate([getattr(first, f.name), getattr(second, f.name)]) for f in dataclasses.fields(first)))
 
 
 def _column(x: FloatArray, t: FloatArray) -> FloatArray:
@@ -385,23 +428,46 @@ class _Run:
     stop: FloatArray
 
 
-def _slide(c: _Constants, run: _Run, rows: IntArray, remaining: FloatArray, codes: IntArray) -> None:
-    """One slide of each of ``rows``: to the first stop or, with a held load, where P_B falls to 0."""
+def _slide(c: _Constants, run: _Run, rows: IntArray, remaining: FloatArray, codes: IntArray, exact: bool) -> None:
+    """One slide of each of ``rows``: to the first stop or, with a held load, where P_B falls to 0.
+
+    Each event is bracketed first; a root is located only where the outcome needs it: the P_B
+    crossing where the load may be held first (its time starts the next phase), the stop where
+    the two brackets overlap (which comes first) or, with ``exact``, wherever the rotor stops.
+    Where the stop's bracket ends before P_B's begins the rotor stops first, whatever the roots."""
     speed, pressure = run.speed[rows], run.pressure[rows]
     omega, p = _slide_signals(c, rows, speed, pressure)
     period = np.where(omega.wn > 0, TWO_PI / omega.wn, remaining)
-    stop = omega.first_downward_crossing(omega.look_ahead(remaining, period))
+    o = omega.crossing_bracket(omega.look_ahead(remaining, period))
     held = codes[rows] != _IGNORE
-    cavitate = np.full(rows.size, np.inf)
+    p_found, p_left, p_right, p_value = (np.zeros(rows.size, dtype=bool), np.full(rows.size, np.inf),
+                                         np.full(rows.size, np.inf), np.ones(rows.size))
     (h,) = np.nonzero(held)
     if h.size:
         p_held = p.rows(h)
-        cavitate[h] = p_held.first_downward_crossing(p_held.look_ahead(remaining[h], period[h]))
-        (low,) = np.nonzero(pressure[h] <= 0.0)
-        if low.size:
-            p_low = p_held.rows(low)
-            falls = _falls_at_start(c, rows[h[low]], speed[h[low]], pressure[h[low]], p_low)
-            cavitate[h[low[falls]]] = 0.0
+        bracket = p_held.crossing_bracket(p_held.look_ahead(remaining[h], period[h]))
+        p_found[h], p_left[h], p_right[h], p_value[h] = bracket.found, bracket.left, bracket.right, bracket.right_value
+    falls = np.zeros(rows.size, dtype=bool)
+    (low,) = np.nonzero(held & (pressure <= 0.0))
+    if low.size:
+        falls[low] = _falls_at_start(c, rows[low], speed[low], pressure[low], p.rows(low))
+    may_hold = p_found & ~falls
+    stop_first = o.found & ~falls & (~may_hold | (o.right < p_left))
+    hold_first = may_hold & (~o.found | (p_right < o.left))
+    overlap = o.found & may_hold & ~stop_first & ~hold_first
+    (need_o,) = np.nonzero((overlap | (stop_first & exact)) & (o.right_value != 0.0))
+    (need_p,) = np.nonzero((overlap | hold_first) & (p_value != 0.0))
+    stop, cavitate = o.right.copy(), np.where(falls, 0.0, p_right)
+    if need_o.size or need_p.size:
+        both = _stacked(omega.rows(need_o), p.rows(need_p))
+        roots = brentq_arrays(both.at, np.concatenate([o.left[need_o], p_left[need_p]]),
+                              np.concatenate([o.right[need_o], p_right[need_p]]))
+        stop[need_o], cavitate[need_p] = roots[:need_o.size], roots[need_o.size:]
+    _end_slide(run, rows, omega, stop, cavitate, codes)
+
+
+def _end_slide(run: _Run, rows: IntArray, omega: _Signal, stop: FloatArray, cavitate: FloatArray, codes: IntArray) -> None:
+    """The slides of ``rows`` end at the first of their events: a stop, or P_B reaching 0."""
     sticks = stop < cavitate            # a tie goes to the held load, as min() of (time, name) does
     holds = ~sticks & np.isfinite(cavitate)
     elapsed = np.minimum(stop, cavitate)
@@ -482,6 +548,19 @@ def first_stops(systems: SlideSystems, speed: FloatArray, pressure: FloatArray, 
     its constant demand, inf where the rotor runs through ``duration`` [s] without one (the
     response of :func:`hydrocreep.engines.exact.simulate_stick_slip` with ``until_stop``;
     ``codes``: the load's cavitation model, :func:`cavitation_codes`)."""
+    return _run(systems, speed, pressure, duration, codes, exact=True)
+
+
+def stops_within(systems: SlideSystems, speed: FloatArray, pressure: FloatArray, duration: FloatArray,
+                 codes: IntArray) -> BoolArray:
+    """Whether each point stops within ``duration`` (:func:`first_stops` is finite), without
+    locating a stop whose time does not decide it."""
+    return np.asarray(np.isfinite(_run(systems, speed, pressure, duration, codes, exact=False)), dtype=bool)
+
+
+def _run(systems: SlideSystems, speed: FloatArray, pressure: FloatArray, duration: FloatArray, codes: IntArray,
+         exact: bool) -> FloatArray:
+    """:func:`first_stops`; without ``exact`` a stop's time is only bracketed where that decides it."""
     c = _Constants.of(systems)
     n = len(systems)
     run = _Run(np.zeros(n), np.full(n, _IN_SLIDE, dtype=np.intp), np.array(speed, dtype=float),
@@ -494,7 +573,7 @@ def first_stops(systems: SlideSystems, speed: FloatArray, pressure: FloatArray, 
         kinds = run.kind[live]
         slides, cavities, clamps = (live[kinds == kind] for kind in (_IN_SLIDE, _IN_CAVITY, _IN_CLAMP))
         if slides.size:
-            _slide(c, run, slides, duration[slides] - run.t[slides], codes)
+            _slide(c, run, slides, duration[slides] - run.t[slides], codes, exact)
         if cavities.size:
             _hold(c, run, cavities, cavity=True)
         if clamps.size:
@@ -504,5 +583,4 @@ def first_stops(systems: SlideSystems, speed: FloatArray, pressure: FloatArray, 
 
 def start_up_stops(systems: SlideSystems, duration: FloatArray, codes: IntArray) -> BoolArray:
     """Whether each point's start-up from breakaway (Eq. 14) stops within ``duration`` [s]."""
-    return np.asarray(np.isfinite(first_stops(systems, np.zeros(len(systems)), systems.start_pressure, duration,
-                                              codes)), dtype=bool)
+    return stops_within(systems, np.zeros(len(systems)), systems.start_pressure, duration, codes)

@@ -61,6 +61,7 @@ __all__ = [
     "nonlinear_judgement",
     "nonlinear_judgements",
     "nonlinear_passes",
+    "nonlinear_passes_all",
     "nonlinear_verdicts",
     "piston_judgement",
     "piston_judgements",
@@ -231,18 +232,33 @@ def _start_up_judgements(systems: Any, codes: np.ndarray, with_margin: bool,
 def nonlinear_passes(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions, gate: float,
                      cavitation: Cavitation = Cavitation.CAVITY) -> bool:
     """Whether one point (scalar inputs) is stable on the exact engine with margin at least
-    ``gate``, by one simulation instead of the margin's bisection: the start-up with the impulse
-    scaled by ``max(gate, 1)`` does not stop (the stop is monotone in the impulse), and that
-    impulse is within the breakaway limit (:func:`engine_margin` would return no more)."""
+    ``gate`` (:func:`nonlinear_passes_all` of the one point)."""
     from hydrocreep.engines.exact import SlideSystem
+
+    SlideSystem.from_design(transformer, fluid, conditions)   # the checks of one point's inputs
+    return bool(nonlinear_passes_all(transformer, fluid, conditions, [gate], [cavitation])[0])
+
+
+def nonlinear_passes_all(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
+                         gates: Sequence[float], cavitation: Sequence[Cavitation]) -> np.ndarray:
+    """Whether each point (fields arrays of ``len(gates)``, or scalars) is stable on the exact
+    engine with margin at least its gate, by one simulation instead of the margin's bisection:
+    the start-up with the impulse scaled by ``max(gate, 1)`` does not stop (the stop is monotone
+    in the impulse), and that impulse is within the breakaway limit (:func:`engine_margin` would
+    return no more); all points on the engine at once."""
     from hydrocreep.engines.exact_batch import SlideSystems, cavitation_codes, start_up_stops
 
-    system = SlideSystem.from_design(transformer, fluid, conditions)
-    factor = max(gate, 1.0)
-    if not (system.breaks_away and factor < breakaway_limit(system) * (1.0 - 1e-12)):
-        return False
-    scaled = SlideSystems.of([_scaled(system, factor)])
-    return not bool(start_up_stops(scaled, _horizon(scaled.natural_frequency), cavitation_codes(cavitation, 1))[0])
+    count = len(gates)
+    with np.errstate(all="ignore"):   # a point that does not break away is not simulated
+        systems = SlideSystems.from_design(transformer, fluid, conditions, count)
+        factor = np.maximum(np.asarray(gates, dtype=float), 1.0)
+        (rows,) = np.nonzero(systems.breaks_away & (factor < systems.breakaway_limit * (1.0 - 1e-12)))
+    passed = np.zeros(count, dtype=bool)
+    if rows.size:
+        scaled = systems.take(rows, impulse_torque=factor[rows] * systems.impulse_torque[rows])
+        codes = cavitation_codes(cavitation, count)[rows]
+        passed[rows] = ~start_up_stops(scaled, _horizon(scaled.natural_frequency), codes)
+    return passed
 
 
 def nonlinear_verdicts(

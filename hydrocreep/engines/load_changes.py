@@ -245,20 +245,21 @@ class StepDownGate:
         return StepDownGate(self.fraction, self.lowest_speed[index], self.reason[index], self.stops[index],
                             self.fidelity)
 
-    def on_engine(self, systems: list[Any], cavitation: Any) -> StepDownGate:
-        """The same steps decided by the exact engine for the points with a slide system
-        (``systems``, None to keep the closed form's reason)."""
+    def on_engine(self, systems: Any, simulate: NDArray[np.bool_], cavitation: Any) -> StepDownGate:
+        """The same steps decided by the exact engine for the points ``simulate`` marks
+        (``systems``: every point's :class:`~hydrocreep.engines.exact_batch.SlideSystems`; the
+        others keep the closed form's reason)."""
+        from hydrocreep.engines.exact_batch import cavitation_codes
+
         lowest = np.array(self.lowest_speed, dtype=float, copy=True)
         reason = np.array(self.reason, dtype=object, copy=True)
         stops = np.array(self.stops, dtype=bool, copy=True)
         models = np.broadcast_to(np.asarray(cavitation, dtype=object), lowest.shape)
-        rows = [k for k, system in enumerate(systems) if system is not None]
-        if rows:
-            from hydrocreep.engines.exact_batch import SlideSystems, cavitation_codes
-
-            chosen = SlideSystems.of([systems[k] for k in rows])
-            step = _StepStops(chosen, cavitation_codes([models[k] for k in rows], len(rows)))
-            stops[rows] = step(np.arange(len(rows)), self.fraction * chosen.load_flow)
+        (rows,) = np.nonzero(np.asarray(simulate, dtype=bool))
+        if rows.size:
+            chosen = systems.take(rows)
+            step = _StepStops(chosen, cavitation_codes(list(models[rows]), rows.size))
+            stops[rows] = step(np.arange(rows.size), self.fraction * chosen.load_flow)
             lowest[rows], reason[rows] = math.nan, ""
         return StepDownGate(self.fraction, lowest, reason, stops, Fidelity.NONLINEAR)
 
@@ -380,11 +381,10 @@ class _StepStops:
         self.horizon = _engine_horizon(systems)
 
     def __call__(self, points: NDArray[np.intp], flows: FloatArray) -> NDArray[np.bool_]:
-        from hydrocreep.engines.exact_batch import first_stops
+        from hydrocreep.engines.exact_batch import stops_within
 
         stepped = self.systems.take(points, load_flow=flows)
-        return np.isfinite(first_stops(stepped, self.speed[points], self.pressure[points], self.horizon[points],
-                                       self.codes[points]))
+        return stops_within(stepped, self.speed[points], self.pressure[points], self.horizon[points], self.codes[points])
 
 
 def engine_step_down_floor(system: Any, cavitation: Cavitation) -> float:
@@ -400,40 +400,66 @@ def engine_step_down_floors(systems: Any, codes: NDArray[np.intp]) -> FloatArray
     (:class:`hydrocreep.engines.exact_batch.SlideSystems`, ``codes`` its cavitation model): the
     lowest flow a step to which does not stop the rotor, by bisection between no flow and the
     point's flow to :data:`ENGINE_TOLERANCE` of it, taking the stop to be monotone in the flow
-    (a larger step undershoots further); every point's bisection advances at once, each on its
-    own brackets. The upper end of the last bracket is reported: a flow known not to stop the rotor."""
+    (a larger step undershoots further). The upper end of the last bracket is reported: a flow
+    known not to stop the rotor.
+
+    Every point's bisection advances at once, two halvings a round (:func:`_two_halvings`):
+    each round simulates the middle of the bracket and both flows the next halving may take,
+    so a point's brackets are exactly those of its bisection alone, in half the rounds."""
     stops = _StepStops(systems, codes)
     Q1 = np.asarray(systems.load_flow, dtype=float)
     floor = np.zeros(Q1.size)
     (rows,) = np.nonzero(stops(np.arange(Q1.size), np.zeros(Q1.size)))
-    low, high = np.zeros(rows.size), Q1[rows].copy()
+    low, high, width = np.zeros(rows.size), Q1[rows].copy(), ENGINE_TOLERANCE * Q1[rows]
     while True:
-        (moving,) = np.nonzero(high - low > ENGINE_TOLERANCE * Q1[rows])
+        (moving,) = np.nonzero(high - low > width)
         if moving.size == 0:
             break
-        middle = 0.5 * (low[moving] + high[moving])
-        stopped = stops(rows[moving], middle)
-        low[moving], high[moving] = np.where(stopped, middle, low[moving]), np.where(stopped, high[moving], middle)
+        low[moving], high[moving] = _two_halvings(stops, rows[moving], low[moving], high[moving], width[moving])
     floor[rows] = high
     return floor
 
 
-def engine_floors(linear: StepDownFloor, systems: list[Any], cavitation: Any) -> StepDownFloor:
+def _two_halvings(stops: Any, rows: NDArray[np.intp], low: FloatArray, high: FloatArray,
+                  width: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """Two steps of the bisection of :func:`engine_step_down_floors` on ``[low, high]`` (each
+    bracket wider than ``width``): the middle, and the middle of whichever half its outcome
+    leaves if that half is still wider than ``width``, all simulated in one call."""
+    middle = 0.5 * (low + high)
+    lower, upper = 0.5 * (low + middle), 0.5 * (middle + high)   # the next middles, as the bisection computes them
+    (if_stops,) = np.nonzero(high - middle > width)               # a stop at the middle keeps [middle, high]
+    (if_turns,) = np.nonzero(middle - low > width)                # no stop keeps [low, middle]
+    found = stops(np.concatenate([rows, rows[if_stops], rows[if_turns]]),
+                  np.concatenate([middle, upper[if_stops], lower[if_turns]]))
+    first = found[:rows.size]
+    second_stops, second_turns = np.zeros(rows.size, dtype=bool), np.zeros(rows.size, dtype=bool)
+    second_stops[if_stops] = found[rows.size:rows.size + if_stops.size]
+    second_turns[if_turns] = found[rows.size + if_stops.size:]
+    wide_up, wide_down = np.zeros(rows.size, dtype=bool), np.zeros(rows.size, dtype=bool)
+    wide_up[if_stops], wide_down[if_turns] = True, True
+    low, high = np.where(first, middle, low), np.where(first, high, middle)
+    up, down = first & wide_up, ~first & wide_down           # the points that take the second halving
+    low = np.where(up & second_stops, upper, np.where(down & second_turns, lower, low))
+    high = np.where(up & ~second_stops, upper, np.where(down & ~second_turns, lower, high))
+    return low, high
+
+
+def engine_floors(linear: StepDownFloor, systems: Any, simulate: NDArray[np.bool_], cavitation: Any) -> StepDownFloor:
     """The floors of ``linear`` recomputed on the exact engine where the point can step at all
-    (``systems``: each point's slide system, or None to keep the closed form's reason)."""
-    from hydrocreep.engines.exact_batch import SlideSystems, cavitation_codes
+    (``systems``: every point's :class:`~hydrocreep.engines.exact_batch.SlideSystems`; ``simulate``
+    marks the points to run, the others keep the closed form's reason)."""
+    from hydrocreep.engines.exact_batch import cavitation_codes
 
     flow = np.array(linear.flow, dtype=float, copy=True)
     speed = np.array(linear.speed, dtype=float, copy=True)
     reason = np.array(linear.reason, dtype=object, copy=True)
     models = np.broadcast_to(np.asarray(cavitation, dtype=object), flow.shape)
-    rows = [k for k, system in enumerate(systems) if system is not None and reason[k] in ("", "cavitates")]
-    if rows:
-        chosen = SlideSystems.of([systems[k] for k in rows])
-        flow[rows] = engine_step_down_floors(chosen, cavitation_codes([models[k] for k in rows], len(rows)))
-    for k in rows:
-        speed[k] = dataclasses.replace(systems[k], load_flow=float(flow[k])).steady_speed   # Eq. 17 at the floor
-        reason[k] = ""
+    (rows,) = np.nonzero(np.asarray(simulate, dtype=bool) & np.isin(reason, ("", "cavitates")))
+    if rows.size:
+        chosen = systems.take(rows)
+        flow[rows] = engine_step_down_floors(chosen, cavitation_codes(list(models[rows]), rows.size))
+        speed[rows] = chosen.take(np.arange(rows.size), load_flow=flow[rows]).steady_speed   # Eq. 17 at the floor
+        reason[rows] = ""
     return StepDownFloor(flow, speed, linear.undershoot, linear.lowest_load_pressure, reason, fidelity=Fidelity.NONLINEAR)
 
 

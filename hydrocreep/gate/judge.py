@@ -21,7 +21,7 @@ from hydrocreep.engines.fidelity import (
     STARTING,
     EngineJudgement,
     fidelity_judgements,
-    nonlinear_passes,
+    nonlinear_passes_all,
     piston_judgement,
     throttle_judgement,
 )
@@ -443,13 +443,14 @@ def _step_down(loaded: Sequence[LoadedSpec], counts: list[int], assessment: Cree
     cavitation = np.repeat([item.spec.load.cavitation_model for item in loaded], counts)
     constant = np.repeat([item.spec.load.type != "throttle" for item in loaded], counts)
     floor = step_down_floor(assessment, transformer, fluid, conditions, cavitation, constant)
-    systems: list[Any] = [None] * len(cavitation)
+    systems: Any = None
+    simulate = np.isin(floor.reason, ("", "cavitates"))
     if on_engine:
-        from hydrocreep.engines.exact import SlideSystem  # the engine: at nonlinear fidelity only
+        from hydrocreep.engines.exact_batch import SlideSystems  # the engine: at nonlinear fidelity only
 
-        systems = [SlideSystem.from_design(point_of(transformer, k), point_of(fluid, k), point_of(conditions, k))
-                   if floor.reason[k] in ("", "cavitates") else None for k in range(len(cavitation))]
-        floor = engine_floors(floor, systems, cavitation)
+        with np.errstate(all="ignore"):   # the points that do not run steadily are not simulated
+            systems = SlideSystems.from_design(transformer, fluid, conditions, len(cavitation))
+        floor = engine_floors(floor, systems, simulate, cavitation)
     gates: list[Any] = []
     start = 0
     for item, count in zip(loaded, counts):
@@ -459,7 +460,7 @@ def _step_down(loaded: Sequence[LoadedSpec], counts: list[int], assessment: Cree
             assessment[rows], rows_of(transformer, rows), rows_of(fluid, rows), rows_of(conditions, rows),
             float(fraction), cavitation[rows], constant[rows])
         if gate is not None and on_engine:
-            gate = gate.on_engine(systems[start:start + count], cavitation[rows])
+            gate = gate.on_engine(systems.take(rows), simulate[rows], cavitation[rows])
         gates.append(gate)
         start += count
     return floor, gates, ramp_down_time(assessment, transformer, fluid, conditions, cavitation, constant)
@@ -537,35 +538,58 @@ def _confirm_advice(judgements: list[DesignJudgement], inputs: tuple[Transformer
     """Each suggestion that reaches the gate, re-judged at the gating ``fidelity`` (the exact
     stick-slip engine, or the discrete pistons at their worst angle); one that fails there (a
     stop, a rotor that cannot break away) is dropped: advice never suggests a value that fails
-    the point another way."""
+    the point another way. At nonlinear fidelity every suggestion is simulated at once."""
     from hydrocreep.studies.sweep import PARAMETERS, with_values
 
+    candidates: list[tuple[DesignJudgement, int, int, tuple[Transformer, Fluid, OperatingConditions]]] = []
     offset = 0
     for design, count in zip(judgements, counts):
-        if design.loaded.spec.load.type == "throttle":  # confirmed only for a constant-flow load
-            offset += count
-            continue
-        for index, suggestions in design.advice.items():
-            point = (point_of(inputs[0], offset + index), point_of(inputs[1], offset + index),
-                     point_of(inputs[2], offset + index))
-            confirmed = []
-            for suggestion in suggestions:
-                if not suggestion.reaches_gate:
-                    confirmed.append(suggestion)
-                    continue
-                changed = with_values(point, [(PARAMETERS[suggestion.parameter], suggestion.value)])
-                cavitation = design.loaded.spec.load.cavitation_model
-                if assess_points(*changed).verdict() not in STARTING:
-                    continue
-                if fidelity == Fidelity.PISTON:
-                    judged = piston_judgement(*changed, cavitation, gate=design.min_margin)
-                    reaches = judged.verdict is Verdict.STABLE and judged.margin >= design.min_margin
-                else:
-                    reaches = nonlinear_passes(*changed, design.min_margin, cavitation)
-                if reaches:
-                    confirmed.append(dataclasses.replace(suggestion, confirmed=True))
-            design.advice[index] = confirmed
+        if design.loaded.spec.load.type != "throttle":  # confirmed only for a constant-flow load
+            for index, suggestions in design.advice.items():
+                point = (point_of(inputs[0], offset + index), point_of(inputs[1], offset + index),
+                         point_of(inputs[2], offset + index))
+                candidates += [(design, index, position,
+                                with_values(point, [(PARAMETERS[suggestion.parameter], suggestion.value)]))
+                               for position, suggestion in enumerate(suggestions) if suggestion.reaches_gate]
         offset += count
+    if not candidates:
+        return
+    reaches = _suggestions_reach(candidates, fidelity)
+    outcome = {(id(design), index, position): reached
+               for (design, index, position, _), reached in zip(candidates, reaches)}
+    for design in judgements:
+        for index, suggestions in design.advice.items():
+            kept = [(suggestion, outcome.get((id(design), index, position))) for position, suggestion in enumerate(suggestions)]
+            design.advice[index] = [s if reached is None else dataclasses.replace(s, confirmed=True)
+                                    for s, reached in kept if reached is not False]
+
+
+def _suggestions_reach(candidates: list[tuple[DesignJudgement, int, int, tuple[Transformer, Fluid, OperatingConditions]]],
+                       fidelity: Fidelity) -> list[bool]:
+    """Whether each suggested point (its design, point index, position, changed inputs) reaches
+    its design's gate at ``fidelity``: a start-up to simulate (the closed form's verdict), and
+    stable with margin at least ``min_margin`` there."""
+    stacked = tuple(_stack_points([changed[part] for *_, changed in candidates]) for part in range(3))
+    transformer, fluid, conditions = stacked
+    starting = [verdict in STARTING for verdict in assess_points(transformer, fluid, conditions).verdicts()]
+    if fidelity != Fidelity.PISTON:
+        gates = [design.min_margin for design, *_ in candidates]
+        models = [design.loaded.spec.load.cavitation_model for design, *_ in candidates]
+        return [bool(start and passed) for start, passed in
+                zip(starting, nonlinear_passes_all(transformer, fluid, conditions, gates, models))]
+    found = []
+    for (design, _, _, changed), start in zip(candidates, starting):
+        judged = piston_judgement(*changed, design.loaded.spec.load.cavitation_model, gate=design.min_margin) if start else None
+        found.append(judged is not None and judged.verdict is Verdict.STABLE and judged.margin >= design.min_margin)
+    return found
+
+
+def _stack_points(points: Sequence[Any]) -> Any:
+    """Inputs of one point each (one dataclass type) as one input of arrays, a point a row
+    (a field left out, None, is NaN, as :func:`_stack` writes it)."""
+    kind = type(points[0])
+    return kind(**{f.name: np.array([np.nan if getattr(p, f.name) is None else getattr(p, f.name) for p in points],
+                                    dtype=float) for f in fields(kind)})
 
 
 def advice_bounds(spec: DesignSpec) -> dict[str, tuple[float, float]]:
