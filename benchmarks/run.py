@@ -197,6 +197,19 @@ def _interleaved(commands: dict[str, list[str]], repeat: int) -> dict[str, Timin
     return {name: Timing(statistics.median(walls[name]), statistics.median(cpus[name])) for name in commands}
 
 
+def generated_designs(folder: Path) -> Path:
+    """A folder of 1,000 specs: the prototype with rotor inertias drawn from 0.002 to 0.2 kg*m^2."""
+    template = (REPO / "configs" / "prototype.yaml").read_text()
+    rng = np.random.default_rng(1)
+    designs = folder / "designs"
+    designs.mkdir()
+    for i in range(1000):
+        text = template.replace("rotor_inertia: 0.01 kg*m^2", f"rotor_inertia: {rng.uniform(0.002, 0.2):.5f} kg*m^2")
+        text = text.replace("name: BIT swash-plate-rotating prototype", f"name: design {i}")
+        Path(designs, f"design-{i:04d}.yaml").write_text(text)
+    return designs
+
+
 def command_line(repeat: int) -> list[tuple[str, str]]:
     """The start-up rows: ``judge`` of one spec against ``import numpy`` and against
     ``check-jsonschema`` validating the same file against the spec's JSON Schema (``hydrocreep
@@ -206,14 +219,7 @@ def command_line(repeat: int) -> list[tuple[str, str]]:
     command = [executable] if executable else [sys.executable, "-m", "hydrocreep"]
     validator = shutil.which("check-jsonschema")
     with tempfile.TemporaryDirectory() as folder:
-        template = (REPO / "configs" / "prototype.yaml").read_text()
-        rng = np.random.default_rng(1)
-        designs = Path(folder, "designs")
-        designs.mkdir()
-        for i in range(1000):
-            text = template.replace("rotor_inertia: 0.01 kg*m^2", f"rotor_inertia: {rng.uniform(0.002, 0.2):.5f} kg*m^2")
-            text = text.replace("name: BIT swash-plate-rotating prototype", f"name: design {i}")
-            Path(designs, f"design-{i:04d}.yaml").write_text(text)
+        designs = generated_designs(Path(folder))
         commands = {"judge": [*command, "judge", "configs/prototype.yaml"],
                     "numpy": [sys.executable, "-c", "import numpy"],
                     "many": [*command, "judge", str(designs), "--format", "json"],
@@ -373,6 +379,26 @@ def fidelity_cost(repeat: int) -> list[tuple[str, str]]:
     return rows
 
 
+def nonlinear_against_linear(repeat: int) -> list[tuple[str, str]]:
+    """``judge --fidelity nonlinear`` (the exact engine on arrays: margins bisected, step-down
+    floors, advice confirmed) against ``--fidelity linear`` on the same files, JSON out, the two
+    taken in turn (:func:`_interleaved`): of one spec, of configs/ (its creep-probability gate
+    simulates 20,000 units a point at nonlinear fidelity) and of 1,000 specs."""
+    executable = shutil.which("hydrocreep")
+    command = [executable] if executable else [sys.executable, "-m", "hydrocreep"]
+    with tempfile.TemporaryDirectory() as folder:
+        targets = {"one spec": "configs/prototype.yaml", "configs/": "configs",
+                   "1,000 specs (2,000 points)": str(generated_designs(Path(folder)))}
+        commands = {f"{name} {fidelity}": [*command, "judge", target, "--format", "json", "--fidelity", fidelity]
+                    for name, target in targets.items() for fidelity in ("linear", "nonlinear")}
+        _interleaved(commands, 1)  # warm the file cache
+        found = _interleaved(commands, repeat)
+    goals = {"one spec": " (goal: within 1.2x)", "configs/": "", "1,000 specs (2,000 points)": " (goal: within 1.5x)"}
+    return [(f"`judge {name} --fidelity nonlinear` / linear, JSON, median of {repeat} paired runs{goals[name]}",
+             f"{found[name + ' nonlinear']} / {found[name + ' linear']} = {ratio(found[name + ' nonlinear'], found[name + ' linear'])}")
+            for name in targets]
+
+
 def creep_probability(repeat: int, samples: int) -> list[tuple[str, str]]:
     """The closed form over toleranced draws, in process (the issue's goal: 10^6 draws of one
     point under 1 s), against the same draws judged one at a time in a loop of scalar calls."""
@@ -437,6 +463,7 @@ def main() -> None:
     rows += user_paths(3 if quick else 5, quick)
     rows += rig_fit(1 if quick else 3)
     rows += fidelity_cost(3 if quick else 5)
+    rows += nonlinear_against_linear(3 if quick else 7)
     rows += creep_probability(3 if quick else 5, 10**5 if quick else 10**6)
     rows += creep_probability_memory(30_000 if quick else 300_000)
     print("| benchmark | result |\n|---|---|")
