@@ -42,6 +42,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hydrocreep.engines.exact import _START_GUARD, MAX_PHASES, SlideSystem
+from hydrocreep.engines.roots import brent_steps
 from hydrocreep.errors import LimitError
 from hydrocreep.model import dynamics
 from hydrocreep.model.assessment import assess_points
@@ -60,6 +61,9 @@ TWO_PI = 2.0 * math.pi
 BRENT_XTOL = 1e-15
 BRENT_RTOL = 4 * np.finfo(float).eps
 BRENT_MAXITER = 200
+#: Open elements at and below which :func:`brentq_arrays` goes on in plain floats (numpy's
+#: overhead a call outweighs a handful of elements).
+_FLOAT_TAIL = 3
 #: Knots (extrema of a slide's signal) evaluated at a time in the search for its first crossing.
 _KNOT_BLOCK = 6
 
@@ -229,8 +233,14 @@ def brentq_arrays(f: Callable[[IntArray, FloatArray], FloatArray], a: FloatArray
     (open_,) = np.nonzero((f_pre != 0.0) & (f_cur != 0.0))
     xp, xc, fp, fc = x_pre[open_], x_cur[open_], f_pre[open_], f_cur[open_]
     xb, fb, sp, sc = (np.zeros(open_.size) for _ in range(4))
-    for _ in range(maxiter):
-        if open_.size == 0:
+    for step in range(maxiter):
+        if open_.size <= _FLOAT_TAIL:   # the last few elements: the same steps in plain floats
+            for i, k in enumerate(open_.tolist()):
+                def one(x: float, k: int = k) -> float:
+                    return float(f(np.array([k]), np.array([x]))[0])
+
+                root[k] = brent_steps(one, float(xp[i]), float(xc[i]), float(fp[i]), float(fc[i]), float(xb[i]),
+                                      float(fb[i]), float(sp[i]), float(sc[i]), xtol, rtol, maxiter - step)
             return root
         flip = (fp != 0.0) & (fc != 0.0) & (np.signbit(fp) != np.signbit(fc))
         if flip.any():
@@ -248,8 +258,6 @@ def brentq_arrays(f: Callable[[IntArray, FloatArray], FloatArray], a: FloatArray
             keep = ~done
             open_ = open_[keep]
             xp, xc, fp, fc, xb, fb, sp, sc, delta, s_bis = (v[keep] for v in (xp, xc, fp, fc, xb, fb, sp, sc, delta, s_bis))
-            if open_.size == 0:
-                return root
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             secant = -fc * (xc - xp) / (fc - fp)
             d_pre, d_blk = (fp - fc) / (xp - xc), (fb - fc) / (xb - xc)
@@ -297,8 +305,9 @@ class _Signal:
         """``f''`` of the free part's derivative at 0: ``y'' (0)`` by Eq. 18."""
         return -2.0 * self.zeta * self.wn * self.y1 - self.wn**2 * self.y0
 
-    def settled_after(self, level: FloatArray) -> FloatArray:
-        """``ResponseSignal.settled_after`` of each element [s]: past it ``|y| < level``."""
+    def settled_after(self, level: FloatArray, hypot: Callable[[FloatArray, FloatArray], Any] = np.hypot) -> FloatArray:
+        """``ResponseSignal.settled_after`` of each element [s]: past it ``|y| < level``; with
+        ``hypot`` :func:`_python_hypot` its value, with numpy's within an ulp of the amplitude."""
         wn, z, g0, g1 = self.wn, self.zeta, self.y0, self.y1
         amplitude, rate = np.full(wn.shape, np.nan), np.full(wn.shape, np.nan)
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
@@ -307,8 +316,7 @@ class _Signal:
             rate[near] = 0.5 * wn[near]
             under = ~near & (z < 1.0)
             wd = wn[under] * np.sqrt((1.0 - z[under]) * (1.0 + z[under]))
-            # math.hypot, not np.hypot: Python's is its own (correctly rounded) and differs in the last bit
-            amplitude[under] = [math.hypot(u, v) for u, v in zip(g0[under], (g1[under] + z[under] * wn[under] * g0[under]) / wd)]
+            amplitude[under] = hypot(g0[under], (g1[under] + z[under] * wn[under] * g0[under]) / wd)
             rate[under] = z[under] * wn[under]
             over = ~near & ~under
             zo, wo = z[over], wn[over]
@@ -321,7 +329,16 @@ class _Signal:
 
     def look_ahead(self, remaining: FloatArray, period: FloatArray) -> FloatArray:
         """How far ahead a downward zero crossing can lie [s] (``exact._horizon`` of a constant demand)."""
-        settled = self.settled_after(np.abs(self.offset))
+        level = np.abs(self.offset)
+        settled = self.settled_after(level)
+        # Python's math.hypot (the scalar engine's) and numpy's differ in the last bit of the
+        # amplitude, which moves the bound by at most ~4.5e-16/(zeta omega_n), below 1e-11
+        # periods for zeta >= 1e-5; where that could change the look-ahead (the bound ends
+        # within 1e-9 periods of ``remaining`` or before, or zeta is smaller) it is taken again
+        # with Python's
+        (close,) = np.nonzero(~(settled + 2.0 * period > remaining + 1e-9 * period) | ~(self.zeta >= 1e-5))
+        if close.size:
+            settled[close] = self.rows(close).settled_after(level[close], _python_hypot)
         endless = np.where((self.zeta > 0) & (self.offset == 0), remaining, np.minimum(remaining, 2.0 * period))
         return np.where(np.isfinite(settled), np.minimum(remaining, settled + 2.0 * period), endless)
 
@@ -384,6 +401,11 @@ class _Bracket:
 def _stacked(first: _Signal, second: _Signal) -> _Signal:
     """The elements of two signals as one."""
     return _Signal(*(np.concatenate([getattr(first, f.name), getattr(second, f.name)]) for f in dataclasses.fields(first)))
+
+
+def _python_hypot(x: FloatArray, y: FloatArray) -> list[float]:
+    """``math.hypot`` of each pair: Python's own, correctly rounded, as the scalar engine takes it."""
+    return [math.hypot(u, v) for u, v in zip(x.tolist(), y.tolist())]
 
 
 def _column(x: FloatArray, t: FloatArray) -> FloatArray:

@@ -14,7 +14,7 @@ from collections.abc import Callable
 
 from hydrocreep.errors import LimitError
 
-__all__ = ["brentq"]
+__all__ = ["brent_steps", "brentq"]
 
 
 def brentq(f: Callable[[float], float], a: float, b: float, xtol: float = 2e-12, rtol: float = 8.881784197001252e-16,
@@ -30,7 +30,15 @@ def brentq(f: Callable[[float], float], a: float, b: float, xtol: float = 2e-12,
         return x_cur
     if math.copysign(1.0, f_pre) == math.copysign(1.0, f_cur):
         raise ValueError("f(a) and f(b) must have different signs")
-    x_blk = f_blk = s_pre = s_cur = 0.0
+    return brent_steps(f, x_pre, x_cur, f_pre, f_cur, 0.0, 0.0, 0.0, 0.0, xtol, rtol, maxiter)
+
+
+def brent_steps(f: Callable[[float], float], x_pre: float, x_cur: float, f_pre: float, f_cur: float, x_blk: float,
+                f_blk: float, s_pre: float, s_cur: float, xtol: float, rtol: float, maxiter: int) -> float:
+    """The iteration of :func:`brentq` from its state (the last two iterates and their values,
+    the point bracketing the root with them and its value, the last two steps), for at most
+    ``maxiter`` steps: the array version (:func:`hydrocreep.engines.exact_batch.brentq_arrays`)
+    hands an element over here when few are left, where plain floats are faster."""
     for _ in range(maxiter):
         if f_pre != 0.0 and f_cur != 0.0 and math.copysign(1.0, f_pre) != math.copysign(1.0, f_cur):
             x_blk, f_blk = x_pre, f_pre
