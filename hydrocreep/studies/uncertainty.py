@@ -76,8 +76,12 @@ FloatArray = NDArray[np.float64]
 
 #: Draws judged in one vectorised call (and the unit of work of a cluster).
 CHUNK = 65_536
-#: Draws a work unit of the nonlinear and piston fidelities holds (each costs milliseconds).
+#: Draws a work unit of the piston fidelity holds (each costs about a second).
 FIDELITY_BLOCK = 256
+#: Draws a work unit of the nonlinear fidelity holds: the exact engine simulates a unit's draws
+#: as one set of arrays (:mod:`hydrocreep.engines.exact_batch`, about 0.1 ms a draw), and its
+#: cost a call falls with the draws it holds.
+NONLINEAR_BLOCK = 4096
 #: The most memory a study may hold at once [bytes]: 20,300,000 draws of any number of points
 #: with the ``random`` or ``sobol`` sampler fit (10,100,000 on a cluster, which hands a pass's
 #: results back at once), 2,790,000 of a Latin hypercube of 8 tolerances.
@@ -569,8 +573,8 @@ def uncertainty(spec: Any, *, samples: int = 10_000, seed: int = 0, sampler: Sam
     cannot trust, which is refused) over its tolerances.
 
     ``fidelity`` ``nonlinear`` or ``piston`` counts creep by each draw's verdict of that
-    fidelity (milliseconds a draw; the margin and lowest-stable quantiles stay the closed
-    form's), in work units of :data:`FIDELITY_BLOCK` draws of the same chunks, so the draws are
+    fidelity (the margin and lowest-stable quantiles stay the closed form's), in work units of
+    :data:`NONLINEAR_BLOCK` or :data:`FIDELITY_BLOCK` draws of the same chunks, so the draws are
     those of the linear study of the same seed.
 
     ``map_chunks(function, arguments, progress)`` judges the chunks elsewhere (a cluster; see
@@ -611,7 +615,7 @@ def uncertainty(spec: Any, *, samples: int = 10_000, seed: int = 0, sampler: Sam
     if not 0 <= seed < 2**63:
         raise InputError(f"the seed is a whole number from 0 to 2^63 - 1; got {seed}")
     n_points = len(spec.operating_points)
-    step = CHUNK if fidelity == "linear" else FIDELITY_BLOCK
+    step = {Fidelity.LINEAR: CHUNK, Fidelity.NONLINEAR: NONLINEAR_BLOCK}.get(fidelity, FIDELITY_BLOCK)
     groups = point_groups(samples, n_points, len(tolerances), sampler, step, 1 if map_chunks is None else 2)
     whole = latin_hypercube(seed, samples, len(tolerances)) if sampler == "lhs" else None
     units = [(index, size, start, min(start + step, size)) for index, size in enumerate(chunk_sizes(samples))
