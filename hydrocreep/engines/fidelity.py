@@ -29,7 +29,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Generator, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -53,13 +53,16 @@ __all__ = [
     "EngineJudgement",
     "breakaway_limit",
     "engine_margin",
+    "engine_margins",
     "fidelity_judgements",
     "fidelity_verdicts",
     "first_trough",
+    "margin_search",
     "no_breakaway_angles",
     "nonlinear_judgement",
     "nonlinear_judgements",
     "nonlinear_passes",
+    "nonlinear_passes_all",
     "nonlinear_verdicts",
     "piston_judgement",
     "piston_judgements",
@@ -99,8 +102,8 @@ class EngineJudgement:
     breakaway_margin: float = math.nan
 
 
-def _horizon(natural_frequency: float) -> float:
-    """The simulated time [s] of a check: :data:`HORIZON_PERIODS` natural periods."""
+def _horizon(natural_frequency: Any) -> Any:
+    """The simulated time [s] of a check: :data:`HORIZON_PERIODS` natural periods (a float or an array)."""
     return HORIZON_PERIODS * 2.0 * math.pi / natural_frequency
 
 
@@ -113,7 +116,22 @@ def engine_margin(stops: Callable[[float], bool], limit: float, rtol: float = MA
                   gate: float | None = None) -> tuple[float, str]:
     """(k*, what limits it) for ``stops(k)``, whether the start-up with the impulse scaled by k
     stops, taken to be monotone in k (a larger impulse overshoots further: Z falls as 1/k); the
-    impulse may grow at most to ``limit``.
+    impulse may grow at most to ``limit``. The search is :func:`margin_search`'s."""
+    search = margin_search(limit, rtol, gate)
+    try:
+        factor = next(search)
+        while True:
+            factor = search.send(stops(factor))
+    except StopIteration as finished:
+        result: tuple[float, str] = finished.value
+        return result
+
+
+def margin_search(limit: float, rtol: float = MARGIN_RTOL,
+                  gate: float | None = None) -> Generator[float, bool, tuple[float, str]]:
+    """The search of :func:`engine_margin` as a generator: it yields each factor k to try, is
+    sent whether the start-up with the impulse scaled by k stops, and returns (k*, what limits it),
+    so that many points' searches can advance together (:func:`engine_margins`).
 
     k = 1 and the ``gate`` (``min_margin``) are tried first, so that the verdict and the gate's
     decision are each one simulation's, exact; the rest is bisection in ln k on the bracket they
@@ -126,29 +144,51 @@ def engine_margin(stops: Callable[[float], bool], limit: float, rtol: float = MA
     top = limit * (1.0 - 1e-12)   # at the limit itself the start pressure is 0
     if not top > 0.0:
         return 0.0, "breakaway"
-    low, high = 0.0, math.inf
+    bracket = [0.0, math.inf]   # the largest k known not to stop, the least known to stop
 
-    def probe(factor: float) -> None:
-        nonlocal low, high
-        if low < factor < high:
-            if stops(factor):
-                high = factor
-            else:
-                low = factor
+    def probe(factor: float) -> Generator[float, bool, None]:
+        if bracket[0] < factor < bracket[1]:
+            bracket[1 if (yield factor) else 0] = factor
 
     for anchor in sorted({1.0, gate if gate is not None and gate > 0 else 1.0}):
-        probe(min(anchor, top))
-    while high == math.inf:
-        if low >= top:
+        yield from probe(min(anchor, top))
+    while bracket[1] == math.inf:
+        if bracket[0] >= top:
             return top, "breakaway"
-        probe(min(2.0 * low, top))
-    while low == 0.0:
-        if high < _SMALLEST_MARGIN:
+        yield from probe(min(2.0 * bracket[0], top))
+    while bracket[0] == 0.0:
+        if bracket[1] < _SMALLEST_MARGIN:
             return 0.0, "creep"
-        probe(high / 2.0)
-    while high / low - 1.0 > rtol:
-        probe(math.sqrt(low * high))
-    return low, "breakaway" if high >= top else "creep"
+        yield from probe(bracket[1] / 2.0)
+    while bracket[1] / bracket[0] - 1.0 > rtol:
+        yield from probe(math.sqrt(bracket[0] * bracket[1]))
+    return bracket[0], "breakaway" if bracket[1] >= top else "creep"
+
+
+def engine_margins(stops: Callable[[np.ndarray, np.ndarray], np.ndarray], limits: Sequence[float],
+                   gates: Sequence[float | None], rtol: float = MARGIN_RTOL) -> list[tuple[float, str]]:
+    """:func:`engine_margin` of many points at once: ``stops(points, factors)`` says for each
+    point (an index array) whether its start-up with the impulse scaled by its factor stops; each
+    round asks it once for every point whose search goes on, so each point's search is the one
+    it would run alone."""
+    found: list[tuple[float, str]] = [(math.nan, "")] * len(limits)
+    searches = {k: margin_search(limit, rtol, gate) for k, (limit, gate) in enumerate(zip(limits, gates))}
+    pending: dict[int, float] = {}
+    for k, search in searches.items():
+        try:
+            pending[k] = next(search)
+        except StopIteration as finished:
+            found[k] = finished.value
+    while pending:
+        points = np.fromiter(pending, dtype=np.intp, count=len(pending))
+        outcomes = stops(points, np.array([pending[int(k)] for k in points], dtype=float))
+        for k, outcome in zip(points.tolist(), outcomes.tolist()):
+            try:
+                pending[k] = searches[k].send(bool(outcome))
+            except StopIteration as finished:
+                found[k] = finished.value
+                del pending[k]
+    return found
 
 
 def breakaway_limit(system: Any) -> float:
@@ -172,41 +212,65 @@ def nonlinear_judgement(transformer: Transformer, fluid: Fluid, conditions: Oper
     the ``min_margin`` the margin is compared with, :func:`engine_margin`); without
     ``with_margin`` the verdict alone (one simulation instead of the bisection's ~15)."""
     from hydrocreep.engines.exact import SlideSystem
+    from hydrocreep.engines.exact_batch import SlideSystems, cavitation_codes
 
-    return _system_judgement(SlideSystem.from_design(transformer, fluid, conditions), cavitation, with_margin, gate)
+    systems = SlideSystems.of([SlideSystem.from_design(transformer, fluid, conditions)])
+    return _start_up_judgements(systems, cavitation_codes(cavitation, 1), with_margin, [gate])[0]
 
 
-def _system_judgement(system: Any, cavitation: Cavitation, with_margin: bool, gate: float | None) -> EngineJudgement:
-    """:func:`nonlinear_judgement` of a :class:`~hydrocreep.engines.exact.SlideSystem` already built."""
-    from hydrocreep.engines.exact import simulate_stick_slip
+def _start_up_judgements(systems: Any, codes: np.ndarray, with_margin: bool,
+                         gates: Sequence[float | None]) -> list[EngineJudgement]:
+    """:func:`nonlinear_judgement` of every point of a :class:`~hydrocreep.engines.exact_batch.SlideSystems`
+    (``codes``: each point's cavitation model), all simulated at once, each point's margin
+    bisected on its own (:func:`engine_margins`)."""
+    from hydrocreep.engines.exact_batch import start_up_stops
 
-    horizon = _horizon(system.natural_frequency)
+    horizon = _horizon(systems.natural_frequency)
 
-    def stops(factor: float) -> bool:
-        return bool(simulate_stick_slip(_scaled(system, factor), horizon, cavitation, until_stop=True).stop_times)
+    def stops(points: np.ndarray, factors: np.ndarray) -> np.ndarray:
+        scaled = systems.take(points, impulse_torque=factors * systems.impulse_torque[points])
+        return start_up_stops(scaled, horizon[points], codes[points])
 
     if not with_margin:
-        return EngineJudgement(Verdict.CREEPS if stops(1.0) else Verdict.STABLE)
-    limit = breakaway_limit(system)
-    margin, limited_by = engine_margin(stops, limit, gate=gate)
-    return EngineJudgement(Verdict.STABLE if margin >= 1.0 else Verdict.CREEPS, margin, limited_by,
-                           breakaway_margin=limit)
+        stopped = stops(np.arange(len(systems)), np.ones(len(systems)))
+        return [EngineJudgement(Verdict.CREEPS if stop else Verdict.STABLE) for stop in stopped.tolist()]
+    limits = systems.breakaway_limit.tolist()
+    found = engine_margins(stops, limits, gates)
+    return [EngineJudgement(Verdict.STABLE if margin >= 1.0 else Verdict.CREEPS, margin, limited_by,
+                            breakaway_margin=limit)
+            for (margin, limited_by), limit in zip(found, limits)]
 
 
 def nonlinear_passes(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions, gate: float,
                      cavitation: Cavitation = Cavitation.CAVITY) -> bool:
     """Whether one point (scalar inputs) is stable on the exact engine with margin at least
-    ``gate``, by one simulation instead of the margin's bisection: the start-up with the impulse
-    scaled by ``max(gate, 1)`` does not stop (the stop is monotone in the impulse), and that
-    impulse is within the breakaway limit (:func:`engine_margin` would return no more)."""
-    from hydrocreep.engines.exact import SlideSystem, simulate_stick_slip
+    ``gate`` (:func:`nonlinear_passes_all` of the one point)."""
+    from hydrocreep.engines.exact import SlideSystem
 
-    system = SlideSystem.from_design(transformer, fluid, conditions)
-    factor = max(gate, 1.0)
-    if not (system.breaks_away and factor < breakaway_limit(system) * (1.0 - 1e-12)):
-        return False
-    horizon = _horizon(system.natural_frequency)
-    return not simulate_stick_slip(_scaled(system, factor), horizon, cavitation, until_stop=True).stop_times
+    SlideSystem.from_design(transformer, fluid, conditions)   # the checks of one point's inputs
+    return bool(nonlinear_passes_all(transformer, fluid, conditions, [gate], [cavitation])[0])
+
+
+def nonlinear_passes_all(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
+                         gates: Sequence[float], cavitation: Sequence[Cavitation]) -> np.ndarray:
+    """Whether each point (fields arrays of ``len(gates)``, or scalars) is stable on the exact
+    engine with margin at least its gate, by one simulation instead of the margin's bisection:
+    the start-up with the impulse scaled by ``max(gate, 1)`` does not stop (the stop is monotone
+    in the impulse), and that impulse is within the breakaway limit (:func:`engine_margin` would
+    return no more); all points on the engine at once."""
+    from hydrocreep.engines.exact_batch import SlideSystems, cavitation_codes, start_up_stops
+
+    count = len(gates)
+    with np.errstate(all="ignore"):   # a point that does not break away is not simulated
+        systems = SlideSystems.from_design(transformer, fluid, conditions, count)
+        factor = np.maximum(np.asarray(gates, dtype=float), 1.0)
+        (rows,) = np.nonzero(systems.breaks_away & (factor < systems.breakaway_limit * (1.0 - 1e-12)))
+    passed = np.zeros(count, dtype=bool)
+    if rows.size:
+        scaled = systems.take(rows, impulse_torque=factor[rows] * systems.impulse_torque[rows])
+        codes = cavitation_codes(cavitation, count)[rows]
+        passed[rows] = ~start_up_stops(scaled, _horizon(scaled.natural_frequency), codes)
+    return passed
 
 
 def nonlinear_verdicts(
@@ -222,22 +286,26 @@ def nonlinear_judgements(
     transformer: Transformer, fluid: Fluid, conditions: OperatingConditions, linear: Sequence[Verdict],
     cavitation: Cavitation | list[Cavitation] = Cavitation.CAVITY, with_margin: bool = True, gates: list[float] | None = None,
 ) -> list[EngineJudgement]:
-    """:func:`nonlinear_judgement` of each point; ``cavitation`` one model, or one a point.
-    Points whose closed-form verdict is ``no-breakaway``, ``invalid-friction`` or ``unstable``,
-    or whose natural frequency is undefined, keep it (there is no start-up to simulate)."""
-    from hydrocreep.engines.exact import SlideSystem
+    """:func:`nonlinear_judgement` of each point, all points on the engine at once
+    (:mod:`hydrocreep.engines.exact_batch`; each point's result is the one it has alone);
+    ``cavitation`` one model, or one a point. Points whose closed-form verdict is
+    ``no-breakaway``, ``invalid-friction`` or ``unstable``, or whose natural frequency is
+    undefined, keep it (there is no start-up to simulate)."""
+    from hydrocreep.engines.exact_batch import SlideSystems, cavitation_codes
 
-    models = [cavitation] * len(linear) if isinstance(cavitation, str) else cavitation
-    out = []
-    for index, verdict in enumerate(linear):
-        if verdict in STARTING:   # the others have no start-up to simulate
-            system = SlideSystem.from_design(point_of(transformer, index), point_of(fluid, index),
-                                             point_of(conditions, index))
-            wn = system.natural_frequency
-            if wn > 0 and math.isfinite(wn):
-                out.append(_system_judgement(system, models[index], with_margin, None if gates is None else gates[index]))
-                continue
-        out.append(EngineJudgement(verdict))
+    count = len(linear)
+    out = [EngineJudgement(verdict) for verdict in linear]
+    with np.errstate(all="ignore"):   # the points with no start-up may not be finite
+        systems = SlideSystems.from_design(transformer, fluid, conditions, count)
+        wn = systems.natural_frequency
+    rows = np.array([k for k, verdict in enumerate(linear)
+                     if verdict in STARTING and wn[k] > 0 and math.isfinite(wn[k])], dtype=np.intp)
+    if rows.size == 0:
+        return out
+    codes = cavitation_codes(cavitation, count)[rows]
+    chosen = [None if gates is None else gates[k] for k in rows.tolist()]
+    for k, judged in zip(rows.tolist(), _start_up_judgements(systems.take(rows), codes, with_margin, chosen)):
+        out[k] = judged
     return out
 
 
