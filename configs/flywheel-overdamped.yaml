@@ -3,7 +3,10 @@
 # term of Eq. 16 grows with C_s and, against omega_n of Eq. 15, with sqrt(J), so the damping
 # ratio exceeds 1 and the start-up speed rises without a trough (Sec. IV.A): every point is
 # stable with an infinite margin. The price is leakage: at a given load flow the rotor turns
-# faster, and the leakage alone keeps it turning (negative lowest stable flow).
+# faster, and the leakage alone keeps it turning (negative lowest stable flow). Its points run
+# at a swash angle of 45 deg or more: at 30 deg and 100 bar the nine pistons facing port A could
+# not break the rotor away at a third of the rotor angles (docs/derivations.md, section 18),
+# however well damped the start-up would be.
 name: Flywheel, overdamped variant
 transformer:
   pistons: 9                      # as prototype.yaml (assumed)
@@ -23,8 +26,8 @@ fluid:
   viscosity: 40 mPa*s             # ISO VG 46 at 40 C
   compressibility: 5.9e-10 1/Pa   # beta = 1 / (1.7 GPa), written as a compressibility
 operating_points:
-  - {name: low-flow, swash_angle: 30 deg, supply_pressure: 100 bar, load_flow: 10 L/min}
-  - {name: test-26, swash_angle: 30 deg, supply_pressure: 100 bar, load_flow: 26 L/min}
+  - {name: low-flow, swash_angle: 45 deg, supply_pressure: 100 bar, load_flow: 10 L/min}
+  - {name: test-26, swash_angle: 45 deg, supply_pressure: 100 bar, load_flow: 26 L/min}
   - {name: high-pressure, swash_angle: 60 deg, supply_pressure: 3000 psi, load_flow: 15.85 gpm}
 gate:
   min_margin: 1.5

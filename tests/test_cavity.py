@@ -373,22 +373,24 @@ def test_a_margin_with_no_stop_below_the_breakaway_limit_is_limited_by_breakaway
 
 
 def test_a_margin_limited_by_breakaway_is_gated_by_its_own_key(tmp_path: Path) -> None:
-    """configs/flywheel-overdamped.yaml: its margins at nonlinear fidelity are breakaway limits
+    """configs/flywheel-overdamped.yaml with its 10 MPa points at 30 deg: its margins at nonlinear fidelity are breakaway limits
     (1.24 at 10 MPa, 7.02 at 20.7 MPa: a_A P_A (1 - C_f)/2pi/(T_s - T_c), T_c of Eq. 4), the first
     two below its min_margin 1.5. They are no creep margins, so min_margin does not fail them (the
     10 MPa points fail cannot-start only: their pistons cannot break the rotor away at a third of
     the angles); min_breakaway_margin 1.3 fails them with rule low-breakaway-margin, and the gate
     line says so."""
-    spec = (CONFIGS / "flywheel-overdamped.yaml").read_text()
+    spec = (CONFIGS / "flywheel-overdamped.yaml").read_text().replace("swash_angle: 45 deg", "swash_angle: 30 deg")
+    at_30 = tmp_path / "flywheel-30.yaml"
+    at_30.write_text(spec)
 
     def judged(path: Path, output: str) -> str:
         return runner.invoke(app, ["judge", str(path), "--fidelity", "nonlinear", "-f", output],
                              env={"COLUMNS": "200"}).stdout
 
-    points = json.loads(judged(CONFIGS / "flywheel-overdamped.yaml", "json"))["points"]
+    points = json.loads(judged(at_30, "json"))["points"]
     assert [p["margin_limited_by"] for p in points] == ["breakaway"] * 3
     assert all(p["margin"] < 1.5 for p in points[:2]) and points[2]["passed"]
-    junit = judged(CONFIGS / "flywheel-overdamped.yaml", "junit")
+    junit = judged(at_30, "junit")
     assert junit.count('type="cannot-start"') == 2 and 'type="low-margin"' not in junit
     strict = tmp_path / "strict.yaml"
     strict.write_text(spec.replace("  min_margin: 1.5", "  min_margin: 1.5\n  min_breakaway_margin: 1.3"))

@@ -35,15 +35,22 @@ def test_folder_with_a_creeping_design_exits_1() -> None:
     assert result.exit_code == 1, result.output
     assert "creeps" in result.stdout and "FAIL" in result.stdout
     assert "\x1b[" not in result.stdout  # no colour codes when not a terminal
-    # at 10 MPa none of the shipped 9-piston designs can break away at every rotor angle
-    assert "4 design(s), 11 point(s): 1 passed, 10 failed (4 creeps, 1 no-breakaway, 4 cannot start)" in result.stdout
+    # at 30 deg and 10 MPa the shipped 9-piston designs cannot break away at every rotor angle;
+    # the flywheel variant runs at 45 deg and more, where they can
+    assert "4 design(s), 11 point(s): 3 passed, 8 failed (4 creeps, 1 no-breakaway, 2 cannot start)" in result.stdout
 
 
-def test_overdamped_design_passes_where_its_pistons_can_start_it() -> None:
-    """configs/flywheel-overdamped.yaml cannot creep, but at 10 MPa its pistons cannot break the
-    rotor away at a third of the angles (its 20.7 MPa point can); the same design at 25 MPa
-    (tests/examples/positive/overdamped.yaml) passes."""
+def test_overdamped_design_passes_where_its_pistons_can_start_it(tmp_path: Path) -> None:
+    """configs/flywheel-overdamped.yaml cannot creep, and at 45 deg and more its pistons break
+    the rotor away at every angle: it passes. The same design at 30 deg and 10 MPa cannot start
+    at a third of the angles (its 20.7 MPa point at 60 deg can); at 25 MPa
+    (tests/examples/positive/overdamped.yaml) it passes again."""
     result = runner.invoke(app, ["judge", str(CONFIGS / "flywheel-overdamped.yaml")])
+    assert result.exit_code == 0, result.output
+    assert "3 passed, 0 failed" in result.stdout
+    at_30 = tmp_path / "flywheel-30.yaml"
+    at_30.write_text((CONFIGS / "flywheel-overdamped.yaml").read_text().replace("swash_angle: 45 deg", "swash_angle: 30 deg"))
+    result = runner.invoke(app, ["judge", str(at_30)])
     assert result.exit_code == 1, result.output
     assert "1 passed, 2 failed (2 cannot start)" in result.stdout
     result = runner.invoke(app, ["judge", str(CONFIGS.parent / "tests" / "examples" / "positive" / "overdamped.yaml")])
@@ -64,8 +71,11 @@ def test_json_document_has_the_keys_in_si() -> None:
     assert low["load_flow"] == pytest.approx(26 / 60000, rel=1e-15)  # SI: m^3/s
     assert low["margin"] < 1
     overdamped = by_name[("Flywheel, overdamped variant", "test-26")]
-    assert overdamped["margin"] is None and overdamped["verdict"] == "stable" and overdamped["passed"] is False
-    assert overdamped["startability"]["fraction_no_breakaway"] > 0.3   # it cannot start at a third of the angles
+    assert overdamped["margin"] is None and overdamped["verdict"] == "stable" and overdamped["passed"] is True
+    assert overdamped["startability"]["fraction_no_breakaway"] == 0   # at 45 deg it starts at every angle
+    prototype_rated = by_name[("BIT swash-plate-rotating prototype", "rated")]
+    assert prototype_rated["verdict"] == "stable" and prototype_rated["passed"] is False
+    assert prototype_rated["startability"]["fraction_no_breakaway"] > 0.3   # it cannot start at a third of the angles
     no_start = by_name[("Light-rotor variant", "low-supply")]
     assert no_start["verdict"] == "no-breakaway" and no_start["creep_index"] is None
     assert math.isfinite(no_start["damping_ratio"])

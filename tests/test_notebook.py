@@ -27,7 +27,9 @@ def test_a_judged_spec_has_a_short_repr_and_a_frame_indexed_by_point() -> None:
     assert frame.loc["low-flow", "load_flow"] == pytest.approx(26 / 60000, rel=1e-15)  # 26 L/min in m^3/s
     assert frame.loc["rated", "swash_angle"] == pytest.approx(math.radians(30), rel=1e-15)
     assert frame.attrs["units"]["load_flow"] == "m^3/s" and frame.attrs["units"]["margin"] == "1"
-    assert bool(frame.loc["rated", "passed"]) and not bool(frame.loc["low-flow", "passed"])
+    # rated is stable but fails the gate: its pistons cannot break the rotor away at a third of the angles
+    assert frame.loc["rated", "verdict"] == "stable" and not bool(frame.loc["rated", "passed"])
+    assert not bool(frame.loc["low-flow", "passed"])
 
 
 def test_uncertainty_takes_a_path_a_mapping_or_a_spec_and_gives_a_frame() -> None:

@@ -166,7 +166,7 @@ def design_repository(tmp_path: Path) -> Path:
     (designs / "base" / "machine.yaml").write_text(machine)
     (designs / "fast.yaml").write_text(
         "extends: base/machine.yaml\nname: fast\noperating_points:\n"
-        "  - {name: rated, swash_angle: 30 deg, supply_pressure: 10 MPa, load_flow: 40 L/min}\n")
+        "  - {name: rated, swash_angle: 45 deg, supply_pressure: 10 MPa, load_flow: 40 L/min}\n")
     (designs / "draft.yaml").write_text("name: [not finished\n")
     return designs
 

@@ -130,12 +130,13 @@ def test_the_advice_keeps_each_value_with_its_unit_at_80_columns() -> None:
 
 @pytest.mark.slow
 def test_quiet_prints_only_the_failures_and_the_summary() -> None:
-    loud = runner.invoke(app, ["judge", PROTOTYPE, LIGHT], env={"COLUMNS": "120"})
-    quiet = runner.invoke(app, ["judge", "-q", PROTOTYPE, LIGHT], env={"COLUMNS": "120"})
+    flywheel = str(CONFIGS / "flywheel-overdamped.yaml")   # every point passes
+    loud = runner.invoke(app, ["judge", PROTOTYPE, LIGHT, flywheel], env={"COLUMNS": "120"})
+    quiet = runner.invoke(app, ["judge", "-q", PROTOTYPE, LIGHT, flywheel], env={"COLUMNS": "120"})
     assert loud.exit_code == quiet.exit_code == 1
     assert "note:" in loud.output and "to pass" in loud.output  # what -q leaves out is there without it
     assert "note:" not in quiet.output and "to pass" not in quiet.output
-    assert "high-flow" not in quiet.stdout and "rated " not in quiet.stdout  # the passing points
+    assert "high-pressure" in loud.stdout and "high-pressure" not in quiet.stdout  # a passing point
     for failing in ("low-flow", "test-26", "test-40", "low-supply"):
         assert failing in quiet.stdout
     assert quiet.stdout.rstrip().splitlines()[-1] == loud.stdout.rstrip().splitlines()[-1]  # the summary
