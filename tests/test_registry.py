@@ -269,3 +269,15 @@ def test_no_module_but_the_registry_picks_a_quantity_s_holder_among_the_solver_i
     found = [str(path.relative_to(package)) for path in package.rglob("*.py") if spelled.search(path.read_text())]
     assert found == []
     assert spelled.search('holder = {"transformer": transformer, "fluid": fluid, "point": conditions}[target]')
+
+
+def test_a_fractional_piston_count_is_no_machine() -> None:
+    """Eq. 1 sums over N pistons: 9.5 is no count, though it lies inside 1 <= N <= 100. The spec's
+    integer field refuses it; so must the SI objects' check (nothing else passes it through)."""
+    t, f, c = load_spec(PROTOTYPE).spec.judge_inputs()
+    half = dataclasses.replace(t, piston_count=9.5)
+    assert not check(half, f, c).all_valid and check(t, f, c).all_valid
+    with pytest.raises(HydrocreepError, match=r"transformer\.pistons"):
+        hydrocreep.assess(half, f, c)
+    counts = dataclasses.replace(t, piston_count=np.array([9.0, 9.5]))   # one count a point
+    assert check(counts, f, c).valid.tolist() == [True, False]
