@@ -133,7 +133,7 @@ def test_other_formats_under_actions_start_no_command(hostile: Path, output_form
 def test_actions_notes_groups_and_the_limit_of_ten(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.chdir(tmp_path)
     # 12 creeping points in one file, and the prototype's two cavitation notes in another
-    points = "\n".join(f"  - {{name: p{k}, swash_angle: 30 deg, supply_pressure: 10 MPa, load_flow: {20 + k / 10} L/min}}"
+    points = "\n".join(f"  - {{name: p{k}, swash_angle: 45 deg, supply_pressure: 10 MPa, load_flow: {20 + k / 10} L/min}}"
                        for k in range(12))
     many = PROTOTYPE.split("operating_points:")[0] + "operating_points:\n" + points + "\n"
     Path("d").mkdir()

@@ -36,7 +36,7 @@ def test_folder_with_a_creeping_design_exits_1() -> None:
     assert "creeps" in result.stdout and "FAIL" in result.stdout
     assert "\x1b[" not in result.stdout  # no colour codes when not a terminal
     # at 10 MPa none of the shipped 9-piston designs can break away at every rotor angle
-    assert "4 design(s), 11 point(s): 1 passed, 10 failed (4 creeps, 1 no-breakaway, 4 cannot start)" in result.stdout
+    assert "4 design(s), 11 point(s): 1 passed, 10 failed (4 creeps, 1 no-breakaway, 10 cannot start)" in result.stdout
 
 
 def test_overdamped_design_passes_where_its_pistons_can_start_it() -> None:

@@ -146,12 +146,13 @@ def test_the_step_down_gate_fails_where_the_integrated_step_stops_with_its_own_r
     result = CliRunner().invoke(app, ["judge", path, "--format", "json"])
     points = {p["point"]: p for p in json.loads(result.stdout)["points"]}
     assert {name: p["step_down_passed"] for name, p in points.items()} == expected
-    # at 30 deg the prototype's pistons cannot break the rotor away at a third of the angles: a
-    # point that survives the step fails cannot-start instead
+    # at 30 deg the prototype's pistons cannot break the rotor away at a third of the angles: every
+    # point fails cannot-start as well
     assert result.exit_code == 1
     sarif = json.loads(CliRunner().invoke(app, ["judge", path, "--format", "sarif"]).stdout)
     rules = {r["ruleId"]: r["locations"][0]["physicalLocation"]["region"]["startLine"] for r in sarif["runs"][0]["results"]}
-    assert set(rules) == {"step-down" if not survives else "cannot-start" for survives in expected.values()}
+    # a result for each rule a point breaks: every point cannot start, and some stop after the step too
+    assert set(rules) == {"cannot-start"} | {"step-down" for survives in expected.values() if not survives}
 
 
 def test_a_step_down_fraction_out_of_range_is_refused_at_its_line(tmp_path: Path) -> None:

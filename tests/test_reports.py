@@ -35,7 +35,9 @@ def test_github_annotations_point_at_the_operating_point_lines(tmp_path: Path) -
     assert result.exit_code == 1
     commands = [line for line in result.stdout.splitlines() if line.startswith("::error ")]
     lines = (CONFIGS / "light-rotor.yaml").read_text().splitlines()
-    assert len(commands) == 4   # high-flow: stable, but it cannot start at 16.9 % of its rotor angles
+    # one for each rule a point breaks: every point cannot start at some rotor angles (high-flow is
+    # stable, but cannot start at 16.9 % of them); test-26 and test-40 creep, low-supply never breaks away
+    assert len(commands) == 7
     for command in commands:
         properties = dict(part.split("=", 1) for part in command[len("::error "):].split("::", 1)[0].split(","))
         assert properties["file"].endswith("configs/light-rotor.yaml")
@@ -94,7 +96,8 @@ def test_sarif_structure_and_rule_ids() -> None:
     assert rules == ["creep", "low-margin", "low-breakaway-margin", "no-breakaway", "cannot-start", "unstable",
                      "invalid-friction", "creep-probability", "step-down", "invalid-spec", "unused-waiver"]
     results = run["results"]
-    assert [r["ruleId"] for r in results] == ["creep", "creep", "cannot-start", "no-breakaway"]
+    assert [r["ruleId"] for r in results] == ["creep", "cannot-start", "creep", "cannot-start", "cannot-start",
+                                              "no-breakaway", "cannot-start"]
     for result in results:
         assert rules[result["ruleIndex"]] == result["ruleId"]
         assert result["locations"][0]["physicalLocation"]["region"]["startLine"] >= 1
@@ -109,19 +112,19 @@ def test_sarif_fingerprints_do_not_depend_on_lines(tmp_path: Path) -> None:
     assert [r["partialFingerprints"] for r in before] == [r["partialFingerprints"] for r in after]
     lines = lambda results: [r["locations"][0]["physicalLocation"]["region"]["startLine"] for r in results]  # noqa: E731
     assert [line + 2 for line in lines(before)] == lines(after)
-    assert len({r["partialFingerprints"]["hydrocreep/v1"] for r in before}) == 4
+    assert len({r["partialFingerprints"]["hydrocreep/v1"] for r in before}) == 7   # a rule of a point each
 
 
 def test_sarif_low_margin_and_invalid_spec(tmp_path: Path) -> None:
     (tmp_path / "bad.yaml").write_text("name: x\n")
     shutil.copy(LIGHT, tmp_path / "light.yaml")
     results = sarif(str(tmp_path), "--min-margin", "1.5")["runs"][0]["results"]
-    assert {r["ruleId"] for r in results} == {"creep", "no-breakaway", "low-margin", "invalid-spec"}
+    assert {r["ruleId"] for r in results} == {"creep", "no-breakaway", "low-margin", "cannot-start", "invalid-spec"}
 
 
 def test_gitlab_code_quality_entries() -> None:
     issues = json.loads(invoke(LIGHT, "--format", "gitlab").stdout)
-    assert len(issues) == 4
+    assert len(issues) == 7   # one for each rule a point breaks
     for issue in issues:
         assert set(issue) == {"description", "check_name", "fingerprint", "severity", "location"}
         assert issue["location"]["path"].endswith("light-rotor.yaml") and issue["location"]["lines"]["begin"] > 1

@@ -170,8 +170,9 @@ def test_judge_fails_the_prototypes_rated_point_with_cannot_start() -> None:
     assert start["worst_torque"] == pytest.approx(float(torque.min()), abs=1e-3)
     assert len(start["angles"]) == 9 and start["at_breakaway_pressure"]["fraction_no_breakaway"] > 0.45
     sarif = json.loads(runner.invoke(app, ["judge", str(CONFIGS / "prototype.yaml"), "-f", "sarif"]).stdout)
-    rules = {r["message"]["text"].split(":")[0]: r["ruleId"] for r in sarif["runs"][0]["results"]}
-    assert sorted(rules.values()) == ["cannot-start", "creep"]
+    rules = [(r["message"]["text"].split(":")[0].split(" / ")[1], r["ruleId"]) for r in sarif["runs"][0]["results"]]
+    # a result for each rule a point breaks: low-flow creeps and cannot start either
+    assert rules == [("low-flow", "creep"), ("low-flow", "cannot-start"), ("rated", "cannot-start")]
 
 
 def test_the_piston_engine_stalls_inside_the_reported_angles() -> None:

@@ -314,10 +314,13 @@ def test_judge_gates_the_creep_probability() -> None:
     loose = runner.invoke(app, ["judge", str(TOLERANCED), "-f", "json", "--max-creep-probability", "0.5"])
     rated = next(p for p in json.loads(loose.stdout)["points"] if p["point"] == "rated")
     assert rated["failing_units_interval"][1] <= rated["max_creep_probability"] == 0.5
-    # it now fails only because its pistons cannot break the rotor away at a third of its angles
+    # it now fails only because its pistons cannot break the rotor away at a third of its angles;
+    # low-flow breaks that rule too, and creeps, in more than half of the units as well
     sarif = json.loads(runner.invoke(app, ["judge", str(TOLERANCED), "-f", "sarif", "--max-creep-probability",
                                            "0.5"]).stdout)
-    assert {r["ruleId"] for r in sarif["runs"][0]["results"]} == {"creep", "cannot-start"}
+    rules = [(r["message"]["text"].split(":")[0].split(" / ")[1], r["ruleId"]) for r in sarif["runs"][0]["results"]]
+    assert rules == [("low-flow", "creep"), ("low-flow", "cannot-start"), ("low-flow", "creep-probability"),
+                     ("rated", "cannot-start")]
 
 
 def test_a_spec_without_tolerances_says_so() -> None:

@@ -14,7 +14,7 @@ from hydrocreep.model.assessment import Verdict
 # hydrocreep.gate.judge.DesignJudgement, by name only: judging imports this module
 DesignJudgement = Any
 
-__all__ = ["RULE_IDS", "failure_rule_id", "margins_passed", "verdict_passed"]
+__all__ = ["RULE_IDS", "failure_rule_id", "failure_rule_ids", "margins_passed", "verdict_passed"]
 
 #: Every rule id, in the reports' order.
 RULE_IDS = ("creep", "low-margin", "low-breakaway-margin", "no-breakaway", "cannot-start", "unstable", "invalid-friction",
@@ -71,14 +71,35 @@ def verdict_passed(design: DesignJudgement, index: int) -> bool:
         and _breakaway_margin_ok(design, index)))
 
 
+#: The order in which a failing point's rules make its primary rule (:func:`failure_rule_id`):
+#: its verdict's, the margins', then the gates judged beyond the verdict.
+_PRIMARY_ORDER = ("creep", "no-breakaway", "unstable", "invalid-friction", "low-margin", "low-breakaway-margin",
+                  "creep-probability", "step-down", "cannot-start")
+
+
+def failure_rule_ids(design: DesignJudgement, index: int) -> tuple[str, ...]:
+    """Every rule the point breaks, in :data:`RULE_IDS` order (none for a point that passes):
+    its verdict's (``creep``, ``no-breakaway``, ``unstable``, ``invalid-friction``) or, for a
+    stable point, ``low-margin`` and ``low-breakaway-margin``; and each of ``cannot-start``,
+    ``creep-probability`` and ``step-down`` that it fails besides."""
+    if design.passed[index]:
+        return ()
+    verdict = Verdict(design.verdict_of(index))
+    broken = {_RULE_OF_VERDICT[verdict]} if verdict in _RULE_OF_VERDICT else set()
+    if verdict is Verdict.STABLE:
+        broken |= {"low-margin"} if not _creep_margin_ok(design, index) else set()
+        broken |= {"low-breakaway-margin"} if not _breakaway_margin_ok(design, index) else set()
+    broken |= {"cannot-start"} if not design.starts_everywhere(index) else set()
+    broken |= {"creep-probability"} if not design.probability_passed(index) else set()
+    broken |= {"step-down"} if not design.step_down_passed(index) else set()
+    return tuple(rule for rule in RULE_IDS if rule in broken)
+
+
 def failure_rule_id(design: DesignJudgement, index: int) -> str:
-    """The rule a failing point breaks: its verdict's, ``low-margin`` (the creep margin),
-    ``low-breakaway-margin``, or, where only those gates fail, ``creep-probability``, ``step-down``
-    or ``cannot-start``, the first that fails (the message says each)."""
-    if verdict_passed(design, index):
-        if not design.probability_passed(index):
-            return "creep-probability"
-        return "step-down" if not design.step_down_passed(index) else "cannot-start"
-    if Verdict(design.verdict_of(index)) in _RULE_OF_VERDICT:
-        return _RULE_OF_VERDICT[Verdict(design.verdict_of(index))]
-    return "low-margin" if not _creep_margin_ok(design, index) else "low-breakaway-margin"
+    """The primary rule a failing point breaks, the first of :func:`failure_rule_ids` in the
+    order verdict, ``low-margin``, ``low-breakaway-margin``, ``creep-probability``, ``step-down``,
+    ``cannot-start``."""
+    broken = failure_rule_ids(design, index)
+    if not broken:
+        raise ValueError(f"point {index} passes the gate: it breaks no rule")
+    return next(rule for rule in _PRIMARY_ORDER if rule in broken)

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 from hydrocreep.gate.judge import DesignJudgement, JudgeReport
-from hydrocreep.gate.rules import RULE_IDS, failure_rule_id, verdict_passed
+from hydrocreep.gate.rules import RULE_IDS, failure_rule_id, failure_rule_ids
 from hydrocreep.model.assessment import Verdict
 from hydrocreep.model.modes import Cavitation, Fidelity
 from hydrocreep.report.load_changes import STEP_DOWN_REASONS
@@ -35,6 +35,7 @@ __all__ = [
     "notes",
     "point_message",
     "probability_text",
+    "rule_message",
     "startability_lines",
     "startability_text",
     "step_down_text",
@@ -255,21 +256,31 @@ def fidelity_lines(design: DesignJudgement, quiet: bool = False) -> list[str]:
 
 
 def failure_rule(design: DesignJudgement, index: int) -> Rule:
-    """The rule a failing point breaks (:func:`hydrocreep.gate.rules.failure_rule_id`)."""
+    """The primary rule a failing point breaks (:func:`hydrocreep.gate.rules.failure_rule_id`)."""
     return RULES[failure_rule_id(design, index)]
 
 
+#: The rules whose message is the verdict's or the creep margin's (:func:`_verdict_failure`).
+_VERDICT_RULES = ("creep", "no-breakaway", "unstable", "invalid-friction", "low-margin")
+#: The order of a point's rules in its message: the verdict's and the margins' first.
+_MESSAGE_ORDER = (*_VERDICT_RULES, "low-breakaway-margin", "cannot-start", "creep-probability", "step-down")
+
+
+def rule_message(design: DesignJudgement, index: int, rule: str) -> str:
+    """Why point ``index`` breaks ``rule`` (one of :func:`~hydrocreep.gate.rules.failure_rule_ids`),
+    with the numbers behind it (and, for the verdict and the creep margin, the two smallest
+    changes that would make it pass)."""
+    if rule in _VERDICT_RULES:
+        return _verdict_failure(design, index)
+    return {"low-breakaway-margin": _breakaway_failure, "cannot-start": startability_text,
+            "creep-probability": probability_text, "step-down": step_down_text}[rule](design, index)
+
+
 def failure_message(design: DesignJudgement, index: int) -> str:
-    """:func:`point_message` for the ``index``-th point of a judged design, with the two
-    smallest changes that would make it pass; and the creep probability where it fails."""
-    start = "" if design.starts_everywhere(index) else startability_text(design, index)
-    probability = "" if design.probability_passed(index) else probability_text(design, index)
-    step = "" if design.step_down_passed(index) else step_down_text(design, index)
-    extra = "; and ".join(part for part in (start, probability, step) if part)
-    if verdict_passed(design, index):
-        return extra
-    message = _verdict_failure(design, index)
-    return f"{message}; and {extra}" if extra else message
+    """Every rule the ``index``-th point of a judged design breaks, each with why
+    (:func:`rule_message`), joined by ``; and``."""
+    broken = failure_rule_ids(design, index)
+    return "; and ".join(rule_message(design, index, rule) for rule in _MESSAGE_ORDER if rule in broken)
 
 
 def step_down_text(design: DesignJudgement, index: int) -> str:
@@ -299,8 +310,6 @@ def _breakaway_failure(design: DesignJudgement, index: int) -> str:
 def _verdict_failure(design: DesignJudgement, index: int) -> str:
     a = design.assessment
     chosen = Verdict(design.verdict_of(index))
-    if failure_rule_id(design, index) == "low-breakaway-margin":
-        return _breakaway_failure(design, index)
     if design.fidelity != "linear" and (chosen is not a.verdict(index) or chosen is Verdict.STABLE):
         how = fidelity_phrase(design)
         if chosen is Verdict.STABLE:
@@ -317,28 +326,39 @@ def _verdict_failure(design: DesignJudgement, index: int) -> str:
     return f"{message}; to pass: {advice}" if advice else message
 
 
+def _point_findings(design: DesignJudgement, index: int, adoption: Any) -> list[Finding]:
+    """A failing point's findings: one for each rule it breaks, in rule order."""
+    from hydrocreep.report.adoption_text import failure_note
+
+    loaded, point = design.loaded, design.loaded.spec.operating_points[index]
+    file, line = loaded.point_location(index)
+    change = adoption.change_at(design, index) if adoption is not None else None
+    broken = failure_rule_ids(design, index)
+    found = []
+    for rule_id in broken:
+        rule = RULES[rule_id]
+        others = [other for other in broken if other != rule_id]
+        also = f"; the point also breaks {', '.join(others)}" if others else ""
+        found.append(Finding(
+            rule, relative_path(file), line, f"{loaded.spec.name} / {point.name}: {rule.name.lower()}",
+            rule_message(design, index, rule_id) + also + failure_note(adoption, design, index),
+            _fingerprint(rule.id, relative_path(loaded.path), loaded.spec.name, point.name),
+            level="error" if adoption is None or adoption.blocks(design, index) else "note",
+            waiver=adoption.waived_at(design, index) if adoption is not None else None,
+            baseline_state=change.state if change is not None else None,
+        ))
+    return found
+
+
 def findings(report: JudgeReport) -> list[Finding]:
     """Every failure in the report, points first, in file order."""
-    from hydrocreep.report.adoption_text import failure_note, unused_waiver_text
+    from hydrocreep.report.adoption_text import unused_waiver_text
 
     adoption = report.adoption
     found: list[Finding] = []
     for design in report.designs:
-        loaded = design.loaded
-        for index, point in enumerate(loaded.spec.operating_points):
-            if design.passed[index]:
-                continue
-            rule = failure_rule(design, index)
-            file, line = loaded.point_location(index)
-            change = adoption.change_at(design, index) if adoption is not None else None
-            found.append(Finding(
-                rule, relative_path(file), line, f"{loaded.spec.name} / {point.name}: {rule.name.lower()}",
-                failure_message(design, index) + failure_note(adoption, design, index),
-                _fingerprint(rule.id, relative_path(loaded.path), loaded.spec.name, point.name),
-                level="error" if adoption is None or adoption.blocks(design, index) else "note",
-                waiver=adoption.waived_at(design, index) if adoption is not None else None,
-                baseline_state=change.state if change is not None else None,
-            ))
+        for index in range(len(design.passed)):
+            found.extend(_point_findings(design, index, adoption))
     for unused in adoption.unused if adoption is not None else []:
         found.append(Finding(
             RULES["unused-waiver"], relative_path(unused.file), unused.line,

@@ -9,6 +9,7 @@ from __future__ import annotations
 from typing import Any
 
 from hydrocreep.gate.judge import JudgeReport
+from hydrocreep.gate.rules import failure_rule_ids
 from hydrocreep.model.assessment import QUANTITY_UNITS
 from hydrocreep.model.modes import Cavitation
 from hydrocreep.report.display import json_number
@@ -106,6 +107,7 @@ def judge_document(report: JudgeReport) -> dict[str, Any]:
                 "verdicts": {name.value: values[index] for name, values in design.verdicts.items()},
                 **({"worst_start_angle": json_number(design.worst_angles[index])} if design.fidelity == "piston" else {}),
                 "passed": bool(design.passed[index]),
+                "rules": list(failure_rule_ids(design, index)),
                 "min_margin": design.min_margin,
                 "swash_angle": point.swash_angle,
                 "supply_pressure": point.supply_pressure,

@@ -1,7 +1,8 @@
 """``judge --format junit``: JUnit XML, one test case per operating point.
 
-GitLab, Jenkins and most CI systems show these as tests. A point that fails the gate is a
-``<failure>`` whose type is its verdict (or ``low-margin``); a spec that cannot be read is a
+GitLab, Jenkins and most CI systems show these as tests. A point that fails the gate has a
+``<failure>`` for each rule it breaks, typed by the rule (by its verdict, for ``creeps``,
+``no-breakaway``, ``unstable`` and ``invalid-friction``); a spec that cannot be read is a
 test case with an ``<error>``. The document is valid against ``junit-10.xsd``, the schema of
 the Jenkins xUnit plugin (and of pytest's own JUnit output).
 
@@ -21,9 +22,12 @@ from __future__ import annotations
 
 import math
 import xml.etree.ElementTree as ET
+from collections.abc import Sequence
+from typing import Any
 
 from hydrocreep.gate.judge import DesignJudgement, JudgeReport
-from hydrocreep.report.findings import failure_message, failure_rule, relative_path
+from hydrocreep.gate.rules import failure_rule_ids
+from hydrocreep.report.findings import failure_message, relative_path, rule_message
 from hydrocreep.specfile.problems import SpecProblem
 from hydrocreep.specfile.safe_text import printable
 
@@ -107,12 +111,7 @@ def render_junit(report: JudgeReport) -> str:
                     f"{failure_note(adoption, design, index)}"))
             else:
                 suites.count(loaded.path, 1)
-                rule = failure_rule(design, index)
-                kind = design.verdict_of(index) if rule.id in ("creep", "no-breakaway", "unstable",
-                                                               "invalid-friction") else rule.id
-                message = failure_message(design, index) + failure_note(adoption, design, index)
-                failure = ET.SubElement(case, "failure", type=kind, message=_xml(message))
-                failure.text = f"{location}\n{_numbers(design, index)}"
+                _failures(case, design, index, failure_rule_ids(design, index), location, adoption)
             ET.SubElement(case, "system-out").text = f"{location}\n{_numbers(design, index)}"
     for unused in adoption.unused if adoption is not None else []:
         # in the suite of the spec judged: a base's waiver unused by two variants is two cases
@@ -139,6 +138,19 @@ def render_junit(report: JudgeReport) -> str:
     # "##[" (in a text or an attribute: nowhere else) as its character reference: the same
     # text to a reader, no command to the GitHub Actions runner, which finds "##[" anywhere
     return ET.tostring(root, encoding="unicode", xml_declaration=True).replace("##[", "##&#91;") + "\n"
+
+
+def _failures(case: ET.Element, design: DesignJudgement, index: int, rules: Sequence[str], location: str,
+              adoption: Any) -> None:
+    """A failing case's ``<failure>`` for each of the ``rules`` its point breaks, typed by the
+    rule (by the verdict, for a verdict's rule)."""
+    from hydrocreep.report.adoption_text import failure_note
+
+    note = failure_note(adoption, design, index)
+    for rule in rules:
+        kind = design.verdict_of(index) if rule in ("creep", "no-breakaway", "unstable", "invalid-friction") else rule
+        failure = ET.SubElement(case, "failure", type=kind, message=_xml(rule_message(design, index, rule) + note))
+        failure.text = f"{location}\n{_numbers(design, index)}"
 
 
 def _problem_names(problems: list[SpecProblem]) -> list[tuple[SpecProblem, str]]:

@@ -10,7 +10,7 @@ from rich.console import Console
 from rich.text import Text
 
 from hydrocreep.gate.judge import DesignJudgement, JudgeReport
-from hydrocreep.gate.rules import failure_rule_id, verdict_passed
+from hydrocreep.gate.rules import failure_rule_ids, verdict_passed
 from hydrocreep.model.assessment import Verdict
 from hydrocreep.report.display import degrees, litres_per_minute, megapascal, rpm, significant
 from hydrocreep.report.findings import (
@@ -155,16 +155,16 @@ def gate_caption(design: DesignJudgement, lowered: tuple[float, float] | None = 
     sets one or a point fails it, the spec's own gate where the project config lowered it
     (``lowered``: the spec's, the config's), and the stable points that fail a margin, with which."""
     breakaway = design.min_breakaway_margin
-    failing = [index for index in range(len(design.passed))
-               if not design.passed[index] and failure_rule_id(design, index) in _MARGIN_RULES]
-    shown = breakaway != 1.0 or any(failure_rule_id(design, k) == "low-breakaway-margin" for k in failing)
+    margins = {index: [_MARGIN_RULES[rule] for rule in failure_rule_ids(design, index) if rule in _MARGIN_RULES]
+               for index in range(len(design.passed))}
+    failing = [index for index, broken in margins.items() if broken]
+    shown = breakaway != 1.0 or any("breakaway margin" in margins[k] for k in failing)
     caption = f"gate: stable with margin >= {design.min_margin:g}"
     caption += f" and breakaway margin >= {breakaway:g}" if shown else ""
     caption += f" ({design.fidelity}"
     caption += f"; spec asks {lowered[0]:g}, config sets {lowered[1]:g})" if lowered is not None else ")"
     if failing:
-        caption += "; below it: " + ", ".join(f"{_point_name(design, k)} ({_MARGIN_RULES[failure_rule_id(design, k)]})"
-                                              for k in failing)
+        caption += "; below it: " + ", ".join(f"{_point_name(design, k)} ({', '.join(margins[k])})" for k in failing)
     return caption
 
 
@@ -189,7 +189,7 @@ def summary_line(report: JudgeReport) -> Text:
         line.append(f", {known} known from the baseline", style="yellow")
     details = [f"{count} {verdict.value}" for verdict, count in counts.items() if count and verdict is not Verdict.STABLE]
     unstartable = sum(1 for design in report.designs for index in range(len(design.passed))
-                      if not design.passed[index] and failure_rule_id(design, index) == "cannot-start")
+                      if "cannot-start" in failure_rule_ids(design, index))
     if unstartable:
         details.append(f"{unstartable} cannot start")
     if details:

@@ -1,0 +1,111 @@
+"""A point breaks every rule it fails, and a waiver accepts one of them: the rules as a list in
+every report, a waiver of one rule of one point of the spec that writes it, a base's waivers
+that do not reach its variants, a duplicate waiver refused (issue 29, items 2, 4 and 12).
+
+Checked through the command line, against the reports' real consumers: the shipped output
+schema, the official SARIF 2.1.0 schema, junit-10.xsd, GitLab's code-quality fields."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import jsonschema
+import pytest
+from lxml import etree
+from test_ci_adoption import PROTOTYPE, validate_gitlab
+from test_load_changes import reference_step
+from typer.testing import CliRunner
+
+from conftest import CONFIGS, validate_sarif
+from hydrocreep.cli.app import app
+from reference_machine import Machine
+
+runner = CliRunner()
+
+#: The step-down gate that stops both points of the prototype at 45 deg: a step to 45 % of the
+#: flow (the floors are 48.6 % of it, tests/test_load_changes.py integrates them), and a creep
+#: margin gate of 1.5 above the rated point's 1.33 (low-flow creeps: margin 0.87).
+TWO_RULES = PROTOTYPE.replace("  min_margin: 1.1 ", "  min_step_down: 0.45\n  min_margin: 1.5 ")
+
+
+def invoke(*arguments: str):
+    return runner.invoke(app, ["judge", *arguments])
+
+
+def document_of(*arguments: str) -> dict:
+    from hydrocreep.report.envelope import output_schema
+
+    document = json.loads(invoke(*arguments, "-f", "json").stdout)
+    jsonschema.Draft202012Validator(output_schema()).validate(document)
+    return document
+
+
+def points_of(*arguments: str) -> dict[str, dict]:
+    return {p["point"]: p for p in document_of(*arguments)["points"]}
+
+
+@pytest.fixture
+def two_rules(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
+    """The prototype at 45 deg with gate.min_step_down 0.45 and min_margin 1.5: low-flow breaks
+    creep and step-down, rated low-margin and step-down."""
+    monkeypatch.chdir(tmp_path)
+    Path("d").mkdir()
+    Path("d/proto.yaml").write_text(TWO_RULES)
+    return Path("d/proto.yaml")
+
+
+def test_the_steps_of_the_two_rules_spec_stop_the_rotor_by_an_independent_integration() -> None:
+    # the reference integration of Eq. 10 and 12 (not the code under test): the step to 45 % of
+    # each point's flow at 45 deg stops the rotor (a negative trough), with the load pressure
+    # above 0 (inside the closed form's range for a cavity load)
+    for flow in (26 / 60000, 40 / 60000):
+        trough, lowest_pressure = reference_step(Machine(Q_B=flow, delta=math.radians(45)), 0.45 * flow)
+        assert trough < 0.0 and lowest_pressure > 0.0, (flow, trough, lowest_pressure)
+
+
+# -- every rule a point breaks is reported --------------------------------------------------------
+
+def test_every_rule_a_point_breaks_is_in_the_json_in_rule_order(two_rules: Path) -> None:
+    points = points_of(str(two_rules))
+    assert points["rated"]["rules"] == ["low-margin", "step-down"]
+    assert points["low-flow"]["rules"] == ["creep", "step-down"]
+    assert 1.0 < points["rated"]["margin"] < 1.5 and points["rated"]["step_down_passed"] is False
+    # a passing point breaks none
+    passing = points_of(str(CONFIGS / "flywheel-overdamped.yaml"))
+    assert passing["high-pressure"]["passed"] is True and passing["high-pressure"]["rules"] == []
+
+
+def test_the_schema_declares_the_rules_list(two_rules: Path) -> None:
+    from hydrocreep.report.envelope import output_schema
+
+    document = json.loads(invoke(str(two_rules), "-f", "json").stdout)
+    document["points"][0]["rules"] = ["creeps"]   # a verdict, not a rule id
+    with pytest.raises(jsonschema.ValidationError):
+        jsonschema.Draft202012Validator(output_schema()).validate(document)
+    del document["points"][0]["rules"]
+    with pytest.raises(jsonschema.ValidationError):
+        jsonschema.Draft202012Validator(output_schema()).validate(document)
+
+
+def test_sarif_and_gitlab_give_one_result_per_broken_rule(two_rules: Path) -> None:
+    sarif = validate_sarif(invoke(str(two_rules), "-f", "sarif").stdout)
+    results = [(r["ruleId"], r["message"]["text"].split(":")[0]) for r in sarif["runs"][0]["results"]]
+    name = "BIT swash-plate-rotating prototype"
+    assert results == [("creep", f"{name} / low-flow"), ("step-down", f"{name} / low-flow"),
+                       ("low-margin", f"{name} / rated"), ("step-down", f"{name} / rated")]
+    texts = {r["ruleId"]: r["message"]["text"] for r in sarif["runs"][0]["results"] if "/ rated" in r["message"]["text"]}
+    assert "margin Z/Z0 = 1.33 is below the gate's 1.5" in texts["low-margin"]
+    assert "to 18 L/min (min_step_down 0.45) stops the running rotor" in texts["step-down"]
+    issues = validate_gitlab(invoke(str(two_rules), "-f", "gitlab").stdout)   # fingerprints unique
+    assert [issue["check_name"] for issue in issues] == ["creep", "step-down", "low-margin", "step-down"]
+
+
+def test_junit_gives_a_failure_per_broken_rule_in_the_points_case(two_rules: Path, junit_xsd: Path) -> None:
+    root = etree.fromstring(invoke(str(two_rules), "-f", "junit").stdout.encode())
+    etree.XMLSchema(etree.parse(str(junit_xsd))).assertValid(root)
+    cases = {case.get("name"): case for case in root.iter("testcase")}
+    assert [f.get("type") for f in cases["rated"].iter("failure")] == ["low-margin", "step-down"]
+    assert [f.get("type") for f in cases["low-flow"].iter("failure")] == ["creeps", "step-down"]
+    assert root.get("tests") == "2" and root.get("failures") == "2"   # two cases, each failed
