@@ -230,7 +230,9 @@ def test_cannot_start_is_waivable_like_the_other_rules(tmp_path) -> None:
     spec.write_text((CONFIGS / "prototype.yaml").read_text() + (
         "waivers:\n"
         "  - {point: rated, rule: cannot-start, reason: turned by hand to a startable angle, expires: 2099-06-30}\n"
-        "  - {point: low-flow, rule: creep, reason: known, expires: 2099-06-30}\n"))
+        "  - {point: low-flow, rule: creep, reason: known, expires: 2099-06-30}\n"
+        # low-flow cannot start either: a waiver accepts one rule, and the point passes when all are
+        "  - {point: low-flow, rule: cannot-start, reason: turned by hand, expires: 2099-06-30}\n"))
     result = CliRunner().invoke(app, ["judge", str(spec)], env={"COLUMNS": "200"})
     assert result.exit_code == 0, result.output
     assert "rated: waived (cannot-start): turned by hand to a startable angle" in result.stdout

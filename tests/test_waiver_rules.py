@@ -109,3 +109,83 @@ def test_junit_gives_a_failure_per_broken_rule_in_the_points_case(two_rules: Pat
     assert [f.get("type") for f in cases["rated"].iter("failure")] == ["low-margin", "step-down"]
     assert [f.get("type") for f in cases["low-flow"].iter("failure")] == ["creeps", "step-down"]
     assert root.get("tests") == "2" and root.get("failures") == "2"   # two cases, each failed
+
+
+# -- a waiver accepts one rule of one point -------------------------------------------------------
+
+LOW_FLOW_WAIVED = """waivers:
+  - {point: low-flow, rule: creep, reason: creeps at 26 L/min until the new rotor, expires: 2099-06-30}
+  - {point: low-flow, rule: step-down, reason: no step below 50 % on the rig, expires: 2099-06-30}
+  - {point: rated, rule: low-margin, reason: margin 1.33 accepted, owner: A. Chen, expires: 2099-06-30}
+"""
+
+
+@pytest.mark.parametrize("gate", ["1.0", "1.5"])
+def test_a_low_margin_waiver_does_not_hide_a_step_down_failure(two_rules: Path, gate: str) -> None:
+    # issue 29 item 2: raising the gate from 1.0 to 1.5 made the low-margin waiver accept the
+    # rated point, whose step-down failure it then hid (exit 1 turned into 0)
+    two_rules.write_text(TWO_RULES.replace("min_margin: 1.5 ", f"min_margin: {gate} ") + LOW_FLOW_WAIVED)
+    result = invoke(str(two_rules))
+    assert result.exit_code == 1, result.output
+    points = points_of(str(two_rules))
+    rated, low = points["rated"], points["low-flow"]
+    assert rated["rules"] == (["low-margin", "step-down"] if gate == "1.5" else ["step-down"])
+    assert "waived" not in rated and rated["passed"] is False
+    # low-flow breaks two rules and both are waived: its failure is accepted
+    assert [w["rule"] for w in low["waivers"]] == ["creep", "step-down"] and low["waived"]["rule"] == "creep"
+    if gate == "1.0":   # the rated point does not break low-margin: the waiver is unused
+        assert "waivers" not in rated
+        assert "unused waiver of low-margin at point 'rated': the point fails by step-down, not low-margin" in result.stdout
+        return
+    assert [w["rule"] for w in rated["waivers"]] == ["low-margin"]
+    waived = "rated: waived (low-margin): margin 1.33 accepted (owner A. Chen, until 2099-06-30); the point still fails by"
+    assert f"{waived} step-down" in " ".join(result.stdout.split())
+    assert "1 failed, 1 waived" in result.stdout
+
+
+def test_each_report_waives_only_the_waived_rule(two_rules: Path, junit_xsd: Path) -> None:
+    from hydrocreep.report.envelope import output_schema
+
+    two_rules.write_text(TWO_RULES + LOW_FLOW_WAIVED)
+    document = document_of(str(two_rules))   # valid against the shipped schema
+    document["points"][1]["waivers"][0]["expires"] = 20990630   # the schema checks the waivers' entries
+    with pytest.raises(jsonschema.ValidationError):
+        jsonschema.Draft202012Validator(output_schema()).validate(document)
+    sarif = validate_sarif(invoke(str(two_rules), "-f", "sarif").stdout)
+    suppressed = [(r["ruleId"], r["message"]["text"].split(":")[0].split(" / ")[1], "suppressions" in r)
+                  for r in sarif["runs"][0]["results"]]
+    assert suppressed == [("creep", "low-flow", True), ("step-down", "low-flow", True),
+                          ("low-margin", "rated", True), ("step-down", "rated", False)]
+    rated = [r for r in sarif["runs"][0]["results"] if "/ rated" in r["message"]["text"]]
+    assert rated[0]["suppressions"][0]["justification"].startswith("waived (low-margin): margin 1.33 accepted")
+    issues = validate_gitlab(invoke(str(two_rules), "-f", "gitlab").stdout)
+    assert [(i["check_name"], i["severity"]) for i in issues] == [
+        ("creep", "info"), ("step-down", "info"), ("low-margin", "info"), ("step-down", "major")]
+    root = etree.fromstring(invoke(str(two_rules), "-f", "junit").stdout.encode())
+    etree.XMLSchema(etree.parse(str(junit_xsd))).assertValid(root)
+    cases = {case.get("name"): case for case in root.iter("testcase")}
+    assert [f.get("type") for f in cases["rated"].iter("failure")] == ["step-down"]
+    assert cases["rated"].find("skipped") is None
+    assert "waived (low-margin): margin 1.33 accepted" in cases["rated"].find("system-out").text
+    assert cases["low-flow"].find("failure") is None and cases["low-flow"].find("skipped") is not None
+    assert root.get("failures") == "1"
+    github = [line for line in runner.invoke(app, ["judge", str(two_rules)], env={"GITHUB_ACTIONS": "true"}).stdout
+              .splitlines() if line.startswith(("::error ", "::notice "))]
+    assert [line.split(" ", 1)[0] for line in github] == ["::notice", "::notice", "::notice", "::error"]
+    assert "rated%3A stops after a step down" in github[3]
+
+
+@pytest.mark.parametrize("waived_rules, exit_code", [(["creep"], 1), (["creep", "cannot-start"], 0)])
+def test_a_creep_waiver_does_not_hide_a_point_that_cannot_start(tmp_path: Path, waived_rules: list[str],
+                                                                 exit_code: int) -> None:
+    # at 30 deg the prototype's low-flow point creeps and its pistons cannot break the rotor away
+    # at a third of the angles (tests/test_startability.py); rated only cannot start
+    spec = tmp_path / "proto.yaml"
+    spec.write_text((CONFIGS / "prototype.yaml").read_text() + "waivers:\n" + "".join(
+        f"  - {{point: low-flow, rule: {rule}, reason: known, expires: 2099-06-30}}\n" for rule in waived_rules)
+        + "  - {point: rated, rule: cannot-start, reason: turned by hand, expires: 2099-06-30}\n")
+    result = invoke(str(spec))
+    assert result.exit_code == exit_code, result.output
+    low = points_of(str(spec))["low-flow"]
+    assert low["rules"] == ["creep", "cannot-start"] and [w["rule"] for w in low["waivers"]] == waived_rules
+    assert ("waived" in low) == (exit_code == 0)

@@ -2,7 +2,8 @@
 
 A judged report (:class:`~hydrocreep.gate.judge.JudgeReport`) says which points fail the gate;
 an :class:`Adoption` attached to it says which of those failures still fail the *run*: a
-failure is accepted when a waiver of its spec applies (:mod:`hydrocreep.gate.waivers`) or when the
+failure is accepted when a waiver of its spec applies to each rule the point breaks
+(:mod:`hydrocreep.gate.waivers`) or when the
 baseline knew it and it got no worse (:mod:`hydrocreep.gate.baseline`). An unused waiver fails the
 run with ``strict_waivers``. ``exit_zero`` reports everything and never fails (an input that
 cannot be read still exits with 2).
@@ -26,6 +27,7 @@ from hydrocreep.gate.baseline import (
 )
 from hydrocreep.gate.judge import DesignJudgement, JudgeReport
 from hydrocreep.gate.project_config import ProjectConfig, project_config, project_root
+from hydrocreep.gate.rules import failure_rule_ids
 from hydrocreep.gate.waivers import UnusedWaiver, Waiver, match_waivers
 from hydrocreep.model.modes import Fidelity, mode
 
@@ -36,8 +38,9 @@ __all__ = ["Adoption", "JudgeOptions", "adopt", "judge_options", "with_dependent
 class Adoption:
     """How the gate treats a report's failures (see the module's docstring)."""
 
-    waived: dict[tuple[str, int], Waiver] = field(default_factory=dict)
-    expired: dict[tuple[str, int], Waiver] = field(default_factory=dict)
+    #: the waivers that apply, and those expired, by (spec path, point index, rule)
+    waived: dict[tuple[str, int, str], Waiver] = field(default_factory=dict)
+    expired: dict[tuple[str, int, str], Waiver] = field(default_factory=dict)
     unused: list[UnusedWaiver] = field(default_factory=list)
     strict_waivers: bool = False
     baseline: BaselineComparison | None = None
@@ -62,13 +65,29 @@ class Adoption:
         own = float(gate.min_margin)
         return (own, self.config_min_margin) if self.config_min_margin < own else None
 
-    def waived_at(self, design: DesignJudgement, index: int) -> Waiver | None:
-        """The waiver that accepts the point's failure, or None."""
-        return self.waived.get((design.loaded.path, index))
+    def waiver_of(self, design: DesignJudgement, index: int, rule: str) -> Waiver | None:
+        """The waiver that accepts the point's ``rule``, or None."""
+        return self.waived.get((design.loaded.path, index, rule))
 
-    def expired_at(self, design: DesignJudgement, index: int) -> Waiver | None:
-        """The expired waiver of the point's failure, or None."""
-        return self.expired.get((design.loaded.path, index))
+    def waivers_at(self, design: DesignJudgement, index: int) -> list[Waiver]:
+        """The waivers that accept rules the point breaks, in rule order."""
+        found = (self.waived.get((design.loaded.path, index, rule)) for rule in failure_rule_ids(design, index))
+        return [waiver for waiver in found if waiver is not None]
+
+    def expired_at(self, design: DesignJudgement, index: int, rule: str | None = None) -> list[Waiver]:
+        """The expired waivers of the rules the point breaks (of ``rule`` only, if given), in rule order."""
+        rules = failure_rule_ids(design, index) if rule is None else (rule,)
+        found = (self.expired.get((design.loaded.path, index, name)) for name in rules)
+        return [waiver for waiver in found if waiver is not None]
+
+    def unwaived_rules(self, design: DesignJudgement, index: int) -> tuple[str, ...]:
+        """The rules the point breaks that no waiver accepts."""
+        return tuple(rule for rule in failure_rule_ids(design, index)
+                     if (design.loaded.path, index, rule) not in self.waived)
+
+    def waived_point(self, design: DesignJudgement, index: int) -> bool:
+        """Whether the point fails the gate and a waiver accepts every rule it breaks."""
+        return not design.passed[index] and not self.unwaived_rules(design, index)
 
     def change_at(self, design: DesignJudgement, index: int) -> PointChange | None:
         """The point against the baseline, or None without one."""
@@ -80,9 +99,9 @@ class Adoption:
         return change is not None and not design.passed[index] and not change.blocks
 
     def blocks(self, design: DesignJudgement, index: int) -> bool:
-        """Whether the point fails the run: it fails the gate, no waiver applies, and the
-        baseline (if any) does not know it."""
-        if design.passed[index] or self.waived_at(design, index) is not None:
+        """Whether the point fails the run: it fails the gate, a rule it breaks has no waiver
+        that applies, and the baseline (if any) does not know it."""
+        if design.passed[index] or self.waived_point(design, index):
             return False
         return not self.known_at(design, index)
 
@@ -92,13 +111,13 @@ class Adoption:
         return points + (len(self.unused) if self.strict_waivers else 0)
 
     def accepted_counts(self, report: JudgeReport) -> tuple[int, int]:
-        """(waived, known from the baseline) failing points."""
+        """(waived: every rule waived, known from the baseline) failing points."""
         waived = known = 0
         for design in report.designs:
             for index in range(len(design.passed)):
                 if design.passed[index]:
                     continue
-                if self.waived_at(design, index) is not None:
+                if self.waived_point(design, index):
                     waived += 1
                 elif self.known_at(design, index):
                     known += 1

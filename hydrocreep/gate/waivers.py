@@ -1,12 +1,13 @@
 """Waivers: known failures a spec accepts, each with its reason and expiry date.
 
-A spec's ``waivers: [{point, rule, reason, owner, expires}]`` names a point and the rule id of
-its failure as the reports give it (``creep``, ``low-margin``, ...). A waiver applies while
-today is on or before ``expires``: the point's failure is reported as waived and does not fail
-the gate. An expired waiver no longer applies (the point fails, and the reports say the waiver
-expired). A waiver that matches no failure (the point passes, fails by another rule, or does not
-exist) is *unused*, as ruff's RUF100 reports an unused ``noqa``: a warning, or a failure of the
-gate with ``--strict-waivers``.
+A spec's ``waivers: [{point, rule, reason, owner, expires}]`` names a point and one rule id it
+breaks, as the reports give it (``creep``, ``low-margin``, ...). A waiver applies while today is
+on or before ``expires``: that rule of that point is reported as waived. A point breaks every
+rule of :func:`~hydrocreep.gate.rules.failure_rule_ids`, and its failure is accepted (does not
+fail the gate) only when a waiver applies to each of them. An expired waiver no longer applies
+(its rule fails, and the reports say the waiver expired). A waiver that matches no failure (the
+point passes, does not break that rule, or does not exist) is *unused*, as ruff's RUF100 reports
+an unused ``noqa``: a warning, or a failure of the gate with ``--strict-waivers``.
 """
 
 from __future__ import annotations
@@ -15,7 +16,7 @@ import datetime
 from dataclasses import dataclass
 
 from hydrocreep.gate.judge import DesignJudgement, JudgeReport
-from hydrocreep.gate.rules import RULE_IDS, failure_rule_id
+from hydrocreep.gate.rules import RULE_IDS, failure_rule_ids
 
 __all__ = ["UnusedWaiver", "Waiver", "WaiverMatch", "match_waivers"]
 
@@ -42,12 +43,12 @@ class Waiver:
 
 @dataclass(frozen=True)
 class UnusedWaiver:
-    """A waiver that matches no failure, and why: ``passes``, ``other-rule`` (with the rule the
-    point fails by), ``no-point``, ``no-rule``."""
+    """A waiver that matches no failure, and why: ``passes``, ``other-rule`` (with the rules the
+    point breaks), ``no-point``, ``no-rule``."""
 
     waiver: Waiver
     why: str
-    actual_rule: str | None = None
+    actual_rules: tuple[str, ...] = ()
 
     @property
     def spec(self) -> str:
@@ -76,10 +77,10 @@ class UnusedWaiver:
 
 @dataclass
 class WaiverMatch:
-    """The waivers of a report matched against its failures, by (spec path, point index)."""
+    """The waivers of a report matched against its failures, by (spec path, point index, rule)."""
 
-    applied: dict[tuple[str, int], Waiver]
-    expired: dict[tuple[str, int], Waiver]
+    applied: dict[tuple[str, int, str], Waiver]
+    expired: dict[tuple[str, int, str], Waiver]
     unused: list[UnusedWaiver]
 
 
@@ -107,10 +108,10 @@ def match_waivers(report: JudgeReport, today: datetime.date) -> WaiverMatch:
                 match.unused.append(UnusedWaiver(waiver, "no-point"))
             elif design.passed[index]:
                 match.unused.append(UnusedWaiver(waiver, "passes"))
-            elif (actual := failure_rule_id(design, index)) != waiver.rule:
-                match.unused.append(UnusedWaiver(waiver, "other-rule", actual))
+            elif waiver.rule not in (broken := failure_rule_ids(design, index)):
+                match.unused.append(UnusedWaiver(waiver, "other-rule", broken))
             elif waiver.expired(today):
-                match.expired[(design.loaded.path, index)] = waiver
+                match.expired[(design.loaded.path, index, waiver.rule)] = waiver
             else:
-                match.applied[(design.loaded.path, index)] = waiver
+                match.applied[(design.loaded.path, index, waiver.rule)] = waiver
     return match

@@ -2,13 +2,14 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import Any
 
 from hydrocreep.gate.judge import DesignJudgement
 from hydrocreep.gate.rules import RULE_IDS
 from hydrocreep.gate.waivers import UnusedWaiver, Waiver
 
-__all__ = ["change_text", "expired_text", "failure_note", "unused_waiver_text", "waived_text"]
+__all__ = ["change_text", "expired_text", "failure_note", "still_fails_text", "unused_waiver_text", "waived_text"]
 
 
 def _owner_and_date(waiver: Waiver) -> str:
@@ -19,6 +20,11 @@ def _owner_and_date(waiver: Waiver) -> str:
 def waived_text(waiver: Waiver) -> str:
     """``waived (creep): known since the rig runs (owner A. Chen, until 2027-06-30)``."""
     return f"waived ({waiver.rule}): {waiver.reason} ({_owner_and_date(waiver)})"
+
+
+def still_fails_text(rules: Sequence[str]) -> str:
+    """What a waived line adds for a point that breaks other rules no waiver accepts."""
+    return f"; the point still fails by {' and '.join(rules)}, which no waiver accepts" if rules else ""
 
 
 def expired_text(waiver: Waiver) -> str:
@@ -35,7 +41,7 @@ _WHY = {
 def unused_waiver_text(unused: UnusedWaiver) -> str:
     """Why a waiver matches nothing."""
     if unused.why == "other-rule":
-        why = f"the point fails by {unused.actual_rule}, not {unused.rule}"
+        why = f"the point fails by {' and '.join(unused.actual_rules)}, not {unused.rule}"
     elif unused.why == "no-rule":
         known = ", ".join(rule for rule in RULE_IDS if rule not in ("invalid-spec", "unused-waiver"))
         why = f"there is no rule {unused.rule!r} (rules: {known})"
@@ -58,14 +64,12 @@ def change_text(change: Any) -> str:
     return f"{change.state} since the baseline"
 
 
-def failure_note(adoption: Any, design: DesignJudgement, index: int) -> str:
-    """What a failure message adds about waivers and the baseline (``; ...``), or nothing."""
+def failure_note(adoption: Any, design: DesignJudgement, index: int, rule: str | None = None) -> str:
+    """What a failure message adds about waivers (of ``rule``, or of every rule the point breaks)
+    and the baseline (``; ...``), or nothing."""
     if adoption is None:
         return ""
-    notes = []
-    expired = adoption.expired_at(design, index)
-    if expired is not None:
-        notes.append(expired_text(expired))
+    notes = [expired_text(expired) for expired in adoption.expired_at(design, index, rule)]
     change = adoption.change_at(design, index)
     if change is not None:
         notes.append(change_text(change))

@@ -327,7 +327,8 @@ def _verdict_failure(design: DesignJudgement, index: int) -> str:
 
 
 def _point_findings(design: DesignJudgement, index: int, adoption: Any) -> list[Finding]:
-    """A failing point's findings: one for each rule it breaks, in rule order."""
+    """A failing point's findings: one for each rule it breaks, in rule order, each with the
+    waiver that accepts that rule (``note``: accepted by it, or known from the baseline)."""
     from hydrocreep.report.adoption_text import failure_note
 
     loaded, point = design.loaded, design.loaded.spec.operating_points[index]
@@ -339,12 +340,13 @@ def _point_findings(design: DesignJudgement, index: int, adoption: Any) -> list[
         rule = RULES[rule_id]
         others = [other for other in broken if other != rule_id]
         also = f"; the point also breaks {', '.join(others)}" if others else ""
+        waiver = adoption.waiver_of(design, index, rule_id) if adoption is not None else None
+        accepted = adoption is not None and (waiver is not None or not adoption.blocks(design, index))
         found.append(Finding(
             rule, relative_path(file), line, f"{loaded.spec.name} / {point.name}: {rule.name.lower()}",
-            rule_message(design, index, rule_id) + also + failure_note(adoption, design, index),
+            rule_message(design, index, rule_id) + also + failure_note(adoption, design, index, rule_id),
             _fingerprint(rule.id, relative_path(loaded.path), loaded.spec.name, point.name),
-            level="error" if adoption is None or adoption.blocks(design, index) else "note",
-            waiver=adoption.waived_at(design, index) if adoption is not None else None,
+            level="note" if accepted else "error", waiver=waiver,
             baseline_state=change.state if change is not None else None,
         ))
     return found

@@ -128,7 +128,7 @@ def _gate_cell(report: JudgeReport, design: DesignJudgement, index: int) -> str:
     adoption = report.adoption
     if design.passed[index]:
         return "✅ pass"
-    if adoption is not None and adoption.waived_at(design, index) is not None:
+    if adoption is not None and adoption.waived_point(design, index):
         return "⚠️ waived"
     if adoption is not None and adoption.known_at(design, index):
         return "⚠️ known"

@@ -9,7 +9,7 @@ from __future__ import annotations
 from typing import Any
 
 from hydrocreep.gate.judge import JudgeReport
-from hydrocreep.gate.rules import failure_rule_ids
+from hydrocreep.gate.rules import failure_rule_id, failure_rule_ids
 from hydrocreep.model.assessment import QUANTITY_UNITS
 from hydrocreep.model.modes import Cavitation
 from hydrocreep.report.display import json_number
@@ -198,17 +198,27 @@ def _waiver(waiver: Any) -> dict[str, Any]:
     return {"rule": waiver.rule, "reason": waiver.reason, "owner": waiver.owner, "expires": waiver.expires.isoformat()}
 
 
+def _waiver_entries(adoption: Any, design: Any, index: int) -> dict[str, Any]:
+    """A point's waivers: ``waivers`` (each applied, a rule each), ``waived`` (the primary
+    rule's, when every rule the point breaks is waived), ``waivers_expired`` and the first of
+    them, ``waiver_expired``."""
+    entry: dict[str, Any] = {}
+    applied, expired = adoption.waivers_at(design, index), adoption.expired_at(design, index)
+    if applied:
+        entry["waivers"] = [_waiver(w) for w in applied]
+    if adoption.waived_point(design, index):
+        entry["waived"] = _waiver(adoption.waiver_of(design, index, failure_rule_id(design, index)))
+    if expired:
+        entry.update(waiver_expired=_waiver(expired[0]), waivers_expired=[_waiver(w) for w in expired])
+    return entry
+
+
 def _adoption_entry(report: JudgeReport, design: Any, index: int) -> dict[str, Any]:
-    """A point's waiver (``waived``, or ``waiver_expired``) and its change against the baseline."""
+    """A point's waivers (:func:`_waiver_entries`) and its change against the baseline."""
     adoption = report.adoption
     if adoption is None:
         return {}
-    entry: dict[str, Any] = {}
-    waived, expired = adoption.waived_at(design, index), adoption.expired_at(design, index)
-    if waived is not None:
-        entry["waived"] = _waiver(waived)
-    if expired is not None:
-        entry["waiver_expired"] = _waiver(expired)
+    entry = _waiver_entries(adoption, design, index)
     where = adoption.project_file(design)
     if where is not None:
         entry["project_file"] = where

@@ -12,8 +12,10 @@ apart: there is one ``<testsuite>`` per file, named by the file's path (and carr
 (by its rule and field for a spec problem), so that variants which ``extends`` one base and keep
 its design and point names stay distinct cases. junit-10.xsd has no ``file`` or ``line`` on a
 test case, so each case names its ``file:line`` on the first line of its ``<system-out>``; a
-suite's own ``<system-out>`` says what the run did not check. A waived failure, or one known
-from the baseline and no worse, is ``<skipped>`` with why. Names from a spec are made XML-safe:
+suite's own ``<system-out>`` says what the run did not check. A failure whose every rule is
+waived, or one known from the baseline and no worse, is ``<skipped>`` with why; a waived rule of
+a point that still fails by another has no ``<failure>``, and its waiver is in the case's
+``<system-out>``. Names from a spec are made XML-safe:
 a control character, which XML 1.0 cannot hold even escaped, is written as ``\\xNN``. Written
 with the standard library's ElementTree.
 """
@@ -98,12 +100,12 @@ def render_junit(report: JudgeReport) -> str:
         for index, point in enumerate(loaded.spec.operating_points):
             location = _xml(_location(*loaded.point_location(index)))
             case = suites.case(loaded.path, loaded.spec.name, point.name)
-            waived = adoption.waived_at(design, index) if adoption is not None else None
+            waivers = adoption.waivers_at(design, index) if adoption is not None else []
             if design.passed[index]:
                 pass
-            elif waived is not None:
+            elif adoption is not None and adoption.waived_point(design, index):
                 suites.count(loaded.path, 3)
-                ET.SubElement(case, "skipped", message=_xml(waived_text(waived)))
+                ET.SubElement(case, "skipped", message=_xml("; ".join(waived_text(w) for w in waivers)))
             elif adoption is not None and not adoption.blocks(design, index):
                 suites.count(loaded.path, 3)
                 ET.SubElement(case, "skipped", message=_xml(
@@ -111,8 +113,10 @@ def render_junit(report: JudgeReport) -> str:
                     f"{failure_note(adoption, design, index)}"))
             else:
                 suites.count(loaded.path, 1)
-                _failures(case, design, index, failure_rule_ids(design, index), location, adoption)
-            ET.SubElement(case, "system-out").text = f"{location}\n{_numbers(design, index)}"
+                rules = adoption.unwaived_rules(design, index) if adoption is not None else failure_rule_ids(design, index)
+                _failures(case, design, index, rules, location, adoption)
+            waived = "".join(f"\n{_xml(waived_text(w))}" for w in waivers)
+            ET.SubElement(case, "system-out").text = f"{location}\n{_numbers(design, index)}{waived}"
     for unused in adoption.unused if adoption is not None else []:
         # in the suite of the spec judged: a base's waiver unused by two variants is two cases
         case = suites.case(unused.spec, unused.design, f"unused-waiver: {unused.point} / {unused.rule}")
@@ -142,14 +146,14 @@ def render_junit(report: JudgeReport) -> str:
 
 def _failures(case: ET.Element, design: DesignJudgement, index: int, rules: Sequence[str], location: str,
               adoption: Any) -> None:
-    """A failing case's ``<failure>`` for each of the ``rules`` its point breaks, typed by the
-    rule (by the verdict, for a verdict's rule)."""
+    """A failing case's ``<failure>`` for each of the ``rules`` its point breaks that no waiver
+    accepts, typed by the rule (by the verdict, for a verdict's rule)."""
     from hydrocreep.report.adoption_text import failure_note
 
-    note = failure_note(adoption, design, index)
     for rule in rules:
         kind = design.verdict_of(index) if rule in ("creep", "no-breakaway", "unstable", "invalid-friction") else rule
-        failure = ET.SubElement(case, "failure", type=kind, message=_xml(rule_message(design, index, rule) + note))
+        message = rule_message(design, index, rule) + failure_note(adoption, design, index, rule)
+        failure = ET.SubElement(case, "failure", type=kind, message=_xml(message))
         failure.text = f"{location}\n{_numbers(design, index)}"
 
 

@@ -31,7 +31,10 @@ def not_checked(report: JudgeReport) -> list[str]:
                      "tolerances")
     adoption = report.adoption
     if adoption is not None:
-        waived = [f"{w.design} / {w.point} ({w.rule}, until {w.expires.isoformat()})" for w in adoption.waived.values()]
+        waived = [f"{design.loaded.spec.name} / {point.name} ("
+                  + "; ".join(f"{w.rule}, until {w.expires.isoformat()}" for w in adoption.waivers_at(design, index)) + ")"
+                  for design in report.designs for index, point in enumerate(design.loaded.spec.operating_points)
+                  if adoption.waived_point(design, index)]
         if waived:
             found.append(f"waived: {len(waived)} failing point(s) not gated: {_names(waived)}")
         _, known = adoption.accepted_counts(report)

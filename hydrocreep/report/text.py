@@ -310,7 +310,7 @@ def _accepted_cells(report: JudgeReport, design: DesignJudgement) -> dict[int, s
     for index in range(len(design.passed)):
         if design.passed[index]:
             continue
-        if adoption.waived_at(design, index) is not None:
+        if adoption.waived_point(design, index):
             cells[index] = "waived"
         elif adoption.known_at(design, index):
             cells[index] = "known"
@@ -318,8 +318,9 @@ def _accepted_cells(report: JudgeReport, design: DesignJudgement) -> dict[int, s
 
 
 def _adoption_lines(report: JudgeReport, design: DesignJudgement, style: Wrapper) -> list[str]:
-    """A design's waived points and why, its expired and unused waivers."""
-    from hydrocreep.report.adoption_text import expired_text, unused_waiver_text, waived_text
+    """A design's waived rules and why (and the rules a point still fails by), its expired and
+    unused waivers."""
+    from hydrocreep.report.adoption_text import expired_text, still_fails_text, unused_waiver_text, waived_text
 
     adoption = report.adoption
     if adoption is None:
@@ -327,11 +328,10 @@ def _adoption_lines(report: JudgeReport, design: DesignJudgement, style: Wrapper
     lines = []
     for index, point in enumerate(design.loaded.spec.operating_points):
         name = printable(point.name)
-        waiver = adoption.waived_at(design, index)
-        if waiver is not None:
-            lines.append(style(printable(f"{name}: {waived_text(waiver)}"), "yellow"))
-        expired = adoption.expired_at(design, index)
-        if expired is not None:
+        still = still_fails_text(adoption.unwaived_rules(design, index))
+        for waiver in adoption.waivers_at(design, index):
+            lines.append(style(printable(f"{name}: {waived_text(waiver)}{still}"), "yellow" if not still else "bold red"))
+        for expired in adoption.expired_at(design, index):
             lines.append(style(printable(f"{name}: fails: {expired_text(expired)}"), "bold red"))
     for unused in adoption.unused:
         if unused.spec == design.loaded.path:
