@@ -189,3 +189,59 @@ def test_a_creep_waiver_does_not_hide_a_point_that_cannot_start(tmp_path: Path, 
     low = points_of(str(spec))["low-flow"]
     assert low["rules"] == ["creep", "cannot-start"] and [w["rule"] for w in low["waivers"]] == waived_rules
     assert ("waived" in low) == (exit_code == 0)
+
+
+# -- a base's waivers do not reach the specs that extend it -------------------------------------
+
+BASE_WAIVER = "waivers:\n  - {point: low-flow, rule: creep, reason: margin 0.87 at 26 L/min, expires: 2099-06-30}\n"
+
+
+@pytest.fixture
+def family(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
+    """designs/machine.yaml: the prototype at 45 deg (low-flow creeps, margin 0.87; rated passes)
+    with a waiver of low-flow's creep; designs/worse.yaml extends it with a rotor a hundredth
+    as heavy and a viscous loss coefficient a 235th of it, judged at low-flow alone (its margin
+    there is 0.023)."""
+    monkeypatch.chdir(tmp_path)
+    Path("designs").mkdir()
+    Path("designs/machine.yaml").write_text(PROTOTYPE + BASE_WAIVER)
+    Path("designs/worse.yaml").write_text(
+        "extends: machine.yaml\nname: worse\ntransformer:\n  rotor_inertia: 0.0001 kg*m^2\n"
+        "  loss_coefficients: {viscous: 1.0e2}\noperating_points:\n"
+        "  - {name: low-flow, swash_angle: 45 deg, supply_pressure: 10 MPa, load_flow: 26 L/min}\n")
+    return Path("designs")
+
+
+def test_a_base_waiver_does_not_cover_a_variant_that_extends_it(family: Path) -> None:
+    line = (PROTOTYPE + BASE_WAIVER).splitlines().index(BASE_WAIVER.splitlines()[1]) + 1
+    base, worse = str(family / "machine.yaml"), str(family / "worse.yaml")
+    assert invoke(base).exit_code == 0            # the base's own failure: its waiver applies
+    result = invoke(worse)
+    assert result.exit_code == 1, result.output  # the variant's far worse creep is not waived by it
+    text = " ".join(result.stdout.split())
+    assert (f"warning: designs/machine.yaml:{line}: unused waiver of creep at point 'low-flow': it is written in "
+            f"designs/machine.yaml:{line}, a base that designs/worse.yaml extends, and a base's waivers do not apply "
+            "to the specs that extend it") in text
+    document = document_of(worse)
+    low = next(p for p in document["points"] if p["point"] == "low-flow")
+    assert low["margin"] < 0.1 * 0.87 and "waived" not in low and "waivers" not in low
+    assert [(u["file"], u["line"], u["point"], u["rule"]) for u in document["unused_waivers"]] == [
+        ("designs/machine.yaml", line, "low-flow", "creep")]
+    sarif = validate_sarif(invoke(worse, "-f", "sarif").stdout)
+    results = sarif["runs"][0]["results"]
+    assert [r["ruleId"] for r in results] == ["creep", "unused-waiver"] and "suppressions" not in results[0]
+    location = results[1]["locations"][0]["physicalLocation"]
+    assert location["artifactLocation"]["uri"] == "designs/machine.yaml" and location["region"]["startLine"] == line
+    assert invoke(worse, "--strict-waivers").exit_code == 1
+    # judged together: the base passes by its waiver, the variant fails
+    assert invoke(str(family)).exit_code == 1
+
+
+def test_a_variant_accepts_its_failure_by_writing_the_waiver_itself(family: Path) -> None:
+    worse = family / "worse.yaml"
+    worse.write_text(worse.read_text() + "waivers:\n  - {point: low-flow, rule: creep, reason: bench unit only, "
+                     "expires: 2099-06-30}\n")
+    result = invoke(str(worse), "--strict-waivers")   # its own list replaces the base's: nothing unused
+    assert result.exit_code == 0, result.output
+    low = next(p for p in document_of(str(worse))["points"] if p["point"] == "low-flow")
+    assert low["waived"]["reason"] == "bench unit only"

@@ -8,6 +8,11 @@ fail the gate) only when a waiver applies to each of them. An expired waiver no 
 (its rule fails, and the reports say the waiver expired). A waiver that matches no failure (the
 point passes, does not break that rule, or does not exist) is *unused*, as ruff's RUF100 reports
 an unused ``noqa``: a warning, or a failure of the gate with ``--strict-waivers``.
+
+A waiver belongs to the spec that writes it: a base's waivers do not reach the specs that
+extend it (a variant may be far worse than the failure the waiver was written for). A variant
+that inherits a base's ``waivers:`` list has each of them reported as not applying to it, at its
+file and line in the base; a waiver is accepted for a variant by writing it in the variant.
 """
 
 from __future__ import annotations
@@ -40,11 +45,16 @@ class Waiver:
         """Whether the waiver has run out: ``expires`` is the last day it applies."""
         return today > self.expires
 
+    @property
+    def in_base(self) -> bool:
+        """Whether the waiver is written in a base the spec extends, not in the spec itself."""
+        return self.file != self.spec
+
 
 @dataclass(frozen=True)
 class UnusedWaiver:
     """A waiver that matches no failure, and why: ``passes``, ``other-rule`` (with the rules the
-    point breaks), ``no-point``, ``no-rule``."""
+    point breaks), ``no-point``, ``no-rule``, ``in-base`` (written in a base the spec extends)."""
 
     waiver: Waiver
     why: str
@@ -102,7 +112,9 @@ def match_waivers(report: JudgeReport, today: datetime.date) -> WaiverMatch:
         names = {point.name: index for index, point in enumerate(design.loaded.spec.operating_points)}
         for waiver in waivers_of(design):
             index = names.get(waiver.point)
-            if waiver.rule not in RULE_IDS or waiver.rule == "invalid-spec":
+            if waiver.in_base:
+                match.unused.append(UnusedWaiver(waiver, "in-base"))
+            elif waiver.rule not in RULE_IDS or waiver.rule == "invalid-spec":
                 match.unused.append(UnusedWaiver(waiver, "no-rule"))
             elif index is None:
                 match.unused.append(UnusedWaiver(waiver, "no-point"))

@@ -40,6 +40,11 @@ _WHY = {
 
 def unused_waiver_text(unused: UnusedWaiver) -> str:
     """Why a waiver matches nothing."""
+    if unused.why == "in-base":
+        where = f"{unused.file}:{unused.line}" if unused.line else unused.file
+        return (f"unused waiver of {unused.rule} at point {unused.point!r}: it is written in {where}, a base that "
+                f"{unused.spec} extends, and a base's waivers do not apply to the specs that extend it; write it in "
+                f"{unused.spec} if the failure is accepted there")
     if unused.why == "other-rule":
         why = f"the point fails by {' and '.join(unused.actual_rules)}, not {unused.rule}"
     elif unused.why == "no-rule":
