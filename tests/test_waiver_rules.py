@@ -245,3 +245,39 @@ def test_a_variant_accepts_its_failure_by_writing_the_waiver_itself(family: Path
     assert result.exit_code == 0, result.output
     low = next(p for p in document_of(str(worse))["points"] if p["point"] == "low-flow")
     assert low["waived"]["reason"] == "bench unit only"
+
+
+# -- a duplicate waiver is a located spec problem ------------------------------------------------
+
+def test_a_duplicate_waiver_is_a_located_problem_not_a_point_that_fails_and_is_waived(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    # the same rule of the same point twice, one expired: the report said the point both failed
+    # (its waiver expired) and was waived
+    monkeypatch.chdir(tmp_path)
+    text = PROTOTYPE + ("waivers:\n"
+                        "  - {point: low-flow, rule: creep, reason: old, expires: 2020-01-31}\n"
+                        "  - {point: rated, rule: creep, reason: other point, expires: 2099-06-30}\n"
+                        "  - {point: low-flow, rule: creep, reason: renewed, expires: 2099-06-30}\n")
+    Path("proto.yaml").write_text(text)
+    line = text.splitlines().index("  - {point: low-flow, rule: creep, reason: renewed, expires: 2099-06-30}") + 1
+    result = invoke("proto.yaml")
+    assert result.exit_code == 2, result.output
+    assert (f"proto.yaml:{line}: waivers[2]: duplicate waiver of rule 'creep' at point 'low-flow' (also waiver 1)"
+            in " ".join(result.stderr.split()))
+    assert "waived" not in result.stdout and "fails:" not in result.stdout
+    document = json.loads(invoke("proto.yaml", "-f", "json").stdout)
+    assert document["exit_code"] == 2 and document["points"] == []
+    assert [(e["file"], e["line"], e["field"]) for e in document["errors"]] == [("proto.yaml", line, "waivers[2]")]
+    # the same point with another rule, or the same rule at another point, is no duplicate
+    Path("proto.yaml").write_text(text.replace(
+        "  - {point: low-flow, rule: creep, reason: renewed", "  - {point: low-flow, rule: step-down, reason: renewed"))
+    assert invoke("proto.yaml").exit_code == 1   # low-flow creeps: its creep waiver expired
+
+
+def test_a_duplicate_waiver_through_the_api_is_a_spec_problem(tmp_path: Path) -> None:
+    from hydrocreep.gate.judge import judge_paths
+
+    spec = tmp_path / "proto.yaml"
+    spec.write_text(PROTOTYPE + "waivers:\n" + "  - {point: low-flow, rule: creep, reason: r, expires: 2099-06-30}\n" * 2)
+    report = judge_paths([str(spec)])
+    assert report.exit_code == 2 and [p.field for p in report.problems] == ["waivers[1]"]

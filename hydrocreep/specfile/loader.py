@@ -258,6 +258,7 @@ def cross_check(spec: DesignSpec) -> list[tuple[tuple[str | int, ...], str]]:
                        "command uses, simulate included; give the load once (remove simulation.load)")))
     found.extend(_temperature_problems(spec))
     found.extend(_tolerance_problems(spec))
+    found.extend(_waiver_problems(spec))
     if spec.rating is not None and spec.rating.swash_angle[1] >= limit:
         shown, bound = distinct_degrees(spec.rating.swash_angle[1], limit)
         found.append((
@@ -265,6 +266,20 @@ def cross_check(spec: DesignSpec) -> list[tuple[tuple[str | int, ...], str]]:
             (f"the rating reaches {shown}, {'at' if spec.rating.swash_angle[1] == limit else 'beyond'} "
              f"{bound} (180 deg - alpha_T/2), where port B stops pumping"),
         ))
+    return found
+
+
+def _waiver_problems(spec: DesignSpec) -> list[tuple[tuple[str | int, ...], str]]:
+    """A second waiver of the same rule of the same point: two waivers of one failure (one of
+    them perhaps expired, or with another reason) would make the reports say both."""
+    found: list[tuple[tuple[str | int, ...], str]] = []
+    seen: dict[tuple[str, str], int] = {}
+    for index, waiver in enumerate(spec.waivers):
+        first = seen.setdefault((waiver.point, waiver.rule), index)
+        if first != index:
+            message = (f"duplicate waiver of rule {waiver.rule!r} at point {waiver.point!r} (also waiver {first + 1}); "
+                       "a rule of a point has one waiver: keep one and remove the other")
+            found.append((("waivers", index), message))
     return found
 
 
