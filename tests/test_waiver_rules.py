@@ -281,3 +281,31 @@ def test_a_duplicate_waiver_through_the_api_is_a_spec_problem(tmp_path: Path) ->
     spec.write_text(PROTOTYPE + "waivers:\n" + "  - {point: low-flow, rule: creep, reason: r, expires: 2099-06-30}\n" * 2)
     report = judge_paths([str(spec)])
     assert report.exit_code == 2 and [p.field for p in report.problems] == ["waivers[1]"]
+
+
+@pytest.mark.parametrize("rated_rules, exit_code", [(["creep-probability"], 1),
+                                                     (["cannot-start", "creep-probability"], 0)])
+def test_a_creep_probability_waiver_does_not_hide_a_point_that_cannot_start(
+        tmp_path: Path, rated_rules: list[str], exit_code: int) -> None:
+    # configs/prototype-tolerances.yaml at 30 deg: rated is stable, but more than 5 % of its units
+    # creep (tests/test_uncertainty.py) and its pistons cannot start it at a third of the angles;
+    # low-flow breaks creep, cannot-start and creep-probability
+    (tmp_path / "prototype.yaml").write_text((CONFIGS / "prototype.yaml").read_text())
+    waivers = [("low-flow", rule) for rule in ("creep", "cannot-start", "creep-probability")]
+    waivers += [("rated", rule) for rule in rated_rules]
+    spec = tmp_path / "tolerances.yaml"
+    spec.write_text((CONFIGS / "prototype-tolerances.yaml").read_text() + "waivers:\n" + "".join(
+        f"  - {{point: {point}, rule: {rule}, reason: known, expires: 2099-06-30}}\n" for point, rule in waivers))
+    result = invoke(str(spec))
+    assert result.exit_code == exit_code, result.output
+    rated = points_of(str(spec))["rated"]
+    assert rated["rules"] == ["cannot-start", "creep-probability"]
+    assert [w["rule"] for w in rated["waivers"]] == rated_rules and ("waived" in rated) == (exit_code == 0)
+
+
+def test_the_markdown_says_by_which_rules_a_waived_point_still_fails(two_rules: Path) -> None:
+    two_rules.write_text(TWO_RULES + LOW_FLOW_WAIVED)
+    text = " ".join(invoke(str(two_rules), "-f", "markdown").stdout.split())
+    waived = "rated: waived (low-margin): margin 1.33 accepted (owner A. Chen, until 2099-06-30); the point still fails"
+    assert f"{waived} by step-down" in text.replace("\\", "")
+    assert "| rated |" in text and "❌ fail" in text

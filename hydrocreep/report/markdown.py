@@ -73,15 +73,20 @@ def _changes(report: JudgeReport) -> str:
 
 
 def _closing(report: JudgeReport) -> str:
-    """The waived points, the unused waivers and what was not checked."""
-    from hydrocreep.report.adoption_text import unused_waiver_text, waived_text
+    """The waived rules (and by which rules their point still fails), the unused waivers and
+    what was not checked."""
+    from hydrocreep.report.adoption_text import still_fails_text, unused_waiver_text, waived_text
     from hydrocreep.report.not_checked import not_checked
 
     out: list[str] = []
     adoption = report.adoption
     if adoption is not None and adoption.waived:
         out += ["### Waived", ""]
-        out += [f"- {markdown_text(f'{w.design} / {w.point}: {waived_text(w)}')}" for w in adoption.waived.values()]
+        for design in report.designs:
+            for index in range(len(design.passed)):
+                still = still_fails_text(adoption.unwaived_rules(design, index))
+                out += [f"- {markdown_text(f'{w.design} / {w.point}: {waived_text(w)}{still}')}"
+                        for w in adoption.waivers_at(design, index)]
         out.append("")
     if adoption is not None and adoption.unused:
         out += ["### Unused waivers", ""]

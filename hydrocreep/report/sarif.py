@@ -1,11 +1,11 @@
 """``judge --format sarif``: SARIF 2.1.0, for code-scanning dashboards.
 
-Rule ids are stable (``creep``, ``low-margin``, ``no-breakaway``, ``unstable``,
-``invalid-friction``, ``creep-probability``, ``step-down``, ``invalid-spec``, ``unused-waiver``), each with
-its help (the README's section), and each result carries a partial fingerprint that does not
-depend on line numbers, so moving a point in its file does not make it a new alert. A waived
-failure carries an accepted in-source suppression with its justification; against a baseline
-each result has its ``baselineState`` and a fixed failure is an ``absent`` result. The run's
+Rule ids are stable (:data:`hydrocreep.gate.rules.RULE_IDS`), each with its help (the README's
+section); a failing point has one result for each rule it breaks, and each result carries a
+partial fingerprint that does not depend on line numbers, so moving a point in its file does not
+make it a new alert. The result of a waived rule carries an accepted in-source suppression with
+its justification; against a baseline each result has its ``baselineState`` and a fixed failure
+is an ``absent`` result. The run's
 invocation gives the exit code and, as tool notifications, the notes and what was not checked.
 Text from a spec has its control and bidirectional characters escaped.
 """
