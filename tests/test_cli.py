@@ -36,8 +36,8 @@ def test_folder_with_a_creeping_design_exits_1() -> None:
     assert "creeps" in result.stdout and "FAIL" in result.stdout
     assert "\x1b[" not in result.stdout  # no colour codes when not a terminal
     # at 30 deg and 10 MPa the shipped 9-piston designs cannot break away at every rotor angle;
-    # the flywheel variant runs at 45 deg and more, where they can
-    assert "4 design(s), 11 point(s): 3 passed, 8 failed (4 creeps, 1 no-breakaway, 2 cannot start)" in result.stdout
+    # the flywheel variant runs at 45 deg and more, where they can (a point counts under each rule it breaks)
+    assert "4 design(s), 11 point(s): 3 passed, 8 failed (4 creeps, 1 no-breakaway, 8 cannot start)" in result.stdout
 
 
 def test_overdamped_design_passes_where_its_pistons_can_start_it(tmp_path: Path) -> None:

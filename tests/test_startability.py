@@ -170,8 +170,9 @@ def test_judge_fails_the_prototypes_rated_point_with_cannot_start() -> None:
     assert start["worst_torque"] == pytest.approx(float(torque.min()), abs=1e-3)
     assert len(start["angles"]) == 9 and start["at_breakaway_pressure"]["fraction_no_breakaway"] > 0.45
     sarif = json.loads(runner.invoke(app, ["judge", str(CONFIGS / "prototype.yaml"), "-f", "sarif"]).stdout)
-    rules = {r["message"]["text"].split(":")[0]: r["ruleId"] for r in sarif["runs"][0]["results"]}
-    assert sorted(rules.values()) == ["cannot-start", "creep"]
+    rules = [(r["message"]["text"].split(":")[0].split(" / ")[1], r["ruleId"]) for r in sarif["runs"][0]["results"]]
+    # a result for each rule a point breaks: low-flow creeps and cannot start either
+    assert rules == [("low-flow", "creep"), ("low-flow", "cannot-start"), ("rated", "cannot-start")]
 
 
 def test_the_piston_engine_stalls_inside_the_reported_angles() -> None:
@@ -229,7 +230,9 @@ def test_cannot_start_is_waivable_like_the_other_rules(tmp_path) -> None:
     spec.write_text((CONFIGS / "prototype.yaml").read_text() + (
         "waivers:\n"
         "  - {point: rated, rule: cannot-start, reason: turned by hand to a startable angle, expires: 2099-06-30}\n"
-        "  - {point: low-flow, rule: creep, reason: known, expires: 2099-06-30}\n"))
+        "  - {point: low-flow, rule: creep, reason: known, expires: 2099-06-30}\n"
+        # low-flow cannot start either: a waiver accepts one rule, and the point passes when all are
+        "  - {point: low-flow, rule: cannot-start, reason: turned by hand, expires: 2099-06-30}\n"))
     result = CliRunner().invoke(app, ["judge", str(spec)], env={"COLUMNS": "200"})
     assert result.exit_code == 0, result.output
     assert "rated: waived (cannot-start): turned by hand to a startable angle" in result.stdout
