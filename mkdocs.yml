@@ -1,0 +1,38 @@
+# The documentation site: `pip install '.[docs]'`, then `mkdocs build --strict` (CI, .ci/run) or
+# `mkdocs serve`. The build needs no network: no social or privacy plugin, no web fonts.
+site_name: hydrocreep
+site_description: Creep (stick-slip) check of hydraulic transformer designs
+docs_dir: docs
+strict: true
+theme:
+  name: material
+  font: false
+  features:
+    - navigation.sections
+    - content.code.copy
+nav:
+  - Home: index.md
+  - Reference:
+      - API reference: api.md
+  - The model:
+      - Derivations: derivations.md
+      - Quantities: quantities.md
+markdown_extensions:
+  - tables
+  - toc:
+      permalink: true
+  - admonition
+  - pymdownx.superfences
+plugins:
+  - search
+  - mkdocstrings:
+      handlers:
+        python:
+          paths: [.]
+          options:
+            docstring_style: null
+            show_source: false
+            show_root_heading: true
+            heading_level: 2
+            members_order: source
+            filters: ["!^_"]
