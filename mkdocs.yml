@@ -12,6 +12,15 @@ theme:
     - content.code.copy
 nav:
   - Home: index.md
+  - Getting started: getting-started.md
+  - How-to:
+      - Judge a design: judge.md
+      - Rate a nameplate: nameplate.md
+      - Simulate a start-up: simulate.md
+      - Adopt the gate in CI: ci.md
+      - Fit a rig run: rig.md
+      - Study tolerances: tolerances.md
+      - Run on a Dask cluster: dask.md
   - Reference:
       - API reference: api.md
   - The model:

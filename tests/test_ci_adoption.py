@@ -566,7 +566,9 @@ def test_pre_commit_judges_the_specs_that_extend_a_staged_base(tmp_path: Path) -
     assert "fast" in failed.stdout and "no-breakaway" in failed.stdout and "0 passed, 1 failed" in failed.stdout
 
 
-def test_the_readme_pins_no_tag_that_does_not_exist() -> None:
+def test_the_docs_pin_no_tag_that_does_not_exist() -> None:
+    """The pre-commit snippet of the CI page (docs/ci.md, once the README's) and the hook's own
+    file pin a tag of this repository or say <commit>; so does the README, where it pins one."""
     import re
     import shutil
     import subprocess
@@ -574,9 +576,9 @@ def test_the_readme_pins_no_tag_that_does_not_exist() -> None:
     if shutil.which("git") is None or not (REPO / ".git").exists():
         pytest.skip("an export without the repository's history (an sdist, a git archive) has no tags to check")
     tags = set(subprocess.run(["git", "tag", "-l"], cwd=REPO, capture_output=True, text=True, check=True).stdout.split())
-    for text in ((REPO / "README.md").read_text(), (REPO / ".pre-commit-hooks.yaml").read_text()):
-        revs = re.findall(r"^\W*rev:\s*(\S+)", text, re.MULTILINE)
-        assert revs
+    for path in (REPO / "README.md", REPO / "docs" / "ci.md", REPO / ".pre-commit-hooks.yaml"):
+        revs = re.findall(r"^\W*rev:\s*(\S+)", path.read_text(), re.MULTILINE)
+        assert revs or path.name == "README.md", path
         for rev in revs:
             assert rev in tags or rev == "<commit>", f"rev: {rev} is neither a tag of this repository nor <commit>"
 
@@ -590,13 +592,16 @@ def github_anchor(heading: str) -> str:
     return re.sub(r"[^\w\- ]", "", heading.strip().lower()).replace(" ", "-")
 
 
-def test_sarif_rules_have_help_at_the_readmes_sections_and_an_invocation() -> None:
+def test_sarif_rules_have_help_at_the_documented_sections_and_an_invocation() -> None:
+    """Each rule's help names a section that exists: the README's sections are pages of the
+    documentation site now (docs/*.md), whose anchors mkdocs makes as GitHub does."""
     import re
 
     from hydrocreep.report.sarif import RULE_HELP
 
     headings = {match.group(1): github_anchor(match.group(1))
-                for match in re.finditer(r"^#{2,4} (.+)$", (REPO / "README.md").read_text(), re.MULTILINE)}
+                for page in sorted((REPO / "docs").glob("*.md"))
+                for match in re.finditer(r"^#{1,4} (.+)$", page.read_text(encoding="utf-8"), re.MULTILINE)}
     document = validate_sarif(invoke(str(CONFIGS / "light-rotor.yaml"), "-f", "sarif").stdout)
     run = document["runs"][0]
     for rule in run["tool"]["driver"]["rules"]:
