@@ -22,10 +22,14 @@ nav:
       - Study tolerances: tolerances.md
       - Run on a Dask cluster: dask.md
   - Reference:
+      - Write a spec: spec.md
+      - Use it as a library: library.md
       - API reference: api.md
   - The model:
+      - The model and its errata: model.md
       - Derivations: derivations.md
       - Quantities: quantities.md
+  - Benchmarks and tests: benchmarks.md
 markdown_extensions:
   - tables
   - toc:
