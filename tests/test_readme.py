@@ -1,0 +1,71 @@
+"""The README is the front door: its first example is what the tool prints, its commands are
+the ones CI runs, and its links lead to pages that exist. The documentation site's getting
+started page shows the same example, checked the same way."""
+
+from __future__ import annotations
+
+import os
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from conftest import REPO
+
+README = REPO / "README.md"
+GETTING_STARTED = REPO / "docs" / "getting-started.md"
+EXAMPLE = "hydrocreep judge configs/prototype.yaml"
+
+
+def example_block(page: Path) -> str:
+    """The text block of a page that starts with the example's command line, without its fences."""
+    match = re.search(r"^```text\n(\$ " + re.escape(EXAMPLE) + r"\n.*?)^```$", page.read_text(encoding="utf-8"),
+                      re.MULTILINE | re.DOTALL)
+    assert match, f"{page.name} shows no block of `$ {EXAMPLE}`"
+    return match.group(1)
+
+
+@pytest.fixture(scope="module")
+def printed() -> str:
+    """What `hydrocreep judge configs/prototype.yaml` prints, run as a user runs it from the top of
+    the repository: in a pipe 160 columns wide, no GitHub Actions (which would choose its own
+    format), stdout then stderr (its notes on what was not checked come last)."""
+    env = {key: value for key, value in os.environ.items()
+           if key not in {"GITHUB_ACTIONS", "FORCE_COLOR", "NO_COLOR", "HYDROCREEP_DEBUG"}}
+    env["COLUMNS"] = "160"
+    run = subprocess.run([sys.executable, "-m", "hydrocreep", *EXAMPLE.split()[1:]], check=False, cwd=REPO, env=env,
+                         capture_output=True, text=True, timeout=120)
+    assert run.returncode == 1, run.stderr   # the prototype fails the gate: the README says exit code 1
+    return f"$ {EXAMPLE}\n{run.stdout}{run.stderr}"
+
+
+@pytest.mark.parametrize("page", [README, GETTING_STARTED], ids=lambda page: page.name)
+def test_the_first_example_is_what_the_tool_prints(page: Path, printed: str) -> None:
+    assert example_block(page) == printed
+
+
+def test_the_readme_is_short() -> None:
+    assert len(README.read_text(encoding="utf-8").splitlines()) <= 150
+
+
+def test_the_readmes_commands_are_the_ones_ci_runs() -> None:
+    """The set-up commands and the full-suite command of the README are lines of .ci/run (the
+    install line of CI adds the lint extra; the fast tier is a developer's, CI runs everything)."""
+    readme = README.read_text(encoding="utf-8")
+    ci = [line.strip() for line in (REPO / ".ci" / "run").read_text(encoding="utf-8").splitlines()]
+    assert "pip install . && hydrocreep judge configs/prototype.yaml" in readme
+    assert "hydrocreep judge configs/prototype.yaml || status=$?" in ci
+    for command in ("python -m pytest -n 2", "mkdocs build --strict", "ruff check .", "mypy"):
+        assert f"`{command}" in readme, command
+        assert any(line.startswith(command) for line in ci), command
+    assert "python -m pip install '.[docs]'" in ci
+
+
+def test_the_readmes_links_lead_to_files_of_the_repository() -> None:
+    targets = re.findall(r"\]\(([^)#]+)(?:#[^)]*)?\)", README.read_text(encoding="utf-8"))
+    assert targets
+    for target in targets:
+        if not target.startswith(("http://", "https://")):
+            assert (REPO / target).exists(), target
