@@ -69,3 +69,22 @@ def test_the_readmes_links_lead_to_files_of_the_repository() -> None:
     for target in targets:
         if not target.startswith(("http://", "https://")):
             assert (REPO / target).exists(), target
+
+
+@pytest.mark.slow
+def test_now_your_design_runs_as_written(tmp_path: Path) -> None:
+    """The README's walk for a new design: init writes a spec, judge gives a verdict, the sweep
+    of the parameter the advice names runs; each exits 0 or 1, never 2."""
+    import shlex
+
+    block = re.search(r"^```bash\n(hydrocreep init .*?)^```$", README.read_text(encoding="utf-8"),
+                      re.MULTILINE | re.DOTALL)
+    assert block
+    commands = [shlex.split(line.split("  #")[0]) for line in block.group(1).splitlines()]
+    assert [c[1] for c in commands] == ["init", "judge", "sweep"]
+    env = {key: value for key, value in os.environ.items() if key != "GITHUB_ACTIONS"}
+    for command in commands:
+        run = subprocess.run([sys.executable, "-m", "hydrocreep", *command[1:]], check=False, cwd=tmp_path, env=env,
+                             capture_output=True, text=True, timeout=120)
+        assert run.returncode in (0, 1), (command, run.stderr)
+    assert (tmp_path / "my-design.yaml").is_file()
