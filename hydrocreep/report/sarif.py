@@ -1,6 +1,6 @@
 """``judge --format sarif``: SARIF 2.1.0, for code-scanning dashboards.
 
-Rule ids are stable (:data:`hydrocreep.gate.rules.RULE_IDS`), each with its help (the README's
+Rule ids are stable (:data:`hydrocreep.gate.rules.RULE_IDS`), each with its help (the documentation's
 section); a failing point has one result for each rule it breaks, and each result carries a
 partial fingerprint that does not depend on line numbers, so moving a point in its file does not
 make it a new alert. The result of a waived rule carries an accepted in-source suppression with
@@ -42,21 +42,22 @@ def file_uri_reference(path: str) -> str:
     return quote(path, safe=_PATH_SAFE)
 
 
-#: Where the README explains each rule: (section title, its GitHub anchor).
-RULE_HELP: dict[str, tuple[str, str]] = {
-    "creep": ("Verdicts", "verdicts"),
-    "low-margin": ("What to change", "what-to-change"),
-    "low-breakaway-margin": ("Fidelity: the closed form, or the nonlinear start-up",
+#: Where the documentation explains each rule: (its page under docs/, section title, the anchor
+#: mkdocs and GitHub give that title).
+RULE_HELP: dict[str, tuple[str, str, str]] = {
+    "creep": ("judge.md", "Verdicts", "verdicts"),
+    "low-margin": ("judge.md", "What to change", "what-to-change"),
+    "low-breakaway-margin": ("judge.md", "Fidelity: the closed form, or the nonlinear start-up",
                              "fidelity-the-closed-form-or-the-nonlinear-start-up"),
-    "no-breakaway": ("Verdicts", "verdicts"),
-    "cannot-start": ("Verdicts", "verdicts"),
-    "unstable": ("Verdicts", "verdicts"),
-    "invalid-friction": ("Verdicts", "verdicts"),
-    "creep-probability": ("How sure is the verdict: tolerances, oil temperature, creep probability",
+    "no-breakaway": ("judge.md", "Verdicts", "verdicts"),
+    "cannot-start": ("judge.md", "Verdicts", "verdicts"),
+    "unstable": ("judge.md", "Verdicts", "verdicts"),
+    "invalid-friction": ("judge.md", "Verdicts", "verdicts"),
+    "creep-probability": ("tolerances.md", "How sure is the verdict: tolerances, oil temperature, creep probability",
                           "how-sure-is-the-verdict-tolerances-oil-temperature-creep-probability"),
-    "step-down": ("A running machine: the step-down floor", "a-running-machine-the-step-down-floor"),
-    "invalid-spec": ("The spec format (v1)", "the-spec-format-v1"),
-    "unused-waiver": ("Adopting the gate", "adopting-the-gate"),
+    "step-down": ("simulate.md", "A running machine: the step-down floor", "a-running-machine-the-step-down-floor"),
+    "invalid-spec": ("spec.md", "The spec format (v1)", "the-spec-format-v1"),
+    "unused-waiver": ("ci.md", "Adopting the gate", "adopting-the-gate"),
 }
 
 
@@ -75,18 +76,19 @@ def documentation_uri() -> str | None:
 
 
 def _rule(rule: Any, base: str | None) -> dict[str, Any]:
-    title, anchor = RULE_HELP[rule.id]
+    page, title, anchor = RULE_HELP[rule.id]
     entry: dict[str, Any] = {
         "id": rule.id,
         "name": rule.name.title().replace(" ", ""),
         "shortDescription": {"text": rule.name},
         "fullDescription": {"text": rule.description},
-        "help": {"text": f"{rule.description} See the README, section \"{title}\".",
-                 "markdown": f"{rule.description} See the README, section *{title}* (`#{anchor}`)."},
+        "help": {"text": f"{rule.description} See the documentation, docs/{page}, section \"{title}\".",
+                 "markdown": f"{rule.description} See the documentation, `docs/{page}`, section *{title}* "
+                             f"(`#{anchor}`)."},
         "defaultConfiguration": {"level": "warning" if rule.id == "unused-waiver" else "error"},
     }
     if base is not None:
-        entry["helpUri"] = f"{base.split('#')[0]}#{anchor}"
+        entry["helpUri"] = f"{base.split('#')[0].rstrip('/')}/{page.removesuffix('.md')}/#{anchor}"
     return entry
 
 
