@@ -48,14 +48,14 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import NDArray
 
 from hydrocreep.engines.roots import brentq
 from hydrocreep.engines.trace import TraceResult
 from hydrocreep.errors import InputError, LimitError, ModelDomainError
 from hydrocreep.model import dynamics
 from hydrocreep.model.assessment import assess_points
-from hydrocreep.model.design import Fluid, OperatingConditions, Transformer
+from hydrocreep.model.design import Fluid, OperatingConditions, Transformer, scalar
 from hydrocreep.model.modes import CAVITATION_MODES, Cavitation
 
 __all__ = [
@@ -84,10 +84,6 @@ _START_GUARD = 1e-12
 #: error (:class:`~hydrocreep.errors.LimitError`), never a result.
 MAX_PHASES = 1_000_000
 
-
-def _scalar(value: ArrayLike) -> float:
-    """A field of one operating point (a scalar or a one-element array) as a float."""
-    return float(np.asarray(value, dtype=float))
 
 
 @dataclass(frozen=True)
@@ -139,13 +135,13 @@ class SlideSystem:
                                    "finite): a value of the spec is far outside any machine's range")
         t = transformer
         return cls(
-            a=abs(_scalar(point.displacement_A)), b=abs(_scalar(point.displacement_B)),
-            supply_pressure=_scalar(conditions.supply_pressure), load_flow=_scalar(conditions.load_flow),
-            rotor_inertia=_scalar(t.rotor_inertia), compressibility=_scalar(fluid.compressibility),
-            fluid_volume=_scalar(t.fluid_volume), viscosity=_scalar(fluid.viscosity),
-            mechanical_loss=_scalar(t.mechanical_loss), viscous_loss=_scalar(t.viscous_loss),
-            leakage_coefficient=_scalar(t.leakage_coefficient), static_friction_torque=_scalar(t.static_friction_torque),
-            impulse_torque=_scalar(t.static_friction_torque) - _scalar(point.coulomb_torque),
+            a=abs(scalar(point.displacement_A)), b=abs(scalar(point.displacement_B)),
+            supply_pressure=scalar(conditions.supply_pressure), load_flow=scalar(conditions.load_flow),
+            rotor_inertia=scalar(t.rotor_inertia), compressibility=scalar(fluid.compressibility),
+            fluid_volume=scalar(t.fluid_volume), viscosity=scalar(fluid.viscosity),
+            mechanical_loss=scalar(t.mechanical_loss), viscous_loss=scalar(t.viscous_loss),
+            leakage_coefficient=scalar(t.leakage_coefficient), static_friction_torque=scalar(t.static_friction_torque),
+            impulse_torque=scalar(t.static_friction_torque) - scalar(point.coulomb_torque),
         )
 
     @property

@@ -14,7 +14,7 @@ from typing import TYPE_CHECKING, Any, TypeVar
 import numpy as np
 from numpy.typing import ArrayLike
 
-__all__ = ["Fluid", "OperatingConditions", "Transformer", "field_names", "point_of", "rows_of"]
+__all__ = ["Fluid", "OperatingConditions", "Transformer", "field_names", "point_of", "rows_of", "scalar"]
 
 if TYPE_CHECKING:
     from _typeshed import DataclassInstance
@@ -99,6 +99,11 @@ def field_names(cls: type) -> tuple[str, ...]:
     if names is None:
         names = _FIELD_NAMES[cls] = tuple(f.name for f in dataclasses.fields(cls))
     return names
+
+
+def scalar(value: ArrayLike) -> float:
+    """A field of one operating point (a scalar or a one-element array) as a float, SI."""
+    return float(np.asarray(value, dtype=float))
 
 
 def point_of(item: _Item, index: int) -> _Item:

@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from hydrocreep.model.design import Transformer
+from hydrocreep.model.design import Transformer, scalar
 
 __all__ = ["PistonLayout", "PistonLayouts", "piston_displacements", "piston_layout", "piston_layouts"]
 
@@ -65,14 +65,10 @@ class PistonLayouts:
 def piston_layout(transformer: Transformer, swash_angle: float) -> PistonLayout:
     """The piston layout of a design (a :class:`~hydrocreep.model.design.Transformer`, SI scalars)."""
     t = transformer
-    return PistonLayout(int(_scalar(t.piston_count)), math.pi * _scalar(t.piston_diameter) ** 2 / 4,
-                        _scalar(t.pitch_radius) * math.tan(_scalar(t.swash_inclination)),
-                        _scalar(t.wrap_angle_A), _scalar(t.wrap_angle_B), _scalar(t.wrap_angle_T), float(swash_angle))
+    return PistonLayout(int(scalar(t.piston_count)), math.pi * scalar(t.piston_diameter) ** 2 / 4,
+                        scalar(t.pitch_radius) * math.tan(scalar(t.swash_inclination)),
+                        scalar(t.wrap_angle_A), scalar(t.wrap_angle_B), scalar(t.wrap_angle_T), float(swash_angle))
 
-
-def _scalar(value: ArrayLike) -> float:
-    """One SI value of a design's field (a float, or an array of one element)."""
-    return float(np.asarray(value, dtype=float))
 
 
 def piston_layouts(transformer: Any, swash_angle: ArrayLike) -> PistonLayouts:
