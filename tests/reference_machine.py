@@ -9,6 +9,7 @@ import math
 from typing import Any
 
 import numpy as np
+from scipy.integrate import solve_ivp
 
 TWO_PI = 2.0 * math.pi
 
@@ -77,3 +78,67 @@ class Machine:
         return (Transformer(9, 0.020, 0.035, math.radians(15), *(math.radians(120),) * 3, self.J, self.V0, self.T_s,
                             self.C_d, self.C_f, self.C_s, self.T_c),
                 Fluid(self.mu, self.beta), OperatingConditions(self.delta, self.P_A, self.Q_B))
+
+
+def integrated_first_stop(m: Machine, model: str, sampled: bool = False) -> float:
+    """The first stop [s] of the start-up of ``m`` within three natural periods by solve_ivp,
+    inf without one: slides (Eq. 10 + 12) until omega = 0 (the stop) or P_B = 0 falling; then
+    P_B held at 0, the rotor by Eq. 12 at P_B = 0, until the void the load draws,
+    V_c' = Q_B - omega b/2pi, is refilled (``cavity``) or the delivery omega b/2pi reaches Q_B
+    (``clamp``); then a slide from P_B = 0 again. With ``sampled``, each slide's speed is also
+    read from the integrator's dense output at 20,000 instants: the event's sign test looks only at
+    the ends of each step, and a start-up near its creep boundary dips below zero speed for less
+    than a step (the first negative sample's time is returned then). A trough of P_B that only
+    touches 0 (the delivery already at least the demand there, so no void opens) is no cavity: the
+    slide goes on. A phase's events are ignored for its first 1e-9 of the horizon: the boundary it
+    starts on is the one the phase before ended on, not a new event."""
+    a, b = m.displacements
+    wn = math.sqrt((b * b * (1 + m.C_f) + m.C_d * m.C_s * (a + b) * b) / (TWO_PI**2 * m.J * m.beta * m.V0))  # Eq. 15
+    end = 3.0 * TWO_PI / wn
+    t, omega, pressure = 0.0, 0.0, m.start_pressure
+    options: dict[str, Any] = {"method": "DOP853", "rtol": 1e-11, "atol": 1e-12, "dense_output": sampled}
+    for _ in range(1000):   # a start-up of a few periods has a handful of phases: more is a fault here
+        if t >= end:
+            return math.inf
+        begin = t
+        def slide(_: float, y: np.ndarray) -> tuple[float, float]:
+            return m.rates(y[0], y[1], m.Q_B)
+
+        def stop(_: float, y: np.ndarray) -> float:
+            return float(y[0])
+
+        def empty(now: float, y: np.ndarray, since: float = begin) -> float:
+            return 1.0 if now < since + 1e-9 * end else float(y[1])
+
+        for event in (stop, empty):
+            event.terminal, event.direction = True, -1   # type: ignore[attr-defined]
+        run = solve_ivp(slide, (t, end), [omega, pressure], events=[stop, empty], **options)
+        if sampled:
+            instants = np.linspace(t, float(run.t[-1]), 20_001)
+            negative = np.nonzero(run.sol(instants)[0] < 0.0)[0]
+            if negative.size and not run.t_events[0].size:
+                return float(instants[negative[0]])
+        if run.t_events[0].size:
+            return float(run.t_events[0][0])
+        if not run.t_events[1].size:
+            return math.inf
+        t, omega = float(run.t_events[1][0]), float(run.y_events[1][0][0])
+        if m.Q_B - omega * b / TWO_PI <= 0.0:
+            pressure = 0.0
+            continue
+
+        def held(_: float, y: np.ndarray) -> tuple[float, float]:
+            torque = (a * m.P_A * (1 - m.C_f) - m.C_d * m.mu * y[0] * (a + b)) / TWO_PI
+            return torque / m.J, m.Q_B - y[0] * b / TWO_PI
+
+        def refilled(now: float, y: np.ndarray, since: float = t) -> float:
+            if now < since + 1e-9 * end:
+                return 1.0 if model == "cavity" else -1.0
+            return float(y[1]) if model == "cavity" else float(y[0] * b / TWO_PI - m.Q_B)
+
+        refilled.terminal, refilled.direction = True, -1 if model == "cavity" else 1   # type: ignore[attr-defined]
+        run = solve_ivp(held, (t, end), [omega, 0.0], events=[refilled], **options)
+        if not run.t_events[0].size:
+            return math.inf
+        t, omega, pressure = float(run.t_events[0][0]), float(run.y_events[0][0][0]), 0.0
+    raise RuntimeError("the reference integration went through 1,000 phases")

@@ -22,7 +22,6 @@ from typing import Any
 
 import numpy as np
 import pytest
-from scipy.integrate import solve_ivp
 from scipy.optimize import brentq as scipy_brentq
 
 from hydrocreep.engines.exact import SlideSystem, simulate_stick_slip
@@ -38,7 +37,7 @@ from hydrocreep.engines.fidelity import (
 )
 from hydrocreep.model.assessment import Verdict
 from hydrocreep.model.design import Fluid, OperatingConditions, Transformer
-from reference_machine import Machine
+from reference_machine import Machine, integrated_first_stop
 
 DEG = math.pi / 180
 TWO_PI = 2.0 * math.pi
@@ -205,51 +204,6 @@ def test_judgements_of_many_points_are_each_points_alone() -> None:
 
 
 # --- an independent integration of Eq. 10 + 12 with the cavitation models ---------------------
-
-def integrated_first_stop(m: Machine, model: str) -> float:
-    """The first stop [s] of the start-up of ``m`` within three natural periods by solve_ivp,
-    inf without one: slides (Eq. 10 + 12) until omega = 0 (the stop) or P_B = 0 falling; then
-    P_B held at 0, the rotor by Eq. 12 at P_B = 0, until the void the load draws,
-    V_c' = Q_B - omega b/2pi, is refilled (``cavity``) or the delivery omega b/2pi reaches Q_B
-    (``clamp``); then a slide from P_B = 0 again."""
-    a, b = m.displacements
-    wn = math.sqrt((b * b * (1 + m.C_f) + m.C_d * m.C_s * (a + b) * b) / (TWO_PI**2 * m.J * m.beta * m.V0))  # Eq. 15
-    end = 3.0 * TWO_PI / wn
-    t, omega, pressure = 0.0, 0.0, m.start_pressure
-    options: dict[str, Any] = {"method": "DOP853", "rtol": 1e-11, "atol": 1e-12}
-    while t < end:
-        def slide(_: float, y: np.ndarray) -> tuple[float, float]:
-            return m.rates(y[0], y[1], m.Q_B)
-
-        def stop(_: float, y: np.ndarray) -> float:
-            return float(y[0])
-
-        def empty(_: float, y: np.ndarray) -> float:
-            return float(y[1])
-
-        for event in (stop, empty):
-            event.terminal, event.direction = True, -1   # type: ignore[attr-defined]
-        run = solve_ivp(slide, (t, end), [omega, pressure], events=[stop, empty], **options)
-        if run.t_events[0].size:
-            return float(run.t_events[0][0])
-        if not run.t_events[1].size:
-            return math.inf
-        t, omega = float(run.t_events[1][0]), float(run.y_events[1][0][0])
-
-        def held(_: float, y: np.ndarray) -> tuple[float, float]:
-            torque = (a * m.P_A * (1 - m.C_f) - m.C_d * m.mu * y[0] * (a + b)) / TWO_PI
-            return torque / m.J, m.Q_B - y[0] * b / TWO_PI
-
-        def refilled(_: float, y: np.ndarray) -> float:
-            return float(y[1]) if model == "cavity" else float(y[0] * b / TWO_PI - m.Q_B)
-
-        refilled.terminal, refilled.direction = True, -1 if model == "cavity" else 1   # type: ignore[attr-defined]
-        run = solve_ivp(held, (t, end), [omega, 0.0], events=[refilled], **options)
-        if not run.t_events[0].size:
-            return math.inf
-        t, omega, pressure = float(run.t_events[0][0]), float(run.y_events[0][0][0]), 0.0
-    return math.inf
-
 
 POINTS = [Machine(), Machine(Q_B=40 / 60000), Machine(Q_B=10 / 60000), Machine(impulse_factor=0.6),
           Machine(J=0.004), Machine(Q_B=30 / 60000, impulse_factor=1.2)]

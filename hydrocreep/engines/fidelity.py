@@ -36,7 +36,7 @@ from typing import Any
 import numpy as np
 
 from hydrocreep.model import dynamics
-from hydrocreep.model.assessment import Verdict
+from hydrocreep.model.assessment import Verdict, assess_points
 from hydrocreep.model.design import Fluid, OperatingConditions, Transformer, point_of, rows_of
 from hydrocreep.model.modes import FIDELITIES, Cavitation, Fidelity, LoadModel
 
@@ -102,7 +102,7 @@ class EngineJudgement:
     breakaway_margin: float = math.nan
 
 
-def _horizon(natural_frequency: Any) -> Any:
+def start_up_horizon(natural_frequency: Any) -> Any:
     """The simulated time [s] of a check: :data:`HORIZON_PERIODS` natural periods (a float or an array)."""
     return HORIZON_PERIODS * 2.0 * math.pi / natural_frequency
 
@@ -170,25 +170,10 @@ def engine_margins(stops: Callable[[np.ndarray, np.ndarray], np.ndarray], limits
     """:func:`engine_margin` of many points at once: ``stops(points, factors)`` says for each
     point (an index array) whether its start-up with the impulse scaled by its factor stops; each
     round asks it once for every point whose search goes on, so each point's search is the one
-    it would run alone."""
-    found: list[tuple[float, str]] = [(math.nan, "")] * len(limits)
-    searches = {k: margin_search(limit, rtol, gate) for k, (limit, gate) in enumerate(zip(limits, gates))}
-    pending: dict[int, float] = {}
-    for k, search in searches.items():
-        try:
-            pending[k] = next(search)
-        except StopIteration as finished:
-            found[k] = finished.value
-    while pending:
-        points = np.fromiter(pending, dtype=np.intp, count=len(pending))
-        outcomes = stops(points, np.array([pending[int(k)] for k in points], dtype=float))
-        for k, outcome in zip(points.tolist(), outcomes.tolist()):
-            try:
-                pending[k] = searches[k].send(bool(outcome))
-            except StopIteration as finished:
-                found[k] = finished.value
-                del pending[k]
-    return found
+    it would run alone (:func:`hydrocreep.engines.searches.advance_together`)."""
+    from hydrocreep.engines.searches import advance_together
+
+    return advance_together([margin_search(limit, rtol, gate) for limit, gate in zip(limits, gates)], stops)
 
 
 def breakaway_limit(system: Any) -> float:
@@ -225,7 +210,7 @@ def _start_up_judgements(systems: Any, codes: np.ndarray, with_margin: bool,
     bisected on its own (:func:`engine_margins`)."""
     from hydrocreep.engines.exact_batch import start_up_stops
 
-    horizon = _horizon(systems.natural_frequency)
+    horizon = start_up_horizon(systems.natural_frequency)
 
     def stops(points: np.ndarray, factors: np.ndarray) -> np.ndarray:
         scaled = systems.take(points, impulse_torque=factors * systems.impulse_torque[points])
@@ -269,7 +254,7 @@ def nonlinear_passes_all(transformer: Transformer, fluid: Fluid, conditions: Ope
     if rows.size:
         scaled = systems.take(rows, impulse_torque=factor[rows] * systems.impulse_torque[rows])
         codes = cavitation_codes(cavitation, count)[rows]
-        passed[rows] = ~start_up_stops(scaled, _horizon(scaled.natural_frequency), codes)
+        passed[rows] = ~start_up_stops(scaled, start_up_horizon(scaled.natural_frequency), codes)
     return passed
 
 
@@ -302,11 +287,34 @@ def nonlinear_judgements(
                      if verdict in STARTING and wn[k] > 0 and math.isfinite(wn[k])], dtype=np.intp)
     if rows.size == 0:
         return out
-    codes = cavitation_codes(cavitation, count)[rows]
+    codes = cavitation_codes(cavitation, count)
+    exact, margins = _closed_form_margins(transformer, fluid, conditions, codes)
+    limits = systems.breakaway_limit
+    for k in rows[exact[rows]].tolist():
+        margin = float(margins[k])
+        out[k] = EngineJudgement(Verdict.STABLE if margin >= 1.0 else Verdict.CREEPS, margin, "creep",
+                                 breakaway_margin=float(limits[k]))
+    rows = rows[~exact[rows]]
     chosen = [None if gates is None else gates[k] for k in rows.tolist()]
-    for k, judged in zip(rows.tolist(), _start_up_judgements(systems.take(rows), codes, with_margin, chosen)):
+    for k, judged in zip(rows.tolist(), _start_up_judgements(systems.take(rows), codes[rows], with_margin, chosen)):
         out[k] = judged
     return out
+
+
+def _closed_form_margins(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
+                         codes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Which points' start-ups stay inside the linear model up to their creep boundary
+    (:func:`hydrocreep.model.linear_range.closed_form_is_exact`), and every point's Z/Z0: there
+    the engine's margin is the closed form's, exactly, with no simulation (docs/derivations.md
+    section 20)."""
+    from hydrocreep.engines.exact_batch import cavitation_codes
+    from hydrocreep.model.linear_range import closed_form_is_exact
+
+    with np.errstate(all="ignore"):
+        assessment = assess_points(transformer, fluid, conditions)
+    ignored = codes == cavitation_codes(Cavitation.IGNORE, 1)[0]
+    exact = np.broadcast_to(closed_form_is_exact(transformer, fluid, conditions, assessment, ignored), codes.shape)
+    return exact, np.broadcast_to(np.asarray(assessment.margin, dtype=float), codes.shape)
 
 
 def _throttle(coefficient: float | None) -> Any:
@@ -326,7 +334,7 @@ def throttle_judgement(transformer: Transformer, fluid: Fluid, conditions: Opera
     system = SlideSystem.from_design(transformer, fluid, conditions)
     if not system.breaks_away:
         return EngineJudgement(Verdict.NO_BREAKAWAY)
-    horizon = _horizon(system.natural_frequency)
+    horizon = start_up_horizon(system.natural_frequency)
     load = _throttle(coefficient)
 
     def stops(factor: float) -> bool:
@@ -375,7 +383,7 @@ def piston_start(transformer: Transformer, fluid: Fluid, conditions: OperatingCo
     from hydrocreep.engines.numerical import PistonPorts, piston_breakaway_pressure, piston_layout, simulate_numerically
 
     system = _scaled(SlideSystem.from_design(transformer, fluid, conditions), scale)
-    horizon = _horizon(system.natural_frequency)
+    horizon = start_up_horizon(system.natural_frequency)
     layout = piston_layout(transformer, float(np.asarray(conditions.swash_angle)))
     if piston_breakaway_pressure(system, PistonPorts(layout), float(start_angle)) is None:
         return False, math.inf

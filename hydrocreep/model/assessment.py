@@ -32,7 +32,7 @@ from numpy.typing import ArrayLike, NDArray
 from hydrocreep.model import creep, dynamics, geometry
 from hydrocreep.model.design import Fluid, OperatingConditions, Transformer, field_names
 
-__all__ = ["QUANTITY_UNITS", "CreepAssessment", "Verdict", "assess_points"]
+__all__ = ["QUANTITY_UNITS", "CreepAssessment", "Verdict", "assess_points", "startup_min_load_pressure"]
 
 FloatArray = NDArray[np.float64]
 
@@ -170,7 +170,7 @@ def _expanded(values: FloatArray, shape: tuple[int, ...]) -> FloatArray:
     return values if values.shape == shape else np.array(np.broadcast_to(values, shape))
 
 
-def _startup_min_load_pressure(
+def startup_min_load_pressure(
     a: FloatArray, b: FloatArray, P_A: FloatArray, Q_B: ArrayLike, J: FloatArray, beta: ArrayLike, V0: ArrayLike,
     mu: ArrayLike, C_f: ArrayLike, C_d: ArrayLike, C_s: ArrayLike, impulse: FloatArray, omega_n: FloatArray, zeta: FloatArray,
     P_B_steady: FloatArray,
@@ -328,7 +328,7 @@ def _assess(transformer: Transformer, fluid: Fluid, conditions: OperatingConditi
             trough = only_meaningful(creep.trough_speed_ratio(Z, zeta))
             omega_L = only_meaningful(creep.lowest_stable_speed(Z0, T_s, T_c, J, omega_n))
             Q_BL = only_meaningful(creep.lowest_stable_flow(omega_L, a, b, P_A, f.viscosity, **losses))
-            P_B_min = only_meaningful(_startup_min_load_pressure(
+            P_B_min = only_meaningful(startup_min_load_pressure(
                 a, b, P_A, c.load_flow, J, f.compressibility, t.fluid_volume, f.viscosity, t.mechanical_loss,
                 t.viscous_loss, t.leakage_coefficient, T_s - T_c, omega_n, zeta, P_B_steady))
     code[creeps] = _CODE[Verdict.CREEPS]

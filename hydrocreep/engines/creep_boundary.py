@@ -1,0 +1,141 @@
+"""The lowest stable flow and speed on the exact engine (docs/derivations.md section 19).
+
+The closed form's lowest stable speed (Eq. 35) is the steady speed at which the linear
+start-up just reaches zero speed, and its lowest stable flow (Eq. 36, corrected) the load
+flow that gives it. Where the start-up leaves the linear model's range (the load pressure
+falls to 0 and the oil cavitates), the same definition is carried over to the exact
+stick-slip engine: the lowest stable flow is the least load flow at which the start-up from
+breakaway, with the point's own impulse T_s - T_c, does not stop. It is located by bisection
+on the load flow, from a bracket grown around the closed form's value, taking the stop to be
+monotone in the flow (a larger demand runs the rotor faster, further from a stop; checked in
+``tests/test_creep_boundary.py`` against an independent integration).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from hydrocreep.engines.searches import Search, advance_together
+from hydrocreep.model.design import Fluid, OperatingConditions, Transformer
+from hydrocreep.model.modes import Cavitation
+
+__all__ = ["FLOW_RTOL", "CreepBoundary", "flow_search", "lowest_stable_flows"]
+
+#: The relative width [-] to which the lowest stable flow is located: the flow reported is
+#: known stable and lies above the boundary by less than this fraction of it.
+FLOW_RTOL = 1e-5
+#: The first relative step [-] away from the first flow tried, doubled each step until the
+#: boundary is bracketed (the closed form's flow is within a few per cent where the cavity
+#: is small, so most brackets take one or two steps).
+_FIRST_STEP = 0.05
+#: Doublings of the step before the search gives up: a start-up that still stops at 2**40
+#: times the first flow tried has no stable flow the model can be trusted at.
+_MAX_STEPS = 40
+
+
+@dataclass(frozen=True)
+class CreepBoundary:
+    """Each point's lowest stable flow [m^3/s] and the steady speed there [rad/s] on the exact
+    engine; 0 flow where even zero demand starts without a stop (any flow is stable), NaN where
+    no stable flow was found or the point has no start-up to search."""
+
+    flow: np.ndarray
+    speed: np.ndarray
+
+
+def flow_search(guess: float, scale: float, rtol: float = FLOW_RTOL) -> Search[float]:
+    """One point's search (:mod:`hydrocreep.engines.searches`): yields load flows [m^3/s] to
+    try, is sent whether the start-up at that flow stops, and returns the least flow known not
+    to stop. ``guess`` is tried first (the closed form's Q_BL, where positive), else ``scale``
+    (the point's own flow); the bracket then grows by :data:`_FIRST_STEP`, doubled each step, and
+    is bisected to ``rtol``. Returns 0 where zero flow does not stop and NaN where no flow up to
+    2**40 steps does not stop."""
+    bracket = [-math.inf, math.inf]   # the largest flow known to stop, the least known not to
+
+    def probe(flow: float) -> Search[None]:
+        if bracket[0] < flow < bracket[1]:
+            bracket[0 if (yield flow) else 1] = flow
+
+    first = guess if guess > 0.0 else scale
+    if not (first > 0.0 and math.isfinite(first)):
+        return math.nan
+    yield from probe(first)
+    step = _FIRST_STEP
+    for _ in range(_MAX_STEPS):
+        if bracket[1] == math.inf:
+            yield from probe(bracket[0] * (1.0 + step))
+        elif bracket[0] == -math.inf:
+            lower = bracket[1] / (1.0 + step)
+            yield from probe(lower if lower > rtol * bracket[1] else 0.0)
+            if bracket[1] == 0.0:
+                return 0.0
+        else:
+            break
+        step *= 2.0
+    else:
+        return math.nan
+    while bracket[1] - bracket[0] > rtol * bracket[1]:
+        yield from probe(0.5 * (bracket[0] + bracket[1]))
+    return bracket[1]
+
+
+def lowest_stable_flows(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
+                        cavitation: Sequence[Cavitation], rows: np.ndarray, guesses: np.ndarray) -> CreepBoundary:
+    """The exact engine's lowest stable flow and speed of the points ``rows`` (fields arrays over
+    all points, or scalars; ``cavitation`` each point's model, ``guesses`` each point's closed-form
+    Q_BL [m^3/s]); every search advances in one batched start-up a round. The other points get NaN."""
+    from hydrocreep.engines.exact_batch import SlideSystems, cavitation_codes, start_up_stops
+    from hydrocreep.engines.fidelity import start_up_horizon
+
+    count = len(cavitation)
+    flow, speed = np.full(count, math.nan), np.full(count, math.nan)
+    if rows.size == 0:
+        return CreepBoundary(flow, speed)
+    with np.errstate(all="ignore"):   # the points not in rows need not be finite
+        systems = SlideSystems.from_design(transformer, fluid, conditions, count).take(rows)
+    codes = cavitation_codes(list(cavitation), count)[rows]
+    horizon = start_up_horizon(systems.natural_frequency)
+
+    def stops(points: np.ndarray, flows: np.ndarray) -> np.ndarray:
+        trial = systems.take(searched[points], load_flow=flows)
+        return start_up_stops(trial, horizon[searched[points]], codes[searched[points]])
+
+    exact = _closed_form_exact_at(transformer, fluid, conditions, rows, guesses, codes)
+    searched = np.nonzero(~exact)[0]
+    searches = [flow_search(float(guesses[rows[k]]), float(systems.load_flow[k])) for k in searched.tolist()]
+    found = np.array(guesses[rows], dtype=float)   # Q_BL where the closed form is exact
+    found[searched] = advance_together(searches, stops)
+    flow[rows] = found
+    with np.errstate(all="ignore"):
+        speed[rows] = np.where(np.isfinite(found), systems.take(np.arange(rows.size), load_flow=np.nan_to_num(found)).steady_speed,
+                               math.nan)
+    return CreepBoundary(flow, speed)
+
+
+def _closed_form_exact_at(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
+                          rows: np.ndarray, guesses: np.ndarray, codes: np.ndarray) -> np.ndarray:
+    """For each point of ``rows`` (``codes`` their cavitation models), whether its start-up at the closed form's own lowest stable
+    flow (Q_BL > 0) stays inside the linear model (:func:`hydrocreep.model.linear_range.closed_form_is_exact`
+    at that flow, where Z/Z0 = 1): there the engine's boundary is Q_BL, exactly (section 20)."""
+    import dataclasses
+
+    from hydrocreep.engines.exact_batch import cavitation_codes
+    from hydrocreep.model.assessment import assess_points
+    from hydrocreep.model.design import rows_of
+    from hydrocreep.model.linear_range import closed_form_is_exact
+
+    guess = guesses[rows]
+    positive: np.ndarray = np.isfinite(guess) & (guess > 0.0)
+    if not positive.any():
+        return positive
+    t, f = rows_of(transformer, rows), rows_of(fluid, rows)
+    c = dataclasses.replace(rows_of(conditions, rows), load_flow=np.where(positive, guess, 1.0))
+    with np.errstate(all="ignore"):
+        at_boundary = assess_points(t, f, c)
+        exact = closed_form_is_exact(t, f, c, at_boundary, codes == cavitation_codes(Cavitation.IGNORE, 1)[0])
+    found: np.ndarray = positive & exact
+    return found
