@@ -67,7 +67,9 @@ def test_judge_json_carries_the_advice_contract() -> None:
     points = {p["point"]: p for p in json.loads(result.stdout)["points"]}
     advice = points["low-flow"]["advice"]
     assert "advice" not in points["rated"]  # it passes: advice only with --advise
-    assert set(advice[0]) == {"parameter", "kind", "value", "unit", "relative_change", "reaches_gate", "best_margin"}
+    # at the default (nonlinear) fidelity a suggestion that reaches the gate is the engine's, confirmed
+    assert set(advice[0]) == {"parameter", "kind", "value", "unit", "relative_change", "reaches_gate", "best_margin",
+                              "confirmed"}
     assert {a["kind"] for a in advice} <= {"design", "operation"}
     flow = next(a for a in advice if a["parameter"] == "load_flow")
     assert flow["unit"] == "m^3/s" and flow["reaches_gate"] and flow["relative_change"] > 0
@@ -76,7 +78,7 @@ def test_judge_json_carries_the_advice_contract() -> None:
 
 
 def test_ci_messages_carry_the_two_smallest_changes() -> None:
-    result = runner.invoke(app, ["judge", str(CONFIGS / "prototype.yaml"), "-f", "sarif"])
+    result = runner.invoke(app, ["judge", str(CONFIGS / "prototype.yaml"), "-f", "sarif", "--fidelity", "linear"])
     message = json.loads(result.stdout)["runs"][0]["results"][0]["message"]["text"]
     assert "to pass: lower transformer.static_friction_torque to 23.4 N*m" in message
     assert message.count(" to ") >= 2

@@ -187,7 +187,8 @@ def _F(Z: float, zeta: float) -> float:
 def test_the_linear_margin_is_k_star_of_the_closed_form() -> None:
     """Z is proportional to 1/(T_s - T_c) (Eq. 25) and Z0 does not depend on it: scaling the
     impulse by k turns Z into Z/k; the k where the trough F(Z/k, zeta) reaches 0 is Z/Z0."""
-    document = json.loads(runner.invoke(app, ["judge", str(CONFIGS / "prototype.yaml"), "-f", "json"]).stdout)
+    document = json.loads(runner.invoke(app, ["judge", str(CONFIGS / "prototype.yaml"), "-f", "json",
+                                              "--fidelity", "linear"]).stdout)
     for point in document["points"]:
         Z, zeta = point["creep_index"], point["damping_ratio"]
         low, high = 1e-3, 1e3      # F(Z/low) > 0 (no creep), F(Z/high) < 0

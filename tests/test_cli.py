@@ -71,7 +71,9 @@ def test_json_document_has_the_keys_in_si() -> None:
     assert low["load_flow"] == pytest.approx(26 / 60000, rel=1e-15)  # SI: m^3/s
     assert low["margin"] < 1
     overdamped = by_name[("Flywheel, overdamped variant", "test-26")]
-    assert overdamped["margin"] is None and overdamped["verdict"] == "stable" and overdamped["passed"] is True
+    # no creep at any impulse in the closed form (zeta > 1); the engine's margin is the breakaway limit
+    assert overdamped["margins"]["linear"] is None and overdamped["margin_limited_by"] == "breakaway"
+    assert overdamped["verdict"] == "stable" and overdamped["passed"] is True
     assert overdamped["startability"]["fraction_no_breakaway"] == 0   # at 45 deg it starts at every angle
     prototype_rated = by_name[("BIT swash-plate-rotating prototype", "rated")]
     assert prototype_rated["verdict"] == "stable" and prototype_rated["passed"] is False
@@ -91,7 +93,7 @@ def test_min_margin_overrides_the_spec_gate() -> None:
     high = next(p for p in document["points"] if p["point"] == "high-flow")
     assert not high["passed"] and high["min_margin"] == 1.2
     text = runner.invoke(app, ["judge", spec, "--min-margin", "1.2"], env={"COLUMNS": "200"}).stdout
-    assert "gate: stable with margin >= 1.2 (linear); below it: high-flow (margin)" in text
+    assert "gate: stable with margin >= 1.2 (nonlinear); below it: high-flow (margin)" in text
 
 
 def test_invalid_file_is_reported_last_and_the_others_are_still_judged(tmp_path: Path) -> None:

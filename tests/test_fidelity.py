@@ -76,9 +76,12 @@ def test_agreement_and_disagreement_are_both_reported(tmp_path) -> None:
     assert json.loads(sarif.stdout)["runs"][0]["results"]
 
 
-def test_the_linear_fidelity_is_the_default_and_a_bad_one_is_refused() -> None:
+def test_the_nonlinear_fidelity_is_the_default_and_a_bad_one_is_refused() -> None:
     point = json.loads(runner.invoke(app, ["judge", str(CONFIGS / "prototype.yaml"), "-f", "json"]).stdout)["points"][0]
-    assert point["fidelity"] == "linear" and point["verdicts"] == {"linear": "creeps"}
+    assert point["fidelity"] == "nonlinear" and point["verdicts"] == {"linear": "creeps", "nonlinear": "creeps"}
+    linear = json.loads(runner.invoke(app, ["judge", str(CONFIGS / "prototype.yaml"), "-f", "json", "--fidelity",
+                                            "linear"]).stdout)["points"][0]
+    assert linear["fidelity"] == "linear" and linear["verdicts"] == {"linear": "creeps"}
     # piston fidelity only: the shooting (0.02 s a point) needs scipy.optimize, 0.25 s to import, which a
     # linear judge never loads (tests/test_imports.py)
     assert "speed_ripple" not in point

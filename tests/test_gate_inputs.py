@@ -171,7 +171,7 @@ def test_a_config_that_lowers_a_specs_gate_says_so(repository: Path) -> None:
     (repository / "pyproject.toml").write_text("[tool.hydrocreep]\nmin-margin = 0.5\n")
     result = invoke("designs")
     assert result.exit_code == 0, result.output
-    assert "gate: stable with margin >= 0.5 (linear; spec asks 1.5, config sets 0.5)" in result.stdout
+    assert "gate: stable with margin >= 0.5 (nonlinear; spec asks 1.5, config sets 0.5)" in result.stdout
     rated = point(json.loads(invoke("designs", "-f", "json").stdout), "rated")
     assert rated["min_margin"] == 0.5 and rated["spec_min_margin"] == 1.5
     # the command line's gate is the user's own choice, and a config that raises the gate lowers nothing
@@ -224,7 +224,7 @@ def _low_flow(margin: object):
     (lambda d: d.update(schema_version=99), "schema_version 99, which this version of hydrocreep does not read"),
     (lambda d: d.update(schema_version=True), "schema_version True"),
     (lambda d: d["points"][0].update(fidelity="exact"), "points[0] lacks a valid 'fidelity'"),
-    (lambda d: d["points"][3].update(fidelity="nonlinear"), "its points are of different fidelities"),
+    (lambda d: d["points"][3].update(fidelity="linear"), "its points are of different fidelities"),
 ])
 def test_a_baseline_that_is_not_what_it_claims_is_refused(baselined: Path, edit, message: str) -> None:
     _edited(baselined, edit)  # json.dumps writes NaN and Infinity, as a hand edit would
@@ -329,9 +329,9 @@ def test_a_nonlinear_baseline_compares_nonlinear_margins(baselined: Path) -> Non
 
 
 def test_a_baseline_of_another_fidelity_is_refused(baselined: Path) -> None:
-    result = invoke("d", "--fidelity", "nonlinear", "--baseline", "old.json")
+    result = invoke("d", "--fidelity", "linear", "--baseline", "old.json")
     assert result.exit_code == 2, result.output
-    assert ("its margins are of the linear fidelity and this run judges at nonlinear; margins of two fidelities do "
+    assert ("its margins are of the nonlinear fidelity and this run judges at linear; margins of two fidelities do "
             "not compare") in result.stderr
 
 
@@ -367,7 +367,7 @@ def test_a_report_against_a_baseline_is_valid_against_the_shipped_schema(baselin
     Path("d/other.yaml").unlink()  # its points not judged
     document = json.loads(invoke("d/proto.yaml", "--baseline", "old.json", "-f", "json").stdout)
     validator.validate(document)
-    assert document["baseline"]["fidelity"] == "linear" and len(document["baseline"]["not_judged"]) == 2
+    assert document["baseline"]["fidelity"] == "nonlinear" and len(document["baseline"]["not_judged"]) == 2
     # the new keys are checked, not merely allowed
     document["points"][0]["baseline_state"] = "fixed"
     with pytest.raises(jsonschema.ValidationError):

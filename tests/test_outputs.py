@@ -142,7 +142,7 @@ def _csv(text: str) -> list[dict[str, str]]:
 
 
 def test_judge_csv_is_one_row_per_point_with_units_in_the_headers() -> None:
-    result = runner.invoke(app, ["judge", str(CONFIGS), "--format", "csv"])
+    result = runner.invoke(app, ["judge", str(CONFIGS), "--format", "csv", "--fidelity", "linear"])
     assert result.exit_code == 1
     rows = _csv(result.stdout)
     assert len(rows) == 11   # the shipped configs' points (README: 4 designs, 11 points)
@@ -193,7 +193,8 @@ def test_a_machine_stream_is_alone_on_stdout(name: str, arguments: list[str], ki
     pandas = pytest.importorskip("pandas")
     frame = pandas.read_csv(io.StringIO(result.stdout))
     assert len(frame) == len(rows) - 1
-    numeric = frame.select_dtypes("number").columns
+    # a column with no value in it (a reason no point has) reads as numbers too: it holds none
+    numeric = [c for c in frame.select_dtypes("number").columns if frame[c].notna().any()]
     assert len(numeric) >= 2 and [c for c in numeric if "[" not in c and c != "line"] == []  # every number has a unit
 
 

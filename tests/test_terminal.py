@@ -122,7 +122,7 @@ def test_every_line_of_every_command_fits_and_no_number_is_split(width: int, wid
 
 
 def test_the_advice_keeps_each_value_with_its_unit_at_80_columns() -> None:
-    result = runner.invoke(app, ["judge", PROTOTYPE], env={"COLUMNS": "80"})
+    result = runner.invoke(app, ["judge", PROTOTYPE, "--fidelity", "linear"], env={"COLUMNS": "80"})
     text = result.stdout
     for whole in ("0.0162 kg*m^2", "(+62 %)", "23.4 N*m", "0.6172 L"):
         assert whole in text, whole

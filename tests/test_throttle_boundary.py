@@ -90,7 +90,7 @@ def judged(tmp_path: Path, *coefficients: float, head: str = HEAD, point: str = 
     for k, coefficient in enumerate(coefficients):
         (tmp_path / f"t{k}.yaml").write_text(head + f"load: {{type: throttle, coefficient: {coefficient!r} m^3/s/Pa^0.5}}\n"
                                              + point)
-    result = runner.invoke(app, ["judge", str(tmp_path), "-f", "json"])
+    result = runner.invoke(app, ["judge", str(tmp_path), "-f", "json", "--fidelity", "linear"])
     document = json.loads(result.stdout)
     jsonschema.Draft202012Validator(_schema()).validate(document)
     by_file = {Path(p["file"]).name: p for p in document["points"]}

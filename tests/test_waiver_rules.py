@@ -90,7 +90,7 @@ def test_the_schema_declares_the_rules_list(two_rules: Path) -> None:
 
 
 def test_sarif_and_gitlab_give_one_result_per_broken_rule(two_rules: Path) -> None:
-    sarif = validate_sarif(invoke(str(two_rules), "-f", "sarif").stdout)
+    sarif = validate_sarif(invoke(str(two_rules), "-f", "sarif", "--fidelity", "linear").stdout)
     results = [(r["ruleId"], r["message"]["text"].split(":")[0]) for r in sarif["runs"][0]["results"]]
     name = "BIT swash-plate-rotating prototype"
     assert results == [("creep", f"{name} / low-flow"), ("step-down", f"{name} / low-flow"),

@@ -55,10 +55,11 @@ def critical_line(
     design = None
     if spec is not None:
         from hydrocreep.gate.judge import judge_loaded
+        from hydrocreep.model.modes import Fidelity
 
         loaded = _load(spec)
         _check_outputs(loaded.files, plot=plot, output=output)
-        design = judge_loaded(loaded)
+        design = judge_loaded(loaded, fidelity=Fidelity.LINEAR)   # the marks are the paper's (Z, zeta)
     else:
         _check_outputs(set(), plot=plot, output=output)
     line = critical_line_table(zeta_min, zeta_max, points, log=not linear)

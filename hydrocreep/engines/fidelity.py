@@ -195,12 +195,14 @@ def nonlinear_judgement(transformer: Transformer, fluid: Fluid, conditions: Oper
                         gate: float | None = None) -> EngineJudgement:
     """Verdict and margin of one point (scalar inputs) on the exact stick-slip engine (``gate``:
     the ``min_margin`` the margin is compared with, :func:`engine_margin`); without
-    ``with_margin`` the verdict alone (one simulation instead of the bisection's ~15)."""
+    ``with_margin`` the verdict alone (one simulation instead of the bisection's ~15). The one
+    point of :func:`nonlinear_judgements`, so that a point's judgement is the same alone."""
     from hydrocreep.engines.exact import SlideSystem
-    from hydrocreep.engines.exact_batch import SlideSystems, cavitation_codes
 
-    systems = SlideSystems.of([SlideSystem.from_design(transformer, fluid, conditions)])
-    return _start_up_judgements(systems, cavitation_codes(cavitation, 1), with_margin, [gate])[0]
+    SlideSystem.from_design(transformer, fluid, conditions)   # the checks of one point's inputs
+    linear = [assess_points(transformer, fluid, conditions).verdict()]
+    return nonlinear_judgements(transformer, fluid, conditions, linear, [cavitation], with_margin,
+                                None if gate is None else [gate])[0]
 
 
 def _start_up_judgements(systems: Any, codes: np.ndarray, with_margin: bool,

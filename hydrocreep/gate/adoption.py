@@ -29,7 +29,7 @@ from hydrocreep.gate.judge import DesignJudgement, JudgeReport
 from hydrocreep.gate.project_config import ProjectConfig, project_config, project_root
 from hydrocreep.gate.rules import failure_rule_ids
 from hydrocreep.gate.waivers import UnusedWaiver, Waiver, match_waivers
-from hydrocreep.model.modes import Fidelity, mode
+from hydrocreep.model.modes import DEFAULT_FIDELITY, Fidelity, mode
 
 __all__ = ["Adoption", "JudgeOptions", "adopt", "judge_options", "with_dependents"]
 
@@ -179,7 +179,7 @@ def judge_options(paths: Sequence[str], config_file: str | None, no_config: bool
 
     chosen_baseline = pick(baseline, "baseline")
     extends = pick(extends_root, "extends_root")
-    chosen_fidelity = mode(Fidelity, pick(fidelity, "fidelity", Fidelity.LINEAR), "fidelity")
+    chosen_fidelity = mode(Fidelity, pick(fidelity, "fidelity", DEFAULT_FIDELITY), "fidelity")
     top = project_root(paths, config)
     return JudgeOptions(
         min_margin=pick(min_margin, "min_margin"),

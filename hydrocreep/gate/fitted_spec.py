@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from hydrocreep.gate.judge import judge_specs, point_problems
 from hydrocreep.model.assessment import Verdict
+from hydrocreep.model.modes import Fidelity
 from hydrocreep.specfile.loader import parse_spec
 from hydrocreep.specfile.problems import SpecError
 
@@ -18,7 +19,8 @@ def fitted_spec_problems(text: str, file: str, extends_root: str | None = None) 
         loaded = parse_spec(text, file, extends_root)
     except SpecError as error:
         return [str(problem) for problem in error.problems]
-    design = judge_specs([loaded], advise=None, probability=False)[0]
+    # whether each point starts is the closed form's question (Eq. 14), at any fidelity
+    design = judge_specs([loaded], advise=None, fidelity=Fidelity.LINEAR, probability=False)[0]
     found = [str(problem) for problem in point_problems(design)]
     for index, point in enumerate(loaded.spec.operating_points):
         verdict = design.verdict_of(index)

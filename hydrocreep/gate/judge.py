@@ -28,8 +28,8 @@ from hydrocreep.engines.fidelity import (
 from hydrocreep.errors import HydrocreepError, InputError, LimitError
 from hydrocreep.gate.rules import margins_passed, verdict_passed
 from hydrocreep.model.assessment import CreepAssessment, Verdict, assess_points
-from hydrocreep.model.design import Fluid, OperatingConditions, Transformer, point_of, rows_of
-from hydrocreep.model.modes import Fidelity, mode
+from hydrocreep.model.design import Fluid, OperatingConditions, Transformer, point_of, rows_of, scalar, stack_points
+from hydrocreep.model.modes import DEFAULT_FIDELITY, Fidelity, mode
 from hydrocreep.model.startability import Startability
 from hydrocreep.specfile.loader import STDIN, LoadedSpec, PartialSpec, load_spec
 from hydrocreep.specfile.models import DesignSpec
@@ -70,7 +70,7 @@ class DesignJudgement:
     #: points that fail it, or for all with ``advise``
     advice: dict[int, list[Any]] = field(default_factory=dict)
     #: the fidelity the gate used, and each computed fidelity's verdict per point
-    fidelity: Fidelity = Fidelity.LINEAR
+    fidelity: Fidelity = DEFAULT_FIDELITY
     verdicts: dict[Fidelity, list[Verdict]] = field(default_factory=dict)
     #: with the piston fidelity, each point's worst breakaway angle [rad] (NaN elsewhere)
     worst_angles: list[float] = field(default_factory=list)
@@ -113,6 +113,12 @@ class DesignJudgement:
     #: with a throttle load, each point's throttle on its creep boundary, where the lowest stable
     #: flow and speed come from (:class:`hydrocreep.model.throttle_boundary.ThrottleBoundary`)
     throttle_boundary: Any = None
+    #: each computed model's lowest stable flow [m^3/s] and speed [rad/s] per point: the closed
+    #: form's (Eq. 35-36; a throttle's re-linearised boundary) as ``linear``, and above linear
+    #: fidelity the exact engine's (:mod:`hydrocreep.engines.creep_boundary`, the averaged pistons
+    #: at piston fidelity too) as ``nonlinear``; ``assessment`` holds the best of them
+    lowest_stable_flows: dict[Fidelity, np.ndarray] = field(default_factory=dict)
+    lowest_stable_speeds: dict[Fidelity, np.ndarray] = field(default_factory=dict)
 
     def step_down_passed(self, index: int) -> bool:
         """Whether point ``index`` survives the gate's step down (True without one)."""
@@ -234,11 +240,14 @@ class JudgeReport:
         return EXIT_FAILED if self.blocking_count else EXIT_PASSED
 
     def cavitating_points(self) -> list[tuple[DesignJudgement, int, float]]:
-        """Points whose closed-form start-up drives the load pressure below zero (cavitation),
-        where the linear model of Eq. 10 is outside its range: (design, point index, lowest
-        load pressure [Pa])."""
+        """Points gated at linear fidelity whose closed-form start-up drives the load pressure below
+        zero (cavitation), where the linear model of Eq. 10 is outside its range: (design, point
+        index, lowest load pressure [Pa]). Above linear fidelity the gate's engine holds P_B at 0
+        by the load's cavitation model, so its verdict is inside its range there."""
         found = []
         for design in self.designs:
+            if design.fidelity != Fidelity.LINEAR:
+                continue
             lowest = design.assessment.startup_min_load_pressure
             for index in np.nonzero(lowest < 0.0)[0]:
                 found.append((design, int(index), float(lowest[index])))
@@ -356,7 +365,7 @@ def _speed_ripples(loaded: Sequence[LoadedSpec], counts: Sequence[int], transfor
     return point_ripples(transformer, fluid, conditions, flow_load)
 
 
-def judge(spec: Any, *, min_margin: float | None = None) -> DesignJudgement:
+def judge(spec: Any, *, min_margin: float | None = None, fidelity: Fidelity | str = DEFAULT_FIDELITY) -> DesignJudgement:
     """Judge one design: a spec path, a loaded or validated spec, a mapping as a spec file
     holds it (:mod:`hydrocreep.specfile.coercion`). Raises :class:`SpecError` for a spec that is not
     valid or a point without a trustworthy verdict.
@@ -370,13 +379,14 @@ def judge(spec: Any, *, min_margin: float | None = None) -> DesignJudgement:
     from hydrocreep.specfile.coercion import as_loaded_spec
 
     number("min_margin", min_margin, low=0.0, none=True)  # as --min-margin takes it
-    return judge_loaded(as_loaded_spec(spec), min_margin)
+    return judge_loaded(as_loaded_spec(spec), min_margin, mode(Fidelity, fidelity, "fidelity"))
 
 
-def judge_loaded(loaded: LoadedSpec, min_margin: float | None = None) -> DesignJudgement:
-    """Judge one loaded spec; raise :class:`SpecError` for points without a trustworthy
-    verdict (:func:`point_problems`)."""
-    design = judge_specs([loaded], min_margin)[0]
+def judge_loaded(loaded: LoadedSpec, min_margin: float | None = None,
+                 fidelity: Fidelity = DEFAULT_FIDELITY) -> DesignJudgement:
+    """Judge one loaded spec at ``fidelity``; raise :class:`SpecError` for points without a
+    trustworthy verdict (:func:`point_problems`)."""
+    design = judge_specs([loaded], min_margin, fidelity=fidelity)[0]
     problems = point_problems(design)
     if problems:
         raise SpecError(problems)
@@ -391,7 +401,7 @@ def point_problems(design: DesignJudgement) -> list[SpecProblem]:
 
 def judge_specs(
     loaded: Sequence[LoadedSpec], min_margin: float | None = None, advise: bool | None = False,
-    fidelity: Fidelity | str = Fidelity.LINEAR, max_creep_probability: float | None = None, probability: bool = True,
+    fidelity: Fidelity | str = DEFAULT_FIDELITY, max_creep_probability: float | None = None, probability: bool = True,
     map_chunks: Any = None,
 ) -> list[DesignJudgement]:
     """Assess every operating point of the loaded specs in one vectorised pass.
@@ -448,6 +458,11 @@ def judge_specs(
     passed = passed & ~(starting.fraction > 0.0)
     floor, step_gates, ramp = _step_down(loaded, counts, assessment, transformer, fluid, conditions,
                                          fidelity == "nonlinear")
+    lowest_flows = {Fidelity.LINEAR: np.asarray(assessment.lowest_stable_flow, dtype=float)}
+    lowest_speeds = {Fidelity.LINEAR: np.asarray(assessment.lowest_stable_speed, dtype=float)}
+    if fidelity != "linear":
+        assessment = _engine_boundaries(loaded, counts, assessment, (transformer, fluid, conditions), engine,
+                                        lowest_flows, lowest_speeds)
     judgements = []
     start = 0
     for item, count, gate, step_gate, boundary in zip(loaded, counts, gates, step_gates, boundaries):
@@ -463,7 +478,9 @@ def judge_specs(
             margins={name: values[part] for name, values in margins.items()},
             margin_limited_by=[j.limited_by for j in engine[part]],
             no_breakaway_angles=[(j.no_breakaway, j.no_breakaway_fraction) for j in engine[part]],
-            speed_ripples=ripples[part], throttle_boundary=boundary))
+            speed_ripples=ripples[part], throttle_boundary=boundary,
+            lowest_stable_flows={name: values[part] for name, values in lowest_flows.items()},
+            lowest_stable_speeds={name: values[part] for name, values in lowest_speeds.items()}))
         start += count
     if advise is not None:
         _advise_all(judgements, (transformer, fluid, conditions), counts, advise)
@@ -589,6 +606,26 @@ def _throttle_lowest_flows(loaded: Sequence[LoadedSpec], counts: list[int], asse
     return dataclasses.replace(assessment, lowest_stable_flow=flows, lowest_stable_speed=speeds), per_design
 
 
+def _engine_boundaries(loaded: Sequence[LoadedSpec], counts: list[int], assessment: CreepAssessment,
+                       inputs: tuple[Transformer, Fluid, OperatingConditions], engine: Sequence[EngineJudgement],
+                       flows: dict[Fidelity, np.ndarray], speeds: dict[Fidelity, np.ndarray]) -> CreepAssessment:
+    """The assessment with the exact engine's lowest stable flow and speed
+    (:func:`hydrocreep.engines.creep_boundary.lowest_stable_flows`) at every constant-flow point
+    the engine started (a throttle keeps its re-linearised boundary; a point without a start-up
+    keeps the closed form's), recorded in ``flows`` and ``speeds`` as ``nonlinear``."""
+    from hydrocreep.engines.creep_boundary import lowest_stable_flows
+
+    constant = np.repeat([item.spec.load.type != "throttle" for item in loaded], counts)
+    started = np.array([j.verdict in STARTING for j in engine], dtype=bool)
+    rows = np.nonzero(constant & started)[0]
+    cavitation = [item.spec.load.cavitation_model for item, count in zip(loaded, counts) for _ in range(count)]
+    found = lowest_stable_flows(*inputs, cavitation, rows, flows[Fidelity.LINEAR])
+    flow, speed = flows[Fidelity.LINEAR].copy(), speeds[Fidelity.LINEAR].copy()
+    flow[rows], speed[rows] = found.flow[rows], np.where(found.flow[rows] > 0.0, found.speed[rows], 0.0)
+    flows[Fidelity.NONLINEAR], speeds[Fidelity.NONLINEAR] = flow, speed
+    return dataclasses.replace(assessment, lowest_stable_flow=flow, lowest_stable_speed=speed)
+
+
 def _throttle_fidelity(loaded: Sequence[LoadedSpec], counts: list[int], linear: Sequence[Verdict],
                        engine: list[EngineJudgement], fidelity: Fidelity, gates: Sequence[float]) -> None:
     """The nonlinear and piston judgements of throttle-loaded points, with the real throttle (the
@@ -628,6 +665,9 @@ def _confirm_advice(judgements: list[DesignJudgement], inputs: tuple[Transformer
         offset += count
     if not candidates:
         return
+    if fidelity == Fidelity.NONLINEAR:
+        _refine_advice(judgements, candidates)
+        return
     reaches = _suggestions_reach(candidates, fidelity)
     outcome = {(id(design), index, position): reached
                for (design, index, position, _), reached in zip(candidates, reaches)}
@@ -638,12 +678,46 @@ def _confirm_advice(judgements: list[DesignJudgement], inputs: tuple[Transformer
                                     for s, reached in kept if reached is not False]
 
 
+def _refine_advice(judgements: list[DesignJudgement],
+                   candidates: list[tuple[DesignJudgement, int, int, tuple[Transformer, Fluid, OperatingConditions]]]) -> None:
+    """Each suggestion that reaches the gate moved to the exact engine's own crossing
+    (:func:`hydrocreep.gate.engine_advice.refined_on_engine`), confirmed; one the engine cannot
+    reach within the parameter's limits is dropped."""
+    from hydrocreep.gate.engine_advice import EngineCandidate, refined_on_engine
+    from hydrocreep.model.parameters import SWEEPABLE
+    from hydrocreep.studies.advice import field_limits
+
+    def candidate(design: DesignJudgement, index: int, position: int) -> EngineCandidate:
+        suggestion = design.advice[index][position]
+        point = design.loaded.spec.point_inputs(index)
+        low, high = (float(end) for end in field_limits(suggestion.parameter, scalar(point[0].wrap_angle_T)))
+        bound = advice_bounds(design.loaded.spec).get(suggestion.parameter, (-math.inf, math.inf))
+        present = float(SWEEPABLE[suggestion.parameter].value_in(point))
+        return EngineCandidate(suggestion.parameter, present, suggestion.value, (max(low, bound[0]), min(high, bound[1])),
+                               design.min_margin, design.loaded.spec.load.cavitation_model, point)
+
+    found = refined_on_engine([candidate(design, index, position) for design, index, position, _ in candidates])
+    values = {(id(design), index, position): value for (design, index, position, _), value in zip(candidates, found)}
+    for design in judgements:
+        for index, suggestions in design.advice.items():
+            kept = []
+            for position, suggestion in enumerate(suggestions):
+                key = (id(design), index, position)
+                if key not in values:
+                    kept.append(suggestion)
+                elif (value := values[key]) is not None:
+                    present = suggestion.value / (1.0 + suggestion.relative_change)
+                    kept.append(dataclasses.replace(suggestion, value=value, relative_change=value / present - 1.0,
+                                                    confirmed=True))
+            design.advice[index] = kept
+
+
 def _suggestions_reach(candidates: list[tuple[DesignJudgement, int, int, tuple[Transformer, Fluid, OperatingConditions]]],
                        fidelity: Fidelity) -> list[bool]:
     """Whether each suggested point (its design, point index, position, changed inputs) reaches
     its design's gate at ``fidelity``: a start-up to simulate (the closed form's verdict), and
     stable with margin at least ``min_margin`` there."""
-    stacked = tuple(_stack_points([changed[part] for *_, changed in candidates]) for part in range(3))
+    stacked = tuple(stack_points([changed[part] for *_, changed in candidates]) for part in range(3))
     transformer, fluid, conditions = stacked
     starting = [verdict in STARTING for verdict in assess_points(transformer, fluid, conditions).verdicts()]
     if fidelity != Fidelity.PISTON:
@@ -656,14 +730,6 @@ def _suggestions_reach(candidates: list[tuple[DesignJudgement, int, int, tuple[T
         judged = piston_judgement(*changed, design.loaded.spec.load.cavitation_model, gate=design.min_margin) if start else None
         found.append(judged is not None and judged.verdict is Verdict.STABLE and judged.margin >= design.min_margin)
     return found
-
-
-def _stack_points(points: Sequence[Any]) -> Any:
-    """Inputs of one point each (one dataclass type) as one input of arrays, a point a row
-    (a field left out, None, is NaN, as :func:`_stack` writes it)."""
-    kind = type(points[0])
-    return kind(**{f.name: np.array([np.nan if getattr(p, f.name) is None else getattr(p, f.name) for p in points],
-                                    dtype=float) for f in fields(kind)})
 
 
 def advice_bounds(spec: DesignSpec) -> dict[str, tuple[float, float]]:

@@ -8,13 +8,14 @@ other, so a sweep over a design parameter is a design whose field is an array.
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, TypeVar
 
 import numpy as np
 from numpy.typing import ArrayLike
 
-__all__ = ["Fluid", "OperatingConditions", "Transformer", "field_names", "point_of", "rows_of", "scalar"]
+__all__ = ["Fluid", "OperatingConditions", "Transformer", "field_names", "point_of", "rows_of", "scalar", "stack_points"]
 
 if TYPE_CHECKING:
     from _typeshed import DataclassInstance
@@ -127,3 +128,11 @@ def rows_of(item: _Item, rows: Any) -> _Item:
 
     return dataclasses.replace(item, **{name: value(getattr(item, name))
                                         for name in field_names(type(item))})
+
+
+def stack_points(points: Sequence[Any]) -> Any:
+    """Inputs of one point each (one dataclass type) as one input of arrays, a point a row (a
+    field left out, None, is NaN, as the Coulomb torque of Eq. 4 is computed where NaN)."""
+    kind = type(points[0])
+    return kind(**{name: np.array([np.nan if getattr(p, name) is None else getattr(p, name) for p in points],
+                                  dtype=float) for name in field_names(kind)})

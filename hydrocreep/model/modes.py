@@ -41,6 +41,12 @@ class Fidelity(enum.StrEnum):
     PISTON = "piston"
 
 
+#: The fidelity a judgement uses unless told otherwise: the exact engine of the declared load
+#: (docs/derivations.md section 12), the best physics a gate over a folder can afford; the
+#: paper's closed form (``linear``) is reported beside it and gates on request.
+DEFAULT_FIDELITY = Fidelity.NONLINEAR
+
+
 class Sampler(enum.StrEnum):
     """How an uncertainty study draws its uniform numbers."""
 

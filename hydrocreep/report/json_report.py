@@ -32,7 +32,8 @@ STEP_DOWN_QUANTITIES: dict[str, str] = {"step_down_floor": "m^3/s", "step_down_f
                                         "step_down_lowest_speed": "rad/s", "min_ramp_down_time": "s",
                                         "min_ramp_down_to_flow": "m^3/s"}
 
-UNITS: dict[str, str] = {**_INPUTS, **POINT_QUANTITIES, "min_margin": "1", "margins": "1", "min_breakaway_margin": "1",
+UNITS: dict[str, str] = {**_INPUTS, **POINT_QUANTITIES, "min_margin": "1", "margins": "1",
+                         "lowest_stable_flows": "m^3/s", "lowest_stable_speeds": "rad/s", "min_breakaway_margin": "1",
                          "breakaway_margin": "1", "fraction_no_breakaway": "1", "angles": "rad", "worst_angle": "rad",
                          "worst_torque": "N*m", "mean_torque": "N*m", "load_pressure": "Pa",
                          "no_breakaway_angles": "rad", "worst_start_angle": "rad", "speed_ripple": "1", "creep_probability": "1",
@@ -120,6 +121,10 @@ def judge_document(report: JudgeReport) -> dict[str, Any]:
             entry["margin"] = json_number(design.margin_of(index))
             entry["margins"] = {name.value: json_number(values[index]) for name, values in design.margins.items()}
             entry["margin_limited_by"] = design.limited_by(index) or None
+            # the lowest stable flow and speed above are the best model's; each computed one's
+            for key, found in (("lowest_stable_flows", design.lowest_stable_flows),
+                               ("lowest_stable_speeds", design.lowest_stable_speeds)):
+                entry[key] = {name.value: json_number(values[index]) for name, values in found.items()}
             if design.throttle_boundary is not None:
                 entry.update(_throttle_boundary_entry(design.throttle_boundary, index))
             entry["min_breakaway_margin"] = design.min_breakaway_margin

@@ -187,7 +187,9 @@ def _numbers(design: DesignJudgement, index: int) -> str:
     a = design.assessment
     names = ("damping_ratio", "natural_frequency", "steady_speed", "creep_index", "creep_threshold",
              "margin", "lowest_stable_speed", "lowest_stable_flow")
-    lines = [f"{name} = {_number(float(getattr(a, name)[index]))}" for name in names]
+    # the margin is the gating fidelity's, as the JSON report's (the closed form's is Z/Z0 beside)
+    values = {name: design.margin_of(index) if name == "margin" else float(getattr(a, name)[index]) for name in names}
+    lines = [f"{name} = {_number(value)}" for name, value in values.items()]
     if design.creep_probability is not None:
         study = design.creep_probability[index]
         low, high = study.creep_probability_interval

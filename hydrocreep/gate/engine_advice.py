@@ -1,0 +1,110 @@
+"""Advice at nonlinear fidelity: each suggestion moved to the exact engine's own crossing.
+
+The advice search (:mod:`hydrocreep.studies.advice`) finds, per parameter, the value at which
+the closed form's margin meets the gate. At nonlinear fidelity the gate is the exact engine's,
+and where the start-up cavitates the two crossings differ (the prototype at 26 L/min: its closed
+form passes at T_s = 23.4 N*m, the engine at 22.6 N*m: the cavity deepens the trough). So each suggestion is taken as the first
+guess of a search on the engine: from the present value (which fails) towards the closed form's,
+grown by doubling the change (inside the parameter's valid interval and the spec's advice bounds)
+until the engine passes, then bisected to a relative :data:`VALUE_RTOL`. The value reported
+passes the engine's gate (one start-up with the impulse scaled by the gate,
+:func:`hydrocreep.engines.fidelity.nonlinear_passes_all`); a suggestion no value inside those
+limits makes pass is dropped. Every search advances in one batched call a round.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from hydrocreep.engines.fidelity import STARTING, nonlinear_passes_all
+from hydrocreep.engines.searches import Search, advance_together
+from hydrocreep.model.assessment import assess_points
+from hydrocreep.model.design import rows_of, stack_points
+from hydrocreep.model.modes import Cavitation
+from hydrocreep.model.parameters import SWEEPABLE, with_values
+
+__all__ = ["VALUE_RTOL", "EngineCandidate", "crossing_search", "refined_on_engine"]
+
+#: The relative width [-] to which a suggestion's value is located on the engine (the advice
+#: prints three or four digits).
+VALUE_RTOL = 1e-4
+#: Doublings of the closed form's change tried before a suggestion is given up.
+_MAX_DOUBLINGS = 8
+
+
+@dataclasses.dataclass(frozen=True)
+class EngineCandidate:
+    """One suggestion to refine: its parameter's path, the present and the closed form's value
+    (SI), the interval it may take, the point's gate and cavitation model, and the point's
+    inputs (:data:`hydrocreep.model.parameters.SolverInputs` of scalars)."""
+
+    parameter: str
+    present: float
+    suggested: float
+    limits: tuple[float, float]
+    gate: float
+    cavitation: Cavitation
+    inputs: Any
+
+
+def crossing_search(present: float, suggested: float, low: float, high: float,
+                    rtol: float = VALUE_RTOL) -> Search[float | None]:
+    """One suggestion's search (:mod:`hydrocreep.engines.searches`; sent True where the value
+    *fails* the gate): the value nearest ``present`` known to pass, within ``rtol`` of the
+    crossing, starting from ``suggested`` and moving away from ``present`` by doubling the change,
+    clipped to ``[low, high]``; None where no value tried passes."""
+    failing, passing = present, math.nan
+    change = suggested - present
+    tried = math.nan
+    for doubling in range(_MAX_DOUBLINGS + 1):
+        value = min(max(present + change * 2.0**doubling, low), high)
+        if value in (tried, present):
+            break
+        tried = value
+        if not (yield value):
+            passing = value
+            break
+        failing = value
+    if math.isnan(passing):
+        return None
+    while abs(passing - failing) > rtol * abs(passing):
+        middle = 0.5 * (passing + failing)
+        if (yield middle):
+            failing = middle
+        else:
+            passing = middle
+    return passing
+
+
+def refined_on_engine(candidates: Sequence[EngineCandidate]) -> list[float | None]:
+    """Each candidate's value on the exact engine (:func:`crossing_search`), or None."""
+    stacked = tuple(stack_points([c.inputs[part] for c in candidates]) for part in range(3))
+    searches = [crossing_search(c.present, c.suggested, *c.limits) for c in candidates]
+
+    def fails(points: np.ndarray, values: np.ndarray) -> np.ndarray:
+        failed = np.ones(points.size, dtype=bool)
+        for parameter in sorted({candidates[k].parameter for k in points.tolist()}):
+            group = np.nonzero([candidates[k].parameter == parameter for k in points.tolist()])[0]
+            rows = points[group]
+            changed = with_values(tuple(rows_of(part, rows) for part in stacked),
+                                  [(SWEEPABLE[parameter], values[group])])
+            failed[group] = ~_passes(changed, [candidates[k] for k in rows.tolist()])
+        return failed
+
+    return advance_together(searches, fails)
+
+
+def _passes(inputs: Any, group: Sequence[EngineCandidate]) -> np.ndarray:
+    """Whether each changed point starts (the closed form's verdict: Eq. 14) and passes its gate
+    on the exact engine."""
+    transformer, fluid, conditions = inputs
+    with np.errstate(all="ignore"):
+        starts = np.isin(assess_points(transformer, fluid, conditions, verdicts_only=True).verdicts(), STARTING)
+    passed = nonlinear_passes_all(transformer, fluid, conditions, [c.gate for c in group], [c.cavitation for c in group])
+    found: np.ndarray = starts & passed
+    return found

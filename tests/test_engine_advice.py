@@ -1,0 +1,72 @@
+"""Advice at nonlinear fidelity (hydrocreep.gate.engine_advice): each suggestion is the exact
+engine's own crossing of the gate, located to VALUE_RTOL = 1e-4 on the passing side.
+
+Checked on the engine's gate decision (one start-up with the impulse scaled by the gate, itself
+checked against an independent integration in tests/test_exact_batch.py): the suggested value
+passes, and the value 2e-4 of it back towards the present value fails, so the suggestion is the
+least change to 2e-4; and on a known step function for the search alone.
+"""
+
+from __future__ import annotations
+
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from conftest import REPO
+from hydrocreep.engines.fidelity import nonlinear_passes
+from hydrocreep.engines.searches import advance_together
+from hydrocreep.gate.engine_advice import VALUE_RTOL, crossing_search
+from hydrocreep.gate.judge import judge_specs
+from hydrocreep.model.modes import Fidelity
+from hydrocreep.model.parameters import SWEEPABLE, with_values
+from hydrocreep.specfile.loader import load_spec
+
+
+@pytest.mark.parametrize(("present", "suggested", "crossing"), [(30.0, 25.0, 22.6), (30.0, 20.0, 22.6), (1.0, 1.5, 1.9)])
+def test_the_search_finds_the_crossing_from_either_side(present: float, suggested: float, crossing: float) -> None:
+    fails_below = crossing > present
+
+    def fails(_: np.ndarray, values: np.ndarray) -> np.ndarray:
+        return values < crossing if fails_below else values > crossing
+
+    found = advance_together([crossing_search(present, suggested, 0.0, 100.0)], fails)[0]
+    assert found is not None
+    assert abs(found - crossing) <= VALUE_RTOL * abs(found) and not fails(np.array([0]), np.array([found]))[0]
+
+
+def test_a_crossing_outside_the_limits_is_none() -> None:
+    found = advance_together([crossing_search(30.0, 25.0, 24.0, 100.0)], lambda _, v: v > 22.6)[0]
+    assert found is None
+
+
+def test_the_prototypes_advice_is_the_engines_crossing() -> None:
+    loaded = load_spec(str(REPO / "configs" / "prototype.yaml"))
+    design = judge_specs([loaded], fidelity=Fidelity.NONLINEAR)[0]
+    linear = judge_specs([loaded], fidelity=Fidelity.LINEAR)[0]
+    suggestions = [s for s in design.advice[0] if s.reaches_gate]   # the others say the best margin a change gives
+    assert len(suggestions) >= 3
+    assert {s.parameter for s in suggestions} <= {s.parameter for s in linear.advice[0] if s.reaches_gate}
+    point = loaded.spec.point_inputs(0)
+    for suggestion in suggestions:
+        assert suggestion.confirmed
+        quantity = SWEEPABLE[suggestion.parameter]
+        present = float(quantity.value_in(point))
+        back = suggestion.value - math.copysign(2 * VALUE_RTOL * abs(suggestion.value), suggestion.value - present)
+        assert nonlinear_passes(*with_values(point, [(quantity, suggestion.value)]), design.min_margin)
+        assert not nonlinear_passes(*with_values(point, [(quantity, back)]), design.min_margin)
+        # the cavity deepens the trough: the engine asks for more change than the closed form
+        closed = next(s for s in linear.advice[0] if s.parameter == suggestion.parameter)
+        assert abs(suggestion.relative_change) > abs(closed.relative_change)
+        assert math.copysign(1, suggestion.relative_change) == math.copysign(1, closed.relative_change)
+
+
+def test_the_default_judge_prints_the_engines_advice() -> None:
+    run = subprocess.run([sys.executable, "-m", "hydrocreep", "judge", str(REPO / "configs" / "prototype.yaml")],
+                         capture_output=True, text=True, check=False, env={"COLUMNS": "200", "PATH": ""})
+    assert run.returncode == 1
+    assert "to pass, low-flow: lower transformer.static_friction_torque to" in run.stdout
+    assert "confirmed at the gating fidelity" in run.stdout
