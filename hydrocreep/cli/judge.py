@@ -107,6 +107,22 @@ def judge(
                                     show_default=False),
     ] = None,
     no_config: Annotated[bool, typer.Option("--no-config", help="Read no project config.")] = False,
+    select: Annotated[
+        list[str] | None,
+        typer.Option("--select", metavar="RULE,...", help="Make these rules errors (a note that fails the run); "
+                     "repeatable. Rule ids: docs/ci.md, 'Rules and severities'.", show_default=False),
+    ] = None,
+    warn: Annotated[
+        list[str] | None,
+        typer.Option("--warn", metavar="RULE,...", help="Make these rules warnings: reported, and they do not fail "
+                     "the run; repeatable. A rule that is not waivable (invalid-spec, not-checked) is refused.",
+                     show_default=False),
+    ] = None,
+    ignore: Annotated[
+        list[str] | None,
+        typer.Option("--ignore", metavar="RULE,...", help="Do not report these rules (every report lists the rules "
+                     "it ignored); repeatable. A rule that is not waivable is refused.", show_default=False),
+    ] = None,
     dependents: Annotated[bool, typer.Option("--dependents", help="Also judge the specs under --extends-root that "
                                              "extend a named file, directly or not (a base changed in a commit).")
                           ] = False,
@@ -126,7 +142,8 @@ def judge(
     if output_format is None:
         output_format = "github" if os.environ.get("GITHUB_ACTIONS") == "true" else "text"
     options = judge_options(paths, config, no_config, min_margin=min_margin, max_creep_probability=max_creep_probability,
-                            fidelity=fidelity, exclude=exclude, extends_root=extends_root, baseline=baseline)
+                            fidelity=fidelity, exclude=exclude, extends_root=extends_root, baseline=baseline,
+                            select=select, warn=warn, ignore=ignore, strict_waivers=strict_waivers)
     if dependents:
         from hydrocreep.gate.adoption import with_dependents
 
@@ -147,7 +164,8 @@ def judge(
                              fidelity=options.fidelity, max_creep_probability=options.max_creep_probability,
                              map_chunks=map_chunks, before_work=check)
     adopt(report, strict_waivers=strict_waivers, baseline=options.baseline_points, root=options.root, ratchet=ratchet,
-          exit_zero=exit_zero, config=options.config, config_min_margin=options.config_min_margin)
+          exit_zero=exit_zero, config=options.config, config_min_margin=options.config_min_margin,
+          severities=options.severities)
     out, err = _console(False, color), _console(True, color)
 
     if not reporter(output_format).document:

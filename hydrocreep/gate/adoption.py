@@ -28,6 +28,7 @@ from hydrocreep.gate.baseline import (
 from hydrocreep.gate.judge import DesignJudgement, JudgeReport
 from hydrocreep.gate.project_config import ProjectConfig, project_config, project_root
 from hydrocreep.gate.rules import failure_rule_ids
+from hydrocreep.gate.severity import Severities, resolve_severities
 from hydrocreep.gate.waivers import UnusedWaiver, Waiver, match_waivers
 from hydrocreep.model.modes import Fidelity, mode
 
@@ -51,6 +52,8 @@ class Adoption:
     config_min_margin: float | None = None
     #: the project root the points' ``project_file`` is relative to (None: not known)
     root: str | None = None
+    #: each rule's severity in the run (:mod:`hydrocreep.gate.severity`)
+    severities: Severities = field(default_factory=Severities)
 
     def project_file(self, design: DesignJudgement) -> str | None:
         """The spec's path relative to the project root, as a baseline matches it."""
@@ -85,6 +88,15 @@ class Adoption:
         return tuple(rule for rule in failure_rule_ids(design, index)
                      if (design.loaded.path, index, rule) not in self.waived)
 
+    def blocking_rules(self, design: DesignJudgement, index: int) -> tuple[str, ...]:
+        """The rules the point breaks that no waiver accepts and whose severity is ``error``."""
+        return tuple(rule for rule in self.unwaived_rules(design, index) if self.severities.blocks(rule))
+
+    def below_error(self, design: DesignJudgement, index: int) -> bool:
+        """Whether the point fails the gate, is not waived, and every rule of it no waiver accepts
+        has a severity below ``error`` (a warning, an info, ignored): it does not fail the run."""
+        return not design.passed[index] and not self.waived_point(design, index) and not self.blocking_rules(design, index)
+
     def waived_point(self, design: DesignJudgement, index: int) -> bool:
         """Whether the point fails the gate and a waiver accepts every rule it breaks."""
         return not design.passed[index] and not self.unwaived_rules(design, index)
@@ -99,19 +111,24 @@ class Adoption:
         return change is not None and not design.passed[index] and not change.blocks
 
     def blocks(self, design: DesignJudgement, index: int) -> bool:
-        """Whether the point fails the run: it fails the gate, a rule it breaks has no waiver
-        that applies, and the baseline (if any) does not know it."""
-        if design.passed[index] or self.waived_point(design, index):
+        """Whether the point fails the run: it fails the gate, a rule it breaks of severity
+        ``error`` has no waiver that applies, and the baseline (if any) does not know it."""
+        if design.passed[index] or self.waived_point(design, index) or not self.blocking_rules(design, index):
             return False
         return not self.known_at(design, index)
 
     def blocking_count(self, report: JudgeReport) -> int:
-        """Failures that fail the run: points, and unused waivers with ``strict_waivers``."""
+        """Failures that fail the run: points, unused waivers with ``strict_waivers`` (the
+        ``unused-waiver`` rule an error), and the notes the severities make errors."""
+        from hydrocreep.gate.notes import note_sites
+
         points = sum(self.blocks(design, index) for design in report.designs for index in range(len(design.passed)))
-        return points + (len(self.unused) if self.strict_waivers else 0)
+        notes = sum(self.severities.blocks(site.rule) for site in note_sites(report))
+        return points + (len(self.unused) if self.severities.blocks("unused-waiver") else 0) + notes
 
     def accepted_counts(self, report: JudgeReport) -> tuple[int, int]:
-        """(waived: every rule waived, known from the baseline) failing points."""
+        """(waived: every rule waived, known from the baseline) failing points; a point whose
+        rules are all below ``error`` is neither (:meth:`below_error_count`)."""
         waived = known = 0
         for design in report.designs:
             for index in range(len(design.passed)):
@@ -119,21 +136,28 @@ class Adoption:
                     continue
                 if self.waived_point(design, index):
                     waived += 1
-                elif self.known_at(design, index):
+                elif self.known_at(design, index) and not self.below_error(design, index):
                     known += 1
         return waived, known
+
+    def below_error_count(self, report: JudgeReport) -> int:
+        """The failing points that do not fail the run by their rules' severities alone."""
+        return sum(self.below_error(design, index) for design in report.designs for index in range(len(design.passed)))
 
 
 def adopt(report: JudgeReport, *, today: datetime.date | None = None, strict_waivers: bool = False,
           baseline: Baseline | None = None, root: str | None = None, ratchet: float = DEFAULT_RATCHET,
-          exit_zero: bool = False, config: Any = None, config_min_margin: float | None = None) -> JudgeReport:
+          exit_zero: bool = False, config: Any = None, config_min_margin: float | None = None,
+          severities: Severities | None = None) -> JudgeReport:
     """Attach to ``report`` what its gate accepts (its waivers matched on ``today``, the
-    comparison with the ``baseline``, its paths from the project ``root``) and return it;
-    ``config_min_margin``: the gate the project ``config`` set for every spec, if it did."""
+    comparison with the ``baseline``, its paths from the project ``root``, the rules'
+    ``severities``: by default, each rule's, ``unused-waiver`` an error with ``strict_waivers``)
+    and return it; ``config_min_margin``: the gate the project ``config`` set for every spec, if it did."""
     match = match_waivers(report, today or datetime.date.today())
     comparison = compare_with_baseline(report, baseline, root, ratchet) if baseline is not None else None
-    report.adoption = Adoption(match.applied, match.expired, match.unused, strict_waivers, comparison, exit_zero,
-                               config, config_min_margin, root)
+    chosen = severities if severities is not None else resolve_severities(strict_waivers=strict_waivers)
+    report.adoption = Adoption(match.applied, match.expired, match.unused, chosen.blocks("unused-waiver"), comparison,
+                               exit_zero, config, config_min_margin, root, chosen)
     return report
 
 
@@ -154,6 +178,8 @@ class JudgeOptions:
     root: str
     #: the config's min-margin, when it is the gate (the command line gave none)
     config_min_margin: float | None = None
+    #: each rule's severity: the defaults, the config's ``severity`` table, the command line's
+    severities: Severities = field(default_factory=Severities)
 
     def files_read(self) -> set[str]:
         """The config and baseline files read (no output may be written over them)."""
@@ -162,7 +188,9 @@ class JudgeOptions:
 
 def judge_options(paths: Sequence[str], config_file: str | None, no_config: bool, *, min_margin: float | None,
                   max_creep_probability: float | None, fidelity: Fidelity | str | None, exclude: Sequence[str] | None,
-                  extends_root: Any, baseline: str | None) -> JudgeOptions:
+                  extends_root: Any, baseline: str | None, select: Sequence[str] | None = None,
+                  warn: Sequence[str] | None = None, ignore: Sequence[str] | None = None,
+                  strict_waivers: bool = False) -> JudgeOptions:
     """Resolve a judge run's options (see :class:`JudgeOptions`); the baseline is read here,
     before any point is judged, so that a wrong file fails at once."""
     from hydrocreep.errors import InputError
@@ -192,6 +220,9 @@ def judge_options(paths: Sequence[str], config_file: str | None, no_config: bool
         config=config,
         root=top,
         config_min_margin=config.min_margin if min_margin is None and config is not None else None,
+        severities=resolve_severities(config.severity if config is not None else None,
+                                      config.describe() if config is not None else "", select=select, warn=warn,
+                                      ignore=ignore, strict_waivers=strict_waivers),
     )
 
 

@@ -12,7 +12,9 @@ were given on the command line, and the command line overrides it. Keys:
 - ``min-margin`` (number > 0), ``max-creep-probability`` (0..1), ``fidelity`` (linear,
   nonlinear, piston): as the options of the same names;
 - ``exclude`` (list of globs), ``extends-root`` (a folder), ``baseline`` (a judge --format json
-  report): paths relative to the config file's folder.
+  report): paths relative to the config file's folder;
+- ``severity``, a table of rule ids and severities (``error``, ``warning``, ``info``, ``ignore``;
+  :mod:`hydrocreep.gate.severity`): ``[tool.hydrocreep.severity]`` with ``cavitation = "ignore"``.
 
 An unknown key or a wrong value is an error located at its line, as a spec's are.
 """
@@ -33,7 +35,7 @@ from hydrocreep.specfile.yaml_source import TextKind, read_text
 
 __all__ = ["KEYS", "ProjectConfig", "find_config", "judged_folders", "project_config", "project_root", "read_config", "repository_top"]
 
-KEYS = ("min-margin", "max-creep-probability", "fidelity", "exclude", "extends-root", "baseline")
+KEYS = ("min-margin", "max-creep-probability", "fidelity", "exclude", "extends-root", "baseline", "severity")
 PYPROJECT, OWN_FILE = "pyproject.toml", "hydrocreep.toml"
 _TABLE = "tool.hydrocreep"
 #: Largest config file read [bytes]; a pyproject.toml is a few kB.
@@ -53,6 +55,8 @@ class ProjectConfig:
     exclude: tuple[str, ...] = ()
     extends_root: str | None = None
     baseline: str | None = None
+    #: the ``severity`` table: rule id -> severity (:mod:`hydrocreep.gate.severity`)
+    severity: dict[str, str] = field(default_factory=dict)
     given: tuple[str, ...] = field(default=())
 
     def describe(self) -> str:
@@ -246,6 +250,12 @@ def read_config(path: str) -> ProjectConfig:
             hint = f"; did you mean {close[0]!r}?" if close else f" (keys: {', '.join(KEYS)})"
             problems.append(SpecProblem(shown, line, prefix + key, f"unknown key {key!r}{hint}"))
             continue
+        if key == "severity":
+            found = _severity_problems(value, text, in_pyproject, shown, line)
+            problems.extend(found)
+            if not found:
+                values["severity"] = dict(value)
+            continue
         message = _check(key, value)
         if message:
             problems.append(SpecProblem(shown, line, prefix + key, message))
@@ -254,6 +264,25 @@ def read_config(path: str) -> ProjectConfig:
     if problems:
         raise SpecError(problems)
     return ProjectConfig(shown, in_pyproject, **_converted(values, os.path.dirname(path)), given=tuple(values))
+
+
+def _severity_problems(table: Any, text: str, in_pyproject: bool, shown: str, line: int | None) -> list[SpecProblem]:
+    """The mistakes of a ``severity`` table, each at its line: no table, an unknown rule, an
+    unknown severity, a rule that is not waivable set below its default."""
+    from hydrocreep.gate.severity import level_problem, rule_problem
+
+    prefix = (f"{_TABLE}." if in_pyproject else "") + "severity"
+    if not isinstance(table, dict):
+        return [SpecProblem(shown, line, prefix, f"expected a table of rule ids and severities, such as "
+                            f"[{prefix}] with cavitation = \"ignore\", not {table!r}")]
+    path = (("tool", "hydrocreep") if in_pyproject else ()) + ("severity",)
+    problems = []
+    for rule, level in table.items():
+        message = rule_problem(rule) or (level_problem(rule, level) if isinstance(level, str)
+                                         else f"expected a severity (text), not {level!r}")
+        if message:
+            problems.append(SpecProblem(shown, _line_of(text, (*path, rule)) or line, f"{prefix}.{rule}", message))
+    return problems
 
 
 def _converted(values: dict[str, Any], folder: str) -> dict[str, Any]:

@@ -1,10 +1,16 @@
-"""The rules a judged point can break, by their stable ids: the rule ids of every report
-(SARIF, JUnit, GitLab, GitHub) and the ids a spec's waivers name. Their names and descriptions
-for people are in :mod:`hydrocreep.report.findings`."""
+"""The rules of a judge run, by their stable ids: one registry (as ruff and yamllint keep
+theirs) of every failure a judged point or a spec can have *and* every note a run reports (a
+point outside the linear model's range, fidelities that differ, a floor of a load change, what
+was not checked). Each rule has its summary and description, a default severity (``error``
+fails the run, ``warning`` and ``info`` do not), the documentation section that explains it,
+and whether it is waivable: a rule that is not cannot be set below its default severity
+(:mod:`hydrocreep.gate.severity`). The ids are those of every report (SARIF, JUnit, GitLab,
+GitHub, JSON) and of a spec's waivers."""
 
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -14,11 +20,115 @@ from hydrocreep.model.assessment import Verdict
 # hydrocreep.gate.judge.DesignJudgement, by name only: judging imports this module
 DesignJudgement = Any
 
-__all__ = ["RULE_IDS", "failure_rule_id", "failure_rule_ids", "margins_passed", "verdict_passed"]
+__all__ = ["NOTE_IDS", "REGISTRY", "RULE_IDS", "SEVERITIES", "Rule", "failure_rule_id", "failure_rule_ids",
+           "margins_passed", "verdict_passed"]
 
-#: Every rule id, in the reports' order.
-RULE_IDS = ("creep", "low-margin", "low-breakaway-margin", "no-breakaway", "cannot-start", "unstable", "invalid-friction",
-            "creep-probability", "step-down", "invalid-spec", "unused-waiver")
+#: The severities, most severe first: an ``error`` fails the run; a ``warning`` and an ``info``
+#: are reported and do not.
+SEVERITIES = ("error", "warning", "info")
+
+
+@dataclass(frozen=True)
+class Rule:
+    """One rule: its stable ``id``; ``summary`` (a few words) and ``description``; its default
+    ``severity`` (one of :data:`SEVERITIES`); where the documentation explains it (``page`` under
+    docs/, its ``section`` title and the ``anchor`` mkdocs gives that title); whether it is
+    ``waivable`` (a severity below the default, or ``ignore``, may be set: never for a rule whose
+    report the run's result depends on); ``kind``: ``failure`` (of a point or a spec) or ``note``."""
+
+    id: str
+    summary: str
+    description: str
+    severity: str
+    page: str
+    section: str
+    anchor: str
+    waivable: bool = True
+    kind: str = "failure"
+
+    @property
+    def name(self) -> str:
+        """The summary, as the reports title a finding (``Low creep margin``)."""
+        return self.summary
+
+    @property
+    def help_anchor(self) -> str:
+        """``judge.md#verdicts``: the page and the section's anchor."""
+        return f"{self.page}#{self.anchor}"
+
+
+_VERDICTS = ("judge.md", "Verdicts", "verdicts")
+_FIDELITY = ("judge.md", "Fidelity: the closed form, or the nonlinear start-up",
+             "fidelity-the-closed-form-or-the-nonlinear-start-up")
+_TOLERANCES = ("tolerances.md", "How sure is the verdict: tolerances, oil temperature, creep probability",
+               "how-sure-is-the-verdict-tolerances-oil-temperature-creep-probability")
+_STEP_DOWN = ("simulate.md", "A running machine: the step-down floor", "a-running-machine-the-step-down-floor")
+_ADOPTING = ("ci.md", "Adopting the gate", "adopting-the-gate")
+_SEVERITY = ("ci.md", "Rules and severities", "rules-and-severities")
+
+_FAILURES = (
+    Rule("creep", "Creep", "The rotor creeps: the creep index Z is below the threshold Z0(zeta) (Eq. 25, 33).",
+         "error", *_VERDICTS),
+    Rule("low-margin", "Low creep margin", "The rotor runs without creep, but Z/Z0 is below the gate's min_margin.",
+         "error", "judge.md", "What to change", "what-to-change"),
+    Rule("low-breakaway-margin", "Low breakaway margin", "No breakaway impulse the rotor can start with makes "
+         "it creep, but the breakaway margin (the factor by which T_s - T_c may grow before the rotor cannot "
+         "break away at all) is below the gate's min_breakaway_margin.", "error", *_FIDELITY),
+    Rule("no-breakaway", "No breakaway", "The supply torque |V_A| P_A / 2pi cannot overcome the static friction T_s.",
+         "error", *_VERDICTS),
+    Rule("cannot-start", "Cannot start", "At some rotor angles the pistons facing port A cannot break the "
+         "rotor away against T_s even at zero load pressure (the torque of the discrete pistons, Eq. 14): a rotor "
+         "that comes to rest there never restarts.", "error", *_VERDICTS),
+    Rule("unstable", "Unstable", "The damping ratio zeta is not positive: no stable running at all.",
+         "error", *_VERDICTS),
+    Rule("invalid-friction", "Invalid friction data", "The Coulomb torque at breakaway is at least the static "
+         "friction torque.", "error", *_VERDICTS),
+    Rule("creep-probability", "Creep probability", "Too many of the units built to the spec's tolerances "
+         "creep: the upper end of the 95 % interval exceeds the gate's max_creep_probability.", "error",
+         *_TOLERANCES),
+    Rule("step-down", "Stops after a step down", "The running rotor stops when the demand steps from the "
+         "point's load flow down to the gate's min_step_down fraction of it (the step-down floor is above it).",
+         "error", *_STEP_DOWN),
+    Rule("invalid-spec", "Invalid spec", "The spec file cannot be read or validated.", "error",
+         "spec.md", "The spec format (v1)", "the-spec-format-v1", waivable=False),
+    Rule("unused-waiver", "Unused waiver", "A waiver of the spec matches no failure: the point passes, fails by "
+         "another rule, or does not exist (an error with --strict-waivers).", "warning", *_ADOPTING),
+)
+
+_NOTES = (
+    Rule("cavitation", "Outside the linear range", "The closed-form start-up takes the load pressure below 0, "
+         "where oil cavitates: the linear model (Eq. 10) is outside its range there.", "warning", *_FIDELITY,
+         kind="note"),
+    Rule("fidelities-differ", "Fidelities differ", "The gating fidelity's verdict differs from the closed form's.",
+         "warning", *_FIDELITY, kind="note"),
+    Rule("breakaway-limit", "Margin at the breakaway limit", "The gating margin is the breakaway limit: no "
+         "breakaway impulse the supply can give makes the start-up stop.", "warning", *_FIDELITY, kind="note"),
+    Rule("startability", "Angles without breakaway", "At piston fidelity, the rotor angles of a piston pitch at "
+         "which the pistons facing port A cannot overcome the static friction.", "warning", *_VERDICTS, kind="note"),
+    Rule("no-tolerances", "No tolerances", "A creep-probability gate was asked for, but the spec has no "
+         "tolerances: the gate does not apply to it.", "warning", *_TOLERANCES, kind="note"),
+    Rule("step-down-floor", "Step-down floor", "Each point's step-down floor: the lowest flow the demand may step "
+         "down to from the point's load flow with the running rotor turning on.", "info", *_STEP_DOWN, kind="note"),
+    Rule("ramp-down-floor", "Ramp-down time", "Each point's min_ramp_down_time: the shortest ramp of the demand "
+         "down from the point's load flow that keeps the running rotor turning.", "info", *_STEP_DOWN, kind="note"),
+    Rule("fidelities-not-run", "Fidelities not run", "The fidelities the run did not judge at.", "info",
+         *_FIDELITY, kind="note"),
+    Rule("gate-not-set", "Gate not set", "Designs with tolerances judged without a creep-probability gate.",
+         "info", *_TOLERANCES, kind="note"),
+    Rule("spread-not-checked", "Spread not checked", "Designs without tolerances: the spread of the units built is "
+         "not checked.", "info", *_TOLERANCES, kind="note"),
+    Rule("not-checked", "Not checked", "What the run accepted or left out: the waived points, the known failures "
+         "of the baseline, the files skipped or not readable (a green run is never read as more than it is).",
+         "info", *_SEVERITY, waivable=False, kind="note"),
+)
+
+#: Every rule, failures then notes, by id: the one registry.
+REGISTRY: dict[str, Rule] = {rule.id: rule for rule in (*_FAILURES, *_NOTES)}
+
+#: The failure rules' ids, in the reports' order.
+RULE_IDS = tuple(rule.id for rule in _FAILURES)
+#: The notes' ids, in the reports' order.
+NOTE_IDS = tuple(rule.id for rule in _NOTES)
 
 _RULE_OF_VERDICT = {
     Verdict.CREEPS: "creep",

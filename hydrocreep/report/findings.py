@@ -13,7 +13,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 from hydrocreep.gate.judge import DesignJudgement, JudgeReport
-from hydrocreep.gate.rules import RULE_IDS, failure_rule_id, failure_rule_ids
+from hydrocreep.gate.rules import REGISTRY, RULE_IDS, Rule, failure_rule_id, failure_rule_ids
 from hydrocreep.model.assessment import Verdict
 from hydrocreep.model.modes import Cavitation, Fidelity
 from hydrocreep.report.load_changes import STEP_DOWN_REASONS
@@ -42,37 +42,8 @@ __all__ = [
 ]
 
 
-@dataclass(frozen=True)
-class Rule:
-    id: str
-    name: str
-    description: str
-
-
-RULES: dict[str, Rule] = {
-    rule.id: rule
-    for rule in (
-        Rule("creep", "Creep", "The rotor creeps: the creep index Z is below the threshold Z0(zeta) (Eq. 25, 33)."),
-        Rule("low-margin", "Low creep margin", "The rotor runs without creep, but Z/Z0 is below the gate's min_margin."),
-        Rule("low-breakaway-margin", "Low breakaway margin", "No breakaway impulse the rotor can start with makes "
-             "it creep, but the breakaway margin (the factor by which T_s - T_c may grow before the rotor cannot "
-             "break away at all) is below the gate's min_breakaway_margin."),
-        Rule("no-breakaway", "No breakaway", "The supply torque |V_A| P_A / 2pi cannot overcome the static friction T_s."),
-        Rule("cannot-start", "Cannot start", "At some rotor angles the pistons facing port A cannot break the "
-             "rotor away against T_s even at zero load pressure (the torque of the discrete pistons, Eq. 14): a rotor "
-             "that comes to rest there never restarts."),
-        Rule("unstable", "Unstable", "The damping ratio zeta is not positive: no stable running at all."),
-        Rule("invalid-friction", "Invalid friction data", "The Coulomb torque at breakaway is at least the static friction torque."),
-        Rule("creep-probability", "Creep probability", "Too many of the units built to the spec's tolerances "
-             "creep: the upper end of the 95 % interval exceeds the gate's max_creep_probability."),
-        Rule("step-down", "Stops after a step down", "The running rotor stops when the demand steps from the "
-             "point's load flow down to the gate's min_step_down fraction of it (the step-down floor is above it)."),
-        Rule("invalid-spec", "Invalid spec", "The spec file cannot be read or validated."),
-        Rule("unused-waiver", "Unused waiver", "A waiver of the spec matches no failure: the point passes, fails by "
-             "another rule, or does not exist (a failure of the gate with --strict-waivers)."),
-    )
-}
-assert tuple(RULES) == RULE_IDS   # one rule id list (hydrocreep.gate.rules), its words here
+#: The failure rules of the registry (:data:`hydrocreep.gate.rules.REGISTRY`), by id.
+RULES: dict[str, Rule] = {rule_id: REGISTRY[rule_id] for rule_id in RULE_IDS}
 
 
 @dataclass(frozen=True)
@@ -86,12 +57,17 @@ class Finding:
     message: str
     fingerprint: str
     #: ``error`` fails the run; ``note`` a failure the run accepts (waived, or known from the
-    #: baseline); ``warning`` an unused waiver without --strict-waivers
+    #: baseline) or of severity ``info``; ``warning`` of severity ``warning`` (an unused waiver
+    #: without --strict-waivers)
     level: str = "error"
     #: the waiver that accepts it (:class:`hydrocreep.gate.waivers.Waiver`), or None
     waiver: Any = None
     #: against a baseline: ``new``, ``unchanged`` or ``updated`` (SARIF's baselineState), or None
     baseline_state: str | None = None
+
+
+#: A finding's level for each severity (SARIF's levels: ``note`` for ``info``).
+LEVEL_OF_SEVERITY = {"error": "error", "warning": "warning", "info": "note"}
 
 
 def _fingerprint(*parts: str) -> str:
@@ -194,18 +170,28 @@ def fidelity_phrase(design: DesignJudgement) -> str:
     return f"with discrete pistons at the worst breakaway angle ({model})"
 
 
+def breakaway_limit_text(design: DesignJudgement, index: int) -> str:
+    """The ``breakaway-limit`` note: the gating margin is the breakaway limit."""
+    return (f"the margin {design.margin_of(index):.3g} is the breakaway limit: no breakaway impulse the "
+            "supply can give makes the start-up stop")
+
+
+def no_breakaway_angles_text(design: DesignJudgement, index: int) -> str:
+    """The ``startability`` note: the rotor angles at which the pistons cannot break away."""
+    ranges, fraction = design.no_breakaway_angles[index]
+    shown = ", ".join(f"{math.degrees(low):.3g}-{math.degrees(high):.3g} deg" for low, high in ranges)
+    return (f"at {100 * fraction:.3g} % of the rotor angles of a piston pitch ({shown}) the pistons facing "
+            "port A cannot overcome the static friction: a rotor resting there never starts")
+
+
 def fidelity_findings(design: DesignJudgement, index: int) -> list[str]:
     """What a higher fidelity found at a point beyond its verdict: a margin at the breakaway limit,
     rotor angles at which the pistons cannot break away."""
     found = []
     if design.fidelity != "linear" and design.limited_by(index) == "breakaway":
-        found.append(f"the margin {design.margin_of(index):.3g} is the breakaway limit: no breakaway impulse the "
-                     "supply can give makes the start-up stop")
+        found.append(breakaway_limit_text(design, index))
     if design.no_breakaway_angles and design.no_breakaway_angles[index][1] > 0:
-        ranges, fraction = design.no_breakaway_angles[index]
-        shown = ", ".join(f"{math.degrees(low):.3g}-{math.degrees(high):.3g} deg" for low, high in ranges)
-        found.append(f"at {100 * fraction:.3g} % of the rotor angles of a piston pitch ({shown}) the pistons facing "
-                     "port A cannot overcome the static friction: a rotor resting there never starts")
+        found.append(no_breakaway_angles_text(design, index))
     return found
 
 
@@ -337,16 +323,19 @@ def _point_findings(design: DesignJudgement, index: int, adoption: Any) -> list[
     broken = failure_rule_ids(design, index)
     found = []
     for rule_id in broken:
+        if adoption is not None and adoption.severities.ignored(rule_id):
+            continue
         rule = RULES[rule_id]
         others = [other for other in broken if other != rule_id]
         also = f"; the point also breaks {', '.join(others)}" if others else ""
         waiver = adoption.waiver_of(design, index, rule_id) if adoption is not None else None
-        accepted = adoption is not None and (waiver is not None or not adoption.blocks(design, index))
+        accepted = adoption is not None and (waiver is not None or adoption.known_at(design, index))
+        severity = adoption.severities.of(rule_id) if adoption is not None else "error"
         found.append(Finding(
             rule, relative_path(file), line, f"{loaded.spec.name} / {point.name}: {rule.name.lower()}",
             rule_message(design, index, rule_id) + also + failure_note(adoption, design, index, rule_id),
             _fingerprint(rule.id, relative_path(loaded.path), loaded.spec.name, point.name),
-            level="note" if accepted else "error", waiver=waiver,
+            level="note" if accepted else LEVEL_OF_SEVERITY[severity], waiver=waiver,
             baseline_state=change.state if change is not None else None,
         ))
     return found
@@ -361,12 +350,13 @@ def findings(report: JudgeReport) -> list[Finding]:
     for design in report.designs:
         for index in range(len(design.passed)):
             found.extend(_point_findings(design, index, adoption))
-    for unused in adoption.unused if adoption is not None else []:
+    unused_waivers = adoption.unused if adoption is not None and not adoption.severities.ignored("unused-waiver") else []
+    for unused in unused_waivers:
         found.append(Finding(
             RULES["unused-waiver"], relative_path(unused.file), unused.line,
             f"{unused.design} / {unused.point}: unused waiver", unused_waiver_text(unused),
             _fingerprint("unused-waiver", relative_path(unused.spec), unused.design, unused.point, unused.rule),
-            level="error" if adoption.strict_waivers else "warning",
+            level=LEVEL_OF_SEVERITY[adoption.severities.of("unused-waiver")],
         ))
     for problem in report.problems:
         found.append(Finding(
@@ -392,34 +382,63 @@ def fidelity_difference(design: DesignJudgement, index: int) -> str | None:
 @dataclass(frozen=True)
 class Note:
     """Something a reader of the results should know that is not a failure: a point outside
-    the linear model's range, fidelities that disagree, a gate that does not apply."""
+    the linear model's range, fidelities that disagree, a gate that does not apply; its
+    ``rule`` (:data:`hydrocreep.gate.rules.NOTE_IDS`) and ``level`` (``error``, ``warning``,
+    ``note``: its severity in the run)."""
 
     file: str
     line: int | None
     title: str
     message: str
+    rule: str = "cavitation"
+    level: str = "warning"
+
+
+def _note_text(site: Any) -> tuple[str, str]:
+    """A note site's (title's end, message)."""
+    from hydrocreep.report.load_changes import ramp_down_text, step_down_floor_text
+
+    design, index = site.design, site.index
+    cavitation = design.loaded.spec.load.cavitation_model
+    if site.rule == "cavitation":
+        return "cavitation", cavitation_note(float(design.assessment.startup_min_load_pressure[index]), cavitation)
+    if site.rule == "fidelities-differ":
+        return "fidelities differ", str(fidelity_difference(design, index))
+    if site.rule == "breakaway-limit":
+        return f"{design.fidelity} fidelity", breakaway_limit_text(design, index)
+    if site.rule == "startability":
+        return f"{design.fidelity} fidelity", no_breakaway_angles_text(design, index)
+    flow = float(design.load_flows[index])
+    if site.rule == "step-down-floor":
+        return "step-down floor", step_down_floor_text(design.step_down, index, flow, cavitation)
+    return "ramp-down time", ramp_down_text(design.ramp_down, index, flow, cavitation)
+
+
+#: The notes only the text report gives at their default severity (each point has one): the
+#: other reports give them when a run raises them to a warning or an error.
+_TEXT_ONLY = ("step-down-floor", "ramp-down-floor")
 
 
 def notes(report: JudgeReport) -> list[Note]:
-    """The report's notes, in file order: cavitation, differing fidelities, no tolerances."""
+    """The report's notes, in file order (cavitation, differing fidelities, ... no tolerances),
+    each at its severity; none of a rule the run ignores."""
+    from hydrocreep.gate.notes import design_note_sites
+    from hydrocreep.gate.severity import Severities
+
+    severities = report.adoption.severities if report.adoption is not None else Severities()
     found = []
-    for design, index, pressure in report.cavitating_points():
-        file, line = design.loaded.point_location(index)
-        name = design.loaded.spec.operating_points[index].name
-        found.append(Note(relative_path(file), line, f"{design.loaded.spec.name} / {name}: cavitation",
-                          cavitation_note(pressure, design.loaded.spec.load.cavitation_model)))
     for design in report.designs:
-        for index, point in enumerate(design.loaded.spec.operating_points):
-            difference = fidelity_difference(design, index)
-            if difference is not None:
-                file, line = design.loaded.point_location(index)
-                found.append(Note(relative_path(file), line, f"{design.loaded.spec.name} / {point.name}: fidelities "
-                                  "differ", difference))
-            for finding in fidelity_findings(design, index):
-                file, line = design.loaded.point_location(index)
-                found.append(Note(relative_path(file), line, f"{design.loaded.spec.name} / {point.name}: "
-                                  f"{design.fidelity} fidelity", finding))
-        if design.probability_not_applicable:
-            found.append(Note(relative_path(design.loaded.path), None, f"{design.loaded.spec.name}: no tolerances",
-                              NO_TOLERANCES_NOTE))
+        for site in design_note_sites(design):
+            severity = severities.of(site.rule)
+            if severity == "ignore" or (site.rule in _TEXT_ONLY and severity == "info"):
+                continue
+            if site.index is None:
+                found.append(Note(relative_path(design.loaded.path), None, f"{design.loaded.spec.name}: no tolerances",
+                                  NO_TOLERANCES_NOTE, site.rule, LEVEL_OF_SEVERITY[severity]))
+                continue
+            file, line = design.loaded.point_location(site.index)
+            title, message = _note_text(site)
+            name = design.loaded.spec.operating_points[site.index].name
+            found.append(Note(relative_path(file), line, f"{design.loaded.spec.name} / {name}: {title}", message,
+                              site.rule, LEVEL_OF_SEVERITY[severity]))
     return found

@@ -16,6 +16,7 @@ from typing import Any
 
 from hydrocreep import __version__
 from hydrocreep.gate.judge import JudgeReport
+from hydrocreep.gate.rules import REGISTRY
 from hydrocreep.report.adoption_text import waived_text
 from hydrocreep.report.findings import RULES, findings
 from hydrocreep.report.json_text import json_text
@@ -43,22 +44,9 @@ def file_uri_reference(path: str) -> str:
 
 
 #: Where the documentation explains each rule: (its page under docs/, section title, the anchor
-#: mkdocs and GitHub give that title).
-RULE_HELP: dict[str, tuple[str, str, str]] = {
-    "creep": ("judge.md", "Verdicts", "verdicts"),
-    "low-margin": ("judge.md", "What to change", "what-to-change"),
-    "low-breakaway-margin": ("judge.md", "Fidelity: the closed form, or the nonlinear start-up",
-                             "fidelity-the-closed-form-or-the-nonlinear-start-up"),
-    "no-breakaway": ("judge.md", "Verdicts", "verdicts"),
-    "cannot-start": ("judge.md", "Verdicts", "verdicts"),
-    "unstable": ("judge.md", "Verdicts", "verdicts"),
-    "invalid-friction": ("judge.md", "Verdicts", "verdicts"),
-    "creep-probability": ("tolerances.md", "How sure is the verdict: tolerances, oil temperature, creep probability",
-                          "how-sure-is-the-verdict-tolerances-oil-temperature-creep-probability"),
-    "step-down": ("simulate.md", "A running machine: the step-down floor", "a-running-machine-the-step-down-floor"),
-    "invalid-spec": ("spec.md", "The spec format (v1)", "the-spec-format-v1"),
-    "unused-waiver": ("ci.md", "Adopting the gate", "adopting-the-gate"),
-}
+#: mkdocs and GitHub give that title), from the registry.
+RULE_HELP: dict[str, tuple[str, str, str]] = {rule.id: (rule.page, rule.section, rule.anchor)
+                                              for rule in REGISTRY.values()}
 
 
 def documentation_uri() -> str | None:
