@@ -93,8 +93,12 @@ def test_sarif_structure_and_rule_ids() -> None:
     assert document["version"] == "2.1.0"
     run = document["runs"][0]
     rules = [rule["id"] for rule in run["tool"]["driver"]["rules"]]
-    assert rules == ["creep", "low-margin", "low-breakaway-margin", "no-breakaway", "cannot-start", "unstable",
-                     "invalid-friction", "creep-probability", "step-down", "invalid-spec", "unused-waiver"]
+    # the failures' rules first, in their order, then the notes' (the registry holds both)
+    assert rules[:11] == ["creep", "low-margin", "low-breakaway-margin", "no-breakaway", "cannot-start", "unstable",
+                          "invalid-friction", "creep-probability", "step-down", "invalid-spec", "unused-waiver"]
+    assert rules[11:] == ["cavitation", "fidelities-differ", "breakaway-limit", "startability", "no-tolerances",
+                          "step-down-floor", "ramp-down-floor", "fidelities-not-run", "gate-not-set",
+                          "spread-not-checked", "not-checked"]
     results = run["results"]
     assert [r["ruleId"] for r in results] == ["creep", "cannot-start", "creep", "cannot-start", "cannot-start",
                                               "no-breakaway", "cannot-start"]

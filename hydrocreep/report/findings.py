@@ -9,6 +9,7 @@ from __future__ import annotations
 import hashlib
 import math
 import os
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
@@ -64,6 +65,8 @@ class Finding:
     waiver: Any = None
     #: against a baseline: ``new``, ``unchanged`` or ``updated`` (SARIF's baselineState), or None
     baseline_state: str | None = None
+    #: the rule's severity in the run (``error``, ``warning``, ``info``), accepted or not
+    severity: str = "error"
 
 
 #: A finding's level for each severity (SARIF's levels: ``note`` for ``info``).
@@ -227,17 +230,23 @@ def startability_lines(design: DesignJudgement, quiet: bool = False) -> list[str
             if not design.starts_everywhere(index) and not (quiet and design.passed[index])]
 
 
-def fidelity_lines(design: DesignJudgement, quiet: bool = False) -> list[str]:
-    """The text report's lines of :func:`fidelity_difference` and :func:`fidelity_findings`."""
+def fidelity_lines(design: DesignJudgement, quiet: bool = False,
+                   shown: Callable[[str], str] = lambda rule: "warning") -> list[str]:
+    """The text report's lines of :func:`fidelity_difference` and :func:`fidelity_findings`;
+    ``shown(rule)``: each note rule's severity (none of a rule it says ``ignore``)."""
+    from hydrocreep.gate.notes import design_note_sites
+
+    texts: dict[str, Callable[[int, str], str]] = {
+        "fidelities-differ": lambda i, name: f"fidelities differ at {name}: {fidelity_difference(design, i)}",
+        "breakaway-limit": lambda i, name: f"{name}: {breakaway_limit_text(design, i)}",
+        "startability": lambda i, name: f"{name}: {no_breakaway_angles_text(design, i)}"}
     lines = []
-    for index, point in enumerate(design.loaded.spec.operating_points):
-        if quiet and design.passed[index]:
+    for site in design_note_sites(design):
+        if site.rule not in texts or site.index is None or (quiet and design.passed[site.index]):
             continue
-        name = printable(point.name)
-        difference = fidelity_difference(design, index)
-        if difference is not None:
-            lines.append(f"fidelities differ at {name}: {difference}")
-        lines.extend(f"{name}: {finding}" for finding in fidelity_findings(design, index))
+        if shown(site.rule) != "ignore":
+            name = printable(design.loaded.spec.operating_points[site.index].name)
+            lines.append(texts[site.rule](site.index, name))
     return lines
 
 
@@ -336,7 +345,7 @@ def _point_findings(design: DesignJudgement, index: int, adoption: Any) -> list[
             rule_message(design, index, rule_id) + also + failure_note(adoption, design, index, rule_id),
             _fingerprint(rule.id, relative_path(loaded.path), loaded.spec.name, point.name),
             level="note" if accepted else LEVEL_OF_SEVERITY[severity], waiver=waiver,
-            baseline_state=change.state if change is not None else None,
+            baseline_state=change.state if change is not None else None, severity=severity,
         ))
     return found
 
@@ -357,6 +366,7 @@ def findings(report: JudgeReport) -> list[Finding]:
             f"{unused.design} / {unused.point}: unused waiver", unused_waiver_text(unused),
             _fingerprint("unused-waiver", relative_path(unused.spec), unused.design, unused.point, unused.rule),
             level=LEVEL_OF_SEVERITY[adoption.severities.of("unused-waiver")],
+            severity=adoption.severities.of("unused-waiver"),
         ))
     for problem in report.problems:
         found.append(Finding(
@@ -392,6 +402,9 @@ class Note:
     message: str
     rule: str = "cavitation"
     level: str = "warning"
+    #: the judged spec's path and the point's index (None: a note of the design)
+    spec: str = ""
+    index: int | None = None
 
 
 def _note_text(site: Any) -> tuple[str, str]:
@@ -434,11 +447,11 @@ def notes(report: JudgeReport) -> list[Note]:
                 continue
             if site.index is None:
                 found.append(Note(relative_path(design.loaded.path), None, f"{design.loaded.spec.name}: no tolerances",
-                                  NO_TOLERANCES_NOTE, site.rule, LEVEL_OF_SEVERITY[severity]))
+                                  NO_TOLERANCES_NOTE, site.rule, LEVEL_OF_SEVERITY[severity], design.loaded.path))
                 continue
             file, line = design.loaded.point_location(site.index)
             title, message = _note_text(site)
             name = design.loaded.spec.operating_points[site.index].name
             found.append(Note(relative_path(file), line, f"{design.loaded.spec.name} / {name}: {title}", message,
-                              site.rule, LEVEL_OF_SEVERITY[severity]))
+                              site.rule, LEVEL_OF_SEVERITY[severity], design.loaded.path, site.index))
     return found

@@ -47,7 +47,8 @@ def _command(kind: str, file: str, line: int | None, title: str, message: str) -
 def render_github(report: JudgeReport) -> str:
     """The workflow commands of a report: ``::error`` for each failure that fails the run,
     ``::notice`` for a waived one, ``::warning`` for an unused waiver and for the notes
-    (cavitation, differing fidelities, a gate that does not apply); above
+    (cavitation, differing fidelities, a gate that does not apply), each kind as the rule's
+    severity in the run says (an ``info`` a ``::notice``, an ignored rule none); above
     :data:`ANNOTATIONS_SHOWN` of a kind, a notice that the job summary has them all."""
     from hydrocreep.report.adoption_text import waived_text
     from hydrocreep.report.findings import notes
@@ -65,8 +66,9 @@ def render_github(report: JudgeReport) -> str:
         counts[kind] = counts.get(kind, 0) + 1
         lines.append(_command(kind, finding.file, finding.line, title, message))
     for note in notes(report):
-        counts["warning"] += 1
-        lines.append(_command("warning", note.file, note.line, note.title, note.message))
+        kind = {"error": "error", "warning": "warning", "note": "notice"}[note.level]
+        counts[kind] = counts.get(kind, 0) + 1
+        lines.append(_command(kind, note.file, note.line, note.title, note.message))
     for kind in ("error", "warning"):
         if counts[kind] > ANNOTATIONS_SHOWN:
             message = (f"{counts[kind]} {kind}s: GitHub shows only {ANNOTATIONS_SHOWN} {kind} annotations of a step; "
@@ -86,7 +88,10 @@ def markdown_summary(report: JudgeReport) -> str:
     status = "passed" if report.passed else "failed"
     adoption = report.adoption
     waived, known = adoption.accepted_counts(report) if adoption is not None else (0, 0)
-    accepted = (f", {waived} waived" if waived else "") + (f", {known} known from the baseline" if known else "")
+    below = adoption.below_error_count(report) if adoption is not None else 0
+    accepted = ((f", {waived} waived" if waived else "") + (f", {known} known from the baseline" if known else "")
+                + (f", {below} failed below error (severity)" if below else ""))
+    failed -= below
     out = [
         f"## hydrocreep judge: {status}",
         "",
@@ -130,6 +135,8 @@ def _gate_cell(report: JudgeReport, design: DesignJudgement, index: int) -> str:
         return "✅ pass"
     if adoption is not None and adoption.waived_point(design, index):
         return "⚠️ waived"
+    if adoption is not None and adoption.below_error(design, index):
+        return "⚠️ warning"
     if adoption is not None and adoption.known_at(design, index):
         return "⚠️ known"
     return "❌ fail"

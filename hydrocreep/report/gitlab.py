@@ -1,13 +1,19 @@
 """``judge --format gitlab``: GitLab code-quality report (a JSON list of issues).
 
 See GitLab's "Code Quality" report format: ``description``, ``check_name``, ``fingerprint``,
-``severity`` and ``location.path`` / ``location.lines.begin`` for each issue.
+``severity`` and ``location.path`` / ``location.lines.begin`` for each issue. A rule's severity
+in the run (:mod:`hydrocreep.gate.severity`) sets the issue's: an error the rule's own, a
+warning ``minor``, an info ``info``; a note that is an error is an issue too, and the
+severities set and the rules ignored are one ``info`` issue.
 """
 
 from __future__ import annotations
 
+import hashlib
+from typing import Any
+
 from hydrocreep.gate.judge import JudgeReport
-from hydrocreep.report.findings import Finding, findings
+from hydrocreep.report.findings import Finding, findings, notes, relative_path
 from hydrocreep.report.json_text import json_text
 from hydrocreep.specfile.safe_text import printable
 
@@ -19,9 +25,41 @@ _SEVERITY = {"creep": "major", "low-margin": "minor", "low-breakaway-margin": "m
 
 
 def _severity(finding: Finding) -> str:
-    """The rule's severity; ``info`` for a failure the run accepts (waived, or known from the
-    baseline), which stays visible."""
-    return "info" if finding.level == "note" else _SEVERITY[finding.rule.id]
+    """The rule's GitLab severity when it is an error in the run; ``minor`` for a warning;
+    ``info`` for an info and for a failure the run accepts (waived, or known from the baseline),
+    which stays visible."""
+    if finding.level == "note":
+        return "info"
+    return _SEVERITY[finding.rule.id] if finding.severity == "error" else "minor"
+
+
+def _note_issues(report: JudgeReport) -> list[dict[str, Any]]:
+    """The notes the run's severities make errors, each a ``major`` issue: a note that fails the
+    run is on the merge request (below error, notes are not issues)."""
+    return [{"description": printable(f"{note.title}: {note.message}"), "check_name": note.rule,
+             "fingerprint": hashlib.sha256(f"{note.rule}\x1f{note.file}\x1f{note.title}".encode(
+                 "utf-8", "surrogateescape")).hexdigest(),
+             "severity": "major", "location": {"path": note.file, "lines": {"begin": note.line or 1}}}
+            for note in notes(report) if note.level == "error"]
+
+
+def _severity_issue(report: JudgeReport) -> list[dict[str, Any]]:
+    """The severities the run set and the rules it ignored, as one ``info`` issue (at the
+    project config when it set one, else at the first file judged): a report with fewer issues
+    says why."""
+    from hydrocreep.report.not_checked import severity_sentences
+
+    adoption = report.adoption
+    sentences = severity_sentences(adoption.severities) if adoption is not None else []
+    files = [design.loaded.path for design in report.designs] + [problem.file for problem in report.problems]
+    if not sentences or not files:
+        return []
+    where = adoption.config.path if adoption.config is not None and any(
+        origin == adoption.config.describe() for *_, origin in adoption.severities.changed) else relative_path(files[0])
+    text = "; ".join(sentences)
+    return [{"description": printable(text), "check_name": "not-checked",
+             "fingerprint": hashlib.sha256(text.encode("utf-8", "surrogateescape")).hexdigest(), "severity": "info",
+             "location": {"path": where, "lines": {"begin": 1}}}]
 
 
 def _description(finding: Finding) -> str:
@@ -42,4 +80,4 @@ def render_gitlab(report: JudgeReport) -> str:
         }
         for finding in findings(report)
     ]
-    return json_text(issues)
+    return json_text(issues + _note_issues(report) + _severity_issue(report))

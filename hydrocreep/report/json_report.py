@@ -179,11 +179,11 @@ def judge_document(report: JudgeReport) -> dict[str, Any]:
             {"file": design.loaded.point_location(index)[0], "line": design.loaded.point_line(index),
              "design": design.loaded.spec.name, "point": design.loaded.spec.operating_points[index].name,
              "message": cavitation_note(pressure, design.loaded.spec.load.cavitation_model)}
-            for design, index, pressure in report.cavitating_points()
+            for design, index, pressure in report.cavitating_points() if not _ignored(report, "cavitation")
         ] + [
             {"file": design.loaded.path, "line": None, "design": design.loaded.spec.name, "point": None,
              "message": NO_TOLERANCES_NOTE}
-            for design in report.designs if design.probability_not_applicable
+            for design in report.designs if design.probability_not_applicable and not _ignored(report, "no-tolerances")
         ],
         "errors": [
             {"file": p.file, "line": p.line, "field": p.field, "message": p.message}
@@ -219,6 +219,9 @@ def _adoption_entry(report: JudgeReport, design: Any, index: int) -> dict[str, A
     if adoption is None:
         return {}
     entry = _waiver_entries(adoption, design, index)
+    severities = _rule_severities(adoption, design, index)
+    if severities:
+        entry["rule_severities"] = severities
     where = adoption.project_file(design)
     if where is not None:
         entry["project_file"] = where
@@ -239,12 +242,17 @@ def _adoption_document(report: JudgeReport) -> dict[str, Any]:
     adoption = report.adoption
     if adoption is None:
         return {}
+    severities = adoption.severities
     document: dict[str, Any] = {
         "unused_waivers": [
             {"file": u.file, "line": u.line, "design": u.design, "point": u.point, "rule": u.rule,
-             "level": "error" if adoption.strict_waivers else "warning", "message": unused_waiver_text(u)}
-            for u in adoption.unused],
+             "level": severities.of("unused-waiver"), "message": unused_waiver_text(u)}
+            for u in (adoption.unused if not severities.ignored("unused-waiver") else [])],
         "config": adoption.config.path if adoption.config is not None else None,
+        "severities": dict(severities.levels),
+        "severity_overrides": [{"rule": rule, "severity": level, "set_by": origin}
+                               for rule, level, origin in severities.changed],
+        "ignored_rules": list(severities.ignored_rules),
     }
     if adoption.baseline is not None:
         def listed(points: list[Any]) -> list[dict[str, Any]]:
@@ -256,6 +264,20 @@ def _adoption_document(report: JudgeReport) -> dict[str, Any]:
                                 "fixed": listed(comparison.fixed), "absent": listed(comparison.absent),
                                 "not_judged": listed(comparison.not_judged)}
     return document
+
+
+def _ignored(report: JudgeReport, rule: str) -> bool:
+    return report.adoption is not None and report.adoption.severities.ignored(rule)
+
+
+def _rule_severities(adoption: Any, design: Any, index: int) -> dict[str, str]:
+    """The severity in the run of each rule the point breaks and each note it has (``ignore``
+    for a rule the run does not report), in rule order."""
+    from hydrocreep.gate.notes import design_note_sites
+
+    rules = [*failure_rule_ids(design, index),
+             *(site.rule for site in design_note_sites(design) if site.index == index)]
+    return {rule: adoption.severities.of(rule) for rule in rules}
 
 
 def render_json(report: JudgeReport) -> str:

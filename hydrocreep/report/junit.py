@@ -29,7 +29,7 @@ from typing import Any
 
 from hydrocreep.gate.judge import DesignJudgement, JudgeReport
 from hydrocreep.gate.rules import failure_rule_ids
-from hydrocreep.report.findings import failure_message, relative_path, rule_message
+from hydrocreep.report.findings import Note, failure_message, notes, relative_path, rule_message
 from hydrocreep.specfile.problems import SpecProblem
 from hydrocreep.specfile.safe_text import printable
 
@@ -95,13 +95,18 @@ def render_junit(report: JudgeReport) -> str:
     root = ET.Element("testsuites", name="hydrocreep judge")
     suites = _Suites(root)
     adoption = report.adoption
+    point_notes: dict[tuple[str, int | None], list[Note]] = {}
+    for note in notes(report):
+        point_notes.setdefault((note.spec, note.index), []).append(note)
     for design in report.designs:
         loaded = design.loaded
         for index, point in enumerate(loaded.spec.operating_points):
             location = _xml(_location(*loaded.point_location(index)))
             case = suites.case(loaded.path, loaded.spec.name, point.name)
             waivers = adoption.waivers_at(design, index) if adoption is not None else []
-            if design.passed[index]:
+            below = _below_error_lines(design, index, adoption)
+            note_failures = [note for note in point_notes.get((loaded.path, index), []) if note.level == "error"]
+            if design.passed[index] or (adoption is not None and adoption.below_error(design, index)):
                 pass
             elif adoption is not None and adoption.waived_point(design, index):
                 suites.count(loaded.path, 3)
@@ -113,19 +118,31 @@ def render_junit(report: JudgeReport) -> str:
                     f"{failure_note(adoption, design, index)}"))
             else:
                 suites.count(loaded.path, 1)
-                rules = adoption.unwaived_rules(design, index) if adoption is not None else failure_rule_ids(design, index)
+                rules = adoption.blocking_rules(design, index) if adoption is not None else failure_rule_ids(design, index)
                 _failures(case, design, index, rules, location, adoption)
+            if note_failures and case.find("failure") is None:
+                suites.count(loaded.path, 1)
+            for note in note_failures:
+                ET.SubElement(case, "failure", type=note.rule, message=_xml(note.message)).text = location
             waived = "".join(f"\n{_xml(waived_text(w))}" for w in waivers)
-            ET.SubElement(case, "system-out").text = f"{location}\n{_numbers(design, index)}{waived}"
-    for unused in adoption.unused if adoption is not None else []:
+            ET.SubElement(case, "system-out").text = f"{location}\n{_numbers(design, index)}{waived}{below}"
+    for (spec, at), found in point_notes.items():
+        for note in found if at is None else []:
+            if note.level == "error":  # a design's note the run makes an error: a case that fails
+                case = suites.case(spec, note.title.split(":")[0], note.rule)
+                ET.SubElement(case, "failure", type=note.rule, message=_xml(note.message)).text = _xml(note.file)
+                suites.count(spec, 1)
+    unused_waivers = adoption.unused if adoption is not None and not adoption.severities.ignored("unused-waiver") else []
+    for unused in unused_waivers:
         # in the suite of the spec judged: a base's waiver unused by two variants is two cases
         case = suites.case(unused.spec, unused.design, f"unused-waiver: {unused.point} / {unused.rule}")
         text = _xml(unused_waiver_text(unused))
-        if adoption.strict_waivers:
+        if adoption.severities.blocks("unused-waiver"):
             suites.count(unused.spec, 1)
             failure = ET.SubElement(case, "failure", type="unused-waiver", message=text)
             failure.text = _xml(_location(unused.file, unused.line))
-        ET.SubElement(case, "system-out").text = f"{_xml(_location(unused.file, unused.line))}\nwarning: {text}"
+        level = adoption.severities.of("unused-waiver")
+        ET.SubElement(case, "system-out").text = f"{_xml(_location(unused.file, unused.line))}\n{level}: {text}"
     for problem, name in _problem_names(report.problems):
         case = suites.case(problem.file, None, name)
         error = ET.SubElement(case, "error", type="invalid-spec", message=_xml(problem.message))
@@ -142,6 +159,16 @@ def render_junit(report: JudgeReport) -> str:
     # "##[" (in a text or an attribute: nowhere else) as its character reference: the same
     # text to a reader, no command to the GitHub Actions runner, which finds "##[" anywhere
     return ET.tostring(root, encoding="unicode", xml_declaration=True).replace("##[", "##&#91;") + "\n"
+
+
+def _below_error_lines(design: DesignJudgement, index: int, adoption: Any) -> str:
+    """The lines of the case's ``<system-out>`` for the rules the point breaks, no waiver
+    accepts, and whose severity in the run is ``warning`` or ``info`` (``warning: RULE: why``)."""
+    if adoption is None or design.passed[index]:
+        return ""
+    return "".join(f"\n{adoption.severities.of(rule)}: {rule}: {_xml(rule_message(design, index, rule))}"
+                   for rule in adoption.unwaived_rules(design, index)
+                   if adoption.severities.of(rule) in ("warning", "info"))
 
 
 def _failures(case: ET.Element, design: DesignJudgement, index: int, rules: Sequence[str], location: str,

@@ -4,31 +4,59 @@ that a green gate is never read as more than it is."""
 
 from __future__ import annotations
 
+from typing import Any
+
 from hydrocreep.gate.judge import JudgeReport
 
-__all__ = ["not_checked"]
+__all__ = ["not_checked", "not_checked_entries", "severity_sentences"]
 
 _FIDELITY_NAMES = {"nonlinear": "the nonlinear start-up (exact stick-slip engine, the load's cavitation model)",
                    "piston": "the discrete-piston model at the worst breakaway angle"}
 
 
 def not_checked(report: JudgeReport) -> list[str]:
-    """One sentence for each kind of thing the run did not check (nothing when it checked all)."""
-    found: list[str] = []
+    """One sentence for each kind of thing the run did not check (nothing when it checked all),
+    none of a rule the run ignores; last, the severities the run set and the rules it ignored
+    (:func:`severity_sentences`)."""
+    from hydrocreep.gate.severity import Severities
+
+    severities = report.adoption.severities if report.adoption is not None else Severities()
+    return [sentence for rule, sentence in not_checked_entries(report) if not severities.ignored(rule)] + \
+        severity_sentences(severities)
+
+
+def severity_sentences(severities: Any) -> list[str]:
+    """``severities: low-margin warning (--warn), ...`` and ``ignored: cavitation (--ignore)``:
+    the rules whose severity the run set (not their default), and those it does not report."""
+    changed = [(rule, level, origin) for rule, level, origin in severities.changed if level != "ignore"]
+    ignored = [(rule, origin) for rule, level, origin in severities.changed if level == "ignore"]
+    found = []
+    if changed:
+        found.append("severities: " + ", ".join(f"{rule} {level} ({origin})" for rule, level, origin in changed)
+                     + "; the others their default")
+    if ignored:
+        found.append("ignored: " + ", ".join(f"{rule} ({origin})" for rule, origin in ignored)
+                     + ": not reported in this run")
+    return found
+
+
+def not_checked_entries(report: JudgeReport) -> list[tuple[str, str]]:
+    """Each sentence of :func:`not_checked` with its rule (``fidelities-not-run``, ...)."""
+    found: list[tuple[str, str]] = []
     run = {design.fidelity for design in report.designs}
     missing = [name for name in ("nonlinear", "piston") if name not in run]
     if report.designs and missing:
-        found.append("fidelities not run: " + "; ".join(_FIDELITY_NAMES[name] for name in missing)
-                     + f" (--fidelity {'|'.join(missing)})")
+        found.append(("fidelities-not-run", "fidelities not run: " + "; ".join(_FIDELITY_NAMES[name] for name in missing)
+                     + f" (--fidelity {'|'.join(missing)})"))
     ungated = [d.loaded.spec.name for d in report.designs
                if d.loaded.spec.tolerances and d.max_creep_probability is None]
     if ungated:
-        found.append(f"gate not set: the creep probability of {len(ungated)} design(s) with tolerances "
-                     f"({_names(ungated)}): no gate.max_creep_probability or --max-creep-probability")
+        found.append(("gate-not-set", (f"gate not set: the creep probability of {len(ungated)} design(s) with "
+                      f"tolerances ({_names(ungated)}): no gate.max_creep_probability or --max-creep-probability")))
     untoleranced = [d.loaded.spec.name for d in report.designs if not d.loaded.spec.tolerances]
     if untoleranced:
-        found.append(f"not checked: the spread of the units built, for {len(untoleranced)} design(s) without "
-                     "tolerances")
+        found.append(("spread-not-checked", (f"not checked: the spread of the units built, for {len(untoleranced)} "
+                      "design(s) without tolerances")))
     adoption = report.adoption
     if adoption is not None:
         waived = [f"{design.loaded.spec.name} / {point.name} ("
@@ -36,17 +64,18 @@ def not_checked(report: JudgeReport) -> list[str]:
                   for design in report.designs for index, point in enumerate(design.loaded.spec.operating_points)
                   if adoption.waived_point(design, index)]
         if waived:
-            found.append(f"waived: {len(waived)} failing point(s) not gated: {_names(waived)}")
+            found.append(("not-checked", f"waived: {len(waived)} failing point(s) not gated: {_names(waived)}"))
         _, known = adoption.accepted_counts(report)
         if known:
-            found.append(f"baseline: {known} known failing point(s) not gated, no worse than in "
-                         f"{adoption.baseline.path}")
+            found.append(("not-checked", (f"baseline: {known} known failing point(s) not gated, no worse than in "
+                          f"{adoption.baseline.path}")))
     if report.skipped:
-        found.append(f"skipped: {len(report.skipped)} file(s) or folder(s): "
-                     + _names([f"{path} ({why})" for path, why in report.skipped]))
+        found.append(("not-checked", f"skipped: {len(report.skipped)} file(s) or folder(s): "
+                      + _names([f"{path} ({why})" for path, why in report.skipped])))
     invalid = sorted({problem.file for problem in report.problems})
     if invalid:
-        found.append(f"not judged: {len(invalid)} file(s) that could not be read or validated: {_names(invalid)}")
+        found.append(("not-checked", (f"not judged: {len(invalid)} file(s) that could not be read or validated: "
+                      f"{_names(invalid)}")))
     return found
 
 

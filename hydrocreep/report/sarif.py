@@ -18,7 +18,7 @@ from hydrocreep import __version__
 from hydrocreep.gate.judge import JudgeReport
 from hydrocreep.gate.rules import REGISTRY
 from hydrocreep.report.adoption_text import waived_text
-from hydrocreep.report.findings import RULES, findings
+from hydrocreep.report.findings import LEVEL_OF_SEVERITY, Note, findings, notes
 from hydrocreep.report.json_text import json_text
 from hydrocreep.specfile.safe_text import printable
 
@@ -73,7 +73,7 @@ def _rule(rule: Any, base: str | None) -> dict[str, Any]:
         "help": {"text": f"{rule.description} See the documentation, docs/{page}, section \"{title}\".",
                  "markdown": f"{rule.description} See the documentation, `docs/{page}`, section *{title}* "
                              f"(`#{anchor}`)."},
-        "defaultConfiguration": {"level": "warning" if rule.id == "unused-waiver" else "error"},
+        "defaultConfiguration": {"level": LEVEL_OF_SEVERITY[rule.severity]},
     }
     if base is not None:
         entry["helpUri"] = f"{base.split('#')[0].rstrip('/')}/{page.removesuffix('.md')}/#{anchor}"
@@ -87,7 +87,7 @@ def _result(finding: Any, rule_ids: list[str]) -> dict[str, Any]:
     result: dict[str, Any] = {
         "ruleId": finding.rule.id,
         "ruleIndex": rule_ids.index(finding.rule.id),
-        "level": "warning" if finding.level == "warning" else "error",
+        "level": LEVEL_OF_SEVERITY[finding.severity],
         "message": {"text": printable(f"{finding.title}: {finding.message}")},
         "locations": [{"physicalLocation": location}],
         "partialFingerprints": {"hydrocreep/v1": finding.fingerprint},
@@ -100,27 +100,47 @@ def _result(finding: Any, rule_ids: list[str]) -> dict[str, Any]:
     return result
 
 
-def _invocation(report: JudgeReport) -> dict[str, Any]:
-    """The run: its exit code, and as tool notifications the files left out and the notes."""
-    from hydrocreep.report.findings import notes
+def _note_location(note: Note) -> dict[str, Any]:
+    location: dict[str, Any] = {"artifactLocation": {"uri": file_uri_reference(note.file)}}
+    if note.line is not None:
+        location["region"] = {"startLine": note.line}
+    return {"physicalLocation": location}
+
+
+def _note_results(report: JudgeReport, rule_ids: list[str]) -> list[dict[str, Any]]:
+    """The notes the run's severities make errors, as results (they fail the run)."""
+    return [{"ruleId": note.rule, "ruleIndex": rule_ids.index(note.rule), "level": "error",
+             "message": {"text": printable(f"{note.title}: {note.message}")}, "locations": [_note_location(note)]}
+            for note in notes(report) if note.level == "error"]
+
+
+def _invocation(report: JudgeReport, rule_ids: list[str]) -> dict[str, Any]:
+    """The run: its exit code, the severities it set (each rule's configuration override: its
+    level, or not enabled for an ignored rule), and as tool notifications the notes below error
+    and what was not checked."""
     from hydrocreep.report.not_checked import not_checked
 
-    notifications = []
-    for note in notes(report):
-        location: dict[str, Any] = {"artifactLocation": {"uri": file_uri_reference(note.file)}}
-        if note.line is not None:
-            location["region"] = {"startLine": note.line}
-        notifications.append({"level": "warning", "message": {"text": printable(f"{note.title}: {note.message}")},
-                              "locations": [{"physicalLocation": location}]})
+    notifications = [{"level": note.level, "message": {"text": printable(f"{note.title}: {note.message}")},
+                      "locations": [_note_location(note)],
+                      "associatedRule": {"id": note.rule, "index": rule_ids.index(note.rule)}}
+                     for note in notes(report) if note.level != "error"]
     notifications += [{"level": "note", "message": {"text": printable(f"not checked: {sentence}")}}
                       for sentence in not_checked(report)]
-    return {"executionSuccessful": True, "exitCode": report.exit_code, "toolExecutionNotifications": notifications}
+    invocation: dict[str, Any] = {"executionSuccessful": True, "exitCode": report.exit_code}
+    if report.adoption is not None and report.adoption.severities.changed:
+        invocation["ruleConfigurationOverrides"] = [
+            {"descriptor": {"id": rule, "index": rule_ids.index(rule)},
+             "configuration": {"enabled": False} if level == "ignore" else {"level": LEVEL_OF_SEVERITY[level]}}
+            for rule, level, _ in report.adoption.severities.changed]
+    invocation["toolExecutionNotifications"] = notifications
+    return invocation
 
 
 def sarif_document(report: JudgeReport) -> dict[str, Any]:
-    rule_ids = list(RULES)
+    rule_ids = list(REGISTRY)
     base = documentation_uri()
     results = [_result(finding, rule_ids) for finding in findings(report)]
+    results += _note_results(report, rule_ids)
     results += _absent_results(report, rule_ids)
     return {
         "$schema": SARIF_SCHEMA,
@@ -129,9 +149,9 @@ def sarif_document(report: JudgeReport) -> dict[str, Any]:
             "tool": {"driver": {
                 "name": "hydrocreep",
                 "version": __version__,
-                "rules": [_rule(rule, base) for rule in RULES.values()],
+                "rules": [_rule(rule, base) for rule in REGISTRY.values()],
             }},
-            "invocations": [_invocation(report)],
+            "invocations": [_invocation(report, rule_ids)],
             "results": results,
         }],
     }

@@ -181,8 +181,11 @@ def summary_line(report: JudgeReport) -> Text:
     line.append(f"{points - failed} passed", style="green")
     line.append(", ")
     waived, known = report.adoption.accepted_counts(report) if report.adoption is not None else (0, 0)
-    failed -= waived + known
+    below = report.adoption.below_error_count(report) if report.adoption is not None else 0
+    failed -= waived + known + below
     line.append(f"{failed} failed", style="bold red" if failed else "")
+    if below:
+        line.append(f", {below} failed below error (severity)", style="yellow")
     if waived:
         line.append(f", {waived} waived", style="yellow")
     if known:
@@ -212,12 +215,14 @@ def render_text(report: JudgeReport, out: Console, err: Console, quiet: bool = F
     style = Styler(out.color_system is not None and not out.no_color)
     wrap = Wrapper(style, out.width)
     adoption = report.adoption
+    severity = adoption.severities.of if adoption is not None else _default_severity
     notes: dict[int, list[str]] = {}
     for design, index, pressure in report.cavitating_points():
         message = cavitation_note(pressure, design.loaded.spec.load.cavitation_model)
-        if not quiet:
+        if not quiet and severity("cavitation") != "ignore":
             notes.setdefault(id(design), []).append(
-                f"note: {printable(design.loaded.spec.operating_points[index].name)}: {message}")
+                f"{_note_label(severity('cavitation'))}: {printable(design.loaded.spec.operating_points[index].name)}: "
+                f"{message}")
     for design in report.designs:
         if quiet and design.all_passed:
             continue
@@ -227,10 +232,11 @@ def render_text(report: JudgeReport, out: Console, err: Console, quiet: bool = F
         chunks.append(design_tables(design, out.width, style, only_failures=quiet, accepted=accepted, lowered=lowered))
         chunks.extend(_adoption_lines(report, design, wrap))
         chunks.extend(wrap(note, "dim") for note in notes.get(id(design), []))
-        chunks.extend(wrap(line, "bold") for line in fidelity_lines(design, quiet))
+        chunks.extend(wrap(line, "bold") for line in fidelity_lines(design, quiet, shown=severity))
         chunks.extend(wrap(line, "bold") for line in startability_lines(design, quiet))
-        if design.probability_not_applicable and not quiet:
-            chunks.append(wrap(f"note: {printable(design.loaded.path)}: {NO_TOLERANCES_NOTE}", "dim"))
+        if design.probability_not_applicable and not quiet and severity("no-tolerances") != "ignore":
+            chunks.append(wrap(f"{_note_label(severity('no-tolerances'))}: {printable(design.loaded.path)}: "
+                               f"{NO_TOLERANCES_NOTE}", "dim"))
         if design.creep_probability is not None:
             for index in range(len(design.creep_probability)):
                 if quiet and design.passed[index]:
@@ -238,7 +244,7 @@ def render_text(report: JudgeReport, out: Console, err: Console, quiet: bool = F
                 name = printable(design.loaded.spec.operating_points[index].name)
                 line = f"{name}: {probability_text(design, index)}"
                 chunks.append(wrap(line, "bold" if not design.probability_passed(index) else None))
-        chunks.extend(_step_down_lines(design, wrap, quiet))
+        chunks.extend(_step_down_lines(design, wrap, quiet, severity))
         for index, suggestions in sorted(design.advice.items()):
             if quiet:
                 break
@@ -280,7 +286,20 @@ def print_wrapped(console: Console, text: Text) -> None:
         console.print(part, soft_wrap=soft_wrap)
 
 
-def _step_down_lines(design: DesignJudgement, wrap: Wrapper, quiet: bool) -> list[str]:
+def _default_severity(rule: str) -> str:
+    """A rule's default severity (a report judged without an adoption)."""
+    from hydrocreep.gate.rules import REGISTRY
+
+    return REGISTRY[rule].severity
+
+
+def _note_label(severity: str) -> str:
+    """A note line's lead: ``note``, or ``error`` for a note the run's severities make one."""
+    return "error" if severity == "error" else "note"
+
+
+def _step_down_lines(design: DesignJudgement, wrap: Wrapper, quiet: bool,
+                     severity: Callable[[str], str] = _default_severity) -> list[str]:
     """Each point's step-down floor with its conditions, and the gate's step where it fails (bold),
     each wrapped at the width by ``wrap(line, style)``."""
     lines = []
@@ -288,11 +307,11 @@ def _step_down_lines(design: DesignJudgement, wrap: Wrapper, quiet: bool) -> lis
         if quiet and design.passed[index]:
             continue
         name = printable(point.name)
-        if design.step_down is not None and not quiet:
+        if design.step_down is not None and not quiet and severity("step-down-floor") != "ignore":
             floor = step_down_floor_text(design.step_down, index, float(design.load_flows[index]),
                                          design.loaded.spec.load.cavitation_model)
             lines.append(wrap(f"{name}: {floor}", "dim"))
-        if design.ramp_down is not None and not quiet:
+        if design.ramp_down is not None and not quiet and severity("ramp-down-floor") != "ignore":
             ramp = ramp_down_text(design.ramp_down, index, float(design.load_flows[index]),
                                   design.loaded.spec.load.cavitation_model)
             lines.append(wrap(f"{name}: {ramp}", "dim"))
@@ -312,6 +331,8 @@ def _accepted_cells(report: JudgeReport, design: DesignJudgement) -> dict[int, s
             continue
         if adoption.waived_point(design, index):
             cells[index] = "waived"
+        elif adoption.below_error(design, index):
+            cells[index] = "warning"
         elif adoption.known_at(design, index):
             cells[index] = "known"
     return cells
@@ -333,10 +354,10 @@ def _adoption_lines(report: JudgeReport, design: DesignJudgement, style: Wrapper
             lines.append(style(printable(f"{name}: {waived_text(waiver)}{still}"), "yellow" if not still else "bold red"))
         for expired in adoption.expired_at(design, index):
             lines.append(style(printable(f"{name}: fails: {expired_text(expired)}"), "bold red"))
-    for unused in adoption.unused:
+    for unused in adoption.unused if not adoption.severities.ignored("unused-waiver") else []:
         if unused.spec == design.loaded.path:
             where = f"{unused.file}:{unused.line}" if unused.line else unused.file
-            level = "error" if adoption.strict_waivers else "warning"
+            level = adoption.severities.of("unused-waiver")
             lines.append(style(printable(f"{level}: {where}: {unused_waiver_text(unused)}"), "yellow"))
     return lines
 
