@@ -6,7 +6,7 @@
 import os
 import sys
 from pathlib import Path
-from typing import Annotated, cast
+from typing import TYPE_CHECKING, Annotated, cast
 
 import typer
 
@@ -24,6 +24,9 @@ from hydrocreep.cli.options import (
     _workers_option,
     _working,
 )
+
+if TYPE_CHECKING:
+    from hydrocreep.gate.judge import JudgeReport
 
 
 @_command()
@@ -44,6 +47,12 @@ def judge(
     output: Annotated[
         str | None, _output_option("Write the report to FILE ('-': standard output); the terminal still gets "
                                       "the tables.")
+    ] = None,
+    reports: Annotated[
+        list[str] | None,
+        typer.Option("--report", metavar="FORMAT=FILE", help="Also write the FORMAT report of the same judgement to "
+                     "FILE, byte for byte what --format FORMAT prints (text, json, junit, sarif, gitlab, markdown, "
+                     "csv); repeatable: --report sarif=judge.sarif --report junit=judge.xml.", show_default=False),
     ] = None,
     min_margin: Annotated[
         float | None,
@@ -136,9 +145,10 @@ def judge(
     from hydrocreep.gate.adoption import adopt, judge_options
     from hydrocreep.gate.judge import judge_paths
     from hydrocreep.report.outputs import STDOUT, append_atomically, check_outputs, write_output
-    from hydrocreep.report.registry import reporter
+    from hydrocreep.report.registry import report_requests, reporter
     from hydrocreep.report.text import render_problems, render_text
 
+    requests = report_requests(reports or [])
     if output_format is None:
         output_format = "github" if os.environ.get("GITHUB_ACTIONS") == "true" else "text"
     options = judge_options(paths, config, no_config, min_margin=min_margin, max_creep_probability=max_creep_probability,
@@ -155,7 +165,8 @@ def judge(
     def check(inputs: set[str]) -> None:
         # every output is checked once the specs are read and before any is judged: none over
         # a spec (nor the baseline or config read), none half-done, none after the work
-        check_outputs({"--output": output, "GITHUB_STEP_SUMMARY": step_summary or None},
+        check_outputs({"--output": output, "GITHUB_STEP_SUMMARY": step_summary or None,
+                       **{_report_label(name, path, requests): path for name, path in requests}},
                       inputs | options.files_read(), folders, force)
 
     slow = options.fidelity in ("nonlinear", "piston") or options.max_creep_probability is not None
@@ -183,11 +194,7 @@ def judge(
             if output is not None:
                 _emit(summary, output)
         elif to_file:
-            from io import StringIO
-
-            buffer = StringIO()
-            render_text(report, _console(file=buffer), _console(file=buffer), quiet=quiet)
-            write_output(cast(str, output), buffer.getvalue(), "--output")
+            write_output(cast(str, output), _plain_text(report, quiet), "--output")
     else:
         rendered = reporter(output_format).render(report)
         if not to_file:
@@ -196,4 +203,23 @@ def judge(
         else:
             write_output(cast(str, output), rendered, "--output")
             render_text(report, out, err, quiet=quiet)
+    for name, path in requests:
+        text = _plain_text(report, quiet) if name == "text" else reporter(name).render(report)
+        write_output(path, text, f"--report {name}")
     raise typer.Exit(report.exit_code)
+
+
+def _report_label(name: str, path: str, requests: list[tuple[str, str]]) -> str:
+    """How messages name a ``--report``: ``--report sarif``, with its file where two write one format."""
+    return f"--report {name}" if sum(other == name for other, _ in requests) == 1 else f"--report {name}={path}"
+
+
+def _plain_text(report: "JudgeReport", quiet: bool) -> str:
+    """The text report as ``--output FILE`` writes it: no colour, the tables and the problems."""
+    from io import StringIO
+
+    from hydrocreep.report.text import render_text
+
+    buffer = StringIO()
+    render_text(report, _console(file=buffer), _console(file=buffer), quiet=quiet)
+    return buffer.getvalue()

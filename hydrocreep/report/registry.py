@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING
 if TYPE_CHECKING:
     from hydrocreep.gate.judge import JudgeReport
 
-__all__ = ["JUDGE_REPORTERS", "Reporter", "judge_formats", "reporter"]
+__all__ = ["FILE_FORMATS", "JUDGE_REPORTERS", "Reporter", "judge_formats", "report_requests", "reporter"]
 
 
 @dataclass(frozen=True)
@@ -65,3 +65,33 @@ def judge_formats() -> tuple[str, ...]:
 def reporter(name: str) -> Reporter:
     """The reporter of a format name (one of :func:`judge_formats`)."""
     return JUDGE_REPORTERS[name]
+
+
+#: The formats ``judge --report FORMAT=FILE`` writes to a file: the documents, and ``text`` (the
+#: tables as ``--format text --output FILE`` writes them); ``github`` writes workflow commands
+#: to the runner's log, which is no file.
+FILE_FORMATS = tuple(name for name, found in JUDGE_REPORTERS.items() if found.document or name == "text")
+
+
+def report_requests(values: list[str]) -> list[tuple[str, str]]:
+    """``--report FORMAT=FILE`` values as (format, file), in order; an :class:`InputError` for a
+    value without ``=``, a format that is not one of :data:`FILE_FORMATS`, standard output
+    (``-``: the terminal's report is ``--format``'s) or a file named twice."""
+    from hydrocreep.errors import InputError
+
+    found: list[tuple[str, str]] = []
+    for value in values:
+        name, equals, path = value.partition("=")
+        if not equals or not name or not path:
+            raise InputError(f"--report {value!r}: expected FORMAT=FILE, such as sarif=judge.sarif "
+                             f"(formats: {', '.join(FILE_FORMATS)})")
+        if name not in FILE_FORMATS:
+            why = " (it writes to the terminal: use --format github)" if name in JUDGE_REPORTERS else ""
+            raise InputError(f"--report {value}: {name!r} is no format a file can hold{why}; formats: "
+                             f"{', '.join(FILE_FORMATS)}")
+        if path == "-":
+            raise InputError(f"--report {value}: standard output is the terminal's report, --format's; name a file")
+        if any(path == other for _, other in found):
+            raise InputError(f"--report {value}: {path} is named by another --report too; give each report its file")
+        found.append((name, path))
+    return found
