@@ -233,3 +233,17 @@ def test_a_wrong_config_severity_is_located_at_its_line(two_rules: Path, line: s
     result = invoke(str(two_rules), config=True)
     assert result.exit_code == 2
     assert f"d/pyproject.toml:5: {message}" in " ".join(result.output.split())
+
+
+def test_the_text_and_markdown_tell_a_point_below_error_from_a_pass(two_rules: Path) -> None:
+    arguments = (str(two_rules), "--ignore", "creep,step-down", "--warn", "low-margin")
+    result = invoke(*arguments)
+    assert result.exit_code == 0
+    rows = {line.split("│")[1].strip(): line.split("│")[-2].strip() for line in result.stdout.splitlines()
+            if line.startswith("│")}
+    assert rows == {"low-flow": "ignored", "rated": "warning"}   # not "pass": the gate still fails them
+    assert "stops the running rotor (its speed would undershoot" not in result.stdout   # step-down ignored
+    assert "0 passed, 0 failed, 2 failed below error (severity)" in result.stdout
+    markdown = invoke(*arguments, "-f", "markdown").stdout
+    assert "2 point(s): 0 passed, 0 failed, 2 failed below error (severity)" in markdown
+    assert markdown.count("⚠️ below error") == 2

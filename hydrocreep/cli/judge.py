@@ -139,8 +139,9 @@ def judge(
     """Judge each operating point of the designs: does the rotor creep, and by what margin?
 
     Exit code 0 when every point is stable with enough margin (or its failure is waived, or
-    known from --baseline and no worse), 1 when a point fails the gate (never with
-    --exit-zero), 2 when an input could not be read or validated.
+    known from --baseline and no worse, or of a rule --warn or --ignore makes no error), 1 when
+    a point fails the gate or a note --select makes an error (never with --exit-zero), 2 when
+    an input could not be read or validated.
     """
     from hydrocreep.gate.adoption import adopt, judge_options
     from hydrocreep.gate.judge import judge_paths

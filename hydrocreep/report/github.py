@@ -56,7 +56,7 @@ def render_github(report: JudgeReport) -> str:
     lines = []
     counts = {"error": 0, "warning": 0}
     for finding in findings(report):
-        if finding.level == "note" and finding.waiver is None:
+        if finding.level == "note" and finding.waiver is None and finding.severity != "info":
             continue  # a known failure no worse than the baseline: in the summary, not on the diff
         kind = {"error": "error", "warning": "warning", "note": "notice"}[finding.level]
         message = finding.message
@@ -95,7 +95,8 @@ def markdown_summary(report: JudgeReport) -> str:
     out = [
         f"## hydrocreep judge: {status}",
         "",
-        f"{len(report.designs)} design(s), {points} point(s): {points - failed} passed, {failed - waived - known} "
+        f"{len(report.designs)} design(s), {points} point(s): {points - report.failed_count} passed, "
+        f"{failed - waived - known} "
         f"failed{accepted}"
         + (f"; {len({p.file for p in report.problems})} input(s) could not be judged" if report.problems else ""),
         "",
@@ -136,7 +137,7 @@ def _gate_cell(report: JudgeReport, design: DesignJudgement, index: int) -> str:
     if adoption is not None and adoption.waived_point(design, index):
         return "⚠️ waived"
     if adoption is not None and adoption.below_error(design, index):
-        return "⚠️ warning"
+        return "⚠️ below error"
     if adoption is not None and adoption.known_at(design, index):
         return "⚠️ known"
     return "❌ fail"

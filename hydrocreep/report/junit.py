@@ -15,7 +15,10 @@ test case, so each case names its ``file:line`` on the first line of its ``<syst
 suite's own ``<system-out>`` says what the run did not check. A failure whose every rule is
 waived, or one known from the baseline and no worse, is ``<skipped>`` with why; a waived rule of
 a point that still fails by another has no ``<failure>``, and its waiver is in the case's
-``<system-out>``. Names from a spec are made XML-safe:
+``<system-out>``. A rule whose severity in the run is ``warning`` or ``info`` has no
+``<failure>`` either: a line ``warning: RULE: why`` of the case's ``<system-out>`` (and a point
+that fails by such rules only passes); a note the run makes an error is a ``<failure>`` typed by
+its rule. Names from a spec are made XML-safe:
 a control character, which XML 1.0 cannot hold even escaped, is written as ``\\xNN``. Written
 with the standard library's ElementTree.
 """

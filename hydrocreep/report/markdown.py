@@ -42,7 +42,8 @@ def _changes(report: JudgeReport) -> str:
             old = change.old.margin if change.old is not None else None
             moved = "–" if change.margin_change is None else f"{100 * change.margin_change:+.3g} %"
             gate = "❌ fails" if adoption.blocks(design, index) else (
-                "✅ passes" if design.passed[index] else "⚠️ accepted")
+                "✅ passes" if design.passed[index] else "⚠️ warning" if adoption.below_error(design, index)
+                else "⚠️ accepted")
             rows.append([markdown_text(design.loaded.spec.name), markdown_text(point.name), change.state,
                          _margin(old), _margin(margin), moved, design.verdict_of(index), gate])
     for old in comparison.absent:
@@ -88,7 +89,7 @@ def _closing(report: JudgeReport) -> str:
                 out += [f"- {markdown_text(f'{w.design} / {w.point}: {waived_text(w)}{still}')}"
                         for w in adoption.waivers_at(design, index)]
         out.append("")
-    if adoption is not None and adoption.unused:
+    if adoption is not None and adoption.unused and not adoption.severities.ignored("unused-waiver"):
         out += ["### Unused waivers", ""]
         out += [f"- {markdown_text(f'{u.design}: {unused_waiver_text(u)}')}" for u in adoption.unused]
         out.append("")

@@ -6,7 +6,12 @@ partial fingerprint that does not depend on line numbers, so moving a point in i
 make it a new alert. The result of a waived rule carries an accepted in-source suppression with
 its justification; against a baseline each result has its ``baselineState`` and a fixed failure
 is an ``absent`` result. The run's
-invocation gives the exit code and, as tool notifications, the notes and what was not checked.
+invocation gives the exit code, the rules whose severity the run set (``ruleConfigurationOverrides``:
+a level, or ``enabled: false`` for an ignored rule) and, as tool notifications, the notes below
+error (each with its rule) and what was not checked. The driver's rules are the whole registry
+(:data:`hydrocreep.gate.rules.REGISTRY`: failures, then notes), each with its default level; a
+result's ``level`` is its rule's severity in the run, and a note the run makes an error is a
+result of its own.
 Text from a spec has its control and bidirectional characters escaped.
 """
 

@@ -233,11 +233,12 @@ def render_text(report: JudgeReport, out: Console, err: Console, quiet: bool = F
         chunks.extend(_adoption_lines(report, design, wrap))
         chunks.extend(wrap(note, "dim") for note in notes.get(id(design), []))
         chunks.extend(wrap(line, "bold") for line in fidelity_lines(design, quiet, shown=severity))
-        chunks.extend(wrap(line, "bold") for line in startability_lines(design, quiet))
+        if severity("cannot-start") != "ignore":
+            chunks.extend(wrap(line, "bold") for line in startability_lines(design, quiet))
         if design.probability_not_applicable and not quiet and severity("no-tolerances") != "ignore":
             chunks.append(wrap(f"{_note_label(severity('no-tolerances'))}: {printable(design.loaded.path)}: "
                                f"{NO_TOLERANCES_NOTE}", "dim"))
-        if design.creep_probability is not None:
+        if design.creep_probability is not None and severity("creep-probability") != "ignore":
             for index in range(len(design.creep_probability)):
                 if quiet and design.passed[index]:
                     continue
@@ -315,7 +316,7 @@ def _step_down_lines(design: DesignJudgement, wrap: Wrapper, quiet: bool,
             ramp = ramp_down_text(design.ramp_down, index, float(design.load_flows[index]),
                                   design.loaded.spec.load.cavitation_model)
             lines.append(wrap(f"{name}: {ramp}", "dim"))
-        if not design.step_down_passed(index):
+        if not design.step_down_passed(index) and severity("step-down") != "ignore":
             lines.append(wrap(f"{name}: {step_down_text(design, index)}", "bold"))
     return lines
 
@@ -331,8 +332,9 @@ def _accepted_cells(report: JudgeReport, design: DesignJudgement) -> dict[int, s
             continue
         if adoption.waived_point(design, index):
             cells[index] = "waived"
-        elif adoption.below_error(design, index):
-            cells[index] = "warning"
+        elif adoption.below_error(design, index):   # its rules' severities: warnings, infos or ignored
+            levels = {adoption.severities.of(rule) for rule in adoption.unwaived_rules(design, index)}
+            cells[index] = next((level for level in ("warning", "info") if level in levels), "ignored")
         elif adoption.known_at(design, index):
             cells[index] = "known"
     return cells
