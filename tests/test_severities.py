@@ -247,3 +247,20 @@ def test_the_text_and_markdown_tell_a_point_below_error_from_a_pass(two_rules: P
     markdown = invoke(*arguments, "-f", "markdown").stdout
     assert "2 point(s): 0 passed, 0 failed, 2 failed below error (severity)" in markdown
     assert markdown.count("⚠️ below error") == 2
+
+
+def test_what_the_run_did_not_check_made_an_error_fails_it_in_every_report(two_rules: Path, junit_xsd: Path) -> None:
+    # every rule of the points a warning: only the run's own note can fail it
+    arguments = (str(two_rules), "--warn", "creep,low-margin,step-down", "--select", "fidelities-not-run")
+    assert invoke(*arguments[:3]).exit_code == 0
+    assert invoke(*arguments).exit_code == 1
+    run = validate_sarif(invoke(*arguments, "-f", "sarif").stdout)["runs"][0]
+    errors = [n for n in run["invocations"][0]["toolExecutionNotifications"] if n["level"] == "error"]
+    assert [n["associatedRule"]["id"] for n in errors] == ["fidelities-not-run"]
+    assert errors[0]["message"]["text"].startswith("not checked: fidelities not run: the nonlinear start-up")
+    root = etree.fromstring(invoke(*arguments, "-f", "junit").stdout.encode())
+    etree.XMLSchema(etree.parse(str(junit_xsd))).assertValid(root)
+    assert [f.get("type") for f in root.iter("failure")] == ["fidelities-not-run"]
+    assert root.get("failures") == "1"
+    issues = validate_gitlab(invoke(*arguments, "-f", "gitlab").stdout)
+    assert [i["check_name"] for i in issues if i["severity"] == "major"] == ["fidelities-not-run"]

@@ -46,8 +46,9 @@ def _note_issues(report: JudgeReport) -> list[dict[str, Any]]:
 def _severity_issue(report: JudgeReport) -> list[dict[str, Any]]:
     """The severities the run set and the rules it ignored, as one ``info`` issue (at the
     project config when it set one, else at the first file judged): a report with fewer issues
-    says why."""
-    from hydrocreep.report.not_checked import severity_sentences
+    says why; and each thing the run did not check that its severities make an error, a
+    ``major`` issue at the first file judged."""
+    from hydrocreep.report.not_checked import run_note_errors, severity_sentences
 
     adoption = report.adoption
     sentences = severity_sentences(adoption.severities) if adoption is not None else []
@@ -57,9 +58,13 @@ def _severity_issue(report: JudgeReport) -> list[dict[str, Any]]:
     where = adoption.config.path if adoption.config is not None and any(
         origin == adoption.config.describe() for *_, origin in adoption.severities.changed) else relative_path(files[0])
     text = "; ".join(sentences)
-    return [{"description": printable(text), "check_name": "not-checked",
-             "fingerprint": hashlib.sha256(text.encode("utf-8", "surrogateescape")).hexdigest(), "severity": "info",
-             "location": {"path": where, "lines": {"begin": 1}}}]
+    issues = [{"description": printable(text), "check_name": "not-checked",
+               "fingerprint": hashlib.sha256(text.encode("utf-8", "surrogateescape")).hexdigest(), "severity": "info",
+               "location": {"path": where, "lines": {"begin": 1}}}]
+    return issues + [{"description": printable(f"not checked: {sentence}"), "check_name": rule,
+                      "fingerprint": hashlib.sha256(f"{rule}\x1f{sentence}".encode("utf-8", "surrogateescape")).hexdigest(),
+                      "severity": "major", "location": {"path": relative_path(files[0]), "lines": {"begin": 1}}}
+                     for rule, sentence in run_note_errors(report)]
 
 
 def _description(finding: Finding) -> str:

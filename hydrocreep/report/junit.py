@@ -152,8 +152,12 @@ def render_junit(report: JudgeReport) -> str:
         error.text = _xml(str(problem))
         ET.SubElement(case, "system-out").text = _xml(_location(problem.file, problem.line))
         suites.count(problem.file, 2)
-    from hydrocreep.report.not_checked import not_checked
+    from hydrocreep.report.not_checked import not_checked, run_note_errors
 
+    for rule, sentence in run_note_errors(report):   # what the run did not check, made an error
+        case = suites.case("hydrocreep judge", "run", rule)
+        ET.SubElement(case, "failure", type=rule, message=_xml(sentence)).text = _xml(sentence)
+        suites.count("hydrocreep judge", 1)
     tests, failures, errors, _skipped = suites.finish(not_checked(report))
     root.set("tests", str(tests))
     root.set("failures", str(failures))

@@ -8,7 +8,7 @@ from typing import Any
 
 from hydrocreep.gate.judge import JudgeReport
 
-__all__ = ["not_checked", "not_checked_entries", "severity_sentences"]
+__all__ = ["not_checked", "not_checked_entries", "run_note_errors", "severity_sentences"]
 
 _FIDELITY_NAMES = {"nonlinear": "the nonlinear start-up (exact stick-slip engine, the load's cavitation model)",
                    "piston": "the discrete-piston model at the worst breakaway angle"}
@@ -23,6 +23,15 @@ def not_checked(report: JudgeReport) -> list[str]:
     severities = report.adoption.severities if report.adoption is not None else Severities()
     return [sentence for rule, sentence in not_checked_entries(report) if not severities.ignored(rule)] + \
         severity_sentences(severities)
+
+
+def run_note_errors(report: JudgeReport) -> list[tuple[str, str]]:
+    """(rule, sentence) of each sentence of :func:`not_checked` whose rule the run's severities
+    make an error (``--select fidelities-not-run``): each fails the run, and the reports that
+    list failures list it."""
+    severities = report.adoption.severities if report.adoption is not None else None
+    return [(rule, sentence) for rule, sentence in not_checked_entries(report)
+            if severities is not None and severities.blocks(rule)]
 
 
 def severity_sentences(severities: Any) -> list[str]:

@@ -123,13 +123,17 @@ def _invocation(report: JudgeReport, rule_ids: list[str]) -> dict[str, Any]:
     """The run: its exit code, the severities it set (each rule's configuration override: its
     level, or not enabled for an ignored rule), and as tool notifications the notes below error
     and what was not checked."""
-    from hydrocreep.report.not_checked import not_checked
+    from hydrocreep.report.not_checked import not_checked, run_note_errors
 
     notifications = [{"level": note.level, "message": {"text": printable(f"{note.title}: {note.message}")},
                       "locations": [_note_location(note)],
                       "associatedRule": {"id": note.rule, "index": rule_ids.index(note.rule)}}
                      for note in notes(report) if note.level != "error"]
-    notifications += [{"level": "note", "message": {"text": printable(f"not checked: {sentence}")}}
+    errors = {sentence: rule for rule, sentence in run_note_errors(report)}
+    notifications += [{"level": "error" if sentence in errors else "note",
+                       "message": {"text": printable(f"not checked: {sentence}")},
+                       **({"associatedRule": {"id": errors[sentence], "index": rule_ids.index(errors[sentence])}}
+                          if sentence in errors else {})}
                       for sentence in not_checked(report)]
     invocation: dict[str, Any] = {"executionSuccessful": True, "exitCode": report.exit_code}
     if report.adoption is not None and report.adoption.severities.changed:
