@@ -93,7 +93,7 @@ class _Suites:
 
 
 def render_junit(report: JudgeReport) -> str:
-    from hydrocreep.report.adoption_text import failure_note, unused_waiver_text, waived_text
+    from hydrocreep.report.adoption_text import unused_waiver_text
 
     root = ET.Element("testsuites", name="hydrocreep judge")
     suites = _Suites(root)
@@ -102,39 +102,9 @@ def render_junit(report: JudgeReport) -> str:
     for note in notes(report):
         point_notes.setdefault((note.spec, note.index), []).append(note)
     for design in report.designs:
-        loaded = design.loaded
-        for index, point in enumerate(loaded.spec.operating_points):
-            location = _xml(_location(*loaded.point_location(index)))
-            case = suites.case(loaded.path, loaded.spec.name, point.name)
-            waivers = adoption.waivers_at(design, index) if adoption is not None else []
-            below = _below_error_lines(design, index, adoption)
-            note_failures = [note for note in point_notes.get((loaded.path, index), []) if note.level == "error"]
-            if design.passed[index] or (adoption is not None and adoption.below_error(design, index)):
-                pass
-            elif adoption is not None and adoption.waived_point(design, index):
-                suites.count(loaded.path, 3)
-                ET.SubElement(case, "skipped", message=_xml("; ".join(waived_text(w) for w in waivers)))
-            elif adoption is not None and not adoption.blocks(design, index):
-                suites.count(loaded.path, 3)
-                ET.SubElement(case, "skipped", message=_xml(
-                    f"known failure, no worse than the baseline: {failure_message(design, index)}"
-                    f"{failure_note(adoption, design, index)}"))
-            else:
-                suites.count(loaded.path, 1)
-                rules = adoption.blocking_rules(design, index) if adoption is not None else failure_rule_ids(design, index)
-                _failures(case, design, index, rules, location, adoption)
-            if note_failures and case.find("failure") is None:
-                suites.count(loaded.path, 1)
-            for note in note_failures:
-                ET.SubElement(case, "failure", type=note.rule, message=_xml(note.message)).text = location
-            waived = "".join(f"\n{_xml(waived_text(w))}" for w in waivers)
-            ET.SubElement(case, "system-out").text = f"{location}\n{_numbers(design, index)}{waived}{below}"
-    for (spec, at), found in point_notes.items():
-        for note in found if at is None else []:
-            if note.level == "error":  # a design's note the run makes an error: a case that fails
-                case = suites.case(spec, note.title.split(":")[0], note.rule)
-                ET.SubElement(case, "failure", type=note.rule, message=_xml(note.message)).text = _xml(note.file)
-                suites.count(spec, 1)
+        for index in range(len(design.passed)):
+            _point_case(suites, design, index, adoption, point_notes.get((design.loaded.path, index), []))
+    _note_cases(suites, report, point_notes)
     unused_waivers = adoption.unused if adoption is not None and not adoption.severities.ignored("unused-waiver") else []
     for unused in unused_waivers:
         # in the suite of the spec judged: a base's waiver unused by two variants is two cases
@@ -152,12 +122,8 @@ def render_junit(report: JudgeReport) -> str:
         error.text = _xml(str(problem))
         ET.SubElement(case, "system-out").text = _xml(_location(problem.file, problem.line))
         suites.count(problem.file, 2)
-    from hydrocreep.report.not_checked import not_checked, run_note_errors
+    from hydrocreep.report.not_checked import not_checked
 
-    for rule, sentence in run_note_errors(report):   # what the run did not check, made an error
-        case = suites.case("hydrocreep judge", "run", rule)
-        ET.SubElement(case, "failure", type=rule, message=_xml(sentence)).text = _xml(sentence)
-        suites.count("hydrocreep judge", 1)
     tests, failures, errors, _skipped = suites.finish(not_checked(report))
     root.set("tests", str(tests))
     root.set("failures", str(failures))
@@ -166,6 +132,57 @@ def render_junit(report: JudgeReport) -> str:
     # "##[" (in a text or an attribute: nowhere else) as its character reference: the same
     # text to a reader, no command to the GitHub Actions runner, which finds "##[" anywhere
     return ET.tostring(root, encoding="unicode", xml_declaration=True).replace("##[", "##&#91;") + "\n"
+
+
+def _point_case(suites: _Suites, design: DesignJudgement, index: int, adoption: Any, point_notes: list[Note]) -> None:
+    """A point's case: passed (or failing only by rules below error), ``<skipped>`` when waived
+    or known from the baseline, else a ``<failure>`` for each rule of severity error no waiver
+    accepts; a ``<failure>`` for each of its notes the run makes an error."""
+    from hydrocreep.report.adoption_text import failure_note, waived_text
+
+    loaded = design.loaded
+    location = _xml(_location(*loaded.point_location(index)))
+    case = suites.case(loaded.path, loaded.spec.name, loaded.spec.operating_points[index].name)
+    waivers = adoption.waivers_at(design, index) if adoption is not None else []
+    if design.passed[index] or (adoption is not None and adoption.below_error(design, index)):
+        pass
+    elif adoption is not None and adoption.waived_point(design, index):
+        suites.count(loaded.path, 3)
+        ET.SubElement(case, "skipped", message=_xml("; ".join(waived_text(w) for w in waivers)))
+    elif adoption is not None and not adoption.blocks(design, index):
+        suites.count(loaded.path, 3)
+        ET.SubElement(case, "skipped", message=_xml(
+            f"known failure, no worse than the baseline: {failure_message(design, index)}"
+            f"{failure_note(adoption, design, index)}"))
+    else:
+        suites.count(loaded.path, 1)
+        rules = adoption.blocking_rules(design, index) if adoption is not None else failure_rule_ids(design, index)
+        _failures(case, design, index, rules, location, adoption)
+    note_failures = [note for note in point_notes if note.level == "error"]
+    if note_failures and case.find("failure") is None:
+        suites.count(loaded.path, 1)
+    for note in note_failures:
+        ET.SubElement(case, "failure", type=note.rule, message=_xml(note.message)).text = location
+    waived = "".join(f"\n{_xml(waived_text(w))}" for w in waivers)
+    below = _below_error_lines(design, index, adoption)
+    ET.SubElement(case, "system-out").text = f"{location}\n{_numbers(design, index)}{waived}{below}"
+
+
+def _note_cases(suites: _Suites, report: JudgeReport, point_notes: dict[tuple[str, int | None], list[Note]]) -> None:
+    """A failing case for each note of a design, and each thing the run did not check, that the
+    run's severities make an error (``--select no-tolerances``, ``--select fidelities-not-run``)."""
+    from hydrocreep.report.not_checked import run_note_errors
+
+    for (spec, at), found in point_notes.items():
+        for note in found if at is None else []:
+            if note.level == "error":
+                case = suites.case(spec, note.title.rsplit(": ", 1)[0], note.rule)
+                ET.SubElement(case, "failure", type=note.rule, message=_xml(note.message)).text = _xml(note.file)
+                suites.count(spec, 1)
+    for rule, sentence in run_note_errors(report):
+        case = suites.case("hydrocreep judge", "run", rule)
+        ET.SubElement(case, "failure", type=rule, message=_xml(sentence)).text = _xml(sentence)
+        suites.count("hydrocreep judge", 1)
 
 
 def _below_error_lines(design: DesignJudgement, index: int, adoption: Any) -> str:

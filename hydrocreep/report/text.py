@@ -216,13 +216,7 @@ def render_text(report: JudgeReport, out: Console, err: Console, quiet: bool = F
     wrap = Wrapper(style, out.width)
     adoption = report.adoption
     severity = adoption.severities.of if adoption is not None else _default_severity
-    notes: dict[int, list[str]] = {}
-    for design, index, pressure in report.cavitating_points():
-        message = cavitation_note(pressure, design.loaded.spec.load.cavitation_model)
-        if not quiet and severity("cavitation") != "ignore":
-            notes.setdefault(id(design), []).append(
-                f"{_note_label(severity('cavitation'))}: {printable(design.loaded.spec.operating_points[index].name)}: "
-                f"{message}")
+    notes = _cavitation_lines(report, severity) if not quiet else {}
     for design in report.designs:
         if quiet and design.all_passed:
             continue
@@ -285,6 +279,20 @@ def print_wrapped(console: Console, text: Text) -> None:
     """A sentence printed on ``console``, wrapped at its width, never inside a number."""
     for part, soft_wrap in console_parts(text, console.width):
         console.print(part, soft_wrap=soft_wrap)
+
+
+def _cavitation_lines(report: JudgeReport, severity: Callable[[str], str]) -> dict[int, list[str]]:
+    """The cavitation note of each point that has one, by its design's ``id`` (none when the
+    run ignores the rule; ``error:`` when it makes it one)."""
+    lines: dict[int, list[str]] = {}
+    if severity("cavitation") == "ignore":
+        return lines
+    for design, index, pressure in report.cavitating_points():
+        message = cavitation_note(pressure, design.loaded.spec.load.cavitation_model)
+        lines.setdefault(id(design), []).append(
+            f"{_note_label(severity('cavitation'))}: {printable(design.loaded.spec.operating_points[index].name)}: "
+            f"{message}")
+    return lines
 
 
 def _default_severity(rule: str) -> str:
