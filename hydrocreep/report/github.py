@@ -47,7 +47,8 @@ def _command(kind: str, file: str, line: int | None, title: str, message: str) -
 def render_github(report: JudgeReport) -> str:
     """The workflow commands of a report: ``::error`` for each failure that fails the run,
     ``::notice`` for a waived one, ``::warning`` for an unused waiver and for the notes
-    (cavitation, differing fidelities, a gate that does not apply); above
+    (cavitation, differing fidelities, a gate that does not apply), each kind as the rule's
+    severity in the run says (an ``info`` a ``::notice``, an ignored rule none); above
     :data:`ANNOTATIONS_SHOWN` of a kind, a notice that the job summary has them all."""
     from hydrocreep.report.adoption_text import waived_text
     from hydrocreep.report.findings import notes
@@ -55,7 +56,7 @@ def render_github(report: JudgeReport) -> str:
     lines = []
     counts = {"error": 0, "warning": 0}
     for finding in findings(report):
-        if finding.level == "note" and finding.waiver is None:
+        if finding.level == "note" and finding.waiver is None and finding.severity != "info":
             continue  # a known failure no worse than the baseline: in the summary, not on the diff
         kind = {"error": "error", "warning": "warning", "note": "notice"}[finding.level]
         message = finding.message
@@ -65,8 +66,9 @@ def render_github(report: JudgeReport) -> str:
         counts[kind] = counts.get(kind, 0) + 1
         lines.append(_command(kind, finding.file, finding.line, title, message))
     for note in notes(report):
-        counts["warning"] += 1
-        lines.append(_command("warning", note.file, note.line, note.title, note.message))
+        kind = {"error": "error", "warning": "warning", "note": "notice"}[note.level]
+        counts[kind] = counts.get(kind, 0) + 1
+        lines.append(_command(kind, note.file, note.line, note.title, note.message))
     for kind in ("error", "warning"):
         if counts[kind] > ANNOTATIONS_SHOWN:
             message = (f"{counts[kind]} {kind}s: GitHub shows only {ANNOTATIONS_SHOWN} {kind} annotations of a step; "
@@ -86,11 +88,15 @@ def markdown_summary(report: JudgeReport) -> str:
     status = "passed" if report.passed else "failed"
     adoption = report.adoption
     waived, known = adoption.accepted_counts(report) if adoption is not None else (0, 0)
-    accepted = (f", {waived} waived" if waived else "") + (f", {known} known from the baseline" if known else "")
+    below = adoption.below_error_count(report) if adoption is not None else 0
+    accepted = ((f", {waived} waived" if waived else "") + (f", {known} known from the baseline" if known else "")
+                + (f", {below} failed below error (severity)" if below else ""))
+    failed -= below
     out = [
         f"## hydrocreep judge: {status}",
         "",
-        f"{len(report.designs)} design(s), {points} point(s): {points - failed} passed, {failed - waived - known} "
+        f"{len(report.designs)} design(s), {points} point(s): {points - report.failed_count} passed, "
+        f"{failed - waived - known} "
         f"failed{accepted}"
         + (f"; {len({p.file for p in report.problems})} input(s) could not be judged" if report.problems else ""),
         "",
@@ -130,6 +136,8 @@ def _gate_cell(report: JudgeReport, design: DesignJudgement, index: int) -> str:
         return "✅ pass"
     if adoption is not None and adoption.waived_point(design, index):
         return "⚠️ waived"
+    if adoption is not None and adoption.below_error(design, index):
+        return "⚠️ below error"
     if adoption is not None and adoption.known_at(design, index):
         return "⚠️ known"
     return "❌ fail"

@@ -15,7 +15,10 @@ test case, so each case names its ``file:line`` on the first line of its ``<syst
 suite's own ``<system-out>`` says what the run did not check. A failure whose every rule is
 waived, or one known from the baseline and no worse, is ``<skipped>`` with why; a waived rule of
 a point that still fails by another has no ``<failure>``, and its waiver is in the case's
-``<system-out>``. Names from a spec are made XML-safe:
+``<system-out>``. A rule whose severity in the run is ``warning`` or ``info`` has no
+``<failure>`` either: a line ``warning: RULE: why`` of the case's ``<system-out>`` (and a point
+that fails by such rules only passes); a note the run makes an error is a ``<failure>`` typed by
+its rule. Names from a spec are made XML-safe:
 a control character, which XML 1.0 cannot hold even escaped, is written as ``\\xNN``. Written
 with the standard library's ElementTree.
 """
@@ -29,7 +32,7 @@ from typing import Any
 
 from hydrocreep.gate.judge import DesignJudgement, JudgeReport
 from hydrocreep.gate.rules import failure_rule_ids
-from hydrocreep.report.findings import failure_message, relative_path, rule_message
+from hydrocreep.report.findings import Note, failure_message, notes, relative_path, rule_message
 from hydrocreep.specfile.problems import SpecProblem
 from hydrocreep.specfile.safe_text import printable
 
@@ -90,42 +93,29 @@ class _Suites:
 
 
 def render_junit(report: JudgeReport) -> str:
-    from hydrocreep.report.adoption_text import failure_note, unused_waiver_text, waived_text
+    from hydrocreep.report.adoption_text import unused_waiver_text
 
     root = ET.Element("testsuites", name="hydrocreep judge")
     suites = _Suites(root)
     adoption = report.adoption
+    point_notes: dict[tuple[str, int | None], list[Note]] = {}
+    for note in notes(report):
+        point_notes.setdefault((note.spec, note.index), []).append(note)
     for design in report.designs:
-        loaded = design.loaded
-        for index, point in enumerate(loaded.spec.operating_points):
-            location = _xml(_location(*loaded.point_location(index)))
-            case = suites.case(loaded.path, loaded.spec.name, point.name)
-            waivers = adoption.waivers_at(design, index) if adoption is not None else []
-            if design.passed[index]:
-                pass
-            elif adoption is not None and adoption.waived_point(design, index):
-                suites.count(loaded.path, 3)
-                ET.SubElement(case, "skipped", message=_xml("; ".join(waived_text(w) for w in waivers)))
-            elif adoption is not None and not adoption.blocks(design, index):
-                suites.count(loaded.path, 3)
-                ET.SubElement(case, "skipped", message=_xml(
-                    f"known failure, no worse than the baseline: {failure_message(design, index)}"
-                    f"{failure_note(adoption, design, index)}"))
-            else:
-                suites.count(loaded.path, 1)
-                rules = adoption.unwaived_rules(design, index) if adoption is not None else failure_rule_ids(design, index)
-                _failures(case, design, index, rules, location, adoption)
-            waived = "".join(f"\n{_xml(waived_text(w))}" for w in waivers)
-            ET.SubElement(case, "system-out").text = f"{location}\n{_numbers(design, index)}{waived}"
-    for unused in adoption.unused if adoption is not None else []:
+        for index in range(len(design.passed)):
+            _point_case(suites, design, index, adoption, point_notes.get((design.loaded.path, index), []))
+    _note_cases(suites, report, point_notes)
+    unused_waivers = adoption.unused if adoption is not None and not adoption.severities.ignored("unused-waiver") else []
+    for unused in unused_waivers:
         # in the suite of the spec judged: a base's waiver unused by two variants is two cases
         case = suites.case(unused.spec, unused.design, f"unused-waiver: {unused.point} / {unused.rule}")
         text = _xml(unused_waiver_text(unused))
-        if adoption.strict_waivers:
+        if adoption.severities.blocks("unused-waiver"):
             suites.count(unused.spec, 1)
             failure = ET.SubElement(case, "failure", type="unused-waiver", message=text)
             failure.text = _xml(_location(unused.file, unused.line))
-        ET.SubElement(case, "system-out").text = f"{_xml(_location(unused.file, unused.line))}\nwarning: {text}"
+        level = adoption.severities.of("unused-waiver")
+        ET.SubElement(case, "system-out").text = f"{_xml(_location(unused.file, unused.line))}\n{level}: {text}"
     for problem, name in _problem_names(report.problems):
         case = suites.case(problem.file, None, name)
         error = ET.SubElement(case, "error", type="invalid-spec", message=_xml(problem.message))
@@ -142,6 +132,67 @@ def render_junit(report: JudgeReport) -> str:
     # "##[" (in a text or an attribute: nowhere else) as its character reference: the same
     # text to a reader, no command to the GitHub Actions runner, which finds "##[" anywhere
     return ET.tostring(root, encoding="unicode", xml_declaration=True).replace("##[", "##&#91;") + "\n"
+
+
+def _point_case(suites: _Suites, design: DesignJudgement, index: int, adoption: Any, point_notes: list[Note]) -> None:
+    """A point's case: passed (or failing only by rules below error), ``<skipped>`` when waived
+    or known from the baseline, else a ``<failure>`` for each rule of severity error no waiver
+    accepts; a ``<failure>`` for each of its notes the run makes an error."""
+    from hydrocreep.report.adoption_text import failure_note, waived_text
+
+    loaded = design.loaded
+    location = _xml(_location(*loaded.point_location(index)))
+    case = suites.case(loaded.path, loaded.spec.name, loaded.spec.operating_points[index].name)
+    waivers = adoption.waivers_at(design, index) if adoption is not None else []
+    if design.passed[index] or (adoption is not None and adoption.below_error(design, index)):
+        pass
+    elif adoption is not None and adoption.waived_point(design, index):
+        suites.count(loaded.path, 3)
+        ET.SubElement(case, "skipped", message=_xml("; ".join(waived_text(w) for w in waivers)))
+    elif adoption is not None and not adoption.blocks(design, index):
+        suites.count(loaded.path, 3)
+        ET.SubElement(case, "skipped", message=_xml(
+            f"known failure, no worse than the baseline: {failure_message(design, index)}"
+            f"{failure_note(adoption, design, index)}"))
+    else:
+        suites.count(loaded.path, 1)
+        rules = adoption.blocking_rules(design, index) if adoption is not None else failure_rule_ids(design, index)
+        _failures(case, design, index, rules, location, adoption)
+    note_failures = [note for note in point_notes if note.level == "error"]
+    if note_failures and case.find("failure") is None:
+        suites.count(loaded.path, 1)
+    for note in note_failures:
+        ET.SubElement(case, "failure", type=note.rule, message=_xml(note.message)).text = location
+    waived = "".join(f"\n{_xml(waived_text(w))}" for w in waivers)
+    below = _below_error_lines(design, index, adoption)
+    ET.SubElement(case, "system-out").text = f"{location}\n{_numbers(design, index)}{waived}{below}"
+
+
+def _note_cases(suites: _Suites, report: JudgeReport, point_notes: dict[tuple[str, int | None], list[Note]]) -> None:
+    """A failing case for each note of a design, and each thing the run did not check, that the
+    run's severities make an error (``--select no-tolerances``, ``--select fidelities-not-run``)."""
+    from hydrocreep.report.not_checked import run_note_errors
+
+    for (spec, at), found in point_notes.items():
+        for note in found if at is None else []:
+            if note.level == "error":
+                case = suites.case(spec, note.title.rsplit(": ", 1)[0], note.rule)
+                ET.SubElement(case, "failure", type=note.rule, message=_xml(note.message)).text = _xml(note.file)
+                suites.count(spec, 1)
+    for rule, sentence in run_note_errors(report):
+        case = suites.case("hydrocreep judge", "run", rule)
+        ET.SubElement(case, "failure", type=rule, message=_xml(sentence)).text = _xml(sentence)
+        suites.count("hydrocreep judge", 1)
+
+
+def _below_error_lines(design: DesignJudgement, index: int, adoption: Any) -> str:
+    """The lines of the case's ``<system-out>`` for the rules the point breaks, no waiver
+    accepts, and whose severity in the run is ``warning`` or ``info`` (``warning: RULE: why``)."""
+    if adoption is None or design.passed[index]:
+        return ""
+    return "".join(f"\n{adoption.severities.of(rule)}: {rule}: {_xml(rule_message(design, index, rule))}"
+                   for rule in adoption.unwaived_rules(design, index)
+                   if adoption.severities.of(rule) in ("warning", "info"))
 
 
 def _failures(case: ET.Element, design: DesignJudgement, index: int, rules: Sequence[str], location: str,

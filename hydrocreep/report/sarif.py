@@ -6,7 +6,12 @@ partial fingerprint that does not depend on line numbers, so moving a point in i
 make it a new alert. The result of a waived rule carries an accepted in-source suppression with
 its justification; against a baseline each result has its ``baselineState`` and a fixed failure
 is an ``absent`` result. The run's
-invocation gives the exit code and, as tool notifications, the notes and what was not checked.
+invocation gives the exit code, the rules whose severity the run set (``ruleConfigurationOverrides``:
+a level, or ``enabled: false`` for an ignored rule) and, as tool notifications, the notes below
+error (each with its rule) and what was not checked. The driver's rules are the whole registry
+(:data:`hydrocreep.gate.rules.REGISTRY`: failures, then notes), each with its default level; a
+result's ``level`` is its rule's severity in the run, and a note the run makes an error is a
+result of its own.
 Text from a spec has its control and bidirectional characters escaped.
 """
 
@@ -16,8 +21,9 @@ from typing import Any
 
 from hydrocreep import __version__
 from hydrocreep.gate.judge import JudgeReport
+from hydrocreep.gate.rules import REGISTRY
 from hydrocreep.report.adoption_text import waived_text
-from hydrocreep.report.findings import RULES, findings
+from hydrocreep.report.findings import LEVEL_OF_SEVERITY, Note, findings, notes
 from hydrocreep.report.json_text import json_text
 from hydrocreep.specfile.safe_text import printable
 
@@ -43,22 +49,9 @@ def file_uri_reference(path: str) -> str:
 
 
 #: Where the documentation explains each rule: (its page under docs/, section title, the anchor
-#: mkdocs and GitHub give that title).
-RULE_HELP: dict[str, tuple[str, str, str]] = {
-    "creep": ("judge.md", "Verdicts", "verdicts"),
-    "low-margin": ("judge.md", "What to change", "what-to-change"),
-    "low-breakaway-margin": ("judge.md", "Fidelity: the closed form, or the nonlinear start-up",
-                             "fidelity-the-closed-form-or-the-nonlinear-start-up"),
-    "no-breakaway": ("judge.md", "Verdicts", "verdicts"),
-    "cannot-start": ("judge.md", "Verdicts", "verdicts"),
-    "unstable": ("judge.md", "Verdicts", "verdicts"),
-    "invalid-friction": ("judge.md", "Verdicts", "verdicts"),
-    "creep-probability": ("tolerances.md", "How sure is the verdict: tolerances, oil temperature, creep probability",
-                          "how-sure-is-the-verdict-tolerances-oil-temperature-creep-probability"),
-    "step-down": ("simulate.md", "A running machine: the step-down floor", "a-running-machine-the-step-down-floor"),
-    "invalid-spec": ("spec.md", "The spec format (v1)", "the-spec-format-v1"),
-    "unused-waiver": ("ci.md", "Adopting the gate", "adopting-the-gate"),
-}
+#: mkdocs and GitHub give that title), from the registry.
+RULE_HELP: dict[str, tuple[str, str, str]] = {rule.id: (rule.page, rule.section, rule.anchor)
+                                              for rule in REGISTRY.values()}
 
 
 def documentation_uri() -> str | None:
@@ -85,7 +78,7 @@ def _rule(rule: Any, base: str | None) -> dict[str, Any]:
         "help": {"text": f"{rule.description} See the documentation, docs/{page}, section \"{title}\".",
                  "markdown": f"{rule.description} See the documentation, `docs/{page}`, section *{title}* "
                              f"(`#{anchor}`)."},
-        "defaultConfiguration": {"level": "warning" if rule.id == "unused-waiver" else "error"},
+        "defaultConfiguration": {"level": LEVEL_OF_SEVERITY[rule.severity]},
     }
     if base is not None:
         entry["helpUri"] = f"{base.split('#')[0].rstrip('/')}/{page.removesuffix('.md')}/#{anchor}"
@@ -99,7 +92,7 @@ def _result(finding: Any, rule_ids: list[str]) -> dict[str, Any]:
     result: dict[str, Any] = {
         "ruleId": finding.rule.id,
         "ruleIndex": rule_ids.index(finding.rule.id),
-        "level": "warning" if finding.level == "warning" else "error",
+        "level": LEVEL_OF_SEVERITY[finding.severity],
         "message": {"text": printable(f"{finding.title}: {finding.message}")},
         "locations": [{"physicalLocation": location}],
         "partialFingerprints": {"hydrocreep/v1": finding.fingerprint},
@@ -112,27 +105,51 @@ def _result(finding: Any, rule_ids: list[str]) -> dict[str, Any]:
     return result
 
 
-def _invocation(report: JudgeReport) -> dict[str, Any]:
-    """The run: its exit code, and as tool notifications the files left out and the notes."""
-    from hydrocreep.report.findings import notes
-    from hydrocreep.report.not_checked import not_checked
+def _note_location(note: Note) -> dict[str, Any]:
+    location: dict[str, Any] = {"artifactLocation": {"uri": file_uri_reference(note.file)}}
+    if note.line is not None:
+        location["region"] = {"startLine": note.line}
+    return {"physicalLocation": location}
 
-    notifications = []
-    for note in notes(report):
-        location: dict[str, Any] = {"artifactLocation": {"uri": file_uri_reference(note.file)}}
-        if note.line is not None:
-            location["region"] = {"startLine": note.line}
-        notifications.append({"level": "warning", "message": {"text": printable(f"{note.title}: {note.message}")},
-                              "locations": [{"physicalLocation": location}]})
-    notifications += [{"level": "note", "message": {"text": printable(f"not checked: {sentence}")}}
+
+def _note_results(report: JudgeReport, rule_ids: list[str]) -> list[dict[str, Any]]:
+    """The notes the run's severities make errors, as results (they fail the run)."""
+    return [{"ruleId": note.rule, "ruleIndex": rule_ids.index(note.rule), "level": "error",
+             "message": {"text": printable(f"{note.title}: {note.message}")}, "locations": [_note_location(note)]}
+            for note in notes(report) if note.level == "error"]
+
+
+def _invocation(report: JudgeReport, rule_ids: list[str]) -> dict[str, Any]:
+    """The run: its exit code, the severities it set (each rule's configuration override: its
+    level, or not enabled for an ignored rule), and as tool notifications the notes below error
+    and what was not checked."""
+    from hydrocreep.report.not_checked import not_checked, run_note_errors
+
+    notifications = [{"level": note.level, "message": {"text": printable(f"{note.title}: {note.message}")},
+                      "locations": [_note_location(note)],
+                      "associatedRule": {"id": note.rule, "index": rule_ids.index(note.rule)}}
+                     for note in notes(report) if note.level != "error"]
+    errors = {sentence: rule for rule, sentence in run_note_errors(report)}
+    notifications += [{"level": "error" if sentence in errors else "note",
+                       "message": {"text": printable(f"not checked: {sentence}")},
+                       **({"associatedRule": {"id": errors[sentence], "index": rule_ids.index(errors[sentence])}}
+                          if sentence in errors else {})}
                       for sentence in not_checked(report)]
-    return {"executionSuccessful": True, "exitCode": report.exit_code, "toolExecutionNotifications": notifications}
+    invocation: dict[str, Any] = {"executionSuccessful": True, "exitCode": report.exit_code}
+    if report.adoption is not None and report.adoption.severities.changed:
+        invocation["ruleConfigurationOverrides"] = [
+            {"descriptor": {"id": rule, "index": rule_ids.index(rule)},
+             "configuration": {"enabled": False} if level == "ignore" else {"level": LEVEL_OF_SEVERITY[level]}}
+            for rule, level, _ in report.adoption.severities.changed]
+    invocation["toolExecutionNotifications"] = notifications
+    return invocation
 
 
 def sarif_document(report: JudgeReport) -> dict[str, Any]:
-    rule_ids = list(RULES)
+    rule_ids = list(REGISTRY)
     base = documentation_uri()
     results = [_result(finding, rule_ids) for finding in findings(report)]
+    results += _note_results(report, rule_ids)
     results += _absent_results(report, rule_ids)
     return {
         "$schema": SARIF_SCHEMA,
@@ -141,9 +158,9 @@ def sarif_document(report: JudgeReport) -> dict[str, Any]:
             "tool": {"driver": {
                 "name": "hydrocreep",
                 "version": __version__,
-                "rules": [_rule(rule, base) for rule in RULES.values()],
+                "rules": [_rule(rule, base) for rule in REGISTRY.values()],
             }},
-            "invocations": [_invocation(report)],
+            "invocations": [_invocation(report, rule_ids)],
             "results": results,
         }],
     }
