@@ -37,7 +37,8 @@ def test_folder_with_a_creeping_design_exits_1() -> None:
     assert "\x1b[" not in result.stdout  # no colour codes when not a terminal
     # at 30 deg and 10 MPa the shipped 9-piston designs cannot break away at every rotor angle;
     # the flywheel variant runs at 45 deg and more, where they can (a point counts under each rule it breaks)
-    assert "4 design(s), 11 point(s): 3 passed, 8 failed (4 creeps, 1 no-breakaway, 8 cannot start)" in result.stdout
+    # the paper's rig (configs/paper-rig.yaml) passes both its points
+    assert "5 design(s), 13 point(s): 5 passed, 8 failed (4 creeps, 1 no-breakaway, 8 cannot start)" in result.stdout
 
 
 def test_overdamped_design_passes_where_its_pistons_can_start_it(tmp_path: Path) -> None:
@@ -61,7 +62,7 @@ def test_json_document_has_the_keys_in_si() -> None:
     code, document, _ = judge_json(str(CONFIGS))
     assert code == 1
     assert document["passed"] is False and document["exit_code"] == 1
-    assert len(document["points"]) == 11
+    assert len(document["points"]) == 13  # configs/paper-rig.yaml's two among them
     for point in document["points"]:
         assert set(point) >= REQUIRED_POINT_KEYS
         assert point["verdict"] in VERDICTS

@@ -145,7 +145,7 @@ def test_judge_csv_is_one_row_per_point_with_units_in_the_headers() -> None:
     result = runner.invoke(app, ["judge", str(CONFIGS), "--format", "csv"])
     assert result.exit_code == 1
     rows = _csv(result.stdout)
-    assert len(rows) == 11   # the shipped configs' points (README: 4 designs, 11 points)
+    assert len(rows) == 13   # the shipped configs' points (5 designs, 13 points)
     low = next(r for r in rows if r["point"] == "low-flow" and r["design"] == "BIT swash-plate-rotating prototype")
     assert float(low["load_flow [m^3/s]"]) == pytest.approx(26 / 60000, rel=1e-15)
     assert float(low["swash_angle [rad]"]) == pytest.approx(math.radians(30), rel=1e-15)

@@ -157,7 +157,8 @@ def test_quiet_prints_only_failures() -> None:
     quiet = invoke(str(CONFIGS), "-q", "--exclude", "prototype-tolerances.yaml").stdout
     # the one point that passes (the flywheel's at 20.7 MPa) is left out; those that cannot start are shown
     assert "high-pressure" not in quiet
+    assert "run-26" not in quiet and "run-40" not in quiet  # the paper's rig passes both
     assert "test-26" in quiet and "low-flow" in quiet and "high-flow" in quiet and "rated" in quiet
-    assert quiet.strip().splitlines()[-1].startswith("3 design(s), 9 point(s)")
+    assert quiet.strip().splitlines()[-1].startswith("4 design(s), 11 point(s)")
     passing = invoke(str(CONFIGS.parent / "tests" / "examples" / "positive" / "overdamped.yaml"), "-q")
     assert passing.exit_code == 0 and passing.stdout.strip().count("\n") == 0
