@@ -27,6 +27,7 @@ nav:
       - API reference: api.md
   - The model:
       - The model and its errata: model.md
+      - The paper's rig: paper-rig.md
       - Derivations: derivations.md
       - Quantities: quantities.md
   - Benchmarks and tests: benchmarks.md
