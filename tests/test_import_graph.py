@@ -93,7 +93,7 @@ def test_no_import_cycles() -> None:
 
 #: The layers, lowest first: a module imports only from its own layer or the ones before it.
 LAYERS = ("hydrocreep.errors", "hydrocreep.model", "hydrocreep.specfile", "hydrocreep.engines", "hydrocreep.studies",
-          "hydrocreep.gate", "hydrocreep.report", "hydrocreep.cli", "hydrocreep.api", "hydrocreep.__main__")
+          "hydrocreep.gate", "hydrocreep.verification", "hydrocreep.report", "hydrocreep.cli", "hydrocreep.api", "hydrocreep.__main__")
 
 
 def layer(module: str) -> int:
