@@ -30,6 +30,7 @@ nav:
       - The paper's rig: paper-rig.md
       - Derivations: derivations.md
       - Quantities: quantities.md
+  - Verification manual: verification.md
   - Benchmarks and tests: benchmarks.md
 markdown_extensions:
   - tables
