@@ -67,8 +67,10 @@ _ALIASES = {
     "speed": ("speed", "omega", "n", "w", "rotor speed"),
     "load_pressure": ("p_b", "pb", "load pressure", "p_load"),
     "supply_pressure": ("p_a", "pa", "supply pressure", "p_supply"),
+    "tank_pressure": ("p_t", "pt", "tank pressure", "p_tank"),
 }
-_DIMENSION = {"time": "time", "speed": "angular speed", "load_pressure": "pressure", "supply_pressure": "pressure"}
+_DIMENSION = {"time": "time", "speed": "angular speed", "load_pressure": "pressure", "supply_pressure": "pressure",
+              "tank_pressure": "pressure"}
 _HEADER_CELL = re.compile(r"^\s*(?P<name>[^\[\]]*?)\s*\[(?P<unit>[^\[\]]+)\]\s*$")
 
 
@@ -84,6 +86,7 @@ class MeasuredRun:
     speed : [rad/s]
     load_pressure, supply_pressure : [Pa], None where not measured
     breakaway_time : [s] on the file's own time axis
+    tank_pressure : [Pa] at port T, None where not measured
     """
 
     file: str
@@ -93,12 +96,16 @@ class MeasuredRun:
     load_pressure: FloatArray | None
     supply_pressure: FloatArray | None
     breakaway_time: float
+    tank_pressure: FloatArray | None = None
 
 
-def read_run(path: str | os.PathLike[str], point: str | None = None, breakaway_time: float | str | None = None) -> MeasuredRun:
+def read_run(path: str | os.PathLike[str], point: str | None = None, breakaway_time: float | str | None = None,
+             *, whole: bool = False) -> MeasuredRun:
     """Read a measured run (see the module's docstring). ``breakaway_time`` is None (the file's
-    t = 0), a time [s] on the file's axis, or ``"auto"``. Raises :class:`SpecError` naming the
-    file and line of what is wrong."""
+    t = 0), a time [s] on the file's axis, or ``"auto"``; ``whole`` keeps every sample on the
+    file's own time axis (the samples before the breakaway too: ``hydrocreep breakaway`` reads
+    the port pressures there), with the breakaway found as asked. Raises :class:`SpecError`
+    naming the file and line of what is wrong."""
     from hydrocreep.specfile.yaml_source import read_text
 
     name = os.fspath(path)
@@ -136,15 +143,15 @@ def read_run(path: str | os.PathLike[str], point: str | None = None, breakaway_t
         start = 0.0
     else:
         start = float(breakaway_time)
-    keep = time >= start
+    keep = np.ones(time.shape, dtype=bool) if whole else time >= start
     if np.count_nonzero(keep) < MIN_SAMPLES:
         raise problem(None, f"fewer than {MIN_SAMPLES} samples after the breakaway at t = {start:.6g} s")
 
     def column(key: str) -> FloatArray | None:
         return data[key][keep] if key in data else None
 
-    return MeasuredRun(name, point, time[keep] - start, data["speed"][keep], column("load_pressure"),
-                       column("supply_pressure"), start)
+    return MeasuredRun(name, point, time[keep] - (0.0 if whole else start), data["speed"][keep],
+                       column("load_pressure"), column("supply_pressure"), start, column("tank_pressure"))
 
 
 def _rows(text: str) -> Iterator[tuple[int, str]]:
