@@ -34,6 +34,7 @@ COMMANDS: dict[str, list[str]] = {
     "simulate": ["simulate", PROTOTYPE, "--samples", "200", "--compare", RUN, "--trace"],
     "fit": ["fit", PROTOTYPE, RUN, "--params", "J", "--breakaway-time", "0.05 s"],
     "critical-line": ["critical-line", "--spec", PROTOTYPE, "--points", "4"],
+    "verify": ["verify", "--case", "critical-line"],
 }
 
 #: Numbers that are counts or identities, not quantities: no unit is owed for them.

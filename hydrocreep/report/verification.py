@@ -101,8 +101,8 @@ def render_verification_json(results: Sequence[CaseResult]) -> str:
               "tolerance_reason": r.case.tolerance.why, "passed": r.passed, "error": r.error or None,
               "checks": [_check_document(r, c, w) for c, w in zip(r.checks, r.within)]}
              for r in results]
-    return render_envelope("verify", {"expected": "the check's unit", "got": "the check's unit",
-                                      "absolute_tolerance": "the check's unit", "relative_tolerance": "1"},
+    # expected, got and absolute_tolerance stand beside each check's own "unit"
+    return render_envelope("verify", {"relative_tolerance": "1"},
                            {"passed": passed, "exit_code": 0 if passed else 1, "cases": cases})
 
 
