@@ -27,8 +27,10 @@ nav:
       - API reference: api.md
   - The model:
       - The model and its errata: model.md
+      - The paper's rig: paper-rig.md
       - Derivations: derivations.md
       - Quantities: quantities.md
+  - Verification manual: verification.md
   - Benchmarks and tests: benchmarks.md
 markdown_extensions:
   - tables
