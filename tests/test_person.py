@@ -147,7 +147,7 @@ def test_dash_is_stdin_and_stdout(tmp_path: Path, monkeypatch: pytest.MonkeyPatc
     document = json.loads(judged.stdout)
     assert judged.exit_code == 1 and document["points"][0]["file"] == "<stdin>"
     broken = runner.invoke(app, ["judge", "-"], input="name: [unclosed\n")
-    assert broken.exit_code == 2 and "<stdin>:2: YAML syntax error" in broken.stderr
+    assert broken.exit_code == 2 and "<stdin>:2:1: YAML syntax error" in broken.stderr
 
 
 def test_written_files_say_where(tmp_path: Path) -> None:

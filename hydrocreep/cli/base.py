@@ -116,8 +116,12 @@ def _run_guarded(function: Callable[..., None], positional: tuple[Any, ...], nam
         from hydrocreep.specfile.problems import SpecError
 
         if isinstance(error, SpecError):
+            from hydrocreep.specfile.problems import pointed_excerpt
+
             for problem in error.problems:
                 _error_line(printable(str(problem)))
+                for line in pointed_excerpt(problem):
+                    typer.echo(line, err=True)
         else:
             _error_line(printable(f"{function.__name__.replace('_', '-')}: {error}"))
         raise typer.Exit(2) from None

@@ -25,7 +25,7 @@ from hydrocreep.report.findings import (
 from hydrocreep.report.load_changes import ramp_down_text, step_down_floor_text
 from hydrocreep.report.table import Cell, Styler, box_table, fitted_layout, title_lines
 from hydrocreep.report.wrapping import console_parts, read_by_a_person, wrap_lines
-from hydrocreep.specfile.problems import problem_count
+from hydrocreep.specfile.problems import pointed_excerpt, problem_count
 from hydrocreep.specfile.safe_text import printable
 
 __all__ = ["COLUMNS", "VERDICT_STYLE", "design_tables", "render_problems", "render_text", "summary_line"]
@@ -202,13 +202,15 @@ def summary_line(report: JudgeReport) -> Text:
 
 
 def render_text(report: JudgeReport, out: Console, err: Console, quiet: bool = False, groups: bool = False) -> None:
-    """Tables and summary to ``out``; the problem list, last, to ``err``.
+    """The problem list first, to ``err`` (what stopped a file is the first thing read); then
+    the tables and summary to ``out``, and the notes to ``err``.
 
     ``quiet`` shows only the failing points and why they fail (no notes, no advice), and
     nothing but the summary when all passed; ``groups`` folds each file's tables into a GitHub Actions log group.
     """
     from hydrocreep.report.workflow_log import group_commands, write_commands
 
+    _problem_list(report, err)
     style = Styler(out.color_system is not None and not out.no_color)
     wrap = Wrapper(style, out.width)
     adoption = report.adoption
@@ -256,7 +258,7 @@ def render_text(report: JudgeReport, out: Console, err: Console, quiet: bool = F
     if adoption is not None and adoption.baseline is not None:
         out.file.write("".join(baseline_section(report, wrap)))
     print_wrapped(out, summary_line(report))
-    render_problems(report, err, quiet)
+    _notes(report, err, quiet)
 
 
 def _as_cell(value: str | Cell) -> Cell:
@@ -376,12 +378,18 @@ def baseline_section(report: JudgeReport, style: Wrapper) -> list[str]:
 
 
 def render_problems(report: JudgeReport, err: Console, quiet: bool = False) -> None:
-    """The files left out of the folders, the config read and what was not checked (not
-    when ``quiet``), then the list of spec problems, one per line, ``file:line: field: message``."""
+    """The list of spec problems, one per line, ``file:line: field: message``, then the files
+    left out of the folders, the config read and what was not checked (not when ``quiet``)."""
+    _problem_list(report, err)
+    _notes(report, err, quiet)
+
+
+def _notes(report: JudgeReport, err: Console, quiet: bool) -> None:
+    """The files left out of the folders, the config read and what was not checked (none when
+    ``quiet``)."""
     from hydrocreep.report.not_checked import not_checked
 
     if quiet:
-        _problem_list(report, err)
         return
     for path, why in report.skipped:
         print_wrapped(err, Text(f"note: skipped {printable(path)} ({why})", style="dim"))
@@ -390,15 +398,17 @@ def render_problems(report: JudgeReport, err: Console, quiet: bool = False) -> N
         print_wrapped(err, Text(f"config: {printable(config.describe())}", style="dim"))
     for sentence in not_checked(report):
         print_wrapped(err, Text(f"note: {printable(sentence)}", style="dim"))
-    _problem_list(report, err)
 
 
 def _problem_list(report: JudgeReport, err: Console) -> None:
     """The spec problems, one a line, ``file:line: field: message`` (wrapped for a person only)."""
     if report.problems:
-        print_wrapped(err, Text(f"{problem_count(report.problems)} problem(s) in the input:", style="bold red"))
         for problem in report.problems:
             if read_by_a_person(err):
                 print_wrapped(err, Text(printable(str(problem))))
             else:
                 err.print(Text(printable(str(problem))), soft_wrap=True)
+            for line in pointed_excerpt(problem):
+                err.print(Text(line, style="dim"), soft_wrap=True)
+        if problem_count(report.problems) > 1:
+            print_wrapped(err, Text(f"{problem_count(report.problems)} problems in the input", style="bold red"))

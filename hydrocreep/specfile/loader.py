@@ -137,10 +137,7 @@ def _document(
     the spec named). Real paths are resolved only where a spec extends another: resolving two a
     file cost 4 % of judging 1,000 specs.
     """
-    data, source = parse_yaml(text, file)
-    if not isinstance(data, dict):
-        kind = "a list" if isinstance(data, list) else f"the single value {excerpt(repr(data))}"
-        raise SpecError([SpecProblem(file, 1, "", f"a spec is a YAML mapping of keys, but the file holds {kind}")])
+    data, source = _spec_yaml(text, file)
     if "extends" not in data:
         return data, source
     if chain is None:
@@ -179,6 +176,36 @@ def _document(
     replaced: list[tuple[str | int, ...]] = []
     merged = _deep_merge(base_data, data, (), replaced)
     return merged, base_source.without(replaced).overlaid_by(source)
+
+
+#: What a spec is, for the message that says a file is not one.
+_WHAT_A_SPEC_IS = "a spec is a YAML mapping with the keys name, transformer, fluid and operating_points"
+
+
+def _spec_yaml(text: str, file: str) -> tuple[dict[str, Any], SourceMap]:
+    """The YAML mapping of a spec file, or a :class:`SpecError` that says "not a spec" for a
+    file that is not one: a file named otherwise than ``.yaml``/``.yml`` that is not YAML
+    (``judge README.md``), a document that is not a mapping, or a mapping without any of a
+    spec's top-level keys (another tool's YAML file)."""
+    suffix = os.path.splitext(file)[1]
+    try:
+        data, source = parse_yaml(text, file)
+    except SpecError as error:
+        first = error.problems[0]
+        if not suffix or is_spec_name(file) or not first.message.startswith("YAML syntax error"):
+            raise
+        raise SpecError([SpecProblem(file, first.line, "", f"not a spec: the file is not YAML (a YAML reader "
+                                     f"stops here); {_WHAT_A_SPEC_IS}", column=first.column)]) from None
+    if not isinstance(data, dict):
+        kind = "a list" if isinstance(data, list) else f"the single value {excerpt(repr(data))}"
+        raise SpecError([SpecProblem(file, 1, "", f"not a spec: a spec is a YAML mapping of keys, but the file "
+                                     f"holds {kind}")])
+    known = {*DesignSpec.model_fields, "extends", "partial"}
+    if data and not known.intersection(data):
+        keys = ", ".join(excerpt(str(key), 30) for key in list(data)[:5]) + (", ..." if len(data) > 5 else "")
+        raise SpecError([SpecProblem(file, source.line_of(()), "", (
+            f"not a spec: none of its top-level keys ({keys}) is a spec's; {_WHAT_A_SPEC_IS}"))])
+    return data, source
 
 
 def _shown_root(root: str) -> str:

@@ -7,7 +7,7 @@ from typing import Any
 
 from hydrocreep.errors import HydrocreepError
 
-__all__ = ["SpecError", "SpecProblem", "describe_value", "format_field", "problem_count"]
+__all__ = ["SpecError", "SpecProblem", "describe_value", "format_field", "pointed_excerpt", "problem_count"]
 
 
 def describe_value(value: Any) -> str:
@@ -47,6 +47,9 @@ class SpecProblem:
     message : what is wrong and what is expected
     omitted : for the last line of a capped list (``... and 21 more``), how many problems it
         stands for; 0 for a problem itself
+    column : 1-based column where the problem starts on its line, when known (a YAML syntax
+        error); shown as ``file:line:column``, the form editors jump to
+    source_line : the text of that line, shown under the problem with a caret at the column
     """
 
     file: str
@@ -54,10 +57,29 @@ class SpecProblem:
     field: str
     message: str
     omitted: int = 0
+    column: int | None = None
+    source_line: str = ""
 
     def __str__(self) -> str:
         where = f"{self.file}:{self.line}" if self.line is not None else self.file
+        if self.line is not None and self.column is not None:
+            where += f":{self.column}"
         return f"{where}: {self.field}: {self.message}" if self.field else f"{where}: {self.message}"
+
+
+def pointed_excerpt(problem: SpecProblem) -> list[str]:
+    """The source line of a located problem and a caret under its column, as compilers show
+    them (``   10 |   pitch_radius 35 mm`` over ``      |   ^``); no lines when not known."""
+    from hydrocreep.specfile.safe_text import printable
+
+    if not problem.source_line or problem.line is None:
+        return []
+    shown = printable(problem.source_line[:120].expandtabs(1))
+    gutter = f"{problem.line:>5} | "
+    lines = [f"{gutter}{shown}"]
+    if problem.column is not None and problem.column - 1 <= len(shown):
+        lines.append(" " * (len(gutter) - 2) + "| " + " " * (problem.column - 1) + "^")
+    return lines
 
 
 class SpecError(HydrocreepError, ValueError):

@@ -281,17 +281,38 @@ def _unreadable_character(text: str, file: str, error: yaml.reader.ReaderError) 
                                        "string)")
 
 
+def syntax_problem(text: str, file: str, error: yaml.MarkedYAMLError) -> SpecProblem:
+    """A YAML syntax error at the line and column where the mistake is, with that line.
+
+    A key written without its colon (``pitch_radius 35 mm``) is found by the scanner only on
+    the next line, where it gives up looking for the ``:``; the key itself is where the
+    colon is missing, so the error is placed there (the scanner's context mark)."""
+    missing_colon = error.context == "while scanning a simple key" and error.context_mark is not None
+    mark = error.context_mark if missing_colon else error.problem_mark or error.context_mark
+    if mark is None:
+        return SpecProblem(file, None, "", f"YAML syntax error: {error.problem or error.context or 'invalid YAML'}")
+    lines = text.splitlines()
+    source_line = lines[mark.line] if mark.line < len(lines) else ""
+    if missing_colon:
+        key = excerpt(source_line.split(" #")[0].strip())
+        what = f"no ':' after the key {key!r} (a key and its value are written 'key: value')"
+    else:
+        what = error.problem or error.context or "invalid YAML"
+        if error.context and error.problem:
+            what += f" ({error.context}" + (f" from line {error.context_mark.line + 1}"
+                                            if error.context_mark is not None and error.context_mark.line != mark.line
+                                            else "") + ")"
+    return SpecProblem(file, mark.line + 1, "", f"YAML syntax error: {what}", column=mark.column + 1,
+                       source_line=source_line)
+
+
 def _parse(text: str, file: str, loader_class: type) -> tuple[Any, SourceMap]:
     loader = loader_class(text)
     try:
         try:
             root = loader.get_single_node()
         except yaml.MarkedYAMLError as error:
-            mark = error.problem_mark or error.context_mark
-            line = mark.line + 1 if mark is not None else None
-            what = error.problem or error.context or "invalid YAML"
-            context = f" ({error.context})" if error.context and error.problem else ""
-            raise SpecError([SpecProblem(file, line, "", f"YAML syntax error: {what}{context}")]) from None
+            raise SpecError([syntax_problem(text, file, error)]) from None
         except yaml.reader.ReaderError as error:  # a character YAML does not allow
             raise SpecError([_unreadable_character(text, file, error)]) from None
         except yaml.YAMLError as error:

@@ -1,0 +1,78 @@
+"""Messages about bad input: where the mistake is (file, line, column, field), what it is, and
+what was probably meant; the problem before any summary; exit 2, never a traceback."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+from conftest import CONFIGS, REPO
+from hydrocreep.cli.app import app
+from hydrocreep.specfile.loader import parse_spec
+from hydrocreep.specfile.problems import SpecError
+
+runner = CliRunner()
+PROTOTYPE = (CONFIGS / "prototype.yaml").read_text()
+
+
+def problems_of(text: str, file: str = "spec.yaml") -> list:
+    with pytest.raises(SpecError) as caught:
+        parse_spec(text, file)
+    return caught.value.problems
+
+
+def test_a_key_without_its_colon_is_reported_at_its_own_line_and_column() -> None:
+    # the prototype's line 10 is "  pitch_radius: 35 mm ..."; without the colon the YAML scanner
+    # notices only on line 11, but the mistake is on line 10, where the key starts (column 3)
+    lines = PROTOTYPE.splitlines()
+    assert lines[9].startswith("  pitch_radius: 35 mm")
+    lines[9] = lines[9].replace("pitch_radius:", "pitch_radius")
+    (problem,) = problems_of("\n".join(lines) + "\n")
+    assert (problem.line, problem.column) == (10, 3)
+    assert str(problem).startswith("spec.yaml:10:3: YAML syntax error: no ':' after the key 'pitch_radius 35 mm'")
+    assert problem.source_line == lines[9]
+
+
+def test_a_syntax_error_is_shown_with_its_line_and_a_caret(tmp_path: Path) -> None:
+    spec = tmp_path / "spec.yaml"
+    spec.write_text(PROTOTYPE.replace("  pitch_radius: 35 mm", "  pitch_radius 35 mm"))
+    result = runner.invoke(app, ["judge", "--fidelity", "linear", str(spec)])
+    assert result.exit_code == 2
+    first, shown, caret = result.stderr.splitlines()[:3]
+    assert first.startswith(f"{spec}:10:3: YAML syntax error")
+    assert shown.startswith("   10 |   pitch_radius 35 mm")
+    assert caret == "      |   ^"  # under the 'p' of column 3
+    assert "Traceback" not in result.output
+
+
+@pytest.mark.parametrize("name, text, where, what", [
+    ("README.md", (REPO / "README.md").read_text(), None, "not a spec: the file is not YAML"),
+    ("other.yaml", "a: 1\nb: [1, 2]\n", ":1:", "not a spec: none of its top-level keys (a, b) is a spec's"),
+    ("list.yaml", "- 1\n- 2\n", ":1:", "not a spec: a spec is a YAML mapping of keys, but the file holds a list"),
+])
+def test_a_file_that_is_not_a_spec_is_called_so(tmp_path: Path, name: str, text: str, where: str | None,
+                                                  what: str) -> None:
+    path = tmp_path / name
+    path.write_text(text)
+    result = runner.invoke(app, ["judge", "--fidelity", "linear", str(path)])
+    assert result.exit_code == 2
+    first = result.stderr.splitlines()[0]
+    assert first.startswith(f"{path}{where or ':'}") and what in first, first
+    assert "YAML syntax error" not in result.stderr and "missing required key" not in result.stderr
+
+
+def test_a_yaml_spec_with_a_syntax_error_is_still_a_syntax_error() -> None:
+    (problem,) = problems_of("name: [unclosed\n", "spec.yaml")
+    assert problem.message.startswith("YAML syntax error")
+    (problem,) = problems_of("name: [unclosed\n", "<stdin>")
+    assert problem.message.startswith("YAML syntax error")
+
+
+def test_the_problem_comes_before_any_summary(tmp_path: Path) -> None:
+    spec = tmp_path / "spec.yaml"
+    spec.write_text(PROTOTYPE.replace("10 MPa", "10 MPa x"))
+    result = runner.invoke(app, ["judge", "--fidelity", "linear", str(spec)])
+    assert result.exit_code == 2
+    assert result.output.splitlines()[0].startswith(f"{spec}:28: operating_points[0].supply_pressure:")
