@@ -76,3 +76,35 @@ def test_the_problem_comes_before_any_summary(tmp_path: Path) -> None:
     result = runner.invoke(app, ["judge", "--fidelity", "linear", str(spec)])
     assert result.exit_code == 2
     assert result.output.splitlines()[0].startswith(f"{spec}:28: operating_points[0].supply_pressure:")
+
+
+@pytest.mark.parametrize("written, meant", [
+    ("10 Mpa", "10 MPa"),      # the case of a prefix
+    ("10 mpa", "10 MPa"),
+    ("100 Bar", "100 bar"),
+    ("10 MPA", "10 MPa"),
+])
+def test_a_misspelt_unit_gets_a_did_you_mean(written: str, meant: str) -> None:
+    (problem,) = problems_of(PROTOTYPE.replace("supply_pressure: 10 MPa", f"supply_pressure: {written}"))
+    assert (problem.line, problem.field) == (28, "operating_points[0].supply_pressure")
+    assert problem.message.endswith(f"did you mean '{meant}'?"), problem.message
+
+
+def test_a_misspelt_compound_unit_gets_a_did_you_mean() -> None:
+    (problem,) = problems_of(PROTOTYPE.replace("load_flow: 26 L/min", "load_flow: 26 L/mn"))
+    assert problem.field == "operating_points[0].load_flow" and problem.message.endswith("did you mean '26 L/min'?")
+
+
+def test_an_unknown_unit_far_from_any_gets_no_guess() -> None:
+    (problem,) = problems_of(PROTOTYPE.replace("supply_pressure: 10 MPa", "supply_pressure: 10 zorkmid"))
+    assert "unknown unit 'zorkmid'" in problem.message and "did you mean" not in problem.message
+
+
+def test_a_waiver_of_a_misspelt_point_gets_a_did_you_mean(tmp_path: Path) -> None:
+    spec = tmp_path / "spec.yaml"
+    spec.write_text(PROTOTYPE.replace("name: low-flow", "name: low-supply") + (
+        "waivers:\n  - {point: low-suply, rule: creep, reason: rig runs, expires: 2099-01-01}\n"))
+    result = runner.invoke(app, ["judge", "--fidelity", "linear", str(spec)])
+    line = next(line for line in result.output.splitlines() if "unused waiver" in line)
+    assert line.startswith(f"warning: {spec}:36:")
+    assert "the spec has no point of that name; did you mean 'low-supply'?" in line

@@ -54,11 +54,14 @@ class Waiver:
 @dataclass(frozen=True)
 class UnusedWaiver:
     """A waiver that matches no failure, and why: ``passes``, ``other-rule`` (with the rules the
-    point breaks), ``no-point``, ``no-rule``, ``in-base`` (written in a base the spec extends)."""
+    point breaks), ``no-point``, ``no-rule``, ``in-base`` (written in a base the spec extends);
+    ``meant``: for ``no-point`` and ``no-rule``, the point name or rule id closest in spelling
+    to the one written (difflib's ratio at least 0.6, as for the spec's keys), if any."""
 
     waiver: Waiver
     why: str
     actual_rules: tuple[str, ...] = ()
+    meant: str | None = None
 
     @property
     def spec(self) -> str:
@@ -105,6 +108,14 @@ def waivers_of(design: DesignJudgement) -> list[Waiver]:
     return found
 
 
+def _closest(written: str, known: list[str]) -> str | None:
+    """The name of ``known`` closest in spelling to ``written``, if close enough to suggest."""
+    import difflib
+
+    close = difflib.get_close_matches(written, known, n=1, cutoff=0.6)
+    return close[0] if close else None
+
+
 def match_waivers(report: JudgeReport, today: datetime.date) -> WaiverMatch:
     """Match every spec's waivers against its failing points on ``today``."""
     match = WaiverMatch({}, {}, [])
@@ -115,9 +126,10 @@ def match_waivers(report: JudgeReport, today: datetime.date) -> WaiverMatch:
             if waiver.in_base:
                 match.unused.append(UnusedWaiver(waiver, "in-base"))
             elif waiver.rule not in RULE_IDS or waiver.rule == "invalid-spec":
-                match.unused.append(UnusedWaiver(waiver, "no-rule"))
+                rules = [rule for rule in RULE_IDS if rule not in ("invalid-spec", "unused-waiver")]
+                match.unused.append(UnusedWaiver(waiver, "no-rule", meant=_closest(waiver.rule, rules)))
             elif index is None:
-                match.unused.append(UnusedWaiver(waiver, "no-point"))
+                match.unused.append(UnusedWaiver(waiver, "no-point", meant=_closest(waiver.point, list(names))))
             elif design.passed[index]:
                 match.unused.append(UnusedWaiver(waiver, "passes"))
             elif waiver.rule not in (broken := failure_rule_ids(design, index)):

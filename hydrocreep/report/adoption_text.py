@@ -52,6 +52,8 @@ def unused_waiver_text(unused: UnusedWaiver) -> str:
         why = f"there is no rule {unused.rule!r} (rules: {known})"
     else:
         why = _WHY[unused.why]
+    if unused.meant is not None:
+        return f"unused waiver of {unused.rule} at point {unused.point!r}: {why}; did you mean {unused.meant!r}?"
     return f"unused waiver of {unused.rule} at point {unused.point!r}: {why}; remove it"
 
 

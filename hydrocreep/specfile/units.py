@@ -321,7 +321,8 @@ def parse_with_pint(text: str, dimension: Dimension, shown: str | None = None) -
     try:
         quantity: pint.Quantity[Any] = units.Quantity(original)
     except pint.UndefinedUnitError as error:
-        raise UnitError(f"unknown unit {_unknown_unit_name(error)} in {text!r}") from None
+        raise UnitError(f"unknown unit {_unknown_unit_name(error)} in {text!r}{_did_you_mean(original, dimension)}"
+                        ) from None
     except Exception:  # pint raises many kinds for text it cannot parse
         raise UnitError(
             f"cannot read {text!r} as {dimension.article}; "
@@ -342,6 +343,22 @@ def parse_with_pint(text: str, dimension: Dimension, shown: str | None = None) -
     if not math.isfinite(value):
         raise UnitError(f"{text!r} is not a finite {dimension.name}")
     return value
+
+
+def _did_you_mean(text: str, dimension: Dimension) -> str:
+    """``"; did you mean '10 MPa'?"`` for a unit that is a known unit of the dimension in
+    another case (``Mpa``) or close to one in spelling (``L/mn``, by difflib's ratio of at
+    least 0.6, as the spec's keys are matched); empty when none is close."""
+    import difflib
+
+    match = _NUMBER_AND_UNIT.match(text)
+    unit = match.group("unit") if match is not None else None
+    if match is None or unit is None:
+        return ""
+    known = [name for name, (kind, _) in COMMON_UNITS.items() if kind == dimension.name]
+    same_but_case = [name for name in known if name.lower() == unit.lower()]
+    hint = same_but_case or difflib.get_close_matches(unit, known, n=1, cutoff=0.6)
+    return f"; did you mean '{match.group('number')} {hint[0]}'?" if hint else ""
 
 
 def _reject_huge_powers(text: str, dimension: Dimension) -> None:
