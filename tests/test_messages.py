@@ -105,6 +105,6 @@ def test_a_waiver_of_a_misspelt_point_gets_a_did_you_mean(tmp_path: Path) -> Non
     spec.write_text(PROTOTYPE.replace("name: low-flow", "name: low-supply") + (
         "waivers:\n  - {point: low-suply, rule: creep, reason: rig runs, expires: 2099-01-01}\n"))
     result = runner.invoke(app, ["judge", "--fidelity", "linear", str(spec)])
-    line = next(line for line in result.output.splitlines() if "unused waiver" in line)
-    assert line.startswith(f"warning: {spec}:36:")
-    assert "the spec has no point of that name; did you mean 'low-supply'?" in line
+    text = " ".join(result.output.split())  # the terminal's lines wrapped at 80 columns, joined
+    assert f"warning: {spec}:36: unused waiver of creep at point 'low-suply': the spec has no point of that name; " \
+           "did you mean 'low-supply'?" in text
