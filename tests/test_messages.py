@@ -108,3 +108,13 @@ def test_a_waiver_of_a_misspelt_point_gets_a_did_you_mean(tmp_path: Path) -> Non
     text = " ".join(result.output.split())  # the terminal's lines wrapped at 80 columns, joined
     assert f"warning: {spec}:36: unused waiver of creep at point 'low-suply': the spec has no point of that name; " \
            "did you mean 'low-supply'?" in text
+
+
+def test_the_spec_init_writes_passes_yamllint_with_its_default_config() -> None:
+    from yamllint import linter
+    from yamllint.config import YamlLintConfig
+
+    written = runner.invoke(app, ["init", "-"])
+    assert written.exit_code == 0
+    problems = list(linter.run(written.stdout, YamlLintConfig("extends: default")))
+    assert not problems, [f"{p.line}:{p.column} {p.message} ({p.rule})" for p in problems]  # warnings too
