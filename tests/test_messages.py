@@ -3,8 +3,12 @@ what was probably meant; the problem before any summary; exit 2, never a traceba
 
 from __future__ import annotations
 
+import functools
+import json
+import re
 from pathlib import Path
 
+import jsonschema
 import pytest
 from typer.testing import CliRunner
 
@@ -106,8 +110,9 @@ def test_a_waiver_of_a_misspelt_point_gets_a_did_you_mean(tmp_path: Path) -> Non
         "waivers:\n  - {point: low-suply, rule: creep, reason: rig runs, expires: 2099-01-01}\n"))
     result = runner.invoke(app, ["judge", "--fidelity", "linear", str(spec)])
     text = " ".join(result.output.split())  # the terminal's lines wrapped at 80 columns, joined
-    assert f"warning: {spec}:36: unused waiver of creep at point 'low-suply': the spec has no point of that name; " \
-           "did you mean 'low-supply'?" in text
+    expected = (f"warning: {spec}:36: unused waiver of creep at point 'low-suply': the spec has no point of that "
+                "name; did you mean 'low-supply'?")
+    assert expected in text
 
 
 def test_the_spec_init_writes_passes_yamllint_with_its_default_config() -> None:
@@ -118,3 +123,72 @@ def test_the_spec_init_writes_passes_yamllint_with_its_default_config() -> None:
     assert written.exit_code == 0
     problems = list(linter.run(written.stdout, YamlLintConfig("extends: default")))
     assert not problems, [f"{p.line}:{p.column} {p.message} ({p.rule})" for p in problems]  # warnings too
+
+
+@functools.cache
+def spec_validator() -> jsonschema.protocols.Validator:
+    """The editor schema (``hydrocreep schema``) as a validator of the draft it declares."""
+    schema = json.loads(runner.invoke(app, ["schema"]).stdout)
+    validator_class = jsonschema.validators.validator_for(schema)
+    validator_class.check_schema(schema)
+    return validator_class(schema)
+
+
+def prototype_with(path: str, value: str) -> dict:
+    from hydrocreep.specfile.yaml_source import parse_yaml
+
+    document = parse_yaml(PROTOTYPE, "prototype.yaml")[0]
+    *parents, last = path.split(".")
+    target = document
+    for part in parents:
+        target = target[int(part)] if part.isdigit() else target[part]
+    target[last] = value
+    return document
+
+
+@pytest.mark.parametrize("path, value, accepted", [
+    ("transformer.rotor_inertia", "0.01 kg*m", False),        # a mass times a length
+    ("transformer.rotor_inertia", "0.01 kg*m^2", True),
+    ("transformer.rotor_inertia", "100 kg * cm**2", True),
+    ("transformer.rotor_inertia", "3 g*m^2", True),
+    ("transformer.rotor_inertia", "34 lb*in^2", True),
+    ("operating_points.0.supply_pressure", "10 Mpa", False),  # no such unit
+    ("operating_points.0.supply_pressure", "1450 psi", True),
+    ("transformer.pitch_radius", "35 MPa", False),            # a pressure for a length
+    ("transformer.pitch_radius", "1.4 in", True),
+    ("operating_points.0.load_flow", "26 L", False),           # a volume for a flow
+    ("operating_points.0.load_flow", "7 gpm", True),
+    ("operating_points.0.load_flow", "0.026 m^3/min", True),
+    ("fluid.viscosity", "40 Pa", False),
+    ("fluid.viscosity", "40 cP", True),
+    ("fluid.viscosity", "40 mPa*s", True),
+    ("transformer.static_friction_torque", "30.1 N", False),
+    ("transformer.static_friction_torque", "22 ft*lbf", True),
+    ("transformer.swash_inclination", "15 mm", False),
+])
+def test_the_editor_schema_checks_each_quantitys_unit(path: str, value: str, accepted: bool) -> None:
+    from hydrocreep.errors import HydrocreepError
+    from hydrocreep.specfile.coercion import as_design_spec
+
+    document = prototype_with(path, value)
+    assert (not list(spec_validator().iter_errors(document))) == accepted
+    try:  # the tool agrees on each of these
+        as_design_spec(document)
+        tool_accepts = True
+    except HydrocreepError:
+        tool_accepts = False
+    assert tool_accepts == accepted
+
+
+def test_every_unit_the_schema_lists_is_read_by_the_tool_as_its_dimension() -> None:
+    from hydrocreep.specfile.unit_patterns import covering_spellings, unit_pattern
+    from hydrocreep.specfile.unit_table import COMMON_UNITS
+    from hydrocreep.specfile.units import DIMENSIONS, parse_quantity
+
+    for dimension in DIMENSIONS:
+        listed = re.compile(f"^{unit_pattern(dimension)}$")
+        for unit in covering_spellings(dimension):  # every name of every family, in every form
+            assert listed.match(unit), (dimension, unit)
+            parse_quantity(f"1 {unit}", DIMENSIONS[dimension])  # raises for a unit of another dimension
+    for unit, (dimension, _) in COMMON_UNITS.items():
+        assert re.match(f"^{unit_pattern(dimension)}$", unit), (dimension, unit)

@@ -38,10 +38,15 @@ _UNIT = rf"(1\s*/\s*)?{_FACTOR}(\s*[*/\u00b7]?\s*{_FACTOR})*"
 _FRACTION = r"[0-9]+/0*[1-9][0-9]*\s"  # no zero denominator
 
 
-def quantity_pattern(signed: bool) -> str:
-    """The JSON Schema pattern of a value with a unit; ``signed`` allows a leading minus."""
+def quantity_pattern(signed: bool, dimension: str | None = None) -> str:
+    """The JSON Schema pattern of a value with a unit; ``signed`` allows a leading minus. With
+    a ``dimension``, the unit is one of those listed for it
+    (:func:`hydrocreep.specfile.unit_patterns.unit_pattern`), not any unit expression."""
+    from hydrocreep.specfile.unit_patterns import unit_pattern
+
     sign = "[-+]?" if signed else "[+]?"
-    return rf"^\s*{sign}({_FRACTION}|{_NUMBER})\s*{_UNIT}\s*$"
+    unit = _UNIT if dimension is None else unit_pattern(dimension)
+    return rf"^\s*{sign}({_FRACTION}|{_NUMBER})\s*{unit}\s*$"
 
 
 #: The pattern of a value with a unit that may be negative.
@@ -128,7 +133,7 @@ def quantity(
 
     schema: dict[str, Any] = {
         "type": "string",
-        "pattern": quantity_pattern(minimum is None or minimum < 0),
+        "pattern": quantity_pattern(minimum is None or minimum < 0, dimension),
         "description": f"{description} ({kind.name}, with a unit)",
         "examples": [kind.example],
     }
@@ -274,7 +279,7 @@ def quantity_range(dimension: str, description: str, **bounds: Any) -> SpecValue
         return (low, high)
 
     signed = bounds.get("minimum", 0.0) is None or bounds.get("minimum", 0.0) < 0
-    item_schema = {"type": "string", "pattern": quantity_pattern(signed), "examples": [kind.example]}
+    item_schema = {"type": "string", "pattern": quantity_pattern(signed, dimension), "examples": [kind.example]}
     schema: dict[str, Any] = {
         "description": f"{description} ({kind.name}: a value with a unit, or [min, max])",
         "anyOf": [item_schema, {"type": "array", "items": item_schema, "minItems": 1, "maxItems": 2}],

@@ -11,8 +11,10 @@ pydantic writes the schema of each model; this module adds what it cannot know:
   rated pair, not both; a declared throttle load leaves no ``simulation.load``.
 
 What JSON Schema cannot say is left to the tool: that ``9.0`` is not a whole number (JSON
-Schema calls it an integer), that ``.nan`` is not a number, the dimension of a unit, the wrap
-angles against the circle, and the swash angle against port T.
+Schema calls it an integer), that ``.nan`` is not a number, a unit other than the ones listed
+for its dimension (:mod:`hydrocreep.specfile.unit_patterns`: the schema flags what the tool
+reads through pint alone), the wrap angles against the circle, and the swash angle against
+port T.
 """
 
 from __future__ import annotations
@@ -76,8 +78,8 @@ def _add_cross_field_rules(definitions: dict[str, Any]) -> None:
         {"if": _given("iso_vg"), "then": _given("viscosity_index"), "x-full-only": True},
     ]
     points = fluid["properties"]["kinematic_viscosity"]["anyOf"][0]
-    points.update(minProperties=2, maxProperties=2, propertyNames={"pattern": quantity_pattern(True)},
-                  additionalProperties={"type": "string", "pattern": quantity_pattern(False)})
+    points.update(minProperties=2, maxProperties=2, propertyNames={"pattern": quantity_pattern(True, "temperature")},
+                  additionalProperties={"type": "string", "pattern": quantity_pattern(False, "kinematic viscosity")})
     tolerances = definitions["DesignSpec"]["properties"]["tolerances"]
     tolerances["propertyNames"] = {"enum": list(TOLERABLE)}
     definitions["ToleranceSpec"]["allOf"] = [
