@@ -16,6 +16,7 @@ or the overshoot of a start-up in place of a step) would differ by percent.
 from __future__ import annotations
 
 import math
+import re
 from pathlib import Path
 from typing import Any
 
@@ -203,8 +204,9 @@ def test_the_nameplate_gives_each_points_floor_with_its_conditions() -> None:
     assert floors["rated"]["step_down_floor"] is None and floors["rated"]["not_reported"] == "cavitates"
     for output in ("text", "markdown"):
         text = CliRunner().invoke(app, ["nameplate", str(CONFIGS / "prototype.yaml"), "--format", output]).stdout
-        assert "step-down floor 12.65 L/min" in text and "linear model, cavity load" in text
-        assert "Starting from standstill" in text and "oil 40.00 mPa*s" in text.replace("\\*", "*")
+        cells = " ".join(re.sub(r"[│┃|]", " ", text).split())  # the table's cells, their lines joined
+        assert "step down from low-flow" in cells and "12.65 L/min at 279.9 rpm" in cells
+        assert "start from standstill" in cells and "oil 40.00 mPa*s" in cells.replace("\\*", "*")
 
 
 def _simulate(args: list[str]) -> tuple[int, dict[str, Any]]:

@@ -438,9 +438,9 @@ def test_judge_and_nameplate_give_the_min_ramp_down_time_with_its_conditions() -
         assert points["low-flow"]["min_ramp_down_time"] is None
         assert points["low-flow"]["min_ramp_down_time_not_reported"] == "below-lowest-stable-flow"
     text = runner.invoke(app, ["judge", spec, "--format", "text"]).stdout
-    assert "min ramp-down time 0 (from the steady state at 40 L/min down to 31.07 L/min" in " ".join(text.split())
+    assert "min ramp-down time 0 s (from the steady state at 40 L/min down to 31.07 L/min" in " ".join(text.split())
     sheet = " ".join(runner.invoke(app, ["nameplate", spec, "--format", "markdown"]).stdout.split())
-    assert "Running through a ramp down of the demand" in sheet and "linear model at every fidelity" in sheet
+    assert "| ramp down from rated | 0 s |" in sheet and "linear model at every fidelity" in sheet
 
 
 def test_a_ramp_up_with_a_yielding_load_clamps_until_the_rotor_delivers_the_rising_demand() -> None:

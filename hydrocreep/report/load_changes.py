@@ -8,8 +8,9 @@ from typing import Any
 
 from hydrocreep.model.modes import Cavitation, Fidelity
 
-__all__ = ["RAMP_DOWN_REASONS", "STEP_DOWN_REASONS", "ramp_down_conditions", "ramp_down_entry", "ramp_down_text",
-           "step_down_conditions", "step_down_floor_text"]
+__all__ = ["NO_STEP_DOWN_FLOOR", "RAMP_DOWN_REASONS", "STEP_DOWN_REASONS", "ramp_down_conditions", "ramp_down_entry",
+           "ramp_down_load", "ramp_down_meaning", "ramp_down_text", "ramp_down_value", "step_down_conditions",
+           "step_down_floor_meaning", "step_down_floor_text", "step_down_floor_value"]
 
 #: Why a step down is not judged at linear fidelity, by :data:`hydrocreep.engines.load_changes.FLOOR_REASONS`.
 STEP_DOWN_REASONS = {
@@ -47,16 +48,39 @@ def step_down_conditions(flow: float, cavitation: Cavitation, fidelity: Fidelity
     return f"from the steady state at {flow * 60_000.0:.4g} L/min; {_FIDELITY_WORDS[fidelity]}, {cavitation} load"
 
 
+#: A step-down floor of 0: no flow lies below it, so no step of the demand stops the rotor.
+NO_STEP_DOWN_FLOOR = "none (any step keeps it turning)"
+
+
+def step_down_floor_value(floor: Any, index: int) -> str:
+    """A point's step-down floor as a data sheet's cell: ``12.65 L/min at 279.9 rpm``,
+    :data:`NO_STEP_DOWN_FLOOR` for a floor of 0, or ``not given``."""
+    if str(floor.reason[index]):
+        return "not given"
+    if not float(floor.flow[index]) > 0.0:
+        return NO_STEP_DOWN_FLOOR
+    speed = float(floor.speed[index]) * 60.0 / (2.0 * math.pi)
+    return f"{float(floor.flow[index]) * 60_000.0:.4g} L/min at {speed:.4g} rpm"
+
+
+def step_down_floor_meaning(floor: Any, index: int) -> str:
+    """What the floor says, or why it is not given."""
+    reason = str(floor.reason[index])
+    if reason:
+        return STEP_DOWN_REASONS[reason]
+    if not float(floor.flow[index]) > 0.0:
+        return "no step of the demand, even to 0, stops the running rotor"
+    return "a step of the demand below it stops the running rotor"
+
+
 def step_down_floor_text(floor: Any, index: int, flow: float, cavitation: Cavitation) -> str:
     """A point's step-down floor with its conditions, or why it is not given (``flow``: the
     point's load flow [m^3/s])."""
     conditions = step_down_conditions(flow, cavitation, getattr(floor, "fidelity", Fidelity.LINEAR))
-    reason = str(floor.reason[index])
-    if reason:
-        return f"step-down floor not given ({conditions}): {STEP_DOWN_REASONS[reason]}"
-    speed = float(floor.speed[index]) * 60.0 / (2.0 * math.pi)
-    return (f"step-down floor {float(floor.flow[index]) * 60_000.0:.4g} L/min at {speed:.4g} rpm ({conditions}): "
-            "a step of the demand below it stops the running rotor")
+    value = step_down_floor_value(floor, index)
+    if value == NO_STEP_DOWN_FLOOR:
+        value = "none"
+    return f"step-down floor {value} ({conditions}): {step_down_floor_meaning(floor, index)}"
 
 
 def ramp_down_conditions(flow: float, to_flow: float, load: str) -> str:
@@ -67,18 +91,36 @@ def ramp_down_conditions(flow: float, to_flow: float, load: str) -> str:
             f"linear model at every fidelity, {load} load")
 
 
+def ramp_down_value(ramp: Any, index: int) -> str:
+    """A point's shortest safe ramp-down time as a data sheet's cell, with its unit:
+    ``0 s``, ``41.2 ms`` or ``not given``."""
+    if str(ramp.reason[index]):
+        return "not given"
+    time = float(ramp.time[index])
+    return "0 s" if time == 0.0 else f"{time * 1000.0:.4g} ms"
+
+
+def ramp_down_meaning(ramp: Any, index: int) -> str:
+    """What the ramp-down time says, or why it is not given."""
+    reason = str(ramp.reason[index])
+    if reason:
+        return RAMP_DOWN_REASONS[reason]
+    if float(ramp.time[index]) == 0.0:
+        return "even a step down to the lowest stable flow keeps it turning"
+    return ("every ramp down to the lowest stable flow lasting at least this keeps the running rotor turning; "
+            "shorter ones may stop it")
+
+
+def ramp_down_load(ramp: Any, index: int, cavitation: Cavitation) -> str:
+    """The load a ramp-down time is computed for: the cavitation model, or ``throttle``."""
+    return "throttle" if str(ramp.reason[index]) == "throttle" else str(cavitation)
+
+
 def ramp_down_text(ramp: Any, index: int, flow: float, cavitation: Cavitation) -> str:
     """A point's shortest safe ramp-down time with its conditions, or why it is not given
     (``flow``: the point's load flow [m^3/s])."""
-    reason = str(ramp.reason[index])
-    conditions = ramp_down_conditions(flow, float(ramp.to_flow[index]), "throttle" if reason == "throttle" else cavitation)
-    if reason:
-        return f"min ramp-down time not given ({conditions}): {RAMP_DOWN_REASONS[reason]}"
-    time = float(ramp.time[index])
-    if time == 0.0:
-        return f"min ramp-down time 0 ({conditions}): even a step down to the lowest stable flow keeps it turning"
-    return (f"min ramp-down time {time * 1000.0:.4g} ms ({conditions}): every ramp down to the lowest stable flow "
-            "lasting at least this keeps the running rotor turning; shorter ones may stop it")
+    conditions = ramp_down_conditions(flow, float(ramp.to_flow[index]), ramp_down_load(ramp, index, cavitation))
+    return f"min ramp-down time {ramp_down_value(ramp, index)} ({conditions}): {ramp_down_meaning(ramp, index)}"
 
 
 def ramp_down_entry(ramp: Any, index: int, cavitation: Cavitation) -> dict[str, Any]:

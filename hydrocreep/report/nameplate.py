@@ -8,15 +8,27 @@ from collections.abc import Mapping
 from typing import Any
 
 from hydrocreep import __version__
+from hydrocreep.model.modes import Fidelity
 from hydrocreep.report.display import degrees, json_number, litres_per_minute, megapascal, rpm, significant
 from hydrocreep.report.envelope import envelope
 from hydrocreep.report.json_text import json_text
-from hydrocreep.report.load_changes import ramp_down_entry, ramp_down_text, step_down_floor_text
+from hydrocreep.report.load_changes import (
+    ramp_down_conditions,
+    ramp_down_entry,
+    ramp_down_load,
+    ramp_down_meaning,
+    ramp_down_value,
+    step_down_conditions,
+    step_down_floor_meaning,
+    step_down_floor_text,
+    step_down_floor_value,
+)
 from hydrocreep.specfile.safe_text import markdown_text, printable
 from hydrocreep.studies.nameplate import Rating
 
 __all__ = [
     "ANY_FLOW_NOTE",
+    "LOW_SPEED_COLUMNS",
     "RATING_UNITS",
     "SMOOTHNESS_MODEL",
     "SMOOTHNESS_NOT_RATED",
@@ -28,7 +40,6 @@ __all__ = [
     "render_rating_csv",
     "render_rating_json",
     "render_rating_markdown",
-    "smooth_running_text",
     "step_down_lines",
 ]
 
@@ -38,7 +49,7 @@ ANY_FLOW_NOTE = "any positive load flow is stable there: the leakage alone keeps
 def _range_text(low: float, high: float, convert: Any, unit: str) -> str:
     if low == high:
         return f"{significant(convert(low))} {unit}"
-    return f"{significant(convert(low))} – {significant(convert(high))} {unit}"
+    return f"{significant(convert(low))}–{significant(convert(high))} {unit}"  # one group with its unit
 
 
 def _flow_text(flow: float) -> str:
@@ -155,59 +166,70 @@ SMOOTHNESS_MODEL = ("discrete pistons, Coulomb friction; the periodic steady sta
                     "which must not cavitate (P_B > 0 throughout)")
 
 
-def _smooth_conditions_text(smooth: Any, load: str) -> str:
-    """Where the smoothness rating is worst and under which conditions, as a clause."""
-    return (f"at {significant(degrees(smooth.swash_angle))} deg, {significant(megapascal(smooth.supply_pressure))} MPa, "
-            f"{_oil_text(smooth.viscosity)}; {load}; {SMOOTHNESS_MODEL}")
-
-
-def smooth_running_text(rating: Rating) -> str:
-    """The data sheet's running-smoothness line: the lowest smooth flow with its limit and its
-    conditions, or why it is not rated."""
-    smooth = rating.smooth
-    if smooth is None:
-        return SMOOTHNESS_NOT_RATED
-    load = f"{rating.load_type} load"
-    limit = f"{significant(100 * smooth.limit)} %"
-    if smooth.reason:
-        return (f"not rated for a speed ripple within {limit}: {smooth.reason} "
-                f"({_smooth_conditions_text(smooth, load)})")
-    note = "" if smooth.monotone else "; the ripple does not fall with the flow throughout the scan above it"
-    return (f"lowest smooth flow {_flow_text(smooth.flow)} (speed ripple (max - min)/mean within {limit} from there up "
-            f"to {_flow_text(smooth.top)}, the largest load flow of the points; worst over the rated range ({smooth.conditions} "
-            f"conditions: a grid, refined in swash angle), {_smooth_conditions_text(smooth, load)}{note})")
-
-
 def _oil_text(viscosity: float) -> str:
     return f"oil {significant(viscosity * 1000)} mPa*s" if math.isfinite(viscosity) else "oil viscosity not known"
 
 
-def low_speed_block(rating: Rating) -> list[tuple[str, str]]:
-    """The data sheet's low-speed block: which floor governs which use, each value with its
-    conditions (where it is worst or from which point, supply pressure, swash angle, the oil's
+#: The columns of the data sheet's low-speed table.
+LOW_SPEED_COLUMNS = ("use", "floor", "at", "conditions")
+
+
+def _at(swash_angle: float, supply_pressure: float) -> str:
+    return f"{significant(degrees(swash_angle))} deg, {significant(megapascal(supply_pressure))} MPa"
+
+
+def low_speed_block(rating: Rating) -> list[tuple[str, str, str, str]]:
+    """The data sheet's low-speed table, a row a use: ``(use, floor, at, conditions)``: which
+    floor governs it, with its unit, where it holds (the worst condition over the rated range,
+    or the operating point a load change starts from) and under which conditions (the oil's
     viscosity, the load and its cavitation model, the fidelity); empty without a spec."""
     if rating.step_down is None:
         return []
     load = f"{rating.load_type} load"
-    starting = (f"lowest stable flow {_flow_text(rating.lowest_stable_flow)} (worst over the rated range, at "
-                f"{significant(degrees(rating.flow_at[0]))} deg, {significant(megapascal(rating.flow_at[1]))} MPa, "
-                f"{_oil_text(rating.flow_viscosity)}; {load}; closed form of the linear model, Eq. 35-36)"
-                if math.isfinite(rating.lowest_stable_flow) else "– (the rotor breaks away nowhere in the range)")
+    if math.isfinite(rating.lowest_stable_flow):
+        starting = ("start from standstill", _flow_text(rating.lowest_stable_flow), _at(*rating.flow_at),
+                    (f"worst over the rated range; {_oil_text(rating.flow_viscosity)}; {load}; closed form of the "
+                     "linear model, Eq. 35-36"))
+    else:
+        starting = ("start from standstill", "–", "–", "the rotor breaks away nowhere in the range")
     points = rating.step_down
-    steps = [
-        (f"from {printable(name)} ({significant(degrees(points.swash_angles[k]))} deg, "
-         f"{significant(megapascal(points.supply_pressures[k]))} MPa, {_oil_text(float(points.viscosities[k]))}): ")
-        + step_down_floor_text(points.floor, k, float(points.load_flows[k]), points.cavitation)
-        for k, name in enumerate(points.names)]
-    ramps = [] if points.ramp is None else [
-        (f"from {printable(name)} ({significant(degrees(points.swash_angles[k]))} deg, "
-         f"{significant(megapascal(points.supply_pressures[k]))} MPa, {_oil_text(float(points.viscosities[k]))}): ")
-        + ramp_down_text(points.ramp, k, float(points.load_flows[k]), points.cavitation)
-        for k, name in enumerate(points.names)]
-    return [("Starting from standstill (start-up creep)", starting),
-            *((("Running through a step down of the demand" if k == 0 else ""), line) for k, line in enumerate(steps)),
-            *((("Running through a ramp down of the demand" if k == 0 else ""), line) for k, line in enumerate(ramps)),
-            ("Running smoothly (speed ripple)", smooth_running_text(rating))]
+    rows = [starting]
+    for k, name in enumerate(points.names):
+        at = _at(points.swash_angles[k], points.supply_pressures[k])
+        oil = _oil_text(float(points.viscosities[k]))
+        conditions = step_down_conditions(float(points.load_flows[k]), points.cavitation,
+                                          getattr(points.floor, "fidelity", Fidelity.LINEAR))
+        why = f": {step_down_floor_meaning(points.floor, k)}" if str(points.floor.reason[k]) else ""
+        rows.append((f"step down from {printable(name)}", step_down_floor_value(points.floor, k), at,
+                     f"{conditions}; {oil}{why}"))
+    for k, name in enumerate(points.names if points.ramp is not None else []):
+        ramp = points.ramp
+        conditions = ramp_down_conditions(float(points.load_flows[k]), float(ramp.to_flow[k]),
+                                          ramp_down_load(ramp, k, points.cavitation))
+        rows.append((f"ramp down from {printable(name)}", ramp_down_value(ramp, k),
+                     _at(points.swash_angles[k], points.supply_pressures[k]),
+                     f"{conditions}; {_oil_text(float(points.viscosities[k]))}"
+                     + (f": {ramp_down_meaning(ramp, k)}" if str(ramp.reason[k]) else "")))
+    rows.append(_smooth_row(rating))
+    return rows
+
+
+def _smooth_row(rating: Rating) -> tuple[str, str, str, str]:
+    """The running-smoothness row of the low-speed table."""
+    smooth = rating.smooth
+    if smooth is None:
+        return ("smooth running", "not rated", "–", SMOOTHNESS_NOT_RATED.removeprefix("not rated: "))
+    load = f"{rating.load_type} load"
+    limit = f"{significant(100 * smooth.limit)} %"
+    conditions = (f"worst over the rated range ({smooth.conditions} conditions: a grid, refined in swash angle); "
+                  f"{_oil_text(smooth.viscosity)}; {load}; {SMOOTHNESS_MODEL}")
+    if smooth.reason:
+        return ("smooth running", "not rated", _at(smooth.swash_angle, smooth.supply_pressure),
+                f"for a speed ripple within {limit}: {smooth.reason}; {conditions}")
+    note = "" if smooth.monotone else "; the ripple does not fall with the flow throughout the scan above it"
+    return ("smooth running", _flow_text(smooth.flow), _at(smooth.swash_angle, smooth.supply_pressure),
+            (f"speed ripple (max - min)/mean within {limit} from there up to {_flow_text(smooth.top)}, the largest "
+             f"load flow of the points; {conditions}{note}"))
 
 
 def _low_speed_document(rating: Rating) -> dict[str, Any]:
@@ -297,6 +319,15 @@ def _headline(rating: Rating) -> list[tuple[str, str]]:
 _CELSIUS_ZERO = 273.15
 
 
+def _smooth_headline(rating: Rating) -> list[tuple[str, str]]:
+    """The plate's running-smoothness line: the lowest smooth flow and where it is worst."""
+    smooth = rating.smooth
+    if smooth is None or smooth.reason or not math.isfinite(smooth.flow):
+        return []
+    return [("Lowest smooth flow", (f"{_flow_text(smooth.flow)}  (at {_at(smooth.swash_angle, smooth.supply_pressure)}; "
+                                    f"speed ripple within {significant(100 * smooth.limit)} %)"))]
+
+
 def _confidence_rows(rating: Rating) -> list[tuple[str, str]]:
     c = rating.confidence
     if c is None:
@@ -325,7 +356,8 @@ def render_rating_markdown(rating: Rating, design: str, generated: datetime.date
         f"| Swash angle | {_range_text(*d, degrees, 'deg')} |",
         *(f"| {name} | {value} |" for name, value in _temperature_rows(rating)),
     ]
-    lines += [f"| **{name}** | **{value}** |" for name, value in [*_headline(rating), *_confidence_rows(rating)]]
+    lines += [f"| **{name}** | **{value}** |"
+              for name, value in [*_headline(rating), *_smooth_headline(rating), *_confidence_rows(rating)]]
     lines += [f"| Generated | {_generated(generated)} |", ""]
     if math.isfinite(rating.lowest_stable_flow) and rating.lowest_stable_flow <= 0:
         lines += [f"A lowest stable flow of 0 means {ANY_FLOW_NOTE}.", ""]
@@ -339,9 +371,10 @@ def render_rating_markdown(rating: Rating, design: str, generated: datetime.date
         )
     block = low_speed_block(rating)
     if block:
-        lines += ["", "### Low-speed data: which floor governs which use", "", "| use | rated value and its conditions |",
-                  "|---|---|"]
-        lines += [f"| {markdown_text(use)} | {markdown_text(value)} |" for use, value in block]
+        lines += ["", "### Low-speed data: which floor governs which use", "",
+                  "| " + " | ".join(LOW_SPEED_COLUMNS) + " |", "|---|---|---|---|"]
+        lines += ["| " + " | ".join(markdown_text(cell) for cell in row) + " |" for row in block]
+        lines += ["", *(f"- {markdown_text(note)}" for note in LOW_SPEED_NOTES)]
     return "\n".join(lines) + "\n"
 
 
@@ -362,17 +395,19 @@ def rating_panel(rating: Rating, design: str, generated: datetime.date | None) -
     from rich.table import Table
     from rich.text import Text
 
+    from hydrocreep.report.cells import Unbroken
+
     plate = Table.grid(padding=(0, 2))
     plate.add_column(style="bold")
     plate.add_column()
     P, d = rating.supply_pressure_range, rating.swash_angle_range
     plate.add_row("Design", Text(printable(design)))
-    plate.add_row("Supply pressure", _range_text(*P, megapascal, "MPa"))
-    plate.add_row("Swash angle", _range_text(*d, degrees, "deg"))
+    plate.add_row("Supply pressure", Unbroken(_range_text(*P, megapascal, "MPa")))
+    plate.add_row("Swash angle", Unbroken(_range_text(*d, degrees, "deg")))
     for name, value in _temperature_rows(rating):
-        plate.add_row(name, value)
-    for name, value in [*_headline(rating), *_confidence_rows(rating)]:
-        plate.add_row(Text(name, style="bold cyan"), Text(value, style="bold"))
+        plate.add_row(name, Unbroken(value))
+    for name, value in [*_headline(rating), *_smooth_headline(rating), *_confidence_rows(rating)]:
+        plate.add_row(Text(name, style="bold cyan"), Unbroken(value, style="bold"))
     plate.add_row("Generated", _generated(generated).replace(", ", " · "))
     notes = []
     if math.isfinite(rating.lowest_stable_flow) and rating.lowest_stable_flow <= 0:
@@ -395,7 +430,48 @@ def rating_panel(rating: Rating, design: str, generated: datetime.date | None) -
     table = FittedTables(columns, ((("delta", "zeta", "speed", "flow", "away"),),
                                    (("delta", "zeta", "speed", "flow"), ("delta", "away"))))
     panel = Panel(plate, title=Text("hydrocreep rating plate", style="bold"), expand=False, border_style="cyan")
+    return Group(panel, *notes, Text("per swash angle (worst over the pressure range)"), table,
+                 *_low_speed_table(rating))
+
+
+def _low_speed_table(rating: Rating) -> list[Any]:
+    """The low-speed block as a rich table (use | floor | at | conditions), its cells wrapped
+    only between a number-and-unit group and the next."""
+    from rich.table import Table
+    from rich.text import Text
+
+    from hydrocreep.report.cells import Unbroken
+
     block = low_speed_block(rating)
-    floors = [Text("low-speed data: which floor governs which use", style="bold"),
-              *(Text(f"  {use + ': ' if use else '  '}{value}") for use, value in block)] if block else []
-    return Group(panel, *notes, Text("per swash angle (worst over the pressure range)"), table, *floors)
+    if not block:
+        return []
+
+    class Layout:
+        """The four columns where the console leaves the conditions room (at least
+        :data:`_WIDE` columns), else the use beside its floor, place and conditions stacked."""
+
+        def __rich_console__(self, console: Any, options: Any) -> Any:
+            if options.max_width >= _WIDE:
+                table = Table(*LOW_SPEED_COLUMNS, show_lines=True)
+                for row in block:
+                    table.add_row(*(Unbroken(cell) for cell in row))
+            else:
+                table = Table(LOW_SPEED_COLUMNS[0], " · ".join(LOW_SPEED_COLUMNS[1:]), show_lines=True)
+                for use, floor, at, conditions in block:
+                    table.add_row(Unbroken(use), Unbroken(f"{floor}\nat {at}\n{conditions}"))
+            yield table
+
+    return [Text("low-speed data: which floor governs which use", style="bold"), Layout(),
+            *(Text(line, style="dim") for line in LOW_SPEED_NOTES)]
+
+
+#: The narrowest console that shows the low-speed table in its four columns.
+_WIDE = 100
+
+
+#: What the floors of the low-speed table mean, said once beneath it.
+LOW_SPEED_NOTES = (
+    "step down: a step of the demand below the floor stops the running rotor",
+    ("ramp down: every ramp down to the lowest stable flow lasting at least this keeps the rotor turning "
+     "(0 s: even a step does)"),
+)

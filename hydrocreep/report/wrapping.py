@@ -14,7 +14,7 @@ import os
 import re
 from typing import Any
 
-__all__ = ["CONTINUATION", "console_parts", "read_by_a_person", "wrap_lines", "wrap_text"]
+__all__ = ["CONTINUATION", "console_parts", "read_by_a_person", "unbreakable_groups", "wrap_lines", "wrap_text"]
 
 #: The indent of a wrapped sentence's continuation lines.
 CONTINUATION = "  "
@@ -45,6 +45,11 @@ def _groups(text: str) -> list[str]:
         else:
             groups.append(token)
     return groups
+
+
+def unbreakable_groups(text: str) -> list[str]:
+    """The groups a text may be broken between (:func:`_groups`), for a table's cells."""
+    return _groups(text.lstrip(" "))
 
 
 def wrap_lines(line: str, width: int) -> list[str]:
