@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import math
 
-__all__ = ["degrees", "json_number", "litres_per_minute", "megapascal", "rpm", "significant"]
+__all__ = ["degrees", "json_number", "litres_per_minute", "megapascal", "rpm", "significant", "with_unit",
+           "zero_within"]
 
 
 def json_number(value: object) -> object:
@@ -55,3 +56,23 @@ def significant(value: float, digits: int = 4) -> str:
         decimals = max(digits - 1 - magnitude, 0)
         return f"{value:.{decimals}f}"
     return f"{value:.{digits - 1}e}"
+
+
+def with_unit(value: float, unit: str, digits: int = 4) -> str:
+    """``value`` to ``digits`` significant figures and its unit; a value not known (NaN) as a
+    dash alone (``–``, not ``– rpm``)."""
+    shown = significant(value, digits)
+    return shown if shown == "–" else f"{shown} {unit}"
+
+
+#: How far below the scale of its own quantity a computed value is rounding, not a value: a
+#: float sum of terms of the scale's size carries errors of about 1e-16 of it, times the
+#: number of operations; 1e-9 of the scale is far above that and far below the 4
+#: significant figures a value is shown with.
+ROUNDING = 1e-9
+
+
+def zero_within(value: float, scale: float) -> float:
+    """``value``, or 0 where it is within rounding of zero against ``scale`` (the size of the
+    quantity it comes from: a pressure of -5.6e-9 Pa from a swing of 12 MPa is 0)."""
+    return 0.0 if math.isfinite(value) and abs(value) <= ROUNDING * abs(scale) else value

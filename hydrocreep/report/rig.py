@@ -6,7 +6,7 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from hydrocreep.report.display import json_number, megapascal, rpm, significant
+from hydrocreep.report.display import json_number, megapascal, rpm, significant, with_unit
 from hydrocreep.report.envelope import envelope
 from hydrocreep.report.json_text import json_text
 from hydrocreep.specfile.safe_text import printable
@@ -46,14 +46,14 @@ def comparison_renderables(comparison: RunComparison) -> list[Any]:
     def ms(value: float) -> str:
         return "–" if not math.isfinite(value) else f"{significant(value * 1000)} ms"
 
-    heading = Text(f"measured {printable(c.run.file)} against the model", style="bold")
+    heading = Text(f"measured {printable(c.run.file)} against the model, both on the run's samples", style="bold")
     table = Table()
     for header in ("", "measured", "simulated"):
         table.add_column(Text(header), justify="left" if not header else "right")
-    table.add_row("peak speed", f"{significant(rpm(c.measured_peak))} rpm", f"{significant(rpm(c.simulated_peak))} rpm")
-    table.add_row("peak time", ms(c.measured_peak_time), ms(c.simulated_peak_time))
+    table.add_row("largest peak", with_unit(rpm(c.measured_peak), "rpm"), with_unit(rpm(c.simulated_peak), "rpm"))
+    table.add_row("largest peak first at", ms(c.measured_peak_time), ms(c.simulated_peak_time))
     table.add_row("stops", str(c.measured_stops), str(c.simulated_stops))
-    table.add_row("creep period", ms(c.measured_creep_period), ms(c.simulated_creep_period))
+    table.add_row("creep period (sampled)", ms(c.measured_creep_period), ms(c.simulated_creep_period))
     lines = [(f"speed error: RMS {significant(rpm(c.rms_speed))} rpm, largest {significant(rpm(c.peak_speed_error))} rpm "
               f"over {c.run.time.size} samples (breakaway at t = {significant(c.run.breakaway_time)} s of the file)")]
     if math.isfinite(c.rms_load_pressure):

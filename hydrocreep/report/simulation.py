@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from typing import TYPE_CHECKING, Any
 
-from hydrocreep.report.display import json_number, megapascal, rpm, significant
+from hydrocreep.report.display import json_number, megapascal, rpm, significant, with_unit, zero_within
 from hydrocreep.report.envelope import render_envelope
 from hydrocreep.report.tidy import column_name, csv_line
 from hydrocreep.specfile.safe_text import printable
@@ -139,6 +139,14 @@ def render_simulation_json(run: SimulationRun, design: str, point: str, trace: b
     return render_envelope("simulate", SIMULATION_UNITS, document)
 
 
+def _judge_comparison(summary: SimulationSummary) -> str:
+    """The closed form's start-up verdict beside the run's, or why they are not compared: a
+    run from the steady state or with load changes has no start-up to judge."""
+    if summary.steady_start or summary.load_changes:
+        return "not compared (this run has no start-up)"
+    return f"{summary.judge_verdict} ({'agrees' if summary.agrees_with_judge else 'differs'})"
+
+
 def summary_table(summary: SimulationSummary, design: str, point: str) -> Any:
     from rich.table import Table
     from rich.text import Text
@@ -155,20 +163,23 @@ def summary_table(summary: SimulationSummary, design: str, point: str) -> Any:
     table.add_column(style="bold")
     table.add_column(justify="right")
     style = "bold red" if summary.verdict == "creeps" else "green" if summary.verdict == "stable" else "magenta"
+    # the lowest pressure of a swing within rounding of 0 is 0 (a run without a swing shows what it has)
+    swing = summary.pressure_swing if math.isfinite(summary.pressure_swing) else 0.0
+    lowest_pressure = zero_within(summary.min_load_pressure, swing)
     rows: list[tuple[str, str | Text]] = [
         ("verdict", Text(summary.verdict, style=style)),
-        ("judge (closed form)", f"{summary.judge_verdict} ({'agrees' if summary.agrees_with_judge else 'differs'})"),
-        ("steady speed", f"{significant(rpm(summary.steady_speed))} rpm"),
-        ("peak speed", f"{significant(rpm(summary.peak_speed))} rpm"),
-        ("overshoot", "–" if not math.isfinite(summary.overshoot) else f"{significant(100 * summary.overshoot)} %"),
-        ("peak time", seconds(summary.peak_time)),
+        ("judge (closed form)", _judge_comparison(summary)),
+        ("steady speed", with_unit(rpm(summary.steady_speed), "rpm")),
+        ("largest peak", with_unit(rpm(summary.peak_speed), "rpm")),
+        ("overshoot", with_unit(100 * summary.overshoot, "%")),
+        ("largest peak first at", seconds(summary.peak_time)),
         ("settling time (2%)", seconds(summary.settling_time)),
         ("stops", str(summary.stops)),
         ("creep period", seconds(summary.creep_period)),
         ("stick fraction", significant(summary.stick_fraction)),
-        ("mean speed", f"{significant(rpm(summary.mean_speed))} rpm"),
-        ("load-pressure swing", f"{significant(megapascal(summary.pressure_swing))} MPa"),
-        ("lowest load pressure", f"{significant(megapascal(summary.min_load_pressure))} MPa"),
+        ("mean speed", with_unit(rpm(summary.mean_speed), "rpm")),
+        ("load-pressure swing", with_unit(megapascal(summary.pressure_swing), "MPa")),
+        ("lowest load pressure", with_unit(megapascal(lowest_pressure), "MPa")),
         ("time with P_B held at 0", seconds(summary.clamped_time)),
         *([("largest cavity", f"{significant(summary.largest_cavity_volume * 1e6)} mL"),
            ("cavity refilled at", seconds(summary.cavity_refill_time) if math.isfinite(summary.cavity_refill_time)

@@ -339,6 +339,20 @@ def _stops(time: FloatArray, speed: FloatArray, level: float) -> tuple[int, floa
     return int(falls.size), period
 
 
+#: How close [fraction of the largest speed] a sample must come to the largest one to count as
+#: reaching the largest peak: the repeated peaks of a stick-slip run, sampled, differ by less,
+#: so the time is that of the first of them, as the simulation's own "largest peak first at"
+#: (:mod:`hydrocreep.engines.response_metrics`), not that of whichever repeat a sample caught highest.
+PEAK_TOLERANCE = 0.01
+
+
+def first_at_largest(time: FloatArray, speed: FloatArray) -> float:
+    """The first time [s] the sampled ``speed`` comes within :data:`PEAK_TOLERANCE` of its
+    largest value."""
+    largest = float(np.max(speed))
+    return float(time[int(np.argmax(speed >= largest - PEAK_TOLERANCE * abs(largest)))])
+
+
 def comparison_duration(run: MeasuredRun, requested: float | None = None) -> float:
     """How long [s] to simulate to compare with ``run``: its length after breakaway, or the
     ``requested`` duration, which may not be shorter (the rest of the run would be compared
@@ -366,5 +380,5 @@ def compare_run(run: MeasuredRun, time: FloatArray, speed: FloatArray, pressure:
     simulated_stops, simulated_period = _stops(run.time, simulated, level)
     return RunComparison(
         run, simulated, simulated_pressure, float(np.sqrt(np.mean(residual**2))), float(np.max(np.abs(residual))),
-        rms_pressure, float(np.max(run.speed)), float(np.max(simulated)), float(run.time[int(np.argmax(run.speed))]),
-        float(run.time[int(np.argmax(simulated))]), measured_stops, simulated_stops, measured_period, simulated_period)
+        rms_pressure, float(np.max(run.speed)), float(np.max(simulated)), first_at_largest(run.time, run.speed),
+        first_at_largest(run.time, simulated), measured_stops, simulated_stops, measured_period, simulated_period)
