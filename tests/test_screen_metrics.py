@@ -91,3 +91,35 @@ def test_compare_gives_one_definition_per_metric_and_keeps_numbers_with_units(ru
     assert abs(summary - simulated) < 5.0, (summary, simulated)
     assert max(len(line) for line in text.splitlines()) <= width
     assert not split_from_unit(text), split_from_unit(text)
+
+
+def test_a_range_without_a_count_is_swept_at_round_steps_of_its_unit() -> None:
+    from hydrocreep.studies.sweep import axis_from_text
+
+    flows = axis_from_text("load_flow", "10..60 L/min", points=None)
+    # 1 L/min steps would give 51 values, more than the 40 a table shows: 2 L/min, 26 values
+    assert np.allclose(flows.display_values(), np.arange(10.0, 61.0, 2.0), rtol=1e-12, atol=0)
+    assert flows.values[0] == 10 / 60_000 and flows.values[-1] == 60 / 60_000  # the ends as given
+    inertias = axis_from_text("transformer.rotor_inertia", "0.001..1 kg*m^2", points=None, log=True)
+    decades = [m * 10.0**k for k in (-3, -2, -1) for m in range(1, 10)] + [1.0]  # 1 to 9 times each decade
+    assert np.allclose(inertias.display_values(), decades, rtol=1e-12, atol=0)
+    pressures = axis_from_text("supply_pressure", "8..21 MPa", points=None)
+    assert np.allclose(pressures.display_values(), np.arange(8.0, 21.01, 0.5), rtol=1e-12, atol=0)
+    assert len(axis_from_text("load_flow", "10..60 L/min", points=50).values) == 50  # a count still counts
+
+
+@pytest.mark.parametrize("width", [60, 80])
+def test_the_sweep_table_has_a_gate_column(width: int) -> None:
+    text = shown(["sweep", str(CONFIGS / "prototype.yaml"), "--param", "load_flow", "--range", "10..60 L/min"], width)
+    assert "gate" in text and "1.10" in text  # the prototype's gate.min_margin
+    assert not split_from_unit(text)
+    if width == 80:  # a table of value, zeta, Z, Z0, margin, verdict, gate (then one of the floors)
+        rows = [[cell.strip() for cell in line.split("│")[1:-1]] for line in text.splitlines()
+                if line.startswith("│") and line.count("│") == 8]
+        assert [row[0] for row in rows[:3]] == ["10.000", "12.000", "14.000"]  # round steps, no thinning
+        assert len(rows) == 26
+        for row in rows:
+            passes = row[5] == "stable" and float(row[4]) >= 1.1
+            assert row[6] == ("pass" if passes else "FAIL"), row
+        assert {row[0]: row[6] for row in rows}["34.000"] == "FAIL"  # stable, margin 1.09
+        assert {row[0]: row[6] for row in rows}["36.000"] == "pass"

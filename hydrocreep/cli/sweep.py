@@ -38,8 +38,10 @@ def sweep(
     ] = None,
     values: Annotated[str | None, typer.Option(metavar="LIST", help="Explicit values instead of a range: "
                                                   "'a, b, c'.")] = None,
-    points: Annotated[int, typer.Option(min=2, max=4_000_000, metavar="N",  # sweep.MAX_SWEEP_POINTS
-                                        help="Values in the range.")] = 50,
+    points: Annotated[int | None, typer.Option(min=2, max=4_000_000, metavar="N",  # sweep.MAX_SWEEP_POINTS
+                                               help="Values in the range, evenly spaced (default: the range at "
+                                                    "round steps of its unit, at most 40 values).",
+                                               show_default=False)] = None,
     log: Annotated[bool, typer.Option("--log", help="Space the range logarithmically.")] = False,
     param2: Annotated[str | None, typer.Option(metavar="FIELD", help="A second field, for a 2-D map.")] = None,
     range2: Annotated[str | None, typer.Option(metavar="A..B", help="Range of the second field.")] = None,

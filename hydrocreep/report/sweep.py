@@ -159,12 +159,22 @@ def _shown_indices(count: int, keep: set[int]) -> list[int]:
 #: Layouts of a 1-D sweep's table from the widest to the narrowest (each a list of tables),
 #: the first that fits the console drawn, so that no number is cut.
 _SWEEP_LAYOUTS = (
-    (("value", "zeta", "Z", "Z0", "margin", "verdict", "omega_L", "Q_BL"),),
-    (("value", "zeta", "Z", "Z0", "margin", "verdict"), ("value", "omega_L", "Q_BL")),
-    (("value", "verdict", "zeta", "Z"), ("value", "Z0", "margin", "omega_L", "Q_BL")),
-    (("value", "verdict"), ("value", "zeta", "Z"), ("value", "Z0", "margin"), ("value", "omega_L", "Q_BL")),
-    tuple(("value", key) for key in ("verdict", "zeta", "Z", "Z0", "margin", "omega_L", "Q_BL")),
+    (("value", "zeta", "Z", "Z0", "margin", "verdict", "gate", "omega_L", "Q_BL"),),
+    (("value", "zeta", "Z", "Z0", "margin", "verdict", "gate"), ("value", "omega_L", "Q_BL")),
+    (("value", "verdict", "gate", "zeta", "Z"), ("value", "Z0", "margin", "omega_L", "Q_BL")),
+    (("value", "verdict", "gate"), ("value", "zeta", "Z"), ("value", "Z0", "margin"), ("value", "omega_L", "Q_BL")),
+    tuple(("value", key) for key in ("verdict", "gate", "zeta", "Z", "Z0", "margin", "omega_L", "Q_BL")),
 )
+
+
+def _gate_cells(sweep: Sweep, shown: list[int]) -> list[Any]:
+    """Each shown value against the spec's margin gate: stable with Z/Z0 >= gate.min_margin
+    (the closed-form criterion the sweep assesses; starting is judged by ``judge``)."""
+    from hydrocreep.report.table import Cell
+
+    a, gate = sweep.assessment, sweep.spec.gate.min_margin
+    return [Cell("pass", "green") if a.verdict(k) is Verdict.STABLE and float(a.margin[k]) >= gate
+            else Cell("FAIL", "bold red") for k in shown]
 
 
 def _stacked_label(axis: Any) -> str:
@@ -200,6 +210,7 @@ def sweep_table(sweep: Sweep) -> Any:
             "Z0": ("Z₀", True, [significant(float(a.creep_threshold[k])) for k in shown]),
             "margin": ("margin", True, [significant(float(a.margin[k]), 3) for k in shown]),
             "verdict": ("verdict", False, [Cell(a.verdict(k).value, VERDICT_STYLE[a.verdict(k)]) for k in shown]),
+            "gate": (f"gate\n≥ {significant(sweep.spec.gate.min_margin, 3)}", False, _gate_cells(sweep, shown)),
             "omega_L": ("ω_L\n[rpm]", True, [significant(rpm(float(a.lowest_stable_speed[k]))) for k in shown]),
             "Q_BL": ("Q_BL\n[L/min]", True,
                      [significant(litres_per_minute(float(a.lowest_stable_flow[k]))) for k in shown]),

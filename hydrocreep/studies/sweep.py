@@ -281,10 +281,39 @@ def _validated(path: str, text: str) -> float:
     return field_value(path, text, SweepError)
 
 
+#: Most values of a range given without a count: round steps are chosen so that a range has at
+#: most this many, which a terminal's table shows without thinning.
+ROUND_STEP_POINTS = 40
+
+
+def round_steps(low: float, high: float, parameter: Parameter, log: bool = False,
+                most: int = ROUND_STEP_POINTS) -> FloatArray:
+    """Values from ``low`` to ``high`` [SI] at round steps of the display unit, the ends
+    included: the finest step of 1, 2 or 5 times a power of ten that gives at most ``most``
+    values (``10..60 L/min``: 10, 12, ..., 60); with ``log``, the finest of the decade series
+    1-2-5, 1-2-3-5 and 1 to 9 (times the powers of ten) that does."""
+    a, b = sorted(float(v) for v in parameter.shown(np.array([low, high])))
+    if log:
+        candidates = [(1, 2, 3, 4, 5, 6, 7, 8, 9), (1, 2, 3, 5), (1, 2, 5), (1,)]
+        first, last = math.floor(math.log10(a)), math.ceil(math.log10(b))
+        for mantissas in candidates:
+            inner = [m * 10.0**k for k in range(first, last + 1) for m in mantissas if a < m * 10.0**k < b]
+            if len(inner) + 2 <= most:
+                break
+    else:
+        magnitude = 10.0 ** math.floor(math.log10((b - a) / (most - 1)))
+        step = next(m * magnitude for m in (1, 2, 5, 10, 20, 50) if (b - a) / (m * magnitude) + 1 <= most)
+        inner = [k * step for k in range(math.floor(a / step) + 1, math.ceil(b / step)) if a < k * step < b]
+    shown = np.array([a, *inner, b])
+    values = (shown + parameter.display_offset) * parameter.display_factor
+    values[0], values[-1] = min(low, high), max(low, high)  # the ends exactly as given
+    return values if low <= high else values[::-1]
+
+
 def axes_from_text(
-    param: str, range_text: str | None = None, values_text: str | None = None, points: int = 50, log: bool = False,
-    param2: str | None = None, range2: str | None = None, values2: str | None = None, points2: int = 50,
-    log2: bool = False,
+    param: str, range_text: str | None = None, values_text: str | None = None, points: int | None = 50,
+    log: bool = False, param2: str | None = None, range2: str | None = None, values2: str | None = None,
+    points2: int | None = 50, log2: bool = False,
 ) -> list[SweepAxis]:
     """The one or two axes of a sweep as the command line gives them (see :func:`axis_from_text`)."""
     axes = [axis_from_text(param, range_text, values_text, points, log)]
@@ -296,9 +325,10 @@ def axes_from_text(
 
 
 def axis_from_text(path: str, range_text: str | None = None, values_text: str | None = None,
-                   points: int = 50, log: bool = False) -> SweepAxis:
+                   points: int | None = 50, log: bool = False) -> SweepAxis:
     """A sweep axis from the command line: ``--range "1e-4 kg*m^2..1 kg*m^2" --points 50 [--log]``
-    or ``--values "10 MPa, 15 MPa, 21 MPa"``; every value is checked as the spec checks it."""
+    or ``--values "10 MPa, 15 MPa, 21 MPa"``; every value is checked as the spec checks it.
+    ``points`` None: the range at round steps (:func:`round_steps`)."""
     parameter = parameter_named(path)
     if (range_text is None) == (values_text is None):
         raise SweepError(f"{path}: give either a range ('A..B') or a list of values ('a, b, c')")
@@ -317,6 +347,10 @@ def axis_from_text(path: str, range_text: str | None = None, values_text: str | 
         low, high = (_validated(path, end) for end in ends)
         if low == high:
             raise SweepError(f"{path}: the range {range_text!r} has equal ends")
+        if log and (low <= 0 or high <= 0):
+            raise SweepError(f"{path}: a logarithmic range needs positive ends")
+        if points is None:
+            return _checked_steps(path, parameter, round_steps(low, high, parameter, log), log)
         if points < 2:
             raise SweepError("a range needs at least 2 points")
         if points > MAX_SWEEP_POINTS:
@@ -327,6 +361,10 @@ def axis_from_text(path: str, range_text: str | None = None, values_text: str | 
             values = np.geomspace(low, high, points)
         else:
             values = np.linspace(low, high, points)
+    return _checked_steps(path, parameter, values, log)
+
+
+def _checked_steps(path: str, parameter: Parameter, values: FloatArray, log: bool) -> SweepAxis:
     if parameter.field == "piston_count" and not np.all(values == np.round(values)):
         raise SweepError("transformer.pistons takes whole numbers: use --values, such as '5, 7, 9, 11'")
     return SweepAxis(parameter, values, log)
