@@ -192,3 +192,16 @@ def test_every_unit_the_schema_lists_is_read_by_the_tool_as_its_dimension() -> N
             parse_quantity(f"1 {unit}", DIMENSIONS[dimension])  # raises for a unit of another dimension
     for unit, (dimension, _) in COMMON_UNITS.items():
         assert re.match(f"^{unit_pattern(dimension)}$", unit), (dimension, unit)
+
+
+def test_the_json_report_gives_the_column_of_a_syntax_error(tmp_path: Path) -> None:
+    from test_outputs import _validator
+
+    spec = tmp_path / "spec.yaml"
+    spec.write_text(PROTOTYPE.replace("  pitch_radius: 35 mm", "  pitch_radius 35 mm"))
+    result = runner.invoke(app, ["judge", "--fidelity", "linear", "-f", "json", str(spec)])
+    assert result.exit_code == 2
+    document = json.loads(result.stdout)
+    _validator().validate(document)  # the shipped output schema declares the column
+    (error,) = document["errors"]
+    assert (error["line"], error["column"]) == (10, 3)

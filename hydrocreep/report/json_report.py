@@ -186,7 +186,8 @@ def judge_document(report: JudgeReport) -> dict[str, Any]:
             for design in report.designs if design.probability_not_applicable
         ],
         "errors": [
-            {"file": p.file, "line": p.line, "field": p.field, "message": p.message}
+            {"file": p.file, "line": p.line, **({"column": p.column} if p.column is not None else {}), "field": p.field,
+             "message": p.message}
             for p in report.problems
         ],
         **_adoption_document(report),
