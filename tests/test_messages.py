@@ -205,3 +205,14 @@ def test_the_json_report_gives_the_column_of_a_syntax_error(tmp_path: Path) -> N
     _validator().validate(document)  # the shipped output schema declares the column
     (error,) = document["errors"]
     assert (error["line"], error["column"]) == (10, 3)
+
+
+@pytest.mark.parametrize("command", [
+    ["simulate", str(CONFIGS / "prototype.yaml"), "--point", "low-flw"],
+    ["sweep", str(CONFIGS / "prototype.yaml"), "--point", "low-flw", "--param", "load_flow", "--range", "20..40 L/min"],
+])
+def test_a_misspelt_point_name_gets_a_did_you_mean(command: list[str]) -> None:
+    result = runner.invoke(app, command)
+    assert result.exit_code == 2 and "Traceback" not in result.output
+    assert "no operating point 'low-flw'; did you mean 'low-flow'? (the spec has 'low-flow', 'rated')" in (
+        " ".join(result.stderr.split()))

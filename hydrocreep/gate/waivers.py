@@ -22,6 +22,7 @@ from dataclasses import dataclass
 
 from hydrocreep.gate.judge import DesignJudgement, JudgeReport
 from hydrocreep.gate.rules import RULE_IDS, failure_rule_ids
+from hydrocreep.specfile.problems import closest_name
 
 __all__ = ["UnusedWaiver", "Waiver", "WaiverMatch", "match_waivers"]
 
@@ -108,14 +109,6 @@ def waivers_of(design: DesignJudgement) -> list[Waiver]:
     return found
 
 
-def _closest(written: str, known: list[str]) -> str | None:
-    """The name of ``known`` closest in spelling to ``written``, if close enough to suggest."""
-    import difflib
-
-    close = difflib.get_close_matches(written, known, n=1, cutoff=0.6)
-    return close[0] if close else None
-
-
 def match_waivers(report: JudgeReport, today: datetime.date) -> WaiverMatch:
     """Match every spec's waivers against its failing points on ``today``."""
     match = WaiverMatch({}, {}, [])
@@ -127,9 +120,9 @@ def match_waivers(report: JudgeReport, today: datetime.date) -> WaiverMatch:
                 match.unused.append(UnusedWaiver(waiver, "in-base"))
             elif waiver.rule not in RULE_IDS or waiver.rule == "invalid-spec":
                 rules = [rule for rule in RULE_IDS if rule not in ("invalid-spec", "unused-waiver")]
-                match.unused.append(UnusedWaiver(waiver, "no-rule", meant=_closest(waiver.rule, rules)))
+                match.unused.append(UnusedWaiver(waiver, "no-rule", meant=closest_name(waiver.rule, rules)))
             elif index is None:
-                match.unused.append(UnusedWaiver(waiver, "no-point", meant=_closest(waiver.point, list(names))))
+                match.unused.append(UnusedWaiver(waiver, "no-point", meant=closest_name(waiver.point, list(names))))
             elif design.passed[index]:
                 match.unused.append(UnusedWaiver(waiver, "passes"))
             elif waiver.rule not in (broken := failure_rule_ids(design, index)):

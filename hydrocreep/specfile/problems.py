@@ -7,7 +7,24 @@ from typing import Any
 
 from hydrocreep.errors import HydrocreepError
 
-__all__ = ["SpecError", "SpecProblem", "describe_value", "format_field", "pointed_excerpt", "problem_count"]
+__all__ = ["SpecError", "SpecProblem", "closest_name", "describe_value", "format_field", "no_point_message",
+           "pointed_excerpt", "problem_count"]
+
+
+def closest_name(written: str, known: list[str]) -> str | None:
+    """The name of ``known`` closest in spelling to ``written`` (difflib's ratio at least 0.6,
+    as for the spec's keys), if one is close enough to suggest."""
+    import difflib
+
+    close = difflib.get_close_matches(written, known, n=1, cutoff=0.6)
+    return close[0] if close else None
+
+
+def no_point_message(point: str, names: list[str]) -> str:
+    """``no operating point 'low-flw'; did you mean 'low-flow'? (the spec has 'low-flow', 'rated')``."""
+    meant = closest_name(point, names)
+    hint = f"; did you mean {meant!r}?" if meant is not None else ""
+    return f"no operating point {point!r}{hint} (the spec has {', '.join(map(repr, names))})"
 
 
 def describe_value(value: Any) -> str:

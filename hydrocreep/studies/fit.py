@@ -36,6 +36,7 @@ from hydrocreep.errors import InputError
 from hydrocreep.model.modes import Cavitation, mode
 from hydrocreep.model.parameters import BY_PATH, with_role
 from hydrocreep.specfile.models import DesignSpec
+from hydrocreep.specfile.problems import no_point_message
 from hydrocreep.studies.rig import MeasuredRun
 
 __all__ = [
@@ -169,7 +170,7 @@ def fit_runs(
     bases = []
     for run in runs:
         if run.point not in names:
-            raise InputError(f"{run.file}: no operating point {run.point!r}; the spec has {', '.join(map(repr, names))}")
+            raise InputError(f"{run.file}: {no_point_message(str(run.point), names)}")
         bases.append(spec.point_inputs(names.index(run.point)))
     initial = np.array([_initial_value(spec, path) for path in paths])
     linear = np.array([path in _LINEAR for path in paths])

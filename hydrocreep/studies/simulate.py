@@ -43,6 +43,7 @@ from hydrocreep.model.assessment import Verdict, assess_points
 from hydrocreep.model.design import Fluid, OperatingConditions
 from hydrocreep.model.modes import CAVITATION_MODES, MODELS, Cavitation, FrictionLaw, LoadModel, Model, mode
 from hydrocreep.specfile.models import DesignSpec
+from hydrocreep.specfile.problems import no_point_message
 
 __all__ = ["CAVITATION_MODES", "MODELS", "SimulationNote", "SimulationRun", "SimulationSummary", "needs_numerical_engine", "run_simulation", "step_metrics"]
 
@@ -320,7 +321,7 @@ def _trusted_point(loaded: Any, point: str | None) -> tuple[int, Any, tuple[Any,
     spec = loaded.spec
     names = [p.name for p in spec.operating_points]
     if point is not None and point not in names:
-        raise InputError(f"no operating point {point!r}; the spec has {', '.join(map(repr, names))}")
+        raise InputError(no_point_message(point, list(names)))
     index = names.index(point) if point else 0
     chosen = spec.operating_points[index]
     inputs = (spec.transformer_design(), spec.fluid_properties(index),

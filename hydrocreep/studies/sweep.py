@@ -27,6 +27,7 @@ from hydrocreep.model.assessment import VERDICTS, CreepAssessment, Verdict, asse
 from hydrocreep.model.design import Fluid, OperatingConditions, Transformer
 from hydrocreep.model.parameters import SWEEPABLE, Quantity, with_values
 from hydrocreep.specfile.models import DesignSpec
+from hydrocreep.specfile.problems import no_point_message
 
 __all__ = [
     "MAX_SWEEP_POINTS",
@@ -186,7 +187,7 @@ def run_sweep(spec: Any, axes: Sequence[SweepAxis] | Mapping[str, Any], *, point
     elif point in names:
         index = names.index(point)
     else:
-        raise SweepError(f"no operating point {point!r}; the spec has {', '.join(map(repr, names))}")
+        raise SweepError(no_point_message(point, list(names)))
     if not 1 <= len(axes) <= 2:
         raise SweepError("a sweep takes one or two parameters")
     if len(axes) == 2 and axes[0].parameter.field == axes[1].parameter.field and axes[0].parameter.target == axes[1].parameter.target:

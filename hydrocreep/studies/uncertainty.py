@@ -46,6 +46,7 @@ from hydrocreep.model.design import Fluid, OperatingConditions, Transformer
 from hydrocreep.model.modes import SAMPLERS, Fidelity, Sampler, mode
 from hydrocreep.model.validity import Validity, check, check_assessment
 from hydrocreep.specfile.models import DesignSpec
+from hydrocreep.specfile.problems import no_point_message
 from hydrocreep.specfile.tolerances import DrawError, Tolerance
 
 if TYPE_CHECKING:
@@ -868,7 +869,7 @@ def probability_curve(spec: Any, parameter: str, values: Sequence[float] | Float
     spec = loaded.spec
     names = [p.name for p in spec.operating_points]
     if point is not None and point not in names:
-        raise InputError(f"no operating point {point!r}; the spec has {', '.join(map(repr, names))}")
+        raise InputError(no_point_message(point, list(names)))
     chosen = spec.operating_points[names.index(point) if point else 0]
     found = parameter_of(parameter, spec, "draw a curve of")  # the temperature needs an oil that follows it
     if found.field == "piston_count":
