@@ -15,6 +15,7 @@ nav:
   - Getting started: getting-started.md
   - How-to:
       - Judge a design: judge.md
+      - Units of your choice: units.md
       - Rate a nameplate: nameplate.md
       - Simulate a start-up: simulate.md
       - Adopt the gate in CI: ci.md

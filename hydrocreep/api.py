@@ -96,11 +96,15 @@ class JudgedDesign(DesignJudgement):
 
         return judgement_repr(self)
 
-    def to_dataframe(self) -> Any:
-        """The points as a pandas DataFrame (:func:`hydrocreep.report.dataframes.judgement_frame`)."""
-        from hydrocreep.report.dataframes import judgement_frame
+    def to_dataframe(self, units: str = "si") -> Any:
+        """The points as a pandas DataFrame (:func:`hydrocreep.report.dataframes.judgement_frame`).
 
-        return judgement_frame(self)
+        ``units``: ``si`` (the default), ``engineering`` or ``imperial``, the numeric columns'
+        unit system (:func:`hydrocreep.report.dataframes.in_units`); ``frame.attrs["units"]``
+        names each column's unit."""
+        from hydrocreep.report.dataframes import in_units, judgement_frame
+
+        return in_units(judgement_frame(self), units)
 
     def plot(self, path: str | os.PathLike[str]) -> None:
         """The critical line Z0(zeta) with the design's points (Fig. 8) to ``path`` (.png, .svg,
@@ -118,11 +122,15 @@ class SweepResult(Sweep):
 
         return sweep_repr(self)
 
-    def to_dataframe(self) -> Any:
-        """The grid as a pandas DataFrame (:func:`hydrocreep.report.dataframes.sweep_frame`)."""
-        from hydrocreep.report.dataframes import sweep_frame
+    def to_dataframe(self, units: str = "si") -> Any:
+        """The grid as a pandas DataFrame (:func:`hydrocreep.report.dataframes.sweep_frame`).
 
-        return sweep_frame(self)
+        ``units``: ``si`` (the default), ``engineering`` or ``imperial``, the numeric columns'
+        unit system (:func:`hydrocreep.report.dataframes.in_units`); ``frame.attrs["units"]``
+        names each column's unit."""
+        from hydrocreep.report.dataframes import in_units, sweep_frame
+
+        return in_units(sweep_frame(self), units)
 
     def plot(self, path: str | os.PathLike[str]) -> None:
         """Z and Z0 against the swept field (1-D) or the creep map (2-D) to ``path`` (.png,
@@ -141,11 +149,15 @@ class NameplateResult(Rating):
 
         return rating_repr(self)
 
-    def to_dataframe(self) -> Any:
-        """The per-angle table as a pandas DataFrame (:func:`hydrocreep.report.dataframes.rating_frame`)."""
-        from hydrocreep.report.dataframes import rating_frame
+    def to_dataframe(self, units: str = "si") -> Any:
+        """The per-angle table as a pandas DataFrame (:func:`hydrocreep.report.dataframes.rating_frame`).
 
-        return rating_frame(self)
+        ``units``: ``si`` (the default), ``engineering`` or ``imperial``, the numeric columns'
+        unit system (:func:`hydrocreep.report.dataframes.in_units`); ``frame.attrs["units"]``
+        names each column's unit."""
+        from hydrocreep.report.dataframes import in_units, rating_frame
+
+        return in_units(rating_frame(self), units)
 
 
 class SimulationResult(SimulationRun):
@@ -156,11 +168,15 @@ class SimulationResult(SimulationRun):
 
         return run_repr(self)
 
-    def to_dataframe(self) -> Any:
-        """The trace as a pandas DataFrame indexed by time (:func:`hydrocreep.report.dataframes.run_frame`)."""
-        from hydrocreep.report.dataframes import run_frame
+    def to_dataframe(self, units: str = "si") -> Any:
+        """The trace as a pandas DataFrame indexed by time (:func:`hydrocreep.report.dataframes.run_frame`).
 
-        return run_frame(self)
+        ``units``: ``si`` (the default), ``engineering`` or ``imperial``, the numeric columns'
+        unit system (:func:`hydrocreep.report.dataframes.in_units`); ``frame.attrs["units"]``
+        names each column's unit."""
+        from hydrocreep.report.dataframes import in_units, run_frame
+
+        return in_units(run_frame(self), units)
 
     def plot(self, path: str | os.PathLike[str], design: str = "") -> None:
         """Speed and load pressure against time to ``path`` (.png, .svg, .pdf; needs
@@ -178,11 +194,15 @@ class UncertaintyResult(UncertaintyStudy):
 
         return study_repr(self)
 
-    def to_dataframe(self) -> Any:
-        """The points as a pandas DataFrame (:func:`hydrocreep.report.dataframes.study_frame`)."""
-        from hydrocreep.report.dataframes import study_frame
+    def to_dataframe(self, units: str = "si") -> Any:
+        """The points as a pandas DataFrame (:func:`hydrocreep.report.dataframes.study_frame`).
 
-        return study_frame(self)
+        ``units``: ``si`` (the default), ``engineering`` or ``imperial``, the numeric columns'
+        unit system (:func:`hydrocreep.report.dataframes.in_units`); ``frame.attrs["units"]``
+        names each column's unit."""
+        from hydrocreep.report.dataframes import in_units, study_frame
+
+        return in_units(study_frame(self), units)
 
     def plot(self, path: str | os.PathLike[str]) -> None:
         """The Sobol' indices of each point (a study run with ``sensitivity=True``) to ``path``
@@ -200,11 +220,15 @@ class FitSummary(FitResult):
 
         return fit_repr(self)
 
-    def to_dataframe(self) -> Any:
-        """The parameters as a pandas DataFrame (:func:`hydrocreep.report.dataframes.fit_frame`)."""
-        from hydrocreep.report.dataframes import fit_frame
+    def to_dataframe(self, units: str = "si") -> Any:
+        """The parameters as a pandas DataFrame (:func:`hydrocreep.report.dataframes.fit_frame`).
 
-        return fit_frame(self)
+        ``units``: ``si`` (the default), ``engineering`` or ``imperial``, the numeric columns'
+        unit system (:func:`hydrocreep.report.dataframes.in_units`); ``frame.attrs["units"]``
+        names each column's unit."""
+        from hydrocreep.report.dataframes import fit_frame, in_units
+
+        return in_units(fit_frame(self), units)
 
 
 def _shown_as(name: str, face: type[_Result], study: Callable[..., Any]) -> Callable[..., _Result]:

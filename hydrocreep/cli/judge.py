@@ -6,11 +6,16 @@
 import os
 import sys
 from pathlib import Path
-from typing import Annotated, cast
+from typing import TYPE_CHECKING, Annotated, cast
 
 import typer
 
 from hydrocreep.cli.base import _command
+
+if TYPE_CHECKING:
+    from rich.console import Console
+
+    from hydrocreep.gate.judge import JudgeReport
 from hydrocreep.cli.options import (
     COLOR_MODES,
     JUDGE_FORMATS,
@@ -21,6 +26,7 @@ from hydrocreep.cli.options import (
     _format_option,
     _output_option,
     _scheduler_option,
+    _units_option,
     _workers_option,
     _working,
 )
@@ -58,6 +64,10 @@ def judge(
                           "gate.max_creep_probability. Each unit is judged at the gating --fidelity: nonlinear "
                           "simulates every unit drawn (gate.samples, 20,000 by default: about 5-20 ms each, "
                           "minutes a point); piston is refused."),
+    ] = None,
+    units: Annotated[
+        str | None, _units_option("the tables, sentences, CSV, Markdown and JUnit system-out (CSV and JUnit: SI "
+                                  "unless named; the config's 'units' key otherwise)")
     ] = None,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="Print only the failures and the summary line (no notes, no advice).")] = False,
     color: Annotated[
@@ -119,20 +129,18 @@ def judge(
     """
     from hydrocreep.gate.adoption import adopt, judge_options
     from hydrocreep.gate.judge import judge_paths
-    from hydrocreep.report.outputs import STDOUT, append_atomically, check_outputs, write_output
-    from hydrocreep.report.registry import reporter
-    from hydrocreep.report.text import render_problems, render_text
+    from hydrocreep.report.outputs import check_outputs
 
     if output_format is None:
         output_format = "github" if os.environ.get("GITHUB_ACTIONS") == "true" else "text"
     options = judge_options(paths, config, no_config, min_margin=min_margin, max_creep_probability=max_creep_probability,
-                            fidelity=fidelity, exclude=exclude, extends_root=extends_root, baseline=baseline)
+                            fidelity=fidelity, exclude=exclude, extends_root=extends_root, baseline=baseline,
+                            units=units)
     if dependents:
         from hydrocreep.gate.adoption import with_dependents
 
         paths = with_dependents(paths, options)
     step_summary = os.environ.get("GITHUB_STEP_SUMMARY") if output_format == "github" else None
-    to_file = output is not None and output != STDOUT
     folders = [p for p in paths if os.path.isdir(p)]
 
     def check(inputs: set[str]) -> None:
@@ -150,16 +158,29 @@ def judge(
           exit_zero=exit_zero, config=options.config, config_min_margin=options.config_min_margin)
     out, err = _console(False, color), _console(True, color)
 
+    _render(report, output_format, output, options.units, quiet, step_summary, out, err)
+    raise typer.Exit(report.exit_code)
+
+
+def _render(report: "JudgeReport", output_format: str, output: str | None, units: str | None, quiet: bool,
+            step_summary: str | None, out: "Console", err: "Console") -> None:
+    """The report in its format, to standard output or ``output``, the tables to the terminal."""
+    from hydrocreep.report.outputs import STDOUT, append_atomically, write_output
+    from hydrocreep.report.registry import reporter
+    from hydrocreep.report.text import render_problems, render_text
+    from hydrocreep.report.unit_systems import using
+
+    to_file = output is not None and output != STDOUT
     if not reporter(output_format).document:
-        render_text(report, out, err, quiet=quiet, groups=output_format == "github")
+        render_text(report, out, err, quiet=quiet, groups=output_format == "github", units=units)
         if output_format == "github":
             from hydrocreep.report.github import render_github
-            from hydrocreep.report.markdown import render_markdown
             from hydrocreep.report.workflow_log import write_commands
 
             sys.stdout.flush()
-            write_commands(render_github(report), out.file)
-            summary = render_markdown(report)
+            with using(units):
+                write_commands(render_github(report), out.file)
+            summary = reporter("markdown").render(report, units)
             if step_summary:
                 append_atomically(step_summary, summary, "GITHUB_STEP_SUMMARY")
             if output is not None:
@@ -168,14 +189,13 @@ def judge(
             from io import StringIO
 
             buffer = StringIO()
-            render_text(report, _console(file=buffer), _console(file=buffer), quiet=quiet)
+            render_text(report, _console(file=buffer), _console(file=buffer), quiet=quiet, units=units)
             write_output(cast(str, output), buffer.getvalue(), "--output")
     else:
-        rendered = reporter(output_format).render(report)
+        rendered = reporter(output_format).render(report, units)
         if not to_file:
             sys.stdout.write(rendered)
             render_problems(report, err, quiet)
         else:
             write_output(cast(str, output), rendered, "--output")
-            render_text(report, out, err, quiet=quiet)
-    raise typer.Exit(report.exit_code)
+            render_text(report, out, err, quiet=quiet, units=units)

@@ -77,6 +77,15 @@ def _format_option(choices: Sequence[str], what: str, default: str | None = "tex
 _OUTPUT_HELP = "Write the report to FILE ('-': standard output) instead of the terminal."
 
 
+def _units_option(what: str = "the numbers printed") -> Any:
+    from hydrocreep.model.modes import UNIT_SYSTEMS
+
+    return typer.Option("--units", metavar="[" + "|".join(UNIT_SYSTEMS) + "]", callback=_choice("--units", UNIT_SYSTEMS),
+                        help=f"The units of {what}: si (Pa, m^3/s, rad/s, rad, N*m), engineering (MPa, L/min, "
+                             "rpm, deg, N*m: the default), imperial (psi, US gpm, rpm, deg, lbf*ft, in^3). "
+                             "JSON stays SI.", show_default=False)
+
+
 def _output_option(help_text: str = _OUTPUT_HELP) -> Any:
     return typer.Option("--output", "-o", metavar="FILE", help=help_text, show_default=False)
 

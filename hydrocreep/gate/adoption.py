@@ -154,6 +154,9 @@ class JudgeOptions:
     root: str
     #: the config's min-margin, when it is the gate (the command line gave none)
     config_min_margin: float | None = None
+    #: the unit system of the reports (``--units``, else the config's ``units``); None: each
+    #: format's own (:mod:`hydrocreep.report.unit_systems`)
+    units: str | None = None
 
     def files_read(self) -> set[str]:
         """The config and baseline files read (no output may be written over them)."""
@@ -162,7 +165,7 @@ class JudgeOptions:
 
 def judge_options(paths: Sequence[str], config_file: str | None, no_config: bool, *, min_margin: float | None,
                   max_creep_probability: float | None, fidelity: Fidelity | str | None, exclude: Sequence[str] | None,
-                  extends_root: Any, baseline: str | None) -> JudgeOptions:
+                  extends_root: Any, baseline: str | None, units: str | None = None) -> JudgeOptions:
     """Resolve a judge run's options (see :class:`JudgeOptions`); the baseline is read here,
     before any point is judged, so that a wrong file fails at once."""
     from hydrocreep.errors import InputError
@@ -192,6 +195,7 @@ def judge_options(paths: Sequence[str], config_file: str | None, no_config: bool
         config=config,
         root=top,
         config_min_margin=config.min_margin if min_margin is None and config is not None else None,
+        units=pick(units, "units"),
     )
 
 

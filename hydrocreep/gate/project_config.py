@@ -10,7 +10,7 @@ each folder a
 were given on the command line, and the command line overrides it. Keys:
 
 - ``min-margin`` (number > 0), ``max-creep-probability`` (0..1), ``fidelity`` (linear,
-  nonlinear, piston): as the options of the same names;
+  nonlinear, piston), ``units`` (si, engineering, imperial): as the options of the same names;
 - ``exclude`` (list of globs), ``extends-root`` (a folder), ``baseline`` (a judge --format json
   report): paths relative to the config file's folder.
 
@@ -33,7 +33,7 @@ from hydrocreep.specfile.yaml_source import TextKind, read_text
 
 __all__ = ["KEYS", "ProjectConfig", "find_config", "judged_folders", "project_config", "project_root", "read_config", "repository_top"]
 
-KEYS = ("min-margin", "max-creep-probability", "fidelity", "exclude", "extends-root", "baseline")
+KEYS = ("min-margin", "max-creep-probability", "fidelity", "units", "exclude", "extends-root", "baseline")
 PYPROJECT, OWN_FILE = "pyproject.toml", "hydrocreep.toml"
 _TABLE = "tool.hydrocreep"
 #: Largest config file read [bytes]; a pyproject.toml is a few kB.
@@ -50,6 +50,7 @@ class ProjectConfig:
     min_margin: float | None = None
     max_creep_probability: float | None = None
     fidelity: Fidelity | None = None
+    units: str | None = None
     exclude: tuple[str, ...] = ()
     extends_root: str | None = None
     baseline: str | None = None
@@ -280,7 +281,7 @@ def _number(value: Any) -> bool:
 
 def _check(key: str, value: Any) -> str | None:
     """What is wrong with a config value, or None."""
-    from hydrocreep.model.modes import FIDELITIES
+    from hydrocreep.model.modes import FIDELITIES, UNIT_SYSTEMS
 
     if key == "min-margin":
         return None if _number(value) and value > 0 else f"expected a number above 0, not {value!r}"
@@ -288,6 +289,8 @@ def _check(key: str, value: Any) -> str | None:
         return None if _number(value) and 0 <= value <= 1 else f"expected a number from 0 to 1, not {value!r}"
     if key == "fidelity":
         return None if value in FIDELITIES else f"expected one of {', '.join(FIDELITIES)}, not {value!r}"
+    if key == "units":
+        return None if value in UNIT_SYSTEMS else f"expected one of {', '.join(UNIT_SYSTEMS)}, not {value!r}"
     if key == "exclude":
         ok = isinstance(value, list) and all(isinstance(item, str) and item for item in value)
         return None if ok else "expected a list of globs, such as [\"designs/base/**\"]"

@@ -10,7 +10,7 @@ from typing import TypeVar
 
 from hydrocreep.errors import InputError
 
-__all__ = ["CAVITATION_MODES", "FIDELITIES", "MODELS", "SAMPLERS", "Cavitation", "Fidelity", "FrictionLaw",
+__all__ = ["CAVITATION_MODES", "FIDELITIES", "MODELS", "SAMPLERS", "UNIT_SYSTEMS", "Cavitation", "Fidelity", "FrictionLaw",
            "LoadModel", "Model", "Sampler", "mode"]
 
 _Mode = TypeVar("_Mode", bound=enum.StrEnum)
@@ -78,3 +78,5 @@ MODELS: tuple[str, ...] = tuple(m.value for m in Model)
 CAVITATION_MODES: tuple[str, ...] = tuple(m.value for m in Cavitation)
 FIDELITIES: tuple[str, ...] = tuple(m.value for m in Fidelity)
 SAMPLERS: tuple[str, ...] = tuple(m.value for m in Sampler)
+#: The unit systems a report can give its numbers in (:mod:`hydrocreep.report.unit_systems`).
+UNIT_SYSTEMS: tuple[str, ...] = ("si", "engineering", "imperial")

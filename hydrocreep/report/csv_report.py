@@ -10,9 +10,10 @@ from hydrocreep.report.tidy import tidy_csv
 __all__ = ["render_csv"]
 
 
-def render_csv(report: JudgeReport) -> str:
+def render_csv(report: JudgeReport, units: str = "si") -> str:
     """The points of :func:`~hydrocreep.report.json_report.judge_document` as CSV: its scalar
-    keys (and those of ``verdicts`` and ``margins`` as ``margins.linear``) as columns, in SI;
+    keys (and those of ``verdicts`` and ``margins`` as ``margins.linear``) as columns, in the unit
+    system ``units`` (:mod:`hydrocreep.report.unit_systems`);
     the files that could not be read are on stderr, as with every format."""
     document = judge_document(report)
-    return tidy_csv(document["points"], document["units"])
+    return tidy_csv(document["points"], document["units"], units)

@@ -1,5 +1,5 @@
-"""Results for a notebook: each as a pandas DataFrame (SI, the units in ``frame.attrs["units"]``)
-and a one-line repr.
+"""Results for a notebook: each as a pandas DataFrame (SI, or the unit system ``units`` names:
+:mod:`hydrocreep.report.unit_systems`; the units in ``frame.attrs["units"]``) and a one-line repr.
 
 pandas is not a dependency of hydrocreep: it is imported only when a frame is asked for, and
 its absence is an :class:`~hydrocreep.errors.InputError` that says what to install. The point
@@ -21,7 +21,7 @@ if TYPE_CHECKING:
     from hydrocreep.studies.fit import FitResult
     from hydrocreep.studies.uncertainty import UncertaintyStudy
 
-__all__ = ["fit_frame", "fit_repr", "judgement_frame", "judgement_repr", "study_frame", "study_repr"]
+__all__ = ["fit_frame", "fit_repr", "in_units", "judgement_frame", "judgement_repr", "study_frame", "study_repr"]
 
 _CONDITION_UNITS = {"swash_angle": "rad", "supply_pressure": "Pa", "load_flow": "m^3/s"}
 
@@ -41,6 +41,45 @@ def _frame(rows: dict[str, list[Any]], index: list[str], index_name: str, units:
     frame = pandas.DataFrame(rows, index=pandas.Index(index, name=index_name))
     frame.attrs["units"] = {name: unit for name, unit in units.items() if name in frame.columns}
     return frame
+
+
+def in_units(frame: Any, units: str) -> Any:
+    """``frame`` (SI, its units in ``attrs["units"]``) with every numeric column and index level
+    of a unit :data:`~hydrocreep.report.unit_systems.DISPLAY_UNITS` lists converted to the unit
+    system ``units`` (``si``, ``engineering``, ``imperial``), and ``attrs["units"]`` naming
+    the units it is now in; an :class:`~hydrocreep.errors.ArgumentError` for another system."""
+    from hydrocreep.errors import ArgumentError
+    from hydrocreep.report.unit_systems import DISPLAY_UNITS, SYSTEMS, convert, unit_of
+
+    if units not in SYSTEMS:
+        raise ArgumentError("units", f"expected one of {', '.join(SYSTEMS)}, got {units!r}")
+    if units == "si":
+        return frame
+    pandas = _pandas()
+    shown = dict(frame.attrs["units"])
+    frame = frame.copy()
+    for name, unit in frame.attrs["units"].items():
+        if unit not in DISPLAY_UNITS:
+            continue
+        if name in frame.columns and pandas.api.types.is_numeric_dtype(frame[name]):
+            frame[name] = [convert(float(v), unit, units) for v in frame[name]]
+        elif name in frame.index.names:
+            level = frame.index.names.index(name)
+            values = [convert(float(v), unit, units) for v in frame.index.get_level_values(level)]
+            frame.index = _with_level(pandas, frame.index, level, values)
+        else:
+            continue   # a row's unit (a fit's parameters): its values stay SI
+        shown[name] = unit_of(unit, units)
+    frame.attrs["units"] = shown
+    return frame
+
+
+def _with_level(pandas: Any, index: Any, level: int, values: list[float]) -> Any:
+    """``index`` with its ``level``-th level's values replaced by ``values`` (one per row)."""
+    if index.nlevels == 1:
+        return pandas.Index(values, name=index.name)
+    arrays = [values if k == level else list(index.get_level_values(k)) for k in range(index.nlevels)]
+    return pandas.MultiIndex.from_arrays(arrays, names=index.names)
 
 
 def judgement_frame(design: DesignJudgement) -> Any:

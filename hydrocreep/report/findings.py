@@ -17,6 +17,7 @@ from hydrocreep.gate.rules import RULE_IDS, failure_rule_id, failure_rule_ids
 from hydrocreep.model.assessment import Verdict
 from hydrocreep.model.modes import Cavitation, Fidelity
 from hydrocreep.report.load_changes import STEP_DOWN_REASONS
+from hydrocreep.report.unit_systems import amount, convert, quantity_unit
 from hydrocreep.specfile.safe_text import printable
 
 if TYPE_CHECKING:
@@ -113,7 +114,7 @@ def cavitation_note(lowest_pressure: float, model: Cavitation = Cavitation.CAVIT
     the load's cavitation model."""
     held = ("until the rotor has refilled the void the load draws meanwhile (cavity model)" if model == "cavity"
             else "until the rotor delivers the demand (clamp model: a load that yields)")
-    return (f"the closed-form start-up takes the load pressure down to {lowest_pressure / 1e6:.4g} MPa; "
+    return (f"the closed-form start-up takes the load pressure down to {amount(lowest_pressure, 'Pa')}; "
             "oil cavitates at 0, so the linear model is outside its range there "
             f"(judge --fidelity nonlinear and hydrocreep simulate hold P_B at 0 {held})")
 
@@ -123,11 +124,17 @@ def advice_text(suggestion: Suggestion, with_unit: bool = True, passing: bool = 
     for a change that cannot reach the gate, the best margin it gives and where. On a ``passing``
     point the value is where the margin is lost: ``keep transformer.rotor_inertia above ...``."""
     from hydrocreep.model.parameters import SWEEPABLE
+    from hydrocreep.specfile.units import DIMENSIONS
 
     s = suggestion
     parameter = SWEEPABLE[s.parameter]
-    shown = s.value / parameter.display_factor
-    unit = f" {parameter.display_unit}" if parameter.display_unit and with_unit else ""
+    if parameter.dimension is None:
+        shown, label = s.value / parameter.display_factor, parameter.display_unit
+    else:
+        display = quantity_unit(DIMENSIONS[parameter.dimension].si_unit, parameter.display_unit,
+                                parameter.display_factor, display_offset=parameter.display_offset)
+        shown, label = display.from_si(s.value), display.label
+    unit = f" {label}" if label and with_unit else ""
     change = f"{s.relative_change * 100:+.3g} %"
     if not s.reaches_gate:
         return (f"{s.parameter} alone cannot reach the gate: at best margin {s.best_margin:.3g} "
@@ -147,11 +154,11 @@ def advice_summary(design: DesignJudgement, index: int, count: int = 2) -> str:
 
 
 def point_message(verdict: Verdict, margin: float, gate: float, zeta: float, Z: float, Z0: float,
-                  lowest_flow_lpm: float) -> str:
-    """What failed at a point, with the numbers behind it."""
+                  lowest_flow: float) -> str:
+    """What failed at a point, with the numbers behind it (``lowest_flow`` [m^3/s])."""
     if verdict is Verdict.CREEPS:
         return (f"creeps: Z = {Z:.4g} < Z0 = {Z0:.4g} (zeta = {zeta:.4g}, margin {margin:.3g}); "
-                f"lowest stable flow {lowest_flow_lpm:.4g} L/min")
+                f"lowest stable flow {amount(lowest_flow, 'm^3/s')}")
     if verdict is Verdict.STABLE:
         return f"margin Z/Z0 = {margin:.3g} is below the gate's {gate:g} (zeta = {zeta:.4g}, Z = {Z:.4g}, Z0 = {Z0:.4g})"
     if verdict is Verdict.NO_BREAKAWAY:
@@ -203,14 +210,14 @@ def fidelity_findings(design: DesignJudgement, index: int) -> list[str]:
                      "supply can give makes the start-up stop")
     if design.no_breakaway_angles and design.no_breakaway_angles[index][1] > 0:
         ranges, fraction = design.no_breakaway_angles[index]
-        shown = ", ".join(f"{math.degrees(low):.3g}-{math.degrees(high):.3g} deg" for low, high in ranges)
+        shown = ", ".join(f"{convert(low, 'rad'):.3g}-{amount(high, 'rad', '.3g')}" for low, high in ranges)
         found.append(f"at {100 * fraction:.3g} % of the rotor angles of a piston pitch ({shown}) the pistons facing "
                      "port A cannot overcome the static friction: a rotor resting there never starts")
     return found
 
 
 def _pitch_text(pitch: float) -> str:
-    return f"{math.degrees(pitch):.4g} deg"
+    return amount(pitch, "rad")
 
 
 def startability_text(design: DesignJudgement, index: int) -> str:
@@ -221,15 +228,15 @@ def startability_text(design: DesignJudgement, index: int) -> str:
     T_s = float(found.static_friction_torque[index])
     pitch = float(found.pitch[index])
     first = [(low, high) for low, high in found.angles(index) if low < pitch]
-    where = ", ".join(f"{math.degrees(low):.4g}-{math.degrees(high):.4g} deg" for low, high in first)
+    where = ", ".join(f"{convert(low, 'rad'):.4g}-{amount(high, 'rad')}" for low, high in first)
     text = (f"cannot start at {100 * float(found.fraction[index]):.3g} % of the rotor angles ({where}, and every "
             f"{_pitch_text(pitch)} on): at rest there with no load pressure the pistons facing port A give as "
-            f"little as {float(found.worst_torque[index]):.4g} N*m (at {math.degrees(float(found.worst_angle[index])):.4g} "
-            f"deg; {float(found.mean_torque[index]):.4g} N*m on average) against T_s = {T_s:.4g} N*m, so a rotor "
-            "that comes to rest there never restarts")
+            f"little as {amount(float(found.worst_torque[index]), 'N*m')} (at "
+            f"{amount(float(found.worst_angle[index]), 'rad')}; {amount(float(found.mean_torque[index]), 'N*m')} on "
+            f"average) against T_s = {amount(T_s, 'N*m')}, so a rotor that comes to rest there never restarts")
     later = design.startability_at_breakaway
     if later is not None and math.isfinite(float(later.fraction[index])):
-        text += (f"; at the breakaway pressure {float(later.load_pressure[index]) / 1e6:.4g} MPa they cannot break it "
+        text += (f"; at the breakaway pressure {amount(float(later.load_pressure[index]), 'Pa')} they cannot break it "
                  f"away at {100 * float(later.fraction[index]):.3g} % of the angles")
     return text
 
@@ -287,14 +294,16 @@ def step_down_text(design: DesignJudgement, index: int) -> str:
     """Why point ``index`` fails ``gate.min_step_down``: the step stops the rotor, or cannot be
     judged at linear fidelity."""
     gate = design.step_down_gate
-    flow = float(design.load_flows[index]) * 60_000.0
-    step = f"a step of the demand from {flow:.4g} to {flow * gate.fraction:.4g} L/min (min_step_down {gate.fraction:g})"
+    flow = float(design.load_flows[index])
+    step = (f"a step of the demand from {convert(flow, 'm^3/s'):.4g} to {amount(flow * gate.fraction, 'm^3/s')} "
+            f"(min_step_down {gate.fraction:g})")
     reason = str(gate.reason[index])
     if reason:
         return f"{step} cannot be judged: {STEP_DOWN_REASONS[reason]}"
-    floor = float(design.step_down.flow[index]) * 60_000.0
-    floor_text = f"; the step-down floor is {floor:.4g} L/min" if math.isfinite(floor) else ""
-    how = (f"its speed would undershoot to {float(gate.lowest_speed[index]):.3g} rad/s" if gate.fidelity == "linear"
+    floor = float(design.step_down.flow[index])
+    floor_text = f"; the step-down floor is {amount(floor, 'm^3/s')}" if math.isfinite(floor) else ""
+    how = (f"its speed would undershoot to {amount(float(gate.lowest_speed[index]), 'rad/s', '.3g', 'si')}"
+           if gate.fidelity == "linear"
            else f"the exact engine, {design.loaded.spec.load.cavitation_model} load")
     return f"{step} stops the running rotor ({how}){floor_text}"
 
@@ -321,7 +330,7 @@ def _verdict_failure(design: DesignJudgement, index: int) -> str:
                 + (f"; to pass: {advice_summary(design, index)}" if advice_summary(design, index) else ""))
     message = point_message(a.verdict(index), float(a.margin[index]), design.min_margin, float(a.damping_ratio[index]),
                             float(a.creep_index[index]), float(a.creep_threshold[index]),
-                            float(a.lowest_stable_flow[index]) * 60_000.0)
+                            float(a.lowest_stable_flow[index]))
     advice = advice_summary(design, index)
     return f"{message}; to pass: {advice}" if advice else message
 

@@ -12,8 +12,9 @@ points is appended to the job summary. Every line of output is kept from reading
 from __future__ import annotations
 
 from hydrocreep.gate.judge import DesignJudgement, JudgeReport
-from hydrocreep.report.display import degrees, litres_per_minute, megapascal, rpm, significant
+from hydrocreep.report.display import significant
 from hydrocreep.report.findings import findings
+from hydrocreep.report.unit_systems import convert, flow_text, unit_of
 from hydrocreep.specfile.safe_text import markdown_code, markdown_text, printable
 
 __all__ = ["escape_data", "escape_property", "markdown_summary", "render_github"]
@@ -97,7 +98,8 @@ def markdown_summary(report: JudgeReport) -> str:
     ]
     if report.designs:
         out += [
-            "| design | point | δ [deg] | P_A [MPa] | Q_B [L/min] | ζ | Z | Z₀ | margin | verdict | ω_L [rpm] | Q_BL [L/min] | gate |",
+            (f"| design | point | δ [{unit_of('rad')}] | P_A [{unit_of('Pa')}] | Q_B [{unit_of('m^3/s')}] | ζ | Z | "
+             f"Z₀ | margin | verdict | ω_L [{unit_of('rad/s')}] | Q_BL [{unit_of('m^3/s')}] | gate |"),
             "|---|---|--:|--:|--:|--:|--:|--:|--:|---|--:|--:|---|",
         ]
         for design in report.designs:
@@ -105,13 +107,13 @@ def markdown_summary(report: JudgeReport) -> str:
             for index, point in enumerate(design.loaded.spec.operating_points):
                 names = [markdown_text(design.loaded.spec.name), markdown_text(point.name)]
                 cells = [
-                    significant(degrees(point.swash_angle)), significant(megapascal(point.supply_pressure)),
-                    significant(litres_per_minute(float(design.load_flows[index]))),
+                    significant(convert(point.swash_angle, "rad")), significant(convert(point.supply_pressure, "Pa")),
+                    significant(convert(float(design.load_flows[index]), "m^3/s")),
                     significant(float(a.damping_ratio[index])),
                     significant(float(a.creep_index[index])), significant(float(a.creep_threshold[index])),
                     significant(float(a.margin[index]), 3), design.verdict_of(index),
-                    significant(rpm(float(a.lowest_stable_speed[index]))),
-                    significant(litres_per_minute(float(a.lowest_stable_flow[index]))),
+                    significant(convert(float(a.lowest_stable_speed[index]), "rad/s")),
+                    flow_text(float(a.lowest_stable_flow[index])),
                     _gate_cell(report, design, index),
                 ]
                 out.append("| " + " | ".join([*names, *(_cell(c) for c in cells)]) + " |")

@@ -89,7 +89,9 @@ class _Suites:
         return totals[0], totals[1], totals[2], totals[3]
 
 
-def render_junit(report: JudgeReport) -> str:
+def render_junit(report: JudgeReport, units: str = "si") -> str:
+    """The report as JUnit XML: a case per point, its numbers in ``system-out`` in the unit
+    system ``units`` (:mod:`hydrocreep.report.unit_systems`), its sentences in the one in force."""
     from hydrocreep.report.adoption_text import failure_note, unused_waiver_text, waived_text
 
     root = ET.Element("testsuites", name="hydrocreep judge")
@@ -114,9 +116,9 @@ def render_junit(report: JudgeReport) -> str:
             else:
                 suites.count(loaded.path, 1)
                 rules = adoption.unwaived_rules(design, index) if adoption is not None else failure_rule_ids(design, index)
-                _failures(case, design, index, rules, location, adoption)
+                _failures(case, design, index, rules, location, adoption, units)
             waived = "".join(f"\n{_xml(waived_text(w))}" for w in waivers)
-            ET.SubElement(case, "system-out").text = f"{location}\n{_numbers(design, index)}{waived}"
+            ET.SubElement(case, "system-out").text = f"{location}\n{_numbers(design, index, units)}{waived}"
     for unused in adoption.unused if adoption is not None else []:
         # in the suite of the spec judged: a base's waiver unused by two variants is two cases
         case = suites.case(unused.spec, unused.design, f"unused-waiver: {unused.point} / {unused.rule}")
@@ -145,7 +147,7 @@ def render_junit(report: JudgeReport) -> str:
 
 
 def _failures(case: ET.Element, design: DesignJudgement, index: int, rules: Sequence[str], location: str,
-              adoption: Any) -> None:
+              adoption: Any, units: str) -> None:
     """A failing case's ``<failure>`` for each of the ``rules`` its point breaks that no waiver
     accepts, typed by the rule (by the verdict, for a verdict's rule)."""
     from hydrocreep.report.adoption_text import failure_note
@@ -154,7 +156,7 @@ def _failures(case: ET.Element, design: DesignJudgement, index: int, rules: Sequ
         kind = design.verdict_of(index) if rule in ("creep", "no-breakaway", "unstable", "invalid-friction") else rule
         message = rule_message(design, index, rule) + failure_note(adoption, design, index, rule)
         failure = ET.SubElement(case, "failure", type=kind, message=_xml(message))
-        failure.text = f"{location}\n{_numbers(design, index)}"
+        failure.text = f"{location}\n{_numbers(design, index, units)}"
 
 
 def _problem_names(problems: list[SpecProblem]) -> list[tuple[SpecProblem, str]]:
@@ -183,14 +185,26 @@ def _number(value: float) -> str:
     return f"{value:.6g}" if math.isfinite(value) else "null"
 
 
-def _numbers(design: DesignJudgement, index: int) -> str:
+def _numbers(design: DesignJudgement, index: int, system: str) -> str:
+    """A point's numbers, one a line, in the unit ``system``: SI as the JSON report's,
+    ``natural_frequency = 140.4``; in another system each with its unit, ``... = 1341 rpm``."""
+    from hydrocreep.model.assessment import QUANTITY_UNITS
+    from hydrocreep.report.unit_systems import convert, unit_of
+
     a = design.assessment
     names = ("damping_ratio", "natural_frequency", "steady_speed", "creep_index", "creep_threshold",
              "margin", "lowest_stable_speed", "lowest_stable_flow")
-    lines = [f"{name} = {_number(float(getattr(a, name)[index]))}" for name in names]
+    lines = []
+    for name in names:
+        value, unit = float(getattr(a, name)[index]), QUANTITY_UNITS[name]
+        if system == "si" or unit == "1":
+            lines.append(f"{name} = {_number(value)}")
+        else:
+            shown = "0 (any)" if name == "lowest_stable_flow" and value <= 0.0 else _number(convert(value, unit, system))
+            lines.append(f"{name} = {shown}" + (f" {unit_of(unit, system)}" if math.isfinite(value) else ""))
     if design.creep_probability is not None:
         study = design.creep_probability[index]
         low, high = study.creep_probability_interval
         lines.append(f"creep_probability = {study.creep_probability:.6g} (95 %: {low:.6g} .. {high:.6g}, "
                      f"{study.samples} units; gate {design.max_creep_probability:g})")
-    return "\n".join(lines) + "\n(SI units)"
+    return "\n".join(lines) + ("\n(SI units)" if system == "si" else f"\n({system} units)")

@@ -7,6 +7,7 @@ import math
 from typing import Any
 
 from hydrocreep.model.modes import Cavitation, Fidelity
+from hydrocreep.report.unit_systems import amount
 
 __all__ = ["RAMP_DOWN_REASONS", "STEP_DOWN_REASONS", "ramp_down_conditions", "ramp_down_entry", "ramp_down_text",
            "step_down_conditions", "step_down_floor_text"]
@@ -44,7 +45,7 @@ _FIDELITY_WORDS = {"linear": "linear model", "nonlinear": "exact stick-slip engi
 
 def step_down_conditions(flow: float, cavitation: Cavitation, fidelity: Fidelity = Fidelity.LINEAR) -> str:
     """The conditions of a step-down floor: where the step starts, the fidelity, the load model."""
-    return f"from the steady state at {flow * 60_000.0:.4g} L/min; {_FIDELITY_WORDS[fidelity]}, {cavitation} load"
+    return f"from the steady state at {amount(flow, 'm^3/s')}; {_FIDELITY_WORDS[fidelity]}, {cavitation} load"
 
 
 def step_down_floor_text(floor: Any, index: int, flow: float, cavitation: Cavitation) -> str:
@@ -54,16 +55,16 @@ def step_down_floor_text(floor: Any, index: int, flow: float, cavitation: Cavita
     reason = str(floor.reason[index])
     if reason:
         return f"step-down floor not given ({conditions}): {STEP_DOWN_REASONS[reason]}"
-    speed = float(floor.speed[index]) * 60.0 / (2.0 * math.pi)
-    return (f"step-down floor {float(floor.flow[index]) * 60_000.0:.4g} L/min at {speed:.4g} rpm ({conditions}): "
+    return (f"step-down floor {amount(float(floor.flow[index]), 'm^3/s')} at {amount(float(floor.speed[index]), 'rad/s')} "
+            f"({conditions}): "
             "a step of the demand below it stops the running rotor")
 
 
 def ramp_down_conditions(flow: float, to_flow: float, load: str) -> str:
     """The conditions of a ramp-down time: from where, down to which flow, fidelity and load model
     (always the linear model's; ``load``: the load's cavitation model, or ``throttle``)."""
-    target = f"{to_flow * 60_000.0:.4g} L/min" if math.isfinite(to_flow) else "its lowest stable flow (none found)"
-    return (f"from the steady state at {flow * 60_000.0:.4g} L/min down to {target}; "
+    target = amount(to_flow, "m^3/s") if math.isfinite(to_flow) else "its lowest stable flow (none found)"
+    return (f"from the steady state at {amount(flow, 'm^3/s')} down to {target}; "
             f"linear model at every fidelity, {load} load")
 
 

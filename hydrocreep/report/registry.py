@@ -32,28 +32,39 @@ class Reporter:
     summary: str
     document: bool
     writer: str | None = None
+    #: how ``--units`` (:mod:`hydrocreep.report.unit_systems`) acts on it: ``sentences``, its
+    #: numbers and sentences follow it (engineering by default); ``si-numbers``, its sentences
+    #: too, and its columns of numbers are SI unless it names a system (the writer takes
+    #: ``units``); ``si``, none (JSON: SI numbers, its sentences as always)
+    units: str = "sentences"
 
-    def render(self, report: JudgeReport) -> str:
-        """The document's text (only for a ``document`` reporter)."""
+    def render(self, report: JudgeReport, units: str | None = None) -> str:
+        """The document's text (only for a ``document`` reporter), in the unit system ``units``
+        (None: the format's own default)."""
+        from hydrocreep.report.unit_systems import using
+
         if self.writer is None:
             raise ValueError(f"the {self.name} format writes to the terminal, not a document")
         module, function = self.writer.split(":")
-        text: str = getattr(importlib.import_module(module), function)(report)
+        writer = getattr(importlib.import_module(module), function)
+        with using(units if self.units != "si" else None):
+            text: str = writer(report, units=units or "si") if self.units == "si-numbers" else writer(report)
         return text
 
 
 JUDGE_REPORTERS: dict[str, Reporter] = {reporter.name: reporter for reporter in (
     Reporter("text", "tables for a person", document=False),
     Reporter("json", "one JSON document in SI units", document=True,
-             writer="hydrocreep.report.json_report:render_json"),
+             writer="hydrocreep.report.json_report:render_json", units="si"),
     Reporter("github", "tables plus GitHub workflow annotations and a job summary", document=False),
-    Reporter("junit", "JUnit XML for CI test reports", document=True, writer="hydrocreep.report.junit:render_junit"),
+    Reporter("junit", "JUnit XML for CI test reports", document=True, writer="hydrocreep.report.junit:render_junit",
+             units="si-numbers"),
     Reporter("sarif", "SARIF 2.1.0 for code scanning", document=True, writer="hydrocreep.report.sarif:render_sarif"),
     Reporter("gitlab", "GitLab code quality report", document=True, writer="hydrocreep.report.gitlab:render_gitlab"),
     Reporter("markdown", "the changes against a baseline (or the full result) for a pull request", document=True,
              writer="hydrocreep.report.markdown:render_markdown"),
-    Reporter("csv", "one row per operating point, SI units in the headers", document=True,
-             writer="hydrocreep.report.csv_report:render_csv"),
+    Reporter("csv", "one row per operating point, the units in the headers (SI unless --units names others)",
+             document=True, writer="hydrocreep.report.csv_report:render_csv", units="si-numbers"),
 )}
 
 

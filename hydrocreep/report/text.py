@@ -12,7 +12,7 @@ from rich.text import Text
 from hydrocreep.gate.judge import DesignJudgement, JudgeReport
 from hydrocreep.gate.rules import failure_rule_ids, verdict_passed
 from hydrocreep.model.assessment import Verdict
-from hydrocreep.report.display import degrees, litres_per_minute, megapascal, rpm, significant
+from hydrocreep.report.display import significant
 from hydrocreep.report.findings import (
     NO_TOLERANCES_NOTE,
     advice_text,
@@ -24,6 +24,7 @@ from hydrocreep.report.findings import (
 )
 from hydrocreep.report.load_changes import ramp_down_text, step_down_floor_text
 from hydrocreep.report.table import Cell, Styler, box_table, fitted_layout, title_lines
+from hydrocreep.report.unit_systems import convert, flow_text, unit_of
 from hydrocreep.report.wrapping import console_parts, read_by_a_person, wrap_lines
 from hydrocreep.specfile.problems import problem_count
 from hydrocreep.specfile.safe_text import printable
@@ -39,8 +40,8 @@ VERDICT_STYLE: dict[Verdict, str] = {
 }
 
 
-# The columns of a design's table: (header, justified right, cell of a point).
-_Column = tuple[str, bool, Callable[[DesignJudgement, int], "str | Cell"]]
+# The columns of a design's table: (its header in the unit system in force, justified right, cell of a point).
+_Column = tuple[Callable[[], str], bool, Callable[[DesignJudgement, int], "str | Cell"]]
 
 
 def _point_name(design: DesignJudgement, index: int) -> str:
@@ -56,12 +57,12 @@ def _gate(design: DesignJudgement, index: int) -> Cell:
     return Cell("pass", "green") if design.passed[index] else Cell("FAIL", "bold red")
 
 
-def _quantity(name: str, convert: Callable[[float], float] = float, digits: int = 4) -> Callable[[DesignJudgement, int], str]:
-    return lambda design, index: significant(convert(float(getattr(design.assessment, name)[index])), digits)
+def _quantity(name: str, si_unit: str = "1", digits: int = 4) -> Callable[[DesignJudgement, int], str]:
+    return lambda design, index: significant(convert(float(getattr(design.assessment, name)[index]), si_unit), digits)
 
 
-def _input(name: str, convert: Callable[[float], float]) -> Callable[[DesignJudgement, int], str]:
-    return lambda design, index: significant(convert(getattr(design.loaded.spec.operating_points[index], name)))
+def _input(name: str, si_unit: str) -> Callable[[DesignJudgement, int], str]:
+    return lambda design, index: significant(convert(getattr(design.loaded.spec.operating_points[index], name), si_unit))
 
 
 def _no_start_text(design: DesignJudgement, index: int) -> str | Cell:
@@ -74,22 +75,32 @@ def _no_start_text(design: DesignJudgement, index: int) -> str | Cell:
     return Cell(significant(100 * fraction, 3), "bold red") if fraction > 0 else "0"
 
 
+def _header(name: str, si_unit: str) -> Callable[[], str]:
+    """A column's header in the unit system in force: ``P_A\n[MPa]``."""
+    return lambda: f"{name}\n[{unit_of(si_unit)}]"
+
+
+def _fixed(text: str) -> Callable[[], str]:
+    return lambda: text
+
+
 COLUMNS: dict[str, _Column] = {
-    "point": ("point", False, _point_name),
-    "delta": ("δ\n[deg]", True, _input("swash_angle", degrees)),
-    "P_A": ("P_A\n[MPa]", True, _input("supply_pressure", megapascal)),
-    "Q_B": ("Q_B\n[L/min]", True,
-            lambda design, index: significant(litres_per_minute(float(design.load_flows[index])))),
-    "zeta": ("ζ", True, _quantity("damping_ratio")),
-    "omega_0": ("ω₀\n[rpm]", True, _quantity("steady_speed", rpm)),
-    "Z": ("Z", True, _quantity("creep_index")),
-    "Z0": ("Z₀", True, _quantity("creep_threshold")),
-    "margin": ("margin\nZ/Z₀", True, lambda design, index: significant(design.margin_of(index), 3)),
-    "verdict": ("verdict", False, _verdict),
-    "no_start": ("no start\n[%]", True, _no_start_text),
-    "omega_L": ("ω_L\n[rpm]", True, _quantity("lowest_stable_speed", rpm)),
-    "Q_BL": ("Q_BL\n[L/min]", True, lambda design, index: _flow_text(float(design.assessment.lowest_stable_flow[index]))),
-    "gate": ("gate", False, _gate),
+    "point": (_fixed("point"), False, _point_name),
+    "delta": (_header("δ", "rad"), True, _input("swash_angle", "rad")),
+    "P_A": (_header("P_A", "Pa"), True, _input("supply_pressure", "Pa")),
+    "Q_B": (_header("Q_B", "m^3/s"), True,
+            lambda design, index: significant(convert(float(design.load_flows[index]), "m^3/s"))),
+    "zeta": (_fixed("ζ"), True, _quantity("damping_ratio")),
+    "omega_0": (_header("ω₀", "rad/s"), True, _quantity("steady_speed", "rad/s")),
+    "Z": (_fixed("Z"), True, _quantity("creep_index")),
+    "Z0": (_fixed("Z₀"), True, _quantity("creep_threshold")),
+    "margin": (_fixed("margin\nZ/Z₀"), True, lambda design, index: significant(design.margin_of(index), 3)),
+    "verdict": (_fixed("verdict"), False, _verdict),
+    "no_start": (_fixed("no start\n[%]"), True, _no_start_text),
+    "omega_L": (_header("ω_L", "rad/s"), True, _quantity("lowest_stable_speed", "rad/s")),
+    "Q_BL": (_header("Q_BL", "m^3/s"), True,
+             lambda design, index: flow_text(float(design.assessment.lowest_stable_flow[index]))),
+    "gate": (_fixed("gate"), False, _gate),
 }
 
 #: Layouts from the widest to the narrowest: one table; two tables side by side in content
@@ -101,13 +112,6 @@ _LAYOUTS: tuple[tuple[tuple[str, ...], ...], ...] = (
      ("point", "zeta", "Z", "Z0", "margin", "omega_L", "Q_BL")),
 )
 _BLOCK_ROWS = ("delta", "P_A", "Q_B", "zeta", "omega_0", "Z", "Z0", "margin", "no_start", "omega_L", "Q_BL")
-
-
-def _flow_text(flow: float) -> str:
-    """Lowest stable flow; a negative value means the leakage alone keeps the rotor stable."""
-    if math.isfinite(flow) and flow <= 0.0:
-        return "0 (any)"
-    return significant(litres_per_minute(flow))
 
 
 def _rows(design: DesignJudgement, only_failures: bool) -> list[int]:
@@ -134,7 +138,7 @@ def design_tables(design: DesignJudgement, width: int, style: Styler, only_failu
     if design.max_creep_probability is not None:
         caption += (f", and at most {100 * design.max_creep_probability:g} % of the units built creeping "
                     "(the 95 % upper bound)")
-    columns = {key: (header, right, cells[key]) for key, (header, right, _) in COLUMNS.items()}
+    columns = {key: (header(), right, cells[key]) for key, (header, right, _) in COLUMNS.items()}
     if design.fidelity != "linear":   # the engine's k*, which is Z/Z0 only at linear fidelity
         columns["margin"] = ("margin\nk*", True, cells["margin"])
     tables = fitted_layout(columns, _LAYOUTS, width, style, _title(design), caption)
@@ -144,7 +148,7 @@ def design_tables(design: DesignJudgement, width: int, style: Styler, only_failu
     for position, index in enumerate(rows):
         verdict, gate = cells["verdict"][position], cells["gate"][position]
         heading = [Cell(_point_name(design, index) + ": "), _as_cell(verdict), Cell(", "), _as_cell(gate)]
-        body = [[COLUMNS[key][0].replace("\n", " "), cells[key][position]] for key in _BLOCK_ROWS]
+        body = [[COLUMNS[key][0]().replace("\n", " "), cells[key][position]] for key in _BLOCK_ROWS]
         blocks.append(box_table(None, body, [False, True], style, title=heading, width=width))
     blocks.extend(style(line, "dim") + "\n" for line in wrap_lines(caption, width))
     return "".join(blocks)
@@ -201,12 +205,21 @@ def summary_line(report: JudgeReport) -> Text:
     return line
 
 
-def render_text(report: JudgeReport, out: Console, err: Console, quiet: bool = False, groups: bool = False) -> None:
-    """Tables and summary to ``out``; the problem list, last, to ``err``.
+def render_text(report: JudgeReport, out: Console, err: Console, quiet: bool = False, groups: bool = False,
+                units: str | None = None) -> None:
+    """Tables and summary to ``out``; the problem list, last, to ``err``; the numbers in the unit
+    system ``units`` (:mod:`hydrocreep.report.unit_systems`; None: the one in force).
 
     ``quiet`` shows only the failing points and why they fail (no notes, no advice), and
     nothing but the summary when all passed; ``groups`` folds each file's tables into a GitHub Actions log group.
     """
+    from hydrocreep.report.unit_systems import using
+
+    with using(units):
+        _render_text(report, out, err, quiet, groups)
+
+
+def _render_text(report: JudgeReport, out: Console, err: Console, quiet: bool, groups: bool) -> None:
     from hydrocreep.report.workflow_log import group_commands, write_commands
 
     style = Styler(out.color_system is not None and not out.no_color)

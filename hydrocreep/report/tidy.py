@@ -59,11 +59,15 @@ def _cell(value: Any) -> Any:
     return value
 
 
-def tidy_csv(records: Sequence[Mapping[str, Any]], units: Mapping[str, str]) -> str:
+def tidy_csv(records: Sequence[Mapping[str, Any]], units: Mapping[str, str], system: str = "si") -> str:
     """``records`` (JSON-ready dicts, one an observation) as one CSV table: a column for each
     scalar key found in any record, in the order first seen, headed by its name and, for a
-    number, its SI unit from ``units`` (a ``parent.key`` column takes ``key``'s, else ``parent``'s); empty
-    cells where a record has no such key or the value is null."""
+    number, its unit: the SI unit from ``units`` (a ``parent.key`` column takes ``key``'s, else
+    ``parent``'s), or in another unit ``system`` the unit :mod:`hydrocreep.report.unit_systems`
+    gives it, every number of the column converted; empty cells where a record has no such key
+    or the value is null."""
+    from hydrocreep.report.unit_systems import DISPLAY_UNITS, convert, unit_of
+
     flats = [_flat(record) for record in records]
     keys: dict[str, None] = {}
     for flat in flats:
@@ -74,5 +78,13 @@ def tidy_csv(records: Sequence[Mapping[str, Any]], units: Mapping[str, str]) -> 
         parts = key.split(".")
         return units.get(key, units.get(parts[-1], units.get(parts[0]))) if numeric else None
 
-    header = csv_line(column_name(key, unit(key)) for key in keys)
-    return header + "".join(csv_line(_cell(flat.get(key)) for key in keys) for flat in flats)
+    si_units = {key: unit(key) for key in keys}
+    converted = {key: si for key, si in si_units.items() if system != "si" and si in DISPLAY_UNITS}
+
+    def cell(key: str, value: Any) -> Any:
+        if key in converted and isinstance(value, (int, float)) and not isinstance(value, bool):
+            return convert(float(value), converted[key], system)
+        return value
+
+    header = csv_line(column_name(key, unit_of(si, system) if key in converted and si else si) for key, si in si_units.items())
+    return header + "".join(csv_line(_cell(cell(key, flat.get(key))) for key in keys) for flat in flats)
