@@ -195,3 +195,20 @@ def test_dataframe_in_units() -> None:
     assert engineering.attrs["units"]["swash_angle"] == "deg"
     with pytest.raises(HydrocreepError, match="units"):
         judged.to_dataframe(units="metric")
+
+
+def test_uncertainty_text_in_imperial() -> None:
+    """The study's table and sentences in gpm, the values the JSON gives (SI) converted by hand."""
+    import json
+
+    spec = str(CONFIGS / "prototype-tolerances.yaml")
+    arguments = ["uncertainty", spec, "--samples", "500"]
+    document = json.loads(runner.invoke(app, [*arguments, "-f", "json"]).stdout)
+    text = runner.invoke(app, [*arguments, "--units", "imperial"], env={"COLUMNS": "120"}).stdout
+    point = document["points"][0]
+    flow = point["lowest_stable_flow_quantiles"]["0.99"] / GPM
+    assert "[gpm]" in text and "L/min" not in text
+    import re
+
+    shown = re.search(rf"{point['point']}: 99 % of units run smoothly above ([0-9.]+) gpm", text)
+    assert shown is not None and float(shown.group(1)) == pytest.approx(flow, rel=5e-3)   # 3 significant figures

@@ -26,6 +26,7 @@ from hydrocreep.cli.options import (
     _output_option,
     _scheduler_option,
     _spec_argument,
+    _units_option,
     _workers_option,
     _working,
     _written,
@@ -92,6 +93,7 @@ def uncertainty(
     output: Annotated[str | None, _output_option()] = None,
     plot: Annotated[Path | None, typer.Option(metavar="FILE", help="Plot the Sobol' indices of each point, or "
                                                  "with --param the curve (.png, .svg, .pdf).")] = None,
+    units: Annotated[str | None, _units_option("the text")] = None,
 ) -> None:
     """Creep probability of the units built to a spec with tolerances, per operating point."""
     import contextlib
@@ -127,7 +129,10 @@ def uncertainty(
     if output_format == "json":
         _emit(render_uncertainty_json(study, loaded.path), output)
     else:
-        _emit_renderables(uncertainty_renderables(study, loaded.path), output)
+        from hydrocreep.report.unit_systems import using
+
+        with using(units):
+            _emit_renderables(uncertainty_renderables(study, loaded.path), output)
     if plot is not None:
         from hydrocreep.report.plots import plot_sensitivity
 

@@ -13,9 +13,10 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from hydrocreep.report.display import json_number, litres_per_minute, rpm, significant
+from hydrocreep.report.display import json_number, significant
 from hydrocreep.report.envelope import envelope
 from hydrocreep.report.json_text import json_text
+from hydrocreep.report.unit_systems import convert, flow_text, unit_of
 from hydrocreep.specfile.safe_text import printable
 from hydrocreep.studies.uncertainty import QUANTILES, PointUncertainty, ProbabilityCurve, UncertaintyStudy
 
@@ -130,8 +131,8 @@ def smooth_flow_sentence(point: PointUncertainty, confidence: float = 0.99) -> s
         return f"{printable(point.point)}: no unit breaks away, so none has a lowest stable flow"
     if flow <= 0:
         return f"{printable(point.point)}: {share} of units run smoothly at any load flow (the leakage keeps them turning)"
-    return (f"{printable(point.point)}: {share} of units run smoothly above {significant(litres_per_minute(flow), 3)} "
-            f"L/min ({significant(rpm(speed), 3)} rpm)")
+    return (f"{printable(point.point)}: {share} of units run smoothly above {significant(convert(flow, 'm^3/s'), 3)} "
+            f"{unit_of('m^3/s')} ({significant(convert(speed, 'rad/s'), 3)} {unit_of('rad/s')})")
 
 
 #: Layouts of the study's table, widest first (the first that fits the console is drawn, so
@@ -170,8 +171,8 @@ def uncertainty_renderables(study: UncertaintyStudy, file: str) -> list[Any]:
                                              f"{_percent(p.creep_probability_interval[1])}" for p in points]),
         "m1": ("Z/Z₀\n1 %", True, [significant(float(p.margin_quantiles[0]), 3) for p in points]),
         "m50": ("Z/Z₀\n50 %", True, [significant(float(p.margin_quantiles[2]), 3) for p in points]),
-        "flow": ("Q_BL 99 %\n[L/min]", True,
-                 [significant(litres_per_minute(float(p.lowest_stable_flow_quantiles[-1])), 3) for p in points]),
+        "flow": (f"Q_BL 99 %\n[{unit_of('m^3/s')}]", True,
+                 [flow_text(float(p.lowest_stable_flow_quantiles[-1]), 3) for p in points]),
     }
     found: list[Any] = [heading, FittedTables(columns, _STUDY_LAYOUTS)]
     found.extend(smooth_flow_sentence(point) for point in points)
