@@ -208,12 +208,15 @@ MIN_ROWS, MAX_ROWS = 2, 500
 
 def _checked_ranges(*ranges: Any) -> list[tuple[float, float] | None]:
     """:func:`nameplate_rating`'s ranges (P_A [Pa], delta [rad], the temperature [K]), each
-    None or two positive numbers in order (:func:`hydrocreep.model.arguments.number_range`)."""
+    None or two positive quantities in order, each an SI number, a text with its unit or a pint
+    quantity (:mod:`hydrocreep.specfile.argument_units`, :func:`hydrocreep.model.arguments.number_range`)."""
     from hydrocreep.model.arguments import number_range
+    from hydrocreep.specfile.argument_units import si_range
 
-    names = (("supply_pressure_range", "Pa"), ("swash_angle_range", "rad"), ("temperature_range", "K"))
-    return [number_range(name, value, low=0.0, low_included=False, none=True, unit=unit)
-            for (name, unit), value in zip(names, ranges)]
+    names = (("supply_pressure_range", "Pa", "pressure"), ("swash_angle_range", "rad", "angle"),
+             ("temperature_range", "K", "temperature"))
+    return [number_range(name, si_range(name, value, dimension), low=0.0, low_included=False, none=True, unit=unit)
+            for (name, unit, dimension), value in zip(names, ranges)]
 
 
 def nameplate_rating(

@@ -344,6 +344,21 @@ def _as_judged(spec: DesignSpec, index: int, inputs: tuple[Any, Fluid, Operating
             dataclasses.replace(conditions, load_flow=throttle.demand))
 
 
+def _si_arguments(duration: Any, start_angle: Any, load_steps: Any) -> tuple[Any, Any, Any]:
+    """:func:`run_simulation`'s quantities in SI where each is given as a text with its unit
+    (``"0.5 s"``) or a pint quantity (:mod:`hydrocreep.specfile.argument_units`)."""
+    from hydrocreep.specfile.argument_units import si_value
+
+    duration = si_value("duration", duration, "time")
+    start_angle = si_value("start_angle", start_angle, "angle")
+    if load_steps is not None and not isinstance(load_steps, (str, bytes)) and isinstance(load_steps, Sequence):
+        load_steps = [tuple(si_value(f"load_steps[{k}]", value, dimension)
+                            for value, dimension in zip(step, ("time", "volume flow", "time")))
+                      if isinstance(step, Sequence) and not isinstance(step, (str, bytes)) else step
+                      for k, step in enumerate(load_steps)]
+    return duration, start_angle, load_steps
+
+
 def _check_arguments(point: Any, duration: Any, samples: Any, progress: Any, start_angle: Any, flags: tuple[Any, Any],
                      load_steps: Any) -> None:
     """:func:`run_simulation`'s arguments of the wrong type or value, refused naming each
@@ -534,6 +549,7 @@ def run_simulation(
     """
     from hydrocreep.specfile.coercion import as_loaded_spec
 
+    duration, start_angle, load_steps = _si_arguments(duration, start_angle, load_steps)
     _check_arguments(point, duration, samples, progress, start_angle, (worst_angle, steady_start), load_steps)
     loaded = as_loaded_spec(spec, fluid, conditions)
     spec = loaded.spec

@@ -1,0 +1,60 @@
+"""The library takes a quantity as the spec does: an SI number, a text with its unit, or a pint
+quantity; all three give the same result to the bit, and anything else is a HydrocreepError
+naming the argument (never a raw ValueError)."""
+
+from __future__ import annotations
+
+import math
+
+import pint
+import pytest
+
+import hydrocreep
+from conftest import CONFIGS
+from hydrocreep.errors import ArgumentError, HydrocreepError
+
+PROTOTYPE = str(CONFIGS / "prototype.yaml")
+ureg = pint.UnitRegistry()
+
+
+def test_simulate_duration_as_text_number_or_pint() -> None:
+    runs = [hydrocreep.simulate(PROTOTYPE, duration=duration) for duration in (0.3, "0.3 s", "300 ms", 300 * ureg.ms)]
+    assert all(run.summary == runs[0].summary for run in runs)
+    assert all((run.time == runs[0].time).all() and (run.speed == runs[0].speed).all() for run in runs)
+    assert runs[0].time[-1] == pytest.approx(0.3, rel=1e-12)
+
+
+def test_simulate_load_steps_with_units() -> None:
+    plain = hydrocreep.simulate(PROTOTYPE, duration=0.3, load_steps=[(0.2, 10 / 60_000)])
+    given = hydrocreep.simulate(PROTOTYPE, duration="0.3 s", load_steps=[("200 ms", "10 L/min")])
+    assert (plain.speed == given.speed).all()
+
+
+def test_nameplate_ranges_as_text_or_pint() -> None:
+    one_angle = ("30 deg", "30 deg")
+    by_text = hydrocreep.nameplate(PROTOTYPE, supply_pressure_range=("8 MPa", "21 MPa"), swash_angle_range=one_angle,
+                                   rows=0)
+    by_si = hydrocreep.nameplate(PROTOTYPE, supply_pressure_range=(8e6, 21e6),
+                                 swash_angle_range=(math.radians(30), math.radians(30)), rows=0)
+    by_pint = hydrocreep.nameplate(PROTOTYPE, supply_pressure_range=(80 * ureg.bar, 21 * ureg.MPa),
+                                   swash_angle_range=(30 * ureg.deg, 30 * ureg.deg), rows=0)
+    assert by_text.lowest_stable_flow == by_si.lowest_stable_flow == by_pint.lowest_stable_flow
+    assert by_text.lowest_stable_speed == by_si.lowest_stable_speed
+
+
+@pytest.mark.parametrize(("call", "argument", "said"), [
+    (lambda: hydrocreep.simulate(PROTOTYPE, duration="0.5 kg"), "duration", "is not a time"),
+    (lambda: hydrocreep.simulate(PROTOTYPE, duration="half a second"), "duration", "not a number and a unit"),
+    (lambda: hydrocreep.simulate(PROTOTYPE, duration=2 * ureg.m), "duration", "is not a time"),
+    (lambda: hydrocreep.simulate(PROTOTYPE, start_angle="10 MPa"), "start_angle", "is not an angle"),
+    (lambda: hydrocreep.simulate(PROTOTYPE, load_steps=[("0.2 s", "10 MPa")]), "load_steps[0]", "volume flow"),
+    (lambda: hydrocreep.nameplate(PROTOTYPE, supply_pressure_range=("8 MPa", "21 L/min")),
+     "supply_pressure_range[1]", "is not a pressure"),
+    (lambda: hydrocreep.nameplate(PROTOTYPE, supply_pressure_range=("21 MPa", "8 MPa")),
+     "supply_pressure_range", "min <= max"),
+])
+def test_a_wrong_quantity_names_its_argument(call, argument: str, said: str) -> None:
+    with pytest.raises(ArgumentError) as raised:
+        call()
+    assert isinstance(raised.value, HydrocreepError)
+    assert str(raised.value).startswith(f"{argument}: ") and said in str(raised.value)
