@@ -2,7 +2,8 @@
 
 Each function runs the study of the command it is named after and returns its result as the
 study made it, with three things a notebook wants added: a one-line ``repr``, a pandas
-``to_dataframe()`` and, where the result has a figure, ``plot(path)``. Those come from the
+``to_dataframe(units=...)`` and, where the result has a figure, ``plot(path=None, ax=None)``
+returning the matplotlib Figure. Those come from the
 report layer (:mod:`hydrocreep.report.dataframes`, :mod:`hydrocreep.report.plots`), which the
 studies and the gate never import: this module stands above both, so the results of the lower
 layers stay plain data, and a command pays for neither pandas nor matplotlib.
@@ -79,12 +80,15 @@ def assess(transformer: Transformer, fluid: Fluid, conditions: OperatingConditio
     return result
 
 
-def _figure_path(path: str | os.PathLike[str]) -> Path:
-    """``path`` as a Path, once matplotlib is known to be there (hydrocreep[plot])."""
+def _figure_path(path: str | os.PathLike[str] | None) -> Path | None:
+    """``path`` as a Path (None: no file, the figure only), once matplotlib is known to be
+    there (hydrocreep[plot])."""
+    from hydrocreep.model.arguments import path as path_argument
     from hydrocreep.report.plots import require_matplotlib
 
-    target = Path(path)
-    require_matplotlib(target)
+    path_argument("path", path, none=True)
+    target = Path(path) if path is not None else None
+    require_matplotlib(target if target is not None else Path("figure.png"))
     return target
 
 
@@ -106,12 +110,24 @@ class JudgedDesign(DesignJudgement):
 
         return in_units(judgement_frame(self), units)
 
-    def plot(self, path: str | os.PathLike[str]) -> None:
-        """The critical line Z0(zeta) with the design's points (Fig. 8) to ``path`` (.png, .svg,
-        .pdf; needs hydrocreep[plot])."""
+    def plot(self, path: str | os.PathLike[str] | None = None, ax: Any = None) -> Any:
+        """The critical line Z0(zeta) with the design's points (Fig. 8).
+
+        Parameters
+        ----------
+        path : str or os.PathLike, optional
+            File to save it to (.png, .svg, .pdf); None: only return the figure.
+        ax : matplotlib.axes.Axes, optional
+            Axes to draw on (a subplot of the caller's figure); None: a figure of its own.
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            The figure drawn on (needs hydrocreep[plot]).
+        """
         from hydrocreep.report.plots import plot_critical_line
 
-        plot_critical_line(_figure_path(path), self)
+        return plot_critical_line(_figure_path(path), self, ax=ax)
 
 
 class SweepResult(Sweep):
@@ -132,13 +148,25 @@ class SweepResult(Sweep):
 
         return in_units(sweep_frame(self), units)
 
-    def plot(self, path: str | os.PathLike[str]) -> None:
-        """Z and Z0 against the swept field (1-D) or the creep map (2-D) to ``path`` (.png,
-        .svg, .pdf; needs hydrocreep[plot])."""
+    def plot(self, path: str | os.PathLike[str] | None = None, ax: Any = None) -> Any:
+        """Z and Z0 against the swept field (1-D) or the creep map (2-D).
+
+        Parameters
+        ----------
+        path : str or os.PathLike, optional
+            File to save it to (.png, .svg, .pdf); None: only return the figure.
+        ax : matplotlib.axes.Axes, optional
+            Axes to draw on (a subplot of the caller's figure); None: a figure of its own.
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            The figure drawn on (needs hydrocreep[plot]).
+        """
         from hydrocreep.report.plots import plot_creep_map, plot_sweep
 
         target = _figure_path(path)
-        (plot_sweep if len(self.axes) == 1 else plot_creep_map)(self, target)
+        return (plot_sweep if len(self.axes) == 1 else plot_creep_map)(self, target, ax=ax)
 
 
 class NameplateResult(Rating):
@@ -178,12 +206,24 @@ class SimulationResult(SimulationRun):
 
         return in_units(run_frame(self), units)
 
-    def plot(self, path: str | os.PathLike[str], design: str = "") -> None:
-        """Speed and load pressure against time to ``path`` (.png, .svg, .pdf; needs
-        hydrocreep[plot])."""
+    def plot(self, path: str | os.PathLike[str] | None = None, design: str = "") -> Any:
+        """Speed and load pressure against time, one panel each.
+
+        Parameters
+        ----------
+        path : str or os.PathLike, optional
+            File to save it to (.png, .svg, .pdf); None: only return the figure.
+        design : str, optional
+            The design's name, for the title.
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            The figure (needs hydrocreep[plot]).
+        """
         from hydrocreep.report.plots import plot_simulation
 
-        plot_simulation(self, design, _figure_path(path))
+        return plot_simulation(self, design, _figure_path(path))
 
 
 class UncertaintyResult(UncertaintyStudy):
@@ -204,12 +244,22 @@ class UncertaintyResult(UncertaintyStudy):
 
         return in_units(study_frame(self), units)
 
-    def plot(self, path: str | os.PathLike[str]) -> None:
-        """The Sobol' indices of each point (a study run with ``sensitivity=True``) to ``path``
-        (.png, .svg, .pdf; needs hydrocreep[plot])."""
+    def plot(self, path: str | os.PathLike[str] | None = None) -> Any:
+        """The Sobol' indices of each point (a study run with ``sensitivity=True``), a panel each.
+
+        Parameters
+        ----------
+        path : str or os.PathLike, optional
+            File to save it to (.png, .svg, .pdf); None: only return the figure.
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            The figure (needs hydrocreep[plot]).
+        """
         from hydrocreep.report.plots import plot_sensitivity
 
-        plot_sensitivity(self, _figure_path(path))
+        return plot_sensitivity(self, _figure_path(path))
 
 
 class FitSummary(FitResult):

@@ -58,3 +58,33 @@ def test_a_wrong_quantity_names_its_argument(call, argument: str, said: str) -> 
         call()
     assert isinstance(raised.value, HydrocreepError)
     assert str(raised.value).startswith(f"{argument}: ") and said in str(raised.value)
+
+
+def test_plot_returns_the_figure_and_draws_on_given_axes(tmp_path) -> None:
+    """``plot()`` with no path returns the Figure (for a notebook to show); ``ax=`` draws on a
+    subplot of the caller's figure; a path still writes the file."""
+    pytest.importorskip("matplotlib")
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from hydrocreep.report.plots import GATE_GID
+
+    judged = hydrocreep.judge(PROTOTYPE)
+    figure = judged.plot()
+    assert isinstance(figure, matplotlib.figure.Figure)
+    assert any(line.get_gid() == GATE_GID for line in figure.axes[0].get_lines())
+    own, (left, right) = plt.subplots(1, 2)
+    drawn = judged.plot(ax=right)
+    assert drawn is own and not left.get_lines() and any(line.get_gid() == GATE_GID for line in right.get_lines())
+    target = tmp_path / "critical.png"
+    assert isinstance(judged.plot(target), matplotlib.figure.Figure) and target.stat().st_size > 0
+    swept = hydrocreep.sweep(PROTOTYPE, {"transformer.rotor_inertia": "0.005..0.03 kg*m^2"})
+    _, axes = plt.subplots()
+    assert swept.plot(ax=axes) is axes.figure and axes.get_lines()
+    run = hydrocreep.simulate(PROTOTYPE, duration="0.2 s")
+    assert isinstance(run.plot(), matplotlib.figure.Figure)
+    with pytest.raises(ArgumentError, match="^path: "):
+        judged.plot(3)
+    plt.close("all")

@@ -104,16 +104,32 @@ def _pyplot() -> Any:
     return plt
 
 
-def _save(figure: Any, path: Path) -> None:
-    """Save through a temporary file beside ``path``, renamed into place when complete."""
+def _save(figure: Any, path: Path | None, own: bool = True) -> Any:
+    """The finished ``figure``, saved to ``path`` (through a temporary file beside it, renamed
+    into place when complete) and then closed where it is ``own`` (not a caller's axes'); with
+    no ``path``, returned open, for a notebook to show or a caller to go on drawing on."""
     from hydrocreep.report.outputs import atomic_path
 
-    figure.tight_layout()
+    if own:
+        figure.tight_layout()
+    if path is None:
+        return figure
     try:
         with atomic_path(path) as temporary:
             figure.savefig(temporary, dpi=150, format=Path(path).suffix.lower().lstrip("."), bbox_inches="tight")
     finally:
-        _pyplot().close(figure)
+        if own:
+            _pyplot().close(figure)
+    return figure
+
+
+def _figure(ax: Any, figsize: tuple[float, float]) -> tuple[Any, Any, bool]:
+    """The figure and axes to draw on: the caller's ``ax`` (and its figure), or new ones of
+    ``figsize``; and whether the figure is this module's own."""
+    if ax is not None:
+        return ax.figure, ax, False
+    figure, axes = _pyplot().subplots(figsize=figsize)
+    return figure, axes, True
 
 
 def _fixed_values_text(sweep: Sweep) -> str:
@@ -152,7 +168,8 @@ def _design_marks(design: Any) -> tuple[list[tuple[str, float, float, str]], lis
     return on, off
 
 
-def plot_critical_line(path: Path, design: Any = None, zeta_min: float = 1e-3, zeta_max: float = 0.99) -> None:
+def plot_critical_line(path: Path | None = None, design: Any = None, zeta_min: float = 1e-3, zeta_max: float = 0.99,
+                       ax: Any = None) -> Any:
     """Z0(zeta) with the creep zone (Z < Z0) shaded and, with a judged ``design``, its points
     and its gate Z = min_margin * Z0 (Eq. 33, Fig. 8).
 
@@ -180,8 +197,7 @@ def plot_critical_line(path: Path, design: Any = None, zeta_min: float = 1e-3, z
     if not marks:
         values = [float(v) for v in threshold if v > 0]
         bottom, top = max(min(values) / 3, max(values) * 1e-4), max(values) * 3
-    plt = _pyplot()
-    figure, axes = plt.subplots(figsize=(8, 4.5))
+    figure, axes, own = _figure(ax, (8, 4.5))
     axes.plot(zeta, threshold, color=PALETTE["black"], label="critical line Z₀(ζ)")
     axes.fill_between(zeta, bottom, np.clip(threshold, bottom, top), color=CREEPS, alpha=0.15,
                       label="creep zone (Z < Z₀)")
@@ -213,7 +229,7 @@ def plot_critical_line(path: Path, design: Any = None, zeta_min: float = 1e-3, z
     axes.set_title(title + (f": {_design_title(design.loaded.spec.name)}" if design is not None else ""))
     axes.grid(True, which="both", alpha=0.3)
     axes.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=8, borderaxespad=0.0)
-    _save(figure, path)
+    return _save(figure, path, own)
 
 
 def _spec_value(spec: Any, point: str, parameter: Any) -> float | None:
@@ -266,17 +282,16 @@ def located_intervals(x: Any, flags: Any, boundaries: Any) -> list[tuple[float, 
     return spans
 
 
-def plot_sweep(sweep: Sweep, path: Path) -> None:
+def plot_sweep(sweep: Sweep, path: Path | None = None, ax: Any = None) -> Any:
     """Z and Z0 against the swept parameter (1-D sweep), and the gate Z = min_margin * Z0; each
     boundary is a vertical line at its located value, the creeping spans shaded up to it, the
     spec's own value marked; labels above the plot so that they cross no curve."""
     from hydrocreep.report.boundaries import boundary_text
 
-    plt = _pyplot()
     axis = sweep.axes[0]
     x = axis.display_values()
     gate = float(sweep.spec.gate.min_margin)
-    figure, axes = plt.subplots(figsize=(7.5, 5.2))
+    figure, axes, own = _figure(ax, (7.5, 5.2))
     axes.plot(x, sweep.assessment.creep_index, color=STABLE, label="creep index Z")
     axes.plot(x, sweep.assessment.creep_threshold, color=PALETTE["black"], label="threshold Z₀(ζ)", linestyle="--")
     axes.plot(x, gate * np.asarray(sweep.assessment.creep_threshold), color=GATE, linestyle="-.", gid=GATE_GID,
@@ -298,7 +313,7 @@ def plot_sweep(sweep: Sweep, path: Path) -> None:
     axes.set_title(f"{_design_title(sweep.spec.name, sweep.point)}\n{_fixed_values_text(sweep)}", fontsize=10)
     axes.grid(True, which="both", alpha=0.3)
     axes.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=2)
-    _save(figure, path)
+    return _save(figure, path, own)
 
 
 #: The fill of each verdict on a creep map (drawn at :data:`MAP_ALPHA`).
@@ -308,15 +323,14 @@ MAP_COLOURS = {"stable": PALETTE["sky blue"], "creeps": PALETTE["vermillion"],
 MAP_ALPHA = 0.45
 
 
-def plot_creep_map(sweep: Sweep, path: Path) -> None:
+def plot_creep_map(sweep: Sweep, path: Path | None = None, ax: Any = None) -> Any:
     """A 2-D sweep: which points creep, with the margin Z/Z0 = 1 contour and the gate's
     Z/Z0 = min_margin; the axes carry the fields' names, symbols and units, the title the
     values held fixed, a cross the spec's own values."""
-    plt = _pyplot()
     first, second = sweep.axes
     X, Y = np.meshgrid(first.display_values(), second.display_values(), indexing="ij")
     codes = sweep.assessment.verdict_code.astype(float)
-    figure, axes = plt.subplots(figsize=(7.5, 5))
+    figure, axes, own = _figure(ax, (7.5, 5))
     from matplotlib.colors import ListedColormap
 
     from hydrocreep.model.assessment import VERDICTS
@@ -337,6 +351,7 @@ def plot_creep_map(sweep: Sweep, path: Path) -> None:
             contour.set_label(f"gate Z/Z₀ = {gate:g} (min_margin)")
             drawn_gate = True
     present = sorted({int(c) for c in np.unique(sweep.assessment.verdict_code)})
+    plt = _pyplot()
     handles = [plt.Rectangle((0, 0), 1, 1, color=MAP_COLOURS[VERDICTS[c].value], alpha=MAP_ALPHA) for c in present]
     labels = [VERDICTS[c].value for c in present]
     handles.append(plt.Line2D([0], [0], color=PALETTE["black"]))
@@ -357,7 +372,7 @@ def plot_creep_map(sweep: Sweep, path: Path) -> None:
     axes.set_xlabel(axis_label(first.parameter.path))
     axes.set_ylabel(axis_label(second.parameter.path))
     axes.set_title(f"{_design_title(sweep.spec.name, sweep.point)}\n{_fixed_values_text(sweep)}", fontsize=10)
-    _save(figure, path)
+    return _save(figure, path, own)
 
 
 #: The phases of a simulation shaded on its speed panel: (state, colour, label).
@@ -365,7 +380,7 @@ _PHASES = (("stick", CREEPS, "stuck"), ("clamp", PALETTE["bluish green"], "clamp
            ("cavity", PALETTE["sky blue"], "cavity (P_B at tank pressure, the void refilling)"))
 
 
-def plot_simulation(run: Any, design: str, path: Path, comparison: Any = None) -> None:
+def plot_simulation(run: Any, design: str, path: Path | None, comparison: Any = None) -> Any:
     """Speed [rpm] and load pressure [MPa] against time, the stuck, clamped and cavity
     intervals shaded, each stop marked; with a ``comparison`` (``simulate --compare``) the measured run beside
     it on each panel (each with its legend), the speed residual below and the RMS and peak
@@ -426,10 +441,10 @@ def plot_simulation(run: Any, design: str, path: Path, comparison: Any = None) -
     bottom.set_ylabel("load pressure P_B [MPa]")
     bottom.grid(True, alpha=0.3)
     bottom.legend(fontsize=8, loc="lower right")
-    _save(figure, path)
+    return _save(figure, path)
 
 
-def plot_rating(rating: Rating, design: str, path: Path) -> None:
+def plot_rating(rating: Rating, design: str, path: Path | None) -> Any:
     """omega_L and Q_BL (worst over the pressure range) against swash angle, with the plate's
     two worst values marked where they occur. Shaded: the angles at which even the highest
     rated pressure cannot break the rotor away (from the dense breakaway curve, not the rows)."""
@@ -467,10 +482,10 @@ def plot_rating(rating: Rating, design: str, path: Path) -> None:
     pressures = f"{P[0] / 1e6:g} MPa" if P[0] == P[1] else f"{P[0] / 1e6:g}–{P[1] / 1e6:g} MPa"
     left.set_title(f"{_design_title(design)}: rating over {pressures}")
     left.grid(True, alpha=0.3)
-    _save(figure, path)
+    return _save(figure, path)
 
 
-def plot_sensitivity(study: Any, path: Path) -> None:
+def plot_sensitivity(study: Any, path: Path | None) -> Any:
     """A tornado of the Sobol' indices per operating point: total (the bar) and first-order (the
     inner bar) index of each tolerance, largest first, with the bootstrap 95 % intervals."""
     plt = _pyplot()
@@ -496,10 +511,10 @@ def plot_sensitivity(study: Any, path: Path) -> None:
         ax.grid(True, axis="x", alpha=0.3)
     axes[0][0].legend(fontsize=8, loc="lower right")
     figure.suptitle(f"{_design_title(study.spec.name)}: which tolerance matters")
-    _save(figure, path)
+    return _save(figure, path)
 
 
-def plot_probability_curve(curve: Any, design: str, path: Path, spec: Any = None) -> None:
+def plot_probability_curve(curve: Any, design: str, path: Path | None, spec: Any = None) -> Any:
     """The creep probability against the field's value with its 95 % interval as a band, the
     gate's probability (``gate.max_creep_probability`` of ``spec``, when it sets one) as a
     line, and where the nominal design creeps (its margin below 1) shaded up to the located
@@ -534,4 +549,4 @@ def plot_probability_curve(curve: Any, design: str, path: Path, spec: Any = None
                  fontsize=10)
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=2)
-    _save(figure, path)
+    return _save(figure, path)
