@@ -85,6 +85,6 @@ def test_plot_returns_the_figure_and_draws_on_given_axes(tmp_path) -> None:
     assert swept.plot(ax=axes) is axes.figure and axes.get_lines()
     run = hydrocreep.simulate(PROTOTYPE, duration="0.2 s")
     assert isinstance(run.plot(), matplotlib.figure.Figure)
-    with pytest.raises(ArgumentError, match="^path: "):
+    with pytest.raises(ArgumentError, match=r"^path: "):
         judged.plot(3)
     plt.close("all")
