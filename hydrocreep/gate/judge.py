@@ -66,9 +66,9 @@ class DesignJudgement:
     assessment: CreepAssessment
     min_margin: float
     passed: np.ndarray
-    #: per point index, what to change to pass the gate (:mod:`hydrocreep.studies.advice`): for the
-    #: points that fail it, or for all with ``advise``
-    advice: dict[int, list[Any]] = field(default_factory=dict)
+    #: per point name (the index of the reports and frames), what to change to pass the gate
+    #: (:mod:`hydrocreep.studies.advice`): for the points that fail it, or for all with ``advise``
+    advice: dict[str, list[Any]] = field(default_factory=dict)
     #: the fidelity the gate used, and each computed fidelity's verdict per point
     fidelity: Fidelity = Fidelity.LINEAR
     verdicts: dict[Fidelity, list[Verdict]] = field(default_factory=dict)
@@ -172,6 +172,19 @@ class DesignJudgement:
         """Whether the rotor breaks away at every rotor angle at zero load pressure (True where
         not judged): the ``cannot-start`` rule's gate."""
         return self.startability is None or not float(self.startability.fraction[index]) > 0.0
+
+    def point_name(self, index: int) -> str:
+        """The name of the ``index``-th operating point."""
+        return str(self.loaded.spec.operating_points[index].name)
+
+    def advice_of(self, index: int) -> list[Any]:
+        """What to change at the ``index``-th point (empty where it was not advised)."""
+        return list(self.advice.get(self.point_name(index), []))
+
+    def advised(self) -> list[tuple[int, list[Any]]]:
+        """Each advised point's index and suggestions, in the spec's order of the points."""
+        return [(index, self.advice[point.name]) for index, point in enumerate(self.loaded.spec.operating_points)
+                if point.name in self.advice]
 
     def verdict_of(self, index: int) -> Verdict:
         """The point's verdict at the fidelity the gate used."""
@@ -619,7 +632,7 @@ def _confirm_advice(judgements: list[DesignJudgement], inputs: tuple[Transformer
     offset = 0
     for design, count in zip(judgements, counts):
         if design.loaded.spec.load.type != "throttle":  # confirmed only for a constant-flow load
-            for index, suggestions in design.advice.items():
+            for index, suggestions in design.advised():
                 point = (point_of(inputs[0], offset + index), point_of(inputs[1], offset + index),
                          point_of(inputs[2], offset + index))
                 candidates += [(design, index, position,
@@ -632,9 +645,9 @@ def _confirm_advice(judgements: list[DesignJudgement], inputs: tuple[Transformer
     outcome = {(id(design), index, position): reached
                for (design, index, position, _), reached in zip(candidates, reaches)}
     for design in judgements:
-        for index, suggestions in design.advice.items():
+        for index, suggestions in design.advised():
             kept = [(suggestion, outcome.get((id(design), index, position))) for position, suggestion in enumerate(suggestions)]
-            design.advice[index] = [s if reached is None else dataclasses.replace(s, confirmed=True)
+            design.advice[design.point_name(index)] = [s if reached is None else dataclasses.replace(s, confirmed=True)
                                     for s, reached in kept if reached is not False]
 
 
@@ -703,7 +716,7 @@ def _advise_all(judgements: list[DesignJudgement], inputs: tuple[Transformer, Fl
         found = advise_points(rows_of(inputs[0], rows), rows_of(inputs[1], rows), rows_of(inputs[2], rows), gates,
                               list(parameters), dict(bounds))
         for (_, design, index), suggestions in zip(members, found):
-            design.advice[index] = suggestions
+            design.advice[design.point_name(index)] = suggestions
 
 
 def judge_paths(

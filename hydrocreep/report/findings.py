@@ -149,7 +149,7 @@ def advice_text(suggestion: Suggestion, with_unit: bool = True, passing: bool = 
 
 def advice_summary(design: DesignJudgement, index: int, count: int = 2) -> str:
     """The ``count`` smallest changes that make the point pass, for a one-line message."""
-    reaching = [s for s in design.advice.get(index, []) if s.reaches_gate]
+    reaching = [s for s in design.advice_of(index) if s.reaches_gate]
     return "; ".join(advice_text(s) for s in reaching[:count])
 
 

@@ -153,13 +153,13 @@ def judge_document(report: JudgeReport) -> dict[str, Any]:
                              failing_units_interval=list(design.failing_units_interval(index)),
                              max_creep_probability=design.max_creep_probability,
                              creep_probability_samples=study.samples, creep_probability_seed=loaded.spec.gate.seed)
-            if index in design.advice:
+            if design.point_name(index) in design.advice:
                 entry["advice"] = [
                     {"parameter": s.parameter, "kind": s.kind, "value": s.value, "unit": s.unit,
                      "relative_change": json_number(s.relative_change), "reaches_gate": s.reaches_gate,
                      "best_margin": json_number(s.best_margin),
                      **({"confirmed": s.confirmed} if s.confirmed is not None else {})}
-                    for s in design.advice[index]]
+                    for s in design.advice_of(index)]
             entry.update(_adoption_entry(report, design, index))
             points.append(entry)
     return envelope("judge", UNITS, {

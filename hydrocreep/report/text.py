@@ -252,7 +252,7 @@ def _render_text(report: JudgeReport, out: Console, err: Console, quiet: bool, g
                 line = f"{name}: {probability_text(design, index)}"
                 chunks.append(wrap(line, "bold" if not design.probability_passed(index) else None))
         chunks.extend(_step_down_lines(design, wrap, quiet))
-        for index, suggestions in sorted(design.advice.items()):
+        for index, suggestions in design.advised():
             if quiet:
                 break
             passing = verdict_passed(design, index)   # the margin's advice: passing on verdict and margins

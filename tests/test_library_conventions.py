@@ -88,3 +88,14 @@ def test_plot_returns_the_figure_and_draws_on_given_axes(tmp_path) -> None:
     with pytest.raises(ArgumentError, match=r"^path: "):
         judged.plot(3)
     plt.close("all")
+
+
+def test_advice_is_keyed_by_point_name_as_the_frames_are() -> None:
+    """``judged.advice`` has the index of ``to_dataframe()``: the point names (it was keyed by
+    the points' positions, 0 and 1)."""
+    judged = hydrocreep.judge(PROTOTYPE)
+    # low-flow creeps; rated is stable with margin 1.29 > 1.1 (it fails by cannot-start, which
+    # no margin advice is for)
+    assert set(judged.advice) == {"low-flow"}
+    creeping = judged.advice["low-flow"]
+    assert creeping[0].reaches_gate and judged.advice_of(0) == creeping and judged.advice_of(1) == []
