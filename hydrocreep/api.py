@@ -100,6 +100,11 @@ class JudgedDesign(DesignJudgement):
 
         return judgement_repr(self)
 
+    def _repr_html_(self) -> str:
+        from hydrocreep.report.dataframes import result_html
+
+        return result_html(self)
+
     def to_dataframe(self, units: str = "si") -> Any:
         """The points as a pandas DataFrame (:func:`hydrocreep.report.dataframes.judgement_frame`).
 
@@ -137,6 +142,11 @@ class SweepResult(Sweep):
         from hydrocreep.report.dataframes import sweep_repr
 
         return sweep_repr(self)
+
+    def _repr_html_(self) -> str:
+        from hydrocreep.report.dataframes import result_html
+
+        return result_html(self)
 
     def to_dataframe(self, units: str = "si") -> Any:
         """The grid as a pandas DataFrame (:func:`hydrocreep.report.dataframes.sweep_frame`).
@@ -177,6 +187,11 @@ class NameplateResult(Rating):
 
         return rating_repr(self)
 
+    def _repr_html_(self) -> str:
+        from hydrocreep.report.dataframes import result_html
+
+        return result_html(self)
+
     def to_dataframe(self, units: str = "si") -> Any:
         """The per-angle table as a pandas DataFrame (:func:`hydrocreep.report.dataframes.rating_frame`).
 
@@ -195,6 +210,11 @@ class SimulationResult(SimulationRun):
         from hydrocreep.report.dataframes import run_repr
 
         return run_repr(self)
+
+    def _repr_html_(self) -> str:
+        from hydrocreep.report.dataframes import result_html
+
+        return result_html(self)
 
     def to_dataframe(self, units: str = "si") -> Any:
         """The trace as a pandas DataFrame indexed by time (:func:`hydrocreep.report.dataframes.run_frame`).
@@ -234,6 +254,11 @@ class UncertaintyResult(UncertaintyStudy):
 
         return study_repr(self)
 
+    def _repr_html_(self) -> str:
+        from hydrocreep.report.dataframes import result_html
+
+        return result_html(self)
+
     def to_dataframe(self, units: str = "si") -> Any:
         """The points as a pandas DataFrame (:func:`hydrocreep.report.dataframes.study_frame`).
 
@@ -269,6 +294,11 @@ class FitSummary(FitResult):
         from hydrocreep.report.dataframes import fit_repr
 
         return fit_repr(self)
+
+    def _repr_html_(self) -> str:
+        from hydrocreep.report.dataframes import result_html
+
+        return result_html(self)
 
     def to_dataframe(self, units: str = "si") -> Any:
         """The parameters as a pandas DataFrame (:func:`hydrocreep.report.dataframes.fit_frame`).

@@ -99,3 +99,17 @@ def test_advice_is_keyed_by_point_name_as_the_frames_are() -> None:
     assert set(judged.advice) == {"low-flow"}
     creeping = judged.advice["low-flow"]
     assert creeping[0].reaches_gate and judged.advice_of(0) == creeping and judged.advice_of(1) == []
+
+
+def test_reprs_and_html_in_display_units() -> None:
+    """The reprs give a boundary and a rating in the units a rig reads (the sweep's boundary at
+    31.07 L/min was 0.000518, in m^3/s); the HTML view heads each column with its unit."""
+    pytest.importorskip("pandas")
+    swept = hydrocreep.sweep(PROTOTYPE, {"load_flow": "10..50 L/min"})
+    # the prototype's low-flow point stops creeping at its lowest stable flow, 31.07 L/min (the
+    # judge table's Q_BL, computed by Eq. 36; the sweep locates it by root finding)
+    assert repr(swept).endswith("creeps below, stable above 31.07 L/min>")
+    judged = hydrocreep.judge(PROTOTYPE)
+    page = judged._repr_html_()
+    assert page.startswith("<p><code>&lt;DesignJudgement") and "<th>supply_pressure [MPa]</th>" in page
+    assert "<th>low-flow</th>" in page and "<th>load_flow [L/min]</th>" in page

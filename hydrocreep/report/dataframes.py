@@ -166,13 +166,15 @@ def fit_frame(result: FitResult) -> Any:
 
 
 def fit_repr(result: FitResult) -> str:
-    """``<FitResult J = 0.011 +/- 4.1e-05 kg*m^2; residual 1.2 rad/s RMS, 1.1 x the noise>``."""
+    """``<FitResult J = 0.011 +/- 4.1e-05 kg*m^2; residual 11.5 rpm RMS, 1.1 x the noise>``."""
+    from hydrocreep.report.unit_systems import value_text
+
     parts = []
     for path, value, error, unit in zip(result.parameters, result.values, result.stderr, result.units):
         spread = f" +/- {error:.2g}" if math.isfinite(error) else " (at a bound)"
         parts.append(f"{path.rsplit('.', 1)[-1]} = {value:.5g}{spread} {unit}")
     ratio = result.residual_rms / result.noise if result.noise > 0 else math.nan
-    return (f"<FitResult {'; '.join(parts)}; residual {_number(result.residual_rms)} rad/s RMS, "
+    return (f"<FitResult {'; '.join(parts)}; residual {value_text(result.residual_rms, 'rad/s', 3)} RMS, "
             f"{_number(ratio)} x the noise>")
 
 
@@ -197,11 +199,17 @@ def sweep_frame(sweep: Any) -> Any:
 
 
 def sweep_repr(sweep: Any) -> str:
-    """``<Sweep 'name' at 'low-flow': load_flow x 50; creeps below load_flow = 0.000518>``."""
+    """``<Sweep 'name' at 'low-flow': load_flow (50); creeps below, stable above 31.07 L/min>``,
+    the boundary in the swept field's display unit."""
     axes = " x ".join(f"{axis.parameter.path} ({len(axis.values)})" for axis in sweep.axes)
     found = sweep.boundaries()
-    shown = f"; {len(found)} boundaries" if len(found) != 1 else (
-        f"; {found[0].below.value} below, {found[0].above.value} above {found[0].value:.6g}")
+    if len(found) == 1:
+        axis = found[0].axis
+        unit = f" {axis.parameter.display_unit}" if axis.parameter.display_unit else ""
+        value = float(axis.to_display(found[0].value))
+        shown = f"; {found[0].below.value} below, {found[0].above.value} above {value:.4g}{unit}"
+    else:
+        shown = f"; {len(found)} boundaries"
     return f"<Sweep {sweep.spec.name!r} at {sweep.point!r}: {axes}{shown}>"
 
 
@@ -224,9 +232,32 @@ def rating_frame(rating: Any) -> Any:
 
 
 def rating_repr(rating: Any) -> str:
-    """``<Rating: lowest stable speed 71.3 rad/s, flow 0.000518 m^3/s over 15 swash angles>``."""
-    return (f"<Rating: lowest stable speed {_number(rating.lowest_stable_speed)} rad/s, flow "
-            f"{_number(rating.lowest_stable_flow)} m^3/s over {len(rating.rows)} swash angles>")
+    """``<Rating: lowest stable speed 681.0 rpm, flow 31.07 L/min over 15 swash angles>``, in the
+    unit system in force (engineering unless :func:`hydrocreep.report.unit_systems.using` says
+    otherwise); a flow below 0 is ``0 (any)``."""
+    from hydrocreep.report.unit_systems import flow_text, unit_of, value_text
+
+    return (f"<Rating: lowest stable speed {value_text(rating.lowest_stable_speed, 'rad/s')}, flow "
+            f"{flow_text(rating.lowest_stable_flow)} {unit_of('m^3/s')} over {len(rating.rows)} swash angles>")
+
+
+def result_html(result: Any) -> str:
+    """A result as a notebook shows it: its repr, and its frame in engineering units with each
+    column's unit in its header (the first and last rows of a long one); the repr alone
+    without pandas."""
+    import html
+
+    head = f"<p><code>{html.escape(repr(result))}</code></p>"
+    try:
+        import pandas  # noqa: F401
+    except ImportError:
+        return head
+    frame = result.to_dataframe(units="engineering")
+    units = frame.attrs.get("units", {})
+    frame = frame.rename(columns={c: f"{c} [{units[c]}]" for c in frame.columns if units.get(c, "1") != "1"})
+    if frame.index.name in units and units[frame.index.name] != "1":
+        frame.index = frame.index.rename(f"{frame.index.name} [{units[frame.index.name]}]")
+    return head + str(frame.to_html(max_rows=20, float_format=lambda v: f"{v:.6g}"))
 
 
 def run_frame(run: Any) -> Any:
