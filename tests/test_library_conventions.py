@@ -113,3 +113,13 @@ def test_reprs_and_html_in_display_units() -> None:
     page = judged._repr_html_()
     assert page.startswith("<p><code>&lt;DesignJudgement") and "<th>supply_pressure [MPa]</th>" in page
     assert "<th>low-flow</th>" in page and "<th>load_flow [L/min]</th>" in page
+
+
+def test_fit_breakaway_time_with_its_unit() -> None:
+    """``breakaway_time="50 ms"`` is 0.05 s, as ``--breakaway-time`` takes it; "auto" stays a word."""
+    from hydrocreep.studies.fit import _si_breakaway_time
+
+    assert _si_breakaway_time("50 ms") == 0.05 and _si_breakaway_time(50 * ureg.ms) == 0.05
+    assert _si_breakaway_time("auto") == "auto" and _si_breakaway_time(0.05) == 0.05
+    with pytest.raises(ArgumentError, match="or 'auto'"):
+        _si_breakaway_time("soon")

@@ -323,7 +323,22 @@ def _check_arguments(runs: Any, parameters: Any, point: Any, breakaway_time: Any
             arguments.number("breakaway_time", breakaway_time, low=0.0, none=True, unit="s")
         except ArgumentError:
             raise ArgumentError("breakaway_time", "expected the breakaway's time in the run, a number of seconds "
-                                                  f"(0.05), 'auto' or None, got {breakaway_time!r:.80}") from None
+                                                  f"(0.05), a time ('50 ms'), 'auto' or None, got "
+                                                  f"{breakaway_time!r:.80}") from None
+
+
+def _si_breakaway_time(breakaway_time: Any) -> Any:
+    """``breakaway_time`` in seconds where it is a time with its unit (``"50 ms"``, a pint
+    quantity: :mod:`hydrocreep.specfile.argument_units`); ``"auto"`` and the rest as they are."""
+    from hydrocreep.errors import ArgumentError
+    from hydrocreep.specfile.argument_units import si_value
+
+    if breakaway_time == "auto":
+        return breakaway_time
+    try:
+        return si_value("breakaway_time", breakaway_time, "time")
+    except ArgumentError as error:
+        raise ArgumentError("breakaway_time", f"{str(error).split(': ', 1)[1]}, or 'auto'") from None
 
 
 def fit(spec: Any, runs: str | os.PathLike[str] | MeasuredRun | Sequence[str | os.PathLike[str] | MeasuredRun],
@@ -334,8 +349,8 @@ def fit(spec: Any, runs: str | os.PathLike[str] | MeasuredRun | Sequence[str | o
     :func:`hydrocreep.judge` takes) to measured start-ups, as ``hydrocreep fit`` does.
 
     ``runs`` are CSV paths (read at ``point``, default the spec's first, with the breakaway at
-    ``breakaway_time``: None for the file's t = 0, a time [s], or ``"auto"``, which is then
-    fitted too) or runs already read (:func:`hydrocreep.studies.rig.read_run`). A path that is not a
+    ``breakaway_time``: None for the file's t = 0, a time (seconds, or with its unit: ``"50 ms"``,
+    a pint quantity), or ``"auto"``, which is then fitted too) or runs already read (:func:`hydrocreep.studies.rig.read_run`). A path that is not a
     spec or not a run raises :class:`~hydrocreep.errors.HydrocreepError` naming it.
 
     >>> import hydrocreep
@@ -346,6 +361,7 @@ def fit(spec: Any, runs: str | os.PathLike[str] | MeasuredRun | Sequence[str | o
     from hydrocreep.specfile.coercion import as_design_spec
     from hydrocreep.studies.rig import read_run
 
+    breakaway_time = _si_breakaway_time(breakaway_time)
     _check_arguments(runs, parameters, point, breakaway_time, loss)
     design = as_design_spec(spec)
     chosen = point if point is not None else design.operating_points[0].name
