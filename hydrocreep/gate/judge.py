@@ -370,9 +370,27 @@ def _speed_ripples(loaded: Sequence[LoadedSpec], counts: Sequence[int], transfor
 
 
 def judge(spec: Any, *, min_margin: float | None = None) -> DesignJudgement:
-    """Judge one design: a spec path, a loaded or validated spec, a mapping as a spec file
-    holds it (:mod:`hydrocreep.specfile.coercion`). Raises :class:`SpecError` for a spec that is not
-    valid or a point without a trustworthy verdict.
+    """Judge one design: each operating point's verdict, creep margin and gate (Eq. 25-36).
+
+    Parameters
+    ----------
+    spec : str, os.PathLike, LoadedSpec, DesignSpec or mapping
+        A spec path, a loaded or validated spec, or a mapping as a spec file holds it
+        (:mod:`hydrocreep.specfile.coercion`).
+    min_margin : float, optional
+        The gate's least creep margin Z/Z0 (dimensionless, >= 0; Eq. 33); None: the spec's
+        ``gate.min_margin`` (1 by default), as ``--min-margin``.
+
+    Returns
+    -------
+    DesignJudgement
+        The points' assessment (SI), verdicts, margins, whether each passed, and the advice
+        keyed by point name.
+
+    Raises
+    ------
+    SpecError
+        A spec that is not valid, or a point without a trustworthy verdict (located at its line).
 
     >>> import hydrocreep
     >>> result = hydrocreep.judge("configs/prototype.yaml")          # doctest: +SKIP

@@ -344,9 +344,29 @@ def _si_breakaway_time(breakaway_time: Any) -> Any:
 def fit(spec: Any, runs: str | os.PathLike[str] | MeasuredRun | Sequence[str | os.PathLike[str] | MeasuredRun],
         parameters: str | Sequence[str], *, point: str | None = None, breakaway_time: float | str | None = None,
         cavitation: Cavitation | str | None = None, loss: str = "linear") -> FitResult:
-    """Fit ``parameters`` (``"T_s,J"`` or a list: dotted spec paths or the symbols of
-    :data:`ALIASES`) of ``spec`` (a path, a spec, a mapping or the SI design objects, as
-    :func:`hydrocreep.judge` takes) to measured start-ups, as ``hydrocreep fit`` does.
+    """Fit ``parameters`` of ``spec`` to measured start-ups, as ``hydrocreep fit`` does.
+
+    Parameters
+    ----------
+    spec : str, os.PathLike, DesignSpec or mapping
+        A path, a spec, a mapping or the SI design objects, as :func:`hydrocreep.judge` takes.
+    runs : path, MeasuredRun or a sequence of them
+        Rig runs: CSV files (read below) or runs already read.
+    parameters : str or sequence of str
+        ``"T_s,J"`` or a list: dotted spec paths or the symbols of :data:`ALIASES`.
+    point : str, optional
+        The operating point the runs were taken at; default: the spec's first.
+    breakaway_time : float, str or pint quantity, optional
+        Where the breakaway is in each file (below).
+    cavitation : str, optional
+        The load's cavitation model; default: the spec's.
+    loss : str
+        The least squares' loss: ``linear``, ``soft_l1``, ``huber`` or ``cauchy``.
+
+    Returns
+    -------
+    FitResult
+        The fitted values in SI with their standard errors, correlations and residual.
 
     ``runs`` are CSV paths (read at ``point``, default the spec's first, with the breakaway at
     ``breakaway_time``: None for the file's t = 0, a time (seconds, or with its unit: ``"50 ms"``,

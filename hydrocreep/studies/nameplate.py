@@ -235,7 +235,16 @@ def nameplate_rating(
     swash_angle_range : ``(min, max)`` of delta, [rad]; default as for the pressure
     temperature_range : ``(min, max)`` of the oil temperature, [K], for a spec whose fluid's
         viscosity follows temperature: the plate is the worst over it too
-    rows : number of evenly spaced swash angles in the per-angle table
+    rows : number of evenly spaced swash angles in the per-angle table (0: none)
+
+    Each range's ends may be SI numbers, texts with their unit as the spec writes them
+    (``("8 MPa", "21 MPa")``) or pint quantities.
+
+    Returns
+    -------
+    Rating
+        The worst lowest stable speed [rad/s] and flow [m^3/s] over the ranges (Eq. 36, Sec.
+        IV.E), where they occur, and the per-angle rows.
     """
     supply_pressure_range, swash_angle_range, temperature_range = _checked_ranges(
         supply_pressure_range, swash_angle_range, temperature_range)

@@ -534,18 +534,44 @@ def run_simulation(
     start_angle: float | None = None, worst_angle: bool = False, steady_start: bool = False,
     load_steps: Sequence[tuple[float, float] | tuple[float, float, float]] | None = None,
 ) -> SimulationRun:
-    """Simulate the operating point ``point`` (default: the first) of a design.
+    """Simulate the operating point ``point`` of a design: the time response after breakaway.
 
-    ``spec`` is anything :func:`hydrocreep.specfile.coercion.as_loaded_spec` takes: a spec path, a loaded
-    spec (whose lines locate a point that cannot be simulated), a spec, or a
-    :class:`Transformer` with its ``fluid`` and ``conditions`` (SI). ``duration`` [s]
-    defaults to the spec's, ``cavitation`` (:data:`CAVITATION_MODES`) to the spec's declared
-    load (``load.cavitation``, ``cavity`` by default); ``progress`` may be a callable taking the
-    fraction done. ``steady_start`` starts from the steady state at the point's load flow (the
-    averaged model's; with the pistons, at the start angle, 0 by default), and ``load_steps``
-    ((time [s], load flow [m^3/s]) each, or (time, flow, ramp time [s]) for a linear ramp;
-    default: the point's ``load_steps``) change the demand (both with the stick-slip engines,
-    exact or numerical, not the linear model).
+    Parameters
+    ----------
+    spec : str, os.PathLike, LoadedSpec, DesignSpec, mapping or Transformer
+        Anything :func:`hydrocreep.specfile.coercion.as_loaded_spec` takes: a spec path, a
+        loaded spec (whose lines locate a point that cannot be simulated), a spec, or a
+        :class:`Transformer` with its ``fluid`` and ``conditions`` (SI).
+    point : str, optional
+        The operating point's name; default: the first.
+    model : str, optional
+        ``stick-slip`` (the exact engine, Eq. 2-22 with friction switching), ``linear`` (the
+        closed form, Eq. 10 + 12), or ``piston`` (discrete pistons, numerical).
+    cavitation : str, optional
+        The load's cavitation model (:data:`CAVITATION_MODES`); default: the spec's
+        ``load.cavitation`` (``cavity``).
+    duration : float, str or pint quantity, optional
+        Simulated time [s] (``"0.5 s"`` and ``300 * ureg.ms`` alike); default: the spec's.
+    samples : int, optional
+        Output samples (>= 2).
+    progress : callable, optional
+        Called with the fraction done.
+    start_angle : float, str or pint quantity, optional
+        The rotor's angle at rest [rad] (``"10 deg"``), with the piston model.
+    worst_angle : bool
+        Start at the worst breakaway angle (piston model).
+    steady_start : bool
+        Start from the steady state at the point's load flow (the averaged model's; with the
+        pistons, at the start angle, 0 by default).
+    load_steps : sequence of tuples, optional
+        Changes of the demand, ``(time, load flow)`` or ``(time, flow, ramp time)`` each, in
+        SI ([s], [m^3/s], [s]) or with units (``("0.2 s", "10 L/min")``); default: the point's
+        ``load_steps``. With the stick-slip engines, exact or numerical, not the linear model.
+
+    Returns
+    -------
+    SimulationRun
+        The trace (time [s], speed [rad/s], load pressure [Pa], phase) and its summary.
     """
     from hydrocreep.specfile.coercion import as_loaded_spec
 

@@ -167,12 +167,26 @@ def _bisect_boundaries(inputs: tuple[Transformer, Fluid, OperatingConditions], f
 
 def run_sweep(spec: Any, axes: Sequence[SweepAxis] | Mapping[str, Any], *, point: str | None = None,
               map_chunks: Any = None) -> Sweep:
-    """Assess the spec's operating point ``point`` (default: the first) over the axes' grid.
+    """Assess the spec's operating point ``point`` over a grid of one or two fields (Eq. 15-36).
 
-    ``spec`` is anything :func:`hydrocreep.specfile.coercion.as_design_spec` takes; ``axes`` one or two
-    :class:`SweepAxis`, or a mapping of dotted field paths to a range text (``"10..50 L/min"``)
-    or values in SI. ``map_chunks`` (:mod:`hydrocreep.studies.cluster`) assesses the grid in blocks of
-    rows on a cluster; the assessment is elementwise, so the result is the same bit for bit.
+    Parameters
+    ----------
+    spec : str, os.PathLike, DesignSpec or mapping
+        Anything :func:`hydrocreep.specfile.coercion.as_design_spec` takes.
+    axes : mapping or sequence of SweepAxis
+        One or two :class:`SweepAxis`, or a mapping of dotted field paths (``load_flow``,
+        ``transformer.rotor_inertia``: :data:`hydrocreep.model.parameters.SWEEPABLE`) to a
+        range text in any unit of the field's dimension (``"10..50 L/min"``) or values in SI.
+    point : str, optional
+        The operating point's name; default: the spec's first.
+    map_chunks : callable, optional
+        Assesses the grid in blocks of rows on a cluster (:mod:`hydrocreep.studies.cluster`);
+        the assessment is elementwise, so the result is the same bit for bit.
+
+    Returns
+    -------
+    Sweep
+        The grid's assessment (SI) and its verdict boundaries (:meth:`Sweep.boundaries`).
     """
     from hydrocreep.specfile.coercion import as_design_spec
 

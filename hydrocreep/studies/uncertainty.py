@@ -599,9 +599,35 @@ def uncertainty(spec: Any, *, samples: int = 10_000, seed: int = 0, sampler: Sam
                 map_chunks: Callable[..., Any] | None = None,
                 progress: Callable[[int, int], None] | None = None,
                 override: tuple[str, float] | None = None) -> UncertaintyStudy:
-    """The creep probability of every operating point of ``spec`` (anything
-    :func:`hydrocreep.specfile.coercion.as_loaded_spec` takes; a loaded spec's lines locate a point judge
-    cannot trust, which is refused) over its tolerances.
+    """The creep probability of every operating point of ``spec`` over its tolerances.
+
+    Parameters
+    ----------
+    spec : str, os.PathLike, LoadedSpec, DesignSpec or mapping
+        Anything :func:`hydrocreep.specfile.coercion.as_loaded_spec` takes (a loaded spec's
+        lines locate a point judge cannot trust, which is refused); it must have ``tolerances:``.
+    samples : int
+        Units drawn (1 to about 20 million).
+    seed : int
+        Seed of the draws (0 to 2**63 - 1): the same seed gives the same numbers.
+    sampler : str
+        ``random``, ``sobol`` (scrambled Sobol' sequence) or ``lhs`` (Latin hypercube).
+    fidelity : str
+        ``linear`` (the closed form's verdict, Eq. 33), ``nonlinear`` or ``piston`` (below).
+    sensitivity : bool
+        Also the Sobol' indices of the margin for each tolerance.
+    sensitivity_samples : int
+        Base draws of the Sobol' indices (64 to 65,536; N (d + 2) runs).
+    map_chunks, progress : callable, optional
+        A cluster's map and a progress callback (below).
+    override : tuple of (str, float), optional
+        A field's path and SI value that replace the spec's at every point (a curve's step).
+
+    Returns
+    -------
+    UncertaintyStudy
+        Per point the creep probability with its 95 % interval, the margin's and the lowest
+        stable flow's and speed's quantiles (SI), and the Sobol' indices where asked.
 
     ``fidelity`` ``nonlinear`` or ``piston`` counts creep by each draw's verdict of that
     fidelity (the margin and lowest-stable quantiles stay the closed form's), in work units of
