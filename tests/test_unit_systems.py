@@ -212,3 +212,24 @@ def test_uncertainty_text_in_imperial() -> None:
 
     shown = re.search(rf"{point['point']}: 99 % of units run smoothly above ([0-9.]+) gpm", text)
     assert shown is not None and float(shown.group(1)) == pytest.approx(flow, rel=5e-3)   # 3 significant figures
+
+
+def test_fit_text_in_imperial() -> None:
+    """The fitted coefficients in lbf*ft and lb*ft^2 (hand: 30.1 N*m = 22.201 lbf*ft, 0.01 kg*m^2 =
+    0.2373 lb*ft^2, the spec's values), the fitted ones the JSON's (SI) converted; the default
+    stays SI, as it was."""
+    import json
+
+    arguments = ["fit", PROTOTYPE, str(CONFIGS.parent / "docs" / "rig" / "prototype-low-flow-synthetic.csv"),
+                 "--params", "T_s,J", "--breakaway-time", "50 ms"]
+    document = json.loads(runner.invoke(app, [*arguments, "-f", "json"]).stdout)
+    text = runner.invoke(app, [*arguments, "--units", "imperial"], env={"COLUMNS": "120"}).stdout
+    row = next(line for line in text.splitlines() if "static_friction_torque" in line and "│" in line)
+    cells = [cell.strip() for cell in row.split("│")]
+    assert cells[2] == "22.201" and cells[5] == "lbf*ft" and "fitted coefficients (imperial units)" in text
+    fitted = document["parameters"]["transformer.static_friction_torque"]["value"]
+    assert float(cells[3]) == pytest.approx(fitted / LBF_FT, rel=5e-5)   # 5 significant figures
+    inertia = next(line for line in text.splitlines() if "rotor_inertia" in line and "│" in line)
+    assert "0.2373" in inertia and "lb*ft^2" in inertia
+    default = runner.invoke(app, arguments, env={"COLUMNS": "120"}).stdout
+    assert "fitted coefficients (SI)" in default and "N*m" in default and "rpm" in default

@@ -20,6 +20,7 @@ from hydrocreep.cli.options import (
     _load,
     _output_option,
     _spec_argument,
+    _units_option,
     _working,
 )
 from hydrocreep.model.modes import CAVITATION_MODES
@@ -54,6 +55,7 @@ def fit(
     output_format: Annotated[str, _format_option(SUMMARY_FORMATS, "text or json (SI).")] = "text",
     output: Annotated[str | None, _output_option()] = None,
     force: Annotated[bool, typer.Option("--force", help="Overwrite an existing FITTED.yaml.")] = False,
+    units: Annotated[str | None, _units_option("the text (the coefficients are SI unless named)")] = None,
 ) -> None:
     """Fit unknown coefficients to start-ups measured on the rig, with their uncertainty."""
     import datetime
@@ -94,4 +96,7 @@ def fit(
     if output_format == "json":
         _emit(render_fit_json(result), output)
     else:
-        _emit_renderables(fit_renderables(result), output)
+        from hydrocreep.report.unit_systems import using
+
+        with using(units):
+            _emit_renderables(fit_renderables(result, units), output)

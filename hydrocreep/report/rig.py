@@ -9,6 +9,7 @@ from typing import Any
 from hydrocreep.report.display import json_number, megapascal, rpm, significant
 from hydrocreep.report.envelope import envelope
 from hydrocreep.report.json_text import json_text
+from hydrocreep.report.unit_systems import value_text
 from hydrocreep.specfile.safe_text import printable
 from hydrocreep.studies.fit import FitResult
 from hydrocreep.studies.rig import RunComparison
@@ -103,8 +104,8 @@ def fit_warning(result: FitResult) -> str | None:
         parts.append(f"{', '.join(bound)} ended at a bound of the fit (no minimum there, so no standard error): "
                      "the runs push it beyond what the model allows")
     if not result.describes_runs:
-        parts.append(f"the residual ({significant(rpm(result.residual_rms))} rpm RMS) is "
-                     f"{result.residual_rms / result.noise:.3g} x the runs' noise ({significant(rpm(result.noise))} rpm, "
+        parts.append(f"the residual ({value_text(result.residual_rms, 'rad/s')} RMS) is "
+                     f"{result.residual_rms / result.noise:.3g} x the runs' noise ({value_text(result.noise, 'rad/s')}, "
                      "from their third differences): the model does not describe them with these parameters free, "
                      "and the standard errors, which assume it does, are not to be trusted")
     return "; ".join(parts) or None
@@ -114,31 +115,41 @@ def render_fit_json(result: FitResult) -> str:
     return json_text(fit_document(result))
 
 
-def fit_renderables(result: FitResult) -> list[Any]:
+def fit_renderables(result: FitResult, units: str | None = None) -> list[Any]:
     """The fitted coefficients, the runs and the correlations, each table in the widest layout
-    that fits the console (a long path or file name moves to a table of its own, never cut)."""
+    that fits the console (a long path or file name moves to a table of its own, never cut);
+    the coefficients in the unit system ``units`` (None: SI, each in the unit the fit gives),
+    the speeds in the system in force (:mod:`hydrocreep.report.unit_systems`)."""
     from hydrocreep.report.table import FittedTables
+    from hydrocreep.report.unit_systems import DISPLAY_UNITS, convert, unit_of
+
+    system = units or "si"
+    # a standard error is a difference: converted by the factor alone, so no unit with an offset
+    shown = [unit if unit in DISPLAY_UNITS and unit != "K" else None for unit in result.units]
+
+    def coefficient(value: float, unit: str | None) -> float:
+        return convert(value, unit, system) if unit is not None else value
 
     names = [f"{k + 1}. {path}" for k, path in enumerate(result.parameters)]
     numbers = [str(k + 1) for k in range(len(result.parameters))]
     coefficients = {
         "parameter": ("parameter", False, names),
         "number": ("#", True, numbers),
-        "spec": ("spec", True, [f"{initial:.5g}" for initial in result.initial]),
-        "fitted": ("fitted", True, [f"{value:.5g}" for value in result.values]),
-        "error": ("standard\nerror", True, [f"{error:.2g}" if math.isfinite(error) else "at bound"
-                                             for error in result.stderr]),
-        "unit": ("unit", False, list(result.units)),
+        "spec": ("spec", True, [f"{coefficient(initial, u):.5g}" for initial, u in zip(result.initial, shown)]),
+        "fitted": ("fitted", True, [f"{coefficient(value, u):.5g}" for value, u in zip(result.values, shown)]),
+        "error": ("standard\nerror", True, [f"{coefficient(error, u):.2g}" if math.isfinite(error) else "at bound"
+                                             for error, u in zip(result.stderr, shown)]),
+        "unit": ("unit", False, [unit_of(u, system) if u is not None else unit for u, unit in zip(shown, result.units)]),
     }
     run_names = [f"{k + 1}. {printable(file)}" for k, (file, _, _) in enumerate(result.runs)]
     run_columns = {
         "file": ("file", False, run_names),
         "number": ("#", True, [str(k + 1) for k in range(len(result.runs))]),
         "point": ("point", False, [printable(point) for _, point, _ in result.runs]),
-        "rms": ("RMS speed\nerror", True, [f"{significant(rpm(rms))} rpm" for _, _, rms in result.runs]),
+        "rms": ("RMS speed\nerror", True, [value_text(rms, "rad/s") for _, _, rms in result.runs]),
     }
     out: list[Any] = [
-        "fitted coefficients (SI)",
+        f"fitted coefficients ({'SI' if system == 'si' else system + ' units'})",
         FittedTables(coefficients, ((("parameter", "spec", "fitted", "error", "unit"),),
                                     (("parameter",), ("number", "spec", "fitted", "error", "unit")))),
         "runs",
