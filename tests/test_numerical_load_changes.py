@@ -185,7 +185,7 @@ def test_the_stops_after_a_step_are_marked_in_the_plot(monkeypatch: pytest.Monke
     from hydrocreep.cli.app import app
 
     figures: list[Any] = []
-    monkeypatch.setattr(hydrocreep.report.plots, "_save", lambda figure, path: figures.append(figure))
+    monkeypatch.setattr(hydrocreep.report.plots, "_save", lambda figure, path, *_: figures.append(figure))
     args = ["simulate", str(CONFIGS / "prototype.yaml"), "--point", "low-flow", "--model", "piston", "--from-steady",
             "--step", "0.05 s: 8 L/min", "--duration", "0.3 s"]
     result = CliRunner().invoke(app, [*args, "--plot", "x.png"])

@@ -219,7 +219,7 @@ def capture_figure(monkeypatch: pytest.MonkeyPatch) -> list:
     import hydrocreep.report.plots
 
     figures: list = []
-    monkeypatch.setattr(hydrocreep.report.plots, "_save", lambda figure, path: figures.append(figure))
+    monkeypatch.setattr(hydrocreep.report.plots, "_save", lambda figure, path, *_: figures.append(figure))
     return figures
 
 

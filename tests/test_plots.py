@@ -79,7 +79,7 @@ def _figures(monkeypatch: pytest.MonkeyPatch, command: list[str]) -> list:
 
     figures: list = []
 
-    def keep(figure, path) -> None:
+    def keep(figure, path, own=True) -> None:
         figure.tight_layout()
         figure.canvas.draw()
         figures.append(figure)

@@ -253,6 +253,26 @@ def _mark_spec_value(axes: Any, sweep: Sweep, axis: Any) -> None:
                      gid="spec-value", label=f"the spec's value: {axis_value_text(axis, value)}")
 
 
+#: The artist of each place a 1-D sweep's margin crosses the gate carries this gid.
+GATE_BOUNDARY_GID = "gate-boundary"
+
+
+def _mark_gate_boundaries(axes: Any, sweep: Sweep, gate: float) -> None:
+    """A vertical line where the margin Z/Z0 crosses the gate's min_margin (located by
+    :func:`hydrocreep.studies.sweep.margin_crossings`), labelled with the side that passes:
+    ``passes the gate above load_flow = 34.2 L/min``, the value a designer sizes with."""
+    from hydrocreep.studies.sweep import margin_crossings
+
+    if gate <= 1.0:   # the gate's boundary is the creep boundary, drawn already (a margin below 1 creeps)
+        return
+    axis = sweep.axes[0]
+    for value, rising in margin_crossings(sweep, gate):
+        side = "above" if rising else "below"
+        axes.axvline(float(axis.to_display(value)), color=GATE, linestyle=(0, (1, 1)), linewidth=1.6,
+                     gid=GATE_BOUNDARY_GID, label=f"passes the gate {side} {axis.parameter.path} = "
+                                                  f"{axis_value_text(axis, value)}")
+
+
 def located_intervals(x: Any, flags: Any, boundaries: Any) -> list[tuple[float, float]]:
     """The spans of ``x`` where ``flags`` hold, each ended at the located boundary between its
     last flagged value and the next one (not at a grid value); the grid's ends where the span
@@ -305,6 +325,7 @@ def plot_sweep(sweep: Sweep, path: Path | None = None, ax: Any = None) -> Any:
     for number, (start, end) in enumerate(spans):
         axes.axvspan(start, end, color=CREEPS, alpha=0.1, gid="creeps", label="creeps" if number == 0 else None)
     _mark_spec_value(axes, sweep, axis)
+    _mark_gate_boundaries(axes, sweep, gate)
     if axis.log:
         axes.set_xscale("log")
     axes.set_yscale("log")

@@ -344,3 +344,32 @@ def axis_from_text(path: str, range_text: str | None = None, values_text: str | 
     if parameter.field == "piston_count" and not np.all(values == np.round(values)):
         raise SweepError("transformer.pistons takes whole numbers: use --values, such as '5, 7, 9, 11'")
     return SweepAxis(parameter, values, log)
+
+
+def margin_crossings(sweep: Sweep, level: float) -> list[tuple[float, bool]]:
+    """Where the margin Z/Z0 (Eq. 33) of a 1-D sweep crosses ``level`` (the gate's
+    ``min_margin``): each ``(value, rising)``, the swept field's SI value located between the
+    two grid values that straddle it by Brent's method on the closed form (to 1e-12 relative),
+    and whether the margin is above ``level`` past it (``rising``: for values above it)."""
+    from scipy.optimize import brentq
+
+    if len(sweep.axes) != 1:
+        raise ArgumentError("sweep", "margin crossings are located along a 1-D sweep")
+    axis = sweep.axes[0]
+    index = [p.name for p in sweep.spec.operating_points].index(sweep.point)
+    inputs = sweep.spec.point_inputs(index)
+    values = np.asarray(axis.values, dtype=float)
+    above = np.asarray(sweep.assessment.margin, dtype=float) - level
+    finite = np.isfinite(above)
+
+    def gap(value: float) -> float:
+        return float(_assess_rows(inputs, sweep.axes, np.array([value])).margin[0]) - level
+
+    crossings = []
+    for k in range(values.size - 1):
+        if finite[k] and finite[k + 1] and (above[k] < 0) != (above[k + 1] < 0):
+            low, high = sorted((float(values[k]), float(values[k + 1])))
+            at = float(brentq(gap, low, high, xtol=1e-12 * max(abs(low), abs(high)), rtol=1e-12))
+            higher = k + 1 if values[k + 1] > values[k] else k
+            crossings.append((at, bool(above[higher] >= 0)))
+    return crossings

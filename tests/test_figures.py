@@ -1,0 +1,78 @@
+"""What the figures show, asserted on their artists: the gate's boundary on a sweep located
+and labelled, the figure returned by the library for these checks (no file written)."""
+
+from __future__ import annotations
+
+import pytest
+
+import hydrocreep
+from conftest import CONFIGS
+
+PROTOTYPE = str(CONFIGS / "prototype.yaml")   # gate min_margin 1.1; low-flow creeps below 31.07 L/min
+
+pytest.importorskip("matplotlib")
+
+
+@pytest.fixture(autouse=True)
+def _close_figures():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    yield
+    plt.close("all")
+
+
+def _gid(figure, gid: str) -> list:
+    return [artist for axes in figure.axes for artist in (*axes.lines, *axes.collections, *axes.patches)
+            if artist.get_gid() == gid]
+
+
+def test_margin_crossings_are_where_the_closed_form_meets_the_level() -> None:
+    """The crossing of the margin 1 is the lowest stable flow of Eq. 36 (judge's Q_BL, computed
+    by its own closed form), and at the gate's crossing the margin is the gate's 1.1 (to 1e-9:
+    Brent's method stops within 1e-12 relative in the flow; dZ/dQ is of order 1/Q)."""
+    import numpy as np
+
+    from hydrocreep.model.assessment import assess_points
+    from hydrocreep.model.parameters import SWEEPABLE, with_values
+    from hydrocreep.specfile.loader import load_spec
+    from hydrocreep.studies.sweep import margin_crossings
+
+    swept = hydrocreep.sweep(PROTOTYPE, {"load_flow": "10..60 L/min"})
+    spec = load_spec(PROTOTYPE).spec
+    q_bl = float(assess_points(*spec.judge_inputs()).lowest_stable_flow[0])
+    (at_one, rising), = margin_crossings(swept, 1.0)
+    assert rising and at_one == pytest.approx(q_bl, rel=1e-9)
+    (at_gate, rising), = margin_crossings(swept, 1.1)
+    inputs = with_values(spec.point_inputs(0), [(SWEEPABLE["load_flow"], np.array([at_gate]))])
+    assert rising and float(assess_points(*inputs).margin[0]) == pytest.approx(1.1, rel=1e-9)
+    assert at_gate * 60_000 == pytest.approx(34.2, abs=0.05)   # the number the issue quotes
+
+
+def test_the_sweep_locates_and_labels_the_gates_boundary() -> None:
+    figure = hydrocreep.sweep(PROTOTYPE, {"load_flow": "10..60 L/min"}).plot()
+    from hydrocreep.studies.sweep import margin_crossings
+
+    marked = _gid(figure, "gate-boundary")
+    assert len(marked) == 1
+    (at, _), = margin_crossings(hydrocreep.sweep(PROTOTYPE, {"load_flow": "10..60 L/min"}), 1.1)
+    assert marked[0].get_xdata()[0] == pytest.approx(at * 60_000, rel=1e-12)
+    assert marked[0].get_label() == "passes the gate above load_flow = 34.200 L/min"
+    legend = [text.get_text() for text in figure.axes[0].get_legend().texts]
+    assert "passes the gate above load_flow = 34.200 L/min" in legend
+
+
+def test_no_gate_boundary_where_the_gate_is_the_creep_boundary() -> None:
+    """With min_margin 1 the gate passes exactly where the rotor stops creeping: one line, the
+    creep boundary's, not a second at the same flow."""
+    figure = hydrocreep.sweep({**_prototype_mapping(), "gate": {"min_margin": 1.0}},
+                              {"load_flow": "10..60 L/min"}).plot()
+    assert not _gid(figure, "gate-boundary")
+
+
+def _prototype_mapping() -> dict:
+    from ruamel.yaml import YAML
+
+    return dict(YAML(typ="safe").load(open(PROTOTYPE, encoding="utf-8")))
