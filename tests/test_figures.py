@@ -76,3 +76,27 @@ def _prototype_mapping() -> dict:
     from ruamel.yaml import YAML
 
     return dict(YAML(typ="safe").load(open(PROTOTYPE, encoding="utf-8")))
+
+
+def _tick_texts(axis) -> list[str]:
+    lower, upper = sorted(axis.get_view_interval())
+    return [label.get_text() for label, tick in zip(axis.get_ticklabels(), axis.get_ticklocs())
+            if label.get_text().strip() and lower <= tick <= upper]
+
+
+@pytest.mark.parametrize("figure_of", ["sweep", "critical-line"])
+def test_narrow_log_axes_are_labelled_in_plain_decimals(figure_of: str) -> None:
+    """Z from about 0.2 to 5 is labelled 0.2, 0.5, 1, 2, 5 (it was 10^0 with unlabelled or
+    4x10^0 minor ticks); the critical line's ζ and Z axes likewise."""
+    if figure_of == "sweep":
+        figure = hydrocreep.sweep(PROTOTYPE, {"transformer.rotor_inertia": "0.002..0.05 kg*m^2"}).plot()
+    else:
+        figure = hydrocreep.judge(PROTOTYPE).plot()
+    figure.canvas.draw()
+    axes = figure.axes[0]
+    for axis in (axes.yaxis, axes.xaxis) if figure_of == "critical-line" else (axes.yaxis,):
+        texts = _tick_texts(axis)
+        assert len(texts) >= 2, texts
+        for text in texts:
+            assert "10^" not in text and "$" not in text, texts
+            float(text.replace("−", "-"))   # a plain decimal

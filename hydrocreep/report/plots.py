@@ -66,16 +66,35 @@ def _readable_log_ticks(axes: Any, low: float, high: float, which: str = "x") ->
     """Labels of a log axis from ``low`` to ``high`` that do not collide: matplotlib labels the
     minor ticks of an axis spanning less than two decades, which overlap. Labelled here: 1, 2
     and 5 of each decade over at most one decade, 1 and 3 over at most two and a half, the
-    decades alone beyond; the other ticks unlabelled."""
-    from matplotlib.ticker import LogFormatterSciNotation, LogLocator, NullFormatter
+    decades alone beyond; the other ticks unlabelled. Within 0.001 to 10,000 the labels are
+    plain decimals (``0.8``, ``2``, ``4``), as an engineer reads a scale; beyond, powers of ten."""
+    from matplotlib.ticker import FuncFormatter, LogFormatterSciNotation, LogLocator, NullFormatter
 
     decades = np.log10(high / low)
     subs = (1.0, 2.0, 5.0) if decades <= 1.0 else (1.0, 3.0) if decades <= 2.5 else (1.0,)
     axis = axes.xaxis if which == "x" else axes.yaxis
     axis.set_major_locator(LogLocator(base=10, subs=subs))
-    axis.set_major_formatter(LogFormatterSciNotation(labelOnlyBase=False))
+    plain = PLAIN_TICKS[0] <= low and high <= PLAIN_TICKS[1]
+    axis.set_major_formatter(FuncFormatter(_plain_tick) if plain else LogFormatterSciNotation(labelOnlyBase=False))
     axis.set_minor_locator(LogLocator(base=10, subs=[float(k) for k in range(2, 10)]))
     axis.set_minor_formatter(NullFormatter())
+
+
+#: The span of a log axis labelled in plain decimals (:func:`_readable_log_ticks`).
+PLAIN_TICKS = (1e-3, 1e4)
+
+
+def _plain_tick(value: float, _position: Any = None) -> str:
+    """``0.002``, ``0.5``, ``20``: a tick value as a plain decimal (its shortest form)."""
+    return f"{value:.10g}"
+
+
+def _log_data_ticks(axes: Any, which: str, *values: Any) -> None:
+    """:func:`_readable_log_ticks` over the span of the positive finite ``values`` drawn."""
+    data = np.concatenate([np.ravel(np.asarray(v, dtype=float)) for v in values])
+    data = data[np.isfinite(data) & (data > 0)]
+    if data.size:
+        _readable_log_ticks(axes, float(data.min()), float(data.max()), which)
 
 
 INSTALL_HINT = "pip install 'hydrocreep[plot]'"
@@ -223,6 +242,7 @@ def plot_critical_line(path: Path | None = None, design: Any = None, zeta_min: f
     axes.set_xscale("log")
     axes.set_yscale("log")
     _readable_log_ticks(axes, low, high, "x")
+    _readable_log_ticks(axes, bottom, top, "y")
     axes.set_xlabel("damping ratio ζ [-]")
     axes.set_ylabel("creep index Z, threshold Z₀ [-]")
     title = "Critical line (Fig. 8)"
@@ -328,7 +348,10 @@ def plot_sweep(sweep: Sweep, path: Path | None = None, ax: Any = None) -> Any:
     _mark_gate_boundaries(axes, sweep, gate)
     if axis.log:
         axes.set_xscale("log")
+        _log_data_ticks(axes, "x", x)
     axes.set_yscale("log")
+    _log_data_ticks(axes, "y", sweep.assessment.creep_index, gate * np.asarray(sweep.assessment.creep_threshold),
+                    sweep.assessment.creep_threshold)
     axes.set_xlabel(axis_label(axis.parameter.path))
     axes.set_ylabel("creep index Z, threshold Z₀ [-]")
     axes.set_title(f"{_design_title(sweep.spec.name, sweep.point)}\n{_fixed_values_text(sweep)}", fontsize=10)
@@ -388,8 +411,10 @@ def plot_creep_map(sweep: Sweep, path: Path | None = None, ax: Any = None) -> An
     axes.legend(handles, labels, fontsize=8, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0)
     if first.log:
         axes.set_xscale("log")
+        _log_data_ticks(axes, "x", first.display_values())
     if second.log:
         axes.set_yscale("log")
+        _log_data_ticks(axes, "y", second.display_values())
     axes.set_xlabel(axis_label(first.parameter.path))
     axes.set_ylabel(axis_label(second.parameter.path))
     axes.set_title(f"{_design_title(sweep.spec.name, sweep.point)}\n{_fixed_values_text(sweep)}", fontsize=10)
