@@ -100,3 +100,25 @@ def test_narrow_log_axes_are_labelled_in_plain_decimals(figure_of: str) -> None:
         for text in texts:
             assert "10^" not in text and "$" not in text, texts
             float(text.replace("−", "-"))   # a plain decimal
+
+
+def test_the_creep_map_has_labelled_margin_contours() -> None:
+    """Besides the line (margin 1) and the gate (1.1), contours of the margin at the levels the
+    map reaches, labelled on the lines with their margins (matplotlib leaves a label off a
+    contour too short to hold it)."""
+    import numpy as np
+
+    from hydrocreep.report.plots import MARGIN_GID, MARGIN_LEVELS
+
+    swept = hydrocreep.sweep(PROTOTYPE, {"load_flow": np.linspace(5, 60, 30) / 60_000,
+                                         "supply_pressure": np.linspace(5e6, 25e6, 20)})
+    figure = swept.plot()
+    contours = _gid(figure, MARGIN_GID)
+    assert len(contours) == 1
+    margins = np.asarray(swept.assessment.margin)
+    reached = [v for v in MARGIN_LEVELS if np.nanmin(margins) < v < np.nanmax(margins[np.isfinite(margins)])]
+    assert sorted(round(float(np.exp(level)), 6) for level in contours[0].levels) == sorted(reached)
+    labels = {text.get_text() for text in figure.axes[0].texts}
+    assert len(labels) >= 3 and labels <= {f"{v:g}" for v in reached}, labels
+    legend = [text.get_text() for text in figure.axes[0].get_legend().texts]
+    assert "margin Z/Z₀ (as labelled)" in legend and any("gate" in text and "1.1" in text for text in legend)

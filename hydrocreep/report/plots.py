@@ -367,6 +367,25 @@ MAP_COLOURS = {"stable": PALETTE["sky blue"], "creeps": PALETTE["vermillion"],
 MAP_ALPHA = 0.45
 
 
+#: The margins Z/Z0 a creep map draws contours of (besides 1 and the gate), where the map reaches them.
+MARGIN_LEVELS = (0.25, 0.5, 0.8, 1.2, 1.5, 2.0, 3.0, 5.0)
+#: The contours of :data:`MARGIN_LEVELS` carry this gid.
+MARGIN_GID = "margin-contours"
+
+
+def _margin_contours(axes: Any, X: Any, Y: Any, log_margin: Any, gate: float) -> None:
+    """Thin grey contours of the margin Z/Z0 at :data:`MARGIN_LEVELS` within the map's range
+    (not at 1 or the gate, drawn apart), each labelled with its margin on the line: how far a
+    design is from the line, and which way is safer."""
+    low, high = np.nanmin(log_margin), np.nanmax(log_margin)
+    levels = [float(np.log(v)) for v in MARGIN_LEVELS if low < np.log(v) < high and not np.isclose(v, gate)]
+    if not levels:
+        return
+    contours = axes.contour(X, Y, log_margin, levels=levels, colors="#808080", linewidths=0.7, linestyles="-")
+    contours.set_gid(MARGIN_GID)
+    axes.clabel(contours, fmt=lambda level: f"{np.exp(level):.3g}", fontsize=7, inline=True)
+
+
 def plot_creep_map(sweep: Sweep, path: Path | None = None, ax: Any = None) -> Any:
     """A 2-D sweep: which points creep, with the margin Z/Z0 = 1 contour and the gate's
     Z/Z0 = min_margin; the axes carry the fields' names, symbols and units, the title the
@@ -387,6 +406,7 @@ def plot_creep_map(sweep: Sweep, path: Path | None = None, ax: Any = None) -> An
     drawn_gate = False
     if np.isfinite(log_margin).sum() > 3:
         finite = np.where(np.isfinite(log_margin), log_margin, np.nan)
+        _margin_contours(axes, X, Y, finite, gate)
         axes.contour(X, Y, finite, levels=[0.0], colors=PALETTE["black"], linewidths=1.2)
         if gate != 1.0:
             contour = axes.contour(X, Y, finite, levels=[np.log(gate)], colors=GATE, linewidths=1.4,
@@ -400,6 +420,9 @@ def plot_creep_map(sweep: Sweep, path: Path | None = None, ax: Any = None) -> An
     labels = [VERDICTS[c].value for c in present]
     handles.append(plt.Line2D([0], [0], color=PALETTE["black"]))
     labels.append("margin Z/Z₀ = 1")
+    if any(artist.get_gid() == MARGIN_GID for artist in axes.collections):
+        handles.append(plt.Line2D([0], [0], color="#808080", linewidth=0.7))
+        labels.append("margin Z/Z₀ (as labelled)")
     if drawn_gate:
         handles.append(plt.Line2D([0], [0], color=GATE, linestyle="--"))
         labels.append(f"gate Z/Z₀ = {gate:g} (min_margin)")
