@@ -202,6 +202,25 @@ class NameplateResult(Rating):
 
         return in_units(rating_frame(self), units)
 
+    def plot(self, path: str | os.PathLike[str] | None = None, design: str = "") -> Any:
+        """The lowest stable speed and flow against swash angle, the plate's worst values marked.
+
+        Parameters
+        ----------
+        path : str or os.PathLike, optional
+            File to save it to (.png, .svg, .pdf); None: only return the figure.
+        design : str, optional
+            The design's name, for the title.
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            The figure (needs hydrocreep[plot]).
+        """
+        from hydrocreep.report.plots import plot_rating
+
+        return plot_rating(self, design, _figure_path(path))
+
 
 class SimulationResult(SimulationRun):
     """A simulated response (:class:`hydrocreep.studies.simulate.SimulationRun`) in a notebook."""

@@ -122,3 +122,37 @@ def test_the_creep_map_has_labelled_margin_contours() -> None:
     assert len(labels) >= 3 and labels <= {f"{v:g}" for v in reached}, labels
     legend = [text.get_text() for text in figure.axes[0].get_legend().texts]
     assert "margin Z/Z₀ (as labelled)" in legend and any("gate" in text and "1.1" in text for text in legend)
+
+
+def _data_area(axes):
+    return axes.get_window_extent()
+
+
+def test_a_simulations_legends_stand_beside_the_data() -> None:
+    """Each panel's legend lies outside its axes (it stood over the curves and the stop markers,
+    in the lower right corner)."""
+    figure = hydrocreep.simulate(PROTOTYPE, duration="0.3 s").plot()
+    figure.tight_layout()
+    figure.canvas.draw()
+    legends = [(axes, axes.get_legend()) for axes in figure.axes if axes.get_legend() is not None]
+    assert len(legends) == 2
+    for axes, legend in legends:
+        box, data = legend.get_window_extent(), _data_area(axes)
+        assert box.x0 >= data.x1 and not box.overlaps(data), (box, data)
+
+
+def test_the_plates_worst_flow_is_on_its_curve() -> None:
+    """The plate's worst lowest stable flow lies between two rows of swash angle: the star is a
+    point of the curve drawn (it stood off it, the curve joining the rows only)."""
+    import numpy as np
+
+    rating = hydrocreep.nameplate(PROTOTYPE, rows=8)
+    figure = rating.plot(design="prototype")
+    for axes in figure.axes:
+        stars = [c for c in axes.collections if c.get_label().startswith("plate:")]
+        for star in stars:
+            x, y = star.get_offsets()[0]
+            line = axes.get_lines()[0]
+            points = np.column_stack([line.get_xdata(), line.get_ydata()])
+            assert any(np.allclose(point, (x, y), rtol=1e-12, atol=0) for point in points), (x, y)
+    assert sum(1 for axes in figure.axes for c in axes.collections if c.get_label().startswith("plate:")) == 2

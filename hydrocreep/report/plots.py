@@ -444,6 +444,9 @@ def plot_creep_map(sweep: Sweep, path: Path | None = None, ax: Any = None) -> An
     return _save(figure, path, own)
 
 
+#: A legend beside its panel, right of the axes: never over a curve or a stop marker.
+_BESIDE: dict[str, Any] = {"fontsize": 8, "loc": "upper left", "bbox_to_anchor": (1.01, 1.0), "borderaxespad": 0.0}
+
 #: The phases of a simulation shaded on its speed panel: (state, colour, label).
 _PHASES = (("stick", CREEPS, "stuck"), ("clamp", PALETTE["bluish green"], "clamped (P_B held at tank pressure)"),
            ("cavity", PALETTE["sky blue"], "cavity (P_B at tank pressure, the void refilling)"))
@@ -458,7 +461,7 @@ def plot_simulation(run: Any, design: str, path: Path | None, comparison: Any = 
 
     plt = _pyplot()
     rows = 3 if comparison is not None else 2
-    figure, panels = plt.subplots(rows, 1, figsize=(7, 2.75 * rows + (0.4 if comparison is not None else 0)),
+    figure, panels = plt.subplots(rows, 1, figsize=(9.5, 2.75 * rows + (0.4 if comparison is not None else 0)),
                                   sharex=True)
     top, bottom = panels[0], panels[1]
     t_ms = run.time * 1000.0
@@ -476,7 +479,7 @@ def plot_simulation(run: Any, design: str, path: Path | None, comparison: Any = 
         panels[2].axhline(0.0, color=PALETTE["black"], linewidth=0.8)
         panels[2].set_ylabel("speed error [rpm]")
         panels[2].grid(True, alpha=0.3)
-        panels[2].legend(fontsize=8, loc="lower right")
+        panels[2].legend(**_BESIDE)
         errors = (f"speed error: RMS {significant(rpm(comparison.rms_speed))} rpm, "
                   f"peak {significant(rpm(comparison.peak_speed_error))} rpm")
         if np.isfinite(comparison.rms_load_pressure):
@@ -503,13 +506,13 @@ def plot_simulation(run: Any, design: str, path: Path | None, comparison: Any = 
     top.set_ylabel("speed ω [rpm]")
     top.set_title(f"{_design_title(design, run.point)}: {run.summary.model}, {run.summary.verdict}")
     top.grid(True, alpha=0.3)
-    top.legend(fontsize=8, loc="lower right")
+    top.legend(**_BESIDE)
     bottom.axhline(0.0, color=PALETTE["black"], linewidth=0.8)
     panels[-1].set_xlabel("time from the steady state t [ms]" if run.summary.steady_start
                           else "time since breakaway t [ms]")
     bottom.set_ylabel("load pressure P_B [MPa]")
     bottom.grid(True, alpha=0.3)
-    bottom.legend(fontsize=8, loc="lower right")
+    bottom.legend(**_BESIDE)
     return _save(figure, path)
 
 
@@ -523,12 +526,16 @@ def plot_rating(rating: Rating, design: str, path: Path | None) -> Any:
     angles = np.array([degrees(row.swash_angle) for row in rating.rows])
     speed = np.array([rpm(row.lowest_stable_speed) for row in rating.rows])
     flow = np.array([litres_per_minute(row.lowest_stable_flow) for row in rating.rows])
+    # the plate's worst values lie between rows: each curve runs through its star
+    speed_angles, speed = _through(angles, speed, degrees(rating.speed_at[0]), rpm(rating.lowest_stable_speed))
+    flow_angles, flow = _through(angles, flow, degrees(rating.flow_at[0]), litres_per_minute(rating.lowest_stable_flow))
     figure, left = plt.subplots(figsize=(7.5, 4.8))
-    left.plot(angles, speed, marker="o", color=PALETTE["blue"], label="lowest stable speed ω_L")
+    left.plot(speed_angles, speed, marker="o", markevery=[k for k, a in enumerate(speed_angles) if a in angles], color=PALETTE["blue"], label="lowest stable speed ω_L")
     left.set_xlabel("swash angle δ [deg]")
     left.set_ylabel("lowest stable speed ω_L [rpm]", color=PALETTE["blue"])
     right = left.twinx()
-    right.plot(angles, np.maximum(flow, 0.0), marker="s", color=PALETTE["orange"], label="lowest stable flow Q_BL")
+    right.plot(flow_angles, np.maximum(flow, 0.0), marker="s",
+               markevery=[k for k, a in enumerate(flow_angles) if a in angles], color=PALETTE["orange"], label="lowest stable flow Q_BL")
     right.set_ylabel("lowest stable flow Q_BL [L/min]", color=PALETTE["orange"])
     if np.isfinite(rating.lowest_stable_speed):
         left.scatter([degrees(rating.speed_at[0])], [rpm(rating.lowest_stable_speed)], marker="*", s=160,
@@ -552,6 +559,16 @@ def plot_rating(rating: Rating, design: str, path: Path | None) -> Any:
     left.set_title(f"{_design_title(design)}: rating over {pressures}")
     left.grid(True, alpha=0.3)
     return _save(figure, path)
+
+
+def _through(x: Any, y: Any, at: float, value: float) -> tuple[Any, Any]:
+    """The curve ``(x, y)`` with the point ``(at, value)`` inserted in order of ``x`` (where
+    both are finite and ``at`` is not one of ``x``): a worst value found between the rows drawn
+    on its curve, not off it."""
+    if not (np.isfinite(at) and np.isfinite(value)) or np.any(np.isclose(x, at, rtol=0, atol=1e-12)):
+        return x, y
+    order = np.argsort(np.append(x, at), kind="stable")
+    return np.append(x, at)[order], np.append(y, value)[order]
 
 
 def plot_sensitivity(study: Any, path: Path | None) -> Any:
