@@ -156,3 +156,33 @@ def test_the_plates_worst_flow_is_on_its_curve() -> None:
             points = np.column_stack([line.get_xdata(), line.get_ydata()])
             assert any(np.allclose(point, (x, y), rtol=1e-12, atol=0) for point in points), (x, y)
     assert sum(1 for axes in figure.axes for c in axes.collections if c.get_label().startswith("plate:")) == 2
+
+
+@pytest.mark.parametrize("path", ["transformer.rotor_inertia", "load_flow", "transformer.port_wrap_angles.A",
+                                  "fluid.viscosity", "temperature", "transformer.fluid_volume"])
+def test_axis_labels_are_typeset(path: str) -> None:
+    """A symbol in mathtext, its subscript upright (Q_B as $Q_\\mathrm{B}$, not a literal
+    underscore); a unit as printed (kg·m², °C), no pint spelling (kg*m^2, degC); and matplotlib
+    renders it (a mathtext error would raise on drawing)."""
+    import re
+
+    import matplotlib.pyplot as plt
+
+    from hydrocreep.report.plots import axis_label
+
+    label = axis_label(path)
+    outside_math = re.sub(r"\$[^$]*\$", "", label)
+    assert "_" not in outside_math and "*" not in label and "^" not in label and "degC" not in label, label
+    assert re.search(r"\$[^$]+\$", label), label
+    figure, axes = plt.subplots()
+    axes.set_xlabel(label)
+    figure.canvas.draw()
+    assert axes.xaxis.label.get_window_extent().width > 0
+
+
+def test_the_expected_typesetting() -> None:
+    from hydrocreep.report.plots import axis_label
+
+    assert axis_label("load_flow") == r"load flow $Q_\mathrm{B}$ [L/min]"
+    assert axis_label("transformer.rotor_inertia") == "rotor inertia $J$ [kg·m²]"
+    assert axis_label("temperature") == r"oil temperature $\theta$ [°C]"

@@ -168,15 +168,15 @@ def test_the_nominal_creep_is_shaded_to_its_located_boundary(monkeypatch: pytest
 def test_axes_are_named_by_quantity_symbol_and_unit_and_the_spec_value_marked(monkeypatch: pytest.MonkeyPatch) -> None:
     figure = _figures(monkeypatch, GATED["sweep"])[0]
     axes = figure.axes[0]
-    assert axes.get_xlabel() == "rotor inertia J [kg*m^2]"
+    assert axes.get_xlabel() == "rotor inertia $J$ [kg·m²]"
     marked = _with_gid(figure, "spec-value")
     assert len(marked) == 1
     assert marked[0].get_xdata()[0] == pytest.approx(0.01)  # configs/prototype.yaml: rotor_inertia 0.01 kg*m^2
     curve = _figures(monkeypatch, GATED["probability"])[0]
-    assert curve.axes[0].get_xlabel() == "load flow Q_B [L/min]"
+    assert curve.axes[0].get_xlabel() == r"load flow $Q_\mathrm{B}$ [L/min]"
     creep_map = _figures(monkeypatch, GATED["map"])[0]
     assert (creep_map.axes[0].get_xlabel(), creep_map.axes[0].get_ylabel()) == (
-        "load flow Q_B [L/min]", "supply pressure P_A [MPa]")
+        r"load flow $Q_\mathrm{B}$ [L/min]", r"supply pressure $P_\mathrm{A}$ [MPa]")
 
 
 def _colour_vision_safe(rgba) -> bool:

@@ -55,11 +55,43 @@ MEASURED = PALETTE["black"]
 GATE_GID = "gate"
 
 def axis_label(path: str) -> str:
-    """``rotor inertia J [kg*m^2]``: the field's quantity, the paper's symbol and the unit, as
+    """``rotor inertia $J$ [kg·m²]``: the field's quantity, the paper's symbol typeset by
+    mathtext (:func:`math_symbol`) and the unit as printed (:func:`typographic_unit`), as
     :mod:`hydrocreep.model.parameters` declares them."""
     from hydrocreep.model.parameters import BY_PATH
 
-    return BY_PATH[path].label
+    q = BY_PATH[path]
+    return f"{q.short or q.name} {math_symbol(q.symbol)} [{typographic_unit(q.display_unit) or '-'}]"
+
+
+_GREEK = {"alpha", "beta", "gamma", "delta", "zeta", "theta", "mu", "omega", "nu", "rho"}
+
+
+def math_symbol(symbol: str) -> str:
+    """A symbol as the registry spells it, typeset by matplotlib's mathtext: ``Q_B`` as
+    ``$Q_\\mathrm{B}$`` (an upright subscript: a label, not a variable), ``alpha_A`` as
+    ``$\\alpha_\\mathrm{A}$``, ``V0`` as ``$V_0$``, ``1/beta`` as ``$1/\\beta$``."""
+    import re
+
+    def one(part: str) -> str:
+        found = re.fullmatch(r"([A-Za-z]+?)(?:_([A-Za-z0-9]+)|([0-9]+))?", part)
+        if found is None:
+            return part
+        base, label, digits = found.groups()
+        base = f"\\{base}" if base in _GREEK else base
+        if label:
+            return f"{base}_\\mathrm{{{label}}}"
+        return f"{base}_{{{digits}}}" if digits else base
+
+    return "$" + "/".join(one(part) for part in symbol.split("/")) + "$"
+
+
+def typographic_unit(unit: str) -> str:
+    """A unit as printed, not as typed: ``kg*m^2`` as ``kg·m²``, ``m^3/s`` as ``m³/s``, ``degC``
+    as ``°C``, ``deg`` as ``°``; a power other than 2 or 3 stays as written."""
+    shown = unit.replace("degC", "°C").replace("degF", "°F")
+    shown = "°" if shown == "deg" else shown
+    return shown.replace("*", "·").replace("^2", "²").replace("^3", "³")
 
 
 def _readable_log_ticks(axes: Any, low: float, high: float, which: str = "x") -> None:
@@ -510,7 +542,7 @@ def plot_simulation(run: Any, design: str, path: Path | None, comparison: Any = 
     bottom.axhline(0.0, color=PALETTE["black"], linewidth=0.8)
     panels[-1].set_xlabel("time from the steady state t [ms]" if run.summary.steady_start
                           else "time since breakaway t [ms]")
-    bottom.set_ylabel("load pressure P_B [MPa]")
+    bottom.set_ylabel(r"load pressure $P_\mathrm{B}$ [MPa]")
     bottom.grid(True, alpha=0.3)
     bottom.legend(**_BESIDE)
     return _save(figure, path)
@@ -530,13 +562,15 @@ def plot_rating(rating: Rating, design: str, path: Path | None) -> Any:
     speed_angles, speed = _through(angles, speed, degrees(rating.speed_at[0]), rpm(rating.lowest_stable_speed))
     flow_angles, flow = _through(angles, flow, degrees(rating.flow_at[0]), litres_per_minute(rating.lowest_stable_flow))
     figure, left = plt.subplots(figsize=(7.5, 4.8))
-    left.plot(speed_angles, speed, marker="o", markevery=[k for k, a in enumerate(speed_angles) if a in angles], color=PALETTE["blue"], label="lowest stable speed ω_L")
-    left.set_xlabel("swash angle δ [deg]")
-    left.set_ylabel("lowest stable speed ω_L [rpm]", color=PALETTE["blue"])
+    left.plot(speed_angles, speed, marker="o", markevery=[k for k, a in enumerate(speed_angles) if a in angles],
+              color=PALETTE["blue"], label=r"lowest stable speed $\omega_\mathrm{L}$")
+    left.set_xlabel("swash angle δ [°]")
+    left.set_ylabel(r"lowest stable speed $\omega_\mathrm{L}$ [rpm]", color=PALETTE["blue"])
     right = left.twinx()
     right.plot(flow_angles, np.maximum(flow, 0.0), marker="s",
-               markevery=[k for k, a in enumerate(flow_angles) if a in angles], color=PALETTE["orange"], label="lowest stable flow Q_BL")
-    right.set_ylabel("lowest stable flow Q_BL [L/min]", color=PALETTE["orange"])
+               markevery=[k for k, a in enumerate(flow_angles) if a in angles], color=PALETTE["orange"],
+               label=r"lowest stable flow $Q_\mathrm{BL}$")
+    right.set_ylabel(r"lowest stable flow $Q_\mathrm{BL}$ [L/min]", color=PALETTE["orange"])
     if np.isfinite(rating.lowest_stable_speed):
         left.scatter([degrees(rating.speed_at[0])], [rpm(rating.lowest_stable_speed)], marker="*", s=160,
                      color=PALETTE["blue"], edgecolors="black", zorder=4,
