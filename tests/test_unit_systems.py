@@ -233,3 +233,16 @@ def test_fit_text_in_imperial() -> None:
     assert "0.2373" in inertia and "lb*ft^2" in inertia
     default = runner.invoke(app, arguments, env={"COLUMNS": "120"}).stdout
     assert "fitted coefficients (SI)" in default and "N*m" in default and "rpm" in default
+
+
+def test_sarif_messages_follow_the_units() -> None:
+    """A CI annotation's sentence in the chosen units (2.882 MPa = 418.0 psi, the light rotor's
+    breakaway pressure), the document still valid SARIF."""
+    from conftest import validate_sarif
+
+    light = str(CONFIGS / "light-rotor.yaml")
+    default = validate_sarif(judge(light, "-f", "sarif"))
+    imperial = validate_sarif(judge(light, "-f", "sarif", "--units", "imperial"))
+    messages = [r["message"]["text"] for r in imperial["runs"][0]["results"]]
+    assert any(f"at the breakaway pressure {2.882e6 / PSI:.4g} psi" in m for m in messages)
+    assert any("at the breakaway pressure 2.882 MPa" in r["message"]["text"] for r in default["runs"][0]["results"])
