@@ -245,7 +245,7 @@ class SimulationResult(SimulationRun):
 
         return in_units(run_frame(self), units)
 
-    def plot(self, path: str | os.PathLike[str] | None = None, design: str = "") -> Any:
+    def plot(self, path: str | os.PathLike[str] | None = None, design: str | None = None) -> Any:
         """Speed and load pressure against time, one panel each.
 
         Parameters
@@ -253,7 +253,7 @@ class SimulationResult(SimulationRun):
         path : str or os.PathLike, optional
             File to save it to (.png, .svg, .pdf); None: only return the figure.
         design : str, optional
-            The design's name, for the title.
+            The design's name, for the title; default: the spec's.
 
         Returns
         -------
@@ -262,7 +262,7 @@ class SimulationResult(SimulationRun):
         """
         from hydrocreep.report.plots import plot_simulation
 
-        return plot_simulation(self, design, _figure_path(path))
+        return plot_simulation(self, self.design if design is None else design, _figure_path(path))
 
 
 class UncertaintyResult(UncertaintyStudy):

@@ -123,3 +123,12 @@ def test_fit_breakaway_time_with_its_unit() -> None:
     assert _si_breakaway_time("auto") == "auto" and _si_breakaway_time(0.05) == 0.05
     with pytest.raises(ArgumentError, match="or 'auto'"):
         _si_breakaway_time("soon")
+
+
+def test_a_runs_plot_is_titled_with_its_design() -> None:
+    """``run.plot()`` names the design in its title (the title began with an empty name)."""
+    pytest.importorskip("matplotlib")
+    run = hydrocreep.simulate(PROTOTYPE, duration="0.2 s")
+    assert run.design == "BIT swash-plate-rotating prototype"
+    title = run.plot().axes[0].get_title()
+    assert title.startswith("BIT swash-plate-rotating prototype")

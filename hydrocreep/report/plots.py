@@ -201,7 +201,9 @@ def _fixed_values_text(sweep: Sweep) -> str:
 def _design_title(name: str, point: str | None = None) -> str:
     from hydrocreep.specfile.safe_text import printable
 
-    return printable(name) + (f", point {printable(point)!r}" if point is not None else "")
+    parts = [printable(name)] if name else []
+    parts += [f"point {printable(point)!r}"] if point is not None else []
+    return ", ".join(parts)
 
 
 def _design_marks(design: Any) -> tuple[list[tuple[str, float, float, str]], list[tuple[str, float, str]]]:

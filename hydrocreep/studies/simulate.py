@@ -101,6 +101,8 @@ class SimulationRun:
     point: str
     summary: SimulationSummary
     trace: TraceResult
+    #: the design's name (the spec's ``name``), for a title
+    design: str = ""
 
     @property
     def time(self) -> FloatArray:
@@ -588,11 +590,12 @@ def run_simulation(
     times = _sample_times(system, duration, samples, numerical and engine != "linear")
     judge_verdict = _judge_verdict(judged)
     if not system.breaks_away and not steady_start:
-        return _no_breakaway_run(chosen.name, engine, held, duration, system, times, judge_verdict, numerical)
+        run = _no_breakaway_run(chosen.name, engine, held, duration, system, times, judge_verdict, numerical)
+        return dataclasses.replace(run, design=spec.name)
     steps = _checked_changes(chosen, engine, load_steps, steady_start, worst_angle, duration)
     _trusted_flows(loaded, index, inputs, load_steps)
     request = _Request(spec, engine, system, duration, times, held, progress, chosen.swash_angle, start_angle,
                        inputs if worst_angle else None, steady_start, steps)
     warnings: list[SimulationNote] = []
     outcome = _respond(request, numerical, warnings)
-    return SimulationRun(chosen.name, _summary(request, outcome, judge_verdict, warnings), outcome.trace)
+    return SimulationRun(chosen.name, _summary(request, outcome, judge_verdict, warnings), outcome.trace, spec.name)
