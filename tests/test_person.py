@@ -256,5 +256,5 @@ def test_creep_map_axes_carry_units_and_the_title_the_fixed_values(monkeypatch: 
                         "--plot", "x.png"])
     axes = figures[0].axes[0]
     # the quantity, the paper's symbol and the unit, not the dotted path
-    assert axes.get_xlabel() == "load flow Q_B [L/min]" and axes.get_ylabel() == "rotor inertia J [kg*m^2]"
-    assert "δ = 30.00 deg, P_A = 10.00 MPa" in axes.get_title()
+    assert axes.get_xlabel() == r"load flow $Q_\mathrm{B}$ [L/min]" and axes.get_ylabel() == "rotor inertia $J$ [kg·m²]"
+    assert r"δ = 30.00°, $P_\mathrm{A}$ = 10.00 MPa" in axes.get_title()

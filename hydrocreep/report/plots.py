@@ -190,10 +190,11 @@ def _fixed_values_text(sweep: Sweep) -> str:
     index = [p.name for p in sweep.spec.operating_points].index(sweep.point)
     point = sweep.spec.operating_points[index]
     swept = {axis.parameter.field for axis in sweep.axes}
+    flow = float(np.asarray(sweep.spec.operating_conditions().load_flow)[index])
     shown = [(field, text) for field, text in (
-        ("swash_angle", f"δ = {significant(degrees(point.swash_angle))} deg"),
-        ("supply_pressure", f"P_A = {significant(megapascal(point.supply_pressure))} MPa"),
-        ("load_flow", f"Q_B = {significant(litres_per_minute(float(np.asarray(sweep.spec.operating_conditions().load_flow)[index])))} L/min"),
+        ("swash_angle", f"δ = {significant(degrees(point.swash_angle))}°"),
+        ("supply_pressure", f"{math_symbol('P_A')} = {significant(megapascal(point.supply_pressure))} MPa"),
+        ("load_flow", f"{math_symbol('Q_B')} = {significant(litres_per_minute(flow))} L/min"),
     ) if field not in swept]
     return ", ".join(text for _, text in shown)
 
@@ -304,7 +305,7 @@ def _mark_spec_value(axes: Any, sweep: Sweep, axis: Any) -> None:
     value = _spec_value(sweep.spec, sweep.point, axis.parameter)
     if value is not None:
         axes.axvline(float(axis.to_display(value)), color=PALETTE["black"], linestyle=":", linewidth=1.2,
-                     gid="spec-value", label=f"the spec's value: {axis_value_text(axis, value)}")
+                     gid="spec-value", label=typographic_unit(f"the spec's value: {axis_value_text(axis, value)}"))
 
 
 #: The artist of each place a 1-D sweep's margin crosses the gate carries this gid.
@@ -323,8 +324,8 @@ def _mark_gate_boundaries(axes: Any, sweep: Sweep, gate: float) -> None:
     for value, rising in margin_crossings(sweep, gate):
         side = "above" if rising else "below"
         axes.axvline(float(axis.to_display(value)), color=GATE, linestyle=(0, (1, 1)), linewidth=1.6,
-                     gid=GATE_BOUNDARY_GID, label=f"passes the gate {side} {axis.parameter.path} = "
-                                                  f"{axis_value_text(axis, value)}")
+                     gid=GATE_BOUNDARY_GID, label=typographic_unit(f"passes the gate {side} {axis.parameter.path} = "
+                                                                   f"{axis_value_text(axis, value)}"))
 
 
 def located_intervals(x: Any, flags: Any, boundaries: Any) -> list[tuple[float, float]]:
@@ -373,7 +374,7 @@ def plot_sweep(sweep: Sweep, path: Path | None = None, ax: Any = None) -> Any:
     boundaries = sweep.boundaries()
     for boundary in boundaries:
         at = float(axis.to_display(boundary.value))
-        axes.axvline(at, color=CREEPS, alpha=0.7, label=boundary_text(boundary))
+        axes.axvline(at, color=CREEPS, alpha=0.7, label=typographic_unit(boundary_text(boundary)))
     creeping = np.array([v is Verdict.CREEPS for v in np.ravel(sweep.assessment.verdicts())])
     spans = located_intervals(x, creeping, [axis.to_display(b.value) for b in boundaries])
     for number, (start, end) in enumerate(spans):
@@ -464,7 +465,7 @@ def plot_creep_map(sweep: Sweep, path: Path | None = None, ax: Any = None) -> An
     if at_x is not None and at_y is not None:
         handles.append(axes.scatter([float(first.to_display(at_x))], [float(second.to_display(at_y))],
                                     marker="P", s=90, color=PALETTE["black"], zorder=4, gid="spec-value"))
-        labels.append(f"the spec: {axis_value_text(first, at_x)}, {axis_value_text(second, at_y)}")
+        labels.append(typographic_unit(f"the spec: {axis_value_text(first, at_x)}, {axis_value_text(second, at_y)}"))
     axes.legend(handles, labels, fontsize=8, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0)
     if first.log:
         axes.set_xscale("log")
