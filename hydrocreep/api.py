@@ -2,7 +2,8 @@
 
 Each function runs the study of the command it is named after and returns its result as the
 study made it, with three things a notebook wants added: a one-line ``repr``, a pandas
-``to_dataframe()`` and, where the result has a figure, ``plot(path)``. Those come from the
+``to_dataframe(units=...)`` and, where the result has a figure, ``plot(path=None, ax=None)``
+returning the matplotlib Figure. Those come from the
 report layer (:mod:`hydrocreep.report.dataframes`, :mod:`hydrocreep.report.plots`), which the
 studies and the gate never import: this module stands above both, so the results of the lower
 layers stay plain data, and a command pays for neither pandas nor matplotlib.
@@ -79,12 +80,15 @@ def assess(transformer: Transformer, fluid: Fluid, conditions: OperatingConditio
     return result
 
 
-def _figure_path(path: str | os.PathLike[str]) -> Path:
-    """``path`` as a Path, once matplotlib is known to be there (hydrocreep[plot])."""
+def _figure_path(path: str | os.PathLike[str] | None) -> Path | None:
+    """``path`` as a Path (None: no file, the figure only), once matplotlib is known to be
+    there (hydrocreep[plot])."""
+    from hydrocreep.model.arguments import path as path_argument
     from hydrocreep.report.plots import require_matplotlib
 
-    target = Path(path)
-    require_matplotlib(target)
+    path_argument("path", path, none=True)
+    target = Path(path) if path is not None else None
+    require_matplotlib(target if target is not None else Path("figure.png"))
     return target
 
 
@@ -96,18 +100,39 @@ class JudgedDesign(DesignJudgement):
 
         return judgement_repr(self)
 
-    def to_dataframe(self) -> Any:
-        """The points as a pandas DataFrame (:func:`hydrocreep.report.dataframes.judgement_frame`)."""
-        from hydrocreep.report.dataframes import judgement_frame
+    def _repr_html_(self) -> str:
+        from hydrocreep.report.dataframes import result_html
 
-        return judgement_frame(self)
+        return result_html(self)
 
-    def plot(self, path: str | os.PathLike[str]) -> None:
-        """The critical line Z0(zeta) with the design's points (Fig. 8) to ``path`` (.png, .svg,
-        .pdf; needs hydrocreep[plot])."""
+    def to_dataframe(self, units: str = "si") -> Any:
+        """The points as a pandas DataFrame (:func:`hydrocreep.report.dataframes.judgement_frame`).
+
+        ``units``: ``si`` (the default), ``engineering`` or ``imperial``, the numeric columns'
+        unit system (:func:`hydrocreep.report.dataframes.in_units`); ``frame.attrs["units"]``
+        names each column's unit."""
+        from hydrocreep.report.dataframes import in_units, judgement_frame
+
+        return in_units(judgement_frame(self), units)
+
+    def plot(self, path: str | os.PathLike[str] | None = None, ax: Any = None) -> Any:
+        """The critical line Z0(zeta) with the design's points (Fig. 8).
+
+        Parameters
+        ----------
+        path : str or os.PathLike, optional
+            File to save it to (.png, .svg, .pdf); None: only return the figure.
+        ax : matplotlib.axes.Axes, optional
+            Axes to draw on (a subplot of the caller's figure); None: a figure of its own.
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            The figure drawn on (needs hydrocreep[plot]).
+        """
         from hydrocreep.report.plots import plot_critical_line
 
-        plot_critical_line(_figure_path(path), self)
+        return plot_critical_line(_figure_path(path), self, ax=ax)
 
 
 class SweepResult(Sweep):
@@ -118,19 +143,40 @@ class SweepResult(Sweep):
 
         return sweep_repr(self)
 
-    def to_dataframe(self) -> Any:
-        """The grid as a pandas DataFrame (:func:`hydrocreep.report.dataframes.sweep_frame`)."""
-        from hydrocreep.report.dataframes import sweep_frame
+    def _repr_html_(self) -> str:
+        from hydrocreep.report.dataframes import result_html
 
-        return sweep_frame(self)
+        return result_html(self)
 
-    def plot(self, path: str | os.PathLike[str]) -> None:
-        """Z and Z0 against the swept field (1-D) or the creep map (2-D) to ``path`` (.png,
-        .svg, .pdf; needs hydrocreep[plot])."""
+    def to_dataframe(self, units: str = "si") -> Any:
+        """The grid as a pandas DataFrame (:func:`hydrocreep.report.dataframes.sweep_frame`).
+
+        ``units``: ``si`` (the default), ``engineering`` or ``imperial``, the numeric columns'
+        unit system (:func:`hydrocreep.report.dataframes.in_units`); ``frame.attrs["units"]``
+        names each column's unit."""
+        from hydrocreep.report.dataframes import in_units, sweep_frame
+
+        return in_units(sweep_frame(self), units)
+
+    def plot(self, path: str | os.PathLike[str] | None = None, ax: Any = None) -> Any:
+        """Z and Z0 against the swept field (1-D) or the creep map (2-D).
+
+        Parameters
+        ----------
+        path : str or os.PathLike, optional
+            File to save it to (.png, .svg, .pdf); None: only return the figure.
+        ax : matplotlib.axes.Axes, optional
+            Axes to draw on (a subplot of the caller's figure); None: a figure of its own.
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            The figure drawn on (needs hydrocreep[plot]).
+        """
         from hydrocreep.report.plots import plot_creep_map, plot_sweep
 
         target = _figure_path(path)
-        (plot_sweep if len(self.axes) == 1 else plot_creep_map)(self, target)
+        return (plot_sweep if len(self.axes) == 1 else plot_creep_map)(self, target, ax=ax)
 
 
 class NameplateResult(Rating):
@@ -141,11 +187,39 @@ class NameplateResult(Rating):
 
         return rating_repr(self)
 
-    def to_dataframe(self) -> Any:
-        """The per-angle table as a pandas DataFrame (:func:`hydrocreep.report.dataframes.rating_frame`)."""
-        from hydrocreep.report.dataframes import rating_frame
+    def _repr_html_(self) -> str:
+        from hydrocreep.report.dataframes import result_html
 
-        return rating_frame(self)
+        return result_html(self)
+
+    def to_dataframe(self, units: str = "si") -> Any:
+        """The per-angle table as a pandas DataFrame (:func:`hydrocreep.report.dataframes.rating_frame`).
+
+        ``units``: ``si`` (the default), ``engineering`` or ``imperial``, the numeric columns'
+        unit system (:func:`hydrocreep.report.dataframes.in_units`); ``frame.attrs["units"]``
+        names each column's unit."""
+        from hydrocreep.report.dataframes import in_units, rating_frame
+
+        return in_units(rating_frame(self), units)
+
+    def plot(self, path: str | os.PathLike[str] | None = None, design: str = "") -> Any:
+        """The lowest stable speed and flow against swash angle, the plate's worst values marked.
+
+        Parameters
+        ----------
+        path : str or os.PathLike, optional
+            File to save it to (.png, .svg, .pdf); None: only return the figure.
+        design : str, optional
+            The design's name, for the title.
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            The figure (needs hydrocreep[plot]).
+        """
+        from hydrocreep.report.plots import plot_rating
+
+        return plot_rating(self, design, _figure_path(path))
 
 
 class SimulationResult(SimulationRun):
@@ -156,18 +230,39 @@ class SimulationResult(SimulationRun):
 
         return run_repr(self)
 
-    def to_dataframe(self) -> Any:
-        """The trace as a pandas DataFrame indexed by time (:func:`hydrocreep.report.dataframes.run_frame`)."""
-        from hydrocreep.report.dataframes import run_frame
+    def _repr_html_(self) -> str:
+        from hydrocreep.report.dataframes import result_html
 
-        return run_frame(self)
+        return result_html(self)
 
-    def plot(self, path: str | os.PathLike[str], design: str = "") -> None:
-        """Speed and load pressure against time to ``path`` (.png, .svg, .pdf; needs
-        hydrocreep[plot])."""
+    def to_dataframe(self, units: str = "si") -> Any:
+        """The trace as a pandas DataFrame indexed by time (:func:`hydrocreep.report.dataframes.run_frame`).
+
+        ``units``: ``si`` (the default), ``engineering`` or ``imperial``, the numeric columns'
+        unit system (:func:`hydrocreep.report.dataframes.in_units`); ``frame.attrs["units"]``
+        names each column's unit."""
+        from hydrocreep.report.dataframes import in_units, run_frame
+
+        return in_units(run_frame(self), units)
+
+    def plot(self, path: str | os.PathLike[str] | None = None, design: str | None = None) -> Any:
+        """Speed and load pressure against time, one panel each.
+
+        Parameters
+        ----------
+        path : str or os.PathLike, optional
+            File to save it to (.png, .svg, .pdf); None: only return the figure.
+        design : str, optional
+            The design's name, for the title; default: the spec's.
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            The figure (needs hydrocreep[plot]).
+        """
         from hydrocreep.report.plots import plot_simulation
 
-        plot_simulation(self, design, _figure_path(path))
+        return plot_simulation(self, self.design if design is None else design, _figure_path(path))
 
 
 class UncertaintyResult(UncertaintyStudy):
@@ -178,18 +273,37 @@ class UncertaintyResult(UncertaintyStudy):
 
         return study_repr(self)
 
-    def to_dataframe(self) -> Any:
-        """The points as a pandas DataFrame (:func:`hydrocreep.report.dataframes.study_frame`)."""
-        from hydrocreep.report.dataframes import study_frame
+    def _repr_html_(self) -> str:
+        from hydrocreep.report.dataframes import result_html
 
-        return study_frame(self)
+        return result_html(self)
 
-    def plot(self, path: str | os.PathLike[str]) -> None:
-        """The Sobol' indices of each point (a study run with ``sensitivity=True``) to ``path``
-        (.png, .svg, .pdf; needs hydrocreep[plot])."""
+    def to_dataframe(self, units: str = "si") -> Any:
+        """The points as a pandas DataFrame (:func:`hydrocreep.report.dataframes.study_frame`).
+
+        ``units``: ``si`` (the default), ``engineering`` or ``imperial``, the numeric columns'
+        unit system (:func:`hydrocreep.report.dataframes.in_units`); ``frame.attrs["units"]``
+        names each column's unit."""
+        from hydrocreep.report.dataframes import in_units, study_frame
+
+        return in_units(study_frame(self), units)
+
+    def plot(self, path: str | os.PathLike[str] | None = None) -> Any:
+        """The Sobol' indices of each point (a study run with ``sensitivity=True``), a panel each.
+
+        Parameters
+        ----------
+        path : str or os.PathLike, optional
+            File to save it to (.png, .svg, .pdf); None: only return the figure.
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            The figure (needs hydrocreep[plot]).
+        """
         from hydrocreep.report.plots import plot_sensitivity
 
-        plot_sensitivity(self, _figure_path(path))
+        return plot_sensitivity(self, _figure_path(path))
 
 
 class FitSummary(FitResult):
@@ -200,11 +314,20 @@ class FitSummary(FitResult):
 
         return fit_repr(self)
 
-    def to_dataframe(self) -> Any:
-        """The parameters as a pandas DataFrame (:func:`hydrocreep.report.dataframes.fit_frame`)."""
-        from hydrocreep.report.dataframes import fit_frame
+    def _repr_html_(self) -> str:
+        from hydrocreep.report.dataframes import result_html
 
-        return fit_frame(self)
+        return result_html(self)
+
+    def to_dataframe(self, units: str = "si") -> Any:
+        """The parameters as a pandas DataFrame (:func:`hydrocreep.report.dataframes.fit_frame`).
+
+        ``units``: ``si`` (the default), ``engineering`` or ``imperial``, the numeric columns'
+        unit system (:func:`hydrocreep.report.dataframes.in_units`); ``frame.attrs["units"]``
+        names each column's unit."""
+        from hydrocreep.report.dataframes import fit_frame, in_units
+
+        return in_units(fit_frame(self), units)
 
 
 def _shown_as(name: str, face: type[_Result], study: Callable[..., Any]) -> Callable[..., _Result]:

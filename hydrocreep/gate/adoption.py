@@ -180,6 +180,9 @@ class JudgeOptions:
     config_min_margin: float | None = None
     #: each rule's severity: the defaults, the config's ``severity`` table, the command line's
     severities: Severities = field(default_factory=Severities)
+    #: the unit system of the reports (``--units``, else the config's ``units``); None: each
+    #: format's own (:mod:`hydrocreep.report.unit_systems`)
+    units: str | None = None
 
     def files_read(self) -> set[str]:
         """The config and baseline files read (no output may be written over them)."""
@@ -190,7 +193,7 @@ def judge_options(paths: Sequence[str], config_file: str | None, no_config: bool
                   max_creep_probability: float | None, fidelity: Fidelity | str | None, exclude: Sequence[str] | None,
                   extends_root: Any, baseline: str | None, select: Sequence[str] | None = None,
                   warn: Sequence[str] | None = None, ignore: Sequence[str] | None = None,
-                  strict_waivers: bool = False) -> JudgeOptions:
+                  strict_waivers: bool = False, units: str | None = None) -> JudgeOptions:
     """Resolve a judge run's options (see :class:`JudgeOptions`); the baseline is read here,
     before any point is judged, so that a wrong file fails at once."""
     from hydrocreep.errors import InputError
@@ -223,6 +226,7 @@ def judge_options(paths: Sequence[str], config_file: str | None, no_config: bool
         severities=resolve_severities(config.severity if config is not None else None,
                                       config.describe() if config is not None else "", select=select, warn=warn,
                                       ignore=ignore, strict_waivers=strict_waivers),
+        units=pick(units, "units"),
     )
 
 

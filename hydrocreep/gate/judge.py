@@ -66,9 +66,9 @@ class DesignJudgement:
     assessment: CreepAssessment
     min_margin: float
     passed: np.ndarray
-    #: per point index, what to change to pass the gate (:mod:`hydrocreep.studies.advice`): for the
-    #: points that fail it, or for all with ``advise``
-    advice: dict[int, list[Any]] = field(default_factory=dict)
+    #: per point name (the index of the reports and frames), what to change to pass the gate
+    #: (:mod:`hydrocreep.studies.advice`): for the points that fail it, or for all with ``advise``
+    advice: dict[str, list[Any]] = field(default_factory=dict)
     #: the fidelity the gate used, and each computed fidelity's verdict per point
     fidelity: Fidelity = DEFAULT_FIDELITY
     verdicts: dict[Fidelity, list[Verdict]] = field(default_factory=dict)
@@ -178,6 +178,19 @@ class DesignJudgement:
         """Whether the rotor breaks away at every rotor angle at zero load pressure (True where
         not judged): the ``cannot-start`` rule's gate."""
         return self.startability is None or not float(self.startability.fraction[index]) > 0.0
+
+    def point_name(self, index: int) -> str:
+        """The name of the ``index``-th operating point."""
+        return str(self.loaded.spec.operating_points[index].name)
+
+    def advice_of(self, index: int) -> list[Any]:
+        """What to change at the ``index``-th point (empty where it was not advised)."""
+        return list(self.advice.get(self.point_name(index), []))
+
+    def advised(self) -> list[tuple[int, list[Any]]]:
+        """Each advised point's index and suggestions, in the spec's order of the points."""
+        return [(index, self.advice[point.name]) for index, point in enumerate(self.loaded.spec.operating_points)
+                if point.name in self.advice]
 
     def verdict_of(self, index: int) -> Verdict:
         """The point's verdict at the fidelity the gate used."""
@@ -366,9 +379,30 @@ def _speed_ripples(loaded: Sequence[LoadedSpec], counts: Sequence[int], transfor
 
 
 def judge(spec: Any, *, min_margin: float | None = None, fidelity: Fidelity | str = DEFAULT_FIDELITY) -> DesignJudgement:
-    """Judge one design: a spec path, a loaded or validated spec, a mapping as a spec file
-    holds it (:mod:`hydrocreep.specfile.coercion`). Raises :class:`SpecError` for a spec that is not
-    valid or a point without a trustworthy verdict.
+    """Judge one design: each operating point's verdict, creep margin and gate (Eq. 25-36).
+
+    Parameters
+    ----------
+    spec : str, os.PathLike, LoadedSpec, DesignSpec or mapping
+        A spec path, a loaded or validated spec, or a mapping as a spec file holds it
+        (:mod:`hydrocreep.specfile.coercion`).
+    min_margin : float, optional
+        The gate's least creep margin k* (dimensionless, >= 0; Z/Z0 of Eq. 33 at linear
+        fidelity); None: the spec's ``gate.min_margin`` (1 by default), as ``--min-margin``.
+    fidelity : {"nonlinear", "linear", "piston"}, optional
+        What gates, as ``--fidelity``: the exact engine of the declared load (the default),
+        the paper's closed form, or the discrete pistons at their worst breakaway angle.
+
+    Returns
+    -------
+    DesignJudgement
+        The points' assessment (SI), verdicts, margins, whether each passed, and the advice
+        keyed by point name.
+
+    Raises
+    ------
+    SpecError
+        A spec that is not valid, or a point without a trustworthy verdict (located at its line).
 
     >>> import hydrocreep
     >>> result = hydrocreep.judge("configs/prototype.yaml")          # doctest: +SKIP
@@ -656,7 +690,7 @@ def _confirm_advice(judgements: list[DesignJudgement], inputs: tuple[Transformer
     offset = 0
     for design, count in zip(judgements, counts):
         if design.loaded.spec.load.type != "throttle":  # confirmed only for a constant-flow load
-            for index, suggestions in design.advice.items():
+            for index, suggestions in design.advised():
                 point = (point_of(inputs[0], offset + index), point_of(inputs[1], offset + index),
                          point_of(inputs[2], offset + index))
                 candidates += [(design, index, position,
@@ -672,9 +706,9 @@ def _confirm_advice(judgements: list[DesignJudgement], inputs: tuple[Transformer
     outcome = {(id(design), index, position): reached
                for (design, index, position, _), reached in zip(candidates, reaches)}
     for design in judgements:
-        for index, suggestions in design.advice.items():
+        for index, suggestions in design.advised():
             kept = [(suggestion, outcome.get((id(design), index, position))) for position, suggestion in enumerate(suggestions)]
-            design.advice[index] = [s if reached is None else dataclasses.replace(s, confirmed=True)
+            design.advice[design.point_name(index)] = [s if reached is None else dataclasses.replace(s, confirmed=True)
                                     for s, reached in kept if reached is not False]
 
 
@@ -688,7 +722,7 @@ def _refine_advice(judgements: list[DesignJudgement],
     from hydrocreep.studies.advice import field_limits
 
     def candidate(design: DesignJudgement, index: int, position: int) -> EngineCandidate:
-        suggestion = design.advice[index][position]
+        suggestion = design.advice_of(index)[position]
         point = design.loaded.spec.point_inputs(index)
         low, high = (float(end) for end in field_limits(suggestion.parameter, scalar(point[0].wrap_angle_T)))
         bound = advice_bounds(design.loaded.spec).get(suggestion.parameter, (-math.inf, math.inf))
@@ -699,7 +733,7 @@ def _refine_advice(judgements: list[DesignJudgement],
     found = refined_on_engine([candidate(design, index, position) for design, index, position, _ in candidates])
     values = {(id(design), index, position): value for (design, index, position, _), value in zip(candidates, found)}
     for design in judgements:
-        for index, suggestions in design.advice.items():
+        for index, suggestions in design.advised():
             kept = []
             for position, suggestion in enumerate(suggestions):
                 key = (id(design), index, position)
@@ -709,7 +743,7 @@ def _refine_advice(judgements: list[DesignJudgement],
                     present = suggestion.value / (1.0 + suggestion.relative_change)
                     kept.append(dataclasses.replace(suggestion, value=value, relative_change=value / present - 1.0,
                                                     confirmed=True))
-            design.advice[index] = kept
+            design.advice[design.point_name(index)] = kept
 
 
 def _suggestions_reach(candidates: list[tuple[DesignJudgement, int, int, tuple[Transformer, Fluid, OperatingConditions]]],
@@ -769,7 +803,7 @@ def _advise_all(judgements: list[DesignJudgement], inputs: tuple[Transformer, Fl
         found = advise_points(rows_of(inputs[0], rows), rows_of(inputs[1], rows), rows_of(inputs[2], rows), gates,
                               list(parameters), dict(bounds))
         for (_, design, index), suggestions in zip(members, found):
-            design.advice[index] = suggestions
+            design.advice[design.point_name(index)] = suggestions
 
 
 def judge_paths(

@@ -92,7 +92,9 @@ class _Suites:
         return totals[0], totals[1], totals[2], totals[3]
 
 
-def render_junit(report: JudgeReport) -> str:
+def render_junit(report: JudgeReport, units: str = "si") -> str:
+    """The report as JUnit XML: a case per point, its numbers in ``system-out`` in the unit
+    system ``units`` (:mod:`hydrocreep.report.unit_systems`), its sentences in the one in force."""
     from hydrocreep.report.adoption_text import unused_waiver_text
 
     root = ET.Element("testsuites", name="hydrocreep judge")
@@ -103,7 +105,7 @@ def render_junit(report: JudgeReport) -> str:
         point_notes.setdefault((note.spec, note.index), []).append(note)
     for design in report.designs:
         for index in range(len(design.passed)):
-            _point_case(suites, design, index, adoption, point_notes.get((design.loaded.path, index), []))
+            _point_case(suites, design, index, adoption, point_notes.get((design.loaded.path, index), []), units)
     _note_cases(suites, report, point_notes)
     unused_waivers = adoption.unused if adoption is not None and not adoption.severities.ignored("unused-waiver") else []
     for unused in unused_waivers:
@@ -134,7 +136,8 @@ def render_junit(report: JudgeReport) -> str:
     return ET.tostring(root, encoding="unicode", xml_declaration=True).replace("##[", "##&#91;") + "\n"
 
 
-def _point_case(suites: _Suites, design: DesignJudgement, index: int, adoption: Any, point_notes: list[Note]) -> None:
+def _point_case(suites: _Suites, design: DesignJudgement, index: int, adoption: Any, point_notes: list[Note],
+                units: str) -> None:
     """A point's case: passed (or failing only by rules below error), ``<skipped>`` when waived
     or known from the baseline, else a ``<failure>`` for each rule of severity error no waiver
     accepts; a ``<failure>`` for each of its notes the run makes an error."""
@@ -157,7 +160,7 @@ def _point_case(suites: _Suites, design: DesignJudgement, index: int, adoption: 
     else:
         suites.count(loaded.path, 1)
         rules = adoption.blocking_rules(design, index) if adoption is not None else failure_rule_ids(design, index)
-        _failures(case, design, index, rules, location, adoption)
+        _failures(case, design, index, rules, location, adoption, units)
     note_failures = [note for note in point_notes if note.level == "error"]
     if note_failures and case.find("failure") is None:
         suites.count(loaded.path, 1)
@@ -165,7 +168,7 @@ def _point_case(suites: _Suites, design: DesignJudgement, index: int, adoption: 
         ET.SubElement(case, "failure", type=note.rule, message=_xml(note.message)).text = location
     waived = "".join(f"\n{_xml(waived_text(w))}" for w in waivers)
     below = _below_error_lines(design, index, adoption)
-    ET.SubElement(case, "system-out").text = f"{location}\n{_numbers(design, index)}{waived}{below}"
+    ET.SubElement(case, "system-out").text = f"{location}\n{_numbers(design, index, units)}{waived}{below}"
 
 
 def _note_cases(suites: _Suites, report: JudgeReport, point_notes: dict[tuple[str, int | None], list[Note]]) -> None:
@@ -196,7 +199,7 @@ def _below_error_lines(design: DesignJudgement, index: int, adoption: Any) -> st
 
 
 def _failures(case: ET.Element, design: DesignJudgement, index: int, rules: Sequence[str], location: str,
-              adoption: Any) -> None:
+              adoption: Any, units: str) -> None:
     """A failing case's ``<failure>`` for each of the ``rules`` its point breaks that no waiver
     accepts, typed by the rule (by the verdict, for a verdict's rule)."""
     from hydrocreep.report.adoption_text import failure_note
@@ -205,7 +208,7 @@ def _failures(case: ET.Element, design: DesignJudgement, index: int, rules: Sequ
         kind = design.verdict_of(index) if rule in ("creep", "no-breakaway", "unstable", "invalid-friction") else rule
         message = rule_message(design, index, rule) + failure_note(adoption, design, index, rule)
         failure = ET.SubElement(case, "failure", type=kind, message=_xml(message))
-        failure.text = f"{location}\n{_numbers(design, index)}"
+        failure.text = f"{location}\n{_numbers(design, index, units)}"
 
 
 def _problem_names(problems: list[SpecProblem]) -> list[tuple[SpecProblem, str]]:
@@ -234,16 +237,28 @@ def _number(value: float) -> str:
     return f"{value:.6g}" if math.isfinite(value) else "null"
 
 
-def _numbers(design: DesignJudgement, index: int) -> str:
+def _numbers(design: DesignJudgement, index: int, system: str) -> str:
+    """A point's numbers, one a line, in the unit ``system``: SI as the JSON report's,
+    ``natural_frequency = 140.4``; in another system each with its unit, ``... = 1341 rpm``."""
+    from hydrocreep.model.assessment import QUANTITY_UNITS
+    from hydrocreep.report.unit_systems import convert, unit_of
+
     a = design.assessment
     names = ("damping_ratio", "natural_frequency", "steady_speed", "creep_index", "creep_threshold",
              "margin", "lowest_stable_speed", "lowest_stable_flow")
-    # the margin is the gating fidelity's, as the JSON report's (the closed form's is Z/Z0 beside)
-    values = {name: design.margin_of(index) if name == "margin" else float(getattr(a, name)[index]) for name in names}
-    lines = [f"{name} = {_number(value)}" for name, value in values.items()]
+    lines = []
+    for name in names:
+        # the margin is the gating fidelity's, as the JSON report's (the closed form's is Z/Z0 beside)
+        value = design.margin_of(index) if name == "margin" else float(getattr(a, name)[index])
+        unit = QUANTITY_UNITS[name]
+        if system == "si" or unit == "1":
+            lines.append(f"{name} = {_number(value)}")
+        else:
+            shown = "0 (any)" if name == "lowest_stable_flow" and value <= 0.0 else _number(convert(value, unit, system))
+            lines.append(f"{name} = {shown}" + (f" {unit_of(unit, system)}" if math.isfinite(value) else ""))
     if design.creep_probability is not None:
         study = design.creep_probability[index]
         low, high = study.creep_probability_interval
         lines.append(f"creep_probability = {study.creep_probability:.6g} (95 %: {low:.6g} .. {high:.6g}, "
                      f"{study.samples} units; gate {design.max_creep_probability:g})")
-    return "\n".join(lines) + "\n(SI units)"
+    return "\n".join(lines) + ("\n(SI units)" if system == "si" else f"\n({system} units)")

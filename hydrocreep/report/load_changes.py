@@ -7,6 +7,7 @@ import math
 from typing import Any
 
 from hydrocreep.model.modes import Cavitation, Fidelity
+from hydrocreep.report.unit_systems import amount
 
 __all__ = ["NO_STEP_DOWN_FLOOR", "RAMP_DOWN_REASONS", "STEP_DOWN_REASONS", "ramp_down_conditions", "ramp_down_entry",
            "ramp_down_load", "ramp_down_meaning", "ramp_down_text", "ramp_down_value", "step_down_conditions",
@@ -45,7 +46,7 @@ _FIDELITY_WORDS = {"linear": "linear model", "nonlinear": "exact stick-slip engi
 
 def step_down_conditions(flow: float, cavitation: Cavitation, fidelity: Fidelity = Fidelity.LINEAR) -> str:
     """The conditions of a step-down floor: where the step starts, the fidelity, the load model."""
-    return f"from the steady state at {flow * 60_000.0:.4g} L/min; {_FIDELITY_WORDS[fidelity]}, {cavitation} load"
+    return f"from the steady state at {amount(flow, 'm^3/s')}; {_FIDELITY_WORDS[fidelity]}, {cavitation} load"
 
 
 #: A step-down floor of 0: no flow lies below it, so no step of the demand stops the rotor.
@@ -59,8 +60,7 @@ def step_down_floor_value(floor: Any, index: int) -> str:
         return "not given"
     if not float(floor.flow[index]) > 0.0:
         return NO_STEP_DOWN_FLOOR
-    speed = float(floor.speed[index]) * 60.0 / (2.0 * math.pi)
-    return f"{float(floor.flow[index]) * 60_000.0:.4g} L/min at {speed:.4g} rpm"
+    return f"{amount(float(floor.flow[index]), 'm^3/s')} at {amount(float(floor.speed[index]), 'rad/s')}"
 
 
 def step_down_floor_meaning(floor: Any, index: int) -> str:
@@ -86,8 +86,8 @@ def step_down_floor_text(floor: Any, index: int, flow: float, cavitation: Cavita
 def ramp_down_conditions(flow: float, to_flow: float, load: str) -> str:
     """The conditions of a ramp-down time: from where, down to which flow, fidelity and load model
     (always the linear model's; ``load``: the load's cavitation model, or ``throttle``)."""
-    target = f"{to_flow * 60_000.0:.4g} L/min" if math.isfinite(to_flow) else "its lowest stable flow (none found)"
-    return (f"from the steady state at {flow * 60_000.0:.4g} L/min down to {target}; "
+    target = amount(to_flow, "m^3/s") if math.isfinite(to_flow) else "its lowest stable flow (none found)"
+    return (f"from the steady state at {amount(flow, 'm^3/s')} down to {target}; "
             f"linear model at every fidelity, {load} load")
 
 

@@ -55,27 +55,78 @@ MEASURED = PALETTE["black"]
 GATE_GID = "gate"
 
 def axis_label(path: str) -> str:
-    """``rotor inertia J [kg*m^2]``: the field's quantity, the paper's symbol and the unit, as
+    """``rotor inertia $J$ [kg·m²]``: the field's quantity, the paper's symbol typeset by
+    mathtext (:func:`math_symbol`) and the unit as printed (:func:`typographic_unit`), as
     :mod:`hydrocreep.model.parameters` declares them."""
     from hydrocreep.model.parameters import BY_PATH
 
-    return BY_PATH[path].label
+    q = BY_PATH[path]
+    return f"{q.short or q.name} {math_symbol(q.symbol)} [{typographic_unit(q.display_unit) or '-'}]"
+
+
+_GREEK = {"alpha", "beta", "gamma", "delta", "zeta", "theta", "mu", "omega", "nu", "rho"}
+
+
+def math_symbol(symbol: str) -> str:
+    """A symbol as the registry spells it, typeset by matplotlib's mathtext: ``Q_B`` as
+    ``$Q_\\mathrm{B}$`` (an upright subscript: a label, not a variable), ``alpha_A`` as
+    ``$\\alpha_\\mathrm{A}$``, ``V0`` as ``$V_0$``, ``1/beta`` as ``$1/\\beta$``."""
+    import re
+
+    def one(part: str) -> str:
+        found = re.fullmatch(r"([A-Za-z]+?)(?:_([A-Za-z0-9]+)|([0-9]+))?", part)
+        if found is None:
+            return part
+        base, label, digits = found.groups()
+        base = f"\\{base}" if base in _GREEK else base
+        if label:
+            return f"{base}_\\mathrm{{{label}}}"
+        return f"{base}_{{{digits}}}" if digits else base
+
+    return "$" + "/".join(one(part) for part in symbol.split("/")) + "$"
+
+
+def typographic_unit(unit: str) -> str:
+    """A unit as printed, not as typed: ``kg*m^2`` as ``kg·m²``, ``m^3/s`` as ``m³/s``, ``degC``
+    as ``°C``, ``deg`` as ``°``; a power other than 2 or 3 stays as written."""
+    shown = unit.replace("degC", "°C").replace("degF", "°F")
+    shown = "°" if shown == "deg" else shown
+    return shown.replace("*", "·").replace("^2", "²").replace("^3", "³")
 
 
 def _readable_log_ticks(axes: Any, low: float, high: float, which: str = "x") -> None:
     """Labels of a log axis from ``low`` to ``high`` that do not collide: matplotlib labels the
     minor ticks of an axis spanning less than two decades, which overlap. Labelled here: 1, 2
     and 5 of each decade over at most one decade, 1 and 3 over at most two and a half, the
-    decades alone beyond; the other ticks unlabelled."""
-    from matplotlib.ticker import LogFormatterSciNotation, LogLocator, NullFormatter
+    decades alone beyond; the other ticks unlabelled. Within 0.001 to 10,000 the labels are
+    plain decimals (``0.8``, ``2``, ``4``), as an engineer reads a scale; beyond, powers of ten."""
+    from matplotlib.ticker import FuncFormatter, LogFormatterSciNotation, LogLocator, NullFormatter
 
     decades = np.log10(high / low)
     subs = (1.0, 2.0, 5.0) if decades <= 1.0 else (1.0, 3.0) if decades <= 2.5 else (1.0,)
     axis = axes.xaxis if which == "x" else axes.yaxis
     axis.set_major_locator(LogLocator(base=10, subs=subs))
-    axis.set_major_formatter(LogFormatterSciNotation(labelOnlyBase=False))
+    plain = PLAIN_TICKS[0] <= low and high <= PLAIN_TICKS[1]
+    axis.set_major_formatter(FuncFormatter(_plain_tick) if plain else LogFormatterSciNotation(labelOnlyBase=False))
     axis.set_minor_locator(LogLocator(base=10, subs=[float(k) for k in range(2, 10)]))
     axis.set_minor_formatter(NullFormatter())
+
+
+#: The span of a log axis labelled in plain decimals (:func:`_readable_log_ticks`).
+PLAIN_TICKS = (1e-3, 1e4)
+
+
+def _plain_tick(value: float, _position: Any = None) -> str:
+    """``0.002``, ``0.5``, ``20``: a tick value as a plain decimal (its shortest form)."""
+    return f"{value:.10g}"
+
+
+def _log_data_ticks(axes: Any, which: str, *values: Any) -> None:
+    """:func:`_readable_log_ticks` over the span of the positive finite ``values`` drawn."""
+    data = np.concatenate([np.ravel(np.asarray(v, dtype=float)) for v in values])
+    data = data[np.isfinite(data) & (data > 0)]
+    if data.size:
+        _readable_log_ticks(axes, float(data.min()), float(data.max()), which)
 
 
 INSTALL_HINT = "pip install 'hydrocreep[plot]'"
@@ -104,16 +155,32 @@ def _pyplot() -> Any:
     return plt
 
 
-def _save(figure: Any, path: Path) -> None:
-    """Save through a temporary file beside ``path``, renamed into place when complete."""
+def _save(figure: Any, path: Path | None, own: bool = True) -> Any:
+    """The finished ``figure``, saved to ``path`` (through a temporary file beside it, renamed
+    into place when complete) and then closed where it is ``own`` (not a caller's axes'); with
+    no ``path``, returned open, for a notebook to show or a caller to go on drawing on."""
     from hydrocreep.report.outputs import atomic_path
 
-    figure.tight_layout()
+    if own:
+        figure.tight_layout()
+    if path is None:
+        return figure
     try:
         with atomic_path(path) as temporary:
             figure.savefig(temporary, dpi=150, format=Path(path).suffix.lower().lstrip("."), bbox_inches="tight")
     finally:
-        _pyplot().close(figure)
+        if own:
+            _pyplot().close(figure)
+    return figure
+
+
+def _figure(ax: Any, figsize: tuple[float, float]) -> tuple[Any, Any, bool]:
+    """The figure and axes to draw on: the caller's ``ax`` (and its figure), or new ones of
+    ``figsize``; and whether the figure is this module's own."""
+    if ax is not None:
+        return ax.figure, ax, False
+    figure, axes = _pyplot().subplots(figsize=figsize)
+    return figure, axes, True
 
 
 def _fixed_values_text(sweep: Sweep) -> str:
@@ -123,10 +190,11 @@ def _fixed_values_text(sweep: Sweep) -> str:
     index = [p.name for p in sweep.spec.operating_points].index(sweep.point)
     point = sweep.spec.operating_points[index]
     swept = {axis.parameter.field for axis in sweep.axes}
+    flow = float(np.asarray(sweep.spec.operating_conditions().load_flow)[index])
     shown = [(field, text) for field, text in (
-        ("swash_angle", f"δ = {significant(degrees(point.swash_angle))} deg"),
-        ("supply_pressure", f"P_A = {significant(megapascal(point.supply_pressure))} MPa"),
-        ("load_flow", f"Q_B = {significant(litres_per_minute(float(np.asarray(sweep.spec.operating_conditions().load_flow)[index])))} L/min"),
+        ("swash_angle", f"δ = {significant(degrees(point.swash_angle))}°"),
+        ("supply_pressure", f"{math_symbol('P_A')} = {significant(megapascal(point.supply_pressure))} MPa"),
+        ("load_flow", f"{math_symbol('Q_B')} = {significant(litres_per_minute(flow))} L/min"),
     ) if field not in swept]
     return ", ".join(text for _, text in shown)
 
@@ -134,7 +202,9 @@ def _fixed_values_text(sweep: Sweep) -> str:
 def _design_title(name: str, point: str | None = None) -> str:
     from hydrocreep.specfile.safe_text import printable
 
-    return printable(name) + (f", point {printable(point)!r}" if point is not None else "")
+    parts = [printable(name)] if name else []
+    parts += [f"point {printable(point)!r}"] if point is not None else []
+    return ", ".join(parts)
 
 
 def _design_marks(design: Any) -> tuple[list[tuple[str, float, float, str]], list[tuple[str, float, str]]]:
@@ -152,7 +222,8 @@ def _design_marks(design: Any) -> tuple[list[tuple[str, float, float, str]], lis
     return on, off
 
 
-def plot_critical_line(path: Path, design: Any = None, zeta_min: float = 1e-3, zeta_max: float = 0.99) -> None:
+def plot_critical_line(path: Path | None = None, design: Any = None, zeta_min: float = 1e-3, zeta_max: float = 0.99,
+                       ax: Any = None) -> Any:
     """Z0(zeta) with the creep zone (Z < Z0) shaded and, with a judged ``design``, its points
     and its gate Z = min_margin * Z0 (Eq. 33, Fig. 8).
 
@@ -180,8 +251,7 @@ def plot_critical_line(path: Path, design: Any = None, zeta_min: float = 1e-3, z
     if not marks:
         values = [float(v) for v in threshold if v > 0]
         bottom, top = max(min(values) / 3, max(values) * 1e-4), max(values) * 3
-    plt = _pyplot()
-    figure, axes = plt.subplots(figsize=(8, 4.5))
+    figure, axes, own = _figure(ax, (8, 4.5))
     axes.plot(zeta, threshold, color=PALETTE["black"], label="critical line Z₀(ζ)")
     axes.fill_between(zeta, bottom, np.clip(threshold, bottom, top), color=CREEPS, alpha=0.15,
                       label="creep zone (Z < Z₀)")
@@ -207,13 +277,14 @@ def plot_critical_line(path: Path, design: Any = None, zeta_min: float = 1e-3, z
     axes.set_xscale("log")
     axes.set_yscale("log")
     _readable_log_ticks(axes, low, high, "x")
+    _readable_log_ticks(axes, bottom, top, "y")
     axes.set_xlabel("damping ratio ζ [-]")
     axes.set_ylabel("creep index Z, threshold Z₀ [-]")
     title = "Critical line (Fig. 8)"
     axes.set_title(title + (f": {_design_title(design.loaded.spec.name)}" if design is not None else ""))
     axes.grid(True, which="both", alpha=0.3)
     axes.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=8, borderaxespad=0.0)
-    _save(figure, path)
+    return _save(figure, path, own)
 
 
 def _spec_value(spec: Any, point: str, parameter: Any) -> float | None:
@@ -234,7 +305,27 @@ def _mark_spec_value(axes: Any, sweep: Sweep, axis: Any) -> None:
     value = _spec_value(sweep.spec, sweep.point, axis.parameter)
     if value is not None:
         axes.axvline(float(axis.to_display(value)), color=PALETTE["black"], linestyle=":", linewidth=1.2,
-                     gid="spec-value", label=f"the spec's value: {axis_value_text(axis, value)}")
+                     gid="spec-value", label=typographic_unit(f"the spec's value: {axis_value_text(axis, value)}"))
+
+
+#: The artist of each place a 1-D sweep's margin crosses the gate carries this gid.
+GATE_BOUNDARY_GID = "gate-boundary"
+
+
+def _mark_gate_boundaries(axes: Any, sweep: Sweep, gate: float) -> None:
+    """A vertical line where the margin Z/Z0 crosses the gate's min_margin (located by
+    :func:`hydrocreep.studies.sweep.margin_crossings`), labelled with the side that passes:
+    ``passes the gate above load_flow = 34.2 L/min``, the value a designer sizes with."""
+    from hydrocreep.studies.sweep import margin_crossings
+
+    if gate <= 1.0:   # the gate's boundary is the creep boundary, drawn already (a margin below 1 creeps)
+        return
+    axis = sweep.axes[0]
+    for value, rising in margin_crossings(sweep, gate):
+        side = "above" if rising else "below"
+        axes.axvline(float(axis.to_display(value)), color=GATE, linestyle=(0, (1, 1)), linewidth=1.6,
+                     gid=GATE_BOUNDARY_GID, label=typographic_unit(f"passes the gate {side} {axis.parameter.path} = "
+                                                                   f"{axis_value_text(axis, value)}"))
 
 
 def located_intervals(x: Any, flags: Any, boundaries: Any) -> list[tuple[float, float]]:
@@ -266,17 +357,16 @@ def located_intervals(x: Any, flags: Any, boundaries: Any) -> list[tuple[float, 
     return spans
 
 
-def plot_sweep(sweep: Sweep, path: Path) -> None:
+def plot_sweep(sweep: Sweep, path: Path | None = None, ax: Any = None) -> Any:
     """Z and Z0 against the swept parameter (1-D sweep), and the gate Z = min_margin * Z0; each
     boundary is a vertical line at its located value, the creeping spans shaded up to it, the
     spec's own value marked; labels above the plot so that they cross no curve."""
     from hydrocreep.report.boundaries import boundary_text
 
-    plt = _pyplot()
     axis = sweep.axes[0]
     x = axis.display_values()
     gate = float(sweep.spec.gate.min_margin)
-    figure, axes = plt.subplots(figsize=(7.5, 5.2))
+    figure, axes, own = _figure(ax, (7.5, 5.2))
     axes.plot(x, sweep.assessment.creep_index, color=STABLE, label="creep index Z")
     axes.plot(x, sweep.assessment.creep_threshold, color=PALETTE["black"], label="threshold Z₀(ζ)", linestyle="--")
     axes.plot(x, gate * np.asarray(sweep.assessment.creep_threshold), color=GATE, linestyle="-.", gid=GATE_GID,
@@ -284,21 +374,25 @@ def plot_sweep(sweep: Sweep, path: Path) -> None:
     boundaries = sweep.boundaries()
     for boundary in boundaries:
         at = float(axis.to_display(boundary.value))
-        axes.axvline(at, color=CREEPS, alpha=0.7, label=boundary_text(boundary))
+        axes.axvline(at, color=CREEPS, alpha=0.7, label=typographic_unit(boundary_text(boundary)))
     creeping = np.array([v is Verdict.CREEPS for v in np.ravel(sweep.assessment.verdicts())])
     spans = located_intervals(x, creeping, [axis.to_display(b.value) for b in boundaries])
     for number, (start, end) in enumerate(spans):
         axes.axvspan(start, end, color=CREEPS, alpha=0.1, gid="creeps", label="creeps" if number == 0 else None)
     _mark_spec_value(axes, sweep, axis)
+    _mark_gate_boundaries(axes, sweep, gate)
     if axis.log:
         axes.set_xscale("log")
+        _log_data_ticks(axes, "x", x)
     axes.set_yscale("log")
+    _log_data_ticks(axes, "y", sweep.assessment.creep_index, gate * np.asarray(sweep.assessment.creep_threshold),
+                    sweep.assessment.creep_threshold)
     axes.set_xlabel(axis_label(axis.parameter.path))
     axes.set_ylabel("creep index Z, threshold Z₀ [-]")
     axes.set_title(f"{_design_title(sweep.spec.name, sweep.point)}\n{_fixed_values_text(sweep)}", fontsize=10)
     axes.grid(True, which="both", alpha=0.3)
     axes.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=2)
-    _save(figure, path)
+    return _save(figure, path, own)
 
 
 #: The fill of each verdict on a creep map (drawn at :data:`MAP_ALPHA`).
@@ -308,15 +402,33 @@ MAP_COLOURS = {"stable": PALETTE["sky blue"], "creeps": PALETTE["vermillion"],
 MAP_ALPHA = 0.45
 
 
-def plot_creep_map(sweep: Sweep, path: Path) -> None:
+#: The margins Z/Z0 a creep map draws contours of (besides 1 and the gate), where the map reaches them.
+MARGIN_LEVELS = (0.25, 0.5, 0.8, 1.2, 1.5, 2.0, 3.0, 5.0)
+#: The contours of :data:`MARGIN_LEVELS` carry this gid.
+MARGIN_GID = "margin-contours"
+
+
+def _margin_contours(axes: Any, X: Any, Y: Any, log_margin: Any, gate: float) -> None:
+    """Thin grey contours of the margin Z/Z0 at :data:`MARGIN_LEVELS` within the map's range
+    (not at 1 or the gate, drawn apart), each labelled with its margin on the line: how far a
+    design is from the line, and which way is safer."""
+    low, high = np.nanmin(log_margin), np.nanmax(log_margin)
+    levels = [float(np.log(v)) for v in MARGIN_LEVELS if low < np.log(v) < high and not np.isclose(v, gate)]
+    if not levels:
+        return
+    contours = axes.contour(X, Y, log_margin, levels=levels, colors="#808080", linewidths=0.7, linestyles="-")
+    contours.set_gid(MARGIN_GID)
+    axes.clabel(contours, fmt=lambda level: f"{np.exp(level):.3g}", fontsize=7, inline=True)
+
+
+def plot_creep_map(sweep: Sweep, path: Path | None = None, ax: Any = None) -> Any:
     """A 2-D sweep: which points creep, with the margin Z/Z0 = 1 contour and the gate's
     Z/Z0 = min_margin; the axes carry the fields' names, symbols and units, the title the
     values held fixed, a cross the spec's own values."""
-    plt = _pyplot()
     first, second = sweep.axes
     X, Y = np.meshgrid(first.display_values(), second.display_values(), indexing="ij")
     codes = sweep.assessment.verdict_code.astype(float)
-    figure, axes = plt.subplots(figsize=(7.5, 5))
+    figure, axes, own = _figure(ax, (7.5, 5))
     from matplotlib.colors import ListedColormap
 
     from hydrocreep.model.assessment import VERDICTS
@@ -329,6 +441,7 @@ def plot_creep_map(sweep: Sweep, path: Path) -> None:
     drawn_gate = False
     if np.isfinite(log_margin).sum() > 3:
         finite = np.where(np.isfinite(log_margin), log_margin, np.nan)
+        _margin_contours(axes, X, Y, finite, gate)
         axes.contour(X, Y, finite, levels=[0.0], colors=PALETTE["black"], linewidths=1.2)
         if gate != 1.0:
             contour = axes.contour(X, Y, finite, levels=[np.log(gate)], colors=GATE, linewidths=1.4,
@@ -337,10 +450,14 @@ def plot_creep_map(sweep: Sweep, path: Path) -> None:
             contour.set_label(f"gate Z/Z₀ = {gate:g} (min_margin)")
             drawn_gate = True
     present = sorted({int(c) for c in np.unique(sweep.assessment.verdict_code)})
+    plt = _pyplot()
     handles = [plt.Rectangle((0, 0), 1, 1, color=MAP_COLOURS[VERDICTS[c].value], alpha=MAP_ALPHA) for c in present]
     labels = [VERDICTS[c].value for c in present]
     handles.append(plt.Line2D([0], [0], color=PALETTE["black"]))
     labels.append("margin Z/Z₀ = 1")
+    if any(artist.get_gid() == MARGIN_GID for artist in axes.collections):
+        handles.append(plt.Line2D([0], [0], color="#808080", linewidth=0.7))
+        labels.append("margin Z/Z₀ (as labelled)")
     if drawn_gate:
         handles.append(plt.Line2D([0], [0], color=GATE, linestyle="--"))
         labels.append(f"gate Z/Z₀ = {gate:g} (min_margin)")
@@ -348,24 +465,29 @@ def plot_creep_map(sweep: Sweep, path: Path) -> None:
     if at_x is not None and at_y is not None:
         handles.append(axes.scatter([float(first.to_display(at_x))], [float(second.to_display(at_y))],
                                     marker="P", s=90, color=PALETTE["black"], zorder=4, gid="spec-value"))
-        labels.append(f"the spec: {axis_value_text(first, at_x)}, {axis_value_text(second, at_y)}")
+        labels.append(typographic_unit(f"the spec: {axis_value_text(first, at_x)}, {axis_value_text(second, at_y)}"))
     axes.legend(handles, labels, fontsize=8, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0)
     if first.log:
         axes.set_xscale("log")
+        _log_data_ticks(axes, "x", first.display_values())
     if second.log:
         axes.set_yscale("log")
+        _log_data_ticks(axes, "y", second.display_values())
     axes.set_xlabel(axis_label(first.parameter.path))
     axes.set_ylabel(axis_label(second.parameter.path))
     axes.set_title(f"{_design_title(sweep.spec.name, sweep.point)}\n{_fixed_values_text(sweep)}", fontsize=10)
-    _save(figure, path)
+    return _save(figure, path, own)
 
+
+#: A legend beside its panel, right of the axes: never over a curve or a stop marker.
+_BESIDE: dict[str, Any] = {"fontsize": 8, "loc": "upper left", "bbox_to_anchor": (1.01, 1.0), "borderaxespad": 0.0}
 
 #: The phases of a simulation shaded on its speed panel: (state, colour, label).
 _PHASES = (("stick", CREEPS, "stuck"), ("clamp", PALETTE["bluish green"], "clamped (P_B held at tank pressure)"),
            ("cavity", PALETTE["sky blue"], "cavity (P_B at tank pressure, the void refilling)"))
 
 
-def plot_simulation(run: Any, design: str, path: Path, comparison: Any = None) -> None:
+def plot_simulation(run: Any, design: str, path: Path | None, comparison: Any = None) -> Any:
     """Speed [rpm] and load pressure [MPa] against time, the stuck, clamped and cavity
     intervals shaded, each stop marked; with a ``comparison`` (``simulate --compare``) the measured run beside
     it on each panel (each with its legend), the speed residual below and the RMS and peak
@@ -374,7 +496,7 @@ def plot_simulation(run: Any, design: str, path: Path, comparison: Any = None) -
 
     plt = _pyplot()
     rows = 3 if comparison is not None else 2
-    figure, panels = plt.subplots(rows, 1, figsize=(7, 2.75 * rows + (0.4 if comparison is not None else 0)),
+    figure, panels = plt.subplots(rows, 1, figsize=(9.5, 2.75 * rows + (0.4 if comparison is not None else 0)),
                                   sharex=True)
     top, bottom = panels[0], panels[1]
     t_ms = run.time * 1000.0
@@ -392,7 +514,7 @@ def plot_simulation(run: Any, design: str, path: Path, comparison: Any = None) -
         panels[2].axhline(0.0, color=PALETTE["black"], linewidth=0.8)
         panels[2].set_ylabel("speed error [rpm]")
         panels[2].grid(True, alpha=0.3)
-        panels[2].legend(fontsize=8, loc="lower right")
+        panels[2].legend(**_BESIDE)
         errors = (f"speed error: RMS {significant(rpm(comparison.rms_speed))} rpm, "
                   f"peak {significant(rpm(comparison.peak_speed_error))} rpm")
         if np.isfinite(comparison.rms_load_pressure):
@@ -419,17 +541,17 @@ def plot_simulation(run: Any, design: str, path: Path, comparison: Any = None) -
     top.set_ylabel("speed ω [rpm]")
     top.set_title(f"{_design_title(design, run.point)}: {run.summary.model}, {run.summary.verdict}")
     top.grid(True, alpha=0.3)
-    top.legend(fontsize=8, loc="lower right")
+    top.legend(**_BESIDE)
     bottom.axhline(0.0, color=PALETTE["black"], linewidth=0.8)
     panels[-1].set_xlabel("time from the steady state t [ms]" if run.summary.steady_start
                           else "time since breakaway t [ms]")
-    bottom.set_ylabel("load pressure P_B [MPa]")
+    bottom.set_ylabel(r"load pressure $P_\mathrm{B}$ [MPa]")
     bottom.grid(True, alpha=0.3)
-    bottom.legend(fontsize=8, loc="lower right")
-    _save(figure, path)
+    bottom.legend(**_BESIDE)
+    return _save(figure, path)
 
 
-def plot_rating(rating: Rating, design: str, path: Path) -> None:
+def plot_rating(rating: Rating, design: str, path: Path | None) -> Any:
     """omega_L and Q_BL (worst over the pressure range) against swash angle, with the plate's
     two worst values marked where they occur. Shaded: the angles at which even the highest
     rated pressure cannot break the rotor away (from the dense breakaway curve, not the rows)."""
@@ -439,13 +561,19 @@ def plot_rating(rating: Rating, design: str, path: Path) -> None:
     angles = np.array([degrees(row.swash_angle) for row in rating.rows])
     speed = np.array([rpm(row.lowest_stable_speed) for row in rating.rows])
     flow = np.array([litres_per_minute(row.lowest_stable_flow) for row in rating.rows])
+    # the plate's worst values lie between rows: each curve runs through its star
+    speed_angles, speed = _through(angles, speed, degrees(rating.speed_at[0]), rpm(rating.lowest_stable_speed))
+    flow_angles, flow = _through(angles, flow, degrees(rating.flow_at[0]), litres_per_minute(rating.lowest_stable_flow))
     figure, left = plt.subplots(figsize=(7.5, 4.8))
-    left.plot(angles, speed, marker="o", color=PALETTE["blue"], label="lowest stable speed ω_L")
-    left.set_xlabel("swash angle δ [deg]")
-    left.set_ylabel("lowest stable speed ω_L [rpm]", color=PALETTE["blue"])
+    left.plot(speed_angles, speed, marker="o", markevery=[k for k, a in enumerate(speed_angles) if a in angles],
+              color=PALETTE["blue"], label=r"lowest stable speed $\omega_\mathrm{L}$")
+    left.set_xlabel("swash angle δ [°]")
+    left.set_ylabel(r"lowest stable speed $\omega_\mathrm{L}$ [rpm]", color=PALETTE["blue"])
     right = left.twinx()
-    right.plot(angles, np.maximum(flow, 0.0), marker="s", color=PALETTE["orange"], label="lowest stable flow Q_BL")
-    right.set_ylabel("lowest stable flow Q_BL [L/min]", color=PALETTE["orange"])
+    right.plot(flow_angles, np.maximum(flow, 0.0), marker="s",
+               markevery=[k for k, a in enumerate(flow_angles) if a in angles], color=PALETTE["orange"],
+               label=r"lowest stable flow $Q_\mathrm{BL}$")
+    right.set_ylabel(r"lowest stable flow $Q_\mathrm{BL}$ [L/min]", color=PALETTE["orange"])
     if np.isfinite(rating.lowest_stable_speed):
         left.scatter([degrees(rating.speed_at[0])], [rpm(rating.lowest_stable_speed)], marker="*", s=160,
                      color=PALETTE["blue"], edgecolors="black", zorder=4,
@@ -467,10 +595,20 @@ def plot_rating(rating: Rating, design: str, path: Path) -> None:
     pressures = f"{P[0] / 1e6:g} MPa" if P[0] == P[1] else f"{P[0] / 1e6:g}–{P[1] / 1e6:g} MPa"
     left.set_title(f"{_design_title(design)}: rating over {pressures}")
     left.grid(True, alpha=0.3)
-    _save(figure, path)
+    return _save(figure, path)
 
 
-def plot_sensitivity(study: Any, path: Path) -> None:
+def _through(x: Any, y: Any, at: float, value: float) -> tuple[Any, Any]:
+    """The curve ``(x, y)`` with the point ``(at, value)`` inserted in order of ``x`` (where
+    both are finite and ``at`` is not one of ``x``): a worst value found between the rows drawn
+    on its curve, not off it."""
+    if not (np.isfinite(at) and np.isfinite(value)) or np.any(np.isclose(x, at, rtol=0, atol=1e-12)):
+        return x, y
+    order = np.argsort(np.append(x, at), kind="stable")
+    return np.append(x, at)[order], np.append(y, value)[order]
+
+
+def plot_sensitivity(study: Any, path: Path | None) -> Any:
     """A tornado of the Sobol' indices per operating point: total (the bar) and first-order (the
     inner bar) index of each tolerance, largest first, with the bootstrap 95 % intervals."""
     plt = _pyplot()
@@ -496,10 +634,10 @@ def plot_sensitivity(study: Any, path: Path) -> None:
         ax.grid(True, axis="x", alpha=0.3)
     axes[0][0].legend(fontsize=8, loc="lower right")
     figure.suptitle(f"{_design_title(study.spec.name)}: which tolerance matters")
-    _save(figure, path)
+    return _save(figure, path)
 
 
-def plot_probability_curve(curve: Any, design: str, path: Path, spec: Any = None) -> None:
+def plot_probability_curve(curve: Any, design: str, path: Path | None, spec: Any = None) -> Any:
     """The creep probability against the field's value with its 95 % interval as a band, the
     gate's probability (``gate.max_creep_probability`` of ``spec``, when it sets one) as a
     line, and where the nominal design creeps (its margin below 1) shaded up to the located
@@ -534,4 +672,4 @@ def plot_probability_curve(curve: Any, design: str, path: Path, spec: Any = None
                  fontsize=10)
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=2)
-    _save(figure, path)
+    return _save(figure, path)

@@ -208,12 +208,15 @@ MIN_ROWS, MAX_ROWS = 2, 500
 
 def _checked_ranges(*ranges: Any) -> list[tuple[float, float] | None]:
     """:func:`nameplate_rating`'s ranges (P_A [Pa], delta [rad], the temperature [K]), each
-    None or two positive numbers in order (:func:`hydrocreep.model.arguments.number_range`)."""
+    None or two positive quantities in order, each an SI number, a text with its unit or a pint
+    quantity (:mod:`hydrocreep.specfile.argument_units`, :func:`hydrocreep.model.arguments.number_range`)."""
     from hydrocreep.model.arguments import number_range
+    from hydrocreep.specfile.argument_units import si_range
 
-    names = (("supply_pressure_range", "Pa"), ("swash_angle_range", "rad"), ("temperature_range", "K"))
-    return [number_range(name, value, low=0.0, low_included=False, none=True, unit=unit)
-            for (name, unit), value in zip(names, ranges)]
+    names = (("supply_pressure_range", "Pa", "pressure"), ("swash_angle_range", "rad", "angle"),
+             ("temperature_range", "K", "temperature"))
+    return [number_range(name, si_range(name, value, dimension), low=0.0, low_included=False, none=True, unit=unit)
+            for (name, unit, dimension), value in zip(names, ranges)]
 
 
 def nameplate_rating(
@@ -232,7 +235,16 @@ def nameplate_rating(
     swash_angle_range : ``(min, max)`` of delta, [rad]; default as for the pressure
     temperature_range : ``(min, max)`` of the oil temperature, [K], for a spec whose fluid's
         viscosity follows temperature: the plate is the worst over it too
-    rows : number of evenly spaced swash angles in the per-angle table
+    rows : number of evenly spaced swash angles in the per-angle table (0: none)
+
+    Each range's ends may be SI numbers, texts with their unit as the spec writes them
+    (``("8 MPa", "21 MPa")``) or pint quantities.
+
+    Returns
+    -------
+    Rating
+        The worst lowest stable speed [rad/s] and flow [m^3/s] over the ranges (Eq. 36, Sec.
+        IV.E), where they occur, and the per-angle rows.
     """
     supply_pressure_range, swash_angle_range, temperature_range = _checked_ranges(
         supply_pressure_range, swash_angle_range, temperature_range)

@@ -102,6 +102,8 @@ class SimulationRun:
     point: str
     summary: SimulationSummary
     trace: TraceResult
+    #: the design's name (the spec's ``name``), for a title
+    design: str = ""
 
     @property
     def time(self) -> FloatArray:
@@ -345,6 +347,21 @@ def _as_judged(spec: DesignSpec, index: int, inputs: tuple[Any, Fluid, Operating
             dataclasses.replace(conditions, load_flow=throttle.demand))
 
 
+def _si_arguments(duration: Any, start_angle: Any, load_steps: Any) -> tuple[Any, Any, Any]:
+    """:func:`run_simulation`'s quantities in SI where each is given as a text with its unit
+    (``"0.5 s"``) or a pint quantity (:mod:`hydrocreep.specfile.argument_units`)."""
+    from hydrocreep.specfile.argument_units import si_value
+
+    duration = si_value("duration", duration, "time")
+    start_angle = si_value("start_angle", start_angle, "angle")
+    if load_steps is not None and not isinstance(load_steps, (str, bytes)) and isinstance(load_steps, Sequence):
+        load_steps = [tuple(si_value(f"load_steps[{k}]", value, dimension)
+                            for value, dimension in zip(step, ("time", "volume flow", "time")))
+                      if isinstance(step, Sequence) and not isinstance(step, (str, bytes)) else step
+                      for k, step in enumerate(load_steps)]
+    return duration, start_angle, load_steps
+
+
 def _check_arguments(point: Any, duration: Any, samples: Any, progress: Any, start_angle: Any, flags: tuple[Any, Any],
                      load_steps: Any) -> None:
     """:func:`run_simulation`'s arguments of the wrong type or value, refused naming each
@@ -520,21 +537,48 @@ def run_simulation(
     start_angle: float | None = None, worst_angle: bool = False, steady_start: bool = False,
     load_steps: Sequence[tuple[float, float] | tuple[float, float, float]] | None = None,
 ) -> SimulationRun:
-    """Simulate the operating point ``point`` (default: the first) of a design.
+    """Simulate the operating point ``point`` of a design: the time response after breakaway.
 
-    ``spec`` is anything :func:`hydrocreep.specfile.coercion.as_loaded_spec` takes: a spec path, a loaded
-    spec (whose lines locate a point that cannot be simulated), a spec, or a
-    :class:`Transformer` with its ``fluid`` and ``conditions`` (SI). ``duration`` [s]
-    defaults to the spec's, ``cavitation`` (:data:`CAVITATION_MODES`) to the spec's declared
-    load (``load.cavitation``, ``cavity`` by default); ``progress`` may be a callable taking the
-    fraction done. ``steady_start`` starts from the steady state at the point's load flow (the
-    averaged model's; with the pistons, at the start angle, 0 by default), and ``load_steps``
-    ((time [s], load flow [m^3/s]) each, or (time, flow, ramp time [s]) for a linear ramp;
-    default: the point's ``load_steps``) change the demand (both with the stick-slip engines,
-    exact or numerical, not the linear model).
+    Parameters
+    ----------
+    spec : str, os.PathLike, LoadedSpec, DesignSpec, mapping or Transformer
+        Anything :func:`hydrocreep.specfile.coercion.as_loaded_spec` takes: a spec path, a
+        loaded spec (whose lines locate a point that cannot be simulated), a spec, or a
+        :class:`Transformer` with its ``fluid`` and ``conditions`` (SI).
+    point : str, optional
+        The operating point's name; default: the first.
+    model : str, optional
+        ``stick-slip`` (the exact engine, Eq. 2-22 with friction switching), ``linear`` (the
+        closed form, Eq. 10 + 12), or ``piston`` (discrete pistons, numerical).
+    cavitation : str, optional
+        The load's cavitation model (:data:`CAVITATION_MODES`); default: the spec's
+        ``load.cavitation`` (``cavity``).
+    duration : float, str or pint quantity, optional
+        Simulated time [s] (``"0.5 s"`` and ``300 * ureg.ms`` alike); default: the spec's.
+    samples : int, optional
+        Output samples (>= 2).
+    progress : callable, optional
+        Called with the fraction done.
+    start_angle : float, str or pint quantity, optional
+        The rotor's angle at rest [rad] (``"10 deg"``), with the piston model.
+    worst_angle : bool
+        Start at the worst breakaway angle (piston model).
+    steady_start : bool
+        Start from the steady state at the point's load flow (the averaged model's; with the
+        pistons, at the start angle, 0 by default).
+    load_steps : sequence of tuples, optional
+        Changes of the demand, ``(time, load flow)`` or ``(time, flow, ramp time)`` each, in
+        SI ([s], [m^3/s], [s]) or with units (``("0.2 s", "10 L/min")``); default: the point's
+        ``load_steps``. With the stick-slip engines, exact or numerical, not the linear model.
+
+    Returns
+    -------
+    SimulationRun
+        The trace (time [s], speed [rad/s], load pressure [Pa], phase) and its summary.
     """
     from hydrocreep.specfile.coercion import as_loaded_spec
 
+    duration, start_angle, load_steps = _si_arguments(duration, start_angle, load_steps)
     _check_arguments(point, duration, samples, progress, start_angle, (worst_angle, steady_start), load_steps)
     loaded = as_loaded_spec(spec, fluid, conditions)
     spec = loaded.spec
@@ -547,11 +591,12 @@ def run_simulation(
     times = _sample_times(system, duration, samples, numerical and engine != "linear")
     judge_verdict = _judge_verdict(judged)
     if not system.breaks_away and not steady_start:
-        return _no_breakaway_run(chosen.name, engine, held, duration, system, times, judge_verdict, numerical)
+        run = _no_breakaway_run(chosen.name, engine, held, duration, system, times, judge_verdict, numerical)
+        return dataclasses.replace(run, design=spec.name)
     steps = _checked_changes(chosen, engine, load_steps, steady_start, worst_angle, duration)
     _trusted_flows(loaded, index, inputs, load_steps)
     request = _Request(spec, engine, system, duration, times, held, progress, chosen.swash_angle, start_angle,
                        inputs if worst_angle else None, steady_start, steps)
     warnings: list[SimulationNote] = []
     outcome = _respond(request, numerical, warnings)
-    return SimulationRun(chosen.name, _summary(request, outcome, judge_verdict, warnings), outcome.trace)
+    return SimulationRun(chosen.name, _summary(request, outcome, judge_verdict, warnings), outcome.trace, spec.name)

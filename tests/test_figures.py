@@ -1,0 +1,188 @@
+"""What the figures show, asserted on their artists: the gate's boundary on a sweep located
+and labelled, the figure returned by the library for these checks (no file written)."""
+
+from __future__ import annotations
+
+import pytest
+
+import hydrocreep
+from conftest import CONFIGS
+
+PROTOTYPE = str(CONFIGS / "prototype.yaml")   # gate min_margin 1.1; low-flow creeps below 31.07 L/min
+
+pytest.importorskip("matplotlib")
+
+
+@pytest.fixture(autouse=True)
+def _close_figures():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    yield
+    plt.close("all")
+
+
+def _gid(figure, gid: str) -> list:
+    return [artist for axes in figure.axes for artist in (*axes.lines, *axes.collections, *axes.patches)
+            if artist.get_gid() == gid]
+
+
+def test_margin_crossings_are_where_the_closed_form_meets_the_level() -> None:
+    """The crossing of the margin 1 is the lowest stable flow of Eq. 36 (judge's Q_BL, computed
+    by its own closed form), and at the gate's crossing the margin is the gate's 1.1 (to 1e-9:
+    Brent's method stops within 1e-12 relative in the flow; dZ/dQ is of order 1/Q)."""
+    import numpy as np
+
+    from hydrocreep.model.assessment import assess_points
+    from hydrocreep.model.parameters import SWEEPABLE, with_values
+    from hydrocreep.specfile.loader import load_spec
+    from hydrocreep.studies.sweep import margin_crossings
+
+    swept = hydrocreep.sweep(PROTOTYPE, {"load_flow": "10..60 L/min"})
+    spec = load_spec(PROTOTYPE).spec
+    q_bl = float(assess_points(*spec.judge_inputs()).lowest_stable_flow[0])
+    (at_one, rising), = margin_crossings(swept, 1.0)
+    assert rising and at_one == pytest.approx(q_bl, rel=1e-9)
+    (at_gate, rising), = margin_crossings(swept, 1.1)
+    inputs = with_values(spec.point_inputs(0), [(SWEEPABLE["load_flow"], np.array([at_gate]))])
+    assert rising and float(assess_points(*inputs).margin[0]) == pytest.approx(1.1, rel=1e-9)
+    assert at_gate * 60_000 == pytest.approx(34.2, abs=0.05)   # the number the issue quotes
+
+
+def test_the_sweep_locates_and_labels_the_gates_boundary() -> None:
+    figure = hydrocreep.sweep(PROTOTYPE, {"load_flow": "10..60 L/min"}).plot()
+    from hydrocreep.studies.sweep import margin_crossings
+
+    marked = _gid(figure, "gate-boundary")
+    assert len(marked) == 1
+    (at, _), = margin_crossings(hydrocreep.sweep(PROTOTYPE, {"load_flow": "10..60 L/min"}), 1.1)
+    assert marked[0].get_xdata()[0] == pytest.approx(at * 60_000, rel=1e-12)
+    assert marked[0].get_label() == "passes the gate above load_flow = 34.200 L/min"
+    legend = [text.get_text() for text in figure.axes[0].get_legend().texts]
+    assert "passes the gate above load_flow = 34.200 L/min" in legend
+
+
+def test_no_gate_boundary_where_the_gate_is_the_creep_boundary() -> None:
+    """With min_margin 1 the gate passes exactly where the rotor stops creeping: one line, the
+    creep boundary's, not a second at the same flow."""
+    figure = hydrocreep.sweep({**_prototype_mapping(), "gate": {"min_margin": 1.0}},
+                              {"load_flow": "10..60 L/min"}).plot()
+    assert not _gid(figure, "gate-boundary")
+
+
+def _prototype_mapping() -> dict:
+    from ruamel.yaml import YAML
+
+    return dict(YAML(typ="safe").load(open(PROTOTYPE, encoding="utf-8")))
+
+
+def _tick_texts(axis) -> list[str]:
+    lower, upper = sorted(axis.get_view_interval())
+    return [label.get_text() for label, tick in zip(axis.get_ticklabels(), axis.get_ticklocs())
+            if label.get_text().strip() and lower <= tick <= upper]
+
+
+@pytest.mark.parametrize("figure_of", ["sweep", "critical-line"])
+def test_narrow_log_axes_are_labelled_in_plain_decimals(figure_of: str) -> None:
+    """Z from about 0.2 to 5 is labelled 0.2, 0.5, 1, 2, 5 (it was 10^0 with unlabelled or
+    4x10^0 minor ticks); the critical line's ζ and Z axes likewise."""
+    if figure_of == "sweep":
+        figure = hydrocreep.sweep(PROTOTYPE, {"transformer.rotor_inertia": "0.002..0.05 kg*m^2"}).plot()
+    else:
+        figure = hydrocreep.judge(PROTOTYPE).plot()
+    figure.canvas.draw()
+    axes = figure.axes[0]
+    for axis in (axes.yaxis, axes.xaxis) if figure_of == "critical-line" else (axes.yaxis,):
+        texts = _tick_texts(axis)
+        assert len(texts) >= 2, texts
+        for text in texts:
+            assert "10^" not in text and "$" not in text, texts
+            float(text.replace("−", "-"))   # a plain decimal
+
+
+def test_the_creep_map_has_labelled_margin_contours() -> None:
+    """Besides the line (margin 1) and the gate (1.1), contours of the margin at the levels the
+    map reaches, labelled on the lines with their margins (matplotlib leaves a label off a
+    contour too short to hold it)."""
+    import numpy as np
+
+    from hydrocreep.report.plots import MARGIN_GID, MARGIN_LEVELS
+
+    swept = hydrocreep.sweep(PROTOTYPE, {"load_flow": np.linspace(5, 60, 30) / 60_000,
+                                         "supply_pressure": np.linspace(5e6, 25e6, 20)})
+    figure = swept.plot()
+    contours = _gid(figure, MARGIN_GID)
+    assert len(contours) == 1
+    margins = np.asarray(swept.assessment.margin)
+    reached = [v for v in MARGIN_LEVELS if np.nanmin(margins) < v < np.nanmax(margins[np.isfinite(margins)])]
+    assert sorted(round(float(np.exp(level)), 6) for level in contours[0].levels) == sorted(reached)
+    labels = {text.get_text() for text in figure.axes[0].texts}
+    assert len(labels) >= 3 and labels <= {f"{v:g}" for v in reached}, labels
+    legend = [text.get_text() for text in figure.axes[0].get_legend().texts]
+    assert "margin Z/Z₀ (as labelled)" in legend and any("gate" in text and "1.1" in text for text in legend)
+
+
+def _data_area(axes):
+    return axes.get_window_extent()
+
+
+def test_a_simulations_legends_stand_beside_the_data() -> None:
+    """Each panel's legend lies outside its axes (it stood over the curves and the stop markers,
+    in the lower right corner)."""
+    figure = hydrocreep.simulate(PROTOTYPE, duration="0.3 s").plot()
+    figure.tight_layout()
+    figure.canvas.draw()
+    legends = [(axes, axes.get_legend()) for axes in figure.axes if axes.get_legend() is not None]
+    assert len(legends) == 2
+    for axes, legend in legends:
+        box, data = legend.get_window_extent(), _data_area(axes)
+        assert box.x0 >= data.x1 and not box.overlaps(data), (box, data)
+
+
+def test_the_plates_worst_flow_is_on_its_curve() -> None:
+    """The plate's worst lowest stable flow lies between two rows of swash angle: the star is a
+    point of the curve drawn (it stood off it, the curve joining the rows only)."""
+    import numpy as np
+
+    rating = hydrocreep.nameplate(PROTOTYPE, rows=8)
+    figure = rating.plot(design="prototype")
+    for axes in figure.axes:
+        stars = [c for c in axes.collections if c.get_label().startswith("plate:")]
+        for star in stars:
+            x, y = star.get_offsets()[0]
+            line = axes.get_lines()[0]
+            points = np.column_stack([line.get_xdata(), line.get_ydata()])
+            assert any(np.allclose(point, (x, y), rtol=1e-12, atol=0) for point in points), (x, y)
+    assert sum(1 for axes in figure.axes for c in axes.collections if c.get_label().startswith("plate:")) == 2
+
+
+@pytest.mark.parametrize("path", ["transformer.rotor_inertia", "load_flow", "transformer.port_wrap_angles.A",
+                                  "fluid.viscosity", "temperature", "transformer.fluid_volume"])
+def test_axis_labels_are_typeset(path: str) -> None:
+    """A symbol in mathtext, its subscript upright (Q_B as $Q_\\mathrm{B}$, not a literal
+    underscore); a unit as printed (kg·m², °C), no pint spelling (kg*m^2, degC); and matplotlib
+    renders it (a mathtext error would raise on drawing)."""
+    import re
+
+    import matplotlib.pyplot as plt
+
+    from hydrocreep.report.plots import axis_label
+
+    label = axis_label(path)
+    outside_math = re.sub(r"\$[^$]*\$", "", label)
+    assert "_" not in outside_math and "*" not in label and "^" not in label and "degC" not in label, label
+    assert re.search(r"\$[^$]+\$", label), label
+    figure, axes = plt.subplots()
+    axes.set_xlabel(label)
+    figure.canvas.draw()
+    assert axes.xaxis.label.get_window_extent().width > 0
+
+
+def test_the_expected_typesetting() -> None:
+    from hydrocreep.report.plots import axis_label
+
+    assert axis_label("load_flow") == r"load flow $Q_\mathrm{B}$ [L/min]"
+    assert axis_label("transformer.rotor_inertia") == "rotor inertia $J$ [kg·m²]"
+    assert axis_label("temperature") == r"oil temperature $\theta$ [°C]"
