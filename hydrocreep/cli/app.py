@@ -11,11 +11,11 @@ not be read or validated (the other files are still judged).
 
 import gc
 
-from hydrocreep.cli import critical_line, fit, init, judge, nameplate, schema, simulate, sweep, uncertainty
+from hydrocreep.cli import critical_line, fit, fit_map, init, judge, nameplate, schema, simulate, sweep, uncertainty
 from hydrocreep.cli.base import app, register
 
 # the commands, in the order the help lists them
-for _command in (judge.judge, nameplate.nameplate, uncertainty.uncertainty, sweep.sweep, critical_line.critical_line, simulate.simulate, fit.fit, schema.schema, init.init):
+for _command in (judge.judge, nameplate.nameplate, uncertainty.uncertainty, sweep.sweep, critical_line.critical_line, simulate.simulate, fit.fit, fit_map.fit_map, schema.schema, init.init):
     register(_command)
 
 __all__ = ["app", "main"]

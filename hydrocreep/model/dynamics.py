@@ -42,6 +42,7 @@ __all__ = [
     "first_free_zero",
     "free_response_basis",
     "free_response_basis_at",
+    "leakage_flow",
     "load_pressure_from_motion",
     "natural_frequency",
     "sliding_acceleration",
@@ -49,6 +50,7 @@ __all__ = [
     "sliding_speed",
     "steady_load_pressure",
     "steady_speed",
+    "theoretical_flow",
     "viscous_friction_torque",
 ]
 
@@ -86,6 +88,18 @@ def viscous_friction_torque(
 ) -> FloatArray:
     """Viscous friction torque ``T_d = C_d mu omega (a + b) / 2pi`` (Eq. 5), [N*m]."""
     return _f(viscous_loss) * _f(viscosity) * _f(speed) * (_f(a) + _f(b)) / TWO_PI
+
+
+def theoretical_flow(b: ArrayLike, speed: ArrayLike) -> FloatArray:
+    """Flow swept by port B, ``Q_Bth = omega b / 2pi`` (Eq. 7), [m^3/s]; ``b`` [m^3/rev],
+    ``speed`` [rad/s]."""
+    return _f(speed) * _f(b) / TWO_PI
+
+
+def leakage_flow(b: ArrayLike, load_pressure: ArrayLike, viscosity: ArrayLike, leakage_coefficient: ArrayLike) -> FloatArray:
+    """Laminar leakage of port B, ``Q_S = C_s b P_B / (2pi mu)`` (Eq. 8), [m^3/s]; ``b``
+    [m^3/rev], ``load_pressure`` [Pa], ``viscosity`` [Pa*s], ``leakage_coefficient`` C_s [-]."""
+    return _f(leakage_coefficient) * _f(b) * _f(load_pressure) / (TWO_PI * _f(viscosity))
 
 
 def breakaway_supply_pressure(a: ArrayLike, static_friction_torque: ArrayLike) -> FloatArray:

@@ -28,7 +28,8 @@ from hydrocreep.specfile.unit_table import COMMON_UNITS
 if TYPE_CHECKING:
     import pint
 
-__all__ = ["DIMENSIONS", "Dimension", "UnitError", "parse_quantity", "registry", "split_quantity", "split_range"]
+__all__ = ["DIMENSIONS", "Dimension", "UnitError", "parse_quantity", "registry", "split_quantity", "split_range",
+           "unit_conversion"]
 
 # Longest value text accepted: a unit expression needs far less, and pint's parser is not
 # meant for adversarial input.
@@ -173,6 +174,21 @@ def parse_quantity(text: Any, dimension: Dimension) -> float:
     if isinstance(text, (int, float)):
         raise _missing_unit(text, dimension)
     return _parse_text(text, dimension)
+
+
+def unit_conversion(unit: str, dimension: Dimension) -> tuple[float, float]:
+    """``(scale, offset)`` of ``unit`` for ``dimension``: a number in that unit is
+    ``number * scale + offset`` in SI (the offset is not 0 for a temperature in degC or degF
+    only). Raises :class:`UnitError` as :func:`parse_quantity` does.
+
+    >>> unit_conversion("degC", DIMENSIONS["temperature"])
+    (1.0, 273.15)
+    """
+    scale = parse_quantity(f"1 {unit}", dimension)
+    if dimension.name not in _TEMPERATURE_UNITS:
+        return scale, 0.0
+    exact_scale, offset = _TEMPERATURE_UNITS[dimension.name][re.sub(r"\s+", "", unit)]
+    return float(exact_scale), float(offset)
 
 
 #: Parsed texts: a folder of specs repeats the same few values ("30.1 N*m") thousands of

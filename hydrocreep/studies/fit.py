@@ -45,6 +45,7 @@ __all__ = [
     "FitResult",
     "fit",
     "fit_runs",
+    "identifiability",
     "noise_level",
     "parameter_path",
 ]
@@ -259,16 +260,7 @@ def fit_runs(
     with np.errstate(divide="ignore", invalid="ignore"):
         correlation = covariance_u / np.outer(spread_u, spread_u)
     correlation = np.where(np.isfinite(correlation), correlation, 0.0)
-    open_directions = [vt[k] for k in range(len(singular))
-                       if singular[k] == 0 or math.sqrt(variance) / singular[k] > IDENTIFIABLE_SPREAD]
-    involved = {k for direction in open_directions for k in np.nonzero(np.abs(direction) > 0.3)[0]}
-    not_identifiable = []
-    for direction in open_directions:
-        members = [k for k in np.argsort(-np.abs(direction)) if abs(direction[k]) > 0.3]
-        terms = " ".join(f"{direction[k]:+.2f} ln {paths[k]}" for k in members)
-        not_identifiable.append(f"{' and '.join(paths[k] for k in members)} (the combination {terms} is left open)")
-    identifiable = [paths[k] for k in range(n)
-                    if k not in involved and spread_u[k] <= IDENTIFIABLE_SPREAD and not at_bound[k]]
+    identifiable, not_identifiable = identifiability(singular, vt, math.sqrt(variance), spread_u, at_bound, paths)
     units = []
     for path in paths:
         dimension = SWEEPABLE[path].dimension
@@ -285,6 +277,27 @@ def fit_runs(
     return FitResult(paths, initial.tolist(), values.tolist(), stderr.tolist(), units, correlation, per_run,
                      identifiable, not_identifiable, singular.tolist(), math.sqrt(variance),
                      [bool(b) for b in at_bound], noise, chi_square)
+
+
+def identifiability(singular: NDArray[Any], vt: NDArray[Any], noise: float, spread: NDArray[Any], at_bound: Any,
+                    paths: Sequence[str]) -> tuple[list[str], list[str]]:
+    """``(identifiable, not identifiable)`` from the singular values ``singular`` and right
+    singular vectors ``vt`` of a Jacobian in log units (a step of 1 in a column is a change of
+    the parameter by a factor e): a direction whose standard error ``noise / singular``
+    exceeds :data:`IDENTIFIABLE_SPREAD` is a combination left open; a parameter is identifiable
+    when it is in none, its own standard error ``spread`` [log units] is within the same limit
+    and it is not ``at_bound``."""
+    open_directions = [vt[k] for k in range(len(singular))
+                       if singular[k] == 0 or noise / singular[k] > IDENTIFIABLE_SPREAD]
+    involved = {k for direction in open_directions for k in np.nonzero(np.abs(direction) > 0.3)[0]}
+    not_identifiable = []
+    for direction in open_directions:
+        members = [k for k in np.argsort(-np.abs(direction)) if abs(direction[k]) > 0.3]
+        terms = " ".join(f"{direction[k]:+.2f} ln {paths[k]}" for k in members)
+        not_identifiable.append(f"{' and '.join(paths[k] for k in members)} (the combination {terms} is left open)")
+    identifiable = [paths[k] for k in range(len(paths))
+                    if k not in involved and spread[k] <= IDENTIFIABLE_SPREAD and not at_bound[k]]
+    return identifiable, not_identifiable
 
 
 def fitted_spec_text(text: str, result: FitResult, files: Sequence[str], date: str) -> str:

@@ -69,6 +69,9 @@ _ALIASES = {
     "supply_pressure": ("p_a", "pa", "supply pressure", "p_supply"),
 }
 _DIMENSION = {"time": "time", "speed": "angular speed", "load_pressure": "pressure", "supply_pressure": "pressure"}
+#: ``{quantity: (column index, scale, offset)}``: a column's SI value is cell * scale + offset
+#: (the offset is a temperature's in degC or degF, else 0).
+Columns = dict[str, tuple[int, float, float]]
 _HEADER_CELL = re.compile(r"^\s*(?P<name>[^\[\]]*?)\s*\[(?P<unit>[^\[\]]+)\]\s*$")
 
 
@@ -172,7 +175,7 @@ def _dialect(header: str) -> type[csv.Dialect]:
 
 
 def _samples(rows: Iterator[tuple[int, str]], dialect: type[csv.Dialect], width: int,
-             columns: dict[str, tuple[int, float]], problem: Any) -> tuple[list[FloatArray], NDArray[np.int64]]:
+             columns: Columns, problem: Any) -> tuple[list[FloatArray], NDArray[np.int64]]:
     """The columns of the samples, SI, and the line of each sample. A row must have as many
     cells as the header: a decimal comma under a comma-separated header (``50,896,3``) would
     otherwise be read as other numbers."""
@@ -184,7 +187,7 @@ def _samples(rows: Iterator[tuple[int, str]], dialect: type[csv.Dialect], width:
             lines.append(number)
             yield line
 
-    picks = [(index, factor, array.array("d")) for index, factor in columns.values()]
+    picks = [(index, scale, offset, array.array("d")) for index, scale, offset in columns.values()]
     for count, cells in enumerate(csv.reader(text(), dialect), start=1):
         if len(cells) != width:
             hint = (" (a decimal comma under a comma-separated header? write 50.896, or separate the columns with "
@@ -192,7 +195,7 @@ def _samples(rows: Iterator[tuple[int, str]], dialect: type[csv.Dialect], width:
             raise problem(lines[-1], f"{len(cells)} values where the header has {width} columns{hint}")
         if len(lines) != count:
             raise problem(lines[count - 1], "a quoted value spans lines; a sample is one line")
-        for index, factor, target in picks:
+        for index, scale, offset, target in picks:
             cell = cells[index]
             if "_" in cell or not cell.isascii():   # what float() reads but the spec's grammar does not
                 raise problem(lines[-1], number_problem(cell.strip()[:20]) or f"{cell.strip()[:20]!r} is not a number")
@@ -202,8 +205,8 @@ def _samples(rows: Iterator[tuple[int, str]], dialect: type[csv.Dialect], width:
                 raise problem(lines[-1], f"{cell.strip()[:20]!r} is not a number") from None
             if not math.isfinite(value):
                 raise problem(lines[-1], f"{cell.strip()[:20]!r} is not a finite number")
-            target.append(value * factor)
-    return ([np.frombuffer(target, dtype=np.float64).copy() for _, _, target in picks],
+            target.append(value * scale + offset)
+    return ([np.frombuffer(target, dtype=np.float64).copy() for _, _, _, target in picks],
             np.frombuffer(lines, dtype=np.int64).copy())
 
 
@@ -242,15 +245,17 @@ def read_run_list(path: str | os.PathLike[str]) -> list[tuple[str, str | None, f
     return found
 
 
-def _columns(cells: list[str], line: int, problem: Callable[[int, str], Exception]) -> dict[str, tuple[int, float]]:
-    """``{quantity: (column index, SI factor)}`` of a header's cells."""
-    from hydrocreep.specfile.units import DIMENSIONS, UnitError, parse_quantity
+def _columns(cells: list[str], line: int, problem: Callable[[int, str], Exception],
+             aliases: dict[str, tuple[str, ...]] = _ALIASES, dimensions: dict[str, str] = _DIMENSION) -> Columns:
+    """The :data:`Columns` of a header's cells: each cell named as one of ``aliases``' quantities
+    (compared in lower case), its unit one of the quantity's dimension (``dimensions``)."""
+    from hydrocreep.specfile.units import DIMENSIONS, UnitError, unit_conversion
 
-    found: dict[str, tuple[int, float]] = {}
+    found: Columns = {}
     for index, cell in enumerate(cells):
         match = _HEADER_CELL.match(cell)
         bare = cell.strip().lower()
-        known = next((key for key, names in _ALIASES.items() if (match and match.group("name").strip().lower() in names)
+        known = next((key for key, names in aliases.items() if (match and match.group("name").strip().lower() in names)
                       or bare in names), None)
         if known is None:
             continue
@@ -258,12 +263,12 @@ def _columns(cells: list[str], line: int, problem: Callable[[int, str], Exceptio
             raise problem(line, f"column {cell.strip()!r} has no unit; write it as '{cell.strip()} [unit]'")
         unit = match.group("unit").strip()
         try:
-            factor = parse_quantity(f"1 {unit}", DIMENSIONS[_DIMENSION[known]])
+            scale, offset = unit_conversion(unit, DIMENSIONS[dimensions[known]])
         except UnitError as error:
             raise problem(line, f"column {cell.strip()!r}: {error}") from None
         if known in found:
             raise problem(line, f"two {known} columns")
-        found[known] = (index, factor)
+        found[known] = (index, scale, offset)
     return found
 
 
