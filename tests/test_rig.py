@@ -412,3 +412,62 @@ def test_a_run_cell_follows_the_spec_number_grammar(tmp_path: Path, cell: str) -
     with pytest.raises(SpecError) as caught:
         read_run(path)
     assert f"run.csv:{7 + 2}" in str(caught.value)
+
+
+def _step_response(t: np.ndarray, steady: float, omega_n: float, zeta: float) -> np.ndarray:
+    """The textbook step response of a second-order system from rest: its first peak lies at
+    t = pi / omega_d with the value steady (1 + exp(-zeta pi / sqrt(1 - zeta^2)))."""
+    omega_d = omega_n * math.sqrt(1 - zeta**2)
+    return steady * (1 - np.exp(-zeta * omega_n * t) * (np.cos(omega_d * t) + zeta * omega_n / omega_d * np.sin(omega_d * t)))
+
+
+def test_compare_gives_the_papers_metrics_against_a_closed_form_start_up() -> None:
+    # measured: steady 60 rad/s, omega_n 100 rad/s, zeta 0.3; simulated: 10 % faster in speed and
+    # 5 % slower in time (omega_n / 1.05), so every error is known exactly in closed form
+    t = np.arange(0.0, 0.5, 1e-4)
+    run = MeasuredRun("closed-form.csv", "low-flow", t, _step_response(t, 60.0, 100.0, 0.3), None, None, 0.0)
+    dense = np.linspace(0.0, 0.5, 200_001)
+    simulated_speed = _step_response(dense, 66.0, 100.0 / 1.05, 0.3)
+    m = compare_run(run, dense, simulated_speed, np.zeros_like(dense)).start_up
+    peak_time = math.pi / (100.0 * math.sqrt(1 - 0.09))
+    peak = 60.0 * (1 + math.exp(-0.3 * math.pi / math.sqrt(0.91)))
+    # the samples are 0.1 ms apart (the measured peak time within half of one) and the peak is
+    # flat there (second order: a relative error of (omega_n dt)^2 / 2 ~ 1e-4 at most)
+    assert m.measured_first_peak_time == pytest.approx(peak_time, abs=0.5e-4)
+    assert m.measured_first_peak_speed == pytest.approx(peak, rel=1e-4)
+    assert m.first_peak_speed_error == pytest.approx(0.10, abs=1e-4)
+    assert m.first_peak_time_error == pytest.approx(0.05, abs=2e-3)   # 0.5e-4 s of sampling / 35 ms
+    # over the last 20 % (t >= 0.4 s) the response is within exp(-30 x 0.4) = 6e-6 of its steady value
+    assert m.steady_from == pytest.approx(0.4, abs=1e-4)
+    assert m.steady_speed_error == pytest.approx(0.10, abs=1e-4)
+    assert math.isnan(m.creep_period_error) and m.start_up_until == pytest.approx(t[-1])
+
+
+def test_a_start_up_without_overshoot_has_no_first_peak() -> None:
+    t = np.arange(0.0, 0.3, 1e-3)
+    rng = np.random.default_rng(3)
+    speed = 60.0 * (1 - np.exp(-t / 0.03)) + rng.normal(0.0, 0.3, t.size)   # noise 0.5 % of the range
+    run = MeasuredRun("first-order.csv", "low-flow", t, speed, None, None, 0.0)
+    m = compare_run(run, t, 60.0 * (1 - np.exp(-t / 0.03)), np.zeros_like(t)).start_up
+    assert math.isnan(m.measured_first_peak_speed) and math.isnan(m.first_peak_speed_error)
+
+
+def test_the_shipped_run_has_its_first_peak_long_before_its_global_maximum() -> None:
+    path = CONFIGS.parent / "docs" / "rig" / "prototype-low-flow-synthetic.csv"
+    result = runner.invoke(app, ["simulate", str(CONFIGS / "prototype.yaml"), "--compare", str(path),
+                                 "--breakaway-time", "0.05 s", "-f", "json"])
+    assert result.exit_code == 0, result.output
+    document = json.loads(result.stdout)
+    import jsonschema
+
+    from hydrocreep.report.envelope import output_schema
+
+    jsonschema.Draft202012Validator(output_schema()).validate(document)
+    assert {"steady_speed_error", "first_peak_speed_error", "rms_speed_start_up"} <= set(document["units"])
+    c = document["comparison"]
+    # the creeping run's global maximum is a later cycle's; the first peak is the start-up's
+    assert c["measured_peak_time"] > 0.3 and 0.03 < c["measured_first_peak_time"] < 0.06
+    assert 0.03 < c["simulated_first_peak_time"] < 0.06
+    # the start-up window ends at the measured run's first restart, within its first creep cycle
+    assert c["start_up_until"] < c["measured_creep_period"] * 1.5
+    assert c["rms_speed_start_up"] < c["rms_speed"]

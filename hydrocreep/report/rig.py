@@ -11,7 +11,7 @@ from hydrocreep.report.envelope import envelope
 from hydrocreep.report.json_text import json_text
 from hydrocreep.specfile.safe_text import printable
 from hydrocreep.studies.fit import FitResult
-from hydrocreep.studies.rig import RunComparison
+from hydrocreep.studies.rig import STEADY_WINDOW, RunComparison
 
 __all__ = [
     "comparison_document",
@@ -20,6 +20,8 @@ __all__ = [
     "fit_renderables",
     "fit_units",
     "render_fit_json",
+    "start_up_document",
+    "start_up_lines",
     "suggestion",
 ]
 
@@ -34,7 +36,40 @@ def comparison_document(comparison: RunComparison) -> dict[str, Any]:
         ("measured_peak_time", c.measured_peak_time), ("simulated_peak_time", c.simulated_peak_time),
         ("measured_stops", c.measured_stops), ("simulated_stops", c.simulated_stops),
         ("measured_creep_period", c.measured_creep_period), ("simulated_creep_period", c.simulated_creep_period),
-    )}
+    )} | start_up_document(c)
+
+
+def start_up_document(comparison: RunComparison) -> dict[str, Any]:
+    """The paper's metrics of the comparison (:class:`~hydrocreep.studies.rig.StartUpMetrics`):
+    SI, each error a fraction of the measured value."""
+    m = comparison.start_up
+    return {name: json_number(getattr(m, name)) for name in (
+        "steady_from", "measured_steady_speed", "simulated_steady_speed", "steady_speed_error",
+        "measured_first_peak_speed", "simulated_first_peak_speed", "first_peak_speed_error",
+        "measured_first_peak_time", "simulated_first_peak_time", "first_peak_time_error", "creep_period_error",
+        "start_up_until", "rms_speed_start_up")}
+
+
+def start_up_lines(comparison: RunComparison) -> list[str]:
+    """The paper's metrics (its Tables 4 and 5) as sentences: each error is (simulated - measured)
+    / measured, in %."""
+    m = comparison.start_up
+
+    def percent(value: float) -> str:
+        return "–" if not math.isfinite(value) else f"{100 * value:+.3g} %"
+
+    def peak(time: float, speed: float) -> str:
+        return "none" if not math.isfinite(speed) else f"{significant(rpm(speed))} rpm at {significant(time * 1000)} ms"
+
+    return [(f"steady speed (mean from {significant(m.steady_from * 1000)} ms, the last {100 * STEADY_WINDOW:g} % of "
+            f"the run): measured {significant(rpm(m.measured_steady_speed))} rpm, simulated "
+            f"{significant(rpm(m.simulated_steady_speed))} rpm, error {percent(m.steady_speed_error)}"),
+            (f"first peak: measured {peak(m.measured_first_peak_time, m.measured_first_peak_speed)}, simulated "
+            f"{peak(m.simulated_first_peak_time, m.simulated_first_peak_speed)}; errors: speed "
+            f"{percent(m.first_peak_speed_error)}, time {percent(m.first_peak_time_error)}"),
+            (f"creep period error {percent(m.creep_period_error)}; speed error over the start-up window (to "
+            f"{significant(m.start_up_until * 1000)} ms, the measured run's first restart or its end): RMS "
+            f"{significant(rpm(m.rms_speed_start_up))} rpm")]
 
 
 def comparison_renderables(comparison: RunComparison) -> list[Any]:
@@ -58,7 +93,7 @@ def comparison_renderables(comparison: RunComparison) -> list[Any]:
               f"over {c.run.time.size} samples (breakaway at t = {significant(c.run.breakaway_time)} s of the file)")]
     if math.isfinite(c.rms_load_pressure):
         lines.append(f"load-pressure error: RMS {significant(megapascal(c.rms_load_pressure))} MPa")
-    return [heading, table, *lines]
+    return [heading, table, *lines, *start_up_lines(c)]
 
 
 def suggestion(result: FitResult) -> str | None:

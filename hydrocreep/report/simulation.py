@@ -104,6 +104,10 @@ SIMULATION_UNITS: dict[str, str] = {
     "measured_peak_speed": "rad/s", "simulated_peak_speed": "rad/s", "measured_peak_time": "s",
     "simulated_peak_time": "s", "measured_stops": "1", "simulated_stops": "1", "measured_creep_period": "s",
     "simulated_creep_period": "s",
+    "steady_from": "s", "measured_steady_speed": "rad/s", "simulated_steady_speed": "rad/s", "steady_speed_error": "1",
+    "measured_first_peak_speed": "rad/s", "simulated_first_peak_speed": "rad/s", "first_peak_speed_error": "1",
+    "measured_first_peak_time": "s", "simulated_first_peak_time": "s", "first_peak_time_error": "1",
+    "creep_period_error": "1", "start_up_until": "s", "rms_speed_start_up": "rad/s",
 }
 
 #: The trace's columns: (key, its column in words, SI unit; None: a word).

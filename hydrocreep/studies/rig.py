@@ -41,11 +41,14 @@ __all__ = [
     "SEPARATORS",
     "MeasuredRun",
     "RunComparison",
+    "StartUpMetrics",
     "compare_run",
     "comparison_duration",
     "detect_breakaway",
+    "first_peak",
     "read_run",
     "read_run_list",
+    "start_up_metrics",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -312,6 +315,95 @@ def detect_breakaway(time: FloatArray, speed: FloatArray) -> float:
     return min(max(float(before.max()), earliest), latest)
 
 
+#: The share of a run, at its end, over which its steady speed is averaged (the paper's "stable
+#: rotating speed", Table 4; for a creeping run, its mean speed there).
+STEADY_WINDOW = 0.2
+#: The prominence a first peak needs, a fraction of the speed's range over the run: a swing of
+#: the noise is no peak (3 rpm of noise on a start-up to 600 rpm is 0.5 %).
+PEAK_PROMINENCE = 0.05
+
+
+@dataclass(frozen=True)
+class StartUpMetrics:
+    """The paper's comparison of a start-up with the rig (Sec. III.C, Tables 4 and 5), SI; each
+    error is a fraction, ``(simulated - measured) / measured``.
+
+    ``steady_from`` [s after breakaway] starts the window of :data:`STEADY_WINDOW` the steady
+    speeds are averaged over; the first peak is the first local maximum of the speed with a
+    prominence of :data:`PEAK_PROMINENCE` (NaN where the speed rises without an overshoot, as
+    the paper's measured runs do); ``start_up_until`` [s] ends the start-up window, the
+    measured run's first restart (its first creep cycle) or its end, over which
+    ``rms_speed_start_up`` [rad/s] is taken: after a first stop a small error in the creep
+    period drifts the phase of every later cycle, and the RMS over them measures that drift."""
+
+    steady_from: float
+    measured_steady_speed: float
+    simulated_steady_speed: float
+    steady_speed_error: float
+    measured_first_peak_speed: float
+    simulated_first_peak_speed: float
+    first_peak_speed_error: float
+    measured_first_peak_time: float
+    simulated_first_peak_time: float
+    first_peak_time_error: float
+    creep_period_error: float
+    start_up_until: float
+    rms_speed_start_up: float
+
+
+def first_peak(time: FloatArray, speed: FloatArray) -> tuple[float, float]:
+    """``(time [s], speed [rad/s])`` of the first local maximum of ``speed`` whose prominence is at
+    least :data:`PEAK_PROMINENCE` of its range (``scipy.signal.find_peaks``); NaN where none is."""
+    from scipy.signal import find_peaks
+
+    span = float(np.max(speed) - np.min(speed))
+    peaks, _ = find_peaks(speed, prominence=PEAK_PROMINENCE * span if span > 0 else 1.0)
+    if peaks.size == 0:
+        return math.nan, math.nan
+    return float(time[peaks[0]]), float(speed[peaks[0]])
+
+
+def _error(simulated: float, measured: float) -> float:
+    """``(simulated - measured) / measured``, NaN where the measured value is 0 or NaN."""
+    return (simulated - measured) / measured if measured != 0 and math.isfinite(measured) else math.nan
+
+
+def start_up_metrics(run: MeasuredRun, time: FloatArray, speed: FloatArray, simulated_at_samples: FloatArray,
+                     creep_periods: tuple[float, float]) -> StartUpMetrics:
+    """:class:`StartUpMetrics` of ``run`` against the simulated trace (``time`` [s], ``speed``
+    [rad/s], covering the run) and the simulated speed at the run's samples; ``creep_periods``
+    (measured, simulated) [s]."""
+    length = float(run.time[-1])
+    steady_from = (1.0 - STEADY_WINDOW) * length
+    dense = time <= length
+    measured_steady = float(np.mean(run.speed[run.time >= steady_from]))
+    inside = dense & (time >= steady_from)
+    simulated_steady = float(np.mean(speed[inside])) if np.any(inside) else float(np.interp(length, time, speed))
+    measured_time, measured_peak = first_peak(run.time, run.speed)
+    simulated_time, simulated_peak = first_peak(time[dense], speed[dense])
+    level = 0.02 * max(float(np.max(run.speed)), 1e-12)
+    until = _first_restart(run.time, run.speed, level)
+    window = run.time <= until
+    rms = float(np.sqrt(np.mean((run.speed[window] - simulated_at_samples[window]) ** 2)))
+    return StartUpMetrics(steady_from, measured_steady, simulated_steady, _error(simulated_steady, measured_steady),
+                          measured_peak, simulated_peak, _error(simulated_peak, measured_peak), measured_time,
+                          simulated_time, _error(simulated_time, measured_time),
+                          _error(creep_periods[1], creep_periods[0]), until, rms)
+
+
+def _first_restart(time: FloatArray, speed: FloatArray, level: float) -> float:
+    """The time [s] the speed first rises above ``level`` again after falling below it (the end
+    of the first creep cycle), else the run's end."""
+    above = speed > level
+    falls = np.nonzero(above[:-1] & ~above[1:])[0]
+    if falls.size:
+        rises = np.nonzero(~above[:-1] & above[1:])[0]
+        later = rises[rises > falls[0]]
+        if later.size:
+            return float(time[later[0] + 1])
+    return float(time[-1])
+
+
 @dataclass(frozen=True)
 class RunComparison:
     """A measured run beside the simulated one, SI: errors over the samples and the
@@ -331,6 +423,8 @@ class RunComparison:
     simulated_stops: int
     measured_creep_period: float
     simulated_creep_period: float
+    #: the paper's metrics (its Tables 4, 5); the peaks above are the global maxima
+    start_up: StartUpMetrics
 
 
 def _stops(time: FloatArray, speed: FloatArray, level: float) -> tuple[int, float]:
@@ -372,4 +466,5 @@ def compare_run(run: MeasuredRun, time: FloatArray, speed: FloatArray, pressure:
     return RunComparison(
         run, simulated, simulated_pressure, float(np.sqrt(np.mean(residual**2))), float(np.max(np.abs(residual))),
         rms_pressure, float(np.max(run.speed)), float(np.max(simulated)), float(run.time[int(np.argmax(run.speed))]),
-        float(run.time[int(np.argmax(simulated))]), measured_stops, simulated_stops, measured_period, simulated_period)
+        float(run.time[int(np.argmax(simulated))]), measured_stops, simulated_stops, measured_period, simulated_period,
+        start_up_metrics(run, time, speed, simulated, (measured_period, simulated_period)))
