@@ -471,3 +471,47 @@ def test_the_shipped_run_has_its_first_peak_long_before_its_global_maximum() -> 
     # the start-up window ends at the measured run's first restart, within its first creep cycle
     assert c["start_up_until"] < c["measured_creep_period"] * 1.5
     assert c["rms_speed_start_up"] < c["rms_speed"]
+
+
+def test_a_runs_flows_give_port_bs_leakage_beside_eq_8s_and_the_flow_through_no_port(tmp_path: Path) -> None:
+    # a run at the prototype's low-flow point whose load pressure rises at 2 MPa/s, its flows
+    # made here by Eq. 1, 7, 8, 9 and 10: the load takes Q_B = omega b/2pi - Q_S - beta V0 dP_B/dt,
+    # and a drain of 0.5 L/min leaves through no port (Q_A = omega a/2pi, Q_T = Q_A - Q_B - drain)
+    k = 2 * (math.pi * 0.020**2 / 4) * 9 * 0.035 * math.tan(math.radians(15))
+    a = k * math.sin(math.radians(60)) * math.sin(math.radians(30))
+    b = k * math.sin(math.radians(60)) * math.sin(math.radians(90))
+    mu, C_s, beta_V0 = 0.04, 4.26e-9, 1e-3 / 1.7e9
+    t = np.arange(0.0, 0.5, 1e-3)
+    omega = np.full(t.size, 60.0)
+    P_B = 4e6 + 2e6 * t
+    leakage = C_s * b * P_B / (2 * math.pi * mu)
+    Q_B = omega * b / (2 * math.pi) - leakage - beta_V0 * 2e6
+    drain = 0.5 / 60_000
+    Q_A = omega * a / (2 * math.pi)
+    rows = [f"{x:.4f},{w / RPM:.10f},{p / 1e6:.10f},{qa * 60_000:.10f},{qb * 60_000:.10f},{(qa - qb - drain) * 60_000:.10f}"
+            for x, w, p, qa, qb in zip(t, omega, P_B, Q_A, Q_B)]
+    run = write_csv(tmp_path / "flows.csv", "t [s],speed [rpm],P_B [MPa],Q_A [L/min],Q_B [L/min],Q_T [L/min]", rows)
+    measured = read_run(run, "low-flow")
+    from hydrocreep.studies.rig import point_inputs
+
+    flows = compare_run(measured, t, omega, P_B, point_inputs(SPEC, "low-flow")).flows
+    assert flows is not None
+    window = t >= 0.8 * t[-1]
+    # 10 decimals of L/min in the file (1.7e-15 m^3/s) and the compression term's P_B at two samples
+    assert flows.implied_leakage == pytest.approx(float(np.mean(leakage[window])), rel=1e-6)
+    assert flows.model_leakage == pytest.approx(float(np.mean(leakage[window])), rel=1e-9)
+    assert flows.unaccounted_flow == pytest.approx(drain, rel=1e-6)
+    assert flows.model_supply_flow == pytest.approx(60.0 * a / (2 * math.pi), rel=1e-12)
+    assert flows.model_load_flow == pytest.approx(26 / 60_000, rel=1e-12)
+    result = runner.invoke(app, ["simulate", str(CONFIGS / "prototype.yaml"), "--compare", str(run)])
+    assert result.exit_code == 0, result.output
+    printed = " ".join(result.output.split())
+    assert "port B's leakage:" in printed and "through no port (Q_A - Q_B - Q_T) 0.5000 L/min" in printed
+
+
+def test_a_run_without_flows_has_none_to_compare() -> None:
+    times, speed, pressure = simulated("low-flow", {}, 0.3)
+    run = MeasuredRun("no-flows.csv", "low-flow", times, speed, None, None, 0.0)
+    from hydrocreep.studies.rig import point_inputs
+
+    assert compare_run(run, times, speed, pressure, point_inputs(SPEC, "low-flow")).flows is None

@@ -132,9 +132,10 @@ def simulate(
 
     comparison = None
     if measured is not None:
-        from hydrocreep.studies.rig import compare_run
+        from hydrocreep.studies.rig import compare_run, point_inputs
 
-        comparison = compare_run(measured, result.time, result.speed, result.pressure)
+        comparison = compare_run(measured, result.time, result.speed, result.pressure,
+                                 point_inputs(loaded.spec, result.point))
     if csv_file is not None:
         _emit(render_trace_csv(result), csv_file, "--csv")
     if output_format == "json":

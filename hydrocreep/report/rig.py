@@ -19,6 +19,8 @@ __all__ = [
     "fit_document",
     "fit_renderables",
     "fit_units",
+    "flow_lines",
+    "flows_document",
     "render_fit_json",
     "start_up_document",
     "start_up_lines",
@@ -36,7 +38,35 @@ def comparison_document(comparison: RunComparison) -> dict[str, Any]:
         ("measured_peak_time", c.measured_peak_time), ("simulated_peak_time", c.simulated_peak_time),
         ("measured_stops", c.measured_stops), ("simulated_stops", c.simulated_stops),
         ("measured_creep_period", c.measured_creep_period), ("simulated_creep_period", c.simulated_creep_period),
-    )} | start_up_document(c)
+    )} | start_up_document(c) | {"flows": flows_document(c)}
+
+
+def flows_document(comparison: RunComparison) -> dict[str, Any] | None:
+    """The run's flows against the model's (:class:`~hydrocreep.studies.rig.FlowComparison`), SI;
+    None where the run measured no flow."""
+    f = comparison.flows
+    if f is None:
+        return None
+    return {name: json_number(getattr(f, name)) for name in (
+        "measured_supply_flow", "model_supply_flow", "measured_load_flow", "model_load_flow", "measured_tank_flow",
+        "model_tank_flow", "implied_leakage", "model_leakage", "unaccounted_flow")}
+
+
+def flow_lines(comparison: RunComparison) -> list[str]:
+    """The flows as a sentence each, in L/min (none where the run measured no flow)."""
+    f = comparison.flows
+    if f is None:
+        return []
+
+    def lpm(value: float) -> str:
+        return "–" if not math.isfinite(value) else f"{significant(value * 60_000)} L/min"
+
+    return [(f"flows over the last {100 * STEADY_WINDOW:g} % of the run, measured (model): Q_A {lpm(f.measured_supply_flow)} "
+            f"({lpm(f.model_supply_flow)}), Q_B {lpm(f.measured_load_flow)} ({lpm(f.model_load_flow)}), Q_T "
+            f"{lpm(f.measured_tank_flow)} ({lpm(f.model_tank_flow)}); through no port (Q_A - Q_B - Q_T) "
+            f"{lpm(f.unaccounted_flow)}"),
+            (f"port B's leakage: {lpm(f.implied_leakage)} from the measured flow and speed (Eq. 7, 9, 10), "
+            f"{lpm(f.model_leakage)} by Eq. 8 with the spec's C_s")]
 
 
 def start_up_document(comparison: RunComparison) -> dict[str, Any]:
@@ -93,7 +123,7 @@ def comparison_renderables(comparison: RunComparison) -> list[Any]:
               f"over {c.run.time.size} samples (breakaway at t = {significant(c.run.breakaway_time)} s of the file)")]
     if math.isfinite(c.rms_load_pressure):
         lines.append(f"load-pressure error: RMS {significant(megapascal(c.rms_load_pressure))} MPa")
-    return [heading, table, *lines, *start_up_lines(c)]
+    return [heading, table, *lines, *start_up_lines(c), *flow_lines(c)]
 
 
 def suggestion(result: FitResult) -> str | None:

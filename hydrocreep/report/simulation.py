@@ -108,6 +108,8 @@ SIMULATION_UNITS: dict[str, str] = {
     "measured_first_peak_speed": "rad/s", "simulated_first_peak_speed": "rad/s", "first_peak_speed_error": "1",
     "measured_first_peak_time": "s", "simulated_first_peak_time": "s", "first_peak_time_error": "1",
     "creep_period_error": "1", "start_up_until": "s", "rms_speed_start_up": "rad/s",
+    **{f"{side}_{port}_flow": "m^3/s" for side in ("measured", "model") for port in ("supply", "load", "tank")},
+    "implied_leakage": "m^3/s", "model_leakage": "m^3/s", "unaccounted_flow": "m^3/s",
 }
 
 #: The trace's columns: (key, its column in words, SI unit; None: a word).

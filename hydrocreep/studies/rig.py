@@ -2,7 +2,7 @@
 
 A run is a CSV as a data-acquisition system exports it: optional comment lines (``#``), a
 header whose columns carry units in brackets (``t [s]``, ``speed [rpm]``, optionally
-``P_B [MPa]``, ``P_A [bar]``), values separated by commas, semicolons or tabs (found from the
+``P_B [MPa]``, ``P_A [bar]`` and the three ports' flows ``Q_A``, ``Q_B``, ``Q_T [L/min]``), values separated by commas, semicolons or tabs (found from the
 header by the standard library's ``csv.Sniffer``; with semicolons or tabs a decimal comma is
 read too), cells optionally in double quotes. Every row has as many cells as the header. Units
 are read as the spec reads them. Everything returned is SI. A run may be at most
@@ -39,13 +39,16 @@ __all__ = [
     "MAX_RUN_BYTES",
     "MIN_SAMPLES",
     "SEPARATORS",
+    "FlowComparison",
     "MeasuredRun",
     "RunComparison",
     "StartUpMetrics",
+    "compare_flows",
     "compare_run",
     "comparison_duration",
     "detect_breakaway",
     "first_peak",
+    "point_inputs",
     "read_run",
     "read_run_list",
     "start_up_metrics",
@@ -70,8 +73,12 @@ _ALIASES = {
     "speed": ("speed", "omega", "n", "w", "rotor speed"),
     "load_pressure": ("p_b", "pb", "load pressure", "p_load"),
     "supply_pressure": ("p_a", "pa", "supply pressure", "p_supply"),
+    "supply_flow": ("q_a", "qa", "supply flow"),
+    "load_flow": ("q_b", "qb", "load flow"),
+    "tank_flow": ("q_t", "qt", "tank flow"),
 }
-_DIMENSION = {"time": "time", "speed": "angular speed", "load_pressure": "pressure", "supply_pressure": "pressure"}
+_DIMENSION = {"time": "time", "speed": "angular speed", "load_pressure": "pressure", "supply_pressure": "pressure",
+              "supply_flow": "volume flow", "load_flow": "volume flow", "tank_flow": "volume flow"}
 #: ``{quantity: (column index, scale, offset)}``: a column's SI value is cell * scale + offset
 #: (the offset is a temperature's in degC or degF, else 0).
 Columns = dict[str, tuple[int, float, float]]
@@ -90,6 +97,8 @@ class MeasuredRun:
     speed : [rad/s]
     load_pressure, supply_pressure : [Pa], None where not measured
     breakaway_time : [s] on the file's own time axis
+    supply_flow, load_flow, tank_flow : Q_A into port A, Q_B out of port B to the load, Q_T out
+        of port T to the tank (negative where T draws from it), [m^3/s]; None where not measured
     """
 
     file: str
@@ -99,6 +108,9 @@ class MeasuredRun:
     load_pressure: FloatArray | None
     supply_pressure: FloatArray | None
     breakaway_time: float
+    supply_flow: FloatArray | None = None
+    load_flow: FloatArray | None = None
+    tank_flow: FloatArray | None = None
 
 
 def read_run(path: str | os.PathLike[str], point: str | None = None, breakaway_time: float | str | None = None) -> MeasuredRun:
@@ -150,7 +162,7 @@ def read_run(path: str | os.PathLike[str], point: str | None = None, breakaway_t
         return data[key][keep] if key in data else None
 
     return MeasuredRun(name, point, time[keep] - start, data["speed"][keep], column("load_pressure"),
-                       column("supply_pressure"), start)
+                       column("supply_pressure"), start, column("supply_flow"), column("load_flow"), column("tank_flow"))
 
 
 def _rows(text: str) -> Iterator[tuple[int, str]]:
@@ -405,6 +417,65 @@ def _first_restart(time: FloatArray, speed: FloatArray, level: float) -> float:
 
 
 @dataclass(frozen=True)
+class FlowComparison:
+    """A run's flows against the model's over the steady window (the last :data:`STEADY_WINDOW` of
+    the run), each the mean there, [m^3/s]; NaN where the run did not measure it.
+
+    The model's Q_A is port A's swept flow ``omega a / 2pi`` at the simulated speed (Eq. 1; the
+    model leaks from port B only), its Q_B the point's load flow (the model's input), its Q_T
+    ``Q_A - Q_B`` (the three displacements add up to 0, and B's leakage returns through T).
+    The leakage the run implies is port B's swept flow at the measured speed less the measured
+    Q_B and the compression flow (Eq. 7, 9, 10: ``omega b/2pi - Q_B - beta V0 dP_B/dt``, the last
+    from the change of P_B over the window); Eq. 8's is ``C_s b P_B / (2pi mu)``. Both take the
+    measured P_B where the run has it, else the simulated one. ``unaccounted_flow`` is
+    ``Q_A - Q_B - Q_T``, what leaves through no port (a drain), 0 in the model."""
+
+    measured_supply_flow: float
+    model_supply_flow: float
+    measured_load_flow: float
+    model_load_flow: float
+    measured_tank_flow: float
+    model_tank_flow: float
+    implied_leakage: float
+    model_leakage: float
+    unaccounted_flow: float
+
+
+def _mean(values: FloatArray | None, window: Any) -> float:
+    return float(np.mean(values[window])) if values is not None else math.nan
+
+
+def compare_flows(run: MeasuredRun, inputs: Any, simulated_speed: FloatArray,
+                  simulated_pressure: FloatArray) -> FlowComparison | None:
+    """:class:`FlowComparison` of ``run`` (None where it measured no flow) at the solver's SI
+    ``inputs`` (transformer, fluid, conditions), with the simulated speed [rad/s] and load
+    pressure [Pa] at the run's samples."""
+    from hydrocreep.model import dynamics, geometry
+
+    if run.supply_flow is None and run.load_flow is None and run.tank_flow is None:
+        return None
+    t, fluid, conditions = inputs
+    scale = geometry.displacement_scale(t.piston_count, t.piston_diameter, t.pitch_radius, t.swash_inclination)
+    V_A, V_B, _ = geometry.port_displacements(scale, t.wrap_angle_A, t.wrap_angle_B, t.wrap_angle_T,
+                                              conditions.swash_angle)
+    a, b = float(abs(V_A)), float(abs(V_B))
+    window = run.time >= (1.0 - STEADY_WINDOW) * float(run.time[-1])
+    pressure = run.load_pressure if run.load_pressure is not None else simulated_pressure
+    span = float(run.time[window][-1] - run.time[window][0])
+    compression = (float(fluid.compressibility) * float(t.fluid_volume) * float(pressure[window][-1] - pressure[window][0])
+                   / span if span > 0 else 0.0)
+    model_supply = _mean(dynamics.theoretical_flow(a, simulated_speed), window)
+    load_flow = float(conditions.load_flow)
+    implied = (_mean(dynamics.theoretical_flow(b, run.speed) - run.load_flow, window) - compression
+               if run.load_flow is not None else math.nan)
+    model_leakage = _mean(dynamics.leakage_flow(b, pressure, fluid.viscosity, t.leakage_coefficient), window)
+    unaccounted = (_mean(run.supply_flow - run.load_flow - run.tank_flow, window)
+                   if run.supply_flow is not None and run.load_flow is not None and run.tank_flow is not None else math.nan)
+    return FlowComparison(_mean(run.supply_flow, window), model_supply, _mean(run.load_flow, window), load_flow,
+                          _mean(run.tank_flow, window), model_supply - load_flow, implied, model_leakage, unaccounted)
+
+
+@dataclass(frozen=True)
 class RunComparison:
     """A measured run beside the simulated one, SI: errors over the samples and the
     quantities a designer reads off a start-up."""
@@ -425,6 +496,8 @@ class RunComparison:
     simulated_creep_period: float
     #: the paper's metrics (its Tables 4, 5); the peaks above are the global maxima
     start_up: StartUpMetrics
+    #: the run's flows against the model's, None where it measured none or no inputs were given
+    flows: FlowComparison | None = None
 
 
 def _stops(time: FloatArray, speed: FloatArray, level: float) -> tuple[int, float]:
@@ -451,9 +524,16 @@ def comparison_duration(run: MeasuredRun, requested: float | None = None) -> flo
     return requested
 
 
-def compare_run(run: MeasuredRun, time: FloatArray, speed: FloatArray, pressure: FloatArray) -> RunComparison:
+def point_inputs(spec: Any, point: str) -> Any:
+    """The solver's SI inputs (transformer, fluid, conditions) of ``spec``'s operating point ``point``."""
+    return spec.point_inputs([p.name for p in spec.operating_points].index(point))
+
+
+def compare_run(run: MeasuredRun, time: FloatArray, speed: FloatArray, pressure: FloatArray,
+                inputs: Any = None) -> RunComparison:
     """The run against a simulated trace (``time`` [s], ``speed`` [rad/s], ``pressure`` [Pa]),
-    which must cover the run (see :func:`comparison_duration`)."""
+    which must cover the run (see :func:`comparison_duration`); with the solver's SI ``inputs``
+    of the point (transformer, fluid, conditions) its flows too (:func:`compare_flows`)."""
     comparison_duration(run, float(time[-1]))
     simulated = np.interp(run.time, time, speed)
     simulated_pressure = np.interp(run.time, time, pressure)
@@ -467,4 +547,5 @@ def compare_run(run: MeasuredRun, time: FloatArray, speed: FloatArray, pressure:
         run, simulated, simulated_pressure, float(np.sqrt(np.mean(residual**2))), float(np.max(np.abs(residual))),
         rms_pressure, float(np.max(run.speed)), float(np.max(simulated)), float(run.time[int(np.argmax(run.speed))]),
         float(run.time[int(np.argmax(simulated))]), measured_stops, simulated_stops, measured_period, simulated_period,
-        start_up_metrics(run, time, speed, simulated, (measured_period, simulated_period)))
+        start_up_metrics(run, time, speed, simulated, (measured_period, simulated_period)),
+        compare_flows(run, inputs, simulated, simulated_pressure) if inputs is not None else None)
