@@ -19,6 +19,7 @@ nav:
       - Simulate a start-up: simulate.md
       - Adopt the gate in CI: ci.md
       - Fit a rig run: rig.md
+      - Fit a steady-state map: fit-map.md
       - Study tolerances: tolerances.md
       - Run on a Dask cluster: dask.md
   - Reference:

@@ -93,3 +93,19 @@ def test_the_rig_workflow_runs_as_written(checkout: Path) -> None:
         assert result.returncode in (0, 1), (command, result.stderr)
     assert "fitted to prototype-low-flow-synthetic.csv" in (checkout / "fitted.yaml").read_text(encoding="utf-8")
     assert (checkout / "compare.png").stat().st_size > 0
+
+
+@pytest.mark.slow
+def test_the_map_workflow_runs_as_written(checkout: Path) -> None:
+    text = (REPO / "docs" / "fit-map.md").read_text(encoding="utf-8")
+    block = re.search(r"^```bash\n(.*?)^```$", text, re.MULTILINE | re.DOTALL)
+    assert block
+    commands = [shlex.split(line) for line in block.group(1).splitlines() if line.strip() and not line.startswith("#")]
+    assert [c[1] for c in commands] == ["fit-map", "fit", "judge"]
+    for command in commands:
+        result = run(command, checkout)
+        assert result.returncode in (0, 1), (command, result.stderr)
+    assert "fitted to the steady map prototype-map-synthetic.csv (measured 2026-11-02)" in (
+        checkout / "fitted-map.yaml").read_text(encoding="utf-8")
+    written = (checkout / "fitted.yaml").read_text(encoding="utf-8")
+    assert "fitted to prototype-low-flow-synthetic.csv" in written and "steady map" in written

@@ -33,13 +33,14 @@ COMMANDS: dict[str, list[str]] = {
     "sweep": ["sweep", PROTOTYPE, "--param", "load_flow", "--range", "10..50 L/min", "--points", "5"],
     "simulate": ["simulate", PROTOTYPE, "--samples", "200", "--compare", RUN, "--trace"],
     "fit": ["fit", PROTOTYPE, RUN, "--params", "J", "--breakaway-time", "0.05 s"],
+    "fit-map": ["fit-map", PROTOTYPE, str(REPO / "docs" / "rig" / "prototype-map-synthetic.csv")],
     "critical-line": ["critical-line", "--spec", PROTOTYPE, "--points", "4"],
 }
 
 #: Numbers that are counts or identities, not quantities: no unit is owed for them.
 COUNTS = {"schema_version", "exit_code", "line", "samples", "seed", "count", "files", "designs", "points",
           "failed_points", "invalid_files", "waived_points", "known_failures", "blocking_failures", "creeps",
-          "verdicts", "verdict_counts",
+          "verdicts", "verdict_counts", "rows", "balances", "degrees_of_freedom",
           # the fit's diagnostic: singular values of the Jacobian in the fit's scaled coordinates
           "singular_values"}
 
