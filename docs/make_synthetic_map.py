@@ -39,8 +39,8 @@ def main() -> None:
              "# configs/prototype.yaml with its own loss coefficients, oil at 40 degC (0.04 Pa*s).",
              "# Readings with Gaussian errors of 1 % (pressures, speed) and 2 % (flows), one sigma.",
              "# date: 2026-11-02",
-             "swash_angle [deg],supply_pressure [MPa],load_pressure [MPa],speed [rpm],load_flow [L/min],"
-             "supply_flow [L/min],tank_flow [L/min]"]
+             ("swash_angle [deg],supply_pressure [MPa],load_pressure [MPa],speed [rpm],load_flow [L/min],"
+             "supply_flow [L/min],tank_flow [L/min]")]
     for delta in SWASH_ANGLES:
         V_A, V_B, _ = geometry.port_displacements(scale, t.wrap_angle_A, t.wrap_angle_B, t.wrap_angle_T,
                                                   math.radians(delta))

@@ -295,3 +295,31 @@ def test_the_supply_and_tank_flows_give_the_flow_no_port_accounts_for(spec: Path
     result = runner.invoke(app, ["fit-map", str(spec), str(path), "--format", "json"])
     assert result.exit_code == 0, result.output
     assert json.loads(result.stdout)["maps"][0]["unaccounted_flow"] == pytest.approx(0.5 / 60000, rel=1e-9)
+
+
+def test_the_derived_displacements_are_the_flow_speed_slopes_of_eq_1(spec: Path, tmp_path: Path) -> None:
+    # a noise-free map with port A's flow omega a/2pi: each swash angle's lines give Eq. 1's
+    # displacements (this file's own), the leakage term taken off by the P_B/mu regressor
+    rows = [(*row, row[3] * math.pi / 30 * displacements(row[0])[0] / (2 * math.pi) * 60_000) for row in map_rows()]
+    path = write_map(tmp_path / "map.csv", rows, HEADER + ",supply_flow [L/min]")
+    result = runner.invoke(app, ["fit-map", str(spec), str(path), "--displacement", "--format", "json"])
+    assert result.exit_code == 0, result.output
+    document = json.loads(result.stdout)
+    assert list(_validator().iter_errors(document)) == []
+    found = {(d["port"], round(math.degrees(d["swash_angle"]), 6)): d for d in document["displacements"]}
+    assert len(found) == 8
+    for (port, angle), entry in found.items():
+        a, b = displacements(angle)
+        assert entry["value"] == pytest.approx(a if port == "A" else b, rel=1e-9)
+        assert entry["geometric"] == pytest.approx(a if port == "A" else b, rel=1e-12)
+        assert entry["rows"] == 18 and entry["stderr"] > 0
+    without = runner.invoke(app, ["fit-map", str(spec), str(path), "--format", "json"])
+    assert json.loads(without.stdout)["displacements"] is None
+
+
+def test_a_swash_angle_of_two_rows_draws_no_flow_speed_line(spec: Path, tmp_path: Path) -> None:
+    rows = map_rows()
+    rows[0] = (22.0, *rows[0][1:])   # one row alone at 22 deg (not a steady state of it, but read)
+    path = write_map(tmp_path / "map.csv", rows)
+    result = runner.invoke(app, ["fit-map", str(spec), str(path), "--displacement"])
+    assert result.exit_code == 2 and "1 row(s) at the swash angle 22 deg" in result.output, result.output

@@ -34,13 +34,15 @@ def fit_map(
     output_format: Annotated[str, _format_option(SUMMARY_FORMATS, "text or json (SI).")] = "text",
     output: Annotated[str | None, _output_option()] = None,
     force: Annotated[bool, typer.Option("--force", help="Overwrite an existing FITTED.yaml.")] = False,
+    displacement: Annotated[bool, typer.Option("--displacement", help="Also the derived displacements of ISO 8426 "
+                                               "from the flow-speed lines at each swash angle.")] = False,
 ) -> None:
     """Fit the loss coefficients C_s, C_d, C_f to steady-state maps, with their uncertainty."""
     import datetime
 
     from hydrocreep.errors import InputError
     from hydrocreep.gate.fitted_spec import fitted_spec_problems
-    from hydrocreep.report.map_fit import map_fit_renderables, render_map_fit_json
+    from hydrocreep.report.map_fit import displacement_renderables, map_fit_renderables, render_map_fit_json
     from hydrocreep.report.outputs import check_outputs
     from hydrocreep.studies.map_fit import fit_maps, map_fitted_spec_text, parse_uncertainty
     from hydrocreep.studies.steady_map import read_map
@@ -48,7 +50,13 @@ def fit_map(
     loaded = _load(spec)
     stated = parse_uncertainty(uncertainty)
     check_outputs(_destinations(output, write=write), loaded.files | set(maps), force=force, new_only={"--write"})
-    result = fit_maps(loaded.spec, [read_map(path) for path in maps], params.split(","), stated)
+    steady = [read_map(path) for path in maps]
+    result = fit_maps(loaded.spec, steady, params.split(","), stated)
+    derived = None
+    if displacement:
+        from hydrocreep.studies.derived_displacement import derived_displacements
+
+        derived = derived_displacements(loaded.spec, steady, stated)
     if write is not None:  # the file asked for first, as fit writes it
         from hydrocreep.specfile.yaml_source import read_text
 
@@ -58,6 +66,6 @@ def fit_map(
             raise InputError(f"--write: the fitted spec would not be judged, so it is not written: {'; '.join(refused)}")
         _emit(text, write, "--write")
     if output_format == "json":
-        _emit(render_map_fit_json(result), output)
+        _emit(render_map_fit_json(result, derived), output)
     else:
-        _emit_renderables(map_fit_renderables(result), output)
+        _emit_renderables(map_fit_renderables(result) + (displacement_renderables(derived) if derived else []), output)

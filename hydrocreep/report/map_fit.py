@@ -10,9 +10,10 @@ from hydrocreep.report.display import json_number, significant
 from hydrocreep.report.envelope import envelope
 from hydrocreep.report.json_text import json_text
 from hydrocreep.specfile.safe_text import printable
+from hydrocreep.studies.derived_displacement import DerivedDisplacement
 from hydrocreep.studies.map_fit import MapFit
 
-__all__ = ["map_fit_document", "map_fit_renderables", "map_fit_units", "map_fit_warning", "render_map_fit_json",
+__all__ = ["displacement_renderables", "map_fit_document", "map_fit_renderables", "map_fit_units", "map_fit_warning", "render_map_fit_json",
            "uncertainty_text"]
 
 _L_PER_MIN = 1e-3 / 60.0
@@ -23,12 +24,13 @@ def map_fit_units(result: MapFit) -> dict[str, str]:
     return {**dict(zip(result.parameters, result.units)), "temperatures": "K", "measured_leakage": "m^3/s",
             "model_leakage": "m^3/s", "unaccounted_flow": "m^3/s", "flow_rms": "m^3/s", "torque_rms": "N*m",
             "chi_square": "1", "reduced_chi_square": "1", "correlation": "1", "relative": "1",
-            "pressure": "Pa", "speed": "rad/s", "flow": "m^3/s"}
+            "pressure": "Pa", "speed": "rad/s", "flow": "m^3/s", "swash_angle": "rad", "value": "m^3/rev",
+            "stderr": "m^3/rev", "geometric": "m^3/rev"}
 
 
-def map_fit_document(result: MapFit) -> dict[str, Any]:
+def map_fit_document(result: MapFit, displacements: list[DerivedDisplacement] | None = None) -> dict[str, Any]:
     """The fit as JSON-ready data, SI, in the envelope of every command; ``parameters`` as
-    ``fit`` writes them."""
+    ``fit`` writes them; ``displacements`` (``--displacement``) null unless asked for."""
     r = result
     return envelope("fit-map", map_fit_units(r), {
         "parameters": {path: {"value": value, "stderr": json_number(error), "unit": unit, "initial": initial}
@@ -48,11 +50,15 @@ def map_fit_document(result: MapFit) -> dict[str, Any]:
                             "chi_square": json_number(r.chi_square),
                             "reduced_chi_square": json_number(r.reduced_chi_square),
                             "describes_map": r.describes_map, "warning": map_fit_warning(r)},
+        "displacements": None if displacements is None else [
+            {"port": d.port, "swash_angle": d.swash_angle, "value": d.value, "stderr": json_number(d.stderr),
+             "geometric": d.geometric, "rows": d.rows, "reduced_chi_square": json_number(d.reduced_chi_square)}
+            for d in displacements],
     })
 
 
-def render_map_fit_json(result: MapFit) -> str:
-    return json_text(map_fit_document(result))
+def render_map_fit_json(result: MapFit, displacements: list[DerivedDisplacement] | None = None) -> str:
+    return json_text(map_fit_document(result, displacements))
 
 
 def map_fit_warning(result: MapFit) -> str | None:
@@ -68,6 +74,25 @@ def map_fit_warning(result: MapFit) -> str | None:
                      "does not describe the map within it, and the standard errors, which assume it does, are not "
                      "to be trusted")
     return "; ".join(parts) or None
+
+
+def displacement_renderables(displacements: list[DerivedDisplacement]) -> list[Any]:
+    """The derived displacements (ISO 8426) beside Eq. 1's, per port and swash angle, [cm^3/rev]."""
+    from hydrocreep.report.table import FittedTables
+
+    cm3 = 1e-6
+    columns = {
+        "port": ("port", False, [d.port for d in displacements]),
+        "angle": ("δ [deg]", True, [f"{math.degrees(d.swash_angle):.4g}" for d in displacements]),
+        "rows": ("rows", True, [str(d.rows) for d in displacements]),
+        "derived": ("derived\n[cm^3/rev]", True, [f"{d.value / cm3:.5g}" for d in displacements]),
+        "error": ("standard\nerror", True, [f"{d.stderr / cm3:.2g}" for d in displacements]),
+        "geometric": ("Eq. 1\n[cm^3/rev]", True, [f"{d.geometric / cm3:.5g}" for d in displacements]),
+        "chi": ("reduced\nchi-square", True, [significant(d.reduced_chi_square) for d in displacements]),
+    }
+    order = ("port", "angle", "rows", "derived", "error", "geometric", "chi")
+    return ["derived displacements (ISO 8426: the flow-speed slope at zero leakage pressure)",
+            FittedTables(columns, ((order,),))]
 
 
 def map_fit_renderables(result: MapFit) -> list[Any]:

@@ -42,7 +42,8 @@ from hydrocreep.specfile.problems import SpecError, SpecProblem
 from hydrocreep.studies.fit import ALIASES, MAX_REDUCED_CHI_SQUARE
 from hydrocreep.studies.steady_map import SteadyMap
 
-__all__ = ["DEFAULT_UNCERTAINTY", "MAP_PARAMETERS", "MapFit", "Uncertainty", "fit_maps", "parse_uncertainty"]
+__all__ = ["DEFAULT_UNCERTAINTY", "MAP_PARAMETERS", "MapFit", "MapSummary", "Uncertainty", "fit_maps", "map_fitted_spec_text",
+           "map_parameter_path", "parse_uncertainty", "viscosities"]
 
 FloatArray = NDArray[np.float64]
 
@@ -215,7 +216,7 @@ def _rows_of(spec: Any, maps: Sequence[SteadyMap]) -> _Rows:
     parts = []
     for steady in maps:
         _check_swash(t, steady)
-        mu = _viscosities(spec, steady)
+        mu = viscosities(spec, steady)
         scale = geometry.displacement_scale(t.piston_count, t.piston_diameter, t.pitch_radius, t.swash_inclination)
         V_A, V_B, _ = geometry.port_displacements(scale, t.wrap_angle_A, t.wrap_angle_B, t.wrap_angle_T,
                                                   steady.swash_angle)
@@ -240,7 +241,7 @@ def _check_swash(transformer: Any, steady: SteadyMap) -> None:
                        "(180 deg - alpha_T/2), where port B still pumps (Eq. 1)")
 
 
-def _viscosities(spec: Any, steady: SteadyMap) -> FloatArray:
+def viscosities(spec: Any, steady: SteadyMap) -> FloatArray:
     """mu [Pa*s] of each row: the spec's one viscosity (then the map may give no temperature,
     which would be silently ignored), or its viscosity law at the row's temperature, which
     must lie in the range the law is taken to hold in."""
