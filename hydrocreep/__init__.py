@@ -41,6 +41,7 @@ __all__ = [
     "assess",
     "creep_threshold",
     "fit",
+    "fit_map",
     "judge",
     "judge_paths",
     "load_spec",
@@ -72,6 +73,7 @@ _LAZY = {
     "simulate": "hydrocreep.api",
     "uncertainty": "hydrocreep.api",
     "fit": "hydrocreep.api",
+    "fit_map": "hydrocreep.api",
     "run_sweep": "hydrocreep.api",
     "nameplate_rating": "hydrocreep.api",
     "run_simulation": "hydrocreep.api",
@@ -83,6 +85,7 @@ if TYPE_CHECKING:
     from hydrocreep.api import (
         assess,
         fit,
+        fit_map,
         judge,
         nameplate,
         nameplate_rating,

@@ -29,6 +29,8 @@ from hydrocreep.model.design import Fluid, OperatingConditions, Transformer
 from hydrocreep.model.validity import check_assessment, require_valid
 from hydrocreep.studies.fit import FitResult
 from hydrocreep.studies.fit import fit as _fit
+from hydrocreep.studies.map_fit import MapFit
+from hydrocreep.studies.map_fit import fit_map as _fit_map
 from hydrocreep.studies.nameplate import Rating
 from hydrocreep.studies.nameplate import nameplate_rating as _nameplate_rating
 from hydrocreep.studies.simulate import SimulationRun
@@ -41,12 +43,14 @@ from hydrocreep.studies.uncertainty import uncertainty as _uncertainty
 __all__ = [
     "FitSummary",
     "JudgedDesign",
+    "MapFitSummary",
     "NameplateResult",
     "SimulationResult",
     "SweepResult",
     "UncertaintyResult",
     "assess",
     "fit",
+    "fit_map",
     "judge",
     "nameplate",
     "nameplate_rating",
@@ -207,6 +211,21 @@ class FitSummary(FitResult):
         return fit_frame(self)
 
 
+class MapFitSummary(MapFit):
+    """A steady-state map fit (:class:`hydrocreep.studies.map_fit.MapFit`) in a notebook."""
+
+    def __repr__(self) -> str:
+        from hydrocreep.report.dataframes import map_fit_repr
+
+        return map_fit_repr(self)
+
+    def to_dataframe(self) -> Any:
+        """The coefficients as a pandas DataFrame (:func:`hydrocreep.report.dataframes.fit_frame`)."""
+        from hydrocreep.report.dataframes import fit_frame
+
+        return fit_frame(self)
+
+
 def _shown_as(name: str, face: type[_Result], study: Callable[..., Any]) -> Callable[..., _Result]:
     """``study`` as the entry point ``name``, returning its result as ``face``, a subclass that
     only adds how it shows.
@@ -231,6 +250,7 @@ nameplate = _shown_as("nameplate", NameplateResult, _nameplate_rating)
 simulate = _shown_as("simulate", SimulationResult, _run_simulation)
 uncertainty = _shown_as("uncertainty", UncertaintyResult, _uncertainty)
 fit = _shown_as("fit", FitSummary, _fit)
+fit_map = _shown_as("fit_map", MapFitSummary, _fit_map)
 
 # the names of the first releases, kept
 run_sweep = sweep

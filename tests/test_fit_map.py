@@ -323,3 +323,20 @@ def test_a_swash_angle_of_two_rows_draws_no_flow_speed_line(spec: Path, tmp_path
     path = write_map(tmp_path / "map.csv", rows)
     result = runner.invoke(app, ["fit-map", str(spec), str(path), "--displacement"])
     assert result.exit_code == 2 and "1 row(s) at the swash angle 22 deg" in result.output, result.output
+
+
+def test_the_library_fits_a_map_as_the_command_does(spec: Path, tmp_path: Path) -> None:
+    import hydrocreep
+    from hydrocreep.errors import ArgumentError
+
+    path = write_map(tmp_path / "map.csv", map_rows())
+    fitted = hydrocreep.fit_map(str(spec), str(path), "C_s,C_d,C_f", "flow=2%,speed=1%,pressure=1%")
+    assert fitted.values == pytest.approx([TRUTH[LEAKAGE], TRUTH[VISCOUS], TRUTH[MECHANICAL]], rel=1e-6)
+    assert repr(fitted).startswith("<MapFit leakage = 6e-09 +/- ")
+    assert list(fitted.to_dataframe().index) == [LEAKAGE, VISCOUS, MECHANICAL]
+    document = json.loads(runner.invoke(app, ["fit-map", str(spec), str(path), "--format", "json"]).stdout)
+    assert [document["parameters"][p]["value"] for p in fitted.parameters] == fitted.values  # the same numbers
+    for arguments, name in (((str(spec), 3), "maps"), ((str(spec), str(path), 5), "parameters"),
+                            ((str(spec), str(path), "C_s", 0.02), "uncertainty")):
+        with pytest.raises(ArgumentError, match=name):
+            hydrocreep.fit_map(*arguments)

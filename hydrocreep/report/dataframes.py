@@ -19,6 +19,7 @@ from hydrocreep.model.assessment import QUANTITY_UNITS
 if TYPE_CHECKING:
     from hydrocreep.gate.judge import DesignJudgement
     from hydrocreep.studies.fit import FitResult
+    from hydrocreep.studies.map_fit import MapFit
     from hydrocreep.studies.uncertainty import UncertaintyStudy
 
 __all__ = ["fit_frame", "fit_repr", "judgement_frame", "judgement_repr", "study_frame", "study_repr"]
@@ -111,7 +112,7 @@ def study_repr(study: UncertaintyStudy) -> str:
             f"{study.fidelity}) of {len(study.tolerances)} tolerances; P(creep) {shown}{more}>")
 
 
-def fit_frame(result: FitResult) -> Any:
+def fit_frame(result: FitResult | MapFit) -> Any:
     """A fit per parameter (its dotted path the index): the spec's value, the fitted one and its
     standard error (NaN at a bound), whether it ended at a bound, whether the runs identify
     it, and its SI unit (column ``unit``; also in ``attrs``)."""
@@ -135,6 +136,16 @@ def fit_repr(result: FitResult) -> str:
     ratio = result.residual_rms / result.noise if result.noise > 0 else math.nan
     return (f"<FitResult {'; '.join(parts)}; residual {_number(result.residual_rms)} rad/s RMS, "
             f"{_number(ratio)} x the noise>")
+
+
+def map_fit_repr(result: MapFit) -> str:
+    """``<MapFit leakage = 5.0313e-09 +/- 5.5e-10; ...; reduced chi-square 0.88 over 125 degrees of freedom>``."""
+    parts = []
+    for path, value, error in zip(result.parameters, result.values, result.stderr):
+        spread = f" +/- {error:.2g}" if math.isfinite(error) else " (at a bound)"
+        parts.append(f"{path.rsplit('.', 1)[-1]} = {value:.5g}{spread}")
+    return (f"<MapFit {'; '.join(parts)}; reduced chi-square {_number(result.reduced_chi_square)} over "
+            f"{result.degrees_of_freedom} degrees of freedom>")
 
 
 def sweep_frame(sweep: Any) -> Any:

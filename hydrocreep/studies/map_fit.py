@@ -42,7 +42,7 @@ from hydrocreep.specfile.problems import SpecError, SpecProblem
 from hydrocreep.studies.fit import ALIASES, MAX_REDUCED_CHI_SQUARE
 from hydrocreep.studies.steady_map import SteadyMap
 
-__all__ = ["DEFAULT_UNCERTAINTY", "MAP_PARAMETERS", "MapFit", "MapSummary", "Uncertainty", "fit_maps", "map_fitted_spec_text",
+__all__ = ["DEFAULT_UNCERTAINTY", "MAP_PARAMETERS", "MapFit", "MapSummary", "Uncertainty", "fit_map", "fit_maps", "map_fitted_spec_text",
            "map_parameter_path", "parse_uncertainty", "viscosities"]
 
 FloatArray = NDArray[np.float64]
@@ -430,3 +430,36 @@ def map_fitted_spec_text(text: str, result: MapFit, date: str) -> str:
                 f"{result.reduced_chi_square:.3g}")
         replacements[path] = Replacement(float(f"{value:.6g}"), note)
     return replace_values(text, replacements)
+
+
+def fit_map(spec: Any, maps: Any, parameters: str | Sequence[str] = "C_s,C_d,C_f",
+            uncertainty: str | Uncertainty = DEFAULT_UNCERTAINTY) -> MapFit:
+    """Fit ``parameters`` (``"C_s,C_d,C_f"`` or a list of symbols or dotted paths) of ``spec`` (a
+    path, a spec, a mapping, as :func:`hydrocreep.judge` takes) to steady-state maps, as
+    ``hydrocreep fit-map`` does. ``maps`` is a CSV path, a map already read
+    (:func:`hydrocreep.studies.steady_map.read_map`) or a list of them; ``uncertainty`` the
+    readings' standard uncertainty, as ``--uncertainty`` takes it or an :class:`Uncertainty`.
+
+    >>> import hydrocreep
+    >>> hydrocreep.fit_map("configs/prototype.yaml", "docs/rig/prototype-map-synthetic.csv")  # doctest: +SKIP
+    """
+    import os
+
+    from hydrocreep.errors import ArgumentError
+    from hydrocreep.studies.steady_map import read_map
+
+    listed = [maps] if isinstance(maps, (str, os.PathLike, SteadyMap)) else maps
+    if not isinstance(listed, Sequence) or isinstance(listed, (str, bytes)):
+        raise ArgumentError("maps", f"expected a CSV path, a map or a list of them, got {maps!r:.80}")
+    read = [m if isinstance(m, SteadyMap) else read_map(m) for m in listed]
+    if isinstance(parameters, str):
+        names = parameters.split(",")
+    elif isinstance(parameters, Sequence) and all(isinstance(name, str) for name in parameters):
+        names = list(parameters)
+    else:
+        raise ArgumentError("parameters", f"expected 'C_s,C_d' or a list of names, got {parameters!r:.80}")
+    if not isinstance(uncertainty, (str, Uncertainty)):
+        raise ArgumentError("uncertainty", f"expected 'flow=2%,speed=1%,pressure=1%' or an Uncertainty, got "
+                                           f"{uncertainty!r:.80}")
+    stated = parse_uncertainty(uncertainty) if isinstance(uncertainty, str) else uncertainty
+    return fit_maps(spec, read, names, stated)
