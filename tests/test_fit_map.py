@@ -340,3 +340,12 @@ def test_the_library_fits_a_map_as_the_command_does(spec: Path, tmp_path: Path) 
                             ((str(spec), str(path), "C_s", 0.02), "uncertainty")):
         with pytest.raises(ArgumentError, match=name):
             hydrocreep.fit_map(*arguments)
+
+
+def test_fewer_balances_than_coefficients_are_refused(spec: Path, tmp_path: Path) -> None:
+    # one row gives two balances: three coefficients cannot be told from them, and a
+    # pseudo-inverse would have called each of them identifiable
+    path = write_map(tmp_path / "one.csv", map_rows(temperatures=(49.0,))[:1])
+    result = runner.invoke(app, ["fit-map", str(spec), str(path)])
+    assert result.exit_code == 2 and "2 balance(s) of 1 row(s) for 3 coefficients" in result.output, result.output
+    assert runner.invoke(app, ["fit-map", str(spec), str(path), "--params", "C_s"]).exit_code == 0

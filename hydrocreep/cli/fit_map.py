@@ -22,7 +22,7 @@ from hydrocreep.studies.map_fit import DEFAULT_UNCERTAINTY
 @_command("fit-map")
 def fit_map(
     spec: Annotated[str, _spec_argument()],
-    maps: Annotated[list[str], typer.Argument(metavar="MAP.csv...", help="Steady states measured on a test bench, "
+    maps: Annotated[list[str], typer.Argument(metavar="MAP.csv", help="Steady states measured on a test bench, "
                                               "one row each.", show_default=False)],
     params: Annotated[str, typer.Option(metavar="LIST", help="Coefficients to fit, comma-separated: C_s, C_d, C_f "
                                         "or their dotted spec paths.")] = "C_s,C_d,C_f",

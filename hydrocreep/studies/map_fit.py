@@ -346,6 +346,10 @@ def _solve(rows: _Rows, paths: Sequence[str], initial: dict[str, float],
     high = np.array([_BOUNDS[path][1] for path in paths])
     for _ in range(_ITERATIONS):
         A, y = _whitened(rows, paths, theta, uncertainty)
+        if y.size < len(paths):
+            raise InputError(f"{y.size} balance(s) of {rows.a.size} row(s) for {len(paths)} coefficients: the maps "
+                             "need more steady states than coefficients (two balances per row, one with C_s alone "
+                             "or C_d, C_f alone)")
         scale = np.linalg.norm(A, axis=0)
         empty = [path for path, norm in zip(paths, scale) if not norm > 0.0]
         if empty:
