@@ -310,9 +310,9 @@ def test_the_derived_displacements_are_the_flow_speed_slopes_of_eq_1(spec: Path,
     assert len(found) == 8
     for (port, angle), entry in found.items():
         a, b = displacements(angle)
-        assert entry["value"] == pytest.approx(a if port == "A" else b, rel=1e-9)
-        assert entry["geometric"] == pytest.approx(a if port == "A" else b, rel=1e-12)
-        assert entry["rows"] == 18 and entry["stderr"] > 0
+        assert entry["displacement"] == pytest.approx(a if port == "A" else b, rel=1e-9)
+        assert entry["geometric_displacement"] == pytest.approx(a if port == "A" else b, rel=1e-12)
+        assert entry["rows"] == 18 and entry["displacement_stderr"] > 0
     without = runner.invoke(app, ["fit-map", str(spec), str(path), "--format", "json"])
     assert json.loads(without.stdout)["displacements"] is None
 

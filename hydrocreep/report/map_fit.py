@@ -24,8 +24,8 @@ def map_fit_units(result: MapFit) -> dict[str, str]:
     return {**dict(zip(result.parameters, result.units)), "temperatures": "K", "measured_leakage": "m^3/s",
             "model_leakage": "m^3/s", "unaccounted_flow": "m^3/s", "flow_rms": "m^3/s", "torque_rms": "N*m",
             "chi_square": "1", "reduced_chi_square": "1", "correlation": "1", "relative": "1",
-            "pressure": "Pa", "speed": "rad/s", "flow": "m^3/s", "swash_angle": "rad", "value": "m^3/rev",
-            "stderr": "m^3/rev", "geometric": "m^3/rev"}
+            "pressure": "Pa", "speed": "rad/s", "flow": "m^3/s", "swash_angle": "rad", "displacement": "m^3/rev",
+            "displacement_stderr": "m^3/rev", "geometric_displacement": "m^3/rev"}
 
 
 def map_fit_document(result: MapFit, displacements: list[DerivedDisplacement] | None = None) -> dict[str, Any]:
@@ -51,8 +51,9 @@ def map_fit_document(result: MapFit, displacements: list[DerivedDisplacement] | 
                             "reduced_chi_square": json_number(r.reduced_chi_square),
                             "describes_map": r.describes_map, "warning": map_fit_warning(r)},
         "displacements": None if displacements is None else [
-            {"port": d.port, "swash_angle": d.swash_angle, "value": d.value, "stderr": json_number(d.stderr),
-             "geometric": d.geometric, "rows": d.rows, "reduced_chi_square": json_number(d.reduced_chi_square)}
+            {"port": d.port, "swash_angle": d.swash_angle, "displacement": d.value,
+             "displacement_stderr": json_number(d.stderr), "geometric_displacement": d.geometric, "rows": d.rows,
+             "reduced_chi_square": json_number(d.reduced_chi_square)}
             for d in displacements],
     })
 
