@@ -515,3 +515,35 @@ def test_a_run_without_flows_has_none_to_compare() -> None:
     from hydrocreep.studies.rig import point_inputs
 
     assert compare_run(run, times, speed, pressure, point_inputs(SPEC, "low-flow")).flows is None
+
+
+def test_a_fit_reports_the_papers_metrics_of_each_run_at_the_fitted_values() -> None:
+    from hydrocreep.report.rig import fit_document
+
+    # at the truth the model is the run: no error in the steady speed or the first peak; with J
+    # held 20 % high the first peak comes later (omega_n falls as 1/sqrt(J), Eq. 15)
+    run = synthetic("low-flow", TRUTH, 0.0, 1)
+    exact = fit_runs(SPEC, [run], ["T_s", "J"])
+    metrics = exact.start_ups[0]
+    assert abs(metrics.steady_speed_error) < 1e-6 and abs(metrics.first_peak_speed_error) < 1e-6
+    assert metrics.first_peak_time_error == 0.0 and metrics.rms_speed_start_up < 1e-6
+    heavy = fit_runs(with_values_spec({"transformer.rotor_inertia": 0.0132}), [run], ["T_s"])
+    assert heavy.start_ups[0].first_peak_time_error > 0.03
+    document = fit_document(heavy)
+    import jsonschema
+
+    from hydrocreep.report.envelope import output_schema
+
+    jsonschema.Draft202012Validator(output_schema()).validate(document)
+    assert document["runs"][0]["first_peak_time_error"] == heavy.start_ups[0].first_peak_time_error
+
+
+def with_values_spec(values: dict[str, float]):
+    """The prototype's spec with some transformer fields replaced, as a mapping the fit takes."""
+    from hydrocreep.specfile.yaml_source import read_text
+
+    data, _ = parse_yaml(read_text(str(CONFIGS / "prototype.yaml")), "prototype.yaml")
+    for path, value in values.items():
+        section, field = path.split(".")
+        data[section][field] = f"{value} kg*m^2" if field == "rotor_inertia" else value
+    return data

@@ -138,7 +138,9 @@ def fit_units(result: FitResult) -> dict[str, str]:
     """The SI unit of each quantity of the fit's document: each fitted parameter's (by its
     path, as ``parameters`` is keyed), and the speed errors'."""
     return {**dict(zip(result.parameters, result.units)), "rms_speed": "rad/s", "residual_rms": "rad/s",
-            "noise": "rad/s", "reduced_chi_square": "1", "correlation": "1"}
+            "noise": "rad/s", "reduced_chi_square": "1", "correlation": "1", "steady_speed_error": "1",
+            "first_peak_speed_error": "1", "first_peak_time_error": "1", "creep_period_error": "1",
+            "start_up_until": "s", "rms_speed_start_up": "rad/s"}
 
 
 def fit_document(result: FitResult) -> dict[str, Any]:
@@ -148,7 +150,8 @@ def fit_document(result: FitResult) -> dict[str, Any]:
                        for path, value, error, unit, initial in zip(result.parameters, result.values, result.stderr,
                                                                     result.units, result.initial)},
         "correlation": [[json_number(float(x)) for x in row] for row in result.correlation],
-        "runs": [{"file": file, "point": point, "rms_speed": rms} for file, point, rms in result.runs],
+        "runs": [{"file": file, "point": point, "rms_speed": rms, **_start_up_errors(result, k)}
+                 for k, (file, point, rms) in enumerate(result.runs)],
         "identifiable": result.identifiable,
         "not_identifiable": result.not_identifiable,
         "singular_values": result.singular_values,
@@ -158,6 +161,17 @@ def fit_document(result: FitResult) -> dict[str, Any]:
         "goodness_of_fit": {"noise": json_number(result.noise), "reduced_chi_square": json_number(result.reduced_chi_square),
                             "describes_runs": result.describes_runs, "warning": fit_warning(result)},
     })
+
+
+def _start_up_errors(result: FitResult, run: int) -> dict[str, Any]:
+    """Run ``run``'s share of the paper's metrics at the fitted values: the errors, fractions of
+    the measured values, and the RMS over the start-up window ({} for a result without them)."""
+    if not result.start_ups:
+        return {}
+    metrics = result.start_ups[run]
+    return {name: json_number(getattr(metrics, name)) for name in (
+        "steady_speed_error", "first_peak_speed_error", "first_peak_time_error", "creep_period_error",
+        "start_up_until", "rms_speed_start_up")}
 
 
 def fit_warning(result: FitResult) -> str | None:
@@ -196,18 +210,28 @@ def fit_renderables(result: FitResult) -> list[Any]:
         "unit": ("unit", False, list(result.units)),
     }
     run_names = [f"{k + 1}. {printable(file)}" for k, (file, _, _) in enumerate(result.runs)]
+    metrics = result.start_ups or []
+
+    def percent(values: list[float]) -> list[str]:
+        return ["–" if not math.isfinite(v) else f"{100 * v:+.3g} %" for v in values]
+
     run_columns = {
         "file": ("file", False, run_names),
         "number": ("#", True, [str(k + 1) for k in range(len(result.runs))]),
         "point": ("point", False, [printable(point) for _, point, _ in result.runs]),
         "rms": ("RMS speed\nerror", True, [f"{significant(rpm(rms))} rpm" for _, _, rms in result.runs]),
+        "steady": ("steady\nspeed", True, percent([m.steady_speed_error for m in metrics])),
+        "peak": ("first\npeak", True, percent([m.first_peak_speed_error for m in metrics])),
+        "time": ("first-peak\ntime", True, percent([m.first_peak_time_error for m in metrics])),
     }
+    errors = ("steady", "peak", "time") if metrics else ()
     out: list[Any] = [
         "fitted coefficients (SI)",
         FittedTables(coefficients, ((("parameter", "spec", "fitted", "error", "unit"),),
                                     (("parameter",), ("number", "spec", "fitted", "error", "unit")))),
         "runs",
-        FittedTables(run_columns, ((("file", "point", "rms"),), (("file",), ("number", "point", "rms")))),
+        FittedTables(run_columns, ((("file", "point", "rms", *errors),), (("file",), ("number", "point", "rms", *errors)),
+                                   (("file",), ("number", "point", "rms")))),
     ]
     if len(result.parameters) > 1:
         matrix = {"name": ("", False, names), "number": ("", True, numbers),

@@ -36,7 +36,7 @@ from hydrocreep.errors import InputError
 from hydrocreep.model.modes import Cavitation, mode
 from hydrocreep.model.parameters import BY_PATH, with_role
 from hydrocreep.specfile.models import DesignSpec
-from hydrocreep.studies.rig import MeasuredRun
+from hydrocreep.studies.rig import MeasuredRun, StartUpMetrics, sampled_start_up
 
 __all__ = [
     "ALIASES",
@@ -102,6 +102,8 @@ class FitResult:
     #: of the residual against it
     noise: float = math.nan
     reduced_chi_square: float = math.nan
+    #: per run, the paper's metrics (Tables 4, 5) of the fitted model against it
+    start_ups: list[StartUpMetrics] | None = None
 
     @property
     def describes_runs(self) -> bool:
@@ -265,18 +267,19 @@ def fit_runs(
     for path in paths:
         dimension = SWEEPABLE[path].dimension
         units.append(DIMENSIONS[dimension].si_unit if dimension else "1")
-    per_run = []
+    per_run, start_ups = [], []
     offset = 0
     for run in runs:
         part = residual[offset:offset + run.time.size]
         offset += run.time.size
         per_run.append((run.file, str(run.point), float(np.sqrt(np.mean(part**2)))))
+        start_ups.append(sampled_start_up(run, run.speed - part))
     # the noise of all runs together: each run's estimate weighted by its samples
     noise = math.sqrt(sum(noise_level(run.speed) ** 2 * run.speed.size for run in runs) / sum(r.speed.size for r in runs))
     chi_square = variance / noise**2 if noise > 0 else math.inf
     return FitResult(paths, initial.tolist(), values.tolist(), stderr.tolist(), units, correlation, per_run,
                      identifiable, not_identifiable, singular.tolist(), math.sqrt(variance),
-                     [bool(b) for b in at_bound], noise, chi_square)
+                     [bool(b) for b in at_bound], noise, chi_square, start_ups)
 
 
 def identifiability(singular: NDArray[Any], vt: NDArray[Any], noise: float, spread: NDArray[Any], at_bound: Any,

@@ -51,6 +51,7 @@ __all__ = [
     "point_inputs",
     "read_run",
     "read_run_list",
+    "sampled_start_up",
     "start_up_metrics",
 ]
 
@@ -401,6 +402,15 @@ def start_up_metrics(run: MeasuredRun, time: FloatArray, speed: FloatArray, simu
                           measured_peak, simulated_peak, _error(simulated_peak, measured_peak), measured_time,
                           simulated_time, _error(simulated_time, measured_time),
                           _error(creep_periods[1], creep_periods[0]), until, rms)
+
+
+def sampled_start_up(run: MeasuredRun, simulated: FloatArray) -> StartUpMetrics:
+    """:class:`StartUpMetrics` of ``run`` against a simulated speed [rad/s] at its own samples (a
+    fit's, at the fitted values), the stops counted at 2 % of the measured peak as in
+    :func:`compare_run`."""
+    level = 0.02 * max(float(np.max(run.speed)), 1e-12)
+    periods = (_stops(run.time, run.speed, level)[1], _stops(run.time, simulated, level)[1])
+    return start_up_metrics(run, run.time, simulated, simulated, periods)
 
 
 def _first_restart(time: FloatArray, speed: FloatArray, level: float) -> float:
