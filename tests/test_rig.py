@@ -412,3 +412,138 @@ def test_a_run_cell_follows_the_spec_number_grammar(tmp_path: Path, cell: str) -
     with pytest.raises(SpecError) as caught:
         read_run(path)
     assert f"run.csv:{7 + 2}" in str(caught.value)
+
+
+def _step_response(t: np.ndarray, steady: float, omega_n: float, zeta: float) -> np.ndarray:
+    """The textbook step response of a second-order system from rest: its first peak lies at
+    t = pi / omega_d with the value steady (1 + exp(-zeta pi / sqrt(1 - zeta^2)))."""
+    omega_d = omega_n * math.sqrt(1 - zeta**2)
+    return steady * (1 - np.exp(-zeta * omega_n * t) * (np.cos(omega_d * t) + zeta * omega_n / omega_d * np.sin(omega_d * t)))
+
+
+def test_compare_gives_the_papers_metrics_against_a_closed_form_start_up() -> None:
+    # measured: steady 60 rad/s, omega_n 100 rad/s, zeta 0.3; simulated: 10 % faster in speed and
+    # 5 % slower in time (omega_n / 1.05), so every error is known exactly in closed form
+    t = np.arange(0.0, 0.5, 1e-4)
+    run = MeasuredRun("closed-form.csv", "low-flow", t, _step_response(t, 60.0, 100.0, 0.3), None, None, 0.0)
+    dense = np.linspace(0.0, 0.5, 200_001)
+    simulated_speed = _step_response(dense, 66.0, 100.0 / 1.05, 0.3)
+    m = compare_run(run, dense, simulated_speed, np.zeros_like(dense)).start_up
+    peak_time = math.pi / (100.0 * math.sqrt(1 - 0.09))
+    peak = 60.0 * (1 + math.exp(-0.3 * math.pi / math.sqrt(0.91)))
+    # the samples are 0.1 ms apart (the measured peak time within half of one) and the peak is
+    # flat there (second order: a relative error of (omega_n dt)^2 / 2 ~ 1e-4 at most)
+    assert m.measured_first_peak_time == pytest.approx(peak_time, abs=0.5e-4)
+    assert m.measured_first_peak_speed == pytest.approx(peak, rel=1e-4)
+    assert m.first_peak_speed_error == pytest.approx(0.10, abs=1e-4)
+    assert m.first_peak_time_error == pytest.approx(0.05, abs=2e-3)   # 0.5e-4 s of sampling / 35 ms
+    # over the last 20 % (t >= 0.4 s) the response is within exp(-30 x 0.4) = 6e-6 of its steady value
+    assert m.steady_from == pytest.approx(0.4, abs=1e-4)
+    assert m.steady_speed_error == pytest.approx(0.10, abs=1e-4)
+    assert math.isnan(m.creep_period_error) and m.start_up_until == pytest.approx(t[-1])
+
+
+def test_a_start_up_without_overshoot_has_no_first_peak() -> None:
+    t = np.arange(0.0, 0.3, 1e-3)
+    rng = np.random.default_rng(3)
+    speed = 60.0 * (1 - np.exp(-t / 0.03)) + rng.normal(0.0, 0.3, t.size)   # noise 0.5 % of the range
+    run = MeasuredRun("first-order.csv", "low-flow", t, speed, None, None, 0.0)
+    m = compare_run(run, t, 60.0 * (1 - np.exp(-t / 0.03)), np.zeros_like(t)).start_up
+    assert math.isnan(m.measured_first_peak_speed) and math.isnan(m.first_peak_speed_error)
+
+
+def test_the_shipped_run_has_its_first_peak_long_before_its_global_maximum() -> None:
+    path = CONFIGS.parent / "docs" / "rig" / "prototype-low-flow-synthetic.csv"
+    result = runner.invoke(app, ["simulate", str(CONFIGS / "prototype.yaml"), "--compare", str(path),
+                                 "--breakaway-time", "0.05 s", "-f", "json"])
+    assert result.exit_code == 0, result.output
+    document = json.loads(result.stdout)
+    import jsonschema
+
+    from hydrocreep.report.envelope import output_schema
+
+    jsonschema.Draft202012Validator(output_schema()).validate(document)
+    assert {"steady_speed_error", "first_peak_speed_error", "rms_speed_start_up"} <= set(document["units"])
+    c = document["comparison"]
+    # the creeping run's global maximum is a later cycle's; the first peak is the start-up's
+    assert c["measured_peak_time"] > 0.3 and 0.03 < c["measured_first_peak_time"] < 0.06
+    assert 0.03 < c["simulated_first_peak_time"] < 0.06
+    # the start-up window ends at the measured run's first restart, within its first creep cycle
+    assert c["start_up_until"] < c["measured_creep_period"] * 1.5
+    assert c["rms_speed_start_up"] < c["rms_speed"]
+
+
+def test_a_runs_flows_give_port_bs_leakage_beside_eq_8s_and_the_flow_through_no_port(tmp_path: Path) -> None:
+    # a run at the prototype's low-flow point whose load pressure rises at 2 MPa/s, its flows
+    # made here by Eq. 1, 7, 8, 9 and 10: the load takes Q_B = omega b/2pi - Q_S - beta V0 dP_B/dt,
+    # and a drain of 0.5 L/min leaves through no port (Q_A = omega a/2pi, Q_T = Q_A - Q_B - drain)
+    k = 2 * (math.pi * 0.020**2 / 4) * 9 * 0.035 * math.tan(math.radians(15))
+    a = k * math.sin(math.radians(60)) * math.sin(math.radians(30))
+    b = k * math.sin(math.radians(60)) * math.sin(math.radians(90))
+    mu, C_s, beta_V0 = 0.04, 4.26e-9, 1e-3 / 1.7e9
+    t = np.arange(0.0, 0.5, 1e-3)
+    omega = np.full(t.size, 60.0)
+    P_B = 4e6 + 2e6 * t
+    leakage = C_s * b * P_B / (2 * math.pi * mu)
+    Q_B = omega * b / (2 * math.pi) - leakage - beta_V0 * 2e6
+    drain = 0.5 / 60_000
+    Q_A = omega * a / (2 * math.pi)
+    rows = [f"{x:.4f},{w / RPM:.10f},{p / 1e6:.10f},{qa * 60_000:.10f},{qb * 60_000:.10f},{(qa - qb - drain) * 60_000:.10f}"
+            for x, w, p, qa, qb in zip(t, omega, P_B, Q_A, Q_B)]
+    run = write_csv(tmp_path / "flows.csv", "t [s],speed [rpm],P_B [MPa],Q_A [L/min],Q_B [L/min],Q_T [L/min]", rows)
+    measured = read_run(run, "low-flow")
+    from hydrocreep.studies.rig import point_inputs
+
+    flows = compare_run(measured, t, omega, P_B, point_inputs(SPEC, "low-flow")).flows
+    assert flows is not None
+    window = t >= 0.8 * t[-1]
+    # 10 decimals of L/min in the file (1.7e-15 m^3/s) and the compression term's P_B at two samples
+    assert flows.implied_leakage == pytest.approx(float(np.mean(leakage[window])), rel=1e-6)
+    assert flows.model_leakage == pytest.approx(float(np.mean(leakage[window])), rel=1e-9)
+    assert flows.unaccounted_flow == pytest.approx(drain, rel=1e-6)
+    assert flows.model_supply_flow == pytest.approx(60.0 * a / (2 * math.pi), rel=1e-12)
+    assert flows.model_load_flow == pytest.approx(26 / 60_000, rel=1e-12)
+    result = runner.invoke(app, ["simulate", str(CONFIGS / "prototype.yaml"), "--compare", str(run)])
+    assert result.exit_code == 0, result.output
+    printed = " ".join(result.output.split())
+    assert "port B's leakage:" in printed and "through no port (Q_A - Q_B - Q_T) 0.5000 L/min" in printed
+
+
+def test_a_run_without_flows_has_none_to_compare() -> None:
+    times, speed, pressure = simulated("low-flow", {}, 0.3)
+    run = MeasuredRun("no-flows.csv", "low-flow", times, speed, None, None, 0.0)
+    from hydrocreep.studies.rig import point_inputs
+
+    assert compare_run(run, times, speed, pressure, point_inputs(SPEC, "low-flow")).flows is None
+
+
+def test_a_fit_reports_the_papers_metrics_of_each_run_at_the_fitted_values() -> None:
+    from hydrocreep.report.rig import fit_document
+
+    # at the truth the model is the run: no error in the steady speed or the first peak; with J
+    # held 20 % high the first peak comes later (omega_n falls as 1/sqrt(J), Eq. 15)
+    run = synthetic("low-flow", TRUTH, 0.0, 1)
+    exact = fit_runs(SPEC, [run], ["T_s", "J"])
+    metrics = exact.start_ups[0]
+    assert abs(metrics.steady_speed_error) < 1e-6 and abs(metrics.first_peak_speed_error) < 1e-6
+    assert metrics.first_peak_time_error == 0.0 and metrics.rms_speed_start_up < 1e-6
+    heavy = fit_runs(with_values_spec({"transformer.rotor_inertia": 0.0132}), [run], ["T_s"])
+    assert heavy.start_ups[0].first_peak_time_error > 0.03
+    document = fit_document(heavy)
+    import jsonschema
+
+    from hydrocreep.report.envelope import output_schema
+
+    jsonschema.Draft202012Validator(output_schema()).validate(document)
+    assert document["runs"][0]["first_peak_time_error"] == heavy.start_ups[0].first_peak_time_error
+
+
+def with_values_spec(values: dict[str, float]):
+    """The prototype's spec with some transformer fields replaced, as a mapping the fit takes."""
+    from hydrocreep.specfile.yaml_source import read_text
+
+    data, _ = parse_yaml(read_text(str(CONFIGS / "prototype.yaml")), "prototype.yaml")
+    for path, value in values.items():
+        section, field = path.split(".")
+        data[section][field] = f"{value} kg*m^2" if field == "rotor_inertia" else value
+    return data

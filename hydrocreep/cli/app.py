@@ -15,6 +15,7 @@ from hydrocreep.cli import (
     breakaway,
     critical_line,
     fit,
+    fit_map,
     init,
     judge,
     nameplate,
@@ -27,7 +28,9 @@ from hydrocreep.cli import (
 from hydrocreep.cli.base import app, register
 
 # the commands, in the order the help lists them
-for _command in (judge.judge, nameplate.nameplate, uncertainty.uncertainty, sweep.sweep, critical_line.critical_line, simulate.simulate, fit.fit, breakaway.breakaway, verify.verify, schema.schema, init.init):
+for _command in (judge.judge, nameplate.nameplate, uncertainty.uncertainty, sweep.sweep, critical_line.critical_line,
+                 simulate.simulate, fit.fit, fit_map.fit_map, breakaway.breakaway, verify.verify, schema.schema,
+                 init.init):
     register(_command)
 
 __all__ = ["app", "main"]

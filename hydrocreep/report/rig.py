@@ -12,7 +12,7 @@ from hydrocreep.report.json_text import json_text
 from hydrocreep.report.unit_systems import value_text
 from hydrocreep.specfile.safe_text import printable
 from hydrocreep.studies.fit import FitResult
-from hydrocreep.studies.rig import RunComparison
+from hydrocreep.studies.rig import STEADY_WINDOW, RunComparison
 
 __all__ = [
     "comparison_document",
@@ -20,7 +20,11 @@ __all__ = [
     "fit_document",
     "fit_renderables",
     "fit_units",
+    "flow_lines",
+    "flows_document",
     "render_fit_json",
+    "start_up_document",
+    "start_up_lines",
     "suggestion",
 ]
 
@@ -35,7 +39,68 @@ def comparison_document(comparison: RunComparison) -> dict[str, Any]:
         ("measured_peak_time", c.measured_peak_time), ("simulated_peak_time", c.simulated_peak_time),
         ("measured_stops", c.measured_stops), ("simulated_stops", c.simulated_stops),
         ("measured_creep_period", c.measured_creep_period), ("simulated_creep_period", c.simulated_creep_period),
-    )}
+    )} | start_up_document(c) | {"flows": flows_document(c)}
+
+
+def flows_document(comparison: RunComparison) -> dict[str, Any] | None:
+    """The run's flows against the model's (:class:`~hydrocreep.studies.rig.FlowComparison`), SI;
+    None where the run measured no flow."""
+    f = comparison.flows
+    if f is None:
+        return None
+    return {name: json_number(getattr(f, name)) for name in (
+        "measured_supply_flow", "model_supply_flow", "measured_load_flow", "model_load_flow", "measured_tank_flow",
+        "model_tank_flow", "implied_leakage", "model_leakage", "unaccounted_flow")}
+
+
+def flow_lines(comparison: RunComparison) -> list[str]:
+    """The flows as a sentence each, in L/min (none where the run measured no flow)."""
+    f = comparison.flows
+    if f is None:
+        return []
+
+    def lpm(value: float) -> str:
+        return "–" if not math.isfinite(value) else f"{significant(value * 60_000)} L/min"
+
+    return [(f"flows over the last {100 * STEADY_WINDOW:g} % of the run, measured (model): Q_A {lpm(f.measured_supply_flow)} "
+            f"({lpm(f.model_supply_flow)}), Q_B {lpm(f.measured_load_flow)} ({lpm(f.model_load_flow)}), Q_T "
+            f"{lpm(f.measured_tank_flow)} ({lpm(f.model_tank_flow)}); through no port (Q_A - Q_B - Q_T) "
+            f"{lpm(f.unaccounted_flow)}"),
+            (f"port B's leakage: {lpm(f.implied_leakage)} from the measured flow and speed (Eq. 7, 9, 10), "
+            f"{lpm(f.model_leakage)} by Eq. 8 with the spec's C_s")]
+
+
+def start_up_document(comparison: RunComparison) -> dict[str, Any]:
+    """The paper's metrics of the comparison (:class:`~hydrocreep.studies.rig.StartUpMetrics`):
+    SI, each error a fraction of the measured value."""
+    m = comparison.start_up
+    return {name: json_number(getattr(m, name)) for name in (
+        "steady_from", "measured_steady_speed", "simulated_steady_speed", "steady_speed_error",
+        "measured_first_peak_speed", "simulated_first_peak_speed", "first_peak_speed_error",
+        "measured_first_peak_time", "simulated_first_peak_time", "first_peak_time_error", "creep_period_error",
+        "start_up_until", "rms_speed_start_up")}
+
+
+def start_up_lines(comparison: RunComparison) -> list[str]:
+    """The paper's metrics (its Tables 4 and 5) as sentences: each error is (simulated - measured)
+    / measured, in %."""
+    m = comparison.start_up
+
+    def percent(value: float) -> str:
+        return "–" if not math.isfinite(value) else f"{100 * value:+.3g} %"
+
+    def peak(time: float, speed: float) -> str:
+        return "none" if not math.isfinite(speed) else f"{significant(rpm(speed))} rpm at {significant(time * 1000)} ms"
+
+    return [(f"steady speed (mean from {significant(m.steady_from * 1000)} ms, the last {100 * STEADY_WINDOW:g} % of "
+            f"the run): measured {significant(rpm(m.measured_steady_speed))} rpm, simulated "
+            f"{significant(rpm(m.simulated_steady_speed))} rpm, error {percent(m.steady_speed_error)}"),
+            (f"first peak: measured {peak(m.measured_first_peak_time, m.measured_first_peak_speed)}, simulated "
+            f"{peak(m.simulated_first_peak_time, m.simulated_first_peak_speed)}; errors: speed "
+            f"{percent(m.first_peak_speed_error)}, time {percent(m.first_peak_time_error)}"),
+            (f"creep period error {percent(m.creep_period_error)}; speed error over the start-up window (to "
+            f"{significant(m.start_up_until * 1000)} ms, the measured run's first restart or its end): RMS "
+            f"{significant(rpm(m.rms_speed_start_up))} rpm")]
 
 
 def comparison_renderables(comparison: RunComparison) -> list[Any]:
@@ -59,7 +124,7 @@ def comparison_renderables(comparison: RunComparison) -> list[Any]:
               f"over {c.run.time.size} samples (breakaway at t = {significant(c.run.breakaway_time)} s of the file)")]
     if math.isfinite(c.rms_load_pressure):
         lines.append(f"load-pressure error: RMS {significant(megapascal(c.rms_load_pressure))} MPa")
-    return [heading, table, *lines]
+    return [heading, table, *lines, *start_up_lines(c), *flow_lines(c)]
 
 
 def suggestion(result: FitResult) -> str | None:
@@ -74,7 +139,9 @@ def fit_units(result: FitResult) -> dict[str, str]:
     """The SI unit of each quantity of the fit's document: each fitted parameter's (by its
     path, as ``parameters`` is keyed), and the speed errors'."""
     return {**dict(zip(result.parameters, result.units)), "rms_speed": "rad/s", "residual_rms": "rad/s",
-            "noise": "rad/s", "reduced_chi_square": "1", "correlation": "1"}
+            "noise": "rad/s", "reduced_chi_square": "1", "correlation": "1", "steady_speed_error": "1",
+            "first_peak_speed_error": "1", "first_peak_time_error": "1", "creep_period_error": "1",
+            "start_up_until": "s", "rms_speed_start_up": "rad/s"}
 
 
 def fit_document(result: FitResult) -> dict[str, Any]:
@@ -84,7 +151,8 @@ def fit_document(result: FitResult) -> dict[str, Any]:
                        for path, value, error, unit, initial in zip(result.parameters, result.values, result.stderr,
                                                                     result.units, result.initial)},
         "correlation": [[json_number(float(x)) for x in row] for row in result.correlation],
-        "runs": [{"file": file, "point": point, "rms_speed": rms} for file, point, rms in result.runs],
+        "runs": [{"file": file, "point": point, "rms_speed": rms, **_start_up_errors(result, k)}
+                 for k, (file, point, rms) in enumerate(result.runs)],
         "identifiable": result.identifiable,
         "not_identifiable": result.not_identifiable,
         "singular_values": result.singular_values,
@@ -94,6 +162,17 @@ def fit_document(result: FitResult) -> dict[str, Any]:
         "goodness_of_fit": {"noise": json_number(result.noise), "reduced_chi_square": json_number(result.reduced_chi_square),
                             "describes_runs": result.describes_runs, "warning": fit_warning(result)},
     })
+
+
+def _start_up_errors(result: FitResult, run: int) -> dict[str, Any]:
+    """Run ``run``'s share of the paper's metrics at the fitted values: the errors, fractions of
+    the measured values, and the RMS over the start-up window ({} for a result without them)."""
+    if not result.start_ups:
+        return {}
+    metrics = result.start_ups[run]
+    return {name: json_number(getattr(metrics, name)) for name in (
+        "steady_speed_error", "first_peak_speed_error", "first_peak_time_error", "creep_period_error",
+        "start_up_until", "rms_speed_start_up")}
 
 
 def fit_warning(result: FitResult) -> str | None:
@@ -142,18 +221,28 @@ def fit_renderables(result: FitResult, units: str | None = None) -> list[Any]:
         "unit": ("unit", False, [unit_of(u, system) if u is not None else unit for u, unit in zip(shown, result.units)]),
     }
     run_names = [f"{k + 1}. {printable(file)}" for k, (file, _, _) in enumerate(result.runs)]
+    metrics = result.start_ups or []
+
+    def percent(values: list[float]) -> list[str]:
+        return ["–" if not math.isfinite(v) else f"{100 * v:+.3g} %" for v in values]
+
     run_columns = {
         "file": ("file", False, run_names),
         "number": ("#", True, [str(k + 1) for k in range(len(result.runs))]),
         "point": ("point", False, [printable(point) for _, point, _ in result.runs]),
         "rms": ("RMS speed\nerror", True, [value_text(rms, "rad/s") for _, _, rms in result.runs]),
+        "steady": ("steady\nspeed", True, percent([m.steady_speed_error for m in metrics])),
+        "peak": ("first\npeak", True, percent([m.first_peak_speed_error for m in metrics])),
+        "time": ("first-peak\ntime", True, percent([m.first_peak_time_error for m in metrics])),
     }
+    errors = ("steady", "peak", "time") if metrics else ()
     out: list[Any] = [
         f"fitted coefficients ({'SI' if system == 'si' else system + ' units'})",
         FittedTables(coefficients, ((("parameter", "spec", "fitted", "error", "unit"),),
                                     (("parameter",), ("number", "spec", "fitted", "error", "unit")))),
         "runs",
-        FittedTables(run_columns, ((("file", "point", "rms"),), (("file",), ("number", "point", "rms")))),
+        FittedTables(run_columns, ((("file", "point", "rms", *errors),), (("file",), ("number", "point", "rms", *errors)),
+                                   (("file",), ("number", "point", "rms")))),
     ]
     if len(result.parameters) > 1:
         matrix = {"name": ("", False, names), "number": ("", True, numbers),

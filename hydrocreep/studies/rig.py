@@ -2,7 +2,7 @@
 
 A run is a CSV as a data-acquisition system exports it: optional comment lines (``#``), a
 header whose columns carry units in brackets (``t [s]``, ``speed [rpm]``, optionally
-``P_B [MPa]``, ``P_A [bar]``), values separated by commas, semicolons or tabs (found from the
+``P_B [MPa]``, ``P_A [bar]`` and the three ports' flows ``Q_A``, ``Q_B``, ``Q_T [L/min]``), values separated by commas, semicolons or tabs (found from the
 header by the standard library's ``csv.Sniffer``; with semicolons or tabs a decimal comma is
 read too), cells optionally in double quotes. Every row has as many cells as the header. Units
 are read as the spec reads them. Everything returned is SI. A run may be at most
@@ -39,13 +39,20 @@ __all__ = [
     "MAX_RUN_BYTES",
     "MIN_SAMPLES",
     "SEPARATORS",
+    "FlowComparison",
     "MeasuredRun",
     "RunComparison",
+    "StartUpMetrics",
+    "compare_flows",
     "compare_run",
     "comparison_duration",
     "detect_breakaway",
+    "first_peak",
+    "point_inputs",
     "read_run",
     "read_run_list",
+    "sampled_start_up",
+    "start_up_metrics",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -68,9 +75,16 @@ _ALIASES = {
     "load_pressure": ("p_b", "pb", "load pressure", "p_load"),
     "supply_pressure": ("p_a", "pa", "supply pressure", "p_supply"),
     "tank_pressure": ("p_t", "pt", "tank pressure", "p_tank"),
+    "supply_flow": ("q_a", "qa", "supply flow"),
+    "load_flow": ("q_b", "qb", "load flow"),
+    "tank_flow": ("q_t", "qt", "tank flow"),
 }
 _DIMENSION = {"time": "time", "speed": "angular speed", "load_pressure": "pressure", "supply_pressure": "pressure",
-              "tank_pressure": "pressure"}
+              "tank_pressure": "pressure", "supply_flow": "volume flow", "load_flow": "volume flow",
+              "tank_flow": "volume flow"}
+#: ``{quantity: (column index, scale, offset)}``: a column's SI value is cell * scale + offset
+#: (the offset is a temperature's in degC or degF, else 0).
+Columns = dict[str, tuple[int, float, float]]
 _HEADER_CELL = re.compile(r"^\s*(?P<name>[^\[\]]*?)\s*\[(?P<unit>[^\[\]]+)\]\s*$")
 
 
@@ -87,6 +101,8 @@ class MeasuredRun:
     load_pressure, supply_pressure : [Pa], None where not measured
     breakaway_time : [s] on the file's own time axis
     tank_pressure : [Pa] at port T, None where not measured
+    supply_flow, load_flow, tank_flow : Q_A into port A, Q_B out of port B to the load, Q_T out
+        of port T to the tank (negative where T draws from it), [m^3/s]; None where not measured
     """
 
     file: str
@@ -97,6 +113,9 @@ class MeasuredRun:
     supply_pressure: FloatArray | None
     breakaway_time: float
     tank_pressure: FloatArray | None = None
+    supply_flow: FloatArray | None = None
+    load_flow: FloatArray | None = None
+    tank_flow: FloatArray | None = None
 
 
 def read_run(path: str | os.PathLike[str], point: str | None = None, breakaway_time: float | str | None = None,
@@ -151,7 +170,8 @@ def read_run(path: str | os.PathLike[str], point: str | None = None, breakaway_t
         return data[key][keep] if key in data else None
 
     return MeasuredRun(name, point, time[keep] - (0.0 if whole else start), data["speed"][keep],
-                       column("load_pressure"), column("supply_pressure"), start, column("tank_pressure"))
+                       column("load_pressure"), column("supply_pressure"), start, column("tank_pressure"),
+                       column("supply_flow"), column("load_flow"), column("tank_flow"))
 
 
 def _rows(text: str) -> Iterator[tuple[int, str]]:
@@ -179,7 +199,7 @@ def _dialect(header: str) -> type[csv.Dialect]:
 
 
 def _samples(rows: Iterator[tuple[int, str]], dialect: type[csv.Dialect], width: int,
-             columns: dict[str, tuple[int, float]], problem: Any) -> tuple[list[FloatArray], NDArray[np.int64]]:
+             columns: Columns, problem: Any) -> tuple[list[FloatArray], NDArray[np.int64]]:
     """The columns of the samples, SI, and the line of each sample. A row must have as many
     cells as the header: a decimal comma under a comma-separated header (``50,896,3``) would
     otherwise be read as other numbers."""
@@ -191,7 +211,7 @@ def _samples(rows: Iterator[tuple[int, str]], dialect: type[csv.Dialect], width:
             lines.append(number)
             yield line
 
-    picks = [(index, factor, array.array("d")) for index, factor in columns.values()]
+    picks = [(index, scale, offset, array.array("d")) for index, scale, offset in columns.values()]
     for count, cells in enumerate(csv.reader(text(), dialect), start=1):
         if len(cells) != width:
             hint = (" (a decimal comma under a comma-separated header? write 50.896, or separate the columns with "
@@ -199,7 +219,7 @@ def _samples(rows: Iterator[tuple[int, str]], dialect: type[csv.Dialect], width:
             raise problem(lines[-1], f"{len(cells)} values where the header has {width} columns{hint}")
         if len(lines) != count:
             raise problem(lines[count - 1], "a quoted value spans lines; a sample is one line")
-        for index, factor, target in picks:
+        for index, scale, offset, target in picks:
             cell = cells[index]
             if "_" in cell or not cell.isascii():   # what float() reads but the spec's grammar does not
                 raise problem(lines[-1], number_problem(cell.strip()[:20]) or f"{cell.strip()[:20]!r} is not a number")
@@ -209,8 +229,8 @@ def _samples(rows: Iterator[tuple[int, str]], dialect: type[csv.Dialect], width:
                 raise problem(lines[-1], f"{cell.strip()[:20]!r} is not a number") from None
             if not math.isfinite(value):
                 raise problem(lines[-1], f"{cell.strip()[:20]!r} is not a finite number")
-            target.append(value * factor)
-    return ([np.frombuffer(target, dtype=np.float64).copy() for _, _, target in picks],
+            target.append(value * scale + offset)
+    return ([np.frombuffer(target, dtype=np.float64).copy() for _, _, _, target in picks],
             np.frombuffer(lines, dtype=np.int64).copy())
 
 
@@ -249,15 +269,17 @@ def read_run_list(path: str | os.PathLike[str]) -> list[tuple[str, str | None, f
     return found
 
 
-def _columns(cells: list[str], line: int, problem: Callable[[int, str], Exception]) -> dict[str, tuple[int, float]]:
-    """``{quantity: (column index, SI factor)}`` of a header's cells."""
-    from hydrocreep.specfile.units import DIMENSIONS, UnitError, parse_quantity
+def _columns(cells: list[str], line: int, problem: Callable[[int, str], Exception],
+             aliases: dict[str, tuple[str, ...]] = _ALIASES, dimensions: dict[str, str] = _DIMENSION) -> Columns:
+    """The :data:`Columns` of a header's cells: each cell named as one of ``aliases``' quantities
+    (compared in lower case), its unit one of the quantity's dimension (``dimensions``)."""
+    from hydrocreep.specfile.units import DIMENSIONS, UnitError, unit_conversion
 
-    found: dict[str, tuple[int, float]] = {}
+    found: Columns = {}
     for index, cell in enumerate(cells):
         match = _HEADER_CELL.match(cell)
         bare = cell.strip().lower()
-        known = next((key for key, names in _ALIASES.items() if (match and match.group("name").strip().lower() in names)
+        known = next((key for key, names in aliases.items() if (match and match.group("name").strip().lower() in names)
                       or bare in names), None)
         if known is None:
             continue
@@ -265,12 +287,12 @@ def _columns(cells: list[str], line: int, problem: Callable[[int, str], Exceptio
             raise problem(line, f"column {cell.strip()!r} has no unit; write it as '{cell.strip()} [unit]'")
         unit = match.group("unit").strip()
         try:
-            factor = parse_quantity(f"1 {unit}", DIMENSIONS[_DIMENSION[known]])
+            scale, offset = unit_conversion(unit, DIMENSIONS[dimensions[known]])
         except UnitError as error:
             raise problem(line, f"column {cell.strip()!r}: {error}") from None
         if known in found:
             raise problem(line, f"two {known} columns")
-        found[known] = (index, factor)
+        found[known] = (index, scale, offset)
     return found
 
 
@@ -314,6 +336,163 @@ def detect_breakaway(time: FloatArray, speed: FloatArray) -> float:
     return min(max(float(before.max()), earliest), latest)
 
 
+#: The share of a run, at its end, over which its steady speed is averaged (the paper's "stable
+#: rotating speed", Table 4; for a creeping run, its mean speed there).
+STEADY_WINDOW = 0.2
+#: The prominence a first peak needs, a fraction of the speed's range over the run: a swing of
+#: the noise is no peak (3 rpm of noise on a start-up to 600 rpm is 0.5 %).
+PEAK_PROMINENCE = 0.05
+
+
+@dataclass(frozen=True)
+class StartUpMetrics:
+    """The paper's comparison of a start-up with the rig (Sec. III.C, Tables 4 and 5), SI; each
+    error is a fraction, ``(simulated - measured) / measured``.
+
+    ``steady_from`` [s after breakaway] starts the window of :data:`STEADY_WINDOW` the steady
+    speeds are averaged over; the first peak is the first local maximum of the speed with a
+    prominence of :data:`PEAK_PROMINENCE` (NaN where the speed rises without an overshoot, as
+    the paper's measured runs do); ``start_up_until`` [s] ends the start-up window, the
+    measured run's first restart (its first creep cycle) or its end, over which
+    ``rms_speed_start_up`` [rad/s] is taken: after a first stop a small error in the creep
+    period drifts the phase of every later cycle, and the RMS over them measures that drift."""
+
+    steady_from: float
+    measured_steady_speed: float
+    simulated_steady_speed: float
+    steady_speed_error: float
+    measured_first_peak_speed: float
+    simulated_first_peak_speed: float
+    first_peak_speed_error: float
+    measured_first_peak_time: float
+    simulated_first_peak_time: float
+    first_peak_time_error: float
+    creep_period_error: float
+    start_up_until: float
+    rms_speed_start_up: float
+
+
+def first_peak(time: FloatArray, speed: FloatArray) -> tuple[float, float]:
+    """``(time [s], speed [rad/s])`` of the first local maximum of ``speed`` whose prominence is at
+    least :data:`PEAK_PROMINENCE` of its range (``scipy.signal.find_peaks``); NaN where none is."""
+    from scipy.signal import find_peaks
+
+    span = float(np.max(speed) - np.min(speed))
+    peaks, _ = find_peaks(speed, prominence=PEAK_PROMINENCE * span if span > 0 else 1.0)
+    if peaks.size == 0:
+        return math.nan, math.nan
+    return float(time[peaks[0]]), float(speed[peaks[0]])
+
+
+def _error(simulated: float, measured: float) -> float:
+    """``(simulated - measured) / measured``, NaN where the measured value is 0 or NaN."""
+    return (simulated - measured) / measured if measured != 0 and math.isfinite(measured) else math.nan
+
+
+def start_up_metrics(run: MeasuredRun, time: FloatArray, speed: FloatArray, simulated_at_samples: FloatArray,
+                     creep_periods: tuple[float, float]) -> StartUpMetrics:
+    """:class:`StartUpMetrics` of ``run`` against the simulated trace (``time`` [s], ``speed``
+    [rad/s], covering the run) and the simulated speed at the run's samples; ``creep_periods``
+    (measured, simulated) [s]."""
+    length = float(run.time[-1])
+    steady_from = (1.0 - STEADY_WINDOW) * length
+    dense = time <= length
+    measured_steady = float(np.mean(run.speed[run.time >= steady_from]))
+    inside = dense & (time >= steady_from)
+    simulated_steady = float(np.mean(speed[inside])) if np.any(inside) else float(np.interp(length, time, speed))
+    measured_time, measured_peak = first_peak(run.time, run.speed)
+    simulated_time, simulated_peak = first_peak(time[dense], speed[dense])
+    level = 0.02 * max(float(np.max(run.speed)), 1e-12)
+    until = _first_restart(run.time, run.speed, level)
+    window = run.time <= until
+    rms = float(np.sqrt(np.mean((run.speed[window] - simulated_at_samples[window]) ** 2)))
+    return StartUpMetrics(steady_from, measured_steady, simulated_steady, _error(simulated_steady, measured_steady),
+                          measured_peak, simulated_peak, _error(simulated_peak, measured_peak), measured_time,
+                          simulated_time, _error(simulated_time, measured_time),
+                          _error(creep_periods[1], creep_periods[0]), until, rms)
+
+
+def sampled_start_up(run: MeasuredRun, simulated: FloatArray) -> StartUpMetrics:
+    """:class:`StartUpMetrics` of ``run`` against a simulated speed [rad/s] at its own samples (a
+    fit's, at the fitted values), the stops counted at 2 % of the measured peak as in
+    :func:`compare_run`."""
+    level = 0.02 * max(float(np.max(run.speed)), 1e-12)
+    periods = (_stops(run.time, run.speed, level)[1], _stops(run.time, simulated, level)[1])
+    return start_up_metrics(run, run.time, simulated, simulated, periods)
+
+
+def _first_restart(time: FloatArray, speed: FloatArray, level: float) -> float:
+    """The time [s] the speed first rises above ``level`` again after falling below it (the end
+    of the first creep cycle), else the run's end."""
+    above = speed > level
+    falls = np.nonzero(above[:-1] & ~above[1:])[0]
+    if falls.size:
+        rises = np.nonzero(~above[:-1] & above[1:])[0]
+        later = rises[rises > falls[0]]
+        if later.size:
+            return float(time[later[0] + 1])
+    return float(time[-1])
+
+
+@dataclass(frozen=True)
+class FlowComparison:
+    """A run's flows against the model's over the steady window (the last :data:`STEADY_WINDOW` of
+    the run), each the mean there, [m^3/s]; NaN where the run did not measure it.
+
+    The model's Q_A is port A's swept flow ``omega a / 2pi`` at the simulated speed (Eq. 1; the
+    model leaks from port B only), its Q_B the point's load flow (the model's input), its Q_T
+    ``Q_A - Q_B`` (the three displacements add up to 0, and B's leakage returns through T).
+    The leakage the run implies is port B's swept flow at the measured speed less the measured
+    Q_B and the compression flow (Eq. 7, 9, 10: ``omega b/2pi - Q_B - beta V0 dP_B/dt``, the last
+    from the change of P_B over the window); Eq. 8's is ``C_s b P_B / (2pi mu)``. Both take the
+    measured P_B where the run has it, else the simulated one. ``unaccounted_flow`` is
+    ``Q_A - Q_B - Q_T``, what leaves through no port (a drain), 0 in the model."""
+
+    measured_supply_flow: float
+    model_supply_flow: float
+    measured_load_flow: float
+    model_load_flow: float
+    measured_tank_flow: float
+    model_tank_flow: float
+    implied_leakage: float
+    model_leakage: float
+    unaccounted_flow: float
+
+
+def _mean(values: FloatArray | None, window: Any) -> float:
+    return float(np.mean(values[window])) if values is not None else math.nan
+
+
+def compare_flows(run: MeasuredRun, inputs: Any, simulated_speed: FloatArray,
+                  simulated_pressure: FloatArray) -> FlowComparison | None:
+    """:class:`FlowComparison` of ``run`` (None where it measured no flow) at the solver's SI
+    ``inputs`` (transformer, fluid, conditions), with the simulated speed [rad/s] and load
+    pressure [Pa] at the run's samples."""
+    from hydrocreep.model import dynamics, geometry
+
+    if run.supply_flow is None and run.load_flow is None and run.tank_flow is None:
+        return None
+    t, fluid, conditions = inputs
+    scale = geometry.displacement_scale(t.piston_count, t.piston_diameter, t.pitch_radius, t.swash_inclination)
+    V_A, V_B, _ = geometry.port_displacements(scale, t.wrap_angle_A, t.wrap_angle_B, t.wrap_angle_T,
+                                              conditions.swash_angle)
+    a, b = float(abs(V_A)), float(abs(V_B))
+    window = run.time >= (1.0 - STEADY_WINDOW) * float(run.time[-1])
+    pressure = run.load_pressure if run.load_pressure is not None else simulated_pressure
+    span = float(run.time[window][-1] - run.time[window][0])
+    compression = (float(fluid.compressibility) * float(t.fluid_volume) * float(pressure[window][-1] - pressure[window][0])
+                   / span if span > 0 else 0.0)
+    model_supply = _mean(dynamics.theoretical_flow(a, simulated_speed), window)
+    load_flow = float(conditions.load_flow)
+    implied = (_mean(dynamics.theoretical_flow(b, run.speed) - run.load_flow, window) - compression
+               if run.load_flow is not None else math.nan)
+    model_leakage = _mean(dynamics.leakage_flow(b, pressure, fluid.viscosity, t.leakage_coefficient), window)
+    unaccounted = (_mean(run.supply_flow - run.load_flow - run.tank_flow, window)
+                   if run.supply_flow is not None and run.load_flow is not None and run.tank_flow is not None else math.nan)
+    return FlowComparison(_mean(run.supply_flow, window), model_supply, _mean(run.load_flow, window), load_flow,
+                          _mean(run.tank_flow, window), model_supply - load_flow, implied, model_leakage, unaccounted)
+
+
 @dataclass(frozen=True)
 class RunComparison:
     """A measured run beside the simulated one, SI: errors over the samples and the
@@ -333,6 +512,10 @@ class RunComparison:
     simulated_stops: int
     measured_creep_period: float
     simulated_creep_period: float
+    #: the paper's metrics (its Tables 4, 5); the peaks above are the global maxima
+    start_up: StartUpMetrics
+    #: the run's flows against the model's, None where it measured none or no inputs were given
+    flows: FlowComparison | None = None
 
 
 def _stops(time: FloatArray, speed: FloatArray, level: float) -> tuple[int, float]:
@@ -373,9 +556,16 @@ def comparison_duration(run: MeasuredRun, requested: float | None = None) -> flo
     return requested
 
 
-def compare_run(run: MeasuredRun, time: FloatArray, speed: FloatArray, pressure: FloatArray) -> RunComparison:
+def point_inputs(spec: Any, point: str) -> Any:
+    """The solver's SI inputs (transformer, fluid, conditions) of ``spec``'s operating point ``point``."""
+    return spec.point_inputs([p.name for p in spec.operating_points].index(point))
+
+
+def compare_run(run: MeasuredRun, time: FloatArray, speed: FloatArray, pressure: FloatArray,
+                inputs: Any = None) -> RunComparison:
     """The run against a simulated trace (``time`` [s], ``speed`` [rad/s], ``pressure`` [Pa]),
-    which must cover the run (see :func:`comparison_duration`)."""
+    which must cover the run (see :func:`comparison_duration`); with the solver's SI ``inputs``
+    of the point (transformer, fluid, conditions) its flows too (:func:`compare_flows`)."""
     comparison_duration(run, float(time[-1]))
     simulated = np.interp(run.time, time, speed)
     simulated_pressure = np.interp(run.time, time, pressure)
@@ -388,4 +578,6 @@ def compare_run(run: MeasuredRun, time: FloatArray, speed: FloatArray, pressure:
     return RunComparison(
         run, simulated, simulated_pressure, float(np.sqrt(np.mean(residual**2))), float(np.max(np.abs(residual))),
         rms_pressure, float(np.max(run.speed)), float(np.max(simulated)), first_at_largest(run.time, run.speed),
-        first_at_largest(run.time, simulated), measured_stops, simulated_stops, measured_period, simulated_period)
+        first_at_largest(run.time, simulated), measured_stops, simulated_stops, measured_period, simulated_period,
+        start_up_metrics(run, time, speed, simulated, (measured_period, simulated_period)),
+        compare_flows(run, inputs, simulated, simulated_pressure) if inputs is not None else None)
