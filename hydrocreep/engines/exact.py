@@ -83,6 +83,8 @@ _START_GUARD = 1e-12
 #: Most phases one simulation may have (about three per creep cycle); reaching it is an
 #: error (:class:`~hydrocreep.errors.LimitError`), never a result.
 MAX_PHASES = 1_000_000
+#: Fewest distinct phases for which a trace sorts its samples by phase rather than masking them.
+_FEW_PHASES = 64
 
 
 
@@ -323,7 +325,10 @@ class Phase:
 
     def evaluate(self, times: FloatArray) -> tuple[FloatArray, FloatArray]:
         """omega [rad/s] and P_B [Pa] at absolute ``times`` inside the phase."""
-        tau = np.asarray(times, dtype=float) - self.start
+        return self.evaluate_from_start(np.asarray(times, dtype=float) - self.start)
+
+    def evaluate_from_start(self, tau: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """omega [rad/s] and P_B [Pa] a time ``tau`` [s] after the phase's start."""
         s = self.system
         if self.kind == SLIDE:
             speed, _pressure = slide_signals(s, self.speed, self.pressure)
@@ -621,50 +626,85 @@ class Simulation:
     #: the load changes of the run, (time [s], new load flow [m^3/s], ramp time [s], 0 for a step),
     #: in time order
     load_steps: list[tuple[float, float, float]] = field(default_factory=list)
+    #: ``(first, length, end)`` where the motion repeats: ``phases[first + length:end]`` are
+    #: copies, shifted in time, of the cycle ``phases[first:first + length]`` (None: no copies)
+    repeats: tuple[int, int, int] | None = None
+
+    def template(self, index: NDArray[np.intp]) -> NDArray[np.intp]:
+        """The phase each of the phase numbers ``index`` copies (itself where it is no copy)."""
+        if self.repeats is None:
+            return index
+        first, length, end = self.repeats
+        copied = (index >= first + length) & (index < end)
+        return np.where(copied, first + (index - first) % length, index)
+
+    def is_copy(self, k: int) -> bool:
+        """Whether phase ``k`` copies an earlier phase of the cycle (:attr:`repeats`)."""
+        return self.repeats is not None and self.repeats[0] + self.repeats[1] <= k < self.repeats[2]
+
+    def _grouped(self, times: FloatArray) -> tuple[FloatArray, list[tuple[Phase, NDArray[np.intp]]]]:
+        """(the time of each sample from its phase's start [s], each phase that has samples
+        with their positions): a copied phase's samples go with its template's, which is the
+        same phase shifted in time, so a long periodic run is evaluated in a few array
+        operations (the work grows with samples plus phases)."""
+        starts = np.array([p.start for p in self.phases])
+        index = np.clip(np.searchsorted(starts, times, side="right") - 1, 0, len(self.phases) - 1)
+        tau = times - starts[index]
+        index = self.template(index)
+        if self.repeats is not None and len(self.phases) - self.repeats[2] + self.repeats[0] < _FEW_PHASES:
+            # a few distinct phases (the cycle, what comes before and after): one mask each
+            distinct = [*range(self.repeats[0] + self.repeats[1]), *range(self.repeats[2], len(self.phases))]
+            found = [(self.phases[k], np.flatnonzero(index == k)) for k in distinct]
+            return tau, [(phase, chosen) for phase, chosen in found if chosen.size]
+        order = np.argsort(index, kind="stable")
+        bounds = np.searchsorted(index[order], np.arange(len(self.phases) + 1))
+        return tau, [(self.phases[k], order[bounds[k]:bounds[k + 1]]) for k in np.nonzero(np.diff(bounds))[0]]
 
     def trace(self, times: FloatArray) -> tuple[FloatArray, FloatArray, NDArray[np.object_]]:
         """omega [rad/s], P_B [Pa] and the phase kind at ``times`` in ``[0, duration]``."""
-        times = np.asarray(times, dtype=float)
-        omega = np.empty_like(times)
-        pressure = np.empty_like(times)
-        state = np.empty(times.shape, dtype=object)
-        starts = np.array([p.start for p in self.phases])
-        index = np.clip(np.searchsorted(starts, times, side="right") - 1, 0, len(self.phases) - 1)
-        # the samples of each phase, found by sorting once: the work grows with phases plus
-        # samples (a mask over every sample for every phase grew with their product)
-        order = np.argsort(index, kind="stable")
-        bounds = np.searchsorted(index[order], np.arange(len(self.phases) + 1))
-        for k in np.nonzero(np.diff(bounds))[0]:
-            chosen = order[bounds[k]:bounds[k + 1]]
-            omega[chosen], pressure[chosen] = self.phases[k].evaluate(times[chosen])
-            state[chosen] = self.phases[k].kind
+        return self._trace_grouped(*self._grouped(np.asarray(times, dtype=float)))
+
+    def _trace_grouped(self, tau: FloatArray, groups: list[tuple[Phase, NDArray[np.intp]]]
+                       ) -> tuple[FloatArray, FloatArray, NDArray[np.object_]]:
+        omega = np.empty_like(tau)
+        pressure = np.empty_like(tau)
+        state = np.empty(tau.shape, dtype=object)
+        for phase, chosen in groups:
+            omega[chosen], pressure[chosen] = phase.evaluate_from_start(tau[chosen])
+            state[chosen] = phase.kind
         return omega, pressure, state
+
+    def _cavity_volume_grouped(self, tau: FloatArray, groups: list[tuple[Phase, NDArray[np.intp]]]) -> FloatArray:
+        volume = np.zeros_like(tau)
+        for phase, chosen in groups:
+            if phase.kind == CAVITY:
+                volume[chosen] = _cavity_volume(phase.system, phase.speed, tau[chosen], phase.volume)
+        return volume
 
     def trace_result(self, times: FloatArray) -> TraceResult:
         """The response at ``times`` in ``[0, duration]`` as a :class:`~hydrocreep.engines.trace.TraceResult`
         (no rotor angle: the phases' closed forms are of the speed and the pressures)."""
         times = np.asarray(times, dtype=float)
-        speed, pressure, state = self.trace(times)
+        grouped = self._grouped(times)
+        speed, pressure, state = self._trace_grouped(*grouped)
         held = sum(min(p.end, self.duration) - p.start for p in self.phases if p.kind in (CLAMP, CAVITY))
-        states = {"speed": speed, "load_pressure": pressure, "cavity_volume": self.cavity_volume(times)}
-        return TraceResult("exact", times, states, state, self.stop_times, self.restart_times,
+        states = {"speed": speed, "load_pressure": pressure, "cavity_volume": self._cavity_volume_grouped(*grouped)}
+        rests = self._rests()
+        return TraceResult("exact", times, states, state, [stop for stop, _ in rests], self._restarts(rests),
                            self.load_change_responses(), held, self.largest_cavity)
 
     def cavity_volume(self, times: FloatArray) -> FloatArray:
         """The void volume V_c [m^3] at ``times`` (0 outside the cavities)."""
-        times = np.asarray(times, dtype=float)
-        volume = np.zeros_like(times)
-        for phase in self.phases:
-            if phase.kind == CAVITY:
-                inside = (times >= phase.start) & (times < phase.end)
-                volume[inside] = phase.cavity_volume(times[inside])
-        return volume
+        return self._cavity_volume_grouped(*self._grouped(np.asarray(times, dtype=float)))
 
     @property
     def largest_cavity(self) -> tuple[float, float]:
         """(largest void volume [m^3], time it refilled [s]; inf if it never did) over the
-        phases that start inside the duration; (0, NaN) without a cavity."""
-        cavities = [p for p in self.phases if p.kind == CAVITY and p.start <= self.duration]
+        phases that start inside the duration; (0, NaN) without a cavity. A copied cavity
+        (:attr:`repeats`) is its template's, the same void later: the first of equal ones is
+        the largest."""
+        cavities = [p for k, p in enumerate(self.phases)
+                    if p.kind == CAVITY and p.start <= self.duration and not self.is_copy(k)]
         if not cavities:
             return 0.0, math.nan
         largest = max(cavities, key=lambda p: p.largest_cavity)
@@ -720,7 +760,10 @@ class Simulation:
 
     @property
     def restart_times(self) -> list[float]:
-        return [end for _, end in self._rests() if math.isfinite(end) and end <= self.duration]
+        return self._restarts(self._rests())
+
+    def _restarts(self, rests: list[tuple[float, float]]) -> list[float]:
+        return [end for _, end in rests if math.isfinite(end) and end <= self.duration]
 
 
 #: A load change of the exact engine: (time [s], new load flow Q_B [m^3/s]), a step of the demand,
@@ -773,7 +816,7 @@ def _breakpoints(load_flow: float, steps: list[tuple[float, float, float]]) -> l
 
 def simulate_stick_slip(system: SlideSystem, duration: float, cavitation: Cavitation = Cavitation.CAVITY, *,
                         until_stop: bool = False, steady_start: bool = False,
-                        load_steps: Sequence[LoadStep] = ()) -> Simulation:
+                        load_steps: Sequence[LoadStep] = (), repeat: bool = True) -> Simulation:
     """The hybrid response over ``[0, duration]`` [s], from the start state (breakaway at t = 0)
     or, with ``steady_start``, from the steady state at the point's load flow.
 
@@ -787,6 +830,8 @@ def simulate_stick_slip(system: SlideSystem, duration: float, cavitation: Cavita
     running at a step or at a ramp's start or end is cut there and goes on from its state (a
     void included) with the new demand, each phase in closed form (a ramp's forced response is
     affine in time, docs/derivations.md, section 16).
+    ``repeat`` copies the cycle of a periodic motion instead of solving it again (the same
+    phases; docs/derivations.md, section 19); ``repeat=False`` solves every cycle.
     """
     if cavitation not in CAVITATION_MODES:
         raise InputError(f"cavitation is one of {', '.join(map(repr, CAVITATION_MODES))}, not {cavitation!r}")
@@ -797,11 +842,11 @@ def simulate_stick_slip(system: SlideSystem, duration: float, cavitation: Cavita
     pending = _breakpoints(system.load_flow, steps)
     speed, pressure = _start_state(system, steady_start)
     point = system
-    phases: list[Phase] = []
-    warnings: list[SimulationNote] = []
+    run = _Run(duration, cavitation)
     t, kind, volume = 0.0, SLIDE, 0.0
     ramp: _Breakpoint | None = None   # the ramp under way: its start, flow there, rate
-    for _ in range(MAX_PHASES):
+    seen: dict[tuple[object, ...], int] | None = {} if repeat else None   # a slide's start state -> its phase, until one repeats
+    while len(run.phases) < MAX_PHASES:
         while pending and pending[0][0] <= t:
             ramp = pending.pop(0)
             system = dataclasses.replace(system, load_flow=ramp[1], load_flow_rate=ramp[2])
@@ -810,24 +855,103 @@ def simulate_stick_slip(system: SlideSystem, duration: float, cavitation: Cavita
             system = dataclasses.replace(system, load_flow=ramp[1] + ramp[2] * (t - ramp[0]))
         if t >= duration:
             break
+        if seen is not None and kind == SLIDE and not pending and ramp is None and not until_stop:
+            # autonomous from here on: a start state met before begins the same motion again
+            key = (system, speed.hex(), pressure.hex(), volume.hex())
+            if key in seen:
+                t, kind, speed, pressure, volume = run.repeat(seen[key], t)
+                seen = None
+                continue
+            seen[key] = len(run.phases)
         # a ramp's end always cuts its phase (the phase's closed form holds only while it rises)
         change = pending[0][0] if pending and (pending[0][0] < duration or ramp is not None) else None
+        noted = len(run.warnings)
         elapsed, following, after = _next_phase(system, kind, t, speed, pressure, volume,
-                                                (change if change is not None else duration) - t, cavitation, warnings)
+                                                (change if change is not None else duration) - t, cavitation,
+                                                run.warnings)
         if change is not None and not t + elapsed <= change:   # the demand changes first: cut the phase there
             elapsed = change - t
             following, after = kind, _state_at(kind, system, speed, pressure, volume, elapsed)
-        phases.append(Phase(kind, t, t + elapsed, speed, pressure, system, volume))
+        run.add(Phase(kind, t, t + elapsed, speed, pressure, system, volume), elapsed, noted)
         t, kind, (speed, pressure, volume) = t + elapsed, following, after
         if kind == STICK and until_stop:
-            phases.append(Phase(STICK, t, math.inf, 0.0, pressure, system))
+            run.phases.append(Phase(STICK, t, math.inf, 0.0, pressure, system))
             break
         if not math.isfinite(t):
             break
     else:
-        raise LimitError(f"the response needs more than {MAX_PHASES:,} phases before t = {duration:.6g} s "
-                         "(the limit of one simulation); simulate a shorter duration")
-    return Simulation(point, duration, cavitation, phases, warnings, steps)
+        if t < duration:
+            raise _phase_limit(duration)
+    return Simulation(point, duration, cavitation, run.phases, run.warnings, steps, run.repeats)
+
+
+def _phase_limit(duration: float) -> LimitError:
+    return LimitError(f"the response needs more than {MAX_PHASES:,} phases before t = {duration:.6g} s "
+                      "(the limit of one simulation); simulate a shorter duration")
+
+
+@dataclass
+class _Run:
+    """The phases of a response as they are found, with what repeating a cycle of them needs:
+    each phase's own length [s] (``end - start`` rounds) and the notes it gave."""
+
+    duration: float
+    cavitation: Cavitation
+    phases: list[Phase] = field(default_factory=list)
+    warnings: list[SimulationNote] = field(default_factory=list)
+    lengths: list[float] = field(default_factory=list)
+    notes: list[tuple[SimulationNote, ...]] = field(default_factory=list)
+    repeats: tuple[int, int, int] | None = None
+
+    def add(self, phase: Phase, elapsed: float, noted: int) -> None:
+        self.phases.append(phase)
+        self.lengths.append(elapsed)
+        self.notes.append(tuple(self.warnings[noted:]))
+
+    def repeat(self, first: int, t: float) -> tuple[float, str, float, float, float]:
+        """Copy the cycle ``phases[first:]``, which has come back to its start state at ``t``
+        [s], shifted in time, for as long as each copy is the phase the solve would find
+        (docs/derivations.md, section 19): its start inside the duration, and the look-ahead
+        of its crossings (:func:`_lookahead`) all inside it. Returns the state at which the
+        copying stopped, (t, kind, omega, P_B, V_c), for the solve to go on from."""
+        phases, duration = self.phases, self.duration
+        cycle = [(phases[j], _lookahead(phases[j], self.cavitation), self.lengths[j], self.notes[j])
+                 for j in range(first, len(phases))]
+        start = len(phases)
+        while True:
+            for template, need, elapsed, notes in cycle:
+                if t >= duration or duration - t < need:
+                    self.repeats = (first, len(cycle), len(phases)) if len(phases) > start else None
+                    return t, template.kind, template.speed, template.pressure, template.volume
+                if len(phases) >= MAX_PHASES:
+                    raise _phase_limit(duration)
+                phases.append(Phase(template.kind, t, t + elapsed, template.speed, template.pressure,
+                                    template.system, template.volume))
+                if notes:
+                    self.warnings += [_shifted(note, t + elapsed) for note in notes]
+                t = t + elapsed
+
+
+def _shifted(note: SimulationNote, time: float) -> SimulationNote:
+    """A copied phase's note: its ``time`` (the phase's end, where a slide stops) moved to the copy's."""
+    if "time" not in dict(note.values):
+        return note
+    return SimulationNote(note.code, tuple((name, time if name == "time" else value) for name, value in note.values))
+
+
+def _lookahead(phase: Phase, cavitation: Cavitation) -> float:
+    """The time left in the run [s] that a phase needs to be found the same: a slide looks for
+    its stop and its fall to P_B = 0 no further than :func:`_horizon` or the end of the run, so
+    it is the same phase wherever that horizon lies inside the run; the other phases' ends are
+    closed forms of their own (but during a ramp, which a repeated cycle has not)."""
+    if phase.kind != SLIDE:
+        return 0.0
+    s = phase.system
+    omega, p = slide_signals(s, phase.speed, phase.pressure)
+    wn = s.natural_frequency
+    period = TWO_PI / wn if wn > 0 else math.inf
+    need = _horizon(omega, math.inf, period)
+    return max(need, _horizon(p, math.inf, period)) if cavitation != "ignore" else need
 
 
 def _next_phase(system: SlideSystem, kind: str, t: float, speed: float, pressure: float, volume: float,

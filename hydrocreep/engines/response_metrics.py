@@ -17,6 +17,7 @@ itself: integrating ``y'' + 2 zeta omega_n y' + omega_n^2 y = 0`` gives
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -96,6 +97,53 @@ def _extremes(phase: Phase, length: float) -> tuple[float, float, float, float]:
     return float(speeds[top]), float(ends[top]), float(np.min(pressures)), float(np.max(pressures))
 
 
+def _copies_extremes(simulation: Simulation) -> dict[int, tuple[float, float, float, float]]:
+    """:func:`_extremes` of each copied phase (:attr:`~hydrocreep.engines.exact.Simulation.repeats`)
+    whole in the window, by phase number: the template's signals at its extrema, which the
+    copies share, and at each copy's own end, in one array operation per phase of the cycle
+    (a copy's length, ``end - start``, may differ from its template's in the last bit, and so
+    may the signals there: the same numbers as phase by phase)."""
+    if simulation.repeats is None:
+        return {}
+    first, length, end = simulation.repeats
+    phases = simulation.phases
+    numbers = np.arange(first + length, end)
+    numbers = numbers[np.array([phases[k].end <= simulation.duration for k in numbers], dtype=bool)]
+    templates = simulation.template(numbers)
+    found: dict[int, tuple[float, float, float, float]] = {}
+    for template in range(first, first + length):
+        chosen = numbers[templates == template]
+        if chosen.size:
+            starts = np.array([phases[k].start for k in chosen])
+            lengths = np.maximum(np.array([phases[k].end for k in chosen]) - starts, 0.0)
+            found.update(zip(chosen.tolist(), _extremes_of_copies(phases[template], starts, lengths)))
+    return found
+
+
+def _extremes_of_copies(phase: Phase, starts: np.ndarray, lengths: np.ndarray) -> list[tuple[float, float, float, float]]:
+    """:func:`_extremes` of copies of ``phase`` starting at ``starts`` [s], ``lengths`` [s] long."""
+    if phase.kind != SLIDE:
+        ends = (starts + lengths) - starts   # the time at the end, as phase.evaluate finds it
+        speed_0, pressure_0 = (float(x[0]) for x in phase.evaluate_from_start(np.zeros(1)))
+        speeds, pressures = phase.evaluate_from_start(ends)
+        return [(speed_0, 0.0, min(pressure_0, p), max(pressure_0, p)) if speed_0 >= w else
+                (float(w), float(tau), min(pressure_0, p), max(pressure_0, p))
+                for w, p, tau in zip(speeds, pressures.tolist(), lengths)]
+    omega, pressure = slide_signals(phase.system, phase.speed, phase.pressure)
+    shortest, longest = float(np.min(lengths)), float(np.max(lengths))
+    inner_speed, inner_pressure = _knots(omega, shortest)[:-1], _knots(pressure, shortest)[:-1]
+    if (_knots(omega, longest).size != inner_speed.size + 1
+            or _knots(pressure, longest).size != inner_pressure.size + 1):   # an extremum at a copy's end
+        return [_extremes(dataclasses.replace(phase, start=start), float(tau)) for start, tau in zip(starts, lengths)]
+    speeds, levels = omega(inner_speed), pressure(inner_pressure)
+    top = int(np.argmax(speeds))
+    low, high = float(np.min(levels)), float(np.max(levels))
+    end_speeds, end_levels = omega(lengths), pressure(lengths)
+    return [(float(speeds[top]), float(inner_speed[top]), min(low, p), max(high, p)) if speeds[top] >= w else
+            (float(w), float(tau), min(low, p), max(high, p))
+            for w, p, tau in zip(end_speeds, end_levels.tolist(), lengths)]
+
+
 def _last_exit(phase: Phase, steady: float, band: float, length: float) -> float | None:
     """The last time in the phase's first ``length`` seconds (from its start) at which the
     speed is outside ``steady +- band``; None if it is inside throughout."""
@@ -153,11 +201,12 @@ def response_metrics(simulation: Simulation, steady: float) -> ResponseMetrics:
     peak, peak_time, lowest, highest = -math.inf, math.nan, math.inf, -math.inf
     window_lowest = math.inf
     integral = stuck = 0.0
-    for phase in simulation.phases:
+    copied = _copies_extremes(simulation)
+    for k, phase in enumerate(simulation.phases):
         if phase.start > duration:
             break
         in_window = _length(phase, duration)
-        extremes = _extremes(phase, in_window)
+        extremes = copied[k] if k in copied else _extremes(phase, in_window)
         top, when, low, _ = extremes
         if not math.isfinite(peak) or top > peak + 1e-12 * abs(peak):   # a later cycle's equal peak is not new
             peak, peak_time = top, phase.start + when

@@ -1,0 +1,140 @@
+"""A periodic motion's cycle repeated instead of solved again (docs/derivations.md, section 19):
+the phases, the trace and every summary quantity the same as when every cycle is solved.
+
+The reference is the same engine with ``repeat=False``, which solves each cycle from its own
+start state. The copies are made with the arithmetic of the solve (each phase's own length
+added to the time the phase starts), so the phases are compared exactly; the trace and the
+summary go through numpy over differently grouped arrays, and are compared to 1e-12 of each
+quantity's scale (the issue's tolerance; they are in fact equal)."""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+import math
+
+import numpy as np
+import pytest
+
+import hydrocreep.studies.simulate as simulate_module
+from conftest import DEG, low_flow_point, prototype_fluid, prototype_transformer
+from hydrocreep.engines.exact import SlideSystem, simulate_stick_slip
+from hydrocreep.engines.response_metrics import response_metrics
+from hydrocreep.studies.simulate import run_simulation
+
+#: Relative tolerance of the trace and the summary against the full solve (the issue's 1e-12).
+TOLERANCE = 1e-12
+
+
+def prototype_system(**changes: object) -> SlideSystem:
+    conditions = {k: changes.pop(k) for k in ("swash_angle", "supply_pressure", "load_flow") if k in changes}
+    return SlideSystem.from_design(prototype_transformer(**changes), prototype_fluid(), low_flow_point(**conditions))
+
+
+def phase_fields(simulation: object) -> list[tuple[object, ...]]:
+    return [(p.kind, p.start, p.end, p.speed, p.pressure, p.volume, p.system) for p in simulation.phases]  # type: ignore[attr-defined]
+
+
+def close(a: np.ndarray, b: np.ndarray) -> bool:
+    """Equal to TOLERANCE of the larger magnitude of the two (NaN equal to NaN)."""
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    finite = np.isfinite(a) & np.isfinite(b)
+    scale = max(float(np.max(np.abs(a[finite]), initial=0.0)), float(np.max(np.abs(b[finite]), initial=0.0)))
+    same_kind = np.array_equal(np.isnan(a), np.isnan(b)) and np.array_equal(a[np.isinf(a)], b[np.isinf(b)])
+    return same_kind and bool(np.all(np.abs(a[finite] - b[finite]) <= TOLERANCE * scale))
+
+
+def assert_same_response(system: SlideSystem, duration: float, cavitation: str, **options: object) -> int:
+    """Compare the repeated run with the full solve; return how many phases were copies."""
+    repeated = simulate_stick_slip(system, duration, cavitation, **options)  # type: ignore[arg-type]
+    full = simulate_stick_slip(system, duration, cavitation, repeat=False, **options)  # type: ignore[arg-type]
+    assert full.repeats is None
+    assert phase_fields(repeated) == phase_fields(full)
+    assert repeated.warnings == full.warnings
+    assert repeated.stop_times == full.stop_times and repeated.restart_times == full.restart_times
+    times = np.linspace(0.0, duration, 20_001)
+    for ours, theirs in zip(repeated.trace(times)[:2], full.trace(times)[:2]):
+        assert close(ours, theirs)
+    assert list(repeated.trace(times)[2]) == list(full.trace(times)[2])
+    assert close(repeated.cavity_volume(times), full.cavity_volume(times))
+    assert repeated.largest_cavity == full.largest_cavity
+    assert repeated.load_change_responses() == full.load_change_responses()
+    steady = system.steady_speed
+    ours_metrics, their_metrics = response_metrics(repeated, steady), response_metrics(full, steady)
+    for name, value in dataclasses.asdict(ours_metrics).items():
+        assert close(np.array([value]), np.array([getattr(their_metrics, name)])), name
+    if repeated.repeats is None:
+        return 0
+    first, length, end = repeated.repeats
+    return end - first - length
+
+
+@pytest.mark.parametrize("cavitation, flow", [("cavity", 26), ("ignore", 26), ("clamp", 10)])
+def test_the_prototype_repeats_its_cycle_exactly(cavitation: str, flow: float) -> None:
+    # (at 26 L/min the clamp's yielding load keeps the prototype from creeping: 10 L/min
+    # creeps through a clamp in each cycle)
+    copies = assert_same_response(prototype_system(load_flow=flow / 60000), 3.0, cavitation)
+    assert copies > 50   # some 40 creep cycles: all copies but the first and those in the last 0.7 s
+
+
+def test_the_cycle_after_the_last_load_change_repeats() -> None:
+    # from the steady state at 60 L/min, a step down to 26 L/min at 0.3 s starts a creep
+    # that repeats from its second restart on (the first restart after the step begins it)
+    system = prototype_system(load_flow=60 / 60000)
+    copies = assert_same_response(system, 2.0, "cavity", steady_start=True, load_steps=[(0.3, 26 / 60000)])
+    assert copies > 30
+
+
+def creeping_designs(count: int, seed: int) -> list[tuple[SlideSystem, str]]:
+    """Small, light or leaky variants of the prototype that creep within a few natural periods,
+    each with a cavitation model, drawn with a fixed seed."""
+    rng = np.random.default_rng(seed)
+    found: list[tuple[SlideSystem, str]] = []
+    while len(found) < count:
+        system = prototype_system(
+            rotor_inertia=float(np.exp(rng.uniform(math.log(2e-3), math.log(0.1)))),
+            fluid_volume=float(np.exp(rng.uniform(math.log(2e-4), math.log(3e-3)))),
+            leakage_coefficient=float(np.exp(rng.uniform(math.log(1e-9), math.log(5e-8)))),
+            swash_angle=float(rng.uniform(20, 90)) * DEG,
+            supply_pressure=float(rng.uniform(9e6, 21e6)),
+            load_flow=float(rng.uniform(2, 40)) / 60000)
+        if not (system.breaks_away and 0.0 < system.damping_ratio < 1.0):
+            continue
+        period = 2 * math.pi / system.natural_frequency
+        if len(simulate_stick_slip(system, 20 * period, "ignore").stop_times) >= 3:
+            found.append((system, str(rng.choice(["cavity", "clamp", "ignore"]))))
+    return found
+
+
+@pytest.mark.parametrize("count, seed", [(5, 34), pytest.param(30, 35, marks=pytest.mark.slow)])
+def test_random_creeping_designs_repeat_their_cycle_exactly(count: int, seed: int) -> None:
+    copied = 0
+    for system, cavitation in creeping_designs(count, seed):
+        period = 2 * math.pi / system.natural_frequency
+        copied += assert_same_response(system, 60 * period, cavitation) > 0
+    assert copied >= 0.8 * count   # the comparison is of copies, not of runs solved in full both ways
+
+
+def test_the_summary_of_simulate_is_that_of_the_full_solve(monkeypatch: pytest.MonkeyPatch) -> None:
+    repeated = run_simulation("configs/prototype.yaml", duration=2.0)
+    monkeypatch.setattr(simulate_module, "simulate_stick_slip", functools.partial(simulate_stick_slip, repeat=False))
+    full = run_simulation("configs/prototype.yaml", duration=2.0)
+    for name, value in dataclasses.asdict(repeated.summary).items():
+        theirs = getattr(full.summary, name)
+        if isinstance(value, float):
+            assert close(np.array([value]), np.array([theirs])), name
+        else:
+            assert value == theirs, name
+    assert close(repeated.speed, full.speed) and close(repeated.pressure, full.pressure)
+    assert close(repeated.cavity_volume, full.cavity_volume)
+
+
+def test_a_long_run_copies_what_it_does_not_solve() -> None:
+    # 1000 s of the prototype's creep: some 13,000 cycles, of which only the first is solved
+    simulation = simulate_stick_slip(prototype_system(), 1000.0, "cavity")
+    assert simulation.repeats is not None
+    first, length, end = simulation.repeats
+    # the cycle from breakaway (slide, cavity, slide, stick); solved again only in the last
+    # 0.7 s, where a slide's look-ahead for its stop would reach past the end of the run
+    assert (first, length) == (0, 4) and len(simulation.phases) - end < 50
+    assert len(simulation.stop_times) > 13_000
