@@ -51,7 +51,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hydrocreep.engines.roots import brentq
-from hydrocreep.engines.trace import TraceResult
+from hydrocreep.engines.trace import TRACE_CHUNK, TraceResult, TraceSamples
 from hydrocreep.errors import InputError, LimitError, ModelDomainError
 from hydrocreep.model import dynamics
 from hydrocreep.model.assessment import assess_points
@@ -83,8 +83,6 @@ _START_GUARD = 1e-12
 #: Most phases one simulation may have (about three per creep cycle); reaching it is an
 #: error (:class:`~hydrocreep.errors.LimitError`), never a result.
 MAX_PHASES = 1_000_000
-#: Fewest distinct phases for which a trace sorts its samples by phase rather than masking them.
-_FEW_PHASES = 64
 
 
 
@@ -629,6 +627,7 @@ class Simulation:
     #: ``(first, length, end)`` where the motion repeats: ``phases[first + length:end]`` are
     #: copies, shifted in time, of the cycle ``phases[first:first + length]`` (None: no copies)
     repeats: tuple[int, int, int] | None = None
+    _starts: FloatArray | None = field(default=None, init=False, repr=False, compare=False)
 
     def template(self, index: NDArray[np.intp]) -> NDArray[np.intp]:
         """The phase each of the phase numbers ``index`` copies (itself where it is no copy)."""
@@ -637,6 +636,12 @@ class Simulation:
         first, length, end = self.repeats
         copied = (index >= first + length) & (index < end)
         return np.where(copied, first + (index - first) % length, index)
+
+    def _start_times(self) -> FloatArray:
+        """The phases' start times [s], as an array (kept while the phases are the same many)."""
+        if self._starts is None or self._starts.size != len(self.phases):
+            self._starts = np.array([p.start for p in self.phases])
+        return self._starts
 
     def is_copy(self, k: int) -> bool:
         """Whether phase ``k`` copies an earlier phase of the cycle (:attr:`repeats`)."""
@@ -647,18 +652,38 @@ class Simulation:
         with their positions): a copied phase's samples go with its template's, which is the
         same phase shifted in time, so a long periodic run is evaluated in a few array
         operations (the work grows with samples plus phases)."""
-        starts = np.array([p.start for p in self.phases])
+        starts = self._start_times()
         index = np.clip(np.searchsorted(starts, times, side="right") - 1, 0, len(self.phases) - 1)
         tau = times - starts[index]
+        if self.repeats is not None and index.size and bool(np.all(index[1:] >= index[:-1])):
+            return tau, self._grouped_in_order(index)
         index = self.template(index)
-        if self.repeats is not None and len(self.phases) - self.repeats[2] + self.repeats[0] < _FEW_PHASES:
-            # a few distinct phases (the cycle, what comes before and after): one mask each
-            distinct = [*range(self.repeats[0] + self.repeats[1]), *range(self.repeats[2], len(self.phases))]
-            found = [(self.phases[k], np.flatnonzero(index == k)) for k in distinct]
-            return tau, [(phase, chosen) for phase, chosen in found if chosen.size]
         order = np.argsort(index, kind="stable")
         bounds = np.searchsorted(index[order], np.arange(len(self.phases) + 1))
         return tau, [(self.phases[k], order[bounds[k]:bounds[k + 1]]) for k in np.nonzero(np.diff(bounds))[0]]
+
+    def _grouped_in_order(self, index: NDArray[np.intp]) -> list[tuple[Phase, NDArray[np.intp]]]:
+        """:meth:`_grouped`'s phases and positions where the samples are in time order (``index``,
+        each sample's phase number, does not decrease): each phase's samples are a run of
+        positions, and a template's are its own run and those of its copies."""
+        assert self.repeats is not None
+        first, length, end = self.repeats
+        low, high = int(index[0]), int(index[-1]) + 1   # the phases that have samples
+        bounds = np.searchsorted(index, np.arange(low, high + 1))
+        own = [k for k in (*range(first), *range(end, len(self.phases))) if low <= k < high]
+        numbers = [(k, np.array([k])) for k in own]
+        for k in range(first, first + length):
+            copies = np.arange(k, end, length)
+            numbers.append((k, copies[(copies >= low) & (copies < high)]))
+        groups = []
+        for k, chosen in numbers:
+            starts, counts = bounds[chosen - low], bounds[chosen - low + 1] - bounds[chosen - low]
+            total = int(counts.sum())
+            if total:
+                # the runs starts[i] .. starts[i] + counts[i] - 1, one after the other
+                positions = np.arange(total) + np.repeat(starts - (np.cumsum(counts) - counts), counts)
+                groups.append((self.phases[k], positions))
+        return groups
 
     def trace(self, times: FloatArray) -> tuple[FloatArray, FloatArray, NDArray[np.object_]]:
         """omega [rad/s], P_B [Pa] and the phase kind at ``times`` in ``[0, duration]``."""
@@ -685,13 +710,37 @@ class Simulation:
         """The response at ``times`` in ``[0, duration]`` as a :class:`~hydrocreep.engines.trace.TraceResult`
         (no rotor angle: the phases' closed forms are of the speed and the pressures)."""
         times = np.asarray(times, dtype=float)
-        grouped = self._grouped(times)
-        speed, pressure, state = self._trace_grouped(*grouped)
+        states, phase = self.samples(times)
+        return dataclasses.replace(self._findings(times[:0]), time=times, states=states, phase=phase)
+
+    def deferred_trace(self, times: FloatArray) -> TraceSamples:
+        """:meth:`trace_result` at ``times`` with its samples made when asked, a part at a time
+        if the reader writes them out as they come."""
+        times = np.asarray(times, dtype=float)
+        return TraceSamples(times, self._findings(times[:0]), self.samples)
+
+    def _findings(self, times: FloatArray) -> TraceResult:
+        """The trace with no samples: the stops, restarts, load changes and cavities."""
         held = sum(min(p.end, self.duration) - p.start for p in self.phases if p.kind in (CLAMP, CAVITY))
-        states = {"speed": speed, "load_pressure": pressure, "cavity_volume": self._cavity_volume_grouped(*grouped)}
+        empty = np.empty(0)
+        states = {"speed": empty, "load_pressure": empty, "cavity_volume": empty}
         rests = self._rests()
-        return TraceResult("exact", times, states, state, [stop for stop, _ in rests], self._restarts(rests),
-                           self.load_change_responses(), held, self.largest_cavity)
+        return TraceResult("exact", times, states, np.empty(0, dtype=object), [stop for stop, _ in rests],
+                           self._restarts(rests), self.load_change_responses(), held, self.largest_cavity)
+
+    def samples(self, times: FloatArray) -> tuple[dict[str, FloatArray], NDArray[np.object_]]:
+        """The trace's states (speed, load pressure, cavity volume) and phase kinds at ``times``
+        [s], made :data:`~hydrocreep.engines.trace.TRACE_CHUNK` samples at a time (the
+        temporaries of a long trace stay that size)."""
+        times = np.asarray(times, dtype=float)
+        speed, pressure, volume = np.empty_like(times), np.empty_like(times), np.empty_like(times)
+        state = np.empty(times.shape, dtype=object)
+        for low in range(0, times.size, TRACE_CHUNK):
+            part = slice(low, low + TRACE_CHUNK)
+            grouped = self._grouped(times[part])
+            speed[part], pressure[part], state[part] = self._trace_grouped(*grouped)
+            volume[part] = self._cavity_volume_grouped(*grouped)
+        return {"speed": speed, "load_pressure": pressure, "cavity_volume": volume}, state
 
     def cavity_volume(self, times: FloatArray) -> FloatArray:
         """The void volume V_c [m^3] at ``times`` (0 outside the cavities)."""

@@ -6,14 +6,15 @@ the engine found (stops, restarts, load changes). SI units throughout; numpy onl
 
 from __future__ import annotations
 
+import dataclasses
 import math
-from collections.abc import Mapping
+from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["STATE_UNITS", "LoadChangeResponse", "TraceResult"]
+__all__ = ["STATE_UNITS", "TRACE_CHUNK", "LoadChangeResponse", "TraceResult", "TraceSamples"]
 
 FloatArray = NDArray[np.float64]
 
@@ -21,6 +22,10 @@ FloatArray = NDArray[np.float64]
 #: the load pressure; the cavity volume is 0 outside a cavity; the rotor angle only where the
 #: engine integrates it (the numerical engine).
 STATE_UNITS: dict[str, str] = {"speed": "rad/s", "load_pressure": "Pa", "cavity_volume": "m^3", "rotor_angle": "rad"}
+
+#: Samples of a trace made, or written, together: a long trace is made and written this many
+#: at a time, so that what it holds meanwhile does not grow with its length.
+TRACE_CHUNK = 1 << 16
 
 #: Per load change: (time [s], new load flow [m^3/s], lowest speed after it [rad/s], stops, each until the next change or the end).
 LoadChangeResponse = tuple[float, float, float, int, float]
@@ -91,3 +96,39 @@ class TraceResult:
         return TraceResult(self.engine, np.asarray(times, dtype=float), states, phase, self.stop_times,
                            self.restart_times, self.load_changes, self.clamped_time, self.largest_cavity,
                            self.start_angle)
+
+
+#: The samples of a trace at some times [s]: its states by name, and the phase of each sample.
+Samples = tuple[dict[str, FloatArray], NDArray[np.object_]]
+
+
+@dataclass(frozen=True)
+class TraceSamples:
+    """A trace whose samples are made when they are asked for: ``findings`` is the trace with
+    no samples (what the engine found), ``evaluate(times)`` makes the samples at ``times``.
+    :meth:`whole` makes them all; :meth:`chunks` a part at a time, for a reader that writes
+    them out as they come (what it holds does not grow with the number of samples)."""
+
+    time: FloatArray
+    findings: TraceResult
+    evaluate: Callable[[FloatArray], Samples]
+
+    def whole(self) -> TraceResult:
+        return self._at(self.time)
+
+    def chunks(self, size: int = TRACE_CHUNK) -> Iterator[TraceResult]:
+        """The trace a part of at most ``size`` samples at a time, in time order."""
+        for low in range(0, self.time.size, size):
+            yield self._at(self.time[low:low + size])
+
+    def _at(self, times: FloatArray) -> TraceResult:
+        states, phase = self.evaluate(times)
+        return dataclasses.replace(self.findings, time=times, states=states, phase=phase)
+
+
+def trace_chunks(trace: TraceResult, size: int = TRACE_CHUNK) -> Iterator[TraceResult]:
+    """A trace whose samples are made already, a part of at most ``size`` samples at a time."""
+    for low in range(0, max(trace.time.size, 1), size):
+        part = slice(low, low + size)
+        yield dataclasses.replace(trace, time=trace.time[part], phase=trace.phase[part],
+                                  states={name: values[part] for name, values in trace.states.items()})
