@@ -20,7 +20,9 @@ import hydrocreep.studies.simulate as simulate_module
 from conftest import DEG, low_flow_point, prototype_fluid, prototype_transformer
 from hydrocreep.engines.exact import SlideSystem, simulate_stick_slip
 from hydrocreep.engines.response_metrics import response_metrics
-from hydrocreep.studies.simulate import run_simulation
+from hydrocreep.model.design import OperatingConditions
+from hydrocreep.specfile.loader import load_spec
+from hydrocreep.studies.simulate import SimulationRun, run_simulation
 
 #: Relative tolerance of the trace and the summary against the full solve (the issue's 1e-12).
 TOLERANCE = 1e-12
@@ -138,3 +140,67 @@ def test_a_long_run_copies_what_it_does_not_solve() -> None:
     # 0.7 s, where a slide's look-ahead for its stop would reach past the end of the run
     assert (first, length) == (0, 4) and len(simulation.phases) - end < 50
     assert len(simulation.stop_times) > 13_000
+
+
+# -- long traces: written as they are made ------------------------------------------------------
+
+
+def long_run(duration: float = 30.0, samples: int = 300_001) -> SimulationRun:
+    return run_simulation("configs/prototype.yaml", duration=duration, samples=samples)
+
+
+def test_a_long_trace_is_written_to_csv_a_chunk_at_a_time(monkeypatch: pytest.MonkeyPatch) -> None:
+    from hydrocreep.engines.trace import TRACE_CHUNK, TraceSamples
+    from hydrocreep.report.simulation import iter_trace_csv
+
+    run = long_run()
+    assert isinstance(run.samples, TraceSamples)
+    asked: list[int] = []
+    evaluate = run.samples.evaluate
+
+    def recorded(times: np.ndarray) -> object:
+        asked.append(times.size)
+        return evaluate(times)
+
+    monkeypatch.setattr(run, "samples", dataclasses.replace(run.samples, evaluate=recorded))
+    text = "".join(iter_trace_csv(run))
+    # the samples were made a chunk at a time, never all at once, and the whole trace never held
+    assert max(asked) <= TRACE_CHUNK and sum(asked) == 300_001
+    assert "trace" not in vars(run)
+    # and they are the samples of the whole trace (the reference: the engine's trace_result,
+    # written here with repr, which the CSV's decimals are)
+    rows = text.splitlines()
+    assert len(rows) == 300_002
+    whole = run.samples.findings
+    assert whole.stop_times
+    spec = load_spec("configs/prototype.yaml").spec
+    point = spec.operating_points[0]
+    system = SlideSystem.from_design(spec.transformer_design(), spec.fluid_properties(0),
+                                     OperatingConditions(point.swash_angle, point.supply_pressure, spec.load_flow(0)))
+    trace = simulate_stick_slip(system, 30.0, "cavity").trace_result(np.linspace(0.0, 30.0, 300_001))
+    for k in (0, 1, 65_535, 65_536, 150_000, 300_000):
+        expected = [repr(float(trace.time[k])), repr(float(trace.speed[k])), repr(float(trace.load_pressure[k])),
+                    str(trace.phase[k]), repr(float(trace.cavity_volume[k]))]
+        assert rows[k + 1].split(",") == expected, k
+
+
+def test_a_long_trace_in_json_is_the_document_written_whole() -> None:
+    import json
+
+    import jsonschema
+
+    from hydrocreep.report.envelope import output_schema, render_envelope
+    from hydrocreep.report.simulation import SIMULATION_UNITS, iter_simulation_json, summary_document
+
+    run = long_run()
+    pieces = list(iter_simulation_json(run, "BIT", "low-flow", trace=True))
+    # the whole document, as the standard renderer writes it with every list in memory
+    trace = run.trace
+    document = {"design": "BIT", "point": "low-flow", "summary": summary_document(run.summary),
+                "trace": {"t": trace.time.tolist(), "omega": trace.speed.tolist(), "P_B": trace.load_pressure.tolist(),
+                          "state": trace.phase.tolist(), "V_c": trace.cavity_volume.tolist()}}
+    whole = render_envelope("simulate", SIMULATION_UNITS, document)
+    assert "".join(pieces) == whole
+    # no piece holds more than a chunk of one column (a few MB), not the trace
+    assert max(len(piece) for piece in pieces) < 3_000_000 < len(whole) / 4
+    jsonschema.Draft202012Validator(output_schema()).validate(json.loads(whole))

@@ -128,7 +128,7 @@ def simulate(
             result = run_simulation(loaded, **options, progress=lambda done: bar.update(task, completed=done))
     else:
         result = run_simulation(loaded, **options)
-    from hydrocreep.report.simulation import render_simulation_json, render_trace_csv, simulation_renderables
+    from hydrocreep.report.simulation import iter_simulation_json, iter_trace_csv, simulation_renderables
 
     comparison = None
     if measured is not None:
@@ -136,9 +136,9 @@ def simulate(
 
         comparison = compare_run(measured, result.time, result.speed, result.pressure)
     if csv_file is not None:
-        _emit(render_trace_csv(result), csv_file, "--csv")
+        _emit(iter_trace_csv(result), csv_file, "--csv")
     if output_format == "json":
-        _emit(render_simulation_json(result, loaded.spec.name, result.point, trace, comparison), output)
+        _emit(iter_simulation_json(result, loaded.spec.name, result.point, trace, comparison), output)
     else:
         renderables = simulation_renderables(result, loaded.spec.name)
         if comparison is not None:

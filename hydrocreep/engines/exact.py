@@ -309,7 +309,7 @@ class ResponseSignal:
         return None
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Phase:
     """One phase of the hybrid response, from ``start`` to ``end`` [s] (``end`` may be inf)."""
 

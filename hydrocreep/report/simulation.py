@@ -3,8 +3,10 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator
 from typing import TYPE_CHECKING, Any
 
+from hydrocreep.engines.trace import trace_chunks
 from hydrocreep.report.display import json_number, megapascal, rpm, significant
 from hydrocreep.report.envelope import render_envelope
 from hydrocreep.report.tidy import column_name, csv_line
@@ -16,6 +18,8 @@ if TYPE_CHECKING:
 
 __all__ = [
     "SIMULATION_UNITS",
+    "iter_simulation_json",
+    "iter_trace_csv",
     "note_text",
     "render_simulation_json",
     "render_trace_csv",
@@ -114,29 +118,71 @@ _TRACE_COLUMNS = (("t", "time", "s"), ("omega", "speed", "rad/s"), ("P_B", "load
 def render_trace_csv(run: SimulationRun) -> str:
     """The trace as CSV, one row a sample, each column named by its quantity and SI unit:
     ``time [s]``, ``speed [rad/s]``, ``load_pressure [Pa]``, ``state``, ``cavity_volume [m^3]``."""
+    return "".join(iter_trace_csv(run))
+
+
+def iter_trace_csv(run: SimulationRun) -> Iterator[str]:
+    """:func:`render_trace_csv` in pieces, the samples written as they are made, a chunk at a time
+    (:meth:`~hydrocreep.studies.simulate.SimulationRun.trace_chunks`): what is held meanwhile
+    does not grow with the trace."""
     from hydrocreep.report.decimals import decimal_columns
 
-    volume = run.cavity_volume if run.cavity_volume is not None else 0.0 * run.time
-    numbers = decimal_columns([run.time, run.speed, run.pressure])
-    cavities = decimal_columns([volume])
-    header = csv_line(column_name(name, unit) for _, name, unit in _TRACE_COLUMNS)
-    return header + "".join(f"{row},{state},{void}\n" for row, state, void in zip(numbers, run.state, cavities))
+    yield csv_line(column_name(name, unit) for _, name, unit in _TRACE_COLUMNS)
+    for part in run.trace_chunks():
+        numbers = decimal_columns([part.time, part.speed, part.load_pressure])
+        cavities = decimal_columns([part.cavity_volume])
+        yield "".join(f"{row},{state},{void}\n" for row, state, void in zip(numbers, part.phase, cavities))
 
 
 def render_simulation_json(run: SimulationRun, design: str, point: str, trace: bool,
                            comparison: RunComparison | None = None) -> str:
     """The summary (SI; null where a quantity does not apply), with the trace if asked and the
     comparison with a measured run if there is one."""
+    return "".join(iter_simulation_json(run, design, point, trace, comparison))
+
+
+#: Stands for a column of the trace in the document until the column is written in its place.
+_COLUMN_MARK = "trace column"
+
+
+def iter_simulation_json(run: SimulationRun, design: str, point: str, trace: bool,
+                         comparison: RunComparison | None = None) -> Iterator[str]:
+    """:func:`render_simulation_json` in pieces: the document with each column of the trace
+    written in its place a chunk at a time, in the layout of the whole document (two spaces
+    an indent, a value a line), so that the text never holds the whole trace."""
     document: dict[str, Any] = {"design": design, "point": point, "summary": summary_document(run.summary)}
     if trace:
-        document["trace"] = {"t": run.time.tolist(), "omega": run.speed.tolist(), "P_B": run.pressure.tolist(),
-                             "state": run.state.tolist(),
-                             "V_c": (run.cavity_volume if run.cavity_volume is not None else 0.0 * run.time).tolist()}
+        document["trace"] = {key: _COLUMN_MARK for key, _, _ in _TRACE_COLUMNS}
     if comparison is not None:
         from hydrocreep.report.rig import comparison_document
 
         document["comparison"] = comparison_document(comparison)
-    return render_envelope("simulate", SIMULATION_UNITS, document)
+    text = render_envelope("simulate", SIMULATION_UNITS, document)
+    if not trace:
+        yield text
+        return
+    done, after = 0, text.index('\n  "trace": {')
+    for key, name, _ in _TRACE_COLUMNS:
+        place = after = text.index(f'"{key}": "{_COLUMN_MARK}"', after)
+        yield text[done:place] + f'"{key}": '
+        yield from _json_column(run, name)
+        done = place + len(f'"{key}": "{_COLUMN_MARK}"')
+    yield text[done:]
+
+
+def _json_column(run: SimulationRun, name: str) -> Iterator[str]:
+    """One column of the trace as the JSON list the document has at its depth (``[]`` if empty)."""
+    import orjson
+
+    if run.trace.time.size == 0:
+        yield "[]"
+        return
+    separator = "[\n      "
+    for part in trace_chunks(run.trace):
+        values = part.phase if name == "state" else getattr(part, name)   # numbers, or a phase's word
+        yield separator + orjson.dumps(values.tolist()).decode("ascii")[1:-1].replace(",", ",\n      ")
+        separator = ",\n      "
+    yield "\n    ]"
 
 
 def summary_table(summary: SimulationSummary, design: str, point: str) -> Any:

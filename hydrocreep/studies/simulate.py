@@ -17,8 +17,9 @@ as a fraction of the steady speed (``step_info`` gives percent), settling time t
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field
 from typing import Any, NamedTuple
 
@@ -36,7 +37,7 @@ from hydrocreep.engines.exact import (
     simulate_stick_slip,
 )
 from hydrocreep.engines.response_metrics import SETTLING_BAND, ResponseMetrics, response_metrics
-from hydrocreep.engines.trace import TraceResult
+from hydrocreep.engines.trace import TRACE_CHUNK, TraceResult, TraceSamples, trace_chunks
 from hydrocreep.errors import ArgumentError, InputError, LimitError
 from hydrocreep.model import dynamics
 from hydrocreep.model.assessment import Verdict, assess_points
@@ -96,11 +97,23 @@ class SimulationSummary:
 @dataclass
 class SimulationRun:
     """A simulated response: the summary, and the trace (:class:`~hydrocreep.engines.trace.TraceResult`,
-    sampled at ``time`` [s])."""
+    sampled at ``time`` [s]). The exact engine's samples are made when first asked for
+    (``samples`` is then a :class:`~hydrocreep.engines.trace.TraceSamples`), and
+    :meth:`trace_chunks` gives them a part at a time to a writer without holding them all."""
 
     point: str
     summary: SimulationSummary
-    trace: TraceResult
+    samples: TraceResult | TraceSamples
+
+    @functools.cached_property
+    def trace(self) -> TraceResult:
+        return self.samples.whole() if isinstance(self.samples, TraceSamples) else self.samples
+
+    def trace_chunks(self, size: int = TRACE_CHUNK) -> Iterator[TraceResult]:
+        """The trace a part of at most ``size`` samples at a time, in time order."""
+        if isinstance(self.samples, TraceSamples) and "trace" not in self.__dict__:
+            return self.samples.chunks(size)
+        return trace_chunks(self.trace, size)
 
     @property
     def time(self) -> FloatArray:
@@ -152,9 +165,14 @@ class _Outcome(NamedTuple):
     """One engine's response: its trace at the asked times, the summary's quantities (from the
     engine's own solution, not the trace) and the speed it settles to [rad/s]."""
 
-    trace: TraceResult
+    trace: TraceResult | TraceSamples
     metrics: ResponseMetrics
     steady: float
+
+    @property
+    def findings(self) -> TraceResult:
+        """What the engine found (stops, cavities, load changes), with or without the samples."""
+        return self.trace.findings if isinstance(self.trace, TraceSamples) else self.trace
 
 
 @dataclass(frozen=True)
@@ -199,7 +217,7 @@ def _exact_response(request: _Request, warnings: list[SimulationNote]) -> _Outco
                                      steady_start=request.steady_start, load_steps=request.load_steps)
     warnings += simulation.warnings
     w0 = simulation.system.steady_speed
-    return _Outcome(simulation.trace_result(request.times), response_metrics(simulation, w0), w0)
+    return _Outcome(simulation.deferred_trace(request.times), response_metrics(simulation, w0), w0)
 
 
 def _numerical_models(spec: DesignSpec, model: Model, swash_angle: float) -> tuple[Any, Any, Any]:
@@ -439,7 +457,7 @@ def _without_start_up(metrics: ResponseMetrics) -> ResponseMetrics:
 def _summary(request: _Request, outcome: _Outcome, judge_verdict: Verdict,
              warnings: list[SimulationNote]) -> SimulationSummary:
     """The run's summary, with the notes its response calls for."""
-    model, cavitation, trace, m, steady = request.model, request.cavitation, outcome.trace, outcome.metrics, outcome.steady
+    model, cavitation, trace, m, steady = request.model, request.cavitation, outcome.findings, outcome.metrics, outcome.steady
     stops = trace.stops_within(request.duration)
     verdict = Verdict.CREEPS if stops else Verdict.STABLE
     if (cavitation is Cavitation.CLAMP and trace.clamped_time > 0 and model is not Model.LINEAR
@@ -495,8 +513,8 @@ def _respond(request: _Request, numerical: bool, warnings: list[SimulationNote])
         if numerical:
             warnings.append(SimulationNote("linear-ignores-options"))
         outcome = _linear_response(request)
-        if outcome.trace.stop_times:
-            warnings.append(SimulationNote("linear-past-stop", (("time", outcome.trace.stop_times[0]),)))
+        if outcome.findings.stop_times:
+            warnings.append(SimulationNote("linear-past-stop", (("time", outcome.findings.stop_times[0]),)))
         return outcome
     if not numerical:
         return _exact_response(request, warnings)
