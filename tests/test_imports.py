@@ -62,3 +62,47 @@ def test_ruamel_yaml_is_imported_only_to_rewrite_a_spec() -> None:
     rewritten = modules_after("from hydrocreep.specfile.rewrite import Replacement, replace_values; "
                               "replace_values('a: 1\\n', {'a': Replacement(2.0, 'fitted')})")
     assert "ruamel.yaml" in rewritten
+
+
+def test_an_oil_datasheet_is_read_without_pint() -> None:
+    """The tolerance spec gives its oil as a datasheet does (``870 kg/m^3``, ``46 mm^2/s``,
+    ``6.8 mm^2/s``): units of the common-unit table, so pint (and the dask that pint imports
+    to look for it) is not imported to read it."""
+    loaded = modules_after("from hydrocreep.specfile.loader import load_spec; "
+                           "load_spec('configs/prototype-tolerances.yaml')")
+    assert "hydrocreep.specfile.units" in loaded
+    assert not {"pint", "dask"} & loaded
+
+
+def modules_of_command(*arguments: str) -> set[str]:
+    """The modules a ``hydrocreep`` command has imported when it exits, in a process of its own."""
+    code = ("import atexit, runpy, sys\n"
+            "atexit.register(lambda: sys.stderr.write('MODULES ' + ' '.join(sorted(sys.modules)) + '\\n'))\n"
+            f"sys.argv = ['hydrocreep', *{list(arguments)!r}]\n"
+            "runpy.run_module('hydrocreep', run_name='__main__')\n")
+    # exit 1 is a verdict (a point that fails the gate), not a failure of the run
+    completed = subprocess.run([sys.executable, "-c", code], check=False, cwd=REPO, capture_output=True, text=True)
+    line = [text for text in completed.stderr.splitlines() if text.startswith("MODULES ")]
+    assert completed.returncode in (0, 1) and line, completed.stderr
+    return set(line[-1].split()[1:])
+
+
+#: What a judge of a spec without tolerances, plots or sweeps never uses: the step engine (the
+#: numerical integrator of the pistons), the sweep, plotting, pint, dask.
+UNUSED_BY_A_PLAIN_JUDGE = {"hydrocreep.engines.numerical", "hydrocreep.engines.dop853", "hydrocreep.studies.sweep",
+                           "hydrocreep.report.plots", "matplotlib", "pint", "dask", "scipy.integrate", "pandas"}
+
+
+@pytest.mark.parametrize("fidelity", ["linear", "nonlinear"])
+def test_a_plain_judge_imports_only_what_it_uses(fidelity: str) -> None:
+    loaded = modules_of_command("judge", "configs/prototype.yaml", "--fidelity", fidelity)
+    assert "hydrocreep.gate.judge" in loaded and "hydrocreep.specfile.loader" in loaded
+    assert not UNUSED_BY_A_PLAIN_JUDGE & loaded
+    # the exact engine only where the judgement needs it
+    assert ("hydrocreep.engines.exact" in loaded) == (fidelity == "nonlinear")
+
+
+def test_a_judge_with_tolerances_imports_its_sampler_but_not_pint() -> None:
+    loaded = modules_of_command("judge", "configs/prototype-tolerances.yaml", "--fidelity", "linear")
+    assert "hydrocreep.studies.uncertainty" in loaded   # the creep probability of its gate
+    assert not (UNUSED_BY_A_PLAIN_JUDGE - {"hydrocreep.studies.sweep"}) & loaded
