@@ -41,6 +41,8 @@ MIN_FACTOR = 0.2
 MAX_FACTOR = 10.0
 ERROR_EXPONENT = -1.0 / 8.0   # the error estimate is of order 7
 TOO_SMALL_STEP = "Required step size is less than spacing between numbers."
+#: The message of a solve that took the most steps it was allowed (``max_steps``).
+TOO_MANY_STEPS = "The integration took the most steps it was allowed."
 
 # Butcher tableau: node c_s, the stages' rows of A as (column, coefficient) pairs (the zeros
 # left out), the weights B, the error weights E3 and E5 (on the 12 stages and f at the step's
@@ -190,13 +192,15 @@ def _crosses(before: float, after: float, direction: int) -> bool:
 
 def solve(fun: RightHandSide, t0: float, y0: Sequence[float], t_end: float, *, rtol: float,
           atol: float | Sequence[float], max_step: float = math.inf, first_step: float | None = None,
-          events: Sequence[Event] = (), samples: Sequence[float] | None = None) -> Solution:
+          events: Sequence[Event] = (), samples: Sequence[float] | None = None,
+          max_steps: int | None = None) -> Solution:
     """Integrate ``y' = fun(t, y)`` from ``(t0, y0)`` towards ``t_end > t0``.
 
     ``rtol`` and ``atol`` (one or one per state) bound each step's error as in scipy;
     ``events`` are terminal: the first crossing of any stops the integration there;
     ``samples`` (ascending) asks for the state at those of them between t0 and the stop,
-    exclusive, from the dense output.
+    exclusive, from the dense output; ``max_steps`` bounds the accepted steps (the solve then
+    fails, status -1, with :data:`TOO_MANY_STEPS`).
     """
     if not t_end > t0:
         raise ValueError("t_end must be after t0")
@@ -221,6 +225,8 @@ def solve(fun: RightHandSide, t0: float, y0: Sequence[float], t_end: float, *, r
     next_sample = bisect.bisect_right(samples, t0) if samples is not None else 0
     t = t0
     while True:
+        if max_steps is not None and len(times) > max_steps:
+            return Solution(times, states, sample_times, sampled, -1, TOO_MANY_STEPS, None)
         min_step = 10 * abs(math.nextafter(t, math.inf) - t)
         h_abs = min(h_abs, max_step) if h_abs >= min_step else min_step
         rejected = False

@@ -66,6 +66,7 @@ __all__ = [
     "nonlinear_verdicts",
     "piston_judgement",
     "piston_judgements",
+    "piston_passes",
     "piston_start",
     "piston_verdicts",
     "throttle_judgement",
@@ -83,6 +84,12 @@ HORIZON_PERIODS = 3.0
 MARGIN_RTOL = 1e-4
 #: Below this factor of the impulse a start-up that still stops is given margin 0.
 _SMALLEST_MARGIN = 1e-6
+#: The most integrator steps, and solves, of one point's judgement with discrete pistons (its
+#: worst-angle search and margin together, or a suggestion's check): some 40 start-ups of
+#: about 100 steps each on the shipped designs, so 50 times the work of a typical point,
+#: about 25 s of computing; a point that needs more is refused, at its line, not judged.
+PISTON_STEPS = 200_000
+PISTON_SOLVES = 100_000
 
 
 @dataclass(frozen=True)
@@ -100,6 +107,8 @@ class EngineJudgement:
     #: the breakaway margin [-]: the factor on the impulse at which the rotor could no longer break
     #: away (:func:`breakaway_limit`; with pistons, at the worst angle); NaN without a start-up
     breakaway_margin: float = math.nan
+    #: why the point could not be judged (its work reached :data:`PISTON_STEPS`); "" if it was
+    refused: str = ""
 
 
 def _horizon(natural_frequency: Any) -> Any:
@@ -366,11 +375,12 @@ def first_trough(time: np.ndarray, speed: np.ndarray, steady: float) -> float:
 
 def piston_start(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
                  start_angle: float, cavitation: Cavitation = Cavitation.CAVITY, scale: float = 1.0,
-                 throttle: float | None = None) -> tuple[bool, float]:
+                 throttle: float | None = None, budget: Any = None) -> tuple[bool, float]:
     """(whether the rotor stops, first-trough speed over the steady speed, :func:`first_trough`)
     of the discrete-piston start-up from ``start_angle`` [rad], for three natural periods (scalar
     inputs), the breakaway impulse scaled by ``scale``; ``(False, inf)`` at an angle where the
-    rotor cannot break away (no start-up to judge there: :func:`no_breakaway_angles` says so)."""
+    rotor cannot break away (no start-up to judge there: :func:`no_breakaway_angles` says so).
+    ``budget``: the :class:`~hydrocreep.engines.numerical.WorkBudget` it spends from."""
     from hydrocreep.engines.exact import SlideSystem
     from hydrocreep.engines.numerical import PistonPorts, piston_breakaway_pressure, piston_layout, simulate_numerically
 
@@ -380,7 +390,7 @@ def piston_start(transformer: Transformer, fluid: Fluid, conditions: OperatingCo
     if piston_breakaway_pressure(system, PistonPorts(layout), float(start_angle)) is None:
         return False, math.inf
     result = simulate_numerically(system, horizon, layout=layout, cavitation=cavitation, start_angle=start_angle,
-                                  load=_throttle(throttle))
+                                  load=_throttle(throttle), budget=budget)
     if result.stop_times:
         return True, 0.0
     order = np.argsort(result.time, kind="stable")
@@ -429,12 +439,12 @@ def _alternating(first: bool, count: int) -> list[bool]:
 
 def worst_angle(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
                 grid: int = ANGLE_GRID, cavitation: Cavitation = Cavitation.CAVITY, scale: float = 1.0,
-                throttle: float | None = None) -> tuple[float, bool, float]:
+                throttle: float | None = None, budget: Any = None) -> tuple[float, bool, float]:
     """(angle [rad], stops, trough ratio) of the breakaway angle with the deepest first trough
     (:func:`piston_start`); angles where the rotor cannot break away have no trough and are left
     to :func:`no_breakaway_angles`."""
     def start(angle: float) -> tuple[bool, float]:
-        return piston_start(transformer, fluid, conditions, angle, cavitation, scale, throttle)
+        return piston_start(transformer, fluid, conditions, angle, cavitation, scale, throttle, budget)
 
     pitch = _pitch(transformer)
     angles = [pitch * k / grid for k in range(grid)]
@@ -474,14 +484,38 @@ def piston_judgement(transformer: Transformer, fluid: Fluid, conditions: Operati
     """Verdict and margin of one point with discrete pistons (scalar inputs): the worst breakaway
     angle (:func:`worst_angle`), the margin k* bisected at that angle (its breakaway limit is that
     of the pistons facing port A there), and the angles where the rotor cannot break away; a
-    point with such angles and no stop is ``no-breakaway``."""
-    from hydrocreep.engines.exact import SlideSystem
-    from hydrocreep.engines.numerical import PistonPorts, piston_layout
+    point with such angles and no stop is ``no-breakaway``. Its simulations spend from one
+    budget of :data:`PISTON_STEPS`; a point that needs more is ``refused`` (the judgement says why)."""
+    from hydrocreep.errors import LimitError
 
     ranges, fraction = no_breakaway_angles(transformer, fluid, conditions)
     if fraction >= 1.0:
         return EngineJudgement(Verdict.NO_BREAKAWAY, 0.0, "breakaway", math.nan, ranges, fraction)
-    angle, stops, _ = worst_angle(transformer, fluid, conditions, cavitation=cavitation, throttle=throttle)
+    try:
+        return _piston_judgement(transformer, fluid, conditions, cavitation, throttle, with_margin, gate,
+                                 (ranges, fraction))
+    except LimitError as error:
+        return EngineJudgement(Verdict.UNSTABLE, refused=str(error))
+
+
+def _budget() -> Any:
+    from hydrocreep.engines.numerical import WorkBudget
+
+    return WorkBudget(PISTON_STEPS, PISTON_SOLVES, "the discrete-piston judgement of this point")
+
+
+def _piston_judgement(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
+                      cavitation: Cavitation, throttle: float | None, with_margin: bool, gate: float | None,
+                      blocked: tuple[tuple[tuple[float, float], ...], float]) -> EngineJudgement:
+    """:func:`piston_judgement` of a point that can break away at some angle (``blocked``: the
+    angles where it cannot, and their fraction)."""
+    from hydrocreep.engines.exact import SlideSystem
+    from hydrocreep.engines.numerical import PistonPorts, piston_layout
+
+    ranges, fraction = blocked
+    budget = _budget()
+    angle, stops, _ = worst_angle(transformer, fluid, conditions, cavitation=cavitation, throttle=throttle,
+                                  budget=budget)
     if not with_margin:
         verdict = Verdict.CREEPS if stops else Verdict.NO_BREAKAWAY if fraction > 0 else Verdict.STABLE
         return EngineJudgement(verdict, angle=angle, no_breakaway=ranges, no_breakaway_fraction=fraction)
@@ -491,7 +525,7 @@ def piston_judgement(transformer: Transformer, fluid: Fluid, conditions: Operati
                                            system.impulse_torque))
 
     def stops_at(factor: float) -> bool:
-        return piston_start(transformer, fluid, conditions, angle, cavitation, factor, throttle)[0]
+        return piston_start(transformer, fluid, conditions, angle, cavitation, factor, throttle, budget)[0]
 
     margin, limited_by = engine_margin(stops_at, limit, gate=gate)
     verdict = Verdict.CREEPS if stops or margin < 1.0 else Verdict.NO_BREAKAWAY if fraction > 0 else Verdict.STABLE
@@ -512,6 +546,45 @@ def piston_judgements(transformer: Transformer, fluid: Fluid, conditions: Operat
                                     point_of(conditions, index), models[index], with_margin=with_margin,
                                     gate=None if gates is None else gates[index]))
     return out
+
+
+def piston_passes(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
+                  cavitation: Cavitation = Cavitation.CAVITY, gate: float = 1.0) -> bool:
+    """Whether one point (scalar inputs) is stable with discrete pistons with a margin of at least
+    ``gate``: :func:`piston_judgement`'s verdict ``stable`` and margin ``>= gate``, decided with the
+    least work (the check of a suggestion of advice):
+
+    - an angle where the rotor cannot break away (:func:`no_breakaway_angles`, from the
+      displacements alone) makes the point ``no-breakaway``, never stable: no simulation;
+    - a stop at the worst angle (:func:`worst_angle`) makes it creep;
+    - otherwise the margin reaches the gate exactly when the start-up at the worst angle with the
+      impulse scaled by the gate does not stop (the margin's search tries the gate first, and
+      the start-up's stopping is monotone in the factor), and only below the breakaway limit there.
+
+    The bisection of the margin itself is not needed. A check whose work reaches :data:`PISTON_STEPS`
+    does not pass (what could not be checked is not suggested)."""
+    from hydrocreep.engines.exact import SlideSystem
+    from hydrocreep.engines.numerical import PistonPorts, piston_layout
+    from hydrocreep.errors import LimitError
+
+    if no_breakaway_angles(transformer, fluid, conditions)[1] > 0.0:
+        return False
+    budget = _budget()
+    try:
+        angle, stops, _ = worst_angle(transformer, fluid, conditions, cavitation=cavitation, budget=budget)
+        if stops:
+            return False
+        system = SlideSystem.from_design(transformer, fluid, conditions)
+        D_A, _ = PistonPorts(piston_layout(transformer, float(np.asarray(conditions.swash_angle))))(angle)
+        top = float(dynamics.breakaway_limit(2.0 * math.pi * D_A, system.supply_pressure, system.mechanical_loss,
+                                             system.impulse_torque)) * (1.0 - 1e-12)
+        if not top >= 1.0 or gate > top:   # the margin is at most the limit: below 1, or below the gate
+            return False
+        # the start-up at the worst angle with the impulse as it is did not stop (worst_angle)
+        return gate <= 1.0 or not piston_start(transformer, fluid, conditions, angle, cavitation, gate,
+                                               budget=budget)[0]
+    except LimitError:
+        return False
 
 
 def piston_verdicts(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,

@@ -35,16 +35,16 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from hydrocreep.engines.dop853 import Event, Solution, solve
+from hydrocreep.engines.dop853 import TOO_MANY_STEPS, Event, Solution, solve
 from hydrocreep.engines.exact import CAVITY, CLAMP, SLIDE, STICK, SlideSystem
 from hydrocreep.engines.trace import TraceResult
-from hydrocreep.errors import InputError, ModelDomainError
+from hydrocreep.errors import InputError, LimitError, ModelDomainError
 from hydrocreep.model import dynamics
 from hydrocreep.model.demand import LoadChange, ordered_changes
 from hydrocreep.model.modes import Cavitation, FrictionLaw, LoadModel
 from hydrocreep.model.pistons import PistonLayout, piston_displacements, piston_layout
 
-__all__ = ["DemandSchedule", "Friction", "HybridResult", "Load", "LoadChange", "NumericalModel", "PistonLayout", "PistonPorts", "piston_displacements", "piston_layout", "simulate_numerically"]
+__all__ = ["DemandSchedule", "Friction", "HybridResult", "Load", "LoadChange", "NumericalModel", "PistonLayout", "PistonPorts", "WorkBudget", "piston_displacements", "piston_layout", "simulate_numerically"]
 
 FloatArray = NDArray[np.float64]
 TWO_PI = 2.0 * math.pi
@@ -456,6 +456,7 @@ class _Integration:
         self.held_mode = False
         self.turn = 0                      # the turning point armed for (+1: a minimum, -1: a maximum)
         self.ends: list[tuple[float, float]] = []   # (t [s], omega [rad/s]) at the start and each solve's end
+        self.budget: WorkBudget | None = None
 
     # the right-hand sides and events of the modes, in the integrator's (t, y) form
     def _slide(self, t: float, y: list[float]) -> list[float]:
@@ -518,6 +519,11 @@ class _Integration:
                     return edge
         raise AssertionError("unreachable: every pitch holds a transition")
 
+    def _steps_left(self) -> int | None:
+        """The steps the next solve may take: one beyond what the budget has left, so that it
+        ends when the budget is spent (None: no budget)."""
+        return None if self.budget is None else max(self.budget.steps_left, 0) + 1
+
     def integrate(self, fun: Any, t0: float, y0: list[float], events: list[Event], atol: list[float]) -> _Solved:
         """One solve from t0 in a mode whose first state is the rotor angle: (times, states (one
         row a state variable), end time, end state, index of the event that ended it)."""
@@ -525,9 +531,12 @@ class _Integration:
         if self.segmented:
             solution, times, states = self._integrate_segment(fun, t0, y0, end, events, atol)
         else:
-            solution = solve(fun, t0, y0, end, rtol=self.rtol, atol=atol, max_step=self.max_step, events=events)
+            solution = solve(fun, t0, y0, end, rtol=self.rtol, atol=atol, max_step=self.max_step, events=events,
+                             max_steps=self._steps_left())
             times, states = solution.times, solution.states
         self.model.segment = self.model.piece = None
+        if self.budget is not None:
+            self.budget.spend(solution)
         _check(solution)
         return np.array(times), np.array(states).T, solution.t_final, solution.y_final, solution.event
 
@@ -547,7 +556,8 @@ class _Integration:
         # guess small and climb, with rejected steps, at every one of the transitions
         first = None if self.step_size is None else min(self.step_size, end - t0)
         solution = solve(fun, t0, y0, end, rtol=self.rtol, atol=atol, max_step=self.period / 4,
-                         events=[*events, (crossing, 1)], samples=self.grid, first_step=first)
+                         events=[*events, (crossing, 1)], samples=self.grid, first_step=first,
+                         max_steps=self._steps_left())
         if len(solution.times) >= 3:
             self.step_size = min(solution.times[-2] - solution.times[-3], self.period / 4)
         # each segment's samples begin with its start state and end with its end state, so
@@ -725,6 +735,32 @@ def _empty(_: float, y: list[float]) -> float:
     return y[0]
 
 
+@dataclass
+class WorkBudget:
+    """The most integration its simulations may do together: accepted steps and solves (one a
+    mode or piston segment), each spent as it is done, so that the work and the memory of a
+    check are bounded whatever the design; spending more is a :class:`~hydrocreep.errors.LimitError`
+    (``what`` names the work in its message)."""
+
+    steps: int
+    solves: int
+    what: str = "the simulation"
+    used_steps: int = 0
+    used_solves: int = 0
+
+    @property
+    def steps_left(self) -> int:
+        return self.steps - self.used_steps
+
+    def spend(self, solution: Solution) -> None:
+        self.used_steps += len(solution.times) - 1
+        self.used_solves += 1
+        if solution.message == TOO_MANY_STEPS or self.steps_left < 0 or self.used_solves > self.solves:
+            raise LimitError(f"{self.what} needs more than {self.steps:,} integrator steps or {self.solves:,} "
+                             "solves (the limit of its work): its start-up is too long, fast or stiff for the "
+                             "numerical engine")
+
+
 def _check(solution: Solution) -> None:
     if solution.status == -1:
         raise ModelDomainError(f"the numerical integration failed at t = {solution.t_final:.6g} s: {solution.message}")
@@ -734,7 +770,7 @@ def simulate_numerically(
     system: SlideSystem, duration: float, *, layout: PistonLayout | None = None, friction: Friction = Friction(),
     load: Load = Load(), cavitation: Cavitation = Cavitation.CLAMP, rtol: float = 1e-10, samples_per_period: int = 200,
     progress: Callable[[float], object] | None = None, locate_transitions: bool = True, start_angle: float | None = None,
-    load_changes: Sequence[LoadChange] = (), steady_start: bool = False,
+    load_changes: Sequence[LoadChange] = (), steady_start: bool = False, budget: WorkBudget | None = None,
 ) -> HybridResult:
     """Integrate the hybrid system from the start state (breakaway at t = 0) to ``duration`` [s].
 
@@ -749,7 +785,9 @@ def simulate_numerically(
 
     ``load_changes`` ((time [s], new load flow [m^3/s], ramp time [s]) each) change a flow
     load's demand (:class:`DemandSchedule`); ``steady_start`` starts from the averaged model's
-    steady state (:meth:`NumericalModel.steady_state`) instead of breakaway.
+    steady state (:meth:`NumericalModel.steady_state`) instead of breakaway. ``budget`` bounds
+    the work (:class:`WorkBudget`, shared with the other simulations it is given to); None: the
+    duration's own limit only.
     """
     if start_angle is not None and not abs(start_angle) <= TWO_PI:
         raise InputError(f"the start angle must lie within one revolution, -360 to 360 deg; got "
@@ -761,4 +799,5 @@ def simulate_numerically(
         (phi, P_B), omega = model.start_state(start_angle), 0.0
     integration = _Integration(model, duration, cavitation, rtol, samples_per_period, _Progress(progress, duration),
                                locate_transitions)
+    integration.budget = budget
     return integration.run(phi, omega, P_B)

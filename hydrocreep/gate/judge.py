@@ -23,6 +23,7 @@ from hydrocreep.engines.fidelity import (
     fidelity_judgements,
     nonlinear_passes_all,
     piston_judgement,
+    piston_passes,
     throttle_judgement,
 )
 from hydrocreep.errors import HydrocreepError, InputError, LimitError
@@ -436,6 +437,7 @@ def judge_specs(
                                      [float(g) for g in gate_per_point])
         engine = [j if finite[k] else EngineJudgement(linear[k]) for k, j in enumerate(engine)]
         _throttle_fidelity(loaded, counts, linear, engine, fidelity, gates)
+        _refuse_unjudged(loaded, counts, engine)
         verdicts[fidelity] = [j.verdict for j in engine]
         margins[fidelity] = np.array([j.margin for j in engine], dtype=float)
         if fidelity == "piston":
@@ -607,6 +609,21 @@ def _throttle_fidelity(loaded: Sequence[LoadedSpec], counts: list[int], linear: 
         offset += count
 
 
+def _refuse_unjudged(loaded: Sequence[LoadedSpec], counts: list[int], engine: list[EngineJudgement]) -> None:
+    """A point whose engine judgement was refused (its work reached the engine's limit) is a
+    problem located at that point's line: the spec is not judged, and the others are."""
+    problems = []
+    offset = 0
+    for item, count in zip(loaded, counts):
+        for index in range(count):
+            if engine[offset + index].refused:
+                file, line = item.point_location(index)
+                problems.append(SpecProblem(file, line, f"operating_points[{index}]", engine[offset + index].refused))
+        offset += count
+    if problems:
+        raise SpecError(problems)
+
+
 def _confirm_advice(judgements: list[DesignJudgement], inputs: tuple[Transformer, Fluid, OperatingConditions],
                     counts: list[int], fidelity: Fidelity) -> None:
     """Each suggestion that reaches the gate, re-judged at the gating ``fidelity`` (the exact
@@ -651,11 +668,10 @@ def _suggestions_reach(candidates: list[tuple[DesignJudgement, int, int, tuple[T
         models = [design.loaded.spec.load.cavitation_model for design, *_ in candidates]
         return [bool(start and passed) for start, passed in
                 zip(starting, nonlinear_passes_all(transformer, fluid, conditions, gates, models))]
-    found = []
-    for (design, _, _, changed), start in zip(candidates, starting):
-        judged = piston_judgement(*changed, design.loaded.spec.load.cavitation_model, gate=design.min_margin) if start else None
-        found.append(judged is not None and judged.verdict is Verdict.STABLE and judged.margin >= design.min_margin)
-    return found
+    # each suggestion's angles checked from the displacements first, then its worst angle and its
+    # gate, each within a bounded work (piston_passes)
+    return [bool(start) and piston_passes(*changed, design.loaded.spec.load.cavitation_model, gate=design.min_margin)
+            for (design, _, _, changed), start in zip(candidates, starting)]
 
 
 def _stack_points(points: Sequence[Any]) -> Any:
