@@ -445,6 +445,68 @@ def creep_probability_memory(samples: int, count: int = 40) -> list[tuple[str, s
              f"{peak / 1e6:.0f} MB / {KEPT_BYTES * samples * count / 1e6:.0f} MB, {elapsed:.1f} s")]
 
 
+def small_light_spec(folder: Path) -> Path:
+    """The prototype made small and light, near the creep boundary: 8 pistons, a rotor of
+    0.002 kg*m^2, 0.4 L of oil (zeta 0.012), four points from 40 to 48 L/min."""
+    text = (REPO / "configs" / "prototype.yaml").read_text()
+    for old, new in (("pistons: 9", "pistons: 8"), ("rotor_inertia: 0.01 kg*m^2", "rotor_inertia: 0.002 kg*m^2"),
+                     ("fluid_volume: 1 L", "fluid_volume: 0.4 L")):
+        text = text.replace(old, new)
+    head, tail = text.split("operating_points:")
+    points = "".join(f"  - {{name: q{q}, swash_angle: 30 deg, supply_pressure: 10 MPa, load_flow: {q} L/min}}\n"
+                     for q in (40, 43, 45, 48))
+    path = folder / "small-light.yaml"
+    path.write_text(head + "operating_points:\n" + points + "gate:" + tail.split("gate:", 1)[1])
+    return path
+
+
+def floors(repeat: int, quick: bool) -> list[tuple[str, str]]:
+    """The rows of issue 34 taken here, each against its floor, all commands taken in turn
+    (:func:`_interleaved`): a long creeping simulation against a short one (its cycles copied,
+    docs/derivations.md, section 19) and the memory of its traces; a tolerance spec's judge
+    against ``import numpy`` (no pint), and pydantic's schema build in a process; the piston
+    fidelity of the prototype and of a small light design against the linear judge of the same."""
+    executable = shutil.which("hydrocreep")
+    command = [executable] if executable else [sys.executable, "-m", "hydrocreep"]
+    long = "100 s" if quick else "1000 s"
+    with tempfile.TemporaryDirectory() as folder:
+        small = str(small_light_spec(Path(folder)))
+        simulate = [*command, "simulate", "configs/prototype.yaml", "--duration"]
+        found = _interleaved({
+            "long": [*simulate, long], "short": [*simulate, "10 s"],
+            "tolerances": [*command, "judge", "configs/prototype-tolerances.yaml", "--fidelity", "linear"],
+            "numpy": [sys.executable, "-c", "import numpy"],
+            "piston": [*command, "judge", "configs/prototype.yaml", "--fidelity", "piston"],
+            "linear": [*command, "judge", "configs/prototype.yaml", "--fidelity", "linear"],
+            "small piston": [*command, "judge", small, "--fidelity", "piston"],
+            "small linear": [*command, "judge", small, "--fidelity", "linear"]}, repeat)
+        peaks = {name: _cli(arguments, 1)[1] for name, arguments in {
+            "json long": ["simulate", "configs/prototype.yaml", "--duration", long, "--format", "json", "--trace",
+                          "-o", str(Path(folder, "trace.json"))],
+            "csv long": ["simulate", "configs/prototype.yaml", "--duration", long, "--csv", str(Path(folder, "t.csv"))],
+            "json short": ["simulate", "configs/prototype.yaml", "--duration", "10 s", "--format", "json", "--trace",
+                           "-o", str(Path(folder, "short.json"))],
+            "small piston": ["judge", small, "--fidelity", "piston"]}.items()}
+    schema = subprocess.run([sys.executable, "-c", ("import time; import hydrocreep.specfile.models as m; "
+                             "t = time.process_time(); m.DesignSpec.model_rebuild(force=True); "
+                             "print(time.process_time() - t)")], cwd=REPO, capture_output=True, text=True, check=True)
+    return [
+        ((f"`simulate --duration \"{long}\"` / `\"10 s\"` of the creeping prototype, text, median of {repeat} "
+         "(goal: within 2x)"), f"{ratio(found['long'], found['short'])} ({found['long']} / {found['short']})"),
+        ((f"peak memory: `simulate --duration \"{long}\" --trace` JSON / CSV / 10 s JSON (2,000,001 / 2,000,001 / "
+         "62,281 samples)"), f"{peaks['json long']:.0f} MB / {peaks['csv long']:.0f} MB / {peaks['json short']:.0f} MB"),
+        ("`judge configs/prototype-tolerances.yaml --fidelity linear` against `python -c \"import numpy\"` (no pint)",
+         f"{found['tolerances']} / {found['numpy']} = {found['tolerances'].wall - found['numpy'].wall:+.2f} s wall"),
+        ("pydantic's schema build of the spec models, once a process", f"{float(schema.stdout) * 1e3:.0f} ms CPU"),
+        ("`judge configs/prototype.yaml --fidelity piston` (2 points) / `--fidelity linear`",
+         f"{found['piston']} / {found['linear']} = {ratio(found['piston'], found['linear'])}"),
+        (("`judge --fidelity piston` of a small light design (8 pistons, 0.002 kg*m^2, 0.4 L, 4 points near the "
+         "boundary) / `--fidelity linear`; its peak memory"),
+         (f"{found['small piston']} / {found['small linear']} = {ratio(found['small piston'], found['small linear'])}; "
+         f"{peaks['small piston']:.0f} MB")),
+    ]
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="smaller sizes, for a smoke test")
@@ -466,6 +528,7 @@ def main() -> None:
     rows += nonlinear_against_linear(3 if quick else 7)
     rows += creep_probability(3 if quick else 5, 10**5 if quick else 10**6)
     rows += creep_probability_memory(30_000 if quick else 300_000)
+    rows += floors(3 if quick else 5, quick)
     print("| benchmark | result |\n|---|---|")
     for name, value in rows:
         print(f"| {name} | {value} |")
