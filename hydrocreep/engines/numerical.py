@@ -30,7 +30,7 @@ import itertools
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, TypedDict
 
 import numpy as np
 from numpy.typing import NDArray
@@ -519,10 +519,10 @@ class _Integration:
                     return edge
         raise AssertionError("unreachable: every pitch holds a transition")
 
-    def _steps_left(self) -> int | None:
-        """The steps the next solve may take: one beyond what the budget has left, so that it
-        ends when the budget is spent (None: no budget)."""
-        return None if self.budget is None else max(self.budget.steps_left, 0) + 1
+    def _steps_left(self) -> _StepLimit:
+        """The steps the next solve may take, as its keyword: one beyond what the budget has
+        left, so that it ends when the budget is spent (none without a budget)."""
+        return _StepLimit() if self.budget is None else _StepLimit(max_steps=max(self.budget.steps_left, 0) + 1)
 
     def integrate(self, fun: Any, t0: float, y0: list[float], events: list[Event], atol: list[float]) -> _Solved:
         """One solve from t0 in a mode whose first state is the rotor angle: (times, states (one
@@ -532,7 +532,7 @@ class _Integration:
             solution, times, states = self._integrate_segment(fun, t0, y0, end, events, atol)
         else:
             solution = solve(fun, t0, y0, end, rtol=self.rtol, atol=atol, max_step=self.max_step, events=events,
-                             max_steps=self._steps_left())
+                             **self._steps_left())
             times, states = solution.times, solution.states
         self.model.segment = self.model.piece = None
         if self.budget is not None:
@@ -557,7 +557,7 @@ class _Integration:
         first = None if self.step_size is None else min(self.step_size, end - t0)
         solution = solve(fun, t0, y0, end, rtol=self.rtol, atol=atol, max_step=self.period / 4,
                          events=[*events, (crossing, 1)], samples=self.grid, first_step=first,
-                         max_steps=self._steps_left())
+                         **self._steps_left())
         if len(solution.times) >= 3:
             self.step_size = min(solution.times[-2] - solution.times[-3], self.period / 4)
         # each segment's samples begin with its start state and end with its end state, so
@@ -733,6 +733,12 @@ def _refills(_: float, y: list[float]) -> float:
 def _empty(_: float, y: list[float]) -> float:
     """The stuck rotor's load pressure, reaching 0 (a stick phase's state is [P_B])."""
     return y[0]
+
+
+class _StepLimit(TypedDict, total=False):
+    """The keyword of a solve's most steps, given only under a :class:`WorkBudget`."""
+
+    max_steps: int
 
 
 @dataclass
