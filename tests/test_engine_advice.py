@@ -47,9 +47,9 @@ def test_the_prototypes_advice_is_the_engines_crossing() -> None:
     loaded = load_spec(str(REPO / "configs" / "prototype.yaml"))
     design = judge_specs([loaded], fidelity=Fidelity.NONLINEAR)[0]
     linear = judge_specs([loaded], fidelity=Fidelity.LINEAR)[0]
-    suggestions = [s for s in design.advice[0] if s.reaches_gate]   # the others say the best margin a change gives
+    suggestions = [s for s in design.advice_of(0) if s.reaches_gate]   # the others say the best margin a change gives
     assert len(suggestions) >= 3
-    assert {s.parameter for s in suggestions} <= {s.parameter for s in linear.advice[0] if s.reaches_gate}
+    assert {s.parameter for s in suggestions} <= {s.parameter for s in linear.advice_of(0) if s.reaches_gate}
     point = loaded.spec.point_inputs(0)
     for suggestion in suggestions:
         assert suggestion.confirmed
@@ -59,7 +59,7 @@ def test_the_prototypes_advice_is_the_engines_crossing() -> None:
         assert nonlinear_passes(*with_values(point, [(quantity, suggestion.value)]), design.min_margin)
         assert not nonlinear_passes(*with_values(point, [(quantity, back)]), design.min_margin)
         # the cavity deepens the trough: the engine asks for more change than the closed form
-        closed = next(s for s in linear.advice[0] if s.parameter == suggestion.parameter)
+        closed = next(s for s in linear.advice_of(0) if s.parameter == suggestion.parameter)
         assert abs(suggestion.relative_change) > abs(closed.relative_change)
         assert math.copysign(1, suggestion.relative_change) == math.copysign(1, closed.relative_change)
 
@@ -70,3 +70,24 @@ def test_the_default_judge_prints_the_engines_advice() -> None:
     assert run.returncode == 1
     assert "to pass, low-flow: lower transformer.static_friction_torque to" in run.stdout
     assert "confirmed at the gating fidelity" in run.stdout
+
+
+def test_judges_default_verdict_is_simulates_at_every_shipped_point() -> None:
+    """The default judgement is the exact engine's start-up, as `simulate` runs it (cavity load,
+    or the throttle's own law): the same verdict at every point of configs/, and simulate's
+    `judge_verdict` is that verdict."""
+    from hydrocreep.gate.judge import judge_paths
+    from hydrocreep.studies.simulate import run_simulation
+
+    report = judge_paths([str(REPO / "configs")])
+    checked = 0
+    for design in report.designs:
+        for index, point in enumerate(design.loaded.spec.operating_points):
+            verdict = design.verdict_of(index)
+            if verdict.value not in ("stable", "creeps"):
+                continue
+            run = run_simulation(design.loaded, point=point.name)
+            assert run.summary.verdict == verdict, (design.loaded.path, point.name)
+            assert run.summary.judge_verdict == verdict and run.summary.agrees_with_judge
+            checked += 1
+    assert checked >= 10

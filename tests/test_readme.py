@@ -16,34 +16,37 @@ from conftest import REPO
 
 README = REPO / "README.md"
 GETTING_STARTED = REPO / "docs" / "getting-started.md"
-EXAMPLE = "hydrocreep judge configs/prototype.yaml"
+#: each page's first example and the exit code it shows: the README judges the paper's rig (it
+#: passes, as the rig did), the getting-started page reads the prototype's failures line by line
+EXAMPLES = {README: ("hydrocreep judge configs/paper-rig.yaml", 0),
+            GETTING_STARTED: ("hydrocreep judge configs/prototype.yaml", 1)}
 
 
-def example_block(page: Path) -> str:
+def example_block(page: Path, example: str) -> str:
     """The text block of a page that starts with the example's command line, without its fences."""
-    match = re.search(r"^```text\n(\$ " + re.escape(EXAMPLE) + r"\n.*?)^```$", page.read_text(encoding="utf-8"),
+    match = re.search(r"^```text\n(\$ " + re.escape(example) + r"\n.*?)^```$", page.read_text(encoding="utf-8"),
                       re.MULTILINE | re.DOTALL)
-    assert match, f"{page.name} shows no block of `$ {EXAMPLE}`"
+    assert match, f"{page.name} shows no block of `$ {example}`"
     return match.group(1)
 
 
-@pytest.fixture(scope="module")
-def printed() -> str:
-    """What `hydrocreep judge configs/prototype.yaml` prints, run as a user runs it from the top of
-    the repository: in a pipe 160 columns wide, no GitHub Actions (which would choose its own
-    format), stdout then stderr (its notes on what was not checked come last)."""
+def printed(example: str, code: int) -> str:
+    """What the example prints, run as a user runs it from the top of the repository: in a pipe
+    160 columns wide, no GitHub Actions (which would choose its own format), stdout then stderr
+    (its notes on what was not checked come last); its exit code as the page says."""
     env = {key: value for key, value in os.environ.items()
            if key not in {"GITHUB_ACTIONS", "FORCE_COLOR", "NO_COLOR", "HYDROCREEP_DEBUG"}}
     env["COLUMNS"] = "160"
-    run = subprocess.run([sys.executable, "-m", "hydrocreep", *EXAMPLE.split()[1:]], check=False, cwd=REPO, env=env,
+    run = subprocess.run([sys.executable, "-m", "hydrocreep", *example.split()[1:]], check=False, cwd=REPO, env=env,
                          capture_output=True, text=True, timeout=120)
-    assert run.returncode == 1, run.stderr   # the prototype fails the gate: the README says exit code 1
-    return f"$ {EXAMPLE}\n{run.stdout}{run.stderr}"
+    assert run.returncode == code, run.stderr
+    return f"$ {example}\n{run.stdout}{run.stderr}"
 
 
 @pytest.mark.parametrize("page", [README, GETTING_STARTED], ids=lambda page: page.name)
-def test_the_first_example_is_what_the_tool_prints(page: Path, printed: str) -> None:
-    assert example_block(page) == printed
+def test_the_first_example_is_what_the_tool_prints(page: Path) -> None:
+    example, code = EXAMPLES[page]
+    assert example_block(page, example) == printed(example, code)
 
 
 def test_the_readme_is_short() -> None:
@@ -55,8 +58,8 @@ def test_the_readmes_commands_are_the_ones_ci_runs() -> None:
     install line of CI adds the lint extra; the fast tier is a developer's, CI runs everything)."""
     readme = README.read_text(encoding="utf-8")
     ci = [line.strip() for line in (REPO / ".ci" / "run").read_text(encoding="utf-8").splitlines()]
-    assert "pip install . && hydrocreep judge configs/prototype.yaml" in readme
-    assert "hydrocreep judge configs/prototype.yaml || status=$?" in ci
+    assert "pip install . && hydrocreep judge configs/paper-rig.yaml" in readme
+    assert "hydrocreep judge configs/paper-rig.yaml" in ci
     for command in ("python -m pytest -n 2", "mkdocs build --strict", "ruff check .", "mypy"):
         assert f"`{command}" in readme, command
         assert any(line.startswith(command) for line in ci), command

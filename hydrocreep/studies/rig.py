@@ -512,7 +512,8 @@ class RunComparison:
     simulated_stops: int
     measured_creep_period: float
     simulated_creep_period: float
-    #: the paper's metrics (its Tables 4, 5); the peaks above are the global maxima
+    #: the paper's metrics (its Tables 4, 5); the peaks above are the largest speeds, their times
+    #: the first at which each comes within 1 % of it
     start_up: StartUpMetrics
     #: the run's flows against the model's, None where it measured none or no inputs were given
     flows: FlowComparison | None = None

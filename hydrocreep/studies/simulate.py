@@ -539,13 +539,21 @@ def _respond(request: _Request, numerical: bool, warnings: list[SimulationNote])
     return _numerical_response(request, warnings)
 
 
-def _judge_verdict(judged: Any) -> Verdict:
-    """The judge's verdict of the point, refused where there is no breakaway impulse to simulate."""
+def _judge_verdict(judged: Any, spec: DesignSpec, inputs: tuple[Any, Fluid, OperatingConditions]) -> Verdict:
+    """What ``hydrocreep judge`` says of the point at its default fidelity, the exact engine of the
+    declared load (its start-up alone: one simulation, the margin not bisected); refused where
+    there is no breakaway impulse to simulate."""
+    from hydrocreep.engines.fidelity import STARTING, nonlinear_judgement, throttle_judgement
+
     verdict: Verdict = judged.verdict()
     if verdict == Verdict.INVALID_FRICTION:
         raise InputError("the Coulomb torque at breakaway is not below the static friction torque "
                          "(invalid-friction): there is no breakaway impulse to simulate")
-    return verdict
+    if verdict not in STARTING:
+        return verdict
+    if spec.load.type == "throttle":
+        return throttle_judgement(*inputs, spec.load.throttle_coefficient, with_margin=False).verdict
+    return nonlinear_judgement(*inputs, spec.load.cavitation_model, with_margin=False).verdict
 
 
 def run_simulation(
@@ -607,7 +615,7 @@ def run_simulation(
     system = SlideSystem.from_design(*inputs)
     numerical = needs_numerical_engine(spec, engine)
     times = _sample_times(system, duration, samples, numerical and engine != "linear")
-    judge_verdict = _judge_verdict(judged)
+    judge_verdict = _judge_verdict(judged, spec, inputs)
     if not system.breaks_away and not steady_start:
         run = _no_breakaway_run(chosen.name, engine, held, duration, system, times, judge_verdict, numerical)
         return dataclasses.replace(run, design=spec.name)
