@@ -635,7 +635,7 @@ def test_sarif_and_gitlab_messages_escape_control_and_bidi_characters(tmp_path: 
 @pytest.mark.slow
 def test_every_report_says_what_was_not_checked(waived: Path) -> None:
     Path("d/base.yaml").write_text("partial: true\n" + PROTOTYPE)
-    document = json.loads(invoke("d", "-f", "json").stdout)
+    document = json.loads(invoke("d", "-f", "json", "--fidelity", "linear").stdout)
     sentences = document["not_checked"]
     assert any(s.startswith("fidelities not run: the nonlinear start-up") and "piston" in s for s in sentences)
     assert any(s.startswith("waived: 1 failing point(s) not gated: BIT swash-plate-rotating prototype / low-flow")

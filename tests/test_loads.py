@@ -96,7 +96,7 @@ def test_the_lowest_stable_flow_of_a_throttle_is_its_flow_on_the_boundary(tmp_pa
     def point(coefficient: float) -> dict:
         path = tmp_path / "throttle.yaml"
         path.write_text(base + f"load: {{type: throttle, coefficient: {coefficient!r} m^3/s/Pa^0.5}}\n")
-        result = CliRunner().invoke(app, ["judge", str(path), "-f", "json"])
+        result = CliRunner().invoke(app, ["judge", str(path), "-f", "json", "--fidelity", "linear"])
         return json.loads(result.stdout)["points"][0]
 
     low, high = 1e-8, 3e-7   # margin rises with the throttle's flow (0.08 and 84 at the ends)

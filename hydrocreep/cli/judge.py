@@ -92,11 +92,12 @@ def judge(
     fidelity: Annotated[
         str | None, typer.Option("--fidelity", metavar="[linear|nonlinear|piston]",
                           callback=_choice("--fidelity", ("linear", "nonlinear", "piston")),
-                          help="linear: the paper's closed-form criterion (margin Z/Z0); nonlinear: every point "
-                               "also through the exact stick-slip engine with its load's cavitation model (cavity by "
-                               "default), its margin k* bisected (about 15 simulations, a few tenths of a second a "
-                               "point); piston: through the discrete-piston model at the worst breakaway angle "
-                               "(seconds a point). The chosen one's verdict and margin gate. [default: linear]")
+                          help="nonlinear: every point through the exact stick-slip engine of its load (the cavity model "
+                               "for a constant flow, the throttle's own law), its margin k* bisected where the start-up "
+                               "leaves the linear model (the closed form where it does not); linear: the paper's "
+                               "closed-form criterion (margin Z/Z0); piston: through the discrete-piston model at the "
+                               "worst breakaway angle (seconds a point). The chosen one's verdict and margin gate; the "
+                               "closed form's Z/Z0 is reported beside. [default: nonlinear, or the project config's]")
     ] = None,
     workers: Annotated[int | None, _workers_option("Run the simulations of --fidelity and the creep-probability "
                                                       "study")] = None,

@@ -201,17 +201,18 @@ def _scaled(system: Any, factor: float) -> Any:
 
 def nonlinear_judgement(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
                         cavitation: Cavitation = Cavitation.CAVITY, with_margin: bool = True,
-                        gate: float | None = None) -> EngineJudgement:
+                        gate: float | None = None, shortcut: bool = True) -> EngineJudgement:
     """Verdict and margin of one point (scalar inputs) on the exact stick-slip engine (``gate``:
     the ``min_margin`` the margin is compared with, :func:`engine_margin`); without
     ``with_margin`` the verdict alone (one simulation instead of the bisection's ~15). The one
-    point of :func:`nonlinear_judgements`, so that a point's judgement is the same alone."""
+    point of :func:`nonlinear_judgements`, so that a point's judgement is the same alone;
+    ``shortcut=False`` simulates even where the closed form is the engine's answer."""
     from hydrocreep.engines.exact import SlideSystem
 
     SlideSystem.from_design(transformer, fluid, conditions)   # the checks of one point's inputs
     linear = [assess_points(transformer, fluid, conditions).verdict()]
     return nonlinear_judgements(transformer, fluid, conditions, linear, [cavitation], with_margin,
-                                None if gate is None else [gate])[0]
+                                None if gate is None else [gate], shortcut)[0]
 
 
 def _start_up_judgements(systems: Any, codes: np.ndarray, with_margin: bool,
@@ -281,12 +282,15 @@ def nonlinear_verdicts(
 def nonlinear_judgements(
     transformer: Transformer, fluid: Fluid, conditions: OperatingConditions, linear: Sequence[Verdict],
     cavitation: Cavitation | list[Cavitation] = Cavitation.CAVITY, with_margin: bool = True, gates: list[float] | None = None,
+    shortcut: bool = True,
 ) -> list[EngineJudgement]:
     """:func:`nonlinear_judgement` of each point, all points on the engine at once
     (:mod:`hydrocreep.engines.exact_batch`; each point's result is the one it has alone);
     ``cavitation`` one model, or one a point. Points whose closed-form verdict is
     ``no-breakaway``, ``invalid-friction`` or ``unstable``, or whose natural frequency is
-    undefined, keep it (there is no start-up to simulate)."""
+    undefined, keep it (there is no start-up to simulate). With ``shortcut`` a point whose
+    start-up stays inside the linear model up to its creep boundary takes the closed form's
+    Z/Z0, exactly, without a simulation (docs/derivations.md section 20)."""
     from hydrocreep.engines.exact_batch import SlideSystems, cavitation_codes
 
     count = len(linear)
@@ -300,6 +304,7 @@ def nonlinear_judgements(
         return out
     codes = cavitation_codes(cavitation, count)
     exact, margins = _closed_form_margins(transformer, fluid, conditions, codes)
+    exact = exact & shortcut   # shortcut=False: every start-up simulated (the checks of the closed form's)
     limits = systems.breakaway_limit
     for k in rows[exact[rows]].tolist():
         margin = float(margins[k])

@@ -58,8 +58,8 @@ class Rule:
 
 
 _VERDICTS = ("judge.md", "Verdicts", "verdicts")
-_FIDELITY = ("judge.md", "Fidelity: the closed form, or the nonlinear start-up",
-             "fidelity-the-closed-form-or-the-nonlinear-start-up")
+_FIDELITY = ("judge.md", "Fidelity: the exact engine by default, the closed form beside it",
+             "fidelity-the-exact-engine-by-default-the-closed-form-beside-it")
 _TOLERANCES = ("tolerances.md", "How sure is the verdict: tolerances, oil temperature, creep probability",
                "how-sure-is-the-verdict-tolerances-oil-temperature-creep-probability")
 _STEP_DOWN = ("simulate.md", "A running machine: the step-down floor", "a-running-machine-the-step-down-floor")

@@ -251,7 +251,8 @@ def margin_engine() -> list[Check]:
     checks = []
     for flow in _KSTAR_FLOWS:
         m = PROTOTYPE.but(Q_B=flow * LPM)
-        got = nonlinear_judgement(*m.code_inputs(), cavitation=Cavitation.IGNORE).margin
+        # simulated and bisected, not the closed form the engine takes where it is exact
+        got = nonlinear_judgement(*m.code_inputs(), cavitation=Cavitation.IGNORE, shortcut=False).margin
         checks.append(Check(f"k* at {flow:g} L/min", m.Z / _z0_mpmath(m.zeta), float(got), "1"))
     return checks
 
