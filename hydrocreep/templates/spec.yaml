@@ -56,7 +56,9 @@ operating_points:            # at least one; names must be unique
     load_flow: 40 L/min
 
 gate:                        # optional
-  # pass only if Z >= 1.1 x Z0 at every point (default 1.0)
+  # pass only if the margin k* is at least 1.1 at every point (default
+  # 1.0): the factor by which the breakaway torque may grow before the
+  # exact engine's start-up stops (Z/Z0 in the paper's closed form)
   min_margin: 1.1
 
 # Optional: how the units built scatter about these values; `hydrocreep
