@@ -463,7 +463,7 @@ def small_light_spec(folder: Path) -> Path:
 def floors(repeat: int, quick: bool) -> list[tuple[str, str]]:
     """The rows of issue 34 taken here, each against its floor, all commands taken in turn
     (:func:`_interleaved`): a long creeping simulation against a short one (its cycles copied,
-    docs/derivations.md, section 19) and the memory of its traces; a tolerance spec's judge
+    docs/derivations.md, section 22) and the memory of its traces; a tolerance spec's judge
     against ``import numpy`` (no pint), and pydantic's schema build in a process; the piston
     fidelity of the prototype and of a small light design against the linear judge of the same."""
     executable = shutil.which("hydrocreep")

@@ -5,7 +5,7 @@ the closed form's margin meets the gate. At nonlinear fidelity the gate is the e
 and where the start-up cavitates the two crossings differ (the prototype at 26 L/min: its closed
 form passes at T_s = 23.4 N*m, the engine at 22.6 N*m: the cavity deepens the trough). So each suggestion is taken as the first
 guess of a search on the engine: from the present value (which fails) towards the closed form's,
-grown by doubling the change (inside the parameter's valid interval and the spec's advice bounds)
+grown by steps of the change (inside the parameter's valid interval and the spec's advice bounds)
 until the engine passes, then bisected to a relative :data:`VALUE_RTOL`. The value reported
 passes the engine's gate (one start-up with the impulse scaled by the gate,
 :func:`hydrocreep.engines.fidelity.nonlinear_passes_all`); a suggestion no value inside those
@@ -24,7 +24,7 @@ import numpy as np
 from hydrocreep.engines.fidelity import STARTING, nonlinear_passes_all
 from hydrocreep.engines.searches import Search, advance_together
 from hydrocreep.model.assessment import assess_points
-from hydrocreep.model.design import rows_of, stack_points
+from hydrocreep.model.design import field_names, rows_of, stack_points
 from hydrocreep.model.modes import Cavitation
 from hydrocreep.model.parameters import SWEEPABLE, with_values
 
@@ -33,8 +33,10 @@ __all__ = ["VALUE_RTOL", "EngineCandidate", "crossing_search", "refined_on_engin
 #: The relative width [-] to which a suggestion's value is located on the engine (the advice
 #: prints three or four digits).
 VALUE_RTOL = 1e-4
-#: Doublings of the closed form's change tried before a suggestion is given up.
-_MAX_DOUBLINGS = 8
+#: The factors on the closed form's change tried in turn until the engine passes: small steps
+#: first (the two crossings are within a few per cent where the cavity is brief, so the bracket
+#: left to bisect is narrow), then doublings, up to 32 times the change before it is given up.
+_GROWTH = (1.0, 1.1, 1.25, 1.5, 2.0, 4.0, 8.0, 16.0, 32.0)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -56,13 +58,13 @@ def crossing_search(present: float, suggested: float, low: float, high: float,
                     rtol: float = VALUE_RTOL) -> Search[float | None]:
     """One suggestion's search (:mod:`hydrocreep.engines.searches`; sent True where the value
     *fails* the gate): the value nearest ``present`` known to pass, within ``rtol`` of the
-    crossing, starting from ``suggested`` and moving away from ``present`` by doubling the change,
-    clipped to ``[low, high]``; None where no value tried passes."""
+    crossing, starting from ``suggested`` and moving away from ``present`` by the factors of
+    :data:`_GROWTH` on the change, clipped to ``[low, high]``; None where no value tried passes."""
     failing, passing = present, math.nan
     change = suggested - present
     tried = math.nan
-    for doubling in range(_MAX_DOUBLINGS + 1):
-        value = min(max(present + change * 2.0**doubling, low), high)
+    for factor in _GROWTH:
+        value = min(max(present + change * factor, low), high)
         if value in (tried, present):
             break
         tried = value
@@ -87,16 +89,34 @@ def refined_on_engine(candidates: Sequence[EngineCandidate]) -> list[float | Non
     searches = [crossing_search(c.present, c.suggested, *c.limits) for c in candidates]
 
     def fails(points: np.ndarray, values: np.ndarray) -> np.ndarray:
-        failed = np.ones(points.size, dtype=bool)
+        # each parameter's candidates changed together, then every candidate on the engine at once
+        # (one batched start-up a round: a call per parameter cost 8 ms each, most of a judge)
+        order: list[int] = []
+        parts: list[Any] = []
         for parameter in sorted({candidates[k].parameter for k in points.tolist()}):
             group = np.nonzero([candidates[k].parameter == parameter for k in points.tolist()])[0]
             rows = points[group]
-            changed = with_values(tuple(rows_of(part, rows) for part in stacked),
-                                  [(SWEEPABLE[parameter], values[group])])
-            failed[group] = ~_passes(changed, [candidates[k] for k in rows.tolist()])
+            parts.append(with_values(tuple(rows_of(part, rows) for part in stacked),
+                                     [(SWEEPABLE[parameter], values[group])]))
+            order.extend(group.tolist())
+        changed = tuple(_joined([part[k] for part in parts], [len(p[2].swash_angle) for p in parts]) for k in range(3))
+        failed = np.ones(points.size, dtype=bool)
+        failed[np.array(order, dtype=np.intp)] = ~_passes(changed, [candidates[int(points[k])] for k in order])
         return failed
 
     return advance_together(searches, fails)
+
+
+def _joined(items: Sequence[Any], sizes: Sequence[int]) -> Any:
+    """Inputs of several groups of points (one dataclass type; each field an array of its group's
+    size, or one value for all of it) as one input of all their points, in the groups' order."""
+    kind = type(items[0])
+
+    def column(name: str) -> np.ndarray:
+        return np.concatenate([np.broadcast_to(np.asarray(np.nan if getattr(item, name) is None else getattr(item, name),
+                                                          dtype=float), (size,)) for item, size in zip(items, sizes)])
+
+    return kind(**{name: column(name) for name in field_names(kind)})
 
 
 def _passes(inputs: Any, group: Sequence[EngineCandidate]) -> np.ndarray:
