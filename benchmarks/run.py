@@ -355,33 +355,9 @@ def rig_fit(repeat: int) -> list[tuple[str, str]]:
               f"{repeat}"), f"{elapsed:.2f} s; every value within {worst:.1f} standard errors of the truth")]
 
 
-def fidelity_cost(repeat: int) -> list[tuple[str, str]]:
-    """What `judge --fidelity nonlinear` adds: on the shipped configs, and for 1,000 points."""
-    rows = []
-    # the spec with a creep-probability gate is left out: at nonlinear fidelity that gate simulates
-    # every unit it draws (20,000 a point), which is its own cost, not the fidelity's
-    shipped = ["judge", "configs", "--format", "json", "--exclude", "prototype-tolerances.yaml"]
-    linear, _ = _cli(shipped, repeat)
-    nonlinear, _ = _cli([*shipped, "--fidelity", "nonlinear"], repeat)
-    rows.append((("`judge configs/ --fidelity nonlinear` (margins bisected) against linear, the spec with a "
-                  "probability gate left out (goal: at most +0.3 s)"),
-                 f"{nonlinear:.2f} s / {linear:.2f} s = {nonlinear - linear:+.2f} s"))
-    with tempfile.TemporaryDirectory() as folder:
-        template = (REPO / "configs" / "prototype.yaml").read_text()
-        head = template.split("operating_points:")[0]
-        points = "\n".join(f"  - {{name: p{k}, swash_angle: {20 + k % 50} deg, supply_pressure: 12 MPa, "
-                           f"load_flow: {20 + (k % 300) / 10} L/min}}" for k in range(1000))
-        path = Path(folder, "many.yaml")
-        path.write_text(head + "operating_points:\n" + points + "\n")
-        elapsed, _ = _cli(["judge", str(path), "--format", "json", "--fidelity", "nonlinear"], max(1, repeat // 2))
-    rows.append(("`judge --fidelity nonlinear` of 1,000 points, margins and advice included (goal: under 5 s)",
-                 f"{elapsed:.2f} s"))
-    return rows
-
-
 def nonlinear_against_linear(repeat: int) -> list[tuple[str, str]]:
     """``judge --fidelity nonlinear`` (the exact engine on arrays: margins bisected, step-down
-    floors, advice confirmed) against ``--fidelity linear`` on the same files, JSON out, the two
+    floors, advice on the engine) against ``--fidelity linear`` on the same files, JSON out, the two
     taken in turn (:func:`_interleaved`): of one spec, of configs/ (its creep-probability gate
     simulates 20,000 units a point at nonlinear fidelity) and of 1,000 specs."""
     executable = shutil.which("hydrocreep")
@@ -524,7 +500,6 @@ def main() -> None:
     rows += command_line(3 if quick else 11)
     rows += user_paths(3 if quick else 5, quick)
     rows += rig_fit(1 if quick else 3)
-    rows += fidelity_cost(3 if quick else 5)
     rows += nonlinear_against_linear(3 if quick else 7)
     rows += creep_probability(3 if quick else 5, 10**5 if quick else 10**6)
     rows += creep_probability_memory(30_000 if quick else 300_000)
