@@ -108,3 +108,17 @@ def test_the_lowest_stable_flow_of_a_throttle_is_its_flow_on_the_boundary(tmp_pa
     assert boundary["margin"] == pytest.approx(1.0, abs=1e-9)
     # 1e-7: the margin is 1 to 1e-9 and Q_BL moves with it by about the same relative amount
     assert boundary["lowest_stable_flow"] == pytest.approx(boundary["load_flow"], rel=1e-7)
+
+
+def test_a_throttles_step_down_conditions_name_the_throttle_not_a_cavitation_model() -> None:
+    """A throttle has no cavitation model (its orifice passes nothing at P_B = 0): the conditions
+    of its step-down floor and ramp-down time say `throttle load`, as they are refused for it."""
+    from typer.testing import CliRunner
+
+    from conftest import CONFIGS
+    from hydrocreep.cli.app import app
+
+    result = CliRunner().invoke(app, ["judge", str(CONFIGS / "paper-rig.yaml")], env={"COLUMNS": "200"})
+    lines = [line for line in result.stdout.splitlines() if "step-down floor" in line or "min ramp-down" in line]
+    assert len(lines) == 4
+    assert all("throttle load)" in line and "cavity load" not in line for line in lines), lines

@@ -9,9 +9,21 @@ from typing import Any
 from hydrocreep.model.modes import Cavitation, Fidelity
 from hydrocreep.report.unit_systems import amount
 
-__all__ = ["NO_STEP_DOWN_FLOOR", "RAMP_DOWN_REASONS", "STEP_DOWN_REASONS", "ramp_down_conditions", "ramp_down_entry",
-           "ramp_down_load", "ramp_down_meaning", "ramp_down_text", "ramp_down_value", "step_down_conditions",
-           "step_down_floor_meaning", "step_down_floor_text", "step_down_floor_value"]
+__all__ = [
+    "NO_STEP_DOWN_FLOOR",
+    "RAMP_DOWN_REASONS",
+    "STEP_DOWN_REASONS",
+    "load_of",
+    "ramp_down_conditions",
+    "ramp_down_entry",
+    "ramp_down_meaning",
+    "ramp_down_text",
+    "ramp_down_value",
+    "step_down_conditions",
+    "step_down_floor_meaning",
+    "step_down_floor_text",
+    "step_down_floor_value",
+]
 
 #: Why a step down is not judged at linear fidelity, by :data:`hydrocreep.engines.load_changes.FLOOR_REASONS`.
 STEP_DOWN_REASONS = {
@@ -44,9 +56,10 @@ RAMP_DOWN_VALIDITY = ("the linear model's value (Eq. 10 + 12) at every fidelity:
 _FIDELITY_WORDS = {"linear": "linear model", "nonlinear": "exact stick-slip engine"}
 
 
-def step_down_conditions(flow: float, cavitation: Cavitation, fidelity: Fidelity = Fidelity.LINEAR) -> str:
-    """The conditions of a step-down floor: where the step starts, the fidelity, the load model."""
-    return f"from the steady state at {amount(flow, 'm^3/s')}; {_FIDELITY_WORDS[fidelity]}, {cavitation} load"
+def step_down_conditions(flow: float, load: str, fidelity: Fidelity = Fidelity.LINEAR) -> str:
+    """The conditions of a step-down floor: where the step starts, the fidelity, the load (its
+    cavitation model, or ``throttle``)."""
+    return f"from the steady state at {amount(flow, 'm^3/s')}; {_FIDELITY_WORDS[fidelity]}, {load} load"
 
 
 #: A step-down floor of 0: no flow lies below it, so no step of the demand stops the rotor.
@@ -76,7 +89,7 @@ def step_down_floor_meaning(floor: Any, index: int) -> str:
 def step_down_floor_text(floor: Any, index: int, flow: float, cavitation: Cavitation) -> str:
     """A point's step-down floor with its conditions, or why it is not given (``flow``: the
     point's load flow [m^3/s])."""
-    conditions = step_down_conditions(flow, cavitation, getattr(floor, "fidelity", Fidelity.LINEAR))
+    conditions = step_down_conditions(flow, load_of(floor, index, cavitation), getattr(floor, "fidelity", Fidelity.LINEAR))
     value = step_down_floor_value(floor, index)
     if value == NO_STEP_DOWN_FLOOR:
         value = "none"
@@ -111,15 +124,17 @@ def ramp_down_meaning(ramp: Any, index: int) -> str:
             "shorter ones may stop it")
 
 
-def ramp_down_load(ramp: Any, index: int, cavitation: Cavitation) -> str:
-    """The load a ramp-down time is computed for: the cavitation model, or ``throttle``."""
-    return "throttle" if str(ramp.reason[index]) == "throttle" else str(cavitation)
+def load_of(result: Any, index: int, cavitation: Cavitation) -> str:
+    """The load a step-down floor or a ramp-down time is given for: the cavitation model of a
+    constant-flow load, or ``throttle`` (a throttle has no cavitation model to name)."""
+    return "throttle" if str(result.reason[index]) == "throttle" else str(cavitation)
+
 
 
 def ramp_down_text(ramp: Any, index: int, flow: float, cavitation: Cavitation) -> str:
     """A point's shortest safe ramp-down time with its conditions, or why it is not given
     (``flow``: the point's load flow [m^3/s])."""
-    conditions = ramp_down_conditions(flow, float(ramp.to_flow[index]), ramp_down_load(ramp, index, cavitation))
+    conditions = ramp_down_conditions(flow, float(ramp.to_flow[index]), load_of(ramp, index, cavitation))
     return f"min ramp-down time {ramp_down_value(ramp, index)} ({conditions}): {ramp_down_meaning(ramp, index)}"
 
 

@@ -13,9 +13,9 @@ from hydrocreep.report.display import degrees, json_number, litres_per_minute, m
 from hydrocreep.report.envelope import envelope
 from hydrocreep.report.json_text import json_text
 from hydrocreep.report.load_changes import (
+    load_of,
     ramp_down_conditions,
     ramp_down_entry,
-    ramp_down_load,
     ramp_down_meaning,
     ramp_down_value,
     step_down_conditions,
@@ -197,7 +197,7 @@ def low_speed_block(rating: Rating) -> list[tuple[str, str, str, str]]:
     for k, name in enumerate(points.names):
         at = _at(points.swash_angles[k], points.supply_pressures[k])
         oil = _oil_text(float(points.viscosities[k]))
-        conditions = step_down_conditions(float(points.load_flows[k]), points.cavitation,
+        conditions = step_down_conditions(float(points.load_flows[k]), load_of(points.floor, k, points.cavitation),
                                           getattr(points.floor, "fidelity", Fidelity.LINEAR))
         why = f": {step_down_floor_meaning(points.floor, k)}" if str(points.floor.reason[k]) else ""
         rows.append((f"step down from {printable(name)}", step_down_floor_value(points.floor, k), at,
@@ -205,7 +205,7 @@ def low_speed_block(rating: Rating) -> list[tuple[str, str, str, str]]:
     for k, name in enumerate(points.names if points.ramp is not None else []):
         ramp = points.ramp
         conditions = ramp_down_conditions(float(points.load_flows[k]), float(ramp.to_flow[k]),
-                                          ramp_down_load(ramp, k, points.cavitation))
+                                          load_of(ramp, k, points.cavitation))
         rows.append((f"ramp down from {printable(name)}", ramp_down_value(ramp, k),
                      _at(points.swash_angles[k], points.supply_pressures[k]),
                      f"{conditions}; {_oil_text(float(points.viscosities[k]))}"
