@@ -24,7 +24,7 @@ import numpy as np
 from hydrocreep.engines.fidelity import STARTING, nonlinear_passes_all
 from hydrocreep.engines.searches import Search, advance_together
 from hydrocreep.model.assessment import assess_points
-from hydrocreep.model.design import field_names, rows_of, stack_points
+from hydrocreep.model.design import joined, rows_of
 from hydrocreep.model.modes import Cavitation
 from hydrocreep.model.parameters import SWEEPABLE, with_values
 
@@ -85,7 +85,7 @@ def crossing_search(present: float, suggested: float, low: float, high: float,
 
 def refined_on_engine(candidates: Sequence[EngineCandidate]) -> list[float | None]:
     """Each candidate's value on the exact engine (:func:`crossing_search`), or None."""
-    stacked = tuple(stack_points([c.inputs[part] for c in candidates]) for part in range(3))
+    stacked = tuple(joined([c.inputs[part] for c in candidates]) for part in range(3))
     searches = [crossing_search(c.present, c.suggested, *c.limits) for c in candidates]
 
     def fails(points: np.ndarray, values: np.ndarray) -> np.ndarray:
@@ -99,24 +99,12 @@ def refined_on_engine(candidates: Sequence[EngineCandidate]) -> list[float | Non
             parts.append(with_values(tuple(rows_of(part, rows) for part in stacked),
                                      [(SWEEPABLE[parameter], values[group])]))
             order.extend(group.tolist())
-        changed = tuple(_joined([part[k] for part in parts], [len(p[2].swash_angle) for p in parts]) for k in range(3))
+        changed = tuple(joined([part[k] for part in parts], [len(p[2].swash_angle) for p in parts]) for k in range(3))
         failed = np.ones(points.size, dtype=bool)
         failed[np.array(order, dtype=np.intp)] = ~_passes(changed, [candidates[int(points[k])] for k in order])
         return failed
 
     return advance_together(searches, fails)
-
-
-def _joined(items: Sequence[Any], sizes: Sequence[int]) -> Any:
-    """Inputs of several groups of points (one dataclass type; each field an array of its group's
-    size, or one value for all of it) as one input of all their points, in the groups' order."""
-    kind = type(items[0])
-
-    def column(name: str) -> np.ndarray:
-        return np.concatenate([np.broadcast_to(np.asarray(np.nan if getattr(item, name) is None else getattr(item, name),
-                                                          dtype=float), (size,)) for item, size in zip(items, sizes)])
-
-    return kind(**{name: column(name) for name in field_names(kind)})
 
 
 def _passes(inputs: Any, group: Sequence[EngineCandidate]) -> np.ndarray:

@@ -12,7 +12,7 @@ import functools
 import math
 import os
 from collections.abc import Callable, Iterable, Sequence
-from dataclasses import dataclass, field, fields
+from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -29,7 +29,7 @@ from hydrocreep.engines.fidelity import (
 from hydrocreep.errors import HydrocreepError, InputError, LimitError
 from hydrocreep.gate.rules import margins_passed, verdict_passed
 from hydrocreep.model.assessment import CreepAssessment, Verdict, assess_points
-from hydrocreep.model.design import Fluid, OperatingConditions, Transformer, point_of, rows_of, scalar, stack_points
+from hydrocreep.model.design import Fluid, OperatingConditions, Transformer, joined, point_of, rows_of, scalar
 from hydrocreep.model.modes import DEFAULT_FIDELITY, Fidelity, mode
 from hydrocreep.model.startability import Startability
 from hydrocreep.specfile.loader import STDIN, LoadedSpec, PartialSpec, load_spec
@@ -757,6 +757,7 @@ def _refine_advice(judgements: list[DesignJudgement],
                 if key not in values:
                     kept.append(suggestion)
                 elif (value := values[key]) is not None:
+                    # the change relative to the present value as the closed form's advice gave it
                     present = suggestion.value / (1.0 + suggestion.relative_change)
                     kept.append(dataclasses.replace(suggestion, value=value, relative_change=value / present - 1.0,
                                                     confirmed=True))
@@ -768,8 +769,9 @@ def _suggestions_reach(candidates: list[tuple[DesignJudgement, int, int, tuple[T
     """Whether each suggested point (its design, point index, position, changed inputs) reaches
     its design's gate at ``fidelity``: a start-up to simulate (the closed form's verdict), and
     stable with margin at least ``min_margin`` there."""
-    stacked = tuple(stack_points([changed[part] for *_, changed in candidates]) for part in range(3))
-    transformer, fluid, conditions = stacked
+    transformer = joined([changed[0] for *_, changed in candidates])
+    fluid = joined([changed[1] for *_, changed in candidates])
+    conditions = joined([changed[2] for *_, changed in candidates])
     starting = [verdict in STARTING for verdict in assess_points(transformer, fluid, conditions).verdicts()]
     if fidelity != Fidelity.PISTON:
         gates = [design.min_margin for design, *_ in candidates]
@@ -932,19 +934,7 @@ def _stack(loaded: Sequence[LoadedSpec]) -> tuple[Transformer, Fluid, OperatingC
     """Designs repeated once per operating point, so all points form one set of arrays."""
     counts = [len(item.spec.operating_points) for item in loaded]
     inputs = [item.spec.judge_inputs() for item in loaded]  # a throttle linearised at its operating point
-
-    def per_point(position: int, name: str) -> np.ndarray:
-        values = [getattr(parts[position], name) for parts in inputs]
-        if all(value is None or type(value) in (int, float) for value in values):
-            # the common case, one number a design: one array (a broadcast per design and field
-            # cost 6 % of judging 1,000 specs)
-            return np.repeat(np.array([np.nan if value is None else value for value in values], dtype=float), counts)
-        return np.concatenate([
-            np.broadcast_to(np.asarray(np.nan if getattr(parts[position], name) is None else getattr(parts[position], name),
-                                       dtype=float), (count,))
-            for parts, count in zip(inputs, counts)])
-
-    transformer = Transformer(**{f.name: per_point(0, f.name) for f in fields(Transformer)})
-    fluid = Fluid(**{f.name: per_point(1, f.name) for f in fields(Fluid)})
-    conditions = OperatingConditions(**{f.name: per_point(2, f.name) for f in fields(OperatingConditions)})
+    transformer = joined([parts[0] for parts in inputs], counts)
+    fluid = joined([parts[1] for parts in inputs], counts)
+    conditions = joined([parts[2] for parts in inputs], counts)
     return transformer, fluid, conditions, counts

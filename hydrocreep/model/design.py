@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING, Any, TypeVar
 import numpy as np
 from numpy.typing import ArrayLike
 
-__all__ = ["Fluid", "OperatingConditions", "Transformer", "field_names", "point_of", "rows_of", "scalar", "stack_points"]
+__all__ = ["Fluid", "OperatingConditions", "Transformer", "field_names", "joined", "point_of", "rows_of", "scalar"]
 
 if TYPE_CHECKING:
     from _typeshed import DataclassInstance
@@ -130,9 +130,21 @@ def rows_of(item: _Item, rows: Any) -> _Item:
                                         for name in field_names(type(item))})
 
 
-def stack_points(points: Sequence[Any]) -> Any:
-    """Inputs of one point each (one dataclass type) as one input of arrays, a point a row (a
-    field left out, None, is NaN, as the Coulomb torque of Eq. 4 is computed where NaN)."""
-    kind = type(points[0])
-    return kind(**{name: np.array([np.nan if getattr(p, name) is None else getattr(p, name) for p in points],
-                                  dtype=float) for name in field_names(kind)})
+def joined(items: Sequence[_Item], sizes: Sequence[int] | None = None) -> _Item:
+    """Inputs of several groups of points (one dataclass type; each field an array of its group's
+    size in ``sizes``, or one value for all of it; one point each without ``sizes``) as one input
+    of all their points, in the groups' order. A field left out (None) is NaN, as the Coulomb
+    torque of Eq. 4 is computed where NaN."""
+    counts = [1] * len(items) if sizes is None else list(sizes)
+    kind = type(items[0])
+
+    def column(name: str) -> np.ndarray:
+        values = [getattr(item, name) for item in items]
+        if all(value is None or type(value) in (int, float) for value in values):
+            # the common case, one number a group: one array (a broadcast per group and field
+            # cost 6 % of judging 1,000 specs)
+            return np.repeat(np.array([np.nan if value is None else value for value in values], dtype=float), counts)
+        return np.concatenate([np.broadcast_to(np.asarray(np.nan if value is None else value, dtype=float), (count,))
+                               for value, count in zip(values, counts)])
+
+    return kind(**{name: column(name) for name in field_names(kind)})
