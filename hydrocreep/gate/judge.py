@@ -21,7 +21,6 @@ from hydrocreep.engines.fidelity import (
     STARTING,
     EngineJudgement,
     fidelity_judgements,
-    nonlinear_passes_all,
     piston_judgement,
     piston_passes,
     throttle_judgement,
@@ -695,23 +694,24 @@ def _refuse_unjudged(loaded: Sequence[LoadedSpec], counts: list[int], engine: li
         raise SpecError(problems)
 
 
-def _confirm_advice(judgements: list[DesignJudgement], inputs: tuple[Transformer, Fluid, OperatingConditions],
-                    counts: list[int], fidelity: Fidelity) -> None:
-    """Each suggestion that reaches the gate, re-judged at the gating ``fidelity`` (the exact
-    stick-slip engine, or the discrete pistons at their worst angle); one that fails there (a
-    stop, a rotor that cannot break away) is dropped: advice never suggests a value that fails
-    the point another way. At nonlinear fidelity every suggestion is simulated at once."""
+_Point = tuple[Transformer, Fluid, OperatingConditions]
+
+
+def _confirm_advice(judgements: list[DesignJudgement], inputs: _Point, counts: list[int], fidelity: Fidelity) -> None:
+    """Each suggestion that reaches the gate, judged at the gating ``fidelity``: on the exact
+    engine moved to the engine's own crossing (:func:`_refine_advice`); with the discrete pistons
+    re-judged at their worst angle, and dropped if it fails there (a stop, a rotor that cannot
+    break away): advice never suggests a value that fails the point another way."""
     from hydrocreep.model.parameters import SWEEPABLE, with_values
 
-    candidates: list[tuple[DesignJudgement, int, int, tuple[Transformer, Fluid, OperatingConditions]]] = []
+    candidates: list[tuple[DesignJudgement, int, int, _Point]] = []   # each with its point's inputs
     offset = 0
     for design, count in zip(judgements, counts):
         if design.loaded.spec.load.type != "throttle":  # confirmed only for a constant-flow load
             for index, suggestions in design.advised():
                 point = (point_of(inputs[0], offset + index), point_of(inputs[1], offset + index),
                          point_of(inputs[2], offset + index))
-                candidates += [(design, index, position,
-                                with_values(point, [(SWEEPABLE[suggestion.parameter], suggestion.value)]))
+                candidates += [(design, index, position, point)
                                for position, suggestion in enumerate(suggestions) if suggestion.reaches_gate]
         offset += count
     if not candidates:
@@ -719,7 +719,10 @@ def _confirm_advice(judgements: list[DesignJudgement], inputs: tuple[Transformer
     if fidelity == Fidelity.NONLINEAR:
         _refine_advice(judgements, candidates)
         return
-    reaches = _suggestions_reach(candidates, fidelity)
+    changed = [with_values(point, [(SWEEPABLE[suggestion.parameter], suggestion.value)])
+               for design, index, position, point in candidates
+               for suggestion in (design.advice_of(index)[position],)]
+    reaches = _pistons_pass(candidates, changed)
     outcome = {(id(design), index, position): reached
                for (design, index, position, _), reached in zip(candidates, reaches)}
     for design in judgements:
@@ -729,25 +732,24 @@ def _confirm_advice(judgements: list[DesignJudgement], inputs: tuple[Transformer
                                     for s, reached in kept if reached is not False]
 
 
-def _refine_advice(judgements: list[DesignJudgement],
-                   candidates: list[tuple[DesignJudgement, int, int, tuple[Transformer, Fluid, OperatingConditions]]]) -> None:
-    """Each suggestion that reaches the gate moved to the exact engine's own crossing
+def _refine_advice(judgements: list[DesignJudgement], candidates: list[tuple[DesignJudgement, int, int, _Point]]) -> None:
+    """Each suggestion that reaches the gate (its design, point index, position, the point's
+    inputs) moved to the exact engine's own crossing
     (:func:`hydrocreep.gate.engine_advice.refined_on_engine`), confirmed; one the engine cannot
     reach within the parameter's limits is dropped."""
     from hydrocreep.gate.engine_advice import EngineCandidate, refined_on_engine
     from hydrocreep.model.parameters import SWEEPABLE
     from hydrocreep.studies.advice import field_limits
 
-    def candidate(design: DesignJudgement, index: int, position: int) -> EngineCandidate:
+    def candidate(design: DesignJudgement, index: int, position: int, point: _Point) -> EngineCandidate:
         suggestion = design.advice_of(index)[position]
-        point = design.loaded.spec.point_inputs(index)
         low, high = (float(end) for end in field_limits(suggestion.parameter, scalar(point[0].wrap_angle_T)))
         bound = advice_bounds(design.loaded.spec).get(suggestion.parameter, (-math.inf, math.inf))
         present = float(SWEEPABLE[suggestion.parameter].value_in(point))
         return EngineCandidate(suggestion.parameter, present, suggestion.value, (max(low, bound[0]), min(high, bound[1])),
                                design.min_margin, design.loaded.spec.load.cavitation_model, point)
 
-    found = refined_on_engine([candidate(design, index, position) for design, index, position, _ in candidates])
+    found = refined_on_engine([candidate(*asked) for asked in candidates])
     values = {(id(design), index, position): value for (design, index, position, _), value in zip(candidates, found)}
     for design in judgements:
         for index, suggestions in design.advised():
@@ -764,24 +766,17 @@ def _refine_advice(judgements: list[DesignJudgement],
             design.advice[design.point_name(index)] = kept
 
 
-def _suggestions_reach(candidates: list[tuple[DesignJudgement, int, int, tuple[Transformer, Fluid, OperatingConditions]]],
-                       fidelity: Fidelity) -> list[bool]:
-    """Whether each suggested point (its design, point index, position, changed inputs) reaches
-    its design's gate at ``fidelity``: a start-up to simulate (the closed form's verdict), and
-    stable with margin at least ``min_margin`` there."""
-    transformer = joined([changed[0] for *_, changed in candidates])
-    fluid = joined([changed[1] for *_, changed in candidates])
-    conditions = joined([changed[2] for *_, changed in candidates])
+def _pistons_pass(candidates: list[tuple[DesignJudgement, int, int, _Point]], changed: list[_Point]) -> list[bool]:
+    """Whether each suggested point (``changed``: its inputs with the suggestion's value) reaches
+    its design's gate with the discrete pistons: a start-up to simulate (the closed form's
+    verdict), then each suggestion's angles checked from the displacements first, its worst angle
+    and its gate, each within a bounded work (:func:`piston_passes`)."""
+    transformer = joined([point[0] for point in changed])
+    fluid = joined([point[1] for point in changed])
+    conditions = joined([point[2] for point in changed])
     starting = [verdict in STARTING for verdict in assess_points(transformer, fluid, conditions).verdicts()]
-    if fidelity != Fidelity.PISTON:
-        gates = [design.min_margin for design, *_ in candidates]
-        models = [design.loaded.spec.load.cavitation_model for design, *_ in candidates]
-        return [bool(start and passed) for start, passed in
-                zip(starting, nonlinear_passes_all(transformer, fluid, conditions, gates, models))]
-    # each suggestion's angles checked from the displacements first, then its worst angle and its
-    # gate, each within a bounded work (piston_passes)
-    return [bool(start) and piston_passes(*changed, design.loaded.spec.load.cavitation_model, gate=design.min_margin)
-            for (design, _, _, changed), start in zip(candidates, starting)]
+    return [bool(start) and piston_passes(*point, design.loaded.spec.load.cavitation_model, gate=design.min_margin)
+            for (design, *_), point, start in zip(candidates, changed, starting)]
 
 
 def advice_bounds(spec: DesignSpec) -> dict[str, tuple[float, float]]:
