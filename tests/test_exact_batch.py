@@ -7,8 +7,12 @@ by the same Brent iteration, so its first stop times are expected bit-identical 
 float64 transcendental functions are the C library's (x86-64 without AVX-512); the tolerance
 asserted is 1e-12 relative, a thousand times the Brent tolerance (4 ulp), so that a last-bit
 difference of exp or sin elsewhere passes and a wrong phase (a time off by a fraction of a
-period) fails. Verdicts (stop or not) and the margins k* are asserted equal: each k* is a probe
-of a bisection whose every step is decided by a stop that is the same in both engines.
+period) fails. Verdicts (stop or not) and the margins k* of a bisection are asserted equal: each
+is a probe whose every step is decided by a stop that is the same in both engines. The margins
+the tool reports interpolate the engine's signed least speed instead (Brent's method,
+docs/derivations.md section 23): they are asserted on the stable side of the scalar engine's
+boundary and within the margin's stated width of it, and the measure's sign is asserted to be
+the stop.
 
 The independent reference integrates Eq. 10 + 12 with the cavity and clamp models by scipy's
 solve_ivp (DOP853, rtol 1e-11) with events, from the paper's equations alone (tests/reference_machine.py).
@@ -25,9 +29,18 @@ import pytest
 from scipy.optimize import brentq as scipy_brentq
 
 from hydrocreep.engines.exact import SlideSystem, simulate_stick_slip
-from hydrocreep.engines.exact_batch import SlideSystems, brentq_arrays, cavitation_codes, first_stops, start_up_stops
+from hydrocreep.engines.exact_batch import (
+    SlideSystems,
+    brentq_arrays,
+    cavitation_codes,
+    first_stops,
+    lowest_speeds_within,
+    start_up_stops,
+    stops_within,
+)
 from hydrocreep.engines.fidelity import (
     HORIZON_PERIODS,
+    MARGIN_RTOL,
     breakaway_limit,
     engine_margin,
     engine_margins,
@@ -118,13 +131,65 @@ def test_first_stops_are_the_scalar_engines(designs: SlideSystems, cavitation: s
 def test_stops_within_decides_as_the_located_stops(designs: SlideSystems, cavitation: str) -> None:
     """stops_within locates only the roots that decide a stop; it says the same as first_stops,
     from the start-ups and from a state the rotor is running in (half its steady speed)."""
-    from hydrocreep.engines.exact_batch import stops_within
 
     codes = cavitation_codes(cavitation, len(designs))
     for speed, pressure in ((np.zeros(len(designs)), designs.start_pressure),
                             (0.5 * designs.steady_speed, designs.pressure_for(0.5 * designs.steady_speed, 0.0))):
         located = first_stops(designs, speed, pressure, horizon(designs), codes)
         assert np.array_equal(stops_within(designs, speed, pressure, horizon(designs), codes), np.isfinite(located))
+
+
+@pytest.mark.parametrize("cavitation", ["cavity", "clamp", "ignore"])
+def test_the_least_speed_is_at_or_below_zero_exactly_where_the_rotor_stops(designs: SlideSystems, cavitation: str) -> None:
+    """lowest_speeds_within's sign is stops_within's answer, from the start-ups, with the impulse
+    halved and doubled, and from a running state (half the steady speed); it is finite."""
+    codes = cavitation_codes(cavitation, len(designs))
+    for factor in (0.5, 1.0, 2.0):
+        rows = np.nonzero(factor < designs.breakaway_limit * (1 - 1e-12))[0]
+        systems = designs.take(rows, impulse_torque=factor * designs.impulse_torque[rows])
+        for speed, pressure in ((np.zeros(len(systems)), systems.start_pressure),
+                                (0.5 * systems.steady_speed, systems.pressure_for(0.5 * systems.steady_speed, 0.0))):
+            lowest = lowest_speeds_within(systems, speed, pressure, horizon(systems), codes[rows])
+            stopped = stops_within(systems, speed, pressure, horizon(systems), codes[rows])
+            assert np.isfinite(lowest).all()
+            assert np.array_equal(lowest <= 0.0, stopped)
+        assert 0.05 < np.mean(lowest_speeds_within(systems, np.zeros(len(systems)), systems.start_pressure,
+                                                   horizon(systems), codes[rows]) <= 0.0) < 0.95   # both exercised
+
+
+def scalar_stops(system: SlideSystem, cavitation: str, factor: float) -> bool:
+    return math.isfinite(scalar_stop(dataclasses.replace(system, impulse_torque=factor * system.impulse_torque),
+                                     cavitation))
+
+
+@pytest.mark.parametrize("cavitation", ["cavity", "clamp"])
+def test_interpolated_margins_are_on_the_scalar_engines_stable_side(designs: SlideSystems, cavitation: str) -> None:
+    """60 designs, the margins the tool reports (Brent on the least speed): the verdict and what
+    limits k* are the bisection's; k* does not stop on the scalar engine and, limited by creep,
+    k* (1 + MARGIN_RTOL) does (the stated width); so both searches' k* lie within that width."""
+    sample = designs.take(np.arange(60))
+    codes = cavitation_codes(cavitation, 60)
+    span = horizon(sample)
+
+    def measured(points: np.ndarray, factors: np.ndarray) -> np.ndarray:
+        scaled = sample.take(points, impulse_torque=factors * sample.impulse_torque[points])
+        return lowest_speeds_within(scaled, np.zeros(points.size), scaled.start_pressure, span[points], codes[points])
+
+    gates = [1.1 if k % 2 else None for k in range(60)]
+    found = engine_margins(measured, sample.breakaway_limit.tolist(), gates)
+    creep = 0
+    for k, (margin, limited_by) in enumerate(found):
+        bisected, by = reference_margin(sample.system(k), cavitation, gates[k])
+        assert limited_by == by and (margin >= 1.0) == (bisected >= 1.0)
+        if gates[k] is not None:
+            assert (margin >= 1.1) == (bisected >= 1.1)
+        if margin > 0.0:
+            assert not scalar_stops(sample.system(k), cavitation, margin)
+        if limited_by == "creep" and margin > 0.0:
+            creep += 1
+            assert scalar_stops(sample.system(k), cavitation, margin * (1.0 + MARGIN_RTOL))
+            assert abs(margin / bisected - 1.0) <= MARGIN_RTOL
+    assert creep > 20
 
 
 def reference_margin(system: SlideSystem, cavitation: str, gate: float | None) -> tuple[float, str]:
@@ -305,12 +370,17 @@ def step_horizon(system: SlideSystem) -> float:
     return min(3.0 * period + 3.0 / (system.damping_ratio * system.natural_frequency), 30.0 * period)
 
 
+def step_stops(system: SlideSystem, cavitation: str, flow: float) -> bool:
+    """Whether the scalar engine's rotor, running steadily, stops after a step of the demand to ``flow`` at t = 0."""
+    return bool(simulate_stick_slip(system, step_horizon(system), cavitation, until_stop=True, steady_start=True,
+                                    load_steps=[(0.0, flow)]).stop_times)
+
+
 def reference_floor(system: SlideSystem, cavitation: str) -> float:
     """The floor bisected with the scalar engine deciding every step (the code engine_floors ran
     before the batch engine): from the steady state, the demand stepped at t = 0."""
     def stops(flow: float) -> bool:
-        return bool(simulate_stick_slip(system, step_horizon(system), cavitation, until_stop=True, steady_start=True,
-                                        load_steps=[(0.0, flow)]).stop_times)
+        return step_stops(system, cavitation, flow)
 
     if not stops(0.0):
         return 0.0
@@ -331,15 +401,22 @@ def running(count: int, seed: int) -> SlideSystems:
 
 
 @pytest.mark.parametrize("cavitation", ["cavity", "clamp"])
-def test_step_down_floors_are_the_scalar_engines(cavitation: str) -> None:
-    """24 random running designs: each floor the same to the bit (the same bisection, each step
-    decided by the same stop), some 0 (no step stops the rotor) and some not."""
-    from hydrocreep.engines.load_changes import engine_step_down_floors
+def test_step_down_floors_are_on_the_scalar_engines_stable_side(cavitation: str) -> None:
+    """24 random running designs: each floor (Brent on the least speed after the step) is 0 where
+    the bisection's is, else a step to it does not stop the rotor on the scalar engine and a step
+    to ENGINE_TOLERANCE of the flow below it does: both floors lie within that width."""
+    from hydrocreep.engines.load_changes import ENGINE_TOLERANCE, engine_step_down_floors
 
     systems = running(40, seed=13).take(np.arange(24))
     found = engine_step_down_floors(systems, cavitation_codes(cavitation, 24))
-    reference = [reference_floor(systems.system(k), cavitation) for k in range(24)]
-    assert found.tolist() == reference
+    for k in range(24):
+        system = systems.system(k)
+        reference, width = reference_floor(system, cavitation), ENGINE_TOLERANCE * system.load_flow
+        assert (found[k] == 0.0) == (reference == 0.0)
+        if found[k] > 0.0:
+            assert not step_stops(system, cavitation, float(found[k]))
+            assert step_stops(system, cavitation, float(found[k]) - width)
+            assert abs(found[k] - reference) <= width
     assert 0 < np.count_nonzero(found) < 24
 
 

@@ -5,8 +5,9 @@ start-up just reaches zero speed, and its lowest stable flow (Eq. 36, corrected)
 flow that gives it. Where the start-up leaves the linear model's range (the load pressure
 falls to 0 and the oil cavitates), the same definition is carried over to the exact
 stick-slip engine: the lowest stable flow is the least load flow at which the start-up from
-breakaway, with the point's own impulse T_s - T_c, does not stop. It is located by bisection
-on the load flow, from a bracket grown around the closed form's value, taking the stop to be
+breakaway, with the point's own impulse T_s - T_c, does not stop. It is located on the load
+flow, from a bracket grown around the closed form's value and narrowed by Brent's method on the
+engine's signed least speed (docs/derivations.md section 23), taking the stop to be
 monotone in the flow (a larger demand runs the rotor faster, further from a stop; checked in
 ``tests/test_creep_boundary.py`` against an independent integration).
 """
@@ -19,7 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hydrocreep.engines.searches import Search, advance_together
+from hydrocreep.engines.searches import Bracket, Search, advance_together
 from hydrocreep.model.design import Fluid, OperatingConditions, Transformer
 from hydrocreep.model.modes import Cavitation
 
@@ -49,38 +50,40 @@ class CreepBoundary:
 
 def flow_search(guess: float, scale: float, rtol: float = FLOW_RTOL) -> Search[float]:
     """One point's search (:mod:`hydrocreep.engines.searches`): yields load flows [m^3/s] to
-    try, is sent whether the start-up at that flow stops, and returns the least flow known not
-    to stop. ``guess`` is tried first (the closed form's Q_BL, where positive), else ``scale``
-    (the point's own flow); the bracket then grows by :data:`_FIRST_STEP`, doubled each step, and
-    is bisected to ``rtol``. Returns 0 where zero flow does not stop and NaN where no flow up to
-    2**40 steps does not stop."""
-    bracket = [-math.inf, math.inf]   # the largest flow known to stop, the least known not to
-
-    def probe(flow: float) -> Search[None]:
-        if bracket[0] < flow < bracket[1]:
-            bracket[0 if (yield flow) else 1] = flow
-
+    try, is sent whether the start-up at that flow stops (a bool, or the engine's signed least
+    speed), and returns the least flow known not to stop. ``guess`` is tried first (the closed
+    form's Q_BL, where positive), else ``scale`` (the point's own flow); the bracket then grows by
+    :data:`_FIRST_STEP`, doubled each step, and is narrowed to ``rtol``: by Brent's method on the
+    measure where one was sent, else by bisection. Returns 0 where zero flow does not stop and
+    NaN where no flow up to 2**40 steps does not stop."""
+    bracket = Bracket(-math.inf, math.inf, high_stops=False)   # the largest flow known to stop, the least known not to
     first = guess if guess > 0.0 else scale
     if not (first > 0.0 and math.isfinite(first)):
         return math.nan
-    yield from probe(first)
+    yield from bracket.probe(first)
     step = _FIRST_STEP
     for _ in range(_MAX_STEPS):
-        if bracket[1] == math.inf:
-            yield from probe(bracket[0] * (1.0 + step))
-        elif bracket[0] == -math.inf:
-            lower = bracket[1] / (1.0 + step)
-            yield from probe(lower if lower > rtol * bracket[1] else 0.0)
-            if bracket[1] == 0.0:
+        if bracket.high == math.inf:
+            yield from bracket.probe(bracket.low * (1.0 + step))
+        elif bracket.low == -math.inf:
+            lower = bracket.high / (1.0 + step)
+            yield from bracket.probe(lower if lower > rtol * bracket.high else 0.0)
+            if bracket.high == 0.0:
                 return 0.0
         else:
             break
         step *= 2.0
     else:
         return math.nan
-    while bracket[1] - bracket[0] > rtol * bracket[1]:
-        yield from probe(0.5 * (bracket[0] + bracket[1]))
-    return bracket[1]
+
+    def narrow() -> bool:
+        return not bracket.high - bracket.low > rtol * bracket.high
+
+    if bracket.measured:
+        yield from bracket.interpolated(float, float, rtol * bracket.low, narrow)
+    while not narrow():
+        yield from bracket.probe(0.5 * (bracket.low + bracket.high))
+    return bracket.high
 
 
 def lowest_stable_flows(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
@@ -88,7 +91,7 @@ def lowest_stable_flows(transformer: Transformer, fluid: Fluid, conditions: Oper
     """The exact engine's lowest stable flow and speed of the points ``rows`` (fields arrays over
     all points, or scalars; ``cavitation`` each point's model, ``guesses`` each point's closed-form
     Q_BL [m^3/s]); every search advances in one batched start-up a round. The other points get NaN."""
-    from hydrocreep.engines.exact_batch import SlideSystems, cavitation_codes, start_up_stops
+    from hydrocreep.engines.exact_batch import SlideSystems, cavitation_codes, start_up_lowest_speeds
     from hydrocreep.engines.fidelity import start_up_horizon
 
     count = len(cavitation)
@@ -102,7 +105,7 @@ def lowest_stable_flows(transformer: Transformer, fluid: Fluid, conditions: Oper
 
     def stops(points: np.ndarray, flows: np.ndarray) -> np.ndarray:
         trial = systems.take(searched[points], load_flow=flows)
-        return start_up_stops(trial, horizon[searched[points]], codes[searched[points]])
+        return start_up_lowest_speeds(trial, horizon[searched[points]], codes[searched[points]])
 
     exact = _closed_form_exact_at(transformer, fluid, conditions, rows, guesses, codes)
     searched = np.nonzero(~exact)[0]

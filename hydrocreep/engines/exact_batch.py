@@ -49,8 +49,8 @@ from hydrocreep.model.assessment import assess_points
 from hydrocreep.model.design import Fluid, OperatingConditions, Transformer
 from hydrocreep.model.modes import Cavitation
 
-__all__ = ["BRENT_MAXITER", "SlideSystems", "brentq_arrays", "cavitation_codes", "first_stops", "start_up_stops",
-           "stops_within"]
+__all__ = ["BRENT_MAXITER", "SlideSystems", "brentq_arrays", "cavitation_codes", "first_stops", "lowest_speeds_within",
+           "start_up_lowest_speeds", "start_up_stops", "stops_within"]
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.intp]
@@ -305,6 +305,19 @@ class _Signal:
         """``f''`` of the free part's derivative at 0: ``y'' (0)`` by Eq. 18."""
         return -2.0 * self.zeta * self.wn * self.y1 - self.wn**2 * self.y0
 
+    def lowest_until(self, end: FloatArray) -> FloatArray:
+        """The least value of each element on ``(0, end]`` [the signal's unit]: at its first two
+        interior extrema (one of them the first trough; the free response decays, so no later
+        trough lies deeper) where they come before ``end``, and at ``end`` itself."""
+        first, spacing = dynamics.first_free_zero(self.y1, self.second_rate(), self.wn, self.zeta)
+        every = np.arange(self.offset.size)
+        lowest = self.at(every, end)
+        with np.errstate(invalid="ignore"):
+            for time in (first, first + spacing):
+                inside = np.isfinite(time) & (time < end)
+                lowest = np.where(inside, np.minimum(lowest, self.at(every, np.where(inside, time, 0.0))), lowest)
+        return lowest
+
     def settled_after(self, level: FloatArray, hypot: Callable[[FloatArray, FloatArray], Any] = np.hypot) -> FloatArray:
         """``ResponseSignal.settled_after`` of each element [s]: past it ``|y| < level``; with
         ``hypot`` :func:`_python_hypot` its value, with numpy's within an ulp of the amplitude."""
@@ -448,6 +461,9 @@ class _Run:
     speed: FloatArray
     pressure: FloatArray
     stop: FloatArray
+    #: the least speed [rad/s] reached after the start, with a stop the trough of the slide's
+    #: closed form continued past it (at or below 0); kept only when asked (``lowest_speeds_within``)
+    lowest: FloatArray | None = None
 
 
 def _slide(c: _Constants, run: _Run, rows: IntArray, remaining: FloatArray, codes: IntArray, exact: bool) -> None:
@@ -485,7 +501,20 @@ def _slide(c: _Constants, run: _Run, rows: IntArray, remaining: FloatArray, code
         roots = brentq_arrays(both.at, np.concatenate([o.left[need_o], p_left[need_p]]),
                               np.concatenate([o.right[need_o], p_right[need_p]]))
         stop[need_o], cavitate[need_p] = roots[:need_o.size], roots[need_o.size:]
+    if run.lowest is not None:
+        _lowest_in_slide(run, rows, omega, o, np.minimum(np.minimum(stop, cavitate), remaining), stop < cavitate)
     _end_slide(run, rows, omega, stop, cavitate, codes)
+
+
+def _lowest_in_slide(run: _Run, rows: IntArray, omega: _Signal, o: _Bracket, end: FloatArray, sticks: BoolArray) -> None:
+    """The least speed of each slide of ``rows`` into ``run.lowest``: where it ends in a stop the
+    value of its closed form at the extremum after the zero crossing (the continued trough, at or
+    below 0, which varies continuously through a creep boundary), else its least speed on
+    ``(0, end]`` (above 0: a trough at or below 0 would have been a stop)."""
+    assert run.lowest is not None
+    with np.errstate(invalid="ignore"):
+        lowest = np.where(sticks, np.minimum(o.right_value, 0.0), omega.lowest_until(np.where(sticks, 0.0, end)))
+    run.lowest[rows] = np.minimum(run.lowest[rows], lowest)
 
 
 def _end_slide(run: _Run, rows: IntArray, omega: _Signal, stop: FloatArray, cavitate: FloatArray, codes: IntArray) -> None:
@@ -562,6 +591,8 @@ def _hold(c: _Constants, run: _Run, rows: IntArray, cavity: bool) -> None:
     run.t[rows] += elapsed
     run.pressure[rows] = 0.0
     run.kind[rows] = _IN_SLIDE
+    if run.lowest is not None:   # the speed is monotone in a hold: its least is at an end
+        run.lowest[rows] = np.minimum(run.lowest[rows], np.where(np.isfinite(elapsed), run.speed[rows], np.inf))
 
 
 def first_stops(systems: SlideSystems, speed: FloatArray, pressure: FloatArray, duration: FloatArray,
@@ -570,28 +601,42 @@ def first_stops(systems: SlideSystems, speed: FloatArray, pressure: FloatArray, 
     its constant demand, inf where the rotor runs through ``duration`` [s] without one (the
     response of :func:`hydrocreep.engines.exact.simulate_stick_slip` with ``until_stop``;
     ``codes``: the load's cavitation model, :func:`cavitation_codes`)."""
-    return _run(systems, speed, pressure, duration, codes, exact=True)
+    return _run(systems, speed, pressure, duration, codes, exact=True).stop
 
 
 def stops_within(systems: SlideSystems, speed: FloatArray, pressure: FloatArray, duration: FloatArray,
                  codes: IntArray) -> BoolArray:
     """Whether each point stops within ``duration`` (:func:`first_stops` is finite), without
     locating a stop whose time does not decide it."""
-    return np.asarray(np.isfinite(_run(systems, speed, pressure, duration, codes, exact=False)), dtype=bool)
+    return np.asarray(np.isfinite(_run(systems, speed, pressure, duration, codes, exact=False).stop), dtype=bool)
+
+
+def lowest_speeds_within(systems: SlideSystems, speed: FloatArray, pressure: FloatArray, duration: FloatArray,
+                         codes: IntArray) -> FloatArray:
+    """Each point's least speed [rad/s] after the start within ``duration``, signed so that it is
+    at or below 0 exactly where :func:`stops_within` finds a stop: there, the trough of the slide
+    that stops, its closed form continued past the zero crossing (docs/derivations.md section 23).
+    Unlike the stop itself it varies continuously with the inputs through a creep boundary, so a
+    search for that boundary can interpolate it (:mod:`hydrocreep.engines.searches`)."""
+    run = _run(systems, speed, pressure, duration, codes, exact=False, lowest=True)
+    assert run.lowest is not None
+    tiny = np.finfo(float).tiny
+    return np.where(np.isfinite(run.stop), np.minimum(run.lowest, 0.0), np.maximum(run.lowest, tiny))
 
 
 def _run(systems: SlideSystems, speed: FloatArray, pressure: FloatArray, duration: FloatArray, codes: IntArray,
-         exact: bool) -> FloatArray:
-    """:func:`first_stops`; without ``exact`` a stop's time is only bracketed where that decides it."""
+         exact: bool, lowest: bool = False) -> _Run:
+    """:func:`first_stops`' run; without ``exact`` a stop's time is only bracketed where that
+    decides it; with ``lowest`` each point's least speed is kept (:func:`lowest_speeds_within`)."""
     c = _Constants.of(systems)
     n = len(systems)
     run = _Run(np.zeros(n), np.full(n, _IN_SLIDE, dtype=np.intp), np.array(speed, dtype=float),
-               np.array(pressure, dtype=float), np.full(n, np.inf))
+               np.array(pressure, dtype=float), np.full(n, np.inf), np.full(n, np.inf) if lowest else None)
     live = np.arange(n)
     for _ in range(MAX_PHASES):
         live = live[(run.kind[live] != _STUCK) & (run.t[live] < duration[live])]
         if live.size == 0:
-            return run.stop
+            return run
         kinds = run.kind[live]
         slides, cavities, clamps = (live[kinds == kind] for kind in (_IN_SLIDE, _IN_CAVITY, _IN_CLAMP))
         if slides.size:
@@ -606,3 +651,9 @@ def _run(systems: SlideSystems, speed: FloatArray, pressure: FloatArray, duratio
 def start_up_stops(systems: SlideSystems, duration: FloatArray, codes: IntArray) -> BoolArray:
     """Whether each point's start-up from breakaway (Eq. 14) stops within ``duration`` [s]."""
     return stops_within(systems, np.zeros(len(systems)), systems.start_pressure, duration, codes)
+
+
+def start_up_lowest_speeds(systems: SlideSystems, duration: FloatArray, codes: IntArray) -> FloatArray:
+    """:func:`lowest_speeds_within` of each point's start-up from breakaway (Eq. 14) [rad/s]:
+    at or below 0 exactly where :func:`start_up_stops` finds a stop."""
+    return lowest_speeds_within(systems, np.zeros(len(systems)), systems.start_pressure, duration, codes)

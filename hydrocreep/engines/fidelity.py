@@ -57,6 +57,7 @@ __all__ = [
     "fidelity_judgements",
     "fidelity_verdicts",
     "first_trough",
+    "gate_speeds",
     "margin_search",
     "no_breakaway_angles",
     "nonlinear_judgement",
@@ -137,41 +138,46 @@ def engine_margin(stops: Callable[[float], bool], limit: float, rtol: float = MA
 
 
 def margin_search(limit: float, rtol: float = MARGIN_RTOL,
-                  gate: float | None = None) -> Generator[float, bool, tuple[float, str]]:
+                  gate: float | None = None) -> Generator[float, bool | float, tuple[float, str]]:
     """The search of :func:`engine_margin` as a generator: it yields each factor k to try, is
-    sent whether the start-up with the impulse scaled by k stops, and returns (k*, what limits it),
-    so that many points' searches can advance together (:func:`engine_margins`).
+    sent whether the start-up with the impulse scaled by k stops (a bool, or the engine's signed
+    least speed, :mod:`hydrocreep.engines.searches`), and returns (k*, what limits it), so that
+    many points' searches can advance together (:func:`engine_margins`).
 
     k = 1 and the ``gate`` (``min_margin``) are tried first, so that the verdict and the gate's
-    decision are each one simulation's, exact; the rest is bisection in ln k on the bracket they
-    leave (widened by doubling or halving), to ``rtol``. Returns the largest k known not to stop:
-    below 1 exactly when the point creeps, at least the gate exactly when it passes. It is limited
-    by ``breakaway`` wherever no stop was found below the limit: the bisection's upper bracket is
-    still the limit itself (a start-up that stops only at the limit, where the start pressure is 0
-    to rounding, is no creep boundary).
+    decision are each one simulation's, exact; the bracket they leave is widened by doubling or
+    halving, then narrowed in ln k to ``rtol``: by Brent's method on the measure where one was
+    sent, else by bisection. Returns the largest k known not to stop: below 1 exactly when the
+    point creeps, at least the gate exactly when it passes. It is limited by ``breakaway``
+    wherever no stop was found below the limit: the bracket's upper end is still the limit
+    itself (a start-up that stops only at the limit, where the start pressure is 0 to rounding,
+    is no creep boundary).
     """
+    from hydrocreep.engines.searches import Bracket
+
     top = limit * (1.0 - 1e-12)   # at the limit itself the start pressure is 0
     if not top > 0.0:
         return 0.0, "breakaway"
-    bracket = [0.0, math.inf]   # the largest k known not to stop, the least known to stop
-
-    def probe(factor: float) -> Generator[float, bool, None]:
-        if bracket[0] < factor < bracket[1]:
-            bracket[1 if (yield factor) else 0] = factor
-
+    bracket = Bracket(0.0, math.inf, high_stops=True)   # the largest k known not to stop, the least known to stop
     for anchor in sorted({1.0, gate if gate is not None and gate > 0 else 1.0}):
-        yield from probe(min(anchor, top))
-    while bracket[1] == math.inf:
-        if bracket[0] >= top:
+        yield from bracket.probe(min(anchor, top))
+    while bracket.high == math.inf:
+        if bracket.low >= top:
             return top, "breakaway"
-        yield from probe(min(2.0 * bracket[0], top))
-    while bracket[0] == 0.0:
-        if bracket[1] < _SMALLEST_MARGIN:
+        yield from bracket.probe(min(2.0 * bracket.low, top))
+    while bracket.low == 0.0:
+        if bracket.high < _SMALLEST_MARGIN:
             return 0.0, "creep"
-        yield from probe(bracket[1] / 2.0)
-    while bracket[1] / bracket[0] - 1.0 > rtol:
-        yield from probe(math.sqrt(bracket[0] * bracket[1]))
-    return bracket[0], "breakaway" if bracket[1] >= top else "creep"
+        yield from bracket.probe(bracket.high / 2.0)
+
+    def narrow() -> bool:
+        return not bracket.high / bracket.low - 1.0 > rtol
+
+    if bracket.measured:
+        yield from bracket.interpolated(math.log, math.exp, math.log1p(rtol), narrow)
+    while not narrow():
+        yield from bracket.probe(math.sqrt(bracket.low * bracket.high))
+    return bracket.low, "breakaway" if bracket.high >= top else "creep"
 
 
 def engine_margins(stops: Callable[[np.ndarray, np.ndarray], np.ndarray], limits: Sequence[float],
@@ -204,7 +210,7 @@ def nonlinear_judgement(transformer: Transformer, fluid: Fluid, conditions: Oper
                         gate: float | None = None, shortcut: bool = True) -> EngineJudgement:
     """Verdict and margin of one point (scalar inputs) on the exact stick-slip engine (``gate``:
     the ``min_margin`` the margin is compared with, :func:`engine_margin`); without
-    ``with_margin`` the verdict alone (one simulation instead of the bisection's ~15). The one
+    ``with_margin`` the verdict alone (one simulation instead of the search's ~7). The one
     point of :func:`nonlinear_judgements`, so that a point's judgement is the same alone;
     ``shortcut=False`` simulates even where the closed form is the engine's answer."""
     from hydrocreep.engines.exact import SlideSystem
@@ -220,16 +226,17 @@ def _start_up_judgements(systems: Any, codes: np.ndarray, with_margin: bool,
     """:func:`nonlinear_judgement` of every point of a :class:`~hydrocreep.engines.exact_batch.SlideSystems`
     (``codes``: each point's cavitation model), all simulated at once, each point's margin
     bisected on its own (:func:`engine_margins`)."""
-    from hydrocreep.engines.exact_batch import start_up_stops
+    from hydrocreep.engines.exact_batch import start_up_lowest_speeds, start_up_stops
 
     horizon = start_up_horizon(systems.natural_frequency)
 
     def stops(points: np.ndarray, factors: np.ndarray) -> np.ndarray:
+        """The signed least speed of each start-up (at or below 0 where it stops), [rad/s]."""
         scaled = systems.take(points, impulse_torque=factors * systems.impulse_torque[points])
-        return start_up_stops(scaled, horizon[points], codes[points])
+        return start_up_lowest_speeds(scaled, horizon[points], codes[points])
 
     if not with_margin:
-        stopped = stops(np.arange(len(systems)), np.ones(len(systems)))
+        stopped = start_up_stops(systems, horizon, codes)   # the verdict alone: no measure needed
         return [EngineJudgement(Verdict.CREEPS if stop else Verdict.STABLE) for stop in stopped.tolist()]
     limits = systems.breakaway_limit.tolist()
     found = engine_margins(stops, limits, gates)
@@ -255,19 +262,31 @@ def nonlinear_passes_all(transformer: Transformer, fluid: Fluid, conditions: Ope
     the start-up with the impulse scaled by ``max(gate, 1)`` does not stop (the stop is monotone
     in the impulse), and that impulse is within the breakaway limit (:func:`engine_margin` would
     return no more); all points on the engine at once."""
-    from hydrocreep.engines.exact_batch import SlideSystems, cavitation_codes, start_up_stops
+    found: np.ndarray = gate_speeds(transformer, fluid, conditions, gates, cavitation, measured=False) > 0.0
+    return found
+
+
+def gate_speeds(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions, gates: Sequence[float],
+                cavitation: Sequence[Cavitation], measured: bool = True) -> np.ndarray:
+    """:func:`nonlinear_passes_all` as a signed measure [rad/s]: each start-up's least speed with
+    the impulse scaled by ``max(gate, 1)`` (:func:`~hydrocreep.engines.exact_batch.start_up_lowest_speeds`),
+    above 0 exactly where the point passes; 0 where the rotor does not break away or the gate's
+    impulse reaches the breakaway limit. Without ``measured`` only the sign is simulated (+1 or 0)."""
+    from hydrocreep.engines.exact_batch import SlideSystems, cavitation_codes, start_up_lowest_speeds, start_up_stops
 
     count = len(gates)
     with np.errstate(all="ignore"):   # a point that does not break away is not simulated
         systems = SlideSystems.from_design(transformer, fluid, conditions, count)
         factor = np.maximum(np.asarray(gates, dtype=float), 1.0)
         (rows,) = np.nonzero(systems.breaks_away & (factor < systems.breakaway_limit * (1.0 - 1e-12)))
-    passed = np.zeros(count, dtype=bool)
+    speeds = np.zeros(count)
     if rows.size:
         scaled = systems.take(rows, impulse_torque=factor[rows] * systems.impulse_torque[rows])
         codes = cavitation_codes(cavitation, count)[rows]
-        passed[rows] = ~start_up_stops(scaled, start_up_horizon(scaled.natural_frequency), codes)
-    return passed
+        horizon = start_up_horizon(scaled.natural_frequency)
+        speeds[rows] = (start_up_lowest_speeds(scaled, horizon, codes) if measured
+                        else np.where(start_up_stops(scaled, horizon, codes), 0.0, 1.0))
+    return speeds
 
 
 def nonlinear_verdicts(

@@ -47,6 +47,7 @@ __all__ = [
     "engine_step_down_floor",
     "engine_step_down_floors",
     "engine_stops_after_step",
+    "floor_search",
     "parse_load_step",
     "point_floors",
     "ramp_down_time",
@@ -374,17 +375,19 @@ class _StepStops:
     steadily at its load flow (Eq. 17, and Eq. 12 at omega' = 0), stops after a step of the
     demand: ``stops(points, flows)``, all on the exact engine at once."""
 
-    def __init__(self, systems: Any, codes: NDArray[np.intp]) -> None:
-        self.systems, self.codes = systems, codes
+    def __init__(self, systems: Any, codes: NDArray[np.intp], measured: bool = False) -> None:
+        self.systems, self.codes, self.measured = systems, codes, measured
         self.speed = systems.steady_speed
         self.pressure = systems.pressure_for(self.speed, 0.0)
         self.horizon = _engine_horizon(systems)
 
-    def __call__(self, points: NDArray[np.intp], flows: FloatArray) -> NDArray[np.bool_]:
-        from hydrocreep.engines.exact_batch import stops_within
+    def __call__(self, points: NDArray[np.intp], flows: FloatArray) -> NDArray[Any]:
+        """Whether each stops (``measured``: the signed least speed [rad/s], at or below 0 where it stops)."""
+        from hydrocreep.engines.exact_batch import lowest_speeds_within, stops_within
 
         stepped = self.systems.take(points, load_flow=flows)
-        return stops_within(stepped, self.speed[points], self.pressure[points], self.horizon[points], self.codes[points])
+        run = lowest_speeds_within if self.measured else stops_within
+        return run(stepped, self.speed[points], self.pressure[points], self.horizon[points], self.codes[points])
 
 
 def engine_step_down_floor(system: Any, cavitation: Cavitation) -> float:
@@ -398,50 +401,43 @@ def engine_step_down_floor(system: Any, cavitation: Cavitation) -> float:
 def engine_step_down_floors(systems: Any, codes: NDArray[np.intp]) -> FloatArray:
     """The step-down floor on the exact engine [m^3/s] of each point
     (:class:`hydrocreep.engines.exact_batch.SlideSystems`, ``codes`` its cavitation model): the
-    lowest flow a step to which does not stop the rotor, by bisection between no flow and the
-    point's flow to :data:`ENGINE_TOLERANCE` of it, taking the stop to be monotone in the flow
-    (a larger step undershoots further). The upper end of the last bracket is reported: a flow
-    known not to stop the rotor.
+    lowest flow a step to which does not stop the rotor, between no flow and the point's flow,
+    located to :data:`ENGINE_TOLERANCE` of it (:func:`floor_search`), taking the stop to be
+    monotone in the flow (a larger step undershoots further). A flow known not to stop the rotor
+    is reported. Every point's search advances at once (:mod:`hydrocreep.engines.searches`)."""
+    from hydrocreep.engines.searches import advance_together
 
-    Every point's bisection advances at once, two halvings a round (:func:`_two_halvings`):
-    each round simulates the middle of the bracket and both flows the next halving may take,
-    so a point's brackets are exactly those of its bisection alone, in half the rounds."""
-    stops = _StepStops(systems, codes)
+    stops = _StepStops(systems, codes, measured=True)
     Q1 = np.asarray(systems.load_flow, dtype=float)
-    floor = np.zeros(Q1.size)
-    (rows,) = np.nonzero(stops(np.arange(Q1.size), np.zeros(Q1.size)))
-    low, high, width = np.zeros(rows.size), Q1[rows].copy(), ENGINE_TOLERANCE * Q1[rows]
-    while True:
-        (moving,) = np.nonzero(high - low > width)
-        if moving.size == 0:
-            break
-        low[moving], high[moving] = _two_halvings(stops, rows[moving], low[moving], high[moving], width[moving])
-    floor[rows] = high
-    return floor
+    found = advance_together([floor_search(flow, speed) for flow, speed in zip(Q1.tolist(), stops.speed.tolist())],
+                             stops)
+    return np.array(found, dtype=float)
 
 
-def _two_halvings(stops: Any, rows: NDArray[np.intp], low: FloatArray, high: FloatArray,
-                  width: FloatArray) -> tuple[FloatArray, FloatArray]:
-    """Two steps of the bisection of :func:`engine_step_down_floors` on ``[low, high]`` (each
-    bracket wider than ``width``): the middle, and the middle of whichever half its outcome
-    leaves if that half is still wider than ``width``, all simulated in one call."""
-    middle = 0.5 * (low + high)
-    lower, upper = 0.5 * (low + middle), 0.5 * (middle + high)   # the next middles, as the bisection computes them
-    (if_stops,) = np.nonzero(high - middle > width)               # a stop at the middle keeps [middle, high]
-    (if_turns,) = np.nonzero(middle - low > width)                # no stop keeps [low, middle]
-    found = stops(np.concatenate([rows, rows[if_stops], rows[if_turns]]),
-                  np.concatenate([middle, upper[if_stops], lower[if_turns]]))
-    first = found[:rows.size]
-    second_stops, second_turns = np.zeros(rows.size, dtype=bool), np.zeros(rows.size, dtype=bool)
-    second_stops[if_stops] = found[rows.size:rows.size + if_stops.size]
-    second_turns[if_turns] = found[rows.size + if_stops.size:]
-    wide_up, wide_down = np.zeros(rows.size, dtype=bool), np.zeros(rows.size, dtype=bool)
-    wide_up[if_stops], wide_down[if_turns] = True, True
-    low, high = np.where(first, middle, low), np.where(first, high, middle)
-    up, down = first & wide_up, ~first & wide_down           # the points that take the second halving
-    low = np.where(up & second_stops, upper, np.where(down & second_turns, lower, low))
-    high = np.where(up & ~second_stops, upper, np.where(down & ~second_turns, lower, high))
-    return low, high
+def floor_search(flow: float, steady_speed: float, rtol: float = ENGINE_TOLERANCE) -> Any:
+    """One point's step-down floor search (:mod:`hydrocreep.engines.searches`): yields the flows
+    [m^3/s] to step to, is sent whether the rotor stops after the step (a bool, or the engine's
+    signed least speed), and returns the least flow known not to stop it: 0 where a step to no
+    flow does not. The bracket is (0, ``flow``), where the rotor runs on at ``steady_speed``
+    [rad/s] (the least speed of no step at all), narrowed to ``rtol`` of ``flow``: by Brent's
+    method on the measure where one was sent, else by bisection."""
+    from hydrocreep.engines.searches import Bracket
+
+    bracket = Bracket(-math.inf, flow, high_stops=False)
+    bracket.at_high = steady_speed
+    yield from bracket.probe(0.0)
+    if bracket.high == 0.0:
+        return 0.0
+    width = rtol * flow
+
+    def narrow() -> bool:
+        return not bracket.high - bracket.low > width
+
+    if bracket.measured:
+        yield from bracket.interpolated(float, float, width, narrow)
+    while not narrow():
+        yield from bracket.probe(0.5 * (bracket.low + bracket.high))
+    return bracket.high
 
 
 def engine_floors(linear: StepDownFloor, systems: Any, simulate: NDArray[np.bool_], cavitation: Any) -> StepDownFloor:

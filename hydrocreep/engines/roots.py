@@ -10,11 +10,11 @@ bracket enough), so it returns the same roots; ``tests/test_roots.py`` compares 
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Generator
 
 from hydrocreep.errors import LimitError
 
-__all__ = ["brent_steps", "brentq"]
+__all__ = ["brent_search", "brent_steps", "brentq"]
 
 
 def brentq(f: Callable[[float], float], a: float, b: float, xtol: float = 2e-12, rtol: float = 8.881784197001252e-16,
@@ -39,6 +39,21 @@ def brent_steps(f: Callable[[float], float], x_pre: float, x_cur: float, f_pre: 
     the point bracketing the root with them and its value, the last two steps), for at most
     ``maxiter`` steps: the array version (:func:`hydrocreep.engines.exact_batch.brentq_arrays`)
     hands an element over here when few are left, where plain floats are faster."""
+    search = brent_search(x_pre, x_cur, f_pre, f_cur, x_blk, f_blk, s_pre, s_cur, xtol, rtol, maxiter)
+    try:
+        x = next(search)
+        while True:
+            x = search.send(f(x))
+    except StopIteration as finished:
+        root: float = finished.value
+        return root
+
+
+def brent_search(x_pre: float, x_cur: float, f_pre: float, f_cur: float, x_blk: float, f_blk: float, s_pre: float,
+                 s_cur: float, xtol: float, rtol: float, maxiter: int) -> Generator[float, float, float]:
+    """:func:`brent_steps` as a generator: it yields each x at which it wants ``f``, is sent
+    ``f(x)``, and returns the root; so that many searches can ask their values in one batch
+    (:mod:`hydrocreep.engines.searches`)."""
     for _ in range(maxiter):
         if f_pre != 0.0 and f_cur != 0.0 and math.copysign(1.0, f_pre) != math.copysign(1.0, f_cur):
             x_blk, f_blk = x_pre, f_pre
@@ -65,5 +80,5 @@ def brent_steps(f: Callable[[float], float], x_pre: float, x_cur: float, f_pre: 
             s_pre = s_cur = s_bis
         x_pre, f_pre = x_cur, f_cur
         x_cur += s_cur if abs(s_cur) > delta else (delta if s_bis > 0 else -delta)
-        f_cur = f(x_cur)
+        f_cur = yield x_cur
     raise LimitError(f"the root finder did not converge in {maxiter} steps")

@@ -5,27 +5,93 @@ start-up *stops* there, and returns its result. :func:`advance_together` asks ev
 search's question in one vectorised call a round, so each point's search is the one it would
 run alone, whatever else is in the batch (the same inputs give the same result however they
 are batched).
+
+What a search is sent is either a bool (the start-up stops) or a signed measure, a float at
+or below 0 exactly where it stops (the exact engine's least speed,
+:func:`hydrocreep.engines.exact_batch.lowest_speeds_within`). With measures at both ends of its
+bracket a search interpolates (Brent's method on the measure, :meth:`Bracket.interpolated`,
+docs/derivations.md section 23); with bools it bisects.
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Generator, Sequence
 from typing import TypeVar
 
 import numpy as np
 
-__all__ = ["Search", "advance_together"]
+__all__ = ["Bracket", "Search", "advance_together", "stops"]
 
 R = TypeVar("R")
-#: a search: yields a value to try, is sent whether the start-up stops there, returns its result
-Search = Generator[float, bool, R]
+#: a search: yields a value to try, is sent whether the start-up stops there (a bool, or a
+#: measure at or below 0 where it stops), returns its result
+Search = Generator[float, "bool | float", R]
+#: Brent's steps before an interpolating search gives up and bisects what is left.
+_BRENT_STEPS = 60
+
+
+def stops(outcome: bool | float) -> bool:
+    """Whether a search's outcome says the start-up stops (a measure: at or below 0)."""
+    return outcome if isinstance(outcome, bool) else not outcome > 0.0
+
+
+class Bracket:
+    """A search's bracket ``low < high`` on the value it searches: one end known to stop the
+    start-up, the other not (``high_stops`` says which; an unknown end is infinite), with the
+    outcome found at each end (a measure, or a bool)."""
+
+    def __init__(self, low: float, high: float, high_stops: bool) -> None:
+        self.low, self.high, self.high_stops = low, high, high_stops
+        self.at_low: bool | float = not high_stops
+        self.at_high: bool | float = high_stops
+
+    def probe(self, value: float) -> Search[None]:
+        """Try ``value`` if it lies inside the bracket, and narrow the bracket by its outcome."""
+        if self.low < value < self.high:
+            self.record(value, (yield value))
+
+    def record(self, value: float, outcome: bool | float) -> None:
+        if stops(outcome) == self.high_stops:
+            self.high, self.at_high = value, outcome
+        else:
+            self.low, self.at_low = value, outcome
+
+    @property
+    def measured(self) -> bool:
+        """Whether both ends are finite with measures (floats) found there."""
+        return (math.isfinite(self.low) and math.isfinite(self.high)
+                and not isinstance(self.at_low, bool) and not isinstance(self.at_high, bool))
+
+    def interpolated(self, forward: Callable[[float], float], backward: Callable[[float], float], xtol: float,
+                     done: Callable[[], bool]) -> Search[None]:
+        """Narrow the bracket by Brent's method (:func:`hydrocreep.engines.roots.brent_search`)
+        on the measure, in the coordinate ``x = forward(value)`` (``backward`` its inverse),
+        until ``done()`` or Brent's own width ``xtol`` in x; every value tried lies inside the
+        bracket, so the bracket stays one (whatever the measure's shape, the search cannot
+        leave it). Needs :attr:`measured`."""
+        from hydrocreep.engines.roots import brent_search
+
+        refine = brent_search(forward(self.low), forward(self.high), float(self.at_low), float(self.at_high),
+                              0.0, 0.0, 0.0, 0.0, xtol, 0.0, _BRENT_STEPS)
+        try:
+            x = next(refine)
+            while not done():
+                value = backward(x)
+                if not self.low < value < self.high:
+                    return
+                outcome = yield value
+                self.record(value, outcome)
+                x = refine.send(float(outcome))
+        except StopIteration:
+            return
 
 
 def advance_together(searches: Sequence[Search[R]], stops: Callable[[np.ndarray, np.ndarray], np.ndarray],
                      ) -> list[R]:
     """Each search's result; ``stops(points, values)`` says, for the searches ``points`` (an
-    index array) and the values they ask for, whether each start-up stops. Each round asks it
-    once, for every search still going."""
+    index array) and the values they ask for, whether each start-up stops (a bool array, or
+    the measures as floats). Each round asks it once, for every search still going."""
     found: dict[int, R] = {}
     pending: dict[int, float] = {}
     for k, search in enumerate(searches):
@@ -36,9 +102,10 @@ def advance_together(searches: Sequence[Search[R]], stops: Callable[[np.ndarray,
     while pending:
         points = np.fromiter(pending, dtype=np.intp, count=len(pending))
         outcomes = stops(points, np.fromiter((pending[k] for k in pending), dtype=float, count=len(pending)))
+        as_sent = bool if outcomes.dtype == np.bool_ else float
         for k, outcome in zip(points.tolist(), outcomes.tolist()):
             try:
-                pending[k] = searches[k].send(bool(outcome))
+                pending[k] = searches[k].send(as_sent(outcome))
             except StopIteration as finished:
                 found[k] = finished.value
                 del pending[k]

@@ -6,9 +6,10 @@ and where the start-up cavitates the two crossings differ (the prototype at 26 L
 form passes at T_s = 23.4 N*m, the engine at 22.6 N*m: the cavity deepens the trough). So each suggestion is taken as the first
 guess of a search on the engine: from the present value (which fails) towards the closed form's,
 grown by steps of the change (inside the parameter's valid interval and the spec's advice bounds)
-until the engine passes, then bisected to a relative :data:`VALUE_RTOL`. The value reported
+until the engine passes, then narrowed to a relative :data:`VALUE_RTOL` (Brent's method on the
+engine's signed least speed at the gate, docs/derivations.md section 23). The value reported
 passes the engine's gate (one start-up with the impulse scaled by the gate,
-:func:`hydrocreep.engines.fidelity.nonlinear_passes_all`); a suggestion no value inside those
+:func:`hydrocreep.engines.fidelity.gate_speeds`); a suggestion no value inside those
 limits makes pass is dropped. Every search advances in one batched call a round.
 """
 
@@ -21,8 +22,8 @@ from typing import Any
 
 import numpy as np
 
-from hydrocreep.engines.fidelity import STARTING, nonlinear_passes_all
-from hydrocreep.engines.searches import Search, advance_together
+from hydrocreep.engines.fidelity import STARTING, gate_speeds
+from hydrocreep.engines.searches import Bracket, Search, advance_together, stops
 from hydrocreep.model.assessment import assess_points
 from hydrocreep.model.design import joined, rows_of
 from hydrocreep.model.modes import Cavitation
@@ -56,11 +57,14 @@ class EngineCandidate:
 
 def crossing_search(present: float, suggested: float, low: float, high: float,
                     rtol: float = VALUE_RTOL) -> Search[float | None]:
-    """One suggestion's search (:mod:`hydrocreep.engines.searches`; sent True where the value
-    *fails* the gate): the value nearest ``present`` known to pass, within ``rtol`` of the
-    crossing, starting from ``suggested`` and moving away from ``present`` by the factors of
-    :data:`_GROWTH` on the change, clipped to ``[low, high]``; None where no value tried passes."""
-    failing, passing = present, math.nan
+    """One suggestion's search (:mod:`hydrocreep.engines.searches`; sent True, or a measure at or
+    below 0, where the value *fails* the gate): the value nearest ``present`` known to pass,
+    within ``rtol`` of the crossing, starting from ``suggested`` and moving away from ``present``
+    by the factors of :data:`_GROWTH` on the change, clipped to ``[low, high]``; None where no
+    value tried passes. The bracket left is narrowed by Brent's method on the measure where both
+    its ends have one, else by bisection."""
+    failing: tuple[float, bool | float] = (present, True)
+    passing: tuple[float, bool | float] | None = None
     change = suggested - present
     tried = math.nan
     for factor in _GROWTH:
@@ -68,19 +72,27 @@ def crossing_search(present: float, suggested: float, low: float, high: float,
         if value in (tried, present):
             break
         tried = value
-        if not (yield value):
-            passing = value
+        outcome = yield value
+        if not stops(outcome):
+            passing = (value, outcome)
             break
-        failing = value
-    if math.isnan(passing):
+        failing = (value, outcome)
+    if passing is None:
         return None
-    while abs(passing - failing) > rtol * abs(passing):
-        middle = 0.5 * (passing + failing)
-        if (yield middle):
-            failing = middle
-        else:
-            passing = middle
-    return passing
+    bracket = Bracket(min(failing[0], passing[0]), max(failing[0], passing[0]), high_stops=failing[0] > passing[0])
+    bracket.at_low, bracket.at_high = (failing[1], passing[1]) if failing[0] < passing[0] else (passing[1], failing[1])
+
+    def passes() -> float:
+        return bracket.low if bracket.high_stops else bracket.high
+
+    def narrow() -> bool:
+        return not bracket.high - bracket.low > rtol * abs(passes())
+
+    if bracket.measured:
+        yield from bracket.interpolated(float, float, rtol * min(abs(bracket.low), abs(bracket.high)), narrow)
+    while not narrow():
+        yield from bracket.probe(0.5 * (bracket.low + bracket.high))
+    return passes()
 
 
 def refined_on_engine(candidates: Sequence[EngineCandidate]) -> list[float | None]:
@@ -100,19 +112,20 @@ def refined_on_engine(candidates: Sequence[EngineCandidate]) -> list[float | Non
                                      [(SWEEPABLE[parameter], values[group])]))
             order.extend(group.tolist())
         changed = tuple(joined([part[k] for part in parts], [len(p[2].swash_angle) for p in parts]) for k in range(3))
-        failed = np.ones(points.size, dtype=bool)
-        failed[np.array(order, dtype=np.intp)] = ~_passes(changed, [candidates[int(points[k])] for k in order])
-        return failed
+        measures = np.zeros(points.size)
+        measures[np.array(order, dtype=np.intp)] = _gate_speeds(changed, [candidates[int(points[k])] for k in order])
+        return measures
 
     return advance_together(searches, fails)
 
 
-def _passes(inputs: Any, group: Sequence[EngineCandidate]) -> np.ndarray:
-    """Whether each changed point starts (the closed form's verdict: Eq. 14) and passes its gate
-    on the exact engine."""
+def _gate_speeds(inputs: Any, group: Sequence[EngineCandidate]) -> np.ndarray:
+    """Each changed point's signed least speed at its gate [rad/s]
+    (:func:`hydrocreep.engines.fidelity.gate_speeds`): above 0 exactly where it starts (the closed
+    form's verdict: Eq. 14) and passes its gate on the exact engine."""
     transformer, fluid, conditions = inputs
     with np.errstate(all="ignore"):
         starts = np.isin(assess_points(transformer, fluid, conditions, verdicts_only=True).verdicts(), STARTING)
-    passed = nonlinear_passes_all(transformer, fluid, conditions, [c.gate for c in group], [c.cavitation for c in group])
-    found: np.ndarray = starts & passed
+    speeds = gate_speeds(transformer, fluid, conditions, [c.gate for c in group], [c.cavitation for c in group])
+    found: np.ndarray = np.where(starts, speeds, 0.0)
     return found
