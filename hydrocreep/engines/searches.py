@@ -67,9 +67,11 @@ class Bracket:
                      done: Callable[[], bool]) -> Search[None]:
         """Narrow the bracket by Brent's method (:func:`hydrocreep.engines.roots.brent_search`)
         on the measure, in the coordinate ``x = forward(value)`` (``backward`` its inverse),
-        until ``done()`` or Brent's own width ``xtol`` in x; every value tried lies inside the
-        bracket, so the bracket stays one (whatever the measure's shape, the search cannot
-        leave it). Needs :attr:`measured`."""
+        until ``done()`` or Brent's own width ``xtol`` in x, and then, if not ``done()``, once at
+        half that width inside the stopping end (where a measure of exactly 0 or Brent's last
+        steps put the boundary); every value tried lies inside the bracket, so the bracket stays
+        one (whatever the measure's shape, the search cannot leave it; the caller bisects what is
+        left). Needs :attr:`measured`."""
         from hydrocreep.engines.roots import brent_search
 
         refine = brent_search(forward(self.low), forward(self.high), float(self.at_low), float(self.at_high),
@@ -83,8 +85,11 @@ class Bracket:
                 outcome = yield value
                 self.record(value, outcome)
                 x = refine.send(float(outcome))
-        except StopIteration:
-            return
+        except StopIteration:   # Brent's width reached, or a measure of exactly 0 (a stop on the boundary)
+            pass
+        if not done():   # the boundary is at the stopping end, to Brent's width: try half of it inside
+            stopping = forward(self.high if self.high_stops else self.low)
+            yield from self.probe(backward(stopping + (-0.5 if self.high_stops else 0.5) * xtol))
 
 
 def advance_together(searches: Sequence[Search[R]], stops: Callable[[np.ndarray, np.ndarray], np.ndarray],
