@@ -11,7 +11,7 @@ from typing import Any
 from hydrocreep.gate.judge import DesignJudgement, JudgeReport
 from hydrocreep.model.modes import Fidelity
 
-__all__ = ["NoteSite", "design_note_sites", "note_sites", "run_note_sites"]
+__all__ = ["NoteSite", "design_note_sites", "note_sites", "point_note_sites", "run_note_sites"]
 
 
 @dataclass(frozen=True)
@@ -41,6 +41,11 @@ def _point_sites(design: DesignJudgement, index: int, lowest_pressure: float) ->
     if design.ramp_down is not None:
         rules.append("ramp-down-floor")
     return [NoteSite(rule, design, index) for rule in rules]
+
+
+def point_note_sites(design: DesignJudgement, index: int) -> list[NoteSite]:
+    """The notes of point ``index`` of a design (those of :func:`design_note_sites` there)."""
+    return _point_sites(design, index, float(design.assessment.startup_min_load_pressure[index]))
 
 
 def design_note_sites(design: DesignJudgement) -> list[NoteSite]:

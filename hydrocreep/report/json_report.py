@@ -279,10 +279,9 @@ def _ignored(report: JudgeReport, rule: str) -> bool:
 def _rule_severities(adoption: Any, design: Any, index: int) -> dict[str, str]:
     """The severity in the run of each rule the point breaks and each note it has (``ignore``
     for a rule the run does not report), in rule order."""
-    from hydrocreep.gate.notes import design_note_sites
+    from hydrocreep.gate.notes import point_note_sites
 
-    rules = [*failure_rule_ids(design, index),
-             *(site.rule for site in design_note_sites(design) if site.index == index)]
+    rules = [*failure_rule_ids(design, index), *(site.rule for site in point_note_sites(design, index))]
     return {rule: adoption.severities.of(rule) for rule in rules}
 
 
