@@ -105,10 +105,19 @@ class Adoption:
         """The point against the baseline, or None without one."""
         return None if self.baseline is None else self.baseline.changes.get((design.loaded.path, index))
 
-    def known_at(self, design: DesignJudgement, index: int) -> bool:
-        """Whether the point's failure is one the baseline knew and that got no worse."""
+    def unknown_rules(self, design: DesignJudgement, index: int) -> tuple[str, ...]:
+        """The rules of :meth:`blocking_rules` the baseline does not know the point to break
+        (:attr:`~hydrocreep.gate.baseline.PointChange.new_rules`); none without a baseline."""
         change = self.change_at(design, index)
-        return change is not None and not design.passed[index] and not change.blocks
+        new = () if change is None else change.new_rules
+        return tuple(rule for rule in self.blocking_rules(design, index) if rule in new)
+
+    def known_at(self, design: DesignJudgement, index: int) -> bool:
+        """Whether the point's failure is one the baseline knew, by every rule that fails the run,
+        and that got no worse."""
+        change = self.change_at(design, index)
+        return (change is not None and not design.passed[index] and not change.blocks
+                and not self.unknown_rules(design, index))
 
     def blocks(self, design: DesignJudgement, index: int) -> bool:
         """Whether the point fails the run: it fails the gate, a rule it breaks of severity

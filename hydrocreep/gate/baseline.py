@@ -9,22 +9,25 @@ with the baseline's point of the same key:
 
 - ``new``: the baseline has no such point;
 - ``unchanged``: it passed or failed there as now, its margin within the ratchet;
-- ``updated``: it passes where it failed, fails where it passed, or its margin moved by more
-  than the ratchet;
+- ``updated``: it passes where it failed, fails where it passed, breaks other rules, or its
+  margin moved by more than the ratchet;
 - ``absent``: a point of the baseline, in a file this run judged, that the run does not have
   (listed, not gated). A point of a file the run judged nothing of (not named, left out,
   deleted, or unreadable now) is *not judged*: neither absent nor fixed.
 
 The words are SARIF's ``baselineState``. ``margin_change`` is relative, (new - old) / |old|, on
 the margin of the fidelity that gates (the baseline records its fidelity; a run at another one
-is refused: the linear margin Z/Z0 and the engine's k* do not compare). Only new failures,
-points that passed in the baseline and fail now, failures the baseline held only by a waiver,
-and known failures whose margin fell by more than ``ratchet`` (relative) fail the gate; a known
-failure that did not get worse is accepted, and a fixed one is listed.
+is refused: the linear margin Z/Z0 and the engine's k* do not compare). A failing point is
+known by the rules it broke there that no waiver accepted (its ``rules`` less the rules of its
+``waivers``): only new failures, points that passed in the baseline and fail now, known failures
+whose margin fell by more than ``ratchet`` (relative), and rules a known failure breaks that the
+baseline does not know so (a gate added since, or a rule only a waiver held, the waiver gone)
+fail the gate; a known failure that did not get worse is accepted, and a fixed one is listed.
 
 A baseline is read only from a regular file of at most :data:`MAX_BASELINE_BYTES`, and only
 when it is what it claims: a ``judge`` report of a known ``schema_version``, each margin finite
-and at least 0 (or ``null``: a point that never breaks away, or an infinite margin).
+and at least 0 (or ``null``: a point that never breaks away, or an infinite margin), each point's
+``rules`` a list of rule ids and its ``waivers`` (if any) a list of waivers of rule ids.
 """
 
 from __future__ import annotations
@@ -37,6 +40,7 @@ from typing import Any
 
 from hydrocreep.errors import InputError
 from hydrocreep.gate.judge import JudgeReport
+from hydrocreep.gate.rules import RULE_IDS, failure_rule_ids
 from hydrocreep.model.assessment import VERDICTS, Verdict
 from hydrocreep.model.modes import FIDELITIES, Fidelity
 from hydrocreep.specfile.problems import SpecError
@@ -74,7 +78,8 @@ PointKey = tuple[str, str, str]
 @dataclass(frozen=True)
 class BaselinePoint:
     """A point as the baseline report gives it; ``waived``: its failure was accepted by a
-    waiver then (not by an earlier baseline)."""
+    waiver then (not by an earlier baseline); ``rules``: the rules it broke, ``waived_rules``
+    those of them a waiver accepted."""
 
     file: str
     design: str
@@ -84,6 +89,13 @@ class BaselinePoint:
     margin: float | None
     project_file: str = ""
     waived: bool = False
+    rules: tuple[str, ...] = ()
+    waived_rules: tuple[str, ...] = ()
+
+    @property
+    def known_rules(self) -> tuple[str, ...]:
+        """The rules the baseline knew the point to break with no waiver accepting them."""
+        return () if self.waived else tuple(rule for rule in self.rules if rule not in self.waived_rules)
 
 
 @dataclass(frozen=True)
@@ -98,12 +110,15 @@ class Baseline:
 
 @dataclass(frozen=True)
 class PointChange:
-    """A point of the run against the baseline."""
+    """A point of the run against the baseline; ``blocks``: a failure whose margin or pass the
+    baseline does not excuse; ``new_rules``: the rules the point breaks that the baseline does
+    not know it to break (:attr:`BaselinePoint.known_rules`), which it excuses neither."""
 
     state: str
     margin_change: float | None
     old: BaselinePoint | None
-    blocks: bool  # a failure the baseline does not excuse
+    blocks: bool
+    new_rules: tuple[str, ...] = ()
 
 
 @dataclass
@@ -175,7 +190,8 @@ def read_baseline(path: str, root: str | None = None) -> Baseline:
         where = entry.get("project_file") or project_path(entry["file"], root)
         margin = entry["margin"]
         found = BaselinePoint(entry["file"], entry["design"], entry["point"], entry["passed"], Verdict(entry["verdict"]),
-                              None if margin is None else float(margin), where, isinstance(entry.get("waived"), dict))
+                              None if margin is None else float(margin), where, isinstance(entry.get("waived"), dict),
+                              tuple(entry["rules"]), tuple(waiver["rule"] for waiver in entry.get("waivers", ())))
         points[(where, found.design, found.point)] = found
     if len(fidelities) > 1:
         raise InputError(f"--baseline {path}: its points are of different fidelities ({', '.join(sorted(fidelities))}); "
@@ -199,11 +215,21 @@ def _wrong_field(entry: object) -> str | None:
         return "'passed'"
     if not isinstance(entry.get("project_file", ""), str):
         return "'project_file'"
+    if not _rule_list(entry.get("rules")):
+        return "'rules' (a list of rule ids)"
+    waivers = entry.get("waivers", [])
+    if not isinstance(waivers, list) or not _rule_list([w.get("rule") if isinstance(w, dict) else None for w in waivers]):
+        return "'waivers' (a list of waivers, each of a rule id)"
     margin = entry.get("margin", "missing")
     if margin is not None and (isinstance(margin, bool) or not isinstance(margin, (int, float))
                                or not math.isfinite(margin) or margin < 0):
         return "'margin' (a number, finite and at least 0, or null)"
     return None
+
+
+def _rule_list(value: object) -> bool:
+    """Whether ``value`` is a list of a point's rule ids."""
+    return isinstance(value, list) and all(isinstance(rule, str) and rule in RULE_IDS for rule in value)
 
 
 def compare_with_baseline(report: JudgeReport, baseline: Baseline, root: str | None = None,
@@ -221,7 +247,8 @@ def compare_with_baseline(report: JudgeReport, baseline: Baseline, root: str | N
             old = baseline.points.get(key)
             passed = bool(design.passed[index])
             comparison.changes[(design.loaded.path, index)] = _change(old, passed, design.margin_of(index),
-                                                                       design.verdict_of(index), ratchet)
+                                                                       design.verdict_of(index), ratchet,
+                                                                       failure_rule_ids(design, index))
             if old is not None and not old.passed and passed:
                 comparison.fixed.append(old)
     # a file the run judged no point of (deleted, left out, unreadable now) tells nothing of its points
@@ -244,16 +271,19 @@ def _relative_change(old: float | None, new: float) -> float | None:
     return (new - old) / abs(old)
 
 
-def _change(old: BaselinePoint | None, passed: bool, margin: float, verdict: Verdict, ratchet: float) -> PointChange:
+def _change(old: BaselinePoint | None, passed: bool, margin: float, verdict: Verdict, ratchet: float,
+            rules: tuple[str, ...]) -> PointChange:
+    """The point now (``passed``, ``margin``, ``verdict``, the ``rules`` it breaks) against ``old``."""
     if old is None:
-        return PointChange("new", None, None, not passed)
+        return PointChange("new", None, None, not passed, rules)
     change = _relative_change(old.margin, margin)
+    new_rules = tuple(rule for rule in rules if rule not in old.known_rules)
     if old.passed != passed:
-        return PointChange("updated", change, old, not passed)
-    excused = old.passed or not old.waived  # a failure the baseline held only by its waiver is not known
+        return PointChange("updated", change, old, not passed, new_rules)
+    other_rules = set(rules) != set(old.rules)
     if change is None:  # no margin to compare (a point that never breaks away): its verdict
-        moved = verdict != old.verdict
-        return PointChange("updated" if moved else "unchanged", None, old, not passed and (moved or not excused))
-    if abs(change) > ratchet:
-        return PointChange("updated", change, old, not passed and (change < -ratchet or not excused))
-    return PointChange("unchanged", change, old, not passed and not excused)
+        moved = verdict != old.verdict or other_rules
+        return PointChange("updated" if moved else "unchanged", None, old, not passed and verdict != old.verdict,
+                           new_rules)
+    moved = abs(change) > ratchet or other_rules
+    return PointChange("updated" if moved else "unchanged", change, old, not passed and change < -ratchet, new_rules)

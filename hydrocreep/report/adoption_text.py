@@ -57,15 +57,20 @@ def unused_waiver_text(unused: UnusedWaiver) -> str:
     return f"unused waiver of {unused.rule} at point {unused.point!r}: {why}; remove it"
 
 
-def change_text(change: Any) -> str:
+def change_text(change: Any, unknown: tuple[str, ...] = ()) -> str:
     """A point against the baseline, for a message: ``new since the baseline``, ``margin -3.2 %
-    since the baseline``."""
+    since the baseline``; ``unknown``: the rules failing the run that the baseline does not
+    know the point to break (``step-down not known from the baseline``)."""
     if change.state == "new":
         return "new since the baseline"
     if change.old is not None and change.old.waived and not change.old.passed:
         return "waived in the baseline, and no waiver applies now"
     if change.old is not None and change.old.passed:
         return "passed in the baseline"
+    if unknown:
+        known = ", ".join(change.old.known_rules) or "none"
+        return (f"{', '.join(unknown)} not known from the baseline (it knew {known}"
+                + (f"; margin {100 * change.margin_change:+.3g} %)" if change.margin_change is not None else ")"))
     if change.margin_change is not None:
         return f"margin {100 * change.margin_change:+.3g} % since the baseline"
     return f"{change.state} since the baseline"
@@ -79,5 +84,5 @@ def failure_note(adoption: Any, design: DesignJudgement, index: int, rule: str |
     notes = [expired_text(expired) for expired in adoption.expired_at(design, index, rule)]
     change = adoption.change_at(design, index)
     if change is not None:
-        notes.append(change_text(change))
+        notes.append(change_text(change, adoption.unknown_rules(design, index)))
     return "".join(f"; {note}" for note in notes)

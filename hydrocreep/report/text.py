@@ -400,10 +400,11 @@ def baseline_section(report: JudgeReport, style: Wrapper) -> list[str]:
             if change is None or design.passed[index]:
                 continue
             label = printable(f"{design.loaded.spec.name} / {point.name} ({design.loaded.path})")
+            unknown = adoption.unknown_rules(design, index)
             if not adoption.blocks(design, index):
                 known.append(f"{label}: {change_text(change)}")
-            elif change.state == "new" or (change.old is not None and (change.old.passed or change.old.waived)):
-                new.append(f"{label}: {change_text(change)}")
+            elif change.state == "new" or unknown or (change.old is not None and change.old.passed):
+                new.append(f"{label}: {change_text(change, unknown)}")
             else:
                 worse.append(f"{label}: {change_text(change)}")
     lines = [style(f"against the baseline {printable(comparison.path)} (ratchet {comparison.ratchet:g}): "
