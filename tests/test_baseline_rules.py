@@ -114,3 +114,62 @@ def test_a_baseline_point_without_its_rules_is_refused(spec: Path, edit, message
     result = judge("--baseline", "old.json")
     assert result.exit_code == 2 and message in result.stderr, result.output
     assert "Traceback" not in result.output
+
+
+# -- a known failure is ratcheted on the number its rule gates -----------------------------------
+
+#: The prototype's rated point alone, gated by a breakaway margin of 2: at nonlinear fidelity
+#: its creep margin k* (1.29) passes min_margin 1.1, its breakaway margin (1.74) fails.
+RATED_ONLY = PROTOTYPE.replace(
+    "  - {name: low-flow, swash_angle: 45 deg, supply_pressure: 10 MPa, load_flow: 26 L/min}\n", "")
+BREAKAWAY_GATED = RATED_ONLY.replace("  min_margin: 1.1 ", "  min_breakaway_margin: 2\n  min_margin: 1.1 ")
+
+
+def test_a_known_low_breakaway_margin_failure_is_ratcheted_on_its_breakaway_margin(spec: Path) -> None:
+    spec.write_text(BREAKAWAY_GATED)
+    assert runner.invoke(app, ["judge", "d", "--fidelity", "nonlinear", "-f", "json", "-o", "old.json"]).exit_code == 1
+    before = json.loads(Path("old.json").read_text())["points"][0]
+    assert before["rules"] == ["low-breakaway-margin"] and before["margin_limited_by"] == "creep"
+    # a higher mechanical loss C_f: the breakaway margin a_A P_A (1 - C_f) / 2pi / (T_s - T_c) falls
+    # by (1 - 0.07) / (1 - 0.0537) - 1 = -1.72 %, 17 times the ratchet, while k* rises
+    spec.write_text(BREAKAWAY_GATED.replace("mechanical: 0.0537", "mechanical: 0.07"))
+    result = runner.invoke(app, ["judge", "d", "--fidelity", "nonlinear", "--baseline", "old.json", "-f", "json"])
+    assert result.exit_code == 1, result.output
+    now = json.loads(result.stdout)["points"][0]
+    expected = (1 - 0.07) / (1 - 0.0537) - 1
+    # the engine's breakaway margin is Eq. 12's limit at rest (to the bisection's 1e-12): 1e-9 relative
+    assert now["breakaway_margin"] / before["breakaway_margin"] - 1 == pytest.approx(expected, rel=1e-9)
+    assert now["margin_change"] > 0 and now["rules"] == ["low-breakaway-margin"]
+    assert now["baseline_state"] == "updated"
+    text = runner.invoke(app, ["judge", "d", "--fidelity", "nonlinear", "--baseline", "old.json"],
+                         env={"COLUMNS": "200"}).stdout
+    assert f"breakaway margin {100 * expected:+.3g} % since the baseline" in text
+    # the same fall within a ratchet wider than it is accepted
+    wide = runner.invoke(app, ["judge", "d", "--fidelity", "nonlinear", "--baseline", "old.json", "--ratchet", "0.05"])
+    assert wide.exit_code == 0, wide.output
+
+
+#: The rated point with tolerances wide enough that about 5 % of 400 units creep: the
+#: creep-probability gate 0.05 fails it on the upper end of the 95 % interval.
+TOLERANT = RATED_ONLY.replace("  min_margin: 1.1 ", "  max_creep_probability: 0.05\n  samples: 400\n  min_margin: 1.1 ") + """tolerances:
+  transformer.static_friction_torque: {distribution: uniform, half_width: 6 N*m}
+  transformer.rotor_inertia: {distribution: normal, sigma: 20 %}
+"""
+
+
+def test_a_known_creep_probability_failure_is_ratcheted_on_its_failing_units(spec: Path) -> None:
+    write_baseline(spec, TOLERANT)
+    before = json.loads(Path("old.json").read_text())["points"][0]
+    assert before["rules"] == ["creep-probability"]
+    # a wider spread of T_s: more of the units built creep, the nominal design (its margin) is the same
+    spec.write_text(TOLERANT.replace("half_width: 6 N*m", "half_width: 10 N*m"))
+    result = judge("--baseline", "old.json", "-f", "json")
+    assert result.exit_code == 1, result.output
+    now = json.loads(result.stdout)["points"][0]
+    assert now["margin_change"] == 0.0 and now["baseline_state"] == "updated"
+    rise = now["failing_units_interval"][1] / before["failing_units_interval"][1] - 1
+    assert rise > 0.5   # the upper end of the interval: 7.3 % then, 14.2 % now
+    assert f"failing units (95 % upper end) {100 * rise:+.3g} % since the baseline" in judge("--baseline", "old.json").stdout
+    # the baseline's own spec against it: unchanged
+    write_baseline(spec, TOLERANT)
+    assert judge("--baseline", "old.json").exit_code == 0

@@ -20,8 +20,9 @@ the margin of the fidelity that gates (the baseline records its fidelity; a run 
 is refused: the linear margin Z/Z0 and the engine's k* do not compare). A failing point is
 known by the rules it broke there that no waiver accepted (its ``rules`` less the rules of its
 ``waivers``): only new failures, points that passed in the baseline and fail now, known failures
-whose margin fell by more than ``ratchet`` (relative), and rules a known failure breaks that the
-baseline does not know so (a gate added since, or a rule only a waiver held, the waiver gone)
+whose margin fell by more than ``ratchet`` (relative) or whose number of a rule it breaks beside
+(:data:`RULE_MEASURES`: the breakaway margin, the failing units' share) got worse by more than
+``ratchet``, and rules a known failure breaks that the baseline does not know so (a gate added since, or a rule only a waiver held, the waiver gone)
 fail the gate; a known failure that did not get worse is accepted, and a fixed one is listed.
 
 A baseline is read only from a regular file of at most :data:`MAX_BASELINE_BYTES`, and only
@@ -74,6 +75,14 @@ BASELINE_SCHEMA_VERSIONS = (1,)
 #: How a point is recognised: (its file relative to the project root, its design, its name).
 PointKey = tuple[str, str, str]
 
+#: The number each rule that is not the creep margin's gates, which the ratchet compares for a
+#: point that breaks the rule: rule -> (the JSON key that holds it, +1 where more is better,
+#: -1 where less is, how messages name it). ``failing_units_interval``: its upper end.
+RULE_MEASURES: dict[str, tuple[str, float, str]] = {
+    "low-breakaway-margin": ("breakaway_margin", 1.0, "breakaway margin"),
+    "creep-probability": ("failing_units_interval", -1.0, "failing units (95 % upper end)"),
+}
+
 
 @dataclass(frozen=True)
 class BaselinePoint:
@@ -91,6 +100,8 @@ class BaselinePoint:
     waived: bool = False
     rules: tuple[str, ...] = ()
     waived_rules: tuple[str, ...] = ()
+    #: the numbers of :data:`RULE_MEASURES` the report gives, by JSON key
+    measures: dict[str, float] = field(default_factory=dict)
 
     @property
     def known_rules(self) -> tuple[str, ...]:
@@ -119,6 +130,9 @@ class PointChange:
     old: BaselinePoint | None
     blocks: bool
     new_rules: tuple[str, ...] = ()
+    #: (how messages name it, its relative change, signed so that below 0 is worse) of each
+    #: number of :data:`RULE_MEASURES` that got worse by more than the ratchet
+    worse_measures: tuple[tuple[str, float], ...] = ()
 
 
 @dataclass
@@ -191,7 +205,8 @@ def read_baseline(path: str, root: str | None = None) -> Baseline:
         margin = entry["margin"]
         found = BaselinePoint(entry["file"], entry["design"], entry["point"], entry["passed"], Verdict(entry["verdict"]),
                               None if margin is None else float(margin), where, isinstance(entry.get("waived"), dict),
-                              tuple(entry["rules"]), tuple(waiver["rule"] for waiver in entry.get("waivers", ())))
+                              tuple(entry["rules"]), tuple(waiver["rule"] for waiver in entry.get("waivers", ())),
+                              _measures_read(entry))
         points[(where, found.design, found.point)] = found
     if len(fidelities) > 1:
         raise InputError(f"--baseline {path}: its points are of different fidelities ({', '.join(sorted(fidelities))}); "
@@ -220,11 +235,53 @@ def _wrong_field(entry: object) -> str | None:
     waivers = entry.get("waivers", [])
     if not isinstance(waivers, list) or not _rule_list([w.get("rule") if isinstance(w, dict) else None for w in waivers]):
         return "'waivers' (a list of waivers, each of a rule id)"
-    margin = entry.get("margin", "missing")
-    if margin is not None and (isinstance(margin, bool) or not isinstance(margin, (int, float))
-                               or not math.isfinite(margin) or margin < 0):
+    if not _finite_or_null(entry.get("margin", "missing")):
         return "'margin' (a number, finite and at least 0, or null)"
+    if not _finite_or_null(entry.get("breakaway_margin")):
+        return "'breakaway_margin' (a number, finite and at least 0, or null)"
+    units = entry.get("failing_units_interval")
+    if units is not None and not (isinstance(units, list) and len(units) == 2
+                                  and all(_finite_or_null(bound) and bound is not None and bound <= 1 for bound in units)):
+        return "'failing_units_interval' (two numbers from 0 to 1)"
     return None
+
+
+def _finite_or_null(value: object) -> bool:
+    """Whether ``value`` is null or a number, finite and at least 0."""
+    return value is None or (not isinstance(value, bool) and isinstance(value, (int, float))
+                             and math.isfinite(value) and value >= 0)
+
+
+def _measures_read(entry: dict[str, Any]) -> dict[str, float]:
+    """The numbers of :data:`RULE_MEASURES` a baseline point gives (checked by :func:`_wrong_field`)."""
+    found = {}
+    breakaway, units = entry.get("breakaway_margin"), entry.get("failing_units_interval")
+    if breakaway is not None:
+        found["breakaway_margin"] = float(breakaway)
+    if units is not None:
+        found["failing_units_interval"] = float(units[1])
+    return found
+
+
+def _measures_now(design: Any, index: int, rules: tuple[str, ...]) -> dict[str, float]:
+    """The numbers of :data:`RULE_MEASURES` of the rules the point breaks, by JSON key."""
+    found = {}
+    if "low-breakaway-margin" in rules:
+        found["breakaway_margin"] = design.breakaway_margin_of(index)
+    if "creep-probability" in rules:
+        found["failing_units_interval"] = design.failing_units_interval(index)[1]
+    return found
+
+
+def _worse_measures(old: BaselinePoint, now: dict[str, float], ratchet: float) -> tuple[tuple[str, float], ...]:
+    """Each number of ``now`` that got worse than ``old``'s by more than ``ratchet`` (relative)."""
+    worse = []
+    for key, sign, name in RULE_MEASURES.values():
+        before, after = old.measures.get(key), now.get(key)
+        change = None if before is None or after is None else _relative_change(before, after)
+        if change is not None and sign * change < -ratchet:
+            worse.append((name, change))
+    return tuple(worse)
 
 
 def _rule_list(value: object) -> bool:
@@ -248,7 +305,8 @@ def compare_with_baseline(report: JudgeReport, baseline: Baseline, root: str | N
             passed = bool(design.passed[index])
             comparison.changes[(design.loaded.path, index)] = _change(old, passed, design.margin_of(index),
                                                                        design.verdict_of(index), ratchet,
-                                                                       failure_rule_ids(design, index))
+                                                                       failure_rule_ids(design, index),
+                                                                       design=design, index=index)
             if old is not None and not old.passed and passed:
                 comparison.fixed.append(old)
     # a file the run judged no point of (deleted, left out, unreadable now) tells nothing of its points
@@ -272,18 +330,21 @@ def _relative_change(old: float | None, new: float) -> float | None:
 
 
 def _change(old: BaselinePoint | None, passed: bool, margin: float, verdict: Verdict, ratchet: float,
-            rules: tuple[str, ...]) -> PointChange:
-    """The point now (``passed``, ``margin``, ``verdict``, the ``rules`` it breaks) against ``old``."""
+            rules: tuple[str, ...], *, design: Any, index: int) -> PointChange:
+    """The point ``index`` of ``design`` now (``passed``, ``margin``, ``verdict``, the ``rules``
+    it breaks) against ``old``."""
     if old is None:
         return PointChange("new", None, None, not passed, rules)
     change = _relative_change(old.margin, margin)
     new_rules = tuple(rule for rule in rules if rule not in old.known_rules)
     if old.passed != passed:
         return PointChange("updated", change, old, not passed, new_rules)
-    other_rules = set(rules) != set(old.rules)
+    worse = _worse_measures(old, _measures_now(design, index, rules), ratchet)
+    other_rules = set(rules) != set(old.rules) or bool(worse)
     if change is None:  # no margin to compare (a point that never breaks away): its verdict
         moved = verdict != old.verdict or other_rules
-        return PointChange("updated" if moved else "unchanged", None, old, not passed and verdict != old.verdict,
-                           new_rules)
+        return PointChange("updated" if moved else "unchanged", None, old,
+                           not passed and (verdict != old.verdict or bool(worse)), new_rules, worse)
     moved = abs(change) > ratchet or other_rules
-    return PointChange("updated" if moved else "unchanged", change, old, not passed and change < -ratchet, new_rules)
+    return PointChange("updated" if moved else "unchanged", change, old,
+                       not passed and (change < -ratchet or bool(worse)), new_rules, worse)

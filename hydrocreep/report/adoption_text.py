@@ -59,21 +59,22 @@ def unused_waiver_text(unused: UnusedWaiver) -> str:
 
 def change_text(change: Any, unknown: tuple[str, ...] = ()) -> str:
     """A point against the baseline, for a message: ``new since the baseline``, ``margin -3.2 %
-    since the baseline``; ``unknown``: the rules failing the run that the baseline does not
-    know the point to break (``step-down not known from the baseline``)."""
+    since the baseline``, each number of a rule that got worse (``breakaway margin -1.72 % since
+    the baseline``); ``unknown``: the rules failing the run that the baseline does not know the
+    point to break (``step-down not known from the baseline``)."""
     if change.state == "new":
         return "new since the baseline"
     if change.old is not None and change.old.waived and not change.old.passed:
         return "waived in the baseline, and no waiver applies now"
     if change.old is not None and change.old.passed:
         return "passed in the baseline"
+    parts = [f"{name} {100 * relative:+.3g} % since the baseline" for name, relative in change.worse_measures]
     if unknown:
-        known = ", ".join(change.old.known_rules) or "none"
-        return (f"{', '.join(unknown)} not known from the baseline (it knew {known}"
-                + (f"; margin {100 * change.margin_change:+.3g} %)" if change.margin_change is not None else ")"))
+        parts.append(f"{', '.join(unknown)} not known from the baseline (it knew "
+                     f"{', '.join(change.old.known_rules) or 'none'})")
     if change.margin_change is not None:
-        return f"margin {100 * change.margin_change:+.3g} % since the baseline"
-    return f"{change.state} since the baseline"
+        parts.append(f"margin {100 * change.margin_change:+.3g} % since the baseline")
+    return "; ".join(parts) or f"{change.state} since the baseline"
 
 
 def failure_note(adoption: Any, design: DesignJudgement, index: int, rule: str | None = None) -> str:
