@@ -189,7 +189,10 @@ def judge(
           severities=options.severities)
     out, err = _console(False, color), _console(True, color)
 
-    _render(report, output_format, output, options.units, quiet, step_summary, out, err)
+    from hydrocreep.report.workflow_log import guarded_output
+
+    with guarded_output(always=output_format == "github"):
+        _render(report, output_format, output, options.units, quiet, step_summary, out, err)
     _write_reports(report, requests, options.units, quiet)
     raise typer.Exit(report.exit_code)
 

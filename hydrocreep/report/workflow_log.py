@@ -6,7 +6,8 @@ Unicode space, U+00A0 and U+3000 as well as blanks), with ``::`` (``::error file
 ``::add-mask::``, ``::stop-commands::``), or one that holds the older prefix ``##[`` anywhere.
 A spec is data: a design named ``::error file=x::pwned`` printed at the start of a line would
 be run. Under Actions (``GITHUB_ACTIONS=true``) every command's standard output and error
-therefore pass through :class:`CommandGuard`, which writes a backslash before the ``::`` of
+therefore pass through :class:`CommandGuard` (so does ``--format github`` anywhere: the runner
+reads it in a container step too), which writes a backslash before the ``::`` of
 such a line and inside every ``##[`` (``##\\[``); the commands hydrocreep means to give are
 written with :func:`write_commands`, past the guard.
 Inside a command's message and properties, the reporters escape with GitHub's own rules
@@ -104,10 +105,14 @@ def write_commands(text: str, stream: Any = None) -> None:
 
 
 @contextlib.contextmanager
-def guarded_output() -> Iterator[None]:
+def guarded_output(always: bool = False) -> Iterator[None]:
     """Standard output and error behind a :class:`CommandGuard` while in a GitHub Actions
-    step; as they are elsewhere."""
-    if not under_actions() or isinstance(sys.stdout, CommandGuard):
+    step, or ``always`` (output for the runner, such as ``--format github`` in a container step,
+    whose environment lacks ``GITHUB_ACTIONS``); as they are elsewhere. In a step, a command's
+    output is guarded from its start (:func:`hydrocreep.cli.base._command`): ``always`` adds no
+    second guard there, which would neutralize the commands the first lets past."""
+    already = isinstance(sys.stdout, CommandGuard) or (always and under_actions())
+    if already or not (always or under_actions()):
         yield
         return
     saved = sys.stdout, sys.stderr
