@@ -118,7 +118,7 @@ def match_waivers(report: JudgeReport, today: datetime.date) -> WaiverMatch:
             index = names.get(waiver.point)
             if waiver.in_base:
                 match.unused.append(UnusedWaiver(waiver, "in-base"))
-            elif waiver.rule not in RULE_IDS or waiver.rule == "invalid-spec":
+            elif waiver.rule not in RULE_IDS or waiver.rule in ("invalid-spec", "unused-waiver"):
                 rules = [rule for rule in RULE_IDS if rule not in ("invalid-spec", "unused-waiver")]
                 match.unused.append(UnusedWaiver(waiver, "no-rule", meant=closest_name(waiver.rule, rules)))
             elif index is None:

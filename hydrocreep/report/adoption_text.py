@@ -6,7 +6,7 @@ from collections.abc import Sequence
 from typing import Any
 
 from hydrocreep.gate.judge import DesignJudgement
-from hydrocreep.gate.rules import RULE_IDS
+from hydrocreep.gate.rules import REGISTRY, RULE_IDS
 from hydrocreep.gate.waivers import UnusedWaiver, Waiver
 
 __all__ = ["change_text", "expired_text", "failure_note", "still_fails_text", "unused_waiver_text", "waived_text"]
@@ -38,6 +38,18 @@ _WHY = {
 }
 
 
+def _no_rule_text(rule: str) -> str:
+    """Why a waiver's rule is none a point breaks: a rule that is not waivable, a note (or
+    ``unused-waiver``), whose severity is set instead, or no rule at all."""
+    known = ", ".join(rule for rule in RULE_IDS if rule not in ("invalid-spec", "unused-waiver"))
+    if rule in REGISTRY and not REGISTRY[rule].waivable:
+        return f"{rule} is not waivable (a waiver accepts a rule a point breaks: {known})"
+    if rule in REGISTRY:
+        return (f"{rule} is no rule a point breaks (those are {known}); set its severity in "
+                "[tool.hydrocreep.severity] or with --warn or --ignore instead")
+    return f"there is no rule {rule!r} (rules: {known})"
+
+
 def unused_waiver_text(unused: UnusedWaiver) -> str:
     """Why a waiver matches nothing."""
     if unused.why == "in-base":
@@ -48,8 +60,7 @@ def unused_waiver_text(unused: UnusedWaiver) -> str:
     if unused.why == "other-rule":
         why = f"the point fails by {' and '.join(unused.actual_rules)}, not {unused.rule}"
     elif unused.why == "no-rule":
-        known = ", ".join(rule for rule in RULE_IDS if rule not in ("invalid-spec", "unused-waiver"))
-        why = f"there is no rule {unused.rule!r} (rules: {known})"
+        why = _no_rule_text(unused.rule)
     else:
         why = _WHY[unused.why]
     if unused.meant is not None:
