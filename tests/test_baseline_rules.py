@@ -173,3 +173,22 @@ def test_a_known_creep_probability_failure_is_ratcheted_on_its_failing_units(spe
     # the baseline's own spec against it: unchanged
     write_baseline(spec, TOLERANT)
     assert judge("--baseline", "old.json").exit_code == 0
+
+
+def test_the_reports_of_a_new_rule_of_a_known_failure_are_valid(spec: Path, junit_xsd: Path) -> None:
+    from lxml import etree
+
+    from conftest import validate_sarif
+
+    write_baseline(spec, LOW_FLOW_ONLY)
+    spec.write_text(WITH_STEP_DOWN)
+    sarif = validate_sarif(judge("--baseline", "old.json", "-f", "sarif").stdout)
+    results = {r["ruleId"]: r for r in sarif["runs"][0]["results"]}
+    assert {rule: r["baselineState"] for rule, r in results.items()} == {"creep": "updated", "step-down": "updated"}
+    assert "step-down not known from the baseline" in results["step-down"]["message"]["text"]
+    assert sarif["runs"][0]["invocations"][0]["exitCode"] == 1
+    junit = etree.fromstring(judge("--baseline", "old.json", "-f", "junit").stdout.encode())
+    schema = etree.XMLSchema(etree.parse(str(junit_xsd)))
+    assert schema.validate(junit), schema.error_log
+    # typed by the verdict for a verdict's rule (creeps), by the rule otherwise (report/junit.py)
+    assert [f.get("type") for f in junit.iter("failure")] == ["creeps", "step-down"]
