@@ -192,3 +192,15 @@ def test_the_reports_of_a_new_rule_of_a_known_failure_are_valid(spec: Path, juni
     assert schema.validate(junit), schema.error_log
     # typed by the verdict for a verdict's rule (creeps), by the rule otherwise (report/junit.py)
     assert [f.get("type") for f in junit.iter("failure")] == ["creeps", "step-down"]
+
+
+def test_the_markdown_counts_a_note_made_an_error_apart_from_the_failures_new_or_worse(spec: Path) -> None:
+    write_baseline(spec, LOW_FLOW_ONLY)
+    # nothing changed; a note (the fidelities not run) made an error fails the run
+    result = judge("--baseline", "old.json", "-f", "markdown", "--select", "fidelities-not-run")
+    assert result.exit_code == 1, result.output
+    assert ("1 point(s): 0 failure(s) new or worse, 0 fixed, 1 known and no worse, 0 waived (baseline `old.json`, "
+            "ratchet 0.001); 1 other finding(s) that fail the run (notes made errors, unused waivers with "
+            "--strict-waivers)") in result.stdout
+    plain = judge("--baseline", "old.json", "-f", "markdown")
+    assert plain.exit_code == 0 and "other finding" not in plain.stdout

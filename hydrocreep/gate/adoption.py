@@ -126,12 +126,16 @@ class Adoption:
             return False
         return not self.known_at(design, index)
 
+    def blocking_points(self, report: JudgeReport) -> int:
+        """The points that fail the run (:meth:`blocks`)."""
+        return sum(self.blocks(design, index) for design in report.designs for index in range(len(design.passed)))
+
     def blocking_count(self, report: JudgeReport) -> int:
         """Failures that fail the run: points, unused waivers with ``strict_waivers`` (the
         ``unused-waiver`` rule an error), and the notes the severities make errors."""
         from hydrocreep.gate.notes import note_sites
 
-        points = sum(self.blocks(design, index) for design in report.designs for index in range(len(design.passed)))
+        points = self.blocking_points(report)
         notes = sum(self.severities.blocks(site.rule) for site in note_sites(report))
         return points + (len(self.unused) if self.severities.blocks("unused-waiver") else 0) + notes
 

@@ -50,15 +50,19 @@ def _changes(report: JudgeReport) -> str:
         rows.append([markdown_text(old.design), markdown_text(old.point), "absent", _margin(old.margin), "–", "–",
                      "–", "fixed" if not old.passed else "–"])
     waived, known = adoption.accepted_counts(report)
+    points = adoption.blocking_points(report)
+    others = report.blocking_count - points   # notes made errors, unused waivers made errors
     out = [
         f"## hydrocreep judge against the baseline: {status}",
         "",
-        (f"{report.point_count} point(s): {report.blocking_count} failure(s) new or worse, "
+        (f"{report.point_count} point(s): {points} failure(s) new or worse, "
          f"{len(comparison.fixed)} fixed, "
          f"{known} known and no worse, {waived} waived (baseline {markdown_code(comparison.path)}, "
          f"ratchet {comparison.ratchet:g})"
          + (f"; {len(comparison.not_judged)} point(s) of the baseline in files not judged in this run"
-            if comparison.not_judged else "")),
+            if comparison.not_judged else "")
+         + (f"; {others} other finding(s) that fail the run (notes made errors, unused waivers with "
+            "--strict-waivers)" if others else "")),
         "",
     ]
     if rows:
