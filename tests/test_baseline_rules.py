@@ -139,7 +139,8 @@ def test_a_known_low_breakaway_margin_failure_is_ratcheted_on_its_breakaway_marg
     expected = (1 - 0.07) / (1 - 0.0537) - 1
     # the engine's breakaway margin is Eq. 12's limit at rest (to the bisection's 1e-12): 1e-9 relative
     assert now["breakaway_margin"] / before["breakaway_margin"] - 1 == pytest.approx(expected, rel=1e-9)
-    assert now["margin_change"] > 0 and now["rules"] == ["low-breakaway-margin"]
+    # the creep margin alone did not fall by the ratchet (k* rose 0.3 %): it would have passed
+    assert now["margin_change"] > -1e-3 and now["rules"] == ["low-breakaway-margin"]
     assert now["baseline_state"] == "updated"
     text = runner.invoke(app, ["judge", "d", "--fidelity", "nonlinear", "--baseline", "old.json"],
                          env={"COLUMNS": "200"}).stdout
