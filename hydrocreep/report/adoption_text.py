@@ -6,7 +6,7 @@ from collections.abc import Sequence
 from typing import Any
 
 from hydrocreep.gate.judge import DesignJudgement
-from hydrocreep.gate.rules import RULE_IDS
+from hydrocreep.gate.rules import REGISTRY, RULE_IDS
 from hydrocreep.gate.waivers import UnusedWaiver, Waiver
 
 __all__ = ["change_text", "expired_text", "failure_note", "still_fails_text", "unused_waiver_text", "waived_text"]
@@ -38,6 +38,18 @@ _WHY = {
 }
 
 
+def _no_rule_text(rule: str) -> str:
+    """Why a waiver's rule is none a point breaks: a rule that is not waivable, a note (or
+    ``unused-waiver``), whose severity is set instead, or no rule at all."""
+    known = ", ".join(rule for rule in RULE_IDS if rule not in ("invalid-spec", "unused-waiver"))
+    if rule in REGISTRY and not REGISTRY[rule].waivable:
+        return f"{rule} is not waivable (a waiver accepts a rule a point breaks: {known})"
+    if rule in REGISTRY:
+        return (f"{rule} is no rule a point breaks (those are {known}); set its severity in "
+                "[tool.hydrocreep.severity] or with --warn or --ignore instead")
+    return f"there is no rule {rule!r} (rules: {known})"
+
+
 def unused_waiver_text(unused: UnusedWaiver) -> str:
     """Why a waiver matches nothing."""
     if unused.why == "in-base":
@@ -48,8 +60,7 @@ def unused_waiver_text(unused: UnusedWaiver) -> str:
     if unused.why == "other-rule":
         why = f"the point fails by {' and '.join(unused.actual_rules)}, not {unused.rule}"
     elif unused.why == "no-rule":
-        known = ", ".join(rule for rule in RULE_IDS if rule not in ("invalid-spec", "unused-waiver"))
-        why = f"there is no rule {unused.rule!r} (rules: {known})"
+        why = _no_rule_text(unused.rule)
     else:
         why = _WHY[unused.why]
     if unused.meant is not None:
@@ -57,18 +68,24 @@ def unused_waiver_text(unused: UnusedWaiver) -> str:
     return f"unused waiver of {unused.rule} at point {unused.point!r}: {why}; remove it"
 
 
-def change_text(change: Any) -> str:
+def change_text(change: Any, unknown: tuple[str, ...] = ()) -> str:
     """A point against the baseline, for a message: ``new since the baseline``, ``margin -3.2 %
-    since the baseline``."""
+    since the baseline``, each number of a rule that got worse (``breakaway margin -1.72 % since
+    the baseline``); ``unknown``: the rules failing the run that the baseline does not know the
+    point to break (``step-down not known from the baseline``)."""
     if change.state == "new":
         return "new since the baseline"
     if change.old is not None and change.old.waived and not change.old.passed:
         return "waived in the baseline, and no waiver applies now"
     if change.old is not None and change.old.passed:
         return "passed in the baseline"
+    parts = [f"{name} {100 * relative:+.3g} % since the baseline" for name, relative in change.worse_measures]
+    if unknown:
+        parts.append(f"{', '.join(unknown)} not known from the baseline (it knew "
+                     f"{', '.join(change.old.known_rules) or 'none'})")
     if change.margin_change is not None:
-        return f"margin {100 * change.margin_change:+.3g} % since the baseline"
-    return f"{change.state} since the baseline"
+        parts.append(f"margin {100 * change.margin_change:+.3g} % since the baseline")
+    return "; ".join(parts) or f"{change.state} since the baseline"
 
 
 def failure_note(adoption: Any, design: DesignJudgement, index: int, rule: str | None = None) -> str:
@@ -79,5 +96,5 @@ def failure_note(adoption: Any, design: DesignJudgement, index: int, rule: str |
     notes = [expired_text(expired) for expired in adoption.expired_at(design, index, rule)]
     change = adoption.change_at(design, index)
     if change is not None:
-        notes.append(change_text(change))
+        notes.append(change_text(change, adoption.unknown_rules(design, index)))
     return "".join(f"; {note}" for note in notes)
