@@ -80,7 +80,7 @@ class Machine:
                 Fluid(self.mu, self.beta), OperatingConditions(self.delta, self.P_A, self.Q_B))
 
 
-def integrated_first_stop(m: Machine, model: str, sampled: bool = False) -> float:
+def integrated_first_stop(m: Machine, model: str, sampled: bool = False, troughs: bool = False) -> float:
     """The first stop [s] of the start-up of ``m`` within three natural periods by solve_ivp,
     inf without one: slides (Eq. 10 + 12) until omega = 0 (the stop) or P_B = 0 falling; then
     P_B held at 0, the rotor by Eq. 12 at P_B = 0, until the void the load draws,
@@ -88,7 +88,10 @@ def integrated_first_stop(m: Machine, model: str, sampled: bool = False) -> floa
     (``clamp``); then a slide from P_B = 0 again. With ``sampled``, each slide's speed is also
     read from the integrator's dense output at 20,000 instants: the event's sign test looks only at
     the ends of each step, and a start-up near its creep boundary dips below zero speed for less
-    than a step (the first negative sample's time is returned then). A trough of P_B that only
+    than a step (the first negative sample's time is returned then). With ``troughs``, each slide's
+    speed minima are located instead as events (the acceleration of Eq. 12 rising through 0), and a
+    minimum below zero speed is a stop at that instant: the same check at a fraction of the cost of
+    the samples. A trough of P_B that only
     touches 0 (the delivery already at least the demand there, so no void opens) is no cavity: the
     slide goes on. A phase's events are ignored for its first 1e-9 of the horizon: the boundary it
     starts on is the one the phase before ended on, not a new event."""
@@ -110,9 +113,18 @@ def integrated_first_stop(m: Machine, model: str, sampled: bool = False) -> floa
         def empty(now: float, y: np.ndarray, since: float = begin) -> float:
             return 1.0 if now < since + 1e-9 * end else float(y[1])
 
+        def trough(_: float, y: np.ndarray) -> float:
+            return slide(_, y)[0]
+
         for event in (stop, empty):
             event.terminal, event.direction = True, -1   # type: ignore[attr-defined]
-        run = solve_ivp(slide, (t, end), [omega, pressure], events=[stop, empty], **options)
+        trough.terminal, trough.direction = False, 1   # type: ignore[attr-defined]
+        run = solve_ivp(slide, (t, end), [omega, pressure], events=[stop, empty, *([trough] if troughs else [])],
+                        **options)
+        if troughs and not run.t_events[0].size:
+            below = [time for time, y in zip(run.t_events[2], run.y_events[2]) if y[0] < 0.0]
+            if below:
+                return float(below[0])
         if sampled:
             instants = np.linspace(t, float(run.t[-1]), 20_001)
             negative = np.nonzero(run.sol(instants)[0] < 0.0)[0]

@@ -114,7 +114,7 @@ def test_a_swash_angle_tolerance_is_truncated_to_the_model_s_limit(tmp_path: Pat
                           operating_points=[{"name": "steep", "swash_angle": "110 deg", "supply_pressure": "10 MPa",
                                              "load_flow": "26 L/min"}],
                           tolerances={"swash_angle": {"distribution": "normal", "sigma": "10 deg"}})
-    result = runner.invoke(app, ["uncertainty", str(path), "--samples", "2000", "--format", "json"])
+    result = runner.invoke(app, ["uncertainty", "--fidelity", "linear", str(path), "--samples", "2000", "--format", "json"])
     assert result.exit_code == 0, result.output
     (point,) = json.loads(result.stdout)["points"]
     assert point["samples"] == 2000
@@ -130,12 +130,12 @@ def test_draws_whose_wrap_angles_exceed_the_circle_are_drawn_again_and_counted(t
     rejections is the number of draws (a geometric count), 2,000 +/- 45 here (4.5 sigma band)."""
     path = prototype_with(tmp_path, "wraps.yaml",
                           tolerances={"transformer.port_wrap_angles.A": {"distribution": "normal", "sigma": "2 deg"}})
-    result = runner.invoke(app, ["uncertainty", str(path), "--samples", "2000", "--format", "json"])
+    result = runner.invoke(app, ["uncertainty", "--fidelity", "linear", str(path), "--samples", "2000", "--format", "json"])
     assert result.exit_code == 0, result.output
     for point in json.loads(result.stdout)["points"]:
         assert 2000 - 200 < point["rejected_draws"] < 2000 + 200
         assert point["rejection_reasons"] == {"transformer.port_wrap_angles": point["rejected_draws"]}
-    text = runner.invoke(app, ["uncertainty", str(path), "--samples", "2000"])
+    text = runner.invoke(app, ["uncertainty", "--fidelity", "linear", str(path), "--samples", "2000"])
     assert "drawn again" in text.output
 
 
@@ -146,13 +146,13 @@ def test_the_redrawn_study_does_not_depend_on_its_batching(tmp_path: Path) -> No
     path = prototype_with(tmp_path, "wraps.yaml",
                           tolerances={"transformer.port_wrap_angles.A": {"distribution": "normal", "sigma": "2 deg"},
                                       "transformer.rotor_inertia": {"distribution": "normal", "sigma": "10 %"}})
-    linear = uncertainty(path, samples=600, seed=3)
+    linear = uncertainty(path, samples=600, seed=3, fidelity="linear")
     blocks = uncertainty(path, samples=600, seed=3, fidelity="nonlinear").points
     # the nonlinear study judges the same draws in blocks of 256: the closed form's quantiles,
     # which depend on the draws only, are bit for bit those of the one-block linear study
     for one, other in zip(linear.points, blocks):
         assert one.rejected_draws == other.rejected_draws
-        assert np.array_equal(one.margin_quantiles, other.margin_quantiles)
+        assert np.array_equal(one.margin_quantiles, other.linear_margin_quantiles)
 
 
 def test_a_relative_width_on_the_temperature_is_refused(tmp_path: Path) -> None:
@@ -175,7 +175,7 @@ def test_a_temperature_outside_the_viscosity_relation_is_a_located_error(tmp_pat
 
 def test_a_curve_refuses_a_value_where_the_speed_exceeds_20000_rpm() -> None:
     """Before: the curves skipped the check judge makes (119 deg gives about 32,700 rpm)."""
-    result = runner.invoke(app, ["uncertainty", str(TOLERANCED), "--param", "swash_angle",
+    result = runner.invoke(app, ["uncertainty", "--fidelity", "linear", str(TOLERANCED), "--param", "swash_angle",
                                  "--values", "30 deg, 119 deg", "--samples", "200"])
     assert result.exit_code == 2, result.output
     assert "20,000 rpm" in result.output

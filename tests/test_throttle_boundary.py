@@ -194,7 +194,7 @@ def test_the_creep_probability_study_draws_the_same_boundary() -> None:
             + "tolerances:\n  transformer.rotor_inertia: {distribution: normal, sigma: 1e-9 %}\n")
     from hydrocreep.specfile.loader import parse_spec
 
-    (point,) = uncertainty(parse_spec(text, "t.yaml").spec, samples=64, seed=0).points
+    (point,) = uncertainty(parse_spec(text, "t.yaml").spec, samples=64, seed=0, fidelity="linear").points
     # 1e-9 as above; the draws move the inertia by 1e-11 and the boundary with it by about as much
     assert point.lowest_stable_flow_quantiles == pytest.approx(Q_L, rel=1e-9)
     assert point.lowest_stable_speed_quantiles == pytest.approx(omega_L, rel=1e-9)

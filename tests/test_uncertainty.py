@@ -187,7 +187,7 @@ def test_probability_equals_the_cdf_at_the_creep_boundary() -> None:
     """One tolerance: P(creep) = P(J below the sweep's creep boundary), within the interval."""
     spec, exact = _inertia_case()
     assert 0.05 < exact < 0.5
-    rated = uncertainty(spec, samples=200_000, seed=11).points[1]
+    rated = uncertainty(spec, samples=200_000, seed=11, fidelity="linear").points[1]
     low, high = rated.creep_probability_interval
     assert low <= exact <= high
     assert abs(rated.creep_probability - exact) < 0.005  # 200,000 draws: the standard error is 0.001
@@ -201,7 +201,7 @@ def test_the_interval_covers_the_truth_at_its_nominal_rate() -> None:
     spec, exact = _inertia_case()
     misses = 0
     for seed in range(200):
-        low, high = uncertainty(spec, samples=400, seed=seed).points[1].creep_probability_interval
+        low, high = uncertainty(spec, samples=400, seed=seed, fidelity="linear").points[1].creep_probability_interval
         misses += not low <= exact <= high
     assert 2 <= misses <= 22
 
@@ -218,18 +218,18 @@ def test_wilson_interval_is_scipys() -> None:
 @pytest.mark.parametrize("sampler", ["random", "sobol", "lhs"])
 def test_the_same_seed_gives_the_same_numbers_whatever_the_order_of_the_chunks(sampler: str) -> None:
     samples = 2 * CHUNK + 123
-    first = uncertainty(TOLERANCED, samples=samples, seed=7, sampler=sampler)
+    first = uncertainty(TOLERANCED, samples=samples, seed=7, sampler=sampler, fidelity="linear")
 
     def reversed_order(function, arguments, progress=None):  # as a cluster may finish them
         results = {index: function(*arguments[index]) for index in reversed(range(len(arguments)))}
         return [results[index] for index in range(len(arguments))]
 
-    second = uncertainty(TOLERANCED, samples=samples, seed=7, sampler=sampler, map_chunks=reversed_order)
+    second = uncertainty(TOLERANCED, samples=samples, seed=7, sampler=sampler, map_chunks=reversed_order, fidelity="linear")
     for a, b in zip(first.points, second.points):
         assert a.creeps == b.creeps
         for name in ("margin_quantiles", "lowest_stable_flow_quantiles", "lowest_stable_speed_quantiles"):
             assert getattr(a, name).tobytes() == getattr(b, name).tobytes()
-    other = uncertainty(TOLERANCED, samples=samples, seed=8, sampler=sampler)
+    other = uncertainty(TOLERANCED, samples=samples, seed=8, sampler=sampler, fidelity="linear")
     assert other.points[0].creeps != first.points[0].creeps
 
 
@@ -257,7 +257,7 @@ def test_a_throttle_load_is_linearised_at_each_draw() -> None:
     from hydrocreep.model.assessment import assess_points
 
     nominal = assess_points(*spec.judge_inputs())
-    study = uncertainty(spec, samples=200, seed=0)
+    study = uncertainty(spec, samples=200, seed=0, fidelity="linear")
     for index, point in enumerate(study.points):  # a tolerance of 1e-11: every draw is the nominal design
         assert point.margin_quantiles == pytest.approx(float(nominal.margin[index]), rel=1e-9)
 
@@ -280,7 +280,7 @@ def test_sobol_indices_of_an_additive_model_are_the_variance_shares() -> None:
 def test_the_prototype_ranking_is_stable_under_a_change_of_seed() -> None:
     rankings = []
     for seed in (1, 2):
-        study = uncertainty(TOLERANCED, samples=1_000, seed=seed, sensitivity=True, sensitivity_samples=2_048)
+        study = uncertainty(TOLERANCED, samples=1_000, seed=seed, sensitivity=True, sensitivity_samples=2_048, fidelity="linear")
         rankings.append([s.parameter for s in study.points[0].sensitivity][:2])
     assert rankings[0] == rankings[1] == ["transformer.loss_coefficients.leakage", "transformer.loss_coefficients.viscous"]
 
@@ -288,7 +288,7 @@ def test_the_prototype_ranking_is_stable_under_a_change_of_seed() -> None:
 # --- command line ----------------------------------------------------------------------------------------
 
 def test_uncertainty_json_has_the_contracts_keys() -> None:
-    result = runner.invoke(app, ["uncertainty", str(TOLERANCED), "--samples", "2000", "--seed", "4", "-f", "json",
+    result = runner.invoke(app, ["uncertainty", "--fidelity", "linear", str(TOLERANCED), "--samples", "2000", "--seed", "4", "-f", "json",
                                  "--sensitivity", "--sensitivity-samples", "256"])
     assert result.exit_code == 0, result.output
     document = json.loads(result.stdout)
@@ -324,7 +324,7 @@ def test_judge_gates_the_creep_probability() -> None:
 
 
 def test_a_spec_without_tolerances_says_so() -> None:
-    result = runner.invoke(app, ["uncertainty", str(PROTOTYPE)])
+    result = runner.invoke(app, ["uncertainty", "--fidelity", "linear", str(PROTOTYPE)])
     assert result.exit_code == 2 and "no tolerances" in result.output
 
 
@@ -337,7 +337,7 @@ def test_a_scheduler_that_does_not_answer_exits_2() -> None:
     with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as held:
         held.bind(("127.0.0.1", 0))
         port = held.getsockname()[1]
-        result = runner.invoke(app, ["uncertainty", str(TOLERANCED), "--samples", "100", "--scheduler",
+        result = runner.invoke(app, ["uncertainty", "--fidelity", "linear", str(TOLERANCED), "--samples", "100", "--scheduler",
                                      f"tcp://127.0.0.1:{port}"])
     assert result.exit_code == 2 and "no Dask scheduler answers" in result.output
 
@@ -375,9 +375,9 @@ def test_a_local_dask_cluster_gives_the_in_process_numbers() -> None:
     from hydrocreep.studies.cluster import chunk_mapper
 
     samples = 3 * CHUNK // 2
-    here = uncertainty(TOLERANCED, samples=samples, seed=5)
+    here = uncertainty(TOLERANCED, samples=samples, seed=5, fidelity="linear")
     with chunk_mapper(workers=2) as map_chunks:
-        there = uncertainty(TOLERANCED, samples=samples, seed=5, map_chunks=map_chunks)
+        there = uncertainty(TOLERANCED, samples=samples, seed=5, map_chunks=map_chunks, fidelity="linear")
     for a, b in zip(here.points, there.points):
         assert a.creeps == b.creeps and a.margin_quantiles.tobytes() == b.margin_quantiles.tobytes()
 
@@ -451,7 +451,7 @@ def test_a_cluster_run_that_succeeds_prints_nothing_on_stderr(tmp_path: Path) ->
     completed = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300, cwd=tmp_path, check=False)
     assert completed.returncode == 0 and completed.stdout == "[2, 4, 6]\n", completed.stderr
     assert completed.stderr == ""
-    run = subprocess.run([sys.executable, "-m", "hydrocreep", "uncertainty", str(TOLERANCED), "--samples", "2000",
+    run = subprocess.run([sys.executable, "-m", "hydrocreep", "uncertainty", "--fidelity", "linear", str(TOLERANCED), "--samples", "2000",
                           "--workers", "2"], capture_output=True, text=True, timeout=300, check=False)
     assert run.returncode == 0 and "2,000 units drawn" in run.stdout, run.stderr
     assert run.stderr == ""
@@ -478,10 +478,10 @@ def test_a_worker_killed_mid_run_changes_nothing(tmp_path: Path) -> None:
         os._exit(1)
 
     samples = 2 * CHUNK
-    here = uncertainty(TOLERANCED, samples=samples, seed=9)
+    here = uncertainty(TOLERANCED, samples=samples, seed=9, fidelity="linear")
     with chunk_mapper(workers=2) as map_chunks:
         there = uncertainty(TOLERANCED, samples=samples, seed=9,
-                            map_chunks=lambda function, arguments, progress=None: map_chunks(dies_once, arguments))
+                            map_chunks=lambda function, arguments, progress=None: map_chunks(dies_once, arguments), fidelity="linear")
     assert Path(flag).exists()
     for a, b in zip(here.points, there.points):
         assert a.creeps == b.creeps and a.margin_quantiles.tobytes() == b.margin_quantiles.tobytes()
@@ -498,11 +498,11 @@ def _in_order_reversed(function, arguments, progress=None):
 @pytest.mark.parametrize("sampler", ["random", "sobol", "lhs"])
 @pytest.mark.slow
 def test_a_nonlinear_study_judges_the_draws_of_the_linear_one(sampler: str) -> None:
-    linear = uncertainty(TOLERANCED, samples=300, seed=2, sampler=sampler)
+    linear = uncertainty(TOLERANCED, samples=300, seed=2, sampler=sampler, fidelity="linear")
     nonlinear = uncertainty(TOLERANCED, samples=300, seed=2, sampler=sampler, fidelity="nonlinear",
                             map_chunks=_in_order_reversed)
     for a, b in zip(linear.points, nonlinear.points):
-        assert a.margin_quantiles.tobytes() == b.margin_quantiles.tobytes()  # the same draws
+        assert a.margin_quantiles.tobytes() == b.linear_margin_quantiles.tobytes()  # the same draws
         assert sum(b.verdict_counts.values()) == 300
 
 
@@ -554,18 +554,18 @@ def test_a_curve_value_is_the_study_of_the_spec_written_with_that_value() -> Non
 
     curve = probability_curve(TOLERANCED, "load_flow", [30 / 60000, 45 / 60000], point="low-flow", samples=3000, seed=6)
     text = TOLERANCED.read_text().replace("load_flow: 26 L/min", "load_flow: 45 L/min")
-    edited = uncertainty(parse_spec(text, str(TOLERANCED)).spec, samples=3000, seed=6).points[0]
+    edited = uncertainty(parse_spec(text, str(TOLERANCED)).spec, samples=3000, seed=6, fidelity="linear").points[0]
     assert curve.studies[1].creeps == edited.creeps
     assert curve.studies[1].margin_quantiles.tobytes() == edited.margin_quantiles.tobytes()
     assert curve.studies[0].creep_probability > curve.studies[1].creep_probability  # more flow, less creep
 
 
 def test_curve_options_are_checked() -> None:
-    result = runner.invoke(app, ["uncertainty", str(TOLERANCED), "--param", "load_flow", "--range", "10..60 bar"])
+    result = runner.invoke(app, ["uncertainty", "--fidelity", "linear", str(TOLERANCED), "--param", "load_flow", "--range", "10..60 bar"])
     assert result.exit_code == 2 and "not a volume flow" in result.output
-    result = runner.invoke(app, ["uncertainty", str(TOLERANCED), "--range", "10..60 L/min"])
+    result = runner.invoke(app, ["uncertainty", "--fidelity", "linear", str(TOLERANCED), "--range", "10..60 L/min"])
     assert result.exit_code == 2 and "go with --param" in result.output
-    result = runner.invoke(app, ["uncertainty", str(TOLERANCED), "--param", "temperature", "--values", "20 degC, 60 degC",
+    result = runner.invoke(app, ["uncertainty", "--fidelity", "linear", str(TOLERANCED), "--param", "temperature", "--values", "20 degC, 60 degC",
                                  "--samples", "500", "-f", "json"])
     assert result.exit_code == 0, result.output
     assert [entry["value"] for entry in json.loads(result.stdout)["curve"]] == pytest.approx([293.15, 333.15], abs=1e-12)
@@ -610,7 +610,7 @@ def test_a_missing_extra_says_how_to_install_it(monkeypatch: pytest.MonkeyPatch,
     for name in [m for m in sys.modules if m == module or m.startswith(module + ".")]:
         monkeypatch.delitem(sys.modules, name)
     monkeypatch.setitem(sys.modules, module, None)  # import raises ModuleNotFoundError
-    result = runner.invoke(app, ["uncertainty", str(TOLERANCED), "--samples", "200", *arguments])
+    result = runner.invoke(app, ["uncertainty", "--fidelity", "linear", str(TOLERANCED), "--samples", "200", *arguments])
     assert result.exit_code == 2 and hint in result.output
 
 
@@ -650,7 +650,7 @@ def test_an_overdamped_design_has_infinite_margins_and_no_indices(recwarn: pytes
     data = yaml.safe_load((CONFIGS / "flywheel-overdamped.yaml").read_text())
     data["tolerances"] = {"transformer.rotor_inertia": {"distribution": "normal", "sigma": "5 %"}}
     spec = parse_spec(yaml.safe_dump(data), "flywheel.yaml").spec
-    study = uncertainty(spec, samples=500, seed=1, sensitivity=True, sensitivity_samples=64)
+    study = uncertainty(spec, samples=500, seed=1, sensitivity=True, sensitivity_samples=64, fidelity="linear")
     from hydrocreep.report.uncertainty import uncertainty_document
 
     point = uncertainty_document(study)["points"][0]
@@ -669,10 +669,10 @@ def test_quantiles_are_values_of_drawn_units() -> None:
 
 
 def test_a_curve_against_the_viscosity_of_a_temperature_oil_is_refused() -> None:
-    result = runner.invoke(app, ["uncertainty", str(TOLERANCED), "--param", "fluid.viscosity", "--values",
+    result = runner.invoke(app, ["uncertainty", "--fidelity", "linear", str(TOLERANCED), "--param", "fluid.viscosity", "--values",
                                  "30 mPa*s, 40 mPa*s"])
     assert result.exit_code == 2 and "draw the curve against temperature" in result.output
-    result = runner.invoke(app, ["uncertainty", str(TOLERANCED), "--param", "fluid.compressibility", "--values",
+    result = runner.invoke(app, ["uncertainty", "--fidelity", "linear", str(TOLERANCED), "--param", "fluid.compressibility", "--values",
                                  "5e-10 1/Pa, 6e-10 1/Pa", "--samples", "100"])
     assert result.exit_code == 2 and "the same quantity" in result.output
 
@@ -681,7 +681,7 @@ def test_a_curve_against_the_viscosity_of_a_temperature_oil_is_refused() -> None
 def test_the_study_tables_fit_the_terminal_without_cutting_a_cell(width: int) -> None:
     from rich.cells import cell_len
 
-    result = runner.invoke(app, ["uncertainty", str(TOLERANCED), "--samples", "500", "--sensitivity",
+    result = runner.invoke(app, ["uncertainty", "--fidelity", "linear", str(TOLERANCED), "--samples", "500", "--sensitivity",
                                  "--sensitivity-samples", "64"], env={"COLUMNS": str(width)})
     assert result.exit_code == 0, result.output
     table_lines = [line for line in result.stdout.splitlines() if line[:1] in "┏┃┡│└"]
@@ -770,11 +770,11 @@ def test_a_point_judge_cannot_trust_is_not_studied(tmp_path: Path) -> None:
     spec = tmp_path / "tolerances.yaml"
     spec.write_text(text)
     line = next(k for k, row in enumerate(text.splitlines(), 1) if "2.5e7 L/min" in row)
-    result = CliRunner().invoke(app, ["uncertainty", str(spec), "--samples", "1000"])
+    result = CliRunner().invoke(app, ["uncertainty", "--fidelity", "linear", str(spec), "--samples", "1000"])
     assert result.exit_code == 2 and result.stdout == ""
     assert f"{spec}:{line}: operating_points[0]: the steady speed would be" in result.stderr
     with pytest.raises(SpecError):
-        uncertainty(load_spec(spec), samples=1000)
+        uncertainty(load_spec(spec), samples=1000, fidelity="linear")
     # judge's probability gate does not study it: judge's own located problem, once
     gated = CliRunner().invoke(app, ["judge", str(spec), "--max-creep-probability", "0.1"])
     assert gated.exit_code == 2
@@ -806,12 +806,12 @@ def test_the_memory_of_a_study_does_not_grow_with_its_points(monkeypatch: pytest
     samples = CHUNK + 1_000  # two work units
     monkeypatch.setattr(module, "GROUP_BYTES", 2 * module.KEPT_BYTES * samples)
     two, ten = _points(2), _points(10)
-    uncertainty(two, samples=100)  # imports and first-use caches out of the measurement
+    uncertainty(two, samples=100, fidelity="linear")  # imports and first-use caches out of the measurement
     peaks = []
     for spec in (two, ten):
         tracemalloc.start()
         try:
-            uncertainty(spec, samples=samples)
+            uncertainty(spec, samples=samples, fidelity="linear")
             peaks.append(tracemalloc.get_traced_memory()[1])
         finally:
             tracemalloc.stop()
@@ -825,11 +825,11 @@ def test_a_study_gives_the_same_numbers_however_its_points_are_grouped(monkeypat
     import hydrocreep.studies.uncertainty as module
 
     spec = _points(3)
-    together = uncertainty(spec, samples=CHUNK + 123, seed=3, sampler=sampler)
+    together = uncertainty(spec, samples=CHUNK + 123, seed=3, sampler=sampler, fidelity="linear")
     monkeypatch.setattr(module, "GROUP_BYTES", 1)  # one point a pass
     assert len(module.point_groups(CHUNK + 123, 3, len(spec.tolerance_list()), sampler)) == 3
-    for apart in (uncertainty(spec, samples=CHUNK + 123, seed=3, sampler=sampler),
-                  uncertainty(spec, samples=CHUNK + 123, seed=3, sampler=sampler, map_chunks=_in_order_reversed)):
+    for apart in (uncertainty(spec, samples=CHUNK + 123, seed=3, sampler=sampler, fidelity="linear"),
+                  uncertainty(spec, samples=CHUNK + 123, seed=3, sampler=sampler, map_chunks=_in_order_reversed, fidelity="linear")):
         for a, b in zip(together.points, apart.points):
             assert a.verdict_counts == b.verdict_counts
             for name in ("margin_quantiles", "lowest_stable_flow_quantiles", "lowest_stable_speed_quantiles"):
@@ -848,9 +848,9 @@ def test_a_study_is_limited_by_its_bytes_not_by_its_counts() -> None:
     assert study_bytes(20_000_000, 8, "random") <= MEMORY_LIMIT
     with pytest.raises(LimitError, match=r"30,000,000 samples needs 7\d\d MiB .* limit of 512 MiB: take at most "
                                          r"20,[0-9,]+ samples"):
-        uncertainty(TOLERANCED, samples=30_000_000)
+        uncertainty(TOLERANCED, samples=30_000_000, fidelity="linear")
     with pytest.raises(LimitError, match=r"Latin hypercube of 8 tolerances .* at most 2,[0-9,]+ samples"):
-        uncertainty(TOLERANCED, samples=5_000_000, sampler="lhs")
+        uncertainty(TOLERANCED, samples=5_000_000, sampler="lhs", fidelity="linear")
 
 
 # --- the Sobol' indices: the study's validity rule, and memory -------------------------------------
@@ -864,9 +864,9 @@ def test_sensitivity_draws_that_overflow_are_refused_as_the_study_refuses_its_ow
     text = spec_text({"transformer.loss_coefficients.viscous": {"distribution": "lognormal", "factor": 1e100}})
     spec = tmp_path / "wide.yaml"
     spec.write_text(text)
-    study = runner.invoke(app, ["uncertainty", str(spec), "--samples", "100"])
+    study = runner.invoke(app, ["uncertainty", "--fidelity", "linear", str(spec), "--samples", "100"])
     assert study.exit_code == 0, study.output  # the study itself is valid
-    result = runner.invoke(app, ["uncertainty", str(spec), "--samples", "100", "--sensitivity",
+    result = runner.invoke(app, ["uncertainty", "--fidelity", "linear", str(spec), "--samples", "100", "--sensitivity",
                                  "--sensitivity-samples", "1024"])
     line = next(k for k, row in enumerate(text.splitlines(), 1) if row.startswith("tolerances:"))
     assert result.exit_code == 2 and result.stdout == ""
@@ -886,4 +886,4 @@ def test_sensitivity_memory_is_limited_in_bytes() -> None:
     assert sensitivity_bytes(65_536, 8) <= MEMORY_LIMIT
     with pytest.raises(LimitError, match=r"1,048,576 base draws of 8 tolerances need 7,\d\d\d MiB, more than their "
                                          r"limit of 512 MiB: take at most 6\d,\d\d\d base draws"):
-        uncertainty(TOLERANCED, samples=100, sensitivity=True, sensitivity_samples=1_048_576)
+        uncertainty(TOLERANCED, samples=100, sensitivity=True, sensitivity_samples=1_048_576, fidelity="linear")

@@ -31,6 +31,7 @@ from hydrocreep.cli.options import (
     _working,
     _written,
 )
+from hydrocreep.model.modes import DEFAULT_FIDELITY
 
 UNCERTAINTY_FORMATS = ("text", "json")
 
@@ -70,10 +71,11 @@ def uncertainty(
     fidelity: Annotated[
         str, typer.Option("--fidelity", metavar="[linear|nonlinear|piston]",
                           callback=_choice("--fidelity", ("linear", "nonlinear", "piston")),
-                          help="Count creep by the closed form (linear), the exact stick-slip engine with the "
-                               "load's cavitation model (nonlinear, ms a draw) or the discrete pistons at the worst "
-                               "angle.")
-    ] = "linear",
+                          help="Judge each unit on the exact stick-slip engine with the load's cavitation model "
+                               "(nonlinear, the default: verdict, margin k* and lowest stable flow, the closed "
+                               "form's beside them), by the closed form alone (linear, ~20x faster) or count "
+                               "creep by the discrete pistons at the worst angle (piston).")
+    ] = DEFAULT_FIDELITY.value,
     sensitivity: Annotated[bool, typer.Option("--sensitivity", help="Also rank the tolerances by their Sobol' "
                                               "indices of the margin.")] = False,
     sensitivity_samples: Annotated[int, typer.Option(metavar="N", min=64, max=65_536,

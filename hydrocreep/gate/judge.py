@@ -604,7 +604,7 @@ def _probability_gate(design: DesignJudgement, override: float | None, map_chunk
                          "its own worst-angle search (about a second each, hours for the gate's "
                          f"{gate.samples:,} units); gate the probability with --fidelity nonlinear or linear")
     study = uncertainty(design.loaded, samples=gate.samples, seed=gate.seed, map_chunks=map_chunks,
-                        fidelity=design.fidelity)
+                        fidelity=design.fidelity, engine_quantiles=False)  # the gate needs the verdicts only
     judged = dataclasses.replace(design, max_creep_probability=float(limit), creep_probability=study.points)
     within = np.array([judged.probability_passed(k) for k in range(len(study.points))], dtype=bool)
     return dataclasses.replace(judged, passed=design.passed & within)

@@ -5,7 +5,11 @@ JSON keys per point: ``creep_probability``, ``creep_probability_interval`` ([low
 95 %), ``samples``, ``seed``, ``margin_quantiles``, ``lowest_stable_flow_quantiles`` [m^3/s] and
 ``lowest_stable_speed_quantiles`` [rad/s], each keyed "0.01", "0.05", "0.5", "0.95", "0.99";
 and, when computed, ``sensitivity``: ``[{"parameter", "first_order", "total"}]`` ranked by the
-total index. An infinite quantile (overdamped units have an infinite margin) is ``null``.
+total index, with ``sensitivity_fidelity`` (``linear``: the indices are of the closed form's margin).
+At ``nonlinear`` fidelity the margin (k*) and lowest-stable quantiles and ``nominal_margin`` are the
+exact engine's and the closed form's come beside them: ``linear_margin_quantiles``,
+``linear_lowest_stable_flow_quantiles``, ``linear_lowest_stable_speed_quantiles`` and
+``linear_nominal_margin`` (Z/Z0). An infinite quantile (overdamped units have an infinite margin) is ``null``.
 """
 
 from __future__ import annotations
@@ -78,8 +82,14 @@ def _point_entry(point: PointUncertainty, study: UncertaintyStudy) -> dict[str, 
         "rejected_draws": point.rejected_draws,
         "rejection_reasons": point.rejection_reasons,
     }
+    if point.on_engine:
+        entry.update({"linear_nominal_margin": json_number(point.linear_nominal_margin),
+                      "linear_margin_quantiles": _quantiles(point.linear_margin_quantiles),
+                      "linear_lowest_stable_flow_quantiles": _quantiles(point.linear_lowest_stable_flow_quantiles),
+                      "linear_lowest_stable_speed_quantiles": _quantiles(point.linear_lowest_stable_speed_quantiles)})
     if point.sensitivity is not None:
         entry["sensitivity_of"] = point.sensitivity_of
+        entry["sensitivity_fidelity"] = "linear"
         entry["sensitivity"] = [
             {"parameter": s.parameter, "first_order": s.first_order, "total": s.total,
              "first_order_confidence": s.first_order_confidence, "total_confidence": s.total_confidence}
@@ -91,7 +101,8 @@ def _point_entry(point: PointUncertainty, study: UncertaintyStudy) -> dict[str, 
 #: its parameter's SI unit (a relative width and a lognormal factor are fractions).
 STUDY_UNITS: dict[str, str] = {
     "lowest_stable_flow_quantiles": "m^3/s", "lowest_stable_speed_quantiles": "rad/s", "margin_quantiles": "1",
-    "nominal_margin": "1", "creep_probability": "1", "creep_probability_interval": "1", "confidence": "1",
+    "linear_lowest_stable_flow_quantiles": "m^3/s", "linear_lowest_stable_speed_quantiles": "rad/s",
+    "linear_margin_quantiles": "1", "linear_nominal_margin": "1", "nominal_margin": "1", "creep_probability": "1", "creep_probability_interval": "1", "confidence": "1",
     "first_order": "1", "total": "1", "first_order_confidence": "1", "total_confidence": "1",
 }
 
@@ -142,6 +153,12 @@ _STUDY_LAYOUTS = (
     (("point", "nominal", "p", "interval"), ("point", "m1", "m50", "flow")),
     (("point", "p"), ("point", "interval"), ("point", "nominal", "m1"), ("point", "m50", "flow")),
 )
+#: The layouts at ``nonlinear``: the closed form's 1 % margin beside the engine's.
+_ENGINE_LAYOUTS = (
+    (("point", "nominal", "p", "interval", "m1", "m50", "linear", "flow"),),
+    (("point", "nominal", "p", "interval"), ("point", "m1", "m50", "linear", "flow")),
+    (("point", "p"), ("point", "interval"), ("point", "nominal", "m1"), ("point", "m50", "linear"), ("point", "flow")),
+)
 _RANKING_LAYOUTS = ((("tolerance", "first", "total"),), (("tolerance",), ("rank", "first", "total")))
 
 
@@ -158,23 +175,30 @@ def uncertainty_renderables(study: UncertaintyStudy, file: str) -> list[Any]:
     from hydrocreep.report.table import FittedTables
 
     model = "throttle load" if study.spec.load.type == "throttle" else f"{study.spec.load.cavitation_model} model"
-    judged_by = {"linear": "", "nonlinear": f"; creep by the exact engine ({model})",
+    judged_by = {"linear": "", "nonlinear": f"; on the exact engine ({model})",
                  "piston": f"; creep by the discrete pistons at the worst angle ({model})"}[study.fidelity]
     heading = (f"{printable(study.spec.name)}  {printable(file)}: {study.samples:,} units drawn "
                f"({study.sampler}, seed {study.seed}) from {len(study.tolerances)} tolerance(s){judged_by}")
     points = study.points
+    engine = any(p.on_engine for p in points)
+    margin = "k*" if engine else "Z/Z₀"   # the engine's margin, or the closed form's
     columns = {
         "point": ("point", False, [printable(p.point) for p in points]),
-        "nominal": ("nominal\nZ/Z₀", True, [significant(p.nominal_margin, 3) for p in points]),
+        "nominal": (f"nominal\n{margin}", True, [significant(p.nominal_margin, 3) for p in points]),
         "p": ("P(creep)", True, [_percent(p.creep_probability) for p in points]),
         "interval": ("95 % interval", True, [f"{_percent(p.creep_probability_interval[0])} – "
                                              f"{_percent(p.creep_probability_interval[1])}" for p in points]),
-        "m1": ("Z/Z₀\n1 %", True, [significant(float(p.margin_quantiles[0]), 3) for p in points]),
-        "m50": ("Z/Z₀\n50 %", True, [significant(float(p.margin_quantiles[2]), 3) for p in points]),
+        "m1": (f"{margin}\n1 %", True, [significant(float(p.margin_quantiles[0]), 3) for p in points]),
+        "m50": (f"{margin}\n50 %", True, [significant(float(p.margin_quantiles[2]), 3) for p in points]),
         "flow": (f"Q_BL 99 %\n[{unit_of('m^3/s')}]", True,
                  [flow_text(float(p.lowest_stable_flow_quantiles[-1]), 3) for p in points]),
     }
-    found: list[Any] = [heading, FittedTables(columns, _STUDY_LAYOUTS)]
+    layouts: Any = _STUDY_LAYOUTS
+    if engine:
+        columns["linear"] = ("Z/Z₀\n1 %", True, [significant(float(p.linear_margin_quantiles[0]), 3)
+                                                 if p.linear_margin_quantiles is not None else "" for p in points])
+        layouts = _ENGINE_LAYOUTS
+    found: list[Any] = [heading, FittedTables(columns, layouts)]
     found.extend(smooth_flow_sentence(point) for point in points)
     found.extend(rejection_sentence(point) for point in points if point.rejected_draws)
     for point in points:
@@ -184,7 +208,8 @@ def uncertainty_renderables(study: UncertaintyStudy, file: str) -> list[Any]:
             found.append(f"{printable(point.point)}: no Sobol' indices, the {point.sensitivity_of}")
             continue
         ranked = point.sensitivity
-        found.append(f"{printable(point.point)}: which tolerance drives the {point.sensitivity_of} (Sobol' indices)")
+        of = ("the closed form's " if study.fidelity != "linear" else "the ") + point.sensitivity_of
+        found.append(f"{printable(point.point)}: which tolerance drives {of} (Sobol' indices)")
         found.append(FittedTables({
             "tolerance": ("tolerance", False, [f"{k + 1}. {printable(s.parameter)}" for k, s in enumerate(ranked)]),
             "rank": ("#", True, [str(k + 1) for k in range(len(ranked))]),
@@ -242,7 +267,8 @@ def curve_renderables(curve: ProbabilityCurve, design: str, file: str) -> list[A
     columns = {
         "value": (f"{name}\n[{unit}]" if unit else name, True,
                   [significant(float(_field(curve).shown(v)), 4) for v in curve.values]),
-        "nominal": ("nominal\nZ/Z₀", True, [significant(s.nominal_margin, 3) for s in curve.studies]),
+        "nominal": ("nominal\nk*" if any(s.on_engine for s in curve.studies) else "nominal\nZ/Z₀", True,
+                    [significant(s.nominal_margin, 3) for s in curve.studies]),
         "p": ("P(creep)", True, [_percent(s.creep_probability) for s in curve.studies]),
         "interval": ("95 % interval", True, [f"{_percent(s.creep_probability_interval[0])} – "
                                              f"{_percent(s.creep_probability_interval[1])}" for s in curve.studies]),

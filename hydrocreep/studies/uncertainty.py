@@ -21,8 +21,12 @@ for each), and a study that would hold more than :data:`MEMORY_LIMIT` (one point
 Latin hypercube of all draws, the chunk being judged) is refused before any work.
 
 The probability of creep is the fraction of draws whose verdict is ``creeps`` (or ``unstable``),
-with the Wilson score interval at 95 % (docs/derivations.md, section 10); the quantiles of the margin Z/Z0
-and of the lowest stable speed and flow (Eq. 35, 36) are over the draws where they are defined
+with the Wilson score interval at 95 % (docs/derivations.md, section 10); the quantiles of the margin
+and of the lowest stable speed and flow are over the draws where they are defined. At ``nonlinear``
+fidelity (the default, :data:`hydrocreep.model.modes.DEFAULT_FIDELITY`) each draw's verdict, margin k*
+(:func:`hydrocreep.engines.fidelity.nonlinear_judgements`, section 12) and lowest stable flow and speed
+(:func:`hydrocreep.engines.creep_boundary.lowest_stable_flows`, section 19) are the exact engine's, and
+the closed form's (Z/Z0, Eq. 35, 36) are kept beside them; at ``linear`` they are the closed form's
 (a unit that never breaks away has none); a quantile is the empirical one, a value a drawn
 unit has ("99 % of units run smoothly above X": at least 99 % of the draws have a lowest stable
 flow at or below X).
@@ -43,7 +47,7 @@ from numpy.typing import NDArray
 from hydrocreep.errors import InputError, LimitError
 from hydrocreep.model.assessment import VERDICTS, CreepAssessment, Verdict, assess_points
 from hydrocreep.model.design import Fluid, OperatingConditions, Transformer
-from hydrocreep.model.modes import SAMPLERS, Fidelity, Sampler, mode
+from hydrocreep.model.modes import DEFAULT_FIDELITY, SAMPLERS, Fidelity, Sampler, mode
 from hydrocreep.model.validity import Validity, check, check_assessment
 from hydrocreep.specfile.models import DesignSpec
 from hydrocreep.specfile.problems import no_point_message
@@ -90,7 +94,7 @@ MEMORY_LIMIT = 512 * 2**20
 #: The memory the draws of the points judged together may keep [bytes] (at least one point is).
 GROUP_BYTES = 64 * 2**20
 #: Memory a draw keeps at a point for the quantiles: its margin, lowest stable flow and speed
-#: (float64) [bytes].
+#: (float64) [bytes]; twice that at ``nonlinear``, which keeps the closed form's beside the engine's.
 KEPT_BYTES = 24
 #: Memory a draw of the work unit being judged takes at one point, its inputs and every
 #: intermediate of Eq. 15-36 [bytes] (tracemalloc: about 500), and at each further point of its
@@ -141,6 +145,18 @@ class PointUncertainty:
     #: many times, and per reason (a quantity's path or a joint constraint) how many
     rejected_draws: int = 0
     rejection_reasons: dict[str, int] = dataclasses.field(default_factory=dict)
+    #: where the quantiles above are the exact engine's (``nonlinear``): the closed form's of the
+    #: same draws (Z/Z0, Eq. 35, 36), in the same order; None where the quantiles are the closed form's
+    linear_margin_quantiles: FloatArray | None = None
+    linear_lowest_stable_flow_quantiles: FloatArray | None = None
+    linear_lowest_stable_speed_quantiles: FloatArray | None = None
+    #: the nominal design's closed-form Z/Z0 where ``nominal_margin`` is the engine's k*
+    linear_nominal_margin: float | None = None
+
+    @property
+    def on_engine(self) -> bool:
+        """Whether the margin and lowest-stable quantiles are the exact engine's."""
+        return self.linear_margin_quantiles is not None
 
 
 @dataclass(frozen=True)
@@ -153,7 +169,7 @@ class UncertaintyStudy:
     seed: int
     sampler: Sampler
     points: list[PointUncertainty]
-    fidelity: Fidelity = Fidelity.LINEAR
+    fidelity: Fidelity = DEFAULT_FIDELITY
 
     @property
     def quantiles(self) -> tuple[float, ...]:
@@ -421,14 +437,15 @@ def _linearised_throttle(inputs: Inputs, coefficient: float) -> tuple[Inputs, In
 # --- the study ----------------------------------------------------------------------------------
 
 def study_bytes(samples: int, dimensions: int, sampler: Sampler, together: int = 1, step: int = CHUNK,
-                copies: int = 1) -> int:
+                copies: int = 1, kept_bytes: int = KEPT_BYTES) -> int:
     """The memory [bytes] a study of ``samples`` draws of ``dimensions`` tolerances holds while it
     judges ``together`` points on each pass over the chunks, in work units of ``step`` draws: the
     kept draws (``copies`` 2 where a cluster hands back a pass's results all at once), the chunk
-    being judged and, with ``lhs``, the hypercube of all draws (more while it is made than after)."""
+    being judged and, with ``lhs``, the hypercube of all draws (more while it is made than after);
+    ``kept_bytes`` what a draw keeps at a point (:data:`KEPT_BYTES`, twice that on the engine)."""
     unit = min(step, samples)
     judging = JUDGING_BYTES * unit + _JUDGED_BYTES * unit * together
-    kept = KEPT_BYTES * copies * together * samples
+    kept = kept_bytes * copies * together * samples
     if sampler != "lhs":
         return kept + judging
     made = _HYPERCUBE_MADE_BYTES * dimensions * samples
@@ -436,16 +453,16 @@ def study_bytes(samples: int, dimensions: int, sampler: Sampler, together: int =
 
 
 def point_groups(samples: int, points: int, dimensions: int, sampler: Sampler, step: int = CHUNK,
-                 copies: int = 1) -> list[range]:
+                 copies: int = 1, kept_bytes: int = KEPT_BYTES) -> list[range]:
     """The operating points judged together on each pass over the draws: as many as keep at most
     :data:`GROUP_BYTES` together (at least one), in groups of even size. A study that would hold
     more than :data:`MEMORY_LIMIT` with one point a pass is refused, with the samples that fit."""
-    need = study_bytes(samples, dimensions, sampler, 1, step, copies)
+    need = study_bytes(samples, dimensions, sampler, 1, step, copies, kept_bytes)
     if need > MEMORY_LIMIT:
         fits = samples
-        while fits > 1 and study_bytes(fits, dimensions, sampler, 1, step, copies) > MEMORY_LIMIT:
-            fits = max(1, fits * MEMORY_LIMIT // study_bytes(fits, dimensions, sampler, 1, step, copies))
-        kept = f"{KEPT_BYTES * copies} bytes a draw for the quantiles"
+        while fits > 1 and study_bytes(fits, dimensions, sampler, 1, step, copies, kept_bytes) > MEMORY_LIMIT:
+            fits = max(1, fits * MEMORY_LIMIT // study_bytes(fits, dimensions, sampler, 1, step, copies, kept_bytes))
+        kept = f"{kept_bytes * copies} bytes a draw for the quantiles"
         if copies > 1:
             kept += f", {copies} copies as a cluster hands back a pass's results at once"
         if sampler == "lhs":
@@ -453,8 +470,8 @@ def point_groups(samples: int, points: int, dimensions: int, sampler: Sampler, s
         raise LimitError(f"a study of {samples:,} samples needs {need / 2**20:,.0f} MiB ({kept}), more than its "
                          f"limit of {MEMORY_LIMIT / 2**20:,.0f} MiB: take at most {fits:,} samples"
                          + (" (or the random or sobol sampler, which draw by chunk)" if sampler == "lhs" else ""))
-    point_bytes = KEPT_BYTES * copies * samples
-    room = MEMORY_LIMIT - study_bytes(samples, dimensions, sampler, 0, step, copies)
+    point_bytes = kept_bytes * copies * samples
+    room = MEMORY_LIMIT - study_bytes(samples, dimensions, sampler, 0, step, copies, kept_bytes)
     together = max(1, min(points, GROUP_BYTES // point_bytes, room // point_bytes))
     count = -(-points // together)
     size = -(-points // count)
@@ -462,8 +479,10 @@ def point_groups(samples: int, points: int, dimensions: int, sampler: Sampler, s
 
 
 #: What a work unit gives for one point: the verdict counts, each draw's margin, lowest stable
-#: flow and speed, and (how many draws were rejected as no machine, how many per reason).
-ChunkResult = tuple[NDArray[np.int64], FloatArray, FloatArray, FloatArray, tuple[int, dict[str, int]]]
+#: flow and speed, (how many draws were rejected as no machine, how many per reason), and where
+#: those are the engine's, the closed form's margin, lowest stable flow and speed (else None).
+ChunkResult = tuple[NDArray[np.int64], FloatArray, FloatArray, FloatArray, tuple[int, dict[str, int]],
+                    tuple[FloatArray, FloatArray, FloatArray] | None]
 
 
 @dataclass
@@ -477,45 +496,104 @@ class _Kept:
     speed: FloatArray
     rejected: int
     reasons: dict[str, int]
+    #: the closed form's margin, flow and speed where the three above are the engine's
+    linear: tuple[FloatArray, FloatArray, FloatArray] | None = None
 
     @classmethod
-    def empty(cls, samples: int) -> _Kept:
+    def empty(cls, samples: int, on_engine: bool = False) -> _Kept:
+        linear = (np.empty(samples), np.empty(samples), np.empty(samples)) if on_engine else None
         return cls(np.zeros(len(VERDICTS), dtype=np.int64), np.empty(samples), np.empty(samples), np.empty(samples),
-                   0, {})
+                   0, {}, linear)
 
     def add(self, offset: int, found: ChunkResult) -> None:
-        counts, margin, flow, speed, (rejected, reasons) = found
+        counts, margin, flow, speed, (rejected, reasons), linear = found
         self.counts += counts
         self.rejected += rejected
         for reason, count in reasons.items():
             self.reasons[reason] = self.reasons.get(reason, 0) + count
-        for kept, values in ((self.margin, margin), (self.flow, flow), (self.speed, speed)):
+        pairs = [(self.margin, margin), (self.flow, flow), (self.speed, speed)]
+        if self.linear is not None and linear is not None:
+            pairs.extend(zip(self.linear, linear))
+        for kept, values in pairs:
             kept[offset:offset + len(values)] = values
+
+    def quantiles(self) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray | None, FloatArray | None,
+                                 FloatArray | None]:
+        """The quantiles of the margin, flow and speed, then of the closed form's (None where the
+        first three are the closed form's); sorting the kept draws in place, with no copy."""
+        linear = [None, None, None] if self.linear is None else [_quantiles(values) for values in self.linear]
+        return (_quantiles(self.margin), _quantiles(self.flow), _quantiles(self.speed), *linear)
 
 
 def judge_chunk(spec: DesignSpec, tolerances: Sequence[Tolerance], sampler: Sampler, seed: int, index: int, size: int,
                 block: FloatArray | None = None, rows: tuple[int, int] | None = None, fidelity: Fidelity = Fidelity.LINEAR,
                 override: tuple[str, float] | None = None, points: Sequence[int] | None = None,
-                ) -> list[ChunkResult]:
+                engine_quantiles: bool = True) -> list[ChunkResult]:
     """The draws ``rows`` (default: all) of chunk ``index`` judged at the operating points
-    ``points`` (default: every one): per point the verdict counts (at ``fidelity``) and the
-    closed form's margin, lowest stable flow and speed of each draw, and the draws rejected as no
-    machine (how many, and per reason) and drawn again. ``block`` is those rows of a Latin
-    hypercube (``lhs``). A pure function of its arguments (what a cluster worker runs)."""
+    ``points`` (default: every one): per point the verdict counts (at ``fidelity``), each draw's
+    margin, lowest stable flow and speed, and the draws rejected as no machine (how many, and per
+    reason) and drawn again. At ``nonlinear`` with ``engine_quantiles`` the margin, flow and speed
+    are the exact engine's (:func:`_engine_numbers`) and the closed form's come beside them; else
+    they are the closed form's. ``block`` is those rows of a Latin hypercube (``lhs``). A pure
+    function of its arguments (what a cluster worker runs)."""
     start, stop = rows if rows is not None else (0, size)
     u = uniform_chunk(sampler, seed, index, stop, len(tolerances), block, start)
-    found = []
+    found: list[ChunkResult] = []
     for point in range(len(spec.operating_points)) if points is None else points:
         draws = _draws(spec, point, tolerances, override)(u, redraws(seed, index, start, stop, len(tolerances), point))
         judged = draws.assessment
         codes = judged.verdict_code.astype(np.int64)
+        closed_form = cast(tuple[FloatArray, FloatArray, FloatArray], tuple(
+            np.broadcast_to(np.asarray(values, dtype=float), codes.shape)
+            for values in (judged.margin, judged.lowest_stable_flow, judged.lowest_stable_speed)))
+        if fidelity == "nonlinear" and engine_quantiles:
+            verdicts, *engine = _engine_numbers(spec, draws.inputs, judged, closed_form)
+            codes = np.array([VERDICTS.index(v) for v in verdicts], dtype=np.int64)
+            counts = np.bincount(codes, minlength=len(VERDICTS))
+            found.append((counts, engine[0], engine[1], engine[2], (draws.rejected, draws.reasons), closed_form))
+            continue
         if fidelity != "linear":
             verdicts = _higher_fidelity(spec, draws.inputs, judged, fidelity)
             codes = np.array([VERDICTS.index(v) for v in verdicts], dtype=np.int64)
         counts = np.bincount(codes, minlength=len(VERDICTS))
-        found.append((counts, judged.margin, judged.lowest_stable_flow, judged.lowest_stable_speed,
-                      (draws.rejected, draws.reasons)))
+        found.append((counts, *closed_form, (draws.rejected, draws.reasons), None))
     return found
+
+
+def _engine_numbers(spec: DesignSpec, inputs: Inputs, judged: CreepAssessment,
+                    closed_form: tuple[FloatArray, FloatArray, FloatArray],
+                    ) -> tuple[list[Verdict], FloatArray, FloatArray, FloatArray]:
+    """Each draw's verdict, margin k* [-], lowest stable flow [m^3/s] and speed [rad/s] on the exact
+    engine, as ``judge --fidelity nonlinear`` finds them for a point: k* bisected in the impulse
+    (docs/derivations.md section 12; Z/Z0 itself where the start-up stays linear, section 20), the
+    flow bisected on the engine (section 19); every draw's search advanced in one batched start-up
+    a round, so a draw's numbers do not depend on the others. A draw with no start-up keeps the
+    closed form's flow and speed and has no margin (NaN). A throttle load is judged by the
+    numerical engine with the real throttle, draw by draw, and keeps the boundary of the throttle
+    re-linearised there (section 9), as ``judge`` does."""
+    from hydrocreep.engines.creep_boundary import lowest_stable_flows
+    from hydrocreep.engines.fidelity import STARTING, nonlinear_judgements, throttle_judgement
+    from hydrocreep.model.design import point_of
+
+    linear = list(np.ravel(np.array(judged.verdicts(), dtype=object)))   # one draw's is a scalar
+    count = len(linear)
+    flow, speed = closed_form[1].copy(), closed_form[2].copy()
+    if spec.load.type == "throttle":
+        transformer, fluid, conditions = inputs
+        engine = [throttle_judgement(point_of(transformer, k), point_of(fluid, k), point_of(conditions, k),
+                                     spec.load.throttle_coefficient) if v in STARTING else None
+                  for k, v in enumerate(linear)]
+        margin = np.array([math.nan if j is None else j.margin for j in engine], dtype=float)
+        return [v if j is None else j.verdict for v, j in zip(linear, engine)], margin, flow, speed
+    transformer, fluid, conditions = (_per_draw(item, count) for item in inputs)
+    found = nonlinear_judgements(transformer, fluid, conditions, linear, spec.load.cavitation_model)
+    verdicts = [j.verdict for j in found]
+    rows = np.array([k for k, v in enumerate(verdicts) if v in STARTING], dtype=np.intp)
+    boundary = lowest_stable_flows(transformer, fluid, conditions, [spec.load.cavitation_model] * count, rows,
+                                   closed_form[1])
+    flow[rows] = boundary.flow[rows]
+    speed[rows] = np.where(boundary.flow[rows] > 0.0, boundary.speed[rows], 0.0)
+    return verdicts, np.array([j.margin for j in found], dtype=float), flow, speed
 
 
 def _higher_fidelity(spec: DesignSpec, inputs: Inputs, judged: CreepAssessment, fidelity: Fidelity) -> list[Verdict]:
@@ -596,10 +674,10 @@ def _check_arguments(samples: Any, seed: Any, sensitivity: Any, sensitivity_samp
 
 @_located_draws
 def uncertainty(spec: Any, *, samples: int = 10_000, seed: int = 0, sampler: Sampler | str = Sampler.RANDOM,
-                fidelity: Fidelity | str = Fidelity.LINEAR, sensitivity: bool = False, sensitivity_samples: int = 4_096,
+                fidelity: Fidelity | str = DEFAULT_FIDELITY, sensitivity: bool = False, sensitivity_samples: int = 4_096,
                 map_chunks: Callable[..., Any] | None = None,
                 progress: Callable[[int, int], None] | None = None,
-                override: tuple[str, float] | None = None) -> UncertaintyStudy:
+                override: tuple[str, float] | None = None, engine_quantiles: bool = True) -> UncertaintyStudy:
     """The creep probability of every operating point of ``spec`` over its tolerances.
 
     Parameters
@@ -614,15 +692,20 @@ def uncertainty(spec: Any, *, samples: int = 10_000, seed: int = 0, sampler: Sam
     sampler : str
         ``random``, ``sobol`` (scrambled Sobol' sequence) or ``lhs`` (Latin hypercube).
     fidelity : str
-        ``linear`` (the closed form's verdict, Eq. 33), ``nonlinear`` or ``piston`` (below).
+        ``nonlinear`` (the default: the exact engine), ``linear`` (the closed form, Eq. 15-36) or
+        ``piston`` (below).
     sensitivity : bool
-        Also the Sobol' indices of the margin for each tolerance.
+        Also the Sobol' indices of the closed form's margin Z/Z0 for each tolerance.
     sensitivity_samples : int
         Base draws of the Sobol' indices (64 to 65,536; N (d + 2) runs).
     map_chunks, progress : callable, optional
         A cluster's map and a progress callback (below).
     override : tuple of (str, float), optional
         A field's path and SI value that replace the spec's at every point (a curve's step).
+    engine_quantiles : bool
+        At ``nonlinear``, the margin and lowest-stable quantiles on the engine too (default); without,
+        the verdicts alone are the engine's (what a creep-probability gate needs, one start-up a
+        draw) and the quantiles the closed form's.
 
     Returns
     -------
@@ -630,8 +713,11 @@ def uncertainty(spec: Any, *, samples: int = 10_000, seed: int = 0, sampler: Sam
         Per point the creep probability with its 95 % interval, the margin's and the lowest
         stable flow's and speed's quantiles (SI), and the Sobol' indices where asked.
 
-    ``fidelity`` ``nonlinear`` or ``piston`` counts creep by each draw's verdict of that
-    fidelity (the margin and lowest-stable quantiles stay the closed form's), in work units of
+    At ``nonlinear`` every number is the exact engine's: each draw's verdict, margin k* and lowest
+    stable flow and speed (:func:`_engine_numbers`), and the nominal margin; the closed form's
+    quantiles and nominal Z/Z0 come beside them (``linear_*``). The Sobol' indices are those of the
+    closed form's margin at every fidelity. ``piston`` counts creep by each draw's verdict at the
+    worst angle, its quantiles the closed form's. The engine fidelities judge work units of
     :data:`NONLINEAR_BLOCK` or :data:`FIDELITY_BLOCK` draws of the same chunks, so the draws are
     those of the linear study of the same seed.
 
@@ -675,17 +761,19 @@ def uncertainty(spec: Any, *, samples: int = 10_000, seed: int = 0, sampler: Sam
         raise InputError(f"the seed is a whole number from 0 to 2^63 - 1; got {seed}")
     n_points = len(spec.operating_points)
     step = {Fidelity.LINEAR: CHUNK, Fidelity.NONLINEAR: NONLINEAR_BLOCK}.get(fidelity, FIDELITY_BLOCK)
-    groups = point_groups(samples, n_points, len(tolerances), sampler, step, 1 if map_chunks is None else 2)
+    on_engine = fidelity == "nonlinear" and engine_quantiles
+    groups = point_groups(samples, n_points, len(tolerances), sampler, step, 1 if map_chunks is None else 2,
+                          KEPT_BYTES * (2 if on_engine else 1))
     whole = latin_hypercube(seed, samples, len(tolerances)) if sampler == "lhs" else None
     units = [(index, size, start, min(start + step, size)) for index, size in enumerate(chunk_sizes(samples))
              for start in range(0, size, step)]
-    found: list[tuple[NDArray[np.int64], FloatArray, FloatArray, FloatArray, int, dict[str, int]]] = []
+    found: list[tuple[NDArray[np.int64], tuple[Any, ...], int, dict[str, int]]] = []
     sobol_steps = n_points if sensitivity else 0
     for number, group in enumerate(groups):
-        kept = [_Kept.empty(samples) for _ in group]
+        kept = [_Kept.empty(samples, on_engine) for _ in group]
         arguments = [(spec, tolerances, sampler, seed, index, size,
                       None if whole is None else whole[index * CHUNK + start:index * CHUNK + stop],
-                      (start, stop), fidelity, override, group)
+                      (start, stop), fidelity, override, group, engine_quantiles)
                      for index, size, start, stop in units]
         offsets = [index * CHUNK + start for index, _, start, _ in units]
         done_before = number * len(units)
@@ -702,16 +790,12 @@ def uncertainty(spec: Any, *, samples: int = 10_000, seed: int = 0, sampler: Sam
                 told(done, len(units))
         del results
         for point in kept:  # the quantiles sort the kept draws in place: no copy of them is made
-            found.append((point.counts, _quantiles(point.margin), _quantiles(point.flow), _quantiles(point.speed),
-                          point.rejected, dict(sorted(point.reasons.items()))))
+            found.append((point.counts, point.quantiles(), point.rejected, dict(sorted(point.reasons.items()))))
         del kept
-    if nominal is not None:
-        nominal_margin = nominal.margin
-    else:
-        nominal_margin = np.array([float(np.ravel(_draws(spec, k, [], override)(np.empty((1, 0))).assessment.margin)[0])
-                                   for k in range(n_points)])
+    linear_nominal, nominal_margin = _nominal_margins(spec, nominal, override, on_engine)
     points = []
-    for index, (point, (counts, margin, flow, speed, rejected, reasons)) in enumerate(zip(spec.operating_points, found)):
+    for index, (point, (counts, quantiles, rejected, reasons)) in enumerate(zip(spec.operating_points, found)):
+        margin, flow, speed, linear_margin, linear_flow, linear_speed = quantiles
         creeps = int(sum(counts[code] for code in _CREEP_CODES))
         ranking: list[Sensitivity] | None = None
         if sensitivity:
@@ -733,8 +817,32 @@ def uncertainty(spec: Any, *, samples: int = 10_000, seed: int = 0, sampler: Sam
             sensitivity_of=of if sensitivity else "margin",
             rejected_draws=rejected,
             rejection_reasons=reasons,
+            linear_margin_quantiles=linear_margin,
+            linear_lowest_stable_flow_quantiles=linear_flow,
+            linear_lowest_stable_speed_quantiles=linear_speed,
+            linear_nominal_margin=float(linear_nominal[index]) if on_engine else None,
         ))
     return UncertaintyStudy(spec, tolerances, samples, seed, sampler, points, fidelity)
+
+
+def _nominal_margins(spec: DesignSpec, nominal: CreepAssessment | None, override: tuple[str, float] | None,
+                     on_engine: bool) -> tuple[FloatArray, FloatArray]:
+    """Each point's closed-form margin Z/Z0 as the spec gives it (moved by ``override``), and the
+    margin reported as nominal: the exact engine's k* of the same point where ``on_engine``
+    (:func:`_engine_numbers`), else Z/Z0 again."""
+    count = len(spec.operating_points)
+    draws = [_draws(spec, k, [], override)(np.empty((1, 0))) for k in range(count)] if nominal is None or on_engine else []
+    linear = (nominal.margin if nominal is not None
+              else np.array([float(np.ravel(d.assessment.margin)[0]) for d in draws]))
+    linear = np.asarray(linear, dtype=float)
+    if not on_engine:
+        return linear, linear
+    engine = []
+    for d in draws:
+        closed = tuple(np.ravel(np.asarray(x, dtype=float))[:1] for x in
+                       (d.assessment.margin, d.assessment.lowest_stable_flow, d.assessment.lowest_stable_speed))
+        engine.append(float(_engine_numbers(spec, d.inputs, d.assessment, cast(Any, closed))[1][0]))
+    return linear, np.array(engine)
 
 
 # --- sensitivity ---------------------------------------------------------------------------------
@@ -880,7 +988,7 @@ MAX_CURVE_VALUES = 200
 
 def probability_curve(spec: Any, parameter: str, values: Sequence[float] | FloatArray, *, point: str | None = None,
                       samples: int = 10_000, seed: int = 0, sampler: Sampler | str = Sampler.RANDOM,
-                      fidelity: Fidelity | str = Fidelity.LINEAR, map_chunks: Callable[..., Any] | None = None) -> ProbabilityCurve:
+                      fidelity: Fidelity | str = DEFAULT_FIDELITY, map_chunks: Callable[..., Any] | None = None) -> ProbabilityCurve:
     """The creep probability of ``point`` (default: the first) with the field ``parameter``
     (a dotted path, as ``sweep`` takes, or ``temperature``) moved to each of ``values``; a
     tolerance on that field is centred on each value. The same seed at every value: the curve's
