@@ -383,8 +383,8 @@ def creep_probability(repeat: int, samples: int) -> list[tuple[str, str]]:
 
     spec = load_spec(REPO / "configs" / "prototype-tolerances.yaml").spec
     one = spec.model_copy(update={"operating_points": spec.operating_points[:1]})
-    uncertainty(one, samples=1_000)  # imports and first-use costs out of the timing
-    vectorised = median_time(lambda: uncertainty(one, samples=samples), repeat)
+    uncertainty(one, samples=1_000, fidelity="linear")  # imports and first-use costs out of the timing
+    vectorised = median_time(lambda: uncertainty(one, samples=samples, fidelity="linear"), repeat)
     from hydrocreep.studies.uncertainty import _evaluator, uniform_chunk
 
     evaluate = _evaluator(one, 0, one.tolerance_list())
@@ -393,6 +393,35 @@ def creep_probability(repeat: int, samples: int) -> list[tuple[str, str]]:
     return [((f"`uncertainty` of one point, {samples:,} draws of 8 tolerances, in process, median of {repeat} "
               f"(goal: under 1 s)"), (f"{vectorised:.2f} s; a loop of single draws: {looped:.0f} s "
              f"(extrapolated from 200) = {looped / vectorised:.0f}x"))]
+
+
+def creep_probability_fidelity(repeat: int, samples: int) -> list[tuple[str, str]]:
+    """``uncertainty`` at the default fidelity (every number on the exact engine), and with the
+    verdicts alone on the engine (what judge's probability gate runs), against ``--fidelity
+    linear`` on the same draws of one point, in process, taken in turn (the issue's goal: 10^6
+    draws at the default within 3x of linear)."""
+    from hydrocreep.specfile.loader import load_spec
+    from hydrocreep.studies.uncertainty import uncertainty
+
+    spec = load_spec(REPO / "configs" / "prototype-tolerances.yaml").spec
+    one = spec.model_copy(update={"operating_points": spec.operating_points[:1]})
+    runs = {"nonlinear": lambda: uncertainty(one, samples=samples, fidelity="nonlinear"),
+            "verdicts": lambda: uncertainty(one, samples=samples, fidelity="nonlinear", engine_quantiles=False),
+            "linear": lambda: uncertainty(one, samples=samples, fidelity="linear")}
+    uncertainty(one, samples=1_000, fidelity="nonlinear")  # imports and first-use costs out of the timing
+    times: dict[str, list[float]] = {name: [] for name in runs}
+    for _ in range(repeat):
+        for name, run in runs.items():
+            started = time.perf_counter()
+            run()
+            times[name].append(time.perf_counter() - started)
+    median = {name: float(np.median(found)) for name, found in times.items()}
+    return [((f"`uncertainty` of one point, {samples:,} draws, default fidelity (k*, boundary and verdict on the "
+             f"exact engine) / `--fidelity linear`, in process, median of {repeat} (goal: within 3x)"),
+             f"{median['nonlinear']:.1f} s / {median['linear']:.2f} s = {median['nonlinear'] / median['linear']:.0f}x"),
+            ((f"`uncertainty` of one point, {samples:,} draws, verdicts alone on the exact engine (the probability "
+             f"gate of judge) / `--fidelity linear`, in process, median of {repeat}"),
+             f"{median['verdicts']:.1f} s / {median['linear']:.2f} s = {median['verdicts'] / median['linear']:.0f}x")]
 
 
 def creep_probability_memory(samples: int, count: int = 40) -> list[tuple[str, str]]:
@@ -409,10 +438,10 @@ def creep_probability_memory(samples: int, count: int = 40) -> list[tuple[str, s
     points = [base.model_copy(update={"name": f"p{k}", "load_flow": base.load_flow * (1 + k / count)})
               for k in range(count)]
     many = spec.model_copy(update={"operating_points": points})
-    uncertainty(many.model_copy(update={"operating_points": points[:1]}), samples=1_000)  # imports out
+    uncertainty(many.model_copy(update={"operating_points": points[:1]}), samples=1_000, fidelity="linear")  # imports out
     tracemalloc.start()
     started = time.perf_counter()
-    uncertainty(many, samples=samples)
+    uncertainty(many, samples=samples, fidelity="linear")
     elapsed = time.perf_counter() - started
     _, peak = tracemalloc.get_traced_memory()
     tracemalloc.stop()
@@ -502,6 +531,7 @@ def main() -> None:
     rows += rig_fit(1 if quick else 3)
     rows += nonlinear_against_linear(3 if quick else 7)
     rows += creep_probability(3 if quick else 5, 10**5 if quick else 10**6)
+    rows += creep_probability_fidelity(1 if quick else 3, 10**4 if quick else 10**6)
     rows += creep_probability_memory(30_000 if quick else 300_000)
     rows += floors(3 if quick else 5, quick)
     print("| benchmark | result |\n|---|---|")

@@ -10,10 +10,11 @@ hydrocreep sweep configs/prototype.yaml --param load_flow --range "1 L/min..60 L
     --param2 supply_pressure --range2 "5 MPa..30 MPa" --points2 200 --plot docs/creep-map.png > /dev/null
 hydrocreep simulate configs/prototype.yaml --cavitation ignore --duration 0.5s --plot docs/stick-slip.png > /dev/null
 # the creep-probability figures (need the uncertainty extra too: pip install '.[plot,uncertainty]')
-hydrocreep uncertainty configs/prototype-tolerances.yaml --samples 100000 --seed 1 --sensitivity \
+# (the Sobol' indices are the closed form's at every fidelity; the curve is the page's, at linear)
+hydrocreep uncertainty configs/prototype-tolerances.yaml --samples 100000 --seed 1 --sensitivity --fidelity linear \
     --plot docs/sensitivity.png > /dev/null
 hydrocreep uncertainty configs/prototype-tolerances.yaml --param load_flow --range "15..60 L/min" --points 10 \
-    --samples 20000 --plot docs/creep-probability.png > /dev/null
+    --samples 20000 --fidelity linear --plot docs/creep-probability.png > /dev/null
 # the comparison with the synthetic rig run, after the fit of the README's rig section
 fitted="$(mktemp -d)/fitted.yaml"
 hydrocreep fit configs/prototype.yaml docs/rig/prototype-low-flow-synthetic.csv --params T_s,J \
