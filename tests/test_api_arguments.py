@@ -47,6 +47,8 @@ WRONG: list[tuple[str, Callable[[], Any], str]] = [
     ("uncertainty seed text", lambda: hydrocreep.uncertainty(TOLERANCED, samples=100, seed="1"), "seed"),
     ("uncertainty sensitivity 1", lambda: hydrocreep.uncertainty(TOLERANCED, samples=100, sensitivity=1),
      "sensitivity"),
+    ("uncertainty engine_quantiles text",
+     lambda: hydrocreep.uncertainty(TOLERANCED, samples=100, engine_quantiles="yes"), "engine_quantiles"),
     ("fit breakaway_time of another dimension", lambda: hydrocreep.fit(PROTOTYPE, RUN, "J", breakaway_time="0.05 kg"),
      "breakaway_time"),
     ("fit breakaway_time no time", lambda: hydrocreep.fit(PROTOTYPE, RUN, "J", breakaway_time="soon"),

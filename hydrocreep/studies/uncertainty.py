@@ -659,7 +659,7 @@ def _located_draws(study: Callable[..., Any]) -> Callable[..., Any]:
 
 
 def _check_arguments(samples: Any, seed: Any, sensitivity: Any, sensitivity_samples: Any,
-                     functions: tuple[Any, Any]) -> None:
+                     functions: tuple[Any, Any], engine_quantiles: Any = True) -> None:
     """:func:`uncertainty`'s arguments of the wrong type, refused naming each
     (:mod:`hydrocreep.model.arguments`)."""
     from hydrocreep.model import arguments
@@ -667,6 +667,7 @@ def _check_arguments(samples: Any, seed: Any, sensitivity: Any, sensitivity_samp
     arguments.whole("samples", samples, low=1)
     arguments.whole("seed", seed, low=0, high=2**63 - 1)
     arguments.flag("sensitivity", sensitivity)
+    arguments.flag("engine_quantiles", engine_quantiles)
     arguments.whole("sensitivity_samples", sensitivity_samples, low=1)
     for name, function in zip(("map_chunks", "progress"), functions):
         arguments.callable_or_none(name, function)
@@ -729,7 +730,7 @@ def uncertainty(spec: Any, *, samples: int = 10_000, seed: int = 0, sampler: Sam
     """
     from hydrocreep.specfile.coercion import as_loaded_spec
 
-    _check_arguments(samples, seed, sensitivity, sensitivity_samples, (map_chunks, progress))
+    _check_arguments(samples, seed, sensitivity, sensitivity_samples, (map_chunks, progress), engine_quantiles)
     loaded = as_loaded_spec(spec)
     spec = loaded.spec
     tolerances = spec.tolerance_list()
