@@ -67,16 +67,16 @@ def stops(m: Machine) -> bool:
     return m.start_pressure <= 0.0 or math.isfinite(integrated_first_stop(m, "cavity", troughs=True))
 
 
-def count_on_each_side(machines: list[Machine], thresholds: list[float], stops_at: object) -> list[int]:
-    """For each threshold (ascending), how many machines stop at it; a machine's stopping is
-    monotone in the threshold, so each machine is bisected over the thresholds (log2 of their
-    count integrations, not one a threshold)."""
+def count_on_each_side(machines: list[Machine], thresholds: list[float], holds: object) -> list[int]:
+    """For each threshold (ascending), how many machines ``holds(machine, threshold)`` is true of,
+    where it is false below some threshold of each machine and true from there on; so each machine
+    is bisected over the thresholds (log2 of their count integrations, not one a threshold)."""
     counts = [0] * len(thresholds)
     for m in machines:
-        low, high = 0, len(thresholds)   # the first threshold at which it stops lies in [low, high]
+        low, high = 0, len(thresholds)   # the first threshold at which it holds lies in [low, high]
         while low < high:
             middle = (low + high) // 2
-            if stops_at(m, thresholds[middle]):
+            if holds(m, thresholds[middle]):
                 high = middle
             else:
                 low = middle + 1
@@ -112,14 +112,14 @@ def test_the_engine_quantiles_are_those_of_an_independent_integration() -> None:
         machines, below_and_above, lambda m, k: stops(dataclasses.replace(m, impulse_factor=k)))))
     for q, rank, value in zip(QUANTILES, ranks(), study.margin_quantiles.tolist()):
         assert stopping[value * (1 - rtol)] < rank <= stopping[value * (1 + rtol)], (q, value)
-    # the lowest stable flow: a unit stops below it; the counts are of units that do not stop
+    # the lowest stable flow: a unit runs without a stop at a flow above it, so the units that run
+    # at a flow are those whose lowest stable flow is at most that flow
     rtol = 1e-4
     thresholds = sorted({v * f for v in study.lowest_stable_flow_quantiles.tolist() for f in (1 - rtol, 1 + rtol)})
-    stopping = dict(zip(thresholds, count_on_each_side(
+    running = dict(zip(thresholds, count_on_each_side(
         machines, thresholds, lambda m, flow: not stops(dataclasses.replace(m, Q_B=flow)))))
     for q, rank, value in zip(QUANTILES, ranks(), study.lowest_stable_flow_quantiles.tolist()):
-        running_below, running_above = (UNITS - stopping[value * f] for f in (1 - rtol, 1 + rtol))
-        assert running_below < rank <= running_above, (q, value)
+        assert running[value * (1 - rtol)] < rank <= running[value * (1 + rtol)], (q, value)
 
 
 @pytest.mark.xfail(strict=True, reason="the exact engine's start-up at the breakaway limit itself (start pressure "

@@ -73,7 +73,7 @@ def uncertainty(
                           callback=_choice("--fidelity", ("linear", "nonlinear", "piston")),
                           help="Judge each unit on the exact stick-slip engine with the load's cavitation model "
                                "(nonlinear, the default: verdict, margin k* and lowest stable flow, the closed "
-                               "form's beside them), by the closed form alone (linear, ~20x faster) or count "
+                               "form's beside them), by the closed form alone (linear, some 300x faster) or count "
                                "creep by the discrete pistons at the worst angle (piston).")
     ] = DEFAULT_FIDELITY.value,
     sensitivity: Annotated[bool, typer.Option("--sensitivity", help="Also rank the tolerances by their Sobol' "
