@@ -552,7 +552,8 @@ def test_judge_with_workers_equals_judge_here(configs_few_units: Path) -> None:
 def test_a_curve_value_is_the_study_of_the_spec_written_with_that_value() -> None:
     from hydrocreep.studies.uncertainty import probability_curve
 
-    curve = probability_curve(TOLERANCED, "load_flow", [30 / 60000, 45 / 60000], point="low-flow", samples=3000, seed=6)
+    curve = probability_curve(TOLERANCED, "load_flow", [30 / 60000, 45 / 60000], point="low-flow", samples=3000, seed=6,
+                              fidelity="linear")
     text = TOLERANCED.read_text().replace("load_flow: 26 L/min", "load_flow: 45 L/min")
     edited = uncertainty(parse_spec(text, str(TOLERANCED)).spec, samples=3000, seed=6, fidelity="linear").points[0]
     assert curve.studies[1].creeps == edited.creeps
