@@ -20,6 +20,11 @@ The hybrid system is piecewise linear, and every phase has a closed form:
   its flow when its pressure is lost; optimistic for a constant-flow load;
 - ``cavitation="ignore"``: the paper's linear model as written (``P_B`` may go negative).
 
+Every pressure here is relative to the tank (:mod:`hydrocreep.model.back_pressure`): under a
+back pressure ``P_T`` the supply is ``P_A - P_T`` and the cavity and the clamp hold ``P_B`` at
+the cavitation floor ``-P_T`` instead of 0, where port B's leakage (Eq. 8) runs backwards and
+adds to the rotor's delivery (docs/derivations.md, section 23).
+
 Switching instants are roots of closed-form functions. Each is bracketed exactly: between
 two consecutive extrema, whose times are known analytically, a phase's speed or pressure is
 monotone, so a sign change between them is the only crossing; it is then located by
@@ -53,7 +58,7 @@ from numpy.typing import NDArray
 from hydrocreep.engines.roots import brentq
 from hydrocreep.engines.trace import TRACE_CHUNK, TraceResult, TraceSamples
 from hydrocreep.errors import InputError, LimitError, ModelDomainError
-from hydrocreep.model import dynamics
+from hydrocreep.model import back_pressure, dynamics
 from hydrocreep.model.assessment import assess_points
 from hydrocreep.model.design import Fluid, OperatingConditions, Transformer, scalar
 from hydrocreep.model.modes import CAVITATION_MODES, Cavitation
@@ -124,6 +129,9 @@ class SlideSystem:
     #: dQ_B/dt during a ramp of the demand [m^3/s^2]: Q_B = load_flow + load_flow_rate tau, tau
     #: from the start of the phase (0 for a constant demand)
     load_flow_rate: float = 0.0
+    #: the load pressure at which the oil cavitates [Pa], relative to the tank like every
+    #: pressure here: ``-P_T`` (:mod:`hydrocreep.model.back_pressure`), 0 without a back pressure
+    floor: float = 0.0
 
     @classmethod
     def from_design(cls, transformer: Transformer, fluid: Fluid, conditions: OperatingConditions) -> SlideSystem:
@@ -136,12 +144,13 @@ class SlideSystem:
         t = transformer
         return cls(
             a=abs(scalar(point.displacement_A)), b=abs(scalar(point.displacement_B)),
-            supply_pressure=scalar(conditions.supply_pressure), load_flow=scalar(conditions.load_flow),
+            supply_pressure=scalar(back_pressure.gauge_supply(conditions)), load_flow=scalar(conditions.load_flow),
             rotor_inertia=scalar(t.rotor_inertia), compressibility=scalar(fluid.compressibility),
             fluid_volume=scalar(t.fluid_volume), viscosity=scalar(fluid.viscosity),
             mechanical_loss=scalar(t.mechanical_loss), viscous_loss=scalar(t.viscous_loss),
             leakage_coefficient=scalar(t.leakage_coefficient), static_friction_torque=scalar(t.static_friction_torque),
             impulse_torque=scalar(t.static_friction_torque) - scalar(point.coulomb_torque),
+            floor=scalar(back_pressure.cavitation_floor(conditions)),
         )
 
     @property
@@ -190,19 +199,28 @@ class SlideSystem:
 
     @functools.cached_property
     def held_torques(self) -> tuple[float, float, float]:
-        """(K [N*m], D [N*m*s], J [kg*m^2]) of ``J omega' = K - D omega`` while P_B is held at 0:
-        the supply's torque less its Coulomb friction (Eq. 11 and 4), and the viscous torque per
-        speed (Eq. 5)."""
-        driving = float(dynamics.driving_torque(self.a, self.b, self.supply_pressure, 0.0))
-        coulomb = float(dynamics.coulomb_friction_torque(self.a, self.b, self.supply_pressure, 0.0, self.mechanical_loss))
+        """(K [N*m], D [N*m*s], J [kg*m^2]) of ``J omega' = K - D omega`` while P_B is held at the
+        cavitation floor (0 without a back pressure): the ports' torque less its Coulomb friction
+        (Eq. 11 and 4), and the viscous torque per speed (Eq. 5)."""
+        driving = float(dynamics.driving_torque(self.a, self.b, self.supply_pressure, self.floor))
+        coulomb = float(dynamics.coulomb_friction_torque(self.a, self.b, self.supply_pressure, self.floor,
+                                                         self.mechanical_loss))
         viscous = float(dynamics.viscous_friction_torque(self.a, self.b, 1.0, self.viscosity, self.viscous_loss))
         return driving - coulomb, viscous, self.rotor_inertia
 
+    @functools.cached_property
+    def held_demand(self) -> float:
+        """What port B owes while P_B is held at the floor [m^3/s]: the load's Q_B and the
+        leakage of Eq. 8 at the floor (negative under a back pressure: the case refills port B),
+        the demand of Eq. 10 the rotor's delivery ``omega b/2pi`` must meet."""
+        return self.load_flow + float(dynamics.leakage_flow(self.b, self.floor, self.viscosity, self.leakage_coefficient))
+
     @property
     def breaks_away(self) -> bool:
-        """Whether the supply overcomes the static friction (P_B0 > 0 in Eq. 14) with an impulse left."""
+        """Whether the supply overcomes the static friction (P_B0 above the cavitation floor in
+        Eq. 14) with an impulse left."""
         return bool(dynamics.breakaway_load_pressure(self.a, self.b, self.supply_pressure,
-                                                     self.static_friction_torque) > 0) and self.impulse_torque > 0
+                                                     self.static_friction_torque) > self.floor) and self.impulse_torque > 0
 
 
 @dataclass(frozen=True)
@@ -334,7 +352,7 @@ class Phase:
             return omega, s.pressure_for(omega, speed.derivative()(tau))
         if self.kind == STICK:
             return np.zeros_like(tau), _stick_pressure(s, self.pressure, tau)
-        return _clamp_speed(s, self.speed, tau), np.zeros_like(tau)
+        return _clamp_speed(s, self.speed, tau), np.full_like(tau, s.floor)
 
     def cavity_volume(self, times: FloatArray) -> FloatArray:
         """The void volume V_c [m^3] at absolute ``times`` inside the phase (0 but in a cavity)."""
@@ -457,7 +475,7 @@ def _clamp_duration(s: SlideSystem, start: float, remaining: float = math.inf) -
     """Time for the rotor's delivery omega b/2pi to reach the demand Q_B while clamped (during a
     ramp: the first rise of :func:`_delivery_surplus` through 0 within ``remaining`` [s], inf
     if none, where the ramp's end cuts the phase)."""
-    target = TWO_PI * s.load_flow / s.b
+    target = TWO_PI * s.held_demand / s.b
     if start >= target:
         return 0.0
     if s.load_flow_rate != 0.0:
@@ -482,16 +500,16 @@ def _cavity_volume(s: SlideSystem, start: float, tau: FloatArray, volume: float 
     per_radian = s.b / TWO_PI
     ramp = 0.5 * s.load_flow_rate * tau * tau   # a ramp's demand, int_0^tau r u du (docs/derivations.md, section 16)
     if D == 0.0:
-        return volume + (s.load_flow - per_radian * start) * tau - per_radian * K / (2.0 * J) * tau * tau + ramp
+        return volume + (s.held_demand - per_radian * start) * tau - per_radian * K / (2.0 * J) * tau * tau + ramp
     final = K / D
-    return volume + (s.load_flow - per_radian * final) * tau + per_radian * (final - start) * (J / D) * -np.expm1(
+    return volume + (s.held_demand - per_radian * final) * tau + per_radian * (final - start) * (J / D) * -np.expm1(
         -D / J * tau) + ramp
 
 
 def _delivery_surplus(s: SlideSystem, start: float, tau: FloatArray) -> FloatArray:
     """``h(tau) = omega(tau) b/2pi - Q_B(tau)`` [m^3/s] while P_B is held at 0: the rotor's
     delivery over the demand (``-dV_c/dt`` in a cavity)."""
-    return s.b / TWO_PI * _clamp_speed(s, start, tau) - s.load_flow - s.load_flow_rate * np.asarray(tau, dtype=float)
+    return s.b / TWO_PI * _clamp_speed(s, start, tau) - s.held_demand - s.load_flow_rate * np.asarray(tau, dtype=float)
 
 
 def _surplus_knots(s: SlideSystem, start: float, remaining: float) -> FloatArray:
@@ -555,7 +573,7 @@ def _cavity_duration(s: SlideSystem, start: float, volume: float = 0.0, remainin
     """
     K, D, J = _clamp_torques(s)
     per_radian = s.b / TWO_PI
-    deficit = s.load_flow - per_radian * start          # dV_c/dt at the start, > 0 without a void
+    deficit = s.held_demand - per_radian * start          # dV_c/dt at the start, > 0 without a void
     if deficit <= 0.0 and volume <= 0.0:
         return 0.0
     if s.load_flow_rate != 0.0:
@@ -566,11 +584,11 @@ def _cavity_duration(s: SlideSystem, start: float, volume: float = 0.0, remainin
         curvature = per_radian * K / (2.0 * J)
         return (deficit + math.sqrt(deficit * deficit + 4.0 * curvature * volume)) / (2.0 * curvature)
     final = K / D
-    surplus = per_radian * final - s.load_flow         # -dV_c/dt as tau -> inf
+    surplus = per_radian * final - s.held_demand         # -dV_c/dt as tau -> inf
     if surplus <= 0.0:
         return math.inf
     peak = _clamp_duration(s, start)
-    slope, scale, rate = s.load_flow - per_radian * final, per_radian * (final - start) * (J / D), D / J
+    slope, scale, rate = s.held_demand - per_radian * final, per_radian * (final - start) * (J / D), D / J
     upper = (volume + max(scale, 0.0)) / surplus
     if not upper > peak:
         return upper
@@ -833,7 +851,7 @@ def _state_at(kind: str, s: SlideSystem, speed: float, pressure: float, volume: 
     if kind == STICK:
         return 0.0, float(_stick_pressure(s, pressure, np.asarray(tau))), 0.0
     end_speed = float(_clamp_speed(s, speed, np.asarray(tau)))
-    return end_speed, 0.0, float(_cavity_volume(s, speed, np.asarray(tau), volume)) if kind == CAVITY else 0.0
+    return end_speed, s.floor, float(_cavity_volume(s, speed, np.asarray(tau), volume)) if kind == CAVITY else 0.0
 
 
 def _start_state(system: SlideSystem, steady_start: bool) -> tuple[float, float]:
@@ -1019,13 +1037,13 @@ def _next_phase(system: SlideSystem, kind: str, t: float, speed: float, pressure
             warnings.append(SimulationNote("clamp-never-ends"))
         # the clamp ends when the rotor delivers the demand: omega b/2pi = Q_B, P_B = 0 (at once
         # where it already does: a step down of the demand during a clamp)
-        demand = system.load_flow + system.load_flow_rate * elapsed if math.isfinite(elapsed) else system.load_flow
-        return elapsed, SLIDE, (TWO_PI * demand / system.b if elapsed > 0.0 else speed, 0.0, 0.0)
+        demand = system.held_demand + system.load_flow_rate * elapsed if math.isfinite(elapsed) else system.held_demand
+        return elapsed, SLIDE, (TWO_PI * demand / system.b if elapsed > 0.0 else speed, system.floor, 0.0)
     elapsed = _cavity_duration(system, speed, volume, remaining)
     if not math.isfinite(elapsed) and system.load_flow_rate == 0.0:
         warnings.append(SimulationNote("cavity-never-refills"))
     # the cavity ends refilled: the rotor, faster than the demand, raises P_B from 0
-    return elapsed, SLIDE, (float(_clamp_speed(system, speed, np.asarray(elapsed))), 0.0, 0.0)
+    return elapsed, SLIDE, (float(_clamp_speed(system, speed, np.asarray(elapsed))), system.floor, 0.0)
 
 
 def _next_after_slide(system: SlideSystem, t: float, speed: float, pressure: float, remaining: float,
@@ -1039,8 +1057,9 @@ def _next_after_slide(system: SlideSystem, t: float, speed: float, pressure: flo
     period = TWO_PI / wn if wn > 0 else remaining
     stop = omega.first_downward_crossing(_horizon(omega, remaining, period))
     held = cavitation != "ignore"
-    cavitate = p.first_downward_crossing(_horizon(p, remaining, period)) if held else None
-    if pressure <= 0.0 and held and _falls_at_start(system, speed, pressure, p):
+    above_floor = p if system.floor == 0.0 else dataclasses.replace(p, offset=p.offset - system.floor)
+    cavitate = above_floor.first_downward_crossing(_horizon(above_floor, remaining, period)) if held else None
+    if pressure <= system.floor and held and _falls_at_start(system, speed, pressure, p):
         cavitate = 0.0
     hold = CAVITY if cavitation == "cavity" else CLAMP
     events = [(time, name) for time, name in ((stop, STICK), (cavitate, hold)) if time is not None]
@@ -1048,7 +1067,7 @@ def _next_after_slide(system: SlideSystem, t: float, speed: float, pressure: flo
         return math.inf, SLIDE, (speed, pressure, 0.0)
     elapsed, following = min(events)
     if following != STICK:
-        return elapsed, following, (float(omega(elapsed)), 0.0, 0.0)
+        return elapsed, following, (float(omega(elapsed)), system.floor, 0.0)
     end_pressure = float(p(elapsed))
     driving = float(dynamics.driving_torque(system.a, system.b, system.supply_pressure, end_pressure))
     if driving < -system.static_friction_torque:

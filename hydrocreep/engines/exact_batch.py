@@ -44,7 +44,7 @@ from numpy.typing import NDArray
 from hydrocreep.engines.exact import _START_GUARD, MAX_PHASES, SlideSystem
 from hydrocreep.engines.roots import brent_steps
 from hydrocreep.errors import LimitError
-from hydrocreep.model import dynamics
+from hydrocreep.model import back_pressure, dynamics
 from hydrocreep.model.assessment import assess_points
 from hydrocreep.model.design import Fluid, OperatingConditions, Transformer
 from hydrocreep.model.modes import Cavitation
@@ -97,6 +97,7 @@ class SlideSystems:
     leakage_coefficient: FloatArray
     static_friction_torque: FloatArray
     impulse_torque: FloatArray
+    floor: FloatArray           # the cavitation floor -P_T, relative to the tank (SlideSystem.floor)
 
     @classmethod
     def of(cls, systems: Sequence[SlideSystem]) -> SlideSystems:
@@ -118,12 +119,13 @@ class SlideSystems:
         t = transformer
         return cls(
             a=np.abs(each(point.displacement_A)), b=np.abs(each(point.displacement_B)),
-            supply_pressure=each(conditions.supply_pressure), load_flow=each(conditions.load_flow),
+            supply_pressure=each(back_pressure.gauge_supply(conditions)), load_flow=each(conditions.load_flow),
             rotor_inertia=each(t.rotor_inertia), compressibility=each(fluid.compressibility),
             fluid_volume=each(t.fluid_volume), viscosity=each(fluid.viscosity), mechanical_loss=each(t.mechanical_loss),
             viscous_loss=each(t.viscous_loss), leakage_coefficient=each(t.leakage_coefficient),
             static_friction_torque=each(t.static_friction_torque),
-            impulse_torque=each(t.static_friction_torque) - each(point.coulomb_torque))
+            impulse_torque=each(t.static_friction_torque) - each(point.coulomb_torque),
+            floor=each(back_pressure.cavitation_floor(conditions)))
 
     def __len__(self) -> int:
         return int(self.a.size)
@@ -165,17 +167,20 @@ class SlideSystems:
 
     @property
     def breaks_away(self) -> BoolArray:
-        """Whether the supply overcomes the static friction (P_B0 > 0 in Eq. 14) with an impulse left."""
+        """Whether the supply overcomes the static friction (P_B0 above the cavitation floor in
+        Eq. 14) with an impulse left."""
         return np.asarray((dynamics.breakaway_load_pressure(self.a, self.b, self.supply_pressure,
-                                                           self.static_friction_torque) > 0) & (self.impulse_torque > 0))
+                                                           self.static_friction_torque) > self.floor)
+                          & (self.impulse_torque > 0))
 
     @property
     def breakaway_limit(self) -> FloatArray:
-        """The factor on the impulse at which the start pressure falls to 0
+        """The factor on the impulse at which the start pressure falls to the cavitation floor
         (:func:`hydrocreep.engines.fidelity.breakaway_limit`, the one formula of
         :func:`hydrocreep.model.dynamics.breakaway_limit`); infinite without an impulse."""
         with np.errstate(divide="ignore", invalid="ignore"):
-            limit = dynamics.breakaway_limit(self.a, self.supply_pressure, self.mechanical_loss, self.impulse_torque)
+            limit = dynamics.breakaway_limit(self.a, self.supply_pressure, self.mechanical_loss, self.impulse_torque,
+                                             self.b, self.floor)
         return np.where(self.impulse_torque > 0, limit, np.inf)
 
 
@@ -189,11 +194,13 @@ class _Constants:
     c0: FloatArray              # P_B = c0 + c_w omega + c_a omega' (Eq. 12 solved)
     c_w: FloatArray
     c_a: FloatArray
-    K: FloatArray               # J omega' = K - D omega while P_B is held at 0
+    K: FloatArray               # J omega' = K - D omega while P_B is held at the floor
     D: FloatArray
     J: FloatArray
     b: FloatArray
     Q: FloatArray
+    Q_held: FloatArray          # Q_B and the leakage at the floor (SlideSystem.held_demand)
+    floor: FloatArray           # the cavitation floor (0 without a back pressure)
     C_s: FloatArray
     mu: FloatArray
     s: SlideSystems
@@ -201,14 +208,16 @@ class _Constants:
     @classmethod
     def of(cls, s: SlideSystems) -> _Constants:
         at_rest = s.pressure_for(0.0, 0.0)
-        driving = dynamics.driving_torque(s.a, s.b, s.supply_pressure, 0.0)
-        coulomb = dynamics.coulomb_friction_torque(s.a, s.b, s.supply_pressure, 0.0, s.mechanical_loss)
+        driving = dynamics.driving_torque(s.a, s.b, s.supply_pressure, s.floor)
+        coulomb = dynamics.coulomb_friction_torque(s.a, s.b, s.supply_pressure, s.floor, s.mechanical_loss)
+        held = s.load_flow + dynamics.leakage_flow(s.b, s.floor, s.viscosity, s.leakage_coefficient)
         return cls(
             wn=s.natural_frequency,
             zeta=s.damping_ratio,
             w0=s.steady_speed, c0=at_rest, c_w=s.pressure_for(1.0, 0.0) - at_rest, c_a=s.pressure_for(0.0, 1.0) - at_rest,
             K=driving - coulomb, D=dynamics.viscous_friction_torque(s.a, s.b, 1.0, s.viscosity, s.viscous_loss),
-            J=s.rotor_inertia, b=s.b, Q=s.load_flow, C_s=s.leakage_coefficient, mu=s.viscosity, s=s)
+            J=s.rotor_inertia, b=s.b, Q=s.load_flow, Q_held=held, floor=s.floor, C_s=s.leakage_coefficient,
+            mu=s.viscosity, s=s)
 
     def acceleration(self, rows: IntArray, speed: FloatArray, pressure: FloatArray) -> FloatArray:
         """Eq. 12 while sliding [rad/s^2] (:meth:`SlideSystem.acceleration`)."""
@@ -459,6 +468,7 @@ def _slide(c: _Constants, run: _Run, rows: IntArray, remaining: FloatArray, code
     Where the stop's bracket ends before P_B's begins the rotor stops first, whatever the roots."""
     speed, pressure = run.speed[rows], run.pressure[rows]
     omega, p = _slide_signals(c, rows, speed, pressure)
+    p = dataclasses.replace(p, offset=p.offset - c.floor[rows])   # P_B above the cavitation floor
     period = np.where(omega.wn > 0, TWO_PI / omega.wn, remaining)
     o = omega.crossing_bracket(omega.look_ahead(remaining, period))
     held = codes[rows] != _IGNORE
@@ -470,7 +480,7 @@ def _slide(c: _Constants, run: _Run, rows: IntArray, remaining: FloatArray, code
         bracket = p_held.crossing_bracket(p_held.look_ahead(remaining[h], period[h]))
         p_found[h], p_left[h], p_right[h], p_value[h] = bracket.found, bracket.left, bracket.right, bracket.right_value
     falls = np.zeros(rows.size, dtype=bool)
-    (low,) = np.nonzero(held & (pressure <= 0.0))
+    (low,) = np.nonzero(held & (pressure <= c.floor[rows]))
     if low.size:
         falls[low] = _falls_at_start(c, rows[low], speed[low], pressure[low], p.rows(low))
     may_hold = p_found & ~falls
@@ -485,11 +495,13 @@ def _slide(c: _Constants, run: _Run, rows: IntArray, remaining: FloatArray, code
         roots = brentq_arrays(both.at, np.concatenate([o.left[need_o], p_left[need_p]]),
                               np.concatenate([o.right[need_o], p_right[need_p]]))
         stop[need_o], cavitate[need_p] = roots[:need_o.size], roots[need_o.size:]
-    _end_slide(run, rows, omega, stop, cavitate, codes)
+    _end_slide(run, rows, omega, stop, cavitate, codes, c.floor)
 
 
-def _end_slide(run: _Run, rows: IntArray, omega: _Signal, stop: FloatArray, cavitate: FloatArray, codes: IntArray) -> None:
-    """The slides of ``rows`` end at the first of their events: a stop, or P_B reaching 0."""
+def _end_slide(run: _Run, rows: IntArray, omega: _Signal, stop: FloatArray, cavitate: FloatArray, codes: IntArray,
+               floor: FloatArray) -> None:
+    """The slides of ``rows`` end at the first of their events: a stop, or P_B reaching the
+    cavitation floor ``floor`` (every point's)."""
     sticks = stop < cavitate            # a tie goes to the held load, as min() of (time, name) does
     holds = ~sticks & np.isfinite(cavitate)
     elapsed = np.minimum(stop, cavitate)
@@ -498,7 +510,7 @@ def _end_slide(run: _Run, rows: IntArray, omega: _Signal, stop: FloatArray, cavi
     run.kind[rows[sticks]] = _STUCK
     held_rows = rows[holds]
     run.speed[held_rows] = omega.rows(np.nonzero(holds)[0])(elapsed[holds])
-    run.pressure[held_rows] = 0.0
+    run.pressure[held_rows] = floor[held_rows]
     run.kind[held_rows] = np.where(codes[held_rows] == _CAVITY, _IN_CAVITY, _IN_CLAMP)
 
 
@@ -513,7 +525,7 @@ def _clamp_speed(c: _Constants, rows: IntArray, start: FloatArray, tau: FloatArr
 def _clamp_duration(c: _Constants, rows: IntArray, start: FloatArray) -> FloatArray:
     """Time for the delivery to reach the demand while clamped, [s] (``exact._clamp_duration``)."""
     K, D, J = c.K[rows], c.D[rows], c.J[rows]
-    target = TWO_PI * c.Q[rows] / c.b[rows]
+    target = TWO_PI * c.Q_held[rows] / c.b[rows]
     with np.errstate(divide="ignore", invalid="ignore"):
         final = K / D
         viscous = np.where(target >= final, np.inf, -J / D * np.log1p(-(target - start) / (final - start)))
@@ -524,7 +536,7 @@ def _clamp_duration(c: _Constants, rows: IntArray, start: FloatArray) -> FloatAr
 def _cavity_duration(c: _Constants, rows: IntArray, start: FloatArray) -> FloatArray:
     """Time for the rotor to refill the void it opened at ``start`` [s] (``exact._cavity_duration``
     from no void): V_c is concave, so its root lies between its peak and the bound ``upper``."""
-    K, D, J, Q = c.K[rows], c.D[rows], c.J[rows], c.Q[rows]
+    K, D, J, Q = c.K[rows], c.D[rows], c.J[rows], c.Q_held[rows]
     per_radian = c.b[rows] / TWO_PI
     volume = np.zeros(rows.size)
     deficit = Q - per_radian * start
@@ -558,9 +570,9 @@ def _hold(c: _Constants, run: _Run, rows: IntArray, cavity: bool) -> None:
         run.speed[rows] = _clamp_speed(c, rows, start, elapsed)
     else:
         elapsed = _clamp_duration(c, rows, start)
-        run.speed[rows] = np.where(elapsed > 0.0, TWO_PI * c.Q[rows] / c.b[rows], start)
+        run.speed[rows] = np.where(elapsed > 0.0, TWO_PI * c.Q_held[rows] / c.b[rows], start)
     run.t[rows] += elapsed
-    run.pressure[rows] = 0.0
+    run.pressure[rows] = c.floor[rows]
     run.kind[rows] = _IN_SLIDE
 
 

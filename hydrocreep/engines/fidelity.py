@@ -35,7 +35,7 @@ from typing import Any
 
 import numpy as np
 
-from hydrocreep.model import dynamics
+from hydrocreep.model import back_pressure, dynamics
 from hydrocreep.model.assessment import Verdict, assess_points
 from hydrocreep.model.design import Fluid, OperatingConditions, Transformer, point_of, rows_of
 from hydrocreep.model.modes import FIDELITIES, Cavitation, Fidelity, LoadModel
@@ -187,12 +187,12 @@ def engine_margins(stops: Callable[[np.ndarray, np.ndarray], np.ndarray], limits
 
 def breakaway_limit(system: Any) -> float:
     """The factor on the breakaway impulse at which the start pressure of Eq. 12 at rest falls
-    to 0 (a :class:`~hydrocreep.engines.exact.SlideSystem`; :func:`hydrocreep.model.dynamics.breakaway_limit`):
-    beyond it the rotor cannot break away."""
+    to the cavitation floor, 0 without a back pressure (a :class:`~hydrocreep.engines.exact.SlideSystem`;
+    :func:`hydrocreep.model.dynamics.breakaway_limit`): beyond it the rotor cannot break away."""
     if not system.impulse_torque > 0:
         return math.inf
     return float(dynamics.breakaway_limit(system.a, system.supply_pressure, system.mechanical_loss,
-                                          system.impulse_torque))
+                                          system.impulse_torque, system.b, system.floor))
 
 
 def _scaled(system: Any, factor: float) -> Any:
@@ -396,6 +396,7 @@ def piston_start(transformer: Transformer, fluid: Fluid, conditions: OperatingCo
     inputs), the breakaway impulse scaled by ``scale``; ``(False, inf)`` at an angle where the
     rotor cannot break away (no start-up to judge there: :func:`no_breakaway_angles` says so).
     ``budget``: the :class:`~hydrocreep.engines.numerical.WorkBudget` it spends from."""
+    back_pressure.refuse_with_pistons(conditions)
     from hydrocreep.engines.exact import SlideSystem
     from hydrocreep.engines.numerical import PistonPorts, piston_breakaway_pressure, piston_layout, simulate_numerically
 
@@ -420,6 +421,7 @@ def no_breakaway_angles(transformer: Transformer, fluid: Fluid, conditions: Oper
     pistons at that angle (:func:`hydrocreep.engines.numerical.piston_displacements`). Found on a grid of
     4,096 angles a pitch and located by Brent's method to ~1e-12 rad (each edge is a root or a
     port-edge jump of the displacements)."""
+    back_pressure.refuse_with_pistons(conditions)
     from hydrocreep.engines.exact import SlideSystem
     from hydrocreep.engines.numerical import PistonPorts, piston_layout
     from hydrocreep.engines.roots import brentq
@@ -501,6 +503,7 @@ def piston_judgement(transformer: Transformer, fluid: Fluid, conditions: Operati
     of the pistons facing port A there), and the angles where the rotor cannot break away; a
     point with such angles and no stop is ``no-breakaway``. Its simulations spend from one
     budget of :data:`PISTON_STEPS`; a point that needs more is ``refused`` (the judgement says why)."""
+    back_pressure.refuse_with_pistons(conditions)
     from hydrocreep.errors import LimitError
 
     ranges, fraction = no_breakaway_angles(transformer, fluid, conditions)
@@ -578,6 +581,7 @@ def piston_passes(transformer: Transformer, fluid: Fluid, conditions: OperatingC
 
     The bisection of the margin itself is not needed. A check whose work reaches :data:`PISTON_STEPS`
     does not pass (what could not be checked is not suggested)."""
+    back_pressure.refuse_with_pistons(conditions)
     from hydrocreep.engines.exact import SlideSystem
     from hydrocreep.engines.numerical import PistonPorts, piston_layout
     from hydrocreep.errors import LimitError

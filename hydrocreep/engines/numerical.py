@@ -256,6 +256,9 @@ class NumericalModel:
         #: port B's leakage per load pressure (Eq. 10) [m^3/(s*Pa)]
         self.leak = s.leakage_coefficient * s.b / (TWO_PI * s.viscosity)
         self.averaged = (s.a / TWO_PI, s.b / TWO_PI)
+        if layout is not None and s.floor != 0.0:
+            raise InputError("a tank pressure (operating_points[].tank_pressure) is modelled by the averaged engines "
+                             "only: the discrete-piston engine does not model it yet")
         self.pistons = PistonPorts(layout) if layout is not None else None
         self.segment: tuple[float, float, float, float, float] | None = None
 
@@ -300,14 +303,24 @@ class NumericalModel:
         return [omega, torque / s.rotor_inertia, (omega * D_B - self.leak * P_B - self.demand(P_B, t)) / self.beta_V0]
 
     def held_rates(self, phi: float, omega: float, t: float, cavity: bool = False) -> list[float]:
-        """(dphi/dt, domega/dt) while P_B is held at 0 (clamp or cavity: Eq. 12 at P_B = 0), and
+        """(dphi/dt, domega/dt) while P_B is held at the cavitation floor (clamp or cavity: Eq. 12 at
+        P_B = 0, or at -P_T under a back pressure), and
         with ``cavity`` the void's growth dV_c/dt [m^3/s], the demand the rotor does not meet."""
         s = self.system
         D_A, D_B = self.ports(phi)
-        rates = [omega, (s.supply_pressure * D_A - self.friction_torque(omega, D_A, D_B, 0.0)) / s.rotor_inertia]
+        floor = s.floor
+        torque = s.supply_pressure * D_A - floor * D_B - self.friction_torque(omega, D_A, D_B, floor)
+        rates = [omega, torque / s.rotor_inertia]
         if cavity:
-            rates.append(self.demand(0.0, t) - omega * D_B)
+            rates.append(self.held_demand(t) - omega * D_B)
         return rates
+
+    def held_demand(self, t: float) -> float:
+        """What port B owes while its pressure is held at the cavitation floor [m^3/s]: the
+        demand and the leakage there (Eq. 8; negative under a back pressure, the case refilling
+        port B; :attr:`hydrocreep.engines.exact.SlideSystem.held_demand`)."""
+        floor = self.system.floor
+        return self.demand(floor, t) + self.leak * floor
 
     def stick_rate(self, P_B: float, t: float) -> float:
         """dP_B/dt [Pa/s] with the rotor at rest: Eq. 10 without the rotor's flow."""
@@ -317,7 +330,7 @@ class NumericalModel:
         """What the rotor delivers over the demand at P_B = 0, ``omega D_B - Q_B`` [m^3/s]: a
         clamp ends where it turns positive."""
         _D_A, D_B = self.ports(phi)
-        return omega * D_B - self.demand(0.0, t)
+        return omega * D_B - self.held_demand(t)
 
     def breakaway_margin(self, phi: float, P_B: float) -> float:
         """The torque [N*m] by which the rotor at rest at ``phi`` exceeds its breakaway level:
@@ -474,6 +487,15 @@ class _Integration:
     def _delivers(self, t: float, y: list[float]) -> float:
         return self.model.delivery_balance(y[0], y[1], t)
 
+    def _cavitates(self, _: float, y: list[float]) -> float:
+        """The sliding rotor's load pressure over the cavitation floor (0 without a back pressure)."""
+        return y[2] - self.model.system.floor
+
+    def _empty(self, _: float, y: list[float]) -> float:
+        """The stuck rotor's load pressure (a stick phase's state is [P_B]) over the cavitation
+        floor; a throttle's floor is the tank (it passes nothing below)."""
+        return y[0] - self.model.system.floor
+
     def horizon(self, t0: float) -> float:
         """Where a solve from ``t0`` [s] ends at the latest: the next knot of the demand, or the
         end; and the demand's piece it runs in."""
@@ -568,7 +590,7 @@ class _Integration:
         """Slide from ``t`` until a stop, the load pressure reaching 0 (a held load) or the end:
         (the next mode, its start time, its state)."""
         held = self.cavitation in ("cavity", "clamp") and self.model.load.model == "flow"
-        events: list[Event] = [(_stops, -1), (_cavitates, -1)] if held else [(_stops, -1)]
+        events: list[Event] = [(_stops, -1), (self._cavitates, -1)] if held else [(_stops, -1)]
         y0 = [phi, omega, P_B]
         t_s, y_s, t, end, which = self.integrate(self._slide, t, y0, self.armed(events, t, y0, False),
                                                  [1e-9, 1e-9, 1e-3])
@@ -580,7 +602,7 @@ class _Integration:
             return STICK, t, [end[0], 0.0, end[2]]
         if which is not None and which < len(events):
             self.void = 0.0
-            return (CAVITY if self.cavitation == "cavity" else CLAMP), t, [end[0], end[1], 0.0]
+            return (CAVITY if self.cavitation == "cavity" else CLAMP), t, [end[0], end[1], self.model.system.floor]
         return SLIDE, t, list(end)
 
     def stick(self, t: float, phi: float, P_B: float) -> tuple[str, float, list[float]]:
@@ -594,7 +616,7 @@ class _Integration:
 
         held = self.cavitation in ("cavity", "clamp") and model.load.model == "flow"
         drained = held or model.load.model == "throttle"
-        events: list[Event] = [(released, 1), (_empty, -1)] if drained else [(released, 1)]
+        events: list[Event] = [(released, 1), (self._empty, -1)] if drained else [(released, 1)]
         stuck = solve(self._stick, t, [P_B], self.horizon(t), rtol=self.rtol, atol=[1e-3],
                       max_step=max(self.max_step, self.period / 20), events=events)
         self.model.piece = None
@@ -622,27 +644,29 @@ class _Integration:
         held = self.model.load.model == "flow"  # held at 0 by the cavitation model; a throttle's own P_B is 0
         knots = [k for k in self.knots if t < k < self.duration]
         times = np.unique(np.concatenate([np.linspace(t, self.duration, 65), knots]))
-        demand = np.array([self.model.demand(0.0, time) for time in times])
+        demand = np.array([self.model.held_demand(time) for time in times])
         volume = None
         if self.cavitation == "cavity" and held:
             volume = np.concatenate([[0.0], np.cumsum(0.5 * (demand[1:] + demand[:-1]) * np.diff(times))])
             self.peak, self.refilled = float(volume[-1]), math.inf
             self.largest = max(self.largest, self.peak)
-        self.trace.add(STICK, times, np.full_like(times, phi), volume=volume)
+        floor = self.model.system.floor
+        self.trace.add(STICK, times, np.full_like(times, phi), pressure=np.full_like(times, floor), volume=volume)
         if held:
             self.clamped += self.duration - t
-        return STICK, self.duration, [phi, 0.0, 0.0]
+        return STICK, self.duration, [phi, 0.0, floor]
 
     def clamp(self, t: float, phi: float, omega: float) -> tuple[str, float, list[float]]:
         """P_B held at 0 from ``t`` until the rotor delivers the demand (the load yields)."""
         start, y0 = t, [phi, omega]
         events: list[Event] = [(self._delivers, 1)]
         t_s, y_s, t, end, which = self.integrate(self._held, t, y0, self.armed(events, t, y0, True), [1e-9, 1e-9])
-        self.trace.add(CLAMP, t_s, y_s[0], y_s[1])
+        floor = self.model.system.floor
+        self.trace.add(CLAMP, t_s, y_s[0], y_s[1], np.full_like(t_s, floor))
         self.clamped += t - start
         if self.turned(which, len(events), t, end[1]):
             which = None
-        return (SLIDE if which == 0 else CLAMP), t, [end[0], end[1], 0.0]
+        return (SLIDE if which == 0 else CLAMP), t, [end[0], end[1], floor]
 
     def cavity(self, t: float, phi: float, omega: float) -> tuple[str, float, list[float]]:
         """P_B at 0 with a void open from ``t`` until the rotor has refilled it.
@@ -660,7 +684,7 @@ class _Integration:
         events: list[Event] = [(_refills, -1), (self._delivers, self.direction)]
         t_s, y_s, t, end, which = self.integrate(self._held, t, y0, self.armed(events, t, y0, True),
                                                  [1e-9, 1e-9, 1e-12])
-        self.trace.add(CAVITY, t_s, y_s[0], y_s[1], volume=y_s[2])
+        self.trace.add(CAVITY, t_s, y_s[0], y_s[1], np.full_like(t_s, self.model.system.floor), volume=y_s[2])
         turned = self.turned(which, len(events), t, end[1])
         if turned:
             which = None
@@ -675,7 +699,7 @@ class _Integration:
         if self.peak > self.largest:
             self.largest, self.refilled = self.peak, t
         self.void = self.peak = 0.0
-        return SLIDE, t, [phi, omega, 0.0]
+        return SLIDE, t, [phi, omega, self.model.system.floor]
 
     def run(self, phi: float, omega: float, P_B: float) -> HybridResult:
         """From ``(phi, omega, P_B)`` sliding at t = 0 (breakaway or the steady state) to the end
@@ -722,17 +746,8 @@ def _stops(_: float, y: list[float]) -> float:
     return y[1]
 
 
-def _cavitates(_: float, y: list[float]) -> float:
-    return y[2]
-
-
 def _refills(_: float, y: list[float]) -> float:
     return y[2]
-
-
-def _empty(_: float, y: list[float]) -> float:
-    """The stuck rotor's load pressure, reaching 0 (a stick phase's state is [P_B])."""
-    return y[0]
 
 
 class _StepLimit(TypedDict, total=False):

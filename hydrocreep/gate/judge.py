@@ -528,29 +528,33 @@ def judge_specs(
 
 def _startability(assessment: CreepAssessment, transformer: Transformer,
                   conditions: OperatingConditions) -> tuple[Startability, Startability]:
-    """Every point's startability at zero load pressure and at its breakaway pressure P_B0 of
-    Eq. 14 (not judged where P_B0 <= 0: the averaged model does not start it)."""
+    """Every point's startability at the cavitation floor (zero load pressure without a back
+    pressure) and at its breakaway pressure P_B0 of Eq. 14 (not judged where P_B0 is not above
+    the floor: the averaged model does not start it); pressures relative to the tank."""
+    from hydrocreep.model import back_pressure
     from hydrocreep.model.startability import startability
 
     P_B0 = np.asarray(assessment.breakaway_pressure_B, dtype=float)
-    common = (transformer, conditions.swash_angle, conditions.supply_pressure)
+    floor = back_pressure.cavitation_floor(conditions)
+    common = (transformer, conditions.swash_angle, back_pressure.gauge_supply(conditions))
     torque = transformer.static_friction_torque
     V_A, V_B = assessment.displacement_A, assessment.displacement_B
-    return (startability(*common, 0.0, torque, V_A, V_B),
-            startability(*common, np.where(P_B0 > 0.0, P_B0, np.nan), torque, V_A, V_B))
+    return (startability(*common, floor, torque, V_A, V_B),
+            startability(*common, np.where(floor < P_B0, P_B0, np.nan), torque, V_A, V_B))
 
 
 def _breakaway_margins(assessment: CreepAssessment, transformer: Transformer,
                        conditions: OperatingConditions) -> np.ndarray:
     """Each point's breakaway margin with the averaged displacements (Eq. 12 at rest,
     :func:`hydrocreep.model.dynamics.breakaway_limit`), NaN where there is no start-up."""
-    from hydrocreep.model import dynamics
+    from hydrocreep.model import back_pressure, dynamics
 
     starting = np.array([verdict in STARTING for verdict in assessment.verdicts()], dtype=bool)
     impulse = np.asarray(transformer.static_friction_torque, dtype=float) - np.asarray(assessment.coulomb_torque)
     with np.errstate(invalid="ignore", divide="ignore"):
-        found = dynamics.breakaway_limit(np.abs(assessment.displacement_A), conditions.supply_pressure,
-                                         transformer.mechanical_loss, impulse)
+        found = dynamics.breakaway_limit(np.abs(assessment.displacement_A), back_pressure.gauge_supply(conditions),
+                                         transformer.mechanical_loss, impulse, np.abs(assessment.displacement_B),
+                                         back_pressure.cavitation_floor(conditions))
     return np.where(starting, found, np.nan)
 
 

@@ -29,7 +29,7 @@ from typing import Any, cast
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from hydrocreep.model import creep, dynamics, geometry
+from hydrocreep.model import back_pressure, creep, dynamics, geometry
 from hydrocreep.model.design import Fluid, OperatingConditions, Transformer, field_names
 
 __all__ = ["QUANTITY_UNITS", "CreepAssessment", "Verdict", "assess_points", "startup_min_load_pressure"]
@@ -94,7 +94,9 @@ class CreepAssessment:
     damping_ratio : zeta (Eq. 16), [-]
     steady_speed : omega_0 (Eq. 17), [rad/s]
     steady_load_pressure : P_B at omega_0 (Eq. 12), [Pa]
-    breakaway_pressure_B : P_B0, load pressure at breakaway (Eq. 14), [Pa]
+    breakaway_pressure_B : P_B0, load pressure at breakaway (Eq. 14), [Pa]; ``<= -P_T`` (the
+        cavitation floor, :mod:`hydrocreep.model.back_pressure`) where it never breaks away
+    (every load pressure here is relative to the tank pressure P_T, 0 unless the spec gives one)
     coulomb_torque : T_c at the start state (Eq. 4, or as given), [N*m]
     creep_index : Z (Eq. 25), [-]
     creep_threshold : Z0(zeta) (Eq. 33), [-]; 0 for zeta >= 1
@@ -268,7 +270,8 @@ def _assess(transformer: Transformer, fluid: Fluid, conditions: OperatingConditi
         k, t.wrap_angle_A, t.wrap_angle_B, t.wrap_angle_T, delta
     )
     a, b = np.abs(V_A), np.abs(V_B)
-    P_A = np.asarray(c.supply_pressure, dtype=float)
+    P_A = back_pressure.gauge_supply(c)     # the engines' pressures are relative to the tank
+    floor = back_pressure.cavitation_floor(c)
     J, T_s = np.asarray(t.rotor_inertia, dtype=float), np.asarray(t.static_friction_torque, dtype=float)
     losses = {
         "mechanical_loss": t.mechanical_loss,
@@ -291,7 +294,7 @@ def _assess(transformer: Transformer, fluid: Fluid, conditions: OperatingConditi
         T_c = np.where(np.isnan(given), T_c, given)
 
     shape = np.broadcast_shapes(
-        *(np.shape(x) for x in (V_A, V_B, V_T, omega_n, zeta, omega_0, P_B0, T_c, J, T_s))
+        *(np.shape(x) for x in (V_A, V_B, V_T, omega_n, zeta, omega_0, P_B0, T_c, J, T_s, floor))
     )
     # Every result field is computed here (never the caller's array), so one that already
     # has the full shape is returned as it is; the others are expanded into new arrays.
@@ -301,7 +304,7 @@ def _assess(transformer: Transformer, fluid: Fluid, conditions: OperatingConditi
     J, T_s, a, b, P_A = (np.broadcast_to(x, shape) for x in (J, T_s, a, b, P_A))
 
     code = np.full(shape, _CODE[Verdict.STABLE], dtype=np.int8)
-    no_breakaway = P_B0 <= 0.0
+    no_breakaway = floor >= P_B0
     invalid_friction = ~no_breakaway & (T_c >= T_s)
     unstable = ~no_breakaway & ~invalid_friction & (zeta < 0.0)
     code[unstable] = _CODE[Verdict.UNSTABLE]

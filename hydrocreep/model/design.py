@@ -83,11 +83,15 @@ class OperatingConditions:
     swash_angle : delta, swash-plate rotation (control angle), [rad]
     supply_pressure : P_A, [Pa]
     load_flow : Q_B, flow delivered to the load at port B, [m^3/s]
+    tank_pressure : P_T, the back (charge) pressure at port T, [Pa], on the scale of the other
+        pressures (on which the oil cavitates at 0); the engines work in pressures relative to
+        it (:mod:`hydrocreep.model.back_pressure`)
     """
 
     swash_angle: ArrayLike
     supply_pressure: ArrayLike
     load_flow: ArrayLike
+    tank_pressure: ArrayLike = 0.0
 
 
 _FIELD_NAMES: dict[type, tuple[str, ...]] = {}

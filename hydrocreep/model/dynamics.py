@@ -122,14 +122,16 @@ def breakaway_load_pressure(
 
 
 def breakaway_limit(a: ArrayLike, supply_pressure: ArrayLike, mechanical_loss: ArrayLike,
-                    impulse_torque: ArrayLike) -> FloatArray:
+                    impulse_torque: ArrayLike, b: ArrayLike = 0.0, floor: ArrayLike = 0.0) -> FloatArray:
     """The breakaway margin: the factor on the breakaway impulse ``T_s - T_c`` at which the start
-    pressure falls to 0, ``a P_A (1 - C_f) / (2pi (T_s - T_c))`` [-] (Eq. 12 at rest,
-    ``J omega' = k (T_s - T_c)`` with ``omega = 0``, ``P_B = 0``); a rotor whose impulse is that
-    many times larger cannot break away at all. ``a`` [m^3/rev] (with discrete pistons, 2 pi
-    times the displacement per radian of those facing port A), ``supply_pressure`` [Pa],
-    ``impulse_torque`` [N*m]."""
-    return driving_torque(a, 0.0, supply_pressure, 0.0) * (1.0 - _f(mechanical_loss)) / _f(impulse_torque)
+    pressure falls to the cavitation floor ``P_f`` (0 without a back pressure),
+    ``[a P_A (1 - C_f) - b P_f (1 + C_f)] / (2pi (T_s - T_c))`` [-] (Eq. 12 at rest,
+    ``J omega' = k (T_s - T_c)`` with ``omega = 0``, ``P_B = P_f``); a rotor whose impulse is that
+    many times larger cannot break away at all. ``a``, ``b`` [m^3/rev] (with discrete pistons,
+    2 pi times the displacement per radian of those facing each port), ``supply_pressure`` and
+    ``floor`` [Pa] relative to the tank (docs/derivations.md, section 23), ``impulse_torque`` [N*m]."""
+    held = driving_torque(a, 0.0, supply_pressure, 0.0) * (1.0 - _f(mechanical_loss))
+    return (held - _f(b) * _f(floor) * (1.0 + _f(mechanical_loss)) / TWO_PI) / _f(impulse_torque)
 
 
 def _stiffness_numerator(

@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from hydrocreep.model import dynamics
+from hydrocreep.model import back_pressure, dynamics
 from hydrocreep.model.assessment import CreepAssessment, Verdict, startup_min_load_pressure
 from hydrocreep.model.design import Fluid, OperatingConditions, Transformer
 
@@ -32,7 +32,7 @@ def scaled_startup_min_load_pressure(transformer: Transformer, fluid: Fluid, con
     troughs of the free response are damped, shallower)."""
     t, f, c, a = transformer, fluid, conditions, assessment
     impulse = factor * (np.asarray(t.static_friction_torque, dtype=float) - np.asarray(a.coulomb_torque))
-    return startup_min_load_pressure(np.abs(a.displacement_A), np.abs(a.displacement_B), np.asarray(c.supply_pressure),
+    return startup_min_load_pressure(np.abs(a.displacement_A), np.abs(a.displacement_B), back_pressure.gauge_supply(c),
                                      c.load_flow, np.asarray(t.rotor_inertia, dtype=float), f.compressibility,
                                      t.fluid_volume, f.viscosity, t.mechanical_loss, t.viscous_loss,
                                      t.leakage_coefficient, impulse, a.natural_frequency, a.damping_ratio,
@@ -44,17 +44,19 @@ def closed_form_is_exact(transformer: Transformer, fluid: Fluid, conditions: Ope
     """Whether each point's verdict and margin on the exact engine are the closed form's: it
     starts (``stable`` or ``creeps``), zeta <= :data:`MAX_DAMPING_RATIO`, its margin Z/Z0 is
     below the breakaway limit (section 12) and, unless the load's cavitation is ignored, the
-    load pressure of the start-up stays above 0 with the point's own impulse and with the
+    load pressure of the start-up stays above the cavitation floor (0, or -P_T under a back
+    pressure) with the point's own impulse and with the
     impulse at the margin (the start-up on the creep boundary)."""
     a = assessment
     margin = np.asarray(a.margin, dtype=float)
     with np.errstate(all="ignore"):
-        limit = dynamics.breakaway_limit(np.abs(a.displacement_A), conditions.supply_pressure,
+        limit = dynamics.breakaway_limit(np.abs(a.displacement_A), back_pressure.gauge_supply(conditions),
                                          transformer.mechanical_loss,
-                                         np.asarray(transformer.static_friction_torque, dtype=float) - a.coulomb_torque)
+                                         np.asarray(transformer.static_friction_torque, dtype=float) - a.coulomb_torque,
+                                         np.abs(a.displacement_B), back_pressure.cavitation_floor(conditions))
         starts = np.isin(a.verdicts(), (Verdict.STABLE, Verdict.CREEPS))
         candidate = starts & (a.damping_ratio <= MAX_DAMPING_RATIO) & (margin > 1e-6) & (margin < limit * (1.0 - 1e-9))
         lowest = np.minimum(scaled_startup_min_load_pressure(transformer, fluid, conditions, a, np.ones_like(margin)),
                             scaled_startup_min_load_pressure(transformer, fluid, conditions, a, margin))
-    found: NDArray[np.bool_] = candidate & (cavitation_ignored | (lowest > 0.0))
+    found: NDArray[np.bool_] = candidate & (cavitation_ignored | (lowest > back_pressure.cavitation_floor(conditions)))
     return found

@@ -70,7 +70,7 @@ MAX_STEADY_SPEED = 20_000.0 * 2.0 * math.pi / 60.0
 #: The path of the oil temperature of every operating point.
 TEMPERATURE = "temperature"
 #: The fields of an operating point (its conditions, not the machine's design).
-CONDITIONS = ("swash_angle", "supply_pressure", "load_flow", TEMPERATURE)
+CONDITIONS = ("swash_angle", "supply_pressure", "load_flow", "tank_pressure", TEMPERATURE)
 
 
 @dataclass(frozen=True)
@@ -278,6 +278,11 @@ QUANTITIES: tuple[Quantity, ...] = (
     Quantity("load_flow", "Q_B", "flow taken by the load at port B", "point", "load_flow", "volume flow", "L/min",
              _L_PER_MIN, _O, _ALL, low_included=True, equation="Eq. 10",
              short="load flow", glyph="Q_B"),
+    Quantity("tank_pressure", "P_T", "back (charge) pressure at tank port T", "point", "tank_pressure", "pressure",
+             "MPa", 1e6, _O, frozenset({"sweep"}), low_included=True, equation="Eq. 2-4, 8", typical=(0.0, 3e6),
+             typical_source="open circuits return at 0.1-0.5 MPa; charged circuits and vendors' ratings use back "
+                            "pressures up to 1.5-3 MPa (manufacturers' data sheets)",
+             short="tank pressure", glyph="P_T"),
     Quantity(TEMPERATURE, "theta", "oil temperature", "fluid", "viscosity", "temperature", "degC", 1.0, _O,
              frozenset({"sweep", "tolerance"}), low=MIN_OIL_TEMPERATURE, high=MAX_OIL_TEMPERATURE,
              low_included=True, high_included=True, display_offset=273.15,

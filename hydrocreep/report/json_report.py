@@ -25,6 +25,9 @@ __all__ = ["POINT_QUANTITIES", "STEP_DOWN_QUANTITIES", "UNITS", "judge_document"
 POINT_QUANTITIES: dict[str, str] = QUANTITY_UNITS
 
 _INPUTS: dict[str, str] = {"swash_angle": "rad", "supply_pressure": "Pa", "load_flow": "m^3/s"}
+#: The point's load pressures, which the engines give relative to the tank pressure
+#: (:mod:`hydrocreep.model.back_pressure`) and the JSON on the spec's scale, as the supply's.
+_LOAD_PRESSURES = ("steady_load_pressure", "breakaway_pressure_B", "startup_min_load_pressure")
 
 #: The step-down floor of a point (:mod:`hydrocreep.engines.load_changes`) and the gate's step, with their SI units.
 STEP_DOWN_QUANTITIES: dict[str, str] = {"step_down_floor": "m^3/s", "step_down_floor_speed": "rad/s",
@@ -112,11 +115,15 @@ def judge_document(report: JudgeReport) -> dict[str, Any]:
                 "min_margin": design.min_margin,
                 "swash_angle": point.swash_angle,
                 "supply_pressure": point.supply_pressure,
+                **({"tank_pressure": point.tank_pressure} if point.tank_pressure is not None else {}),
                 "load_flow": float(design.load_flows[index]),
                 "load": loaded.spec.load.type,
             }
             for name in POINT_QUANTITIES:
                 entry[name] = json_number(getattr(assessment, name)[index])
+            if point.tank_pressure:   # the engines' load pressures are relative to the tank: on the spec's scale
+                for name in _LOAD_PRESSURES:
+                    entry[name] = json_number(getattr(assessment, name)[index] + point.tank_pressure)
             # the gating fidelity's margin k* (Z/Z0 at linear fidelity), and each computed one's
             entry["margin"] = json_number(design.margin_of(index))
             entry["margins"] = {name.value: json_number(values[index]) for name, values in design.margins.items()}

@@ -110,10 +110,11 @@ def spec_from_design(
     }
     if t.coulomb_friction_torque is not None and np.isfinite(scalar(t.coulomb_friction_torque, "coulomb_friction_torque")):
         machine["coulomb_friction_torque"] = si(t.coulomb_friction_torque, "N*m", "coulomb_friction_torque")
-    deltas, pressures, flows = np.broadcast_arrays(*(np.atleast_1d(np.asarray(x, dtype=float)) for x in (
-        conditions.swash_angle, conditions.supply_pressure, conditions.load_flow)))
+    deltas, pressures, flows, tanks = np.broadcast_arrays(*(np.atleast_1d(np.asarray(x, dtype=float)) for x in (
+        conditions.swash_angle, conditions.supply_pressure, conditions.load_flow, conditions.tank_pressure)))
     points = [{"name": f"p{k}", "swash_angle": f"{float(d)!r} rad", "supply_pressure": f"{float(p)!r} Pa",
-               "load_flow": f"{float(q)!r} m^3/s"} for k, (d, p, q) in enumerate(zip(deltas, pressures, flows))]
+               "load_flow": f"{float(q)!r} m^3/s", **({"tank_pressure": f"{float(tank)!r} Pa"} if tank else {})}
+              for k, (d, p, q, tank) in enumerate(zip(deltas, pressures, flows, tanks))]
     document = {
         "name": name, "transformer": machine,
         "fluid": {"viscosity": si(fluid.viscosity, "Pa*s", "viscosity"),

@@ -254,6 +254,9 @@ class OperatingPointSpec(_SpecModel):
     supply_pressure: Annotated[float, declared("supply_pressure")]
     load_flow: Annotated[float, declared("load_flow", "a constant-flow load (a throttle sets its own)")] | None = None
     temperature: Annotated[float, declared("temperature", "with a viscosity-temperature fluid")] | None = None
+    tank_pressure: Annotated[float, declared(
+        "tank_pressure", "on the scale of the other pressures, on which the oil cavitates at 0; the engines work "
+        "relative to it (docs/derivations.md section 23); 0 if not given")] | None = None
     load_steps: list[LoadStepSpec] = Field(default_factory=list, description="changes of the load flow during "
                                            "hydrocreep simulate (the exact engine); a ramp ends before the next "
                                            "change starts")
@@ -525,6 +528,18 @@ class DesignSpec(_SpecModel):
     waivers: list[WaiverSpec] = Field(default_factory=list, description="known failures the gate accepts, "
                                       "each with its reason and expiry date")
 
+    @model_validator(mode="after")
+    def _no_throttle_under_back_pressure(self) -> "DesignSpec":
+        """A throttle discharges to tank, ``K sqrt(P_B - P_T)``: the throttle models take the tank
+        at 0, so a tank pressure with a throttle load is refused, not judged wrongly."""
+        throttled = self.load.type == "throttle" or self.simulation.load.model == "throttle"
+        for index, point in enumerate(self.operating_points):
+            if throttled and point.tank_pressure:
+                raise ValueError(f"operating_points[{index}].tank_pressure: a throttle load (load.type or "
+                                 "simulation.load.model) takes the tank at 0; its law with a back pressure is not "
+                                 "modelled yet")
+        return self
+
     def tolerance_list(self) -> list[Any]:
         """The tolerances, checked (an InputError names the first that is wrong)."""
         from hydrocreep.errors import InputError
@@ -558,7 +573,8 @@ class DesignSpec(_SpecModel):
         """The solver's SI inputs at operating point ``index`` (a throttle at its operating flow)."""
         point = self.operating_points[index]
         return (self.transformer_design(), self.fluid_properties(index),
-                OperatingConditions(point.swash_angle, point.supply_pressure, self.load_flow(index)))
+                OperatingConditions(point.swash_angle, point.supply_pressure, self.load_flow(index),
+                                    point.tank_pressure or 0.0))
 
     def fluid_properties(self, index: int | None = None) -> Fluid:
         """The oil in SI: at every operating point's temperature (one viscosity per point) or,
@@ -611,7 +627,16 @@ class DesignSpec(_SpecModel):
             swash_angle=np.array([p.swash_angle for p in points]),
             supply_pressure=np.array([p.supply_pressure for p in points]),
             load_flow=self.load_flows(),
+            tank_pressure=self.tank_pressures(),
         )
+
+    def tank_pressures(self) -> np.ndarray | float:
+        """Each point's tank pressure P_T [Pa] (0 where not given); the number 0.0 where no point
+        gives one, so that a spec without back pressure gives the solver the inputs it always did."""
+        given = [p.tank_pressure for p in self.operating_points]
+        if all(value is None for value in given):
+            return 0.0
+        return np.array([value or 0.0 for value in given], dtype=float)
 
     def judge_inputs(self) -> tuple[Transformer, Fluid, OperatingConditions]:
         """What the closed form judges, per point: the design and its points, with a throttle

@@ -41,6 +41,8 @@ operating_points:            # at least one; names must be unique
   # swash_angle: delta, 0 < delta < 180 deg - alpha_T/2
   # supply_pressure: P_A, stepped on at start-up
   # load_flow: Q_B taken by the load (>= 0)
+  # tank_pressure: optional P_T, a back (charge) pressure at port T (default
+  #   0); the oil cavitates at 0 on the same scale (docs/derivations.md, 23)
   # Both points pass. To see a creeping design, set the first load_flow to
   # 26 L/min: below the lowest stable flow (about 30 L/min here) the rotor
   # stalls and restarts, and judge exits with 1. (At a swash angle of 30 deg
