@@ -269,3 +269,20 @@ def test_a_negative_tank_pressure_is_refused_with_its_field(tmp_path: Path) -> N
     result = runner.invoke(app, ["judge", str(_with_tank(tmp_path, "-1 MPa")), "--fidelity", "linear"])
     assert result.exit_code == 2
     assert "tank_pressure" in result.output and "Traceback" not in result.output
+
+
+def test_simulate_takes_the_tank_pressure_of_the_spec_and_says_what_its_pressures_are(tmp_path: Path) -> None:
+    """``simulate`` on a spec point with 1 MPa of back pressure (the supply raised with it) stops
+    when the reference does, its cavity holds P_B at -1 MPa relative to the tank, and it says so."""
+    text = (CONFIGS / "prototype.yaml").read_text().replace(
+        "supply_pressure: 10 MPa, load_flow: 26 L/min}", "supply_pressure: 11 MPa, load_flow: 26 L/min, "
+        "tank_pressure: 1 MPa}")
+    spec = tmp_path / "tank.yaml"
+    spec.write_text(text)
+    result = runner.invoke(app, ["simulate", str(spec), "--duration", "0.2 s", "--format", "json"])
+    assert result.exit_code == 0, result.output
+    summary = json.loads(result.stdout)["summary"]
+    ref = reference(Machine(P_A=11e6), 1e6, 0.2)
+    assert summary["stops"] == len(ref["stops"])
+    assert summary["min_load_pressure"] == pytest.approx(-1e6, rel=1e-12)
+    assert any("relative to the tank pressure" in note for note in summary["warnings"])

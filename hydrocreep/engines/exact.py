@@ -99,7 +99,7 @@ class SimulationNote:
     Codes: ``load-drives-backwards`` (``time`` [s], ``torque`` [N*m]), ``clamp-never-ends``,
     ``cavity-never-refills``,
     ``no-breakaway``, ``linear-ignores-options``, ``linear-past-stop`` (``time``),
-    ``cavitation-prevents-creep``.
+    ``cavitation-prevents-creep``, ``relative-to-tank`` (``tank_pressure`` [Pa]).
     """
 
     code: str

@@ -50,6 +50,8 @@ _NOTES = {
                         "where the pistons facing port A cannot break it away even at zero load pressure: it stays "
                         "at rest to the end of the run (the throttle passes nothing at zero load pressure), so the "
                         "steady speed is 0 and the overshoot is not given",
+    "relative-to-tank": "every load pressure here is relative to the tank pressure P_T = {tank_pressure:.6g} Pa "
+                        "(the oil cavitates at -P_T: docs/derivations.md, section 23)",
     "start-up-metrics-not-given": "a run from the steady state or with load changes has no start-up: its peak, "
                                   "settling, creep period, mean speed, stick fraction and pressure swing are not "
                                   "given; each load change's lowest speed and stops are given instead",

@@ -344,8 +344,7 @@ def _trusted_point(loaded: Any, point: str | None) -> tuple[int, Any, tuple[Any,
         raise InputError(no_point_message(point, list(names)))
     index = names.index(point) if point else 0
     chosen = spec.operating_points[index]
-    inputs = (spec.transformer_design(), spec.fluid_properties(index),
-              OperatingConditions(chosen.swash_angle, chosen.supply_pressure, spec.load_flow(index)))
+    inputs = spec.point_inputs(index)
     judged = assess_points(*_as_judged(spec, index, inputs))
     problems = assessment_problems(loaded, judged, [index])
     if problems:
@@ -624,5 +623,7 @@ def run_simulation(
     request = _Request(spec, engine, system, duration, times, held, progress, chosen.swash_angle, start_angle,
                        inputs if worst_angle else None, steady_start, steps)
     warnings: list[SimulationNote] = []
+    if system.floor != 0.0:   # a back pressure: the engines' load pressures are relative to the tank
+        warnings.append(SimulationNote("relative-to-tank", (("tank_pressure", -system.floor),)))
     outcome = _respond(request, numerical, warnings)
     return SimulationRun(chosen.name, _summary(request, outcome, judge_verdict, warnings), outcome.trace, spec.name)
