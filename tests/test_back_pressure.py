@@ -286,3 +286,25 @@ def test_simulate_takes_the_tank_pressure_of_the_spec_and_says_what_its_pressure
     assert summary["stops"] == len(ref["stops"])
     assert summary["min_load_pressure"] == pytest.approx(-1e6, rel=1e-12)
     assert any("relative to the tank pressure" in note for note in summary["warnings"])
+
+
+def test_the_step_down_floor_cavitates_at_the_floor_not_at_the_tank() -> None:
+    """The closed-form step down from 40 L/min takes the load pressure 1.17 MPa below the tank
+    (its lowest P_B, the same with and without a back pressure by the shift): with the tank at 0
+    that is a cavity and the closed form does not hold; 3 MPa of back pressure leaves the oil
+    1.8 MPa above its floor, so the floor is reported, the same flow as the step's own closed form
+    (Eq. 17 at the floor speed, which the shift leaves as it is)."""
+    from hydrocreep.engines.load_changes import step_down_floor
+    from hydrocreep.model.assessment import assess_points
+
+    found = {}
+    for P_T in (0.0, 3e6):
+        transformer, fluid, conditions = Machine(Q_B=40 / 60000, P_A=10e6 + P_T).inputs()
+        conditions = dataclasses.replace(conditions, tank_pressure=P_T)
+        found[P_T] = step_down_floor(assess_points(transformer, fluid, conditions), transformer, fluid, conditions)
+    assert float(found[0.0].lowest_load_pressure) == pytest.approx(float(found[3e6].lowest_load_pressure), rel=1e-9)
+    assert -3e6 < float(found[3e6].lowest_load_pressure) < 0.0
+    assert str(found[0.0].reason) == "cavitates" and str(found[3e6].reason) == ""
+    transformer, fluid, conditions = Machine(Q_B=26 / 60000).inputs()   # a step that stays above the tank
+    plain = step_down_floor(assess_points(transformer, fluid, conditions), transformer, fluid, conditions)
+    assert str(plain.reason) == ""

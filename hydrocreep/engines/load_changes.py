@@ -28,7 +28,7 @@ from typing import Any, TypeVar, cast
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from hydrocreep.model import dynamics
+from hydrocreep.model import back_pressure, dynamics
 from hydrocreep.model.assessment import CreepAssessment
 from hydrocreep.model.design import Fluid, OperatingConditions, Transformer, field_names
 from hydrocreep.model.modes import Cavitation, Fidelity
@@ -92,6 +92,9 @@ class _Point:
     speed_per_flow: FloatArray     # d omega_0 / d Q_B of Eq. 17, [rad/m^3]
     pressure_per_speed: FloatArray  # c_w = dP_B/d omega of Eq. 12 solved, [Pa*s/rad]
     pressure_per_rate: FloatArray   # c_a = dP_B/d omega', [Pa*s^2/rad]
+    #: the cavitation floor, -P_T relative to the tank like every pressure here (0 without a back
+    #: pressure; :mod:`hydrocreep.model.back_pressure`), [Pa]
+    floor: FloatArray
 
     @classmethod
     def of(cls, assessment: CreepAssessment, transformer: Transformer, fluid: Fluid,
@@ -104,7 +107,7 @@ class _Point:
         mu, J = (np.broadcast_to(np.asarray(x, dtype=float), shape) for x in (f.viscosity, t.rotor_inertia))
         denominator = b * (1.0 + C_f)
         return cls(
-            a=a, b=b, supply_pressure=np.broadcast_to(np.asarray(conditions.supply_pressure, dtype=float), shape),
+            a=a, b=b, supply_pressure=np.broadcast_to(back_pressure.gauge_supply(conditions), shape),
             load_flow=np.broadcast_to(np.asarray(conditions.load_flow, dtype=float), shape),
             natural_frequency=np.asarray(assessment.natural_frequency, dtype=float),
             damping_ratio=np.asarray(assessment.damping_ratio, dtype=float),
@@ -113,6 +116,7 @@ class _Point:
             speed_per_flow=TWO_PI * (1.0 + C_f) / (b * (1.0 + C_f) + C_d * C_s * (a + b)),
             pressure_per_speed=-C_d * mu * (a + b) / denominator,
             pressure_per_rate=-TWO_PI * J / denominator,
+            floor=np.broadcast_to(back_pressure.cavitation_floor(conditions), shape),
         )
 
 
@@ -196,8 +200,8 @@ def _reasons(p: _Point, response: StepResponse, cavitation: ArrayLike, constant_
     shape = p.a.shape
     reason = np.full(shape, "", dtype=object)
     held = np.broadcast_to(np.asarray(cavitation, dtype=object), shape) != "ignore"
-    reason[held & ~(response.lowest_load_pressure >= 0.0)] = "cavitates"
-    reason[~((p.steady_speed > 0.0) & (p.steady_load_pressure > 0.0))] = "not-running"
+    reason[held & ~(response.lowest_load_pressure >= p.floor)] = "cavitates"
+    reason[~((p.steady_speed > 0.0) & (p.steady_load_pressure > p.floor))] = "not-running"
     reason[~np.broadcast_to(np.asarray(constant_flow, dtype=bool), shape)] = "throttle"
     reason[~(p.damping_ratio > 0.0)] = "unstable"
     return reason
@@ -746,7 +750,7 @@ def ramp_down_time(assessment: CreepAssessment, transformer: Transformer, fluid:
     held = np.broadcast_to(np.asarray(cavitation, dtype=object), shape) != "ignore"
     reason[~(np.isfinite(lowest_stable) & (final_speed > 0.0))] = "no-lowest-stable-flow"
     reason[np.isfinite(lowest_stable) & ~(p.load_flow > to_flow)] = "below-lowest-stable-flow"
-    reason[~((p.steady_speed > 0.0) & (p.steady_load_pressure > 0.0))] = "not-running"
+    reason[~((p.steady_speed > 0.0) & (p.steady_load_pressure > p.floor))] = "not-running"
     reason[~np.broadcast_to(np.asarray(constant_flow, dtype=bool), shape)] = "throttle"
     reason[~(p.damping_ratio > 0.0)] = "unstable"
     step = _step(p, to_flow)
@@ -763,6 +767,6 @@ def ramp_down_time(assessment: CreepAssessment, transformer: Transformer, fluid:
                                                                p.steady_load_pressure))
         lowest_pressure.flat[under[ramps]] = _ramp_lowest_pressure(w1[ramps], w2[ramps], wn[ramps], zeta[ramps],
                                                                    shortest[ramps], c_w, c_a, P_B1)
-    reason[held & (reason == "") & ~(lowest_pressure >= 0.0)] = "cavitates"
+    reason[held & (reason == "") & ~(lowest_pressure >= p.floor)] = "cavitates"
     time[reason != ""] = np.nan
     return RampDownTime(time, to_flow, lowest_pressure, reason)
