@@ -308,3 +308,9 @@ def test_the_step_down_floor_cavitates_at_the_floor_not_at_the_tank() -> None:
     transformer, fluid, conditions = Machine(Q_B=26 / 60000).inputs()   # a step that stays above the tank
     plain = step_down_floor(assess_points(transformer, fluid, conditions), transformer, fluid, conditions)
     assert str(plain.reason) == ""
+
+
+def test_the_nameplate_refuses_a_tank_pressure_it_would_not_rate_with(tmp_path: Path) -> None:
+    result = runner.invoke(app, ["nameplate", str(_with_tank(tmp_path, "1 MPa"))])
+    assert result.exit_code == 2
+    assert "tank_pressure" in result.output and "Traceback" not in result.output
