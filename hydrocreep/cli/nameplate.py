@@ -23,6 +23,7 @@ from hydrocreep.cli.options import (
     _output_option,
     _range_option,
     _spec_argument,
+    _units_option,
     _working,
     _written,
 )
@@ -60,9 +61,12 @@ def nameplate(
     date: Annotated[bool, typer.Option("--date", help="Date the plate: today, or the UTC day of "
                                        "SOURCE_DATE_EPOCH, which dates it when set even without --date (none "
                                        "otherwise, so the same spec gives the same plate).")] = False,
+    units: Annotated[str | None, _units_option("the plate, tables, Markdown and CSV (CSV: SI unless named; the "
+                                               "config's 'units' key otherwise)")] = None,
 ) -> None:
     """Nameplate rating: the worst lowest stable speed and flow over the rated range (Sec. IV.E)."""
 
+    from hydrocreep.gate.project_config import chosen_units
     from hydrocreep.report.nameplate import (
         plate_date,
         rating_renderables,
@@ -70,12 +74,14 @@ def nameplate(
         render_rating_json,
         render_rating_markdown,
     )
+    from hydrocreep.report.unit_systems import using
     from hydrocreep.studies.nameplate import nameplate_rating, rating_ranges
 
     _check_plot(plot)
     generated = plate_date(date, os.environ)
     loaded = _load(spec)
-    _check_outputs(loaded.files, plot=plot, output=output)
+    units, config = chosen_units([spec], units)
+    _check_outputs(loaded.files | ({config} if config else set()), plot=plot, output=output)
     P_range = _range_option(supply_pressure, "supply_pressure", "--supply-pressure") if supply_pressure else None
     delta_range = _range_option(swash_angle, "swash_angle", "--swash-angle") if swash_angle else None
     T_range = _range_option(temperature, "temperature", "--temperature") if temperature else None
@@ -93,11 +99,13 @@ def nameplate(
     if output_format == "json":
         _emit(render_rating_json(rating, loaded.spec.name, generated), output)
     elif output_format == "csv":
-        _emit(render_rating_csv(rating, loaded.spec.name, generated), output)
+        _emit(render_rating_csv(rating, loaded.spec.name, generated, units or "si"), output)
     elif output_format == "markdown":
-        _emit(render_rating_markdown(rating, loaded.spec.name, generated), output)
+        with using(units):
+            _emit(render_rating_markdown(rating, loaded.spec.name, generated), output)
     else:
-        _emit_renderables(rating_renderables(rating, loaded.spec.name, generated, ranges.from_points), output)
+        with using(units):
+            _emit_renderables(rating_renderables(rating, loaded.spec.name, generated, ranges.from_points), output)
     if plot is not None:
         from hydrocreep.report.plots import plot_rating
 

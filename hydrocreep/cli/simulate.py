@@ -25,6 +25,7 @@ from hydrocreep.cli.options import (
     _quantity_option,
     _report_on_stderr,
     _spec_argument,
+    _units_option,
     _written,
 )
 from hydrocreep.model.modes import CAVITATION_MODES, MODELS, Model
@@ -87,15 +88,19 @@ def simulate(
     ] = None,
     from_steady: Annotated[bool, typer.Option("--from-steady", help="Start from the steady state at the point's "
                                               "load flow instead of breakaway (a running machine).")] = False,
+    units: Annotated[str | None, _units_option("the table, sentences and --csv trace (CSV: SI unless named; the "
+                                               "config's 'units' key otherwise)")] = None,
 ) -> None:
     """Time response after breakaway: the start-up curve, and creep as it happens."""
+    from hydrocreep.gate.project_config import chosen_units
     from hydrocreep.studies.simulate import needs_numerical_engine, run_simulation
 
     _check_plot(plot)
     loaded = _load(spec)
+    units, config = chosen_units([spec], units)
     on_stderr = _report_on_stderr(output, output_format, csv_file)
-    # the measured run is read as well: nothing may be written over it
-    _check_outputs(loaded.files | ({compare} if compare is not None else set()), csv=csv_file, plot=plot,
+    # the measured run (and the config) is read as well: nothing may be written over it
+    _check_outputs(loaded.files | {path for path in (compare, config) if path is not None}, csv=csv_file, plot=plot,
                    output=output, report_on_stderr=on_stderr)
     measured = None
     if compare is not None:
@@ -129,6 +134,7 @@ def simulate(
     else:
         result = run_simulation(loaded, **options)
     from hydrocreep.report.simulation import iter_simulation_json, iter_trace_csv, simulation_renderables
+    from hydrocreep.report.unit_systems import using
 
     comparison = None
     if measured is not None:
@@ -137,16 +143,17 @@ def simulate(
         comparison = compare_run(measured, result.time, result.speed, result.pressure,
                                  point_inputs(loaded.spec, result.point))
     if csv_file is not None:
-        _emit(iter_trace_csv(result), csv_file, "--csv")
+        _emit(iter_trace_csv(result, units or "si"), csv_file, "--csv")
     if output_format == "json":
         _emit(iter_simulation_json(result, loaded.spec.name, result.point, trace, comparison), output)
     else:
-        renderables = simulation_renderables(result, loaded.spec.name)
-        if comparison is not None:
-            from hydrocreep.report.rig import comparison_renderables
+        with using(units):
+            renderables = simulation_renderables(result, loaded.spec.name)
+            if comparison is not None:
+                from hydrocreep.report.rig import comparison_renderables
 
-            renderables += comparison_renderables(comparison)
-        _emit_renderables(renderables, output, on_stderr)
+                renderables += comparison_renderables(comparison)
+            _emit_renderables(renderables, output, on_stderr)
     if plot is not None:
         from hydrocreep.report.plots import plot_simulation
 

@@ -22,6 +22,7 @@ from hydrocreep.cli.options import (
     _report_on_stderr,
     _scheduler_option,
     _spec_argument,
+    _units_option,
     _workers_option,
     _written,
 )
@@ -59,26 +60,33 @@ def sweep(
                                                  "to .png, .svg or .pdf.")] = None,
     workers: Annotated[int | None, _workers_option("Assess the grid in blocks of rows")] = None,
     scheduler: Annotated[str | None, _scheduler_option()] = None,
+    units: Annotated[str | None, _units_option("the table, sentences and CSV (CSV: SI unless named; the config's "
+                                               "'units' key otherwise)")] = None,
 ) -> None:
     """Sweep one or two spec fields and show where the design starts or stops creeping."""
+    from hydrocreep.gate.project_config import chosen_units
     from hydrocreep.report.sweep import iter_sweep_csv, render_sweep_json, sweep_renderables
+    from hydrocreep.report.unit_systems import using
     from hydrocreep.studies.sweep import axes_from_text, run_sweep
 
     _check_plot(plot)
     loaded = _load(spec)
+    units, config = chosen_units([spec], units)
     on_stderr = _report_on_stderr(output, output_format, csv_file)
-    _check_outputs(loaded.files, csv=csv_file, plot=plot, output=output, report_on_stderr=on_stderr)
+    _check_outputs(loaded.files | ({config} if config else set()), csv=csv_file, plot=plot, output=output,
+                   report_on_stderr=on_stderr)
     axes = axes_from_text(param, value_range, values, points, log, param2, range2, values2, points2, log2)
     with _cluster(workers, scheduler) as map_chunks:
         result = run_sweep(loaded.spec, axes, point=point, map_chunks=map_chunks)
     if csv_file is not None:
-        _emit(iter_sweep_csv(result), csv_file, "--csv")
+        _emit(iter_sweep_csv(result, units or "si"), csv_file, "--csv")
     if output_format == "json":
         _emit(render_sweep_json(result), output)
     elif output_format == "csv":
-        _emit(iter_sweep_csv(result), output)
+        _emit(iter_sweep_csv(result, units or "si"), output)
     else:
-        _emit_renderables(sweep_renderables(result), output, on_stderr)
+        with using(units):
+            _emit_renderables(sweep_renderables(result), output, on_stderr)
     if plot is not None:
         from hydrocreep.report.plots import plot_creep_map, plot_sweep
 

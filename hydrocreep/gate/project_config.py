@@ -1,4 +1,5 @@
-"""A project's defaults for ``judge``: ``[tool.hydrocreep]`` in a ``pyproject.toml``, or a
+"""A project's defaults for ``judge`` (and its ``units`` for every command that prints a
+study: :func:`chosen_units`): ``[tool.hydrocreep]`` in a ``pyproject.toml``, or a
 ``hydrocreep.toml`` (its keys at the top level), set once per repository.
 
 The config is the nearest one above the judged paths: their common folder, then its parents up
@@ -33,7 +34,7 @@ from hydrocreep.model.modes import Fidelity
 from hydrocreep.specfile.problems import SpecError, SpecProblem
 from hydrocreep.specfile.yaml_source import TextKind, read_text
 
-__all__ = ["KEYS", "ProjectConfig", "find_config", "judged_folders", "project_config", "project_root", "read_config", "repository_top"]
+__all__ = ["KEYS", "ProjectConfig", "chosen_units", "find_config", "judged_folders", "project_config", "project_root", "read_config", "repository_top"]
 
 KEYS = ("min-margin", "max-creep-probability", "fidelity", "units", "exclude", "extends-root", "baseline", "severity")
 PYPROJECT, OWN_FILE = "pyproject.toml", "hydrocreep.toml"
@@ -351,3 +352,14 @@ def project_config(paths: Sequence[str], config: str | None = None, no_config: b
         return None
     found = config if config is not None else find_config(paths)
     return read_config(found) if found is not None else None
+
+
+def chosen_units(paths: Sequence[str], given: str | None) -> tuple[str | None, str | None]:
+    """The unit system a study of the spec(s) ``paths`` is reported in, and the config file read
+    for it (None: none): ``given`` (``--units``), else the ``units`` key of the config a judge of
+    ``paths`` reads (:func:`find_config`), else None (each format's own default)."""
+    if given is not None:
+        return given, None
+    config = project_config(paths)
+    return (config.units if config is not None else None), (config.path if config is not None else None)
+

@@ -6,17 +6,25 @@ from typing import TYPE_CHECKING
 
 from hydrocreep.model.assessment import Verdict
 from hydrocreep.report.display import significant
+from hydrocreep.report.unit_systems import parameter_unit
 
 if TYPE_CHECKING:
     from hydrocreep.studies.sweep import Boundary, SweepAxis
 
-__all__ = ["axis_value_text", "boundary_text"]
+__all__ = ["axis_label", "axis_value_text", "boundary_text"]
 
 
 def axis_value_text(axis: SweepAxis, value: float, unit: bool = True) -> str:
-    """``value`` (SI) of a swept field in its display unit, with the unit unless ``unit`` is False."""
-    unit_text = f" {axis.parameter.display_unit}" if axis.parameter.display_unit and unit else ""
-    return f"{significant(float(axis.to_display(value)), 5)}{unit_text}"
+    """``value`` (SI) of a swept field in its unit in the system in force
+    (:func:`~hydrocreep.report.unit_systems.parameter_unit`), with the unit unless ``unit`` is False."""
+    shown = parameter_unit(axis.parameter)
+    unit_text = f" {shown.label}" if shown.label and unit else ""
+    return f"{significant(float(shown.from_si(float(value))), 5)}{unit_text}"
+
+
+def axis_label(axis: SweepAxis) -> str:
+    """``load_flow [gpm]``: a swept field and its unit in the system in force (``[-]``: none)."""
+    return f"{axis.parameter.path} [{parameter_unit(axis.parameter).label or '-'}]"
 
 
 def boundary_text(boundary: Boundary, with_second: bool = True) -> str:

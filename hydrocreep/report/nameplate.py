@@ -9,7 +9,7 @@ from typing import Any
 
 from hydrocreep import __version__
 from hydrocreep.model.modes import Fidelity
-from hydrocreep.report.display import degrees, json_number, litres_per_minute, megapascal, rpm, significant
+from hydrocreep.report.display import json_number, significant
 from hydrocreep.report.envelope import envelope
 from hydrocreep.report.json_text import json_text
 from hydrocreep.report.load_changes import (
@@ -23,6 +23,7 @@ from hydrocreep.report.load_changes import (
     step_down_floor_text,
     step_down_floor_value,
 )
+from hydrocreep.report.unit_systems import convert, flow_text, quantity_text, unit_of
 from hydrocreep.specfile.safe_text import markdown_text, printable
 from hydrocreep.studies.nameplate import Rating
 
@@ -46,16 +47,20 @@ __all__ = [
 ANY_FLOW_NOTE = "any positive load flow is stable there: the leakage alone keeps the rotor above the lowest stable speed"
 
 
-def _range_text(low: float, high: float, convert: Any, unit: str) -> str:
+def _range_text(low: float, high: float, si_unit: str) -> str:
+    """An SI range in the system in force: ``8.000–21.00 MPa`` (one group with its unit)."""
+    unit = unit_of(si_unit)
     if low == high:
-        return f"{significant(convert(low))} {unit}"
-    return f"{significant(convert(low))}–{significant(convert(high))} {unit}"  # one group with its unit
+        return f"{significant(convert(low, si_unit))} {unit}"
+    return f"{significant(convert(low, si_unit))}–{significant(convert(high, si_unit))} {unit}"
 
 
 def _flow_text(flow: float) -> str:
+    """A lowest flow [m^3/s] for a sentence: ``32.63 L/min``, ``0 L/min (any flow)`` where it is not
+    above zero, a dash where there is none; a table's cell is :func:`flow_text`'s."""
     if not math.isfinite(flow):
         return "–"
-    return "0 L/min (any flow)" if flow <= 0 else f"{significant(litres_per_minute(flow))} L/min"
+    return f"0 {unit_of('m^3/s')} (any flow)" if flow <= 0 else quantity_text(flow, "m^3/s")
 
 
 
@@ -167,7 +172,7 @@ SMOOTHNESS_MODEL = ("discrete pistons, Coulomb friction; the periodic steady sta
 
 
 def _oil_text(viscosity: float) -> str:
-    return f"oil {significant(viscosity * 1000)} mPa*s" if math.isfinite(viscosity) else "oil viscosity not known"
+    return f"oil {quantity_text(viscosity, 'Pa*s')}" if math.isfinite(viscosity) else "oil viscosity not known"
 
 
 #: The columns of the data sheet's low-speed table.
@@ -175,7 +180,7 @@ LOW_SPEED_COLUMNS = ("use", "floor", "at", "conditions")
 
 
 def _at(swash_angle: float, supply_pressure: float) -> str:
-    return f"{significant(degrees(swash_angle))} deg, {significant(megapascal(supply_pressure))} MPa"
+    return f"{quantity_text(swash_angle, 'rad')}, {quantity_text(supply_pressure, 'Pa')}"
 
 
 def low_speed_block(rating: Rating) -> list[tuple[str, str, str, str]]:
@@ -272,8 +277,7 @@ def step_down_lines(rating: Rating) -> list[str]:
     points = rating.step_down
     if points is None:
         return []
-    return [(f"{printable(name)} ({significant(degrees(points.swash_angles[k]))} deg, "
-             f"{significant(megapascal(points.supply_pressures[k]))} MPa): ")
+    return [f"{printable(name)} ({_at(points.swash_angles[k], points.supply_pressures[k])}): "
             + step_down_floor_text(points.floor, k, float(points.load_flows[k]), points.cavitation)
             for k, name in enumerate(points.names)]
 
@@ -282,12 +286,13 @@ def render_rating_json(rating: Rating, design: str, generated: datetime.date | N
     return json_text(rating_document(rating, design, generated))
 
 
-def render_rating_csv(rating: Rating, design: str, generated: datetime.date | None) -> str:
+def render_rating_csv(rating: Rating, design: str, generated: datetime.date | None, units: str = "si") -> str:
     """The per-angle table as CSV, one row a swash angle (tidy), the JSON document's keys as
-    columns, each headed by its name and SI unit; the headline rating is in the JSON."""
+    columns, each headed by its name and unit in the system ``units`` (SI unless named); the
+    headline rating is in the JSON."""
     from hydrocreep.report.tidy import tidy_csv
 
-    return tidy_csv(rating_document(rating, design, generated)["rows"], RATING_UNITS)
+    return tidy_csv(rating_document(rating, design, generated)["rows"], RATING_UNITS, units)
 
 
 def _breakaway_text(row: Any, P_min: float) -> str:
@@ -295,7 +300,7 @@ def _breakaway_text(row: Any, P_min: float) -> str:
         return "never in range"
     if row.breakaway_pressure <= P_min:
         return "yes"
-    return f"above {significant(megapascal(row.breakaway_pressure))} MPa"
+    return f"above {quantity_text(row.breakaway_pressure, 'Pa')}"
 
 
 def _headline(rating: Rating) -> list[tuple[str, str]]:
@@ -304,19 +309,13 @@ def _headline(rating: Rating) -> list[tuple[str, str]]:
         return [("Lowest stable speed", "– (the rotor breaks away nowhere in the range)"),
                 ("Lowest stable flow", "–")]
     def oil(temperature: float | None) -> str:
-        return "" if temperature is None else f", {significant(temperature - _CELSIUS_ZERO)} degC"
+        return "" if temperature is None else f", {quantity_text(temperature, 'K')}"
 
     return [
-        ("Lowest stable speed", (f"{significant(rpm(speed))} rpm  "
-         f"(at {significant(degrees(rating.speed_at[0]))} deg, {significant(megapascal(rating.speed_at[1]))} MPa"
-         f"{oil(rating.speed_temperature)})")),
-        ("Lowest stable flow", (f"{_flow_text(flow)}  "
-         f"(at {significant(degrees(rating.flow_at[0]))} deg, {significant(megapascal(rating.flow_at[1]))} MPa"
-         f"{oil(rating.flow_temperature)})")),
+        ("Lowest stable speed", (f"{quantity_text(speed, 'rad/s')}  "
+         f"(at {_at(*rating.speed_at)}{oil(rating.speed_temperature)})")),
+        ("Lowest stable flow", (f"{_flow_text(flow)}  (at {_at(*rating.flow_at)}{oil(rating.flow_temperature)})")),
     ]
-
-
-_CELSIUS_ZERO = 273.15
 
 
 def _smooth_headline(rating: Rating) -> list[tuple[str, str]]:
@@ -333,7 +332,7 @@ def _confidence_rows(rating: Rating) -> list[tuple[str, str]]:
     if c is None:
         return []
     share = f"{100 * c.confidence:g} % of units"
-    return [(f"Lowest stable speed, {share}", f"{significant(rpm(c.lowest_stable_speed))} rpm"),
+    return [(f"Lowest stable speed, {share}", quantity_text(c.lowest_stable_speed, "rad/s")),
             (f"Lowest stable flow, {share}", (f"{_flow_text(c.lowest_stable_flow)}  ({c.samples:,} units drawn, "
                                               f"seed {c.seed})"))]
 
@@ -341,8 +340,7 @@ def _confidence_rows(rating: Rating) -> list[tuple[str, str]]:
 def _temperature_rows(rating: Rating) -> list[tuple[str, str]]:
     if rating.temperature_range is None:
         return []
-    low, high = (t - _CELSIUS_ZERO for t in rating.temperature_range)
-    return [("Oil temperature", _range_text(low, high, float, "degC"))]
+    return [("Oil temperature", _range_text(*rating.temperature_range, "K"))]
 
 
 def render_rating_markdown(rating: Rating, design: str, generated: datetime.date | None) -> str:
@@ -352,8 +350,8 @@ def render_rating_markdown(rating: Rating, design: str, generated: datetime.date
         "",
         "| | |",
         "|---|---|",
-        f"| Supply pressure | {_range_text(*P, megapascal, 'MPa')} |",
-        f"| Swash angle | {_range_text(*d, degrees, 'deg')} |",
+        f"| Supply pressure | {_range_text(*P, 'Pa')} |",
+        f"| Swash angle | {_range_text(*d, 'rad')} |",
         *(f"| {name} | {value} |" for name, value in _temperature_rows(rating)),
     ]
     lines += [f"| **{name}** | **{value}** |"
@@ -361,12 +359,13 @@ def render_rating_markdown(rating: Rating, design: str, generated: datetime.date
     lines += [f"| Generated | {_generated(generated)} |", ""]
     if math.isfinite(rating.lowest_stable_flow) and rating.lowest_stable_flow <= 0:
         lines += [f"A lowest stable flow of 0 means {ANY_FLOW_NOTE}.", ""]
-    lines += ["| swash angle [deg] | ζ | lowest stable speed [rpm] | lowest stable flow [L/min] | breaks away |",
+    lines += [(f"| swash angle [{unit_of('rad')}] | ζ | lowest stable speed [{unit_of('rad/s')}] | lowest stable flow "
+               f"[{unit_of('m^3/s')}] | breaks away |"),
               "|--:|--:|--:|--:|---|"]
     for row in rating.rows:
         lines.append(
-            f"| {significant(degrees(row.swash_angle))} | {significant(row.damping_ratio)} | "
-            f"{significant(rpm(row.lowest_stable_speed))} | {_flow_text(row.lowest_stable_flow).removesuffix(' L/min')} | "
+            f"| {significant(convert(row.swash_angle, 'rad'))} | {significant(row.damping_ratio)} | "
+            f"{significant(convert(row.lowest_stable_speed, 'rad/s'))} | {flow_text(row.lowest_stable_flow)} | "
             f"{_breakaway_text(row, P[0])} |"
         )
     block = low_speed_block(rating)
@@ -402,8 +401,8 @@ def rating_panel(rating: Rating, design: str, generated: datetime.date | None) -
     plate.add_column()
     P, d = rating.supply_pressure_range, rating.swash_angle_range
     plate.add_row("Design", Text(printable(design)))
-    plate.add_row("Supply pressure", Unbroken(_range_text(*P, megapascal, "MPa")))
-    plate.add_row("Swash angle", Unbroken(_range_text(*d, degrees, "deg")))
+    plate.add_row("Supply pressure", Unbroken(_range_text(*P, "Pa")))
+    plate.add_row("Swash angle", Unbroken(_range_text(*d, "rad")))
     for name, value in _temperature_rows(rating):
         plate.add_row(name, Unbroken(value))
     for name, value in [*_headline(rating), *_smooth_headline(rating), *_confidence_rows(rating)]:
@@ -414,16 +413,18 @@ def rating_panel(rating: Rating, design: str, generated: datetime.date | None) -
         notes.append(Text(f"Lowest stable flow 0: {ANY_FLOW_NOTE}.", style="italic"))
     never = [row for row in rating.rows if not row.breaks_away]
     if never:
-        angles = ", ".join(significant(degrees(row.swash_angle)) for row in never)
-        notes.append(Text(f"At {angles} deg the rotor never breaks away in this pressure range.", style="magenta"))
+        angles = ", ".join(significant(convert(row.swash_angle, "rad")) for row in never)
+        notes.append(Text(f"At {angles} {unit_of('rad')} the rotor never breaks away in this pressure range.",
+                          style="magenta"))
     from hydrocreep.report.table import FittedTables
 
     rows = rating.rows
     columns = {
-        "delta": ("δ [deg]", True, [significant(degrees(row.swash_angle)) for row in rows]),
+        "delta": (f"δ [{unit_of('rad')}]", True, [significant(convert(row.swash_angle, "rad")) for row in rows]),
         "zeta": ("ζ", True, [significant(row.damping_ratio) for row in rows]),
-        "speed": ("ω_L\n[rpm]", True, [significant(rpm(row.lowest_stable_speed)) for row in rows]),
-        "flow": ("Q_BL\n[L/min]", True, [_flow_text(row.lowest_stable_flow).removesuffix(" L/min") for row in rows]),
+        "speed": (f"ω_L\n[{unit_of('rad/s')}]", True,
+                  [significant(convert(row.lowest_stable_speed, "rad/s")) for row in rows]),
+        "flow": (f"Q_BL\n[{unit_of('m^3/s')}]", True, [flow_text(row.lowest_stable_flow) for row in rows]),
         "away": ("breaks away", False, [_breakaway_text(row, P[0]) for row in rows]),
     }
     # the widest layout that fits the console, so that no cell is ever cut or wrapped

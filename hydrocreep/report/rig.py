@@ -6,10 +6,10 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from hydrocreep.report.display import json_number, megapascal, rpm, significant, with_unit
+from hydrocreep.report.display import json_number, significant
 from hydrocreep.report.envelope import envelope
 from hydrocreep.report.json_text import json_text
-from hydrocreep.report.unit_systems import value_text
+from hydrocreep.report.unit_systems import quantity_text, value_text
 from hydrocreep.specfile.safe_text import printable
 from hydrocreep.studies.fit import FitResult
 from hydrocreep.studies.rig import STEADY_WINDOW, RunComparison
@@ -60,7 +60,7 @@ def flow_lines(comparison: RunComparison) -> list[str]:
         return []
 
     def lpm(value: float) -> str:
-        return "–" if not math.isfinite(value) else f"{significant(value * 60_000)} L/min"
+        return quantity_text(value, "m^3/s")
 
     return [(f"flows over the last {100 * STEADY_WINDOW:g} % of the run, measured (model): Q_A {lpm(f.measured_supply_flow)} "
             f"({lpm(f.model_supply_flow)}), Q_B {lpm(f.measured_load_flow)} ({lpm(f.model_load_flow)}), Q_T "
@@ -90,17 +90,17 @@ def start_up_lines(comparison: RunComparison) -> list[str]:
         return "–" if not math.isfinite(value) else f"{100 * value:+.3g} %"
 
     def peak(time: float, speed: float) -> str:
-        return "none" if not math.isfinite(speed) else f"{significant(rpm(speed))} rpm at {significant(time * 1000)} ms"
+        return "none" if not math.isfinite(speed) else f"{quantity_text(speed, 'rad/s')} at {significant(time * 1000)} ms"
 
     return [(f"steady speed (mean from {significant(m.steady_from * 1000)} ms, the last {100 * STEADY_WINDOW:g} % of "
-            f"the run): measured {significant(rpm(m.measured_steady_speed))} rpm, simulated "
-            f"{significant(rpm(m.simulated_steady_speed))} rpm, error {percent(m.steady_speed_error)}"),
+            f"the run): measured {quantity_text(m.measured_steady_speed, 'rad/s')}, simulated "
+            f"{quantity_text(m.simulated_steady_speed, 'rad/s')}, error {percent(m.steady_speed_error)}"),
             (f"first peak: measured {peak(m.measured_first_peak_time, m.measured_first_peak_speed)}, simulated "
             f"{peak(m.simulated_first_peak_time, m.simulated_first_peak_speed)}; errors: speed "
             f"{percent(m.first_peak_speed_error)}, time {percent(m.first_peak_time_error)}"),
             (f"creep period error {percent(m.creep_period_error)}; speed error over the start-up window (to "
             f"{significant(m.start_up_until * 1000)} ms, the measured run's first restart or its end): RMS "
-            f"{significant(rpm(m.rms_speed_start_up))} rpm")]
+            f"{quantity_text(m.rms_speed_start_up, 'rad/s')}")]
 
 
 def comparison_renderables(comparison: RunComparison) -> list[Any]:
@@ -116,14 +116,14 @@ def comparison_renderables(comparison: RunComparison) -> list[Any]:
     table = Table()
     for header in ("", "measured", "simulated"):
         table.add_column(Text(header), justify="left" if not header else "right")
-    table.add_row("largest peak", with_unit(rpm(c.measured_peak), "rpm"), with_unit(rpm(c.simulated_peak), "rpm"))
+    table.add_row("largest peak", quantity_text(c.measured_peak, "rad/s"), quantity_text(c.simulated_peak, "rad/s"))
     table.add_row("largest peak first at", ms(c.measured_peak_time), ms(c.simulated_peak_time))
     table.add_row("stops", str(c.measured_stops), str(c.simulated_stops))
     table.add_row("creep period (sampled)", ms(c.measured_creep_period), ms(c.simulated_creep_period))
-    lines = [(f"speed error: RMS {significant(rpm(c.rms_speed))} rpm, largest {significant(rpm(c.peak_speed_error))} rpm "
+    lines = [(f"speed error: RMS {quantity_text(c.rms_speed, 'rad/s')}, largest {quantity_text(c.peak_speed_error, 'rad/s')} "
               f"over {c.run.time.size} samples (breakaway at t = {significant(c.run.breakaway_time)} s of the file)")]
     if math.isfinite(c.rms_load_pressure):
-        lines.append(f"load-pressure error: RMS {significant(megapascal(c.rms_load_pressure))} MPa")
+        lines.append(f"load-pressure error: RMS {quantity_text(c.rms_load_pressure, 'Pa')}")
     return [heading, table, *lines, *start_up_lines(c), *flow_lines(c)]
 
 

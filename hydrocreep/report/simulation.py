@@ -7,9 +7,10 @@ from collections.abc import Iterator
 from typing import TYPE_CHECKING, Any
 
 from hydrocreep.engines.trace import trace_chunks
-from hydrocreep.report.display import json_number, megapascal, rpm, significant, with_unit, zero_within
+from hydrocreep.report.display import json_number, significant, with_unit, zero_within
 from hydrocreep.report.envelope import render_envelope
 from hydrocreep.report.tidy import column_name, csv_line
+from hydrocreep.report.unit_systems import amount, convert, convert_column, current, quantity_text, unit_of
 from hydrocreep.specfile.safe_text import printable
 from hydrocreep.studies.simulate import SimulationNote, SimulationRun, SimulationSummary
 
@@ -29,7 +30,7 @@ __all__ = [
 ]
 
 _NOTES = {
-    "load-drives-backwards": "at t = {time:.6g} s the load would drive the rotor backwards (torque {torque:.4g} N*m); "
+    "load-drives-backwards": "at t = {time:.6g} s the load would drive the rotor backwards (torque {torque}); "
                              "the model holds it at rest",
     "clamp-never-ends": "the rotor cannot reach the demanded flow: the load pressure stays at 0",
     "no-breakaway": "the supply cannot overcome the static friction: the rotor never starts",
@@ -57,8 +58,11 @@ _NOTES = {
 
 
 def note_text(note: SimulationNote) -> str:
-    """A simulation's note in words."""
-    return _NOTES[note.code].format(**dict(note.values))
+    """A simulation's note in words, its torque in the system in force."""
+    values: dict[str, Any] = dict(note.values)
+    if "torque" in values:
+        values["torque"] = amount(float(values["torque"]), "N*m")
+    return _NOTES[note.code].format(**values)
 
 
 def summary_document(summary: SimulationSummary) -> dict[str, Any]:
@@ -82,10 +86,10 @@ def load_change_lines(summary: SimulationSummary) -> list[str]:
         until = (f"until the next change at {significant(changes[k + 1][0] * 1000)} ms" if k + 1 < len(changes)
                  else "until the end of the run")
         outcome = (f"the rotor stops {stops} time(s)" if stops else
-                   f"it keeps turning, at {significant(rpm(lowest))} rpm at the lowest")
+                   f"it keeps turning, at {quantity_text(lowest, 'rad/s')} at the lowest")
         change = (f"load ramp at {significant(time * 1000)} ms over {significant(over * 1000)} ms" if over > 0 else
                   f"load step at {significant(time * 1000)} ms")
-        lines.append(f"{change} to {significant(flow * 60_000)} L/min, {until}: {outcome}")
+        lines.append(f"{change} to {quantity_text(flow, 'm^3/s')}, {until}: {outcome}")
     return lines
 
 
@@ -121,22 +125,24 @@ _TRACE_COLUMNS = (("t", "time", "s"), ("omega", "speed", "rad/s"), ("P_B", "load
                   ("state", "state", None), ("V_c", "cavity_volume", "m^3"))
 
 
-def render_trace_csv(run: SimulationRun) -> str:
-    """The trace as CSV, one row a sample, each column named by its quantity and SI unit:
-    ``time [s]``, ``speed [rad/s]``, ``load_pressure [Pa]``, ``state``, ``cavity_volume [m^3]``."""
-    return "".join(iter_trace_csv(run))
+def render_trace_csv(run: SimulationRun, units: str = "si") -> str:
+    """The trace as CSV, one row a sample, each column named by its quantity and its unit in the
+    system ``units`` (SI unless named): ``time [s]``, ``speed [rad/s]``, ``load_pressure [Pa]``,
+    ``state``, ``cavity_volume [m^3]``."""
+    return "".join(iter_trace_csv(run, units))
 
 
-def iter_trace_csv(run: SimulationRun) -> Iterator[str]:
+def iter_trace_csv(run: SimulationRun, units: str = "si") -> Iterator[str]:
     """:func:`render_trace_csv` in pieces, the samples written as they are made, a chunk at a time
     (:meth:`~hydrocreep.studies.simulate.SimulationRun.trace_chunks`): what is held meanwhile
     does not grow with the trace."""
     from hydrocreep.report.decimals import decimal_columns
 
-    yield csv_line(column_name(name, unit) for _, name, unit in _TRACE_COLUMNS)
+    yield csv_line(column_name(name, unit if unit is None else unit_of(unit, units)) for _, name, unit in _TRACE_COLUMNS)
     for part in run.trace_chunks():
-        numbers = decimal_columns([part.time, part.speed, part.load_pressure])
-        cavities = decimal_columns([part.cavity_volume])
+        numbers = decimal_columns([convert_column(part.time, "s", units), convert_column(part.speed, "rad/s", units),
+                                   convert_column(part.load_pressure, "Pa", units)])
+        cavities = decimal_columns([convert_column(part.cavity_volume, "m^3", units)])
         yield "".join(f"{row},{state},{void}\n" for row, state, void in zip(numbers, part.phase, cavities))
 
 
@@ -199,6 +205,14 @@ def _judge_comparison(summary: SimulationSummary) -> str:
     return f"{summary.judge_verdict} ({'agrees' if summary.agrees_with_judge else 'differs'})"
 
 
+def _cavity_text(volume: float) -> str:
+    """A cavity's volume [m^3]: in mL in engineering units (a cavity holds millilitres, not
+    litres), else in the system's unit of volume."""
+    if current() == "engineering":
+        return f"{significant(volume * 1e6)} mL"
+    return f"{significant(convert(volume, 'm^3'))} {unit_of('m^3')}"
+
+
 def summary_table(summary: SimulationSummary, design: str, point: str) -> Any:
     from rich.table import Table
     from rich.text import Text
@@ -221,23 +235,23 @@ def summary_table(summary: SimulationSummary, design: str, point: str) -> Any:
     rows: list[tuple[str, str | Text]] = [
         ("verdict", Text(summary.verdict, style=style)),
         ("judge (closed form)", _judge_comparison(summary)),
-        ("steady speed", with_unit(rpm(summary.steady_speed), "rpm")),
-        ("largest peak", with_unit(rpm(summary.peak_speed), "rpm")),
+        ("steady speed", quantity_text(summary.steady_speed, "rad/s")),
+        ("largest peak", quantity_text(summary.peak_speed, "rad/s")),
         ("overshoot", with_unit(100 * summary.overshoot, "%")),
         ("largest peak first at", seconds(summary.peak_time)),
         ("settling time (2%)", seconds(summary.settling_time)),
         ("stops", str(summary.stops)),
         ("creep period", seconds(summary.creep_period)),
         ("stick fraction", significant(summary.stick_fraction)),
-        ("mean speed", with_unit(rpm(summary.mean_speed), "rpm")),
-        ("load-pressure swing", with_unit(megapascal(summary.pressure_swing), "MPa")),
-        ("lowest load pressure", with_unit(megapascal(lowest_pressure), "MPa")),
+        ("mean speed", quantity_text(summary.mean_speed, "rad/s")),
+        ("load-pressure swing", quantity_text(summary.pressure_swing, "Pa")),
+        ("lowest load pressure", quantity_text(lowest_pressure, "Pa")),
         ("time with P_B held at 0", seconds(summary.clamped_time)),
-        *([("largest cavity", f"{significant(summary.largest_cavity_volume * 1e6)} mL"),
+        *([("largest cavity", _cavity_text(summary.largest_cavity_volume)),
            ("cavity refilled at", seconds(summary.cavity_refill_time) if math.isfinite(summary.cavity_refill_time)
             else "not within the window")]
           if summary.largest_cavity_volume > 0 else []),
-        *([("rotor angle at breakaway", f"{significant(math.degrees(summary.start_angle))} deg")]
+        *([("rotor angle at breakaway", quantity_text(summary.start_angle, "rad"))]
           if math.isfinite(summary.start_angle) else []),
     ]
     for name, value in rows:

@@ -8,12 +8,13 @@ from typing import Any
 import numpy as np
 
 from hydrocreep.model.assessment import VERDICTS, Verdict
-from hydrocreep.report.boundaries import axis_value_text, boundary_text
+from hydrocreep.report.boundaries import axis_label, axis_value_text, boundary_text
 from hydrocreep.report.decimals import decimal_columns
-from hydrocreep.report.display import json_number, litres_per_minute, rpm, significant
+from hydrocreep.report.display import json_number, significant
 from hydrocreep.report.envelope import render_envelope
 from hydrocreep.report.json_report import POINT_QUANTITIES
 from hydrocreep.report.tidy import column_name, csv_line
+from hydrocreep.report.unit_systems import convert, convert_column, flow_text, unit_of
 from hydrocreep.specfile.safe_text import printable
 from hydrocreep.studies.sweep import Sweep
 
@@ -104,11 +105,11 @@ def render_sweep_json(sweep: Sweep) -> str:
     return render_envelope("sweep", sweep_units(sweep), {**_header(sweep), "rows": sweep_rows(sweep)}, indent=False)
 
 
-def sweep_csv_header(sweep: Sweep) -> list[str]:
+def sweep_csv_header(sweep: Sweep, units: str = "si") -> list[str]:
     """The CSV's columns: each swept field by its dotted path, the verdict, judge's quantities,
-    each with its SI unit (``load_flow [m^3/s]``)."""
-    swept = [column_name(axis.parameter.path, _axis_unit(axis)) for axis in sweep.axes]
-    return [*swept, "verdict", *(column_name(name, unit) for name, unit in POINT_QUANTITIES.items())]
+    each with its unit in the system ``units`` (``load_flow [m^3/s]`` in SI)."""
+    swept = [column_name(axis.parameter.path, unit_of(_axis_unit(axis), units)) for axis in sweep.axes]
+    return [*swept, "verdict", *(column_name(name, unit_of(unit, units)) for name, unit in POINT_QUANTITIES.items())]
 
 
 #: Rows formatted at a time when a sweep is written as CSV: the text of one block is all that
@@ -116,21 +117,21 @@ def sweep_csv_header(sweep: Sweep) -> list[str]:
 CSV_BLOCK_ROWS = 20_000
 
 
-def iter_sweep_csv(sweep: Sweep) -> Iterator[str]:
+def iter_sweep_csv(sweep: Sweep, units: str = "si") -> Iterator[str]:
     """The rows of :func:`sweep_rows` as CSV text, block by block, under
-    :func:`sweep_csv_header`: SI, shortest round-trip decimals (``repr``'s text,
-    :mod:`hydrocreep.report.decimals`), empty where not finite."""
+    :func:`sweep_csv_header`: in the unit system ``units`` (SI unless named), shortest
+    round-trip decimals (``repr``'s text, :mod:`hydrocreep.report.decimals`), empty where not finite."""
     a = sweep.assessment
     size = int(np.prod(a.shape))
-    yield csv_line(sweep_csv_header(sweep))
+    yield csv_line(sweep_csv_header(sweep, units))
     for start in range(0, size, CSV_BLOCK_ROWS):
-        yield _csv_block(sweep, start)
+        yield _csv_block(sweep, start, units)
 
 
 _VERDICT_NAMES = np.array([verdict.value for verdict in VERDICTS], dtype=object)
 
 
-def _csv_block(sweep: Sweep, start: int) -> str:
+def _csv_block(sweep: Sweep, start: int, units: str = "si") -> str:
     """The CSV rows of the points ``start .. start + CSV_BLOCK_ROWS`` of ``sweep``."""
     a = sweep.assessment
     size = int(np.prod(a.shape))
@@ -139,14 +140,16 @@ def _csv_block(sweep: Sweep, start: int) -> str:
     rows = slice(start, min(start + CSV_BLOCK_ROWS, size))
     index = np.arange(rows.start, rows.stop)
     values = [first[index // len(second)], second[index % len(second)]] if second is not None else [first[index]]
+    values = [convert_column(column, _axis_unit(axis), units) for column, axis in zip(values, sweep.axes)]
     verdicts = _VERDICT_NAMES[np.ravel(a.verdict_code)[rows]].tolist()
-    quantities = decimal_columns([np.ravel(getattr(a, name))[rows] for name in POINT_QUANTITIES])
+    quantities = decimal_columns([convert_column(np.ravel(getattr(a, name))[rows], unit, units)
+                                  for name, unit in POINT_QUANTITIES.items()])
     return "\n".join(map(",".join, zip(decimal_columns(values), verdicts, quantities))) + "\n"
 
 
-def render_sweep_csv(sweep: Sweep) -> str:
+def render_sweep_csv(sweep: Sweep, units: str = "si") -> str:
     """The whole CSV as one string (see :func:`iter_sweep_csv` to stream it)."""
-    return "".join(iter_sweep_csv(sweep))
+    return "".join(iter_sweep_csv(sweep, units))
 
 
 def _shown_indices(count: int, keep: set[int]) -> list[int]:
@@ -180,7 +183,7 @@ def _gate_cells(sweep: Sweep, shown: list[int]) -> list[Any]:
 def _stacked_label(axis: Any) -> str:
     """The swept field and its unit as a header, a line per part of the dotted path."""
     parts = axis.parameter.path.split(".")
-    unit = f"[{axis.parameter.display_unit}]" if axis.parameter.display_unit else "[-]"
+    unit = axis_label(axis)[len(axis.parameter.path) + 1:]
     return "\n".join([*(part + "." for part in parts[:-1]), parts[-1], unit])
 
 
@@ -211,16 +214,16 @@ def sweep_table(sweep: Sweep) -> Any:
             "margin": ("margin", True, [significant(float(a.margin[k]), 3) for k in shown]),
             "verdict": ("verdict", False, [Cell(a.verdict(k).value, VERDICT_STYLE[a.verdict(k)]) for k in shown]),
             "gate": (f"gate\n≥ {significant(sweep.spec.gate.min_margin, 3)}", False, _gate_cells(sweep, shown)),
-            "omega_L": ("ω_L\n[rpm]", True, [significant(rpm(float(a.lowest_stable_speed[k]))) for k in shown]),
-            "Q_BL": ("Q_BL\n[L/min]", True,
-                     [significant(litres_per_minute(float(a.lowest_stable_flow[k]))) for k in shown]),
+            "omega_L": (f"ω_L\n[{unit_of('rad/s')}]", True,
+                        [significant(convert(float(a.lowest_stable_speed[k]), "rad/s")) for k in shown]),
+            "Q_BL": (f"Q_BL\n[{unit_of('m^3/s')}]", True, [flow_text(float(a.lowest_stable_flow[k])) for k in shown]),
         }
         title = Text(f"{printable(sweep.spec.name)}: sweep of {first.parameter.path} at point {printable(repr(sweep.point))}")
         return Group(title, FittedTables(columns, _SWEEP_LAYOUTS, caption))
     second = sweep.axes[1]
     table = Table(title=Text(f"{printable(sweep.spec.name)}: map of {first.parameter.path} x {second.parameter.path} "
                              f"at point {printable(repr(sweep.point))}"), title_justify="left")
-    for header in (second.label(), f"boundaries along {first.parameter.path}", "stable", "creeps", "other"):
+    for header in (axis_label(second), f"boundaries along {first.parameter.path}", "stable", "creeps", "other"):
         table.add_column(Text(header), justify="left" if header.startswith("boundaries") else "right")
     by_row: dict[int, list[str]] = {}
     index_of = {float(v): j for j, v in enumerate(second.values)}

@@ -24,9 +24,13 @@ import contextvars
 import math
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
 
 from hydrocreep.model.modes import UNIT_SYSTEMS
-from hydrocreep.report.display import degrees, litres_per_minute, megapascal, rpm, significant
+from hydrocreep.report.display import degrees, litres_per_minute, megapascal, rpm, significant, with_unit
+
+if TYPE_CHECKING:
+    from hydrocreep.model.parameters import Quantity
 
 __all__ = [
     "DEFAULT",
@@ -36,8 +40,11 @@ __all__ = [
     "amount",
     "check_system",
     "convert",
+    "convert_column",
     "current",
     "flow_text",
+    "parameter_unit",
+    "quantity_text",
     "quantity_unit",
     "unit_of",
     "using",
@@ -147,6 +154,25 @@ def value_text(value: float, si_unit: str, digits: int = 4, system: str | None =
     return f"{significant(convert(value, si_unit, system), digits)} {unit_of(si_unit, system)}"
 
 
+def quantity_text(value: float, si_unit: str, digits: int = 4, system: str | None = None) -> str:
+    """``10.00 MPa`` as :func:`value_text` gives it, but a value not known (NaN) as a dash alone
+    (``–``, not ``– rpm``)."""
+    return with_unit(convert(value, si_unit, system), unit_of(si_unit, system), digits)
+
+
+def convert_column(values: Any, si_unit: str, system: str | None = None) -> Any:
+    """A column of SI values (a sequence or an array) in ``system``'s unit, value by value by
+    :func:`convert` (so each is the number a table shows, to the bit): a float array; the
+    column itself where the unit is SI's."""
+    import numpy as np
+
+    unit = _unit(si_unit, system)
+    if unit.label == si_unit:
+        return values
+    return np.fromiter((unit.from_si(float(v)) if math.isfinite(v) else v for v in values), dtype=float,
+                       count=len(values))
+
+
 def amount(value: float, si_unit: str, spec: str = ".4g", system: str | None = None) -> str:
     """``10 MPa``: SI ``value`` in the system's unit, formatted by ``spec`` (``.4g``), with it."""
     return f"{convert(value, si_unit, system):{spec}} {unit_of(si_unit, system)}"
@@ -160,6 +186,17 @@ def quantity_unit(si_unit: str, display_unit: str, display_factor: float, system
     if (system or current()) == "engineering" or si_unit not in DISPLAY_UNITS:
         return _scaled(display_unit, display_factor, display_offset)
     return _unit(si_unit, system)
+
+
+def parameter_unit(parameter: Quantity, system: str | None = None) -> DisplayUnit:
+    """The unit a spec field (a sweep's axis, a fit's parameter) is shown in: a dimensionless
+    one in its registry unit, else as :func:`quantity_unit` gives it."""
+    if parameter.dimension is None:
+        return _scaled(parameter.display_unit, parameter.display_factor, parameter.display_offset)
+    from hydrocreep.specfile.units import DIMENSIONS
+
+    return quantity_unit(DIMENSIONS[parameter.dimension].si_unit, parameter.display_unit, parameter.display_factor,
+                         system, parameter.display_offset)
 
 
 def flow_text(flow: float, digits: int = 4) -> str:
