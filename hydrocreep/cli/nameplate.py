@@ -19,8 +19,10 @@ from hydrocreep.cli.options import (
     _emit,
     _emit_renderables,
     _format_option,
+    _json_to_stdout,
     _load,
     _output_option,
+    _progress,
     _range_option,
     _spec_argument,
     _units_option,
@@ -86,8 +88,10 @@ def nameplate(
     delta_range = _range_option(swash_angle, "swash_angle", "--swash-angle") if swash_angle else None
     T_range = _range_option(temperature, "temperature", "--temperature") if temperature else None
     ranges = rating_ranges(loaded.spec, P_range, delta_range, T_range)
-    rating = nameplate_rating(loaded.spec, supply_pressure_range=ranges.supply_pressure,
-                              swash_angle_range=ranges.swash_angle, temperature_range=ranges.temperature, rows=rows)
+    with _progress("rating", "conditions", not _json_to_stdout(output_format, output)) as progress:
+        rating = nameplate_rating(loaded.spec, supply_pressure_range=ranges.supply_pressure,
+                                  swash_angle_range=ranges.swash_angle, temperature_range=ranges.temperature, rows=rows,
+                                  progress=progress)
     if confidence is not None:
         import dataclasses
 

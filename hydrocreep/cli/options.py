@@ -224,6 +224,21 @@ def _working(description: str, when: bool = True) -> Any:
     return _console(stderr=True).status(description)
 
 
+def _progress(description: str, unit: str, shown: bool = True) -> Any:
+    """A context giving a ``progress(done, total)`` callback for the core, drawn as a bar on
+    stderr (:mod:`hydrocreep.report.progress`) once the work has run 2 s; on a terminal only, and
+    only when ``shown`` (not with --quiet, nor with a JSON document on standard output); the
+    callback is None otherwise, so that nothing is reported at all."""
+    from hydrocreep.report.progress import progress_display
+
+    return progress_display(description, unit, _console(stderr=True) if shown and sys.stderr.isatty() else None)
+
+
+def _json_to_stdout(output_format: str, output: str | None) -> bool:
+    """Whether standard output holds a JSON document (then no progress is drawn beside it)."""
+    return output_format == "json" and output in (None, "-")
+
+
 def _written(path: Path | str) -> None:
     from hydrocreep.report.outputs import announce_written
 

@@ -3,7 +3,6 @@
 # No ``from __future__ import annotations`` here: typer reads every command's annotations at
 # every start (typing.get_type_hints), and annotations kept as strings were compiled anew in
 # each run, 5 % of a judge; evaluated once at import, they come from the bytecode.
-import sys
 from pathlib import Path
 from typing import Annotated, Any
 
@@ -16,12 +15,13 @@ from hydrocreep.cli.options import (
     _check_outputs,
     _check_plot,
     _choice,
-    _console,
     _emit,
     _emit_renderables,
     _format_option,
+    _json_to_stdout,
     _load,
     _output_option,
+    _progress,
     _quantity_option,
     _report_on_stderr,
     _spec_argument,
@@ -123,16 +123,11 @@ def simulate(
     options: dict[str, Any] = {"point": point, "model": model, "cavitation": cavitation, "duration": seconds,
                                "samples": samples, "start_angle": angle, "worst_angle": worst_angle,
                                "steady_start": from_steady, "load_steps": steps}
-    if needs_numerical_engine(loaded.spec, Model(model)) and sys.stderr.isatty():
-        from rich.progress import Progress
-
-        # on stderr, so that stdout (a JSON document, a CSV) stays clean; it advances with
-        # the simulated time
-        with Progress(console=_console(stderr=True), transient=True) as bar:
-            task = bar.add_task("simulating", total=1.0)
-            result = run_simulation(loaded, **options, progress=lambda done: bar.update(task, completed=done))
-    else:
-        result = run_simulation(loaded, **options)
+    # it advances with the simulated time, in % of the run
+    shown = needs_numerical_engine(loaded.spec, Model(model)) and not _json_to_stdout(output_format, output)
+    with _progress("simulating", "% of the time", shown) as progress:
+        told = None if progress is None else (lambda done: progress(100.0 * done, 100.0))
+        result = run_simulation(loaded, **options, progress=told)
     from hydrocreep.report.simulation import iter_simulation_json, iter_trace_csv, simulation_renderables
     from hydrocreep.report.unit_systems import using
 

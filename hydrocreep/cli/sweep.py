@@ -17,8 +17,10 @@ from hydrocreep.cli.options import (
     _emit,
     _emit_renderables,
     _format_option,
+    _json_to_stdout,
     _load,
     _output_option,
+    _progress,
     _report_on_stderr,
     _scheduler_option,
     _spec_argument,
@@ -76,8 +78,9 @@ def sweep(
     _check_outputs(loaded.files | ({config} if config else set()), csv=csv_file, plot=plot, output=output,
                    report_on_stderr=on_stderr)
     axes = axes_from_text(param, value_range, values, points, log, param2, range2, values2, points2, log2)
-    with _cluster(workers, scheduler) as map_chunks:
-        result = run_sweep(loaded.spec, axes, point=point, map_chunks=map_chunks)
+    with _cluster(workers, scheduler) as map_chunks, \
+            _progress("sweeping", "points", not _json_to_stdout(output_format, output)) as progress:
+        result = run_sweep(loaded.spec, axes, point=point, map_chunks=map_chunks, progress=progress)
     if csv_file is not None:
         _emit(iter_sweep_csv(result, units or "si"), csv_file, "--csv")
     if output_format == "json":

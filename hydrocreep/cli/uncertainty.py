@@ -3,7 +3,6 @@
 # No ``from __future__ import annotations`` here: typer reads every command's annotations at
 # every start (typing.get_type_hints), and annotations kept as strings were compiled anew in
 # each run, 5 % of a judge; evaluated once at import, they come from the bytecode.
-import sys
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated
 
@@ -18,12 +17,13 @@ from hydrocreep.cli.options import (
     _check_plot,
     _choice,
     _cluster,
-    _console,
     _emit,
     _emit_renderables,
     _format_option,
+    _json_to_stdout,
     _load,
     _output_option,
+    _progress,
     _scheduler_option,
     _spec_argument,
     _units_option,
@@ -115,14 +115,8 @@ def uncertainty(
         raise InputError("--range, --values and --point go with --param")
     with contextlib.ExitStack() as stack:
         map_chunks = stack.enter_context(_cluster(workers, scheduler))
-        progress = None
-        if sys.stderr.isatty():
-            from rich.progress import Progress
-
-            bar = stack.enter_context(Progress(console=_console(stderr=True), transient=True))
-            task = bar.add_task("units drawn" + (", then Sobol' indices" if sensitivity or plot is not None
-                                                 else ""), total=None)
-            progress = lambda done, total: bar.update(task, completed=done, total=total)  # noqa: E731
+        what = "units drawn" + (", then Sobol' indices" if sensitivity or plot is not None else "")
+        progress = stack.enter_context(_progress(what, "chunks", not _json_to_stdout(output_format, output)))
         study = study_of(loaded, samples=samples, seed=seed, sampler=sampler, fidelity=fidelity,
                          sensitivity=sensitivity or plot is not None, sensitivity_samples=sensitivity_samples,
                          map_chunks=map_chunks, progress=progress)

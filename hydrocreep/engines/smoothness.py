@@ -359,25 +359,30 @@ class _Unrated(Exception):
 
 def smooth_running(transformer: Transformer, compressibility: float, viscosities: Sequence[float],
                    swash_angles: tuple[float, float], supply_pressures: tuple[float, float], limit: float,
-                   top: float) -> SmoothRunning:
+                   top: float, progress: Callable[[int, int], None] | None = None) -> SmoothRunning:
     """The worst (largest) :func:`lowest_smooth_flow` over the rated range [rad, Pa], at each of
     the given oil viscosities [Pa*s]: on a grid of :data:`RATING_GRID`, then refined in swash
     angle around the worst grid point (Brent's bounded method, to :data:`SWASH_XTOL`) at its
-    pressure and oil; not rated where the flow is not located at any of the conditions tried."""
+    pressure and oil; not rated where the flow is not located at any of the conditions tried.
+    ``progress(done, total)`` is told of each condition rated: the grid's, then the refinement's,
+    which counts as one more until it ends (its length is the search's); the last call has
+    ``done == total``."""
     from scipy.optimize import minimize_scalar
 
     count = [0]
+    deltas = sorted({float(x) for x in np.linspace(*swash_angles, RATING_GRID[0])})  # one where the range is one value
+    pressures = sorted({float(x) for x in np.linspace(*supply_pressures, RATING_GRID[1])})
+    told = _Told(progress, len(dict.fromkeys(viscosities)) * len(deltas) * len(pressures) + (len(deltas) > 1))
 
     def rated_at(viscosity: float, delta: float, P_A: float) -> SmoothRunning:
         count[0] += 1
         found = lowest_smooth_flow(_ripple_at(transformer, viscosity, compressibility, delta, P_A), limit, top)
+        told.done(count[0])
         rated = SmoothRunning(found.flow, limit, top, delta, P_A, viscosity, found.monotone, found.ripple, 0, found.reason)
         if found.reason:
             raise _Unrated(rated)
         return rated
 
-    deltas = sorted({float(x) for x in np.linspace(*swash_angles, RATING_GRID[0])})  # one where the range is one value
-    pressures = sorted({float(x) for x in np.linspace(*supply_pressures, RATING_GRID[1])})
     try:
         grid = [rated_at(mu, delta, P_A) for mu in dict.fromkeys(viscosities) for delta in deltas
                 for P_A in pressures]
@@ -394,8 +399,28 @@ def smooth_running(transformer: Transformer, compressibility: float, viscosities
             minimize_scalar(negative_flow, bounds=(low, high), method="bounded", options={"xatol": SWASH_XTOL})
             worst = max([worst, *refined], key=lambda rated: rated.flow)
     except _Unrated as unrated:
+        told.finished()
         return _with_count(unrated.rated, count[0])
+    told.finished()
     return _with_count(worst, count[0])
+
+
+class _Told:
+    """A ``progress(done, total)`` callback (or None) told of conditions rated: the total is the
+    one foreseen, or done where the refinement runs past it; it never falls, and done reaches it
+    at the end."""
+
+    def __init__(self, progress: Callable[[int, int], None] | None, total: int) -> None:
+        self.progress, self.total = progress, total
+
+    def done(self, done: int) -> None:
+        self.total = max(self.total, done)
+        if self.progress is not None:
+            self.progress(done, self.total)
+
+    def finished(self) -> None:
+        if self.progress is not None:
+            self.progress(self.total, self.total)
 
 
 def _ripple_at(transformer: Transformer, viscosity: float, compressibility: float, swash_angle: float,

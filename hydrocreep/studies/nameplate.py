@@ -223,6 +223,7 @@ def nameplate_rating(
     design: Any, fluid: Fluid | None = None, *,
     supply_pressure_range: tuple[float, float] | None = None, swash_angle_range: tuple[float, float] | None = None,
     rows: int = 15, temperature_range: tuple[float, float] | None = None,
+    progress: Callable[[int, int], None] | None = None,
 ) -> Rating:
     """Worst lowest stable speed and flow over the ranges, and a row per swash angle.
 
@@ -236,6 +237,8 @@ def nameplate_rating(
     temperature_range : ``(min, max)`` of the oil temperature, [K], for a spec whose fluid's
         viscosity follows temperature: the plate is the worst over it too
     rows : number of evenly spaced swash angles in the per-angle table (0: none)
+    progress : ``progress(done, total)``, told of each condition of the running-smoothness
+        rating (the longest part of a spec's plate), the last call with ``done == total``
 
     Each range's ends may be SI numbers, texts with their unit as the spec writes them
     (``("8 MPa", "21 MPa")``) or pint quantities.
@@ -253,6 +256,9 @@ def nameplate_rating(
 
         raise ArgumentError("rows", f"the per-angle table takes {MIN_ROWS} to {MAX_ROWS} rows (or 0: no table), "
                                     f"not {rows!r}")
+    from hydrocreep.model.arguments import callable_or_none
+
+    callable_or_none("progress", progress)
     if isinstance(design, Transformer):
         if fluid is None or supply_pressure_range is None or swash_angle_range is None:
             from hydrocreep.errors import InputError
@@ -274,7 +280,7 @@ def nameplate_rating(
         at = plate.flow_temperature
         viscosity = float(spec.fluid.viscosity_at(at) if at is not None else np.max(spec.fluid_properties().viscosity))
         return dataclasses.replace(plate, step_down=point_floors(spec), flow_viscosity=viscosity,
-                                   load_type=spec.load.type, smooth=_smooth_running(spec, transformer, ranges))
+                                   load_type=spec.load.type, smooth=_smooth_running(spec, transformer, ranges, progress))
 
     P_min, P_max = supply_pressure_range
 
@@ -334,7 +340,8 @@ def nameplate_rating(
     )
 
 
-def _smooth_running(spec: DesignSpec, transformer: Transformer, ranges: RatingRanges) -> Any:
+def _smooth_running(spec: DesignSpec, transformer: Transformer, ranges: RatingRanges,
+                    progress: Callable[[int, int], None] | None = None) -> Any:
     """The running-smoothness rating (:func:`hydrocreep.engines.smoothness.smooth_running`) over the
     rated ranges of swash angle and supply pressure, at the oil of each end of a rated
     temperature range, up to the largest load flow of the points; None for a throttle load,
@@ -350,7 +357,7 @@ def _smooth_running(spec: DesignSpec, transformer: Transformer, ranges: RatingRa
         viscosities = [float(np.max(spec.fluid_properties().viscosity))]
     limit = spec.rating.max_speed_ripple if spec.rating is not None else _default_max_speed_ripple()
     return smooth_running(transformer, float(spec.fluid.beta), viscosities, ranges.swash_angle,
-                          ranges.supply_pressure, limit, float(np.max(flows[np.isfinite(flows)])))
+                          ranges.supply_pressure, limit, float(np.max(flows[np.isfinite(flows)])), progress)
 
 
 def _default_max_speed_ripple() -> float:

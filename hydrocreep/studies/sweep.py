@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any, cast
 
@@ -167,7 +167,7 @@ def _bisect_boundaries(inputs: tuple[Transformer, Fluid, OperatingConditions], f
 
 
 def run_sweep(spec: Any, axes: Sequence[SweepAxis] | Mapping[str, Any], *, point: str | None = None,
-              map_chunks: Any = None) -> Sweep:
+              map_chunks: Any = None, progress: Callable[[int, int], None] | None = None) -> Sweep:
     """Assess the spec's operating point ``point`` over a grid of one or two fields (Eq. 15-36).
 
     Parameters
@@ -183,6 +183,9 @@ def run_sweep(spec: Any, axes: Sequence[SweepAxis] | Mapping[str, Any], *, point
     map_chunks : callable, optional
         Assesses the grid in blocks of rows on a cluster (:mod:`hydrocreep.studies.cluster`);
         the assessment is elementwise, so the result is the same bit for bit.
+    progress : callable, optional
+        ``progress(done, total)``, called with the grid points assessed so far (a block of rows
+        at a time, the same result bit for bit), the last call with ``done == total``.
 
     Returns
     -------
@@ -195,6 +198,7 @@ def run_sweep(spec: Any, axes: Sequence[SweepAxis] | Mapping[str, Any], *, point
     axes = _checked_axes(axes)
     text("point", point, none=True)
     callable_or_none("map_chunks", map_chunks)
+    callable_or_none("progress", progress)
     names = [p.name for p in spec.operating_points]
     if point is None:
         index = 0
@@ -215,16 +219,32 @@ def run_sweep(spec: Any, axes: Sequence[SweepAxis] | Mapping[str, Any], *, point
         raise LimitError(f"a sweep of {shape} = {size:,} points is more than a sweep takes ({MAX_SWEEP_POINTS:,}); "
                          "use fewer points")
     inputs = spec.point_inputs(index)
-    if map_chunks is None:
-        assessment = _assess_rows(inputs, axes, axes[0].values)
-    else:
-        rows = max(1, _CLUSTER_POINTS // (len(axes[1].values) if len(axes) == 2 else 1))
-        blocks = [axes[0].values[start:start + rows] for start in range(0, len(axes[0].values), rows)]
-        parts = map_chunks(_assess_rows, [(inputs, axes, block) for block in blocks])
-        assessment = CreepAssessment(**{f.name: np.concatenate([getattr(part, f.name) for part in parts])
-                                        for f in dataclasses.fields(CreepAssessment)})
+    assessment = _assessed(inputs, axes, size, map_chunks, progress)
     boundaries = _bisect_boundaries(inputs, axes[0], assessment.verdict_code, axes[1] if len(axes) == 2 else None)
     return Sweep(spec, names[index], tuple(axes), assessment, tuple(boundaries))
+
+
+def _assessed(inputs: tuple[Transformer, Fluid, OperatingConditions], axes: Sequence[SweepAxis], size: int, map_chunks: Any,
+              progress: Callable[[int, int], None] | None) -> CreepAssessment:
+    """The grid's assessment: at once, or in blocks of rows of about :data:`_CLUSTER_POINTS`
+    points on a cluster (``map_chunks``) or with ``progress`` told of each block (elementwise,
+    so the same bit for bit)."""
+    if map_chunks is None and progress is None:
+        return _assess_rows(inputs, axes, axes[0].values)
+    rows = max(1, _CLUSTER_POINTS // (len(axes[1].values) if len(axes) == 2 else 1))
+    blocks = [axes[0].values[start:start + rows] for start in range(0, len(axes[0].values), rows)]
+    per_block = size // len(axes[0].values) * rows
+    if map_chunks is None:
+        parts = []
+        for block in blocks:
+            parts.append(_assess_rows(inputs, axes, block))
+            if progress is not None:
+                progress(min(len(parts) * per_block, size), size)
+    else:
+        told = None if progress is None else (lambda done, _total: progress(min(done * per_block, size), size))
+        parts = map_chunks(_assess_rows, [(inputs, axes, block) for block in blocks], *(() if told is None else (told,)))
+    return CreepAssessment(**{f.name: np.concatenate([getattr(part, f.name) for part in parts])
+                              for f in dataclasses.fields(CreepAssessment)})
 
 
 def _with_the_oil(axis: SweepAxis, spec: DesignSpec) -> SweepAxis:

@@ -1,0 +1,75 @@
+"""Progress of a long judgement or study on a person's terminal: what is done, of how many, and
+the time left (rich.progress, on stderr).
+
+The core reports its progress through a callback it is given, ``progress(done, total)``, and
+imports nothing of the display; this module turns the calls into a bar. The bar appears only
+once the work has run :data:`DELAY` seconds (work done sooner shows nothing), and is cleared
+when the work ends (``transient``), so that what stays on the screen is the report alone. The
+command line decides whether there is a bar at all: on a terminal only, never in a pipe, a CI
+log or captured output, nor with ``--quiet`` or a JSON document on standard output.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import time
+from collections.abc import Callable, Iterator
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from rich.console import Console
+
+__all__ = ["DELAY", "Progress", "progress_display"]
+
+#: Seconds of work before the bar appears [s].
+DELAY = 2.0
+
+#: ``progress(done, total)``: ``done`` of ``total`` (points, units, conditions) finished.
+Progress = Callable[[float, float], None]
+
+
+def _counts_column(unit: str) -> Any:
+    """The column ``12 of 40 points``: whole counts with thousands separators."""
+    from rich.progress import ProgressColumn
+    from rich.text import Text
+
+    class Counts(ProgressColumn):
+        def render(self, task: Any) -> Text:
+            total = "?" if task.total is None else f"{task.total:,.0f}"
+            return Text(f"{task.completed:,.0f} of {total} {unit}")
+
+    return Counts()
+
+
+@contextlib.contextmanager
+def progress_display(description: str, unit: str, console: Console | None, delay: float | None = None,
+                     clock: Callable[[], float] = time.monotonic) -> Iterator[Progress | None]:
+    """A ``progress(done, total)`` callback that draws a bar on ``console`` (None: no bar, and
+    the callback is None, so the core does no reporting at all): ``description``, the bar,
+    ``done of total unit`` and the time left, shown once ``delay`` seconds (default
+    :data:`DELAY`) have passed, as ``clock`` counts them."""
+    delay = DELAY if delay is None else delay
+    if console is None:
+        yield None
+        return
+    from rich.progress import BarColumn, TextColumn, TimeRemainingColumn
+    from rich.progress import Progress as Bar
+
+    bar = Bar(TextColumn(description), BarColumn(), _counts_column(unit), TextColumn("left"),
+              TimeRemainingColumn(), console=console, transient=True)
+    task = bar.add_task(description, total=None)
+    started = clock()
+    shown = False
+
+    def progress(done: float, total: float) -> None:
+        nonlocal shown
+        bar.update(task, completed=done, total=total)
+        if not shown and clock() - started >= delay:
+            bar.start()
+            shown = True
+
+    try:
+        yield progress
+    finally:
+        if shown:
+            bar.stop()

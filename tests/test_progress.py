@@ -1,0 +1,142 @@
+"""Progress of the long studies: the core tells a callback ``progress(done, total)`` of what it
+has done (counts that never fall and end at the total, results the same bit for bit as without
+it), and the command line draws it on a terminal only, after 2 s (never in a pipe or captured
+output, nor beside a JSON document on standard output)."""
+
+from __future__ import annotations
+
+import io
+import math
+from typing import Any
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from conftest import CONFIGS
+from hydrocreep.cli.app import app
+
+runner = CliRunner()
+PROTOTYPE = str(CONFIGS / "prototype.yaml")
+
+
+def monotone_to_the_end(calls: list[tuple[float, float]]) -> None:
+    """Each call's done and total never fall, done never exceeds total, the last ends at it."""
+    assert calls, "the callback was never called"
+    dones, totals = [done for done, _ in calls], [total for _, total in calls]
+    assert dones == sorted(dones) and totals == sorted(totals)
+    assert all(done <= total for done, total in calls)
+    assert calls[-1][0] == calls[-1][1]
+
+
+def test_monotone_to_the_end_refuses_what_it_should() -> None:
+    for wrong in ([], [(2, 3), (1, 3), (3, 3)], [(1, 3), (2, 3)], [(4, 3)]):
+        with pytest.raises(AssertionError):
+            monotone_to_the_end(wrong)
+
+
+def test_a_sweep_tells_its_points_block_by_block_and_gives_the_same_bits(monkeypatch: pytest.MonkeyPatch) -> None:
+    import hydrocreep.studies.sweep as sweep
+
+    axes = {"load_flow": "10..50 L/min", "transformer.rotor_inertia": "0.005..0.02 kg*m^2"}
+    plain = sweep.run_sweep(PROTOTYPE, axes)
+    monkeypatch.setattr(sweep, "_CLUSTER_POINTS", 1)   # blocks of one row each
+    calls: list[tuple[float, float]] = []
+    told = sweep.run_sweep(PROTOTYPE, axes, progress=lambda done, total: calls.append((done, total)))
+    size = plain.assessment.margin.size
+    monotone_to_the_end(calls)
+    assert calls[-1] == (size, size) and len(calls) == len(plain.axes[0].values) > 1
+    np.testing.assert_array_equal(told.assessment.margin, plain.assessment.margin)
+    np.testing.assert_array_equal(told.assessment.lowest_stable_flow, plain.assessment.lowest_stable_flow)
+
+
+def test_a_wrong_progress_is_refused() -> None:
+    from hydrocreep.errors import HydrocreepError
+    from hydrocreep.studies.nameplate import nameplate_rating
+    from hydrocreep.studies.sweep import run_sweep
+
+    with pytest.raises(HydrocreepError, match="progress"):
+        run_sweep(PROTOTYPE, {"load_flow": "10..50 L/min"}, progress=3)  # type: ignore[arg-type]
+    with pytest.raises(HydrocreepError, match="progress"):
+        nameplate_rating(PROTOTYPE, progress="bar")  # type: ignore[arg-type]
+
+
+def test_one_conditions_plate_tells_its_one_condition() -> None:
+    from hydrocreep.studies.nameplate import nameplate_rating
+
+    calls: list[tuple[float, float]] = []
+    nameplate_rating(PROTOTYPE, supply_pressure_range=("10 MPa", "10 MPa"), swash_angle_range=("30 deg", "30 deg"),
+                     rows=0, progress=lambda done, total: calls.append((done, total)))
+    monotone_to_the_end(calls)
+    assert calls[-1] == (1, 1)
+
+
+@pytest.mark.slow
+def test_a_plate_tells_each_condition_of_its_smoothness_rating() -> None:
+    """The prototype's rated range: a grid of 5 x 3 conditions, then the refinement in swash angle
+    (6 more conditions, 21 in all, as the plate says)."""
+    from hydrocreep.engines.smoothness import RATING_GRID
+    from hydrocreep.studies.nameplate import nameplate_rating
+
+    calls: list[tuple[float, float]] = []
+    rating = nameplate_rating(PROTOTYPE, progress=lambda done, total: calls.append((done, total)))
+    monotone_to_the_end(calls)
+    grid = math.prod(RATING_GRID)
+    assert calls[0] == (1, grid + 1)          # the refinement foreseen as one more
+    assert rating.smooth is not None and calls[-1][0] >= rating.smooth.conditions >= grid
+
+
+def test_the_bar_appears_after_the_delay_only() -> None:
+    from rich.console import Console
+
+    from hydrocreep.report.progress import progress_display
+
+    now = [0.0]
+    buffer = io.StringIO()
+    console = Console(file=buffer, force_terminal=True, width=100)
+    with progress_display("sweeping", "points", console, delay=2.0, clock=lambda: now[0]) as progress:
+        assert progress is not None
+        for done in range(1, 4):
+            now[0] = 0.5 * done                  # 0.5, 1.0, 1.5 s: within the delay
+            progress(done, 10)
+        assert buffer.getvalue() == ""
+        now[0] = 2.5
+        progress(4, 10)
+    assert "sweeping" in buffer.getvalue() and "4 of 10 points" in buffer.getvalue()
+    with progress_display("sweeping", "points", None) as progress:
+        assert progress is None
+
+
+class _Terminal(io.StringIO):
+    def isatty(self) -> bool:
+        return True
+
+
+def test_the_command_line_draws_on_a_terminal_only(monkeypatch: pytest.MonkeyPatch) -> None:
+    from hydrocreep.cli.options import _progress
+
+    monkeypatch.setattr("sys.stderr", _Terminal())
+    with _progress("rating", "conditions") as progress:
+        assert progress is not None
+    with _progress("rating", "conditions", shown=False) as progress:   # --quiet, or JSON on stdout
+        assert progress is None
+    monkeypatch.setattr("sys.stderr", io.StringIO())
+    with _progress("rating", "conditions") as progress:
+        assert progress is None
+
+
+@pytest.mark.parametrize("command", [
+    ["sweep", PROTOTYPE, "--param", "load_flow", "--range", "10..50 L/min", "--points", "400"],
+    ["simulate", PROTOTYPE, "--model", "stick-slip", "--duration", "0.2 s"],
+    ["nameplate", PROTOTYPE, "--supply-pressure", "10 MPa", "--swash-angle", "30 deg", "--rows", "2"],
+])
+def test_no_progress_bytes_off_a_terminal(command: list[str], monkeypatch: pytest.MonkeyPatch) -> None:
+    """Captured output is no terminal: even with no delay at all, stderr holds no bar, no
+    escape code and no carriage return."""
+    import hydrocreep.report.progress as progress
+
+    monkeypatch.setattr(progress, "DELAY", 0.0)
+    result: Any = runner.invoke(app, command)
+    assert result.exit_code in (0, 1), result.output
+    assert " of " not in result.stderr and "\x1b" not in result.stderr and "\r" not in result.stderr
+    assert result.stdout.strip()
