@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import io
 import math
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -140,3 +141,27 @@ def test_no_progress_bytes_off_a_terminal(command: list[str], monkeypatch: pytes
     assert result.exit_code in (0, 1), result.output
     assert " of " not in result.stderr and "\x1b" not in result.stderr and "\r" not in result.stderr
     assert result.stdout.strip()
+
+
+def test_judge_tells_the_chunks_of_its_probability_gates(tmp_path: Path) -> None:
+    """Two designs with tolerances and a creep-probability gate (extending the prototype, a
+    partial base here): one count over both studies, and the same probabilities as without it."""
+    from hydrocreep.gate.judge import judge_paths
+
+    (tmp_path / "prototype.yaml").write_text((CONFIGS / "prototype.yaml").read_text() + "partial: true\n")
+    for name in ("a.yaml", "b.yaml"):
+        (tmp_path / name).write_text((CONFIGS / "prototype-tolerances.yaml").read_text())
+    calls: list[tuple[float, float]] = []
+    told = judge_paths([str(tmp_path)], fidelity="linear", progress=lambda done, total: calls.append((done, total)))
+    plain = judge_paths([str(tmp_path)], fidelity="linear")
+    monotone_to_the_end([(done, calls[-1][1]) for done, _ in calls])   # done never falls, ends at the total
+    assert calls[-1][0] == calls[-1][1] and all(done <= total for done, total in calls)
+    # two like studies: the second foreseen as the first's size from the first call, so the total
+    # holds, and half of it is done when the first ends
+    assert {total for _, total in calls} == {calls[0][1]} and calls[0][1] % 2 == 0
+    assert (calls[0][1] // 2, calls[0][1]) in calls and len(calls) > 2
+    def creeps(report: Any) -> list[list[int]]:
+        return [[point.creeps for point in design.creep_probability] for design in report.designs]
+
+    assert creeps(told) == creeps(plain) and len(creeps(told)) == 2
+    assert judge_paths([str(CONFIGS / "prototype.yaml")], fidelity="linear", progress=calls.append).designs

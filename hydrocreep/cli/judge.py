@@ -25,6 +25,7 @@ from hydrocreep.cli.options import (
     _emit,
     _format_option,
     _output_option,
+    _progress,
     _scheduler_option,
     _units_option,
     _workers_option,
@@ -157,7 +158,7 @@ def judge(
     from hydrocreep.gate.adoption import adopt, judge_options
     from hydrocreep.gate.judge import judge_paths
     from hydrocreep.report.outputs import check_outputs
-    from hydrocreep.report.registry import report_requests
+    from hydrocreep.report.registry import report_requests, reporter
 
     requests = report_requests(reports or [])
     if output_format is None:
@@ -180,10 +181,13 @@ def judge(
                       inputs | options.files_read(), folders, force)
 
     slow = options.fidelity in ("nonlinear", "piston") or options.max_creep_probability is not None
-    with _cluster(workers, scheduler) as map_chunks, _working(f"judging ({options.fidelity} fidelity)", slow):
+    quiet_stdout = quiet or (reporter(output_format).document and output in (None, "-"))
+    spinner = _working(f"judging ({options.fidelity} fidelity)", slow)
+    with _cluster(workers, scheduler) as map_chunks, spinner, \
+            _progress("creep-probability gate: units drawn", "chunks", not quiet_stdout, spinner) as progress:
         report = judge_paths(paths, options.min_margin, options.extends_root, exclude=options.exclude, advise=advise,
                              fidelity=options.fidelity, max_creep_probability=options.max_creep_probability,
-                             map_chunks=map_chunks, before_work=check)
+                             map_chunks=map_chunks, before_work=check, progress=progress)
     adopt(report, strict_waivers=strict_waivers, baseline=options.baseline_points, root=options.root, ratchet=ratchet,
           exit_zero=exit_zero, config=options.config, config_min_margin=options.config_min_margin,
           severities=options.severities)

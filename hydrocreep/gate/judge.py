@@ -589,8 +589,45 @@ def _step_down(loaded: Sequence[LoadedSpec], counts: list[int], assessment: Cree
     return floor, gates, ramp_down_time(assessment, transformer, fluid, conditions, cavitation, constant)
 
 
-def _probability_gate(design: DesignJudgement, override: float | None, map_chunks: Any = None) -> DesignJudgement:
-    """The design with its creep probability judged, where it has tolerances and a gate."""
+def _has_study(design: DesignJudgement, override: float | None) -> bool:
+    """Whether :func:`_probability_gate` runs a study of the design (it has tolerances and a gate)."""
+    spec = design.loaded.spec
+    return bool(spec.tolerances) and (override if override is not None else spec.gate.max_creep_probability) is not None
+
+
+class _StudiesProgress:
+    """One ``progress(done, total)`` over the creep-probability studies of ``count`` designs, each
+    telling its own chunks: the studies finished and the one running are counted as they are, each
+    one still to run as the running one's size (an estimate until the last starts); done never
+    falls, and reaches the total at the end."""
+
+    def __init__(self, progress: Callable[[int, int], None] | None, count: int) -> None:
+        self.progress, self.left, self.finished_chunks, self.current = progress, count, 0, 0
+
+    def next(self) -> Callable[[int, int], None] | None:
+        """The callback of the next design's study."""
+        if self.progress is None:
+            return None
+        self.finished_chunks += self.current
+        self.current, self.left = 0, self.left - 1
+        progress = self.progress
+
+        def told(done: int, total: int) -> None:
+            self.current = done
+            progress(self.finished_chunks + done, self.finished_chunks + total * (1 + self.left))
+
+        return told
+
+    def finished(self) -> None:
+        if self.progress is not None and (self.finished_chunks or self.current):
+            done = self.finished_chunks + self.current
+            self.progress(done, done)
+
+
+def _probability_gate(design: DesignJudgement, override: float | None, map_chunks: Any = None,
+                      progress: Callable[[int, int], None] | None = None) -> DesignJudgement:
+    """The design with its creep probability judged, where it has tolerances and a gate
+    (``progress``: told of the study's chunks, as :func:`~hydrocreep.studies.uncertainty.uncertainty` tells them)."""
     gate = design.loaded.spec.gate
     limit = override if override is not None else gate.max_creep_probability
     if limit is None:
@@ -604,7 +641,7 @@ def _probability_gate(design: DesignJudgement, override: float | None, map_chunk
                          "its own worst-angle search (about a second each, hours for the gate's "
                          f"{gate.samples:,} units); gate the probability with --fidelity nonlinear or linear")
     study = uncertainty(design.loaded, samples=gate.samples, seed=gate.seed, map_chunks=map_chunks,
-                        fidelity=design.fidelity)
+                        fidelity=design.fidelity, progress=progress)
     judged = dataclasses.replace(design, max_creep_probability=float(limit), creep_probability=study.points)
     within = np.array([judged.probability_passed(k) for k in range(len(study.points))], dtype=bool)
     return dataclasses.replace(judged, passed=design.passed & within)
@@ -823,16 +860,18 @@ def judge_paths(
     paths: Iterable[str | os.PathLike[str]], min_margin: float | None = None,
     extends_root: str | os.PathLike[str] | None = None, *, exclude: Sequence[str] = (), advise: bool | None = False,
     fidelity: Fidelity | str = Fidelity.LINEAR, max_creep_probability: float | None = None, map_chunks: Any = None,
-    before_work: Callable[[set[str]], None] | None = None,
+    before_work: Callable[[set[str]], None] | None = None, progress: Callable[[int, int], None] | None = None,
 ) -> JudgeReport:
     """Find, load and judge the specs under ``paths``. ``extends`` in a spec reads only inside
     ``extends_root`` (default: the folder named, or the named file's own folder); ``exclude``
     globs leave files of a folder out; a spec marked ``partial: true`` (a base meant only to be
     extended) is skipped, not judged. ``before_work`` is called with every file read (the
     specs and the bases they extend) once they are loaded and before any is judged: the
-    command line checks its outputs there."""
+    command line checks its outputs there. ``progress(done, total)`` is told of the chunks of
+    units drawn by the creep-probability gates, the longest part of a judgement with
+    tolerances (:class:`_StudiesProgress`)."""
     paths = _checked_arguments(paths, min_margin, extends_root, exclude, advise, max_creep_probability,
-                               (map_chunks, before_work))
+                               (map_chunks, before_work, progress))
     skipped: list[tuple[str, str]] = []
     roots: dict[str, str] = {}
     files, problems = find_spec_files(paths, skipped, roots, exclude)
@@ -857,22 +896,25 @@ def judge_paths(
     designs = []
     judged, faults = _judge_isolated(loaded, min_margin, advise, mode(Fidelity, fidelity, "fidelity"), map_chunks)
     problems.extend(faults)
+    studies = _StudiesProgress(progress, sum(_has_study(design, max_creep_probability) for design in judged))
     for design in judged:
         found = point_problems(design)  # before the study: its draws would start from these points
         if found:
             problems.extend(found)
             continue
         try:
-            designs.append(_probability_gate(design, max_creep_probability, map_chunks))
+            told = studies.next() if _has_study(design, max_creep_probability) else None
+            designs.append(_probability_gate(design, max_creep_probability, map_chunks, told))
         except SpecError as error:  # located by the study (a tolerance that cannot be drawn from)
             problems.extend(error.problems)
         except HydrocreepError as error:  # a study that cannot run is this file's problem
             problems.append(SpecProblem(design.loaded.path, None, "tolerances", str(error)))
+    studies.finished()
     return JudgeReport(designs, problems, skipped, files, partial_only=partial_only)
 
 
 def _checked_arguments(paths: Any, min_margin: Any, extends_root: Any, exclude: Any, advise: Any,
-                       max_creep_probability: Any, functions: tuple[Any, Any]) -> list[Any]:
+                       max_creep_probability: Any, functions: tuple[Any, Any, Any]) -> list[Any]:
     """:func:`judge_paths`'s arguments checked (:mod:`hydrocreep.model.arguments`); the paths as a list."""
     from hydrocreep.model import arguments
 
@@ -884,7 +926,7 @@ def _checked_arguments(paths: Any, min_margin: Any, extends_root: Any, exclude: 
     if advise is not None:
         arguments.flag("advise", advise)
     arguments.number("max_creep_probability", max_creep_probability, low=0.0, high=1.0, none=True)
-    for name, function in zip(("map_chunks", "before_work"), functions):
+    for name, function in zip(("map_chunks", "before_work", "progress"), functions):
         arguments.callable_or_none(name, function)
     return found
 

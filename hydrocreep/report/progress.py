@@ -43,11 +43,13 @@ def _counts_column(unit: str) -> Any:
 
 @contextlib.contextmanager
 def progress_display(description: str, unit: str, console: Console | None, delay: float | None = None,
-                     clock: Callable[[], float] = time.monotonic) -> Iterator[Progress | None]:
+                     clock: Callable[[], float] = time.monotonic,
+                     replaces: Callable[[], object] | None = None) -> Iterator[Progress | None]:
     """A ``progress(done, total)`` callback that draws a bar on ``console`` (None: no bar, and
     the callback is None, so the core does no reporting at all): ``description``, the bar,
     ``done of total unit`` and the time left, shown once ``delay`` seconds (default
-    :data:`DELAY`) have passed, as ``clock`` counts them."""
+    :data:`DELAY`) have passed, as ``clock`` counts them. ``replaces`` stops what the console
+    shows meanwhile (a spinner's ``stop``: a console draws one live display at a time)."""
     delay = DELAY if delay is None else delay
     if console is None:
         yield None
@@ -65,6 +67,8 @@ def progress_display(description: str, unit: str, console: Console | None, delay
         nonlocal shown
         bar.update(task, completed=done, total=total)
         if not shown and clock() - started >= delay:
+            if replaces is not None:
+                replaces()
             bar.start()
             shown = True
 
