@@ -186,3 +186,58 @@ def test_the_expected_typesetting() -> None:
     assert axis_label("load_flow") == r"load flow $Q_\mathrm{B}$ [L/min]"
     assert axis_label("transformer.rotor_inertia") == "rotor inertia $J$ [kg·m²]"
     assert axis_label("temperature") == r"oil temperature $\theta$ [°C]"
+
+
+def _judged(fidelity: str):
+    from hydrocreep.gate.judge import judge_paths
+
+    (design,) = judge_paths([PROTOTYPE], fidelity=fidelity).designs
+    return design
+
+
+def test_judges_plot_marks_each_point_with_its_verdict_and_margin_and_the_gate() -> None:
+    """``judge --plot``'s figure: each point at its (zeta, Z), labelled with the gate's verdict
+    and margin (Z/Z0 at linear fidelity, the engine's k* at nonlinear), the gate's line Z =
+    1.1 Z0, and the legend beside the data."""
+    import numpy as np
+
+    from hydrocreep.report.plots import plot_critical_line
+
+    design = _judged("linear")
+    figure = plot_critical_line(None, design)
+    points = _gid(figure, "point")
+    assert len(points) == 2
+    a = design.assessment
+    for k, artist in enumerate(points):
+        np.testing.assert_allclose(artist.get_offsets()[0], [a.damping_ratio[k], a.creep_index[k]], rtol=1e-12)
+    axes = figure.axes[0]
+    legend = [text.get_text() for text in axes.get_legend().texts]
+    assert f"low-flow: creeps, margin Z/Z₀ = {float(a.margin[0]):.3g}" in legend
+    assert f"rated: stable, margin Z/Z₀ = {float(a.margin[1]):.3g}" in legend
+    (gate,) = _gid(figure, "gate")
+    assert "1.1" in gate.get_label()
+    figure.tight_layout()
+    figure.canvas.draw()
+    box, data = axes.get_legend().get_window_extent(), _data_area(axes)
+    assert box.x0 >= data.x1 and not box.overlaps(data), (box, data)
+    engine = plot_critical_line(None, _judged("nonlinear"))
+    texts = [text.get_text() for text in engine.axes[0].get_legend().texts]
+    assert any(text.startswith("rated: stable, margin k* = ") for text in texts), texts
+    assert "judged at nonlinear fidelity" in engine.axes[0].get_title()
+
+
+def test_judge_plot_writes_one_designs_figure(tmp_path) -> None:
+    from typer.testing import CliRunner
+
+    from hydrocreep.cli.app import app
+
+    runner = CliRunner()
+    figure = tmp_path / "points.png"
+    result = runner.invoke(app, ["judge", "--fidelity", "linear", "--no-config", PROTOTYPE, "--plot", str(figure)])
+    assert result.exit_code == 1 and figure.read_bytes().startswith(b"\x89PNG")
+    several = runner.invoke(app, ["judge", "--fidelity", "linear", "--no-config", str(CONFIGS), "--plot",
+                                  str(tmp_path / "all.png")])
+    assert several.exit_code == 2 and "the plot is of one design's points" in several.stderr
+    assert not (tmp_path / "all.png").exists() and several.stdout == ""
+    wrong = runner.invoke(app, ["judge", "--fidelity", "linear", PROTOTYPE, "--plot", str(tmp_path / "p.txt")])
+    assert wrong.exit_code == 2 and "--plot" in wrong.stderr

@@ -19,6 +19,7 @@ if TYPE_CHECKING:
 from hydrocreep.cli.options import (
     COLOR_MODES,
     JUDGE_FORMATS,
+    _check_plot,
     _choice,
     _cluster,
     _console,
@@ -30,6 +31,7 @@ from hydrocreep.cli.options import (
     _units_option,
     _workers_option,
     _working,
+    _written,
 )
 
 if TYPE_CHECKING:
@@ -147,6 +149,9 @@ def judge(
     dependents: Annotated[bool, typer.Option("--dependents", help="Also judge the specs under --extends-root that "
                                              "extend a named file, directly or not (a base changed in a commit).")
                           ] = False,
+    plot: Annotated[Path | None, typer.Option(metavar="FILE", help="Also plot the spec's points on the critical "
+                                                 "line with their margins and the gate (Fig. 8; one spec judged; "
+                                                 ".png, .svg, .pdf).")] = None,
 ) -> None:
     """Judge each operating point of the designs: does the rotor creep, and by what margin?
 
@@ -161,6 +166,7 @@ def judge(
     from hydrocreep.report.registry import report_requests, reporter
 
     requests = report_requests(reports or [])
+    _check_plot(plot)
     if output_format is None:
         output_format = "github" if os.environ.get("GITHUB_ACTIONS") == "true" else "text"
     options = judge_options(paths, config, no_config, min_margin=min_margin, max_creep_probability=max_creep_probability,
@@ -176,7 +182,7 @@ def judge(
     def check(inputs: set[str]) -> None:
         # every output is checked once the specs are read and before any is judged: none over
         # a spec (nor the baseline or config read), none half-done, none after the work
-        check_outputs({"--output": output, "GITHUB_STEP_SUMMARY": step_summary or None,
+        check_outputs({"--output": output, "GITHUB_STEP_SUMMARY": step_summary or None, "--plot": plot,
                        **{_report_label(name, path, requests): path for name, path in requests}},
                       inputs | options.files_read(), folders, force)
 
@@ -193,8 +199,18 @@ def judge(
           severities=options.severities)
     out, err = _console(False, color), _console(True, color)
 
+    if plot is not None and len(report.designs) > 1:
+        from hydrocreep.errors import InputError
+
+        raise InputError(f"--plot {plot}: the plot is of one design's points, and {len(report.designs)} were judged; "
+                         "judge one spec with --plot")
     _render(report, output_format, output, options.units, quiet, step_summary, out, err)
     _write_reports(report, requests, options.units, quiet)
+    if plot is not None and report.designs:   # without a design, the problems printed say why
+        from hydrocreep.report.plots import plot_critical_line
+
+        plot_critical_line(plot, report.designs[0])
+        _written(plot)
     raise typer.Exit(report.exit_code)
 
 

@@ -210,11 +210,15 @@ def _design_title(name: str, point: str | None = None) -> str:
 def _design_marks(design: Any) -> tuple[list[tuple[str, float, float, str]], list[tuple[str, float, str]]]:
     """A judged design's points: (name, zeta, Z, verdict) of those on the diagram, and (name,
     zeta, verdict) of those without a creep index there (no breakaway, zeta >= 1), which are
-    marked along the bottom, never dropped."""
+    marked along the bottom, never dropped. The verdict is the one the gate used, with the
+    point's margin at its fidelity (``stable, margin Z/Z₀ = 1.29``; the engine's k* at another)."""
     on, off = [], []
     a = design.assessment
     for k, point in enumerate(design.loaded.spec.operating_points):
-        zeta, Z, verdict = float(a.damping_ratio[k]), float(a.creep_index[k]), a.verdict(k).value
+        zeta, Z, verdict = float(a.damping_ratio[k]), float(a.creep_index[k]), design.verdict_of(k).value
+        margin = design.margin_of(k)
+        if np.isfinite(margin):
+            verdict += f", margin {'Z/Z₀' if design.fidelity == 'linear' else 'k*'} = {margin:.3g}"
         if np.isfinite(Z) and 0 < zeta < 1 and Z > 0:
             on.append((point.name, zeta, Z, verdict))
         else:
@@ -261,8 +265,8 @@ def plot_critical_line(path: Path | None = None, design: Any = None, zeta_min: f
     markers = "ovs^D<>p*h"
     colours = {"creeps": CREEPS, "stable": STABLE}
     for k, (label, z, Z, verdict) in enumerate(marks):
-        axes.scatter([z], [Z], marker=markers[k % len(markers)], color=colours.get(verdict, NO_BREAKAWAY),
-                     edgecolors="black", zorder=3, label=f"{printable(label)}: {verdict}")
+        axes.scatter([z], [Z], marker=markers[k % len(markers)], color=colours.get(verdict.split(",")[0], NO_BREAKAWAY),
+                     edgecolors="black", zorder=3, gid="point", label=f"{printable(label)}: {verdict}")
     for label, z, verdict in unplaced:
         where = f"ζ = {z:.3g}" if np.isfinite(z) else "ζ undefined"
         text = f"{printable(label)}: {verdict}, no creep index ({where})"
@@ -281,7 +285,8 @@ def plot_critical_line(path: Path | None = None, design: Any = None, zeta_min: f
     axes.set_xlabel("damping ratio ζ [-]")
     axes.set_ylabel("creep index Z, threshold Z₀ [-]")
     title = "Critical line (Fig. 8)"
-    axes.set_title(title + (f": {_design_title(design.loaded.spec.name)}" if design is not None else ""))
+    judged = f", judged at {design.fidelity} fidelity" if design is not None and design.fidelity != "linear" else ""
+    axes.set_title(title + (f": {_design_title(design.loaded.spec.name)}{judged}" if design is not None else ""))
     axes.grid(True, which="both", alpha=0.3)
     axes.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=8, borderaxespad=0.0)
     return _save(figure, path, own)
