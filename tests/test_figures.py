@@ -241,3 +241,37 @@ def test_judge_plot_writes_one_designs_figure(tmp_path) -> None:
     assert not (tmp_path / "all.png").exists() and several.stdout == ""
     wrong = runner.invoke(app, ["judge", "--fidelity", "linear", PROTOTYPE, "--plot", str(tmp_path / "p.txt")])
     assert wrong.exit_code == 2 and "--plot" in wrong.stderr
+
+
+def test_the_fit_plot_draws_each_run_against_the_fitted_model_beside_its_legend() -> None:
+    """``fit --plot``: a panel per run, the measured speed and the fitted model's on the run's
+    samples, in rpm (x 60 / 2 pi), the run's RMS error in its title, the legend beside the data."""
+    import math
+
+    import numpy as np
+
+    from hydrocreep.report.plots import plot_fit
+    from hydrocreep.studies.fit import FitResult
+    from hydrocreep.studies.rig import MeasuredRun
+
+    t = np.linspace(0.0, 0.2, 201)
+    runs = [MeasuredRun(f"run-{k}.csv", "low-flow", t, 50.0 * (k + 1) * np.sin(40 * t) ** 2, None, None, 0.0)
+            for k in range(2)]
+    models = [run.speed + 0.5 for run in runs]
+    result = FitResult(["transformer.rotor_inertia"], [0.01], [0.011], [0.001], ["kg*m^2"], np.eye(1),
+                       [(run.file, "low-flow", 0.5) for run in runs], ["transformer.rotor_inertia"], [], [1.0], 0.5,
+                       model_speeds=models)
+    figure = plot_fit(result, runs, "prototype", None)
+    assert len(figure.axes) == 2
+    for axes, run, model in zip(figure.axes, runs, models):
+        (measured,), (fitted,) = ([line for line in axes.lines if line.get_gid() == gid] for gid in ("measured", "fitted"))
+        np.testing.assert_allclose(measured.get_ydata(), run.speed * 60 / (2 * math.pi), rtol=1e-12)
+        np.testing.assert_allclose(fitted.get_ydata(), model * 60 / (2 * math.pi), rtol=1e-12)
+        np.testing.assert_allclose(fitted.get_xdata(), t * 1000, rtol=1e-12)
+        assert f"{run.file}, point 'low-flow': RMS speed error {0.5 * 60 / (2 * math.pi):.3f} rpm" == axes.get_title()
+    assert "transformer.rotor_inertia = 0.011" in figure._suptitle.get_text()
+    figure.tight_layout()
+    figure.canvas.draw()
+    for axes in figure.axes:
+        box, data = axes.get_legend().get_window_extent(), _data_area(axes)
+        assert box.x0 >= data.x1 and not box.overlaps(data), (box, data)

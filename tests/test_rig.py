@@ -549,3 +549,16 @@ def with_values_spec(values: dict[str, float]):
         section, field = path.split(".")
         data[section][field] = f"{value} kg*m^2" if field == "rotor_inertia" else value
     return data
+
+
+@pytest.mark.slow
+def test_the_fits_model_speeds_are_the_runs_less_the_residual() -> None:
+    """The fitted model's speed on a run's samples: its RMS difference from the run is the run's
+    reported RMS error (to 1e-12), and it lies within 5 noise deviations of the noise-free
+    truth the run was drawn from (the fit recovers it within its standard errors)."""
+    run = synthetic("low-flow", TRUTH, 0.3, 1)
+    result = fit_runs(SPEC, [run], ["T_s", "J"])
+    (model,) = result.model_speeds
+    assert math.sqrt(float(np.mean((run.speed - model) ** 2))) == pytest.approx(result.runs[0][2], rel=1e-12)
+    _, truth, _ = simulated("low-flow", TRUTH, 0.3)
+    assert float(np.max(np.abs(model - truth))) < 5 * 0.3

@@ -4,6 +4,7 @@
 # every start (typing.get_type_hints), and annotations kept as strings were compiled anew in
 # each run, 5 % of a judge; evaluated once at import, they come from the bytecode.
 import os
+from pathlib import Path
 from typing import Annotated
 
 import typer
@@ -12,6 +13,7 @@ from hydrocreep.cli.base import _command
 from hydrocreep.cli.options import (
     SUMMARY_FORMATS,
     _breakaway_option,
+    _check_plot,
     _choice,
     _destinations,
     _emit,
@@ -22,6 +24,7 @@ from hydrocreep.cli.options import (
     _spec_argument,
     _units_option,
     _working,
+    _written,
 )
 from hydrocreep.model.modes import CAVITATION_MODES
 
@@ -56,6 +59,8 @@ def fit(
     output: Annotated[str | None, _output_option()] = None,
     force: Annotated[bool, typer.Option("--force", help="Overwrite an existing FITTED.yaml.")] = False,
     units: Annotated[str | None, _units_option("the text (the coefficients are SI unless named)")] = None,
+    plot: Annotated[Path | None, typer.Option(metavar="FILE", help="Also plot each run's measured speed against "
+                                                 "the fitted model's (.png, .svg, .pdf).")] = None,
 ) -> None:
     """Fit unknown coefficients to start-ups measured on the rig, with their uncertainty."""
     import datetime
@@ -67,6 +72,7 @@ def fit(
     from hydrocreep.studies.fit import fit_runs, fitted_spec_text
     from hydrocreep.studies.rig import read_run, read_run_list
 
+    _check_plot(plot)
     loaded = _load(spec)
     chosen = point if point is not None else loaded.spec.operating_points[0].name
     default_breakaway = _breakaway_option(breakaway_time)
@@ -77,7 +83,8 @@ def fit(
     if not listed:
         raise InputError("name the runs: RUN.csv ... or --runs RUNS.yaml")
     files = {path for path, _, _ in listed} | ({run_list} if run_list else set())
-    check_outputs(_destinations(output, write=write), loaded.files | files, force=force, new_only={"--write"})
+    check_outputs(_destinations(output, write=write, plot=plot), loaded.files | files, force=force,
+                  new_only={"--write"})
     measured = [read_run(path, named, when) for path, named, when in listed]
     names = [name for name in params.split(",") if name.strip()]
     # an instant detected from the speed is fitted with the coefficients, so that it biases none
@@ -100,3 +107,8 @@ def fit(
 
         with using(units):
             _emit_renderables(fit_renderables(result, units), output)
+    if plot is not None:
+        from hydrocreep.report.plots import plot_fit
+
+        plot_fit(result, measured, loaded.spec.name, plot)
+        _written(plot)

@@ -31,6 +31,7 @@ __all__ = [
     "PlotUnavailable",
     "plot_creep_map",
     "plot_critical_line",
+    "plot_fit",
     "plot_probability_curve",
     "plot_rating",
     "plot_sensitivity",
@@ -553,6 +554,29 @@ def plot_simulation(run: Any, design: str, path: Path | None, comparison: Any = 
     bottom.set_ylabel(r"load pressure $P_\mathrm{B}$ [MPa]")
     bottom.grid(True, alpha=0.3)
     bottom.legend(**_BESIDE)
+    return _save(figure, path)
+
+
+def plot_fit(result: Any, runs: Any, design: str, path: Path | None) -> Any:
+    """Each measured run's speed [rpm] against the fitted model's on its samples, a panel a run
+    with its RMS error, the fitted values in the title (``hydrocreep fit --plot``)."""
+    from hydrocreep.report.display import rpm, significant
+    from hydrocreep.specfile.safe_text import printable
+
+    plt = _pyplot()
+    figure, panels = plt.subplots(len(runs), 1, figsize=(9.5, 1.2 + 2.6 * len(runs)), squeeze=False)
+    for axes, run, model, (file, point, rms) in zip(panels[:, 0], runs, result.model_speeds, result.runs):
+        t_ms = run.time * 1000.0
+        axes.plot(t_ms, rpm(run.speed), color=MEASURED, linewidth=0.6, gid="measured", label="measured")
+        axes.plot(t_ms, rpm(model), color=SIMULATED, linestyle="--", gid="fitted", label="fitted model")
+        axes.set_title(f"{printable(file)}, point {printable(point)!r}: RMS speed error {significant(rpm(rms))} rpm",
+                       fontsize=9)
+        axes.set_ylabel("speed ω [rpm]")
+        axes.set_xlabel("time since breakaway t [ms]")
+        axes.grid(True, alpha=0.3)
+        axes.legend(**_BESIDE)
+    fitted = ", ".join(f"{printable(name)} = {value:.4g}" for name, value in zip(result.parameters, result.values))
+    figure.suptitle(f"{_design_title(design)}: fitted {fitted} (SI)", fontsize=10)
     return _save(figure, path)
 
 

@@ -105,6 +105,8 @@ class FitResult:
     reduced_chi_square: float = math.nan
     #: per run, the paper's metrics (Tables 4, 5) of the fitted model against it
     start_ups: list[StartUpMetrics] | None = None
+    #: per run, the fitted model's speed on its samples [rad/s] (the run's speed less the residual)
+    model_speeds: list[FloatArray] | None = None
 
     @property
     def describes_runs(self) -> bool:
@@ -268,19 +270,20 @@ def fit_runs(
     for path in paths:
         dimension = SWEEPABLE[path].dimension
         units.append(DIMENSIONS[dimension].si_unit if dimension else "1")
-    per_run, start_ups = [], []
+    per_run, start_ups, model_speeds = [], [], []
     offset = 0
     for run in runs:
         part = residual[offset:offset + run.time.size]
         offset += run.time.size
         per_run.append((run.file, str(run.point), float(np.sqrt(np.mean(part**2)))))
-        start_ups.append(sampled_start_up(run, run.speed - part))
+        model_speeds.append(run.speed - part)
+        start_ups.append(sampled_start_up(run, model_speeds[-1]))
     # the noise of all runs together: each run's estimate weighted by its samples
     noise = math.sqrt(sum(noise_level(run.speed) ** 2 * run.speed.size for run in runs) / sum(r.speed.size for r in runs))
     chi_square = variance / noise**2 if noise > 0 else math.inf
     return FitResult(paths, initial.tolist(), values.tolist(), stderr.tolist(), units, correlation, per_run,
                      identifiable, not_identifiable, singular.tolist(), math.sqrt(variance),
-                     [bool(b) for b in at_bound], noise, chi_square, start_ups)
+                     [bool(b) for b in at_bound], noise, chi_square, start_ups, model_speeds)
 
 
 def identifiability(singular: NDArray[Any], vt: NDArray[Any], noise: float, spread: NDArray[Any], at_bound: Any,
