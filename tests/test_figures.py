@@ -275,3 +275,31 @@ def test_the_fit_plot_draws_each_run_against_the_fitted_model_beside_its_legend(
     for axes in figure.axes:
         box, data = axes.get_legend().get_window_extent(), _data_area(axes)
         assert box.x0 >= data.x1 and not box.overlaps(data), (box, data)
+
+
+def test_a_sweep_marks_the_specs_other_points_at_their_own_values() -> None:
+    """The prototype's 'rated' point (40 L/min, at low-flow's 30 deg and 10 MPa) on a sweep of
+    low-flow's load flow: at 40 L/min and its own creep index, which is the swept curve's there
+    (the same conditions, to 1e-12: two evaluations of Eq. 33); named in the legend; a point
+    outside the swept range is named there alone."""
+    import numpy as np
+
+    swept = hydrocreep.sweep(PROTOTYPE, {"load_flow": [20 / 60_000, 40 / 60_000, 50 / 60_000]})
+    figure = swept.plot()
+    (rated,) = _gid(figure, "other-point")
+    x, y = rated.get_offsets()[0]
+    assert x == pytest.approx(40.0, rel=1e-12)
+    assert y == pytest.approx(float(np.asarray(swept.assessment.creep_index)[1]), rel=1e-12)
+    assert "point 'rated': 40.000 L/min" in [text.get_text() for text in figure.axes[0].get_legend().texts]
+    narrow = hydrocreep.sweep(PROTOTYPE, {"load_flow": "10..30 L/min"}).plot()
+    (outside,) = _gid(narrow, "other-point")
+    assert len(outside.get_offsets()) == 0 and outside.get_label().endswith("40.000 L/min, outside the sweep")
+
+
+def test_a_creep_map_marks_the_specs_other_points() -> None:
+    figure = hydrocreep.sweep(PROTOTYPE, {"load_flow": "10..50 L/min",
+                                          "transformer.rotor_inertia": "0.005..0.02 kg*m^2"}).plot()
+    (rated,) = _gid(figure, "other-point")
+    assert tuple(rated.get_offsets()[0]) == pytest.approx((40.0, 0.010), rel=1e-12)
+    legend = [text.get_text() for text in figure.axes[0].get_legend().texts]
+    assert any(text.startswith("point 'rated': 40.000 L/min, 0.010000 kg") for text in legend), legend

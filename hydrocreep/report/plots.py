@@ -314,6 +314,43 @@ def _mark_spec_value(axes: Any, sweep: Sweep, axis: Any) -> None:
                      gid="spec-value", label=typographic_unit(f"the spec's value: {axis_value_text(axis, value)}"))
 
 
+#: The marker of each of the spec's other operating points on a sweep's plot carries this gid.
+OTHER_POINT_GID = "other-point"
+
+
+def _other_points(sweep: Sweep) -> list[tuple[str, int, list[float]]]:
+    """The spec's operating points other than the swept one, each with its index and its own
+    values of the swept fields (SI); a point without one (the oil temperature) is left out."""
+    found = []
+    for k, point in enumerate(sweep.spec.operating_points):
+        if point.name == sweep.point:
+            continue
+        values = [_spec_value(sweep.spec, point.name, axis.parameter) for axis in sweep.axes]
+        if all(value is not None for value in values):
+            found.append((point.name, k, [float(value) for value in values if value is not None]))
+    return found
+
+
+def _mark_other_points(axes: Any, sweep: Sweep, y_of: Any) -> None:
+    """Each other operating point of the spec (:func:`_other_points`) at its own value(s) of the
+    swept field(s) (and ``y_of(index)`` on a 1-D sweep: its own creep index), named in the legend;
+    one outside the swept range is named there alone, as outside it."""
+    from hydrocreep.specfile.safe_text import printable
+
+    markers = "Ds^v<>ph"
+    for number, (name, k, values) in enumerate(_other_points(sweep)):
+        shown = [float(axis.to_display(value)) for axis, value in zip(sweep.axes, values)]
+        inside = all(min(axis.display_values()) <= v <= max(axis.display_values()) for axis, v in zip(sweep.axes, shown))
+        where = ", ".join(axis_value_text(axis, value) for axis, value in zip(sweep.axes, values))
+        label = typographic_unit(f"point {printable(name)!r}: {where}" + ("" if inside else ", outside the sweep"))
+        xs: list[float] = []
+        ys: list[float] = []
+        if inside:
+            xs, ys = [shown[0]], [shown[1] if len(shown) == 2 else y_of(k)]
+        axes.scatter(xs, ys, marker=markers[number % len(markers)], s=60,
+                     color=PALETTE["bluish green"], edgecolors="black", zorder=5, gid=OTHER_POINT_GID, label=label)
+
+
 #: The artist of each place a 1-D sweep's margin crosses the gate carries this gid.
 GATE_BOUNDARY_GID = "gate-boundary"
 
@@ -387,6 +424,7 @@ def plot_sweep(sweep: Sweep, path: Path | None = None, ax: Any = None) -> Any:
         axes.axvspan(start, end, color=CREEPS, alpha=0.1, gid="creeps", label="creeps" if number == 0 else None)
     _mark_spec_value(axes, sweep, axis)
     _mark_gate_boundaries(axes, sweep, gate)
+    _mark_other_points(axes, sweep, lambda k: _own_creep_index(sweep, k))
     if axis.log:
         axes.set_xscale("log")
         _log_data_ticks(axes, "x", x)
@@ -399,6 +437,13 @@ def plot_sweep(sweep: Sweep, path: Path | None = None, ax: Any = None) -> Any:
     axes.grid(True, which="both", alpha=0.3)
     axes.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=2)
     return _save(figure, path, own)
+
+
+def _own_creep_index(sweep: Sweep, index: int) -> float:
+    """The creep index Z of the spec's ``index``-th point at its own inputs (Eq. 33)."""
+    from hydrocreep.model.assessment import assess_points
+
+    return float(np.ravel(assess_points(*sweep.spec.point_inputs(index)).creep_index)[0])
 
 
 #: The fill of each verdict on a creep map (drawn at :data:`MAP_ALPHA`).
@@ -472,6 +517,10 @@ def plot_creep_map(sweep: Sweep, path: Path | None = None, ax: Any = None) -> An
         handles.append(axes.scatter([float(first.to_display(at_x))], [float(second.to_display(at_y))],
                                     marker="P", s=90, color=PALETTE["black"], zorder=4, gid="spec-value"))
         labels.append(typographic_unit(f"the spec: {axis_value_text(first, at_x)}, {axis_value_text(second, at_y)}"))
+    _mark_other_points(axes, sweep, None)
+    others = [artist for artist in axes.collections if artist.get_gid() == OTHER_POINT_GID]
+    handles += others
+    labels += [artist.get_label() for artist in others]
     axes.legend(handles, labels, fontsize=8, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0)
     if first.log:
         axes.set_xscale("log")
