@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerate the figures shown in the README (needs the plot extra: pip install '.[plot]').
+# Regenerate the figures shown in the documentation (needs the plot extra: pip install '.[plot]').
 set -euo pipefail
 cd "$(dirname "$0")/.."
 hydrocreep critical-line --spec configs/light-rotor.yaml --plot docs/critical-line.png > /dev/null
