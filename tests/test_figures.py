@@ -186,3 +186,120 @@ def test_the_expected_typesetting() -> None:
     assert axis_label("load_flow") == r"load flow $Q_\mathrm{B}$ [L/min]"
     assert axis_label("transformer.rotor_inertia") == "rotor inertia $J$ [kg·m²]"
     assert axis_label("temperature") == r"oil temperature $\theta$ [°C]"
+
+
+def _judged(fidelity: str):
+    from hydrocreep.gate.judge import judge_paths
+
+    (design,) = judge_paths([PROTOTYPE], fidelity=fidelity).designs
+    return design
+
+
+def test_judges_plot_marks_each_point_with_its_verdict_and_margin_and_the_gate() -> None:
+    """``judge --plot``'s figure: each point at its (zeta, Z), labelled with the gate's verdict
+    and margin (Z/Z0 at linear fidelity, the engine's k* at nonlinear), the gate's line Z =
+    1.1 Z0, and the legend beside the data."""
+    import numpy as np
+
+    from hydrocreep.report.plots import plot_critical_line
+
+    design = _judged("linear")
+    figure = plot_critical_line(None, design)
+    points = _gid(figure, "point")
+    assert len(points) == 2
+    a = design.assessment
+    for k, artist in enumerate(points):
+        np.testing.assert_allclose(artist.get_offsets()[0], [a.damping_ratio[k], a.creep_index[k]], rtol=1e-12)
+    axes = figure.axes[0]
+    legend = [text.get_text() for text in axes.get_legend().texts]
+    assert f"low-flow: creeps, margin Z/Z₀ = {float(a.margin[0]):.3g}" in legend
+    assert f"rated: stable, margin Z/Z₀ = {float(a.margin[1]):.3g}" in legend
+    (gate,) = _gid(figure, "gate")
+    assert "1.1" in gate.get_label()
+    figure.tight_layout()
+    figure.canvas.draw()
+    box, data = axes.get_legend().get_window_extent(), _data_area(axes)
+    assert box.x0 >= data.x1 and not box.overlaps(data), (box, data)
+    engine = plot_critical_line(None, _judged("nonlinear"))
+    texts = [text.get_text() for text in engine.axes[0].get_legend().texts]
+    assert any(text.startswith("rated: stable, margin k* = ") for text in texts), texts
+    assert "judged at nonlinear fidelity" in engine.axes[0].get_title()
+
+
+def test_judge_plot_writes_one_designs_figure(tmp_path) -> None:
+    from typer.testing import CliRunner
+
+    from hydrocreep.cli.app import app
+
+    runner = CliRunner()
+    figure = tmp_path / "points.png"
+    result = runner.invoke(app, ["judge", "--fidelity", "linear", "--no-config", PROTOTYPE, "--plot", str(figure)])
+    assert result.exit_code == 1 and figure.read_bytes().startswith(b"\x89PNG")
+    several = runner.invoke(app, ["judge", "--fidelity", "linear", "--no-config", str(CONFIGS), "--plot",
+                                  str(tmp_path / "all.png")])
+    assert several.exit_code == 2 and "the plot is of one design's points" in several.stderr
+    assert not (tmp_path / "all.png").exists() and several.stdout == ""
+    wrong = runner.invoke(app, ["judge", "--fidelity", "linear", PROTOTYPE, "--plot", str(tmp_path / "p.txt")])
+    assert wrong.exit_code == 2 and "--plot" in wrong.stderr
+
+
+def test_the_fit_plot_draws_each_run_against_the_fitted_model_beside_its_legend() -> None:
+    """``fit --plot``: a panel per run, the measured speed and the fitted model's on the run's
+    samples, in rpm (x 60 / 2 pi), the run's RMS error in its title, the legend beside the data."""
+    import math
+
+    import numpy as np
+
+    from hydrocreep.report.plots import plot_fit
+    from hydrocreep.studies.fit import FitResult
+    from hydrocreep.studies.rig import MeasuredRun
+
+    t = np.linspace(0.0, 0.2, 201)
+    runs = [MeasuredRun(f"run-{k}.csv", "low-flow", t, 50.0 * (k + 1) * np.sin(40 * t) ** 2, None, None, 0.0)
+            for k in range(2)]
+    models = [run.speed + 0.5 for run in runs]
+    result = FitResult(["transformer.rotor_inertia"], [0.01], [0.011], [0.001], ["kg*m^2"], np.eye(1),
+                       [(run.file, "low-flow", 0.5) for run in runs], ["transformer.rotor_inertia"], [], [1.0], 0.5,
+                       model_speeds=models)
+    figure = plot_fit(result, runs, "prototype", None)
+    assert len(figure.axes) == 2
+    for axes, run, model in zip(figure.axes, runs, models):
+        (measured,), (fitted,) = ([line for line in axes.lines if line.get_gid() == gid] for gid in ("measured", "fitted"))
+        np.testing.assert_allclose(measured.get_ydata(), run.speed * 60 / (2 * math.pi), rtol=1e-12)
+        np.testing.assert_allclose(fitted.get_ydata(), model * 60 / (2 * math.pi), rtol=1e-12)
+        np.testing.assert_allclose(fitted.get_xdata(), t * 1000, rtol=1e-12)
+        assert f"{run.file}, point 'low-flow': RMS speed error {0.5 * 60 / (2 * math.pi):.3f} rpm" == axes.get_title()
+    assert "transformer.rotor_inertia = 0.011" in figure._suptitle.get_text()
+    figure.tight_layout()
+    figure.canvas.draw()
+    for axes in figure.axes:
+        box, data = axes.get_legend().get_window_extent(), _data_area(axes)
+        assert box.x0 >= data.x1 and not box.overlaps(data), (box, data)
+
+
+def test_a_sweep_marks_the_specs_other_points_at_their_own_values() -> None:
+    """The prototype's 'rated' point (40 L/min, at low-flow's 30 deg and 10 MPa) on a sweep of
+    low-flow's load flow: at 40 L/min and its own creep index, which is the swept curve's there
+    (the same conditions, to 1e-12: two evaluations of Eq. 33); named in the legend; a point
+    outside the swept range is named there alone."""
+    import numpy as np
+
+    swept = hydrocreep.sweep(PROTOTYPE, {"load_flow": [20 / 60_000, 40 / 60_000, 50 / 60_000]})
+    figure = swept.plot()
+    (rated,) = _gid(figure, "other-point")
+    x, y = rated.get_offsets()[0]
+    assert x == pytest.approx(40.0, rel=1e-12)
+    assert y == pytest.approx(float(np.asarray(swept.assessment.creep_index)[1]), rel=1e-12)
+    assert "point 'rated': 40.000 L/min" in [text.get_text() for text in figure.axes[0].get_legend().texts]
+    narrow = hydrocreep.sweep(PROTOTYPE, {"load_flow": "10..30 L/min"}).plot()
+    (outside,) = _gid(narrow, "other-point")
+    assert len(outside.get_offsets()) == 0 and outside.get_label().endswith("40.000 L/min, outside the sweep")
+
+
+def test_a_creep_map_marks_the_specs_other_points() -> None:
+    figure = hydrocreep.sweep(PROTOTYPE, {"load_flow": "10..50 L/min",
+                                          "transformer.rotor_inertia": "0.005..0.02 kg*m^2"}).plot()
+    (rated,) = _gid(figure, "other-point")
+    assert tuple(rated.get_offsets()[0]) == pytest.approx((40.0, 0.010), rel=1e-12)
+    legend = [text.get_text() for text in figure.axes[0].get_legend().texts]
+    assert any(text.startswith("point 'rated': 40.000 L/min, 0.010000 kg") for text in legend), legend

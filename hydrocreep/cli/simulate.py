@@ -3,7 +3,6 @@
 # No ``from __future__ import annotations`` here: typer reads every command's annotations at
 # every start (typing.get_type_hints), and annotations kept as strings were compiled anew in
 # each run, 5 % of a judge; evaluated once at import, they come from the bytecode.
-import sys
 from pathlib import Path
 from typing import Annotated, Any
 
@@ -16,15 +15,17 @@ from hydrocreep.cli.options import (
     _check_outputs,
     _check_plot,
     _choice,
-    _console,
     _emit,
     _emit_renderables,
     _format_option,
+    _json_to_stdout,
     _load,
     _output_option,
+    _progress,
     _quantity_option,
     _report_on_stderr,
     _spec_argument,
+    _units_option,
     _written,
 )
 from hydrocreep.model.modes import CAVITATION_MODES, MODELS, Model
@@ -87,15 +88,19 @@ def simulate(
     ] = None,
     from_steady: Annotated[bool, typer.Option("--from-steady", help="Start from the steady state at the point's "
                                               "load flow instead of breakaway (a running machine).")] = False,
+    units: Annotated[str | None, _units_option("the table, sentences and --csv trace (CSV: SI unless named; the "
+                                               "config's 'units' key otherwise)")] = None,
 ) -> None:
     """Time response after breakaway: the start-up curve, and creep as it happens."""
+    from hydrocreep.gate.project_config import chosen_units
     from hydrocreep.studies.simulate import needs_numerical_engine, run_simulation
 
     _check_plot(plot)
     loaded = _load(spec)
+    units, config = chosen_units([spec], units)
     on_stderr = _report_on_stderr(output, output_format, csv_file)
-    # the measured run is read as well: nothing may be written over it
-    _check_outputs(loaded.files | ({compare} if compare is not None else set()), csv=csv_file, plot=plot,
+    # the measured run (and the config) is read as well: nothing may be written over it
+    _check_outputs(loaded.files | {path for path in (compare, config) if path is not None}, csv=csv_file, plot=plot,
                    output=output, report_on_stderr=on_stderr)
     measured = None
     if compare is not None:
@@ -118,17 +123,13 @@ def simulate(
     options: dict[str, Any] = {"point": point, "model": model, "cavitation": cavitation, "duration": seconds,
                                "samples": samples, "start_angle": angle, "worst_angle": worst_angle,
                                "steady_start": from_steady, "load_steps": steps}
-    if needs_numerical_engine(loaded.spec, Model(model)) and sys.stderr.isatty():
-        from rich.progress import Progress
-
-        # on stderr, so that stdout (a JSON document, a CSV) stays clean; it advances with
-        # the simulated time
-        with Progress(console=_console(stderr=True), transient=True) as bar:
-            task = bar.add_task("simulating", total=1.0)
-            result = run_simulation(loaded, **options, progress=lambda done: bar.update(task, completed=done))
-    else:
-        result = run_simulation(loaded, **options)
+    # it advances with the simulated time, in % of the run
+    shown = needs_numerical_engine(loaded.spec, Model(model)) and not _json_to_stdout(output_format, output)
+    with _progress("simulating", "% of the time", shown) as progress:
+        told = None if progress is None else (lambda done: progress(100.0 * done, 100.0))
+        result = run_simulation(loaded, **options, progress=told)
     from hydrocreep.report.simulation import iter_simulation_json, iter_trace_csv, simulation_renderables
+    from hydrocreep.report.unit_systems import using
 
     comparison = None
     if measured is not None:
@@ -137,16 +138,17 @@ def simulate(
         comparison = compare_run(measured, result.time, result.speed, result.pressure,
                                  point_inputs(loaded.spec, result.point))
     if csv_file is not None:
-        _emit(iter_trace_csv(result), csv_file, "--csv")
+        _emit(iter_trace_csv(result, units or "si"), csv_file, "--csv")
     if output_format == "json":
         _emit(iter_simulation_json(result, loaded.spec.name, result.point, trace, comparison), output)
     else:
-        renderables = simulation_renderables(result, loaded.spec.name)
-        if comparison is not None:
-            from hydrocreep.report.rig import comparison_renderables
+        with using(units):
+            renderables = simulation_renderables(result, loaded.spec.name)
+            if comparison is not None:
+                from hydrocreep.report.rig import comparison_renderables
 
-            renderables += comparison_renderables(comparison)
-        _emit_renderables(renderables, output, on_stderr)
+                renderables += comparison_renderables(comparison)
+            _emit_renderables(renderables, output, on_stderr)
     if plot is not None:
         from hydrocreep.report.plots import plot_simulation
 

@@ -31,6 +31,7 @@ __all__ = [
     "PlotUnavailable",
     "plot_creep_map",
     "plot_critical_line",
+    "plot_fit",
     "plot_probability_curve",
     "plot_rating",
     "plot_sensitivity",
@@ -210,11 +211,15 @@ def _design_title(name: str, point: str | None = None) -> str:
 def _design_marks(design: Any) -> tuple[list[tuple[str, float, float, str]], list[tuple[str, float, str]]]:
     """A judged design's points: (name, zeta, Z, verdict) of those on the diagram, and (name,
     zeta, verdict) of those without a creep index there (no breakaway, zeta >= 1), which are
-    marked along the bottom, never dropped."""
+    marked along the bottom, never dropped. The verdict is the one the gate used, with the
+    point's margin at its fidelity (``stable, margin Z/Z₀ = 1.29``; the engine's k* at another)."""
     on, off = [], []
     a = design.assessment
     for k, point in enumerate(design.loaded.spec.operating_points):
-        zeta, Z, verdict = float(a.damping_ratio[k]), float(a.creep_index[k]), a.verdict(k).value
+        zeta, Z, verdict = float(a.damping_ratio[k]), float(a.creep_index[k]), design.verdict_of(k).value
+        margin = design.margin_of(k)
+        if np.isfinite(margin):
+            verdict += f", margin {'Z/Z₀' if design.fidelity == 'linear' else 'k*'} = {margin:.3g}"
         if np.isfinite(Z) and 0 < zeta < 1 and Z > 0:
             on.append((point.name, zeta, Z, verdict))
         else:
@@ -261,8 +266,8 @@ def plot_critical_line(path: Path | None = None, design: Any = None, zeta_min: f
     markers = "ovs^D<>p*h"
     colours = {"creeps": CREEPS, "stable": STABLE}
     for k, (label, z, Z, verdict) in enumerate(marks):
-        axes.scatter([z], [Z], marker=markers[k % len(markers)], color=colours.get(verdict, NO_BREAKAWAY),
-                     edgecolors="black", zorder=3, label=f"{printable(label)}: {verdict}")
+        axes.scatter([z], [Z], marker=markers[k % len(markers)], color=colours.get(verdict.split(",")[0], NO_BREAKAWAY),
+                     edgecolors="black", zorder=3, gid="point", label=f"{printable(label)}: {verdict}")
     for label, z, verdict in unplaced:
         where = f"ζ = {z:.3g}" if np.isfinite(z) else "ζ undefined"
         text = f"{printable(label)}: {verdict}, no creep index ({where})"
@@ -281,7 +286,8 @@ def plot_critical_line(path: Path | None = None, design: Any = None, zeta_min: f
     axes.set_xlabel("damping ratio ζ [-]")
     axes.set_ylabel("creep index Z, threshold Z₀ [-]")
     title = "Critical line (Fig. 8)"
-    axes.set_title(title + (f": {_design_title(design.loaded.spec.name)}" if design is not None else ""))
+    judged = f", judged at {design.fidelity} fidelity" if design is not None and design.fidelity != "linear" else ""
+    axes.set_title(title + (f": {_design_title(design.loaded.spec.name)}{judged}" if design is not None else ""))
     axes.grid(True, which="both", alpha=0.3)
     axes.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=8, borderaxespad=0.0)
     return _save(figure, path, own)
@@ -306,6 +312,43 @@ def _mark_spec_value(axes: Any, sweep: Sweep, axis: Any) -> None:
     if value is not None:
         axes.axvline(float(axis.to_display(value)), color=PALETTE["black"], linestyle=":", linewidth=1.2,
                      gid="spec-value", label=typographic_unit(f"the spec's value: {axis_value_text(axis, value)}"))
+
+
+#: The marker of each of the spec's other operating points on a sweep's plot carries this gid.
+OTHER_POINT_GID = "other-point"
+
+
+def _other_points(sweep: Sweep) -> list[tuple[str, int, list[float]]]:
+    """The spec's operating points other than the swept one, each with its index and its own
+    values of the swept fields (SI); a point without one (the oil temperature) is left out."""
+    found = []
+    for k, point in enumerate(sweep.spec.operating_points):
+        if point.name == sweep.point:
+            continue
+        values = [_spec_value(sweep.spec, point.name, axis.parameter) for axis in sweep.axes]
+        if all(value is not None for value in values):
+            found.append((point.name, k, [float(value) for value in values if value is not None]))
+    return found
+
+
+def _mark_other_points(axes: Any, sweep: Sweep, y_of: Any) -> None:
+    """Each other operating point of the spec (:func:`_other_points`) at its own value(s) of the
+    swept field(s) (and ``y_of(index)`` on a 1-D sweep: its own creep index), named in the legend;
+    one outside the swept range is named there alone, as outside it."""
+    from hydrocreep.specfile.safe_text import printable
+
+    markers = "Ds^v<>ph"
+    for number, (name, k, values) in enumerate(_other_points(sweep)):
+        shown = [float(axis.to_display(value)) for axis, value in zip(sweep.axes, values)]
+        inside = all(min(axis.display_values()) <= v <= max(axis.display_values()) for axis, v in zip(sweep.axes, shown))
+        where = ", ".join(axis_value_text(axis, value) for axis, value in zip(sweep.axes, values))
+        label = typographic_unit(f"point {printable(name)!r}: {where}" + ("" if inside else ", outside the sweep"))
+        xs: list[float] = []
+        ys: list[float] = []
+        if inside:
+            xs, ys = [shown[0]], [shown[1] if len(shown) == 2 else y_of(k)]
+        axes.scatter(xs, ys, marker=markers[number % len(markers)], s=60,
+                     color=PALETTE["bluish green"], edgecolors="black", zorder=5, gid=OTHER_POINT_GID, label=label)
 
 
 #: The artist of each place a 1-D sweep's margin crosses the gate carries this gid.
@@ -381,6 +424,7 @@ def plot_sweep(sweep: Sweep, path: Path | None = None, ax: Any = None) -> Any:
         axes.axvspan(start, end, color=CREEPS, alpha=0.1, gid="creeps", label="creeps" if number == 0 else None)
     _mark_spec_value(axes, sweep, axis)
     _mark_gate_boundaries(axes, sweep, gate)
+    _mark_other_points(axes, sweep, lambda k: _own_creep_index(sweep, k))
     if axis.log:
         axes.set_xscale("log")
         _log_data_ticks(axes, "x", x)
@@ -393,6 +437,13 @@ def plot_sweep(sweep: Sweep, path: Path | None = None, ax: Any = None) -> Any:
     axes.grid(True, which="both", alpha=0.3)
     axes.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=2)
     return _save(figure, path, own)
+
+
+def _own_creep_index(sweep: Sweep, index: int) -> float:
+    """The creep index Z of the spec's ``index``-th point at its own inputs (Eq. 33)."""
+    from hydrocreep.model.assessment import assess_points
+
+    return float(np.ravel(assess_points(*sweep.spec.point_inputs(index)).creep_index)[0])
 
 
 #: The fill of each verdict on a creep map (drawn at :data:`MAP_ALPHA`).
@@ -466,6 +517,10 @@ def plot_creep_map(sweep: Sweep, path: Path | None = None, ax: Any = None) -> An
         handles.append(axes.scatter([float(first.to_display(at_x))], [float(second.to_display(at_y))],
                                     marker="P", s=90, color=PALETTE["black"], zorder=4, gid="spec-value"))
         labels.append(typographic_unit(f"the spec: {axis_value_text(first, at_x)}, {axis_value_text(second, at_y)}"))
+    _mark_other_points(axes, sweep, None)
+    others = [artist for artist in axes.collections if artist.get_gid() == OTHER_POINT_GID]
+    handles += others
+    labels += [artist.get_label() for artist in others]
     axes.legend(handles, labels, fontsize=8, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0)
     if first.log:
         axes.set_xscale("log")
@@ -548,6 +603,29 @@ def plot_simulation(run: Any, design: str, path: Path | None, comparison: Any = 
     bottom.set_ylabel(r"load pressure $P_\mathrm{B}$ [MPa]")
     bottom.grid(True, alpha=0.3)
     bottom.legend(**_BESIDE)
+    return _save(figure, path)
+
+
+def plot_fit(result: Any, runs: Any, design: str, path: Path | None) -> Any:
+    """Each measured run's speed [rpm] against the fitted model's on its samples, a panel a run
+    with its RMS error, the fitted values in the title (``hydrocreep fit --plot``)."""
+    from hydrocreep.report.display import rpm, significant
+    from hydrocreep.specfile.safe_text import printable
+
+    plt = _pyplot()
+    figure, panels = plt.subplots(len(runs), 1, figsize=(9.5, 1.2 + 2.6 * len(runs)), squeeze=False)
+    for axes, run, model, (file, point, rms) in zip(panels[:, 0], runs, result.model_speeds, result.runs):
+        t_ms = run.time * 1000.0
+        axes.plot(t_ms, rpm(run.speed), color=MEASURED, linewidth=0.6, gid="measured", label="measured")
+        axes.plot(t_ms, rpm(model), color=SIMULATED, linestyle="--", gid="fitted", label="fitted model")
+        axes.set_title(f"{printable(file)}, point {printable(point)!r}: RMS speed error {significant(rpm(rms))} rpm",
+                       fontsize=9)
+        axes.set_ylabel("speed ω [rpm]")
+        axes.set_xlabel("time since breakaway t [ms]")
+        axes.grid(True, alpha=0.3)
+        axes.legend(**_BESIDE)
+    fitted = ", ".join(f"{printable(name)} = {value:.4g}" for name, value in zip(result.parameters, result.values))
+    figure.suptitle(f"{_design_title(design)}: fitted {fitted} (SI)", fontsize=10)
     return _save(figure, path)
 
 
