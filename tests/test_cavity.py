@@ -201,14 +201,15 @@ def test_the_linear_margin_is_k_star_of_the_closed_form() -> None:
 
 def test_the_rated_point_is_limited_by_breakaway_at_nonlinear_fidelity() -> None:
     """At 40 L/min no impulse the supply can give stops the start-up: the margin is the
-    breakaway limit |V_A| P_A (1 - C_f)/2pi / (T_s - T_c) (Eq. 12 at rest with P_B = 0)."""
+    breakaway limit |V_A| P_A (1 - C_f)/2pi / (T_s - T_c) (Eq. 12 at rest with P_B = 0), less
+    the search's gap of 1e-6 of it (fidelity.LIMIT_GAP)."""
     document = json.loads(runner.invoke(app, ["judge", str(CONFIGS / "prototype.yaml"), "-f", "json",
                                               "--fidelity", "nonlinear"]).stdout)
     rated = next(p for p in document["points"] if p["point"] == "rated")
     a, _ = Machine().displacements
     limit = a * 10e6 * (1 - 0.0537) / TWO_PI / (30.1 - 2.0)
     assert rated["margin_limited_by"] == "breakaway"
-    assert rated["margin"] == pytest.approx(limit, rel=1e-9)
+    assert rated["margin"] == pytest.approx(limit * (1 - 1e-6), rel=1e-9)
     assert not reference(Machine(Q_B=40 / 60000, impulse_factor=limit * (1 - 1e-6)), 3 * 0.06422)["stops"]
 
 

@@ -40,6 +40,7 @@ from hydrocreep.engines.exact_batch import (
 )
 from hydrocreep.engines.fidelity import (
     HORIZON_PERIODS,
+    LIMIT_GAP,
     MARGIN_RTOL,
     breakaway_limit,
     engine_margin,
@@ -294,7 +295,8 @@ def test_first_stops_against_an_integration(model: str) -> None:
 
 def test_a_start_up_that_never_stops_is_limited_by_breakaway() -> None:
     """An overdamped flywheel: no impulse up to the breakaway limit stops it, so k* is that limit,
-    a P_A (1 - C_f)/(2 pi (T_s - T_c)) by Eq. 12 at rest with P_B = 0 (written out here)."""
+    a P_A (1 - C_f)/(2 pi (T_s - T_c)) by Eq. 12 at rest with P_B = 0 (written out here), less the
+    search's LIMIT_GAP (1e-6 of it)."""
     m = Machine(J=2.0, C_d=2e6, Q_B=40 / 60000)
     system = dataclasses.replace(SlideSystem.from_design(*m.inputs()), impulse_torque=m.impulse)
     systems = SlideSystems.of([system])
@@ -303,7 +305,7 @@ def test_a_start_up_that_never_stops_is_limited_by_breakaway() -> None:
     limit = a * m.P_A * (1 - m.C_f) / (TWO_PI * m.impulse)
     (margin, limited_by), = margins(systems, "cavity", [None])
     assert limited_by == "breakaway"
-    assert margin == pytest.approx(limit, rel=1e-11)
+    assert margin == pytest.approx(limit * (1.0 - LIMIT_GAP), rel=1e-11)
     assert (margin, limited_by) == reference_margin(system, "cavity", None)
 
 

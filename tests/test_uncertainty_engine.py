@@ -122,15 +122,12 @@ def test_the_engine_quantiles_are_those_of_an_independent_integration() -> None:
         assert running[value * (1 - rtol)] < rank <= running[value * (1 + rtol)], (q, value)
 
 
-@pytest.mark.xfail(strict=True, reason="the exact engine's start-up at the breakaway limit itself (start pressure "
-                   "~1e-5 Pa) does not stop where it stops just below, so the margin search, which probes the "
-                   "limit once doubling passes it, reports the limit (limited by breakaway) for a unit that creeps "
-                   "below it")
 def test_a_unit_that_stops_below_its_breakaway_limit_has_a_creep_margin() -> None:
     """One of the units drawn at the prototype's 10 MPa low-flow point (draw 100 of seed 4): the
     integration stops at impulse factors 1.19 up to 1 - 1e-12 of its breakaway limit (1.25369) and
-    not at 1.17, so its k* lies between 1.17 and 1.19 and it is limited by creep; the engine's
-    search returns the limit, by breakaway."""
+    not at 1.17, so its k* lies between 1.17 and 1.19 and it is limited by creep. The engine's
+    search once probed the limit within 1e-12, where the engine misses the load's first fall to
+    the floor, and returned the limit, by breakaway (fidelity.LIMIT_GAP)."""
     from hydrocreep.engines.fidelity import nonlinear_judgement
 
     m = Machine(T_s=29.586883482508227, J=0.009519554802607189, beta=5.118875281438538e-10, C_s=1.0839424806258455e-08)

@@ -48,6 +48,7 @@ __all__ = [
     "CLUSTER_BLOCK",
     "FIDELITIES",
     "HORIZON_PERIODS",
+    "LIMIT_GAP",
     "MARGIN_RTOL",
     "STARTING",
     "EngineJudgement",
@@ -83,6 +84,13 @@ HORIZON_PERIODS = 3.0
 #: Relative width to which an engine's margin k* is bisected: the tables print three digits,
 #: and the gate's own decision is one simulation at ``min_margin`` itself (:func:`engine_margin`).
 MARGIN_RTOL = 1e-4
+#: How far below the breakaway limit [relative] the margin's search goes at most: at the limit
+#: the start pressure is the cavitation floor itself, and within ~1e-11 of it (start pressures of
+#: ~1e-5 Pa on the prototype, whose P_B falls below the floor in ~1e-17 s, inside the engine's
+#: start guard) the exact engine misses the load's first fall to the floor and the start-up that
+#: stops just below is taken not to (tests/test_uncertainty_engine.py); 1e-6 keeps the start
+#: pressure some six orders above that, and moves a margin limited by breakaway by 1e-6.
+LIMIT_GAP = 1e-6
 #: Below this factor of the impulse a start-up that still stops is given margin 0.
 _SMALLEST_MARGIN = 1e-6
 #: The most integrator steps, and solves, of one point's judgement with discrete pistons (its
@@ -155,7 +163,7 @@ def margin_search(limit: float, rtol: float = MARGIN_RTOL,
     """
     from hydrocreep.engines.searches import Bracket
 
-    top = limit * (1.0 - 1e-12)   # at the limit itself the start pressure is 0
+    top = limit * (1.0 - LIMIT_GAP)   # at the limit itself the start pressure is the floor
     if not top > 0.0:
         return 0.0, "breakaway"
     bracket = Bracket(0.0, math.inf, high_stops=True)   # the largest k known not to stop, the least known to stop
@@ -278,7 +286,7 @@ def gate_speeds(transformer: Transformer, fluid: Fluid, conditions: OperatingCon
     with np.errstate(all="ignore"):   # a point that does not break away is not simulated
         systems = SlideSystems.from_design(transformer, fluid, conditions, count)
         factor = np.maximum(np.asarray(gates, dtype=float), 1.0)
-        (rows,) = np.nonzero(systems.breaks_away & (factor < systems.breakaway_limit * (1.0 - 1e-12)))
+        (rows,) = np.nonzero(systems.breaks_away & (factor < systems.breakaway_limit * (1.0 - LIMIT_GAP)))
     speeds = np.zeros(count)
     if rows.size:
         scaled = systems.take(rows, impulse_torque=factor[rows] * systems.impulse_torque[rows])
@@ -615,7 +623,7 @@ def piston_passes(transformer: Transformer, fluid: Fluid, conditions: OperatingC
         system = SlideSystem.from_design(transformer, fluid, conditions)
         D_A, _ = PistonPorts(piston_layout(transformer, float(np.asarray(conditions.swash_angle))))(angle)
         top = float(dynamics.breakaway_limit(2.0 * math.pi * D_A, system.supply_pressure, system.mechanical_loss,
-                                             system.impulse_torque)) * (1.0 - 1e-12)
+                                             system.impulse_torque)) * (1.0 - LIMIT_GAP)
         if not top >= 1.0 or gate > top:   # the margin is at most the limit: below 1, or below the gate
             return False
         # the start-up at the worst angle with the impulse as it is did not stop (worst_angle)
