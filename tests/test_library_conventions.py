@@ -33,11 +33,11 @@ def test_simulate_load_steps_with_units() -> None:
 def test_nameplate_ranges_as_text_or_pint() -> None:
     one_angle = ("30 deg", "30 deg")
     by_text = hydrocreep.nameplate(PROTOTYPE, supply_pressure_range=("8 MPa", "21 MPa"), swash_angle_range=one_angle,
-                                   rows=0)
+                                   rows=0, fidelity="linear")
     by_si = hydrocreep.nameplate(PROTOTYPE, supply_pressure_range=(8e6, 21e6),
-                                 swash_angle_range=(math.radians(30), math.radians(30)), rows=0)
+                                 swash_angle_range=(math.radians(30), math.radians(30)), rows=0, fidelity="linear")
     by_pint = hydrocreep.nameplate(PROTOTYPE, supply_pressure_range=(80 * ureg.bar, 21 * ureg.MPa),
-                                   swash_angle_range=(30 * ureg.deg, 30 * ureg.deg), rows=0)
+                                   swash_angle_range=(30 * ureg.deg, 30 * ureg.deg), rows=0, fidelity="linear")
     assert by_text.lowest_stable_flow == by_si.lowest_stable_flow == by_pint.lowest_stable_flow
     assert by_text.lowest_stable_speed == by_si.lowest_stable_speed
 

@@ -35,7 +35,8 @@ def brute_force(transformer, name: str, n: int = 801) -> float:
 @pytest.mark.slow
 def test_worst_case_agrees_with_a_dense_brute_force_grid(design: str) -> None:
     transformer = DESIGNS[design]
-    rating = nameplate_rating(transformer, prototype_fluid(), supply_pressure_range=P_RANGE, swash_angle_range=DELTA_RANGE)
+    rating = nameplate_rating(transformer, prototype_fluid(), supply_pressure_range=P_RANGE, swash_angle_range=DELTA_RANGE,
+                              fidelity="linear")
     for name, value, (delta, P) in [("lowest_stable_speed", rating.lowest_stable_speed, rating.speed_at),
                                     ("lowest_stable_flow", rating.lowest_stable_flow, rating.flow_at)]:
         dense = brute_force(transformer, name)
@@ -52,7 +53,8 @@ def test_worst_case_agrees_with_a_dense_brute_force_grid(design: str) -> None:
 @pytest.mark.slow
 def test_rated_flow_lies_exactly_on_the_critical_line() -> None:
     transformer = DESIGNS["eq-4-coulomb"]
-    rating = nameplate_rating(transformer, prototype_fluid(), supply_pressure_range=P_RANGE, swash_angle_range=DELTA_RANGE)
+    rating = nameplate_rating(transformer, prototype_fluid(), supply_pressure_range=P_RANGE, swash_angle_range=DELTA_RANGE,
+                              fidelity="linear")
     delta, P = rating.flow_at
     Q = rating.lowest_stable_flow
     at = assess_points(transformer, prototype_fluid(), OperatingConditions(delta, P, Q))
@@ -98,7 +100,7 @@ def test_json_output_has_the_rating_and_rows() -> None:
 
 def test_command_line_ranges_override_the_spec() -> None:
     result = nameplate(str(CONFIGS / "prototype.yaml"), "--supply-pressure", "10MPa", "--swash-angle", "30deg",
-                       "--format", "json")
+                       "--format", "json", "--fidelity", "linear")
     document = json.loads(result.stdout)
     assert document["range"] == {"supply_pressure": [1e7, 1e7], "swash_angle": [pytest.approx(30 * DEG)] * 2}
     # a single point: the rating is that point's omega_L and Q_BL
@@ -111,7 +113,7 @@ def test_negative_flow_is_shown_as_zero_with_the_reason() -> None:
     result = nameplate(str(CONFIGS / "flywheel-overdamped.yaml"))
     assert result.exit_code == 0
     assert "0 L/min (any flow)" in result.stdout and "leakage alone" in result.stdout
-    document = json.loads(nameplate(str(CONFIGS / "flywheel-overdamped.yaml"), "-f", "json").stdout)
+    document = json.loads(nameplate(str(CONFIGS / "flywheel-overdamped.yaml"), "-f", "json", "--fidelity", "linear").stdout)
     assert document["rating"]["lowest_stable_flow"] < 0 and document["rating"]["any_flow_stable"] is True
 
 
@@ -179,7 +181,7 @@ def test_an_end_of_a_rated_range_is_reported_as_given(config: str) -> None:
     spec gives it (21 MPa = 21e6 Pa exactly, a float), and its value is the model's there."""
     from hydrocreep.specfile.loader import load_spec
 
-    document = json.loads(nameplate(str(CONFIGS / config), "--format", "json", "--rows", "3").stdout)
+    document = json.loads(nameplate(str(CONFIGS / config), "--format", "json", "--rows", "3", "--fidelity", "linear").stdout)
     low, high = document["range"]["supply_pressure"]
     assert (low, high) == (8e6, 21e6)
     at = document["rating"]["lowest_stable_flow_at"]

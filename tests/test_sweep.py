@@ -90,13 +90,13 @@ def test_supply_pressure_boundary_is_the_breakaway_pressure() -> None:
 def test_two_dimensional_boundary_agrees_with_the_nameplate() -> None:
     flows = axis_from_text("load_flow", "5 L/min..80 L/min", points=40)
     pressures = axis_from_text("supply_pressure", values_text="9 MPa, 12 MPa, 16 MPa, 21 MPa")
-    result = run_sweep(SPEC, [flows, pressures])
+    result = run_sweep(SPEC, [flows, pressures], fidelity="linear")
     assert result.assessment.shape == (40, 4)
     boundaries = {b.value2: b.value for b in result.boundaries()}
     assert len(boundaries) == 4
     for P, flow in boundaries.items():
         rating = nameplate_rating(SPEC.transformer_design(), SPEC.fluid_properties(), supply_pressure_range=(P, P),
-                                  swash_angle_range=(30 * DEG, 30 * DEG), rows=2)
+                                  swash_angle_range=(30 * DEG, 30 * DEG), rows=2, fidelity="linear")
         assert flow == pytest.approx(rating.lowest_stable_flow, rel=1e-9)
 
 

@@ -395,12 +395,13 @@ def test_nameplate_is_the_worst_over_the_rated_temperatures() -> None:
     spec = load_spec(TOLERANCED).spec
     ranges = rating_ranges(spec)
     plate = nameplate_rating(spec, supply_pressure_range=ranges.supply_pressure,
-                             swash_angle_range=ranges.swash_angle, temperature_range=ranges.temperature, rows=2)
+                             swash_angle_range=ranges.swash_angle, temperature_range=ranges.temperature, rows=2,
+                             fidelity="linear")
     brute_speed, brute_flow = [], []
     for T in np.linspace(*ranges.temperature, 81):
         one = nameplate_rating(spec.transformer_design(), Fluid(float(spec.fluid.viscosity_at(T)), spec.fluid.beta),
                                supply_pressure_range=ranges.supply_pressure, swash_angle_range=ranges.swash_angle,
-                               rows=2)
+                               rows=2, fidelity="linear")
         brute_speed.append(one.lowest_stable_speed)
         brute_flow.append(one.lowest_stable_flow)
     assert plate.lowest_stable_speed >= max(brute_speed) * (1 - 1e-6)
@@ -416,7 +417,7 @@ def test_a_confidence_plate_of_a_nearly_exact_design_is_the_nominal_plate() -> N
     spec = parse_spec(spec_text({"transformer.rotor_inertia": {"distribution": "normal", "sigma": "1e-7 %"}}),
                       "exact.yaml").spec
     ranges = rating_ranges(spec)
-    plate = nameplate_rating(spec)
+    plate = nameplate_rating(spec, fidelity="linear")   # the units are rated on the closed form
     found = confidence_rating(spec, plate, ranges, 0.99, 200, 0)
     # each unit's worst over the grid includes the nominal plate's worst point: equal to 1e-6
     assert found.lowest_stable_speed == pytest.approx(plate.lowest_stable_speed, rel=1e-6)
@@ -583,7 +584,7 @@ def test_each_units_worst_is_the_one_its_own_nameplate_finds() -> None:
                                  "transformer.loss_coefficients.leakage": {"distribution": "lognormal", "factor": 2}}),
                       "units.yaml").spec
     ranges = rating_ranges(spec)
-    plate = nameplate_rating(spec)
+    plate = nameplate_rating(spec, fidelity="linear")   # the units are rated on the closed form
     found = confidence_rating(spec, plate, ranges, 0.5, 7, 3)
     u = uniform_chunk("random", 3, 0, 7, 2)
     inertia, leakage = spec.tolerance_list()
@@ -592,7 +593,7 @@ def test_each_units_worst_is_the_one_its_own_nameplate_finds() -> None:
         unit = dataclasses.replace(spec.transformer_design(), rotor_inertia=float(inertia.values(u[k:k + 1, 0], 0.01)[0]),
                                    leakage_coefficient=float(leakage.values(u[k:k + 1, 1], 4.26e-9)[0]))
         own = nameplate_rating(unit, spec.fluid_properties(), supply_pressure_range=ranges.supply_pressure,
-                               swash_angle_range=ranges.swash_angle, rows=2)
+                               swash_angle_range=ranges.swash_angle, rows=2, fidelity="linear")
         speeds.append(own.lowest_stable_speed)
         flows.append(own.lowest_stable_flow)
     assert found.lowest_stable_speed == pytest.approx(float(np.median(speeds)), rel=1e-6)

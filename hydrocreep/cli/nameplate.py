@@ -16,6 +16,7 @@ from hydrocreep.cli.options import (
     RATING_FORMATS,
     _check_outputs,
     _check_plot,
+    _choice,
     _emit,
     _emit_renderables,
     _format_option,
@@ -57,12 +58,21 @@ def nameplate(
         Path | None, typer.Option(metavar="FILE", help="Also plot omega_L and Q_BL against swash angle "
                                      "(.png, .svg, .pdf).")
     ] = None,
+    fidelity: Annotated[
+        str | None, typer.Option("--fidelity", metavar="[linear|nonlinear]",
+                          callback=_choice("--fidelity", ("linear", "nonlinear", "piston")),
+                          help="nonlinear: the lowest stable speeds and flows of the exact stick-slip engine's creep "
+                               "boundary (the load's cavitation model; a throttle load keeps the closed form), the "
+                               "paper's closed form reported beside; linear: the closed form (Eq. 35-36). piston is "
+                               "refused. [default: nonlinear, or the project config's]")
+    ] = None,
     date: Annotated[bool, typer.Option("--date", help="Date the plate: today, or the UTC day of "
                                        "SOURCE_DATE_EPOCH, which dates it when set even without --date (none "
                                        "otherwise, so the same spec gives the same plate).")] = False,
 ) -> None:
     """Nameplate rating: the worst lowest stable speed and flow over the rated range (Sec. IV.E)."""
 
+    from hydrocreep.gate.fidelity_choice import chosen_fidelity
     from hydrocreep.report.nameplate import (
         plate_date,
         rating_renderables,
@@ -70,7 +80,7 @@ def nameplate(
         render_rating_json,
         render_rating_markdown,
     )
-    from hydrocreep.studies.nameplate import nameplate_rating, rating_ranges
+    from hydrocreep.studies.nameplate import nameplate_rating, rating_ranges, study_fidelity
 
     _check_plot(plot)
     generated = plate_date(date, os.environ)
@@ -80,8 +90,11 @@ def nameplate(
     delta_range = _range_option(swash_angle, "swash_angle", "--swash-angle") if swash_angle else None
     T_range = _range_option(temperature, "temperature", "--temperature") if temperature else None
     ranges = rating_ranges(loaded.spec, P_range, delta_range, T_range)
-    rating = nameplate_rating(loaded.spec, supply_pressure_range=ranges.supply_pressure,
-                              swash_angle_range=ranges.swash_angle, temperature_range=ranges.temperature, rows=rows)
+    chosen = study_fidelity(chosen_fidelity([spec], fidelity))
+    with _working(f"rating ({chosen} fidelity)", chosen != "linear"):
+        rating = nameplate_rating(loaded.spec, supply_pressure_range=ranges.supply_pressure,
+                                  swash_angle_range=ranges.swash_angle, temperature_range=ranges.temperature, rows=rows,
+                                  fidelity=chosen)
     if confidence is not None:
         import dataclasses
 

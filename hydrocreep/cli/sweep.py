@@ -13,6 +13,7 @@ from hydrocreep.cli.options import (
     TABLE_FORMATS,
     _check_outputs,
     _check_plot,
+    _choice,
     _cluster,
     _emit,
     _emit_renderables,
@@ -23,6 +24,7 @@ from hydrocreep.cli.options import (
     _scheduler_option,
     _spec_argument,
     _workers_option,
+    _working,
     _written,
 )
 
@@ -57,11 +59,21 @@ def sweep(
                                                     "(SI) to FILE ('-': standard output).")] = None,
     plot: Annotated[Path | None, typer.Option(metavar="FILE", help="Plot Z and Z0 (1-D) or the creep map (2-D) "
                                                  "to .png, .svg or .pdf.")] = None,
+    fidelity: Annotated[
+        str | None, typer.Option("--fidelity", metavar="[linear|nonlinear]",
+                          callback=_choice("--fidelity", ("linear", "nonlinear", "piston")),
+                          help="nonlinear: every grid point judged by the exact stick-slip engine of its load, as "
+                               "judge does (its margin k* and verdict gate, the boundaries are located on it, Z/Z0 "
+                               "shown beside; a throttle load is swept on the closed form); linear: the paper's "
+                               "closed form alone. piston is refused. [default: nonlinear, or the project config's]")
+    ] = None,
     workers: Annotated[int | None, _workers_option("Assess the grid in blocks of rows")] = None,
     scheduler: Annotated[str | None, _scheduler_option()] = None,
 ) -> None:
     """Sweep one or two spec fields and show where the design starts or stops creeping."""
+    from hydrocreep.gate.fidelity_choice import chosen_fidelity
     from hydrocreep.report.sweep import iter_sweep_csv, render_sweep_json, sweep_renderables
+    from hydrocreep.studies.nameplate import study_fidelity
     from hydrocreep.studies.sweep import axes_from_text, run_sweep
 
     _check_plot(plot)
@@ -69,8 +81,9 @@ def sweep(
     on_stderr = _report_on_stderr(output, output_format, csv_file)
     _check_outputs(loaded.files, csv=csv_file, plot=plot, output=output, report_on_stderr=on_stderr)
     axes = axes_from_text(param, value_range, values, points, log, param2, range2, values2, points2, log2)
-    with _cluster(workers, scheduler) as map_chunks:
-        result = run_sweep(loaded.spec, axes, point=point, map_chunks=map_chunks)
+    chosen = study_fidelity(chosen_fidelity([spec], fidelity), "sweep")
+    with _cluster(workers, scheduler) as map_chunks, _working(f"sweeping ({chosen} fidelity)", chosen != "linear"):
+        result = run_sweep(loaded.spec, axes, point=point, map_chunks=map_chunks, fidelity=chosen)
     if csv_file is not None:
         _emit(iter_sweep_csv(result), csv_file, "--csv")
     if output_format == "json":

@@ -113,11 +113,14 @@ def rating_document(rating: Rating, design: str, generated: datetime.date | None
                                          if rating.flow_temperature is not None else {}),
                                       "swash_angle": json_number(rating.flow_at[0]),
                                       "supply_pressure": json_number(rating.flow_at[1])},
+            "fidelity": str(rating.fidelity),
+            "closed_form": _closed_form_document(rating.closed_form),
         },
         **({"confidence": {"level": rating.confidence.confidence, "samples": rating.confidence.samples,
                            "seed": rating.confidence.seed,
                            "lowest_stable_speed": rating.confidence.lowest_stable_speed,
-                           "lowest_stable_flow": rating.confidence.lowest_stable_flow}}
+                           "lowest_stable_flow": rating.confidence.lowest_stable_flow,
+                           "fidelity": str(Fidelity.LINEAR)}}
            if rating.confidence is not None else {}),
         **({"low_speed": _low_speed_document(rating)} if rating.step_down is not None else {}),
         "rows": [
@@ -134,6 +137,22 @@ def rating_document(rating: Rating, design: str, generated: datetime.date | None
             for row in rating.rows
         ],
     })
+
+
+def _closed_form_document(plate: Any) -> dict[str, Any] | None:
+    """The paper's closed-form headline beside a plate rated on the engine (None at linear)."""
+    if plate is None:
+        return None
+
+    def at(place: tuple[float, float], temperature: float | None) -> dict[str, Any]:
+        return {**({"temperature": temperature} if temperature is not None else {}),
+                "swash_angle": json_number(place[0]), "supply_pressure": json_number(place[1])}
+
+    flow = plate.lowest_stable_flow
+    return {"lowest_stable_speed": json_number(plate.lowest_stable_speed), "lowest_stable_flow": json_number(flow),
+            "any_flow_stable": bool(math.isfinite(flow) and flow <= 0),
+            "at": at(plate.speed_at, plate.speed_temperature),
+            "lowest_stable_flow_at": at(plate.flow_at, plate.flow_temperature)}
 
 
 def _step_down_document(points: Any) -> list[dict[str, Any]]:
@@ -188,8 +207,7 @@ def low_speed_block(rating: Rating) -> list[tuple[str, str, str, str]]:
     load = f"{rating.load_type} load"
     if math.isfinite(rating.lowest_stable_flow):
         starting = ("start from standstill", _flow_text(rating.lowest_stable_flow), _at(*rating.flow_at),
-                    (f"worst over the rated range; {_oil_text(rating.flow_viscosity)}; {load}; closed form of the "
-                     "linear model, Eq. 35-36"))
+                    f"worst over the rated range; {_oil_text(rating.flow_viscosity)}; {load}; {_plate_model(rating)}")
     else:
         starting = ("start from standstill", "–", "–", "the rotor breaks away nowhere in the range")
     points = rating.step_down
@@ -232,6 +250,13 @@ def _smooth_row(rating: Rating) -> tuple[str, str, str, str]:
              f"load flow of the points; {conditions}{note}"))
 
 
+def _plate_model(rating: Rating) -> str:
+    """The model the plate's lowest stable speeds and flows rest on, in words."""
+    if rating.fidelity == Fidelity.NONLINEAR:
+        return "the exact stick-slip engine's creep boundary (nonlinear fidelity)"
+    return "closed form of the linear model, Eq. 35-36"
+
+
 def _low_speed_document(rating: Rating) -> dict[str, Any]:
     """:func:`low_speed_block` as JSON: every value with its conditions, SI."""
     return {
@@ -240,7 +265,7 @@ def _low_speed_document(rating: Rating) -> dict[str, Any]:
                      "conditions": {"swash_angle": json_number(rating.flow_at[0]),
                                     "supply_pressure": json_number(rating.flow_at[1]),
                                     "viscosity": json_number(rating.flow_viscosity), "load": rating.load_type,
-                                    "fidelity": "linear", "worst_over": "the rated range"}},
+                                    "fidelity": str(rating.fidelity), "worst_over": "the rated range"}},
         "step_down": {"governs": "a running rotor meeting a step down of the demand",
                       "points": _step_down_document(rating.step_down)},
         "smooth_running": _smooth_document(rating),
@@ -328,11 +353,26 @@ def _smooth_headline(rating: Rating) -> list[tuple[str, str]]:
                                     f"speed ripple within {significant(100 * smooth.limit)} %)"))]
 
 
+def _fidelity_rows(rating: Rating) -> list[tuple[str, str]]:
+    """At nonlinear fidelity: which model the plate's values rest on, and the paper's closed
+    form beside them (none at linear fidelity, whose plate is the closed form)."""
+    paper = rating.closed_form
+    if paper is None:
+        return []
+    if math.isfinite(paper.lowest_stable_speed):
+        values = f"{significant(rpm(paper.lowest_stable_speed))} rpm, {_flow_text(paper.lowest_stable_flow)}"
+    else:
+        values = "– (the rotor breaks away nowhere in the range)"
+    return [("Fidelity", "nonlinear: the exact stick-slip engine's creep boundary"),
+            ("Closed form (Eq. 35-36)", values)]
+
+
 def _confidence_rows(rating: Rating) -> list[tuple[str, str]]:
     c = rating.confidence
     if c is None:
         return []
-    share = f"{100 * c.confidence:g} % of units"
+    # the units drawn are rated on the closed form at every fidelity: said where the plate is not
+    share = f"{100 * c.confidence:g} % of units" + (", closed form" if rating.fidelity != Fidelity.LINEAR else "")
     return [(f"Lowest stable speed, {share}", f"{significant(rpm(c.lowest_stable_speed))} rpm"),
             (f"Lowest stable flow, {share}", (f"{_flow_text(c.lowest_stable_flow)}  ({c.samples:,} units drawn, "
                                               f"seed {c.seed})"))]
@@ -357,7 +397,7 @@ def render_rating_markdown(rating: Rating, design: str, generated: datetime.date
         *(f"| {name} | {value} |" for name, value in _temperature_rows(rating)),
     ]
     lines += [f"| **{name}** | **{value}** |"
-              for name, value in [*_headline(rating), *_smooth_headline(rating), *_confidence_rows(rating)]]
+              for name, value in [*_headline(rating), *_fidelity_rows(rating), *_smooth_headline(rating), *_confidence_rows(rating)]]
     lines += [f"| Generated | {_generated(generated)} |", ""]
     if math.isfinite(rating.lowest_stable_flow) and rating.lowest_stable_flow <= 0:
         lines += [f"A lowest stable flow of 0 means {ANY_FLOW_NOTE}.", ""]
@@ -406,7 +446,7 @@ def rating_panel(rating: Rating, design: str, generated: datetime.date | None) -
     plate.add_row("Swash angle", Unbroken(_range_text(*d, degrees, "deg")))
     for name, value in _temperature_rows(rating):
         plate.add_row(name, Unbroken(value))
-    for name, value in [*_headline(rating), *_smooth_headline(rating), *_confidence_rows(rating)]:
+    for name, value in [*_headline(rating), *_fidelity_rows(rating), *_smooth_headline(rating), *_confidence_rows(rating)]:
         plate.add_row(Text(name, style="bold cyan"), Unbroken(value, style="bold"))
     plate.add_row("Generated", _generated(generated).replace(", ", " · "))
     notes = []

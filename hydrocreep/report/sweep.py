@@ -58,6 +58,7 @@ def sweep_rows(sweep: Sweep) -> list[dict[str, Any]]:
     else:
         second = sweep.axes[1].values
         values = [(float(v), float(w)) for v in first for w in second]
+    engine = sweep.engine
     rows = []
     for k, (value, value2) in enumerate(values):
         row: dict[str, Any] = {"value": value}
@@ -66,14 +67,28 @@ def sweep_rows(sweep: Sweep) -> list[dict[str, Any]]:
         row["verdict"] = verdicts[k].value
         for name in POINT_QUANTITIES:
             row[name] = json_number(flat[name][k])
+        if engine is not None:
+            row.update(_engine_cells(sweep, k, verdicts[k].value, row["margin"]))
         rows.append(row)
     return rows
+
+
+def _engine_cells(sweep: Sweep, k: int, linear_verdict: str, linear_margin: Any) -> dict[str, Any]:
+    """A row's keys at nonlinear fidelity, as judge names them: ``verdict`` and ``margin`` the
+    engine's, ``verdicts`` and ``margins`` both fidelities', ``margin_limited_by``."""
+    assert sweep.engine is not None
+    verdict = VERDICTS[int(np.ravel(sweep.engine.verdict_code)[k])].value
+    margin = json_number(float(np.ravel(sweep.engine.margin)[k]))
+    return {"verdict": verdict, "margin": margin, "verdicts": {"linear": linear_verdict, "nonlinear": verdict},
+            "margins": {"linear": linear_margin, "nonlinear": margin},
+            "margin_limited_by": str(np.ravel(sweep.engine.limited_by)[k]) or None}
 
 
 def _header(sweep: Sweep) -> dict[str, Any]:
     return {
         "design": sweep.spec.name,
         "point": sweep.point,
+        "fidelity": str(sweep.fidelity),
         "parameters": [
             {"name": axis.parameter.path, "count": len(axis.values), "log": axis.log, "unit": _axis_unit(axis)}
             for axis in sweep.axes
@@ -97,7 +112,7 @@ def sweep_units(sweep: Sweep) -> dict[str, str]:
     """The SI unit of each quantity of the sweep's rows: ``value`` (and ``value2``) the swept
     fields', then judge's quantities."""
     swept = {key: _axis_unit(axis) for key, axis in zip(("value", "value2"), sweep.axes)}
-    return {**swept, **POINT_QUANTITIES}
+    return {**swept, **POINT_QUANTITIES, **({"margins": "1"} if sweep.engine is not None else {})}
 
 
 def render_sweep_json(sweep: Sweep) -> str:
@@ -108,7 +123,9 @@ def sweep_csv_header(sweep: Sweep) -> list[str]:
     """The CSV's columns: each swept field by its dotted path, the verdict, judge's quantities,
     each with its SI unit (``load_flow [m^3/s]``)."""
     swept = [column_name(axis.parameter.path, _axis_unit(axis)) for axis in sweep.axes]
-    return [*swept, "verdict", *(column_name(name, unit) for name, unit in POINT_QUANTITIES.items())]
+    engine = ["margins.linear [1]", "margins.nonlinear [1]", "verdicts.linear", "verdicts.nonlinear",
+              "margin_limited_by"] if sweep.engine is not None else []
+    return [*swept, "verdict", *(column_name(name, unit) for name, unit in POINT_QUANTITIES.items()), *engine]
 
 
 #: Rows formatted at a time when a sweep is written as CSV: the text of one block is all that
@@ -139,9 +156,19 @@ def _csv_block(sweep: Sweep, start: int) -> str:
     rows = slice(start, min(start + CSV_BLOCK_ROWS, size))
     index = np.arange(rows.start, rows.stop)
     values = [first[index // len(second)], second[index % len(second)]] if second is not None else [first[index]]
-    verdicts = _VERDICT_NAMES[np.ravel(a.verdict_code)[rows]].tolist()
-    quantities = decimal_columns([np.ravel(getattr(a, name))[rows] for name in POINT_QUANTITIES])
-    return "\n".join(map(",".join, zip(decimal_columns(values), verdicts, quantities))) + "\n"
+    verdicts = _VERDICT_NAMES[np.ravel(sweep.verdict_code)[rows]].tolist()
+    columns = [np.ravel(getattr(a, name))[rows] for name in POINT_QUANTITIES]
+    engine = sweep.engine
+    if engine is None:
+        quantities = decimal_columns(columns)
+        return "\n".join(map(",".join, zip(decimal_columns(values), verdicts, quantities))) + "\n"
+    linear = np.ravel(a.margin)[rows]
+    columns[list(POINT_QUANTITIES).index("margin")] = np.ravel(engine.margin)[rows]
+    quantities = decimal_columns([*columns, linear, np.ravel(engine.margin)[rows]])
+    linear_verdicts = _VERDICT_NAMES[np.ravel(a.verdict_code)[rows]].tolist()
+    limited = [str(x) for x in np.ravel(engine.limited_by)[rows]]
+    return "\n".join(map(",".join, zip(decimal_columns(values), verdicts, quantities, linear_verdicts, verdicts,
+                                         limited))) + "\n"
 
 
 def render_sweep_csv(sweep: Sweep) -> str:
@@ -167,13 +194,32 @@ _SWEEP_LAYOUTS = (
 )
 
 
+def _with_linear(layouts: Any) -> Any:
+    """The layouts with the closed form's Z/Z0 column after each margin column."""
+    return tuple(tuple(tuple(key for name in table for key in ((name, "linear") if name == "margin" else (name,)))
+                       for table in layout) for layout in layouts)
+
+
+#: Why a sweep asked for at nonlinear fidelity rests on the closed form, said with its title.
+CLOSED_FORM_REASONS = {"throttle": "a throttle load is swept on the closed form (its engine is the numerical one, "
+                                   "seconds a point; judge gives each point's)"}
+
+
+def _fidelity_title(sweep: Sweep) -> str:
+    """What the title says of the fidelity: nothing at linear fidelity as asked."""
+    if sweep.engine is not None:
+        return " (nonlinear fidelity: margin k* of the exact engine; Z/Z0 the closed form's)"
+    reason = CLOSED_FORM_REASONS.get(sweep.closed_form_reason)
+    return f" (linear fidelity: {reason})" if reason else ""
+
+
 def _gate_cells(sweep: Sweep, shown: list[int]) -> list[Any]:
-    """Each shown value against the spec's margin gate: stable with Z/Z0 >= gate.min_margin
-    (the closed-form criterion the sweep assesses; starting is judged by ``judge``)."""
+    """Each shown value against the spec's margin gate: stable with a margin >= gate.min_margin,
+    at the sweep's fidelity (the engine's k*, or Z/Z0; starting is judged by ``judge``)."""
     from hydrocreep.report.table import Cell
 
-    a, gate = sweep.assessment, sweep.spec.gate.min_margin
-    return [Cell("pass", "green") if a.verdict(k) is Verdict.STABLE and float(a.margin[k]) >= gate
+    gate, codes, margin = sweep.spec.gate.min_margin, np.ravel(sweep.verdict_code), np.ravel(sweep.margin)
+    return [Cell("pass", "green") if VERDICTS[int(codes[k])] is Verdict.STABLE and float(margin[k]) >= gate
             else Cell("FAIL", "bold red") for k in shown]
 
 
@@ -197,7 +243,7 @@ def sweep_table(sweep: Sweep) -> Any:
     a = sweep.assessment
     first = sweep.axes[0]
     if len(sweep.axes) == 1:
-        codes = a.verdict_code
+        codes = sweep.verdict_code
         beside = {int(i) for i in np.nonzero(codes[1:] != codes[:-1])[0]} | {
             int(i) + 1 for i in np.nonzero(codes[1:] != codes[:-1])[0]}
         shown = _shown_indices(len(first.values), beside)
@@ -208,15 +254,22 @@ def sweep_table(sweep: Sweep) -> Any:
             "zeta": ("ζ", True, [significant(float(a.damping_ratio[k])) for k in shown]),
             "Z": ("Z", True, [significant(float(a.creep_index[k])) for k in shown]),
             "Z0": ("Z₀", True, [significant(float(a.creep_threshold[k])) for k in shown]),
-            "margin": ("margin", True, [significant(float(a.margin[k]), 3) for k in shown]),
-            "verdict": ("verdict", False, [Cell(a.verdict(k).value, VERDICT_STYLE[a.verdict(k)]) for k in shown]),
+            "margin": ("margin", True, [significant(float(sweep.margin[k]), 3) for k in shown]),
+            "verdict": ("verdict", False, [Cell(VERDICTS[int(codes[k])].value, VERDICT_STYLE[VERDICTS[int(codes[k])]])
+                                           for k in shown]),
             "gate": (f"gate\n≥ {significant(sweep.spec.gate.min_margin, 3)}", False, _gate_cells(sweep, shown)),
             "omega_L": ("ω_L\n[rpm]", True, [significant(rpm(float(a.lowest_stable_speed[k]))) for k in shown]),
             "Q_BL": ("Q_BL\n[L/min]", True,
                      [significant(litres_per_minute(float(a.lowest_stable_flow[k]))) for k in shown]),
         }
-        title = Text(f"{printable(sweep.spec.name)}: sweep of {first.parameter.path} at point {printable(repr(sweep.point))}")
-        return Group(title, FittedTables(columns, _SWEEP_LAYOUTS, caption))
+        title = Text(f"{printable(sweep.spec.name)}: sweep of {first.parameter.path} at point {printable(repr(sweep.point))}"
+                     + _fidelity_title(sweep))
+        layouts = _SWEEP_LAYOUTS
+        if sweep.engine is not None:   # the engine's k* gates; the paper's Z/Z0 beside it
+            columns["margin"] = ("margin\nk*", True, columns["margin"][2])
+            columns["linear"] = ("Z/Z₀", True, [significant(float(a.margin[k]), 3) for k in shown])
+            layouts = _with_linear(_SWEEP_LAYOUTS)
+        return Group(title, FittedTables(columns, layouts, caption))
     second = sweep.axes[1]
     table = Table(title=Text(f"{printable(sweep.spec.name)}: map of {first.parameter.path} x {second.parameter.path} "
                              f"at point {printable(repr(sweep.point))}"), title_justify="left")
@@ -229,7 +282,7 @@ def sweep_table(sweep: Sweep) -> Any:
         by_row.setdefault(index_of[float(boundary.value2)], []).append(boundary_text(boundary, with_second=False))
     shown = _shown_indices(len(second.values), set())
     for j in shown:
-        column = a.verdict_code[:, j]
+        column = sweep.verdict_code[:, j]
         stable = int(np.count_nonzero(column == VERDICTS.index(Verdict.STABLE)))
         creeps = int(np.count_nonzero(column == VERDICTS.index(Verdict.CREEPS)))
         table.add_row(axis_value_text(second, second.values[j]), "; ".join(by_row.get(j, [])) or "none",

@@ -12,7 +12,7 @@ they are reported per swash angle.
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
@@ -22,12 +22,13 @@ from numpy.typing import NDArray
 from hydrocreep.model import dynamics, geometry
 from hydrocreep.model.assessment import CreepAssessment, assess_points
 from hydrocreep.model.design import Fluid, OperatingConditions, Transformer
-from hydrocreep.model.modes import Sampler
+from hydrocreep.model.modes import DEFAULT_FIDELITY, Cavitation, Fidelity, Sampler, mode
 
 if TYPE_CHECKING:
     from hydrocreep.specfile.models import DesignSpec
 
 __all__ = [
+    "ClosedFormPlate",
     "ConfidenceRating",
     "Rating",
     "RatingRanges",
@@ -36,6 +37,7 @@ __all__ = [
     "confidence_rating",
     "nameplate_rating",
     "rating_ranges",
+    "study_fidelity",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -153,6 +155,25 @@ class Rating:
     #: for a spec with a flow load: running smoothly, the lowest steady flow whose speed ripple
     #: stays within ``rating.max_speed_ripple`` (:class:`hydrocreep.engines.smoothness.SmoothRunning`)
     smooth: Any = None
+    #: the fidelity the lowest stable speeds and flows (headline and rows) rest on: ``nonlinear``
+    #: the exact engine's creep boundary, ``linear`` the closed form (Eq. 35-36)
+    fidelity: Fidelity = Fidelity.LINEAR
+    #: at nonlinear fidelity, the paper's closed-form headline over the same ranges
+    closed_form: ClosedFormPlate | None = None
+
+
+@dataclass(frozen=True)
+class ClosedFormPlate:
+    """The closed form's worst lowest stable speed [rad/s] and flow [m^3/s] (Eq. 35-36), each
+    with its (swash angle [rad], supply pressure [Pa]) and, over a temperature range, its oil
+    temperature [K]: the paper's numbers beside a plate rated on the engine."""
+
+    lowest_stable_speed: float
+    speed_at: tuple[float, float]
+    lowest_stable_flow: float
+    flow_at: tuple[float, float]
+    speed_temperature: float | None = None
+    flow_temperature: float | None = None
 
 
 def breakaway_supply_pressure(transformer: Transformer, swash_angle: FloatArray) -> FloatArray:
@@ -164,43 +185,122 @@ def breakaway_supply_pressure(transformer: Transformer, swash_angle: FloatArray)
 
 
 def _evaluate(transformer: Transformer, fluid: Fluid, swash_angle: float | FloatArray,
-              supply_pressure: float | FloatArray) -> CreepAssessment:
+              supply_pressure: float | FloatArray, engine: Cavitation | None = None) -> CreepAssessment:
+    """The assessment at (delta, P_A); with ``engine`` (a cavitation model), its lowest stable
+    speed and flow those of the exact engine (:func:`_on_engine`)."""
     # omega_L and Q_BL do not depend on the load flow; any value will do
-    return assess_points(transformer, fluid, OperatingConditions(swash_angle, supply_pressure, 0.0))
+    closed = assess_points(transformer, fluid, OperatingConditions(swash_angle, supply_pressure, 0.0))
+    return closed if engine is None else _on_engine(transformer, fluid, closed, swash_angle, supply_pressure, engine)
+
+
+def _on_engine(transformer: Transformer, fluid: Fluid, closed: CreepAssessment, swash_angle: float | FloatArray,
+               supply_pressure: float | FloatArray, cavitation: Cavitation) -> CreepAssessment:
+    """``closed`` with the lowest stable flow [m^3/s] and speed [rad/s] of the exact engine's creep
+    boundary (:func:`hydrocreep.engines.creep_boundary.lowest_stable_flows`, docs/derivations.md
+    section 19): the least load flow whose start-up from breakaway does not stop, located to
+    :data:`~hydrocreep.engines.creep_boundary.FLOW_RTOL`, every cell's search batched together;
+    0 flow and 0 speed where even zero demand does not stop. Only the points whose rotor breaks
+    away are searched (NaN elsewhere, as in the closed form); a search that finds no stable flow
+    is an :class:`~hydrocreep.errors.LimitError`, never a point left out of the maximum."""
+    from hydrocreep.engines.creep_boundary import lowest_stable_flows
+    from hydrocreep.engines.fidelity import STARTING
+    from hydrocreep.errors import LimitError
+
+    guess = np.asarray(closed.lowest_stable_flow, dtype=float)
+    delta, P_A = (np.ravel(x) for x in np.broadcast_arrays(np.asarray(swash_angle, dtype=float),
+                                                              np.asarray(supply_pressure, dtype=float), guess)[:2])
+    flat = guess.ravel()
+    starting = np.isin(np.ravel(closed.verdicts()), STARTING) & np.isfinite(flat)
+    rows = np.nonzero(starting)[0]
+    # where Q_BL <= 0 the search starts from |Q_BL|, the leakage flow's own scale
+    conditions = OperatingConditions(delta, P_A, np.where(starting, np.abs(flat), 0.0))
+    found = lowest_stable_flows(transformer, fluid, conditions, [cavitation] * flat.size, rows, flat)
+    if np.isnan(found.flow[rows]).any():
+        k = int(rows[np.isnan(found.flow[rows])][0])
+        raise LimitError(f"the exact engine finds no stable load flow at {np.degrees(delta[k]):.6g} deg, "
+                         f"{P_A[k] / 1e6:.6g} MPa: the start-up stops at every flow tried; rate it with "
+                         "--fidelity linear (the paper's closed form)")
+    with np.errstate(invalid="ignore"):
+        speed = np.where(found.flow > 0.0, found.speed, np.where(np.isnan(found.flow), np.nan, 0.0))
+    return dataclasses.replace(closed, lowest_stable_flow=found.flow.reshape(guess.shape),
+                               lowest_stable_speed=speed.reshape(guess.shape))
 
 
 def _grid(low: float, high: float, count: int) -> FloatArray:
     return np.linspace(low, high, count) if high > low else np.array([low])
 
 
-def _maximise(
-    function: Callable[[FloatArray, FloatArray], FloatArray],
-    x_range: tuple[float, float], y_range: tuple[float, float], first: tuple[int, int],
-) -> tuple[float, float, float]:
-    """Largest finite value of ``function(x, y)`` over the box, and where: a grid, then zooms
-    around the best cell (a box of +-1 cell, clipped to the range). NaN if nowhere finite."""
-    (x0, x1), (y0, y1) = x_range, y_range
-    xs, ys = _grid(x0, x1, first[0]), _grid(y0, y1, first[1])
-    best = (-np.inf, np.nan, np.nan)
-    for _ in range(_MAX_ZOOMS):
-        X, Y = np.meshgrid(xs, ys, indexing="ij")
-        values = function(X, Y)
-        finite = np.isfinite(values)
-        if not finite.any():
-            break
-        flat = int(np.argmax(np.where(finite, values, -np.inf)))
-        i, j = np.unravel_index(flat, values.shape)
-        if values[i, j] > best[0]:
-            best = (float(values[i, j]), float(X[i, j]), float(Y[i, j]))
-        dx = xs[1] - xs[0] if len(xs) > 1 else 0.0
-        dy = ys[1] - ys[0] if len(ys) > 1 else 0.0
-        if dx <= _CELL_TOLERANCE * max(x1 - x0, 1e-300) and dy <= _CELL_TOLERANCE * max(y1 - y0, 1e-300):
-            break
-        cx, cy = best[1], best[2]
-        xs = _grid(max(x0, cx - dx), min(x1, cx + dx), _ZOOM_GRID) if dx else xs
-        ys = _grid(max(y0, cy - dy), min(y1, cy + dy), _ZOOM_GRID) if dy else ys
-    return best if np.isfinite(best[0]) else (np.nan, np.nan, np.nan)
+@dataclass
+class _Search:
+    """One maximisation of :func:`_maximise_all`: the quantity ``name`` over the box ``x_range``
+    x ``y_range``, the grid of its current pass (``xs``, ``ys``) and the best value found with
+    its place; ``done`` once its cell is below :data:`_CELL_TOLERANCE` of the range."""
 
+    name: str
+    x_range: tuple[float, float]
+    y_range: tuple[float, float]
+    xs: FloatArray
+    ys: FloatArray
+    best: tuple[float, float, float] = (-np.inf, np.nan, np.nan)
+    done: bool = False
+
+
+def _maximise_all(
+    evaluate: Callable[[FloatArray, FloatArray], dict[str, FloatArray]],
+    problems: Sequence[tuple[str, tuple[float, float], tuple[float, float], tuple[int, int]]],
+) -> list[tuple[float, float, float]]:
+    """Each problem's (name, x range, y range, first grid) largest finite value of the quantity
+    ``name`` of ``evaluate(x, y)`` over its box, and where: a grid, then zooms around the best
+    cell (a box of +-1 cell, clipped to the range); NaN if nowhere finite. Every pass of every
+    problem is one call of ``evaluate`` on all their cells together (the exact engine batches
+    them: :func:`_on_engine`); each problem's answer is the one it has alone, the evaluation
+    being elementwise."""
+    searches = [_Search(name, x, y, _grid(*x, first[0]), _grid(*y, first[1])) for name, x, y, first in problems]
+    for _ in range(_MAX_ZOOMS):
+        active = [search for search in searches if not search.done]
+        if not active:
+            break
+        # searches of one grid (the speed's and the flow's first passes) share its evaluation
+        shared: list[int] = []
+        grids: list[tuple[FloatArray, FloatArray]] = []
+        for k, search in enumerate(active):
+            same = k > 0 and np.array_equal(search.xs, active[k - 1].xs) and np.array_equal(search.ys, active[k - 1].ys)
+            if not same:
+                grids.append(tuple(np.meshgrid(search.xs, search.ys, indexing="ij")))  # type: ignore[arg-type]
+            shared.append(len(grids) - 1)
+        sizes = np.cumsum([0, *(X.size for X, _ in grids)])
+        found = evaluate(np.concatenate([X.ravel() for X, _ in grids]), np.concatenate([Y.ravel() for _, Y in grids]))
+        for search, g in zip(active, shared):
+            X, Y = grids[g]
+            _zoom(search, X, Y, found[search.name][sizes[g]:sizes[g + 1]].reshape(X.shape))
+    return [search.best if np.isfinite(search.best[0]) else (np.nan, np.nan, np.nan) for search in searches]
+
+
+def _zoom(search: _Search, X: FloatArray, Y: FloatArray, values: FloatArray) -> None:
+    """One pass of a search: keep the best of ``values`` (on the grid ``X``, ``Y``), and set the
+    next, finer grid around it, or end the search."""
+    (x0, x1), (y0, y1) = search.x_range, search.y_range
+    finite = np.isfinite(values)
+    if not finite.any():
+        search.done = True
+        return
+    flat = int(np.argmax(np.where(finite, values, -np.inf)))
+    i, j = np.unravel_index(flat, values.shape)
+    if values[i, j] > search.best[0]:
+        search.best = (float(values[i, j]), float(X[i, j]), float(Y[i, j]))
+    xs, ys = search.xs, search.ys
+    dx = xs[1] - xs[0] if len(xs) > 1 else 0.0
+    dy = ys[1] - ys[0] if len(ys) > 1 else 0.0
+    if dx <= _CELL_TOLERANCE * max(x1 - x0, 1e-300) and dy <= _CELL_TOLERANCE * max(y1 - y0, 1e-300):
+        search.done = True
+        return
+    cx, cy = search.best[1], search.best[2]
+    search.xs = _grid(max(x0, cx - dx), min(x1, cx + dx), _ZOOM_GRID) if dx else xs
+    search.ys = _grid(max(y0, cy - dy), min(y1, cy + dy), _ZOOM_GRID) if dy else ys
+
+
+#: The quantities a plate rates, each maximised over the ranges.
+_RATED = ("lowest_stable_speed", "lowest_stable_flow")
 
 #: Rows of the per-angle table of a nameplate (``nameplate --rows``).
 MIN_ROWS, MAX_ROWS = 2, 500
@@ -223,6 +323,7 @@ def nameplate_rating(
     design: Any, fluid: Fluid | None = None, *,
     supply_pressure_range: tuple[float, float] | None = None, swash_angle_range: tuple[float, float] | None = None,
     rows: int = 15, temperature_range: tuple[float, float] | None = None,
+    fidelity: Fidelity | str = DEFAULT_FIDELITY, cavitation: Cavitation | str = Cavitation.CAVITY,
 ) -> Rating:
     """Worst lowest stable speed and flow over the ranges, and a row per swash angle.
 
@@ -236,6 +337,13 @@ def nameplate_rating(
     temperature_range : ``(min, max)`` of the oil temperature, [K], for a spec whose fluid's
         viscosity follows temperature: the plate is the worst over it too
     rows : number of evenly spaced swash angles in the per-angle table (0: none)
+    fidelity : {"nonlinear", "linear"}, as ``nameplate --fidelity``: ``nonlinear`` (the default)
+        rates the exact engine's creep boundary (docs/derivations.md section 19), the paper's
+        closed form then reported beside (:attr:`Rating.closed_form`); ``linear`` the closed form
+        (Eq. 35-36). ``piston`` is refused (a flow search of discrete-piston runs at every cell).
+        A throttle-loaded spec's plate is the closed form's at every fidelity
+        (:attr:`Rating.fidelity` says which).
+    cavitation : the engine's cavitation model for a :class:`Transformer` (a spec: its load's)
 
     Each range's ends may be SI numbers, texts with their unit as the spec writes them
     (``("8 MPa", "21 MPa")``) or pint quantities.
@@ -244,38 +352,90 @@ def nameplate_rating(
     -------
     Rating
         The worst lowest stable speed [rad/s] and flow [m^3/s] over the ranges (Eq. 36, Sec.
-        IV.E), where they occur, and the per-angle rows.
+        IV.E, or the engine's boundary), where they occur, and the per-angle rows.
     """
     supply_pressure_range, swash_angle_range, temperature_range = _checked_ranges(
         supply_pressure_range, swash_angle_range, temperature_range)
+    chosen = study_fidelity(fidelity)
     if not isinstance(rows, int) or isinstance(rows, bool) or not (rows == 0 or MIN_ROWS <= rows <= MAX_ROWS):
         from hydrocreep.errors import ArgumentError
 
         raise ArgumentError("rows", f"the per-angle table takes {MIN_ROWS} to {MAX_ROWS} rows (or 0: no table), "
                                     f"not {rows!r}")
-    if isinstance(design, Transformer):
-        if fluid is None or supply_pressure_range is None or swash_angle_range is None:
-            from hydrocreep.errors import InputError
+    if not isinstance(design, Transformer):
+        return _spec_rating(design, supply_pressure_range, swash_angle_range, temperature_range, rows, chosen)
+    if fluid is None or supply_pressure_range is None or swash_angle_range is None:
+        from hydrocreep.errors import InputError
 
-            raise InputError("a Transformer needs its Fluid and both ranges")
-        transformer = design
-    else:
-        from hydrocreep.engines.load_changes import point_floors
-        from hydrocreep.specfile.coercion import as_design_spec
+        raise InputError("a Transformer needs its Fluid and both ranges")
+    engine = mode(Cavitation, cavitation, "cavitation") if chosen == Fidelity.NONLINEAR else None
+    return _with_closed_form(
+        _rate(design, fluid, supply_pressure_range, swash_angle_range, rows, engine),
+        lambda: _rate(design, fluid, supply_pressure_range, swash_angle_range, 0, None))
 
-        spec = as_design_spec(design)
-        ranges = rating_ranges(spec, supply_pressure_range, swash_angle_range, temperature_range)
-        transformer = spec.transformer_design()
+
+#: What the piston fidelity would cost each study that refuses it.
+_PISTON_COST = {
+    "nameplate": ("a search on the load flow of discrete-piston runs at the worst breakaway angle at every cell of the "
+                  "grid and of each zoom (seconds a run, hours a plate)"),
+    "sweep": ("a worst-angle search and a margin bisection of discrete-piston runs at every grid point and every "
+              "step of each boundary's bisection (seconds a point)"),
+}
+
+
+def study_fidelity(fidelity: Fidelity | str, study: str = "nameplate") -> Fidelity:
+    """The fidelity ``study`` (``nameplate`` or ``sweep``) is computed at, as ``judge`` takes it
+    (:func:`hydrocreep.model.modes.mode`); ``piston`` is refused with what it would cost."""
+    from hydrocreep.errors import InputError
+
+    chosen = mode(Fidelity, fidelity, "fidelity")
+    if chosen == Fidelity.PISTON:
+        raise InputError(f"{study} does not run at --fidelity piston: it would need {_PISTON_COST[study]}; use "
+                         "--fidelity nonlinear (the exact engine) or linear (the closed form)")
+    return chosen
+
+
+def _with_closed_form(plate: Rating, closed: Callable[[], Rating]) -> Rating:
+    """``plate`` with the closed form's headline beside it when it rests on the engine."""
+    if plate.fidelity != Fidelity.NONLINEAR:
+        return plate
+    paper = closed()
+    return dataclasses.replace(plate, closed_form=ClosedFormPlate(
+        paper.lowest_stable_speed, paper.speed_at, paper.lowest_stable_flow, paper.flow_at,
+        paper.speed_temperature, paper.flow_temperature))
+
+
+def _spec_rating(design: Any, supply_pressure_range: tuple[float, float] | None,
+                 swash_angle_range: tuple[float, float] | None, temperature_range: tuple[float, float] | None,
+                 rows: int, fidelity: Fidelity) -> Rating:
+    """:func:`nameplate_rating` of a spec: its ranges, its load's cavitation model on the engine
+    (a throttle load: the closed form), the step-down floors and the smooth-running rating."""
+    from hydrocreep.engines.load_changes import point_floors
+    from hydrocreep.specfile.coercion import as_design_spec
+
+    spec = as_design_spec(design)
+    ranges = rating_ranges(spec, supply_pressure_range, swash_angle_range, temperature_range)
+    transformer = spec.transformer_design()
+    on_engine = fidelity == Fidelity.NONLINEAR and spec.load.type != "throttle"
+    engine = spec.load.cavitation_model if on_engine else None
+
+    def rated(count: int, model: Cavitation | None) -> Rating:
         if ranges.temperature is not None:
-            plate = _worst_over_temperature(spec, transformer, ranges, rows)
-        else:
-            plate = nameplate_rating(transformer, spec.fluid_properties(), supply_pressure_range=ranges.supply_pressure,
-                                     swash_angle_range=ranges.swash_angle, rows=rows)
-        at = plate.flow_temperature
-        viscosity = float(spec.fluid.viscosity_at(at) if at is not None else np.max(spec.fluid_properties().viscosity))
-        return dataclasses.replace(plate, step_down=point_floors(spec), flow_viscosity=viscosity,
-                                   load_type=spec.load.type, smooth=_smooth_running(spec, transformer, ranges))
+            return _worst_over_temperature(spec, transformer, ranges, count, model)
+        return _rate(transformer, spec.fluid_properties(), ranges.supply_pressure, ranges.swash_angle, count, model)
 
+    plate = _with_closed_form(rated(rows, engine), lambda: rated(0, None))
+    at = plate.flow_temperature
+    viscosity = float(spec.fluid.viscosity_at(at) if at is not None else np.max(spec.fluid_properties().viscosity))
+    return dataclasses.replace(plate, step_down=point_floors(spec), flow_viscosity=viscosity,
+                               load_type=spec.load.type, smooth=_smooth_running(spec, transformer, ranges))
+
+
+def _rate(transformer: Transformer, fluid: Fluid, supply_pressure_range: tuple[float, float],
+          swash_angle_range: tuple[float, float], rows: int, engine: Cavitation | None) -> Rating:
+    """The plate of SI inputs: the closed form's lowest stable speed and flow (Eq. 35-36), or
+    with ``engine`` (a cavitation model) the exact engine's (:func:`_on_engine`), each maximised
+    by the grid and zooms of :func:`_maximise` over the part of the ranges that breaks away."""
     P_min, P_max = supply_pressure_range
 
     def feasible_pressure(delta: FloatArray, t: FloatArray) -> FloatArray:
@@ -286,30 +446,37 @@ def nameplate_rating(
         low = np.maximum(P_min, breakaway_supply_pressure(transformer, delta) * (1.0 + _ABOVE_BREAKAWAY))
         return np.where(low < P_max, low + t * (P_max - low), np.where(low == P_max, P_max, np.nan))
 
-    def quantity(name: str) -> Callable[[FloatArray, FloatArray], FloatArray]:
-        def evaluate(delta: FloatArray, t: FloatArray) -> FloatArray:
-            P_A = feasible_pressure(delta, t)
-            values = getattr(_evaluate(transformer, fluid, delta, np.nan_to_num(P_A, nan=P_max)), name)
-            return np.where(np.isnan(P_A), np.nan, values)
-        return evaluate
+    def evaluate(delta: FloatArray, t: FloatArray) -> dict[str, FloatArray]:
+        P_A = feasible_pressure(delta, t)
+        judged = _evaluate(transformer, fluid, delta, np.nan_to_num(P_A, nan=P_max), engine)
+        return {name: np.where(np.isnan(P_A), np.nan, getattr(judged, name)) for name in _RATED}
 
-    def worst(name: str, angles: tuple[float, float], first: tuple[int, int]) -> tuple[float, float, float]:
-        value, delta, t = _maximise(quantity(name), angles, (0.0, 1.0), first)
-        if not np.isfinite(value):
-            return value, np.nan, np.nan
-        P_A = float(feasible_pressure(np.asarray(delta), np.asarray(t)))
-        return _at_range_ends((value, delta, P_A), t, angles, supply_pressure_range, feasible_pressure,
-                              lambda d, P: float(getattr(_evaluate(transformer, fluid, d, P), name)))
-
-    speed, speed_delta, speed_P = worst("lowest_stable_speed", swash_angle_range, _FIRST_GRID)
-    flow, flow_delta, flow_P = worst("lowest_stable_flow", swash_angle_range, _FIRST_GRID)
+    angles = _grid(*swash_angle_range, rows)
+    problems = [(name, swash_angle_range, (0.0, 1.0), _FIRST_GRID) for name in _RATED]
+    problems += [(name, (float(delta), float(delta)), (0.0, 1.0), (1, _FIRST_GRID[0])) for delta in angles
+                 for name in _RATED]
+    found = _maximise_all(evaluate, problems)
+    places: list[tuple[float, float, float]] = []
+    moved: list[tuple[int, tuple[float, float]]] = []
+    for k, ((_, x_range, _, _), (value, delta, t)) in enumerate(zip(problems, found)):
+        P_A = float(feasible_pressure(np.asarray(delta), np.asarray(t))) if np.isfinite(value) else np.nan
+        places.append((value, delta, P_A) if np.isfinite(value) else (value, np.nan, np.nan))
+        end = _range_end_place((value, delta, P_A), t, x_range, supply_pressure_range, feasible_pressure) \
+            if np.isfinite(value) else None
+        if end is not None:
+            moved.append((k, end))
+    if moved:
+        at = np.array([end for _, end in moved])
+        judged = _evaluate(transformer, fluid, at[:, 0], at[:, 1], engine)
+        for index, (k, (delta, P_A)) in enumerate(moved):
+            value = float(getattr(judged, problems[k][0])[index])
+            if np.isfinite(value):
+                places[k] = (value, delta, P_A)
+    (speed, speed_delta, speed_P), (flow, flow_delta, flow_P) = places[:2]
     table = []
     dense = _grid(*swash_angle_range, 401)
-    angles = _grid(*swash_angle_range, rows)
-    for delta, P_break in zip(angles, breakaway_supply_pressure(transformer, angles)):
-        fixed = (float(delta), float(delta))
-        row_speed, _, row_speed_P = worst("lowest_stable_speed", fixed, (1, _FIRST_GRID[0]))
-        row_flow, _, row_flow_P = worst("lowest_stable_flow", fixed, (1, _FIRST_GRID[0]))
+    for k, (delta, P_break) in enumerate(zip(angles, breakaway_supply_pressure(transformer, angles))):
+        (row_speed, _, row_speed_P), (row_flow, _, row_flow_P) = places[2 + 2 * k:4 + 2 * k]
         at_delta = _evaluate(transformer, fluid, delta, P_max)
         table.append(RatingRow(
             swash_angle=float(delta),
@@ -331,6 +498,7 @@ def nameplate_rating(
         flow_at=(flow_delta, flow_P),
         rows=table,
         breakaway_curve=(dense, breakaway_supply_pressure(transformer, dense)),
+        fidelity=Fidelity.LINEAR if engine is None else Fidelity.NONLINEAR,
     )
 
 
@@ -360,16 +528,16 @@ def _default_max_speed_ripple() -> float:
     return float(RatingSpec.model_fields["max_speed_ripple"].default)
 
 
-def _at_range_ends(
+def _range_end_place(
     found: tuple[float, float, float], t: float, angles: tuple[float, float], pressures: tuple[float, float],
-    pressure: Callable[[FloatArray, FloatArray], FloatArray], evaluate: Callable[[float, float], float],
-) -> tuple[float, float, float]:
-    """The worst ``found`` = (value, swash angle, supply pressure), found at the search
-    coordinate ``t`` of ``pressure(delta, t)``, moved to the ends of the rated ranges that lie
-    within the search's last cell around it, where the search cannot tell them from it: a plate
-    rated to 21 MPa then reads 21 MPa, not 20999999.9 Pa. The value is evaluated anew at the
-    place reported (it differs from the found one by the change across a cell, 1e-9 of the
-    range), and the place is kept only where the rotor breaks away."""
+    pressure: Callable[[FloatArray, FloatArray], FloatArray],
+) -> tuple[float, float] | None:
+    """Where to report the worst ``found`` = (value, swash angle, supply pressure), found at the
+    search coordinate ``t`` of ``pressure(delta, t)``: moved to the ends of the rated ranges that
+    lie within the search's last cell around it, where the search cannot tell them from it (a
+    plate rated to 21 MPa then reads 21 MPa, not 20999999.9 Pa); None where it stays, or where
+    the rotor does not break away at the moved place. The caller evaluates the value anew there
+    (it differs from the found one by the change across a cell, 1e-9 of the range)."""
     _value, delta, P_A = found
     cell = _CELL_TOLERANCE * (angles[1] - angles[0])
     deltas = np.array([max(angles[0], delta - cell), min(angles[1], delta + cell)])
@@ -379,10 +547,9 @@ def _at_range_ends(
     delta = next((end for end in angles if abs(delta - end) <= cell), delta)
     P_A = next((end for end in pressures if reached.min() <= end <= reached.max()), P_A)
     if (delta, P_A) == (found[1], found[2]):
-        return found
+        return None
     lowest = float(pressure(np.asarray(delta), np.asarray(0.0)))  # the lowest pressure that breaks away
-    moved = evaluate(delta, P_A)
-    return (moved, delta, P_A) if np.isfinite(moved) and lowest <= P_A else found
+    return (delta, P_A) if lowest <= P_A else None
 
 
 # Oil temperatures of the first pass over a rated temperature range; the worst is then refined
@@ -391,7 +558,8 @@ _TEMPERATURE_GRID = 9
 _TEMPERATURE_XATOL = 0.01
 
 
-def _worst_over_temperature(spec: DesignSpec, transformer: Transformer, ranges: RatingRanges, rows: int) -> Rating:
+def _worst_over_temperature(spec: DesignSpec, transformer: Transformer, ranges: RatingRanges, rows: int,
+                            engine: Cavitation | None = None) -> Rating:
     """The rating of a viscosity-temperature oil: each of the worst speed and the worst flow is
     maximised over the temperature range as well (on a grid of temperatures, then refined), and
     the per-angle rows are those at the temperature of the worst flow."""
@@ -404,8 +572,7 @@ def _worst_over_temperature(spec: DesignSpec, transformer: Transformer, ranges: 
 
     def rated(temperature: float, count: int) -> Rating:
         fluid = Fluid(float(spec.fluid.viscosity_at(temperature)), spec.fluid.beta)
-        return nameplate_rating(transformer, fluid, supply_pressure_range=ranges.supply_pressure,
-                                swash_angle_range=ranges.swash_angle, rows=count)
+        return _rate(transformer, fluid, ranges.supply_pressure, ranges.swash_angle, count, engine)
 
     def worst(name: str) -> tuple[float, Rating]:
         grid = _grid(low, high, _TEMPERATURE_GRID)

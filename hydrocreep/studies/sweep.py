@@ -25,6 +25,7 @@ from hydrocreep.errors import ArgumentError, InputError, LimitError
 from hydrocreep.model.arguments import callable_or_none, text
 from hydrocreep.model.assessment import VERDICTS, CreepAssessment, Verdict, assess_points
 from hydrocreep.model.design import Fluid, OperatingConditions, Transformer
+from hydrocreep.model.modes import DEFAULT_FIDELITY, Cavitation, Fidelity
 from hydrocreep.model.parameters import SWEEPABLE, Quantity, with_values
 from hydrocreep.specfile.models import DesignSpec
 from hydrocreep.specfile.problems import no_point_message
@@ -32,6 +33,7 @@ from hydrocreep.specfile.problems import no_point_message
 __all__ = [
     "MAX_SWEEP_POINTS",
     "Boundary",
+    "EngineGrid",
     "Parameter",
     "Sweep",
     "SweepAxis",
@@ -96,17 +98,48 @@ class Boundary:
 
 
 @dataclass(frozen=True)
+class EngineGrid:
+    """The exact engine's judgement of every grid point (shape of the grid): verdict codes
+    (indices into :data:`~hydrocreep.model.assessment.VERDICTS`), margin k* and what limits it
+    (``creep``, ``breakaway`` or ``""``), as ``judge --fidelity nonlinear`` gives them
+    (:func:`hydrocreep.engines.fidelity.nonlinear_judgements`)."""
+
+    verdict_code: NDArray[np.int8]
+    margin: FloatArray
+    limited_by: NDArray[np.object_]
+
+
+@dataclass(frozen=True)
 class Sweep:
-    """Assessment over the grid of the axes: shape ``(n,)`` or ``(n, m)``."""
+    """Assessment over the grid of the axes: shape ``(n,)`` or ``(n, m)``.
+
+    ``assessment`` is the closed form's (Eq. 15-36) at every fidelity; at ``nonlinear``
+    fidelity ``engine`` holds the exact engine's verdicts and margins, which gate and on which
+    the boundaries are located. ``closed_form_reason`` says why a sweep asked for at nonlinear
+    fidelity rests on the closed form (``throttle``: the engine of a throttle load is the
+    numerical one, seconds a point)."""
 
     spec: DesignSpec
     point: str
     axes: tuple[SweepAxis, ...]
     assessment: CreepAssessment
     found: tuple[Boundary, ...]
+    fidelity: Fidelity = Fidelity.LINEAR
+    engine: EngineGrid | None = None
+    closed_form_reason: str = ""
 
     def boundaries(self) -> tuple[Boundary, ...]:
         return self.found
+
+    @property
+    def margin(self) -> FloatArray:
+        """The gating fidelity's margin of every grid point: the engine's k*, else Z/Z0."""
+        return self.engine.margin if self.engine is not None else np.asarray(self.assessment.margin, dtype=float)
+
+    @property
+    def verdict_code(self) -> NDArray[np.int8]:
+        """The gating fidelity's verdict code of every grid point."""
+        return self.engine.verdict_code if self.engine is not None else self.assessment.verdict_code
 
 
 def _assess_checked(inputs: tuple[Transformer, Fluid, OperatingConditions],
@@ -135,9 +168,17 @@ def _assess_rows(inputs: tuple[Transformer, Fluid, OperatingConditions], axes: S
     return _assess_checked(with_values(inputs, settings))
 
 
+def _closed_form_codes(inputs: tuple[Transformer, Fluid, OperatingConditions]) -> NDArray[np.int8]:
+    """The closed form's verdict code of every point of ``inputs``."""
+    return _assess_checked(inputs, verdicts_only=True).verdict_code
+
+
 def _bisect_boundaries(inputs: tuple[Transformer, Fluid, OperatingConditions], first: SweepAxis,
-                       codes: NDArray[np.int8], second: SweepAxis | None) -> list[Boundary]:
-    """Locate every verdict change along the first axis (for each value of the second)."""
+                       codes: NDArray[np.int8], second: SweepAxis | None,
+                       verdict_codes: Any = _closed_form_codes) -> list[Boundary]:
+    """Locate every verdict change along the first axis (for each value of the second), each
+    step judging every boundary's middle value at once by ``verdict_codes(inputs)`` (the closed
+    form's, or the engine's: :func:`_engine_codes`)."""
     codes_2d = codes.reshape(len(first.values), -1)
     i, j = np.nonzero(codes_2d[1:, :] != codes_2d[:-1, :])
     if i.size == 0:
@@ -151,7 +192,7 @@ def _bisect_boundaries(inputs: tuple[Transformer, Fluid, OperatingConditions], f
         settings.append((second.parameter, second.values[j]))
     for _ in range(_BISECTION_STEPS):
         middle = np.sqrt(low * high) if first.log else 0.5 * (low + high)
-        code = _assess_checked(with_values(inputs, [(first.parameter, middle), *settings]), verdicts_only=True).verdict_code
+        code = verdict_codes(with_values(inputs, [(first.parameter, middle), *settings]))
         same_as_low = code == low_code
         low = np.where(same_as_low, middle, low)
         high = np.where(same_as_low, high, middle)
@@ -167,7 +208,7 @@ def _bisect_boundaries(inputs: tuple[Transformer, Fluid, OperatingConditions], f
 
 
 def run_sweep(spec: Any, axes: Sequence[SweepAxis] | Mapping[str, Any], *, point: str | None = None,
-              map_chunks: Any = None) -> Sweep:
+              map_chunks: Any = None, fidelity: Fidelity | str = DEFAULT_FIDELITY) -> Sweep:
     """Assess the spec's operating point ``point`` over a grid of one or two fields (Eq. 15-36).
 
     Parameters
@@ -183,6 +224,12 @@ def run_sweep(spec: Any, axes: Sequence[SweepAxis] | Mapping[str, Any], *, point
     map_chunks : callable, optional
         Assesses the grid in blocks of rows on a cluster (:mod:`hydrocreep.studies.cluster`);
         the assessment is elementwise, so the result is the same bit for bit.
+    fidelity : {"nonlinear", "linear"}, optional
+        As ``sweep --fidelity``: ``nonlinear`` (the default) judges every grid point on the exact
+        engine of the load (its cavitation model), as ``judge`` does: its margin k* and verdict
+        gate and the boundaries are located on it, the closed form's Z/Z0 kept beside;
+        ``linear`` the paper's closed form alone. ``piston`` is refused. A throttle-loaded
+        spec is swept on the closed form (:attr:`Sweep.closed_form_reason`).
 
     Returns
     -------
@@ -190,8 +237,10 @@ def run_sweep(spec: Any, axes: Sequence[SweepAxis] | Mapping[str, Any], *, point
         The grid's assessment (SI) and its verdict boundaries (:meth:`Sweep.boundaries`).
     """
     from hydrocreep.specfile.coercion import as_design_spec
+    from hydrocreep.studies.nameplate import study_fidelity
 
     spec = as_design_spec(spec)
+    chosen = study_fidelity(fidelity, "sweep")
     axes = _checked_axes(axes)
     text("point", point, none=True)
     callable_or_none("map_chunks", map_chunks)
@@ -223,8 +272,79 @@ def run_sweep(spec: Any, axes: Sequence[SweepAxis] | Mapping[str, Any], *, point
         parts = map_chunks(_assess_rows, [(inputs, axes, block) for block in blocks])
         assessment = CreepAssessment(**{f.name: np.concatenate([getattr(part, f.name) for part in parts])
                                         for f in dataclasses.fields(CreepAssessment)})
-    boundaries = _bisect_boundaries(inputs, axes[0], assessment.verdict_code, axes[1] if len(axes) == 2 else None)
-    return Sweep(spec, names[index], tuple(axes), assessment, tuple(boundaries))
+    second = axes[1] if len(axes) == 2 else None
+    reason = "throttle" if chosen == Fidelity.NONLINEAR and spec.load.type == "throttle" else ""
+    if chosen == Fidelity.LINEAR or reason:
+        boundaries = _bisect_boundaries(inputs, axes[0], assessment.verdict_code, second)
+        return Sweep(spec, names[index], tuple(axes), assessment, tuple(boundaries), closed_form_reason=reason)
+    rated = _Engine(spec.load.cavitation_model, float(spec.gate.min_margin), map_chunks)
+    engine = rated.grid(_grid_inputs(inputs, axes), assessment)
+    boundaries = _bisect_boundaries(inputs, axes[0], engine.verdict_code, second, rated.codes)
+    return Sweep(spec, names[index], tuple(axes), assessment, tuple(boundaries), Fidelity.NONLINEAR, engine)
+
+
+def _grid_inputs(inputs: tuple[Transformer, Fluid, OperatingConditions],
+                 axes: Sequence[SweepAxis]) -> tuple[Transformer, Fluid, OperatingConditions]:
+    """The solver's inputs at every grid point (as :func:`_assess_rows` sets them)."""
+    if len(axes) == 1:
+        return with_values(inputs, [(axes[0].parameter, axes[0].values)])
+    return with_values(inputs, [(axes[0].parameter, axes[0].values[:, None]), (axes[1].parameter, axes[1].values[None, :])])
+
+
+@dataclass(frozen=True)
+class _Engine:
+    """The exact engine as a sweep judges with it: the load's cavitation model, the spec's
+    ``gate.min_margin`` (the margin search's gate, as ``judge`` passes it) and a cluster's
+    ``map_chunks``."""
+
+    cavitation: Cavitation
+    gate: float
+    map_chunks: Any = None
+
+    def judgements(self, inputs: tuple[Transformer, Fluid, OperatingConditions], assessment: CreepAssessment,
+                   with_margin: bool) -> tuple[tuple[int, ...], list[Any]]:
+        """The grid's shape and every point's engine judgement, flattened in C order; a point
+        the closed form cannot assess is not simulated (its verdict ``unstable``, as in judge)."""
+        from hydrocreep.engines.fidelity import EngineJudgement, fidelity_judgements, nonlinear_judgements
+
+        shape = assessment.shape
+        transformer, fluid, conditions = (_flattened(item, shape) for item in inputs)
+        finite = ~np.ravel(assessment.non_finite())
+        linear = list(np.ravel(assessment.verdicts()))
+        checked = [v if finite[k] else Verdict.UNSTABLE for k, v in enumerate(linear)]
+        size = len(checked)
+        if with_margin:
+            found = fidelity_judgements(Fidelity.NONLINEAR, transformer, fluid, conditions, checked,
+                                        [self.cavitation] * size, self.map_chunks, [self.gate] * size)
+        else:
+            found = nonlinear_judgements(transformer, fluid, conditions, checked, self.cavitation, with_margin=False)
+        return shape, [j if finite[k] else EngineJudgement(linear[k]) for k, j in enumerate(found)]
+
+    def grid(self, inputs: tuple[Transformer, Fluid, OperatingConditions], assessment: CreepAssessment) -> EngineGrid:
+        """Every grid point's verdict, margin k* and its limit on the engine."""
+        shape, found = self.judgements(inputs, assessment, True)
+        codes = np.array([VERDICTS.index(j.verdict) for j in found], dtype=np.int8).reshape(shape)
+        margins = np.array([j.margin for j in found], dtype=float).reshape(shape)
+        return EngineGrid(codes, margins, np.array([j.limited_by for j in found], dtype=object).reshape(shape))
+
+    def codes(self, inputs: tuple[Transformer, Fluid, OperatingConditions]) -> NDArray[np.int8]:
+        """The engine's verdict code at every point of ``inputs`` (no margin searched)."""
+        shape, found = self.judgements(inputs, _assess_checked(inputs), False)
+        return np.array([VERDICTS.index(j.verdict) for j in found], dtype=np.int8).reshape(shape)
+
+    def margin(self, inputs: tuple[Transformer, Fluid, OperatingConditions]) -> FloatArray:
+        """The engine's margin k* at every point of ``inputs``."""
+        shape, found = self.judgements(inputs, _assess_checked(inputs), True)
+        return np.array([j.margin for j in found], dtype=float).reshape(shape)
+
+
+def _flattened(item: Any, shape: tuple[int, ...]) -> Any:
+    """An input whose array fields are spread over the grid's ``shape``, raveled in C order
+    (scalars stay: every point's)."""
+    def value(field: Any) -> Any:
+        return np.ravel(np.broadcast_to(field, shape)) if field is not None and np.ndim(field) else field
+
+    return dataclasses.replace(item, **{f.name: value(getattr(item, f.name)) for f in dataclasses.fields(item)})
 
 
 def _with_the_oil(axis: SweepAxis, spec: DesignSpec) -> SweepAxis:
@@ -386,10 +506,12 @@ def _checked_steps(path: str, parameter: Parameter, values: FloatArray, log: boo
 
 
 def margin_crossings(sweep: Sweep, level: float) -> list[tuple[float, bool]]:
-    """Where the margin Z/Z0 (Eq. 33) of a 1-D sweep crosses ``level`` (the gate's
-    ``min_margin``): each ``(value, rising)``, the swept field's SI value located between the
-    two grid values that straddle it by Brent's method on the closed form (to 1e-12 relative),
-    and whether the margin is above ``level`` past it (``rising``: for values above it)."""
+    """Where the gating margin of a 1-D sweep (Z/Z0 of Eq. 33, or the engine's k* at nonlinear
+    fidelity) crosses ``level`` (the gate's ``min_margin``): each ``(value, rising)``, the swept
+    field's SI value located between the two grid values that straddle it by Brent's method on
+    that margin (to 1e-12 relative on the closed form; on the engine to where its k*, located to
+    :data:`~hydrocreep.engines.fidelity.MARGIN_RTOL`, crosses), and whether the margin is above
+    ``level`` past it (``rising``: for values above it)."""
     from scipy.optimize import brentq
 
     if len(sweep.axes) != 1:
@@ -398,10 +520,13 @@ def margin_crossings(sweep: Sweep, level: float) -> list[tuple[float, bool]]:
     index = [p.name for p in sweep.spec.operating_points].index(sweep.point)
     inputs = sweep.spec.point_inputs(index)
     values = np.asarray(axis.values, dtype=float)
-    above = np.asarray(sweep.assessment.margin, dtype=float) - level
+    above = sweep.margin - level
     finite = np.isfinite(above)
+    engine = _Engine(sweep.spec.load.cavitation_model, float(sweep.spec.gate.min_margin))
 
     def gap(value: float) -> float:
+        if sweep.engine is not None:   # the engine's k* is located to its search's tolerance
+            return float(engine.margin(_grid_inputs(inputs, [dataclasses.replace(axis, values=np.array([value]))]))[0]) - level
         return float(_assess_rows(inputs, sweep.axes, np.array([value])).margin[0]) - level
 
     crossings = []
