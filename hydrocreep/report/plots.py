@@ -20,7 +20,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from hydrocreep.errors import HydrocreepError
-from hydrocreep.model.assessment import Verdict
+from hydrocreep.model.assessment import VERDICTS, Verdict
 from hydrocreep.report.boundaries import axis_value_text
 
 if TYPE_CHECKING:
@@ -375,7 +375,7 @@ def plot_sweep(sweep: Sweep, path: Path | None = None, ax: Any = None) -> Any:
     for boundary in boundaries:
         at = float(axis.to_display(boundary.value))
         axes.axvline(at, color=CREEPS, alpha=0.7, label=typographic_unit(boundary_text(boundary)))
-    creeping = np.array([v is Verdict.CREEPS for v in np.ravel(sweep.assessment.verdicts())])
+    creeping = np.ravel(sweep.verdict_code) == VERDICTS.index(Verdict.CREEPS)   # the gating fidelity's
     spans = located_intervals(x, creeping, [axis.to_display(b.value) for b in boundaries])
     for number, (start, end) in enumerate(spans):
         axes.axvspan(start, end, color=CREEPS, alpha=0.1, gid="creeps", label="creeps" if number == 0 else None)
@@ -427,11 +427,9 @@ def plot_creep_map(sweep: Sweep, path: Path | None = None, ax: Any = None) -> An
     values held fixed, a cross the spec's own values."""
     first, second = sweep.axes
     X, Y = np.meshgrid(first.display_values(), second.display_values(), indexing="ij")
-    codes = sweep.assessment.verdict_code.astype(float)
+    codes = sweep.verdict_code.astype(float)   # the gating fidelity's verdicts; the contours are Z/Z0
     figure, axes, own = _figure(ax, (7.5, 5))
     from matplotlib.colors import ListedColormap
-
-    from hydrocreep.model.assessment import VERDICTS
 
     cmap = ListedColormap([MAP_COLOURS[v.value] for v in VERDICTS])
     axes.pcolormesh(X, Y, codes, cmap=cmap, vmin=-0.5, vmax=len(VERDICTS) - 0.5, shading="auto", alpha=MAP_ALPHA)
@@ -449,7 +447,7 @@ def plot_creep_map(sweep: Sweep, path: Path | None = None, ax: Any = None) -> An
             contour.set_gid(GATE_GID)
             contour.set_label(f"gate Z/Z₀ = {gate:g} (min_margin)")
             drawn_gate = True
-    present = sorted({int(c) for c in np.unique(sweep.assessment.verdict_code)})
+    present = sorted({int(c) for c in np.unique(sweep.verdict_code)})
     plt = _pyplot()
     handles = [plt.Rectangle((0, 0), 1, 1, color=MAP_COLOURS[VERDICTS[c].value], alpha=MAP_ALPHA) for c in present]
     labels = [VERDICTS[c].value for c in present]
