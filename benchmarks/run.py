@@ -375,6 +375,26 @@ def nonlinear_against_linear(repeat: int) -> list[tuple[str, str]]:
             for name in targets]
 
 
+def study_fidelities(repeat: int) -> list[tuple[str, str]]:
+    """``nameplate`` and ``sweep`` at their default fidelity (the exact engine: the plate's creep
+    boundary searched at every cell of the grid and its zooms, the sweep's k* at every value and
+    its boundary bisected on the engine) against ``--fidelity linear`` (the closed form) on the
+    prototype, JSON out, the runs taken in turn (:func:`_interleaved`)."""
+    executable = shutil.which("hydrocreep")
+    command = [executable] if executable else [sys.executable, "-m", "hydrocreep"]
+    studies = {"nameplate configs/prototype.yaml": ["nameplate", "configs/prototype.yaml"],
+               "sweep configs/prototype.yaml --param load_flow --range '10..60 L/min'":
+                   ["sweep", "configs/prototype.yaml", "--param", "load_flow", "--range", "10..60 L/min"]}
+    commands = {f"{name} {fidelity}": [*command, *arguments, "--format", "json", *extra]
+                for name, arguments in studies.items()
+                for fidelity, extra in (("default", []), ("linear", ["--fidelity", "linear"]))}
+    _interleaved(commands, 1)  # warm the file cache
+    found = _interleaved(commands, repeat)
+    return [(f"`{name}` (default: nonlinear) / `--fidelity linear`, JSON, median of {repeat} paired runs",
+             f"{found[name + ' default']} / {found[name + ' linear']} = {ratio(found[name + ' default'], found[name + ' linear'])}")
+            for name in studies]
+
+
 def creep_probability(repeat: int, samples: int) -> list[tuple[str, str]]:
     """The closed form over toleranced draws, in process (the issue's goal: 10^6 draws of one
     point under 1 s), against the same draws judged one at a time in a loop of scalar calls."""
@@ -501,6 +521,7 @@ def main() -> None:
     rows += user_paths(3 if quick else 5, quick)
     rows += rig_fit(1 if quick else 3)
     rows += nonlinear_against_linear(3 if quick else 7)
+    rows += study_fidelities(3 if quick else 5)
     rows += creep_probability(3 if quick else 5, 10**5 if quick else 10**6)
     rows += creep_probability_memory(30_000 if quick else 300_000)
     rows += floors(3 if quick else 5, quick)

@@ -194,10 +194,17 @@ _SWEEP_LAYOUTS = (
 )
 
 
-def _with_linear(layouts: Any) -> Any:
-    """The layouts with the closed form's Z/Z0 column after each margin column."""
-    return tuple(tuple(tuple(key for name in table for key in ((name, "linear") if name == "margin" else (name,)))
-                       for table in layout) for layout in layouts)
+def _with_closed_form_margin(sweep: Sweep, columns: dict[str, Any], shown: list[int]) -> tuple[dict[str, Any], Any]:
+    """The 1-D table's columns and layouts: at nonlinear fidelity the margin column is headed
+    k* (the engine's, which gates) and the closed form's Z/Z0 follows it in a column of its own."""
+    if sweep.engine is None:
+        return columns, _SWEEP_LAYOUTS
+    margin = np.ravel(sweep.assessment.margin)
+    columns = {**columns, "margin": ("margin\nk*", True, columns["margin"][2]),
+               "linear": ("Z/Z₀", True, [significant(float(margin[k]), 3) for k in shown])}
+    layouts = tuple(tuple(tuple(key for name in table for key in ((name, "linear") if name == "margin" else (name,)))
+                          for table in layout) for layout in _SWEEP_LAYOUTS)
+    return columns, layouts
 
 
 #: Why a sweep asked for at nonlinear fidelity rests on the closed form, said with its title.
@@ -264,12 +271,7 @@ def sweep_table(sweep: Sweep) -> Any:
         }
         title = Text(f"{printable(sweep.spec.name)}: sweep of {first.parameter.path} at point {printable(repr(sweep.point))}"
                      + _fidelity_title(sweep))
-        layouts = _SWEEP_LAYOUTS
-        if sweep.engine is not None:   # the engine's k* gates; the paper's Z/Z0 beside it
-            columns["margin"] = ("margin\nk*", True, columns["margin"][2])
-            columns["linear"] = ("Z/Z₀", True, [significant(float(a.margin[k]), 3) for k in shown])
-            layouts = _with_linear(_SWEEP_LAYOUTS)
-        return Group(title, FittedTables(columns, layouts, caption))
+        return Group(title, FittedTables(*_with_closed_form_margin(sweep, columns, shown), caption))
     second = sweep.axes[1]
     table = Table(title=Text(f"{printable(sweep.spec.name)}: map of {first.parameter.path} x {second.parameter.path} "
                              f"at point {printable(repr(sweep.point))}"), title_justify="left")

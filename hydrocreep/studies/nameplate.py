@@ -455,23 +455,8 @@ def _rate(transformer: Transformer, fluid: Fluid, supply_pressure_range: tuple[f
     problems = [(name, swash_angle_range, (0.0, 1.0), _FIRST_GRID) for name in _RATED]
     problems += [(name, (float(delta), float(delta)), (0.0, 1.0), (1, _FIRST_GRID[0])) for delta in angles
                  for name in _RATED]
-    found = _maximise_all(evaluate, problems)
-    places: list[tuple[float, float, float]] = []
-    moved: list[tuple[int, tuple[float, float]]] = []
-    for k, ((_, x_range, _, _), (value, delta, t)) in enumerate(zip(problems, found)):
-        P_A = float(feasible_pressure(np.asarray(delta), np.asarray(t))) if np.isfinite(value) else np.nan
-        places.append((value, delta, P_A) if np.isfinite(value) else (value, np.nan, np.nan))
-        end = _range_end_place((value, delta, P_A), t, x_range, supply_pressure_range, feasible_pressure) \
-            if np.isfinite(value) else None
-        if end is not None:
-            moved.append((k, end))
-    if moved:
-        at = np.array([end for _, end in moved])
-        judged = _evaluate(transformer, fluid, at[:, 0], at[:, 1], engine)
-        for index, (k, (delta, P_A)) in enumerate(moved):
-            value = float(getattr(judged, problems[k][0])[index])
-            if np.isfinite(value):
-                places[k] = (value, delta, P_A)
+    places = _placed(problems, _maximise_all(evaluate, problems), supply_pressure_range, feasible_pressure,
+                     lambda delta, P_A: _evaluate(transformer, fluid, delta, P_A, engine))
     (speed, speed_delta, speed_P), (flow, flow_delta, flow_P) = places[:2]
     table = []
     dense = _grid(*swash_angle_range, 401)
@@ -526,6 +511,36 @@ def _default_max_speed_ripple() -> float:
     from hydrocreep.specfile.models import RatingSpec
 
     return float(RatingSpec.model_fields["max_speed_ripple"].default)
+
+
+def _placed(
+    problems: Sequence[tuple[str, tuple[float, float], tuple[float, float], tuple[int, int]]],
+    found: Sequence[tuple[float, float, float]], pressures: tuple[float, float],
+    pressure: Callable[[FloatArray, FloatArray], FloatArray], evaluate: Callable[[FloatArray, FloatArray], Any],
+) -> list[tuple[float, float, float]]:
+    """Each maximisation's (value, swash angle [rad], supply pressure [Pa]) from its ``found``
+    (value, delta, search coordinate t of ``pressure(delta, t)``), moved to the ends of the rated
+    ranges where the search cannot tell them from it (:func:`_range_end_place`), the values at
+    every moved place evaluated anew in one call of ``evaluate(deltas, pressures)``."""
+    places: list[tuple[float, float, float]] = []
+    moved: list[tuple[int, tuple[float, float]]] = []
+    for k, ((_, x_range, _, _), (value, delta, t)) in enumerate(zip(problems, found)):
+        if not np.isfinite(value):
+            places.append((value, np.nan, np.nan))
+            continue
+        P_A = float(pressure(np.asarray(delta), np.asarray(t)))
+        places.append((value, delta, P_A))
+        end = _range_end_place((value, delta, P_A), t, x_range, pressures, pressure)
+        if end is not None:
+            moved.append((k, end))
+    if moved:
+        at = np.array([end for _, end in moved])
+        judged = evaluate(at[:, 0], at[:, 1])
+        for index, (k, (delta, P_A)) in enumerate(moved):
+            value = float(getattr(judged, problems[k][0])[index])
+            if np.isfinite(value):
+                places[k] = (value, delta, P_A)
+    return places
 
 
 def _range_end_place(

@@ -272,15 +272,23 @@ def run_sweep(spec: Any, axes: Sequence[SweepAxis] | Mapping[str, Any], *, point
         parts = map_chunks(_assess_rows, [(inputs, axes, block) for block in blocks])
         assessment = CreepAssessment(**{f.name: np.concatenate([getattr(part, f.name) for part in parts])
                                         for f in dataclasses.fields(CreepAssessment)})
+    return _judged_sweep(spec, names[index], inputs, axes, assessment, chosen, map_chunks)
+
+
+def _judged_sweep(spec: DesignSpec, point: str, inputs: tuple[Transformer, Fluid, OperatingConditions],
+                  axes: Sequence[SweepAxis], assessment: CreepAssessment, fidelity: Fidelity, map_chunks: Any) -> Sweep:
+    """The sweep of the grid's closed-form ``assessment`` at ``fidelity``: at nonlinear, every
+    point's engine judgement and the boundaries bisected on the engine's verdict; at linear (and
+    for a throttle load), the closed form's boundaries."""
     second = axes[1] if len(axes) == 2 else None
-    reason = "throttle" if chosen == Fidelity.NONLINEAR and spec.load.type == "throttle" else ""
-    if chosen == Fidelity.LINEAR or reason:
+    reason = "throttle" if fidelity == Fidelity.NONLINEAR and spec.load.type == "throttle" else ""
+    if fidelity == Fidelity.LINEAR or reason:
         boundaries = _bisect_boundaries(inputs, axes[0], assessment.verdict_code, second)
-        return Sweep(spec, names[index], tuple(axes), assessment, tuple(boundaries), closed_form_reason=reason)
+        return Sweep(spec, point, tuple(axes), assessment, tuple(boundaries), closed_form_reason=reason)
     rated = _Engine(spec.load.cavitation_model, float(spec.gate.min_margin), map_chunks)
     engine = rated.grid(_grid_inputs(inputs, axes), assessment)
     boundaries = _bisect_boundaries(inputs, axes[0], engine.verdict_code, second, rated.codes)
-    return Sweep(spec, names[index], tuple(axes), assessment, tuple(boundaries), Fidelity.NONLINEAR, engine)
+    return Sweep(spec, point, tuple(axes), assessment, tuple(boundaries), Fidelity.NONLINEAR, engine)
 
 
 def _grid_inputs(inputs: tuple[Transformer, Fluid, OperatingConditions],
