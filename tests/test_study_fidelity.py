@@ -210,3 +210,16 @@ def test_the_confidence_plate_says_it_is_the_closed_forms() -> None:
     assert document["confidence"]["fidelity"] == "linear" and document["rating"]["fidelity"] == "nonlinear"
     linear = runner.invoke(app, [*arguments, "--fidelity", "linear"], env={"COLUMNS": "200"}).stdout
     assert "90 % of units" in linear and "closed form" not in linear.split("Lowest stable flow, 90")[1][:40]
+
+
+def test_a_notebooks_sweep_frame_holds_the_gating_margin() -> None:
+    """The DataFrame of a nonlinear sweep gives the verdict and margin that gate (the engine's),
+    as a judged design's frame does; the closed form's are in its linear sweep's."""
+    pytest.importorskip("pandas")
+    values = {"load_flow": [26 / 60000, 40 / 60000]}
+    engine = hydrocreep.sweep(str(PROTOTYPE), values, fidelity="nonlinear")
+    frame = engine.to_dataframe()
+    assert list(frame["margin"]) == list(engine.engine.margin)
+    assert list(frame["margin"]) != list(np.asarray(engine.assessment.margin))
+    linear = hydrocreep.sweep(str(PROTOTYPE), values, fidelity="linear").to_dataframe()
+    assert list(linear["verdict"]) == ["creeps", "stable"] == list(frame["verdict"])

@@ -191,7 +191,8 @@ def map_fit_repr(result: MapFit) -> str:
 
 def sweep_frame(sweep: Any) -> Any:
     """A sweep per grid point: the swept fields (by dotted path) as the index, the verdict and
-    every quantity of the assessment, SI."""
+    every quantity of the assessment, SI; the verdict and the margin the gating fidelity's (the
+    engine's k* at nonlinear fidelity, as :func:`judgement_frame`)."""
     from hydrocreep.specfile.units import DIMENSIONS
 
     pandas = _pandas()
@@ -200,8 +201,11 @@ def sweep_frame(sweep: Any) -> Any:
     grids = np.meshgrid(*(axis.values for axis in sweep.axes), indexing="ij")
     index = (pandas.Index(np.ravel(grids[0]), name=names[0]) if len(grids) == 1 else
              pandas.MultiIndex.from_arrays([np.ravel(g) for g in grids], names=names))
-    rows = {"verdict": [v.value for v in np.ravel(a.verdicts())],
+    from hydrocreep.model.assessment import VERDICTS
+
+    rows = {"verdict": [VERDICTS[int(code)].value for code in np.ravel(sweep.verdict_code)],
             **{name: np.ravel(getattr(a, name)).astype(float) for name in QUANTITY_UNITS}}
+    rows["margin"] = np.ravel(sweep.margin).astype(float)
     frame = pandas.DataFrame(rows, index=index)
     swept = {axis.parameter.path: DIMENSIONS[axis.parameter.dimension].si_unit if axis.parameter.dimension else "1"
              for axis in sweep.axes}

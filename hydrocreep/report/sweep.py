@@ -215,7 +215,7 @@ CLOSED_FORM_REASONS = {"throttle": "a throttle load is swept on the closed form 
 def _fidelity_title(sweep: Sweep) -> str:
     """What the title says of the fidelity: nothing at linear fidelity as asked."""
     if sweep.engine is not None:
-        return " (nonlinear fidelity: margin k* of the exact engine; Z/Z0 the closed form's)"
+        return " (nonlinear fidelity: margin k*, verdict and gate of the exact engine; Z, Z0, Z/Z0, ω_L and Q_BL the closed form's)"
     reason = CLOSED_FORM_REASONS.get(sweep.closed_form_reason)
     return f" (linear fidelity: {reason})" if reason else ""
 
