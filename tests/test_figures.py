@@ -40,7 +40,7 @@ def test_margin_crossings_are_where_the_closed_form_meets_the_level() -> None:
     from hydrocreep.specfile.loader import load_spec
     from hydrocreep.studies.sweep import margin_crossings
 
-    swept = hydrocreep.sweep(PROTOTYPE, {"load_flow": "10..60 L/min"})
+    swept = hydrocreep.sweep(PROTOTYPE, {"load_flow": "10..60 L/min"}, fidelity="linear")
     spec = load_spec(PROTOTYPE).spec
     q_bl = float(assess_points(*spec.judge_inputs()).lowest_stable_flow[0])
     (at_one, rising), = margin_crossings(swept, 1.0)
@@ -52,12 +52,12 @@ def test_margin_crossings_are_where_the_closed_form_meets_the_level() -> None:
 
 
 def test_the_sweep_locates_and_labels_the_gates_boundary() -> None:
-    figure = hydrocreep.sweep(PROTOTYPE, {"load_flow": "10..60 L/min"}).plot()
+    figure = hydrocreep.sweep(PROTOTYPE, {"load_flow": "10..60 L/min"}, fidelity="linear").plot()
     from hydrocreep.studies.sweep import margin_crossings
 
     marked = _gid(figure, "gate-boundary")
     assert len(marked) == 1
-    (at, _), = margin_crossings(hydrocreep.sweep(PROTOTYPE, {"load_flow": "10..60 L/min"}), 1.1)
+    (at, _), = margin_crossings(hydrocreep.sweep(PROTOTYPE, {"load_flow": "10..60 L/min"}, fidelity="linear"), 1.1)
     assert marked[0].get_xdata()[0] == pytest.approx(at * 60_000, rel=1e-12)
     assert marked[0].get_label() == "passes the gate above load_flow = 34.200 L/min"
     legend = [text.get_text() for text in figure.axes[0].get_legend().texts]

@@ -105,7 +105,7 @@ def test_reprs_and_html_in_display_units() -> None:
     """The reprs give a boundary and a rating in the units a rig reads (the sweep's boundary at
     31.07 L/min was 0.000518, in m^3/s); the HTML view heads each column with its unit."""
     pytest.importorskip("pandas")
-    swept = hydrocreep.sweep(PROTOTYPE, {"load_flow": "10..50 L/min"})
+    swept = hydrocreep.sweep(PROTOTYPE, {"load_flow": "10..50 L/min"}, fidelity="linear")
     # the prototype's low-flow point stops creeping at its lowest stable flow, 31.07 L/min (the
     # judge table's Q_BL, computed by Eq. 36; the sweep locates it by root finding)
     assert repr(swept).endswith("creeps below, stable above 31.07 L/min>")

@@ -110,7 +110,8 @@ def test_a_range_without_a_count_is_swept_at_round_steps_of_its_unit() -> None:
 
 @pytest.mark.parametrize("width", [60, 80])
 def test_the_sweep_table_has_a_gate_column(width: int) -> None:
-    text = shown(["sweep", str(CONFIGS / "prototype.yaml"), "--param", "load_flow", "--range", "10..60 L/min"], width)
+    text = shown(["sweep", str(CONFIGS / "prototype.yaml"), "--param", "load_flow", "--range", "10..60 L/min",
+                  "--fidelity", "linear"], width)
     assert "gate" in text and "1.10" in text  # the prototype's gate.min_margin
     assert not split_from_unit(text)
     if width == 80:  # a table of value, zeta, Z, Z0, margin, verdict, gate (then one of the floors)

@@ -24,8 +24,9 @@ from hydrocreep.studies.sweep import SweepError, axis_from_text, run_sweep
 SPEC = load_spec(CONFIGS / "prototype.yaml").spec
 
 
-def sweep(path: str, text: str, points: int = 41, log: bool = False, point: str | None = None):
-    return run_sweep(SPEC, [axis_from_text(path, text, points=points, log=log)], point=point)
+def sweep(path: str, text: str, points: int = 41, log: bool = False, point: str | None = None,
+          fidelity: str = "nonlinear"):
+    return run_sweep(SPEC, [axis_from_text(path, text, points=points, log=log)], point=point, fidelity=fidelity)
 
 
 @pytest.mark.parametrize("path, text, log, trend", [
@@ -69,7 +70,7 @@ def test_creep_index_falls_with_swash_angle_beyond_90_degrees() -> None:
 
 
 def test_load_flow_boundary_is_the_lowest_stable_flow() -> None:
-    result = sweep("load_flow", "5 L/min..60 L/min", points=12)
+    result = sweep("load_flow", "5 L/min..60 L/min", points=12, fidelity="linear")   # Eq. 36's boundary
     (boundary,) = result.boundaries()
     point = SPEC.operating_points[0]
     expected = float(assess_points(SPEC.transformer_design(), SPEC.fluid_properties(),
@@ -164,7 +165,8 @@ def test_the_csv_is_the_csv_module_writing_each_row(monkeypatch) -> None:
     from hydrocreep.report import sweep as report
 
     monkeypatch.setattr(report, "CSV_BLOCK_ROWS", 7)
-    s = run_sweep(SPEC, {"load_flow": np.linspace(1e-4, 1e-3, 13), "supply_pressure": np.linspace(2e6, 21e6, 11)})
+    s = run_sweep(SPEC, {"load_flow": np.linspace(1e-4, 1e-3, 13), "supply_pressure": np.linspace(2e6, 21e6, 11)},
+                  fidelity="linear")
     rows = report.sweep_rows(s)
     expected = io.StringIO()
     writer = csv.DictWriter(expected, fieldnames=list(rows[0]), lineterminator="\n")

@@ -176,7 +176,8 @@ def _inertia_case(sigma: float = 0.003) -> tuple[object, float]:
 
     spec = parse_spec(spec_text({"transformer.rotor_inertia": {"distribution": "normal",
                                                                "sigma": f"{sigma} kg*m^2"}}), "one.yaml").spec
-    found = run_sweep(spec, {"transformer.rotor_inertia": np.geomspace(0.002, 0.05, 81)}, point="rated")
+    found = run_sweep(spec, {"transformer.rotor_inertia": np.geomspace(0.002, 0.05, 81)}, point="rated",
+                      fidelity="linear")
     (boundary,) = [b for b in found.boundaries() if {b.below.value, b.above.value} == {"stable", "creeps"}]
     assert boundary.below.value == "creeps"  # a lighter rotor creeps (Eq. 25)
     below_zero = norm.cdf(0.0, 0.01, sigma)
@@ -187,7 +188,7 @@ def test_probability_equals_the_cdf_at_the_creep_boundary() -> None:
     """One tolerance: P(creep) = P(J below the sweep's creep boundary), within the interval."""
     spec, exact = _inertia_case()
     assert 0.05 < exact < 0.5
-    rated = uncertainty(spec, samples=200_000, seed=11).points[1]
+    rated = uncertainty(spec, samples=200_000, seed=11, fidelity="linear").points[1]
     low, high = rated.creep_probability_interval
     assert low <= exact <= high
     assert abs(rated.creep_probability - exact) < 0.005  # 200,000 draws: the standard error is 0.001
@@ -201,7 +202,7 @@ def test_the_interval_covers_the_truth_at_its_nominal_rate() -> None:
     spec, exact = _inertia_case()
     misses = 0
     for seed in range(200):
-        low, high = uncertainty(spec, samples=400, seed=seed).points[1].creep_probability_interval
+        low, high = uncertainty(spec, samples=400, seed=seed, fidelity="linear").points[1].creep_probability_interval
         misses += not low <= exact <= high
     assert 2 <= misses <= 22
 
@@ -718,7 +719,7 @@ def test_a_sweep_of_the_oil_temperature_finds_where_the_judge_turns() -> None:
     from hydrocreep.gate.judge import judge
     from hydrocreep.studies.sweep import run_sweep
 
-    found = run_sweep(TOLERANCED, {"temperature": np.linspace(293.15, 333.15, 41)}, point="low-flow")
+    found = run_sweep(TOLERANCED, {"temperature": np.linspace(293.15, 333.15, 41)}, point="low-flow", fidelity="linear")
     boundaries = sorted(b.value for b in found.boundaries())
     assert len(boundaries) == 2 and 293.15 < boundaries[0] < boundaries[1] < 333.15
     for value in boundaries:

@@ -80,7 +80,8 @@ def nameplate(
         render_rating_json,
         render_rating_markdown,
     )
-    from hydrocreep.studies.nameplate import nameplate_rating, rating_ranges, study_fidelity
+    from hydrocreep.studies.fidelities import study_fidelity
+    from hydrocreep.studies.nameplate import nameplate_rating, rating_ranges
 
     _check_plot(plot)
     generated = plate_date(date, os.environ)

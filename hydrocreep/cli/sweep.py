@@ -73,7 +73,7 @@ def sweep(
     """Sweep one or two spec fields and show where the design starts or stops creeping."""
     from hydrocreep.gate.fidelity_choice import chosen_fidelity
     from hydrocreep.report.sweep import iter_sweep_csv, render_sweep_json, sweep_renderables
-    from hydrocreep.studies.nameplate import study_fidelity
+    from hydrocreep.studies.fidelities import study_fidelity
     from hydrocreep.studies.sweep import axes_from_text, run_sweep
 
     _check_plot(plot)

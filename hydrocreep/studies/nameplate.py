@@ -23,6 +23,7 @@ from hydrocreep.model import dynamics, geometry
 from hydrocreep.model.assessment import CreepAssessment, assess_points
 from hydrocreep.model.design import Fluid, OperatingConditions, Transformer
 from hydrocreep.model.modes import DEFAULT_FIDELITY, Cavitation, Fidelity, Sampler, mode
+from hydrocreep.studies.fidelities import study_fidelity
 
 if TYPE_CHECKING:
     from hydrocreep.specfile.models import DesignSpec
@@ -37,7 +38,6 @@ __all__ = [
     "confidence_rating",
     "nameplate_rating",
     "rating_ranges",
-    "study_fidelity",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -372,27 +372,6 @@ def nameplate_rating(
     return _with_closed_form(
         _rate(design, fluid, supply_pressure_range, swash_angle_range, rows, engine),
         lambda: _rate(design, fluid, supply_pressure_range, swash_angle_range, 0, None))
-
-
-#: What the piston fidelity would cost each study that refuses it.
-_PISTON_COST = {
-    "nameplate": ("a search on the load flow of discrete-piston runs at the worst breakaway angle at every cell of the "
-                  "grid and of each zoom (seconds a run, hours a plate)"),
-    "sweep": ("a worst-angle search and a margin bisection of discrete-piston runs at every grid point and every "
-              "step of each boundary's bisection (seconds a point)"),
-}
-
-
-def study_fidelity(fidelity: Fidelity | str, study: str = "nameplate") -> Fidelity:
-    """The fidelity ``study`` (``nameplate`` or ``sweep``) is computed at, as ``judge`` takes it
-    (:func:`hydrocreep.model.modes.mode`); ``piston`` is refused with what it would cost."""
-    from hydrocreep.errors import InputError
-
-    chosen = mode(Fidelity, fidelity, "fidelity")
-    if chosen == Fidelity.PISTON:
-        raise InputError(f"{study} does not run at --fidelity piston: it would need {_PISTON_COST[study]}; use "
-                         "--fidelity nonlinear (the exact engine) or linear (the closed form)")
-    return chosen
 
 
 def _with_closed_form(plate: Rating, closed: Callable[[], Rating]) -> Rating:

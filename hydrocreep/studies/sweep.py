@@ -237,7 +237,7 @@ def run_sweep(spec: Any, axes: Sequence[SweepAxis] | Mapping[str, Any], *, point
         The grid's assessment (SI) and its verdict boundaries (:meth:`Sweep.boundaries`).
     """
     from hydrocreep.specfile.coercion import as_design_spec
-    from hydrocreep.studies.nameplate import study_fidelity
+    from hydrocreep.studies.fidelities import study_fidelity
 
     spec = as_design_spec(spec)
     chosen = study_fidelity(fidelity, "sweep")
