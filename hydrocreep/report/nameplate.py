@@ -360,11 +360,11 @@ def _fidelity_rows(rating: Rating) -> list[tuple[str, str]]:
     if paper is None:
         return []
     if math.isfinite(paper.lowest_stable_speed):
-        values = f"{significant(rpm(paper.lowest_stable_speed))} rpm, {_flow_text(paper.lowest_stable_flow)}"
+        values = f"{significant(rpm(paper.lowest_stable_speed))} rpm, {_flow_text(paper.lowest_stable_flow)} (Eq. 35-36)"
     else:
         values = "– (the rotor breaks away nowhere in the range)"
     return [("Fidelity", "nonlinear: the exact stick-slip engine's creep boundary"),
-            ("Closed form (Eq. 35-36)", values)]
+            ("Paper's closed form", values)]
 
 
 def _confidence_rows(rating: Rating) -> list[tuple[str, str]]:
