@@ -176,7 +176,8 @@ def _inertia_case(sigma: float = 0.003) -> tuple[object, float]:
 
     spec = parse_spec(spec_text({"transformer.rotor_inertia": {"distribution": "normal",
                                                                "sigma": f"{sigma} kg*m^2"}}), "one.yaml").spec
-    found = run_sweep(spec, {"transformer.rotor_inertia": np.geomspace(0.002, 0.05, 81)}, point="rated")
+    found = run_sweep(spec, {"transformer.rotor_inertia": np.geomspace(0.002, 0.05, 81)}, point="rated",
+                      fidelity="linear")
     (boundary,) = [b for b in found.boundaries() if {b.below.value, b.above.value} == {"stable", "creeps"}]
     assert boundary.below.value == "creeps"  # a lighter rotor creeps (Eq. 25)
     below_zero = norm.cdf(0.0, 0.01, sigma)
@@ -395,12 +396,13 @@ def test_nameplate_is_the_worst_over_the_rated_temperatures() -> None:
     spec = load_spec(TOLERANCED).spec
     ranges = rating_ranges(spec)
     plate = nameplate_rating(spec, supply_pressure_range=ranges.supply_pressure,
-                             swash_angle_range=ranges.swash_angle, temperature_range=ranges.temperature, rows=2)
+                             swash_angle_range=ranges.swash_angle, temperature_range=ranges.temperature, rows=2,
+                             fidelity="linear")
     brute_speed, brute_flow = [], []
     for T in np.linspace(*ranges.temperature, 81):
         one = nameplate_rating(spec.transformer_design(), Fluid(float(spec.fluid.viscosity_at(T)), spec.fluid.beta),
                                supply_pressure_range=ranges.supply_pressure, swash_angle_range=ranges.swash_angle,
-                               rows=2)
+                               rows=2, fidelity="linear")
         brute_speed.append(one.lowest_stable_speed)
         brute_flow.append(one.lowest_stable_flow)
     assert plate.lowest_stable_speed >= max(brute_speed) * (1 - 1e-6)
@@ -416,7 +418,7 @@ def test_a_confidence_plate_of_a_nearly_exact_design_is_the_nominal_plate() -> N
     spec = parse_spec(spec_text({"transformer.rotor_inertia": {"distribution": "normal", "sigma": "1e-7 %"}}),
                       "exact.yaml").spec
     ranges = rating_ranges(spec)
-    plate = nameplate_rating(spec)
+    plate = nameplate_rating(spec, fidelity="linear")   # the units are rated on the closed form
     found = confidence_rating(spec, plate, ranges, 0.99, 200, 0)
     # each unit's worst over the grid includes the nominal plate's worst point: equal to 1e-6
     assert found.lowest_stable_speed == pytest.approx(plate.lowest_stable_speed, rel=1e-6)
@@ -584,7 +586,7 @@ def test_each_units_worst_is_the_one_its_own_nameplate_finds() -> None:
                                  "transformer.loss_coefficients.leakage": {"distribution": "lognormal", "factor": 2}}),
                       "units.yaml").spec
     ranges = rating_ranges(spec)
-    plate = nameplate_rating(spec)
+    plate = nameplate_rating(spec, fidelity="linear")   # the units are rated on the closed form
     found = confidence_rating(spec, plate, ranges, 0.5, 7, 3)
     u = uniform_chunk("random", 3, 0, 7, 2)
     inertia, leakage = spec.tolerance_list()
@@ -593,7 +595,7 @@ def test_each_units_worst_is_the_one_its_own_nameplate_finds() -> None:
         unit = dataclasses.replace(spec.transformer_design(), rotor_inertia=float(inertia.values(u[k:k + 1, 0], 0.01)[0]),
                                    leakage_coefficient=float(leakage.values(u[k:k + 1, 1], 4.26e-9)[0]))
         own = nameplate_rating(unit, spec.fluid_properties(), supply_pressure_range=ranges.supply_pressure,
-                               swash_angle_range=ranges.swash_angle, rows=2)
+                               swash_angle_range=ranges.swash_angle, rows=2, fidelity="linear")
         speeds.append(own.lowest_stable_speed)
         flows.append(own.lowest_stable_flow)
     assert found.lowest_stable_speed == pytest.approx(float(np.median(speeds)), rel=1e-6)
@@ -718,7 +720,7 @@ def test_a_sweep_of_the_oil_temperature_finds_where_the_judge_turns() -> None:
     from hydrocreep.gate.judge import judge
     from hydrocreep.studies.sweep import run_sweep
 
-    found = run_sweep(TOLERANCED, {"temperature": np.linspace(293.15, 333.15, 41)}, point="low-flow")
+    found = run_sweep(TOLERANCED, {"temperature": np.linspace(293.15, 333.15, 41)}, point="low-flow", fidelity="linear")
     boundaries = sorted(b.value for b in found.boundaries())
     assert len(boundaries) == 2 and 293.15 < boundaries[0] < boundaries[1] < 333.15
     for value in boundaries:

@@ -16,6 +16,7 @@ from hydrocreep.cli.options import (
     RATING_FORMATS,
     _check_outputs,
     _check_plot,
+    _choice,
     _emit,
     _emit_renderables,
     _format_option,
@@ -60,6 +61,14 @@ def nameplate(
         Path | None, typer.Option(metavar="FILE", help="Also plot omega_L and Q_BL against swash angle "
                                      "(.png, .svg, .pdf).")
     ] = None,
+    fidelity: Annotated[
+        str | None, typer.Option("--fidelity", metavar="[linear|nonlinear]",
+                          callback=_choice("--fidelity", ("linear", "nonlinear", "piston")),
+                          help="nonlinear: the lowest stable speeds and flows of the exact stick-slip engine's creep "
+                               "boundary (the load's cavitation model; a throttle load keeps the closed form), the "
+                               "paper's closed form reported beside; linear: the closed form (Eq. 35-36). piston is "
+                               "refused. [default: nonlinear, or the project config's]")
+    ] = None,
     date: Annotated[bool, typer.Option("--date", help="Date the plate: today, or the UTC day of "
                                        "SOURCE_DATE_EPOCH, which dates it when set even without --date (none "
                                        "otherwise, so the same spec gives the same plate).")] = False,
@@ -68,6 +77,7 @@ def nameplate(
 ) -> None:
     """Nameplate rating: the worst lowest stable speed and flow over the rated range (Sec. IV.E)."""
 
+    from hydrocreep.gate.fidelity_choice import chosen_fidelity
     from hydrocreep.gate.project_config import chosen_units
     from hydrocreep.report.nameplate import (
         plate_date,
@@ -77,6 +87,7 @@ def nameplate(
         render_rating_markdown,
     )
     from hydrocreep.report.unit_systems import using
+    from hydrocreep.studies.fidelities import study_fidelity
     from hydrocreep.studies.nameplate import nameplate_rating, rating_ranges
 
     _check_plot(plot)
@@ -88,10 +99,11 @@ def nameplate(
     delta_range = _range_option(swash_angle, "swash_angle", "--swash-angle") if swash_angle else None
     T_range = _range_option(temperature, "temperature", "--temperature") if temperature else None
     ranges = rating_ranges(loaded.spec, P_range, delta_range, T_range)
-    with _progress("rating", "conditions", not _json_to_stdout(output_format, output)) as progress:
+    chosen = study_fidelity(chosen_fidelity([spec], fidelity))
+    with _progress(f"rating ({chosen} fidelity)", "conditions", not _json_to_stdout(output_format, output)) as progress:
         rating = nameplate_rating(loaded.spec, supply_pressure_range=ranges.supply_pressure,
                                   swash_angle_range=ranges.swash_angle, temperature_range=ranges.temperature, rows=rows,
-                                  progress=progress)
+                                  progress=progress, fidelity=chosen)
     if confidence is not None:
         import dataclasses
 

@@ -13,6 +13,7 @@ from hydrocreep.cli.options import (
     TABLE_FORMATS,
     _check_outputs,
     _check_plot,
+    _choice,
     _cluster,
     _emit,
     _emit_renderables,
@@ -60,15 +61,25 @@ def sweep(
                                                     "(SI) to FILE ('-': standard output).")] = None,
     plot: Annotated[Path | None, typer.Option(metavar="FILE", help="Plot Z and Z0 (1-D) or the creep map (2-D) "
                                                  "to .png, .svg or .pdf.")] = None,
+    fidelity: Annotated[
+        str | None, typer.Option("--fidelity", metavar="[linear|nonlinear]",
+                          callback=_choice("--fidelity", ("linear", "nonlinear", "piston")),
+                          help="nonlinear: every grid point judged by the exact stick-slip engine of its load, as "
+                               "judge does (its margin k* and verdict gate, the boundaries are located on it, Z/Z0 "
+                               "shown beside; a throttle load is swept on the closed form); linear: the paper's "
+                               "closed form alone. piston is refused. [default: nonlinear, or the project config's]")
+    ] = None,
     workers: Annotated[int | None, _workers_option("Assess the grid in blocks of rows")] = None,
     scheduler: Annotated[str | None, _scheduler_option()] = None,
     units: Annotated[str | None, _units_option("the table, sentences and CSV (CSV: SI unless named; the config's "
                                                "'units' key otherwise)")] = None,
 ) -> None:
     """Sweep one or two spec fields and show where the design starts or stops creeping."""
+    from hydrocreep.gate.fidelity_choice import chosen_fidelity
     from hydrocreep.gate.project_config import chosen_units
     from hydrocreep.report.sweep import iter_sweep_csv, render_sweep_json, sweep_renderables
     from hydrocreep.report.unit_systems import using
+    from hydrocreep.studies.fidelities import study_fidelity
     from hydrocreep.studies.sweep import axes_from_text, run_sweep
 
     _check_plot(plot)
@@ -78,9 +89,10 @@ def sweep(
     _check_outputs(loaded.files | ({config} if config else set()), csv=csv_file, plot=plot, output=output,
                    report_on_stderr=on_stderr)
     axes = axes_from_text(param, value_range, values, points, log, param2, range2, values2, points2, log2)
+    chosen = study_fidelity(chosen_fidelity([spec], fidelity), "sweep")
     with _cluster(workers, scheduler) as map_chunks, \
-            _progress("sweeping", "points", not _json_to_stdout(output_format, output)) as progress:
-        result = run_sweep(loaded.spec, axes, point=point, map_chunks=map_chunks, progress=progress)
+            _progress(f"sweeping ({chosen} fidelity)", "points", not _json_to_stdout(output_format, output)) as progress:
+        result = run_sweep(loaded.spec, axes, point=point, map_chunks=map_chunks, progress=progress, fidelity=chosen)
     if csv_file is not None:
         _emit(iter_sweep_csv(result, units or "si"), csv_file, "--csv")
     if output_format == "json":
