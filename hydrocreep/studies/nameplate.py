@@ -66,6 +66,9 @@ def rating_ranges(
     from hydrocreep.specfile.loader import distinct_degrees
 
     points = spec.operating_points
+    if any(p.tank_pressure for p in points):
+        raise InputError("operating_points[].tank_pressure: the nameplate rates its ranges with the tank at 0 "
+                         "(rating: holds no back pressure yet), so a spec with a tank pressure is not rated")
     if spec.rating is not None:
         default_P, default_delta = spec.rating.supply_pressure, spec.rating.swash_angle
     else:
