@@ -246,3 +246,19 @@ def test_sarif_messages_follow_the_units() -> None:
     messages = [r["message"]["text"] for r in imperial["runs"][0]["results"]]
     assert any(f"at the breakaway pressure {2.882e6 / PSI:.4g} psi" in m for m in messages)
     assert any("at the breakaway pressure 2.882 MPa" in r["message"]["text"] for r in default["runs"][0]["results"])
+
+
+def test_the_config_key_sets_the_units_of_uncertainty_and_fit(tmp_path: Path) -> None:
+    """A project config's ``units = "imperial"`` beside the spec: uncertainty's table in gpm, fit's
+    coefficients in lbf*ft (as --units imperial gives them); --units on the command line wins."""
+    spec = tmp_path / "prototype-tolerances.yaml"
+    spec.write_text((CONFIGS / "prototype-tolerances.yaml").read_text())
+    plain = tmp_path / "prototype.yaml"
+    plain.write_text(Path(PROTOTYPE).read_text())
+    (tmp_path / "hydrocreep.toml").write_text('units = "imperial"\n')
+    study = ["uncertainty", str(spec), "--samples", "500", "--fidelity", "linear"]
+    assert "[gpm]" in runner.invoke(app, study, env={"COLUMNS": "120"}).stdout
+    assert "[gpm]" not in runner.invoke(app, [*study, "--units", "si"], env={"COLUMNS": "120"}).stdout
+    fitted = runner.invoke(app, ["fit", str(plain), str(CONFIGS.parent / "docs" / "rig" / "prototype-low-flow-synthetic.csv"),
+                                 "--params", "T_s", "--breakaway-time", "50 ms"], env={"COLUMNS": "120"}).stdout
+    assert "fitted coefficients (imperial units)" in fitted and "lbf*ft" in fitted

@@ -67,6 +67,7 @@ def fit(
 
     from hydrocreep.errors import InputError
     from hydrocreep.gate.fitted_spec import fitted_spec_problems
+    from hydrocreep.gate.project_config import chosen_units
     from hydrocreep.report.outputs import check_outputs
     from hydrocreep.report.rig import fit_renderables, render_fit_json
     from hydrocreep.studies.fit import fit_runs, fitted_spec_text
@@ -82,7 +83,8 @@ def fit(
                    for path, named, when in read_run_list(run_list)]
     if not listed:
         raise InputError("name the runs: RUN.csv ... or --runs RUNS.yaml")
-    files = {path for path, _, _ in listed} | ({run_list} if run_list else set())
+    units, config = chosen_units([spec], units)
+    files = {path for path, _, _ in listed} | ({run_list} if run_list else set()) | ({config} if config else set())
     check_outputs(_destinations(output, write=write, plot=plot), loaded.files | files, force=force,
                   new_only={"--write"})
     measured = [read_run(path, named, when) for path, named, when in listed]

@@ -101,12 +101,14 @@ def uncertainty(
     import contextlib
 
     from hydrocreep.errors import InputError
+    from hydrocreep.gate.project_config import chosen_units
     from hydrocreep.report.uncertainty import render_uncertainty_json, uncertainty_renderables
     from hydrocreep.studies.uncertainty import uncertainty as study_of
 
     _check_plot(plot)
     loaded = _load(spec)
-    _check_outputs(loaded.files, plot=plot, output=output)
+    units, config = chosen_units([spec], units)
+    _check_outputs(loaded.files | ({config} if config else set()), plot=plot, output=output)
     if param is not None:
         if sensitivity:
             raise InputError("--sensitivity is for a study of the points, not for a curve (--param)")
