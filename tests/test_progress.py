@@ -165,3 +165,50 @@ def test_judge_tells_the_chunks_of_its_probability_gates(tmp_path: Path) -> None
 
     assert creeps(told) == creeps(plain) and len(creeps(told)) == 2
     assert judge_paths([str(CONFIGS / "prototype.yaml")], fidelity="linear", progress=calls.append).designs
+
+
+def test_judge_tells_each_engine_stage_of_its_searches() -> None:
+    """At the default fidelity the engine's searches tell their rounds stage by stage (margins,
+    lowest stable flows, step-down floors, advice), each stage's count never falling and ending at
+    its total; the report is the same as without it."""
+    from hydrocreep.gate.judge import judge_paths
+
+    calls: list[tuple[float, float, tuple[str, str]]] = []
+    told = judge_paths([PROTOTYPE], fidelity="nonlinear",
+                       engine_progress=lambda done, total, what: calls.append((done, total, what)))
+    plain = judge_paths([PROTOTYPE], fidelity="nonlinear")
+    stages = list(dict.fromkeys(what for _, _, what in calls))
+    assert [name for name, _ in stages] == ["margins k* on the exact engine", "step-down floors on the exact engine",
+                                            "lowest stable flows on the exact engine", "advice on the exact engine"]
+    for stage in stages:
+        monotone_to_the_end([(done, total) for done, total, what in calls if what == stage])
+    design, alone = told.designs[0], plain.designs[0]
+    assert design.margins["nonlinear"].tolist() == alone.margins["nonlinear"].tolist()
+    assert design.advice == alone.advice
+
+
+def test_a_bar_of_stages_names_each_stage_and_counts_it_afresh() -> None:
+    from rich.console import Console
+
+    from hydrocreep.report.progress import progress_display
+
+    buffer = io.StringIO()
+    console = Console(file=buffer, force_terminal=True, width=120)
+    with progress_display("judging", "chunks", console, delay=0.0, clock=lambda: 0.0) as progress:
+        assert progress is not None
+        progress(3, 8, ("margins k* on the exact engine", "points"))
+        progress(2, 5, ("advice on the exact engine", "suggestions"))
+        progress(1, 4)
+    shown = buffer.getvalue()
+    assert "margins k* on the exact engine" in shown and "3 of 8 points" in shown
+    assert "advice on the exact engine" in shown and "2 of 5 suggestions" in shown
+    assert "judging" in shown and "1 of 4 chunks" in shown
+
+
+def test_a_probability_curve_tells_each_value() -> None:
+    from hydrocreep.studies.uncertainty import probability_curve
+
+    calls: list[tuple[float, float]] = []
+    probability_curve(str(CONFIGS / "prototype-tolerances.yaml"), "load_flow", [20 / 60000, 30 / 60000, 40 / 60000],
+                      samples=200, fidelity="linear", progress=lambda done, total: calls.append((done, total)))
+    assert calls == [(1, 3), (2, 3), (3, 3)]

@@ -193,7 +193,7 @@ def judge(
             _progress("creep-probability gate: units drawn", "chunks", not quiet_stdout, spinner) as progress:
         report = judge_paths(paths, options.min_margin, options.extends_root, exclude=options.exclude, advise=advise,
                              fidelity=options.fidelity, max_creep_probability=options.max_creep_probability,
-                             map_chunks=map_chunks, before_work=check, progress=progress)
+                             map_chunks=map_chunks, before_work=check, progress=progress, engine_progress=progress)
     adopt(report, strict_waivers=strict_waivers, baseline=options.baseline_points, root=options.root, ratchet=ratchet,
           exit_zero=exit_zero, config=options.config, config_min_margin=options.config_min_margin,
           severities=options.severities)

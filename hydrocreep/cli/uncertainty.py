@@ -28,7 +28,6 @@ from hydrocreep.cli.options import (
     _spec_argument,
     _units_option,
     _workers_option,
-    _working,
     _written,
 )
 from hydrocreep.model.modes import DEFAULT_FIDELITY
@@ -44,9 +43,10 @@ def _uncertainty_curve(loaded: "LoadedSpec", param: str, value_range: str | None
     from hydrocreep.studies.uncertainty import probability_curve
 
     found = axis_from_text(param, value_range, values, points).values  # checked as the spec checks the field
-    with _cluster(workers, scheduler) as map_chunks, _working(f"creep probability at {len(found)} values of {param}"):
+    with _cluster(workers, scheduler) as map_chunks, \
+            _progress(f"creep probability along {param}", "values", not _json_to_stdout(output_format, output)) as progress:
         curve = probability_curve(loaded, param, found, point=point, samples=samples, seed=seed, sampler=sampler,
-                                  fidelity=fidelity, map_chunks=map_chunks)
+                                  fidelity=fidelity, map_chunks=map_chunks, progress=progress)
     if output_format == "json":
         _emit(render_curve_json(curve, loaded.spec.name, loaded.path), output)
     else:

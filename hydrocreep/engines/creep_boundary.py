@@ -111,7 +111,7 @@ def lowest_stable_flows(transformer: Transformer, fluid: Fluid, conditions: Oper
     searched = np.nonzero(~exact)[0]
     searches = [flow_search(float(guesses[rows[k]]), float(systems.load_flow[k])) for k in searched.tolist()]
     found = np.array(guesses[rows], dtype=float)   # Q_BL where the closed form is exact
-    found[searched] = advance_together(searches, stops)
+    found[searched] = advance_together(searches, stops, ("lowest stable flows on the exact engine", "points"))
     flow[rows] = found
     with np.errstate(all="ignore"):
         speed[rows] = np.where(np.isfinite(found), systems.take(np.arange(rows.size), load_flow=np.nan_to_num(found)).steady_speed,

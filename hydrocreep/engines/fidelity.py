@@ -196,7 +196,8 @@ def engine_margins(stops: Callable[[np.ndarray, np.ndarray], np.ndarray], limits
     it would run alone (:func:`hydrocreep.engines.searches.advance_together`)."""
     from hydrocreep.engines.searches import advance_together
 
-    return advance_together([margin_search(limit, rtol, gate) for limit, gate in zip(limits, gates)], stops)
+    return advance_together([margin_search(limit, rtol, gate) for limit, gate in zip(limits, gates)], stops,
+                            ("margins k* on the exact engine", "points"))
 
 
 def breakaway_limit(system: Any) -> float:

@@ -414,7 +414,7 @@ def engine_step_down_floors(systems: Any, codes: NDArray[np.intp]) -> FloatArray
     stops = _StepStops(systems, codes, measured=True)
     Q1 = np.asarray(systems.load_flow, dtype=float)
     found = advance_together([floor_search(flow, speed) for flow, speed in zip(Q1.tolist(), stops.speed.tolist())],
-                             stops)
+                             stops, ("step-down floors on the exact engine", "points"))
     return np.array(found, dtype=float)
 
 

@@ -15,13 +15,15 @@ docs/derivations.md section 23); with bools it bisects.
 
 from __future__ import annotations
 
+import contextlib
 import math
-from collections.abc import Callable, Generator, Sequence
+from collections.abc import Callable, Generator, Iterator, Sequence
+from contextvars import ContextVar
 from typing import TypeVar
 
 import numpy as np
 
-__all__ = ["Bracket", "Search", "advance_together", "stops"]
+__all__ = ["Bracket", "Search", "advance_together", "reporting", "stops"]
 
 R = TypeVar("R")
 #: a search: yields a value to try, is sent whether the start-up stops there (a bool, or a
@@ -29,6 +31,21 @@ R = TypeVar("R")
 Search = Generator[float, "bool | float", R]
 #: Brent's steps before an interpolating search gives up and bisects what is left.
 _BRENT_STEPS = 60
+#: Who is told of the searches' progress in this context (:func:`reporting`), or None.
+_REPORT: ContextVar[Callable[[int, int, tuple[str, str]], None] | None] = ContextVar("search_progress", default=None)
+
+
+@contextlib.contextmanager
+def reporting(progress: Callable[[int, int, tuple[str, str]], None] | None) -> Iterator[None]:
+    """Within it, every :func:`advance_together` tells ``progress(done, total, (what, unit))``
+    after each round: its searches finished, of how many, and what they search (a judgement's
+    margins, lowest stable flows, step-down floors, advice: each its own stage). The searches'
+    results do not depend on it."""
+    token = _REPORT.set(progress)
+    try:
+        yield
+    finally:
+        _REPORT.reset(token)
 
 
 def stops(outcome: bool | float) -> bool:
@@ -93,10 +110,12 @@ class Bracket:
 
 
 def advance_together(searches: Sequence[Search[R]], stops: Callable[[np.ndarray, np.ndarray], np.ndarray],
-                     ) -> list[R]:
+                     what: tuple[str, str] = ("engine searches", "points")) -> list[R]:
     """Each search's result; ``stops(points, values)`` says, for the searches ``points`` (an
     index array) and the values they ask for, whether each start-up stops (a bool array, or
-    the measures as floats). Each round asks it once, for every search still going."""
+    the measures as floats). Each round asks it once, for every search still going; within
+    :func:`reporting`, each round is told as ``what`` (a description and the unit counted)."""
+    report = _REPORT.get()
     found: dict[int, R] = {}
     pending: dict[int, float] = {}
     for k, search in enumerate(searches):
@@ -114,4 +133,6 @@ def advance_together(searches: Sequence[Search[R]], stops: Callable[[np.ndarray,
             except StopIteration as finished:
                 found[k] = finished.value
                 del pending[k]
+        if report is not None:
+            report(len(found), len(searches), what)
     return [found[k] for k in range(len(searches))]

@@ -116,7 +116,7 @@ def refined_on_engine(candidates: Sequence[EngineCandidate]) -> list[float | Non
         measures[np.array(order, dtype=np.intp)] = _gate_speeds(changed, [candidates[int(points[k])] for k in order])
         return measures
 
-    return advance_together(searches, fails)
+    return advance_together(searches, fails, ("advice on the exact engine", "suggestions"))
 
 
 def _gate_speeds(inputs: Any, group: Sequence[EngineCandidate]) -> np.ndarray:

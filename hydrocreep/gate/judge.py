@@ -6,6 +6,7 @@ cannot be read or validated contributes its problems and no points; the others a
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import fnmatch
 import functools
@@ -866,6 +867,7 @@ def judge_paths(
     extends_root: str | os.PathLike[str] | None = None, *, exclude: Sequence[str] = (), advise: bool | None = False,
     fidelity: Fidelity | str = Fidelity.LINEAR, max_creep_probability: float | None = None, map_chunks: Any = None,
     before_work: Callable[[set[str]], None] | None = None, progress: Callable[[int, int], None] | None = None,
+    engine_progress: Callable[[int, int, tuple[str, str]], None] | None = None,
 ) -> JudgeReport:
     """Find, load and judge the specs under ``paths``. ``extends`` in a spec reads only inside
     ``extends_root`` (default: the folder named, or the named file's own folder); ``exclude``
@@ -874,9 +876,11 @@ def judge_paths(
     specs and the bases they extend) once they are loaded and before any is judged: the
     command line checks its outputs there. ``progress(done, total)`` is told of the chunks of
     units drawn by the creep-probability gates, the longest part of a judgement with
-    tolerances (:class:`_StudiesProgress`)."""
+    tolerances (:class:`_StudiesProgress`); ``engine_progress(done, total, (what, unit))`` of the
+    rounds of the exact engine's searches, stage by stage (margins, lowest stable flows,
+    step-down floors, advice: :func:`hydrocreep.engines.searches.reporting`)."""
     paths = _checked_arguments(paths, min_margin, extends_root, exclude, advise, max_creep_probability,
-                               (map_chunks, before_work, progress))
+                               (map_chunks, before_work, progress, engine_progress))
     skipped: list[tuple[str, str]] = []
     roots: dict[str, str] = {}
     files, problems = find_spec_files(paths, skipped, roots, exclude)
@@ -899,7 +903,8 @@ def judge_paths(
     if before_work is not None:
         before_work(set(files) | {problem.file for problem in problems} | {f for spec in loaded for f in spec.files})
     designs = []
-    judged, faults = _judge_isolated(loaded, min_margin, advise, mode(Fidelity, fidelity, "fidelity"), map_chunks)
+    with _engine_reporting(engine_progress):
+        judged, faults = _judge_isolated(loaded, min_margin, advise, mode(Fidelity, fidelity, "fidelity"), map_chunks)
     problems.extend(faults)
     studies = _StudiesProgress(progress, sum(_has_study(design, max_creep_probability) for design in judged))
     for design in judged:
@@ -919,7 +924,7 @@ def judge_paths(
 
 
 def _checked_arguments(paths: Any, min_margin: Any, extends_root: Any, exclude: Any, advise: Any,
-                       max_creep_probability: Any, functions: tuple[Any, Any, Any]) -> list[Any]:
+                       max_creep_probability: Any, functions: tuple[Any, ...]) -> list[Any]:
     """:func:`judge_paths`'s arguments checked (:mod:`hydrocreep.model.arguments`); the paths as a list."""
     from hydrocreep.model import arguments
 
@@ -931,9 +936,19 @@ def _checked_arguments(paths: Any, min_margin: Any, extends_root: Any, exclude: 
     if advise is not None:
         arguments.flag("advise", advise)
     arguments.number("max_creep_probability", max_creep_probability, low=0.0, high=1.0, none=True)
-    for name, function in zip(("map_chunks", "before_work", "progress"), functions):
+    for name, function in zip(("map_chunks", "before_work", "progress", "engine_progress"), functions):
         arguments.callable_or_none(name, function)
     return found
+
+
+def _engine_reporting(engine_progress: Callable[[int, int, tuple[str, str]], None] | None) -> Any:
+    """The context in which the engine's searches tell ``engine_progress`` of their rounds
+    (nothing imported when no one asks: a linear judge does not load the engine)."""
+    if engine_progress is None:
+        return contextlib.nullcontext()
+    from hydrocreep.engines.searches import reporting
+
+    return reporting(engine_progress)
 
 
 def internal_problem(file: str, error: Exception) -> SpecProblem:

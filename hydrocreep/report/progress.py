@@ -14,7 +14,7 @@ from __future__ import annotations
 import contextlib
 import time
 from collections.abc import Callable, Iterator
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, Protocol
 
 if TYPE_CHECKING:
     from rich.console import Console
@@ -24,8 +24,11 @@ __all__ = ["DELAY", "Progress", "progress_display"]
 #: Seconds of work before the bar appears [s].
 DELAY = 2.0
 
-#: ``progress(done, total)``: ``done`` of ``total`` (points, units, conditions) finished.
-Progress = Callable[[float, float], None]
+class Progress(Protocol):
+    """``progress(done, total)``: ``done`` of ``total`` (points, units, conditions) finished;
+    ``what``, where the work goes in stages, the stage's (description, unit)."""
+
+    def __call__(self, done: float, total: float, what: tuple[str, str] | None = None) -> None: ...
 
 
 def _counts_column(unit: str) -> Any:
@@ -36,7 +39,7 @@ def _counts_column(unit: str) -> Any:
     class Counts(ProgressColumn):
         def render(self, task: Any) -> Text:
             total = "?" if task.total is None else f"{task.total:,.0f}"
-            return Text(f"{task.completed:,.0f} of {total} {unit}")
+            return Text(f"{task.completed:,.0f} of {total} {task.fields.get('unit', unit)}")
 
     return Counts()
 
@@ -57,15 +60,25 @@ def progress_display(description: str, unit: str, console: Console | None, delay
     from rich.progress import BarColumn, TextColumn, TimeRemainingColumn
     from rich.progress import Progress as Bar
 
-    bar = Bar(TextColumn(description), BarColumn(), _counts_column(unit), TextColumn("left"),
+    bar = Bar(TextColumn("{task.description}"), BarColumn(), _counts_column(unit), TextColumn("left"),
               TimeRemainingColumn(), console=console, transient=True)
-    task = bar.add_task(description, total=None)
+    task = bar.add_task(description, total=None, unit=unit)
     started = clock()
     shown = False
+    stage: tuple[str, str] | None = None
 
-    def progress(done: float, total: float) -> None:
-        nonlocal shown
+    def progress(done: float, total: float, what: tuple[str, str] | None = None) -> None:
+        """``done`` of ``total``; ``what``, a stage's own (description, unit) where the work
+        is in stages (a new one starts its count and its time left afresh; None: the first)."""
+        nonlocal shown, stage
+        changed = what != stage
+        if changed:
+            stage = what
+            named, counted = what if what is not None else (description, unit)
+            bar.reset(task, total=total, description=named, unit=counted)
         bar.update(task, completed=done, total=total)
+        if changed and shown:
+            bar.refresh()   # a new stage is named at once, not at the next tick
         if not shown and clock() - started >= delay:
             if replaces is not None:
                 replaces()

@@ -989,17 +989,22 @@ MAX_CURVE_VALUES = 200
 
 def probability_curve(spec: Any, parameter: str, values: Sequence[float] | FloatArray, *, point: str | None = None,
                       samples: int = 10_000, seed: int = 0, sampler: Sampler | str = Sampler.RANDOM,
-                      fidelity: Fidelity | str = DEFAULT_FIDELITY, map_chunks: Callable[..., Any] | None = None) -> ProbabilityCurve:
+                      fidelity: Fidelity | str = DEFAULT_FIDELITY, map_chunks: Callable[..., Any] | None = None,
+                      progress: Callable[[int, int], None] | None = None) -> ProbabilityCurve:
     """The creep probability of ``point`` (default: the first) with the field ``parameter``
     (a dotted path, as ``sweep`` takes, or ``temperature``) moved to each of ``values``; a
     tolerance on that field is centred on each value. The same seed at every value: the curve's
-    steps are the field's effect, not the draws' noise."""
+    steps are the field's effect, not the draws' noise. The nominal verdict's changes along the
+    curve are located as ``sweep`` locates them, at ``fidelity`` (at piston fidelity on the exact
+    engine, which a sweep takes). ``progress(done, total)`` is told of each value studied."""
+    from hydrocreep.model.arguments import callable_or_none
     from hydrocreep.specfile.coercion import as_loaded_spec
     from hydrocreep.specfile.loader import LoadedSpec
     from hydrocreep.studies.sweep import parameter_of
 
     sampler = mode(Sampler, sampler, "sampler", "; got")
     fidelity = mode(Fidelity, fidelity, "fidelity", "; got")
+    callable_or_none("progress", progress)
     loaded = as_loaded_spec(spec)
     spec = loaded.spec
     names = [p.name for p in spec.operating_points]
@@ -1019,13 +1024,18 @@ def probability_curve(spec: Any, parameter: str, values: Sequence[float] | Float
         raise LimitError(f"a curve takes 2 to {MAX_CURVE_VALUES} values; got {len(values)}")
     # the one point, with the spec's lines (a tolerance stands where it stood)
     one = LoadedSpec(loaded.path, spec.model_copy(update={"operating_points": [chosen]}), loaded.source)
-    studies = [uncertainty(one, samples=samples, seed=seed, sampler=sampler, fidelity=fidelity, map_chunks=map_chunks,
-                           override=(parameter, float(v))).points[0] for v in values]
+    studies = []
+    for value in values:
+        studies.append(uncertainty(one, samples=samples, seed=seed, sampler=sampler, fidelity=fidelity,
+                                   map_chunks=map_chunks, override=(parameter, float(value))).points[0])
+        if progress is not None:
+            progress(len(studies), len(values))
     from hydrocreep.model.parameters import SWEEPABLE
     from hydrocreep.studies.sweep import SweepAxis, run_sweep
 
     axis = SweepAxis(SWEEPABLE[parameter], np.sort(np.asarray(values, dtype=float)))
-    located = tuple(float(b.value) for b in run_sweep(one, (axis,), point=chosen.name).boundaries())
+    swept = Fidelity.LINEAR if fidelity == Fidelity.LINEAR else Fidelity.NONLINEAR
+    located = tuple(float(b.value) for b in run_sweep(one, (axis,), point=chosen.name, fidelity=swept).boundaries())
     return ProbabilityCurve(chosen.name, parameter, np.asarray(values, dtype=float), studies, samples, seed, sampler,
                             fidelity, located)
 
