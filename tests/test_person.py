@@ -208,10 +208,15 @@ def test_the_piston_model_progress_advances_with_simulated_time() -> None:
 
 
 def test_every_progress_bar_draws_on_stderr() -> None:
-    source = "\n".join(path.read_text() for path in sorted((REPO / "hydrocreep" / "cli").glob("*.py")))
-    calls = [source[start:source.index("transient=True)", start)]
-             for start in (m.start() for m in re.finditer(r"Progress\(console=", source))]
-    assert len(calls) >= 2 and all("stderr=True" in call for call in calls)
+    """No command builds a bar of its own: each goes through options._progress, whose console is
+    stderr's (and the bar transient, report/progress.py)."""
+    commands = {path.name: path.read_text() for path in sorted((REPO / "hydrocreep" / "cli").glob("*.py"))}
+    assert not any(re.search(r"\bProgress\(", text) for text in commands.values())
+    assert sum("_progress(" in text for name, text in commands.items() if name != "options.py") >= 5
+    options = commands["options.py"]
+    made = options[options.index("def _progress("):]
+    assert "_console(stderr=True)" in made[:made.index("\ndef ", 1)]
+    assert "transient=True" in (REPO / "hydrocreep" / "report" / "progress.py").read_text()
 
 
 def capture_figure(monkeypatch: pytest.MonkeyPatch) -> list:
@@ -236,9 +241,9 @@ def test_critical_line_plot_shows_the_margins(monkeypatch: pytest.MonkeyPatch) -
 @pytest.mark.slow
 def test_nameplate_plot_does_not_hide_the_plate_worst_case(monkeypatch: pytest.MonkeyPatch) -> None:
     figures = capture_figure(monkeypatch)
-    runner.invoke(app, ["nameplate", PROTOTYPE, "--plot", "x.png"])
+    runner.invoke(app, ["nameplate", PROTOTYPE, "--plot", "x.png", "--fidelity", "linear"])
     figure = figures[0]
-    document = json.loads(runner.invoke(app, ["nameplate", PROTOTYPE, "-f", "json"]).stdout)
+    document = json.loads(runner.invoke(app, ["nameplate", PROTOTYPE, "-f", "json", "--fidelity", "linear"]).stdout)
     worst_angle = document["rating"]["lowest_stable_flow_at"]["swash_angle"]
     for axes in figure.axes:
         for collection in axes.collections:

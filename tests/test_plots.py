@@ -105,7 +105,7 @@ GATED = {
               "--points", "40"],
     "map": [*COMMANDS["map"]],
     "probability": ["uncertainty", TOLERANCED, "--samples", "200", "--param", "load_flow", "--range",
-                    "15..60 L/min", "--points", "4"],
+                    "15..60 L/min", "--points", "4", "--fidelity", "linear"],
 }
 
 

@@ -390,8 +390,10 @@ def test_an_internal_limit_is_an_error_not_a_result(monkeypatch: pytest.MonkeyPa
 @pytest.mark.slow
 def test_reversed_and_malformed_ranges() -> None:
     spec = str(CONFIGS / "prototype.yaml")
-    forward = runner.invoke(app, ["sweep", spec, "--param", "load_flow", "--range", "10 L/min..50 L/min"])
-    backward = runner.invoke(app, ["sweep", spec, "--param", "load_flow", "--range", "50 L/min..10 L/min"])
+    forward = runner.invoke(app, ["sweep", spec, "--param", "load_flow", "--range", "10 L/min..50 L/min",
+                                  "--fidelity", "linear"])
+    backward = runner.invoke(app, ["sweep", spec, "--param", "load_flow", "--range", "50 L/min..10 L/min",
+                                   "--fidelity", "linear"])
     assert "creeps below load_flow = 31.07" in forward.stdout
     assert "creeps below load_flow = 31.07" in backward.stdout
     for text in ("10 L/min...50 L/min", "10 L/min..", "10 L/min", "1..2..3 L/min"):

@@ -206,9 +206,16 @@ def _with_closed_form_margin(sweep: Sweep, columns: dict[str, Any], shown: list[
     margin = np.ravel(sweep.assessment.margin)
     columns = {**columns, "margin": ("margin\nk*", True, columns["margin"][2]),
                "linear": ("Z/Z₀", True, [significant(float(margin[k]), 3) for k in shown])}
-    layouts = tuple(tuple(tuple(key for name in table for key in ((name, "linear") if name == "margin" else (name,)))
-                          for table in layout) for layout in _SWEEP_LAYOUTS)
-    return columns, layouts
+    return columns, tuple(_with_linear(layout) for layout in _SWEEP_LAYOUTS)
+
+
+def _with_linear(layout: tuple[tuple[str, ...], ...]) -> tuple[tuple[str, ...], ...]:
+    """A layout with the closed form's Z/Z0 beside the margin: in the margin's table, or in a table
+    of its own where each table holds one column beside the swept value (the narrowest layout)."""
+    if all(len(table) == 2 for table in layout):
+        return tuple(t for table in layout for t in ((table, ("value", "linear")) if "margin" in table else (table,)))
+    return tuple(tuple(key for name in table for key in ((name, "linear") if name == "margin" else (name,)))
+                 for table in layout)
 
 
 #: Why a sweep asked for at nonlinear fidelity rests on the closed form, said with its title.
