@@ -24,6 +24,7 @@ from hydrocreep.cli.options import (
     _cluster,
     _console,
     _emit,
+    _fidelity_option,
     _format_option,
     _output_option,
     _progress,
@@ -93,10 +94,8 @@ def judge(
     ] = None,
     advise: Annotated[bool, typer.Option("--advise", help="What to change for every point, not only the failing ones.")] = False,
     fidelity: Annotated[
-        str | None, typer.Option("--fidelity", metavar="[linear|nonlinear|piston]",
-                          callback=_choice("--fidelity", ("linear", "nonlinear", "piston")),
-                          help="nonlinear: every point through the exact stick-slip engine of its load (the cavity model "
-                               "for a constant flow, the throttle's own law), its margin k* bisected where the start-up "
+        str | None, _fidelity_option(metavar="[linear|nonlinear|piston]", help="nonlinear: every point through the exact stick-slip engine of its load (the cavity model "
+                               "for a constant flow, the throttle's own law), its margin k* located on it where the start-up "
                                "leaves the linear model (the closed form where it does not); linear: the paper's "
                                "closed-form criterion (margin Z/Z0); piston: through the discrete-piston model at the "
                                "worst breakaway angle (seconds a point). The chosen one's verdict and margin gate; the "

@@ -16,9 +16,9 @@ from hydrocreep.cli.options import (
     RATING_FORMATS,
     _check_outputs,
     _check_plot,
-    _choice,
     _emit,
     _emit_renderables,
+    _fidelity_option,
     _format_option,
     _json_to_stdout,
     _load,
@@ -62,9 +62,7 @@ def nameplate(
                                      "(.png, .svg, .pdf).")
     ] = None,
     fidelity: Annotated[
-        str | None, typer.Option("--fidelity", metavar="[linear|nonlinear]",
-                          callback=_choice("--fidelity", ("linear", "nonlinear", "piston")),
-                          help="nonlinear: the lowest stable speeds and flows of the exact stick-slip engine's creep "
+        str | None, _fidelity_option("nonlinear: the lowest stable speeds and flows of the exact stick-slip engine's creep "
                                "boundary (the load's cavitation model; a throttle load keeps the closed form), the "
                                "paper's closed form reported beside; linear: the closed form (Eq. 35-36). piston is "
                                "refused. [default: nonlinear, or the project config's]")

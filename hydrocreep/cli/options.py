@@ -77,6 +77,13 @@ def _format_option(choices: Sequence[str], what: str, default: str | None = "tex
 _OUTPUT_HELP = "Write the report to FILE ('-': standard output) instead of the terminal."
 
 
+def _fidelity_option(help: str, metavar: str = "[linear|nonlinear]") -> Any:
+    """``--fidelity``: one of the fidelities (piston too, which a study may refuse with its
+    reason), ``help`` saying what each gives; None when not given (the config's, else the default)."""
+    return typer.Option("--fidelity", metavar=metavar, callback=_choice("--fidelity", ("linear", "nonlinear", "piston")),
+                        help=help)
+
+
 def _units_option(what: str = "the numbers printed") -> Any:
     from hydrocreep.model.modes import UNIT_SYSTEMS
 

@@ -13,10 +13,10 @@ from hydrocreep.cli.options import (
     TABLE_FORMATS,
     _check_outputs,
     _check_plot,
-    _choice,
     _cluster,
     _emit,
     _emit_renderables,
+    _fidelity_option,
     _format_option,
     _json_to_stdout,
     _load,
@@ -62,9 +62,7 @@ def sweep(
     plot: Annotated[Path | None, typer.Option(metavar="FILE", help="Plot Z and Z0 (1-D) or the creep map (2-D) "
                                                  "to .png, .svg or .pdf.")] = None,
     fidelity: Annotated[
-        str | None, typer.Option("--fidelity", metavar="[linear|nonlinear]",
-                          callback=_choice("--fidelity", ("linear", "nonlinear", "piston")),
-                          help="nonlinear: every grid point judged by the exact stick-slip engine of its load, as "
+        str | None, _fidelity_option("nonlinear: every grid point judged by the exact stick-slip engine of its load, as "
                                "judge does (its margin k* and verdict gate, the boundaries are located on it, Z/Z0 "
                                "shown beside; a throttle load is swept on the closed form); linear: the paper's "
                                "closed form alone. piston is refused. [default: nonlinear, or the project config's]")
