@@ -182,3 +182,44 @@ def test_the_csv_is_the_csv_module_writing_each_row(monkeypatch) -> None:
     assert text == expected.getvalue()
     assert "e-05" in text and ",," in text
     assert {row["verdict"] for row in rows} >= {"no-breakaway", "creeps", "stable"}
+
+
+def test_the_engines_lowest_stable_flow_at_each_grid_point_brackets_an_integrations() -> None:
+    """At nonlinear fidelity the omega_L and Q_BL of every grid point are the exact engine's creep
+    boundary, not the closed form's (Eq. 35-36). Reference: the independent cavity integration
+    of tests/reference_machine.py (the prototype's low-flow point with the swept inertia) finds no
+    stop at F (1 + 2e-5) and a stop at F (1 - 3e-5), F the reported flow (located to 1e-5 on
+    the stable side: the tolerances of tests/test_creep_boundary.py and why)."""
+    import math
+
+    from test_creep_boundary import ABOVE, BELOW, stops_at
+
+    from reference_machine import Machine
+
+    inertias = [0.004, 0.01, 0.03]
+    found = run_sweep(SPEC, {"transformer.rotor_inertia": inertias}, fidelity="nonlinear")
+    closed_form = np.asarray(found.assessment.lowest_stable_flow, dtype=float)
+    assert not np.allclose(found.lowest_stable_flow, closed_form, rtol=1e-3)   # the two differ here
+    for inertia, flow, speed in zip(inertias, found.lowest_stable_flow.tolist(), found.lowest_stable_speed.tolist()):
+        machine = Machine(J=inertia)
+        assert not stops_at(machine, flow * (1.0 + ABOVE), "cavity")
+        assert stops_at(machine, flow * (1.0 - BELOW), "cavity")
+        assert speed == pytest.approx(machine.steady(flow)[0], rel=1e-12)
+        assert math.isfinite(speed)
+
+
+def test_the_sweeps_json_and_csv_carry_both_fidelities_boundaries() -> None:
+    """JSON rows: lowest_stable_flow is the engine's, lowest_stable_flows.{linear,nonlinear} both
+    (as judge writes them); the CSV has the same numbers in its columns."""
+    runner = CliRunner()
+    args = ["sweep", str(CONFIGS / "prototype.yaml"), "--param", "transformer.rotor_inertia",
+            "--values", "0.004 kg*m^2, 0.03 kg*m^2", "--fidelity", "nonlinear"]
+    document = json.loads(runner.invoke(app, [*args, "-f", "json"]).output)
+    rows = list(csv.DictReader(io.StringIO(runner.invoke(app, [*args, "-f", "csv"]).output)))
+    for row, line in zip(document["rows"], rows):
+        assert row["lowest_stable_flow"] == row["lowest_stable_flows"]["nonlinear"] != row["lowest_stable_flows"]["linear"]
+        assert row["lowest_stable_speed"] == row["lowest_stable_speeds"]["nonlinear"]
+        assert float(line["lowest_stable_flow [m^3/s]"]) == row["lowest_stable_flow"]
+        assert float(line["lowest_stable_flows.linear [m^3/s]"]) == row["lowest_stable_flows"]["linear"]
+        assert float(line["lowest_stable_speeds.nonlinear [rad/s]"]) == row["lowest_stable_speed"]
+    assert document["units"]["lowest_stable_flows"] == "m^3/s"

@@ -192,7 +192,8 @@ def map_fit_repr(result: MapFit) -> str:
 def sweep_frame(sweep: Any) -> Any:
     """A sweep per grid point: the swept fields (by dotted path) as the index, the verdict and
     every quantity of the assessment, SI; the verdict and the margin the gating fidelity's (the
-    engine's k* at nonlinear fidelity, as :func:`judgement_frame`)."""
+    engine's k* at nonlinear fidelity, as :func:`judgement_frame`), and so its lowest stable
+    flow and speed."""
     from hydrocreep.specfile.units import DIMENSIONS
 
     pandas = _pandas()
@@ -206,6 +207,8 @@ def sweep_frame(sweep: Any) -> Any:
     rows = {"verdict": [VERDICTS[int(code)].value for code in np.ravel(sweep.verdict_code)],
             **{name: np.ravel(getattr(a, name)).astype(float) for name in QUANTITY_UNITS}}
     rows["margin"] = np.ravel(sweep.margin).astype(float)
+    rows["lowest_stable_flow"] = np.ravel(sweep.lowest_stable_flow).astype(float)
+    rows["lowest_stable_speed"] = np.ravel(sweep.lowest_stable_speed).astype(float)
     frame = pandas.DataFrame(rows, index=index)
     swept = {axis.parameter.path: DIMENSIONS[axis.parameter.dimension].si_unit if axis.parameter.dimension else "1"
              for axis in sweep.axes}

@@ -80,9 +80,16 @@ def _engine_cells(sweep: Sweep, k: int, linear_verdict: str, linear_margin: Any)
     assert sweep.engine is not None
     verdict = VERDICTS[int(np.ravel(sweep.engine.verdict_code)[k])].value
     margin = json_number(float(np.ravel(sweep.engine.margin)[k]))
+    flow = json_number(float(np.ravel(sweep.engine.lowest_stable_flow)[k]))
+    speed = json_number(float(np.ravel(sweep.engine.lowest_stable_speed)[k]))
     return {"verdict": verdict, "margin": margin, "verdicts": {"linear": linear_verdict, "nonlinear": verdict},
             "margins": {"linear": linear_margin, "nonlinear": margin},
-            "margin_limited_by": str(np.ravel(sweep.engine.limited_by)[k]) or None}
+            "margin_limited_by": str(np.ravel(sweep.engine.limited_by)[k]) or None,
+            "lowest_stable_flow": flow, "lowest_stable_speed": speed,
+            "lowest_stable_flows": {"linear": json_number(float(np.ravel(sweep.assessment.lowest_stable_flow)[k])),
+                                    "nonlinear": flow},
+            "lowest_stable_speeds": {"linear": json_number(float(np.ravel(sweep.assessment.lowest_stable_speed)[k])),
+                                     "nonlinear": speed}}
 
 
 def _header(sweep: Sweep) -> dict[str, Any]:
@@ -113,7 +120,8 @@ def sweep_units(sweep: Sweep) -> dict[str, str]:
     """The SI unit of each quantity of the sweep's rows: ``value`` (and ``value2``) the swept
     fields', then judge's quantities."""
     swept = {key: _axis_unit(axis) for key, axis in zip(("value", "value2"), sweep.axes)}
-    return {**swept, **POINT_QUANTITIES, **({"margins": "1"} if sweep.engine is not None else {})}
+    engine = {"margins": "1", "lowest_stable_flows": "m^3/s", "lowest_stable_speeds": "rad/s"}
+    return {**swept, **POINT_QUANTITIES, **(engine if sweep.engine is not None else {})}
 
 
 def render_sweep_json(sweep: Sweep) -> str:
@@ -124,8 +132,11 @@ def sweep_csv_header(sweep: Sweep, units: str = "si") -> list[str]:
     """The CSV's columns: each swept field by its dotted path, the verdict, judge's quantities,
     each with its unit in the system ``units`` (``load_flow [m^3/s]`` in SI)."""
     swept = [column_name(axis.parameter.path, unit_of(_axis_unit(axis), units)) for axis in sweep.axes]
+    boundaries = [column_name(f"{key}.{fidelity}", unit_of(unit, units))
+                  for key, unit in (("lowest_stable_flows", "m^3/s"), ("lowest_stable_speeds", "rad/s"))
+                  for fidelity in ("linear", "nonlinear")]
     engine = ["margins.linear [1]", "margins.nonlinear [1]", "verdicts.linear", "verdicts.nonlinear",
-              "margin_limited_by"] if sweep.engine is not None else []
+              "margin_limited_by", *boundaries] if sweep.engine is not None else []
     return [*swept, "verdict", *(column_name(name, unit_of(unit, units)) for name, unit in POINT_QUANTITIES.items()),
             *engine]
 
@@ -162,8 +173,11 @@ def _csv_block(sweep: Sweep, start: int, units: str = "si") -> str:
     verdicts = _VERDICT_NAMES[np.ravel(sweep.verdict_code)[rows]].tolist()
     columns = [np.ravel(getattr(a, name))[rows] for name in POINT_QUANTITIES]
     engine = sweep.engine
-    if engine is not None:
-        columns[list(POINT_QUANTITIES).index("margin")] = np.ravel(engine.margin)[rows]
+    names = list(POINT_QUANTITIES)
+    if engine is not None:   # the gating fidelity's margin and creep boundary
+        for name, found in (("margin", engine.margin), ("lowest_stable_flow", engine.lowest_stable_flow),
+                            ("lowest_stable_speed", engine.lowest_stable_speed)):
+            columns[names.index(name)] = np.ravel(found)[rows]
     quantities = decimal_columns([convert_column(column, unit, units)
                                   for column, unit in zip(columns, POINT_QUANTITIES.values())])
     if engine is None:
@@ -171,8 +185,11 @@ def _csv_block(sweep: Sweep, start: int, units: str = "si") -> str:
     margins = decimal_columns([np.ravel(a.margin)[rows], np.ravel(engine.margin)[rows]])
     linear_verdicts = _VERDICT_NAMES[np.ravel(a.verdict_code)[rows]].tolist()
     limited = [str(x) for x in np.ravel(engine.limited_by)[rows]]
+    boundaries = decimal_columns([convert_column(np.ravel(found)[rows], unit, units) for found, unit in (
+        (a.lowest_stable_flow, "m^3/s"), (engine.lowest_stable_flow, "m^3/s"),
+        (a.lowest_stable_speed, "rad/s"), (engine.lowest_stable_speed, "rad/s"))])
     return "\n".join(map(",".join, zip(decimal_columns(values), verdicts, quantities, margins, linear_verdicts, verdicts,
-                                         limited))) + "\n"
+                                         limited, boundaries))) + "\n"
 
 
 def render_sweep_csv(sweep: Sweep, units: str = "si") -> str:
@@ -226,7 +243,8 @@ CLOSED_FORM_REASONS = {"throttle": "a throttle load is swept on the closed form 
 def _fidelity_title(sweep: Sweep) -> str:
     """What the title says of the fidelity: nothing at linear fidelity as asked."""
     if sweep.engine is not None:
-        return " (nonlinear fidelity: margin k*, verdict and gate of the exact engine; Z, Z0, Z/Z0, ω_L and Q_BL the closed form's)"
+        return (" (nonlinear fidelity: margin k*, verdict, gate, ω_L and Q_BL of the exact engine; Z, Z0 and Z/Z0 the "
+                "closed form's)")
     reason = CLOSED_FORM_REASONS.get(sweep.closed_form_reason)
     return f" (linear fidelity: {reason})" if reason else ""
 
@@ -277,8 +295,8 @@ def sweep_table(sweep: Sweep) -> Any:
                                            for k in shown]),
             "gate": (f"gate\n≥ {significant(sweep.spec.gate.min_margin, 3)}", False, _gate_cells(sweep, shown)),
             "omega_L": (f"ω_L\n[{unit_of('rad/s')}]", True,
-                        [significant(convert(float(a.lowest_stable_speed[k]), "rad/s")) for k in shown]),
-            "Q_BL": (f"Q_BL\n[{unit_of('m^3/s')}]", True, [flow_text(float(a.lowest_stable_flow[k])) for k in shown]),
+                        [significant(convert(float(sweep.lowest_stable_speed[k]), "rad/s")) for k in shown]),
+            "Q_BL": (f"Q_BL\n[{unit_of('m^3/s')}]", True, [flow_text(float(sweep.lowest_stable_flow[k])) for k in shown]),
         }
         title = Text(f"{printable(sweep.spec.name)}: sweep of {first.parameter.path} at point {printable(repr(sweep.point))}"
                      + _fidelity_title(sweep))

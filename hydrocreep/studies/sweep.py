@@ -102,11 +102,15 @@ class EngineGrid:
     """The exact engine's judgement of every grid point (shape of the grid): verdict codes
     (indices into :data:`~hydrocreep.model.assessment.VERDICTS`), margin k* and what limits it
     (``creep``, ``breakaway`` or ``""``), as ``judge --fidelity nonlinear`` gives them
-    (:func:`hydrocreep.engines.fidelity.nonlinear_judgements`)."""
+    (:func:`hydrocreep.engines.fidelity.nonlinear_judgements`), and its lowest stable flow
+    [m^3/s] and speed [rad/s] (:func:`hydrocreep.engines.creep_boundary.lowest_stable_flows`;
+    the closed form's at a point the engine did not start, as in judge)."""
 
     verdict_code: NDArray[np.int8]
     margin: FloatArray
     limited_by: NDArray[np.object_]
+    lowest_stable_flow: FloatArray
+    lowest_stable_speed: FloatArray
 
 
 @dataclass(frozen=True)
@@ -140,6 +144,20 @@ class Sweep:
     def verdict_code(self) -> NDArray[np.int8]:
         """The gating fidelity's verdict code of every grid point."""
         return self.engine.verdict_code if self.engine is not None else self.assessment.verdict_code
+
+    @property
+    def lowest_stable_flow(self) -> FloatArray:
+        """The gating fidelity's lowest stable flow [m^3/s] of every grid point: the engine's
+        creep boundary, else Q_BL (Eq. 36)."""
+        found = self.engine.lowest_stable_flow if self.engine is not None else self.assessment.lowest_stable_flow
+        return np.asarray(found, dtype=float)
+
+    @property
+    def lowest_stable_speed(self) -> FloatArray:
+        """The gating fidelity's lowest stable speed [rad/s] of every grid point: the steady
+        speed at the engine's boundary, else omega_L (Eq. 35)."""
+        found = self.engine.lowest_stable_speed if self.engine is not None else self.assessment.lowest_stable_speed
+        return np.asarray(found, dtype=float)
 
 
 def _assess_checked(inputs: tuple[Transformer, Fluid, OperatingConditions],
@@ -350,11 +368,33 @@ class _Engine:
         return shape, [j if finite[k] else EngineJudgement(linear[k]) for k, j in enumerate(found)]
 
     def grid(self, inputs: tuple[Transformer, Fluid, OperatingConditions], assessment: CreepAssessment) -> EngineGrid:
-        """Every grid point's verdict, margin k* and its limit on the engine."""
+        """Every grid point's verdict, margin k* and its limit, and its lowest stable flow and
+        speed, on the engine."""
+        from hydrocreep.engines.fidelity import STARTING
+
         shape, found = self.judgements(inputs, assessment, True)
         codes = np.array([VERDICTS.index(j.verdict) for j in found], dtype=np.int8).reshape(shape)
         margins = np.array([j.margin for j in found], dtype=float).reshape(shape)
-        return EngineGrid(codes, margins, np.array([j.limited_by for j in found], dtype=object).reshape(shape))
+        flow, speed = self.boundary(inputs, assessment, np.array([j.verdict in STARTING for j in found], dtype=bool))
+        return EngineGrid(codes, margins, np.array([j.limited_by for j in found], dtype=object).reshape(shape),
+                          flow.reshape(shape), speed.reshape(shape))
+
+    def boundary(self, inputs: tuple[Transformer, Fluid, OperatingConditions], assessment: CreepAssessment,
+                 started: NDArray[np.bool_]) -> tuple[FloatArray, FloatArray]:
+        """The lowest stable flow and speed of every grid point (flattened in C order): the
+        engine's where it started the point (``started``), the closed form's elsewhere, as
+        judge reports them (:func:`hydrocreep.engines.creep_boundary.lowest_stable_flows`)."""
+        from hydrocreep.engines.creep_boundary import lowest_stable_flows
+
+        shape = assessment.shape
+        transformer, fluid, conditions = (_flattened(item, shape) for item in inputs)
+        flow = np.array(np.ravel(np.broadcast_to(assessment.lowest_stable_flow, shape)), dtype=float)
+        speed = np.array(np.ravel(np.broadcast_to(assessment.lowest_stable_speed, shape)), dtype=float)
+        rows = np.nonzero(started)[0]
+        found = lowest_stable_flows(transformer, fluid, conditions, [self.cavitation] * flow.size, rows, flow)
+        flow[rows] = found.flow[rows]
+        speed[rows] = np.where(found.flow[rows] > 0.0, found.speed[rows], 0.0)
+        return flow, speed
 
     def codes(self, inputs: tuple[Transformer, Fluid, OperatingConditions]) -> NDArray[np.int8]:
         """The engine's verdict code at every point of ``inputs`` (no margin searched)."""
