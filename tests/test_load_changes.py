@@ -177,9 +177,13 @@ def test_the_schema_knows_the_step_down_gate() -> None:
 
 
 @pytest.mark.slow
-def test_the_nameplate_gives_each_points_floor_with_its_conditions() -> None:
-    """configs/prototype.yaml: the low-flow point's floor is the reference's (1e-6, as above);
-    the rated point's step to its linear floor cavitates, so the cavity load has none given."""
+@pytest.mark.parametrize("fidelity", ["nonlinear", "linear"])
+def test_the_nameplate_gives_each_points_floor_with_its_conditions(fidelity: str) -> None:
+    """configs/prototype.yaml: the low-flow point's floor is the reference's (its step keeps P_B
+    above 0): to 1e-6 at linear fidelity (the closed form), within the engine's bracket at
+    nonlinear (as judge's, below). The rated point's step to its linear floor cavitates: the
+    cavity load has none given by the closed form, and one from the engine at nonlinear
+    fidelity, the same as judge gives at that fidelity (one floor per point and fidelity)."""
     import json
 
     from typer.testing import CliRunner
@@ -187,12 +191,22 @@ def test_the_nameplate_gives_each_points_floor_with_its_conditions() -> None:
     from conftest import CONFIGS
     from hydrocreep.cli.app import app
 
-    result = CliRunner().invoke(app, ["nameplate", str(CONFIGS / "prototype.yaml"), "--format", "json"])
+    result = CliRunner().invoke(app, ["nameplate", str(CONFIGS / "prototype.yaml"), "--format", "json",
+                                      "--fidelity", fidelity])
     assert result.exit_code == 0
     low_speed = json.loads(result.stdout)["low_speed"]
     floors = {p["point"]: p for p in low_speed["step_down"]["points"]}
-    assert floors["low-flow"]["step_down_floor"] == pytest.approx(reference_floor(Machine(Q_B=26 / 60000)), rel=1e-6)
-    assert floors["low-flow"]["conditions"] == {"fidelity": "linear", "cavitation": "cavity", "viscosity": 0.04,
+    expected = reference_floor(Machine(Q_B=26 / 60000))
+    if fidelity == "linear":
+        assert floors["low-flow"]["step_down_floor"] == pytest.approx(expected, rel=1e-6)
+        assert floors["rated"]["step_down_floor"] is None and floors["rated"]["not_reported"] == "cavitates"
+    else:
+        assert expected - 1e-12 <= floors["low-flow"]["step_down_floor"] <= expected + 1e-6 * 26 / 60000 + 1e-12
+        judged = CliRunner().invoke(app, ["judge", str(CONFIGS / "prototype.yaml"), "--format", "json"])
+        points = {p["point"]: p for p in json.loads(judged.stdout)["points"]}
+        for name in ("low-flow", "rated"):
+            assert floors[name]["step_down_floor"] == points[name]["step_down_floor"]
+    assert floors["low-flow"]["conditions"] == {"fidelity": fidelity, "cavitation": "cavity", "viscosity": 0.04,
                                                 "from": "the steady state at the point's load flow"}
     # the data sheet: each use's floor with its conditions
     starting = low_speed["starting"]
@@ -201,9 +215,9 @@ def test_the_nameplate_gives_each_points_floor_with_its_conditions() -> None:
     smooth = low_speed["smooth_running"]
     assert smooth["rated"] is True and smooth["conditions"]["load"] == "constant-flow"
     assert smooth["conditions"]["fidelity"] == "piston" and smooth["max_speed_ripple"] == 0.1
-    assert floors["rated"]["step_down_floor"] is None and floors["rated"]["not_reported"] == "cavitates"
     for output in ("text", "markdown"):
-        text = CliRunner().invoke(app, ["nameplate", str(CONFIGS / "prototype.yaml"), "--format", output]).stdout
+        text = CliRunner().invoke(app, ["nameplate", str(CONFIGS / "prototype.yaml"), "--format", output,
+                                        "--fidelity", fidelity]).stdout
         cells = " ".join(re.sub(r"[│┃|]", " ", text).split())  # the table's cells, their lines joined
         assert "step down from low-flow" in cells and "12.65 L/min at 279.9 rpm" in cells
         assert "start from standstill" in cells and "oil 40.00 mPa*s" in cells.replace("\\*", "*")

@@ -48,6 +48,7 @@ __all__ = [
     "engine_step_down_floors",
     "engine_stops_after_step",
     "floor_search",
+    "gating_floors",
     "parse_load_step",
     "point_floors",
     "ramp_down_time",
@@ -299,9 +300,10 @@ class PointFloors:
     ramp: RampDownTime | None = None
 
 
-def point_floors(spec: Any) -> PointFloors:
-    """:func:`step_down_floor` of every operating point of a validated spec
-    (:class:`hydrocreep.specfile.models.DesignSpec`)."""
+def point_floors(spec: Any, on_engine: bool = False) -> PointFloors:
+    """The step-down floor of every operating point of a validated spec
+    (:class:`hydrocreep.specfile.models.DesignSpec`), as judge gives it (:func:`gating_floors`:
+    on the exact engine where ``on_engine``, else the closed form's :func:`step_down_floor`)."""
     from hydrocreep.model.assessment import assess_points
 
     transformer, fluid, conditions = spec.judge_inputs()
@@ -309,7 +311,8 @@ def point_floors(spec: Any) -> PointFloors:
     assessment = assess_points(transformer, fluid, conditions)
     cavitation = spec.load.cavitation_model
     constant = spec.load.type != "throttle"
-    floor = step_down_floor(assessment, transformer, fluid, conditions, cavitation, constant)
+    floor = gating_floors(assessment, transformer, fluid, conditions, np.full(count, cavitation, dtype=object),
+                          np.full(count, constant), on_engine)[0]
     ramp = ramp_down_time(assessment, transformer, fluid, conditions, cavitation, constant)
     return PointFloors(tuple(point.name for point in spec.operating_points),
                        np.broadcast_to(np.asarray(spec.load_flows(), dtype=float), (count,)),
@@ -442,6 +445,25 @@ def floor_search(flow: float, steady_speed: float, rtol: float = ENGINE_TOLERANC
     while not narrow():
         yield from bracket.probe(0.5 * (bracket.low + bracket.high))
     return bracket.high
+
+
+def gating_floors(assessment: CreepAssessment, transformer: Transformer, fluid: Fluid,
+                  conditions: OperatingConditions, cavitation: NDArray[np.object_], constant_flow: NDArray[np.bool_],
+                  on_engine: bool) -> tuple[StepDownFloor, Any, NDArray[np.bool_]]:
+    """Every point's step-down floor at the gating fidelity: the closed form's
+    (:func:`step_down_floor`), recomputed on the exact engine where ``on_engine`` (nonlinear
+    fidelity) at the points that can step at all (:func:`engine_floors`). Also every point's
+    :class:`~hydrocreep.engines.exact_batch.SlideSystems` (None unless ``on_engine``) and the
+    points the engine runs, for the gate's step (:meth:`StepDownGate.on_engine`)."""
+    floor = step_down_floor(assessment, transformer, fluid, conditions, cavitation, constant_flow)
+    simulate = np.isin(floor.reason, ("", "cavitates"))
+    if not on_engine:
+        return floor, None, simulate
+    from hydrocreep.engines.exact_batch import SlideSystems  # the engine: at nonlinear fidelity only
+
+    with np.errstate(all="ignore"):   # the points that do not run steadily are not simulated
+        systems = SlideSystems.from_design(transformer, fluid, conditions, len(cavitation))
+    return engine_floors(floor, systems, simulate, cavitation), systems, simulate
 
 
 def engine_floors(linear: StepDownFloor, systems: Any, simulate: NDArray[np.bool_], cavitation: Any) -> StepDownFloor:

@@ -566,19 +566,11 @@ def _step_down(loaded: Sequence[LoadedSpec], counts: list[int], assessment: Cree
     every point's ``min_ramp_down_time`` (the linear model's at every fidelity).
     ``on_engine`` (nonlinear fidelity): the floor and the step on the exact engine, where the
     closed form's validity ends at a cavitating load."""
-    from hydrocreep.engines.load_changes import engine_floors, ramp_down_time, step_down_floor, step_down_gate
+    from hydrocreep.engines.load_changes import gating_floors, ramp_down_time, step_down_gate
 
     cavitation = np.repeat([item.spec.load.cavitation_model for item in loaded], counts)
     constant = np.repeat([item.spec.load.type != "throttle" for item in loaded], counts)
-    floor = step_down_floor(assessment, transformer, fluid, conditions, cavitation, constant)
-    systems: Any = None
-    simulate = np.isin(floor.reason, ("", "cavitates"))
-    if on_engine:
-        from hydrocreep.engines.exact_batch import SlideSystems  # the engine: at nonlinear fidelity only
-
-        with np.errstate(all="ignore"):   # the points that do not run steadily are not simulated
-            systems = SlideSystems.from_design(transformer, fluid, conditions, len(cavitation))
-        floor = engine_floors(floor, systems, simulate, cavitation)
+    floor, systems, simulate = gating_floors(assessment, transformer, fluid, conditions, cavitation, constant, on_engine)
     gates: list[Any] = []
     start = 0
     for item, count in zip(loaded, counts):

@@ -166,7 +166,7 @@ def _step_down_document(points: Any) -> list[dict[str, Any]]:
     return [{"point": name, "load_flow": float(points.load_flows[k]), "supply_pressure": float(points.supply_pressures[k]),
              "swash_angle": float(points.swash_angles[k]), "step_down_floor": json_number(floor.flow[k]),
              "step_down_floor_speed": json_number(floor.speed[k]),
-             "conditions": {"fidelity": "linear", "cavitation": points.cavitation,
+             "conditions": {"fidelity": str(floor.fidelity), "cavitation": points.cavitation,
                             "from": "the steady state at the point's load flow",
                             "viscosity": float(points.viscosities[k])},
              "not_reported": str(floor.reason[k]) or None,

@@ -415,7 +415,7 @@ def _spec_rating(design: Any, supply_pressure_range: tuple[float, float] | None,
     plate = _with_closed_form(rated(rows, engine), lambda: rated(0, None))
     at = plate.flow_temperature
     viscosity = float(spec.fluid.viscosity_at(at) if at is not None else np.max(spec.fluid_properties().viscosity))
-    return dataclasses.replace(plate, step_down=point_floors(spec), flow_viscosity=viscosity,
+    return dataclasses.replace(plate, step_down=point_floors(spec, on_engine), flow_viscosity=viscosity,
                                load_type=spec.load.type, smooth=_smooth_running(spec, transformer, ranges, progress))
 
 
