@@ -96,8 +96,10 @@ def sweep_map(side: int, repeat: int) -> list[tuple[str, str]]:
     spec = load_spec(REPO / "configs" / "prototype.yaml").spec
     axes = [axis_from_text("load_flow", "1 L/min..100 L/min", points=side),
             axis_from_text("supply_pressure", "5 MPa..30 MPa", points=side)]
-    elapsed = median_time(lambda: run_sweep(spec, axes), repeat)
-    return [(f"2-D sweep, {side}x{side} = {side * side:,} points with its {side} boundaries bisected, median of {repeat}",
+    elapsed = median_time(lambda: run_sweep(spec, axes, fidelity="linear"), repeat)
+    label = (f"2-D sweep at --fidelity linear, {side}x{side} = {side * side:,} points with its {side} boundaries "
+             f"bisected, median of {repeat}")
+    return [(label,
              f"{elapsed:.3f} s")]
 
 

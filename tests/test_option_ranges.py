@@ -51,9 +51,11 @@ CONTEXTS: dict[tuple[str, str], tuple[list[str], set[int]]] = {
     ("uncertainty", "--sensitivity-samples"): (["{one}", "--samples", "10", "--sensitivity", "-f", "json"], {0}),
     ("uncertainty", "--workers"): ([TOLERANCED, "--samples", "10", "-f", "json"], {0}),
     ("uncertainty", "--points"): ([TOLERANCED, "--samples", "1", *LOAD_FLOW, "-f", "json"], {0}),
-    ("sweep", "--points"): ([PROTOTYPE, *LOAD_FLOW], {0}),
+    # the grid's advertised ends are the closed form's (MAX_SWEEP_POINTS); the engine's own limit,
+    # MAX_ENGINE_SWEEP_POINTS, has its test in tests/test_sweep.py
+    ("sweep", "--points"): ([PROTOTYPE, *LOAD_FLOW, "--fidelity", "linear"], {0}),
     ("sweep", "--points2"): ([PROTOTYPE, *LOAD_FLOW, "--points", "2", "--param2", "swash_angle", "--range2",
-                              "20..40 deg"], {0}),
+                              "20..40 deg", "--fidelity", "linear"], {0}),
     ("sweep", "--workers"): ([PROTOTYPE, "--param", "load_flow", "--values", "20 L/min, 30 L/min"], {0}),
     ("critical-line", "--zeta-min"): (["-f", "csv"], {0}),
     ("critical-line", "--zeta-max"): (["-f", "csv"], {0}),

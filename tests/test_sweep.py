@@ -223,3 +223,33 @@ def test_the_sweeps_json_and_csv_carry_both_fidelities_boundaries() -> None:
         assert float(line["lowest_stable_flows.linear [m^3/s]"]) == row["lowest_stable_flows"]["linear"]
         assert float(line["lowest_stable_speeds.nonlinear [rad/s]"]) == row["lowest_stable_speed"]
     assert document["units"]["lowest_stable_flows"] == "m^3/s"
+
+
+def test_the_engine_judges_a_grid_in_blocks_the_same_bit_for_bit(monkeypatch: pytest.MonkeyPatch) -> None:
+    """A grid judged in blocks of 3 points is the grid judged at once: each point's searches are
+    its own (the memory a block holds is what the blocks bound)."""
+    import hydrocreep.studies.sweep as sweeps
+
+    whole = sweep("load_flow", "10..60 L/min", points=10)
+    monkeypatch.setattr(sweeps, "ENGINE_BLOCK_POINTS", 3)
+    blocks = sweep("load_flow", "10..60 L/min", points=10)
+    assert whole.engine is not None and blocks.engine is not None
+    for name in ("verdict_code", "margin", "lowest_stable_flow", "lowest_stable_speed"):
+        assert np.array_equal(getattr(whole.engine, name), getattr(blocks.engine, name), equal_nan=True), name
+    assert list(whole.engine.limited_by) == list(blocks.engine.limited_by)
+
+
+def test_a_grid_beyond_the_engines_limit_is_refused_with_what_to_do() -> None:
+    """More points than MAX_ENGINE_SWEEP_POINTS at nonlinear fidelity: exit 2 before any engine
+    run, naming the limit and --fidelity linear, which takes the same grid; the help says the limit."""
+    from hydrocreep.studies.sweep import MAX_ENGINE_SWEEP_POINTS
+
+    runner = CliRunner()
+    args = ["sweep", str(CONFIGS / "prototype.yaml"), "--param", "load_flow", "--range", "10..60 L/min",
+            "--points", str(MAX_ENGINE_SWEEP_POINTS + 1), "-f", "csv", "-o", "-"]
+    refused = runner.invoke(app, args)
+    assert refused.exit_code == 2 and "--fidelity linear" in refused.stderr
+    assert f"{MAX_ENGINE_SWEEP_POINTS:,}" in refused.stderr and "Traceback" not in refused.stderr
+    assert runner.invoke(app, [*args, "--fidelity", "linear"]).exit_code == 0
+    assert f"most {MAX_ENGINE_SWEEP_POINTS:,} points at nonlinear" in " ".join(
+        runner.invoke(app, ["sweep", "--help"], env={"COLUMNS": "200"}).stdout.split())

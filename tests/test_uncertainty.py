@@ -532,10 +532,18 @@ def test_judge_and_sweep_on_a_cluster_path_give_the_same_results(configs_few_uni
     there = judge_paths([configs_few_units], fidelity="nonlinear", map_chunks=_in_order_reversed)
     assert [d.verdicts for d in here.designs] == [d.verdicts for d in there.designs]
     assert [d.passed.tolist() for d in here.designs] == [d.passed.tolist() for d in there.designs]
+    # the closed form's grid in blocks of rows; the engine's in blocks of points
     axes = {"transformer.rotor_inertia": np.geomspace(0.002, 0.05, 700), "load_flow": np.linspace(1e-4, 1e-3, 600)}
-    a = run_sweep(PROTOTYPE, axes)
-    b = run_sweep(PROTOTYPE, axes, map_chunks=_in_order_reversed)
+    a = run_sweep(PROTOTYPE, axes, fidelity="linear")
+    b = run_sweep(PROTOTYPE, axes, map_chunks=_in_order_reversed, fidelity="linear")
     assert a.assessment.margin.tobytes() == b.assessment.margin.tobytes()
+    assert [x.value for x in a.boundaries()] == [x.value for x in b.boundaries()]
+    axes = {"transformer.rotor_inertia": np.geomspace(0.002, 0.05, 20), "load_flow": np.linspace(1e-4, 1e-3, 15)}
+    a = run_sweep(PROTOTYPE, axes, fidelity="nonlinear")
+    b = run_sweep(PROTOTYPE, axes, map_chunks=_in_order_reversed, fidelity="nonlinear")
+    assert a.engine is not None and b.engine is not None
+    assert a.engine.margin.tobytes() == b.engine.margin.tobytes()
+    assert a.engine.lowest_stable_flow.tobytes() == b.engine.lowest_stable_flow.tobytes()
     assert [x.value for x in a.boundaries()] == [x.value for x in b.boundaries()]
 
 

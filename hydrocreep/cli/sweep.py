@@ -44,7 +44,8 @@ def sweep(
                                                   "'a, b, c'.")] = None,
     points: Annotated[int | None, typer.Option(min=2, max=4_000_000, metavar="N",  # sweep.MAX_SWEEP_POINTS
                                                help="Values in the range, evenly spaced (default: the range at "
-                                                    "round steps of its unit, at most 40 values).",
+                                                    "round steps of its unit, at most 40 values); the grid holds at "
+                                                    "most 200,000 points at nonlinear fidelity.",
                                                show_default=False)] = None,
     log: Annotated[bool, typer.Option("--log", help="Space the range logarithmically.")] = False,
     param2: Annotated[str | None, typer.Option(metavar="FIELD", help="A second field, for a 2-D map.")] = None,

@@ -24,13 +24,14 @@ from numpy.typing import NDArray
 from hydrocreep.errors import ArgumentError, InputError, LimitError
 from hydrocreep.model.arguments import callable_or_none, text
 from hydrocreep.model.assessment import VERDICTS, CreepAssessment, Verdict, assess_points
-from hydrocreep.model.design import Fluid, OperatingConditions, Transformer
+from hydrocreep.model.design import Fluid, OperatingConditions, Transformer, rows_of
 from hydrocreep.model.modes import DEFAULT_FIDELITY, Cavitation, Fidelity
 from hydrocreep.model.parameters import SWEEPABLE, Quantity, with_values
 from hydrocreep.specfile.models import DesignSpec
 from hydrocreep.specfile.problems import no_point_message
 
 __all__ = [
+    "MAX_ENGINE_SWEEP_POINTS",
     "MAX_SWEEP_POINTS",
     "Boundary",
     "EngineGrid",
@@ -324,6 +325,11 @@ def _judged_sweep(spec: DesignSpec, point: str, inputs: tuple[Transformer, Fluid
     if fidelity == Fidelity.LINEAR or reason:
         boundaries = _bisect_boundaries(inputs, axes[0], assessment.verdict_code, second)
         return Sweep(spec, point, tuple(axes), assessment, tuple(boundaries), closed_form_reason=reason)
+    size = math.prod(len(axis.values) for axis in axes)
+    if size > MAX_ENGINE_SWEEP_POINTS:
+        raise LimitError(f"a sweep of {size:,} points is more than a sweep judges on the exact engine "
+                         f"({MAX_ENGINE_SWEEP_POINTS:,}, a minute or two); use fewer points, or --fidelity linear "
+                         f"(the paper's closed form, up to {MAX_SWEEP_POINTS:,} points)")
     rated = _Engine(spec.load.cavitation_model, float(spec.gate.min_margin), map_chunks)
     engine = rated.grid(_grid_inputs(inputs, axes), assessment)
     boundaries = _bisect_boundaries(inputs, axes[0], engine.verdict_code, second, rated.codes)
@@ -338,6 +344,15 @@ def _grid_inputs(inputs: tuple[Transformer, Fluid, OperatingConditions],
     return with_values(inputs, [(axes[0].parameter, axes[0].values[:, None]), (axes[1].parameter, axes[1].values[None, :])])
 
 
+#: Grid points the exact engine judges at once in a sweep: its searches hold a few kilobytes a
+#: point (a 4,000,000-point sweep in one batch grew past 14 GB), so a grid is judged in blocks of
+#: this many, elementwise and so the same bit for bit.
+ENGINE_BLOCK_POINTS = 20_000
+#: Most grid points a sweep judges on the exact engine (about 0.3 ms of CPU a point, margin and
+#: creep boundary searched: a minute or two); --fidelity linear takes MAX_SWEEP_POINTS.
+MAX_ENGINE_SWEEP_POINTS = 200_000
+
+
 @dataclass(frozen=True)
 class _Engine:
     """The exact engine as a sweep judges with it: the load's cavitation model, the spec's
@@ -348,63 +363,68 @@ class _Engine:
     gate: float
     map_chunks: Any = None
 
-    def judgements(self, inputs: tuple[Transformer, Fluid, OperatingConditions], assessment: CreepAssessment,
-                   with_margin: bool) -> tuple[tuple[int, ...], list[Any]]:
-        """The grid's shape and every point's engine judgement, flattened in C order; a point
-        the closed form cannot assess is not simulated (its verdict ``unstable``, as in judge)."""
+    def judgements(self, assessment: CreepAssessment, inputs: tuple[Transformer, Fluid, OperatingConditions],
+                   with_margin: bool) -> list[Any]:
+        """Every point's engine judgement (``assessment`` and ``inputs`` flat: one value a point);
+        a point the closed form cannot assess is not simulated (its verdict ``unstable``, as in judge)."""
         from hydrocreep.engines.fidelity import EngineJudgement, fidelity_judgements, nonlinear_judgements
 
-        shape = assessment.shape
-        transformer, fluid, conditions = (_flattened(item, shape) for item in inputs)
         finite = ~np.ravel(assessment.non_finite())
         linear = list(np.ravel(assessment.verdicts()))
         checked = [v if finite[k] else Verdict.UNSTABLE for k, v in enumerate(linear)]
         size = len(checked)
         if with_margin:
-            found = fidelity_judgements(Fidelity.NONLINEAR, transformer, fluid, conditions, checked,
-                                        [self.cavitation] * size, self.map_chunks, [self.gate] * size)
+            found = fidelity_judgements(Fidelity.NONLINEAR, *inputs, checked, [self.cavitation] * size, self.map_chunks,
+                                        [self.gate] * size)
         else:
-            found = nonlinear_judgements(transformer, fluid, conditions, checked, self.cavitation, with_margin=False)
-        return shape, [j if finite[k] else EngineJudgement(linear[k]) for k, j in enumerate(found)]
+            found = nonlinear_judgements(*inputs, checked, self.cavitation, with_margin=False)
+        return [j if finite[k] else EngineJudgement(linear[k]) for k, j in enumerate(found)]
 
     def grid(self, inputs: tuple[Transformer, Fluid, OperatingConditions], assessment: CreepAssessment) -> EngineGrid:
         """Every grid point's verdict, margin k* and its limit, and its lowest stable flow and
-        speed, on the engine."""
+        speed, on the engine, in blocks of :data:`ENGINE_BLOCK_POINTS` points."""
+        shape = assessment.shape
+        flat = [_flattened(item, shape) for item in (assessment, *inputs)]
+        size = math.prod(shape)
+        blocks = [self._block(*(rows_of(item, slice(start, start + ENGINE_BLOCK_POINTS)) for item in flat))
+                  for start in range(0, size, ENGINE_BLOCK_POINTS)]
+        codes, margins, limited, flow, speed = (np.concatenate(parts).reshape(shape) for parts in zip(*blocks))
+        return EngineGrid(codes, margins, limited, flow, speed)
+
+    def _block(self, assessment: CreepAssessment, transformer: Transformer, fluid: Fluid,
+               conditions: OperatingConditions) -> tuple[np.ndarray, ...]:
+        """A block's verdict codes, margins, limits, lowest stable flows and speeds (flat inputs):
+        the engine's boundary where it started the point, the closed form's elsewhere, as judge
+        reports them (:func:`hydrocreep.engines.creep_boundary.with_engine_boundary`)."""
+        from hydrocreep.engines.creep_boundary import with_engine_boundary
         from hydrocreep.engines.fidelity import STARTING
 
-        shape, found = self.judgements(inputs, assessment, True)
-        codes = np.array([VERDICTS.index(j.verdict) for j in found], dtype=np.int8).reshape(shape)
-        margins = np.array([j.margin for j in found], dtype=float).reshape(shape)
-        flow, speed = self.boundary(inputs, assessment, np.array([j.verdict in STARTING for j in found], dtype=bool))
-        return EngineGrid(codes, margins, np.array([j.limited_by for j in found], dtype=object).reshape(shape),
-                          flow.reshape(shape), speed.reshape(shape))
-
-    def boundary(self, inputs: tuple[Transformer, Fluid, OperatingConditions], assessment: CreepAssessment,
-                 started: NDArray[np.bool_]) -> tuple[FloatArray, FloatArray]:
-        """The lowest stable flow and speed of every grid point (flattened in C order): the
-        engine's where it started the point (``started``), the closed form's elsewhere, as
-        judge reports them (:func:`hydrocreep.engines.creep_boundary.lowest_stable_flows`)."""
-        from hydrocreep.engines.creep_boundary import lowest_stable_flows
-
-        shape = assessment.shape
-        transformer, fluid, conditions = (_flattened(item, shape) for item in inputs)
-        flow = np.array(np.ravel(np.broadcast_to(assessment.lowest_stable_flow, shape)), dtype=float)
-        speed = np.array(np.ravel(np.broadcast_to(assessment.lowest_stable_speed, shape)), dtype=float)
-        rows = np.nonzero(started)[0]
-        found = lowest_stable_flows(transformer, fluid, conditions, [self.cavitation] * flow.size, rows, flow)
-        flow[rows] = found.flow[rows]
-        speed[rows] = np.where(found.flow[rows] > 0.0, found.speed[rows], 0.0)
-        return flow, speed
+        found = self.judgements(assessment, (transformer, fluid, conditions), True)
+        started = np.nonzero([j.verdict in STARTING for j in found])[0]
+        boundary = with_engine_boundary(assessment, transformer, fluid, conditions, [self.cavitation] * len(found), started)
+        return (np.array([VERDICTS.index(j.verdict) for j in found], dtype=np.int8),
+                np.array([j.margin for j in found], dtype=float), np.array([j.limited_by for j in found], dtype=object),
+                np.asarray(boundary.lowest_stable_flow, dtype=float), np.asarray(boundary.lowest_stable_speed, dtype=float))
 
     def codes(self, inputs: tuple[Transformer, Fluid, OperatingConditions]) -> NDArray[np.int8]:
         """The engine's verdict code at every point of ``inputs`` (no margin searched)."""
-        shape, found = self.judgements(inputs, _assess_checked(inputs), False)
-        return np.array([VERDICTS.index(j.verdict) for j in found], dtype=np.int8).reshape(shape)
+        assessment = _assess_checked(inputs)
+        found = self.judgements(*_flat(assessment, inputs), False)
+        return np.array([VERDICTS.index(j.verdict) for j in found], dtype=np.int8).reshape(assessment.shape)
 
     def margin(self, inputs: tuple[Transformer, Fluid, OperatingConditions]) -> FloatArray:
         """The engine's margin k* at every point of ``inputs``."""
-        shape, found = self.judgements(inputs, _assess_checked(inputs), True)
-        return np.array([j.margin for j in found], dtype=float).reshape(shape)
+        assessment = _assess_checked(inputs)
+        found = self.judgements(*_flat(assessment, inputs), True)
+        return np.array([j.margin for j in found], dtype=float).reshape(assessment.shape)
+
+
+def _flat(assessment: CreepAssessment, inputs: tuple[Transformer, Fluid, OperatingConditions]
+          ) -> tuple[CreepAssessment, tuple[Transformer, Fluid, OperatingConditions]]:
+    """``assessment`` and ``inputs`` raveled over the assessment's shape (:func:`_flattened`)."""
+    shape = assessment.shape
+    transformer, fluid, conditions = (_flattened(item, shape) for item in inputs)
+    return _flattened(assessment, shape), (transformer, fluid, conditions)
 
 
 def _flattened(item: Any, shape: tuple[int, ...]) -> Any:
