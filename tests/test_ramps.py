@@ -412,9 +412,14 @@ def test_the_min_ramp_down_time_states_why_it_is_not_given() -> None:
     assert throttle.reason[()] == "throttle"
 
 
-def test_judge_and_nameplate_give_the_min_ramp_down_time_with_its_conditions() -> None:
+@pytest.mark.parametrize(("fidelity", "target", "words"), [("nonlinear", "32.43 L/min", "exact stick-slip engine"),
+                                                        ("linear", "31.07 L/min", "linear model")])
+def test_judge_and_nameplate_give_the_min_ramp_down_time_with_its_conditions(fidelity: str, target: str,
+                                                                              words: str) -> None:
     """In JSON (valid against the schema, every number with its unit) and in text, beside the
-    step-down floor, and in the nameplate's low-speed data sheet."""
+    step-down floor, and in the nameplate's low-speed data sheet: down to the fidelity's lowest
+    stable flow (the engine's 32.43 L/min, the closed form's 31.07: tests/test_creep_boundary.py
+    brackets the one, tests/test_creep.py checks the other), the fidelity named."""
     import json
 
     from test_outputs import _unitless_quantities, _validator
@@ -426,7 +431,7 @@ def test_judge_and_nameplate_give_the_min_ramp_down_time_with_its_conditions() -
     runner = CliRunner()
     spec = str(CONFIGS / "prototype.yaml")
     for command in ("judge", "nameplate"):
-        document = json.loads(runner.invoke(app, [command, spec, "--format", "json"]).stdout)
+        document = json.loads(runner.invoke(app, [command, spec, "--format", "json", "--fidelity", fidelity]).stdout)
         _validator().validate(document)
         assert not _unitless_quantities(document)
         if command == "judge":
@@ -434,13 +439,13 @@ def test_judge_and_nameplate_give_the_min_ramp_down_time_with_its_conditions() -
         else:
             points = {p["point"]: p for p in document["low_speed"]["step_down"]["points"]}
         assert points["rated"]["min_ramp_down_time"] == 0.0
-        assert points["rated"]["min_ramp_down_time_conditions"]["fidelity"] == "linear"
+        assert points["rated"]["min_ramp_down_time_conditions"]["fidelity"] == fidelity
         assert points["low-flow"]["min_ramp_down_time"] is None
         assert points["low-flow"]["min_ramp_down_time_not_reported"] == "below-lowest-stable-flow"
-    text = runner.invoke(app, ["judge", spec, "--format", "text"]).stdout
-    assert "min ramp-down time 0 s (from the steady state at 40 L/min down to 31.07 L/min" in " ".join(text.split())
-    sheet = " ".join(runner.invoke(app, ["nameplate", spec, "--format", "markdown"]).stdout.split())
-    assert "| ramp down from rated | 0 s |" in sheet and "linear model at every fidelity" in sheet
+    text = runner.invoke(app, ["judge", spec, "--format", "text", "--fidelity", fidelity]).stdout
+    assert f"min ramp-down time 0 s (from the steady state at 40 L/min down to {target}; {words}" in " ".join(text.split())
+    sheet = " ".join(runner.invoke(app, ["nameplate", spec, "--format", "markdown", "--fidelity", fidelity]).stdout.split())
+    assert "| ramp down from rated | 0 s |" in sheet and f"down to {target}; {words}, cavity load" in sheet
 
 
 def test_a_ramp_up_with_a_yielding_load_clamps_until_the_rotor_delivers_the_rising_demand() -> None:
@@ -597,3 +602,37 @@ def test_no_shortest_safe_ramp_outside_the_model(w1: float, w2: float, wn: float
     alone = shortest_safe_ramp(100.0, 20.0, 100.0, 0.1)
     both = shortest_safe_ramp([100.0, w1], [20.0, w2], [100.0, wn], [0.1, zeta])
     assert float(alone) > 0.0 and np.array_equal(both[:1], np.atleast_1d(alone)) and math.isnan(both[1])
+
+
+def test_above_linear_fidelity_the_ramp_goes_down_to_the_engines_boundary_where_integrated_ramps_stop_stopping() -> None:
+    """A design (drawn over the typical ranges, tests/test_creep_boundary.random_machines, seed 5,
+    the 777th) on the exact engine with a cavity load: the ramp's target is the engine's lowest
+    stable flow, which an independent cavity integration brackets (tolerances of
+    tests/test_creep_boundary.py), 2.7 % above the closed form's Q_BL; the reported T is where the
+    integrated ramps to that flow stop stopping (1e-6 relative, as above); and the ramp of that
+    duration keeps P_B above 0 in the integration, so the engine's motion is the integrated one
+    (docs/derivations.md section 16). Of 1,000 such designs 3 are like it: elsewhere the two
+    targets agree (the closed form is exact there) or the ramp cavitates (not given)."""
+    from scipy.optimize import brentq
+    from test_creep_boundary import ABOVE, BELOW, _stack, stops_at
+
+    from hydrocreep.engines.load_changes import gating_ramps
+    from hydrocreep.model.assessment import assess_points
+
+    m = Machine(Q_B=0.00080792538510071, P_A=9317811.26262349, delta=0.5620961321622502, T_s=31.821342690659808,
+                T_c=0.00652440053799852, J=0.05274949313597033, V0=0.0031970471817103427, mu=0.029975301828504965,
+                C_d=8119.547597526068, C_f=0.02522654899483865, C_s=2.2286403906335254e-08)
+    t, f, c = (_stack([item]) for item in m.inputs())
+    assessment = assess_points(t, f, c)
+    ramp = gating_ramps(assessment, t, f, c, np.array(["cavity"], dtype=object), np.array([True]), True)
+    assert ramp.fidelity == "nonlinear" and ramp.reason[0] == ""
+    target, closed_form = float(ramp.to_flow[0]), float(assessment.lowest_stable_flow[0])
+    assert target > closed_form * 1.02
+    assert not stops_at(m, target * (1.0 + ABOVE), "cavity") and stops_at(m, target * (1.0 - BELOW), "cavity")
+    shortest = float(ramp.time[0])
+    assert shortest > 0 and reference_ramp_lowest(m, target, 0.0) < 0.0
+    expected = brentq(lambda d: reference_ramp_lowest(m, target, d), shortest * (1 - 1e-3), shortest * (1 + 1e-3),
+                      xtol=1e-14)
+    assert shortest == pytest.approx(expected, rel=1e-6)
+    assert all(reference_ramp_lowest(m, target, d) > 0.0 for d in np.linspace(shortest * (1 + 1e-5), 2 * shortest, 15))
+    assert min(reference_ramp_lowest_pressure(m, target, shortest)) > 0.0

@@ -21,10 +21,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from hydrocreep.engines.searches import Bracket, Search, advance_together
+from hydrocreep.model.assessment import CreepAssessment
 from hydrocreep.model.design import Fluid, OperatingConditions, Transformer
 from hydrocreep.model.modes import Cavitation
 
-__all__ = ["FLOW_RTOL", "CreepBoundary", "flow_search", "lowest_stable_flows"]
+__all__ = ["FLOW_RTOL", "CreepBoundary", "flow_search", "lowest_stable_flows", "with_engine_boundary"]
 
 #: The relative width [-] to which the lowest stable flow is located: the flow reported is
 #: known stable and lies above the boundary by less than this fraction of it.
@@ -117,6 +118,21 @@ def lowest_stable_flows(transformer: Transformer, fluid: Fluid, conditions: Oper
         speed[rows] = np.where(np.isfinite(found), systems.take(np.arange(rows.size), load_flow=np.nan_to_num(found)).steady_speed,
                                math.nan)
     return CreepBoundary(flow, speed)
+
+
+def with_engine_boundary(assessment: CreepAssessment, transformer: Transformer, fluid: Fluid,
+                         conditions: OperatingConditions, cavitation: Sequence[Cavitation], rows: np.ndarray) -> CreepAssessment:
+    """``assessment`` (a :class:`~hydrocreep.model.assessment.CreepAssessment` of every point)
+    with the exact engine's lowest stable flow and speed (:func:`lowest_stable_flows`) at the
+    points ``rows`` (the constant-flow points whose start-up the engine runs); the others keep
+    the closed form's Q_BL and omega_L (Eq. 35-36). A zero flow (any flow stable) has speed 0."""
+    import dataclasses
+
+    flow = np.array(assessment.lowest_stable_flow, dtype=float, copy=True)
+    speed = np.array(assessment.lowest_stable_speed, dtype=float, copy=True)
+    found = lowest_stable_flows(transformer, fluid, conditions, cavitation, rows, flow)
+    flow[rows], speed[rows] = found.flow[rows], np.where(found.flow[rows] > 0.0, found.speed[rows], 0.0)
+    return dataclasses.replace(assessment, lowest_stable_flow=flow, lowest_stable_speed=speed)
 
 
 def _closed_form_exact_at(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,

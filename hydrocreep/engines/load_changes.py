@@ -49,6 +49,7 @@ __all__ = [
     "engine_stops_after_step",
     "floor_search",
     "gating_floors",
+    "gating_ramps",
     "parse_load_step",
     "point_floors",
     "ramp_down_time",
@@ -313,7 +314,8 @@ def point_floors(spec: Any, on_engine: bool = False) -> PointFloors:
     constant = spec.load.type != "throttle"
     floor = gating_floors(assessment, transformer, fluid, conditions, np.full(count, cavitation, dtype=object),
                           np.full(count, constant), on_engine)[0]
-    ramp = ramp_down_time(assessment, transformer, fluid, conditions, cavitation, constant)
+    ramp = gating_ramps(assessment, transformer, fluid, conditions, np.full(count, cavitation, dtype=object),
+                        np.full(count, constant), on_engine)
     return PointFloors(tuple(point.name for point in spec.operating_points),
                        np.broadcast_to(np.asarray(spec.load_flows(), dtype=float), (count,)),
                        np.broadcast_to(np.asarray(conditions.supply_pressure, dtype=float), (count,)),
@@ -733,14 +735,16 @@ def _ramp_lowest_pressure(w1: FloatArray, w2: FloatArray, wn: FloatArray, zeta: 
 
 @dataclass(frozen=True)
 class RampDownTime:
-    """Each point's ``min_ramp_down_time`` at linear fidelity (arrays, SI; NaN where ``reason``,
-    one of :data:`RAMP_REASONS`, says why): ``time`` [s], the shortest duration T such that every
+    """Each point's ``min_ramp_down_time`` (arrays, SI; NaN where ``reason``, one of
+    :data:`RAMP_REASONS`, says why): ``time`` [s], the shortest duration T such that every
     linear ramp of the demand from the point's steady state down to its lowest stable flow
-    (``to_flow`` [m^3/s], Q_BL of Eq. 36, or 0 where every flow is stable) lasting T or longer
-    keeps the rotor turning (:func:`shortest_safe_ramp`; 0 where a step does not stop it);
-    ``lowest_load_pressure`` [Pa] of the ramp of that duration, the test of the closed form's
-    validity for a cavitating load (the step's where the time is 0). Always the linear model's
-    value, at every fidelity."""
+    (``to_flow`` [m^3/s]: Q_BL of Eq. 36 at linear fidelity, the exact engine's creep boundary at
+    nonlinear; 0 where every flow is stable) lasting T or longer keeps the rotor turning
+    (:func:`shortest_safe_ramp`; 0 where a step does not stop it); ``lowest_load_pressure`` [Pa]
+    of the ramp of that duration, the test of the closed form's validity for a cavitating load
+    (the step's where the time is 0). Where that holds, the running rotor meets neither of the
+    exact engine's events (a stop, a cavity), so the value is the engine's as well
+    (docs/derivations.md section 16); ``fidelity`` says which lowest stable flow it ramps to."""
 
     time: FloatArray
     to_flow: FloatArray
@@ -752,11 +756,30 @@ class RampDownTime:
         return _points_of(self, index)
 
 
+def gating_ramps(assessment: CreepAssessment, transformer: Transformer, fluid: Fluid,
+                 conditions: OperatingConditions, cavitation: NDArray[np.object_], constant_flow: NDArray[np.bool_],
+                 on_engine: bool) -> RampDownTime:
+    """Every point's :func:`ramp_down_time` at the gating fidelity: down to the exact engine's
+    lowest stable flow where ``on_engine`` (at the constant-flow points the closed form starts,
+    :func:`hydrocreep.engines.creep_boundary.with_engine_boundary`), else to Q_BL (Eq. 36)."""
+    if not on_engine:
+        return ramp_down_time(assessment, transformer, fluid, conditions, cavitation, constant_flow)
+    from hydrocreep.engines.creep_boundary import with_engine_boundary
+    from hydrocreep.engines.fidelity import STARTING
+
+    starting = np.array([verdict in STARTING for verdict in np.ravel(assessment.verdicts())], dtype=bool)
+    rows = np.nonzero(starting & np.asarray(constant_flow, dtype=bool))[0]
+    target = with_engine_boundary(assessment, transformer, fluid, conditions, list(cavitation), rows)
+    return ramp_down_time(target, transformer, fluid, conditions, cavitation, constant_flow, Fidelity.NONLINEAR)
+
+
 def ramp_down_time(assessment: CreepAssessment, transformer: Transformer, fluid: Fluid,
                    conditions: OperatingConditions, cavitation: ArrayLike = "cavity",
-                   constant_flow: ArrayLike = True) -> RampDownTime:
+                   constant_flow: ArrayLike = True, fidelity: Fidelity = Fidelity.LINEAR) -> RampDownTime:
     """:class:`RampDownTime` of every point, for the load's cavitation model per point and
-    ``constant_flow`` False for a throttle load (as :func:`step_down_floor`)."""
+    ``constant_flow`` False for a throttle load (as :func:`step_down_floor`), down to the lowest
+    stable flow ``assessment`` holds: the closed form's (``fidelity`` linear), or the exact
+    engine's (nonlinear: :func:`hydrocreep.engines.creep_boundary.with_engine_boundary`)."""
     p = _Point.of(assessment, transformer, fluid, conditions)
     shape = p.a.shape
     lowest_stable = np.broadcast_to(np.asarray(assessment.lowest_stable_flow, dtype=float), shape)
@@ -787,4 +810,4 @@ def ramp_down_time(assessment: CreepAssessment, transformer: Transformer, fluid:
                                                                    shortest[ramps], c_w, c_a, P_B1)
     reason[held & (reason == "") & ~(lowest_pressure >= p.floor)] = "cavitates"
     time[reason != ""] = np.nan
-    return RampDownTime(time, to_flow, lowest_pressure, reason)
+    return RampDownTime(time, to_flow, lowest_pressure, reason, fidelity)

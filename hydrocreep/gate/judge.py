@@ -108,7 +108,7 @@ class DesignJudgement:
     #: with ``gate.min_step_down``: each point's step to that fraction of its flow
     #: (:class:`hydrocreep.engines.load_changes.StepDownGate`); a point passes only if the rotor keeps turning
     step_down_gate: Any = None
-    #: each point's ``min_ramp_down_time`` at linear fidelity, at every fidelity
+    #: each point's ``min_ramp_down_time``, down to the gating fidelity's lowest stable flow
     #: (:class:`hydrocreep.engines.load_changes.RampDownTime`)
     ramp_down: Any = None
     #: with a throttle load, each point's throttle on its creep boundary, where the lowest stable
@@ -492,13 +492,13 @@ def judge_specs(
                                 [j.limited_by for j in engine], breakaway, gate_per_point, breakaway_gates)
     starting, at_breakaway = _startability(assessment, transformer, conditions)
     passed = passed & ~(starting.fraction > 0.0)
-    floor, step_gates, ramp = _step_down(loaded, counts, assessment, transformer, fluid, conditions,
-                                         fidelity == "nonlinear")
+    floor, step_gates = _step_down(loaded, counts, assessment, transformer, fluid, conditions, fidelity == "nonlinear")
     lowest_flows = {Fidelity.LINEAR: np.asarray(assessment.lowest_stable_flow, dtype=float)}
     lowest_speeds = {Fidelity.LINEAR: np.asarray(assessment.lowest_stable_speed, dtype=float)}
     if fidelity != "linear":
         assessment = _engine_boundaries(loaded, counts, assessment, (transformer, fluid, conditions), engine,
                                         lowest_flows, lowest_speeds)
+    ramp = _ramp_down(loaded, counts, assessment, transformer, fluid, conditions, fidelity)
     judgements = []
     start = 0
     for item, count, gate, step_gate, boundary in zip(loaded, counts, gates, step_gates, boundaries):
@@ -559,14 +559,26 @@ def _breakaway_margins(assessment: CreepAssessment, transformer: Transformer,
     return np.where(starting, found, np.nan)
 
 
+def _ramp_down(loaded: Sequence[LoadedSpec], counts: list[int], assessment: CreepAssessment, transformer: Transformer,
+               fluid: Fluid, conditions: OperatingConditions, fidelity: Fidelity) -> Any:
+    """Every point's ``min_ramp_down_time`` down to the lowest stable flow ``assessment`` holds,
+    the gating fidelity's (the exact engine's above linear fidelity, which the ramp's value is
+    too where the ramp keeps the rotor turning without a cavity: docs/derivations.md section 16)."""
+    from hydrocreep.engines.load_changes import ramp_down_time
+
+    cavitation = np.repeat([item.spec.load.cavitation_model for item in loaded], counts)
+    constant = np.repeat([item.spec.load.type != "throttle" for item in loaded], counts)
+    return ramp_down_time(assessment, transformer, fluid, conditions, cavitation, constant,
+                          Fidelity.LINEAR if fidelity == Fidelity.LINEAR else Fidelity.NONLINEAR)
+
+
 def _step_down(loaded: Sequence[LoadedSpec], counts: list[int], assessment: CreepAssessment, transformer: Transformer,
-               fluid: Fluid, conditions: OperatingConditions, on_engine: bool) -> tuple[Any, list[Any], Any]:
+               fluid: Fluid, conditions: OperatingConditions, on_engine: bool) -> tuple[Any, list[Any]]:
     """Every point's step-down floor (:mod:`hydrocreep.engines.load_changes`, the load's cavitation
-    model; none for a throttle load), per design its ``gate.min_step_down`` step (or None), and
-    every point's ``min_ramp_down_time`` (the linear model's at every fidelity).
+    model; none for a throttle load) and per design its ``gate.min_step_down`` step (or None).
     ``on_engine`` (nonlinear fidelity): the floor and the step on the exact engine, where the
     closed form's validity ends at a cavitating load."""
-    from hydrocreep.engines.load_changes import gating_floors, ramp_down_time, step_down_gate
+    from hydrocreep.engines.load_changes import gating_floors, step_down_gate
 
     cavitation = np.repeat([item.spec.load.cavitation_model for item in loaded], counts)
     constant = np.repeat([item.spec.load.type != "throttle" for item in loaded], counts)
@@ -583,7 +595,7 @@ def _step_down(loaded: Sequence[LoadedSpec], counts: list[int], assessment: Cree
             gate = gate.on_engine(systems.take(rows), simulate[rows], cavitation[rows])
         gates.append(gate)
         start += count
-    return floor, gates, ramp_down_time(assessment, transformer, fluid, conditions, cavitation, constant)
+    return floor, gates
 
 
 def _has_study(design: DesignJudgement, override: float | None) -> bool:
@@ -683,17 +695,16 @@ def _engine_boundaries(loaded: Sequence[LoadedSpec], counts: list[int], assessme
     (:func:`hydrocreep.engines.creep_boundary.lowest_stable_flows`) at every constant-flow point
     the engine started (a throttle keeps its re-linearised boundary; a point without a start-up
     keeps the closed form's), recorded in ``flows`` and ``speeds`` as ``nonlinear``."""
-    from hydrocreep.engines.creep_boundary import lowest_stable_flows
+    from hydrocreep.engines.creep_boundary import with_engine_boundary
 
     constant = np.repeat([item.spec.load.type != "throttle" for item in loaded], counts)
     started = np.array([j.verdict in STARTING for j in engine], dtype=bool)
     rows = np.nonzero(constant & started)[0]
     cavitation = [item.spec.load.cavitation_model for item, count in zip(loaded, counts) for _ in range(count)]
-    found = lowest_stable_flows(*inputs, cavitation, rows, flows[Fidelity.LINEAR])
-    flow, speed = flows[Fidelity.LINEAR].copy(), speeds[Fidelity.LINEAR].copy()
-    flow[rows], speed[rows] = found.flow[rows], np.where(found.flow[rows] > 0.0, found.speed[rows], 0.0)
-    flows[Fidelity.NONLINEAR], speeds[Fidelity.NONLINEAR] = flow, speed
-    return dataclasses.replace(assessment, lowest_stable_flow=flow, lowest_stable_speed=speed)
+    on_engine = with_engine_boundary(assessment, *inputs, cavitation, rows)
+    flows[Fidelity.NONLINEAR] = np.asarray(on_engine.lowest_stable_flow, dtype=float)
+    speeds[Fidelity.NONLINEAR] = np.asarray(on_engine.lowest_stable_speed, dtype=float)
+    return on_engine
 
 
 def _throttle_fidelity(loaded: Sequence[LoadedSpec], counts: list[int], linear: Sequence[Verdict],
@@ -857,7 +868,7 @@ def _advise_all(judgements: list[DesignJudgement], inputs: tuple[Transformer, Fl
 def judge_paths(
     paths: Iterable[str | os.PathLike[str]], min_margin: float | None = None,
     extends_root: str | os.PathLike[str] | None = None, *, exclude: Sequence[str] = (), advise: bool | None = False,
-    fidelity: Fidelity | str = Fidelity.LINEAR, max_creep_probability: float | None = None, map_chunks: Any = None,
+    fidelity: Fidelity | str = DEFAULT_FIDELITY, max_creep_probability: float | None = None, map_chunks: Any = None,
     before_work: Callable[[set[str]], None] | None = None, progress: Callable[[int, int], None] | None = None,
     engine_progress: Callable[[int, int, tuple[str, str]], None] | None = None,
 ) -> JudgeReport:
@@ -870,7 +881,9 @@ def judge_paths(
     units drawn by the creep-probability gates, the longest part of a judgement with
     tolerances (:class:`_StudiesProgress`); ``engine_progress(done, total, (what, unit))`` of the
     rounds of the exact engine's searches, stage by stage (margins, lowest stable flows,
-    step-down floors, advice: :func:`hydrocreep.engines.searches.reporting`)."""
+    step-down floors, advice: :func:`hydrocreep.engines.searches.reporting`). ``fidelity`` is what
+    gates, as ``judge --fidelity`` takes it (the exact engine of the load by default,
+    :data:`~hydrocreep.model.modes.DEFAULT_FIDELITY`, as the command line and :func:`judge`)."""
     paths = _checked_arguments(paths, min_margin, extends_root, exclude, advise, max_creep_probability,
                                (map_chunks, before_work, progress, engine_progress))
     skipped: list[tuple[str, str]] = []

@@ -37,9 +37,8 @@ STEP_DOWN_REASONS = {
 #: Why a point has no shortest safe ramp-down time, by :data:`hydrocreep.engines.load_changes.RAMP_REASONS`.
 RAMP_DOWN_REASONS = {
     **STEP_DOWN_REASONS,
-    "below-lowest-stable-flow": "the point's flow is not above its lowest stable flow (Eq. 36): there is no ramp "
-                                "down to it",
-    "no-lowest-stable-flow": "the point has no lowest stable flow (Eq. 36) with a positive steady speed to ramp to",
+    "below-lowest-stable-flow": "the point's flow is not above its lowest stable flow: there is no ramp down to it",
+    "no-lowest-stable-flow": "the point has no lowest stable flow with a positive steady speed to ramp to",
 }
 
 #: What the value means, said wherever it is printed or written.
@@ -48,10 +47,20 @@ RAMP_DOWN_MEANING = ("the shortest time such that every linear ramp of the deman
                      "speed is not monotone in the ramp time: some shorter ramps keep it turning too, not all); 0 "
                      "where even a step does not stop it")
 
-#: Why the value is the linear model's at every fidelity, said beside it.
-RAMP_DOWN_VALIDITY = ("the linear model's value (Eq. 10 + 12) at every fidelity: the exact engine's is not computed "
-                      "by this version; it holds for a cavitating load because the linear response to the ramp keeps "
-                      "the load pressure above 0 (otherwise it is not given)")
+#: Where the value holds, said beside it, by the fidelity of the lowest stable flow it ramps down to.
+RAMP_DOWN_VALIDITY = {
+    "linear": ("the linear model's value (Eq. 10 + 12), down to the closed form's lowest stable flow (Eq. 36); it "
+               "holds for a cavitating load because the linear response to the ramp keeps the load pressure above "
+               "0 (otherwise it is not given)"),
+    "nonlinear": ("the exact engine's value, down to its lowest stable flow: a ramp whose response keeps the rotor "
+                  "turning and the load pressure above 0 meets neither of the engine's events (a stop, a cavity), "
+                  "so its motion is Eq. 10 + 12 itself (where the response would cavitate the value is not given)"),
+}
+
+#: The lowest stable flow a ramp goes down to, by fidelity.
+_RAMP_TARGET = {"linear": "the point's lowest stable flow (Eq. 36; 0 where every flow is stable)",
+                "nonlinear": "the point's lowest stable flow on the exact engine (its creep boundary; 0 where every "
+                             "flow is stable)"}
 
 _FIDELITY_WORDS = {"linear": "linear model", "nonlinear": "exact stick-slip engine"}
 
@@ -96,12 +105,11 @@ def step_down_floor_text(floor: Any, index: int, flow: float, cavitation: Cavita
     return f"step-down floor {value} ({conditions}): {step_down_floor_meaning(floor, index)}"
 
 
-def ramp_down_conditions(flow: float, to_flow: float, load: str) -> str:
+def ramp_down_conditions(flow: float, to_flow: float, load: str, fidelity: Fidelity = Fidelity.LINEAR) -> str:
     """The conditions of a ramp-down time: from where, down to which flow, fidelity and load model
-    (always the linear model's; ``load``: the load's cavitation model, or ``throttle``)."""
+    (``load``: the load's cavitation model, or ``throttle``)."""
     target = amount(to_flow, "m^3/s") if math.isfinite(to_flow) else "its lowest stable flow (none found)"
-    return (f"from the steady state at {amount(flow, 'm^3/s')} down to {target}; "
-            f"linear model at every fidelity, {load} load")
+    return f"from the steady state at {amount(flow, 'm^3/s')} down to {target}; {_FIDELITY_WORDS[fidelity]}, {load} load"
 
 
 def ramp_down_value(ramp: Any, index: int) -> str:
@@ -134,7 +142,7 @@ def load_of(result: Any, index: int, cavitation: Cavitation) -> str:
 def ramp_down_text(ramp: Any, index: int, flow: float, cavitation: Cavitation) -> str:
     """A point's shortest safe ramp-down time with its conditions, or why it is not given
     (``flow``: the point's load flow [m^3/s])."""
-    conditions = ramp_down_conditions(flow, float(ramp.to_flow[index]), load_of(ramp, index, cavitation))
+    conditions = ramp_down_conditions(flow, float(ramp.to_flow[index]), load_of(ramp, index, cavitation), ramp.fidelity)
     return f"min ramp-down time {ramp_down_value(ramp, index)} ({conditions}): {ramp_down_meaning(ramp, index)}"
 
 
@@ -145,9 +153,8 @@ def ramp_down_entry(ramp: Any, index: int, cavitation: Cavitation) -> dict[str, 
     reason = str(ramp.reason[index])
     return {"min_ramp_down_time": json_number(ramp.time[index]),
             "min_ramp_down_to_flow": json_number(ramp.to_flow[index]),
-            "min_ramp_down_time_conditions": {"fidelity": "linear", "cavitation": cavitation,
+            "min_ramp_down_time_conditions": {"fidelity": str(ramp.fidelity), "cavitation": cavitation,
                                               "from": "the steady state at the point's load flow",
-                                              "to": "the point's lowest stable flow (Eq. 36; 0 where every flow "
-                                                    "is stable)", "meaning": RAMP_DOWN_MEANING,
-                                              "validity": RAMP_DOWN_VALIDITY},
+                                              "to": _RAMP_TARGET[ramp.fidelity], "meaning": RAMP_DOWN_MEANING,
+                                              "validity": RAMP_DOWN_VALIDITY[ramp.fidelity]},
             "min_ramp_down_time_not_reported": reason or None}

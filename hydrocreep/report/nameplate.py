@@ -228,7 +228,7 @@ def low_speed_block(rating: Rating) -> list[tuple[str, str, str, str]]:
     for k, name in enumerate(points.names if points.ramp is not None else []):
         ramp = points.ramp
         conditions = ramp_down_conditions(float(points.load_flows[k]), float(ramp.to_flow[k]),
-                                          load_of(ramp, k, points.cavitation))
+                                          load_of(ramp, k, points.cavitation), ramp.fidelity)
         rows.append((f"ramp down from {printable(name)}", ramp_down_value(ramp, k),
                      _at(points.swash_angles[k], points.supply_pressures[k]),
                      f"{conditions}; {_oil_text(float(points.viscosities[k]))}"
