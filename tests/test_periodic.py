@@ -29,7 +29,8 @@ TOLERANCE = 1e-12
 
 
 def prototype_system(**changes: object) -> SlideSystem:
-    conditions = {k: changes.pop(k) for k in ("swash_angle", "supply_pressure", "load_flow") if k in changes}
+    conditions = {k: changes.pop(k) for k in ("swash_angle", "supply_pressure", "load_flow", "tank_pressure")
+                  if k in changes}
     return SlideSystem.from_design(prototype_transformer(**changes), prototype_fluid(), low_flow_point(**conditions))
 
 
@@ -85,6 +86,41 @@ def test_the_cycle_after_the_last_load_change_repeats() -> None:
     system = prototype_system(load_flow=60 / 60000)
     copies = assert_same_response(system, 2.0, "cavity", steady_start=True, load_steps=[(0.3, 26 / 60000)])
     assert copies > 30
+
+
+
+def test_the_cycle_after_a_ramp_of_the_demand_repeats() -> None:
+    # a ramp's phases have an affine forcing (docs/derivations.md, section 16) and are never
+    # copied; the creep that the ramp down from 60 to 10 L/min over 20 ms starts after its end is
+    system = prototype_system(load_flow=60 / 60000)
+    ramp = [(0.3, 10 / 60000, 0.02)]
+    copies = assert_same_response(system, 2.0, "cavity", steady_start=True, load_steps=ramp)
+    assert copies > 30
+    simulation = simulate_stick_slip(system, 2.0, "cavity", steady_start=True, load_steps=ramp)
+    assert simulation.repeats is not None
+    assert simulation.phases[simulation.repeats[0]].start >= 0.32
+
+
+@pytest.mark.parametrize("cavitation, tank_pressure", [("cavity", 3e5), ("clamp", 3e5), ("cavity", 1e6), ("ignore", 1e6)])
+def test_a_cycle_under_a_back_pressure_repeats_exactly(cavitation: str, tank_pressure: float) -> None:
+    # below the tank the oil cavitates at -P_T (docs/derivations.md, section 24): the held
+    # phases end at the floor, and the cycle through them is copied as the one at P_T = 0
+    system = prototype_system(load_flow=10 / 60000, tank_pressure=tank_pressure)
+    assert system.floor == -tank_pressure
+    assert assert_same_response(system, 3.0, cavitation) > 50
+
+
+@pytest.mark.parametrize("cavitation, flow", [("cavity", 40), ("clamp", 26)])
+def test_a_motion_that_never_repeats_is_solved_in_full(cavitation: str, flow: float) -> None:
+    # at 40 L/min the prototype's slides alternate with cavities of shrinking voids until it
+    # runs steadily: no slide starts in the state of an earlier one, nothing is copied, and the
+    # response is the full solve's
+    system = prototype_system(load_flow=flow / 60000)
+    repeated = simulate_stick_slip(system, 3.0, cavitation)  # type: ignore[arg-type]
+    assert repeated.repeats is None and not repeated.stop_times
+    slides = [(p.speed, p.pressure, p.volume) for p in repeated.phases if p.kind == "slide"]
+    assert len(set(slides)) == len(slides) >= (10 if cavitation == "cavity" else 2)
+    assert assert_same_response(system, 3.0, cavitation) == 0
 
 
 def creeping_designs(count: int, seed: int) -> list[tuple[SlideSystem, str]]:
@@ -204,3 +240,63 @@ def test_a_long_trace_in_json_is_the_document_written_whole() -> None:
     # no piece holds more than a chunk of one column (a few MB), not the trace
     assert max(len(piece) for piece in pieces) < 3_000_000 < len(whole) / 4
     jsonschema.Draft202012Validator(output_schema()).validate(json.loads(whole))
+
+
+def test_the_writer_takes_the_pieces_of_a_generator(tmp_path: object) -> None:
+    from pathlib import Path
+
+    from hydrocreep.report.outputs import write_output
+
+    pieces = ["t,omega\r\n", "0.0,1.5\n", "", "é,∞\n" * 3]
+    folder = Path(str(tmp_path))
+    made: list[int] = []
+
+    def generated() -> object:
+        for k, piece in enumerate(pieces):
+            made.append(k)
+            yield piece
+
+    write_output(folder / "from-generator.csv", generated())  # type: ignore[arg-type]
+    write_output(folder / "from-string.csv", "".join(pieces))
+    write_output(folder / "from-iterator.csv", iter(pieces))
+    write_output(folder / "empty.csv", (piece for piece in ()))
+    expected = "".join(pieces).encode("utf-8")   # as given: no newline translated
+    assert made == [0, 1, 2, 3]
+    for name in ("from-generator.csv", "from-string.csv", "from-iterator.csv"):
+        assert (folder / name).read_bytes() == expected, name
+    assert (folder / "empty.csv").read_bytes() == b""
+
+
+def test_simulate_writes_the_trace_files_of_the_whole_trace(tmp_path: object) -> None:
+    # the command's --csv and --trace JSON files, written a chunk at a time, against the whole
+    # trace written here at once: the CSV with the csv module and repr (the shortest round-trip
+    # digits the CSV's decimals are), the JSON as the envelope of the document with every list
+    import csv
+    import io
+    from pathlib import Path
+
+    from typer.testing import CliRunner
+
+    from hydrocreep.cli.app import app
+    from hydrocreep.report.envelope import render_envelope
+    from hydrocreep.report.simulation import SIMULATION_UNITS, summary_document
+
+    folder = Path(str(tmp_path))
+    samples = 150_001   # three chunks of the writers
+    result = CliRunner().invoke(app, ["simulate", "configs/prototype.yaml", "--duration", "4 s", "--samples",
+                                      str(samples), "--csv", str(folder / "t.csv"), "--format", "json", "--trace",
+                                      "-o", str(folder / "t.json")])
+    assert result.exit_code == 0, result.output
+    run = run_simulation("configs/prototype.yaml", duration=4.0, samples=samples)
+    trace = run.trace
+    text = io.StringIO(newline="")
+    writer = csv.writer(text, lineterminator="\n")
+    writer.writerow(["time [s]", "speed [rad/s]", "load_pressure [Pa]", "state", "cavity_volume [m^3]"])
+    for row in zip(trace.time.tolist(), trace.speed.tolist(), trace.load_pressure.tolist(), trace.phase.tolist(),
+                   trace.cavity_volume.tolist()):
+        writer.writerow([repr(row[0]), repr(row[1]), repr(row[2]), row[3], repr(row[4])])
+    assert (folder / "t.csv").read_bytes() == text.getvalue().encode("ascii")
+    document = {"design": run.design, "point": run.point, "summary": summary_document(run.summary),
+                "trace": {"t": trace.time.tolist(), "omega": trace.speed.tolist(), "P_B": trace.load_pressure.tolist(),
+                          "state": trace.phase.tolist(), "V_c": trace.cavity_volume.tolist()}}
+    assert (folder / "t.json").read_bytes() == render_envelope("simulate", SIMULATION_UNITS, document).encode("utf-8")
