@@ -242,6 +242,48 @@ def test_a_long_trace_in_json_is_the_document_written_whole() -> None:
     jsonschema.Draft202012Validator(output_schema()).validate(json.loads(whole))
 
 
+def test_a_long_trace_in_json_is_made_a_chunk_at_a_time(monkeypatch: pytest.MonkeyPatch) -> None:
+    from hydrocreep.engines.trace import TRACE_CHUNK, TraceSamples
+    from hydrocreep.report.simulation import iter_simulation_json
+
+    run = long_run()
+    assert isinstance(run.samples, TraceSamples) and run.samples.column is not None
+    asked: list[tuple[str, int]] = []
+    evaluate, column = run.samples.evaluate, run.samples.column
+
+    def recorded_samples(times: np.ndarray) -> object:
+        asked.append(("every state", times.size))
+        return evaluate(times)
+
+    def recorded_column(times: np.ndarray, name: str) -> object:
+        asked.append((name, times.size))
+        return column(times, name)
+
+    monkeypatch.setattr(run, "samples", dataclasses.replace(run.samples, evaluate=recorded_samples,
+                                                            column=recorded_column))
+    written = sum(len(piece) for piece in iter_simulation_json(run, "BIT", "low-flow", trace=True))
+    # each made column (omega, P_B, state, V_c) alone from its own chunks, in the document's
+    # order: never the whole trace held, nor the columns still to come
+    assert max(size for _, size in asked) <= TRACE_CHUNK
+    names = [name for name, _ in asked]
+    assert sorted(set(names), key=names.index) == ["speed", "load_pressure", "phase", "cavity_volume"]
+    assert all(sum(size for k, size in asked if k == name) == 300_001 for name in set(names))
+    assert "trace" not in vars(run)
+    assert written > 300_001 * 5
+
+
+def test_a_column_made_alone_is_that_of_the_whole_trace() -> None:
+    from hydrocreep.engines.trace import TRACE_CHUNK
+
+    run = long_run(duration=12.0, samples=TRACE_CHUNK + 7)
+    columns = {name: np.concatenate(list(run.column_chunks(name, 10_000)))
+               for name in ("time", "speed", "load_pressure", "cavity_volume", "phase")}
+    whole = run.samples.whole()   # every state at once, as the CSV writer makes them
+    for name, values in columns.items():
+        assert np.array_equal(values, whole.column(name)), name   # the same expressions: equal
+    assert set(columns["phase"]) == {"slide", "cavity", "stick"}
+
+
 def test_the_writer_takes_the_pieces_of_a_generator(tmp_path: object) -> None:
     from pathlib import Path
 

@@ -51,6 +51,7 @@ import functools
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -735,7 +736,7 @@ class Simulation:
         """:meth:`trace_result` at ``times`` with its samples made when asked, a part at a time
         if the reader writes them out as they come."""
         times = np.asarray(times, dtype=float)
-        return TraceSamples(times, self._findings(times[:0]), self.samples)
+        return TraceSamples(times, self._findings(times[:0]), self.samples, self.column)
 
     def _findings(self, times: FloatArray) -> TraceResult:
         """The trace with no samples: the stops, restarts, load changes and cavities."""
@@ -759,6 +760,24 @@ class Simulation:
             speed[part], pressure[part], state[part] = self._trace_grouped(*grouped)
             volume[part] = self._cavity_volume_grouped(*grouped)
         return {"speed": speed, "load_pressure": pressure, "cavity_volume": volume}, state
+
+    def column(self, times: FloatArray, name: str) -> NDArray[Any]:
+        """One column of :meth:`samples` at ``times`` [s], ``name`` a state (``speed``,
+        ``load_pressure``, ``cavity_volume``) or ``phase``, made alone with the same expressions
+        (a writer that writes the columns one after the other makes each once)."""
+        times = np.asarray(times, dtype=float)
+        values = np.empty(times.shape, dtype=object if name == "phase" else np.float64)
+        for low in range(0, times.size, TRACE_CHUNK):
+            part = slice(low, low + TRACE_CHUNK)
+            tau, groups = self._grouped(times[part])
+            if name == "cavity_volume":
+                values[part] = self._cavity_volume_grouped(tau, groups)
+            elif name == "phase":
+                for phase, chosen in groups:
+                    values[part][chosen] = phase.kind
+            else:
+                values[part] = self._trace_grouped(tau, groups)[0 if name == "speed" else 1]
+        return values
 
     def cavity_volume(self, times: FloatArray) -> FloatArray:
         """The void volume V_c [m^3] at ``times`` (0 outside the cavities)."""

@@ -10,6 +10,7 @@ import dataclasses
 import math
 from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -81,6 +82,13 @@ class TraceResult:
         """phi [rad] where the engine has it, else None."""
         return self.states.get("rotor_angle")
 
+    def column(self, name: str) -> NDArray[Any]:
+        """One column of the trace by name: ``time``, ``phase`` or a state of :data:`STATE_UNITS`
+        (the cavity volume 0 where the engine has none)."""
+        if name in ("time", "phase", "cavity_volume"):
+            return getattr(self, name)  # type: ignore[no-any-return]
+        return self.states[name]
+
     def stops_within(self, duration: float) -> int:
         """The stops at or before ``duration`` [s]."""
         return len([t for t in self.stop_times if t <= duration])
@@ -100,6 +108,9 @@ class TraceResult:
 
 #: The samples of a trace at some times [s]: its states by name, and the phase of each sample.
 Samples = tuple[dict[str, FloatArray], NDArray[np.object_]]
+#: One column of a trace's samples at some times [s]: ``column(times, name)``, ``name`` a state
+#: of :data:`STATE_UNITS` or ``phase``.
+Column = Callable[[FloatArray, str], NDArray[Any]]
 
 
 @dataclass(frozen=True)
@@ -112,6 +123,8 @@ class TraceSamples:
     time: FloatArray
     findings: TraceResult
     evaluate: Callable[[FloatArray], Samples]
+    #: one column alone (what a writer of a column at a time asks); None: from :attr:`evaluate`
+    column: Column | None = None
 
     def whole(self) -> TraceResult:
         return self._at(self.time)
@@ -120,6 +133,18 @@ class TraceSamples:
         """The trace a part of at most ``size`` samples at a time, in time order."""
         for low in range(0, self.time.size, size):
             yield self._at(self.time[low:low + size])
+
+    def column_chunks(self, name: str, size: int = TRACE_CHUNK) -> Iterator[NDArray[Any]]:
+        """The column ``name`` (:meth:`TraceResult.column`) a part of at most ``size`` samples at
+        a time, in time order, made alone where the engine can (:attr:`column`)."""
+        for low in range(0, self.time.size, size):
+            times = self.time[low:low + size]
+            if name == "time":
+                yield times
+            elif self.column is not None:
+                yield self.column(times, name)
+            else:
+                yield self._at(times).column(name)
 
     def _at(self, times: FloatArray) -> TraceResult:
         states, phase = self.evaluate(times)

@@ -6,7 +6,6 @@ import math
 from collections.abc import Iterator
 from typing import TYPE_CHECKING, Any
 
-from hydrocreep.engines.trace import trace_chunks
 from hydrocreep.report.display import json_number, significant, with_unit, zero_within
 from hydrocreep.report.envelope import render_envelope
 from hydrocreep.report.tidy import column_name, csv_line
@@ -185,15 +184,17 @@ def iter_simulation_json(run: SimulationRun, design: str, point: str, trace: boo
 
 
 def _json_column(run: SimulationRun, name: str) -> Iterator[str]:
-    """One column of the trace as the JSON list the document has at its depth (``[]`` if empty)."""
+    """One column of the trace as the JSON list the document has at its depth (``[]`` if empty),
+    made a chunk at a time (:meth:`~hydrocreep.studies.simulate.SimulationRun.column_chunks`), each
+    column alone in its turn: the columns follow one another in the document, and holding the
+    others' numbers until their turn held the whole trace."""
     import orjson
 
-    if run.trace.time.size == 0:
+    if run.samples.time.size == 0:
         yield "[]"
         return
     separator = "[\n      "
-    for part in trace_chunks(run.trace):
-        values = part.phase if name == "state" else getattr(part, name)   # numbers, or a phase's word
+    for values in run.column_chunks("phase" if name == "state" else name):   # numbers, or a phase's word
         yield separator + orjson.dumps(values.tolist()).decode("ascii")[1:-1].replace(",", ",\n      ")
         separator = ",\n      "
     yield "\n    ]"

@@ -118,6 +118,14 @@ class SimulationRun:
             return self.samples.chunks(size)
         return trace_chunks(self.trace, size)
 
+    def column_chunks(self, name: str, size: int = TRACE_CHUNK) -> Iterator[NDArray[Any]]:
+        """One column of the trace (``time``, ``phase`` or a state's name) a part of at most
+        ``size`` samples at a time, in time order, made alone where the engine can: a writer of
+        the columns one after the other holds neither the trace nor the other columns."""
+        if isinstance(self.samples, TraceSamples) and "trace" not in self.__dict__:
+            return self.samples.column_chunks(name, size)
+        return (part.column(name) for part in trace_chunks(self.trace, size))
+
     @property
     def time(self) -> FloatArray:
         return self.trace.time
