@@ -1,6 +1,6 @@
 """Benchmarks of hydrocreep, each against a straightforward implementation on the same machine.
 
-Run from the repository root:  python benchmarks/run.py  [--quick]
+Run from the repository root:  python benchmarks/run.py  [--quick] [--section NAME]
 
 Prints a Markdown table (the README's figures come from it). Every timing is the median of
 several runs in this one process or shell; ratios are taken between numbers measured here, in
@@ -487,39 +487,25 @@ def small_light_spec(folder: Path) -> Path:
 
 def floors(repeat: int, quick: bool) -> list[tuple[str, str]]:
     """The rows of issue 34 taken here, each against its floor, all commands taken in turn
-    (:func:`_interleaved`): a long creeping simulation against a short one (its cycles copied,
-    docs/derivations.md, section 22) and the memory of its traces; a tolerance spec's judge
-    against ``import numpy`` (no pint), and pydantic's schema build in a process; the piston
-    fidelity of the prototype and of a small light design against the linear judge of the same."""
-    executable = shutil.which("hydrocreep")
-    command = [executable] if executable else [sys.executable, "-m", "hydrocreep"]
-    long = "100 s" if quick else "1000 s"
+    (:func:`_interleaved`): a tolerance spec's judge against ``import numpy`` (no pint), and
+    pydantic's schema build in a process; the piston fidelity of the prototype and of a small
+    light design against the linear judge of the same (long simulations:
+    :func:`long_simulations`)."""
+    command = _hydrocreep()
     with tempfile.TemporaryDirectory() as folder:
         small = str(small_light_spec(Path(folder)))
-        simulate = [*command, "simulate", "configs/prototype.yaml", "--duration"]
         found = _interleaved({
-            "long": [*simulate, long], "short": [*simulate, "10 s"],
             "tolerances": [*command, "judge", "configs/prototype-tolerances.yaml", "--fidelity", "linear"],
             "numpy": [sys.executable, "-c", "import numpy"],
             "piston": [*command, "judge", "configs/prototype.yaml", "--fidelity", "piston"],
             "linear": [*command, "judge", "configs/prototype.yaml", "--fidelity", "linear"],
             "small piston": [*command, "judge", small, "--fidelity", "piston"],
             "small linear": [*command, "judge", small, "--fidelity", "linear"]}, repeat)
-        peaks = {name: _cli(arguments, 1)[1] for name, arguments in {
-            "json long": ["simulate", "configs/prototype.yaml", "--duration", long, "--format", "json", "--trace",
-                          "-o", str(Path(folder, "trace.json"))],
-            "csv long": ["simulate", "configs/prototype.yaml", "--duration", long, "--csv", str(Path(folder, "t.csv"))],
-            "json short": ["simulate", "configs/prototype.yaml", "--duration", "10 s", "--format", "json", "--trace",
-                           "-o", str(Path(folder, "short.json"))],
-            "small piston": ["judge", small, "--fidelity", "piston"]}.items()}
+        peaks = {"small piston": _cli(["judge", small, "--fidelity", "piston"], 1)[1]}
     schema = subprocess.run([sys.executable, "-c", ("import time; import hydrocreep.specfile.models as m; "
                              "t = time.process_time(); m.DesignSpec.model_rebuild(force=True); "
                              "print(time.process_time() - t)")], cwd=REPO, capture_output=True, text=True, check=True)
     return [
-        ((f"`simulate --duration \"{long}\"` / `\"10 s\"` of the creeping prototype, text, median of {repeat} "
-         "(goal: within 2x)"), f"{ratio(found['long'], found['short'])} ({found['long']} / {found['short']})"),
-        ((f"peak memory: `simulate --duration \"{long}\" --trace` JSON / CSV / 10 s JSON (2,000,001 / 2,000,001 / "
-         "62,281 samples)"), f"{peaks['json long']:.0f} MB / {peaks['csv long']:.0f} MB / {peaks['json short']:.0f} MB"),
         ("`judge configs/prototype-tolerances.yaml --fidelity linear` against `python -c \"import numpy\"` (no pint)",
          f"{found['tolerances']} / {found['numpy']} = {found['tolerances'].wall - found['numpy'].wall:+.2f} s wall"),
         ("pydantic's schema build of the spec models, once a process", f"{float(schema.stdout) * 1e3:.0f} ms CPU"),
@@ -532,9 +518,46 @@ def floors(repeat: int, quick: bool) -> list[tuple[str, str]]:
     ]
 
 
+def _hydrocreep() -> list[str]:
+    """The command line of the installed ``hydrocreep`` (or of the checkout's module)."""
+    executable = shutil.which("hydrocreep")
+    return [executable] if executable else [sys.executable, "-m", "hydrocreep"]
+
+
+def long_simulations(repeat: int, quick: bool) -> list[tuple[str, str]]:
+    """``simulate`` of the creeping prototype for 10, 100 and 1000 s (some 130, 1,300 and
+    13,000 creep cycles), text, taken in turn (:func:`_interleaved`): a creeping run's cycle is
+    copied, not solved again (docs/derivations.md, section 22), so the goal is the long run
+    within 2x of the short one; and the peak memory of each with its traces, JSON and CSV,
+    written a chunk at a time (at most 2,000,001 samples: 62,281 at 10 s, 622,801 at 100 s)."""
+    simulate = [*_hydrocreep(), "simulate", "configs/prototype.yaml", "--duration"]
+    durations = ["10 s", "100 s"] if quick else ["10 s", "100 s", "1000 s"]
+    found = _interleaved({duration: [*simulate, duration] for duration in durations}, repeat)
+    short = found[durations[0]]
+    rows = [((f"`simulate --duration \"{duration}\"` / `\"10 s\"` of the creeping prototype, text, medians of "
+              f"{repeat} runs taken in turn{' (goal: within 2x)' if duration == durations[-1] else ''}"),
+             f"{ratio(found[duration], short)} ({found[duration]} / {short})") for duration in durations[1:]]
+    with tempfile.TemporaryDirectory() as folder:
+        formats = {"text": [], "JSON": ["--format", "json", "--trace", "-o", str(Path(folder, "t.json"))],
+                   "CSV": ["--csv", str(Path(folder, "t.csv"))]}
+        peaks = {(name, duration): _cli(["simulate", "configs/prototype.yaml", "--duration", duration, *extra], 1)[1]
+                 for name, extra in formats.items() for duration in durations}
+    for name in formats:
+        rows.append((f"peak memory of `simulate`, {name}{' with the trace' if name == 'JSON' else ''}: "
+                     + " / ".join(durations), " / ".join(f"{peaks[name, d]:.0f} MB" for d in durations)))
+    return rows
+
+
+#: The sections that ``--section`` runs alone, each with its own (full, quick) sizes.
+SECTIONS: dict[str, Callable[[bool], list[tuple[str, str]]]] = {
+    "long-simulations": lambda quick: long_simulations(3 if quick else 5, quick),
+}
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="smaller sizes, for a smoke test")
+    parser.add_argument("--section", choices=sorted(SECTIONS), help="run this section alone")
     options = parser.parse_args()
     quick = options.quick
     # start-up is measured as an installed package runs: with its modules' bytecode compiled
@@ -542,6 +565,9 @@ def main() -> None:
     # otherwise compile hydrocreep's modules anew in every run, about 45 ms of each)
     compileall.compile_dir(REPO / "hydrocreep", quiet=1)
     rows = [("machine", f"{os.cpu_count()} cores, Python {sys.version.split()[0]}, numpy {np.__version__}")]
+    if options.section is not None:
+        _print_table(rows + SECTIONS[options.section](quick))
+        return
     rows += throughput(10**5 if quick else 10**6, 2_000 if quick else 20_000, 3 if quick else 5)
     rows += sweep_map(300 if quick else 1000, 3)
     rows += simulation(3 if quick else 7)
@@ -555,6 +581,11 @@ def main() -> None:
     rows += creep_probability_fidelity(1 if quick else 3, 10**4 if quick else 10**6)
     rows += creep_probability_memory(30_000 if quick else 300_000)
     rows += floors(3 if quick else 5, quick)
+    rows += long_simulations(3 if quick else 5, quick)
+    _print_table(rows)
+
+
+def _print_table(rows: list[tuple[str, str]]) -> None:
     print("| benchmark | result |\n|---|---|")
     for name, value in rows:
         print(f"| {name} | {value} |")
