@@ -97,51 +97,76 @@ def _extremes(phase: Phase, length: float) -> tuple[float, float, float, float]:
     return float(speeds[top]), float(ends[top]), float(np.min(pressures)), float(np.max(pressures))
 
 
-def _copies_extremes(simulation: Simulation) -> dict[int, tuple[float, float, float, float]]:
+class _CopiesExtremes:
+    """:func:`_extremes` of the copied phases, one row of an array each (a tuple a copy held some
+    240 bytes: 120 MB for the 520,000 copies of 10,000 s of the prototype)."""
+
+    def __init__(self, first: int, count: int) -> None:
+        self.first = first
+        self.rows = np.full((count, 4), np.nan)
+        self.found = np.zeros(count, dtype=bool)
+
+    def get(self, k: int) -> tuple[float, float, float, float] | None:
+        """The extremes of phase ``k`` if it is a copy whole in the window, else None."""
+        i = k - self.first
+        if not (0 <= i < self.found.size and self.found[i]):
+            return None
+        top, when, low, high = self.rows[i].tolist()
+        return top, when, low, high
+
+
+def _copies_extremes(simulation: Simulation) -> _CopiesExtremes:
     """:func:`_extremes` of each copied phase (:attr:`~hydrocreep.engines.exact.Simulation.repeats`)
     whole in the window, by phase number: the template's signals at its extrema, which the
     copies share, and at each copy's own end, in one array operation per phase of the cycle
     (a copy's length, ``end - start``, may differ from its template's in the last bit, and so
     may the signals there: the same numbers as phase by phase)."""
     if simulation.repeats is None:
-        return {}
+        return _CopiesExtremes(0, 0)
     first, length, end = simulation.repeats
     phases = simulation.phases
+    found = _CopiesExtremes(first + length, end - first - length)
     numbers = np.arange(first + length, end)
     numbers = numbers[np.array([phases[k].end <= simulation.duration for k in numbers], dtype=bool)]
     templates = simulation.template(numbers)
-    found: dict[int, tuple[float, float, float, float]] = {}
     for template in range(first, first + length):
         chosen = numbers[templates == template]
         if chosen.size:
             starts = np.array([phases[k].start for k in chosen])
             lengths = np.maximum(np.array([phases[k].end for k in chosen]) - starts, 0.0)
-            found.update(zip(chosen.tolist(), _extremes_of_copies(phases[template], starts, lengths)))
+            found.rows[chosen - found.first] = _extremes_of_copies(phases[template], starts, lengths)
+            found.found[chosen - found.first] = True
     return found
 
 
-def _extremes_of_copies(phase: Phase, starts: np.ndarray, lengths: np.ndarray) -> list[tuple[float, float, float, float]]:
-    """:func:`_extremes` of copies of ``phase`` starting at ``starts`` [s], ``lengths`` [s] long."""
+def _extremes_of_copies(phase: Phase, starts: np.ndarray, lengths: np.ndarray) -> np.ndarray:
+    """:func:`_extremes` of copies of ``phase`` starting at ``starts`` [s], ``lengths`` [s] long,
+    a row (highest speed, its time, lowest and highest load pressure) a copy."""
     if phase.kind != SLIDE:
         ends = (starts + lengths) - starts   # the time at the end, as phase.evaluate finds it
         speed_0, pressure_0 = (float(x[0]) for x in phase.evaluate_from_start(np.zeros(1)))
         speeds, pressures = phase.evaluate_from_start(ends)
-        return [(speed_0, 0.0, min(pressure_0, p), max(pressure_0, p)) if speed_0 >= w else
-                (float(w), float(tau), min(pressure_0, p), max(pressure_0, p))
-                for w, p, tau in zip(speeds, pressures.tolist(), lengths)]
+        return _with_ends(speed_0, 0.0, pressure_0, pressure_0, speeds, pressures, lengths)
     omega, pressure = slide_signals(phase.system, phase.speed, phase.pressure)
     shortest, longest = float(np.min(lengths)), float(np.max(lengths))
     inner_speed, inner_pressure = _knots(omega, shortest)[:-1], _knots(pressure, shortest)[:-1]
     if (_knots(omega, longest).size != inner_speed.size + 1
             or _knots(pressure, longest).size != inner_pressure.size + 1):   # an extremum at a copy's end
-        return [_extremes(dataclasses.replace(phase, start=start), float(tau)) for start, tau in zip(starts, lengths)]
+        return np.array([_extremes(dataclasses.replace(phase, start=start), float(tau))
+                         for start, tau in zip(starts, lengths)], dtype=np.float64).reshape(-1, 4)
     speeds, levels = omega(inner_speed), pressure(inner_pressure)
     top = int(np.argmax(speeds))
-    low, high = float(np.min(levels)), float(np.max(levels))
-    end_speeds, end_levels = omega(lengths), pressure(lengths)
-    return [(float(speeds[top]), float(inner_speed[top]), min(low, p), max(high, p)) if speeds[top] >= w else
-            (float(w), float(tau), min(low, p), max(high, p))
-            for w, p, tau in zip(end_speeds, end_levels.tolist(), lengths)]
+    return _with_ends(float(speeds[top]), float(inner_speed[top]), float(np.min(levels)), float(np.max(levels)),
+                      omega(lengths), pressure(lengths), lengths)
+
+
+def _with_ends(top: float, when: float, low: float, high: float, end_speeds: np.ndarray,
+               end_levels: np.ndarray, lengths: np.ndarray) -> np.ndarray:
+    """The extremes inside a phase (the same for every copy) with those at each copy's end,
+    decided as :func:`_extremes` decides them: the first of equal speeds, ``min``/``max``."""
+    inside = top >= end_speeds
+    return np.column_stack([np.where(inside, top, end_speeds), np.where(inside, when, lengths),
+                            np.where(end_levels < low, end_levels, low), np.where(end_levels > high, end_levels, high)])
 
 
 def _last_exit(phase: Phase, steady: float, band: float, length: float) -> float | None:
@@ -206,7 +231,7 @@ def response_metrics(simulation: Simulation, steady: float) -> ResponseMetrics:
         if phase.start > duration:
             break
         in_window = _length(phase, duration)
-        extremes = copied[k] if k in copied else _extremes(phase, in_window)
+        extremes = copied.get(k) or _extremes(phase, in_window)
         top, when, low, _ = extremes
         if not math.isfinite(peak) or top > peak + 1e-12 * abs(peak):   # a later cycle's equal peak is not new
             peak, peak_time = top, phase.start + when
