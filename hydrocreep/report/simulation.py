@@ -6,7 +6,6 @@ import math
 from collections.abc import Iterator
 from typing import TYPE_CHECKING, Any
 
-from hydrocreep.engines.trace import trace_chunks
 from hydrocreep.report.display import json_number, significant, with_unit, zero_within
 from hydrocreep.report.envelope import render_envelope
 from hydrocreep.report.tidy import column_name, csv_line
@@ -127,6 +126,12 @@ _TRACE_COLUMNS = (("t", "time", "s"), ("omega", "speed", "rad/s"), ("P_B", "load
                   ("state", "state", None), ("V_c", "cavity_volume", "m^3"))
 
 
+#: Samples of a CSV trace written together: the text of a sample and its pieces on the way
+#: (its decimals, its row) take some 500 bytes at once, so a chunk of the trace's 65,536 held
+#: 35 MB more than this one's (the same bytes, at the same speed).
+_CSV_CHUNK = 1 << 14
+
+
 def render_trace_csv(run: SimulationRun, units: str = "si") -> str:
     """The trace as CSV, one row a sample, each column named by its quantity and its unit in the
     system ``units`` (SI unless named): ``time [s]``, ``speed [rad/s]``, ``load_pressure [Pa]``,
@@ -141,7 +146,7 @@ def iter_trace_csv(run: SimulationRun, units: str = "si") -> Iterator[str]:
     from hydrocreep.report.decimals import decimal_columns
 
     yield csv_line(column_name(name, unit if unit is None else unit_of(unit, units)) for _, name, unit in _TRACE_COLUMNS)
-    for part in run.trace_chunks():
+    for part in run.trace_chunks(_CSV_CHUNK):
         numbers = decimal_columns([convert_column(part.time, "s", units), convert_column(part.speed, "rad/s", units),
                                    convert_column(part.load_pressure, "Pa", units)])
         cavities = decimal_columns([convert_column(part.cavity_volume, "m^3", units)])
@@ -185,15 +190,17 @@ def iter_simulation_json(run: SimulationRun, design: str, point: str, trace: boo
 
 
 def _json_column(run: SimulationRun, name: str) -> Iterator[str]:
-    """One column of the trace as the JSON list the document has at its depth (``[]`` if empty)."""
+    """One column of the trace as the JSON list the document has at its depth (``[]`` if empty),
+    made a chunk at a time (:meth:`~hydrocreep.studies.simulate.SimulationRun.column_chunks`), each
+    column alone in its turn: the columns follow one another in the document, and holding the
+    others' numbers until their turn held the whole trace."""
     import orjson
 
-    if run.trace.time.size == 0:
+    if run.samples.time.size == 0:
         yield "[]"
         return
     separator = "[\n      "
-    for part in trace_chunks(run.trace):
-        values = part.phase if name == "state" else getattr(part, name)   # numbers, or a phase's word
+    for values in run.column_chunks("phase" if name == "state" else name):   # numbers, or a phase's word
         yield separator + orjson.dumps(values.tolist()).decode("ascii")[1:-1].replace(",", ",\n      ")
         separator = ",\n      "
     yield "\n    ]"
