@@ -88,9 +88,12 @@ def modules_of_command(*arguments: str) -> set[str]:
 
 
 #: What a judge of a spec without tolerances, plots or sweeps never uses: the step engine (the
-#: numerical integrator of the pistons), the sweep, plotting, pint, dask.
+#: numerical integrator of the pistons), the sweep, the fits of rig runs and maps and their
+#: readers, plotting, pint, dask.
 UNUSED_BY_A_PLAIN_JUDGE = {"hydrocreep.engines.numerical", "hydrocreep.engines.dop853", "hydrocreep.studies.sweep",
-                           "hydrocreep.report.plots", "matplotlib", "pint", "dask", "scipy.integrate", "pandas"}
+                           "hydrocreep.studies.fit", "hydrocreep.studies.map_fit", "hydrocreep.studies.rig",
+                           "hydrocreep.studies.steady_map", "hydrocreep.report.plots", "matplotlib", "pint", "dask",
+                           "scipy.integrate", "pandas"}
 
 
 @pytest.mark.parametrize("fidelity", ["linear", "nonlinear"])

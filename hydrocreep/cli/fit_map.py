@@ -16,7 +16,7 @@ from hydrocreep.cli.options import (
     _output_option,
     _spec_argument,
 )
-from hydrocreep.studies.map_fit import DEFAULT_UNCERTAINTY
+from hydrocreep.studies.reading_uncertainty import DEFAULT_UNCERTAINTY
 
 
 @_command("fit-map")

@@ -29,9 +29,8 @@ it is not, and the standard errors are not to be trusted). A coefficient that en
 from __future__ import annotations
 
 import math
-import re
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -40,6 +39,7 @@ from numpy.typing import NDArray
 from hydrocreep.errors import InputError
 from hydrocreep.specfile.problems import SpecError, SpecProblem
 from hydrocreep.studies.fit import ALIASES, MAX_REDUCED_CHI_SQUARE
+from hydrocreep.studies.reading_uncertainty import DEFAULT_UNCERTAINTY, Uncertainty, parse_uncertainty
 from hydrocreep.studies.steady_map import SteadyMap
 
 __all__ = ["DEFAULT_UNCERTAINTY", "MAP_PARAMETERS", "MapFit", "MapSummary", "Uncertainty", "fit_map", "fit_maps", "map_fitted_spec_text",
@@ -56,58 +56,6 @@ MAP_PARAMETERS = (LEAKAGE, VISCOUS, MECHANICAL)
 _BOUNDS = {LEAKAGE: (0.0, math.inf), VISCOUS: (0.0, math.inf), MECHANICAL: (0.0, 0.999)}
 #: Re-weightings at most, and the relative change of the coefficients at which they have settled.
 _ITERATIONS, _SETTLED = 50, 1e-12
-
-
-@dataclass(frozen=True)
-class Uncertainty:
-    """The standard uncertainty (one sigma) of each measured quantity of a map: a fraction of
-    the reading (``relative``) and an absolute part (SI), added in quadrature."""
-
-    relative: dict[str, float] = field(default_factory=dict)
-    absolute: dict[str, float] = field(default_factory=dict)
-
-    def sigma(self, quantity: str, reading: FloatArray) -> FloatArray:
-        """The uncertainty of ``reading`` (SI) of ``quantity`` (``pressure``, ``speed``, ``flow``)."""
-        return np.hypot(self.relative.get(quantity, 0.0) * np.abs(reading), self.absolute.get(quantity, 0.0))
-
-
-#: The measured quantities whose uncertainty weighs the rows, by their dimension.
-_UNCERTAIN = {"pressure": "pressure", "speed": "angular speed", "flow": "volume flow"}
-#: The uncertainty taken when none is stated (a test bench of flow meters good to 2 %, an
-#: encoder to 1 %, pressure transducers to 1 % of the reading); the report says it.
-DEFAULT_UNCERTAINTY = "flow=2%,speed=1%,pressure=1%"
-_ENTRY = re.compile(r"^\s*(?P<name>[a-z_]+)\s*=\s*(?P<value>.+?)\s*$")
-
-
-def parse_uncertainty(text: str) -> Uncertainty:
-    """``flow=2%,speed=1%,pressure=0.05 MPa``: each quantity's uncertainty, a percentage of the
-    reading or a value with its unit. Raises :class:`InputError` naming the entry."""
-    from hydrocreep.specfile.units import DIMENSIONS, UnitError, parse_quantity
-
-    relative: dict[str, float] = {}
-    absolute: dict[str, float] = {}
-    for entry in text.split(","):
-        match = _ENTRY.match(entry)
-        if match is None or match.group("name") not in _UNCERTAIN:
-            raise InputError(f"--uncertainty: {entry.strip()[:40]!r} is not QUANTITY=VALUE with a quantity of "
-                             f"{', '.join(_UNCERTAIN)} (such as {DEFAULT_UNCERTAINTY})")
-        name, value = match.group("name"), match.group("value")
-        if name in relative or name in absolute:
-            raise InputError(f"--uncertainty: {name} is given twice")
-        try:
-            if value.endswith("%"):
-                relative[name] = float(value[:-1]) / 100.0
-                if not (math.isfinite(relative[name]) and relative[name] >= 0.0):
-                    raise ValueError
-            else:
-                absolute[name] = parse_quantity(value, DIMENSIONS[_UNCERTAIN[name]])
-                if absolute[name] < 0.0:
-                    raise ValueError
-        except (ValueError, UnitError) as error:
-            detail = f": {error}" if isinstance(error, UnitError) else ""
-            raise InputError(f"--uncertainty: {name}={value[:30]} is not a percentage (2%) or a value with its unit "
-                             f"of {DIMENSIONS[_UNCERTAIN[name]].article}{detail}") from None
-    return Uncertainty(relative, absolute)
 
 
 @dataclass(frozen=True)
