@@ -381,3 +381,26 @@ def test_a_step_inside_a_cavity_carries_the_void_on(new_flow: float) -> None:
     # one step of the grid straddles the change, where the deficit jumps: its trapezoid is off by
     # at most (jump/2) dt ~ 1e-4 m^3/s x 4e-8 s
     assert np.max(np.abs(run.cavity_volume(t) - integral)) < 1e-11
+
+
+@pytest.mark.slow
+def test_at_piston_fidelity_the_floor_is_the_exact_engines_not_the_closed_forms() -> None:
+    """A running rotor's step down does not pass through a breakaway angle: at piston fidelity the
+    floor is the exact engine's as at nonlinear (the rated point's linear step cavitates, so the
+    closed form gives none; the engine does), not the closed form's."""
+    import json
+
+    from typer.testing import CliRunner
+
+    from conftest import CONFIGS
+    from hydrocreep.cli.app import app
+
+    def floors(fidelity: str) -> dict[str, dict[str, Any]]:
+        result = CliRunner().invoke(app, ["judge", str(CONFIGS / "prototype.yaml"), "--fidelity", fidelity,
+                                          "--format", "json"])
+        return {p["point"]: p for p in json.loads(result.stdout)["points"]}
+
+    piston, nonlinear = floors("piston"), floors("nonlinear")
+    for name in ("low-flow", "rated"):
+        assert piston[name]["step_down_floor"] == nonlinear[name]["step_down_floor"] is not None
+        assert piston[name]["step_down_floor_conditions"]["fidelity"] == "nonlinear"

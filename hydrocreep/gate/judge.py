@@ -492,7 +492,7 @@ def judge_specs(
                                 [j.limited_by for j in engine], breakaway, gate_per_point, breakaway_gates)
     starting, at_breakaway = _startability(assessment, transformer, conditions)
     passed = passed & ~(starting.fraction > 0.0)
-    floor, step_gates = _step_down(loaded, counts, assessment, transformer, fluid, conditions, fidelity == "nonlinear")
+    floor, step_gates = _step_down(loaded, counts, assessment, transformer, fluid, conditions, fidelity != "linear")
     lowest_flows = {Fidelity.LINEAR: np.asarray(assessment.lowest_stable_flow, dtype=float)}
     lowest_speeds = {Fidelity.LINEAR: np.asarray(assessment.lowest_stable_speed, dtype=float)}
     if fidelity != "linear":
@@ -576,8 +576,9 @@ def _step_down(loaded: Sequence[LoadedSpec], counts: list[int], assessment: Cree
                fluid: Fluid, conditions: OperatingConditions, on_engine: bool) -> tuple[Any, list[Any]]:
     """Every point's step-down floor (:mod:`hydrocreep.engines.load_changes`, the load's cavitation
     model; none for a throttle load) and per design its ``gate.min_step_down`` step (or None).
-    ``on_engine`` (nonlinear fidelity): the floor and the step on the exact engine, where the
-    closed form's validity ends at a cavitating load."""
+    ``on_engine`` (above linear fidelity): the floor and the step on the exact engine, where the
+    closed form's validity ends at a cavitating load (at piston fidelity too: a running rotor's
+    floor is the averaged pistons', whose breakaway angle does not enter a step)."""
     from hydrocreep.engines.load_changes import gating_floors, step_down_gate
 
     cavitation = np.repeat([item.spec.load.cavitation_model for item in loaded], counts)
