@@ -130,6 +130,9 @@ def test_the_command_line_draws_on_a_terminal_only(monkeypatch: pytest.MonkeyPat
     ["sweep", PROTOTYPE, "--param", "load_flow", "--range", "10..50 L/min", "--points", "400"],
     ["simulate", PROTOTYPE, "--model", "stick-slip", "--duration", "0.2 s"],
     ["nameplate", PROTOTYPE, "--supply-pressure", "10 MPa", "--swash-angle", "30 deg", "--rows", "2"],
+    ["fit", PROTOTYPE, str(CONFIGS.parent / "docs" / "rig" / "prototype-low-flow-synthetic.csv"), "--params", "J",
+     "--breakaway-time", "50 ms"],
+    ["fit-map", PROTOTYPE, str(CONFIGS.parent / "docs" / "rig" / "prototype-map-synthetic.csv")],
 ])
 def test_no_progress_bytes_off_a_terminal(command: list[str], monkeypatch: pytest.MonkeyPatch) -> None:
     """Captured output is no terminal: even with no delay at all, stderr holds no bar, no
@@ -212,3 +215,111 @@ def test_a_probability_curve_tells_each_value() -> None:
     probability_curve(str(CONFIGS / "prototype-tolerances.yaml"), "load_flow", [20 / 60000, 30 / 60000, 40 / 60000],
                       samples=200, fidelity="linear", progress=lambda done, total: calls.append((done, total)))
     assert calls == [(1, 3), (2, 3), (3, 3)]
+
+
+RUN = str(CONFIGS.parent / "docs" / "rig" / "prototype-low-flow-synthetic.csv")
+MAP = str(CONFIGS.parent / "docs" / "rig" / "prototype-map-synthetic.csv")
+
+
+def _counting_systems(monkeypatch: pytest.MonkeyPatch) -> list[int]:
+    """How many times the model is set up on a run: once per evaluation of the fit's residual
+    with one run, whatever the fit makes of it (counted outside the fit's own bookkeeping)."""
+    from hydrocreep.engines.exact import SlideSystem
+
+    made = [0]
+    original = SlideSystem.from_design.__func__  # type: ignore[attr-defined]
+
+    def counted(cls: Any, *arguments: Any) -> Any:
+        made[0] += 1
+        return original(cls, *arguments)
+
+    monkeypatch.setattr(SlideSystem, "from_design", classmethod(counted))
+    return made
+
+
+def test_a_fit_tells_each_evaluation_of_the_most_it_can_take(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Two starts fitting J alone: each start may make 200 trial evaluations, each with a 2-point
+    Jacobian of one more (least_squares does not count these in nfev), and the fit ends with one
+    at the best start: 2 x 200 x 2 + 1 = 801 foreseen. Every call one evaluation more, the total
+    never rising and never below the count, the last call the evaluations made; the fitted value
+    the same bits as without the callback."""
+    from hydrocreep.specfile.loader import load_spec
+    from hydrocreep.studies.fit import fit_runs
+    from hydrocreep.studies.rig import read_run
+
+    spec = load_spec(PROTOTYPE).spec
+    run = read_run(RUN, spec.operating_points[0].name, 0.05)
+    plain = fit_runs(spec, [run], ["J"], starts=2)
+    made = _counting_systems(monkeypatch)
+    calls: list[tuple[int, int]] = []
+    told = fit_runs(spec, [run], ["J"], starts=2, progress=lambda done, total: calls.append((done, total)))
+    assert made[0] > 2 and [done for done, _ in calls] == list(range(1, made[0] + 1))
+    assert calls[0][1] == 801 and calls[-1] == (made[0], made[0])
+    totals = [total for _, total in calls]
+    assert totals == sorted(totals, reverse=True) and all(done <= total for done, total in calls)
+    assert len(set(totals)) == 3          # the bound of two starts, of one, then the evaluations made
+    assert told.values == plain.values and told.stderr == plain.stderr
+
+
+def test_a_fit_at_its_evaluation_limit_ends_at_its_bound(monkeypatch: pytest.MonkeyPatch) -> None:
+    """With least_squares allowed 3 trial evaluations a start, both starts stop at the limit, and
+    then make exactly the bound: 2 x 3 x (1 + 2) + 1 = 19 evaluations for T_s and J, as foreseen."""
+    import hydrocreep.studies.fit as fit
+    from hydrocreep.specfile.loader import load_spec
+    from hydrocreep.studies.rig import read_run
+
+    monkeypatch.setattr(fit, "MAX_NFEV", 3)
+    spec = load_spec(PROTOTYPE).spec
+    made = _counting_systems(monkeypatch)
+    calls: list[tuple[int, int]] = []
+    fit.fit_runs(spec, [read_run(RUN, spec.operating_points[0].name, 0.05)], ["T_s", "J"], starts=2,
+                 progress=lambda done, total: calls.append((done, total)))
+    assert calls[0] == (1, 19) and calls[-1] == (19, 19) == (made[0], made[0])
+    assert {total for _, total in calls} == {19}
+
+
+def test_the_library_fit_passes_its_progress_on_and_refuses_a_wrong_one() -> None:
+    import hydrocreep
+    from hydrocreep.errors import HydrocreepError
+
+    with pytest.raises(HydrocreepError, match="progress"):
+        hydrocreep.fit(PROTOTYPE, RUN, "J", breakaway_time="50 ms", progress=3)  # type: ignore[arg-type]
+    with pytest.raises(HydrocreepError, match="progress"):
+        hydrocreep.fit_map(PROTOTYPE, MAP, progress="bar")  # type: ignore[arg-type]
+
+
+def test_a_map_fit_tells_each_reweighted_solve(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Each solve of the re-weighted least squares told, of the 50 it may take, until the
+    coefficients settle: then the total is the solves made (counted at scipy's lsq_linear)."""
+    import scipy.optimize
+
+    from hydrocreep.studies.map_fit import fit_map
+
+    plain = fit_map(PROTOTYPE, MAP)
+    solves = [0]
+    original = scipy.optimize.lsq_linear
+
+    def counted(*arguments: Any, **options: Any) -> Any:
+        solves[0] += 1
+        return original(*arguments, **options)
+
+    monkeypatch.setattr(scipy.optimize, "lsq_linear", counted)
+    calls: list[tuple[int, int]] = []
+    told = fit_map(PROTOTYPE, MAP, progress=lambda done, total: calls.append((done, total)))
+    assert [done for done, _ in calls] == list(range(1, solves[0] + 1)) and solves[0] > 1
+    assert all(total == 50 for _, total in calls[:-1]) and calls[-1] == (solves[0], solves[0])
+    assert told.values == plain.values
+
+
+def test_a_bound_is_drawn_as_at_most() -> None:
+    from rich.console import Console
+
+    from hydrocreep.report.progress import progress_display
+
+    buffer = io.StringIO()
+    console = Console(file=buffer, force_terminal=True, width=120)
+    with progress_display("fitting J to 1 run(s)", "evaluations", console, delay=0.0, clock=lambda: 0.0,
+                          at_most=True) as progress:
+        assert progress is not None
+        progress(12, 801)
+    assert "12 of at most 801 evaluations" in buffer.getvalue() and "left at most" in buffer.getvalue()

@@ -19,8 +19,10 @@ from hydrocreep.cli.options import (
     _emit,
     _emit_renderables,
     _format_option,
+    _json_to_stdout,
     _load,
     _output_option,
+    _progress,
     _spec_argument,
     _units_option,
     _working,
@@ -90,9 +92,12 @@ def fit(
     measured = [read_run(path, named, when) for path, named, when in listed]
     names = [name for name in params.split(",") if name.strip()]
     # an instant detected from the speed is fitted with the coefficients, so that it biases none
-    with _working(f"fitting {', '.join(names)} to {len(measured)} run(s)"):
+    what = f"fitting {', '.join(names)} to {len(measured)} run(s)"
+    spinner = _working(what)
+    with spinner, _progress(what, "evaluations", not _json_to_stdout(output_format, output), spinner,
+                            at_most=True) as progress:
         result = fit_runs(loaded.spec, measured, names, cavitation=cavitation, loss=loss,
-                          fit_breakaway=any(when == "auto" for _, _, when in listed))
+                          fit_breakaway=any(when == "auto" for _, _, when in listed), progress=progress)
     if write is not None:  # the file asked for first: a reader of the report that stops early loses nothing
         from hydrocreep.specfile.yaml_source import read_text
 

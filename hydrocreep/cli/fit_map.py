@@ -12,8 +12,10 @@ from hydrocreep.cli.options import (
     _emit,
     _emit_renderables,
     _format_option,
+    _json_to_stdout,
     _load,
     _output_option,
+    _progress,
     _spec_argument,
 )
 from hydrocreep.studies.map_fit import DEFAULT_UNCERTAINTY
@@ -51,7 +53,9 @@ def fit_map(
     stated = parse_uncertainty(uncertainty)
     check_outputs(_destinations(output, write=write), loaded.files | set(maps), force=force, new_only={"--write"})
     steady = [read_map(path) for path in maps]
-    result = fit_maps(loaded.spec, steady, params.split(","), stated)
+    with _progress(f"fitting {params} to {len(steady)} map(s)", "solves", not _json_to_stdout(output_format, output),
+                   at_most=True) as progress:
+        result = fit_maps(loaded.spec, steady, params.split(","), stated, progress)
     derived = None
     if displacement:
         from hydrocreep.studies.derived_displacement import derived_displacements

@@ -231,16 +231,16 @@ def _working(description: str, when: bool = True) -> Any:
     return _console(stderr=True).status(description)
 
 
-def _progress(description: str, unit: str, shown: bool = True, replaces: Any = None) -> Any:
+def _progress(description: str, unit: str, shown: bool = True, replaces: Any = None, at_most: bool = False) -> Any:
     """A context giving a ``progress(done, total)`` callback for the core, drawn as a bar on
     stderr (:mod:`hydrocreep.report.progress`) once the work has run 2 s; on a terminal only, and
     only when ``shown`` (not with --quiet, nor with a JSON document on standard output); the
     callback is None otherwise, so that nothing is reported at all. ``replaces``: a spinner of
-    :func:`_working` the bar takes the place of."""
+    :func:`_working` the bar takes the place of; ``at_most``: the total is a bound (a fit's)."""
     from hydrocreep.report.progress import progress_display
 
     return progress_display(description, unit, _console(stderr=True) if shown and sys.stderr.isatty() else None,
-                            replaces=getattr(replaces, "stop", None))
+                            replaces=getattr(replaces, "stop", None), at_most=at_most)
 
 
 def _json_to_stdout(output_format: str, output: str | None) -> bool:

@@ -31,15 +31,17 @@ class Progress(Protocol):
     def __call__(self, done: float, total: float, what: tuple[str, str] | None = None) -> None: ...
 
 
-def _counts_column(unit: str) -> Any:
-    """The column ``12 of 40 points``: whole counts with thousands separators."""
+def _counts_column(unit: str, at_most: bool = False) -> Any:
+    """The column ``12 of 40 points`` (``12 of at most 40 evaluations`` where the total is a
+    bound the work may end below): whole counts with thousands separators."""
     from rich.progress import ProgressColumn
     from rich.text import Text
 
     class Counts(ProgressColumn):
         def render(self, task: Any) -> Text:
             total = "?" if task.total is None else f"{task.total:,.0f}"
-            return Text(f"{task.completed:,.0f} of {total} {task.fields.get('unit', unit)}")
+            bound = "at most " if at_most else ""
+            return Text(f"{task.completed:,.0f} of {bound}{total} {task.fields.get('unit', unit)}")
 
     return Counts()
 
@@ -47,12 +49,14 @@ def _counts_column(unit: str) -> Any:
 @contextlib.contextmanager
 def progress_display(description: str, unit: str, console: Console | None, delay: float | None = None,
                      clock: Callable[[], float] = time.monotonic,
-                     replaces: Callable[[], object] | None = None) -> Iterator[Progress | None]:
+                     replaces: Callable[[], object] | None = None, at_most: bool = False) -> Iterator[Progress | None]:
     """A ``progress(done, total)`` callback that draws a bar on ``console`` (None: no bar, and
     the callback is None, so the core does no reporting at all): ``description``, the bar,
     ``done of total unit`` and the time left, shown once ``delay`` seconds (default
     :data:`DELAY`) have passed, as ``clock`` counts them. ``replaces`` stops what the console
-    shows meanwhile (a spinner's ``stop``: a console draws one live display at a time)."""
+    shows meanwhile (a spinner's ``stop``: a console draws one live display at a time).
+    ``at_most``: the total is the most the work can take (a fit's evaluations), so the count
+    says ``of at most`` and the time is the most left."""
     delay = DELAY if delay is None else delay
     if console is None:
         yield None
@@ -60,8 +64,8 @@ def progress_display(description: str, unit: str, console: Console | None, delay
     from rich.progress import BarColumn, TextColumn, TimeRemainingColumn
     from rich.progress import Progress as Bar
 
-    bar = Bar(TextColumn("{task.description}"), BarColumn(), _counts_column(unit), TextColumn("left"),
-              TimeRemainingColumn(), console=console, transient=True)
+    bar = Bar(TextColumn("{task.description}"), BarColumn(), _counts_column(unit, at_most),
+              TextColumn("left at most" if at_most else "left"), TimeRemainingColumn(), console=console, transient=True)
     task = bar.add_task(description, total=None, unit=unit)
     started = clock()
     shown = False

@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import math
 import os
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -42,6 +42,7 @@ from hydrocreep.studies.rig import MeasuredRun, StartUpMetrics, sampled_start_up
 __all__ = [
     "ALIASES",
     "IDENTIFIABLE_SPREAD",
+    "MAX_NFEV",
     "MAX_REDUCED_CHI_SQUARE",
     "FitResult",
     "fit",
@@ -61,6 +62,8 @@ IDENTIFIABLE_SPREAD = 0.5
 #: A fit whose residual variance exceeds this multiple of the runs' noise variance (a residual
 #: RMS above twice the noise) is said not to describe the runs.
 MAX_REDUCED_CHI_SQUARE = 4.0
+#: Trial evaluations of the residual one start of least squares may make (its ``max_nfev``).
+MAX_NFEV = 200
 # Fields fitted linearly (they may be 0); the others as logarithms.
 _LINEAR = {"transformer.coulomb_friction_torque", "transformer.loss_coefficients.mechanical"}
 
@@ -142,9 +145,40 @@ def _initial_value(spec: DesignSpec, path: str) -> float:
     return float(parameter.value_in(inputs))
 
 
+@dataclass
+class _Evaluations:
+    """The fit's evaluations of the residual, told to ``progress(done, total)``: ``total`` the
+    most the fit can still take. One start of ``least_squares`` makes at most :data:`MAX_NFEV`
+    trial evaluations and, after each accepted one (and at its start), one 2-point Jacobian of
+    ``columns`` evaluations more (which its ``nfev`` does not count, so ``njev <= nfev``); the fit
+    ends with one evaluation at the best start. Each start's end replaces its bound by what it
+    took, so the total never rises and the last evaluation is the total."""
+
+    progress: Callable[[int, int], None] | None
+    starts: int
+    columns: int
+    done: int = 0
+    ended: int = 0
+    done_at_end: int = 0
+
+    def total(self) -> int:
+        """The evaluations made by the starts that ended, the bound of the others, and the last."""
+        return self.done_at_end + (self.starts - self.ended) * MAX_NFEV * (1 + self.columns) + 1
+
+    def evaluated(self) -> None:
+        self.done += 1
+        if self.progress is not None:
+            self.progress(self.done, self.total())
+
+    def start_ended(self) -> None:
+        self.ended += 1
+        self.done_at_end = self.done
+
+
 def fit_runs(
     spec: DesignSpec | Any, runs: Sequence[MeasuredRun], parameters: Sequence[str], *, cavitation: Cavitation | str | None = None,
     loss: str = "linear", starts: int = 3, seed: int = 0, fit_breakaway: bool = False,
+    progress: Callable[[int, int], None] | None = None,
 ) -> FitResult:
     """Fit ``parameters`` (dotted spec paths or the symbols of :data:`ALIASES`) to the runs.
 
@@ -153,7 +187,8 @@ def fit_runs(
     coefficients: a start a sample late looks like another breakaway impulse, and with the
     instant free the static friction is often not identifiable at all (the fit says so). Use
     it when the instant was detected from the speed; a triggered recorder's t = 0 is exact.
-    ``cavitation`` defaults to the spec's declared load (``load.cavitation``). ``spec`` is
+    ``progress(done, total)`` is told each evaluation of the model on the runs, of the most the
+    fit can take (:class:`_Evaluations`). ``cavitation`` defaults to the spec's declared load (``load.cavitation``). ``spec`` is
     anything :func:`hydrocreep.specfile.coercion.as_design_spec` takes (a path, a spec, a mapping)."""
     from scipy.optimize import least_squares
 
@@ -185,12 +220,15 @@ def fit_runs(
     n = len(paths)
     shift_scale = 1e-3  # [s] per unit of a breakaway shift in the fit
     shifts = len(runs) if fit_breakaway else 0
+    starts = max(1, starts)
+    evaluations = _Evaluations(progress, starts, n + shifts)
 
     def values_of(u: FloatArray) -> FloatArray:
         u = u[:n]
         return np.where(linear, initial + u * np.maximum(np.abs(initial), 1.0), initial * np.exp(u))
 
     def residuals(u: FloatArray) -> FloatArray:
+        evaluations.evaluated()
         values = values_of(u)
         offsets = u[n:] * shift_scale if shifts else np.zeros(len(runs))
         settings = [(SWEEPABLE[path], float(v)) for path, v in zip(paths, values)]
@@ -235,12 +273,13 @@ def fit_runs(
                 lower[k] = math.log(T_c / initial[k])
     rng = np.random.default_rng(seed)
     best = None
-    for attempt in range(max(1, starts)):
+    for attempt in range(starts):
         start = np.zeros(n + shifts)
         if attempt:
             start[:n] = np.clip(rng.normal(0.0, 0.3, n), lower[:n] + 1e-9, upper[:n] - 1e-9)
         result = least_squares(residuals, start, bounds=(lower, upper), loss=loss, x_scale=1.0, diff_step=1e-6,
-                               xtol=1e-12, ftol=1e-12, gtol=1e-12, max_nfev=200)
+                               xtol=1e-12, ftol=1e-12, gtol=1e-12, max_nfev=MAX_NFEV)
+        evaluations.start_ended()
         if best is None or result.cost < best.cost:
             best = result
     assert best is not None
@@ -363,7 +402,8 @@ def _si_breakaway_time(breakaway_time: Any) -> Any:
 
 def fit(spec: Any, runs: str | os.PathLike[str] | MeasuredRun | Sequence[str | os.PathLike[str] | MeasuredRun],
         parameters: str | Sequence[str], *, point: str | None = None, breakaway_time: float | str | None = None,
-        cavitation: Cavitation | str | None = None, loss: str = "linear") -> FitResult:
+        cavitation: Cavitation | str | None = None, loss: str = "linear",
+        progress: Callable[[int, int], None] | None = None) -> FitResult:
     """Fit ``parameters`` of ``spec`` to measured start-ups, as ``hydrocreep fit`` does.
 
     Parameters
@@ -382,6 +422,9 @@ def fit(spec: Any, runs: str | os.PathLike[str] | MeasuredRun | Sequence[str | o
         The load's cavitation model; default: the spec's.
     loss : str
         The least squares' loss: ``linear``, ``soft_l1``, ``huber`` or ``cauchy``.
+    progress : callable, optional
+        ``progress(done, total)``, told each evaluation of the model on the runs, of the most the
+        fit can still take (a total that never rises and ends at the evaluations made).
 
     Returns
     -------
@@ -398,15 +441,17 @@ def fit(spec: Any, runs: str | os.PathLike[str] | MeasuredRun | Sequence[str | o
     ...                         "J", breakaway_time=0.05)                         # doctest: +SKIP
     >>> result.to_dataframe()                                                     # doctest: +SKIP
     """
+    from hydrocreep.model import arguments
     from hydrocreep.specfile.coercion import as_design_spec
     from hydrocreep.studies.rig import read_run
 
     breakaway_time = _si_breakaway_time(breakaway_time)
     _check_arguments(runs, parameters, point, breakaway_time, loss)
+    arguments.callable_or_none("progress", progress)
     design = as_design_spec(spec)
     chosen = point if point is not None else design.operating_points[0].name
     listed = [runs] if isinstance(runs, (str, os.PathLike, MeasuredRun)) else list(runs)
     measured = [run if isinstance(run, MeasuredRun) else read_run(run, chosen, breakaway_time) for run in listed]
     names = [name.strip() for name in parameters.split(",")] if isinstance(parameters, str) else list(parameters)
     return fit_runs(design, measured, [name for name in names if name], cavitation=cavitation, loss=loss,
-                    fit_breakaway=breakaway_time == "auto")
+                    fit_breakaway=breakaway_time == "auto", progress=progress)

@@ -30,7 +30,7 @@ from __future__ import annotations
 
 import math
 import re
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -183,10 +183,12 @@ def map_parameter_path(name: str) -> str:
 
 
 def fit_maps(spec: Any, maps: Sequence[SteadyMap], parameters: Sequence[str] = ("C_s", "C_d", "C_f"),
-             uncertainty: Uncertainty | None = None) -> MapFit:
+             uncertainty: Uncertainty | None = None, progress: Callable[[int, int], None] | None = None) -> MapFit:
     """Fit ``parameters`` (a subset of C_s, C_d, C_f, by symbol or spec path) of ``spec`` (what
     :func:`hydrocreep.specfile.coercion.as_design_spec` takes) to the steady states of ``maps``
-    jointly, each row weighted by ``uncertainty`` (default :data:`DEFAULT_UNCERTAINTY`)."""
+    jointly, each row weighted by ``uncertainty`` (default :data:`DEFAULT_UNCERTAINTY`).
+    ``progress(done, total)`` is told each re-weighted solve, of the most there can be (the
+    total falls to the solves made once the coefficients settle)."""
     from hydrocreep.specfile.coercion import as_design_spec
 
     spec = as_design_spec(spec)
@@ -203,7 +205,7 @@ def fit_maps(spec: Any, maps: Sequence[SteadyMap], parameters: Sequence[str] = (
     transformer = spec.transformer_design()
     initial = {LEAKAGE: float(transformer.leakage_coefficient), VISCOUS: float(transformer.viscous_loss),
                MECHANICAL: float(transformer.mechanical_loss)}
-    values, result, system = _solve(rows, paths, initial, known)
+    values, result, system = _solve(rows, paths, initial, known, progress)
     return _result(rows, maps, paths, initial, values, result, system, known)
 
 
@@ -334,8 +336,9 @@ def _whitened(rows: _Rows, paths: Sequence[str], theta: dict[str, float],
     return A_all[:, columns], y
 
 
-def _solve(rows: _Rows, paths: Sequence[str], initial: dict[str, float],
-           uncertainty: Uncertainty) -> tuple[dict[str, float], Any, tuple[FloatArray, FloatArray, FloatArray]]:
+def _solve(rows: _Rows, paths: Sequence[str], initial: dict[str, float], uncertainty: Uncertainty,
+           progress: Callable[[int, int], None] | None = None,
+           ) -> tuple[dict[str, float], Any, tuple[FloatArray, FloatArray, FloatArray]]:
     """The coefficients (all three, the unfitted at the spec's value), the last bounded solve
     and its whitened system ``(A, y, column scales)``, re-weighted until the coefficients
     settle (a relative change below 1e-12; at most 50 times)."""
@@ -344,7 +347,7 @@ def _solve(rows: _Rows, paths: Sequence[str], initial: dict[str, float],
     theta = dict(initial)
     low = np.array([_BOUNDS[path][0] for path in paths])
     high = np.array([_BOUNDS[path][1] for path in paths])
-    for _ in range(_ITERATIONS):
+    for solved in range(1, _ITERATIONS + 1):
         A, y = _whitened(rows, paths, theta, uncertainty)
         if y.size < len(paths):
             raise InputError(f"{y.size} balance(s) of {rows.a.size} row(s) for {len(paths)} coefficients: the maps "
@@ -359,7 +362,10 @@ def _solve(rows: _Rows, paths: Sequence[str], initial: dict[str, float],
         fitted = result.x / scale
         previous = np.array([theta[path] for path in paths])
         theta.update(zip(paths, (float(v) for v in fitted)))
-        if np.all(np.abs(fitted - previous) <= _SETTLED * np.maximum(np.abs(fitted), np.abs(previous))):
+        settled = bool(np.all(np.abs(fitted - previous) <= _SETTLED * np.maximum(np.abs(fitted), np.abs(previous))))
+        if progress is not None:
+            progress(solved, solved if settled else _ITERATIONS)
+        if settled:
             break
     A, y = _whitened(rows, paths, theta, uncertainty)
     return theta, result, (A, y, np.linalg.norm(A, axis=0))
@@ -437,12 +443,14 @@ def map_fitted_spec_text(text: str, result: MapFit, date: str) -> str:
 
 
 def fit_map(spec: Any, maps: Any, parameters: str | Sequence[str] = "C_s,C_d,C_f",
-            uncertainty: str | Uncertainty = DEFAULT_UNCERTAINTY) -> MapFit:
+            uncertainty: str | Uncertainty = DEFAULT_UNCERTAINTY,
+            progress: Callable[[int, int], None] | None = None) -> MapFit:
     """Fit ``parameters`` (``"C_s,C_d,C_f"`` or a list of symbols or dotted paths) of ``spec`` (a
     path, a spec, a mapping, as :func:`hydrocreep.judge` takes) to steady-state maps, as
     ``hydrocreep fit-map`` does. ``maps`` is a CSV path, a map already read
     (:func:`hydrocreep.studies.steady_map.read_map`) or a list of them; ``uncertainty`` the
-    readings' standard uncertainty, as ``--uncertainty`` takes it or an :class:`Uncertainty`.
+    readings' standard uncertainty, as ``--uncertainty`` takes it or an :class:`Uncertainty`;
+    ``progress(done, total)`` is told each re-weighted solve, as :func:`fit_maps` tells it.
 
     >>> import hydrocreep
     >>> hydrocreep.fit_map("configs/prototype.yaml", "docs/rig/prototype-map-synthetic.csv")  # doctest: +SKIP
@@ -450,8 +458,10 @@ def fit_map(spec: Any, maps: Any, parameters: str | Sequence[str] = "C_s,C_d,C_f
     import os
 
     from hydrocreep.errors import ArgumentError
+    from hydrocreep.model.arguments import callable_or_none
     from hydrocreep.studies.steady_map import read_map
 
+    callable_or_none("progress", progress)
     listed = [maps] if isinstance(maps, (str, os.PathLike, SteadyMap)) else maps
     if not isinstance(listed, Sequence) or isinstance(listed, (str, bytes)):
         raise ArgumentError("maps", f"expected a CSV path, a map or a list of them, got {maps!r:.80}")
@@ -466,4 +476,4 @@ def fit_map(spec: Any, maps: Any, parameters: str | Sequence[str] = "C_s,C_d,C_f
         raise ArgumentError("uncertainty", f"expected 'flow=2%,speed=1%,pressure=1%' or an Uncertainty, got "
                                            f"{uncertainty!r:.80}")
     stated = parse_uncertainty(uncertainty) if isinstance(uncertainty, str) else uncertainty
-    return fit_maps(spec, read, names, stated)
+    return fit_maps(spec, read, names, stated, progress)
