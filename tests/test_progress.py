@@ -323,3 +323,34 @@ def test_a_bound_is_drawn_as_at_most() -> None:
         assert progress is not None
         progress(12, 801)
     assert "12 of at most 801 evaluations" in buffer.getvalue() and "left at most" in buffer.getvalue()
+
+
+@pytest.mark.parametrize("width", [60, 80, 100])
+@pytest.mark.parametrize(("description", "unit", "at_most", "counted"), [
+    ("fitting T_s, J to 1 run(s)", "evaluations", True, "900 of at most 1,801 evaluations"),
+    ("sweeping (nonlinear fidelity)", "points", False, "300 of 1,200 points"),
+    ("creep-probability gate: units drawn", "chunks", False, "900 of 1,801 chunks"),
+])
+def test_a_bar_keeps_each_count_with_its_unit_at_any_width(width: int, description: str, unit: str, at_most: bool,
+                                                           counted: str) -> None:
+    """At 60, 80 and 100 columns: no line wider than the terminal, the count whole with its unit
+    on one line and the time on the line of its word; the description on the bar's line where it
+    leaves the bar 10 columns, else whole on a line above it."""
+    import re
+
+    from rich.console import Console
+
+    from hydrocreep.report.progress import progress_display
+
+    buffer = io.StringIO()
+    console = Console(file=buffer, force_terminal=True, width=width, color_system=None)
+    done, total = (int(number.replace(",", "")) for number in re.findall(r"[\d,]+", counted)[:2])
+    with progress_display(description, unit, console, delay=0.0, clock=lambda: 0.0, at_most=at_most) as progress:
+        assert progress is not None
+        progress(done, total)
+    drawn = re.sub(r"\x1b\[[0-9;?]*[A-Za-z]", "", buffer.getvalue())
+    frame = [line for line in re.split(r"[\r\n]", drawn) if line.strip()][-2:]
+    assert all(len(line) <= width for line in frame)
+    counts = next(line for line in frame if counted in line)
+    assert re.search(r"left (at most )?-:--:--$", counts.rstrip())
+    assert description in frame[0]

@@ -46,6 +46,41 @@ def _counts_column(unit: str, at_most: bool = False) -> Any:
     return Counts()
 
 
+#: The bar's widest and narrowest [columns]; narrower than this beside the description, the
+#: description goes on a line of its own above the bar.
+BAR_WIDTH, NARROWEST_BAR = 40, 10
+
+
+def _fitted_bar(counts: Any, left: str, console: Console) -> Any:
+    """A rich progress whose line fits ``console``'s width without cutting a count from its
+    unit or a time from ``left``: the description, the bar, ``counts`` and the time left on
+    one line where the bar keeps :data:`NARROWEST_BAR` columns there, else the description
+    above the rest (a narrow terminal), the bar taking what the words leave."""
+    from rich.console import Group
+    from rich.progress import BarColumn, TimeRemainingColumn
+    from rich.progress import Progress as Bar
+    from rich.table import Column, Table
+    from rich.text import Text
+
+    remaining = TimeRemainingColumn()
+
+    class Fitted(Bar):
+        def get_renderables(self) -> Any:
+            for task in self.tasks:
+                told, when = counts.render(task), Text(f"{left} ") + remaining.render(task)
+                words = [told, when]
+                space = self.console.width - sum(piece.cell_len for piece in words) - len(words)
+                described = Text(task.description, no_wrap=True, overflow="ellipsis")
+                alone = space - described.cell_len - 1 < NARROWEST_BAR
+                width = min(BAR_WIDTH, space if alone else space - described.cell_len - 1)
+                cells = ([] if alone else [described]) + ([BarColumn(bar_width=width).render(task)] if width > 0 else [])
+                line = Table.grid(*(Column(no_wrap=True, overflow="ellipsis") for _ in [*cells, *words]), padding=(0, 1))
+                line.add_row(*cells, *words)
+                yield Group(described, line) if alone else line
+
+    return Fitted(console=console, transient=True)
+
+
 @contextlib.contextmanager
 def progress_display(description: str, unit: str, console: Console | None, delay: float | None = None,
                      clock: Callable[[], float] = time.monotonic,
@@ -61,11 +96,7 @@ def progress_display(description: str, unit: str, console: Console | None, delay
     if console is None:
         yield None
         return
-    from rich.progress import BarColumn, TextColumn, TimeRemainingColumn
-    from rich.progress import Progress as Bar
-
-    bar = Bar(TextColumn("{task.description}"), BarColumn(), _counts_column(unit, at_most),
-              TextColumn("left at most" if at_most else "left"), TimeRemainingColumn(), console=console, transient=True)
+    bar = _fitted_bar(_counts_column(unit, at_most), "left at most" if at_most else "left", console)
     task = bar.add_task(description, total=None, unit=unit)
     started = clock()
     shown = False
