@@ -273,3 +273,16 @@ def test_an_indented_sentence_with_double_spaces_keeps_its_styles_when_wrapped()
     assert " ".join(" ".join(lines).split()) == " ".join(text.plain.split())
     assert "32.63 L/min" in wrapped.plain
     assert any(span.style == "bold" for span in wrapped.spans)
+
+
+@pytest.mark.parametrize(("fidelity", "named", "not_named"), [("nonlinear", "margin k*", "margin Z/Z₀"),
+                                                              ("linear", "margin Z/Z₀", "margin k*")])
+def test_a_narrow_terminal_names_the_margin_the_gate_judges(fidelity: str, named: str, not_named: str) -> None:
+    """At 60 columns each point is a block of its own: its margin row is named as the wide table
+    names it (the engine's k* at nonlinear fidelity, 4.75 for run-26, is not Z/Z0 = 6.36)."""
+    paper = str(CONFIGS / "paper-rig.yaml")
+    narrow = runner.invoke(app, ["judge", paper, "--fidelity", fidelity], env={"COLUMNS": "60"}).stdout
+    wide = runner.invoke(app, ["judge", paper, "--fidelity", fidelity], env={"COLUMNS": "250"}).stdout
+    assert "run-26: stable, pass" in narrow                 # the block layout
+    assert narrow.count(named) == 2 and not_named not in narrow
+    assert named.replace("margin ", "") in wide and not_named.replace("margin ", "") not in wide

@@ -148,7 +148,7 @@ def design_tables(design: DesignJudgement, width: int, style: Styler, only_failu
     for position, index in enumerate(rows):
         verdict, gate = cells["verdict"][position], cells["gate"][position]
         heading = [Cell(_point_name(design, index) + ": "), _as_cell(verdict), Cell(", "), _as_cell(gate)]
-        body = [[COLUMNS[key][0]().replace("\n", " "), cells[key][position]] for key in _BLOCK_ROWS]
+        body = [[columns[key][0].replace("\n", " "), cells[key][position]] for key in _BLOCK_ROWS]
         blocks.append(box_table(None, body, [False, True], style, title=heading, width=width))
     blocks.extend(style(line, "dim") + "\n" for line in wrap_lines(caption, width))
     return "".join(blocks)
