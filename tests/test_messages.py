@@ -99,6 +99,17 @@ def test_a_misspelt_compound_unit_gets_a_did_you_mean() -> None:
     assert problem.field == "operating_points[0].load_flow" and problem.message.endswith("did you mean '26 L/min'?")
 
 
+@pytest.mark.parametrize("written, meant", [("1450 pis", "1450 psi"), ("26 Lpm", "26 lpm")])
+def test_a_misspelt_unit_pint_reads_as_another_gets_a_did_you_mean(written: str, meant: str) -> None:
+    """'pis' is pint's plural of the number pi, so the value is no pressure: the message says
+    which unit was meant rather than only that pi is dimensionless."""
+    field = "supply_pressure" if "psi" in meant else "load_flow"
+    (problem,) = problems_of(PROTOTYPE.replace(f"{field}: " + ("10 MPa" if "psi" in meant else "26 L/min"),
+                                               f"{field}: {written}"))
+    assert problem.field == f"operating_points[0].{field}"
+    assert problem.message.endswith(f"did you mean '{meant}'?"), problem.message
+
+
 def test_an_unknown_unit_far_from_any_gets_no_guess() -> None:
     (problem,) = problems_of(PROTOTYPE.replace("supply_pressure: 10 MPa", "supply_pressure: 10 zorkmid"))
     assert "unknown unit 'zorkmid'" in problem.message and "did you mean" not in problem.message

@@ -347,9 +347,10 @@ def parse_with_pint(text: str, dimension: Dimension, shown: str | None = None) -
     if not isinstance(quantity, units.Quantity) or not quantity.unit_items():
         raise _missing_unit(text, dimension)
     if not _has_dimension(quantity, dimension):
+        # a misspelling pint reads as another unit ('pis': pi, plural) gets its did-you-mean
+        meant = _did_you_mean(original, dimension) or f"; expected something like '{dimension.example}'"
         raise UnitError(
-            f"{text!r} is not {dimension.article} (its unit {_unit_text(quantity)} "
-            f"is {_dimension_text(quantity)}); expected something like '{dimension.example}'"
+            f"{text!r} is not {dimension.article} (its unit {_unit_text(quantity)} is {_dimension_text(quantity)}){meant}"
         )
     _check_dimensionless_units(quantity, dimension, text)
     try:
