@@ -110,6 +110,15 @@ def test_a_misspelt_unit_pint_reads_as_another_gets_a_did_you_mean(written: str,
     assert problem.message.endswith(f"did you mean '{meant}'?"), problem.message
 
 
+def test_a_duplicate_point_names_the_other_as_its_own_field_is_named() -> None:
+    """The second point named as the first: both counted alike (from 0, as the field
+    operating_points[1] is), not 'also point 1' beside operating_points[1]."""
+    text = PROTOTYPE.replace("{name: rated,   ", "{name: low-flow,")
+    (problem,) = problems_of(text)
+    assert problem.field == "operating_points[1].name"
+    assert problem.message == "duplicate operating point name 'low-flow' (also operating_points[0])"
+
+
 def test_an_unknown_unit_far_from_any_gets_no_guess() -> None:
     (problem,) = problems_of(PROTOTYPE.replace("supply_pressure: 10 MPa", "supply_pressure: 10 zorkmid"))
     assert "unknown unit 'zorkmid'" in problem.message and "did you mean" not in problem.message

@@ -262,7 +262,7 @@ def cross_check(spec: DesignSpec) -> list[tuple[tuple[str | int, ...], str]]:
         if point.name in seen:
             found.append((
                 ("operating_points", index, "name"),
-                f"duplicate operating point name {point.name!r} (also point {seen[point.name] + 1})",
+                f"duplicate operating point name {point.name!r} (also operating_points[{seen[point.name]}])",
             ))
         seen.setdefault(point.name, index)
         if spec.load.type == "constant-flow" and point.load_flow is None:
