@@ -166,3 +166,20 @@ def test_quiet_prints_only_failures() -> None:
     assert quiet.strip().splitlines()[-1].startswith("4 design(s), 11 point(s)")
     passing = invoke(str(CONFIGS.parent / "tests" / "examples" / "positive" / "overdamped.yaml"), "-q")
     assert passing.exit_code == 0 and passing.stdout.strip().count("\n") == 0
+
+
+@pytest.mark.parametrize("fidelity", ["linear", "nonlinear"])
+def test_the_step_summary_gives_the_margin_the_gate_judged(fidelity: str, tmp_path: Path) -> None:
+    """The job summary's margin column is the gating fidelity's margin, as the JSON report's
+    ``margin`` (and the text table) give it: k* of the exact engine at nonlinear fidelity
+    (0.806 for the prototype's low-flow, where the closed form's Z/Z0 is 0.838)."""
+    prototype = str(CONFIGS / "prototype.yaml")
+    summary = tmp_path / "summary.md"
+    invoke(prototype, "--fidelity", fidelity, env={"GITHUB_ACTIONS": "true", "GITHUB_STEP_SUMMARY": str(summary)})
+    document = json.loads(invoke(prototype, "--fidelity", fidelity, "-f", "json").stdout)
+    rows = [line.split(" | ") for line in summary.read_text().splitlines() if line.startswith("| BIT ")]
+    header = next(line for line in summary.read_text().splitlines() if line.startswith("| design |")).split(" | ")
+    column = header.index("margin")
+    assert [row[column] for row in rows] == [f"{point['margin']:.3g}" for point in document["points"]]
+    assert [point["margin"] for point in document["points"]] == [point["margins"][fidelity]
+                                                                 for point in document["points"]]

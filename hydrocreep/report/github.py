@@ -117,7 +117,7 @@ def markdown_summary(report: JudgeReport) -> str:
                     significant(convert(float(design.load_flows[index]), "m^3/s")),
                     significant(float(a.damping_ratio[index])),
                     significant(float(a.creep_index[index])), significant(float(a.creep_threshold[index])),
-                    significant(float(a.margin[index]), 3), design.verdict_of(index),
+                    significant(design.margin_of(index), 3), design.verdict_of(index),
                     significant(convert(float(a.lowest_stable_speed[index]), "rad/s")),
                     flow_text(float(a.lowest_stable_flow[index])),
                     _gate_cell(report, design, index),
