@@ -183,3 +183,19 @@ def test_the_step_summary_gives_the_margin_the_gate_judged(fidelity: str, tmp_pa
     assert [row[column] for row in rows] == [f"{point['margin']:.3g}" for point in document["points"]]
     assert [point["margin"] for point in document["points"]] == [point["margins"][fidelity]
                                                                  for point in document["points"]]
+
+
+@pytest.mark.parametrize(("fidelity", "noted"), [("linear", 2), ("nonlinear", 0)])
+def test_cavitation_is_noted_alike_in_the_log_and_the_annotations(fidelity: str, noted: int) -> None:
+    """The spec ``init`` writes: both points' closed-form start-ups take the load pressure below
+    0. At linear fidelity that puts the verdict outside the model's range, noted in the log and
+    as annotations alike; the exact engine holds the pressure at 0 by the load's cavitation model,
+    so at nonlinear fidelity neither the log nor the annotations note it."""
+    template = str(Path(__file__).parent.parent / "hydrocreep" / "templates" / "spec.yaml")
+    text = invoke(template, "--fidelity", fidelity, env={"COLUMNS": "250"}).output
+    actions = invoke(template, "--fidelity", fidelity, env={"GITHUB_ACTIONS": "true", "GITHUB_STEP_SUMMARY": ""})
+    logged = [line for line in text.splitlines() if "the linear model is outside its range" in line]
+    annotated = [line for line in actions.stdout.splitlines() if line.startswith("::") and "cavitation::" in line]
+    assert len(logged) == len(annotated) == noted
+    document = json.loads(invoke(template, "--fidelity", fidelity, "-f", "json").stdout)
+    assert len([w for w in document["warnings"] if "cavitat" in json.dumps(w)]) == noted

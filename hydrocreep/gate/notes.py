@@ -27,7 +27,7 @@ def _point_sites(design: DesignJudgement, index: int, lowest_pressure: float) ->
     """The notes of one point: outside the linear range, fidelities that differ, a margin at the
     breakaway limit, angles without breakaway, its step-down floor and ramp-down time."""
     rules = []
-    if lowest_pressure < 0.0:
+    if lowest_pressure < 0.0 and design.fidelity is Fidelity.LINEAR:   # the engines hold P_B at 0
         rules.append("cavitation")
     if design.fidelity is not Fidelity.LINEAR:
         if design.verdicts[Fidelity.LINEAR][index] != design.verdicts[design.fidelity][index]:
