@@ -91,3 +91,28 @@ def test_now_your_design_runs_as_written(tmp_path: Path) -> None:
                              capture_output=True, text=True, timeout=120)
         assert run.returncode in (0, 1), (command, run.stderr)
     assert (tmp_path / "my-design.yaml").is_file()
+
+
+def test_the_numbers_of_now_your_design_are_what_the_tool_prints() -> None:
+    """The advice and the boundaries the README quotes for the prototype, each where the tool
+    prints it: the advice and the exact engine's boundary at the default fidelity, the closed
+    form's with --fidelity linear (a reader who runs the sweep as written sees the first)."""
+    from typer.testing import CliRunner
+
+    from hydrocreep.cli.app import app
+
+    prose = " ".join(README.read_text(encoding="utf-8").split())
+    prototype = str(Path(__file__).parent.parent / "configs" / "prototype.yaml")
+    sweep = ["sweep", prototype, "--point", "low-flow", "--param", "transformer.static_friction_torque",
+             "--range", "15..40 N*m"]
+    runner = CliRunner()
+    exact = runner.invoke(app, [*sweep, "--fidelity", "nonlinear"], env={"COLUMNS": "250"}).stdout
+    closed = runner.invoke(app, [*sweep, "--fidelity", "linear"], env={"COLUMNS": "250"}).stdout
+    judged = runner.invoke(app, ["judge", prototype, "--fidelity", "nonlinear"], env={"COLUMNS": "250"}).stdout
+    assert "`to pass, low-flow: lower transformer.static_friction_torque to 22.59 N*m`" in prose
+    assert "to pass, low-flow: lower transformer.static_friction_torque to 22.59 N*m" in judged
+    assert "creeps above 24.647 N*m on the exact engine, above 25.544 N*m in the paper's closed form with " \
+           "`--fidelity linear`, and above 36.548 N*m the rotor never breaks away" in prose
+    assert "creeps above transformer.static_friction_torque = 24.647 N*m" in exact and "25.544" not in exact
+    assert "creeps above transformer.static_friction_torque = 25.544 N*m" in closed
+    assert "no-breakaway above transformer.static_friction_torque = 36.548 N*m" in exact
