@@ -111,8 +111,9 @@ def test_the_numbers_of_now_your_design_are_what_the_tool_prints() -> None:
     judged = runner.invoke(app, ["judge", prototype, "--fidelity", "nonlinear"], env={"COLUMNS": "250"}).stdout
     assert "`to pass, low-flow: lower transformer.static_friction_torque to 22.59 N*m`" in prose
     assert "to pass, low-flow: lower transformer.static_friction_torque to 22.59 N*m" in judged
-    assert "creeps above 24.647 N*m on the exact engine, above 25.544 N*m in the paper's closed form with " \
-           "`--fidelity linear`, and above 36.548 N*m the rotor never breaks away" in prose
+    quoted = ("creeps above 24.647 N*m on the exact engine, above 25.544 N*m in the paper's closed form with "
+              "`--fidelity linear`, and above 36.548 N*m the rotor never breaks away")
+    assert quoted in prose
     assert "creeps above transformer.static_friction_torque = 24.647 N*m" in exact and "25.544" not in exact
     assert "creeps above transformer.static_friction_torque = 25.544 N*m" in closed
     assert "no-breakaway above transformer.static_friction_torque = 36.548 N*m" in exact

@@ -199,3 +199,21 @@ def test_cavitation_is_noted_alike_in_the_log_and_the_annotations(fidelity: str,
     assert len(logged) == len(annotated) == noted
     document = json.loads(invoke(template, "--fidelity", fidelity, "-f", "json").stdout)
     assert len([w for w in document["warnings"] if "cavitat" in json.dumps(w)]) == noted
+
+
+def test_a_creeping_point_s_annotation_gives_the_margin_the_gate_judged() -> None:
+    """At nonlinear fidelity the prototype's low-flow creeps on the exact engine as in the closed
+    form: the annotation leads with the engine's margin (the JSON report's), the closed form's
+    Z/Z0 named as such beside it; at linear fidelity the message is the closed form's alone."""
+    prototype = str(CONFIGS / "prototype.yaml")
+    margins = json.loads(invoke(prototype, "--fidelity", "nonlinear", "-f", "json").stdout)["points"][0]["margins"]
+    actions = {"GITHUB_ACTIONS": "true", "GITHUB_STEP_SUMMARY": ""}
+    engine = next(line for line in invoke(prototype, "--fidelity", "nonlinear", env=actions).stdout.splitlines()
+                  if line.startswith("::error") and "low-flow%3A creep::" in line)
+    message = engine.split("::", 2)[2]
+    assert message.startswith(f"creeps by the exact stick-slip engine (cavity model: the load keeps its flow) at "
+                              f"margin k* = {margins['nonlinear']:.3g}; the closed form agrees: Z = "), message
+    assert f"margin Z/Z0 = {margins['linear']:.3g})" in message
+    closed = next(line for line in invoke(prototype, "--fidelity", "linear", env=actions).stdout.splitlines()
+                  if line.startswith("::error") and "low-flow%3A creep::" in line)
+    assert closed.split("::", 2)[2].startswith("creeps: Z = ") and f"margin {margins['linear']:.3g})" in closed

@@ -326,6 +326,9 @@ def _verdict_failure(design: DesignJudgement, index: int) -> str:
     message = point_message(a.verdict(index), float(a.margin[index]), design.min_margin, float(a.damping_ratio[index]),
                             float(a.creep_index[index]), float(a.creep_threshold[index]),
                             float(a.lowest_stable_flow[index]))
+    if design.fidelity != "linear" and chosen is Verdict.CREEPS:   # the gate's margin first, the closed form's beside
+        message = (f"creeps {fidelity_phrase(design)} at margin k* = {design.margin_of(index):.3g}; the closed form agrees: "
+                   + message.removeprefix("creeps: ").replace(", margin ", ", margin Z/Z0 = "))
     advice = advice_summary(design, index)
     return f"{message}; to pass: {advice}" if advice else message
 
