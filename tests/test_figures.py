@@ -303,3 +303,46 @@ def test_a_creep_map_marks_the_specs_other_points() -> None:
     assert tuple(rated.get_offsets()[0]) == pytest.approx((40.0, 0.010), rel=1e-12)
     legend = [text.get_text() for text in figure.axes[0].get_legend().texts]
     assert any(text.startswith("point 'rated': 40.000 L/min, 0.010000 kg") for text in legend), legend
+
+
+def test_a_sweeps_plot_is_in_the_units_of_the_text(tmp_path) -> None:
+    """``sweep --units imperial --plot``: the swept flow on the x axis in gpm (1 gpm =
+    3.785411784 L/min, the US gallon of 231 in^3 exactly), its label, the located boundaries and
+    the title's fixed supply pressure in the system's units (1 psi = 6894.757293168 Pa), the
+    numbers those of the text; without --units the plot is in L/min and MPa as before."""
+    import matplotlib.image
+    import numpy as np
+
+    from hydrocreep.report.plots import plot_sweep
+    from hydrocreep.report.unit_systems import using
+    from hydrocreep.studies.sweep import margin_crossings
+
+    swept = hydrocreep.sweep(PROTOTYPE, {"load_flow": "10..60 L/min"}, fidelity="linear")
+    gpm = 3.785411784 / 60_000   # [m^3/s]
+    with using("imperial"):
+        figure = plot_sweep(swept)
+    axes = figure.axes[0]
+    assert axes.get_xlabel() == r"load flow $Q_\mathrm{B}$ [gpm]"
+    (z_line,) = [line for line in axes.lines if line.get_label() == "creep index Z"]
+    np.testing.assert_allclose(z_line.get_xdata(), np.asarray(swept.axes[0].values) / gpm, rtol=1e-12)
+    (at, _), = margin_crossings(swept, 1.1)
+    (marked,) = _gid(figure, "gate-boundary")
+    assert marked.get_xdata()[0] == pytest.approx(at / gpm, rel=1e-12)
+    assert marked.get_label() == f"passes the gate above load_flow = {at / gpm:.5g} gpm"
+    assert f"= {10e6 / 6894.757293168:.4g} psi" in axes.get_title() and "MPa" not in axes.get_title()
+    figure.canvas.draw()
+    low, high = axes.get_xlim()
+    ticks = [tick.get_text() for tick in axes.get_xticklabels() if low <= tick.get_position()[0] <= high]
+    assert 1.5 < low < high < 17.0   # 10..60 L/min is 2.64..15.85 gpm, and 5 % margins
+    assert len(ticks) >= 3 and all(1.5 < float(text) < 17.0 for text in ticks), ticks
+    default = plot_sweep(swept)
+    assert default.axes[0].get_xlabel() == r"load flow $Q_\mathrm{B}$ [L/min]" and "MPa" in default.axes[0].get_title()
+    from typer.testing import CliRunner
+
+    from hydrocreep.cli.app import app
+
+    path = tmp_path / "sweep.png"
+    result = CliRunner().invoke(app, ["sweep", PROTOTYPE, "--param", "load_flow", "--range", "10..60 L/min",
+                                      "--fidelity", "linear", "--units", "imperial", "--plot", str(path)])
+    assert result.exit_code == 0, result.output
+    assert matplotlib.image.imread(path).shape[2] in (3, 4)

@@ -103,5 +103,6 @@ def sweep(
     if plot is not None:
         from hydrocreep.report.plots import plot_creep_map, plot_sweep
 
-        (plot_sweep if len(axes) == 1 else plot_creep_map)(result, plot)
+        with using(units):   # the plot's axes and labels in the units of the text
+            (plot_sweep if len(axes) == 1 else plot_creep_map)(result, plot)
         _written(plot)

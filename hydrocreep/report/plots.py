@@ -65,6 +65,26 @@ def axis_label(path: str) -> str:
     return f"{q.short or q.name} {math_symbol(q.symbol)} [{typographic_unit(q.display_unit) or '-'}]"
 
 
+def _swept_label(axis: Any) -> str:
+    """:func:`axis_label` of a swept field in its unit in the system in force, as the text's
+    table heads it (``load flow $Q_\\mathrm{B}$ [gpm]`` with ``--units imperial``)."""
+    from hydrocreep.report.unit_systems import parameter_unit
+
+    q = axis.parameter
+    return f"{q.short or q.name} {math_symbol(q.symbol)} [{typographic_unit(parameter_unit(q).label) or '-'}]"
+
+
+def _shown(axis: Any, values: Any) -> Any:
+    """SI ``values`` of a swept field (a number or an array) in its unit in the system in force,
+    value by value as the text converts them."""
+    from hydrocreep.report.unit_systems import parameter_unit
+
+    unit = parameter_unit(axis.parameter)
+    if np.ndim(values) == 0:
+        return float(unit.from_si(float(values)))
+    return np.array([unit.from_si(float(v)) for v in np.ravel(values)]).reshape(np.shape(values))
+
+
 _GREEK = {"alpha", "beta", "gamma", "delta", "zeta", "theta", "mu", "omega", "nu", "rho"}
 
 
@@ -186,7 +206,8 @@ def _figure(ax: Any, figsize: tuple[float, float]) -> tuple[Any, Any, bool]:
 
 def _fixed_values_text(sweep: Sweep) -> str:
     """The operating point's values that a sweep holds fixed, for a title."""
-    from hydrocreep.report.display import degrees, litres_per_minute, megapascal, significant
+    from hydrocreep.report.display import degrees, significant
+    from hydrocreep.report.unit_systems import value_text
 
     index = [p.name for p in sweep.spec.operating_points].index(sweep.point)
     point = sweep.spec.operating_points[index]
@@ -194,8 +215,8 @@ def _fixed_values_text(sweep: Sweep) -> str:
     flow = float(np.asarray(sweep.spec.operating_conditions().load_flow)[index])
     shown = [(field, text) for field, text in (
         ("swash_angle", f"δ = {significant(degrees(point.swash_angle))}°"),
-        ("supply_pressure", f"{math_symbol('P_A')} = {significant(megapascal(point.supply_pressure))} MPa"),
-        ("load_flow", f"{math_symbol('Q_B')} = {significant(litres_per_minute(flow))} L/min"),
+        ("supply_pressure", f"{math_symbol('P_A')} = {value_text(point.supply_pressure, 'Pa')}"),
+        ("load_flow", f"{math_symbol('Q_B')} = {value_text(flow, 'm^3/s')}"),
     ) if field not in swept]
     return ", ".join(text for _, text in shown)
 
@@ -310,7 +331,7 @@ def _mark_spec_value(axes: Any, sweep: Sweep, axis: Any) -> None:
     """A vertical line at the spec's own value of the swept field, labelled with it."""
     value = _spec_value(sweep.spec, sweep.point, axis.parameter)
     if value is not None:
-        axes.axvline(float(axis.to_display(value)), color=PALETTE["black"], linestyle=":", linewidth=1.2,
+        axes.axvline(float(_shown(axis, value)), color=PALETTE["black"], linestyle=":", linewidth=1.2,
                      gid="spec-value", label=typographic_unit(f"the spec's value: {axis_value_text(axis, value)}"))
 
 
@@ -339,8 +360,8 @@ def _mark_other_points(axes: Any, sweep: Sweep, y_of: Any) -> None:
 
     markers = "Ds^v<>ph"
     for number, (name, k, values) in enumerate(_other_points(sweep)):
-        shown = [float(axis.to_display(value)) for axis, value in zip(sweep.axes, values)]
-        inside = all(min(axis.display_values()) <= v <= max(axis.display_values()) for axis, v in zip(sweep.axes, shown))
+        shown = [float(_shown(axis, value)) for axis, value in zip(sweep.axes, values)]
+        inside = all(min(_shown(axis, axis.values)) <= v <= max(_shown(axis, axis.values)) for axis, v in zip(sweep.axes, shown))
         where = ", ".join(axis_value_text(axis, value) for axis, value in zip(sweep.axes, values))
         label = typographic_unit(f"point {printable(name)!r}: {where}" + ("" if inside else ", outside the sweep"))
         xs: list[float] = []
@@ -366,7 +387,7 @@ def _mark_gate_boundaries(axes: Any, sweep: Sweep, gate: float) -> None:
     axis = sweep.axes[0]
     for value, rising in margin_crossings(sweep, gate):
         side = "above" if rising else "below"
-        axes.axvline(float(axis.to_display(value)), color=GATE, linestyle=(0, (1, 1)), linewidth=1.6,
+        axes.axvline(float(_shown(axis, value)), color=GATE, linestyle=(0, (1, 1)), linewidth=1.6,
                      gid=GATE_BOUNDARY_GID, label=typographic_unit(f"passes the gate {side} {axis.parameter.path} = "
                                                                    f"{axis_value_text(axis, value)}"))
 
@@ -407,7 +428,7 @@ def plot_sweep(sweep: Sweep, path: Path | None = None, ax: Any = None) -> Any:
     from hydrocreep.report.boundaries import boundary_text
 
     axis = sweep.axes[0]
-    x = axis.display_values()
+    x = _shown(axis, axis.values)
     gate = float(sweep.spec.gate.min_margin)
     figure, axes, own = _figure(ax, (7.5, 5.2))
     axes.plot(x, sweep.assessment.creep_index, color=STABLE, label="creep index Z")
@@ -416,10 +437,10 @@ def plot_sweep(sweep: Sweep, path: Path | None = None, ax: Any = None) -> Any:
               label=f"gate Z = {gate:g} Z₀ (min_margin)")
     boundaries = sweep.boundaries()
     for boundary in boundaries:
-        at = float(axis.to_display(boundary.value))
+        at = float(_shown(axis, boundary.value))
         axes.axvline(at, color=CREEPS, alpha=0.7, label=typographic_unit(boundary_text(boundary)))
     creeping = np.ravel(sweep.verdict_code) == VERDICTS.index(Verdict.CREEPS)   # the gating fidelity's
-    spans = located_intervals(x, creeping, [axis.to_display(b.value) for b in boundaries])
+    spans = located_intervals(x, creeping, [_shown(axis, b.value) for b in boundaries])
     for number, (start, end) in enumerate(spans):
         axes.axvspan(start, end, color=CREEPS, alpha=0.1, gid="creeps", label="creeps" if number == 0 else None)
     _mark_spec_value(axes, sweep, axis)
@@ -431,7 +452,7 @@ def plot_sweep(sweep: Sweep, path: Path | None = None, ax: Any = None) -> Any:
     axes.set_yscale("log")
     _log_data_ticks(axes, "y", sweep.assessment.creep_index, gate * np.asarray(sweep.assessment.creep_threshold),
                     sweep.assessment.creep_threshold)
-    axes.set_xlabel(axis_label(axis.parameter.path))
+    axes.set_xlabel(_swept_label(axis))
     axes.set_ylabel("creep index Z, threshold Z₀ [-]")
     axes.set_title(f"{_design_title(sweep.spec.name, sweep.point)}\n{_fixed_values_text(sweep)}", fontsize=10)
     axes.grid(True, which="both", alpha=0.3)
@@ -477,7 +498,7 @@ def plot_creep_map(sweep: Sweep, path: Path | None = None, ax: Any = None) -> An
     Z/Z0 = min_margin; the axes carry the fields' names, symbols and units, the title the
     values held fixed, a cross the spec's own values."""
     first, second = sweep.axes
-    X, Y = np.meshgrid(first.display_values(), second.display_values(), indexing="ij")
+    X, Y = np.meshgrid(_shown(first, first.values), _shown(second, second.values), indexing="ij")
     codes = sweep.verdict_code.astype(float)   # the gating fidelity's verdicts; the contours are Z/Z0
     figure, axes, own = _figure(ax, (7.5, 5))
     from matplotlib.colors import ListedColormap
@@ -512,7 +533,7 @@ def plot_creep_map(sweep: Sweep, path: Path | None = None, ax: Any = None) -> An
         labels.append(f"gate Z/Z₀ = {gate:g} (min_margin)")
     at_x, at_y = (_spec_value(sweep.spec, sweep.point, a.parameter) for a in (first, second))
     if at_x is not None and at_y is not None:
-        handles.append(axes.scatter([float(first.to_display(at_x))], [float(second.to_display(at_y))],
+        handles.append(axes.scatter([float(_shown(first, at_x))], [float(_shown(second, at_y))],
                                     marker="P", s=90, color=PALETTE["black"], zorder=4, gid="spec-value"))
         labels.append(typographic_unit(f"the spec: {axis_value_text(first, at_x)}, {axis_value_text(second, at_y)}"))
     _mark_other_points(axes, sweep, None)
@@ -522,12 +543,12 @@ def plot_creep_map(sweep: Sweep, path: Path | None = None, ax: Any = None) -> An
     axes.legend(handles, labels, fontsize=8, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0)
     if first.log:
         axes.set_xscale("log")
-        _log_data_ticks(axes, "x", first.display_values())
+        _log_data_ticks(axes, "x", _shown(first, first.values))
     if second.log:
         axes.set_yscale("log")
-        _log_data_ticks(axes, "y", second.display_values())
-    axes.set_xlabel(axis_label(first.parameter.path))
-    axes.set_ylabel(axis_label(second.parameter.path))
+        _log_data_ticks(axes, "y", _shown(second, second.values))
+    axes.set_xlabel(_swept_label(first))
+    axes.set_ylabel(_swept_label(second))
     axes.set_title(f"{_design_title(sweep.spec.name, sweep.point)}\n{_fixed_values_text(sweep)}", fontsize=10)
     return _save(figure, path, own)
 
