@@ -346,3 +346,32 @@ def test_a_sweeps_plot_is_in_the_units_of_the_text(tmp_path) -> None:
                                       "--fidelity", "linear", "--units", "imperial", "--plot", str(path)])
     assert result.exit_code == 0, result.output
     assert matplotlib.image.imread(path).shape[2] in (3, 4)
+
+
+def test_a_plates_plot_is_in_the_units_of_the_plate() -> None:
+    """``nameplate --units imperial --plot``: the flow axis and the plate's star in gpm (1 gpm =
+    3.785411784 L/min), the speed in rpm, the title's pressure in psi (1 psi = 6894.757293168
+    Pa); in the default system L/min and MPa as before."""
+    import numpy as np
+
+    from hydrocreep.report.display import significant
+    from hydrocreep.report.plots import plot_rating
+    from hydrocreep.report.unit_systems import using
+    from hydrocreep.studies.nameplate import nameplate_rating
+
+    rating = nameplate_rating(PROTOTYPE, supply_pressure_range=("10 MPa", "10 MPa"),
+                              swash_angle_range=("30 deg", "60 deg"), rows=3)
+    gpm = 3.785411784 / 60_000   # [m^3/s]
+    with using("imperial"):
+        figure = plot_rating(rating, "prototype", None)
+    left, right = figure.axes
+    assert right.get_ylabel() == r"lowest stable flow $Q_\mathrm{BL}$ [gpm]"
+    assert left.get_ylabel() == r"lowest stable speed $\omega_\mathrm{L}$ [rpm]"
+    (flows,) = [line for line in right.lines if line.get_label() == r"lowest stable flow $Q_\mathrm{BL}$"]
+    rows = np.array([row.lowest_stable_flow for row in rating.rows]) / gpm
+    assert all(np.isclose(flows.get_ydata(), value, rtol=1e-12).any() for value in np.maximum(rows, 0.0))
+    stars = [c.get_label() for c in right.collections]
+    assert f"plate: {significant(rating.lowest_stable_flow / gpm)} gpm" in stars
+    assert f"rating over {10e6 / 6894.757293168:.4g} psi" in left.get_title()
+    default = plot_rating(rating, "prototype", None)
+    assert default.axes[1].get_ylabel().endswith("[L/min]") and "rating over 10 MPa" in default.axes[0].get_title()

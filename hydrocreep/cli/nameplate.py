@@ -123,5 +123,6 @@ def nameplate(
     if plot is not None:
         from hydrocreep.report.plots import plot_rating
 
-        plot_rating(rating, loaded.spec.name, plot)
+        with using(units):   # the plot's axes and labels in the units of the plate
+            plot_rating(rating, loaded.spec.name, plot)
         _written(plot)

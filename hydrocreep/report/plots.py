@@ -650,9 +650,17 @@ def plot_fit(result: Any, runs: Any, design: str, path: Path | None) -> Any:
 
 def plot_rating(rating: Rating, design: str, path: Path | None) -> Any:
     """omega_L and Q_BL (worst over the pressure range) against swash angle, with the plate's
-    two worst values marked where they occur. Shaded: the angles at which even the highest
-    rated pressure cannot break the rotor away (from the dense breakaway curve, not the rows)."""
-    from hydrocreep.report.display import degrees, litres_per_minute, rpm, significant
+    two worst values marked where they occur, in the unit system in force. Shaded: the angles
+    at which even the highest rated pressure cannot break the rotor away (from the dense
+    breakaway curve, not the rows)."""
+    from hydrocreep.report.display import degrees, significant
+    from hydrocreep.report.unit_systems import convert, unit_of
+
+    def rpm(speed: float) -> float:
+        return convert(speed, "rad/s")
+
+    def litres_per_minute(flow: float) -> float:
+        return convert(flow, "m^3/s")
 
     plt = _pyplot()
     angles = np.array([degrees(row.swash_angle) for row in rating.rows])
@@ -665,20 +673,20 @@ def plot_rating(rating: Rating, design: str, path: Path | None) -> Any:
     left.plot(speed_angles, speed, marker="o", markevery=[k for k, a in enumerate(speed_angles) if a in angles],
               color=PALETTE["blue"], label=r"lowest stable speed $\omega_\mathrm{L}$")
     left.set_xlabel("swash angle δ [°]")
-    left.set_ylabel(r"lowest stable speed $\omega_\mathrm{L}$ [rpm]", color=PALETTE["blue"])
+    left.set_ylabel(rf"lowest stable speed $\omega_\mathrm{{L}}$ [{unit_of('rad/s')}]", color=PALETTE["blue"])
     right = left.twinx()
     right.plot(flow_angles, np.maximum(flow, 0.0), marker="s",
                markevery=[k for k, a in enumerate(flow_angles) if a in angles], color=PALETTE["orange"],
                label=r"lowest stable flow $Q_\mathrm{BL}$")
-    right.set_ylabel(r"lowest stable flow $Q_\mathrm{BL}$ [L/min]", color=PALETTE["orange"])
+    right.set_ylabel(rf"lowest stable flow $Q_\mathrm{{BL}}$ [{unit_of('m^3/s')}]", color=PALETTE["orange"])
     if np.isfinite(rating.lowest_stable_speed):
         left.scatter([degrees(rating.speed_at[0])], [rpm(rating.lowest_stable_speed)], marker="*", s=160,
                      color=PALETTE["blue"], edgecolors="black", zorder=4,
-                     label=f"plate: {significant(rpm(rating.lowest_stable_speed))} rpm")
+                     label=f"plate: {significant(rpm(rating.lowest_stable_speed))} {unit_of('rad/s')}")
     if np.isfinite(rating.lowest_stable_flow):
         right.scatter([degrees(rating.flow_at[0])], [max(litres_per_minute(rating.lowest_stable_flow), 0.0)],
                       marker="*", s=160, color=PALETTE["orange"], edgecolors="black", zorder=4,
-                      label=f"plate: {significant(litres_per_minute(rating.lowest_stable_flow))} L/min")
+                      label=f"plate: {significant(litres_per_minute(rating.lowest_stable_flow))} {unit_of('m^3/s')}")
     dense, needed = rating.breakaway_curve
     P_max = rating.supply_pressure_range[1]
     never = needed >= P_max
@@ -688,8 +696,8 @@ def plot_rating(rating: Rating, design: str, path: Path | None) -> Any:
     handles = [*left.get_lines(), *right.get_lines(), *left.collections, *right.collections]
     left.legend(handles, [h.get_label() for h in handles], fontsize=8, loc="upper center",
                 bbox_to_anchor=(0.5, -0.14), ncol=2)
-    P = rating.supply_pressure_range
-    pressures = f"{P[0] / 1e6:g} MPa" if P[0] == P[1] else f"{P[0] / 1e6:g}–{P[1] / 1e6:g} MPa"
+    P = [convert(value, "Pa") for value in rating.supply_pressure_range]
+    pressures = (f"{P[0]:.4g} {unit_of('Pa')}" if P[0] == P[1] else f"{P[0]:.4g}–{P[1]:.4g} {unit_of('Pa')}")
     left.set_title(f"{_design_title(design)}: rating over {pressures}")
     left.grid(True, alpha=0.3)
     return _save(figure, path)
