@@ -166,3 +166,54 @@ def test_quiet_prints_only_failures() -> None:
     assert quiet.strip().splitlines()[-1].startswith("4 design(s), 11 point(s)")
     passing = invoke(str(CONFIGS.parent / "tests" / "examples" / "positive" / "overdamped.yaml"), "-q")
     assert passing.exit_code == 0 and passing.stdout.strip().count("\n") == 0
+
+
+@pytest.mark.parametrize("fidelity", ["linear", "nonlinear"])
+def test_the_step_summary_gives_the_margin_the_gate_judged(fidelity: str, tmp_path: Path) -> None:
+    """The job summary's margin column is the gating fidelity's margin, as the JSON report's
+    ``margin`` (and the text table) give it: k* of the exact engine at nonlinear fidelity
+    (0.806 for the prototype's low-flow, where the closed form's Z/Z0 is 0.838)."""
+    prototype = str(CONFIGS / "prototype.yaml")
+    summary = tmp_path / "summary.md"
+    invoke(prototype, "--fidelity", fidelity, env={"GITHUB_ACTIONS": "true", "GITHUB_STEP_SUMMARY": str(summary)})
+    document = json.loads(invoke(prototype, "--fidelity", fidelity, "-f", "json").stdout)
+    rows = [line.split(" | ") for line in summary.read_text().splitlines() if line.startswith("| BIT ")]
+    header = next(line for line in summary.read_text().splitlines() if line.startswith("| design |")).split(" | ")
+    column = header.index("margin")
+    assert [row[column] for row in rows] == [f"{point['margin']:.3g}" for point in document["points"]]
+    assert [point["margin"] for point in document["points"]] == [point["margins"][fidelity]
+                                                                 for point in document["points"]]
+
+
+@pytest.mark.parametrize(("fidelity", "noted"), [("linear", 2), ("nonlinear", 0)])
+def test_cavitation_is_noted_alike_in_the_log_and_the_annotations(fidelity: str, noted: int) -> None:
+    """The spec ``init`` writes: both points' closed-form start-ups take the load pressure below
+    0. At linear fidelity that puts the verdict outside the model's range, noted in the log and
+    as annotations alike; the exact engine holds the pressure at 0 by the load's cavitation model,
+    so at nonlinear fidelity neither the log nor the annotations note it."""
+    template = str(Path(__file__).parent.parent / "hydrocreep" / "templates" / "spec.yaml")
+    text = invoke(template, "--fidelity", fidelity, env={"COLUMNS": "250"}).output
+    actions = invoke(template, "--fidelity", fidelity, env={"GITHUB_ACTIONS": "true", "GITHUB_STEP_SUMMARY": ""})
+    logged = [line for line in text.splitlines() if "the linear model is outside its range" in line]
+    annotated = [line for line in actions.stdout.splitlines() if line.startswith("::") and "cavitation::" in line]
+    assert len(logged) == len(annotated) == noted
+    document = json.loads(invoke(template, "--fidelity", fidelity, "-f", "json").stdout)
+    assert len([w for w in document["warnings"] if "cavitat" in json.dumps(w)]) == noted
+
+
+def test_a_creeping_point_s_annotation_gives_the_margin_the_gate_judged() -> None:
+    """At nonlinear fidelity the prototype's low-flow creeps on the exact engine as in the closed
+    form: the annotation leads with the engine's margin (the JSON report's), the closed form's
+    Z/Z0 named as such beside it; at linear fidelity the message is the closed form's alone."""
+    prototype = str(CONFIGS / "prototype.yaml")
+    margins = json.loads(invoke(prototype, "--fidelity", "nonlinear", "-f", "json").stdout)["points"][0]["margins"]
+    actions = {"GITHUB_ACTIONS": "true", "GITHUB_STEP_SUMMARY": ""}
+    engine = next(line for line in invoke(prototype, "--fidelity", "nonlinear", env=actions).stdout.splitlines()
+                  if line.startswith("::error") and "low-flow%3A creep::" in line)
+    message = engine.split("::", 2)[2]
+    assert message.startswith(f"creeps by the exact stick-slip engine (cavity model: the load keeps its flow) at "
+                              f"margin k* = {margins['nonlinear']:.3g}; the closed form agrees: Z = "), message
+    assert f"margin Z/Z0 = {margins['linear']:.3g})" in message
+    closed = next(line for line in invoke(prototype, "--fidelity", "linear", env=actions).stdout.splitlines()
+                  if line.startswith("::error") and "low-flow%3A creep::" in line)
+    assert closed.split("::", 2)[2].startswith("creeps: Z = ") and f"margin {margins['linear']:.3g})" in closed
