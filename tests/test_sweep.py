@@ -253,3 +253,29 @@ def test_a_grid_beyond_the_engines_limit_is_refused_with_what_to_do() -> None:
     assert runner.invoke(app, [*args, "--fidelity", "linear"]).exit_code == 0
     assert f"most {MAX_ENGINE_SWEEP_POINTS:,} points at nonlinear" in " ".join(
         runner.invoke(app, ["sweep", "--help"], env={"COLUMNS": "200"}).stdout.split())
+
+
+def test_the_sweep_locates_where_its_margin_meets_the_gate_in_text_and_json() -> None:
+    """gate.min_margin 1.1 along the rotor inertia at low-flow: at linear fidelity the located
+    value straddles Z/Z0 = 1.1 (the closed form evaluated 1e-9 either side of it); at the default
+    fidelity the value is where judge's own advice, a search of its own on the engine
+    (gate/engine_advice.py), puts the inertia that reaches the gate: the same to 1e-4 (the
+    width to which each locates k*, MARGIN_RTOL); both said as a sentence and in the JSON."""
+    from hydrocreep.gate.judge import judge
+
+    runner = CliRunner()
+    args = ["sweep", str(CONFIGS / "prototype.yaml"), "--param", "transformer.rotor_inertia", "--range",
+            "0.002..0.03 kg*m^2", "--points", "8"]
+    for fidelity in ("linear", "nonlinear"):
+        document = json.loads(runner.invoke(app, [*args, "--fidelity", fidelity, "-f", "json"]).stdout)
+        (found,) = document["gate_boundaries"]
+        assert found["passes"] == "above" and found["min_margin"] == 1.1
+        assert found["text"] in " ".join(runner.invoke(app, [*args, "--fidelity", fidelity]).stdout.split())
+        value = found["value"]
+        if fidelity == "linear":
+            either_side = run_sweep(SPEC, {"transformer.rotor_inertia": [value * (1 - 1e-9), value * (1 + 1e-9)]},
+                                    fidelity="linear").assessment.margin
+            assert either_side[0] < 1.1 < either_side[1]
+        else:
+            (advice,) = [s for s in judge(SPEC).advice["low-flow"] if s.parameter == "transformer.rotor_inertia"]
+            assert advice.value == pytest.approx(value, rel=1e-4)

@@ -27,6 +27,12 @@ def axis_label(axis: SweepAxis) -> str:
     return f"{axis.parameter.path} [{parameter_unit(axis.parameter).label or '-'}]"
 
 
+def gate_boundary_text(axis: SweepAxis, value: float, rising: bool) -> str:
+    """Where a 1-D sweep's margin crosses the gate, as a sentence with the side that passes:
+    ``passes the gate above load_flow = 34.2 L/min``, the value a designer sizes with."""
+    return f"passes the gate {'above' if rising else 'below'} {axis.parameter.path} = {axis_value_text(axis, value)}"
+
+
 def boundary_text(boundary: Boundary, with_second: bool = True) -> str:
     """A verdict change as a sentence: ``creeps below load_flow = 31.072 L/min``."""
     at = f"{boundary.axis.parameter.path} = {axis_value_text(boundary.axis, boundary.value)}"

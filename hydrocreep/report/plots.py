@@ -21,7 +21,7 @@ import numpy as np
 
 from hydrocreep.errors import HydrocreepError
 from hydrocreep.model.assessment import VERDICTS, Verdict
-from hydrocreep.report.boundaries import axis_value_text
+from hydrocreep.report.boundaries import axis_value_text, gate_boundary_text
 
 if TYPE_CHECKING:
     from hydrocreep.studies.nameplate import Rating
@@ -386,10 +386,8 @@ def _mark_gate_boundaries(axes: Any, sweep: Sweep, gate: float) -> None:
         return
     axis = sweep.axes[0]
     for value, rising in margin_crossings(sweep, gate):
-        side = "above" if rising else "below"
         axes.axvline(float(_shown(axis, value)), color=GATE, linestyle=(0, (1, 1)), linewidth=1.6,
-                     gid=GATE_BOUNDARY_GID, label=typographic_unit(f"passes the gate {side} {axis.parameter.path} = "
-                                                                   f"{axis_value_text(axis, value)}"))
+                     gid=GATE_BOUNDARY_GID, label=typographic_unit(gate_boundary_text(axis, value, rising)))
 
 
 def located_intervals(x: Any, flags: Any, boundaries: Any) -> list[tuple[float, float]]:

@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 
 from hydrocreep.model.assessment import VERDICTS, Verdict
-from hydrocreep.report.boundaries import axis_label, axis_value_text, boundary_text
+from hydrocreep.report.boundaries import axis_label, axis_value_text, boundary_text, gate_boundary_text
 from hydrocreep.report.decimals import decimal_columns
 from hydrocreep.report.display import json_number, significant
 from hydrocreep.report.envelope import render_envelope
@@ -38,13 +38,27 @@ MAX_TABLE_ROWS = 40
 
 
 def sweep_renderables(sweep: Sweep) -> list[Any]:
-    """What ``sweep`` shows: the table, then each boundary of a 1-D sweep as a sentence."""
+    """What ``sweep`` shows: the table, then each boundary of a 1-D sweep as a sentence, and
+    where its margin crosses the gate (:func:`gate_boundaries`)."""
     out: list[Any] = [sweep_table(sweep)]
     if len(sweep.axes) == 1:
         out += [boundary_text(boundary) for boundary in sweep.boundaries()]
+        out += [gate_boundary_text(sweep.axes[0], value, rising) for value, rising in gate_boundaries(sweep)]
     if not sweep.boundaries():
         out.append("the verdict does not change over the sweep")
     return out
+
+
+def gate_boundaries(sweep: Sweep) -> list[tuple[float, bool]]:
+    """Where a 1-D sweep's gating margin crosses the spec's ``gate.min_margin`` above 1
+    (:func:`hydrocreep.studies.sweep.margin_crossings`: each SI value and whether values above
+    it pass); none for a map, nor for a gate of 1 or less, whose boundary is the creep boundary."""
+    from hydrocreep.studies.sweep import margin_crossings
+
+    gate = float(sweep.spec.gate.min_margin)
+    if len(sweep.axes) != 1 or gate <= 1.0:
+        return []
+    return margin_crossings(sweep, gate)
 
 
 def sweep_rows(sweep: Sweep) -> list[dict[str, Any]]:
@@ -104,6 +118,11 @@ def _header(sweep: Sweep) -> dict[str, Any]:
         "boundaries": [
             {"value": b.value, "value2": b.value2, "below": b.below.value, "above": b.above.value, "text": boundary_text(b)}
             for b in sweep.boundaries()
+        ],
+        "gate_boundaries": [
+            {"value": value, "passes": "above" if rising else "below", "min_margin": float(sweep.spec.gate.min_margin),
+             "text": gate_boundary_text(sweep.axes[0], value, rising)}
+            for value, rising in gate_boundaries(sweep)
         ],
     }
 
