@@ -56,10 +56,10 @@ def sweep(
     log2: Annotated[bool, typer.Option("--log2", help="Space the second range logarithmically.")] = False,
     point: Annotated[str | None, typer.Option(metavar="NAME", help="Operating point to sweep at (default: "
                                                  "the first).")] = None,
-    output_format: Annotated[str, _format_option(TABLE_FORMATS, "text, json or csv (SI).")] = "text",
+    output_format: Annotated[str, _format_option(TABLE_FORMATS, "text, json (SI) or csv (SI unless --units).")] = "text",
     output: Annotated[str | None, _output_option()] = None,
     csv_file: Annotated[str | None, typer.Option("--csv", metavar="FILE", help="Also write every row as CSV "
-                                                    "(SI) to FILE ('-': standard output).")] = None,
+                                                    "(SI unless --units) to FILE ('-': standard output).")] = None,
     plot: Annotated[Path | None, typer.Option(metavar="FILE", help="Plot Z and Z0 (1-D) or the creep map (2-D) "
                                                  "to .png, .svg or .pdf.")] = None,
     fidelity: Annotated[
