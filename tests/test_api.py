@@ -58,6 +58,7 @@ def test_simulation_of_design_objects_equals_that_of_the_spec() -> None:
     assert np.array_equal(by_spec.speed, by_objects.speed)
 
 
+@pytest.mark.slow
 def test_nameplate_of_a_spec_equals_that_of_its_objects() -> None:
     spec = hydrocreep.load_spec(PATH).spec
     by_spec = hydrocreep.nameplate_rating(PATH, rows=5)

@@ -72,6 +72,7 @@ def test_the_default_judge_prints_the_engines_advice() -> None:
     assert "confirmed at the gating fidelity" in run.stdout
 
 
+@pytest.mark.slow
 def test_judges_default_verdict_is_simulates_at_every_shipped_point() -> None:
     """The default judgement is the exact engine's start-up, as `simulate` runs it (cavity load,
     or the throttle's own law): the same verdict at every point of configs/, and simulate's

@@ -141,6 +141,7 @@ def test_a_simulations_legends_stand_beside_the_data() -> None:
         assert box.x0 >= data.x1 and not box.overlaps(data), (box, data)
 
 
+@pytest.mark.slow
 def test_the_plates_worst_flow_is_on_its_curve() -> None:
     """The plate's worst lowest stable flow lies between two rows of swash angle: the star is a
     point of the curve drawn (it stood off it, the curve joining the rows only)."""
@@ -348,6 +349,7 @@ def test_a_sweeps_plot_is_in_the_units_of_the_text(tmp_path) -> None:
     assert matplotlib.image.imread(path).shape[2] in (3, 4)
 
 
+@pytest.mark.slow
 def test_a_plates_plot_is_in_the_units_of_the_plate() -> None:
     """``nameplate --units imperial --plot``: the flow axis and the plate's star in gpm (1 gpm =
     3.785411784 L/min), the speed in rpm, the title's pressure in psi (1 psi = 6894.757293168

@@ -157,6 +157,7 @@ def test_judge_csv_is_one_row_per_point_with_units_in_the_headers() -> None:
     assert overdamped["margin [1]"] == ""   # an infinite margin has no number: empty, as null in JSON
 
 
+@pytest.mark.slow
 def test_nameplate_csv_is_one_row_per_swash_angle() -> None:
     result = runner.invoke(app, ["nameplate", PROTOTYPE, "--format", "csv", "--rows", "4", "--swash-angle",
                                  "10..70 deg"])
@@ -182,6 +183,7 @@ MACHINE_STREAMS = [
 ]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(("name", "arguments", "kind"), MACHINE_STREAMS, ids=[m[0] for m in MACHINE_STREAMS])
 def test_a_machine_stream_is_alone_on_stdout(name: str, arguments: list[str], kind: str) -> None:
     result = runner.invoke(app, arguments)

@@ -36,6 +36,7 @@ def test_monotone_to_the_end_refuses_what_it_should() -> None:
             monotone_to_the_end(wrong)
 
 
+@pytest.mark.slow
 def test_a_sweep_tells_its_points_block_by_block_and_gives_the_same_bits(monkeypatch: pytest.MonkeyPatch) -> None:
     import hydrocreep.studies.sweep as sweep
 

@@ -85,6 +85,7 @@ def nameplate(*arguments: str):
     return CliRunner().invoke(app, ["nameplate", *arguments])
 
 
+@pytest.mark.slow
 def test_json_output_has_the_rating_and_rows() -> None:
     result = nameplate(str(CONFIGS / "prototype.yaml"), "--format", "json", "--rows", "5")
     assert result.exit_code == 0, result.output

@@ -519,6 +519,7 @@ def test_a_run_without_flows_has_none_to_compare() -> None:
     assert compare_run(run, times, speed, pressure, point_inputs(SPEC, "low-flow")).flows is None
 
 
+@pytest.mark.slow
 def test_a_fit_reports_the_papers_metrics_of_each_run_at_the_fitted_values() -> None:
     from hydrocreep.report.rig import fit_document
 

@@ -174,6 +174,7 @@ def test_the_project_configs_fidelity_is_the_default(tmp_path: Path) -> None:
     assert swept["fidelity"] == "linear" and "margins" not in swept["rows"][0]
 
 
+@pytest.mark.slow
 def test_the_nonlinear_outputs_are_valid_against_the_shipped_schema() -> None:
     plate = runner.invoke(app, ["nameplate", str(PROTOTYPE), "--supply-pressure", "10 MPa", "--swash-angle", "30 deg",
                                 "-f", "json", "--fidelity", "nonlinear"])
@@ -197,6 +198,7 @@ def test_the_nonlinear_outputs_are_valid_against_the_shipped_schema() -> None:
     assert row[header.index("verdicts.nonlinear")] == "creeps"
 
 
+@pytest.mark.slow
 def test_the_confidence_plate_says_it_is_the_closed_forms() -> None:
     """--confidence rates each unit drawn on the closed form at every fidelity: at nonlinear the
     plate says so beside the numbers, and the JSON names its fidelity."""

@@ -83,6 +83,7 @@ def test_sweep_csv(system: str) -> None:
     assert rows[1]["verdict"] == "stable"
 
 
+@pytest.mark.slow
 def test_sweep_csv_json_stay_si_unless_named() -> None:
     arguments = ("sweep", PROTOTYPE, "--param", "load_flow", "--values", "26 L/min, 40 L/min")
     assert run(*arguments, "-f", "csv") == run(*arguments, "-f", "csv", "--units", "si")
@@ -111,6 +112,7 @@ def test_the_config_key_sets_a_sweeps_units(tmp_path: Path) -> None:
     assert wrong.exit_code == 2 and "hydrocreep.toml:1: units: expected one of si, engineering, imperial" in wrong.stderr
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("system", SYSTEMS)
 def test_nameplate_plate_table_and_csv(system: str) -> None:
     (flow_unit, flow_size), (pressure_unit, pressure_size), (speed_unit, speed_size) = SYSTEMS[system]
@@ -130,6 +132,7 @@ def test_nameplate_plate_table_and_csv(system: str) -> None:
         rating["lowest_stable_flow"] / flow_size, rel=1e-12)
 
 
+@pytest.mark.slow
 def test_nameplate_csv_json_stay_si_unless_named() -> None:
     arguments = ("nameplate", PROTOTYPE, *ONE_CONDITION)
     assert run(*arguments, "-f", "csv") == run(*arguments, "-f", "csv", "--units", "si")
@@ -137,6 +140,7 @@ def test_nameplate_csv_json_stay_si_unless_named() -> None:
     assert run(*arguments) == run(*arguments, "--units", "engineering")
 
 
+@pytest.mark.slow
 def test_nameplate_any_flow_cell_is_judges() -> None:
     """The per-angle table's cell of a lowest stable flow below 0 is ``0 (any)`` as judge's
     (it was ``0 L/min (any flow)`` under a header already saying [L/min]); the plate's line

@@ -255,6 +255,7 @@ def test_a_grid_beyond_the_engines_limit_is_refused_with_what_to_do() -> None:
         runner.invoke(app, ["sweep", "--help"], env={"COLUMNS": "200"}).stdout.split())
 
 
+@pytest.mark.slow
 def test_the_sweep_locates_where_its_margin_meets_the_gate_in_text_and_json() -> None:
     """gate.min_margin 1.1 along the rotor inertia at low-flow: at linear fidelity the located
     value straddles Z/Z0 = 1.1 (the closed form evaluated 1e-9 either side of it); at the default

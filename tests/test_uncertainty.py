@@ -305,6 +305,7 @@ def test_uncertainty_json_has_the_contracts_keys() -> None:
         assert {"parameter", "first_order", "total"} <= set(point["sensitivity"][0])
 
 
+@pytest.mark.slow
 def test_judge_gates_the_creep_probability() -> None:
     result = runner.invoke(app, ["judge", str(TOLERANCED), "-f", "json"])
     assert result.exit_code == 1
@@ -722,6 +723,7 @@ def test_every_judge_format_carries_a_creep_probability_failure(output_format: s
         assert "creep probability" in text
 
 
+@pytest.mark.slow
 def test_a_sweep_of_the_oil_temperature_finds_where_the_judge_turns() -> None:
     """The boundaries of a temperature sweep, written back as the point's temperature, judge to a
     margin of 1 (the bisection's 1e-12 relative width in T moves the margin by far less than 1e-6)."""

@@ -137,6 +137,7 @@ def test_a_unit_that_stops_below_its_breakaway_limit_has_a_creep_margin() -> Non
     assert judged.limited_by == "creep" and 1.17 <= judged.margin <= 1.19, judged
 
 
+@pytest.mark.slow
 def test_a_nonlinear_study_reports_the_engines_numbers_and_the_closed_forms_beside() -> None:
     """Every draw of a study at nonlinear, judged again one by one by the scalar engine
     (``nonlinear_judgement``, its own bisection, no batch) gives the study's quantiles exactly; the

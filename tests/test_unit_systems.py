@@ -214,6 +214,7 @@ def test_uncertainty_text_in_imperial() -> None:
     assert shown is not None and float(shown.group(1)) == pytest.approx(flow, rel=5e-3)   # 3 significant figures
 
 
+@pytest.mark.slow
 def test_fit_text_in_imperial() -> None:
     """The fitted coefficients in lbf*ft and lb*ft^2 (hand: 30.1 N*m = 22.201 lbf*ft, 0.01 kg*m^2 =
     0.2373 lb*ft^2, the spec's values), the fitted ones the JSON's (SI) converted; the default
@@ -248,6 +249,7 @@ def test_sarif_messages_follow_the_units() -> None:
     assert any("at the breakaway pressure 2.882 MPa" in r["message"]["text"] for r in default["runs"][0]["results"])
 
 
+@pytest.mark.slow
 def test_the_config_key_sets_the_units_of_uncertainty_and_fit(tmp_path: Path) -> None:
     """A project config's ``units = "imperial"`` beside the spec: uncertainty's table in gpm, fit's
     coefficients in lbf*ft (as --units imperial gives them); --units on the command line wins."""

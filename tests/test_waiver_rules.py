@@ -285,6 +285,7 @@ def test_a_duplicate_waiver_through_the_api_is_a_spec_problem(tmp_path: Path) ->
 
 @pytest.mark.parametrize("rated_rules, exit_code", [(["creep-probability"], 1),
                                                      (["cannot-start", "creep-probability"], 0)])
+@pytest.mark.slow
 def test_a_creep_probability_waiver_does_not_hide_a_point_that_cannot_start(
         tmp_path: Path, rated_rules: list[str], exit_code: int) -> None:
     # configs/prototype-tolerances.yaml at 30 deg: rated is stable, but more than 5 % of its units
