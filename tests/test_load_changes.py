@@ -404,3 +404,17 @@ def test_at_piston_fidelity_the_floor_is_the_exact_engines_not_the_closed_forms(
     for name in ("low-flow", "rated"):
         assert piston[name]["step_down_floor"] == nonlinear[name]["step_down_floor"] is not None
         assert piston[name]["step_down_floor_conditions"]["fidelity"] == "nonlinear"
+
+
+def test_a_throttle_points_floor_and_ramp_name_no_model_that_did_not_give_them() -> None:
+    """No model gives a throttle point's step-down floor or ramp-down time: the sentence says the
+    load, not the exact engine or the linear model, and why."""
+    from typer.testing import CliRunner
+
+    from conftest import CONFIGS
+    from hydrocreep.cli.app import app
+
+    text = " ".join(CliRunner().invoke(app, ["judge", str(CONFIGS / "paper-rig.yaml")]).stdout.split())
+    assert "step-down floor not given (from the steady state at 26 L/min; throttle load): a step or a ramp" in text
+    assert "down to 8.363 L/min; throttle load)" in text
+    assert "engine, throttle load" not in text and "model, throttle load" not in text

@@ -28,7 +28,7 @@ __all__ = [
 #: Why a step down is not judged at linear fidelity, by :data:`hydrocreep.engines.load_changes.FLOOR_REASONS`.
 STEP_DOWN_REASONS = {
     "unstable": "the point has no stable running (zeta <= 0)",
-    "throttle": "the closed form is for a constant-flow load, not a throttle",
+    "throttle": "a step or a ramp of the demand is set for a constant-flow load, not a throttle (whose flow follows the load pressure)",
     "not-running": "the point has no positive steady speed and load pressure to step from",
     "cavitates": "the linear response takes the load pressure below 0, where the load's cavitation model decides",
 }
@@ -65,10 +65,16 @@ _RAMP_TARGET = {"linear": "the point's lowest stable flow (Eq. 36; 0 where every
 _FIDELITY_WORDS = {"linear": "linear model", "nonlinear": "exact stick-slip engine"}
 
 
+def _model_and_load(load: str, fidelity: Fidelity) -> str:
+    """The model a floor or a ramp time comes from and its load: none is named for a throttle,
+    whose floor and ramp no model gives (:data:`STEP_DOWN_REASONS`)."""
+    return "throttle load" if load == "throttle" else f"{_FIDELITY_WORDS[fidelity]}, {load} load"
+
+
 def step_down_conditions(flow: float, load: str, fidelity: Fidelity = Fidelity.LINEAR) -> str:
     """The conditions of a step-down floor: where the step starts, the fidelity, the load (its
     cavitation model, or ``throttle``)."""
-    return f"from the steady state at {amount(flow, 'm^3/s')}; {_FIDELITY_WORDS[fidelity]}, {load} load"
+    return f"from the steady state at {amount(flow, 'm^3/s')}; {_model_and_load(load, fidelity)}"
 
 
 #: A step-down floor of 0: no flow lies below it, so no step of the demand stops the rotor.
@@ -109,7 +115,7 @@ def ramp_down_conditions(flow: float, to_flow: float, load: str, fidelity: Fidel
     """The conditions of a ramp-down time: from where, down to which flow, fidelity and load model
     (``load``: the load's cavitation model, or ``throttle``)."""
     target = amount(to_flow, "m^3/s") if math.isfinite(to_flow) else "its lowest stable flow (none found)"
-    return f"from the steady state at {amount(flow, 'm^3/s')} down to {target}; {_FIDELITY_WORDS[fidelity]}, {load} load"
+    return f"from the steady state at {amount(flow, 'm^3/s')} down to {target}; {_model_and_load(load, fidelity)}"
 
 
 def ramp_down_value(ramp: Any, index: int) -> str:
