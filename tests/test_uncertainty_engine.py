@@ -222,4 +222,5 @@ def test_the_json_of_a_nonlinear_study_is_valid_and_carries_the_closed_form_besi
     assert point["linear_nominal_margin"] != point["nominal_margin"]
     text = CliRunner().invoke(app, ["uncertainty", str(CONFIGS / "prototype-tolerances.yaml"), "--samples", "20"])
     assert text.exit_code == 0, text.output
-    assert "on the exact engine" in text.output and "k*" in text.output
+    said = " ".join(text.output.split())   # the title wraps where the spec's path makes it long
+    assert "on the exact engine" in said and "k*" in said
