@@ -13,6 +13,7 @@ margin only up to an interior maximum.
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -155,18 +156,41 @@ def _advise_block(
     """:func:`advise_points` of one block (every field an array of F)."""
     import dataclasses
 
-    from hydrocreep.model.parameters import SWEEPABLE
-    from hydrocreep.specfile.units import DIMENSIONS
-
-    F, P = gates.size, len(parameters)
+    F = gates.size
 
     def points(value: object) -> FloatArray:
         return np.broadcast_to(np.asarray(np.nan if value is None else value, dtype=float), (F,)).astype(float)
 
-    present = np.empty((F, P))
+    present, usable, safe, grid = _scan_grid((transformer, fluid, conditions), points, F, parameters, bounds)
+    items: tuple[Any, ...] = (transformer, fluid, conditions)
+    base = tuple(dataclasses.replace(item, **{
+        f.name: points(getattr(item, f.name))[:, None] for f in dataclasses.fields(item)
+        if getattr(item, f.name) is not None}) for item in items)
+    evaluate = functools.partial(_evaluate, functools.partial(_assess_pairs, base, parameters, gates))
+    passes, margins = evaluate(grid, usable)
+    found, boundary = _nearest_boundary(evaluate, grid, passes, safe, usable)
+    boundary_margin = evaluate(boundary[..., None], found)[1][..., 0]
+    best_margin, best_value = _best(evaluate, grid, margins, usable & ~found)
+    return [_suggestions(parameters, usable[f], found[f], boundary[f], boundary_margin[f], best_value[f],
+                         best_margin[f], present[f], float(gates[f])) for f in range(F)]
+
+
+def _scan_grid(
+    items: tuple[Transformer, Fluid, OperatingConditions], points: Any, F: int, parameters: Sequence[str],
+    bounds: dict[str, tuple[float, float]],
+) -> tuple[FloatArray, NDArray[np.bool_], FloatArray, FloatArray]:
+    """The grid each (point, parameter) pair is scanned on (SI, as the spec writes each field):
+    ``(present, usable, safe, grid)``, the present values (F, P), whether a ratio about each
+    means something (finite, positive), the present value or 1 where not, and the geometric grid
+    (F, P, _GRID + 1) from value/_SPAN to value*_SPAN within the field's limits and ``bounds``,
+    the present value among its points."""
+    from hydrocreep.model.parameters import SWEEPABLE
+
+    transformer = items[0]
+    present = np.empty((F, len(parameters)))
     for k, path in enumerate(parameters):
         parameter = SWEEPABLE[path]
-        present[:, k] = points(parameter.value_in((transformer, fluid, conditions)))
+        present[:, k] = points(parameter.value_in(items))
     usable = np.isfinite(present) & (present > 0)  # a ratio about 0 means nothing
     safe = np.where(usable, present, 1.0)
     wrap_T = points(transformer.wrap_angle_T)
@@ -183,62 +207,73 @@ def _advise_block(
     grid = np.exp(np.log(low)[..., None] + (np.log(high) - np.log(low))[..., None] * fractions)
     grid = np.clip(grid, low[..., None], high[..., None])  # exp(log x) may round past an end
     grid = np.sort(np.concatenate([grid, safe[..., None]], axis=-1), axis=-1)
+    return present, usable, safe, grid
 
-    items: tuple[Any, ...] = (transformer, fluid, conditions)
-    base = tuple(dataclasses.replace(item, **{
-        f.name: points(getattr(item, f.name))[:, None] for f in dataclasses.fields(item)
-        if getattr(item, f.name) is not None}) for item in items)
 
-    def evaluate(values: FloatArray, where: NDArray[np.bool_]) -> tuple[FloatArray, FloatArray]:
-        """(passes, margin) of ``values`` (shape (F, P, n)): at [f, k, j] point f with parameter
-        k set to ``values[f, k, j]`` and every other input as the point has it; only the pairs
-        ``where`` (F, P) is true are assessed (the others: fails, margin NaN), all in one
-        vectorised assessment (per-call overhead, not points, is the cost of a small block)."""
-        passes = np.zeros(values.shape, dtype=bool)
-        margin = np.full(values.shape, np.nan)
-        # parameter by parameter, so that a chunk of the grid changes one field
-        column_major = np.nonzero(where.T)
-        pairs = (column_major[1], column_major[0])
-        n = values.shape[-1]
-        size = max(1, _CALL_POINTS // n)   # the memory of one assessment stays bounded
-        for start in range(0, pairs[0].size, size):
-            point, column = pairs[0][start:start + size], pairs[1][start:start + size]
-            passes[point, column, :], margin[point, column, :] = assess_pairs(values, point, column)
-        return passes, margin
+def _evaluate(assess_pairs: Any, values: FloatArray, where: NDArray[np.bool_]) -> tuple[FloatArray, FloatArray]:
+    """(passes, margin) of ``values`` (shape (F, P, n)): at [f, k, j] point f with parameter
+    k set to ``values[f, k, j]`` and every other input as the point has it; only the pairs
+    ``where`` (F, P) is true are assessed (the others: fails, margin NaN), all in one
+    vectorised assessment (per-call overhead, not points, is the cost of a small block)."""
+    passes = np.zeros(values.shape, dtype=bool)
+    margin = np.full(values.shape, np.nan)
+    # parameter by parameter, so that a chunk of the grid changes one field
+    column_major = np.nonzero(where.T)
+    pairs = (column_major[1], column_major[0])
+    n = values.shape[-1]
+    size = max(1, _CALL_POINTS // n)   # the memory of one assessment stays bounded
+    for start in range(0, pairs[0].size, size):
+        point, column = pairs[0][start:start + size], pairs[1][start:start + size]
+        passes[point, column, :], margin[point, column, :] = assess_pairs(values, point, column)
+    return passes, margin
 
-    def assess_pairs(values: FloatArray, point: NDArray[np.intp],
-                     column: NDArray[np.intp]) -> tuple[NDArray[np.bool_], FloatArray]:
-        n = values.shape[-1]
-        inputs: list[Any] = [rows_of(item, point) for item in base]
-        fields: dict[tuple[int, str], FloatArray] = {}
-        for k, path in enumerate(parameters):
-            mine = column == k
-            if not mine.any():
-                continue
-            parameter = SWEEPABLE[path]
-            key = (parameter.input_index, parameter.field)
-            stored = parameter.stored(values[point[mine], k, :])
-            if mine.all():
-                fields[key] = np.asarray(stored, dtype=float)
-                continue
-            if key not in fields:
-                present_field = parameter.solver_field((inputs[0], inputs[1], inputs[2]))
-                assert present_field is not None  # a field the point lacks is not usable, never assessed
-                fields[key] = np.array(np.broadcast_to(present_field, (point.size, n)), dtype=float)
-            fields[key][mine] = stored
-        for (target, name), array in fields.items():
-            inputs[target] = dataclasses.replace(inputs[target], **{name: array})
-        with np.errstate(all="ignore"):
-            result = assess_points(*inputs, verdicts_only=True)
-        # the margin where it means something (stable or creeping points); -inf where the
-        # rotor never starts or the friction data contradict each other
-        judged = np.isin(result.verdict_code, (_STABLE, _CREEPS))
-        if result.steady_speed is not None:  # a speed no machine runs at is no design (hydrocreep.model.validity)
-            judged &= np.abs(np.asarray(result.steady_speed)) <= MAX_STEADY_SPEED
-        found_margin = np.where(judged, result.margin, -np.inf)
-        return (result.verdict_code == _STABLE) & (found_margin >= gates[point, None]), found_margin
 
-    passes, margins = evaluate(grid, usable)
+def _assess_pairs(base: tuple[Any, ...], parameters: Sequence[str], gates: FloatArray, values: FloatArray,
+                  point: NDArray[np.intp], column: NDArray[np.intp]) -> tuple[NDArray[np.bool_], FloatArray]:
+    """(passes, margin Z/Z0) of the pairs (``point``, ``column``), each row of ``values`` its
+    parameter's values (SI), on the closed form: the margin -inf where the rotor never starts,
+    the friction data contradict each other or the steady speed is no machine's."""
+    import dataclasses
+
+    from hydrocreep.model.parameters import SWEEPABLE
+
+    n = values.shape[-1]
+    inputs: list[Any] = [rows_of(item, point) for item in base]
+    fields: dict[tuple[int, str], FloatArray] = {}
+    for k, path in enumerate(parameters):
+        mine = column == k
+        if not mine.any():
+            continue
+        parameter = SWEEPABLE[path]
+        key = (parameter.input_index, parameter.field)
+        stored = parameter.stored(values[point[mine], k, :])
+        if mine.all():
+            fields[key] = np.asarray(stored, dtype=float)
+            continue
+        if key not in fields:
+            present_field = parameter.solver_field((inputs[0], inputs[1], inputs[2]))
+            assert present_field is not None  # a field the point lacks is not usable, never assessed
+            fields[key] = np.array(np.broadcast_to(present_field, (point.size, n)), dtype=float)
+        fields[key][mine] = stored
+    for (target, name), array in fields.items():
+        inputs[target] = dataclasses.replace(inputs[target], **{name: array})
+    with np.errstate(all="ignore"):
+        result = assess_points(*inputs, verdicts_only=True)
+    # the margin where it means something (stable or creeping points); -inf where the
+    # rotor never starts or the friction data contradict each other
+    judged = np.isin(result.verdict_code, (_STABLE, _CREEPS))
+    if result.steady_speed is not None:  # a speed no machine runs at is no design (hydrocreep.model.validity)
+        judged &= np.abs(np.asarray(result.steady_speed)) <= MAX_STEADY_SPEED
+    found_margin = np.where(judged, result.margin, -np.inf)
+    return (result.verdict_code == _STABLE) & (found_margin >= gates[point, None]), found_margin
+
+
+def _nearest_boundary(
+    evaluate: Any, grid: FloatArray, passes: NDArray[Any], safe: FloatArray, usable: NDArray[np.bool_],
+) -> tuple[NDArray[np.bool_], FloatArray]:
+    """``(found, boundary)``: whether each pair's grid crosses the gate, and the value (SI) of
+    the crossing nearest to the present one in ratio, bracketed by _SECTIONS points a step to a
+    relative width of 1e-12, the side that passes (the present value where none is found)."""
     change = passes[..., 1:] != passes[..., :-1]
     middles = np.sqrt(grid[..., 1:] * grid[..., :-1])
     distance = np.where(change, np.abs(np.log(middles / safe[..., None])), np.inf)
@@ -265,28 +300,35 @@ def _advise_block(
         new_left = np.where(crossed, new_left, inside[..., -1])
         new_right = np.where(crossed, np.take_along_axis(inside, first[..., None], axis=-1)[..., 0], right)
         left, right = np.where(active, new_left, left), np.where(active, new_right, right)
-    boundary = np.where(found, np.where(left_pass, left, right), safe)  # the side that passes
-    boundary_margin = evaluate(boundary[..., None], found)[1][..., 0]
-    best_margin, best_value = _best(evaluate, grid, margins, usable & ~found)
-    out: list[list[Suggestion]] = []
-    for f in range(F):
-        suggestions = []
-        for k, path in enumerate(parameters):
-            if not usable[f, k]:
-                continue
-            parameter = SWEEPABLE[path]
-            unit = DIMENSIONS[parameter.dimension].si_unit if parameter.dimension else "1"
-            if found[f, k]:
-                value, margin, reaches = float(boundary[f, k]), float(boundary_margin[f, k]), True
-            else:
-                value, margin = float(best_value[f, k]), float(best_margin[f, k])
-                reaches = bool(margin >= gates[f])
-                if not math.isfinite(margin):
-                    continue  # no value of its range lets the rotor start: it cannot help
-            suggestions.append(Suggestion(path, value, unit, float(value / present[f, k] - 1.0), reaches, margin))
-        suggestions.sort(key=lambda s: (s.kind != "design", not s.reaches_gate, abs(math.log1p(s.relative_change))))
-        out.append(suggestions)
-    return out
+    return found, np.where(found, np.where(left_pass, left, right), safe)  # the side that passes
+
+
+def _suggestions(
+    parameters: Sequence[str], usable: NDArray[np.bool_], found: NDArray[np.bool_], boundary: FloatArray,
+    boundary_margin: FloatArray, best_value: FloatArray, best_margin: FloatArray, present: FloatArray, gate: float,
+) -> list[Suggestion]:
+    """One point's suggestions (each argument its row of P), design changes first, then those
+    that reach the gate, then the smallest relative change; a parameter no value of whose range
+    lets the rotor start is left out."""
+    from hydrocreep.model.parameters import SWEEPABLE
+    from hydrocreep.specfile.units import DIMENSIONS
+
+    suggestions = []
+    for k, path in enumerate(parameters):
+        if not usable[k]:
+            continue
+        parameter = SWEEPABLE[path]
+        unit = DIMENSIONS[parameter.dimension].si_unit if parameter.dimension else "1"
+        if found[k]:
+            value, margin, reaches = float(boundary[k]), float(boundary_margin[k]), True
+        else:
+            value, margin = float(best_value[k]), float(best_margin[k])
+            reaches = bool(margin >= gate)
+            if not math.isfinite(margin):
+                continue  # no value of its range lets the rotor start: it cannot help
+        suggestions.append(Suggestion(path, value, unit, float(value / present[k] - 1.0), reaches, margin))
+    suggestions.sort(key=lambda s: (s.kind != "design", not s.reaches_gate, abs(math.log1p(s.relative_change))))
+    return suggestions
 
 
 def _best(evaluate: Any, grid: FloatArray, margins: FloatArray,
