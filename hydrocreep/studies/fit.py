@@ -155,15 +155,60 @@ def fit_runs(
     it when the instant was detected from the speed; a triggered recorder's t = 0 is exact.
     ``cavitation`` defaults to the spec's declared load (``load.cavitation``). ``spec`` is
     anything :func:`hydrocreep.specfile.coercion.as_design_spec` takes (a path, a spec, a mapping)."""
-    from scipy.optimize import least_squares
-
-    from hydrocreep.engines.exact import SlideSystem, simulate_stick_slip
-    from hydrocreep.model.parameters import SWEEPABLE, with_values
+    from hydrocreep.model.parameters import SWEEPABLE
     from hydrocreep.specfile.coercion import as_design_spec
     from hydrocreep.specfile.units import DIMENSIONS
 
     spec = as_design_spec(spec)
     held = spec.load.cavitation_model if cavitation is None else mode(Cavitation, cavitation, "cavitation")
+    paths, bases = _fitted_paths(spec, runs, parameters)
+    initial = np.array([_initial_value(spec, path) for path in paths])
+    linear = np.array([path in _LINEAR for path in paths])
+    if np.any(~linear & (initial <= 0)):
+        raise InputError("a fitted field that must be positive starts at 0 in the spec")
+    model = _RunsModel(runs, bases, paths, initial, linear, len(runs) if fit_breakaway else 0, held)
+    n, shifts = len(paths), model.shifts
+    lower, upper = _fit_bounds(spec, paths, initial, linear, shifts)
+    best = _least_squares(model.residuals, n, shifts, lower, upper, loss, starts, seed)
+    u, jacobian = best.x, best.jac
+    span = np.where(np.isfinite(upper - lower), upper - lower, 1.0)
+    at_bound = ((best.active_mask != 0) | (np.abs(u - lower) <= 1e-7 * span) | (np.abs(upper - u) <= 1e-7 * span))[:n]
+    residual = model.residuals(u)
+    m = residual.size
+    variance = float(residual @ residual) / max(m - n - shifts, 1)
+    # the covariance of the coefficients with the breakaway shifts accounted for (the block of
+    # the full inverse), and the identifiability of the coefficients alone
+    covariance_u = (variance * np.linalg.pinv(jacobian.T @ jacobian))[:n, :n]
+    jacobian = jacobian[:, :n]
+    singular = np.linalg.svd(jacobian, compute_uv=False)
+    _, _, vt = np.linalg.svd(jacobian, full_matrices=False)
+    values = model.values_of(u)
+    derivative = np.where(linear, np.maximum(np.abs(initial), 1.0), values)  # d value / d u
+    stderr = np.sqrt(np.clip(np.diag(covariance_u), 0.0, None)) * np.abs(derivative)
+    stderr = np.where(at_bound, np.nan, stderr)   # a bound, not a minimum: no standard error
+    spread_u = np.sqrt(np.clip(np.diag(covariance_u), 0.0, None))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        correlation = covariance_u / np.outer(spread_u, spread_u)
+    correlation = np.where(np.isfinite(correlation), correlation, 0.0)
+    identifiable, not_identifiable = identifiability(singular, vt, math.sqrt(variance), spread_u, at_bound, paths)
+    units = []
+    for path in paths:
+        dimension = SWEEPABLE[path].dimension
+        units.append(DIMENSIONS[dimension].si_unit if dimension else "1")
+    per_run, start_ups, model_speeds = _per_run(runs, residual)
+    # the noise of all runs together: each run's estimate weighted by its samples
+    noise = math.sqrt(sum(noise_level(run.speed) ** 2 * run.speed.size for run in runs) / sum(r.speed.size for r in runs))
+    chi_square = variance / noise**2 if noise > 0 else math.inf
+    return FitResult(paths, initial.tolist(), values.tolist(), stderr.tolist(), units, correlation, per_run,
+                     identifiable, not_identifiable, singular.tolist(), math.sqrt(variance),
+                     [bool(b) for b in at_bound], noise, chi_square, start_ups, model_speeds)
+
+
+def _fitted_paths(spec: DesignSpec, runs: Sequence[MeasuredRun],
+                  parameters: Sequence[str]) -> tuple[list[str], list[Any]]:
+    """The dotted spec paths of ``parameters`` and each run's point inputs, the fit's arguments
+    refused where they cannot be fitted (none named, one named twice, no run, a run's point not
+    in the spec)."""
     paths = [parameter_path(name) for name in parameters]
     if not paths:
         raise InputError(f"name the coefficients to fit, e.g. {', '.join(ALIASES)} (comma-separated)")
@@ -177,25 +222,45 @@ def fit_runs(
         if run.point not in names:
             raise InputError(f"{run.file}: {no_point_message(str(run.point), names)}")
         bases.append(spec.point_inputs(names.index(run.point)))
-    initial = np.array([_initial_value(spec, path) for path in paths])
-    linear = np.array([path in _LINEAR for path in paths])
-    if np.any(~linear & (initial <= 0)):
-        raise InputError("a fitted field that must be positive starts at 0 in the spec")
+    return paths, bases
 
-    n = len(paths)
-    shift_scale = 1e-3  # [s] per unit of a breakaway shift in the fit
-    shifts = len(runs) if fit_breakaway else 0
 
-    def values_of(u: FloatArray) -> FloatArray:
-        u = u[:n]
-        return np.where(linear, initial + u * np.maximum(np.abs(initial), 1.0), initial * np.exp(u))
+#: [s] per unit of a breakaway shift in the fit
+_SHIFT_SCALE = 1e-3
 
-    def residuals(u: FloatArray) -> FloatArray:
-        values = values_of(u)
-        offsets = u[n:] * shift_scale if shifts else np.zeros(len(runs))
-        settings = [(SWEEPABLE[path], float(v)) for path, v in zip(paths, values)]
+
+@dataclass(frozen=True)
+class _RunsModel:
+    """The runs as the exact engine predicts them with the fitted fields set from the fit's
+    unknowns ``u``: the first ``len(paths)`` the fields (a linear field's relative step, a
+    logarithmic one's log ratio to ``initial``), the last ``shifts`` each run's breakaway
+    shift (in ms, :data:`_SHIFT_SCALE`)."""
+
+    runs: Sequence[MeasuredRun]
+    bases: list[Any]
+    paths: list[str]
+    initial: FloatArray
+    linear: NDArray[np.bool_]
+    shifts: int
+    held: Cavitation
+
+    def values_of(self, u: FloatArray) -> FloatArray:
+        """The fitted fields' values (SI) at the unknowns ``u``."""
+        u = u[:len(self.paths)]
+        initial = self.initial
+        return np.where(self.linear, initial + u * np.maximum(np.abs(initial), 1.0), initial * np.exp(u))
+
+    def residuals(self, u: FloatArray) -> FloatArray:
+        """The measured less the simulated speed [rad/s] on every run's samples, runs in order (the
+        whole speed where the model never starts or cannot be built)."""
+        from hydrocreep.engines.exact import SlideSystem, simulate_stick_slip
+        from hydrocreep.model.parameters import SWEEPABLE, with_values
+
+        values = self.values_of(u)
+        offsets = u[len(self.paths):] * _SHIFT_SCALE if self.shifts else np.zeros(len(self.runs))
+        settings = [(SWEEPABLE[path], float(v)) for path, v in zip(self.paths, values)]
         parts = []
-        for run, base, offset in zip(runs, bases, offsets):
+        for run, base, offset in zip(self.runs, self.bases, offsets):
             transformer, fluid, conditions = with_values(base, settings)
             local = run.time - offset
             try:
@@ -203,7 +268,7 @@ def fit_runs(
                 if not system.breaks_away:
                     parts.append(run.speed)  # the model never starts: all of the speed is error
                     continue
-                speed, _, _ = simulate_stick_slip(system, float(local[-1]), held).trace(np.maximum(local, 0.0))
+                speed, _, _ = simulate_stick_slip(system, float(local[-1]), self.held).trace(np.maximum(local, 0.0))
                 speed = np.where(local < 0.0, 0.0, speed)
             except InputError:
                 parts.append(run.speed)
@@ -211,8 +276,14 @@ def fit_runs(
             parts.append(run.speed - speed)
         return np.concatenate(parts)
 
-    # a linear field within its valid interval (C_f below 1, T_c from 0), a logarithmic one
-    # within e^-8 to e^8 of its start and its valid interval
+
+def _fit_bounds(spec: DesignSpec, paths: list[str], initial: FloatArray, linear: NDArray[np.bool_],
+                shifts: int) -> tuple[FloatArray, FloatArray]:
+    """The bounds of the fit's unknowns: a linear field within its valid interval (C_f below 1,
+    T_c from 0), a logarithmic one within e^-8 to e^8 of its start and its valid interval, T_s
+    above the spec's T_c (the breakaway impulse T_s - T_c stays positive), a breakaway shift
+    within ±5 ms."""
+    n = len(paths)
     scale = np.maximum(np.abs(initial), 1.0)
     valid_low = np.array([BY_PATH[path].low for path in paths])
     valid_high = np.array([BY_PATH[path].high for path in paths])
@@ -224,8 +295,8 @@ def fit_runs(
                             np.full(shifts, 5.0)])
     for k, path in enumerate(paths):
         if path == "transformer.loss_coefficients.mechanical":  # 0 <= C_f < 1
-            scale = max(abs(initial[k]), 1.0)
-            lower[k], upper[k] = (0.0 - initial[k]) / scale, (0.999 - initial[k]) / scale
+            one = max(abs(initial[k]), 1.0)
+            lower[k], upper[k] = (0.0 - initial[k]) / one, (0.999 - initial[k]) / one
         elif path == "transformer.coulomb_friction_torque":
             lower[k] = -initial[k] / max(abs(initial[k]), 1.0)
         elif path == "transformer.static_friction_torque":
@@ -233,43 +304,34 @@ def fit_runs(
             T_c = spec.transformer.coulomb_friction_torque
             if T_c is not None and "transformer.coulomb_friction_torque" not in paths and 0 < T_c < initial[k]:
                 lower[k] = math.log(T_c / initial[k])
+    return lower, upper
+
+
+def _least_squares(residuals: Any, fields: int, shifts: int, lower: FloatArray, upper: FloatArray, loss: str,
+                   starts: int, seed: int) -> Any:
+    """The lowest-cost of ``starts`` bounded least-squares fits (``scipy.optimize.least_squares``)
+    of ``fields + shifts`` unknowns, the first from 0, each other with the fields' unknowns drawn
+    from a normal distribution (sd 0.3, ``seed``) inside their bounds."""
+    from scipy.optimize import least_squares
+
     rng = np.random.default_rng(seed)
     best = None
     for attempt in range(max(1, starts)):
-        start = np.zeros(n + shifts)
+        start = np.zeros(fields + shifts)
         if attempt:
-            start[:n] = np.clip(rng.normal(0.0, 0.3, n), lower[:n] + 1e-9, upper[:n] - 1e-9)
+            start[:fields] = np.clip(rng.normal(0.0, 0.3, fields), lower[:fields] + 1e-9, upper[:fields] - 1e-9)
         result = least_squares(residuals, start, bounds=(lower, upper), loss=loss, x_scale=1.0, diff_step=1e-6,
                                xtol=1e-12, ftol=1e-12, gtol=1e-12, max_nfev=200)
         if best is None or result.cost < best.cost:
             best = result
     assert best is not None
-    u, jacobian = best.x, best.jac
-    span = np.where(np.isfinite(upper - lower), upper - lower, 1.0)
-    at_bound = ((best.active_mask != 0) | (np.abs(u - lower) <= 1e-7 * span) | (np.abs(upper - u) <= 1e-7 * span))[:n]
-    residual = residuals(u)
-    m = residual.size
-    variance = float(residual @ residual) / max(m - n - shifts, 1)
-    # the covariance of the coefficients with the breakaway shifts accounted for (the block of
-    # the full inverse), and the identifiability of the coefficients alone
-    covariance_u = (variance * np.linalg.pinv(jacobian.T @ jacobian))[:n, :n]
-    jacobian = jacobian[:, :n]
-    singular = np.linalg.svd(jacobian, compute_uv=False)
-    _, _, vt = np.linalg.svd(jacobian, full_matrices=False)
-    values = values_of(u)
-    u = u[:n]
-    derivative = np.where(linear, np.maximum(np.abs(initial), 1.0), values)  # d value / d u
-    stderr = np.sqrt(np.clip(np.diag(covariance_u), 0.0, None)) * np.abs(derivative)
-    stderr = np.where(at_bound, np.nan, stderr)   # a bound, not a minimum: no standard error
-    spread_u = np.sqrt(np.clip(np.diag(covariance_u), 0.0, None))
-    with np.errstate(divide="ignore", invalid="ignore"):
-        correlation = covariance_u / np.outer(spread_u, spread_u)
-    correlation = np.where(np.isfinite(correlation), correlation, 0.0)
-    identifiable, not_identifiable = identifiability(singular, vt, math.sqrt(variance), spread_u, at_bound, paths)
-    units = []
-    for path in paths:
-        dimension = SWEEPABLE[path].dimension
-        units.append(DIMENSIONS[dimension].si_unit if dimension else "1")
+    return best
+
+
+def _per_run(runs: Sequence[MeasuredRun],
+             residual: FloatArray) -> tuple[list[tuple[str, str, float]], list[StartUpMetrics], list[FloatArray]]:
+    """Per run: (file, point, RMS error [rad/s]), the paper's metrics (Tables 4, 5) of the fitted
+    model against it, and the fitted model's speed on its samples [rad/s]."""
     per_run, start_ups, model_speeds = [], [], []
     offset = 0
     for run in runs:
@@ -278,12 +340,7 @@ def fit_runs(
         per_run.append((run.file, str(run.point), float(np.sqrt(np.mean(part**2)))))
         model_speeds.append(run.speed - part)
         start_ups.append(sampled_start_up(run, model_speeds[-1]))
-    # the noise of all runs together: each run's estimate weighted by its samples
-    noise = math.sqrt(sum(noise_level(run.speed) ** 2 * run.speed.size for run in runs) / sum(r.speed.size for r in runs))
-    chi_square = variance / noise**2 if noise > 0 else math.inf
-    return FitResult(paths, initial.tolist(), values.tolist(), stderr.tolist(), units, correlation, per_run,
-                     identifiable, not_identifiable, singular.tolist(), math.sqrt(variance),
-                     [bool(b) for b in at_bound], noise, chi_square, start_ups, model_speeds)
+    return per_run, start_ups, model_speeds
 
 
 def identifiability(singular: NDArray[Any], vt: NDArray[Any], noise: float, spread: NDArray[Any], at_bound: Any,
