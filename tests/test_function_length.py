@@ -25,7 +25,6 @@ ALLOWED: dict[tuple[str, str], str] = {
     ("cli/simulate.py", "simulate"): "to split",
     ("gate/judge.py", "judge_specs"): "to split",
     ("model/assessment.py", "_assess"): "to split",
-    ("report/json_report.py", "judge_document"): "to split",
     ("studies/nameplate.py", "confidence_rating"): "to split",
     ("studies/uncertainty.py", "_draws"): "to split",
     ("studies/uncertainty.py", "uncertainty"): "to split",

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from hydrocreep.gate.judge import JudgeReport
+from hydrocreep.gate.judge import DesignJudgement, JudgeReport
 from hydrocreep.gate.rules import failure_rule_id, failure_rule_ids
 from hydrocreep.model.assessment import QUANTITY_UNITS
 from hydrocreep.model.modes import Cavitation
@@ -97,83 +97,8 @@ def _startability_entry(found: Any, index: int, with_pressure: bool = False) -> 
 
 def judge_document(report: JudgeReport) -> dict[str, Any]:
     """The judge report as JSON-ready data, in the envelope of every command (SI units)."""
-    points = []
-    for design in report.designs:
-        loaded, assessment = design.loaded, design.assessment
-        for index, point in enumerate(loaded.spec.operating_points):
-            entry: dict[str, Any] = {
-                "file": loaded.path,
-                "line": loaded.point_line(index),
-                "design": loaded.spec.name,
-                "point": point.name,
-                "verdict": design.verdict_of(index),
-                "fidelity": design.fidelity,
-                "verdicts": {name.value: values[index] for name, values in design.verdicts.items()},
-                **({"worst_start_angle": json_number(design.worst_angles[index])} if design.fidelity == "piston" else {}),
-                "passed": bool(design.passed[index]),
-                "rules": list(failure_rule_ids(design, index)),
-                "min_margin": design.min_margin,
-                "swash_angle": point.swash_angle,
-                "supply_pressure": point.supply_pressure,
-                **({"tank_pressure": point.tank_pressure} if point.tank_pressure is not None else {}),
-                "load_flow": float(design.load_flows[index]),
-                "load": loaded.spec.load.type,
-            }
-            for name in POINT_QUANTITIES:
-                entry[name] = json_number(getattr(assessment, name)[index])
-            if point.tank_pressure:   # the engines' load pressures are relative to the tank: on the spec's scale
-                for name in _LOAD_PRESSURES:
-                    entry[name] = json_number(getattr(assessment, name)[index] + point.tank_pressure)
-            # the gating fidelity's margin k* (Z/Z0 at linear fidelity), and each computed one's
-            entry["margin"] = json_number(design.margin_of(index))
-            entry["margins"] = {name.value: json_number(values[index]) for name, values in design.margins.items()}
-            entry["margin_limited_by"] = design.limited_by(index) or None
-            # the lowest stable flow and speed above are the best model's; each computed one's
-            for key, found in (("lowest_stable_flows", design.lowest_stable_flows),
-                               ("lowest_stable_speeds", design.lowest_stable_speeds)):
-                entry[key] = {name.value: json_number(values[index]) for name, values in found.items()}
-            if design.throttle_boundary is not None:
-                entry.update(_throttle_boundary_entry(design.throttle_boundary, index))
-            entry["min_breakaway_margin"] = design.min_breakaway_margin
-            entry["breakaway_margin"] = json_number(design.breakaway_margin_of(index))
-            if design.startability is not None and design.startability_at_breakaway is not None:
-                at_rest = _startability_entry(design.startability, index)
-                entry["startability"] = None if at_rest is None else {
-                    **at_rest, "at_breakaway_pressure": _startability_entry(design.startability_at_breakaway, index,
-                                                                            with_pressure=True)}
-            if design.step_down is not None:
-                entry.update(step_down_entry(design.step_down, index, loaded.spec.load.cavitation_model))
-            if design.ramp_down is not None:
-                entry.update(ramp_down_entry(design.ramp_down, index, loaded.spec.load.cavitation_model))
-            if design.step_down_gate is not None:
-                gate = design.step_down_gate
-                entry.update(min_step_down=gate.fraction, step_down_lowest_speed=json_number(gate.lowest_speed[index]),
-                             step_down_passed=design.step_down_passed(index), step_down_fidelity=gate.fidelity,
-                             step_down_not_judged=str(gate.reason[index]) or None)
-            if design.fidelity == "piston" and design.no_breakaway_angles:
-                ranges, fraction = design.no_breakaway_angles[index]
-                entry["no_breakaway_angles"] = {"fraction": fraction, "ranges": [list(r) for r in ranges]}
-            if design.fidelity == "piston" and design.speed_ripples:
-                entry.update(_speed_ripple_entry(design.speed_ripples[index]))
-            if design.creep_probability is not None:
-                study = design.creep_probability[index]
-                _creeping, unstarted = design.failing_units(index)
-                entry.update(creep_probability=study.creep_probability,
-                             creep_probability_interval=list(study.creep_probability_interval),
-                             creep_probability_fidelity=design.fidelity,
-                             units_that_cannot_start=unstarted,
-                             failing_units_interval=list(design.failing_units_interval(index)),
-                             max_creep_probability=design.max_creep_probability,
-                             creep_probability_samples=study.samples, creep_probability_seed=loaded.spec.gate.seed)
-            if design.point_name(index) in design.advice:
-                entry["advice"] = [
-                    {"parameter": s.parameter, "kind": s.kind, "value": s.value, "unit": s.unit,
-                     "relative_change": json_number(s.relative_change), "reaches_gate": s.reaches_gate,
-                     "best_margin": json_number(s.best_margin),
-                     **({"confirmed": s.confirmed} if s.confirmed is not None else {})}
-                    for s in design.advice_of(index)]
-            entry.update(_adoption_entry(report, design, index))
-            points.append(entry)
+    points = [_point_entry(report, design, index)
+              for design in report.designs for index in range(len(design.loaded.spec.operating_points))]
     return envelope("judge", UNITS, {
         "passed": report.passed,
         "exit_code": report.exit_code,
@@ -187,16 +112,7 @@ def judge_document(report: JudgeReport) -> dict[str, Any]:
             **_accepted_summary(report),
         },
         "points": points,
-        "warnings": [
-            {"file": design.loaded.point_location(index)[0], "line": design.loaded.point_line(index),
-             "design": design.loaded.spec.name, "point": design.loaded.spec.operating_points[index].name,
-             "message": cavitation_note(pressure, design.loaded.spec.load.cavitation_model)}
-            for design, index, pressure in report.cavitating_points() if not _ignored(report, "cavitation")
-        ] + [
-            {"file": design.loaded.path, "line": None, "design": design.loaded.spec.name, "point": None,
-             "message": NO_TOLERANCES_NOTE}
-            for design in report.designs if design.probability_not_applicable and not _ignored(report, "no-tolerances")
-        ],
+        "warnings": _warnings(report),
         "errors": [
             {"file": p.file, "line": p.line, **({"column": p.column} if p.column is not None else {}), "field": p.field,
              "message": p.message}
@@ -205,6 +121,120 @@ def judge_document(report: JudgeReport) -> dict[str, Any]:
         **_adoption_document(report),
         "not_checked": not_checked(report),
     })
+
+
+def _warnings(report: JudgeReport) -> list[dict[str, Any]]:
+    """The report's warnings: each cavitating point's, then each design's without tolerances."""
+    return [
+        {"file": design.loaded.point_location(index)[0], "line": design.loaded.point_line(index),
+         "design": design.loaded.spec.name, "point": design.loaded.spec.operating_points[index].name,
+         "message": cavitation_note(pressure, design.loaded.spec.load.cavitation_model)}
+        for design, index, pressure in report.cavitating_points() if not _ignored(report, "cavitation")
+    ] + [
+        {"file": design.loaded.path, "line": None, "design": design.loaded.spec.name, "point": None,
+         "message": NO_TOLERANCES_NOTE}
+        for design in report.designs if design.probability_not_applicable and not _ignored(report, "no-tolerances")
+    ]
+
+
+def _point_entry(report: JudgeReport, design: DesignJudgement, index: int) -> dict[str, Any]:
+    """One point's entry of ``points`` (SI), its keys always in the same order."""
+    loaded, assessment = design.loaded, design.assessment
+    point = loaded.spec.operating_points[index]
+    entry: dict[str, Any] = {
+        "file": loaded.path,
+        "line": loaded.point_line(index),
+        "design": loaded.spec.name,
+        "point": point.name,
+        "verdict": design.verdict_of(index),
+        "fidelity": design.fidelity,
+        "verdicts": {name.value: values[index] for name, values in design.verdicts.items()},
+        **({"worst_start_angle": json_number(design.worst_angles[index])} if design.fidelity == "piston" else {}),
+        "passed": bool(design.passed[index]),
+        "rules": list(failure_rule_ids(design, index)),
+        "min_margin": design.min_margin,
+        "swash_angle": point.swash_angle,
+        "supply_pressure": point.supply_pressure,
+        **({"tank_pressure": point.tank_pressure} if point.tank_pressure is not None else {}),
+        "load_flow": float(design.load_flows[index]),
+        "load": loaded.spec.load.type,
+    }
+    for name in POINT_QUANTITIES:
+        entry[name] = json_number(getattr(assessment, name)[index])
+    if point.tank_pressure:   # the engines' load pressures are relative to the tank: on the spec's scale
+        for name in _LOAD_PRESSURES:
+            entry[name] = json_number(getattr(assessment, name)[index] + point.tank_pressure)
+    # the gating fidelity's margin k* (Z/Z0 at linear fidelity), and each computed one's
+    entry["margin"] = json_number(design.margin_of(index))
+    entry["margins"] = {name.value: json_number(values[index]) for name, values in design.margins.items()}
+    entry["margin_limited_by"] = design.limited_by(index) or None
+    # the lowest stable flow and speed above are the best model's; each computed one's
+    for key, found in (("lowest_stable_flows", design.lowest_stable_flows),
+                       ("lowest_stable_speeds", design.lowest_stable_speeds)):
+        entry[key] = {name.value: json_number(values[index]) for name, values in found.items()}
+    if design.throttle_boundary is not None:
+        entry.update(_throttle_boundary_entry(design.throttle_boundary, index))
+    entry["min_breakaway_margin"] = design.min_breakaway_margin
+    entry["breakaway_margin"] = json_number(design.breakaway_margin_of(index))
+    entry.update(_start_and_load_change_entries(design, index))
+    entry.update(_piston_entries(design, index))
+    if design.creep_probability is not None:
+        entry.update(_creep_probability_entry(design, index, design.creep_probability[index]))
+    if design.point_name(index) in design.advice:
+        entry["advice"] = [
+            {"parameter": s.parameter, "kind": s.kind, "value": s.value, "unit": s.unit,
+             "relative_change": json_number(s.relative_change), "reaches_gate": s.reaches_gate,
+             "best_margin": json_number(s.best_margin),
+             **({"confirmed": s.confirmed} if s.confirmed is not None else {})}
+            for s in design.advice_of(index)]
+    entry.update(_adoption_entry(report, design, index))
+    return entry
+
+
+def _start_and_load_change_entries(design: DesignJudgement, index: int) -> dict[str, Any]:
+    """A point's startability (at rest and at the breakaway pressure), step-down floor, ramp-down
+    time and step-down gate, those the design computed."""
+    entry: dict[str, Any] = {}
+    cavitation = design.loaded.spec.load.cavitation_model
+    if design.startability is not None and design.startability_at_breakaway is not None:
+        at_rest = _startability_entry(design.startability, index)
+        entry["startability"] = None if at_rest is None else {
+            **at_rest, "at_breakaway_pressure": _startability_entry(design.startability_at_breakaway, index,
+                                                                    with_pressure=True)}
+    if design.step_down is not None:
+        entry.update(step_down_entry(design.step_down, index, cavitation))
+    if design.ramp_down is not None:
+        entry.update(ramp_down_entry(design.ramp_down, index, cavitation))
+    if design.step_down_gate is not None:
+        gate = design.step_down_gate
+        entry.update(min_step_down=gate.fraction, step_down_lowest_speed=json_number(gate.lowest_speed[index]),
+                     step_down_passed=design.step_down_passed(index), step_down_fidelity=gate.fidelity,
+                     step_down_not_judged=str(gate.reason[index]) or None)
+    return entry
+
+
+def _piston_entries(design: DesignJudgement, index: int) -> dict[str, Any]:
+    """At piston fidelity, a point's swash angles [rad] with no breakaway and its speed ripple."""
+    entry: dict[str, Any] = {}
+    if design.fidelity == "piston" and design.no_breakaway_angles:
+        ranges, fraction = design.no_breakaway_angles[index]
+        entry["no_breakaway_angles"] = {"fraction": fraction, "ranges": [list(r) for r in ranges]}
+    if design.fidelity == "piston" and design.speed_ripples:
+        entry.update(_speed_ripple_entry(design.speed_ripples[index]))
+    return entry
+
+
+def _creep_probability_entry(design: DesignJudgement, index: int, study: Any) -> dict[str, Any]:
+    """A point's creep probability over the units built (``study``, the point's), its 95 %
+    interval and how it was drawn."""
+    _creeping, unstarted = design.failing_units(index)
+    return {"creep_probability": study.creep_probability,
+            "creep_probability_interval": list(study.creep_probability_interval),
+            "creep_probability_fidelity": design.fidelity,
+            "units_that_cannot_start": unstarted,
+            "failing_units_interval": list(design.failing_units_interval(index)),
+            "max_creep_probability": design.max_creep_probability,
+            "creep_probability_samples": study.samples, "creep_probability_seed": design.loaded.spec.gate.seed}
 
 
 def _waiver(waiver: Any) -> dict[str, Any]:
