@@ -26,8 +26,6 @@ ALLOWED: dict[tuple[str, str], str] = {
     ("gate/judge.py", "judge_specs"): "to split",
     ("model/assessment.py", "_assess"): "to split",
     ("studies/nameplate.py", "confidence_rating"): "to split",
-    ("studies/uncertainty.py", "_draws"): "to split",
-    ("studies/uncertainty.py", "uncertainty"): "to split",
 }
 
 

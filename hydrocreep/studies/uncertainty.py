@@ -332,29 +332,55 @@ def _draws(spec: DesignSpec, index: int, tolerances: Sequence[Tolerance],
     temperature as the viscosity of the spec's oil). A draw that is not a machine
     (:mod:`hydrocreep.model.validity`) is drawn again by ``redraw``, up to :data:`MAX_REDRAWS` times;
     without ``redraw`` it is refused."""
-    from hydrocreep.model.parameters import SWEEPABLE, with_values
+    from hydrocreep.model.parameters import SWEEPABLE
     from hydrocreep.studies.sweep import bind
 
     parameters = [bind(SWEEPABLE[t.path], spec) for t in tolerances]
     base = _moved_inputs(spec, index, override)
-    nominals = [_nominal(spec, t, index) for t in tolerances]
-    if override is not None:
-        path, value = override
-        moved = bind(SWEEPABLE[path], spec)
-        for t, other in zip(tolerances, parameters):
-            if other.field == moved.field and other.target == moved.target and other.path != moved.path:
-                raise InputError(f"{path} and the tolerance on {t.path} are the same quantity; draw the curve "
-                                 f"against {t.path}")
-        nominals = [value if other.path == moved.path else nominal for other, nominal in zip(parameters, nominals)]
+    nominals = _nominals(spec, index, tolerances, parameters, override)
     tolerances = [_within_joint_limits(t, base) for t in tolerances]
     for tolerance, nominal in zip(tolerances, nominals):
         tolerance.check_nominal(nominal)
     throttle = spec.load.throttle_coefficient if spec.load.type == "throttle" else None
-    name = spec.operating_points[index].name
+    return _PointDraws(base, parameters, tolerances, nominals, throttle, spec.operating_points[index].name)
 
-    def columns(u: FloatArray) -> list[FloatArray]:
+
+def _nominals(spec: DesignSpec, index: int, tolerances: Sequence[Tolerance], parameters: Sequence[Any],
+              override: tuple[str, float] | None) -> list[float]:
+    """Each tolerance's nominal value (SI) at point ``index``, the field ``override`` names at its
+    value; an override of the same quantity as a tolerance on another path is refused."""
+    from hydrocreep.model.parameters import SWEEPABLE
+    from hydrocreep.studies.sweep import bind
+
+    nominals = [_nominal(spec, t, index) for t in tolerances]
+    if override is None:
+        return nominals
+    path, value = override
+    moved = bind(SWEEPABLE[path], spec)
+    for t, other in zip(tolerances, parameters):
+        if other.field == moved.field and other.target == moved.target and other.path != moved.path:
+            raise InputError(f"{path} and the tolerance on {t.path} are the same quantity; draw the curve "
+                             f"against {t.path}")
+    return [value if other.path == moved.path else nominal for other, nominal in zip(parameters, nominals)]
+
+
+@dataclass(frozen=True)
+class _PointDraws:
+    """:func:`_draws` of one point: the nominal inputs ``base``, the drawn fields' bound sweep
+    parameters, their tolerances and nominal values (SI), a throttle load's coefficient (None
+    for another load) and the point's name."""
+
+    base: Inputs
+    parameters: Sequence[Any]
+    tolerances: Sequence[Tolerance]
+    nominals: Sequence[float]
+    throttle: float | None
+    name: str
+
+    def columns(self, u: FloatArray) -> list[FloatArray]:
+        """Each field's drawn values (SI) from its column of uniform numbers ``u``."""
         found = []
-        for column, (tolerance, nominal) in enumerate(zip(tolerances, nominals)):
+        for column, (tolerance, nominal) in enumerate(zip(self.tolerances, self.nominals)):
             values = tolerance.values(u[:, column], nominal)
             if not tolerance.truncate and np.any((values <= tolerance.low) | (values > tolerance.high)):
                 raise DrawError(tolerance.path, "draws fall outside the field's valid range; keep truncate: true "
@@ -362,21 +388,26 @@ def _draws(spec: DesignSpec, index: int, tolerances: Sequence[Tolerance],
             found.append(values)
         return found
 
-    def judged(values: list[FloatArray]) -> tuple[Inputs, CreepAssessment | None, Validity]:
+    def judged(self, values: list[FloatArray]) -> tuple[Inputs, CreepAssessment | None, Validity]:
         """The draws' inputs, their judgement and validity (no judgement of draws that are no machine)."""
-        raw = with_values(base, list(zip(parameters, values)))
+        from hydrocreep.model.parameters import with_values
+
+        raw = with_values(self.base, list(zip(self.parameters, values)))
         valid = check(*raw)
         if not valid.all_valid:
             return raw, None, valid
+        throttle = self.throttle
         if throttle is None:
             assessment = assess_points(*raw)
         else:
             assessment = _with_throttle_boundary(assess_points(*_linearised_throttle(raw, throttle)[1]), raw, throttle)
         return raw, assessment, check_assessment(assessment)
 
-    def evaluate(u: FloatArray, redraw: Redraw | None = None) -> Draws:
-        values = columns(u)
-        raw, assessment, validity = judged(values)
+    def __call__(self, u: FloatArray, redraw: Redraw | None = None) -> Draws:
+        """The judged draws of the uniform numbers ``u`` (one row a draw), those that are no
+        machine drawn again by ``redraw``."""
+        values = self.columns(u)
+        raw, assessment, validity = self.judged(values)
         if validity.all_valid and assessment is not None:
             return Draws(raw, assessment)
         rows = np.arange(len(u))
@@ -393,17 +424,15 @@ def _draws(spec: DesignSpec, index: int, tolerances: Sequence[Tolerance],
             rows = rows[bad]
             if redraw is None or attempt == MAX_REDRAWS:
                 shown = ", ".join(f"{path} {count:,}" for path, count in sorted(reasons.items()))
-                raise DrawError(None, f"point {name!r}: {rejected:,} draw(s) are no machine the model holds for "
+                raise DrawError(None, f"point {self.name!r}: {rejected:,} draw(s) are no machine the model holds for "
                                       f"({shown}); narrow the tolerances")
-            fresh = columns(redraw(attempt, rows))
+            fresh = self.columns(redraw(attempt, rows))
             for column, replacement in zip(values, fresh):
                 column[rows] = replacement
-            _, _, validity = judged([column[rows] for column in values])
-        raw, assessment, _ = judged(values)
+            _, _, validity = self.judged([column[rows] for column in values])
+        raw, assessment, _ = self.judged(values)
         assert assessment is not None  # every draw is valid now
         return Draws(raw, assessment, rejected, reasons)
-
-    return evaluate
 
 
 def _with_throttle_boundary(assessment: CreepAssessment, raw: Inputs, coefficient: float) -> CreepAssessment:
@@ -736,21 +765,7 @@ def uncertainty(spec: Any, *, samples: int = 10_000, seed: int = 0, sampler: Sam
     tolerances = spec.tolerance_list()
     if not tolerances:
         raise InputError("the spec has no tolerances: add a 'tolerances:' section (see the README)")
-    nominal = None
-    if override is not None:  # a curve's value moves the point: it must still be a machine judge would trust
-        for k in range(len(spec.operating_points)):
-            validity = _nominal_validity(spec, k, override)
-            if not validity.all_valid:
-                _refuse_overflow(spec, k, loaded, f"with {override[0]} at {override[1]:.6g} (SI): {validity.message()}")
-    if override is None:
-        # the points as the spec gives them: one judge cannot trust is not studied either
-        from hydrocreep.specfile.problems import SpecError
-        from hydrocreep.specfile.trust import assessment_problems
-
-        nominal = assess_points(*spec.judge_inputs())
-        problems = assessment_problems(loaded, nominal, range(len(spec.operating_points)))
-        if problems:
-            raise SpecError(problems)
+    nominal = _trusted_nominal(loaded, override)
     if sensitivity:
         require_salib()
         check_sensitivity_memory(sensitivity_samples, len(tolerances))
@@ -760,16 +775,66 @@ def uncertainty(spec: Any, *, samples: int = 10_000, seed: int = 0, sampler: Sam
         raise InputError(f"a study takes at least 1 sample; asked for {samples:,}")
     if not 0 <= seed < 2**63:
         raise InputError(f"the seed is a whole number from 0 to 2^63 - 1; got {seed}")
+    on_engine = fidelity == "nonlinear" and engine_quantiles
+    sobol_steps = len(spec.operating_points) if sensitivity else 0
+    found, steps = _judge_all_chunks(spec, tolerances, samples, seed, sampler, fidelity, override, engine_quantiles,
+                                     on_engine, map_chunks, progress, sobol_steps)
+    linear_nominal, nominal_margin = _nominal_margins(spec, nominal, override, on_engine)
+    points = []
+    for index, (point, kept) in enumerate(zip(spec.operating_points, found)):
+        ranking: list[Sensitivity] | None = None
+        of = "margin"
+        if sensitivity:
+            ranking, of = sobol_sensitivity(spec, index, tolerances, sensitivity_samples, seed, loaded)
+            if progress is not None:
+                progress(steps + index + 1, steps + sobol_steps)
+        points.append(_point_uncertainty(point.name, samples, kept, ranking, of, float(nominal_margin[index]),
+                                         float(linear_nominal[index]) if on_engine else None))
+    return UncertaintyStudy(spec, tolerances, samples, seed, sampler, points, fidelity)
+
+
+def _trusted_nominal(loaded: LoadedSpec, override: tuple[str, float] | None) -> CreepAssessment | None:
+    """The closed form's judgement of the spec's points as it gives them (None with ``override``),
+    a point judge cannot trust refused; with ``override`` (a curve's value) each moved point must
+    still be a machine judge would trust."""
+    spec = loaded.spec
+    if override is not None:  # a curve's value moves the point: it must still be a machine judge would trust
+        for k in range(len(spec.operating_points)):
+            validity = _nominal_validity(spec, k, override)
+            if not validity.all_valid:
+                _refuse_overflow(spec, k, loaded, f"with {override[0]} at {override[1]:.6g} (SI): {validity.message()}")
+        return None
+    # the points as the spec gives them: one judge cannot trust is not studied either
+    from hydrocreep.specfile.problems import SpecError
+    from hydrocreep.specfile.trust import assessment_problems
+
+    nominal = assess_points(*spec.judge_inputs())
+    problems = assessment_problems(loaded, nominal, range(len(spec.operating_points)))
+    if problems:
+        raise SpecError(problems)
+    return nominal
+
+
+#: A point's judged draws: the count of each verdict (by :data:`VERDICTS` code), the quantiles
+#: (margin, lowest stable flow and speed, the closed form's three), the draws rejected and why
+_PointCounts = tuple[NDArray[np.int64], tuple[Any, ...], int, dict[str, int]]
+
+
+def _judge_all_chunks(spec: DesignSpec, tolerances: Sequence[Tolerance], samples: int, seed: int, sampler: Sampler,
+                      fidelity: Fidelity, override: tuple[str, float] | None, engine_quantiles: bool, on_engine: bool,
+                      map_chunks: Callable[..., Any] | None, progress: Callable[[int, int], None] | None,
+                      sobol_steps: int) -> tuple[list[_PointCounts], int]:
+    """Every point's judged draws (:data:`_PointCounts`, points in order), judged in work units of
+    the fidelity's block, in groups of points whose kept draws fit in memory
+    (:func:`point_groups`), and the progress steps they took (``sobol_steps`` more follow)."""
     n_points = len(spec.operating_points)
     step = {Fidelity.LINEAR: CHUNK, Fidelity.NONLINEAR: NONLINEAR_BLOCK}.get(fidelity, FIDELITY_BLOCK)
-    on_engine = fidelity == "nonlinear" and engine_quantiles
     groups = point_groups(samples, n_points, len(tolerances), sampler, step, 1 if map_chunks is None else 2,
                           KEPT_BYTES * (2 if on_engine else 1))
     whole = latin_hypercube(seed, samples, len(tolerances)) if sampler == "lhs" else None
     units = [(index, size, start, min(start + step, size)) for index, size in enumerate(chunk_sizes(samples))
              for start in range(0, size, step)]
-    found: list[tuple[NDArray[np.int64], tuple[Any, ...], int, dict[str, int]]] = []
-    sobol_steps = n_points if sensitivity else 0
+    found: list[_PointCounts] = []
     for number, group in enumerate(groups):
         kept = [_Kept.empty(samples, on_engine) for _ in group]
         arguments = [(spec, tolerances, sampler, seed, index, size,
@@ -793,37 +858,36 @@ def uncertainty(spec: Any, *, samples: int = 10_000, seed: int = 0, sampler: Sam
         for point in kept:  # the quantiles sort the kept draws in place: no copy of them is made
             found.append((point.counts, point.quantiles(), point.rejected, dict(sorted(point.reasons.items()))))
         del kept
-    linear_nominal, nominal_margin = _nominal_margins(spec, nominal, override, on_engine)
-    points = []
-    for index, (point, (counts, quantiles, rejected, reasons)) in enumerate(zip(spec.operating_points, found)):
-        margin, flow, speed, linear_margin, linear_flow, linear_speed = quantiles
-        creeps = int(sum(counts[code] for code in _CREEP_CODES))
-        ranking: list[Sensitivity] | None = None
-        if sensitivity:
-            ranking, of = sobol_sensitivity(spec, index, tolerances, sensitivity_samples, seed, loaded)
-            if progress is not None:
-                progress(len(groups) * len(units) + index + 1, len(groups) * len(units) + sobol_steps)
-        points.append(PointUncertainty(
-            point=point.name,
-            samples=samples,
-            creeps=creeps,
-            creep_probability=creeps / samples,
-            creep_probability_interval=wilson_interval(creeps, samples),
-            verdict_counts={v: int(counts[k]) for k, v in enumerate(VERDICTS) if counts[k]},
-            margin_quantiles=margin,
-            lowest_stable_flow_quantiles=flow,
-            lowest_stable_speed_quantiles=speed,
-            nominal_margin=float(nominal_margin[index]),
-            sensitivity=ranking,
-            sensitivity_of=of if sensitivity else "margin",
-            rejected_draws=rejected,
-            rejection_reasons=reasons,
-            linear_margin_quantiles=linear_margin,
-            linear_lowest_stable_flow_quantiles=linear_flow,
-            linear_lowest_stable_speed_quantiles=linear_speed,
-            linear_nominal_margin=float(linear_nominal[index]) if on_engine else None,
-        ))
-    return UncertaintyStudy(spec, tolerances, samples, seed, sampler, points, fidelity)
+    return found, len(groups) * len(units)
+
+
+def _point_uncertainty(name: str, samples: int, kept: _PointCounts, ranking: list[Sensitivity] | None, of: str,
+                       nominal_margin: float, linear_nominal_margin: float | None) -> PointUncertainty:
+    """One point's study from its judged draws: the creep probability (creeping draws over all)
+    with its Wilson 95 % interval, the verdict counts and the quantiles (SI)."""
+    counts, quantiles, rejected, reasons = kept
+    margin, flow, speed, linear_margin, linear_flow, linear_speed = quantiles
+    creeps = int(sum(counts[code] for code in _CREEP_CODES))
+    return PointUncertainty(
+        point=name,
+        samples=samples,
+        creeps=creeps,
+        creep_probability=creeps / samples,
+        creep_probability_interval=wilson_interval(creeps, samples),
+        verdict_counts={v: int(counts[k]) for k, v in enumerate(VERDICTS) if counts[k]},
+        margin_quantiles=margin,
+        lowest_stable_flow_quantiles=flow,
+        lowest_stable_speed_quantiles=speed,
+        nominal_margin=nominal_margin,
+        sensitivity=ranking,
+        sensitivity_of=of,
+        rejected_draws=rejected,
+        rejection_reasons=reasons,
+        linear_margin_quantiles=linear_margin,
+        linear_lowest_stable_flow_quantiles=linear_flow,
+        linear_lowest_stable_speed_quantiles=linear_speed,
+        linear_nominal_margin=linear_nominal_margin,
+    )
 
 
 def _nominal_margins(spec: DesignSpec, nominal: CreepAssessment | None, override: tuple[str, float] | None,
