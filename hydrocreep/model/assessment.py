@@ -260,7 +260,64 @@ def _check_swash_angles(transformer: Transformer, conditions: OperatingCondition
 
 def _assess(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
             verdicts_only: bool = False) -> CreepAssessment:
-    t, f, c = transformer, fluid, conditions
+    """:func:`assess_points` of one block of points: the linear model, the verdicts, the creep numbers."""
+    m = _sliding_model(transformer, fluid, conditions)
+    code, meaningful = _verdict_codes(m)
+    Z, Z0, margin, creeps, trough, omega_L, Q_BL, P_B_min = _creep_numbers(
+        m, transformer, fluid, conditions, meaningful, verdicts_only)
+    code[creeps] = _CODE[Verdict.CREEPS]
+
+    return CreepAssessment(
+        displacement_A=m.V_A,
+        displacement_B=m.V_B,
+        displacement_T=m.V_T,
+        natural_frequency=m.omega_n,
+        damping_ratio=m.zeta,
+        steady_speed=m.omega_0,
+        steady_load_pressure=m.P_B_steady,
+        breakaway_pressure_B=m.P_B0,
+        coulomb_torque=m.T_c,
+        creep_index=Z,
+        creep_threshold=Z0,
+        margin=margin,
+        trough_ratio=trough,
+        lowest_stable_speed=omega_L,
+        lowest_stable_flow=Q_BL,
+        startup_min_load_pressure=_expanded(P_B_min, m.shape),
+        verdict_code=code,
+    )
+
+
+@dataclass(frozen=True)
+class _SlidingModel:
+    """The sliding rotor's linear model at every point, each array of one ``shape`` (SI): the
+    port displacements V_A, V_B, V_T [m^3/rev] and their magnitudes a, b (Eq. 1), the supply
+    P_A relative to the tank and the cavitation floor [Pa], J [kg*m^2], T_s and T_c [N*m] (T_c
+    of Eq. 4 where the transformer gives none), omega_n (Eq. 15) [rad/s], zeta (Eq. 16) [-],
+    omega_0 (Eq. 17) [rad/s], the steady load pressure and the breakaway one (the start state
+    of Eq. 14) [Pa], and the loss coefficients C_f, C_d, C_s as the dynamics take them."""
+
+    shape: tuple[int, ...]
+    V_A: FloatArray
+    V_B: FloatArray
+    V_T: FloatArray
+    a: FloatArray
+    b: FloatArray
+    P_A: FloatArray
+    floor: FloatArray
+    J: FloatArray
+    T_s: FloatArray
+    T_c: FloatArray
+    omega_n: FloatArray
+    zeta: FloatArray
+    omega_0: FloatArray
+    P_B_steady: FloatArray
+    P_B0: FloatArray
+    losses: dict[str, Any]
+
+
+def _sliding_model(t: Transformer, f: Fluid, c: OperatingConditions) -> _SlidingModel:
+    """:class:`_SlidingModel` of the points (every result field a new array of the full shape)."""
     delta = np.asarray(c.swash_angle, dtype=float)
 
     k = geometry.displacement_scale(
@@ -302,23 +359,37 @@ def _assess(transformer: Transformer, fluid: Fluid, conditions: OperatingConditi
         _expanded(x, shape) for x in (V_A, V_B, V_T, omega_n, zeta, omega_0, P_B_steady, P_B0, T_c)
     )
     J, T_s, a, b, P_A = (np.broadcast_to(x, shape) for x in (J, T_s, a, b, P_A))
+    return _SlidingModel(shape, V_A, V_B, V_T, a, b, P_A, floor, J, T_s, T_c, omega_n, zeta, omega_0, P_B_steady,
+                         P_B0, losses)
 
-    code = np.full(shape, _CODE[Verdict.STABLE], dtype=np.int8)
-    no_breakaway = floor >= P_B0
-    invalid_friction = ~no_breakaway & (T_c >= T_s)
-    unstable = ~no_breakaway & ~invalid_friction & (zeta < 0.0)
+
+def _verdict_codes(m: _SlidingModel) -> tuple[NDArray[np.int8], NDArray[np.bool_]]:
+    """Each point's verdict code before creep is known (stable, unstable, invalid friction, no
+    breakaway: the module's list) and whether its creep numbers mean something."""
+    code = np.full(m.shape, _CODE[Verdict.STABLE], dtype=np.int8)
+    no_breakaway = m.floor >= m.P_B0
+    invalid_friction = ~no_breakaway & (m.T_c >= m.T_s)
+    unstable = ~no_breakaway & ~invalid_friction & (m.zeta < 0.0)
     code[unstable] = _CODE[Verdict.UNSTABLE]
     code[invalid_friction] = _CODE[Verdict.INVALID_FRICTION]
     code[no_breakaway] = _CODE[Verdict.NO_BREAKAWAY]
-    meaningful = ~(no_breakaway | invalid_friction | unstable)
+    return code, ~(no_breakaway | invalid_friction | unstable)
 
+
+def _creep_numbers(m: _SlidingModel, t: Transformer, f: Fluid, c: OperatingConditions, meaningful: NDArray[np.bool_],
+                   verdicts_only: bool) -> tuple[NDArray[Any], ...]:
+    """``(Z, Z0, margin Z/Z0, creeps, trough ratio, omega_L [rad/s], Q_BL [m^3/s], P_B_min [Pa])``:
+    the creep index and threshold (Eq. 23-33), whether the first trough reaches zero, the
+    lowest stable speed and flow (Eq. 34-36) and the start-up's lowest load pressure, NaN where
+    not ``meaningful`` (the last four NaN everywhere with ``verdicts_only``)."""
     every = bool(meaningful.all())
+    J, T_s, T_c, omega_n, zeta, a, b, P_A = m.J, m.T_s, m.T_c, m.omega_n, m.zeta, m.a, m.b, m.P_A
 
     def only_meaningful(values: FloatArray) -> FloatArray:
         return values if every else np.where(meaningful, values, np.nan)
 
     with np.errstate(divide="ignore", invalid="ignore", over="ignore", under="ignore"):
-        Z = only_meaningful(creep.creep_index(J, omega_n, omega_0, T_s, T_c))
+        Z = only_meaningful(creep.creep_index(J, omega_n, m.omega_0, T_s, T_c))
         log_Z0 = creep.log_creep_threshold(zeta)
         Z0 = np.exp(log_Z0)
         # Z/Z0 through logarithms: Z0 underflows for zeta within ~1e-5 of 1.
@@ -326,32 +397,12 @@ def _assess(transformer: Transformer, fluid: Fluid, conditions: OperatingConditi
         margin = only_meaningful(np.where(zeta >= 1.0, np.inf, np.exp(log_Z - log_Z0)))
         creeps = meaningful & (zeta < 1.0) & (log_Z < log_Z0)
         if verdicts_only:
-            trough = omega_L = Q_BL = P_B_min = np.full(shape, np.nan)
+            trough = omega_L = Q_BL = P_B_min = np.full(m.shape, np.nan)
         else:
             trough = only_meaningful(creep.trough_speed_ratio(Z, zeta))
             omega_L = only_meaningful(creep.lowest_stable_speed(Z0, T_s, T_c, J, omega_n))
-            Q_BL = only_meaningful(creep.lowest_stable_flow(omega_L, a, b, P_A, f.viscosity, **losses))
+            Q_BL = only_meaningful(creep.lowest_stable_flow(omega_L, a, b, P_A, f.viscosity, **m.losses))
             P_B_min = only_meaningful(startup_min_load_pressure(
                 a, b, P_A, c.load_flow, J, f.compressibility, t.fluid_volume, f.viscosity, t.mechanical_loss,
-                t.viscous_loss, t.leakage_coefficient, T_s - T_c, omega_n, zeta, P_B_steady))
-    code[creeps] = _CODE[Verdict.CREEPS]
-
-    return CreepAssessment(
-        displacement_A=V_A,
-        displacement_B=V_B,
-        displacement_T=V_T,
-        natural_frequency=omega_n,
-        damping_ratio=zeta,
-        steady_speed=omega_0,
-        steady_load_pressure=P_B_steady,
-        breakaway_pressure_B=P_B0,
-        coulomb_torque=T_c,
-        creep_index=Z,
-        creep_threshold=Z0,
-        margin=margin,
-        trough_ratio=trough,
-        lowest_stable_speed=omega_L,
-        lowest_stable_flow=Q_BL,
-        startup_min_load_pressure=_expanded(P_B_min, shape),
-        verdict_code=code,
-    )
+                t.viscous_loss, t.leakage_coefficient, T_s - T_c, omega_n, zeta, m.P_B_steady))
+    return Z, Z0, margin, creeps, trough, omega_L, Q_BL, P_B_min
