@@ -24,7 +24,6 @@ ALLOWED: dict[tuple[str, str], str] = {
     # the rest are to be split into named helpers, one commit each
     ("cli/simulate.py", "simulate"): "to split",
     ("gate/judge.py", "judge_specs"): "to split",
-    ("studies/nameplate.py", "confidence_rating"): "to split",
 }
 
 

@@ -631,7 +631,7 @@ def confidence_rating(spec: DesignSpec, nominal: Rating, ranges: RatingRanges, c
     operating point (swash angle, supply pressure, load flow, temperature) have no part: the
     rated ranges span those."""
     from hydrocreep.errors import InputError
-    from hydrocreep.model.parameters import SWEEPABLE, with_values
+    from hydrocreep.model.parameters import with_values
     from hydrocreep.studies.uncertainty import uniform_chunk
 
     if not 0.5 <= confidence < 1.0:
@@ -640,12 +640,7 @@ def confidence_rating(spec: DesignSpec, nominal: Rating, ranges: RatingRanges, c
     if not design:
         raise InputError("--confidence needs tolerances on the design (transformer or fluid fields) in the spec")
     u = uniform_chunk(Sampler.RANDOM, seed, 0, samples, len(design))
-    settings = []
-    for column, tolerance in enumerate(design):
-        holder: Any = spec
-        for part in tolerance.path.split("."):
-            holder = getattr(holder, part)
-        settings.append((SWEEPABLE[tolerance.path], tolerance.values(u[:, column], float(holder))[:, None]))
+    settings = _drawn_settings(spec, design, u)
     temperatures: list[float | None] = [None]
     if ranges.temperature is not None:
         temperatures = [*map(float, _grid(*ranges.temperature, _CONFIDENCE_GRID[2])),
@@ -668,6 +663,39 @@ def confidence_rating(spec: DesignSpec, nominal: Rating, ranges: RatingRanges, c
     D, P = (x.ravel()[None, :] for x in np.meshgrid(deltas[np.isfinite(deltas)], pressures[np.isfinite(pressures)],
                                                      indexing="ij"))
     names = ("lowest_stable_speed", "lowest_stable_flow")
+    best, where = _worst_on_grid(names, units, temperatures, D, P, samples)
+    plates = []
+    for name in names:
+        if not np.isfinite(best[name]).all():
+            raise InputError("some drawn units break away nowhere in the rated range; narrow the tolerances or the range")
+        plates.append(_zoom_units(name, best[name], where[name], units, (d0, d1), (p0, p1),
+                                  (d1 - d0) / (_CONFIDENCE_GRID[0] - 1), (p1 - p0) / (_CONFIDENCE_GRID[1] - 1)))
+    # the empirical quantile, as the creep-probability study takes it (a value some unit has)
+    return ConfidenceRating(confidence, samples, seed, float(np.quantile(plates[0], confidence, method="inverted_cdf")),
+                            float(np.quantile(plates[1], confidence, method="inverted_cdf")))
+
+
+def _drawn_settings(spec: DesignSpec, design: list[Any], u: FloatArray) -> list[tuple[Any, FloatArray]]:
+    """Each design tolerance's sweep parameter with its drawn values (SI, a column of one per
+    unit) from its column of the uniform numbers ``u``, about the spec's nominal value."""
+    from hydrocreep.model.parameters import SWEEPABLE
+
+    settings = []
+    for column, tolerance in enumerate(design):
+        holder: Any = spec
+        for part in tolerance.path.split("."):
+            holder = getattr(holder, part)
+        settings.append((SWEEPABLE[tolerance.path], tolerance.values(u[:, column], float(holder))[:, None]))
+    return settings
+
+
+def _worst_on_grid(names: tuple[str, ...], units: Callable[[Any], tuple[Transformer, Fluid]],
+                   temperatures: list[float | None], D: FloatArray, P: FloatArray,
+                   samples: int) -> tuple[dict[str, FloatArray], dict[str, FloatArray]]:
+    """Per quantity ``name`` (lowest stable speed [rad/s], flow [m^3/s]): each unit's largest
+    value over the grid of swash angles ``D`` [rad], supply pressures ``P`` [Pa] and
+    ``temperatures`` [K] (None: the oil's one viscosity), and where it is (rows: delta, P_A,
+    temperature, NaN for None); one assessment a temperature gives every quantity."""
     best = {name: np.full(samples, -np.inf) for name in names}
     where = {name: np.zeros((3, samples)) for name in names}  # delta, P_A, temperature of each unit's best
     for temperature in temperatures:  # one assessment a temperature gives both quantities
@@ -682,15 +710,7 @@ def confidence_rating(spec: DesignSpec, nominal: Rating, ranges: RatingRanges, c
             where[name][0] = np.where(better, D[0, k], where[name][0])
             where[name][1] = np.where(better, P[0, k], where[name][1])
             where[name][2] = np.where(better, np.nan if temperature is None else temperature, where[name][2])
-    plates = []
-    for name in names:
-        if not np.isfinite(best[name]).all():
-            raise InputError("some drawn units break away nowhere in the rated range; narrow the tolerances or the range")
-        plates.append(_zoom_units(name, best[name], where[name], units, (d0, d1), (p0, p1),
-                                  (d1 - d0) / (_CONFIDENCE_GRID[0] - 1), (p1 - p0) / (_CONFIDENCE_GRID[1] - 1)))
-    # the empirical quantile, as the creep-probability study takes it (a value some unit has)
-    return ConfidenceRating(confidence, samples, seed, float(np.quantile(plates[0], confidence, method="inverted_cdf")),
-                            float(np.quantile(plates[1], confidence, method="inverted_cdf")))
+    return best, where
 
 
 # Zooms of each unit's worst cell: a 7 x 7 grid over +-1 cell, so each zoom shrinks the cell by 3;
