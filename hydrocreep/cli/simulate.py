@@ -107,15 +107,7 @@ def simulate(
         from hydrocreep.studies.rig import read_run
 
         measured = read_run(compare, point, _breakaway_option(breakaway_time))
-    seconds = _quantity_option(duration, "time", "--duration") if duration is not None else None
-    if seconds is not None and seconds <= 0:
-        from hydrocreep.errors import InputError
-
-        raise InputError("--duration must be positive")
-    if measured is not None:
-        from hydrocreep.studies.rig import comparison_duration
-
-        seconds = comparison_duration(measured, seconds)
+    seconds = _duration_seconds(duration, measured)
     angle = _quantity_option(start_angle, "angle", "--start-angle") if start_angle is not None else None
     from hydrocreep.engines.load_changes import parse_load_step
 
@@ -128,29 +120,51 @@ def simulate(
     with _progress("simulating", "% of the time", shown) as progress:
         told = None if progress is None else (lambda done: progress(100.0 * done, 100.0))
         result = run_simulation(loaded, **options, progress=told)
-    from hydrocreep.report.simulation import iter_simulation_json, iter_trace_csv, simulation_renderables
-    from hydrocreep.report.unit_systems import using
-
     comparison = None
     if measured is not None:
         from hydrocreep.studies.rig import compare_run, point_inputs
 
         comparison = compare_run(measured, result.time, result.speed, result.pressure,
                                  point_inputs(loaded.spec, result.point))
-    if csv_file is not None:
-        _emit(iter_trace_csv(result, units or "si"), csv_file, "--csv")
-    if output_format == "json":
-        _emit(iter_simulation_json(result, loaded.spec.name, result.point, trace, comparison), output)
-    else:
-        with using(units):
-            renderables = simulation_renderables(result, loaded.spec.name)
-            if comparison is not None:
-                from hydrocreep.report.rig import comparison_renderables
-
-                renderables += comparison_renderables(comparison)
-            _emit_renderables(renderables, output, on_stderr)
+    _emit_simulation(result, loaded.spec.name, comparison, csv_file, output_format, output, trace, units, on_stderr)
     if plot is not None:
         from hydrocreep.report.plots import plot_simulation
 
         plot_simulation(result, loaded.spec.name, plot, comparison)
         _written(plot)
+
+
+def _duration_seconds(duration: str | None, measured: Any) -> float | None:
+    """The simulated time [s] of ``--duration`` (None: the spec's), refused unless positive; with a
+    measured run, the run's length (a shorter ``--duration`` refused)."""
+    seconds = _quantity_option(duration, "time", "--duration") if duration is not None else None
+    if seconds is not None and seconds <= 0:
+        from hydrocreep.errors import InputError
+
+        raise InputError("--duration must be positive")
+    if measured is not None:
+        from hydrocreep.studies.rig import comparison_duration
+
+        seconds = comparison_duration(measured, seconds)
+    return seconds
+
+
+def _emit_simulation(result: Any, name: str, comparison: Any, csv_file: str | None, output_format: str,
+                     output: str | None, trace: bool, units: str | None, on_stderr: bool) -> None:
+    """Write the simulation's trace to ``--csv`` and its report (JSON, or the tables with the
+    comparison's) to ``--output`` or the terminal."""
+    from hydrocreep.report.simulation import iter_simulation_json, iter_trace_csv, simulation_renderables
+    from hydrocreep.report.unit_systems import using
+
+    if csv_file is not None:
+        _emit(iter_trace_csv(result, units or "si"), csv_file, "--csv")
+    if output_format == "json":
+        _emit(iter_simulation_json(result, name, result.point, trace, comparison), output)
+    else:
+        with using(units):
+            renderables = simulation_renderables(result, name)
+            if comparison is not None:
+                from hydrocreep.report.rig import comparison_renderables
+
+                renderables += comparison_renderables(comparison)
+            _emit_renderables(renderables, output, on_stderr)
