@@ -22,7 +22,6 @@ ALLOWED: dict[tuple[str, str], str] = {
         "the Dormand-Prince step written out as scipy's: one loop a reader follows against the paper's tableau"
     ),
     # the rest are to be split into named helpers, one commit each
-    ("gate/judge.py", "judge_specs"): "to split",
 }
 
 

@@ -465,23 +465,17 @@ def judge_specs(
     breakaway_gates = np.repeat([item.spec.gate.min_breakaway_margin for item in loaded], counts)
     linear: list[Verdict] = list(assessment.verdicts())
     breakaway = _breakaway_margins(assessment, transformer, conditions)
+    gate_per_point = np.repeat(gates, counts)
     passed = margins_passed(np.array(linear, dtype=object), np.asarray(assessment.margin, dtype=float),
-                            ["creep"] * len(linear), breakaway, np.repeat(gates, counts), breakaway_gates)
+                            ["creep"] * len(linear), breakaway, gate_per_point, breakaway_gates)
     verdicts = {Fidelity.LINEAR: linear}
     worst_angles: list[float] = [math.nan] * len(linear)
     margins = {Fidelity.LINEAR: np.asarray(assessment.margin, dtype=float)}
     engine: list[EngineJudgement] = []
     ripples: list[Any] = []
     if fidelity != "linear":
-        finite = ~assessment.non_finite()  # a point the closed form cannot assess is not simulated
-        checked = [v if finite[k] else Verdict.UNSTABLE for k, v in enumerate(linear)]
-        cavitation = [item.spec.load.cavitation_model for item, count in zip(loaded, counts) for _ in range(count)]
-        gate_per_point = np.repeat(gates, counts)
-        engine = fidelity_judgements(fidelity, transformer, fluid, conditions, checked, cavitation, map_chunks,
-                                     [float(g) for g in gate_per_point])
-        engine = [j if finite[k] else EngineJudgement(linear[k]) for k, j in enumerate(engine)]
-        _throttle_fidelity(loaded, counts, linear, engine, fidelity, gates)
-        _refuse_unjudged(loaded, counts, engine)
+        engine = _engine_judgements(loaded, counts, fidelity, assessment, linear, gates, (transformer, fluid, conditions),
+                                    map_chunks)
         verdicts[fidelity] = [j.verdict for j in engine]
         margins[fidelity] = np.array([j.margin for j in engine], dtype=float)
         if fidelity == "piston":
@@ -518,10 +512,38 @@ def judge_specs(
             lowest_stable_flows={name: values[part] for name, values in lowest_flows.items()},
             lowest_stable_speeds={name: values[part] for name, values in lowest_speeds.items()}))
         start += count
+    return _advised_and_gated(judgements, (transformer, fluid, conditions), counts, fidelity, advise, probability,
+                              max_creep_probability, map_chunks)
+
+
+def _engine_judgements(loaded: Sequence[LoadedSpec], counts: list[int], fidelity: Fidelity,
+                       assessment: CreepAssessment, linear: list[Verdict], gates: list[float],
+                       inputs: tuple[Transformer, Fluid, OperatingConditions], map_chunks: Any) -> list[EngineJudgement]:
+    """Every point judged at ``fidelity`` (nonlinear: the exact engine; piston: the discrete
+    pistons), a point the closed form cannot assess kept at its closed-form verdict (not
+    simulated); a throttle's points at its own law, a point the engine could not judge refused."""
+    transformer, fluid, conditions = inputs
+    finite = ~assessment.non_finite()  # a point the closed form cannot assess is not simulated
+    checked = [v if finite[k] else Verdict.UNSTABLE for k, v in enumerate(linear)]
+    cavitation = [item.spec.load.cavitation_model for item, count in zip(loaded, counts) for _ in range(count)]
+    gate_per_point = np.repeat(gates, counts)
+    engine = fidelity_judgements(fidelity, transformer, fluid, conditions, checked, cavitation, map_chunks,
+                                 [float(g) for g in gate_per_point])
+    engine = [j if finite[k] else EngineJudgement(linear[k]) for k, j in enumerate(engine)]
+    _throttle_fidelity(loaded, counts, linear, engine, fidelity, gates)
+    _refuse_unjudged(loaded, counts, engine)
+    return engine
+
+
+def _advised_and_gated(judgements: list[DesignJudgement], inputs: tuple[Transformer, Fluid, OperatingConditions],
+                       counts: list[int], fidelity: Fidelity, advise: bool | None, probability: bool,
+                       max_creep_probability: float | None, map_chunks: Any) -> list[DesignJudgement]:
+    """The judgements with their advice (none with ``advise=None``; confirmed at the engine
+    fidelities) and, with ``probability``, each through its creep-probability gate."""
     if advise is not None:
-        _advise_all(judgements, (transformer, fluid, conditions), counts, advise)
+        _advise_all(judgements, inputs, counts, advise)
         if fidelity in ("nonlinear", "piston"):
-            _confirm_advice(judgements, (transformer, fluid, conditions), counts, fidelity)
+            _confirm_advice(judgements, inputs, counts, fidelity)
     if not probability:
         return judgements
     return [_probability_gate(design, max_creep_probability, map_chunks) for design in judgements]
