@@ -21,7 +21,6 @@ ALLOWED: dict[tuple[str, str], str] = {
     ("engines/dop853.py", "solve"): (
         "the Dormand-Prince step written out as scipy's: one loop a reader follows against the paper's tableau"
     ),
-    # the rest are to be split into named helpers, one commit each
 }
 
 
