@@ -65,6 +65,7 @@ def project(request: pytest.FixtureRequest, tmp_path: Path) -> Path:
     return tmp_path
 
 
+@pytest.mark.slow
 def test_the_baseline_snippets_run_as_written_on_a_main_with_failures(project: Path) -> None:
     main, pull_request = baseline_snippet()
     summary = project / "summary.md"

@@ -125,6 +125,7 @@ RATED_ONLY = PROTOTYPE.replace(
 BREAKAWAY_GATED = RATED_ONLY.replace("  min_margin: 1.1 ", "  min_breakaway_margin: 2\n  min_margin: 1.1 ")
 
 
+@pytest.mark.slow
 def test_a_known_low_breakaway_margin_failure_is_ratcheted_on_its_breakaway_margin(spec: Path) -> None:
     spec.write_text(BREAKAWAY_GATED)
     assert runner.invoke(app, ["judge", "d", "--fidelity", "nonlinear", "-f", "json", "-o", "old.json"]).exit_code == 1

@@ -197,6 +197,7 @@ def waived(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
     return Path("d/proto.yaml")
 
 
+@pytest.mark.slow
 def test_a_waived_failure_passes_the_gate_and_stays_visible(waived: Path, junit_xsd: Path) -> None:
     text = invoke(str(waived))
     assert text.exit_code == 0, text.output

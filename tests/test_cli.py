@@ -58,6 +58,7 @@ def test_overdamped_design_passes_where_its_pistons_can_start_it(tmp_path: Path)
     assert result.exit_code == 0, result.output
 
 
+@pytest.mark.slow
 def test_json_document_has_the_keys_in_si() -> None:
     code, document, _ = judge_json(str(CONFIGS))
     assert code == 1

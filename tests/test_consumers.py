@@ -43,6 +43,7 @@ def judge(*arguments: str) -> str:
 
 
 
+@pytest.mark.slow
 def test_sarif_of_the_shipped_configs_is_valid() -> None:
     validate_sarif(judge(str(CONFIGS), "-f", "sarif"))
 
@@ -54,6 +55,7 @@ def test_sarif_uris_are_percent_encoded_and_valid(awkward_folder: Path) -> None:
     assert "my%20designs/a%3Ab%3F.yaml" in uris
 
 
+@pytest.mark.slow
 def test_the_format_check_is_real() -> None:
     # the same schema and checker refuse a raw space in a URI reference
     document = json.loads(judge(str(CONFIGS), "-f", "sarif"))
@@ -69,6 +71,7 @@ def validate_junit(text: str, xsd: Path) -> etree._Element:
     return root
 
 
+@pytest.mark.slow
 def test_junit_of_the_shipped_configs_is_valid(junit_xsd: Path) -> None:
     validate_junit(judge(str(CONFIGS), "-f", "junit"), junit_xsd)
 

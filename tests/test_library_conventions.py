@@ -60,6 +60,7 @@ def test_a_wrong_quantity_names_its_argument(call, argument: str, said: str) -> 
     assert str(raised.value).startswith(f"{argument}: ") and said in str(raised.value)
 
 
+@pytest.mark.slow
 def test_plot_returns_the_figure_and_draws_on_given_axes(tmp_path) -> None:
     """``plot()`` with no path returns the Figure (for a notebook to show); ``ax=`` draws on a
     subplot of the caller's figure; a path still writes the file."""

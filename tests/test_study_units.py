@@ -54,6 +54,7 @@ def test_four_rounds_as_a_handbook_does() -> None:
     assert four(10e6) == "1.000e+07" and four(10e6 / PSI) == "1450" and four(40 / 60_000 / GPM) == "10.57" and four(26 / 60_000) == "0.0004333"
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("system", SYSTEMS)
 def test_sweep_table_and_sentence(system: str) -> None:
     (flow_unit, flow_size), _, (speed_unit, speed_size) = SYSTEMS[system]
@@ -99,6 +100,7 @@ def test_sweep_lowest_flow_below_zero_is_any_as_in_judge() -> None:
     assert len(rows) == 2 and all(line.rstrip("│ ").endswith("0 (any)") for line in rows)
 
 
+@pytest.mark.slow
 def test_the_config_key_sets_a_sweeps_units(tmp_path: Path) -> None:
     spec = tmp_path / "prototype.yaml"
     spec.write_text(Path(PROTOTYPE).read_text())

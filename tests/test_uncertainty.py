@@ -583,6 +583,7 @@ def test_curve_options_are_checked() -> None:
     assert [entry["value"] for entry in json.loads(result.stdout)["curve"]] == pytest.approx([293.15, 333.15], abs=1e-12)
 
 
+@pytest.mark.slow
 def test_each_units_worst_is_the_one_its_own_nameplate_finds() -> None:
     """Seven drawn units, each rated on its own by the nameplate's search: their median is the
     confidence plate at 0.5 (to 1e-6: both searches stop far finer than that)."""
