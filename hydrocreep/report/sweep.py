@@ -137,10 +137,10 @@ def _axis_unit(axis: Any) -> str:
 
 def sweep_units(sweep: Sweep) -> dict[str, str]:
     """The SI unit of each quantity of the sweep's rows: ``value`` (and ``value2``) the swept
-    fields', then judge's quantities."""
+    fields', then judge's quantities, and the gate's ``min_margin`` its gate boundaries name."""
     swept = {key: _axis_unit(axis) for key, axis in zip(("value", "value2"), sweep.axes)}
     engine = {"margins": "1", "lowest_stable_flows": "m^3/s", "lowest_stable_speeds": "rad/s"}
-    return {**swept, **POINT_QUANTITIES, **(engine if sweep.engine is not None else {})}
+    return {**swept, **POINT_QUANTITIES, "min_margin": "1", **(engine if sweep.engine is not None else {})}
 
 
 def render_sweep_json(sweep: Sweep) -> str:
