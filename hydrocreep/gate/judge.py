@@ -581,6 +581,14 @@ def _breakaway_margins(assessment: CreepAssessment, transformer: Transformer,
     return np.where(starting, found, np.nan)
 
 
+def _point_loads(loaded: Sequence[LoadedSpec], counts: list[int]) -> tuple[np.ndarray, np.ndarray]:
+    """Each point's load as the load-change searches take it: its design's cavitation model, and
+    whether the load keeps its flow (not a throttle)."""
+    cavitation = np.repeat([item.spec.load.cavitation_model for item in loaded], counts)
+    constant = np.repeat([item.spec.load.type != "throttle" for item in loaded], counts)
+    return cavitation, constant
+
+
 def _ramp_down(loaded: Sequence[LoadedSpec], counts: list[int], assessment: CreepAssessment, transformer: Transformer,
                fluid: Fluid, conditions: OperatingConditions, fidelity: Fidelity) -> Any:
     """Every point's ``min_ramp_down_time`` down to the lowest stable flow ``assessment`` holds,
@@ -588,8 +596,7 @@ def _ramp_down(loaded: Sequence[LoadedSpec], counts: list[int], assessment: Cree
     too where the ramp keeps the rotor turning without a cavity: docs/derivations.md section 16)."""
     from hydrocreep.engines.load_changes import ramp_down_time
 
-    cavitation = np.repeat([item.spec.load.cavitation_model for item in loaded], counts)
-    constant = np.repeat([item.spec.load.type != "throttle" for item in loaded], counts)
+    cavitation, constant = _point_loads(loaded, counts)
     return ramp_down_time(assessment, transformer, fluid, conditions, cavitation, constant,
                           Fidelity.LINEAR if fidelity == Fidelity.LINEAR else Fidelity.NONLINEAR)
 
@@ -603,8 +610,7 @@ def _step_down(loaded: Sequence[LoadedSpec], counts: list[int], assessment: Cree
     floor is the averaged pistons', whose breakaway angle does not enter a step)."""
     from hydrocreep.engines.load_changes import gating_floors, step_down_gate
 
-    cavitation = np.repeat([item.spec.load.cavitation_model for item in loaded], counts)
-    constant = np.repeat([item.spec.load.type != "throttle" for item in loaded], counts)
+    cavitation, constant = _point_loads(loaded, counts)
     floor, systems, simulate = gating_floors(assessment, transformer, fluid, conditions, cavitation, constant, on_engine)
     gates: list[Any] = []
     start = 0
@@ -720,7 +726,7 @@ def _engine_boundaries(loaded: Sequence[LoadedSpec], counts: list[int], assessme
     keeps the closed form's), recorded in ``flows`` and ``speeds`` as ``nonlinear``."""
     from hydrocreep.engines.creep_boundary import with_engine_boundary
 
-    constant = np.repeat([item.spec.load.type != "throttle" for item in loaded], counts)
+    _, constant = _point_loads(loaded, counts)
     started = np.array([j.verdict in STARTING for j in engine], dtype=bool)
     rows = np.nonzero(constant & started)[0]
     cavitation = [item.spec.load.cavitation_model for item, count in zip(loaded, counts) for _ in range(count)]
