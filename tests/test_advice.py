@@ -3,6 +3,7 @@ where no value does, the best margin is the largest there is."""
 
 from __future__ import annotations
 
+import itertools
 import json
 from pathlib import Path
 
@@ -45,8 +46,25 @@ def test_each_suggested_value_meets_the_gate(config: str, index: int, gate: floa
         mine = [s for s in suggestions if s.kind == kind]
         reaching_here = [s for s in mine if s.reaches_gate]
         ranked = [abs(np.log1p(s.relative_change)) for s in reaching_here]
-        assert ranked == sorted(ranked)
+        # smallest change first, changes equal to 6 digits (the crossings are located to 1e-12)
+        # in either order
+        assert all(later >= earlier * (1 - 1e-6) for earlier, later in itertools.pairwise(ranked))
         assert mine[: len(reaching_here)] == reaching_here  # those that reach the gate first
+
+
+def test_equal_changes_keep_the_registry_order() -> None:
+    """The closed form's margin depends on the rotor inertia J and the oil volume V0 through
+    J/V0 alone (checked here by assessing both), so raising J r-fold and lowering V0 r-fold are
+    equal changes that differ in rounding only: J (first in the registry) comes first, always."""
+    spec = load_spec(CONFIGS / "prototype.yaml").spec
+    base = spec.point_inputs(0)
+    for ratio in (1.7, 4.56):
+        _, raised = margin_with(base, "transformer.rotor_inertia", float(spec.transformer.rotor_inertia) * ratio)
+        _, lowered = margin_with(base, "transformer.fluid_volume", float(spec.transformer.fluid_volume) / ratio)
+        assert raised == pytest.approx(lowered, rel=1e-14)
+    for gate in (1.1, 1.3, 2.0):
+        order = [s.parameter for s in advise(*base, gate) if s.reaches_gate]
+        assert order.index("transformer.rotor_inertia") + 1 == order.index("transformer.fluid_volume")
 
 
 def test_where_nothing_reaches_the_gate_the_best_margin_is_the_largest() -> None:

@@ -32,6 +32,7 @@ from hydrocreep.engines.exact import SlideSystem, simulate_stick_slip
 from hydrocreep.engines.exact_batch import (
     SlideSystems,
     brentq_arrays,
+    brentq_bracket_arrays,
     cavitation_codes,
     first_stops,
     lowest_speeds_within,
@@ -362,6 +363,28 @@ def test_brent_on_arrays_is_scipys() -> None:
     reference = [scipy_brentq(lambda x, k=k: float(f(np.array([k]), np.array([x]))[0]), -2.0, 2.5,
                               xtol=1e-15, rtol=4 * np.finfo(float).eps, maxiter=200) for k in range(200)]
     assert found.tolist() == reference
+
+
+def test_brent_keeps_each_bracket_it_ends_with() -> None:
+    """brentq_bracket_arrays on 200 cubics (and 20 with a root at an end): each root and the end
+    beside it bracket scipy's root (f of opposite signs, or f(root) = 0 and the two equal) within
+    the requested 1e-12 of it, and the root is scipy's own with the same tolerances."""
+    rng = np.random.default_rng(3)
+    shift, scale = rng.uniform(-1.0, 1.0, 220), rng.uniform(0.1, 10.0, 220)
+    shift[200:] = 2.5   # a root at the bracket's upper end
+
+    def f(rows: np.ndarray, x: np.ndarray) -> np.ndarray:
+        return scale[rows] * (x - shift[rows]) ** 3 + (x - shift[rows])
+
+    root, at_root, other = brentq_bracket_arrays(f, np.full(220, -2.0), np.full(220, 2.5), 0.0, 1e-12)
+    every = np.arange(220)
+    assert at_root.tolist() == f(every, root).tolist()
+    f_other = f(every, other)
+    assert np.all((at_root == 0.0) & (other == root) | (np.sign(at_root) == -np.sign(f_other)))
+    assert np.all(np.abs(other - root) <= 1e-12 * np.abs(root))
+    reference = [scipy_brentq(lambda x, k=k: float(f(np.array([k]), np.array([x]))[0]), -2.0, 2.5,
+                              xtol=0.0 + 1e-300, rtol=1e-12, maxiter=200) for k in range(220)]
+    assert root == pytest.approx(reference, rel=2e-12)
 
 
 # --- the step-down floor on the engine --------------------------------------------------------

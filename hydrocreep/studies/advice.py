@@ -4,11 +4,13 @@ pass the gate (stable, with ``Z/Z0 >= min_margin``), on the closed form.
 Each parameter is scanned over a wide geometric grid about its value (a hundredth to a
 hundred times, within the field's own bounds), every parameter of a block of points in one
 vectorised assessment a step;
-the pass/fail boundary nearest to the present value (in ratio) is then bisected, all parameters
-together, to a relative width of 1e-12. Where no value of the grid passes, the margin has no
-crossing: the best margin and where it is reached are reported instead, refined by golden
-section on the grid cell around the maximum, since some parameters (J, V0, beta, mu) raise the
-margin only up to an interior maximum.
+the pass/fail boundary nearest to the present value (in ratio) is then located in its grid
+cell by Brent's method on a signed measure of the margin's excess over the gate, all parameters
+together, to a relative width of 1e-12 (some 8 assessments, where bisection took 17). Where no
+value of the grid passes, the margin has no crossing: the best margin and where it is reached
+are reported instead, refined by golden section on the grid cell around the maximum, since some
+parameters (J, V0, beta, mu) raise the margin only up to an interior maximum; a maximum at an
+end of the range with the margin still rising into it is that end (one assessment checks it).
 """
 
 from __future__ import annotations
@@ -36,11 +38,10 @@ FloatArray = NDArray[np.float64]
 ADVISABLE = tuple(q.path for q in QUANTITIES if "advice" in q.roles)
 _SPAN = 100.0          # the grid reaches from value/_SPAN to value*_SPAN
 _GRID = 401
-_BISECTIONS = 64
-#: Points a step of the boundary's search puts in each bracket: the bracket shrinks 4x a
-#: vectorised assessment instead of 2x, halving the assessments (their fixed cost, not their
-#: points, is what advice on a few points costs) for 1.5x the points.
-_SECTIONS = 3
+#: The relative width [-] to which a crossing is located (the value reported passes).
+_WIDTH = 1e-12
+#: Significant digits of a change's size that order the suggestions (:func:`_size_of_change`).
+_ORDER_DIGITS = 6
 _GOLDEN_STEPS = 80
 #: Where the golden section stops, in the logarithm of the value: a smooth maximum's place is
 #: known only to about the square root of the margin's rounding (f(x*(1 + h)) - f(x*) ~ h^2),
@@ -168,7 +169,7 @@ def _advise_block(
         if getattr(item, f.name) is not None}) for item in items)
     evaluate = functools.partial(_evaluate, functools.partial(_assess_pairs, base, parameters, gates))
     passes, margins = evaluate(grid, usable)
-    found, boundary = _nearest_boundary(evaluate, grid, passes, safe, usable)
+    found, boundary = _nearest_boundary(evaluate, grid, passes, safe, usable, gates)
     boundary_margin = evaluate(boundary[..., None], found)[1][..., 0]
     best_margin, best_value = _best(evaluate, grid, margins, usable & ~found)
     return [_suggestions(parameters, usable[f], found[f], boundary[f], boundary_margin[f], best_value[f],
@@ -270,10 +271,13 @@ def _assess_pairs(base: tuple[Any, ...], parameters: Sequence[str], gates: Float
 
 def _nearest_boundary(
     evaluate: Any, grid: FloatArray, passes: NDArray[Any], safe: FloatArray, usable: NDArray[np.bool_],
+    gates: FloatArray,
 ) -> tuple[NDArray[np.bool_], FloatArray]:
     """``(found, boundary)``: whether each pair's grid crosses the gate, and the value (SI) of
-    the crossing nearest to the present one in ratio, bracketed by _SECTIONS points a step to a
-    relative width of 1e-12, the side that passes (the present value where none is found)."""
+    the crossing nearest to the present one in ratio, located in its grid cell to a relative
+    width of :data:`_WIDTH` by Brent's method on :func:`_gate_measure` (every pair still open in
+    one vectorised assessment a step), the side that passes (the present value where none is
+    found)."""
     change = passes[..., 1:] != passes[..., :-1]
     middles = np.sqrt(grid[..., 1:] * grid[..., :-1])
     distance = np.where(change, np.abs(np.log(middles / safe[..., None])), np.inf)
@@ -281,26 +285,46 @@ def _nearest_boundary(
     found = np.isfinite(np.take_along_axis(distance, nearest[..., None], axis=-1)[..., 0]) & usable
     left = np.take_along_axis(grid, nearest[..., None], axis=-1)[..., 0]
     right = np.take_along_axis(grid, nearest[..., None] + 1, axis=-1)[..., 0]
-    left, right = np.where(found, left, safe), np.where(found, right, safe)
-    left_pass = np.take_along_axis(passes, nearest[..., None], axis=-1)[..., 0]
-    fractions = np.arange(1, _SECTIONS + 1) / (_SECTIONS + 1)
-    for _ in range(_BISECTIONS):
-        active = found & (right / left - 1.0 >= 1e-12)  # each pair stops at its own width
-        if not active.any():
-            break
-        # _SECTIONS points inside the bracket (in the logarithm); the first change from the
-        # left is the new bracket (with one point: bisection)
-        inside = np.exp(np.log(left)[..., None] + np.log(right / left)[..., None] * fractions)
-        inside = np.clip(inside, left[..., None], right[..., None])
-        same = evaluate(np.where(active[..., None], inside, safe[..., None]), active)[0] == left_pass[..., None]
-        first = np.argmin(same, axis=-1)   # the first point on the other side (0 if none ...)
-        crossed = ~np.all(same, axis=-1)   # ... so: whether there is one
-        new_left = np.where(first > 0, np.take_along_axis(inside, np.maximum(first - 1, 0)[..., None], axis=-1)[..., 0],
-                            left)
-        new_left = np.where(crossed, new_left, inside[..., -1])
-        new_right = np.where(crossed, np.take_along_axis(inside, first[..., None], axis=-1)[..., 0], right)
-        left, right = np.where(active, new_left, left), np.where(active, new_right, right)
-    return found, np.where(found, np.where(left_pass, left, right), safe)  # the side that passes
+    boundary = safe.copy()
+    pairs = np.nonzero(found)
+    if pairs[0].size:
+        boundary[pairs] = _located(evaluate, pairs, left[pairs], right[pairs], safe, gates)
+    return found, boundary
+
+
+def _located(evaluate: Any, pairs: tuple[NDArray[np.intp], ...], left: FloatArray, right: FloatArray,
+             safe: FloatArray, gates: FloatArray) -> FloatArray:
+    """The passing end of each pair's bracket ``[left, right]`` (one end passes, the other not)
+    once Brent's method (:func:`~hydrocreep.engines.exact_batch.brentq_bracket_arrays`) has
+    narrowed it below :data:`_WIDTH` of its value. Brent's method converges superlinearly where
+    the margin is smooth (some 8 assessments from a grid cell, where bisecting took 17 of three
+    points each) and keeps the bracket where it is not."""
+    from hydrocreep.engines.exact_batch import brentq_bracket_arrays
+
+    def measure(rows: NDArray[np.intp], x: FloatArray) -> FloatArray:
+        at = (pairs[0][rows], pairs[1][rows])
+        values = np.broadcast_to(safe[..., None], (*safe.shape, 1)).copy()
+        values[at[0], at[1], 0] = x
+        where = np.zeros(safe.shape, dtype=bool)
+        where[at] = True
+        passing, margin = evaluate(values, where)
+        return _gate_measure(passing[at[0], at[1], 0], margin[at[0], at[1], 0], gates[at[0]])
+
+    root, at_root, other = brentq_bracket_arrays(measure, left, right, 0.0, _WIDTH)
+    return np.where(at_root >= 0.0, root, other)
+
+
+def _gate_measure(passing: NDArray[np.bool_], margin: FloatArray, gate: FloatArray) -> FloatArray:
+    """A signed measure of how far a point is from its gate [-]: at or above 0 exactly where it
+    passes, ``d/(1 + |d|)`` of the margin's relative excess ``d = Z/Z0/gate - 1`` where that has
+    the verdict's sign (bounded, so that a margin of -inf, a rotor that does not start, is -1
+    and not a step Brent's interpolation cannot take), else the least number of the right sign."""
+    with np.errstate(invalid="ignore"):
+        excess = margin / gate - 1.0
+        bounded = np.where(np.isfinite(excess), excess / (1.0 + np.abs(excess)), np.sign(excess))
+    bounded = np.where(np.isnan(bounded), -1.0, bounded)
+    tiny = np.finfo(float).smallest_subnormal
+    return np.where(passing, np.maximum(bounded, 0.0), np.minimum(bounded, -tiny))
 
 
 def _suggestions(
@@ -327,8 +351,40 @@ def _suggestions(
             if not math.isfinite(margin):
                 continue  # no value of its range lets the rotor start: it cannot help
         suggestions.append(Suggestion(path, value, unit, float(value / present[k] - 1.0), reaches, margin))
-    suggestions.sort(key=lambda s: (s.kind != "design", not s.reaches_gate, abs(math.log1p(s.relative_change))))
+    suggestions.sort(key=lambda s: (s.kind != "design", not s.reaches_gate, _size_of_change(s.relative_change)))
     return suggestions
+
+
+def _size_of_change(relative_change: float) -> float:
+    """How large a change is, for the order of the suggestions: ``|ln(1 + change)|`` to
+    :data:`_ORDER_DIGITS` significant digits, so that changes equal but for rounding keep the
+    parameters' order (the registry's). Some are equal exactly: the closed form's margin depends
+    on the rotor inertia J and the oil volume V0 through J/V0 alone (so do Z of Eq. 25 and the
+    damping ratio of Eq. 16), so raising J r-fold and lowering V0 r-fold pass together, and the
+    two changes differ only in rounding."""
+    return float(f"{abs(math.log1p(relative_change)):.{_ORDER_DIGITS}g}")
+
+
+def _rising_to_the_end(evaluate: Any, grid: FloatArray, margins: FloatArray, index: NDArray[np.intp],
+                       wanted: NDArray[np.bool_]) -> NDArray[np.bool_]:
+    """The ``wanted`` pairs whose best grid value is an end of their range with the margin still
+    rising into it: lower by more than rounding a relative :data:`_GOLDEN_WIDTH` inside. The
+    golden section assumes the margin unimodal on the cell it refines; so there its maximum is
+    the end itself, or within that width of it, which the section could not tell apart: the
+    end is the answer, one assessment instead of the section's some 30."""
+    last = grid.shape[-1] - 1
+    at_end: NDArray[np.bool_] = wanted & ((index == 0) | (index == last))
+    if not at_end.any():
+        return at_end
+    end = np.take_along_axis(grid, index[..., None], axis=-1)[..., 0]
+    inward = np.where(index == 0, 1.0, -1.0) * _GOLDEN_WIDTH
+    inside = np.exp(np.log(end) + inward)
+    inside = np.where(at_end & (inside > grid[..., 0]) & (inside < grid[..., -1]), inside, end)
+    near = evaluate(inside[..., None], at_end & (inside != end))[1][..., 0]
+    best = np.take_along_axis(margins, index[..., None], axis=-1)[..., 0]
+    with np.errstate(invalid="ignore"):
+        rising: NDArray[np.bool_] = at_end & (inside != end) & (best - near > 64 * np.finfo(float).eps * np.abs(best))
+    return rising
 
 
 def _best(evaluate: Any, grid: FloatArray, margins: FloatArray,
@@ -339,6 +395,7 @@ def _best(evaluate: Any, grid: FloatArray, margins: FloatArray,
     step is one vectorised assessment of every pair still refining)."""
     index = np.argmax(np.where(np.isnan(margins), -np.inf, margins), axis=-1)
     last = grid.shape[-1] - 1
+    wanted = wanted & ~_rising_to_the_end(evaluate, grid, margins, index, wanted)
     a = np.log(np.take_along_axis(grid, np.maximum(index - 1, 0)[..., None], axis=-1)[..., 0])
     b = np.log(np.take_along_axis(grid, np.minimum(index + 1, last)[..., None], axis=-1)[..., 0])
     ratio = (math.sqrt(5.0) - 1.0) / 2.0
