@@ -5,18 +5,19 @@ from __future__ import annotations
 
 import itertools
 import json
+import math
 from pathlib import Path
 
 import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from conftest import CONFIGS
+from conftest import CONFIGS, DEG, low_flow_point, prototype_fluid, prototype_transformer
 from hydrocreep.cli.app import app
 from hydrocreep.model.assessment import assess_points
-from hydrocreep.model.parameters import SWEEPABLE, with_values
+from hydrocreep.model.parameters import MAX_STEADY_SPEED, SWEEPABLE, with_values
 from hydrocreep.specfile.loader import load_spec
-from hydrocreep.studies.advice import ADVISABLE, advise
+from hydrocreep.studies.advice import ADVISABLE, advise, field_limits
 
 runner = CliRunner()
 PROTOTYPE = (CONFIGS / "prototype.yaml").read_text()
@@ -159,3 +160,100 @@ def test_a_points_advice_does_not_depend_on_the_others_advised_with_it() -> None
     for k in range(count):
         alone = advise_points(*(rows_of(item, np.array([k])) for item in (transformer, fluid, conditions)), gates[:1])
         assert alone[0] == together[k]
+
+
+# --- against a dense scan of each parameter -------------------------------------------------------
+
+def _passing(base: tuple, path: str, values: np.ndarray, gate: float) -> tuple[np.ndarray, np.ndarray]:
+    """(passes, margin) of the point with ``path`` at each of ``values``, as the gate reads a
+    closed-form judgement: stable with Z/Z0 >= gate; the margin -inf where the point is not judged
+    (no breakaway, contradicting friction, or a steady speed beyond MAX_STEADY_SPEED)."""
+    with np.errstate(all="ignore"):
+        result = assess_points(*with_values(base, [(SWEEPABLE[path], np.asarray(values, dtype=float))]))
+    verdicts = np.asarray(result.verdicts())
+    judged = np.isin(verdicts, ["stable", "creeps"]) & (np.abs(np.asarray(result.steady_speed)) <= MAX_STEADY_SPEED)
+    margin = np.where(judged, np.asarray(result.margin, dtype=float), -np.inf)
+    return (verdicts == "stable") & (margin >= gate), margin
+
+
+def _dense_reference(base: tuple, path: str, gate: float, count: int) -> tuple[str, float]:
+    """What the advice should say of ``path``, from ``count`` log-spaced values over the range
+    advice searches (the present value / 100 to x 100 within the field's limits, as documented):
+    ("cross", the passing end of the crossing nearest the present value in ratio, bisected on
+    pass/fail to 1e-14), ("best", the largest margin on the scan) or ("none", nan)."""
+    present = float(SWEEPABLE[path].value_in(base))
+    low, high = (float(end) for end in field_limits(path, float(base[0].wrap_angle_T)))
+    values = np.sort(np.append(np.geomspace(max(low, present / 100), min(high, present * 100), count), present))
+    passes, margin = _passing(base, path, values, gate)
+    change = np.nonzero(passes[1:] != passes[:-1])[0]
+    if change.size:
+        a, b = values[change], values[change + 1]
+        distance = np.minimum(np.abs(np.log(a / present)), np.abs(np.log(b / present)))
+        j = int(np.argmin(distance))
+        left, right = float(a[j]), float(b[j])
+        left_passes = bool(passes[change[j]])
+        while right / left - 1.0 > 1e-14:
+            middle = math.sqrt(left * right)
+            if bool(_passing(base, path, [middle], gate)[0][0]) == left_passes:
+                left = middle
+            else:
+                right = middle
+        return "cross", left if left_passes else right
+    best = int(np.argmax(margin))
+    return ("best", float(margin[best])) if np.isfinite(margin[best]) else ("none", math.nan)
+
+
+def _random_points(count: int, seed: int) -> list[tuple[tuple, float]]:
+    """Points about the prototype: every loss, friction, inertia and oil value drawn log-uniformly
+    over a decade or so, the operating point over the shipped configs' ranges, a gate of 1, 1.1 or 1.5."""
+    rng = np.random.default_rng(seed)
+
+    def drawn(low: float, high: float) -> float:
+        return float(np.exp(rng.uniform(math.log(low), math.log(high))))
+
+    points = []
+    for _ in range(count):
+        transformer = prototype_transformer(
+            rotor_inertia=drawn(0.002, 0.05), fluid_volume=drawn(2e-4, 3e-3), static_friction_torque=drawn(10, 60),
+            viscous_loss=drawn(5e3, 1e5), mechanical_loss=drawn(0.02, 0.12), leakage_coefficient=drawn(1e-9, 2e-8),
+            coulomb_friction_torque=drawn(0.5, 5))
+        fluid = prototype_fluid(viscosity=drawn(0.01, 0.1), compressibility=1 / drawn(1e9, 2e9))
+        point = low_flow_point(swash_angle=rng.uniform(15, 70) * DEG, supply_pressure=rng.uniform(8e6, 21e6),
+                               load_flow=drawn(5, 60) / 60000)
+        points.append(((transformer, fluid, point), float(rng.choice([1.0, 1.1, 1.5]))))
+    return points
+
+
+def _check_against_dense(count: int, seed: int, dense: int) -> None:
+    for base, gate in _random_points(count, seed):
+        with np.errstate(all="ignore"):
+            made = {s.parameter: s for s in advise(*base, gate)}
+        for path in ADVISABLE:
+            kind, expected = _dense_reference(base, path, gate, dense)
+            suggestion = made.get(path)
+            if kind == "cross":
+                # the same crossing: both located to 1e-12 or finer, on its passing side
+                assert suggestion is not None and suggestion.reaches_gate, (path, expected)
+                assert suggestion.value == pytest.approx(expected, rel=2e-12), path
+                assert _passing(base, path, [suggestion.value], gate)[0][0], path
+            elif kind == "best":
+                # never below the scan's best (the refinement only raises it), to rounding; where
+                # the point passes already, every value of the scan may pass
+                assert suggestion is not None, path
+                assert suggestion.best_margin >= expected * (1 - 1e-12), path
+                assert suggestion.reaches_gate == (suggestion.best_margin >= gate), path
+            else:
+                assert suggestion is None, path
+
+
+def test_the_advice_is_the_dense_scan_s_on_random_points() -> None:
+    """Three random points, every parameter: the crossing a 2,001-value scan and a bisection find
+    (the second point's swash angle passes in a window 6 % wide below its steady-speed limit,
+    narrower than a cell of the advice's grid, 26 %), or the scan's best margin."""
+    _check_against_dense(3, 5, 2001)
+
+
+@pytest.mark.slow
+def test_the_advice_is_the_dense_scan_s_on_many_random_points() -> None:
+    """The same on 60 random points (720 parameters) against an 8,001-value scan."""
+    _check_against_dense(60, 11, 8001)

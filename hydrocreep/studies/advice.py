@@ -37,11 +37,17 @@ FloatArray = NDArray[np.float64]
 #: of the creep model (:mod:`hydrocreep.model.parameters`, role ``advice``), design changes first.
 ADVISABLE = tuple(q.path for q in QUANTITIES if "advice" in q.roles)
 _SPAN = 100.0          # the grid reaches from value/_SPAN to value*_SPAN
-_GRID = 401
+#: Values of a parameter's grid: cells of 26 % (100^(1/20)). The grid only brackets: each
+#: crossing is then located in its cell, the nearest below and above the present value both
+#: (:func:`_nearest_boundary`), and a pass window inside one cell is found about the margin's
+#: maximum (:func:`_window_boundary`); against scans of 8,001 values on 400 random points (4,800
+#: parameters) every crossing is the scan's to 1e-12, as with the 401 values the grid had, at a
+#: tenth of their cost.
+_GRID = 41
 #: The relative width [-] to which a crossing is located (the value reported passes).
 _WIDTH = 1e-12
-#: Significant digits of a change's size that order the suggestions (:func:`_size_of_change`).
-_ORDER_DIGITS = 6
+#: Decimals of a change's size ``|ln(1 + change)|`` that order the suggestions (:func:`_size_of_change`).
+_ORDER_DECIMALS = 9
 _GOLDEN_STEPS = 80
 #: Where the golden section stops, in the logarithm of the value: a smooth maximum's place is
 #: known only to about the square root of the margin's rounding (f(x*(1 + h)) - f(x*) ~ h^2),
@@ -142,10 +148,10 @@ def advise_points(
     return out
 
 
-#: Points advised in one block: the grid of one parameter is 1,024 x 402 = 400,000 points
-#: (about 60 MB of an assessment), and a step of the refinements up to 1,024 points a
+#: Points advised in one block: the grid of one parameter is 8,192 x 42 = 344,000 points
+#: (about 50 MB of an assessment), and a step of the refinements up to 8,192 points a
 #: parameter, large enough that numpy's per-call overhead does not dominate.
-_BLOCK = 1024
+_BLOCK = 8192
 #: Points of one assessment of the advice at most: a block's grid of one parameter.
 _CALL_POINTS = _BLOCK * (_GRID + 1)
 
@@ -170,10 +176,12 @@ def _advise_block(
     evaluate = functools.partial(_evaluate, functools.partial(_assess_pairs, base, parameters, gates))
     passes, margins = evaluate(grid, usable)
     found, boundary = _nearest_boundary(evaluate, grid, passes, safe, usable, gates)
-    boundary_margin = evaluate(boundary[..., None], found)[1][..., 0]
     best_margin, best_value = _best(evaluate, grid, margins, usable & ~found)
-    return [_suggestions(parameters, usable[f], found[f], boundary[f], boundary_margin[f], best_value[f],
-                         best_margin[f], present[f], float(gates[f])) for f in range(F)]
+    # a pair whose grid crosses nowhere either fails on all of it (a window stepped over?) or passes
+    found, boundary = _window_boundary(evaluate, grid, found, boundary, best_value, safe,
+                                       usable & ~found & ~passes[..., 0], gates)
+    boundary_margin = evaluate(boundary[..., None], found)[1][..., 0]
+    return _suggestions(parameters, usable, found, boundary, boundary_margin, best_value, best_margin, present, gates)
 
 
 def _scan_grid(
@@ -211,7 +219,7 @@ def _scan_grid(
     return present, usable, safe, grid
 
 
-def _evaluate(assess_pairs: Any, values: FloatArray, where: NDArray[np.bool_]) -> tuple[FloatArray, FloatArray]:
+def _evaluate(assess_pairs: Any, values: FloatArray, where: NDArray[np.bool_]) -> tuple[NDArray[np.bool_], FloatArray]:
     """(passes, margin) of ``values`` (shape (F, P, n)): at [f, k, j] point f with parameter
     k set to ``values[f, k, j]`` and every other input as the point has it; only the pairs
     ``where`` (F, P) is true are assessed (the others: fails, margin NaN), all in one
@@ -274,41 +282,86 @@ def _nearest_boundary(
     gates: FloatArray,
 ) -> tuple[NDArray[np.bool_], FloatArray]:
     """``(found, boundary)``: whether each pair's grid crosses the gate, and the value (SI) of
-    the crossing nearest to the present one in ratio, located in its grid cell to a relative
-    width of :data:`_WIDTH` by Brent's method on :func:`_gate_measure` (every pair still open in
-    one vectorised assessment a step), the side that passes (the present value where none is
-    found)."""
+    the crossing nearest to the present one in ratio, the side that passes (the present value
+    where none is found). The grid's nearest crossing below the present value and its nearest
+    above are each located in their cell to a relative width of :data:`_WIDTH` by Brent's method
+    on :func:`_gate_measure` (every one still open in one vectorised assessment a step), and the
+    nearer of the two located values is the boundary; a side whose whole cell lies farther than
+    the other side's is not located (a cell's middle would tell the nearer side only to half a
+    cell)."""
     change = passes[..., 1:] != passes[..., :-1]
-    middles = np.sqrt(grid[..., 1:] * grid[..., :-1])
-    distance = np.where(change, np.abs(np.log(middles / safe[..., None])), np.inf)
-    nearest = np.argmin(distance, axis=-1)
-    found = np.isfinite(np.take_along_axis(distance, nearest[..., None], axis=-1)[..., 0]) & usable
-    left = np.take_along_axis(grid, nearest[..., None], axis=-1)[..., 0]
-    right = np.take_along_axis(grid, nearest[..., None] + 1, axis=-1)[..., 0]
-    boundary = safe.copy()
-    pairs = np.nonzero(found)
-    if pairs[0].size:
-        boundary[pairs] = _located(evaluate, pairs, left[pairs], right[pairs], safe, gates)
+    log_grid = np.log(grid / safe[..., None])   # the grid's distance from the present value, signed
+    sides = []
+    for below in (True, False):
+        side = (log_grid[..., 1:] <= 0.0) if below else (log_grid[..., :-1] >= 0.0)
+        near_end = np.abs(log_grid[..., 1:] if below else log_grid[..., :-1])
+        distance = np.where(change & side, near_end, np.inf)
+        nearest = np.argmin(distance, axis=-1)
+        cell = (np.take_along_axis(grid, nearest[..., None], axis=-1)[..., 0],
+                np.take_along_axis(grid, nearest[..., None] + 1, axis=-1)[..., 0])
+        near = np.take_along_axis(distance, nearest[..., None], axis=-1)[..., 0]
+        far = np.where(np.isfinite(near), np.abs(np.log((cell[0] if below else cell[1]) / safe)), np.inf)
+        sides.append((near, far, cell))
+    (near_b, far_b, cell_b), (near_a, far_a, cell_a) = sides
+    wanted_b = usable & np.isfinite(near_b) & ~(far_a < near_b)   # below may be the nearer
+    wanted_a = usable & np.isfinite(near_a) & ~(far_b < near_a)
+    pairs = [np.nonzero(wanted_b), np.nonzero(wanted_a)]
+    # each side its own column of the evaluations: a pair may search on both at once
+    both = (*(np.concatenate([pairs[0][k], pairs[1][k]]) for k in range(2)),
+            np.repeat([0, 1], [pairs[0][0].size, pairs[1][0].size]))
+    ends = [np.concatenate([cell_b[k][pairs[0]], cell_a[k][pairs[1]]]) for k in range(2)]
+    located = _located(evaluate, both, ends[0], ends[1], safe, gates) if both[0].size else np.empty(0)
+    low, high = np.full(safe.shape, np.nan), np.full(safe.shape, np.nan)
+    low[pairs[0]], high[pairs[1]] = located[:pairs[0][0].size], located[pairs[0][0].size:]
+    with np.errstate(invalid="ignore"):
+        lower_nearer = ~(np.abs(np.log(high / safe)) < np.abs(np.log(safe / low)))   # a tie goes below
+    boundary = np.where(wanted_b & (lower_nearer | ~wanted_a), low, np.where(wanted_a, high, safe))
+    return wanted_b | wanted_a, boundary
+
+
+def _window_boundary(evaluate: Any, grid: FloatArray, found: NDArray[np.bool_], boundary: FloatArray,
+                     best_value: FloatArray, safe: FloatArray, unfound: NDArray[np.bool_],
+                     gates: FloatArray) -> tuple[NDArray[np.bool_], FloatArray]:
+    """``(found, boundary)`` with the crossings of the pass windows the grid stepped over: where
+    no value of a pair's grid passes (``unfound``) but the best value (:func:`_best`) does, the window lies
+    about the margin's maximum inside one grid cell, and its crossing nearest to the present value
+    lies between the best value and the grid point beside it on the present value's side (which
+    fails), located as every crossing is (:func:`_located`)."""
+    passing = evaluate(best_value[..., None], unfound)[0][..., 0]
+    pairs = np.nonzero(unfound & passing)
+    if not pairs[0].size:
+        return found, boundary
+    cells, best = grid[pairs], best_value[pairs]
+    above = best[:, None] > safe[pairs][:, None]   # the present value lies below the best one
+    beside = np.where(above[:, 0], np.max(np.where(cells < best[:, None], cells, -np.inf), axis=-1),
+                      np.min(np.where(cells > best[:, None], cells, np.inf), axis=-1))
+    found, boundary = found.copy(), boundary.copy()
+    found[pairs] = True
+    boundary[pairs] = _located(evaluate, (*pairs, np.zeros(pairs[0].size, dtype=np.intp)), beside, best, safe, gates)
     return found, boundary
 
 
 def _located(evaluate: Any, pairs: tuple[NDArray[np.intp], ...], left: FloatArray, right: FloatArray,
              safe: FloatArray, gates: FloatArray) -> FloatArray:
-    """The passing end of each pair's bracket ``[left, right]`` (one end passes, the other not)
-    once Brent's method (:func:`~hydrocreep.engines.exact_batch.brentq_bracket_arrays`) has
-    narrowed it below :data:`_WIDTH` of its value. Brent's method converges superlinearly where
-    the margin is smooth (some 8 assessments from a grid cell, where bisecting took 17 of three
-    points each) and keeps the bracket where it is not."""
+    """The passing end of each bracket ``[left, right]`` (one end passes, the other not) of the
+    pairs ``pairs`` (point, parameter, and a column: a pair may have a bracket in each column,
+    each its own search) once Brent's method
+    (:func:`~hydrocreep.engines.exact_batch.brentq_bracket_arrays`) has narrowed it below
+    :data:`_WIDTH` of its value. Brent's method converges superlinearly where the margin is
+    smooth (some 8 assessments from a grid cell, where bisecting took 17 of three points each)
+    and keeps the bracket where it is not."""
     from hydrocreep.engines.exact_batch import brentq_bracket_arrays
 
+    columns = int(pairs[2].max()) + 1
+
     def measure(rows: NDArray[np.intp], x: FloatArray) -> FloatArray:
-        at = (pairs[0][rows], pairs[1][rows])
-        values = np.broadcast_to(safe[..., None], (*safe.shape, 1)).copy()
-        values[at[0], at[1], 0] = x
+        at = (pairs[0][rows], pairs[1][rows], pairs[2][rows])
+        values = np.broadcast_to(safe[..., None], (*safe.shape, columns)).copy()
+        values[at] = x
         where = np.zeros(safe.shape, dtype=bool)
-        where[at] = True
+        where[at[:2]] = True
         passing, margin = evaluate(values, where)
-        return _gate_measure(passing[at[0], at[1], 0], margin[at[0], at[1], 0], gates[at[0]])
+        return _gate_measure(passing[at], margin[at], gates[at[0]])
 
     root, at_root, other = brentq_bracket_arrays(measure, left, right, 0.0, _WIDTH)
     return np.where(at_root >= 0.0, root, other)
@@ -329,40 +382,42 @@ def _gate_measure(passing: NDArray[np.bool_], margin: FloatArray, gate: FloatArr
 
 def _suggestions(
     parameters: Sequence[str], usable: NDArray[np.bool_], found: NDArray[np.bool_], boundary: FloatArray,
-    boundary_margin: FloatArray, best_value: FloatArray, best_margin: FloatArray, present: FloatArray, gate: float,
-) -> list[Suggestion]:
-    """One point's suggestions (each argument its row of P), design changes first, then those
-    that reach the gate, then the smallest relative change; a parameter no value of whose range
-    lets the rotor start is left out."""
+    boundary_margin: FloatArray, best_value: FloatArray, best_margin: FloatArray, present: FloatArray,
+    gates: FloatArray,
+) -> list[list[Suggestion]]:
+    """Each point's suggestions (each argument (F, P), ``gates`` (F,)), design changes first,
+    then those that reach the gate, then the smallest relative change (:func:`_size_of_change`;
+    equal ones in the parameters' order); a parameter no value of whose range lets the rotor start
+    is left out. Ordered for every point at once (a stable ``lexsort``), each point's list then
+    built from plain floats."""
     from hydrocreep.model.parameters import SWEEPABLE
     from hydrocreep.specfile.units import DIMENSIONS
 
-    suggestions = []
-    for k, path in enumerate(parameters):
-        if not usable[k]:
-            continue
-        parameter = SWEEPABLE[path]
-        unit = DIMENSIONS[parameter.dimension].si_unit if parameter.dimension else "1"
-        if found[k]:
-            value, margin, reaches = float(boundary[k]), float(boundary_margin[k]), True
-        else:
-            value, margin = float(best_value[k]), float(best_margin[k])
-            reaches = bool(margin >= gate)
-            if not math.isfinite(margin):
-                continue  # no value of its range lets the rotor start: it cannot help
-        suggestions.append(Suggestion(path, value, unit, float(value / present[k] - 1.0), reaches, margin))
-    suggestions.sort(key=lambda s: (s.kind != "design", not s.reaches_gate, _size_of_change(s.relative_change)))
-    return suggestions
+    dimensions = [SWEEPABLE[path].dimension for path in parameters]
+    units = [DIMENSIONS[dimension].si_unit if dimension else "1" for dimension in dimensions]
+    operation = np.array([BY_PATH[path].kind == "operation" for path in parameters])
+    value = np.where(found, boundary, best_value)
+    margin = np.where(found, boundary_margin, best_margin)
+    reaches = found | (margin >= gates[:, None])
+    keep = usable & (found | np.isfinite(best_margin))   # else no value of its range lets the rotor start
+    with np.errstate(all="ignore"):
+        relative = value / present - 1.0
+        size = _size_of_change(relative)
+    order = np.lexsort((size, ~reaches, np.broadcast_to(operation, found.shape)), axis=-1)
+    columns = [np.take_along_axis(x, order, axis=-1).tolist() for x in (value, relative, reaches, margin, keep)]
+    return [[Suggestion(parameters[k], v, units[k], r, reach, m)
+             for k, v, r, reach, m, kept in zip(ks, *rows) if kept]
+            for ks, *rows in zip(order.tolist(), *columns)]
 
 
-def _size_of_change(relative_change: float) -> float:
-    """How large a change is, for the order of the suggestions: ``|ln(1 + change)|`` to
-    :data:`_ORDER_DIGITS` significant digits, so that changes equal but for rounding keep the
+def _size_of_change(relative_change: FloatArray) -> FloatArray:
+    """How large each change is, for the order of the suggestions: ``|ln(1 + change)|`` to
+    :data:`_ORDER_DECIMALS` decimals, so that changes equal but for rounding keep the
     parameters' order (the registry's). Some are equal exactly: the closed form's margin depends
     on the rotor inertia J and the oil volume V0 through J/V0 alone (so do Z of Eq. 25 and the
     damping ratio of Eq. 16), so raising J r-fold and lowering V0 r-fold pass together, and the
     two changes differ only in rounding."""
-    return float(f"{abs(math.log1p(relative_change)):.{_ORDER_DIGITS}g}")
+    return cast(FloatArray, np.round(np.abs(np.log1p(relative_change)), _ORDER_DECIMALS))
 
 
 def _rising_to_the_end(evaluate: Any, grid: FloatArray, margins: FloatArray, index: NDArray[np.intp],
