@@ -550,9 +550,45 @@ def long_simulations(repeat: int, quick: bool) -> list[tuple[str, str]]:
     return rows
 
 
+def advice(repeat: int, quick: bool) -> list[tuple[str, str]]:
+    """The advice against its floor, the same judgement without it, in process, CPU time (the
+    machine is shared: CPU time is what the work costs), medians of ``repeat`` taken in turn: a
+    spec of 10,000 points at ``--fidelity linear``, half of them failing and so advised (12
+    parameters each), and the prototype (one of its two points advised)."""
+    from hydrocreep.gate.judge import judge_specs
+    from hydrocreep.specfile.loader import load_spec
+
+    def cpu(function: Callable[[], object]) -> float:
+        start = time.process_time()
+        function()
+        return time.process_time() - start
+
+    count = 2_000 if quick else 10_000
+    rows = []
+    with tempfile.TemporaryDirectory() as folder:
+        template = (REPO / "configs" / "prototype.yaml").read_text()
+        points = "\n".join(f"  - {{name: p{k}, swash_angle: 30 deg, supply_pressure: 10 MPa, "
+                           f"load_flow: {10 + (k % 400) / 10} L/min}}" for k in range(count))
+        big = Path(folder, "big.yaml")
+        big.write_text(template.split("operating_points:")[0] + "operating_points:\n" + points + "\n")
+        for name, path in ((f"one spec of {count:,} points", big), ("configs/prototype.yaml", REPO / "configs" / "prototype.yaml")):
+            loaded = [load_spec(path)]
+            times: dict[object, list[float]] = {None: [], False: []}
+            for _ in range(repeat):
+                for advise in times:
+                    times[advise].append(cpu(lambda advise=advise, loaded=loaded: judge_specs(loaded, fidelity="linear",
+                                                                                              advise=advise)))
+            advised, floor = statistics.median(times[False]), statistics.median(times[None])
+            rows.append(((f"`judge` of {name} at `--fidelity linear`, in process: with its advice / without (the "
+                          f"floor; goal for 10,000 points: within 3x), CPU, medians of {repeat}"),
+                         f"{advised:.3f} s / {floor:.3f} s = {advised / floor:.2f}x"))
+    return rows
+
+
 #: The sections that ``--section`` runs alone, each with its own (full, quick) sizes.
 SECTIONS: dict[str, Callable[[bool], list[tuple[str, str]]]] = {
     "long-simulations": lambda quick: long_simulations(3 if quick else 5, quick),
+    "advice": lambda quick: advice(3 if quick else 5, quick),
 }
 
 
@@ -584,6 +620,7 @@ def main() -> None:
     rows += creep_probability_memory(30_000 if quick else 300_000)
     rows += floors(3 if quick else 5, quick)
     rows += long_simulations(3 if quick else 5, quick)
+    rows += advice(3 if quick else 5, quick)
     _print_table(rows)
 
 
