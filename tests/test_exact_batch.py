@@ -32,7 +32,6 @@ from hydrocreep.engines.exact import SlideSystem, simulate_stick_slip
 from hydrocreep.engines.exact_batch import (
     SlideSystems,
     brentq_arrays,
-    brentq_bracket_arrays,
     cavitation_codes,
     first_stops,
     lowest_speeds_within,
@@ -50,6 +49,7 @@ from hydrocreep.engines.fidelity import (
     nonlinear_judgements,
     nonlinear_passes,
 )
+from hydrocreep.engines.roots import brentq_bracket_arrays
 from hydrocreep.model.assessment import Verdict
 from hydrocreep.model.design import Fluid, OperatingConditions, Transformer
 from reference_machine import Machine, integrated_first_stop

@@ -42,14 +42,14 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hydrocreep.engines.exact import _START_GUARD, MAX_PHASES, SlideSystem
-from hydrocreep.engines.roots import brent_steps
+from hydrocreep.engines.roots import brent_arrays
 from hydrocreep.errors import LimitError
 from hydrocreep.model import back_pressure, dynamics
 from hydrocreep.model.assessment import assess_points
 from hydrocreep.model.design import Fluid, OperatingConditions, Transformer
 from hydrocreep.model.modes import Cavitation
 
-__all__ = ["BRENT_MAXITER", "SlideSystems", "brentq_arrays", "brentq_bracket_arrays", "cavitation_codes", "first_stops", "lowest_speeds_within",
+__all__ = ["BRENT_MAXITER", "SlideSystems", "brentq_arrays", "cavitation_codes", "first_stops", "lowest_speeds_within",
            "start_up_lowest_speeds", "start_up_stops", "stops_within"]
 
 FloatArray = NDArray[np.float64]
@@ -235,71 +235,7 @@ def brentq_arrays(f: Callable[[IntArray, FloatArray], FloatArray], a: FloatArray
     :func:`hydrocreep.engines.roots.brentq`, each element on its own (an element that has
     converged leaves the arrays), every open element advanced at once. Raises
     :class:`~hydrocreep.errors.LimitError` after ``maxiter`` steps."""
-    return _brent_arrays(f, a, b, xtol, rtol, maxiter, _FLOAT_TAIL)[0]
-
-
-def brentq_bracket_arrays(f: Callable[[IntArray, FloatArray], FloatArray], a: FloatArray, b: FloatArray,
-                          xtol: float, rtol: float, maxiter: int = BRENT_MAXITER) -> tuple[FloatArray, FloatArray, FloatArray]:
-    """:func:`brentq_arrays` that keeps each element's last bracket: ``(root, f(root), other)``,
-    ``other`` the end of the bracket Brent's method leaves beside ``root`` (``f`` of the other
-    sign there, or ``other = root`` where ``f(root) = 0``), within ``xtol + rtol |root|`` of it;
-    every element on the arrays to the end (for an ``f`` whose every call, not its elements,
-    is the cost: an assessment of the closed form)."""
-    return _brent_arrays(f, a, b, xtol, rtol, maxiter, 0)
-
-
-def _brent_arrays(f: Callable[[IntArray, FloatArray], FloatArray], a: FloatArray, b: FloatArray, xtol: float,
-                  rtol: float, maxiter: int, tail: int) -> tuple[FloatArray, FloatArray, FloatArray]:
-    """:func:`brentq_bracket_arrays`; at ``tail`` open elements and below each goes on in plain
-    floats (:func:`hydrocreep.engines.roots.brent_steps`: its root only, ``f(root)`` and the
-    other end then NaN)."""
-    x_pre, x_cur = np.array(a, dtype=float), np.array(b, dtype=float)
-    every = np.arange(x_pre.size)
-    f_pre, f_cur = f(every, x_pre), f(every, x_cur)
-    root = np.where(f_pre == 0.0, x_pre, x_cur)
-    at_root, other = np.where(f_pre == 0.0, f_pre, f_cur), root.copy()
-    (open_,) = np.nonzero((f_pre != 0.0) & (f_cur != 0.0))
-    xp, xc, fp, fc = x_pre[open_], x_cur[open_], f_pre[open_], f_cur[open_]
-    xb, fb, sp, sc = (np.zeros(open_.size) for _ in range(4))
-    for step in range(maxiter):
-        if open_.size <= tail:   # the last few elements: the same steps in plain floats
-            at_root[open_], other[open_] = np.nan, np.nan
-            for i, k in enumerate(open_.tolist()):
-                def one(x: float, k: int = k) -> float:
-                    return float(f(np.array([k]), np.array([x]))[0])
-
-                root[k] = brent_steps(one, float(xp[i]), float(xc[i]), float(fp[i]), float(fc[i]), float(xb[i]),
-                                      float(fb[i]), float(sp[i]), float(sc[i]), xtol, rtol, maxiter - step)
-            return root, at_root, other
-        flip = (fp != 0.0) & (fc != 0.0) & (np.signbit(fp) != np.signbit(fc))
-        if flip.any():
-            xb, fb = np.where(flip, xp, xb), np.where(flip, fp, fb)
-            sp, sc = np.where(flip, xc - xp, sp), np.where(flip, xc - xp, sc)
-        swap = np.abs(fb) < np.abs(fc)
-        if swap.any():
-            xp, xc, xb = np.where(swap, xc, xp), np.where(swap, xb, xc), np.where(swap, xc, xb)
-            fp, fc, fb = np.where(swap, fc, fp), np.where(swap, fb, fc), np.where(swap, fc, fb)
-        delta = (xtol + rtol * np.abs(xc)) / 2.0
-        s_bis = (xb - xc) / 2.0
-        done = (fc == 0.0) | (np.abs(s_bis) < delta)
-        if done.any():
-            root[open_[done]], at_root[open_[done]] = xc[done], fc[done]
-            other[open_[done]] = np.where(fc[done] == 0.0, xc[done], xb[done])
-            keep = ~done
-            open_ = open_[keep]
-            xp, xc, fp, fc, xb, fb, sp, sc, delta, s_bis = (v[keep] for v in (xp, xc, fp, fc, xb, fb, sp, sc, delta, s_bis))
-        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-            secant = -fc * (xc - xp) / (fc - fp)
-            d_pre, d_blk = (fp - fc) / (xp - xc), (fb - fc) / (xb - xc)
-            inverse = -fc * (fb * d_blk - fp * d_pre) / (d_blk * d_pre * (fb - fp))
-        s_try = np.where(xp == xb, secant, inverse)
-        short = ((np.abs(sp) > delta) & (np.abs(fc) < np.abs(fp))
-                 & (2.0 * np.abs(s_try) < np.minimum(np.abs(sp), 3.0 * np.abs(s_bis) - delta)))
-        sp, sc = np.where(short, sc, s_bis), np.where(short, s_try, s_bis)
-        xp, fp = xc, fc
-        xc = xc + np.where(np.abs(sc) > delta, sc, np.where(s_bis > 0, delta, -delta))
-        fc = f(open_, xc)
-    raise LimitError(f"the root finder did not converge in {maxiter} steps")
+    return brent_arrays(f, a, b, xtol, rtol, maxiter, _FLOAT_TAIL)[0]
 
 
 @dataclass(frozen=True)

@@ -346,11 +346,11 @@ def _located(evaluate: Any, pairs: tuple[NDArray[np.intp], ...], left: FloatArra
     """The passing end of each bracket ``[left, right]`` (one end passes, the other not) of the
     pairs ``pairs`` (point, parameter, and a column: a pair may have a bracket in each column,
     each its own search) once Brent's method
-    (:func:`~hydrocreep.engines.exact_batch.brentq_bracket_arrays`) has narrowed it below
+    (:func:`~hydrocreep.engines.roots.brentq_bracket_arrays`) has narrowed it below
     :data:`_WIDTH` of its value. Brent's method converges superlinearly where the margin is
     smooth (some 8 assessments from a grid cell, where bisecting took 17 of three points each)
     and keeps the bracket where it is not."""
-    from hydrocreep.engines.exact_batch import brentq_bracket_arrays
+    from hydrocreep.engines.roots import brentq_bracket_arrays
 
     columns = int(pairs[2].max()) + 1
 
