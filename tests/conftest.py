@@ -122,3 +122,21 @@ def configs_few_units(tmp_path: Path) -> Path:
             assert "samples: 400" in text
         (folder / path.name).write_text(text)
     return folder
+
+
+def missing_history() -> str | None:
+    """Why the repository's history cannot be read here, or None where it can: an export (an
+    sdist, a ``git archive``) has no ``.git``; git may not be installed; a ``.git`` that git
+    refuses (a copied worktree whose repository is gone, a folder owned by another user) makes
+    ``git`` exit 128. A test that needs the history skips with this reason."""
+    import shutil
+    import subprocess
+
+    if shutil.which("git") is None:
+        return "git is not installed"
+    if not (REPO / ".git").exists():
+        return "an export without the repository's history (an sdist, a git archive): no .git"
+    found = subprocess.run(["git", "rev-parse", "--show-toplevel"], cwd=REPO, capture_output=True, text=True, check=False)
+    if found.returncode != 0 or Path(found.stdout.strip()).resolve() != REPO:
+        return f"git cannot read this repository's history (exit {found.returncode}): {found.stderr.strip()}"
+    return None

@@ -534,7 +534,8 @@ def test_pre_commit_judges_the_specs_that_extend_a_staged_base(tmp_path: Path) -
 
     import yaml
 
-    assert shutil.which("git"), "the pre-commit tests need git (a checkout of this repository has it)"
+    if shutil.which("git") is None:
+        pytest.skip("the pre-commit run needs git, which is not installed")
     hook = yaml.safe_load((REPO / ".pre-commit-hooks.yaml").read_text())[0]
     repository = tmp_path / "designs-repo"
     (repository / "designs" / "base").mkdir(parents=True)
@@ -575,11 +576,13 @@ def test_the_docs_pin_no_tag_that_does_not_exist() -> None:
     """The pre-commit snippet of the CI page (docs/ci.md, once the README's) and the hook's own
     file pin a tag of this repository or say <commit>; so does the README, where it pins one."""
     import re
-    import shutil
     import subprocess
 
-    if shutil.which("git") is None or not (REPO / ".git").exists():
-        pytest.skip("an export without the repository's history (an sdist, a git archive) has no tags to check")
+    from conftest import missing_history
+
+    reason = missing_history()
+    if reason is not None:
+        pytest.skip(f"no tags to check: {reason}")
     tags = set(subprocess.run(["git", "tag", "-l"], cwd=REPO, capture_output=True, text=True, check=True).stdout.split())
     for path in (REPO / "README.md", REPO / "docs" / "ci.md", REPO / ".pre-commit-hooks.yaml"):
         revs = re.findall(r"^\W*rev:\s*(\S+)", path.read_text(), re.MULTILINE)
