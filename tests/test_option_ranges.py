@@ -37,26 +37,31 @@ def _one_tolerance(folder: Path) -> str:
 
 #: For each numeric option, the cheapest command line that uses it ({one}: the one-tolerance
 #: spec), and the exit codes that accept it (judge exits 1 for a design that fails its gate).
+#: An option's range is checked as the command line is read, before any engine runs: the
+#: commands that judge run at the closed form (LINEAR), where an accepted end costs a fraction
+#: of a second, not the exact engine's seconds to minutes (a creep-probability gate simulates
+#: every unit it draws at nonlinear).
+LINEAR = ["--fidelity", "linear"]
 CONTEXTS: dict[tuple[str, str], tuple[list[str], set[int]]] = {
-    ("judge", "--min-margin"): ([PROTOTYPE], {0, 1}),
-    ("judge", "--max-creep-probability"): ([TOLERANCED], {0, 1}),
-    ("judge", "--workers"): ([PROTOTYPE], {0, 1}),
-    ("judge", "--ratchet"): ([PROTOTYPE], {0, 1}),
-    ("nameplate", "--rows"): ([PROTOTYPE, "--swash-angle", "30 deg", "-f", "json"], {0}),
-    ("nameplate", "--confidence"): (["{one}", "--samples", "100", *ONE_UNIT], {0}),
-    ("nameplate", "--samples"): (["{one}", "--confidence", "0.9", *ONE_UNIT], {0}),
-    ("nameplate", "--seed"): (["{one}", "--confidence", "0.9", "--samples", "100", *ONE_UNIT], {0}),
-    ("uncertainty", "--samples"): ([TOLERANCED, "-f", "json"], {0}),
-    ("uncertainty", "--seed"): ([TOLERANCED, "--samples", "10", "-f", "json"], {0}),
-    ("uncertainty", "--sensitivity-samples"): (["{one}", "--samples", "10", "--sensitivity", "-f", "json"], {0}),
-    ("uncertainty", "--workers"): ([TOLERANCED, "--samples", "10", "-f", "json"], {0}),
-    ("uncertainty", "--points"): ([TOLERANCED, "--samples", "1", *LOAD_FLOW, "-f", "json"], {0}),
+    ("judge", "--min-margin"): ([PROTOTYPE, *LINEAR], {0, 1}),
+    ("judge", "--max-creep-probability"): ([TOLERANCED, *LINEAR], {0, 1}),
+    ("judge", "--workers"): ([PROTOTYPE, *LINEAR], {0, 1}),
+    ("judge", "--ratchet"): ([PROTOTYPE, *LINEAR], {0, 1}),
+    ("nameplate", "--rows"): ([PROTOTYPE, "--swash-angle", "30 deg", "-f", "json", *LINEAR], {0}),
+    ("nameplate", "--confidence"): (["{one}", "--samples", "100", *ONE_UNIT, *LINEAR], {0}),
+    ("nameplate", "--samples"): (["{one}", "--confidence", "0.9", *ONE_UNIT, *LINEAR], {0}),
+    ("nameplate", "--seed"): (["{one}", "--confidence", "0.9", "--samples", "100", *ONE_UNIT, *LINEAR], {0}),
+    ("uncertainty", "--samples"): ([TOLERANCED, "-f", "json", *LINEAR], {0}),
+    ("uncertainty", "--seed"): ([TOLERANCED, "--samples", "10", "-f", "json", *LINEAR], {0}),
+    ("uncertainty", "--sensitivity-samples"): (["{one}", "--samples", "10", "--sensitivity", "-f", "json", *LINEAR], {0}),
+    ("uncertainty", "--workers"): ([TOLERANCED, "--samples", "10", "-f", "json", *LINEAR], {0}),
+    ("uncertainty", "--points"): ([TOLERANCED, "--samples", "1", *LOAD_FLOW, "-f", "json", *LINEAR], {0}),
     # the grid's advertised ends are the closed form's (MAX_SWEEP_POINTS); the engine's own limit,
     # MAX_ENGINE_SWEEP_POINTS, has its test in tests/test_sweep.py
     ("sweep", "--points"): ([PROTOTYPE, *LOAD_FLOW, "--fidelity", "linear"], {0}),
     ("sweep", "--points2"): ([PROTOTYPE, *LOAD_FLOW, "--points", "2", "--param2", "swash_angle", "--range2",
                               "20..40 deg", "--fidelity", "linear"], {0}),
-    ("sweep", "--workers"): ([PROTOTYPE, "--param", "load_flow", "--values", "20 L/min, 30 L/min"], {0}),
+    ("sweep", "--workers"): ([PROTOTYPE, "--param", "load_flow", "--values", "20 L/min, 30 L/min", *LINEAR], {0}),
     ("critical-line", "--zeta-min"): (["-f", "csv"], {0}),
     ("critical-line", "--zeta-max"): (["-f", "csv"], {0}),
     ("critical-line", "--points"): (["-f", "csv"], {0}),

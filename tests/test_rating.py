@@ -145,31 +145,34 @@ def test_the_plate_carries_no_date_unless_asked(monkeypatch: pytest.MonkeyPatch)
     """The same spec gives the same plate on any day (it used to carry today's date); --date
     dates it today, SOURCE_DATE_EPOCH (reproducible-builds.org: whole seconds since 1970-01-01
     UTC) dates it by that day, counted here by hand: 1,700,000,000 s is 19,675 whole days
-    (86,400 s each) after 1970-01-01, and 86,399 s is still the first day."""
+    (86,400 s each) after 1970-01-01, and 86,399 s is still the first day. The date is the
+    report's, whatever rated the plate: the closed form (--fidelity linear) rates each plate
+    here, in a second where the exact engine takes ten."""
     import datetime
     import re
 
     monkeypatch.delenv("SOURCE_DATE_EPOCH", raising=False)
     spec = str(CONFIGS / "prototype.yaml")
+    closed_form = ["--fidelity", "linear", "--rows", "3"]
     for form in ("text", "json", "markdown"):
-        result = nameplate(spec, "--format", form, "--rows", "3")
+        result = nameplate(spec, *closed_form, "--format", form)
         assert result.exit_code == 0, result.output
         assert not re.search(r"\d{4}-\d\d-\d\d", result.stdout), form
-    assert json.loads(nameplate(spec, "--format", "json", "--rows", "3").stdout)["generated"] is None
+    assert json.loads(nameplate(spec, *closed_form, "--format", "json").stdout)["generated"] is None
 
     before = datetime.date.today().isoformat()
-    dated = json.loads(nameplate(spec, "--format", "json", "--rows", "3", "--date").stdout)["generated"]
+    dated = json.loads(nameplate(spec, *closed_form, "--format", "json", "--date").stdout)["generated"]
     assert dated in {before, datetime.date.today().isoformat()}  # the test may straddle midnight
 
     day = (datetime.date(1970, 1, 1) + datetime.timedelta(days=1_700_000_000 // 86_400)).isoformat()
     assert day == "2023-11-14"
     for epoch, expected in (("1700000000", day), ("86399", "1970-01-01"), ("86400", "1970-01-02")):
-        result = CliRunner().invoke(app, ["nameplate", spec, "--format", "markdown", "--rows", "3"],
+        result = CliRunner().invoke(app, ["nameplate", spec, *closed_form, "--format", "markdown"],
                                     env={"SOURCE_DATE_EPOCH": epoch})
         assert result.exit_code == 0, result.output
         assert f"| Generated | {expected}, hydrocreep " in result.stdout
     for malformed in ("17e8", "-5", "", " 1700000000", "١٧٠٠"):  # noqa: RUF001 - Arabic-Indic digits, on purpose
-        result = CliRunner().invoke(app, ["nameplate", spec], env={"SOURCE_DATE_EPOCH": malformed})
+        result = CliRunner().invoke(app, ["nameplate", spec, *closed_form], env={"SOURCE_DATE_EPOCH": malformed})
         assert result.exit_code == 2 and result.stdout == "", malformed
         assert "SOURCE_DATE_EPOCH is a whole number of seconds since 1970-01-01 00:00 UTC" in result.stderr
 

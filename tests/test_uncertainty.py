@@ -428,10 +428,16 @@ def test_a_confidence_plate_of_a_nearly_exact_design_is_the_nominal_plate() -> N
 
 @pytest.mark.slow
 def test_a_higher_confidence_rates_a_higher_lowest_stable_flow() -> None:
-    result = runner.invoke(app, ["nameplate", str(TOLERANCED), "--confidence", "0.99", "--samples", "400", "-f", "json"])
+    """--confidence rates each unit drawn on the closed form at every fidelity (its JSON names
+    its fidelity, checked here; tests/test_study_fidelity.py checks it at nonlinear): the plate is
+    rated at --fidelity linear, where the nominal plate beside it takes seconds, not the exact
+    engine's ten minutes over the rated ranges."""
+    arguments = ["nameplate", str(TOLERANCED), "--fidelity", "linear", "--samples", "400", "-f", "json"]
+    result = runner.invoke(app, [*arguments, "--confidence", "0.99"])
     assert result.exit_code == 0, result.output
     document = json.loads(result.stdout)
-    median = runner.invoke(app, ["nameplate", str(TOLERANCED), "--confidence", "0.5", "--samples", "400", "-f", "json"])
+    assert document["confidence"]["fidelity"] == "linear"
+    median = runner.invoke(app, [*arguments, "--confidence", "0.5"])
     assert document["confidence"]["lowest_stable_flow"] > json.loads(median.stdout)["confidence"]["lowest_stable_flow"]
     assert document["range"]["temperature"] == [293.15, 333.15]
 
