@@ -34,6 +34,7 @@ nav:
       - Quantities: quantities.md
   - Verification manual: verification.md
   - Benchmarks and tests: benchmarks.md
+  - Testing the tests: testing.md
 markdown_extensions:
   - tables
   - toc:

@@ -1,6 +1,6 @@
 """The edges of the validity check (hydrocreep.model.validity) and of the spec layer's checks
 that no other test held: each test here kills a mutant of tools/mutants.py that every other
-test let through (docs/mutants.md). The expected values are the model's stated intervals and
+test let through (docs/testing.md). The expected values are the model's stated intervals and
 rules, written out by hand."""
 
 from __future__ import annotations
@@ -40,7 +40,7 @@ def test_a_coulomb_torque_left_to_eq_4_is_a_valid_machine() -> None:
     assert check(left_to_eq_4, f, c).all_valid
     hydrocreep.assess(left_to_eq_4, f, c)  # judged, not refused
     assert not check(dataclasses.replace(t, rotor_inertia=math.nan), f, c).all_valid
-    with pytest.raises(HydrocreepError, match="transformer.rotor_inertia"):
+    with pytest.raises(HydrocreepError, match=r"transformer\.rotor_inertia"):
         hydrocreep.assess(dataclasses.replace(t, rotor_inertia=math.nan), f, c)
     assert check(dataclasses.replace(t, coulomb_friction_torque=np.array([math.nan, 2.0])), f, c).valid.all()
 
@@ -90,6 +90,9 @@ REFUSED = [
      "load", ["takes no throttle size"]),
     ("a throttle with a cavitation model", END, "load:\n  type: throttle\n  coefficient: 1.3 L/min/bar^0.5\n"
      "  cavitation: clamp\n" + END, "load", ["takes no cavitation model"]),
+    ("a tank pressure under a throttle", "load_flow: 40 L/min}\n", ("load_flow: 40 L/min, tank_pressure: 1 MPa}\n"
+     "load:\n  type: throttle\n  coefficient: 1.3 L/min/bar^0.5\n"), "",  # the design's check: its message names the field
+     ["operating_points[1].tank_pressure: a throttle load", "takes the tank at 0"]),
     ("a Stribeck friction without its speed", END, "simulation:\n  friction: {model: stribeck}\n" + END,
      "simulation.friction", ["needs 'stribeck_speed'"]),
     # advice: known parameters, bounds [low, high] that do not run backwards (AdviseSpec)
@@ -156,3 +159,17 @@ def test_a_tolerance_given_as_a_mapping_is_checked_as_the_spec_checks_it(entry: 
     with pytest.raises(InputError, match=words):
         tolerance_from_spec("transformer.rotor_inertia", entry)
     assert tolerance_from_spec("transformer.rotor_inertia", {"distribution": "lognormal", "factor": 1.1}).width == 1.1
+
+
+@pytest.mark.parametrize("entry", [{"distribution": "lognormal", "factor": 1.1},
+                                   {"distribution": "normal", "sigma": "10 %"}])
+def test_a_lognormal_or_a_relative_width_needs_a_positive_nominal_value(entry: dict[str, object]) -> None:
+    """ln X of a nominal 0 or below is no number, and 10 % of 0 is no spread: both are refused
+    before a unit is drawn; a positive nominal is drawn about."""
+    from hydrocreep.specfile.tolerances import DrawError, tolerance_from_spec
+
+    tolerance = tolerance_from_spec("transformer.coulomb_friction_torque", entry)
+    for nominal in (0.0, -1.0):
+        with pytest.raises(DrawError, match="needs a positive nominal value"):
+            tolerance.check_nominal(nominal)
+    tolerance.check_nominal(2.0)

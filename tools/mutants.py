@@ -12,7 +12,7 @@ a check the tests do not hold: the run lists it and exits 1.
     python tools/mutants.py V2 S7      # the named ones
     python tools/mutants.py --list     # the list, without running
 
-docs/mutants.md says what the set found. tests/test_mutant_list.py checks, in the fast tier,
+docs/testing.md says what the set found. tests/test_mutant_list.py checks, in the fast tier,
 that each mutant's original text is still found exactly once in its file (so that a change to
 a check shows here rather than leaving a mutant that mutates nothing).
 """
@@ -194,8 +194,10 @@ MUTANTS: tuple[Mutant, ...] = (
            "a lognormal factor of 1 is taken", SPEC_TESTS),
     Mutant("S39", T, "    if not isinstance(truncate, bool):\n", "    if False:\n",
            "a truncate that is not true or false is taken", SPEC_TESTS),
+    # (dropping `or self.kind == "lognormal"` there is no mutant: a lognormal's width is relative)
     Mutant("S40", T, "if (self.relative or self.kind == \"lognormal\") and not nominal > 0:",
-           "if self.relative and not nominal > 0:", "a lognormal about a nominal of 0 or below is drawn", SPEC_TESTS),
+           "if (self.relative or self.kind == \"lognormal\") and nominal < 0:",
+           "a relative width or a lognormal about a nominal of 0 is drawn", SPEC_TESTS),
     Mutant("S41", U, "    if isinstance(text, (int, float)):\n        raise _missing_unit(text, dimension)\n",
            "    if isinstance(text, (int, float)):\n        return float(text)\n",
            "a number without a unit is taken for a dimensional field", SPEC_TESTS),
