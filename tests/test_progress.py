@@ -210,7 +210,7 @@ def test_a_bar_of_stages_names_each_stage_and_counts_it_afresh() -> None:
 
 
 def test_a_probability_curve_tells_each_value() -> None:
-    from hydrocreep.studies.uncertainty import probability_curve
+    from hydrocreep.studies.probability_curve import probability_curve
 
     calls: list[tuple[float, float]] = []
     probability_curve(str(CONFIGS / "prototype-tolerances.yaml"), "load_flow", [20 / 60000, 30 / 60000, 40 / 60000],

@@ -567,7 +567,7 @@ def test_judge_with_workers_equals_judge_here(configs_few_units: Path) -> None:
 # --- the creep probability against a field ----------------------------------------------------------
 
 def test_a_curve_value_is_the_study_of_the_spec_written_with_that_value() -> None:
-    from hydrocreep.studies.uncertainty import probability_curve
+    from hydrocreep.studies.probability_curve import probability_curve
 
     curve = probability_curve(TOLERANCED, "load_flow", [30 / 60000, 45 / 60000], point="low-flow", samples=3000, seed=6,
                               fidelity="linear")

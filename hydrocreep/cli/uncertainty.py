@@ -39,8 +39,8 @@ def _uncertainty_curve(loaded: "LoadedSpec", param: str, value_range: str | None
                        point: str | None, samples: int, seed: int, sampler: str, fidelity: str, workers: int | None,
                        scheduler: str | None, output_format: str, output: str | None, plot: Path | None) -> None:
     from hydrocreep.report.uncertainty import curve_renderables, render_curve_json
+    from hydrocreep.studies.probability_curve import probability_curve
     from hydrocreep.studies.sweep import axis_from_text
-    from hydrocreep.studies.uncertainty import probability_curve
 
     found = axis_from_text(param, value_range, values, points).values  # checked as the spec checks the field
     with _cluster(workers, scheduler) as map_chunks, \
@@ -87,7 +87,7 @@ def uncertainty(
                                                  "field (as sweep takes it, or temperature) instead.")] = None,
     value_range: Annotated[str | None, typer.Option("--range", metavar="A..B", help="With --param: its range.")] = None,
     values: Annotated[str | None, typer.Option(metavar="LIST", help="With --param: its values, 'a, b, c'.")] = None,
-    points: Annotated[int, typer.Option(metavar="N", min=2, max=200,  # uncertainty.MAX_CURVE_VALUES
+    points: Annotated[int, typer.Option(metavar="N", min=2, max=200,  # probability_curve.MAX_CURVE_VALUES
                                         help="With --range: values in it.")] = 11,
     point: Annotated[str | None, typer.Option(metavar="NAME", help="With --param: the operating point (default: "
                                                  "the first).")] = None,

@@ -22,7 +22,8 @@ from hydrocreep.report.envelope import envelope
 from hydrocreep.report.json_text import json_text
 from hydrocreep.report.unit_systems import convert, flow_text, unit_of
 from hydrocreep.specfile.safe_text import printable
-from hydrocreep.studies.uncertainty import QUANTILES, PointUncertainty, ProbabilityCurve, UncertaintyStudy
+from hydrocreep.studies.probability_curve import ProbabilityCurve
+from hydrocreep.studies.uncertainty import QUANTILES, PointUncertainty, UncertaintyStudy
 
 __all__ = [
     "curve_document",
