@@ -16,6 +16,7 @@ if TYPE_CHECKING:
     from rich.console import Console
 
     from hydrocreep.gate.judge import JudgeReport
+    from hydrocreep.report.streamed import SpooledDocument
 from hydrocreep.cli.options import (
     COLOR_MODES,
     JUDGE_FORMATS,
@@ -163,6 +164,7 @@ def judge(
     from hydrocreep.gate.judge import judge_paths
     from hydrocreep.report.outputs import check_outputs
     from hydrocreep.report.registry import report_requests, reporter
+    from hydrocreep.report.streamed import streamed_document, streams
 
     requests = report_requests(reports or [])
     _check_plot(plot)
@@ -188,6 +190,16 @@ def judge(
     slow = options.fidelity in ("nonlinear", "piston") or options.max_creep_probability is not None
     quiet_stdout = quiet or (reporter(output_format).document and output in (None, "-"))
     spinner = _working(f"judging ({options.fidelity} fidelity)", slow)
+    if streams(output_format, output, requests, plot):
+        adoption = {"strict_waivers": strict_waivers, "baseline": options.baseline_points, "root": options.root,
+                    "ratchet": ratchet, "exit_zero": exit_zero, "config": options.config,
+                    "config_min_margin": options.config_min_margin, "severities": options.severities}
+        with _cluster(workers, scheduler) as map_chunks, spinner:
+            judging = {"min_margin": options.min_margin, "extends_root": options.extends_root,
+                       "exclude": options.exclude, "advise": advise, "fidelity": options.fidelity,
+                       "max_creep_probability": options.max_creep_probability, "map_chunks": map_chunks}
+            document = streamed_document(output_format, paths, judging, adoption, check, options.units)
+        raise typer.Exit(_write_streamed(document, output_format, quiet, color))
     with _cluster(workers, scheduler) as map_chunks, spinner, \
             _progress("creep-probability gate: units drawn", "chunks", not quiet_stdout, spinner) as progress:
         report = judge_paths(paths, options.min_margin, options.extends_root, exclude=options.exclude, advise=advise,
@@ -214,6 +226,17 @@ def judge(
         plot_critical_line(plot, report.designs[0])
         _written(plot)
     raise typer.Exit(report.exit_code)
+
+
+def _write_streamed(document: "SpooledDocument", output_format: str, quiet: bool, color: str) -> int:
+    """A document judged in chunks to standard output, then its problems; the exit code."""
+    from hydrocreep.report.text import render_problems
+    from hydrocreep.report.workflow_log import guarded_output
+
+    with guarded_output(always=output_format == "github"):
+        document.write(sys.stdout)
+        render_problems(document.report, _console(True, color), quiet)
+    return document.report.exit_code
 
 
 def _render(report: "JudgeReport", output_format: str, output: str | None, units: str | None, quiet: bool,

@@ -128,6 +128,8 @@ class Adoption:
 
     def blocking_points(self, report: JudgeReport) -> int:
         """The points that fail the run (:meth:`blocks`)."""
+        if report.tally is not None:
+            return int(report.tally.blocking_points)
         return sum(self.blocks(design, index) for design in report.designs for index in range(len(design.passed)))
 
     def blocking_count(self, report: JudgeReport) -> int:
@@ -137,11 +139,15 @@ class Adoption:
 
         points = self.blocking_points(report)
         notes = sum(self.severities.blocks(site.rule) for site in note_sites(report))
+        if report.tally is not None:  # judged in chunks: the designs' notes were counted chunk by chunk
+            notes += report.tally.blocking_notes
         return points + (len(self.unused) if self.severities.blocks("unused-waiver") else 0) + notes
 
     def accepted_counts(self, report: JudgeReport) -> tuple[int, int]:
         """(waived: every rule waived, known from the baseline) failing points; a point whose
         rules are all below ``error`` is neither (:meth:`below_error_count`)."""
+        if report.tally is not None:
+            return len(report.tally.waived), int(report.tally.known)
         waived = known = 0
         for design in report.designs:
             for index in range(len(design.passed)):
@@ -155,6 +161,8 @@ class Adoption:
 
     def below_error_count(self, report: JudgeReport) -> int:
         """The failing points that do not fail the run by their rules' severities alone."""
+        if report.tally is not None:
+            return int(report.tally.below_error)
         return sum(self.below_error(design, index) for design in report.designs for index in range(len(design.passed)))
 
 

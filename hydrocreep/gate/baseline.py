@@ -296,21 +296,37 @@ def compare_with_baseline(report: JudgeReport, baseline: Baseline, root: str | N
     root = os.path.abspath(os.curdir) if root is None else root
     comparison = BaselineComparison(baseline.path, ratchet, fidelity=baseline.fidelity)
     seen: set[PointKey] = set()
+    judged: set[str] = set()
+    compare_points(report, baseline, root, comparison, seen, judged)
+    add_missing(baseline, comparison, seen, judged)
+    return comparison
+
+
+def compare_points(report: JudgeReport, baseline: Baseline, root: str, comparison: BaselineComparison,
+                   seen: set[PointKey], judged: set[str]) -> None:
+    """Each point of ``report`` against the ``baseline``'s, into ``comparison`` (its change, and
+    a failure it fixed); the keys of the points compared added to ``seen``, the project paths of
+    the files to ``judged`` (a folder judged in chunks compares chunk by chunk)."""
     for design in report.designs:
         where = project_path(design.loaded.path, root)
+        judged.add(where)
         for index, point in enumerate(design.loaded.spec.operating_points):
             key = (where, design.loaded.spec.name, point.name)
             seen.add(key)
             old = baseline.points.get(key)
             passed = bool(design.passed[index])
             comparison.changes[(design.loaded.path, index)] = _change(old, passed, design.margin_of(index),
-                                                                       design.verdict_of(index), ratchet,
+                                                                       design.verdict_of(index), comparison.ratchet,
                                                                        failure_rule_ids(design, index),
                                                                        design=design, index=index)
             if old is not None and not old.passed and passed:
                 comparison.fixed.append(old)
+
+
+def add_missing(baseline: Baseline, comparison: BaselineComparison, seen: set[PointKey], judged: set[str]) -> None:
+    """The baseline's points no run compared (``seen``): absent (and fixed, if they failed)
+    where their file was ``judged``, else not judged."""
     # a file the run judged no point of (deleted, left out, unreadable now) tells nothing of its points
-    judged = {project_path(design.loaded.path, root) for design in report.designs}
     for key, old in baseline.points.items():
         if key in seen:
             continue
@@ -320,7 +336,6 @@ def compare_with_baseline(report: JudgeReport, baseline: Baseline, root: str | N
         comparison.absent.append(old)
         if not old.passed:
             comparison.fixed.append(old)
-    return comparison
 
 
 def _relative_change(old: float | None, new: float) -> float | None:

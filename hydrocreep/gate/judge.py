@@ -216,6 +216,9 @@ class JudgeReport:
     #: what the gate accepts of the failures (waivers, a baseline, --exit-zero):
     #: a :class:`hydrocreep.gate.adoption.Adoption`, or None
     adoption: Any = None
+    #: a report judged in chunks keeps no designs: the totals of those it judged
+    #: (:class:`hydrocreep.gate.tally.RunTally`); None: the totals are of :attr:`designs`
+    tally: Any = None
 
     def files_read(self) -> set[str]:
         """Every file the run read: the specs found and the bases they extend."""
@@ -225,11 +228,17 @@ class JudgeReport:
         return found
 
     @property
+    def design_count(self) -> int:
+        return len(self.designs) if self.tally is None else int(self.tally.designs)
+
+    @property
     def point_count(self) -> int:
-        return sum(len(d.passed) for d in self.designs)
+        return sum(len(d.passed) for d in self.designs) if self.tally is None else int(self.tally.points)
 
     @property
     def failed_count(self) -> int:
+        if self.tally is not None:
+            return int(self.tally.failed)
         return sum(int(np.count_nonzero(~d.passed)) for d in self.designs)
 
     @property
@@ -241,13 +250,13 @@ class JudgeReport:
     @property
     def passed(self) -> bool:
         """True when every point passed (or its failure is accepted) and every file was valid."""
-        return not self.problems and self.blocking_count == 0 and bool(self.designs or self.partial_only)
+        return not self.problems and self.blocking_count == 0 and bool(self.design_count or self.partial_only)
 
     @property
     def exit_code(self) -> int:
         """0 all passed; 1 a point failed the gate; 2 some input could not be read (the worst
         wins); ``--exit-zero`` turns 1 into 0."""
-        if self.problems or not (self.designs or self.partial_only):
+        if self.problems or not (self.design_count or self.partial_only):
             return EXIT_INVALID
         if self.adoption is not None and self.adoption.exit_zero:
             return EXIT_PASSED
@@ -268,6 +277,8 @@ class JudgeReport:
         return found
 
     def verdict_counts(self) -> dict[Verdict, int]:
+        if self.tally is not None:
+            return dict(self.tally.verdicts)
         counts = dict.fromkeys(Verdict, 0)
         for design in self.designs:
             for index in range(len(design.passed)):
@@ -917,11 +928,32 @@ def judge_paths(
                                (map_chunks, before_work, progress, engine_progress))
     skipped: list[tuple[str, str]] = []
     roots: dict[str, str] = {}
+    files, problems = found_files(paths, skipped, roots, exclude)
+    loaded, load_problems, partial_only = load_files(files, roots, extends_root, skipped)
+    problems.extend(load_problems)
+    if before_work is not None:
+        before_work(set(files) | {problem.file for problem in problems} | {f for spec in loaded for f in spec.files})
+    designs, faults, later = judge_loaded_specs(loaded, min_margin, advise, fidelity, max_creep_probability, map_chunks,
+                                                progress, engine_progress)
+    return JudgeReport(designs, problems + faults + later, skipped, files, partial_only=partial_only)
+
+
+def found_files(paths: Sequence[str | os.PathLike[str]], skipped: list[tuple[str, str]], roots: dict[str, str],
+                exclude: Sequence[str]) -> tuple[list[str], list[SpecProblem]]:
+    """:func:`find_spec_files`, and a problem when every file found was skipped."""
     files, problems = find_spec_files(paths, skipped, roots, exclude)
     if not files and skipped and not problems:
         problems.append(SpecProblem(", ".join(os.fspath(p) for p in paths), None, "",
                                     "every spec file was skipped (see above); nothing to judge"))
+    return files, problems
+
+
+def load_files(files: Sequence[str], roots: dict[str, str], extends_root: str | os.PathLike[str] | None,
+               skipped: list[tuple[str, str]]) -> tuple[list[LoadedSpec], list[SpecProblem], bool]:
+    """The specs of ``files`` loaded (``extends`` read below ``extends_root``, else the file's
+    root), their problems, and whether every one was a partial base (appended to ``skipped``)."""
     loaded: list[LoadedSpec] = []
+    problems: list[SpecProblem] = []
     partial_only = bool(files)
     for file in files:
         try:
@@ -934,12 +966,21 @@ def judge_paths(
             problems.extend(error.problems)
         except Exception as error:
             problems.append(internal_problem(file, error))
-    if before_work is not None:
-        before_work(set(files) | {problem.file for problem in problems} | {f for spec in loaded for f in spec.files})
+    return loaded, problems, partial_only
+
+
+def judge_loaded_specs(
+    loaded: Sequence[LoadedSpec], min_margin: float | None, advise: bool | None, fidelity: Fidelity | str,
+    max_creep_probability: float | None, map_chunks: Any, progress: Callable[[int, int], None] | None,
+    engine_progress: Callable[[int, int, tuple[str, str]], None] | None,
+) -> tuple[list[DesignJudgement], list[SpecProblem], list[SpecProblem]]:
+    """The loaded specs judged in one batch and through their creep-probability gates: the
+    designs, the faults of the specs the batch could not judge, and the problems of the points
+    without a trustworthy verdict or a study that cannot run (:func:`judge_paths`)."""
     designs = []
     with _engine_reporting(engine_progress):
         judged, faults = _judge_isolated(loaded, min_margin, advise, mode(Fidelity, fidelity, "fidelity"), map_chunks)
-    problems.extend(faults)
+    problems: list[SpecProblem] = []
     studies = _StudiesProgress(progress, sum(_has_study(design, max_creep_probability) for design in judged))
     for design in judged:
         found = point_problems(design)  # before the study: its draws would start from these points
@@ -954,7 +995,7 @@ def judge_paths(
         except HydrocreepError as error:  # a study that cannot run is this file's problem
             problems.append(SpecProblem(design.loaded.path, None, "tolerances", str(error)))
     studies.finished()
-    return JudgeReport(designs, problems, skipped, files, partial_only=partial_only)
+    return designs, faults, problems
 
 
 def _checked_arguments(paths: Any, min_margin: Any, extends_root: Any, exclude: Any, advise: Any,

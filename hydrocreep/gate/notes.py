@@ -59,13 +59,15 @@ def design_note_sites(design: DesignJudgement) -> list[NoteSite]:
 
 def run_note_sites(report: JudgeReport) -> list[NoteSite]:
     """The run's notes of what it did not check (:mod:`hydrocreep.report.not_checked` says them)."""
+    from hydrocreep.gate.tally import tally_of
+
     found = []
-    run = {design.fidelity for design in report.designs}
-    if report.designs and any(name not in run for name in ("nonlinear", "piston")):
+    tally = tally_of(report)
+    if tally.designs and any(name not in tally.fidelities for name in ("nonlinear", "piston")):
         found.append(NoteSite("fidelities-not-run"))
-    if any(d.loaded.spec.tolerances and d.max_creep_probability is None for d in report.designs):
+    if tally.ungated:
         found.append(NoteSite("gate-not-set"))
-    if any(not d.loaded.spec.tolerances for d in report.designs):
+    if tally.untoleranced:
         found.append(NoteSite("spread-not-checked"))
     if _accepted(report.adoption, report) or report.skipped or report.problems:
         found.append(NoteSite("not-checked"))

@@ -364,13 +364,21 @@ def _point_findings(design: DesignJudgement, index: int, adoption: Any) -> list[
 
 def findings(report: JudgeReport) -> list[Finding]:
     """Every failure in the report, points first, in file order."""
+    return point_findings(report) + run_findings(report)
+
+
+def point_findings(report: JudgeReport) -> list[Finding]:
+    """The failures of the report's points, in file order."""
+    return [finding for design in report.designs for index in range(len(design.passed))
+            for finding in _point_findings(design, index, report.adoption)]
+
+
+def run_findings(report: JudgeReport) -> list[Finding]:
+    """The failures of the run (after its points'): its unused waivers, then its invalid specs."""
     from hydrocreep.report.adoption_text import unused_waiver_text
 
     adoption = report.adoption
     found: list[Finding] = []
-    for design in report.designs:
-        for index in range(len(design.passed)):
-            found.extend(_point_findings(design, index, adoption))
     unused_waivers = adoption.unused if adoption is not None and not adoption.severities.ignored("unused-waiver") else []
     for unused in unused_waivers:
         found.append(Finding(

@@ -19,7 +19,8 @@ from hydrocreep.report.json_text import json_text
 from hydrocreep.report.load_changes import ramp_down_entry
 from hydrocreep.report.not_checked import not_checked
 
-__all__ = ["POINT_QUANTITIES", "STEP_DOWN_QUANTITIES", "UNITS", "judge_document", "render_json", "step_down_entry"]
+__all__ = ["POINT_QUANTITIES", "STEP_DOWN_QUANTITIES", "UNITS", "cavitation_warnings", "document_of", "judge_document",
+           "point_entries", "render_json", "step_down_entry", "tolerance_warnings"]
 
 #: Per-point quantities of the assessment, in output order, with their SI units.
 POINT_QUANTITIES: dict[str, str] = QUANTITY_UNITS
@@ -97,14 +98,24 @@ def _startability_entry(found: Any, index: int, with_pressure: bool = False) -> 
 
 def judge_document(report: JudgeReport) -> dict[str, Any]:
     """The judge report as JSON-ready data, in the envelope of every command (SI units)."""
-    points = [_point_entry(report, design, index)
-              for design in report.designs for index in range(len(design.loaded.spec.operating_points))]
+    return document_of(report, point_entries(report), cavitation_warnings(report) + tolerance_warnings(report))
+
+
+def point_entries(report: JudgeReport) -> list[dict[str, Any]]:
+    """The entries of ``points``: each design's points, in file order."""
+    return [_point_entry(report, design, index)
+            for design in report.designs for index in range(len(design.loaded.spec.operating_points))]
+
+
+def document_of(report: JudgeReport, points: Any, warnings: Any) -> dict[str, Any]:
+    """The document of ``report`` with its ``points`` and ``warnings`` as given (the lists, or
+    the places a streamed document writes them: :mod:`hydrocreep.report.streamed`)."""
     return envelope("judge", UNITS, {
         "passed": report.passed,
         "exit_code": report.exit_code,
         "summary": {
-            "files": len(report.designs) + len({p.file for p in report.problems}),
-            "designs": len(report.designs),
+            "files": report.design_count + len({p.file for p in report.problems}),
+            "designs": report.design_count,
             "points": report.point_count,
             "failed_points": report.failed_count,
             "verdicts": {verdict.value: count for verdict, count in report.verdict_counts().items()},
@@ -112,7 +123,7 @@ def judge_document(report: JudgeReport) -> dict[str, Any]:
             **_accepted_summary(report),
         },
         "points": points,
-        "warnings": _warnings(report),
+        "warnings": warnings,
         "errors": [
             {"file": p.file, "line": p.line, **({"column": p.column} if p.column is not None else {}), "field": p.field,
              "message": p.message}
@@ -123,14 +134,19 @@ def judge_document(report: JudgeReport) -> dict[str, Any]:
     })
 
 
-def _warnings(report: JudgeReport) -> list[dict[str, Any]]:
-    """The report's warnings: each cavitating point's, then each design's without tolerances."""
+def cavitation_warnings(report: JudgeReport) -> list[dict[str, Any]]:
+    """The warnings of the cavitating points (the first of the report's warnings)."""
     return [
         {"file": design.loaded.point_location(index)[0], "line": design.loaded.point_line(index),
          "design": design.loaded.spec.name, "point": design.loaded.spec.operating_points[index].name,
          "message": cavitation_note(pressure, design.loaded.spec.load.cavitation_model)}
         for design, index, pressure in report.cavitating_points() if not _ignored(report, "cavitation")
-    ] + [
+    ]
+
+
+def tolerance_warnings(report: JudgeReport) -> list[dict[str, Any]]:
+    """The warnings of the designs a creep-probability gate does not apply to (no tolerances)."""
+    return [
         {"file": design.loaded.path, "line": None, "design": design.loaded.spec.name, "point": None,
          "message": NO_TOLERANCES_NOTE}
         for design in report.designs if design.probability_not_applicable and not _ignored(report, "no-tolerances")

@@ -51,33 +51,27 @@ def severity_sentences(severities: Any) -> list[str]:
 
 def not_checked_entries(report: JudgeReport) -> list[tuple[str, str]]:
     """Each sentence of :func:`not_checked` with its rule (``fidelities-not-run``, ...)."""
+    from hydrocreep.gate.tally import tally_of
+
     found: list[tuple[str, str]] = []
-    run = {design.fidelity for design in report.designs}
-    missing = [name for name in ("nonlinear", "piston") if name not in run]
-    if report.designs and missing:
+    tally = tally_of(report)
+    missing = [name for name in ("nonlinear", "piston") if name not in tally.fidelities]
+    if tally.designs and missing:
         found.append(("fidelities-not-run", "fidelities not run: " + "; ".join(_FIDELITY_NAMES[name] for name in missing)
                      + f" (--fidelity {'|'.join(missing)})"))
-    ungated = [d.loaded.spec.name for d in report.designs
-               if d.loaded.spec.tolerances and d.max_creep_probability is None]
-    if ungated:
-        found.append(("gate-not-set", (f"gate not set: the creep probability of {len(ungated)} design(s) with "
-                      f"tolerances ({_names(ungated)}): no gate.max_creep_probability or --max-creep-probability")))
-    untoleranced = [d.loaded.spec.name for d in report.designs if not d.loaded.spec.tolerances]
-    if untoleranced:
-        found.append(("spread-not-checked", (f"not checked: the spread of the units built, for {len(untoleranced)} "
+    if tally.ungated:
+        found.append(("gate-not-set", (f"gate not set: the creep probability of {len(tally.ungated)} design(s) with "
+                      f"tolerances ({_names(tally.ungated)}): no gate.max_creep_probability or --max-creep-probability")))
+    if tally.untoleranced:
+        found.append(("spread-not-checked", (f"not checked: the spread of the units built, for {len(tally.untoleranced)} "
                       "design(s) without tolerances")))
-    adoption = report.adoption
-    if adoption is not None:
-        waived = [f"{design.loaded.spec.name} / {point.name} ("
-                  + "; ".join(f"{w.rule}, until {w.expires.isoformat()}" for w in adoption.waivers_at(design, index)) + ")"
-                  for design in report.designs for index, point in enumerate(design.loaded.spec.operating_points)
-                  if adoption.waived_point(design, index)]
-        if waived:
-            found.append(("not-checked", f"waived: {len(waived)} failing point(s) not gated: {_names(waived)}"))
-        _, known = adoption.accepted_counts(report)
-        if known:
-            found.append(("not-checked", (f"baseline: {known} known failing point(s) not gated, no worse than in "
-                          f"{adoption.baseline.path}")))
+    waived = [f"{design} / {point} (" + "; ".join(f"{rule}, until {expires}" for rule, expires in rules) + ")"
+              for design, point, rules in tally.waived]
+    if waived:
+        found.append(("not-checked", f"waived: {len(waived)} failing point(s) not gated: {_names(waived)}"))
+    if tally.known and report.adoption is not None:
+        found.append(("not-checked", (f"baseline: {tally.known} known failing point(s) not gated, no worse than in "
+                      f"{report.adoption.baseline.path}")))
     if report.skipped:
         found.append(("not-checked", f"skipped: {len(report.skipped)} file(s) or folder(s): "
                       + _names([f"{path} ({why})" for path, why in report.skipped])))

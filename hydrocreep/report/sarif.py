@@ -112,29 +112,26 @@ def _note_location(note: Note) -> dict[str, Any]:
     return {"physicalLocation": location}
 
 
-def _note_results(report: JudgeReport, rule_ids: list[str]) -> list[dict[str, Any]]:
+def note_results(report: JudgeReport, rule_ids: list[str]) -> list[dict[str, Any]]:
     """The notes the run's severities make errors, as results (they fail the run)."""
     return [{"ruleId": note.rule, "ruleIndex": rule_ids.index(note.rule), "level": "error",
              "message": {"text": printable(f"{note.title}: {note.message}")}, "locations": [_note_location(note)]}
             for note in notes(report) if note.level == "error"]
 
 
-def _invocation(report: JudgeReport, rule_ids: list[str]) -> dict[str, Any]:
-    """The run: its exit code, the severities it set (each rule's configuration override: its
-    level, or not enabled for an ignored rule), and as tool notifications the notes below error
-    and what was not checked."""
-    from hydrocreep.report.not_checked import not_checked, run_note_errors
+def note_notifications(report: JudgeReport, rule_ids: list[str]) -> list[dict[str, Any]]:
+    """The notes below error, as tool notifications (each with its rule)."""
+    return [{"level": note.level, "message": {"text": printable(f"{note.title}: {note.message}")},
+             "locations": [_note_location(note)],
+             "associatedRule": {"id": note.rule, "index": rule_ids.index(note.rule)}}
+            for note in notes(report) if note.level != "error"]
 
-    notifications = [{"level": note.level, "message": {"text": printable(f"{note.title}: {note.message}")},
-                      "locations": [_note_location(note)],
-                      "associatedRule": {"id": note.rule, "index": rule_ids.index(note.rule)}}
-                     for note in notes(report) if note.level != "error"]
-    errors = {sentence: rule for rule, sentence in run_note_errors(report)}
-    notifications += [{"level": "error" if sentence in errors else "note",
-                       "message": {"text": printable(f"not checked: {sentence}")},
-                       **({"associatedRule": {"id": errors[sentence], "index": rule_ids.index(errors[sentence])}}
-                          if sentence in errors else {})}
-                      for sentence in not_checked(report)]
+
+def _invocation(report: JudgeReport, rule_ids: list[str], notifications: Any) -> dict[str, Any]:
+    """The run: its exit code, the severities it set (each rule's configuration override: its
+    level, or not enabled for an ignored rule), and as tool notifications the notes below
+    error (``notifications``: :func:`note_notifications`, or where a streamed document writes
+    them with the rest) and what was not checked."""
     invocation: dict[str, Any] = {"executionSuccessful": True, "exitCode": report.exit_code}
     if report.adoption is not None and report.adoption.severities.changed:
         invocation["ruleConfigurationOverrides"] = [
@@ -145,12 +142,32 @@ def _invocation(report: JudgeReport, rule_ids: list[str]) -> dict[str, Any]:
     return invocation
 
 
+def not_checked_notifications(report: JudgeReport, rule_ids: list[str]) -> list[dict[str, Any]]:
+    """What the run did not check, as tool notifications (an error where the run's severities make it one)."""
+    from hydrocreep.report.not_checked import not_checked, run_note_errors
+
+    errors = {sentence: rule for rule, sentence in run_note_errors(report)}
+    return [{"level": "error" if sentence in errors else "note",
+             "message": {"text": printable(f"not checked: {sentence}")},
+             **({"associatedRule": {"id": errors[sentence], "index": rule_ids.index(errors[sentence])}}
+                if sentence in errors else {})}
+            for sentence in not_checked(report)]
+
+
 def sarif_document(report: JudgeReport) -> dict[str, Any]:
     rule_ids = list(REGISTRY)
-    base = documentation_uri()
     results = [_result(finding, rule_ids) for finding in findings(report)]
-    results += _note_results(report, rule_ids)
-    results += _absent_results(report, rule_ids)
+    results += note_results(report, rule_ids)
+    results += absent_results(report, rule_ids)
+    notifications = note_notifications(report, rule_ids) + not_checked_notifications(report, rule_ids)
+    return document_of(report, results, notifications)
+
+
+def document_of(report: JudgeReport, results: Any, notifications: Any) -> dict[str, Any]:
+    """The SARIF log of ``report`` with its ``results`` and its invocation's ``notifications``
+    as given (the lists, or the places a streamed log writes them: :mod:`hydrocreep.report.streamed`)."""
+    rule_ids = list(REGISTRY)
+    base = documentation_uri()
     return {
         "$schema": SARIF_SCHEMA,
         "version": "2.1.0",
@@ -160,13 +177,18 @@ def sarif_document(report: JudgeReport) -> dict[str, Any]:
                 "version": __version__,
                 "rules": [_rule(rule, base) for rule in REGISTRY.values()],
             }},
-            "invocations": [_invocation(report, rule_ids)],
+            "invocations": [_invocation(report, rule_ids, notifications)],
             "results": results,
         }],
     }
 
 
-def _absent_results(report: JudgeReport, rule_ids: list[str]) -> list[dict[str, Any]]:
+def result(finding: Any, rule_ids: list[str]) -> dict[str, Any]:
+    """A failure's SARIF result."""
+    return _result(finding, rule_ids)
+
+
+def absent_results(report: JudgeReport, rule_ids: list[str]) -> list[dict[str, Any]]:
     """The baseline's failures this run no longer has (fixed, or their point gone), as SARIF
     results in state ``absent``."""
     adoption = report.adoption

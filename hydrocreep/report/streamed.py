@@ -1,0 +1,176 @@
+"""The JSON and SARIF reports of a folder judged in chunks (:mod:`hydrocreep.gate.chunks`).
+
+Each chunk's entries (JSON: its points and warnings; SARIF: its results and notifications) are
+written as text to a temporary file as the chunk is judged, and the chunk is dropped. The
+totals these documents give before their lists (the summary, the exit code, what was not
+checked) are known only once the last chunk is judged: the document is then written from a
+skeleton, the run's report without designs rendered as the whole document is, in which each
+long list is a placeholder that the spooled entries replace, indented as the encoder indents
+them (:mod:`hydrocreep.report.json_text`: two spaces a level). The bytes are those of the
+document rendered whole; memory is that of a chunk.
+"""
+
+from __future__ import annotations
+
+import tempfile
+from collections.abc import Iterable
+from typing import IO, Any
+
+from hydrocreep.gate.chunks import ChunkedJudgement
+from hydrocreep.gate.judge import JudgeReport
+from hydrocreep.report.json_text import json_text
+
+__all__ = ["STREAMED_FORMATS", "Spool", "SpooledDocument", "spool_document", "streamed_document", "streams"]
+
+#: The formats a folder's judgement is written in chunks for.
+STREAMED_FORMATS = ("json", "sarif")
+
+_MARK = "@@hydrocreep-spooled-list-{}@@"
+
+
+class Spool:
+    """Entries of a JSON list, written as text to a temporary file as they come."""
+
+    def __init__(self) -> None:
+        # closed by its document once written (SpooledDocument.write), or when collected
+        self.file: IO[str] = tempfile.TemporaryFile("w+", encoding="ascii", newline="\n")  # noqa: SIM115
+        self.count = 0
+
+    def add(self, entries: Iterable[Any]) -> None:
+        """Append ``entries`` (JSON-ready data), each as the encoder writes it."""
+        for entry in entries:
+            self.file.write((",\n" if self.count else "") + json_text(entry).removesuffix("\n"))
+            self.count += 1
+
+    def copy_to(self, out: IO[str], pad: str) -> None:
+        """The entries, each line after ``pad``, to ``out``."""
+        self.file.seek(0)
+        for line in self.file:
+            out.write(pad + line)
+
+    def close(self) -> None:
+        self.file.close()
+
+
+class SpooledDocument:
+    """A document's skeleton and the spooled entries of its long lists (each list: the spools
+    and lists of entries whose concatenation it is)."""
+
+    def __init__(self, skeleton: dict[str, Any], lists: dict[str, list[Spool | list[Any]]], report: JudgeReport):
+        self.lists = lists
+        self.report = report  # the run's report without designs: its problems and exit code
+        self.marked = {json_text(_MARK.format(name)).strip(): name for name in lists}
+        self.text = json_text(skeleton)
+
+    def write(self, out: IO[str]) -> None:
+        """The document, the bytes it has rendered whole, to ``out``."""
+        for line in self.text.splitlines(keepends=True):
+            found = next((mark for mark in self.marked if mark in line), None)
+            if found is None:
+                out.write(line)
+                continue
+            before, after = line.split(found)
+            pad = " " * (len(line) - len(line.lstrip(" ")))
+            out.write(before)
+            self._write_list(self.lists[self.marked[found]], out, pad)
+            out.write(after)
+        for parts in self.lists.values():
+            for part in parts:
+                if isinstance(part, Spool):
+                    part.close()
+
+    @staticmethod
+    def _write_list(parts: list[Spool | list[Any]], out: IO[str], pad: str) -> None:
+        """One list of the document: ``[]``, or its entries one level inside ``pad``."""
+        spools = [part if isinstance(part, Spool) else _spooled(part) for part in parts]
+        filled = [spool for spool in spools if spool.count]
+        if not filled:
+            out.write("[]")
+            return
+        out.write("[\n")
+        for number, spool in enumerate(filled):
+            spool.copy_to(out, pad + "  ")
+            out.write(",\n" if number < len(filled) - 1 else "\n")
+        out.write(pad + "]")
+
+
+def _spooled(entries: list[Any]) -> Spool:
+    spool = Spool()
+    spool.add(entries)
+    return spool
+
+
+def streams(output_format: str, output: str | None, reports: list[tuple[str, str]], plot: Any) -> bool:
+    """Whether ``judge`` writes its report in chunks: a :data:`STREAMED_FORMATS` document to
+    standard output, and nothing else that needs every design at once (no ``--report``, no
+    ``--plot``; with ``--output FILE`` the terminal gets the tables, which are not streamed)."""
+    return output_format in STREAMED_FORMATS and output in (None, "-") and not reports and plot is None
+
+
+def streamed_document(name: str, paths: list[str], judging: dict[str, Any], adoption: dict[str, Any],
+                      before_work: Any, units: str | None, chunk: int | None = None) -> SpooledDocument:
+    """``judge`` of ``paths`` in chunks (:class:`~hydrocreep.gate.chunks.ChunkedJudgement`: its
+    ``judging``, ``adoption`` and ``before_work``), the ``name`` document spooled in the unit
+    system ``units`` as its reporter renders it (:mod:`hydrocreep.report.registry`)."""
+    from hydrocreep.gate.chunks import CHUNK_SPECS
+    from hydrocreep.report.registry import reporter
+    from hydrocreep.report.unit_systems import using
+
+    run = ChunkedJudgement(paths, judging, adoption, before_work, CHUNK_SPECS if chunk is None else chunk)
+    with using(units if reporter(name).units != "si" else None):
+        return spool_document(name, run)
+
+
+def spool_document(name: str, run: ChunkedJudgement) -> SpooledDocument:
+    """Judge ``run`` chunk by chunk, spooling the ``name`` document's entries of each chunk
+    (one of :data:`STREAMED_FORMATS`); the document, to write once the run is judged."""
+    if name == "json":
+        return _json(run)
+    if name == "sarif":
+        return _sarif(run)
+    raise ValueError(f"the {name} format is not written in chunks (only {', '.join(STREAMED_FORMATS)})")
+
+
+def _json(run: ChunkedJudgement) -> SpooledDocument:
+    from hydrocreep.report.json_report import cavitation_warnings, document_of, point_entries, tolerance_warnings
+
+    points, cavitation, tolerances = Spool(), Spool(), Spool()
+    for report in run.chunks():
+        points.add(point_entries(report))
+        cavitation.add(cavitation_warnings(report))
+        tolerances.add(tolerance_warnings(report))
+    final = _report(run)
+    skeleton = document_of(final, _MARK.format("points"), _MARK.format("warnings"))
+    return SpooledDocument(skeleton, {"points": [points], "warnings": [cavitation, tolerances]}, final)
+
+
+def _sarif(run: ChunkedJudgement) -> SpooledDocument:
+    from hydrocreep.gate.rules import REGISTRY
+    from hydrocreep.report.findings import point_findings, run_findings
+    from hydrocreep.report.sarif import (
+        absent_results,
+        document_of,
+        not_checked_notifications,
+        note_notifications,
+        note_results,
+        result,
+    )
+
+    rule_ids = list(REGISTRY)
+    results, errors, notifications = Spool(), Spool(), Spool()
+    for report in run.chunks():
+        results.add(result(finding, rule_ids) for finding in point_findings(report))
+        errors.add(note_results(report, rule_ids))
+        notifications.add(note_notifications(report, rule_ids))
+    final = _report(run)
+    skeleton = document_of(final, _MARK.format("results"), _MARK.format("notifications"))
+    run_results = [result(finding, rule_ids) for finding in run_findings(final)]
+    return SpooledDocument(skeleton, {
+        "results": [results, run_results, errors, absent_results(final, rule_ids)],
+        "notifications": [notifications, not_checked_notifications(final, rule_ids)]}, final)
+
+
+def _report(run: ChunkedJudgement) -> JudgeReport:
+    if run.report is None:
+        raise RuntimeError("the run's chunks were not all judged")
+    return run.report
