@@ -16,7 +16,7 @@ if TYPE_CHECKING:
     from rich.console import Console
 
     from hydrocreep.gate.judge import JudgeReport
-    from hydrocreep.report.streamed import SpooledDocument
+    from hydrocreep.report.streamed import Written
 from hydrocreep.cli.options import (
     COLOR_MODES,
     JUDGE_FORMATS,
@@ -228,7 +228,7 @@ def judge(
     raise typer.Exit(report.exit_code)
 
 
-def _write_streamed(document: "SpooledDocument", output_format: str, quiet: bool, color: str) -> int:
+def _write_streamed(document: "Written", output_format: str, quiet: bool, color: str) -> int:
     """A document judged in chunks to standard output, then its problems; the exit code."""
     from hydrocreep.report.text import render_problems
     from hydrocreep.report.workflow_log import guarded_output

@@ -91,6 +91,16 @@ class ChunkedJudgement:
         self.report = self._final(found + load_problems + faults + later, skipped, files, partial_only, tally,
                                   unused, comparison)
 
+    def whole(self) -> JudgeReport:
+        """The run judged whole and adopted, as :func:`~hydrocreep.gate.judge.judge_paths` and
+        :func:`~hydrocreep.gate.adoption.adopt` give it (for the rare document that cannot be
+        written in chunks: :mod:`hydrocreep.report.streamed`)."""
+        from hydrocreep.gate.judge import judge_paths
+
+        given = {key: value for key, value in self.judging.items() if key not in ("min_margin", "extends_root")}
+        report = judge_paths(self.paths, self.judging.get("min_margin"), self.judging.get("extends_root"), **given)
+        return adopt(report, **self.adoption)
+
     def _judged(self, loaded: Sequence[Any]) -> tuple[list[Any], list[SpecProblem], list[SpecProblem]]:
         """One chunk's loaded specs judged (:func:`~hydrocreep.gate.judge.judge_loaded_specs`)."""
         from hydrocreep.model.modes import DEFAULT_FIDELITY

@@ -36,7 +36,7 @@ from hydrocreep.report.findings import Note, failure_message, notes, relative_pa
 from hydrocreep.specfile.problems import SpecProblem
 from hydrocreep.specfile.safe_text import printable
 
-__all__ = ["case_identity", "render_junit"]
+__all__ = ["RUN_SUITE", "case_identity", "chunk_suites", "render_junit", "run_skeleton"]
 
 
 def _xml(text: str) -> str:
@@ -95,10 +95,33 @@ class _Suites:
 def render_junit(report: JudgeReport, units: str = "si") -> str:
     """The report as JUnit XML: a case per point, its numbers in ``system-out`` in the unit
     system ``units`` (:mod:`hydrocreep.report.unit_systems`), its sentences in the one in force."""
-    from hydrocreep.report.adoption_text import unused_waiver_text
+    from hydrocreep.report.not_checked import not_checked
 
     root = ET.Element("testsuites", name="hydrocreep judge")
     suites = _Suites(root)
+    _design_cases(suites, report, units)
+    _run_cases(suites, report)
+    tests, failures, errors, _skipped = suites.finish(not_checked(report))
+    return _document(root, (tests, failures, errors))
+
+
+def _document(root: ET.Element, totals: tuple[int, int, int]) -> str:
+    """The XML text of ``root``, which ``totals`` (tests, failures, errors) count."""
+    root.set("tests", str(totals[0]))
+    root.set("failures", str(totals[1]))
+    root.set("errors", str(totals[2]))
+    ET.indent(root)
+    # "##[" (in a text or an attribute: nowhere else) as its character reference: the same
+    # text to a reader, no command to the GitHub Actions runner, which finds "##[" anywhere
+    return ET.tostring(root, encoding="unicode", xml_declaration=True).replace("##[", "##&#91;") + "\n"
+
+
+def _design_cases(suites: _Suites, report: JudgeReport, units: str) -> None:
+    """The cases of the report's designs: each point's, each design's notes made errors, each
+    unused waiver's (in the suite of the spec judged: a base's waiver unused by two variants is
+    two cases)."""
+    from hydrocreep.report.adoption_text import unused_waiver_text
+
     adoption = report.adoption
     point_notes: dict[tuple[str, int | None], list[Note]] = {}
     for note in notes(report):
@@ -106,10 +129,9 @@ def render_junit(report: JudgeReport, units: str = "si") -> str:
     for design in report.designs:
         for index in range(len(design.passed)):
             _point_case(suites, design, index, adoption, point_notes.get((design.loaded.path, index), []), units)
-    _note_cases(suites, report, point_notes)
+    _note_cases(suites, point_notes)
     unused_waivers = adoption.unused if adoption is not None and not adoption.severities.ignored("unused-waiver") else []
     for unused in unused_waivers:
-        # in the suite of the spec judged: a base's waiver unused by two variants is two cases
         case = suites.case(unused.spec, unused.design, f"unused-waiver: {unused.point} / {unused.rule}")
         text = _xml(unused_waiver_text(unused))
         if adoption.severities.blocks("unused-waiver"):
@@ -118,22 +140,67 @@ def render_junit(report: JudgeReport, units: str = "si") -> str:
             failure.text = _xml(_location(unused.file, unused.line))
         level = adoption.severities.of("unused-waiver")
         ET.SubElement(case, "system-out").text = f"{_xml(_location(unused.file, unused.line))}\n{level}: {text}"
+
+
+def _run_cases(suites: _Suites, report: JudgeReport) -> None:
+    """The cases of the run: a failing case for each thing it did not check that its severities
+    make an error (``--select fidelities-not-run``), then each spec problem's."""
+    from hydrocreep.report.not_checked import run_note_errors
+
+    for rule, sentence in run_note_errors(report):
+        case = suites.case(RUN_SUITE, "run", rule)
+        ET.SubElement(case, "failure", type=rule, message=_xml(sentence)).text = _xml(sentence)
+        suites.count(RUN_SUITE, 1)
     for problem, name in _problem_names(report.problems):
         case = suites.case(problem.file, None, name)
         error = ET.SubElement(case, "error", type="invalid-spec", message=_xml(problem.message))
         error.text = _xml(str(problem))
         ET.SubElement(case, "system-out").text = _xml(_location(problem.file, problem.line))
         suites.count(problem.file, 2)
+
+
+#: The suite of the run's own cases (its notes made errors).
+RUN_SUITE = "hydrocreep judge"
+
+
+def chunk_suites(report: JudgeReport, units: str, notes_mark: str) -> tuple[list[str], tuple[int, int, int], set[str]]:
+    """A chunk's suites (its designs' cases, :func:`_design_cases`) as the text each has in the
+    whole document, ``notes_mark`` standing for what the run did not check; their counts
+    (tests, failures, errors) and names. :mod:`hydrocreep.report.streamed` writes them."""
+    root = ET.Element("testsuites", name=RUN_SUITE)
+    suites = _Suites(root)
+    _design_cases(suites, report, units)
+    tests, failures, errors, _skipped = suites.finish([notes_mark])
+    ET.indent(root)
+    texts = []
+    for suite in root:
+        suite.tail = None
+        texts.append(ET.tostring(suite, encoding="unicode").replace("##[", "##&#91;"))
+    return texts, (tests, failures, errors), set(suites.suites)
+
+
+def run_skeleton(report: JudgeReport, spooled: tuple[int, int, int], mark: str | None) -> tuple[str, str, bool]:
+    """The document of the run's report without designs (its own cases, :func:`_run_cases`),
+    counting ``spooled`` (tests, failures, errors) more, with an element ``mark`` first where
+    the spooled suites go (None: there are none); the ``<system-out>`` line of what the run did
+    not check as each suite has it (empty: none); whether a case of the run falls in a suite
+    of the designs, which the whole document would have put there (then it must be rendered
+    whole)."""
     from hydrocreep.report.not_checked import not_checked
 
-    tests, failures, errors, _skipped = suites.finish(not_checked(report))
-    root.set("tests", str(tests))
-    root.set("failures", str(failures))
-    root.set("errors", str(errors))
-    ET.indent(root)
-    # "##[" (in a text or an attribute: nowhere else) as its character reference: the same
-    # text to a reader, no command to the GitHub Actions runner, which finds "##[" anywhere
-    return ET.tostring(root, encoding="unicode", xml_declaration=True).replace("##[", "##&#91;") + "\n"
+    root = ET.Element("testsuites", name=RUN_SUITE)
+    if mark is not None:
+        ET.SubElement(root, mark)
+    suites = _Suites(root)
+    _run_cases(suites, report)
+    checked = not_checked(report)
+    tests, failures, errors, _skipped = suites.finish(checked)
+    line = ""
+    if checked:
+        element = ET.Element("system-out")
+        element.text = _xml("\n".join(f"not checked: {note}" for note in checked))
+        line = ET.tostring(element, encoding="unicode").replace("##[", "##&#91;")
+    return _document(root, (tests + spooled[0], failures + spooled[1], errors + spooled[2])), line, bool(suites.suites)
 
 
 def _point_case(suites: _Suites, design: DesignJudgement, index: int, adoption: Any, point_notes: list[Note],
@@ -171,21 +238,15 @@ def _point_case(suites: _Suites, design: DesignJudgement, index: int, adoption: 
     ET.SubElement(case, "system-out").text = f"{location}\n{_numbers(design, index, units)}{waived}{below}"
 
 
-def _note_cases(suites: _Suites, report: JudgeReport, point_notes: dict[tuple[str, int | None], list[Note]]) -> None:
-    """A failing case for each note of a design, and each thing the run did not check, that the
-    run's severities make an error (``--select no-tolerances``, ``--select fidelities-not-run``)."""
-    from hydrocreep.report.not_checked import run_note_errors
-
+def _note_cases(suites: _Suites, point_notes: dict[tuple[str, int | None], list[Note]]) -> None:
+    """A failing case for each note of a design that the run's severities make an error
+    (``--select no-tolerances``)."""
     for (spec, at), found in point_notes.items():
         for note in found if at is None else []:
             if note.level == "error":
                 case = suites.case(spec, note.title.rsplit(": ", 1)[0], note.rule)
                 ET.SubElement(case, "failure", type=note.rule, message=_xml(note.message)).text = _xml(note.file)
                 suites.count(spec, 1)
-    for rule, sentence in run_note_errors(report):
-        case = suites.case("hydrocreep judge", "run", rule)
-        ET.SubElement(case, "failure", type=rule, message=_xml(sentence)).text = _xml(sentence)
-        suites.count("hydrocreep judge", 1)
 
 
 def _below_error_lines(design: DesignJudgement, index: int, adoption: Any) -> str:

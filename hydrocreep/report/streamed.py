@@ -14,18 +14,28 @@ from __future__ import annotations
 
 import tempfile
 from collections.abc import Iterable
-from typing import IO, Any
+from typing import IO, Any, Protocol
 
 from hydrocreep.gate.chunks import ChunkedJudgement
 from hydrocreep.gate.judge import JudgeReport
 from hydrocreep.report.json_text import json_text
 
-__all__ = ["STREAMED_FORMATS", "Spool", "SpooledDocument", "spool_document", "streamed_document", "streams"]
+__all__ = ["STREAMED_FORMATS", "Spool", "SpooledDocument", "SpooledSuites", "Written", "spool_document",
+           "streamed_document", "streams"]
 
 #: The formats a folder's judgement is written in chunks for.
-STREAMED_FORMATS = ("json", "sarif")
+STREAMED_FORMATS = ("json", "sarif", "junit")
 
 _MARK = "@@hydrocreep-spooled-list-{}@@"
+
+
+class Written(Protocol):
+    """A document judged in chunks, to write once the run is judged, and the run's report
+    without designs (its problems and exit code)."""
+
+    report: JudgeReport
+
+    def write(self, out: IO[str]) -> None: ...
 
 
 class Spool:
@@ -108,7 +118,7 @@ def streams(output_format: str, output: str | None, reports: list[tuple[str, str
 
 
 def streamed_document(name: str, paths: list[str], judging: dict[str, Any], adoption: dict[str, Any],
-                      before_work: Any, units: str | None, chunk: int | None = None) -> SpooledDocument:
+                      before_work: Any, units: str | None, chunk: int | None = None) -> Written:
     """``judge`` of ``paths`` in chunks (:class:`~hydrocreep.gate.chunks.ChunkedJudgement`: its
     ``judging``, ``adoption`` and ``before_work``), the ``name`` document spooled in the unit
     system ``units`` as its reporter renders it (:mod:`hydrocreep.report.registry`)."""
@@ -118,16 +128,44 @@ def streamed_document(name: str, paths: list[str], judging: dict[str, Any], adop
 
     run = ChunkedJudgement(paths, judging, adoption, before_work, CHUNK_SPECS if chunk is None else chunk)
     with using(units if reporter(name).units != "si" else None):
-        return spool_document(name, run)
+        return spool_document(name, run, units or "si")
 
 
-def spool_document(name: str, run: ChunkedJudgement) -> SpooledDocument:
+class SpooledSuites:
+    """A JUnit document whose suites of the designs were spooled chunk by chunk
+    (:func:`hydrocreep.report.junit.chunk_suites`): the run's skeleton
+    (:func:`hydrocreep.report.junit.run_skeleton`), in which the line of ``mark`` stands for
+    them, and ``notes_mark`` in each for the line of what the run did not check."""
+
+    def __init__(self, skeleton: str, mark: str, suites: IO[str], notes_mark: str, notes_line: str,
+                 report: JudgeReport) -> None:
+        self.skeleton, self.mark, self.suites = skeleton, mark, suites
+        self.notes_mark, self.notes_line, self.report = notes_mark, notes_line, report
+
+    def write(self, out: IO[str]) -> None:
+        """The document, the bytes it has rendered whole, to ``out``."""
+        for line in self.skeleton.splitlines(keepends=True):
+            if line.strip() != f"<{self.mark} />":
+                out.write(line)
+                continue
+            self.suites.seek(0)
+            for spooled in self.suites:
+                if self.notes_mark not in spooled:
+                    out.write(spooled)
+                elif self.notes_line:  # none when the run checked everything
+                    out.write(spooled[:len(spooled) - len(spooled.lstrip(" "))] + self.notes_line + "\n")
+        self.suites.close()
+
+
+def spool_document(name: str, run: ChunkedJudgement, units: str = "si") -> Written:
     """Judge ``run`` chunk by chunk, spooling the ``name`` document's entries of each chunk
     (one of :data:`STREAMED_FORMATS`); the document, to write once the run is judged."""
     if name == "json":
         return _json(run)
     if name == "sarif":
         return _sarif(run)
+    if name == "junit":
+        return _junit(run, units)
     raise ValueError(f"the {name} format is not written in chunks (only {', '.join(STREAMED_FORMATS)})")
 
 
@@ -168,6 +206,45 @@ def _sarif(run: ChunkedJudgement) -> SpooledDocument:
     return SpooledDocument(skeleton, {
         "results": [results, run_results, errors, absent_results(final, rule_ids)],
         "notifications": [notifications, not_checked_notifications(final, rule_ids)]}, final)
+
+
+def _junit(run: ChunkedJudgement, units: str) -> Written:
+    from hydrocreep.report.junit import chunk_suites, render_junit, run_skeleton
+
+    notes_mark, mark = _MARK.format("not-checked"), "hydrocreep-spooled-suites"
+    spool: IO[str] = tempfile.TemporaryFile("w+", encoding="utf-8", newline="\n")  # noqa: SIM115
+    totals, names = [0, 0, 0], set()
+    for report in run.chunks():
+        texts, counts, found = chunk_suites(report, units, notes_mark)
+        for text in texts:
+            spool.write("  " + text + "\n")
+        totals = [a + b for a, b in zip(totals, counts)]
+        names |= found
+    final = _report(run)
+    skeleton, notes_line, run_suites = run_skeleton(final, (totals[0], totals[1], totals[2]), mark if names else None)
+    if run_suites and names & set(_run_suite_names(final)):
+        # a case of the run in a suite of the designs (a problem of a spec also judged, as a
+        # base a spec extends): that suite was written; the whole document, judged again
+        spool.close()
+        return _Whole(render_junit(run.whole(), units), final)
+    return SpooledSuites(skeleton, mark, spool, notes_mark, notes_line, final)
+
+
+def _run_suite_names(report: JudgeReport) -> list[str]:
+    from hydrocreep.report.findings import relative_path
+    from hydrocreep.report.junit import RUN_SUITE
+
+    return [RUN_SUITE, *(relative_path(problem.file) for problem in report.problems)]
+
+
+class _Whole:
+    """A document rendered whole (the rare run a chunked one cannot write as it is)."""
+
+    def __init__(self, text: str, report: JudgeReport) -> None:
+        self.text, self.report = text, report
+
+    def write(self, out: IO[str]) -> None:
+        out.write(self.text)
 
 
 def _report(run: ChunkedJudgement) -> JudgeReport:
