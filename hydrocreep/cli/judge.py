@@ -6,7 +6,7 @@
 import os
 import sys
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated, cast
+from typing import TYPE_CHECKING, Annotated, Any, cast
 
 import typer
 
@@ -15,6 +15,7 @@ from hydrocreep.cli.base import _command
 if TYPE_CHECKING:
     from rich.console import Console
 
+    from hydrocreep.gate.adoption import JudgeOptions
     from hydrocreep.gate.judge import JudgeReport
     from hydrocreep.report.streamed import Written
 from hydrocreep.cli.options import (
@@ -164,7 +165,7 @@ def judge(
     from hydrocreep.gate.judge import judge_paths
     from hydrocreep.report.outputs import check_outputs
     from hydrocreep.report.registry import report_requests, reporter
-    from hydrocreep.report.streamed import streamed_document, streams
+    from hydrocreep.report.streamed import streams
 
     requests = report_requests(reports or [])
     _check_plot(plot)
@@ -191,14 +192,8 @@ def judge(
     quiet_stdout = quiet or (reporter(output_format).document and output in (None, "-"))
     spinner = _working(f"judging ({options.fidelity} fidelity)", slow)
     if streams(output_format, output, requests, plot):
-        adoption = {"strict_waivers": strict_waivers, "baseline": options.baseline_points, "root": options.root,
-                    "ratchet": ratchet, "exit_zero": exit_zero, "config": options.config,
-                    "config_min_margin": options.config_min_margin, "severities": options.severities}
         with _cluster(workers, scheduler) as map_chunks, spinner:
-            judging = {"min_margin": options.min_margin, "extends_root": options.extends_root,
-                       "exclude": options.exclude, "advise": advise, "fidelity": options.fidelity,
-                       "max_creep_probability": options.max_creep_probability, "map_chunks": map_chunks}
-            document = streamed_document(output_format, paths, judging, adoption, check, options.units)
+            document = _streamed(output_format, paths, options, advise, map_chunks, check, (strict_waivers, ratchet, exit_zero))
         raise typer.Exit(_write_streamed(document, output_format, quiet, color))
     with _cluster(workers, scheduler) as map_chunks, spinner, \
             _progress("creep-probability gate: units drawn", "chunks", not quiet_stdout, spinner) as progress:
@@ -226,6 +221,23 @@ def judge(
         plot_critical_line(plot, report.designs[0])
         _written(plot)
     raise typer.Exit(report.exit_code)
+
+
+def _streamed(output_format: str, paths: list[str], options: "JudgeOptions", advise: bool, map_chunks: Any,
+              check: Any, gate: tuple[bool, float, bool]) -> "Written":
+    """The ``--format`` document of ``paths`` judged in chunks (:mod:`hydrocreep.report.streamed`),
+    adopted as :func:`judge` adopts a report (``gate``: --strict-waivers, --ratchet, --exit-zero)."""
+    from hydrocreep.report.streamed import streamed_document
+
+    strict_waivers, ratchet, exit_zero = gate
+    adoption = {"strict_waivers": strict_waivers, "baseline": options.baseline_points, "root": options.root,
+                "ratchet": ratchet, "exit_zero": exit_zero, "config": options.config,
+                "config_min_margin": options.config_min_margin, "severities": options.severities}
+
+    judging = {"min_margin": options.min_margin, "extends_root": options.extends_root, "exclude": options.exclude,
+               "advise": advise, "fidelity": options.fidelity, "max_creep_probability": options.max_creep_probability,
+               "map_chunks": map_chunks}
+    return streamed_document(output_format, paths, judging, adoption, check, options.units)
 
 
 def _write_streamed(document: "Written", output_format: str, quiet: bool, color: str) -> int:

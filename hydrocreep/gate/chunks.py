@@ -82,7 +82,7 @@ class ChunkedJudgement:
             report = adopt(JudgeReport(designs, [], [], list(part)), **options)
             if comparison is not None:
                 report.adoption.baseline = _chunk_comparison(report, baseline, root, comparison, seen, judged)
-            tally.add(tally_of(report))
+            tally.add(_chunk_tally(report))
             unused += report.adoption.unused
             yield report
         if comparison is not None:
@@ -118,6 +118,17 @@ class ChunkedJudgement:
         adoption: Adoption = empty.adoption
         adoption.unused, adoption.baseline = unused, comparison
         return JudgeReport([], problems, skipped, files, partial_only=partial_only, adoption=adoption, tally=tally)
+
+
+def _chunk_tally(report: JudgeReport) -> RunTally:
+    """The chunk's tally, with its designs' notes that the run's severities make errors."""
+    from hydrocreep.gate.notes import design_note_sites
+
+    found = tally_of(report)
+    severities = report.adoption.severities
+    found.blocking_notes = sum(severities.blocks(site.rule) for design in report.designs
+                               for site in design_note_sites(design))
+    return found
 
 
 def _chunk_comparison(report: JudgeReport, baseline: Any, root: str | None, run: BaselineComparison,

@@ -11,12 +11,14 @@ demand (:func:`tally_of`), the same numbers.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from hydrocreep.gate.judge import JudgeReport
 from hydrocreep.model.assessment import Verdict
+
+if TYPE_CHECKING:
+    from hydrocreep.gate.judge import JudgeReport
 
 __all__ = ["RunTally", "tally_of"]
 
@@ -39,6 +41,8 @@ class RunTally:
     waived: list[tuple[str, str, tuple[tuple[str, str], ...]]] = field(default_factory=list)
     #: failing points known from the baseline (and not below error), points that fail the run,
     #: failing points below error by their rules' severities, and the designs' notes made errors
+    #: (counted by :mod:`hydrocreep.gate.chunks`, chunk by chunk: a report judged whole counts
+    #: its notes itself)
     known: int = 0
     blocking_points: int = 0
     below_error: int = 0
@@ -84,9 +88,7 @@ def tally_of(report: JudgeReport) -> RunTally:
 
 
 def _adopted(adoption: Any, report: JudgeReport, found: RunTally) -> None:
-    """The counts of ``report``'s designs that its adoption (waivers, baseline, severities) decides."""
-    from hydrocreep.gate.notes import design_note_sites
-
+    """The counts of ``report``'s points that its adoption (waivers, baseline, severities) decides."""
     for design in report.designs:
         for index, point in enumerate(design.loaded.spec.operating_points):
             if design.passed[index]:
@@ -98,4 +100,3 @@ def _adopted(adoption: Any, report: JudgeReport, found: RunTally) -> None:
                 found.known += 1
             found.blocking_points += adoption.blocks(design, index)
             found.below_error += adoption.below_error(design, index)
-        found.blocking_notes += sum(adoption.severities.blocks(site.rule) for site in design_note_sites(design))
