@@ -24,10 +24,13 @@ from hydrocreep.specfile.problems import SpecProblem
 
 __all__ = ["CHUNK_SPECS", "ChunkedJudgement"]
 
-#: Spec files judged together: enough that the engine's batched searches keep their speed
-#: (a batch of a few hundred points fills its arrays), few enough that a chunk's designs and
-#: their part of the report stay a few megabytes.
-CHUNK_SPECS = 200
+#: Spec files judged together. The exact engine's batched searches cost about 0.7 s of CPU a
+#: batch whatever its size (some 35 rounds, each a pass of Python over the batch's arrays) beside
+#: 4 ms a spec: chunks of 200 made a folder of 1,000 specs 60 % slower at the default fidelity,
+#: chunks of 500 15 %. A chunk of 1,000 judges a folder of up to 1,000 specs as one batch, as
+#: before, and peaks at about 190 MB whatever the folder's size (the chunk's designs and their
+#: part of the report: some 130 MB beside the 59 MB of a single spec's judge).
+CHUNK_SPECS = 1000
 
 
 class ChunkedJudgement:
