@@ -88,6 +88,7 @@ class ChunkedJudgement:
             tally.add(_chunk_tally(report))
             unused += report.adoption.unused
             yield report
+            _dropped(report)
         if comparison is not None:
             comparison.changes.clear()
             add_missing(baseline, comparison, seen, judged)
@@ -121,6 +122,19 @@ class ChunkedJudgement:
         adoption: Adoption = empty.adoption
         adoption.unused, adoption.baseline = unused, comparison
         return JudgeReport([], problems, skipped, files, partial_only=partial_only, adoption=adoption, tally=tally)
+
+
+def _dropped(report: JudgeReport) -> None:
+    """The chunk ``report``, written, emptied and its designs collected before the next chunk is
+    loaded: a report is valid until the next is asked for. The command line collects rarely
+    (every 50,000 allocations: hydrocreep/cli/app.py), and a chunk's designs hold cycles, which
+    would otherwise stay beside the next chunk's (the peak of 10,000 specs: 243 MB where a chunk
+    of 1,000 alone takes 190 MB)."""
+    import gc
+
+    report.designs.clear()
+    report.adoption = None
+    gc.collect()
 
 
 def _chunk_tally(report: JudgeReport) -> RunTally:
