@@ -199,13 +199,13 @@ def _interleaved(commands: dict[str, list[str]], repeat: int) -> dict[str, Timin
     return {name: Timing(statistics.median(walls[name]), statistics.median(cpus[name])) for name in commands}
 
 
-def generated_designs(folder: Path) -> Path:
-    """A folder of 1,000 specs: the prototype with rotor inertias drawn from 0.002 to 0.2 kg*m^2."""
+def generated_designs(folder: Path, count: int = 1000) -> Path:
+    """A folder of ``count`` specs (1,000): the prototype with rotor inertias drawn from 0.002 to 0.2 kg*m^2."""
     template = (REPO / "configs" / "prototype.yaml").read_text()
     rng = np.random.default_rng(1)
     designs = folder / "designs"
     designs.mkdir()
-    for i in range(1000):
+    for i in range(count):
         text = template.replace("rotor_inertia: 0.01 kg*m^2", f"rotor_inertia: {rng.uniform(0.002, 0.2):.5f} kg*m^2")
         text = text.replace("name: BIT swash-plate-rotating prototype", f"name: design {i}")
         Path(designs, f"design-{i:04d}.yaml").write_text(text)
@@ -551,8 +551,31 @@ def long_simulations(repeat: int, quick: bool) -> list[tuple[str, str]]:
 
 
 #: The sections that ``--section`` runs alone, each with its own (full, quick) sizes.
+def folder_memory(quick: bool) -> list[tuple[str, str]]:
+    """The peak memory (RSS) of ``judge`` of a generated folder of 10,000 specs against one of
+    1,000 (100 and 1,000 with ``quick``), JSON and SARIF to standard output, at the default
+    fidelity and at linear: judged and written in chunks (hydrocreep/gate/chunks.py), the peak
+    should not grow with the folder (goal: within 1.3x). One run each (a peak varies little)."""
+    small, large = (100, 1000) if quick else (1000, 10_000)
+    rows = []
+    with tempfile.TemporaryDirectory() as folder:
+        for count in (small, large):
+            Path(folder, str(count)).mkdir()
+        folders = {count: str(generated_designs(Path(folder, str(count)), count)) for count in (small, large)}
+        for fidelity in ("nonlinear", "linear"):
+            for name in ("json", "sarif"):
+                found = {count: _cli(["judge", target, "--format", name, "--fidelity", fidelity], 1)
+                         for count, target in folders.items()}
+                (fast, low), (slow, high) = found[small], found[large]
+                rows.append(((f"`judge` of {large:,} specs / of {small:,}, --format {name}, --fidelity {fidelity}: "
+                              "peak memory (goal: within 1.3x); wall time"),
+                             f"{high:.0f} MB / {low:.0f} MB = {high / low:.2f}x; {slow:.1f} s / {fast:.1f} s"))
+    return rows
+
+
 SECTIONS: dict[str, Callable[[bool], list[tuple[str, str]]]] = {
     "long-simulations": lambda quick: long_simulations(3 if quick else 5, quick),
+    "folder-memory": folder_memory,
 }
 
 
@@ -584,6 +607,7 @@ def main() -> None:
     rows += creep_probability_memory(30_000 if quick else 300_000)
     rows += floors(3 if quick else 5, quick)
     rows += long_simulations(3 if quick else 5, quick)
+    rows += folder_memory(quick)
     _print_table(rows)
 
 
