@@ -65,7 +65,8 @@ def folder(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
 ARGUMENTS = {
     "plain": [],
     "baseline and severities": ["--baseline", "old.json", "--warn", "low-margin", "--select", "cavitation"],
-    "strict waivers, advice for all": ["--strict-waivers", "--advise", "--ignore", "spread-not-checked"],
+    "strict waivers, advice for all, units": ["--strict-waivers", "--advise", "--ignore", "spread-not-checked", "--units",
+                                              "engineering"],
 }
 
 
