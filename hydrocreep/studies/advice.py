@@ -8,16 +8,17 @@ the pass/fail boundary nearest to the present value (in ratio) is then located i
 cell by Brent's method on a signed measure of the margin's excess over the gate, all parameters
 together, to a relative width of 1e-12 (some 8 assessments, where bisection took 17). Where no
 value of the grid passes, the margin has no crossing: the best margin and where it is reached
-are reported instead, refined by golden section on the grid cell around the maximum, since some
-parameters (J, V0, beta, mu) raise the margin only up to an interior maximum; a maximum at an
-end of the range with the margin still rising into it is that end (one assessment checks it).
+are reported instead, refined by Brent's bounded method on the grid cell around the maximum,
+since some parameters (J, V0, beta, mu) raise the margin only up to an interior maximum; a
+maximum at an end of the range with the margin still rising into it is that end (one
+assessment checks it).
 """
 
 from __future__ import annotations
 
 import functools
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any, cast
 
@@ -48,11 +49,12 @@ _GRID = 41
 _WIDTH = 1e-12
 #: Decimals of a change's size ``|ln(1 + change)|`` that order the suggestions (:func:`_size_of_change`).
 _ORDER_DECIMALS = 9
-_GOLDEN_STEPS = 80
-#: Where the golden section stops, in the logarithm of the value: a smooth maximum's place is
+#: Steps of the search for a maximum at most (Brent's bounded method, a golden section at worst).
+_MAXIMUM_STEPS = 80
+#: Where the search for a maximum stops, in the logarithm of the value: a smooth maximum's place is
 #: known only to about the square root of the margin's rounding (f(x*(1 + h)) - f(x*) ~ h^2),
 #: so narrowing it past 1e-8 moves the value by rounding alone (and cost a fifth of the advice).
-_GOLDEN_WIDTH = 1e-8
+_MAXIMUM_WIDTH = 1e-8
 _STABLE = VERDICTS.index(Verdict.STABLE)
 _CREEPS = VERDICTS.index(Verdict.CREEPS)
 
@@ -420,19 +422,77 @@ def _size_of_change(relative_change: FloatArray) -> FloatArray:
     return cast(FloatArray, np.round(np.abs(np.log1p(relative_change)), _ORDER_DECIMALS))
 
 
+def _bounded_maximum(f: Callable[[FloatArray, NDArray[np.bool_]], FloatArray], low: FloatArray, high: FloatArray,
+                     wanted: NDArray[np.bool_], width: float, steps: int) -> tuple[FloatArray, FloatArray]:
+    """``(x, f(x))``: each ``wanted`` element's largest ``f`` on ``[low, high]`` to about
+    ``width`` in x, by Brent's bounded method: the iteration of scipy.optimize.fminbound
+    (``minimize_scalar(method="bounded")``, parabolic steps where they are acceptable, golden
+    section where not) on ``-f``, every element on its own and every open element advanced in one
+    call ``f(x, where)`` a step. Written out because scipy's takes one scalar function at a time;
+    on a smooth maximum it takes some 10 steps where the golden section took 38 from a grid cell.
+    x is shifted to each cell's middle, so that fminbound's relative part of the tolerance
+    (``sqrt(eps) |x|``) is that of the cell, not of the logarithm's size."""
+    centre = 0.5 * (low + high)
+    a, b = low - centre, high - centre
+
+    def g(x: FloatArray, where: NDArray[np.bool_]) -> FloatArray:
+        return -f(x + centre, where)
+
+    golden, sqrt_eps = 0.5 * (3.0 - math.sqrt(5.0)), math.sqrt(2.2e-16)
+    far = near = x_f = a + golden * (b - a)   # fminbound's fulc, nfc, xf
+    rat, e = np.zeros_like(a), np.zeros_like(a)
+    f_x = g(x_f, wanted)
+    f_far = f_near = f_x
+    for _ in range(steps):
+        middle = 0.5 * (a + b)
+        tol1 = sqrt_eps * np.abs(x_f) + width / 3.0
+        tol2 = 2.0 * tol1
+        active = wanted & (np.abs(x_f - middle) > tol2 - 0.5 * (b - a))
+        if not active.any():
+            break
+        with np.errstate(all="ignore"):
+            r = (x_f - near) * (f_x - f_far)
+            q = (x_f - far) * (f_x - f_near)
+            p = (x_f - far) * q - (x_f - near) * r
+            q = 2.0 * (q - r)
+            p, q = np.where(q > 0.0, -p, p), np.abs(q)
+            parabolic = ((np.abs(e) > tol1) & (np.abs(p) < np.abs(0.5 * q * e)) & (p > q * (a - x_f))
+                         & (p < q * (b - x_f)))
+            step = np.where(parabolic, p / q, 0.0)
+        towards_middle = np.sign(middle - x_f) + ((middle - x_f) == 0)
+        at_end = ((x_f + step - a) < tol2) | ((b - x_f - step) < tol2)
+        step = np.where(parabolic & at_end, tol1 * towards_middle, step)
+        e_golden = np.where(x_f >= middle, a - x_f, b - x_f)
+        e, rat = np.where(parabolic, rat, e_golden), np.where(parabolic, step, golden * e_golden)
+        x = x_f + (np.sign(rat) + (rat == 0)) * np.maximum(np.abs(rat), tol1)
+        f_u = g(x, active)
+        lower = f_u <= f_x
+        a_new = np.where(lower, np.where(x >= x_f, x_f, a), np.where(x < x_f, x, a))
+        b_new = np.where(lower, np.where(x >= x_f, b, x_f), np.where(x < x_f, b, x))
+        second = ~lower & ((f_u <= f_near) | (near == x_f))
+        third = ~lower & ~second & ((f_u <= f_far) | (far == x_f) | (far == near))
+        updates = (np.where(lower | second, near, np.where(third, x, far)),
+                   np.where(lower | second, f_near, np.where(third, f_u, f_far)),
+                   np.where(lower, x_f, np.where(second, x, near)), np.where(lower, f_x, np.where(second, f_u, f_near)),
+                   np.where(lower, x, x_f), np.where(lower, f_u, f_x), a_new, b_new)
+        far, f_far, near, f_near, x_f, f_x, a, b = (np.where(active, new, old) for new, old in
+                                                    zip(updates, (far, f_far, near, f_near, x_f, f_x, a, b)))
+    return x_f + centre, -f_x
+
+
 def _rising_to_the_end(evaluate: Any, grid: FloatArray, margins: FloatArray, index: NDArray[np.intp],
                        wanted: NDArray[np.bool_]) -> NDArray[np.bool_]:
     """The ``wanted`` pairs whose best grid value is an end of their range with the margin still
-    rising into it: lower by more than rounding a relative :data:`_GOLDEN_WIDTH` inside. The
-    golden section assumes the margin unimodal on the cell it refines; so there its maximum is
-    the end itself, or within that width of it, which the section could not tell apart: the
-    end is the answer, one assessment instead of the section's some 30."""
+    rising into it: lower by more than rounding a relative :data:`_MAXIMUM_WIDTH` inside. The
+    search for a maximum assumes the margin unimodal on the cell it refines; so there its
+    maximum is the end itself, or within that width of it, which the search could not tell
+    apart: the end is the answer, one assessment instead of the search's steps."""
     last = grid.shape[-1] - 1
     at_end: NDArray[np.bool_] = wanted & ((index == 0) | (index == last))
     if not at_end.any():
         return at_end
     end = np.take_along_axis(grid, index[..., None], axis=-1)[..., 0]
-    inward = np.where(index == 0, 1.0, -1.0) * _GOLDEN_WIDTH
+    inward = np.where(index == 0, 1.0, -1.0) * _MAXIMUM_WIDTH
     inside = np.exp(np.log(end) + inward)
     inside = np.where(at_end & (inside > grid[..., 0]) & (inside < grid[..., -1]), inside, end)
     near = evaluate(inside[..., None], at_end & (inside != end))[1][..., 0]
@@ -445,37 +505,21 @@ def _rising_to_the_end(evaluate: Any, grid: FloatArray, margins: FloatArray, ind
 def _best(evaluate: Any, grid: FloatArray, margins: FloatArray,
           wanted: NDArray[np.bool_]) -> tuple[FloatArray, FloatArray]:
     """The largest margin of each ``wanted`` (point, parameter) pair and where: the grid's best
-    cell refined by golden section in the logarithm of the value, all pairs at once (written
-    out because scipy.optimize.minimize_scalar takes one scalar function at a time: here each
-    step is one vectorised assessment of every pair still refining)."""
+    cell refined in the logarithm of the value by Brent's bounded method
+    (:func:`_bounded_maximum`), all pairs at once."""
     index = np.argmax(np.where(np.isnan(margins), -np.inf, margins), axis=-1)
     last = grid.shape[-1] - 1
     wanted = wanted & ~_rising_to_the_end(evaluate, grid, margins, index, wanted)
     a = np.log(np.take_along_axis(grid, np.maximum(index - 1, 0)[..., None], axis=-1)[..., 0])
     b = np.log(np.take_along_axis(grid, np.minimum(index + 1, last)[..., None], axis=-1)[..., 0])
-    ratio = (math.sqrt(5.0) - 1.0) / 2.0
 
     def at(x: FloatArray, where: NDArray[np.bool_]) -> FloatArray:
         return cast(FloatArray, evaluate(np.exp(x)[..., None], where)[1][..., 0])
 
-    c, d = b - ratio * (b - a), a + ratio * (b - a)
-    fc, fd = at(c, wanted), at(d, wanted)
-    for _ in range(_GOLDEN_STEPS):
-        active = wanted & (b - a >= _GOLDEN_WIDTH)  # each pair stops at its own width
-        if not active.any():
-            break
-        keep_left = fc > fd  # the maximum lies in [a, d]: d moves to c, a new c; else [c, b]
-        new_a, new_b = np.where(keep_left, a, c), np.where(keep_left, d, b)
-        x = np.where(keep_left, new_b - ratio * (new_b - new_a), new_a + ratio * (new_b - new_a))
-        fx = at(np.where(active, x, c), active)
-        new_c, new_d = np.where(keep_left, x, d), np.where(keep_left, c, x)
-        new_fc, new_fd = np.where(keep_left, fx, fd), np.where(keep_left, fc, fx)
-        a, b = np.where(active, new_a, a), np.where(active, new_b, b)
-        c, d = np.where(active, new_c, c), np.where(active, new_d, d)
-        fc, fd = np.where(active, new_fc, fc), np.where(active, new_fd, fd)
+    best_log, best = _bounded_maximum(at, a, b, wanted, _MAXIMUM_WIDTH, _MAXIMUM_STEPS)
     grid_best = np.take_along_axis(margins, index[..., None], axis=-1)[..., 0]
     grid_value = np.take_along_axis(grid, index[..., None], axis=-1)[..., 0]
-    refined = np.where(wanted, np.fmax(fc, fd), -np.inf)
-    refined_value = np.where(fc >= fd, np.exp(c), np.exp(d))
+    refined = np.where(wanted, best, -np.inf)
+    refined_value = np.exp(best_log)
     better = refined > grid_best
     return np.where(better, refined, grid_best), np.where(better, refined_value, grid_value)
