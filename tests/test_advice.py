@@ -7,6 +7,7 @@ import itertools
 import json
 import math
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -286,3 +287,32 @@ def test_the_bounded_maximum_is_scipy_s() -> None:
                                 options={"xatol": 1e-8})
         assert x[k] == found.x + centre
         assert value[k] == -found.fun
+
+
+@pytest.mark.parametrize("arguments, advised", [(["-f", "csv"], False), (["-f", "markdown"], False),
+                                                (["-f", "csv", "--report", "json=-"], True), (["-f", "json"], True),
+                                                (["-f", "junit"], True), ([], True)])
+def test_advice_is_found_only_where_something_shows_it(arguments: list[str], advised: bool,
+                                                       monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> None:
+    """CSV and Markdown on standard output say nothing of what to change, so their judge finds no
+    advice (half of a default-fidelity judge of the prototype: the engine confirms each
+    suggestion); every other output, a --report of one, or the tables (text) do. The CSV is the
+    same bytes either way."""
+    import hydrocreep.studies.advice as advice_module
+
+    calls: list[int] = []
+    real = advice_module.advise_points
+
+    def counted(*args: Any, **kwargs: Any) -> Any:
+        calls.append(1)
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(advice_module, "advise_points", counted)
+    arguments = [a.replace("json=-", f"json={tmp_path / 'r.json'}") for a in arguments]
+    result = runner.invoke(app, ["judge", str(CONFIGS / "prototype.yaml"), "--fidelity", "linear", *arguments])
+    assert result.exit_code == 1, result.output   # the 26 L/min point creeps
+    assert bool(calls) == advised
+    if arguments == ["-f", "csv"]:
+        monkeypatch.setattr("hydrocreep.report.registry.advice_shown", lambda *args: True)
+        again = runner.invoke(app, ["judge", str(CONFIGS / "prototype.yaml"), "--fidelity", "linear", *arguments])
+        assert again.stdout == result.stdout and calls

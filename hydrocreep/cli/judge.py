@@ -164,7 +164,7 @@ def judge(
     from hydrocreep.gate.adoption import adopt, judge_options
     from hydrocreep.gate.judge import judge_paths
     from hydrocreep.report.outputs import check_outputs
-    from hydrocreep.report.registry import report_requests, reporter
+    from hydrocreep.report.registry import advice_shown, report_requests, reporter
     from hydrocreep.report.streamed import streams
 
     requests = report_requests(reports or [])
@@ -190,6 +190,7 @@ def judge(
 
     slow = options.fidelity in ("nonlinear", "piston") or options.max_creep_probability is not None
     quiet_stdout = quiet or (reporter(output_format).document and output in (None, "-"))
+    wanted: bool | None = advise if advice_shown(output_format, not quiet_stdout, requests) else None
     spinner = _working(f"judging ({options.fidelity} fidelity)", slow)
     if streams(output_format, output, requests, plot):
         with _cluster(workers, scheduler) as map_chunks, spinner:
@@ -197,7 +198,7 @@ def judge(
         raise typer.Exit(_write_streamed(document, output_format, quiet, color))
     with _cluster(workers, scheduler) as map_chunks, spinner, \
             _progress("creep-probability gate: units drawn", "chunks", not quiet_stdout, spinner) as progress:
-        report = judge_paths(paths, options.min_margin, options.extends_root, exclude=options.exclude, advise=advise,
+        report = judge_paths(paths, options.min_margin, options.extends_root, exclude=options.exclude, advise=wanted,
                              fidelity=options.fidelity, max_creep_probability=options.max_creep_probability,
                              map_chunks=map_chunks, before_work=check, progress=progress, engine_progress=progress)
     adopt(report, strict_waivers=strict_waivers, baseline=options.baseline_points, root=options.root, ratchet=ratchet,

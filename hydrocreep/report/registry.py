@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING
 if TYPE_CHECKING:
     from hydrocreep.gate.judge import JudgeReport
 
-__all__ = ["FILE_FORMATS", "JUDGE_REPORTERS", "Reporter", "judge_formats", "report_requests", "reporter"]
+__all__ = ["FILE_FORMATS", "JUDGE_REPORTERS", "Reporter", "advice_shown", "judge_formats", "report_requests", "reporter"]
 
 
 @dataclass(frozen=True)
@@ -37,6 +37,9 @@ class Reporter:
     #: too, and its columns of numbers are SI unless it names a system (the writer takes
     #: ``units``); ``si``, none (JSON: SI numbers, its sentences as always)
     units: str = "sentences"
+    #: whether its report says what to change (the advice): a format that does not is judged
+    #: without it where nothing else shown does (:func:`advice_shown`)
+    advice: bool = True
 
     def render(self, report: JudgeReport, units: str | None = None) -> str:
         """The document's text (only for a ``document`` reporter), in the unit system ``units``
@@ -62,9 +65,9 @@ JUDGE_REPORTERS: dict[str, Reporter] = {reporter.name: reporter for reporter in 
     Reporter("sarif", "SARIF 2.1.0 for code scanning", document=True, writer="hydrocreep.report.sarif:render_sarif"),
     Reporter("gitlab", "GitLab code quality report", document=True, writer="hydrocreep.report.gitlab:render_gitlab"),
     Reporter("markdown", "the changes against a baseline (or the full result) for a pull request", document=True,
-             writer="hydrocreep.report.markdown:render_markdown"),
+             writer="hydrocreep.report.markdown:render_markdown", advice=False),
     Reporter("csv", "one row per operating point, the units in the headers (SI unless --units names others)",
-             document=True, writer="hydrocreep.report.csv_report:render_csv", units="si-numbers"),
+             document=True, writer="hydrocreep.report.csv_report:render_csv", units="si-numbers", advice=False),
 )}
 
 
@@ -76,6 +79,14 @@ def judge_formats() -> tuple[str, ...]:
 def reporter(name: str) -> Reporter:
     """The reporter of a format name (one of :func:`judge_formats`)."""
     return JUDGE_REPORTERS[name]
+
+
+def advice_shown(output_format: str, tables: bool, requests: list[tuple[str, str]]) -> bool:
+    """Whether anything a judge writes says what to change: the tables on the terminal
+    (``tables``), a format that is not a document (its annotations carry the advice), or a
+    document or ``--report`` whose format does (not CSV, not Markdown)."""
+    chosen = reporter(output_format)
+    return tables or not chosen.document or chosen.advice or any(reporter(name).advice for name, _ in requests)
 
 
 #: The formats ``judge --report FORMAT=FILE`` writes to a file: the documents, and ``text`` (the
