@@ -161,10 +161,10 @@ def judge(
     a point fails the gate or a note --select makes an error (never with --exit-zero), 2 when
     an input could not be read or validated.
     """
-    from hydrocreep.gate.adoption import adopt, judge_options
+    from hydrocreep.gate.adoption import adopt, judge_options, with_dependents
     from hydrocreep.gate.judge import judge_paths
     from hydrocreep.report.outputs import check_outputs
-    from hydrocreep.report.registry import advice_shown, report_requests, reporter
+    from hydrocreep.report.registry import advice_wanted, report_requests, reporter
     from hydrocreep.report.streamed import streams
 
     requests = report_requests(reports or [])
@@ -175,8 +175,6 @@ def judge(
                             fidelity=fidelity, exclude=exclude, extends_root=extends_root, baseline=baseline,
                             select=select, warn=warn, ignore=ignore, strict_waivers=strict_waivers, units=units)
     if dependents:
-        from hydrocreep.gate.adoption import with_dependents
-
         paths = with_dependents(paths, options)
     step_summary = os.environ.get("GITHUB_STEP_SUMMARY") if output_format == "github" else None
     folders = [p for p in paths if os.path.isdir(p)]
@@ -190,7 +188,6 @@ def judge(
 
     slow = options.fidelity in ("nonlinear", "piston") or options.max_creep_probability is not None
     quiet_stdout = quiet or (reporter(output_format).document and output in (None, "-"))
-    wanted: bool | None = advise if advice_shown(output_format, not quiet_stdout, requests) else None
     spinner = _working(f"judging ({options.fidelity} fidelity)", slow)
     if streams(output_format, output, requests, plot):
         with _cluster(workers, scheduler) as map_chunks, spinner:
@@ -198,7 +195,8 @@ def judge(
         raise typer.Exit(_write_streamed(document, output_format, quiet, color))
     with _cluster(workers, scheduler) as map_chunks, spinner, \
             _progress("creep-probability gate: units drawn", "chunks", not quiet_stdout, spinner) as progress:
-        report = judge_paths(paths, options.min_margin, options.extends_root, exclude=options.exclude, advise=wanted,
+        report = judge_paths(paths, options.min_margin, options.extends_root, exclude=options.exclude,
+                             advise=advice_wanted(advise, output_format, not quiet_stdout, requests),
                              fidelity=options.fidelity, max_creep_probability=options.max_creep_probability,
                              map_chunks=map_chunks, before_work=check, progress=progress, engine_progress=progress)
     adopt(report, strict_waivers=strict_waivers, baseline=options.baseline_points, root=options.root, ratchet=ratchet,

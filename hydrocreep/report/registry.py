@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING
 if TYPE_CHECKING:
     from hydrocreep.gate.judge import JudgeReport
 
-__all__ = ["FILE_FORMATS", "JUDGE_REPORTERS", "Reporter", "advice_shown", "judge_formats", "report_requests", "reporter"]
+__all__ = ["FILE_FORMATS", "JUDGE_REPORTERS", "Reporter", "advice_shown", "advice_wanted", "judge_formats", "report_requests", "reporter"]
 
 
 @dataclass(frozen=True)
@@ -79,6 +79,12 @@ def judge_formats() -> tuple[str, ...]:
 def reporter(name: str) -> Reporter:
     """The reporter of a format name (one of :func:`judge_formats`)."""
     return JUDGE_REPORTERS[name]
+
+
+def advice_wanted(advise: bool, output_format: str, tables: bool, requests: list[tuple[str, str]]) -> bool | None:
+    """``judge``'s ``advise`` (False: for the failing points, True: for every point) where
+    :func:`advice_shown`, else None (no advice looked for)."""
+    return advise if advice_shown(output_format, tables, requests) else None
 
 
 def advice_shown(output_format: str, tables: bool, requests: list[tuple[str, str]]) -> bool:
