@@ -91,8 +91,8 @@ REFUSED = [
     ("a throttle with a cavitation model", END, "load:\n  type: throttle\n  coefficient: 1.3 L/min/bar^0.5\n"
      "  cavitation: clamp\n" + END, "load", ["takes no cavitation model"]),
     ("a tank pressure under a throttle", "load_flow: 40 L/min}\n", ("load_flow: 40 L/min, tank_pressure: 1 MPa}\n"
-     "load:\n  type: throttle\n  coefficient: 1.3 L/min/bar^0.5\n"), "",  # the design's check: its message names the field
-     ["operating_points[1].tank_pressure: a throttle load", "takes the tank at 0"]),
+     "load:\n  type: throttle\n  coefficient: 1.3 L/min/bar^0.5\n"), "operating_points[1].tank_pressure",
+     ["a throttle load", "takes the tank at 0"]),
     ("a Stribeck friction without its speed", END, "simulation:\n  friction: {model: stribeck}\n" + END,
      "simulation.friction", ["needs 'stribeck_speed'"]),
     # advice: known parameters, bounds [low, high] that do not run backwards (AdviseSpec)
@@ -137,6 +137,20 @@ def test_the_spec_refuses(what: str, old: str, new: str, field: str, words: list
     assert problems, [str(p) for p in caught.value.problems]
     for word in words:
         assert any(word in p.message for p in problems), [str(p) for p in problems]
+
+
+def test_a_problem_the_whole_spec_finds_is_located_at_its_field() -> None:
+    """The tank pressure under a throttle is checked by the spec (the load and the point
+    together), and reported at the point's line with the field's path, not at the spec's first
+    line with an empty field."""
+    text = PROTOTYPE_TEXT.replace("load_flow: 40 L/min}\n", "load_flow: 40 L/min, tank_pressure: 1 MPa}\n"
+                                  "load:\n  type: throttle\n  coefficient: 1.3 L/min/bar^0.5\n")
+    with pytest.raises(SpecError) as caught:
+        parse_spec(text, "design.yaml")
+    (problem,) = caught.value.problems
+    line = next(k for k, row in enumerate(text.splitlines(), start=1) if "tank_pressure: 1 MPa" in row)
+    assert (problem.file, problem.line, problem.field) == ("design.yaml", line, "operating_points[1].tank_pressure")
+    assert not problem.message.startswith("operating_points")
 
 
 def test_the_spec_takes_what_lies_just_inside_those_checks() -> None:

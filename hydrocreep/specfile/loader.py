@@ -17,7 +17,7 @@ from pydantic import ValidationError
 
 from hydrocreep.model import geometry
 from hydrocreep.specfile.models import DesignSpec, nested_model
-from hydrocreep.specfile.problems import SpecError, SpecProblem, describe_value, format_field
+from hydrocreep.specfile.problems import FieldValueError, SpecError, SpecProblem, describe_value, format_field
 from hydrocreep.specfile.safe_text import excerpt
 from hydrocreep.specfile.yaml_source import SourceMap, is_spec_name, parse_yaml, read_stdin, read_text
 
@@ -366,7 +366,7 @@ def _tolerance_problems(spec: DesignSpec) -> list[tuple[tuple[str | int, ...], s
 
 def validation_problems(error: ValidationError, file: str, source: SourceMap) -> list[SpecProblem]:
     """pydantic's errors as located spec problems, one per mistake."""
-    items = [(tuple(item["loc"]), item) for item in error.errors(include_url=False)]
+    items = [(_located_path(item), item) for item in error.errors(include_url=False)]
     # A misspelt key shows up twice: as unknown, and its right spelling as missing. Say it once.
     suggested = {
         (*path[:-1], hint)
@@ -381,8 +381,19 @@ def validation_problems(error: ValidationError, file: str, source: SourceMap) ->
     ]
 
 
+def _located_path(item: Any) -> tuple[str | int, ...]:
+    """Where a pydantic error is: its location, and below it the field a validator of a whole
+    model named (:class:`~hydrocreep.specfile.problems.FieldValueError`)."""
+    refused = item.get("ctx", {}).get("error")
+    below = refused.path if isinstance(refused, FieldValueError) else ()
+    return (*item["loc"], *below)
+
+
 def _message(item: Any, path: tuple[str | int, ...]) -> str:
     kind = item["type"]
+    refused = item.get("ctx", {}).get("error")
+    if isinstance(refused, FieldValueError):
+        return refused.message
     if kind == "extra_forbidden":
         key = path[-1]
         known = _known_keys(path[:-1])

@@ -31,6 +31,7 @@ from hydrocreep.model.design import Fluid, OperatingConditions, Transformer
 from hydrocreep.model.modes import Cavitation
 from hydrocreep.model.parameters import BY_PATH, QUANTITIES
 from hydrocreep.specfile.fields import declared, declared_bounds, fraction, number, quantity, quantity_range
+from hydrocreep.specfile.problems import FieldValueError
 
 #: Each transformer quantity's solver field and the parts of its dotted path in a spec
 #: (:mod:`hydrocreep.model.parameters`, target ``transformer``), split once.
@@ -535,9 +536,9 @@ class DesignSpec(_SpecModel):
         throttled = self.load.type == "throttle" or self.simulation.load.model == "throttle"
         for index, point in enumerate(self.operating_points):
             if throttled and point.tank_pressure:
-                raise ValueError(f"operating_points[{index}].tank_pressure: a throttle load (load.type or "
-                                 "simulation.load.model) takes the tank at 0; its law with a back pressure is not "
-                                 "modelled yet")
+                raise FieldValueError(("operating_points", index, "tank_pressure"), "a throttle load (load.type or "
+                                      "simulation.load.model) takes the tank at 0; its law with a back pressure is "
+                                      "not modelled yet")
         return self
 
     def tolerance_list(self) -> list[Any]:

@@ -7,7 +7,7 @@ from typing import Any
 
 from hydrocreep.errors import HydrocreepError
 
-__all__ = ["SpecError", "SpecProblem", "closest_name", "describe_value", "format_field", "no_point_message",
+__all__ = ["FieldValueError", "SpecError", "SpecProblem", "closest_name", "describe_value", "format_field", "no_point_message",
            "pointed_excerpt", "problem_count"]
 
 
@@ -105,6 +105,17 @@ class SpecError(HydrocreepError, ValueError):
     def __init__(self, problems: list[SpecProblem]) -> None:
         self.problems = problems
         super().__init__("\n".join(str(p) for p in problems))
+
+
+class FieldValueError(ValueError):
+    """A value a validator of a whole model refuses, with the path of the field (below that
+    model) it refuses, so that the problem is located at that field's line, not the model's:
+    the load's type and a point's tank pressure are checked together by the spec, and the
+    problem is the point's."""
+
+    def __init__(self, path: tuple[str | int, ...], message: str) -> None:
+        self.path, self.message = path, message
+        super().__init__(f"{format_field(path)}: {message}")
 
 
 def problem_count(problems: list[SpecProblem]) -> int:
