@@ -403,3 +403,18 @@ def test_a_margin_limited_by_breakaway_is_gated_by_its_own_key(tmp_path: Path) -
     assert junit.count('type="low-breakaway-margin"') == 2 and 'type="low-margin"' not in junit
     assert ("gate: stable with margin >= 1.5 and breakaway margin >= 1.3 (nonlinear); below it: "
             "low-flow (breakaway margin), test-26 (breakaway margin)") in judged(strict, "text")
+
+
+def test_the_largest_void_of_a_repeating_creep_is_its_first() -> None:
+    """At 26 L/min every creep cycle draws the same void; the ones solved again (not copied)
+    differ from the first at rounding. The refill time reported is the first void's, as the
+    independent integration finds it, not whichever repeat rounding made the largest."""
+    result = runner.invoke(app, ["simulate", str(CONFIGS / "prototype.yaml"), "--point", "low-flow",
+                                 "--duration", "1 s", "-f", "json"])
+    assert result.exit_code == 0, result.output
+    summary = json.loads(result.stdout)["summary"]
+    ref = reference(Machine(Q_B=26 / 60000), 0.2)
+    assert max(ref["voids"]) / min(ref["voids"]) - 1 < 1e-6       # the voids repeat
+    # the integration's refill times carry its rtol of 1e-12 over some 0.03 s
+    assert summary["cavity_refill_time"] == pytest.approx(ref["refills"][0], rel=1e-8)
+    assert summary["cavity_refill_time"] < 0.2

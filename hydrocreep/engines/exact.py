@@ -89,6 +89,10 @@ _START_GUARD = 1e-12
 #: Most phases one simulation may have (about three per creep cycle); reaching it is an
 #: error (:class:`~hydrocreep.errors.LimitError`), never a result.
 MAX_PHASES = 1_000_000
+#: Voids whose largest volumes differ by less than this, relative, are the same void met again
+#: (:attr:`Simulation.largest_cavity`): far above the rounding of a phase's closed form, far below
+#: any difference a change of the inputs makes.
+SAME_VOID = 1e-9
 
 
 
@@ -787,14 +791,16 @@ class Simulation:
     def largest_cavity(self) -> tuple[float, float]:
         """(largest void volume [m^3], time it refilled [s]; inf if it never did) over the
         phases that start inside the duration; (0, NaN) without a cavity. A copied cavity
-        (:attr:`repeats`) is its template's, the same void later: the first of equal ones is
-        the largest."""
+        (:attr:`repeats`) is its template's, the same void later, and so is a void within
+        :data:`SAME_VOID` of the largest (a cycle solved again differs from its first pass at
+        rounding, some 1e-14): the first of those is the largest."""
         cavities = [p for k, p in enumerate(self.phases)
                     if p.kind == CAVITY and p.start <= self.duration and not self.is_copy(k)]
         if not cavities:
             return 0.0, math.nan
-        largest = max(cavities, key=lambda p: p.largest_cavity)
-        return largest.largest_cavity, largest.end
+        top = max(p.largest_cavity for p in cavities)
+        largest = next(p for p in cavities if p.largest_cavity >= top * (1.0 - SAME_VOID))
+        return top, largest.end
 
     def lowest_speed(self, start: float, end: float) -> float:
         """The lowest rotor speed [rad/s] over ``[start, end]`` (inside the duration), exactly:
