@@ -13,8 +13,9 @@ import numpy as np
 import pytest
 from test_exact_batch import random_designs
 
-from hydrocreep.engines.exact_batch import SlideSystems, cavitation_codes
+from hydrocreep.engines.exact_batch import SlideSystems, cavitation_codes, lowest_speeds_of
 from hydrocreep.engines.fidelity import MARGIN_RTOL, _start_up_judgements, nonlinear_judgements
+from hydrocreep.engines.searches import run_alone
 from hydrocreep.model.assessment import Verdict, assess_points
 from hydrocreep.model.linear_range import closed_form_is_exact, scaled_startup_min_load_pressure
 from reference_machine import Machine
@@ -28,7 +29,8 @@ def test_the_closed_form_is_the_engines_bisected_margin(cavitation: str) -> None
     rows = np.nonzero(exact)[0]
     assert rows.size >= 80
     systems = SlideSystems.from_design(*inputs, 400).take(rows)
-    simulated = _start_up_judgements(systems, cavitation_codes(cavitation, rows.size), True, [None] * rows.size)
+    simulated = run_alone(_start_up_judgements(systems, cavitation_codes(cavitation, rows.size), True,
+                                               [None] * rows.size), lowest_speeds_of)
     judged = nonlinear_judgements(*inputs, list(assessment.verdicts()), cavitation)
     for k, engine in zip(rows.tolist(), simulated):
         closed = float(assessment.margin[k])

@@ -172,9 +172,10 @@ def test_judge_tells_the_chunks_of_its_probability_gates(tmp_path: Path) -> None
 
 
 def test_judge_tells_each_engine_stage_of_its_searches() -> None:
-    """At the default fidelity the engine's searches tell their rounds stage by stage (margins,
-    lowest stable flows, step-down floors, advice), each stage's count never falling and ending at
-    its total; the report is the same as without it."""
+    """At the default fidelity the engine's searches tell their rounds stage by stage (the
+    margins, lowest stable flows and step-down floors, which share their rounds, as one stage;
+    then the advice), each stage's count never falling and ending at its total; the report is
+    the same as without it."""
     from hydrocreep.gate.judge import judge_paths
 
     calls: list[tuple[float, float, tuple[str, str]]] = []
@@ -182,8 +183,8 @@ def test_judge_tells_each_engine_stage_of_its_searches() -> None:
                        engine_progress=lambda done, total, what: calls.append((done, total, what)))
     plain = judge_paths([PROTOTYPE], fidelity="nonlinear")
     stages = list(dict.fromkeys(what for _, _, what in calls))
-    assert [name for name, _ in stages] == ["margins k* on the exact engine", "step-down floors on the exact engine",
-                                            "lowest stable flows on the exact engine", "advice on the exact engine"]
+    assert [name for name, _ in stages] == ["margins, lowest stable flows and step-down floors on the exact engine",
+                                            "advice on the exact engine"]
     for stage in stages:
         monotone_to_the_end([(done, total) for done, total, what in calls if what == stage])
     design, alone = told.designs[0], plain.designs[0]

@@ -86,3 +86,85 @@ def test_the_margin_is_interpolated_in_ln_k_on_the_stable_side(boundary: float) 
     assert limited_by == "creep" and boundary / (1.0 + MARGIN_RTOL) <= margin <= boundary
     assert tried[0] == 1.0 and (tried[1] == 1.1) == (boundary > 1.0)
     assert len(tried) <= 9
+
+
+def test_stages_run_together_share_their_rounds() -> None:
+    """Three computations, each a stage of searches with known boundaries (a margin, a lowest
+    stable flow, a step-down floor, each on a measure linear in its value), run together: each
+    result is the one it has alone, and the answer is asked once a round for all of them, as
+    many times as the longest stage alone takes (not the sum)."""
+    from hydrocreep.engines.searches import Stage, run_alone, run_staged
+
+    def staged(make: Callable[[float], Search[object]], boundaries: list[float], sign: float) -> object:
+        searches = [make(b) for b in boundaries]
+        found = yield Stage(searches, lambda points, values: (np.asarray(boundaries)[points], values, sign))
+        return found
+
+    def answer(asked: list[tuple[np.ndarray, np.ndarray, float]]) -> list[np.ndarray]:
+        calls.append(len(asked))
+        return [sign * (values - boundary) for boundary, values, sign in asked]
+
+    kinds = [(lambda b: margin_search(10.0), [0.5, 2.0, 7.0], -1.0),
+             (lambda b: flow_search(0.3, 1.0), [0.013, 0.97], 1.0),
+             (lambda b: floor_search(0.8, 1.0), [0.25, 0.5, 0.79], 1.0)]
+    calls: list[int] = []
+    alone, rounds = [], []
+    for make, boundaries, sign in kinds:
+        calls.clear()
+        alone.append(run_alone(staged(make, boundaries, sign), answer))
+        rounds.append(len(calls))
+    calls.clear()
+    together = run_staged([staged(make, boundaries, sign) for make, boundaries, sign in kinds], answer)
+    assert together == alone
+    assert len(calls) == max(rounds) < sum(rounds)
+    assert calls[0] == 3   # a round where all three still search is one answer for all of them
+
+
+def test_a_judgement_runs_its_engine_searches_in_shared_rounds() -> None:
+    """The prototype at nonlinear fidelity: its margins, lowest stable flows and step-down floors
+    each need their own rounds alone; judged, they take as many engine runs as the longest of
+    them, with the same results (bit for bit)."""
+    from conftest import CONFIGS
+    from hydrocreep.engines import exact_batch
+    from hydrocreep.gate.judge import judge_specs
+    from hydrocreep.specfile.loader import load_spec
+
+    runs: list[int] = []
+    original = exact_batch.lowest_speeds_within
+
+    def counted(systems: exact_batch.SlideSystems, *rest: np.ndarray) -> np.ndarray:
+        runs.append(len(systems))
+        return original(systems, *rest)
+
+    item = load_spec(str(CONFIGS / "prototype.yaml"))
+    mp = pytest.MonkeyPatch()
+    with mp.context() as patched:
+        patched.setattr(exact_batch, "lowest_speeds_within", counted)
+        judged = judge_specs([item], fidelity="nonlinear", advise=None)[0]
+    shared = len(runs)
+    from hydrocreep.engines.creep_boundary import with_engine_boundary
+    from hydrocreep.engines.fidelity import nonlinear_judgements
+    from hydrocreep.engines.load_changes import gating_floors
+    from hydrocreep.gate.judge import _stack
+    from hydrocreep.model.assessment import assess_points
+
+    transformer, fluid, conditions, _ = _stack([item])
+    assessment = assess_points(transformer, fluid, conditions)
+    cavitation = ["cavity"] * 2
+    separate = []
+    with mp.context() as patched:
+        patched.setattr(exact_batch, "lowest_speeds_within", counted)
+        for call in (lambda: nonlinear_judgements(transformer, fluid, conditions, list(assessment.verdicts()),
+                                                  cavitation, gates=[1.1, 1.1]),
+                     lambda: with_engine_boundary(assessment, transformer, fluid, conditions, cavitation,
+                                                  np.arange(2)),
+                     lambda: gating_floors(assessment, transformer, fluid, conditions, np.array(cavitation, dtype=object),
+                                           np.ones(2, dtype=bool), True)):
+            runs.clear()
+            found = call()
+            separate.append((len(runs), found))
+    margins, boundary, floors = (found for _, found in separate)
+    assert shared == max(count for count, _ in separate) < sum(count for count, _ in separate)
+    assert judged.margins["nonlinear"].tolist() == [j.margin for j in margins]
+    assert judged.lowest_stable_flows["nonlinear"].tolist() == np.asarray(boundary.lowest_stable_flow).tolist()
+    assert judged.step_down.flow.tolist() == floors[0].flow.tolist()

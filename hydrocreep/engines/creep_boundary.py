@@ -20,12 +20,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hydrocreep.engines.searches import Bracket, Search, advance_together
+from hydrocreep.engines.searches import Bracket, Search, Stage, Staged, run_alone
 from hydrocreep.model.assessment import CreepAssessment
 from hydrocreep.model.design import Fluid, OperatingConditions, Transformer
 from hydrocreep.model.modes import Cavitation
 
-__all__ = ["FLOW_RTOL", "CreepBoundary", "flow_search", "lowest_stable_flows", "with_engine_boundary"]
+__all__ = ["FLOW_RTOL", "CreepBoundary", "flow_search", "lowest_stable_flows", "lowest_stable_flows_staged",
+           "with_engine_boundary", "with_engine_boundary_staged"]
 
 #: The relative width [-] to which the lowest stable flow is located: the flow reported is
 #: known stable and lies above the boundary by less than this fraction of it.
@@ -92,7 +93,18 @@ def lowest_stable_flows(transformer: Transformer, fluid: Fluid, conditions: Oper
     """The exact engine's lowest stable flow and speed of the points ``rows`` (fields arrays over
     all points, or scalars; ``cavitation`` each point's model, ``guesses`` each point's closed-form
     Q_BL [m^3/s]); every search advances in one batched start-up a round. The other points get NaN."""
-    from hydrocreep.engines.exact_batch import SlideSystems, cavitation_codes, start_up_lowest_speeds
+    from hydrocreep.engines.exact_batch import lowest_speeds_of
+
+    return run_alone(lowest_stable_flows_staged(transformer, fluid, conditions, cavitation, rows, guesses),
+                     lowest_speeds_of)
+
+
+def lowest_stable_flows_staged(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
+                               cavitation: Sequence[Cavitation], rows: np.ndarray,
+                               guesses: np.ndarray) -> Staged[CreepBoundary]:
+    """:func:`lowest_stable_flows` as a computation whose searches are one stage
+    (:data:`~hydrocreep.engines.searches.Staged`), to share their rounds with other searches."""
+    from hydrocreep.engines.exact_batch import SlideSystems, StartUps, cavitation_codes
     from hydrocreep.engines.fidelity import start_up_horizon
 
     count = len(cavitation)
@@ -104,15 +116,16 @@ def lowest_stable_flows(transformer: Transformer, fluid: Fluid, conditions: Oper
     codes = cavitation_codes(list(cavitation), count)[rows]
     horizon = start_up_horizon(systems.natural_frequency)
 
-    def stops(points: np.ndarray, flows: np.ndarray) -> np.ndarray:
-        trial = systems.take(searched[points], load_flow=flows)
-        return start_up_lowest_speeds(trial, horizon[searched[points]], codes[searched[points]])
+    def ask(points: np.ndarray, flows: np.ndarray) -> StartUps:
+        """Each start-up at its trial flow (its signed least speed [rad/s] answers)."""
+        chosen = searched[points]
+        return StartUps.from_breakaway(systems.take(chosen, load_flow=flows), horizon[chosen], codes[chosen])
 
     exact = _closed_form_exact_at(transformer, fluid, conditions, rows, guesses, codes)
     searched = np.nonzero(~exact)[0]
     searches = [flow_search(float(guesses[rows[k]]), float(systems.load_flow[k])) for k in searched.tolist()]
     found = np.array(guesses[rows], dtype=float)   # Q_BL where the closed form is exact
-    found[searched] = advance_together(searches, stops, ("lowest stable flows on the exact engine", "points"))
+    found[searched] = yield Stage(searches, ask, ("lowest stable flows on the exact engine", "points"))
     flow[rows] = found
     with np.errstate(all="ignore"):
         speed[rows] = np.where(np.isfinite(found), systems.take(np.arange(rows.size), load_flow=np.nan_to_num(found)).steady_speed,
@@ -122,15 +135,26 @@ def lowest_stable_flows(transformer: Transformer, fluid: Fluid, conditions: Oper
 
 def with_engine_boundary(assessment: CreepAssessment, transformer: Transformer, fluid: Fluid,
                          conditions: OperatingConditions, cavitation: Sequence[Cavitation], rows: np.ndarray) -> CreepAssessment:
+    """:func:`with_engine_boundary_staged` run on its own."""
+    from hydrocreep.engines.exact_batch import lowest_speeds_of
+
+    return run_alone(with_engine_boundary_staged(assessment, transformer, fluid, conditions, cavitation, rows),
+                     lowest_speeds_of)
+
+
+def with_engine_boundary_staged(assessment: CreepAssessment, transformer: Transformer, fluid: Fluid,
+                                conditions: OperatingConditions, cavitation: Sequence[Cavitation],
+                                rows: np.ndarray) -> Staged[CreepAssessment]:
     """``assessment`` (a :class:`~hydrocreep.model.assessment.CreepAssessment` of every point)
     with the exact engine's lowest stable flow and speed (:func:`lowest_stable_flows`) at the
     points ``rows`` (the constant-flow points whose start-up the engine runs); the others keep
-    the closed form's Q_BL and omega_L (Eq. 35-36). A zero flow (any flow stable) has speed 0."""
+    the closed form's Q_BL and omega_L (Eq. 35-36). A zero flow (any flow stable) has speed 0.
+    Its searches are one stage (:data:`~hydrocreep.engines.searches.Staged`)."""
     import dataclasses
 
     flow = np.array(assessment.lowest_stable_flow, dtype=float, copy=True)
     speed = np.array(assessment.lowest_stable_speed, dtype=float, copy=True)
-    found = lowest_stable_flows(transformer, fluid, conditions, cavitation, rows, flow)
+    found = yield from lowest_stable_flows_staged(transformer, fluid, conditions, cavitation, rows, flow)
     flow[rows], speed[rows] = found.flow[rows], np.where(found.flow[rows] > 0.0, found.speed[rows], 0.0)
     return dataclasses.replace(assessment, lowest_stable_flow=flow, lowest_stable_speed=speed)
 

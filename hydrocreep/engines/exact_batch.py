@@ -49,8 +49,8 @@ from hydrocreep.model.assessment import assess_points
 from hydrocreep.model.design import Fluid, OperatingConditions, Transformer
 from hydrocreep.model.modes import Cavitation
 
-__all__ = ["BRENT_MAXITER", "SlideSystems", "brentq_arrays", "cavitation_codes", "first_stops", "lowest_speeds_within",
-           "start_up_lowest_speeds", "start_up_stops", "stops_within"]
+__all__ = ["BRENT_MAXITER", "SlideSystems", "StartUps", "brentq_arrays", "cavitation_codes", "first_stops",
+           "lowest_speeds_of", "lowest_speeds_within", "start_up_lowest_speeds", "start_up_stops", "stops_within"]
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.intp]
@@ -126,6 +126,12 @@ class SlideSystems:
             static_friction_torque=each(t.static_friction_torque),
             impulse_torque=each(t.static_friction_torque) - each(point.coulomb_torque),
             floor=each(back_pressure.cavitation_floor(conditions)))
+
+    @classmethod
+    def joined(cls, parts: Sequence[SlideSystems]) -> SlideSystems:
+        """The points of ``parts``, one after another."""
+        return cls(**{f.name: np.concatenate([getattr(part, f.name) for part in parts])
+                      for f in dataclasses.fields(cls)})
 
     def __len__(self) -> int:
         return int(self.a.size)
@@ -615,6 +621,34 @@ def _run(systems: SlideSystems, speed: FloatArray, pressure: FloatArray, duratio
         if clamps.size:
             _hold(c, run, clamps, cavity=False)
     raise LimitError(f"a start-up needs more than {MAX_PHASES:,} phases before its first stop")
+
+
+@dataclass(frozen=True)
+class StartUps:
+    """Runs of many points to take each one's signed least speed of (:func:`lowest_speeds_within`'s
+    arguments): a round's request of a search stage (:class:`hydrocreep.engines.searches.Stage`),
+    answered with the other stages' in one run (:func:`lowest_speeds_of`)."""
+
+    systems: SlideSystems
+    speed: FloatArray        # [rad/s] at the start
+    pressure: FloatArray     # P_B [Pa] at the start
+    duration: FloatArray     # [s]
+    codes: IntArray          # each point's cavitation model (:func:`cavitation_codes`)
+
+    @classmethod
+    def from_breakaway(cls, systems: SlideSystems, duration: FloatArray, codes: IntArray) -> StartUps:
+        """Each point's start-up from breakaway (Eq. 14)."""
+        return cls(systems, np.zeros(len(systems)), systems.start_pressure, duration, codes)
+
+
+def lowest_speeds_of(requests: Sequence[StartUps]) -> list[FloatArray]:
+    """:func:`lowest_speeds_within` of every request, all in one run (each point's result is the
+    one it has alone, so the requests may come from any searches)."""
+    sizes = [len(request.systems) for request in requests]
+    found = lowest_speeds_within(SlideSystems.joined([r.systems for r in requests]),
+                                 *(np.concatenate([getattr(r, name) for r in requests])
+                                   for name in ("speed", "pressure", "duration", "codes")))
+    return np.split(found, np.cumsum(sizes)[:-1])
 
 
 def start_up_stops(systems: SlideSystems, duration: FloatArray, codes: IntArray) -> BoolArray:

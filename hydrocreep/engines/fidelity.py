@@ -31,7 +31,7 @@ import dataclasses
 import math
 from collections.abc import Callable, Generator, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -39,6 +39,9 @@ from hydrocreep.model import back_pressure, dynamics
 from hydrocreep.model.assessment import Verdict, assess_points
 from hydrocreep.model.design import Fluid, OperatingConditions, Transformer, point_of, rows_of
 from hydrocreep.model.modes import FIDELITIES, Cavitation, Fidelity, LoadModel
+
+if TYPE_CHECKING:
+    from hydrocreep.engines.searches import Staged
 
 #: The verdicts with a start-up to simulate (the others say there is none).
 STARTING = (Verdict.STABLE, Verdict.CREEPS)
@@ -63,6 +66,7 @@ __all__ = [
     "no_breakaway_angles",
     "nonlinear_judgement",
     "nonlinear_judgements",
+    "nonlinear_judgements_staged",
     "nonlinear_passes",
     "nonlinear_passes_all",
     "nonlinear_verdicts",
@@ -231,24 +235,26 @@ def nonlinear_judgement(transformer: Transformer, fluid: Fluid, conditions: Oper
 
 
 def _start_up_judgements(systems: Any, codes: np.ndarray, with_margin: bool,
-                         gates: Sequence[float | None]) -> list[EngineJudgement]:
+                         gates: Sequence[float | None]) -> Staged[list[EngineJudgement]]:
     """:func:`nonlinear_judgement` of every point of a :class:`~hydrocreep.engines.exact_batch.SlideSystems`
     (``codes``: each point's cavitation model), all simulated at once, each point's margin
-    bisected on its own (:func:`engine_margins`)."""
-    from hydrocreep.engines.exact_batch import start_up_lowest_speeds, start_up_stops
+    searched on its own (:func:`margin_search`, one stage: :mod:`hydrocreep.engines.searches`)."""
+    from hydrocreep.engines.exact_batch import StartUps, start_up_stops
+    from hydrocreep.engines.searches import Stage
 
     horizon = start_up_horizon(systems.natural_frequency)
-
-    def stops(points: np.ndarray, factors: np.ndarray) -> np.ndarray:
-        """The signed least speed of each start-up (at or below 0 where it stops), [rad/s]."""
-        scaled = systems.take(points, impulse_torque=factors * systems.impulse_torque[points])
-        return start_up_lowest_speeds(scaled, horizon[points], codes[points])
-
     if not with_margin:
         stopped = start_up_stops(systems, horizon, codes)   # the verdict alone: no measure needed
         return [EngineJudgement(Verdict.CREEPS if stop else Verdict.STABLE) for stop in stopped.tolist()]
+
+    def ask(points: np.ndarray, factors: np.ndarray) -> StartUps:
+        """Each start-up with its impulse scaled by its factor (its signed least speed [rad/s] answers)."""
+        scaled = systems.take(points, impulse_torque=factors * systems.impulse_torque[points])
+        return StartUps.from_breakaway(scaled, horizon[points], codes[points])
+
     limits = systems.breakaway_limit.tolist()
-    found = engine_margins(stops, limits, gates)
+    searches = [margin_search(limit, MARGIN_RTOL, gate) for limit, gate in zip(limits, gates)]
+    found = yield Stage(searches, ask, ("margins k* on the exact engine", "points"))
     return [EngineJudgement(Verdict.STABLE if margin >= 1.0 else Verdict.CREEPS, margin, limited_by,
                             breakaway_margin=limit)
             for (margin, limited_by), limit in zip(found, limits)]
@@ -312,13 +318,28 @@ def nonlinear_judgements(
     cavitation: Cavitation | list[Cavitation] = Cavitation.CAVITY, with_margin: bool = True, gates: list[float] | None = None,
     shortcut: bool = True,
 ) -> list[EngineJudgement]:
+    """:func:`nonlinear_judgements_staged` run on its own."""
+    from hydrocreep.engines.exact_batch import lowest_speeds_of
+    from hydrocreep.engines.searches import run_alone
+
+    return run_alone(nonlinear_judgements_staged(transformer, fluid, conditions, linear, cavitation, with_margin, gates,
+                                                 shortcut), lowest_speeds_of)
+
+
+def nonlinear_judgements_staged(
+    transformer: Transformer, fluid: Fluid, conditions: OperatingConditions, linear: Sequence[Verdict],
+    cavitation: Cavitation | list[Cavitation] = Cavitation.CAVITY, with_margin: bool = True, gates: list[float] | None = None,
+    shortcut: bool = True,
+) -> Staged[list[EngineJudgement]]:
     """:func:`nonlinear_judgement` of each point, all points on the engine at once
     (:mod:`hydrocreep.engines.exact_batch`; each point's result is the one it has alone);
     ``cavitation`` one model, or one a point. Points whose closed-form verdict is
     ``no-breakaway``, ``invalid-friction`` or ``unstable``, or whose natural frequency is
     undefined, keep it (there is no start-up to simulate). With ``shortcut`` a point whose
     start-up stays inside the linear model up to its creep boundary takes the closed form's
-    Z/Z0, exactly, without a simulation (docs/derivations.md section 20)."""
+    Z/Z0, exactly, without a simulation (docs/derivations.md section 20). A computation whose
+    margin searches are one stage (:data:`~hydrocreep.engines.searches.Staged`), to share their
+    rounds with other searches (:func:`hydrocreep.engines.searches.run_staged`)."""
     from hydrocreep.engines.exact_batch import SlideSystems, cavitation_codes
 
     count = len(linear)
@@ -340,7 +361,8 @@ def nonlinear_judgements(
                                  breakaway_margin=float(limits[k]))
     rows = rows[~exact[rows]]
     chosen = [None if gates is None else gates[k] for k in rows.tolist()]
-    for k, judged in zip(rows.tolist(), _start_up_judgements(systems.take(rows), codes[rows], with_margin, chosen)):
+    judged_rows = yield from _start_up_judgements(systems.take(rows), codes[rows], with_margin, chosen)
+    for k, judged in zip(rows.tolist(), judged_rows):
         out[k] = judged
     return out
 

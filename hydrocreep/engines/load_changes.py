@@ -23,7 +23,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass
-from typing import Any, TypeVar, cast
+from typing import TYPE_CHECKING, Any, TypeVar, cast
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -32,6 +32,9 @@ from hydrocreep.model import back_pressure, dynamics
 from hydrocreep.model.assessment import CreepAssessment
 from hydrocreep.model.design import Fluid, OperatingConditions, Transformer, field_names
 from hydrocreep.model.modes import Cavitation, Fidelity
+
+if TYPE_CHECKING:
+    from hydrocreep.engines.searches import Staged
 
 __all__ = [
     "ENGINE_TOLERANCE",
@@ -390,6 +393,15 @@ class _StepStops:
         self.pressure = systems.pressure_for(self.speed, 0.0)
         self.horizon = _engine_horizon(systems)
 
+    def request(self, points: NDArray[np.intp], flows: FloatArray) -> Any:
+        """The runs of the points ``points`` after their steps to ``flows`` [m^3/s], as a search
+        stage asks for them (:class:`~hydrocreep.engines.exact_batch.StartUps`: their signed
+        least speeds answer)."""
+        from hydrocreep.engines.exact_batch import StartUps
+
+        return StartUps(self.systems.take(points, load_flow=flows), self.speed[points], self.pressure[points],
+                        self.horizon[points], self.codes[points])
+
     def __call__(self, points: NDArray[np.intp], flows: FloatArray) -> NDArray[Any]:
         """Whether each stops (``measured``: the signed least speed [rad/s], at or below 0 where it stops)."""
         from hydrocreep.engines.exact_batch import lowest_speeds_within, stops_within
@@ -408,18 +420,28 @@ def engine_step_down_floor(system: Any, cavitation: Cavitation) -> float:
 
 
 def engine_step_down_floors(systems: Any, codes: NDArray[np.intp]) -> FloatArray:
+    """:func:`engine_step_down_floors_staged` run on its own."""
+    from hydrocreep.engines.exact_batch import lowest_speeds_of
+    from hydrocreep.engines.searches import run_alone
+
+    found: FloatArray = run_alone(engine_step_down_floors_staged(systems, codes), lowest_speeds_of)
+    return found
+
+
+def engine_step_down_floors_staged(systems: Any, codes: NDArray[np.intp]) -> Staged[FloatArray]:
     """The step-down floor on the exact engine [m^3/s] of each point
     (:class:`hydrocreep.engines.exact_batch.SlideSystems`, ``codes`` its cavitation model): the
     lowest flow a step to which does not stop the rotor, between no flow and the point's flow,
     located to :data:`ENGINE_TOLERANCE` of it (:func:`floor_search`), taking the stop to be
     monotone in the flow (a larger step undershoots further). A flow known not to stop the rotor
-    is reported. Every point's search advances at once (:mod:`hydrocreep.engines.searches`)."""
-    from hydrocreep.engines.searches import advance_together
+    is reported. Every point's search advances at once, one stage
+    (:data:`~hydrocreep.engines.searches.Staged`), to share its rounds with other searches."""
+    from hydrocreep.engines.searches import Stage
 
     stops = _StepStops(systems, codes, measured=True)
     Q1 = np.asarray(systems.load_flow, dtype=float)
-    found = advance_together([floor_search(flow, speed) for flow, speed in zip(Q1.tolist(), stops.speed.tolist())],
-                             stops, ("step-down floors on the exact engine", "points"))
+    found = yield Stage([floor_search(flow, speed) for flow, speed in zip(Q1.tolist(), stops.speed.tolist())],
+                        stops.request, ("step-down floors on the exact engine", "points"))
     return np.array(found, dtype=float)
 
 
@@ -452,11 +474,30 @@ def floor_search(flow: float, steady_speed: float, rtol: float = ENGINE_TOLERANC
 def gating_floors(assessment: CreepAssessment, transformer: Transformer, fluid: Fluid,
                   conditions: OperatingConditions, cavitation: NDArray[np.object_], constant_flow: NDArray[np.bool_],
                   on_engine: bool) -> tuple[StepDownFloor, Any, NDArray[np.bool_]]:
+    """:func:`gating_floors_staged` run on its own."""
+    from hydrocreep.engines.searches import run_alone
+
+    return run_alone(gating_floors_staged(assessment, transformer, fluid, conditions, cavitation, constant_flow, on_engine),
+                     _answer)
+
+
+def _answer(requests: list[Any]) -> list[FloatArray]:
+    """The engine's answer to search stages' requests (imported only when a stage asks)."""
+    from hydrocreep.engines.exact_batch import lowest_speeds_of
+
+    return lowest_speeds_of(requests)
+
+
+def gating_floors_staged(assessment: CreepAssessment, transformer: Transformer, fluid: Fluid,
+                         conditions: OperatingConditions, cavitation: NDArray[np.object_],
+                         constant_flow: NDArray[np.bool_],
+                         on_engine: bool) -> Staged[tuple[StepDownFloor, Any, NDArray[np.bool_]]]:
     """Every point's step-down floor at the gating fidelity: the closed form's
     (:func:`step_down_floor`), recomputed on the exact engine where ``on_engine`` (nonlinear
     fidelity) at the points that can step at all (:func:`engine_floors`). Also every point's
     :class:`~hydrocreep.engines.exact_batch.SlideSystems` (None unless ``on_engine``) and the
-    points the engine runs, for the gate's step (:meth:`StepDownGate.on_engine`)."""
+    points the engine runs, for the gate's step (:meth:`StepDownGate.on_engine`). Its engine
+    searches are one stage (:data:`~hydrocreep.engines.searches.Staged`)."""
     floor = step_down_floor(assessment, transformer, fluid, conditions, cavitation, constant_flow)
     simulate = np.isin(floor.reason, ("", "cavitates"))
     if not on_engine:
@@ -465,10 +506,12 @@ def gating_floors(assessment: CreepAssessment, transformer: Transformer, fluid: 
 
     with np.errstate(all="ignore"):   # the points that do not run steadily are not simulated
         systems = SlideSystems.from_design(transformer, fluid, conditions, len(cavitation))
-    return engine_floors(floor, systems, simulate, cavitation), systems, simulate
+    on_the_engine = yield from engine_floors(floor, systems, simulate, cavitation)
+    return on_the_engine, systems, simulate
 
 
-def engine_floors(linear: StepDownFloor, systems: Any, simulate: NDArray[np.bool_], cavitation: Any) -> StepDownFloor:
+def engine_floors(linear: StepDownFloor, systems: Any, simulate: NDArray[np.bool_],
+                  cavitation: Any) -> Staged[StepDownFloor]:
     """The floors of ``linear`` recomputed on the exact engine where the point can step at all
     (``systems``: every point's :class:`~hydrocreep.engines.exact_batch.SlideSystems`; ``simulate``
     marks the points to run, the others keep the closed form's reason)."""
@@ -481,7 +524,7 @@ def engine_floors(linear: StepDownFloor, systems: Any, simulate: NDArray[np.bool
     (rows,) = np.nonzero(np.asarray(simulate, dtype=bool) & np.isin(reason, ("", "cavitates")))
     if rows.size:
         chosen = systems.take(rows)
-        flow[rows] = engine_step_down_floors(chosen, cavitation_codes(list(models[rows]), rows.size))
+        flow[rows] = yield from engine_step_down_floors_staged(chosen, cavitation_codes(list(models[rows]), rows.size))
         speed[rows] = chosen.take(np.arange(rows.size), load_flow=flow[rows]).steady_speed   # Eq. 17 at the floor
         reason[rows] = ""
     return StepDownFloor(flow, speed, linear.undershoot, linear.lowest_load_pressure, reason, fidelity=Fidelity.NONLINEAR)

@@ -11,6 +11,14 @@ or below 0 exactly where it stops (the exact engine's least speed,
 :func:`hydrocreep.engines.exact_batch.lowest_speeds_within`). With measures at both ends of its
 bracket a search interpolates (Brent's method on the measure, :meth:`Bracket.interpolated`,
 docs/derivations.md section 23); with bools it bisects.
+
+Several kinds of search (a judgement's margins, lowest stable flows and step-down floors) can
+share their rounds: each is a :class:`Stage`, whose ``ask`` turns a round's values into a
+request, and :func:`advance_stages` answers every stage's request of a round in one call (one
+batched engine run instead of one a stage). A computation that needs a stage's results is
+written as a generator that yields the :class:`Stage` and is sent its results (:data:`Staged`),
+so that :func:`run_staged` can run several such computations' stages together, and
+:func:`run_alone` one on its own; the results are the same either way.
 """
 
 from __future__ import annotations
@@ -19,11 +27,13 @@ import contextlib
 import math
 from collections.abc import Callable, Generator, Iterator, Sequence
 from contextvars import ContextVar
-from typing import TypeVar
+from dataclasses import dataclass
+from typing import Any, TypeVar
 
 import numpy as np
 
-__all__ = ["Bracket", "Search", "advance_together", "reporting", "stops"]
+__all__ = ["Bracket", "Search", "Stage", "Staged", "advance_stages", "advance_together", "reporting", "run_alone",
+           "run_staged", "stops"]
 
 R = TypeVar("R")
 #: a search: yields a value to try, is sent whether the start-up stops there (a bool, or a
@@ -109,30 +119,109 @@ class Bracket:
             yield from self.probe(backward(stopping + (-0.5 if self.high_stops else 0.5) * xtol))
 
 
+@dataclass(frozen=True)
+class Stage:
+    """Searches of one kind and how a round asks about them: ``ask(points, values)`` turns the
+    values the searches ``points`` (an index array) want tried into a request, which the
+    answer of :func:`advance_stages` turns into their outcomes (a bool array, or measures);
+    ``what`` (a description and the unit counted) names them in the progress reports."""
+
+    searches: Sequence[Search[Any]]
+    ask: Callable[[np.ndarray, np.ndarray], Any]
+    what: tuple[str, str] = ("engine searches", "points")
+
+
+#: A computation that runs engine searches: it yields each :class:`Stage` it needs, is sent that
+#: stage's results (one a search, in order), and returns its own result.
+Staged = Generator[Stage, list[Any], R]
+
+
+def advance_stages(stages: Sequence[Stage], answer: Callable[[list[Any]], list[np.ndarray]],
+                   what: tuple[str, str] | None = None) -> list[list[Any]]:
+    """Each stage's results (one a search, in order). Each round asks every stage that has
+    searches going for its request and ``answer``s all of them in one call (a list of
+    requests in, a list of outcome arrays out), so each search is the one it would run alone.
+    Within :func:`reporting`, each round is told per stage, or with ``what`` as that one stage
+    (every search of every stage counted: a display that shows one stage at a time)."""
+    report = _REPORT.get()
+    found: list[dict[int, Any]] = [{} for _ in stages]
+    pending: list[dict[int, float]] = [{} for _ in stages]
+    for stage, done, going in zip(stages, found, pending):
+        for k, search in enumerate(stage.searches):
+            try:
+                going[k] = next(search)
+            except StopIteration as finished:
+                done[k] = finished.value
+    while any(pending):
+        live = [n for n, going in enumerate(pending) if going]
+        points = [np.fromiter(pending[n], dtype=np.intp, count=len(pending[n])) for n in live]
+        asked = [stages[n].ask(rows, np.fromiter(pending[n].values(), dtype=float, count=rows.size))
+                 for n, rows in zip(live, points)]
+        for n, rows, outcomes in zip(live, points, answer(asked)):
+            _send(stages[n].searches, rows, outcomes, found[n], pending[n])
+        if report is not None:
+            _report(report, stages, found, live, what)
+    return [[done[k] for k in range(len(stage.searches))] for stage, done in zip(stages, found)]
+
+
+def _send(searches: Sequence[Search[Any]], points: np.ndarray, outcomes: np.ndarray, found: dict[int, Any],
+          pending: dict[int, float]) -> None:
+    """Each search of ``points`` sent its outcome; one that finishes moves from ``pending`` to ``found``."""
+    as_sent = bool if outcomes.dtype == np.bool_ else float
+    for k, outcome in zip(points.tolist(), outcomes.tolist()):
+        try:
+            pending[k] = searches[k].send(as_sent(outcome))
+        except StopIteration as finished:
+            found[k] = finished.value
+            del pending[k]
+
+
+def _report(report: Callable[[int, int, tuple[str, str]], None], stages: Sequence[Stage], found: list[dict[int, Any]],
+            live: list[int], what: tuple[str, str] | None) -> None:
+    if what is not None:
+        report(sum(map(len, found)), sum(len(stage.searches) for stage in stages), what)
+        return
+    for n in live:
+        report(len(found[n]), len(stages[n].searches), stages[n].what)
+
+
+def run_staged(computations: Sequence[Staged[Any]], answer: Callable[[list[Any]], list[np.ndarray]],
+               what: tuple[str, str] | None = None) -> list[Any]:
+    """Each computation's result, their stages run together: every computation is advanced to
+    the stage it needs (or its end), those stages are advanced in shared rounds
+    (:func:`advance_stages`, ``what`` naming them together), each is sent its results, and so on
+    until every computation has returned."""
+    results: dict[int, Any] = {}
+    waiting: dict[int, Stage] = {}
+
+    def advance(k: int, sent: list[Any] | None) -> None:
+        try:
+            waiting[k] = next(computations[k]) if sent is None else computations[k].send(sent)
+        except StopIteration as finished:
+            results[k] = finished.value
+            waiting.pop(k, None)
+
+    for k in range(len(computations)):
+        advance(k, None)
+    while waiting:
+        keys = list(waiting)
+        for k, stage_results in zip(keys, advance_stages([waiting[k] for k in keys], answer, what)):
+            advance(k, stage_results)
+    return [results[k] for k in range(len(computations))]
+
+
+def run_alone(computation: Staged[R], answer: Callable[[list[Any]], list[np.ndarray]]) -> R:
+    """:func:`run_staged` of one computation."""
+    result: R = run_staged([computation], answer)[0]
+    return result
+
+
 def advance_together(searches: Sequence[Search[R]], stops: Callable[[np.ndarray, np.ndarray], np.ndarray],
                      what: tuple[str, str] = ("engine searches", "points")) -> list[R]:
     """Each search's result; ``stops(points, values)`` says, for the searches ``points`` (an
     index array) and the values they ask for, whether each start-up stops (a bool array, or
     the measures as floats). Each round asks it once, for every search still going; within
     :func:`reporting`, each round is told as ``what`` (a description and the unit counted)."""
-    report = _REPORT.get()
-    found: dict[int, R] = {}
-    pending: dict[int, float] = {}
-    for k, search in enumerate(searches):
-        try:
-            pending[k] = next(search)
-        except StopIteration as finished:
-            found[k] = finished.value
-    while pending:
-        points = np.fromiter(pending, dtype=np.intp, count=len(pending))
-        outcomes = stops(points, np.fromiter((pending[k] for k in pending), dtype=float, count=len(pending)))
-        as_sent = bool if outcomes.dtype == np.bool_ else float
-        for k, outcome in zip(points.tolist(), outcomes.tolist()):
-            try:
-                pending[k] = searches[k].send(as_sent(outcome))
-            except StopIteration as finished:
-                found[k] = finished.value
-                del pending[k]
-        if report is not None:
-            report(len(found), len(searches), what)
-    return [found[k] for k in range(len(searches))]
+    stage = Stage(searches, lambda points, values: (points, values), what)
+    found: list[R] = advance_stages([stage], lambda asked: [stops(*question) for question in asked])[0]
+    return found

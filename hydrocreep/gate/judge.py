@@ -22,6 +22,7 @@ from hydrocreep.engines.fidelity import (
     STARTING,
     EngineJudgement,
     fidelity_judgements,
+    nonlinear_judgements_staged,
     piston_judgement,
     piston_passes,
     throttle_judgement,
@@ -39,6 +40,7 @@ from hydrocreep.specfile.trust import MAX_STEADY_SPEED, assessment_problems
 from hydrocreep.specfile.yaml_source import SPEC_SUFFIXES, is_spec_name
 
 if TYPE_CHECKING:
+    from hydrocreep.engines.searches import Staged
     from hydrocreep.studies.uncertainty import PointUncertainty
 
 __all__ = [
@@ -484,9 +486,12 @@ def judge_specs(
     margins = {Fidelity.LINEAR: np.asarray(assessment.margin, dtype=float)}
     engine: list[EngineJudgement] = []
     ripples: list[Any] = []
+    lowest_flows = {Fidelity.LINEAR: np.asarray(assessment.lowest_stable_flow, dtype=float)}
+    lowest_speeds = {Fidelity.LINEAR: np.asarray(assessment.lowest_stable_speed, dtype=float)}
+    engine, (floor, step_gates), assessment = _searched(loaded, counts, fidelity, assessment, linear, gates,
+                                                        (transformer, fluid, conditions), map_chunks,
+                                                        (lowest_flows, lowest_speeds))
     if fidelity != "linear":
-        engine = _engine_judgements(loaded, counts, fidelity, assessment, linear, gates, (transformer, fluid, conditions),
-                                    map_chunks)
         verdicts[fidelity] = [j.verdict for j in engine]
         margins[fidelity] = np.array([j.margin for j in engine], dtype=float)
         if fidelity == "piston":
@@ -497,12 +502,6 @@ def judge_specs(
                                 [j.limited_by for j in engine], breakaway, gate_per_point, breakaway_gates)
     starting, at_breakaway = _startability(assessment, transformer, conditions)
     passed = passed & ~(starting.fraction > 0.0)
-    floor, step_gates = _step_down(loaded, counts, assessment, transformer, fluid, conditions, fidelity != "linear")
-    lowest_flows = {Fidelity.LINEAR: np.asarray(assessment.lowest_stable_flow, dtype=float)}
-    lowest_speeds = {Fidelity.LINEAR: np.asarray(assessment.lowest_stable_speed, dtype=float)}
-    if fidelity != "linear":
-        assessment = _engine_boundaries(loaded, counts, assessment, (transformer, fluid, conditions), engine,
-                                        lowest_flows, lowest_speeds)
     ramp = _ramp_down(loaded, counts, assessment, transformer, fluid, conditions, fidelity)
     judgements = []
     start = 0
@@ -527,19 +526,59 @@ def judge_specs(
                               max_creep_probability, map_chunks)
 
 
+#: How the progress display names the searches of :func:`_searched`, which share their rounds.
+_SEARCHED = ("margins, lowest stable flows and step-down floors on the exact engine", "searches")
+
+
+def _searched(loaded: Sequence[LoadedSpec], counts: list[int], fidelity: Fidelity, assessment: CreepAssessment,
+              linear: list[Verdict], gates: list[float], inputs: tuple[Transformer, Fluid, OperatingConditions],
+              map_chunks: Any, boundaries: tuple[dict[Fidelity, np.ndarray], dict[Fidelity, np.ndarray]],
+              ) -> tuple[list[EngineJudgement], tuple[Any, list[Any]], CreepAssessment]:
+    """The searches of a judgement on the engine: every point's judgement at ``fidelity``
+    (:func:`_engine_judgements`; none at linear fidelity), its step-down floor and gate
+    (:func:`_step_down`) and, above linear fidelity, its lowest stable flow and speed on the
+    exact engine (:func:`_engine_boundaries`, recorded in ``boundaries``). Their searches share
+    their rounds: one batched engine run a round for all three (:func:`hydrocreep.engines.searches.run_staged`)."""
+    from hydrocreep.engines.searches import run_staged
+
+    staged: list[Staged[Any]] = [
+        _engine_judgements(loaded, counts, fidelity, assessment, linear, gates, inputs, map_chunks),
+        _step_down(loaded, counts, assessment, *inputs, fidelity != "linear")]
+    if fidelity != "linear":
+        staged.append(_engine_boundaries(loaded, counts, assessment, inputs, linear, *boundaries))
+    engine, floors, *bounded = run_staged(staged, _engine_answer, _SEARCHED)
+    return engine, floors, bounded[0] if bounded else assessment
+
+
+def _engine_answer(requests: list[Any]) -> list[np.ndarray]:
+    """The exact engine's answer to a round of the searches' requests (imported only when a
+    search asks: a linear judgement does not load the engine)."""
+    from hydrocreep.engines.exact_batch import lowest_speeds_of
+
+    return lowest_speeds_of(requests)
+
+
 def _engine_judgements(loaded: Sequence[LoadedSpec], counts: list[int], fidelity: Fidelity,
                        assessment: CreepAssessment, linear: list[Verdict], gates: list[float],
-                       inputs: tuple[Transformer, Fluid, OperatingConditions], map_chunks: Any) -> list[EngineJudgement]:
+                       inputs: tuple[Transformer, Fluid, OperatingConditions], map_chunks: Any) -> Staged[list[EngineJudgement]]:
     """Every point judged at ``fidelity`` (nonlinear: the exact engine; piston: the discrete
-    pistons), a point the closed form cannot assess kept at its closed-form verdict (not
-    simulated); a throttle's points at its own law, a point the engine could not judge refused."""
+    pistons; none at linear fidelity), a point the closed form cannot assess kept at its
+    closed-form verdict (not simulated); a throttle's points at its own law, a point the engine
+    could not judge refused. On the exact engine here, the margins' searches are one stage
+    (:data:`~hydrocreep.engines.searches.Staged`); on a cluster or with the pistons, none."""
+    if fidelity == "linear":
+        return []
     transformer, fluid, conditions = inputs
     finite = ~assessment.non_finite()  # a point the closed form cannot assess is not simulated
     checked = [v if finite[k] else Verdict.UNSTABLE for k, v in enumerate(linear)]
     cavitation = [item.spec.load.cavitation_model for item, count in zip(loaded, counts) for _ in range(count)]
-    gate_per_point = np.repeat(gates, counts)
-    engine = fidelity_judgements(fidelity, transformer, fluid, conditions, checked, cavitation, map_chunks,
-                                 [float(g) for g in gate_per_point])
+    gate_per_point = [float(g) for g in np.repeat(gates, counts)]
+    if fidelity == "nonlinear" and map_chunks is None:
+        engine = yield from nonlinear_judgements_staged(transformer, fluid, conditions, checked, cavitation,
+                                                        gates=gate_per_point)
+    else:
+        engine = fidelity_judgements(fidelity, transformer, fluid, conditions, checked, cavitation, map_chunks,
+                                     gate_per_point)
     engine = [j if finite[k] else EngineJudgement(linear[k]) for k, j in enumerate(engine)]
     _throttle_fidelity(loaded, counts, linear, engine, fidelity, gates)
     _refuse_unjudged(loaded, counts, engine)
@@ -613,16 +652,17 @@ def _ramp_down(loaded: Sequence[LoadedSpec], counts: list[int], assessment: Cree
 
 
 def _step_down(loaded: Sequence[LoadedSpec], counts: list[int], assessment: CreepAssessment, transformer: Transformer,
-               fluid: Fluid, conditions: OperatingConditions, on_engine: bool) -> tuple[Any, list[Any]]:
+               fluid: Fluid, conditions: OperatingConditions, on_engine: bool) -> Staged[tuple[Any, list[Any]]]:
     """Every point's step-down floor (:mod:`hydrocreep.engines.load_changes`, the load's cavitation
     model; none for a throttle load) and per design its ``gate.min_step_down`` step (or None).
     ``on_engine`` (above linear fidelity): the floor and the step on the exact engine, where the
     closed form's validity ends at a cavitating load (at piston fidelity too: a running rotor's
     floor is the averaged pistons', whose breakaway angle does not enter a step)."""
-    from hydrocreep.engines.load_changes import gating_floors, step_down_gate
+    from hydrocreep.engines.load_changes import gating_floors_staged, step_down_gate
 
     cavitation, constant = _point_loads(loaded, counts)
-    floor, systems, simulate = gating_floors(assessment, transformer, fluid, conditions, cavitation, constant, on_engine)
+    floor, systems, simulate = yield from gating_floors_staged(assessment, transformer, fluid, conditions, cavitation,
+                                                               constant, on_engine)
     gates: list[Any] = []
     start = 0
     for item, count in zip(loaded, counts):
@@ -729,19 +769,20 @@ def _throttle_lowest_flows(loaded: Sequence[LoadedSpec], counts: list[int], asse
 
 
 def _engine_boundaries(loaded: Sequence[LoadedSpec], counts: list[int], assessment: CreepAssessment,
-                       inputs: tuple[Transformer, Fluid, OperatingConditions], engine: Sequence[EngineJudgement],
-                       flows: dict[Fidelity, np.ndarray], speeds: dict[Fidelity, np.ndarray]) -> CreepAssessment:
+                       inputs: tuple[Transformer, Fluid, OperatingConditions], linear: Sequence[Verdict],
+                       flows: dict[Fidelity, np.ndarray], speeds: dict[Fidelity, np.ndarray]) -> Staged[CreepAssessment]:
     """The assessment with the exact engine's lowest stable flow and speed
     (:func:`hydrocreep.engines.creep_boundary.lowest_stable_flows`) at every constant-flow point
-    the engine started (a throttle keeps its re-linearised boundary; a point without a start-up
-    keeps the closed form's), recorded in ``flows`` and ``speeds`` as ``nonlinear``."""
-    from hydrocreep.engines.creep_boundary import with_engine_boundary
+    with a start-up (its closed-form verdict ``stable`` or ``creeps``, the points the engine
+    starts; a throttle keeps its re-linearised boundary, a point without a start-up the closed
+    form's), recorded in ``flows`` and ``speeds`` as ``nonlinear``. Its searches are one stage."""
+    from hydrocreep.engines.creep_boundary import with_engine_boundary_staged
 
     _, constant = _point_loads(loaded, counts)
-    started = np.array([j.verdict in STARTING for j in engine], dtype=bool)
+    started = np.array([verdict in STARTING for verdict in linear], dtype=bool)
     rows = np.nonzero(constant & started)[0]
     cavitation = [item.spec.load.cavitation_model for item, count in zip(loaded, counts) for _ in range(count)]
-    on_engine = with_engine_boundary(assessment, *inputs, cavitation, rows)
+    on_engine = yield from with_engine_boundary_staged(assessment, *inputs, cavitation, rows)
     flows[Fidelity.NONLINEAR] = np.asarray(on_engine.lowest_stable_flow, dtype=float)
     speeds[Fidelity.NONLINEAR] = np.asarray(on_engine.lowest_stable_speed, dtype=float)
     return on_engine
