@@ -612,6 +612,7 @@ SECTIONS: dict[str, Callable[[bool], list[tuple[str, str]]]] = {
     "long-simulations": lambda quick: long_simulations(3 if quick else 5, quick),
     "advice": lambda quick: advice(3 if quick else 5, quick),
     "folder-memory": folder_memory,
+    "default-fidelity": lambda quick: nonlinear_against_linear(3 if quick else 7),
 }
 
 

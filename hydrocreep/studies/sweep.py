@@ -367,17 +367,28 @@ class _Engine:
                    with_margin: bool) -> list[Any]:
         """Every point's engine judgement (``assessment`` and ``inputs`` flat: one value a point);
         a point the closed form cannot assess is not simulated (its verdict ``unstable``, as in judge)."""
-        from hydrocreep.engines.fidelity import EngineJudgement, fidelity_judgements, nonlinear_judgements
+        from hydrocreep.engines.exact_batch import lowest_speeds_of
+        from hydrocreep.engines.searches import run_alone
+
+        found: list[Any] = run_alone(self._judgements(assessment, inputs, with_margin), lowest_speeds_of)
+        return found
+
+    def _judgements(self, assessment: CreepAssessment, inputs: tuple[Transformer, Fluid, OperatingConditions],
+                    with_margin: bool) -> Any:
+        """:meth:`judgements` as a computation whose margin searches are one stage
+        (:data:`hydrocreep.engines.searches.Staged`; none on a cluster)."""
+        from hydrocreep.engines.fidelity import EngineJudgement, fidelity_judgements, nonlinear_judgements_staged
 
         finite = ~np.ravel(assessment.non_finite())
         linear = list(np.ravel(assessment.verdicts()))
         checked = [v if finite[k] else Verdict.UNSTABLE for k, v in enumerate(linear)]
         size = len(checked)
-        if with_margin:
+        if with_margin and self.map_chunks is not None:
             found = fidelity_judgements(Fidelity.NONLINEAR, *inputs, checked, [self.cavitation] * size, self.map_chunks,
                                         [self.gate] * size)
         else:
-            found = nonlinear_judgements(*inputs, checked, self.cavitation, with_margin=False)
+            found = yield from nonlinear_judgements_staged(*inputs, checked, self.cavitation, with_margin,
+                                                           [self.gate] * size if with_margin else None)
         return [j if finite[k] else EngineJudgement(linear[k]) for k, j in enumerate(found)]
 
     def grid(self, inputs: tuple[Transformer, Fluid, OperatingConditions], assessment: CreepAssessment) -> EngineGrid:
@@ -396,12 +407,18 @@ class _Engine:
         """A block's verdict codes, margins, limits, lowest stable flows and speeds (flat inputs):
         the engine's boundary where it started the point, the closed form's elsewhere, as judge
         reports them (:func:`hydrocreep.engines.creep_boundary.with_engine_boundary`)."""
-        from hydrocreep.engines.creep_boundary import with_engine_boundary
+        from hydrocreep.engines.creep_boundary import with_engine_boundary_staged
+        from hydrocreep.engines.exact_batch import lowest_speeds_of
         from hydrocreep.engines.fidelity import STARTING
+        from hydrocreep.engines.searches import run_staged
 
-        found = self.judgements(assessment, (transformer, fluid, conditions), True)
-        started = np.nonzero([j.verdict in STARTING for j in found])[0]
-        boundary = with_engine_boundary(assessment, transformer, fluid, conditions, [self.cavitation] * len(found), started)
+        inputs = (transformer, fluid, conditions)
+        linear = np.ravel(assessment.verdicts())
+        # the points with a start-up (the engine starts them): their closed-form verdict says so
+        started = np.nonzero([verdict in STARTING for verdict in linear])[0]
+        found, boundary = run_staged([self._judgements(assessment, inputs, True),
+                                      with_engine_boundary_staged(assessment, *inputs, [self.cavitation] * linear.size,
+                                                                  started)], lowest_speeds_of)
         return (np.array([VERDICTS.index(j.verdict) for j in found], dtype=np.int8),
                 np.array([j.margin for j in found], dtype=float), np.array([j.limited_by for j in found], dtype=object),
                 np.asarray(boundary.lowest_stable_flow, dtype=float), np.asarray(boundary.lowest_stable_speed, dtype=float))
