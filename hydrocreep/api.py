@@ -23,8 +23,8 @@ from typing import Any, TypeVar
 import numpy as np
 
 from hydrocreep.errors import ArgumentError, InputError
-from hydrocreep.gate.judge import DesignJudgement
 from hydrocreep.gate.judge import judge as _judge
+from hydrocreep.gate.results import DesignJudgement
 from hydrocreep.model.assessment import CreepAssessment, assess_points
 from hydrocreep.model.design import Fluid, OperatingConditions, Transformer
 from hydrocreep.model.validity import check_assessment, require_valid
@@ -97,7 +97,7 @@ def _figure_path(path: str | os.PathLike[str] | None) -> Path | None:
 
 
 class JudgedDesign(DesignJudgement):
-    """A judged design (:class:`hydrocreep.gate.judge.DesignJudgement`) in a notebook."""
+    """A judged design (:class:`hydrocreep.gate.results.DesignJudgement`) in a notebook."""
 
     def __repr__(self) -> str:
         from hydrocreep.report.dataframes import judgement_repr

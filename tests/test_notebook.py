@@ -104,7 +104,8 @@ def test_the_entry_points_are_functions_named_as_the_commands_whether_or_not_the
 
 
 def test_the_studies_results_are_plain_data_and_the_notebook_adds_how_they_show() -> None:
-    from hydrocreep.gate.judge import DesignJudgement, judge
+    from hydrocreep.gate.judge import judge
+    from hydrocreep.gate.results import DesignJudgement
 
     plain = judge(str(PROTOTYPE))
     shown = hydrocreep.judge(str(PROTOTYPE))

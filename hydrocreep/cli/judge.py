@@ -16,7 +16,7 @@ if TYPE_CHECKING:
     from rich.console import Console
 
     from hydrocreep.gate.adoption import JudgeOptions
-    from hydrocreep.gate.judge import JudgeReport
+    from hydrocreep.gate.results import JudgeReport
     from hydrocreep.report.streamed import Written
 from hydrocreep.cli.options import (
     COLOR_MODES,
@@ -38,7 +38,7 @@ from hydrocreep.cli.options import (
 )
 
 if TYPE_CHECKING:
-    from hydrocreep.gate.judge import JudgeReport
+    from hydrocreep.gate.results import JudgeReport
 
 
 @_command()

@@ -1,6 +1,6 @@
 """What the gate accepts of a report's failures: waivers, a baseline, ``--exit-zero``.
 
-A judged report (:class:`~hydrocreep.gate.judge.JudgeReport`) says which points fail the gate;
+A judged report (:class:`~hydrocreep.gate.results.JudgeReport`) says which points fail the gate;
 an :class:`Adoption` attached to it says which of those failures still fail the *run*: a
 failure is accepted when a waiver of its spec applies to each rule the point breaks
 (:mod:`hydrocreep.gate.waivers`) or when the
@@ -25,8 +25,8 @@ from hydrocreep.gate.baseline import (
     project_path,
     read_baseline,
 )
-from hydrocreep.gate.judge import DesignJudgement, JudgeReport
 from hydrocreep.gate.project_config import ProjectConfig, project_config, project_root
+from hydrocreep.gate.results import DesignJudgement, JudgeReport
 from hydrocreep.gate.rules import failure_rule_ids
 from hydrocreep.gate.severity import Severities, resolve_severities
 from hydrocreep.gate.waivers import UnusedWaiver, Waiver, match_waivers

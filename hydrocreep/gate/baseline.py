@@ -40,7 +40,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from hydrocreep.errors import InputError
-from hydrocreep.gate.judge import JudgeReport
+from hydrocreep.gate.results import JudgeReport
 from hydrocreep.gate.rules import RULE_IDS, failure_rule_ids
 from hydrocreep.model.assessment import VERDICTS, Verdict
 from hydrocreep.model.modes import FIDELITIES, Fidelity

@@ -18,7 +18,9 @@ from typing import Any
 
 from hydrocreep.gate.adoption import Adoption, adopt
 from hydrocreep.gate.baseline import DEFAULT_RATCHET, BaselineComparison, PointKey, add_missing, compare_points
-from hydrocreep.gate.judge import JudgeReport, found_files, judge_loaded_specs, load_files
+from hydrocreep.gate.discovery import found_files
+from hydrocreep.gate.judge import judge_loaded_specs, load_files
+from hydrocreep.gate.results import JudgeReport
 from hydrocreep.gate.tally import RunTally, tally_of
 from hydrocreep.specfile.problems import SpecProblem
 

@@ -11,7 +11,7 @@ from __future__ import annotations
 import os
 from collections.abc import Sequence
 
-from hydrocreep.gate.judge import find_spec_files
+from hydrocreep.gate.discovery import find_spec_files
 from hydrocreep.specfile.problems import SpecError
 from hydrocreep.specfile.yaml_source import parse_yaml, read_text
 

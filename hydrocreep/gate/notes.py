@@ -8,7 +8,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-from hydrocreep.gate.judge import DesignJudgement, JudgeReport
+from hydrocreep.gate.results import DesignJudgement, JudgeReport
 from hydrocreep.model.modes import Fidelity
 
 __all__ = ["NoteSite", "design_note_sites", "note_sites", "point_note_sites", "run_note_sites"]

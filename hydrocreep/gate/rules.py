@@ -11,14 +11,14 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from hydrocreep.model.assessment import Verdict
 
-# hydrocreep.gate.judge.DesignJudgement, by name only: judging imports this module
-DesignJudgement = Any
+if TYPE_CHECKING:
+    from hydrocreep.gate.results import DesignJudgement
 
 __all__ = ["NOTE_IDS", "REGISTRY", "RULE_IDS", "SEVERITIES", "Rule", "failure_rule_id", "failure_rule_ids",
            "margins_passed", "verdict_passed"]

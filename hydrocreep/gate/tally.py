@@ -18,7 +18,7 @@ import numpy as np
 from hydrocreep.model.assessment import Verdict
 
 if TYPE_CHECKING:
-    from hydrocreep.gate.judge import JudgeReport
+    from hydrocreep.gate.results import JudgeReport
 
 __all__ = ["RunTally", "tally_of"]
 

@@ -20,7 +20,7 @@ from __future__ import annotations
 import datetime
 from dataclasses import dataclass
 
-from hydrocreep.gate.judge import DesignJudgement, JudgeReport
+from hydrocreep.gate.results import DesignJudgement, JudgeReport
 from hydrocreep.gate.rules import RULE_IDS, failure_rule_ids
 from hydrocreep.specfile.problems import closest_name
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import Any
 
-from hydrocreep.gate.judge import DesignJudgement
+from hydrocreep.gate.results import DesignJudgement
 from hydrocreep.gate.rules import REGISTRY, RULE_IDS
 from hydrocreep.gate.waivers import UnusedWaiver, Waiver
 

@@ -6,7 +6,7 @@ from typing import Any
 
 import numpy as np
 
-from hydrocreep.gate.judge import DesignJudgement
+from hydrocreep.gate.results import DesignJudgement
 from hydrocreep.report.display import json_number, significant
 from hydrocreep.report.envelope import render_envelope
 from hydrocreep.report.tidy import column_name, csv_line

@@ -3,7 +3,7 @@ as columns, each headed by its name and SI unit."""
 
 from __future__ import annotations
 
-from hydrocreep.gate.judge import JudgeReport
+from hydrocreep.gate.results import JudgeReport
 from hydrocreep.report.json_report import judge_document
 from hydrocreep.report.tidy import tidy_csv
 

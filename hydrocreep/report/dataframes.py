@@ -17,7 +17,7 @@ import numpy as np
 from hydrocreep.model.assessment import QUANTITY_UNITS
 
 if TYPE_CHECKING:
-    from hydrocreep.gate.judge import DesignJudgement
+    from hydrocreep.gate.results import DesignJudgement
     from hydrocreep.studies.fit import FitResult
     from hydrocreep.studies.map_fit import MapFit
     from hydrocreep.studies.uncertainty import UncertaintyStudy

@@ -13,7 +13,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
-from hydrocreep.gate.judge import DesignJudgement, JudgeReport
+from hydrocreep.gate.results import DesignJudgement, JudgeReport
 from hydrocreep.gate.rules import REGISTRY, RULE_IDS, Rule, failure_rule_id, failure_rule_ids
 from hydrocreep.model.assessment import Verdict
 from hydrocreep.model.modes import Cavitation, Fidelity

@@ -11,7 +11,7 @@ points is appended to the job summary. Every line of output is kept from reading
 
 from __future__ import annotations
 
-from hydrocreep.gate.judge import DesignJudgement, JudgeReport
+from hydrocreep.gate.results import DesignJudgement, JudgeReport
 from hydrocreep.report.display import significant
 from hydrocreep.report.findings import findings
 from hydrocreep.report.unit_systems import convert, flow_text, unit_of

@@ -12,7 +12,7 @@ from __future__ import annotations
 import hashlib
 from typing import Any
 
-from hydrocreep.gate.judge import JudgeReport
+from hydrocreep.gate.results import JudgeReport
 from hydrocreep.report.findings import Finding, findings, notes, relative_path
 from hydrocreep.report.json_text import json_text
 from hydrocreep.specfile.safe_text import printable

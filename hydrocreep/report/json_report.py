@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from hydrocreep.gate.judge import DesignJudgement, JudgeReport
+from hydrocreep.gate.results import DesignJudgement, JudgeReport
 from hydrocreep.gate.rules import failure_rule_id, failure_rule_ids
 from hydrocreep.model.assessment import QUANTITY_UNITS
 from hydrocreep.model.modes import Cavitation

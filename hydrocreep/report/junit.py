@@ -30,7 +30,7 @@ import xml.etree.ElementTree as ET
 from collections.abc import Sequence
 from typing import Any
 
-from hydrocreep.gate.judge import DesignJudgement, JudgeReport
+from hydrocreep.gate.results import DesignJudgement, JudgeReport
 from hydrocreep.gate.rules import failure_rule_ids
 from hydrocreep.report.findings import Note, failure_message, notes, relative_path, rule_message
 from hydrocreep.specfile.problems import SpecProblem

@@ -8,7 +8,7 @@ waived points and what the run did not check. Names from a spec are Markdown-esc
 
 from __future__ import annotations
 
-from hydrocreep.gate.judge import JudgeReport
+from hydrocreep.gate.results import JudgeReport
 from hydrocreep.report.display import significant
 from hydrocreep.specfile.safe_text import markdown_code, markdown_text
 

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from hydrocreep.gate.judge import JudgeReport
+from hydrocreep.gate.results import JudgeReport
 
 __all__ = ["not_checked", "not_checked_entries", "run_note_errors", "severity_sentences"]
 

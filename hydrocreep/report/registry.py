@@ -13,7 +13,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
-    from hydrocreep.gate.judge import JudgeReport
+    from hydrocreep.gate.results import JudgeReport
 
 __all__ = ["FILE_FORMATS", "JUDGE_REPORTERS", "Reporter", "advice_shown", "advice_wanted", "judge_formats", "report_requests", "reporter"]
 
@@ -25,7 +25,7 @@ class Reporter:
     ``document``: a file for a program (standard output then holds it alone, and the tables go
     to the terminal only when the document goes to a file); otherwise the format writes tables
     to the terminal itself (``text``, ``github``). ``writer`` is ``module:function``, a function
-    of the :class:`~hydrocreep.gate.judge.JudgeReport` returning the document's text.
+    of the :class:`~hydrocreep.gate.results.JudgeReport` returning the document's text.
     """
 
     name: str

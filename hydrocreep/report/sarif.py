@@ -20,7 +20,7 @@ from __future__ import annotations
 from typing import Any
 
 from hydrocreep import __version__
-from hydrocreep.gate.judge import JudgeReport
+from hydrocreep.gate.results import JudgeReport
 from hydrocreep.gate.rules import REGISTRY
 from hydrocreep.report.adoption_text import waived_text
 from hydrocreep.report.findings import LEVEL_OF_SEVERITY, Note, findings, notes

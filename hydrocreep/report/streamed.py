@@ -17,7 +17,7 @@ from collections.abc import Iterable
 from typing import IO, Any, Protocol
 
 from hydrocreep.gate.chunks import ChunkedJudgement
-from hydrocreep.gate.judge import JudgeReport
+from hydrocreep.gate.results import JudgeReport
 from hydrocreep.report.json_text import json_text
 
 __all__ = ["STREAMED_FORMATS", "Spool", "SpooledDocument", "SpooledSuites", "Written", "spool_document",
