@@ -345,7 +345,7 @@ def reference_ramp_lowest(m: Machine, Q2: float, duration: float) -> float:
 
 
 def _ramp_time(m: Machine, cavitation: str = "ignore", constant_flow: bool = True):
-    from hydrocreep.engines.load_changes import ramp_down_time
+    from hydrocreep.engines.ramp_down import ramp_down_time
     from hydrocreep.model.assessment import assess_points
 
     t, f, c = m.inputs()
@@ -386,7 +386,7 @@ def test_without_damping_the_ramp_residual_is_the_step_times_a_sinc(w2: float, b
     below 1/(3.5 pi) < rho. Tolerance 1e-7 relative: the damping of 1e-9 moves it by ~1e-8."""
     from scipy.optimize import brentq
 
-    from hydrocreep.engines.load_changes import ramp_lowest_speed, shortest_safe_ramp
+    from hydrocreep.engines.ramp_down import ramp_lowest_speed, shortest_safe_ramp
 
     w1, wn = 100.0, 100.0
     rho = w2 / (w1 - w2)
@@ -523,6 +523,7 @@ def test_a_ramps_lowest_load_pressure_is_above_the_steps_or_the_steady_one() -> 
 
     from conftest import CONFIGS
     from hydrocreep.engines import load_changes as lc
+    from hydrocreep.engines import ramp_down as rd
     from hydrocreep.model.assessment import assess_points
     from hydrocreep.specfile.loader import load_spec
 
@@ -541,7 +542,7 @@ def test_a_ramps_lowest_load_pressure_is_above_the_steps_or_the_steady_one() -> 
                 continue
             bound = min(float(step.lowest_load_pressure[k]), float(p.steady_load_pressure[k]))
             for duration in (0.005, 0.02, 0.05, 0.2):
-                lowest = lc._ramp_lowest_pressure(w1, w2, float(p.natural_frequency[k]), float(p.damping_ratio[k]),
+                lowest = rd._ramp_lowest_pressure(w1, w2, float(p.natural_frequency[k]), float(p.damping_ratio[k]),
                                                   duration, float(p.pressure_per_speed[k]),
                                                   float(p.pressure_per_rate[k]), float(p.steady_load_pressure[k]))
                 # rounding of the closed forms, ~1e-9 of the 4 MPa pressures
@@ -568,6 +569,7 @@ def test_a_ramps_lowest_load_pressure_is_the_integrated_one(periods: float) -> N
     the integration's troughs are good to ~1e-10. No trough inside the ramp lies below P_B1 (the
     section's monotone argument)."""
     from hydrocreep.engines import load_changes as lc
+    from hydrocreep.engines import ramp_down as rd
     from hydrocreep.model.assessment import assess_points
 
     m = Machine(Q_B=80 / 60000)
@@ -578,7 +580,7 @@ def test_a_ramps_lowest_load_pressure_is_the_integrated_one(periods: float) -> N
     w2 = float(p.steady_speed + p.speed_per_flow * (Q2 - p.load_flow))
     wn, zeta = float(p.natural_frequency), float(p.damping_ratio)
     duration = periods * TWO_PI / (wn * math.sqrt(1 - zeta * zeta))
-    lowest = lc._ramp_lowest_pressure(w1, w2, wn, zeta, duration, float(p.pressure_per_speed),
+    lowest = rd._ramp_lowest_pressure(w1, w2, wn, zeta, duration, float(p.pressure_per_speed),
                                       float(p.pressure_per_rate), float(p.steady_load_pressure))
     expected, inside = reference_ramp_lowest_pressure(m, Q2, duration)
     assert float(lowest[0]) == pytest.approx(expected, abs=1e-8 * 13e6)
@@ -597,7 +599,7 @@ def test_no_shortest_safe_ramp_outside_the_model(w1: float, w2: float, wn: float
     response (zeta < 0), nor a refusal of the points beside it. Beside it, the prototype-like
     point (100 -> 20 rad/s, omega_n 100 rad/s, zeta 0.1: a step's trough 100 - 80 (1 + 0.73) < 0
     stops it, so its value is positive) keeps its own value bit for bit."""
-    from hydrocreep.engines.load_changes import shortest_safe_ramp
+    from hydrocreep.engines.ramp_down import shortest_safe_ramp
 
     assert math.isnan(float(shortest_safe_ramp(w1, w2, wn, zeta)))
     alone = shortest_safe_ramp(100.0, 20.0, 100.0, 0.1)
@@ -617,7 +619,7 @@ def test_above_linear_fidelity_the_ramp_goes_down_to_the_engines_boundary_where_
     from scipy.optimize import brentq
     from test_creep_boundary import ABOVE, BELOW, _stack, stops_at
 
-    from hydrocreep.engines.load_changes import gating_ramps
+    from hydrocreep.engines.ramp_down import gating_ramps
     from hydrocreep.model.assessment import assess_points
 
     m = Machine(Q_B=0.00080792538510071, P_A=9317811.26262349, delta=0.5620961321622502, T_s=31.821342690659808,

@@ -316,7 +316,7 @@ def _ramp_down(loaded: Sequence[LoadedSpec], counts: list[int], assessment: Cree
     """Every point's ``min_ramp_down_time`` down to the lowest stable flow ``assessment`` holds,
     the gating fidelity's (the exact engine's above linear fidelity, which the ramp's value is
     too where the ramp keeps the rotor turning without a cavity: docs/derivations.md section 16)."""
-    from hydrocreep.engines.load_changes import ramp_down_time
+    from hydrocreep.engines.ramp_down import ramp_down_time
 
     cavitation, constant = _point_loads(loaded, counts)
     return ramp_down_time(assessment, transformer, fluid, conditions, cavitation, constant,

@@ -76,7 +76,7 @@ class DesignJudgement:
     #: (:class:`hydrocreep.engines.load_changes.StepDownGate`); a point passes only if the rotor keeps turning
     step_down_gate: Any = None
     #: each point's ``min_ramp_down_time``, down to the gating fidelity's lowest stable flow
-    #: (:class:`hydrocreep.engines.load_changes.RampDownTime`)
+    #: (:class:`hydrocreep.engines.ramp_down.RampDownTime`)
     ramp_down: Any = None
     #: with a throttle load, each point's throttle on its creep boundary, where the lowest stable
     #: flow and speed come from (:class:`hydrocreep.model.throttle_boundary.ThrottleBoundary`)

@@ -34,7 +34,7 @@ STEP_DOWN_REASONS = {
 }
 
 
-#: Why a point has no shortest safe ramp-down time, by :data:`hydrocreep.engines.load_changes.RAMP_REASONS`.
+#: Why a point has no shortest safe ramp-down time, by :data:`hydrocreep.engines.ramp_down.RAMP_REASONS`.
 RAMP_DOWN_REASONS = {
     **STEP_DOWN_REASONS,
     "below-lowest-stable-flow": "the point's flow is not above its lowest stable flow: there is no ramp down to it",

@@ -150,7 +150,7 @@ class Rating:
     flow_temperature: float | None = None
     #: with ``--confidence``: the plate that fraction of the units built meets
     confidence: Any = None
-    #: for a spec: each operating point's step-down floor (:class:`hydrocreep.engines.load_changes.PointFloors`)
+    #: for a spec: each operating point's step-down floor (:class:`hydrocreep.studies.point_floors.PointFloors`)
     step_down: Any = None
     #: for a spec: the oil's viscosity where the lowest stable flow is worst [Pa*s], and the load's type
     flow_viscosity: float = float("nan")
@@ -398,8 +398,8 @@ def _spec_rating(design: Any, supply_pressure_range: tuple[float, float] | None,
                  rows: int, fidelity: Fidelity, progress: Callable[[int, int], None] | None = None) -> Rating:
     """:func:`nameplate_rating` of a spec: its ranges, its load's cavitation model on the engine
     (a throttle load: the closed form), the step-down floors and the smooth-running rating."""
-    from hydrocreep.engines.load_changes import point_floors
     from hydrocreep.specfile.coercion import as_design_spec
+    from hydrocreep.studies.point_floors import point_floors
 
     spec = as_design_spec(design)
     ranges = rating_ranges(spec, supply_pressure_range, swash_angle_range, temperature_range)

@@ -382,7 +382,7 @@ def ramp_down_time() -> list[Check]:
     (found here by mpmath's bisection)."""
     import mpmath
 
-    from hydrocreep.engines.load_changes import shortest_safe_ramp
+    from hydrocreep.engines.ramp_down import shortest_safe_ramp
 
     w1, w2, wn = 100.0, 30.0, 100.0
     rho = w2 / (w1 - w2)
