@@ -681,7 +681,12 @@ class _Integration:
         if self.direction == 0:   # entering the cavity, or past a piston transition
             self.direction = 1 if self._delivers(t, [phi, omega]) < 0.0 else -1
         y0 = [phi, omega, self.void]
-        events: list[Event] = [(_refills, -1), (self._delivers, self.direction)]
+        # while the rotor delivers less than the demand the void only grows, so it can refill only
+        # after the balance has crossed (which ends the solve): a refill event armed at a void of
+        # 0 found its own start as the root (a step that grew the void and refilled it inside),
+        # and the slide after it cavitated at once again, at one instant, until the budget ran out
+        refills = _refills if self.direction < 0 else _never
+        events: list[Event] = [(refills, -1), (self._delivers, self.direction)]
         t_s, y_s, t, end, which = self.integrate(self._held, t, y0, self.armed(events, t, y0, True),
                                                  [1e-9, 1e-9, 1e-12])
         self.trace.add(CAVITY, t_s, y_s[0], y_s[1], np.full_like(t_s, self.model.system.floor), volume=y_s[2])
@@ -748,6 +753,10 @@ def _stops(_: float, y: list[float]) -> float:
 
 def _refills(_: float, y: list[float]) -> float:
     return y[2]
+
+
+def _never(_: float, __: list[float]) -> float:
+    return 1.0
 
 
 class _StepLimit(TypedDict, total=False):
