@@ -434,7 +434,7 @@ def piston_start(transformer: Transformer, fluid: Fluid, conditions: OperatingCo
     if piston_breakaway_pressure(system, PistonPorts(layout), float(start_angle)) is None:
         return False, math.inf
     result = simulate_numerically(system, horizon, layout=layout, cavitation=cavitation, start_angle=start_angle,
-                                  load=_throttle(throttle), budget=budget)
+                                  load=_throttle(throttle), budget=budget, until_stop=True)
     if result.stop_times:
         return True, 0.0
     order = np.argsort(result.time, kind="stable")
@@ -487,17 +487,20 @@ def worst_angle(transformer: Transformer, fluid: Fluid, conditions: OperatingCon
                 throttle: float | None = None, budget: Any = None) -> tuple[float, bool, float]:
     """(angle [rad], stops, trough ratio) of the breakaway angle with the deepest first trough
     (:func:`piston_start`); angles where the rotor cannot break away have no trough and are left
-    to :func:`no_breakaway_angles`."""
+    to :func:`no_breakaway_angles`. Where the rotor stops at an angle of the grid, the first such
+    angle (in the grid's order) is returned as soon as it is found, and in the golden section the
+    first angle tried that stops."""
     def start(angle: float) -> tuple[bool, float]:
         return piston_start(transformer, fluid, conditions, angle, cavitation, scale, throttle, budget)
 
     pitch = _pitch(transformer)
     angles = [pitch * k / grid for k in range(grid)]
-    results = [start(angle) for angle in angles]
-    troughs = [trough if not stops else -math.inf for stops, trough in results]
-    k = int(np.argmin(troughs))
-    if any(stops for stops, _ in results):
-        return angles[k], True, results[k][1]
+    results = []
+    for angle in angles:   # the first angle of the grid at which the rotor stops decides
+        results.append(start(angle))
+        if results[-1][0]:
+            return angle, True, results[-1][1]
+    k = int(np.argmin([trough for _, trough in results]))
     a, b = angles[k] - pitch / grid, angles[k] + pitch / grid
     # Golden section written out rather than scipy.optimize.minimize_scalar: every evaluation is
     # a whole simulation, and the first angle at which the rotor stops decides the verdict, so the
@@ -571,6 +574,8 @@ def _piston_judgement(transformer: Transformer, fluid: Fluid, conditions: Operat
                                            system.impulse_torque))
 
     def stops_at(factor: float) -> bool:
+        if factor == 1.0:   # the worst angle's own start-up (the verdict's): simulated by the search
+            return stops
         return piston_start(transformer, fluid, conditions, angle, cavitation, factor, throttle, budget)[0]
 
     margin, limited_by = engine_margin(stops_at, limit, gate=gate)

@@ -470,6 +470,7 @@ class _Integration:
         self.turn = 0                      # the turning point armed for (+1: a minimum, -1: a maximum)
         self.ends: list[tuple[float, float]] = []   # (t [s], omega [rad/s]) at the start and each solve's end
         self.budget: WorkBudget | None = None
+        self.until_stop = False            # end at the first stop (a check that asks only whether it stops)
 
     # the right-hand sides and events of the modes, in the integrator's (t, y) form
     def _slide(self, t: float, y: list[float]) -> list[float]:
@@ -711,7 +712,7 @@ class _Integration:
         of the duration."""
         t, mode, y = 0.0, SLIDE, [phi, omega, P_B]
         self.ends.append((0.0, omega))
-        while t < self.duration:
+        while t < self.duration and not (self.until_stop and self.stop_times):
             if mode == SLIDE:
                 mode, t, y = self.slide(t, *y)
             elif mode == STICK:
@@ -801,6 +802,7 @@ def simulate_numerically(
     load: Load = Load(), cavitation: Cavitation = Cavitation.CLAMP, rtol: float = 1e-10, samples_per_period: int = 200,
     progress: Callable[[float], object] | None = None, locate_transitions: bool = True, start_angle: float | None = None,
     load_changes: Sequence[LoadChange] = (), steady_start: bool = False, budget: WorkBudget | None = None,
+    until_stop: bool = False,
 ) -> HybridResult:
     """Integrate the hybrid system from the start state (breakaway at t = 0) to ``duration`` [s].
 
@@ -817,7 +819,8 @@ def simulate_numerically(
     load's demand (:class:`DemandSchedule`); ``steady_start`` starts from the averaged model's
     steady state (:meth:`NumericalModel.steady_state`) instead of breakaway. ``budget`` bounds
     the work (:class:`WorkBudget`, shared with the other simulations it is given to); None: the
-    duration's own limit only.
+    duration's own limit only. ``until_stop`` ends the run at the rotor's first stop (the result
+    is the full run's up to there: a check that asks only whether the start-up stops).
     """
     if start_angle is not None and not abs(start_angle) <= TWO_PI:
         raise InputError(f"the start angle must lie within one revolution, -360 to 360 deg; got "
@@ -829,5 +832,5 @@ def simulate_numerically(
         (phi, P_B), omega = model.start_state(start_angle), 0.0
     integration = _Integration(model, duration, cavitation, rtol, samples_per_period, _Progress(progress, duration),
                                locate_transitions)
-    integration.budget = budget
+    integration.budget, integration.until_stop = budget, until_stop
     return integration.run(phi, omega, P_B)
