@@ -585,6 +585,39 @@ def advice(repeat: int, quick: bool) -> list[tuple[str, str]]:
     return rows
 
 
+def prototype_points(folder: Path, points: list[tuple[str, float, float, float]]) -> Path:
+    """The prototype (configs/prototype.yaml) with ``points`` (name, swash angle [deg], supply
+    pressure [MPa], load flow [L/min]) as its operating points."""
+    head, tail = (REPO / "configs" / "prototype.yaml").read_text().split("operating_points:")
+    rows = "".join(f"  - {{name: {name}, swash_angle: {delta:g} deg, supply_pressure: {pressure:g} MPa, "
+                   f"load_flow: {flow:g} L/min}}\n" for name, delta, pressure, flow in points)
+    path = folder / f"prototype-{len(points)}.yaml"
+    path.write_text(head + "operating_points:\n" + rows + "gate:" + tail.split("gate:", 1)[1])
+    return path
+
+
+def pistons(repeat: int, quick: bool) -> list[tuple[str, str]]:
+    """``judge --fidelity piston`` of the prototype's rated point alone (goal: under 2 s) and of
+    ten points of it, 20-47 deg, 8-17 MPa, 26-44 L/min (goal: under 10 s), each against
+    ``--fidelity linear`` of the same spec; CPU (user + system) and wall, medians of ``repeat``
+    taken in turn (:func:`_interleaved`); peak memory of one run each."""
+    command = [*_hydrocreep(), "judge"]
+    ten = [(f"p{k}", 20 + 3 * k, 8 + k, 26 + 2 * k) for k in range(10)]
+    rows = []
+    with tempfile.TemporaryDirectory() as folder:
+        specs = {"the rated point": str(prototype_points(Path(folder), [("rated", 30, 10, 40)])),
+                 "ten points": str(prototype_points(Path(folder), ten[:3] if quick else ten))}
+        for (name, spec), goal in zip(specs.items(), ("2 s", "10 s")):
+            found = _interleaved({"piston": [*command, spec, "--fidelity", "piston"],
+                                  "linear": [*command, spec, "--fidelity", "linear"]}, repeat)
+            peak = _cli(["judge", spec, "--fidelity", "piston"], 1)[1]
+            rows.append(((f"`judge --fidelity piston` of the prototype, {name} (goal: under {goal} CPU) / "
+                          f"`--fidelity linear`, medians of {repeat}; its peak memory"),
+                         (f"CPU {found['piston'].cpu:.2f} s / {found['linear'].cpu:.2f} s = "
+                          f"{found['piston'].cpu / found['linear'].cpu:.1f}x (wall {found['piston'].wall:.2f} s / "
+                          f"{found['linear'].wall:.2f} s); {peak:.0f} MB")))
+    return rows
+
 #: The sections that ``--section`` runs alone, each with its own (full, quick) sizes.
 def folder_memory(quick: bool) -> list[tuple[str, str]]:
     """The peak memory (RSS) of ``judge`` of a generated folder of 10,000 specs against one of
@@ -612,6 +645,7 @@ SECTIONS: dict[str, Callable[[bool], list[tuple[str, str]]]] = {
     "long-simulations": lambda quick: long_simulations(3 if quick else 5, quick),
     "advice": lambda quick: advice(3 if quick else 5, quick),
     "folder-memory": folder_memory,
+    "pistons": lambda quick: pistons(3, quick),
 }
 
 
@@ -645,6 +679,7 @@ def main() -> None:
     rows += long_simulations(3 if quick else 5, quick)
     rows += advice(3 if quick else 5, quick)
     rows += folder_memory(quick)
+    rows += pistons(3, quick)
     _print_table(rows)
 
 
