@@ -101,8 +101,10 @@ def test_a_plain_judge_imports_only_what_it_uses(fidelity: str) -> None:
     loaded = modules_of_command("judge", "configs/prototype.yaml", "--fidelity", fidelity)
     assert "hydrocreep.gate.judge" in loaded and "hydrocreep.specfile.loader" in loaded
     assert not UNUSED_BY_A_PLAIN_JUDGE & loaded
-    # the exact engine only where the judgement needs it
-    assert ("hydrocreep.engines.exact" in loaded) == (fidelity == "nonlinear")
+    # the exact engine only where the judgement needs it, and then on arrays only: the scalar
+    # engine and its traces are for simulate
+    assert ("hydrocreep.engines.exact_batch" in loaded) == (fidelity == "nonlinear")
+    assert not {"hydrocreep.engines.exact", "hydrocreep.engines.trace"} & loaded
 
 
 def test_a_judge_with_tolerances_imports_its_sampler_but_not_pint() -> None:

@@ -56,6 +56,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from hydrocreep.engines.phase_limits import MAX_PHASES, START_GUARD
 from hydrocreep.engines.roots import brentq
 from hydrocreep.engines.trace import TRACE_CHUNK, TraceResult, TraceSamples
 from hydrocreep.errors import InputError, LimitError, ModelDomainError
@@ -83,12 +84,6 @@ TWO_PI = 2.0 * math.pi
 
 SLIDE, STICK, CLAMP, CAVITY = "slide", "stick", "clamp", "cavity"
 
-# Crossings closer than this (relative to the phase's time scale) to the phase start are the
-# start itself, where the signal is zero by construction.
-_START_GUARD = 1e-12
-#: Most phases one simulation may have (about three per creep cycle); reaching it is an
-#: error (:class:`~hydrocreep.errors.LimitError`), never a result.
-MAX_PHASES = 1_000_000
 #: Voids whose largest volumes differ by less than this, relative, are the same void met again
 #: (:attr:`Simulation.largest_cavity`): far above the rounding of a phase's closed form, far below
 #: any difference a change of the inputs makes.
@@ -320,7 +315,7 @@ class ResponseSignal:
 
     def first_downward_crossing(self, horizon: float) -> float | None:
         """First time in (0, horizon] where f goes from positive to zero, located to ~1e-13 s."""
-        scale = horizon * _START_GUARD
+        scale = horizon * START_GUARD
         extrema = self.extrema(horizon)
         knots = np.unique(np.concatenate([[scale], extrema[extrema > scale], [horizon]]))
         values = self(knots)

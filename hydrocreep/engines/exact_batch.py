@@ -36,18 +36,21 @@ import dataclasses
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-from hydrocreep.engines.exact import _START_GUARD, MAX_PHASES, SlideSystem
+from hydrocreep.engines.phase_limits import MAX_PHASES, START_GUARD
 from hydrocreep.engines.roots import brent_arrays
 from hydrocreep.errors import LimitError
 from hydrocreep.model import back_pressure, dynamics
 from hydrocreep.model.assessment import assess_points
 from hydrocreep.model.design import Fluid, OperatingConditions, Transformer
 from hydrocreep.model.modes import Cavitation
+
+if TYPE_CHECKING:
+    from hydrocreep.engines.exact import SlideSystem
 
 __all__ = ["BRENT_MAXITER", "SlideSystems", "StartUps", "brentq_arrays", "cavitation_codes", "first_stops",
            "lowest_speeds_of", "lowest_speeds_within", "start_up_lowest_speeds", "start_up_stops", "stops_within"]
@@ -143,6 +146,8 @@ class SlideSystems:
 
     def system(self, k: int) -> SlideSystem:
         """Point ``k`` as a scalar slide system."""
+        from hydrocreep.engines.exact import SlideSystem
+
         return SlideSystem(**{f.name: float(getattr(self, f.name)[k]) for f in dataclasses.fields(self)})
 
     def pressure_for(self, speed: FloatArray | float, acceleration: FloatArray | float) -> FloatArray:
@@ -331,7 +336,7 @@ class _Signal:
         """Where each element's first downward zero crossing in (0, horizon] lies: between the
         closed-form extrema (f monotone there) the first interval whose left end is positive and
         right end not (``ResponseSignal.first_downward_crossing`` up to its Brent search)."""
-        scale = horizon * _START_GUARD
+        scale = horizon * START_GUARD
         first, spacing = dynamics.first_free_zero(self.y1, self.second_rate(), self.wn, self.zeta)
         spaced = np.isfinite(spacing)
         with np.errstate(divide="ignore", invalid="ignore"):
