@@ -407,7 +407,8 @@ def creep_probability(repeat: int, samples: int) -> list[tuple[str, str]]:
     one = spec.model_copy(update={"operating_points": spec.operating_points[:1]})
     uncertainty(one, samples=1_000, fidelity="linear")  # imports and first-use costs out of the timing
     vectorised = median_time(lambda: uncertainty(one, samples=samples, fidelity="linear"), repeat)
-    from hydrocreep.studies.uncertainty import _evaluator, uniform_chunk
+    from hydrocreep.studies.draws import uniform_chunk
+    from hydrocreep.studies.sensitivity import _evaluator
 
     evaluate = _evaluator(one, 0, one.tolerance_list())
     u = uniform_chunk("random", 0, 0, 200, len(one.tolerance_list()))
@@ -453,7 +454,8 @@ def creep_probability_memory(samples: int, count: int = 40) -> list[tuple[str, s
     import tracemalloc
 
     from hydrocreep.specfile.loader import load_spec
-    from hydrocreep.studies.uncertainty import KEPT_BYTES, MEMORY_LIMIT, uncertainty
+    from hydrocreep.studies.draws import MEMORY_LIMIT
+    from hydrocreep.studies.uncertainty import KEPT_BYTES, uncertainty
 
     spec = load_spec(REPO / "configs" / "prototype-tolerances.yaml").spec
     base = spec.operating_points[0]

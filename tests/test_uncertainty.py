@@ -19,7 +19,9 @@ from conftest import CONFIGS
 from hydrocreep.cli.app import app
 from hydrocreep.specfile.loader import load_spec, parse_spec
 from hydrocreep.specfile.problems import SpecError
-from hydrocreep.studies.uncertainty import CHUNK, QUANTILES, sobol_indices, uncertainty, wilson_interval
+from hydrocreep.studies.draws import CHUNK
+from hydrocreep.studies.sensitivity import sobol_indices
+from hydrocreep.studies.uncertainty import QUANTILES, uncertainty, wilson_interval
 
 runner = CliRunner()
 PROTOTYPE = CONFIGS / "prototype.yaml"
@@ -595,8 +597,8 @@ def test_each_units_worst_is_the_one_its_own_nameplate_finds() -> None:
     confidence plate at 0.5 (to 1e-6: both searches stop far finer than that)."""
     import dataclasses
 
+    from hydrocreep.studies.draws import uniform_chunk
     from hydrocreep.studies.nameplate import confidence_rating, nameplate_rating, rating_ranges
-    from hydrocreep.studies.uncertainty import uniform_chunk
 
     spec = parse_spec(spec_text({"transformer.rotor_inertia": {"distribution": "normal", "sigma": "20 %"},
                                  "transformer.loss_coefficients.leakage": {"distribution": "lognormal", "factor": 2}}),
@@ -774,7 +776,7 @@ def test_a_probability_gate_without_tolerances_is_refused_in_a_spec_and_noted_on
 def test_a_work_unit_draws_the_rows_of_its_chunk(sampler: str) -> None:
     """Rows drawn from the middle of a chunk (the stream advanced past the rows before them) are
     those rows of the whole chunk, bit for bit."""
-    from hydrocreep.studies.uncertainty import uniform_chunk
+    from hydrocreep.studies.draws import uniform_chunk
 
     whole = uniform_chunk(sampler, 7, 2, 1000, 5)
     part = uniform_chunk(sampler, 7, 2, 700, 5, start=256)
@@ -861,7 +863,8 @@ def test_a_study_is_limited_by_its_bytes_not_by_its_counts() -> None:
     study whose one point does not fit is refused before any work, in bytes, with the samples
     that fit (24 bytes a draw: 512 MiB / 24 B is 22.4 million less the working memory)."""
     from hydrocreep.errors import LimitError
-    from hydrocreep.studies.uncertainty import MEMORY_LIMIT, point_groups, study_bytes
+    from hydrocreep.studies.draws import MEMORY_LIMIT
+    from hydrocreep.studies.uncertainty import point_groups, study_bytes
 
     assert MEMORY_LIMIT == 512 * 2**20
     assert [len(group) for group in point_groups(20_000_000, 40, 8, "random")] == [1] * 40
@@ -900,7 +903,8 @@ def test_sensitivity_memory_is_limited_in_bytes() -> None:
     are refused before the study where they would exceed the study's 512 MiB, with what fits;
     the 65,536 that --sensitivity-samples advertises fit with the shipped spec's 8 tolerances."""
     from hydrocreep.errors import LimitError
-    from hydrocreep.studies.uncertainty import MEMORY_LIMIT, check_sensitivity_memory, sensitivity_bytes
+    from hydrocreep.studies.draws import MEMORY_LIMIT
+    from hydrocreep.studies.sensitivity import check_sensitivity_memory, sensitivity_bytes
 
     check_sensitivity_memory(65_536, 8)
     assert sensitivity_bytes(65_536, 8) <= MEMORY_LIMIT

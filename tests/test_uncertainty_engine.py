@@ -46,7 +46,7 @@ def small_spec(points: int = 1, supply_pressure: str | None = None) -> object:
 def drawn_machines(spec: object) -> list[Machine]:
     """The study's units as reference machines: the draws' inputs of the first point, read field
     by field (the sampler is the study's; the physics below is not)."""
-    from hydrocreep.studies.uncertainty import _draws, uniform_chunk
+    from hydrocreep.studies.draws import _draws, uniform_chunk
 
     tolerances = spec.tolerance_list()
     u = uniform_chunk("random", SEED, 0, UNITS, len(tolerances))
@@ -146,7 +146,8 @@ def test_a_nonlinear_study_reports_the_engines_numbers_and_the_closed_forms_besi
     from hydrocreep.engines.fidelity import nonlinear_judgement
     from hydrocreep.model.assessment import assess_points
     from hydrocreep.model.design import point_of
-    from hydrocreep.studies.uncertainty import _draws, _quantiles, uniform_chunk
+    from hydrocreep.studies.draws import _draws, uniform_chunk
+    from hydrocreep.studies.uncertainty import _quantiles
 
     spec = small_spec()
     samples = 60

@@ -632,7 +632,7 @@ def confidence_rating(spec: DesignSpec, nominal: Rating, ranges: RatingRanges, c
     rated ranges span those."""
     from hydrocreep.errors import InputError
     from hydrocreep.model.parameters import with_values
-    from hydrocreep.studies.uncertainty import uniform_chunk
+    from hydrocreep.studies.draws import uniform_chunk
 
     if not 0.5 <= confidence < 1.0:
         raise InputError(f"--confidence is a fraction from 0.5 to below 1, such as 0.99; got {confidence:g}")

@@ -2,23 +2,16 @@
 
 Each operating point is judged by the closed form (Eq. 15-36, :func:`hydrocreep.model.assessment.assess_points`)
 at ``samples`` draws of the toleranced fields (:mod:`hydrocreep.specfile.tolerances`), vectorised, in
-chunks of :data:`CHUNK` draws. A chunk's uniform numbers depend on the seed and the chunk's
-index only, never on which process or in which order it is judged:
-
-- ``random``: chunk k draws from ``numpy.random.default_rng(SeedSequence(seed, spawn_key=(k,)))``,
-  the k-th child that ``SeedSequence(seed).spawn`` gives;
-- ``sobol``: one scrambled Sobol' sequence (scipy.stats.qmc) of the seed, chunk k its points
-  ``k CHUNK .. (k+1) CHUNK - 1`` (fast-forwarded); a power of two of samples keeps its balance;
-- ``lhs``: one Latin hypercube of all the samples (scipy.stats.qmc), cut into the chunks.
-
-So the same seed gives the same numbers to the last bit, however the chunks are spread. Every
-point is judged on the same draws (common random numbers), so that points compare fairly.
+chunks of :data:`~hydrocreep.studies.draws.CHUNK` draws (:mod:`hydrocreep.studies.draws`: a chunk's
+uniform numbers depend on the seed and the chunk's index only, so the same seed gives the same
+numbers to the last bit, however the chunks are spread). Every point is judged on the same draws
+(common random numbers), so that points compare fairly.
 
 The memory a study holds is bounded in bytes, not by a count of draws or points: a point keeps
 :data:`KEPT_BYTES` a draw for its quantiles, the points are judged in groups that keep at most
 :data:`GROUP_BYTES` together (one pass over the chunks a group, the uniform numbers drawn again
-for each), and a study that would hold more than :data:`MEMORY_LIMIT` (one point's draws, a
-Latin hypercube of all draws, the chunk being judged) is refused before any work.
+for each), and a study that would hold more than :data:`~hydrocreep.studies.draws.MEMORY_LIMIT`
+(one point's draws, a Latin hypercube of all draws, the chunk being judged) is refused before any work.
 
 The probability of creep is the fraction of draws whose verdict is ``creeps`` (or ``unstable``),
 with the Wilson score interval at 95 % (docs/derivations.md, section 10); the quantiles of the margin
@@ -29,97 +22,79 @@ fidelity (the default, :data:`hydrocreep.model.modes.DEFAULT_FIDELITY`) each dra
 the closed form's (Z/Z0, Eq. 35, 36) are kept beside them; at ``linear`` they are the closed form's
 (a unit that never breaks away has none); a quantile is the empirical one, a value a drawn
 unit has ("99 % of units run smoothly above X": at least 99 % of the draws have a lowest stable
-flow at or below X).
+flow at or below X). With ``sensitivity`` each point also has the Sobol' indices of its margin
+(:mod:`hydrocreep.studies.sensitivity`).
 """
 
 from __future__ import annotations
 
 import dataclasses
 import math
-import warnings
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, NoReturn, cast
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 from numpy.typing import NDArray
 
 from hydrocreep.errors import InputError, LimitError
 from hydrocreep.model.assessment import VERDICTS, CreepAssessment, Verdict, assess_points
-from hydrocreep.model.design import Fluid, OperatingConditions, Transformer
 from hydrocreep.model.modes import DEFAULT_FIDELITY, SAMPLERS, Fidelity, Sampler, mode
-from hydrocreep.model.validity import Validity, check, check_assessment
 from hydrocreep.specfile.models import DesignSpec
 from hydrocreep.specfile.tolerances import DrawError, Tolerance
+from hydrocreep.studies.draws import (
+    _CREEP_CODES,
+    CHUNK,
+    JUDGING_BYTES,
+    MEMORY_LIMIT,
+    FloatArray,
+    Inputs,
+    _draws,
+    _nominal_validity,
+    _refuse_overflow,
+    chunk_sizes,
+    latin_hypercube,
+    redraws,
+    uniform_chunk,
+)
+from hydrocreep.studies.sensitivity import Sensitivity, check_sensitivity_memory, require_salib, sobol_sensitivity
 
 if TYPE_CHECKING:
     from hydrocreep.specfile.loader import LoadedSpec
 
 __all__ = [
-    "CHUNK",
     "GROUP_BYTES",
     "KEPT_BYTES",
-    "MEMORY_LIMIT",
     "QUANTILES",
     "SAMPLERS",
     "PointUncertainty",
-    "Sensitivity",
     "UncertaintyStudy",
-    "chunk_sizes",
     "point_groups",
-    "require_salib",
-    "sobol_indices",
     "uncertainty",
-    "uniform_chunk",
     "wilson_interval",
 ]
 
-FloatArray = NDArray[np.float64]
 
-#: Draws judged in one vectorised call (and the unit of work of a cluster).
-CHUNK = 65_536
 #: Draws a work unit of the piston fidelity holds (each costs about a second).
 FIDELITY_BLOCK = 256
 #: Draws a work unit of the nonlinear fidelity holds: the exact engine simulates a unit's draws
 #: as one set of arrays (:mod:`hydrocreep.engines.exact_batch`, about 0.1 ms a draw), and its
 #: cost a call falls with the draws it holds.
 NONLINEAR_BLOCK = 4096
-#: The most memory a study may hold at once [bytes]: 20,300,000 draws of any number of points
-#: with the ``random`` or ``sobol`` sampler fit (10,100,000 on a cluster, which hands a pass's
-#: results back at once), 2,790,000 of a Latin hypercube of 8 tolerances.
-MEMORY_LIMIT = 512 * 2**20
 #: The memory the draws of the points judged together may keep [bytes] (at least one point is).
 GROUP_BYTES = 64 * 2**20
 #: Memory a draw keeps at a point for the quantiles: its margin, lowest stable flow and speed
 #: (float64) [bytes]; twice that at ``nonlinear``, which keeps the closed form's beside the engine's.
 KEPT_BYTES = 24
-#: Memory a draw of the work unit being judged takes at one point, its inputs and every
-#: intermediate of Eq. 15-36 [bytes] (tracemalloc: about 500), and at each further point of its
-#: group (its results until they are kept, and what each point of a work unit leaves: about 75).
-JUDGING_BYTES, _JUDGED_BYTES = 640, 96
+#: Memory a draw of the work unit being judged takes at each further point of its group (its
+#: results until they are kept, and what each point of a work unit leaves: about 75) [bytes];
+#: at the first, :data:`hydrocreep.studies.draws.JUDGING_BYTES`.
+_JUDGED_BYTES = 96
 #: Memory a draw takes a tolerance while the Latin hypercube of all draws is made (its numbers,
 #: its permutations and their difference, float64), and kept after (its numbers) [bytes].
 _HYPERCUBE_MADE_BYTES, _HYPERCUBE_KEPT_BYTES = 24, 8
-#: Memory a base draw of the Sobol' indices takes [bytes], with d tolerances ``_SALTELLI_BYTES +
-#: 10 d (d + 2)``: Saltelli's d + 2 rows of uniform numbers and their margins, and SALib's
-#: bootstrap of 100 resamples of each (tracemalloc: 6,500 + 10 d (d + 2)); 65,536 base draws of
-#: up to 9 tolerances fit in :data:`MEMORY_LIMIT`.
-_SALTELLI_BYTES = 7_000
 #: The quantiles reported, as the JSON keys write them.
 QUANTILES = (0.01, 0.05, 0.5, 0.95, 0.99)
-_CREEP_CODES = (VERDICTS.index(Verdict.CREEPS), VERDICTS.index(Verdict.UNSTABLE))
-
-
-@dataclass(frozen=True)
-class Sensitivity:
-    """Variance-based (Sobol') indices of the margin for one toleranced field, with their 95 %
-    bootstrap half widths."""
-
-    parameter: str
-    first_order: float
-    total: float
-    first_order_confidence: float
-    total_confidence: float
 
 
 @dataclass(frozen=True)
@@ -174,47 +149,6 @@ class UncertaintyStudy:
         return QUANTILES
 
 
-def chunk_sizes(samples: int) -> list[int]:
-    """The sizes of the chunks of ``samples`` draws: full chunks and the rest."""
-    full, rest = divmod(samples, CHUNK)
-    return [CHUNK] * full + ([rest] if rest else [])
-
-
-def uniform_chunk(sampler: Sampler, seed: int, index: int, size: int, dimensions: int,
-                  block: FloatArray | None = None, start: int = 0) -> FloatArray:
-    """Rows ``start .. size - 1`` of chunk ``index`` of the uniform numbers in (0, 1), shape
-    ``(size - start, dimensions)``, drawn without drawing the rows before them: the random
-    stream is advanced past them (a PCG64 double takes one 64-bit draw) and the Sobol' sequence
-    fast-forwarded. ``block`` is those rows of the Latin hypercube of all draws (``lhs`` cannot
-    be drawn by chunk)."""
-    rows = size - start
-    if sampler == "random":
-        stream = np.random.PCG64(np.random.SeedSequence(seed, spawn_key=(index,)))  # default_rng's
-        if start:
-            stream.advance(start * dimensions)
-        return np.random.Generator(stream).random((rows, dimensions))
-    if sampler == "sobol":
-        from scipy.stats import qmc
-
-        engine = qmc.Sobol(dimensions, scramble=True, seed=np.random.default_rng(np.random.SeedSequence(seed)))
-        if index * CHUNK + start:
-            engine.fast_forward(index * CHUNK + start)
-        with warnings.catch_warnings():  # the balance warning is about the whole, said in the docs
-            warnings.simplefilter("ignore", UserWarning)
-            return cast(FloatArray, engine.random(rows))
-    if sampler == "lhs":
-        assert block is not None and block.shape == (rows, dimensions)
-        return block
-    raise InputError(f"sampler is one of {', '.join(SAMPLERS)}; got {sampler!r}")
-
-
-def latin_hypercube(seed: int, samples: int, dimensions: int) -> FloatArray:
-    """All the draws of the ``lhs`` sampler."""
-    from scipy.stats import qmc
-
-    return cast(FloatArray, qmc.LatinHypercube(dimensions, seed=np.random.default_rng(np.random.SeedSequence(seed))).random(samples))
-
-
 def wilson_interval(successes: int, trials: int, confidence: float = 0.95) -> tuple[float, float]:
     """The Wilson score interval of a binomial proportion k/n:
     ``(k + z^2/2 ± z sqrt(k (n-k)/n + z^2/4)) / (n + z^2)``, z the normal quantile of
@@ -227,237 +161,6 @@ def wilson_interval(successes: int, trials: int, confidence: float = 0.95) -> tu
     k, n = float(successes), float(trials)
     centre, half = k + z * z / 2.0, z * math.sqrt(k * (n - k) / n + z * z / 4.0)
     return max(0.0, (centre - half) / (n + z * z)), min(1.0, (centre + half) / (n + z * z))
-
-
-# --- the model at a set of draws ---------------------------------------------------------------
-
-Inputs = tuple[Transformer, Fluid, OperatingConditions]
-
-
-def _nominal(spec: DesignSpec, tolerance: Tolerance, index: int) -> float:
-    """The field's value in the spec (at point ``index`` for a field of the points), SI."""
-    if tolerance.condition:
-        if tolerance.name == "load_flow":
-            return spec.load_flow(index)  # a throttle's operating flow where it sets the flow
-        return float(getattr(spec.operating_points[index], tolerance.name))
-    holder: Any = spec
-    for part in tolerance.path.split("."):
-        holder = getattr(holder, part)
-    if holder is None:
-        raise DrawError(tolerance.path, "the spec gives no nominal value")
-    return float(holder)
-
-
-def _evaluator(spec: DesignSpec, index: int, tolerances: Sequence[Tolerance]) -> Callable[[FloatArray], CreepAssessment]:
-    """The closed-form judgement of point ``index`` at uniform numbers ``u`` (one column a
-    tolerance), a throttle load linearised at each draw's own operating point; a draw that is no
-    machine is refused (the Sobol' indices cannot redraw: Saltelli's draws are a design)."""
-    draws = _draws(spec, index, tolerances)
-    return lambda u: draws(u).assessment
-
-
-#: Times a draw that is not a machine is drawn again before the study is refused.
-MAX_REDRAWS = 32
-
-#: A function giving fresh uniform numbers for some rows of a work unit: ``redraw(attempt, rows)``.
-Redraw = Callable[[int, NDArray[np.intp]], FloatArray]
-
-
-def redraws(seed: int, index: int, start: int, stop: int, dimensions: int, point: int) -> Redraw:
-    """Fresh uniform numbers for rows ``rows`` (relative to ``start``) of chunk ``index`` at
-    point ``point``, attempt ``attempt``: a stream of its own for each (chunk, point, attempt),
-    advanced to the row, so a draw's replacement does not depend on how the draws are batched."""
-    def redraw(attempt: int, rows: NDArray[np.intp]) -> FloatArray:
-        bits = np.random.PCG64(np.random.SeedSequence(seed, spawn_key=(index, point, attempt + 1, 0x7265)))
-        if start:
-            bits.advance(start * dimensions)  # a double takes one 64-bit draw
-        return np.random.Generator(bits).random((stop - start, dimensions))[rows]
-    return redraw
-
-
-@dataclass(frozen=True)
-class Draws:
-    """The judged draws of one point: their inputs (a throttle at its operating flow), the closed
-    form's judgement, and the draws rejected as no machine (``rejected``: how many times a draw
-    was drawn again; ``reasons``: per reason, the draws it rejected)."""
-
-    inputs: Inputs
-    assessment: CreepAssessment
-    rejected: int = 0
-    reasons: dict[str, int] = dataclasses.field(default_factory=dict)
-
-
-def _within_joint_limits(tolerance: Tolerance, base: Inputs) -> Tolerance:
-    """A tolerance truncated to its field's limit set by another field at its nominal value: the
-    swash angle short of pi - alpha_T/2 (Eq. 1). Where the other field is drawn too, a draw past
-    the limit is rejected and drawn again (:func:`hydrocreep.model.validity.check`)."""
-    from hydrocreep.model import geometry
-
-    if tolerance.name == "swash_angle":
-        limit = float(geometry.max_swash_angle(base[0].wrap_angle_T))
-        return dataclasses.replace(tolerance, high=min(tolerance.high, limit))
-    return tolerance
-
-
-def _moved_inputs(spec: DesignSpec, index: int, override: tuple[str, float] | None) -> Inputs:
-    """The solver inputs of point ``index``, with the field ``override`` names moved to its value."""
-    from hydrocreep.model.parameters import SWEEPABLE, with_values
-    from hydrocreep.studies.sweep import bind
-
-    base = spec.point_inputs(index)
-    if override is None:
-        return base
-    return with_values(base, [(bind(SWEEPABLE[override[0]], spec), override[1])])
-
-
-def _nominal_validity(spec: DesignSpec, index: int, override: tuple[str, float] | None) -> Validity:
-    """Whether point ``index`` (moved by ``override``) is a machine with a trustworthy closed form."""
-    base = _moved_inputs(spec, index, override)
-    validity = check(*base)
-    if not validity.all_valid:
-        return validity
-    throttle = spec.load.throttle_coefficient if spec.load.type == "throttle" else None
-    return check_assessment(assess_points(*(_linearised_throttle(base, throttle)[1] if throttle is not None else base)))
-
-
-def _draws(spec: DesignSpec, index: int, tolerances: Sequence[Tolerance],
-           override: tuple[str, float] | None = None) -> Callable[..., Draws]:
-    """For uniform numbers ``u``: each draw's inputs (a throttle load at its operating flow, as
-    the numerical engine takes them) and their closed-form judgement (the throttle linearised).
-    ``override`` (a field's path and SI value) moves that field's nominal value first. Each field
-    acts through its sweep parameter bound to the spec (:func:`hydrocreep.studies.sweep.bind`: the oil
-    temperature as the viscosity of the spec's oil). A draw that is not a machine
-    (:mod:`hydrocreep.model.validity`) is drawn again by ``redraw``, up to :data:`MAX_REDRAWS` times;
-    without ``redraw`` it is refused."""
-    from hydrocreep.model.parameters import SWEEPABLE
-    from hydrocreep.studies.sweep import bind
-
-    parameters = [bind(SWEEPABLE[t.path], spec) for t in tolerances]
-    base = _moved_inputs(spec, index, override)
-    nominals = _nominals(spec, index, tolerances, parameters, override)
-    tolerances = [_within_joint_limits(t, base) for t in tolerances]
-    for tolerance, nominal in zip(tolerances, nominals):
-        tolerance.check_nominal(nominal)
-    throttle = spec.load.throttle_coefficient if spec.load.type == "throttle" else None
-    return _PointDraws(base, parameters, tolerances, nominals, throttle, spec.operating_points[index].name)
-
-
-def _nominals(spec: DesignSpec, index: int, tolerances: Sequence[Tolerance], parameters: Sequence[Any],
-              override: tuple[str, float] | None) -> list[float]:
-    """Each tolerance's nominal value (SI) at point ``index``, the field ``override`` names at its
-    value; an override of the same quantity as a tolerance on another path is refused."""
-    from hydrocreep.model.parameters import SWEEPABLE
-    from hydrocreep.studies.sweep import bind
-
-    nominals = [_nominal(spec, t, index) for t in tolerances]
-    if override is None:
-        return nominals
-    path, value = override
-    moved = bind(SWEEPABLE[path], spec)
-    for t, other in zip(tolerances, parameters):
-        if other.field == moved.field and other.target == moved.target and other.path != moved.path:
-            raise InputError(f"{path} and the tolerance on {t.path} are the same quantity; draw the curve "
-                             f"against {t.path}")
-    return [value if other.path == moved.path else nominal for other, nominal in zip(parameters, nominals)]
-
-
-@dataclass(frozen=True)
-class _PointDraws:
-    """:func:`_draws` of one point: the nominal inputs ``base``, the drawn fields' bound sweep
-    parameters, their tolerances and nominal values (SI), a throttle load's coefficient (None
-    for another load) and the point's name."""
-
-    base: Inputs
-    parameters: Sequence[Any]
-    tolerances: Sequence[Tolerance]
-    nominals: Sequence[float]
-    throttle: float | None
-    name: str
-
-    def columns(self, u: FloatArray) -> list[FloatArray]:
-        """Each field's drawn values (SI) from its column of uniform numbers ``u``."""
-        found = []
-        for column, (tolerance, nominal) in enumerate(zip(self.tolerances, self.nominals)):
-            values = tolerance.values(u[:, column], nominal)
-            if not tolerance.truncate and np.any((values <= tolerance.low) | (values > tolerance.high)):
-                raise DrawError(tolerance.path, "draws fall outside the field's valid range; keep truncate: true "
-                                                "or narrow the tolerance")
-            found.append(values)
-        return found
-
-    def judged(self, values: list[FloatArray]) -> tuple[Inputs, CreepAssessment | None, Validity]:
-        """The draws' inputs, their judgement and validity (no judgement of draws that are no machine)."""
-        from hydrocreep.model.parameters import with_values
-
-        raw = with_values(self.base, list(zip(self.parameters, values)))
-        valid = check(*raw)
-        if not valid.all_valid:
-            return raw, None, valid
-        throttle = self.throttle
-        if throttle is None:
-            assessment = assess_points(*raw)
-        else:
-            assessment = _with_throttle_boundary(assess_points(*_linearised_throttle(raw, throttle)[1]), raw, throttle)
-        return raw, assessment, check_assessment(assessment)
-
-    def __call__(self, u: FloatArray, redraw: Redraw | None = None) -> Draws:
-        """The judged draws of the uniform numbers ``u`` (one row a draw), those that are no
-        machine drawn again by ``redraw``."""
-        values = self.columns(u)
-        raw, assessment, validity = self.judged(values)
-        if validity.all_valid and assessment is not None:
-            return Draws(raw, assessment)
-        rows = np.arange(len(u))
-        rejected, reasons = 0, dict[str, int]()
-        for attempt in range(MAX_REDRAWS + 1):
-            bad = ~np.broadcast_to(validity.valid, (len(rows),))
-            if not bad.any():
-                break
-            rejected += int(np.count_nonzero(bad))
-            for reason in validity.reasons:
-                hit = int(np.count_nonzero(np.broadcast_to(reason.mask, bad.shape) & bad))
-                if hit:
-                    reasons[reason.path] = reasons.get(reason.path, 0) + hit
-            rows = rows[bad]
-            if redraw is None or attempt == MAX_REDRAWS:
-                shown = ", ".join(f"{path} {count:,}" for path, count in sorted(reasons.items()))
-                raise DrawError(None, f"point {self.name!r}: {rejected:,} draw(s) are no machine the model holds for "
-                                      f"({shown}); narrow the tolerances")
-            fresh = self.columns(redraw(attempt, rows))
-            for column, replacement in zip(values, fresh):
-                column[rows] = replacement
-            _, _, validity = self.judged([column[rows] for column in values])
-        raw, assessment, _ = self.judged(values)
-        assert assessment is not None  # every draw is valid now
-        return Draws(raw, assessment, rejected, reasons)
-
-
-def _with_throttle_boundary(assessment: CreepAssessment, raw: Inputs, coefficient: float) -> CreepAssessment:
-    """The draws' closed-form judgement with a throttle's lowest stable flow and speed those of the
-    opening at which each draw's margin, re-linearised there, is 1 (:mod:`hydrocreep.model.throttle_boundary`);
-    ``raw`` the draws' own inputs (their leakage, not the linearised one)."""
-    from hydrocreep.model.throttle_boundary import throttle_boundary
-
-    transformer, fluid, conditions = raw
-    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
-        found = throttle_boundary(assessment, transformer, fluid, conditions.supply_pressure, coefficient)
-    return dataclasses.replace(assessment, lowest_stable_flow=found.flow, lowest_stable_speed=found.speed)
-
-
-def _linearised_throttle(inputs: Inputs, coefficient: float) -> tuple[Inputs, Inputs]:
-    """The inputs with the load flow at each draw's throttle operating flow, and with the
-    throttle linearised there (:mod:`hydrocreep.model.loads`, docs/derivations.md section 9)."""
-    from hydrocreep.model import geometry
-    from hydrocreep.model.loads import throttle_operating_points
-
-    t, f, c = inputs
-    scale = geometry.displacement_scale(t.piston_count, t.piston_diameter, t.pitch_radius, t.swash_inclination)
-    V_A, V_B, _ = geometry.port_displacements(scale, t.wrap_angle_A, t.wrap_angle_B, t.wrap_angle_T, c.swash_angle)
-    found = throttle_operating_points(np.abs(V_A), np.abs(V_B), c.supply_pressure, coefficient, f.viscosity,
-                                      t.mechanical_loss, t.viscous_loss, t.leakage_coefficient)
-    return ((t, f, dataclasses.replace(c, load_flow=found.flow)),
-            (dataclasses.replace(t, leakage_coefficient=found.leakage_coefficient), f,
-             dataclasses.replace(c, load_flow=found.demand)))
 
 
 # --- the study ----------------------------------------------------------------------------------
@@ -482,7 +185,8 @@ def point_groups(samples: int, points: int, dimensions: int, sampler: Sampler, s
                  copies: int = 1, kept_bytes: int = KEPT_BYTES) -> list[range]:
     """The operating points judged together on each pass over the draws: as many as keep at most
     :data:`GROUP_BYTES` together (at least one), in groups of even size. A study that would hold
-    more than :data:`MEMORY_LIMIT` with one point a pass is refused, with the samples that fit."""
+    more than :data:`~hydrocreep.studies.draws.MEMORY_LIMIT` with one point a pass is refused,
+    with the samples that fit."""
     need = study_bytes(samples, dimensions, sampler, 1, step, copies, kept_bytes)
     if need > MEMORY_LIMIT:
         fits = samples
@@ -905,122 +609,3 @@ def _nominal_margins(spec: DesignSpec, nominal: CreepAssessment | None, override
                        (d.assessment.margin, d.assessment.lowest_stable_flow, d.assessment.lowest_stable_speed))
         engine.append(float(_engine_numbers(spec, d.inputs, d.assessment, cast(Any, closed))[1][0]))
     return linear, np.array(engine)
-
-
-# --- sensitivity ---------------------------------------------------------------------------------
-
-def require_salib() -> None:
-    """Raise an InputError saying how to install SALib unless it can be imported (checked
-    before a study starts, not after its draws)."""
-    import importlib.util
-
-    try:
-        found = importlib.util.find_spec("SALib") is not None
-    except ValueError:  # a module entry without a spec (a hidden module in a test)
-        found = False
-    if not found:
-        raise InputError("sensitivity indices need SALib: pip install 'hydrocreep[uncertainty]'")
-
-
-def sensitivity_bytes(samples: int, dimensions: int) -> int:
-    """The memory [bytes] the Sobol' indices of ``samples`` base draws of ``dimensions`` tolerances
-    take at most: SALib's bootstrap, or before it Saltelli's draws and their margins with the
-    chunk of them being judged."""
-    runs = samples * (dimensions + 2)
-    judging = 8 * (dimensions + 1) * runs + JUDGING_BYTES * min(CHUNK, runs)
-    return max(samples * _saltelli_bytes(dimensions), judging)
-
-
-def _saltelli_bytes(dimensions: int) -> int:
-    return _SALTELLI_BYTES + 10 * dimensions * (dimensions + 2)
-
-
-def check_sensitivity_memory(samples: int, dimensions: int) -> None:
-    """Refuse Sobol' indices that would take more than :data:`MEMORY_LIMIT`, with the base draws
-    that fit (checked before the study, not after its draws)."""
-    need = sensitivity_bytes(samples, dimensions)
-    if need > MEMORY_LIMIT:
-        fits = MEMORY_LIMIT // _saltelli_bytes(dimensions)
-        raise LimitError(f"the Sobol' indices of {samples:,} base draws of {dimensions} tolerances need "
-                         f"{need / 2**20:,.0f} MiB, more than their limit of {MEMORY_LIMIT / 2**20:,.0f} MiB: take at "
-                         f"most {fits:,} base draws")
-
-
-def sobol_indices(model: Callable[[FloatArray], FloatArray], names: Sequence[str], samples: int,
-                  seed: int) -> list[Sensitivity]:
-    """First-order and total Sobol' indices of ``model(u)`` (u: uniform numbers in (0, 1), one
-    column an input, mapped to the inputs' laws by the model itself), by SALib: Saltelli's
-    sampling (a scrambled Sobol' sequence, ``samples`` base draws, ``samples (d + 2)`` model runs)
-    and the estimators of Saltelli (2010) and Jansen (1999), with 95 % bootstrap intervals."""
-    try:
-        from SALib.analyze import sobol as analyze
-        from SALib.sample import sobol as sample
-    except ModuleNotFoundError:
-        raise InputError("sensitivity indices need SALib: pip install 'hydrocreep[uncertainty]'") from None
-    problem = {"num_vars": len(names), "names": list(names), "bounds": [[0.0, 1.0]] * len(names)}
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        u = sample.sample(problem, samples, calc_second_order=False, scramble=True, seed=seed)
-    u = np.clip(u, 1e-12, 1.0 - 1e-12)  # a Sobol' point may sit on the cube's face, where a normal's ppf is infinite
-    y = np.asarray(model(u), dtype=float)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        found = analyze.analyze(problem, y, calc_second_order=False, seed=seed, print_to_console=False)
-    return [Sensitivity(name, float(found["S1"][k]), float(found["ST"][k]), float(found["S1_conf"][k]),
-                        float(found["ST_conf"][k])) for k, name in enumerate(names)]
-
-
-def sobol_sensitivity(spec: DesignSpec, index: int, tolerances: Sequence[Tolerance], samples: int,
-                      seed: int, loaded: LoadedSpec | None = None) -> tuple[list[Sensitivity], str]:
-    """The indices of one point's margin Z/Z0 over its tolerances, ranked by the total index.
-    Where a draw has no finite margin (an overdamped unit's is infinite, a unit that never
-    breaks away has none) the indices are those of the creep indicator (1 creeps, 0 not).
-
-    The draws are judged :data:`CHUNK` at a time, and refused as the study's own are where a
-    model quantity overflows (:meth:`CreepAssessment.non_finite`), at the point's line of
-    ``loaded``: Saltelli's estimators combine each base draw with its d + 1 recombinations, so
-    leaving some draws out would not estimate the indices of the tolerances' laws at all."""
-    evaluate = _evaluator(spec, index, tolerances)
-    judged: list[tuple[FloatArray, NDArray[np.bool_]]] = []
-
-    def margin(u: FloatArray) -> FloatArray:
-        values, creeps, overflows = np.empty(len(u)), np.empty(len(u), dtype=bool), 0
-        for start in range(0, len(u), CHUNK):
-            part = evaluate(u[start:start + CHUNK])
-            overflows += int(np.count_nonzero(part.non_finite()))
-            values[start:start + CHUNK] = part.margin
-            creeps[start:start + CHUNK] = np.isin(part.verdict_code, _CREEP_CODES)
-        if overflows:
-            _refuse_overflow(spec, index, loaded, f"{overflows:,} of the {len(u):,} draws of the Sobol' indices give "
-                             "a model quantity that overflows (Saltelli's draws reach farther into the tails of the "
-                             "tolerances than the study's); narrow the tolerances")
-        judged.append((values, creeps))
-        return values
-
-    names = [t.name for t in tolerances]
-    found = sobol_indices(margin, names, samples, seed)
-    of = "margin"
-    margins, creeps = judged[-1]
-    if not np.all(np.isfinite(margins)):
-        of = "creep indicator"
-        indicator_values = creeps.astype(float)
-        if np.all(indicator_values == indicator_values[0]):  # no variance to share out
-            return [], "creep indicator (the same verdict at every draw)"
-
-        def indicator(u: FloatArray) -> FloatArray:  # the same draws (same seed and size): reuse them
-            return indicator_values
-        found = sobol_indices(indicator, names, samples, seed)
-    elif np.all(margins == margins[0]):
-        return [], "margin (the same at every draw)"
-    return sorted(found, key=lambda s: -s.total), of
-
-
-def _refuse_overflow(spec: DesignSpec, index: int, loaded: LoadedSpec | None, message: str) -> NoReturn:
-    """Raise the problem ``message`` of operating point ``index``: a located SpecError where the
-    spec was loaded from a file, an InputError naming the point otherwise."""
-    if loaded is None:
-        raise InputError(f"point {spec.operating_points[index].name!r}: {message}")
-    from hydrocreep.specfile.problems import SpecError, SpecProblem
-
-    file, line = loaded.point_location(index)
-    raise SpecError([SpecProblem(file, line, f"operating_points[{index}]", message)])
