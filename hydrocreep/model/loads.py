@@ -21,12 +21,15 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-__all__ = ["ThrottlePoint", "throttle_operating_points"]
+if TYPE_CHECKING:
+    from hydrocreep.model.design import Transformer
+
+__all__ = ["ThrottlePoint", "machine_throttle_points", "rated_throttle_coefficient", "throttle_operating_points"]
 
 FloatArray = NDArray[np.float64]
 TWO_PI = 2.0 * math.pi
@@ -73,3 +76,24 @@ def throttle_operating_points(
     conductance = flow / (2.0 * pressure)
     return ThrottlePoint(speed, pressure, flow, C_s + TWO_PI * mu * conductance / b, flow / 2.0)
 
+
+def machine_throttle_points(transformer: Transformer, viscosity: ArrayLike, swash_angle: ArrayLike,
+                            supply_pressure: ArrayLike, coefficient: ArrayLike) -> ThrottlePoint:
+    """The operating points of a throttle ``K = coefficient`` [m^3/s/Pa^0.5] at port B of
+    ``transformer`` (:func:`throttle_operating_points`), at swash angles ``swash_angle`` [rad],
+    supply pressures ``supply_pressure`` [Pa] and oil viscosities ``viscosity`` [Pa*s]: the
+    machine's port displacements per radian ``a = |V_A|``, ``b = |V_B|`` [m^3/rad] (Eq. 1-3) at
+    each swash angle, and its loss coefficients."""
+    from hydrocreep.model import geometry
+
+    t = transformer
+    scale = geometry.displacement_scale(t.piston_count, t.piston_diameter, t.pitch_radius, t.swash_inclination)
+    V_A, V_B, _ = geometry.port_displacements(scale, t.wrap_angle_A, t.wrap_angle_B, t.wrap_angle_T, swash_angle)
+    return throttle_operating_points(np.abs(V_A), np.abs(V_B), supply_pressure, coefficient, viscosity,
+                                     t.mechanical_loss, t.viscous_loss, t.leakage_coefficient)
+
+
+def rated_throttle_coefficient(rated_flow: float, rated_pressure: float) -> float:
+    """K [m^3/s/Pa^0.5] of the throttle ``Q_B = K sqrt(P_B)`` that passes ``rated_flow`` [m^3/s]
+    at the pressure drop ``rated_pressure`` [Pa]: ``Q_rated / sqrt(P_rated)``."""
+    return rated_flow / math.sqrt(rated_pressure)

@@ -350,7 +350,9 @@ class _ThrottleSize(_SpecModel):
         if self.coefficient is not None:
             return self.coefficient
         assert self.rated_flow is not None and self.rated_pressure is not None  # _check_throttle's pair
-        return self.rated_flow / math.sqrt(self.rated_pressure)
+        from hydrocreep.model.loads import rated_throttle_coefficient
+
+        return rated_throttle_coefficient(self.rated_flow, self.rated_pressure)
 
 
 class LoadSpec(_ThrottleSize):
@@ -592,17 +594,13 @@ class DesignSpec(_SpecModel):
         """With a throttle load, each point's :class:`~hydrocreep.model.loads.ThrottlePoint`; else []."""
         if self.load.type != "throttle":
             return []
-        from hydrocreep.model import geometry
-        from hydrocreep.model.loads import ThrottlePoint, throttle_operating_points
+        from hydrocreep.model.loads import ThrottlePoint, machine_throttle_points
 
         t, count = self.transformer_design(), len(self.operating_points)
-        scale = geometry.displacement_scale(t.piston_count, t.piston_diameter, t.pitch_radius, t.swash_inclination)
         swash = np.array([p.swash_angle for p in self.operating_points])
-        V_A, V_B, _ = geometry.port_displacements(scale, t.wrap_angle_A, t.wrap_angle_B, t.wrap_angle_T, swash)
         viscosity = np.broadcast_to(np.asarray(self.fluid_properties().viscosity, dtype=float), (count,))
-        found = throttle_operating_points(np.abs(V_A), np.abs(V_B), np.array([p.supply_pressure for p in self.operating_points]),
-                                          self.load.throttle_coefficient, viscosity, t.mechanical_loss, t.viscous_loss,
-                                          t.leakage_coefficient)
+        found = machine_throttle_points(t, viscosity, swash, np.array([p.supply_pressure for p in self.operating_points]),
+                                        self.load.throttle_coefficient)
         names = ("speed", "pressure", "flow", "leakage_coefficient", "demand")
         return [ThrottlePoint(*(float(getattr(found, name)[k]) for name in names)) for k in range(count)]
 
