@@ -313,14 +313,10 @@ def _with_throttle_boundary(assessment: CreepAssessment, raw: Inputs, coefficien
 def _linearised_throttle(inputs: Inputs, coefficient: float) -> tuple[Inputs, Inputs]:
     """The inputs with the load flow at each draw's throttle operating flow, and with the
     throttle linearised there (:mod:`hydrocreep.model.loads`, docs/derivations.md section 9)."""
-    from hydrocreep.model import geometry
-    from hydrocreep.model.loads import throttle_operating_points
+    from hydrocreep.model.loads import machine_throttle_points
 
     t, f, c = inputs
-    scale = geometry.displacement_scale(t.piston_count, t.piston_diameter, t.pitch_radius, t.swash_inclination)
-    V_A, V_B, _ = geometry.port_displacements(scale, t.wrap_angle_A, t.wrap_angle_B, t.wrap_angle_T, c.swash_angle)
-    found = throttle_operating_points(np.abs(V_A), np.abs(V_B), c.supply_pressure, coefficient, f.viscosity,
-                                      t.mechanical_loss, t.viscous_loss, t.leakage_coefficient)
+    found = machine_throttle_points(t, f.viscosity, c.swash_angle, c.supply_pressure, coefficient)
     return ((t, f, dataclasses.replace(c, load_flow=found.flow)),
             (dataclasses.replace(t, leakage_coefficient=found.leakage_coefficient), f,
              dataclasses.replace(c, load_flow=found.demand)))
