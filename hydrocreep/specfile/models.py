@@ -1,5 +1,11 @@
 """The design spec (format v1) as pydantic models.
 
+The whole spec, :class:`DesignSpec`, is here with its gate, rating, advice, tolerance and waiver
+entries; its sections of their own are in modules named after them
+(:mod:`~hydrocreep.specfile.transformer_spec`, :mod:`~hydrocreep.specfile.fluid_spec`,
+:mod:`~hydrocreep.specfile.point_spec`, :mod:`~hydrocreep.specfile.load_spec`), each a
+:class:`~hydrocreep.specfile.spec_model.SpecModel`.
+
 Every dimensional field is stored in SI after validation (see :mod:`hydrocreep.specfile.fields`);
 unknown keys are rejected. The models check each value on its own; checks that relate several
 values (wrap angles against the circle, swash angle against port T) are in
@@ -7,7 +13,6 @@ values (wrap angles against the circle, swash angle against port T) are in
 """
 
 import datetime
-import functools
 import math
 import re
 from typing import Annotated, Any, Literal
@@ -16,7 +21,6 @@ import numpy as np
 from pydantic import (
     BaseModel,
     BeforeValidator,
-    ConfigDict,
     Field,
     StrictBool,
     StrictInt,
@@ -28,10 +32,14 @@ from pydantic import (
 
 from hydrocreep.errors import InputError
 from hydrocreep.model.design import Fluid, OperatingConditions, Transformer
-from hydrocreep.model.modes import Cavitation
 from hydrocreep.model.parameters import BY_PATH, QUANTITIES
-from hydrocreep.specfile.fields import declared, declared_bounds, fraction, number, quantity, quantity_range
+from hydrocreep.specfile.fields import declared_bounds, fraction, number, quantity_range
+from hydrocreep.specfile.fluid_spec import FluidSpec
+from hydrocreep.specfile.load_spec import DeclaredLoadSpec, SimulationSpec
+from hydrocreep.specfile.point_spec import OperatingPointSpec
 from hydrocreep.specfile.problems import FieldValueError
+from hydrocreep.specfile.spec_model import SpecModel
+from hydrocreep.specfile.transformer_spec import TransformerSpec
 
 #: Each transformer quantity's solver field and the parts of its dotted path in a spec
 #: (:mod:`hydrocreep.model.parameters`, target ``transformer``), split once.
@@ -39,13 +47,8 @@ _TRANSFORMER_PATHS = tuple((q.field, tuple(q.path.split("."))) for q in QUANTITI
 
 __all__ = [
     "DesignSpec",
-    "FluidSpec",
     "GateSpec",
-    "LossCoefficients",
-    "OperatingPointSpec",
-    "PortWrapAngles",
     "RatingSpec",
-    "TransformerSpec",
     "WaiverSpec",
     "field_adapter",
     "field_value",
@@ -54,9 +57,6 @@ __all__ = [
 ]
 
 _HALF_TURN = math.pi
-#: Most pistons a spec may give (:mod:`hydrocreep.model.parameters`): axial-piston machines have 5 to
-#: 13; the bound keeps a typo (a number of hundreds of digits) from reaching the solver.
-MAX_PISTONS = int(BY_PATH["transformer.pistons"].high)
 
 
 def nested_model(annotation: Any) -> type[BaseModel] | None:
@@ -78,203 +78,7 @@ def field_adapter(model: type[BaseModel], name: str) -> TypeAdapter[Any]:
     return TypeAdapter(annotation)
 
 
-class _SpecModel(BaseModel):
-    # Schemas are built on first use, once for the whole spec rather than per class at import.
-    model_config = ConfigDict(extra="forbid", frozen=True, defer_build=True)
-
-
-class PortWrapAngles(_SpecModel):
-    """Effective wrap angles of the valve-plate ports, alpha_A, alpha_B, alpha_T (Eq. 1)."""
-
-    A: Annotated[float, declared("transformer.port_wrap_angles.A")]
-    B: Annotated[float, declared("transformer.port_wrap_angles.B")]
-    T: Annotated[float, declared("transformer.port_wrap_angles.T")]
-
-
-class LossCoefficients(_SpecModel):
-    """Loss coefficients of the friction and leakage models (Eq. 4, 5, 8), dimensionless."""
-
-    viscous: Annotated[float, declared("transformer.loss_coefficients.viscous")]
-    mechanical: Annotated[float, declared("transformer.loss_coefficients.mechanical")]
-    leakage: Annotated[float, declared("transformer.loss_coefficients.leakage")]
-
-
-class TransformerSpec(_SpecModel):
-    """The machine: geometry, inertia, oil volume, friction and losses."""
-
-    pistons: Annotated[StrictInt, Field(ge=1, le=MAX_PISTONS, description="N, number of pistons")]
-    piston_diameter: Annotated[float, declared("transformer.piston_diameter")]
-    pitch_radius: Annotated[float, declared("transformer.pitch_radius")]
-    swash_inclination: Annotated[float, declared("transformer.swash_inclination")]
-    port_wrap_angles: PortWrapAngles
-    rotor_inertia: Annotated[float, declared("transformer.rotor_inertia")]
-    fluid_volume: Annotated[float, declared("transformer.fluid_volume")]
-    static_friction_torque: Annotated[float, declared("transformer.static_friction_torque")]
-    coulomb_friction_torque: Annotated[float, declared(
-        "transformer.coulomb_friction_torque", "omit to use Eq. 4 at the start state")] | None = None
-    loss_coefficients: LossCoefficients
-
-
-class FluidSpec(_SpecModel):
-    """The oil: its viscosity, and either its bulk modulus or its compressibility.
-
-    The viscosity is one dynamic ``viscosity``, or follows the oil's temperature: two
-    ``kinematic_viscosity`` points (``{40 degC: 46 mm^2/s, 100 degC: 6.8 mm^2/s}``) or an
-    ``iso_vg`` grade and ``viscosity_index``, with the ``density``, through the Walther relation
-    of ASTM D341 (:mod:`hydrocreep.model.viscosity`); each operating point then gives its
-    ``temperature``. The density is as given at every temperature unless ``thermal_expansion``
-    is given (then it is the density at ``density_temperature``, 15 degC unless said).
-    """
-
-    viscosity: Annotated[float, declared("fluid.viscosity")] | None = None
-    kinematic_viscosity: dict[StrictStr, StrictStr] | None = Field(
-        None, description="two datasheet points, {temperature: kinematic viscosity}, such as "
-                          "{40 degC: 46 mm^2/s, 100 degC: 6.8 mm^2/s}")
-    iso_vg: Annotated[float, number("ISO 3448 viscosity grade: the kinematic viscosity at 40 degC in mm^2/s",
-                   exclusive_minimum=True)] | None = None
-    viscosity_index: Annotated[float, number("ASTM D2270 viscosity index (with iso_vg)", minimum=None)] | None = None
-    density: Annotated[float, quantity("density", "rho, the oil's density (with a viscosity-temperature oil)")] | None = None
-    density_temperature: Annotated[float, quantity("temperature", "the temperature the density is given at",
-                                  minimum=None)] | None = None
-    thermal_expansion: Annotated[float, quantity("thermal expansion", "alpha, volumetric thermal expansion coefficient",
-                                exclusive_minimum=False)] | None = None
-    bulk_modulus: Annotated[float, declared("fluid.bulk_modulus")] | None = None
-    compressibility: Annotated[float, declared("fluid.compressibility")] | None = None
-
-    @model_validator(mode="after")
-    def _exactly_one_elasticity(self) -> "FluidSpec":
-        if (self.bulk_modulus is None) == (self.compressibility is None):
-            given = "both" if self.bulk_modulus is not None else "neither"
-            raise ValueError(f"give exactly one of 'bulk_modulus' and 'compressibility' ({given} given)")
-        ways = [name for name in ("viscosity", "kinematic_viscosity", "iso_vg") if getattr(self, name) is not None]
-        if len(ways) != 1:
-            given = " and ".join(map(repr, ways)) if ways else "none"
-            raise ValueError("give the viscosity one way: 'viscosity', 'kinematic_viscosity' (two points) or "
-                             f"'iso_vg' with 'viscosity_index' ({given} given)")
-        if (self.iso_vg is None) != (self.viscosity_index is None):
-            raise ValueError("'iso_vg' and 'viscosity_index' go together")
-        by_temperature = ("density", "density_temperature", "thermal_expansion")
-        if self.viscosity is not None:
-            extra = [name for name in by_temperature if getattr(self, name) is not None]
-            if extra:
-                raise ValueError(f"{extra[0]!r} is for an oil whose viscosity follows temperature; this fluid "
-                                 "gives one 'viscosity'")
-        elif self.density is None:
-            raise ValueError("an oil given by its kinematic viscosity needs its 'density' (such as '870 kg/m^3')")
-        if self.density_temperature is not None and self.thermal_expansion is None:
-            raise ValueError("'density_temperature' is used with 'thermal_expansion' only (without it the "
-                             "density is the same at every temperature)")
-        self.oil()  # the datasheet points are checked here, with the spec
-        return self
-
-    def oil(self) -> Any:
-        """The :class:`~hydrocreep.model.viscosity.WaltherOil` of a viscosity-temperature fluid, else None."""
-        if self.viscosity is not None:
-            return None
-        return _walther_oil(self.kinematic_viscosity_points(), self.iso_vg, self.viscosity_index, self.density,
-                            self.density_temperature, self.thermal_expansion)
-
-    def kinematic_viscosity_points(self) -> tuple[tuple[float, float], ...] | None:
-        """The two datasheet points in SI, ``((T [K], nu [m^2/s]), ...)``, checked."""
-        if self.kinematic_viscosity is None:
-            return None
-        from hydrocreep.specfile.units import DIMENSIONS, UnitError, parse_quantity
-
-        if len(self.kinematic_viscosity) != 2:
-            raise ValueError(f"'kinematic_viscosity' takes two datasheet points, {len(self.kinematic_viscosity)} given")
-        points = []
-        for temperature, nu in self.kinematic_viscosity.items():
-            try:
-                points.append((parse_quantity(temperature, DIMENSIONS["temperature"]),
-                               parse_quantity(nu, DIMENSIONS["kinematic viscosity"])))
-            except UnitError as error:
-                raise ValueError(f"kinematic_viscosity: {error}") from None
-        (t1, nu1), (t2, nu2) = sorted(points)
-        if t1 == t2:
-            raise ValueError("the two kinematic viscosity points are at the same temperature")
-        if not nu1 > nu2:
-            raise ValueError("the kinematic viscosity must fall as the temperature rises")
-        return ((t1, nu1), (t2, nu2))
-
-    @property
-    def temperature_dependent(self) -> bool:
-        return self.viscosity is None
-
-    def viscosity_at(self, temperature: Any) -> Any:
-        """mu [Pa*s] at ``temperature`` [K] (an array broadcasts); the given viscosity for a
-        fluid of one viscosity."""
-        oil = self.oil()
-        if oil is None:
-            return self.viscosity
-        return oil.dynamic_viscosity(temperature)
-
-    @property
-    def beta(self) -> float:
-        """Compressibility beta, [1/Pa]."""
-        if self.compressibility is not None:
-            return self.compressibility
-        assert self.bulk_modulus is not None  # the fluid's validator asks for one of the two
-        return 1.0 / self.bulk_modulus
-
-
-@functools.lru_cache(maxsize=64)
-def _walther_oil(points: tuple[tuple[float, float], ...] | None, iso_vg: float | None, index: float | None,
-                 density: float, density_temperature: float | None, expansion: float | None) -> Any:
-    """The oil of a fluid spec, built once per set of values (the ISO VG path solves for the
-    viscosity at 100 degC)."""
-    from hydrocreep.model import viscosity
-
-    if points is None:
-        assert iso_vg is not None and index is not None  # the fluid's validator asks for both
-        try:
-            nu_100 = viscosity.kinematic_viscosity_100(iso_vg, index)
-        except ModuleNotFoundError:
-            raise ValueError("an ISO VG grade with a viscosity index needs the ASTM D2270 tables of the "
-                             "'chemicals' library: pip install 'hydrocreep[oil]', or give two "
-                             "kinematic_viscosity points") from None
-        points = ((313.15, iso_vg * 1e-6), (373.15, nu_100))
-    return viscosity.walther_oil(dict(points), density,
-                                 viscosity.STANDARD_DENSITY_TEMPERATURE if density_temperature is None
-                                 else density_temperature, expansion or 0.0)
-
-
-class LoadStepSpec(_SpecModel):
-    """A change of the load flow during ``hydrocreep simulate`` (:mod:`hydrocreep.engines.load_changes`)."""
-
-    at: Annotated[float, quantity("time", "when the demand changes, from the start of the run", exclusive_minimum=False)]
-    load_flow: Annotated[float, quantity("volume flow", "Q_B after the change", exclusive_minimum=False)]
-    over: Annotated[float, quantity("time", "the change's ramp time: the demand goes linearly from its value at `at` to `load_flow` "
-                   "over it; 0 for a step", exclusive_minimum=False)] = 0.0
-
-
-class OperatingPointSpec(_SpecModel):
-    """One start-up case: the swash angle and the steps of supply pressure and load flow."""
-
-    name: Annotated[StrictStr, Field(min_length=1, description="name shown in reports")]
-    swash_angle: Annotated[float, declared("swash_angle")]
-    supply_pressure: Annotated[float, declared("supply_pressure")]
-    load_flow: Annotated[float, declared("load_flow", "a constant-flow load (a throttle sets its own)")] | None = None
-    temperature: Annotated[float, declared("temperature", "with a viscosity-temperature fluid")] | None = None
-    tank_pressure: Annotated[float, declared(
-        "tank_pressure", "on the scale of the other pressures, on which the oil cavitates at 0; the engines work "
-        "relative to it (docs/derivations.md section 24); 0 if not given")] | None = None
-    load_steps: list[LoadStepSpec] = Field(default_factory=list, description="changes of the load flow during "
-                                           "hydrocreep simulate (the exact engine); a ramp ends before the next "
-                                           "change starts")
-
-    @model_validator(mode="after")
-    def _ramps_end_in_turn(self) -> "OperatingPointSpec":
-        from hydrocreep.errors import InputError
-        from hydrocreep.model.demand import ordered_changes
-
-        try:
-            ordered_changes([(step.at, step.load_flow, step.over) for step in self.load_steps])
-        except InputError as error:
-            raise ValueError(f"load_steps: {error}") from None
-        return self
-
-
-class GateSpec(_SpecModel):
+class GateSpec(SpecModel):
     """Pass criterion used by ``hydrocreep judge``."""
 
     min_margin: Annotated[float, number(
@@ -298,7 +102,7 @@ class GateSpec(_SpecModel):
     seed: Annotated[StrictInt, Field(ge=0, description="seed of the draws")] = 0
 
 
-class RatingSpec(_SpecModel):
+class RatingSpec(SpecModel):
     """The range of operation a nameplate rating covers (Sec. IV.E)."""
 
     supply_pressure: Annotated[tuple[float, float], quantity_range("pressure", "P_A range of the rating")]
@@ -311,106 +115,11 @@ class RatingSpec(_SpecModel):
         "pistons' steady running; the plate states the lowest steady flow where it stays within")] = 0.1
 
 
-class FrictionSpec(_SpecModel):
-    """Sliding friction for ``hydrocreep simulate``: ``coulomb`` (the paper's Eq. 4 + 5) or
-    ``stribeck`` (T_s at rest falling to the Coulomb level over ``stribeck_speed``)."""
-
-    model: Literal["coulomb", "stribeck"] = "coulomb"
-    stribeck_speed: Annotated[float, quantity("angular speed", "speed over which the friction falls from T_s")] | None = None
-    exponent: Annotated[float, number("shape exponent of the Stribeck curve", exclusive_minimum=True)] = 2.0
-
-    @model_validator(mode="after")
-    def _speed_for_stribeck(self) -> "FrictionSpec":
-        if self.model == "stribeck" and self.stribeck_speed is None:
-            raise ValueError("a stribeck friction needs 'stribeck_speed' (such as '20 rpm')")
-        return self
-
-
-class _ThrottleSize(_SpecModel):
-    """The size of a throttle valve Q_B = K sqrt(P_B): K given (``coefficient``) or sized by one
-    rated (flow, pressure) pair; shared by the simulated and the declared load."""
-
-    coefficient: Annotated[float, quantity("throttle coefficient", "throttle: K in Q_B = K sqrt(P_B)")] | None = None
-    rated_flow: Annotated[float, quantity("volume flow", "throttle: flow at the rated pressure")] | None = None
-    rated_pressure: Annotated[float, quantity("pressure", "throttle: pressure drop at the rated flow")] | None = None
-
-    def _check_throttle(self, throttle: bool) -> None:
-        """A throttle is sized by its coefficient or by one rated (flow, pressure) pair."""
-        pair = self.rated_flow is not None or self.rated_pressure is not None
-        if throttle:
-            if self.coefficient is not None and pair:
-                raise ValueError("give the throttle either 'coefficient' or 'rated_flow' and 'rated_pressure', "
-                                 "not both")
-            if self.coefficient is None and (self.rated_flow is None or self.rated_pressure is None):
-                raise ValueError("a throttle load needs 'coefficient', or 'rated_flow' and 'rated_pressure'")
-
-    @property
-    def throttle_coefficient(self) -> float:
-        """K [m^3/s/Pa^0.5]: as given, or Q_rated / sqrt(P_rated)."""
-        if self.coefficient is not None:
-            return self.coefficient
-        assert self.rated_flow is not None and self.rated_pressure is not None  # _check_throttle's pair
-        from hydrocreep.model.loads import rated_throttle_coefficient
-
-        return rated_throttle_coefficient(self.rated_flow, self.rated_pressure)
-
-
-class LoadSpec(_ThrottleSize):
-    """The load at port B for ``hydrocreep simulate``: the operating point's ``flow`` demand, or
-    a ``throttle`` valve Q_B = K sqrt(P_B), with K given (``coefficient``) or sized by one rated
-    (flow, pressure) pair."""
-
-    model: Literal["flow", "throttle"] = "flow"
-
-    @model_validator(mode="after")
-    def _one_way_to_size_the_throttle(self) -> "LoadSpec":
-        self._check_throttle(self.model == "throttle")
-        return self
-
-
-class SimulationSpec(_SpecModel):
-    """Options of ``hydrocreep simulate`` (the command line overrides the duration)."""
-
-    duration: Annotated[float, quantity("time", "simulated time after breakaway")] = 0.5
-    friction: FrictionSpec = Field(default_factory=FrictionSpec)
-    load: LoadSpec = Field(default_factory=LoadSpec)
-
-
-class DeclaredLoadSpec(_ThrottleSize):
-    """The load at port B that ``judge`` and every command judge against: ``constant-flow`` (the
-    paper's: each operating point's ``load_flow``) or ``throttle`` (the test rig's: Q_B = K
-    sqrt(P_B), K given as ``coefficient`` or sized by a rated flow and pressure)."""
-
-    type: Literal["constant-flow", "throttle"] = "constant-flow"
-    cavitation: Literal["cavity", "clamp"] | None = Field(
-        None, description="constant-flow load: what happens while the load pressure is at tank pressure: "
-                          "'cavity' (default) the load keeps drawing its flow and the void must refill "
-                          "(mass-conserving); 'clamp' the load takes only what the rotor delivers")
-
-    @model_validator(mode="after")
-    def _sized(self) -> "DeclaredLoadSpec":
-        self._check_throttle(self.type == "throttle")
-        if self.type == "constant-flow" and (self.coefficient is not None or self.rated_flow is not None
-                                             or self.rated_pressure is not None):
-            raise ValueError("a constant-flow load takes no throttle size; write type: throttle")
-        if self.type == "throttle" and self.cavitation is not None:
-            raise ValueError("a throttle load takes no cavitation model: its orifice passes no flow at zero "
-                             "load pressure, so the load pressure never falls below it")
-        return self
-
-    @property
-    def cavitation_model(self) -> Cavitation:
-        """How the engines hold a load pressure at 0 (:data:`hydrocreep.model.modes.CAVITATION_MODES`):
-        the declared model, ``cavity`` by default; a throttle needs none (``cavity``: the engines
-        never reach it)."""
-        return Cavitation(self.cavitation or "cavity")
-
-
 class _BoundError(ValueError):
     """A bound of ``advise.bounds`` the field refuses (a ValueError: pydantic locates it)."""
 
 
-class AdviseSpec(_SpecModel):
+class AdviseSpec(SpecModel):
     """What ``judge`` may suggest changing: ``parameters`` (dotted spec paths; default: every
     design and operating parameter) and ``bounds``, a ``[low, high]`` range with units for any
     of them (values outside it are never suggested)."""
@@ -459,7 +168,7 @@ def _not_a_boolean(raw: Any) -> Any:
 _Width = Annotated[StrictStr | float | None, BeforeValidator(_not_a_boolean)]
 
 
-class ToleranceSpec(_SpecModel):
+class ToleranceSpec(SpecModel):
     """The distribution of one spec field about its nominal value (see
     :mod:`hydrocreep.specfile.tolerances`): ``normal`` with ``sigma``, ``uniform`` with ``half_width``
     (each a value with the field's unit, or a percentage), ``lognormal`` with ``factor``."""
@@ -495,7 +204,7 @@ _Date = Annotated[datetime.date, BeforeValidator(_iso_date),
                   WithJsonSchema({"type": "string", "format": "date", "description": "a date, YYYY-MM-DD"})]
 
 
-class WaiverSpec(_SpecModel):
+class WaiverSpec(SpecModel):
     """A known failure the gate accepts, with why and until when (:mod:`hydrocreep.gate.waivers`)."""
 
     point: Annotated[StrictStr, Field(min_length=1, description="the operating point's name")]
@@ -507,7 +216,7 @@ class WaiverSpec(_SpecModel):
     expires: Annotated[_Date, Field(description="the last day the waiver applies (YYYY-MM-DD)")]
 
 
-class DesignSpec(_SpecModel):
+class DesignSpec(SpecModel):
     """A hydraulic transformer design and the operating points to judge it at.
 
     A spec file may also hold ``extends: base.yaml`` (a path relative to it): the base spec is
