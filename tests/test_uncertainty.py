@@ -280,6 +280,20 @@ def test_sobol_indices_of_an_additive_model_are_the_variance_shares() -> None:
     assert [s.total for s in found] == pytest.approx([0.9, 0.1], abs=0.02)
 
 
+@pytest.mark.parametrize("seed", [0, 3])
+def test_the_bootstrap_intervals_follow_the_seed(seed: int) -> None:
+    """The same seed gives the same indices and the same 95 % intervals, seed 0 included: SALib
+    seeds its bootstrap only for a seed it reads as true, and at 0 it had drawn from numpy's
+    global generator, so two runs in one process gave different half widths."""
+    from scipy.special import ndtri
+
+    def model(u: np.ndarray) -> np.ndarray:
+        return 3.0 * ndtri(u[:, 0]) + math.sqrt(12.0) * u[:, 1]
+
+    first, second = (sobol_indices(model, ["x1", "x2"], 2**8, seed=seed) for _ in range(2))
+    assert first == second
+
+
 def test_the_prototype_ranking_is_stable_under_a_change_of_seed() -> None:
     rankings = []
     for seed in (1, 2):

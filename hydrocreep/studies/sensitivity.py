@@ -119,7 +119,11 @@ def sobol_indices(model: Callable[[FloatArray], FloatArray], names: Sequence[str
     y = np.asarray(model(u), dtype=float)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        found = analyze.analyze(problem, y, calc_second_order=False, seed=seed, print_to_console=False)
+        # SALib seeds its bootstrap only where ``if seed:`` holds, and draws from numpy's global
+        # generator otherwise: a SeedSequence is always true, and default_rng makes of it the
+        # stream it makes of the int itself, so every seed, 0 included, gives its own intervals
+        found = analyze.analyze(problem, y, calc_second_order=False, seed=np.random.SeedSequence(seed),
+                                print_to_console=False)
     return [Sensitivity(name, float(found["S1"][k]), float(found["ST"][k]), float(found["S1_conf"][k]),
                         float(found["ST_conf"][k])) for k, name in enumerate(names)]
 
