@@ -27,9 +27,10 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 if TYPE_CHECKING:
-    from hydrocreep.model.design import Transformer
+    from hydrocreep.model.design import OperatingConditions, Transformer
 
-__all__ = ["ThrottlePoint", "machine_throttle_points", "rated_throttle_coefficient", "throttle_operating_points"]
+__all__ = ["ThrottlePoint", "linearised_inputs", "machine_throttle_points", "rated_throttle_coefficient",
+           "throttle_operating_points"]
 
 FloatArray = NDArray[np.float64]
 TWO_PI = 2.0 * math.pi
@@ -91,6 +92,17 @@ def machine_throttle_points(transformer: Transformer, viscosity: ArrayLike, swas
     V_A, V_B, _ = geometry.port_displacements(scale, t.wrap_angle_A, t.wrap_angle_B, t.wrap_angle_T, swash_angle)
     return throttle_operating_points(np.abs(V_A), np.abs(V_B), supply_pressure, coefficient, viscosity,
                                      t.mechanical_loss, t.viscous_loss, t.leakage_coefficient)
+
+
+def linearised_inputs(transformer: Transformer, conditions: OperatingConditions, leakage_coefficient: ArrayLike,
+                      demand: ArrayLike) -> tuple[Transformer, OperatingConditions]:
+    """The inputs the closed form judges a throttle load with: the machine's leakage coefficient
+    replaced by the linearisation's ``C_s'`` [-] and the load flow by its constant demand
+    ``Q*/2`` [m^3/s] (:class:`ThrottlePoint`, the module's docstring)."""
+    import dataclasses
+
+    return (dataclasses.replace(transformer, leakage_coefficient=leakage_coefficient),
+            dataclasses.replace(conditions, load_flow=demand))
 
 
 def rated_throttle_coefficient(rated_flow: float, rated_pressure: float) -> float:

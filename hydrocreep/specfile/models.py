@@ -352,11 +352,11 @@ class DesignSpec(SpecModel):
         transformer, fluid, conditions = self.transformer_design(), self.fluid_properties(), self.operating_conditions()
         throttles = self.throttle_points()
         if throttles:
-            import dataclasses
+            from hydrocreep.model.loads import linearised_inputs
 
-            transformer = dataclasses.replace(
-                transformer, leakage_coefficient=np.array([p.leakage_coefficient for p in throttles]))
-            conditions = dataclasses.replace(conditions, load_flow=np.array([p.demand for p in throttles]))
+            transformer, conditions = linearised_inputs(transformer, conditions,
+                                                        np.array([p.leakage_coefficient for p in throttles]),
+                                                        np.array([p.demand for p in throttles]))
         return transformer, fluid, conditions
 
 

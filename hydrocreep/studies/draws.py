@@ -313,13 +313,12 @@ def _with_throttle_boundary(assessment: CreepAssessment, raw: Inputs, coefficien
 def _linearised_throttle(inputs: Inputs, coefficient: float) -> tuple[Inputs, Inputs]:
     """The inputs with the load flow at each draw's throttle operating flow, and with the
     throttle linearised there (:mod:`hydrocreep.model.loads`, docs/derivations.md section 9)."""
-    from hydrocreep.model.loads import machine_throttle_points
+    from hydrocreep.model.loads import linearised_inputs, machine_throttle_points
 
     t, f, c = inputs
     found = machine_throttle_points(t, f.viscosity, c.swash_angle, c.supply_pressure, coefficient)
-    return ((t, f, dataclasses.replace(c, load_flow=found.flow)),
-            (dataclasses.replace(t, leakage_coefficient=found.leakage_coefficient), f,
-             dataclasses.replace(c, load_flow=found.demand)))
+    linear_t, linear_c = linearised_inputs(t, c, found.leakage_coefficient, found.demand)
+    return (t, f, dataclasses.replace(c, load_flow=found.flow)), (linear_t, f, linear_c)
 
 
 def _refuse_overflow(spec: DesignSpec, index: int, loaded: LoadedSpec | None, message: str) -> NoReturn:

@@ -366,10 +366,12 @@ def _as_judged(spec: DesignSpec, index: int, inputs: tuple[Any, Fluid, Operating
     (:meth:`hydrocreep.specfile.models.DesignSpec.judge_inputs`), not its flow as a constant demand."""
     if spec.load.type != "throttle":
         return inputs
+    from hydrocreep.model.loads import linearised_inputs
+
     throttle = spec.throttle_points()[index]
     transformer, fluid, conditions = inputs
-    return (dataclasses.replace(transformer, leakage_coefficient=throttle.leakage_coefficient), fluid,
-            dataclasses.replace(conditions, load_flow=throttle.demand))
+    transformer, conditions = linearised_inputs(transformer, conditions, throttle.leakage_coefficient, throttle.demand)
+    return transformer, fluid, conditions
 
 
 def _si_arguments(duration: Any, start_angle: Any, load_steps: Any) -> tuple[Any, Any, Any]:
