@@ -463,8 +463,17 @@ def test_a_cluster_run_that_succeeds_prints_nothing_on_stderr(tmp_path: Path) ->
     """distributed printed a heartbeat traceback (CommClosedError, logged at ERROR by a worker
     whose scheduler closed first) at the shutdown of a --workers 2 run that succeeded. Worker
     logs are not the user's: a chunk that fails reaches them as an error of the run. Here a
-    chunk logs such an error on its worker, deterministically, and a real run is made."""
+    chunk logs such an error on its worker, deterministically, and a real run is made. The
+    dashboard's usual port 8787 is held meanwhile, as another cluster on the machine would hold
+    it: the scheduler's HTTP server had warned on stderr that it was taken."""
     pytest.importorskip("distributed")
+    import contextlib
+    import socket
+
+    held = socket.socket()
+    with contextlib.suppress(OSError):   # already taken by someone else: the same condition
+        held.bind(("", 8787))
+        held.listen(1)
     code = (
         "import logging\n"
         "from hydrocreep.studies.cluster import chunk_mapper\n"
@@ -480,6 +489,7 @@ def test_a_cluster_run_that_succeeds_prints_nothing_on_stderr(tmp_path: Path) ->
                           "--workers", "2"], capture_output=True, text=True, timeout=300, check=False)
     assert run.returncode == 0 and "2,000 units drawn" in run.stdout, run.stderr
     assert run.stderr == ""
+    held.close()
 
 
 @pytest.mark.slow

@@ -61,8 +61,11 @@ def chunk_mapper(workers: int | None = None, scheduler: str | None = None
             # succeeded; only a critical one is shown
             cluster = stack.enter_context(distributed.LocalCluster(
                 n_workers=workers, threads_per_worker=1, processes=True, silence_logs=logging.CRITICAL,
-                # ports the system chooses and no dashboards: runs on one machine never contend
-                scheduler_port=0, dashboard_address=None, worker_dashboard_address=None))
+                # ports the system chooses and no dashboards: runs on one machine never contend. The
+                # scheduler serves HTTP (its health routes) even without a dashboard, on 8787 unless
+                # told otherwise, and warns on stderr where that port is taken (another cluster)
+                scheduler_port=0, dashboard_address=None, worker_dashboard_address=None,
+                scheduler_kwargs={"dashboard": False, "dashboard_address": ":0"}))
             client = stack.enter_context(distributed.Client(cluster))
 
         def map_chunks(function: Callable[..., Any], arguments: Sequence[tuple[Any, ...]],
