@@ -20,7 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hydrocreep.engines.searches import Bracket, Search, Stage, Staged, run_alone
+from hydrocreep.engines.searches import Bracket, Search, Stage, Staged, engine_answer, run_alone
 from hydrocreep.model.assessment import CreepAssessment
 from hydrocreep.model.design import Fluid, OperatingConditions, Transformer
 from hydrocreep.model.modes import Cavitation
@@ -93,10 +93,8 @@ def lowest_stable_flows(transformer: Transformer, fluid: Fluid, conditions: Oper
     """The exact engine's lowest stable flow and speed of the points ``rows`` (fields arrays over
     all points, or scalars; ``cavitation`` each point's model, ``guesses`` each point's closed-form
     Q_BL [m^3/s]); every search advances in one batched start-up a round. The other points get NaN."""
-    from hydrocreep.engines.exact_batch import lowest_speeds_of
-
     return run_alone(lowest_stable_flows_staged(transformer, fluid, conditions, cavitation, rows, guesses),
-                     lowest_speeds_of)
+                     engine_answer)
 
 
 def lowest_stable_flows_staged(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
@@ -136,10 +134,8 @@ def lowest_stable_flows_staged(transformer: Transformer, fluid: Fluid, condition
 def with_engine_boundary(assessment: CreepAssessment, transformer: Transformer, fluid: Fluid,
                          conditions: OperatingConditions, cavitation: Sequence[Cavitation], rows: np.ndarray) -> CreepAssessment:
     """:func:`with_engine_boundary_staged` run on its own."""
-    from hydrocreep.engines.exact_batch import lowest_speeds_of
-
     return run_alone(with_engine_boundary_staged(assessment, transformer, fluid, conditions, cavitation, rows),
-                     lowest_speeds_of)
+                     engine_answer)
 
 
 def with_engine_boundary_staged(assessment: CreepAssessment, transformer: Transformer, fluid: Fluid,

@@ -319,11 +319,10 @@ def nonlinear_judgements(
     shortcut: bool = True,
 ) -> list[EngineJudgement]:
     """:func:`nonlinear_judgements_staged` run on its own."""
-    from hydrocreep.engines.exact_batch import lowest_speeds_of
-    from hydrocreep.engines.searches import run_alone
+    from hydrocreep.engines.searches import engine_answer, run_alone
 
     return run_alone(nonlinear_judgements_staged(transformer, fluid, conditions, linear, cavitation, with_margin, gates,
-                                                 shortcut), lowest_speeds_of)
+                                                 shortcut), engine_answer)
 
 
 def nonlinear_judgements_staged(

@@ -344,8 +344,8 @@ class _StepStops:
     steadily at its load flow (Eq. 17, and Eq. 12 at omega' = 0), stops after a step of the
     demand: ``stops(points, flows)``, all on the exact engine at once."""
 
-    def __init__(self, systems: Any, codes: NDArray[np.intp], measured: bool = False) -> None:
-        self.systems, self.codes, self.measured = systems, codes, measured
+    def __init__(self, systems: Any, codes: NDArray[np.intp]) -> None:
+        self.systems, self.codes = systems, codes
         self.speed = systems.steady_speed
         self.pressure = systems.pressure_for(self.speed, 0.0)
         self.horizon = _engine_horizon(systems)
@@ -360,12 +360,11 @@ class _StepStops:
                         self.horizon[points], self.codes[points])
 
     def __call__(self, points: NDArray[np.intp], flows: FloatArray) -> NDArray[Any]:
-        """Whether each stops (``measured``: the signed least speed [rad/s], at or below 0 where it stops)."""
-        from hydrocreep.engines.exact_batch import lowest_speeds_within, stops_within
+        """Whether each stops."""
+        from hydrocreep.engines.exact_batch import stops_within
 
         stepped = self.systems.take(points, load_flow=flows)
-        run = lowest_speeds_within if self.measured else stops_within
-        return run(stepped, self.speed[points], self.pressure[points], self.horizon[points], self.codes[points])
+        return stops_within(stepped, self.speed[points], self.pressure[points], self.horizon[points], self.codes[points])
 
 
 def engine_step_down_floor(system: Any, cavitation: Cavitation) -> float:
@@ -378,10 +377,9 @@ def engine_step_down_floor(system: Any, cavitation: Cavitation) -> float:
 
 def engine_step_down_floors(systems: Any, codes: NDArray[np.intp]) -> FloatArray:
     """:func:`engine_step_down_floors_staged` run on its own."""
-    from hydrocreep.engines.exact_batch import lowest_speeds_of
-    from hydrocreep.engines.searches import run_alone
+    from hydrocreep.engines.searches import engine_answer, run_alone
 
-    found: FloatArray = run_alone(engine_step_down_floors_staged(systems, codes), lowest_speeds_of)
+    found: FloatArray = run_alone(engine_step_down_floors_staged(systems, codes), engine_answer)
     return found
 
 
@@ -395,7 +393,7 @@ def engine_step_down_floors_staged(systems: Any, codes: NDArray[np.intp]) -> Sta
     (:data:`~hydrocreep.engines.searches.Staged`), to share its rounds with other searches."""
     from hydrocreep.engines.searches import Stage
 
-    stops = _StepStops(systems, codes, measured=True)
+    stops = _StepStops(systems, codes)
     Q1 = np.asarray(systems.load_flow, dtype=float)
     found = yield Stage([floor_search(flow, speed) for flow, speed in zip(Q1.tolist(), stops.speed.tolist())],
                         stops.request, ("step-down floors on the exact engine", "points"))
@@ -432,17 +430,10 @@ def gating_floors(assessment: CreepAssessment, transformer: Transformer, fluid: 
                   conditions: OperatingConditions, cavitation: NDArray[np.object_], constant_flow: NDArray[np.bool_],
                   on_engine: bool) -> tuple[StepDownFloor, Any, NDArray[np.bool_]]:
     """:func:`gating_floors_staged` run on its own."""
-    from hydrocreep.engines.searches import run_alone
+    from hydrocreep.engines.searches import engine_answer, run_alone
 
     return run_alone(gating_floors_staged(assessment, transformer, fluid, conditions, cavitation, constant_flow, on_engine),
-                     _answer)
-
-
-def _answer(requests: list[Any]) -> list[FloatArray]:
-    """The engine's answer to search stages' requests (imported only when a stage asks)."""
-    from hydrocreep.engines.exact_batch import lowest_speeds_of
-
-    return lowest_speeds_of(requests)
+                     engine_answer)
 
 
 def gating_floors_staged(assessment: CreepAssessment, transformer: Transformer, fluid: Fluid,

@@ -32,7 +32,7 @@ from typing import Any, TypeVar
 
 import numpy as np
 
-__all__ = ["Bracket", "Search", "Stage", "Staged", "advance_stages", "advance_together", "reporting", "run_alone",
+__all__ = ["Bracket", "Search", "Stage", "Staged", "advance_stages", "advance_together", "engine_answer", "reporting", "run_alone",
            "run_staged", "stops"]
 
 R = TypeVar("R")
@@ -214,6 +214,15 @@ def run_alone(computation: Staged[R], answer: Callable[[list[Any]], list[np.ndar
     """:func:`run_staged` of one computation."""
     result: R = run_staged([computation], answer)[0]
     return result
+
+
+def engine_answer(requests: list[Any]) -> list[np.ndarray]:
+    """The exact engine's answer to a round's requests (:func:`hydrocreep.engines.exact_batch.lowest_speeds_of`),
+    the engine imported only once a stage asks: a computation that needs no simulation (a
+    judgement at linear fidelity) does not load it."""
+    from hydrocreep.engines.exact_batch import lowest_speeds_of
+
+    return lowest_speeds_of(requests)
 
 
 def advance_together(searches: Sequence[Search[R]], stops: Callable[[np.ndarray, np.ndarray], np.ndarray],

@@ -211,23 +211,15 @@ def _searched(loaded: Sequence[LoadedSpec], counts: list[int], fidelity: Fidelit
     (:func:`_step_down`) and, above linear fidelity, its lowest stable flow and speed on the
     exact engine (:func:`_engine_boundaries`, recorded in ``boundaries``). Their searches share
     their rounds: one batched engine run a round for all three (:func:`hydrocreep.engines.searches.run_staged`)."""
-    from hydrocreep.engines.searches import run_staged
+    from hydrocreep.engines.searches import engine_answer, run_staged
 
     staged: list[Staged[Any]] = [
         _engine_judgements(loaded, counts, fidelity, assessment, linear, gates, inputs, map_chunks),
         _step_down(loaded, counts, assessment, *inputs, fidelity != "linear")]
     if fidelity != "linear":
         staged.append(_engine_boundaries(loaded, counts, assessment, inputs, linear, *boundaries))
-    engine, floors, *bounded = run_staged(staged, _engine_answer, _SEARCHED)
+    engine, floors, *bounded = run_staged(staged, engine_answer, _SEARCHED)
     return engine, floors, bounded[0] if bounded else assessment
-
-
-def _engine_answer(requests: list[Any]) -> list[np.ndarray]:
-    """The exact engine's answer to a round of the searches' requests (imported only when a
-    search asks: a linear judgement does not load the engine)."""
-    from hydrocreep.engines.exact_batch import lowest_speeds_of
-
-    return lowest_speeds_of(requests)
 
 
 def _engine_judgements(loaded: Sequence[LoadedSpec], counts: list[int], fidelity: Fidelity,

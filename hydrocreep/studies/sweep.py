@@ -367,10 +367,9 @@ class _Engine:
                    with_margin: bool) -> list[Any]:
         """Every point's engine judgement (``assessment`` and ``inputs`` flat: one value a point);
         a point the closed form cannot assess is not simulated (its verdict ``unstable``, as in judge)."""
-        from hydrocreep.engines.exact_batch import lowest_speeds_of
-        from hydrocreep.engines.searches import run_alone
+        from hydrocreep.engines.searches import engine_answer, run_alone
 
-        found: list[Any] = run_alone(self._judgements(assessment, inputs, with_margin), lowest_speeds_of)
+        found: list[Any] = run_alone(self._judgements(assessment, inputs, with_margin), engine_answer)
         return found
 
     def _judgements(self, assessment: CreepAssessment, inputs: tuple[Transformer, Fluid, OperatingConditions],
@@ -408,9 +407,8 @@ class _Engine:
         the engine's boundary where it started the point, the closed form's elsewhere, as judge
         reports them (:func:`hydrocreep.engines.creep_boundary.with_engine_boundary`)."""
         from hydrocreep.engines.creep_boundary import with_engine_boundary_staged
-        from hydrocreep.engines.exact_batch import lowest_speeds_of
         from hydrocreep.engines.fidelity import STARTING
-        from hydrocreep.engines.searches import run_staged
+        from hydrocreep.engines.searches import engine_answer, run_staged
 
         inputs = (transformer, fluid, conditions)
         linear = np.ravel(assessment.verdicts())
@@ -418,7 +416,7 @@ class _Engine:
         started = np.nonzero([verdict in STARTING for verdict in linear])[0]
         found, boundary = run_staged([self._judgements(assessment, inputs, True),
                                       with_engine_boundary_staged(assessment, *inputs, [self.cavitation] * linear.size,
-                                                                  started)], lowest_speeds_of)
+                                                                  started)], engine_answer)
         return (np.array([VERDICTS.index(j.verdict) for j in found], dtype=np.int8),
                 np.array([j.margin for j in found], dtype=float), np.array([j.limited_by for j in found], dtype=object),
                 np.asarray(boundary.lowest_stable_flow, dtype=float), np.asarray(boundary.lowest_stable_speed, dtype=float))
