@@ -664,4 +664,4 @@ def start_up_stops(systems: SlideSystems, duration: FloatArray, codes: IntArray)
 def start_up_lowest_speeds(systems: SlideSystems, duration: FloatArray, codes: IntArray) -> FloatArray:
     """:func:`lowest_speeds_within` of each point's start-up from breakaway (Eq. 14) [rad/s]:
     at or below 0 exactly where :func:`start_up_stops` finds a stop."""
-    return lowest_speeds_within(systems, np.zeros(len(systems)), systems.start_pressure, duration, codes)
+    return lowest_speeds_of([StartUps.from_breakaway(systems, duration, codes)])[0]
