@@ -18,7 +18,7 @@ import pytest
 from hydrocreep.engines.creep_boundary import FLOW_RTOL, flow_search
 from hydrocreep.engines.fidelity import MARGIN_RTOL, margin_search
 from hydrocreep.engines.load_changes import ENGINE_TOLERANCE, floor_search
-from hydrocreep.engines.searches import Search, advance_together
+from hydrocreep.engines.searches import Probes, Search, advance_together
 
 
 def run(search: Search[object], outcome: Callable[[float], bool | float]) -> tuple[object, list[float]]:
@@ -168,3 +168,53 @@ def test_a_judgement_runs_its_engine_searches_in_shared_rounds() -> None:
     assert judged.margins["nonlinear"].tolist() == [j.margin for j in margins]
     assert judged.lowest_stable_flows["nonlinear"].tolist() == np.asarray(boundary.lowest_stable_flow).tolist()
     assert judged.step_down.flow.tolist() == floors[0].flow.tolist()
+
+
+def rounds_of(search: Probes[object], outcome: Callable[[float], bool | float]) -> tuple[object, int]:
+    """The search's result and the rounds it took (calls of the answer), each value answered by ``outcome``."""
+    calls: list[int] = []
+
+    def answer(_: np.ndarray, values: np.ndarray) -> np.ndarray:
+        calls.append(values.size)
+        answers = [outcome(v) for v in values.tolist()]
+        return np.array(answers, dtype=bool if isinstance(answers[0], bool) else float)
+
+    return advance_together([search], answer)[0], len(calls)
+
+
+@pytest.mark.parametrize("boundary", [0.37, 0.999, 1.05, 3.3])
+def test_two_values_a_round_locate_a_margin_in_four_rounds(boundary: float) -> None:
+    """k* on a measure smooth in ln k, ln(c/k), the anchors k = 1 and the gate in one round: the
+    crossing extrapolated from them is tried as a pair (exact here: the measure is linear in
+    ln k), so the bracket is 5 % wide after round 2, the estimate inside it is the boundary to
+    rounding, and the pair around it ends the search: at most four rounds, where one value a
+    round takes at least six (two anchors, a doubling or halving, Brent's steps, the last probe)."""
+    found, rounds = rounds_of(margin_search(50.0, gate=1.1, together=True), lambda k: math.log(boundary / k))
+    margin, limited_by = found  # type: ignore[misc]
+    assert limited_by == "creep" and boundary / (1.0 + MARGIN_RTOL) <= margin <= boundary
+    assert rounds <= 4
+
+
+def test_a_search_asking_several_values_is_sent_their_outcomes_and_batches_as_alone() -> None:
+    """A search may yield a tuple (hydrocreep.engines.searches.Probes) and is sent a tuple of the
+    same length; batched with one-value searches, every search gets the outcomes it gets alone."""
+    received: list[object] = []
+
+    def pairs() -> Probes[object]:
+        first = yield (0.1, 0.7)
+        received.append(first)
+        second = yield 0.4
+        received.append(second)
+        return (first, second)
+
+    def single(value: float) -> Search[object]:
+        outcome = yield value
+        return outcome
+
+    def answer(_: np.ndarray, values: np.ndarray) -> np.ndarray:
+        return values - 0.5
+
+    alone = advance_together([pairs()], answer)
+    assert received == [(-0.4, pytest.approx(0.2)), pytest.approx(-0.1)]
+    together = advance_together([single(0.9), pairs(), single(0.2)], answer)
+    assert together[1] == alone[0] and together[0] == pytest.approx(0.4) and together[2] == pytest.approx(-0.3)

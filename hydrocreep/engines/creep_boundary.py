@@ -20,7 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hydrocreep.engines.searches import Bracket, Search, Stage, Staged, engine_answer, run_alone
+from hydrocreep.engines.searches import Bracket, Probes, Stage, Staged, engine_answer, run_alone
 from hydrocreep.model.assessment import CreepAssessment
 from hydrocreep.model.design import Fluid, OperatingConditions, Transformer
 from hydrocreep.model.modes import Cavitation
@@ -50,12 +50,12 @@ class CreepBoundary:
     speed: np.ndarray
 
 
-def flow_search(guess: float, scale: float, rtol: float = FLOW_RTOL) -> Search[float]:
+def flow_search(guess: float, scale: float, rtol: float = FLOW_RTOL) -> Probes[float]:
     """One point's search (:mod:`hydrocreep.engines.searches`): yields load flows [m^3/s] to
     try, is sent whether the start-up at that flow stops (a bool, or the engine's signed least
     speed), and returns the least flow known not to stop. ``guess`` is tried first (the closed
     form's Q_BL, where positive), else ``scale`` (the point's own flow); the bracket then grows by
-    :data:`_FIRST_STEP`, doubled each step, and is narrowed to ``rtol``: by Brent's method on the
+    :data:`_FIRST_STEP`, doubled each step, and is narrowed to ``rtol``: by interpolating the
     measure where one was sent, else by bisection. Returns 0 where zero flow does not stop and
     NaN where no flow up to 2**40 steps does not stop."""
     bracket = Bracket(-math.inf, math.inf, high_stops=False)   # the largest flow known to stop, the least known not to
@@ -82,7 +82,7 @@ def flow_search(guess: float, scale: float, rtol: float = FLOW_RTOL) -> Search[f
         return not bracket.high - bracket.low > rtol * bracket.high
 
     if bracket.measured:
-        yield from bracket.interpolated(float, float, rtol * bracket.low, narrow)
+        yield from bracket.paired(float, float, 0.25 * rtol * bracket.low, narrow)
     while not narrow():
         yield from bracket.probe(0.5 * (bracket.low + bracket.high))
     return bracket.high

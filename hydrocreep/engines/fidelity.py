@@ -29,7 +29,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Callable, Generator, Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
@@ -41,7 +41,7 @@ from hydrocreep.model.design import Fluid, OperatingConditions, Transformer, poi
 from hydrocreep.model.modes import FIDELITIES, Cavitation, Fidelity, LoadModel
 
 if TYPE_CHECKING:
-    from hydrocreep.engines.searches import Staged
+    from hydrocreep.engines.searches import Probes, Staged
 
 #: The verdicts with a start-up to simulate (the others say there is none).
 STARTING = (Verdict.STABLE, Verdict.CREEPS)
@@ -139,27 +139,29 @@ def engine_margin(stops: Callable[[float], bool], limit: float, rtol: float = MA
     """(k*, what limits it) for ``stops(k)``, whether the start-up with the impulse scaled by k
     stops, taken to be monotone in k (a larger impulse overshoots further: Z falls as 1/k); the
     impulse may grow at most to ``limit``. The search is :func:`margin_search`'s."""
-    search = margin_search(limit, rtol, gate)
+    search = margin_search(limit, rtol, gate)   # one value a round: sent bools, it never asks a pair
     try:
         factor = next(search)
         while True:
+            assert not isinstance(factor, tuple)
             factor = search.send(stops(factor))
     except StopIteration as finished:
         result: tuple[float, str] = finished.value
         return result
 
 
-def margin_search(limit: float, rtol: float = MARGIN_RTOL,
-                  gate: float | None = None) -> Generator[float, bool | float, tuple[float, str]]:
+def margin_search(limit: float, rtol: float = MARGIN_RTOL, gate: float | None = None,
+                  together: bool = False) -> Probes[tuple[float, str]]:
     """The search of :func:`engine_margin` as a generator: it yields each factor k to try, is
     sent whether the start-up with the impulse scaled by k stops (a bool, or the engine's signed
     least speed, :mod:`hydrocreep.engines.searches`), and returns (k*, what limits it), so that
     many points' searches can advance together (:func:`engine_margins`).
 
-    k = 1 and the ``gate`` (``min_margin``) are tried first, so that the verdict and the gate's
+    k = 1 and the ``gate`` (``min_margin``) are tried first (``together``: in one round, for an
+    engine whose cost is a call's, not a start-up's), so that the verdict and the gate's
     decision are each one simulation's, exact; the bracket they leave is widened by doubling or
-    halving, then narrowed in ln k to ``rtol``: by Brent's method on the measure where one was
-    sent, else by bisection. Returns the largest k known not to stop: below 1 exactly when the
+    halving, then narrowed in ln k to ``rtol``: by interpolating the measure where one was sent
+    (:meth:`~hydrocreep.engines.searches.Bracket.paired`), else by bisection. Returns the largest k known not to stop: below 1 exactly when the
     point creeps, at least the gate exactly when it passes. It is limited by ``breakaway``
     wherever no stop was found below the limit: the bracket's upper end is still the limit
     itself (a start-up that stops only at the limit, where the start pressure is 0 to rounding,
@@ -171,25 +173,53 @@ def margin_search(limit: float, rtol: float = MARGIN_RTOL,
     if not top > 0.0:
         return 0.0, "breakaway"
     bracket = Bracket(0.0, math.inf, high_stops=True)   # the largest k known not to stop, the least known to stop
-    for anchor in sorted({1.0, gate if gate is not None and gate > 0 else 1.0}):
-        yield from bracket.probe(min(anchor, top))
+    anchors = tuple(sorted({min(anchor, top) for anchor in (1.0, gate if gate is not None and gate > 0 else 1.0)}))
+    if together:
+        yield from bracket.probes(anchors)
+    for anchor in anchors if not together else ():
+        yield from bracket.probe(anchor)
     while bracket.high == math.inf:
         if bracket.low >= top:
             return top, "breakaway"
-        yield from bracket.probe(min(2.0 * bracket.low, top))
+        yield from _widened(bracket, min(2.0 * bracket.low, top), top)
     while bracket.low == 0.0:
         if bracket.high < _SMALLEST_MARGIN:
             return 0.0, "creep"
-        yield from bracket.probe(bracket.high / 2.0)
+        yield from _widened(bracket, bracket.high / 2.0, top)
 
     def narrow() -> bool:
         return not bracket.high / bracket.low - 1.0 > rtol
 
     if bracket.measured:
-        yield from bracket.interpolated(math.log, math.exp, math.log1p(rtol), narrow)
+        yield from bracket.paired(math.log, math.exp, 0.25 * math.log1p(rtol), narrow)
     while not narrow():
         yield from bracket.probe(math.sqrt(bracket.low * bracket.high))
     return bracket.low, "breakaway" if bracket.high >= top else "creep"
+
+
+#: The relative spacing of the pair tried around a margin's extrapolated crossing.
+_WIDENING_PAIR = 0.05
+
+
+def _widened(bracket: Any, furthest: float, top: float) -> Probes[None]:
+    """One step of a margin's search before it has a bracket (every k tried stops, or none):
+    where the known end and the point beside it (:attr:`~hydrocreep.engines.searches.Bracket.previous`)
+    have measures, a pair :data:`_WIDENING_PAIR` apart around the crossing extrapolated through
+    them in ln k (:func:`~hydrocreep.engines.searches.inverse_interpolation`), no further out than
+    ``furthest``; else ``furthest`` alone (the doubling or halving)."""
+    from hydrocreep.engines.searches import inverse_interpolation
+
+    downward = bracket.low == 0.0
+    end, at_end = (bracket.high, bracket.at_high) if downward else (bracket.low, bracket.at_low)
+    beside = bracket.previous
+    if beside is not None and not isinstance(beside[1], bool) and not isinstance(at_end, bool) and beside[0] > 0.0:
+        x = inverse_interpolation([(math.log(beside[0]), beside[1]), (math.log(end), at_end)])
+        if math.isfinite(x) and ((x < math.log(end)) if downward else (x > math.log(end))):
+            k = math.exp(max(x, math.log(furthest)) if downward else min(x, math.log(furthest)))
+            pair = (k * (1.0 - _WIDENING_PAIR), k) if downward else (k, min(k * (1.0 + _WIDENING_PAIR), top))
+            yield from bracket.probes(tuple(sorted(set(pair))))
+            return
+    yield from bracket.probe(furthest)
 
 
 def engine_margins(stops: Callable[[np.ndarray, np.ndarray], np.ndarray], limits: Sequence[float],
@@ -253,7 +283,7 @@ def _start_up_judgements(systems: Any, codes: np.ndarray, with_margin: bool,
         return StartUps.from_breakaway(scaled, horizon[points], codes[points])
 
     limits = systems.breakaway_limit.tolist()
-    searches = [margin_search(limit, MARGIN_RTOL, gate) for limit, gate in zip(limits, gates)]
+    searches = [margin_search(limit, MARGIN_RTOL, gate, together=True) for limit, gate in zip(limits, gates)]
     found = yield Stage(searches, ask, ("margins k* on the exact engine", "points"))
     return [EngineJudgement(Verdict.STABLE if margin >= 1.0 else Verdict.CREEPS, margin, limited_by,
                             breakaway_margin=limit)

@@ -420,7 +420,7 @@ def floor_search(flow: float, steady_speed: float, rtol: float = ENGINE_TOLERANC
         return not bracket.high - bracket.low > width
 
     if bracket.measured:
-        yield from bracket.interpolated(float, float, width, narrow)
+        yield from bracket.paired(float, float, 0.25 * width, narrow)
     while not narrow():
         yield from bracket.probe(0.5 * (bracket.low + bracket.high))
     return bracket.high

@@ -6,6 +6,10 @@ search's question in one vectorised call a round, so each point's search is the 
 run alone, whatever else is in the batch (the same inputs give the same result however they
 are batched).
 
+A search may also yield several values at once, a tuple (:data:`Probes`), and is sent their
+outcomes as a tuple: a round then tries each of them, so that a search which knows roughly
+where its answer lies can bracket it from both sides in one round.
+
 What a search is sent is either a bool (the start-up stops) or a signed measure, a float at
 or below 0 exactly where it stops (the exact engine's least speed,
 :func:`hydrocreep.engines.exact_batch.lowest_speeds_within`). With measures at both ends of its
@@ -32,13 +36,15 @@ from typing import Any, TypeVar
 
 import numpy as np
 
-__all__ = ["Bracket", "Search", "Stage", "Staged", "advance_stages", "advance_together", "engine_answer", "reporting", "run_alone",
-           "run_staged", "stops"]
+__all__ = ["Bracket", "Probes", "Search", "Stage", "Staged", "advance_stages", "advance_together", "engine_answer",
+           "inverse_interpolation", "reporting", "run_alone", "run_staged", "stops"]
 
 R = TypeVar("R")
 #: a search: yields a value to try, is sent whether the start-up stops there (a bool, or a
 #: measure at or below 0 where it stops), returns its result
 Search = Generator[float, "bool | float", R]
+#: a search that may also yield several values a round (a tuple), and is then sent their outcomes (a tuple)
+Probes = Generator["float | tuple[float, ...]", Any, R]
 #: Brent's steps before an interpolating search gives up and bisects what is left.
 _BRENT_STEPS = 60
 #: Who is told of the searches' progress in this context (:func:`reporting`), or None.
@@ -72,6 +78,8 @@ class Bracket:
         self.low, self.high, self.high_stops = low, high, high_stops
         self.at_low: bool | float = not high_stops
         self.at_high: bool | float = high_stops
+        #: the last end the bracket moved from, with its outcome (a third point to interpolate through)
+        self.previous: tuple[float, bool | float] | None = None
 
     def probe(self, value: float) -> Search[None]:
         """Try ``value`` if it lies inside the bracket, and narrow the bracket by its outcome."""
@@ -80,9 +88,24 @@ class Bracket:
 
     def record(self, value: float, outcome: bool | float) -> None:
         if stops(outcome) == self.high_stops:
+            if math.isfinite(self.high):
+                self.previous = (self.high, self.at_high)
             self.high, self.at_high = value, outcome
         else:
+            if math.isfinite(self.low):
+                self.previous = (self.low, self.at_low)
             self.low, self.at_low = value, outcome
+
+    def probes(self, values: tuple[float, ...]) -> Probes[None]:
+        """Try the ``values`` that lie inside the bracket in one round, and narrow it by their
+        outcomes (in order: a value the others have put outside is kept as :attr:`previous`)."""
+        inside = tuple(value for value in values if self.low < value < self.high)
+        if inside:
+            for value, outcome in zip(inside, (yield inside)):
+                if self.low < value < self.high:
+                    self.record(value, outcome)
+                elif not isinstance(outcome, bool):   # beside the end it moved: a third point
+                    self.previous = (value, outcome)
 
     @property
     def measured(self) -> bool:
@@ -119,6 +142,62 @@ class Bracket:
             yield from self.probe(backward(stopping + (-0.5 if self.high_stops else 0.5) * xtol))
 
 
+    def paired(self, forward: Callable[[float], float], backward: Callable[[float], float], half: float,
+               done: Callable[[], bool], first_alone: bool = True) -> Probes[None]:
+        """Narrow the bracket until ``done()``, in the coordinate ``x = forward(value)``
+        (``backward`` its inverse): by inverse interpolation of the measure
+        (:func:`inverse_interpolation` through both ends and the point :attr:`previous`, where they
+        have measures), one value at the estimate and then, once an estimate has been tried, two
+        values ``2 half`` apart around the next (so that an estimate within ``half`` of the
+        crossing ends the search in that round; without ``first_alone`` a pair from the first); by bisection where an end has no measure, the
+        estimate falls outside, or the last round did not halve the bracket. Every value tried
+        lies inside the bracket, so it stays one (docs/derivations.md section 23)."""
+        widths, estimated = [math.inf, math.inf], not first_alone
+        while not done():
+            low, high = forward(self.low), forward(self.high)
+            # an estimate is taken while the bracket keeps halving every two rounds (an estimate
+            # next to the crossing moves one end little, the next pair ends the search)
+            estimate = self._estimate(forward) if high - low <= 0.5 * widths[-2] else math.nan
+            widths.append(high - low)
+            if not low <= estimate <= high:
+                yield from self.probe(backward(0.5 * (low + high)))
+                continue
+            step = min(half, 0.25 * (high - low))
+            centre = min(max(estimate, low + step), high - step)   # a crossing at an end: tried beside it
+            if not estimated:
+                estimated = True
+                yield from self.probe(backward(centre))
+                continue
+            yield from self.probes((backward(centre - step), backward(centre + step)))
+
+    def _estimate(self, forward: Callable[[float], float]) -> float:
+        """Where the measure is 0 by :func:`inverse_interpolation` in ``x = forward(value)``
+        through the ends and :attr:`previous` (NaN where an end has no measure)."""
+        if not self.measured:
+            return math.nan
+        points = [(forward(self.low), float(self.at_low)), (forward(self.high), float(self.at_high))]
+        if self.previous is not None and not isinstance(self.previous[1], bool):
+            points.append((forward(self.previous[0]), float(self.previous[1])))
+        return inverse_interpolation(points)
+
+
+def inverse_interpolation(points: Sequence[tuple[float, float]]) -> float:
+    """Where a function through ``points`` (two or three ``(x, f(x))``) is 0 by inverse
+    interpolation, Lagrange's polynomial of x in f (the secant through two points; through
+    three exact for an f whose inverse is quadratic, and close for a smooth f near its root, as
+    in Brent's method); NaN where two values of f are equal."""
+    total = 0.0
+    for i, (x_i, f_i) in enumerate(points):
+        weight = 1.0
+        for j, (_, f_j) in enumerate(points):
+            if j != i:
+                if f_i == f_j:
+                    return math.nan
+                weight *= f_j / (f_j - f_i)
+        total += x_i * weight
+    return total
+
+
 @dataclass(frozen=True)
 class Stage:
     """Searches of one kind and how a round asks about them: ``ask(points, values)`` turns the
@@ -126,7 +205,7 @@ class Stage:
     answer of :func:`advance_stages` turns into their outcomes (a bool array, or measures);
     ``what`` (a description and the unit counted) names them in the progress reports."""
 
-    searches: Sequence[Search[Any]]
+    searches: Sequence[Search[Any] | Probes[Any]]
     ask: Callable[[np.ndarray, np.ndarray], Any]
     what: tuple[str, str] = ("engine searches", "points")
 
@@ -145,7 +224,7 @@ def advance_stages(stages: Sequence[Stage], answer: Callable[[list[Any]], list[n
     (every search of every stage counted: a display that shows one stage at a time)."""
     report = _REPORT.get()
     found: list[dict[int, Any]] = [{} for _ in stages]
-    pending: list[dict[int, float]] = [{} for _ in stages]
+    pending: list[dict[int, Any]] = [{} for _ in stages]
     for stage, done, going in zip(stages, found, pending):
         for k, search in enumerate(stage.searches):
             try:
@@ -154,23 +233,40 @@ def advance_stages(stages: Sequence[Stage], answer: Callable[[list[Any]], list[n
                 done[k] = finished.value
     while any(pending):
         live = [n for n, going in enumerate(pending) if going]
-        points = [np.fromiter(pending[n], dtype=np.intp, count=len(pending[n])) for n in live]
-        asked = [stages[n].ask(rows, np.fromiter(pending[n].values(), dtype=float, count=rows.size))
-                 for n, rows in zip(live, points)]
-        for n, rows, outcomes in zip(live, points, answer(asked)):
-            _send(stages[n].searches, rows, outcomes, found[n], pending[n])
+        asked_rows = [_flattened(pending[n]) for n in live]
+        asked = [stages[n].ask(rows, values) for n, (rows, values, _) in zip(live, asked_rows)]
+        for n, (_, _, sizes), outcomes in zip(live, asked_rows, answer(asked)):
+            _send(stages[n].searches, sizes, outcomes, found[n], pending[n])
         if report is not None:
             _report(report, stages, found, live, what)
     return [[done[k] for k in range(len(stage.searches))] for stage, done in zip(stages, found)]
 
 
-def _send(searches: Sequence[Search[Any]], points: np.ndarray, outcomes: np.ndarray, found: dict[int, Any],
-          pending: dict[int, float]) -> None:
-    """Each search of ``points`` sent its outcome; one that finishes moves from ``pending`` to ``found``."""
+def _flattened(going: dict[int, Any]) -> tuple[np.ndarray, np.ndarray, list[int]]:
+    """The searches going and the values they ask, one row a value (a search that asks a tuple
+    has a row for each of its values), and the size of each search's question (0: one value, not
+    a tuple)."""
+    if not any(isinstance(asked, tuple) for asked in going.values()):
+        rows = np.fromiter(going, dtype=np.intp, count=len(going))
+        return rows, np.fromiter(going.values(), dtype=float, count=rows.size), [0] * rows.size
+    sizes = [len(asked) if isinstance(asked, tuple) else 0 for asked in going.values()]
+    rows = np.repeat(np.fromiter(going, dtype=np.intp, count=len(going)), [max(size, 1) for size in sizes])
+    values = [value for asked in going.values() for value in (asked if isinstance(asked, tuple) else (asked,))]
+    return rows, np.array(values, dtype=float), sizes
+
+
+def _send(searches: Sequence[Search[Any] | Probes[Any]], sizes: list[int], outcomes: np.ndarray,
+          found: dict[int, Any], pending: dict[int, Any]) -> None:
+    """Each search going (in ``pending``'s order, its question of ``sizes``) sent its outcome, or
+    its outcomes as a tuple; one that finishes moves from ``pending`` to ``found``."""
     as_sent = bool if outcomes.dtype == np.bool_ else float
-    for k, outcome in zip(points.tolist(), outcomes.tolist()):
+    listed = [as_sent(outcome) for outcome in outcomes.tolist()]
+    at = 0
+    for k, size in zip(list(pending), sizes):
+        sent: Any = tuple(listed[at:at + size]) if size else listed[at]
+        at += max(size, 1)
         try:
-            pending[k] = searches[k].send(as_sent(outcome))
+            pending[k] = searches[k].send(sent)
         except StopIteration as finished:
             found[k] = finished.value
             del pending[k]
@@ -225,7 +321,7 @@ def engine_answer(requests: list[Any]) -> list[np.ndarray]:
     return lowest_speeds_of(requests)
 
 
-def advance_together(searches: Sequence[Search[R]], stops: Callable[[np.ndarray, np.ndarray], np.ndarray],
+def advance_together(searches: Sequence[Search[R] | Probes[R]], stops: Callable[[np.ndarray, np.ndarray], np.ndarray],
                      what: tuple[str, str] = ("engine searches", "points")) -> list[R]:
     """Each search's result; ``stops(points, values)`` says, for the searches ``points`` (an
     index array) and the values they ask for, whether each start-up stops (a bool array, or

@@ -17,13 +17,14 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Any
 
 import numpy as np
 
 from hydrocreep.engines.fidelity import STARTING, gate_speeds
-from hydrocreep.engines.searches import Bracket, Search, advance_together, stops
+from hydrocreep.engines.searches import Bracket, Probes, advance_together, inverse_interpolation, stops
+from hydrocreep.errors import LimitError
 from hydrocreep.model.assessment import assess_points
 from hydrocreep.model.design import joined, rows_of
 from hydrocreep.model.modes import Cavitation
@@ -34,10 +35,14 @@ __all__ = ["VALUE_RTOL", "EngineCandidate", "crossing_search", "refined_on_engin
 #: The relative width [-] to which a suggestion's value is located on the engine (the advice
 #: prints three or four digits).
 VALUE_RTOL = 1e-4
-#: The factors on the closed form's change tried in turn until the engine passes: small steps
-#: first (the two crossings are within a few per cent where the cavity is brief, so the bracket
-#: left to bisect is narrow), then doublings, up to 32 times the change before it is given up.
-_GROWTH = (1.0, 1.1, 1.25, 1.5, 2.0, 4.0, 8.0, 16.0, 32.0)
+#: The factors on the closed form's change tried in the first round, together (the two
+#: crossings are within a few per cent where the cavity is brief): three measures to interpolate.
+_FIRST = (1.0, 1.1, 1.25)
+#: The largest factor on the change tried before the suggestion is given up.
+_MOST = 32.0
+#: Rounds a search may take to find its bracket (each at least doubles its reach, up to
+#: :data:`_MOST`): a bound, far above what a search needs.
+_ROUNDS = 200
 
 
 @dataclasses.dataclass(frozen=True)
@@ -56,43 +61,97 @@ class EngineCandidate:
 
 
 def crossing_search(present: float, suggested: float, low: float, high: float,
-                    rtol: float = VALUE_RTOL) -> Search[float | None]:
-    """One suggestion's search (:mod:`hydrocreep.engines.searches`; sent True, or a measure at or
-    below 0, where the value *fails* the gate): the value nearest ``present`` known to pass,
-    within ``rtol`` of the crossing, starting from ``suggested`` and moving away from ``present``
-    by the factors of :data:`_GROWTH` on the change, clipped to ``[low, high]``; None where no
-    value tried passes. The bracket left is narrowed by Brent's method on the measure where both
-    its ends have one, else by bisection."""
-    failing: tuple[float, bool | float] = (present, True)
-    passing: tuple[float, bool | float] | None = None
+                    rtol: float = VALUE_RTOL) -> Probes[float | None]:
+    """One suggestion's search (:data:`hydrocreep.engines.searches.Probes`; each outcome True, or a
+    measure at or below 0, where the value *fails* the gate): the value nearest ``present`` known
+    to pass, within ``rtol`` of the crossing, on the line ``present + t (suggested - present)``
+    clipped to ``[low, high]`` and to ``t <=`` :data:`_MOST`; None where no value on it passes.
+
+    The first round tries the factors :data:`_FIRST` together; until one passes, each round tries
+    a pair ``rtol/2`` apart around the crossing extrapolated through the failing measures (or
+    twice as far, without them); the bracket left is narrowed by
+    :meth:`~hydrocreep.engines.searches.Bracket.paired`, pairs around the interpolated crossing,
+    so that the round whose estimate is within ``rtol/4`` of it ends the search (docs/derivations.md
+    section 23); by bisection where the outcomes are bools."""
     change = suggested - present
-    tried = math.nan
-    for factor in _GROWTH:
-        value = min(max(present + change * factor, low), high)
-        if value in (tried, present):
-            break
-        tried = value
-        outcome = yield value
-        if not stops(outcome):
-            passing = (value, outcome)
-            break
-        failing = (value, outcome)
-    if passing is None:
+    reach = (high - present) / change if change > 0 else (low - present) / change if change < 0 else 0.0
+    top = min(_MOST, reach)
+    if not top > 0.0:
         return None
-    bracket = Bracket(min(failing[0], passing[0]), max(failing[0], passing[0]), high_stops=failing[0] > passing[0])
-    bracket.at_low, bracket.at_high = (failing[1], passing[1]) if failing[0] < passing[0] else (passing[1], failing[1])
+
+    def value(t: float) -> float:
+        return min(max(present + change * t, low), high)
+
+    tried: dict[float, bool | float] = {0.0: True}   # the present fails
+    probes: tuple[float, ...] = tuple(sorted({min(t, top) for t in _FIRST}))
+    for _ in range(_ROUNDS):
+        outcomes = yield tuple(value(t) for t in probes)
+        tried.update(zip(probes, outcomes))
+        fail, passing = _ends(tried)
+        if passing is not None:
+            break
+        if fail >= top:
+            return None
+        probes = _reaching(tried, fail, top, rtol * abs(value(fail)) / (4.0 * abs(change)))
+    else:
+        raise LimitError(f"the advice's search on the exact engine found no bracket in {_ROUNDS} rounds")
+    bracket = _bracket(tried, value, fail, passing)
 
     def passes() -> float:
         return bracket.low if bracket.high_stops else bracket.high
 
-    def narrow() -> bool:
+    def done() -> bool:
         return not bracket.high - bracket.low > rtol * abs(passes())
 
-    if bracket.measured:
-        yield from bracket.interpolated(float, float, rtol * min(abs(bracket.low), abs(bracket.high)), narrow)
-    while not narrow():
+    yield from bracket.paired(float, float, 0.25 * rtol * abs(value(passing)), done, first_alone=False)
+    while not done():
         yield from bracket.probe(0.5 * (bracket.low + bracket.high))
     return passes()
+
+
+def _measured(tried: dict[float, bool | float]) -> list[tuple[float, float]]:
+    """The factors tried with a measure (a nonzero float: a 0 is a start-up the closed form says
+    does not start, no slope), in order."""
+    return sorted((t, m) for t, m in tried.items() if not isinstance(m, bool) and m != 0.0 and math.isfinite(m))
+
+
+def _ends(tried: dict[float, bool | float]) -> tuple[float, float | None]:
+    """The least factor known to pass (None if none) and the largest below it known to fail."""
+    passing = min((t for t, m in tried.items() if not stops(m)), default=None)
+    fail = max(t for t, m in tried.items() if stops(m) and (passing is None or t < passing))
+    return fail, passing
+
+
+def _bracket(tried: dict[float, bool | float], value: Callable[[float], float], fail: float, passing: float) -> Bracket:
+    """The bracket on the value between the factors ``fail`` and ``passing``, its outcomes at
+    both ends, and the measured value nearest it as the third point to interpolate through."""
+    failing, passed = value(fail), value(passing)
+    bracket = Bracket(min(failing, passed), max(failing, passed), high_stops=failing > passed)
+    bracket.at_low, bracket.at_high = (tried[fail], tried[passing]) if failing < passed else (tried[passing], tried[fail])
+    others = [(t, m) for t, m in _measured(tried) if t not in (fail, passing)]
+    if others:
+        t, m = min(others, key=lambda point: min(abs(point[0] - fail), abs(point[0] - passing)))
+        bracket.previous = (value(t), m)
+    return bracket
+
+
+def _reaching(tried: dict[float, bool | float], fail: float, top: float, half: float) -> tuple[float, ...]:
+    """The next round's factors where nothing passes yet: a pair around the crossing extrapolated
+    (:func:`~hydrocreep.engines.searches.inverse_interpolation`) through the last three, or two,
+    failing measures, at most twice as far as the furthest tried; that furthest alone where there
+    is no slope to extrapolate (bools, or a measure that does not rise)."""
+    furthest = min(top, 2.0 * max(fail, 1.0))
+    failing = [(t, m) for t, m in _measured(tried) if t <= fail]
+    estimate = math.nan
+    for points in (failing[-3:], failing[-2:]):
+        if len(points) >= 2:
+            estimate = inverse_interpolation(points)
+            if fail < estimate:
+                break
+    if not fail < estimate:
+        return (furthest,)
+    centre = min(max(estimate, fail + 2.0 * half), furthest)
+    return tuple(sorted({min(centre - half, top), min(centre + half, top)}))
 
 
 def refined_on_engine(candidates: Sequence[EngineCandidate]) -> list[float | None]:
