@@ -48,7 +48,10 @@ plugins:
         python:
           paths: [.]
           options:
-            docstring_style: null
+            # the numpydoc sections (Parameters, Returns, Raises, Attributes) as tables, one row a
+            # quantity; without a style they ran together into one paragraph, and the * of a unit
+            # (kg*m^2, N*m) turned the text between two of them italic
+            docstring_style: numpy
             show_source: false
             show_root_heading: true
             heading_level: 2

@@ -25,7 +25,21 @@ def _given(value: Any) -> str:
 def number(name: str, value: Any, *, low: float = -math.inf, high: float = math.inf, low_included: bool = True,
            high_included: bool = True, none: bool = False, unit: str = "") -> float | None:
     """``value`` as a float: a real number within ``low .. high`` (ends included or not), or
-    None where ``none``; ``unit`` says which (SI) number is expected, for the message."""
+    None where ``none``; ``unit`` says which (SI) number is expected, for the message.
+
+    Parameters
+    ----------
+    name : the argument's name, for the message
+    value : what the caller passed
+    low, high : the interval the number must lie in, in ``unit``
+    low_included, high_included : whether ``low``, ``high`` themselves are allowed
+    none : whether None is accepted (and returned)
+    unit : the (SI) unit of the number expected, for the message; empty for none
+
+    Returns
+    -------
+    number : ``value`` as a float, in ``unit``; None where ``none`` and ``value`` is None
+    """
     if value is None and none:
         return None
     what = f"a{' finite' if math.isinf(low) and math.isinf(high) else ''} number{f' in {unit}' if unit else ''}"
@@ -45,7 +59,21 @@ def number(name: str, value: Any, *, low: float = -math.inf, high: float = math.
 def number_range(name: str, value: Any, *, low: float = -math.inf, low_included: bool = True, none: bool = False,
                  unit: str = "") -> tuple[float, float] | None:
     """``value`` as ``(min, max)``: two numbers (:func:`number`, above ``low``), the first not
-    above the second; or None where ``none``."""
+    above the second; or None where ``none``.
+
+    Parameters
+    ----------
+    name : the argument's name, for the message
+    value : what the caller passed: two numbers
+    low : the lowest value either number may take, in ``unit``
+    low_included : whether ``low`` itself is allowed
+    none : whether None is accepted (and returned)
+    unit : the (SI) unit of the numbers expected, for the message; empty for none
+
+    Returns
+    -------
+    bounds : ``(min, max)``, in ``unit``; None where ``none`` and ``value`` is None
+    """
     if value is None and none:
         return None
     if isinstance(value, (str, bytes)) or not isinstance(value, Iterable) or len(items := list(value)) != 2:
@@ -61,7 +89,19 @@ def number_range(name: str, value: Any, *, low: float = -math.inf, low_included:
 
 def whole(name: str, value: Any, *, low: int = 0, high: int | None = None, none: bool = False) -> int | None:
     """``value`` as an int: an integer (not a float, even 2.0: nothing is rounded) within
-    ``low .. high``, or None where ``none``."""
+    ``low .. high``, or None where ``none``.
+
+    Parameters
+    ----------
+    name : the argument's name, for the message
+    value : what the caller passed
+    low, high : the interval the integer must lie in (``high`` None: no upper end), [-]
+    none : whether None is accepted (and returned)
+
+    Returns
+    -------
+    integer : ``value``, [-]; None where ``none`` and ``value`` is None
+    """
     if value is None and none:
         return None
     if isinstance(value, bool) or not isinstance(value, numbers.Integral):
@@ -74,14 +114,35 @@ def whole(name: str, value: Any, *, low: int = 0, high: int | None = None, none:
 
 
 def flag(name: str, value: Any) -> bool:
-    """``value``, which must be True or False (not 0, 1 or 'yes')."""
+    """``value``, which must be True or False (not 0, 1 or 'yes').
+
+    Parameters
+    ----------
+    name : the argument's name, for the message
+    value : what the caller passed
+
+    Returns
+    -------
+    flag : ``value``
+    """
     if not isinstance(value, bool):
         raise ArgumentError(name, f"expected True or False, got {_given(value)}")
     return value
 
 
 def text(name: str, value: Any, *, none: bool = False) -> str | None:
-    """``value``, which must be a string (or None where ``none``)."""
+    """``value``, which must be a string (or None where ``none``).
+
+    Parameters
+    ----------
+    name : the argument's name, for the message
+    value : what the caller passed
+    none : whether None is accepted (and returned)
+
+    Returns
+    -------
+    string : ``value``; None where ``none`` and ``value`` is None
+    """
     if value is None and none:
         return None
     if not isinstance(value, str):
@@ -90,7 +151,18 @@ def text(name: str, value: Any, *, none: bool = False) -> str | None:
 
 
 def path(name: str, value: Any, *, none: bool = False) -> Any:
-    """``value``, which must be a path (a string or an ``os.PathLike``), or None where ``none``."""
+    """``value``, which must be a path (a string or an ``os.PathLike``), or None where ``none``.
+
+    Parameters
+    ----------
+    name : the argument's name, for the message
+    value : what the caller passed
+    none : whether None is accepted (and returned)
+
+    Returns
+    -------
+    path : ``value`` as given (a string or an ``os.PathLike``); None where ``none`` and ``value`` is None
+    """
     if value is None and none:
         return None
     if not isinstance(value, (str, os.PathLike)):
@@ -101,7 +173,17 @@ def path(name: str, value: Any, *, none: bool = False) -> Any:
 
 def paths(name: str, value: Any) -> list[Any]:
     """``value``, a list (any iterable but a string) of paths; a single path is refused, since
-    a string iterated would be its characters."""
+    a string iterated would be its characters.
+
+    Parameters
+    ----------
+    name : the argument's name, for the message
+    value : what the caller passed
+
+    Returns
+    -------
+    paths : a list of the paths, as given
+    """
     if isinstance(value, (str, bytes, os.PathLike)):
         raise ArgumentError(name, f"expected a list of paths, got the single path {_given(value)}: give [path]")
     if not isinstance(value, Iterable):
@@ -113,7 +195,17 @@ def paths(name: str, value: Any) -> list[Any]:
 
 
 def callable_or_none(name: str, value: Any) -> Callable[..., Any] | None:
-    """``value``, a callable or None."""
+    """``value``, a callable or None.
+
+    Parameters
+    ----------
+    name : the argument's name, for the message
+    value : what the caller passed
+
+    Returns
+    -------
+    function : ``value``, a callable or None
+    """
     if value is not None and not callable(value):
         raise ArgumentError(name, f"expected a function or None, got {_given(value)}")
     return cast("Callable[..., Any] | None", value)

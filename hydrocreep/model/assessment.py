@@ -131,18 +131,42 @@ class CreepAssessment:
 
     @property
     def shape(self) -> tuple[int, ...]:
+        """The shape of the points' arrays."""
         return self.verdict_code.shape
 
     def verdict(self, index: int | tuple[int, ...] = ()) -> Verdict:
-        """The verdict of one point (the only one for a scalar assessment)."""
+        """The verdict of one point (the only one for a scalar assessment).
+
+        Parameters
+        ----------
+        index : the point's index into the assessment's arrays; ``()`` for a scalar assessment
+
+        Returns
+        -------
+        Verdict : the point's verdict
+        """
         return VERDICTS[int(self.verdict_code[index])]
 
     def verdicts(self) -> NDArray[np.object_]:
-        """All verdicts as an object array of :class:`Verdict`."""
+        """All verdicts as an object array of :class:`Verdict`.
+
+        Returns
+        -------
+        verdicts : one :class:`Verdict` per point, of the assessment's shape
+        """
         return np.asarray(VERDICTS, dtype=object)[self.verdict_code]
 
     def passed(self, min_margin: float | FloatArray = 1.0) -> NDArray[np.bool_]:
-        """Whether each point passes a gate: verdict ``stable`` and ``margin >= min_margin``."""
+        """Whether each point passes a gate: verdict ``stable`` and ``margin >= min_margin``.
+
+        Parameters
+        ----------
+        min_margin : the least margin ``Z/Z0`` the gate accepts (a scalar or one per point), [-]
+
+        Returns
+        -------
+        passed : whether each point passes (bool), of the assessment's shape
+        """
         with np.errstate(invalid="ignore"):
             return cast("NDArray[np.bool_]", (self.verdict_code == _CODE[Verdict.STABLE]) & (self.margin >= min_margin))
 
@@ -150,7 +174,12 @@ class CreepAssessment:
         """Points where an intermediate result of the model overflowed or is undefined (a value
         such as ``1e308`` where another was meant): they have no verdict, whatever the verdict
         code says. The quantities of Eq. 1-17 must be finite everywhere; the creep index also
-        wherever a creep verdict was reached with ``zeta < 1``."""
+        wherever a creep verdict was reached with ``zeta < 1``.
+
+        Returns
+        -------
+        non_finite : whether each point has a non-finite intermediate result (bool), of the assessment's shape
+        """
         core = (self.displacement_A, self.displacement_B, self.displacement_T, self.natural_frequency,
                 self.damping_ratio, self.steady_speed, self.steady_load_pressure, self.breakaway_pressure_B,
                 self.coulomb_torque)
@@ -179,7 +208,27 @@ def startup_min_load_pressure(
 ) -> FloatArray:
     """Lowest P_B of the closed-form start-up: ``P_B - P_B(steady)`` is a free response of
     Eq. 18 (P_B is affine in omega and omega', Eq. 12), starting from the start pressure and
-    falling (the resting rotor delivers nothing while the load draws Q_B)."""
+    falling (the resting rotor delivers nothing while the load draws Q_B).
+
+    Parameters
+    ----------
+    a, b : port displacement magnitudes ``|V_A|``, ``|V_B|`` (Eq. 1), [m^3/rev]
+    P_A : supply pressure, [Pa]
+    Q_B : load flow, [m^3/s]
+    J : rotor inertia, [kg*m^2]
+    beta : oil compressibility, [1/Pa]
+    V0 : oil volume between the transformer and the load, [m^3]
+    mu : dynamic viscosity, [Pa*s]
+    C_f, C_d, C_s : mechanical, viscous and leakage loss coefficients, [-]
+    impulse : breakaway impulse ``T_s - T_c`` (Eq. 14), [N*m]
+    omega_n : natural frequency (Eq. 15), [rad/s]
+    zeta : damping ratio (Eq. 16), [-]
+    P_B_steady : load pressure at the steady speed (Eq. 12), [Pa]
+
+    Returns
+    -------
+    P_B_min : lowest load pressure of the start-up, [Pa]
+    """
     start = dynamics.load_pressure_from_motion(a, b, P_A, 0.0, impulse / J, J, mu, C_f, C_d)
     rate = (-np.asarray(C_s) * b * start / (2 * np.pi * np.asarray(mu)) - np.asarray(Q_B)) / (
         np.asarray(beta) * np.asarray(V0))
@@ -199,6 +248,17 @@ def assess_points(
     All fields of the three inputs broadcast together; the result has the broadcast shape.
     The Coulomb torque is taken from Eq. 4 at the start state where the transformer gives
     none (``None``, or NaN entries of an array).
+
+    Parameters
+    ----------
+    transformer : Transformer, the machine (SI; fields scalars or arrays of the points)
+    fluid : Fluid, the oil (SI)
+    conditions : OperatingConditions, the operating points (SI)
+    verdicts_only : whether to compute only what the verdict and the margin need
+
+    Returns
+    -------
+    CreepAssessment : the results of every point, of the inputs' broadcast shape
 
     Raises
     ------

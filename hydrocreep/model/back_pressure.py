@@ -29,7 +29,16 @@ __all__ = ["cavitation_floor", "gauge_supply", "has_back_pressure", "refuse_with
 
 
 def gauge_supply(conditions: OperatingConditions) -> NDArray[np.float64]:
-    """The supply pressure relative to the tank, ``P_A - P_T`` [Pa] (Eq. 2-4)."""
+    """The supply pressure relative to the tank, ``P_A - P_T`` [Pa] (Eq. 2-4).
+
+    Parameters
+    ----------
+    conditions : OperatingConditions, the operating points (SI)
+
+    Returns
+    -------
+    gauge : ``P_A - P_T``, supply pressure relative to the tank, [Pa]
+    """
     gauge: NDArray[np.float64] = np.asarray(conditions.supply_pressure, dtype=float) - np.asarray(
         conditions.tank_pressure, dtype=float)
     return gauge
@@ -37,12 +46,30 @@ def gauge_supply(conditions: OperatingConditions) -> NDArray[np.float64]:
 
 def cavitation_floor(conditions: OperatingConditions) -> NDArray[np.float64]:
     """The load pressure relative to the tank at which the oil cavitates, ``0 - P_T`` [Pa]
-    (written so that ``P_T = 0`` gives +0.0, never -0.0)."""
+    (written so that ``P_T = 0`` gives +0.0, never -0.0).
+
+    Parameters
+    ----------
+    conditions : OperatingConditions, the operating points (SI)
+
+    Returns
+    -------
+    floor : ``-P_T``, cavitation floor of the load pressure relative to the tank, [Pa]
+    """
     return 0.0 - np.asarray(conditions.tank_pressure, dtype=float)
 
 
 def has_back_pressure(conditions: OperatingConditions) -> bool:
-    """Whether any point has a tank pressure other than 0."""
+    """Whether any point has a tank pressure other than 0.
+
+    Parameters
+    ----------
+    conditions : OperatingConditions, the operating points (SI)
+
+    Returns
+    -------
+    any_back_pressure : whether any tank pressure ``P_T`` is not 0
+    """
     return bool(np.any(np.asarray(conditions.tank_pressure, dtype=float) != 0.0))
 
 
@@ -50,7 +77,12 @@ def refuse_with_pistons(conditions: OperatingConditions) -> None:
     """Refuse a back pressure on the discrete-piston engine: with the pistons resolved, the
     tank port's torque ``P_T D_T`` is the averaged one only on average (the pistons facing the
     three ports do not sum to zero displacement at every angle), which that engine does not
-    model yet. An :class:`~hydrocreep.errors.InputError`."""
+    model yet. An :class:`~hydrocreep.errors.InputError`.
+
+    Parameters
+    ----------
+    conditions : OperatingConditions, the operating points (SI)
+    """
     from hydrocreep.errors import InputError
 
     if has_back_pressure(conditions):

@@ -66,6 +66,10 @@ def creep_index(
     natural_frequency : omega_n (Eq. 15), [rad/s]
     steady_speed : omega_0 (Eq. 17), [rad/s]
     static_friction_torque, coulomb_friction_torque : T_s, T_c, [N*m]
+
+    Returns
+    -------
+    Z : creep index (Eq. 25), [-]
     """
     impulse = np.asarray(static_friction_torque, dtype=float) - np.asarray(
         coulomb_friction_torque, dtype=float
@@ -135,6 +139,14 @@ def log_creep_threshold(zeta: ArrayLike) -> FloatArray:
     ``zeta >= 1`` (creep impossible) and NaN for NaN. Prefer this over
     :func:`creep_threshold` near ``zeta = 1``, where ``Z0`` underflows: ``ln Z0 < -745``
     for ``zeta > 1 - 9e-6``.
+
+    Parameters
+    ----------
+    zeta : damping ratio (Eq. 16), [-]
+
+    Returns
+    -------
+    log_Z0 : ``ln Z0``, natural logarithm of the creep threshold (Eq. 33), [-]; of the shape of ``zeta``
     """
     zeta = np.asarray(zeta, dtype=float)
     inside = (zeta > 0.0) & (zeta < 1.0)
@@ -213,7 +225,18 @@ class CriticalLine:
 
 def critical_line(zeta_min: float, zeta_max: float, points: int, log: bool = True) -> CriticalLine:
     """``points`` damping ratios from ``zeta_min`` to ``zeta_max`` (geometric, or even with
-    ``log=False``) and ``Z0`` at each (Eq. 33)."""
+    ``log=False``) and ``Z0`` at each (Eq. 33).
+
+    Parameters
+    ----------
+    zeta_min, zeta_max : ends of the damping ratios (Eq. 16), [-]
+    points : number of damping ratios, [-]
+    log : whether the ratios are spaced geometrically (else evenly)
+
+    Returns
+    -------
+    CriticalLine : the damping ratios and ``Z0`` at each, arrays of shape (points,)
+    """
     zeta = np.geomspace(zeta_min, zeta_max, points) if log else np.linspace(zeta_min, zeta_max, points)
     return CriticalLine(zeta, creep_threshold(zeta))
 
@@ -223,6 +246,14 @@ def creep_threshold(zeta: ArrayLike) -> FloatArray:
 
     ``Z0 -> inf`` as ``zeta -> 0`` and ``Z0 -> 0`` as ``zeta -> 1``; ``inf`` for
     ``zeta <= 0``, ``0`` for ``zeta >= 1``. See :func:`log_creep_threshold`.
+
+    Parameters
+    ----------
+    zeta : damping ratio (Eq. 16), [-]
+
+    Returns
+    -------
+    Z0 : creep threshold (Eq. 33), [-]; of the shape of ``zeta``
 
     Examples
     --------
@@ -239,6 +270,15 @@ def trough_speed_ratio(creep_index: ArrayLike, zeta: ArrayLike) -> FloatArray:
     Negative where the linear response would reverse (the rotor sticks at zero instead: it
     creeps); zero on the critical line. NaN for ``zeta >= 1`` or ``zeta <= 0``, where the
     response has no first trough of this kind.
+
+    Parameters
+    ----------
+    creep_index : Z (Eq. 25), [-]
+    zeta : damping ratio (Eq. 16), [-]
+
+    Returns
+    -------
+    ratio : ``omega_min / omega_0``, first-trough speed over steady speed, [-]
     """
     Z = np.asarray(creep_index, dtype=float)
     zeta = np.asarray(zeta, dtype=float)
@@ -258,6 +298,16 @@ def first_trough_time(
     """Time of the first speed trough after breakaway, ``t_1 = (phi_1 + pi)/omega_d`` (Eq. 29), [s].
 
     NaN outside ``0 < zeta < 1``.
+
+    Parameters
+    ----------
+    creep_index : Z (Eq. 25), [-]
+    zeta : damping ratio (Eq. 16), [-]
+    natural_frequency : omega_n (Eq. 15), [rad/s]
+
+    Returns
+    -------
+    t_1 : time of the first trough after breakaway (Eq. 29), [s]
     """
     Z = np.asarray(creep_index, dtype=float)
     zeta = np.asarray(zeta, dtype=float)
@@ -275,6 +325,17 @@ def lowest_stable_speed(
     """Lowest stable speed ``omega_L = Z0 (T_s - T_c) / (J omega_n)`` (Eq. 35), [rad/s].
 
     The steady speed at which the creep index equals the threshold. Zero for ``zeta >= 1``.
+
+    Parameters
+    ----------
+    threshold : Z0, creep threshold (Eq. 33), [-]
+    static_friction_torque, coulomb_friction_torque : T_s, T_c, [N*m]
+    rotor_inertia : J, [kg*m^2]
+    natural_frequency : omega_n (Eq. 15), [rad/s]
+
+    Returns
+    -------
+    omega_L : lowest stable speed (Eq. 35), [rad/s]
     """
     impulse = np.asarray(static_friction_torque, dtype=float) - np.asarray(
         coulomb_friction_torque, dtype=float
@@ -301,6 +362,18 @@ def lowest_stable_flow(
 
     The paper's Eq. 36 multiplies by ``2 pi`` where it must divide. Negative where the leakage
     flow alone keeps the rotor above ``omega_L``: then any load flow is stable.
+
+    Parameters
+    ----------
+    lowest_speed : omega_L (Eq. 35), [rad/s]
+    a, b : port displacement magnitudes ``|V_A|``, ``|V_B|`` (Eq. 1), [m^3/rev]
+    supply_pressure : P_A, [Pa]
+    viscosity : mu, dynamic viscosity, [Pa*s]
+    mechanical_loss, viscous_loss, leakage_coefficient : C_f, C_d, C_s, [-]
+
+    Returns
+    -------
+    Q_BL : lowest stable load flow (Eq. 36, corrected), [m^3/s]
     """
     a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
     C_f = np.asarray(mechanical_loss, dtype=float)

@@ -47,7 +47,16 @@ def ordered_changes(changes: Sequence[Sequence[float]]) -> list[LoadChange]:
     """The changes as ``(time, flow, ramp time)`` in time order, checked; raises
     :class:`~hydrocreep.errors.InputError` for two at one instant or a ramp that overlaps the
     next change. A ramp that ends past the next change by rounding alone is shortened to end
-    at it (``time + ramp <= next`` holds exactly afterwards)."""
+    at it (``time + ramp <= next`` holds exactly afterwards).
+
+    Parameters
+    ----------
+    changes : ``(time [s], flow [m^3/s], ramp time [s])`` of each change of the load flow, in any order
+
+    Returns
+    -------
+    changes : list of LoadChange, the changes in time order
+    """
     ordered = sorted((_checked(change) for change in changes), key=lambda change: change[0])
     for k, ((time, flow, over), (following, _, _)) in enumerate(itertools.pairwise(ordered)):
         if following == time:

@@ -99,7 +99,16 @@ _FIELD_NAMES: dict[type, tuple[str, ...]] = {}
 
 def field_names(cls: type) -> tuple[str, ...]:
     """The field names of a dataclass, once per class (``dataclasses.fields`` filters them anew
-    at every call, which slicing per-point results for 1,000 designs paid for thousands of times)."""
+    at every call, which slicing per-point results for 1,000 designs paid for thousands of times).
+
+    Parameters
+    ----------
+    cls : a dataclass
+
+    Returns
+    -------
+    names : its field names, in declaration order
+    """
     names = _FIELD_NAMES.get(cls)
     if names is None:
         names = _FIELD_NAMES[cls] = tuple(f.name for f in dataclasses.fields(cls))
@@ -107,13 +116,32 @@ def field_names(cls: type) -> tuple[str, ...]:
 
 
 def scalar(value: ArrayLike) -> float:
-    """A field of one operating point (a scalar or a one-element array) as a float, SI."""
+    """A field of one operating point (a scalar or a one-element array) as a float, SI.
+
+    Parameters
+    ----------
+    value : the field, SI
+
+    Returns
+    -------
+    float : its one value, SI
+    """
     return float(np.asarray(value, dtype=float))
 
 
 def point_of(item: _Item, index: int) -> _Item:
     """Point ``index`` of an input whose fields hold one value per point, as floats; a field
-    given once (a scalar or a one-element array) is every point's, and ``None`` stays ``None``."""
+    given once (a scalar or a one-element array) is every point's, and ``None`` stays ``None``.
+
+    Parameters
+    ----------
+    item : Transformer, Fluid or OperatingConditions (any dataclass of the solver's inputs), SI
+    index : the point, numbered from 0
+
+    Returns
+    -------
+    item : of the type of ``item``, its fields floats (or None), SI
+    """
     def value(field: Any) -> Any:
         if field is None:
             return None
@@ -126,7 +154,17 @@ def point_of(item: _Item, index: int) -> _Item:
 
 def rows_of(item: _Item, rows: Any) -> _Item:
     """The points ``rows`` (an index array) of an input whose array fields hold one value per
-    point; scalar fields and ``None`` are every point's and stay as they are."""
+    point; scalar fields and ``None`` are every point's and stay as they are.
+
+    Parameters
+    ----------
+    item : Transformer, Fluid or OperatingConditions (any dataclass of the solver's inputs), SI
+    rows : index array (or mask) of the points kept
+
+    Returns
+    -------
+    item : of the type of ``item``, its array fields those of the points ``rows``, SI
+    """
     def value(field: Any) -> Any:
         return np.asarray(field)[rows] if field is not None and np.ndim(field) else field
 
@@ -138,7 +176,17 @@ def joined(items: Sequence[_Item], sizes: Sequence[int] | None = None) -> _Item:
     """Inputs of several groups of points (one dataclass type; each field an array of its group's
     size in ``sizes``, or one value for all of it; one point each without ``sizes``) as one input
     of all their points, in the groups' order. A field left out (None) is NaN, as the Coulomb
-    torque of Eq. 4 is computed where NaN."""
+    torque of Eq. 4 is computed where NaN.
+
+    Parameters
+    ----------
+    items : inputs of one dataclass type (Transformer, Fluid or OperatingConditions), SI
+    sizes : number of points of each group, [-]; None for one point each
+
+    Returns
+    -------
+    item : of the type of the ``items``, each field an array of all the points, shape (sum(sizes),), SI
+    """
     counts = [1] * len(items) if sizes is None else list(sizes)
     kind = type(items[0])
 

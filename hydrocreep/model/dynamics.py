@@ -74,38 +74,96 @@ def coulomb_friction_torque(
     a, b : port displacement magnitudes ``|V_A|``, ``|V_B|``, [m^3/rev]
     supply_pressure, load_pressure : P_A, P_B, [Pa]
     mechanical_loss : C_f, mechanical friction torque loss coefficient, [-]
+
+    Returns
+    -------
+    T_c : Coulomb friction torque (Eq. 4), [N*m]
     """
     return _f(mechanical_loss) * (_f(supply_pressure) * _f(a) + _f(load_pressure) * _f(b)) / TWO_PI
 
 
 def driving_torque(a: ArrayLike, b: ArrayLike, supply_pressure: ArrayLike, load_pressure: ArrayLike) -> FloatArray:
-    """Torque of the port pressures on the rotor, ``(a P_A - b P_B) / 2pi`` (Eq. 11), [N*m]."""
+    """Torque of the port pressures on the rotor, ``(a P_A - b P_B) / 2pi`` (Eq. 11), [N*m].
+
+    Parameters
+    ----------
+    a, b : port displacement magnitudes ``|V_A|``, ``|V_B|`` (Eq. 1), [m^3/rev]
+    supply_pressure, load_pressure : P_A, P_B, [Pa]
+
+    Returns
+    -------
+    torque : driving torque of the port pressures (Eq. 11), [N*m]
+    """
     return (_f(a) * _f(supply_pressure) - _f(b) * _f(load_pressure)) / TWO_PI
 
 
 def viscous_friction_torque(
     a: ArrayLike, b: ArrayLike, speed: ArrayLike, viscosity: ArrayLike, viscous_loss: ArrayLike,
 ) -> FloatArray:
-    """Viscous friction torque ``T_d = C_d mu omega (a + b) / 2pi`` (Eq. 5), [N*m]."""
+    """Viscous friction torque ``T_d = C_d mu omega (a + b) / 2pi`` (Eq. 5), [N*m].
+
+    Parameters
+    ----------
+    a, b : port displacement magnitudes ``|V_A|``, ``|V_B|`` (Eq. 1), [m^3/rev]
+    speed : omega, rotor speed, [rad/s]
+    viscosity : mu, dynamic viscosity, [Pa*s]
+    viscous_loss : C_d, viscous friction loss coefficient, [-]
+
+    Returns
+    -------
+    T_d : viscous friction torque (Eq. 5), [N*m]
+    """
     return _f(viscous_loss) * _f(viscosity) * _f(speed) * (_f(a) + _f(b)) / TWO_PI
 
 
 def theoretical_flow(b: ArrayLike, speed: ArrayLike) -> FloatArray:
     """Flow swept by port B, ``Q_Bth = omega b / 2pi`` (Eq. 7), [m^3/s]; ``b`` [m^3/rev],
-    ``speed`` [rad/s]."""
+    ``speed`` [rad/s].
+
+    Parameters
+    ----------
+    b : port displacement magnitude ``|V_B|`` (Eq. 1), [m^3/rev]
+    speed : omega, rotor speed, [rad/s]
+
+    Returns
+    -------
+    Q_Bth : flow swept by port B (Eq. 7), [m^3/s]
+    """
     return _f(speed) * _f(b) / TWO_PI
 
 
 def leakage_flow(b: ArrayLike, load_pressure: ArrayLike, viscosity: ArrayLike, leakage_coefficient: ArrayLike) -> FloatArray:
     """Laminar leakage of port B, ``Q_S = C_s b P_B / (2pi mu)`` (Eq. 8), [m^3/s]; ``b``
-    [m^3/rev], ``load_pressure`` [Pa], ``viscosity`` [Pa*s], ``leakage_coefficient`` C_s [-]."""
+    [m^3/rev], ``load_pressure`` [Pa], ``viscosity`` [Pa*s], ``leakage_coefficient`` C_s [-].
+
+    Parameters
+    ----------
+    b : port displacement magnitude ``|V_B|`` (Eq. 1), [m^3/rev]
+    load_pressure : P_B, [Pa]
+    viscosity : mu, dynamic viscosity, [Pa*s]
+    leakage_coefficient : C_s, laminar leakage coefficient, [-]
+
+    Returns
+    -------
+    Q_S : leakage flow of port B (Eq. 8), [m^3/s]
+    """
     return _f(leakage_coefficient) * _f(b) * _f(load_pressure) / (TWO_PI * _f(viscosity))
 
 
 def breakaway_supply_pressure(a: ArrayLike, static_friction_torque: ArrayLike) -> FloatArray:
     """Supply pressure at which the resting rotor breaks away with the load port at 0,
     ``2pi T_s / a`` (Eq. 11 = T_s with P_B = 0), [Pa]: :func:`breakaway_load_pressure` is
-    positive above it."""
+    positive above it.
+
+    Parameters
+    ----------
+    a : port displacement magnitude ``|V_A|`` (Eq. 1), [m^3/rev]
+    static_friction_torque : T_s, [N*m]
+
+    Returns
+    -------
+    P_A : supply pressure of breakaway against a load port at 0, [Pa]
+    """
     return TWO_PI * _f(static_friction_torque) / _f(a)
 
 
@@ -117,6 +175,16 @@ def breakaway_load_pressure(
     The driving torque ``(a P_A - b P_B)/2pi`` of Eq. 11 equals the static friction ``T_s``
     there (the start state of Eq. 14). ``P_B0 <= 0`` means the supply alone cannot overcome
     ``T_s``: the rotor never breaks away at that supply pressure.
+
+    Parameters
+    ----------
+    a, b : port displacement magnitudes ``|V_A|``, ``|V_B|`` (Eq. 1), [m^3/rev]
+    supply_pressure : P_A, [Pa]
+    static_friction_torque : T_s, [N*m]
+
+    Returns
+    -------
+    P_B0 : load pressure at breakaway (Eq. 14), [Pa]
     """
     return TWO_PI * (driving_torque(a, 0.0, supply_pressure, 0.0) - _f(static_friction_torque)) / _f(b)
 
@@ -129,7 +197,21 @@ def breakaway_limit(a: ArrayLike, supply_pressure: ArrayLike, mechanical_loss: A
     ``J omega' = k (T_s - T_c)`` with ``omega = 0``, ``P_B = P_f``); a rotor whose impulse is that
     many times larger cannot break away at all. ``a``, ``b`` [m^3/rev] (with discrete pistons,
     2 pi times the displacement per radian of those facing each port), ``supply_pressure`` and
-    ``floor`` [Pa] relative to the tank (docs/derivations.md, section 24), ``impulse_torque`` [N*m]."""
+    ``floor`` [Pa] relative to the tank (docs/derivations.md, section 24), ``impulse_torque`` [N*m].
+
+    Parameters
+    ----------
+    a : port displacement magnitude ``|V_A|`` (Eq. 1), [m^3/rev]
+    supply_pressure : P_A relative to the tank, [Pa]
+    mechanical_loss : C_f, mechanical friction torque loss coefficient, [-]
+    impulse_torque : breakaway impulse ``T_s - T_c``, [N*m]
+    b : port displacement magnitude ``|V_B|`` (Eq. 1), [m^3/rev]
+    floor : P_f, cavitation floor of the load pressure relative to the tank, [Pa]
+
+    Returns
+    -------
+    limit : breakaway margin, the factor on the impulse ``T_s - T_c``, [-]
+    """
     held = driving_torque(a, 0.0, supply_pressure, 0.0) * (1.0 - _f(mechanical_loss))
     return (held - _f(b) * _f(floor) * (1.0 + _f(mechanical_loss)) / TWO_PI) / _f(impulse_torque)
 
@@ -158,6 +240,10 @@ def natural_frequency(
     compressibility : beta, oil compressibility (inverse bulk modulus), [1/Pa]
     fluid_volume : V0, oil volume between the transformer and the load, [m^3]
     mechanical_loss, viscous_loss, leakage_coefficient : C_f, C_d, C_s, [-]
+
+    Returns
+    -------
+    omega_n : undamped natural frequency (Eq. 15), [rad/s]
     """
     a, b = _f(a), _f(b)
     numerator = _stiffness_numerator(
@@ -178,6 +264,19 @@ def damping_ratio(
 
     The first term is the damping by leakage through port B, the second by viscous friction.
     Parameters as in :func:`natural_frequency`, plus ``viscosity`` mu, [Pa*s].
+
+    Parameters
+    ----------
+    a, b : ``|V_A|``, ``|V_B|``, [m^3/rev]
+    rotor_inertia : J, [kg*m^2]
+    compressibility : beta, oil compressibility (inverse bulk modulus), [1/Pa]
+    fluid_volume : V0, oil volume between the transformer and the load, [m^3]
+    viscosity : mu, dynamic viscosity, [Pa*s]
+    mechanical_loss, viscous_loss, leakage_coefficient : C_f, C_d, C_s, [-]
+
+    Returns
+    -------
+    zeta : damping ratio (Eq. 16), [-]
     """
     a, b, J, mu = _f(a), _f(b), _f(rotor_inertia), _f(viscosity)
     beta_V0 = _f(compressibility) * _f(fluid_volume)
@@ -205,6 +304,18 @@ def steady_speed(
 
     which is Eq. 17 with the common factor ``1/(4 pi^2 J beta V0)`` cancelled (the steady
     speed depends on neither inertia nor compressibility).
+
+    Parameters
+    ----------
+    a, b : ``|V_A|``, ``|V_B|``, [m^3/rev]
+    supply_pressure : P_A, [Pa]
+    load_flow : Q_B, flow drawn by the load at port B, [m^3/s]
+    viscosity : mu, dynamic viscosity, [Pa*s]
+    mechanical_loss, viscous_loss, leakage_coefficient : C_f, C_d, C_s, [-]
+
+    Returns
+    -------
+    omega_0 : steady rotor speed (Eq. 17), [rad/s]
     """
     a, b, C_f, C_s = _f(a), _f(b), _f(mechanical_loss), _f(leakage_coefficient)
     numerator = TWO_PI * (1.0 + C_f) * _f(load_flow) + a * _f(supply_pressure) * (1.0 - C_f) * C_s / _f(viscosity)
@@ -219,6 +330,20 @@ def load_pressure_from_motion(
     """Load pressure ``P_B`` that gives the sliding rotor its acceleration (Eq. 12 solved), [Pa].
 
     .. math:: P_B = \\frac{a P_A (1 - C_f) - C_d \\mu (a + b) \\omega - 2\\pi J \\dot\\omega}{b (1 + C_f)}
+
+    Parameters
+    ----------
+    a, b : ``|V_A|``, ``|V_B|``, [m^3/rev]
+    supply_pressure : P_A, [Pa]
+    speed : omega, rotor speed, [rad/s]
+    acceleration : omega', rotor acceleration, [rad/s^2]
+    rotor_inertia : J, [kg*m^2]
+    viscosity : mu, dynamic viscosity, [Pa*s]
+    mechanical_loss, viscous_loss : C_f, C_d, [-]
+
+    Returns
+    -------
+    P_B : load pressure (Eq. 12), [Pa]
     """
     a, b, C_f = _f(a), _f(b), _f(mechanical_loss)
     driving = a * _f(supply_pressure) * (1.0 - C_f)
@@ -231,7 +356,20 @@ def steady_load_pressure(
     a: ArrayLike, b: ArrayLike, supply_pressure: ArrayLike, steady_speed: ArrayLike,
     viscosity: ArrayLike, mechanical_loss: ArrayLike, viscous_loss: ArrayLike,
 ) -> FloatArray:
-    """Load pressure at the steady speed ``omega_0`` (Eq. 12 with ``omega' = 0``), [Pa]."""
+    """Load pressure at the steady speed ``omega_0`` (Eq. 12 with ``omega' = 0``), [Pa].
+
+    Parameters
+    ----------
+    a, b : ``|V_A|``, ``|V_B|``, [m^3/rev]
+    supply_pressure : P_A, [Pa]
+    steady_speed : omega_0 (Eq. 17), [rad/s]
+    viscosity : mu, dynamic viscosity, [Pa*s]
+    mechanical_loss, viscous_loss : C_f, C_d, [-]
+
+    Returns
+    -------
+    P_B : load pressure at the steady speed (Eq. 12), [Pa]
+    """
     return load_pressure_from_motion(
         a, b, supply_pressure, steady_speed, 0.0, 0.0, viscosity, mechanical_loss, viscous_loss
     )
@@ -285,7 +423,19 @@ def _basis_overdamped(t: Any, omega_n: Any, zeta: Any, q: Any, m: Any) -> tuple[
 
 
 def free_response_basis_at(t: float, omega_n: float, zeta: float) -> tuple[float, float]:
-    """:func:`free_response_basis` for one time and one system, in plain floats."""
+    """:func:`free_response_basis` for one time and one system, in plain floats.
+
+    Parameters
+    ----------
+    t : time, [s]
+    omega_n : natural frequency (Eq. 15), [rad/s]
+    zeta : damping ratio (Eq. 16), [-]
+
+    Returns
+    -------
+    EC : ``E C``, [-]
+    ES : ``E S``, [s]
+    """
     q = (zeta * zeta - 1.0) * omega_n * omega_n
     p = q * t * t
     if q < 0.0:
@@ -304,6 +454,17 @@ def free_response_basis(
     ``C = cosh(sqrt(q) t)``, ``S = sinh(sqrt(q) t)/sqrt(q)`` (cos and sin/omega_d when q < 0).
     Both are entire functions of ``q t^2``, so the result is smooth through ``zeta = 1``.
     The overdamped branch is written with decaying exponentials only, so it cannot overflow.
+
+    Parameters
+    ----------
+    t : time, [s]
+    omega_n : natural frequency (Eq. 15), [rad/s]
+    zeta : damping ratio (Eq. 16), [-]
+
+    Returns
+    -------
+    EC : ``E C``, [-]; of the broadcast shape of the inputs
+    ES : ``E S``, [s]; of the broadcast shape of the inputs
     """
     q = (zeta * zeta - 1.0) * omega_n * omega_n
     p = q * t * t
@@ -349,6 +510,10 @@ def sliding_speed(
     steady_speed : omega_0 (Eq. 17), [rad/s]
     initial_acceleration : s0, ``(T_s - T_c)/J`` at breakaway (Eq. 14), [rad/s^2]
     initial_speed : omega(0), [rad/s]; 0 at breakaway
+
+    Returns
+    -------
+    omega : rotor speed at ``t`` (Eq. 18, corrected Eq. 20-22), [rad/s]
     """
     omega_n, zeta, omega_0 = _f(omega_n), _f(zeta), _f(steady_speed)
     x0 = _f(initial_speed) - omega_0
@@ -364,6 +529,19 @@ def sliding_acceleration(
 
     ``x' = x'(t)`` is itself a free response with ``x'(0) = s0`` and
     ``x''(0) = -2 zeta wn s0 - wn^2 x0`` (from Eq. 18).
+
+    Parameters
+    ----------
+    t : time since breakaway, [s]
+    omega_n : natural frequency (Eq. 15), [rad/s]
+    zeta : damping ratio (Eq. 16), [-]
+    steady_speed : omega_0 (Eq. 17), [rad/s]
+    initial_acceleration : s0, ``(T_s - T_c)/J`` at breakaway (Eq. 14), [rad/s^2]
+    initial_speed : omega(0), [rad/s]; 0 at breakaway
+
+    Returns
+    -------
+    acceleration : omega', rotor acceleration at ``t``, [rad/s^2]
     """
     omega_n, zeta, omega_0 = _f(omega_n), _f(zeta), _f(steady_speed)
     x0 = _f(initial_speed) - omega_0
@@ -382,6 +560,24 @@ def sliding_rates(
     """Right-hand side ``(domega/dt, dP_B/dt)`` of Eq. 12 and Eq. 10 while sliding.
 
     Returns rotor acceleration [rad/s^2] and load-pressure rate [Pa/s].
+
+    Parameters
+    ----------
+    speed : omega, rotor speed, [rad/s]
+    load_pressure : P_B, [Pa]
+    a, b : ``|V_A|``, ``|V_B|``, [m^3/rev]
+    supply_pressure : P_A, [Pa]
+    load_flow : Q_B, [m^3/s]
+    rotor_inertia : J, [kg*m^2]
+    compressibility : beta, [1/Pa]
+    fluid_volume : V0, [m^3]
+    viscosity : mu, [Pa*s]
+    mechanical_loss, viscous_loss, leakage_coefficient : C_f, C_d, C_s, [-]
+
+    Returns
+    -------
+    acceleration : omega', rotor acceleration (Eq. 12), [rad/s^2]
+    pressure_rate : P_B', load-pressure rate (Eq. 10), [Pa/s]
     """
     a, b, omega, P_B = _f(a), _f(b), _f(speed), _f(load_pressure)
     C_f, mu = _f(mechanical_loss), _f(viscosity)
@@ -421,6 +617,18 @@ def first_free_zero(
       taken in ``(0, pi]``, and every ``pi`` after;
     - ``zeta = 1`` (within :data:`CRITICAL_BAND`): ``y = e^{-omega_n t} (y0 + (y1 + omega_n y0) t)``;
     - ``zeta > 1``: ``y = c1 e^{r1 t} + c2 e^{r2 t}`` vanishes once, where ``e^{(r1 - r2) t} = -c2/c1``.
+
+    Parameters
+    ----------
+    value : y(0), in the response's unit
+    rate : y'(0), in the response's unit per second
+    omega_n : natural frequency (Eq. 15), [rad/s]
+    zeta : damping ratio (Eq. 16), [-]
+
+    Returns
+    -------
+    t : first zero after 0, [s]; inf where there is none
+    spacing : time between later zeros, [s]; inf where there are none
     """
     shape = np.broadcast_shapes(*(np.shape(x) for x in (value, rate, omega_n, zeta)))
     g0, g1, wn, z = (np.broadcast_to(np.asarray(x, dtype=float), shape).ravel() for x in (value, rate, omega_n, zeta))
@@ -459,6 +667,18 @@ def first_extremum(
     The extremum is the first zero of ``y'`` (:func:`first_free_zero`), itself a free response
     with ``y'(0) = rate`` and ``y''(0) = -2 zeta omega_n rate - omega_n^2 value``; y there from
     :func:`sliding_speed`.
+
+    Parameters
+    ----------
+    value : y(0), in the response's unit
+    rate : y'(0), in the response's unit per second
+    omega_n : natural frequency (Eq. 15), [rad/s]
+    zeta : damping ratio (Eq. 16), [-]
+
+    Returns
+    -------
+    t : time of the first extremum after 0, [s]; inf where there is none
+    y : the response there, in its unit; NaN where there is none
     """
     value, rate, omega_n, zeta = (np.asarray(x, dtype=float) for x in (value, rate, omega_n, zeta))
     second = -2.0 * zeta * omega_n * rate - omega_n * omega_n * value

@@ -38,6 +38,10 @@ def displacement_scale(
         nomenclature calls R a "diameter", but Eq. 1 only gives the stroke ``2 R tan(gamma)``
         with R a radius.)
     swash_inclination : gamma, inclination of the swash plate, [rad]
+
+    Returns
+    -------
+    k : common factor of Eq. 1, [m^3/rev]
     """
     area = np.pi * np.asarray(piston_diameter, dtype=float) ** 2 / 4.0
     scale: NDArray[np.float64] = 2.0 * area * np.asarray(piston_count, dtype=float) * np.asarray(
@@ -67,6 +71,12 @@ def port_displacements(
     wrap_angle_A, wrap_angle_B, wrap_angle_T : effective wrap angles of the ports, [rad]
     swash_angle : delta, rotation of the swash plate (the control angle), [rad]
 
+    Returns
+    -------
+    V_A : signed displacement of port A (Eq. 1), [m^3/rev]
+    V_B : signed displacement of port B (Eq. 1), [m^3/rev]
+    V_T : signed displacement of port T (Eq. 1), [m^3/rev]
+
     Notes
     -----
     Measured from the centre of port A, with angles increasing from A towards B, Eq. 1 places B
@@ -92,5 +102,13 @@ def max_swash_angle(wrap_angle_T: ArrayLike) -> NDArray[np.float64]:
     """Largest swash angle for which port B still pumps: ``pi - alpha_T / 2``, [rad].
 
     At this angle ``V_B = 0`` (Eq. 1) and the load is decoupled from the rotor.
+
+    Parameters
+    ----------
+    wrap_angle_T : alpha_T, effective wrap angle of port T, [rad]
+
+    Returns
+    -------
+    delta_max : largest swash angle at which port B pumps, [rad]
     """
     return np.pi - np.asarray(wrap_angle_T, dtype=float) / 2.0

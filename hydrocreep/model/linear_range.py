@@ -29,7 +29,20 @@ def scaled_startup_min_load_pressure(transformer: Transformer, fluid: Fluid, con
     """The lowest load pressure [Pa] of the closed-form start-up with the breakaway impulse
     T_s - T_c scaled by ``factor`` (section 12: the start state follows the impulse, Eq. 12 at
     rest), up to and past the speed's first trough (the first extremum of P_B; the later
-    troughs of the free response are damped, shallower)."""
+    troughs of the free response are damped, shallower).
+
+    Parameters
+    ----------
+    transformer : Transformer, the machine (SI)
+    fluid : Fluid, the oil (SI)
+    conditions : OperatingConditions, the operating points (SI)
+    assessment : CreepAssessment, the closed form at those points
+    factor : the factor on the breakaway impulse ``T_s - T_c`` of each point, [-]
+
+    Returns
+    -------
+    P_B_min : lowest load pressure of each start-up, [Pa]; of the assessment's shape
+    """
     t, f, c, a = transformer, fluid, conditions, assessment
     impulse = factor * (np.asarray(t.static_friction_torque, dtype=float) - np.asarray(a.coulomb_torque))
     return startup_min_load_pressure(np.abs(a.displacement_A), np.abs(a.displacement_B), back_pressure.gauge_supply(c),
@@ -46,7 +59,20 @@ def closed_form_is_exact(transformer: Transformer, fluid: Fluid, conditions: Ope
     below the breakaway limit (section 12) and, unless the load's cavitation is ignored, the
     load pressure of the start-up stays above the cavitation floor (0, or -P_T under a back
     pressure) with the point's own impulse and with the
-    impulse at the margin (the start-up on the creep boundary)."""
+    impulse at the margin (the start-up on the creep boundary).
+
+    Parameters
+    ----------
+    transformer : Transformer, the machine (SI)
+    fluid : Fluid, the oil (SI)
+    conditions : OperatingConditions, the operating points (SI)
+    assessment : CreepAssessment, the closed form at those points
+    cavitation_ignored : whether each point's load may cavitate without a judgement of it
+
+    Returns
+    -------
+    exact : whether each point's closed-form verdict and margin are exact (bool); of the assessment's shape
+    """
     a = assessment
     margin = np.asarray(a.margin, dtype=float)
     with np.errstate(all="ignore"):

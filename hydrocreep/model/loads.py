@@ -54,6 +54,18 @@ def throttle_operating_points(
     """The operating points of a throttle ``K = coefficient`` [m^3/s/Pa^0.5] at port B and the
     linearised closed form's ``C_s'`` and demand (the module's docstring), for arrays of points.
 
+    Parameters
+    ----------
+    a, b : port displacement magnitudes ``|V_A|``, ``|V_B|`` (Eq. 1), [m^3/rev]
+    supply_pressure : P_A, [Pa]
+    coefficient : K, the throttle's ``Q_B = K sqrt(P_B)``, [m^3/s/Pa^0.5]
+    viscosity : mu, dynamic viscosity, [Pa*s]
+    mechanical_loss, viscous_loss, leakage_coefficient : C_f, C_d, C_s, [-]
+
+    Returns
+    -------
+    ThrottlePoint : the operating points and their linearisation, SI
+
     Raises
     ------
     ModelDomainError
@@ -83,8 +95,21 @@ def machine_throttle_points(transformer: Transformer, viscosity: ArrayLike, swas
     """The operating points of a throttle ``K = coefficient`` [m^3/s/Pa^0.5] at port B of
     ``transformer`` (:func:`throttle_operating_points`), at swash angles ``swash_angle`` [rad],
     supply pressures ``supply_pressure`` [Pa] and oil viscosities ``viscosity`` [Pa*s]: the
-    machine's port displacements per radian ``a = |V_A|``, ``b = |V_B|`` [m^3/rad] (Eq. 1-3) at
-    each swash angle, and its loss coefficients."""
+    machine's port displacements ``a = |V_A|``, ``b = |V_B|`` [m^3/rev] (Eq. 1-3) at
+    each swash angle, and its loss coefficients.
+
+    Parameters
+    ----------
+    transformer : Transformer, the machine (SI)
+    viscosity : mu, dynamic viscosity, [Pa*s]
+    swash_angle : delta, [rad]
+    supply_pressure : P_A, [Pa]
+    coefficient : K, the throttle's ``Q_B = K sqrt(P_B)``, [m^3/s/Pa^0.5]
+
+    Returns
+    -------
+    ThrottlePoint : the operating points and their linearisation, SI
+    """
     from hydrocreep.model import geometry
 
     t = transformer
@@ -98,7 +123,20 @@ def linearised_inputs(transformer: Transformer, conditions: OperatingConditions,
                       demand: ArrayLike) -> tuple[Transformer, OperatingConditions]:
     """The inputs the closed form judges a throttle load with: the machine's leakage coefficient
     replaced by the linearisation's ``C_s'`` [-] and the load flow by its constant demand
-    ``Q*/2`` [m^3/s] (:class:`ThrottlePoint`, the module's docstring)."""
+    ``Q*/2`` [m^3/s] (:class:`ThrottlePoint`, the module's docstring).
+
+    Parameters
+    ----------
+    transformer : Transformer, the machine (SI)
+    conditions : OperatingConditions, the operating points (SI)
+    leakage_coefficient : C_s', the linearisation's leakage coefficient, [-]
+    demand : Q*/2, the linearisation's constant load flow, [m^3/s]
+
+    Returns
+    -------
+    transformer : Transformer, the machine with ``leakage_coefficient`` replaced (SI)
+    conditions : OperatingConditions, the points with ``load_flow`` replaced by ``demand`` (SI)
+    """
     import dataclasses
 
     return (dataclasses.replace(transformer, leakage_coefficient=leakage_coefficient),
@@ -107,5 +145,15 @@ def linearised_inputs(transformer: Transformer, conditions: OperatingConditions,
 
 def rated_throttle_coefficient(rated_flow: float, rated_pressure: float) -> float:
     """K [m^3/s/Pa^0.5] of the throttle ``Q_B = K sqrt(P_B)`` that passes ``rated_flow`` [m^3/s]
-    at the pressure drop ``rated_pressure`` [Pa]: ``Q_rated / sqrt(P_rated)``."""
+    at the pressure drop ``rated_pressure`` [Pa]: ``Q_rated / sqrt(P_rated)``.
+
+    Parameters
+    ----------
+    rated_flow : Q_rated, [m^3/s]
+    rated_pressure : P_rated, the pressure drop at it, [Pa]
+
+    Returns
+    -------
+    K : throttle coefficient, [m^3/s/Pa^0.5]
+    """
     return rated_flow / math.sqrt(rated_pressure)

@@ -72,7 +72,19 @@ class LoadModel(enum.StrEnum):
 def mode(kind: type[_Mode], value: str, what: str, separator: str = ", not") -> _Mode:
     """The member of ``kind`` that a user's ``value`` names (a member passes through), for the
     edges that take plain strings; an unknown value is an :class:`InputError` naming ``what``
-    and the allowed values, ``separator`` joining them to the value given."""
+    and the allowed values, ``separator`` joining them to the value given.
+
+    Parameters
+    ----------
+    kind : the enumeration
+    value : the user's string, or a member of ``kind``
+    what : what the value chooses, for the message
+    separator : the words between the allowed values and the value given, in the message
+
+    Returns
+    -------
+    member : of ``kind``
+    """
     try:
         return kind(value)
     except ValueError:

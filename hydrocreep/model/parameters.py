@@ -122,7 +122,16 @@ class Quantity:
         return f"{self.short or self.name} {self.glyph or self.symbol} [{self.display_unit or '-'}]"
 
     def shown(self, value: Any) -> Any:
-        """SI ``value`` in the display unit."""
+        """SI ``value`` in the display unit.
+
+        Parameters
+        ----------
+        value : the quantity's value(s), SI
+
+        Returns
+        -------
+        value : in the display unit (``display_unit``)
+        """
         return np.asarray(value) / self.display_factor - self.display_offset
 
     @property
@@ -132,13 +141,31 @@ class Quantity:
 
     def solver_field(self, inputs: SolverInputs) -> Any:
         """The solver's field this quantity acts through, as the inputs hold it (SI; an inverse
-        quantity's reciprocal, the compressibility for the bulk modulus; None where it is not given)."""
+        quantity's reciprocal, the compressibility for the bulk modulus; None where it is not given).
+
+        Parameters
+        ----------
+        inputs : Transformer, Fluid, OperatingConditions: the solver's inputs (SI)
+
+        Returns
+        -------
+        value : the solver field's value(s), SI; None where not given
+        """
         return getattr(inputs[self.input_index], self.field, None)
 
     def value_in(self, inputs: SolverInputs) -> Any:
         """The quantity's value(s) in the solver's inputs, SI as the spec writes it (the bulk
         modulus, not the compressibility); None where the inputs do not hold it (a field not
-        given, or one the solver sees only through another, as the oil temperature)."""
+        given, or one the solver sees only through another, as the oil temperature).
+
+        Parameters
+        ----------
+        inputs : Transformer, Fluid, OperatingConditions: the solver's inputs (SI)
+
+        Returns
+        -------
+        value : the quantity's value(s), SI (in ``si_unit``); None where the inputs do not hold it
+        """
         field = None if self.transform is not None else self.solver_field(inputs)
         if field is None:
             return None
@@ -147,7 +174,16 @@ class Quantity:
     def stored(self, values: Any) -> Any:
         """The quantity's values (SI, as the spec writes them) as its solver field holds them:
         transformed (the oil temperature to a viscosity), inverted (a bulk modulus to the
-        compressibility), or as they are."""
+        compressibility), or as they are.
+
+        Parameters
+        ----------
+        values : the quantity's value(s), SI (in ``si_unit``)
+
+        Returns
+        -------
+        values : as the solver field holds them, SI
+        """
         if self.transform is not None:
             return self.transform(np.asarray(values, dtype=float))
         if self.inverse:
@@ -155,14 +191,33 @@ class Quantity:
         return values
 
     def with_value(self, inputs: SolverInputs, values: Any) -> SolverInputs:
-        """The solver's inputs with this quantity set to ``values`` (SI, as the spec writes it)."""
+        """The solver's inputs with this quantity set to ``values`` (SI, as the spec writes it).
+
+        Parameters
+        ----------
+        inputs : Transformer, Fluid, OperatingConditions: the solver's inputs (SI)
+        values : the quantity's value(s), SI (in ``si_unit``), a scalar or one per point
+
+        Returns
+        -------
+        inputs : Transformer, Fluid, OperatingConditions: the inputs with the quantity set (SI)
+        """
         changed: list[Any] = list(inputs)
         changed[self.input_index] = dataclasses.replace(changed[self.input_index], **{self.field: self.stored(values)})
         transformer, fluid, conditions = changed
         return transformer, fluid, conditions
 
     def contains(self, value: Any) -> Any:
-        """Whether SI ``value`` (array) lies in the valid interval (NaN does not)."""
+        """Whether SI ``value`` (array) lies in the valid interval (NaN does not).
+
+        Parameters
+        ----------
+        value : the quantity's value(s), SI (in ``si_unit``)
+
+        Returns
+        -------
+        inside : whether each value lies in the valid interval (bool); of the shape of ``value``
+        """
         v = np.asarray(value, dtype=float)
         with np.errstate(invalid="ignore"):
             above = v >= self.low if self.low_included else v > self.low
@@ -170,7 +225,12 @@ class Quantity:
         return above & below
 
     def interval_text(self) -> str:
-        """``0 < C_f < 1``: the valid interval for a message."""
+        """``0 < C_f < 1``: the valid interval for a message.
+
+        Returns
+        -------
+        str : the valid interval, in the paper's symbol
+        """
         left = f"{self._show(self.low)} {'<=' if self.low_included else '<'} "
         right = f" {'<=' if self.high_included else '<'} {self._show(self.high)}" if math.isfinite(self.high) else ""
         return f"{left}{self.symbol}{right}"
@@ -298,12 +358,30 @@ for _name in CONDITIONS:
 
 
 def quantity_at(path: str) -> Quantity:
-    """The quantity declared at ``path`` (KeyError if none is)."""
+    """The quantity declared at ``path`` (KeyError if none is).
+
+    Parameters
+    ----------
+    path : the spec field's dotted path (``transformer.loss_coefficients.mechanical``)
+
+    Returns
+    -------
+    Quantity : the quantity declared there
+    """
     return BY_PATH[path]
 
 
 def with_role(role: Role) -> tuple[Quantity, ...]:
-    """The quantities that can take ``role``, in declaration order."""
+    """The quantities that can take ``role``, in declaration order.
+
+    Parameters
+    ----------
+    role : ``sweep``, ``tolerance``, ``advice`` or ``fit``
+
+    Returns
+    -------
+    quantities : tuple of Quantity, those that can take the role
+    """
     return tuple(q for q in QUANTITIES if role in q.roles)
 
 
@@ -313,7 +391,17 @@ SWEEPABLE: dict[str, Quantity] = {path: q for path, q in BY_PATH.items() if "swe
 
 
 def with_values(inputs: SolverInputs, settings: Sequence[tuple[Quantity, Any]]) -> SolverInputs:
-    """The solver's inputs with each quantity set to its values (:meth:`Quantity.with_value`)."""
+    """The solver's inputs with each quantity set to its values (:meth:`Quantity.with_value`).
+
+    Parameters
+    ----------
+    inputs : Transformer, Fluid, OperatingConditions: the solver's inputs (SI)
+    settings : each quantity with its value(s), SI (in its ``si_unit``)
+
+    Returns
+    -------
+    inputs : Transformer, Fluid, OperatingConditions: the inputs with every quantity set (SI)
+    """
     for quantity, values in settings:
         inputs = quantity.with_value(inputs, values)
     return inputs

@@ -56,14 +56,33 @@ class PistonLayouts:
 
     def expanded(self, axes: int) -> PistonLayouts:
         """The layouts with ``axes`` trailing axes of length 1, to broadcast against rotor angles
-        of shape ``(points, ...)`` with that many axes after the points'."""
+        of shape ``(points, ...)`` with that many axes after the points'.
+
+        Parameters
+        ----------
+        axes : number of trailing axes to add, [-]
+
+        Returns
+        -------
+        PistonLayouts : the same layouts, each field of shape (points, 1, ..., 1)
+        """
         return PistonLayouts(*(np.reshape(value, np.shape(value) + (1,) * axes) for value in (
             self.pistons, self.piston_area, self.stroke_radius, self.wrap_angle_A, self.wrap_angle_B,
             self.wrap_angle_T, self.swash_angle)))
 
 
 def piston_layout(transformer: Transformer, swash_angle: float) -> PistonLayout:
-    """The piston layout of a design (a :class:`~hydrocreep.model.design.Transformer`, SI scalars)."""
+    """The piston layout of a design (a :class:`~hydrocreep.model.design.Transformer`, SI scalars).
+
+    Parameters
+    ----------
+    transformer : Transformer, the machine (SI scalars)
+    swash_angle : delta, [rad]
+
+    Returns
+    -------
+    PistonLayout : the geometry of its pistons, SI
+    """
     t = transformer
     return PistonLayout(int(scalar(t.piston_count)), math.pi * scalar(t.piston_diameter) ** 2 / 4,
                         scalar(t.pitch_radius) * math.tan(scalar(t.swash_inclination)),
@@ -74,7 +93,17 @@ def piston_layout(transformer: Transformer, swash_angle: float) -> PistonLayout:
 def piston_layouts(transformer: Any, swash_angle: ArrayLike) -> PistonLayouts:
     """The piston layouts of many points: a :class:`~hydrocreep.model.design.Transformer` whose
     fields are arrays of the points (or scalars), and their swash angles [rad]; every field an
-    array of the points' shape."""
+    array of the points' shape.
+
+    Parameters
+    ----------
+    transformer : Transformer, the machine (SI; fields scalars or arrays of the points)
+    swash_angle : delta of each point, [rad]
+
+    Returns
+    -------
+    PistonLayouts : the geometry of each point's pistons, SI, each field of the points' shape
+    """
     t = transformer
     delta = np.asarray(swash_angle, dtype=float)
 
@@ -101,6 +130,17 @@ def piston_displacements(layout: PistonLayout | PistonLayouts, rotor_angle: Arra
     ``p sin(phi) + q cos(phi)`` continued over every phi (``q`` at phi = 0, ``p`` at pi/2).
     With :class:`PistonLayouts` the layouts broadcast against the angles, and a point's
     pistons beyond its own count are left out.
+
+    Parameters
+    ----------
+    layout : PistonLayout or PistonLayouts, the pistons' geometry (SI)
+    rotor_angle : phi, [rad]
+    facing_at : rotor angle that decides which pistons face each port, [rad]; None for ``rotor_angle``
+
+    Returns
+    -------
+    D_A : displacement per radian of port A, [m^3/rad]; of the broadcast shape
+    D_B : displacement per radian of port B, [m^3/rad]; of the broadcast shape
     """
     L = layout
     count = np.asarray(L.pistons)

@@ -63,7 +63,16 @@ class Startability:
     pitch: FloatArray
 
     def part(self, start: int, stop: int) -> Startability:
-        """The points ``start`` to ``stop - 1``, numbered from 0."""
+        """The points ``start`` to ``stop - 1``, numbered from 0.
+
+        Parameters
+        ----------
+        start, stop : the first point and the one after the last, numbered from 0
+
+        Returns
+        -------
+        Startability : of those points
+        """
         mine = (self.rows >= start) & (self.rows < stop)
         return Startability(self.fraction[start:stop], self.worst_angle[start:stop], self.worst_torque[start:stop],
                             self.mean_torque[start:stop], self.load_pressure[start:stop],
@@ -74,7 +83,16 @@ class Startability:
         """The rotor angles [rad] of point ``index`` at which the rotor cannot break away, as
         intervals ``(from, to)`` over one revolution ``[0, 2 pi]``, each pitch's repeated; an
         interval across the pitch's end joins the next pitch's first, and one across angle 0 is
-        given as two (one from 0, one to 2 pi)."""
+        given as two (one from 0, one to 2 pi).
+
+        Parameters
+        ----------
+        index : the point, numbered from 0
+
+        Returns
+        -------
+        intervals : list of ``(from, to)`` rotor angles, [rad]
+        """
         first, last = np.searchsorted(self.rows, [index, index + 1])   # the rows are in order
         starts, ends, pitch = self.starts[first:last], self.ends[first:last], float(self.pitch[index])
         if not math.isfinite(pitch) or not starts.size:
@@ -126,7 +144,21 @@ def startability(transformer: object, swash_angle: ArrayLike, supply_pressure: A
     """Where the pistons facing port A cannot break the rotor away against ``static_friction_torque``
     T_s [N*m], at rest with ``load_pressure`` P_B [Pa] (arrays of the points, or scalars; a point
     with a non-finite value or no piston is not judged: NaN). ``displacement_A``, ``displacement_B``
-    are Eq. 1's V_A, V_B [m^3/rev], for the mean torque."""
+    are Eq. 1's V_A, V_B [m^3/rev], for the mean torque.
+
+    Parameters
+    ----------
+    transformer : Transformer, the machine (SI; fields scalars or arrays of the points)
+    swash_angle : delta, [rad]
+    supply_pressure : P_A, [Pa]
+    load_pressure : P_B at rest, [Pa]
+    static_friction_torque : T_s, [N*m]
+    displacement_A, displacement_B : V_A, V_B (Eq. 1), [m^3/rev]
+
+    Returns
+    -------
+    Startability : the angles at which each point cannot break away, SI
+    """
     P_A = np.atleast_1d(np.asarray(supply_pressure, dtype=float))
     if not P_A.size:
         empty = np.zeros(0)

@@ -71,6 +71,7 @@ class Reason:
 
     @property
     def count(self) -> int:
+        """How many points this reason refuses, [-]."""
         return int(np.count_nonzero(self.mask))
 
 
@@ -83,18 +84,38 @@ class Validity:
 
     @property
     def all_valid(self) -> bool:
+        """Whether every point is valid."""
         return bool(np.all(self.valid))
 
     def reasons_at(self, k: int) -> list[Reason]:
-        """The reasons that refuse point ``k``."""
+        """The reasons that refuse point ``k``.
+
+        Parameters
+        ----------
+        k : the point, numbered from 0 (the flat index of ``valid``)
+
+        Returns
+        -------
+        reasons : list of Reason, those that refuse it
+        """
         return [r for r in self.reasons if bool(np.broadcast_to(r.mask, self.valid.shape)[k])]
 
     def counts(self) -> dict[str, int]:
-        """How many points each reason refuses, by its path."""
+        """How many points each reason refuses, by its path.
+
+        Returns
+        -------
+        counts : path -> number of points refused, for the reasons that refuse any
+        """
         return {r.path: r.count for r in self.reasons if r.count}
 
     def message(self) -> str:
-        """One line per reason: ``transformer.loss_coefficients.mechanical: 2 points need 0 <= C_f < 1``."""
+        """One line per reason: ``transformer.loss_coefficients.mechanical: 2 points need 0 <= C_f < 1``.
+
+        Returns
+        -------
+        str : the reasons, joined by ``; ``
+        """
         return "; ".join(f"{r.path}: {r.rule}" + (f" ({r.count:,} points)" if self.valid.size > 1 else "")
                          for r in self.reasons if r.count)
 
@@ -111,7 +132,19 @@ def check(transformer: Any, fluid: Any, conditions: Any, values: Mapping[str, An
     ``values`` gives quantities the solver does not hold, by path (the oil temperature [K] of
     each point, where its viscosity follows it). A NaN is invalid everywhere except in the
     Coulomb torque, where it means "Eq. 4 at the start state" (:class:`~hydrocreep.model.design.
-    Transformer`)."""
+    Transformer`).
+
+    Parameters
+    ----------
+    transformer : Transformer, the machine (SI; fields scalars or arrays of the points)
+    fluid : Fluid, the oil (SI)
+    conditions : OperatingConditions, the operating points (SI)
+    values : quantities the solver does not hold, SI, by path; None for none
+
+    Returns
+    -------
+    Validity : which points are valid and why the others are not
+    """
     inputs = (transformer, fluid, conditions)
     given = {q.path: q.solver_field(inputs) for q in _solver_quantities()}
     given = {path: value for path, value in given.items() if value is not None}
@@ -138,7 +171,17 @@ def check(transformer: Any, fluid: Any, conditions: Any, values: Mapping[str, An
 
 def joint_reasons(transformer: Any, swash_angle: Any = None) -> list[Reason]:
     """The joint constraints: the wrap angles within the circle and, with ``swash_angle`` [rad]
-    (a scalar or an array over points), the swash angle short of pi - alpha_T/2 (Eq. 1)."""
+    (a scalar or an array over points), the swash angle short of pi - alpha_T/2 (Eq. 1).
+
+    Parameters
+    ----------
+    transformer : Transformer, the machine (SI)
+    swash_angle : delta, [rad]; None to leave its limit unchecked
+
+    Returns
+    -------
+    reasons : list of Reason, the joint constraints broken, with the points they refuse
+    """
     from hydrocreep.model.geometry import max_swash_angle
 
     total = (np.asarray(transformer.wrap_angle_A, dtype=float) + np.asarray(transformer.wrap_angle_B, dtype=float)
@@ -156,7 +199,16 @@ def joint_reasons(transformer: Any, swash_angle: Any = None) -> list[Reason]:
 
 def check_assessment(assessment: Any) -> Validity:
     """The points of a closed-form assessment with no trustworthy result: a model quantity that
-    overflows, or a steady speed beyond :data:`MAX_STEADY_SPEED` (a port displacement near zero)."""
+    overflows, or a steady speed beyond :data:`MAX_STEADY_SPEED` (a port displacement near zero).
+
+    Parameters
+    ----------
+    assessment : CreepAssessment, the closed form at the points
+
+    Returns
+    -------
+    Validity : which points have a trustworthy result
+    """
     overflow = np.atleast_1d(assessment.non_finite())
     with np.errstate(invalid="ignore"):
         too_fast = ~overflow & (np.abs(np.atleast_1d(assessment.steady_speed)) > MAX_STEADY_SPEED)
@@ -166,7 +218,15 @@ def check_assessment(assessment: Any) -> Validity:
 
 
 def require_valid(transformer: Any, fluid: Any, conditions: Any, values: Mapping[str, Any] | None = None) -> None:
-    """Raise an :class:`~hydrocreep.errors.InputError` naming each reason if any point is invalid."""
+    """Raise an :class:`~hydrocreep.errors.InputError` naming each reason if any point is invalid.
+
+    Parameters
+    ----------
+    transformer : Transformer, the machine (SI; fields scalars or arrays of the points)
+    fluid : Fluid, the oil (SI)
+    conditions : OperatingConditions, the operating points (SI)
+    values : quantities the solver does not hold, SI, by path; None for none
+    """
     validity = check(transformer, fluid, conditions, values)
     if not validity.all_valid:
         raise InputError(f"not a machine the model holds for: {validity.message()}")

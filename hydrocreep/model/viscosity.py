@@ -63,18 +63,45 @@ class WaltherOil:
     thermal_expansion: float = 0.0
 
     def kinematic_viscosity(self, temperature: ArrayLike) -> FloatArray:
-        """nu(T), [m^2/s]."""
+        """nu(T), [m^2/s].
+
+        Parameters
+        ----------
+        temperature : T, [K]
+
+        Returns
+        -------
+        nu : kinematic viscosity, [m^2/s]; of the shape of ``temperature``
+        """
         log_t = np.log10(np.asarray(temperature, dtype=float))
         return _nu_from_z(10.0 ** (10.0 ** (self.A - self.B * log_t))) * _MM2
 
     def density_at(self, temperature: ArrayLike) -> FloatArray:
         """rho(T) = rho_ref / (1 + alpha (T - T_ref)), [kg/m^3] (the mass of a volume that
-        expands by alpha per kelvin)."""
+        expands by alpha per kelvin).
+
+        Parameters
+        ----------
+        temperature : T, [K]
+
+        Returns
+        -------
+        rho : density, [kg/m^3]; of the shape of ``temperature``
+        """
         return self.density / (1.0 + self.thermal_expansion * (np.asarray(temperature, dtype=float)
                                                                - self.density_temperature))
 
     def dynamic_viscosity(self, temperature: ArrayLike) -> FloatArray:
-        """mu(T) = rho(T) nu(T), [Pa*s]."""
+        """mu(T) = rho(T) nu(T), [Pa*s].
+
+        Parameters
+        ----------
+        temperature : T, [K]
+
+        Returns
+        -------
+        mu : dynamic viscosity, [Pa*s]; of the shape of ``temperature``
+        """
         return self.density_at(temperature) * self.kinematic_viscosity(temperature)
 
 
@@ -85,6 +112,17 @@ def walther_oil(points: dict[float, float], density: float, density_temperature:
     >>> oil = walther_oil({313.15: 46e-6, 373.15: 6.8e-6}, 870.0)
     >>> round(float(oil.kinematic_viscosity(313.15)) * 1e6, 9), round(float(oil.kinematic_viscosity(373.15)) * 1e6, 9)
     (46.0, 6.8)
+
+    Parameters
+    ----------
+    points : temperature [K] -> kinematic viscosity [m^2/s], two points
+    density : rho_ref, density at ``density_temperature``, [kg/m^3]
+    density_temperature : T_ref, [K]
+    thermal_expansion : alpha, volumetric thermal expansion coefficient, [1/K]
+
+    Returns
+    -------
+    WaltherOil : the oil's viscosity and density lines
     """
     if len(points) != 2:
         raise ValueError("the Walther line takes exactly two (temperature, viscosity) points")
@@ -97,7 +135,16 @@ def walther_oil(points: dict[float, float], density: float, density_temperature:
 def viscosity_index(nu_40: float, nu_100: float) -> float:
     """The viscosity index of ASTM D2270 / ISO 2909 (unrounded) from the kinematic viscosities
     at 40 and 100 degC [m^2/s]; its L and H values are the standard's table, as the ``chemicals``
-    library holds it (the optional extra ``hydrocreep[oil]``)."""
+    library holds it (the optional extra ``hydrocreep[oil]``).
+
+    Parameters
+    ----------
+    nu_40, nu_100 : kinematic viscosities at 40 and 100 degC, [m^2/s]
+
+    Returns
+    -------
+    VI : viscosity index, [-]
+    """
     from chemicals.viscosity import viscosity_index as astm_d2270
 
     value = astm_d2270(nu_40, nu_100)
@@ -110,7 +157,17 @@ def kinematic_viscosity_100(iso_vg: float, index: float) -> float:
     """The kinematic viscosity at 100 degC [m^2/s] of an oil whose viscosity at 40 degC is its
     ISO VG grade (ISO 3448: the grade is the midpoint viscosity at 40 degC, in mm^2/s) and whose
     viscosity index is ``index``: the root of VI(nu_40, nu_100) = index by Brent's method (at a
-    fixed nu_40 the index rises with nu_100: the flatter the line, the higher the index)."""
+    fixed nu_40 the index rises with nu_100: the flatter the line, the higher the index).
+
+    Parameters
+    ----------
+    iso_vg : ISO VG grade, the kinematic viscosity at 40 degC in mm^2/s, [-]
+    index : VI, viscosity index, [-]
+
+    Returns
+    -------
+    nu_100 : kinematic viscosity at 100 degC, [m^2/s]
+    """
     from scipy.optimize import brentq
 
     nu_40 = iso_vg * _MM2
