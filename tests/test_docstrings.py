@@ -26,10 +26,18 @@ from griffe import Docstring, DocstringSection, DocstringSectionKind
 PACKAGE = Path(__file__).resolve().parent.parent / "hydrocreep"
 
 # the sub-packages of hydrocreep/ whose public functions are documented so
-DOCUMENTED = ("model",)
+DOCUMENTED = ("model", "engines")
 
 # file relative to hydrocreep/ -> why its docstrings are not held to the rule yet
-LEFT_OUT: dict[str, str] = {}
+_IN_REWORK = (
+    "in the middle of the rework of the exact engine's batched searches and of the default fidelity: "
+    "documented once that lands, so that the two changes do not collide line by line"
+)
+LEFT_OUT: dict[str, str] = {
+    "engines/exact_batch.py": _IN_REWORK,
+    "engines/searches.py": _IN_REWORK,
+    "engines/fidelity.py": _IN_REWORK,
+}
 
 FunctionNode = ast.FunctionDef | ast.AsyncFunctionDef
 _PROPERTY_DECORATORS = {"property", "functools.cached_property", "cached_property"}

@@ -57,7 +57,26 @@ def flow_search(guess: float, scale: float, rtol: float = FLOW_RTOL) -> Search[f
     form's Q_BL, where positive), else ``scale`` (the point's own flow); the bracket then grows by
     :data:`_FIRST_STEP`, doubled each step, and is narrowed to ``rtol``: by Brent's method on the
     measure where one was sent, else by bisection. Returns 0 where zero flow does not stop and
-    NaN where no flow up to 2**40 steps does not stop."""
+    NaN where no flow up to 2**40 steps does not stop.
+
+    Parameters
+    ----------
+    guess : the closed form's Q_BL (Eq. 36), tried first where positive, [m^3/s]
+    scale : the point's own load flow, [m^3/s]
+    rtol : relative tolerance of the flow found, [-]
+
+    Yields
+    ------
+    flow : a load flow to try, [m^3/s]
+
+    Receives
+    --------
+    stops : whether the start-up at that flow stops (bool), or the engine's signed least speed, [rad/s]
+
+    Returns
+    -------
+    flow : the least flow known not to stop, [m^3/s]; 0 or NaN as above
+    """
     bracket = Bracket(-math.inf, math.inf, high_stops=False)   # the largest flow known to stop, the least known not to
     first = guess if guess > 0.0 else scale
     if not (first > 0.0 and math.isfinite(first)):
@@ -92,7 +111,21 @@ def lowest_stable_flows(transformer: Transformer, fluid: Fluid, conditions: Oper
                         cavitation: Sequence[Cavitation], rows: np.ndarray, guesses: np.ndarray) -> CreepBoundary:
     """The exact engine's lowest stable flow and speed of the points ``rows`` (fields arrays over
     all points, or scalars; ``cavitation`` each point's model, ``guesses`` each point's closed-form
-    Q_BL [m^3/s]); every search advances in one batched start-up a round. The other points get NaN."""
+    Q_BL [m^3/s]); every search advances in one batched start-up a round. The other points get NaN.
+
+    Parameters
+    ----------
+    transformer : Transformer, the machine (SI; fields arrays over all points, or scalars)
+    fluid : Fluid, the oil (SI)
+    conditions : OperatingConditions, the operating points (SI)
+    cavitation : each point's cavitation model of the load
+    rows : indices of the points searched
+    guesses : each point's closed-form Q_BL (Eq. 36), [m^3/s]
+
+    Returns
+    -------
+    boundary : CreepBoundary, every point's lowest stable flow [m^3/s] and speed [rad/s]
+    """
     return run_alone(lowest_stable_flows_staged(transformer, fluid, conditions, cavitation, rows, guesses),
                      engine_answer)
 
@@ -101,7 +134,25 @@ def lowest_stable_flows_staged(transformer: Transformer, fluid: Fluid, condition
                                cavitation: Sequence[Cavitation], rows: np.ndarray,
                                guesses: np.ndarray) -> Staged[CreepBoundary]:
     """:func:`lowest_stable_flows` as a computation whose searches are one stage
-    (:data:`~hydrocreep.engines.searches.Staged`), to share their rounds with other searches."""
+    (:data:`~hydrocreep.engines.searches.Staged`), to share their rounds with other searches.
+
+    Parameters
+    ----------
+    transformer : Transformer, the machine (SI; fields arrays over all points, or scalars)
+    fluid : Fluid, the oil (SI)
+    conditions : OperatingConditions, the operating points (SI)
+    cavitation : each point's cavitation model of the load
+    rows : indices of the points searched
+    guesses : each point's closed-form Q_BL (Eq. 36), [m^3/s]
+
+    Yields
+    ------
+    stage : Stage, the searches of the points ``rows``; sent their results
+
+    Returns
+    -------
+    boundary : CreepBoundary, every point's lowest stable flow [m^3/s] and speed [rad/s]
+    """
     from hydrocreep.engines.exact_batch import SlideSystems, StartUps, cavitation_codes
     from hydrocreep.engines.fidelity import start_up_horizon
 
@@ -133,7 +184,21 @@ def lowest_stable_flows_staged(transformer: Transformer, fluid: Fluid, condition
 
 def with_engine_boundary(assessment: CreepAssessment, transformer: Transformer, fluid: Fluid,
                          conditions: OperatingConditions, cavitation: Sequence[Cavitation], rows: np.ndarray) -> CreepAssessment:
-    """:func:`with_engine_boundary_staged` run on its own."""
+    """:func:`with_engine_boundary_staged` run on its own.
+
+    Parameters
+    ----------
+    assessment : CreepAssessment, the closed form at every point
+    transformer : Transformer, the machine (SI)
+    fluid : Fluid, the oil (SI)
+    conditions : OperatingConditions, the operating points (SI)
+    cavitation : each point's cavitation model of the load
+    rows : indices of the points whose start-up the engine runs
+
+    Returns
+    -------
+    assessment : CreepAssessment, with the engine's lowest stable flow [m^3/s] and speed [rad/s] at ``rows``
+    """
     return run_alone(with_engine_boundary_staged(assessment, transformer, fluid, conditions, cavitation, rows),
                      engine_answer)
 
@@ -145,7 +210,25 @@ def with_engine_boundary_staged(assessment: CreepAssessment, transformer: Transf
     with the exact engine's lowest stable flow and speed (:func:`lowest_stable_flows`) at the
     points ``rows`` (the constant-flow points whose start-up the engine runs); the others keep
     the closed form's Q_BL and omega_L (Eq. 35-36). A zero flow (any flow stable) has speed 0.
-    Its searches are one stage (:data:`~hydrocreep.engines.searches.Staged`)."""
+    Its searches are one stage (:data:`~hydrocreep.engines.searches.Staged`).
+
+    Parameters
+    ----------
+    assessment : CreepAssessment, the closed form at every point
+    transformer : Transformer, the machine (SI)
+    fluid : Fluid, the oil (SI)
+    conditions : OperatingConditions, the operating points (SI)
+    cavitation : each point's cavitation model of the load
+    rows : indices of the points whose start-up the engine runs
+
+    Yields
+    ------
+    stage : Stage, the searches of the points ``rows``; sent their results
+
+    Returns
+    -------
+    assessment : CreepAssessment, with the engine's lowest stable flow [m^3/s] and speed [rad/s] at ``rows``
+    """
     import dataclasses
 
     flow = np.array(assessment.lowest_stable_flow, dtype=float, copy=True)

@@ -106,6 +106,16 @@ class SimulationNote:
     values: tuple[tuple[str, float], ...] = ()
 
     def value(self, name: str) -> float:
+        """One of the note's numbers by name.
+
+        Parameters
+        ----------
+        name : the number's name (``time``, ``torque``, ``tank_pressure``)
+
+        Returns
+        -------
+        value : the number, SI ([s], [N*m], [Pa])
+        """
         return dict(self.values)[name]
 
 
@@ -135,6 +145,18 @@ class SlideSystem:
 
     @classmethod
     def from_design(cls, transformer: Transformer, fluid: Fluid, conditions: OperatingConditions) -> SlideSystem:
+        """The constants of one operating point of a design (the closed form's, :func:`~hydrocreep.model.assessment.assess_points`).
+
+        Parameters
+        ----------
+        transformer : Transformer, the machine (SI)
+        fluid : Fluid, the oil (SI)
+        conditions : OperatingConditions, one operating point (SI)
+
+        Returns
+        -------
+        system : SlideSystem, the point's constants, SI
+        """
         point = assess_points(transformer, fluid, conditions)
         if point.shape != ():
             raise InputError("a simulation takes one operating point")
@@ -155,21 +177,25 @@ class SlideSystem:
 
     @property
     def losses(self) -> dict[str, float]:
+        """The loss coefficients C_f, C_d, C_s [-], by the names :mod:`hydrocreep.model.dynamics` takes them."""
         return {"mechanical_loss": self.mechanical_loss, "viscous_loss": self.viscous_loss,
                 "leakage_coefficient": self.leakage_coefficient}
 
     @functools.cached_property
     def natural_frequency(self) -> float:
+        """omega_n (Eq. 15), [rad/s]."""
         return float(dynamics.natural_frequency(self.a, self.b, self.rotor_inertia, self.compressibility,
                                                 self.fluid_volume, **self.losses))
 
     @functools.cached_property
     def damping_ratio(self) -> float:
+        """zeta (Eq. 16), [-]."""
         return float(dynamics.damping_ratio(self.a, self.b, self.rotor_inertia, self.compressibility,
                                             self.fluid_volume, self.viscosity, **self.losses))
 
     @functools.cached_property
     def steady_speed(self) -> float:
+        """omega_0 at the load flow (Eq. 17), [rad/s]."""
         return float(dynamics.steady_speed(self.a, self.b, self.supply_pressure, self.load_flow,
                                            self.viscosity, **self.losses))
 
@@ -180,14 +206,34 @@ class SlideSystem:
         return TWO_PI * (1.0 + C_f) / (self.b * (1.0 + C_f) + C_d * C_s * (self.a + self.b))
 
     def acceleration(self, speed: float, load_pressure: float) -> float:
-        """Eq. 12 while sliding, [rad/s^2]."""
+        """Eq. 12 while sliding, [rad/s^2].
+
+        Parameters
+        ----------
+        speed : omega, [rad/s]
+        load_pressure : P_B, relative to the tank, [Pa]
+
+        Returns
+        -------
+        acceleration : omega' (Eq. 12), [rad/s^2]
+        """
         rates = dynamics.sliding_rates(speed, load_pressure, self.a, self.b, self.supply_pressure, self.load_flow,
                                        self.rotor_inertia, self.compressibility, self.fluid_volume, self.viscosity,
                                        **self.losses)
         return float(rates[0])
 
     def pressure_for(self, speed: FloatArray | float, acceleration: FloatArray | float) -> FloatArray:
-        """Eq. 12 solved for P_B, [Pa]."""
+        """Eq. 12 solved for P_B, [Pa].
+
+        Parameters
+        ----------
+        speed : omega, [rad/s]
+        acceleration : omega', [rad/s^2]
+
+        Returns
+        -------
+        P_B : load pressure relative to the tank (Eq. 12), [Pa]; of the broadcast shape
+        """
         return dynamics.load_pressure_from_motion(self.a, self.b, self.supply_pressure, speed, acceleration,
                                                   self.rotor_inertia, self.viscosity, self.mechanical_loss,
                                                   self.viscous_loss)
@@ -241,25 +287,58 @@ class ResponseSignal:
         return self.offset + free if self.slope == 0.0 else self.offset + self.slope * np.asarray(t) + free
 
     def at(self, t: float) -> float:
-        """``f(t)`` for one time, in plain floats (the root finder calls it many times)."""
+        """``f(t)`` for one time, in plain floats (the root finder calls it many times).
+
+        Parameters
+        ----------
+        t : time since the signal's start, [s]
+
+        Returns
+        -------
+        value : f(t), in the signal's unit
+        """
         E_C, E_S = dynamics.free_response_basis_at(t, self.omega_n, self.zeta)
         return self.offset + self.slope * t + self.y0 * E_C + (self.y1 + self.zeta * self.omega_n * self.y0) * E_S
 
     def derivative(self) -> ResponseSignal:
+        """The signal ``f'(t)``, itself an offset and a free response of Eq. 18.
+
+        Returns
+        -------
+        derivative : ResponseSignal, in the signal's unit per second
+        """
         y2 = -2.0 * self.zeta * self.omega_n * self.y1 - self.omega_n**2 * self.y0
         return ResponseSignal(self.slope, self.y1, y2, self.omega_n, self.zeta)
 
     def extrema(self, horizon: float) -> FloatArray:
         """Times in (0, horizon] where ``f' = 0``: the free zeros of ``f'`` (closed form) for a
         constant offset; during a ramp ``f' = slope + y'``, whose zeros are located between
-        the free zeros of ``f''`` (where ``f'`` is monotone)."""
+        the free zeros of ``f''`` (where ``f'`` is monotone).
+
+        Parameters
+        ----------
+        horizon : the end of the times searched, [s]
+
+        Returns
+        -------
+        times : the extrema's times, ascending, [s], shape (n,)
+        """
         if self.slope == 0.0:
             return self.derivative().free_zeros(horizon)
         return self.derivative().zeros(horizon)
 
     def zeros(self, horizon: float) -> FloatArray:
         """Every time in (0, horizon] where ``f`` changes sign or reaches 0 from either side:
-        one root at most between consecutive extrema (``f`` monotone there), by ``brentq``."""
+        one root at most between consecutive extrema (``f`` monotone there), by ``brentq``.
+
+        Parameters
+        ----------
+        horizon : the end of the times searched, [s]
+
+        Returns
+        -------
+        times : the zeros' times, ascending, [s], shape (n,)
+        """
         if self.offset == 0.0 and self.slope == 0.0:
             return self.free_zeros(horizon)
         extrema = self.extrema(horizon)
@@ -276,7 +355,16 @@ class ResponseSignal:
 
     def free_zeros(self, horizon: float) -> FloatArray:
         """Times in (0, horizon] where the free part y vanishes (:func:`dynamics.first_free_zero`
-        and, underdamped, every half period after it)."""
+        and, underdamped, every half period after it).
+
+        Parameters
+        ----------
+        horizon : the end of the times searched, [s]
+
+        Returns
+        -------
+        times : the free part's zeros, ascending, [s], shape (n,)
+        """
         first, spacing = (float(x) for x in dynamics.first_free_zero(self.y0, self.y1, self.omega_n, self.zeta))
         if not first <= horizon:
             return np.empty(0)
@@ -295,6 +383,14 @@ class ResponseSignal:
         - near critical: ``|y| <= (|y0| + |y1 + omega_n y0| t) exp(-omega_n t)
           <= (|y0| + 2 |y1 + omega_n y0| / (e omega_n)) exp(-omega_n t / 2)``;
         - overdamped: ``|c1| e^{r1 t} + |c2| e^{r2 t} <= (|c1| + |c2|) e^{r1 t}``, r1 the slow root.
+
+        Parameters
+        ----------
+        level : the bound on ``|y|``, in the signal's unit
+
+        Returns
+        -------
+        time : a time after which ``|y| < level``, [s]; inf as above
         """
         wn, z, g0, g1 = self.omega_n, self.zeta, self.y0, self.y1
         if level <= 0.0 or z <= 0.0 or wn <= 0.0:
@@ -314,7 +410,16 @@ class ResponseSignal:
         return math.log(amplitude / level) / rate
 
     def first_downward_crossing(self, horizon: float) -> float | None:
-        """First time in (0, horizon] where f goes from positive to zero, located to ~1e-13 s."""
+        """First time in (0, horizon] where f goes from positive to zero, located to ~1e-13 s.
+
+        Parameters
+        ----------
+        horizon : the end of the times searched, [s]
+
+        Returns
+        -------
+        time : the crossing's time, [s]; None where there is none
+        """
         scale = horizon * START_GUARD
         extrema = self.extrema(horizon)
         knots = np.unique(np.concatenate([[scale], extrema[extrema > scale], [horizon]]))
@@ -340,11 +445,31 @@ class Phase:
     volume: float = 0.0   # V_c at the start of a cavity [m^3] (not 0 only where the demand changed in one)
 
     def evaluate(self, times: FloatArray) -> tuple[FloatArray, FloatArray]:
-        """omega [rad/s] and P_B [Pa] at absolute ``times`` inside the phase."""
+        """omega [rad/s] and P_B [Pa] at absolute ``times`` inside the phase.
+
+        Parameters
+        ----------
+        times : absolute times inside the phase, [s]
+
+        Returns
+        -------
+        omega : rotor speed, [rad/s]; of the shape of ``times``
+        P_B : load pressure relative to the tank, [Pa]; of the shape of ``times``
+        """
         return self.evaluate_from_start(np.asarray(times, dtype=float) - self.start)
 
     def evaluate_from_start(self, tau: FloatArray) -> tuple[FloatArray, FloatArray]:
-        """omega [rad/s] and P_B [Pa] a time ``tau`` [s] after the phase's start."""
+        """omega [rad/s] and P_B [Pa] a time ``tau`` [s] after the phase's start.
+
+        Parameters
+        ----------
+        tau : time since the phase's start, [s]
+
+        Returns
+        -------
+        omega : rotor speed, [rad/s]; of the shape of ``tau``
+        P_B : load pressure relative to the tank, [Pa]; of the shape of ``tau``
+        """
         s = self.system
         if self.kind == SLIDE:
             speed, _pressure = slide_signals(s, self.speed, self.pressure)
@@ -355,7 +480,16 @@ class Phase:
         return _clamp_speed(s, self.speed, tau), np.full_like(tau, s.floor)
 
     def cavity_volume(self, times: FloatArray) -> FloatArray:
-        """The void volume V_c [m^3] at absolute ``times`` inside the phase (0 but in a cavity)."""
+        """The void volume V_c [m^3] at absolute ``times`` inside the phase (0 but in a cavity).
+
+        Parameters
+        ----------
+        times : absolute times inside the phase, [s]
+
+        Returns
+        -------
+        V_c : void volume, [m^3]; of the shape of ``times``
+        """
         tau = np.asarray(times, dtype=float) - self.start
         if self.kind != CAVITY:
             return np.zeros_like(tau)
@@ -391,6 +525,17 @@ def slide_signals(s: SlideSystem, speed: float, pressure: float) -> tuple[Respon
     Eq. 18 is forced by ``omega_n^2 omega_0(Q_B(t))``; during a ramp ``omega_0`` rises at
     ``g = (d omega_0/d Q_B) dQ_B/dt`` and the forced response is ``omega_0(t) - 2 zeta g/omega_n``
     (docs/derivations.md, section 16), the free response carrying the rest of the start state.
+
+    Parameters
+    ----------
+    s : SlideSystem, the point's constants (SI)
+    speed : omega at the slide's start, [rad/s]
+    pressure : P_B at the slide's start, relative to the tank, [Pa]
+
+    Returns
+    -------
+    omega : ResponseSignal of the rotor speed, [rad/s]
+    P_B : ResponseSignal of the load pressure, [Pa]
     """
     wn, zeta, w0 = s.natural_frequency, s.damping_ratio, s.steady_speed
     v0 = s.acceleration(speed, pressure)
@@ -648,7 +793,16 @@ class Simulation:
     _starts: FloatArray | None = field(default=None, init=False, repr=False, compare=False)
 
     def template(self, index: NDArray[np.intp]) -> NDArray[np.intp]:
-        """The phase each of the phase numbers ``index`` copies (itself where it is no copy)."""
+        """The phase each of the phase numbers ``index`` copies (itself where it is no copy).
+
+        Parameters
+        ----------
+        index : phase numbers, [-]
+
+        Returns
+        -------
+        templates : the phase number each copies, [-]; of the shape of ``index``
+        """
         if self.repeats is None:
             return index
         first, length, end = self.repeats
@@ -662,7 +816,16 @@ class Simulation:
         return self._starts
 
     def is_copy(self, k: int) -> bool:
-        """Whether phase ``k`` copies an earlier phase of the cycle (:attr:`repeats`)."""
+        """Whether phase ``k`` copies an earlier phase of the cycle (:attr:`repeats`).
+
+        Parameters
+        ----------
+        k : a phase number, [-]
+
+        Returns
+        -------
+        copy : whether it copies an earlier phase
+        """
         return self.repeats is not None and self.repeats[0] + self.repeats[1] <= k < self.repeats[2]
 
     def _grouped(self, times: FloatArray) -> tuple[FloatArray, list[tuple[Phase, NDArray[np.intp]]]]:
@@ -704,7 +867,18 @@ class Simulation:
         return groups
 
     def trace(self, times: FloatArray) -> tuple[FloatArray, FloatArray, NDArray[np.object_]]:
-        """omega [rad/s], P_B [Pa] and the phase kind at ``times`` in ``[0, duration]``."""
+        """omega [rad/s], P_B [Pa] and the phase kind at ``times`` in ``[0, duration]``.
+
+        Parameters
+        ----------
+        times : times in ``[0, duration]``, [s], shape (n,)
+
+        Returns
+        -------
+        omega : rotor speed, [rad/s], shape (n,)
+        P_B : load pressure relative to the tank, [Pa], shape (n,)
+        kind : the phase kind at each time (str), shape (n,)
+        """
         return self._trace_grouped(*self._grouped(np.asarray(times, dtype=float)))
 
     def _trace_grouped(self, tau: FloatArray, groups: list[tuple[Phase, NDArray[np.intp]]]
@@ -726,14 +900,32 @@ class Simulation:
 
     def trace_result(self, times: FloatArray) -> TraceResult:
         """The response at ``times`` in ``[0, duration]`` as a :class:`~hydrocreep.engines.trace.TraceResult`
-        (no rotor angle: the phases' closed forms are of the speed and the pressures)."""
+        (no rotor angle: the phases' closed forms are of the speed and the pressures).
+
+        Parameters
+        ----------
+        times : times in ``[0, duration]``, [s], shape (n,)
+
+        Returns
+        -------
+        trace : TraceResult, the response at ``times``, SI
+        """
         times = np.asarray(times, dtype=float)
         states, phase = self.samples(times)
         return dataclasses.replace(self._findings(times[:0]), time=times, states=states, phase=phase)
 
     def deferred_trace(self, times: FloatArray) -> TraceSamples:
         """:meth:`trace_result` at ``times`` with its samples made when asked, a part at a time
-        if the reader writes them out as they come."""
+        if the reader writes them out as they come.
+
+        Parameters
+        ----------
+        times : times in ``[0, duration]``, [s], shape (n,)
+
+        Returns
+        -------
+        samples : TraceSamples, the response at ``times`` when asked, SI
+        """
         times = np.asarray(times, dtype=float)
         return TraceSamples(times, self._findings(times[:0]), self.samples, self.column)
 
@@ -749,7 +941,17 @@ class Simulation:
     def samples(self, times: FloatArray) -> tuple[dict[str, FloatArray], NDArray[np.object_]]:
         """The trace's states (speed, load pressure, cavity volume) and phase kinds at ``times``
         [s], made :data:`~hydrocreep.engines.trace.TRACE_CHUNK` samples at a time (the
-        temporaries of a long trace stay that size)."""
+        temporaries of a long trace stay that size).
+
+        Parameters
+        ----------
+        times : times in ``[0, duration]``, [s], shape (n,)
+
+        Returns
+        -------
+        states : ``speed`` [rad/s], ``load_pressure`` [Pa], ``cavity_volume`` [m^3], each of shape (n,)
+        kinds : the phase kind at each time (str), shape (n,)
+        """
         times = np.asarray(times, dtype=float)
         speed, pressure, volume = np.empty_like(times), np.empty_like(times), np.empty_like(times)
         state = np.empty(times.shape, dtype=object)
@@ -763,7 +965,17 @@ class Simulation:
     def column(self, times: FloatArray, name: str) -> NDArray[Any]:
         """One column of :meth:`samples` at ``times`` [s], ``name`` a state (``speed``,
         ``load_pressure``, ``cavity_volume``) or ``phase``, made alone with the same expressions
-        (a writer that writes the columns one after the other makes each once)."""
+        (a writer that writes the columns one after the other makes each once).
+
+        Parameters
+        ----------
+        times : times in ``[0, duration]``, [s], shape (n,)
+        name : ``speed``, ``load_pressure``, ``cavity_volume`` or ``phase``
+
+        Returns
+        -------
+        column : the column at ``times`` ([rad/s], [Pa], [m^3] or the phase kind), shape (n,)
+        """
         times = np.asarray(times, dtype=float)
         values = np.empty(times.shape, dtype=object if name == "phase" else np.float64)
         for low in range(0, times.size, TRACE_CHUNK):
@@ -779,7 +991,16 @@ class Simulation:
         return values
 
     def cavity_volume(self, times: FloatArray) -> FloatArray:
-        """The void volume V_c [m^3] at ``times`` (0 outside the cavities)."""
+        """The void volume V_c [m^3] at ``times`` (0 outside the cavities).
+
+        Parameters
+        ----------
+        times : times in ``[0, duration]``, [s]
+
+        Returns
+        -------
+        V_c : void volume, [m^3]; of the shape of ``times``
+        """
         return self._cavity_volume_grouped(*self._grouped(np.asarray(times, dtype=float)))
 
     @property
@@ -800,7 +1021,16 @@ class Simulation:
     def lowest_speed(self, start: float, end: float) -> float:
         """The lowest rotor speed [rad/s] over ``[start, end]`` (inside the duration), exactly:
         at the ends of the window and of its phases, and at each slide's extrema in it (a clamp's
-        or cavity's speed is monotone, a stick's 0)."""
+        or cavity's speed is monotone, a stick's 0).
+
+        Parameters
+        ----------
+        start, end : the window, inside the duration, [s]
+
+        Returns
+        -------
+        omega_min : lowest rotor speed over the window, [rad/s]
+        """
         times = [start, end]
         for phase in self.phases:
             if phase.end < start or phase.start > end:
@@ -819,7 +1049,12 @@ class Simulation:
     def load_change_responses(self) -> list[tuple[float, float, float, int, float]]:
         """Per load change inside the duration: (time [s], new load flow [m^3/s], the lowest speed
         from its start until the next change or the end [rad/s], the stops in that time, its ramp
-        time [s], 0 for a step)."""
+        time [s], 0 for a step).
+
+        Returns
+        -------
+        responses : one ``(time [s], flow [m^3/s], lowest speed [rad/s], stops [-], ramp time [s])`` a load change
+        """
         steps = [step for step in self.load_steps if step[0] < self.duration]
         found = []
         for k, (time, flow, over) in enumerate(steps):
@@ -843,10 +1078,12 @@ class Simulation:
 
     @property
     def stop_times(self) -> list[float]:
+        """The times the rotor comes to rest, [s]."""
         return [stop for stop, _ in self._rests()]
 
     @property
     def restart_times(self) -> list[float]:
+        """The times the rotor breaks away again within the duration, [s]."""
         return self._restarts(self._rests())
 
     def _restarts(self, rests: list[tuple[float, float]]) -> list[float]:
@@ -919,6 +1156,20 @@ def simulate_stick_slip(system: SlideSystem, duration: float, cavitation: Cavita
     affine in time, docs/derivations.md, section 16).
     ``repeat`` copies the cycle of a periodic motion instead of solving it again (the same
     phases; docs/derivations.md, section 22); ``repeat=False`` solves every cycle.
+
+    Parameters
+    ----------
+    system : SlideSystem, the point's constants (SI)
+    duration : the response's end, [s]
+    cavitation : the load's cavitation model (``cavity``, ``clamp`` or ``ignore``)
+    until_stop : whether to end at the first stop
+    steady_start : whether to start from the steady state instead of breakaway
+    load_steps : ``(time [s], flow [m^3/s])`` steps and ``(time [s], flow [m^3/s], over [s])`` ramps of the demand
+    repeat : whether to copy the cycle of a periodic motion
+
+    Returns
+    -------
+    simulation : Simulation, the response's phases and what it found
     """
     if cavitation not in CAVITATION_MODES:
         raise InputError(f"cavitation is one of {', '.join(map(repr, CAVITATION_MODES))}, not {cavitation!r}")

@@ -70,7 +70,16 @@ FLOOR_REASONS = ("", "unstable", "throttle", "not-running", "cavitates")
 
 def undershoot_factor(zeta: ArrayLike) -> FloatArray:
     """``M = exp(-pi zeta / sqrt(1 - zeta^2))`` [-], the first trough of a step response over
-    its step (0 for zeta >= 1, NaN for zeta <= 0)."""
+    its step (0 for zeta >= 1, NaN for zeta <= 0).
+
+    Parameters
+    ----------
+    zeta : damping ratio (Eq. 16), [-]
+
+    Returns
+    -------
+    M : first trough over the step, [-]; of the shape of ``zeta``
+    """
     z = np.asarray(zeta, dtype=float)
     with np.errstate(divide="ignore", invalid="ignore"):
         factor = np.exp(-np.pi * z / np.sqrt((1.0 - z) * (1.0 + z)))
@@ -132,6 +141,7 @@ class StepResponse:
 
     @property
     def stops(self) -> NDArray[np.bool_]:
+        """Whether each point's rotor stops after the step (its lowest speed at or below 0)."""
         return np.asarray(self.lowest_speed <= 0.0)
 
 
@@ -158,7 +168,20 @@ def _step(p: _Point, new_flow: FloatArray) -> StepResponse:
 def step_response(assessment: CreepAssessment, transformer: Transformer, fluid: Fluid,
                   conditions: OperatingConditions, new_flow: ArrayLike) -> StepResponse:
     """The linear response of each point, running steadily at its load flow, to a step of the
-    demand to ``new_flow`` [m^3/s] (at most the point's flow)."""
+    demand to ``new_flow`` [m^3/s] (at most the point's flow).
+
+    Parameters
+    ----------
+    assessment : CreepAssessment, the closed form at the points
+    transformer : Transformer, the machine (SI)
+    fluid : Fluid, the oil (SI)
+    conditions : OperatingConditions, the operating points (SI)
+    new_flow : the demand after the step, [m^3/s]
+
+    Returns
+    -------
+    response : StepResponse, each point's lowest speed [rad/s] and load pressure [Pa] after the step
+    """
     p = _Point.of(assessment, transformer, fluid, conditions)
     return _step(p, np.broadcast_to(np.asarray(new_flow, dtype=float), p.a.shape))
 
@@ -213,7 +236,21 @@ def step_down_floor(assessment: CreepAssessment, transformer: Transformer, fluid
                     constant_flow: ArrayLike = True) -> StepDownFloor:
     """The step-down floor of every point (module docstring), for the load's cavitation model
     per point (``ignore``, ``clamp`` or ``cavity``); ``constant_flow`` False marks a throttle
-    load, for which the closed form does not hold."""
+    load, for which the closed form does not hold.
+
+    Parameters
+    ----------
+    assessment : CreepAssessment, the closed form at the points
+    transformer : Transformer, the machine (SI)
+    fluid : Fluid, the oil (SI)
+    conditions : OperatingConditions, the operating points (SI)
+    cavitation : the load's cavitation model, one or one a point
+    constant_flow : whether the load is a flow demand (False: a throttle), one or one a point
+
+    Returns
+    -------
+    floor : StepDownFloor, each point's step-down floor [m^3/s] or the reason it has none
+    """
     p = _Point.of(assessment, transformer, fluid, conditions)
     M = undershoot_factor(p.damping_ratio)
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -244,6 +281,7 @@ class StepDownGate:
 
     @property
     def passed(self) -> NDArray[np.bool_]:
+        """Whether each point was judged and its rotor keeps turning after the step."""
         return np.asarray((self.reason == "") & ~self.stops, dtype=bool)
 
     def __getitem__(self, index: Any) -> StepDownGate:
@@ -253,7 +291,18 @@ class StepDownGate:
     def on_engine(self, systems: Any, simulate: NDArray[np.bool_], cavitation: Any) -> StepDownGate:
         """The same steps decided by the exact engine for the points ``simulate`` marks
         (``systems``: every point's :class:`~hydrocreep.engines.exact_batch.SlideSystems`; the
-        others keep the closed form's reason)."""
+        others keep the closed form's reason).
+
+        Parameters
+        ----------
+        systems : SlideSystems, every point's constants (SI)
+        simulate : which points the engine decides
+        cavitation : the load's cavitation model of each point
+
+        Returns
+        -------
+        gate : StepDownGate, the same steps with the engine's lowest speeds [rad/s] at ``simulate``
+        """
         from hydrocreep.engines.exact_batch import cavitation_codes
 
         lowest = np.array(self.lowest_speed, dtype=float, copy=True)
@@ -273,7 +322,22 @@ def step_down_gate(assessment: CreepAssessment, transformer: Transformer, fluid:
                    conditions: OperatingConditions, fraction: float, cavitation: ArrayLike = "cavity",
                    constant_flow: ArrayLike = True) -> StepDownGate:
     """Whether each point, running steadily, survives a step of the demand to ``fraction`` of its
-    load flow at linear fidelity (the first trough of section 13 above 0)."""
+    load flow at linear fidelity (the first trough of section 13 above 0).
+
+    Parameters
+    ----------
+    assessment : CreepAssessment, the closed form at the points
+    transformer : Transformer, the machine (SI)
+    fluid : Fluid, the oil (SI)
+    conditions : OperatingConditions, the operating points (SI)
+    fraction : the demand after the step over the point's load flow, [-]
+    cavitation : the load's cavitation model, one or one a point
+    constant_flow : whether the load is a flow demand (False: a throttle), one or one a point
+
+    Returns
+    -------
+    gate : StepDownGate, whether each point survives the step
+    """
     p = _Point.of(assessment, transformer, fluid, conditions)
     response = _step(p, p.load_flow * fraction)
     reason = _reasons(p, response, cavitation, constant_flow)
@@ -287,7 +351,19 @@ def parse_load_step(text: str, option: str = "--step") -> tuple[float, float, fl
     """``"0.5 s: 20 L/min"`` (a step) or ``"1 s: 30 L/min over 0.2 s"`` (a linear ramp from the
     demand then to 30 L/min, starting at 1 s) as (time [s], load flow [m^3/s], ramp time [s],
     0 for a step), read with the spec's unit layer; an :class:`~hydrocreep.errors.InputError`
-    naming ``option`` and the text otherwise."""
+    naming ``option`` and the text otherwise.
+
+    Parameters
+    ----------
+    text : the step as the user wrote it
+    option : the option it was given to, for the message
+
+    Returns
+    -------
+    time : when the change starts, [s]
+    flow : the new load flow, [m^3/s]
+    ramp : the ramp time, [s]; 0 for a step
+    """
     from hydrocreep.errors import InputError
     from hydrocreep.specfile.units import DIMENSIONS, UnitError, parse_quantity
 
@@ -332,7 +408,18 @@ def _engine_horizon(system: Any) -> Any:
 
 def engine_stops_after_step(system: Any, flow: float, cavitation: Cavitation) -> bool:
     """Whether the exact engine's rotor, running steadily at the point's load flow, stops after a
-    step of the demand to ``flow`` [m^3/s] (with the load's cavitation model)."""
+    step of the demand to ``flow`` [m^3/s] (with the load's cavitation model).
+
+    Parameters
+    ----------
+    system : SlideSystem, the point's constants (SI)
+    flow : the demand after the step, [m^3/s]
+    cavitation : the load's cavitation model
+
+    Returns
+    -------
+    stops : whether the rotor stops
+    """
     from hydrocreep.engines.exact_batch import SlideSystems, cavitation_codes
 
     stops = _StepStops(SlideSystems.of([system]), cavitation_codes(cavitation, 1))
@@ -369,14 +456,34 @@ class _StepStops:
 
 def engine_step_down_floor(system: Any, cavitation: Cavitation) -> float:
     """The step-down floor on the exact engine [m^3/s] of one point
-    (:class:`hydrocreep.engines.exact.SlideSystem`, :func:`engine_step_down_floors`)."""
+    (:class:`hydrocreep.engines.exact.SlideSystem`, :func:`engine_step_down_floors`).
+
+    Parameters
+    ----------
+    system : SlideSystem, the point's constants (SI)
+    cavitation : the load's cavitation model
+
+    Returns
+    -------
+    floor : the step-down floor, [m^3/s]
+    """
     from hydrocreep.engines.exact_batch import SlideSystems, cavitation_codes
 
     return float(engine_step_down_floors(SlideSystems.of([system]), cavitation_codes(cavitation, 1))[0])
 
 
 def engine_step_down_floors(systems: Any, codes: NDArray[np.intp]) -> FloatArray:
-    """:func:`engine_step_down_floors_staged` run on its own."""
+    """:func:`engine_step_down_floors_staged` run on its own.
+
+    Parameters
+    ----------
+    systems : SlideSystems, every point's constants (SI)
+    codes : each point's cavitation model, as a code of :func:`~hydrocreep.engines.exact_batch.cavitation_codes`
+
+    Returns
+    -------
+    floors : each point's step-down floor, [m^3/s], shape (points,)
+    """
     from hydrocreep.engines.searches import engine_answer, run_alone
 
     found: FloatArray = run_alone(engine_step_down_floors_staged(systems, codes), engine_answer)
@@ -390,7 +497,21 @@ def engine_step_down_floors_staged(systems: Any, codes: NDArray[np.intp]) -> Sta
     located to :data:`ENGINE_TOLERANCE` of it (:func:`floor_search`), taking the stop to be
     monotone in the flow (a larger step undershoots further). A flow known not to stop the rotor
     is reported. Every point's search advances at once, one stage
-    (:data:`~hydrocreep.engines.searches.Staged`), to share its rounds with other searches."""
+    (:data:`~hydrocreep.engines.searches.Staged`), to share its rounds with other searches.
+
+    Parameters
+    ----------
+    systems : SlideSystems, every point's constants (SI)
+    codes : each point's cavitation model, as a code of :func:`~hydrocreep.engines.exact_batch.cavitation_codes`
+
+    Yields
+    ------
+    stage : Stage, every point's search; sent their results
+
+    Returns
+    -------
+    floors : each point's step-down floor, [m^3/s], shape (points,)
+    """
     from hydrocreep.engines.searches import Stage
 
     stops = _StepStops(systems, codes)
@@ -406,7 +527,26 @@ def floor_search(flow: float, steady_speed: float, rtol: float = ENGINE_TOLERANC
     signed least speed), and returns the least flow known not to stop it: 0 where a step to no
     flow does not. The bracket is (0, ``flow``), where the rotor runs on at ``steady_speed``
     [rad/s] (the least speed of no step at all), narrowed to ``rtol`` of ``flow``: by Brent's
-    method on the measure where one was sent, else by bisection."""
+    method on the measure where one was sent, else by bisection.
+
+    Parameters
+    ----------
+    flow : the point's load flow, [m^3/s]
+    steady_speed : omega_0 at that flow (Eq. 17), [rad/s]
+    rtol : tolerance of the floor, relative to ``flow``, [-]
+
+    Yields
+    ------
+    flow : a demand to step to, [m^3/s]
+
+    Receives
+    --------
+    stops : whether the rotor stops after the step (bool), or the engine's signed least speed, [rad/s]
+
+    Returns
+    -------
+    floor : the least flow known not to stop the rotor, [m^3/s]
+    """
     from hydrocreep.engines.searches import Bracket
 
     bracket = Bracket(-math.inf, flow, high_stops=False)
@@ -429,7 +569,24 @@ def floor_search(flow: float, steady_speed: float, rtol: float = ENGINE_TOLERANC
 def gating_floors(assessment: CreepAssessment, transformer: Transformer, fluid: Fluid,
                   conditions: OperatingConditions, cavitation: NDArray[np.object_], constant_flow: NDArray[np.bool_],
                   on_engine: bool) -> tuple[StepDownFloor, Any, NDArray[np.bool_]]:
-    """:func:`gating_floors_staged` run on its own."""
+    """:func:`gating_floors_staged` run on its own.
+
+    Parameters
+    ----------
+    assessment : CreepAssessment, the closed form at the points
+    transformer : Transformer, the machine (SI)
+    fluid : Fluid, the oil (SI)
+    conditions : OperatingConditions, the operating points (SI)
+    cavitation : each point's cavitation model of the load
+    constant_flow : whether each point's load is a flow demand (False: a throttle)
+    on_engine : whether the exact engine decides (nonlinear fidelity)
+
+    Returns
+    -------
+    floor : StepDownFloor, each point's step-down floor [m^3/s]
+    systems : SlideSystems of every point (SI), or None unless ``on_engine``
+    simulate : which points the engine runs (bool), shape (points,)
+    """
     from hydrocreep.engines.searches import engine_answer, run_alone
 
     return run_alone(gating_floors_staged(assessment, transformer, fluid, conditions, cavitation, constant_flow, on_engine),
@@ -445,7 +602,28 @@ def gating_floors_staged(assessment: CreepAssessment, transformer: Transformer, 
     fidelity) at the points that can step at all (:func:`engine_floors`). Also every point's
     :class:`~hydrocreep.engines.exact_batch.SlideSystems` (None unless ``on_engine``) and the
     points the engine runs, for the gate's step (:meth:`StepDownGate.on_engine`). Its engine
-    searches are one stage (:data:`~hydrocreep.engines.searches.Staged`)."""
+    searches are one stage (:data:`~hydrocreep.engines.searches.Staged`).
+
+    Parameters
+    ----------
+    assessment : CreepAssessment, the closed form at the points
+    transformer : Transformer, the machine (SI)
+    fluid : Fluid, the oil (SI)
+    conditions : OperatingConditions, the operating points (SI)
+    cavitation : each point's cavitation model of the load
+    constant_flow : whether each point's load is a flow demand (False: a throttle)
+    on_engine : whether the exact engine decides (nonlinear fidelity)
+
+    Yields
+    ------
+    stage : Stage, the engine's searches (none unless ``on_engine``); sent their results
+
+    Returns
+    -------
+    floor : StepDownFloor, each point's step-down floor [m^3/s]
+    systems : SlideSystems of every point (SI), or None unless ``on_engine``
+    simulate : which points the engine runs (bool), shape (points,)
+    """
     floor = step_down_floor(assessment, transformer, fluid, conditions, cavitation, constant_flow)
     simulate = np.isin(floor.reason, ("", "cavitates"))
     if not on_engine:
@@ -462,7 +640,23 @@ def engine_floors(linear: StepDownFloor, systems: Any, simulate: NDArray[np.bool
                   cavitation: Any) -> Staged[StepDownFloor]:
     """The floors of ``linear`` recomputed on the exact engine where the point can step at all
     (``systems``: every point's :class:`~hydrocreep.engines.exact_batch.SlideSystems`; ``simulate``
-    marks the points to run, the others keep the closed form's reason)."""
+    marks the points to run, the others keep the closed form's reason).
+
+    Parameters
+    ----------
+    linear : StepDownFloor, the closed form's floors [m^3/s]
+    systems : SlideSystems, every point's constants (SI)
+    simulate : which points the engine runs
+    cavitation : the load's cavitation model of each point
+
+    Yields
+    ------
+    stage : Stage, the searches of the points ``simulate``; sent their results
+
+    Returns
+    -------
+    floor : StepDownFloor, with the engine's floors [m^3/s] at ``simulate``
+    """
     from hydrocreep.engines.exact_batch import cavitation_codes
 
     flow = np.array(linear.flow, dtype=float, copy=True)
@@ -487,7 +681,19 @@ def _free(t: FloatArray, x0: FloatArray, x1: FloatArray, wn: FloatArray, zeta: F
 def free_lowest(x0: ArrayLike, x1: ArrayLike, wn: ArrayLike, zeta: ArrayLike) -> FloatArray:
     """The lowest value over t >= 0 of a free response of Eq. 18 with ``x(0) = x0``,
     ``x'(0) = x1`` (arrays): the least of x0 and its first two extrema (its extrema alternate in
-    sign and shrink, docs/derivations.md section 13)."""
+    sign and shrink, docs/derivations.md section 13).
+
+    Parameters
+    ----------
+    x0 : x(0), in the response's unit
+    x1 : x'(0), in the response's unit per second
+    wn : omega_n (Eq. 15), [rad/s]
+    zeta : damping ratio (Eq. 16), [-]
+
+    Returns
+    -------
+    lowest : the lowest value over t >= 0, in the response's unit; of the broadcast shape
+    """
     x0, x1, wn, zeta = np.broadcast_arrays(*(np.asarray(x, dtype=float) for x in (x0, x1, wn, zeta)))
     x2 = -2.0 * zeta * wn * x1 - wn * wn * x0
     first, spacing = dynamics.first_free_zero(x1, x2, wn, zeta)

@@ -92,7 +92,20 @@ class PistonPorts:
 
     def segment(self, phi: float) -> tuple[float, float, float, float, float]:
         """The segment that holds ``phi`` (or starts there): its coefficients and the start of
-        its pitch, ``(p_A, q_A, p_B, q_B, base)``."""
+        its pitch, ``(p_A, q_A, p_B, q_B, base)``.
+
+        Parameters
+        ----------
+        phi : rotor angle, [rad]
+
+        Returns
+        -------
+        p_A : port A's coefficient of ``sin(phi)`` in ``p sin(phi) + q cos(phi)``, [m^3/rad]
+        q_A : port A's coefficient of ``cos(phi)``, [m^3/rad]
+        p_B : port B's coefficient of ``sin(phi)``, [m^3/rad]
+        q_B : port B's coefficient of ``cos(phi)``, [m^3/rad]
+        base : the start of its pitch, [rad]
+        """
         turns = math.floor(phi / self.pitch)
         base = turns * self.pitch
         local = phi - base
@@ -103,7 +116,18 @@ class PistonPorts:
     @staticmethod
     def continued(segment: tuple[float, float, float, float, float], phi: float) -> tuple[float, float]:
         """The displacements of ``segment`` at ``phi``, continued smoothly past its ends (for
-        an integrator that steps up to a transition and must not see its jump)."""
+        an integrator that steps up to a transition and must not see its jump).
+
+        Parameters
+        ----------
+        segment : ``(p_A, q_A, p_B, q_B, base)`` of :meth:`segment`, [m^3/rad] and [rad]
+        phi : rotor angle, [rad]
+
+        Returns
+        -------
+        D_A : displacement per radian of port A, [m^3/rad]
+        D_B : displacement per radian of port B, [m^3/rad]
+        """
         p_A, q_A, p_B, q_B, base = segment
         local = phi - base
         sine, cosine = math.sin(local), math.cos(local)
@@ -155,7 +179,16 @@ class HybridResult:
 
     def trace_result(self, start_angle: float | None = None) -> TraceResult:
         """The response as a :class:`~hydrocreep.engines.trace.TraceResult`, at the engine's own
-        solution points (:meth:`~hydrocreep.engines.trace.TraceResult.resampled` puts it on a grid)."""
+        solution points (:meth:`~hydrocreep.engines.trace.TraceResult.resampled` puts it on a grid).
+
+        Parameters
+        ----------
+        start_angle : the rotor angle at breakaway, [rad]; None for 0
+
+        Returns
+        -------
+        trace : TraceResult, the response, SI
+        """
         states = {"speed": self.speed, "load_pressure": self.pressure,
                   "cavity_volume": np.zeros_like(self.time) if self.cavity_volume is None else self.cavity_volume}
         if self.rotor_angle is not None:
@@ -170,7 +203,19 @@ def piston_breakaway_pressure(system: SlideSystem, pistons: PistonPorts, angle: 
     """The load pressure [Pa] at which the pistons facing the ports at rotor ``angle`` [rad] break
     the rotor away (Eq. 12 at rest with the pistons' displacements, linear in P_B), or None where
     no positive load pressure does (port B's pistons displace nothing there, or port A's cannot
-    overcome the static friction)."""
+    overcome the static friction).
+
+    Parameters
+    ----------
+    system : SlideSystem, the point's constants (SI)
+    pistons : PistonPorts, the pistons' displacements
+    angle : rotor angle, [rad]
+    friction : Friction, the sliding friction law
+
+    Returns
+    -------
+    P_B : breakaway load pressure, [Pa]; None where there is none
+    """
     s = system
     D_A, D_B = pistons(angle)
     if not D_B > 0:
@@ -199,7 +244,17 @@ class DemandSchedule:
     @classmethod
     def of(cls, initial_flow: float, changes: Sequence[LoadChange]) -> DemandSchedule:
         """From the point's flow [m^3/s] at t = 0 and the changes (in any order; checked by
-        :func:`hydrocreep.model.demand.ordered_changes`)."""
+        :func:`hydrocreep.model.demand.ordered_changes`).
+
+        Parameters
+        ----------
+        initial_flow : Q_B at t = 0, [m^3/s]
+        changes : the load changes, ``(time [s], flow [m^3/s], ramp time [s])`` each
+
+        Returns
+        -------
+        schedule : DemandSchedule, the demand as pieces of time
+        """
         pieces = [(0.0, float(initial_flow), 0.0)]
         for at, flow, over in ordered_changes(changes):
             start, value, slope = pieces[-1]   # at >= start: ordered_changes ends each ramp in time
@@ -213,16 +268,40 @@ class DemandSchedule:
         return cls(tuple(pieces))
 
     def piece_at(self, t: float) -> int:
-        """The piece that holds ``t`` [s] (the one that starts there, at a knot)."""
+        """The piece that holds ``t`` [s] (the one that starts there, at a knot).
+
+        Parameters
+        ----------
+        t : time, [s]
+
+        Returns
+        -------
+        piece : the piece's index, [-]
+        """
         return max(bisect.bisect_right([piece[0] for piece in self.pieces], t) - 1, 0)
 
     def flow(self, t: float, piece: int | None = None) -> float:
-        """Q_B [m^3/s] at ``t`` [s]; in ``piece``, its formula continued past its ends."""
+        """Q_B [m^3/s] at ``t`` [s]; in ``piece``, its formula continued past its ends.
+
+        Parameters
+        ----------
+        t : time, [s]
+        piece : the piece whose formula is used; None for the one that holds ``t``
+
+        Returns
+        -------
+        Q_B : load flow, [m^3/s]
+        """
         start, value, slope = self.pieces[self.piece_at(t) if piece is None else piece]
         return value + slope * (t - start) if slope else value
 
     def knots(self) -> list[float]:
-        """The instants [s] after 0 where the demand's formula changes."""
+        """The instants [s] after 0 where the demand's formula changes.
+
+        Returns
+        -------
+        knots : the instants, ascending, [s]
+        """
         return [piece[0] for piece in self.pieces if piece[0] > 0.0]
 
 
@@ -264,7 +343,17 @@ class NumericalModel:
 
     def ports(self, phi: float) -> tuple[float, float]:
         """(D_A, D_B) [m^3/rad] at the rotor angle ``phi`` [rad]: ``|V|/2pi`` averaged (Eq. 1), or
-        the pistons facing each port (:class:`PistonPorts`)."""
+        the pistons facing each port (:class:`PistonPorts`).
+
+        Parameters
+        ----------
+        phi : rotor angle, [rad]
+
+        Returns
+        -------
+        D_A : displacement per radian of port A, [m^3/rad]
+        D_B : displacement per radian of port B, [m^3/rad]
+        """
         if self.pistons is None:
             return self.averaged
         if self.segment is None:
@@ -274,7 +363,17 @@ class NumericalModel:
     def demand(self, P_B: float, t: float) -> float:
         """The load's flow Q_B [m^3/s] at the load pressure ``P_B`` [Pa] and time ``t`` [s]: the
         point's constant flow, the load changes' :class:`DemandSchedule`, or a throttle's
-        ``K sqrt(P_B)``."""
+        ``K sqrt(P_B)``.
+
+        Parameters
+        ----------
+        P_B : load pressure, [Pa]
+        t : time, [s]
+
+        Returns
+        -------
+        Q_B : load flow, [m^3/s]
+        """
         if self.load.model == "throttle":
             return self.load.throttle_coefficient * math.sqrt(max(P_B, 0.0))
         if self.schedule is not None:
@@ -283,7 +382,19 @@ class NumericalModel:
 
     def friction_torque(self, omega: float, D_A: float, D_B: float, P_B: float) -> float:
         """The friction torque [N*m] while sliding at ``omega`` [rad/s]: Coulomb (Eq. 4) plus
-        viscous (Eq. 5); with Stribeck friction the Coulomb part rises to T_s at rest."""
+        viscous (Eq. 5); with Stribeck friction the Coulomb part rises to T_s at rest.
+
+        Parameters
+        ----------
+        omega : rotor speed, [rad/s]
+        D_A : displacement per radian of port A, [m^3/rad]
+        D_B : displacement per radian of port B, [m^3/rad]
+        P_B : load pressure, [Pa]
+
+        Returns
+        -------
+        torque : friction torque, [N*m]
+        """
         s = self.system
         coulomb = s.mechanical_loss * (s.supply_pressure * D_A + P_B * D_B)
         if self.friction.model == "stribeck":
@@ -296,7 +407,19 @@ class NumericalModel:
 
     def slide_rates(self, phi: float, omega: float, P_B: float, t: float) -> list[float]:
         """(dphi/dt [rad/s], domega/dt [rad/s^2], dP_B/dt [Pa/s]) while sliding: Eq. 12 for the
-        rotor, Eq. 10 for port B."""
+        rotor, Eq. 10 for port B.
+
+        Parameters
+        ----------
+        phi : rotor angle, [rad]
+        omega : rotor speed, [rad/s]
+        P_B : load pressure, [Pa]
+        t : time, [s]
+
+        Returns
+        -------
+        rates : ``[dphi/dt [rad/s], domega/dt [rad/s^2], dP_B/dt [Pa/s]]``
+        """
         s = self.system
         D_A, D_B = self.ports(phi)
         torque = s.supply_pressure * D_A - P_B * D_B - self.friction_torque(omega, D_A, D_B, P_B)
@@ -305,7 +428,19 @@ class NumericalModel:
     def held_rates(self, phi: float, omega: float, t: float, cavity: bool = False) -> list[float]:
         """(dphi/dt, domega/dt) while P_B is held at the cavitation floor (clamp or cavity: Eq. 12 at
         P_B = 0, or at -P_T under a back pressure), and
-        with ``cavity`` the void's growth dV_c/dt [m^3/s], the demand the rotor does not meet."""
+        with ``cavity`` the void's growth dV_c/dt [m^3/s], the demand the rotor does not meet.
+
+        Parameters
+        ----------
+        phi : rotor angle, [rad]
+        omega : rotor speed, [rad/s]
+        t : time, [s]
+        cavity : whether the void's growth is a state too
+
+        Returns
+        -------
+        rates : ``[dphi/dt [rad/s], domega/dt [rad/s^2]]``, and ``dV_c/dt [m^3/s]`` with ``cavity``
+        """
         s = self.system
         D_A, D_B = self.ports(phi)
         floor = s.floor
@@ -318,24 +453,64 @@ class NumericalModel:
     def held_demand(self, t: float) -> float:
         """What port B owes while its pressure is held at the cavitation floor [m^3/s]: the
         demand and the leakage there (Eq. 8; negative under a back pressure, the case refilling
-        port B; :attr:`hydrocreep.engines.exact.SlideSystem.held_demand`)."""
+        port B; :attr:`hydrocreep.engines.exact.SlideSystem.held_demand`).
+
+        Parameters
+        ----------
+        t : time, [s]
+
+        Returns
+        -------
+        flow : what port B owes, [m^3/s]
+        """
         floor = self.system.floor
         return self.demand(floor, t) + self.leak * floor
 
     def stick_rate(self, P_B: float, t: float) -> float:
-        """dP_B/dt [Pa/s] with the rotor at rest: Eq. 10 without the rotor's flow."""
+        """dP_B/dt [Pa/s] with the rotor at rest: Eq. 10 without the rotor's flow.
+
+        Parameters
+        ----------
+        P_B : load pressure, [Pa]
+        t : time, [s]
+
+        Returns
+        -------
+        rate : dP_B/dt (Eq. 10 at rest), [Pa/s]
+        """
         return (-self.leak * P_B - self.demand(P_B, t)) / self.beta_V0
 
     def delivery_balance(self, phi: float, omega: float, t: float) -> float:
         """What the rotor delivers over the demand at P_B = 0, ``omega D_B - Q_B`` [m^3/s]: a
-        clamp ends where it turns positive."""
+        clamp ends where it turns positive.
+
+        Parameters
+        ----------
+        phi : rotor angle, [rad]
+        omega : rotor speed, [rad/s]
+        t : time, [s]
+
+        Returns
+        -------
+        balance : ``omega D_B - Q_B``, [m^3/s]
+        """
         _D_A, D_B = self.ports(phi)
         return omega * D_B - self.held_demand(t)
 
     def breakaway_margin(self, phi: float, P_B: float) -> float:
         """The torque [N*m] by which the rotor at rest at ``phi`` exceeds its breakaway level:
         Eq. 12 at rest against the impulse ``T_s - T_c`` (Coulomb, Eq. 4), or the driving torque
-        against T_s (Stribeck, continuous at rest). It breaks away where this turns positive."""
+        against T_s (Stribeck, continuous at rest). It breaks away where this turns positive.
+
+        Parameters
+        ----------
+        phi : rotor angle, [rad]
+        P_B : load pressure, [Pa]
+
+        Returns
+        -------
+        margin : torque over the breakaway level, [N*m]
+        """
         s = self.system
         D_A, D_B = self.ports(phi)
         P_A = s.supply_pressure
@@ -350,7 +525,13 @@ class NumericalModel:
         state at the start angle; their ripple grows from it). A Stribeck friction has the same
         steady state where its excess over the Coulomb level has died out at the steady speed
         (below 1e-15 of T_s - T_c, under the rounding of the torques); elsewhere it has no closed
-        form and is refused."""
+        form and is refused.
+
+        Returns
+        -------
+        omega : steady speed (Eq. 17), [rad/s]
+        P_B : steady load pressure (Eq. 12), [Pa]
+        """
         s = self.system
         if self.load.model != "flow":
             raise InputError("a steady start needs a constant-flow load (a throttle's steady state has no closed form "
@@ -371,7 +552,17 @@ class NumericalModel:
     def start_state(self, start_angle: float | None) -> tuple[float, float]:
         """(phi [rad], P_B [Pa]) at breakaway, t = 0 (Eq. 14): the averaged start state, or with
         the pistons and a ``start_angle`` the load pressure at which the pistons there break
-        the rotor away."""
+        the rotor away.
+
+        Parameters
+        ----------
+        start_angle : the rotor angle at breakaway (pistons only), [rad]; None for the averaged start state
+
+        Returns
+        -------
+        phi : rotor angle at breakaway, [rad]
+        P_B : load pressure at breakaway (Eq. 14), [Pa]
+        """
         s = self.system
         phi, P_B = float(start_angle or 0.0), s.start_pressure
         if self.friction.model == "stribeck":
@@ -781,9 +972,16 @@ class WorkBudget:
 
     @property
     def steps_left(self) -> int:
+        """The integrator steps left of the budget, [-]."""
         return self.steps - self.used_steps
 
     def spend(self, solution: Solution) -> None:
+        """Count the steps and the solve of ``solution``; a :class:`~hydrocreep.errors.LimitError` once the budget is spent.
+
+        Parameters
+        ----------
+        solution : Solution, one integration
+        """
         self.used_steps += len(solution.times) - 1
         self.used_solves += 1
         if solution.message == TOO_MANY_STEPS or self.steps_left < 0 or self.used_solves > self.solves:
@@ -821,6 +1019,28 @@ def simulate_numerically(
     the work (:class:`WorkBudget`, shared with the other simulations it is given to); None: the
     duration's own limit only. ``until_stop`` ends the run at the rotor's first stop (the result
     is the full run's up to there: a check that asks only whether the start-up stops).
+
+    Parameters
+    ----------
+    system : SlideSystem, the point's constants (SI)
+    duration : the run's end, [s]
+    layout : PistonLayout of the discrete-piston model; None for averaged displacements
+    friction : Friction, the sliding friction law
+    load : Load, the load at port B (a flow demand or a throttle)
+    cavitation : the load's cavitation model
+    rtol : the integrator's relative tolerance, [-]
+    samples_per_period : output samples per damped period, [-]
+    progress : told the fraction done, [-]; None for no one
+    locate_transitions : whether to stop at each piston-port transition
+    start_angle : rotor angle at breakaway (pistons only), [rad]; None for 0
+    load_changes : ``(time [s], new load flow [m^3/s], ramp time [s])`` each
+    steady_start : whether to start from the steady state instead of breakaway
+    budget : WorkBudget bounding the work; None for the duration's own limit
+    until_stop : whether to end at the rotor's first stop
+
+    Returns
+    -------
+    result : HybridResult, the response and what the engine found
     """
     if start_angle is not None and not abs(start_angle) <= TWO_PI:
         raise InputError(f"the start angle must lie within one revolution, -360 to 360 deg; got "

@@ -84,7 +84,20 @@ def ramp_lowest_speed(w1: ArrayLike, w2: ArrayLike, wn: ArrayLike, zeta: ArrayLi
     from the steady state at ``w1`` down to the steady speed ``w2`` over ``duration`` [s] (0: a
     step), over all later time (arrays). The speed falls monotonically during the ramp (its rate
     is g times a step response from rest, which never changes sign), so the lowest value is the
-    free response's from the ramp's end (docs/derivations.md, section 16)."""
+    free response's from the ramp's end (docs/derivations.md, section 16).
+
+    Parameters
+    ----------
+    w1 : steady speed before the ramp, [rad/s]
+    w2 : steady speed after it, [rad/s]
+    wn : omega_n (Eq. 15), [rad/s]
+    zeta : damping ratio (Eq. 16), [-]
+    duration : the ramp time, [s]
+
+    Returns
+    -------
+    omega_min : lowest speed, [rad/s]; of the broadcast shape
+    """
     w1, w2, wn, zeta, duration = np.broadcast_arrays(*(np.asarray(x, dtype=float)
                                                        for x in (w1, w2, wn, zeta, duration)))
     step = ~(duration > 0.0)
@@ -100,6 +113,17 @@ def safe_ramp_bound(w1: ArrayLike, w2: ArrayLike, wn: ArrayLike, zeta: ArrayLike
     ``|g| = (w1 - w2)/T`` (docs/derivations.md, section 16), below w2 for every T beyond the root
     of ``T w2 = a (w1 - w2) (1 + exp(-zeta omega_n T))``, which lies between ``a (w1 - w2)/w2`` and
     twice that: bisected there (:data:`BOUND_HALVINGS`), its upper end returned.
+
+    Parameters
+    ----------
+    w1 : steady speed before the ramp, [rad/s]
+    w2 : steady speed after it, [rad/s]
+    wn : omega_n (Eq. 15), [rad/s]
+    zeta : damping ratio (Eq. 16), [-]
+
+    Returns
+    -------
+    T : the bound on the ramp time, [s]; of the broadcast shape
     """
     w1, w2, wn, zeta = (np.asarray(x, dtype=float) for x in (w1, w2, wn, zeta))
     wd = wn * np.sqrt((1.0 - zeta) * (1.0 + zeta))
@@ -129,6 +153,17 @@ def shortest_safe_ramp(w1: ArrayLike, w2: ArrayLike, wn: ArrayLike, zeta: ArrayL
 
     NaN where the point is outside the model's reach (:func:`_outside_ramp_model`): no value
     rather than a 0 that says a step is safe.
+
+    Parameters
+    ----------
+    w1 : steady speed before the ramp, [rad/s]
+    w2 : steady speed after it, [rad/s]
+    wn : omega_n (Eq. 15), [rad/s]
+    zeta : damping ratio (Eq. 16), [-]
+
+    Returns
+    -------
+    T : the shortest safe ramp time, [s]; of the broadcast shape
     """
     from hydrocreep.errors import LimitError
 
@@ -289,7 +324,22 @@ def gating_ramps(assessment: CreepAssessment, transformer: Transformer, fluid: F
                  on_engine: bool) -> RampDownTime:
     """Every point's :func:`ramp_down_time` at the gating fidelity: down to the exact engine's
     lowest stable flow where ``on_engine`` (at the constant-flow points the closed form starts,
-    :func:`hydrocreep.engines.creep_boundary.with_engine_boundary`), else to Q_BL (Eq. 36)."""
+    :func:`hydrocreep.engines.creep_boundary.with_engine_boundary`), else to Q_BL (Eq. 36).
+
+    Parameters
+    ----------
+    assessment : CreepAssessment, the closed form at the points
+    transformer : Transformer, the machine (SI)
+    fluid : Fluid, the oil (SI)
+    conditions : OperatingConditions, the operating points (SI)
+    cavitation : each point's cavitation model of the load
+    constant_flow : whether each point's load is a flow demand (False: a throttle)
+    on_engine : whether the exact engine decides (nonlinear fidelity)
+
+    Returns
+    -------
+    ramps : RampDownTime, each point's shortest safe ramp-down [s]
+    """
     if not on_engine:
         return ramp_down_time(assessment, transformer, fluid, conditions, cavitation, constant_flow)
     from hydrocreep.engines.creep_boundary import with_engine_boundary
@@ -307,7 +357,22 @@ def ramp_down_time(assessment: CreepAssessment, transformer: Transformer, fluid:
     """:class:`RampDownTime` of every point, for the load's cavitation model per point and
     ``constant_flow`` False for a throttle load (as :func:`step_down_floor`), down to the lowest
     stable flow ``assessment`` holds: the closed form's (``fidelity`` linear), or the exact
-    engine's (nonlinear: :func:`hydrocreep.engines.creep_boundary.with_engine_boundary`)."""
+    engine's (nonlinear: :func:`hydrocreep.engines.creep_boundary.with_engine_boundary`).
+
+    Parameters
+    ----------
+    assessment : CreepAssessment, the closed form at the points
+    transformer : Transformer, the machine (SI)
+    fluid : Fluid, the oil (SI)
+    conditions : OperatingConditions, the operating points (SI)
+    cavitation : the load's cavitation model, one or one a point
+    constant_flow : whether the load is a flow demand (False: a throttle), one or one a point
+    fidelity : Fidelity, whose lowest stable flow the ramp goes down to
+
+    Returns
+    -------
+    ramps : RampDownTime, each point's shortest safe ramp-down [s]
+    """
     p = _Point.of(assessment, transformer, fluid, conditions)
     shape = p.a.shape
     lowest_stable = np.broadcast_to(np.asarray(assessment.lowest_stable_flow, dtype=float), shape)

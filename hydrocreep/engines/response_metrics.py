@@ -218,7 +218,17 @@ def _settling(simulation: Simulation, steady: float) -> tuple[float, bool]:
 
 def response_metrics(simulation: Simulation, steady: float) -> ResponseMetrics:
     """The summary quantities of an exact response over its window ``[0, duration]``;
-    ``steady`` is the speed of the 2 % settling band [rad/s]."""
+    ``steady`` is the speed of the 2 % settling band [rad/s].
+
+    Parameters
+    ----------
+    simulation : Simulation, the exact engine's response
+    steady : the speed of the settling band, [rad/s]
+
+    Returns
+    -------
+    metrics : ResponseMetrics, the response's summary quantities, SI
+    """
     duration = simulation.duration
     restarts = simulation.restart_times
     period = restarts[0] if restarts else math.nan   # every cycle starts in the start state at t = 0

@@ -29,7 +29,20 @@ def brentq(f: Callable[[float], float], a: float, b: float, xtol: float = 2e-12,
            maxiter: int = 100) -> float:
     """A root of ``f`` in ``[a, b]``, where ``f(a)`` and ``f(b)`` differ in sign, to within
     ``xtol + rtol |x|``. Raises ValueError without a sign change and
-    :class:`~hydrocreep.errors.LimitError` after ``maxiter`` steps."""
+    :class:`~hydrocreep.errors.LimitError` after ``maxiter`` steps.
+
+    Parameters
+    ----------
+    f : the function, of one float
+    a, b : the bracket's ends, in x's unit
+    xtol : absolute tolerance, in x's unit
+    rtol : relative tolerance, [-]
+    maxiter : most steps, [-]
+
+    Returns
+    -------
+    x : the root, in x's unit
+    """
     x_pre, x_cur = float(a), float(b)
     f_pre, f_cur = f(x_pre), f(x_cur)
     if f_pre == 0.0:
@@ -46,7 +59,23 @@ def brent_steps(f: Callable[[float], float], x_pre: float, x_cur: float, f_pre: 
     """The iteration of :func:`brentq` from its state (the last two iterates and their values,
     the point bracketing the root with them and its value, the last two steps), for at most
     ``maxiter`` steps: the array version (:func:`hydrocreep.engines.exact_batch.brentq_arrays`)
-    hands an element over here when few are left, where plain floats are faster."""
+    hands an element over here when few are left, where plain floats are faster.
+
+    Parameters
+    ----------
+    f : the function, of one float
+    x_pre, x_cur : the last two iterates, in x's unit
+    f_pre, f_cur : f there
+    x_blk, f_blk : the point bracketing the root with ``x_cur``, and f there
+    s_pre, s_cur : the last two steps, in x's unit
+    xtol : absolute tolerance, in x's unit
+    rtol : relative tolerance, [-]
+    maxiter : most steps, [-]
+
+    Returns
+    -------
+    x : the root, in x's unit
+    """
     search = brent_search(x_pre, x_cur, f_pre, f_cur, x_blk, f_blk, s_pre, s_cur, xtol, rtol, maxiter)
     try:
         x = next(search)
@@ -61,7 +90,30 @@ def brent_search(x_pre: float, x_cur: float, f_pre: float, f_cur: float, x_blk: 
                  s_cur: float, xtol: float, rtol: float, maxiter: int) -> Generator[float, float, float]:
     """:func:`brent_steps` as a generator: it yields each x at which it wants ``f``, is sent
     ``f(x)``, and returns the root; so that many searches can ask their values in one batch
-    (:mod:`hydrocreep.engines.searches`)."""
+    (:mod:`hydrocreep.engines.searches`).
+
+    Parameters
+    ----------
+    x_pre, x_cur : the last two iterates, in x's unit
+    f_pre, f_cur : f there
+    x_blk, f_blk : the point bracketing the root with ``x_cur``, and f there
+    s_pre, s_cur : the last two steps, in x's unit
+    xtol : absolute tolerance, in x's unit
+    rtol : relative tolerance, [-]
+    maxiter : most steps, [-]
+
+    Yields
+    ------
+    x : where it wants ``f``, in x's unit
+
+    Receives
+    --------
+    f : ``f(x)``
+
+    Returns
+    -------
+    x : the root, in x's unit
+    """
     for _ in range(maxiter):
         if f_pre != 0.0 and f_cur != 0.0 and math.copysign(1.0, f_pre) != math.copysign(1.0, f_cur):
             x_blk, f_blk = x_pre, f_pre
@@ -98,7 +150,22 @@ def brentq_bracket_arrays(f: Callable[[IntArray, FloatArray], FloatArray], a: Fl
     ``other`` the end of the bracket Brent's method leaves beside ``root`` (``f`` of the other
     sign there, or ``other = root`` where ``f(root) = 0``), within ``xtol + rtol |root|`` of it;
     every element on the arrays to the end (for an ``f`` whose every call, not its elements,
-    is the cost: an assessment of the closed form)."""
+    is the cost: an assessment of the closed form).
+
+    Parameters
+    ----------
+    f : ``f(rows, x)``, the functions of the elements ``rows`` at ``x``
+    a, b : the brackets' ends, in x's unit, shape (n,)
+    xtol : absolute tolerance, in x's unit
+    rtol : relative tolerance, [-]
+    maxiter : most steps, [-]
+
+    Returns
+    -------
+    root : the roots, in x's unit, shape (n,)
+    f_root : f there, shape (n,)
+    other : the other end of each last bracket, in x's unit, shape (n,)
+    """
     return brent_arrays(f, a, b, xtol, rtol, maxiter, 0)
 
 
@@ -110,7 +177,23 @@ def brent_arrays(f: Callable[[IntArray, FloatArray], FloatArray], a: FloatArray,
     The iteration of :func:`brentq`, each element on its own (an element that has converged
     leaves the arrays), every open element advanced at once, ``f(rows, x)`` the functions of
     the elements ``rows`` at ``x``. Raises :class:`~hydrocreep.errors.LimitError` after
-    ``maxiter`` steps."""
+    ``maxiter`` steps.
+
+    Parameters
+    ----------
+    f : ``f(rows, x)``, the functions of the elements ``rows`` at ``x``
+    a, b : the brackets' ends, in x's unit, shape (n,)
+    xtol : absolute tolerance, in x's unit
+    rtol : relative tolerance, [-]
+    maxiter : most steps, [-]
+    tail : the number of open elements at which the rest go on in plain floats, [-]
+
+    Returns
+    -------
+    root : the roots, in x's unit, shape (n,)
+    f_root : f there (NaN for the elements finished in plain floats), shape (n,)
+    other : the other end of each last bracket (NaN likewise), in x's unit, shape (n,)
+    """
     x_pre, x_cur = np.array(a, dtype=float), np.array(b, dtype=float)
     every = np.arange(x_pre.size)
     f_pre, f_cur = f(every, x_pre), f(every, x_cur)

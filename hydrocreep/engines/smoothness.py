@@ -73,6 +73,7 @@ class SteadyRipple:
 
     @property
     def exists(self) -> bool:
+        """Whether there is a smooth periodic orbit (no reason against one)."""
         return not self.reason
 
 
@@ -86,7 +87,16 @@ def pattern_period(layout: PistonLayout) -> float:
     the displacements repeat after it (a layout symmetric about the pitch's middle), else the
     pitch; checked on the displacements themselves (:func:`piston_displacements`), at 97
     angles a pitch, to 1e-9 of the largest displacement. Never more than a pitch: the
-    pistons are alike, so one pitch on the same set faces each port again."""
+    pistons are alike, so one pitch on the same set faces each port again.
+
+    Parameters
+    ----------
+    layout : PistonLayout, the pistons' geometry (SI)
+
+    Returns
+    -------
+    period : the displacement pattern's period, [rad]
+    """
     pitch = TWO_PI / layout.pistons
     angles = (np.arange(97) + 0.318) * pitch / 97
     D_A, D_B = piston_displacements(layout, angles)
@@ -217,7 +227,18 @@ def steady_ripple(system: SlideSystem, layout: PistonLayout, guess: tuple[float,
     a flow load) and its speed ripple over one revolution; no numbers, with the reason, where
     there is no smooth orbit (see :class:`SteadyRipple`). The shooting starts from ``guess``
     (``(omega [rad/s], P_B [Pa])`` at angle 0, such as a nearby point's orbit), else from the
-    averaged steady state (Eq. 17, and Eq. 12 at omega' = 0)."""
+    averaged steady state (Eq. 17, and Eq. 12 at omega' = 0).
+
+    Parameters
+    ----------
+    system : SlideSystem, the point's constants (SI)
+    layout : PistonLayout, the pistons' geometry (SI)
+    guess : ``(omega [rad/s], P_B [Pa])`` at angle 0 to start from; None for the averaged steady state
+
+    Returns
+    -------
+    ripple : SteadyRipple, the periodic steady state and its speed ripple, SI
+    """
     period = pattern_period(layout)
     omega_0 = system.steady_speed
     if not omega_0 > 0:
@@ -266,7 +287,18 @@ def lowest_smooth_flow(ripple_at: Callable[[float], SteadyRipple], limit: float,
     """Scan down from ``top`` by halving to the first flow whose ripple exceeds ``limit`` (or has
     no smooth orbit), then locate the crossing in that bracket by Brent's method on
     ``ripple(Q) - limit``; a bracket whose low end has no orbit is first narrowed by bisection
-    to a flow with an orbit above the limit."""
+    to a flow with an orbit above the limit.
+
+    Parameters
+    ----------
+    ripple_at : the steady ripple at a load flow [m^3/s]
+    limit : the largest ripple accepted, in the ripple's unit
+    top : the flow the scan starts at, [m^3/s]
+
+    Returns
+    -------
+    flow : SmoothFlow, the lowest smooth flow [m^3/s] and how it was found
+    """
     from hydrocreep.engines.roots import brentq
     from hydrocreep.errors import LimitError
 
@@ -366,7 +398,23 @@ def smooth_running(transformer: Transformer, compressibility: float, viscosities
     pressure and oil; not rated where the flow is not located at any of the conditions tried.
     ``progress(done, total)`` is told of each condition rated: the grid's, then the refinement's,
     which counts as one more until it ends (its length is the search's); the last call has
-    ``done == total``."""
+    ``done == total``.
+
+    Parameters
+    ----------
+    transformer : Transformer, the machine (SI)
+    compressibility : beta, [1/Pa]
+    viscosities : the oil viscosities mu, [Pa*s]
+    swash_angles : the rated range of delta, [rad]
+    supply_pressures : the rated range of P_A, [Pa]
+    limit : the largest ripple accepted, in the ripple's unit
+    top : the flow each scan starts at, [m^3/s]
+    progress : told ``(done, total)`` conditions rated; None for no one
+
+    Returns
+    -------
+    running : SmoothRunning, the worst lowest smooth flow [m^3/s] and where it is
+    """
     from scipy.optimize import minimize_scalar
 
     count = [0]
@@ -463,7 +511,19 @@ def _with_count(rated: SmoothRunning, count: int) -> SmoothRunning:
 def point_ripples(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
                   flow_load: Sequence[bool]) -> list[SteadyRipple | None]:
     """:func:`steady_ripple` of each point (fields arrays of one length, as ``judge`` stacks
-    them; None where ``flow_load`` is false: a throttle's demand is no constant flow)."""
+    them; None where ``flow_load`` is false: a throttle's demand is no constant flow).
+
+    Parameters
+    ----------
+    transformer : Transformer, the machine (SI; fields arrays of the points)
+    fluid : Fluid, the oil (SI)
+    conditions : OperatingConditions, the operating points (SI)
+    flow_load : whether each point's load is a flow demand
+
+    Returns
+    -------
+    ripples : list of SteadyRipple, or None, one a point
+    """
     from hydrocreep.engines.numerical import piston_layout
     from hydrocreep.model.design import point_of
 

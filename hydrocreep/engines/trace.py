@@ -84,19 +84,46 @@ class TraceResult:
 
     def column(self, name: str) -> NDArray[Any]:
         """One column of the trace by name: ``time``, ``phase`` or a state of :data:`STATE_UNITS`
-        (the cavity volume 0 where the engine has none)."""
+        (the cavity volume 0 where the engine has none).
+
+        Parameters
+        ----------
+        name : ``time``, ``phase`` or a state of :data:`STATE_UNITS`
+
+        Returns
+        -------
+        column : the column, in its unit (:data:`STATE_UNITS`; [s] for the time), shape (n,)
+        """
         if name in ("time", "phase", "cavity_volume"):
             return getattr(self, name)  # type: ignore[no-any-return]
         return self.states[name]
 
     def stops_within(self, duration: float) -> int:
-        """The stops at or before ``duration`` [s]."""
+        """The stops at or before ``duration`` [s].
+
+        Parameters
+        ----------
+        duration : time from the start, [s]
+
+        Returns
+        -------
+        stops : number of stops, [-]
+        """
         return len([t for t in self.stop_times if t <= duration])
 
     def resampled(self, times: FloatArray) -> TraceResult:
         """The trace at ``times`` [s]: each state linearly between the samples (in time order,
         the first of equal times first), the phase of the first sample at or after each time;
-        the engine's findings unchanged."""
+        the engine's findings unchanged.
+
+        Parameters
+        ----------
+        times : times, [s], shape (n,)
+
+        Returns
+        -------
+        trace : TraceResult, at ``times``, SI
+        """
         order = np.argsort(self.time, kind="stable")
         own = self.time[order]
         states = {name: np.interp(times, own, values[order]) for name, values in self.states.items()}
@@ -127,16 +154,41 @@ class TraceSamples:
     column: Column | None = None
 
     def whole(self) -> TraceResult:
+        """The trace at every sample, made at once.
+
+        Returns
+        -------
+        trace : TraceResult, SI
+        """
         return self._at(self.time)
 
     def chunks(self, size: int = TRACE_CHUNK) -> Iterator[TraceResult]:
-        """The trace a part of at most ``size`` samples at a time, in time order."""
+        """The trace a part of at most ``size`` samples at a time, in time order.
+
+        Parameters
+        ----------
+        size : most samples a part, [-]
+
+        Yields
+        ------
+        part : TraceResult, the next samples, SI
+        """
         for low in range(0, self.time.size, size):
             yield self._at(self.time[low:low + size])
 
     def column_chunks(self, name: str, size: int = TRACE_CHUNK) -> Iterator[NDArray[Any]]:
         """The column ``name`` (:meth:`TraceResult.column`) a part of at most ``size`` samples at
-        a time, in time order, made alone where the engine can (:attr:`column`)."""
+        a time, in time order, made alone where the engine can (:attr:`column`).
+
+        Parameters
+        ----------
+        name : ``time``, ``phase`` or a state of :data:`STATE_UNITS`
+        size : most samples a part, [-]
+
+        Yields
+        ------
+        part : the next samples of the column, in its unit
+        """
         for low in range(0, self.time.size, size):
             times = self.time[low:low + size]
             if name == "time":
@@ -152,7 +204,17 @@ class TraceSamples:
 
 
 def trace_chunks(trace: TraceResult, size: int = TRACE_CHUNK) -> Iterator[TraceResult]:
-    """A trace whose samples are made already, a part of at most ``size`` samples at a time."""
+    """A trace whose samples are made already, a part of at most ``size`` samples at a time.
+
+    Parameters
+    ----------
+    trace : TraceResult, SI
+    size : most samples a part, [-]
+
+    Yields
+    ------
+    part : TraceResult, the next samples, SI
+    """
     for low in range(0, max(trace.time.size, 1), size):
         part = slice(low, low + size)
         yield dataclasses.replace(trace, time=trace.time[part], phase=trace.phase[part],
