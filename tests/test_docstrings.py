@@ -26,7 +26,7 @@ from griffe import Docstring, DocstringSection, DocstringSectionKind
 PACKAGE = Path(__file__).resolve().parent.parent / "hydrocreep"
 
 # the sub-packages of hydrocreep/ whose public functions are documented so
-DOCUMENTED = ("model", "engines")
+DOCUMENTED = ("model", "engines", "specfile")
 
 # file relative to hydrocreep/ -> why its docstrings are not held to the rule yet
 _IN_REWORK = (

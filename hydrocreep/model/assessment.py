@@ -143,7 +143,7 @@ class CreepAssessment:
 
         Returns
         -------
-        Verdict : the point's verdict
+        verdict : Verdict, the point's verdict
         """
         return VERDICTS[int(self.verdict_code[index])]
 
@@ -258,7 +258,7 @@ def assess_points(
 
     Returns
     -------
-    CreepAssessment : the results of every point, of the inputs' broadcast shape
+    assessment : CreepAssessment, the results of every point, of the inputs' broadcast shape
 
     Raises
     ------

@@ -64,7 +64,7 @@ def throttle_operating_points(
 
     Returns
     -------
-    ThrottlePoint : the operating points and their linearisation, SI
+    points : ThrottlePoint, the operating points and their linearisation, SI
 
     Raises
     ------
@@ -108,7 +108,7 @@ def machine_throttle_points(transformer: Transformer, viscosity: ArrayLike, swas
 
     Returns
     -------
-    ThrottlePoint : the operating points and their linearisation, SI
+    points : ThrottlePoint, the operating points and their linearisation, SI
     """
     from hydrocreep.model import geometry
 

@@ -366,7 +366,7 @@ def quantity_at(path: str) -> Quantity:
 
     Returns
     -------
-    Quantity : the quantity declared there
+    quantity : Quantity, the quantity declared there
     """
     return BY_PATH[path]
 

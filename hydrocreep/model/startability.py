@@ -71,7 +71,7 @@ class Startability:
 
         Returns
         -------
-        Startability : of those points
+        startability : Startability, of those points
         """
         mine = (self.rows >= start) & (self.rows < stop)
         return Startability(self.fraction[start:stop], self.worst_angle[start:stop], self.worst_torque[start:stop],
@@ -157,7 +157,7 @@ def startability(transformer: object, swash_angle: ArrayLike, supply_pressure: A
 
     Returns
     -------
-    Startability : the angles at which each point cannot break away, SI
+    startability : Startability, the angles at which each point cannot break away, SI
     """
     P_A = np.atleast_1d(np.asarray(supply_pressure, dtype=float))
     if not P_A.size:

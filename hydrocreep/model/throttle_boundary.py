@@ -155,7 +155,7 @@ def throttle_boundary(assessment: CreepAssessment, transformer: Transformer, flu
 
     Returns
     -------
-    ThrottleBoundary : each point's throttle on the creep boundary, SI, of the assessment's shape
+    boundary : ThrottleBoundary, each point's throttle on the creep boundary, SI, of the assessment's shape
 
     Raises
     ------

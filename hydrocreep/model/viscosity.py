@@ -109,10 +109,6 @@ def walther_oil(points: dict[float, float], density: float, density_temperature:
                 thermal_expansion: float = 0.0) -> WaltherOil:
     """The Walther line through two (temperature [K], kinematic viscosity [m^2/s]) points.
 
-    >>> oil = walther_oil({313.15: 46e-6, 373.15: 6.8e-6}, 870.0)
-    >>> round(float(oil.kinematic_viscosity(313.15)) * 1e6, 9), round(float(oil.kinematic_viscosity(373.15)) * 1e6, 9)
-    (46.0, 6.8)
-
     Parameters
     ----------
     points : temperature [K] -> kinematic viscosity [m^2/s], two points
@@ -122,7 +118,13 @@ def walther_oil(points: dict[float, float], density: float, density_temperature:
 
     Returns
     -------
-    WaltherOil : the oil's viscosity and density lines
+    oil : WaltherOil, the oil's viscosity and density lines
+
+    Examples
+    --------
+    >>> oil = walther_oil({313.15: 46e-6, 373.15: 6.8e-6}, 870.0)
+    >>> round(float(oil.kinematic_viscosity(313.15)) * 1e6, 9), round(float(oil.kinematic_viscosity(373.15)) * 1e6, 9)
+    (46.0, 6.8)
     """
     if len(points) != 2:
         raise ValueError("the Walther line takes exactly two (temperature, viscosity) points")

@@ -25,7 +25,18 @@ def _is_pint_quantity(value: Any) -> bool:
 
 def si_value(name: str, value: Any, dimension: str) -> Any:
     """``value`` in the SI unit of ``dimension`` (a :data:`~hydrocreep.specfile.units.DIMENSIONS`
-    name) where it is a text with a unit or a pint quantity; anything else as it is."""
+    name) where it is a text with a unit or a pint quantity; anything else as it is.
+
+    Parameters
+    ----------
+    name : the argument's name, for the message
+    value : what the caller passed: a number (SI), a text with a unit or a pint quantity
+    dimension : the quantity's dimension, a name of :data:`~hydrocreep.specfile.units.DIMENSIONS`
+
+    Returns
+    -------
+    value : in the dimension's SI unit where it had a unit; else as given
+    """
     if isinstance(value, str):
         try:
             return parse_quantity(value, DIMENSIONS[dimension])
@@ -43,7 +54,18 @@ def si_value(name: str, value: Any, dimension: str) -> Any:
 def si_range(name: str, value: Any, dimension: str) -> Any:
     """``value``, a ``(min, max)`` pair, each end in SI (:func:`si_value`, named ``name[0]``,
     ``name[1]``); a text, or anything that is not a pair, as it is (for the range's check to
-    refuse)."""
+    refuse).
+
+    Parameters
+    ----------
+    name : the argument's name, for the message
+    value : what the caller passed: a ``(min, max)`` pair
+    dimension : the quantity's dimension, a name of :data:`~hydrocreep.specfile.units.DIMENSIONS`
+
+    Returns
+    -------
+    value : the pair with each end in the dimension's SI unit; else as given
+    """
     if value is None or isinstance(value, (str, bytes)) or not isinstance(value, Iterable):
         return value
     items = list(value)

@@ -27,7 +27,18 @@ SpecLike = Union[str, "os.PathLike[str]", "LoadedSpec", "DesignSpec", Mapping[st
 def as_loaded_spec(design: Any, fluid: Fluid | None = None, conditions: OperatingConditions | None = None) -> LoadedSpec:
     """A :class:`~hydrocreep.specfile.loader.LoadedSpec` of ``design`` (see the module's docstring);
     with a :class:`Transformer`, ``fluid`` and ``conditions`` complete it. Anything else is an
-    :class:`~hydrocreep.errors.ArgumentError` naming ``spec``, the entry points' argument."""
+    :class:`~hydrocreep.errors.ArgumentError` naming ``spec``, the entry points' argument.
+
+    Parameters
+    ----------
+    design : a spec file's path, a LoadedSpec, a DesignSpec or a Transformer (SI)
+    fluid : Fluid, the oil (SI), with a Transformer; else None
+    conditions : OperatingConditions, the operating points (SI), with a Transformer; else None
+
+    Returns
+    -------
+    loaded : LoadedSpec, the spec with where each of its fields was written
+    """
     from hydrocreep.errors import ArgumentError
     from hydrocreep.specfile.loader import LoadedSpec, load_spec
     from hydrocreep.specfile.models import DesignSpec
@@ -51,7 +62,18 @@ def as_loaded_spec(design: Any, fluid: Fluid | None = None, conditions: Operatin
 
 
 def as_design_spec(design: Any, fluid: Fluid | None = None, conditions: OperatingConditions | None = None) -> DesignSpec:
-    """The validated spec of ``design`` (as :func:`as_loaded_spec`)."""
+    """The validated spec of ``design`` (as :func:`as_loaded_spec`).
+
+    Parameters
+    ----------
+    design : a spec file's path, a LoadedSpec, a DesignSpec or a Transformer (SI)
+    fluid : Fluid, the oil (SI), with a Transformer; else None
+    conditions : OperatingConditions, the operating points (SI), with a Transformer; else None
+
+    Returns
+    -------
+    spec : DesignSpec, the validated spec
+    """
     return as_loaded_spec(design, fluid, conditions).spec
 
 
@@ -79,7 +101,19 @@ def spec_from_design(
 ) -> DesignSpec:
     """The spec of SI design objects (scalars; the conditions may hold several points, named
     ``p0``, ``p1``, ...). Values are written as their shortest decimal in SI units, which the
-    exact unit conversion reads back as the same floats."""
+    exact unit conversion reads back as the same floats.
+
+    Parameters
+    ----------
+    transformer : Transformer, the machine (SI scalars)
+    fluid : Fluid, the oil (SI scalars)
+    conditions : OperatingConditions, the operating points (SI; scalars or arrays of the points)
+    name : the design's name in the spec
+
+    Returns
+    -------
+    spec : DesignSpec, the spec of the design, its values in SI units
+    """
     from hydrocreep.errors import ArgumentError, InputError
 
     def scalar(value: Any, what: str) -> float:

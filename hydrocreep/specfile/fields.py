@@ -41,7 +41,17 @@ _FRACTION = r"[0-9]+/0*[1-9][0-9]*\s"  # no zero denominator
 def quantity_pattern(signed: bool, dimension: str | None = None) -> str:
     """The JSON Schema pattern of a value with a unit; ``signed`` allows a leading minus. With
     a ``dimension``, the unit is one of those listed for it
-    (:func:`hydrocreep.specfile.unit_patterns.unit_pattern`), not any unit expression."""
+    (:func:`hydrocreep.specfile.unit_patterns.unit_pattern`), not any unit expression.
+
+    Parameters
+    ----------
+    signed : whether a leading minus is allowed
+    dimension : a name of :data:`~hydrocreep.specfile.units.DIMENSIONS`; None for any unit expression
+
+    Returns
+    -------
+    pattern : the regular expression (ECMA-262)
+    """
     from hydrocreep.specfile.unit_patterns import unit_pattern
 
     sign = "[-+]?" if signed else "[+]?"
@@ -119,6 +129,17 @@ def quantity(
     """A field holding a value with a unit of ``dimension``, stored as an SI float.
 
     Bounds are in SI; by default the value must be strictly positive.
+
+    Parameters
+    ----------
+    dimension : a name of :data:`~hydrocreep.specfile.units.DIMENSIONS`
+    description : the field's description, for the schema and the docs
+    minimum, maximum : the bounds, in the dimension's SI unit; None for no bound
+    exclusive_minimum, exclusive_maximum : whether each bound itself is refused
+
+    Returns
+    -------
+    field : SpecValue, the field's annotated type
     """
     kind = DIMENSIONS[dimension]
     shown = _degrees if dimension == "angle" else (lambda v: f"{v:g} {kind.si_unit}")
@@ -148,7 +169,18 @@ def number(
     exclusive_minimum: bool = False,
     exclusive_maximum: bool = False,
 ) -> SpecValue:
-    """A dimensionless field: a finite number (by default >= 0)."""
+    """A dimensionless field: a finite number (by default >= 0).
+
+    Parameters
+    ----------
+    description : the field's description, for the schema and the docs
+    minimum, maximum : the bounds, [-]; None for no bound
+    exclusive_minimum, exclusive_maximum : whether each bound itself is refused
+
+    Returns
+    -------
+    field : SpecValue, the field's annotated type
+    """
 
     def validate(raw: Any) -> float:
         if isinstance(raw, bool) or not isinstance(raw, (int, float, str)):
@@ -188,7 +220,16 @@ PERCENT_PATTERN = rf"^\s*[-+]?{_NUMBER}\s*%\s*$"
 
 def fraction(description: str) -> SpecValue:
     """A positive share: a plain number (0.1) or a percentage ("10 %"), stored as the fraction.
-    A number without ``%`` is the fraction itself, never a percentage (a bare 10 is 1000 %)."""
+    A number without ``%`` is the fraction itself, never a percentage (a bare 10 is 1000 %).
+
+    Parameters
+    ----------
+    description : the field's description, for the schema and the docs
+
+    Returns
+    -------
+    field : SpecValue, the field's annotated type, stored as the fraction [-]
+    """
     plain = number(description, exclusive_minimum=True)
 
     @functools.cache
@@ -225,7 +266,16 @@ def fraction(description: str) -> SpecValue:
 
 def declared_bounds(path: str) -> dict[str, Any]:
     """The bounds of the quantity declared at ``path`` (:mod:`hydrocreep.model.parameters`), as
-    :func:`quantity` and :func:`number` take them."""
+    :func:`quantity` and :func:`number` take them.
+
+    Parameters
+    ----------
+    path : the quantity's dotted path (``transformer.loss_coefficients.mechanical``)
+
+    Returns
+    -------
+    bounds : ``minimum``, ``maximum``, ``exclusive_minimum``, ``exclusive_maximum``, SI
+    """
     from hydrocreep.model.parameters import BY_PATH
 
     q = BY_PATH[path]
@@ -236,7 +286,17 @@ def declared_bounds(path: str) -> dict[str, Any]:
 
 def declared(path: str, note: str = "") -> SpecValue:
     """The spec field of the quantity declared at ``path``: its dimension, description and valid
-    interval from :mod:`hydrocreep.model.parameters` (``note`` is added to the description)."""
+    interval from :mod:`hydrocreep.model.parameters` (``note`` is added to the description).
+
+    Parameters
+    ----------
+    path : the quantity's dotted path (``transformer.loss_coefficients.mechanical``)
+    note : text added to the description
+
+    Returns
+    -------
+    field : SpecValue, the field's annotated type
+    """
     from hydrocreep.model.parameters import BY_PATH
 
     q = BY_PATH[path]
@@ -248,7 +308,18 @@ def declared(path: str, note: str = "") -> SpecValue:
 
 def quantity_range(dimension: str, description: str, **bounds: Any) -> SpecValue:
     """A field holding one value with a unit or a ``[min, max]`` pair, stored as an SI
-    ``(min, max)`` tuple (a single value gives ``min == max``). Bounds as for :func:`quantity`."""
+    ``(min, max)`` tuple (a single value gives ``min == max``). Bounds as for :func:`quantity`.
+
+    Parameters
+    ----------
+    dimension : a name of :data:`~hydrocreep.specfile.units.DIMENSIONS`
+    description : the field's description, for the schema and the docs
+    **bounds : the bounds, as :func:`quantity` takes them, in the dimension's SI unit
+
+    Returns
+    -------
+    field : SpecValue, the field's annotated type, stored as ``(min, max)`` in SI
+    """
     kind = DIMENSIONS[dimension]
     single = quantity(dimension, description, **bounds)
 

@@ -65,14 +65,24 @@ class FluidSpec(SpecModel):
         return self
 
     def oil(self) -> Any:
-        """The :class:`~hydrocreep.model.viscosity.WaltherOil` of a viscosity-temperature fluid, else None."""
+        """The :class:`~hydrocreep.model.viscosity.WaltherOil` of a viscosity-temperature fluid, else None.
+
+        Returns
+        -------
+        oil : WaltherOil, the viscosity-temperature line; None for a fluid of one viscosity
+        """
         if self.viscosity is not None:
             return None
         return _walther_oil(self.kinematic_viscosity_points(), self.iso_vg, self.viscosity_index, self.density,
                             self.density_temperature, self.thermal_expansion)
 
     def kinematic_viscosity_points(self) -> tuple[tuple[float, float], ...] | None:
-        """The two datasheet points in SI, ``((T [K], nu [m^2/s]), ...)``, checked."""
+        """The two datasheet points in SI, ``((T [K], nu [m^2/s]), ...)``, checked.
+
+        Returns
+        -------
+        points : ``((T [K], nu [m^2/s]), (T [K], nu [m^2/s]))``; None for a fluid of one viscosity
+        """
         if self.kinematic_viscosity is None:
             return None
         from hydrocreep.specfile.units import DIMENSIONS, UnitError, parse_quantity
@@ -95,11 +105,21 @@ class FluidSpec(SpecModel):
 
     @property
     def temperature_dependent(self) -> bool:
+        """Whether the viscosity follows the oil temperature (no single viscosity given)."""
         return self.viscosity is None
 
     def viscosity_at(self, temperature: Any) -> Any:
         """mu [Pa*s] at ``temperature`` [K] (an array broadcasts); the given viscosity for a
-        fluid of one viscosity."""
+        fluid of one viscosity.
+
+        Parameters
+        ----------
+        temperature : T, [K]
+
+        Returns
+        -------
+        mu : dynamic viscosity, [Pa*s]; of the shape of ``temperature``
+        """
         oil = self.oil()
         if oil is None:
             return self.viscosity

@@ -37,7 +37,17 @@ class LoadedSpec:
     source: SourceMap
 
     def point_location(self, index: int) -> tuple[str, int | None]:
-        """File and line of the ``index``-th operating point (a base file's, if inherited)."""
+        """File and line of the ``index``-th operating point (a base file's, if inherited).
+
+        Parameters
+        ----------
+        index : the operating point, numbered from 0
+
+        Returns
+        -------
+        file : the file that gives it
+        line : its line there, from 1; None where not known
+        """
         location = self.source.location_of(("operating_points", index))
         return location if location is not None else (self.path, None)
 
@@ -47,11 +57,30 @@ class LoadedSpec:
         return {self.path, *(file for file, _ in self.source.locations.values())}
 
     def point_line(self, index: int) -> int | None:
-        """Line of the ``index``-th operating point in its file."""
+        """Line of the ``index``-th operating point in its file.
+
+        Parameters
+        ----------
+        index : the operating point, numbered from 0
+
+        Returns
+        -------
+        line : its line, from 1; None where not known
+        """
         return self.point_location(index)[1]
 
     def problem_at(self, path: tuple[str | int, ...], message: str) -> SpecProblem:
-        """A problem with the field at ``path``, located in the file that gives it."""
+        """A problem with the field at ``path``, located in the file that gives it.
+
+        Parameters
+        ----------
+        path : the field's keys and indices from the spec's root
+        message : what is wrong
+
+        Returns
+        -------
+        problem : SpecProblem, the message located at the field
+        """
         return _problem(self.path, self.source, path, message)
 
 
@@ -78,6 +107,15 @@ def load_spec(path: str | os.PathLike[str], extends_root: str | os.PathLike[str]
 
     ``extends`` may name only files inside ``extends_root`` (default: the spec's own folder,
     and the folders below it). Raises :class:`PartialSpec` for a spec marked ``partial: true``.
+
+    Parameters
+    ----------
+    path : the spec file, or ``-`` for standard input
+    extends_root : the folder ``extends`` may name files inside; None for the spec's own
+
+    Returns
+    -------
+    loaded : LoadedSpec, the validated spec with where each of its fields was written
     """
     from hydrocreep.model.arguments import path as checked_path
 
@@ -90,7 +128,18 @@ def load_spec(path: str | os.PathLike[str], extends_root: str | os.PathLike[str]
 
 def parse_spec(text: str, file: str = "<spec>", extends_root: str | os.PathLike[str] | None = None) -> LoadedSpec:
     """Parse and validate spec text; ``file`` names it in messages and anchors ``extends``,
-    which stays inside ``extends_root`` (default: the folder of ``file``)."""
+    which stays inside ``extends_root`` (default: the folder of ``file``).
+
+    Parameters
+    ----------
+    text : the spec's YAML
+    file : its name, for messages and as the anchor of ``extends``
+    extends_root : the folder ``extends`` may name files inside; None for the folder of ``file``
+
+    Returns
+    -------
+    loaded : LoadedSpec, the validated spec with where each of its fields was written
+    """
     root = os.fspath(extends_root) if extends_root is not None else os.path.dirname(file) or "."
     data, source = _document(text, file, None, root)
     marker = data.pop("partial", False)
@@ -232,7 +281,16 @@ def _deep_merge(
 
 def distinct_degrees(*radians: float) -> list[str]:
     """Angles in degrees with just enough significant digits (6 at least) that different
-    values never read the same: ``100.00001 deg`` against ``100 deg``, not ``100 deg`` twice."""
+    values never read the same: ``100.00001 deg`` against ``100 deg``, not ``100 deg`` twice.
+
+    Parameters
+    ----------
+    *radians : the angles, [rad]
+
+    Returns
+    -------
+    texts : each angle in degrees, with its unit (``100 deg``)
+    """
     values = [math.degrees(value) for value in radians]
     for digits in range(6, 18):
         texts = [f"{value:.{digits}g}" for value in values]
@@ -242,7 +300,16 @@ def distinct_degrees(*radians: float) -> list[str]:
 
 
 def cross_check(spec: DesignSpec) -> list[tuple[tuple[str | int, ...], str]]:
-    """Checks that relate several fields; returns ``(path, message)`` pairs."""
+    """Checks that relate several fields; returns ``(path, message)`` pairs.
+
+    Parameters
+    ----------
+    spec : DesignSpec, the validated spec
+
+    Returns
+    -------
+    problems : ``(path, message)`` of each check that fails
+    """
     found: list[tuple[tuple[str | int, ...], str]] = []
     from hydrocreep.model.validity import SWASH_LIMIT, WRAP_SUM, joint_reasons
 
@@ -365,7 +432,18 @@ def _tolerance_problems(spec: DesignSpec) -> list[tuple[tuple[str | int, ...], s
 
 
 def validation_problems(error: ValidationError, file: str, source: SourceMap) -> list[SpecProblem]:
-    """pydantic's errors as located spec problems, one per mistake."""
+    """pydantic's errors as located spec problems, one per mistake.
+
+    Parameters
+    ----------
+    error : pydantic's ValidationError
+    file : the spec file's name
+    source : SourceMap, the line of every key
+
+    Returns
+    -------
+    problems : list of SpecProblem, one a mistake
+    """
     items = [(_located_path(item), item) for item in error.errors(include_url=False)]
     # A misspelt key shows up twice: as unknown, and its right spelling as missing. Say it once.
     suggested = {

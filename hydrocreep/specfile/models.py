@@ -60,7 +60,16 @@ _HALF_TURN = math.pi
 
 
 def nested_model(annotation: Any) -> type[BaseModel] | None:
-    """The spec model inside a field's annotation (``X``, ``X | None``, ``list[X]``), or None."""
+    """The spec model inside a field's annotation (``X``, ``X | None``, ``list[X]``), or None.
+
+    Parameters
+    ----------
+    annotation : a field's type annotation
+
+    Returns
+    -------
+    model : the spec model inside it; None where there is none
+    """
     if isinstance(annotation, type) and issubclass(annotation, BaseModel):
         return annotation
     for argument in getattr(annotation, "__args__", ()):
@@ -72,7 +81,17 @@ def nested_model(annotation: Any) -> type[BaseModel] | None:
 
 def field_adapter(model: type[BaseModel], name: str) -> TypeAdapter[Any]:
     """A validator for one field of a spec model, with its units and bounds (for values given
-    on the command line)."""
+    on the command line).
+
+    Parameters
+    ----------
+    model : the spec model
+    name : the field's name
+
+    Returns
+    -------
+    adapter : TypeAdapter that validates a value of the field (its value SI)
+    """
     info = model.model_fields[name]
     annotation: Any = Annotated[(info.annotation, *info.metadata)] if info.metadata else info.annotation
     return TypeAdapter(annotation)
@@ -143,7 +162,12 @@ class AdviseSpec(SpecModel):
         return self
 
     def bounds_si(self) -> dict[str, tuple[float, float]]:
-        """The bounds in SI, each end checked as the field checks a value (units, dimension)."""
+        """The bounds in SI, each end checked as the field checks a value (units, dimension).
+
+        Returns
+        -------
+        bounds : path -> ``(min, max)`` in the quantity's SI unit
+        """
         found = {}
         for path, pair in self.bounds.items():
             if not isinstance(pair, list) or len(pair) != 2 or not all(isinstance(x, (str, int, float)) for x in pair):
@@ -181,7 +205,16 @@ class ToleranceSpec(SpecModel):
     truncate: StrictBool = Field(True, description="truncate to the field's valid range")
 
     def tolerance(self, path: str) -> Any:
-        """The :class:`~hydrocreep.specfile.tolerances.Tolerance` of this entry at ``path``."""
+        """The :class:`~hydrocreep.specfile.tolerances.Tolerance` of this entry at ``path``.
+
+        Parameters
+        ----------
+        path : the field's dotted path
+
+        Returns
+        -------
+        tolerance : Tolerance, the field's distribution, SI
+        """
         from hydrocreep.specfile.tolerances import tolerance_from_spec
 
         return tolerance_from_spec(path, self.model_dump(exclude_none=True, exclude_defaults=False))
@@ -253,7 +286,12 @@ class DesignSpec(SpecModel):
         return self
 
     def tolerance_list(self) -> list[Any]:
-        """The tolerances, checked (an InputError names the first that is wrong)."""
+        """The tolerances, checked (an InputError names the first that is wrong).
+
+        Returns
+        -------
+        tolerances : list of Tolerance, SI
+        """
         from hydrocreep.errors import InputError
 
         found = []
@@ -265,14 +303,24 @@ class DesignSpec(SpecModel):
         return found
 
     def temperatures(self) -> np.ndarray | None:
-        """Each point's oil temperature [K] with a viscosity-temperature fluid, else None."""
+        """Each point's oil temperature [K] with a viscosity-temperature fluid, else None.
+
+        Returns
+        -------
+        temperatures : each point's oil temperature, [K], shape (points,); None as above
+        """
         if not self.fluid.temperature_dependent:
             return None
         return np.array([p.temperature for p in self.operating_points], dtype=float)
 
     def transformer_design(self) -> Transformer:
         """The machine in SI, as the solver takes it: each of its quantities
-        (:mod:`hydrocreep.model.parameters`, target ``transformer``) read at its dotted path."""
+        (:mod:`hydrocreep.model.parameters`, target ``transformer``) read at its dotted path.
+
+        Returns
+        -------
+        transformer : Transformer, the machine (SI)
+        """
         values: dict[str, Any] = {}
         for name, parts in _TRANSFORMER_PATHS:
             holder: Any = self
@@ -282,7 +330,18 @@ class DesignSpec(SpecModel):
         return Transformer(**values)
 
     def point_inputs(self, index: int) -> tuple[Transformer, Fluid, OperatingConditions]:
-        """The solver's SI inputs at operating point ``index`` (a throttle at its operating flow)."""
+        """The solver's SI inputs at operating point ``index`` (a throttle at its operating flow).
+
+        Parameters
+        ----------
+        index : the operating point, numbered from 0
+
+        Returns
+        -------
+        transformer : Transformer, the machine (SI)
+        fluid : Fluid, the oil at the point (SI)
+        conditions : OperatingConditions, the point (SI)
+        """
         point = self.operating_points[index]
         return (self.transformer_design(), self.fluid_properties(index),
                 OperatingConditions(point.swash_angle, point.supply_pressure, self.load_flow(index),
@@ -290,7 +349,16 @@ class DesignSpec(SpecModel):
 
     def fluid_properties(self, index: int | None = None) -> Fluid:
         """The oil in SI: at every operating point's temperature (one viscosity per point) or,
-        with ``index``, at that point's."""
+        with ``index``, at that point's.
+
+        Parameters
+        ----------
+        index : the operating point, numbered from 0; None for every point
+
+        Returns
+        -------
+        fluid : Fluid, the oil (SI): one viscosity a point, or the point's
+        """
         if not self.fluid.temperature_dependent:
             assert self.fluid.viscosity is not None  # a fluid without temperatures gives it (validated)
             return Fluid(viscosity=self.fluid.viscosity, compressibility=self.fluid.beta)
@@ -300,7 +368,12 @@ class DesignSpec(SpecModel):
         return Fluid(viscosity=self.fluid.viscosity_at(self.temperatures()), compressibility=self.fluid.beta)
 
     def throttle_points(self) -> list[Any]:
-        """With a throttle load, each point's :class:`~hydrocreep.model.loads.ThrottlePoint`; else []."""
+        """With a throttle load, each point's :class:`~hydrocreep.model.loads.ThrottlePoint`; else [].
+
+        Returns
+        -------
+        points : list of ThrottlePoint, one a point (SI); empty without a throttle
+        """
         if self.load.type != "throttle":
             return []
         from hydrocreep.model.loads import ThrottlePoint, machine_throttle_points
@@ -314,14 +387,28 @@ class DesignSpec(SpecModel):
         return [ThrottlePoint(*(float(getattr(found, name)[k]) for name in names)) for k in range(count)]
 
     def load_flow(self, index: int) -> float:
-        """Point ``index``'s load flow [m^3/s] (:meth:`load_flows`; a given flow read alone)."""
+        """Point ``index``'s load flow [m^3/s] (:meth:`load_flows`; a given flow read alone).
+
+        Parameters
+        ----------
+        index : the operating point, numbered from 0
+
+        Returns
+        -------
+        Q_B : the point's load flow, [m^3/s]
+        """
         given = self.operating_points[index].load_flow
         if self.load.type != "throttle" and given is not None:
             return float(given)
         return float(self.load_flows()[index])
 
     def load_flows(self) -> np.ndarray:
-        """Each point's load flow [m^3/s]: as given, or a throttle's operating flow."""
+        """Each point's load flow [m^3/s]: as given, or a throttle's operating flow.
+
+        Returns
+        -------
+        Q_B : each point's load flow, [m^3/s], shape (points,)
+        """
         throttles = self.throttle_points()
         if throttles:
             return np.array([point.flow for point in throttles])
@@ -329,7 +416,12 @@ class DesignSpec(SpecModel):
 
     def operating_conditions(self) -> OperatingConditions:
         """All operating points as arrays, in the order of the spec (a throttle at its operating
-        flow, as a constant demand)."""
+        flow, as a constant demand).
+
+        Returns
+        -------
+        conditions : OperatingConditions, every point (SI), arrays of shape (points,)
+        """
         points = self.operating_points
         return OperatingConditions(
             swash_angle=np.array([p.swash_angle for p in points]),
@@ -340,7 +432,12 @@ class DesignSpec(SpecModel):
 
     def tank_pressures(self) -> np.ndarray | float:
         """Each point's tank pressure P_T [Pa] (0 where not given); the number 0.0 where no point
-        gives one, so that a spec without back pressure gives the solver the inputs it always did."""
+        gives one, so that a spec without back pressure gives the solver the inputs it always did.
+
+        Returns
+        -------
+        P_T : each point's tank pressure, [Pa], shape (points,); or 0.0
+        """
         given = [p.tank_pressure for p in self.operating_points]
         if all(value is None for value in given):
             return 0.0
@@ -348,7 +445,14 @@ class DesignSpec(SpecModel):
 
     def judge_inputs(self) -> tuple[Transformer, Fluid, OperatingConditions]:
         """What the closed form judges, per point: the design and its points, with a throttle
-        linearised at its operating point (:mod:`hydrocreep.model.loads`)."""
+        linearised at its operating point (:mod:`hydrocreep.model.loads`).
+
+        Returns
+        -------
+        transformer : Transformer, the machine (SI; with a throttle its leakage coefficient linearised, one a point)
+        fluid : Fluid, the oil (SI)
+        conditions : OperatingConditions, every point (SI; a throttle's as its constant demand)
+        """
         transformer, fluid, conditions = self.transformer_design(), self.fluid_properties(), self.operating_conditions()
         throttles = self.throttle_points()
         if throttles:
@@ -362,7 +466,16 @@ class DesignSpec(SpecModel):
 
 def path_validator(path: str) -> Any:
     """The spec's validator of the field at dotted ``path`` (an operating point's field also
-    under ``operating_points.``)."""
+    under ``operating_points.``).
+
+    Parameters
+    ----------
+    path : the field's dotted path
+
+    Returns
+    -------
+    validator : TypeAdapter that validates a value of the field (its value SI)
+    """
     parts = path.split(".")
     if parts[0] == "operating_points":
         parts = parts[1:]
@@ -373,7 +486,18 @@ def path_validator(path: str) -> Any:
 
 
 def field_value(path: str, text: str, error: type[Exception] = InputError) -> float:
-    """The SI value of ``text`` for the field at ``path``, or ``error`` naming the field."""
+    """The SI value of ``text`` for the field at ``path``, or ``error`` naming the field.
+
+    Parameters
+    ----------
+    path : the field's dotted path
+    text : the value as written, with its unit
+    error : the exception raised for a value the field refuses
+
+    Returns
+    -------
+    value : in the field's SI unit
+    """
     from pydantic import ValidationError
 
     raw: Any = text.strip()

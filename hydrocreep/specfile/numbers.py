@@ -36,7 +36,16 @@ class NumberError(HydrocreepError, ValueError):
 
 def number_problem(text: str) -> str | None:
     """Why ``text`` holds something Python would read as part of a number but the grammar does
-    not (an underscore between digits, a digit of another script), or None."""
+    not (an underscore between digits, a digit of another script), or None.
+
+    Parameters
+    ----------
+    text : the text of a number
+
+    Returns
+    -------
+    problem : why it is refused; None where it is not
+    """
     foreign = next((c for c in text if c.isdecimal() and not c.isascii()), None)
     if foreign is not None:
         return (f"{text!r}: {foreign!r} (U+{ord(foreign):04X}) is not an ASCII digit; write numbers with "
@@ -51,6 +60,16 @@ def read_number(text: str) -> float:
     """A plain number written as text (``"2.35e4"``, ``" -1.5 "``) as a float; anything else,
     with underscores, other digits, a unit, or ``inf`` spelt out, raises :class:`NumberError`.
 
+    Parameters
+    ----------
+    text : the text of a number
+
+    Returns
+    -------
+    number : its value
+
+    Examples
+    --------
     >>> read_number("2.35e4")
     23500.0
     """

@@ -13,7 +13,17 @@ __all__ = ["FieldValueError", "SpecError", "SpecProblem", "closest_name", "descr
 
 def closest_name(written: str, known: list[str]) -> str | None:
     """The name of ``known`` closest in spelling to ``written`` (difflib's ratio at least 0.6,
-    as for the spec's keys), if one is close enough to suggest."""
+    as for the spec's keys), if one is close enough to suggest.
+
+    Parameters
+    ----------
+    written : the name as written
+    known : the names it may have meant
+
+    Returns
+    -------
+    name : the closest; None where none is close enough
+    """
     import difflib
 
     close = difflib.get_close_matches(written, known, n=1, cutoff=0.6)
@@ -21,14 +31,33 @@ def closest_name(written: str, known: list[str]) -> str | None:
 
 
 def no_point_message(point: str, names: list[str]) -> str:
-    """``no operating point 'low-flw'; did you mean 'low-flow'? (the spec has 'low-flow', 'rated')``."""
+    """``no operating point 'low-flw'; did you mean 'low-flow'? (the spec has 'low-flow', 'rated')``.
+
+    Parameters
+    ----------
+    point : the point's name as written
+    names : the spec's point names
+
+    Returns
+    -------
+    message : the message
+    """
     meant = closest_name(point, names)
     hint = f"; did you mean {meant!r}?" if meant is not None else ""
     return f"no operating point {point!r}{hint} (the spec has {', '.join(map(repr, names))})"
 
 
 def describe_value(value: Any) -> str:
-    """A YAML value as a message shows it: ``nothing``, ``a list``, ``the boolean true``, ``'20'``."""
+    """A YAML value as a message shows it: ``nothing``, ``a list``, ``the boolean true``, ``'20'``.
+
+    Parameters
+    ----------
+    value : a YAML value
+
+    Returns
+    -------
+    text : the value as a message shows it
+    """
     if value is None:
         return "nothing"
     if isinstance(value, bool):
@@ -41,7 +70,16 @@ def describe_value(value: Any) -> str:
 
 
 def format_field(path: tuple[str | int, ...]) -> str:
-    """``('operating_points', 0, 'load_flow')`` as ``operating_points[0].load_flow``."""
+    """``('operating_points', 0, 'load_flow')`` as ``operating_points[0].load_flow``.
+
+    Parameters
+    ----------
+    path : the field's keys and indices from the spec's root
+
+    Returns
+    -------
+    text : the field's dotted path
+    """
     text = ""
     for part in path:
         if isinstance(part, int):
@@ -86,7 +124,16 @@ class SpecProblem:
 
 def pointed_excerpt(problem: SpecProblem) -> list[str]:
     """The source line of a located problem and a caret under its column, as compilers show
-    them (``   10 |   pitch_radius 35 mm`` over ``      |   ^``); no lines when not known."""
+    them (``   10 |   pitch_radius 35 mm`` over ``      |   ^``); no lines when not known.
+
+    Parameters
+    ----------
+    problem : SpecProblem, a located problem
+
+    Returns
+    -------
+    lines : the source line and the caret line; empty where not known
+    """
     from hydrocreep.specfile.safe_text import printable
 
     if not problem.source_line or problem.line is None:
@@ -119,5 +166,14 @@ class FieldValueError(ValueError):
 
 
 def problem_count(problems: list[SpecProblem]) -> int:
-    """How many problems a list reports: a line standing for omitted ones counts as those."""
+    """How many problems a list reports: a line standing for omitted ones counts as those.
+
+    Parameters
+    ----------
+    problems : list of SpecProblem
+
+    Returns
+    -------
+    count : the number of problems, [-]
+    """
     return sum(problem.omitted or 1 for problem in problems)

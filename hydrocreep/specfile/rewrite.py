@@ -37,6 +37,15 @@ def replace_values(text: str, replacements: Mapping[str, Replacement]) -> str:
     Raises :class:`InputError` for a field not written in this text (inherited through
     ``extends``, merged from ``<<``, or left to its default) and for a value shared with other
     fields through an anchor.
+
+    Parameters
+    ----------
+    text : the spec's YAML
+    replacements : dotted path -> Replacement, the value written there
+
+    Returns
+    -------
+    text : the YAML with the values replaced, its comments and layout kept
     """
     from ruamel.yaml import YAML
     from ruamel.yaml.util import load_yaml_guess_indent

@@ -28,6 +28,17 @@ def printable(text: str, keep_newlines: bool = False) -> str:
     r"""``text`` with every control character written as an escape (``\x1b``, ``\u202e``);
     ``keep_newlines`` keeps CR and LF, for a caller that escapes them its own way.
 
+    Parameters
+    ----------
+    text : any text
+    keep_newlines : whether CR and LF are kept as they are
+
+    Returns
+    -------
+    text : the text with its control characters escaped
+
+    Examples
+    --------
     >>> printable("bell\x07 \x1b[31mred")
     'bell\\x07 \\x1b[31mred'
     """
@@ -36,7 +47,17 @@ def printable(text: str, keep_newlines: bool = False) -> str:
 
 def excerpt(text: str, limit: int = 40) -> str:
     """A short, escaped excerpt of text read from a file, for a message: at most ``limit``
-    characters of it, so that a message never reproduces a file that is not a spec."""
+    characters of it, so that a message never reproduces a file that is not a spec.
+
+    Parameters
+    ----------
+    text : text read from a file
+    limit : most characters kept, [-]
+
+    Returns
+    -------
+    text : the escaped excerpt
+    """
     shown = printable(text)
     return shown if len(shown) <= limit else shown[: limit - 1] + "…"
 
@@ -56,14 +77,32 @@ ZERO_WIDTH_SPACE = "&#8203;"
 
 def markdown_text(text: str) -> str:
     """``text`` for a Markdown paragraph or table cell: every markup character backslash-escaped,
-    line breaks as spaces, controls escaped, mentions and autolinks broken by a zero-width space."""
+    line breaks as spaces, controls escaped, mentions and autolinks broken by a zero-width space.
+
+    Parameters
+    ----------
+    text : any text
+
+    Returns
+    -------
+    text : the text, escaped for Markdown
+    """
     escaped = _MARKDOWN_PUNCTUATION.sub(r"\\\1", printable(text).replace("\t", " "))
     return _AUTOLINKED.sub(lambda match: match.group() + ZERO_WIDTH_SPACE, escaped)
 
 
 def markdown_code(text: str) -> str:
     """``text`` as an inline code span that no backtick in it can end (CommonMark: a fence
-    of more backticks than any run inside), pipes escaped for tables."""
+    of more backticks than any run inside), pipes escaped for tables.
+
+    Parameters
+    ----------
+    text : any text
+
+    Returns
+    -------
+    code : the inline code span
+    """
     text = printable(text).replace("|", "\\|")
     longest = max((len(run) for run in re.findall("`+", text)), default=0)
     fence = "`" * (longest + 1)
@@ -80,6 +119,16 @@ def spreadsheet_text(text: str) -> str:
     """``text`` as a CSV text cell: with a ``'`` before it when it starts as a formula would
     (OWASP's advice), so that a spreadsheet shows it instead of evaluating it.
 
+    Parameters
+    ----------
+    text : any text
+
+    Returns
+    -------
+    cell : the text for a CSV cell
+
+    Examples
+    --------
     >>> spreadsheet_text("=1+2"), spreadsheet_text("low-flow")
     ("'=1+2", 'low-flow')
     """

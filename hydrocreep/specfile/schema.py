@@ -28,7 +28,12 @@ _PARTIAL = "Partial"
 
 
 def spec_json_schema() -> dict[str, Any]:
-    """The JSON Schema (draft 2020-12) of a spec file, full and partial (with ``extends``)."""
+    """The JSON Schema (draft 2020-12) of a spec file, full and partial (with ``extends``).
+
+    Returns
+    -------
+    schema : the JSON Schema, as JSON data
+    """
     from hydrocreep.specfile.models import DesignSpec
 
     document = DesignSpec.model_json_schema()

@@ -95,13 +95,32 @@ class Tolerance:
         return self.name in CONDITIONS
 
     def scale(self, nominal: float) -> float:
-        """The law's absolute width about ``nominal`` (SI), or ln f for a lognormal."""
+        """The law's absolute width about ``nominal`` (SI), or ln f for a lognormal.
+
+        Parameters
+        ----------
+        nominal : the field's nominal value, SI
+
+        Returns
+        -------
+        scale : the absolute width, SI; ln f, [-], for a lognormal
+        """
         if self.kind == "lognormal":
             return math.log(self.width)
         return abs(nominal) * self.width if self.relative else self.width
 
     def values(self, u: ArrayLike, nominal: float) -> FloatArray:
-        """The values at the uniform numbers ``u`` in (0, 1): the (truncated) inverse CDF."""
+        """The values at the uniform numbers ``u`` in (0, 1): the (truncated) inverse CDF.
+
+        Parameters
+        ----------
+        u : uniform numbers in (0, 1), [-]
+        nominal : the field's nominal value, SI
+
+        Returns
+        -------
+        values : the field's values, SI; of the shape of ``u``
+        """
         from scipy.special import ndtr, ndtri
 
         u = np.asarray(u, dtype=float)
@@ -125,7 +144,12 @@ class Tolerance:
 
     def check_nominal(self, nominal: float) -> None:
         """A relative width or a lognormal needs a nominal value away from 0; a truncated law
-        needs its nominal value inside the range."""
+        needs its nominal value inside the range.
+
+        Parameters
+        ----------
+        nominal : the field's nominal value, SI
+        """
         if (self.relative or self.kind == "lognormal") and not nominal > 0:
             raise DrawError(self.path, f"a relative width or a lognormal needs a positive nominal value; the "
                                        f"spec's is {nominal:g}")
@@ -161,7 +185,17 @@ def _width(path: str, key: str, raw: Any) -> tuple[float, bool]:
 
 def tolerance_from_spec(path: str, spec: Mapping[str, Any]) -> Tolerance:
     """The :class:`Tolerance` of one entry of the spec's ``tolerances:`` (its keys as written),
-    or an InputError naming what is wrong."""
+    or an InputError naming what is wrong.
+
+    Parameters
+    ----------
+    path : the field's dotted path
+    spec : the entry's keys and values, as written
+
+    Returns
+    -------
+    tolerance : Tolerance, the field's distribution, SI
+    """
     if path not in TOLERABLE:
         import difflib
 

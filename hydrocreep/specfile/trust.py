@@ -20,7 +20,18 @@ __all__ = ["MAX_STEADY_SPEED", "assessment_problems"]
 def assessment_problems(loaded: LoadedSpec, a: CreepAssessment, points: Sequence[int]) -> list[SpecProblem]:
     """The points of an assessment with no trustworthy verdict (:func:`hydrocreep.gate.judge.point_problems`), its
     k-th entry being the spec's point ``points[k]``
-    (a simulation checks the one point it runs)."""
+    (a simulation checks the one point it runs).
+
+    Parameters
+    ----------
+    loaded : LoadedSpec, the spec the points are of
+    a : CreepAssessment, the closed form at the points
+    points : the spec's point of each entry of ``a``, numbered from 0
+
+    Returns
+    -------
+    problems : list of SpecProblem, one a point without a trustworthy verdict
+    """
     reasons = {reason.path: np.atleast_1d(reason.mask) for reason in check_assessment(a).reasons}
     overflow, too_fast = reasons[OVERFLOW], reasons[TOO_FAST]
     problems = []

@@ -88,7 +88,16 @@ def _token_pattern(token: str) -> str:
 @functools.cache
 def unit_pattern(dimension: str) -> str:
     """The units of ``dimension`` (:data:`hydrocreep.specfile.units.DIMENSIONS`) as a regular
-    expression (ECMA-262 and Python alike), to follow a number in a value's pattern."""
+    expression (ECMA-262 and Python alike), to follow a number in a value's pattern.
+
+    Parameters
+    ----------
+    dimension : a name of :data:`~hydrocreep.specfile.units.DIMENSIONS`
+
+    Returns
+    -------
+    pattern : the regular expression
+    """
     return "(" + "|".join("".join(_token_pattern(token) for token in form) for form in _FORMS[dimension]) + ")"
 
 
@@ -96,7 +105,16 @@ def covering_spellings(dimension: str) -> list[str]:
     """Spellings of the units of ``dimension`` that use every name of every family and every
     spelling of every operator at least once, each form varied one token at a time from its
     first spellings (all combinations are tens of thousands; a unit's dimension is the product
-    of its names', so each name checked in its place checks them all)."""
+    of its names', so each name checked in its place checks them all).
+
+    Parameters
+    ----------
+    dimension : a name of :data:`~hydrocreep.specfile.units.DIMENSIONS`
+
+    Returns
+    -------
+    spellings : the unit spellings
+    """
     found: list[str] = []
     for form in _FORMS[dimension]:
         choices = [_FAMILIES[token] if token in _FAMILIES else _TOKENS[token][1] for token in form]

@@ -143,7 +143,12 @@ _TEMPERATURE_UNITS: dict[str, dict[str, tuple[Fraction, Fraction]]] = {
 
 @functools.cache
 def registry() -> pint.UnitRegistry[Any]:
-    """The shared pint registry, exact (``Fraction``) arithmetic, built once per process."""
+    """The shared pint registry, exact (``Fraction``) arithmetic, built once per process.
+
+    Returns
+    -------
+    registry : pint's UnitRegistry
+    """
     import pint
 
     try:
@@ -160,6 +165,15 @@ def parse_quantity(text: Any, dimension: Dimension) -> float:
 
     Raises :class:`UnitError` with a message meant for the user when the value is not text,
     has no unit, an unknown unit, the wrong dimension, or is not finite.
+
+    Parameters
+    ----------
+    text : the value as written, a number and a unit
+    dimension : Dimension, the quantity's dimension
+
+    Returns
+    -------
+    value : in the dimension's SI unit
 
     Examples
     --------
@@ -181,6 +195,18 @@ def unit_conversion(unit: str, dimension: Dimension) -> tuple[float, float]:
     ``number * scale + offset`` in SI (the offset is not 0 for a temperature in degC or degF
     only). Raises :class:`UnitError` as :func:`parse_quantity` does.
 
+    Parameters
+    ----------
+    unit : a unit expression
+    dimension : Dimension, the quantity's dimension
+
+    Returns
+    -------
+    scale : SI per unit
+    offset : in the SI unit
+
+    Examples
+    --------
     >>> unit_conversion("degC", DIMENSIONS["temperature"])
     (1.0, 273.15)
     """
@@ -220,6 +246,16 @@ def split_quantity(text: str, dimension: Dimension) -> tuple[str, str]:
     (``20 mm 5``, which pint would read as 100 mm), a decimal comma (``1,5 mm``), a unit without
     a number (``mm``). The number may be a fraction of whole numbers (``1/12 turn``); within the
     unit only exponents (``mm^2``) and the 1 of ``1/Pa`` are numbers.
+
+    Parameters
+    ----------
+    text : the value as written
+    dimension : Dimension, the quantity's dimension
+
+    Returns
+    -------
+    number : the number's text
+    unit : the unit's text
     """
     example = f"such as '{dimension.example}'"
     if "," in text:
@@ -262,6 +298,17 @@ def split_range(text: str) -> tuple[str, str]:
 
     Raises :class:`UnitError` for anything else: no ``..``, three dots, an end missing.
 
+    Parameters
+    ----------
+    text : the range as written
+
+    Returns
+    -------
+    low : the lower end's text, with its unit
+    high : the upper end's text, with its unit
+
+    Examples
+    --------
     >>> split_range("0.005..0.1 kg*m^2")
     ('0.005 kg*m^2', '0.1 kg*m^2')
     """
@@ -280,7 +327,17 @@ def split_range(text: str) -> tuple[str, str]:
 
 def exact_number(number: str, text: str) -> Fraction:
     """The number of a value (a decimal or a fraction ``1/12``) as an exact fraction; ``text``
-    is the value as written, for the message that refuses a zero denominator."""
+    is the value as written, for the message that refuses a zero denominator.
+
+    Parameters
+    ----------
+    number : the number's text
+    text : the value as written, for the message
+
+    Returns
+    -------
+    number : the exact fraction
+    """
     try:
         return Fraction(number)
     except ZeroDivisionError:
@@ -327,7 +384,18 @@ def _from_common_unit(number: str, unit: str, dimension: Dimension, text: str) -
 
 def parse_with_pint(text: str, dimension: Dimension, shown: str | None = None) -> float:
     """:func:`parse_quantity` for any unit, through pint (after the same input checks);
-    ``shown`` is the text as the user wrote it, for messages."""
+    ``shown`` is the text as the user wrote it, for messages.
+
+    Parameters
+    ----------
+    text : the value as pint reads it
+    dimension : Dimension, the quantity's dimension
+    shown : the value as the user wrote it; None for ``text``
+
+    Returns
+    -------
+    value : in the dimension's SI unit
+    """
     import pint
 
     original = text

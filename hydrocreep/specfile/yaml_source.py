@@ -153,7 +153,16 @@ class SourceMap:
     locations: dict[Path, tuple[str, int]] = field(default_factory=dict)
 
     def location_of(self, path: Path) -> tuple[str, int] | None:
-        """Location of ``path``, or of its nearest ancestor that exists (for a missing key)."""
+        """Location of ``path``, or of its nearest ancestor that exists (for a missing key).
+
+        Parameters
+        ----------
+        path : the field's keys and indices from the document's root
+
+        Returns
+        -------
+        location : ``(file, line)``, the line from 1; None where nothing on the path is located
+        """
         for end in range(len(path), -1, -1):
             location = self.locations.get(tuple(path[:end]))
             if location is not None:
@@ -161,12 +170,31 @@ class SourceMap:
         return None
 
     def line_of(self, path: Path) -> int | None:
+        """Line of ``path``, or of its nearest ancestor that exists (:meth:`location_of`).
+
+        Parameters
+        ----------
+        path : the field's keys and indices from the document's root
+
+        Returns
+        -------
+        line : the line, from 1; None where nothing on the path is located
+        """
         location = self.location_of(path)
         return location[1] if location is not None else None
 
     def without(self, prefixes: list[Path]) -> SourceMap:
         """This map less the locations at and below each of ``prefixes`` (values that a child
-        spec replaced: their old items no longer exist)."""
+        spec replaced: their old items no longer exist).
+
+        Parameters
+        ----------
+        prefixes : the paths whose locations go
+
+        Returns
+        -------
+        source : SourceMap, without them
+        """
         if not prefixes:
             return self
         gone = set(prefixes)
@@ -176,7 +204,16 @@ class SourceMap:
         })
 
     def overlaid_by(self, child: SourceMap) -> SourceMap:
-        """This map with the child's locations winning, as after a deep merge of the child."""
+        """This map with the child's locations winning, as after a deep merge of the child.
+
+        Parameters
+        ----------
+        child : SourceMap, the child spec's
+
+        Returns
+        -------
+        source : SourceMap, both, the child's winning
+        """
         return SourceMap({**self.locations, **child.locations})
 
 
@@ -184,7 +221,16 @@ SPEC_SUFFIXES = (".yaml", ".yml")
 
 
 def is_spec_name(name: str) -> bool:
-    """Whether a file name is a spec's: ``*.yaml`` or ``*.yml``, in any case."""
+    """Whether a file name is a spec's: ``*.yaml`` or ``*.yml``, in any case.
+
+    Parameters
+    ----------
+    name : a file name
+
+    Returns
+    -------
+    spec : whether it is a spec's
+    """
     return name.lower().endswith(SPEC_SUFFIXES)
 
 
@@ -201,7 +247,17 @@ SPEC_TEXT = TextKind()
 
 
 def read_stdin(name: str, kind: TextKind = SPEC_TEXT) -> str:
-    """A spec from standard input, with the checks of :func:`read_text`; ``name`` names it."""
+    """A spec from standard input, with the checks of :func:`read_text`; ``name`` names it.
+
+    Parameters
+    ----------
+    name : the text's name, for messages
+    kind : TextKind, what the text is, for its limit and its messages
+
+    Returns
+    -------
+    text : the text read
+    """
     import sys
 
     data = sys.stdin.buffer.read(kind.max_bytes + 1) if hasattr(sys.stdin, "buffer") else sys.stdin.read(
@@ -211,7 +267,17 @@ def read_stdin(name: str, kind: TextKind = SPEC_TEXT) -> str:
 
 def read_text(path: str | os.PathLike[str], kind: TextKind = SPEC_TEXT) -> str:
     """Read a spec file (or another ``kind`` of text file) as text, refusing what is too
-    large, binary or not UTF-8."""
+    large, binary or not UTF-8.
+
+    Parameters
+    ----------
+    path : the file
+    kind : TextKind, what the file is, for its limit and its messages
+
+    Returns
+    -------
+    text : the text read
+    """
     name = os.fspath(path)
 
     def problem(message: str, line: int | None = None) -> SpecError:
@@ -261,7 +327,18 @@ def _decode(data: bytes, name: str, kind: TextKind = SPEC_TEXT) -> str:
 
 
 def parse_yaml(text: str, file: str) -> tuple[Any, SourceMap]:
-    """Parse one YAML document into dicts, lists and scalars, with the line of every key."""
+    """Parse one YAML document into dicts, lists and scalars, with the line of every key.
+
+    Parameters
+    ----------
+    text : one YAML document
+    file : its name, for messages
+
+    Returns
+    -------
+    data : the document as dicts, lists and scalars
+    source : SourceMap, the line of every key
+    """
     try:
         return _parse(text, file, _SpecLoader)
     except _AliasedDuplicate:
@@ -286,7 +363,18 @@ def syntax_problem(text: str, file: str, error: yaml.MarkedYAMLError) -> SpecPro
 
     A key written without its colon (``pitch_radius 35 mm``) is found by the scanner only on
     the next line, where it gives up looking for the ``:``; the key itself is where the
-    colon is missing, so the error is placed there (the scanner's context mark)."""
+    colon is missing, so the error is placed there (the scanner's context mark).
+
+    Parameters
+    ----------
+    text : the YAML document
+    file : its name, for messages
+    error : the YAML parser's error
+
+    Returns
+    -------
+    problem : SpecProblem, the error located where the mistake is
+    """
     missing_colon = error.context == "while scanning a simple key" and error.context_mark is not None
     mark = error.context_mark if missing_colon else error.problem_mark or error.context_mark
     if mark is None:
