@@ -166,7 +166,7 @@ def scalar_stops(system: SlideSystem, cavitation: str, factor: float) -> bool:
 
 @pytest.mark.parametrize("cavitation", ["cavity", "clamp"])
 def test_interpolated_margins_are_on_the_scalar_engines_stable_side(designs: SlideSystems, cavitation: str) -> None:
-    """60 designs, the margins the tool reports (Brent on the least speed): the verdict and what
+    """60 designs, the margins the tool reports (interpolated on the least speed): the verdict and what
     limits k* are the bisection's; k* does not stop on the scalar engine and, limited by creep,
     k* (1 + MARGIN_RTOL) does (the stated width); so both searches' k* lie within that width."""
     sample = designs.take(np.arange(60))

@@ -13,8 +13,9 @@ where its answer lies can bracket it from both sides in one round.
 What a search is sent is either a bool (the start-up stops) or a signed measure, a float at
 or below 0 exactly where it stops (the exact engine's least speed,
 :func:`hydrocreep.engines.exact_batch.lowest_speeds_within`). With measures at both ends of its
-bracket a search interpolates (Brent's method on the measure, :meth:`Bracket.interpolated`,
-docs/derivations.md section 23); with bools it bisects.
+bracket a search interpolates (the inverse interpolation of Brent's method on the measure, with
+two values a round around each estimate: :meth:`Bracket.paired`, docs/derivations.md section 23);
+with bools it bisects.
 
 Several kinds of search (a judgement's margins, lowest stable flows and step-down floors) can
 share their rounds: each is a :class:`Stage`, whose ``ask`` turns a round's values into a
@@ -45,8 +46,9 @@ R = TypeVar("R")
 Search = Generator[float, "bool | float", R]
 #: a search that may also yield several values a round (a tuple), and is then sent their outcomes (a tuple)
 Probes = Generator["float | tuple[float, ...]", Any, R]
-#: Brent's steps before an interpolating search gives up and bisects what is left.
-_BRENT_STEPS = 60
+#: Rounds :meth:`Bracket.paired` may take: it halves the bracket at least every two rounds, so
+#: from any bracket to a width of 1e-12 of it takes at most 80; a bound, never reached.
+_PAIRED_ROUNDS = 200
 #: Who is told of the searches' progress in this context (:func:`reporting`), or None.
 _REPORT: ContextVar[Callable[[int, int, tuple[str, str]], None] | None] = ContextVar("search_progress", default=None)
 
@@ -113,35 +115,6 @@ class Bracket:
         return (math.isfinite(self.low) and math.isfinite(self.high)
                 and not isinstance(self.at_low, bool) and not isinstance(self.at_high, bool))
 
-    def interpolated(self, forward: Callable[[float], float], backward: Callable[[float], float], xtol: float,
-                     done: Callable[[], bool]) -> Search[None]:
-        """Narrow the bracket by Brent's method (:func:`hydrocreep.engines.roots.brent_search`)
-        on the measure, in the coordinate ``x = forward(value)`` (``backward`` its inverse),
-        until ``done()`` or Brent's own width ``xtol`` in x, and then, if not ``done()``, once at
-        half that width inside the stopping end (where a measure of exactly 0 or Brent's last
-        steps put the boundary); every value tried lies inside the bracket, so the bracket stays
-        one (whatever the measure's shape, the search cannot leave it; the caller bisects what is
-        left). Needs :attr:`measured`."""
-        from hydrocreep.engines.roots import brent_search
-
-        refine = brent_search(forward(self.low), forward(self.high), float(self.at_low), float(self.at_high),
-                              0.0, 0.0, 0.0, 0.0, xtol, 0.0, _BRENT_STEPS)
-        try:
-            x = next(refine)
-            while not done():
-                value = backward(x)
-                if not self.low < value < self.high:
-                    return
-                outcome = yield value
-                self.record(value, outcome)
-                x = refine.send(float(outcome))
-        except StopIteration:   # Brent's width reached, or a measure of exactly 0 (a stop on the boundary)
-            pass
-        if not done():   # the boundary is at the stopping end, to Brent's width: try half of it inside
-            stopping = forward(self.high if self.high_stops else self.low)
-            yield from self.probe(backward(stopping + (-0.5 if self.high_stops else 0.5) * xtol))
-
-
     def paired(self, forward: Callable[[float], float], backward: Callable[[float], float], half: float,
                done: Callable[[], bool], first_alone: bool = True) -> Probes[None]:
         """Narrow the bracket until ``done()``, in the coordinate ``x = forward(value)``
@@ -149,11 +122,33 @@ class Bracket:
         (:func:`inverse_interpolation` through both ends and the point :attr:`previous`, where they
         have measures), one value at the estimate and then, once an estimate has been tried, two
         values ``2 half`` apart around the next (so that an estimate within ``half`` of the
-        crossing ends the search in that round; without ``first_alone`` a pair from the first); by bisection where an end has no measure, the
-        estimate falls outside, or the last round did not halve the bracket. Every value tried
-        lies inside the bracket, so it stays one (docs/derivations.md section 23)."""
+        crossing ends the search in that round; without ``first_alone``, a pair from the first);
+        by bisection where an end has no measure, the estimate falls outside, or the bracket has
+        not halved over the last two rounds. Every value tried lies inside the bracket, so it
+        stays one (docs/derivations.md section 23). Raises
+        :class:`~hydrocreep.errors.LimitError` after :data:`_PAIRED_ROUNDS` rounds.
+
+        Parameters
+        ----------
+        forward, backward : the coordinate the measure is interpolated in (``math.log`` for a
+            margin) and its inverse
+        half : half the distance [in x] between the two values of a pair
+        done : whether the bracket is narrow enough
+        first_alone : whether the first estimate is tried alone (fewer start-ups) or as a pair
+            (fewer rounds)
+
+        Yields
+        ------
+        value : a value to try, or a tuple of them
+
+        Receives
+        --------
+        outcome : each value's outcome (a tuple for a tuple)
+        """
         widths, estimated = [math.inf, math.inf], not first_alone
-        while not done():
+        for _ in range(_PAIRED_ROUNDS):
+            if done():
+                return
             low, high = forward(self.low), forward(self.high)
             # an estimate is taken while the bracket keeps halving every two rounds (an estimate
             # next to the crossing moves one end little, the next pair ends the search)
@@ -169,6 +164,10 @@ class Bracket:
                 yield from self.probe(backward(centre))
                 continue
             yield from self.probes((backward(centre - step), backward(centre + step)))
+        if not done():
+            from hydrocreep.errors import LimitError
+
+            raise LimitError(f"a boundary search did not narrow its bracket in {_PAIRED_ROUNDS} rounds")
 
     def _estimate(self, forward: Callable[[float], float]) -> float:
         """Where the measure is 0 by :func:`inverse_interpolation` in ``x = forward(value)``
