@@ -199,19 +199,55 @@ def test_the_nonlinear_outputs_are_valid_against_the_shipped_schema() -> None:
 
 
 @pytest.mark.slow
-def test_the_confidence_plate_says_it_is_the_closed_forms() -> None:
-    """--confidence rates each unit drawn on the closed form at every fidelity: at nonlinear the
-    plate says so beside the numbers, and the JSON names its fidelity."""
+def test_the_confidence_plate_is_rated_at_the_plates_fidelity() -> None:
+    """--confidence rates each unit drawn at the plate's own fidelity: on the exact engine at
+    nonlinear (the JSON names it, the text adds no "closed form"), on the closed form at linear;
+    the two plates differ (the engine's boundary is not Eq. 36's)."""
     toleranced = str(CONFIGS / "prototype-tolerances.yaml")
     arguments = ["nameplate", toleranced, "--confidence", "0.9", "--samples", "100", "--supply-pressure", "10 MPa",
                  "--swash-angle", "30 deg", "--temperature", "40 degC", "--rows", "2"]
     text = runner.invoke(app, [*arguments, "--fidelity", "nonlinear"], env={"COLUMNS": "200"})
     assert text.exit_code == 0, text.output
-    assert "90 % of units, closed form" in text.stdout
-    document = json.loads(runner.invoke(app, [*arguments, "--fidelity", "nonlinear", "-f", "json"]).stdout)
-    assert document["confidence"]["fidelity"] == "linear" and document["rating"]["fidelity"] == "nonlinear"
-    linear = runner.invoke(app, [*arguments, "--fidelity", "linear"], env={"COLUMNS": "200"}).stdout
-    assert "90 % of units" in linear and "closed form" not in linear.split("Lowest stable flow, 90")[1][:40]
+    assert "90 % of units" in text.stdout and "closed form" not in text.stdout.split("Lowest stable flow, 90")[1][:40]
+    engine = json.loads(runner.invoke(app, [*arguments, "--fidelity", "nonlinear", "-f", "json"]).stdout)
+    assert engine["confidence"]["fidelity"] == "nonlinear" == engine["rating"]["fidelity"]
+    closed = json.loads(runner.invoke(app, [*arguments, "--fidelity", "linear", "-f", "json"]).stdout)
+    assert closed["confidence"]["fidelity"] == "linear"
+    assert engine["confidence"]["lowest_stable_flow"] != closed["confidence"]["lowest_stable_flow"]
+
+
+@pytest.mark.slow
+def test_each_units_worst_on_the_engine_is_the_worst_of_an_independent_grid_of_bisections() -> None:
+    """The search of ``nameplate --confidence`` at nonlinear fidelity for three units of the
+    reference machine whose leakage C_s differs (0.8, 1 and 1.25 times), over 30-50 deg and 10-20
+    MPa, started at the box's centre: each unit's worst flow is at least every cell's of a 3 x 3
+    grid of independent bisections (less the integration's error) and at most the boundary at
+    the place it names (plus FLOW_RTOL, the engine's bracket, and that error)."""
+    from hydrocreep.model.modes import Cavitation
+    from hydrocreep.studies.nameplate import _engine_worsts, _UnitBox
+
+    machine = Machine()
+    transformer, fluid, _ = machine.inputs()
+    factors = np.array([0.8, 1.0, 1.25])
+
+    def units(_: object) -> tuple[object, object]:
+        return dataclasses.replace(transformer, leakage_coefficient=machine.C_s * factors[:, None]), fluid
+
+    box = _UnitBox((30 * DEG, 50 * DEG), (10e6, 20e6), 1 * DEG, 0.5e6)
+    nominal = nameplate_rating(transformer, fluid, supply_pressure_range=box.pressure, swash_angle_range=box.delta,
+                               rows=0, fidelity="nonlinear", cavitation="cavity")
+    place = np.array([[40 * DEG] * 3, [15e6] * 3, [math.nan] * 3])
+    flows, deltas, pressures = _engine_worsts("lowest_stable_flow", place, nominal, units, box,  # type: ignore[arg-type]
+                                              Cavitation.CAVITY)
+    assert len(set(flows.tolist())) == 3
+    for k, factor in enumerate(factors.tolist()):
+        unit = dataclasses.replace(machine, C_s=machine.C_s * factor)
+        for delta in (30 * DEG, 40 * DEG, 50 * DEG):
+            for P in (10e6, 15e6, 20e6):
+                low, _ = reference_boundary(dataclasses.replace(unit, delta=delta, P_A=P), flows[k])
+                assert flows[k] >= low * (1 - BELOW), (factor, delta, P)
+        at = dataclasses.replace(unit, delta=float(deltas[k]), P_A=float(pressures[k]))
+        assert flows[k] <= reference_boundary(at, flows[k])[1] * (1 + FLOW_RTOL + ABOVE), factor
 
 
 def test_a_notebooks_sweep_frame_holds_the_gating_margin() -> None:

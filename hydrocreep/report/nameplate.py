@@ -125,7 +125,7 @@ def rating_document(rating: Rating, design: str, generated: datetime.date | None
                            "seed": rating.confidence.seed,
                            "lowest_stable_speed": rating.confidence.lowest_stable_speed,
                            "lowest_stable_flow": rating.confidence.lowest_stable_flow,
-                           "fidelity": str(Fidelity.LINEAR)}}
+                           "fidelity": str(rating.confidence.fidelity)}}
            if rating.confidence is not None else {}),
         **({"low_speed": _low_speed_document(rating)} if rating.step_down is not None else {}),
         "rows": [
@@ -370,8 +370,9 @@ def _confidence_rows(rating: Rating) -> list[tuple[str, str]]:
     c = rating.confidence
     if c is None:
         return []
-    # the units drawn are rated on the closed form at every fidelity: said where the plate is not
-    share = f"{100 * c.confidence:g} % of units" + (", closed form" if rating.fidelity != Fidelity.LINEAR else "")
+    # the units drawn are rated at the plate's fidelity; said where they are not (a plate on the
+    # engine whose units were rated on the closed form)
+    share = f"{100 * c.confidence:g} % of units" + (", closed form" if c.fidelity != rating.fidelity else "")
     return [(f"Lowest stable speed, {share}", quantity_text(c.lowest_stable_speed, "rad/s")),
             (f"Lowest stable flow, {share}", (f"{_flow_text(c.lowest_stable_flow)}  ({c.samples:,} units drawn, "
                                               f"seed {c.seed})"))]

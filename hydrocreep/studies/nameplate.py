@@ -21,7 +21,7 @@ from numpy.typing import NDArray
 
 from hydrocreep.model import dynamics, geometry
 from hydrocreep.model.assessment import CreepAssessment, assess_points
-from hydrocreep.model.design import Fluid, OperatingConditions, Transformer
+from hydrocreep.model.design import Fluid, OperatingConditions, Transformer, rows_of
 from hydrocreep.model.modes import DEFAULT_FIDELITY, Cavitation, Fidelity, Sampler, mode
 from hydrocreep.studies.fidelities import study_fidelity
 
@@ -619,6 +619,9 @@ class ConfidenceRating:
     seed: int
     lowest_stable_speed: float
     lowest_stable_flow: float
+    #: what each unit's lowest stable speed and flow rest on: ``nonlinear`` (the exact engine's
+    #: creep boundary, where the plate itself is on it) or ``linear`` (the closed form, Eq. 35-36)
+    fidelity: Fidelity = Fidelity.LINEAR
 
 
 def confidence_rating(spec: DesignSpec, nominal: Rating, ranges: RatingRanges, confidence: float,
@@ -627,9 +630,11 @@ def confidence_rating(spec: DesignSpec, nominal: Rating, ranges: RatingRanges, c
     design's tolerances (:mod:`hydrocreep.studies.uncertainty`, the ``random`` sampler) has its worst
     lowest stable speed and flow found over the rated ranges as the plate's are (a grid, here
     with the nominal plate's worst points added, then zooms around each unit's own worst cell,
-    all units at once), and the plate is their ``confidence`` quantile. Tolerances on the
-    operating point (swash angle, supply pressure, load flow, temperature) have no part: the
-    rated ranges span those."""
+    all units at once), and the plate is their ``confidence`` quantile. Where the nominal plate
+    is the exact engine's (``nominal.fidelity`` nonlinear), so is each unit's: its worst is sought
+    on the engine (:func:`_engine_worsts`) from the closed form's worst place and the nominal
+    plate's. Tolerances on the operating point (swash angle, supply pressure, load flow,
+    temperature) have no part: the rated ranges span those."""
     from hydrocreep.errors import InputError
     from hydrocreep.model.parameters import with_values
     from hydrocreep.studies.draws import uniform_chunk
@@ -664,15 +669,18 @@ def confidence_rating(spec: DesignSpec, nominal: Rating, ranges: RatingRanges, c
                                                      indexing="ij"))
     names = ("lowest_stable_speed", "lowest_stable_flow")
     best, where = _worst_on_grid(names, units, temperatures, D, P, samples)
+    box = _UnitBox((d0, d1), (p0, p1), (d1 - d0) / (_CONFIDENCE_GRID[0] - 1), (p1 - p0) / (_CONFIDENCE_GRID[1] - 1))
     plates = []
     for name in names:
         if not np.isfinite(best[name]).all():
             raise InputError("some drawn units break away nowhere in the rated range; narrow the tolerances or the range")
-        plates.append(_zoom_units(name, best[name], where[name], units, (d0, d1), (p0, p1),
-                                  (d1 - d0) / (_CONFIDENCE_GRID[0] - 1), (p1 - p0) / (_CONFIDENCE_GRID[1] - 1)))
+        value, place = _zoom_units(name, best[name], where[name], units, box)
+        if nominal.fidelity == Fidelity.NONLINEAR:
+            value = _engine_worsts(name, place, nominal, units, box, spec.load.cavitation_model)[0]
+        plates.append(value)
     # the empirical quantile, as the creep-probability study takes it (a value some unit has)
     return ConfidenceRating(confidence, samples, seed, float(np.quantile(plates[0], confidence, method="inverted_cdf")),
-                            float(np.quantile(plates[1], confidence, method="inverted_cdf")))
+                            float(np.quantile(plates[1], confidence, method="inverted_cdf")), nominal.fidelity)
 
 
 def _drawn_settings(spec: DesignSpec, design: list[Any], u: FloatArray) -> list[tuple[Any, FloatArray]]:
@@ -720,21 +728,39 @@ _UNIT_ZOOM_GRID = 7
 _UNIT_ZOOMS = 12
 
 
+@dataclass(frozen=True)
+class _UnitBox:
+    """The rated box a unit's worst is sought in: the swash angles [rad] and supply pressures
+    [Pa] (``(min, max)``), and the first grid's cell in each [rad, Pa]."""
+
+    delta: tuple[float, float]
+    pressure: tuple[float, float]
+    cell_delta: float
+    cell_pressure: float
+
+    def clipped(self, D: FloatArray, P: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """``D``, ``P`` clipped into the box."""
+        return np.clip(D, *self.delta), np.clip(P, *self.pressure)
+
+    def halves(self, count: int) -> tuple[FloatArray, FloatArray]:
+        """One cell in each direction for ``count`` units (0 along a range of one value)."""
+        return (np.full(count, self.cell_delta if self.delta[1] > self.delta[0] else 0.0),
+                np.full(count, self.cell_pressure if self.pressure[1] > self.pressure[0] else 0.0))
+
+
 def _zoom_units(name: str, best: FloatArray, where: FloatArray, units: Callable[[Any], tuple[Transformer, Fluid]],
-                delta_range: tuple[float, float], pressure_range: tuple[float, float], cell_delta: float,
-                cell_pressure: float) -> FloatArray:
+                box: _UnitBox) -> tuple[FloatArray, FloatArray]:
     """Each unit's largest ``name`` around its best grid point, zooming in (delta, P_A) at its
-    best temperature; every unit in one vectorised evaluation a zoom."""
+    best temperature, every unit in one vectorised evaluation a zoom; with where it is (rows:
+    delta [rad], P_A [Pa], temperature [K], as ``where``)."""
     temperature = where[2][:, None] if np.isfinite(where[2]).all() else None
     transformer, fluid = units(temperature)
     steps = np.linspace(-1.0, 1.0, _UNIT_ZOOM_GRID)
     offsets_d, offsets_p = (x.ravel()[None, :] for x in np.meshgrid(steps, steps, indexing="ij"))
     centre_d, centre_p = where[0].copy(), where[1].copy()
-    half_d = np.full_like(best, cell_delta) if delta_range[1] > delta_range[0] else np.zeros_like(best)
-    half_p = np.full_like(best, cell_pressure) if pressure_range[1] > pressure_range[0] else np.zeros_like(best)
+    half_d, half_p = box.halves(best.size)
     for _ in range(_UNIT_ZOOMS):
-        D = np.clip(centre_d[:, None] + half_d[:, None] * offsets_d, *delta_range)
-        P = np.clip(centre_p[:, None] + half_p[:, None] * offsets_p, *pressure_range)
+        D, P = box.clipped(centre_d[:, None] + half_d[:, None] * offsets_d, centre_p[:, None] + half_p[:, None] * offsets_p)
         judged = getattr(assess_points(transformer, fluid, OperatingConditions(D, P, 0.0)), name)
         values = np.where(np.isfinite(judged), judged, -np.inf)
         k = np.argmax(values, axis=1)
@@ -745,4 +771,99 @@ def _zoom_units(name: str, best: FloatArray, where: FloatArray, units: Callable[
         centre_d = np.where(better, D[rows, k], centre_d)
         centre_p = np.where(better, P[rows, k], centre_p)
         half_d, half_p = half_d * (2.0 / (_UNIT_ZOOM_GRID - 1)), half_p * (2.0 / (_UNIT_ZOOM_GRID - 1))
-    return best
+    return best, np.array([centre_d, centre_p, where[2]])
+
+
+#: The exact engine's search of a unit's worst (:func:`_engine_worsts`), a compass search: the four
+#: neighbours +-h of the best place so far (in swash angle and in supply pressure), h halved where
+#: none is better and doubled (up to the first cell) where one is, so that a unit far from its
+#: worst gets there in few steps. It starts at one cell of the first grid and ends where h is below
+#: :data:`_ENGINE_CELL` of the range in both directions (near a smooth maximum the value is off by
+#: about the square of the distance, far below the quantile's sampling error), or after
+#: :data:`_ENGINE_STEPS` steps (a unit that moves every step: each step's place is evaluated, so the
+#: value kept is an evaluation of the engine either way).
+_ENGINE_CELL = 1e-3
+_ENGINE_STEPS = 40
+_COMPASS = (np.array([[1.0, -1.0, 0.0, 0.0]]), np.array([[0.0, 0.0, 1.0, -1.0]]))
+
+
+def _spread(item: Any, shape: tuple[int, ...]) -> Any:
+    """An input whose array fields hold one value per unit (a column) spread over ``shape``
+    (units x cells) and flattened, one element a cell; scalar fields stay as they are."""
+    arrays = {field.name: np.broadcast_to(value, shape).ravel() for field in dataclasses.fields(item)
+              if isinstance(value := getattr(item, field.name), np.ndarray) and value.ndim > 0}
+    return dataclasses.replace(item, **arrays)
+
+
+def _engine_values(name: str, transformer: Transformer, fluid: Fluid, D: FloatArray, P: FloatArray,
+                   cavitation: Cavitation) -> FloatArray:
+    """``name`` (the lowest stable speed [rad/s] or flow [m^3/s]) of the exact engine at each cell
+    (``D`` [rad], ``P`` [Pa]: units x cells) of units whose fields are columns; -inf where the
+    rotor does not break away (no part of a maximum)."""
+    shape = D.shape
+    spread_t, spread_f = _spread(transformer, shape), _spread(fluid, shape)
+    delta, P_A = D.ravel(), P.ravel()
+    closed = assess_points(spread_t, spread_f, OperatingConditions(delta, P_A, 0.0))
+    values = np.asarray(getattr(_on_engine(spread_t, spread_f, closed, delta, P_A, cavitation), name), dtype=float)
+    return np.where(np.isfinite(values), values, -np.inf).reshape(shape)
+
+
+def _engine_worsts(name: str, place: FloatArray, nominal: Rating, units: Callable[[Any], tuple[Transformer, Fluid]],
+                   box: _UnitBox, cavitation: Cavitation) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Each unit's largest ``name`` (``lowest_stable_speed`` [rad/s] or ``lowest_stable_flow``
+    [m^3/s]) over the box on the exact engine (:func:`_on_engine`, the creep boundary located on
+    the engine, docs/derivations.md section 19): at the closed form's worst place of the unit
+    (``place``: rows delta [rad], P_A [Pa], temperature [K] or NaN) and at the nominal plate's
+    (``nominal``, itself the engine's), the better of the two improved by a compass search
+    (:data:`_ENGINE_CELL`) in (delta, P_A) at its temperature, every unit still searching in
+    one batched engine run a step. A unit's tolerances move its worst place little, so it is
+    sought near those two places, not over a new grid. Returns each unit's worst value and its
+    place (delta [rad], P_A [Pa])."""
+    from hydrocreep.engines.creep_boundary import FLOW_RTOL
+
+    speed = name == "lowest_stable_speed"
+    at, nominal_T = (nominal.speed_at, nominal.speed_temperature) if speed else (nominal.flow_at, nominal.flow_temperature)
+    count = place.shape[1]
+    with_T = bool(np.isfinite(place[2]).all())
+    T_closed = place[2] if with_T else None
+    T_nominal = np.full(count, float(nominal_T)) if with_T and nominal_T is not None else T_closed
+
+    def values(D: FloatArray, P: FloatArray, T: FloatArray | None, rows: NDArray[np.intp]) -> FloatArray:
+        transformer, fluid = units(None if T is None else T[:, None])
+        return _engine_values(name, rows_of(transformer, rows), rows_of(fluid, rows), D, P, cavitation)
+
+    every = np.arange(count)
+    nominal_d, nominal_p = box.clipped(np.full(count, at[0]), np.full(count, at[1]))
+    from_closed = values(place[0][:, None], place[1][:, None], T_closed, every)[:, 0]
+    from_nominal = values(nominal_d[:, None], nominal_p[:, None], T_nominal, every)[:, 0]
+    nominal_better = from_nominal > from_closed
+    best = np.maximum(from_nominal, from_closed)
+    centre_d, centre_p = np.where(nominal_better, nominal_d, place[0]), np.where(nominal_better, nominal_p, place[1])
+    T = None if T_closed is None or T_nominal is None else np.where(nominal_better, T_nominal, T_closed)
+    half_d, half_p = box.halves(count)
+    first_d, first_p = half_d.copy(), half_p.copy()
+    ends = (_ENGINE_CELL * (box.delta[1] - box.delta[0]), _ENGINE_CELL * (box.pressure[1] - box.pressure[0]))
+    for _ in range(_ENGINE_STEPS):
+        (rows,) = np.nonzero((half_d > ends[0]) | (half_p > ends[1]))
+        if rows.size == 0:
+            break
+        D, P = box.clipped(centre_d[rows, None] + half_d[rows, None] * _COMPASS[0],
+                           centre_p[rows, None] + half_p[rows, None] * _COMPASS[1])
+        found = values(D, P, T, rows)
+        k = np.argmax(found, axis=1)
+        value = found[np.arange(rows.size), k]
+        # better by more than the boundary's own width: below it a difference is where the
+        # engine's bracket ended, not the plate's slope
+        better = value > best[rows] + FLOW_RTOL * np.abs(best[rows])
+        best[rows] = np.where(better, value, best[rows])
+        centre_d[rows] = np.where(better, D[np.arange(rows.size), k], centre_d[rows])
+        centre_p[rows] = np.where(better, P[np.arange(rows.size), k], centre_p[rows])
+        # a step that found better doubles (up to the first cell), one that did not halves
+        half_d[rows] = np.where(better, np.minimum(2.0 * half_d[rows], first_d[rows]), 0.5 * half_d[rows])
+        half_p[rows] = np.where(better, np.minimum(2.0 * half_p[rows], first_p[rows]), 0.5 * half_p[rows])
+    if not np.isfinite(best).all():
+        from hydrocreep.errors import InputError
+
+        raise InputError("some drawn units break away nowhere near their worst places on the exact engine; "
+                         "narrow the tolerances or the range, or rate them with --fidelity linear")
+    return best, centre_d, centre_p
