@@ -81,6 +81,11 @@ def simulate(
         str | None, typer.Option(metavar="TIME|auto", help="Breakaway on the run's time axis ('0.12 s', or auto "
                                     "from the speed leaving zero; default: the run's t = 0).")
     ] = None,
+    supply_trace: Annotated[
+        str | None, typer.Option("--supply-trace", metavar="RUN.csv", help="Drive the supply pressure P_A(t) by the "
+                                    "run's supply_pressure column (linear between samples; the numerical engine, a "
+                                    "throttle load): t = 0 is its first sample, the rotor at rest there.")
+    ] = None,
     step: Annotated[
         list[str] | None, typer.Option("--step", metavar="'TIME: FLOW'", help="Step the load flow at a time, "
                                           "such as '0.5 s: 20 L/min', or ramp it, '1 s: 30 L/min over 0.2 s' "
@@ -100,13 +105,13 @@ def simulate(
     units, config = chosen_units([spec], units)
     on_stderr = _report_on_stderr(output, output_format, csv_file)
     # the measured run (and the config) is read as well: nothing may be written over it
-    _check_outputs(loaded.files | {path for path in (compare, config) if path is not None}, csv=csv_file, plot=plot,
-                   output=output, report_on_stderr=on_stderr)
+    _check_outputs(loaded.files | {path for path in (compare, config, supply_trace) if path is not None}, csv=csv_file,
+                   plot=plot, output=output, report_on_stderr=on_stderr)
     measured = None
     if compare is not None:
-        from hydrocreep.studies.rig import read_run
+        from hydrocreep.studies.supply import compared_run
 
-        measured = read_run(compare, point, _breakaway_option(breakaway_time))
+        measured = compared_run(compare, point, _breakaway_option(breakaway_time), supply_trace)
     seconds = _duration_seconds(duration, measured)
     angle = _quantity_option(start_angle, "angle", "--start-angle") if start_angle is not None else None
     from hydrocreep.engines.load_changes import parse_load_step
@@ -114,7 +119,7 @@ def simulate(
     steps = [parse_load_step(text) for text in step] if step else None   # None: the point's own load_steps
     options: dict[str, Any] = {"point": point, "model": model, "cavitation": cavitation, "duration": seconds,
                                "samples": samples, "start_angle": angle, "worst_angle": worst_angle,
-                               "steady_start": from_steady, "load_steps": steps}
+                               "steady_start": from_steady, "load_steps": steps, "supply_trace": supply_trace}
     # it advances with the simulated time, in % of the run
     shown = needs_numerical_engine(loaded.spec, Model(model)) and not _json_to_stdout(output_format, output)
     with _progress("simulating", "% of the time", shown) as progress:

@@ -43,6 +43,7 @@ from hydrocreep.model import dynamics
 from hydrocreep.model.demand import LoadChange, ordered_changes
 from hydrocreep.model.modes import Cavitation, FrictionLaw, LoadModel
 from hydrocreep.model.pistons import PistonLayout, piston_displacements, piston_layout
+from hydrocreep.model.supply import SupplyTrace
 
 __all__ = ["DemandSchedule", "Friction", "HybridResult", "Load", "LoadChange", "NumericalModel", "PistonLayout", "PistonPorts", "WorkBudget", "piston_displacements", "piston_layout", "simulate_numerically"]
 
@@ -152,6 +153,9 @@ class HybridResult:
     #: (time [s], rotor angle [rad]) where the stuck rotor's load pressure reached 0 before the
     #: pistons there could break it away: it stays at rest from then on (None: no stall)
     stalled: tuple[float, float] | None = None
+    #: when the rotor first broke away [s]: 0 for a start at breakaway, later for a start at rest
+    #: under a measured supply (:class:`~hydrocreep.model.supply.SupplyTrace`); NaN: never
+    breakaway_time: float = 0.0
 
     def trace_result(self, start_angle: float | None = None) -> TraceResult:
         """The response as a :class:`~hydrocreep.engines.trace.TraceResult`, at the engine's own
@@ -233,17 +237,19 @@ class NumericalModel:
     state with the pistons resolved).
 
     ``layout`` selects the discrete-piston model (None: the averaged displacements of Eq. 1);
-    ``changes`` change a flow load's demand over time (:class:`DemandSchedule`).
+    ``changes`` change a flow load's demand over time (:class:`DemandSchedule`); ``supply``
+    gives P_A(t) (:class:`~hydrocreep.model.supply.SupplyTrace`; None: the point's constant P_A).
     While an integration steps through one piston segment it sets :attr:`segment`, and the
     displacements are that segment's formula continued (no jump inside a step); None (the
     default) evaluates the pistons at the angle itself. :attr:`piece` does the same for the
-    demand's pieces.
+    demand's pieces, :attr:`supply_piece` for the supply's.
     """
 
     def __init__(self, system: SlideSystem, layout: PistonLayout | None = None, friction: Friction = Friction(),
-                 load: Load = Load(), changes: Sequence[LoadChange] = ()) -> None:
+                 load: Load = Load(), changes: Sequence[LoadChange] = (), supply: SupplyTrace | None = None) -> None:
         s = system
-        self.system, self.friction, self.load = s, friction, load
+        self.system, self.friction, self.load, self.supply = s, friction, load, supply
+        self.supply_piece: int | None = None
         if changes and load.model != "flow":
             raise InputError("load changes change a flow load's demand; a throttle load takes none")
         self.schedule = DemandSchedule.of(s.load_flow, changes) if changes else None
@@ -281,11 +287,19 @@ class NumericalModel:
             return self.schedule.flow(t, self.piece)
         return self.system.load_flow
 
-    def friction_torque(self, omega: float, D_A: float, D_B: float, P_B: float) -> float:
-        """The friction torque [N*m] while sliding at ``omega`` [rad/s]: Coulomb (Eq. 4) plus
-        viscous (Eq. 5); with Stribeck friction the Coulomb part rises to T_s at rest."""
+    def supply_pressure(self, t: float) -> float:
+        """P_A [Pa] at ``t`` [s]: the point's, or the supply trace's (in :attr:`supply_piece`)."""
+        if self.supply is None:
+            return self.system.supply_pressure
+        return self.supply.pressure(t, self.supply_piece)
+
+    def friction_torque(self, omega: float, D_A: float, D_B: float, P_B: float, P_A: float | None = None) -> float:
+        """The friction torque [N*m] while sliding at ``omega`` [rad/s]: Coulomb (Eq. 4, at the
+        supply pressure ``P_A`` [Pa], the point's by default) plus viscous (Eq. 5); with Stribeck
+        friction the Coulomb part rises to T_s at rest."""
         s = self.system
-        coulomb = s.mechanical_loss * (s.supply_pressure * D_A + P_B * D_B)
+        P_A = s.supply_pressure if P_A is None else P_A
+        coulomb = s.mechanical_loss * (P_A * D_A + P_B * D_B)
         if self.friction.model == "stribeck":
             try:
                 weight = math.exp(-((abs(omega) / self.friction.stribeck_speed) ** self.friction.exponent))
@@ -299,7 +313,8 @@ class NumericalModel:
         rotor, Eq. 10 for port B."""
         s = self.system
         D_A, D_B = self.ports(phi)
-        torque = s.supply_pressure * D_A - P_B * D_B - self.friction_torque(omega, D_A, D_B, P_B)
+        P_A = self.supply_pressure(t)
+        torque = P_A * D_A - P_B * D_B - self.friction_torque(omega, D_A, D_B, P_B, P_A)
         return [omega, torque / s.rotor_inertia, (omega * D_B - self.leak * P_B - self.demand(P_B, t)) / self.beta_V0]
 
     def held_rates(self, phi: float, omega: float, t: float, cavity: bool = False) -> list[float]:
@@ -309,7 +324,8 @@ class NumericalModel:
         s = self.system
         D_A, D_B = self.ports(phi)
         floor = s.floor
-        torque = s.supply_pressure * D_A - floor * D_B - self.friction_torque(omega, D_A, D_B, floor)
+        P_A = self.supply_pressure(t)
+        torque = P_A * D_A - floor * D_B - self.friction_torque(omega, D_A, D_B, floor, P_A)
         rates = [omega, torque / s.rotor_inertia]
         if cavity:
             rates.append(self.held_demand(t) - omega * D_B)
@@ -332,12 +348,18 @@ class NumericalModel:
         _D_A, D_B = self.ports(phi)
         return omega * D_B - self.held_demand(t)
 
-    def breakaway_margin(self, phi: float, P_B: float) -> float:
-        """The torque [N*m] by which the rotor at rest at ``phi`` exceeds its breakaway level:
-        Eq. 12 at rest against the impulse ``T_s - T_c`` (Coulomb, Eq. 4), or the driving torque
-        against T_s (Stribeck, continuous at rest). It breaks away where this turns positive."""
+    def breakaway_margin(self, phi: float, P_B: float, t: float = 0.0) -> float:
+        """The torque [N*m] by which the rotor at rest at ``phi`` exceeds its breakaway level at
+        ``t`` [s]: Eq. 12 at rest against the impulse ``T_s - T_c`` (Coulomb, Eq. 4), or the
+        driving torque against T_s (Stribeck, continuous at rest). It breaks away where this
+        turns positive. Under a supply trace the balance is the driving torque against T_s
+        whatever the friction law (Eq. 14, ``a P_A(t) - b P_B = 2 pi T_s``, and its piston form):
+        the impulse ``T_s - T_c`` is then that of Eq. 4 at the instant it breaks away, not a
+        constant of the point's P_A."""
         s = self.system
         D_A, D_B = self.ports(phi)
+        if self.supply is not None:
+            return self.supply_pressure(t) * D_A - P_B * D_B - s.static_friction_torque
         P_A = s.supply_pressure
         if self.friction.model == "stribeck":
             return P_A * D_A - P_B * D_B - s.static_friction_torque
@@ -465,6 +487,9 @@ class _Integration:
         # lowest speed after a change is then the least of the solves' ends, never of samples.
         schedule = model.schedule
         self.knots = [k for k in schedule.knots() if k < duration] if schedule is not None else []
+        if model.supply is not None:   # the supply's samples end solves too
+            self.knots = sorted({*self.knots, *(k for k in model.supply.knots() if k < duration)})
+        self.breakaway_time = 0.0          # when the rotor first broke away [s] (NaN: not yet)
         self.turning = schedule is not None
         self.held_mode = False
         self.turn = 0                      # the turning point armed for (+1: a minimum, -1: a maximum)
@@ -502,6 +527,8 @@ class _Integration:
         end; and the demand's piece it runs in."""
         if self.model.schedule is not None:
             self.model.piece = self.model.schedule.piece_at(t0)
+        if self.model.supply is not None:
+            self.model.supply_piece = self.model.supply.piece_at(t0)
         later = bisect.bisect_right(self.knots, t0)
         return self.knots[later] if later < len(self.knots) else self.duration
 
@@ -557,7 +584,7 @@ class _Integration:
             solution = solve(fun, t0, y0, end, rtol=self.rtol, atol=atol, max_step=self.max_step, events=events,
                              **self._steps_left())
             times, states = solution.times, solution.states
-        self.model.segment = self.model.piece = None
+        self.model.segment = self.model.piece = self.model.supply_piece = None
         if self.budget is not None:
             self.budget.spend(solution)
         _check(solution)
@@ -612,15 +639,20 @@ class _Integration:
         or the end."""
         model = self.model
 
-        def released(_: float, y: list[float]) -> float:
-            return model.breakaway_margin(phi, y[0])
+        def released(t: float, y: list[float]) -> float:
+            return model.breakaway_margin(phi, y[0], t)
 
         held = self.cavitation in ("cavity", "clamp") and model.load.model == "flow"
         drained = held or model.load.model == "throttle"
+        if model.supply is not None:
+            if self._supply_releases(t, phi, P_B):
+                return SLIDE, t, [phi, 0.0, P_B]
+            resting = model.system.floor >= P_B   # at the floor: it waits there for P_A
+            drained = drained and not resting
         events: list[Event] = [(released, 1), (self._empty, -1)] if drained else [(released, 1)]
         stuck = solve(self._stick, t, [P_B], self.horizon(t), rtol=self.rtol, atol=[1e-3],
                       max_step=max(self.max_step, self.period / 20), events=events)
-        self.model.piece = None
+        self.model.piece = self.model.supply_piece = None
         _check(stuck)
         t_s = np.array(stuck.times)
         self.trace.add(STICK, t_s, np.full_like(t_s, phi), pressure=np.array(stuck.states)[:, 0])
@@ -629,9 +661,28 @@ class _Integration:
         if stuck.status == 1 and stuck.event == 1:
             return self.stall(t, phi)
         if stuck.status == 1:
-            self.restart_times.append(t)
+            self._released(t)
             return SLIDE, t, [phi, 0.0, P_B]
         return STICK, t, [phi, 0.0, P_B]
+
+    def _released(self, t: float) -> None:
+        """Record a breakaway at ``t`` [s]: the first of a start at rest, or a restart."""
+        if math.isnan(self.breakaway_time):
+            self.breakaway_time = t
+        else:
+            self.restart_times.append(t)
+
+    def _supply_releases(self, t: float, phi: float, P_B: float) -> bool:
+        """Under a supply trace, whether the rotor at rest at ``phi`` breaks away at once at
+        ``t`` (the balance already met: a margin's event can only find it crossing zero)."""
+        if self.model.supply is not None:
+            self.model.supply_piece = self.model.supply.piece_at(t)
+        margin = self.model.breakaway_margin(phi, P_B, t)
+        self.model.supply_piece = None
+        if margin < 0.0:
+            return False
+        self._released(t)
+        return True
 
     def stall(self, t: float, phi: float) -> tuple[str, float, list[float]]:
         """The stuck rotor's load pressure has fallen to 0 (the load's cavitation model holds it
@@ -640,7 +691,13 @@ class _Integration:
         falls, so at P_B = 0 it is still not positive and can grow no more. The rotor stays at
         rest to the end of the run; with the cavity model the void grows by the demand
         (piecewise linear, so the trapezoid over its knots is exact). Integrating on instead
-        took P_B below 0, where the throttle's law does not hold."""
+        took P_B below 0, where the throttle's law does not hold.
+
+        Under a supply trace whose P_A may still rise after ``t`` the margin can still turn
+        positive: a throttle's rotor waits at P_B = 0 (Eq. 10 holds it there) for the supply."""
+        supply = self.model.supply
+        if supply is not None and t < min(supply.end, self.duration):
+            return STICK, t, [phi, 0.0, self.model.system.floor]
         self.stalled = (t, phi)
         held = self.model.load.model == "flow"  # held at 0 by the cavitation model; a throttle's own P_B is 0
         knots = [k for k in self.knots if t < k < self.duration]
@@ -707,10 +764,12 @@ class _Integration:
         self.void = self.peak = 0.0
         return SLIDE, t, [phi, omega, self.model.system.floor]
 
-    def run(self, phi: float, omega: float, P_B: float) -> HybridResult:
-        """From ``(phi, omega, P_B)`` sliding at t = 0 (breakaway or the steady state) to the end
-        of the duration."""
-        t, mode, y = 0.0, SLIDE, [phi, omega, P_B]
+    def run(self, phi: float, omega: float, P_B: float, at_rest: bool = False) -> HybridResult:
+        """From ``(phi, omega, P_B)`` sliding at t = 0 (breakaway or the steady state), or stuck
+        there (``at_rest``: a start under a supply trace), to the end of the duration."""
+        t, mode, y = 0.0, (STICK if at_rest else SLIDE), [phi, omega, P_B]
+        if at_rest:
+            self.breakaway_time = math.nan
         self.ends.append((0.0, omega))
         while t < self.duration and not (self.until_stop and self.stop_times):
             if mode == SLIDE:
@@ -731,7 +790,7 @@ class _Integration:
         return HybridResult(np.concatenate(trace.times), np.concatenate(trace.speeds), np.concatenate(trace.pressures),
                             np.concatenate(trace.states), self.stop_times, self.restart_times, self.clamped,
                             np.concatenate(trace.volumes), self.largest, self.refilled, self.load_change_responses(),
-                            np.concatenate(trace.angles), self.stalled)
+                            np.concatenate(trace.angles), self.stalled, self.breakaway_time)
 
     def load_change_responses(self) -> list[tuple[float, float, float, int, float]]:
         """Per load change inside the duration: (time [s], new load flow [m^3/s], the lowest speed
@@ -802,7 +861,7 @@ def simulate_numerically(
     load: Load = Load(), cavitation: Cavitation = Cavitation.CLAMP, rtol: float = 1e-10, samples_per_period: int = 200,
     progress: Callable[[float], object] | None = None, locate_transitions: bool = True, start_angle: float | None = None,
     load_changes: Sequence[LoadChange] = (), steady_start: bool = False, budget: WorkBudget | None = None,
-    until_stop: bool = False,
+    until_stop: bool = False, supply: SupplyTrace | None = None, rest_pressure: float = 0.0,
 ) -> HybridResult:
     """Integrate the hybrid system from the start state (breakaway at t = 0) to ``duration`` [s].
 
@@ -821,16 +880,24 @@ def simulate_numerically(
     the work (:class:`WorkBudget`, shared with the other simulations it is given to); None: the
     duration's own limit only. ``until_stop`` ends the run at the rotor's first stop (the result
     is the full run's up to there: a check that asks only whether the start-up stops).
+
+    ``supply`` drives P_A(t) from measured samples (:class:`~hydrocreep.model.supply.SupplyTrace`,
+    its first sample at t = 0) in Eq. 4, Eq. 12 and the breakaway balance; the rotor then starts
+    at rest at ``start_angle`` (0 by default) with the load pressure ``rest_pressure`` [Pa], P_B
+    follows Eq. 10 with omega = 0, and it breaks away when ``a P_A(t) - b P_B = 2 pi T_s`` is
+    first met (:attr:`HybridResult.breakaway_time`).
     """
     if start_angle is not None and not abs(start_angle) <= TWO_PI:
         raise InputError(f"the start angle must lie within one revolution, -360 to 360 deg; got "
                          f"{math.degrees(start_angle):.6g} deg")
-    model = NumericalModel(system, layout, friction, load, load_changes)
-    if steady_start:
+    model = NumericalModel(system, layout, friction, load, load_changes, supply)
+    if supply is not None:
+        phi, omega, P_B = float(start_angle or 0.0), 0.0, float(rest_pressure)
+    elif steady_start:
         (omega, P_B), phi = model.steady_state(), float(start_angle or 0.0)
     else:
         (phi, P_B), omega = model.start_state(start_angle), 0.0
     integration = _Integration(model, duration, cavitation, rtol, samples_per_period, _Progress(progress, duration),
                                locate_transitions)
     integration.budget, integration.until_stop = budget, until_stop
-    return integration.run(phi, omega, P_B)
+    return integration.run(phi, omega, P_B, at_rest=supply is not None)

@@ -12,6 +12,7 @@ from hydrocreep.report.tidy import column_name, csv_line
 from hydrocreep.report.unit_systems import amount, convert, convert_column, current, quantity_text, unit_of
 from hydrocreep.specfile.safe_text import printable
 from hydrocreep.studies.simulate import SimulationNote, SimulationRun, SimulationSummary
+from hydrocreep.studies.supply import SupplyStart
 
 if TYPE_CHECKING:
     from hydrocreep.studies.rig import RunComparison
@@ -52,6 +53,8 @@ _NOTES = {
                         "steady speed is 0 and the overshoot is not given",
     "relative-to-tank": "every load pressure here is relative to the tank pressure P_T = {tank_pressure:.6g} Pa "
                         "(the oil cavitates at -P_T: docs/derivations.md, section 24)",
+    "no-breakaway-under-supply": "the rotor did not break away within the run: the measured supply pressure never "
+                                 "overcame the static friction (a P_A - b P_B = 2 pi T_s was not met)",
     "start-up-metrics-not-given": "a run from the steady state or with load changes has no start-up: its peak, "
                                   "settling, creep period, mean speed, stick fraction and pressure swing are not "
                                   "given; each load change's lowest speed and stops are given instead",
@@ -69,7 +72,7 @@ def note_text(note: SimulationNote) -> str:
 def summary_document(summary: SimulationSummary) -> dict[str, Any]:
     """The summary as JSON-ready data (NaN and inf as None; notes as sentences)."""
     document = {name: json_number(getattr(summary, name)) for name in summary.__dataclass_fields__
-                if name != "load_changes"}
+                if name not in ("load_changes", "supply")}
     document["warnings"] = [note_text(note) for note in summary.warnings]
     document["load_changes"] = [{"time": time, "load_flow": flow, "over": over, "lowest_speed": json_number(lowest),
                                  "stops": stops} for time, flow, lowest, stops, over in summary.load_changes]
@@ -94,9 +97,29 @@ def load_change_lines(summary: SimulationSummary) -> list[str]:
     return lines
 
 
+def supply_line(supply: SupplyStart) -> str:
+    """Where a run's supply pressure came from, its time axis, its start and its breakaway."""
+    rest = (f"the run's P_B there, {quantity_text(supply.rest_pressure, 'Pa')}" if supply.measured
+            else "P_B at the throttle's rest pressure, 0")
+    broke = (f"it broke away at {significant(supply.breakaway_time * 1000)} ms"
+             if math.isfinite(supply.breakaway_time) else "it did not break away within the run")
+    return (f"supply: P_A measured, from {printable(supply.file)} ({quantity_text(supply.lowest_pressure, 'Pa')} to "
+            f"{quantity_text(supply.highest_pressure, 'Pa')}, linear between its samples); t = 0 is its first sample "
+            f"(t = {significant(supply.first_time)} s in the file), the rotor at rest with {rest}; {broke}")
+
+
+def supply_document(supply: SupplyStart) -> dict[str, Any]:
+    """The measured supply of a run as JSON-ready data (SI; the breakaway time null where none)."""
+    return {"file": supply.file, "time_origin": "first sample", "first_sample_time": supply.first_time,
+            "end": supply.end, "lowest_supply_pressure": supply.lowest_pressure,
+            "highest_supply_pressure": supply.highest_pressure, "rest_load_pressure": supply.rest_pressure,
+            "rest_load_pressure_measured": supply.measured, "breakaway_time": json_number(supply.breakaway_time)}
+
+
 def simulation_renderables(run: SimulationRun, design: str) -> list[Any]:
-    """What ``simulate`` shows: the summary table and its notes."""
-    return [summary_table(run.summary, design, run.point), *load_change_lines(run.summary),
+    """What ``simulate`` shows: the summary table, the measured supply and its notes."""
+    supplied = [] if run.summary.supply is None else [supply_line(run.summary.supply)]
+    return [summary_table(run.summary, design, run.point), *supplied, *load_change_lines(run.summary),
             *(f"note: {note_text(note)}" for note in run.summary.warnings)]
 
 
@@ -120,6 +143,11 @@ SIMULATION_UNITS: dict[str, str] = {
     **{f"{side}_{port}_flow": "m^3/s" for side in ("measured", "model") for port in ("supply", "load", "tank")},
     "implied_leakage": "m^3/s", "model_leakage": "m^3/s", "unaccounted_flow": "m^3/s",
 }
+
+#: The units of a measured supply's quantities (``supply``, only in a run under one; its
+#: ``breakaway_time`` is the comparison's unit already).
+SUPPLY_UNITS: dict[str, str] = {"first_sample_time": "s", "end": "s", "lowest_supply_pressure": "Pa",
+                                "highest_supply_pressure": "Pa", "rest_load_pressure": "Pa"}
 
 #: The trace's columns: (key, its column in words, SI unit; None: a word).
 _TRACE_COLUMNS = (("t", "time", "s"), ("omega", "speed", "rad/s"), ("P_B", "load_pressure", "Pa"),
@@ -170,13 +198,16 @@ def iter_simulation_json(run: SimulationRun, design: str, point: str, trace: boo
     written in its place a chunk at a time, in the layout of the whole document (two spaces
     an indent, a value a line), so that the text never holds the whole trace."""
     document: dict[str, Any] = {"design": design, "point": point, "summary": summary_document(run.summary)}
+    if run.summary.supply is not None:
+        document["supply"] = supply_document(run.summary.supply)
     if trace:
         document["trace"] = {key: _COLUMN_MARK for key, _, _ in _TRACE_COLUMNS}
     if comparison is not None:
         from hydrocreep.report.rig import comparison_document
 
         document["comparison"] = comparison_document(comparison)
-    text = render_envelope("simulate", SIMULATION_UNITS, document)
+    units = SIMULATION_UNITS if run.summary.supply is None else {**SIMULATION_UNITS, **SUPPLY_UNITS}
+    text = render_envelope("simulate", units, document)
     if not trace:
         yield text
         return
@@ -233,7 +264,9 @@ def summary_table(summary: SimulationSummary, design: str, point: str) -> Any:
 
     title = Text(f"{printable(design)}, point {printable(repr(point))}: {summary.model} model, cavitation {summary.cavitation}, "
                  f"{significant(summary.duration)} s "
-                 + ("from the steady state" if summary.steady_start else "after breakaway"), style="bold")
+                 + ("from the steady state" if summary.steady_start else
+                    "from the supply run's first sample" if summary.supply is not None else "after breakaway"),
+                 style="bold")
     table = Table(show_header=False)
     table.add_column(style="bold")
     table.add_column(justify="right")

@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import array
 import csv
+import dataclasses
 import io
 import math
 import os
@@ -31,6 +32,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hydrocreep.errors import InputError
+from hydrocreep.model.supply import SupplyTrace
 from hydrocreep.specfile.numbers import number_problem
 from hydrocreep.specfile.problems import SpecError, SpecProblem
 from hydrocreep.specfile.yaml_source import TextKind
@@ -41,6 +43,7 @@ __all__ = [
     "SEPARATORS",
     "FlowComparison",
     "MeasuredRun",
+    "MeasuredSupply",
     "RunComparison",
     "StartUpMetrics",
     "compare_flows",
@@ -50,7 +53,9 @@ __all__ = [
     "first_peak",
     "point_inputs",
     "read_run",
+    "read_run_from_first_sample",
     "read_run_list",
+    "read_supply",
     "sampled_start_up",
     "start_up_metrics",
 ]
@@ -172,6 +177,67 @@ def read_run(path: str | os.PathLike[str], point: str | None = None, breakaway_t
     return MeasuredRun(name, point, time[keep] - (0.0 if whole else start), data["speed"][keep],
                        column("load_pressure"), column("supply_pressure"), start, column("tank_pressure"),
                        column("supply_flow"), column("load_flow"), column("tank_flow"))
+
+
+@dataclass(frozen=True)
+class MeasuredSupply:
+    """A run's supply pressure P_A(t), SI, its time axis from the run's first sample (t = 0).
+
+    Attributes
+    ----------
+    file : the CSV as named
+    trace : P_A at the samples (:class:`~hydrocreep.model.supply.SupplyTrace`)
+    first_time : the first sample's time on the file's own axis [s]
+    load_pressure : P_B at the first sample [Pa], None where the run does not measure it
+    """
+
+    file: str
+    trace: SupplyTrace
+    first_time: float
+    load_pressure: float | None
+
+
+def read_supply(path: str | os.PathLike[str]) -> MeasuredSupply:
+    """The supply pressure of a run (see the module's docstring: a ``P_A``/``supply_pressure``
+    column with its unit, beside ``t``; a speed column is not needed), at least two samples with
+    increasing times. Raises :class:`SpecError` naming the file and line of what is wrong."""
+    from hydrocreep.specfile.yaml_source import read_text
+
+    name = os.fspath(path)
+
+    def problem(line: int | None, message: str) -> SpecError:
+        return SpecError([SpecProblem(name, line, "", message)])
+
+    rows = _rows(read_text(name, RUN_TEXT))
+    header_line, header = next(rows, (None, ""))
+    if header_line is None:
+        raise problem(None, "holds no header and no samples")
+    dialect = _dialect(header)
+    cells = next(csv.reader([header], dialect))
+    columns = _columns(cells, header_line, problem)
+    for required, example in (("time", "t [s]"), ("supply_pressure", "P_A [MPa]")):
+        if required not in columns:
+            raise problem(header_line, f"no {required} column; a supply trace's header needs e.g. '{example}'")
+    numbers, lines = _samples(rows, dialect, len(cells), columns, problem)
+    if lines.size < 2:
+        raise problem(None, f"{lines.size} sample(s); a supply trace needs at least 2")
+    data = dict(zip(columns, numbers))
+    time = data["time"]
+    step = np.diff(time)
+    if np.any(step <= 0):
+        bad = int(np.nonzero(step <= 0)[0][0]) + 1
+        raise problem(int(lines[bad]), "time does not increase here")
+    pressure = data.get("load_pressure")
+    return MeasuredSupply(name, SupplyTrace.of(time - time[0], data["supply_pressure"]), float(time[0]),
+                          None if pressure is None else float(pressure[0]))
+
+
+def read_run_from_first_sample(path: str | os.PathLike[str], point: str | None = None) -> MeasuredRun:
+    """A run (:func:`read_run`) on the time axis of a supply trace: t = 0 at its first sample,
+    every sample kept (``breakaway_time`` is then that sample's time on the file's axis)."""
+    run = read_run(path, point, whole=True)
+    first = float(run.time[0])
+    return dataclasses.replace(run, time=run.time - first, breakaway_time=first)
 
 
 def _rows(text: str) -> Iterator[tuple[int, str]]:

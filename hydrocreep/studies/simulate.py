@@ -19,6 +19,7 @@ from __future__ import annotations
 import dataclasses
 import functools
 import math
+import os
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field
 from typing import Any, NamedTuple
@@ -45,6 +46,8 @@ from hydrocreep.model.design import Fluid, OperatingConditions
 from hydrocreep.model.modes import CAVITATION_MODES, MODELS, Cavitation, FrictionLaw, LoadModel, Model, mode
 from hydrocreep.specfile.models import DesignSpec
 from hydrocreep.specfile.problems import no_point_message
+from hydrocreep.studies.rig import MeasuredSupply
+from hydrocreep.studies.supply import SupplyStart, checked_supply, read_supply_option, supply_start
 
 __all__ = ["CAVITATION_MODES", "MODELS", "SimulationNote", "SimulationRun", "SimulationSummary", "needs_numerical_engine", "run_simulation", "step_metrics"]
 
@@ -93,6 +96,9 @@ class SimulationSummary:
     #: per load change: (time [s], new load flow [m^3/s], lowest speed after it [rad/s], stops it
     #: caused, ramp time [s], 0 for a step)
     load_changes: list[tuple[float, float, float, int, float]] = field(default_factory=list)
+    #: the measured supply the run was driven by (``--supply-trace``) and its breakaway; None:
+    #: the point's constant P_A, stepped at t = 0
+    supply: SupplyStart | None = None
 
 
 @dataclass
@@ -179,6 +185,8 @@ class _Outcome(NamedTuple):
     trace: TraceResult | TraceSamples
     metrics: ResponseMetrics
     steady: float
+    #: when the rotor broke away [s]: 0 (the start is the breakaway) but under a measured supply
+    breakaway_time: float = 0.0
 
     @property
     def findings(self) -> TraceResult:
@@ -202,6 +210,7 @@ class _Request:
     worst_of: tuple[Any, Any, Any] | None = None   # the design inputs, to search the worst start angle
     steady_start: bool = False
     load_steps: tuple[tuple[float, float, float], ...] = ()   # (time [s], flow [m^3/s], ramp time [s])
+    supply: MeasuredSupply | None = None   # P_A(t) of a run, the rotor at rest at t = 0
 
 
 def _linear_response(request: _Request) -> _Outcome:
@@ -263,27 +272,32 @@ def _numerical_response(request: _Request, warnings: list[SimulationNote]) -> _O
         from hydrocreep.engines.fidelity import worst_angle as search
 
         start_angle, _, _ = search(*r.worst_of, cavitation=r.cavitation)
+    supply = None if r.supply is None else r.supply.trace
+    rest = 0.0 if r.supply is None or r.supply.load_pressure is None else r.supply.load_pressure
     result = simulate_numerically(system, r.duration, layout=layout, friction=friction, load=load,
                                   cavitation=r.cavitation, progress=r.progress, start_angle=start_angle,
                                   load_changes=list(r.load_steps),
-                                  steady_start=r.steady_start)
+                                  steady_start=r.steady_start, supply=supply, rest_pressure=rest)
     order = np.argsort(result.time, kind="stable")
     engine_time, engine_speed = result.time[order], result.speed[order]
     count = engine_time.size
     steady = system.steady_speed if load.model == "flow" else float(np.mean(engine_speed[-max(count // 20, 1):]))
     metrics = _sampled_metrics(engine_time, engine_speed, result.pressure[order], result.state[order],
-                               result.stop_times, result.restart_times, steady, r.duration)
+                               result.stop_times, result.restart_times, steady, r.duration,
+                               0.0 if math.isnan(result.breakaway_time) else result.breakaway_time)
     if result.stalled is not None:
         code = "stalled" if load.model == "flow" else "throttle-stalled"
         warnings.append(SimulationNote(code, (("time", result.stalled[0]),
                                               ("angle", math.degrees(result.stalled[1]) % 360.0))))
-    return _Outcome(result.trace_result(start_angle).resampled(r.times), metrics, steady)
+    return _Outcome(result.trace_result(start_angle).resampled(r.times), metrics, steady, result.breakaway_time)
 
 
 def _sampled_metrics(time: FloatArray, speed: FloatArray, pressure: FloatArray, state: NDArray[np.object_],
                      stop_times: list[float], restart_times: list[float], steady: float,
-                     duration: float) -> ResponseMetrics:
-    """The summary quantities of a numerical run, over the engine's own solution points."""
+                     duration: float, start: float = 0.0) -> ResponseMetrics:
+    """The summary quantities of a numerical run, over the engine's own solution points; its
+    first creep cycle starts at the breakaway, at ``start`` [s] (later than 0 under a measured
+    supply)."""
     stopped = [t for t in stop_times if t <= duration]
     # a creeping run repeats its first cycle: the peak from the first slide
     first = time <= stopped[0] if stopped else np.ones(time.shape, dtype=bool)
@@ -291,8 +305,8 @@ def _sampled_metrics(time: FloatArray, speed: FloatArray, pressure: FloatArray, 
     if stopped:
         settling = math.nan
     if restart_times:
-        period = float(np.mean(np.diff([0.0, *restart_times])))
-        cycle = time <= period
+        period = float(np.mean(np.diff([start, *restart_times])))
+        cycle = (time >= start) & (time <= start + period)
         stick = float(np.trapezoid((state[cycle] == STICK).astype(float), time[cycle]) / period)
         mean_speed = float(np.trapezoid(speed[cycle], time[cycle]) / period)
         swing = float(np.ptp(pressure[cycle]))
@@ -487,6 +501,10 @@ def _summary(request: _Request, outcome: _Outcome, judge_verdict: Verdict,
     model, cavitation, trace, m, steady = request.model, request.cavitation, outcome.findings, outcome.metrics, outcome.steady
     stops = trace.stops_within(request.duration)
     verdict = Verdict.CREEPS if stops else Verdict.STABLE
+    supplied = None if request.supply is None else supply_start(request.supply, outcome.breakaway_time)
+    if supplied is not None and math.isnan(supplied.breakaway_time):
+        verdict = Verdict.NO_BREAKAWAY
+        warnings.append(SimulationNote("no-breakaway-under-supply"))
     if (cavitation is Cavitation.CLAMP and trace.clamped_time > 0 and model is not Model.LINEAR
             and judge_verdict is Verdict.CREEPS and verdict is Verdict.STABLE):
         warnings.append(SimulationNote("cavitation-prevents-creep"))
@@ -504,7 +522,7 @@ def _summary(request: _Request, outcome: _Outcome, judge_verdict: Verdict,
         judge_verdict=judge_verdict, agrees_with_judge=verdict == judge_verdict, warnings=warnings,
         start_angle=(float(trace.start_angle or 0.0) if model == "piston" else math.nan),
         largest_cavity_volume=trace.largest_cavity[0], cavity_refill_time=trace.largest_cavity[1],
-        steady_start=request.steady_start, load_changes=list(trace.load_changes),
+        steady_start=request.steady_start, load_changes=list(trace.load_changes), supply=supplied,
     )
 
 
@@ -571,6 +589,7 @@ def run_simulation(
     duration: float | None = None, samples: int | None = None, progress: Callable[[float], object] | None = None,
     start_angle: float | None = None, worst_angle: bool = False, steady_start: bool = False,
     load_steps: Sequence[tuple[float, float] | tuple[float, float, float]] | None = None,
+    supply_trace: str | os.PathLike[str] | None = None,
 ) -> SimulationRun:
     """Simulate the operating point ``point`` of a design: the time response after breakaway.
 
@@ -605,6 +624,10 @@ def run_simulation(
         Changes of the demand, ``(time, load flow)`` or ``(time, flow, ramp time)`` each, in
         SI ([s], [m^3/s], [s]) or with units (``("0.2 s", "10 L/min")``); default: the point's
         ``load_steps``. With the stick-slip engines, exact or numerical, not the linear model.
+    supply_trace : str or os.PathLike, optional
+        A run whose ``supply_pressure`` column drives P_A(t) (:mod:`hydrocreep.studies.supply`):
+        t = 0 is its first sample, the rotor at rest there; a throttle load, the numerical
+        engine; the duration defaults to the run's and may not pass it.
 
     Returns
     -------
@@ -619,19 +642,23 @@ def run_simulation(
     spec = loaded.spec
     engine = mode(Model, model, "model")
     held = _checked_cavitation(spec, engine, cavitation, start_angle, worst_angle, samples)
+    supply = read_supply_option(supply_trace)
     index, chosen, inputs, judged = _trusted_point(loaded, point)
+    if supply is not None:
+        load = _numerical_models(spec, engine, chosen.swash_angle)[1].model
+        duration = checked_supply(supply, engine, load, duration, steady_start, worst_angle)
     duration = float(spec.simulation.duration if duration is None else duration)
     system = SlideSystem.from_design(*inputs)
-    numerical = needs_numerical_engine(spec, engine)
+    numerical = needs_numerical_engine(spec, engine) or supply is not None
     times = _sample_times(system, duration, samples, numerical and engine != "linear")
     judge_verdict = _judge_verdict(judged, spec, inputs)
-    if not system.breaks_away and not steady_start:
+    if not system.breaks_away and not steady_start and supply is None:
         run = _no_breakaway_run(chosen.name, engine, held, duration, system, times, judge_verdict, numerical)
         return dataclasses.replace(run, design=spec.name)
     steps = _checked_changes(chosen, engine, load_steps, steady_start, worst_angle, duration)
     _trusted_flows(loaded, index, inputs, load_steps)
     request = _Request(spec, engine, system, duration, times, held, progress, chosen.swash_angle, start_angle,
-                       inputs if worst_angle else None, steady_start, steps)
+                       inputs if worst_angle else None, steady_start, steps, supply)
     warnings: list[SimulationNote] = []
     if system.floor != 0.0:   # a back pressure: the engines' load pressures are relative to the tank
         warnings.append(SimulationNote("relative-to-tank", (("tank_pressure", -system.floor),)))

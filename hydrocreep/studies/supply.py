@@ -1,0 +1,109 @@
+"""``simulate --supply-trace``: a start-up under the supply pressure a rig measured.
+
+The paper explains its largest gap between theory and rig by the pump's pressure P_A not
+reaching its set value at once (Sec. III.C.2, conclusion 4). Here P_A(t) is the run's
+``supply_pressure`` column, piecewise linear between its samples
+(:class:`~hydrocreep.model.supply.SupplyTrace`), on the numerical engine. The simulation's
+t = 0 is the run's first sample: the rotor at rest, P_B the run's load pressure there (where
+it measured one) or the throttle's rest pressure, 0; it breaks away when
+``a P_A(t) - b P_B = 2 pi T_s`` (Eq. 14) is first met. The tank is at the spec's pressure.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from dataclasses import dataclass
+from typing import Any
+
+from hydrocreep.errors import ArgumentError, InputError
+from hydrocreep.model.modes import LoadModel, Model
+from hydrocreep.studies.rig import MeasuredSupply
+
+__all__ = ["SupplyStart", "checked_supply", "read_supply_option", "supply_start"]
+
+
+@dataclass(frozen=True)
+class SupplyStart:
+    """What a run under a measured supply started from and when it broke away, SI.
+
+    ``first_time`` is the run's first sample on its file's time axis (the simulation's t = 0);
+    ``end`` the last sample's time after it; ``rest_pressure`` P_B at t = 0, ``measured`` whether
+    it is the run's (else the throttle's rest pressure, 0); ``breakaway_time`` NaN where the rotor
+    did not break away within the run."""
+
+    file: str
+    first_time: float
+    end: float
+    lowest_pressure: float
+    highest_pressure: float
+    rest_pressure: float
+    measured: bool
+    breakaway_time: float = math.nan
+
+
+def read_supply_option(supply_trace: Any) -> MeasuredSupply | None:
+    """The run named by ``supply_trace`` (a path; None: the point's constant P_A), read with its
+    located refusals (:func:`hydrocreep.studies.rig.read_supply`)."""
+    if supply_trace is None:
+        return None
+    if not isinstance(supply_trace, (str, os.PathLike)):
+        raise ArgumentError("supply_trace", f"expected the path of a run (CSV), got {supply_trace!r:.80}")
+    from hydrocreep.studies.rig import read_supply
+
+    return read_supply(supply_trace)
+
+
+def checked_supply(supply: MeasuredSupply, model: Model, load: LoadModel, duration: float | None,
+                   steady_start: bool, worst_angle: bool) -> float:
+    """The duration [s] of a run under ``supply`` (default: to its last sample), after refusing
+    what cannot take a time-varying supply: the linear model (its closed form steps P_A), a load
+    other than a throttle, a steady start, the worst-angle search, or a duration beyond the run."""
+    file = supply.file
+    if model == Model.LINEAR:
+        raise InputError(f"--supply-trace {file}: the linear model's closed form starts at breakaway under a constant "
+                         "supply pressure; a measured supply is simulated by the numerical engine (--model stick-slip "
+                         "or piston)")
+    if load != LoadModel.THROTTLE:
+        raise InputError(f"--supply-trace {file}: a measured supply is simulated with a throttle load only (the paper's "
+                         "rig, whose load pressure rests at 0 until the rotor breaks away); this spec's load is a flow "
+                         "load, which drains a stuck rotor's port B")
+    if steady_start:
+        raise InputError(f"--supply-trace {file} starts the rotor at rest at the run's first sample; --from-steady "
+                         "starts it running: give one of them")
+    if worst_angle:
+        raise InputError(f"--supply-trace {file}: the worst breakaway angle is searched under the point's constant "
+                         "supply pressure; give the rotor angle at rest (--start-angle)")
+    end = supply.trace.end
+    if duration is None:
+        return end
+    if duration > end:
+        raise InputError(f"--duration {duration:.6g} s is beyond the supply trace {file}, whose last sample is at "
+                         f"{end:.6g} s after its first (the simulation's t = 0); give at most {end:.6g} s or leave "
+                         "--duration out")
+    return duration
+
+
+def supply_start(supply: MeasuredSupply, breakaway_time: float) -> SupplyStart:
+    """The :class:`SupplyStart` of a run under ``supply`` that broke away at ``breakaway_time`` [s]."""
+    lowest, highest = supply.trace.span()
+    measured = supply.load_pressure is not None
+    return SupplyStart(supply.file, supply.first_time, supply.trace.end, lowest, highest,
+                       supply.load_pressure if supply.load_pressure is not None else 0.0, measured, breakaway_time)
+
+
+def compared_run(compare: str, point: str | None, breakaway_time: float | str | None,
+                 supply_trace: str | None) -> Any:
+    """The measured run ``--compare`` names (:class:`~hydrocreep.studies.rig.MeasuredRun`), on the
+    simulation's time axis: from breakaway (``breakaway_time``, :func:`hydrocreep.studies.rig.read_run`),
+    or, under a supply trace, from its first sample, as the simulation is: a breakaway shift
+    given with a supply trace is refused (the simulation finds the breakaway itself)."""
+    from hydrocreep.studies.rig import read_run, read_run_from_first_sample
+
+    if supply_trace is None:
+        return read_run(compare, point, breakaway_time)
+    if breakaway_time is not None:
+        raise InputError(f"--breakaway-time with --supply-trace {supply_trace}: the simulation starts at the run's "
+                         f"first sample, at rest, and finds the breakaway itself; {compare} is compared on that time "
+                         "axis, from its own first sample: leave --breakaway-time out")
+    return read_run_from_first_sample(compare, point)
