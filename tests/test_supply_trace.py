@@ -288,3 +288,31 @@ def test_the_api_takes_a_supply_trace(tmp_path: Path) -> None:
     assert simulated.summary.supply.breakaway_time == pytest.approx(reference(times, pressures, 0.3)[0], abs=1e-9)
     with pytest.raises(Exception, match="supply_trace"):
         run_simulation(str(SPEC), supply_trace=3)  # type: ignore[arg-type]
+
+
+@pytest.mark.parametrize("angle_degrees", [None, 0.0, 10.0, 25.0])
+def test_a_resting_throttle_breaks_away_where_the_ramp_meets_the_balance(angle_degrees: float | None) -> None:
+    # a throttle at rest keeps P_B = 0 (Eq. 10: no leakage, no throttle flow at 0), so the rotor
+    # breaks away where D_A P_A(t) = T_s (Eq. 14; D_A = a/2pi averaged, or the pistons facing port
+    # A at the angle): on the ramp P_A = P_set t / 0.15 s, at t = 0.15 s T_s / (D_A P_set)
+    from hydrocreep.engines.numerical import PistonLayout
+    from hydrocreep.model.pistons import piston_displacements
+
+    s, K = machine()
+    spec = load_spec(SPEC).spec
+    t, point = spec.transformer, spec.operating_points[0]
+    layout = None
+    D_A = s.a / TWO_PI
+    if angle_degrees is not None:
+        layout = PistonLayout(t.pistons, math.pi * t.piston_diameter**2 / 4, t.pitch_radius * math.tan(t.swash_inclination),
+                              t.port_wrap_angles.A, t.port_wrap_angles.B, t.port_wrap_angles.T, point.swash_angle)
+        D_A = float(piston_displacements(layout, np.array([math.radians(angle_degrees)]))[0][0])
+    times = np.array([0.0, 0.15, 0.2])
+    pressures = np.array([0.0, P_SET, P_SET])
+    result = simulate_numerically(s, 0.2, layout=layout, load=Load(LoadModel.THROTTLE, K),
+                                  supply=SupplyTrace.of(times, pressures),
+                                  start_angle=None if angle_degrees is None else math.radians(angle_degrees))
+    expected = 0.15 * s.static_friction_torque / (D_A * P_SET)
+    assert 0.0 < expected < 0.15
+    # an event located to the integrator's tolerance on a linear function of time
+    assert result.breakaway_time == pytest.approx(expected, rel=1e-9)
