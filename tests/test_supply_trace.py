@@ -22,6 +22,7 @@ import pytest
 from scipy.integrate import solve_ivp
 from typer.testing import CliRunner
 
+import hydrocreep
 from conftest import CONFIGS
 from hydrocreep.cli.app import app
 from hydrocreep.engines.exact import SlideSystem
@@ -30,7 +31,6 @@ from hydrocreep.model.modes import LoadModel
 from hydrocreep.model.supply import SupplyTrace
 from hydrocreep.report.envelope import output_schema
 from hydrocreep.specfile.loader import load_spec
-from hydrocreep.studies.simulate import run_simulation
 
 runner = CliRunner()
 SPEC = CONFIGS / "paper-rig.yaml"
@@ -283,11 +283,11 @@ def test_an_option_that_cannot_take_a_measured_supply_is_refused(tmp_path: Path,
 def test_the_api_takes_a_supply_trace(tmp_path: Path) -> None:
     times, pressures = first_order(0.03)
     run = write_supply(tmp_path / "pump.csv", times, pressures)
-    simulated = run_simulation(str(SPEC), supply_trace=run)
+    simulated = hydrocreep.simulate(str(SPEC), supply_trace=run)   # the public API
     assert simulated.summary.supply is not None
     assert simulated.summary.supply.breakaway_time == pytest.approx(reference(times, pressures, 0.3)[0], abs=1e-9)
     with pytest.raises(Exception, match="supply_trace"):
-        run_simulation(str(SPEC), supply_trace=3)  # type: ignore[arg-type]
+        hydrocreep.simulate(str(SPEC), supply_trace=3)  # type: ignore[arg-type]
 
 
 @pytest.mark.parametrize("angle_degrees", [None, 0.0, 10.0, 25.0])

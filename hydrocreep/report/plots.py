@@ -616,6 +616,7 @@ def plot_simulation(run: Any, design: str, path: Path | None, comparison: Any = 
     top.legend(**_BESIDE)
     bottom.axhline(0.0, color=PALETTE["black"], linewidth=0.8)
     panels[-1].set_xlabel("time from the steady state t [ms]" if run.summary.steady_start
+                          else "time from the supply run's first sample t [ms]" if run.summary.supply is not None
                           else "time since breakaway t [ms]")
     bottom.set_ylabel(r"load pressure $P_\mathrm{B}$ [MPa]")
     bottom.grid(True, alpha=0.3)
