@@ -316,3 +316,15 @@ def test_a_resting_throttle_breaks_away_where_the_ramp_meets_the_balance(angle_d
     assert 0.0 < expected < 0.15
     # an event located to the integrator's tolerance on a linear function of time
     assert result.breakaway_time == pytest.approx(expected, rel=1e-9)
+
+
+def test_a_supply_that_never_overcomes_the_static_friction_is_no_breakaway(tmp_path: Path) -> None:
+    # a P_A at 5 MPa gives a P_A / 2pi = 26 N*m < T_s = 30.1 N*m at P_B = 0: the rotor stays at rest
+    s, _ = machine()
+    assert s.a * 5e6 / TWO_PI < s.static_friction_torque
+    run = tmp_path / "weak.csv"
+    run.write_text("t [s];P_A [bar]\n0;10\n0,2;50\n0,3;50\n", encoding="utf-8")   # semicolons, decimal commas
+    document = json.loads(_cli(str(SPEC), "--supply-trace", str(run), "--format", "json")[1])
+    assert document["supply"]["breakaway_time"] is None
+    assert document["supply"]["highest_supply_pressure"] == pytest.approx(5e6)
+    assert document["summary"]["verdict"] == "no-breakaway" and document["summary"]["peak_speed"] == 0.0
