@@ -27,7 +27,7 @@ from conftest import CONFIGS
 from hydrocreep.cli.app import app
 from hydrocreep.engines.exact import SlideSystem
 from hydrocreep.engines.numerical import Load, simulate_numerically
-from hydrocreep.model.modes import LoadModel
+from hydrocreep.model.modes import Cavitation, LoadModel
 from hydrocreep.model.supply import SupplyTrace
 from hydrocreep.report.envelope import output_schema
 from hydrocreep.specfile.loader import load_spec
@@ -39,10 +39,12 @@ TWO_PI = 2.0 * math.pi
 P_SET = 20e6
 
 
-def machine() -> tuple[SlideSystem, float]:
-    """The rig's constants (SI) and its throttle coefficient K [m^3/s/Pa^0.5]."""
-    spec = load_spec(SPEC).spec
-    return SlideSystem.from_design(*spec.point_inputs(0)), float(spec.load.throttle_coefficient)
+def machine(path: Path = SPEC) -> tuple[SlideSystem, float | None]:
+    """The constants (SI) of the first point of ``path`` and its throttle coefficient K
+    [m^3/s/Pa^0.5] (None: a constant-flow load)."""
+    spec = load_spec(path).spec
+    throttle = float(spec.load.throttle_coefficient) if spec.load.type == "throttle" else None
+    return SlideSystem.from_design(*spec.point_inputs(0)), throttle
 
 
 def write_supply(path: Path, times: np.ndarray, pressures: np.ndarray, load_pressure: float | None = None) -> Path:
@@ -61,19 +63,28 @@ def first_order(tau: float, end: float = 0.3, count: int = 601) -> tuple[np.ndar
     return times, P_SET * (1.0 - np.exp(-times / tau))
 
 
-def reference(times: np.ndarray, pressures: np.ndarray, end: float, rest: float = 0.0) -> tuple[float, Any]:
-    """(breakaway time [s], dense solution of (omega, P_B) from it) of the rig under P_A(t) =
-    np.interp(t, times, pressures), the rotor at rest at t = 0 with P_B = ``rest``; it must not
-    stop again before ``end`` (asserted: the comparison is of one start-up)."""
-    s, K = machine()
+def reference(times: np.ndarray, pressures: np.ndarray, end: float, rest: float = 0.0,
+              path: Path = SPEC) -> tuple[float, Any]:
+    """(breakaway time [s], dense solution of (omega, P_B) from it) of the machine of ``path``
+    under P_A(t) = np.interp(t, times, pressures), the rotor at rest at t = 0 with P_B = ``rest``;
+    it must not stop again before ``end`` (asserted: the comparison is of one start-up), and a
+    constant-flow load's P_B must stay above 0 while it rests (asserted: no cavitation model is
+    written here); its slide ends where P_B reaches 0 (the solution's ``t_max``)."""
+    s, K = machine(path)
     a, b, J, beta_V0 = s.a, s.b, s.rotor_inertia, s.compressibility * s.fluid_volume
     mu, C_f, C_d, C_s, T_s = s.viscosity, s.mechanical_loss, s.viscous_loss, s.leakage_coefficient, s.static_friction_torque
 
     def P_A(t: float) -> float:
         return float(np.interp(t, times, pressures))
 
-    def throttle(P_B: float) -> float:
-        return K * math.sqrt(max(P_B, 0.0))
+    def throttle(P_B: float) -> float:       # the load's flow Q_B: a throttle's, or the constant demand
+        return s.load_flow if K is None else K * math.sqrt(max(P_B, 0.0))
+
+    def drained(t: float, y: list[float]) -> float:
+        return y[-1]
+
+    drained.terminal, drained.direction = True, -1  # type: ignore[attr-defined]
+    watch = [drained] if K is None else []
 
     def stuck(t: float, y: list[float]) -> list[float]:      # Eq. 10, omega = 0
         return [(-C_s * b * y[0] / (TWO_PI * mu) - throttle(y[0])) / beta_V0]
@@ -86,9 +97,9 @@ def reference(times: np.ndarray, pressures: np.ndarray, end: float, rest: float 
     if balance(0.0, [rest]) >= 0.0:
         breakaway = 0.0
     else:
-        rest_phase = solve_ivp(stuck, (0.0, end), [rest], method="LSODA", rtol=1e-12, atol=[1e-6], events=balance,
-                               max_step=spacing)
-        assert rest_phase.t_events[0].size == 1
+        rest_phase = solve_ivp(stuck, (0.0, end), [rest], method="LSODA", rtol=1e-12, atol=[1e-6],
+                               events=[balance, *watch], max_step=spacing)
+        assert rest_phase.t_events[0].size == 1, "no breakaway, or P_B reached 0 at rest"
         breakaway, rest = float(rest_phase.t_events[0][0]), float(rest_phase.y_events[0][0][0])
 
     def sliding(t: float, y: list[float]) -> list[float]:     # Eq. 12 (Eq. 4, 5) and Eq. 10
@@ -104,14 +115,16 @@ def reference(times: np.ndarray, pressures: np.ndarray, end: float, rest: float 
 
     stops.terminal, stops.direction = True, -1  # type: ignore[attr-defined]
     slide = solve_ivp(sliding, (breakaway, end), [0.0, rest], method="LSODA", rtol=1e-11, atol=[1e-8, 1e-3],
-                      events=stops, dense_output=True, max_step=spacing)
-    assert slide.status == 0, "the reference start-up stops: not one start-up"
+                      events=[stops, *watch], dense_output=True, max_step=spacing)
+    assert slide.status == 0 or (K is None and slide.t_events[1].size == 1), "the reference start-up stops"
     return breakaway, slide.sol
 
 
-def engine(times: np.ndarray, pressures: np.ndarray, end: float, rest: float = 0.0):  # type: ignore[no-untyped-def]
-    s, K = machine()
-    return simulate_numerically(s, end, load=Load(LoadModel.THROTTLE, K), supply=SupplyTrace.of(times, pressures),
+def engine(times: np.ndarray, pressures: np.ndarray, end: float, rest: float = 0.0,  # type: ignore[no-untyped-def]
+           path: Path = SPEC):
+    s, K = machine(path)
+    load = Load() if K is None else Load(LoadModel.THROTTLE, K)
+    return simulate_numerically(s, end, load=load, cavitation=Cavitation.CAVITY, supply=SupplyTrace.of(times, pressures),
                                 rest_pressure=rest)
 
 
@@ -258,12 +271,67 @@ def test_a_bad_supply_trace_is_refused_naming_its_file(tmp_path: Path, header: s
         assert "time does not increase" in text
 
 
+def test_a_flow_load_follows_the_independent_integration_from_a_measured_load_pressure() -> None:
+    # the prototype's constant-flow load (26 L/min) from P_B = 6 MPa measured at the first sample,
+    # P_A ramping to its 10 MPa over 5 ms: P_B falls by Eq. 10 (the demand drawn, omega = 0) until
+    # a P_A - b P_B = 2 pi T_s, then the slide until P_B first reaches 0 (where the cavity opens)
+    path = CONFIGS / "prototype.yaml"
+    s, _ = machine(path)
+    times = np.linspace(0.0, 0.2, 401)
+    pressures = s.supply_pressure * np.minimum(times / 0.005, 1.0)
+    breakaway, solution = reference(times, pressures, 0.2, 6e6, path)
+    result = engine(times, pressures, 0.2, 6e6, path)
+    assert result.breakaway_time == pytest.approx(breakaway, abs=1e-9)   # as for the throttle
+    first = int(np.nonzero(result.state == "slide")[0][0])   # the engine's breakaway state
+    assert result.pressure[first] == pytest.approx(float(solution(breakaway)[1]), abs=1e-6 * 6e6)
+    window = (result.time > breakaway + 1e-6) & (result.time < solution.t_max - 1e-6)
+    assert np.count_nonzero(window) >= 5   # the slide until P_B reaches 0 is short (ms)
+    omega, P_B = solution(result.time[window])
+    assert np.max(np.abs(result.speed[window] - omega)) <= 1e-6 * float(np.max(omega))
+    assert np.max(np.abs(result.pressure[window] - P_B)) <= 1e-6 * 6e6
+
+
+@pytest.mark.parametrize("cavitation", [Cavitation.CAVITY, Cavitation.CLAMP])
+def test_a_flow_load_at_rest_draws_its_demand_until_the_ramp_breaks_it_away(cavitation: Cavitation) -> None:
+    # from P_B = 0 a constant-flow load holds P_B at 0 at once: the rotor breaks away where
+    # D_A P_A(t) = T_s, and meanwhile the cavity model's void grows by the demand, Q_B t_b (the
+    # clamp model's load yields instead: no void, the time held at 0 counted)
+    path = CONFIGS / "prototype.yaml"
+    s, _ = machine(path)
+    times = np.array([0.0, 0.15, 0.3])
+    pressures = np.array([0.0, P_SET, P_SET])
+    result = simulate_numerically(s, 0.3, load=Load(), cavitation=cavitation, supply=SupplyTrace.of(times, pressures))
+    expected = 0.15 * TWO_PI * s.static_friction_torque / (s.a * P_SET)
+    assert result.breakaway_time == pytest.approx(expected, rel=1e-9)
+    resting = result.time <= result.breakaway_time
+    assert np.all(result.speed[resting] == 0.0) and np.all(result.pressure[resting] == 0.0)
+    assert result.cavity_volume is not None
+    void = float(result.cavity_volume[resting][-1])
+    if cavitation is Cavitation.CAVITY:
+        # a constant rate integrated: exact to the integrator's rounding
+        assert void == pytest.approx(s.load_flow * expected, rel=1e-9)
+        assert result.largest_cavity >= void
+    else:
+        assert void == 0.0 and result.clamped_time >= expected
+
+
+def test_the_exact_engines_run_goes_to_the_numerical_engine_and_says_so(tmp_path: Path) -> None:
+    times, pressures = first_order(0.03)
+    run = write_supply(tmp_path / "pump.csv", times, pressures)
+    code, text = _cli(str(CONFIGS / "prototype.yaml"), "--supply-trace", str(run))
+    assert code in (0, 1), text
+    squeezed = " ".join(text.split())
+    assert "the measured supply runs on the numerical engine" in squeezed
+    assert "P_B at the tank's pressure, 0" in squeezed
+    code, text = _cli(str(SPEC), "--supply-trace", str(run))   # a throttle runs there anyway: no note
+    assert "numerical engine" not in " ".join(text.split())
+
+
 @pytest.mark.parametrize(("options", "spec", "message"), [
     (["--duration", "0.5 s"], SPEC, "beyond the supply trace"),
     (["--model", "linear"], SPEC, "--model stick-slip"),
     (["--from-steady"], SPEC, "--from-steady"),
     (["--model", "piston", "--worst-angle"], SPEC, "--start-angle"),
-    ([], CONFIGS / "prototype.yaml", "throttle load only"),
     (["--compare", "RUN", "--breakaway-time", "auto"], SPEC, "leave --breakaway-time out"),
 ])
 def test_an_option_that_cannot_take_a_measured_supply_is_refused(tmp_path: Path, options: list[str], spec: Path,

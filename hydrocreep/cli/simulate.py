@@ -83,8 +83,8 @@ def simulate(
     ] = None,
     supply_trace: Annotated[
         str | None, typer.Option("--supply-trace", metavar="RUN.csv", help="Drive the supply pressure P_A(t) by the "
-                                    "run's supply_pressure column (linear between samples; the numerical engine, a "
-                                    "throttle load): t = 0 is its first sample, the rotor at rest there.")
+                                    "run's supply_pressure column (linear between samples, on the numerical engine): "
+                                    "t = 0 is its first sample, the rotor at rest there.")
     ] = None,
     step: Annotated[
         list[str] | None, typer.Option("--step", metavar="'TIME: FLOW'", help="Step the load flow at a time, "

@@ -646,8 +646,10 @@ class _Integration:
         drained = held or model.load.model == "throttle"
         if model.supply is not None:
             if self._supply_releases(t, phi, P_B):
-                return SLIDE, t, [phi, 0.0, P_B]
+                return self._moves(t, phi, P_B)
             resting = model.system.floor >= P_B   # at the floor: it waits there for P_A
+            if resting and held:
+                return self._waits(t, phi)
             drained = drained and not resting
         events: list[Event] = [(released, 1), (self._empty, -1)] if drained else [(released, 1)]
         stuck = solve(self._stick, t, [P_B], self.horizon(t), rtol=self.rtol, atol=[1e-3],
@@ -697,6 +699,7 @@ class _Integration:
         positive: a throttle's rotor waits at P_B = 0 (Eq. 10 holds it there) for the supply."""
         supply = self.model.supply
         if supply is not None and t < min(supply.end, self.duration):
+            self.void = 0.0   # a flow load's void opens here (the cavity model)
             return STICK, t, [phi, 0.0, self.model.system.floor]
         self.stalled = (t, phi)
         held = self.model.load.model == "flow"  # held at 0 by the cavitation model; a throttle's own P_B is 0
@@ -713,6 +716,51 @@ class _Integration:
         if held:
             self.clamped += self.duration - t
         return STICK, self.duration, [phi, 0.0, floor]
+
+    def _waits(self, t: float, phi: float) -> tuple[str, float, list[float]]:
+        """Under a supply trace, a flow load's rotor at rest at ``phi`` with P_B held at the
+        cavitation floor, from ``t`` until the rising P_A breaks it away there (Eq. 14 at P_B at
+        the floor) or the solve's horizon: with the cavity model the void grows by what port B
+        owes (:meth:`NumericalModel.held_demand`), with the clamp model the load yields. It breaks
+        away into that held mode."""
+        model, floor, start = self.model, self.model.system.floor, t
+        cavity = self.cavitation == "cavity"
+
+        def released(t: float, _: list[float]) -> float:
+            return model.breakaway_margin(phi, floor, t)
+
+        def grows(t: float, _: list[float]) -> list[float]:
+            self.progress.tick(t)
+            return [model.held_demand(t) if cavity else 0.0]
+
+        waited = solve(grows, t, [self.void], self.horizon(t), rtol=self.rtol, atol=[1e-12],
+                       max_step=max(self.max_step, self.period / 20), events=[(released, 1)])
+        model.piece = model.supply_piece = None
+        _check(waited)
+        t_s = np.array(waited.times)
+        volume = np.array(waited.states)[:, 0] if cavity else None
+        self.trace.add(STICK, t_s, np.full_like(t_s, phi), pressure=np.full_like(t_s, floor), volume=volume)
+        t, self.void = waited.t_final, (waited.y_final[0] if cavity else 0.0)
+        self.clamped += t - start
+        self.turned(None, 0, t, 0.0)
+        self.peak = max(self.peak, self.void)
+        if waited.status == 1:
+            self._released(t)
+            return self._moves(t, phi, floor)
+        if t >= self.duration and self.peak > self.largest:   # a void still open at the end
+            self.largest, self.refilled = self.peak, math.inf
+        return STICK, t, [phi, 0.0, floor]
+
+    def _moves(self, t: float, phi: float, P_B: float) -> tuple[str, float, list[float]]:
+        """The rotor at ``phi`` breaks away at ``t`` with the load pressure ``P_B`` [Pa] (recorded
+        by :meth:`_released`): sliding, or in the held mode of a flow load at the floor."""
+        held = self.cavitation in ("cavity", "clamp") and self.model.load.model == "flow"
+        if not (held and self.model.system.floor >= P_B):
+            return SLIDE, t, [phi, 0.0, P_B]
+        if self.cavitation == "cavity":
+            self.direction = 0
+            return CAVITY, t, [phi, 0.0, self.void]
+        return CLAMP, t, [phi, 0.0, P_B]
 
     def clamp(self, t: float, phi: float, omega: float) -> tuple[str, float, list[float]]:
         """P_B held at 0 from ``t`` until the rotor delivers the demand (the load yields)."""

@@ -53,6 +53,8 @@ _NOTES = {
                         "steady speed is 0 and the overshoot is not given",
     "relative-to-tank": "every load pressure here is relative to the tank pressure P_T = {tank_pressure:.6g} Pa "
                         "(the oil cavitates at -P_T: docs/derivations.md, section 24)",
+    "supply-on-numerical-engine": "the measured supply runs on the numerical engine (DOP853, its events located): "
+                                  "the exact engine's closed forms hold for a constant supply pressure only",
     "no-breakaway-under-supply": "the rotor did not break away within the run: the measured supply pressure never "
                                  "overcame the static friction (a P_A - b P_B = 2 pi T_s was not met)",
     "start-up-metrics-not-given": "a run from the steady state or with load changes has no start-up: its peak, "
@@ -100,7 +102,7 @@ def load_change_lines(summary: SimulationSummary) -> list[str]:
 def supply_line(supply: SupplyStart) -> str:
     """Where a run's supply pressure came from, its time axis, its start and its breakaway."""
     rest = (f"the run's P_B there, {quantity_text(supply.rest_pressure, 'Pa')}" if supply.measured
-            else "P_B at the throttle's rest pressure, 0")
+            else "P_B at the tank's pressure, 0")
     broke = (f"it broke away at {significant(supply.breakaway_time * 1000)} ms"
              if math.isfinite(supply.breakaway_time) else "it did not break away within the run")
     return (f"supply: P_A measured, from {printable(supply.file)} ({quantity_text(supply.lowest_pressure, 'Pa')} to "

@@ -626,8 +626,9 @@ def run_simulation(
         ``load_steps``. With the stick-slip engines, exact or numerical, not the linear model.
     supply_trace : str or os.PathLike, optional
         A run whose ``supply_pressure`` column drives P_A(t) (:mod:`hydrocreep.studies.supply`):
-        t = 0 is its first sample, the rotor at rest there; a throttle load, the numerical
-        engine; the duration defaults to the run's and may not pass it.
+        t = 0 is its first sample, the rotor at rest there; on the numerical engine (a note
+        says so where the exact engine would have run); the duration defaults to the run's and
+        may not pass it; the steady speed is that at its last sample's P_A.
 
     Returns
     -------
@@ -645,8 +646,7 @@ def run_simulation(
     supply = read_supply_option(supply_trace)
     index, chosen, inputs, judged = _trusted_point(loaded, point)
     if supply is not None:
-        load = _numerical_models(spec, engine, chosen.swash_angle)[1].model
-        duration = checked_supply(supply, engine, load, duration, steady_start, worst_angle)
+        duration = checked_supply(supply, engine, duration, steady_start, worst_angle)
     duration = float(spec.simulation.duration if duration is None else duration)
     system = SlideSystem.from_design(*inputs)
     numerical = needs_numerical_engine(spec, engine) or supply is not None
@@ -657,9 +657,13 @@ def run_simulation(
         return dataclasses.replace(run, design=spec.name)
     steps = _checked_changes(chosen, engine, load_steps, steady_start, worst_angle, duration)
     _trusted_flows(loaded, index, inputs, load_steps)
+    if supply is not None:   # the engine reads P_A(t) from the trace; the steady state is at its last sample's
+        system = dataclasses.replace(system, supply_pressure=supply.trace.pressures[-1])
     request = _Request(spec, engine, system, duration, times, held, progress, chosen.swash_angle, start_angle,
                        inputs if worst_angle else None, steady_start, steps, supply)
     warnings: list[SimulationNote] = []
+    if supply is not None and not needs_numerical_engine(spec, engine):
+        warnings.append(SimulationNote("supply-on-numerical-engine"))
     if system.floor != 0.0:   # a back pressure: the engines' load pressures are relative to the tank
         warnings.append(SimulationNote("relative-to-tank", (("tank_pressure", -system.floor),)))
     outcome = _respond(request, numerical, warnings)

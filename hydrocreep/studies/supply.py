@@ -5,8 +5,11 @@ reaching its set value at once (Sec. III.C.2, conclusion 4). Here P_A(t) is the 
 ``supply_pressure`` column, piecewise linear between its samples
 (:class:`~hydrocreep.model.supply.SupplyTrace`), on the numerical engine. The simulation's
 t = 0 is the run's first sample: the rotor at rest, P_B the run's load pressure there (where
-it measured one) or the throttle's rest pressure, 0; it breaks away when
-``a P_A(t) - b P_B = 2 pi T_s`` (Eq. 14) is first met. The tank is at the spec's pressure.
+it measured one) or the tank's, 0 (a throttle passes nothing there; a flow load draws its demand
+meanwhile, into the cavity model's void or from a clamped load); it breaks away when
+``a P_A(t) - b P_B = 2 pi T_s`` (Eq. 14) is first met. The tank is at the spec's pressure. The
+exact engine's closed forms step P_A: a run the exact engine would take goes to the numerical
+engine, and says so.
 """
 
 from __future__ import annotations
@@ -17,7 +20,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from hydrocreep.errors import ArgumentError, InputError
-from hydrocreep.model.modes import LoadModel, Model
+from hydrocreep.model.modes import Model
 from hydrocreep.studies.rig import MeasuredSupply
 
 __all__ = ["SupplyStart", "checked_supply", "read_supply_option", "supply_start"]
@@ -29,8 +32,8 @@ class SupplyStart:
 
     ``first_time`` is the run's first sample on its file's time axis (the simulation's t = 0);
     ``end`` the last sample's time after it; ``rest_pressure`` P_B at t = 0, ``measured`` whether
-    it is the run's (else the throttle's rest pressure, 0); ``breakaway_time`` NaN where the rotor
-    did not break away within the run."""
+    it is the run's (else the tank's, 0); ``breakaway_time`` NaN where the rotor did not break
+    away within the run."""
 
     file: str
     first_time: float
@@ -54,20 +57,16 @@ def read_supply_option(supply_trace: Any) -> MeasuredSupply | None:
     return read_supply(supply_trace)
 
 
-def checked_supply(supply: MeasuredSupply, model: Model, load: LoadModel, duration: float | None,
-                   steady_start: bool, worst_angle: bool) -> float:
+def checked_supply(supply: MeasuredSupply, model: Model, duration: float | None, steady_start: bool,
+                   worst_angle: bool) -> float:
     """The duration [s] of a run under ``supply`` (default: to its last sample), after refusing
-    what cannot take a time-varying supply: the linear model (its closed form steps P_A), a load
-    other than a throttle, a steady start, the worst-angle search, or a duration beyond the run."""
+    what cannot take a time-varying supply: the linear model (its closed form steps P_A), a
+    steady start, the worst-angle search, or a duration beyond the run."""
     file = supply.file
     if model == Model.LINEAR:
         raise InputError(f"--supply-trace {file}: the linear model's closed form starts at breakaway under a constant "
                          "supply pressure; a measured supply is simulated by the numerical engine (--model stick-slip "
                          "or piston)")
-    if load != LoadModel.THROTTLE:
-        raise InputError(f"--supply-trace {file}: a measured supply is simulated with a throttle load only (the paper's "
-                         "rig, whose load pressure rests at 0 until the rotor breaks away); this spec's load is a flow "
-                         "load, which drains a stuck rotor's port B")
     if steady_start:
         raise InputError(f"--supply-trace {file} starts the rotor at rest at the run's first sample; --from-steady "
                          "starts it running: give one of them")
