@@ -396,3 +396,24 @@ def test_a_supply_that_never_overcomes_the_static_friction_is_no_breakaway(tmp_p
     assert document["supply"]["breakaway_time"] is None
     assert document["supply"]["highest_supply_pressure"] == pytest.approx(5e6)
     assert document["summary"]["verdict"] == "no-breakaway" and document["summary"]["peak_speed"] == 0.0
+
+
+def test_a_tank_pressure_is_taken_off_the_measured_supply(tmp_path: Path) -> None:
+    # the prototype's flow load with P_T = 1 MPa at port T (a throttle takes none): in pressures
+    # relative to the tank (Eq. 2-4) the resting load drains to the cavitation floor -P_T within
+    # ms and waits there, so on the ramp P_A = P_set t / 0.15 s the rotor breaks away where
+    # (P_A - P_T) a - (-P_T) b = 2 pi T_s, at P_A = P_T + (2 pi T_s - b P_T) / a
+    path = CONFIGS / "prototype.yaml"
+    text = path.read_text(encoding="utf-8").replace("supply_pressure: 10 MPa, load_flow: 26 L/min}",
+                                                    "supply_pressure: 10 MPa, load_flow: 26 L/min, tank_pressure: 1 MPa}")
+    assert "tank_pressure: 1 MPa" in text
+    spec = tmp_path / "charged.yaml"
+    spec.write_text(text, encoding="utf-8")
+    run = write_supply(tmp_path / "pump.csv", np.array([0.0, 0.15, 0.2]), np.array([0.0, P_SET, P_SET]))
+    s, _ = machine(path)
+    P_T = 1e6
+    expected = 0.15 * (P_T + (TWO_PI * s.static_friction_torque - s.b * P_T) / s.a) / P_SET
+    simulated = hydrocreep.simulate(str(spec), supply_trace=run)
+    assert simulated.summary.supply is not None
+    assert simulated.summary.supply.breakaway_time == pytest.approx(expected, rel=1e-9)
+    assert simulated.summary.supply.highest_pressure == P_SET   # reported as measured

@@ -47,7 +47,7 @@ from hydrocreep.model.modes import CAVITATION_MODES, MODELS, Cavitation, Frictio
 from hydrocreep.specfile.models import DesignSpec
 from hydrocreep.specfile.problems import no_point_message
 from hydrocreep.studies.rig import MeasuredSupply
-from hydrocreep.studies.supply import SupplyStart, checked_supply, read_supply_option, supply_start
+from hydrocreep.studies.supply import SupplyStart, checked_supply, engine_supply, read_supply_option, supply_start
 
 __all__ = ["CAVITATION_MODES", "MODELS", "SimulationNote", "SimulationRun", "SimulationSummary", "needs_numerical_engine", "run_simulation", "step_metrics"]
 
@@ -211,6 +211,7 @@ class _Request:
     steady_start: bool = False
     load_steps: tuple[tuple[float, float, float], ...] = ()   # (time [s], flow [m^3/s], ramp time [s])
     supply: MeasuredSupply | None = None   # P_A(t) of a run, the rotor at rest at t = 0
+    driven: tuple[Any, float] | None = None   # its P_A(t) and P_B at rest relative to the tank (engine_supply)
 
 
 def _linear_response(request: _Request) -> _Outcome:
@@ -272,8 +273,7 @@ def _numerical_response(request: _Request, warnings: list[SimulationNote]) -> _O
         from hydrocreep.engines.fidelity import worst_angle as search
 
         start_angle, _, _ = search(*r.worst_of, cavitation=r.cavitation)
-    supply = None if r.supply is None else r.supply.trace
-    rest = 0.0 if r.supply is None or r.supply.load_pressure is None else r.supply.load_pressure
+    supply, rest = (None, 0.0) if r.driven is None else r.driven
     result = simulate_numerically(system, r.duration, layout=layout, friction=friction, load=load,
                                   cavitation=r.cavitation, progress=r.progress, start_angle=start_angle,
                                   load_changes=list(r.load_steps),
@@ -657,10 +657,11 @@ def run_simulation(
         return dataclasses.replace(run, design=spec.name)
     steps = _checked_changes(chosen, engine, load_steps, steady_start, worst_angle, duration)
     _trusted_flows(loaded, index, inputs, load_steps)
-    if supply is not None:   # the engine reads P_A(t) from the trace; the steady state is at its last sample's
-        system = dataclasses.replace(system, supply_pressure=supply.trace.pressures[-1])
+    driven = None if supply is None else engine_supply(supply, system.floor)
+    if driven is not None:   # the engine reads P_A(t) from the trace; the steady state is at its last sample's
+        system = dataclasses.replace(system, supply_pressure=driven[0].pressures[-1])
     request = _Request(spec, engine, system, duration, times, held, progress, chosen.swash_angle, start_angle,
-                       inputs if worst_angle else None, steady_start, steps, supply)
+                       inputs if worst_angle else None, steady_start, steps, supply, driven)
     warnings: list[SimulationNote] = []
     if supply is not None and not needs_numerical_engine(spec, engine):
         warnings.append(SimulationNote("supply-on-numerical-engine"))

@@ -21,9 +21,10 @@ from typing import Any
 
 from hydrocreep.errors import ArgumentError, InputError
 from hydrocreep.model.modes import Model
+from hydrocreep.model.supply import SupplyTrace
 from hydrocreep.studies.rig import MeasuredSupply
 
-__all__ = ["SupplyStart", "checked_supply", "read_supply_option", "supply_start"]
+__all__ = ["SupplyStart", "checked_supply", "engine_supply", "read_supply_option", "supply_start"]
 
 
 @dataclass(frozen=True)
@@ -81,6 +82,16 @@ def checked_supply(supply: MeasuredSupply, model: Model, duration: float | None,
                          f"{end:.6g} s after its first (the simulation's t = 0); give at most {end:.6g} s or leave "
                          "--duration out")
     return duration
+
+
+def engine_supply(supply: MeasuredSupply, floor: float) -> tuple[SupplyTrace, float]:
+    """(P_A(t), P_B at rest) [Pa] of ``supply`` as the engines take pressures, relative to the
+    tank at the spec's pressure P_T (``floor`` is -P_T: :mod:`hydrocreep.model.back_pressure`);
+    P_B at rest is the run's, else the tank's (0 relative to it). At P_T = 0 they are the run's
+    values to the bit."""
+    trace = supply.trace
+    shifted = SupplyTrace(trace.times, tuple(pressure + floor for pressure in trace.pressures))
+    return shifted, (0.0 if supply.load_pressure is None else supply.load_pressure + floor)
 
 
 def supply_start(supply: MeasuredSupply, breakaway_time: float) -> SupplyStart:
