@@ -333,6 +333,7 @@ def test_the_exact_engines_run_goes_to_the_numerical_engine_and_says_so(tmp_path
     (["--from-steady"], SPEC, "--from-steady"),
     (["--model", "piston", "--worst-angle"], SPEC, "--start-angle"),
     (["--compare", "RUN", "--breakaway-time", "auto"], SPEC, "leave --breakaway-time out"),
+    (["--csv", "RUN"], SPEC, "refusing to write over a file this command reads"),
 ])
 def test_an_option_that_cannot_take_a_measured_supply_is_refused(tmp_path: Path, options: list[str], spec: Path,
                                                                   message: str) -> None:
@@ -346,6 +347,7 @@ def test_an_option_that_cannot_take_a_measured_supply_is_refused(tmp_path: Path,
     assert run.name in squeezed.replace(" ", "")
     if "--duration" in options:
         assert "0.5 s" in squeezed and "0.3 s" in squeezed   # both times named
+    assert run.read_text(encoding="utf-8").startswith("t [s],P_A [MPa]\n")   # never written over
 
 
 def test_the_api_takes_a_supply_trace(tmp_path: Path) -> None:
