@@ -19,6 +19,11 @@ event location (terminal events, located to a few ulps of the time on the step's
 A throttle load needs neither: its orifice passes no flow at ``P_B = 0``, so Eq. 10 never
 drives the load pressure below zero.
 
+Under a measured supply (:class:`~hydrocreep.model.supply.SupplyTrace`) P_A(t) replaces the
+point's P_A in Eq. 4, Eq. 12 and the breakaway balance, its samples end solves, and the run
+starts stuck at t = 0: the rotor breaks away when ``a P_A(t) - b P_B = 2 pi T_s`` is first met
+(a flow load's resting rotor waits at the cavitation floor meanwhile, its void growing).
+
 :class:`NumericalModel` holds the right-hand sides (callable without the loop); the loop that
 solves mode after mode and switches between them is :func:`simulate_numerically`'s.
 """
