@@ -29,15 +29,7 @@ PACKAGE = Path(__file__).resolve().parent.parent / "hydrocreep"
 DOCUMENTED = ("model", "engines", "specfile")
 
 # file relative to hydrocreep/ -> why its docstrings are not held to the rule yet
-_IN_REWORK = (
-    "in the middle of the rework of the exact engine's batched searches and of the default fidelity: "
-    "documented once that lands, so that the two changes do not collide line by line"
-)
-LEFT_OUT: dict[str, str] = {
-    "engines/exact_batch.py": _IN_REWORK,
-    "engines/searches.py": _IN_REWORK,
-    "engines/fidelity.py": _IN_REWORK,
-}
+LEFT_OUT: dict[str, str] = {}
 
 FunctionNode = ast.FunctionDef | ast.AsyncFunctionDef
 _PROPERTY_DECORATORS = {"property", "functools.cached_property", "cached_property"}

@@ -77,7 +77,17 @@ _CODES = {Cavitation.IGNORE: _IGNORE, Cavitation.CLAMP: _CLAMP, Cavitation.CAVIT
 
 
 def cavitation_codes(models: Sequence[str] | str, count: int) -> IntArray:
-    """Each point's cavitation model (one for all, or one a point) as this module's code."""
+    """Each point's cavitation model (one for all, or one a point) as this module's code.
+
+    Parameters
+    ----------
+    models : the cavitation model (``cavity``, ``clamp``, ``ignore``), one for all or one a point
+    count : the number of points
+
+    Returns
+    -------
+    codes : each point's code, shape (count,)
+    """
     listed = [models] * count if isinstance(models, str) else list(models)
     return np.array([_CODES[Cavitation(m)] for m in listed], dtype=np.intp)
 
@@ -104,7 +114,16 @@ class SlideSystems:
 
     @classmethod
     def of(cls, systems: Sequence[SlideSystem]) -> SlideSystems:
-        """The points of scalar slide systems (all at a constant demand)."""
+        """The points of scalar slide systems (all at a constant demand).
+
+        Parameters
+        ----------
+        systems : the points' SlideSystem (SI)
+
+        Returns
+        -------
+        systems : SlideSystems, one array a field, shape (points,)
+        """
         return cls(**{f.name: np.array([getattr(s, f.name) for s in systems], dtype=float)
                       for f in dataclasses.fields(cls)})
 
@@ -113,7 +132,19 @@ class SlideSystems:
                     count: int) -> SlideSystems:
         """``count`` points whose fields are arrays of that length or scalars, as
         :meth:`SlideSystem.from_design` builds each (no checks: the caller picks the points
-        that have a start-up to simulate)."""
+        that have a start-up to simulate).
+
+        Parameters
+        ----------
+        transformer : Transformer, the machines (SI; fields arrays of ``count`` or scalars)
+        fluid : Fluid, the oil (SI)
+        conditions : OperatingConditions, the operating points (SI)
+        count : the number of points
+
+        Returns
+        -------
+        systems : SlideSystems, one array a field, shape (count,)
+        """
         point = assess_points(transformer, fluid, conditions)
 
         def each(value: Any) -> FloatArray:
@@ -132,7 +163,16 @@ class SlideSystems:
 
     @classmethod
     def joined(cls, parts: Sequence[SlideSystems]) -> SlideSystems:
-        """The points of ``parts``, one after another."""
+        """The points of ``parts``, one after another.
+
+        Parameters
+        ----------
+        parts : the SlideSystems to join, in order
+
+        Returns
+        -------
+        systems : SlideSystems, the parts' points one after another
+        """
         return cls(**{f.name: np.concatenate([getattr(part, f.name) for part in parts])
                       for f in dataclasses.fields(cls)})
 
@@ -140,34 +180,66 @@ class SlideSystems:
         return int(self.a.size)
 
     def take(self, rows: IntArray, **changes: FloatArray) -> SlideSystems:
-        """The points ``rows``, with the fields in ``changes`` replaced (arrays of ``len(rows)``)."""
+        """The points ``rows``, with the fields in ``changes`` replaced (arrays of ``len(rows)``).
+
+        Parameters
+        ----------
+        rows : the points to take (an index array)
+        **changes : the fields replaced, SI, each an array of ``len(rows)``
+
+        Returns
+        -------
+        systems : SlideSystems, shape (len(rows),)
+        """
         values = {f.name: getattr(self, f.name)[rows] for f in dataclasses.fields(self)}
         return SlideSystems(**{**values, **changes})
 
     def system(self, k: int) -> SlideSystem:
-        """Point ``k`` as a scalar slide system."""
+        """Point ``k`` as a scalar slide system.
+
+        Parameters
+        ----------
+        k : the point's index
+
+        Returns
+        -------
+        system : SlideSystem, point ``k`` (SI)
+        """
         from hydrocreep.engines.exact import SlideSystem
 
         return SlideSystem(**{f.name: float(getattr(self, f.name)[k]) for f in dataclasses.fields(self)})
 
     def pressure_for(self, speed: FloatArray | float, acceleration: FloatArray | float) -> FloatArray:
-        """Eq. 12 solved for P_B, [Pa] (:meth:`SlideSystem.pressure_for`)."""
+        """Eq. 12 solved for P_B, [Pa] (:meth:`SlideSystem.pressure_for`).
+
+        Parameters
+        ----------
+        speed : omega, [rad/s]
+        acceleration : omega', [rad/s^2]
+
+        Returns
+        -------
+        P_B : load pressure relative to the tank (Eq. 12), [Pa], shape (points,)
+        """
         return dynamics.load_pressure_from_motion(self.a, self.b, self.supply_pressure, speed, acceleration,
                                                   self.rotor_inertia, self.viscosity, self.mechanical_loss,
                                                   self.viscous_loss)
 
     @property
     def natural_frequency(self) -> FloatArray:
+        """omega_n (Eq. 15) of each point, [rad/s], shape (points,)."""
         return dynamics.natural_frequency(self.a, self.b, self.rotor_inertia, self.compressibility, self.fluid_volume,
                                           self.mechanical_loss, self.viscous_loss, self.leakage_coefficient)
 
     @property
     def damping_ratio(self) -> FloatArray:
+        """zeta (Eq. 16) of each point, [-], shape (points,)."""
         return dynamics.damping_ratio(self.a, self.b, self.rotor_inertia, self.compressibility, self.fluid_volume,
                                       self.viscosity, self.mechanical_loss, self.viscous_loss, self.leakage_coefficient)
 
     @property
     def steady_speed(self) -> FloatArray:
+        """omega_0 at each point's load flow (Eq. 17), [rad/s], shape (points,)."""
         return dynamics.steady_speed(self.a, self.b, self.supply_pressure, self.load_flow, self.viscosity,
                                      self.mechanical_loss, self.viscous_loss, self.leakage_coefficient)
 
@@ -245,7 +317,19 @@ def brentq_arrays(f: Callable[[IntArray, FloatArray], FloatArray], a: FloatArray
     ``f(rows, x)`` the functions of the elements ``rows`` at ``x``: the iteration of
     :func:`hydrocreep.engines.roots.brentq`, each element on its own (an element that has
     converged leaves the arrays), every open element advanced at once. Raises
-    :class:`~hydrocreep.errors.LimitError` after ``maxiter`` steps."""
+    :class:`~hydrocreep.errors.LimitError` after ``maxiter`` steps.
+
+    Parameters
+    ----------
+    f : ``f(rows, x)``, the functions of the elements ``rows`` (an index array) at ``x``
+    a, b : each element's bracket, in the unit of x, shape (elements,)
+    xtol, rtol : the absolute (in x's unit) and relative [-] tolerances of :func:`~hydrocreep.engines.roots.brentq`
+    maxiter : the steps allowed
+
+    Returns
+    -------
+    x : each element's root, in the unit of ``a``, shape (elements,)
+    """
     return brent_arrays(f, a, b, xtol, rtol, maxiter, _FLOAT_TAIL)[0]
 
 
@@ -580,14 +664,40 @@ def first_stops(systems: SlideSystems, speed: FloatArray, pressure: FloatArray, 
     """The time of each point's first stop [s] from the state ``(speed, pressure)`` at t = 0 with
     its constant demand, inf where the rotor runs through ``duration`` [s] without one (the
     response of :func:`hydrocreep.engines.exact.simulate_stick_slip` with ``until_stop``;
-    ``codes``: the load's cavitation model, :func:`cavitation_codes`)."""
+    ``codes``: the load's cavitation model, :func:`cavitation_codes`).
+
+    Parameters
+    ----------
+    systems : SlideSystems, the points' constants (SI)
+    speed : omega at t = 0, [rad/s], shape (points,)
+    pressure : P_B at t = 0, relative to the tank, [Pa], shape (points,)
+    duration : each point's horizon, [s], shape (points,)
+    codes : each point's cavitation model (:func:`cavitation_codes`)
+
+    Returns
+    -------
+    times : each point's first stop, [s]; inf without one within ``duration``, shape (points,)
+    """
     return _run(systems, speed, pressure, duration, codes, exact=True).stop
 
 
 def stops_within(systems: SlideSystems, speed: FloatArray, pressure: FloatArray, duration: FloatArray,
                  codes: IntArray) -> BoolArray:
     """Whether each point stops within ``duration`` (:func:`first_stops` is finite), without
-    locating a stop whose time does not decide it."""
+    locating a stop whose time does not decide it.
+
+    Parameters
+    ----------
+    systems : SlideSystems, the points' constants (SI)
+    speed : omega at t = 0, [rad/s], shape (points,)
+    pressure : P_B at t = 0, relative to the tank, [Pa], shape (points,)
+    duration : each point's horizon, [s], shape (points,)
+    codes : each point's cavitation model (:func:`cavitation_codes`)
+
+    Returns
+    -------
+    stops : bool, whether each point stops within ``duration``, shape (points,)
+    """
     return np.asarray(np.isfinite(_run(systems, speed, pressure, duration, codes, exact=False).stop), dtype=bool)
 
 
@@ -597,7 +707,20 @@ def lowest_speeds_within(systems: SlideSystems, speed: FloatArray, pressure: Flo
     at or below 0 exactly where :func:`stops_within` finds a stop: there, the trough of the slide
     that stops, its closed form continued past the zero crossing (docs/derivations.md section 23).
     Unlike the stop itself it varies continuously with the inputs through a creep boundary, so a
-    search for that boundary can interpolate it (:mod:`hydrocreep.engines.searches`)."""
+    search for that boundary can interpolate it (:mod:`hydrocreep.engines.searches`).
+
+    Parameters
+    ----------
+    systems : SlideSystems, the points' constants (SI)
+    speed : omega at t = 0, [rad/s], shape (points,)
+    pressure : P_B at t = 0, relative to the tank, [Pa], shape (points,)
+    duration : each point's horizon, [s], shape (points,)
+    codes : each point's cavitation model (:func:`cavitation_codes`)
+
+    Returns
+    -------
+    speeds : each point's signed least speed, [rad/s], shape (points,)
+    """
     run = _run(systems, speed, pressure, duration, codes, exact=False, lowest=True)
     assert run.lowest is not None
     tiny = np.finfo(float).tiny
@@ -642,13 +765,33 @@ class StartUps:
 
     @classmethod
     def from_breakaway(cls, systems: SlideSystems, duration: FloatArray, codes: IntArray) -> StartUps:
-        """Each point's start-up from breakaway (Eq. 14)."""
+        """Each point's start-up from breakaway (Eq. 14).
+
+        Parameters
+        ----------
+        systems : SlideSystems, the points' constants (SI)
+        duration : each point's horizon, [s], shape (points,)
+        codes : each point's cavitation model (:func:`cavitation_codes`)
+
+        Returns
+        -------
+        runs : StartUps, each point from rest at its breakaway pressure (Eq. 14)
+        """
         return cls(systems, np.zeros(len(systems)), systems.start_pressure, duration, codes)
 
 
 def lowest_speeds_of(requests: Sequence[StartUps]) -> list[FloatArray]:
     """:func:`lowest_speeds_within` of every request, all in one run (each point's result is the
-    one it has alone, so the requests may come from any searches)."""
+    one it has alone, so the requests may come from any searches).
+
+    Parameters
+    ----------
+    requests : the StartUps of a round, one a search stage
+
+    Returns
+    -------
+    speeds : list, one array a request: each point's signed least speed, [rad/s]
+    """
     sizes = [len(request.systems) for request in requests]
     found = lowest_speeds_within(SlideSystems.joined([r.systems for r in requests]),
                                  *(np.concatenate([getattr(r, name) for r in requests])
@@ -657,11 +800,33 @@ def lowest_speeds_of(requests: Sequence[StartUps]) -> list[FloatArray]:
 
 
 def start_up_stops(systems: SlideSystems, duration: FloatArray, codes: IntArray) -> BoolArray:
-    """Whether each point's start-up from breakaway (Eq. 14) stops within ``duration`` [s]."""
+    """Whether each point's start-up from breakaway (Eq. 14) stops within ``duration`` [s].
+
+    Parameters
+    ----------
+    systems : SlideSystems, the points' constants (SI)
+    duration : each point's horizon, [s], shape (points,)
+    codes : each point's cavitation model (:func:`cavitation_codes`)
+
+    Returns
+    -------
+    stops : bool, whether each start-up stops within ``duration``, shape (points,)
+    """
     return stops_within(systems, np.zeros(len(systems)), systems.start_pressure, duration, codes)
 
 
 def start_up_lowest_speeds(systems: SlideSystems, duration: FloatArray, codes: IntArray) -> FloatArray:
     """:func:`lowest_speeds_within` of each point's start-up from breakaway (Eq. 14) [rad/s]:
-    at or below 0 exactly where :func:`start_up_stops` finds a stop."""
+    at or below 0 exactly where :func:`start_up_stops` finds a stop.
+
+    Parameters
+    ----------
+    systems : SlideSystems, the points' constants (SI)
+    duration : each point's horizon, [s], shape (points,)
+    codes : each point's cavitation model (:func:`cavitation_codes`)
+
+    Returns
+    -------
+    speeds : each start-up's signed least speed, [rad/s], shape (points,)
+    """
     return lowest_speeds_of([StartUps.from_breakaway(systems, duration, codes)])[0]

@@ -125,7 +125,16 @@ class EngineJudgement:
 
 
 def start_up_horizon(natural_frequency: Any) -> Any:
-    """The simulated time [s] of a check: :data:`HORIZON_PERIODS` natural periods (a float or an array)."""
+    """The simulated time [s] of a check: :data:`HORIZON_PERIODS` natural periods (a float or an array).
+
+    Parameters
+    ----------
+    natural_frequency : omega_n (Eq. 15), [rad/s], a float or an array
+
+    Returns
+    -------
+    horizon : the simulated time, [s], of the shape of ``natural_frequency``
+    """
     return HORIZON_PERIODS * 2.0 * math.pi / natural_frequency
 
 
@@ -138,7 +147,20 @@ def engine_margin(stops: Callable[[float], bool], limit: float, rtol: float = MA
                   gate: float | None = None) -> tuple[float, str]:
     """(k*, what limits it) for ``stops(k)``, whether the start-up with the impulse scaled by k
     stops, taken to be monotone in k (a larger impulse overshoots further: Z falls as 1/k); the
-    impulse may grow at most to ``limit``. The search is :func:`margin_search`'s."""
+    impulse may grow at most to ``limit``. The search is :func:`margin_search`'s.
+
+    Parameters
+    ----------
+    stops : ``stops(k)``, whether the start-up with the breakaway impulse scaled by k [-] stops
+    limit : the largest factor the impulse may grow to (:func:`breakaway_limit`), [-]
+    rtol : the search's relative width in k, [-]
+    gate : the ``min_margin`` tried first, [-], or None
+
+    Returns
+    -------
+    margin : k*, the largest factor known not to stop, [-]
+    limited_by : what limits it, ``creep`` or ``breakaway``
+    """
     search = margin_search(limit, rtol, gate)   # one value a round: sent bools, it never asks a pair
     try:
         factor = next(search)
@@ -166,6 +188,26 @@ def margin_search(limit: float, rtol: float = MARGIN_RTOL, gate: float | None = 
     wherever no stop was found below the limit: the bracket's upper end is still the limit
     itself (a start-up that stops only at the limit, where the start pressure is 0 to rounding,
     is no creep boundary).
+
+    Parameters
+    ----------
+    limit : the largest factor the impulse may grow to (:func:`breakaway_limit`), [-]
+    rtol : the search's relative width in k, [-]
+    gate : the ``min_margin`` tried first, [-], or None
+    together : whether k = 1 and the gate are tried in one round
+
+    Yields
+    ------
+    k : a factor on the breakaway impulse to try, [-], or a tuple of them
+
+    Receives
+    --------
+    stops : whether the start-up stops (bool), or the engine's signed least speed, [rad/s]; a tuple for a tuple
+
+    Returns
+    -------
+    margin : k*, the largest factor known not to stop, [-]
+    limited_by : what limits it, ``creep`` or ``breakaway``
     """
     from hydrocreep.engines.searches import Bracket
 
@@ -227,7 +269,20 @@ def engine_margins(stops: Callable[[np.ndarray, np.ndarray], np.ndarray], limits
     """:func:`engine_margin` of many points at once: ``stops(points, factors)`` says for each
     point (an index array) whether its start-up with the impulse scaled by its factor stops; each
     round asks it once for every point whose search goes on, so each point's search is the one
-    it would run alone (:func:`hydrocreep.engines.searches.advance_together`)."""
+    it would run alone (:func:`hydrocreep.engines.searches.advance_together`).
+
+    Parameters
+    ----------
+    stops : ``stops(points, factors)`` -> whether each start-up stops (bool array), or the engine's
+        signed least speeds, [rad/s]; factors [-]
+    limits : each point's largest factor (:func:`breakaway_limit`), [-]
+    gates : each point's ``min_margin`` tried first, [-], or None
+    rtol : the searches' relative width in k, [-]
+
+    Returns
+    -------
+    margins : list of (k* [-], what limits it), one a point, in order
+    """
     from hydrocreep.engines.searches import advance_together
 
     return advance_together([margin_search(limit, rtol, gate) for limit, gate in zip(limits, gates)], stops,
@@ -237,7 +292,16 @@ def engine_margins(stops: Callable[[np.ndarray, np.ndarray], np.ndarray], limits
 def breakaway_limit(system: Any) -> float:
     """The factor on the breakaway impulse at which the start pressure of Eq. 12 at rest falls
     to the cavitation floor, 0 without a back pressure (a :class:`~hydrocreep.engines.exact.SlideSystem`;
-    :func:`hydrocreep.model.dynamics.breakaway_limit`): beyond it the rotor cannot break away."""
+    :func:`hydrocreep.model.dynamics.breakaway_limit`): beyond it the rotor cannot break away.
+
+    Parameters
+    ----------
+    system : SlideSystem, the point's constants (SI)
+
+    Returns
+    -------
+    limit : the factor on the breakaway impulse at the cavitation floor, [-]
+    """
     if not system.impulse_torque > 0:
         return math.inf
     return float(dynamics.breakaway_limit(system.a, system.supply_pressure, system.mechanical_loss,
@@ -255,7 +319,22 @@ def nonlinear_judgement(transformer: Transformer, fluid: Fluid, conditions: Oper
     the ``min_margin`` the margin is compared with, :func:`engine_margin`); without
     ``with_margin`` the verdict alone (one simulation instead of the search's ~7). The one
     point of :func:`nonlinear_judgements`, so that a point's judgement is the same alone;
-    ``shortcut=False`` simulates even where the closed form is the engine's answer."""
+    ``shortcut=False`` simulates even where the closed form is the engine's answer.
+
+    Parameters
+    ----------
+    transformer : Transformer, the machine (SI, scalar fields)
+    fluid : Fluid, the oil (SI)
+    conditions : OperatingConditions, one operating point (SI)
+    cavitation : the cavitation model (:class:`~hydrocreep.model.modes.Cavitation`)
+    with_margin : whether the margin k* is searched (else the verdict alone)
+    gate : the ``min_margin`` the margin is compared with, [-], or None
+    shortcut : whether the closed form answers where it is the engine's answer
+
+    Returns
+    -------
+    judgement : EngineJudgement, the verdict, margin k* [-] and what limits it
+    """
     from hydrocreep.engines.exact import SlideSystem
 
     SlideSystem.from_design(transformer, fluid, conditions)   # the checks of one point's inputs
@@ -293,7 +372,20 @@ def _start_up_judgements(systems: Any, codes: np.ndarray, with_margin: bool,
 def nonlinear_passes(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions, gate: float,
                      cavitation: Cavitation = Cavitation.CAVITY) -> bool:
     """Whether one point (scalar inputs) is stable on the exact engine with margin at least
-    ``gate`` (:func:`nonlinear_passes_all` of the one point)."""
+    ``gate`` (:func:`nonlinear_passes_all` of the one point).
+
+    Parameters
+    ----------
+    transformer : Transformer, the machine (SI, scalar fields)
+    fluid : Fluid, the oil (SI)
+    conditions : OperatingConditions, one operating point (SI)
+    gate : the least margin k* that passes, [-]
+    cavitation : the cavitation model
+
+    Returns
+    -------
+    passes : bool, whether the point is stable with a margin of at least ``gate``
+    """
     from hydrocreep.engines.exact import SlideSystem
 
     SlideSystem.from_design(transformer, fluid, conditions)   # the checks of one point's inputs
@@ -306,7 +398,20 @@ def nonlinear_passes_all(transformer: Transformer, fluid: Fluid, conditions: Ope
     engine with margin at least its gate, by one simulation instead of the margin's bisection:
     the start-up with the impulse scaled by ``max(gate, 1)`` does not stop (the stop is monotone
     in the impulse), and that impulse is within the breakaway limit (:func:`engine_margin` would
-    return no more); all points on the engine at once."""
+    return no more); all points on the engine at once.
+
+    Parameters
+    ----------
+    transformer : Transformer, the machines (SI; fields scalars or arrays of ``len(gates)``)
+    fluid : Fluid, the oil (SI)
+    conditions : OperatingConditions, the operating points (SI)
+    gates : each point's least margin k* that passes, [-]
+    cavitation : each point's cavitation model
+
+    Returns
+    -------
+    passes : bool array, shape (points,)
+    """
     found: np.ndarray = gate_speeds(transformer, fluid, conditions, gates, cavitation, measured=False) > 0.0
     return found
 
@@ -316,7 +421,21 @@ def gate_speeds(transformer: Transformer, fluid: Fluid, conditions: OperatingCon
     """:func:`nonlinear_passes_all` as a signed measure [rad/s]: each start-up's least speed with
     the impulse scaled by ``max(gate, 1)`` (:func:`~hydrocreep.engines.exact_batch.start_up_lowest_speeds`),
     above 0 exactly where the point passes; 0 where the rotor does not break away or the gate's
-    impulse reaches the breakaway limit. Without ``measured`` only the sign is simulated (+1 or 0)."""
+    impulse reaches the breakaway limit. Without ``measured`` only the sign is simulated (+1 or 0).
+
+    Parameters
+    ----------
+    transformer : Transformer, the machines (SI; fields scalars or arrays of ``len(gates)``)
+    fluid : Fluid, the oil (SI)
+    conditions : OperatingConditions, the operating points (SI)
+    gates : each point's least margin k* that passes, [-]
+    cavitation : each point's cavitation model
+    measured : whether the least speed is simulated (else only its sign, +1 or 0)
+
+    Returns
+    -------
+    speeds : each start-up's least speed, [rad/s] (or +1/0 without ``measured``), shape (points,)
+    """
     from hydrocreep.engines.exact_batch import SlideSystems, cavitation_codes, start_up_lowest_speeds, start_up_stops
 
     count = len(gates)
@@ -339,7 +458,20 @@ def nonlinear_verdicts(
     cavitation: Cavitation | list[Cavitation] = Cavitation.CAVITY,
 ) -> list[Verdict]:
     """The verdict of each point (fields arrays of one length, or scalars) by the exact engine
-    (:func:`nonlinear_judgements` without the margins)."""
+    (:func:`nonlinear_judgements` without the margins).
+
+    Parameters
+    ----------
+    transformer : Transformer, the machines (SI; fields scalars or arrays of one length)
+    fluid : Fluid, the oil (SI)
+    conditions : OperatingConditions, the operating points (SI)
+    linear : each point's closed-form verdict (Sec. IV)
+    cavitation : the cavitation model, or one a point
+
+    Returns
+    -------
+    verdicts : list of Verdict, one a point
+    """
     return [j.verdict for j in nonlinear_judgements(transformer, fluid, conditions, linear, cavitation, False)]
 
 
@@ -348,7 +480,23 @@ def nonlinear_judgements(
     cavitation: Cavitation | list[Cavitation] = Cavitation.CAVITY, with_margin: bool = True, gates: list[float] | None = None,
     shortcut: bool = True,
 ) -> list[EngineJudgement]:
-    """:func:`nonlinear_judgements_staged` run on its own."""
+    """:func:`nonlinear_judgements_staged` run on its own.
+
+    Parameters
+    ----------
+    transformer : Transformer, the machines (SI; fields scalars or arrays of one length)
+    fluid : Fluid, the oil (SI)
+    conditions : OperatingConditions, the operating points (SI)
+    linear : each point's closed-form verdict (Sec. IV)
+    cavitation : the cavitation model, or one a point
+    with_margin : whether the margins k* are searched (else the verdicts alone)
+    gates : each point's ``min_margin``, [-], or None
+    shortcut : whether the closed form answers where it is the engine's answer
+
+    Returns
+    -------
+    judgements : list of EngineJudgement, one a point
+    """
     from hydrocreep.engines.searches import engine_answer, run_alone
 
     return run_alone(nonlinear_judgements_staged(transformer, fluid, conditions, linear, cavitation, with_margin, gates,
@@ -368,7 +516,27 @@ def nonlinear_judgements_staged(
     start-up stays inside the linear model up to its creep boundary takes the closed form's
     Z/Z0, exactly, without a simulation (docs/derivations.md section 20). A computation whose
     margin searches are one stage (:data:`~hydrocreep.engines.searches.Staged`), to share their
-    rounds with other searches (:func:`hydrocreep.engines.searches.run_staged`)."""
+    rounds with other searches (:func:`hydrocreep.engines.searches.run_staged`).
+
+    Parameters
+    ----------
+    transformer : Transformer, the machines (SI; fields scalars or arrays of one length)
+    fluid : Fluid, the oil (SI)
+    conditions : OperatingConditions, the operating points (SI)
+    linear : each point's closed-form verdict (Sec. IV)
+    cavitation : the cavitation model, or one a point
+    with_margin : whether the margins k* are searched (else the verdicts alone)
+    gates : each point's ``min_margin``, [-], or None
+    shortcut : whether the closed form answers where it is the engine's answer
+
+    Yields
+    ------
+    stage : Stage, the margin searches; sent their results
+
+    Returns
+    -------
+    judgements : list of EngineJudgement, one a point
+    """
     from hydrocreep.engines.exact_batch import SlideSystems, cavitation_codes
 
     count = len(linear)
@@ -422,7 +590,21 @@ def throttle_judgement(transformer: Transformer, fluid: Fluid, conditions: Opera
                        coefficient: float, with_margin: bool = True, gate: float | None = None) -> EngineJudgement:
     """Verdict and margin of one point with a throttle load Q_B = K sqrt(P_B) (scalar inputs, the
     point's operating flow as its load flow) by the averaged numerical engine; a throttle needs
-    no cavitation model (its orifice passes no flow at P_B = 0)."""
+    no cavitation model (its orifice passes no flow at P_B = 0).
+
+    Parameters
+    ----------
+    transformer : Transformer, the machine (SI, scalar fields)
+    fluid : Fluid, the oil (SI)
+    conditions : OperatingConditions, one operating point (SI)
+    coefficient : the throttle's K in Q_B = K sqrt(P_B), [m^3/s/Pa^0.5]
+    with_margin : whether the margin k* is searched (else the verdict alone)
+    gate : the ``min_margin`` the margin is compared with, [-], or None
+
+    Returns
+    -------
+    judgement : EngineJudgement, the verdict, margin k* [-] and what limits it
+    """
     from hydrocreep.engines.exact import SlideSystem
     from hydrocreep.engines.numerical import simulate_numerically
 
@@ -445,7 +627,20 @@ def throttle_judgement(transformer: Transformer, fluid: Fluid, conditions: Opera
 
 def throttle_verdict(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions, coefficient: float,
                      pistons: bool = False) -> Verdict:
-    """The verdict of :func:`throttle_judgement`, or with ``pistons`` of :func:`piston_judgement`."""
+    """The verdict of :func:`throttle_judgement`, or with ``pistons`` of :func:`piston_judgement`.
+
+    Parameters
+    ----------
+    transformer : Transformer, the machine (SI, scalar fields)
+    fluid : Fluid, the oil (SI)
+    conditions : OperatingConditions, one operating point (SI)
+    coefficient : the throttle's K in Q_B = K sqrt(P_B), [m^3/s/Pa^0.5]
+    pistons : whether the pistons are discrete (:func:`piston_judgement`)
+
+    Returns
+    -------
+    verdict : Verdict
+    """
     if pistons:
         return piston_judgement(transformer, fluid, conditions, throttle=coefficient, with_margin=False).verdict
     return throttle_judgement(transformer, fluid, conditions, coefficient, with_margin=False).verdict
@@ -454,7 +649,18 @@ def throttle_verdict(transformer: Transformer, fluid: Fluid, conditions: Operati
 def first_trough(time: np.ndarray, speed: np.ndarray, steady: float) -> float:
     """The first trough after the first peak of a start-up [rad/s]: the lowest speed between the
     first fall below the steady speed (after first exceeding it) and the next rise above it; inf
-    without an overshoot (no trough follows). ``time`` sorted, the engine's own solution points."""
+    without an overshoot (no trough follows). ``time`` sorted, the engine's own solution points.
+
+    Parameters
+    ----------
+    time : the engine's solution times, sorted, [s], shape (samples,)
+    speed : the rotor speed at those times, [rad/s], shape (samples,)
+    steady : the steady speed omega_0 (Eq. 17), [rad/s]
+
+    Returns
+    -------
+    trough : the first trough's speed, [rad/s]; inf without an overshoot
+    """
     above = speed > steady
     rise = np.argmax(above) if above.any() else None
     if rise is None:
@@ -474,7 +680,24 @@ def piston_start(transformer: Transformer, fluid: Fluid, conditions: OperatingCo
     of the discrete-piston start-up from ``start_angle`` [rad], for three natural periods (scalar
     inputs), the breakaway impulse scaled by ``scale``; ``(False, inf)`` at an angle where the
     rotor cannot break away (no start-up to judge there: :func:`no_breakaway_angles` says so).
-    ``budget``: the :class:`~hydrocreep.engines.numerical.WorkBudget` it spends from."""
+    ``budget``: the :class:`~hydrocreep.engines.numerical.WorkBudget` it spends from.
+
+    Parameters
+    ----------
+    transformer : Transformer, the machine (SI, scalar fields)
+    fluid : Fluid, the oil (SI)
+    conditions : OperatingConditions, one operating point (SI)
+    start_angle : the rotor angle at breakaway, [rad]
+    cavitation : the cavitation model
+    scale : the factor on the breakaway impulse, [-]
+    throttle : the throttle's K in Q_B = K sqrt(P_B), [m^3/s/Pa^0.5], or None (a constant-flow load)
+    budget : the WorkBudget it spends from, or None
+
+    Returns
+    -------
+    stops : bool, whether the rotor stops
+    ratio : the first trough over the steady speed, [-]; inf without a trough
+    """
     back_pressure.refuse_with_pistons(conditions)
     from hydrocreep.engines.exact import SlideSystem
     from hydrocreep.engines.numerical import PistonPorts, piston_breakaway_pressure, piston_layout, simulate_numerically
@@ -499,7 +722,20 @@ def no_breakaway_angles(transformer: Transformer, fluid: Fluid, conditions: Oper
     at rest, ``P_A D_A (1 - C_f) - (T_s - T_c) <= 0`` or ``D_B <= 0`` with the displacements of the
     pistons at that angle (:func:`hydrocreep.engines.numerical.piston_displacements`). Found on a grid of
     4,096 angles a pitch and located by Brent's method to ~1e-12 rad (each edge is a root or a
-    port-edge jump of the displacements)."""
+    port-edge jump of the displacements).
+
+    Parameters
+    ----------
+    transformer : Transformer, the machine (SI, scalar fields)
+    fluid : Fluid, the oil (SI)
+    conditions : OperatingConditions, one operating point (SI)
+    scale : the factor on the breakaway impulse, [-]
+
+    Returns
+    -------
+    ranges : tuple of (start, end) angle ranges within one pitch, [rad]
+    fraction : their share of the pitch, [-]
+    """
     back_pressure.refuse_with_pistons(conditions)
     from hydrocreep.engines.exact import SlideSystem
     from hydrocreep.engines.numerical import PistonPorts, piston_layout
@@ -540,7 +776,25 @@ def worst_angle(transformer: Transformer, fluid: Fluid, conditions: OperatingCon
     (:func:`piston_start`); angles where the rotor cannot break away have no trough and are left
     to :func:`no_breakaway_angles`. Where the rotor stops at an angle of the grid, the first such
     angle (in the grid's order) is returned as soon as it is found, and in the golden section the
-    first angle tried that stops."""
+    first angle tried that stops.
+
+    Parameters
+    ----------
+    transformer : Transformer, the machine (SI, scalar fields)
+    fluid : Fluid, the oil (SI)
+    conditions : OperatingConditions, one operating point (SI)
+    grid : the angles tried a pitch before the golden section
+    cavitation : the cavitation model
+    scale : the factor on the breakaway impulse, [-]
+    throttle : the throttle's K in Q_B = K sqrt(P_B), [m^3/s/Pa^0.5], or None
+    budget : the WorkBudget it spends from, or None
+
+    Returns
+    -------
+    angle : the worst breakaway angle, [rad]
+    stops : bool, whether the rotor stops from there
+    ratio : the first trough over the steady speed there, [-]
+    """
     def start(angle: float) -> tuple[bool, float]:
         return piston_start(transformer, fluid, conditions, angle, cavitation, scale, throttle, budget)
 
@@ -584,7 +838,22 @@ def piston_judgement(transformer: Transformer, fluid: Fluid, conditions: Operati
     angle (:func:`worst_angle`), the margin k* bisected at that angle (its breakaway limit is that
     of the pistons facing port A there), and the angles where the rotor cannot break away; a
     point with such angles and no stop is ``no-breakaway``. Its simulations spend from one
-    budget of :data:`PISTON_STEPS`; a point that needs more is ``refused`` (the judgement says why)."""
+    budget of :data:`PISTON_STEPS`; a point that needs more is ``refused`` (the judgement says why).
+
+    Parameters
+    ----------
+    transformer : Transformer, the machine (SI, scalar fields)
+    fluid : Fluid, the oil (SI)
+    conditions : OperatingConditions, one operating point (SI)
+    cavitation : the cavitation model
+    throttle : the throttle's K in Q_B = K sqrt(P_B), [m^3/s/Pa^0.5], or None
+    with_margin : whether the margin k* is searched (else the verdict alone)
+    gate : the ``min_margin`` the margin is compared with, [-], or None
+
+    Returns
+    -------
+    judgement : EngineJudgement, the verdict, margin k* [-], worst angle [rad] and the no-breakaway ranges
+    """
     back_pressure.refuse_with_pistons(conditions)
     from hydrocreep.errors import LimitError
 
@@ -637,7 +906,22 @@ def _piston_judgement(transformer: Transformer, fluid: Fluid, conditions: Operat
 def piston_judgements(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions, linear: Sequence[Verdict],
                       cavitation: Cavitation | list[Cavitation] = Cavitation.CAVITY, with_margin: bool = True,
                       gates: list[float] | None = None) -> list[EngineJudgement]:
-    """:func:`piston_judgement` of each point (fields arrays of one length)."""
+    """:func:`piston_judgement` of each point (fields arrays of one length).
+
+    Parameters
+    ----------
+    transformer : Transformer, the machines (SI; fields arrays of one length)
+    fluid : Fluid, the oil (SI)
+    conditions : OperatingConditions, the operating points (SI)
+    linear : each point's closed-form verdict (Sec. IV)
+    cavitation : the cavitation model, or one a point
+    with_margin : whether the margins k* are searched (else the verdicts alone)
+    gates : each point's ``min_margin``, [-], or None
+
+    Returns
+    -------
+    judgements : list of EngineJudgement, one a point
+    """
     models = [cavitation] * len(linear) if isinstance(cavitation, str) else cavitation
     out = []
     for index, verdict in enumerate(linear):
@@ -664,7 +948,20 @@ def piston_passes(transformer: Transformer, fluid: Fluid, conditions: OperatingC
       the start-up's stopping is monotone in the factor), and only below the breakaway limit there.
 
     The bisection of the margin itself is not needed. A check whose work reaches :data:`PISTON_STEPS`
-    does not pass (what could not be checked is not suggested)."""
+    does not pass (what could not be checked is not suggested).
+
+    Parameters
+    ----------
+    transformer : Transformer, the machine (SI, scalar fields)
+    fluid : Fluid, the oil (SI)
+    conditions : OperatingConditions, one operating point (SI)
+    cavitation : the cavitation model
+    gate : the least margin k* that passes, [-]
+
+    Returns
+    -------
+    passes : bool, whether the point is stable with a margin of at least ``gate``
+    """
     back_pressure.refuse_with_pistons(conditions)
     from hydrocreep.engines.exact import SlideSystem
     from hydrocreep.engines.numerical import PistonPorts, piston_layout
@@ -692,7 +989,21 @@ def piston_passes(transformer: Transformer, fluid: Fluid, conditions: OperatingC
 
 def piston_verdicts(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
                     linear: Sequence[Verdict], cavitation: Cavitation | list[Cavitation] = Cavitation.CAVITY) -> tuple[list[Verdict], list[float]]:
-    """The discrete-piston verdict of each point at its worst breakaway angle, and that angle."""
+    """The discrete-piston verdict of each point at its worst breakaway angle, and that angle.
+
+    Parameters
+    ----------
+    transformer : Transformer, the machines (SI; fields arrays of one length)
+    fluid : Fluid, the oil (SI)
+    conditions : OperatingConditions, the operating points (SI)
+    linear : each point's closed-form verdict (Sec. IV)
+    cavitation : the cavitation model, or one a point
+
+    Returns
+    -------
+    verdicts : list of Verdict, one a point
+    angles : list of each point's worst breakaway angle, [rad]
+    """
     found = piston_judgements(transformer, fluid, conditions, linear, cavitation, with_margin=False)
     return [j.verdict for j in found], [j.angle for j in found]
 
@@ -714,7 +1025,23 @@ def fidelity_judgements(fidelity: Fidelity, transformer: Transformer, fluid: Flu
     """:func:`nonlinear_judgements` or :func:`piston_judgements` of points whose fields are arrays
     of one length (``cavitation``: each point's model, ``gates`` its ``min_margin``); with ``map_chunks`` (see
     :mod:`hydrocreep.studies.cluster`) in blocks of :data:`CLUSTER_BLOCK` points on a cluster, in the
-    points' order, the same as here (each point is judged on its own)."""
+    points' order, the same as here (each point is judged on its own).
+
+    Parameters
+    ----------
+    fidelity : Fidelity, ``nonlinear`` or ``piston``
+    transformer : Transformer, the machines (SI; fields arrays of one length)
+    fluid : Fluid, the oil (SI)
+    conditions : OperatingConditions, the operating points (SI)
+    linear : each point's closed-form verdict (Sec. IV)
+    cavitation : each point's cavitation model
+    map_chunks : a cluster's map over blocks (:mod:`hydrocreep.studies.cluster`), or None (here)
+    gates : each point's ``min_margin``, [-], or None
+
+    Returns
+    -------
+    judgements : list of EngineJudgement, one a point
+    """
     if map_chunks is None:
         return _block_judgements(fidelity, transformer, fluid, conditions, linear, cavitation, gates)
     blocks = [np.arange(start, min(start + CLUSTER_BLOCK, len(linear))) for start in range(0, len(linear), CLUSTER_BLOCK)]
@@ -730,7 +1057,23 @@ def fidelity_judgements(fidelity: Fidelity, transformer: Transformer, fluid: Flu
 def fidelity_verdicts(fidelity: Fidelity, transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
                       linear: Sequence[Verdict], map_chunks: Any = None,
                       cavitation: list[Cavitation] | None = None) -> tuple[list[Verdict], list[float]]:
-    """The verdicts and worst angles (NaN for ``nonlinear``) of :func:`fidelity_judgements`."""
+    """The verdicts and worst angles (NaN for ``nonlinear``) of :func:`fidelity_judgements`.
+
+    Parameters
+    ----------
+    fidelity : Fidelity, ``nonlinear`` or ``piston``
+    transformer : Transformer, the machines (SI; fields arrays of one length)
+    fluid : Fluid, the oil (SI)
+    conditions : OperatingConditions, the operating points (SI)
+    linear : each point's closed-form verdict (Sec. IV)
+    map_chunks : a cluster's map over blocks (:mod:`hydrocreep.studies.cluster`), or None (here)
+    cavitation : each point's cavitation model, or None (the cavity)
+
+    Returns
+    -------
+    verdicts : list of Verdict, one a point
+    angles : list of each point's worst breakaway angle, [rad] (NaN for ``nonlinear``)
+    """
     models = cavitation if cavitation is not None else [Cavitation.CAVITY] * len(linear)
     found = fidelity_judgements(fidelity, transformer, fluid, conditions, linear, models, map_chunks)
     return [j.verdict for j in found], [j.angle for j in found]

@@ -56,7 +56,16 @@ def reporting(progress: Callable[[int, int, tuple[str, str]], None] | None) -> I
     """Within it, every :func:`advance_together` tells ``progress(done, total, (what, unit))``
     after each round: its searches finished, of how many, and what they search (a judgement's
     margins, lowest stable flows, step-down floors, advice: each its own stage). The searches'
-    results do not depend on it."""
+    results do not depend on it.
+
+    Parameters
+    ----------
+    progress : called as ``progress(done, total, (what, unit))`` after each round, or None (no reports)
+
+    Yields
+    ------
+    nothing : None, the context in which the searches report to ``progress``
+    """
     token = _REPORT.set(progress)
     try:
         yield
@@ -65,14 +74,30 @@ def reporting(progress: Callable[[int, int, tuple[str, str]], None] | None) -> I
 
 
 def stops(outcome: bool | float) -> bool:
-    """Whether a search's outcome says the start-up stops (a measure: at or below 0)."""
+    """Whether a search's outcome says the start-up stops (a measure: at or below 0).
+
+    Parameters
+    ----------
+    outcome : whether the start-up stops (bool), or the engine's signed least speed, [rad/s]
+
+    Returns
+    -------
+    stops : bool, whether it stops
+    """
     return outcome if isinstance(outcome, bool) else not outcome > 0.0
 
 
 class Bracket:
     """A search's bracket ``low < high`` on the value it searches: one end known to stop the
     start-up, the other not (``high_stops`` says which; an unknown end is infinite), with the
-    outcome found at each end (a measure, or a bool)."""
+    outcome found at each end (a measure, or a bool).
+
+    Parameters
+    ----------
+    low, high : the bracket's ends, in the unit of the value searched (a load flow [m^3/s], a
+        margin [-]); an unknown end infinite
+    high_stops : whether the start-up stops at ``high`` (else at ``low``)
+    """
 
     def __init__(self, low: float, high: float, high_stops: bool) -> None:
         self.low, self.high, self.high_stops = low, high, high_stops
@@ -82,11 +107,31 @@ class Bracket:
         self.previous: tuple[float, bool | float] | None = None
 
     def probe(self, value: float) -> Search[None]:
-        """Try ``value`` if it lies inside the bracket, and narrow the bracket by its outcome."""
+        """Try ``value`` if it lies inside the bracket, and narrow the bracket by its outcome.
+
+        Parameters
+        ----------
+        value : the value to try, in the bracket's unit
+
+        Yields
+        ------
+        value : the value to try (nothing when it lies outside the bracket)
+
+        Receives
+        --------
+        outcome : whether the start-up stops there (bool), or the engine's signed least speed, [rad/s]
+        """
         if self.low < value < self.high:
             self.record(value, (yield value))
 
     def record(self, value: float, outcome: bool | float) -> None:
+        """Narrow the bracket by the outcome at ``value``: the end on the same side moves there.
+
+        Parameters
+        ----------
+        value : the value tried, in the bracket's unit
+        outcome : whether the start-up stops there (bool), or the engine's signed least speed, [rad/s]
+        """
         if stops(outcome) == self.high_stops:
             if math.isfinite(self.high):
                 self.previous = (self.high, self.at_high)
@@ -98,7 +143,21 @@ class Bracket:
 
     def probes(self, values: tuple[float, ...]) -> Probes[None]:
         """Try the ``values`` that lie inside the bracket in one round, and narrow it by their
-        outcomes (in order: a value the others have put outside is kept as :attr:`previous`)."""
+        outcomes (in order: a value the others have put outside is kept as :attr:`previous`).
+
+        Parameters
+        ----------
+        values : the values to try, in the bracket's unit
+
+        Yields
+        ------
+        inside : tuple of the ``values`` that lie inside the bracket (nothing when none does)
+
+        Receives
+        --------
+        outcomes : tuple, one a value: whether the start-up stops (bool), or the engine's signed
+            least speed, [rad/s]
+        """
         inside = tuple(value for value in values if self.low < value < self.high)
         if inside:
             for value, outcome in zip(inside, (yield inside)):
@@ -121,7 +180,23 @@ class Bracket:
         half that width inside the stopping end (where a measure of exactly 0 or Brent's last
         steps put the boundary); every value tried lies inside the bracket, so the bracket stays
         one (whatever the measure's shape, the search cannot leave it; the caller bisects what is
-        left). Needs :attr:`measured`."""
+        left). Needs :attr:`measured`.
+
+        Parameters
+        ----------
+        forward : the coordinate in which to interpolate, ``x = forward(value)`` (a logarithm, say)
+        backward : its inverse, ``value = backward(x)``
+        xtol : Brent's width, in x
+        done : whether the bracket is narrow enough (called before each value is tried)
+
+        Yields
+        ------
+        value : a value to try, inside the bracket, in its unit
+
+        Receives
+        --------
+        outcome : the engine's signed least speed there, [rad/s] (a bool where the engine gives none)
+        """
         from hydrocreep.engines.roots import brent_search
 
         refine = brent_search(forward(self.low), forward(self.high), float(self.at_low), float(self.at_high),
@@ -151,7 +226,25 @@ class Bracket:
         values ``2 half`` apart around the next (so that an estimate within ``half`` of the
         crossing ends the search in that round; without ``first_alone`` a pair from the first); by bisection where an end has no measure, the
         estimate falls outside, or the last round did not halve the bracket. Every value tried
-        lies inside the bracket, so it stays one (docs/derivations.md section 23)."""
+        lies inside the bracket, so it stays one (docs/derivations.md section 23).
+
+        Parameters
+        ----------
+        forward : the coordinate in which to interpolate, ``x = forward(value)``
+        backward : its inverse, ``value = backward(x)``
+        half : half the distance between a pair's two values, in x
+        done : whether the bracket is narrow enough (called before each round)
+        first_alone : whether the first estimate is tried alone (else as a pair)
+
+        Yields
+        ------
+        values : a value to try, or a tuple of two, inside the bracket, in its unit
+
+        Receives
+        --------
+        outcomes : for each value, whether the start-up stops (bool), or the engine's signed least
+            speed, [rad/s]; a tuple for a tuple
+        """
         widths, estimated = [math.inf, math.inf], not first_alone
         while not done():
             low, high = forward(self.low), forward(self.high)
@@ -185,7 +278,16 @@ def inverse_interpolation(points: Sequence[tuple[float, float]]) -> float:
     """Where a function through ``points`` (two or three ``(x, f(x))``) is 0 by inverse
     interpolation, Lagrange's polynomial of x in f (the secant through two points; through
     three exact for an f whose inverse is quadratic, and close for a smooth f near its root, as
-    in Brent's method); NaN where two values of f are equal."""
+    in Brent's method); NaN where two values of f are equal.
+
+    Parameters
+    ----------
+    points : two or three ``(x, f(x))``, in any units (x's is the result's)
+
+    Returns
+    -------
+    x : where the interpolant is 0, in the unit of the points' x; NaN where two f are equal
+    """
     total = 0.0
     for i, (x_i, f_i) in enumerate(points):
         weight = 1.0
@@ -203,7 +305,15 @@ class Stage:
     """Searches of one kind and how a round asks about them: ``ask(points, values)`` turns the
     values the searches ``points`` (an index array) want tried into a request, which the
     answer of :func:`advance_stages` turns into their outcomes (a bool array, or measures);
-    ``what`` (a description and the unit counted) names them in the progress reports."""
+    ``what`` (a description and the unit counted) names them in the progress reports.
+
+    Parameters
+    ----------
+    searches : the searches of the stage, one a point
+    ask : ``ask(points, values)``, the request for the searches ``points`` (an index array) and
+        the values they want tried (an array, in the searches' unit)
+    what : a description of the searches and the unit counted, for the progress reports
+    """
 
     searches: Sequence[Search[Any] | Probes[Any]]
     ask: Callable[[np.ndarray, np.ndarray], Any]
@@ -221,7 +331,19 @@ def advance_stages(stages: Sequence[Stage], answer: Callable[[list[Any]], list[n
     searches going for its request and ``answer``s all of them in one call (a list of
     requests in, a list of outcome arrays out), so each search is the one it would run alone.
     Within :func:`reporting`, each round is told per stage, or with ``what`` as that one stage
-    (every search of every stage counted: a display that shows one stage at a time)."""
+    (every search of every stage counted: a display that shows one stage at a time).
+
+    Parameters
+    ----------
+    stages : the stages to advance together
+    answer : the round's requests (one a live stage, in order) -> their outcomes (one array a
+        request: bools, or the engine's signed least speeds [rad/s])
+    what : a description and the unit counted, to report the stages as one; None: each its own
+
+    Returns
+    -------
+    results : list, per stage, of its searches' results (in order)
+    """
     report = _REPORT.get()
     found: list[dict[int, Any]] = [{} for _ in stages]
     pending: list[dict[int, Any]] = [{} for _ in stages]
@@ -286,7 +408,18 @@ def run_staged(computations: Sequence[Staged[Any]], answer: Callable[[list[Any]]
     """Each computation's result, their stages run together: every computation is advanced to
     the stage it needs (or its end), those stages are advanced in shared rounds
     (:func:`advance_stages`, ``what`` naming them together), each is sent its results, and so on
-    until every computation has returned."""
+    until every computation has returned.
+
+    Parameters
+    ----------
+    computations : the computations (:data:`Staged`) to run together
+    answer : the round's requests -> their outcomes, as for :func:`advance_stages`
+    what : a description and the unit counted, to report the stages as one; None: each its own
+
+    Returns
+    -------
+    results : list, each computation's result, in order
+    """
     results: dict[int, Any] = {}
     waiting: dict[int, Stage] = {}
 
@@ -307,7 +440,17 @@ def run_staged(computations: Sequence[Staged[Any]], answer: Callable[[list[Any]]
 
 
 def run_alone(computation: Staged[R], answer: Callable[[list[Any]], list[np.ndarray]]) -> R:
-    """:func:`run_staged` of one computation."""
+    """:func:`run_staged` of one computation.
+
+    Parameters
+    ----------
+    computation : the computation (:data:`Staged`) to run
+    answer : the round's requests -> their outcomes, as for :func:`advance_stages`
+
+    Returns
+    -------
+    result : the computation's result
+    """
     result: R = run_staged([computation], answer)[0]
     return result
 
@@ -315,7 +458,16 @@ def run_alone(computation: Staged[R], answer: Callable[[list[Any]], list[np.ndar
 def engine_answer(requests: list[Any]) -> list[np.ndarray]:
     """The exact engine's answer to a round's requests (:func:`hydrocreep.engines.exact_batch.lowest_speeds_of`),
     the engine imported only once a stage asks: a computation that needs no simulation (a
-    judgement at linear fidelity) does not load it."""
+    judgement at linear fidelity) does not load it.
+
+    Parameters
+    ----------
+    requests : the round's requests, as the stages' ``ask`` build them
+
+    Returns
+    -------
+    outcomes : list, one array a request: the engine's signed least speeds, [rad/s]
+    """
     from hydrocreep.engines.exact_batch import lowest_speeds_of
 
     return lowest_speeds_of(requests)
@@ -326,7 +478,19 @@ def advance_together(searches: Sequence[Search[R] | Probes[R]], stops: Callable[
     """Each search's result; ``stops(points, values)`` says, for the searches ``points`` (an
     index array) and the values they ask for, whether each start-up stops (a bool array, or
     the measures as floats). Each round asks it once, for every search still going; within
-    :func:`reporting`, each round is told as ``what`` (a description and the unit counted)."""
+    :func:`reporting`, each round is told as ``what`` (a description and the unit counted).
+
+    Parameters
+    ----------
+    searches : the searches, one a point
+    stops : ``stops(points, values)`` -> whether each start-up stops (bool array), or the
+        engine's signed least speeds, [rad/s]; ``values`` in the searches' unit
+    what : a description of the searches and the unit counted, for the progress reports
+
+    Returns
+    -------
+    results : list, each search's result, in order
+    """
     stage = Stage(searches, lambda points, values: (points, values), what)
     found: list[R] = advance_stages([stage], lambda asked: [stops(*question) for question in asked])[0]
     return found
