@@ -26,10 +26,17 @@ from griffe import Docstring, DocstringSection, DocstringSectionKind
 PACKAGE = Path(__file__).resolve().parent.parent / "hydrocreep"
 
 # the sub-packages of hydrocreep/ whose public functions are documented so
-DOCUMENTED = ("model", "engines", "specfile")
+DOCUMENTED = ("model", "engines", "specfile", "studies")
 
 # file relative to hydrocreep/ -> why its docstrings are not held to the rule yet
-LEFT_OUT: dict[str, str] = {}
+_CHANGING = (
+    "changed in another line of work at the same time: documented once that lands, so that the two "
+    "changes do not collide line by line"
+)
+LEFT_OUT: dict[str, str] = {
+    "studies/rig.py": _CHANGING,
+    "studies/simulate.py": _CHANGING,
+}
 
 FunctionNode = ast.FunctionDef | ast.AsyncFunctionDef
 _PROPERTY_DECORATORS = {"property", "functools.cached_property", "cached_property"}

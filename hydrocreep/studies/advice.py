@@ -88,7 +88,18 @@ def field_limits(path: str, wrap_angle_T: FloatArray | float) -> tuple[FloatArra
     the quantity's valid interval (:mod:`hydrocreep.model.parameters`), an excluded end kept out by a
     relative 1e-9 (an excluded 0 by the least positive number: no relative step leaves it),
     within its typical physical range; the swash angle also short of port T's limit
-    pi - alpha_T/2 (Eq. 1)."""
+    pi - alpha_T/2 (Eq. 1).
+
+    Parameters
+    ----------
+    path : the spec path of the field (``transformer.rotor_inertia``)
+    wrap_angle_T : alpha_T, port T's wrap angle (Eq. 1), [rad], a float or one a point
+
+    Returns
+    -------
+    low : the interval's lower end, SI as the spec writes the field, of the shape of ``wrap_angle_T``
+    high : its upper end, likewise
+    """
     q = BY_PATH[path]
     inward = 1e-9
     low = q.low if q.low_included else _inside(q.low, inward, math.inf)
@@ -114,7 +125,21 @@ def advise(
     transformer: Transformer, fluid: Fluid, conditions: OperatingConditions, gate: float,
     parameters: Sequence[str] = ADVISABLE, bounds: dict[str, tuple[float, float]] | None = None,
 ) -> list[Suggestion]:
-    """Suggestions for one operating point (scalar inputs): :func:`advise_points` of one."""
+    """Suggestions for one operating point (scalar inputs): :func:`advise_points` of one.
+
+    Parameters
+    ----------
+    transformer : Transformer, the machine (SI, scalar fields)
+    fluid : Fluid, the oil (SI)
+    conditions : OperatingConditions, one operating point (SI)
+    gate : the ``min_margin`` the suggestions reach, [-]
+    parameters : the spec paths advice may change
+    bounds : spec path -> (low, high), a parameter's range, SI as the spec writes it; None: the field's limits
+
+    Returns
+    -------
+    suggestions : list of Suggestion, smallest relative change first
+    """
     return advise_points(transformer, fluid, conditions, np.array([gate]), parameters, bounds)[0]
 
 
@@ -128,7 +153,21 @@ def advise_points(
     a bulk modulus, not its inverse). The points are advised in blocks of :data:`_BLOCK`, every
     (point, parameter) pair still refining in one vectorised assessment a step (in chunks of
     :data:`_CALL_POINTS`), and every pair stops refining on its own, so a point's advice does
-    not depend on which others are advised with it, and the memory stays that of a block."""
+    not depend on which others are advised with it, and the memory stays that of a block.
+
+    Parameters
+    ----------
+    transformer : Transformer, the machines (SI; fields scalars or arrays of F)
+    fluid : Fluid, the oil (SI)
+    conditions : OperatingConditions, the F operating points (SI)
+    gates : each point's ``min_margin``, [-], shape (F,)
+    parameters : the spec paths advice may change
+    bounds : spec path -> (low, high), a parameter's range, SI as the spec writes it; None: the field's limits
+
+    Returns
+    -------
+    suggestions : list, one a point, of lists of Suggestion, smallest relative change first
+    """
     import dataclasses
 
     gates = np.asarray(gates, dtype=float).ravel()

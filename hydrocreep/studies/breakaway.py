@@ -88,7 +88,18 @@ def _run_breakaway(run: MeasuredRun, a: float, b: float) -> BreakawayRun:
 
 def estimate_breakaway(spec: DesignSpec, files: Sequence[str | os.PathLike[str]], point: str | None = None) -> BreakawayEstimate:
     """T_s from each run's port pressures just before its start, at ``point`` (default: the
-    spec's first operating point), averaged over the runs."""
+    spec's first operating point), averaged over the runs.
+
+    Parameters
+    ----------
+    spec : DesignSpec, the validated spec
+    files : the rig runs' CSV files
+    point : the operating point the runs were taken at; None: the spec's first
+
+    Returns
+    -------
+    estimate : BreakawayEstimate, T_s's mean, spread and range over the runs, [N*m]
+    """
     from hydrocreep.model.assessment import assess_points
 
     points = [p.name for p in spec.operating_points]
@@ -108,7 +119,19 @@ def estimate_breakaway(spec: DesignSpec, files: Sequence[str | os.PathLike[str]]
 
 def breakaway_spec_text(text: str, estimate: BreakawayEstimate, files: Sequence[str], date: str) -> str:
     """The spec's text with ``transformer.static_friction_torque`` set to the estimate, commented
-    with where it came from (:mod:`hydrocreep.specfile.rewrite`, as ``fit --write``)."""
+    with where it came from (:mod:`hydrocreep.specfile.rewrite`, as ``fit --write``).
+
+    Parameters
+    ----------
+    text : the spec's text
+    estimate : BreakawayEstimate, the T_s to write, [N*m]
+    files : the runs' files, named in the comment
+    date : the day of the estimate (ISO), named in the comment
+
+    Returns
+    -------
+    text : the spec's text with the new T_s
+    """
     from hydrocreep.specfile.rewrite import Replacement, replace_values
 
     spread = "" if math.isnan(estimate.spread) else f", spread {estimate.spread:.2g} N*m"

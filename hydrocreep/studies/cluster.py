@@ -38,7 +38,17 @@ def _distributed() -> Any:
 def chunk_mapper(workers: int | None = None, scheduler: str | None = None
                  ) -> Iterator[Callable[[Callable[..., Any], Sequence[tuple[Any, ...]], Any], list[Any]]]:
     """A ``map_chunks`` for :func:`hydrocreep.studies.uncertainty.uncertainty` on a local cluster of
-    ``workers`` processes or on the cluster at ``scheduler``."""
+    ``workers`` processes or on the cluster at ``scheduler``.
+
+    Parameters
+    ----------
+    workers : the number of local worker processes (1 to 256), or None
+    scheduler : the address of a Dask scheduler (``tcp://HOST:8786``), or None; exactly one of the two
+
+    Yields
+    ------
+    map_chunks : ``map_chunks(function, arguments, progress)``, the results of ``function(*arguments[k])`` in the order of k
+    """
     if (workers is None) == (scheduler is None):
         raise InputError("give either --workers N or --scheduler ADDRESS")
     distributed = _distributed()

@@ -52,7 +52,18 @@ class DerivedDisplacement:
 def derived_displacements(spec: Any, maps: Sequence[SteadyMap], uncertainty: Uncertainty) -> list[DerivedDisplacement]:
     """Port B's derived displacement at each swash angle of ``maps`` (and port A's where the maps
     measured its flow), in the order of the angles; an angle needs three rows (two coefficients
-    and a degree of freedom), else it is refused by name."""
+    and a degree of freedom), else it is refused by name.
+
+    Parameters
+    ----------
+    spec : the spec, anything :func:`hydrocreep.specfile.coercion.as_design_spec` takes
+    maps : the steady-state maps
+    uncertainty : Uncertainty, the readings' standard uncertainty
+
+    Returns
+    -------
+    displacements : list of DerivedDisplacement, [m^3/rev], in the order of the angles
+    """
     from hydrocreep.model import geometry
     from hydrocreep.studies.map_fit import viscosities
 

@@ -66,7 +66,16 @@ _CREEP_CODES = (VERDICTS.index(Verdict.CREEPS), VERDICTS.index(Verdict.UNSTABLE)
 
 
 def chunk_sizes(samples: int) -> list[int]:
-    """The sizes of the chunks of ``samples`` draws: full chunks and the rest."""
+    """The sizes of the chunks of ``samples`` draws: full chunks and the rest.
+
+    Parameters
+    ----------
+    samples : the number of draws
+
+    Returns
+    -------
+    sizes : list of the chunks' sizes, in draws
+    """
     full, rest = divmod(samples, CHUNK)
     return [CHUNK] * full + ([rest] if rest else [])
 
@@ -77,7 +86,22 @@ def uniform_chunk(sampler: Sampler, seed: int, index: int, size: int, dimensions
     ``(size - start, dimensions)``, drawn without drawing the rows before them: the random
     stream is advanced past them (a PCG64 double takes one 64-bit draw) and the Sobol' sequence
     fast-forwarded. ``block`` is those rows of the Latin hypercube of all draws (``lhs`` cannot
-    be drawn by chunk)."""
+    be drawn by chunk).
+
+    Parameters
+    ----------
+    sampler : Sampler, ``random``, ``sobol`` or ``lhs``
+    seed : the study's seed
+    index : the chunk's index
+    size : the chunk's size, in draws
+    dimensions : the number of toleranced fields
+    block : the chunk's rows of the Latin hypercube (``lhs``), or None
+    start : the first row drawn
+
+    Returns
+    -------
+    u : uniform numbers in (0, 1), [-], shape (size - start, dimensions)
+    """
     rows = size - start
     if sampler == "random":
         stream = np.random.PCG64(np.random.SeedSequence(seed, spawn_key=(index,)))  # default_rng's
@@ -100,7 +124,18 @@ def uniform_chunk(sampler: Sampler, seed: int, index: int, size: int, dimensions
 
 
 def latin_hypercube(seed: int, samples: int, dimensions: int) -> FloatArray:
-    """All the draws of the ``lhs`` sampler."""
+    """All the draws of the ``lhs`` sampler.
+
+    Parameters
+    ----------
+    seed : the study's seed
+    samples : the number of draws
+    dimensions : the number of toleranced fields
+
+    Returns
+    -------
+    u : uniform numbers in (0, 1), [-], shape (samples, dimensions)
+    """
     from scipy.stats import qmc
 
     return cast(FloatArray, qmc.LatinHypercube(dimensions, seed=np.random.default_rng(np.random.SeedSequence(seed))).random(samples))
@@ -132,7 +167,20 @@ Redraw = Callable[[int, NDArray[np.intp]], FloatArray]
 def redraws(seed: int, index: int, start: int, stop: int, dimensions: int, point: int) -> Redraw:
     """Fresh uniform numbers for rows ``rows`` (relative to ``start``) of chunk ``index`` at
     point ``point``, attempt ``attempt``: a stream of its own for each (chunk, point, attempt),
-    advanced to the row, so a draw's replacement does not depend on how the draws are batched."""
+    advanced to the row, so a draw's replacement does not depend on how the draws are batched.
+
+    Parameters
+    ----------
+    seed : the study's seed
+    index : the chunk's index
+    start, stop : the chunk's rows drawn, ``start .. stop - 1``
+    dimensions : the number of toleranced fields
+    point : the operating point's index
+
+    Returns
+    -------
+    redraw : Redraw, ``redraw(attempt, rows)``: fresh uniform numbers in (0, 1) for ``rows``, [-], shape (len(rows), dimensions)
+    """
     def redraw(attempt: int, rows: NDArray[np.intp]) -> FloatArray:
         bits = np.random.PCG64(np.random.SeedSequence(seed, spawn_key=(index, point, attempt + 1, 0x7265)))
         if start:

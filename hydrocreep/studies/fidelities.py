@@ -21,7 +21,17 @@ _PISTON_COST = {
 
 def study_fidelity(fidelity: Fidelity | str, study: str = "nameplate") -> Fidelity:
     """The fidelity ``study`` (``nameplate`` or ``sweep``) is computed at, as ``judge`` takes it
-    (:func:`hydrocreep.model.modes.mode`); ``piston`` is refused with what it would cost."""
+    (:func:`hydrocreep.model.modes.mode`); ``piston`` is refused with what it would cost.
+
+    Parameters
+    ----------
+    fidelity : the fidelity asked for (``linear``, ``nonlinear``, ``piston``)
+    study : the study, ``nameplate`` or ``sweep``
+
+    Returns
+    -------
+    fidelity : Fidelity, the one the study is computed at
+    """
     chosen = mode(Fidelity, fidelity, "fidelity")
     if chosen == Fidelity.PISTON:
         raise InputError(f"{study} does not run at --fidelity piston: it would need {_PISTON_COST[study]}; use "

@@ -70,7 +70,16 @@ _LINEAR = {"transformer.coulomb_friction_torque", "transformer.loss_coefficients
 
 
 def parameter_path(name: str) -> str:
-    """The dotted spec path of a fit parameter given by path or by the paper's symbol."""
+    """The dotted spec path of a fit parameter given by path or by the paper's symbol.
+
+    Parameters
+    ----------
+    name : a dotted spec path or the paper's symbol (:data:`ALIASES`: ``J``, ``T_s``...)
+
+    Returns
+    -------
+    path : the dotted spec path
+    """
     from hydrocreep.studies.sweep import parameter_named
 
     path = ALIASES.get(name.strip(), name.strip())
@@ -122,7 +131,16 @@ def noise_level(speed: FloatArray) -> float:
     """The noise of a sampled speed [rad/s], from its third differences: for white noise of
     variance s^2 they have variance 20 s^2, while a smooth start-up sampled finely adds little to
     them (the third derivative of omega times dt^3); the median absolute deviation (x 1.4826) ignores the few samples at a
-    stop, where the speed has a kink."""
+    stop, where the speed has a kink.
+
+    Parameters
+    ----------
+    speed : the sampled rotor speed, [rad/s], shape (samples,)
+
+    Returns
+    -------
+    sigma : the noise's standard deviation, [rad/s]
+    """
     third = np.diff(np.asarray(speed, dtype=float), 3)
     if third.size == 0:
         return math.nan
@@ -191,7 +209,24 @@ def fit_runs(
     ``progress(done, total)`` is told each evaluation of the model on the runs, of the most the
     fit can take (:class:`_Evaluations`). ``cavitation`` defaults to the spec's declared load
     (``load.cavitation``). ``spec`` is
-    anything :func:`hydrocreep.specfile.coercion.as_design_spec` takes (a path, a spec, a mapping)."""
+    anything :func:`hydrocreep.specfile.coercion.as_design_spec` takes (a path, a spec, a mapping).
+
+    Parameters
+    ----------
+    spec : the spec, anything :func:`hydrocreep.specfile.coercion.as_design_spec` takes
+    runs : the measured runs (MeasuredRun, SI)
+    parameters : dotted spec paths or the symbols of :data:`ALIASES`
+    cavitation : the load's cavitation model; None: the spec's
+    loss : the least squares' loss: ``linear``, ``soft_l1``, ``huber`` or ``cauchy``
+    starts : the number of starting points of the least squares
+    seed : the seed of the starting points but the first
+    fit_breakaway : whether each run's breakaway instant is fitted too (within ±5 ms)
+    progress : ``progress(done, total)``, told each evaluation of the model, or None
+
+    Returns
+    -------
+    result : FitResult, the fitted values (SI) with their standard errors, correlations and residual
+    """
     from hydrocreep.model.parameters import SWEEPABLE
     from hydrocreep.specfile.coercion import as_design_spec
     from hydrocreep.specfile.units import DIMENSIONS
@@ -395,7 +430,22 @@ def identifiability(singular: NDArray[Any], vt: NDArray[Any], noise: float, spre
     the parameter by a factor e): a direction whose standard error ``noise / singular``
     exceeds :data:`IDENTIFIABLE_SPREAD` is a combination left open; a parameter is identifiable
     when it is in none, its own standard error ``spread`` [log units] is within the same limit
-    and it is not ``at_bound``."""
+    and it is not ``at_bound``.
+
+    Parameters
+    ----------
+    singular : the Jacobian's singular values, in log units, shape (parameters,)
+    vt : its right singular vectors, one a row, shape (parameters, parameters)
+    noise : the residual's standard deviation, in the residual's unit
+    spread : each parameter's standard error, [log units], shape (parameters,)
+    at_bound : whether each parameter ended at a bound (bool), shape (parameters,)
+    paths : the parameters' spec paths
+
+    Returns
+    -------
+    identifiable : list of the paths the runs decide
+    open : list of the paths they leave open
+    """
     open_directions = [vt[k] for k in range(len(singular))
                        if singular[k] == 0 or noise / singular[k] > IDENTIFIABLE_SPREAD]
     involved = {k for direction in open_directions for k in np.nonzero(np.abs(direction) > 0.3)[0]}
@@ -411,7 +461,19 @@ def identifiability(singular: NDArray[Any], vt: NDArray[Any], noise: float, spre
 
 def fitted_spec_text(text: str, result: FitResult, files: Sequence[str], date: str) -> str:
     """The spec's text with each fitted value in place of the old one, commented with where it
-    came from; everything else as written (a YAML round trip, :mod:`hydrocreep.specfile.rewrite`)."""
+    came from; everything else as written (a YAML round trip, :mod:`hydrocreep.specfile.rewrite`).
+
+    Parameters
+    ----------
+    text : the spec's text
+    result : FitResult, the fitted values (SI)
+    files : the runs' files, named in the comment
+    date : the day of the fit (ISO), named in the comment
+
+    Returns
+    -------
+    text : the spec's text with the fitted values
+    """
     from hydrocreep.specfile.rewrite import Replacement, replace_values
 
     replacements = {}
@@ -469,6 +531,11 @@ def fit(spec: Any, runs: str | os.PathLike[str] | MeasuredRun | Sequence[str | o
         progress: Callable[[int, int], None] | None = None) -> FitResult:
     """Fit ``parameters`` of ``spec`` to measured start-ups, as ``hydrocreep fit`` does.
 
+    ``runs`` are CSV paths (read at ``point``, default the spec's first, with the breakaway at
+    ``breakaway_time``: None for the file's t = 0, a time (seconds, or with its unit: ``"50 ms"``,
+    a pint quantity), or ``"auto"``, which is then fitted too) or runs already read (:func:`hydrocreep.studies.rig.read_run`). A path that is not a
+    spec or not a run raises :class:`~hydrocreep.errors.HydrocreepError` naming it.
+
     Parameters
     ----------
     spec : str, os.PathLike, DesignSpec or mapping
@@ -480,7 +547,7 @@ def fit(spec: Any, runs: str | os.PathLike[str] | MeasuredRun | Sequence[str | o
     point : str, optional
         The operating point the runs were taken at; default: the spec's first.
     breakaway_time : float, str or pint quantity, optional
-        Where the breakaway is in each file (below).
+        Where the breakaway is in each file (above).
     cavitation : str, optional
         The load's cavitation model; default: the spec's.
     loss : str
@@ -491,14 +558,11 @@ def fit(spec: Any, runs: str | os.PathLike[str] | MeasuredRun | Sequence[str | o
 
     Returns
     -------
-    FitResult
+    result : FitResult
         The fitted values in SI with their standard errors, correlations and residual.
 
-    ``runs`` are CSV paths (read at ``point``, default the spec's first, with the breakaway at
-    ``breakaway_time``: None for the file's t = 0, a time (seconds, or with its unit: ``"50 ms"``,
-    a pint quantity), or ``"auto"``, which is then fitted too) or runs already read (:func:`hydrocreep.studies.rig.read_run`). A path that is not a
-    spec or not a run raises :class:`~hydrocreep.errors.HydrocreepError` naming it.
-
+    Examples
+    --------
     >>> import hydrocreep
     >>> result = hydrocreep.fit("configs/prototype.yaml", "docs/rig/prototype-low-flow-synthetic.csv",
     ...                         "J", breakaway_time=0.05)                         # doctest: +SKIP

@@ -100,6 +100,7 @@ class MapFit:
 
     @property
     def degrees_of_freedom(self) -> int:
+        """The fit's degrees of freedom: the balances' rows less the coefficients fitted, [-]."""
         return self.balances - len(self.parameters)
 
     @property
@@ -122,7 +123,16 @@ class _Rows:
 
 
 def map_parameter_path(name: str) -> str:
-    """The spec path of a coefficient a map identifies, named by path or by the paper's symbol."""
+    """The spec path of a coefficient a map identifies, named by path or by the paper's symbol.
+
+    Parameters
+    ----------
+    name : a spec path or the paper's symbol (``C_s``, ``C_d``, ``C_f``)
+
+    Returns
+    -------
+    path : the dotted spec path
+    """
     path = ALIASES.get(name.strip(), name.strip())
     if path not in MAP_PARAMETERS:
         raise InputError(f"{name.strip()!r}: a steady map identifies C_s, C_d and C_f "
@@ -136,7 +146,20 @@ def fit_maps(spec: Any, maps: Sequence[SteadyMap], parameters: Sequence[str] = (
     :func:`hydrocreep.specfile.coercion.as_design_spec` takes) to the steady states of ``maps``
     jointly, each row weighted by ``uncertainty`` (default :data:`DEFAULT_UNCERTAINTY`).
     ``progress(done, total)`` is told each re-weighted solve, of the most there can be (the
-    total falls to the solves made once the coefficients settle)."""
+    total falls to the solves made once the coefficients settle).
+
+    Parameters
+    ----------
+    spec : the spec, anything :func:`hydrocreep.specfile.coercion.as_design_spec` takes
+    maps : the steady-state maps
+    parameters : the coefficients to fit, by symbol or spec path
+    uncertainty : Uncertainty, the readings' standard uncertainty; None: :data:`DEFAULT_UNCERTAINTY`
+    progress : ``progress(done, total)``, told each re-weighted solve, or None
+
+    Returns
+    -------
+    fit : MapFit, the coefficients [-] with their standard errors and correlations
+    """
     from hydrocreep.specfile.coercion import as_design_spec
 
     spec = as_design_spec(spec)
@@ -194,7 +217,17 @@ def _check_swash(transformer: Any, steady: SteadyMap) -> None:
 def viscosities(spec: Any, steady: SteadyMap) -> FloatArray:
     """mu [Pa*s] of each row: the spec's one viscosity (then the map may give no temperature,
     which would be silently ignored), or its viscosity law at the row's temperature, which
-    must lie in the range the law is taken to hold in."""
+    must lie in the range the law is taken to hold in.
+
+    Parameters
+    ----------
+    spec : the spec, anything :func:`hydrocreep.specfile.coercion.as_design_spec` takes
+    steady : SteadyMap, the map
+
+    Returns
+    -------
+    mu : each row's viscosity, [Pa*s], shape (rows,)
+    """
     from hydrocreep.model.parameters import BY_PATH, TEMPERATURE
 
     if not spec.fluid.temperature_dependent:
@@ -375,7 +408,18 @@ def _summaries(maps: Sequence[SteadyMap], measured: FloatArray, model: FloatArra
 def map_fitted_spec_text(text: str, result: MapFit, date: str) -> str:
     """The spec's text with each fitted coefficient in place of the old one, commented with its
     provenance: the maps (and the day each was measured, where it says), the day of the fit, the
-    standard error and the reduced chi-square (:mod:`hydrocreep.specfile.rewrite`)."""
+    standard error and the reduced chi-square (:mod:`hydrocreep.specfile.rewrite`).
+
+    Parameters
+    ----------
+    text : the spec's text
+    result : MapFit, the fitted coefficients, [-]
+    date : the day of the fit (ISO), named in the comment
+
+    Returns
+    -------
+    text : the spec's text with the fitted coefficients
+    """
     import os
 
     from hydrocreep.specfile.rewrite import Replacement, replace_values
@@ -402,6 +446,18 @@ def fit_map(spec: Any, maps: Any, parameters: str | Sequence[str] = "C_s,C_d,C_f
 
     >>> import hydrocreep
     >>> hydrocreep.fit_map("configs/prototype.yaml", "docs/rig/prototype-map-synthetic.csv")  # doctest: +SKIP
+
+    Parameters
+    ----------
+    spec : the spec, a path, a spec or a mapping, as :func:`hydrocreep.judge` takes
+    maps : a CSV path, a map already read or a list of them
+    parameters : ``"C_s,C_d,C_f"`` or a list of symbols or dotted paths
+    uncertainty : the readings' standard uncertainty, as ``--uncertainty`` takes it, or an Uncertainty
+    progress : ``progress(done, total)``, told each re-weighted solve, or None
+
+    Returns
+    -------
+    fit : MapFit, the coefficients [-] with their standard errors and correlations
     """
     import os
 

@@ -61,7 +61,19 @@ def rating_ranges(
 ) -> RatingRanges:
     """The ranges to rate: those given, else the spec's ``rating:``, else the span of its
     operating points (the temperature too, with a viscosity-temperature fluid). Raises :class:`~hydrocreep.errors.InputError` for a swash range that
-    reaches 180 deg - alpha_T/2, where port B stops pumping."""
+    reaches 180 deg - alpha_T/2, where port B stops pumping.
+
+    Parameters
+    ----------
+    spec : DesignSpec, the validated spec
+    supply_pressure : ``(min, max)`` of P_A, [Pa], or None
+    swash_angle : ``(min, max)`` of delta, [rad], or None
+    temperature : ``(min, max)`` of the oil temperature, [K], or None
+
+    Returns
+    -------
+    ranges : RatingRanges, the ranges to rate, SI
+    """
     from hydrocreep.errors import InputError
     from hydrocreep.specfile.loader import distinct_degrees
 
@@ -180,7 +192,17 @@ class ClosedFormPlate:
 
 
 def breakaway_supply_pressure(transformer: Transformer, swash_angle: FloatArray) -> FloatArray:
-    """Supply pressure at which the resting rotor breaks away, ``2 pi T_s / |V_A|`` [Pa]."""
+    """Supply pressure at which the resting rotor breaks away, ``2 pi T_s / |V_A|`` [Pa].
+
+    Parameters
+    ----------
+    transformer : Transformer, the machine (SI)
+    swash_angle : delta, [rad], shape (angles,)
+
+    Returns
+    -------
+    P_A : the breakaway supply pressure at each angle, [Pa], shape (angles,)
+    """
     t = transformer
     scale = geometry.displacement_scale(t.piston_count, t.piston_diameter, t.pitch_radius, t.swash_inclination)
     V_A, _, _ = geometry.port_displacements(scale, t.wrap_angle_A, t.wrap_angle_B, t.wrap_angle_T, swash_angle)
@@ -331,6 +353,9 @@ def nameplate_rating(
 ) -> Rating:
     """Worst lowest stable speed and flow over the ranges, and a row per swash angle.
 
+    Each range's ends may be SI numbers, texts with their unit as the spec writes them
+    (``("8 MPa", "21 MPa")``) or pint quantities.
+
     Parameters
     ----------
     design, fluid : a :class:`Transformer` and its :class:`Fluid` (SI), or a spec (anything
@@ -351,12 +376,9 @@ def nameplate_rating(
     progress : ``progress(done, total)``, told of each condition of the running-smoothness
         rating (the longest part of a spec's plate), the last call with ``done == total``
 
-    Each range's ends may be SI numbers, texts with their unit as the spec writes them
-    (``("8 MPa", "21 MPa")``) or pint quantities.
-
     Returns
     -------
-    Rating
+    rating : Rating
         The worst lowest stable speed [rad/s] and flow [m^3/s] over the ranges (Eq. 36, Sec.
         IV.E, or the engine's boundary), where they occur, and the per-angle rows.
     """
@@ -629,7 +651,21 @@ def confidence_rating(spec: DesignSpec, nominal: Rating, ranges: RatingRanges, c
     with the nominal plate's worst points added, then zooms around each unit's own worst cell,
     all units at once), and the plate is their ``confidence`` quantile. Tolerances on the
     operating point (swash angle, supply pressure, load flow, temperature) have no part: the
-    rated ranges span those."""
+    rated ranges span those.
+
+    Parameters
+    ----------
+    spec : DesignSpec, the validated spec, with ``tolerances:``
+    nominal : Rating, the nominal plate, whose worst points are added to the grid
+    ranges : RatingRanges, the rated ranges, SI
+    confidence : the fraction of the units built that meet the plate, [-]
+    samples : the units drawn
+    seed : the draws' seed
+
+    Returns
+    -------
+    rating : ConfidenceRating, the ``confidence`` quantile of the units' worst lowest stable speed [rad/s] and flow [m^3/s]
+    """
     from hydrocreep.errors import InputError
     from hydrocreep.model.parameters import with_values
     from hydrocreep.studies.draws import uniform_chunk

@@ -39,7 +39,17 @@ class PointFloors:
 def point_floors(spec: Any, on_engine: bool = False) -> PointFloors:
     """The step-down floor of every operating point of a validated spec
     (:class:`hydrocreep.specfile.models.DesignSpec`), as judge gives it (:func:`gating_floors`:
-    on the exact engine where ``on_engine``, else the closed form's :func:`step_down_floor`)."""
+    on the exact engine where ``on_engine``, else the closed form's :func:`step_down_floor`).
+
+    Parameters
+    ----------
+    spec : the validated spec (DesignSpec)
+    on_engine : whether the floors are the exact engine's (else the closed form's)
+
+    Returns
+    -------
+    floors : PointFloors, each point's step-down floor, [m^3/s], with its conditions
+    """
     from hydrocreep.model.assessment import assess_points
 
     transformer, fluid, conditions = spec.judge_inputs()

@@ -30,7 +30,17 @@ class Uncertainty:
     absolute: dict[str, float] = field(default_factory=dict)
 
     def sigma(self, quantity: str, reading: FloatArray) -> FloatArray:
-        """The uncertainty of ``reading`` (SI) of ``quantity`` (``pressure``, ``speed``, ``flow``)."""
+        """The uncertainty of ``reading`` (SI) of ``quantity`` (``pressure``, ``speed``, ``flow``).
+
+        Parameters
+        ----------
+        quantity : ``pressure``, ``speed`` or ``flow``
+        reading : the readings, SI ([Pa], [rad/s], [m^3/s])
+
+        Returns
+        -------
+        sigma : each reading's standard uncertainty, in its unit, of the shape of ``reading``
+        """
         return np.hypot(self.relative.get(quantity, 0.0) * np.abs(reading), self.absolute.get(quantity, 0.0))
 
 
@@ -44,7 +54,16 @@ _ENTRY = re.compile(r"^\s*(?P<name>[a-z_]+)\s*=\s*(?P<value>.+?)\s*$")
 
 def parse_uncertainty(text: str) -> Uncertainty:
     """``flow=2%,speed=1%,pressure=0.05 MPa``: each quantity's uncertainty, a percentage of the
-    reading or a value with its unit. Raises :class:`InputError` naming the entry."""
+    reading or a value with its unit. Raises :class:`InputError` naming the entry.
+
+    Parameters
+    ----------
+    text : the entries, ``flow=2%,speed=1%,pressure=0.05 MPa``
+
+    Returns
+    -------
+    uncertainty : Uncertainty, each quantity's relative [-] and absolute (SI) uncertainty
+    """
     from hydrocreep.specfile.units import DIMENSIONS, UnitError, parse_quantity
 
     relative: dict[str, float] = {}

@@ -79,7 +79,17 @@ def require_salib() -> None:
 def sensitivity_bytes(samples: int, dimensions: int) -> int:
     """The memory [bytes] the Sobol' indices of ``samples`` base draws of ``dimensions`` tolerances
     take at most: SALib's bootstrap, or before it Saltelli's draws and their margins with the
-    chunk of them being judged."""
+    chunk of them being judged.
+
+    Parameters
+    ----------
+    samples : the base draws
+    dimensions : the number of tolerances
+
+    Returns
+    -------
+    size : the memory, [bytes]
+    """
     runs = samples * (dimensions + 2)
     judging = 8 * (dimensions + 1) * runs + JUDGING_BYTES * min(CHUNK, runs)
     return max(samples * _saltelli_bytes(dimensions), judging)
@@ -91,7 +101,13 @@ def _saltelli_bytes(dimensions: int) -> int:
 
 def check_sensitivity_memory(samples: int, dimensions: int) -> None:
     """Refuse Sobol' indices that would take more than :data:`~hydrocreep.studies.draws.MEMORY_LIMIT`,
-    with the base draws that fit (checked before the study, not after its draws)."""
+    with the base draws that fit (checked before the study, not after its draws).
+
+    Parameters
+    ----------
+    samples : the base draws
+    dimensions : the number of tolerances
+    """
     need = sensitivity_bytes(samples, dimensions)
     if need > MEMORY_LIMIT:
         fits = MEMORY_LIMIT // _saltelli_bytes(dimensions)
@@ -105,7 +121,19 @@ def sobol_indices(model: Callable[[FloatArray], FloatArray], names: Sequence[str
     """First-order and total Sobol' indices of ``model(u)`` (u: uniform numbers in (0, 1), one
     column an input, mapped to the inputs' laws by the model itself), by SALib: Saltelli's
     sampling (a scrambled Sobol' sequence, ``samples`` base draws, ``samples (d + 2)`` model runs)
-    and the estimators of Saltelli (2010) and Jansen (1999), with 95 % bootstrap intervals."""
+    and the estimators of Saltelli (2010) and Jansen (1999), with 95 % bootstrap intervals.
+
+    Parameters
+    ----------
+    model : ``model(u)``, the output of each row of u (uniform numbers in (0, 1), shape (runs, d))
+    names : the inputs' names, one a column of u
+    samples : the base draws
+    seed : the seed of Saltelli's sampling
+
+    Returns
+    -------
+    indices : list of Sensitivity, one an input, [-]
+    """
     try:
         from SALib.analyze import sobol as analyze
         from SALib.sample import sobol as sample
@@ -137,7 +165,22 @@ def sobol_sensitivity(spec: DesignSpec, index: int, tolerances: Sequence[Toleran
     The draws are judged :data:`~hydrocreep.studies.draws.CHUNK` at a time, and refused as the
     study's own are where a model quantity overflows (:meth:`CreepAssessment.non_finite`), at the point's line of
     ``loaded``: Saltelli's estimators combine each base draw with its d + 1 recombinations, so
-    leaving some draws out would not estimate the indices of the tolerances' laws at all."""
+    leaving some draws out would not estimate the indices of the tolerances' laws at all.
+
+    Parameters
+    ----------
+    spec : DesignSpec, the validated spec
+    index : the operating point's index
+    tolerances : the spec's tolerances
+    samples : the base draws
+    seed : the seed of Saltelli's sampling
+    loaded : the spec as read, to name the point's line in a refusal, or None
+
+    Returns
+    -------
+    indices : list of Sensitivity, ranked by the total index, [-]
+    of : what the indices are of, ``margin`` (Z/Z0) or ``creep indicator`` (with why, where there are none)
+    """
     evaluate = _evaluator(spec, index, tolerances)
     judged: list[tuple[FloatArray, NDArray[np.bool_]]] = []
 

@@ -94,13 +94,23 @@ class SteadyMap:
 
     @property
     def rows(self) -> int:
+        """The number of rows (steady states) of the map."""
         return int(self.lines.size)
 
 
 def read_map(path: str | os.PathLike[str]) -> SteadyMap:
     """Read a map of steady states (see the module's docstring). Raises :class:`SpecError`
     naming the file and line of what is wrong: a missing column, a cell that is no number, a
-    speed that is not positive (a steady state of Eq. 5 turns), a date that is no ISO date."""
+    speed that is not positive (a steady state of Eq. 5 turns), a date that is no ISO date.
+
+    Parameters
+    ----------
+    path : the map's CSV file
+
+    Returns
+    -------
+    steady : SteadyMap, the steady states, SI
+    """
     from hydrocreep.specfile.yaml_source import read_text
 
     name = os.fspath(path)

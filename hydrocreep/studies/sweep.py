@@ -75,12 +75,34 @@ class SweepAxis:
     log: bool = False
 
     def to_display(self, value: Any) -> Any:
+        """A value of the axis in the parameter's display unit (a bulk modulus stays one).
+
+        Parameters
+        ----------
+        value : a value of the axis, SI (a float or an array)
+
+        Returns
+        -------
+        shown : the value in the parameter's display unit
+        """
         return self.parameter.shown(value)
 
     def display_values(self) -> FloatArray:
+        """The axis's values in the parameter's display unit.
+
+        Returns
+        -------
+        values : the axis's values in the parameter's display unit, shape (n,)
+        """
         return cast(FloatArray, self.to_display(self.values))
 
     def label(self) -> str:
+        """The axis's label: the parameter's path and its display unit.
+
+        Returns
+        -------
+        label : the parameter's path and display unit, ``load_flow [L/min]``
+        """
         unit = f" [{self.parameter.display_unit}]" if self.parameter.display_unit else " [-]"
         return f"{self.parameter.path}{unit}"
 
@@ -134,6 +156,12 @@ class Sweep:
     closed_form_reason: str = ""
 
     def boundaries(self) -> tuple[Boundary, ...]:
+        """The changes of verdict along the first axis, as located when the sweep ran.
+
+        Returns
+        -------
+        boundaries : tuple of Boundary, the changes of verdict along the first axis (SI)
+        """
         return self.found
 
     @property
@@ -256,7 +284,7 @@ def run_sweep(spec: Any, axes: Sequence[SweepAxis] | Mapping[str, Any], *, point
 
     Returns
     -------
-    Sweep
+    sweep : Sweep
         The grid's assessment (SI) and its verdict boundaries (:meth:`Sweep.boundaries`).
     """
     from hydrocreep.specfile.coercion import as_design_spec
@@ -459,7 +487,17 @@ def _with_the_oil(axis: SweepAxis, spec: DesignSpec) -> SweepAxis:
 def bind(parameter: Parameter, spec: DesignSpec) -> Parameter:
     """The parameter as it acts on this spec's solver inputs: the oil temperature becomes the
     viscosity of the spec's oil at each value (a SweepError where the fluid has one viscosity);
-    every other parameter is a field of the solver and stays as it is."""
+    every other parameter is a field of the solver and stays as it is.
+
+    Parameters
+    ----------
+    parameter : Parameter, the parameter as the registry gives it
+    spec : DesignSpec, the spec swept
+
+    Returns
+    -------
+    parameter : Parameter, acting on the spec's solver inputs
+    """
     if parameter.path != "temperature":
         return parameter
     if not spec.fluid.temperature_dependent:
@@ -469,7 +507,18 @@ def bind(parameter: Parameter, spec: DesignSpec) -> Parameter:
 
 
 def parameter_of(path: str, spec: DesignSpec, action: str = "sweep") -> Parameter:
-    """:func:`parameter_named` bound to ``spec`` (:func:`bind`)."""
+    """:func:`parameter_named` bound to ``spec`` (:func:`bind`).
+
+    Parameters
+    ----------
+    path : a dotted spec path
+    spec : DesignSpec, the spec it acts on
+    action : what is done with it (``sweep``, ``fit``), named in an error
+
+    Returns
+    -------
+    parameter : Parameter, bound to ``spec``
+    """
     return bind(parameter_named(path, action), spec)
 
 
@@ -501,7 +550,19 @@ def parameter_named(path: str, action: str = "sweep", aliases: Mapping[str, str]
                     known: Sequence[str] | None = None) -> Parameter:
     """The parameter at a dotted spec path, or a SweepError saying it cannot be ``action``-ed
     (swept, fitted) and listing the names that can: the ``aliases`` (short names of paths,
-    resolved here) and the paths, ``known`` (default: every sweepable path)."""
+    resolved here) and the paths, ``known`` (default: every sweepable path).
+
+    Parameters
+    ----------
+    path : a dotted spec path, or one of ``aliases``
+    action : what is done with it (``sweep``, ``fit``), named in an error
+    aliases : short name -> dotted path, or None
+    known : the paths that can be ``action``-ed; None: every sweepable path
+
+    Returns
+    -------
+    parameter : Parameter
+    """
     aliases = aliases or {}
     parameter = SWEEPABLE.get(aliases.get(path, path))
     if parameter is None:
@@ -530,7 +591,19 @@ def round_steps(low: float, high: float, parameter: Parameter, log: bool = False
     """Values from ``low`` to ``high`` [SI] at round steps of the display unit, the ends
     included: the finest step of 1, 2 or 5 times a power of ten that gives at most ``most``
     values (``10..60 L/min``: 10, 12, ..., 60); with ``log``, the finest of the decade series
-    1-2-5, 1-2-3-5 and 1 to 9 (times the powers of ten) that does."""
+    1-2-5, 1-2-3-5 and 1 to 9 (times the powers of ten) that does.
+
+    Parameters
+    ----------
+    low, high : the range's ends, SI
+    parameter : Parameter, whose display unit the steps are round in
+    log : whether the steps are logarithmic
+    most : the most values
+
+    Returns
+    -------
+    values : the values, SI, ascending
+    """
     a, b = sorted(float(v) for v in parameter.shown(np.array([low, high])))
     if log:
         candidates = [(1, 2, 3, 4, 5, 6, 7, 8, 9), (1, 2, 3, 5), (1, 2, 5), (1,)]
@@ -554,7 +627,20 @@ def axes_from_text(
     log: bool = False, param2: str | None = None, range2: str | None = None, values2: str | None = None,
     points2: int | None = 50, log2: bool = False,
 ) -> list[SweepAxis]:
-    """The one or two axes of a sweep as the command line gives them (see :func:`axis_from_text`)."""
+    """The one or two axes of a sweep as the command line gives them (see :func:`axis_from_text`).
+
+    Parameters
+    ----------
+    param, param2 : the first and second axis's dotted spec path (``param2`` None: one axis)
+    range_text, range2 : each axis's range with its unit (``"10..50 L/min"``), or None
+    values_text, values2 : each axis's values with their unit (``"10 MPa, 15 MPa"``), or None
+    points, points2 : each axis's number of values in its range; None: at round steps
+    log, log2 : whether each axis's values are spaced logarithmically
+
+    Returns
+    -------
+    axes : list of SweepAxis, one or two
+    """
     axes = [axis_from_text(param, range_text, values_text, points, log)]
     if param2 is not None:
         axes.append(axis_from_text(param2, range2, values2, points2, log2))
@@ -567,7 +653,20 @@ def axis_from_text(path: str, range_text: str | None = None, values_text: str | 
                    points: int | None = 50, log: bool = False) -> SweepAxis:
     """A sweep axis from the command line: ``--range "1e-4 kg*m^2..1 kg*m^2" --points 50 [--log]``
     or ``--values "10 MPa, 15 MPa, 21 MPa"``; every value is checked as the spec checks it.
-    ``points`` None: the range at round steps (:func:`round_steps`)."""
+    ``points`` None: the range at round steps (:func:`round_steps`).
+
+    Parameters
+    ----------
+    path : the dotted spec path
+    range_text : the range with its unit (``"10..50 L/min"``), or None
+    values_text : the values with their unit (``"10 MPa, 15 MPa"``), or None
+    points : the number of values in the range; None: at round steps
+    log : whether the values are spaced logarithmically
+
+    Returns
+    -------
+    axis : SweepAxis, its values SI
+    """
     parameter = parameter_named(path)
     if (range_text is None) == (values_text is None):
         raise SweepError(f"{path}: give either a range ('A..B') or a list of values ('a, b, c')")
@@ -615,7 +714,17 @@ def margin_crossings(sweep: Sweep, level: float) -> list[tuple[float, bool]]:
     field's SI value located between the two grid values that straddle it by Brent's method on
     that margin (to 1e-12 relative on the closed form; on the engine to where its k*, located to
     :data:`~hydrocreep.engines.fidelity.MARGIN_RTOL`, crosses), and whether the margin is above
-    ``level`` past it (``rising``: for values above it)."""
+    ``level`` past it (``rising``: for values above it).
+
+    Parameters
+    ----------
+    sweep : Sweep, a 1-D sweep
+    level : the gate's ``min_margin``, [-]
+
+    Returns
+    -------
+    crossings : list of (value, rising): the swept field's SI value, and whether the margin is above ``level`` past it
+    """
     from scipy.optimize import brentq
 
     if len(sweep.axes) != 1:

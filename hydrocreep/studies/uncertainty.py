@@ -154,7 +154,19 @@ def wilson_interval(successes: int, trials: int, confidence: float = 0.95) -> tu
     ``(k + z^2/2 ± z sqrt(k (n-k)/n + z^2/4)) / (n + z^2)``, z the normal quantile of
     (1 + confidence)/2. Written out rather than taken from ``scipy.stats.binomtest``, which gives
     the same interval (the tests compare them), because importing scipy.stats costs 0.9 s here,
-    longer than judging a million draws."""
+    longer than judging a million draws.
+
+    Parameters
+    ----------
+    successes : k, the draws that creep
+    trials : n, the draws
+    confidence : the interval's confidence level, [-]
+
+    Returns
+    -------
+    low : the interval's lower end, [-]
+    high : its upper end, [-]
+    """
     from scipy.special import ndtri
 
     z = float(ndtri(0.5 + confidence / 2.0))
@@ -171,7 +183,22 @@ def study_bytes(samples: int, dimensions: int, sampler: Sampler, together: int =
     judges ``together`` points on each pass over the chunks, in work units of ``step`` draws: the
     kept draws (``copies`` 2 where a cluster hands back a pass's results all at once), the chunk
     being judged and, with ``lhs``, the hypercube of all draws (more while it is made than after);
-    ``kept_bytes`` what a draw keeps at a point (:data:`KEPT_BYTES`, twice that on the engine)."""
+    ``kept_bytes`` what a draw keeps at a point (:data:`KEPT_BYTES`, twice that on the engine).
+
+    Parameters
+    ----------
+    samples : the draws
+    dimensions : the number of tolerances
+    sampler : Sampler, ``random``, ``sobol`` or ``lhs``
+    together : the points judged on each pass
+    step : the draws of a work unit
+    copies : 2 where a cluster hands back a pass's results at once, else 1
+    kept_bytes : what a draw keeps at a point, [bytes]
+
+    Returns
+    -------
+    size : the memory, [bytes]
+    """
     unit = min(step, samples)
     judging = JUDGING_BYTES * unit + _JUDGED_BYTES * unit * together
     kept = kept_bytes * copies * together * samples
@@ -186,7 +213,22 @@ def point_groups(samples: int, points: int, dimensions: int, sampler: Sampler, s
     """The operating points judged together on each pass over the draws: as many as keep at most
     :data:`GROUP_BYTES` together (at least one), in groups of even size. A study that would hold
     more than :data:`~hydrocreep.studies.draws.MEMORY_LIMIT` with one point a pass is refused,
-    with the samples that fit."""
+    with the samples that fit.
+
+    Parameters
+    ----------
+    samples : the draws
+    points : the number of operating points
+    dimensions : the number of tolerances
+    sampler : Sampler, ``random``, ``sobol`` or ``lhs``
+    step : the draws of a work unit
+    copies : 2 where a cluster hands back a pass's results at once, else 1
+    kept_bytes : what a draw keeps at a point, [bytes]
+
+    Returns
+    -------
+    groups : list of ranges of point indices, one a pass
+    """
     need = study_bytes(samples, dimensions, sampler, 1, step, copies, kept_bytes)
     if need > MEMORY_LIMIT:
         fits = samples
@@ -265,7 +307,27 @@ def judge_chunk(spec: DesignSpec, tolerances: Sequence[Tolerance], sampler: Samp
     reason) and drawn again. At ``nonlinear`` with ``engine_quantiles`` the margin, flow and speed
     are the exact engine's (:func:`_engine_numbers`) and the closed form's come beside them; else
     they are the closed form's. ``block`` is those rows of a Latin hypercube (``lhs``). A pure
-    function of its arguments (what a cluster worker runs)."""
+    function of its arguments (what a cluster worker runs).
+
+    Parameters
+    ----------
+    spec : DesignSpec, the validated spec
+    tolerances : the spec's tolerances
+    sampler : Sampler, ``random``, ``sobol`` or ``lhs``
+    seed : the study's seed
+    index : the chunk's index
+    size : the chunk's size, in draws
+    block : those rows of the Latin hypercube (``lhs``), or None
+    rows : ``(start, stop)`` of the rows judged; None: all
+    fidelity : the fidelity the verdicts are counted at
+    override : a field's path and SI value replacing the spec's at every point, or None
+    points : the operating points' indices; None: every one
+    engine_quantiles : whether at ``nonlinear`` the margin, flow and speed are the engine's
+
+    Returns
+    -------
+    results : list of ChunkResult, one a point: verdict counts, margins [-], lowest stable flows [m^3/s] and speeds [rad/s]
+    """
     start, stop = rows if rows is not None else (0, size)
     u = uniform_chunk(sampler, seed, index, stop, len(tolerances), block, start)
     found: list[ChunkResult] = []
@@ -411,39 +473,6 @@ def uncertainty(spec: Any, *, samples: int = 10_000, seed: int = 0, sampler: Sam
                 override: tuple[str, float] | None = None, engine_quantiles: bool = True) -> UncertaintyStudy:
     """The creep probability of every operating point of ``spec`` over its tolerances.
 
-    Parameters
-    ----------
-    spec : str, os.PathLike, LoadedSpec, DesignSpec or mapping
-        Anything :func:`hydrocreep.specfile.coercion.as_loaded_spec` takes (a loaded spec's
-        lines locate a point judge cannot trust, which is refused); it must have ``tolerances:``.
-    samples : int
-        Units drawn (1 to about 20 million).
-    seed : int
-        Seed of the draws (0 to 2**63 - 1): the same seed gives the same numbers.
-    sampler : str
-        ``random``, ``sobol`` (scrambled Sobol' sequence) or ``lhs`` (Latin hypercube).
-    fidelity : str
-        ``nonlinear`` (the default: the exact engine), ``linear`` (the closed form, Eq. 15-36) or
-        ``piston`` (below).
-    sensitivity : bool
-        Also the Sobol' indices of the closed form's margin Z/Z0 for each tolerance.
-    sensitivity_samples : int
-        Base draws of the Sobol' indices (64 to 65,536; N (d + 2) runs).
-    map_chunks, progress : callable, optional
-        A cluster's map and a progress callback (below).
-    override : tuple of (str, float), optional
-        A field's path and SI value that replace the spec's at every point (a curve's step).
-    engine_quantiles : bool
-        At ``nonlinear``, the margin and lowest-stable quantiles on the engine too (default); without,
-        the verdicts alone are the engine's (what a creep-probability gate needs, one start-up a
-        draw) and the quantiles the closed form's.
-
-    Returns
-    -------
-    UncertaintyStudy
-        Per point the creep probability with its 95 % interval, the margin's and the lowest
-        stable flow's and speed's quantiles (SI), and the Sobol' indices where asked.
-
     At ``nonlinear`` every number is the exact engine's: each draw's verdict, margin k* and lowest
     stable flow and speed (:func:`_engine_numbers`), and the nominal margin; the closed form's
     quantiles and nominal Z/Z0 come beside them (``linear_*``). The Sobol' indices are those of the
@@ -457,6 +486,39 @@ def uncertainty(spec: Any, *, samples: int = 10_000, seed: int = 0, sampler: Sam
     order of k; by default they are judged here. ``progress(done, total)`` is called as chunks
     finish, and with ``sensitivity`` as each point's Sobol' indices are found after them (one
     step a point, so that the count reaches its total only when the study is done).
+
+    Parameters
+    ----------
+    spec : str, os.PathLike, LoadedSpec, DesignSpec or mapping
+        Anything :func:`hydrocreep.specfile.coercion.as_loaded_spec` takes (a loaded spec's
+        lines locate a point judge cannot trust, which is refused); it must have ``tolerances:``.
+    samples : int
+        Units drawn (1 to about 20 million).
+    seed : int
+        Seed of the draws (0 to 2**63 - 1): the same seed gives the same numbers.
+    sampler : str
+        ``random``, ``sobol`` (scrambled Sobol' sequence) or ``lhs`` (Latin hypercube).
+    fidelity : str
+        ``nonlinear`` (the default: the exact engine), ``linear`` (the closed form, Eq. 15-36) or
+        ``piston`` (above).
+    sensitivity : bool
+        Also the Sobol' indices of the closed form's margin Z/Z0 for each tolerance.
+    sensitivity_samples : int
+        Base draws of the Sobol' indices (64 to 65,536; N (d + 2) runs).
+    map_chunks, progress : callable, optional
+        A cluster's map and a progress callback (above).
+    override : tuple of (str, float), optional
+        A field's path and SI value that replace the spec's at every point (a curve's step).
+    engine_quantiles : bool
+        At ``nonlinear``, the margin and lowest-stable quantiles on the engine too (default); without,
+        the verdicts alone are the engine's (what a creep-probability gate needs, one start-up a
+        draw) and the quantiles the closed form's.
+
+    Returns
+    -------
+    study : UncertaintyStudy
+        Per point the creep probability with its 95 % interval, the margin's and the lowest
+        stable flow's and speed's quantiles (SI), and the Sobol' indices where asked.
     """
     from hydrocreep.specfile.coercion import as_loaded_spec
 
