@@ -26,7 +26,7 @@ from griffe import Docstring, DocstringSection, DocstringSectionKind
 PACKAGE = Path(__file__).resolve().parent.parent / "hydrocreep"
 
 # the sub-packages of hydrocreep/ whose public functions are documented so
-DOCUMENTED = ("model", "engines", "specfile", "studies")
+DOCUMENTED = ("model", "engines", "specfile", "studies", "gate")
 
 # file relative to hydrocreep/ -> why its docstrings are not held to the rule yet
 _CHANGING = (
@@ -34,6 +34,7 @@ _CHANGING = (
     "changes do not collide line by line"
 )
 LEFT_OUT: dict[str, str] = {
+    "gate/engine_advice.py": _CHANGING,
     "studies/rig.py": _CHANGING,
     "studies/simulate.py": _CHANGING,
 }

@@ -56,12 +56,30 @@ class Adoption:
     severities: Severities = field(default_factory=Severities)
 
     def project_file(self, design: DesignJudgement) -> str | None:
-        """The spec's path relative to the project root, as a baseline matches it."""
+        """The spec's path relative to the project root, as a baseline matches it.
+
+        Parameters
+        ----------
+        design : DesignJudgement, a judged spec
+
+        Returns
+        -------
+        path : the spec's path from the project root, with forward slashes, or None
+        """
         return None if self.root is None else project_path(design.loaded.path, self.root)
 
     def lowered_gate(self, design: DesignJudgement) -> tuple[float, float] | None:
         """(the spec's own ``gate.min_margin``, the config's) when the config lowers a gate the
-        spec writes (itself or in a base it extends), else None."""
+        spec writes (itself or in a base it extends), else None.
+
+        Parameters
+        ----------
+        design : DesignJudgement, a judged spec
+
+        Returns
+        -------
+        gates : (the spec's ``min_margin``, the config's), [-], or None
+        """
         gate = design.loaded.spec.gate
         if self.config_min_margin is None or "min_margin" not in gate.model_fields_set:
             return None
@@ -69,72 +87,202 @@ class Adoption:
         return (own, self.config_min_margin) if self.config_min_margin < own else None
 
     def waiver_of(self, design: DesignJudgement, index: int, rule: str) -> Waiver | None:
-        """The waiver that accepts the point's ``rule``, or None."""
+        """The waiver that accepts the point's ``rule``, or None.
+
+        Parameters
+        ----------
+        design : DesignJudgement, a judged spec
+        index : the point's index
+        rule : the rule id
+
+        Returns
+        -------
+        waiver : Waiver, or None
+        """
         return self.waived.get((design.loaded.path, index, rule))
 
     def waivers_at(self, design: DesignJudgement, index: int) -> list[Waiver]:
-        """The waivers that accept rules the point breaks, in rule order."""
+        """The waivers that accept rules the point breaks, in rule order.
+
+        Parameters
+        ----------
+        design : DesignJudgement, a judged spec
+        index : the point's index
+
+        Returns
+        -------
+        waivers : list of Waiver, in rule order
+        """
         found = (self.waived.get((design.loaded.path, index, rule)) for rule in failure_rule_ids(design, index))
         return [waiver for waiver in found if waiver is not None]
 
     def expired_at(self, design: DesignJudgement, index: int, rule: str | None = None) -> list[Waiver]:
-        """The expired waivers of the rules the point breaks (of ``rule`` only, if given), in rule order."""
+        """The expired waivers of the rules the point breaks (of ``rule`` only, if given), in rule order.
+
+        Parameters
+        ----------
+        design : DesignJudgement, a judged spec
+        index : the point's index
+        rule : the one rule id to look at, or None (every rule the point breaks)
+
+        Returns
+        -------
+        waivers : list of the expired Waiver, in rule order
+        """
         rules = failure_rule_ids(design, index) if rule is None else (rule,)
         found = (self.expired.get((design.loaded.path, index, name)) for name in rules)
         return [waiver for waiver in found if waiver is not None]
 
     def unwaived_rules(self, design: DesignJudgement, index: int) -> tuple[str, ...]:
-        """The rules the point breaks that no waiver accepts."""
+        """The rules the point breaks that no waiver accepts.
+
+        Parameters
+        ----------
+        design : DesignJudgement, a judged spec
+        index : the point's index
+
+        Returns
+        -------
+        rules : tuple of rule ids, in rule order
+        """
         return tuple(rule for rule in failure_rule_ids(design, index)
                      if (design.loaded.path, index, rule) not in self.waived)
 
     def blocking_rules(self, design: DesignJudgement, index: int) -> tuple[str, ...]:
-        """The rules the point breaks that no waiver accepts and whose severity is ``error``."""
+        """The rules the point breaks that no waiver accepts and whose severity is ``error``.
+
+        Parameters
+        ----------
+        design : DesignJudgement, a judged spec
+        index : the point's index
+
+        Returns
+        -------
+        rules : tuple of rule ids, in rule order
+        """
         return tuple(rule for rule in self.unwaived_rules(design, index) if self.severities.blocks(rule))
 
     def below_error(self, design: DesignJudgement, index: int) -> bool:
         """Whether the point fails the gate, is not waived, and every rule of it no waiver accepts
-        has a severity below ``error`` (a warning, an info, ignored): it does not fail the run."""
+        has a severity below ``error`` (a warning, an info, ignored): it does not fail the run.
+
+        Parameters
+        ----------
+        design : DesignJudgement, a judged spec
+        index : the point's index
+
+        Returns
+        -------
+        below : bool
+        """
         return not design.passed[index] and not self.waived_point(design, index) and not self.blocking_rules(design, index)
 
     def waived_point(self, design: DesignJudgement, index: int) -> bool:
-        """Whether the point fails the gate and a waiver accepts every rule it breaks."""
+        """Whether the point fails the gate and a waiver accepts every rule it breaks.
+
+        Parameters
+        ----------
+        design : DesignJudgement, a judged spec
+        index : the point's index
+
+        Returns
+        -------
+        waived : bool
+        """
         return not design.passed[index] and not self.unwaived_rules(design, index)
 
     def change_at(self, design: DesignJudgement, index: int) -> PointChange | None:
-        """The point against the baseline, or None without one."""
+        """The point against the baseline, or None without one.
+
+        Parameters
+        ----------
+        design : DesignJudgement, a judged spec
+        index : the point's index
+
+        Returns
+        -------
+        change : PointChange, or None
+        """
         return None if self.baseline is None else self.baseline.changes.get((design.loaded.path, index))
 
     def unknown_rules(self, design: DesignJudgement, index: int) -> tuple[str, ...]:
         """The rules of :meth:`blocking_rules` the baseline does not know the point to break
-        (:attr:`~hydrocreep.gate.baseline.PointChange.new_rules`); none without a baseline."""
+        (:attr:`~hydrocreep.gate.baseline.PointChange.new_rules`); none without a baseline.
+
+        Parameters
+        ----------
+        design : DesignJudgement, a judged spec
+        index : the point's index
+
+        Returns
+        -------
+        rules : tuple of rule ids
+        """
         change = self.change_at(design, index)
         new = () if change is None else change.new_rules
         return tuple(rule for rule in self.blocking_rules(design, index) if rule in new)
 
     def known_at(self, design: DesignJudgement, index: int) -> bool:
         """Whether the point's failure is one the baseline knew, by every rule that fails the run,
-        and that got no worse."""
+        and that got no worse.
+
+        Parameters
+        ----------
+        design : DesignJudgement, a judged spec
+        index : the point's index
+
+        Returns
+        -------
+        known : bool
+        """
         change = self.change_at(design, index)
         return (change is not None and not design.passed[index] and not change.blocks
                 and not self.unknown_rules(design, index))
 
     def blocks(self, design: DesignJudgement, index: int) -> bool:
         """Whether the point fails the run: it fails the gate, a rule it breaks of severity
-        ``error`` has no waiver that applies, and the baseline (if any) does not know it."""
+        ``error`` has no waiver that applies, and the baseline (if any) does not know it.
+
+        Parameters
+        ----------
+        design : DesignJudgement, a judged spec
+        index : the point's index
+
+        Returns
+        -------
+        blocks : bool
+        """
         if design.passed[index] or self.waived_point(design, index) or not self.blocking_rules(design, index):
             return False
         return not self.known_at(design, index)
 
     def blocking_points(self, report: JudgeReport) -> int:
-        """The points that fail the run (:meth:`blocks`)."""
+        """The points that fail the run (:meth:`blocks`).
+
+        Parameters
+        ----------
+        report : JudgeReport, the run
+
+        Returns
+        -------
+        count : the number of points that fail the run
+        """
         if report.tally is not None:
             return int(report.tally.blocking_points)
         return sum(self.blocks(design, index) for design in report.designs for index in range(len(design.passed)))
 
     def blocking_count(self, report: JudgeReport) -> int:
         """Failures that fail the run: points, unused waivers with ``strict_waivers`` (the
-        ``unused-waiver`` rule an error), and the notes the severities make errors."""
+        ``unused-waiver`` rule an error), and the notes the severities make errors.
+
+        Parameters
+        ----------
+        report : JudgeReport, the run
+
+        Returns
+        -------
+        count : the number of failures that fail the run
+        """
         from hydrocreep.gate.notes import note_sites
 
         points = self.blocking_points(report)
@@ -145,7 +293,17 @@ class Adoption:
 
     def accepted_counts(self, report: JudgeReport) -> tuple[int, int]:
         """(waived: every rule waived, known from the baseline) failing points; a point whose
-        rules are all below ``error`` is neither (:meth:`below_error_count`)."""
+        rules are all below ``error`` is neither (:meth:`below_error_count`).
+
+        Parameters
+        ----------
+        report : JudgeReport, the run
+
+        Returns
+        -------
+        waived : the failing points whose every rule is waived
+        known : the failing points the baseline knows
+        """
         if report.tally is not None:
             return len(report.tally.waived), int(report.tally.known)
         waived = known = 0
@@ -160,7 +318,16 @@ class Adoption:
         return waived, known
 
     def below_error_count(self, report: JudgeReport) -> int:
-        """The failing points that do not fail the run by their rules' severities alone."""
+        """The failing points that do not fail the run by their rules' severities alone.
+
+        Parameters
+        ----------
+        report : JudgeReport, the run
+
+        Returns
+        -------
+        count : the number of such points
+        """
         if report.tally is not None:
             return int(report.tally.below_error)
         return sum(self.below_error(design, index) for design in report.designs for index in range(len(design.passed)))
@@ -173,7 +340,25 @@ def adopt(report: JudgeReport, *, today: datetime.date | None = None, strict_wai
     """Attach to ``report`` what its gate accepts (its waivers matched on ``today``, the
     comparison with the ``baseline``, its paths from the project ``root``, the rules'
     ``severities``: by default, each rule's, ``unused-waiver`` an error with ``strict_waivers``)
-    and return it; ``config_min_margin``: the gate the project ``config`` set for every spec, if it did."""
+    and return it; ``config_min_margin``: the gate the project ``config`` set for every spec, if it did.
+
+    Parameters
+    ----------
+    report : JudgeReport, the run
+    today : the day the waivers are matched on; None: today
+    strict_waivers : whether an unused waiver is an error
+    baseline : Baseline, the baseline read, or None
+    root : the project root the paths are taken from; None: the working folder
+    ratchet : how far a known failure's margin may fall before it blocks, relative, [-]
+    exit_zero : whether the run exits 0 whatever fails (``--exit-zero``)
+    config : ProjectConfig, the project config read, or None
+    config_min_margin : the config's min-margin when it is the gate, [-], or None
+    severities : Severities, each rule's; None: the defaults
+
+    Returns
+    -------
+    report : JudgeReport, ``report`` itself, with its Adoption
+    """
     match = match_waivers(report, today or datetime.date.today())
     comparison = compare_with_baseline(report, baseline, root, ratchet) if baseline is not None else None
     chosen = severities if severities is not None else resolve_severities(strict_waivers=strict_waivers)
@@ -206,7 +391,12 @@ class JudgeOptions:
     units: str | None = None
 
     def files_read(self) -> set[str]:
-        """The config and baseline files read (no output may be written over them)."""
+        """The config and baseline files read (no output may be written over them).
+
+        Returns
+        -------
+        paths : set of the files' paths, as named
+        """
         return {path for path in (self.config.path if self.config else None, self.baseline) if path}
 
 
@@ -216,7 +406,27 @@ def judge_options(paths: Sequence[str], config_file: str | None, no_config: bool
                   warn: Sequence[str] | None = None, ignore: Sequence[str] | None = None,
                   strict_waivers: bool = False, units: str | None = None) -> JudgeOptions:
     """Resolve a judge run's options (see :class:`JudgeOptions`); the baseline is read here,
-    before any point is judged, so that a wrong file fails at once."""
+    before any point is judged, so that a wrong file fails at once.
+
+    Parameters
+    ----------
+    paths : the paths judged, as named
+    config_file : the config named (``--config``), or None
+    no_config : whether no config is read (``--no-config``)
+    min_margin : ``--min-margin``, [-], or None
+    max_creep_probability : ``--max-creep-probability``, [-], or None
+    fidelity : ``--fidelity``, or None
+    exclude : ``--exclude`` globs, or None
+    extends_root : ``--extends-root``, or None
+    baseline : ``--baseline``'s file, or None
+    select, warn, ignore : the rule ids of ``--select``, ``--warn``, ``--ignore``, or None
+    strict_waivers : ``--strict-waivers``
+    units : ``--units``, or None
+
+    Returns
+    -------
+    options : JudgeOptions, with the config and the baseline read
+    """
     from hydrocreep.errors import InputError
 
     if config_file is not None and no_config:
@@ -266,7 +476,17 @@ def _baseline(path: str, root: str, fidelity: Fidelity) -> Baseline:
 
 def with_dependents(paths: Sequence[str], options: JudgeOptions) -> list[str]:
     """``paths`` and the specs under the extends root that extend one of them
-    (:mod:`hydrocreep.gate.dependents`); an :class:`InputError` without an extends root."""
+    (:mod:`hydrocreep.gate.dependents`); an :class:`InputError` without an extends root.
+
+    Parameters
+    ----------
+    paths : the spec files named
+    options : JudgeOptions, the run's, with its extends root
+
+    Returns
+    -------
+    paths : list of ``paths`` and their dependents
+    """
     from hydrocreep.errors import InputError
     from hydrocreep.gate.dependents import dependents
 

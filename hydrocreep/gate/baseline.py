@@ -152,7 +152,17 @@ class BaselineComparison:
 
 def project_path(file: str, root: str) -> str:
     """A spec's path relative to the project ``root``, with forward slashes (``-``, standard
-    input, as it is)."""
+    input, as it is).
+
+    Parameters
+    ----------
+    file : the spec's path, as named
+    root : the project root
+
+    Returns
+    -------
+    path : the path from ``root``, with forward slashes
+    """
     if file == "-":
         return file
     try:
@@ -189,7 +199,17 @@ def _document(path: str) -> dict[str, Any]:
 def read_baseline(path: str, root: str | None = None) -> Baseline:
     """The points of a ``judge --format json`` report, keyed from the project ``root`` (default:
     the working folder); an :class:`InputError` naming the file (and the line, or the point)
-    when it is not one."""
+    when it is not one.
+
+    Parameters
+    ----------
+    path : the baseline report's file
+    root : the project root; None: the working folder
+
+    Returns
+    -------
+    baseline : Baseline, its points by key
+    """
     root = os.path.abspath(os.curdir) if root is None else root
     document = _document(path)
     points: dict[PointKey, BaselinePoint] = {}
@@ -292,7 +312,19 @@ def _rule_list(value: object) -> bool:
 def compare_with_baseline(report: JudgeReport, baseline: Baseline, root: str | None = None,
                           ratchet: float = DEFAULT_RATCHET) -> BaselineComparison:
     """Each point of ``report`` against the ``baseline``'s point of the same key, the paths taken
-    from the project ``root`` (default: the working folder)."""
+    from the project ``root`` (default: the working folder).
+
+    Parameters
+    ----------
+    report : JudgeReport, the run
+    baseline : Baseline, the baseline read
+    root : the project root; None: the working folder
+    ratchet : how far a known failure's margin may fall before it blocks, relative, [-]
+
+    Returns
+    -------
+    comparison : BaselineComparison, each point's change and the baseline's points the run lacks
+    """
     root = os.path.abspath(os.curdir) if root is None else root
     comparison = BaselineComparison(baseline.path, ratchet, fidelity=baseline.fidelity)
     seen: set[PointKey] = set()
@@ -306,7 +338,17 @@ def compare_points(report: JudgeReport, baseline: Baseline, root: str, compariso
                    seen: set[PointKey], judged: set[str]) -> None:
     """Each point of ``report`` against the ``baseline``'s, into ``comparison`` (its change, and
     a failure it fixed); the keys of the points compared added to ``seen``, the project paths of
-    the files to ``judged`` (a folder judged in chunks compares chunk by chunk)."""
+    the files to ``judged`` (a folder judged in chunks compares chunk by chunk).
+
+    Parameters
+    ----------
+    report : JudgeReport, the run (or a chunk of it)
+    baseline : Baseline, the baseline read
+    root : the project root
+    comparison : BaselineComparison, filled in
+    seen : the keys of the points compared, added to
+    judged : the project paths of the files judged, added to
+    """
     for design in report.designs:
         where = project_path(design.loaded.path, root)
         judged.add(where)
@@ -325,7 +367,15 @@ def compare_points(report: JudgeReport, baseline: Baseline, root: str, compariso
 
 def add_missing(baseline: Baseline, comparison: BaselineComparison, seen: set[PointKey], judged: set[str]) -> None:
     """The baseline's points no run compared (``seen``): absent (and fixed, if they failed)
-    where their file was ``judged``, else not judged."""
+    where their file was ``judged``, else not judged.
+
+    Parameters
+    ----------
+    baseline : Baseline, the baseline read
+    comparison : BaselineComparison, filled in
+    seen : the keys of the points the run compared
+    judged : the project paths of the files the run judged
+    """
     # a file the run judged no point of (deleted, left out, unreadable now) tells nothing of its points
     for key, old in baseline.points.items():
         if key in seen:

@@ -57,7 +57,12 @@ class ChunkedJudgement:
         self.report: JudgeReport | None = None
 
     def chunks(self) -> Iterator[JudgeReport]:
-        """Each chunk's adopted report, in file order; :attr:`report` is set after the last."""
+        """Each chunk's adopted report, in file order; :attr:`report` is set after the last.
+
+        Yields
+        ------
+        report : JudgeReport, each chunk's, adopted
+        """
         options = {**self.adoption}
         baseline, root = options.pop("baseline", None), options.get("root")
         skipped: list[tuple[str, str]] = []
@@ -100,7 +105,12 @@ class ChunkedJudgement:
     def whole(self) -> JudgeReport:
         """The run judged whole and adopted, as :func:`~hydrocreep.gate.judge.judge_paths` and
         :func:`~hydrocreep.gate.adoption.adopt` give it (for the rare document that cannot be
-        written in chunks: :mod:`hydrocreep.report.streamed`)."""
+        written in chunks: :mod:`hydrocreep.report.streamed`).
+
+        Returns
+        -------
+        report : JudgeReport, the whole run, adopted
+        """
         from hydrocreep.gate.judge import judge_paths
 
         given = {key: value for key, value in self.judging.items() if key not in ("min_margin", "extends_root")}

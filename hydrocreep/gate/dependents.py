@@ -45,7 +45,18 @@ def _chain(path: str) -> tuple[set[str], bool]:
 def dependents(named: Sequence[str], root: str, exclude: Sequence[str] = ()) -> list[str]:
     """The spec files below ``root`` (not among ``named``) whose ``extends`` chain reaches one of
     the ``named`` files; also those whose chain cannot be read, since they may (judging them
-    reports why they cannot be read)."""
+    reports why they cannot be read).
+
+    Parameters
+    ----------
+    named : the spec files named
+    root : the folder searched (the extends root)
+    exclude : globs of files left out
+
+    Returns
+    -------
+    paths : list of the dependent spec files
+    """
     targets = {os.path.realpath(path) for path in named if os.path.isfile(path)}
     if not targets:
         return []

@@ -77,6 +77,18 @@ def find_spec_files(
     command line, or a named file's own folder.
 
     A path that does not exist, or a folder with no spec in it, is a problem, not silence.
+
+    Parameters
+    ----------
+    paths : the files and folders named
+    skipped : appended to: (path, why) of each file a folder holds but is left out, or None
+    roots : filled in: each file's extends root, or None
+    exclude : globs of files left out
+
+    Returns
+    -------
+    files : list of the spec files, in order
+    problems : list of SpecProblem, the paths that name no spec
     """
     _check_patterns(exclude)
     files: list[str] = []
@@ -112,7 +124,20 @@ def find_spec_files(
 
 def found_files(paths: Sequence[str | os.PathLike[str]], skipped: list[tuple[str, str]], roots: dict[str, str],
                 exclude: Sequence[str]) -> tuple[list[str], list[SpecProblem]]:
-    """:func:`find_spec_files`, and a problem when every file found was skipped."""
+    """:func:`find_spec_files`, and a problem when every file found was skipped.
+
+    Parameters
+    ----------
+    paths : the files and folders named
+    skipped : appended to: (path, why) of each file left out
+    roots : filled in: each file's extends root
+    exclude : globs of files left out
+
+    Returns
+    -------
+    files : list of the spec files, in order
+    problems : list of SpecProblem
+    """
     files, problems = find_spec_files(paths, skipped, roots, exclude)
     if not files and skipped and not problems:
         problems.append(SpecProblem(", ".join(os.fspath(p) for p in paths), None, "",

@@ -15,7 +15,17 @@ __all__ = ["chosen_fidelity"]
 
 def chosen_fidelity(paths: Sequence[str], fidelity: Fidelity | str | None) -> Fidelity:
     """``fidelity`` if given, else the nearest project config's above ``paths``, else the default;
-    an unknown value is an :class:`~hydrocreep.errors.InputError` listing the fidelities."""
+    an unknown value is an :class:`~hydrocreep.errors.InputError` listing the fidelities.
+
+    Parameters
+    ----------
+    paths : the paths judged
+    fidelity : the fidelity given (``--fidelity``), or None
+
+    Returns
+    -------
+    fidelity : Fidelity
+    """
     if fidelity is None:
         config = project_config(paths)
         if config is not None and "fidelity" in config.given and config.fidelity is not None:

@@ -14,7 +14,18 @@ __all__ = ["fitted_spec_problems"]
 def fitted_spec_problems(text: str, file: str, extends_root: str | None = None) -> list[str]:
     """Why ``judge`` would reject the fitted spec ``text`` (to be written as ``file``): it does not
     validate, or a point has no start-up to judge (``invalid-friction``, ``no-breakaway``) or no
-    trustworthy verdict; [] when it would judge it."""
+    trustworthy verdict; [] when it would judge it.
+
+    Parameters
+    ----------
+    text : the fitted spec's text
+    file : the file it is to be written as
+    extends_root : the folder its ``extends`` may read from, or None
+
+    Returns
+    -------
+    problems : list of messages, [] when judge would judge it
+    """
     try:
         loaded = parse_spec(text, file, extends_root)
     except SpecError as error:

@@ -81,7 +81,7 @@ def judge(spec: Any, *, min_margin: float | None = None, fidelity: Fidelity | st
 
     Returns
     -------
-    DesignJudgement
+    design : DesignJudgement
         The points' assessment (SI), verdicts, margins, whether each passed, and the advice
         keyed by point name.
 
@@ -90,6 +90,8 @@ def judge(spec: Any, *, min_margin: float | None = None, fidelity: Fidelity | st
     SpecError
         A spec that is not valid, or a point without a trustworthy verdict (located at its line).
 
+    Examples
+    --------
     >>> import hydrocreep
     >>> result = hydrocreep.judge("configs/prototype.yaml")          # doctest: +SKIP
     >>> result.all_passed, [v.value for v in result.assessment.verdicts()]  # doctest: +SKIP
@@ -105,7 +107,18 @@ def judge(spec: Any, *, min_margin: float | None = None, fidelity: Fidelity | st
 def judge_loaded(loaded: LoadedSpec, min_margin: float | None = None,
                  fidelity: Fidelity = DEFAULT_FIDELITY) -> DesignJudgement:
     """Judge one loaded spec at ``fidelity``; raise :class:`SpecError` for points without a
-    trustworthy verdict (:func:`point_problems`)."""
+    trustworthy verdict (:func:`point_problems`).
+
+    Parameters
+    ----------
+    loaded : LoadedSpec, the spec read, with its lines
+    min_margin : the gate's least margin k*, [-]; None: the spec's ``gate.min_margin``
+    fidelity : Fidelity, what gates
+
+    Returns
+    -------
+    design : DesignJudgement, each point's assessment (SI), verdict, margin and gate
+    """
     design = judge_specs([loaded], min_margin, fidelity=fidelity)[0]
     problems = point_problems(design)
     if problems:
@@ -115,7 +128,16 @@ def judge_loaded(loaded: LoadedSpec, min_margin: float | None = None,
 
 def point_problems(design: DesignJudgement) -> list[SpecProblem]:
     """Points of a judged design that have no trustworthy verdict: an intermediate result that
-    overflowed, or a steady speed beyond :data:`MAX_STEADY_SPEED`. Located at the point's line."""
+    overflowed, or a steady speed beyond :data:`MAX_STEADY_SPEED`. Located at the point's line.
+
+    Parameters
+    ----------
+    design : DesignJudgement, a judged spec
+
+    Returns
+    -------
+    problems : list of SpecProblem, located at the points' lines
+    """
     return assessment_problems(design.loaded, design.assessment, range(design.assessment.verdict_code.size))
 
 
@@ -139,6 +161,20 @@ def judge_specs(
     only when the upper end of the 95 % interval is within the gate as well (``probability=False``
     leaves that to the caller). ``map_chunks`` runs the higher-fidelity simulations and the
     creep-probability study on a cluster (:mod:`hydrocreep.studies.cluster`), with the same results.
+
+    Parameters
+    ----------
+    loaded : the LoadedSpec of each spec
+    min_margin : the gate's least margin k*, [-]; None: each spec's ``gate.min_margin``
+    advise : True: advice for every point; False: for the failing ones; None: for none
+    fidelity : what gates (``nonlinear``, ``linear``, ``piston``)
+    max_creep_probability : the creep-probability gate over every spec, [-]; None: each spec's
+    probability : whether the creep-probability gates are applied here (else by the caller)
+    map_chunks : a cluster's map (:mod:`hydrocreep.studies.cluster`), or None (here)
+
+    Returns
+    -------
+    designs : list of DesignJudgement, one a spec, in order
     """
     fidelity = mode(Fidelity, fidelity, "fidelity")
     if not loaded:
@@ -572,7 +608,16 @@ def _pistons_pass(candidates: list[tuple[DesignJudgement, int, int, _Point]], ch
 
 def advice_bounds(spec: DesignSpec) -> dict[str, tuple[float, float]]:
     """The ranges advice stays in beyond each field's own (SI): the spec's ``advise.bounds``, and
-    for an operating field its ``rating:`` range (the machine is not rated outside it)."""
+    for an operating field its ``rating:`` range (the machine is not rated outside it).
+
+    Parameters
+    ----------
+    spec : DesignSpec, the validated spec
+
+    Returns
+    -------
+    bounds : spec path -> (low, high), SI as the spec writes the field
+    """
     bounds = dict(spec.advise.bounds_si())
     if spec.rating is not None:
         for path in ("supply_pressure", "swash_angle"):
@@ -628,7 +673,26 @@ def judge_paths(
     rounds of the exact engine's searches, stage by stage (margins, lowest stable flows,
     step-down floors, advice: :func:`hydrocreep.engines.searches.reporting`). ``fidelity`` is what
     gates, as ``judge --fidelity`` takes it (the exact engine of the load by default,
-    :data:`~hydrocreep.model.modes.DEFAULT_FIDELITY`, as the command line and :func:`judge`)."""
+    :data:`~hydrocreep.model.modes.DEFAULT_FIDELITY`, as the command line and :func:`judge`).
+
+    Parameters
+    ----------
+    paths : the files and folders to judge
+    min_margin : the gate's least margin k*, [-]; None: each spec's ``gate.min_margin``
+    extends_root : the folder ``extends`` may read from; None: the folder named or the file's own
+    exclude : globs of files left out of a folder
+    advise : True: advice for every point; False: for the failing ones; None: for none
+    fidelity : what gates (``nonlinear``, ``linear``, ``piston``)
+    max_creep_probability : the creep-probability gate over every spec, [-]; None: each spec's
+    map_chunks : a cluster's map (:mod:`hydrocreep.studies.cluster`), or None (here)
+    before_work : called with every file read before any is judged, or None
+    progress : ``progress(done, total)``, told of the creep-probability gates' chunks, or None
+    engine_progress : ``engine_progress(done, total, (what, unit))``, told of the engine's search rounds, or None
+
+    Returns
+    -------
+    report : JudgeReport, the designs judged and the problems of the files that could not be
+    """
     paths = _checked_arguments(paths, min_margin, extends_root, exclude, advise, max_creep_probability,
                                (map_chunks, before_work, progress, engine_progress))
     skipped: list[tuple[str, str]] = []
@@ -648,7 +712,21 @@ def judge_paths(
 def load_files(files: Sequence[str], roots: dict[str, str], extends_root: str | os.PathLike[str] | None,
                skipped: list[tuple[str, str]]) -> tuple[list[LoadedSpec], list[SpecProblem], bool]:
     """The specs of ``files`` loaded (``extends`` read below ``extends_root``, else the file's
-    root), their problems, and whether every one was a partial base (appended to ``skipped``)."""
+    root), their problems, and whether every one was a partial base (appended to ``skipped``).
+
+    Parameters
+    ----------
+    files : the spec files
+    roots : each file's extends root
+    extends_root : the folder ``extends`` may read from, or None (each file's root)
+    skipped : appended to: (path, why) of each partial base
+
+    Returns
+    -------
+    loaded : list of LoadedSpec
+    problems : list of SpecProblem, the files that could not be loaded
+    partial_only : bool, whether every file was a partial base
+    """
     loaded: list[LoadedSpec] = []
     problems: list[SpecProblem] = []
     partial_only = bool(files)
@@ -673,7 +751,25 @@ def judge_loaded_specs(
 ) -> tuple[list[DesignJudgement], list[SpecProblem], list[SpecProblem]]:
     """The loaded specs judged in one batch and through their creep-probability gates: the
     designs, the faults of the specs the batch could not judge, and the problems of the points
-    without a trustworthy verdict or a study that cannot run (:func:`judge_paths`)."""
+    without a trustworthy verdict or a study that cannot run (:func:`judge_paths`).
+
+    Parameters
+    ----------
+    loaded : the LoadedSpec of each spec
+    min_margin : the gate's least margin k*, [-]; None: each spec's ``gate.min_margin``
+    advise : True: advice for every point; False: for the failing ones; None: for none
+    fidelity : what gates (``nonlinear``, ``linear``, ``piston``)
+    max_creep_probability : the creep-probability gate over every spec, [-]; None: each spec's
+    map_chunks : a cluster's map (:mod:`hydrocreep.studies.cluster`), or None (here)
+    progress : ``progress(done, total)``, told of the creep-probability gates' chunks, or None
+    engine_progress : ``engine_progress(done, total, (what, unit))``, told of the engine's search rounds, or None
+
+    Returns
+    -------
+    designs : list of DesignJudgement
+    faults : list of SpecProblem, the specs the batch could not judge
+    problems : list of SpecProblem, the points without a trustworthy verdict or a study that cannot run
+    """
     designs = []
     with _engine_reporting(engine_progress):
         judged, faults = _judge_isolated(loaded, min_margin, advise, mode(Fidelity, fidelity, "fidelity"), map_chunks)
@@ -724,7 +820,17 @@ def _engine_reporting(engine_progress: Callable[[int, int, tuple[str, str]], Non
 
 
 def internal_problem(file: str, error: Exception) -> SpecProblem:
-    """A fault of hydrocreep on one file, as that file's problem: ``internal error: ...``."""
+    """A fault of hydrocreep on one file, as that file's problem: ``internal error: ...``.
+
+    Parameters
+    ----------
+    file : the file being judged
+    error : the exception raised
+
+    Returns
+    -------
+    problem : SpecProblem, ``internal error: ...`` at that file
+    """
     return SpecProblem(file, None, "", f"internal error: {type(error).__name__}: {str(error)[:200]}")
 
 

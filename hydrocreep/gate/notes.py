@@ -44,12 +44,31 @@ def _point_sites(design: DesignJudgement, index: int, lowest_pressure: float) ->
 
 
 def point_note_sites(design: DesignJudgement, index: int) -> list[NoteSite]:
-    """The notes of point ``index`` of a design (those of :func:`design_note_sites` there)."""
+    """The notes of point ``index`` of a design (those of :func:`design_note_sites` there).
+
+    Parameters
+    ----------
+    design : DesignJudgement, a judged spec
+    index : the point's index
+
+    Returns
+    -------
+    sites : list of NoteSite
+    """
     return _point_sites(design, index, float(design.assessment.startup_min_load_pressure[index]))
 
 
 def design_note_sites(design: DesignJudgement) -> list[NoteSite]:
-    """A design's notes: each point's (in point order), then the design's own."""
+    """A design's notes: each point's (in point order), then the design's own.
+
+    Parameters
+    ----------
+    design : DesignJudgement, a judged spec
+
+    Returns
+    -------
+    sites : list of NoteSite, the points' in point order, then the design's
+    """
     lowest = design.assessment.startup_min_load_pressure
     found = [site for index in range(len(design.passed)) for site in _point_sites(design, index, float(lowest[index]))]
     if design.probability_not_applicable:
@@ -58,7 +77,16 @@ def design_note_sites(design: DesignJudgement) -> list[NoteSite]:
 
 
 def run_note_sites(report: JudgeReport) -> list[NoteSite]:
-    """The run's notes of what it did not check (:mod:`hydrocreep.report.not_checked` says them)."""
+    """The run's notes of what it did not check (:mod:`hydrocreep.report.not_checked` says them).
+
+    Parameters
+    ----------
+    report : JudgeReport, the run
+
+    Returns
+    -------
+    sites : list of NoteSite
+    """
     from hydrocreep.gate.tally import tally_of
 
     found = []
@@ -79,5 +107,14 @@ def _accepted(adoption: Any, report: JudgeReport) -> bool:
 
 
 def note_sites(report: JudgeReport) -> list[NoteSite]:
-    """Every note of the report: the designs' in file order, then the run's."""
+    """Every note of the report: the designs' in file order, then the run's.
+
+    Parameters
+    ----------
+    report : JudgeReport, the run
+
+    Returns
+    -------
+    sites : list of NoteSite, the designs' in file order, then the run's
+    """
     return [site for design in report.designs for site in design_note_sites(design)] + run_note_sites(report)

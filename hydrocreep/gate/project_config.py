@@ -62,13 +62,27 @@ class ProjectConfig:
     given: tuple[str, ...] = field(default=())
 
     def describe(self) -> str:
-        """``pyproject.toml [tool.hydrocreep]``, or the hydrocreep.toml's path."""
+        """``pyproject.toml [tool.hydrocreep]``, or the hydrocreep.toml's path.
+
+        Returns
+        -------
+        description : the config's place, as a message names it
+        """
         return f"{self.path} [{_TABLE}]" if self.in_pyproject else self.path
 
 
 def judged_folders(paths: Sequence[str]) -> list[str]:
     """The folder of each judged path, absolute: a folder itself, a file's folder, the working
-    folder for standard input (``-``) or for no path."""
+    folder for standard input (``-``) or for no path.
+
+    Parameters
+    ----------
+    paths : the paths judged, as named
+
+    Returns
+    -------
+    folders : list of absolute folders, one a path
+    """
     folders = []
     for path in paths:
         if path == "-":
@@ -82,7 +96,16 @@ def judged_folders(paths: Sequence[str]) -> list[str]:
 
 def repository_top(folder: str) -> str | None:
     """The top of the git repository that holds ``folder`` (the nearest folder, itself or
-    above, with a ``.git``), or None outside any."""
+    above, with a ``.git``), or None outside any.
+
+    Parameters
+    ----------
+    folder : a folder
+
+    Returns
+    -------
+    top : the repository's top folder, or None
+    """
     while True:
         if os.path.exists(os.path.join(folder, ".git")):
             return folder
@@ -134,7 +157,16 @@ def _has_table(path: str) -> bool:
 
 
 def find_config(paths: Sequence[str]) -> str | None:
-    """The config file for ``paths``, or None (see the module's docstring)."""
+    """The config file for ``paths``, or None (see the module's docstring).
+
+    Parameters
+    ----------
+    paths : the paths judged
+
+    Returns
+    -------
+    path : the config file, or None
+    """
     folder, last = _search_bounds(paths)
     while True:
         own = os.path.join(folder, OWN_FILE)
@@ -236,7 +268,16 @@ def _table(document: dict[str, Any], text: str, in_pyproject: bool, shown: str) 
 
 
 def read_config(path: str) -> ProjectConfig:
-    """Read and check a config file; a :class:`SpecError` locates each mistake."""
+    """Read and check a config file; a :class:`SpecError` locates each mistake.
+
+    Parameters
+    ----------
+    path : the config file (a ``pyproject.toml`` or a ``hydrocreep.toml``)
+
+    Returns
+    -------
+    config : ProjectConfig, checked
+    """
     shown = _shown(path)
     in_pyproject = os.path.basename(path) == PYPROJECT
     document, text = _document(path, shown)
@@ -330,7 +371,17 @@ def _check(key: str, value: Any) -> str | None:
 def project_root(paths: Sequence[str], config: ProjectConfig | None) -> str:
     """The folder a baseline's paths are relative to, absolute: the config's folder (the one the
     search finds, when none is read: a baseline written with ``--no-config`` matches a run with
-    the config); else the top of the paths' repository; else their common folder."""
+    the config); else the top of the paths' repository; else their common folder.
+
+    Parameters
+    ----------
+    paths : the paths judged
+    config : ProjectConfig, the config read, or None
+
+    Returns
+    -------
+    root : the project root, absolute
+    """
     if config is not None:
         return os.path.dirname(os.path.abspath(config.path))
     try:
@@ -347,7 +398,18 @@ def project_root(paths: Sequence[str], config: ProjectConfig | None) -> str:
 
 def project_config(paths: Sequence[str], config: str | None = None, no_config: bool = False) -> ProjectConfig | None:
     """The config a judge of ``paths`` uses: ``config`` if named, none with ``no_config``, else
-    the nearest (:func:`find_config`)."""
+    the nearest (:func:`find_config`).
+
+    Parameters
+    ----------
+    paths : the paths judged
+    config : the config file named (``--config``), or None
+    no_config : whether no config is read (``--no-config``)
+
+    Returns
+    -------
+    config : ProjectConfig, or None
+    """
     if no_config:
         return None
     found = config if config is not None else find_config(paths)
@@ -357,7 +419,18 @@ def project_config(paths: Sequence[str], config: str | None = None, no_config: b
 def chosen_units(paths: Sequence[str], given: str | None) -> tuple[str | None, str | None]:
     """The unit system a study of the spec(s) ``paths`` is reported in, and the config file read
     for it (None: none): ``given`` (``--units``), else the ``units`` key of the config a judge of
-    ``paths`` reads (:func:`find_config`), else None (each format's own default)."""
+    ``paths`` reads (:func:`find_config`), else None (each format's own default).
+
+    Parameters
+    ----------
+    paths : the spec(s) studied
+    given : the unit system given (``--units``), or None
+
+    Returns
+    -------
+    units : the unit system's name, or None (each format's own default)
+    config : the config file read for it, or None
+    """
     if given is not None:
         return given, None
     config = project_config(paths)

@@ -89,7 +89,16 @@ class DesignJudgement:
     lowest_stable_speeds: dict[Fidelity, np.ndarray] = field(default_factory=dict)
 
     def step_down_passed(self, index: int) -> bool:
-        """Whether point ``index`` survives the gate's step down (True without one)."""
+        """Whether point ``index`` survives the gate's step down (True without one).
+
+        Parameters
+        ----------
+        index : the point's index
+
+        Returns
+        -------
+        passed : bool
+        """
         return self.step_down_gate is None or bool(self.step_down_gate.passed[index])
 
     @functools.cached_property
@@ -101,73 +110,180 @@ class DesignJudgement:
     def probability_passed(self, index: int) -> bool:
         """Whether point ``index`` meets the creep-probability gate (True without one): the upper
         end of the 95 % interval of the units that fail, those that creep and those that cannot
-        start (no breakaway, invalid friction: they fail as the nominal point would)."""
+        start (no breakaway, invalid friction: they fail as the nominal point would).
+
+        Parameters
+        ----------
+        index : the point's index
+
+        Returns
+        -------
+        passed : bool
+        """
         if self.creep_probability is None or self.max_creep_probability is None:
             return True
         return self.failing_units_interval(index)[1] <= self.max_creep_probability
 
     def probability_study(self, index: int) -> PointUncertainty:
-        """Point ``index``'s creep-probability study (a design judged under that gate only)."""
+        """Point ``index``'s creep-probability study (a design judged under that gate only).
+
+        Parameters
+        ----------
+        index : the point's index
+
+        Returns
+        -------
+        study : PointUncertainty, its creep probability [-] with its interval and quantiles (SI)
+        """
         if self.creep_probability is None:
             raise ValueError("this design was judged without the creep-probability gate")
         return self.creep_probability[index]
 
     def failing_units(self, index: int) -> tuple[int, int]:
-        """(units that creep, units that cannot start) among the point's draws."""
+        """(units that creep, units that cannot start) among the point's draws.
+
+        Parameters
+        ----------
+        index : the point's index
+
+        Returns
+        -------
+        creeping : the units drawn that creep
+        not_starting : the units drawn that cannot start
+        """
         study = self.probability_study(index)
         counts = study.verdict_counts
         return study.creeps, int(counts.get(Verdict.NO_BREAKAWAY, 0) + counts.get(Verdict.INVALID_FRICTION, 0))
 
     def failing_units_interval(self, index: int) -> tuple[float, float]:
-        """The Wilson 95 % interval of the fraction of units that fail the gate."""
+        """The Wilson 95 % interval of the fraction of units that fail the gate.
+
+        Parameters
+        ----------
+        index : the point's index
+
+        Returns
+        -------
+        low : the interval's lower end, [-]
+        high : its upper end, [-]
+        """
         from hydrocreep.studies.uncertainty import wilson_interval
 
         creeps, unstarted = self.failing_units(index)
         return wilson_interval(creeps + unstarted, self.probability_study(index).samples)
 
     def margin_of(self, index: int) -> float:
-        """The point's margin at the fidelity the gate used (Z/Z0 at linear fidelity)."""
+        """The point's margin at the fidelity the gate used (Z/Z0 at linear fidelity).
+
+        Parameters
+        ----------
+        index : the point's index
+
+        Returns
+        -------
+        margin : k* (Z/Z0 of Eq. 33 at linear fidelity), [-]
+        """
         if self.fidelity in self.margins:
             return float(self.margins[self.fidelity][index])
         return float(self.assessment.margin[index])
 
     def limited_by(self, index: int) -> str:
         """What limits the gating margin: ``creep`` (the start-up stops beyond it) or ``breakaway``
-        (the rotor cannot break away with a larger impulse); ``""`` without a start-up."""
+        (the rotor cannot break away with a larger impulse); ``""`` without a start-up.
+
+        Parameters
+        ----------
+        index : the point's index
+
+        Returns
+        -------
+        limited_by : ``creep``, ``breakaway`` or ``""``
+        """
         if self.margin_limited_by:
             return self.margin_limited_by[index]
         return "creep" if self.assessment.verdict(index) in STARTING else ""
 
     def breakaway_margin_of(self, index: int) -> float:
-        """The point's breakaway margin at the gating fidelity (NaN without a start-up)."""
+        """The point's breakaway margin at the gating fidelity (NaN without a start-up).
+
+        Parameters
+        ----------
+        index : the point's index
+
+        Returns
+        -------
+        margin : the breakaway margin, [-]; NaN without a start-up
+        """
         return math.nan if self.breakaway_margins is None else float(self.breakaway_margins[index])
 
     def starts_everywhere(self, index: int) -> bool:
         """Whether the rotor breaks away at every rotor angle at zero load pressure (True where
-        not judged): the ``cannot-start`` rule's gate."""
+        not judged): the ``cannot-start`` rule's gate.
+
+        Parameters
+        ----------
+        index : the point's index
+
+        Returns
+        -------
+        starts : bool
+        """
         return self.startability is None or not float(self.startability.fraction[index]) > 0.0
 
     def point_name(self, index: int) -> str:
-        """The name of the ``index``-th operating point."""
+        """The name of the ``index``-th operating point.
+
+        Parameters
+        ----------
+        index : the point's index
+
+        Returns
+        -------
+        name : the point's name
+        """
         return str(self.loaded.spec.operating_points[index].name)
 
     def advice_of(self, index: int) -> list[Any]:
-        """What to change at the ``index``-th point (empty where it was not advised)."""
+        """What to change at the ``index``-th point (empty where it was not advised).
+
+        Parameters
+        ----------
+        index : the point's index
+
+        Returns
+        -------
+        suggestions : list of Suggestion (SI), smallest relative change first
+        """
         return list(self.advice.get(self.point_name(index), []))
 
     def advised(self) -> list[tuple[int, list[Any]]]:
-        """Each advised point's index and suggestions, in the spec's order of the points."""
+        """Each advised point's index and suggestions, in the spec's order of the points.
+
+        Returns
+        -------
+        advised : list of (point index, its suggestions)
+        """
         return [(index, self.advice[point.name]) for index, point in enumerate(self.loaded.spec.operating_points)
                 if point.name in self.advice]
 
     def verdict_of(self, index: int) -> Verdict:
-        """The point's verdict at the fidelity the gate used."""
+        """The point's verdict at the fidelity the gate used.
+
+        Parameters
+        ----------
+        index : the point's index
+
+        Returns
+        -------
+        verdict : Verdict
+        """
         if self.fidelity in self.verdicts:
             return self.verdicts[self.fidelity][index]
         return self.assessment.verdict(index)
 
     @property
     def all_passed(self) -> bool:
+        """Whether every point passed the gate."""
         return bool(np.all(self.passed))
 
 
@@ -188,7 +304,12 @@ class JudgeReport:
     tally: Any = None
 
     def files_read(self) -> set[str]:
-        """Every file the run read: the specs found and the bases they extend."""
+        """Every file the run read: the specs found and the bases they extend.
+
+        Returns
+        -------
+        paths : set of the files' paths
+        """
         found = set(self.files) | {problem.file for problem in self.problems}
         for design in self.designs:
             found |= design.loaded.files
@@ -196,14 +317,17 @@ class JudgeReport:
 
     @property
     def design_count(self) -> int:
+        """The number of designs judged (of every chunk, for a run judged in chunks)."""
         return len(self.designs) if self.tally is None else int(self.tally.designs)
 
     @property
     def point_count(self) -> int:
+        """The number of operating points judged (of every chunk, for a run judged in chunks)."""
         return sum(len(d.passed) for d in self.designs) if self.tally is None else int(self.tally.points)
 
     @property
     def failed_count(self) -> int:
+        """The number of points that failed the gate (of every chunk, for a run judged in chunks)."""
         if self.tally is not None:
             return int(self.tally.failed)
         return sum(int(np.count_nonzero(~d.passed)) for d in self.designs)
@@ -233,7 +357,12 @@ class JudgeReport:
         """Points gated at linear fidelity whose closed-form start-up drives the load pressure below
         zero (cavitation), where the linear model of Eq. 10 is outside its range: (design, point
         index, lowest load pressure [Pa]). Above linear fidelity the gate's engine holds P_B at 0
-        by the load's cavitation model, so its verdict is inside its range there."""
+        by the load's cavitation model, so its verdict is inside its range there.
+
+        Returns
+        -------
+        points : list of (DesignJudgement, point index, lowest load pressure [Pa])
+        """
         found = []
         for design in self.designs:
             if design.fidelity != Fidelity.LINEAR:
@@ -244,6 +373,12 @@ class JudgeReport:
         return found
 
     def verdict_counts(self) -> dict[Verdict, int]:
+        """The number of points of each verdict (of every chunk, for a run judged in chunks).
+
+        Returns
+        -------
+        counts : Verdict -> its number of points, every verdict present
+        """
         if self.tally is not None:
             return dict(self.tally.verdicts)
         counts = dict.fromkeys(Verdict, 0)

@@ -140,14 +140,35 @@ _RULE_OF_VERDICT = {
 
 def creep_margin_passed(margin: Any, limited_by: Sequence[str], min_margin: Any) -> np.ndarray:
     """Whether each creep margin meets ``min_margin``; a margin limited by ``breakaway`` is no
-    creep margin (no impulse the rotor can start with makes it creep) and meets it."""
+    creep margin (no impulse the rotor can start with makes it creep) and meets it.
+
+    Parameters
+    ----------
+    margin : each point's creep margin k*, [-], shape (points,)
+    limited_by : what limits each margin, ``creep``, ``breakaway`` or ``""``
+    min_margin : the gate's least margin, [-], a float or one a point
+
+    Returns
+    -------
+    passed : bool, shape (points,)
+    """
     passed: np.ndarray = (np.asarray(limited_by, dtype=object) == "breakaway") | (np.asarray(margin, dtype=float) >= min_margin)
     return passed
 
 
 def breakaway_margin_passed(breakaway_margin: Any, min_breakaway_margin: Any) -> np.ndarray:
     """Whether each breakaway margin meets ``min_breakaway_margin`` (NaN, without a start-up,
-    is left to the verdict)."""
+    is left to the verdict).
+
+    Parameters
+    ----------
+    breakaway_margin : each point's breakaway margin, [-], shape (points,)
+    min_breakaway_margin : the gate's least breakaway margin, [-], a float or one a point
+
+    Returns
+    -------
+    passed : bool, shape (points,)
+    """
     passed: np.ndarray = ~(np.asarray(breakaway_margin, dtype=float) < min_breakaway_margin)
     return passed
 
@@ -156,7 +177,21 @@ def margins_passed(verdicts: Any, margin: Any, limited_by: Sequence[str], breaka
                    min_breakaway_margin: Any) -> np.ndarray:
     """Whether each point passes the margins' gates: verdict ``stable``, the creep margin at least
     ``min_margin`` (:func:`creep_margin_passed`) and the breakaway margin at least
-    ``min_breakaway_margin``; arrays of the points."""
+    ``min_breakaway_margin``; arrays of the points.
+
+    Parameters
+    ----------
+    verdicts : each point's Verdict
+    margin : each point's creep margin k*, [-], shape (points,)
+    limited_by : what limits each margin, ``creep``, ``breakaway`` or ``""``
+    breakaway_margin : each point's breakaway margin, [-], shape (points,)
+    min_margin : the gate's least margin, [-], a float or one a point
+    min_breakaway_margin : the gate's least breakaway margin, [-], a float or one a point
+
+    Returns
+    -------
+    passed : bool, shape (points,)
+    """
     stable = np.asarray(verdicts, dtype=object) == Verdict.STABLE
     passed: np.ndarray = stable & creep_margin_passed(margin, limited_by, min_margin) & breakaway_margin_passed(
         breakaway_margin, min_breakaway_margin)
@@ -174,7 +209,17 @@ def _breakaway_margin_ok(design: DesignJudgement, index: int) -> bool:
 def verdict_passed(design: DesignJudgement, index: int) -> bool:
     """Whether the point passes all but the creep-probability and step-down gates: stable, with
     the gating fidelity's creep margin at least ``min_margin`` and its breakaway margin at least
-    ``min_breakaway_margin``."""
+    ``min_breakaway_margin``.
+
+    Parameters
+    ----------
+    design : DesignJudgement, a judged spec
+    index : the point's index
+
+    Returns
+    -------
+    passed : bool
+    """
     other_gates = design.probability_passed(index) and design.step_down_passed(index) and design.starts_everywhere(index)
     return bool(design.passed[index]) or (not other_gates and (
         design.verdict_of(index) is Verdict.STABLE and _creep_margin_ok(design, index)
@@ -191,7 +236,17 @@ def failure_rule_ids(design: DesignJudgement, index: int) -> tuple[str, ...]:
     """Every rule the point breaks, in :data:`RULE_IDS` order (none for a point that passes):
     its verdict's (``creep``, ``no-breakaway``, ``unstable``, ``invalid-friction``) or, for a
     stable point, ``low-margin`` and ``low-breakaway-margin``; and each of ``cannot-start``,
-    ``creep-probability`` and ``step-down`` that it fails besides."""
+    ``creep-probability`` and ``step-down`` that it fails besides.
+
+    Parameters
+    ----------
+    design : DesignJudgement, a judged spec
+    index : the point's index
+
+    Returns
+    -------
+    rules : tuple of rule ids, in :data:`RULE_IDS` order
+    """
     if design.passed[index]:
         return ()
     verdict = Verdict(design.verdict_of(index))
@@ -208,7 +263,17 @@ def failure_rule_ids(design: DesignJudgement, index: int) -> tuple[str, ...]:
 def failure_rule_id(design: DesignJudgement, index: int) -> str:
     """The primary rule a failing point breaks, the first of :func:`failure_rule_ids` in the
     order verdict, ``low-margin``, ``low-breakaway-margin``, ``creep-probability``, ``step-down``,
-    ``cannot-start``."""
+    ``cannot-start``.
+
+    Parameters
+    ----------
+    design : DesignJudgement, a judged spec
+    index : the point's index
+
+    Returns
+    -------
+    rule : the rule id
+    """
     broken = failure_rule_ids(design, index)
     if not broken:
         raise ValueError(f"point {index} passes the gate: it breaks no rule")

@@ -27,7 +27,16 @@ LEVELS = (*SEVERITIES, IGNORE)
 
 
 def rule_problem(rule: str) -> str | None:
-    """Why ``rule`` is no rule id (with the closest one), or None."""
+    """Why ``rule`` is no rule id (with the closest one), or None.
+
+    Parameters
+    ----------
+    rule : a rule id, as written
+
+    Returns
+    -------
+    problem : the message, or None
+    """
     if rule in REGISTRY:
         return None
     close = difflib.get_close_matches(rule, REGISTRY, n=1)
@@ -36,7 +45,17 @@ def rule_problem(rule: str) -> str | None:
 
 def level_problem(rule: str, level: str) -> str | None:
     """Why ``rule`` cannot be set to ``level``, or None: an unknown level, or a rule that is not
-    waivable set below its default severity."""
+    waivable set below its default severity.
+
+    Parameters
+    ----------
+    rule : a rule id
+    level : a severity, as written (``error``, ``warning``, ``info``, ``ignore``)
+
+    Returns
+    -------
+    problem : the message, or None
+    """
     if level not in LEVELS:
         return f"expected one of {', '.join(LEVELS)}, not {level!r}"
     default = REGISTRY[rule].severity
@@ -55,14 +74,42 @@ class Severities:
     origins: dict[str, str] = field(default_factory=dict)
 
     def of(self, rule: str) -> str:
-        """The rule's severity, or ``ignore``."""
+        """The rule's severity, or ``ignore``.
+
+        Parameters
+        ----------
+        rule : a rule id
+
+        Returns
+        -------
+        level : ``error``, ``warning``, ``info`` or ``ignore``
+        """
         return self.levels[rule]
 
     def blocks(self, rule: str) -> bool:
-        """Whether a finding of the rule fails the run (its severity is ``error``)."""
+        """Whether a finding of the rule fails the run (its severity is ``error``).
+
+        Parameters
+        ----------
+        rule : a rule id
+
+        Returns
+        -------
+        blocks : bool
+        """
         return self.levels[rule] == "error"
 
     def ignored(self, rule: str) -> bool:
+        """Whether the rule's findings are left out (its severity is ``ignore``).
+
+        Parameters
+        ----------
+        rule : a rule id
+
+        Returns
+        -------
+        ignored : bool
+        """
         return self.levels[rule] == IGNORE
 
     @property
@@ -89,7 +136,19 @@ def resolve_severities(config: Mapping[str, str] | None = None, config_origin: s
     """The run's severities: defaults, the project ``config``'s table (already checked, see
     :func:`level_problem`), then the command line's options; an :class:`InputError` naming the
     option for an unknown rule, a rule in two options, or a rule that is not waivable set below
-    its default."""
+    its default.
+
+    Parameters
+    ----------
+    config : the config's ``severity`` table, rule -> level, or None
+    config_origin : the config, as a message names it
+    select, warn, ignore : the rule ids of ``--select``, ``--warn``, ``--ignore``, or None
+    strict_waivers : whether ``unused-waiver`` is an error (``--strict-waivers``)
+
+    Returns
+    -------
+    severities : Severities
+    """
     found = Severities()
     for rule, level in (config or {}).items():
         found.levels[rule], found.origins[rule] = level, config_origin

@@ -49,7 +49,12 @@ class RunTally:
     blocking_notes: int = 0
 
     def add(self, other: RunTally) -> None:
-        """Add ``other`` (the next chunk's designs, in file order)."""
+        """Add ``other`` (the next chunk's designs, in file order).
+
+        Parameters
+        ----------
+        other : RunTally, the next chunk's
+        """
         self.designs += other.designs
         self.points += other.points
         self.failed += other.failed
@@ -66,7 +71,16 @@ class RunTally:
 
 
 def tally_of(report: JudgeReport) -> RunTally:
-    """The tally of ``report``'s designs (its own, when it was judged in chunks)."""
+    """The tally of ``report``'s designs (its own, when it was judged in chunks).
+
+    Parameters
+    ----------
+    report : JudgeReport, the run (or a chunk of it)
+
+    Returns
+    -------
+    tally : RunTally, its designs, points, failures and verdicts counted
+    """
     if report.tally is not None:
         tally: RunTally = report.tally
         return tally

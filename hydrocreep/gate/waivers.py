@@ -43,7 +43,16 @@ class Waiver:
     expires: datetime.date
 
     def expired(self, today: datetime.date) -> bool:
-        """Whether the waiver has run out: ``expires`` is the last day it applies."""
+        """Whether the waiver has run out: ``expires`` is the last day it applies.
+
+        Parameters
+        ----------
+        today : the day of the run
+
+        Returns
+        -------
+        expired : bool
+        """
         return today > self.expires
 
     @property
@@ -66,26 +75,32 @@ class UnusedWaiver:
 
     @property
     def spec(self) -> str:
+        """The spec the waiver is written in, as named."""
         return self.waiver.spec
 
     @property
     def file(self) -> str:
+        """The file the waiver is written in (the spec, or a base it extends)."""
         return self.waiver.file
 
     @property
     def line(self) -> int | None:
+        """The waiver's line in :attr:`file`, or None."""
         return self.waiver.line
 
     @property
     def design(self) -> str:
+        """The design the waiver is of."""
         return self.waiver.design
 
     @property
     def point(self) -> str:
+        """The point name the waiver gives."""
         return self.waiver.point
 
     @property
     def rule(self) -> str:
+        """The rule id the waiver gives."""
         return self.waiver.rule
 
 
@@ -99,7 +114,16 @@ class WaiverMatch:
 
 
 def waivers_of(design: DesignJudgement) -> list[Waiver]:
-    """The waivers a judged spec holds (its own, or its base's), located at their lines."""
+    """The waivers a judged spec holds (its own, or its base's), located at their lines.
+
+    Parameters
+    ----------
+    design : DesignJudgement, a judged spec
+
+    Returns
+    -------
+    waivers : list of Waiver, located at their lines
+    """
     loaded = design.loaded
     found = []
     for position, entry in enumerate(loaded.spec.waivers):
@@ -110,7 +134,17 @@ def waivers_of(design: DesignJudgement) -> list[Waiver]:
 
 
 def match_waivers(report: JudgeReport, today: datetime.date) -> WaiverMatch:
-    """Match every spec's waivers against its failing points on ``today``."""
+    """Match every spec's waivers against its failing points on ``today``.
+
+    Parameters
+    ----------
+    report : JudgeReport, the run
+    today : the day of the run
+
+    Returns
+    -------
+    match : WaiverMatch, the waivers applied and expired by (spec path, point index, rule), and those unused
+    """
     match = WaiverMatch({}, {}, [])
     for design in report.designs:
         names = {point.name: index for index, point in enumerate(design.loaded.spec.operating_points)}
