@@ -72,7 +72,19 @@ def assess(transformer: Transformer, fluid: Fluid, conditions: OperatingConditio
     naming each reason, never a verdict; so does a result judge would not trust (a model quantity
     that overflows, a steady speed beyond 20,000 rpm). An argument of the wrong type (a
     string for a Transformer, text in one of its fields) is an
-    :class:`~hydrocreep.errors.ArgumentError` naming it."""
+    :class:`~hydrocreep.errors.ArgumentError` naming it.
+
+    Parameters
+    ----------
+    transformer : Transformer, the machine (SI; fields scalars or arrays)
+    fluid : Fluid, the oil (SI)
+    conditions : OperatingConditions, the operating points (SI)
+    **options : passed on to :func:`~hydrocreep.model.assessment.assess_points`
+
+    Returns
+    -------
+    assessment : CreepAssessment, every point's omega_n [rad/s], zeta [-], omega_0 [rad/s], Z and Z0 [-] and verdict (Eq. 15-36)
+    """
     for name, value, kind in (("transformer", transformer, Transformer), ("fluid", fluid, Fluid),
                               ("conditions", conditions, OperatingConditions)):
         _check_object(name, value, kind)
@@ -112,9 +124,15 @@ class JudgedDesign(DesignJudgement):
     def to_dataframe(self, units: str = "si") -> Any:
         """The points as a pandas DataFrame (:func:`hydrocreep.report.dataframes.judgement_frame`).
 
-        ``units``: ``si`` (the default), ``engineering`` or ``imperial``, the numeric columns'
-        unit system (:func:`hydrocreep.report.dataframes.in_units`); ``frame.attrs["units"]``
-        names each column's unit."""
+        Parameters
+        ----------
+        units : ``si`` (the default), ``engineering`` or ``imperial``, the numeric columns' unit
+            system (:func:`hydrocreep.report.dataframes.in_units`)
+
+        Returns
+        -------
+        frame : pandas.DataFrame, one row a point; ``frame.attrs["units"]`` names each column's unit
+        """
         from hydrocreep.report.dataframes import in_units, judgement_frame
 
         return in_units(judgement_frame(self), units)
@@ -131,7 +149,7 @@ class JudgedDesign(DesignJudgement):
 
         Returns
         -------
-        matplotlib.figure.Figure
+        figure : matplotlib.figure.Figure
             The figure drawn on (needs hydrocreep[plot]).
         """
         from hydrocreep.report.plots import plot_critical_line
@@ -155,9 +173,15 @@ class SweepResult(Sweep):
     def to_dataframe(self, units: str = "si") -> Any:
         """The grid as a pandas DataFrame (:func:`hydrocreep.report.dataframes.sweep_frame`).
 
-        ``units``: ``si`` (the default), ``engineering`` or ``imperial``, the numeric columns'
-        unit system (:func:`hydrocreep.report.dataframes.in_units`); ``frame.attrs["units"]``
-        names each column's unit."""
+        Parameters
+        ----------
+        units : ``si`` (the default), ``engineering`` or ``imperial``, the numeric columns' unit
+            system (:func:`hydrocreep.report.dataframes.in_units`)
+
+        Returns
+        -------
+        frame : pandas.DataFrame, one row a grid point; ``frame.attrs["units"]`` names each column's unit
+        """
         from hydrocreep.report.dataframes import in_units, sweep_frame
 
         return in_units(sweep_frame(self), units)
@@ -174,7 +198,7 @@ class SweepResult(Sweep):
 
         Returns
         -------
-        matplotlib.figure.Figure
+        figure : matplotlib.figure.Figure
             The figure drawn on (needs hydrocreep[plot]).
         """
         from hydrocreep.report.plots import plot_creep_map, plot_sweep
@@ -199,9 +223,15 @@ class NameplateResult(Rating):
     def to_dataframe(self, units: str = "si") -> Any:
         """The per-angle table as a pandas DataFrame (:func:`hydrocreep.report.dataframes.rating_frame`).
 
-        ``units``: ``si`` (the default), ``engineering`` or ``imperial``, the numeric columns'
-        unit system (:func:`hydrocreep.report.dataframes.in_units`); ``frame.attrs["units"]``
-        names each column's unit."""
+        Parameters
+        ----------
+        units : ``si`` (the default), ``engineering`` or ``imperial``, the numeric columns' unit
+            system (:func:`hydrocreep.report.dataframes.in_units`)
+
+        Returns
+        -------
+        frame : pandas.DataFrame, one row a swash angle; ``frame.attrs["units"]`` names each column's unit
+        """
         from hydrocreep.report.dataframes import in_units, rating_frame
 
         return in_units(rating_frame(self), units)
@@ -218,7 +248,7 @@ class NameplateResult(Rating):
 
         Returns
         -------
-        matplotlib.figure.Figure
+        figure : matplotlib.figure.Figure
             The figure (needs hydrocreep[plot]).
         """
         from hydrocreep.report.plots import plot_rating
@@ -242,9 +272,15 @@ class SimulationResult(SimulationRun):
     def to_dataframe(self, units: str = "si") -> Any:
         """The trace as a pandas DataFrame indexed by time (:func:`hydrocreep.report.dataframes.run_frame`).
 
-        ``units``: ``si`` (the default), ``engineering`` or ``imperial``, the numeric columns'
-        unit system (:func:`hydrocreep.report.dataframes.in_units`); ``frame.attrs["units"]``
-        names each column's unit."""
+        Parameters
+        ----------
+        units : ``si`` (the default), ``engineering`` or ``imperial``, the numeric columns' unit
+            system (:func:`hydrocreep.report.dataframes.in_units`)
+
+        Returns
+        -------
+        frame : pandas.DataFrame, one row a sample, indexed by time; ``frame.attrs["units"]`` names each column's unit
+        """
         from hydrocreep.report.dataframes import in_units, run_frame
 
         return in_units(run_frame(self), units)
@@ -261,7 +297,7 @@ class SimulationResult(SimulationRun):
 
         Returns
         -------
-        matplotlib.figure.Figure
+        figure : matplotlib.figure.Figure
             The figure (needs hydrocreep[plot]).
         """
         from hydrocreep.report.plots import plot_simulation
@@ -285,9 +321,15 @@ class UncertaintyResult(UncertaintyStudy):
     def to_dataframe(self, units: str = "si") -> Any:
         """The points as a pandas DataFrame (:func:`hydrocreep.report.dataframes.study_frame`).
 
-        ``units``: ``si`` (the default), ``engineering`` or ``imperial``, the numeric columns'
-        unit system (:func:`hydrocreep.report.dataframes.in_units`); ``frame.attrs["units"]``
-        names each column's unit."""
+        Parameters
+        ----------
+        units : ``si`` (the default), ``engineering`` or ``imperial``, the numeric columns' unit
+            system (:func:`hydrocreep.report.dataframes.in_units`)
+
+        Returns
+        -------
+        frame : pandas.DataFrame, one row a point; ``frame.attrs["units"]`` names each column's unit
+        """
         from hydrocreep.report.dataframes import in_units, study_frame
 
         return in_units(study_frame(self), units)
@@ -302,7 +344,7 @@ class UncertaintyResult(UncertaintyStudy):
 
         Returns
         -------
-        matplotlib.figure.Figure
+        figure : matplotlib.figure.Figure
             The figure (needs hydrocreep[plot]).
         """
         from hydrocreep.report.plots import plot_sensitivity
@@ -326,9 +368,15 @@ class FitSummary(FitResult):
     def to_dataframe(self, units: str = "si") -> Any:
         """The parameters as a pandas DataFrame (:func:`hydrocreep.report.dataframes.fit_frame`).
 
-        ``units``: ``si`` (the default), ``engineering`` or ``imperial``, the numeric columns'
-        unit system (:func:`hydrocreep.report.dataframes.in_units`); ``frame.attrs["units"]``
-        names each column's unit."""
+        Parameters
+        ----------
+        units : ``si`` (the default), ``engineering`` or ``imperial``, the numeric columns' unit
+            system (:func:`hydrocreep.report.dataframes.in_units`)
+
+        Returns
+        -------
+        frame : pandas.DataFrame, one row a parameter; ``frame.attrs["units"]`` names each column's unit
+        """
         from hydrocreep.report.dataframes import fit_frame, in_units
 
         return in_units(fit_frame(self), units)
@@ -343,7 +391,12 @@ class MapFitSummary(MapFit):
         return map_fit_repr(self)
 
     def to_dataframe(self) -> Any:
-        """The coefficients as a pandas DataFrame (:func:`hydrocreep.report.dataframes.fit_frame`)."""
+        """The coefficients as a pandas DataFrame (:func:`hydrocreep.report.dataframes.fit_frame`).
+
+        Returns
+        -------
+        frame : pandas.DataFrame, one row a coefficient (its dotted path the index), its SI unit in column ``unit``
+        """
         from hydrocreep.report.dataframes import fit_frame
 
         return fit_frame(self)

@@ -25,8 +25,9 @@ from griffe import Docstring, DocstringSection, DocstringSectionKind
 
 PACKAGE = Path(__file__).resolve().parent.parent / "hydrocreep"
 
-# the sub-packages of hydrocreep/ whose public functions are documented so
-DOCUMENTED = ("model", "engines", "specfile", "studies", "gate")
+# the sub-packages of hydrocreep/ (or its top-level modules, by file name) whose public functions are
+# documented so
+DOCUMENTED = ("model", "engines", "specfile", "studies", "gate", "api.py", "errors.py", "verification")
 
 # file relative to hydrocreep/ -> why its docstrings are not held to the rule yet
 _CHANGING = (
@@ -148,7 +149,8 @@ def _documented() -> dict[str, list[str]]:
     """'module::qualified name' -> its problems, for every public function of DOCUMENTED."""
     result: dict[str, list[str]] = {}
     for package in DOCUMENTED:
-        for path in sorted((PACKAGE / package).glob("*.py")):
+        paths = [PACKAGE / package] if package.endswith(".py") else sorted((PACKAGE / package).glob("*.py"))
+        for path in paths:
             module = path.relative_to(PACKAGE).as_posix()
             if module in LEFT_OUT:
                 continue
@@ -183,6 +185,11 @@ def test_the_checker_accepts_a_complete_docstring_and_a_generator_s_yields() -> 
 def test_the_checker_finds_a_parameter_the_signature_does_not_have() -> None:
     source = 'def f(a: float) -> None:\n    """Do.\n\n    Parameters\n    ----------\n    a, b : x, [m]\n    """\n'
     assert _problems_of(source) == ["Parameters names what the signature does not: b"]
+
+
+def test_every_documented_package_exists() -> None:
+    """A misspelt or moved package or module would leave its functions unchecked without a word."""
+    assert [name for name in DOCUMENTED if not (PACKAGE / name).exists()] == []
 
 
 def test_every_left_out_file_exists() -> None:

@@ -13,7 +13,16 @@ __all__ = ["Case", "CaseResult", "Check", "Tolerance", "run_case", "run_cases", 
 
 def select_cases(names: Iterable[str]) -> list[Case]:
     """The cases named (in the suite's order), or every case when none is named; an unknown name
-    is an :class:`~hydrocreep.errors.InputError` that lists the known ones."""
+    is an :class:`~hydrocreep.errors.InputError` that lists the known ones.
+
+    Parameters
+    ----------
+    names : the cases' names; none: every case
+
+    Returns
+    -------
+    cases : list of Case, in the suite's order
+    """
     from hydrocreep.errors import InputError
     from hydrocreep.verification.cases import CASES
 

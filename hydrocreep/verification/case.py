@@ -26,6 +26,17 @@ class Tolerance:
     why: str = ""
 
     def accepts(self, expected: float | str, got: float | str) -> bool:
+        """Whether ``got`` is within the tolerance of ``expected`` (a text, or a value that is not finite: equal).
+
+        Parameters
+        ----------
+        expected : the independent value, in the check's SI unit, or a text
+        got : the code's value, likewise
+
+        Returns
+        -------
+        accepts : bool
+        """
         if isinstance(expected, str) or isinstance(got, str):
             return expected == got
         if not (math.isfinite(expected) and math.isfinite(got)):
@@ -78,14 +89,34 @@ class CaseResult:
 
     @property
     def passed(self) -> bool:
+        """Whether the case ran, made checks, and every check is within its tolerance."""
         return not self.error and bool(self.checks) and all(self.within)
 
     def tolerance_of(self, check: Check) -> Tolerance:
+        """The tolerance a check is held to: its own, else the case's.
+
+        Parameters
+        ----------
+        check : Check, one of the case's
+
+        Returns
+        -------
+        tolerance : Tolerance
+        """
         return check.tolerance if check.tolerance is not None else self.case.tolerance
 
 
 def run_case(case: Case) -> CaseResult:
-    """Run one case; any exception it raises is its failure, with the message."""
+    """Run one case; any exception it raises is its failure, with the message.
+
+    Parameters
+    ----------
+    case : Case, the case to run
+
+    Returns
+    -------
+    result : CaseResult, its checks, or the message of its failure
+    """
     try:
         checks = tuple(case.run())
     except Exception as error:  # a case that cannot run fails; the suite goes on with the others
@@ -96,5 +127,14 @@ def run_case(case: Case) -> CaseResult:
 
 
 def run_cases(cases: Sequence[Case]) -> list[CaseResult]:
-    """Run the cases in order."""
+    """Run the cases in order.
+
+    Parameters
+    ----------
+    cases : the cases
+
+    Returns
+    -------
+    results : list of CaseResult, in order
+    """
     return [run_case(case) for case in cases]
