@@ -444,9 +444,6 @@ def fit_map(spec: Any, maps: Any, parameters: str | Sequence[str] = "C_s,C_d,C_f
     readings' standard uncertainty, as ``--uncertainty`` takes it or an :class:`Uncertainty`;
     ``progress(done, total)`` is told each re-weighted solve, as :func:`fit_maps` tells it.
 
-    >>> import hydrocreep
-    >>> hydrocreep.fit_map("configs/prototype.yaml", "docs/rig/prototype-map-synthetic.csv")  # doctest: +SKIP
-
     Parameters
     ----------
     spec : the spec, a path, a spec or a mapping, as :func:`hydrocreep.judge` takes
@@ -458,6 +455,11 @@ def fit_map(spec: Any, maps: Any, parameters: str | Sequence[str] = "C_s,C_d,C_f
     Returns
     -------
     fit : MapFit, the coefficients [-] with their standard errors and correlations
+
+    Examples
+    --------
+    >>> import hydrocreep
+    >>> hydrocreep.fit_map("configs/prototype.yaml", "docs/rig/prototype-map-synthetic.csv")  # doctest: +SKIP
     """
     import os
 
