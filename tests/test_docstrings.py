@@ -27,7 +27,7 @@ PACKAGE = Path(__file__).resolve().parent.parent / "hydrocreep"
 
 # the sub-packages of hydrocreep/ (or its top-level modules, by file name) whose public functions are
 # documented so
-DOCUMENTED = ("model", "engines", "specfile", "studies", "gate", "api.py", "errors.py", "verification")
+DOCUMENTED = ("model", "engines", "specfile", "studies", "gate", "api.py", "errors.py", "verification", "report")
 
 # file relative to hydrocreep/ -> why its docstrings are not held to the rule yet
 _CHANGING = (

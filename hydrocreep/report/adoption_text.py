@@ -18,17 +18,44 @@ def _owner_and_date(waiver: Waiver) -> str:
 
 
 def waived_text(waiver: Waiver) -> str:
-    """``waived (creep): known since the rig runs (owner A. Chen, until 2027-06-30)``."""
+    """``waived (creep): known since the rig runs (owner A. Chen, until 2027-06-30)``.
+
+    Parameters
+    ----------
+    waiver : Waiver, the waiver that accepts the failure
+
+    Returns
+    -------
+    text : the phrase
+    """
     return f"waived ({waiver.rule}): {waiver.reason} ({_owner_and_date(waiver)})"
 
 
 def still_fails_text(rules: Sequence[str]) -> str:
-    """What a waived line adds for a point that breaks other rules no waiver accepts."""
+    """What a waived line adds for a point that breaks other rules no waiver accepts.
+
+    Parameters
+    ----------
+    rules : the rule ids no waiver accepts
+
+    Returns
+    -------
+    text : the phrase, or ""
+    """
     return f"; the point still fails by {' and '.join(rules)}, which no waiver accepts" if rules else ""
 
 
 def expired_text(waiver: Waiver) -> str:
-    """The note on a failure whose waiver has run out."""
+    """The note on a failure whose waiver has run out.
+
+    Parameters
+    ----------
+    waiver : Waiver, the expired waiver
+
+    Returns
+    -------
+    text : the note
+    """
     return f"its waiver ({waiver.rule}: {waiver.reason}) expired on {waiver.expires.isoformat()} and no longer applies"
 
 
@@ -51,7 +78,16 @@ def _no_rule_text(rule: str) -> str:
 
 
 def unused_waiver_text(unused: UnusedWaiver) -> str:
-    """Why a waiver matches nothing."""
+    """Why a waiver matches nothing.
+
+    Parameters
+    ----------
+    unused : UnusedWaiver, the waiver and why it matches nothing
+
+    Returns
+    -------
+    text : the sentence
+    """
     if unused.why == "in-base":
         where = f"{unused.file}:{unused.line}" if unused.line else unused.file
         return (f"unused waiver of {unused.rule} at point {unused.point!r}: it is written in {where}, a base that "
@@ -72,7 +108,17 @@ def change_text(change: Any, unknown: tuple[str, ...] = ()) -> str:
     """A point against the baseline, for a message: ``new since the baseline``, ``margin -3.2 %
     since the baseline``, each number of a rule that got worse (``breakaway margin -1.72 % since
     the baseline``); ``unknown``: the rules failing the run that the baseline does not know the
-    point to break (``step-down not known from the baseline``)."""
+    point to break (``step-down not known from the baseline``).
+
+    Parameters
+    ----------
+    change : PointChange, the point against the baseline
+    unknown : the rule ids the baseline does not know the point to break
+
+    Returns
+    -------
+    text : the phrase
+    """
     if change.state == "new":
         return "new since the baseline"
     if change.old is not None and change.old.waived and not change.old.passed:
@@ -90,7 +136,19 @@ def change_text(change: Any, unknown: tuple[str, ...] = ()) -> str:
 
 def failure_note(adoption: Any, design: DesignJudgement, index: int, rule: str | None = None) -> str:
     """What a failure message adds about waivers (of ``rule``, or of every rule the point breaks)
-    and the baseline (``; ...``), or nothing."""
+    and the baseline (``; ...``), or nothing.
+
+    Parameters
+    ----------
+    adoption : Adoption, what the run's gate accepts
+    design : DesignJudgement, a judged spec
+    index : the point's index
+    rule : the one rule id, or None (every rule the point breaks)
+
+    Returns
+    -------
+    text : ``; ...``, or ""
+    """
     if adoption is None:
         return ""
     notes = [expired_text(expired) for expired in adoption.expired_at(design, index, rule)]

@@ -16,25 +16,66 @@ __all__ = ["axis_label", "axis_value_text", "boundary_text"]
 
 def axis_value_text(axis: SweepAxis, value: float, unit: bool = True) -> str:
     """``value`` (SI) of a swept field in its unit in the system in force
-    (:func:`~hydrocreep.report.unit_systems.parameter_unit`), with the unit unless ``unit`` is False."""
+    (:func:`~hydrocreep.report.unit_systems.parameter_unit`), with the unit unless ``unit`` is False.
+
+    Parameters
+    ----------
+    axis : SweepAxis, the swept field
+    value : the field's value, SI
+    unit : whether the unit follows the number
+
+    Returns
+    -------
+    text : the value in the system in force
+    """
     shown = parameter_unit(axis.parameter)
     unit_text = f" {shown.label}" if shown.label and unit else ""
     return f"{significant(float(shown.from_si(float(value))), 5)}{unit_text}"
 
 
 def axis_label(axis: SweepAxis) -> str:
-    """``load_flow [gpm]``: a swept field and its unit in the system in force (``[-]``: none)."""
+    """``load_flow [gpm]``: a swept field and its unit in the system in force (``[-]``: none).
+
+    Parameters
+    ----------
+    axis : SweepAxis, the swept field
+
+    Returns
+    -------
+    label : the field's path and unit
+    """
     return f"{axis.parameter.path} [{parameter_unit(axis.parameter).label or '-'}]"
 
 
 def gate_boundary_text(axis: SweepAxis, value: float, rising: bool) -> str:
     """Where a 1-D sweep's margin crosses the gate, as a sentence with the side that passes:
-    ``passes the gate above load_flow = 34.2 L/min``, the value a designer sizes with."""
+    ``passes the gate above load_flow = 34.2 L/min``, the value a designer sizes with.
+
+    Parameters
+    ----------
+    axis : SweepAxis, the swept field
+    value : where the margin crosses the gate, SI
+    rising : whether the margin is above the gate past ``value`` (for values above it)
+
+    Returns
+    -------
+    text : the sentence
+    """
     return f"passes the gate {'above' if rising else 'below'} {axis.parameter.path} = {axis_value_text(axis, value)}"
 
 
 def boundary_text(boundary: Boundary, with_second: bool = True) -> str:
-    """A verdict change as a sentence: ``creeps below load_flow = 31.072 L/min``."""
+    """A verdict change as a sentence: ``creeps below load_flow = 31.072 L/min``.
+
+    Parameters
+    ----------
+    boundary : Boundary, the verdict change (SI)
+    with_second : whether a 2-D sweep's second value is named
+
+    Returns
+    -------
+    text : the sentence
+    """
     at = f"{boundary.axis.parameter.path} = {axis_value_text(boundary.axis, boundary.value)}"
     if {boundary.below, boundary.above} == {Verdict.CREEPS, Verdict.STABLE}:
         sentence = f"creeps {'below' if boundary.below is Verdict.CREEPS else 'above'} {at}"

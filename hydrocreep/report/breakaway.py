@@ -14,7 +14,16 @@ MPA = 1e6
 
 
 def breakaway_renderables(estimate: BreakawayEstimate) -> list[Any]:
-    """The table of the runs and the sentence of the estimate."""
+    """The table of the runs and the sentence of the estimate.
+
+    Parameters
+    ----------
+    estimate : BreakawayEstimate, T_s over the runs, [N*m]
+
+    Returns
+    -------
+    renderables : list of rich renderables and strings, in order
+    """
     from rich.table import Table
 
     table = Table(title=f"breakaway torque at point {estimate.point!r} (Sec. III.C.1)", title_justify="left")
@@ -35,7 +44,16 @@ def _number(value: float) -> float | None:
 
 
 def render_breakaway_json(estimate: BreakawayEstimate) -> str:
-    """The estimate as hydrocreep's JSON document (command ``breakaway``, SI)."""
+    """The estimate as hydrocreep's JSON document (command ``breakaway``, SI).
+
+    Parameters
+    ----------
+    estimate : BreakawayEstimate, T_s over the runs, [N*m]
+
+    Returns
+    -------
+    text : the JSON document, SI, with a final newline
+    """
     from hydrocreep.report.envelope import render_envelope
 
     units = {"static_friction_torque": "N*m", "spread": "N*m", "low": "N*m", "high": "N*m", "torque": "N*m",

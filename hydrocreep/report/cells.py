@@ -17,7 +17,17 @@ __all__ = ["Unbroken", "pack_groups"]
 
 def pack_groups(text: str, width: int) -> list[str]:
     """``text`` as lines of at most ``width`` characters (but a group longer than that),
-    broken only between its groups."""
+    broken only between its groups.
+
+    Parameters
+    ----------
+    text : the cell's text
+    width : the most characters a line
+
+    Returns
+    -------
+    lines : list of the lines
+    """
     lines: list[str] = []
     current = ""
     for group in unbreakable_groups(text):

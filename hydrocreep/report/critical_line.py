@@ -16,7 +16,16 @@ __all__ = ["RICH_ROWS", "LongTable", "critical_line_table", "design_marks", "ren
 
 
 def design_marks(design: DesignJudgement) -> list[dict[str, Any]]:
-    """Each operating point as ``{point, damping_ratio, creep_index, creep_threshold, verdict}``."""
+    """Each operating point as ``{point, damping_ratio, creep_index, creep_threshold, verdict}``.
+
+    Parameters
+    ----------
+    design : DesignJudgement, a judged spec
+
+    Returns
+    -------
+    marks : list of dicts, one a point: its name, zeta (Eq. 16) [-], Z (Eq. 25) [-], Z0 (Eq. 33) [-] and verdict
+    """
     a = design.assessment
     return [
         {"point": point.name, "damping_ratio": float(a.damping_ratio[k]), "creep_index": float(a.creep_index[k]),
@@ -30,6 +39,18 @@ CRITICAL_LINE_UNITS: dict[str, str] = {"damping_ratio": "1", "creep_threshold": 
 
 
 def render_critical_line_json(zeta: np.ndarray, threshold: np.ndarray, marks: list[dict[str, Any]]) -> str:
+    """The critical line as hydrocreep's JSON document (command ``critical-line``).
+
+    Parameters
+    ----------
+    zeta : the damping ratios, [-], shape (rows,)
+    threshold : Z0 at each (Eq. 33), [-], shape (rows,)
+    marks : the points marked (:func:`design_marks`)
+
+    Returns
+    -------
+    text : the JSON document, with a final newline
+    """
     document = {
         "rows": [{"damping_ratio": float(z), "creep_threshold": float(t)} for z, t in zip(zeta, threshold)],
         "points": [{key: json_number(value) for key, value in mark.items()} for mark in marks],
@@ -38,7 +59,17 @@ def render_critical_line_json(zeta: np.ndarray, threshold: np.ndarray, marks: li
 
 
 def render_critical_line_csv(zeta: np.ndarray, threshold: np.ndarray) -> str:
-    """The table as CSV: ``damping_ratio [1]``, ``creep_threshold [1]``."""
+    """The table as CSV: ``damping_ratio [1]``, ``creep_threshold [1]``.
+
+    Parameters
+    ----------
+    zeta : the damping ratios, [-], shape (rows,)
+    threshold : Z0 at each (Eq. 33), [-], shape (rows,)
+
+    Returns
+    -------
+    text : the CSV table
+    """
     from hydrocreep.report.decimals import decimal_columns
 
     rows = decimal_columns([np.ravel(zeta), np.ravel(threshold)])
@@ -47,7 +78,18 @@ def render_critical_line_csv(zeta: np.ndarray, threshold: np.ndarray) -> str:
 
 
 def critical_line_renderables(zeta: np.ndarray, threshold: np.ndarray, marks: list[dict[str, Any]]) -> list[Any]:
-    """What ``critical-line`` shows: the table, and a line per marked point."""
+    """What ``critical-line`` shows: the table, and a line per marked point.
+
+    Parameters
+    ----------
+    zeta : the damping ratios, [-], shape (rows,)
+    threshold : Z0 at each (Eq. 33), [-], shape (rows,)
+    marks : the points marked (:func:`design_marks`)
+
+    Returns
+    -------
+    renderables : list of rich renderables and strings, in order
+    """
     return [critical_line_table(zeta, threshold, marks)]
 
 
@@ -57,6 +99,18 @@ RICH_ROWS = 1_000
 
 
 def critical_line_table(zeta: np.ndarray, threshold: np.ndarray, marks: list[dict[str, Any]]) -> Any:
+    """The table of Z0(zeta) (Eq. 33, Fig. 8), its title and caption, for the terminal.
+
+    Parameters
+    ----------
+    zeta : the damping ratios, [-], shape (rows,)
+    threshold : Z0 at each (Eq. 33), [-], shape (rows,)
+    marks : the points marked (:func:`design_marks`)
+
+    Returns
+    -------
+    table : a rich renderable
+    """
     from rich.console import Group
     from rich.table import Table
     from rich.text import Text

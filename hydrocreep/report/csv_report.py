@@ -14,6 +14,16 @@ def render_csv(report: JudgeReport, units: str = "si") -> str:
     """The points of :func:`~hydrocreep.report.json_report.judge_document` as CSV: its scalar
     keys (and those of ``verdicts`` and ``margins`` as ``margins.linear``) as columns, in the unit
     system ``units`` (:mod:`hydrocreep.report.unit_systems`);
-    the files that could not be read are on stderr, as with every format."""
+    the files that could not be read are on stderr, as with every format.
+
+    Parameters
+    ----------
+    report : JudgeReport, the run
+    units : the unit system, ``si``, ``engineering`` or ``imperial``
+
+    Returns
+    -------
+    text : the CSV table, one row a point
+    """
     document = judge_document(report)
     return tidy_csv(document["points"], document["units"], units)

@@ -48,7 +48,17 @@ def in_units(frame: Any, units: str) -> Any:
     """``frame`` (SI, its units in ``attrs["units"]``) with every numeric column and index level
     of a unit :data:`~hydrocreep.report.unit_systems.DISPLAY_UNITS` lists converted to the unit
     system ``units`` (``si``, ``engineering``, ``imperial``), and ``attrs["units"]`` naming
-    the units it is now in; an :class:`~hydrocreep.errors.ArgumentError` for another system."""
+    the units it is now in; an :class:`~hydrocreep.errors.ArgumentError` for another system.
+
+    Parameters
+    ----------
+    frame : pandas.DataFrame, SI, its units in ``attrs["units"]``
+    units : the unit system, ``si``, ``engineering`` or ``imperial``
+
+    Returns
+    -------
+    frame : pandas.DataFrame, in ``units``
+    """
     from hydrocreep.errors import ArgumentError
     from hydrocreep.report.unit_systems import DISPLAY_UNITS, SYSTEMS, convert, unit_of
 
@@ -85,7 +95,16 @@ def _with_level(pandas: Any, index: Any, level: int, values: list[float]) -> Any
 
 def judgement_frame(design: DesignJudgement) -> Any:
     """A judged design's points: the operating conditions, the verdict of the gating fidelity,
-    whether each passed, its margin and every quantity of the assessment, SI."""
+    whether each passed, its margin and every quantity of the assessment, SI.
+
+    Parameters
+    ----------
+    design : DesignJudgement, a judged spec
+
+    Returns
+    -------
+    frame : pandas.DataFrame, one row a point, SI
+    """
     points = design.loaded.spec.operating_points
     a = design.assessment
     rows: dict[str, list[Any]] = {
@@ -101,7 +120,16 @@ def judgement_frame(design: DesignJudgement) -> Any:
 
 
 def judgement_repr(design: DesignJudgement) -> str:
-    """``<DesignJudgement 'name' (file): 2 points, 1 passed; low-flow creeps (margin 0.838); gate 1.1, linear>``."""
+    """``<DesignJudgement 'name' (file): 2 points, 1 passed; low-flow creeps (margin 0.838); gate 1.1, linear>``.
+
+    Parameters
+    ----------
+    design : DesignJudgement, a judged spec
+
+    Returns
+    -------
+    text : the repr
+    """
     points = design.loaded.spec.operating_points
     failed = [k for k in range(len(points)) if not design.passed[k]]
     shown = "; ".join(f"{points[k].name} {design.verdict_of(k)} (margin {_number(design.margin_of(k))})"
@@ -122,7 +150,16 @@ def _quantile_columns(name: str, values: Any, quantiles: Any) -> dict[str, list[
 def study_frame(study: UncertaintyStudy) -> Any:
     """A creep-probability study per point: the probability with its 95 % interval, the draws,
     the nominal margin and the quantiles of the margin and the lowest stable flow and speed
-    (``margin_q0.01`` ... ``margin_q0.99``), SI."""
+    (``margin_q0.01`` ... ``margin_q0.99``), SI.
+
+    Parameters
+    ----------
+    study : UncertaintyStudy, the study
+
+    Returns
+    -------
+    frame : pandas.DataFrame, one row a point, SI
+    """
     points = study.points
     rows: dict[str, list[Any]] = {
         "creep_probability": [p.creep_probability for p in points],
@@ -144,7 +181,16 @@ def study_frame(study: UncertaintyStudy) -> Any:
 
 
 def study_repr(study: UncertaintyStudy) -> str:
-    """``<UncertaintyStudy 'name': 10000 draws (random, seed 0, linear); P(creep) low-flow 0.61, rated 0>``."""
+    """``<UncertaintyStudy 'name': 10000 draws (random, seed 0, linear); P(creep) low-flow 0.61, rated 0>``.
+
+    Parameters
+    ----------
+    study : UncertaintyStudy, the study
+
+    Returns
+    -------
+    text : the repr
+    """
     shown = ", ".join(f"{p.point} {p.creep_probability:.3g}" for p in study.points[:4])
     more = ", ..." if len(study.points) > 4 else ""
     return (f"<UncertaintyStudy {study.spec.name!r}: {study.samples} draws ({study.sampler}, seed {study.seed}, "
@@ -154,7 +200,16 @@ def study_repr(study: UncertaintyStudy) -> str:
 def fit_frame(result: FitResult | MapFit) -> Any:
     """A fit per parameter (its dotted path the index): the spec's value, the fitted one and its
     standard error (NaN at a bound), whether it ended at a bound, whether the runs identify
-    it, and its SI unit (column ``unit``; also in ``attrs``)."""
+    it, and its SI unit (column ``unit``; also in ``attrs``).
+
+    Parameters
+    ----------
+    result : FitResult or MapFit, the fit (SI)
+
+    Returns
+    -------
+    frame : pandas.DataFrame, one row a parameter, SI
+    """
     at_bound = result.at_bound or [False] * len(result.parameters)
     rows: dict[str, list[Any]] = {
         "initial": list(result.initial), "value": list(result.values), "stderr": list(result.stderr),
@@ -167,7 +222,16 @@ def fit_frame(result: FitResult | MapFit) -> Any:
 
 
 def fit_repr(result: FitResult) -> str:
-    """``<FitResult J = 0.011 +/- 4.1e-05 kg*m^2; residual 11.5 rpm RMS, 1.1 x the noise>``."""
+    """``<FitResult J = 0.011 +/- 4.1e-05 kg*m^2; residual 11.5 rpm RMS, 1.1 x the noise>``.
+
+    Parameters
+    ----------
+    result : FitResult, the fit (SI)
+
+    Returns
+    -------
+    text : the repr
+    """
     from hydrocreep.report.unit_systems import value_text
 
     parts = []
@@ -180,7 +244,16 @@ def fit_repr(result: FitResult) -> str:
 
 
 def map_fit_repr(result: MapFit) -> str:
-    """``<MapFit leakage = 5.0313e-09 +/- 5.5e-10; ...; reduced chi-square 0.88 over 125 degrees of freedom>``."""
+    """``<MapFit leakage = 5.0313e-09 +/- 5.5e-10; ...; reduced chi-square 0.88 over 125 degrees of freedom>``.
+
+    Parameters
+    ----------
+    result : MapFit, the fit
+
+    Returns
+    -------
+    text : the repr
+    """
     parts = []
     for path, value, error in zip(result.parameters, result.values, result.stderr):
         spread = f" +/- {error:.2g}" if math.isfinite(error) else " (at a bound)"
@@ -193,7 +266,16 @@ def sweep_frame(sweep: Any) -> Any:
     """A sweep per grid point: the swept fields (by dotted path) as the index, the verdict and
     every quantity of the assessment, SI; the verdict and the margin the gating fidelity's (the
     engine's k* at nonlinear fidelity, as :func:`judgement_frame`), and so its lowest stable
-    flow and speed."""
+    flow and speed.
+
+    Parameters
+    ----------
+    sweep : Sweep, the sweep
+
+    Returns
+    -------
+    frame : pandas.DataFrame, one row a grid point, SI
+    """
     from hydrocreep.specfile.units import DIMENSIONS
 
     pandas = _pandas()
@@ -218,7 +300,16 @@ def sweep_frame(sweep: Any) -> Any:
 
 def sweep_repr(sweep: Any) -> str:
     """``<Sweep 'name' at 'low-flow': load_flow (50); creeps below, stable above 31.07 L/min>``,
-    the boundary in the swept field's display unit."""
+    the boundary in the swept field's display unit.
+
+    Parameters
+    ----------
+    sweep : Sweep, the sweep
+
+    Returns
+    -------
+    text : the repr
+    """
     axes = " x ".join(f"{axis.parameter.path} ({len(axis.values)})" for axis in sweep.axes)
     found = sweep.boundaries()
     if len(found) == 1:
@@ -238,7 +329,16 @@ _RATING_UNITS = {"swash_angle": "rad", "damping_ratio": "1", "natural_frequency"
 
 def rating_frame(rating: Any) -> Any:
     """A nameplate's per-angle table: the swash angle [rad] as the index, the worst lowest stable
-    speed and flow over the pressure range and where they occur, SI."""
+    speed and flow over the pressure range and where they occur, SI.
+
+    Parameters
+    ----------
+    rating : Rating, the nameplate
+
+    Returns
+    -------
+    frame : pandas.DataFrame, one row a swash angle, SI
+    """
     import dataclasses
 
     pandas = _pandas()
@@ -252,7 +352,16 @@ def rating_frame(rating: Any) -> Any:
 def rating_repr(rating: Any) -> str:
     """``<Rating: lowest stable speed 681.0 rpm, flow 31.07 L/min over 15 swash angles>``, in the
     unit system in force (engineering unless :func:`hydrocreep.report.unit_systems.using` says
-    otherwise); a flow below 0 is ``0 (any)``."""
+    otherwise); a flow below 0 is ``0 (any)``.
+
+    Parameters
+    ----------
+    rating : Rating, the nameplate
+
+    Returns
+    -------
+    text : the repr
+    """
     from hydrocreep.report.unit_systems import flow_text, unit_of, value_text
 
     return (f"<Rating: lowest stable speed {value_text(rating.lowest_stable_speed, 'rad/s')}, flow "
@@ -262,7 +371,16 @@ def rating_repr(rating: Any) -> str:
 def result_html(result: Any) -> str:
     """A result as a notebook shows it: its repr, and its frame in engineering units with each
     column's unit in its header (the first and last rows of a long one); the repr alone
-    without pandas."""
+    without pandas.
+
+    Parameters
+    ----------
+    result : a result of the API (:mod:`hydrocreep.api`)
+
+    Returns
+    -------
+    html : the HTML
+    """
     import html
 
     head = f"<p><code>{html.escape(repr(result))}</code></p>"
@@ -280,7 +398,16 @@ def result_html(result: Any) -> str:
 
 def run_frame(run: Any) -> Any:
     """A simulated trace: the time [s] as the index, speed [rad/s], load pressure [Pa], the
-    phase (``slide``, ``stick``, ...) and the void the load drew [m^3]."""
+    phase (``slide``, ``stick``, ...) and the void the load drew [m^3].
+
+    Parameters
+    ----------
+    run : SimulationRun, the simulation
+
+    Returns
+    -------
+    frame : pandas.DataFrame, one row a sample, indexed by time [s], SI
+    """
     pandas = _pandas()
     volume = run.cavity_volume if run.cavity_volume is not None else np.zeros_like(run.time)
     frame = pandas.DataFrame({"speed": run.speed, "load_pressure": run.pressure, "state": run.state,
@@ -290,7 +417,16 @@ def run_frame(run: Any) -> Any:
 
 
 def run_repr(run: Any) -> str:
-    """``<SimulationRun 'low-flow': stick-slip, 0.5 s, creeps (12 stops), 1251 samples>``."""
+    """``<SimulationRun 'low-flow': stick-slip, 0.5 s, creeps (12 stops), 1251 samples>``.
+
+    Parameters
+    ----------
+    run : SimulationRun, the simulation
+
+    Returns
+    -------
+    text : the repr
+    """
     s = run.summary
     return (f"<SimulationRun {run.point!r}: {s.model}, {s.duration:g} s, {s.verdict} ({s.stops} stops), "
             f"{run.time.size} samples>")

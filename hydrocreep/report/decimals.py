@@ -60,7 +60,16 @@ def decimal_columns(columns: Sequence[np.ndarray]) -> list[str]:
     values' ``repr`` text joined by commas, empty where a value is not finite.
 
     Consecutive columns with no value in the ``repr`` band are written together, a row at a
-    time (a 2-D orjson array); the others one value at a time."""
+    time (a 2-D orjson array); the others one value at a time.
+
+    Parameters
+    ----------
+    columns : the columns, 1-D float arrays of one length
+
+    Returns
+    -------
+    rows : list of each row's text
+    """
     if not len(columns[0]):
         return []
     pieces: list[list[str]] = []

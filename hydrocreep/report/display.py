@@ -10,7 +10,16 @@ __all__ = ["degrees", "json_number", "litres_per_minute", "megapascal", "rpm", "
 
 def json_number(value: object) -> object:
     """A value as JSON can hold it: numpy scalars become Python numbers, and non-finite floats
-    (NaN, inf) become None (null); the verdict beside them says why."""
+    (NaN, inf) become None (null); the verdict beside them says why.
+
+    Parameters
+    ----------
+    value : a value of a document
+
+    Returns
+    -------
+    value : a Python number, None, or ``value`` as it is
+    """
     if isinstance(value, float):  # a float or a numpy.float64 (a subclass), the common cases first
         return float(value) if math.isfinite(value) else None
     kind = type(value)
@@ -24,27 +33,73 @@ def json_number(value: object) -> object:
 
 
 def rpm(radians_per_second: float) -> float:
-    """[rad/s] -> [rev/min]."""
+    """[rad/s] -> [rev/min].
+
+    Parameters
+    ----------
+    radians_per_second : a speed, [rad/s]
+
+    Returns
+    -------
+    speed : the speed, [rev/min]
+    """
     return radians_per_second * 60.0 / (2.0 * math.pi)
 
 
 def degrees(radians: float) -> float:
-    """[rad] -> [deg]."""
+    """[rad] -> [deg].
+
+    Parameters
+    ----------
+    radians : an angle, [rad]
+
+    Returns
+    -------
+    angle : the angle, [deg]
+    """
     return math.degrees(radians)
 
 
 def megapascal(pascal: float) -> float:
-    """[Pa] -> [MPa]."""
+    """[Pa] -> [MPa].
+
+    Parameters
+    ----------
+    pascal : a pressure, [Pa]
+
+    Returns
+    -------
+    pressure : the pressure, [MPa]
+    """
     return pascal / 1e6
 
 
 def litres_per_minute(cubic_metres_per_second: float) -> float:
-    """[m^3/s] -> [L/min]."""
+    """[m^3/s] -> [L/min].
+
+    Parameters
+    ----------
+    cubic_metres_per_second : a flow, [m^3/s]
+
+    Returns
+    -------
+    flow : the flow, [L/min]
+    """
     return cubic_metres_per_second * 60_000.0
 
 
 def significant(value: float, digits: int = 4) -> str:
-    """``value`` to ``digits`` significant figures; ``inf`` as the infinity sign, NaN as a dash."""
+    """``value`` to ``digits`` significant figures; ``inf`` as the infinity sign, NaN as a dash.
+
+    Parameters
+    ----------
+    value : a number
+    digits : the significant figures
+
+    Returns
+    -------
+    text : the number's text
+    """
     if math.isnan(value):
         return "–"
     if math.isinf(value):
@@ -60,7 +115,18 @@ def significant(value: float, digits: int = 4) -> str:
 
 def with_unit(value: float, unit: str, digits: int = 4) -> str:
     """``value`` to ``digits`` significant figures and its unit; a value not known (NaN) as a
-    dash alone (``–``, not ``– rpm``)."""
+    dash alone (``–``, not ``– rpm``).
+
+    Parameters
+    ----------
+    value : a number, in ``unit``
+    unit : its unit's label
+    digits : the significant figures
+
+    Returns
+    -------
+    text : the number and its unit
+    """
     shown = significant(value, digits)
     return shown if shown == "–" else f"{shown} {unit}"
 
@@ -74,5 +140,15 @@ ROUNDING = 1e-9
 
 def zero_within(value: float, scale: float) -> float:
     """``value``, or 0 where it is within rounding of zero against ``scale`` (the size of the
-    quantity it comes from: a pressure of -5.6e-9 Pa from a swing of 12 MPa is 0)."""
+    quantity it comes from: a pressure of -5.6e-9 Pa from a swing of 12 MPa is 0).
+
+    Parameters
+    ----------
+    value : a quantity's value
+    scale : the size of the quantity it comes from, in the same unit
+
+    Returns
+    -------
+    value : ``value``, or 0, in its unit
+    """
     return 0.0 if math.isfinite(value) and abs(value) <= ROUNDING * abs(scale) else value

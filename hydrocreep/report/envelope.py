@@ -35,7 +35,18 @@ ENVELOPE_KEYS = ("tool", "version", "schema_version", "command", "units")
 
 def envelope(command: str, units: Mapping[str, str], payload: Mapping[str, Any]) -> dict[str, Any]:
     """The document of ``command``: the envelope, then ``payload`` (whose keys may not be the
-    envelope's own). ``units`` maps each payload quantity to its SI unit."""
+    envelope's own). ``units`` maps each payload quantity to its SI unit.
+
+    Parameters
+    ----------
+    command : the command's name (``judge``, ``sweep``...)
+    units : each payload quantity -> its SI unit
+    payload : the command's own keys
+
+    Returns
+    -------
+    document : dict, the envelope then the payload
+    """
     clash = set(ENVELOPE_KEYS) & set(payload)
     if clash:
         raise ValueError(f"the payload of {command} uses the envelope's keys {sorted(clash)}")
@@ -46,13 +57,30 @@ def envelope(command: str, units: Mapping[str, str], payload: Mapping[str, Any])
 def render_envelope(command: str, units: Mapping[str, str], payload: Mapping[str, Any], *,
                     indent: bool = True) -> str:
     """:func:`envelope` as JSON text with a final newline (:func:`json_text`; ``indent=False``:
-    on one line)."""
+    on one line).
+
+    Parameters
+    ----------
+    command : the command's name
+    units : each payload quantity -> its SI unit
+    payload : the command's own keys
+    indent : whether the JSON is indented (else on one line)
+
+    Returns
+    -------
+    text : the JSON document, with a final newline
+    """
     return json_text(envelope(command, units, payload), indent=indent)
 
 
 def output_schema() -> dict[str, Any]:
     """The JSON Schema (draft 2020-12) of every command's document, shipped with the package:
-    the envelope, and each command's payload under ``$defs``."""
+    the envelope, and each command's payload under ``$defs``.
+
+    Returns
+    -------
+    schema : dict, the JSON Schema
+    """
     from importlib.resources import files
 
     text = files("hydrocreep").joinpath("schemas/output.schema.json").read_text(encoding="utf-8")

@@ -80,7 +80,16 @@ def _fingerprint(*parts: str) -> str:
 
 
 def relative_path(path: str) -> str:
-    """Paths as CI systems want them: relative to the working directory, with forward slashes."""
+    """Paths as CI systems want them: relative to the working directory, with forward slashes.
+
+    Parameters
+    ----------
+    path : a file's path
+
+    Returns
+    -------
+    path : relative to the working directory, with forward slashes
+    """
     try:
         relative = os.path.relpath(path)
     except ValueError:  # another drive on Windows
@@ -90,7 +99,17 @@ def relative_path(path: str) -> str:
 
 def cavitation_note(lowest_pressure: float, model: Cavitation = Cavitation.CAVITY) -> str:
     """The note on a point whose closed-form start-up needs the oil to carry tension; ``model``
-    the load's cavitation model."""
+    the load's cavitation model.
+
+    Parameters
+    ----------
+    lowest_pressure : the start-up's lowest load pressure (Eq. 10), [Pa]
+    model : the load's cavitation model
+
+    Returns
+    -------
+    text : the note
+    """
     held = ("until the rotor has refilled the void the load draws meanwhile (cavity model)" if model == "cavity"
             else "until the rotor delivers the demand (clamp model: a load that yields)")
     return (f"the closed-form start-up takes the load pressure down to {amount(lowest_pressure, 'Pa')}; "
@@ -101,7 +120,18 @@ def cavitation_note(lowest_pressure: float, model: Cavitation = Cavitation.CAVIT
 def advice_text(suggestion: Suggestion, with_unit: bool = True, passing: bool = False) -> str:
     """``raise transformer.rotor_inertia to 0.0162 kg*m^2 (+62 %)`` in the field's display unit;
     for a change that cannot reach the gate, the best margin it gives and where. On a ``passing``
-    point the value is where the margin is lost: ``keep transformer.rotor_inertia above ...``."""
+    point the value is where the margin is lost: ``keep transformer.rotor_inertia above ...``.
+
+    Parameters
+    ----------
+    suggestion : Suggestion, one parameter's change (SI)
+    with_unit : whether the value has its unit
+    passing : whether the point passes (the value is where the margin is lost)
+
+    Returns
+    -------
+    text : the phrase
+    """
     from hydrocreep.model.parameters import SWEEPABLE
     from hydrocreep.specfile.units import DIMENSIONS
 
@@ -127,14 +157,40 @@ def advice_text(suggestion: Suggestion, with_unit: bool = True, passing: bool = 
 
 
 def advice_summary(design: DesignJudgement, index: int, count: int = 2) -> str:
-    """The ``count`` smallest changes that make the point pass, for a one-line message."""
+    """The ``count`` smallest changes that make the point pass, for a one-line message.
+
+    Parameters
+    ----------
+    design : DesignJudgement, a judged spec
+    index : the point's index
+    count : the most changes named
+
+    Returns
+    -------
+    text : the phrase, or ""
+    """
     reaching = [s for s in design.advice_of(index) if s.reaches_gate]
     return "; ".join(advice_text(s) for s in reaching[:count])
 
 
 def point_message(verdict: Verdict, margin: float, gate: float, zeta: float, Z: float, Z0: float,
                   lowest_flow: float) -> str:
-    """What failed at a point, with the numbers behind it (``lowest_flow`` [m^3/s])."""
+    """What failed at a point, with the numbers behind it (``lowest_flow`` [m^3/s]).
+
+    Parameters
+    ----------
+    verdict : Verdict, the point's
+    margin : k* (Z/Z0 at linear fidelity), [-]
+    gate : the gate's ``min_margin``, [-]
+    zeta : the damping ratio (Eq. 16), [-]
+    Z : the creep index (Eq. 25), [-]
+    Z0 : the critical line at zeta (Eq. 33), [-]
+    lowest_flow : the lowest stable flow (Eq. 36), [m^3/s]
+
+    Returns
+    -------
+    text : the message
+    """
     if verdict is Verdict.CREEPS:
         return (f"creeps: Z = {Z:.4g} < Z0 = {Z0:.4g} (zeta = {zeta:.4g}, margin {margin:.3g}); "
                 f"lowest stable flow {amount(lowest_flow, 'm^3/s')}")
@@ -151,7 +207,17 @@ NO_TOLERANCES_NOTE = "the spec has no tolerances, so the creep-probability gate 
 
 
 def probability_text(design: DesignJudgement, index: int) -> str:
-    """``creep probability 10.6 % (95 %: 10.4 – 10.8 %, 20,000 units) above the gate's 5 %``."""
+    """``creep probability 10.6 % (95 %: 10.4 – 10.8 %, 20,000 units) above the gate's 5 %``.
+
+    Parameters
+    ----------
+    design : DesignJudgement, a judged spec
+    index : the point's index
+
+    Returns
+    -------
+    text : the phrase
+    """
     study = design.probability_study(index)
     low, high = study.creep_probability_interval
     relation = "within" if design.probability_passed(index) else "above"
@@ -168,7 +234,16 @@ def probability_text(design: DesignJudgement, index: int) -> str:
 
 
 def fidelity_phrase(design: DesignJudgement) -> str:
-    """How the gating fidelity judged: ``by the exact engine (cavity model: the load keeps its flow)``."""
+    """How the gating fidelity judged: ``by the exact engine (cavity model: the load keeps its flow)``.
+
+    Parameters
+    ----------
+    design : DesignJudgement, a judged spec
+
+    Returns
+    -------
+    text : the phrase
+    """
     if design.fidelity == "linear":
         return "by the closed form"
     load = design.loaded.spec.load
@@ -181,13 +256,33 @@ def fidelity_phrase(design: DesignJudgement) -> str:
 
 
 def breakaway_limit_text(design: DesignJudgement, index: int) -> str:
-    """The ``breakaway-limit`` note: the gating margin is the breakaway limit."""
+    """The ``breakaway-limit`` note: the gating margin is the breakaway limit.
+
+    Parameters
+    ----------
+    design : DesignJudgement, a judged spec
+    index : the point's index
+
+    Returns
+    -------
+    text : the note
+    """
     return (f"the margin {design.margin_of(index):.3g} is the breakaway limit: no breakaway impulse the "
             "supply can give makes the start-up stop")
 
 
 def no_breakaway_angles_text(design: DesignJudgement, index: int) -> str:
-    """The ``startability`` note: the rotor angles at which the pistons cannot break away."""
+    """The ``startability`` note: the rotor angles at which the pistons cannot break away.
+
+    Parameters
+    ----------
+    design : DesignJudgement, a judged spec
+    index : the point's index
+
+    Returns
+    -------
+    text : the note
+    """
     ranges, fraction = design.no_breakaway_angles[index]
     shown = ", ".join(f"{convert(low, 'rad'):.3g}-{amount(high, 'rad', '.3g')}" for low, high in ranges)
     return (f"at {100 * fraction:.3g} % of the rotor angles of a piston pitch ({shown}) the pistons facing "
@@ -196,7 +291,17 @@ def no_breakaway_angles_text(design: DesignJudgement, index: int) -> str:
 
 def fidelity_findings(design: DesignJudgement, index: int) -> list[str]:
     """What a higher fidelity found at a point beyond its verdict: a margin at the breakaway limit,
-    rotor angles at which the pistons cannot break away."""
+    rotor angles at which the pistons cannot break away.
+
+    Parameters
+    ----------
+    design : DesignJudgement, a judged spec
+    index : the point's index
+
+    Returns
+    -------
+    findings : list of sentences
+    """
     found = []
     if design.fidelity != "linear" and design.limited_by(index) == "breakaway":
         found.append(breakaway_limit_text(design, index))
@@ -211,7 +316,17 @@ def _pitch_text(pitch: float) -> str:
 
 def startability_text(design: DesignJudgement, index: int) -> str:
     """Why a point fails ``cannot-start``: the share of the rotor angles, the pistons' torque and
-    where, in degrees within the first piston pitch."""
+    where, in degrees within the first piston pitch.
+
+    Parameters
+    ----------
+    design : DesignJudgement, a judged spec
+    index : the point's index
+
+    Returns
+    -------
+    text : the sentence
+    """
     found = design.startability
     assert found is not None   # judged at every point
     T_s = float(found.static_friction_torque[index])
@@ -231,7 +346,17 @@ def startability_text(design: DesignJudgement, index: int) -> str:
 
 
 def startability_lines(design: DesignJudgement, quiet: bool = False) -> list[str]:
-    """The text report's line of each point that cannot start at every rotor angle."""
+    """The text report's line of each point that cannot start at every rotor angle.
+
+    Parameters
+    ----------
+    design : DesignJudgement, a judged spec
+    quiet : whether the report is ``--quiet``
+
+    Returns
+    -------
+    lines : list of the lines
+    """
     return [f"{printable(point.name)}: {startability_text(design, index)}"
             for index, point in enumerate(design.loaded.spec.operating_points)
             if not design.starts_everywhere(index) and not (quiet and design.passed[index])]
@@ -240,7 +365,18 @@ def startability_lines(design: DesignJudgement, quiet: bool = False) -> list[str
 def fidelity_lines(design: DesignJudgement, quiet: bool = False,
                    shown: Callable[[str], str] = lambda rule: "warning") -> list[str]:
     """The text report's lines of :func:`fidelity_difference` and :func:`fidelity_findings`;
-    ``shown(rule)``: each note rule's severity (none of a rule it says ``ignore``)."""
+    ``shown(rule)``: each note rule's severity (none of a rule it says ``ignore``).
+
+    Parameters
+    ----------
+    design : DesignJudgement, a judged spec
+    quiet : whether the report is ``--quiet``
+    shown : ``shown(rule)``, each note rule's severity
+
+    Returns
+    -------
+    lines : list of the lines
+    """
     from hydrocreep.gate.notes import design_note_sites
 
     texts: dict[str, Callable[[int, str], str]] = {
@@ -258,7 +394,17 @@ def fidelity_lines(design: DesignJudgement, quiet: bool = False,
 
 
 def failure_rule(design: DesignJudgement, index: int) -> Rule:
-    """The primary rule a failing point breaks (:func:`hydrocreep.gate.rules.failure_rule_id`)."""
+    """The primary rule a failing point breaks (:func:`hydrocreep.gate.rules.failure_rule_id`).
+
+    Parameters
+    ----------
+    design : DesignJudgement, a judged spec
+    index : the point's index
+
+    Returns
+    -------
+    rule : Rule, the rule's registry entry
+    """
     return RULES[failure_rule_id(design, index)]
 
 
@@ -271,7 +417,18 @@ _MESSAGE_ORDER = (*_VERDICT_RULES, "low-breakaway-margin", "cannot-start", "cree
 def rule_message(design: DesignJudgement, index: int, rule: str) -> str:
     """Why point ``index`` breaks ``rule`` (one of :func:`~hydrocreep.gate.rules.failure_rule_ids`),
     with the numbers behind it (and, for the verdict and the creep margin, the two smallest
-    changes that would make it pass)."""
+    changes that would make it pass).
+
+    Parameters
+    ----------
+    design : DesignJudgement, a judged spec
+    index : the point's index
+    rule : the rule id
+
+    Returns
+    -------
+    text : the message
+    """
     if rule in _VERDICT_RULES:
         return _verdict_failure(design, index)
     return {"low-breakaway-margin": _breakaway_failure, "cannot-start": startability_text,
@@ -280,14 +437,34 @@ def rule_message(design: DesignJudgement, index: int, rule: str) -> str:
 
 def failure_message(design: DesignJudgement, index: int) -> str:
     """Every rule the ``index``-th point of a judged design breaks, each with why
-    (:func:`rule_message`), joined by ``; and``."""
+    (:func:`rule_message`), joined by ``; and``.
+
+    Parameters
+    ----------
+    design : DesignJudgement, a judged spec
+    index : the point's index
+
+    Returns
+    -------
+    text : the message
+    """
     broken = failure_rule_ids(design, index)
     return "; and ".join(rule_message(design, index, rule) for rule in _MESSAGE_ORDER if rule in broken)
 
 
 def step_down_text(design: DesignJudgement, index: int) -> str:
     """Why point ``index`` fails ``gate.min_step_down``: the step stops the rotor, or cannot be
-    judged at linear fidelity."""
+    judged at linear fidelity.
+
+    Parameters
+    ----------
+    design : DesignJudgement, a judged spec
+    index : the point's index
+
+    Returns
+    -------
+    text : the message
+    """
     gate = design.step_down_gate
     flow = float(design.load_flows[index])
     step = (f"a step of the demand from {convert(flow, 'm^3/s'):.4g} to {amount(flow * gate.fraction, 'm^3/s')} "
@@ -363,18 +540,45 @@ def _point_findings(design: DesignJudgement, index: int, adoption: Any) -> list[
 
 
 def findings(report: JudgeReport) -> list[Finding]:
-    """Every failure in the report, points first, in file order."""
+    """Every failure in the report, points first, in file order.
+
+    Parameters
+    ----------
+    report : JudgeReport, the run
+
+    Returns
+    -------
+    findings : list of Finding
+    """
     return point_findings(report) + run_findings(report)
 
 
 def point_findings(report: JudgeReport) -> list[Finding]:
-    """The failures of the report's points, in file order."""
+    """The failures of the report's points, in file order.
+
+    Parameters
+    ----------
+    report : JudgeReport, the run
+
+    Returns
+    -------
+    findings : list of Finding
+    """
     return [finding for design in report.designs for index in range(len(design.passed))
             for finding in _point_findings(design, index, report.adoption)]
 
 
 def run_findings(report: JudgeReport) -> list[Finding]:
-    """The failures of the run (after its points'): its unused waivers, then its invalid specs."""
+    """The failures of the run (after its points'): its unused waivers, then its invalid specs.
+
+    Parameters
+    ----------
+    report : JudgeReport, the run
+
+    Returns
+    -------
+    findings : list of Finding
+    """
     from hydrocreep.report.adoption_text import unused_waiver_text
 
     adoption = report.adoption
@@ -399,7 +603,17 @@ def run_findings(report: JudgeReport) -> list[Finding]:
 
 def fidelity_difference(design: DesignJudgement, index: int) -> str | None:
     """Where the fidelity that gates says otherwise than the closed form, the sentence that
-    says so; None where they agree (or only the closed form ran)."""
+    says so; None where they agree (or only the closed form ran).
+
+    Parameters
+    ----------
+    design : DesignJudgement, a judged spec
+    index : the point's index
+
+    Returns
+    -------
+    text : the sentence, or None
+    """
     if design.fidelity is Fidelity.LINEAR:
         return None
     linear, other = design.verdicts[Fidelity.LINEAR][index], design.verdicts[design.fidelity][index]
@@ -454,7 +668,16 @@ _TEXT_ONLY = ("step-down-floor", "ramp-down-floor")
 
 def notes(report: JudgeReport) -> list[Note]:
     """The report's notes, in file order (cavitation, differing fidelities, ... no tolerances),
-    each at its severity; none of a rule the run ignores."""
+    each at its severity; none of a rule the run ignores.
+
+    Parameters
+    ----------
+    report : JudgeReport, the run
+
+    Returns
+    -------
+    notes : list of Note
+    """
     from hydrocreep.gate.notes import design_note_sites
     from hydrocreep.gate.severity import Severities
 

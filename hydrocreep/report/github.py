@@ -23,13 +23,31 @@ __all__ = ["escape_data", "escape_property", "markdown_summary", "render_github"
 def escape_data(text: str) -> str:
     """Escape a workflow command's message (GitHub's own rules: %, CR, LF; other controls as
     escapes, so that nothing from a spec reaches the log raw; and a backslash inside ``##[``,
-    the older command prefix the runner looks for anywhere in a line)."""
+    the older command prefix the runner looks for anywhere in a line).
+
+    Parameters
+    ----------
+    text : the message
+
+    Returns
+    -------
+    text : the message escaped
+    """
     escaped = printable(text, keep_newlines=True).replace("\t", " ").replace("%", "%25")
     return escaped.replace("\r", "%0D").replace("\n", "%0A").replace("##[", "##\\[")
 
 
 def escape_property(text: str) -> str:
-    """Escape a workflow command's property value (additionally ':' and ',')."""
+    """Escape a workflow command's property value (additionally ':' and ',').
+
+    Parameters
+    ----------
+    text : the property's value
+
+    Returns
+    -------
+    text : the value escaped
+    """
     return escape_data(text).replace(":", "%3A").replace(",", "%2C")
 
 
@@ -50,7 +68,16 @@ def render_github(report: JudgeReport) -> str:
     ``::notice`` for a waived one, ``::warning`` for an unused waiver and for the notes
     (cavitation, differing fidelities, a gate that does not apply), each kind as the rule's
     severity in the run says (an ``info`` a ``::notice``, an ignored rule none); above
-    :data:`ANNOTATIONS_SHOWN` of a kind, a notice that the job summary has them all."""
+    :data:`ANNOTATIONS_SHOWN` of a kind, a notice that the job summary has them all.
+
+    Parameters
+    ----------
+    report : JudgeReport, the run
+
+    Returns
+    -------
+    text : the workflow commands, a line each
+    """
     from hydrocreep.report.adoption_text import waived_text
     from hydrocreep.report.findings import notes
 
@@ -84,7 +111,16 @@ def _cell(text: str) -> str:
 
 
 def markdown_summary(report: JudgeReport) -> str:
-    """A Markdown report: a line of totals, a table of every point, and the spec problems."""
+    """A Markdown report: a line of totals, a table of every point, and the spec problems.
+
+    Parameters
+    ----------
+    report : JudgeReport, the run
+
+    Returns
+    -------
+    text : the Markdown
+    """
     failed, points = report.failed_count, report.point_count
     status = "passed" if report.passed else "failed"
     adoption = report.adoption

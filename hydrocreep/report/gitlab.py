@@ -75,6 +75,16 @@ def _description(finding: Finding) -> str:
 
 
 def render_gitlab(report: JudgeReport) -> str:
+    """The report as a GitLab Code Quality report: an issue for each failure, with its rule, fingerprint and place.
+
+    Parameters
+    ----------
+    report : JudgeReport, the run
+
+    Returns
+    -------
+    text : the JSON document, with a final newline
+    """
     issues = [
         {
             "description": _description(finding),

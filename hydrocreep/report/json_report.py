@@ -71,7 +71,18 @@ def _throttle_boundary_entry(boundary: Any, index: int) -> dict[str, Any]:
 def step_down_entry(floor: Any, index: int, cavitation: Cavitation) -> dict[str, Any]:
     """A point's step-down floor as JSON, with the conditions it holds for: the fidelity (the
     closed form of the linear model, or the exact engine), the load's cavitation model, and why
-    it is ``null``."""
+    it is ``null``.
+
+    Parameters
+    ----------
+    floor : StepDownFloor, every point's floor, [m^3/s]
+    index : the point's index
+    cavitation : the load's cavitation model
+
+    Returns
+    -------
+    entry : dict, the floor [m^3/s] and its conditions
+    """
     reason = str(floor.reason[index])
     return {"step_down_floor": json_number(floor.flow[index]), "step_down_floor_speed": json_number(floor.speed[index]),
             "step_down_undershoot": json_number(floor.undershoot[index]),
@@ -97,19 +108,48 @@ def _startability_entry(found: Any, index: int, with_pressure: bool = False) -> 
 
 
 def judge_document(report: JudgeReport) -> dict[str, Any]:
-    """The judge report as JSON-ready data, in the envelope of every command (SI units)."""
+    """The judge report as JSON-ready data, in the envelope of every command (SI units).
+
+    Parameters
+    ----------
+    report : JudgeReport, the run
+
+    Returns
+    -------
+    document : dict, JSON-ready, SI
+    """
     return document_of(report, point_entries(report), cavitation_warnings(report) + tolerance_warnings(report))
 
 
 def point_entries(report: JudgeReport) -> list[dict[str, Any]]:
-    """The entries of ``points``: each design's points, in file order."""
+    """The entries of ``points``: each design's points, in file order.
+
+    Parameters
+    ----------
+    report : JudgeReport, the run
+
+    Returns
+    -------
+    entries : list of dicts, one a point, SI
+    """
     return [_point_entry(report, design, index)
             for design in report.designs for index in range(len(design.loaded.spec.operating_points))]
 
 
 def document_of(report: JudgeReport, points: Any, warnings: Any) -> dict[str, Any]:
     """The document of ``report`` with its ``points`` and ``warnings`` as given (the lists, or
-    the places a streamed document writes them: :mod:`hydrocreep.report.streamed`)."""
+    the places a streamed document writes them: :mod:`hydrocreep.report.streamed`).
+
+    Parameters
+    ----------
+    report : JudgeReport, the run
+    points : the ``points`` list, or its place in a streamed document
+    warnings : the ``warnings`` list, or its place
+
+    Returns
+    -------
+    document : dict, JSON-ready, SI
+    """
     return envelope("judge", UNITS, {
         "passed": report.passed,
         "exit_code": report.exit_code,
@@ -135,7 +175,16 @@ def document_of(report: JudgeReport, points: Any, warnings: Any) -> dict[str, An
 
 
 def cavitation_warnings(report: JudgeReport) -> list[dict[str, Any]]:
-    """The warnings of the cavitating points (the first of the report's warnings)."""
+    """The warnings of the cavitating points (the first of the report's warnings).
+
+    Parameters
+    ----------
+    report : JudgeReport, the run
+
+    Returns
+    -------
+    warnings : list of dicts, one a cavitating point
+    """
     return [
         {"file": design.loaded.point_location(index)[0], "line": design.loaded.point_line(index),
          "design": design.loaded.spec.name, "point": design.loaded.spec.operating_points[index].name,
@@ -145,7 +194,16 @@ def cavitation_warnings(report: JudgeReport) -> list[dict[str, Any]]:
 
 
 def tolerance_warnings(report: JudgeReport) -> list[dict[str, Any]]:
-    """The warnings of the designs a creep-probability gate does not apply to (no tolerances)."""
+    """The warnings of the designs a creep-probability gate does not apply to (no tolerances).
+
+    Parameters
+    ----------
+    report : JudgeReport, the run
+
+    Returns
+    -------
+    warnings : list of dicts, one a design
+    """
     return [
         {"file": design.loaded.path, "line": None, "design": design.loaded.spec.name, "point": None,
          "message": NO_TOLERANCES_NOTE}
@@ -339,6 +397,16 @@ def _rule_severities(adoption: Any, design: Any, index: int) -> dict[str, str]:
 
 
 def render_json(report: JudgeReport) -> str:
+    """The judge report as hydrocreep's JSON document (:func:`judge_document`, SI).
+
+    Parameters
+    ----------
+    report : JudgeReport, the run
+
+    Returns
+    -------
+    text : the JSON document, with a final newline
+    """
     return json_text(judge_document(report))
 
 

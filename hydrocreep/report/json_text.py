@@ -41,7 +41,17 @@ def _number(value: Any) -> Any:
 
 def json_text(document: Any, *, indent: bool = True) -> str:
     """``document`` (dicts, lists, strings, numbers, numpy scalars) as JSON text with a final
-    newline; ``indent=False`` writes it on one line."""
+    newline; ``indent=False`` writes it on one line.
+
+    Parameters
+    ----------
+    document : the JSON-ready data
+    indent : whether the JSON is indented (else on one line)
+
+    Returns
+    -------
+    text : the JSON text, with a final newline
+    """
     import orjson
 
     option = orjson.OPT_SERIALIZE_NUMPY | (orjson.OPT_INDENT_2 if indent else 0)

@@ -52,7 +52,20 @@ def _location(file: str, line: int | None) -> str:
 
 def case_identity(path: str, design: str | None, name: str) -> tuple[str, str, str]:
     """(suite, classname, name) of a case: the file's path; the path and the design name
-    (``spec`` for a file that could not be read); the point, or the rule and field."""
+    (``spec`` for a file that could not be read); the point, or the rule and field.
+
+    Parameters
+    ----------
+    path : the spec's path
+    design : the design's name, or None (a file that could not be read)
+    name : the point's name, or the rule and field
+
+    Returns
+    -------
+    suite : the suite's name
+    classname : the case's class name
+    name : the case's name
+    """
     shown = relative_path(path)
     return shown, f"{shown} :: {design if design is not None else 'spec'}", name
 
@@ -94,7 +107,17 @@ class _Suites:
 
 def render_junit(report: JudgeReport, units: str = "si") -> str:
     """The report as JUnit XML: a case per point, its numbers in ``system-out`` in the unit
-    system ``units`` (:mod:`hydrocreep.report.unit_systems`), its sentences in the one in force."""
+    system ``units`` (:mod:`hydrocreep.report.unit_systems`), its sentences in the one in force.
+
+    Parameters
+    ----------
+    report : JudgeReport, the run
+    units : the unit system of the numbers, ``si``, ``engineering`` or ``imperial``
+
+    Returns
+    -------
+    text : the JUnit XML
+    """
     from hydrocreep.report.not_checked import not_checked
 
     root = ET.Element("testsuites", name="hydrocreep judge")
@@ -166,7 +189,20 @@ RUN_SUITE = "hydrocreep judge"
 def chunk_suites(report: JudgeReport, units: str, notes_mark: str) -> tuple[list[str], tuple[int, int, int], set[str]]:
     """A chunk's suites (its designs' cases, :func:`_design_cases`) as the text each has in the
     whole document, ``notes_mark`` standing for what the run did not check; their counts
-    (tests, failures, errors) and names. :mod:`hydrocreep.report.streamed` writes them."""
+    (tests, failures, errors) and names. :mod:`hydrocreep.report.streamed` writes them.
+
+    Parameters
+    ----------
+    report : JudgeReport, a chunk of the run
+    units : the unit system of the numbers
+    notes_mark : the line that stands for what the run did not check
+
+    Returns
+    -------
+    suites : list of each suite's text
+    counts : (tests, failures, errors)
+    names : set of the suites' names
+    """
     root = ET.Element("testsuites", name=RUN_SUITE)
     suites = _Suites(root)
     _design_cases(suites, report, units)
@@ -185,7 +221,20 @@ def run_skeleton(report: JudgeReport, spooled: tuple[int, int, int], mark: str |
     the spooled suites go (None: there are none); the ``<system-out>`` line of what the run did
     not check as each suite has it (empty: none); whether a case of the run falls in a suite
     of the designs, which the whole document would have put there (then it must be rendered
-    whole)."""
+    whole).
+
+    Parameters
+    ----------
+    report : JudgeReport, the run, without designs
+    spooled : (tests, failures, errors) of the spooled suites
+    mark : the element that stands for the spooled suites, or None (none)
+
+    Returns
+    -------
+    skeleton : the document's text
+    notes_line : the ``<system-out>`` line of what the run did not check, or ""
+    interleaved : bool, whether a case of the run falls in a suite of the designs
+    """
     from hydrocreep.report.not_checked import not_checked
 
     root = ET.Element("testsuites", name=RUN_SUITE)

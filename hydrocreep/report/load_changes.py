@@ -73,7 +73,18 @@ def _model_and_load(load: str, fidelity: Fidelity) -> str:
 
 def step_down_conditions(flow: float, load: str, fidelity: Fidelity = Fidelity.LINEAR) -> str:
     """The conditions of a step-down floor: where the step starts, the fidelity, the load (its
-    cavitation model, or ``throttle``)."""
+    cavitation model, or ``throttle``).
+
+    Parameters
+    ----------
+    flow : the load flow the step starts from, [m^3/s]
+    load : the load's cavitation model, or ``throttle``
+    fidelity : the fidelity of the floor
+
+    Returns
+    -------
+    text : the conditions
+    """
     return f"from the steady state at {amount(flow, 'm^3/s')}; {_model_and_load(load, fidelity)}"
 
 
@@ -83,7 +94,17 @@ NO_STEP_DOWN_FLOOR = "none (any step keeps it turning)"
 
 def step_down_floor_value(floor: Any, index: int) -> str:
     """A point's step-down floor as a data sheet's cell: ``12.65 L/min at 279.9 rpm``,
-    :data:`NO_STEP_DOWN_FLOOR` for a floor of 0, or ``not given``."""
+    :data:`NO_STEP_DOWN_FLOOR` for a floor of 0, or ``not given``.
+
+    Parameters
+    ----------
+    floor : StepDownFloor, every point's floor, [m^3/s]
+    index : the point's index
+
+    Returns
+    -------
+    text : the cell
+    """
     if str(floor.reason[index]):
         return "not given"
     if not float(floor.flow[index]) > 0.0:
@@ -92,7 +113,17 @@ def step_down_floor_value(floor: Any, index: int) -> str:
 
 
 def step_down_floor_meaning(floor: Any, index: int) -> str:
-    """What the floor says, or why it is not given."""
+    """What the floor says, or why it is not given.
+
+    Parameters
+    ----------
+    floor : StepDownFloor, every point's floor, [m^3/s]
+    index : the point's index
+
+    Returns
+    -------
+    text : the sentence
+    """
     reason = str(floor.reason[index])
     if reason:
         return STEP_DOWN_REASONS[reason]
@@ -103,7 +134,19 @@ def step_down_floor_meaning(floor: Any, index: int) -> str:
 
 def step_down_floor_text(floor: Any, index: int, flow: float, cavitation: Cavitation) -> str:
     """A point's step-down floor with its conditions, or why it is not given (``flow``: the
-    point's load flow [m^3/s])."""
+    point's load flow [m^3/s]).
+
+    Parameters
+    ----------
+    floor : StepDownFloor, every point's floor, [m^3/s]
+    index : the point's index
+    flow : the point's load flow, [m^3/s]
+    cavitation : the load's cavitation model
+
+    Returns
+    -------
+    text : the sentence
+    """
     conditions = step_down_conditions(flow, load_of(floor, index, cavitation), getattr(floor, "fidelity", Fidelity.LINEAR))
     value = step_down_floor_value(floor, index)
     if value == NO_STEP_DOWN_FLOOR:
@@ -113,14 +156,36 @@ def step_down_floor_text(floor: Any, index: int, flow: float, cavitation: Cavita
 
 def ramp_down_conditions(flow: float, to_flow: float, load: str, fidelity: Fidelity = Fidelity.LINEAR) -> str:
     """The conditions of a ramp-down time: from where, down to which flow, fidelity and load model
-    (``load``: the load's cavitation model, or ``throttle``)."""
+    (``load``: the load's cavitation model, or ``throttle``).
+
+    Parameters
+    ----------
+    flow : the load flow the ramp starts from, [m^3/s]
+    to_flow : the flow it ramps down to, [m^3/s]
+    load : the load's cavitation model, or ``throttle``
+    fidelity : the fidelity of the ramp time
+
+    Returns
+    -------
+    text : the conditions
+    """
     target = amount(to_flow, "m^3/s") if math.isfinite(to_flow) else "its lowest stable flow (none found)"
     return f"from the steady state at {amount(flow, 'm^3/s')} down to {target}; {_model_and_load(load, fidelity)}"
 
 
 def ramp_down_value(ramp: Any, index: int) -> str:
     """A point's shortest safe ramp-down time as a data sheet's cell, with its unit:
-    ``0 s``, ``41.2 ms`` or ``not given``."""
+    ``0 s``, ``41.2 ms`` or ``not given``.
+
+    Parameters
+    ----------
+    ramp : RampDownTime, every point's shortest safe ramp, [s]
+    index : the point's index
+
+    Returns
+    -------
+    text : the cell
+    """
     if str(ramp.reason[index]):
         return "not given"
     time = float(ramp.time[index])
@@ -128,7 +193,17 @@ def ramp_down_value(ramp: Any, index: int) -> str:
 
 
 def ramp_down_meaning(ramp: Any, index: int) -> str:
-    """What the ramp-down time says, or why it is not given."""
+    """What the ramp-down time says, or why it is not given.
+
+    Parameters
+    ----------
+    ramp : RampDownTime, every point's shortest safe ramp, [s]
+    index : the point's index
+
+    Returns
+    -------
+    text : the sentence
+    """
     reason = str(ramp.reason[index])
     if reason:
         return RAMP_DOWN_REASONS[reason]
@@ -140,20 +215,54 @@ def ramp_down_meaning(ramp: Any, index: int) -> str:
 
 def load_of(result: Any, index: int, cavitation: Cavitation) -> str:
     """The load a step-down floor or a ramp-down time is given for: the cavitation model of a
-    constant-flow load, or ``throttle`` (a throttle has no cavitation model to name)."""
+    constant-flow load, or ``throttle`` (a throttle has no cavitation model to name).
+
+    Parameters
+    ----------
+    result : a StepDownFloor or RampDownTime
+    index : the point's index
+    cavitation : the load's cavitation model
+
+    Returns
+    -------
+    load : the cavitation model's name, or ``throttle``
+    """
     return "throttle" if str(result.reason[index]) == "throttle" else str(cavitation)
 
 
 
 def ramp_down_text(ramp: Any, index: int, flow: float, cavitation: Cavitation) -> str:
     """A point's shortest safe ramp-down time with its conditions, or why it is not given
-    (``flow``: the point's load flow [m^3/s])."""
+    (``flow``: the point's load flow [m^3/s]).
+
+    Parameters
+    ----------
+    ramp : RampDownTime, every point's shortest safe ramp, [s]
+    index : the point's index
+    flow : the point's load flow, [m^3/s]
+    cavitation : the load's cavitation model
+
+    Returns
+    -------
+    text : the sentence
+    """
     conditions = ramp_down_conditions(flow, float(ramp.to_flow[index]), load_of(ramp, index, cavitation), ramp.fidelity)
     return f"min ramp-down time {ramp_down_value(ramp, index)} ({conditions}): {ramp_down_meaning(ramp, index)}"
 
 
 def ramp_down_entry(ramp: Any, index: int, cavitation: Cavitation) -> dict[str, Any]:
-    """A point's ``min_ramp_down_time`` as JSON with its conditions and why it is ``null``."""
+    """A point's ``min_ramp_down_time`` as JSON with its conditions and why it is ``null``.
+
+    Parameters
+    ----------
+    ramp : RampDownTime, every point's shortest safe ramp, [s]
+    index : the point's index
+    cavitation : the load's cavitation model
+
+    Returns
+    -------
+    entry : dict, the time [s] and its conditions
+    """
     from hydrocreep.report.display import json_number
 
     reason = str(ramp.reason[index])

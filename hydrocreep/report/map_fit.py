@@ -20,7 +20,16 @@ _L_PER_MIN = 1e-3 / 60.0
 
 
 def map_fit_units(result: MapFit) -> dict[str, str]:
-    """The SI unit of each quantity of the document (the coefficients by their path)."""
+    """The SI unit of each quantity of the document (the coefficients by their path).
+
+    Parameters
+    ----------
+    result : MapFit, the fit
+
+    Returns
+    -------
+    units : each quantity -> its SI unit
+    """
     return {**dict(zip(result.parameters, result.units)), "temperatures": "K", "measured_leakage": "m^3/s",
             "model_leakage": "m^3/s", "unaccounted_flow": "m^3/s", "flow_rms": "m^3/s", "torque_rms": "N*m",
             "chi_square": "1", "reduced_chi_square": "1", "correlation": "1", "relative": "1",
@@ -30,7 +39,17 @@ def map_fit_units(result: MapFit) -> dict[str, str]:
 
 def map_fit_document(result: MapFit, displacements: list[DerivedDisplacement] | None = None) -> dict[str, Any]:
     """The fit as JSON-ready data, SI, in the envelope of every command; ``parameters`` as
-    ``fit`` writes them; ``displacements`` (``--displacement``) null unless asked for."""
+    ``fit`` writes them; ``displacements`` (``--displacement``) null unless asked for.
+
+    Parameters
+    ----------
+    result : MapFit, the fit
+    displacements : the derived displacements (``--displacement``), [m^3/rev], or None
+
+    Returns
+    -------
+    document : dict, JSON-ready, SI
+    """
     r = result
     return envelope("fit-map", map_fit_units(r), {
         "parameters": {path: {"value": value, "stderr": json_number(error), "unit": unit, "initial": initial}
@@ -59,11 +78,31 @@ def map_fit_document(result: MapFit, displacements: list[DerivedDisplacement] | 
 
 
 def render_map_fit_json(result: MapFit, displacements: list[DerivedDisplacement] | None = None) -> str:
+    """The fit as hydrocreep's JSON document (:func:`map_fit_document`, SI).
+
+    Parameters
+    ----------
+    result : MapFit, the fit
+    displacements : the derived displacements (``--displacement``), [m^3/rev], or None
+
+    Returns
+    -------
+    text : the JSON document, with a final newline
+    """
     return json_text(map_fit_document(result, displacements))
 
 
 def map_fit_warning(result: MapFit) -> str | None:
-    """The sentence for a coefficient at a bound, or a residual beyond the stated uncertainty."""
+    """The sentence for a coefficient at a bound, or a residual beyond the stated uncertainty.
+
+    Parameters
+    ----------
+    result : MapFit, the fit
+
+    Returns
+    -------
+    text : the sentence, or None
+    """
     parts = []
     bound = [path for path, at in zip(result.parameters, result.at_bound) if at]
     if bound:
@@ -78,7 +117,16 @@ def map_fit_warning(result: MapFit) -> str | None:
 
 
 def displacement_renderables(displacements: list[DerivedDisplacement]) -> list[Any]:
-    """The derived displacements (ISO 8426) beside Eq. 1's, per port and swash angle, [cm^3/rev]."""
+    """The derived displacements (ISO 8426) beside Eq. 1's, per port and swash angle, [cm^3/rev].
+
+    Parameters
+    ----------
+    displacements : the derived displacements, [m^3/rev]
+
+    Returns
+    -------
+    renderables : list of rich renderables and strings, in order
+    """
     from hydrocreep.report.table import FittedTables
 
     cm3 = 1e-6
@@ -97,7 +145,16 @@ def displacement_renderables(displacements: list[DerivedDisplacement]) -> list[A
 
 
 def map_fit_renderables(result: MapFit) -> list[Any]:
-    """The coefficients, the maps with their leakages, the correlations and the fit's quality."""
+    """The coefficients, the maps with their leakages, the correlations and the fit's quality.
+
+    Parameters
+    ----------
+    result : MapFit, the fit
+
+    Returns
+    -------
+    renderables : list of rich renderables and strings, in order
+    """
     from hydrocreep.report.table import FittedTables
 
     r = result
@@ -154,7 +211,16 @@ def _quality(r: MapFit) -> str:
 
 
 def uncertainty_text(result: MapFit) -> str:
-    """``flow 2 %, speed 1 %, pressure 1 %``: the stated uncertainty (absolute parts in SI)."""
+    """``flow 2 %, speed 1 %, pressure 1 %``: the stated uncertainty (absolute parts in SI).
+
+    Parameters
+    ----------
+    result : MapFit, the fit
+
+    Returns
+    -------
+    text : the phrase
+    """
     units = {"pressure": "Pa", "speed": "rad/s", "flow": "m^3/s"}
     u = result.uncertainty
     parts = [f"{name} {100 * value:g} %" for name, value in u.relative.items()]

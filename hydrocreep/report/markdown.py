@@ -16,6 +16,16 @@ __all__ = ["render_markdown"]
 
 
 def render_markdown(report: JudgeReport) -> str:
+    """The report as Markdown (:func:`~hydrocreep.report.github.markdown_summary`), with the section against the baseline where there is one.
+
+    Parameters
+    ----------
+    report : JudgeReport, the run
+
+    Returns
+    -------
+    text : the Markdown
+    """
     from hydrocreep.report.github import markdown_summary
 
     adoption = report.adoption

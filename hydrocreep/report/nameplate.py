@@ -69,7 +69,17 @@ def plate_date(asked: bool, environment: Mapping[str, str]) -> datetime.date | N
     """The date a plate carries, so that the same spec gives the same plate every day: none
     unless ``asked`` or ``SOURCE_DATE_EPOCH`` is set in ``environment``; then the UTC date of
     SOURCE_DATE_EPOCH (whole seconds since 1970-01-01 00:00 UTC, as
-    https://reproducible-builds.org/specs/source-date-epoch/ defines it), else today's."""
+    https://reproducible-builds.org/specs/source-date-epoch/ defines it), else today's.
+
+    Parameters
+    ----------
+    asked : whether a date was asked for
+    environment : the environment variables
+
+    Returns
+    -------
+    date : the plate's date, or None
+    """
     from hydrocreep.errors import InputError
 
     epoch = environment.get("SOURCE_DATE_EPOCH")
@@ -102,7 +112,18 @@ RATING_UNITS: dict[str, str] = {
 
 def rating_document(rating: Rating, design: str, generated: datetime.date | None) -> dict[str, Any]:
     """The rating as JSON-ready data, SI units; per-angle rows use judge's key names;
-    ``generated`` null unless a date was asked for (:func:`plate_date`)."""
+    ``generated`` null unless a date was asked for (:func:`plate_date`).
+
+    Parameters
+    ----------
+    rating : Rating, the nameplate (SI)
+    design : the design's name
+    generated : the plate's date, or None
+
+    Returns
+    -------
+    document : dict, JSON-ready, SI
+    """
     return envelope("nameplate", RATING_UNITS, {
         "design": design,
         "generated": generated.isoformat() if generated is not None else None,
@@ -206,7 +227,16 @@ def low_speed_block(rating: Rating) -> list[tuple[str, str, str, str]]:
     """The data sheet's low-speed table, a row a use: ``(use, floor, at, conditions)``: which
     floor governs it, with its unit, where it holds (the worst condition over the rated range,
     or the operating point a load change starts from) and under which conditions (the oil's
-    viscosity, the load and its cavitation model, the fidelity); empty without a spec."""
+    viscosity, the load and its cavitation model, the fidelity); empty without a spec.
+
+    Parameters
+    ----------
+    rating : Rating, the nameplate (SI)
+
+    Returns
+    -------
+    rows : list of (use, floor, at, conditions), the texts
+    """
     if rating.step_down is None:
         return []
     load = f"{rating.load_type} load"
@@ -298,7 +328,16 @@ def _smooth_document(rating: Rating) -> dict[str, Any]:
 
 
 def step_down_lines(rating: Rating) -> list[str]:
-    """The step-down floor of each operating point, a sentence each (none without a spec)."""
+    """The step-down floor of each operating point, a sentence each (none without a spec).
+
+    Parameters
+    ----------
+    rating : Rating, the nameplate (SI)
+
+    Returns
+    -------
+    lines : list of sentences
+    """
     points = rating.step_down
     if points is None:
         return []
@@ -308,13 +347,37 @@ def step_down_lines(rating: Rating) -> list[str]:
 
 
 def render_rating_json(rating: Rating, design: str, generated: datetime.date | None) -> str:
+    """The rating as hydrocreep's JSON document (:func:`rating_document`, SI).
+
+    Parameters
+    ----------
+    rating : Rating, the nameplate (SI)
+    design : the design's name
+    generated : the plate's date, or None
+
+    Returns
+    -------
+    text : the JSON document, with a final newline
+    """
     return json_text(rating_document(rating, design, generated))
 
 
 def render_rating_csv(rating: Rating, design: str, generated: datetime.date | None, units: str = "si") -> str:
     """The per-angle table as CSV, one row a swash angle (tidy), the JSON document's keys as
     columns, each headed by its name and unit in the system ``units`` (SI unless named); the
-    headline rating is in the JSON."""
+    headline rating is in the JSON.
+
+    Parameters
+    ----------
+    rating : Rating, the nameplate (SI)
+    design : the design's name
+    generated : the plate's date, or None
+    units : the unit system, ``si``, ``engineering`` or ``imperial``
+
+    Returns
+    -------
+    text : the CSV table
+    """
     from hydrocreep.report.tidy import tidy_csv
 
     return tidy_csv(rating_document(rating, design, generated)["rows"], RATING_UNITS, units)
@@ -384,6 +447,18 @@ def _temperature_rows(rating: Rating) -> list[tuple[str, str]]:
 
 
 def render_rating_markdown(rating: Rating, design: str, generated: datetime.date | None) -> str:
+    """The rating as Markdown: the plate's table, then the per-angle table.
+
+    Parameters
+    ----------
+    rating : Rating, the nameplate (SI)
+    design : the design's name
+    generated : the plate's date, or None
+
+    Returns
+    -------
+    text : the Markdown
+    """
     P, d = rating.supply_pressure_range, rating.swash_angle_range
     lines = [
         f"## Rating: {markdown_text(design)}",
@@ -420,7 +495,19 @@ def render_rating_markdown(rating: Rating, design: str, generated: datetime.date
 def rating_renderables(rating: Rating, design: str, generated: datetime.date | None,
                        from_points: bool = False) -> list[Any]:
     """What ``nameplate`` shows: a note when the range came from the operating points, the
-    plate and the per-angle table."""
+    plate and the per-angle table.
+
+    Parameters
+    ----------
+    rating : Rating, the nameplate (SI)
+    design : the design's name
+    generated : the plate's date, or None
+    from_points : whether the ranges were taken from the operating points
+
+    Returns
+    -------
+    renderables : list of rich renderables and strings, in order
+    """
     from rich.text import Text
 
     note = [Text("(no 'rating' in the spec: the range spans its operating points)")] if from_points else []
@@ -428,7 +515,18 @@ def rating_renderables(rating: Rating, design: str, generated: datetime.date | N
 
 
 def rating_panel(rating: Rating, design: str, generated: datetime.date | None) -> Any:
-    """A rich renderable that looks like a rating plate, with the per-angle table beneath."""
+    """A rich renderable that looks like a rating plate, with the per-angle table beneath.
+
+    Parameters
+    ----------
+    rating : Rating, the nameplate (SI)
+    design : the design's name
+    generated : the plate's date, or None
+
+    Returns
+    -------
+    panel : a rich renderable
+    """
     from rich.console import Group
     from rich.panel import Panel
     from rich.table import Table

@@ -17,7 +17,16 @@ _FIDELITY_NAMES = {"nonlinear": "the nonlinear start-up (exact stick-slip engine
 def not_checked(report: JudgeReport) -> list[str]:
     """One sentence for each kind of thing the run did not check (nothing when it checked all),
     none of a rule the run ignores; last, the severities the run set and the rules it ignored
-    (:func:`severity_sentences`)."""
+    (:func:`severity_sentences`).
+
+    Parameters
+    ----------
+    report : JudgeReport, the run
+
+    Returns
+    -------
+    sentences : list of the sentences
+    """
     from hydrocreep.gate.severity import Severities
 
     severities = report.adoption.severities if report.adoption is not None else Severities()
@@ -28,7 +37,16 @@ def not_checked(report: JudgeReport) -> list[str]:
 def run_note_errors(report: JudgeReport) -> list[tuple[str, str]]:
     """(rule, sentence) of each sentence of :func:`not_checked` whose rule the run's severities
     make an error (``--select fidelities-not-run``): each fails the run, and the reports that
-    list failures list it."""
+    list failures list it.
+
+    Parameters
+    ----------
+    report : JudgeReport, the run
+
+    Returns
+    -------
+    errors : list of (rule, sentence)
+    """
     severities = report.adoption.severities if report.adoption is not None else None
     return [(rule, sentence) for rule, sentence in not_checked_entries(report)
             if severities is not None and severities.blocks(rule)]
@@ -36,7 +54,16 @@ def run_note_errors(report: JudgeReport) -> list[tuple[str, str]]:
 
 def severity_sentences(severities: Any) -> list[str]:
     """``severities: low-margin warning (--warn), ...`` and ``ignored: cavitation (--ignore)``:
-    the rules whose severity the run set (not their default), and those it does not report."""
+    the rules whose severity the run set (not their default), and those it does not report.
+
+    Parameters
+    ----------
+    severities : Severities, the run's
+
+    Returns
+    -------
+    sentences : list of the sentences
+    """
     changed = [(rule, level, origin) for rule, level, origin in severities.changed if level != "ignore"]
     ignored = [(rule, origin) for rule, level, origin in severities.changed if level == "ignore"]
     found = []
@@ -50,7 +77,16 @@ def severity_sentences(severities: Any) -> list[str]:
 
 
 def not_checked_entries(report: JudgeReport) -> list[tuple[str, str]]:
-    """Each sentence of :func:`not_checked` with its rule (``fidelities-not-run``, ...)."""
+    """Each sentence of :func:`not_checked` with its rule (``fidelities-not-run``, ...).
+
+    Parameters
+    ----------
+    report : JudgeReport, the run
+
+    Returns
+    -------
+    entries : list of (rule, sentence)
+    """
     from hydrocreep.gate.tally import tally_of
 
     found: list[tuple[str, str]] = []

@@ -63,6 +63,15 @@ def check_output(
     specs (both as given; compared by real path); ``force`` allows a spec-named file among them.
     With ``exists_ok=False`` an existing file (or link) is refused: the user's file, which
     ``--force`` alone may replace.
+
+    Parameters
+    ----------
+    path : the file to write
+    option : the option that names it (``--output``), for the message
+    inputs : the files the command reads
+    judged_folders : the folders it searches for specs
+    force : whether a spec-named file among them may be written
+    exists_ok : whether an existing file may be replaced
     """
     name = os.fspath(path)
     if name == STDOUT:
@@ -107,6 +116,14 @@ def check_outputs(
     :func:`check_output` against ``inputs`` (every file the command reads); the options in
     ``new_only`` may not replace an existing file unless ``force``. Two destinations that are
     one file (by real path, so also through a link) or both standard output are refused.
+
+    Parameters
+    ----------
+    destinations : option -> the path it writes (``-``: standard output; None: not asked for)
+    inputs : every file the command reads
+    judged_folders : the folders it searches for specs
+    force : whether a spec-named or existing file may be replaced
+    new_only : the options that may not replace an existing file unless ``force``
     """
     inputs = list(inputs)
     judged = list(judged_folders)
@@ -127,7 +144,16 @@ def check_outputs(
 @contextlib.contextmanager
 def atomic_path(path: str | os.PathLike[str]) -> Iterator[str]:
     """A temporary path beside ``path`` (same folder, same suffix) to write to; renamed onto
-    ``path`` when the block ends without an exception, removed otherwise."""
+    ``path`` when the block ends without an exception, removed otherwise.
+
+    Parameters
+    ----------
+    path : the file to write
+
+    Yields
+    ------
+    temporary : the temporary path to write to
+    """
     target = os.fspath(path)
     folder = os.path.dirname(target) or "."
     suffix = os.path.splitext(target)[1]
@@ -152,7 +178,14 @@ def _umask() -> int:
 
 def write_atomically(path: str | os.PathLike[str], text: str | Iterable[str], option: str = "") -> None:
     """Write ``text`` (UTF-8; a string, or its pieces one after the other, so that a large
-    output is never held whole) to ``path`` all at once, or leave ``path`` as it was."""
+    output is never held whole) to ``path`` all at once, or leave ``path`` as it was.
+
+    Parameters
+    ----------
+    path : the file to write
+    text : the text, or its pieces in order
+    option : the option that names it, for a message
+    """
     try:
         with atomic_path(path) as temporary, \
                 open(temporary, "w", encoding="utf-8", errors="surrogateescape", newline="") as handle:
@@ -166,20 +199,39 @@ def write_atomically(path: str | os.PathLike[str], text: str | Iterable[str], op
 
 
 def announce_written(path: str | os.PathLike[str]) -> None:
-    """Say on stderr that ``path`` was written: ``wrote FILE`` (stdout may be a document)."""
+    """Say on stderr that ``path`` was written: ``wrote FILE`` (stdout may be a document).
+
+    Parameters
+    ----------
+    path : the file written
+    """
     sys.stderr.write(f"wrote {os.fspath(path)}\n")
     sys.stderr.flush()
 
 
 def write_output(path: str | os.PathLike[str], text: str | Iterable[str], option: str = "") -> None:
-    """Write a file the user named (:func:`write_atomically`) and say so on stderr."""
+    """Write a file the user named (:func:`write_atomically`) and say so on stderr.
+
+    Parameters
+    ----------
+    path : the file to write
+    text : the text, or its pieces in order
+    option : the option that names it, for a message
+    """
     write_atomically(path, text, option)
     announce_written(path)
 
 
 def append_atomically(path: str | os.PathLike[str], text: str, option: str = "") -> None:
     """Append ``text`` to ``path`` (created if missing): the old content and the new one are
-    written to a temporary file that replaces ``path``, so a failure leaves it as it was."""
+    written to a temporary file that replaces ``path``, so a failure leaves it as it was.
+
+    Parameters
+    ----------
+    path : the file to append to
+    text : the text appended
+    option : the option that names it, for a message
+    """
     name = os.fspath(path)
     try:
         with open(name, encoding="utf-8", errors="surrogateescape") as handle:
@@ -240,7 +292,12 @@ class _ClosedPipeTolerant:
 def tolerate_closed_stdout() -> Iterator[None]:
     """Within the block, standard output whose reader has gone takes writes and drops them
     (also at the final flush), instead of raising :class:`BrokenPipeError` in the middle of a
-    command."""
+    command.
+
+    Yields
+    ------
+    nothing : None, the block in which a closed standard output is tolerated
+    """
     original = sys.stdout
     guarded = _ClosedPipeTolerant(original)
     sys.stdout = guarded

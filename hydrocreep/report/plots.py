@@ -58,7 +58,16 @@ GATE_GID = "gate"
 def axis_label(path: str) -> str:
     """``rotor inertia $J$ [kg·m²]``: the field's quantity, the paper's symbol typeset by
     mathtext (:func:`math_symbol`) and the unit as printed (:func:`typographic_unit`), as
-    :mod:`hydrocreep.model.parameters` declares them."""
+    :mod:`hydrocreep.model.parameters` declares them.
+
+    Parameters
+    ----------
+    path : the field's dotted spec path
+
+    Returns
+    -------
+    label : the axis label (mathtext)
+    """
     from hydrocreep.model.parameters import BY_PATH
 
     q = BY_PATH[path]
@@ -91,7 +100,16 @@ _GREEK = {"alpha", "beta", "gamma", "delta", "zeta", "theta", "mu", "omega", "nu
 def math_symbol(symbol: str) -> str:
     """A symbol as the registry spells it, typeset by matplotlib's mathtext: ``Q_B`` as
     ``$Q_\\mathrm{B}$`` (an upright subscript: a label, not a variable), ``alpha_A`` as
-    ``$\\alpha_\\mathrm{A}$``, ``V0`` as ``$V_0$``, ``1/beta`` as ``$1/\\beta$``."""
+    ``$\\alpha_\\mathrm{A}$``, ``V0`` as ``$V_0$``, ``1/beta`` as ``$1/\\beta$``.
+
+    Parameters
+    ----------
+    symbol : the symbol as the registry spells it
+
+    Returns
+    -------
+    symbol : the mathtext
+    """
     import re
 
     def one(part: str) -> str:
@@ -109,7 +127,16 @@ def math_symbol(symbol: str) -> str:
 
 def typographic_unit(unit: str) -> str:
     """A unit as printed, not as typed: ``kg*m^2`` as ``kg·m²``, ``m^3/s`` as ``m³/s``, ``degC``
-    as ``°C``, ``deg`` as ``°``; a power other than 2 or 3 stays as written."""
+    as ``°C``, ``deg`` as ``°``; a power other than 2 or 3 stays as written.
+
+    Parameters
+    ----------
+    unit : the unit as typed
+
+    Returns
+    -------
+    unit : the unit as printed
+    """
     shown = unit.replace("degC", "°C").replace("degF", "°F")
     shown = "°" if shown == "deg" else shown
     return shown.replace("*", "·").replace("^2", "²").replace("^3", "³")
@@ -158,7 +185,12 @@ class PlotUnavailable(HydrocreepError, RuntimeError):
 
 
 def require_matplotlib(path: Path) -> None:
-    """Raise :class:`PlotUnavailable` with a message for the user unless ``path`` can be plotted."""
+    """Raise :class:`PlotUnavailable` with a message for the user unless ``path`` can be plotted.
+
+    Parameters
+    ----------
+    path : the file the plot is to be saved to
+    """
     if Path(path).suffix.lower() not in SUFFIXES:
         raise PlotUnavailable(f"--plot {path}: the file must end in {', '.join(SUFFIXES)}")
     try:
@@ -256,6 +288,17 @@ def plot_critical_line(path: Path | None = None, design: Any = None, zeta_min: f
     The axes span the curve over ``[zeta_min, zeta_max]`` (widened to hold the points) but no
     more, so that a point's distance to the curve can be seen; a point without a creep index
     (no breakaway) is marked at its zeta along the bottom; the legend stands outside.
+
+    Parameters
+    ----------
+    path : the file to save it to, or None
+    design : DesignJudgement, the points to mark, or None
+    zeta_min, zeta_max : the span of zeta drawn, [-]
+    ax : matplotlib Axes to draw on, or None (a figure of its own)
+
+    Returns
+    -------
+    figure : matplotlib.figure.Figure
     """
     from hydrocreep.model.creep import creep_threshold
     from hydrocreep.specfile.safe_text import printable
@@ -393,7 +436,18 @@ def _mark_gate_boundaries(axes: Any, sweep: Sweep, gate: float) -> None:
 def located_intervals(x: Any, flags: Any, boundaries: Any) -> list[tuple[float, float]]:
     """The spans of ``x`` where ``flags`` hold, each ended at the located boundary between its
     last flagged value and the next one (not at a grid value); the grid's ends where the span
-    reaches them, the midpoint where no boundary was located between two values."""
+    reaches them, the midpoint where no boundary was located between two values.
+
+    Parameters
+    ----------
+    x : the grid's values, SI, in order (ascending or descending)
+    flags : whether each value is in a span (bool)
+    boundaries : the located boundaries, SI
+
+    Returns
+    -------
+    spans : list of (start, end), SI
+    """
     x, flags = np.asarray(x, dtype=float), np.asarray(flags, dtype=bool)
     located = np.sort(np.asarray(list(boundaries), dtype=float))
     ascending = x[-1] >= x[0]
@@ -422,7 +476,18 @@ def located_intervals(x: Any, flags: Any, boundaries: Any) -> list[tuple[float, 
 def plot_sweep(sweep: Sweep, path: Path | None = None, ax: Any = None) -> Any:
     """Z and Z0 against the swept parameter (1-D sweep), and the gate Z = min_margin * Z0; each
     boundary is a vertical line at its located value, the creeping spans shaded up to it, the
-    spec's own value marked; labels above the plot so that they cross no curve."""
+    spec's own value marked; labels above the plot so that they cross no curve.
+
+    Parameters
+    ----------
+    sweep : Sweep, a 1-D sweep
+    path : the file to save it to, or None
+    ax : matplotlib Axes to draw on, or None (a figure of its own)
+
+    Returns
+    -------
+    figure : matplotlib.figure.Figure
+    """
     from hydrocreep.report.boundaries import boundary_text
 
     axis = sweep.axes[0]
@@ -494,7 +559,18 @@ def _margin_contours(axes: Any, X: Any, Y: Any, log_margin: Any, gate: float) ->
 def plot_creep_map(sweep: Sweep, path: Path | None = None, ax: Any = None) -> Any:
     """A 2-D sweep: which points creep, with the margin Z/Z0 = 1 contour and the gate's
     Z/Z0 = min_margin; the axes carry the fields' names, symbols and units, the title the
-    values held fixed, a cross the spec's own values."""
+    values held fixed, a cross the spec's own values.
+
+    Parameters
+    ----------
+    sweep : Sweep, a 2-D sweep
+    path : the file to save it to, or None
+    ax : matplotlib Axes to draw on, or None (a figure of its own)
+
+    Returns
+    -------
+    figure : matplotlib.figure.Figure
+    """
     first, second = sweep.axes
     X, Y = np.meshgrid(_shown(first, first.values), _shown(second, second.values), indexing="ij")
     codes = sweep.verdict_code.astype(float)   # the gating fidelity's verdicts; the contours are Z/Z0
@@ -563,7 +639,19 @@ def plot_simulation(run: Any, design: str, path: Path | None, comparison: Any = 
     """Speed [rpm] and load pressure [MPa] against time, the stuck, clamped and cavity
     intervals shaded, each stop marked; with a ``comparison`` (``simulate --compare``) the measured run beside
     it on each panel (each with its legend), the speed residual below and the RMS and peak
-    errors written on the figure."""
+    errors written on the figure.
+
+    Parameters
+    ----------
+    run : SimulationRun, the simulation (SI)
+    design : the design's name, for the title
+    path : the file to save it to, or None
+    comparison : RunComparison with a measured run, or None
+
+    Returns
+    -------
+    figure : matplotlib.figure.Figure
+    """
     from hydrocreep.report.display import megapascal, rpm, significant
 
     plt = _pyplot()
@@ -625,7 +713,19 @@ def plot_simulation(run: Any, design: str, path: Path | None, comparison: Any = 
 
 def plot_fit(result: Any, runs: Any, design: str, path: Path | None) -> Any:
     """Each measured run's speed [rpm] against the fitted model's on its samples, a panel a run
-    with its RMS error, the fitted values in the title (``hydrocreep fit --plot``)."""
+    with its RMS error, the fitted values in the title (``hydrocreep fit --plot``).
+
+    Parameters
+    ----------
+    result : FitResult, the fit (SI)
+    runs : the measured runs
+    design : the design's name, for the title
+    path : the file to save it to, or None
+
+    Returns
+    -------
+    figure : matplotlib.figure.Figure
+    """
     from hydrocreep.report.display import rpm, significant
     from hydrocreep.specfile.safe_text import printable
 
@@ -650,7 +750,18 @@ def plot_rating(rating: Rating, design: str, path: Path | None) -> Any:
     """omega_L and Q_BL (worst over the pressure range) against swash angle, with the plate's
     two worst values marked where they occur, in the unit system in force. Shaded: the angles
     at which even the highest rated pressure cannot break the rotor away (from the dense
-    breakaway curve, not the rows)."""
+    breakaway curve, not the rows).
+
+    Parameters
+    ----------
+    rating : Rating, the nameplate (SI)
+    design : the design's name, for the title
+    path : the file to save it to, or None
+
+    Returns
+    -------
+    figure : matplotlib.figure.Figure
+    """
     from hydrocreep.report.display import degrees, significant
     from hydrocreep.report.unit_systems import convert, unit_of
 
@@ -713,7 +824,17 @@ def _through(x: Any, y: Any, at: float, value: float) -> tuple[Any, Any]:
 
 def plot_sensitivity(study: Any, path: Path | None) -> Any:
     """A tornado of the Sobol' indices per operating point: total (the bar) and first-order (the
-    inner bar) index of each tolerance, largest first, with the bootstrap 95 % intervals."""
+    inner bar) index of each tolerance, largest first, with the bootstrap 95 % intervals.
+
+    Parameters
+    ----------
+    study : UncertaintyStudy, run with ``sensitivity=True``
+    path : the file to save it to, or None
+
+    Returns
+    -------
+    figure : matplotlib.figure.Figure
+    """
     plt = _pyplot()
     points = [p for p in study.points if p.sensitivity]
     if not points:
@@ -745,7 +866,19 @@ def plot_probability_curve(curve: Any, design: str, path: Path | None, spec: Any
     gate's probability (``gate.max_creep_probability`` of ``spec``, when it sets one) as a
     line, and where the nominal design creeps (its margin below 1) shaded up to the located
     boundary (a sweep of the nominal ``spec`` over the same values locates it, as ``sweep``
-    reports it), not to the nearest value of the curve."""
+    reports it), not to the nearest value of the curve.
+
+    Parameters
+    ----------
+    curve : ProbabilityCurve, the curve (SI)
+    design : the design's name, for the title
+    path : the file to save it to, or None
+    spec : the spec, for its gate and the nominal sweep, or None
+
+    Returns
+    -------
+    figure : matplotlib.figure.Figure
+    """
     from hydrocreep.model.parameters import BY_PATH
 
     plt = _pyplot()

@@ -91,7 +91,22 @@ def progress_display(description: str, unit: str, console: Console | None, delay
     :data:`DELAY`) have passed, as ``clock`` counts them. ``replaces`` stops what the console
     shows meanwhile (a spinner's ``stop``: a console draws one live display at a time).
     ``at_most``: the total is the most the work can take (a fit's evaluations), so the count
-    says ``of at most`` and the time is the most left."""
+    says ``of at most`` and the time is the most left.
+
+    Parameters
+    ----------
+    description : what the bar counts
+    unit : the unit counted (``draws``, ``points``)
+    console : the rich Console to draw on, or None (no bar)
+    delay : the time before the bar shows, [s]; None: :data:`DELAY`
+    clock : the clock the delay is counted on, [s]
+    replaces : what to stop when the bar shows (a spinner's ``stop``), or None
+    at_most : whether the total is the most the work can take
+
+    Yields
+    ------
+    progress : ``progress(done, total)``, or None without a console
+    """
     delay = DELAY if delay is None else delay
     if console is None:
         yield None

@@ -24,7 +24,12 @@ def _typical(q: Quantity) -> str:
 
 def quantities_markdown() -> str:
     """Markdown: one row per quantity, its path, symbol, unit, valid interval (in the display
-    unit), kind, roles and typical range with its source."""
+    unit), kind, roles and typical range with its source.
+
+    Returns
+    -------
+    text : the Markdown table
+    """
     rows = ["| path | symbol | name | unit | valid interval | kind | roles | typical range (advice stays inside) |",
             "|---|---|---|---|---|---|---|---|"]
     for q in QUANTITIES:

@@ -43,7 +43,17 @@ class Reporter:
 
     def render(self, report: JudgeReport, units: str | None = None) -> str:
         """The document's text (only for a ``document`` reporter), in the unit system ``units``
-        (None: the format's own default)."""
+        (None: the format's own default).
+
+        Parameters
+        ----------
+        report : JudgeReport, the run
+        units : the unit system, or None (the format's own default)
+
+        Returns
+        -------
+        text : the document
+        """
         from hydrocreep.report.unit_systems import using
 
         if self.writer is None:
@@ -72,25 +82,62 @@ JUDGE_REPORTERS: dict[str, Reporter] = {reporter.name: reporter for reporter in 
 
 
 def judge_formats() -> tuple[str, ...]:
-    """The names of the judge formats, in the order of the registry."""
+    """The names of the judge formats, in the order of the registry.
+
+    Returns
+    -------
+    formats : tuple of the format names
+    """
     return tuple(JUDGE_REPORTERS)
 
 
 def reporter(name: str) -> Reporter:
-    """The reporter of a format name (one of :func:`judge_formats`)."""
+    """The reporter of a format name (one of :func:`judge_formats`).
+
+    Parameters
+    ----------
+    name : the format's name
+
+    Returns
+    -------
+    reporter : Reporter
+    """
     return JUDGE_REPORTERS[name]
 
 
 def advice_wanted(advise: bool, output_format: str, tables: bool, requests: list[tuple[str, str]]) -> bool | None:
     """``judge``'s ``advise`` (False: for the failing points, True: for every point) where
-    :func:`advice_shown`, else None (no advice looked for)."""
+    :func:`advice_shown`, else None (no advice looked for).
+
+    Parameters
+    ----------
+    advise : ``--advise``: advice for every point
+    output_format : ``--format``
+    tables : whether the tables go to the terminal
+    requests : the ``--report`` (format, file) pairs
+
+    Returns
+    -------
+    advise : True, False or None, as :func:`~hydrocreep.gate.judge.judge_paths` takes it
+    """
     return advise if advice_shown(output_format, tables, requests) else None
 
 
 def advice_shown(output_format: str, tables: bool, requests: list[tuple[str, str]]) -> bool:
     """Whether anything a judge writes says what to change: the tables on the terminal
     (``tables``), a format that is not a document (its annotations carry the advice), or a
-    document or ``--report`` whose format does (not CSV, not Markdown)."""
+    document or ``--report`` whose format does (not CSV, not Markdown).
+
+    Parameters
+    ----------
+    output_format : ``--format``
+    tables : whether the tables go to the terminal
+    requests : the ``--report`` (format, file) pairs
+
+    Returns
+    -------
+    shown : bool
+    """
     chosen = reporter(output_format)
     return tables or not chosen.document or chosen.advice or any(reporter(name).advice for name, _ in requests)
 
@@ -104,7 +151,16 @@ FILE_FORMATS = tuple(name for name, found in JUDGE_REPORTERS.items() if found.do
 def report_requests(values: list[str]) -> list[tuple[str, str]]:
     """``--report FORMAT=FILE`` values as (format, file), in order; an :class:`InputError` for a
     value without ``=``, a format that is not one of :data:`FILE_FORMATS`, standard output
-    (``-``: the terminal's report is ``--format``'s) or a file named twice."""
+    (``-``: the terminal's report is ``--format``'s) or a file named twice.
+
+    Parameters
+    ----------
+    values : the ``--report`` values, ``FORMAT=FILE``
+
+    Returns
+    -------
+    requests : list of (format, file), in order
+    """
     from hydrocreep.errors import InputError
 
     found: list[tuple[str, str]] = []

@@ -30,7 +30,16 @@ __all__ = [
 
 
 def comparison_document(comparison: RunComparison) -> dict[str, Any]:
-    """The comparison as JSON-ready data, SI."""
+    """The comparison as JSON-ready data, SI.
+
+    Parameters
+    ----------
+    comparison : RunComparison, the simulated run against the measured one (SI)
+
+    Returns
+    -------
+    document : dict, JSON-ready, SI
+    """
     c = comparison
     return {name: json_number(value) for name, value in (
         ("file", c.run.file), ("breakaway_time", c.run.breakaway_time), ("samples", int(c.run.time.size)),
@@ -44,7 +53,16 @@ def comparison_document(comparison: RunComparison) -> dict[str, Any]:
 
 def flows_document(comparison: RunComparison) -> dict[str, Any] | None:
     """The run's flows against the model's (:class:`~hydrocreep.studies.rig.FlowComparison`), SI;
-    None where the run measured no flow."""
+    None where the run measured no flow.
+
+    Parameters
+    ----------
+    comparison : RunComparison, the simulated run against the measured one (SI)
+
+    Returns
+    -------
+    document : dict, JSON-ready, flows [m^3/s], or None
+    """
     f = comparison.flows
     if f is None:
         return None
@@ -54,7 +72,16 @@ def flows_document(comparison: RunComparison) -> dict[str, Any] | None:
 
 
 def flow_lines(comparison: RunComparison) -> list[str]:
-    """The flows as a sentence each, in L/min (none where the run measured no flow)."""
+    """The flows as a sentence each, in L/min (none where the run measured no flow).
+
+    Parameters
+    ----------
+    comparison : RunComparison, the simulated run against the measured one (SI)
+
+    Returns
+    -------
+    lines : list of sentences
+    """
     f = comparison.flows
     if f is None:
         return []
@@ -72,7 +99,16 @@ def flow_lines(comparison: RunComparison) -> list[str]:
 
 def start_up_document(comparison: RunComparison) -> dict[str, Any]:
     """The paper's metrics of the comparison (:class:`~hydrocreep.studies.rig.StartUpMetrics`):
-    SI, each error a fraction of the measured value."""
+    SI, each error a fraction of the measured value.
+
+    Parameters
+    ----------
+    comparison : RunComparison, the simulated run against the measured one (SI)
+
+    Returns
+    -------
+    document : dict, JSON-ready, SI, each error a fraction [-]
+    """
     m = comparison.start_up
     return {name: json_number(getattr(m, name)) for name in (
         "steady_from", "measured_steady_speed", "simulated_steady_speed", "steady_speed_error",
@@ -83,7 +119,16 @@ def start_up_document(comparison: RunComparison) -> dict[str, Any]:
 
 def start_up_lines(comparison: RunComparison) -> list[str]:
     """The paper's metrics (its Tables 4 and 5) as sentences: each error is (simulated - measured)
-    / measured, in %."""
+    / measured, in %.
+
+    Parameters
+    ----------
+    comparison : RunComparison, the simulated run against the measured one (SI)
+
+    Returns
+    -------
+    lines : list of sentences
+    """
     m = comparison.start_up
 
     def percent(value: float) -> str:
@@ -104,6 +149,16 @@ def start_up_lines(comparison: RunComparison) -> list[str]:
 
 
 def comparison_renderables(comparison: RunComparison) -> list[Any]:
+    """What ``simulate --compare`` shows: the table of the simulated run against the measured one, the paper's metrics and the flows.
+
+    Parameters
+    ----------
+    comparison : RunComparison, the simulated run against the measured one (SI)
+
+    Returns
+    -------
+    renderables : list of rich renderables and strings, in order
+    """
     from rich.table import Table
     from rich.text import Text
 
@@ -128,7 +183,16 @@ def comparison_renderables(comparison: RunComparison) -> list[Any]:
 
 
 def suggestion(result: FitResult) -> str | None:
-    """The run that would separate what the data leave open."""
+    """The run that would separate what the data leave open.
+
+    Parameters
+    ----------
+    result : FitResult, the fit
+
+    Returns
+    -------
+    text : the sentence, or None
+    """
     if not result.not_identifiable:
         return None
     return ("add a start-up at another load flow or supply pressure: the open combinations weigh the "
@@ -137,7 +201,16 @@ def suggestion(result: FitResult) -> str | None:
 
 def fit_units(result: FitResult) -> dict[str, str]:
     """The SI unit of each quantity of the fit's document: each fitted parameter's (by its
-    path, as ``parameters`` is keyed), and the speed errors'."""
+    path, as ``parameters`` is keyed), and the speed errors'.
+
+    Parameters
+    ----------
+    result : FitResult, the fit
+
+    Returns
+    -------
+    units : each quantity -> its SI unit
+    """
     return {**dict(zip(result.parameters, result.units)), "rms_speed": "rad/s", "residual_rms": "rad/s",
             "noise": "rad/s", "reduced_chi_square": "1", "correlation": "1", "steady_speed_error": "1",
             "first_peak_speed_error": "1", "first_peak_time_error": "1", "creep_period_error": "1",
@@ -145,7 +218,16 @@ def fit_units(result: FitResult) -> dict[str, str]:
 
 
 def fit_document(result: FitResult) -> dict[str, Any]:
-    """The fit as the JSON contract gives it, SI, in the envelope of every command."""
+    """The fit as the JSON contract gives it, SI, in the envelope of every command.
+
+    Parameters
+    ----------
+    result : FitResult, the fit
+
+    Returns
+    -------
+    document : dict, JSON-ready, SI
+    """
     return envelope("fit", fit_units(result), {
         "parameters": {path: {"value": value, "stderr": json_number(error), "unit": unit, "initial": initial}
                        for path, value, error, unit, initial in zip(result.parameters, result.values, result.stderr,
@@ -176,7 +258,16 @@ def _start_up_errors(result: FitResult, run: int) -> dict[str, Any]:
 
 
 def fit_warning(result: FitResult) -> str | None:
-    """The sentence for a fit that does not describe its runs, or whose parameters ended at a bound."""
+    """The sentence for a fit that does not describe its runs, or whose parameters ended at a bound.
+
+    Parameters
+    ----------
+    result : FitResult, the fit
+
+    Returns
+    -------
+    text : the sentence, or None
+    """
     parts = []
     bound = [path for path, at in zip(result.parameters, result.at_bound or []) if at]
     if bound:
@@ -191,6 +282,16 @@ def fit_warning(result: FitResult) -> str | None:
 
 
 def render_fit_json(result: FitResult) -> str:
+    """The fit as hydrocreep's JSON document (:func:`fit_document`, SI).
+
+    Parameters
+    ----------
+    result : FitResult, the fit
+
+    Returns
+    -------
+    text : the JSON document, with a final newline
+    """
     return json_text(fit_document(result))
 
 
@@ -198,7 +299,17 @@ def fit_renderables(result: FitResult, units: str | None = None) -> list[Any]:
     """The fitted coefficients, the runs and the correlations, each table in the widest layout
     that fits the console (a long path or file name moves to a table of its own, never cut);
     the coefficients in the unit system ``units`` (None: SI, each in the unit the fit gives),
-    the speeds in the system in force (:mod:`hydrocreep.report.unit_systems`)."""
+    the speeds in the system in force (:mod:`hydrocreep.report.unit_systems`).
+
+    Parameters
+    ----------
+    result : FitResult, the fit
+    units : the unit system of the coefficients, or None (SI)
+
+    Returns
+    -------
+    renderables : list of rich renderables and strings, in order
+    """
     from hydrocreep.report.table import FittedTables
     from hydrocreep.report.unit_systems import DISPLAY_UNITS, convert, unit_of
 

@@ -40,6 +40,16 @@ def file_uri_reference(path: str) -> str:
     """A relative path (forward slashes) as a URI reference, percent-encoded (UTF-8): a space,
     ``#``, ``%`` or ``?`` in a file name would otherwise end or corrupt the reference.
 
+    Parameters
+    ----------
+    path : a relative path, with forward slashes
+
+    Returns
+    -------
+    uri : the URI reference
+
+    Examples
+    --------
     >>> file_uri_reference("my designs/weird #1 100%.yaml")
     'my%20designs/weird%20%231%20100%25.yaml'
     """
@@ -57,7 +67,12 @@ RULE_HELP: dict[str, tuple[str, str, str]] = {rule.id: (rule.page, rule.section,
 def documentation_uri() -> str | None:
     """The absolute address of the README the package's metadata names (a ``Documentation``
     or ``Homepage`` project URL), or None: SARIF's ``helpUri`` must be an absolute URI, and
-    this project names no public address of its own."""
+    this project names no public address of its own.
+
+    Returns
+    -------
+    uri : the absolute address, or None
+    """
     from importlib.metadata import PackageNotFoundError, metadata
 
     try:
@@ -113,14 +128,34 @@ def _note_location(note: Note) -> dict[str, Any]:
 
 
 def note_results(report: JudgeReport, rule_ids: list[str]) -> list[dict[str, Any]]:
-    """The notes the run's severities make errors, as results (they fail the run)."""
+    """The notes the run's severities make errors, as results (they fail the run).
+
+    Parameters
+    ----------
+    report : JudgeReport, the run
+    rule_ids : the rule ids, in the order of the log's rules
+
+    Returns
+    -------
+    results : list of SARIF results
+    """
     return [{"ruleId": note.rule, "ruleIndex": rule_ids.index(note.rule), "level": "error",
              "message": {"text": printable(f"{note.title}: {note.message}")}, "locations": [_note_location(note)]}
             for note in notes(report) if note.level == "error"]
 
 
 def note_notifications(report: JudgeReport, rule_ids: list[str]) -> list[dict[str, Any]]:
-    """The notes below error, as tool notifications (each with its rule)."""
+    """The notes below error, as tool notifications (each with its rule).
+
+    Parameters
+    ----------
+    report : JudgeReport, the run
+    rule_ids : the rule ids, in the order of the log's rules
+
+    Returns
+    -------
+    notifications : list of SARIF notifications
+    """
     return [{"level": note.level, "message": {"text": printable(f"{note.title}: {note.message}")},
              "locations": [_note_location(note)],
              "associatedRule": {"id": note.rule, "index": rule_ids.index(note.rule)}}
@@ -143,7 +178,17 @@ def _invocation(report: JudgeReport, rule_ids: list[str], notifications: Any) ->
 
 
 def not_checked_notifications(report: JudgeReport, rule_ids: list[str]) -> list[dict[str, Any]]:
-    """What the run did not check, as tool notifications (an error where the run's severities make it one)."""
+    """What the run did not check, as tool notifications (an error where the run's severities make it one).
+
+    Parameters
+    ----------
+    report : JudgeReport, the run
+    rule_ids : the rule ids, in the order of the log's rules
+
+    Returns
+    -------
+    notifications : list of SARIF notifications
+    """
     from hydrocreep.report.not_checked import not_checked, run_note_errors
 
     errors = {sentence: rule for rule, sentence in run_note_errors(report)}
@@ -155,6 +200,16 @@ def not_checked_notifications(report: JudgeReport, rule_ids: list[str]) -> list[
 
 
 def sarif_document(report: JudgeReport) -> dict[str, Any]:
+    """The report as a SARIF 2.1.0 log: a result for each failure, each note that is an error and each failure the baseline had that is gone; the other notes as notifications.
+
+    Parameters
+    ----------
+    report : JudgeReport, the run
+
+    Returns
+    -------
+    log : dict, the SARIF log, JSON-ready
+    """
     rule_ids = list(REGISTRY)
     results = [_result(finding, rule_ids) for finding in findings(report)]
     results += note_results(report, rule_ids)
@@ -165,7 +220,18 @@ def sarif_document(report: JudgeReport) -> dict[str, Any]:
 
 def document_of(report: JudgeReport, results: Any, notifications: Any) -> dict[str, Any]:
     """The SARIF log of ``report`` with its ``results`` and its invocation's ``notifications``
-    as given (the lists, or the places a streamed log writes them: :mod:`hydrocreep.report.streamed`)."""
+    as given (the lists, or the places a streamed log writes them: :mod:`hydrocreep.report.streamed`).
+
+    Parameters
+    ----------
+    report : JudgeReport, the run
+    results : the results list, or its place in a streamed log
+    notifications : the notifications list, or its place
+
+    Returns
+    -------
+    log : dict, the SARIF log, JSON-ready
+    """
     rule_ids = list(REGISTRY)
     base = documentation_uri()
     return {
@@ -184,13 +250,33 @@ def document_of(report: JudgeReport, results: Any, notifications: Any) -> dict[s
 
 
 def result(finding: Any, rule_ids: list[str]) -> dict[str, Any]:
-    """A failure's SARIF result."""
+    """A failure's SARIF result.
+
+    Parameters
+    ----------
+    finding : Finding, the failure
+    rule_ids : the rule ids, in the order of the log's rules
+
+    Returns
+    -------
+    result : dict, the SARIF result
+    """
     return _result(finding, rule_ids)
 
 
 def absent_results(report: JudgeReport, rule_ids: list[str]) -> list[dict[str, Any]]:
     """The baseline's failures this run no longer has (fixed, or their point gone), as SARIF
-    results in state ``absent``."""
+    results in state ``absent``.
+
+    Parameters
+    ----------
+    report : JudgeReport, the run
+    rule_ids : the rule ids, in the order of the log's rules
+
+    Returns
+    -------
+    results : list of SARIF results
+    """
     adoption = report.adoption
     if adoption is None or adoption.baseline is None:
         return []
@@ -212,4 +298,14 @@ _VERDICT_RULE = {"creeps": "creep", "no-breakaway": "no-breakaway", "unstable": 
 
 
 def render_sarif(report: JudgeReport) -> str:
+    """The report as SARIF text (:func:`sarif_document`).
+
+    Parameters
+    ----------
+    report : JudgeReport, the run
+
+    Returns
+    -------
+    text : the SARIF log, with a final newline
+    """
     return json_text(sarif_document(report))

@@ -59,7 +59,16 @@ _NOTES = {
 
 
 def note_text(note: SimulationNote) -> str:
-    """A simulation's note in words, its torque in the system in force."""
+    """A simulation's note in words, its torque in the system in force.
+
+    Parameters
+    ----------
+    note : SimulationNote, the note (SI)
+
+    Returns
+    -------
+    text : the sentence
+    """
     values: dict[str, Any] = dict(note.values)
     if "torque" in values:
         values["torque"] = amount(float(values["torque"]), "N*m")
@@ -67,7 +76,16 @@ def note_text(note: SimulationNote) -> str:
 
 
 def summary_document(summary: SimulationSummary) -> dict[str, Any]:
-    """The summary as JSON-ready data (NaN and inf as None; notes as sentences)."""
+    """The summary as JSON-ready data (NaN and inf as None; notes as sentences).
+
+    Parameters
+    ----------
+    summary : SimulationSummary, the run's summary (SI)
+
+    Returns
+    -------
+    document : dict, JSON-ready, SI
+    """
     document = {name: json_number(getattr(summary, name)) for name in summary.__dataclass_fields__
                 if name != "load_changes"}
     document["warnings"] = [note_text(note) for note in summary.warnings]
@@ -78,7 +96,16 @@ def summary_document(summary: SimulationSummary) -> dict[str, Any]:
 
 def load_change_lines(summary: SimulationSummary) -> list[str]:
     """Each load change of the run: when, to which flow (over which ramp time), the lowest speed
-    after it and the stops."""
+    after it and the stops.
+
+    Parameters
+    ----------
+    summary : SimulationSummary, the run's summary (SI)
+
+    Returns
+    -------
+    lines : list of sentences
+    """
     lines = []
     changes = summary.load_changes
     for k, (time, flow, lowest, stops, over) in enumerate(changes):
@@ -95,7 +122,17 @@ def load_change_lines(summary: SimulationSummary) -> list[str]:
 
 
 def simulation_renderables(run: SimulationRun, design: str) -> list[Any]:
-    """What ``simulate`` shows: the summary table and its notes."""
+    """What ``simulate`` shows: the summary table and its notes.
+
+    Parameters
+    ----------
+    run : SimulationRun, the simulation (SI)
+    design : the design's name
+
+    Returns
+    -------
+    renderables : list of rich renderables and strings, in order
+    """
     return [summary_table(run.summary, design, run.point), *load_change_lines(run.summary),
             *(f"note: {note_text(note)}" for note in run.summary.warnings)]
 
@@ -135,14 +172,34 @@ _CSV_CHUNK = 1 << 14
 def render_trace_csv(run: SimulationRun, units: str = "si") -> str:
     """The trace as CSV, one row a sample, each column named by its quantity and its unit in the
     system ``units`` (SI unless named): ``time [s]``, ``speed [rad/s]``, ``load_pressure [Pa]``,
-    ``state``, ``cavity_volume [m^3]``."""
+    ``state``, ``cavity_volume [m^3]``.
+
+    Parameters
+    ----------
+    run : SimulationRun, the simulation (SI)
+    units : the unit system, ``si``, ``engineering`` or ``imperial``
+
+    Returns
+    -------
+    text : the CSV table
+    """
     return "".join(iter_trace_csv(run, units))
 
 
 def iter_trace_csv(run: SimulationRun, units: str = "si") -> Iterator[str]:
     """:func:`render_trace_csv` in pieces, the samples written as they are made, a chunk at a time
     (:meth:`~hydrocreep.studies.simulate.SimulationRun.trace_chunks`): what is held meanwhile
-    does not grow with the trace."""
+    does not grow with the trace.
+
+    Parameters
+    ----------
+    run : SimulationRun, the simulation (SI)
+    units : the unit system, ``si``, ``engineering`` or ``imperial``
+
+    Yields
+    ------
+    text : the CSV's next piece
+    """
     from hydrocreep.report.decimals import decimal_columns
 
     yield csv_line(column_name(name, unit if unit is None else unit_of(unit, units)) for _, name, unit in _TRACE_COLUMNS)
@@ -156,7 +213,20 @@ def iter_trace_csv(run: SimulationRun, units: str = "si") -> Iterator[str]:
 def render_simulation_json(run: SimulationRun, design: str, point: str, trace: bool,
                            comparison: RunComparison | None = None) -> str:
     """The summary (SI; null where a quantity does not apply), with the trace if asked and the
-    comparison with a measured run if there is one."""
+    comparison with a measured run if there is one.
+
+    Parameters
+    ----------
+    run : SimulationRun, the simulation (SI)
+    design : the design's name
+    point : the operating point's name
+    trace : whether the trace is included
+    comparison : RunComparison with a measured run, or None
+
+    Returns
+    -------
+    text : the JSON document, with a final newline
+    """
     return "".join(iter_simulation_json(run, design, point, trace, comparison))
 
 
@@ -168,7 +238,20 @@ def iter_simulation_json(run: SimulationRun, design: str, point: str, trace: boo
                          comparison: RunComparison | None = None) -> Iterator[str]:
     """:func:`render_simulation_json` in pieces: the document with each column of the trace
     written in its place a chunk at a time, in the layout of the whole document (two spaces
-    an indent, a value a line), so that the text never holds the whole trace."""
+    an indent, a value a line), so that the text never holds the whole trace.
+
+    Parameters
+    ----------
+    run : SimulationRun, the simulation (SI)
+    design : the design's name
+    point : the operating point's name
+    trace : whether the trace is included
+    comparison : RunComparison with a measured run, or None
+
+    Yields
+    ------
+    text : the document's next piece
+    """
     document: dict[str, Any] = {"design": design, "point": point, "summary": summary_document(run.summary)}
     if trace:
         document["trace"] = {key: _COLUMN_MARK for key, _, _ in _TRACE_COLUMNS}
@@ -223,6 +306,18 @@ def _cavity_text(volume: float) -> str:
 
 
 def summary_table(summary: SimulationSummary, design: str, point: str) -> Any:
+    """The summary of a run as a table: its start, stops, troughs, cavities and the rest, in the system in force.
+
+    Parameters
+    ----------
+    summary : SimulationSummary, the run's summary (SI)
+    design : the design's name
+    point : the operating point's name
+
+    Returns
+    -------
+    table : a rich Table
+    """
     from rich.table import Table
     from rich.text import Text
 

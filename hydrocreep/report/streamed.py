@@ -35,7 +35,13 @@ class Written(Protocol):
 
     report: JudgeReport
 
-    def write(self, out: IO[str]) -> None: ...
+    def write(self, out: IO[str]) -> None:
+        """The document, to ``out``.
+
+        Parameters
+        ----------
+        out : the text stream written to
+        """
 
 
 class Spool:
@@ -47,18 +53,30 @@ class Spool:
         self.count = 0
 
     def add(self, entries: Iterable[Any]) -> None:
-        """Append ``entries`` (JSON-ready data), each as the encoder writes it."""
+        """Append ``entries`` (JSON-ready data), each as the encoder writes it.
+
+        Parameters
+        ----------
+        entries : the entries, JSON-ready
+        """
         for entry in entries:
             self.file.write((",\n" if self.count else "") + json_text(entry).removesuffix("\n"))
             self.count += 1
 
     def copy_to(self, out: IO[str], pad: str) -> None:
-        """The entries, each line after ``pad``, to ``out``."""
+        """The entries, each line after ``pad``, to ``out``.
+
+        Parameters
+        ----------
+        out : the text stream written to
+        pad : the text before each line
+        """
         self.file.seek(0)
         for line in self.file:
             out.write(pad + line)
 
     def close(self) -> None:
+        """Close (and so remove) the spool's temporary file."""
         self.file.close()
 
 
@@ -73,7 +91,12 @@ class SpooledDocument:
         self.text = json_text(skeleton)
 
     def write(self, out: IO[str]) -> None:
-        """The document, the bytes it has rendered whole, to ``out``."""
+        """The document, the bytes it has rendered whole, to ``out``.
+
+        Parameters
+        ----------
+        out : the text stream written to
+        """
         for line in self.text.splitlines(keepends=True):
             found = next((mark for mark in self.marked if mark in line), None)
             if found is None:
@@ -113,7 +136,19 @@ def _spooled(entries: list[Any]) -> Spool:
 def streams(output_format: str, output: str | None, reports: list[tuple[str, str]], plot: Any) -> bool:
     """Whether ``judge`` writes its report in chunks: a :data:`STREAMED_FORMATS` document to
     standard output, and nothing else that needs every design at once (no ``--report``, no
-    ``--plot``; with ``--output FILE`` the terminal gets the tables, which are not streamed)."""
+    ``--plot``; with ``--output FILE`` the terminal gets the tables, which are not streamed).
+
+    Parameters
+    ----------
+    output_format : ``--format``
+    output : ``--output``, or None
+    reports : the ``--report`` (format, file) pairs
+    plot : ``--plot``, or None
+
+    Returns
+    -------
+    streams : bool
+    """
     return output_format in STREAMED_FORMATS and output in (None, "-") and not reports and plot is None
 
 
@@ -121,7 +156,22 @@ def streamed_document(name: str, paths: list[str], judging: dict[str, Any], adop
                       before_work: Any, units: str | None, chunk: int | None = None) -> Written:
     """``judge`` of ``paths`` in chunks (:class:`~hydrocreep.gate.chunks.ChunkedJudgement`: its
     ``judging``, ``adoption`` and ``before_work``), the ``name`` document spooled in the unit
-    system ``units`` as its reporter renders it (:mod:`hydrocreep.report.registry`)."""
+    system ``units`` as its reporter renders it (:mod:`hydrocreep.report.registry`).
+
+    Parameters
+    ----------
+    name : the format (one of :data:`STREAMED_FORMATS`)
+    paths : the paths judged
+    judging : the judgement's options
+    adoption : the adoption's options
+    before_work : called with every file read before any is judged
+    units : the unit system, or None (the format's own default)
+    chunk : the spec files a chunk, or None (:data:`~hydrocreep.gate.chunks.CHUNK_SPECS`)
+
+    Returns
+    -------
+    document : Written, to write once the run is judged
+    """
     from hydrocreep.gate.chunks import CHUNK_SPECS
     from hydrocreep.report.registry import reporter
     from hydrocreep.report.unit_systems import using
@@ -143,7 +193,12 @@ class SpooledSuites:
         self.notes_mark, self.notes_line, self.report = notes_mark, notes_line, report
 
     def write(self, out: IO[str]) -> None:
-        """The document, the bytes it has rendered whole, to ``out``."""
+        """The document, the bytes it has rendered whole, to ``out``.
+
+        Parameters
+        ----------
+        out : the text stream written to
+        """
         for line in self.skeleton.splitlines(keepends=True):
             if line.strip() != f"<{self.mark} />":
                 out.write(line)
@@ -159,7 +214,18 @@ class SpooledSuites:
 
 def spool_document(name: str, run: ChunkedJudgement, units: str = "si") -> Written:
     """Judge ``run`` chunk by chunk, spooling the ``name`` document's entries of each chunk
-    (one of :data:`STREAMED_FORMATS`); the document, to write once the run is judged."""
+    (one of :data:`STREAMED_FORMATS`); the document, to write once the run is judged.
+
+    Parameters
+    ----------
+    name : the format (one of :data:`STREAMED_FORMATS`)
+    run : ChunkedJudgement, the run
+    units : the unit system
+
+    Returns
+    -------
+    document : Written, to write once the run is judged
+    """
     if name == "json":
         return _json(run)
     if name == "sarif":

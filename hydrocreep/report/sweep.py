@@ -39,7 +39,16 @@ MAX_TABLE_ROWS = 40
 
 def sweep_renderables(sweep: Sweep) -> list[Any]:
     """What ``sweep`` shows: the table, then each boundary of a 1-D sweep as a sentence, and
-    where its margin crosses the gate (:func:`gate_boundaries`)."""
+    where its margin crosses the gate (:func:`gate_boundaries`).
+
+    Parameters
+    ----------
+    sweep : Sweep, the sweep
+
+    Returns
+    -------
+    renderables : list of rich renderables and strings, in order
+    """
     out: list[Any] = [sweep_table(sweep)]
     if len(sweep.axes) == 1:
         out += [boundary_text(boundary) for boundary in sweep.boundaries()]
@@ -52,7 +61,16 @@ def sweep_renderables(sweep: Sweep) -> list[Any]:
 def gate_boundaries(sweep: Sweep) -> list[tuple[float, bool]]:
     """Where a 1-D sweep's gating margin crosses the spec's ``gate.min_margin`` above 1
     (:func:`hydrocreep.studies.sweep.margin_crossings`: each SI value and whether values above
-    it pass); none for a map, nor for a gate of 1 or less, whose boundary is the creep boundary."""
+    it pass); none for a map, nor for a gate of 1 or less, whose boundary is the creep boundary.
+
+    Parameters
+    ----------
+    sweep : Sweep, the sweep
+
+    Returns
+    -------
+    crossings : list of (value, rising): the swept field's SI value, and whether values above it pass
+    """
     from hydrocreep.studies.sweep import margin_crossings
 
     gate = float(sweep.spec.gate.min_margin)
@@ -62,7 +80,16 @@ def gate_boundaries(sweep: Sweep) -> list[tuple[float, bool]]:
 
 
 def sweep_rows(sweep: Sweep) -> list[dict[str, Any]]:
-    """One dict per grid point: ``value`` (and ``value2``) in SI, the verdict, judge's keys."""
+    """One dict per grid point: ``value`` (and ``value2``) in SI, the verdict, judge's keys.
+
+    Parameters
+    ----------
+    sweep : Sweep, the sweep
+
+    Returns
+    -------
+    rows : list of dicts, one a grid point, SI
+    """
     a = sweep.assessment
     flat = {name: np.ravel(getattr(a, name)) for name in POINT_QUANTITIES}
     verdicts = np.ravel(a.verdicts())
@@ -137,19 +164,48 @@ def _axis_unit(axis: Any) -> str:
 
 def sweep_units(sweep: Sweep) -> dict[str, str]:
     """The SI unit of each quantity of the sweep's rows: ``value`` (and ``value2``) the swept
-    fields', then judge's quantities, and the gate's ``min_margin`` its gate boundaries name."""
+    fields', then judge's quantities, and the gate's ``min_margin`` its gate boundaries name.
+
+    Parameters
+    ----------
+    sweep : Sweep, the sweep
+
+    Returns
+    -------
+    units : each quantity -> its SI unit
+    """
     swept = {key: _axis_unit(axis) for key, axis in zip(("value", "value2"), sweep.axes)}
     engine = {"margins": "1", "lowest_stable_flows": "m^3/s", "lowest_stable_speeds": "rad/s"}
     return {**swept, **POINT_QUANTITIES, "min_margin": "1", **(engine if sweep.engine is not None else {})}
 
 
 def render_sweep_json(sweep: Sweep) -> str:
+    """The sweep as hydrocreep's JSON document (command ``sweep``, SI): its header and a row a grid point (:func:`sweep_rows`).
+
+    Parameters
+    ----------
+    sweep : Sweep, the sweep
+
+    Returns
+    -------
+    text : the JSON document, on one line, with a final newline
+    """
     return render_envelope("sweep", sweep_units(sweep), {**_header(sweep), "rows": sweep_rows(sweep)}, indent=False)
 
 
 def sweep_csv_header(sweep: Sweep, units: str = "si") -> list[str]:
     """The CSV's columns: each swept field by its dotted path, the verdict, judge's quantities,
-    each with its unit in the system ``units`` (``load_flow [m^3/s]`` in SI)."""
+    each with its unit in the system ``units`` (``load_flow [m^3/s]`` in SI).
+
+    Parameters
+    ----------
+    sweep : Sweep, the sweep
+    units : the unit system, ``si``, ``engineering`` or ``imperial``
+
+    Returns
+    -------
+    header : list of the columns' headers
+    """
     swept = [column_name(axis.parameter.path, unit_of(_axis_unit(axis), units)) for axis in sweep.axes]
     boundaries = [column_name(f"{key}.{fidelity}", unit_of(unit, units))
                   for key, unit in (("lowest_stable_flows", "m^3/s"), ("lowest_stable_speeds", "rad/s"))
@@ -168,7 +224,17 @@ CSV_BLOCK_ROWS = 20_000
 def iter_sweep_csv(sweep: Sweep, units: str = "si") -> Iterator[str]:
     """The rows of :func:`sweep_rows` as CSV text, block by block, under
     :func:`sweep_csv_header`: in the unit system ``units`` (SI unless named), shortest
-    round-trip decimals (``repr``'s text, :mod:`hydrocreep.report.decimals`), empty where not finite."""
+    round-trip decimals (``repr``'s text, :mod:`hydrocreep.report.decimals`), empty where not finite.
+
+    Parameters
+    ----------
+    sweep : Sweep, the sweep
+    units : the unit system, ``si``, ``engineering`` or ``imperial``
+
+    Yields
+    ------
+    text : the CSV's next block of lines
+    """
     a = sweep.assessment
     size = int(np.prod(a.shape))
     yield csv_line(sweep_csv_header(sweep, units))
@@ -212,7 +278,17 @@ def _csv_block(sweep: Sweep, start: int, units: str = "si") -> str:
 
 
 def render_sweep_csv(sweep: Sweep, units: str = "si") -> str:
-    """The whole CSV as one string (see :func:`iter_sweep_csv` to stream it)."""
+    """The whole CSV as one string (see :func:`iter_sweep_csv` to stream it).
+
+    Parameters
+    ----------
+    sweep : Sweep, the sweep
+    units : the unit system, ``si``, ``engineering`` or ``imperial``
+
+    Returns
+    -------
+    text : the CSV table
+    """
     return "".join(iter_sweep_csv(sweep, units))
 
 
@@ -287,7 +363,16 @@ def _stacked_label(axis: Any) -> str:
 
 def sweep_table(sweep: Sweep) -> Any:
     """A rich table of a 1-D sweep (thinned, keeping the rows beside each boundary), or, for a
-    2-D sweep, one row per value of the second parameter with its boundaries and verdict counts."""
+    2-D sweep, one row per value of the second parameter with its boundaries and verdict counts.
+
+    Parameters
+    ----------
+    sweep : Sweep, the sweep
+
+    Returns
+    -------
+    table : a rich Table
+    """
     from rich.console import Group
     from rich.table import Table
     from rich.text import Text

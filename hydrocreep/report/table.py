@@ -49,7 +49,17 @@ def _cell(value: str | Cell) -> Cell:
 
 
 def table_width(headers: Sequence[str], rows: Sequence[Sequence[str | Cell]]) -> int:
-    """The width a :func:`box_table` of these cells takes, in terminal cells."""
+    """The width a :func:`box_table` of these cells takes, in terminal cells.
+
+    Parameters
+    ----------
+    headers : the columns' headers
+    rows : the rows' cells
+
+    Returns
+    -------
+    width : the width, [terminal cells]
+    """
     return sum(_widths(headers, rows)) + 3 * len(headers) + 1
 
 
@@ -73,7 +83,22 @@ def box_table(
     """The table as text, one line per row: ``headers`` (lines split at ``\\n``, aligned to the
     bottom) or None for none, ``right`` the columns justified right, ``title`` above it (the
     cells joined), ``caption`` (dim) below it; the title and caption wrapped at ``width``
-    (one cell of the title a line when they do not fit together)."""
+    (one cell of the title a line when they do not fit together).
+
+    Parameters
+    ----------
+    headers : the columns' headers, or None
+    rows : the rows' cells
+    right : whether each column is justified right
+    style : Styler, how the cells are styled
+    title : the title's cells
+    caption : the caption, or None
+    width : the width the title and caption are wrapped at, [terminal cells], or None
+
+    Returns
+    -------
+    text : the table
+    """
     columns = len(right)
     widths = _widths(headers or [""] * columns, rows)
     bar = [("━" if headers else "─") * (w + 2) for w in widths]
@@ -102,7 +127,18 @@ def box_table(
 
 def title_lines(title: Sequence[Cell], style: Styler, width: int | None = None) -> list[str]:
     """A title's cells on one line, or when they are wider than ``width`` one a line (each
-    wrapped at ``width``)."""
+    wrapped at ``width``).
+
+    Parameters
+    ----------
+    title : the title's cells
+    style : Styler, how the cells are styled
+    width : the width, [terminal cells], or None
+
+    Returns
+    -------
+    lines : list of the lines
+    """
     if width is None or sum(cell_len(cell.text) for cell in title) <= width:
         return ["".join(style(cell.text, cell.style) for cell in title)]
     return [style(line, cell.style) for cell in title for line in wrap_lines(cell.text.strip(), width)]
@@ -118,7 +154,22 @@ def fitted_layout(
 ) -> str | None:
     """The tables of the first layout (a sequence of tables, each a sequence of column keys)
     whose every table fits ``width`` terminal cells, so that no cell is ever cut; None when
-    none fits, or with ``last_regardless`` the last layout."""
+    none fits, or with ``last_regardless`` the last layout.
+
+    Parameters
+    ----------
+    columns : column key -> Column
+    layouts : the layouts, first the widest
+    width : the width, [terminal cells]
+    style : Styler, how the cells are styled
+    title : the title's cells
+    caption : the caption, or None
+    last_regardless : whether the last layout is taken when none fits
+
+    Returns
+    -------
+    text : the tables, or None
+    """
     for position, layout in enumerate(layouts):
         tables = [([columns[key][0] for key in keys], [list(row) for row in zip(*(columns[key][2] for key in keys))],
                    [columns[key][1] for key in keys]) for keys in layout]

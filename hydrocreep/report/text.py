@@ -128,7 +128,21 @@ def design_tables(design: DesignJudgement, width: int, style: Styler, only_failu
     """One design's points (or those failing the gate) as text, in the widest layout that fits
     ``width`` columns without cutting a number or a verdict; ``accepted`` gives the gate cell
     of a failure the run accepts (``waived``, ``known``), ``lowered`` the spec's own gate and
-    the project config's lower one that replaced it."""
+    the project config's lower one that replaced it.
+
+    Parameters
+    ----------
+    design : DesignJudgement, a judged spec
+    width : the console's width, [terminal cells]
+    style : Styler, how the cells are styled
+    only_failures : whether only the points failing the gate are shown
+    accepted : point index -> the gate cell of a failure the run accepts, or None
+    lowered : (the spec's ``min_margin``, the config's lower one), [-], or None
+
+    Returns
+    -------
+    text : the tables
+    """
     rows = _rows(design, only_failures)
     cells = {key: [COLUMNS[key][2](design, index) for index in rows] for key in COLUMNS}
     for position, index in enumerate(rows):
@@ -157,7 +171,17 @@ def design_tables(design: DesignJudgement, width: int, style: Styler, only_failu
 def gate_caption(design: DesignJudgement, lowered: tuple[float, float] | None = None) -> str:
     """``gate: stable with margin >= 1.1 (linear)``; the breakaway margin's gate where the spec
     sets one or a point fails it, the spec's own gate where the project config lowered it
-    (``lowered``: the spec's, the config's), and the stable points that fail a margin, with which."""
+    (``lowered``: the spec's, the config's), and the stable points that fail a margin, with which.
+
+    Parameters
+    ----------
+    design : DesignJudgement, a judged spec
+    lowered : (the spec's ``min_margin``, the config's lower one), [-], or None
+
+    Returns
+    -------
+    text : the caption
+    """
     breakaway = design.min_breakaway_margin
     margins = {index: [_MARGIN_RULES[rule] for rule in failure_rule_ids(design, index) if rule in _MARGIN_RULES]
                for index in range(len(design.passed))}
@@ -177,6 +201,16 @@ _MARGIN_RULES = {"low-margin": "margin", "low-breakaway-margin": "breakaway marg
 
 
 def summary_line(report: JudgeReport) -> Text:
+    """The run's last line: the designs and points judged, how many passed, failed, were waived or known, by verdict, and the files that could not be read.
+
+    Parameters
+    ----------
+    report : JudgeReport, the run
+
+    Returns
+    -------
+    line : rich Text, styled
+    """
     counts = report.verdict_counts()
     failed = report.failed_count
     points = report.point_count
@@ -216,6 +250,15 @@ def render_text(report: JudgeReport, out: Console, err: Console, quiet: bool = F
 
     ``quiet`` shows only the failing points and why they fail (no notes, no advice), and
     nothing but the summary when all passed; ``groups`` folds each file's tables into a GitHub Actions log group.
+
+    Parameters
+    ----------
+    report : JudgeReport, the run
+    out : the rich Console of the tables and summary (standard output)
+    err : the rich Console of the problems and notes (standard error)
+    quiet : whether only the failures are shown (``--quiet``)
+    groups : whether each file's tables are a GitHub Actions log group
+    units : the unit system, or None (the one in force)
     """
     from hydrocreep.report.unit_systems import using
 
@@ -291,7 +334,13 @@ class Wrapper:
 
 
 def print_wrapped(console: Console, text: Text) -> None:
-    """A sentence printed on ``console``, wrapped at its width, never inside a number."""
+    """A sentence printed on ``console``, wrapped at its width, never inside a number.
+
+    Parameters
+    ----------
+    console : the rich Console printed on
+    text : rich Text, the sentence
+    """
     for part, soft_wrap in console_parts(text, console.width):
         console.print(part, soft_wrap=soft_wrap)
 
@@ -388,7 +437,17 @@ def _adoption_lines(report: JudgeReport, design: DesignJudgement, style: Wrapper
 
 
 def baseline_section(report: JudgeReport, style: Wrapper) -> list[str]:
-    """The section "against the baseline": new and worse failures, fixed ones, known ones."""
+    """The section "against the baseline": new and worse failures, fixed ones, known ones.
+
+    Parameters
+    ----------
+    report : JudgeReport, the run
+    style : Wrapper, how the lines are styled and wrapped
+
+    Returns
+    -------
+    lines : list of the section's lines
+    """
     from hydrocreep.report.adoption_text import change_text
 
     adoption = report.adoption
@@ -424,7 +483,14 @@ def baseline_section(report: JudgeReport, style: Wrapper) -> list[str]:
 
 def render_problems(report: JudgeReport, err: Console, quiet: bool = False) -> None:
     """The list of spec problems, one per line, ``file:line: field: message``, then the files
-    left out of the folders, the config read and what was not checked (not when ``quiet``)."""
+    left out of the folders, the config read and what was not checked (not when ``quiet``).
+
+    Parameters
+    ----------
+    report : JudgeReport, the run
+    err : the rich Console of standard error
+    quiet : whether the files left out, the config and what was not checked are left out (``--quiet``)
+    """
     _problem_list(report, err)
     _notes(report, err, quiet)
 

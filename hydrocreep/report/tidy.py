@@ -18,7 +18,17 @@ __all__ = ["column_name", "csv_line", "tidy_csv"]
 
 def column_name(quantity: str, unit: str | None) -> str:
     """A CSV column's header: the quantity and its SI unit, ``load_flow [m^3/s]`` (``[1]``: a
-    dimensionless number; ``unit`` None: a column of words, such as ``verdict``)."""
+    dimensionless number; ``unit`` None: a column of words, such as ``verdict``).
+
+    Parameters
+    ----------
+    quantity : the quantity's key
+    unit : its SI unit (``1``: dimensionless), or None (a column of words)
+
+    Returns
+    -------
+    header : the column's header
+    """
     return quantity if unit is None else f"{quantity} [{unit}]"
 
 
@@ -26,7 +36,16 @@ def csv_line(cells: Iterable[Any]) -> str:
     """One CSV record (quoted where a cell needs it, by the csv module), ``\\n``-terminated;
     a text cell (a ``str``; numbers are given as numbers) made safe for a spreadsheet. The
     record is written ending in CR LF and given its LF after: the csv module quotes a cell
-    holding a character of its line terminator, and a reader ends a record at a bare CR too."""
+    holding a character of its line terminator, and a reader ends a record at a bare CR too.
+
+    Parameters
+    ----------
+    cells : the record's cells (texts and numbers)
+
+    Returns
+    -------
+    line : the CSV record, ``\\n``-terminated
+    """
     buffer = io.StringIO()
     csv.writer(buffer, lineterminator="\r\n").writerow(
         spreadsheet_text(cell) if isinstance(cell, str) else cell for cell in cells)
@@ -65,7 +84,18 @@ def tidy_csv(records: Sequence[Mapping[str, Any]], units: Mapping[str, str], sys
     number, its unit: the SI unit from ``units`` (a ``parent.key`` column takes ``key``'s, else
     ``parent``'s), or in another unit ``system`` the unit :mod:`hydrocreep.report.unit_systems`
     gives it, every number of the column converted; empty cells where a record has no such key
-    or the value is null."""
+    or the value is null.
+
+    Parameters
+    ----------
+    records : the records, JSON-ready dicts, SI
+    units : each quantity -> its SI unit
+    system : the unit system, ``si``, ``engineering`` or ``imperial``
+
+    Returns
+    -------
+    text : the CSV table
+    """
     from hydrocreep.report.unit_systems import DISPLAY_UNITS, convert, unit_of
 
     flats = [_flat(record) for record in records]

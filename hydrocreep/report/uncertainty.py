@@ -38,7 +38,16 @@ __all__ = [
 
 
 def quantile_key(q: float) -> str:
-    """The JSON key of a quantile: ``0.01`` -> ``"0.01"``, ``0.5`` -> ``"0.5"``."""
+    """The JSON key of a quantile: ``0.01`` -> ``"0.01"``, ``0.5`` -> ``"0.5"``.
+
+    Parameters
+    ----------
+    q : the quantile's level, [-]
+
+    Returns
+    -------
+    key : the JSON key
+    """
     return repr(q)
 
 
@@ -109,7 +118,17 @@ STUDY_UNITS: dict[str, str] = {
 
 
 def uncertainty_document(study: UncertaintyStudy, file: str | None = None) -> dict[str, Any]:
-    """The study as JSON-ready data, SI units."""
+    """The study as JSON-ready data, SI units.
+
+    Parameters
+    ----------
+    study : UncertaintyStudy, the study
+    file : the spec's path, or None
+
+    Returns
+    -------
+    document : dict, JSON-ready, SI
+    """
     return envelope("uncertainty", STUDY_UNITS, {
         "design": study.spec.name,
         "file": file,
@@ -124,6 +143,17 @@ def uncertainty_document(study: UncertaintyStudy, file: str | None = None) -> di
 
 
 def render_uncertainty_json(study: UncertaintyStudy, file: str | None = None) -> str:
+    """The study as hydrocreep's JSON document (:func:`uncertainty_document`, SI).
+
+    Parameters
+    ----------
+    study : UncertaintyStudy, the study
+    file : the spec's path, or None
+
+    Returns
+    -------
+    text : the JSON document, with a final newline
+    """
     return json_text(uncertainty_document(study, file))
 
 
@@ -134,7 +164,17 @@ def _percent(p: float) -> str:
 
 
 def smooth_flow_sentence(point: PointUncertainty, confidence: float = 0.99) -> str:
-    """"99 % of units run smoothly above 34.2 L/min", from the lowest stable flow's quantile."""
+    """"99 % of units run smoothly above 34.2 L/min", from the lowest stable flow's quantile.
+
+    Parameters
+    ----------
+    point : PointUncertainty, one point's study (SI)
+    confidence : the fraction of units, [-]
+
+    Returns
+    -------
+    text : the sentence
+    """
     index = QUANTILES.index(confidence)
     flow = float(point.lowest_stable_flow_quantiles[index])
     speed = float(point.lowest_stable_speed_quantiles[index])
@@ -164,7 +204,16 @@ _RANKING_LAYOUTS = ((("tolerance", "first", "total"),), (("tolerance",), ("rank"
 
 
 def rejection_sentence(point: PointUncertainty) -> str:
-    """``low-flow: 312 draws were no machine the model holds for (...) and were drawn again``."""
+    """``low-flow: 312 draws were no machine the model holds for (...) and were drawn again``.
+
+    Parameters
+    ----------
+    point : PointUncertainty, one point's study (SI)
+
+    Returns
+    -------
+    text : the sentence
+    """
     reasons = ", ".join(f"{path}: {count:,}" for path, count in point.rejection_reasons.items())
     return (f"note: {printable(point.point)}: {point.rejected_draws:,} draw(s) were no machine the model holds for "
             f"({reasons}) and were drawn again; P(creep) is over machines only")
@@ -172,7 +221,17 @@ def rejection_sentence(point: PointUncertainty) -> str:
 
 def uncertainty_renderables(study: UncertaintyStudy, file: str) -> list[Any]:
     """What the terminal shows: the creep probability per point, the sentences, and the
-    sensitivity ranking where it was computed; every table in the widest layout that fits."""
+    sensitivity ranking where it was computed; every table in the widest layout that fits.
+
+    Parameters
+    ----------
+    study : UncertaintyStudy, the study
+    file : the spec's path
+
+    Returns
+    -------
+    renderables : list of rich renderables and strings, in order
+    """
     from hydrocreep.report.table import FittedTables
 
     model = "throttle load" if study.spec.load.type == "throttle" else f"{study.spec.load.cavitation_model} model"
@@ -235,7 +294,18 @@ def _si_unit(curve: ProbabilityCurve) -> str:
 
 
 def curve_document(curve: ProbabilityCurve, design: str, file: str | None) -> dict[str, Any]:
-    """The curve as JSON-ready data: the values in SI."""
+    """The curve as JSON-ready data: the values in SI.
+
+    Parameters
+    ----------
+    curve : ProbabilityCurve, the curve (SI)
+    design : the design's name
+    file : the spec's path, or None
+
+    Returns
+    -------
+    document : dict, JSON-ready, SI
+    """
     return envelope("uncertainty", {**STUDY_UNITS, "value": _si_unit(curve)}, {
         "design": design,
         "file": file,
@@ -255,11 +325,34 @@ def curve_document(curve: ProbabilityCurve, design: str, file: str | None) -> di
 
 
 def render_curve_json(curve: ProbabilityCurve, design: str, file: str | None) -> str:
+    """The curve as hydrocreep's JSON document (:func:`curve_document`, SI).
+
+    Parameters
+    ----------
+    curve : ProbabilityCurve, the curve (SI)
+    design : the design's name
+    file : the spec's path, or None
+
+    Returns
+    -------
+    text : the JSON document, with a final newline
+    """
     return json_text(curve_document(curve, design, file))
 
 
 def curve_renderables(curve: ProbabilityCurve, design: str, file: str) -> list[Any]:
-    """A table of the creep probability at each value."""
+    """A table of the creep probability at each value.
+
+    Parameters
+    ----------
+    curve : ProbabilityCurve, the curve (SI)
+    design : the design's name
+    file : the spec's path
+
+    Returns
+    -------
+    renderables : list of rich renderables and strings, in order
+    """
     from hydrocreep.report.table import FittedTables
 
     heading = (f"{printable(design)}  {printable(file)}: {printable(curve.point)}, {curve.samples:,} units drawn "

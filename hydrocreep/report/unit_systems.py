@@ -105,20 +105,43 @@ _SYSTEM: contextvars.ContextVar[str] = contextvars.ContextVar("hydrocreep_units"
 
 
 def check_system(name: str) -> str:
-    """``name`` if it is a unit system, else a ValueError that lists them."""
+    """``name`` if it is a unit system, else a ValueError that lists them.
+
+    Parameters
+    ----------
+    name : the unit system's name
+
+    Returns
+    -------
+    name : ``name``, checked
+    """
     if name not in SYSTEMS:
         raise ValueError(f"units must be one of {', '.join(SYSTEMS)}, not {name!r}")
     return name
 
 
 def current() -> str:
-    """The unit system in force (:data:`DEFAULT` outside :func:`using`)."""
+    """The unit system in force (:data:`DEFAULT` outside :func:`using`).
+
+    Returns
+    -------
+    name : the unit system's name
+    """
     return _SYSTEM.get()
 
 
 @contextlib.contextmanager
 def using(system: str | None) -> Iterator[str]:
-    """Render in ``system`` inside the block (None: leave the one in force)."""
+    """Render in ``system`` inside the block (None: leave the one in force).
+
+    Parameters
+    ----------
+    system : the unit system's name, or None
+
+    Yields
+    ------
+    name : the unit system in force in the block
+    """
     if system is None:
         yield current()
         return
@@ -138,32 +161,88 @@ def _unit(si_unit: str, system: str | None) -> DisplayUnit:
 
 def convert(value: float, si_unit: str, system: str | None = None) -> float:
     """SI ``value`` of a quantity whose SI unit is ``si_unit``, in ``system``'s unit (default:
-    the one in force); NaN and infinities stay what they are."""
+    the one in force); NaN and infinities stay what they are.
+
+    Parameters
+    ----------
+    value : a quantity's value, SI
+    si_unit : its SI unit
+    system : the unit system, or None (the one in force)
+
+    Returns
+    -------
+    value : the value in ``system``'s unit
+    """
     if not math.isfinite(value):
         return value
     return _unit(si_unit, system).from_si(value)
 
 
 def unit_of(si_unit: str, system: str | None = None) -> str:
-    """The label of ``si_unit``'s quantity in ``system`` (default: the one in force): ``MPa``."""
+    """The label of ``si_unit``'s quantity in ``system`` (default: the one in force): ``MPa``.
+
+    Parameters
+    ----------
+    si_unit : the SI unit
+    system : the unit system, or None (the one in force)
+
+    Returns
+    -------
+    label : the unit's label
+    """
     return _unit(si_unit, system).label
 
 
 def value_text(value: float, si_unit: str, digits: int = 4, system: str | None = None) -> str:
-    """``10.00 MPa``: SI ``value`` in the system's unit to ``digits`` significant figures, with it."""
+    """``10.00 MPa``: SI ``value`` in the system's unit to ``digits`` significant figures, with it.
+
+    Parameters
+    ----------
+    value : a quantity's value, SI
+    si_unit : its SI unit
+    digits : the significant figures
+    system : the unit system, or None (the one in force)
+
+    Returns
+    -------
+    text : the number and its unit
+    """
     return f"{significant(convert(value, si_unit, system), digits)} {unit_of(si_unit, system)}"
 
 
 def quantity_text(value: float, si_unit: str, digits: int = 4, system: str | None = None) -> str:
     """``10.00 MPa`` as :func:`value_text` gives it, but a value not known (NaN) as a dash alone
-    (``–``, not ``– rpm``)."""
+    (``–``, not ``– rpm``).
+
+    Parameters
+    ----------
+    value : a quantity's value, SI
+    si_unit : its SI unit
+    digits : the significant figures
+    system : the unit system, or None (the one in force)
+
+    Returns
+    -------
+    text : the number and its unit, or a dash
+    """
     return with_unit(convert(value, si_unit, system), unit_of(si_unit, system), digits)
 
 
 def convert_column(values: Any, si_unit: str, system: str | None = None) -> Any:
     """A column of SI values (a sequence or an array) in ``system``'s unit, value by value by
     :func:`convert` (so each is the number a table shows, to the bit): a float array; the
-    column itself where the unit is SI's."""
+    column itself where the unit is SI's.
+
+    Parameters
+    ----------
+    values : the column's values, SI
+    si_unit : their SI unit
+    system : the unit system, or None (the one in force)
+
+    Returns
+    -------
+    values : the column in ``system``'s unit
+    """
     import numpy as np
 
     unit = _unit(si_unit, system)
@@ -174,7 +253,19 @@ def convert_column(values: Any, si_unit: str, system: str | None = None) -> Any:
 
 
 def amount(value: float, si_unit: str, spec: str = ".4g", system: str | None = None) -> str:
-    """``10 MPa``: SI ``value`` in the system's unit, formatted by ``spec`` (``.4g``), with it."""
+    """``10 MPa``: SI ``value`` in the system's unit, formatted by ``spec`` (``.4g``), with it.
+
+    Parameters
+    ----------
+    value : a quantity's value, SI
+    si_unit : its SI unit
+    spec : the format spec of the number
+    system : the unit system, or None (the one in force)
+
+    Returns
+    -------
+    text : the number and its unit
+    """
     return f"{convert(value, si_unit, system):{spec}} {unit_of(si_unit, system)}"
 
 
@@ -182,7 +273,20 @@ def quantity_unit(si_unit: str, display_unit: str, display_factor: float, system
                   display_offset: float = 0.0) -> DisplayUnit:
     """The unit a declared quantity (:class:`hydrocreep.model.parameters.Quantity`) is shown
     in: in ``engineering``, the registry's own display unit (a bulk modulus in GPa, a viscosity
-    in mPa*s); in the others, its SI unit's in :data:`DISPLAY_UNITS`."""
+    in mPa*s); in the others, its SI unit's in :data:`DISPLAY_UNITS`.
+
+    Parameters
+    ----------
+    si_unit : the quantity's SI unit
+    display_unit : the registry's display unit
+    display_factor : SI value per display unit
+    system : the unit system, or None (the one in force)
+    display_offset : the display unit's offset from SI's (a temperature in degC), in the display unit
+
+    Returns
+    -------
+    unit : DisplayUnit
+    """
     if (system or current()) == "engineering" or si_unit not in DISPLAY_UNITS:
         return _scaled(display_unit, display_factor, display_offset)
     return _unit(si_unit, system)
@@ -190,7 +294,17 @@ def quantity_unit(si_unit: str, display_unit: str, display_factor: float, system
 
 def parameter_unit(parameter: Quantity, system: str | None = None) -> DisplayUnit:
     """The unit a spec field (a sweep's axis, a fit's parameter) is shown in: a dimensionless
-    one in its registry unit, else as :func:`quantity_unit` gives it."""
+    one in its registry unit, else as :func:`quantity_unit` gives it.
+
+    Parameters
+    ----------
+    parameter : Quantity, the spec field (:mod:`hydrocreep.model.parameters`)
+    system : the unit system, or None (the one in force)
+
+    Returns
+    -------
+    unit : DisplayUnit
+    """
     if parameter.dimension is None:
         return _scaled(parameter.display_unit, parameter.display_factor, parameter.display_offset)
     from hydrocreep.specfile.units import DIMENSIONS
@@ -202,7 +316,17 @@ def parameter_unit(parameter: Quantity, system: str | None = None) -> DisplayUni
 def flow_text(flow: float, digits: int = 4) -> str:
     """A lowest stable flow [m^3/s] as every human format gives it: ``0 (any)`` where it is not
     above zero (the leakage alone keeps the rotor stable at any demand), a dash where there is
-    none (NaN: no breakaway), else the number in the system's unit."""
+    none (NaN: no breakaway), else the number in the system's unit.
+
+    Parameters
+    ----------
+    flow : a lowest stable flow, [m^3/s]
+    digits : the significant figures
+
+    Returns
+    -------
+    text : the flow and its unit, ``0 (any)`` or a dash
+    """
     if math.isfinite(flow) and flow <= 0.0:
         return "0 (any)"
     return significant(convert(flow, "m^3/s"), digits)

@@ -41,7 +41,16 @@ def _tolerance_text(result: CaseResult, check: Check) -> str:
 
 
 def verification_table(results: Sequence[CaseResult]) -> Any:
-    """The rich table of the run, one row per check."""
+    """The rich table of the run, one row per check.
+
+    Parameters
+    ----------
+    results : the cases' results
+
+    Returns
+    -------
+    table : a rich Table
+    """
     from rich.table import Table
 
     table = Table(title="hydrocreep verify", title_justify="left")
@@ -54,14 +63,32 @@ def verification_table(results: Sequence[CaseResult]) -> Any:
 
 
 def verification_summary(results: Sequence[CaseResult]) -> str:
-    """The run's last line: how many cases passed, and which failed."""
+    """The run's last line: how many cases passed, and which failed.
+
+    Parameters
+    ----------
+    results : the cases' results
+
+    Returns
+    -------
+    text : the line
+    """
     failed = [r.case.name for r in results if not r.passed]
     line = f"{len(results)} case(s): {len(results) - len(failed)} passed, {len(failed)} failed"
     return line + (f": {', '.join(failed)}" if failed else "")
 
 
 def case_list_table(cases: Sequence[Case]) -> Any:
-    """``verify --list``: each case's name, what it verifies and its source."""
+    """``verify --list``: each case's name, what it verifies and its source.
+
+    Parameters
+    ----------
+    cases : the cases
+
+    Returns
+    -------
+    table : a rich Table
+    """
     from rich.table import Table
 
     table = Table(title="hydrocreep verification cases", title_justify="left")
@@ -93,7 +120,16 @@ def _check_document(result: CaseResult, check: Check, within: bool) -> dict[str,
 def render_verification_json(results: Sequence[CaseResult]) -> str:
     """The run as hydrocreep's JSON document (command ``verify``): every case, its checks and
     whether each is within its tolerance (the schema: ``$defs/verify`` of the output schema).
-    No times: the same code gives the same document."""
+    No times: the same code gives the same document.
+
+    Parameters
+    ----------
+    results : the cases' results
+
+    Returns
+    -------
+    text : the JSON document, SI, with a final newline
+    """
     from hydrocreep.report.envelope import render_envelope
 
     passed = all(r.passed for r in results)
@@ -108,7 +144,16 @@ def render_verification_json(results: Sequence[CaseResult]) -> str:
 
 def render_verification_junit(results: Sequence[CaseResult]) -> str:
     """The run as JUnit XML: one test case per verification case, a failure naming each check
-    outside its tolerance, an error for a case that could not run."""
+    outside its tolerance, an error for a case that could not run.
+
+    Parameters
+    ----------
+    results : the cases' results
+
+    Returns
+    -------
+    text : the JUnit XML
+    """
     failures = sum(1 for r in results if not r.passed and not r.error)
     errors = sum(1 for r in results if r.error)
     root = ET.Element("testsuites", name="hydrocreep verify", tests=str(len(results)), failures=str(failures),
@@ -156,7 +201,12 @@ def _cell(text: str) -> str:
 
 def manual_markdown() -> str:
     """docs/verification.md: the manual's introduction, then each case with what it verifies,
-    its source, its tolerance and how its expected values are computed (its docstring)."""
+    its source, its tolerance and how its expected values are computed (its docstring).
+
+    Returns
+    -------
+    text : the Markdown of docs/verification.md
+    """
     import inspect
 
     from hydrocreep.verification.cases import CASES

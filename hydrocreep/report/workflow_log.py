@@ -34,7 +34,12 @@ _OLD_PREFIX = "##["
 
 
 def under_actions() -> bool:
-    """Whether this process runs in a GitHub Actions step."""
+    """Whether this process runs in a GitHub Actions step.
+
+    Returns
+    -------
+    under_actions : bool
+    """
     return os.environ.get("GITHUB_ACTIONS") == "true"
 
 
@@ -42,6 +47,16 @@ def neutralize(text: str) -> str:
     r"""``text`` with a backslash where the runner would read a command: before the ``::`` that
     starts a line after white space, and inside every ``##[``.
 
+    Parameters
+    ----------
+    text : the text to write
+
+    Returns
+    -------
+    text : the text, its commands neutralized
+
+    Examples
+    --------
     >>> neutralize("ok\n \u3000::error file=x::pwned\nsee ##[warning]x")
     'ok\n \u3000\\::error file=x::pwned\nsee ##\\[warning]x'
     """
@@ -63,6 +78,16 @@ class CommandGuard:
             self._at_line_start = text.endswith("\n")
 
     def write(self, text: str) -> int:
+        """Write ``text``, its complete lines neutralized (:func:`neutralize`); the rest held until its line ends.
+
+        Parameters
+        ----------
+        text : the text written
+
+        Returns
+        -------
+        count : the characters taken, ``len(text)``
+        """
         self._pending += text
         complete, newline, rest = self._pending.rpartition("\n")
         if newline:
@@ -71,18 +96,30 @@ class CommandGuard:
         return len(text)
 
     def writelines(self, lines: Any) -> None:
+        """Write each of ``lines`` as :meth:`write` does.
+
+        Parameters
+        ----------
+        lines : the texts written
+        """
         for line in lines:
             self.write(line)
 
     def write_commands(self, text: str) -> None:
         """Workflow commands hydrocreep means to give, written as they are, each at the start
-        of a line."""
+        of a line.
+
+        Parameters
+        ----------
+        text : the workflow commands, a line each
+        """
         self.flush()
         if not self._at_line_start:
             self._out("\n")
         self._out(text)
 
     def flush(self) -> None:
+        """Write the line held, neutralized, and flush the stream."""
         if self._pending:
             self._out(neutralize(self._pending))
             self._pending = ""
@@ -93,7 +130,13 @@ class CommandGuard:
 
 
 def write_commands(text: str, stream: Any = None) -> None:
-    """Write workflow commands to ``stream`` (standard output), past a :class:`CommandGuard`."""
+    """Write workflow commands to ``stream`` (standard output), past a :class:`CommandGuard`.
+
+    Parameters
+    ----------
+    text : the workflow commands, a line each
+    stream : the text stream, or None (standard output)
+    """
     stream = sys.stdout if stream is None else stream
     if not text:
         return
@@ -110,7 +153,16 @@ def guarded_output(always: bool = False) -> Iterator[None]:
     step, or ``always`` (output for the runner, such as ``--format github`` in a container step,
     whose environment lacks ``GITHUB_ACTIONS``); as they are elsewhere. In a step, a command's
     output is guarded from its start (:func:`hydrocreep.cli.base._command`): ``always`` adds no
-    second guard there, which would neutralize the commands the first lets past."""
+    second guard there, which would neutralize the commands the first lets past.
+
+    Parameters
+    ----------
+    always : whether the output is guarded outside a GitHub Actions step too
+
+    Yields
+    ------
+    nothing : None, the block in which the output is guarded
+    """
     already = isinstance(sys.stdout, CommandGuard) or (always and under_actions())
     if already or not (always or under_actions()):
         yield
@@ -127,7 +179,17 @@ def guarded_output(always: bool = False) -> Iterator[None]:
 
 
 def group_commands(title: str) -> tuple[str, str]:
-    """The lines that open and close a log group titled ``title`` (escaped as a message)."""
+    """The lines that open and close a log group titled ``title`` (escaped as a message).
+
+    Parameters
+    ----------
+    title : the group's title
+
+    Returns
+    -------
+    start : the line that opens the group
+    end : the line that closes it
+    """
     from hydrocreep.report.github import escape_data
 
     return f"::group::{escape_data(title)}\n", "::endgroup::\n"

@@ -48,14 +48,33 @@ def _groups(text: str) -> list[str]:
 
 
 def unbreakable_groups(text: str) -> list[str]:
-    """The groups a text may be broken between (:func:`_groups`), for a table's cells."""
+    """The groups a text may be broken between (:func:`_groups`), for a table's cells.
+
+    Parameters
+    ----------
+    text : the text
+
+    Returns
+    -------
+    groups : list of the groups
+    """
     return _groups(text.lstrip(" "))
 
 
 def wrap_lines(line: str, width: int) -> list[str]:
     """One line of text as lines of at most ``width`` characters (but a group longer than
     that), broken at spaces only, never between a number and the word after it; continuation
-    lines indented by :data:`CONTINUATION` more than the first."""
+    lines indented by :data:`CONTINUATION` more than the first.
+
+    Parameters
+    ----------
+    line : one line of text
+    width : the most characters a line
+
+    Returns
+    -------
+    lines : list of the lines
+    """
     body = line.lstrip(" ")
     indent = line[: len(line) - len(body)]
     continuation = indent + CONTINUATION
@@ -74,7 +93,17 @@ def wrap_lines(line: str, width: int) -> list[str]:
 
 
 def wrap_text(text: str, width: int) -> str:
-    """Every line of ``text`` wrapped at ``width`` (see :func:`wrap_lines`); a final newline kept."""
+    """Every line of ``text`` wrapped at ``width`` (see :func:`wrap_lines`); a final newline kept.
+
+    Parameters
+    ----------
+    text : the text
+    width : the most characters a line
+
+    Returns
+    -------
+    text : the text wrapped
+    """
     ending = "\n" if text.endswith("\n") else ""
     body = text[: -1] if ending else text
     return "\n".join(wrapped_line for line in body.split("\n") for wrapped_line in wrap_lines(line, width)) + ending
@@ -118,7 +147,17 @@ def console_parts(renderable: Any, width: int) -> list[tuple[Any, bool]]:
     """A report's renderable for a console ``width`` wide, as ``(part, soft_wrap)`` pairs to
     print in order: a string or a rich ``Text`` wrapped here (printed with ``soft_wrap=True``,
     so that the console breaks nothing more); a ``Group`` part by part; anything else (a
-    table, a panel) as it is, laid out by rich."""
+    table, a panel) as it is, laid out by rich.
+
+    Parameters
+    ----------
+    renderable : the report's renderable (a string, a rich Text, a Group, a table...)
+    width : the console's width, [terminal cells]
+
+    Returns
+    -------
+    parts : list of (part, soft_wrap), in order
+    """
     from rich.console import Group
     from rich.text import Text
 
@@ -134,5 +173,14 @@ def console_parts(renderable: Any, width: int) -> list[tuple[Any, bool]]:
 def read_by_a_person(console: Any) -> bool:
     """Whether ``console`` (a rich Console) is read by a person at its width: a terminal, or a
     width set with $COLUMNS. A located message (``file:line: field: message``) is wrapped only
-    then: in a pipe or a CI log it stays on one line for the tools that read it."""
+    then: in a pipe or a CI log it stays on one line for the tools that read it.
+
+    Parameters
+    ----------
+    console : the rich Console
+
+    Returns
+    -------
+    read_by_a_person : bool
+    """
     return bool(console.is_terminal or os.environ.get("COLUMNS"))
