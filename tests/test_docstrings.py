@@ -27,7 +27,8 @@ PACKAGE = Path(__file__).resolve().parent.parent / "hydrocreep"
 
 # the sub-packages of hydrocreep/ (or its top-level modules, by file name) whose public functions are
 # documented so
-DOCUMENTED = ("model", "engines", "specfile", "studies", "gate", "api.py", "errors.py", "verification", "report")
+DOCUMENTED = ("model", "engines", "specfile", "studies", "gate", "api.py", "errors.py", "verification", "report",
+              "cli")
 
 # file relative to hydrocreep/ -> why its docstrings are not held to the rule yet
 _CHANGING = (
@@ -39,6 +40,7 @@ LEFT_OUT: dict[str, str] = {
         "each case's docstring is its section of docs/verification.md (hydrocreep.report.verification."
         "manual_markdown), prose for the manual's reader: a Returns section would be printed there"
     ),
+    "cli/simulate.py": _CHANGING,
     "gate/engine_advice.py": _CHANGING,
     "studies/rig.py": _CHANGING,
     "studies/simulate.py": _CHANGING,
@@ -209,3 +211,27 @@ def test_public_function_documents_parameters_and_returns(function: str) -> None
 def test_the_checker_wants_each_returned_quantity_named() -> None:
     source = 'def f() -> float:\n    """Get.\n\n    Returns\n    -------\n    omega_min / omega_0 : ratio, [-]\n    """\n'
     assert _problems_of(source) == ["Returns entry without a name: omega_min / omega_0 : ratio, [-]"]
+
+
+def _command_docstrings() -> dict[str, str]:
+    """'module::command' -> the docstring, of every function of cli/ made a subcommand by ``_command``."""
+    found = {}
+    for path in sorted((PACKAGE / "cli").glob("*.py")):
+        for node in ast.parse(path.read_text(encoding="utf-8")).body:
+            if isinstance(node, FunctionNode) and any(ast.unparse(d).startswith("_command(") for d in node.decorator_list):
+                found[f"{path.name}::{node.name}"] = ast.get_docstring(node, clean=False) or ""
+    return found
+
+
+def test_the_cli_has_commands_to_check() -> None:
+    assert "judge.py::judge" in _command_docstrings()
+
+
+@pytest.mark.parametrize("command", sorted(_command_docstrings()))
+def test_a_command_s_help_ends_before_its_sections(command: str) -> None:
+    """typer prints a command's docstring as its ``--help`` up to a form feed (click's rule): the
+    numpydoc sections, for the reader of the code, come after one, so the help stays the text
+    written for the user."""
+    text = _command_docstrings()[command]
+    heading = text.find("Parameters\n")
+    assert heading == -1 or "\f" in text[:heading]

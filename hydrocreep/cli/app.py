@@ -44,6 +44,7 @@ GC_THRESHOLD = (50_000, 20, 20)
 
 
 def main() -> None:
+    """The console script ``hydrocreep``: the application, with the garbage collector's thresholds of :data:`GC_THRESHOLD`."""
     gc.set_threshold(*GC_THRESHOLD)
     app()
 

@@ -82,7 +82,12 @@ def _command(*args: Any, **kwargs: Any) -> Callable[[Callable[..., None]], Calla
 
 def register(command: Callable[..., None]) -> None:
     """Put a subcommand made by :func:`_command` on the application (the help lists them in the
-    order they are registered)."""
+    order they are registered).
+
+    Parameters
+    ----------
+    command : a subcommand :func:`_command` made
+    """
     args, kwargs = _COMMAND_OPTIONS[command]
     app.command(*args, **kwargs)(command)
 

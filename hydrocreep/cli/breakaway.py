@@ -36,7 +36,19 @@ def breakaway(
     force: Annotated[bool, typer.Option("--force", help="Overwrite an existing FITTED.yaml.")] = False,
 ) -> None:
     """Measure the static friction T_s from the port pressures just before each run's start
-    (the paper's Sec. III.C.1), averaged over the runs with its spread."""
+    (the paper's Sec. III.C.1), averaged over the runs with its spread.
+
+    \f
+    Parameters
+    ----------
+    spec : SPEC, the design spec ('-': standard input)
+    runs : RUN.csv, start-ups recorded from rest with the port pressures P_A, P_B (and P_T), [Pa] or their columns' units
+    point : ``--point``, the operating point of the runs (default: the spec's first)
+    write : ``--write``, the file to write the spec to with T_s [N*m] set to the mean
+    output_format : ``--format``, ``text`` or ``json`` (SI: T_s in [N*m])
+    output : ``--output``, the file the report is written to ('-': standard output)
+    force : ``--force``, whether an existing ``--write`` file is replaced
+    """
     import datetime
 
     from hydrocreep.errors import InputError

@@ -17,7 +17,14 @@ def init(
                                         "output).")] = "spec.yaml",
     force: Annotated[bool, typer.Option("--force", help="Overwrite an existing file.")] = False,
 ) -> None:
-    """Write a commented example spec to start a design from."""
+    """Write a commented example spec to start a design from.
+
+    \f
+    Parameters
+    ----------
+    path : FILE, where the example spec is written ('-': standard output)
+    force : ``--force``, whether an existing file is replaced
+    """
     from importlib.resources import files
 
     from hydrocreep.report.outputs import STDOUT, check_output, write_output

@@ -11,7 +11,13 @@ from hydrocreep.cli.options import _check_outputs, _emit, _output_option
 
 @_command()
 def schema(output: Annotated[str | None, _output_option("Write the schema to FILE ('-': standard output).")] = None) -> None:
-    """Print the JSON Schema of the spec format (for editors and validators)."""
+    """Print the JSON Schema of the spec format (for editors and validators).
+
+    \f
+    Parameters
+    ----------
+    output : ``--output``, the file the schema is written to ('-': standard output)
+    """
     import json
 
     from hydrocreep.specfile.schema import spec_json_schema

@@ -28,6 +28,14 @@ def verify(
 
     Exit code 0 when every case is within its tolerance, 1 when any is not (or cannot run), 2
     for a usage error (an unknown case).
+
+    \f
+    Parameters
+    ----------
+    list_cases : ``--list``, whether the cases are listed and none is run
+    case : ``--case``, the cases to run (default: every case)
+    output_format : ``--format``, ``text``, ``json`` (SI) or ``junit``
+    output : ``--output``, the file the report is written to ('-': standard output)
     """
     from hydrocreep.report.verification import (
         case_list_table,
