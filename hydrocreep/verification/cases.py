@@ -465,7 +465,16 @@ CASES: tuple[Case, ...] = (
 
 
 def case_named(name: str) -> Case:
-    """The case called ``name``; KeyError names the known ones."""
+    """The case called ``name``; KeyError names the known ones.
+
+    Parameters
+    ----------
+    name : the case's name
+
+    Returns
+    -------
+    case : Case
+    """
     for case in CASES:
         if case.name == name:
             return case
