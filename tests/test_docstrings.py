@@ -36,10 +36,6 @@ _CHANGING = (
     "changes do not collide line by line"
 )
 LEFT_OUT: dict[str, str] = {
-    "verification/cases.py": (
-        "each case's docstring is its section of docs/verification.md (hydrocreep.report.verification."
-        "manual_markdown), prose for the manual's reader: a Returns section would be printed there"
-    ),
     "cli/simulate.py": _CHANGING,
     "gate/engine_advice.py": _CHANGING,
     "studies/rig.py": _CHANGING,

@@ -199,6 +199,18 @@ def _cell(text: str) -> str:
     return text.replace("|", "\\|")
 
 
+def _prose(doc: str | None) -> str | None:
+    """A docstring's prose: the text before its first numpydoc section (a heading underlined by
+    dashes), which is for the reader of the code, not of the manual."""
+    if doc is None:
+        return None
+    lines = doc.splitlines()
+    for k in range(len(lines) - 1):
+        if lines[k].strip() and set(lines[k + 1].strip()) == {"-"} and len(lines[k + 1].strip()) >= 3:
+            return "\n".join(lines[:k]).strip()
+    return doc
+
+
 def manual_markdown() -> str:
     """docs/verification.md: the manual's introduction, then each case with what it verifies,
     its source, its tolerance and how its expected values are computed (its docstring).
@@ -215,7 +227,7 @@ def manual_markdown() -> str:
     parts.append("".join(f"| `{c.name}` | {_cell(c.title)} | {_cell(c.source)} | {_cell(_tolerance_sentence(c.tolerance))} |\n"
                          for c in CASES))
     for case in CASES:
-        doc = inspect.getdoc(case.run)
+        doc = _prose(inspect.getdoc(case.run))
         parts.append(f"\n## `{case.name}`\n\n{case.title[0].upper()}{case.title[1:]}.\n\n"
                      f"- **Source:** {case.source}.\n- **Tolerance:** {_tolerance_sentence(case.tolerance)}.\n"
                      + (f"\n{' '.join(doc.split())}\n" if doc else ""))

@@ -191,7 +191,12 @@ def _peak_before_stop(simulation: Any) -> float:
 def critical_line() -> list[Check]:
     """Z0 from the code's Newton iteration against the mpmath root of F(Z0, zeta) = 0 at seven
     damping ratios from 0.005 to 0.9 (docs/model.md section 6 gives Z0(0.1) = 0.68021760389 and
-    Z0(0.5) = 0.08206310459)."""
+    Z0(0.5) = 0.08206310459).
+
+    Returns
+    -------
+    checks : list of Check, each quantity's expected value beside the code's
+    """
     from hydrocreep.model.creep import creep_threshold
 
     zetas = (0.005, 0.05, 0.1, 0.3, 0.5, 0.7, 0.9)
@@ -207,7 +212,12 @@ def spring_block() -> list[Check]:
     (Delta = T_s - T_c). Slip ends when the speed is 0 again, after
     t_slip = 2 (pi - atan(Delta w/(k v)))/w, w = sqrt(k/m); the spring force then lies Delta below
     the kinetic level and rises at k v for t_stick = 2 Delta/(k v); the peak speed is
-    v + sqrt((Delta w/k)^2 + v^2)."""
+    v + sqrt((Delta w/k)^2 + v^2).
+
+    Returns
+    -------
+    checks : list of Check, each quantity's expected value beside the code's
+    """
     from hydrocreep.engines.exact import CAVITY, simulate_stick_slip
 
     m = PROTOTYPE.but(C_d=0.0, C_s=0.0, Q_B=5 * LPM)
@@ -230,7 +240,12 @@ _KSTAR_FLOWS = (20.0, 26.0, 30.0)   # L/min: the prototype creeps at each; k* < 
 
 def margin_linear() -> list[Check]:
     """The linear fidelity's margin of the prototype at 20, 26 and 30 L/min (it creeps at each)
-    against Z/Z0 with omega_n, zeta, omega_0 and Z written out again from Eq. 15-17 and 25."""
+    against Z/Z0 with omega_n, zeta, omega_0 and Z written out again from Eq. 15-17 and 25.
+
+    Returns
+    -------
+    checks : list of Check, each quantity's expected value beside the code's
+    """
     from hydrocreep.model.assessment import assess_points
 
     checks = []
@@ -244,7 +259,12 @@ def margin_linear() -> list[Check]:
 def margin_engine() -> list[Check]:
     """The exact engine's margin k*, the factor on T_s - T_c bisected until the start-up first
     stops, on the paper's linear model (load pressure allowed below 0): scaling the impulse by k
-    scales Z of Eq. 25 by 1/k, so k* = Z/Z0 where that is below the breakaway limit."""
+    scales Z of Eq. 25 by 1/k, so k* = Z/Z0 where that is below the breakaway limit.
+
+    Returns
+    -------
+    checks : list of Check, each quantity's expected value beside the code's
+    """
     from hydrocreep.engines.fidelity import nonlinear_judgement
     from hydrocreep.model.modes import Cavitation
 
@@ -260,7 +280,12 @@ def margin_engine() -> list[Check]:
 def cavity_mass() -> list[Check]:
     """Over a creep cycle (restart to restart, the load pressure the same at both and no void
     left) the oil the rotor delivered is the oil the load drew: without leakage the mean speed is
-    2 pi Q_B/b (Eq. 10 integrated), the steady speed of Eq. 17 at C_s = 0."""
+    2 pi Q_B/b (Eq. 10 integrated), the steady speed of Eq. 17 at C_s = 0.
+
+    Returns
+    -------
+    checks : list of Check, each quantity's expected value beside the code's
+    """
     from scipy.integrate import quad
 
     from hydrocreep.engines.exact import CAVITY, simulate_stick_slip
@@ -278,7 +303,12 @@ def cavity_mass() -> list[Check]:
 
 def exact_closed_form() -> list[Check]:
     """The exact engine's first trough (time and speed) on the prototype at 30 MPa and 40 L/min,
-    whose start-up keeps the load pressure positive, against the trough of Eq. 19-33 by hand."""
+    whose start-up keeps the load pressure positive, against the trough of Eq. 19-33 by hand.
+
+    Returns
+    -------
+    checks : list of Check, each quantity's expected value beside the code's
+    """
     from hydrocreep.engines.exact import CAVITY, simulate_stick_slip
 
     m = HIGH_SUPPLY
@@ -293,7 +323,12 @@ def exact_closed_form() -> list[Check]:
 
 def numerical_averaged() -> list[Check]:
     """The numerical engine (solve_ivp, events) with averaged displacements against the exact
-    engine, on the prototype at 26 L/min with the cavity model: it creeps."""
+    engine, on the prototype at 26 L/min with the cavity model: it creeps.
+
+    Returns
+    -------
+    checks : list of Check, each quantity's expected value beside the code's
+    """
     from hydrocreep.engines.exact import simulate_stick_slip
     from hydrocreep.engines.numerical import simulate_numerically
     from hydrocreep.model.modes import Cavitation
@@ -319,7 +354,12 @@ def pistons_converge() -> list[Check]:
     """The numerical engine with N discrete pistons against the exact averaged engine, from the
     averaged start state at rotor angle 0, on a point that stays clear of a cavity: the largest
     speed difference over two first-trough times, over the steady speed, falls as N grows (the
-    piston diameter scaled by sqrt(9/N), so that the displacements stay the prototype's)."""
+    piston diameter scaled by sqrt(9/N), so that the displacements stay the prototype's).
+
+    Returns
+    -------
+    checks : list of Check, each quantity's expected value beside the code's
+    """
     from hydrocreep.engines.exact import simulate_stick_slip
     from hydrocreep.engines.numerical import simulate_numerically
     from hydrocreep.model.modes import Cavitation
@@ -362,7 +402,12 @@ def _step_trough(m: _Machine, flow: float) -> float:
 
 def step_down_floor() -> list[Check]:
     """The lowest flow a running rotor's demand may step down to without stopping (docs/derivations.md
-    section 13), found here by Brent's method on the integrated trough of :func:`_step_trough`."""
+    section 13), found here by Brent's method on the integrated trough of :func:`_step_trough`.
+
+    Returns
+    -------
+    checks : list of Check, each quantity's expected value beside the code's
+    """
     from scipy.optimize import brentq
 
     from hydrocreep.engines.load_changes import step_down_floor as floor
@@ -379,7 +424,12 @@ def ramp_down_time() -> list[Check]:
     """Without damping the residual swing after a ramp of T from w1 to w2 is the step's times
     |sin u|/u, u = wn T/2 (docs/derivations.md section 16): the shortest safe ramp is 2 u*/wn,
     u* the largest root of sin u = rho u, rho = w2/(w1 - w2); for rho = 3/7 it lies in (pi/2, pi)
-    (found here by mpmath's bisection)."""
+    (found here by mpmath's bisection).
+
+    Returns
+    -------
+    checks : list of Check, each quantity's expected value beside the code's
+    """
     import mpmath
 
     from hydrocreep.engines.ramp_down import shortest_safe_ramp
@@ -396,7 +446,12 @@ _RIG_FIDELITIES = ("linear", "nonlinear", "piston")
 
 def paper_rig() -> list[Check]:
     """The paper's rig (configs/paper-rig.yaml, shipped in the package): at every fidelity both
-    runs are stable and pass their gate, and the rotor can start at every angle."""
+    runs are stable and pass their gate, and the rotor can start at every angle.
+
+    Returns
+    -------
+    checks : list of Check, each quantity's expected value beside the code's
+    """
     from hydrocreep.gate.judge import judge_specs
     from hydrocreep.specfile.loader import load_spec
 
