@@ -31,21 +31,11 @@ DOCUMENTED = ("model", "engines", "specfile", "studies", "gate", "api.py", "erro
               "cli")
 
 # file relative to hydrocreep/ -> why its docstrings are not held to the rule yet
-_CHANGING = (
-    "changed in another line of work at the same time: documented once that lands, so that the two "
-    "changes do not collide line by line"
-)
 LEFT_OUT: dict[str, str] = {
     "verification/cases.py": (
         "each case's docstring is its section of docs/verification.md (hydrocreep.report.verification."
         "manual_markdown), prose for the manual's reader: a Returns section would be printed there"
     ),
-    "cli/simulate.py": _CHANGING,
-    "gate/engine_advice.py": _CHANGING,
-    "studies/rig.py": _CHANGING,
-    "studies/simulate.py": _CHANGING,
-    "studies/supply.py": _CHANGING,
-    "report/simulation.py": _CHANGING,
 }
 
 FunctionNode = ast.FunctionDef | ast.AsyncFunctionDef

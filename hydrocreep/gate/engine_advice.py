@@ -72,7 +72,31 @@ def crossing_search(present: float, suggested: float, low: float, high: float,
     twice as far, without them); the bracket left is narrowed by
     :meth:`~hydrocreep.engines.searches.Bracket.paired`, pairs around the interpolated crossing,
     so that the round whose estimate is within ``rtol/4`` of it ends the search (docs/derivations.md
-    section 23); by bisection where the outcomes are bools."""
+    section 23); by bisection where the outcomes are bools. Raises
+    :class:`~hydrocreep.errors.LimitError` where no bracket is found in :data:`_ROUNDS` rounds.
+
+    Parameters
+    ----------
+    present : the parameter's present value, which fails the gate, SI
+    suggested : the closed form's value, at which its margin meets the gate, SI
+    low, high : the interval the value may take (the parameter's valid one and the spec's advice
+        bounds), SI
+    rtol : the relative width to which the crossing is located, [-]
+
+    Yields
+    ------
+    values : a value to try, or a tuple of values, of the parameter, SI
+
+    Receives
+    --------
+    outcomes : for each value, True or a measure at or below 0 where it fails the gate: whether the
+        start-up stops (bool), or the engine's signed least speed at the gate, [rad/s]; a tuple for a tuple
+
+    Returns
+    -------
+    value : the value nearest ``present`` known to pass, within ``rtol`` of the crossing, SI;
+        None where no value on the line passes
+    """
     change = suggested - present
     reach = (high - present) / change if change > 0 else (low - present) / change if change < 0 else 0.0
     top = min(_MOST, reach)
@@ -155,7 +179,18 @@ def _reaching(tried: dict[float, bool | float], fail: float, top: float, half: f
 
 
 def refined_on_engine(candidates: Sequence[EngineCandidate]) -> list[float | None]:
-    """Each candidate's value on the exact engine (:func:`crossing_search`), or None."""
+    """Each candidate's value on the exact engine (:func:`crossing_search`), or None; every
+    search advances in one batched start-up a round (:func:`hydrocreep.engines.searches.advance_together`).
+
+    Parameters
+    ----------
+    candidates : EngineCandidate, the suggestions to refine, SI
+
+    Returns
+    -------
+    values : list, per candidate, of the value that passes its gate on the exact engine, SI; None
+        where no value within its limits does
+    """
     stacked = tuple(joined([c.inputs[part] for c in candidates]) for part in range(3))
     searches = [crossing_search(c.present, c.suggested, *c.limits) for c in candidates]
 

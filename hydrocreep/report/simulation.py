@@ -127,7 +127,16 @@ def load_change_lines(summary: SimulationSummary) -> list[str]:
 
 
 def supply_line(supply: SupplyStart) -> str:
-    """Where a run's supply pressure came from, its time axis, its start and its breakaway."""
+    """Where a run's supply pressure came from, its time axis, its start and its breakaway.
+
+    Parameters
+    ----------
+    supply : SupplyStart, the measured supply the run was driven by (SI)
+
+    Returns
+    -------
+    line : the sentence, pressures in the system in force, times in s and ms
+    """
     rest = (f"the run's P_B there, {quantity_text(supply.rest_pressure, 'Pa')}" if supply.measured
             else "P_B at the tank's pressure, 0")
     broke = (f"it broke away at {significant(supply.breakaway_time * 1000)} ms"
@@ -138,7 +147,16 @@ def supply_line(supply: SupplyStart) -> str:
 
 
 def supply_document(supply: SupplyStart) -> dict[str, Any]:
-    """The measured supply of a run as JSON-ready data (SI; the breakaway time null where none)."""
+    """The measured supply of a run as JSON-ready data (SI; the breakaway time null where none).
+
+    Parameters
+    ----------
+    supply : SupplyStart, the measured supply the run was driven by (SI)
+
+    Returns
+    -------
+    document : dict, JSON-ready: times [s], pressures [Pa]
+    """
     return {"file": supply.file, "time_origin": "first sample", "first_sample_time": supply.first_time,
             "end": supply.end, "lowest_supply_pressure": supply.lowest_pressure,
             "highest_supply_pressure": supply.highest_pressure, "rest_load_pressure": supply.rest_pressure,

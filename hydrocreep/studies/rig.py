@@ -129,7 +129,19 @@ def read_run(path: str | os.PathLike[str], point: str | None = None, breakaway_t
     t = 0), a time [s] on the file's axis, or ``"auto"``; ``whole`` keeps every sample on the
     file's own time axis (the samples before the breakaway too: ``hydrocreep breakaway`` reads
     the port pressures there), with the breakaway found as asked. Raises :class:`SpecError`
-    naming the file and line of what is wrong."""
+    naming the file and line of what is wrong.
+
+    Parameters
+    ----------
+    path : the run's CSV
+    point : the name of the spec's operating point the run was made at, or None
+    breakaway_time : None (the file's t = 0), the breakaway's time on the file's axis [s], or ``"auto"``
+    whole : whether every sample is kept, on the file's own time axis
+
+    Returns
+    -------
+    run : MeasuredRun, the run, SI
+    """
     from hydrocreep.specfile.yaml_source import read_text
 
     name = os.fspath(path)
@@ -200,7 +212,16 @@ class MeasuredSupply:
 def read_supply(path: str | os.PathLike[str]) -> MeasuredSupply:
     """The supply pressure of a run (see the module's docstring: a ``P_A``/``supply_pressure``
     column with its unit, beside ``t``; a speed column is not needed), at least two samples with
-    increasing times. Raises :class:`SpecError` naming the file and line of what is wrong."""
+    increasing times. Raises :class:`SpecError` naming the file and line of what is wrong.
+
+    Parameters
+    ----------
+    path : the run's CSV
+
+    Returns
+    -------
+    supply : MeasuredSupply, P_A(t) [Pa] from the run's first sample (t = 0)
+    """
     from hydrocreep.specfile.yaml_source import read_text
 
     name = os.fspath(path)
@@ -234,7 +255,17 @@ def read_supply(path: str | os.PathLike[str]) -> MeasuredSupply:
 
 def read_run_from_first_sample(path: str | os.PathLike[str], point: str | None = None) -> MeasuredRun:
     """A run (:func:`read_run`) on the time axis of a supply trace: t = 0 at its first sample,
-    every sample kept (``breakaway_time`` is then that sample's time on the file's axis)."""
+    every sample kept (``breakaway_time`` is then that sample's time on the file's axis).
+
+    Parameters
+    ----------
+    path : the run's CSV
+    point : the name of the spec's operating point the run was made at, or None
+
+    Returns
+    -------
+    run : MeasuredRun, the run, SI, its time [s] from its first sample
+    """
     run = read_run(path, point, whole=True)
     first = float(run.time[0])
     return dataclasses.replace(run, time=run.time - first, breakaway_time=first)
@@ -303,7 +334,17 @@ def _samples(rows: Iterator[tuple[int, str]], dialect: type[csv.Dialect], width:
 def read_run_list(path: str | os.PathLike[str]) -> list[tuple[str, str | None, float | str | None]]:
     """A YAML list of runs, ``runs: [{file: a.csv, point: low-flow, breakaway_time: auto}]``
     (files relative to the list; ``breakaway_time`` a time with its unit or ``auto``), as
-    ``(file, point, breakaway)``; read with the spec's safe loader and its located messages."""
+    ``(file, point, breakaway)``; read with the spec's safe loader and its located messages.
+
+    Parameters
+    ----------
+    path : the YAML list
+
+    Returns
+    -------
+    runs : list of ``(file, point, breakaway)``: the CSV's path, the operating point's name or None, and
+        the breakaway time [s], ``"auto"`` or None, as :func:`read_run` takes them
+    """
     from hydrocreep.specfile.units import DIMENSIONS, UnitError, parse_quantity
     from hydrocreep.specfile.yaml_source import parse_yaml, read_text
 
@@ -372,6 +413,15 @@ def detect_breakaway(time: FloatArray, speed: FloatArray) -> float:
     rise too fast for the samples (a step from rest to full speed) puts the root outside the
     samples that bound it; the bound is taken then, never an instant before the record.
     Raises :class:`InputError` when the record has no resting start or never moves.
+
+    Parameters
+    ----------
+    time : the samples' times, increasing, [s]
+    speed : the rotor speed at the samples, [rad/s]
+
+    Returns
+    -------
+    breakaway : the instant the speed leaves zero, on the axis of ``time``, [s]
     """
     peak_index = int(np.argmax(speed))
     peak = float(speed[peak_index])
@@ -440,7 +490,18 @@ class StartUpMetrics:
 
 def first_peak(time: FloatArray, speed: FloatArray) -> tuple[float, float]:
     """``(time [s], speed [rad/s])`` of the first local maximum of ``speed`` whose prominence is at
-    least :data:`PEAK_PROMINENCE` of its range (``scipy.signal.find_peaks``); NaN where none is."""
+    least :data:`PEAK_PROMINENCE` of its range (``scipy.signal.find_peaks``); NaN where none is.
+
+    Parameters
+    ----------
+    time : the samples' times, [s]
+    speed : the rotor speed at the samples, [rad/s]
+
+    Returns
+    -------
+    peak_time : the first peak's time, [s]; NaN where there is none
+    peak_speed : the first peak's speed, [rad/s]; NaN where there is none
+    """
     from scipy.signal import find_peaks
 
     span = float(np.max(speed) - np.min(speed))
@@ -459,7 +520,20 @@ def start_up_metrics(run: MeasuredRun, time: FloatArray, speed: FloatArray, simu
                      creep_periods: tuple[float, float]) -> StartUpMetrics:
     """:class:`StartUpMetrics` of ``run`` against the simulated trace (``time`` [s], ``speed``
     [rad/s], covering the run) and the simulated speed at the run's samples; ``creep_periods``
-    (measured, simulated) [s]."""
+    (measured, simulated) [s].
+
+    Parameters
+    ----------
+    run : MeasuredRun, the measured start-up
+    time : the simulated trace's times, covering the run, [s]
+    speed : the simulated speed at ``time``, [rad/s]
+    simulated_at_samples : the simulated speed at the run's samples, [rad/s]
+    creep_periods : ``(measured, simulated)`` mean times between restarts, [s] (NaN where fewer than two)
+
+    Returns
+    -------
+    metrics : StartUpMetrics, the paper's comparison (Sec. III.C, Tables 4 and 5), SI; errors as fractions, [-]
+    """
     length = float(run.time[-1])
     steady_from = (1.0 - STEADY_WINDOW) * length
     dense = time <= length
@@ -481,7 +555,17 @@ def start_up_metrics(run: MeasuredRun, time: FloatArray, speed: FloatArray, simu
 def sampled_start_up(run: MeasuredRun, simulated: FloatArray) -> StartUpMetrics:
     """:class:`StartUpMetrics` of ``run`` against a simulated speed [rad/s] at its own samples (a
     fit's, at the fitted values), the stops counted at 2 % of the measured peak as in
-    :func:`compare_run`."""
+    :func:`compare_run`.
+
+    Parameters
+    ----------
+    run : MeasuredRun, the measured start-up
+    simulated : the simulated speed at the run's samples, [rad/s]
+
+    Returns
+    -------
+    metrics : StartUpMetrics, the paper's comparison (Sec. III.C, Tables 4 and 5), SI; errors as fractions, [-]
+    """
     level = 0.02 * max(float(np.max(run.speed)), 1e-12)
     periods = (_stops(run.time, run.speed, level)[1], _stops(run.time, simulated, level)[1])
     return start_up_metrics(run, run.time, simulated, simulated, periods)
@@ -533,7 +617,20 @@ def compare_flows(run: MeasuredRun, inputs: Any, simulated_speed: FloatArray,
                   simulated_pressure: FloatArray) -> FlowComparison | None:
     """:class:`FlowComparison` of ``run`` (None where it measured no flow) at the solver's SI
     ``inputs`` (transformer, fluid, conditions), with the simulated speed [rad/s] and load
-    pressure [Pa] at the run's samples."""
+    pressure [Pa] at the run's samples.
+
+    Parameters
+    ----------
+    run : MeasuredRun, the measured start-up
+    inputs : the point's SI ``(transformer, fluid, conditions)``, as :func:`point_inputs` gives them
+    simulated_speed : the simulated speed at the run's samples, [rad/s]
+    simulated_pressure : the simulated load pressure P_B at the run's samples, [Pa]
+
+    Returns
+    -------
+    flows : FlowComparison, the mean flows over the steady window, [m^3/s] (Eq. 1, 7-10); None where
+        the run measured no flow
+    """
     from hydrocreep.model import dynamics, geometry
 
     if run.supply_flow is None and run.load_flow is None and run.tank_flow is None:
@@ -605,7 +702,17 @@ PEAK_TOLERANCE = 0.01
 
 def first_at_largest(time: FloatArray, speed: FloatArray) -> float:
     """The first time [s] the sampled ``speed`` comes within :data:`PEAK_TOLERANCE` of its
-    largest value."""
+    largest value.
+
+    Parameters
+    ----------
+    time : the samples' times, [s]
+    speed : the speed at the samples, [rad/s]
+
+    Returns
+    -------
+    peak_time : the first time the speed comes within :data:`PEAK_TOLERANCE` of its largest value, [s]
+    """
     largest = float(np.max(speed))
     return float(time[int(np.argmax(speed >= largest - PEAK_TOLERANCE * abs(largest)))])
 
@@ -613,7 +720,18 @@ def first_at_largest(time: FloatArray, speed: FloatArray) -> float:
 def comparison_duration(run: MeasuredRun, requested: float | None = None) -> float:
     """How long [s] to simulate to compare with ``run``: its length after breakaway, or the
     ``requested`` duration, which may not be shorter (the rest of the run would be compared
-    with the last simulated value held flat)."""
+    with the last simulated value held flat). Raises :class:`InputError` for a ``requested``
+    duration shorter than the run.
+
+    Parameters
+    ----------
+    run : MeasuredRun, the measured start-up
+    requested : the duration asked for, [s], or None
+
+    Returns
+    -------
+    duration : how long to simulate, [s]
+    """
     length = float(run.time[-1])
     if requested is None:
         return length
@@ -624,7 +742,17 @@ def comparison_duration(run: MeasuredRun, requested: float | None = None) -> flo
 
 
 def point_inputs(spec: Any, point: str) -> Any:
-    """The solver's SI inputs (transformer, fluid, conditions) of ``spec``'s operating point ``point``."""
+    """The solver's SI inputs (transformer, fluid, conditions) of ``spec``'s operating point ``point``.
+
+    Parameters
+    ----------
+    spec : DesignSpec, the validated spec
+    point : the name of one of its operating points
+
+    Returns
+    -------
+    inputs : the point's ``(Transformer, Fluid, OperatingConditions)``, SI
+    """
     return spec.point_inputs([p.name for p in spec.operating_points].index(point))
 
 
@@ -632,7 +760,20 @@ def compare_run(run: MeasuredRun, time: FloatArray, speed: FloatArray, pressure:
                 inputs: Any = None) -> RunComparison:
     """The run against a simulated trace (``time`` [s], ``speed`` [rad/s], ``pressure`` [Pa]),
     which must cover the run (see :func:`comparison_duration`); with the solver's SI ``inputs``
-    of the point (transformer, fluid, conditions) its flows too (:func:`compare_flows`)."""
+    of the point (transformer, fluid, conditions) its flows too (:func:`compare_flows`).
+
+    Parameters
+    ----------
+    run : MeasuredRun, the measured start-up
+    time : the simulated trace's times, covering the run, [s]
+    speed : the simulated speed at ``time``, [rad/s]
+    pressure : the simulated load pressure P_B at ``time``, [Pa]
+    inputs : the point's SI ``(transformer, fluid, conditions)`` (:func:`point_inputs`), or None: no flows compared
+
+    Returns
+    -------
+    comparison : RunComparison, the run beside the simulated trace, SI
+    """
     comparison_duration(run, float(time[-1]))
     simulated = np.interp(run.time, time, speed)
     simulated_pressure = np.interp(run.time, time, pressure)

@@ -116,10 +116,20 @@ class SimulationRun:
 
     @functools.cached_property
     def trace(self) -> TraceResult:
+        """The whole trace, SI (made from the exact engine's deferred samples when first asked for)."""
         return self.samples.whole() if isinstance(self.samples, TraceSamples) else self.samples
 
     def trace_chunks(self, size: int = TRACE_CHUNK) -> Iterator[TraceResult]:
-        """The trace a part of at most ``size`` samples at a time, in time order."""
+        """The trace a part of at most ``size`` samples at a time, in time order.
+
+        Parameters
+        ----------
+        size : the most samples in a part, [-]
+
+        Returns
+        -------
+        parts : iterator of TraceResult, the trace's parts in time order, SI
+        """
         if isinstance(self.samples, TraceSamples) and "trace" not in self.__dict__:
             return self.samples.chunks(size)
         return trace_chunks(self.trace, size)
@@ -127,13 +137,24 @@ class SimulationRun:
     def column_chunks(self, name: str, size: int = TRACE_CHUNK) -> Iterator[NDArray[Any]]:
         """One column of the trace (``time``, ``phase`` or a state's name) a part of at most
         ``size`` samples at a time, in time order, made alone where the engine can: a writer of
-        the columns one after the other holds neither the trace nor the other columns."""
+        the columns one after the other holds neither the trace nor the other columns.
+
+        Parameters
+        ----------
+        name : the column: ``time``, ``phase`` or a state's name (``speed``, ``load_pressure``, ...)
+        size : the most samples in a part, [-]
+
+        Returns
+        -------
+        parts : iterator of arrays, the column's parts in time order, in its SI unit
+        """
         if isinstance(self.samples, TraceSamples) and "trace" not in self.__dict__:
             return self.samples.column_chunks(name, size)
         return (part.column(name) for part in trace_chunks(self.trace, size))
 
     @property
     def time(self) -> FloatArray:
+        """t [s] of each sample."""
         return self.trace.time
 
     @property
@@ -159,7 +180,22 @@ class SimulationRun:
 
 def step_metrics(time: FloatArray, speed: FloatArray, steady: float) -> tuple[float, float, float, float]:
     """(peak speed, overshoot [fraction of the steady speed], peak time, 2% settling time) of a
-    sampled response."""
+    sampled response.
+
+    Parameters
+    ----------
+    time : the samples' times, [s]
+    speed : the rotor speed at the samples, [rad/s]
+    steady : the speed the response settles to, [rad/s]
+
+    Returns
+    -------
+    peak_speed : the largest sampled speed, [rad/s]
+    overshoot : the peak's excess over ``steady``, a fraction of it, [-] (:func:`overshoot`)
+    peak_time : when the largest speed is sampled, [s]
+    settling_time : the last entry into the 2 % band about ``steady``, [s]; 0 if never outside it,
+        NaN if still outside at the last sample
+    """
     index = int(np.argmax(speed))
     peak = float(speed[index])
     outside = np.nonzero(np.abs(speed - steady) > SETTLING_BAND * abs(steady))[0]
@@ -174,7 +210,17 @@ def step_metrics(time: FloatArray, speed: FloatArray, steady: float) -> tuple[fl
 
 def overshoot(peak: float, steady: float) -> float:
     """The peak speed's excess over the steady speed, as a fraction of it; NaN where the rotor
-    settles at rest (a throttle-loaded rotor that stalled: no fraction of 0 rad/s)."""
+    settles at rest (a throttle-loaded rotor that stalled: no fraction of 0 rad/s).
+
+    Parameters
+    ----------
+    peak : the peak speed, [rad/s]
+    steady : the steady speed, [rad/s]
+
+    Returns
+    -------
+    overshoot : ``(peak - steady) / steady``, [-]; NaN where ``steady`` is 0
+    """
     return (peak - steady) / steady if steady != 0.0 else math.nan
 
 
@@ -334,7 +380,17 @@ def _check_duration(duration: float, period: float, numerical: bool) -> None:
 
 
 def needs_numerical_engine(spec: DesignSpec, model: Model) -> bool:
-    """Whether the run has no closed form: the piston model, a Stribeck friction or a throttle."""
+    """Whether the run has no closed form: the piston model, a Stribeck friction or a throttle.
+
+    Parameters
+    ----------
+    spec : DesignSpec, the validated spec (its ``simulation`` options and ``load``)
+    model : Model, the start-up model asked for
+
+    Returns
+    -------
+    numerical : bool, whether the numerical engine (:mod:`hydrocreep.engines.numerical`) must run it
+    """
     options = spec.simulation
     return (model == "piston" or options.friction.model != "coulomb" or options.load.model != "flow"
             or spec.load.type == "throttle")
@@ -599,6 +655,10 @@ def run_simulation(
         Anything :func:`hydrocreep.specfile.coercion.as_loaded_spec` takes: a spec path, a
         loaded spec (whose lines locate a point that cannot be simulated), a spec, or a
         :class:`Transformer` with its ``fluid`` and ``conditions`` (SI).
+    fluid : Fluid, optional
+        The oil (SI), with a :class:`Transformer` as ``spec``; else None.
+    conditions : OperatingConditions, optional
+        The operating point (SI), with a :class:`Transformer` as ``spec``; else None.
     point : str, optional
         The operating point's name; default: the first.
     model : str, optional
@@ -632,7 +692,7 @@ def run_simulation(
 
     Returns
     -------
-    SimulationRun
+    run : SimulationRun
         The trace (time [s], speed [rad/s], load pressure [Pa], phase) and its summary.
     """
     from hydrocreep.specfile.coercion import as_loaded_spec

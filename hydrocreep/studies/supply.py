@@ -48,7 +48,17 @@ class SupplyStart:
 
 def read_supply_option(supply_trace: Any) -> MeasuredSupply | None:
     """The run named by ``supply_trace`` (a path; None: the point's constant P_A), read with its
-    located refusals (:func:`hydrocreep.studies.rig.read_supply`)."""
+    located refusals (:func:`hydrocreep.studies.rig.read_supply`). Raises
+    :class:`~hydrocreep.errors.ArgumentError` for a value that is no path.
+
+    Parameters
+    ----------
+    supply_trace : the path of the run's CSV, or None
+
+    Returns
+    -------
+    supply : MeasuredSupply, the run's P_A(t) [Pa]; None without a supply trace
+    """
     if supply_trace is None:
         return None
     if not isinstance(supply_trace, (str, os.PathLike)):
@@ -62,7 +72,21 @@ def checked_supply(supply: MeasuredSupply, model: Model, duration: float | None,
                    worst_angle: bool) -> float:
     """The duration [s] of a run under ``supply`` (default: to its last sample), after refusing
     what cannot take a time-varying supply: the linear model (its closed form steps P_A), a
-    steady start, the worst-angle search, or a duration beyond the run."""
+    steady start, the worst-angle search, or a duration beyond the run (each an
+    :class:`~hydrocreep.errors.InputError`).
+
+    Parameters
+    ----------
+    supply : MeasuredSupply, the run's P_A(t) [Pa]
+    model : Model, the start-up model asked for
+    duration : the duration asked for, [s], or None: to the run's last sample
+    steady_start : whether the rotor was asked to start running (``--from-steady``)
+    worst_angle : whether the worst breakaway angle was asked to be searched
+
+    Returns
+    -------
+    duration : how long to simulate from the run's first sample, [s]
+    """
     file = supply.file
     if model == Model.LINEAR:
         raise InputError(f"--supply-trace {file}: the linear model's closed form starts at breakaway under a constant "
@@ -88,14 +112,35 @@ def engine_supply(supply: MeasuredSupply, floor: float) -> tuple[SupplyTrace, fl
     """(P_A(t), P_B at rest) [Pa] of ``supply`` as the engines take pressures, relative to the
     tank at the spec's pressure P_T (``floor`` is -P_T: :mod:`hydrocreep.model.back_pressure`);
     P_B at rest is the run's, else the tank's (0 relative to it). At P_T = 0 they are the run's
-    values to the bit."""
+    values to the bit.
+
+    Parameters
+    ----------
+    supply : MeasuredSupply, the run's P_A(t) [Pa]
+    floor : -P_T, the tank's pressure with its sign turned, [Pa]
+
+    Returns
+    -------
+    trace : SupplyTrace, P_A(t) relative to the tank, [Pa]
+    rest_pressure : P_B at rest relative to the tank, [Pa]
+    """
     trace = supply.trace
     shifted = SupplyTrace(trace.times, tuple(pressure + floor for pressure in trace.pressures))
     return shifted, (0.0 if supply.load_pressure is None else supply.load_pressure + floor)
 
 
 def supply_start(supply: MeasuredSupply, breakaway_time: float) -> SupplyStart:
-    """The :class:`SupplyStart` of a run under ``supply`` that broke away at ``breakaway_time`` [s]."""
+    """The :class:`SupplyStart` of a run under ``supply`` that broke away at ``breakaway_time`` [s].
+
+    Parameters
+    ----------
+    supply : MeasuredSupply, the run's P_A(t) [Pa]
+    breakaway_time : when the rotor broke away after the run's first sample, [s]; NaN where it did not
+
+    Returns
+    -------
+    start : SupplyStart, what the run started from and when it broke away, SI
+    """
     lowest, highest = supply.trace.span()
     measured = supply.load_pressure is not None
     return SupplyStart(supply.file, supply.first_time, supply.trace.end, lowest, highest,
@@ -107,7 +152,19 @@ def compared_run(compare: str, point: str | None, breakaway_time: float | str | 
     """The measured run ``--compare`` names (:class:`~hydrocreep.studies.rig.MeasuredRun`), on the
     simulation's time axis: from breakaway (``breakaway_time``, :func:`hydrocreep.studies.rig.read_run`),
     or, under a supply trace, from its first sample, as the simulation is: a breakaway shift
-    given with a supply trace is refused (the simulation finds the breakaway itself)."""
+    given with a supply trace is refused (the simulation finds the breakaway itself).
+
+    Parameters
+    ----------
+    compare : the run's CSV (``--compare``)
+    point : the name of the spec's operating point the run was made at, or None
+    breakaway_time : ``--breakaway-time``: None, the breakaway's time on the file's axis [s], or ``"auto"``
+    supply_trace : the supply trace's CSV (``--supply-trace``), or None
+
+    Returns
+    -------
+    run : MeasuredRun, the measured run on the simulation's time axis, SI
+    """
     from hydrocreep.studies.rig import read_run, read_run_from_first_sample
 
     if supply_trace is None:
