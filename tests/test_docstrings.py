@@ -30,19 +30,8 @@ PACKAGE = Path(__file__).resolve().parent.parent / "hydrocreep"
 DOCUMENTED = ("model", "engines", "specfile", "studies", "gate", "api.py", "errors.py", "verification", "report",
               "cli")
 
-# file relative to hydrocreep/ -> why its docstrings are not held to the rule yet
-_CHANGING = (
-    "changed in another line of work at the same time: documented once that lands, so that the two "
-    "changes do not collide line by line"
-)
-LEFT_OUT: dict[str, str] = {
-    "cli/simulate.py": _CHANGING,
-    "gate/engine_advice.py": _CHANGING,
-    "studies/rig.py": _CHANGING,
-    "studies/simulate.py": _CHANGING,
-    "studies/supply.py": _CHANGING,
-    "report/simulation.py": _CHANGING,
-}
+# file relative to hydrocreep/ -> why its docstrings are not held to the rule yet (none is now)
+LEFT_OUT: dict[str, str] = {}
 
 FunctionNode = ast.FunctionDef | ast.AsyncFunctionDef
 _PROPERTY_DECORATORS = {"property", "functools.cached_property", "cached_property"}
