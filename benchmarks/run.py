@@ -252,10 +252,15 @@ def command_line(repeat: int) -> list[tuple[str, str]]:
 
 def _cli(arguments: list[str], repeat: int, stdin: str | None = None) -> tuple[float, float]:
     """Median wall time [s] and the largest peak memory [MB] of ``hydrocreep ARGUMENTS``."""
+    # the peak is the process's own high-water mark (VmHWM, of the memory it maps after exec):
+    # getrusage's ru_maxrss keeps, across fork and exec, the parent's peak at the fork, so after an
+    # in-process row of a gigabyte every command run later would read as that gigabyte
     probe = ("import resource, runpy, sys; sys.argv = ['hydrocreep'] + sys.argv[1:]\n"
              "try:\n    runpy.run_module('hydrocreep', run_name='__main__')\n"
              "except SystemExit:\n    pass\n"
-             "sys.stderr.write('\\nmaxrss %d\\n' % resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)")
+             "try:\n    peak = next(int(line.split()[1]) for line in open('/proc/self/status') if line.startswith('VmHWM'))\n"
+             "except (OSError, StopIteration):\n    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss\n"
+             "sys.stderr.write('\\nmaxrss %d\\n' % peak)")
     times, peaks = [], []
     for _ in range(repeat):
         start = time.perf_counter()
@@ -347,7 +352,8 @@ def rig_fit(repeat: int) -> list[tuple[str, str]]:
         inputs = with_values(spec.point_inputs(index), [(SWEEPABLE[k], v) for k, v in truth.items()])
         system = SlideSystem.from_design(*inputs)
         times = np.arange(0.0, 1.0, 1e-3)
-        speed, _, _ = simulate_stick_slip(system, 1.0, "clamp").trace(times)
+        # the runs made with the model the fit takes (the spec's load: its cavitation model)
+        speed, _, _ = simulate_stick_slip(system, 1.0, spec.load.cavitation_model).trace(times)
         runs.append(MeasuredRun(f"run{index}", spec.operating_points[index].name, times,
                                 speed + rng.normal(0, 0.3, speed.size), None, None, 0.0))
     elapsed = median_time(lambda: fit_runs(spec, runs, ["T_s", "C_f", "C_s", "C_d"]), repeat)
