@@ -76,14 +76,19 @@ def assess(transformer: Transformer, fluid: Fluid, conditions: OperatingConditio
 
     Parameters
     ----------
-    transformer : Transformer, the machine (SI; fields scalars or arrays)
-    fluid : Fluid, the oil (SI)
-    conditions : OperatingConditions, the operating points (SI)
-    **options : passed on to :func:`~hydrocreep.model.assessment.assess_points`
+    transformer
+        Transformer, the machine (SI; fields scalars or arrays)
+    fluid
+        Fluid, the oil (SI)
+    conditions
+        OperatingConditions, the operating points (SI)
+    **options
+        passed on to :func:`~hydrocreep.model.assessment.assess_points`
 
     Returns
     -------
-    assessment : CreepAssessment, every point's omega_n [rad/s], zeta [-], omega_0 [rad/s], Z and Z0 [-] and verdict (Eq. 15-36)
+    assessment : CreepAssessment
+        CreepAssessment, every point's omega_n [rad/s], zeta [-], omega_0 [rad/s], Z and Z0 [-] and verdict (Eq. 15-36)
     """
     for name, value, kind in (("transformer", transformer, Transformer), ("fluid", fluid, Fluid),
                               ("conditions", conditions, OperatingConditions)):
@@ -126,12 +131,14 @@ class JudgedDesign(DesignJudgement):
 
         Parameters
         ----------
-        units : ``si`` (the default), ``engineering`` or ``imperial``, the numeric columns' unit
+        units
+            ``si`` (the default), ``engineering`` or ``imperial``, the numeric columns' unit
             system (:func:`hydrocreep.report.dataframes.in_units`)
 
         Returns
         -------
-        frame : pandas.DataFrame, one row a point; ``frame.attrs["units"]`` names each column's unit
+        frame : Any
+            pandas.DataFrame, one row a point; ``frame.attrs["units"]`` names each column's unit
         """
         from hydrocreep.report.dataframes import in_units, judgement_frame
 
@@ -142,14 +149,17 @@ class JudgedDesign(DesignJudgement):
 
         Parameters
         ----------
-        path : str or os.PathLike, optional
+        path
+            str or os.PathLike, optional
             File to save it to (.png, .svg, .pdf); None: only return the figure.
-        ax : matplotlib.axes.Axes, optional
+        ax
+            matplotlib.axes.Axes, optional
             Axes to draw on (a subplot of the caller's figure); None: a figure of its own.
 
         Returns
         -------
-        figure : matplotlib.figure.Figure
+        figure : Any
+            matplotlib.figure.Figure
             The figure drawn on (needs hydrocreep[plot]).
         """
         from hydrocreep.report.plots import plot_critical_line
@@ -175,12 +185,14 @@ class SweepResult(Sweep):
 
         Parameters
         ----------
-        units : ``si`` (the default), ``engineering`` or ``imperial``, the numeric columns' unit
+        units
+            ``si`` (the default), ``engineering`` or ``imperial``, the numeric columns' unit
             system (:func:`hydrocreep.report.dataframes.in_units`)
 
         Returns
         -------
-        frame : pandas.DataFrame, one row a grid point; ``frame.attrs["units"]`` names each column's unit
+        frame : Any
+            pandas.DataFrame, one row a grid point; ``frame.attrs["units"]`` names each column's unit
         """
         from hydrocreep.report.dataframes import in_units, sweep_frame
 
@@ -191,14 +203,17 @@ class SweepResult(Sweep):
 
         Parameters
         ----------
-        path : str or os.PathLike, optional
+        path
+            str or os.PathLike, optional
             File to save it to (.png, .svg, .pdf); None: only return the figure.
-        ax : matplotlib.axes.Axes, optional
+        ax
+            matplotlib.axes.Axes, optional
             Axes to draw on (a subplot of the caller's figure); None: a figure of its own.
 
         Returns
         -------
-        figure : matplotlib.figure.Figure
+        figure : Any
+            matplotlib.figure.Figure
             The figure drawn on (needs hydrocreep[plot]).
         """
         from hydrocreep.report.plots import plot_creep_map, plot_sweep
@@ -225,12 +240,14 @@ class NameplateResult(Rating):
 
         Parameters
         ----------
-        units : ``si`` (the default), ``engineering`` or ``imperial``, the numeric columns' unit
+        units
+            ``si`` (the default), ``engineering`` or ``imperial``, the numeric columns' unit
             system (:func:`hydrocreep.report.dataframes.in_units`)
 
         Returns
         -------
-        frame : pandas.DataFrame, one row a swash angle; ``frame.attrs["units"]`` names each column's unit
+        frame : Any
+            pandas.DataFrame, one row a swash angle; ``frame.attrs["units"]`` names each column's unit
         """
         from hydrocreep.report.dataframes import in_units, rating_frame
 
@@ -241,14 +258,17 @@ class NameplateResult(Rating):
 
         Parameters
         ----------
-        path : str or os.PathLike, optional
+        path
+            str or os.PathLike, optional
             File to save it to (.png, .svg, .pdf); None: only return the figure.
-        design : str, optional
+        design
+            str, optional
             The design's name, for the title.
 
         Returns
         -------
-        figure : matplotlib.figure.Figure
+        figure : Any
+            matplotlib.figure.Figure
             The figure (needs hydrocreep[plot]).
         """
         from hydrocreep.report.plots import plot_rating
@@ -274,12 +294,14 @@ class SimulationResult(SimulationRun):
 
         Parameters
         ----------
-        units : ``si`` (the default), ``engineering`` or ``imperial``, the numeric columns' unit
+        units
+            ``si`` (the default), ``engineering`` or ``imperial``, the numeric columns' unit
             system (:func:`hydrocreep.report.dataframes.in_units`)
 
         Returns
         -------
-        frame : pandas.DataFrame, one row a sample, indexed by time; ``frame.attrs["units"]`` names each column's unit
+        frame : Any
+            pandas.DataFrame, one row a sample, indexed by time; ``frame.attrs["units"]`` names each column's unit
         """
         from hydrocreep.report.dataframes import in_units, run_frame
 
@@ -290,14 +312,17 @@ class SimulationResult(SimulationRun):
 
         Parameters
         ----------
-        path : str or os.PathLike, optional
+        path
+            str or os.PathLike, optional
             File to save it to (.png, .svg, .pdf); None: only return the figure.
-        design : str, optional
+        design
+            str, optional
             The design's name, for the title; default: the spec's.
 
         Returns
         -------
-        figure : matplotlib.figure.Figure
+        figure : Any
+            matplotlib.figure.Figure
             The figure (needs hydrocreep[plot]).
         """
         from hydrocreep.report.plots import plot_simulation
@@ -323,12 +348,14 @@ class UncertaintyResult(UncertaintyStudy):
 
         Parameters
         ----------
-        units : ``si`` (the default), ``engineering`` or ``imperial``, the numeric columns' unit
+        units
+            ``si`` (the default), ``engineering`` or ``imperial``, the numeric columns' unit
             system (:func:`hydrocreep.report.dataframes.in_units`)
 
         Returns
         -------
-        frame : pandas.DataFrame, one row a point; ``frame.attrs["units"]`` names each column's unit
+        frame : Any
+            pandas.DataFrame, one row a point; ``frame.attrs["units"]`` names each column's unit
         """
         from hydrocreep.report.dataframes import in_units, study_frame
 
@@ -339,12 +366,14 @@ class UncertaintyResult(UncertaintyStudy):
 
         Parameters
         ----------
-        path : str or os.PathLike, optional
+        path
+            str or os.PathLike, optional
             File to save it to (.png, .svg, .pdf); None: only return the figure.
 
         Returns
         -------
-        figure : matplotlib.figure.Figure
+        figure : Any
+            matplotlib.figure.Figure
             The figure (needs hydrocreep[plot]).
         """
         from hydrocreep.report.plots import plot_sensitivity
@@ -370,12 +399,14 @@ class FitSummary(FitResult):
 
         Parameters
         ----------
-        units : ``si`` (the default), ``engineering`` or ``imperial``, the numeric columns' unit
+        units
+            ``si`` (the default), ``engineering`` or ``imperial``, the numeric columns' unit
             system (:func:`hydrocreep.report.dataframes.in_units`)
 
         Returns
         -------
-        frame : pandas.DataFrame, one row a parameter; ``frame.attrs["units"]`` names each column's unit
+        frame : Any
+            pandas.DataFrame, one row a parameter; ``frame.attrs["units"]`` names each column's unit
         """
         from hydrocreep.report.dataframes import fit_frame, in_units
 
@@ -395,7 +426,8 @@ class MapFitSummary(MapFit):
 
         Returns
         -------
-        frame : pandas.DataFrame, one row a coefficient (its dotted path the index), its SI unit in column ``unit``
+        frame : Any
+            pandas.DataFrame, one row a coefficient (its dotted path the index), its SI unit in column ``unit``
         """
         from hydrocreep.report.dataframes import fit_frame
 

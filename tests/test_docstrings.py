@@ -126,6 +126,9 @@ def _problems(node: FunctionNode, in_class: bool) -> list[str]:
             problems.append("Parameters misses " + ", ".join(missing))
         if extra:
             problems.append("Parameters names what the signature does not: " + ", ".join(extra))
+        bare = [parameter.name for parameter in section.value if not parameter.description.strip()] if section else []
+        if bare:   # the text after "name :" is the type's slot: the docs site's Description column stays empty
+            problems.append("Parameters without a description under the name: " + ", ".join(bare))
     returns = node.returns is not None and ast.unparse(node.returns) not in {"None", "'None'"}
     if returns:
         kind = DocstringSectionKind.yields if _is_generator(node) else DocstringSectionKind.returns
@@ -134,6 +137,8 @@ def _problems(node: FunctionNode, in_class: bool) -> list[str]:
         else:
             unnamed = [entry.annotation for entry in sections[kind].value if not entry.name]
             problems += [f"{kind.value.capitalize()} entry without a name: {entry}" for entry in unnamed]
+            bare = [entry.name for entry in sections[kind].value if entry.name and not entry.description.strip()]
+            problems += [f"{kind.value.capitalize()} entry without a description under it: {name}" for name in bare]
     return problems
 
 
@@ -161,7 +166,7 @@ def _problems_of(source: str) -> list[str]:
 def test_the_checker_finds_a_missing_parameter_and_a_missing_returns() -> None:
     source = (
         "def f(a: float, *rest: float, b: int = 1, **options: str) -> float:\n"
-        '    """Sum.\n\n    Parameters\n    ----------\n    a : first, [m]\n    *rest : others, [m]\n    """\n'
+        '    """Sum.\n\n    Parameters\n    ----------\n    a\n        first, [m]\n    *rest\n        others, [m]\n    """\n'
     )
     assert _problems_of(source) == ["Parameters misses b, **options", "no Returns section"]
 
@@ -169,14 +174,14 @@ def test_the_checker_finds_a_missing_parameter_and_a_missing_returns() -> None:
 def test_the_checker_accepts_a_complete_docstring_and_a_generator_s_yields() -> None:
     source = (
         "class C:\n    def f(self, a: float, b: float) -> Iterator[float]:\n"
-        '        """Steps.\n\n        Parameters\n        ----------\n        a, b : ends, [m]\n\n'
-        '        Yields\n        ------\n        x : a step, [m]\n        """\n        yield a\n'
+        '        """Steps.\n\n        Parameters\n        ----------\n        a, b\n            ends, [m]\n\n'
+        '        Yields\n        ------\n        x : float\n            a step, [m]\n        """\n        yield a\n'
     )
     assert _problems_of(source) == []
 
 
 def test_the_checker_finds_a_parameter_the_signature_does_not_have() -> None:
-    source = 'def f(a: float) -> None:\n    """Do.\n\n    Parameters\n    ----------\n    a, b : x, [m]\n    """\n'
+    source = 'def f(a: float) -> None:\n    """Do.\n\n    Parameters\n    ----------\n    a, b\n        x, [m]\n    """\n'
     assert _problems_of(source) == ["Parameters names what the signature does not: b"]
 
 
@@ -198,6 +203,15 @@ def test_public_function_documents_parameters_and_returns(function: str) -> None
 def test_the_checker_wants_each_returned_quantity_named() -> None:
     source = 'def f() -> float:\n    """Get.\n\n    Returns\n    -------\n    omega_min / omega_0 : ratio, [-]\n    """\n'
     assert _problems_of(source) == ["Returns entry without a name: omega_min / omega_0 : ratio, [-]"]
+
+
+def test_the_checker_wants_a_description_under_each_name_not_in_the_type_slot() -> None:
+    """``name : text`` puts the text where numpydoc (and the docs site) reads a type: the site's
+    Description column was empty on 559 of 612 rows before the house style put it below the name."""
+    source = ('def f(a: float) -> float:\n    """Get.\n\n    Parameters\n    ----------\n    a : first, [m]\n\n'
+              '    Returns\n    -------\n    x : float\n    """\n')
+    assert _problems_of(source) == ["Parameters without a description under the name: a",
+                                    "Returns entry without a description under it: x"]
 
 
 def _command_docstrings() -> dict[str, str]:

@@ -419,3 +419,17 @@ def test_a_tank_pressure_is_taken_off_the_measured_supply(tmp_path: Path) -> Non
     assert simulated.summary.supply is not None
     assert simulated.summary.supply.breakaway_time == pytest.approx(expected, rel=1e-9)
     assert simulated.summary.supply.highest_pressure == P_SET   # reported as measured
+
+
+def test_a_supply_far_from_the_points_says_so(tmp_path: Path) -> None:
+    """The paper rig's 20 MPa pump record on the prototype's 10 MPa point: the run follows the
+    record (it breaks away under it), and says that its supply is not the point's, beside which
+    the judge's verdict is given; on the rig's own 20 MPa point it says nothing of the kind."""
+    times, pressures = first_order(0.03)
+    run = write_supply(tmp_path / "pump.csv", times, pressures)
+    code, text = _cli(str(CONFIGS / "prototype.yaml"), "--supply-trace", str(run))
+    assert code in (0, 1), text
+    squeezed = " ".join(text.split())
+    assert "more than 5 % from the point's supply pressure 1e+07 Pa" in squeezed
+    code, text = _cli(str(SPEC), "--supply-trace", str(run))
+    assert "from the point's supply pressure" not in " ".join(text.split())

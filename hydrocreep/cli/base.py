@@ -86,7 +86,8 @@ def register(command: Callable[..., None]) -> None:
 
     Parameters
     ----------
-    command : a subcommand :func:`_command` made
+    command
+        a subcommand :func:`_command` made
     """
     args, kwargs = _COMMAND_OPTIONS[command]
     app.command(*args, **kwargs)(command)

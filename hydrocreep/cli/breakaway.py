@@ -41,13 +41,20 @@ def breakaway(
     \f
     Parameters
     ----------
-    spec : SPEC, the design spec ('-': standard input)
-    runs : RUN.csv, start-ups recorded from rest with the port pressures P_A, P_B (and P_T), [Pa] or their columns' units
-    point : ``--point``, the operating point of the runs (default: the spec's first)
-    write : ``--write``, the file to write the spec to with T_s [N*m] set to the mean
-    output_format : ``--format``, ``text`` or ``json`` (SI: T_s in [N*m])
-    output : ``--output``, the file the report is written to ('-': standard output)
-    force : ``--force``, whether an existing ``--write`` file is replaced
+    spec
+        SPEC, the design spec ('-': standard input)
+    runs
+        RUN.csv, start-ups recorded from rest with the port pressures P_A, P_B (and P_T), [Pa] or their columns' units
+    point
+        ``--point``, the operating point of the runs (default: the spec's first)
+    write
+        ``--write``, the file to write the spec to with T_s [N*m] set to the mean
+    output_format
+        ``--format``, ``text`` or ``json`` (SI: T_s in [N*m])
+    output
+        ``--output``, the file the report is written to ('-': standard output)
+    force
+        ``--force``, whether an existing ``--write`` file is replaced
     """
     import datetime
 

@@ -44,13 +44,20 @@ def critical_line(
     \f
     Parameters
     ----------
-    zeta_min, zeta_max : ``--zeta-min``, ``--zeta-max``, the span of the damping ratio zeta (Eq. 16), [-], in (0, 1)
-    points : ``--points``, the rows of the table
-    linear : ``--linear``, whether zeta is spaced linearly (else logarithmically)
-    spec : ``--spec``, a design whose operating points are marked ('-': standard input)
-    output_format : ``--format``, ``text``, ``json`` or ``csv`` (zeta and Z0 dimensionless, [-])
-    output : ``--output``, the file the report is written to ('-': standard output)
-    plot : ``--plot``, the file the diagram is plotted to (.png, .svg, .pdf)
+    zeta_min, zeta_max
+        ``--zeta-min``, ``--zeta-max``, the span of the damping ratio zeta (Eq. 16), [-], in (0, 1)
+    points
+        ``--points``, the rows of the table
+    linear
+        ``--linear``, whether zeta is spaced linearly (else logarithmically)
+    spec
+        ``--spec``, a design whose operating points are marked ('-': standard input)
+    output_format
+        ``--format``, ``text``, ``json`` or ``csv`` (zeta and Z0 dimensionless, [-])
+    output
+        ``--output``, the file the report is written to ('-': standard output)
+    plot
+        ``--plot``, the file the diagram is plotted to (.png, .svg, .pdf)
     """
     from hydrocreep.errors import InputError
     from hydrocreep.model.creep import critical_line as critical_line_table

@@ -69,20 +69,34 @@ def fit(
     \f
     Parameters
     ----------
-    spec : SPEC, the design spec ('-': standard input)
-    params : ``--params``, the fields to fit: dotted spec paths or the paper's symbols (T_s, T_c, C_f, C_s, C_d, J, V0)
-    runs : RUN.csv, start-ups measured on the rig (time, speed and pressures, each column with its unit)
-    point : ``--point``, the operating point of the runs (default: the spec's first)
-    breakaway_time : ``--breakaway-time``, the breakaway on the runs' time axes, a time with its unit ('50 ms'), or ``auto``
-    cavitation : ``--cavitation``, the load's cavitation model (default: the spec's ``load.cavitation``)
-    loss : ``--loss``, the least squares' loss: ``linear``, ``soft_l1``, ``huber`` or ``cauchy``
-    run_list : ``--runs``, a YAML file of the runs with their points and breakaway times
-    write : ``--write``, the file to write the spec to with the fitted values (in the spec's units)
-    output_format : ``--format``, ``text`` or ``json`` (SI)
-    output : ``--output``, the file the report is written to ('-': standard output)
-    force : ``--force``, whether an existing ``--write`` file is replaced
-    units : ``--units``, the unit system of the text: ``si``, ``engineering`` or ``imperial``
-    plot : ``--plot``, the file each run's measured speed against the fitted model's is plotted to, [rpm]
+    spec
+        SPEC, the design spec ('-': standard input)
+    params
+        ``--params``, the fields to fit: dotted spec paths or the paper's symbols (T_s, T_c, C_f, C_s, C_d, J, V0)
+    runs
+        RUN.csv, start-ups measured on the rig (time, speed and pressures, each column with its unit)
+    point
+        ``--point``, the operating point of the runs (default: the spec's first)
+    breakaway_time
+        ``--breakaway-time``, the breakaway on the runs' time axes, a time with its unit ('50 ms'), or ``auto``
+    cavitation
+        ``--cavitation``, the load's cavitation model (default: the spec's ``load.cavitation``)
+    loss
+        ``--loss``, the least squares' loss: ``linear``, ``soft_l1``, ``huber`` or ``cauchy``
+    run_list
+        ``--runs``, a YAML file of the runs with their points and breakaway times
+    write
+        ``--write``, the file to write the spec to with the fitted values (in the spec's units)
+    output_format
+        ``--format``, ``text`` or ``json`` (SI)
+    output
+        ``--output``, the file the report is written to ('-': standard output)
+    force
+        ``--force``, whether an existing ``--write`` file is replaced
+    units
+        ``--units``, the unit system of the text: ``si``, ``engineering`` or ``imperial``
+    plot
+        ``--plot``, the file each run's measured speed against the fitted model's is plotted to, [rpm]
     """
     import datetime
 

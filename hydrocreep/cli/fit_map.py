@@ -44,15 +44,24 @@ def fit_map(
     \f
     Parameters
     ----------
-    spec : SPEC, the design spec ('-': standard input)
-    maps : MAP.csv, steady states measured on a test bench, one row each (each column with its unit)
-    params : ``--params``, the coefficients to fit, C_s, C_d, C_f [-] or their dotted spec paths
-    uncertainty : ``--uncertainty``, the readings' standard uncertainty: a percentage of the reading or a value with its unit, per quantity (``flow=2%,speed=1%,pressure=0.05 MPa``)
-    write : ``--write``, the file to write the spec to with the fitted coefficients
-    output_format : ``--format``, ``text`` or ``json`` (SI)
-    output : ``--output``, the file the report is written to ('-': standard output)
-    force : ``--force``, whether an existing ``--write`` file is replaced
-    displacement : ``--displacement``, whether the derived displacements of ISO 8426 are reported too, [m^3/rev] (JSON) or [cm^3/rev] (text)
+    spec
+        SPEC, the design spec ('-': standard input)
+    maps
+        MAP.csv, steady states measured on a test bench, one row each (each column with its unit)
+    params
+        ``--params``, the coefficients to fit, C_s, C_d, C_f [-] or their dotted spec paths
+    uncertainty
+        ``--uncertainty``, the readings' standard uncertainty: a percentage of the reading or a value with its unit, per quantity (``flow=2%,speed=1%,pressure=0.05 MPa``)
+    write
+        ``--write``, the file to write the spec to with the fitted coefficients
+    output_format
+        ``--format``, ``text`` or ``json`` (SI)
+    output
+        ``--output``, the file the report is written to ('-': standard output)
+    force
+        ``--force``, whether an existing ``--write`` file is replaced
+    displacement
+        ``--displacement``, whether the derived displacements of ISO 8426 are reported too, [m^3/rev] (JSON) or [cm^3/rev] (text)
     """
     import datetime
 

@@ -22,8 +22,10 @@ def init(
     \f
     Parameters
     ----------
-    path : FILE, where the example spec is written ('-': standard output)
-    force : ``--force``, whether an existing file is replaced
+    path
+        FILE, where the example spec is written ('-': standard output)
+    force
+        ``--force``, whether an existing file is replaced
     """
     from importlib.resources import files
 

@@ -164,31 +164,56 @@ def judge(
     \f
     Parameters
     ----------
-    paths : PATH, spec files, or folders searched for ``*.yaml``/``*.yml`` ('-': one spec from standard input)
-    output_format : ``--format``, the report: ``text``, ``json`` (SI), ``github``, ``junit``, ``sarif``, ``gitlab``, ``markdown`` or ``csv`` (SI unless ``--units``)
-    output : ``--output``, the file the report is written to ('-': standard output)
-    reports : ``--report FORMAT=FILE``, further reports of the same judgement, each to its file
-    min_margin : ``--min-margin``, the gate's least margin k* (Z/Z0 at linear fidelity), [-]
-    max_creep_probability : ``--max-creep-probability``, the gate's largest fraction of units that creep or cannot start, [-]
-    units : ``--units``, the unit system of the human formats: ``si``, ``engineering`` or ``imperial`` (JSON stays SI)
-    quiet : ``--quiet``, whether only the failures and the summary line are printed
-    color : ``--color``, ``auto``, ``always`` or ``never``
-    exclude : ``--exclude``, globs of files a folder's judgement leaves out
-    advise : ``--advise``, whether every point is advised, not only the failing ones
-    fidelity : ``--fidelity``, what gates: ``nonlinear`` (the exact engine), ``linear`` (the closed form) or ``piston``
-    workers : ``--workers``, the workers of a local Dask cluster
-    scheduler : ``--scheduler``, the address of a running Dask scheduler
-    force : ``--force``, whether a ``.yaml`` report may be written into a folder being judged
-    extends_root : ``--extends-root``, the folder ``extends`` may read base specs from
-    baseline : ``--baseline``, an earlier ``judge --format json`` report
-    ratchet : ``--ratchet``, the relative fall of a known failure's margin that fails the gate, [-]
-    strict_waivers : ``--strict-waivers``, whether an unused waiver fails the gate
-    exit_zero : ``--exit-zero``, whether the run exits 0 when points fail the gate
-    config : ``--config``, the project config read (a ``pyproject.toml`` or ``hydrocreep.toml``)
-    no_config : ``--no-config``, whether no project config is read
-    select, warn, ignore : ``--select``, ``--warn``, ``--ignore``, the rules made errors, warnings, or not reported
-    dependents : ``--dependents``, whether the specs that extend a named file are judged too
-    plot : ``--plot``, the file the spec's points on the critical line are plotted to (Fig. 8)
+    paths
+        PATH, spec files, or folders searched for ``*.yaml``/``*.yml`` ('-': one spec from standard input)
+    output_format
+        ``--format``, the report: ``text``, ``json`` (SI), ``github``, ``junit``, ``sarif``, ``gitlab``, ``markdown`` or ``csv`` (SI unless ``--units``)
+    output
+        ``--output``, the file the report is written to ('-': standard output)
+    reports
+        ``--report FORMAT=FILE``, further reports of the same judgement, each to its file
+    min_margin
+        ``--min-margin``, the gate's least margin k* (Z/Z0 at linear fidelity), [-]
+    max_creep_probability
+        ``--max-creep-probability``, the gate's largest fraction of units that creep or cannot start, [-]
+    units
+        ``--units``, the unit system of the human formats: ``si``, ``engineering`` or ``imperial`` (JSON stays SI)
+    quiet
+        ``--quiet``, whether only the failures and the summary line are printed
+    color
+        ``--color``, ``auto``, ``always`` or ``never``
+    exclude
+        ``--exclude``, globs of files a folder's judgement leaves out
+    advise
+        ``--advise``, whether every point is advised, not only the failing ones
+    fidelity
+        ``--fidelity``, what gates: ``nonlinear`` (the exact engine), ``linear`` (the closed form) or ``piston``
+    workers
+        ``--workers``, the workers of a local Dask cluster
+    scheduler
+        ``--scheduler``, the address of a running Dask scheduler
+    force
+        ``--force``, whether a ``.yaml`` report may be written into a folder being judged
+    extends_root
+        ``--extends-root``, the folder ``extends`` may read base specs from
+    baseline
+        ``--baseline``, an earlier ``judge --format json`` report
+    ratchet
+        ``--ratchet``, the relative fall of a known failure's margin that fails the gate, [-]
+    strict_waivers
+        ``--strict-waivers``, whether an unused waiver fails the gate
+    exit_zero
+        ``--exit-zero``, whether the run exits 0 when points fail the gate
+    config
+        ``--config``, the project config read (a ``pyproject.toml`` or ``hydrocreep.toml``)
+    no_config
+        ``--no-config``, whether no project config is read
+    select, warn, ignore
+        ``--select``, ``--warn``, ``--ignore``, the rules made errors, warnings, or not reported
+    dependents
+        ``--dependents``, whether the specs that extend a named file are judged too
+    plot
+        ``--plot``, the file the spec's points on the critical line are plotted to (Fig. 8)
     """
     from hydrocreep.gate.adoption import adopt, judge_options, with_dependents
     from hydrocreep.gate.judge import judge_paths

@@ -78,20 +78,34 @@ def nameplate(
     \f
     Parameters
     ----------
-    spec : SPEC, the design spec ('-': standard input)
-    supply_pressure : ``--supply-pressure``, the rated supply pressure P_A or its range, with its unit ('8..21 MPa')
-    swash_angle : ``--swash-angle``, the rated swash angle delta or its range, with its unit ('10..80 deg')
-    temperature : ``--temperature``, the rated oil temperature or its range, with its unit ('20..80 degC')
-    rows : ``--rows``, the swash angles of the per-angle table
-    confidence : ``--confidence``, the fraction of the units built the plate is rated for, [-], in [0.5, 1)
-    samples : ``--samples``, the units drawn for ``--confidence``
-    seed : ``--seed``, the seed of those draws
-    output_format : ``--format``, ``text``, ``json`` (SI), ``csv`` (SI unless ``--units``) or ``markdown``
-    output : ``--output``, the file the report is written to ('-': standard output)
-    plot : ``--plot``, the file omega_L [rpm] and Q_BL [L/min] against the swash angle are plotted to
-    fidelity : ``--fidelity``, ``nonlinear`` (the exact engine's creep boundary) or ``linear`` (Eq. 35-36)
-    date : ``--date``, whether the plate is dated
-    units : ``--units``, the unit system of the human formats: ``si``, ``engineering`` or ``imperial`` (JSON stays SI)
+    spec
+        SPEC, the design spec ('-': standard input)
+    supply_pressure
+        ``--supply-pressure``, the rated supply pressure P_A or its range, with its unit ('8..21 MPa')
+    swash_angle
+        ``--swash-angle``, the rated swash angle delta or its range, with its unit ('10..80 deg')
+    temperature
+        ``--temperature``, the rated oil temperature or its range, with its unit ('20..80 degC')
+    rows
+        ``--rows``, the swash angles of the per-angle table
+    confidence
+        ``--confidence``, the fraction of the units built the plate is rated for, [-], in [0.5, 1)
+    samples
+        ``--samples``, the units drawn for ``--confidence``
+    seed
+        ``--seed``, the seed of those draws
+    output_format
+        ``--format``, ``text``, ``json`` (SI), ``csv`` (SI unless ``--units``) or ``markdown``
+    output
+        ``--output``, the file the report is written to ('-': standard output)
+    plot
+        ``--plot``, the file omega_L [rpm] and Q_BL [L/min] against the swash angle are plotted to
+    fidelity
+        ``--fidelity``, ``nonlinear`` (the exact engine's creep boundary) or ``linear`` (Eq. 35-36)
+    date
+        ``--date``, whether the plate is dated
+    units
+        ``--units``, the unit system of the human formats: ``si``, ``engineering`` or ``imperial`` (JSON stays SI)
     """
 
     from hydrocreep.gate.fidelity_choice import chosen_fidelity

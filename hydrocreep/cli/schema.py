@@ -16,7 +16,8 @@ def schema(output: Annotated[str | None, _output_option("Write the schema to FIL
     \f
     Parameters
     ----------
-    output : ``--output``, the file the schema is written to ('-': standard output)
+    output
+        ``--output``, the file the schema is written to ('-': standard output)
     """
     import json
 

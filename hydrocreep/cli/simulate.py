@@ -101,32 +101,51 @@ def simulate(
     \f
     Parameters
     ----------
-    spec : SPEC, the design spec ('-': standard input)
-    point : ``--point``, the operating point simulated (default: the first)
-    duration : ``--duration``, the simulated time with its unit, e.g. '0.5 s' (default: the spec's, or the
+    spec
+        SPEC, the design spec ('-': standard input)
+    point
+        ``--point``, the operating point simulated (default: the first)
+    duration
+        ``--duration``, the simulated time with its unit, e.g. '0.5 s' (default: the spec's, or the
         ``--compare`` run's length)
-    model : ``--model``, ``stick-slip`` (the exact engine, Eq. 2-22 with friction switching), ``linear`` (the
+    model
+        ``--model``, ``stick-slip`` (the exact engine, Eq. 2-22 with friction switching), ``linear`` (the
         closed form, Eq. 18) or ``piston`` (discrete pistons, numerical)
-    cavitation : ``--cavitation``, the load's model while P_B is at tank pressure: ``cavity``, ``clamp`` or
+    cavitation
+        ``--cavitation``, the load's model while P_B is at tank pressure: ``cavity``, ``clamp`` or
         ``ignore`` (default: the spec's ``load.cavitation``)
-    output_format : ``--format``, ``text`` or ``json`` (SI)
-    output : ``--output``, the file the report is written to ('-': standard output)
-    trace : ``--trace``, whether the JSON report holds the time trace (t [s], omega [rad/s], P_B [Pa], phase)
-    samples : ``--samples``, the samples in the trace (default: 400 per damped period), [-]
-    csv_file : ``--csv``, the file the trace is written to as CSV, SI unless ``--units`` ('-': standard output)
-    plot : ``--plot``, the file speed [rpm] and load pressure are plotted to against time (.png, .svg, .pdf)
-    start_angle : ``--start-angle``, the rotor angle at breakaway with its unit, e.g. '10 deg' (piston model)
-    worst_angle : ``--worst-angle``, whether the rotor breaks away at the angle of the deepest first trough
+    output_format
+        ``--format``, ``text`` or ``json`` (SI)
+    output
+        ``--output``, the file the report is written to ('-': standard output)
+    trace
+        ``--trace``, whether the JSON report holds the time trace (t [s], omega [rad/s], P_B [Pa], phase)
+    samples
+        ``--samples``, the samples in the trace (default: 400 per damped period), [-]
+    csv_file
+        ``--csv``, the file the trace is written to as CSV, SI unless ``--units`` ('-': standard output)
+    plot
+        ``--plot``, the file speed [rpm] and load pressure are plotted to against time (.png, .svg, .pdf)
+    start_angle
+        ``--start-angle``, the rotor angle at breakaway with its unit, e.g. '10 deg' (piston model)
+    worst_angle
+        ``--worst-angle``, whether the rotor breaks away at the angle of the deepest first trough
         (piston model)
-    compare : ``--compare``, a run measured on the rig at the point (RUN.csv), overlaid and compared
-    breakaway_time : ``--breakaway-time``, the breakaway on the run's time axis with its unit, or ``auto``
+    compare
+        ``--compare``, a run measured on the rig at the point (RUN.csv), overlaid and compared
+    breakaway_time
+        ``--breakaway-time``, the breakaway on the run's time axis with its unit, or ``auto``
         (default: the run's t = 0)
-    supply_trace : ``--supply-trace``, a run (RUN.csv) whose ``supply_pressure`` column drives P_A(t), on the
+    supply_trace
+        ``--supply-trace``, a run (RUN.csv) whose ``supply_pressure`` column drives P_A(t), on the
         numerical engine
-    step : ``--step``, the load changes, ``'TIME: FLOW'`` or ``'TIME: FLOW over TIME'`` each (replacing the
+    step
+        ``--step``, the load changes, ``'TIME: FLOW'`` or ``'TIME: FLOW over TIME'`` each (replacing the
         point's ``load_steps``)
-    from_steady : ``--from-steady``, whether the run starts from the steady state at the point's load flow
-    units : ``--units``, the unit system of the table, the sentences and the ``--csv`` trace: ``si``,
+    from_steady
+        ``--from-steady``, whether the run starts from the steady state at the point's load flow
+    units
+        ``--units``, the unit system of the table, the sentences and the ``--csv`` trace: ``si``,
         ``engineering`` or ``imperial`` (JSON stays SI)
     """
     from hydrocreep.gate.project_config import chosen_units

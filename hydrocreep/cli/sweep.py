@@ -78,22 +78,38 @@ def sweep(
     \f
     Parameters
     ----------
-    spec : SPEC, the design spec ('-': standard input)
-    param : ``--param``, the dotted spec field swept (``transformer.rotor_inertia``, ``load_flow``)
-    value_range : ``--range``, its range with its unit ('1e-4..1 kg*m^2')
-    values : ``--values``, its values with their unit, instead of a range
-    points : ``--points``, the values in the range (default: at round steps of its unit)
-    log : ``--log``, whether the range is spaced logarithmically
-    param2, range2, values2, points2, log2 : the same of a second field, for a 2-D map
-    point : ``--point``, the operating point swept at (default: the first)
-    output_format : ``--format``, ``text``, ``json`` (SI) or ``csv`` (SI unless ``--units``)
-    output : ``--output``, the file the report is written to ('-': standard output)
-    csv_file : ``--csv``, the file every row is written to as CSV ('-': standard output)
-    plot : ``--plot``, the file Z and Z0 [-] (1-D) or the creep map (2-D) are plotted to
-    fidelity : ``--fidelity``, ``nonlinear`` (the exact engine, as judge) or ``linear`` (the closed form)
-    workers : ``--workers``, the workers of a local Dask cluster
-    scheduler : ``--scheduler``, the address of a running Dask scheduler
-    units : ``--units``, the unit system of the table, sentences and CSV: ``si``, ``engineering`` or ``imperial``
+    spec
+        SPEC, the design spec ('-': standard input)
+    param
+        ``--param``, the dotted spec field swept (``transformer.rotor_inertia``, ``load_flow``)
+    value_range
+        ``--range``, its range with its unit ('1e-4..1 kg*m^2')
+    values
+        ``--values``, its values with their unit, instead of a range
+    points
+        ``--points``, the values in the range (default: at round steps of its unit)
+    log
+        ``--log``, whether the range is spaced logarithmically
+    param2, range2, values2, points2, log2
+        the same of a second field, for a 2-D map
+    point
+        ``--point``, the operating point swept at (default: the first)
+    output_format
+        ``--format``, ``text``, ``json`` (SI) or ``csv`` (SI unless ``--units``)
+    output
+        ``--output``, the file the report is written to ('-': standard output)
+    csv_file
+        ``--csv``, the file every row is written to as CSV ('-': standard output)
+    plot
+        ``--plot``, the file Z and Z0 [-] (1-D) or the creep map (2-D) are plotted to
+    fidelity
+        ``--fidelity``, ``nonlinear`` (the exact engine, as judge) or ``linear`` (the closed form)
+    workers
+        ``--workers``, the workers of a local Dask cluster
+    scheduler
+        ``--scheduler``, the address of a running Dask scheduler
+    units
+        ``--units``, the unit system of the table, sentences and CSV: ``si``, ``engineering`` or ``imperial``
     """
     from hydrocreep.gate.fidelity_choice import chosen_fidelity
     from hydrocreep.gate.project_config import chosen_units

@@ -102,24 +102,42 @@ def uncertainty(
     \f
     Parameters
     ----------
-    spec : SPEC, the design spec with ``tolerances:`` ('-': standard input)
-    samples : ``--samples``, the units drawn from the tolerances
-    seed : ``--seed``, the seed of the draws
-    sampler : ``--sampler``, ``random``, ``sobol`` or ``lhs``
-    fidelity : ``--fidelity``, what judges each unit: ``nonlinear`` (the exact engine), ``linear`` (the closed form) or ``piston``
-    sensitivity : ``--sensitivity``, whether the tolerances are ranked by their Sobol' indices of the margin, [-]
-    sensitivity_samples : ``--sensitivity-samples``, the base draws of the Sobol' indices
-    workers : ``--workers``, the workers of a local Dask cluster
-    scheduler : ``--scheduler``, the address of a running Dask scheduler
-    param : ``--param``, a field the creep probability is drawn against (as sweep takes it, or ``temperature``)
-    value_range : ``--range``, its range with its unit
-    values : ``--values``, its values with their unit
-    points : ``--points``, the values in the range
-    point : ``--point``, the operating point of the curve (default: the first)
-    output_format : ``--format``, ``text`` or ``json`` (SI)
-    output : ``--output``, the file the report is written to ('-': standard output)
-    plot : ``--plot``, the file the Sobol' indices, or the curve, are plotted to
-    units : ``--units``, the unit system of the text: ``si``, ``engineering`` or ``imperial``
+    spec
+        SPEC, the design spec with ``tolerances:`` ('-': standard input)
+    samples
+        ``--samples``, the units drawn from the tolerances
+    seed
+        ``--seed``, the seed of the draws
+    sampler
+        ``--sampler``, ``random``, ``sobol`` or ``lhs``
+    fidelity
+        ``--fidelity``, what judges each unit: ``nonlinear`` (the exact engine), ``linear`` (the closed form) or ``piston``
+    sensitivity
+        ``--sensitivity``, whether the tolerances are ranked by their Sobol' indices of the margin, [-]
+    sensitivity_samples
+        ``--sensitivity-samples``, the base draws of the Sobol' indices
+    workers
+        ``--workers``, the workers of a local Dask cluster
+    scheduler
+        ``--scheduler``, the address of a running Dask scheduler
+    param
+        ``--param``, a field the creep probability is drawn against (as sweep takes it, or ``temperature``)
+    value_range
+        ``--range``, its range with its unit
+    values
+        ``--values``, its values with their unit
+    points
+        ``--points``, the values in the range
+    point
+        ``--point``, the operating point of the curve (default: the first)
+    output_format
+        ``--format``, ``text`` or ``json`` (SI)
+    output
+        ``--output``, the file the report is written to ('-': standard output)
+    plot
+        ``--plot``, the file the Sobol' indices, or the curve, are plotted to
+    units
+        ``--units``, the unit system of the text: ``si``, ``engineering`` or ``imperial``
     """
     import contextlib
 

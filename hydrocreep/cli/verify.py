@@ -32,10 +32,14 @@ def verify(
     \f
     Parameters
     ----------
-    list_cases : ``--list``, whether the cases are listed and none is run
-    case : ``--case``, the cases to run (default: every case)
-    output_format : ``--format``, ``text``, ``json`` (SI) or ``junit``
-    output : ``--output``, the file the report is written to ('-': standard output)
+    list_cases
+        ``--list``, whether the cases are listed and none is run
+    case
+        ``--case``, the cases to run (default: every case)
+    output_format
+        ``--format``, ``text``, ``json`` (SI) or ``junit``
+    output
+        ``--output``, the file the report is written to ('-': standard output)
     """
     from hydrocreep.report.verification import (
         case_list_table,

@@ -61,21 +61,27 @@ def flow_search(guess: float, scale: float, rtol: float = FLOW_RTOL) -> Probes[f
 
     Parameters
     ----------
-    guess : the closed form's Q_BL (Eq. 36), tried first where positive, [m^3/s]
-    scale : the point's own load flow, [m^3/s]
-    rtol : relative tolerance of the flow found, [-]
+    guess
+        the closed form's Q_BL (Eq. 36), tried first where positive, [m^3/s]
+    scale
+        the point's own load flow, [m^3/s]
+    rtol
+        relative tolerance of the flow found, [-]
 
     Yields
     ------
-    flow : a load flow to try, [m^3/s]
+    flow : float | tuple[float, ...]
+        a load flow to try, [m^3/s]
 
     Receives
     --------
-    stops : whether the start-up at that flow stops (bool), or the engine's signed least speed, [rad/s]
+    stops
+        whether the start-up at that flow stops (bool), or the engine's signed least speed, [rad/s]
 
     Returns
     -------
-    flow : the least flow known not to stop, [m^3/s]; 0 or NaN as above
+    flow : Probes[float]
+        the least flow known not to stop, [m^3/s]; 0 or NaN as above
     """
     bracket = Bracket(-math.inf, math.inf, high_stops=False)   # the largest flow known to stop, the least known not to
     first = guess if guess > 0.0 else scale
@@ -115,16 +121,23 @@ def lowest_stable_flows(transformer: Transformer, fluid: Fluid, conditions: Oper
 
     Parameters
     ----------
-    transformer : Transformer, the machine (SI; fields arrays over all points, or scalars)
-    fluid : Fluid, the oil (SI)
-    conditions : OperatingConditions, the operating points (SI)
-    cavitation : each point's cavitation model of the load
-    rows : indices of the points searched
-    guesses : each point's closed-form Q_BL (Eq. 36), [m^3/s]
+    transformer
+        Transformer, the machine (SI; fields arrays over all points, or scalars)
+    fluid
+        Fluid, the oil (SI)
+    conditions
+        OperatingConditions, the operating points (SI)
+    cavitation
+        each point's cavitation model of the load
+    rows
+        indices of the points searched
+    guesses
+        each point's closed-form Q_BL (Eq. 36), [m^3/s]
 
     Returns
     -------
-    boundary : CreepBoundary, every point's lowest stable flow [m^3/s] and speed [rad/s]
+    boundary : CreepBoundary
+        CreepBoundary, every point's lowest stable flow [m^3/s] and speed [rad/s]
     """
     return run_alone(lowest_stable_flows_staged(transformer, fluid, conditions, cavitation, rows, guesses),
                      engine_answer)
@@ -138,20 +151,28 @@ def lowest_stable_flows_staged(transformer: Transformer, fluid: Fluid, condition
 
     Parameters
     ----------
-    transformer : Transformer, the machine (SI; fields arrays over all points, or scalars)
-    fluid : Fluid, the oil (SI)
-    conditions : OperatingConditions, the operating points (SI)
-    cavitation : each point's cavitation model of the load
-    rows : indices of the points searched
-    guesses : each point's closed-form Q_BL (Eq. 36), [m^3/s]
+    transformer
+        Transformer, the machine (SI; fields arrays over all points, or scalars)
+    fluid
+        Fluid, the oil (SI)
+    conditions
+        OperatingConditions, the operating points (SI)
+    cavitation
+        each point's cavitation model of the load
+    rows
+        indices of the points searched
+    guesses
+        each point's closed-form Q_BL (Eq. 36), [m^3/s]
 
     Yields
     ------
-    stage : Stage, the searches of the points ``rows``; sent their results
+    stage : Stage
+        Stage, the searches of the points ``rows``; sent their results
 
     Returns
     -------
-    boundary : CreepBoundary, every point's lowest stable flow [m^3/s] and speed [rad/s]
+    boundary : Staged[CreepBoundary]
+        CreepBoundary, every point's lowest stable flow [m^3/s] and speed [rad/s]
     """
     from hydrocreep.engines.exact_batch import SlideSystems, StartUps, cavitation_codes
     from hydrocreep.engines.fidelity import start_up_horizon
@@ -188,16 +209,23 @@ def with_engine_boundary(assessment: CreepAssessment, transformer: Transformer, 
 
     Parameters
     ----------
-    assessment : CreepAssessment, the closed form at every point
-    transformer : Transformer, the machine (SI)
-    fluid : Fluid, the oil (SI)
-    conditions : OperatingConditions, the operating points (SI)
-    cavitation : each point's cavitation model of the load
-    rows : indices of the points whose start-up the engine runs
+    assessment
+        CreepAssessment, the closed form at every point
+    transformer
+        Transformer, the machine (SI)
+    fluid
+        Fluid, the oil (SI)
+    conditions
+        OperatingConditions, the operating points (SI)
+    cavitation
+        each point's cavitation model of the load
+    rows
+        indices of the points whose start-up the engine runs
 
     Returns
     -------
-    assessment : CreepAssessment, with the engine's lowest stable flow [m^3/s] and speed [rad/s] at ``rows``
+    assessment : CreepAssessment
+        CreepAssessment, with the engine's lowest stable flow [m^3/s] and speed [rad/s] at ``rows``
     """
     return run_alone(with_engine_boundary_staged(assessment, transformer, fluid, conditions, cavitation, rows),
                      engine_answer)
@@ -214,20 +242,28 @@ def with_engine_boundary_staged(assessment: CreepAssessment, transformer: Transf
 
     Parameters
     ----------
-    assessment : CreepAssessment, the closed form at every point
-    transformer : Transformer, the machine (SI)
-    fluid : Fluid, the oil (SI)
-    conditions : OperatingConditions, the operating points (SI)
-    cavitation : each point's cavitation model of the load
-    rows : indices of the points whose start-up the engine runs
+    assessment
+        CreepAssessment, the closed form at every point
+    transformer
+        Transformer, the machine (SI)
+    fluid
+        Fluid, the oil (SI)
+    conditions
+        OperatingConditions, the operating points (SI)
+    cavitation
+        each point's cavitation model of the load
+    rows
+        indices of the points whose start-up the engine runs
 
     Yields
     ------
-    stage : Stage, the searches of the points ``rows``; sent their results
+    stage : Stage
+        Stage, the searches of the points ``rows``; sent their results
 
     Returns
     -------
-    assessment : CreepAssessment, with the engine's lowest stable flow [m^3/s] and speed [rad/s] at ``rows``
+    assessment : Staged[CreepAssessment]
+        CreepAssessment, with the engine's lowest stable flow [m^3/s] and speed [rad/s] at ``rows``
     """
     import dataclasses
 

@@ -206,21 +206,33 @@ def solve(fun: RightHandSide, t0: float, y0: Sequence[float], t_end: float, *, r
 
     Parameters
     ----------
-    fun : the right-hand side ``fun(t, y)``, in the states' units per second
-    t0 : start time, [s]
-    y0 : start state, in the states' units
-    t_end : end time, [s]
-    rtol : relative tolerance of a step, [-]
-    atol : absolute tolerance of a step, in the states' units (one, or one a state)
-    max_step : the longest step, [s]
-    first_step : the first step's length, [s]; None to choose it as scipy does
-    events : terminal events ``(g, direction)``
-    samples : times at which the state is wanted, ascending, [s]; None for none
-    max_steps : most accepted steps, [-]; None for no bound
+    fun
+        the right-hand side ``fun(t, y)``, in the states' units per second
+    t0
+        start time, [s]
+    y0
+        start state, in the states' units
+    t_end
+        end time, [s]
+    rtol
+        relative tolerance of a step, [-]
+    atol
+        absolute tolerance of a step, in the states' units (one, or one a state)
+    max_step
+        the longest step, [s]
+    first_step
+        the first step's length, [s]; None to choose it as scipy does
+    events
+        terminal events ``(g, direction)``
+    samples
+        times at which the state is wanted, ascending, [s]; None for none
+    max_steps
+        most accepted steps, [-]; None for no bound
 
     Returns
     -------
-    solution : Solution, the accepted steps, the samples and why it stopped
+    solution : Solution
+        Solution, the accepted steps, the samples and why it stopped
     """
     if not t_end > t0:
         raise ValueError("t_end must be after t0")

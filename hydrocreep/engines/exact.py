@@ -99,7 +99,9 @@ class SimulationNote:
     Codes: ``load-drives-backwards`` (``time`` [s], ``torque`` [N*m]), ``clamp-never-ends``,
     ``cavity-never-refills``,
     ``no-breakaway``, ``linear-ignores-options``, ``linear-past-stop`` (``time``),
-    ``cavitation-prevents-creep``, ``relative-to-tank`` (``tank_pressure`` [Pa]).
+    ``cavitation-prevents-creep``, ``relative-to-tank`` (``tank_pressure`` [Pa]); under a measured
+    supply (``simulate --supply-trace``) ``supply-on-numerical-engine``, ``no-breakaway-under-supply``
+    and ``supply-differs-from-point`` (``measured``, ``point`` [Pa]).
     """
 
     code: str
@@ -110,11 +112,13 @@ class SimulationNote:
 
         Parameters
         ----------
-        name : the number's name (``time``, ``torque``, ``tank_pressure``)
+        name
+            the number's name (``time``, ``torque``, ``tank_pressure``)
 
         Returns
         -------
-        value : the number, SI ([s], [N*m], [Pa])
+        value : float
+            the number, SI ([s], [N*m], [Pa])
         """
         return dict(self.values)[name]
 
@@ -149,13 +153,17 @@ class SlideSystem:
 
         Parameters
         ----------
-        transformer : Transformer, the machine (SI)
-        fluid : Fluid, the oil (SI)
-        conditions : OperatingConditions, one operating point (SI)
+        transformer
+            Transformer, the machine (SI)
+        fluid
+            Fluid, the oil (SI)
+        conditions
+            OperatingConditions, one operating point (SI)
 
         Returns
         -------
-        system : SlideSystem, the point's constants, SI
+        system : SlideSystem
+            SlideSystem, the point's constants, SI
         """
         point = assess_points(transformer, fluid, conditions)
         if point.shape != ():
@@ -210,12 +218,15 @@ class SlideSystem:
 
         Parameters
         ----------
-        speed : omega, [rad/s]
-        load_pressure : P_B, relative to the tank, [Pa]
+        speed
+            omega, [rad/s]
+        load_pressure
+            P_B, relative to the tank, [Pa]
 
         Returns
         -------
-        acceleration : omega' (Eq. 12), [rad/s^2]
+        acceleration : float
+            omega' (Eq. 12), [rad/s^2]
         """
         rates = dynamics.sliding_rates(speed, load_pressure, self.a, self.b, self.supply_pressure, self.load_flow,
                                        self.rotor_inertia, self.compressibility, self.fluid_volume, self.viscosity,
@@ -227,12 +238,15 @@ class SlideSystem:
 
         Parameters
         ----------
-        speed : omega, [rad/s]
-        acceleration : omega', [rad/s^2]
+        speed
+            omega, [rad/s]
+        acceleration
+            omega', [rad/s^2]
 
         Returns
         -------
-        P_B : load pressure relative to the tank (Eq. 12), [Pa]; of the broadcast shape
+        P_B : FloatArray
+            load pressure relative to the tank (Eq. 12), [Pa]; of the broadcast shape
         """
         return dynamics.load_pressure_from_motion(self.a, self.b, self.supply_pressure, speed, acceleration,
                                                   self.rotor_inertia, self.viscosity, self.mechanical_loss,
@@ -291,11 +305,13 @@ class ResponseSignal:
 
         Parameters
         ----------
-        t : time since the signal's start, [s]
+        t
+            time since the signal's start, [s]
 
         Returns
         -------
-        value : f(t), in the signal's unit
+        value : float
+            f(t), in the signal's unit
         """
         E_C, E_S = dynamics.free_response_basis_at(t, self.omega_n, self.zeta)
         return self.offset + self.slope * t + self.y0 * E_C + (self.y1 + self.zeta * self.omega_n * self.y0) * E_S
@@ -305,7 +321,8 @@ class ResponseSignal:
 
         Returns
         -------
-        derivative : ResponseSignal, in the signal's unit per second
+        derivative : ResponseSignal
+            ResponseSignal, in the signal's unit per second
         """
         y2 = -2.0 * self.zeta * self.omega_n * self.y1 - self.omega_n**2 * self.y0
         return ResponseSignal(self.slope, self.y1, y2, self.omega_n, self.zeta)
@@ -317,11 +334,13 @@ class ResponseSignal:
 
         Parameters
         ----------
-        horizon : the end of the times searched, [s]
+        horizon
+            the end of the times searched, [s]
 
         Returns
         -------
-        times : the extrema's times, ascending, [s], shape (n,)
+        times : FloatArray
+            the extrema's times, ascending, [s], shape (n,)
         """
         if self.slope == 0.0:
             return self.derivative().free_zeros(horizon)
@@ -333,11 +352,13 @@ class ResponseSignal:
 
         Parameters
         ----------
-        horizon : the end of the times searched, [s]
+        horizon
+            the end of the times searched, [s]
 
         Returns
         -------
-        times : the zeros' times, ascending, [s], shape (n,)
+        times : FloatArray
+            the zeros' times, ascending, [s], shape (n,)
         """
         if self.offset == 0.0 and self.slope == 0.0:
             return self.free_zeros(horizon)
@@ -359,11 +380,13 @@ class ResponseSignal:
 
         Parameters
         ----------
-        horizon : the end of the times searched, [s]
+        horizon
+            the end of the times searched, [s]
 
         Returns
         -------
-        times : the free part's zeros, ascending, [s], shape (n,)
+        times : FloatArray
+            the free part's zeros, ascending, [s], shape (n,)
         """
         first, spacing = (float(x) for x in dynamics.first_free_zero(self.y0, self.y1, self.omega_n, self.zeta))
         if not first <= horizon:
@@ -386,11 +409,13 @@ class ResponseSignal:
 
         Parameters
         ----------
-        level : the bound on ``|y|``, in the signal's unit
+        level
+            the bound on ``|y|``, in the signal's unit
 
         Returns
         -------
-        time : a time after which ``|y| < level``, [s]; inf as above
+        time : float
+            a time after which ``|y| < level``, [s]; inf as above
         """
         wn, z, g0, g1 = self.omega_n, self.zeta, self.y0, self.y1
         if level <= 0.0 or z <= 0.0 or wn <= 0.0:
@@ -414,11 +439,13 @@ class ResponseSignal:
 
         Parameters
         ----------
-        horizon : the end of the times searched, [s]
+        horizon
+            the end of the times searched, [s]
 
         Returns
         -------
-        time : the crossing's time, [s]; None where there is none
+        time : float | None
+            the crossing's time, [s]; None where there is none
         """
         scale = horizon * START_GUARD
         extrema = self.extrema(horizon)
@@ -449,12 +476,15 @@ class Phase:
 
         Parameters
         ----------
-        times : absolute times inside the phase, [s]
+        times
+            absolute times inside the phase, [s]
 
         Returns
         -------
-        omega : rotor speed, [rad/s]; of the shape of ``times``
-        P_B : load pressure relative to the tank, [Pa]; of the shape of ``times``
+        omega : FloatArray
+            rotor speed, [rad/s]; of the shape of ``times``
+        P_B : FloatArray
+            load pressure relative to the tank, [Pa]; of the shape of ``times``
         """
         return self.evaluate_from_start(np.asarray(times, dtype=float) - self.start)
 
@@ -463,12 +493,15 @@ class Phase:
 
         Parameters
         ----------
-        tau : time since the phase's start, [s]
+        tau
+            time since the phase's start, [s]
 
         Returns
         -------
-        omega : rotor speed, [rad/s]; of the shape of ``tau``
-        P_B : load pressure relative to the tank, [Pa]; of the shape of ``tau``
+        omega : FloatArray
+            rotor speed, [rad/s]; of the shape of ``tau``
+        P_B : FloatArray
+            load pressure relative to the tank, [Pa]; of the shape of ``tau``
         """
         s = self.system
         if self.kind == SLIDE:
@@ -484,11 +517,13 @@ class Phase:
 
         Parameters
         ----------
-        times : absolute times inside the phase, [s]
+        times
+            absolute times inside the phase, [s]
 
         Returns
         -------
-        V_c : void volume, [m^3]; of the shape of ``times``
+        V_c : FloatArray
+            void volume, [m^3]; of the shape of ``times``
         """
         tau = np.asarray(times, dtype=float) - self.start
         if self.kind != CAVITY:
@@ -528,14 +563,19 @@ def slide_signals(s: SlideSystem, speed: float, pressure: float) -> tuple[Respon
 
     Parameters
     ----------
-    s : SlideSystem, the point's constants (SI)
-    speed : omega at the slide's start, [rad/s]
-    pressure : P_B at the slide's start, relative to the tank, [Pa]
+    s
+        SlideSystem, the point's constants (SI)
+    speed
+        omega at the slide's start, [rad/s]
+    pressure
+        P_B at the slide's start, relative to the tank, [Pa]
 
     Returns
     -------
-    omega : ResponseSignal of the rotor speed, [rad/s]
-    P_B : ResponseSignal of the load pressure, [Pa]
+    omega : ResponseSignal
+        ResponseSignal of the rotor speed, [rad/s]
+    P_B : ResponseSignal
+        ResponseSignal of the load pressure, [Pa]
     """
     wn, zeta, w0 = s.natural_frequency, s.damping_ratio, s.steady_speed
     v0 = s.acceleration(speed, pressure)
@@ -797,11 +837,13 @@ class Simulation:
 
         Parameters
         ----------
-        index : phase numbers, [-]
+        index
+            phase numbers, [-]
 
         Returns
         -------
-        templates : the phase number each copies, [-]; of the shape of ``index``
+        templates : NDArray[np.intp]
+            the phase number each copies, [-]; of the shape of ``index``
         """
         if self.repeats is None:
             return index
@@ -820,11 +862,13 @@ class Simulation:
 
         Parameters
         ----------
-        k : a phase number, [-]
+        k
+            a phase number, [-]
 
         Returns
         -------
-        copy : whether it copies an earlier phase
+        copy : bool
+            whether it copies an earlier phase
         """
         return self.repeats is not None and self.repeats[0] + self.repeats[1] <= k < self.repeats[2]
 
@@ -871,13 +915,17 @@ class Simulation:
 
         Parameters
         ----------
-        times : times in ``[0, duration]``, [s], shape (n,)
+        times
+            times in ``[0, duration]``, [s], shape (n,)
 
         Returns
         -------
-        omega : rotor speed, [rad/s], shape (n,)
-        P_B : load pressure relative to the tank, [Pa], shape (n,)
-        kind : the phase kind at each time (str), shape (n,)
+        omega : FloatArray
+            rotor speed, [rad/s], shape (n,)
+        P_B : FloatArray
+            load pressure relative to the tank, [Pa], shape (n,)
+        kind : NDArray[np.object_]
+            the phase kind at each time (str), shape (n,)
         """
         return self._trace_grouped(*self._grouped(np.asarray(times, dtype=float)))
 
@@ -904,11 +952,13 @@ class Simulation:
 
         Parameters
         ----------
-        times : times in ``[0, duration]``, [s], shape (n,)
+        times
+            times in ``[0, duration]``, [s], shape (n,)
 
         Returns
         -------
-        trace : TraceResult, the response at ``times``, SI
+        trace : TraceResult
+            TraceResult, the response at ``times``, SI
         """
         times = np.asarray(times, dtype=float)
         states, phase = self.samples(times)
@@ -920,11 +970,13 @@ class Simulation:
 
         Parameters
         ----------
-        times : times in ``[0, duration]``, [s], shape (n,)
+        times
+            times in ``[0, duration]``, [s], shape (n,)
 
         Returns
         -------
-        samples : TraceSamples, the response at ``times`` when asked, SI
+        samples : TraceSamples
+            TraceSamples, the response at ``times`` when asked, SI
         """
         times = np.asarray(times, dtype=float)
         return TraceSamples(times, self._findings(times[:0]), self.samples, self.column)
@@ -945,12 +997,15 @@ class Simulation:
 
         Parameters
         ----------
-        times : times in ``[0, duration]``, [s], shape (n,)
+        times
+            times in ``[0, duration]``, [s], shape (n,)
 
         Returns
         -------
-        states : ``speed`` [rad/s], ``load_pressure`` [Pa], ``cavity_volume`` [m^3], each of shape (n,)
-        kinds : the phase kind at each time (str), shape (n,)
+        states : dict[str, FloatArray]
+            ``speed`` [rad/s], ``load_pressure`` [Pa], ``cavity_volume`` [m^3], each of shape (n,)
+        kinds : NDArray[np.object_]
+            the phase kind at each time (str), shape (n,)
         """
         times = np.asarray(times, dtype=float)
         speed, pressure, volume = np.empty_like(times), np.empty_like(times), np.empty_like(times)
@@ -969,12 +1024,15 @@ class Simulation:
 
         Parameters
         ----------
-        times : times in ``[0, duration]``, [s], shape (n,)
-        name : ``speed``, ``load_pressure``, ``cavity_volume`` or ``phase``
+        times
+            times in ``[0, duration]``, [s], shape (n,)
+        name
+            ``speed``, ``load_pressure``, ``cavity_volume`` or ``phase``
 
         Returns
         -------
-        column : the column at ``times`` ([rad/s], [Pa], [m^3] or the phase kind), shape (n,)
+        column : NDArray[Any]
+            the column at ``times`` ([rad/s], [Pa], [m^3] or the phase kind), shape (n,)
         """
         times = np.asarray(times, dtype=float)
         values = np.empty(times.shape, dtype=object if name == "phase" else np.float64)
@@ -995,11 +1053,13 @@ class Simulation:
 
         Parameters
         ----------
-        times : times in ``[0, duration]``, [s]
+        times
+            times in ``[0, duration]``, [s]
 
         Returns
         -------
-        V_c : void volume, [m^3]; of the shape of ``times``
+        V_c : FloatArray
+            void volume, [m^3]; of the shape of ``times``
         """
         return self._cavity_volume_grouped(*self._grouped(np.asarray(times, dtype=float)))
 
@@ -1025,11 +1085,13 @@ class Simulation:
 
         Parameters
         ----------
-        start, end : the window, inside the duration, [s]
+        start, end
+            the window, inside the duration, [s]
 
         Returns
         -------
-        omega_min : lowest rotor speed over the window, [rad/s]
+        omega_min : float
+            lowest rotor speed over the window, [rad/s]
         """
         times = [start, end]
         for phase in self.phases:
@@ -1053,7 +1115,8 @@ class Simulation:
 
         Returns
         -------
-        responses : one ``(time [s], flow [m^3/s], lowest speed [rad/s], stops [-], ramp time [s])`` a load change
+        responses : list[tuple[float, float, float, int, float]]
+            one ``(time [s], flow [m^3/s], lowest speed [rad/s], stops [-], ramp time [s])`` a load change
         """
         steps = [step for step in self.load_steps if step[0] < self.duration]
         found = []
@@ -1159,17 +1222,25 @@ def simulate_stick_slip(system: SlideSystem, duration: float, cavitation: Cavita
 
     Parameters
     ----------
-    system : SlideSystem, the point's constants (SI)
-    duration : the response's end, [s]
-    cavitation : the load's cavitation model (``cavity``, ``clamp`` or ``ignore``)
-    until_stop : whether to end at the first stop
-    steady_start : whether to start from the steady state instead of breakaway
-    load_steps : ``(time [s], flow [m^3/s])`` steps and ``(time [s], flow [m^3/s], over [s])`` ramps of the demand
-    repeat : whether to copy the cycle of a periodic motion
+    system
+        SlideSystem, the point's constants (SI)
+    duration
+        the response's end, [s]
+    cavitation
+        the load's cavitation model (``cavity``, ``clamp`` or ``ignore``)
+    until_stop
+        whether to end at the first stop
+    steady_start
+        whether to start from the steady state instead of breakaway
+    load_steps
+        ``(time [s], flow [m^3/s])`` steps and ``(time [s], flow [m^3/s], over [s])`` ramps of the demand
+    repeat
+        whether to copy the cycle of a periodic motion
 
     Returns
     -------
-    simulation : Simulation, the response's phases and what it found
+    simulation : Simulation
+        Simulation, the response's phases and what it found
     """
     if cavitation not in CAVITATION_MODES:
         raise InputError(f"cavitation is one of {', '.join(map(repr, CAVITATION_MODES))}, not {cavitation!r}")

@@ -81,12 +81,15 @@ def cavitation_codes(models: Sequence[str] | str, count: int) -> IntArray:
 
     Parameters
     ----------
-    models : the cavitation model (``cavity``, ``clamp``, ``ignore``), one for all or one a point
-    count : the number of points
+    models
+        the cavitation model (``cavity``, ``clamp``, ``ignore``), one for all or one a point
+    count
+        the number of points
 
     Returns
     -------
-    codes : each point's code, shape (count,)
+    codes : IntArray
+        each point's code, shape (count,)
     """
     listed = [models] * count if isinstance(models, str) else list(models)
     return np.array([_CODES[Cavitation(m)] for m in listed], dtype=np.intp)
@@ -118,11 +121,13 @@ class SlideSystems:
 
         Parameters
         ----------
-        systems : the points' SlideSystem (SI)
+        systems
+            the points' SlideSystem (SI)
 
         Returns
         -------
-        systems : SlideSystems, one array a field, shape (points,)
+        systems : SlideSystems
+            SlideSystems, one array a field, shape (points,)
         """
         return cls(**{f.name: np.array([getattr(s, f.name) for s in systems], dtype=float)
                       for f in dataclasses.fields(cls)})
@@ -136,14 +141,19 @@ class SlideSystems:
 
         Parameters
         ----------
-        transformer : Transformer, the machines (SI; fields arrays of ``count`` or scalars)
-        fluid : Fluid, the oil (SI)
-        conditions : OperatingConditions, the operating points (SI)
-        count : the number of points
+        transformer
+            Transformer, the machines (SI; fields arrays of ``count`` or scalars)
+        fluid
+            Fluid, the oil (SI)
+        conditions
+            OperatingConditions, the operating points (SI)
+        count
+            the number of points
 
         Returns
         -------
-        systems : SlideSystems, one array a field, shape (count,)
+        systems : SlideSystems
+            SlideSystems, one array a field, shape (count,)
         """
         point = assess_points(transformer, fluid, conditions)
 
@@ -167,11 +177,13 @@ class SlideSystems:
 
         Parameters
         ----------
-        parts : the SlideSystems to join, in order
+        parts
+            the SlideSystems to join, in order
 
         Returns
         -------
-        systems : SlideSystems, the parts' points one after another
+        systems : SlideSystems
+            SlideSystems, the parts' points one after another
         """
         return cls(**{f.name: np.concatenate([getattr(part, f.name) for part in parts])
                       for f in dataclasses.fields(cls)})
@@ -184,12 +196,15 @@ class SlideSystems:
 
         Parameters
         ----------
-        rows : the points to take (an index array)
-        **changes : the fields replaced, SI, each an array of ``len(rows)``
+        rows
+            the points to take (an index array)
+        **changes
+            the fields replaced, SI, each an array of ``len(rows)``
 
         Returns
         -------
-        systems : SlideSystems, shape (len(rows),)
+        systems : SlideSystems
+            SlideSystems, shape (len(rows),)
         """
         values = {f.name: getattr(self, f.name)[rows] for f in dataclasses.fields(self)}
         return SlideSystems(**{**values, **changes})
@@ -199,11 +214,13 @@ class SlideSystems:
 
         Parameters
         ----------
-        k : the point's index
+        k
+            the point's index
 
         Returns
         -------
-        system : SlideSystem, point ``k`` (SI)
+        system : SlideSystem
+            SlideSystem, point ``k`` (SI)
         """
         from hydrocreep.engines.exact import SlideSystem
 
@@ -214,12 +231,15 @@ class SlideSystems:
 
         Parameters
         ----------
-        speed : omega, [rad/s]
-        acceleration : omega', [rad/s^2]
+        speed
+            omega, [rad/s]
+        acceleration
+            omega', [rad/s^2]
 
         Returns
         -------
-        P_B : load pressure relative to the tank (Eq. 12), [Pa], shape (points,)
+        P_B : FloatArray
+            load pressure relative to the tank (Eq. 12), [Pa], shape (points,)
         """
         return dynamics.load_pressure_from_motion(self.a, self.b, self.supply_pressure, speed, acceleration,
                                                   self.rotor_inertia, self.viscosity, self.mechanical_loss,
@@ -321,14 +341,19 @@ def brentq_arrays(f: Callable[[IntArray, FloatArray], FloatArray], a: FloatArray
 
     Parameters
     ----------
-    f : ``f(rows, x)``, the functions of the elements ``rows`` (an index array) at ``x``
-    a, b : each element's bracket, in the unit of x, shape (elements,)
-    xtol, rtol : the absolute (in x's unit) and relative [-] tolerances of :func:`~hydrocreep.engines.roots.brentq`
-    maxiter : the steps allowed
+    f
+        ``f(rows, x)``, the functions of the elements ``rows`` (an index array) at ``x``
+    a, b
+        each element's bracket, in the unit of x, shape (elements,)
+    xtol, rtol
+        the absolute (in x's unit) and relative [-] tolerances of :func:`~hydrocreep.engines.roots.brentq`
+    maxiter
+        the steps allowed
 
     Returns
     -------
-    x : each element's root, in the unit of ``a``, shape (elements,)
+    x : FloatArray
+        each element's root, in the unit of ``a``, shape (elements,)
     """
     return brent_arrays(f, a, b, xtol, rtol, maxiter, _FLOAT_TAIL)[0]
 
@@ -668,15 +693,21 @@ def first_stops(systems: SlideSystems, speed: FloatArray, pressure: FloatArray, 
 
     Parameters
     ----------
-    systems : SlideSystems, the points' constants (SI)
-    speed : omega at t = 0, [rad/s], shape (points,)
-    pressure : P_B at t = 0, relative to the tank, [Pa], shape (points,)
-    duration : each point's horizon, [s], shape (points,)
-    codes : each point's cavitation model (:func:`cavitation_codes`)
+    systems
+        SlideSystems, the points' constants (SI)
+    speed
+        omega at t = 0, [rad/s], shape (points,)
+    pressure
+        P_B at t = 0, relative to the tank, [Pa], shape (points,)
+    duration
+        each point's horizon, [s], shape (points,)
+    codes
+        each point's cavitation model (:func:`cavitation_codes`)
 
     Returns
     -------
-    times : each point's first stop, [s]; inf without one within ``duration``, shape (points,)
+    times : FloatArray
+        each point's first stop, [s]; inf without one within ``duration``, shape (points,)
     """
     return _run(systems, speed, pressure, duration, codes, exact=True).stop
 
@@ -688,15 +719,21 @@ def stops_within(systems: SlideSystems, speed: FloatArray, pressure: FloatArray,
 
     Parameters
     ----------
-    systems : SlideSystems, the points' constants (SI)
-    speed : omega at t = 0, [rad/s], shape (points,)
-    pressure : P_B at t = 0, relative to the tank, [Pa], shape (points,)
-    duration : each point's horizon, [s], shape (points,)
-    codes : each point's cavitation model (:func:`cavitation_codes`)
+    systems
+        SlideSystems, the points' constants (SI)
+    speed
+        omega at t = 0, [rad/s], shape (points,)
+    pressure
+        P_B at t = 0, relative to the tank, [Pa], shape (points,)
+    duration
+        each point's horizon, [s], shape (points,)
+    codes
+        each point's cavitation model (:func:`cavitation_codes`)
 
     Returns
     -------
-    stops : bool, whether each point stops within ``duration``, shape (points,)
+    stops : BoolArray
+        bool, whether each point stops within ``duration``, shape (points,)
     """
     return np.asarray(np.isfinite(_run(systems, speed, pressure, duration, codes, exact=False).stop), dtype=bool)
 
@@ -711,15 +748,21 @@ def lowest_speeds_within(systems: SlideSystems, speed: FloatArray, pressure: Flo
 
     Parameters
     ----------
-    systems : SlideSystems, the points' constants (SI)
-    speed : omega at t = 0, [rad/s], shape (points,)
-    pressure : P_B at t = 0, relative to the tank, [Pa], shape (points,)
-    duration : each point's horizon, [s], shape (points,)
-    codes : each point's cavitation model (:func:`cavitation_codes`)
+    systems
+        SlideSystems, the points' constants (SI)
+    speed
+        omega at t = 0, [rad/s], shape (points,)
+    pressure
+        P_B at t = 0, relative to the tank, [Pa], shape (points,)
+    duration
+        each point's horizon, [s], shape (points,)
+    codes
+        each point's cavitation model (:func:`cavitation_codes`)
 
     Returns
     -------
-    speeds : each point's signed least speed, [rad/s], shape (points,)
+    speeds : FloatArray
+        each point's signed least speed, [rad/s], shape (points,)
     """
     run = _run(systems, speed, pressure, duration, codes, exact=False, lowest=True)
     assert run.lowest is not None
@@ -769,13 +812,17 @@ class StartUps:
 
         Parameters
         ----------
-        systems : SlideSystems, the points' constants (SI)
-        duration : each point's horizon, [s], shape (points,)
-        codes : each point's cavitation model (:func:`cavitation_codes`)
+        systems
+            SlideSystems, the points' constants (SI)
+        duration
+            each point's horizon, [s], shape (points,)
+        codes
+            each point's cavitation model (:func:`cavitation_codes`)
 
         Returns
         -------
-        runs : StartUps, each point from rest at its breakaway pressure (Eq. 14)
+        runs : StartUps
+            StartUps, each point from rest at its breakaway pressure (Eq. 14)
         """
         return cls(systems, np.zeros(len(systems)), systems.start_pressure, duration, codes)
 
@@ -786,11 +833,13 @@ def lowest_speeds_of(requests: Sequence[StartUps]) -> list[FloatArray]:
 
     Parameters
     ----------
-    requests : the StartUps of a round, one a search stage
+    requests
+        the StartUps of a round, one a search stage
 
     Returns
     -------
-    speeds : list, one array a request: each point's signed least speed, [rad/s]
+    speeds : list[FloatArray]
+        list, one array a request: each point's signed least speed, [rad/s]
     """
     sizes = [len(request.systems) for request in requests]
     found = lowest_speeds_within(SlideSystems.joined([r.systems for r in requests]),
@@ -804,13 +853,17 @@ def start_up_stops(systems: SlideSystems, duration: FloatArray, codes: IntArray)
 
     Parameters
     ----------
-    systems : SlideSystems, the points' constants (SI)
-    duration : each point's horizon, [s], shape (points,)
-    codes : each point's cavitation model (:func:`cavitation_codes`)
+    systems
+        SlideSystems, the points' constants (SI)
+    duration
+        each point's horizon, [s], shape (points,)
+    codes
+        each point's cavitation model (:func:`cavitation_codes`)
 
     Returns
     -------
-    stops : bool, whether each start-up stops within ``duration``, shape (points,)
+    stops : BoolArray
+        bool, whether each start-up stops within ``duration``, shape (points,)
     """
     return stops_within(systems, np.zeros(len(systems)), systems.start_pressure, duration, codes)
 
@@ -821,12 +874,16 @@ def start_up_lowest_speeds(systems: SlideSystems, duration: FloatArray, codes: I
 
     Parameters
     ----------
-    systems : SlideSystems, the points' constants (SI)
-    duration : each point's horizon, [s], shape (points,)
-    codes : each point's cavitation model (:func:`cavitation_codes`)
+    systems
+        SlideSystems, the points' constants (SI)
+    duration
+        each point's horizon, [s], shape (points,)
+    codes
+        each point's cavitation model (:func:`cavitation_codes`)
 
     Returns
     -------
-    speeds : each start-up's signed least speed, [rad/s], shape (points,)
+    speeds : FloatArray
+        each start-up's signed least speed, [rad/s], shape (points,)
     """
     return lowest_speeds_of([StartUps.from_breakaway(systems, duration, codes)])[0]

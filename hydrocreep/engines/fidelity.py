@@ -129,11 +129,13 @@ def start_up_horizon(natural_frequency: Any) -> Any:
 
     Parameters
     ----------
-    natural_frequency : omega_n (Eq. 15), [rad/s], a float or an array
+    natural_frequency
+        omega_n (Eq. 15), [rad/s], a float or an array
 
     Returns
     -------
-    horizon : the simulated time, [s], of the shape of ``natural_frequency``
+    horizon : Any
+        the simulated time, [s], of the shape of ``natural_frequency``
     """
     return HORIZON_PERIODS * 2.0 * math.pi / natural_frequency
 
@@ -151,15 +153,21 @@ def engine_margin(stops: Callable[[float], bool], limit: float, rtol: float = MA
 
     Parameters
     ----------
-    stops : ``stops(k)``, whether the start-up with the breakaway impulse scaled by k [-] stops
-    limit : the largest factor the impulse may grow to (:func:`breakaway_limit`), [-]
-    rtol : the search's relative width in k, [-]
-    gate : the ``min_margin`` tried first, [-], or None
+    stops
+        ``stops(k)``, whether the start-up with the breakaway impulse scaled by k [-] stops
+    limit
+        the largest factor the impulse may grow to (:func:`breakaway_limit`), [-]
+    rtol
+        the search's relative width in k, [-]
+    gate
+        the ``min_margin`` tried first, [-], or None
 
     Returns
     -------
-    margin : k*, the largest factor known not to stop, [-]
-    limited_by : what limits it, ``creep`` or ``breakaway``
+    margin : float
+        k*, the largest factor known not to stop, [-]
+    limited_by : str
+        what limits it, ``creep`` or ``breakaway``
     """
     search = margin_search(limit, rtol, gate)   # one value a round: sent bools, it never asks a pair
     try:
@@ -191,18 +199,24 @@ def margin_search(limit: float, rtol: float = MARGIN_RTOL, gate: float | None = 
 
     Parameters
     ----------
-    limit : the largest factor the impulse may grow to (:func:`breakaway_limit`), [-]
-    rtol : the search's relative width in k, [-]
-    gate : the ``min_margin`` tried first, [-], or None
-    together : whether k = 1 and the gate are tried in one round
+    limit
+        the largest factor the impulse may grow to (:func:`breakaway_limit`), [-]
+    rtol
+        the search's relative width in k, [-]
+    gate
+        the ``min_margin`` tried first, [-], or None
+    together
+        whether k = 1 and the gate are tried in one round
 
     Yields
     ------
-    k : a factor on the breakaway impulse to try, [-], or a tuple of them
+    k : float | tuple[float, ...]
+        a factor on the breakaway impulse to try, [-], or a tuple of them
 
     Receives
     --------
-    stops : whether the start-up stops (bool), or the engine's signed least speed, [rad/s]; a tuple for a tuple
+    stops
+        whether the start-up stops (bool), or the engine's signed least speed, [rad/s]; a tuple for a tuple
 
     Returns
     -------
@@ -273,15 +287,20 @@ def engine_margins(stops: Callable[[np.ndarray, np.ndarray], np.ndarray], limits
 
     Parameters
     ----------
-    stops : ``stops(points, factors)`` -> whether each start-up stops (bool array), or the engine's
+    stops
+        ``stops(points, factors)`` -> whether each start-up stops (bool array), or the engine's
         signed least speeds, [rad/s]; factors [-]
-    limits : each point's largest factor (:func:`breakaway_limit`), [-]
-    gates : each point's ``min_margin`` tried first, [-], or None
-    rtol : the searches' relative width in k, [-]
+    limits
+        each point's largest factor (:func:`breakaway_limit`), [-]
+    gates
+        each point's ``min_margin`` tried first, [-], or None
+    rtol
+        the searches' relative width in k, [-]
 
     Returns
     -------
-    margins : list of (k* [-], what limits it), one a point, in order
+    margins : list[tuple[float, str]]
+        list of (k* [-], what limits it), one a point, in order
     """
     from hydrocreep.engines.searches import advance_together
 
@@ -296,11 +315,13 @@ def breakaway_limit(system: Any) -> float:
 
     Parameters
     ----------
-    system : SlideSystem, the point's constants (SI)
+    system
+        SlideSystem, the point's constants (SI)
 
     Returns
     -------
-    limit : the factor on the breakaway impulse at the cavitation floor, [-]
+    limit : float
+        the factor on the breakaway impulse at the cavitation floor, [-]
     """
     if not system.impulse_torque > 0:
         return math.inf
@@ -323,17 +344,25 @@ def nonlinear_judgement(transformer: Transformer, fluid: Fluid, conditions: Oper
 
     Parameters
     ----------
-    transformer : Transformer, the machine (SI, scalar fields)
-    fluid : Fluid, the oil (SI)
-    conditions : OperatingConditions, one operating point (SI)
-    cavitation : the cavitation model (:class:`~hydrocreep.model.modes.Cavitation`)
-    with_margin : whether the margin k* is searched (else the verdict alone)
-    gate : the ``min_margin`` the margin is compared with, [-], or None
-    shortcut : whether the closed form answers where it is the engine's answer
+    transformer
+        Transformer, the machine (SI, scalar fields)
+    fluid
+        Fluid, the oil (SI)
+    conditions
+        OperatingConditions, one operating point (SI)
+    cavitation
+        the cavitation model (:class:`~hydrocreep.model.modes.Cavitation`)
+    with_margin
+        whether the margin k* is searched (else the verdict alone)
+    gate
+        the ``min_margin`` the margin is compared with, [-], or None
+    shortcut
+        whether the closed form answers where it is the engine's answer
 
     Returns
     -------
-    judgement : EngineJudgement, the verdict, margin k* [-] and what limits it
+    judgement : EngineJudgement
+        EngineJudgement, the verdict, margin k* [-] and what limits it
     """
     from hydrocreep.engines.exact import SlideSystem
 
@@ -376,15 +405,21 @@ def nonlinear_passes(transformer: Transformer, fluid: Fluid, conditions: Operati
 
     Parameters
     ----------
-    transformer : Transformer, the machine (SI, scalar fields)
-    fluid : Fluid, the oil (SI)
-    conditions : OperatingConditions, one operating point (SI)
-    gate : the least margin k* that passes, [-]
-    cavitation : the cavitation model
+    transformer
+        Transformer, the machine (SI, scalar fields)
+    fluid
+        Fluid, the oil (SI)
+    conditions
+        OperatingConditions, one operating point (SI)
+    gate
+        the least margin k* that passes, [-]
+    cavitation
+        the cavitation model
 
     Returns
     -------
-    passes : bool, whether the point is stable with a margin of at least ``gate``
+    passes : bool
+        bool, whether the point is stable with a margin of at least ``gate``
     """
     from hydrocreep.engines.exact import SlideSystem
 
@@ -402,15 +437,21 @@ def nonlinear_passes_all(transformer: Transformer, fluid: Fluid, conditions: Ope
 
     Parameters
     ----------
-    transformer : Transformer, the machines (SI; fields scalars or arrays of ``len(gates)``)
-    fluid : Fluid, the oil (SI)
-    conditions : OperatingConditions, the operating points (SI)
-    gates : each point's least margin k* that passes, [-]
-    cavitation : each point's cavitation model
+    transformer
+        Transformer, the machines (SI; fields scalars or arrays of ``len(gates)``)
+    fluid
+        Fluid, the oil (SI)
+    conditions
+        OperatingConditions, the operating points (SI)
+    gates
+        each point's least margin k* that passes, [-]
+    cavitation
+        each point's cavitation model
 
     Returns
     -------
-    passes : bool array, shape (points,)
+    passes : np.ndarray
+        bool array, shape (points,)
     """
     found: np.ndarray = gate_speeds(transformer, fluid, conditions, gates, cavitation, measured=False) > 0.0
     return found
@@ -425,16 +466,23 @@ def gate_speeds(transformer: Transformer, fluid: Fluid, conditions: OperatingCon
 
     Parameters
     ----------
-    transformer : Transformer, the machines (SI; fields scalars or arrays of ``len(gates)``)
-    fluid : Fluid, the oil (SI)
-    conditions : OperatingConditions, the operating points (SI)
-    gates : each point's least margin k* that passes, [-]
-    cavitation : each point's cavitation model
-    measured : whether the least speed is simulated (else only its sign, +1 or 0)
+    transformer
+        Transformer, the machines (SI; fields scalars or arrays of ``len(gates)``)
+    fluid
+        Fluid, the oil (SI)
+    conditions
+        OperatingConditions, the operating points (SI)
+    gates
+        each point's least margin k* that passes, [-]
+    cavitation
+        each point's cavitation model
+    measured
+        whether the least speed is simulated (else only its sign, +1 or 0)
 
     Returns
     -------
-    speeds : each start-up's least speed, [rad/s] (or +1/0 without ``measured``), shape (points,)
+    speeds : np.ndarray
+        each start-up's least speed, [rad/s] (or +1/0 without ``measured``), shape (points,)
     """
     from hydrocreep.engines.exact_batch import SlideSystems, cavitation_codes, start_up_lowest_speeds, start_up_stops
 
@@ -462,15 +510,21 @@ def nonlinear_verdicts(
 
     Parameters
     ----------
-    transformer : Transformer, the machines (SI; fields scalars or arrays of one length)
-    fluid : Fluid, the oil (SI)
-    conditions : OperatingConditions, the operating points (SI)
-    linear : each point's closed-form verdict (Sec. IV)
-    cavitation : the cavitation model, or one a point
+    transformer
+        Transformer, the machines (SI; fields scalars or arrays of one length)
+    fluid
+        Fluid, the oil (SI)
+    conditions
+        OperatingConditions, the operating points (SI)
+    linear
+        each point's closed-form verdict (Sec. IV)
+    cavitation
+        the cavitation model, or one a point
 
     Returns
     -------
-    verdicts : list of Verdict, one a point
+    verdicts : list[Verdict]
+        list of Verdict, one a point
     """
     return [j.verdict for j in nonlinear_judgements(transformer, fluid, conditions, linear, cavitation, False)]
 
@@ -484,18 +538,27 @@ def nonlinear_judgements(
 
     Parameters
     ----------
-    transformer : Transformer, the machines (SI; fields scalars or arrays of one length)
-    fluid : Fluid, the oil (SI)
-    conditions : OperatingConditions, the operating points (SI)
-    linear : each point's closed-form verdict (Sec. IV)
-    cavitation : the cavitation model, or one a point
-    with_margin : whether the margins k* are searched (else the verdicts alone)
-    gates : each point's ``min_margin``, [-], or None
-    shortcut : whether the closed form answers where it is the engine's answer
+    transformer
+        Transformer, the machines (SI; fields scalars or arrays of one length)
+    fluid
+        Fluid, the oil (SI)
+    conditions
+        OperatingConditions, the operating points (SI)
+    linear
+        each point's closed-form verdict (Sec. IV)
+    cavitation
+        the cavitation model, or one a point
+    with_margin
+        whether the margins k* are searched (else the verdicts alone)
+    gates
+        each point's ``min_margin``, [-], or None
+    shortcut
+        whether the closed form answers where it is the engine's answer
 
     Returns
     -------
-    judgements : list of EngineJudgement, one a point
+    judgements : list[EngineJudgement]
+        list of EngineJudgement, one a point
     """
     from hydrocreep.engines.searches import engine_answer, run_alone
 
@@ -520,22 +583,32 @@ def nonlinear_judgements_staged(
 
     Parameters
     ----------
-    transformer : Transformer, the machines (SI; fields scalars or arrays of one length)
-    fluid : Fluid, the oil (SI)
-    conditions : OperatingConditions, the operating points (SI)
-    linear : each point's closed-form verdict (Sec. IV)
-    cavitation : the cavitation model, or one a point
-    with_margin : whether the margins k* are searched (else the verdicts alone)
-    gates : each point's ``min_margin``, [-], or None
-    shortcut : whether the closed form answers where it is the engine's answer
+    transformer
+        Transformer, the machines (SI; fields scalars or arrays of one length)
+    fluid
+        Fluid, the oil (SI)
+    conditions
+        OperatingConditions, the operating points (SI)
+    linear
+        each point's closed-form verdict (Sec. IV)
+    cavitation
+        the cavitation model, or one a point
+    with_margin
+        whether the margins k* are searched (else the verdicts alone)
+    gates
+        each point's ``min_margin``, [-], or None
+    shortcut
+        whether the closed form answers where it is the engine's answer
 
     Yields
     ------
-    stage : Stage, the margin searches; sent their results
+    stage : Stage
+        Stage, the margin searches; sent their results
 
     Returns
     -------
-    judgements : list of EngineJudgement, one a point
+    judgements : Staged[list[EngineJudgement]]
+        list of EngineJudgement, one a point
     """
     from hydrocreep.engines.exact_batch import SlideSystems, cavitation_codes
 
@@ -594,16 +667,23 @@ def throttle_judgement(transformer: Transformer, fluid: Fluid, conditions: Opera
 
     Parameters
     ----------
-    transformer : Transformer, the machine (SI, scalar fields)
-    fluid : Fluid, the oil (SI)
-    conditions : OperatingConditions, one operating point (SI)
-    coefficient : the throttle's K in Q_B = K sqrt(P_B), [m^3/s/Pa^0.5]
-    with_margin : whether the margin k* is searched (else the verdict alone)
-    gate : the ``min_margin`` the margin is compared with, [-], or None
+    transformer
+        Transformer, the machine (SI, scalar fields)
+    fluid
+        Fluid, the oil (SI)
+    conditions
+        OperatingConditions, one operating point (SI)
+    coefficient
+        the throttle's K in Q_B = K sqrt(P_B), [m^3/s/Pa^0.5]
+    with_margin
+        whether the margin k* is searched (else the verdict alone)
+    gate
+        the ``min_margin`` the margin is compared with, [-], or None
 
     Returns
     -------
-    judgement : EngineJudgement, the verdict, margin k* [-] and what limits it
+    judgement : EngineJudgement
+        EngineJudgement, the verdict, margin k* [-] and what limits it
     """
     from hydrocreep.engines.exact import SlideSystem
     from hydrocreep.engines.numerical import simulate_numerically
@@ -631,15 +711,21 @@ def throttle_verdict(transformer: Transformer, fluid: Fluid, conditions: Operati
 
     Parameters
     ----------
-    transformer : Transformer, the machine (SI, scalar fields)
-    fluid : Fluid, the oil (SI)
-    conditions : OperatingConditions, one operating point (SI)
-    coefficient : the throttle's K in Q_B = K sqrt(P_B), [m^3/s/Pa^0.5]
-    pistons : whether the pistons are discrete (:func:`piston_judgement`)
+    transformer
+        Transformer, the machine (SI, scalar fields)
+    fluid
+        Fluid, the oil (SI)
+    conditions
+        OperatingConditions, one operating point (SI)
+    coefficient
+        the throttle's K in Q_B = K sqrt(P_B), [m^3/s/Pa^0.5]
+    pistons
+        whether the pistons are discrete (:func:`piston_judgement`)
 
     Returns
     -------
     verdict : Verdict
+        Verdict
     """
     if pistons:
         return piston_judgement(transformer, fluid, conditions, throttle=coefficient, with_margin=False).verdict
@@ -653,13 +739,17 @@ def first_trough(time: np.ndarray, speed: np.ndarray, steady: float) -> float:
 
     Parameters
     ----------
-    time : the engine's solution times, sorted, [s], shape (samples,)
-    speed : the rotor speed at those times, [rad/s], shape (samples,)
-    steady : the steady speed omega_0 (Eq. 17), [rad/s]
+    time
+        the engine's solution times, sorted, [s], shape (samples,)
+    speed
+        the rotor speed at those times, [rad/s], shape (samples,)
+    steady
+        the steady speed omega_0 (Eq. 17), [rad/s]
 
     Returns
     -------
-    trough : the first trough's speed, [rad/s]; inf without an overshoot
+    trough : float
+        the first trough's speed, [rad/s]; inf without an overshoot
     """
     above = speed > steady
     rise = np.argmax(above) if above.any() else None
@@ -684,19 +774,29 @@ def piston_start(transformer: Transformer, fluid: Fluid, conditions: OperatingCo
 
     Parameters
     ----------
-    transformer : Transformer, the machine (SI, scalar fields)
-    fluid : Fluid, the oil (SI)
-    conditions : OperatingConditions, one operating point (SI)
-    start_angle : the rotor angle at breakaway, [rad]
-    cavitation : the cavitation model
-    scale : the factor on the breakaway impulse, [-]
-    throttle : the throttle's K in Q_B = K sqrt(P_B), [m^3/s/Pa^0.5], or None (a constant-flow load)
-    budget : the WorkBudget it spends from, or None
+    transformer
+        Transformer, the machine (SI, scalar fields)
+    fluid
+        Fluid, the oil (SI)
+    conditions
+        OperatingConditions, one operating point (SI)
+    start_angle
+        the rotor angle at breakaway, [rad]
+    cavitation
+        the cavitation model
+    scale
+        the factor on the breakaway impulse, [-]
+    throttle
+        the throttle's K in Q_B = K sqrt(P_B), [m^3/s/Pa^0.5], or None (a constant-flow load)
+    budget
+        the WorkBudget it spends from, or None
 
     Returns
     -------
-    stops : bool, whether the rotor stops
-    ratio : the first trough over the steady speed, [-]; inf without a trough
+    stops : bool
+        bool, whether the rotor stops
+    ratio : float
+        the first trough over the steady speed, [-]; inf without a trough
     """
     back_pressure.refuse_with_pistons(conditions)
     from hydrocreep.engines.exact import SlideSystem
@@ -726,15 +826,21 @@ def no_breakaway_angles(transformer: Transformer, fluid: Fluid, conditions: Oper
 
     Parameters
     ----------
-    transformer : Transformer, the machine (SI, scalar fields)
-    fluid : Fluid, the oil (SI)
-    conditions : OperatingConditions, one operating point (SI)
-    scale : the factor on the breakaway impulse, [-]
+    transformer
+        Transformer, the machine (SI, scalar fields)
+    fluid
+        Fluid, the oil (SI)
+    conditions
+        OperatingConditions, one operating point (SI)
+    scale
+        the factor on the breakaway impulse, [-]
 
     Returns
     -------
-    ranges : tuple of (start, end) angle ranges within one pitch, [rad]
-    fraction : their share of the pitch, [-]
+    ranges : tuple[tuple[float, float], ...]
+        tuple of (start, end) angle ranges within one pitch, [rad]
+    fraction : float
+        their share of the pitch, [-]
     """
     back_pressure.refuse_with_pistons(conditions)
     from hydrocreep.engines.exact import SlideSystem
@@ -780,20 +886,31 @@ def worst_angle(transformer: Transformer, fluid: Fluid, conditions: OperatingCon
 
     Parameters
     ----------
-    transformer : Transformer, the machine (SI, scalar fields)
-    fluid : Fluid, the oil (SI)
-    conditions : OperatingConditions, one operating point (SI)
-    grid : the angles tried a pitch before the golden section
-    cavitation : the cavitation model
-    scale : the factor on the breakaway impulse, [-]
-    throttle : the throttle's K in Q_B = K sqrt(P_B), [m^3/s/Pa^0.5], or None
-    budget : the WorkBudget it spends from, or None
+    transformer
+        Transformer, the machine (SI, scalar fields)
+    fluid
+        Fluid, the oil (SI)
+    conditions
+        OperatingConditions, one operating point (SI)
+    grid
+        the angles tried a pitch before the golden section
+    cavitation
+        the cavitation model
+    scale
+        the factor on the breakaway impulse, [-]
+    throttle
+        the throttle's K in Q_B = K sqrt(P_B), [m^3/s/Pa^0.5], or None
+    budget
+        the WorkBudget it spends from, or None
 
     Returns
     -------
-    angle : the worst breakaway angle, [rad]
-    stops : bool, whether the rotor stops from there
-    ratio : the first trough over the steady speed there, [-]
+    angle : float
+        the worst breakaway angle, [rad]
+    stops : bool
+        bool, whether the rotor stops from there
+    ratio : float
+        the first trough over the steady speed there, [-]
     """
     def start(angle: float) -> tuple[bool, float]:
         return piston_start(transformer, fluid, conditions, angle, cavitation, scale, throttle, budget)
@@ -842,17 +959,25 @@ def piston_judgement(transformer: Transformer, fluid: Fluid, conditions: Operati
 
     Parameters
     ----------
-    transformer : Transformer, the machine (SI, scalar fields)
-    fluid : Fluid, the oil (SI)
-    conditions : OperatingConditions, one operating point (SI)
-    cavitation : the cavitation model
-    throttle : the throttle's K in Q_B = K sqrt(P_B), [m^3/s/Pa^0.5], or None
-    with_margin : whether the margin k* is searched (else the verdict alone)
-    gate : the ``min_margin`` the margin is compared with, [-], or None
+    transformer
+        Transformer, the machine (SI, scalar fields)
+    fluid
+        Fluid, the oil (SI)
+    conditions
+        OperatingConditions, one operating point (SI)
+    cavitation
+        the cavitation model
+    throttle
+        the throttle's K in Q_B = K sqrt(P_B), [m^3/s/Pa^0.5], or None
+    with_margin
+        whether the margin k* is searched (else the verdict alone)
+    gate
+        the ``min_margin`` the margin is compared with, [-], or None
 
     Returns
     -------
-    judgement : EngineJudgement, the verdict, margin k* [-], worst angle [rad] and the no-breakaway ranges
+    judgement : EngineJudgement
+        EngineJudgement, the verdict, margin k* [-], worst angle [rad] and the no-breakaway ranges
     """
     back_pressure.refuse_with_pistons(conditions)
     from hydrocreep.errors import LimitError
@@ -910,17 +1035,25 @@ def piston_judgements(transformer: Transformer, fluid: Fluid, conditions: Operat
 
     Parameters
     ----------
-    transformer : Transformer, the machines (SI; fields arrays of one length)
-    fluid : Fluid, the oil (SI)
-    conditions : OperatingConditions, the operating points (SI)
-    linear : each point's closed-form verdict (Sec. IV)
-    cavitation : the cavitation model, or one a point
-    with_margin : whether the margins k* are searched (else the verdicts alone)
-    gates : each point's ``min_margin``, [-], or None
+    transformer
+        Transformer, the machines (SI; fields arrays of one length)
+    fluid
+        Fluid, the oil (SI)
+    conditions
+        OperatingConditions, the operating points (SI)
+    linear
+        each point's closed-form verdict (Sec. IV)
+    cavitation
+        the cavitation model, or one a point
+    with_margin
+        whether the margins k* are searched (else the verdicts alone)
+    gates
+        each point's ``min_margin``, [-], or None
 
     Returns
     -------
-    judgements : list of EngineJudgement, one a point
+    judgements : list[EngineJudgement]
+        list of EngineJudgement, one a point
     """
     models = [cavitation] * len(linear) if isinstance(cavitation, str) else cavitation
     out = []
@@ -952,15 +1085,21 @@ def piston_passes(transformer: Transformer, fluid: Fluid, conditions: OperatingC
 
     Parameters
     ----------
-    transformer : Transformer, the machine (SI, scalar fields)
-    fluid : Fluid, the oil (SI)
-    conditions : OperatingConditions, one operating point (SI)
-    cavitation : the cavitation model
-    gate : the least margin k* that passes, [-]
+    transformer
+        Transformer, the machine (SI, scalar fields)
+    fluid
+        Fluid, the oil (SI)
+    conditions
+        OperatingConditions, one operating point (SI)
+    cavitation
+        the cavitation model
+    gate
+        the least margin k* that passes, [-]
 
     Returns
     -------
-    passes : bool, whether the point is stable with a margin of at least ``gate``
+    passes : bool
+        bool, whether the point is stable with a margin of at least ``gate``
     """
     back_pressure.refuse_with_pistons(conditions)
     from hydrocreep.engines.exact import SlideSystem
@@ -993,16 +1132,23 @@ def piston_verdicts(transformer: Transformer, fluid: Fluid, conditions: Operatin
 
     Parameters
     ----------
-    transformer : Transformer, the machines (SI; fields arrays of one length)
-    fluid : Fluid, the oil (SI)
-    conditions : OperatingConditions, the operating points (SI)
-    linear : each point's closed-form verdict (Sec. IV)
-    cavitation : the cavitation model, or one a point
+    transformer
+        Transformer, the machines (SI; fields arrays of one length)
+    fluid
+        Fluid, the oil (SI)
+    conditions
+        OperatingConditions, the operating points (SI)
+    linear
+        each point's closed-form verdict (Sec. IV)
+    cavitation
+        the cavitation model, or one a point
 
     Returns
     -------
-    verdicts : list of Verdict, one a point
-    angles : list of each point's worst breakaway angle, [rad]
+    verdicts : list[Verdict]
+        list of Verdict, one a point
+    angles : list[float]
+        list of each point's worst breakaway angle, [rad]
     """
     found = piston_judgements(transformer, fluid, conditions, linear, cavitation, with_margin=False)
     return [j.verdict for j in found], [j.angle for j in found]
@@ -1029,18 +1175,27 @@ def fidelity_judgements(fidelity: Fidelity, transformer: Transformer, fluid: Flu
 
     Parameters
     ----------
-    fidelity : Fidelity, ``nonlinear`` or ``piston``
-    transformer : Transformer, the machines (SI; fields arrays of one length)
-    fluid : Fluid, the oil (SI)
-    conditions : OperatingConditions, the operating points (SI)
-    linear : each point's closed-form verdict (Sec. IV)
-    cavitation : each point's cavitation model
-    map_chunks : a cluster's map over blocks (:mod:`hydrocreep.studies.cluster`), or None (here)
-    gates : each point's ``min_margin``, [-], or None
+    fidelity
+        Fidelity, ``nonlinear`` or ``piston``
+    transformer
+        Transformer, the machines (SI; fields arrays of one length)
+    fluid
+        Fluid, the oil (SI)
+    conditions
+        OperatingConditions, the operating points (SI)
+    linear
+        each point's closed-form verdict (Sec. IV)
+    cavitation
+        each point's cavitation model
+    map_chunks
+        a cluster's map over blocks (:mod:`hydrocreep.studies.cluster`), or None (here)
+    gates
+        each point's ``min_margin``, [-], or None
 
     Returns
     -------
-    judgements : list of EngineJudgement, one a point
+    judgements : list[EngineJudgement]
+        list of EngineJudgement, one a point
     """
     if map_chunks is None:
         return _block_judgements(fidelity, transformer, fluid, conditions, linear, cavitation, gates)
@@ -1061,18 +1216,27 @@ def fidelity_verdicts(fidelity: Fidelity, transformer: Transformer, fluid: Fluid
 
     Parameters
     ----------
-    fidelity : Fidelity, ``nonlinear`` or ``piston``
-    transformer : Transformer, the machines (SI; fields arrays of one length)
-    fluid : Fluid, the oil (SI)
-    conditions : OperatingConditions, the operating points (SI)
-    linear : each point's closed-form verdict (Sec. IV)
-    map_chunks : a cluster's map over blocks (:mod:`hydrocreep.studies.cluster`), or None (here)
-    cavitation : each point's cavitation model, or None (the cavity)
+    fidelity
+        Fidelity, ``nonlinear`` or ``piston``
+    transformer
+        Transformer, the machines (SI; fields arrays of one length)
+    fluid
+        Fluid, the oil (SI)
+    conditions
+        OperatingConditions, the operating points (SI)
+    linear
+        each point's closed-form verdict (Sec. IV)
+    map_chunks
+        a cluster's map over blocks (:mod:`hydrocreep.studies.cluster`), or None (here)
+    cavitation
+        each point's cavitation model, or None (the cavity)
 
     Returns
     -------
-    verdicts : list of Verdict, one a point
-    angles : list of each point's worst breakaway angle, [rad] (NaN for ``nonlinear``)
+    verdicts : list[Verdict]
+        list of Verdict, one a point
+    angles : list[float]
+        list of each point's worst breakaway angle, [rad] (NaN for ``nonlinear``)
     """
     models = cavitation if cavitation is not None else [Cavitation.CAVITY] * len(linear)
     found = fidelity_judgements(fidelity, transformer, fluid, conditions, linear, models, map_chunks)

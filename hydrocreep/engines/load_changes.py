@@ -74,11 +74,13 @@ def undershoot_factor(zeta: ArrayLike) -> FloatArray:
 
     Parameters
     ----------
-    zeta : damping ratio (Eq. 16), [-]
+    zeta
+        damping ratio (Eq. 16), [-]
 
     Returns
     -------
-    M : first trough over the step, [-]; of the shape of ``zeta``
+    M : FloatArray
+        first trough over the step, [-]; of the shape of ``zeta``
     """
     z = np.asarray(zeta, dtype=float)
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -172,15 +174,21 @@ def step_response(assessment: CreepAssessment, transformer: Transformer, fluid: 
 
     Parameters
     ----------
-    assessment : CreepAssessment, the closed form at the points
-    transformer : Transformer, the machine (SI)
-    fluid : Fluid, the oil (SI)
-    conditions : OperatingConditions, the operating points (SI)
-    new_flow : the demand after the step, [m^3/s]
+    assessment
+        CreepAssessment, the closed form at the points
+    transformer
+        Transformer, the machine (SI)
+    fluid
+        Fluid, the oil (SI)
+    conditions
+        OperatingConditions, the operating points (SI)
+    new_flow
+        the demand after the step, [m^3/s]
 
     Returns
     -------
-    response : StepResponse, each point's lowest speed [rad/s] and load pressure [Pa] after the step
+    response : StepResponse
+        StepResponse, each point's lowest speed [rad/s] and load pressure [Pa] after the step
     """
     p = _Point.of(assessment, transformer, fluid, conditions)
     return _step(p, np.broadcast_to(np.asarray(new_flow, dtype=float), p.a.shape))
@@ -240,16 +248,23 @@ def step_down_floor(assessment: CreepAssessment, transformer: Transformer, fluid
 
     Parameters
     ----------
-    assessment : CreepAssessment, the closed form at the points
-    transformer : Transformer, the machine (SI)
-    fluid : Fluid, the oil (SI)
-    conditions : OperatingConditions, the operating points (SI)
-    cavitation : the load's cavitation model, one or one a point
-    constant_flow : whether the load is a flow demand (False: a throttle), one or one a point
+    assessment
+        CreepAssessment, the closed form at the points
+    transformer
+        Transformer, the machine (SI)
+    fluid
+        Fluid, the oil (SI)
+    conditions
+        OperatingConditions, the operating points (SI)
+    cavitation
+        the load's cavitation model, one or one a point
+    constant_flow
+        whether the load is a flow demand (False: a throttle), one or one a point
 
     Returns
     -------
-    floor : StepDownFloor, each point's step-down floor [m^3/s] or the reason it has none
+    floor : StepDownFloor
+        StepDownFloor, each point's step-down floor [m^3/s] or the reason it has none
     """
     p = _Point.of(assessment, transformer, fluid, conditions)
     M = undershoot_factor(p.damping_ratio)
@@ -295,13 +310,17 @@ class StepDownGate:
 
         Parameters
         ----------
-        systems : SlideSystems, every point's constants (SI)
-        simulate : which points the engine decides
-        cavitation : the load's cavitation model of each point
+        systems
+            SlideSystems, every point's constants (SI)
+        simulate
+            which points the engine decides
+        cavitation
+            the load's cavitation model of each point
 
         Returns
         -------
-        gate : StepDownGate, the same steps with the engine's lowest speeds [rad/s] at ``simulate``
+        gate : StepDownGate
+            StepDownGate, the same steps with the engine's lowest speeds [rad/s] at ``simulate``
         """
         from hydrocreep.engines.exact_batch import cavitation_codes
 
@@ -326,17 +345,25 @@ def step_down_gate(assessment: CreepAssessment, transformer: Transformer, fluid:
 
     Parameters
     ----------
-    assessment : CreepAssessment, the closed form at the points
-    transformer : Transformer, the machine (SI)
-    fluid : Fluid, the oil (SI)
-    conditions : OperatingConditions, the operating points (SI)
-    fraction : the demand after the step over the point's load flow, [-]
-    cavitation : the load's cavitation model, one or one a point
-    constant_flow : whether the load is a flow demand (False: a throttle), one or one a point
+    assessment
+        CreepAssessment, the closed form at the points
+    transformer
+        Transformer, the machine (SI)
+    fluid
+        Fluid, the oil (SI)
+    conditions
+        OperatingConditions, the operating points (SI)
+    fraction
+        the demand after the step over the point's load flow, [-]
+    cavitation
+        the load's cavitation model, one or one a point
+    constant_flow
+        whether the load is a flow demand (False: a throttle), one or one a point
 
     Returns
     -------
-    gate : StepDownGate, whether each point survives the step
+    gate : StepDownGate
+        StepDownGate, whether each point survives the step
     """
     p = _Point.of(assessment, transformer, fluid, conditions)
     response = _step(p, p.load_flow * fraction)
@@ -355,14 +382,19 @@ def parse_load_step(text: str, option: str = "--step") -> tuple[float, float, fl
 
     Parameters
     ----------
-    text : the step as the user wrote it
-    option : the option it was given to, for the message
+    text
+        the step as the user wrote it
+    option
+        the option it was given to, for the message
 
     Returns
     -------
-    time : when the change starts, [s]
-    flow : the new load flow, [m^3/s]
-    ramp : the ramp time, [s]; 0 for a step
+    time : float
+        when the change starts, [s]
+    flow : float
+        the new load flow, [m^3/s]
+    ramp : float
+        the ramp time, [s]; 0 for a step
     """
     from hydrocreep.errors import InputError
     from hydrocreep.specfile.units import DIMENSIONS, UnitError, parse_quantity
@@ -412,13 +444,17 @@ def engine_stops_after_step(system: Any, flow: float, cavitation: Cavitation) ->
 
     Parameters
     ----------
-    system : SlideSystem, the point's constants (SI)
-    flow : the demand after the step, [m^3/s]
-    cavitation : the load's cavitation model
+    system
+        SlideSystem, the point's constants (SI)
+    flow
+        the demand after the step, [m^3/s]
+    cavitation
+        the load's cavitation model
 
     Returns
     -------
-    stops : whether the rotor stops
+    stops : bool
+        whether the rotor stops
     """
     from hydrocreep.engines.exact_batch import SlideSystems, cavitation_codes
 
@@ -460,12 +496,15 @@ def engine_step_down_floor(system: Any, cavitation: Cavitation) -> float:
 
     Parameters
     ----------
-    system : SlideSystem, the point's constants (SI)
-    cavitation : the load's cavitation model
+    system
+        SlideSystem, the point's constants (SI)
+    cavitation
+        the load's cavitation model
 
     Returns
     -------
-    floor : the step-down floor, [m^3/s]
+    floor : float
+        the step-down floor, [m^3/s]
     """
     from hydrocreep.engines.exact_batch import SlideSystems, cavitation_codes
 
@@ -477,12 +516,15 @@ def engine_step_down_floors(systems: Any, codes: NDArray[np.intp]) -> FloatArray
 
     Parameters
     ----------
-    systems : SlideSystems, every point's constants (SI)
-    codes : each point's cavitation model, as a code of :func:`~hydrocreep.engines.exact_batch.cavitation_codes`
+    systems
+        SlideSystems, every point's constants (SI)
+    codes
+        each point's cavitation model, as a code of :func:`~hydrocreep.engines.exact_batch.cavitation_codes`
 
     Returns
     -------
-    floors : each point's step-down floor, [m^3/s], shape (points,)
+    floors : FloatArray
+        each point's step-down floor, [m^3/s], shape (points,)
     """
     from hydrocreep.engines.searches import engine_answer, run_alone
 
@@ -501,16 +543,20 @@ def engine_step_down_floors_staged(systems: Any, codes: NDArray[np.intp]) -> Sta
 
     Parameters
     ----------
-    systems : SlideSystems, every point's constants (SI)
-    codes : each point's cavitation model, as a code of :func:`~hydrocreep.engines.exact_batch.cavitation_codes`
+    systems
+        SlideSystems, every point's constants (SI)
+    codes
+        each point's cavitation model, as a code of :func:`~hydrocreep.engines.exact_batch.cavitation_codes`
 
     Yields
     ------
-    stage : Stage, every point's search; sent their results
+    stage : Stage
+        Stage, every point's search; sent their results
 
     Returns
     -------
-    floors : each point's step-down floor, [m^3/s], shape (points,)
+    floors : Staged[FloatArray]
+        each point's step-down floor, [m^3/s], shape (points,)
     """
     from hydrocreep.engines.searches import Stage
 
@@ -531,21 +577,27 @@ def floor_search(flow: float, steady_speed: float, rtol: float = ENGINE_TOLERANC
 
     Parameters
     ----------
-    flow : the point's load flow, [m^3/s]
-    steady_speed : omega_0 at that flow (Eq. 17), [rad/s]
-    rtol : tolerance of the floor, relative to ``flow``, [-]
+    flow
+        the point's load flow, [m^3/s]
+    steady_speed
+        omega_0 at that flow (Eq. 17), [rad/s]
+    rtol
+        tolerance of the floor, relative to ``flow``, [-]
 
     Yields
     ------
-    flow : a demand to step to, [m^3/s]
+    flow : float
+        a demand to step to, [m^3/s]
 
     Receives
     --------
-    stops : whether the rotor stops after the step (bool), or the engine's signed least speed, [rad/s]
+    stops
+        whether the rotor stops after the step (bool), or the engine's signed least speed, [rad/s]
 
     Returns
     -------
-    floor : the least flow known not to stop the rotor, [m^3/s]
+    floor : Any
+        the least flow known not to stop the rotor, [m^3/s]
     """
     from hydrocreep.engines.searches import Bracket
 
@@ -573,19 +625,29 @@ def gating_floors(assessment: CreepAssessment, transformer: Transformer, fluid: 
 
     Parameters
     ----------
-    assessment : CreepAssessment, the closed form at the points
-    transformer : Transformer, the machine (SI)
-    fluid : Fluid, the oil (SI)
-    conditions : OperatingConditions, the operating points (SI)
-    cavitation : each point's cavitation model of the load
-    constant_flow : whether each point's load is a flow demand (False: a throttle)
-    on_engine : whether the exact engine decides (nonlinear fidelity)
+    assessment
+        CreepAssessment, the closed form at the points
+    transformer
+        Transformer, the machine (SI)
+    fluid
+        Fluid, the oil (SI)
+    conditions
+        OperatingConditions, the operating points (SI)
+    cavitation
+        each point's cavitation model of the load
+    constant_flow
+        whether each point's load is a flow demand (False: a throttle)
+    on_engine
+        whether the exact engine decides (nonlinear fidelity)
 
     Returns
     -------
-    floor : StepDownFloor, each point's step-down floor [m^3/s]
-    systems : SlideSystems of every point (SI), or None unless ``on_engine``
-    simulate : which points the engine runs (bool), shape (points,)
+    floor : StepDownFloor
+        StepDownFloor, each point's step-down floor [m^3/s]
+    systems : Any
+        SlideSystems of every point (SI), or None unless ``on_engine``
+    simulate : NDArray[np.bool_]
+        which points the engine runs (bool), shape (points,)
     """
     from hydrocreep.engines.searches import engine_answer, run_alone
 
@@ -606,17 +668,25 @@ def gating_floors_staged(assessment: CreepAssessment, transformer: Transformer, 
 
     Parameters
     ----------
-    assessment : CreepAssessment, the closed form at the points
-    transformer : Transformer, the machine (SI)
-    fluid : Fluid, the oil (SI)
-    conditions : OperatingConditions, the operating points (SI)
-    cavitation : each point's cavitation model of the load
-    constant_flow : whether each point's load is a flow demand (False: a throttle)
-    on_engine : whether the exact engine decides (nonlinear fidelity)
+    assessment
+        CreepAssessment, the closed form at the points
+    transformer
+        Transformer, the machine (SI)
+    fluid
+        Fluid, the oil (SI)
+    conditions
+        OperatingConditions, the operating points (SI)
+    cavitation
+        each point's cavitation model of the load
+    constant_flow
+        whether each point's load is a flow demand (False: a throttle)
+    on_engine
+        whether the exact engine decides (nonlinear fidelity)
 
     Yields
     ------
-    stage : Stage, the engine's searches (none unless ``on_engine``); sent their results
+    stage : Stage
+        Stage, the engine's searches (none unless ``on_engine``); sent their results
 
     Returns
     -------
@@ -644,18 +714,24 @@ def engine_floors(linear: StepDownFloor, systems: Any, simulate: NDArray[np.bool
 
     Parameters
     ----------
-    linear : StepDownFloor, the closed form's floors [m^3/s]
-    systems : SlideSystems, every point's constants (SI)
-    simulate : which points the engine runs
-    cavitation : the load's cavitation model of each point
+    linear
+        StepDownFloor, the closed form's floors [m^3/s]
+    systems
+        SlideSystems, every point's constants (SI)
+    simulate
+        which points the engine runs
+    cavitation
+        the load's cavitation model of each point
 
     Yields
     ------
-    stage : Stage, the searches of the points ``simulate``; sent their results
+    stage : Stage
+        Stage, the searches of the points ``simulate``; sent their results
 
     Returns
     -------
-    floor : StepDownFloor, with the engine's floors [m^3/s] at ``simulate``
+    floor : Staged[StepDownFloor]
+        StepDownFloor, with the engine's floors [m^3/s] at ``simulate``
     """
     from hydrocreep.engines.exact_batch import cavitation_codes
 
@@ -685,14 +761,19 @@ def free_lowest(x0: ArrayLike, x1: ArrayLike, wn: ArrayLike, zeta: ArrayLike) ->
 
     Parameters
     ----------
-    x0 : x(0), in the response's unit
-    x1 : x'(0), in the response's unit per second
-    wn : omega_n (Eq. 15), [rad/s]
-    zeta : damping ratio (Eq. 16), [-]
+    x0
+        x(0), in the response's unit
+    x1
+        x'(0), in the response's unit per second
+    wn
+        omega_n (Eq. 15), [rad/s]
+    zeta
+        damping ratio (Eq. 16), [-]
 
     Returns
     -------
-    lowest : the lowest value over t >= 0, in the response's unit; of the broadcast shape
+    lowest : FloatArray
+        the lowest value over t >= 0, in the response's unit; of the broadcast shape
     """
     x0, x1, wn, zeta = np.broadcast_arrays(*(np.asarray(x, dtype=float) for x in (x0, x1, wn, zeta)))
     x2 = -2.0 * zeta * wn * x1 - wn * wn * x0

@@ -102,15 +102,21 @@ class PistonPorts:
 
         Parameters
         ----------
-        phi : rotor angle, [rad]
+        phi
+            rotor angle, [rad]
 
         Returns
         -------
-        p_A : port A's coefficient of ``sin(phi)`` in ``p sin(phi) + q cos(phi)``, [m^3/rad]
-        q_A : port A's coefficient of ``cos(phi)``, [m^3/rad]
-        p_B : port B's coefficient of ``sin(phi)``, [m^3/rad]
-        q_B : port B's coefficient of ``cos(phi)``, [m^3/rad]
-        base : the start of its pitch, [rad]
+        p_A : float
+            port A's coefficient of ``sin(phi)`` in ``p sin(phi) + q cos(phi)``, [m^3/rad]
+        q_A : float
+            port A's coefficient of ``cos(phi)``, [m^3/rad]
+        p_B : float
+            port B's coefficient of ``sin(phi)``, [m^3/rad]
+        q_B : float
+            port B's coefficient of ``cos(phi)``, [m^3/rad]
+        base : float
+            the start of its pitch, [rad]
         """
         turns = math.floor(phi / self.pitch)
         base = turns * self.pitch
@@ -126,13 +132,17 @@ class PistonPorts:
 
         Parameters
         ----------
-        segment : ``(p_A, q_A, p_B, q_B, base)`` of :meth:`segment`, [m^3/rad] and [rad]
-        phi : rotor angle, [rad]
+        segment
+            ``(p_A, q_A, p_B, q_B, base)`` of :meth:`segment`, [m^3/rad] and [rad]
+        phi
+            rotor angle, [rad]
 
         Returns
         -------
-        D_A : displacement per radian of port A, [m^3/rad]
-        D_B : displacement per radian of port B, [m^3/rad]
+        D_A : float
+            displacement per radian of port A, [m^3/rad]
+        D_B : float
+            displacement per radian of port B, [m^3/rad]
         """
         p_A, q_A, p_B, q_B, base = segment
         local = phi - base
@@ -192,11 +202,13 @@ class HybridResult:
 
         Parameters
         ----------
-        start_angle : the rotor angle at breakaway, [rad]; None for 0
+        start_angle
+            the rotor angle at breakaway, [rad]; None for 0
 
         Returns
         -------
-        trace : TraceResult, the response, SI
+        trace : TraceResult
+            TraceResult, the response, SI
         """
         states = {"speed": self.speed, "load_pressure": self.pressure,
                   "cavity_volume": np.zeros_like(self.time) if self.cavity_volume is None else self.cavity_volume}
@@ -216,14 +228,19 @@ def piston_breakaway_pressure(system: SlideSystem, pistons: PistonPorts, angle: 
 
     Parameters
     ----------
-    system : SlideSystem, the point's constants (SI)
-    pistons : PistonPorts, the pistons' displacements
-    angle : rotor angle, [rad]
-    friction : Friction, the sliding friction law
+    system
+        SlideSystem, the point's constants (SI)
+    pistons
+        PistonPorts, the pistons' displacements
+    angle
+        rotor angle, [rad]
+    friction
+        Friction, the sliding friction law
 
     Returns
     -------
-    P_B : breakaway load pressure, [Pa]; None where there is none
+    P_B : float | None
+        breakaway load pressure, [Pa]; None where there is none
     """
     s = system
     D_A, D_B = pistons(angle)
@@ -257,12 +274,15 @@ class DemandSchedule:
 
         Parameters
         ----------
-        initial_flow : Q_B at t = 0, [m^3/s]
-        changes : the load changes, ``(time [s], flow [m^3/s], ramp time [s])`` each
+        initial_flow
+            Q_B at t = 0, [m^3/s]
+        changes
+            the load changes, ``(time [s], flow [m^3/s], ramp time [s])`` each
 
         Returns
         -------
-        schedule : DemandSchedule, the demand as pieces of time
+        schedule : DemandSchedule
+            DemandSchedule, the demand as pieces of time
         """
         pieces = [(0.0, float(initial_flow), 0.0)]
         for at, flow, over in ordered_changes(changes):
@@ -281,11 +301,13 @@ class DemandSchedule:
 
         Parameters
         ----------
-        t : time, [s]
+        t
+            time, [s]
 
         Returns
         -------
-        piece : the piece's index, [-]
+        piece : int
+            the piece's index, [-]
         """
         return max(bisect.bisect_right([piece[0] for piece in self.pieces], t) - 1, 0)
 
@@ -294,12 +316,15 @@ class DemandSchedule:
 
         Parameters
         ----------
-        t : time, [s]
-        piece : the piece whose formula is used; None for the one that holds ``t``
+        t
+            time, [s]
+        piece
+            the piece whose formula is used; None for the one that holds ``t``
 
         Returns
         -------
-        Q_B : load flow, [m^3/s]
+        Q_B : float
+            load flow, [m^3/s]
         """
         start, value, slope = self.pieces[self.piece_at(t) if piece is None else piece]
         return value + slope * (t - start) if slope else value
@@ -309,7 +334,8 @@ class DemandSchedule:
 
         Returns
         -------
-        knots : the instants, ascending, [s]
+        knots : list[float]
+            the instants, ascending, [s]
         """
         return [piece[0] for piece in self.pieces if piece[0] > 0.0]
 
@@ -358,12 +384,15 @@ class NumericalModel:
 
         Parameters
         ----------
-        phi : rotor angle, [rad]
+        phi
+            rotor angle, [rad]
 
         Returns
         -------
-        D_A : displacement per radian of port A, [m^3/rad]
-        D_B : displacement per radian of port B, [m^3/rad]
+        D_A : float
+            displacement per radian of port A, [m^3/rad]
+        D_B : float
+            displacement per radian of port B, [m^3/rad]
         """
         if self.pistons is None:
             return self.averaged
@@ -378,12 +407,15 @@ class NumericalModel:
 
         Parameters
         ----------
-        P_B : load pressure, [Pa]
-        t : time, [s]
+        P_B
+            load pressure, [Pa]
+        t
+            time, [s]
 
         Returns
         -------
-        Q_B : load flow, [m^3/s]
+        Q_B : float
+            load flow, [m^3/s]
         """
         if self.load.model == "throttle":
             return self.load.throttle_coefficient * math.sqrt(max(P_B, 0.0))
@@ -396,11 +428,13 @@ class NumericalModel:
 
         Parameters
         ----------
-        t : time, [s]
+        t
+            time, [s]
 
         Returns
         -------
-        P_A : supply pressure, [Pa]
+        P_A : float
+            supply pressure, [Pa]
         """
         if self.supply is None:
             return self.system.supply_pressure
@@ -413,15 +447,21 @@ class NumericalModel:
 
         Parameters
         ----------
-        omega : rotor speed, [rad/s]
-        D_A : displacement per radian of port A, [m^3/rad]
-        D_B : displacement per radian of port B, [m^3/rad]
-        P_B : load pressure, [Pa]
-        P_A : supply pressure, [Pa]; None for the point's
+        omega
+            rotor speed, [rad/s]
+        D_A
+            displacement per radian of port A, [m^3/rad]
+        D_B
+            displacement per radian of port B, [m^3/rad]
+        P_B
+            load pressure, [Pa]
+        P_A
+            supply pressure, [Pa]; None for the point's
 
         Returns
         -------
-        torque : friction torque, [N*m]
+        torque : float
+            friction torque, [N*m]
         """
         s = self.system
         P_A = s.supply_pressure if P_A is None else P_A
@@ -440,14 +480,19 @@ class NumericalModel:
 
         Parameters
         ----------
-        phi : rotor angle, [rad]
-        omega : rotor speed, [rad/s]
-        P_B : load pressure, [Pa]
-        t : time, [s]
+        phi
+            rotor angle, [rad]
+        omega
+            rotor speed, [rad/s]
+        P_B
+            load pressure, [Pa]
+        t
+            time, [s]
 
         Returns
         -------
-        rates : ``[dphi/dt [rad/s], domega/dt [rad/s^2], dP_B/dt [Pa/s]]``
+        rates : list[float]
+            ``[dphi/dt [rad/s], domega/dt [rad/s^2], dP_B/dt [Pa/s]]``
         """
         s = self.system
         D_A, D_B = self.ports(phi)
@@ -462,14 +507,19 @@ class NumericalModel:
 
         Parameters
         ----------
-        phi : rotor angle, [rad]
-        omega : rotor speed, [rad/s]
-        t : time, [s]
-        cavity : whether the void's growth is a state too
+        phi
+            rotor angle, [rad]
+        omega
+            rotor speed, [rad/s]
+        t
+            time, [s]
+        cavity
+            whether the void's growth is a state too
 
         Returns
         -------
-        rates : ``[dphi/dt [rad/s], domega/dt [rad/s^2]]``, and ``dV_c/dt [m^3/s]`` with ``cavity``
+        rates : list[float]
+            ``[dphi/dt [rad/s], domega/dt [rad/s^2]]``, and ``dV_c/dt [m^3/s]`` with ``cavity``
         """
         s = self.system
         D_A, D_B = self.ports(phi)
@@ -488,11 +538,13 @@ class NumericalModel:
 
         Parameters
         ----------
-        t : time, [s]
+        t
+            time, [s]
 
         Returns
         -------
-        flow : what port B owes, [m^3/s]
+        flow : float
+            what port B owes, [m^3/s]
         """
         floor = self.system.floor
         return self.demand(floor, t) + self.leak * floor
@@ -502,12 +554,15 @@ class NumericalModel:
 
         Parameters
         ----------
-        P_B : load pressure, [Pa]
-        t : time, [s]
+        P_B
+            load pressure, [Pa]
+        t
+            time, [s]
 
         Returns
         -------
-        rate : dP_B/dt (Eq. 10 at rest), [Pa/s]
+        rate : float
+            dP_B/dt (Eq. 10 at rest), [Pa/s]
         """
         return (-self.leak * P_B - self.demand(P_B, t)) / self.beta_V0
 
@@ -517,13 +572,17 @@ class NumericalModel:
 
         Parameters
         ----------
-        phi : rotor angle, [rad]
-        omega : rotor speed, [rad/s]
-        t : time, [s]
+        phi
+            rotor angle, [rad]
+        omega
+            rotor speed, [rad/s]
+        t
+            time, [s]
 
         Returns
         -------
-        balance : ``omega D_B - Q_B``, [m^3/s]
+        balance : float
+            ``omega D_B - Q_B``, [m^3/s]
         """
         _D_A, D_B = self.ports(phi)
         return omega * D_B - self.held_demand(t)
@@ -539,13 +598,17 @@ class NumericalModel:
 
         Parameters
         ----------
-        phi : rotor angle, [rad]
-        P_B : load pressure, [Pa]
-        t : time, [s] (read only under a supply trace)
+        phi
+            rotor angle, [rad]
+        P_B
+            load pressure, [Pa]
+        t
+            time, [s] (read only under a supply trace)
 
         Returns
         -------
-        margin : torque over the breakaway level, [N*m]
+        margin : float
+            torque over the breakaway level, [N*m]
         """
         s = self.system
         D_A, D_B = self.ports(phi)
@@ -567,8 +630,10 @@ class NumericalModel:
 
         Returns
         -------
-        omega : steady speed (Eq. 17), [rad/s]
-        P_B : steady load pressure (Eq. 12), [Pa]
+        omega : float
+            steady speed (Eq. 17), [rad/s]
+        P_B : float
+            steady load pressure (Eq. 12), [Pa]
         """
         s = self.system
         if self.load.model != "flow":
@@ -594,12 +659,15 @@ class NumericalModel:
 
         Parameters
         ----------
-        start_angle : the rotor angle at breakaway (pistons only), [rad]; None for the averaged start state
+        start_angle
+            the rotor angle at breakaway (pistons only), [rad]; None for the averaged start state
 
         Returns
         -------
-        phi : rotor angle at breakaway, [rad]
-        P_B : load pressure at breakaway (Eq. 14), [Pa]
+        phi : float
+            rotor angle at breakaway, [rad]
+        P_B : float
+            load pressure at breakaway (Eq. 14), [Pa]
         """
         s = self.system
         phi, P_B = float(start_angle or 0.0), s.start_pressure
@@ -1103,7 +1171,8 @@ class WorkBudget:
 
         Parameters
         ----------
-        solution : Solution, one integration
+        solution
+            Solution, one integration
         """
         self.used_steps += len(solution.times) - 1
         self.used_solves += 1
@@ -1151,27 +1220,45 @@ def simulate_numerically(
 
     Parameters
     ----------
-    system : SlideSystem, the point's constants (SI)
-    duration : the run's end, [s]
-    layout : PistonLayout of the discrete-piston model; None for averaged displacements
-    friction : Friction, the sliding friction law
-    load : Load, the load at port B (a flow demand or a throttle)
-    cavitation : the load's cavitation model
-    rtol : the integrator's relative tolerance, [-]
-    samples_per_period : output samples per damped period, [-]
-    progress : told the fraction done, [-]; None for no one
-    locate_transitions : whether to stop at each piston-port transition
-    start_angle : rotor angle at breakaway (pistons only), [rad]; None for 0
-    load_changes : ``(time [s], new load flow [m^3/s], ramp time [s])`` each
-    steady_start : whether to start from the steady state instead of breakaway
-    budget : WorkBudget bounding the work; None for the duration's own limit
-    until_stop : whether to end at the rotor's first stop
-    supply : SupplyTrace, the measured P_A(t); None for the point's constant P_A
-    rest_pressure : load pressure at rest under a supply trace, [Pa]
+    system
+        SlideSystem, the point's constants (SI)
+    duration
+        the run's end, [s]
+    layout
+        PistonLayout of the discrete-piston model; None for averaged displacements
+    friction
+        Friction, the sliding friction law
+    load
+        Load, the load at port B (a flow demand or a throttle)
+    cavitation
+        the load's cavitation model
+    rtol
+        the integrator's relative tolerance, [-]
+    samples_per_period
+        output samples per damped period, [-]
+    progress
+        told the fraction done, [-]; None for no one
+    locate_transitions
+        whether to stop at each piston-port transition
+    start_angle
+        rotor angle at breakaway (pistons only), [rad]; None for 0
+    load_changes
+        ``(time [s], new load flow [m^3/s], ramp time [s])`` each
+    steady_start
+        whether to start from the steady state instead of breakaway
+    budget
+        WorkBudget bounding the work; None for the duration's own limit
+    until_stop
+        whether to end at the rotor's first stop
+    supply
+        SupplyTrace, the measured P_A(t); None for the point's constant P_A
+    rest_pressure
+        load pressure at rest under a supply trace, [Pa]
 
     Returns
     -------
-    result : HybridResult, the response and what the engine found
+    result : HybridResult
+        HybridResult, the response and what the engine found
     """
     if start_angle is not None and not abs(start_angle) <= TWO_PI:
         raise InputError(f"the start angle must lie within one revolution, -360 to 360 deg; got "

@@ -88,15 +88,21 @@ def ramp_lowest_speed(w1: ArrayLike, w2: ArrayLike, wn: ArrayLike, zeta: ArrayLi
 
     Parameters
     ----------
-    w1 : steady speed before the ramp, [rad/s]
-    w2 : steady speed after it, [rad/s]
-    wn : omega_n (Eq. 15), [rad/s]
-    zeta : damping ratio (Eq. 16), [-]
-    duration : the ramp time, [s]
+    w1
+        steady speed before the ramp, [rad/s]
+    w2
+        steady speed after it, [rad/s]
+    wn
+        omega_n (Eq. 15), [rad/s]
+    zeta
+        damping ratio (Eq. 16), [-]
+    duration
+        the ramp time, [s]
 
     Returns
     -------
-    omega_min : lowest speed, [rad/s]; of the broadcast shape
+    omega_min : FloatArray
+        lowest speed, [rad/s]; of the broadcast shape
     """
     w1, w2, wn, zeta, duration = np.broadcast_arrays(*(np.asarray(x, dtype=float)
                                                        for x in (w1, w2, wn, zeta, duration)))
@@ -116,14 +122,19 @@ def safe_ramp_bound(w1: ArrayLike, w2: ArrayLike, wn: ArrayLike, zeta: ArrayLike
 
     Parameters
     ----------
-    w1 : steady speed before the ramp, [rad/s]
-    w2 : steady speed after it, [rad/s]
-    wn : omega_n (Eq. 15), [rad/s]
-    zeta : damping ratio (Eq. 16), [-]
+    w1
+        steady speed before the ramp, [rad/s]
+    w2
+        steady speed after it, [rad/s]
+    wn
+        omega_n (Eq. 15), [rad/s]
+    zeta
+        damping ratio (Eq. 16), [-]
 
     Returns
     -------
-    T : the bound on the ramp time, [s]; of the broadcast shape
+    T : FloatArray
+        the bound on the ramp time, [s]; of the broadcast shape
     """
     w1, w2, wn, zeta = (np.asarray(x, dtype=float) for x in (w1, w2, wn, zeta))
     wd = wn * np.sqrt((1.0 - zeta) * (1.0 + zeta))
@@ -156,14 +167,19 @@ def shortest_safe_ramp(w1: ArrayLike, w2: ArrayLike, wn: ArrayLike, zeta: ArrayL
 
     Parameters
     ----------
-    w1 : steady speed before the ramp, [rad/s]
-    w2 : steady speed after it, [rad/s]
-    wn : omega_n (Eq. 15), [rad/s]
-    zeta : damping ratio (Eq. 16), [-]
+    w1
+        steady speed before the ramp, [rad/s]
+    w2
+        steady speed after it, [rad/s]
+    wn
+        omega_n (Eq. 15), [rad/s]
+    zeta
+        damping ratio (Eq. 16), [-]
 
     Returns
     -------
-    T : the shortest safe ramp time, [s]; of the broadcast shape
+    T : FloatArray
+        the shortest safe ramp time, [s]; of the broadcast shape
     """
     from hydrocreep.errors import LimitError
 
@@ -328,17 +344,25 @@ def gating_ramps(assessment: CreepAssessment, transformer: Transformer, fluid: F
 
     Parameters
     ----------
-    assessment : CreepAssessment, the closed form at the points
-    transformer : Transformer, the machine (SI)
-    fluid : Fluid, the oil (SI)
-    conditions : OperatingConditions, the operating points (SI)
-    cavitation : each point's cavitation model of the load
-    constant_flow : whether each point's load is a flow demand (False: a throttle)
-    on_engine : whether the exact engine decides (nonlinear fidelity)
+    assessment
+        CreepAssessment, the closed form at the points
+    transformer
+        Transformer, the machine (SI)
+    fluid
+        Fluid, the oil (SI)
+    conditions
+        OperatingConditions, the operating points (SI)
+    cavitation
+        each point's cavitation model of the load
+    constant_flow
+        whether each point's load is a flow demand (False: a throttle)
+    on_engine
+        whether the exact engine decides (nonlinear fidelity)
 
     Returns
     -------
-    ramps : RampDownTime, each point's shortest safe ramp-down [s]
+    ramps : RampDownTime
+        RampDownTime, each point's shortest safe ramp-down [s]
     """
     if not on_engine:
         return ramp_down_time(assessment, transformer, fluid, conditions, cavitation, constant_flow)
@@ -361,17 +385,25 @@ def ramp_down_time(assessment: CreepAssessment, transformer: Transformer, fluid:
 
     Parameters
     ----------
-    assessment : CreepAssessment, the closed form at the points
-    transformer : Transformer, the machine (SI)
-    fluid : Fluid, the oil (SI)
-    conditions : OperatingConditions, the operating points (SI)
-    cavitation : the load's cavitation model, one or one a point
-    constant_flow : whether the load is a flow demand (False: a throttle), one or one a point
-    fidelity : Fidelity, whose lowest stable flow the ramp goes down to
+    assessment
+        CreepAssessment, the closed form at the points
+    transformer
+        Transformer, the machine (SI)
+    fluid
+        Fluid, the oil (SI)
+    conditions
+        OperatingConditions, the operating points (SI)
+    cavitation
+        the load's cavitation model, one or one a point
+    constant_flow
+        whether the load is a flow demand (False: a throttle), one or one a point
+    fidelity
+        Fidelity, whose lowest stable flow the ramp goes down to
 
     Returns
     -------
-    ramps : RampDownTime, each point's shortest safe ramp-down [s]
+    ramps : RampDownTime
+        RampDownTime, each point's shortest safe ramp-down [s]
     """
     p = _Point.of(assessment, transformer, fluid, conditions)
     shape = p.a.shape

@@ -222,12 +222,15 @@ def response_metrics(simulation: Simulation, steady: float) -> ResponseMetrics:
 
     Parameters
     ----------
-    simulation : Simulation, the exact engine's response
-    steady : the speed of the settling band, [rad/s]
+    simulation
+        Simulation, the exact engine's response
+    steady
+        the speed of the settling band, [rad/s]
 
     Returns
     -------
-    metrics : ResponseMetrics, the response's summary quantities, SI
+    metrics : ResponseMetrics
+        ResponseMetrics, the response's summary quantities, SI
     """
     duration = simulation.duration
     restarts = simulation.restart_times

@@ -33,15 +33,21 @@ def brentq(f: Callable[[float], float], a: float, b: float, xtol: float = 2e-12,
 
     Parameters
     ----------
-    f : the function, of one float
-    a, b : the bracket's ends, in x's unit
-    xtol : absolute tolerance, in x's unit
-    rtol : relative tolerance, [-]
-    maxiter : most steps, [-]
+    f
+        the function, of one float
+    a, b
+        the bracket's ends, in x's unit
+    xtol
+        absolute tolerance, in x's unit
+    rtol
+        relative tolerance, [-]
+    maxiter
+        most steps, [-]
 
     Returns
     -------
-    x : the root, in x's unit
+    x : float
+        the root, in x's unit
     """
     x_pre, x_cur = float(a), float(b)
     f_pre, f_cur = f(x_pre), f(x_cur)
@@ -63,18 +69,27 @@ def brent_steps(f: Callable[[float], float], x_pre: float, x_cur: float, f_pre: 
 
     Parameters
     ----------
-    f : the function, of one float
-    x_pre, x_cur : the last two iterates, in x's unit
-    f_pre, f_cur : f there
-    x_blk, f_blk : the point bracketing the root with ``x_cur``, and f there
-    s_pre, s_cur : the last two steps, in x's unit
-    xtol : absolute tolerance, in x's unit
-    rtol : relative tolerance, [-]
-    maxiter : most steps, [-]
+    f
+        the function, of one float
+    x_pre, x_cur
+        the last two iterates, in x's unit
+    f_pre, f_cur
+        f there
+    x_blk, f_blk
+        the point bracketing the root with ``x_cur``, and f there
+    s_pre, s_cur
+        the last two steps, in x's unit
+    xtol
+        absolute tolerance, in x's unit
+    rtol
+        relative tolerance, [-]
+    maxiter
+        most steps, [-]
 
     Returns
     -------
-    x : the root, in x's unit
+    x : float
+        the root, in x's unit
     """
     search = brent_search(x_pre, x_cur, f_pre, f_cur, x_blk, f_blk, s_pre, s_cur, xtol, rtol, maxiter)
     try:
@@ -94,25 +109,35 @@ def brent_search(x_pre: float, x_cur: float, f_pre: float, f_cur: float, x_blk: 
 
     Parameters
     ----------
-    x_pre, x_cur : the last two iterates, in x's unit
-    f_pre, f_cur : f there
-    x_blk, f_blk : the point bracketing the root with ``x_cur``, and f there
-    s_pre, s_cur : the last two steps, in x's unit
-    xtol : absolute tolerance, in x's unit
-    rtol : relative tolerance, [-]
-    maxiter : most steps, [-]
+    x_pre, x_cur
+        the last two iterates, in x's unit
+    f_pre, f_cur
+        f there
+    x_blk, f_blk
+        the point bracketing the root with ``x_cur``, and f there
+    s_pre, s_cur
+        the last two steps, in x's unit
+    xtol
+        absolute tolerance, in x's unit
+    rtol
+        relative tolerance, [-]
+    maxiter
+        most steps, [-]
 
     Yields
     ------
-    x : where it wants ``f``, in x's unit
+    x : float
+        where it wants ``f``, in x's unit
 
     Receives
     --------
-    f : ``f(x)``
+    f
+        ``f(x)``
 
     Returns
     -------
-    x : the root, in x's unit
+    x : Generator[float, float, float]
+        the root, in x's unit
     """
     for _ in range(maxiter):
         if f_pre != 0.0 and f_cur != 0.0 and math.copysign(1.0, f_pre) != math.copysign(1.0, f_cur):
@@ -154,17 +179,25 @@ def brentq_bracket_arrays(f: Callable[[IntArray, FloatArray], FloatArray], a: Fl
 
     Parameters
     ----------
-    f : ``f(rows, x)``, the functions of the elements ``rows`` at ``x``
-    a, b : the brackets' ends, in x's unit, shape (n,)
-    xtol : absolute tolerance, in x's unit
-    rtol : relative tolerance, [-]
-    maxiter : most steps, [-]
+    f
+        ``f(rows, x)``, the functions of the elements ``rows`` at ``x``
+    a, b
+        the brackets' ends, in x's unit, shape (n,)
+    xtol
+        absolute tolerance, in x's unit
+    rtol
+        relative tolerance, [-]
+    maxiter
+        most steps, [-]
 
     Returns
     -------
-    root : the roots, in x's unit, shape (n,)
-    f_root : f there, shape (n,)
-    other : the other end of each last bracket, in x's unit, shape (n,)
+    root : FloatArray
+        the roots, in x's unit, shape (n,)
+    f_root : FloatArray
+        f there, shape (n,)
+    other : FloatArray
+        the other end of each last bracket, in x's unit, shape (n,)
     """
     return brent_arrays(f, a, b, xtol, rtol, maxiter, 0)
 
@@ -181,18 +214,27 @@ def brent_arrays(f: Callable[[IntArray, FloatArray], FloatArray], a: FloatArray,
 
     Parameters
     ----------
-    f : ``f(rows, x)``, the functions of the elements ``rows`` at ``x``
-    a, b : the brackets' ends, in x's unit, shape (n,)
-    xtol : absolute tolerance, in x's unit
-    rtol : relative tolerance, [-]
-    maxiter : most steps, [-]
-    tail : the number of open elements at which the rest go on in plain floats, [-]
+    f
+        ``f(rows, x)``, the functions of the elements ``rows`` at ``x``
+    a, b
+        the brackets' ends, in x's unit, shape (n,)
+    xtol
+        absolute tolerance, in x's unit
+    rtol
+        relative tolerance, [-]
+    maxiter
+        most steps, [-]
+    tail
+        the number of open elements at which the rest go on in plain floats, [-]
 
     Returns
     -------
-    root : the roots, in x's unit, shape (n,)
-    f_root : f there (NaN for the elements finished in plain floats), shape (n,)
-    other : the other end of each last bracket (NaN likewise), in x's unit, shape (n,)
+    root : FloatArray
+        the roots, in x's unit, shape (n,)
+    f_root : FloatArray
+        f there (NaN for the elements finished in plain floats), shape (n,)
+    other : FloatArray
+        the other end of each last bracket (NaN likewise), in x's unit, shape (n,)
     """
     x_pre, x_cur = np.array(a, dtype=float), np.array(b, dtype=float)
     every = np.arange(x_pre.size)

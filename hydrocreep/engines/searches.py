@@ -62,11 +62,13 @@ def reporting(progress: Callable[[int, int, tuple[str, str]], None] | None) -> I
 
     Parameters
     ----------
-    progress : called as ``progress(done, total, (what, unit))`` after each round, or None (no reports)
+    progress
+        called as ``progress(done, total, (what, unit))`` after each round, or None (no reports)
 
     Yields
     ------
-    nothing : None, the context in which the searches report to ``progress``
+    nothing : None
+        None, the context in which the searches report to ``progress``
     """
     token = _REPORT.set(progress)
     try:
@@ -80,11 +82,13 @@ def stops(outcome: bool | float) -> bool:
 
     Parameters
     ----------
-    outcome : whether the start-up stops (bool), or the engine's signed least speed, [rad/s]
+    outcome
+        whether the start-up stops (bool), or the engine's signed least speed, [rad/s]
 
     Returns
     -------
-    stops : bool, whether it stops
+    stops : bool
+        bool, whether it stops
     """
     return outcome if isinstance(outcome, bool) else not outcome > 0.0
 
@@ -96,9 +100,11 @@ class Bracket:
 
     Parameters
     ----------
-    low, high : the bracket's ends, in the unit of the value searched (a load flow [m^3/s], a
+    low, high
+        the bracket's ends, in the unit of the value searched (a load flow [m^3/s], a
         margin [-]); an unknown end infinite
-    high_stops : whether the start-up stops at ``high`` (else at ``low``)
+    high_stops
+        whether the start-up stops at ``high`` (else at ``low``)
     """
 
     def __init__(self, low: float, high: float, high_stops: bool) -> None:
@@ -113,15 +119,18 @@ class Bracket:
 
         Parameters
         ----------
-        value : the value to try, in the bracket's unit
+        value
+            the value to try, in the bracket's unit
 
         Yields
         ------
-        value : the value to try (nothing when it lies outside the bracket)
+        value : float
+            the value to try (nothing when it lies outside the bracket)
 
         Receives
         --------
-        outcome : whether the start-up stops there (bool), or the engine's signed least speed, [rad/s]
+        outcome
+            whether the start-up stops there (bool), or the engine's signed least speed, [rad/s]
         """
         if self.low < value < self.high:
             self.record(value, (yield value))
@@ -131,8 +140,10 @@ class Bracket:
 
         Parameters
         ----------
-        value : the value tried, in the bracket's unit
-        outcome : whether the start-up stops there (bool), or the engine's signed least speed, [rad/s]
+        value
+            the value tried, in the bracket's unit
+        outcome
+            whether the start-up stops there (bool), or the engine's signed least speed, [rad/s]
         """
         if stops(outcome) == self.high_stops:
             if math.isfinite(self.high):
@@ -149,15 +160,18 @@ class Bracket:
 
         Parameters
         ----------
-        values : the values to try, in the bracket's unit
+        values
+            the values to try, in the bracket's unit
 
         Yields
         ------
-        inside : tuple of the ``values`` that lie inside the bracket (nothing when none does)
+        inside : float | tuple[float, ...]
+            tuple of the ``values`` that lie inside the bracket (nothing when none does)
 
         Receives
         --------
-        outcomes : tuple, one a value: whether the start-up stops (bool), or the engine's signed
+        outcomes
+            tuple, one a value: whether the start-up stops (bool), or the engine's signed
             least speed, [rad/s]
         """
         inside = tuple(value for value in values if self.low < value < self.high)
@@ -189,19 +203,26 @@ class Bracket:
 
         Parameters
         ----------
-        forward : the coordinate in which to interpolate, ``x = forward(value)``
-        backward : its inverse, ``value = backward(x)``
-        half : half the distance between a pair's two values, in x
-        done : whether the bracket is narrow enough (called before each round)
-        first_alone : whether the first estimate is tried alone (else as a pair)
+        forward
+            the coordinate in which to interpolate, ``x = forward(value)``
+        backward
+            its inverse, ``value = backward(x)``
+        half
+            half the distance between a pair's two values, in x
+        done
+            whether the bracket is narrow enough (called before each round)
+        first_alone
+            whether the first estimate is tried alone (else as a pair)
 
         Yields
         ------
-        values : a value to try, or a tuple of two, inside the bracket, in its unit
+        values : float | tuple[float, ...]
+            a value to try, or a tuple of two, inside the bracket, in its unit
 
         Receives
         --------
-        outcomes : for each value, whether the start-up stops (bool), or the engine's signed least
+        outcomes
+            for each value, whether the start-up stops (bool), or the engine's signed least
             speed, [rad/s]; a tuple for a tuple
         """
         widths, estimated = [math.inf, math.inf], not first_alone
@@ -247,11 +268,13 @@ def inverse_interpolation(points: Sequence[tuple[float, float]]) -> float:
 
     Parameters
     ----------
-    points : two or three ``(x, f(x))``, in any units (x's is the result's)
+    points
+        two or three ``(x, f(x))``, in any units (x's is the result's)
 
     Returns
     -------
-    x : where the interpolant is 0, in the unit of the points' x; NaN where two f are equal
+    x : float
+        where the interpolant is 0, in the unit of the points' x; NaN where two f are equal
     """
     total = 0.0
     for i, (x_i, f_i) in enumerate(points):
@@ -274,10 +297,13 @@ class Stage:
 
     Parameters
     ----------
-    searches : the searches of the stage, one a point
-    ask : ``ask(points, values)``, the request for the searches ``points`` (an index array) and
+    searches
+        the searches of the stage, one a point
+    ask
+        ``ask(points, values)``, the request for the searches ``points`` (an index array) and
         the values they want tried (an array, in the searches' unit)
-    what : a description of the searches and the unit counted, for the progress reports
+    what
+        a description of the searches and the unit counted, for the progress reports
     """
 
     searches: Sequence[Search[Any] | Probes[Any]]
@@ -300,14 +326,18 @@ def advance_stages(stages: Sequence[Stage], answer: Callable[[list[Any]], list[n
 
     Parameters
     ----------
-    stages : the stages to advance together
-    answer : the round's requests (one a live stage, in order) -> their outcomes (one array a
+    stages
+        the stages to advance together
+    answer
+        the round's requests (one a live stage, in order) -> their outcomes (one array a
         request: bools, or the engine's signed least speeds [rad/s])
-    what : a description and the unit counted, to report the stages as one; None: each its own
+    what
+        a description and the unit counted, to report the stages as one; None: each its own
 
     Returns
     -------
-    results : list, per stage, of its searches' results (in order)
+    results : list[list[Any]]
+        list, per stage, of its searches' results (in order)
     """
     report = _REPORT.get()
     found: list[dict[int, Any]] = [{} for _ in stages]
@@ -377,13 +407,17 @@ def run_staged(computations: Sequence[Staged[Any]], answer: Callable[[list[Any]]
 
     Parameters
     ----------
-    computations : the computations (:data:`Staged`) to run together
-    answer : the round's requests -> their outcomes, as for :func:`advance_stages`
-    what : a description and the unit counted, to report the stages as one; None: each its own
+    computations
+        the computations (:data:`Staged`) to run together
+    answer
+        the round's requests -> their outcomes, as for :func:`advance_stages`
+    what
+        a description and the unit counted, to report the stages as one; None: each its own
 
     Returns
     -------
-    results : list, each computation's result, in order
+    results : list[Any]
+        list, each computation's result, in order
     """
     results: dict[int, Any] = {}
     waiting: dict[int, Stage] = {}
@@ -409,12 +443,15 @@ def run_alone(computation: Staged[R], answer: Callable[[list[Any]], list[np.ndar
 
     Parameters
     ----------
-    computation : the computation (:data:`Staged`) to run
-    answer : the round's requests -> their outcomes, as for :func:`advance_stages`
+    computation
+        the computation (:data:`Staged`) to run
+    answer
+        the round's requests -> their outcomes, as for :func:`advance_stages`
 
     Returns
     -------
-    result : the computation's result
+    result : R
+        the computation's result
     """
     result: R = run_staged([computation], answer)[0]
     return result
@@ -427,11 +464,13 @@ def engine_answer(requests: list[Any]) -> list[np.ndarray]:
 
     Parameters
     ----------
-    requests : the round's requests, as the stages' ``ask`` build them
+    requests
+        the round's requests, as the stages' ``ask`` build them
 
     Returns
     -------
-    outcomes : list, one array a request: the engine's signed least speeds, [rad/s]
+    outcomes : list[np.ndarray]
+        list, one array a request: the engine's signed least speeds, [rad/s]
     """
     from hydrocreep.engines.exact_batch import lowest_speeds_of
 
@@ -447,14 +486,18 @@ def advance_together(searches: Sequence[Search[R] | Probes[R]], stops: Callable[
 
     Parameters
     ----------
-    searches : the searches, one a point
-    stops : ``stops(points, values)`` -> whether each start-up stops (bool array), or the
+    searches
+        the searches, one a point
+    stops
+        ``stops(points, values)`` -> whether each start-up stops (bool array), or the
         engine's signed least speeds, [rad/s]; ``values`` in the searches' unit
-    what : a description of the searches and the unit counted, for the progress reports
+    what
+        a description of the searches and the unit counted, for the progress reports
 
     Returns
     -------
-    results : list, each search's result, in order
+    results : list[R]
+        list, each search's result, in order
     """
     stage = Stage(searches, lambda points, values: (points, values), what)
     found: list[R] = advance_stages([stage], lambda asked: [stops(*question) for question in asked])[0]

@@ -91,11 +91,13 @@ def pattern_period(layout: PistonLayout) -> float:
 
     Parameters
     ----------
-    layout : PistonLayout, the pistons' geometry (SI)
+    layout
+        PistonLayout, the pistons' geometry (SI)
 
     Returns
     -------
-    period : the displacement pattern's period, [rad]
+    period : float
+        the displacement pattern's period, [rad]
     """
     pitch = TWO_PI / layout.pistons
     angles = (np.arange(97) + 0.318) * pitch / 97
@@ -231,13 +233,17 @@ def steady_ripple(system: SlideSystem, layout: PistonLayout, guess: tuple[float,
 
     Parameters
     ----------
-    system : SlideSystem, the point's constants (SI)
-    layout : PistonLayout, the pistons' geometry (SI)
-    guess : ``(omega [rad/s], P_B [Pa])`` at angle 0 to start from; None for the averaged steady state
+    system
+        SlideSystem, the point's constants (SI)
+    layout
+        PistonLayout, the pistons' geometry (SI)
+    guess
+        ``(omega [rad/s], P_B [Pa])`` at angle 0 to start from; None for the averaged steady state
 
     Returns
     -------
-    ripple : SteadyRipple, the periodic steady state and its speed ripple, SI
+    ripple : SteadyRipple
+        SteadyRipple, the periodic steady state and its speed ripple, SI
     """
     period = pattern_period(layout)
     omega_0 = system.steady_speed
@@ -291,13 +297,17 @@ def lowest_smooth_flow(ripple_at: Callable[[float], SteadyRipple], limit: float,
 
     Parameters
     ----------
-    ripple_at : the steady ripple at a load flow [m^3/s]
-    limit : the largest ripple accepted, in the ripple's unit
-    top : the flow the scan starts at, [m^3/s]
+    ripple_at
+        the steady ripple at a load flow [m^3/s]
+    limit
+        the largest ripple accepted, in the ripple's unit
+    top
+        the flow the scan starts at, [m^3/s]
 
     Returns
     -------
-    flow : SmoothFlow, the lowest smooth flow [m^3/s] and how it was found
+    flow : SmoothFlow
+        SmoothFlow, the lowest smooth flow [m^3/s] and how it was found
     """
     from hydrocreep.engines.roots import brentq
     from hydrocreep.errors import LimitError
@@ -402,18 +412,27 @@ def smooth_running(transformer: Transformer, compressibility: float, viscosities
 
     Parameters
     ----------
-    transformer : Transformer, the machine (SI)
-    compressibility : beta, [1/Pa]
-    viscosities : the oil viscosities mu, [Pa*s]
-    swash_angles : the rated range of delta, [rad]
-    supply_pressures : the rated range of P_A, [Pa]
-    limit : the largest ripple accepted, in the ripple's unit
-    top : the flow each scan starts at, [m^3/s]
-    progress : told ``(done, total)`` conditions rated; None for no one
+    transformer
+        Transformer, the machine (SI)
+    compressibility
+        beta, [1/Pa]
+    viscosities
+        the oil viscosities mu, [Pa*s]
+    swash_angles
+        the rated range of delta, [rad]
+    supply_pressures
+        the rated range of P_A, [Pa]
+    limit
+        the largest ripple accepted, in the ripple's unit
+    top
+        the flow each scan starts at, [m^3/s]
+    progress
+        told ``(done, total)`` conditions rated; None for no one
 
     Returns
     -------
-    running : SmoothRunning, the worst lowest smooth flow [m^3/s] and where it is
+    running : SmoothRunning
+        SmoothRunning, the worst lowest smooth flow [m^3/s] and where it is
     """
     from scipy.optimize import minimize_scalar
 
@@ -515,14 +534,19 @@ def point_ripples(transformer: Transformer, fluid: Fluid, conditions: OperatingC
 
     Parameters
     ----------
-    transformer : Transformer, the machine (SI; fields arrays of the points)
-    fluid : Fluid, the oil (SI)
-    conditions : OperatingConditions, the operating points (SI)
-    flow_load : whether each point's load is a flow demand
+    transformer
+        Transformer, the machine (SI; fields arrays of the points)
+    fluid
+        Fluid, the oil (SI)
+    conditions
+        OperatingConditions, the operating points (SI)
+    flow_load
+        whether each point's load is a flow demand
 
     Returns
     -------
-    ripples : list of SteadyRipple, or None, one a point
+    ripples : list[SteadyRipple | None]
+        list of SteadyRipple, or None, one a point
     """
     from hydrocreep.engines.numerical import piston_layout
     from hydrocreep.model.design import point_of

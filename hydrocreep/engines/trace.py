@@ -88,11 +88,13 @@ class TraceResult:
 
         Parameters
         ----------
-        name : ``time``, ``phase`` or a state of :data:`STATE_UNITS`
+        name
+            ``time``, ``phase`` or a state of :data:`STATE_UNITS`
 
         Returns
         -------
-        column : the column, in its unit (:data:`STATE_UNITS`; [s] for the time), shape (n,)
+        column : NDArray[Any]
+            the column, in its unit (:data:`STATE_UNITS`; [s] for the time), shape (n,)
         """
         if name in ("time", "phase", "cavity_volume"):
             return getattr(self, name)  # type: ignore[no-any-return]
@@ -103,11 +105,13 @@ class TraceResult:
 
         Parameters
         ----------
-        duration : time from the start, [s]
+        duration
+            time from the start, [s]
 
         Returns
         -------
-        stops : number of stops, [-]
+        stops : int
+            number of stops, [-]
         """
         return len([t for t in self.stop_times if t <= duration])
 
@@ -118,11 +122,13 @@ class TraceResult:
 
         Parameters
         ----------
-        times : times, [s], shape (n,)
+        times
+            times, [s], shape (n,)
 
         Returns
         -------
-        trace : TraceResult, at ``times``, SI
+        trace : TraceResult
+            TraceResult, at ``times``, SI
         """
         order = np.argsort(self.time, kind="stable")
         own = self.time[order]
@@ -158,7 +164,8 @@ class TraceSamples:
 
         Returns
         -------
-        trace : TraceResult, SI
+        trace : TraceResult
+            TraceResult, SI
         """
         return self._at(self.time)
 
@@ -167,11 +174,13 @@ class TraceSamples:
 
         Parameters
         ----------
-        size : most samples a part, [-]
+        size
+            most samples a part, [-]
 
         Yields
         ------
-        part : TraceResult, the next samples, SI
+        part : TraceResult
+            TraceResult, the next samples, SI
         """
         for low in range(0, self.time.size, size):
             yield self._at(self.time[low:low + size])
@@ -182,12 +191,15 @@ class TraceSamples:
 
         Parameters
         ----------
-        name : ``time``, ``phase`` or a state of :data:`STATE_UNITS`
-        size : most samples a part, [-]
+        name
+            ``time``, ``phase`` or a state of :data:`STATE_UNITS`
+        size
+            most samples a part, [-]
 
         Yields
         ------
-        part : the next samples of the column, in its unit
+        part : NDArray[Any]
+            the next samples of the column, in its unit
         """
         for low in range(0, self.time.size, size):
             times = self.time[low:low + size]
@@ -208,12 +220,15 @@ def trace_chunks(trace: TraceResult, size: int = TRACE_CHUNK) -> Iterator[TraceR
 
     Parameters
     ----------
-    trace : TraceResult, SI
-    size : most samples a part, [-]
+    trace
+        TraceResult, SI
+    size
+        most samples a part, [-]
 
     Yields
     ------
-    part : TraceResult, the next samples, SI
+    part : TraceResult
+        TraceResult, the next samples, SI
     """
     for low in range(0, max(trace.time.size, 1), size):
         part = slice(low, low + size)

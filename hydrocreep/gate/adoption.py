@@ -60,11 +60,13 @@ class Adoption:
 
         Parameters
         ----------
-        design : DesignJudgement, a judged spec
+        design
+            DesignJudgement, a judged spec
 
         Returns
         -------
-        path : the spec's path from the project root, with forward slashes, or None
+        path : str | None
+            the spec's path from the project root, with forward slashes, or None
         """
         return None if self.root is None else project_path(design.loaded.path, self.root)
 
@@ -74,11 +76,13 @@ class Adoption:
 
         Parameters
         ----------
-        design : DesignJudgement, a judged spec
+        design
+            DesignJudgement, a judged spec
 
         Returns
         -------
-        gates : (the spec's ``min_margin``, the config's), [-], or None
+        gates : tuple[float, float] | None
+            (the spec's ``min_margin``, the config's), [-], or None
         """
         gate = design.loaded.spec.gate
         if self.config_min_margin is None or "min_margin" not in gate.model_fields_set:
@@ -91,13 +95,17 @@ class Adoption:
 
         Parameters
         ----------
-        design : DesignJudgement, a judged spec
-        index : the point's index
-        rule : the rule id
+        design
+            DesignJudgement, a judged spec
+        index
+            the point's index
+        rule
+            the rule id
 
         Returns
         -------
-        waiver : Waiver, or None
+        waiver : Waiver | None
+            Waiver, or None
         """
         return self.waived.get((design.loaded.path, index, rule))
 
@@ -106,12 +114,15 @@ class Adoption:
 
         Parameters
         ----------
-        design : DesignJudgement, a judged spec
-        index : the point's index
+        design
+            DesignJudgement, a judged spec
+        index
+            the point's index
 
         Returns
         -------
-        waivers : list of Waiver, in rule order
+        waivers : list[Waiver]
+            list of Waiver, in rule order
         """
         found = (self.waived.get((design.loaded.path, index, rule)) for rule in failure_rule_ids(design, index))
         return [waiver for waiver in found if waiver is not None]
@@ -121,13 +132,17 @@ class Adoption:
 
         Parameters
         ----------
-        design : DesignJudgement, a judged spec
-        index : the point's index
-        rule : the one rule id to look at, or None (every rule the point breaks)
+        design
+            DesignJudgement, a judged spec
+        index
+            the point's index
+        rule
+            the one rule id to look at, or None (every rule the point breaks)
 
         Returns
         -------
-        waivers : list of the expired Waiver, in rule order
+        waivers : list[Waiver]
+            list of the expired Waiver, in rule order
         """
         rules = failure_rule_ids(design, index) if rule is None else (rule,)
         found = (self.expired.get((design.loaded.path, index, name)) for name in rules)
@@ -138,12 +153,15 @@ class Adoption:
 
         Parameters
         ----------
-        design : DesignJudgement, a judged spec
-        index : the point's index
+        design
+            DesignJudgement, a judged spec
+        index
+            the point's index
 
         Returns
         -------
-        rules : tuple of rule ids, in rule order
+        rules : tuple[str, ...]
+            tuple of rule ids, in rule order
         """
         return tuple(rule for rule in failure_rule_ids(design, index)
                      if (design.loaded.path, index, rule) not in self.waived)
@@ -153,12 +171,15 @@ class Adoption:
 
         Parameters
         ----------
-        design : DesignJudgement, a judged spec
-        index : the point's index
+        design
+            DesignJudgement, a judged spec
+        index
+            the point's index
 
         Returns
         -------
-        rules : tuple of rule ids, in rule order
+        rules : tuple[str, ...]
+            tuple of rule ids, in rule order
         """
         return tuple(rule for rule in self.unwaived_rules(design, index) if self.severities.blocks(rule))
 
@@ -168,12 +189,15 @@ class Adoption:
 
         Parameters
         ----------
-        design : DesignJudgement, a judged spec
-        index : the point's index
+        design
+            DesignJudgement, a judged spec
+        index
+            the point's index
 
         Returns
         -------
         below : bool
+            bool
         """
         return not design.passed[index] and not self.waived_point(design, index) and not self.blocking_rules(design, index)
 
@@ -182,12 +206,15 @@ class Adoption:
 
         Parameters
         ----------
-        design : DesignJudgement, a judged spec
-        index : the point's index
+        design
+            DesignJudgement, a judged spec
+        index
+            the point's index
 
         Returns
         -------
         waived : bool
+            bool
         """
         return not design.passed[index] and not self.unwaived_rules(design, index)
 
@@ -196,12 +223,15 @@ class Adoption:
 
         Parameters
         ----------
-        design : DesignJudgement, a judged spec
-        index : the point's index
+        design
+            DesignJudgement, a judged spec
+        index
+            the point's index
 
         Returns
         -------
-        change : PointChange, or None
+        change : PointChange | None
+            PointChange, or None
         """
         return None if self.baseline is None else self.baseline.changes.get((design.loaded.path, index))
 
@@ -211,12 +241,15 @@ class Adoption:
 
         Parameters
         ----------
-        design : DesignJudgement, a judged spec
-        index : the point's index
+        design
+            DesignJudgement, a judged spec
+        index
+            the point's index
 
         Returns
         -------
-        rules : tuple of rule ids
+        rules : tuple[str, ...]
+            tuple of rule ids
         """
         change = self.change_at(design, index)
         new = () if change is None else change.new_rules
@@ -228,12 +261,15 @@ class Adoption:
 
         Parameters
         ----------
-        design : DesignJudgement, a judged spec
-        index : the point's index
+        design
+            DesignJudgement, a judged spec
+        index
+            the point's index
 
         Returns
         -------
         known : bool
+            bool
         """
         change = self.change_at(design, index)
         return (change is not None and not design.passed[index] and not change.blocks
@@ -245,12 +281,15 @@ class Adoption:
 
         Parameters
         ----------
-        design : DesignJudgement, a judged spec
-        index : the point's index
+        design
+            DesignJudgement, a judged spec
+        index
+            the point's index
 
         Returns
         -------
         blocks : bool
+            bool
         """
         if design.passed[index] or self.waived_point(design, index) or not self.blocking_rules(design, index):
             return False
@@ -261,11 +300,13 @@ class Adoption:
 
         Parameters
         ----------
-        report : JudgeReport, the run
+        report
+            JudgeReport, the run
 
         Returns
         -------
-        count : the number of points that fail the run
+        count : int
+            the number of points that fail the run
         """
         if report.tally is not None:
             return int(report.tally.blocking_points)
@@ -277,11 +318,13 @@ class Adoption:
 
         Parameters
         ----------
-        report : JudgeReport, the run
+        report
+            JudgeReport, the run
 
         Returns
         -------
-        count : the number of failures that fail the run
+        count : int
+            the number of failures that fail the run
         """
         from hydrocreep.gate.notes import note_sites
 
@@ -297,12 +340,15 @@ class Adoption:
 
         Parameters
         ----------
-        report : JudgeReport, the run
+        report
+            JudgeReport, the run
 
         Returns
         -------
-        waived : the failing points whose every rule is waived
-        known : the failing points the baseline knows
+        waived : int
+            the failing points whose every rule is waived
+        known : int
+            the failing points the baseline knows
         """
         if report.tally is not None:
             return len(report.tally.waived), int(report.tally.known)
@@ -322,11 +368,13 @@ class Adoption:
 
         Parameters
         ----------
-        report : JudgeReport, the run
+        report
+            JudgeReport, the run
 
         Returns
         -------
-        count : the number of such points
+        count : int
+            the number of such points
         """
         if report.tally is not None:
             return int(report.tally.below_error)
@@ -344,20 +392,31 @@ def adopt(report: JudgeReport, *, today: datetime.date | None = None, strict_wai
 
     Parameters
     ----------
-    report : JudgeReport, the run
-    today : the day the waivers are matched on; None: today
-    strict_waivers : whether an unused waiver is an error
-    baseline : Baseline, the baseline read, or None
-    root : the project root the paths are taken from; None: the working folder
-    ratchet : how far a known failure's margin may fall before it blocks, relative, [-]
-    exit_zero : whether the run exits 0 whatever fails (``--exit-zero``)
-    config : ProjectConfig, the project config read, or None
-    config_min_margin : the config's min-margin when it is the gate, [-], or None
-    severities : Severities, each rule's; None: the defaults
+    report
+        JudgeReport, the run
+    today
+        the day the waivers are matched on; None: today
+    strict_waivers
+        whether an unused waiver is an error
+    baseline
+        Baseline, the baseline read, or None
+    root
+        the project root the paths are taken from; None: the working folder
+    ratchet
+        how far a known failure's margin may fall before it blocks, relative, [-]
+    exit_zero
+        whether the run exits 0 whatever fails (``--exit-zero``)
+    config
+        ProjectConfig, the project config read, or None
+    config_min_margin
+        the config's min-margin when it is the gate, [-], or None
+    severities
+        Severities, each rule's; None: the defaults
 
     Returns
     -------
-    report : JudgeReport, ``report`` itself, with its Adoption
+    report : JudgeReport
+        JudgeReport, ``report`` itself, with its Adoption
     """
     match = match_waivers(report, today or datetime.date.today())
     comparison = compare_with_baseline(report, baseline, root, ratchet) if baseline is not None else None
@@ -395,7 +454,8 @@ class JudgeOptions:
 
         Returns
         -------
-        paths : set of the files' paths, as named
+        paths : set[str]
+            set of the files' paths, as named
         """
         return {path for path in (self.config.path if self.config else None, self.baseline) if path}
 
@@ -410,22 +470,35 @@ def judge_options(paths: Sequence[str], config_file: str | None, no_config: bool
 
     Parameters
     ----------
-    paths : the paths judged, as named
-    config_file : the config named (``--config``), or None
-    no_config : whether no config is read (``--no-config``)
-    min_margin : ``--min-margin``, [-], or None
-    max_creep_probability : ``--max-creep-probability``, [-], or None
-    fidelity : ``--fidelity``, or None
-    exclude : ``--exclude`` globs, or None
-    extends_root : ``--extends-root``, or None
-    baseline : ``--baseline``'s file, or None
-    select, warn, ignore : the rule ids of ``--select``, ``--warn``, ``--ignore``, or None
-    strict_waivers : ``--strict-waivers``
-    units : ``--units``, or None
+    paths
+        the paths judged, as named
+    config_file
+        the config named (``--config``), or None
+    no_config
+        whether no config is read (``--no-config``)
+    min_margin
+        ``--min-margin``, [-], or None
+    max_creep_probability
+        ``--max-creep-probability``, [-], or None
+    fidelity
+        ``--fidelity``, or None
+    exclude
+        ``--exclude`` globs, or None
+    extends_root
+        ``--extends-root``, or None
+    baseline
+        ``--baseline``'s file, or None
+    select, warn, ignore
+        the rule ids of ``--select``, ``--warn``, ``--ignore``, or None
+    strict_waivers
+        ``--strict-waivers``
+    units
+        ``--units``, or None
 
     Returns
     -------
-    options : JudgeOptions, with the config and the baseline read
+    options : JudgeOptions
+        JudgeOptions, with the config and the baseline read
     """
     from hydrocreep.errors import InputError
 
@@ -480,12 +553,15 @@ def with_dependents(paths: Sequence[str], options: JudgeOptions) -> list[str]:
 
     Parameters
     ----------
-    paths : the spec files named
-    options : JudgeOptions, the run's, with its extends root
+    paths
+        the spec files named
+    options
+        JudgeOptions, the run's, with its extends root
 
     Returns
     -------
-    paths : list of ``paths`` and their dependents
+    paths : list[str]
+        list of ``paths`` and their dependents
     """
     from hydrocreep.errors import InputError
     from hydrocreep.gate.dependents import dependents

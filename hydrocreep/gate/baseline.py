@@ -156,12 +156,15 @@ def project_path(file: str, root: str) -> str:
 
     Parameters
     ----------
-    file : the spec's path, as named
-    root : the project root
+    file
+        the spec's path, as named
+    root
+        the project root
 
     Returns
     -------
-    path : the path from ``root``, with forward slashes
+    path : str
+        the path from ``root``, with forward slashes
     """
     if file == "-":
         return file
@@ -203,12 +206,15 @@ def read_baseline(path: str, root: str | None = None) -> Baseline:
 
     Parameters
     ----------
-    path : the baseline report's file
-    root : the project root; None: the working folder
+    path
+        the baseline report's file
+    root
+        the project root; None: the working folder
 
     Returns
     -------
-    baseline : Baseline, its points by key
+    baseline : Baseline
+        Baseline, its points by key
     """
     root = os.path.abspath(os.curdir) if root is None else root
     document = _document(path)
@@ -316,14 +322,19 @@ def compare_with_baseline(report: JudgeReport, baseline: Baseline, root: str | N
 
     Parameters
     ----------
-    report : JudgeReport, the run
-    baseline : Baseline, the baseline read
-    root : the project root; None: the working folder
-    ratchet : how far a known failure's margin may fall before it blocks, relative, [-]
+    report
+        JudgeReport, the run
+    baseline
+        Baseline, the baseline read
+    root
+        the project root; None: the working folder
+    ratchet
+        how far a known failure's margin may fall before it blocks, relative, [-]
 
     Returns
     -------
-    comparison : BaselineComparison, each point's change and the baseline's points the run lacks
+    comparison : BaselineComparison
+        BaselineComparison, each point's change and the baseline's points the run lacks
     """
     root = os.path.abspath(os.curdir) if root is None else root
     comparison = BaselineComparison(baseline.path, ratchet, fidelity=baseline.fidelity)
@@ -342,12 +353,18 @@ def compare_points(report: JudgeReport, baseline: Baseline, root: str, compariso
 
     Parameters
     ----------
-    report : JudgeReport, the run (or a chunk of it)
-    baseline : Baseline, the baseline read
-    root : the project root
-    comparison : BaselineComparison, filled in
-    seen : the keys of the points compared, added to
-    judged : the project paths of the files judged, added to
+    report
+        JudgeReport, the run (or a chunk of it)
+    baseline
+        Baseline, the baseline read
+    root
+        the project root
+    comparison
+        BaselineComparison, filled in
+    seen
+        the keys of the points compared, added to
+    judged
+        the project paths of the files judged, added to
     """
     for design in report.designs:
         where = project_path(design.loaded.path, root)
@@ -371,10 +388,14 @@ def add_missing(baseline: Baseline, comparison: BaselineComparison, seen: set[Po
 
     Parameters
     ----------
-    baseline : Baseline, the baseline read
-    comparison : BaselineComparison, filled in
-    seen : the keys of the points the run compared
-    judged : the project paths of the files the run judged
+    baseline
+        Baseline, the baseline read
+    comparison
+        BaselineComparison, filled in
+    seen
+        the keys of the points the run compared
+    judged
+        the project paths of the files the run judged
     """
     # a file the run judged no point of (deleted, left out, unreadable now) tells nothing of its points
     for key, old in baseline.points.items():

@@ -61,7 +61,8 @@ class ChunkedJudgement:
 
         Yields
         ------
-        report : JudgeReport, each chunk's, adopted
+        report : JudgeReport
+            JudgeReport, each chunk's, adopted
         """
         options = {**self.adoption}
         baseline, root = options.pop("baseline", None), options.get("root")
@@ -109,7 +110,8 @@ class ChunkedJudgement:
 
         Returns
         -------
-        report : JudgeReport, the whole run, adopted
+        report : JudgeReport
+            JudgeReport, the whole run, adopted
         """
         from hydrocreep.gate.judge import judge_paths
 

@@ -49,13 +49,17 @@ def dependents(named: Sequence[str], root: str, exclude: Sequence[str] = ()) -> 
 
     Parameters
     ----------
-    named : the spec files named
-    root : the folder searched (the extends root)
-    exclude : globs of files left out
+    named
+        the spec files named
+    root
+        the folder searched (the extends root)
+    exclude
+        globs of files left out
 
     Returns
     -------
-    paths : list of the dependent spec files
+    paths : list[str]
+        list of the dependent spec files
     """
     targets = {os.path.realpath(path) for path in named if os.path.isfile(path)}
     if not targets:

@@ -80,15 +80,21 @@ def find_spec_files(
 
     Parameters
     ----------
-    paths : the files and folders named
-    skipped : appended to: (path, why) of each file a folder holds but is left out, or None
-    roots : filled in: each file's extends root, or None
-    exclude : globs of files left out
+    paths
+        the files and folders named
+    skipped
+        appended to: (path, why) of each file a folder holds but is left out, or None
+    roots
+        filled in: each file's extends root, or None
+    exclude
+        globs of files left out
 
     Returns
     -------
-    files : list of the spec files, in order
-    problems : list of SpecProblem, the paths that name no spec
+    files : list[str]
+        list of the spec files, in order
+    problems : list[SpecProblem]
+        list of SpecProblem, the paths that name no spec
     """
     _check_patterns(exclude)
     files: list[str] = []
@@ -128,15 +134,21 @@ def found_files(paths: Sequence[str | os.PathLike[str]], skipped: list[tuple[str
 
     Parameters
     ----------
-    paths : the files and folders named
-    skipped : appended to: (path, why) of each file left out
-    roots : filled in: each file's extends root
-    exclude : globs of files left out
+    paths
+        the files and folders named
+    skipped
+        appended to: (path, why) of each file left out
+    roots
+        filled in: each file's extends root
+    exclude
+        globs of files left out
 
     Returns
     -------
-    files : list of the spec files, in order
-    problems : list of SpecProblem
+    files : list[str]
+        list of the spec files, in order
+    problems : list[SpecProblem]
+        list of SpecProblem
     """
     files, problems = find_spec_files(paths, skipped, roots, exclude)
     if not files and skipped and not problems:

@@ -77,24 +77,31 @@ def crossing_search(present: float, suggested: float, low: float, high: float,
 
     Parameters
     ----------
-    present : the parameter's present value, which fails the gate, SI
-    suggested : the closed form's value, at which its margin meets the gate, SI
-    low, high : the interval the value may take (the parameter's valid one and the spec's advice
+    present
+        the parameter's present value, which fails the gate, SI
+    suggested
+        the closed form's value, at which its margin meets the gate, SI
+    low, high
+        the interval the value may take (the parameter's valid one and the spec's advice
         bounds), SI
-    rtol : the relative width to which the crossing is located, [-]
+    rtol
+        the relative width to which the crossing is located, [-]
 
     Yields
     ------
-    values : a value to try, or a tuple of values, of the parameter, SI
+    values : float | tuple[float, ...]
+        a value to try, or a tuple of values, of the parameter, SI
 
     Receives
     --------
-    outcomes : for each value, True or a measure at or below 0 where it fails the gate: whether the
+    outcomes
+        for each value, True or a measure at or below 0 where it fails the gate: whether the
         start-up stops (bool), or the engine's signed least speed at the gate, [rad/s]; a tuple for a tuple
 
     Returns
     -------
-    value : the value nearest ``present`` known to pass, within ``rtol`` of the crossing, SI;
+    value : Probes[float | None]
+        the value nearest ``present`` known to pass, within ``rtol`` of the crossing, SI;
         None where no value on the line passes
     """
     change = suggested - present
@@ -184,11 +191,13 @@ def refined_on_engine(candidates: Sequence[EngineCandidate]) -> list[float | Non
 
     Parameters
     ----------
-    candidates : EngineCandidate, the suggestions to refine, SI
+    candidates
+        EngineCandidate, the suggestions to refine, SI
 
     Returns
     -------
-    values : list, per candidate, of the value that passes its gate on the exact engine, SI; None
+    values : list[float | None]
+        list, per candidate, of the value that passes its gate on the exact engine, SI; None
         where no value within its limits does
     """
     stacked = tuple(joined([c.inputs[part] for c in candidates]) for part in range(3))

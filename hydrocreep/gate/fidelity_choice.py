@@ -19,12 +19,15 @@ def chosen_fidelity(paths: Sequence[str], fidelity: Fidelity | str | None) -> Fi
 
     Parameters
     ----------
-    paths : the paths judged
-    fidelity : the fidelity given (``--fidelity``), or None
+    paths
+        the paths judged
+    fidelity
+        the fidelity given (``--fidelity``), or None
 
     Returns
     -------
     fidelity : Fidelity
+        Fidelity
     """
     if fidelity is None:
         config = project_config(paths)

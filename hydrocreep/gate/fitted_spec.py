@@ -18,13 +18,17 @@ def fitted_spec_problems(text: str, file: str, extends_root: str | None = None) 
 
     Parameters
     ----------
-    text : the fitted spec's text
-    file : the file it is to be written as
-    extends_root : the folder its ``extends`` may read from, or None
+    text
+        the fitted spec's text
+    file
+        the file it is to be written as
+    extends_root
+        the folder its ``extends`` may read from, or None
 
     Returns
     -------
-    problems : list of messages, [] when judge would judge it
+    problems : list[str]
+        list of messages, [] when judge would judge it
     """
     try:
         loaded = parse_spec(text, file, extends_root)

@@ -69,19 +69,23 @@ def judge(spec: Any, *, min_margin: float | None = None, fidelity: Fidelity | st
 
     Parameters
     ----------
-    spec : str, os.PathLike, LoadedSpec, DesignSpec or mapping
+    spec
+        str, os.PathLike, LoadedSpec, DesignSpec or mapping
         A spec path, a loaded or validated spec, or a mapping as a spec file holds it
         (:mod:`hydrocreep.specfile.coercion`).
-    min_margin : float, optional
+    min_margin
+        float, optional
         The gate's least creep margin k* (dimensionless, >= 0; Z/Z0 of Eq. 33 at linear
         fidelity); None: the spec's ``gate.min_margin`` (1 by default), as ``--min-margin``.
-    fidelity : {"nonlinear", "linear", "piston"}, optional
+    fidelity
+        {"nonlinear", "linear", "piston"}, optional
         What gates, as ``--fidelity``: the exact engine of the declared load (the default),
         the paper's closed form, or the discrete pistons at their worst breakaway angle.
 
     Returns
     -------
     design : DesignJudgement
+        DesignJudgement
         The points' assessment (SI), verdicts, margins, whether each passed, and the advice
         keyed by point name.
 
@@ -111,13 +115,17 @@ def judge_loaded(loaded: LoadedSpec, min_margin: float | None = None,
 
     Parameters
     ----------
-    loaded : LoadedSpec, the spec read, with its lines
-    min_margin : the gate's least margin k*, [-]; None: the spec's ``gate.min_margin``
-    fidelity : Fidelity, what gates
+    loaded
+        LoadedSpec, the spec read, with its lines
+    min_margin
+        the gate's least margin k*, [-]; None: the spec's ``gate.min_margin``
+    fidelity
+        Fidelity, what gates
 
     Returns
     -------
-    design : DesignJudgement, each point's assessment (SI), verdict, margin and gate
+    design : DesignJudgement
+        DesignJudgement, each point's assessment (SI), verdict, margin and gate
     """
     design = judge_specs([loaded], min_margin, fidelity=fidelity)[0]
     problems = point_problems(design)
@@ -132,11 +140,13 @@ def point_problems(design: DesignJudgement) -> list[SpecProblem]:
 
     Parameters
     ----------
-    design : DesignJudgement, a judged spec
+    design
+        DesignJudgement, a judged spec
 
     Returns
     -------
-    problems : list of SpecProblem, located at the points' lines
+    problems : list[SpecProblem]
+        list of SpecProblem, located at the points' lines
     """
     return assessment_problems(design.loaded, design.assessment, range(design.assessment.verdict_code.size))
 
@@ -164,17 +174,25 @@ def judge_specs(
 
     Parameters
     ----------
-    loaded : the LoadedSpec of each spec
-    min_margin : the gate's least margin k*, [-]; None: each spec's ``gate.min_margin``
-    advise : True: advice for every point; False: for the failing ones; None: for none
-    fidelity : what gates (``nonlinear``, ``linear``, ``piston``)
-    max_creep_probability : the creep-probability gate over every spec, [-]; None: each spec's
-    probability : whether the creep-probability gates are applied here (else by the caller)
-    map_chunks : a cluster's map (:mod:`hydrocreep.studies.cluster`), or None (here)
+    loaded
+        the LoadedSpec of each spec
+    min_margin
+        the gate's least margin k*, [-]; None: each spec's ``gate.min_margin``
+    advise
+        True: advice for every point; False: for the failing ones; None: for none
+    fidelity
+        what gates (``nonlinear``, ``linear``, ``piston``)
+    max_creep_probability
+        the creep-probability gate over every spec, [-]; None: each spec's
+    probability
+        whether the creep-probability gates are applied here (else by the caller)
+    map_chunks
+        a cluster's map (:mod:`hydrocreep.studies.cluster`), or None (here)
 
     Returns
     -------
-    designs : list of DesignJudgement, one a spec, in order
+    designs : list[DesignJudgement]
+        list of DesignJudgement, one a spec, in order
     """
     fidelity = mode(Fidelity, fidelity, "fidelity")
     if not loaded:
@@ -612,11 +630,13 @@ def advice_bounds(spec: DesignSpec) -> dict[str, tuple[float, float]]:
 
     Parameters
     ----------
-    spec : DesignSpec, the validated spec
+    spec
+        DesignSpec, the validated spec
 
     Returns
     -------
-    bounds : spec path -> (low, high), SI as the spec writes the field
+    bounds : dict[str, tuple[float, float]]
+        spec path -> (low, high), SI as the spec writes the field
     """
     bounds = dict(spec.advise.bounds_si())
     if spec.rating is not None:
@@ -677,21 +697,33 @@ def judge_paths(
 
     Parameters
     ----------
-    paths : the files and folders to judge
-    min_margin : the gate's least margin k*, [-]; None: each spec's ``gate.min_margin``
-    extends_root : the folder ``extends`` may read from; None: the folder named or the file's own
-    exclude : globs of files left out of a folder
-    advise : True: advice for every point; False: for the failing ones; None: for none
-    fidelity : what gates (``nonlinear``, ``linear``, ``piston``)
-    max_creep_probability : the creep-probability gate over every spec, [-]; None: each spec's
-    map_chunks : a cluster's map (:mod:`hydrocreep.studies.cluster`), or None (here)
-    before_work : called with every file read before any is judged, or None
-    progress : ``progress(done, total)``, told of the creep-probability gates' chunks, or None
-    engine_progress : ``engine_progress(done, total, (what, unit))``, told of the engine's search rounds, or None
+    paths
+        the files and folders to judge
+    min_margin
+        the gate's least margin k*, [-]; None: each spec's ``gate.min_margin``
+    extends_root
+        the folder ``extends`` may read from; None: the folder named or the file's own
+    exclude
+        globs of files left out of a folder
+    advise
+        True: advice for every point; False: for the failing ones; None: for none
+    fidelity
+        what gates (``nonlinear``, ``linear``, ``piston``)
+    max_creep_probability
+        the creep-probability gate over every spec, [-]; None: each spec's
+    map_chunks
+        a cluster's map (:mod:`hydrocreep.studies.cluster`), or None (here)
+    before_work
+        called with every file read before any is judged, or None
+    progress
+        ``progress(done, total)``, told of the creep-probability gates' chunks, or None
+    engine_progress
+        ``engine_progress(done, total, (what, unit))``, told of the engine's search rounds, or None
 
     Returns
     -------
-    report : JudgeReport, the designs judged and the problems of the files that could not be
+    report : JudgeReport
+        JudgeReport, the designs judged and the problems of the files that could not be
     """
     paths = _checked_arguments(paths, min_margin, extends_root, exclude, advise, max_creep_probability,
                                (map_chunks, before_work, progress, engine_progress))
@@ -716,16 +748,23 @@ def load_files(files: Sequence[str], roots: dict[str, str], extends_root: str | 
 
     Parameters
     ----------
-    files : the spec files
-    roots : each file's extends root
-    extends_root : the folder ``extends`` may read from, or None (each file's root)
-    skipped : appended to: (path, why) of each partial base
+    files
+        the spec files
+    roots
+        each file's extends root
+    extends_root
+        the folder ``extends`` may read from, or None (each file's root)
+    skipped
+        appended to: (path, why) of each partial base
 
     Returns
     -------
-    loaded : list of LoadedSpec
-    problems : list of SpecProblem, the files that could not be loaded
-    partial_only : bool, whether every file was a partial base
+    loaded : list[LoadedSpec]
+        list of LoadedSpec
+    problems : list[SpecProblem]
+        list of SpecProblem, the files that could not be loaded
+    partial_only : bool
+        bool, whether every file was a partial base
     """
     loaded: list[LoadedSpec] = []
     problems: list[SpecProblem] = []
@@ -755,20 +794,31 @@ def judge_loaded_specs(
 
     Parameters
     ----------
-    loaded : the LoadedSpec of each spec
-    min_margin : the gate's least margin k*, [-]; None: each spec's ``gate.min_margin``
-    advise : True: advice for every point; False: for the failing ones; None: for none
-    fidelity : what gates (``nonlinear``, ``linear``, ``piston``)
-    max_creep_probability : the creep-probability gate over every spec, [-]; None: each spec's
-    map_chunks : a cluster's map (:mod:`hydrocreep.studies.cluster`), or None (here)
-    progress : ``progress(done, total)``, told of the creep-probability gates' chunks, or None
-    engine_progress : ``engine_progress(done, total, (what, unit))``, told of the engine's search rounds, or None
+    loaded
+        the LoadedSpec of each spec
+    min_margin
+        the gate's least margin k*, [-]; None: each spec's ``gate.min_margin``
+    advise
+        True: advice for every point; False: for the failing ones; None: for none
+    fidelity
+        what gates (``nonlinear``, ``linear``, ``piston``)
+    max_creep_probability
+        the creep-probability gate over every spec, [-]; None: each spec's
+    map_chunks
+        a cluster's map (:mod:`hydrocreep.studies.cluster`), or None (here)
+    progress
+        ``progress(done, total)``, told of the creep-probability gates' chunks, or None
+    engine_progress
+        ``engine_progress(done, total, (what, unit))``, told of the engine's search rounds, or None
 
     Returns
     -------
-    designs : list of DesignJudgement
-    faults : list of SpecProblem, the specs the batch could not judge
-    problems : list of SpecProblem, the points without a trustworthy verdict or a study that cannot run
+    designs : list[DesignJudgement]
+        list of DesignJudgement
+    faults : list[SpecProblem]
+        list of SpecProblem, the specs the batch could not judge
+    problems : list[SpecProblem]
+        list of SpecProblem, the points without a trustworthy verdict or a study that cannot run
     """
     designs = []
     with _engine_reporting(engine_progress):
@@ -824,12 +874,15 @@ def internal_problem(file: str, error: Exception) -> SpecProblem:
 
     Parameters
     ----------
-    file : the file being judged
-    error : the exception raised
+    file
+        the file being judged
+    error
+        the exception raised
 
     Returns
     -------
-    problem : SpecProblem, ``internal error: ...`` at that file
+    problem : SpecProblem
+        SpecProblem, ``internal error: ...`` at that file
     """
     return SpecProblem(file, None, "", f"internal error: {type(error).__name__}: {str(error)[:200]}")
 

@@ -48,12 +48,15 @@ def point_note_sites(design: DesignJudgement, index: int) -> list[NoteSite]:
 
     Parameters
     ----------
-    design : DesignJudgement, a judged spec
-    index : the point's index
+    design
+        DesignJudgement, a judged spec
+    index
+        the point's index
 
     Returns
     -------
-    sites : list of NoteSite
+    sites : list[NoteSite]
+        list of NoteSite
     """
     return _point_sites(design, index, float(design.assessment.startup_min_load_pressure[index]))
 
@@ -63,11 +66,13 @@ def design_note_sites(design: DesignJudgement) -> list[NoteSite]:
 
     Parameters
     ----------
-    design : DesignJudgement, a judged spec
+    design
+        DesignJudgement, a judged spec
 
     Returns
     -------
-    sites : list of NoteSite, the points' in point order, then the design's
+    sites : list[NoteSite]
+        list of NoteSite, the points' in point order, then the design's
     """
     lowest = design.assessment.startup_min_load_pressure
     found = [site for index in range(len(design.passed)) for site in _point_sites(design, index, float(lowest[index]))]
@@ -81,11 +86,13 @@ def run_note_sites(report: JudgeReport) -> list[NoteSite]:
 
     Parameters
     ----------
-    report : JudgeReport, the run
+    report
+        JudgeReport, the run
 
     Returns
     -------
-    sites : list of NoteSite
+    sites : list[NoteSite]
+        list of NoteSite
     """
     from hydrocreep.gate.tally import tally_of
 
@@ -111,10 +118,12 @@ def note_sites(report: JudgeReport) -> list[NoteSite]:
 
     Parameters
     ----------
-    report : JudgeReport, the run
+    report
+        JudgeReport, the run
 
     Returns
     -------
-    sites : list of NoteSite, the designs' in file order, then the run's
+    sites : list[NoteSite]
+        list of NoteSite, the designs' in file order, then the run's
     """
     return [site for design in report.designs for site in design_note_sites(design)] + run_note_sites(report)

@@ -66,7 +66,8 @@ class ProjectConfig:
 
         Returns
         -------
-        description : the config's place, as a message names it
+        description : str
+            the config's place, as a message names it
         """
         return f"{self.path} [{_TABLE}]" if self.in_pyproject else self.path
 
@@ -77,11 +78,13 @@ def judged_folders(paths: Sequence[str]) -> list[str]:
 
     Parameters
     ----------
-    paths : the paths judged, as named
+    paths
+        the paths judged, as named
 
     Returns
     -------
-    folders : list of absolute folders, one a path
+    folders : list[str]
+        list of absolute folders, one a path
     """
     folders = []
     for path in paths:
@@ -100,11 +103,13 @@ def repository_top(folder: str) -> str | None:
 
     Parameters
     ----------
-    folder : a folder
+    folder
+        a folder
 
     Returns
     -------
-    top : the repository's top folder, or None
+    top : str | None
+        the repository's top folder, or None
     """
     while True:
         if os.path.exists(os.path.join(folder, ".git")):
@@ -161,11 +166,13 @@ def find_config(paths: Sequence[str]) -> str | None:
 
     Parameters
     ----------
-    paths : the paths judged
+    paths
+        the paths judged
 
     Returns
     -------
-    path : the config file, or None
+    path : str | None
+        the config file, or None
     """
     folder, last = _search_bounds(paths)
     while True:
@@ -272,11 +279,13 @@ def read_config(path: str) -> ProjectConfig:
 
     Parameters
     ----------
-    path : the config file (a ``pyproject.toml`` or a ``hydrocreep.toml``)
+    path
+        the config file (a ``pyproject.toml`` or a ``hydrocreep.toml``)
 
     Returns
     -------
-    config : ProjectConfig, checked
+    config : ProjectConfig
+        ProjectConfig, checked
     """
     shown = _shown(path)
     in_pyproject = os.path.basename(path) == PYPROJECT
@@ -375,12 +384,15 @@ def project_root(paths: Sequence[str], config: ProjectConfig | None) -> str:
 
     Parameters
     ----------
-    paths : the paths judged
-    config : ProjectConfig, the config read, or None
+    paths
+        the paths judged
+    config
+        ProjectConfig, the config read, or None
 
     Returns
     -------
-    root : the project root, absolute
+    root : str
+        the project root, absolute
     """
     if config is not None:
         return os.path.dirname(os.path.abspath(config.path))
@@ -402,13 +414,17 @@ def project_config(paths: Sequence[str], config: str | None = None, no_config: b
 
     Parameters
     ----------
-    paths : the paths judged
-    config : the config file named (``--config``), or None
-    no_config : whether no config is read (``--no-config``)
+    paths
+        the paths judged
+    config
+        the config file named (``--config``), or None
+    no_config
+        whether no config is read (``--no-config``)
 
     Returns
     -------
-    config : ProjectConfig, or None
+    config : ProjectConfig | None
+        ProjectConfig, or None
     """
     if no_config:
         return None
@@ -423,13 +439,17 @@ def chosen_units(paths: Sequence[str], given: str | None) -> tuple[str | None, s
 
     Parameters
     ----------
-    paths : the spec(s) studied
-    given : the unit system given (``--units``), or None
+    paths
+        the spec(s) studied
+    given
+        the unit system given (``--units``), or None
 
     Returns
     -------
-    units : the unit system's name, or None (each format's own default)
-    config : the config file read for it, or None
+    units : str | None
+        the unit system's name, or None (each format's own default)
+    config : str | None
+        the config file read for it, or None
     """
     if given is not None:
         return given, None

@@ -93,11 +93,13 @@ class DesignJudgement:
 
         Parameters
         ----------
-        index : the point's index
+        index
+            the point's index
 
         Returns
         -------
         passed : bool
+            bool
         """
         return self.step_down_gate is None or bool(self.step_down_gate.passed[index])
 
@@ -114,11 +116,13 @@ class DesignJudgement:
 
         Parameters
         ----------
-        index : the point's index
+        index
+            the point's index
 
         Returns
         -------
         passed : bool
+            bool
         """
         if self.creep_probability is None or self.max_creep_probability is None:
             return True
@@ -129,11 +133,13 @@ class DesignJudgement:
 
         Parameters
         ----------
-        index : the point's index
+        index
+            the point's index
 
         Returns
         -------
-        study : PointUncertainty, its creep probability [-] with its interval and quantiles (SI)
+        study : PointUncertainty
+            PointUncertainty, its creep probability [-] with its interval and quantiles (SI)
         """
         if self.creep_probability is None:
             raise ValueError("this design was judged without the creep-probability gate")
@@ -144,12 +150,15 @@ class DesignJudgement:
 
         Parameters
         ----------
-        index : the point's index
+        index
+            the point's index
 
         Returns
         -------
-        creeping : the units drawn that creep
-        not_starting : the units drawn that cannot start
+        creeping : int
+            the units drawn that creep
+        not_starting : int
+            the units drawn that cannot start
         """
         study = self.probability_study(index)
         counts = study.verdict_counts
@@ -160,12 +169,15 @@ class DesignJudgement:
 
         Parameters
         ----------
-        index : the point's index
+        index
+            the point's index
 
         Returns
         -------
-        low : the interval's lower end, [-]
-        high : its upper end, [-]
+        low : float
+            the interval's lower end, [-]
+        high : float
+            its upper end, [-]
         """
         from hydrocreep.studies.uncertainty import wilson_interval
 
@@ -177,11 +189,13 @@ class DesignJudgement:
 
         Parameters
         ----------
-        index : the point's index
+        index
+            the point's index
 
         Returns
         -------
-        margin : k* (Z/Z0 of Eq. 33 at linear fidelity), [-]
+        margin : float
+            k* (Z/Z0 of Eq. 33 at linear fidelity), [-]
         """
         if self.fidelity in self.margins:
             return float(self.margins[self.fidelity][index])
@@ -193,11 +207,13 @@ class DesignJudgement:
 
         Parameters
         ----------
-        index : the point's index
+        index
+            the point's index
 
         Returns
         -------
-        limited_by : ``creep``, ``breakaway`` or ``""``
+        limited_by : str
+            ``creep``, ``breakaway`` or ``""``
         """
         if self.margin_limited_by:
             return self.margin_limited_by[index]
@@ -208,11 +224,13 @@ class DesignJudgement:
 
         Parameters
         ----------
-        index : the point's index
+        index
+            the point's index
 
         Returns
         -------
-        margin : the breakaway margin, [-]; NaN without a start-up
+        margin : float
+            the breakaway margin, [-]; NaN without a start-up
         """
         return math.nan if self.breakaway_margins is None else float(self.breakaway_margins[index])
 
@@ -222,11 +240,13 @@ class DesignJudgement:
 
         Parameters
         ----------
-        index : the point's index
+        index
+            the point's index
 
         Returns
         -------
         starts : bool
+            bool
         """
         return self.startability is None or not float(self.startability.fraction[index]) > 0.0
 
@@ -235,11 +255,13 @@ class DesignJudgement:
 
         Parameters
         ----------
-        index : the point's index
+        index
+            the point's index
 
         Returns
         -------
-        name : the point's name
+        name : str
+            the point's name
         """
         return str(self.loaded.spec.operating_points[index].name)
 
@@ -248,11 +270,13 @@ class DesignJudgement:
 
         Parameters
         ----------
-        index : the point's index
+        index
+            the point's index
 
         Returns
         -------
-        suggestions : list of Suggestion (SI), smallest relative change first
+        suggestions : list[Any]
+            list of Suggestion (SI), smallest relative change first
         """
         return list(self.advice.get(self.point_name(index), []))
 
@@ -261,7 +285,8 @@ class DesignJudgement:
 
         Returns
         -------
-        advised : list of (point index, its suggestions)
+        advised : list[tuple[int, list[Any]]]
+            list of (point index, its suggestions)
         """
         return [(index, self.advice[point.name]) for index, point in enumerate(self.loaded.spec.operating_points)
                 if point.name in self.advice]
@@ -271,11 +296,13 @@ class DesignJudgement:
 
         Parameters
         ----------
-        index : the point's index
+        index
+            the point's index
 
         Returns
         -------
         verdict : Verdict
+            Verdict
         """
         if self.fidelity in self.verdicts:
             return self.verdicts[self.fidelity][index]
@@ -308,7 +335,8 @@ class JudgeReport:
 
         Returns
         -------
-        paths : set of the files' paths
+        paths : set[str]
+            set of the files' paths
         """
         found = set(self.files) | {problem.file for problem in self.problems}
         for design in self.designs:
@@ -361,7 +389,8 @@ class JudgeReport:
 
         Returns
         -------
-        points : list of (DesignJudgement, point index, lowest load pressure [Pa])
+        points : list[tuple[DesignJudgement, int, float]]
+            list of (DesignJudgement, point index, lowest load pressure [Pa])
         """
         found = []
         for design in self.designs:
@@ -377,7 +406,8 @@ class JudgeReport:
 
         Returns
         -------
-        counts : Verdict -> its number of points, every verdict present
+        counts : dict[Verdict, int]
+            Verdict -> its number of points, every verdict present
         """
         if self.tally is not None:
             return dict(self.tally.verdicts)

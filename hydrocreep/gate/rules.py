@@ -144,13 +144,17 @@ def creep_margin_passed(margin: Any, limited_by: Sequence[str], min_margin: Any)
 
     Parameters
     ----------
-    margin : each point's creep margin k*, [-], shape (points,)
-    limited_by : what limits each margin, ``creep``, ``breakaway`` or ``""``
-    min_margin : the gate's least margin, [-], a float or one a point
+    margin
+        each point's creep margin k*, [-], shape (points,)
+    limited_by
+        what limits each margin, ``creep``, ``breakaway`` or ``""``
+    min_margin
+        the gate's least margin, [-], a float or one a point
 
     Returns
     -------
-    passed : bool, shape (points,)
+    passed : np.ndarray
+        bool, shape (points,)
     """
     passed: np.ndarray = (np.asarray(limited_by, dtype=object) == "breakaway") | (np.asarray(margin, dtype=float) >= min_margin)
     return passed
@@ -162,12 +166,15 @@ def breakaway_margin_passed(breakaway_margin: Any, min_breakaway_margin: Any) ->
 
     Parameters
     ----------
-    breakaway_margin : each point's breakaway margin, [-], shape (points,)
-    min_breakaway_margin : the gate's least breakaway margin, [-], a float or one a point
+    breakaway_margin
+        each point's breakaway margin, [-], shape (points,)
+    min_breakaway_margin
+        the gate's least breakaway margin, [-], a float or one a point
 
     Returns
     -------
-    passed : bool, shape (points,)
+    passed : np.ndarray
+        bool, shape (points,)
     """
     passed: np.ndarray = ~(np.asarray(breakaway_margin, dtype=float) < min_breakaway_margin)
     return passed
@@ -181,16 +188,23 @@ def margins_passed(verdicts: Any, margin: Any, limited_by: Sequence[str], breaka
 
     Parameters
     ----------
-    verdicts : each point's Verdict
-    margin : each point's creep margin k*, [-], shape (points,)
-    limited_by : what limits each margin, ``creep``, ``breakaway`` or ``""``
-    breakaway_margin : each point's breakaway margin, [-], shape (points,)
-    min_margin : the gate's least margin, [-], a float or one a point
-    min_breakaway_margin : the gate's least breakaway margin, [-], a float or one a point
+    verdicts
+        each point's Verdict
+    margin
+        each point's creep margin k*, [-], shape (points,)
+    limited_by
+        what limits each margin, ``creep``, ``breakaway`` or ``""``
+    breakaway_margin
+        each point's breakaway margin, [-], shape (points,)
+    min_margin
+        the gate's least margin, [-], a float or one a point
+    min_breakaway_margin
+        the gate's least breakaway margin, [-], a float or one a point
 
     Returns
     -------
-    passed : bool, shape (points,)
+    passed : np.ndarray
+        bool, shape (points,)
     """
     stable = np.asarray(verdicts, dtype=object) == Verdict.STABLE
     passed: np.ndarray = stable & creep_margin_passed(margin, limited_by, min_margin) & breakaway_margin_passed(
@@ -213,12 +227,15 @@ def verdict_passed(design: DesignJudgement, index: int) -> bool:
 
     Parameters
     ----------
-    design : DesignJudgement, a judged spec
-    index : the point's index
+    design
+        DesignJudgement, a judged spec
+    index
+        the point's index
 
     Returns
     -------
     passed : bool
+        bool
     """
     other_gates = design.probability_passed(index) and design.step_down_passed(index) and design.starts_everywhere(index)
     return bool(design.passed[index]) or (not other_gates and (
@@ -240,12 +257,15 @@ def failure_rule_ids(design: DesignJudgement, index: int) -> tuple[str, ...]:
 
     Parameters
     ----------
-    design : DesignJudgement, a judged spec
-    index : the point's index
+    design
+        DesignJudgement, a judged spec
+    index
+        the point's index
 
     Returns
     -------
-    rules : tuple of rule ids, in :data:`RULE_IDS` order
+    rules : tuple[str, ...]
+        tuple of rule ids, in :data:`RULE_IDS` order
     """
     if design.passed[index]:
         return ()
@@ -267,12 +287,15 @@ def failure_rule_id(design: DesignJudgement, index: int) -> str:
 
     Parameters
     ----------
-    design : DesignJudgement, a judged spec
-    index : the point's index
+    design
+        DesignJudgement, a judged spec
+    index
+        the point's index
 
     Returns
     -------
-    rule : the rule id
+    rule : str
+        the rule id
     """
     broken = failure_rule_ids(design, index)
     if not broken:

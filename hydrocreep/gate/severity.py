@@ -31,11 +31,13 @@ def rule_problem(rule: str) -> str | None:
 
     Parameters
     ----------
-    rule : a rule id, as written
+    rule
+        a rule id, as written
 
     Returns
     -------
-    problem : the message, or None
+    problem : str | None
+        the message, or None
     """
     if rule in REGISTRY:
         return None
@@ -49,12 +51,15 @@ def level_problem(rule: str, level: str) -> str | None:
 
     Parameters
     ----------
-    rule : a rule id
-    level : a severity, as written (``error``, ``warning``, ``info``, ``ignore``)
+    rule
+        a rule id
+    level
+        a severity, as written (``error``, ``warning``, ``info``, ``ignore``)
 
     Returns
     -------
-    problem : the message, or None
+    problem : str | None
+        the message, or None
     """
     if level not in LEVELS:
         return f"expected one of {', '.join(LEVELS)}, not {level!r}"
@@ -78,11 +83,13 @@ class Severities:
 
         Parameters
         ----------
-        rule : a rule id
+        rule
+            a rule id
 
         Returns
         -------
-        level : ``error``, ``warning``, ``info`` or ``ignore``
+        level : str
+            ``error``, ``warning``, ``info`` or ``ignore``
         """
         return self.levels[rule]
 
@@ -91,11 +98,13 @@ class Severities:
 
         Parameters
         ----------
-        rule : a rule id
+        rule
+            a rule id
 
         Returns
         -------
         blocks : bool
+            bool
         """
         return self.levels[rule] == "error"
 
@@ -104,11 +113,13 @@ class Severities:
 
         Parameters
         ----------
-        rule : a rule id
+        rule
+            a rule id
 
         Returns
         -------
         ignored : bool
+            bool
         """
         return self.levels[rule] == IGNORE
 
@@ -140,14 +151,19 @@ def resolve_severities(config: Mapping[str, str] | None = None, config_origin: s
 
     Parameters
     ----------
-    config : the config's ``severity`` table, rule -> level, or None
-    config_origin : the config, as a message names it
-    select, warn, ignore : the rule ids of ``--select``, ``--warn``, ``--ignore``, or None
-    strict_waivers : whether ``unused-waiver`` is an error (``--strict-waivers``)
+    config
+        the config's ``severity`` table, rule -> level, or None
+    config_origin
+        the config, as a message names it
+    select, warn, ignore
+        the rule ids of ``--select``, ``--warn``, ``--ignore``, or None
+    strict_waivers
+        whether ``unused-waiver`` is an error (``--strict-waivers``)
 
     Returns
     -------
     severities : Severities
+        Severities
     """
     found = Severities()
     for rule, level in (config or {}).items():

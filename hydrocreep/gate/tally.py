@@ -53,7 +53,8 @@ class RunTally:
 
         Parameters
         ----------
-        other : RunTally, the next chunk's
+        other
+            RunTally, the next chunk's
         """
         self.designs += other.designs
         self.points += other.points
@@ -75,11 +76,13 @@ def tally_of(report: JudgeReport) -> RunTally:
 
     Parameters
     ----------
-    report : JudgeReport, the run (or a chunk of it)
+    report
+        JudgeReport, the run (or a chunk of it)
 
     Returns
     -------
-    tally : RunTally, its designs, points, failures and verdicts counted
+    tally : RunTally
+        RunTally, its designs, points, failures and verdicts counted
     """
     if report.tally is not None:
         tally: RunTally = report.tally

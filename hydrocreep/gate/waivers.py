@@ -47,11 +47,13 @@ class Waiver:
 
         Parameters
         ----------
-        today : the day of the run
+        today
+            the day of the run
 
         Returns
         -------
         expired : bool
+            bool
         """
         return today > self.expires
 
@@ -118,11 +120,13 @@ def waivers_of(design: DesignJudgement) -> list[Waiver]:
 
     Parameters
     ----------
-    design : DesignJudgement, a judged spec
+    design
+        DesignJudgement, a judged spec
 
     Returns
     -------
-    waivers : list of Waiver, located at their lines
+    waivers : list[Waiver]
+        list of Waiver, located at their lines
     """
     loaded = design.loaded
     found = []
@@ -138,12 +142,15 @@ def match_waivers(report: JudgeReport, today: datetime.date) -> WaiverMatch:
 
     Parameters
     ----------
-    report : JudgeReport, the run
-    today : the day of the run
+    report
+        JudgeReport, the run
+    today
+        the day of the run
 
     Returns
     -------
-    match : WaiverMatch, the waivers applied and expired by (spec path, point index, rule), and those unused
+    match : WaiverMatch
+        WaiverMatch, the waivers applied and expired by (spec path, point index, rule), and those unused
     """
     match = WaiverMatch({}, {}, [])
     for design in report.designs:

@@ -29,16 +29,23 @@ def number(name: str, value: Any, *, low: float = -math.inf, high: float = math.
 
     Parameters
     ----------
-    name : the argument's name, for the message
-    value : what the caller passed
-    low, high : the interval the number must lie in, in ``unit``
-    low_included, high_included : whether ``low``, ``high`` themselves are allowed
-    none : whether None is accepted (and returned)
-    unit : the (SI) unit of the number expected, for the message; empty for none
+    name
+        the argument's name, for the message
+    value
+        what the caller passed
+    low, high
+        the interval the number must lie in, in ``unit``
+    low_included, high_included
+        whether ``low``, ``high`` themselves are allowed
+    none
+        whether None is accepted (and returned)
+    unit
+        the (SI) unit of the number expected, for the message; empty for none
 
     Returns
     -------
-    number : ``value`` as a float, in ``unit``; None where ``none`` and ``value`` is None
+    number : float | None
+        ``value`` as a float, in ``unit``; None where ``none`` and ``value`` is None
     """
     if value is None and none:
         return None
@@ -63,16 +70,23 @@ def number_range(name: str, value: Any, *, low: float = -math.inf, low_included:
 
     Parameters
     ----------
-    name : the argument's name, for the message
-    value : what the caller passed: two numbers
-    low : the lowest value either number may take, in ``unit``
-    low_included : whether ``low`` itself is allowed
-    none : whether None is accepted (and returned)
-    unit : the (SI) unit of the numbers expected, for the message; empty for none
+    name
+        the argument's name, for the message
+    value
+        what the caller passed: two numbers
+    low
+        the lowest value either number may take, in ``unit``
+    low_included
+        whether ``low`` itself is allowed
+    none
+        whether None is accepted (and returned)
+    unit
+        the (SI) unit of the numbers expected, for the message; empty for none
 
     Returns
     -------
-    bounds : ``(min, max)``, in ``unit``; None where ``none`` and ``value`` is None
+    bounds : tuple[float, float] | None
+        ``(min, max)``, in ``unit``; None where ``none`` and ``value`` is None
     """
     if value is None and none:
         return None
@@ -93,14 +107,19 @@ def whole(name: str, value: Any, *, low: int = 0, high: int | None = None, none:
 
     Parameters
     ----------
-    name : the argument's name, for the message
-    value : what the caller passed
-    low, high : the interval the integer must lie in (``high`` None: no upper end), [-]
-    none : whether None is accepted (and returned)
+    name
+        the argument's name, for the message
+    value
+        what the caller passed
+    low, high
+        the interval the integer must lie in (``high`` None: no upper end), [-]
+    none
+        whether None is accepted (and returned)
 
     Returns
     -------
-    integer : ``value``, [-]; None where ``none`` and ``value`` is None
+    integer : int | None
+        ``value``, [-]; None where ``none`` and ``value`` is None
     """
     if value is None and none:
         return None
@@ -118,12 +137,15 @@ def flag(name: str, value: Any) -> bool:
 
     Parameters
     ----------
-    name : the argument's name, for the message
-    value : what the caller passed
+    name
+        the argument's name, for the message
+    value
+        what the caller passed
 
     Returns
     -------
-    flag : ``value``
+    flag : bool
+        ``value``
     """
     if not isinstance(value, bool):
         raise ArgumentError(name, f"expected True or False, got {_given(value)}")
@@ -135,13 +157,17 @@ def text(name: str, value: Any, *, none: bool = False) -> str | None:
 
     Parameters
     ----------
-    name : the argument's name, for the message
-    value : what the caller passed
-    none : whether None is accepted (and returned)
+    name
+        the argument's name, for the message
+    value
+        what the caller passed
+    none
+        whether None is accepted (and returned)
 
     Returns
     -------
-    string : ``value``; None where ``none`` and ``value`` is None
+    string : str | None
+        ``value``; None where ``none`` and ``value`` is None
     """
     if value is None and none:
         return None
@@ -155,13 +181,17 @@ def path(name: str, value: Any, *, none: bool = False) -> Any:
 
     Parameters
     ----------
-    name : the argument's name, for the message
-    value : what the caller passed
-    none : whether None is accepted (and returned)
+    name
+        the argument's name, for the message
+    value
+        what the caller passed
+    none
+        whether None is accepted (and returned)
 
     Returns
     -------
-    path : ``value`` as given (a string or an ``os.PathLike``); None where ``none`` and ``value`` is None
+    path : Any
+        ``value`` as given (a string or an ``os.PathLike``); None where ``none`` and ``value`` is None
     """
     if value is None and none:
         return None
@@ -177,12 +207,15 @@ def paths(name: str, value: Any) -> list[Any]:
 
     Parameters
     ----------
-    name : the argument's name, for the message
-    value : what the caller passed
+    name
+        the argument's name, for the message
+    value
+        what the caller passed
 
     Returns
     -------
-    paths : a list of the paths, as given
+    paths : list[Any]
+        a list of the paths, as given
     """
     if isinstance(value, (str, bytes, os.PathLike)):
         raise ArgumentError(name, f"expected a list of paths, got the single path {_given(value)}: give [path]")
@@ -199,12 +232,15 @@ def callable_or_none(name: str, value: Any) -> Callable[..., Any] | None:
 
     Parameters
     ----------
-    name : the argument's name, for the message
-    value : what the caller passed
+    name
+        the argument's name, for the message
+    value
+        what the caller passed
 
     Returns
     -------
-    function : ``value``, a callable or None
+    function : Callable[..., Any] | None
+        ``value``, a callable or None
     """
     if value is not None and not callable(value):
         raise ArgumentError(name, f"expected a function or None, got {_given(value)}")

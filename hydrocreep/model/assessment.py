@@ -89,26 +89,41 @@ class CreepAssessment:
 
     Attributes
     ----------
-    displacement_A, displacement_B, displacement_T : signed V_A, V_B, V_T (Eq. 1), [m^3/rev]
-    natural_frequency : omega_n (Eq. 15), [rad/s]
-    damping_ratio : zeta (Eq. 16), [-]
-    steady_speed : omega_0 (Eq. 17), [rad/s]
-    steady_load_pressure : P_B at omega_0 (Eq. 12), [Pa]
-    breakaway_pressure_B : P_B0, load pressure at breakaway (Eq. 14), [Pa]; ``<= -P_T`` (the
+    displacement_A, displacement_B, displacement_T
+        signed V_A, V_B, V_T (Eq. 1), [m^3/rev]
+    natural_frequency
+        omega_n (Eq. 15), [rad/s]
+    damping_ratio
+        zeta (Eq. 16), [-]
+    steady_speed
+        omega_0 (Eq. 17), [rad/s]
+    steady_load_pressure
+        P_B at omega_0 (Eq. 12), [Pa]
+    breakaway_pressure_B
+        P_B0, load pressure at breakaway (Eq. 14), [Pa]; ``<= -P_T`` (the
         cavitation floor, :mod:`hydrocreep.model.back_pressure`) where it never breaks away
     (every load pressure here is relative to the tank pressure P_T, 0 unless the spec gives one)
-    coulomb_torque : T_c at the start state (Eq. 4, or as given), [N*m]
-    creep_index : Z (Eq. 25), [-]
-    creep_threshold : Z0(zeta) (Eq. 33), [-]; 0 for zeta >= 1
-    margin : Z / Z0, [-]; inf for zeta >= 1
-    trough_ratio : first-trough speed over steady speed, omega_min/omega_0, [-];
+    coulomb_torque
+        T_c at the start state (Eq. 4, or as given), [N*m]
+    creep_index
+        Z (Eq. 25), [-]
+    creep_threshold
+        Z0(zeta) (Eq. 33), [-]; 0 for zeta >= 1
+    margin
+        Z / Z0, [-]; inf for zeta >= 1
+    trough_ratio
+        first-trough speed over steady speed, omega_min/omega_0, [-];
         NaN for zeta >= 1 (no trough)
-    lowest_stable_speed : omega_L (Eq. 35), [rad/s]; 0 for zeta >= 1
-    lowest_stable_flow : Q_BL (Eq. 36 corrected), [m^3/s]; negative when any flow is stable
-    startup_min_load_pressure : lowest load pressure of the closed-form start-up (first
+    lowest_stable_speed
+        omega_L (Eq. 35), [rad/s]; 0 for zeta >= 1
+    lowest_stable_flow
+        Q_BL (Eq. 36 corrected), [m^3/s]; negative when any flow is stable
+    startup_min_load_pressure
+        lowest load pressure of the closed-form start-up (first
         extremum of P_B(t) after breakaway), [Pa]; negative where the linear model of Eq. 10
         needs the oil to carry tension (cavitation: see ``hydrocreep simulate``)
-    verdict_code : index into :data:`VERDICTS`
+    verdict_code
+        index into :data:`VERDICTS`
     """
 
     displacement_A: FloatArray
@@ -139,11 +154,13 @@ class CreepAssessment:
 
         Parameters
         ----------
-        index : the point's index into the assessment's arrays; ``()`` for a scalar assessment
+        index
+            the point's index into the assessment's arrays; ``()`` for a scalar assessment
 
         Returns
         -------
-        verdict : Verdict, the point's verdict
+        verdict : Verdict
+            Verdict, the point's verdict
         """
         return VERDICTS[int(self.verdict_code[index])]
 
@@ -152,7 +169,8 @@ class CreepAssessment:
 
         Returns
         -------
-        verdicts : one :class:`Verdict` per point, of the assessment's shape
+        verdicts : NDArray[np.object_]
+            one :class:`Verdict` per point, of the assessment's shape
         """
         return np.asarray(VERDICTS, dtype=object)[self.verdict_code]
 
@@ -161,11 +179,13 @@ class CreepAssessment:
 
         Parameters
         ----------
-        min_margin : the least margin ``Z/Z0`` the gate accepts (a scalar or one per point), [-]
+        min_margin
+            the least margin ``Z/Z0`` the gate accepts (a scalar or one per point), [-]
 
         Returns
         -------
-        passed : whether each point passes (bool), of the assessment's shape
+        passed : NDArray[np.bool_]
+            whether each point passes (bool), of the assessment's shape
         """
         with np.errstate(invalid="ignore"):
             return cast("NDArray[np.bool_]", (self.verdict_code == _CODE[Verdict.STABLE]) & (self.margin >= min_margin))
@@ -178,7 +198,8 @@ class CreepAssessment:
 
         Returns
         -------
-        non_finite : whether each point has a non-finite intermediate result (bool), of the assessment's shape
+        non_finite : NDArray[np.bool_]
+            whether each point has a non-finite intermediate result (bool), of the assessment's shape
         """
         core = (self.displacement_A, self.displacement_B, self.displacement_T, self.natural_frequency,
                 self.damping_ratio, self.steady_speed, self.steady_load_pressure, self.breakaway_pressure_B,
@@ -212,22 +233,35 @@ def startup_min_load_pressure(
 
     Parameters
     ----------
-    a, b : port displacement magnitudes ``|V_A|``, ``|V_B|`` (Eq. 1), [m^3/rev]
-    P_A : supply pressure, [Pa]
-    Q_B : load flow, [m^3/s]
-    J : rotor inertia, [kg*m^2]
-    beta : oil compressibility, [1/Pa]
-    V0 : oil volume between the transformer and the load, [m^3]
-    mu : dynamic viscosity, [Pa*s]
-    C_f, C_d, C_s : mechanical, viscous and leakage loss coefficients, [-]
-    impulse : breakaway impulse ``T_s - T_c`` (Eq. 14), [N*m]
-    omega_n : natural frequency (Eq. 15), [rad/s]
-    zeta : damping ratio (Eq. 16), [-]
-    P_B_steady : load pressure at the steady speed (Eq. 12), [Pa]
+    a, b
+        port displacement magnitudes ``|V_A|``, ``|V_B|`` (Eq. 1), [m^3/rev]
+    P_A
+        supply pressure, [Pa]
+    Q_B
+        load flow, [m^3/s]
+    J
+        rotor inertia, [kg*m^2]
+    beta
+        oil compressibility, [1/Pa]
+    V0
+        oil volume between the transformer and the load, [m^3]
+    mu
+        dynamic viscosity, [Pa*s]
+    C_f, C_d, C_s
+        mechanical, viscous and leakage loss coefficients, [-]
+    impulse
+        breakaway impulse ``T_s - T_c`` (Eq. 14), [N*m]
+    omega_n
+        natural frequency (Eq. 15), [rad/s]
+    zeta
+        damping ratio (Eq. 16), [-]
+    P_B_steady
+        load pressure at the steady speed (Eq. 12), [Pa]
 
     Returns
     -------
-    P_B_min : lowest load pressure of the start-up, [Pa]
+    P_B_min : FloatArray
+        lowest load pressure of the start-up, [Pa]
     """
     start = dynamics.load_pressure_from_motion(a, b, P_A, 0.0, impulse / J, J, mu, C_f, C_d)
     rate = (-np.asarray(C_s) * b * start / (2 * np.pi * np.asarray(mu)) - np.asarray(Q_B)) / (
@@ -251,14 +285,19 @@ def assess_points(
 
     Parameters
     ----------
-    transformer : Transformer, the machine (SI; fields scalars or arrays of the points)
-    fluid : Fluid, the oil (SI)
-    conditions : OperatingConditions, the operating points (SI)
-    verdicts_only : whether to compute only what the verdict and the margin need
+    transformer
+        Transformer, the machine (SI; fields scalars or arrays of the points)
+    fluid
+        Fluid, the oil (SI)
+    conditions
+        OperatingConditions, the operating points (SI)
+    verdicts_only
+        whether to compute only what the verdict and the margin need
 
     Returns
     -------
-    assessment : CreepAssessment, the results of every point, of the inputs' broadcast shape
+    assessment : CreepAssessment
+        CreepAssessment, the results of every point, of the inputs' broadcast shape
 
     Raises
     ------

@@ -33,11 +33,13 @@ def gauge_supply(conditions: OperatingConditions) -> NDArray[np.float64]:
 
     Parameters
     ----------
-    conditions : OperatingConditions, the operating points (SI)
+    conditions
+        OperatingConditions, the operating points (SI)
 
     Returns
     -------
-    gauge : ``P_A - P_T``, supply pressure relative to the tank, [Pa]
+    gauge : NDArray[np.float64]
+        ``P_A - P_T``, supply pressure relative to the tank, [Pa]
     """
     gauge: NDArray[np.float64] = np.asarray(conditions.supply_pressure, dtype=float) - np.asarray(
         conditions.tank_pressure, dtype=float)
@@ -50,11 +52,13 @@ def cavitation_floor(conditions: OperatingConditions) -> NDArray[np.float64]:
 
     Parameters
     ----------
-    conditions : OperatingConditions, the operating points (SI)
+    conditions
+        OperatingConditions, the operating points (SI)
 
     Returns
     -------
-    floor : ``-P_T``, cavitation floor of the load pressure relative to the tank, [Pa]
+    floor : NDArray[np.float64]
+        ``-P_T``, cavitation floor of the load pressure relative to the tank, [Pa]
     """
     return 0.0 - np.asarray(conditions.tank_pressure, dtype=float)
 
@@ -64,11 +68,13 @@ def has_back_pressure(conditions: OperatingConditions) -> bool:
 
     Parameters
     ----------
-    conditions : OperatingConditions, the operating points (SI)
+    conditions
+        OperatingConditions, the operating points (SI)
 
     Returns
     -------
-    any_back_pressure : whether any tank pressure ``P_T`` is not 0
+    any_back_pressure : bool
+        whether any tank pressure ``P_T`` is not 0
     """
     return bool(np.any(np.asarray(conditions.tank_pressure, dtype=float) != 0.0))
 
@@ -81,7 +87,8 @@ def refuse_with_pistons(conditions: OperatingConditions) -> None:
 
     Parameters
     ----------
-    conditions : OperatingConditions, the operating points (SI)
+    conditions
+        OperatingConditions, the operating points (SI)
     """
     from hydrocreep.errors import InputError
 

@@ -62,14 +62,19 @@ def creep_index(
 
     Parameters
     ----------
-    rotor_inertia : J, [kg*m^2]
-    natural_frequency : omega_n (Eq. 15), [rad/s]
-    steady_speed : omega_0 (Eq. 17), [rad/s]
-    static_friction_torque, coulomb_friction_torque : T_s, T_c, [N*m]
+    rotor_inertia
+        J, [kg*m^2]
+    natural_frequency
+        omega_n (Eq. 15), [rad/s]
+    steady_speed
+        omega_0 (Eq. 17), [rad/s]
+    static_friction_torque, coulomb_friction_torque
+        T_s, T_c, [N*m]
 
     Returns
     -------
-    Z : creep index (Eq. 25), [-]
+    Z : FloatArray
+        creep index (Eq. 25), [-]
     """
     impulse = np.asarray(static_friction_torque, dtype=float) - np.asarray(
         coulomb_friction_torque, dtype=float
@@ -142,11 +147,13 @@ def log_creep_threshold(zeta: ArrayLike) -> FloatArray:
 
     Parameters
     ----------
-    zeta : damping ratio (Eq. 16), [-]
+    zeta
+        damping ratio (Eq. 16), [-]
 
     Returns
     -------
-    log_Z0 : ``ln Z0``, natural logarithm of the creep threshold (Eq. 33), [-]; of the shape of ``zeta``
+    log_Z0 : FloatArray
+        ``ln Z0``, natural logarithm of the creep threshold (Eq. 33), [-]; of the shape of ``zeta``
     """
     zeta = np.asarray(zeta, dtype=float)
     inside = (zeta > 0.0) & (zeta < 1.0)
@@ -229,13 +236,17 @@ def critical_line(zeta_min: float, zeta_max: float, points: int, log: bool = Tru
 
     Parameters
     ----------
-    zeta_min, zeta_max : ends of the damping ratios (Eq. 16), [-]
-    points : number of damping ratios, [-]
-    log : whether the ratios are spaced geometrically (else evenly)
+    zeta_min, zeta_max
+        ends of the damping ratios (Eq. 16), [-]
+    points
+        number of damping ratios, [-]
+    log
+        whether the ratios are spaced geometrically (else evenly)
 
     Returns
     -------
-    line : CriticalLine, the damping ratios and ``Z0`` at each, arrays of shape (points,)
+    line : CriticalLine
+        CriticalLine, the damping ratios and ``Z0`` at each, arrays of shape (points,)
     """
     zeta = np.geomspace(zeta_min, zeta_max, points) if log else np.linspace(zeta_min, zeta_max, points)
     return CriticalLine(zeta, creep_threshold(zeta))
@@ -249,11 +260,13 @@ def creep_threshold(zeta: ArrayLike) -> FloatArray:
 
     Parameters
     ----------
-    zeta : damping ratio (Eq. 16), [-]
+    zeta
+        damping ratio (Eq. 16), [-]
 
     Returns
     -------
-    Z0 : creep threshold (Eq. 33), [-]; of the shape of ``zeta``
+    Z0 : FloatArray
+        creep threshold (Eq. 33), [-]; of the shape of ``zeta``
 
     Examples
     --------
@@ -273,12 +286,15 @@ def trough_speed_ratio(creep_index: ArrayLike, zeta: ArrayLike) -> FloatArray:
 
     Parameters
     ----------
-    creep_index : Z (Eq. 25), [-]
-    zeta : damping ratio (Eq. 16), [-]
+    creep_index
+        Z (Eq. 25), [-]
+    zeta
+        damping ratio (Eq. 16), [-]
 
     Returns
     -------
-    ratio : ``omega_min / omega_0``, first-trough speed over steady speed, [-]
+    ratio : FloatArray
+        ``omega_min / omega_0``, first-trough speed over steady speed, [-]
     """
     Z = np.asarray(creep_index, dtype=float)
     zeta = np.asarray(zeta, dtype=float)
@@ -301,13 +317,17 @@ def first_trough_time(
 
     Parameters
     ----------
-    creep_index : Z (Eq. 25), [-]
-    zeta : damping ratio (Eq. 16), [-]
-    natural_frequency : omega_n (Eq. 15), [rad/s]
+    creep_index
+        Z (Eq. 25), [-]
+    zeta
+        damping ratio (Eq. 16), [-]
+    natural_frequency
+        omega_n (Eq. 15), [rad/s]
 
     Returns
     -------
-    t_1 : time of the first trough after breakaway (Eq. 29), [s]
+    t_1 : FloatArray
+        time of the first trough after breakaway (Eq. 29), [s]
     """
     Z = np.asarray(creep_index, dtype=float)
     zeta = np.asarray(zeta, dtype=float)
@@ -328,14 +348,19 @@ def lowest_stable_speed(
 
     Parameters
     ----------
-    threshold : Z0, creep threshold (Eq. 33), [-]
-    static_friction_torque, coulomb_friction_torque : T_s, T_c, [N*m]
-    rotor_inertia : J, [kg*m^2]
-    natural_frequency : omega_n (Eq. 15), [rad/s]
+    threshold
+        Z0, creep threshold (Eq. 33), [-]
+    static_friction_torque, coulomb_friction_torque
+        T_s, T_c, [N*m]
+    rotor_inertia
+        J, [kg*m^2]
+    natural_frequency
+        omega_n (Eq. 15), [rad/s]
 
     Returns
     -------
-    omega_L : lowest stable speed (Eq. 35), [rad/s]
+    omega_L : FloatArray
+        lowest stable speed (Eq. 35), [rad/s]
     """
     impulse = np.asarray(static_friction_torque, dtype=float) - np.asarray(
         coulomb_friction_torque, dtype=float
@@ -365,15 +390,21 @@ def lowest_stable_flow(
 
     Parameters
     ----------
-    lowest_speed : omega_L (Eq. 35), [rad/s]
-    a, b : port displacement magnitudes ``|V_A|``, ``|V_B|`` (Eq. 1), [m^3/rev]
-    supply_pressure : P_A, [Pa]
-    viscosity : mu, dynamic viscosity, [Pa*s]
-    mechanical_loss, viscous_loss, leakage_coefficient : C_f, C_d, C_s, [-]
+    lowest_speed
+        omega_L (Eq. 35), [rad/s]
+    a, b
+        port displacement magnitudes ``|V_A|``, ``|V_B|`` (Eq. 1), [m^3/rev]
+    supply_pressure
+        P_A, [Pa]
+    viscosity
+        mu, dynamic viscosity, [Pa*s]
+    mechanical_loss, viscous_loss, leakage_coefficient
+        C_f, C_d, C_s, [-]
 
     Returns
     -------
-    Q_BL : lowest stable load flow (Eq. 36, corrected), [m^3/s]
+    Q_BL : FloatArray
+        lowest stable load flow (Eq. 36, corrected), [m^3/s]
     """
     a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
     C_f = np.asarray(mechanical_loss, dtype=float)

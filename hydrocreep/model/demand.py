@@ -51,11 +51,13 @@ def ordered_changes(changes: Sequence[Sequence[float]]) -> list[LoadChange]:
 
     Parameters
     ----------
-    changes : ``(time [s], flow [m^3/s], ramp time [s])`` of each change of the load flow, in any order
+    changes
+        ``(time [s], flow [m^3/s], ramp time [s])`` of each change of the load flow, in any order
 
     Returns
     -------
-    changes : list of LoadChange, the changes in time order
+    changes : list[LoadChange]
+        list of LoadChange, the changes in time order
     """
     ordered = sorted((_checked(change) for change in changes), key=lambda change: change[0])
     for k, ((time, flow, over), (following, _, _)) in enumerate(itertools.pairwise(ordered)):

@@ -29,18 +29,30 @@ class Transformer:
 
     Attributes
     ----------
-    piston_count : N, [-]
-    piston_diameter : d, [m]
-    pitch_radius : R, radius of the piston pitch circle (Eq. 1), [m]
-    swash_inclination : gamma, [rad]
-    wrap_angle_A, wrap_angle_B, wrap_angle_T : effective port wrap angles, [rad]
-    rotor_inertia : J, [kg*m^2]
-    fluid_volume : V0, oil volume between transformer and load (Eq. 10), [m^3]
-    static_friction_torque : T_s, breakaway friction, [N*m]
-    viscous_loss : C_d, viscous friction torque loss coefficient (Eq. 5), [-]
-    mechanical_loss : C_f, mechanical friction torque loss coefficient (Eq. 4), [-]
-    leakage_coefficient : C_s, laminar leakage coefficient (Eq. 8), [-]
-    coulomb_friction_torque : T_c, [N*m]; ``None`` (or NaN entries) to take Eq. 4 at the
+    piston_count
+        N, [-]
+    piston_diameter
+        d, [m]
+    pitch_radius
+        R, radius of the piston pitch circle (Eq. 1), [m]
+    swash_inclination
+        gamma, [rad]
+    wrap_angle_A, wrap_angle_B, wrap_angle_T
+        effective port wrap angles, [rad]
+    rotor_inertia
+        J, [kg*m^2]
+    fluid_volume
+        V0, oil volume between transformer and load (Eq. 10), [m^3]
+    static_friction_torque
+        T_s, breakaway friction, [N*m]
+    viscous_loss
+        C_d, viscous friction torque loss coefficient (Eq. 5), [-]
+    mechanical_loss
+        C_f, mechanical friction torque loss coefficient (Eq. 4), [-]
+    leakage_coefficient
+        C_s, laminar leakage coefficient (Eq. 8), [-]
+    coulomb_friction_torque
+        T_c, [N*m]; ``None`` (or NaN entries) to take Eq. 4 at the
         start state
     """
 
@@ -66,8 +78,10 @@ class Fluid:
 
     Attributes
     ----------
-    viscosity : mu, dynamic viscosity, [Pa*s]
-    compressibility : beta, the inverse of the bulk modulus, [1/Pa]
+    viscosity
+        mu, dynamic viscosity, [Pa*s]
+    compressibility
+        beta, the inverse of the bulk modulus, [1/Pa]
     """
 
     viscosity: ArrayLike
@@ -80,10 +94,14 @@ class OperatingConditions:
 
     Attributes
     ----------
-    swash_angle : delta, swash-plate rotation (control angle), [rad]
-    supply_pressure : P_A, [Pa]
-    load_flow : Q_B, flow delivered to the load at port B, [m^3/s]
-    tank_pressure : P_T, the back (charge) pressure at port T, [Pa], on the scale of the other
+    swash_angle
+        delta, swash-plate rotation (control angle), [rad]
+    supply_pressure
+        P_A, [Pa]
+    load_flow
+        Q_B, flow delivered to the load at port B, [m^3/s]
+    tank_pressure
+        P_T, the back (charge) pressure at port T, [Pa], on the scale of the other
         pressures (on which the oil cavitates at 0); the engines work in pressures relative to
         it (:mod:`hydrocreep.model.back_pressure`)
     """
@@ -103,11 +121,13 @@ def field_names(cls: type) -> tuple[str, ...]:
 
     Parameters
     ----------
-    cls : a dataclass
+    cls
+        a dataclass
 
     Returns
     -------
-    names : its field names, in declaration order
+    names : tuple[str, ...]
+        its field names, in declaration order
     """
     names = _FIELD_NAMES.get(cls)
     if names is None:
@@ -120,11 +140,13 @@ def scalar(value: ArrayLike) -> float:
 
     Parameters
     ----------
-    value : the field, SI
+    value
+        the field, SI
 
     Returns
     -------
-    float : its one value, SI
+    float : float
+        its one value, SI
     """
     return float(np.asarray(value, dtype=float))
 
@@ -135,12 +157,15 @@ def point_of(item: _Item, index: int) -> _Item:
 
     Parameters
     ----------
-    item : Transformer, Fluid or OperatingConditions (any dataclass of the solver's inputs), SI
-    index : the point, numbered from 0
+    item
+        Transformer, Fluid or OperatingConditions (any dataclass of the solver's inputs), SI
+    index
+        the point, numbered from 0
 
     Returns
     -------
-    item : of the type of ``item``, its fields floats (or None), SI
+    item : _Item
+        of the type of ``item``, its fields floats (or None), SI
     """
     def value(field: Any) -> Any:
         if field is None:
@@ -158,12 +183,15 @@ def rows_of(item: _Item, rows: Any) -> _Item:
 
     Parameters
     ----------
-    item : Transformer, Fluid or OperatingConditions (any dataclass of the solver's inputs), SI
-    rows : index array (or mask) of the points kept
+    item
+        Transformer, Fluid or OperatingConditions (any dataclass of the solver's inputs), SI
+    rows
+        index array (or mask) of the points kept
 
     Returns
     -------
-    item : of the type of ``item``, its array fields those of the points ``rows``, SI
+    item : _Item
+        of the type of ``item``, its array fields those of the points ``rows``, SI
     """
     def value(field: Any) -> Any:
         return np.asarray(field)[rows] if field is not None and np.ndim(field) else field
@@ -180,12 +208,15 @@ def joined(items: Sequence[_Item], sizes: Sequence[int] | None = None) -> _Item:
 
     Parameters
     ----------
-    items : inputs of one dataclass type (Transformer, Fluid or OperatingConditions), SI
-    sizes : number of points of each group, [-]; None for one point each
+    items
+        inputs of one dataclass type (Transformer, Fluid or OperatingConditions), SI
+    sizes
+        number of points of each group, [-]; None for one point each
 
     Returns
     -------
-    item : of the type of the ``items``, each field an array of all the points, shape (sum(sizes),), SI
+    item : _Item
+        of the type of the ``items``, each field an array of all the points, shape (sum(sizes),), SI
     """
     counts = [1] * len(items) if sizes is None else list(sizes)
     kind = type(items[0])

@@ -71,13 +71,17 @@ def coulomb_friction_torque(
 
     Parameters
     ----------
-    a, b : port displacement magnitudes ``|V_A|``, ``|V_B|``, [m^3/rev]
-    supply_pressure, load_pressure : P_A, P_B, [Pa]
-    mechanical_loss : C_f, mechanical friction torque loss coefficient, [-]
+    a, b
+        port displacement magnitudes ``|V_A|``, ``|V_B|``, [m^3/rev]
+    supply_pressure, load_pressure
+        P_A, P_B, [Pa]
+    mechanical_loss
+        C_f, mechanical friction torque loss coefficient, [-]
 
     Returns
     -------
-    T_c : Coulomb friction torque (Eq. 4), [N*m]
+    T_c : FloatArray
+        Coulomb friction torque (Eq. 4), [N*m]
     """
     return _f(mechanical_loss) * (_f(supply_pressure) * _f(a) + _f(load_pressure) * _f(b)) / TWO_PI
 
@@ -87,12 +91,15 @@ def driving_torque(a: ArrayLike, b: ArrayLike, supply_pressure: ArrayLike, load_
 
     Parameters
     ----------
-    a, b : port displacement magnitudes ``|V_A|``, ``|V_B|`` (Eq. 1), [m^3/rev]
-    supply_pressure, load_pressure : P_A, P_B, [Pa]
+    a, b
+        port displacement magnitudes ``|V_A|``, ``|V_B|`` (Eq. 1), [m^3/rev]
+    supply_pressure, load_pressure
+        P_A, P_B, [Pa]
 
     Returns
     -------
-    torque : driving torque of the port pressures (Eq. 11), [N*m]
+    torque : FloatArray
+        driving torque of the port pressures (Eq. 11), [N*m]
     """
     return (_f(a) * _f(supply_pressure) - _f(b) * _f(load_pressure)) / TWO_PI
 
@@ -104,14 +111,19 @@ def viscous_friction_torque(
 
     Parameters
     ----------
-    a, b : port displacement magnitudes ``|V_A|``, ``|V_B|`` (Eq. 1), [m^3/rev]
-    speed : omega, rotor speed, [rad/s]
-    viscosity : mu, dynamic viscosity, [Pa*s]
-    viscous_loss : C_d, viscous friction loss coefficient, [-]
+    a, b
+        port displacement magnitudes ``|V_A|``, ``|V_B|`` (Eq. 1), [m^3/rev]
+    speed
+        omega, rotor speed, [rad/s]
+    viscosity
+        mu, dynamic viscosity, [Pa*s]
+    viscous_loss
+        C_d, viscous friction loss coefficient, [-]
 
     Returns
     -------
-    T_d : viscous friction torque (Eq. 5), [N*m]
+    T_d : FloatArray
+        viscous friction torque (Eq. 5), [N*m]
     """
     return _f(viscous_loss) * _f(viscosity) * _f(speed) * (_f(a) + _f(b)) / TWO_PI
 
@@ -122,12 +134,15 @@ def theoretical_flow(b: ArrayLike, speed: ArrayLike) -> FloatArray:
 
     Parameters
     ----------
-    b : port displacement magnitude ``|V_B|`` (Eq. 1), [m^3/rev]
-    speed : omega, rotor speed, [rad/s]
+    b
+        port displacement magnitude ``|V_B|`` (Eq. 1), [m^3/rev]
+    speed
+        omega, rotor speed, [rad/s]
 
     Returns
     -------
-    Q_Bth : flow swept by port B (Eq. 7), [m^3/s]
+    Q_Bth : FloatArray
+        flow swept by port B (Eq. 7), [m^3/s]
     """
     return _f(speed) * _f(b) / TWO_PI
 
@@ -138,14 +153,19 @@ def leakage_flow(b: ArrayLike, load_pressure: ArrayLike, viscosity: ArrayLike, l
 
     Parameters
     ----------
-    b : port displacement magnitude ``|V_B|`` (Eq. 1), [m^3/rev]
-    load_pressure : P_B, [Pa]
-    viscosity : mu, dynamic viscosity, [Pa*s]
-    leakage_coefficient : C_s, laminar leakage coefficient, [-]
+    b
+        port displacement magnitude ``|V_B|`` (Eq. 1), [m^3/rev]
+    load_pressure
+        P_B, [Pa]
+    viscosity
+        mu, dynamic viscosity, [Pa*s]
+    leakage_coefficient
+        C_s, laminar leakage coefficient, [-]
 
     Returns
     -------
-    Q_S : leakage flow of port B (Eq. 8), [m^3/s]
+    Q_S : FloatArray
+        leakage flow of port B (Eq. 8), [m^3/s]
     """
     return _f(leakage_coefficient) * _f(b) * _f(load_pressure) / (TWO_PI * _f(viscosity))
 
@@ -157,12 +177,15 @@ def breakaway_supply_pressure(a: ArrayLike, static_friction_torque: ArrayLike) -
 
     Parameters
     ----------
-    a : port displacement magnitude ``|V_A|`` (Eq. 1), [m^3/rev]
-    static_friction_torque : T_s, [N*m]
+    a
+        port displacement magnitude ``|V_A|`` (Eq. 1), [m^3/rev]
+    static_friction_torque
+        T_s, [N*m]
 
     Returns
     -------
-    P_A : supply pressure of breakaway against a load port at 0, [Pa]
+    P_A : FloatArray
+        supply pressure of breakaway against a load port at 0, [Pa]
     """
     return TWO_PI * _f(static_friction_torque) / _f(a)
 
@@ -178,13 +201,17 @@ def breakaway_load_pressure(
 
     Parameters
     ----------
-    a, b : port displacement magnitudes ``|V_A|``, ``|V_B|`` (Eq. 1), [m^3/rev]
-    supply_pressure : P_A, [Pa]
-    static_friction_torque : T_s, [N*m]
+    a, b
+        port displacement magnitudes ``|V_A|``, ``|V_B|`` (Eq. 1), [m^3/rev]
+    supply_pressure
+        P_A, [Pa]
+    static_friction_torque
+        T_s, [N*m]
 
     Returns
     -------
-    P_B0 : load pressure at breakaway (Eq. 14), [Pa]
+    P_B0 : FloatArray
+        load pressure at breakaway (Eq. 14), [Pa]
     """
     return TWO_PI * (driving_torque(a, 0.0, supply_pressure, 0.0) - _f(static_friction_torque)) / _f(b)
 
@@ -201,16 +228,23 @@ def breakaway_limit(a: ArrayLike, supply_pressure: ArrayLike, mechanical_loss: A
 
     Parameters
     ----------
-    a : port displacement magnitude ``|V_A|`` (Eq. 1), [m^3/rev]
-    supply_pressure : P_A relative to the tank, [Pa]
-    mechanical_loss : C_f, mechanical friction torque loss coefficient, [-]
-    impulse_torque : breakaway impulse ``T_s - T_c``, [N*m]
-    b : port displacement magnitude ``|V_B|`` (Eq. 1), [m^3/rev]
-    floor : P_f, cavitation floor of the load pressure relative to the tank, [Pa]
+    a
+        port displacement magnitude ``|V_A|`` (Eq. 1), [m^3/rev]
+    supply_pressure
+        P_A relative to the tank, [Pa]
+    mechanical_loss
+        C_f, mechanical friction torque loss coefficient, [-]
+    impulse_torque
+        breakaway impulse ``T_s - T_c``, [N*m]
+    b
+        port displacement magnitude ``|V_B|`` (Eq. 1), [m^3/rev]
+    floor
+        P_f, cavitation floor of the load pressure relative to the tank, [Pa]
 
     Returns
     -------
-    limit : breakaway margin, the factor on the impulse ``T_s - T_c``, [-]
+    limit : FloatArray
+        breakaway margin, the factor on the impulse ``T_s - T_c``, [-]
     """
     held = driving_torque(a, 0.0, supply_pressure, 0.0) * (1.0 - _f(mechanical_loss))
     return (held - _f(b) * _f(floor) * (1.0 + _f(mechanical_loss)) / TWO_PI) / _f(impulse_torque)
@@ -235,15 +269,21 @@ def natural_frequency(
 
     Parameters
     ----------
-    a, b : ``|V_A|``, ``|V_B|``, [m^3/rev]
-    rotor_inertia : J, [kg*m^2]
-    compressibility : beta, oil compressibility (inverse bulk modulus), [1/Pa]
-    fluid_volume : V0, oil volume between the transformer and the load, [m^3]
-    mechanical_loss, viscous_loss, leakage_coefficient : C_f, C_d, C_s, [-]
+    a, b
+        ``|V_A|``, ``|V_B|``, [m^3/rev]
+    rotor_inertia
+        J, [kg*m^2]
+    compressibility
+        beta, oil compressibility (inverse bulk modulus), [1/Pa]
+    fluid_volume
+        V0, oil volume between the transformer and the load, [m^3]
+    mechanical_loss, viscous_loss, leakage_coefficient
+        C_f, C_d, C_s, [-]
 
     Returns
     -------
-    omega_n : undamped natural frequency (Eq. 15), [rad/s]
+    omega_n : FloatArray
+        undamped natural frequency (Eq. 15), [rad/s]
     """
     a, b = _f(a), _f(b)
     numerator = _stiffness_numerator(
@@ -267,16 +307,23 @@ def damping_ratio(
 
     Parameters
     ----------
-    a, b : ``|V_A|``, ``|V_B|``, [m^3/rev]
-    rotor_inertia : J, [kg*m^2]
-    compressibility : beta, oil compressibility (inverse bulk modulus), [1/Pa]
-    fluid_volume : V0, oil volume between the transformer and the load, [m^3]
-    viscosity : mu, dynamic viscosity, [Pa*s]
-    mechanical_loss, viscous_loss, leakage_coefficient : C_f, C_d, C_s, [-]
+    a, b
+        ``|V_A|``, ``|V_B|``, [m^3/rev]
+    rotor_inertia
+        J, [kg*m^2]
+    compressibility
+        beta, oil compressibility (inverse bulk modulus), [1/Pa]
+    fluid_volume
+        V0, oil volume between the transformer and the load, [m^3]
+    viscosity
+        mu, dynamic viscosity, [Pa*s]
+    mechanical_loss, viscous_loss, leakage_coefficient
+        C_f, C_d, C_s, [-]
 
     Returns
     -------
-    zeta : damping ratio (Eq. 16), [-]
+    zeta : FloatArray
+        damping ratio (Eq. 16), [-]
     """
     a, b, J, mu = _f(a), _f(b), _f(rotor_inertia), _f(viscosity)
     beta_V0 = _f(compressibility) * _f(fluid_volume)
@@ -307,15 +354,21 @@ def steady_speed(
 
     Parameters
     ----------
-    a, b : ``|V_A|``, ``|V_B|``, [m^3/rev]
-    supply_pressure : P_A, [Pa]
-    load_flow : Q_B, flow drawn by the load at port B, [m^3/s]
-    viscosity : mu, dynamic viscosity, [Pa*s]
-    mechanical_loss, viscous_loss, leakage_coefficient : C_f, C_d, C_s, [-]
+    a, b
+        ``|V_A|``, ``|V_B|``, [m^3/rev]
+    supply_pressure
+        P_A, [Pa]
+    load_flow
+        Q_B, flow drawn by the load at port B, [m^3/s]
+    viscosity
+        mu, dynamic viscosity, [Pa*s]
+    mechanical_loss, viscous_loss, leakage_coefficient
+        C_f, C_d, C_s, [-]
 
     Returns
     -------
-    omega_0 : steady rotor speed (Eq. 17), [rad/s]
+    omega_0 : FloatArray
+        steady rotor speed (Eq. 17), [rad/s]
     """
     a, b, C_f, C_s = _f(a), _f(b), _f(mechanical_loss), _f(leakage_coefficient)
     numerator = TWO_PI * (1.0 + C_f) * _f(load_flow) + a * _f(supply_pressure) * (1.0 - C_f) * C_s / _f(viscosity)
@@ -333,17 +386,25 @@ def load_pressure_from_motion(
 
     Parameters
     ----------
-    a, b : ``|V_A|``, ``|V_B|``, [m^3/rev]
-    supply_pressure : P_A, [Pa]
-    speed : omega, rotor speed, [rad/s]
-    acceleration : omega', rotor acceleration, [rad/s^2]
-    rotor_inertia : J, [kg*m^2]
-    viscosity : mu, dynamic viscosity, [Pa*s]
-    mechanical_loss, viscous_loss : C_f, C_d, [-]
+    a, b
+        ``|V_A|``, ``|V_B|``, [m^3/rev]
+    supply_pressure
+        P_A, [Pa]
+    speed
+        omega, rotor speed, [rad/s]
+    acceleration
+        omega', rotor acceleration, [rad/s^2]
+    rotor_inertia
+        J, [kg*m^2]
+    viscosity
+        mu, dynamic viscosity, [Pa*s]
+    mechanical_loss, viscous_loss
+        C_f, C_d, [-]
 
     Returns
     -------
-    P_B : load pressure (Eq. 12), [Pa]
+    P_B : FloatArray
+        load pressure (Eq. 12), [Pa]
     """
     a, b, C_f = _f(a), _f(b), _f(mechanical_loss)
     driving = a * _f(supply_pressure) * (1.0 - C_f)
@@ -360,15 +421,21 @@ def steady_load_pressure(
 
     Parameters
     ----------
-    a, b : ``|V_A|``, ``|V_B|``, [m^3/rev]
-    supply_pressure : P_A, [Pa]
-    steady_speed : omega_0 (Eq. 17), [rad/s]
-    viscosity : mu, dynamic viscosity, [Pa*s]
-    mechanical_loss, viscous_loss : C_f, C_d, [-]
+    a, b
+        ``|V_A|``, ``|V_B|``, [m^3/rev]
+    supply_pressure
+        P_A, [Pa]
+    steady_speed
+        omega_0 (Eq. 17), [rad/s]
+    viscosity
+        mu, dynamic viscosity, [Pa*s]
+    mechanical_loss, viscous_loss
+        C_f, C_d, [-]
 
     Returns
     -------
-    P_B : load pressure at the steady speed (Eq. 12), [Pa]
+    P_B : FloatArray
+        load pressure at the steady speed (Eq. 12), [Pa]
     """
     return load_pressure_from_motion(
         a, b, supply_pressure, steady_speed, 0.0, 0.0, viscosity, mechanical_loss, viscous_loss
@@ -427,14 +494,19 @@ def free_response_basis_at(t: float, omega_n: float, zeta: float) -> tuple[float
 
     Parameters
     ----------
-    t : time, [s]
-    omega_n : natural frequency (Eq. 15), [rad/s]
-    zeta : damping ratio (Eq. 16), [-]
+    t
+        time, [s]
+    omega_n
+        natural frequency (Eq. 15), [rad/s]
+    zeta
+        damping ratio (Eq. 16), [-]
 
     Returns
     -------
-    EC : ``E C``, [-]
-    ES : ``E S``, [s]
+    EC : float
+        ``E C``, [-]
+    ES : float
+        ``E S``, [s]
     """
     q = (zeta * zeta - 1.0) * omega_n * omega_n
     p = q * t * t
@@ -457,14 +529,19 @@ def free_response_basis(
 
     Parameters
     ----------
-    t : time, [s]
-    omega_n : natural frequency (Eq. 15), [rad/s]
-    zeta : damping ratio (Eq. 16), [-]
+    t
+        time, [s]
+    omega_n
+        natural frequency (Eq. 15), [rad/s]
+    zeta
+        damping ratio (Eq. 16), [-]
 
     Returns
     -------
-    EC : ``E C``, [-]; of the broadcast shape of the inputs
-    ES : ``E S``, [s]; of the broadcast shape of the inputs
+    EC : FloatArray
+        ``E C``, [-]; of the broadcast shape of the inputs
+    ES : FloatArray
+        ``E S``, [s]; of the broadcast shape of the inputs
     """
     q = (zeta * zeta - 1.0) * omega_n * omega_n
     p = q * t * t
@@ -504,16 +581,23 @@ def sliding_speed(
 
     Parameters
     ----------
-    t : time since breakaway, [s]
-    omega_n : natural frequency (Eq. 15), [rad/s]
-    zeta : damping ratio (Eq. 16), [-]
-    steady_speed : omega_0 (Eq. 17), [rad/s]
-    initial_acceleration : s0, ``(T_s - T_c)/J`` at breakaway (Eq. 14), [rad/s^2]
-    initial_speed : omega(0), [rad/s]; 0 at breakaway
+    t
+        time since breakaway, [s]
+    omega_n
+        natural frequency (Eq. 15), [rad/s]
+    zeta
+        damping ratio (Eq. 16), [-]
+    steady_speed
+        omega_0 (Eq. 17), [rad/s]
+    initial_acceleration
+        s0, ``(T_s - T_c)/J`` at breakaway (Eq. 14), [rad/s^2]
+    initial_speed
+        omega(0), [rad/s]; 0 at breakaway
 
     Returns
     -------
-    omega : rotor speed at ``t`` (Eq. 18, corrected Eq. 20-22), [rad/s]
+    omega : FloatArray
+        rotor speed at ``t`` (Eq. 18, corrected Eq. 20-22), [rad/s]
     """
     omega_n, zeta, omega_0 = _f(omega_n), _f(zeta), _f(steady_speed)
     x0 = _f(initial_speed) - omega_0
@@ -532,16 +616,23 @@ def sliding_acceleration(
 
     Parameters
     ----------
-    t : time since breakaway, [s]
-    omega_n : natural frequency (Eq. 15), [rad/s]
-    zeta : damping ratio (Eq. 16), [-]
-    steady_speed : omega_0 (Eq. 17), [rad/s]
-    initial_acceleration : s0, ``(T_s - T_c)/J`` at breakaway (Eq. 14), [rad/s^2]
-    initial_speed : omega(0), [rad/s]; 0 at breakaway
+    t
+        time since breakaway, [s]
+    omega_n
+        natural frequency (Eq. 15), [rad/s]
+    zeta
+        damping ratio (Eq. 16), [-]
+    steady_speed
+        omega_0 (Eq. 17), [rad/s]
+    initial_acceleration
+        s0, ``(T_s - T_c)/J`` at breakaway (Eq. 14), [rad/s^2]
+    initial_speed
+        omega(0), [rad/s]; 0 at breakaway
 
     Returns
     -------
-    acceleration : omega', rotor acceleration at ``t``, [rad/s^2]
+    acceleration : FloatArray
+        omega', rotor acceleration at ``t``, [rad/s^2]
     """
     omega_n, zeta, omega_0 = _f(omega_n), _f(zeta), _f(steady_speed)
     x0 = _f(initial_speed) - omega_0
@@ -563,21 +654,33 @@ def sliding_rates(
 
     Parameters
     ----------
-    speed : omega, rotor speed, [rad/s]
-    load_pressure : P_B, [Pa]
-    a, b : ``|V_A|``, ``|V_B|``, [m^3/rev]
-    supply_pressure : P_A, [Pa]
-    load_flow : Q_B, [m^3/s]
-    rotor_inertia : J, [kg*m^2]
-    compressibility : beta, [1/Pa]
-    fluid_volume : V0, [m^3]
-    viscosity : mu, [Pa*s]
-    mechanical_loss, viscous_loss, leakage_coefficient : C_f, C_d, C_s, [-]
+    speed
+        omega, rotor speed, [rad/s]
+    load_pressure
+        P_B, [Pa]
+    a, b
+        ``|V_A|``, ``|V_B|``, [m^3/rev]
+    supply_pressure
+        P_A, [Pa]
+    load_flow
+        Q_B, [m^3/s]
+    rotor_inertia
+        J, [kg*m^2]
+    compressibility
+        beta, [1/Pa]
+    fluid_volume
+        V0, [m^3]
+    viscosity
+        mu, [Pa*s]
+    mechanical_loss, viscous_loss, leakage_coefficient
+        C_f, C_d, C_s, [-]
 
     Returns
     -------
-    acceleration : omega', rotor acceleration (Eq. 12), [rad/s^2]
-    pressure_rate : P_B', load-pressure rate (Eq. 10), [Pa/s]
+    acceleration : FloatArray
+        omega', rotor acceleration (Eq. 12), [rad/s^2]
+    pressure_rate : FloatArray
+        P_B', load-pressure rate (Eq. 10), [Pa/s]
     """
     a, b, omega, P_B = _f(a), _f(b), _f(speed), _f(load_pressure)
     C_f, mu = _f(mechanical_loss), _f(viscosity)
@@ -620,15 +723,21 @@ def first_free_zero(
 
     Parameters
     ----------
-    value : y(0), in the response's unit
-    rate : y'(0), in the response's unit per second
-    omega_n : natural frequency (Eq. 15), [rad/s]
-    zeta : damping ratio (Eq. 16), [-]
+    value
+        y(0), in the response's unit
+    rate
+        y'(0), in the response's unit per second
+    omega_n
+        natural frequency (Eq. 15), [rad/s]
+    zeta
+        damping ratio (Eq. 16), [-]
 
     Returns
     -------
-    t : first zero after 0, [s]; inf where there is none
-    spacing : time between later zeros, [s]; inf where there are none
+    t : FloatArray
+        first zero after 0, [s]; inf where there is none
+    spacing : FloatArray
+        time between later zeros, [s]; inf where there are none
     """
     shape = np.broadcast_shapes(*(np.shape(x) for x in (value, rate, omega_n, zeta)))
     g0, g1, wn, z = (np.broadcast_to(np.asarray(x, dtype=float), shape).ravel() for x in (value, rate, omega_n, zeta))
@@ -670,15 +779,21 @@ def first_extremum(
 
     Parameters
     ----------
-    value : y(0), in the response's unit
-    rate : y'(0), in the response's unit per second
-    omega_n : natural frequency (Eq. 15), [rad/s]
-    zeta : damping ratio (Eq. 16), [-]
+    value
+        y(0), in the response's unit
+    rate
+        y'(0), in the response's unit per second
+    omega_n
+        natural frequency (Eq. 15), [rad/s]
+    zeta
+        damping ratio (Eq. 16), [-]
 
     Returns
     -------
-    t : time of the first extremum after 0, [s]; inf where there is none
-    y : the response there, in its unit; NaN where there is none
+    t : FloatArray
+        time of the first extremum after 0, [s]; inf where there is none
+    y : FloatArray
+        the response there, in its unit; NaN where there is none
     """
     value, rate, omega_n, zeta = (np.asarray(x, dtype=float) for x in (value, rate, omega_n, zeta))
     second = -2.0 * zeta * omega_n * rate - omega_n * omega_n * value

@@ -32,16 +32,21 @@ def displacement_scale(
 
     Parameters
     ----------
-    piston_count : N, number of pistons, [-]
-    piston_diameter : d, [m]
-    pitch_radius : R, radius of the circle the piston axes lie on, [m]. (The paper's
+    piston_count
+        N, number of pistons, [-]
+    piston_diameter
+        d, [m]
+    pitch_radius
+        R, radius of the circle the piston axes lie on, [m]. (The paper's
         nomenclature calls R a "diameter", but Eq. 1 only gives the stroke ``2 R tan(gamma)``
         with R a radius.)
-    swash_inclination : gamma, inclination of the swash plate, [rad]
+    swash_inclination
+        gamma, inclination of the swash plate, [rad]
 
     Returns
     -------
-    k : common factor of Eq. 1, [m^3/rev]
+    k : NDArray[np.float64]
+        common factor of Eq. 1, [m^3/rev]
     """
     area = np.pi * np.asarray(piston_diameter, dtype=float) ** 2 / 4.0
     scale: NDArray[np.float64] = 2.0 * area * np.asarray(piston_count, dtype=float) * np.asarray(
@@ -67,15 +72,21 @@ def port_displacements(
 
     Parameters
     ----------
-    scale : k from :func:`displacement_scale`, [m^3/rev]
-    wrap_angle_A, wrap_angle_B, wrap_angle_T : effective wrap angles of the ports, [rad]
-    swash_angle : delta, rotation of the swash plate (the control angle), [rad]
+    scale
+        k from :func:`displacement_scale`, [m^3/rev]
+    wrap_angle_A, wrap_angle_B, wrap_angle_T
+        effective wrap angles of the ports, [rad]
+    swash_angle
+        delta, rotation of the swash plate (the control angle), [rad]
 
     Returns
     -------
-    V_A : signed displacement of port A (Eq. 1), [m^3/rev]
-    V_B : signed displacement of port B (Eq. 1), [m^3/rev]
-    V_T : signed displacement of port T (Eq. 1), [m^3/rev]
+    V_A : NDArray[np.float64]
+        signed displacement of port A (Eq. 1), [m^3/rev]
+    V_B : NDArray[np.float64]
+        signed displacement of port B (Eq. 1), [m^3/rev]
+    V_T : NDArray[np.float64]
+        signed displacement of port T (Eq. 1), [m^3/rev]
 
     Notes
     -----
@@ -105,10 +116,12 @@ def max_swash_angle(wrap_angle_T: ArrayLike) -> NDArray[np.float64]:
 
     Parameters
     ----------
-    wrap_angle_T : alpha_T, effective wrap angle of port T, [rad]
+    wrap_angle_T
+        alpha_T, effective wrap angle of port T, [rad]
 
     Returns
     -------
-    delta_max : largest swash angle at which port B pumps, [rad]
+    delta_max : NDArray[np.float64]
+        largest swash angle at which port B pumps, [rad]
     """
     return np.pi - np.asarray(wrap_angle_T, dtype=float) / 2.0

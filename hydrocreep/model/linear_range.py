@@ -33,15 +33,21 @@ def scaled_startup_min_load_pressure(transformer: Transformer, fluid: Fluid, con
 
     Parameters
     ----------
-    transformer : Transformer, the machine (SI)
-    fluid : Fluid, the oil (SI)
-    conditions : OperatingConditions, the operating points (SI)
-    assessment : CreepAssessment, the closed form at those points
-    factor : the factor on the breakaway impulse ``T_s - T_c`` of each point, [-]
+    transformer
+        Transformer, the machine (SI)
+    fluid
+        Fluid, the oil (SI)
+    conditions
+        OperatingConditions, the operating points (SI)
+    assessment
+        CreepAssessment, the closed form at those points
+    factor
+        the factor on the breakaway impulse ``T_s - T_c`` of each point, [-]
 
     Returns
     -------
-    P_B_min : lowest load pressure of each start-up, [Pa]; of the assessment's shape
+    P_B_min : NDArray[np.float64]
+        lowest load pressure of each start-up, [Pa]; of the assessment's shape
     """
     t, f, c, a = transformer, fluid, conditions, assessment
     impulse = factor * (np.asarray(t.static_friction_torque, dtype=float) - np.asarray(a.coulomb_torque))
@@ -63,15 +69,21 @@ def closed_form_is_exact(transformer: Transformer, fluid: Fluid, conditions: Ope
 
     Parameters
     ----------
-    transformer : Transformer, the machine (SI)
-    fluid : Fluid, the oil (SI)
-    conditions : OperatingConditions, the operating points (SI)
-    assessment : CreepAssessment, the closed form at those points
-    cavitation_ignored : whether each point's load may cavitate without a judgement of it
+    transformer
+        Transformer, the machine (SI)
+    fluid
+        Fluid, the oil (SI)
+    conditions
+        OperatingConditions, the operating points (SI)
+    assessment
+        CreepAssessment, the closed form at those points
+    cavitation_ignored
+        whether each point's load may cavitate without a judgement of it
 
     Returns
     -------
-    exact : whether each point's closed-form verdict and margin are exact (bool); of the assessment's shape
+    exact : NDArray[np.bool_]
+        whether each point's closed-form verdict and margin are exact (bool); of the assessment's shape
     """
     a = assessment
     margin = np.asarray(a.margin, dtype=float)

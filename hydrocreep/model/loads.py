@@ -56,15 +56,21 @@ def throttle_operating_points(
 
     Parameters
     ----------
-    a, b : port displacement magnitudes ``|V_A|``, ``|V_B|`` (Eq. 1), [m^3/rev]
-    supply_pressure : P_A, [Pa]
-    coefficient : K, the throttle's ``Q_B = K sqrt(P_B)``, [m^3/s/Pa^0.5]
-    viscosity : mu, dynamic viscosity, [Pa*s]
-    mechanical_loss, viscous_loss, leakage_coefficient : C_f, C_d, C_s, [-]
+    a, b
+        port displacement magnitudes ``|V_A|``, ``|V_B|`` (Eq. 1), [m^3/rev]
+    supply_pressure
+        P_A, [Pa]
+    coefficient
+        K, the throttle's ``Q_B = K sqrt(P_B)``, [m^3/s/Pa^0.5]
+    viscosity
+        mu, dynamic viscosity, [Pa*s]
+    mechanical_loss, viscous_loss, leakage_coefficient
+        C_f, C_d, C_s, [-]
 
     Returns
     -------
-    points : ThrottlePoint, the operating points and their linearisation, SI
+    points : ThrottlePoint
+        ThrottlePoint, the operating points and their linearisation, SI
 
     Raises
     ------
@@ -100,15 +106,21 @@ def machine_throttle_points(transformer: Transformer, viscosity: ArrayLike, swas
 
     Parameters
     ----------
-    transformer : Transformer, the machine (SI)
-    viscosity : mu, dynamic viscosity, [Pa*s]
-    swash_angle : delta, [rad]
-    supply_pressure : P_A, [Pa]
-    coefficient : K, the throttle's ``Q_B = K sqrt(P_B)``, [m^3/s/Pa^0.5]
+    transformer
+        Transformer, the machine (SI)
+    viscosity
+        mu, dynamic viscosity, [Pa*s]
+    swash_angle
+        delta, [rad]
+    supply_pressure
+        P_A, [Pa]
+    coefficient
+        K, the throttle's ``Q_B = K sqrt(P_B)``, [m^3/s/Pa^0.5]
 
     Returns
     -------
-    points : ThrottlePoint, the operating points and their linearisation, SI
+    points : ThrottlePoint
+        ThrottlePoint, the operating points and their linearisation, SI
     """
     from hydrocreep.model import geometry
 
@@ -127,15 +139,21 @@ def linearised_inputs(transformer: Transformer, conditions: OperatingConditions,
 
     Parameters
     ----------
-    transformer : Transformer, the machine (SI)
-    conditions : OperatingConditions, the operating points (SI)
-    leakage_coefficient : C_s', the linearisation's leakage coefficient, [-]
-    demand : Q*/2, the linearisation's constant load flow, [m^3/s]
+    transformer
+        Transformer, the machine (SI)
+    conditions
+        OperatingConditions, the operating points (SI)
+    leakage_coefficient
+        C_s', the linearisation's leakage coefficient, [-]
+    demand
+        Q*/2, the linearisation's constant load flow, [m^3/s]
 
     Returns
     -------
-    transformer : Transformer, the machine with ``leakage_coefficient`` replaced (SI)
-    conditions : OperatingConditions, the points with ``load_flow`` replaced by ``demand`` (SI)
+    transformer : Transformer
+        Transformer, the machine with ``leakage_coefficient`` replaced (SI)
+    conditions : OperatingConditions
+        OperatingConditions, the points with ``load_flow`` replaced by ``demand`` (SI)
     """
     import dataclasses
 
@@ -149,11 +167,14 @@ def rated_throttle_coefficient(rated_flow: float, rated_pressure: float) -> floa
 
     Parameters
     ----------
-    rated_flow : Q_rated, [m^3/s]
-    rated_pressure : P_rated, the pressure drop at it, [Pa]
+    rated_flow
+        Q_rated, [m^3/s]
+    rated_pressure
+        P_rated, the pressure drop at it, [Pa]
 
     Returns
     -------
-    K : throttle coefficient, [m^3/s/Pa^0.5]
+    K : float
+        throttle coefficient, [m^3/s/Pa^0.5]
     """
     return rated_flow / math.sqrt(rated_pressure)

@@ -76,14 +76,19 @@ def mode(kind: type[_Mode], value: str, what: str, separator: str = ", not") -> 
 
     Parameters
     ----------
-    kind : the enumeration
-    value : the user's string, or a member of ``kind``
-    what : what the value chooses, for the message
-    separator : the words between the allowed values and the value given, in the message
+    kind
+        the enumeration
+    value
+        the user's string, or a member of ``kind``
+    what
+        what the value chooses, for the message
+    separator
+        the words between the allowed values and the value given, in the message
 
     Returns
     -------
-    member : of ``kind``
+    member : _Mode
+        of ``kind``
     """
     try:
         return kind(value)

@@ -126,11 +126,13 @@ class Quantity:
 
         Parameters
         ----------
-        value : the quantity's value(s), SI
+        value
+            the quantity's value(s), SI
 
         Returns
         -------
-        value : in the display unit (``display_unit``)
+        value : Any
+            in the display unit (``display_unit``)
         """
         return np.asarray(value) / self.display_factor - self.display_offset
 
@@ -145,11 +147,13 @@ class Quantity:
 
         Parameters
         ----------
-        inputs : Transformer, Fluid, OperatingConditions: the solver's inputs (SI)
+        inputs
+            Transformer, Fluid, OperatingConditions: the solver's inputs (SI)
 
         Returns
         -------
-        value : the solver field's value(s), SI; None where not given
+        value : Any
+            the solver field's value(s), SI; None where not given
         """
         return getattr(inputs[self.input_index], self.field, None)
 
@@ -160,11 +164,13 @@ class Quantity:
 
         Parameters
         ----------
-        inputs : Transformer, Fluid, OperatingConditions: the solver's inputs (SI)
+        inputs
+            Transformer, Fluid, OperatingConditions: the solver's inputs (SI)
 
         Returns
         -------
-        value : the quantity's value(s), SI (in ``si_unit``); None where the inputs do not hold it
+        value : Any
+            the quantity's value(s), SI (in ``si_unit``); None where the inputs do not hold it
         """
         field = None if self.transform is not None else self.solver_field(inputs)
         if field is None:
@@ -178,11 +184,13 @@ class Quantity:
 
         Parameters
         ----------
-        values : the quantity's value(s), SI (in ``si_unit``)
+        values
+            the quantity's value(s), SI (in ``si_unit``)
 
         Returns
         -------
-        values : as the solver field holds them, SI
+        values : Any
+            as the solver field holds them, SI
         """
         if self.transform is not None:
             return self.transform(np.asarray(values, dtype=float))
@@ -195,12 +203,15 @@ class Quantity:
 
         Parameters
         ----------
-        inputs : Transformer, Fluid, OperatingConditions: the solver's inputs (SI)
-        values : the quantity's value(s), SI (in ``si_unit``), a scalar or one per point
+        inputs
+            Transformer, Fluid, OperatingConditions: the solver's inputs (SI)
+        values
+            the quantity's value(s), SI (in ``si_unit``), a scalar or one per point
 
         Returns
         -------
-        inputs : Transformer, Fluid, OperatingConditions: the inputs with the quantity set (SI)
+        inputs : SolverInputs
+            Transformer, Fluid, OperatingConditions: the inputs with the quantity set (SI)
         """
         changed: list[Any] = list(inputs)
         changed[self.input_index] = dataclasses.replace(changed[self.input_index], **{self.field: self.stored(values)})
@@ -212,11 +223,13 @@ class Quantity:
 
         Parameters
         ----------
-        value : the quantity's value(s), SI (in ``si_unit``)
+        value
+            the quantity's value(s), SI (in ``si_unit``)
 
         Returns
         -------
-        inside : whether each value lies in the valid interval (bool); of the shape of ``value``
+        inside : Any
+            whether each value lies in the valid interval (bool); of the shape of ``value``
         """
         v = np.asarray(value, dtype=float)
         with np.errstate(invalid="ignore"):
@@ -229,7 +242,8 @@ class Quantity:
 
         Returns
         -------
-        str : the valid interval, in the paper's symbol
+        str : str
+            the valid interval, in the paper's symbol
         """
         left = f"{self._show(self.low)} {'<=' if self.low_included else '<'} "
         right = f" {'<=' if self.high_included else '<'} {self._show(self.high)}" if math.isfinite(self.high) else ""
@@ -362,11 +376,13 @@ def quantity_at(path: str) -> Quantity:
 
     Parameters
     ----------
-    path : the spec field's dotted path (``transformer.loss_coefficients.mechanical``)
+    path
+        the spec field's dotted path (``transformer.loss_coefficients.mechanical``)
 
     Returns
     -------
-    quantity : Quantity, the quantity declared there
+    quantity : Quantity
+        Quantity, the quantity declared there
     """
     return BY_PATH[path]
 
@@ -376,11 +392,13 @@ def with_role(role: Role) -> tuple[Quantity, ...]:
 
     Parameters
     ----------
-    role : ``sweep``, ``tolerance``, ``advice`` or ``fit``
+    role
+        ``sweep``, ``tolerance``, ``advice`` or ``fit``
 
     Returns
     -------
-    quantities : tuple of Quantity, those that can take the role
+    quantities : tuple[Quantity, ...]
+        tuple of Quantity, those that can take the role
     """
     return tuple(q for q in QUANTITIES if role in q.roles)
 
@@ -395,12 +413,15 @@ def with_values(inputs: SolverInputs, settings: Sequence[tuple[Quantity, Any]]) 
 
     Parameters
     ----------
-    inputs : Transformer, Fluid, OperatingConditions: the solver's inputs (SI)
-    settings : each quantity with its value(s), SI (in its ``si_unit``)
+    inputs
+        Transformer, Fluid, OperatingConditions: the solver's inputs (SI)
+    settings
+        each quantity with its value(s), SI (in its ``si_unit``)
 
     Returns
     -------
-    inputs : Transformer, Fluid, OperatingConditions: the inputs with every quantity set (SI)
+    inputs : SolverInputs
+        Transformer, Fluid, OperatingConditions: the inputs with every quantity set (SI)
     """
     for quantity, values in settings:
         inputs = quantity.with_value(inputs, values)

@@ -60,11 +60,13 @@ class PistonLayouts:
 
         Parameters
         ----------
-        axes : number of trailing axes to add, [-]
+        axes
+            number of trailing axes to add, [-]
 
         Returns
         -------
-        layouts : PistonLayouts, the same layouts, each field of shape (points, 1, ..., 1)
+        layouts : PistonLayouts
+            PistonLayouts, the same layouts, each field of shape (points, 1, ..., 1)
         """
         return PistonLayouts(*(np.reshape(value, np.shape(value) + (1,) * axes) for value in (
             self.pistons, self.piston_area, self.stroke_radius, self.wrap_angle_A, self.wrap_angle_B,
@@ -76,12 +78,15 @@ def piston_layout(transformer: Transformer, swash_angle: float) -> PistonLayout:
 
     Parameters
     ----------
-    transformer : Transformer, the machine (SI scalars)
-    swash_angle : delta, [rad]
+    transformer
+        Transformer, the machine (SI scalars)
+    swash_angle
+        delta, [rad]
 
     Returns
     -------
-    layout : PistonLayout, the geometry of its pistons, SI
+    layout : PistonLayout
+        PistonLayout, the geometry of its pistons, SI
     """
     t = transformer
     return PistonLayout(int(scalar(t.piston_count)), math.pi * scalar(t.piston_diameter) ** 2 / 4,
@@ -97,12 +102,15 @@ def piston_layouts(transformer: Any, swash_angle: ArrayLike) -> PistonLayouts:
 
     Parameters
     ----------
-    transformer : Transformer, the machine (SI; fields scalars or arrays of the points)
-    swash_angle : delta of each point, [rad]
+    transformer
+        Transformer, the machine (SI; fields scalars or arrays of the points)
+    swash_angle
+        delta of each point, [rad]
 
     Returns
     -------
-    layouts : PistonLayouts, the geometry of each point's pistons, SI, each field of the points' shape
+    layouts : PistonLayouts
+        PistonLayouts, the geometry of each point's pistons, SI, each field of the points' shape
     """
     t = transformer
     delta = np.asarray(swash_angle, dtype=float)
@@ -133,14 +141,19 @@ def piston_displacements(layout: PistonLayout | PistonLayouts, rotor_angle: Arra
 
     Parameters
     ----------
-    layout : PistonLayout or PistonLayouts, the pistons' geometry (SI)
-    rotor_angle : phi, [rad]
-    facing_at : rotor angle that decides which pistons face each port, [rad]; None for ``rotor_angle``
+    layout
+        PistonLayout or PistonLayouts, the pistons' geometry (SI)
+    rotor_angle
+        phi, [rad]
+    facing_at
+        rotor angle that decides which pistons face each port, [rad]; None for ``rotor_angle``
 
     Returns
     -------
-    D_A : displacement per radian of port A, [m^3/rad]; of the broadcast shape
-    D_B : displacement per radian of port B, [m^3/rad]; of the broadcast shape
+    D_A : FloatArray
+        displacement per radian of port A, [m^3/rad]; of the broadcast shape
+    D_B : FloatArray
+        displacement per radian of port B, [m^3/rad]; of the broadcast shape
     """
     L = layout
     count = np.asarray(L.pistons)

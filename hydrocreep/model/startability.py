@@ -67,11 +67,13 @@ class Startability:
 
         Parameters
         ----------
-        start, stop : the first point and the one after the last, numbered from 0
+        start, stop
+            the first point and the one after the last, numbered from 0
 
         Returns
         -------
-        startability : Startability, of those points
+        startability : Startability
+            Startability, of those points
         """
         mine = (self.rows >= start) & (self.rows < stop)
         return Startability(self.fraction[start:stop], self.worst_angle[start:stop], self.worst_torque[start:stop],
@@ -87,11 +89,13 @@ class Startability:
 
         Parameters
         ----------
-        index : the point, numbered from 0
+        index
+            the point, numbered from 0
 
         Returns
         -------
-        intervals : list of ``(from, to)`` rotor angles, [rad]
+        intervals : list[tuple[float, float]]
+            list of ``(from, to)`` rotor angles, [rad]
         """
         first, last = np.searchsorted(self.rows, [index, index + 1])   # the rows are in order
         starts, ends, pitch = self.starts[first:last], self.ends[first:last], float(self.pitch[index])
@@ -148,16 +152,23 @@ def startability(transformer: object, swash_angle: ArrayLike, supply_pressure: A
 
     Parameters
     ----------
-    transformer : Transformer, the machine (SI; fields scalars or arrays of the points)
-    swash_angle : delta, [rad]
-    supply_pressure : P_A, [Pa]
-    load_pressure : P_B at rest, [Pa]
-    static_friction_torque : T_s, [N*m]
-    displacement_A, displacement_B : V_A, V_B (Eq. 1), [m^3/rev]
+    transformer
+        Transformer, the machine (SI; fields scalars or arrays of the points)
+    swash_angle
+        delta, [rad]
+    supply_pressure
+        P_A, [Pa]
+    load_pressure
+        P_B at rest, [Pa]
+    static_friction_torque
+        T_s, [N*m]
+    displacement_A, displacement_B
+        V_A, V_B (Eq. 1), [m^3/rev]
 
     Returns
     -------
-    startability : Startability, the angles at which each point cannot break away, SI
+    startability : Startability
+        Startability, the angles at which each point cannot break away, SI
     """
     P_A = np.atleast_1d(np.asarray(supply_pressure, dtype=float))
     if not P_A.size:

@@ -45,12 +45,15 @@ class SupplyTrace:
 
         Parameters
         ----------
-        times : sample times, from 0, [s]
-        pressures : P_A at those times, [Pa]
+        times
+            sample times, from 0, [s]
+        pressures
+            P_A at those times, [Pa]
 
         Returns
         -------
         trace : SupplyTrace
+            SupplyTrace
         """
         return cls(tuple(float(t) for t in times), tuple(float(p) for p in pressures))
 
@@ -65,11 +68,13 @@ class SupplyTrace:
 
         Parameters
         ----------
-        t : time, [s]
+        t
+            time, [s]
 
         Returns
         -------
-        piece : index k of the piece's first sample
+        piece : int
+            index k of the piece's first sample
         """
         return min(max(bisect.bisect_right(self.times, t) - 1, 0), len(self.times) - 2)
 
@@ -80,12 +85,15 @@ class SupplyTrace:
 
         Parameters
         ----------
-        t : time, [s]
-        piece : the piece whose line is taken; None for the one holding ``t``
+        t
+            time, [s]
+        piece
+            the piece whose line is taken; None for the one holding ``t``
 
         Returns
         -------
-        P_A : supply pressure, [Pa]
+        P_A : float
+            supply pressure, [Pa]
         """
         if piece is None:
             if t >= self.times[-1]:
@@ -100,7 +108,8 @@ class SupplyTrace:
 
         Returns
         -------
-        knots : sample times after the first, [s]
+        knots : list[float]
+            sample times after the first, [s]
         """
         return list(self.times[1:])
 
@@ -109,6 +118,7 @@ class SupplyTrace:
 
         Returns
         -------
-        span : (lowest, highest) sampled P_A, [Pa]
+        span : tuple[float, float]
+            (lowest, highest) sampled P_A, [Pa]
         """
         return min(self.pressures), max(self.pressures)

@@ -147,15 +147,21 @@ def throttle_boundary(assessment: CreepAssessment, transformer: Transformer, flu
 
     Parameters
     ----------
-    assessment : CreepAssessment, the closed form with the throttle linearised at K*
-    transformer : Transformer, the machine with its own leakage coefficient C_s (SI)
-    fluid : Fluid, the oil (SI)
-    supply_pressure : P_A, [Pa]
-    coefficient : K*, the judged throttle's ``Q_B = K sqrt(P_B)``, [m^3/s/Pa^0.5]
+    assessment
+        CreepAssessment, the closed form with the throttle linearised at K*
+    transformer
+        Transformer, the machine with its own leakage coefficient C_s (SI)
+    fluid
+        Fluid, the oil (SI)
+    supply_pressure
+        P_A, [Pa]
+    coefficient
+        K*, the judged throttle's ``Q_B = K sqrt(P_B)``, [m^3/s/Pa^0.5]
 
     Returns
     -------
-    boundary : ThrottleBoundary, each point's throttle on the creep boundary, SI, of the assessment's shape
+    boundary : ThrottleBoundary
+        ThrottleBoundary, each point's throttle on the creep boundary, SI, of the assessment's shape
 
     Raises
     ------

@@ -92,11 +92,13 @@ class Validity:
 
         Parameters
         ----------
-        k : the point, numbered from 0 (the flat index of ``valid``)
+        k
+            the point, numbered from 0 (the flat index of ``valid``)
 
         Returns
         -------
-        reasons : list of Reason, those that refuse it
+        reasons : list[Reason]
+            list of Reason, those that refuse it
         """
         return [r for r in self.reasons if bool(np.broadcast_to(r.mask, self.valid.shape)[k])]
 
@@ -105,7 +107,8 @@ class Validity:
 
         Returns
         -------
-        counts : path -> number of points refused, for the reasons that refuse any
+        counts : dict[str, int]
+            path -> number of points refused, for the reasons that refuse any
         """
         return {r.path: r.count for r in self.reasons if r.count}
 
@@ -114,7 +117,8 @@ class Validity:
 
         Returns
         -------
-        str : the reasons, joined by ``; ``
+        str : str
+            the reasons, joined by ``; ``
         """
         return "; ".join(f"{r.path}: {r.rule}" + (f" ({r.count:,} points)" if self.valid.size > 1 else "")
                          for r in self.reasons if r.count)
@@ -136,14 +140,19 @@ def check(transformer: Any, fluid: Any, conditions: Any, values: Mapping[str, An
 
     Parameters
     ----------
-    transformer : Transformer, the machine (SI; fields scalars or arrays of the points)
-    fluid : Fluid, the oil (SI)
-    conditions : OperatingConditions, the operating points (SI)
-    values : quantities the solver does not hold, SI, by path; None for none
+    transformer
+        Transformer, the machine (SI; fields scalars or arrays of the points)
+    fluid
+        Fluid, the oil (SI)
+    conditions
+        OperatingConditions, the operating points (SI)
+    values
+        quantities the solver does not hold, SI, by path; None for none
 
     Returns
     -------
-    validity : Validity, which points are valid and why the others are not
+    validity : Validity
+        Validity, which points are valid and why the others are not
     """
     inputs = (transformer, fluid, conditions)
     given = {q.path: q.solver_field(inputs) for q in _solver_quantities()}
@@ -175,12 +184,15 @@ def joint_reasons(transformer: Any, swash_angle: Any = None) -> list[Reason]:
 
     Parameters
     ----------
-    transformer : Transformer, the machine (SI)
-    swash_angle : delta, [rad]; None to leave its limit unchecked
+    transformer
+        Transformer, the machine (SI)
+    swash_angle
+        delta, [rad]; None to leave its limit unchecked
 
     Returns
     -------
-    reasons : list of Reason, the joint constraints broken, with the points they refuse
+    reasons : list[Reason]
+        list of Reason, the joint constraints broken, with the points they refuse
     """
     from hydrocreep.model.geometry import max_swash_angle
 
@@ -203,11 +215,13 @@ def check_assessment(assessment: Any) -> Validity:
 
     Parameters
     ----------
-    assessment : CreepAssessment, the closed form at the points
+    assessment
+        CreepAssessment, the closed form at the points
 
     Returns
     -------
-    validity : Validity, which points have a trustworthy result
+    validity : Validity
+        Validity, which points have a trustworthy result
     """
     overflow = np.atleast_1d(assessment.non_finite())
     with np.errstate(invalid="ignore"):
@@ -222,10 +236,14 @@ def require_valid(transformer: Any, fluid: Any, conditions: Any, values: Mapping
 
     Parameters
     ----------
-    transformer : Transformer, the machine (SI; fields scalars or arrays of the points)
-    fluid : Fluid, the oil (SI)
-    conditions : OperatingConditions, the operating points (SI)
-    values : quantities the solver does not hold, SI, by path; None for none
+    transformer
+        Transformer, the machine (SI; fields scalars or arrays of the points)
+    fluid
+        Fluid, the oil (SI)
+    conditions
+        OperatingConditions, the operating points (SI)
+    values
+        quantities the solver does not hold, SI, by path; None for none
     """
     validity = check(transformer, fluid, conditions, values)
     if not validity.all_valid:

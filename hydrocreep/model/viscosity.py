@@ -49,10 +49,14 @@ class WaltherOil:
 
     Attributes
     ----------
-    A, B : the Walther constants, for nu in mm^2/s and T in K, [-]
-    density : rho at ``density_temperature``, [kg/m^3]
-    density_temperature : [K]
-    thermal_expansion : volumetric expansion coefficient alpha, [1/K]; 0 keeps the density as
+    A, B
+        the Walther constants, for nu in mm^2/s and T in K, [-]
+    density
+        rho at ``density_temperature``, [kg/m^3]
+    density_temperature
+        [K]
+    thermal_expansion
+        volumetric expansion coefficient alpha, [1/K]; 0 keeps the density as
         given at every temperature
     """
 
@@ -67,11 +71,13 @@ class WaltherOil:
 
         Parameters
         ----------
-        temperature : T, [K]
+        temperature
+            T, [K]
 
         Returns
         -------
-        nu : kinematic viscosity, [m^2/s]; of the shape of ``temperature``
+        nu : FloatArray
+            kinematic viscosity, [m^2/s]; of the shape of ``temperature``
         """
         log_t = np.log10(np.asarray(temperature, dtype=float))
         return _nu_from_z(10.0 ** (10.0 ** (self.A - self.B * log_t))) * _MM2
@@ -82,11 +88,13 @@ class WaltherOil:
 
         Parameters
         ----------
-        temperature : T, [K]
+        temperature
+            T, [K]
 
         Returns
         -------
-        rho : density, [kg/m^3]; of the shape of ``temperature``
+        rho : FloatArray
+            density, [kg/m^3]; of the shape of ``temperature``
         """
         return self.density / (1.0 + self.thermal_expansion * (np.asarray(temperature, dtype=float)
                                                                - self.density_temperature))
@@ -96,11 +104,13 @@ class WaltherOil:
 
         Parameters
         ----------
-        temperature : T, [K]
+        temperature
+            T, [K]
 
         Returns
         -------
-        mu : dynamic viscosity, [Pa*s]; of the shape of ``temperature``
+        mu : FloatArray
+            dynamic viscosity, [Pa*s]; of the shape of ``temperature``
         """
         return self.density_at(temperature) * self.kinematic_viscosity(temperature)
 
@@ -111,14 +121,19 @@ def walther_oil(points: dict[float, float], density: float, density_temperature:
 
     Parameters
     ----------
-    points : temperature [K] -> kinematic viscosity [m^2/s], two points
-    density : rho_ref, density at ``density_temperature``, [kg/m^3]
-    density_temperature : T_ref, [K]
-    thermal_expansion : alpha, volumetric thermal expansion coefficient, [1/K]
+    points
+        temperature [K] -> kinematic viscosity [m^2/s], two points
+    density
+        rho_ref, density at ``density_temperature``, [kg/m^3]
+    density_temperature
+        T_ref, [K]
+    thermal_expansion
+        alpha, volumetric thermal expansion coefficient, [1/K]
 
     Returns
     -------
-    oil : WaltherOil, the oil's viscosity and density lines
+    oil : WaltherOil
+        WaltherOil, the oil's viscosity and density lines
 
     Examples
     --------
@@ -141,11 +156,13 @@ def viscosity_index(nu_40: float, nu_100: float) -> float:
 
     Parameters
     ----------
-    nu_40, nu_100 : kinematic viscosities at 40 and 100 degC, [m^2/s]
+    nu_40, nu_100
+        kinematic viscosities at 40 and 100 degC, [m^2/s]
 
     Returns
     -------
-    VI : viscosity index, [-]
+    VI : float
+        viscosity index, [-]
     """
     from chemicals.viscosity import viscosity_index as astm_d2270
 
@@ -163,12 +180,15 @@ def kinematic_viscosity_100(iso_vg: float, index: float) -> float:
 
     Parameters
     ----------
-    iso_vg : ISO VG grade, the kinematic viscosity at 40 degC in mm^2/s, [-]
-    index : VI, viscosity index, [-]
+    iso_vg
+        ISO VG grade, the kinematic viscosity at 40 degC in mm^2/s, [-]
+    index
+        VI, viscosity index, [-]
 
     Returns
     -------
-    nu_100 : kinematic viscosity at 100 degC, [m^2/s]
+    nu_100 : float
+        kinematic viscosity at 100 degC, [m^2/s]
     """
     from scipy.optimize import brentq
 

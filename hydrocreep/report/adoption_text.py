@@ -22,11 +22,13 @@ def waived_text(waiver: Waiver) -> str:
 
     Parameters
     ----------
-    waiver : Waiver, the waiver that accepts the failure
+    waiver
+        Waiver, the waiver that accepts the failure
 
     Returns
     -------
-    text : the phrase
+    text : str
+        the phrase
     """
     return f"waived ({waiver.rule}): {waiver.reason} ({_owner_and_date(waiver)})"
 
@@ -36,11 +38,13 @@ def still_fails_text(rules: Sequence[str]) -> str:
 
     Parameters
     ----------
-    rules : the rule ids no waiver accepts
+    rules
+        the rule ids no waiver accepts
 
     Returns
     -------
-    text : the phrase, or ""
+    text : str
+        the phrase, or ""
     """
     return f"; the point still fails by {' and '.join(rules)}, which no waiver accepts" if rules else ""
 
@@ -50,11 +54,13 @@ def expired_text(waiver: Waiver) -> str:
 
     Parameters
     ----------
-    waiver : Waiver, the expired waiver
+    waiver
+        Waiver, the expired waiver
 
     Returns
     -------
-    text : the note
+    text : str
+        the note
     """
     return f"its waiver ({waiver.rule}: {waiver.reason}) expired on {waiver.expires.isoformat()} and no longer applies"
 
@@ -82,11 +88,13 @@ def unused_waiver_text(unused: UnusedWaiver) -> str:
 
     Parameters
     ----------
-    unused : UnusedWaiver, the waiver and why it matches nothing
+    unused
+        UnusedWaiver, the waiver and why it matches nothing
 
     Returns
     -------
-    text : the sentence
+    text : str
+        the sentence
     """
     if unused.why == "in-base":
         where = f"{unused.file}:{unused.line}" if unused.line else unused.file
@@ -112,12 +120,15 @@ def change_text(change: Any, unknown: tuple[str, ...] = ()) -> str:
 
     Parameters
     ----------
-    change : PointChange, the point against the baseline
-    unknown : the rule ids the baseline does not know the point to break
+    change
+        PointChange, the point against the baseline
+    unknown
+        the rule ids the baseline does not know the point to break
 
     Returns
     -------
-    text : the phrase
+    text : str
+        the phrase
     """
     if change.state == "new":
         return "new since the baseline"
@@ -140,14 +151,19 @@ def failure_note(adoption: Any, design: DesignJudgement, index: int, rule: str |
 
     Parameters
     ----------
-    adoption : Adoption, what the run's gate accepts
-    design : DesignJudgement, a judged spec
-    index : the point's index
-    rule : the one rule id, or None (every rule the point breaks)
+    adoption
+        Adoption, what the run's gate accepts
+    design
+        DesignJudgement, a judged spec
+    index
+        the point's index
+    rule
+        the one rule id, or None (every rule the point breaks)
 
     Returns
     -------
-    text : ``; ...``, or ""
+    text : str
+        ``; ...``, or ""
     """
     if adoption is None:
         return ""

@@ -20,13 +20,17 @@ def axis_value_text(axis: SweepAxis, value: float, unit: bool = True) -> str:
 
     Parameters
     ----------
-    axis : SweepAxis, the swept field
-    value : the field's value, SI
-    unit : whether the unit follows the number
+    axis
+        SweepAxis, the swept field
+    value
+        the field's value, SI
+    unit
+        whether the unit follows the number
 
     Returns
     -------
-    text : the value in the system in force
+    text : str
+        the value in the system in force
     """
     shown = parameter_unit(axis.parameter)
     unit_text = f" {shown.label}" if shown.label and unit else ""
@@ -38,11 +42,13 @@ def axis_label(axis: SweepAxis) -> str:
 
     Parameters
     ----------
-    axis : SweepAxis, the swept field
+    axis
+        SweepAxis, the swept field
 
     Returns
     -------
-    label : the field's path and unit
+    label : str
+        the field's path and unit
     """
     return f"{axis.parameter.path} [{parameter_unit(axis.parameter).label or '-'}]"
 
@@ -53,13 +59,17 @@ def gate_boundary_text(axis: SweepAxis, value: float, rising: bool) -> str:
 
     Parameters
     ----------
-    axis : SweepAxis, the swept field
-    value : where the margin crosses the gate, SI
-    rising : whether the margin is above the gate past ``value`` (for values above it)
+    axis
+        SweepAxis, the swept field
+    value
+        where the margin crosses the gate, SI
+    rising
+        whether the margin is above the gate past ``value`` (for values above it)
 
     Returns
     -------
-    text : the sentence
+    text : str
+        the sentence
     """
     return f"passes the gate {'above' if rising else 'below'} {axis.parameter.path} = {axis_value_text(axis, value)}"
 
@@ -69,12 +79,15 @@ def boundary_text(boundary: Boundary, with_second: bool = True) -> str:
 
     Parameters
     ----------
-    boundary : Boundary, the verdict change (SI)
-    with_second : whether a 2-D sweep's second value is named
+    boundary
+        Boundary, the verdict change (SI)
+    with_second
+        whether a 2-D sweep's second value is named
 
     Returns
     -------
-    text : the sentence
+    text : str
+        the sentence
     """
     at = f"{boundary.axis.parameter.path} = {axis_value_text(boundary.axis, boundary.value)}"
     if {boundary.below, boundary.above} == {Verdict.CREEPS, Verdict.STABLE}:

@@ -18,11 +18,13 @@ def breakaway_renderables(estimate: BreakawayEstimate) -> list[Any]:
 
     Parameters
     ----------
-    estimate : BreakawayEstimate, T_s over the runs, [N*m]
+    estimate
+        BreakawayEstimate, T_s over the runs, [N*m]
 
     Returns
     -------
-    renderables : list of rich renderables and strings, in order
+    renderables : list[Any]
+        list of rich renderables and strings, in order
     """
     from rich.table import Table
 
@@ -48,11 +50,13 @@ def render_breakaway_json(estimate: BreakawayEstimate) -> str:
 
     Parameters
     ----------
-    estimate : BreakawayEstimate, T_s over the runs, [N*m]
+    estimate
+        BreakawayEstimate, T_s over the runs, [N*m]
 
     Returns
     -------
-    text : the JSON document, SI, with a final newline
+    text : str
+        the JSON document, SI, with a final newline
     """
     from hydrocreep.report.envelope import render_envelope
 

@@ -21,12 +21,15 @@ def pack_groups(text: str, width: int) -> list[str]:
 
     Parameters
     ----------
-    text : the cell's text
-    width : the most characters a line
+    text
+        the cell's text
+    width
+        the most characters a line
 
     Returns
     -------
-    lines : list of the lines
+    lines : list[str]
+        list of the lines
     """
     lines: list[str] = []
     current = ""

@@ -20,11 +20,13 @@ def design_marks(design: DesignJudgement) -> list[dict[str, Any]]:
 
     Parameters
     ----------
-    design : DesignJudgement, a judged spec
+    design
+        DesignJudgement, a judged spec
 
     Returns
     -------
-    marks : list of dicts, one a point: its name, zeta (Eq. 16) [-], Z (Eq. 25) [-], Z0 (Eq. 33) [-] and verdict
+    marks : list[dict[str, Any]]
+        list of dicts, one a point: its name, zeta (Eq. 16) [-], Z (Eq. 25) [-], Z0 (Eq. 33) [-] and verdict
     """
     a = design.assessment
     return [
@@ -43,13 +45,17 @@ def render_critical_line_json(zeta: np.ndarray, threshold: np.ndarray, marks: li
 
     Parameters
     ----------
-    zeta : the damping ratios, [-], shape (rows,)
-    threshold : Z0 at each (Eq. 33), [-], shape (rows,)
-    marks : the points marked (:func:`design_marks`)
+    zeta
+        the damping ratios, [-], shape (rows,)
+    threshold
+        Z0 at each (Eq. 33), [-], shape (rows,)
+    marks
+        the points marked (:func:`design_marks`)
 
     Returns
     -------
-    text : the JSON document, with a final newline
+    text : str
+        the JSON document, with a final newline
     """
     document = {
         "rows": [{"damping_ratio": float(z), "creep_threshold": float(t)} for z, t in zip(zeta, threshold)],
@@ -63,12 +69,15 @@ def render_critical_line_csv(zeta: np.ndarray, threshold: np.ndarray) -> str:
 
     Parameters
     ----------
-    zeta : the damping ratios, [-], shape (rows,)
-    threshold : Z0 at each (Eq. 33), [-], shape (rows,)
+    zeta
+        the damping ratios, [-], shape (rows,)
+    threshold
+        Z0 at each (Eq. 33), [-], shape (rows,)
 
     Returns
     -------
-    text : the CSV table
+    text : str
+        the CSV table
     """
     from hydrocreep.report.decimals import decimal_columns
 
@@ -82,13 +91,17 @@ def critical_line_renderables(zeta: np.ndarray, threshold: np.ndarray, marks: li
 
     Parameters
     ----------
-    zeta : the damping ratios, [-], shape (rows,)
-    threshold : Z0 at each (Eq. 33), [-], shape (rows,)
-    marks : the points marked (:func:`design_marks`)
+    zeta
+        the damping ratios, [-], shape (rows,)
+    threshold
+        Z0 at each (Eq. 33), [-], shape (rows,)
+    marks
+        the points marked (:func:`design_marks`)
 
     Returns
     -------
-    renderables : list of rich renderables and strings, in order
+    renderables : list[Any]
+        list of rich renderables and strings, in order
     """
     return [critical_line_table(zeta, threshold, marks)]
 
@@ -103,13 +116,17 @@ def critical_line_table(zeta: np.ndarray, threshold: np.ndarray, marks: list[dic
 
     Parameters
     ----------
-    zeta : the damping ratios, [-], shape (rows,)
-    threshold : Z0 at each (Eq. 33), [-], shape (rows,)
-    marks : the points marked (:func:`design_marks`)
+    zeta
+        the damping ratios, [-], shape (rows,)
+    threshold
+        Z0 at each (Eq. 33), [-], shape (rows,)
+    marks
+        the points marked (:func:`design_marks`)
 
     Returns
     -------
-    table : a rich renderable
+    table : Any
+        a rich renderable
     """
     from rich.console import Group
     from rich.table import Table

@@ -18,12 +18,15 @@ def render_csv(report: JudgeReport, units: str = "si") -> str:
 
     Parameters
     ----------
-    report : JudgeReport, the run
-    units : the unit system, ``si``, ``engineering`` or ``imperial``
+    report
+        JudgeReport, the run
+    units
+        the unit system, ``si``, ``engineering`` or ``imperial``
 
     Returns
     -------
-    text : the CSV table, one row a point
+    text : str
+        the CSV table, one row a point
     """
     document = judge_document(report)
     return tidy_csv(document["points"], document["units"], units)

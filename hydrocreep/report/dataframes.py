@@ -52,12 +52,15 @@ def in_units(frame: Any, units: str) -> Any:
 
     Parameters
     ----------
-    frame : pandas.DataFrame, SI, its units in ``attrs["units"]``
-    units : the unit system, ``si``, ``engineering`` or ``imperial``
+    frame
+        pandas.DataFrame, SI, its units in ``attrs["units"]``
+    units
+        the unit system, ``si``, ``engineering`` or ``imperial``
 
     Returns
     -------
-    frame : pandas.DataFrame, in ``units``
+    frame : Any
+        pandas.DataFrame, in ``units``
     """
     from hydrocreep.errors import ArgumentError
     from hydrocreep.report.unit_systems import DISPLAY_UNITS, SYSTEMS, convert, unit_of
@@ -99,11 +102,13 @@ def judgement_frame(design: DesignJudgement) -> Any:
 
     Parameters
     ----------
-    design : DesignJudgement, a judged spec
+    design
+        DesignJudgement, a judged spec
 
     Returns
     -------
-    frame : pandas.DataFrame, one row a point, SI
+    frame : Any
+        pandas.DataFrame, one row a point, SI
     """
     points = design.loaded.spec.operating_points
     a = design.assessment
@@ -124,11 +129,13 @@ def judgement_repr(design: DesignJudgement) -> str:
 
     Parameters
     ----------
-    design : DesignJudgement, a judged spec
+    design
+        DesignJudgement, a judged spec
 
     Returns
     -------
-    text : the repr
+    text : str
+        the repr
     """
     points = design.loaded.spec.operating_points
     failed = [k for k in range(len(points)) if not design.passed[k]]
@@ -154,11 +161,13 @@ def study_frame(study: UncertaintyStudy) -> Any:
 
     Parameters
     ----------
-    study : UncertaintyStudy, the study
+    study
+        UncertaintyStudy, the study
 
     Returns
     -------
-    frame : pandas.DataFrame, one row a point, SI
+    frame : Any
+        pandas.DataFrame, one row a point, SI
     """
     points = study.points
     rows: dict[str, list[Any]] = {
@@ -185,11 +194,13 @@ def study_repr(study: UncertaintyStudy) -> str:
 
     Parameters
     ----------
-    study : UncertaintyStudy, the study
+    study
+        UncertaintyStudy, the study
 
     Returns
     -------
-    text : the repr
+    text : str
+        the repr
     """
     shown = ", ".join(f"{p.point} {p.creep_probability:.3g}" for p in study.points[:4])
     more = ", ..." if len(study.points) > 4 else ""
@@ -204,11 +215,13 @@ def fit_frame(result: FitResult | MapFit) -> Any:
 
     Parameters
     ----------
-    result : FitResult or MapFit, the fit (SI)
+    result
+        FitResult or MapFit, the fit (SI)
 
     Returns
     -------
-    frame : pandas.DataFrame, one row a parameter, SI
+    frame : Any
+        pandas.DataFrame, one row a parameter, SI
     """
     at_bound = result.at_bound or [False] * len(result.parameters)
     rows: dict[str, list[Any]] = {
@@ -226,11 +239,13 @@ def fit_repr(result: FitResult) -> str:
 
     Parameters
     ----------
-    result : FitResult, the fit (SI)
+    result
+        FitResult, the fit (SI)
 
     Returns
     -------
-    text : the repr
+    text : str
+        the repr
     """
     from hydrocreep.report.unit_systems import value_text
 
@@ -248,11 +263,13 @@ def map_fit_repr(result: MapFit) -> str:
 
     Parameters
     ----------
-    result : MapFit, the fit
+    result
+        MapFit, the fit
 
     Returns
     -------
-    text : the repr
+    text : str
+        the repr
     """
     parts = []
     for path, value, error in zip(result.parameters, result.values, result.stderr):
@@ -270,11 +287,13 @@ def sweep_frame(sweep: Any) -> Any:
 
     Parameters
     ----------
-    sweep : Sweep, the sweep
+    sweep
+        Sweep, the sweep
 
     Returns
     -------
-    frame : pandas.DataFrame, one row a grid point, SI
+    frame : Any
+        pandas.DataFrame, one row a grid point, SI
     """
     from hydrocreep.specfile.units import DIMENSIONS
 
@@ -304,11 +323,13 @@ def sweep_repr(sweep: Any) -> str:
 
     Parameters
     ----------
-    sweep : Sweep, the sweep
+    sweep
+        Sweep, the sweep
 
     Returns
     -------
-    text : the repr
+    text : str
+        the repr
     """
     axes = " x ".join(f"{axis.parameter.path} ({len(axis.values)})" for axis in sweep.axes)
     found = sweep.boundaries()
@@ -333,11 +354,13 @@ def rating_frame(rating: Any) -> Any:
 
     Parameters
     ----------
-    rating : Rating, the nameplate
+    rating
+        Rating, the nameplate
 
     Returns
     -------
-    frame : pandas.DataFrame, one row a swash angle, SI
+    frame : Any
+        pandas.DataFrame, one row a swash angle, SI
     """
     import dataclasses
 
@@ -356,11 +379,13 @@ def rating_repr(rating: Any) -> str:
 
     Parameters
     ----------
-    rating : Rating, the nameplate
+    rating
+        Rating, the nameplate
 
     Returns
     -------
-    text : the repr
+    text : str
+        the repr
     """
     from hydrocreep.report.unit_systems import flow_text, unit_of, value_text
 
@@ -375,11 +400,13 @@ def result_html(result: Any) -> str:
 
     Parameters
     ----------
-    result : a result of the API (:mod:`hydrocreep.api`)
+    result
+        a result of the API (:mod:`hydrocreep.api`)
 
     Returns
     -------
-    html : the HTML
+    html : str
+        the HTML
     """
     import html
 
@@ -402,11 +429,13 @@ def run_frame(run: Any) -> Any:
 
     Parameters
     ----------
-    run : SimulationRun, the simulation
+    run
+        SimulationRun, the simulation
 
     Returns
     -------
-    frame : pandas.DataFrame, one row a sample, indexed by time [s], SI
+    frame : Any
+        pandas.DataFrame, one row a sample, indexed by time [s], SI
     """
     pandas = _pandas()
     volume = run.cavity_volume if run.cavity_volume is not None else np.zeros_like(run.time)
@@ -421,11 +450,13 @@ def run_repr(run: Any) -> str:
 
     Parameters
     ----------
-    run : SimulationRun, the simulation
+    run
+        SimulationRun, the simulation
 
     Returns
     -------
-    text : the repr
+    text : str
+        the repr
     """
     s = run.summary
     return (f"<SimulationRun {run.point!r}: {s.model}, {s.duration:g} s, {s.verdict} ({s.stops} stops), "

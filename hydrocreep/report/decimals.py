@@ -64,11 +64,13 @@ def decimal_columns(columns: Sequence[np.ndarray]) -> list[str]:
 
     Parameters
     ----------
-    columns : the columns, 1-D float arrays of one length
+    columns
+        the columns, 1-D float arrays of one length
 
     Returns
     -------
-    rows : list of each row's text
+    rows : list[str]
+        list of each row's text
     """
     if not len(columns[0]):
         return []

@@ -14,11 +14,13 @@ def json_number(value: object) -> object:
 
     Parameters
     ----------
-    value : a value of a document
+    value
+        a value of a document
 
     Returns
     -------
-    value : a Python number, None, or ``value`` as it is
+    value : object
+        a Python number, None, or ``value`` as it is
     """
     if isinstance(value, float):  # a float or a numpy.float64 (a subclass), the common cases first
         return float(value) if math.isfinite(value) else None
@@ -37,11 +39,13 @@ def rpm(radians_per_second: float) -> float:
 
     Parameters
     ----------
-    radians_per_second : a speed, [rad/s]
+    radians_per_second
+        a speed, [rad/s]
 
     Returns
     -------
-    speed : the speed, [rev/min]
+    speed : float
+        the speed, [rev/min]
     """
     return radians_per_second * 60.0 / (2.0 * math.pi)
 
@@ -51,11 +55,13 @@ def degrees(radians: float) -> float:
 
     Parameters
     ----------
-    radians : an angle, [rad]
+    radians
+        an angle, [rad]
 
     Returns
     -------
-    angle : the angle, [deg]
+    angle : float
+        the angle, [deg]
     """
     return math.degrees(radians)
 
@@ -65,11 +71,13 @@ def megapascal(pascal: float) -> float:
 
     Parameters
     ----------
-    pascal : a pressure, [Pa]
+    pascal
+        a pressure, [Pa]
 
     Returns
     -------
-    pressure : the pressure, [MPa]
+    pressure : float
+        the pressure, [MPa]
     """
     return pascal / 1e6
 
@@ -79,11 +87,13 @@ def litres_per_minute(cubic_metres_per_second: float) -> float:
 
     Parameters
     ----------
-    cubic_metres_per_second : a flow, [m^3/s]
+    cubic_metres_per_second
+        a flow, [m^3/s]
 
     Returns
     -------
-    flow : the flow, [L/min]
+    flow : float
+        the flow, [L/min]
     """
     return cubic_metres_per_second * 60_000.0
 
@@ -93,12 +103,15 @@ def significant(value: float, digits: int = 4) -> str:
 
     Parameters
     ----------
-    value : a number
-    digits : the significant figures
+    value
+        a number
+    digits
+        the significant figures
 
     Returns
     -------
-    text : the number's text
+    text : str
+        the number's text
     """
     if math.isnan(value):
         return "–"
@@ -119,13 +132,17 @@ def with_unit(value: float, unit: str, digits: int = 4) -> str:
 
     Parameters
     ----------
-    value : a number, in ``unit``
-    unit : its unit's label
-    digits : the significant figures
+    value
+        a number, in ``unit``
+    unit
+        its unit's label
+    digits
+        the significant figures
 
     Returns
     -------
-    text : the number and its unit
+    text : str
+        the number and its unit
     """
     shown = significant(value, digits)
     return shown if shown == "–" else f"{shown} {unit}"
@@ -144,11 +161,14 @@ def zero_within(value: float, scale: float) -> float:
 
     Parameters
     ----------
-    value : a quantity's value
-    scale : the size of the quantity it comes from, in the same unit
+    value
+        a quantity's value
+    scale
+        the size of the quantity it comes from, in the same unit
 
     Returns
     -------
-    value : ``value``, or 0, in its unit
+    value : float
+        ``value``, or 0, in its unit
     """
     return 0.0 if math.isfinite(value) and abs(value) <= ROUNDING * abs(scale) else value

@@ -39,13 +39,17 @@ def envelope(command: str, units: Mapping[str, str], payload: Mapping[str, Any])
 
     Parameters
     ----------
-    command : the command's name (``judge``, ``sweep``...)
-    units : each payload quantity -> its SI unit
-    payload : the command's own keys
+    command
+        the command's name (``judge``, ``sweep``...)
+    units
+        each payload quantity -> its SI unit
+    payload
+        the command's own keys
 
     Returns
     -------
-    document : dict, the envelope then the payload
+    document : dict[str, Any]
+        dict, the envelope then the payload
     """
     clash = set(ENVELOPE_KEYS) & set(payload)
     if clash:
@@ -61,14 +65,19 @@ def render_envelope(command: str, units: Mapping[str, str], payload: Mapping[str
 
     Parameters
     ----------
-    command : the command's name
-    units : each payload quantity -> its SI unit
-    payload : the command's own keys
-    indent : whether the JSON is indented (else on one line)
+    command
+        the command's name
+    units
+        each payload quantity -> its SI unit
+    payload
+        the command's own keys
+    indent
+        whether the JSON is indented (else on one line)
 
     Returns
     -------
-    text : the JSON document, with a final newline
+    text : str
+        the JSON document, with a final newline
     """
     return json_text(envelope(command, units, payload), indent=indent)
 
@@ -79,7 +88,8 @@ def output_schema() -> dict[str, Any]:
 
     Returns
     -------
-    schema : dict, the JSON Schema
+    schema : dict[str, Any]
+        dict, the JSON Schema
     """
     from importlib.resources import files
 

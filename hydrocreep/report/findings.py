@@ -84,11 +84,13 @@ def relative_path(path: str) -> str:
 
     Parameters
     ----------
-    path : a file's path
+    path
+        a file's path
 
     Returns
     -------
-    path : relative to the working directory, with forward slashes
+    path : str
+        relative to the working directory, with forward slashes
     """
     try:
         relative = os.path.relpath(path)
@@ -103,12 +105,15 @@ def cavitation_note(lowest_pressure: float, model: Cavitation = Cavitation.CAVIT
 
     Parameters
     ----------
-    lowest_pressure : the start-up's lowest load pressure (Eq. 10), [Pa]
-    model : the load's cavitation model
+    lowest_pressure
+        the start-up's lowest load pressure (Eq. 10), [Pa]
+    model
+        the load's cavitation model
 
     Returns
     -------
-    text : the note
+    text : str
+        the note
     """
     held = ("until the rotor has refilled the void the load draws meanwhile (cavity model)" if model == "cavity"
             else "until the rotor delivers the demand (clamp model: a load that yields)")
@@ -124,13 +129,17 @@ def advice_text(suggestion: Suggestion, with_unit: bool = True, passing: bool = 
 
     Parameters
     ----------
-    suggestion : Suggestion, one parameter's change (SI)
-    with_unit : whether the value has its unit
-    passing : whether the point passes (the value is where the margin is lost)
+    suggestion
+        Suggestion, one parameter's change (SI)
+    with_unit
+        whether the value has its unit
+    passing
+        whether the point passes (the value is where the margin is lost)
 
     Returns
     -------
-    text : the phrase
+    text : str
+        the phrase
     """
     from hydrocreep.model.parameters import SWEEPABLE
     from hydrocreep.specfile.units import DIMENSIONS
@@ -161,13 +170,17 @@ def advice_summary(design: DesignJudgement, index: int, count: int = 2) -> str:
 
     Parameters
     ----------
-    design : DesignJudgement, a judged spec
-    index : the point's index
-    count : the most changes named
+    design
+        DesignJudgement, a judged spec
+    index
+        the point's index
+    count
+        the most changes named
 
     Returns
     -------
-    text : the phrase, or ""
+    text : str
+        the phrase, or ""
     """
     reaching = [s for s in design.advice_of(index) if s.reaches_gate]
     return "; ".join(advice_text(s) for s in reaching[:count])
@@ -179,17 +192,25 @@ def point_message(verdict: Verdict, margin: float, gate: float, zeta: float, Z: 
 
     Parameters
     ----------
-    verdict : Verdict, the point's
-    margin : k* (Z/Z0 at linear fidelity), [-]
-    gate : the gate's ``min_margin``, [-]
-    zeta : the damping ratio (Eq. 16), [-]
-    Z : the creep index (Eq. 25), [-]
-    Z0 : the critical line at zeta (Eq. 33), [-]
-    lowest_flow : the lowest stable flow (Eq. 36), [m^3/s]
+    verdict
+        Verdict, the point's
+    margin
+        k* (Z/Z0 at linear fidelity), [-]
+    gate
+        the gate's ``min_margin``, [-]
+    zeta
+        the damping ratio (Eq. 16), [-]
+    Z
+        the creep index (Eq. 25), [-]
+    Z0
+        the critical line at zeta (Eq. 33), [-]
+    lowest_flow
+        the lowest stable flow (Eq. 36), [m^3/s]
 
     Returns
     -------
-    text : the message
+    text : str
+        the message
     """
     if verdict is Verdict.CREEPS:
         return (f"creeps: Z = {Z:.4g} < Z0 = {Z0:.4g} (zeta = {zeta:.4g}, margin {margin:.3g}); "
@@ -211,12 +232,15 @@ def probability_text(design: DesignJudgement, index: int) -> str:
 
     Parameters
     ----------
-    design : DesignJudgement, a judged spec
-    index : the point's index
+    design
+        DesignJudgement, a judged spec
+    index
+        the point's index
 
     Returns
     -------
-    text : the phrase
+    text : str
+        the phrase
     """
     study = design.probability_study(index)
     low, high = study.creep_probability_interval
@@ -238,11 +262,13 @@ def fidelity_phrase(design: DesignJudgement) -> str:
 
     Parameters
     ----------
-    design : DesignJudgement, a judged spec
+    design
+        DesignJudgement, a judged spec
 
     Returns
     -------
-    text : the phrase
+    text : str
+        the phrase
     """
     if design.fidelity == "linear":
         return "by the closed form"
@@ -260,12 +286,15 @@ def breakaway_limit_text(design: DesignJudgement, index: int) -> str:
 
     Parameters
     ----------
-    design : DesignJudgement, a judged spec
-    index : the point's index
+    design
+        DesignJudgement, a judged spec
+    index
+        the point's index
 
     Returns
     -------
-    text : the note
+    text : str
+        the note
     """
     return (f"the margin {design.margin_of(index):.3g} is the breakaway limit: no breakaway impulse the "
             "supply can give makes the start-up stop")
@@ -276,12 +305,15 @@ def no_breakaway_angles_text(design: DesignJudgement, index: int) -> str:
 
     Parameters
     ----------
-    design : DesignJudgement, a judged spec
-    index : the point's index
+    design
+        DesignJudgement, a judged spec
+    index
+        the point's index
 
     Returns
     -------
-    text : the note
+    text : str
+        the note
     """
     ranges, fraction = design.no_breakaway_angles[index]
     shown = ", ".join(f"{convert(low, 'rad'):.3g}-{amount(high, 'rad', '.3g')}" for low, high in ranges)
@@ -295,12 +327,15 @@ def fidelity_findings(design: DesignJudgement, index: int) -> list[str]:
 
     Parameters
     ----------
-    design : DesignJudgement, a judged spec
-    index : the point's index
+    design
+        DesignJudgement, a judged spec
+    index
+        the point's index
 
     Returns
     -------
-    findings : list of sentences
+    findings : list[str]
+        list of sentences
     """
     found = []
     if design.fidelity != "linear" and design.limited_by(index) == "breakaway":
@@ -320,12 +355,15 @@ def startability_text(design: DesignJudgement, index: int) -> str:
 
     Parameters
     ----------
-    design : DesignJudgement, a judged spec
-    index : the point's index
+    design
+        DesignJudgement, a judged spec
+    index
+        the point's index
 
     Returns
     -------
-    text : the sentence
+    text : str
+        the sentence
     """
     found = design.startability
     assert found is not None   # judged at every point
@@ -350,12 +388,15 @@ def startability_lines(design: DesignJudgement, quiet: bool = False) -> list[str
 
     Parameters
     ----------
-    design : DesignJudgement, a judged spec
-    quiet : whether the report is ``--quiet``
+    design
+        DesignJudgement, a judged spec
+    quiet
+        whether the report is ``--quiet``
 
     Returns
     -------
-    lines : list of the lines
+    lines : list[str]
+        list of the lines
     """
     return [f"{printable(point.name)}: {startability_text(design, index)}"
             for index, point in enumerate(design.loaded.spec.operating_points)
@@ -369,13 +410,17 @@ def fidelity_lines(design: DesignJudgement, quiet: bool = False,
 
     Parameters
     ----------
-    design : DesignJudgement, a judged spec
-    quiet : whether the report is ``--quiet``
-    shown : ``shown(rule)``, each note rule's severity
+    design
+        DesignJudgement, a judged spec
+    quiet
+        whether the report is ``--quiet``
+    shown
+        ``shown(rule)``, each note rule's severity
 
     Returns
     -------
-    lines : list of the lines
+    lines : list[str]
+        list of the lines
     """
     from hydrocreep.gate.notes import design_note_sites
 
@@ -398,12 +443,15 @@ def failure_rule(design: DesignJudgement, index: int) -> Rule:
 
     Parameters
     ----------
-    design : DesignJudgement, a judged spec
-    index : the point's index
+    design
+        DesignJudgement, a judged spec
+    index
+        the point's index
 
     Returns
     -------
-    rule : Rule, the rule's registry entry
+    rule : Rule
+        Rule, the rule's registry entry
     """
     return RULES[failure_rule_id(design, index)]
 
@@ -421,13 +469,17 @@ def rule_message(design: DesignJudgement, index: int, rule: str) -> str:
 
     Parameters
     ----------
-    design : DesignJudgement, a judged spec
-    index : the point's index
-    rule : the rule id
+    design
+        DesignJudgement, a judged spec
+    index
+        the point's index
+    rule
+        the rule id
 
     Returns
     -------
-    text : the message
+    text : str
+        the message
     """
     if rule in _VERDICT_RULES:
         return _verdict_failure(design, index)
@@ -441,12 +493,15 @@ def failure_message(design: DesignJudgement, index: int) -> str:
 
     Parameters
     ----------
-    design : DesignJudgement, a judged spec
-    index : the point's index
+    design
+        DesignJudgement, a judged spec
+    index
+        the point's index
 
     Returns
     -------
-    text : the message
+    text : str
+        the message
     """
     broken = failure_rule_ids(design, index)
     return "; and ".join(rule_message(design, index, rule) for rule in _MESSAGE_ORDER if rule in broken)
@@ -458,12 +513,15 @@ def step_down_text(design: DesignJudgement, index: int) -> str:
 
     Parameters
     ----------
-    design : DesignJudgement, a judged spec
-    index : the point's index
+    design
+        DesignJudgement, a judged spec
+    index
+        the point's index
 
     Returns
     -------
-    text : the message
+    text : str
+        the message
     """
     gate = design.step_down_gate
     flow = float(design.load_flows[index])
@@ -544,11 +602,13 @@ def findings(report: JudgeReport) -> list[Finding]:
 
     Parameters
     ----------
-    report : JudgeReport, the run
+    report
+        JudgeReport, the run
 
     Returns
     -------
-    findings : list of Finding
+    findings : list[Finding]
+        list of Finding
     """
     return point_findings(report) + run_findings(report)
 
@@ -558,11 +618,13 @@ def point_findings(report: JudgeReport) -> list[Finding]:
 
     Parameters
     ----------
-    report : JudgeReport, the run
+    report
+        JudgeReport, the run
 
     Returns
     -------
-    findings : list of Finding
+    findings : list[Finding]
+        list of Finding
     """
     return [finding for design in report.designs for index in range(len(design.passed))
             for finding in _point_findings(design, index, report.adoption)]
@@ -573,11 +635,13 @@ def run_findings(report: JudgeReport) -> list[Finding]:
 
     Parameters
     ----------
-    report : JudgeReport, the run
+    report
+        JudgeReport, the run
 
     Returns
     -------
-    findings : list of Finding
+    findings : list[Finding]
+        list of Finding
     """
     from hydrocreep.report.adoption_text import unused_waiver_text
 
@@ -607,12 +671,15 @@ def fidelity_difference(design: DesignJudgement, index: int) -> str | None:
 
     Parameters
     ----------
-    design : DesignJudgement, a judged spec
-    index : the point's index
+    design
+        DesignJudgement, a judged spec
+    index
+        the point's index
 
     Returns
     -------
-    text : the sentence, or None
+    text : str | None
+        the sentence, or None
     """
     if design.fidelity is Fidelity.LINEAR:
         return None
@@ -672,11 +739,13 @@ def notes(report: JudgeReport) -> list[Note]:
 
     Parameters
     ----------
-    report : JudgeReport, the run
+    report
+        JudgeReport, the run
 
     Returns
     -------
-    notes : list of Note
+    notes : list[Note]
+        list of Note
     """
     from hydrocreep.gate.notes import design_note_sites
     from hydrocreep.gate.severity import Severities

@@ -27,11 +27,13 @@ def escape_data(text: str) -> str:
 
     Parameters
     ----------
-    text : the message
+    text
+        the message
 
     Returns
     -------
-    text : the message escaped
+    text : str
+        the message escaped
     """
     escaped = printable(text, keep_newlines=True).replace("\t", " ").replace("%", "%25")
     return escaped.replace("\r", "%0D").replace("\n", "%0A").replace("##[", "##\\[")
@@ -42,11 +44,13 @@ def escape_property(text: str) -> str:
 
     Parameters
     ----------
-    text : the property's value
+    text
+        the property's value
 
     Returns
     -------
-    text : the value escaped
+    text : str
+        the value escaped
     """
     return escape_data(text).replace(":", "%3A").replace(",", "%2C")
 
@@ -72,11 +76,13 @@ def render_github(report: JudgeReport) -> str:
 
     Parameters
     ----------
-    report : JudgeReport, the run
+    report
+        JudgeReport, the run
 
     Returns
     -------
-    text : the workflow commands, a line each
+    text : str
+        the workflow commands, a line each
     """
     from hydrocreep.report.adoption_text import waived_text
     from hydrocreep.report.findings import notes
@@ -115,11 +121,13 @@ def markdown_summary(report: JudgeReport) -> str:
 
     Parameters
     ----------
-    report : JudgeReport, the run
+    report
+        JudgeReport, the run
 
     Returns
     -------
-    text : the Markdown
+    text : str
+        the Markdown
     """
     failed, points = report.failed_count, report.point_count
     status = "passed" if report.passed else "failed"

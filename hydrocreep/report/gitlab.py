@@ -79,11 +79,13 @@ def render_gitlab(report: JudgeReport) -> str:
 
     Parameters
     ----------
-    report : JudgeReport, the run
+    report
+        JudgeReport, the run
 
     Returns
     -------
-    text : the JSON document, with a final newline
+    text : str
+        the JSON document, with a final newline
     """
     issues = [
         {

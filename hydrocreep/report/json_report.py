@@ -75,13 +75,17 @@ def step_down_entry(floor: Any, index: int, cavitation: Cavitation) -> dict[str,
 
     Parameters
     ----------
-    floor : StepDownFloor, every point's floor, [m^3/s]
-    index : the point's index
-    cavitation : the load's cavitation model
+    floor
+        StepDownFloor, every point's floor, [m^3/s]
+    index
+        the point's index
+    cavitation
+        the load's cavitation model
 
     Returns
     -------
-    entry : dict, the floor [m^3/s] and its conditions
+    entry : dict[str, Any]
+        dict, the floor [m^3/s] and its conditions
     """
     reason = str(floor.reason[index])
     return {"step_down_floor": json_number(floor.flow[index]), "step_down_floor_speed": json_number(floor.speed[index]),
@@ -112,11 +116,13 @@ def judge_document(report: JudgeReport) -> dict[str, Any]:
 
     Parameters
     ----------
-    report : JudgeReport, the run
+    report
+        JudgeReport, the run
 
     Returns
     -------
-    document : dict, JSON-ready, SI
+    document : dict[str, Any]
+        dict, JSON-ready, SI
     """
     return document_of(report, point_entries(report), cavitation_warnings(report) + tolerance_warnings(report))
 
@@ -126,11 +132,13 @@ def point_entries(report: JudgeReport) -> list[dict[str, Any]]:
 
     Parameters
     ----------
-    report : JudgeReport, the run
+    report
+        JudgeReport, the run
 
     Returns
     -------
-    entries : list of dicts, one a point, SI
+    entries : list[dict[str, Any]]
+        list of dicts, one a point, SI
     """
     return [_point_entry(report, design, index)
             for design in report.designs for index in range(len(design.loaded.spec.operating_points))]
@@ -142,13 +150,17 @@ def document_of(report: JudgeReport, points: Any, warnings: Any) -> dict[str, An
 
     Parameters
     ----------
-    report : JudgeReport, the run
-    points : the ``points`` list, or its place in a streamed document
-    warnings : the ``warnings`` list, or its place
+    report
+        JudgeReport, the run
+    points
+        the ``points`` list, or its place in a streamed document
+    warnings
+        the ``warnings`` list, or its place
 
     Returns
     -------
-    document : dict, JSON-ready, SI
+    document : dict[str, Any]
+        dict, JSON-ready, SI
     """
     return envelope("judge", UNITS, {
         "passed": report.passed,
@@ -179,11 +191,13 @@ def cavitation_warnings(report: JudgeReport) -> list[dict[str, Any]]:
 
     Parameters
     ----------
-    report : JudgeReport, the run
+    report
+        JudgeReport, the run
 
     Returns
     -------
-    warnings : list of dicts, one a cavitating point
+    warnings : list[dict[str, Any]]
+        list of dicts, one a cavitating point
     """
     return [
         {"file": design.loaded.point_location(index)[0], "line": design.loaded.point_line(index),
@@ -198,11 +212,13 @@ def tolerance_warnings(report: JudgeReport) -> list[dict[str, Any]]:
 
     Parameters
     ----------
-    report : JudgeReport, the run
+    report
+        JudgeReport, the run
 
     Returns
     -------
-    warnings : list of dicts, one a design
+    warnings : list[dict[str, Any]]
+        list of dicts, one a design
     """
     return [
         {"file": design.loaded.path, "line": None, "design": design.loaded.spec.name, "point": None,
@@ -401,11 +417,13 @@ def render_json(report: JudgeReport) -> str:
 
     Parameters
     ----------
-    report : JudgeReport, the run
+    report
+        JudgeReport, the run
 
     Returns
     -------
-    text : the JSON document, with a final newline
+    text : str
+        the JSON document, with a final newline
     """
     return json_text(judge_document(report))
 

@@ -45,12 +45,15 @@ def json_text(document: Any, *, indent: bool = True) -> str:
 
     Parameters
     ----------
-    document : the JSON-ready data
-    indent : whether the JSON is indented (else on one line)
+    document
+        the JSON-ready data
+    indent
+        whether the JSON is indented (else on one line)
 
     Returns
     -------
-    text : the JSON text, with a final newline
+    text : str
+        the JSON text, with a final newline
     """
     import orjson
 

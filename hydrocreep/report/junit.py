@@ -56,15 +56,21 @@ def case_identity(path: str, design: str | None, name: str) -> tuple[str, str, s
 
     Parameters
     ----------
-    path : the spec's path
-    design : the design's name, or None (a file that could not be read)
-    name : the point's name, or the rule and field
+    path
+        the spec's path
+    design
+        the design's name, or None (a file that could not be read)
+    name
+        the point's name, or the rule and field
 
     Returns
     -------
-    suite : the suite's name
-    classname : the case's class name
-    name : the case's name
+    suite : str
+        the suite's name
+    classname : str
+        the case's class name
+    name : str
+        the case's name
     """
     shown = relative_path(path)
     return shown, f"{shown} :: {design if design is not None else 'spec'}", name
@@ -111,12 +117,15 @@ def render_junit(report: JudgeReport, units: str = "si") -> str:
 
     Parameters
     ----------
-    report : JudgeReport, the run
-    units : the unit system of the numbers, ``si``, ``engineering`` or ``imperial``
+    report
+        JudgeReport, the run
+    units
+        the unit system of the numbers, ``si``, ``engineering`` or ``imperial``
 
     Returns
     -------
-    text : the JUnit XML
+    text : str
+        the JUnit XML
     """
     from hydrocreep.report.not_checked import not_checked
 
@@ -193,15 +202,21 @@ def chunk_suites(report: JudgeReport, units: str, notes_mark: str) -> tuple[list
 
     Parameters
     ----------
-    report : JudgeReport, a chunk of the run
-    units : the unit system of the numbers
-    notes_mark : the line that stands for what the run did not check
+    report
+        JudgeReport, a chunk of the run
+    units
+        the unit system of the numbers
+    notes_mark
+        the line that stands for what the run did not check
 
     Returns
     -------
-    suites : list of each suite's text
-    counts : (tests, failures, errors)
-    names : set of the suites' names
+    suites : list[str]
+        list of each suite's text
+    counts : tuple[int, int, int]
+        (tests, failures, errors)
+    names : set[str]
+        set of the suites' names
     """
     root = ET.Element("testsuites", name=RUN_SUITE)
     suites = _Suites(root)
@@ -225,15 +240,21 @@ def run_skeleton(report: JudgeReport, spooled: tuple[int, int, int], mark: str |
 
     Parameters
     ----------
-    report : JudgeReport, the run, without designs
-    spooled : (tests, failures, errors) of the spooled suites
-    mark : the element that stands for the spooled suites, or None (none)
+    report
+        JudgeReport, the run, without designs
+    spooled
+        (tests, failures, errors) of the spooled suites
+    mark
+        the element that stands for the spooled suites, or None (none)
 
     Returns
     -------
-    skeleton : the document's text
-    notes_line : the ``<system-out>`` line of what the run did not check, or ""
-    interleaved : bool, whether a case of the run falls in a suite of the designs
+    skeleton : str
+        the document's text
+    notes_line : str
+        the ``<system-out>`` line of what the run did not check, or ""
+    interleaved : bool
+        bool, whether a case of the run falls in a suite of the designs
     """
     from hydrocreep.report.not_checked import not_checked
 

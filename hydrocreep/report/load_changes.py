@@ -77,13 +77,17 @@ def step_down_conditions(flow: float, load: str, fidelity: Fidelity = Fidelity.L
 
     Parameters
     ----------
-    flow : the load flow the step starts from, [m^3/s]
-    load : the load's cavitation model, or ``throttle``
-    fidelity : the fidelity of the floor
+    flow
+        the load flow the step starts from, [m^3/s]
+    load
+        the load's cavitation model, or ``throttle``
+    fidelity
+        the fidelity of the floor
 
     Returns
     -------
-    text : the conditions
+    text : str
+        the conditions
     """
     return f"from the steady state at {amount(flow, 'm^3/s')}; {_model_and_load(load, fidelity)}"
 
@@ -98,12 +102,15 @@ def step_down_floor_value(floor: Any, index: int) -> str:
 
     Parameters
     ----------
-    floor : StepDownFloor, every point's floor, [m^3/s]
-    index : the point's index
+    floor
+        StepDownFloor, every point's floor, [m^3/s]
+    index
+        the point's index
 
     Returns
     -------
-    text : the cell
+    text : str
+        the cell
     """
     if str(floor.reason[index]):
         return "not given"
@@ -117,12 +124,15 @@ def step_down_floor_meaning(floor: Any, index: int) -> str:
 
     Parameters
     ----------
-    floor : StepDownFloor, every point's floor, [m^3/s]
-    index : the point's index
+    floor
+        StepDownFloor, every point's floor, [m^3/s]
+    index
+        the point's index
 
     Returns
     -------
-    text : the sentence
+    text : str
+        the sentence
     """
     reason = str(floor.reason[index])
     if reason:
@@ -138,14 +148,19 @@ def step_down_floor_text(floor: Any, index: int, flow: float, cavitation: Cavita
 
     Parameters
     ----------
-    floor : StepDownFloor, every point's floor, [m^3/s]
-    index : the point's index
-    flow : the point's load flow, [m^3/s]
-    cavitation : the load's cavitation model
+    floor
+        StepDownFloor, every point's floor, [m^3/s]
+    index
+        the point's index
+    flow
+        the point's load flow, [m^3/s]
+    cavitation
+        the load's cavitation model
 
     Returns
     -------
-    text : the sentence
+    text : str
+        the sentence
     """
     conditions = step_down_conditions(flow, load_of(floor, index, cavitation), getattr(floor, "fidelity", Fidelity.LINEAR))
     value = step_down_floor_value(floor, index)
@@ -160,14 +175,19 @@ def ramp_down_conditions(flow: float, to_flow: float, load: str, fidelity: Fidel
 
     Parameters
     ----------
-    flow : the load flow the ramp starts from, [m^3/s]
-    to_flow : the flow it ramps down to, [m^3/s]
-    load : the load's cavitation model, or ``throttle``
-    fidelity : the fidelity of the ramp time
+    flow
+        the load flow the ramp starts from, [m^3/s]
+    to_flow
+        the flow it ramps down to, [m^3/s]
+    load
+        the load's cavitation model, or ``throttle``
+    fidelity
+        the fidelity of the ramp time
 
     Returns
     -------
-    text : the conditions
+    text : str
+        the conditions
     """
     target = amount(to_flow, "m^3/s") if math.isfinite(to_flow) else "its lowest stable flow (none found)"
     return f"from the steady state at {amount(flow, 'm^3/s')} down to {target}; {_model_and_load(load, fidelity)}"
@@ -179,12 +199,15 @@ def ramp_down_value(ramp: Any, index: int) -> str:
 
     Parameters
     ----------
-    ramp : RampDownTime, every point's shortest safe ramp, [s]
-    index : the point's index
+    ramp
+        RampDownTime, every point's shortest safe ramp, [s]
+    index
+        the point's index
 
     Returns
     -------
-    text : the cell
+    text : str
+        the cell
     """
     if str(ramp.reason[index]):
         return "not given"
@@ -197,12 +220,15 @@ def ramp_down_meaning(ramp: Any, index: int) -> str:
 
     Parameters
     ----------
-    ramp : RampDownTime, every point's shortest safe ramp, [s]
-    index : the point's index
+    ramp
+        RampDownTime, every point's shortest safe ramp, [s]
+    index
+        the point's index
 
     Returns
     -------
-    text : the sentence
+    text : str
+        the sentence
     """
     reason = str(ramp.reason[index])
     if reason:
@@ -219,13 +245,17 @@ def load_of(result: Any, index: int, cavitation: Cavitation) -> str:
 
     Parameters
     ----------
-    result : a StepDownFloor or RampDownTime
-    index : the point's index
-    cavitation : the load's cavitation model
+    result
+        a StepDownFloor or RampDownTime
+    index
+        the point's index
+    cavitation
+        the load's cavitation model
 
     Returns
     -------
-    load : the cavitation model's name, or ``throttle``
+    load : str
+        the cavitation model's name, or ``throttle``
     """
     return "throttle" if str(result.reason[index]) == "throttle" else str(cavitation)
 
@@ -237,14 +267,19 @@ def ramp_down_text(ramp: Any, index: int, flow: float, cavitation: Cavitation) -
 
     Parameters
     ----------
-    ramp : RampDownTime, every point's shortest safe ramp, [s]
-    index : the point's index
-    flow : the point's load flow, [m^3/s]
-    cavitation : the load's cavitation model
+    ramp
+        RampDownTime, every point's shortest safe ramp, [s]
+    index
+        the point's index
+    flow
+        the point's load flow, [m^3/s]
+    cavitation
+        the load's cavitation model
 
     Returns
     -------
-    text : the sentence
+    text : str
+        the sentence
     """
     conditions = ramp_down_conditions(flow, float(ramp.to_flow[index]), load_of(ramp, index, cavitation), ramp.fidelity)
     return f"min ramp-down time {ramp_down_value(ramp, index)} ({conditions}): {ramp_down_meaning(ramp, index)}"
@@ -255,13 +290,17 @@ def ramp_down_entry(ramp: Any, index: int, cavitation: Cavitation) -> dict[str, 
 
     Parameters
     ----------
-    ramp : RampDownTime, every point's shortest safe ramp, [s]
-    index : the point's index
-    cavitation : the load's cavitation model
+    ramp
+        RampDownTime, every point's shortest safe ramp, [s]
+    index
+        the point's index
+    cavitation
+        the load's cavitation model
 
     Returns
     -------
-    entry : dict, the time [s] and its conditions
+    entry : dict[str, Any]
+        dict, the time [s] and its conditions
     """
     from hydrocreep.report.display import json_number
 

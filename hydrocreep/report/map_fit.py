@@ -24,11 +24,13 @@ def map_fit_units(result: MapFit) -> dict[str, str]:
 
     Parameters
     ----------
-    result : MapFit, the fit
+    result
+        MapFit, the fit
 
     Returns
     -------
-    units : each quantity -> its SI unit
+    units : dict[str, str]
+        each quantity -> its SI unit
     """
     return {**dict(zip(result.parameters, result.units)), "temperatures": "K", "measured_leakage": "m^3/s",
             "model_leakage": "m^3/s", "unaccounted_flow": "m^3/s", "flow_rms": "m^3/s", "torque_rms": "N*m",
@@ -43,12 +45,15 @@ def map_fit_document(result: MapFit, displacements: list[DerivedDisplacement] | 
 
     Parameters
     ----------
-    result : MapFit, the fit
-    displacements : the derived displacements (``--displacement``), [m^3/rev], or None
+    result
+        MapFit, the fit
+    displacements
+        the derived displacements (``--displacement``), [m^3/rev], or None
 
     Returns
     -------
-    document : dict, JSON-ready, SI
+    document : dict[str, Any]
+        dict, JSON-ready, SI
     """
     r = result
     return envelope("fit-map", map_fit_units(r), {
@@ -82,12 +87,15 @@ def render_map_fit_json(result: MapFit, displacements: list[DerivedDisplacement]
 
     Parameters
     ----------
-    result : MapFit, the fit
-    displacements : the derived displacements (``--displacement``), [m^3/rev], or None
+    result
+        MapFit, the fit
+    displacements
+        the derived displacements (``--displacement``), [m^3/rev], or None
 
     Returns
     -------
-    text : the JSON document, with a final newline
+    text : str
+        the JSON document, with a final newline
     """
     return json_text(map_fit_document(result, displacements))
 
@@ -97,11 +105,13 @@ def map_fit_warning(result: MapFit) -> str | None:
 
     Parameters
     ----------
-    result : MapFit, the fit
+    result
+        MapFit, the fit
 
     Returns
     -------
-    text : the sentence, or None
+    text : str | None
+        the sentence, or None
     """
     parts = []
     bound = [path for path, at in zip(result.parameters, result.at_bound) if at]
@@ -121,11 +131,13 @@ def displacement_renderables(displacements: list[DerivedDisplacement]) -> list[A
 
     Parameters
     ----------
-    displacements : the derived displacements, [m^3/rev]
+    displacements
+        the derived displacements, [m^3/rev]
 
     Returns
     -------
-    renderables : list of rich renderables and strings, in order
+    renderables : list[Any]
+        list of rich renderables and strings, in order
     """
     from hydrocreep.report.table import FittedTables
 
@@ -149,11 +161,13 @@ def map_fit_renderables(result: MapFit) -> list[Any]:
 
     Parameters
     ----------
-    result : MapFit, the fit
+    result
+        MapFit, the fit
 
     Returns
     -------
-    renderables : list of rich renderables and strings, in order
+    renderables : list[Any]
+        list of rich renderables and strings, in order
     """
     from hydrocreep.report.table import FittedTables
 
@@ -215,11 +229,13 @@ def uncertainty_text(result: MapFit) -> str:
 
     Parameters
     ----------
-    result : MapFit, the fit
+    result
+        MapFit, the fit
 
     Returns
     -------
-    text : the phrase
+    text : str
+        the phrase
     """
     units = {"pressure": "Pa", "speed": "rad/s", "flow": "m^3/s"}
     u = result.uncertainty

@@ -20,11 +20,13 @@ def render_markdown(report: JudgeReport) -> str:
 
     Parameters
     ----------
-    report : JudgeReport, the run
+    report
+        JudgeReport, the run
 
     Returns
     -------
-    text : the Markdown
+    text : str
+        the Markdown
     """
     from hydrocreep.report.github import markdown_summary
 

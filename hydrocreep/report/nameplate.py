@@ -73,12 +73,15 @@ def plate_date(asked: bool, environment: Mapping[str, str]) -> datetime.date | N
 
     Parameters
     ----------
-    asked : whether a date was asked for
-    environment : the environment variables
+    asked
+        whether a date was asked for
+    environment
+        the environment variables
 
     Returns
     -------
-    date : the plate's date, or None
+    date : datetime.date | None
+        the plate's date, or None
     """
     from hydrocreep.errors import InputError
 
@@ -116,13 +119,17 @@ def rating_document(rating: Rating, design: str, generated: datetime.date | None
 
     Parameters
     ----------
-    rating : Rating, the nameplate (SI)
-    design : the design's name
-    generated : the plate's date, or None
+    rating
+        Rating, the nameplate (SI)
+    design
+        the design's name
+    generated
+        the plate's date, or None
 
     Returns
     -------
-    document : dict, JSON-ready, SI
+    document : dict[str, Any]
+        dict, JSON-ready, SI
     """
     return envelope("nameplate", RATING_UNITS, {
         "design": design,
@@ -231,11 +238,13 @@ def low_speed_block(rating: Rating) -> list[tuple[str, str, str, str]]:
 
     Parameters
     ----------
-    rating : Rating, the nameplate (SI)
+    rating
+        Rating, the nameplate (SI)
 
     Returns
     -------
-    rows : list of (use, floor, at, conditions), the texts
+    rows : list[tuple[str, str, str, str]]
+        list of (use, floor, at, conditions), the texts
     """
     if rating.step_down is None:
         return []
@@ -332,11 +341,13 @@ def step_down_lines(rating: Rating) -> list[str]:
 
     Parameters
     ----------
-    rating : Rating, the nameplate (SI)
+    rating
+        Rating, the nameplate (SI)
 
     Returns
     -------
-    lines : list of sentences
+    lines : list[str]
+        list of sentences
     """
     points = rating.step_down
     if points is None:
@@ -351,13 +362,17 @@ def render_rating_json(rating: Rating, design: str, generated: datetime.date | N
 
     Parameters
     ----------
-    rating : Rating, the nameplate (SI)
-    design : the design's name
-    generated : the plate's date, or None
+    rating
+        Rating, the nameplate (SI)
+    design
+        the design's name
+    generated
+        the plate's date, or None
 
     Returns
     -------
-    text : the JSON document, with a final newline
+    text : str
+        the JSON document, with a final newline
     """
     return json_text(rating_document(rating, design, generated))
 
@@ -369,14 +384,19 @@ def render_rating_csv(rating: Rating, design: str, generated: datetime.date | No
 
     Parameters
     ----------
-    rating : Rating, the nameplate (SI)
-    design : the design's name
-    generated : the plate's date, or None
-    units : the unit system, ``si``, ``engineering`` or ``imperial``
+    rating
+        Rating, the nameplate (SI)
+    design
+        the design's name
+    generated
+        the plate's date, or None
+    units
+        the unit system, ``si``, ``engineering`` or ``imperial``
 
     Returns
     -------
-    text : the CSV table
+    text : str
+        the CSV table
     """
     from hydrocreep.report.tidy import tidy_csv
 
@@ -452,13 +472,17 @@ def render_rating_markdown(rating: Rating, design: str, generated: datetime.date
 
     Parameters
     ----------
-    rating : Rating, the nameplate (SI)
-    design : the design's name
-    generated : the plate's date, or None
+    rating
+        Rating, the nameplate (SI)
+    design
+        the design's name
+    generated
+        the plate's date, or None
 
     Returns
     -------
-    text : the Markdown
+    text : str
+        the Markdown
     """
     P, d = rating.supply_pressure_range, rating.swash_angle_range
     lines = [
@@ -500,14 +524,19 @@ def rating_renderables(rating: Rating, design: str, generated: datetime.date | N
 
     Parameters
     ----------
-    rating : Rating, the nameplate (SI)
-    design : the design's name
-    generated : the plate's date, or None
-    from_points : whether the ranges were taken from the operating points
+    rating
+        Rating, the nameplate (SI)
+    design
+        the design's name
+    generated
+        the plate's date, or None
+    from_points
+        whether the ranges were taken from the operating points
 
     Returns
     -------
-    renderables : list of rich renderables and strings, in order
+    renderables : list[Any]
+        list of rich renderables and strings, in order
     """
     from rich.text import Text
 
@@ -520,13 +549,17 @@ def rating_panel(rating: Rating, design: str, generated: datetime.date | None) -
 
     Parameters
     ----------
-    rating : Rating, the nameplate (SI)
-    design : the design's name
-    generated : the plate's date, or None
+    rating
+        Rating, the nameplate (SI)
+    design
+        the design's name
+    generated
+        the plate's date, or None
 
     Returns
     -------
-    panel : a rich renderable
+    panel : Any
+        a rich renderable
     """
     from rich.console import Group
     from rich.panel import Panel

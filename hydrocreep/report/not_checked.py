@@ -21,11 +21,13 @@ def not_checked(report: JudgeReport) -> list[str]:
 
     Parameters
     ----------
-    report : JudgeReport, the run
+    report
+        JudgeReport, the run
 
     Returns
     -------
-    sentences : list of the sentences
+    sentences : list[str]
+        list of the sentences
     """
     from hydrocreep.gate.severity import Severities
 
@@ -41,11 +43,13 @@ def run_note_errors(report: JudgeReport) -> list[tuple[str, str]]:
 
     Parameters
     ----------
-    report : JudgeReport, the run
+    report
+        JudgeReport, the run
 
     Returns
     -------
-    errors : list of (rule, sentence)
+    errors : list[tuple[str, str]]
+        list of (rule, sentence)
     """
     severities = report.adoption.severities if report.adoption is not None else None
     return [(rule, sentence) for rule, sentence in not_checked_entries(report)
@@ -58,11 +62,13 @@ def severity_sentences(severities: Any) -> list[str]:
 
     Parameters
     ----------
-    severities : Severities, the run's
+    severities
+        Severities, the run's
 
     Returns
     -------
-    sentences : list of the sentences
+    sentences : list[str]
+        list of the sentences
     """
     changed = [(rule, level, origin) for rule, level, origin in severities.changed if level != "ignore"]
     ignored = [(rule, origin) for rule, level, origin in severities.changed if level == "ignore"]
@@ -81,11 +87,13 @@ def not_checked_entries(report: JudgeReport) -> list[tuple[str, str]]:
 
     Parameters
     ----------
-    report : JudgeReport, the run
+    report
+        JudgeReport, the run
 
     Returns
     -------
-    entries : list of (rule, sentence)
+    entries : list[tuple[str, str]]
+        list of (rule, sentence)
     """
     from hydrocreep.gate.tally import tally_of
 

@@ -66,12 +66,18 @@ def check_output(
 
     Parameters
     ----------
-    path : the file to write
-    option : the option that names it (``--output``), for the message
-    inputs : the files the command reads
-    judged_folders : the folders it searches for specs
-    force : whether a spec-named file among them may be written
-    exists_ok : whether an existing file may be replaced
+    path
+        the file to write
+    option
+        the option that names it (``--output``), for the message
+    inputs
+        the files the command reads
+    judged_folders
+        the folders it searches for specs
+    force
+        whether a spec-named file among them may be written
+    exists_ok
+        whether an existing file may be replaced
     """
     name = os.fspath(path)
     if name == STDOUT:
@@ -119,11 +125,16 @@ def check_outputs(
 
     Parameters
     ----------
-    destinations : option -> the path it writes (``-``: standard output; None: not asked for)
-    inputs : every file the command reads
-    judged_folders : the folders it searches for specs
-    force : whether a spec-named or existing file may be replaced
-    new_only : the options that may not replace an existing file unless ``force``
+    destinations
+        option -> the path it writes (``-``: standard output; None: not asked for)
+    inputs
+        every file the command reads
+    judged_folders
+        the folders it searches for specs
+    force
+        whether a spec-named or existing file may be replaced
+    new_only
+        the options that may not replace an existing file unless ``force``
     """
     inputs = list(inputs)
     judged = list(judged_folders)
@@ -148,11 +159,13 @@ def atomic_path(path: str | os.PathLike[str]) -> Iterator[str]:
 
     Parameters
     ----------
-    path : the file to write
+    path
+        the file to write
 
     Yields
     ------
-    temporary : the temporary path to write to
+    temporary : str
+        the temporary path to write to
     """
     target = os.fspath(path)
     folder = os.path.dirname(target) or "."
@@ -182,9 +195,12 @@ def write_atomically(path: str | os.PathLike[str], text: str | Iterable[str], op
 
     Parameters
     ----------
-    path : the file to write
-    text : the text, or its pieces in order
-    option : the option that names it, for a message
+    path
+        the file to write
+    text
+        the text, or its pieces in order
+    option
+        the option that names it, for a message
     """
     try:
         with atomic_path(path) as temporary, \
@@ -203,7 +219,8 @@ def announce_written(path: str | os.PathLike[str]) -> None:
 
     Parameters
     ----------
-    path : the file written
+    path
+        the file written
     """
     sys.stderr.write(f"wrote {os.fspath(path)}\n")
     sys.stderr.flush()
@@ -214,9 +231,12 @@ def write_output(path: str | os.PathLike[str], text: str | Iterable[str], option
 
     Parameters
     ----------
-    path : the file to write
-    text : the text, or its pieces in order
-    option : the option that names it, for a message
+    path
+        the file to write
+    text
+        the text, or its pieces in order
+    option
+        the option that names it, for a message
     """
     write_atomically(path, text, option)
     announce_written(path)
@@ -228,9 +248,12 @@ def append_atomically(path: str | os.PathLike[str], text: str, option: str = "")
 
     Parameters
     ----------
-    path : the file to append to
-    text : the text appended
-    option : the option that names it, for a message
+    path
+        the file to append to
+    text
+        the text appended
+    option
+        the option that names it, for a message
     """
     name = os.fspath(path)
     try:
@@ -296,7 +319,8 @@ def tolerate_closed_stdout() -> Iterator[None]:
 
     Yields
     ------
-    nothing : None, the block in which a closed standard output is tolerated
+    nothing : None
+        None, the block in which a closed standard output is tolerated
     """
     original = sys.stdout
     guarded = _ClosedPipeTolerant(original)

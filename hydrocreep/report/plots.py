@@ -62,11 +62,13 @@ def axis_label(path: str) -> str:
 
     Parameters
     ----------
-    path : the field's dotted spec path
+    path
+        the field's dotted spec path
 
     Returns
     -------
-    label : the axis label (mathtext)
+    label : str
+        the axis label (mathtext)
     """
     from hydrocreep.model.parameters import BY_PATH
 
@@ -104,11 +106,13 @@ def math_symbol(symbol: str) -> str:
 
     Parameters
     ----------
-    symbol : the symbol as the registry spells it
+    symbol
+        the symbol as the registry spells it
 
     Returns
     -------
-    symbol : the mathtext
+    symbol : str
+        the mathtext
     """
     import re
 
@@ -131,11 +135,13 @@ def typographic_unit(unit: str) -> str:
 
     Parameters
     ----------
-    unit : the unit as typed
+    unit
+        the unit as typed
 
     Returns
     -------
-    unit : the unit as printed
+    unit : str
+        the unit as printed
     """
     shown = unit.replace("degC", "°C").replace("degF", "°F")
     shown = "°" if shown == "deg" else shown
@@ -189,7 +195,8 @@ def require_matplotlib(path: Path) -> None:
 
     Parameters
     ----------
-    path : the file the plot is to be saved to
+    path
+        the file the plot is to be saved to
     """
     if Path(path).suffix.lower() not in SUFFIXES:
         raise PlotUnavailable(f"--plot {path}: the file must end in {', '.join(SUFFIXES)}")
@@ -291,14 +298,19 @@ def plot_critical_line(path: Path | None = None, design: Any = None, zeta_min: f
 
     Parameters
     ----------
-    path : the file to save it to, or None
-    design : DesignJudgement, the points to mark, or None
-    zeta_min, zeta_max : the span of zeta drawn, [-]
-    ax : matplotlib Axes to draw on, or None (a figure of its own)
+    path
+        the file to save it to, or None
+    design
+        DesignJudgement, the points to mark, or None
+    zeta_min, zeta_max
+        the span of zeta drawn, [-]
+    ax
+        matplotlib Axes to draw on, or None (a figure of its own)
 
     Returns
     -------
-    figure : matplotlib.figure.Figure
+    figure : Any
+        matplotlib.figure.Figure
     """
     from hydrocreep.model.creep import creep_threshold
     from hydrocreep.specfile.safe_text import printable
@@ -440,13 +452,17 @@ def located_intervals(x: Any, flags: Any, boundaries: Any) -> list[tuple[float, 
 
     Parameters
     ----------
-    x : the grid's values, SI, in order (ascending or descending)
-    flags : whether each value is in a span (bool)
-    boundaries : the located boundaries, SI
+    x
+        the grid's values, SI, in order (ascending or descending)
+    flags
+        whether each value is in a span (bool)
+    boundaries
+        the located boundaries, SI
 
     Returns
     -------
-    spans : list of (start, end), SI
+    spans : list[tuple[float, float]]
+        list of (start, end), SI
     """
     x, flags = np.asarray(x, dtype=float), np.asarray(flags, dtype=bool)
     located = np.sort(np.asarray(list(boundaries), dtype=float))
@@ -480,13 +496,17 @@ def plot_sweep(sweep: Sweep, path: Path | None = None, ax: Any = None) -> Any:
 
     Parameters
     ----------
-    sweep : Sweep, a 1-D sweep
-    path : the file to save it to, or None
-    ax : matplotlib Axes to draw on, or None (a figure of its own)
+    sweep
+        Sweep, a 1-D sweep
+    path
+        the file to save it to, or None
+    ax
+        matplotlib Axes to draw on, or None (a figure of its own)
 
     Returns
     -------
-    figure : matplotlib.figure.Figure
+    figure : Any
+        matplotlib.figure.Figure
     """
     from hydrocreep.report.boundaries import boundary_text
 
@@ -563,13 +583,17 @@ def plot_creep_map(sweep: Sweep, path: Path | None = None, ax: Any = None) -> An
 
     Parameters
     ----------
-    sweep : Sweep, a 2-D sweep
-    path : the file to save it to, or None
-    ax : matplotlib Axes to draw on, or None (a figure of its own)
+    sweep
+        Sweep, a 2-D sweep
+    path
+        the file to save it to, or None
+    ax
+        matplotlib Axes to draw on, or None (a figure of its own)
 
     Returns
     -------
-    figure : matplotlib.figure.Figure
+    figure : Any
+        matplotlib.figure.Figure
     """
     first, second = sweep.axes
     X, Y = np.meshgrid(_shown(first, first.values), _shown(second, second.values), indexing="ij")
@@ -643,14 +667,19 @@ def plot_simulation(run: Any, design: str, path: Path | None, comparison: Any = 
 
     Parameters
     ----------
-    run : SimulationRun, the simulation (SI)
-    design : the design's name, for the title
-    path : the file to save it to, or None
-    comparison : RunComparison with a measured run, or None
+    run
+        SimulationRun, the simulation (SI)
+    design
+        the design's name, for the title
+    path
+        the file to save it to, or None
+    comparison
+        RunComparison with a measured run, or None
 
     Returns
     -------
-    figure : matplotlib.figure.Figure
+    figure : Any
+        matplotlib.figure.Figure
     """
     from hydrocreep.report.display import megapascal, rpm, significant
 
@@ -718,14 +747,19 @@ def plot_fit(result: Any, runs: Any, design: str, path: Path | None) -> Any:
 
     Parameters
     ----------
-    result : FitResult, the fit (SI)
-    runs : the measured runs
-    design : the design's name, for the title
-    path : the file to save it to, or None
+    result
+        FitResult, the fit (SI)
+    runs
+        the measured runs
+    design
+        the design's name, for the title
+    path
+        the file to save it to, or None
 
     Returns
     -------
-    figure : matplotlib.figure.Figure
+    figure : Any
+        matplotlib.figure.Figure
     """
     from hydrocreep.report.display import rpm, significant
     from hydrocreep.specfile.safe_text import printable
@@ -755,13 +789,17 @@ def plot_rating(rating: Rating, design: str, path: Path | None) -> Any:
 
     Parameters
     ----------
-    rating : Rating, the nameplate (SI)
-    design : the design's name, for the title
-    path : the file to save it to, or None
+    rating
+        Rating, the nameplate (SI)
+    design
+        the design's name, for the title
+    path
+        the file to save it to, or None
 
     Returns
     -------
-    figure : matplotlib.figure.Figure
+    figure : Any
+        matplotlib.figure.Figure
     """
     from hydrocreep.report.display import degrees, significant
     from hydrocreep.report.unit_systems import convert, unit_of
@@ -829,12 +867,15 @@ def plot_sensitivity(study: Any, path: Path | None) -> Any:
 
     Parameters
     ----------
-    study : UncertaintyStudy, run with ``sensitivity=True``
-    path : the file to save it to, or None
+    study
+        UncertaintyStudy, run with ``sensitivity=True``
+    path
+        the file to save it to, or None
 
     Returns
     -------
-    figure : matplotlib.figure.Figure
+    figure : Any
+        matplotlib.figure.Figure
     """
     plt = _pyplot()
     points = [p for p in study.points if p.sensitivity]
@@ -871,14 +912,19 @@ def plot_probability_curve(curve: Any, design: str, path: Path | None, spec: Any
 
     Parameters
     ----------
-    curve : ProbabilityCurve, the curve (SI)
-    design : the design's name, for the title
-    path : the file to save it to, or None
-    spec : the spec, for its gate and the nominal sweep, or None
+    curve
+        ProbabilityCurve, the curve (SI)
+    design
+        the design's name, for the title
+    path
+        the file to save it to, or None
+    spec
+        the spec, for its gate and the nominal sweep, or None
 
     Returns
     -------
-    figure : matplotlib.figure.Figure
+    figure : Any
+        matplotlib.figure.Figure
     """
     from hydrocreep.model.parameters import BY_PATH
 

@@ -95,17 +95,25 @@ def progress_display(description: str, unit: str, console: Console | None, delay
 
     Parameters
     ----------
-    description : what the bar counts
-    unit : the unit counted (``draws``, ``points``)
-    console : the rich Console to draw on, or None (no bar)
-    delay : the time before the bar shows, [s]; None: :data:`DELAY`
-    clock : the clock the delay is counted on, [s]
-    replaces : what to stop when the bar shows (a spinner's ``stop``), or None
-    at_most : whether the total is the most the work can take
+    description
+        what the bar counts
+    unit
+        the unit counted (``draws``, ``points``)
+    console
+        the rich Console to draw on, or None (no bar)
+    delay
+        the time before the bar shows, [s]; None: :data:`DELAY`
+    clock
+        the clock the delay is counted on, [s]
+    replaces
+        what to stop when the bar shows (a spinner's ``stop``), or None
+    at_most
+        whether the total is the most the work can take
 
     Yields
     ------
-    progress : ``progress(done, total)``, or None without a console
+    progress : Progress | None
+        ``progress(done, total)``, or None without a console
     """
     delay = DELAY if delay is None else delay
     if console is None:

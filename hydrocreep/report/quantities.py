@@ -28,7 +28,8 @@ def quantities_markdown() -> str:
 
     Returns
     -------
-    text : the Markdown table
+    text : str
+        the Markdown table
     """
     rows = ["| path | symbol | name | unit | valid interval | kind | roles | typical range (advice stays inside) |",
             "|---|---|---|---|---|---|---|---|"]

@@ -47,12 +47,15 @@ class Reporter:
 
         Parameters
         ----------
-        report : JudgeReport, the run
-        units : the unit system, or None (the format's own default)
+        report
+            JudgeReport, the run
+        units
+            the unit system, or None (the format's own default)
 
         Returns
         -------
-        text : the document
+        text : str
+            the document
         """
         from hydrocreep.report.unit_systems import using
 
@@ -86,7 +89,8 @@ def judge_formats() -> tuple[str, ...]:
 
     Returns
     -------
-    formats : tuple of the format names
+    formats : tuple[str, ...]
+        tuple of the format names
     """
     return tuple(JUDGE_REPORTERS)
 
@@ -96,11 +100,13 @@ def reporter(name: str) -> Reporter:
 
     Parameters
     ----------
-    name : the format's name
+    name
+        the format's name
 
     Returns
     -------
     reporter : Reporter
+        Reporter
     """
     return JUDGE_REPORTERS[name]
 
@@ -111,14 +117,19 @@ def advice_wanted(advise: bool, output_format: str, tables: bool, requests: list
 
     Parameters
     ----------
-    advise : ``--advise``: advice for every point
-    output_format : ``--format``
-    tables : whether the tables go to the terminal
-    requests : the ``--report`` (format, file) pairs
+    advise
+        ``--advise``: advice for every point
+    output_format
+        ``--format``
+    tables
+        whether the tables go to the terminal
+    requests
+        the ``--report`` (format, file) pairs
 
     Returns
     -------
-    advise : True, False or None, as :func:`~hydrocreep.gate.judge.judge_paths` takes it
+    advise : bool | None
+        True, False or None, as :func:`~hydrocreep.gate.judge.judge_paths` takes it
     """
     return advise if advice_shown(output_format, tables, requests) else None
 
@@ -130,13 +141,17 @@ def advice_shown(output_format: str, tables: bool, requests: list[tuple[str, str
 
     Parameters
     ----------
-    output_format : ``--format``
-    tables : whether the tables go to the terminal
-    requests : the ``--report`` (format, file) pairs
+    output_format
+        ``--format``
+    tables
+        whether the tables go to the terminal
+    requests
+        the ``--report`` (format, file) pairs
 
     Returns
     -------
     shown : bool
+        bool
     """
     chosen = reporter(output_format)
     return tables or not chosen.document or chosen.advice or any(reporter(name).advice for name, _ in requests)
@@ -155,11 +170,13 @@ def report_requests(values: list[str]) -> list[tuple[str, str]]:
 
     Parameters
     ----------
-    values : the ``--report`` values, ``FORMAT=FILE``
+    values
+        the ``--report`` values, ``FORMAT=FILE``
 
     Returns
     -------
-    requests : list of (format, file), in order
+    requests : list[tuple[str, str]]
+        list of (format, file), in order
     """
     from hydrocreep.errors import InputError
 

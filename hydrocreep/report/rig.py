@@ -34,11 +34,13 @@ def comparison_document(comparison: RunComparison) -> dict[str, Any]:
 
     Parameters
     ----------
-    comparison : RunComparison, the simulated run against the measured one (SI)
+    comparison
+        RunComparison, the simulated run against the measured one (SI)
 
     Returns
     -------
-    document : dict, JSON-ready, SI
+    document : dict[str, Any]
+        dict, JSON-ready, SI
     """
     c = comparison
     return {name: json_number(value) for name, value in (
@@ -57,11 +59,13 @@ def flows_document(comparison: RunComparison) -> dict[str, Any] | None:
 
     Parameters
     ----------
-    comparison : RunComparison, the simulated run against the measured one (SI)
+    comparison
+        RunComparison, the simulated run against the measured one (SI)
 
     Returns
     -------
-    document : dict, JSON-ready, flows [m^3/s], or None
+    document : dict[str, Any] | None
+        dict, JSON-ready, flows [m^3/s], or None
     """
     f = comparison.flows
     if f is None:
@@ -76,11 +80,13 @@ def flow_lines(comparison: RunComparison) -> list[str]:
 
     Parameters
     ----------
-    comparison : RunComparison, the simulated run against the measured one (SI)
+    comparison
+        RunComparison, the simulated run against the measured one (SI)
 
     Returns
     -------
-    lines : list of sentences
+    lines : list[str]
+        list of sentences
     """
     f = comparison.flows
     if f is None:
@@ -103,11 +109,13 @@ def start_up_document(comparison: RunComparison) -> dict[str, Any]:
 
     Parameters
     ----------
-    comparison : RunComparison, the simulated run against the measured one (SI)
+    comparison
+        RunComparison, the simulated run against the measured one (SI)
 
     Returns
     -------
-    document : dict, JSON-ready, SI, each error a fraction [-]
+    document : dict[str, Any]
+        dict, JSON-ready, SI, each error a fraction [-]
     """
     m = comparison.start_up
     return {name: json_number(getattr(m, name)) for name in (
@@ -123,11 +131,13 @@ def start_up_lines(comparison: RunComparison) -> list[str]:
 
     Parameters
     ----------
-    comparison : RunComparison, the simulated run against the measured one (SI)
+    comparison
+        RunComparison, the simulated run against the measured one (SI)
 
     Returns
     -------
-    lines : list of sentences
+    lines : list[str]
+        list of sentences
     """
     m = comparison.start_up
 
@@ -153,11 +163,13 @@ def comparison_renderables(comparison: RunComparison) -> list[Any]:
 
     Parameters
     ----------
-    comparison : RunComparison, the simulated run against the measured one (SI)
+    comparison
+        RunComparison, the simulated run against the measured one (SI)
 
     Returns
     -------
-    renderables : list of rich renderables and strings, in order
+    renderables : list[Any]
+        list of rich renderables and strings, in order
     """
     from rich.table import Table
     from rich.text import Text
@@ -187,11 +199,13 @@ def suggestion(result: FitResult) -> str | None:
 
     Parameters
     ----------
-    result : FitResult, the fit
+    result
+        FitResult, the fit
 
     Returns
     -------
-    text : the sentence, or None
+    text : str | None
+        the sentence, or None
     """
     if not result.not_identifiable:
         return None
@@ -205,11 +219,13 @@ def fit_units(result: FitResult) -> dict[str, str]:
 
     Parameters
     ----------
-    result : FitResult, the fit
+    result
+        FitResult, the fit
 
     Returns
     -------
-    units : each quantity -> its SI unit
+    units : dict[str, str]
+        each quantity -> its SI unit
     """
     return {**dict(zip(result.parameters, result.units)), "rms_speed": "rad/s", "residual_rms": "rad/s",
             "noise": "rad/s", "reduced_chi_square": "1", "correlation": "1", "steady_speed_error": "1",
@@ -222,11 +238,13 @@ def fit_document(result: FitResult) -> dict[str, Any]:
 
     Parameters
     ----------
-    result : FitResult, the fit
+    result
+        FitResult, the fit
 
     Returns
     -------
-    document : dict, JSON-ready, SI
+    document : dict[str, Any]
+        dict, JSON-ready, SI
     """
     return envelope("fit", fit_units(result), {
         "parameters": {path: {"value": value, "stderr": json_number(error), "unit": unit, "initial": initial}
@@ -262,11 +280,13 @@ def fit_warning(result: FitResult) -> str | None:
 
     Parameters
     ----------
-    result : FitResult, the fit
+    result
+        FitResult, the fit
 
     Returns
     -------
-    text : the sentence, or None
+    text : str | None
+        the sentence, or None
     """
     parts = []
     bound = [path for path, at in zip(result.parameters, result.at_bound or []) if at]
@@ -286,11 +306,13 @@ def render_fit_json(result: FitResult) -> str:
 
     Parameters
     ----------
-    result : FitResult, the fit
+    result
+        FitResult, the fit
 
     Returns
     -------
-    text : the JSON document, with a final newline
+    text : str
+        the JSON document, with a final newline
     """
     return json_text(fit_document(result))
 
@@ -303,12 +325,15 @@ def fit_renderables(result: FitResult, units: str | None = None) -> list[Any]:
 
     Parameters
     ----------
-    result : FitResult, the fit
-    units : the unit system of the coefficients, or None (SI)
+    result
+        FitResult, the fit
+    units
+        the unit system of the coefficients, or None (SI)
 
     Returns
     -------
-    renderables : list of rich renderables and strings, in order
+    renderables : list[Any]
+        list of rich renderables and strings, in order
     """
     from hydrocreep.report.table import FittedTables
     from hydrocreep.report.unit_systems import DISPLAY_UNITS, convert, unit_of

@@ -42,11 +42,13 @@ def file_uri_reference(path: str) -> str:
 
     Parameters
     ----------
-    path : a relative path, with forward slashes
+    path
+        a relative path, with forward slashes
 
     Returns
     -------
-    uri : the URI reference
+    uri : str
+        the URI reference
 
     Examples
     --------
@@ -71,7 +73,8 @@ def documentation_uri() -> str | None:
 
     Returns
     -------
-    uri : the absolute address, or None
+    uri : str | None
+        the absolute address, or None
     """
     from importlib.metadata import PackageNotFoundError, metadata
 
@@ -132,12 +135,15 @@ def note_results(report: JudgeReport, rule_ids: list[str]) -> list[dict[str, Any
 
     Parameters
     ----------
-    report : JudgeReport, the run
-    rule_ids : the rule ids, in the order of the log's rules
+    report
+        JudgeReport, the run
+    rule_ids
+        the rule ids, in the order of the log's rules
 
     Returns
     -------
-    results : list of SARIF results
+    results : list[dict[str, Any]]
+        list of SARIF results
     """
     return [{"ruleId": note.rule, "ruleIndex": rule_ids.index(note.rule), "level": "error",
              "message": {"text": printable(f"{note.title}: {note.message}")}, "locations": [_note_location(note)]}
@@ -149,12 +155,15 @@ def note_notifications(report: JudgeReport, rule_ids: list[str]) -> list[dict[st
 
     Parameters
     ----------
-    report : JudgeReport, the run
-    rule_ids : the rule ids, in the order of the log's rules
+    report
+        JudgeReport, the run
+    rule_ids
+        the rule ids, in the order of the log's rules
 
     Returns
     -------
-    notifications : list of SARIF notifications
+    notifications : list[dict[str, Any]]
+        list of SARIF notifications
     """
     return [{"level": note.level, "message": {"text": printable(f"{note.title}: {note.message}")},
              "locations": [_note_location(note)],
@@ -182,12 +191,15 @@ def not_checked_notifications(report: JudgeReport, rule_ids: list[str]) -> list[
 
     Parameters
     ----------
-    report : JudgeReport, the run
-    rule_ids : the rule ids, in the order of the log's rules
+    report
+        JudgeReport, the run
+    rule_ids
+        the rule ids, in the order of the log's rules
 
     Returns
     -------
-    notifications : list of SARIF notifications
+    notifications : list[dict[str, Any]]
+        list of SARIF notifications
     """
     from hydrocreep.report.not_checked import not_checked, run_note_errors
 
@@ -204,11 +216,13 @@ def sarif_document(report: JudgeReport) -> dict[str, Any]:
 
     Parameters
     ----------
-    report : JudgeReport, the run
+    report
+        JudgeReport, the run
 
     Returns
     -------
-    log : dict, the SARIF log, JSON-ready
+    log : dict[str, Any]
+        dict, the SARIF log, JSON-ready
     """
     rule_ids = list(REGISTRY)
     results = [_result(finding, rule_ids) for finding in findings(report)]
@@ -224,13 +238,17 @@ def document_of(report: JudgeReport, results: Any, notifications: Any) -> dict[s
 
     Parameters
     ----------
-    report : JudgeReport, the run
-    results : the results list, or its place in a streamed log
-    notifications : the notifications list, or its place
+    report
+        JudgeReport, the run
+    results
+        the results list, or its place in a streamed log
+    notifications
+        the notifications list, or its place
 
     Returns
     -------
-    log : dict, the SARIF log, JSON-ready
+    log : dict[str, Any]
+        dict, the SARIF log, JSON-ready
     """
     rule_ids = list(REGISTRY)
     base = documentation_uri()
@@ -254,12 +272,15 @@ def result(finding: Any, rule_ids: list[str]) -> dict[str, Any]:
 
     Parameters
     ----------
-    finding : Finding, the failure
-    rule_ids : the rule ids, in the order of the log's rules
+    finding
+        Finding, the failure
+    rule_ids
+        the rule ids, in the order of the log's rules
 
     Returns
     -------
-    result : dict, the SARIF result
+    result : dict[str, Any]
+        dict, the SARIF result
     """
     return _result(finding, rule_ids)
 
@@ -270,12 +291,15 @@ def absent_results(report: JudgeReport, rule_ids: list[str]) -> list[dict[str, A
 
     Parameters
     ----------
-    report : JudgeReport, the run
-    rule_ids : the rule ids, in the order of the log's rules
+    report
+        JudgeReport, the run
+    rule_ids
+        the rule ids, in the order of the log's rules
 
     Returns
     -------
-    results : list of SARIF results
+    results : list[dict[str, Any]]
+        list of SARIF results
     """
     adoption = report.adoption
     if adoption is None or adoption.baseline is None:
@@ -302,10 +326,12 @@ def render_sarif(report: JudgeReport) -> str:
 
     Parameters
     ----------
-    report : JudgeReport, the run
+    report
+        JudgeReport, the run
 
     Returns
     -------
-    text : the SARIF log, with a final newline
+    text : str
+        the SARIF log, with a final newline
     """
     return json_text(sarif_document(report))

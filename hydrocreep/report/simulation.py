@@ -55,8 +55,12 @@ _NOTES = {
                         "(the oil cavitates at -P_T: docs/derivations.md, section 24)",
     "supply-on-numerical-engine": "the measured supply runs on the numerical engine (DOP853, its events located): "
                                   "the exact engine's closed forms hold for a constant supply pressure only",
-    "no-breakaway-under-supply": "the rotor did not break away within the run: the measured supply pressure never "
-                                 "overcame the static friction (a P_A - b P_B = 2 pi T_s was not met)",
+    "supply-differs-from-point": "the measured supply ends at {measured:.6g} Pa, more than 5 % from the point's "
+                                 "supply pressure {point:.6g} Pa: the run is simulated under the measured supply, "
+                                 "the judge's verdict beside it is the point's",
+    "no-breakaway-under-supply": "the rotor did not break away within the simulated time: up to its end the "
+                                 "measured supply pressure did not overcome the static friction (a P_A - b P_B = "
+                                 "2 pi T_s was not met; a longer --duration, up to the run's last sample, may reach it)",
     "start-up-metrics-not-given": "a run from the steady state or with load changes has no start-up: its peak, "
                                   "settling, creep period, mean speed, stick fraction and pressure swing are not "
                                   "given; each load change's lowest speed and stops are given instead",
@@ -68,11 +72,13 @@ def note_text(note: SimulationNote) -> str:
 
     Parameters
     ----------
-    note : SimulationNote, the note (SI)
+    note
+        SimulationNote, the note (SI)
 
     Returns
     -------
-    text : the sentence
+    text : str
+        the sentence
     """
     values: dict[str, Any] = dict(note.values)
     if "torque" in values:
@@ -85,11 +91,13 @@ def summary_document(summary: SimulationSummary) -> dict[str, Any]:
 
     Parameters
     ----------
-    summary : SimulationSummary, the run's summary (SI)
+    summary
+        SimulationSummary, the run's summary (SI)
 
     Returns
     -------
-    document : dict, JSON-ready, SI
+    document : dict[str, Any]
+        dict, JSON-ready, SI
     """
     document = {name: json_number(getattr(summary, name)) for name in summary.__dataclass_fields__
                 if name not in ("load_changes", "supply")}
@@ -105,11 +113,13 @@ def load_change_lines(summary: SimulationSummary) -> list[str]:
 
     Parameters
     ----------
-    summary : SimulationSummary, the run's summary (SI)
+    summary
+        SimulationSummary, the run's summary (SI)
 
     Returns
     -------
-    lines : list of sentences
+    lines : list[str]
+        list of sentences
     """
     lines = []
     changes = summary.load_changes
@@ -131,11 +141,13 @@ def supply_line(supply: SupplyStart) -> str:
 
     Parameters
     ----------
-    supply : SupplyStart, the measured supply the run was driven by (SI)
+    supply
+        SupplyStart, the measured supply the run was driven by (SI)
 
     Returns
     -------
-    line : the sentence, pressures in the system in force, times in s and ms
+    line : str
+        the sentence, pressures in the system in force, times in s and ms
     """
     rest = (f"the run's P_B there, {quantity_text(supply.rest_pressure, 'Pa')}" if supply.measured
             else "P_B at the tank's pressure, 0")
@@ -151,11 +163,13 @@ def supply_document(supply: SupplyStart) -> dict[str, Any]:
 
     Parameters
     ----------
-    supply : SupplyStart, the measured supply the run was driven by (SI)
+    supply
+        SupplyStart, the measured supply the run was driven by (SI)
 
     Returns
     -------
-    document : dict, JSON-ready: times [s], pressures [Pa]
+    document : dict[str, Any]
+        dict, JSON-ready: times [s], pressures [Pa]
     """
     return {"file": supply.file, "time_origin": "first sample", "first_sample_time": supply.first_time,
             "end": supply.end, "lowest_supply_pressure": supply.lowest_pressure,
@@ -168,12 +182,15 @@ def simulation_renderables(run: SimulationRun, design: str) -> list[Any]:
 
     Parameters
     ----------
-    run : SimulationRun, the simulation (SI)
-    design : the design's name
+    run
+        SimulationRun, the simulation (SI)
+    design
+        the design's name
 
     Returns
     -------
-    renderables : list of rich renderables and strings, in order
+    renderables : list[Any]
+        list of rich renderables and strings, in order
     """
     supplied = [] if run.summary.supply is None else [supply_line(run.summary.supply)]
     return [summary_table(run.summary, design, run.point), *supplied, *load_change_lines(run.summary),
@@ -224,12 +241,15 @@ def render_trace_csv(run: SimulationRun, units: str = "si") -> str:
 
     Parameters
     ----------
-    run : SimulationRun, the simulation (SI)
-    units : the unit system, ``si``, ``engineering`` or ``imperial``
+    run
+        SimulationRun, the simulation (SI)
+    units
+        the unit system, ``si``, ``engineering`` or ``imperial``
 
     Returns
     -------
-    text : the CSV table
+    text : str
+        the CSV table
     """
     return "".join(iter_trace_csv(run, units))
 
@@ -241,12 +261,15 @@ def iter_trace_csv(run: SimulationRun, units: str = "si") -> Iterator[str]:
 
     Parameters
     ----------
-    run : SimulationRun, the simulation (SI)
-    units : the unit system, ``si``, ``engineering`` or ``imperial``
+    run
+        SimulationRun, the simulation (SI)
+    units
+        the unit system, ``si``, ``engineering`` or ``imperial``
 
     Yields
     ------
-    text : the CSV's next piece
+    text : str
+        the CSV's next piece
     """
     from hydrocreep.report.decimals import decimal_columns
 
@@ -265,15 +288,21 @@ def render_simulation_json(run: SimulationRun, design: str, point: str, trace: b
 
     Parameters
     ----------
-    run : SimulationRun, the simulation (SI)
-    design : the design's name
-    point : the operating point's name
-    trace : whether the trace is included
-    comparison : RunComparison with a measured run, or None
+    run
+        SimulationRun, the simulation (SI)
+    design
+        the design's name
+    point
+        the operating point's name
+    trace
+        whether the trace is included
+    comparison
+        RunComparison with a measured run, or None
 
     Returns
     -------
-    text : the JSON document, with a final newline
+    text : str
+        the JSON document, with a final newline
     """
     return "".join(iter_simulation_json(run, design, point, trace, comparison))
 
@@ -290,15 +319,21 @@ def iter_simulation_json(run: SimulationRun, design: str, point: str, trace: boo
 
     Parameters
     ----------
-    run : SimulationRun, the simulation (SI)
-    design : the design's name
-    point : the operating point's name
-    trace : whether the trace is included
-    comparison : RunComparison with a measured run, or None
+    run
+        SimulationRun, the simulation (SI)
+    design
+        the design's name
+    point
+        the operating point's name
+    trace
+        whether the trace is included
+    comparison
+        RunComparison with a measured run, or None
 
     Yields
     ------
-    text : the document's next piece
+    text : str
+        the document's next piece
     """
     document: dict[str, Any] = {"design": design, "point": point, "summary": summary_document(run.summary)}
     if run.summary.supply is not None:
@@ -361,13 +396,17 @@ def summary_table(summary: SimulationSummary, design: str, point: str) -> Any:
 
     Parameters
     ----------
-    summary : SimulationSummary, the run's summary (SI)
-    design : the design's name
-    point : the operating point's name
+    summary
+        SimulationSummary, the run's summary (SI)
+    design
+        the design's name
+    point
+        the operating point's name
 
     Returns
     -------
-    table : a rich Table
+    table : Any
+        a rich Table
     """
     from rich.table import Table
     from rich.text import Text
@@ -391,7 +430,7 @@ def summary_table(summary: SimulationSummary, design: str, point: str) -> Any:
     lowest_pressure = zero_within(summary.min_load_pressure, swing)
     rows: list[tuple[str, str | Text]] = [
         ("verdict", Text(summary.verdict, style=style)),
-        ("judge (closed form)", _judge_comparison(summary)),
+        ("judge's verdict", _judge_comparison(summary)),
         ("steady speed", quantity_text(summary.steady_speed, "rad/s")),
         ("largest peak", quantity_text(summary.peak_speed, "rad/s")),
         ("overshoot", with_unit(100 * summary.overshoot, "%")),

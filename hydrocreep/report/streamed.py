@@ -40,7 +40,8 @@ class Written(Protocol):
 
         Parameters
         ----------
-        out : the text stream written to
+        out
+            the text stream written to
         """
 
 
@@ -57,7 +58,8 @@ class Spool:
 
         Parameters
         ----------
-        entries : the entries, JSON-ready
+        entries
+            the entries, JSON-ready
         """
         for entry in entries:
             self.file.write((",\n" if self.count else "") + json_text(entry).removesuffix("\n"))
@@ -68,8 +70,10 @@ class Spool:
 
         Parameters
         ----------
-        out : the text stream written to
-        pad : the text before each line
+        out
+            the text stream written to
+        pad
+            the text before each line
         """
         self.file.seek(0)
         for line in self.file:
@@ -95,7 +99,8 @@ class SpooledDocument:
 
         Parameters
         ----------
-        out : the text stream written to
+        out
+            the text stream written to
         """
         for line in self.text.splitlines(keepends=True):
             found = next((mark for mark in self.marked if mark in line), None)
@@ -140,14 +145,19 @@ def streams(output_format: str, output: str | None, reports: list[tuple[str, str
 
     Parameters
     ----------
-    output_format : ``--format``
-    output : ``--output``, or None
-    reports : the ``--report`` (format, file) pairs
-    plot : ``--plot``, or None
+    output_format
+        ``--format``
+    output
+        ``--output``, or None
+    reports
+        the ``--report`` (format, file) pairs
+    plot
+        ``--plot``, or None
 
     Returns
     -------
     streams : bool
+        bool
     """
     return output_format in STREAMED_FORMATS and output in (None, "-") and not reports and plot is None
 
@@ -160,17 +170,25 @@ def streamed_document(name: str, paths: list[str], judging: dict[str, Any], adop
 
     Parameters
     ----------
-    name : the format (one of :data:`STREAMED_FORMATS`)
-    paths : the paths judged
-    judging : the judgement's options
-    adoption : the adoption's options
-    before_work : called with every file read before any is judged
-    units : the unit system, or None (the format's own default)
-    chunk : the spec files a chunk, or None (:data:`~hydrocreep.gate.chunks.CHUNK_SPECS`)
+    name
+        the format (one of :data:`STREAMED_FORMATS`)
+    paths
+        the paths judged
+    judging
+        the judgement's options
+    adoption
+        the adoption's options
+    before_work
+        called with every file read before any is judged
+    units
+        the unit system, or None (the format's own default)
+    chunk
+        the spec files a chunk, or None (:data:`~hydrocreep.gate.chunks.CHUNK_SPECS`)
 
     Returns
     -------
-    document : Written, to write once the run is judged
+    document : Written
+        Written, to write once the run is judged
     """
     from hydrocreep.gate.chunks import CHUNK_SPECS
     from hydrocreep.report.registry import reporter
@@ -197,7 +215,8 @@ class SpooledSuites:
 
         Parameters
         ----------
-        out : the text stream written to
+        out
+            the text stream written to
         """
         for line in self.skeleton.splitlines(keepends=True):
             if line.strip() != f"<{self.mark} />":
@@ -218,13 +237,17 @@ def spool_document(name: str, run: ChunkedJudgement, units: str = "si") -> Writt
 
     Parameters
     ----------
-    name : the format (one of :data:`STREAMED_FORMATS`)
-    run : ChunkedJudgement, the run
-    units : the unit system
+    name
+        the format (one of :data:`STREAMED_FORMATS`)
+    run
+        ChunkedJudgement, the run
+    units
+        the unit system
 
     Returns
     -------
-    document : Written, to write once the run is judged
+    document : Written
+        Written, to write once the run is judged
     """
     if name == "json":
         return _json(run)

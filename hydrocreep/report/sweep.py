@@ -43,11 +43,13 @@ def sweep_renderables(sweep: Sweep) -> list[Any]:
 
     Parameters
     ----------
-    sweep : Sweep, the sweep
+    sweep
+        Sweep, the sweep
 
     Returns
     -------
-    renderables : list of rich renderables and strings, in order
+    renderables : list[Any]
+        list of rich renderables and strings, in order
     """
     out: list[Any] = [sweep_table(sweep)]
     if len(sweep.axes) == 1:
@@ -65,11 +67,13 @@ def gate_boundaries(sweep: Sweep) -> list[tuple[float, bool]]:
 
     Parameters
     ----------
-    sweep : Sweep, the sweep
+    sweep
+        Sweep, the sweep
 
     Returns
     -------
-    crossings : list of (value, rising): the swept field's SI value, and whether values above it pass
+    crossings : list[tuple[float, bool]]
+        list of (value, rising): the swept field's SI value, and whether values above it pass
     """
     from hydrocreep.studies.sweep import margin_crossings
 
@@ -84,11 +88,13 @@ def sweep_rows(sweep: Sweep) -> list[dict[str, Any]]:
 
     Parameters
     ----------
-    sweep : Sweep, the sweep
+    sweep
+        Sweep, the sweep
 
     Returns
     -------
-    rows : list of dicts, one a grid point, SI
+    rows : list[dict[str, Any]]
+        list of dicts, one a grid point, SI
     """
     a = sweep.assessment
     flat = {name: np.ravel(getattr(a, name)) for name in POINT_QUANTITIES}
@@ -168,11 +174,13 @@ def sweep_units(sweep: Sweep) -> dict[str, str]:
 
     Parameters
     ----------
-    sweep : Sweep, the sweep
+    sweep
+        Sweep, the sweep
 
     Returns
     -------
-    units : each quantity -> its SI unit
+    units : dict[str, str]
+        each quantity -> its SI unit
     """
     swept = {key: _axis_unit(axis) for key, axis in zip(("value", "value2"), sweep.axes)}
     engine = {"margins": "1", "lowest_stable_flows": "m^3/s", "lowest_stable_speeds": "rad/s"}
@@ -184,11 +192,13 @@ def render_sweep_json(sweep: Sweep) -> str:
 
     Parameters
     ----------
-    sweep : Sweep, the sweep
+    sweep
+        Sweep, the sweep
 
     Returns
     -------
-    text : the JSON document, on one line, with a final newline
+    text : str
+        the JSON document, on one line, with a final newline
     """
     return render_envelope("sweep", sweep_units(sweep), {**_header(sweep), "rows": sweep_rows(sweep)}, indent=False)
 
@@ -199,12 +209,15 @@ def sweep_csv_header(sweep: Sweep, units: str = "si") -> list[str]:
 
     Parameters
     ----------
-    sweep : Sweep, the sweep
-    units : the unit system, ``si``, ``engineering`` or ``imperial``
+    sweep
+        Sweep, the sweep
+    units
+        the unit system, ``si``, ``engineering`` or ``imperial``
 
     Returns
     -------
-    header : list of the columns' headers
+    header : list[str]
+        list of the columns' headers
     """
     swept = [column_name(axis.parameter.path, unit_of(_axis_unit(axis), units)) for axis in sweep.axes]
     boundaries = [column_name(f"{key}.{fidelity}", unit_of(unit, units))
@@ -228,12 +241,15 @@ def iter_sweep_csv(sweep: Sweep, units: str = "si") -> Iterator[str]:
 
     Parameters
     ----------
-    sweep : Sweep, the sweep
-    units : the unit system, ``si``, ``engineering`` or ``imperial``
+    sweep
+        Sweep, the sweep
+    units
+        the unit system, ``si``, ``engineering`` or ``imperial``
 
     Yields
     ------
-    text : the CSV's next block of lines
+    text : str
+        the CSV's next block of lines
     """
     a = sweep.assessment
     size = int(np.prod(a.shape))
@@ -282,12 +298,15 @@ def render_sweep_csv(sweep: Sweep, units: str = "si") -> str:
 
     Parameters
     ----------
-    sweep : Sweep, the sweep
-    units : the unit system, ``si``, ``engineering`` or ``imperial``
+    sweep
+        Sweep, the sweep
+    units
+        the unit system, ``si``, ``engineering`` or ``imperial``
 
     Returns
     -------
-    text : the CSV table
+    text : str
+        the CSV table
     """
     return "".join(iter_sweep_csv(sweep, units))
 
@@ -367,11 +386,13 @@ def sweep_table(sweep: Sweep) -> Any:
 
     Parameters
     ----------
-    sweep : Sweep, the sweep
+    sweep
+        Sweep, the sweep
 
     Returns
     -------
-    table : a rich Table
+    table : Any
+        a rich Table
     """
     from rich.console import Group
     from rich.table import Table

@@ -53,12 +53,15 @@ def table_width(headers: Sequence[str], rows: Sequence[Sequence[str | Cell]]) ->
 
     Parameters
     ----------
-    headers : the columns' headers
-    rows : the rows' cells
+    headers
+        the columns' headers
+    rows
+        the rows' cells
 
     Returns
     -------
-    width : the width, [terminal cells]
+    width : int
+        the width, [terminal cells]
     """
     return sum(_widths(headers, rows)) + 3 * len(headers) + 1
 
@@ -87,17 +90,25 @@ def box_table(
 
     Parameters
     ----------
-    headers : the columns' headers, or None
-    rows : the rows' cells
-    right : whether each column is justified right
-    style : Styler, how the cells are styled
-    title : the title's cells
-    caption : the caption, or None
-    width : the width the title and caption are wrapped at, [terminal cells], or None
+    headers
+        the columns' headers, or None
+    rows
+        the rows' cells
+    right
+        whether each column is justified right
+    style
+        Styler, how the cells are styled
+    title
+        the title's cells
+    caption
+        the caption, or None
+    width
+        the width the title and caption are wrapped at, [terminal cells], or None
 
     Returns
     -------
-    text : the table
+    text : str
+        the table
     """
     columns = len(right)
     widths = _widths(headers or [""] * columns, rows)
@@ -131,13 +142,17 @@ def title_lines(title: Sequence[Cell], style: Styler, width: int | None = None) 
 
     Parameters
     ----------
-    title : the title's cells
-    style : Styler, how the cells are styled
-    width : the width, [terminal cells], or None
+    title
+        the title's cells
+    style
+        Styler, how the cells are styled
+    width
+        the width, [terminal cells], or None
 
     Returns
     -------
-    lines : list of the lines
+    lines : list[str]
+        list of the lines
     """
     if width is None or sum(cell_len(cell.text) for cell in title) <= width:
         return ["".join(style(cell.text, cell.style) for cell in title)]
@@ -158,17 +173,25 @@ def fitted_layout(
 
     Parameters
     ----------
-    columns : column key -> Column
-    layouts : the layouts, first the widest
-    width : the width, [terminal cells]
-    style : Styler, how the cells are styled
-    title : the title's cells
-    caption : the caption, or None
-    last_regardless : whether the last layout is taken when none fits
+    columns
+        column key -> Column
+    layouts
+        the layouts, first the widest
+    width
+        the width, [terminal cells]
+    style
+        Styler, how the cells are styled
+    title
+        the title's cells
+    caption
+        the caption, or None
+    last_regardless
+        whether the last layout is taken when none fits
 
     Returns
     -------
-    text : the tables, or None
+    text : str | None
+        the tables, or None
     """
     for position, layout in enumerate(layouts):
         tables = [([columns[key][0] for key in keys], [list(row) for row in zip(*(columns[key][2] for key in keys))],

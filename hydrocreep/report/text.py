@@ -132,16 +132,23 @@ def design_tables(design: DesignJudgement, width: int, style: Styler, only_failu
 
     Parameters
     ----------
-    design : DesignJudgement, a judged spec
-    width : the console's width, [terminal cells]
-    style : Styler, how the cells are styled
-    only_failures : whether only the points failing the gate are shown
-    accepted : point index -> the gate cell of a failure the run accepts, or None
-    lowered : (the spec's ``min_margin``, the config's lower one), [-], or None
+    design
+        DesignJudgement, a judged spec
+    width
+        the console's width, [terminal cells]
+    style
+        Styler, how the cells are styled
+    only_failures
+        whether only the points failing the gate are shown
+    accepted
+        point index -> the gate cell of a failure the run accepts, or None
+    lowered
+        (the spec's ``min_margin``, the config's lower one), [-], or None
 
     Returns
     -------
-    text : the tables
+    text : str
+        the tables
     """
     rows = _rows(design, only_failures)
     cells = {key: [COLUMNS[key][2](design, index) for index in rows] for key in COLUMNS}
@@ -175,12 +182,15 @@ def gate_caption(design: DesignJudgement, lowered: tuple[float, float] | None = 
 
     Parameters
     ----------
-    design : DesignJudgement, a judged spec
-    lowered : (the spec's ``min_margin``, the config's lower one), [-], or None
+    design
+        DesignJudgement, a judged spec
+    lowered
+        (the spec's ``min_margin``, the config's lower one), [-], or None
 
     Returns
     -------
-    text : the caption
+    text : str
+        the caption
     """
     breakaway = design.min_breakaway_margin
     margins = {index: [_MARGIN_RULES[rule] for rule in failure_rule_ids(design, index) if rule in _MARGIN_RULES]
@@ -205,11 +215,13 @@ def summary_line(report: JudgeReport) -> Text:
 
     Parameters
     ----------
-    report : JudgeReport, the run
+    report
+        JudgeReport, the run
 
     Returns
     -------
-    line : rich Text, styled
+    line : Text
+        rich Text, styled
     """
     counts = report.verdict_counts()
     failed = report.failed_count
@@ -253,12 +265,18 @@ def render_text(report: JudgeReport, out: Console, err: Console, quiet: bool = F
 
     Parameters
     ----------
-    report : JudgeReport, the run
-    out : the rich Console of the tables and summary (standard output)
-    err : the rich Console of the problems and notes (standard error)
-    quiet : whether only the failures are shown (``--quiet``)
-    groups : whether each file's tables are a GitHub Actions log group
-    units : the unit system, or None (the one in force)
+    report
+        JudgeReport, the run
+    out
+        the rich Console of the tables and summary (standard output)
+    err
+        the rich Console of the problems and notes (standard error)
+    quiet
+        whether only the failures are shown (``--quiet``)
+    groups
+        whether each file's tables are a GitHub Actions log group
+    units
+        the unit system, or None (the one in force)
     """
     from hydrocreep.report.unit_systems import using
 
@@ -338,8 +356,10 @@ def print_wrapped(console: Console, text: Text) -> None:
 
     Parameters
     ----------
-    console : the rich Console printed on
-    text : rich Text, the sentence
+    console
+        the rich Console printed on
+    text
+        rich Text, the sentence
     """
     for part, soft_wrap in console_parts(text, console.width):
         console.print(part, soft_wrap=soft_wrap)
@@ -441,12 +461,15 @@ def baseline_section(report: JudgeReport, style: Wrapper) -> list[str]:
 
     Parameters
     ----------
-    report : JudgeReport, the run
-    style : Wrapper, how the lines are styled and wrapped
+    report
+        JudgeReport, the run
+    style
+        Wrapper, how the lines are styled and wrapped
 
     Returns
     -------
-    lines : list of the section's lines
+    lines : list[str]
+        list of the section's lines
     """
     from hydrocreep.report.adoption_text import change_text
 
@@ -487,9 +510,12 @@ def render_problems(report: JudgeReport, err: Console, quiet: bool = False) -> N
 
     Parameters
     ----------
-    report : JudgeReport, the run
-    err : the rich Console of standard error
-    quiet : whether the files left out, the config and what was not checked are left out (``--quiet``)
+    report
+        JudgeReport, the run
+    err
+        the rich Console of standard error
+    quiet
+        whether the files left out, the config and what was not checked are left out (``--quiet``)
     """
     _problem_list(report, err)
     _notes(report, err, quiet)

@@ -22,12 +22,15 @@ def column_name(quantity: str, unit: str | None) -> str:
 
     Parameters
     ----------
-    quantity : the quantity's key
-    unit : its SI unit (``1``: dimensionless), or None (a column of words)
+    quantity
+        the quantity's key
+    unit
+        its SI unit (``1``: dimensionless), or None (a column of words)
 
     Returns
     -------
-    header : the column's header
+    header : str
+        the column's header
     """
     return quantity if unit is None else f"{quantity} [{unit}]"
 
@@ -40,11 +43,13 @@ def csv_line(cells: Iterable[Any]) -> str:
 
     Parameters
     ----------
-    cells : the record's cells (texts and numbers)
+    cells
+        the record's cells (texts and numbers)
 
     Returns
     -------
-    line : the CSV record, ``\\n``-terminated
+    line : str
+        the CSV record, ``\\n``-terminated
     """
     buffer = io.StringIO()
     csv.writer(buffer, lineterminator="\r\n").writerow(
@@ -88,13 +93,17 @@ def tidy_csv(records: Sequence[Mapping[str, Any]], units: Mapping[str, str], sys
 
     Parameters
     ----------
-    records : the records, JSON-ready dicts, SI
-    units : each quantity -> its SI unit
-    system : the unit system, ``si``, ``engineering`` or ``imperial``
+    records
+        the records, JSON-ready dicts, SI
+    units
+        each quantity -> its SI unit
+    system
+        the unit system, ``si``, ``engineering`` or ``imperial``
 
     Returns
     -------
-    text : the CSV table
+    text : str
+        the CSV table
     """
     from hydrocreep.report.unit_systems import DISPLAY_UNITS, convert, unit_of
 

@@ -42,11 +42,13 @@ def quantile_key(q: float) -> str:
 
     Parameters
     ----------
-    q : the quantile's level, [-]
+    q
+        the quantile's level, [-]
 
     Returns
     -------
-    key : the JSON key
+    key : str
+        the JSON key
     """
     return repr(q)
 
@@ -122,12 +124,15 @@ def uncertainty_document(study: UncertaintyStudy, file: str | None = None) -> di
 
     Parameters
     ----------
-    study : UncertaintyStudy, the study
-    file : the spec's path, or None
+    study
+        UncertaintyStudy, the study
+    file
+        the spec's path, or None
 
     Returns
     -------
-    document : dict, JSON-ready, SI
+    document : dict[str, Any]
+        dict, JSON-ready, SI
     """
     return envelope("uncertainty", STUDY_UNITS, {
         "design": study.spec.name,
@@ -147,12 +152,15 @@ def render_uncertainty_json(study: UncertaintyStudy, file: str | None = None) ->
 
     Parameters
     ----------
-    study : UncertaintyStudy, the study
-    file : the spec's path, or None
+    study
+        UncertaintyStudy, the study
+    file
+        the spec's path, or None
 
     Returns
     -------
-    text : the JSON document, with a final newline
+    text : str
+        the JSON document, with a final newline
     """
     return json_text(uncertainty_document(study, file))
 
@@ -168,12 +176,15 @@ def smooth_flow_sentence(point: PointUncertainty, confidence: float = 0.99) -> s
 
     Parameters
     ----------
-    point : PointUncertainty, one point's study (SI)
-    confidence : the fraction of units, [-]
+    point
+        PointUncertainty, one point's study (SI)
+    confidence
+        the fraction of units, [-]
 
     Returns
     -------
-    text : the sentence
+    text : str
+        the sentence
     """
     index = QUANTILES.index(confidence)
     flow = float(point.lowest_stable_flow_quantiles[index])
@@ -208,11 +219,13 @@ def rejection_sentence(point: PointUncertainty) -> str:
 
     Parameters
     ----------
-    point : PointUncertainty, one point's study (SI)
+    point
+        PointUncertainty, one point's study (SI)
 
     Returns
     -------
-    text : the sentence
+    text : str
+        the sentence
     """
     reasons = ", ".join(f"{path}: {count:,}" for path, count in point.rejection_reasons.items())
     return (f"note: {printable(point.point)}: {point.rejected_draws:,} draw(s) were no machine the model holds for "
@@ -225,12 +238,15 @@ def uncertainty_renderables(study: UncertaintyStudy, file: str) -> list[Any]:
 
     Parameters
     ----------
-    study : UncertaintyStudy, the study
-    file : the spec's path
+    study
+        UncertaintyStudy, the study
+    file
+        the spec's path
 
     Returns
     -------
-    renderables : list of rich renderables and strings, in order
+    renderables : list[Any]
+        list of rich renderables and strings, in order
     """
     from hydrocreep.report.table import FittedTables
 
@@ -298,13 +314,17 @@ def curve_document(curve: ProbabilityCurve, design: str, file: str | None) -> di
 
     Parameters
     ----------
-    curve : ProbabilityCurve, the curve (SI)
-    design : the design's name
-    file : the spec's path, or None
+    curve
+        ProbabilityCurve, the curve (SI)
+    design
+        the design's name
+    file
+        the spec's path, or None
 
     Returns
     -------
-    document : dict, JSON-ready, SI
+    document : dict[str, Any]
+        dict, JSON-ready, SI
     """
     return envelope("uncertainty", {**STUDY_UNITS, "value": _si_unit(curve)}, {
         "design": design,
@@ -329,13 +349,17 @@ def render_curve_json(curve: ProbabilityCurve, design: str, file: str | None) ->
 
     Parameters
     ----------
-    curve : ProbabilityCurve, the curve (SI)
-    design : the design's name
-    file : the spec's path, or None
+    curve
+        ProbabilityCurve, the curve (SI)
+    design
+        the design's name
+    file
+        the spec's path, or None
 
     Returns
     -------
-    text : the JSON document, with a final newline
+    text : str
+        the JSON document, with a final newline
     """
     return json_text(curve_document(curve, design, file))
 
@@ -345,13 +369,17 @@ def curve_renderables(curve: ProbabilityCurve, design: str, file: str) -> list[A
 
     Parameters
     ----------
-    curve : ProbabilityCurve, the curve (SI)
-    design : the design's name
-    file : the spec's path
+    curve
+        ProbabilityCurve, the curve (SI)
+    design
+        the design's name
+    file
+        the spec's path
 
     Returns
     -------
-    renderables : list of rich renderables and strings, in order
+    renderables : list[Any]
+        list of rich renderables and strings, in order
     """
     from hydrocreep.report.table import FittedTables
 

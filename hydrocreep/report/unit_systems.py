@@ -109,11 +109,13 @@ def check_system(name: str) -> str:
 
     Parameters
     ----------
-    name : the unit system's name
+    name
+        the unit system's name
 
     Returns
     -------
-    name : ``name``, checked
+    name : str
+        ``name``, checked
     """
     if name not in SYSTEMS:
         raise ValueError(f"units must be one of {', '.join(SYSTEMS)}, not {name!r}")
@@ -125,7 +127,8 @@ def current() -> str:
 
     Returns
     -------
-    name : the unit system's name
+    name : str
+        the unit system's name
     """
     return _SYSTEM.get()
 
@@ -136,11 +139,13 @@ def using(system: str | None) -> Iterator[str]:
 
     Parameters
     ----------
-    system : the unit system's name, or None
+    system
+        the unit system's name, or None
 
     Yields
     ------
-    name : the unit system in force in the block
+    name : str
+        the unit system in force in the block
     """
     if system is None:
         yield current()
@@ -165,13 +170,17 @@ def convert(value: float, si_unit: str, system: str | None = None) -> float:
 
     Parameters
     ----------
-    value : a quantity's value, SI
-    si_unit : its SI unit
-    system : the unit system, or None (the one in force)
+    value
+        a quantity's value, SI
+    si_unit
+        its SI unit
+    system
+        the unit system, or None (the one in force)
 
     Returns
     -------
-    value : the value in ``system``'s unit
+    value : float
+        the value in ``system``'s unit
     """
     if not math.isfinite(value):
         return value
@@ -183,12 +192,15 @@ def unit_of(si_unit: str, system: str | None = None) -> str:
 
     Parameters
     ----------
-    si_unit : the SI unit
-    system : the unit system, or None (the one in force)
+    si_unit
+        the SI unit
+    system
+        the unit system, or None (the one in force)
 
     Returns
     -------
-    label : the unit's label
+    label : str
+        the unit's label
     """
     return _unit(si_unit, system).label
 
@@ -198,14 +210,19 @@ def value_text(value: float, si_unit: str, digits: int = 4, system: str | None =
 
     Parameters
     ----------
-    value : a quantity's value, SI
-    si_unit : its SI unit
-    digits : the significant figures
-    system : the unit system, or None (the one in force)
+    value
+        a quantity's value, SI
+    si_unit
+        its SI unit
+    digits
+        the significant figures
+    system
+        the unit system, or None (the one in force)
 
     Returns
     -------
-    text : the number and its unit
+    text : str
+        the number and its unit
     """
     return f"{significant(convert(value, si_unit, system), digits)} {unit_of(si_unit, system)}"
 
@@ -216,14 +233,19 @@ def quantity_text(value: float, si_unit: str, digits: int = 4, system: str | Non
 
     Parameters
     ----------
-    value : a quantity's value, SI
-    si_unit : its SI unit
-    digits : the significant figures
-    system : the unit system, or None (the one in force)
+    value
+        a quantity's value, SI
+    si_unit
+        its SI unit
+    digits
+        the significant figures
+    system
+        the unit system, or None (the one in force)
 
     Returns
     -------
-    text : the number and its unit, or a dash
+    text : str
+        the number and its unit, or a dash
     """
     return with_unit(convert(value, si_unit, system), unit_of(si_unit, system), digits)
 
@@ -235,13 +257,17 @@ def convert_column(values: Any, si_unit: str, system: str | None = None) -> Any:
 
     Parameters
     ----------
-    values : the column's values, SI
-    si_unit : their SI unit
-    system : the unit system, or None (the one in force)
+    values
+        the column's values, SI
+    si_unit
+        their SI unit
+    system
+        the unit system, or None (the one in force)
 
     Returns
     -------
-    values : the column in ``system``'s unit
+    values : Any
+        the column in ``system``'s unit
     """
     import numpy as np
 
@@ -257,14 +283,19 @@ def amount(value: float, si_unit: str, spec: str = ".4g", system: str | None = N
 
     Parameters
     ----------
-    value : a quantity's value, SI
-    si_unit : its SI unit
-    spec : the format spec of the number
-    system : the unit system, or None (the one in force)
+    value
+        a quantity's value, SI
+    si_unit
+        its SI unit
+    spec
+        the format spec of the number
+    system
+        the unit system, or None (the one in force)
 
     Returns
     -------
-    text : the number and its unit
+    text : str
+        the number and its unit
     """
     return f"{convert(value, si_unit, system):{spec}} {unit_of(si_unit, system)}"
 
@@ -277,15 +308,21 @@ def quantity_unit(si_unit: str, display_unit: str, display_factor: float, system
 
     Parameters
     ----------
-    si_unit : the quantity's SI unit
-    display_unit : the registry's display unit
-    display_factor : SI value per display unit
-    system : the unit system, or None (the one in force)
-    display_offset : the display unit's offset from SI's (a temperature in degC), in the display unit
+    si_unit
+        the quantity's SI unit
+    display_unit
+        the registry's display unit
+    display_factor
+        SI value per display unit
+    system
+        the unit system, or None (the one in force)
+    display_offset
+        the display unit's offset from SI's (a temperature in degC), in the display unit
 
     Returns
     -------
     unit : DisplayUnit
+        DisplayUnit
     """
     if (system or current()) == "engineering" or si_unit not in DISPLAY_UNITS:
         return _scaled(display_unit, display_factor, display_offset)
@@ -298,12 +335,15 @@ def parameter_unit(parameter: Quantity, system: str | None = None) -> DisplayUni
 
     Parameters
     ----------
-    parameter : Quantity, the spec field (:mod:`hydrocreep.model.parameters`)
-    system : the unit system, or None (the one in force)
+    parameter
+        Quantity, the spec field (:mod:`hydrocreep.model.parameters`)
+    system
+        the unit system, or None (the one in force)
 
     Returns
     -------
     unit : DisplayUnit
+        DisplayUnit
     """
     if parameter.dimension is None:
         return _scaled(parameter.display_unit, parameter.display_factor, parameter.display_offset)
@@ -320,12 +360,15 @@ def flow_text(flow: float, digits: int = 4) -> str:
 
     Parameters
     ----------
-    flow : a lowest stable flow, [m^3/s]
-    digits : the significant figures
+    flow
+        a lowest stable flow, [m^3/s]
+    digits
+        the significant figures
 
     Returns
     -------
-    text : the flow and its unit, ``0 (any)`` or a dash
+    text : str
+        the flow and its unit, ``0 (any)`` or a dash
     """
     if math.isfinite(flow) and flow <= 0.0:
         return "0 (any)"

@@ -45,11 +45,13 @@ def verification_table(results: Sequence[CaseResult]) -> Any:
 
     Parameters
     ----------
-    results : the cases' results
+    results
+        the cases' results
 
     Returns
     -------
-    table : a rich Table
+    table : Any
+        a rich Table
     """
     from rich.table import Table
 
@@ -67,11 +69,13 @@ def verification_summary(results: Sequence[CaseResult]) -> str:
 
     Parameters
     ----------
-    results : the cases' results
+    results
+        the cases' results
 
     Returns
     -------
-    text : the line
+    text : str
+        the line
     """
     failed = [r.case.name for r in results if not r.passed]
     line = f"{len(results)} case(s): {len(results) - len(failed)} passed, {len(failed)} failed"
@@ -83,11 +87,13 @@ def case_list_table(cases: Sequence[Case]) -> Any:
 
     Parameters
     ----------
-    cases : the cases
+    cases
+        the cases
 
     Returns
     -------
-    table : a rich Table
+    table : Any
+        a rich Table
     """
     from rich.table import Table
 
@@ -124,11 +130,13 @@ def render_verification_json(results: Sequence[CaseResult]) -> str:
 
     Parameters
     ----------
-    results : the cases' results
+    results
+        the cases' results
 
     Returns
     -------
-    text : the JSON document, SI, with a final newline
+    text : str
+        the JSON document, SI, with a final newline
     """
     from hydrocreep.report.envelope import render_envelope
 
@@ -148,11 +156,13 @@ def render_verification_junit(results: Sequence[CaseResult]) -> str:
 
     Parameters
     ----------
-    results : the cases' results
+    results
+        the cases' results
 
     Returns
     -------
-    text : the JUnit XML
+    text : str
+        the JUnit XML
     """
     failures = sum(1 for r in results if not r.passed and not r.error)
     errors = sum(1 for r in results if r.error)
@@ -217,7 +227,8 @@ def manual_markdown() -> str:
 
     Returns
     -------
-    text : the Markdown of docs/verification.md
+    text : str
+        the Markdown of docs/verification.md
     """
     import inspect
 

@@ -39,6 +39,7 @@ def under_actions() -> bool:
     Returns
     -------
     under_actions : bool
+        bool
     """
     return os.environ.get("GITHUB_ACTIONS") == "true"
 
@@ -49,11 +50,13 @@ def neutralize(text: str) -> str:
 
     Parameters
     ----------
-    text : the text to write
+    text
+        the text to write
 
     Returns
     -------
-    text : the text, its commands neutralized
+    text : str
+        the text, its commands neutralized
 
     Examples
     --------
@@ -82,11 +85,13 @@ class CommandGuard:
 
         Parameters
         ----------
-        text : the text written
+        text
+            the text written
 
         Returns
         -------
-        count : the characters taken, ``len(text)``
+        count : int
+            the characters taken, ``len(text)``
         """
         self._pending += text
         complete, newline, rest = self._pending.rpartition("\n")
@@ -100,7 +105,8 @@ class CommandGuard:
 
         Parameters
         ----------
-        lines : the texts written
+        lines
+            the texts written
         """
         for line in lines:
             self.write(line)
@@ -111,7 +117,8 @@ class CommandGuard:
 
         Parameters
         ----------
-        text : the workflow commands, a line each
+        text
+            the workflow commands, a line each
         """
         self.flush()
         if not self._at_line_start:
@@ -134,8 +141,10 @@ def write_commands(text: str, stream: Any = None) -> None:
 
     Parameters
     ----------
-    text : the workflow commands, a line each
-    stream : the text stream, or None (standard output)
+    text
+        the workflow commands, a line each
+    stream
+        the text stream, or None (standard output)
     """
     stream = sys.stdout if stream is None else stream
     if not text:
@@ -157,11 +166,13 @@ def guarded_output(always: bool = False) -> Iterator[None]:
 
     Parameters
     ----------
-    always : whether the output is guarded outside a GitHub Actions step too
+    always
+        whether the output is guarded outside a GitHub Actions step too
 
     Yields
     ------
-    nothing : None, the block in which the output is guarded
+    nothing : None
+        None, the block in which the output is guarded
     """
     already = isinstance(sys.stdout, CommandGuard) or (always and under_actions())
     if already or not (always or under_actions()):
@@ -183,12 +194,15 @@ def group_commands(title: str) -> tuple[str, str]:
 
     Parameters
     ----------
-    title : the group's title
+    title
+        the group's title
 
     Returns
     -------
-    start : the line that opens the group
-    end : the line that closes it
+    start : str
+        the line that opens the group
+    end : str
+        the line that closes it
     """
     from hydrocreep.report.github import escape_data
 

@@ -52,11 +52,13 @@ def unbreakable_groups(text: str) -> list[str]:
 
     Parameters
     ----------
-    text : the text
+    text
+        the text
 
     Returns
     -------
-    groups : list of the groups
+    groups : list[str]
+        list of the groups
     """
     return _groups(text.lstrip(" "))
 
@@ -68,12 +70,15 @@ def wrap_lines(line: str, width: int) -> list[str]:
 
     Parameters
     ----------
-    line : one line of text
-    width : the most characters a line
+    line
+        one line of text
+    width
+        the most characters a line
 
     Returns
     -------
-    lines : list of the lines
+    lines : list[str]
+        list of the lines
     """
     body = line.lstrip(" ")
     indent = line[: len(line) - len(body)]
@@ -97,12 +102,15 @@ def wrap_text(text: str, width: int) -> str:
 
     Parameters
     ----------
-    text : the text
-    width : the most characters a line
+    text
+        the text
+    width
+        the most characters a line
 
     Returns
     -------
-    text : the text wrapped
+    text : str
+        the text wrapped
     """
     ending = "\n" if text.endswith("\n") else ""
     body = text[: -1] if ending else text
@@ -151,12 +159,15 @@ def console_parts(renderable: Any, width: int) -> list[tuple[Any, bool]]:
 
     Parameters
     ----------
-    renderable : the report's renderable (a string, a rich Text, a Group, a table...)
-    width : the console's width, [terminal cells]
+    renderable
+        the report's renderable (a string, a rich Text, a Group, a table...)
+    width
+        the console's width, [terminal cells]
 
     Returns
     -------
-    parts : list of (part, soft_wrap), in order
+    parts : list[tuple[Any, bool]]
+        list of (part, soft_wrap), in order
     """
     from rich.console import Group
     from rich.text import Text
@@ -177,10 +188,12 @@ def read_by_a_person(console: Any) -> bool:
 
     Parameters
     ----------
-    console : the rich Console
+    console
+        the rich Console
 
     Returns
     -------
     read_by_a_person : bool
+        bool
     """
     return bool(console.is_terminal or os.environ.get("COLUMNS"))

@@ -29,13 +29,17 @@ def si_value(name: str, value: Any, dimension: str) -> Any:
 
     Parameters
     ----------
-    name : the argument's name, for the message
-    value : what the caller passed: a number (SI), a text with a unit or a pint quantity
-    dimension : the quantity's dimension, a name of :data:`~hydrocreep.specfile.units.DIMENSIONS`
+    name
+        the argument's name, for the message
+    value
+        what the caller passed: a number (SI), a text with a unit or a pint quantity
+    dimension
+        the quantity's dimension, a name of :data:`~hydrocreep.specfile.units.DIMENSIONS`
 
     Returns
     -------
-    value : in the dimension's SI unit where it had a unit; else as given
+    value : Any
+        in the dimension's SI unit where it had a unit; else as given
     """
     if isinstance(value, str):
         try:
@@ -58,13 +62,17 @@ def si_range(name: str, value: Any, dimension: str) -> Any:
 
     Parameters
     ----------
-    name : the argument's name, for the message
-    value : what the caller passed: a ``(min, max)`` pair
-    dimension : the quantity's dimension, a name of :data:`~hydrocreep.specfile.units.DIMENSIONS`
+    name
+        the argument's name, for the message
+    value
+        what the caller passed: a ``(min, max)`` pair
+    dimension
+        the quantity's dimension, a name of :data:`~hydrocreep.specfile.units.DIMENSIONS`
 
     Returns
     -------
-    value : the pair with each end in the dimension's SI unit; else as given
+    value : Any
+        the pair with each end in the dimension's SI unit; else as given
     """
     if value is None or isinstance(value, (str, bytes)) or not isinstance(value, Iterable):
         return value

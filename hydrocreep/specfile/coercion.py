@@ -31,13 +31,17 @@ def as_loaded_spec(design: Any, fluid: Fluid | None = None, conditions: Operatin
 
     Parameters
     ----------
-    design : a spec file's path, a LoadedSpec, a DesignSpec or a Transformer (SI)
-    fluid : Fluid, the oil (SI), with a Transformer; else None
-    conditions : OperatingConditions, the operating points (SI), with a Transformer; else None
+    design
+        a spec file's path, a LoadedSpec, a DesignSpec or a Transformer (SI)
+    fluid
+        Fluid, the oil (SI), with a Transformer; else None
+    conditions
+        OperatingConditions, the operating points (SI), with a Transformer; else None
 
     Returns
     -------
-    loaded : LoadedSpec, the spec with where each of its fields was written
+    loaded : LoadedSpec
+        LoadedSpec, the spec with where each of its fields was written
     """
     from hydrocreep.errors import ArgumentError
     from hydrocreep.specfile.loader import LoadedSpec, load_spec
@@ -66,13 +70,17 @@ def as_design_spec(design: Any, fluid: Fluid | None = None, conditions: Operatin
 
     Parameters
     ----------
-    design : a spec file's path, a LoadedSpec, a DesignSpec or a Transformer (SI)
-    fluid : Fluid, the oil (SI), with a Transformer; else None
-    conditions : OperatingConditions, the operating points (SI), with a Transformer; else None
+    design
+        a spec file's path, a LoadedSpec, a DesignSpec or a Transformer (SI)
+    fluid
+        Fluid, the oil (SI), with a Transformer; else None
+    conditions
+        OperatingConditions, the operating points (SI), with a Transformer; else None
 
     Returns
     -------
-    spec : DesignSpec, the validated spec
+    spec : DesignSpec
+        DesignSpec, the validated spec
     """
     return as_loaded_spec(design, fluid, conditions).spec
 
@@ -105,14 +113,19 @@ def spec_from_design(
 
     Parameters
     ----------
-    transformer : Transformer, the machine (SI scalars)
-    fluid : Fluid, the oil (SI scalars)
-    conditions : OperatingConditions, the operating points (SI; scalars or arrays of the points)
-    name : the design's name in the spec
+    transformer
+        Transformer, the machine (SI scalars)
+    fluid
+        Fluid, the oil (SI scalars)
+    conditions
+        OperatingConditions, the operating points (SI; scalars or arrays of the points)
+    name
+        the design's name in the spec
 
     Returns
     -------
-    spec : DesignSpec, the spec of the design, its values in SI units
+    spec : DesignSpec
+        DesignSpec, the spec of the design, its values in SI units
     """
     from hydrocreep.errors import ArgumentError, InputError
 

@@ -45,12 +45,15 @@ def quantity_pattern(signed: bool, dimension: str | None = None) -> str:
 
     Parameters
     ----------
-    signed : whether a leading minus is allowed
-    dimension : a name of :data:`~hydrocreep.specfile.units.DIMENSIONS`; None for any unit expression
+    signed
+        whether a leading minus is allowed
+    dimension
+        a name of :data:`~hydrocreep.specfile.units.DIMENSIONS`; None for any unit expression
 
     Returns
     -------
-    pattern : the regular expression (ECMA-262)
+    pattern : str
+        the regular expression (ECMA-262)
     """
     from hydrocreep.specfile.unit_patterns import unit_pattern
 
@@ -132,14 +135,19 @@ def quantity(
 
     Parameters
     ----------
-    dimension : a name of :data:`~hydrocreep.specfile.units.DIMENSIONS`
-    description : the field's description, for the schema and the docs
-    minimum, maximum : the bounds, in the dimension's SI unit; None for no bound
-    exclusive_minimum, exclusive_maximum : whether each bound itself is refused
+    dimension
+        a name of :data:`~hydrocreep.specfile.units.DIMENSIONS`
+    description
+        the field's description, for the schema and the docs
+    minimum, maximum
+        the bounds, in the dimension's SI unit; None for no bound
+    exclusive_minimum, exclusive_maximum
+        whether each bound itself is refused
 
     Returns
     -------
-    field : SpecValue, the field's annotated type
+    field : SpecValue
+        SpecValue, the field's annotated type
     """
     kind = DIMENSIONS[dimension]
     shown = _degrees if dimension == "angle" else (lambda v: f"{v:g} {kind.si_unit}")
@@ -173,13 +181,17 @@ def number(
 
     Parameters
     ----------
-    description : the field's description, for the schema and the docs
-    minimum, maximum : the bounds, [-]; None for no bound
-    exclusive_minimum, exclusive_maximum : whether each bound itself is refused
+    description
+        the field's description, for the schema and the docs
+    minimum, maximum
+        the bounds, [-]; None for no bound
+    exclusive_minimum, exclusive_maximum
+        whether each bound itself is refused
 
     Returns
     -------
-    field : SpecValue, the field's annotated type
+    field : SpecValue
+        SpecValue, the field's annotated type
     """
 
     def validate(raw: Any) -> float:
@@ -224,11 +236,13 @@ def fraction(description: str) -> SpecValue:
 
     Parameters
     ----------
-    description : the field's description, for the schema and the docs
+    description
+        the field's description, for the schema and the docs
 
     Returns
     -------
-    field : SpecValue, the field's annotated type, stored as the fraction [-]
+    field : SpecValue
+        SpecValue, the field's annotated type, stored as the fraction [-]
     """
     plain = number(description, exclusive_minimum=True)
 
@@ -270,11 +284,13 @@ def declared_bounds(path: str) -> dict[str, Any]:
 
     Parameters
     ----------
-    path : the quantity's dotted path (``transformer.loss_coefficients.mechanical``)
+    path
+        the quantity's dotted path (``transformer.loss_coefficients.mechanical``)
 
     Returns
     -------
-    bounds : ``minimum``, ``maximum``, ``exclusive_minimum``, ``exclusive_maximum``, SI
+    bounds : dict[str, Any]
+        ``minimum``, ``maximum``, ``exclusive_minimum``, ``exclusive_maximum``, SI
     """
     from hydrocreep.model.parameters import BY_PATH
 
@@ -290,12 +306,15 @@ def declared(path: str, note: str = "") -> SpecValue:
 
     Parameters
     ----------
-    path : the quantity's dotted path (``transformer.loss_coefficients.mechanical``)
-    note : text added to the description
+    path
+        the quantity's dotted path (``transformer.loss_coefficients.mechanical``)
+    note
+        text added to the description
 
     Returns
     -------
-    field : SpecValue, the field's annotated type
+    field : SpecValue
+        SpecValue, the field's annotated type
     """
     from hydrocreep.model.parameters import BY_PATH
 
@@ -312,13 +331,17 @@ def quantity_range(dimension: str, description: str, **bounds: Any) -> SpecValue
 
     Parameters
     ----------
-    dimension : a name of :data:`~hydrocreep.specfile.units.DIMENSIONS`
-    description : the field's description, for the schema and the docs
-    **bounds : the bounds, as :func:`quantity` takes them, in the dimension's SI unit
+    dimension
+        a name of :data:`~hydrocreep.specfile.units.DIMENSIONS`
+    description
+        the field's description, for the schema and the docs
+    **bounds
+        the bounds, as :func:`quantity` takes them, in the dimension's SI unit
 
     Returns
     -------
-    field : SpecValue, the field's annotated type, stored as ``(min, max)`` in SI
+    field : SpecValue
+        SpecValue, the field's annotated type, stored as ``(min, max)`` in SI
     """
     kind = DIMENSIONS[dimension]
     single = quantity(dimension, description, **bounds)

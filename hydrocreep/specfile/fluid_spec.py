@@ -69,7 +69,8 @@ class FluidSpec(SpecModel):
 
         Returns
         -------
-        oil : WaltherOil, the viscosity-temperature line; None for a fluid of one viscosity
+        oil : Any
+            WaltherOil, the viscosity-temperature line; None for a fluid of one viscosity
         """
         if self.viscosity is not None:
             return None
@@ -81,7 +82,8 @@ class FluidSpec(SpecModel):
 
         Returns
         -------
-        points : ``((T [K], nu [m^2/s]), (T [K], nu [m^2/s]))``; None for a fluid of one viscosity
+        points : tuple[tuple[float, float], ...] | None
+            ``((T [K], nu [m^2/s]), (T [K], nu [m^2/s]))``; None for a fluid of one viscosity
         """
         if self.kinematic_viscosity is None:
             return None
@@ -114,11 +116,13 @@ class FluidSpec(SpecModel):
 
         Parameters
         ----------
-        temperature : T, [K]
+        temperature
+            T, [K]
 
         Returns
         -------
-        mu : dynamic viscosity, [Pa*s]; of the shape of ``temperature``
+        mu : Any
+            dynamic viscosity, [Pa*s]; of the shape of ``temperature``
         """
         oil = self.oil()
         if oil is None:

@@ -41,12 +41,15 @@ class LoadedSpec:
 
         Parameters
         ----------
-        index : the operating point, numbered from 0
+        index
+            the operating point, numbered from 0
 
         Returns
         -------
-        file : the file that gives it
-        line : its line there, from 1; None where not known
+        file : str
+            the file that gives it
+        line : int | None
+            its line there, from 1; None where not known
         """
         location = self.source.location_of(("operating_points", index))
         return location if location is not None else (self.path, None)
@@ -61,11 +64,13 @@ class LoadedSpec:
 
         Parameters
         ----------
-        index : the operating point, numbered from 0
+        index
+            the operating point, numbered from 0
 
         Returns
         -------
-        line : its line, from 1; None where not known
+        line : int | None
+            its line, from 1; None where not known
         """
         return self.point_location(index)[1]
 
@@ -74,12 +79,15 @@ class LoadedSpec:
 
         Parameters
         ----------
-        path : the field's keys and indices from the spec's root
-        message : what is wrong
+        path
+            the field's keys and indices from the spec's root
+        message
+            what is wrong
 
         Returns
         -------
-        problem : SpecProblem, the message located at the field
+        problem : SpecProblem
+            SpecProblem, the message located at the field
         """
         return _problem(self.path, self.source, path, message)
 
@@ -110,12 +118,15 @@ def load_spec(path: str | os.PathLike[str], extends_root: str | os.PathLike[str]
 
     Parameters
     ----------
-    path : the spec file, or ``-`` for standard input
-    extends_root : the folder ``extends`` may name files inside; None for the spec's own
+    path
+        the spec file, or ``-`` for standard input
+    extends_root
+        the folder ``extends`` may name files inside; None for the spec's own
 
     Returns
     -------
-    loaded : LoadedSpec, the validated spec with where each of its fields was written
+    loaded : LoadedSpec
+        LoadedSpec, the validated spec with where each of its fields was written
     """
     from hydrocreep.model.arguments import path as checked_path
 
@@ -132,13 +143,17 @@ def parse_spec(text: str, file: str = "<spec>", extends_root: str | os.PathLike[
 
     Parameters
     ----------
-    text : the spec's YAML
-    file : its name, for messages and as the anchor of ``extends``
-    extends_root : the folder ``extends`` may name files inside; None for the folder of ``file``
+    text
+        the spec's YAML
+    file
+        its name, for messages and as the anchor of ``extends``
+    extends_root
+        the folder ``extends`` may name files inside; None for the folder of ``file``
 
     Returns
     -------
-    loaded : LoadedSpec, the validated spec with where each of its fields was written
+    loaded : LoadedSpec
+        LoadedSpec, the validated spec with where each of its fields was written
     """
     root = os.fspath(extends_root) if extends_root is not None else os.path.dirname(file) or "."
     data, source = _document(text, file, None, root)
@@ -285,11 +300,13 @@ def distinct_degrees(*radians: float) -> list[str]:
 
     Parameters
     ----------
-    *radians : the angles, [rad]
+    *radians
+        the angles, [rad]
 
     Returns
     -------
-    texts : each angle in degrees, with its unit (``100 deg``)
+    texts : list[str]
+        each angle in degrees, with its unit (``100 deg``)
     """
     values = [math.degrees(value) for value in radians]
     for digits in range(6, 18):
@@ -304,11 +321,13 @@ def cross_check(spec: DesignSpec) -> list[tuple[tuple[str | int, ...], str]]:
 
     Parameters
     ----------
-    spec : DesignSpec, the validated spec
+    spec
+        DesignSpec, the validated spec
 
     Returns
     -------
-    problems : ``(path, message)`` of each check that fails
+    problems : list[tuple[tuple[str | int, ...], str]]
+        ``(path, message)`` of each check that fails
     """
     found: list[tuple[tuple[str | int, ...], str]] = []
     from hydrocreep.model.validity import SWASH_LIMIT, WRAP_SUM, joint_reasons
@@ -436,13 +455,17 @@ def validation_problems(error: ValidationError, file: str, source: SourceMap) ->
 
     Parameters
     ----------
-    error : pydantic's ValidationError
-    file : the spec file's name
-    source : SourceMap, the line of every key
+    error
+        pydantic's ValidationError
+    file
+        the spec file's name
+    source
+        SourceMap, the line of every key
 
     Returns
     -------
-    problems : list of SpecProblem, one a mistake
+    problems : list[SpecProblem]
+        list of SpecProblem, one a mistake
     """
     items = [(_located_path(item), item) for item in error.errors(include_url=False)]
     # A misspelt key shows up twice: as unknown, and its right spelling as missing. Say it once.

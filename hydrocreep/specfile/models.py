@@ -64,11 +64,13 @@ def nested_model(annotation: Any) -> type[BaseModel] | None:
 
     Parameters
     ----------
-    annotation : a field's type annotation
+    annotation
+        a field's type annotation
 
     Returns
     -------
-    model : the spec model inside it; None where there is none
+    model : type[BaseModel] | None
+        the spec model inside it; None where there is none
     """
     if isinstance(annotation, type) and issubclass(annotation, BaseModel):
         return annotation
@@ -85,12 +87,15 @@ def field_adapter(model: type[BaseModel], name: str) -> TypeAdapter[Any]:
 
     Parameters
     ----------
-    model : the spec model
-    name : the field's name
+    model
+        the spec model
+    name
+        the field's name
 
     Returns
     -------
-    adapter : TypeAdapter that validates a value of the field (its value SI)
+    adapter : TypeAdapter[Any]
+        TypeAdapter that validates a value of the field (its value SI)
     """
     info = model.model_fields[name]
     annotation: Any = Annotated[(info.annotation, *info.metadata)] if info.metadata else info.annotation
@@ -166,7 +171,8 @@ class AdviseSpec(SpecModel):
 
         Returns
         -------
-        bounds : path -> ``(min, max)`` in the quantity's SI unit
+        bounds : dict[str, tuple[float, float]]
+            path -> ``(min, max)`` in the quantity's SI unit
         """
         found = {}
         for path, pair in self.bounds.items():
@@ -209,11 +215,13 @@ class ToleranceSpec(SpecModel):
 
         Parameters
         ----------
-        path : the field's dotted path
+        path
+            the field's dotted path
 
         Returns
         -------
-        tolerance : Tolerance, the field's distribution, SI
+        tolerance : Any
+            Tolerance, the field's distribution, SI
         """
         from hydrocreep.specfile.tolerances import tolerance_from_spec
 
@@ -290,7 +298,8 @@ class DesignSpec(SpecModel):
 
         Returns
         -------
-        tolerances : list of Tolerance, SI
+        tolerances : list[Any]
+            list of Tolerance, SI
         """
         from hydrocreep.errors import InputError
 
@@ -307,7 +316,8 @@ class DesignSpec(SpecModel):
 
         Returns
         -------
-        temperatures : each point's oil temperature, [K], shape (points,); None as above
+        temperatures : np.ndarray | None
+            each point's oil temperature, [K], shape (points,); None as above
         """
         if not self.fluid.temperature_dependent:
             return None
@@ -319,7 +329,8 @@ class DesignSpec(SpecModel):
 
         Returns
         -------
-        transformer : Transformer, the machine (SI)
+        transformer : Transformer
+            Transformer, the machine (SI)
         """
         values: dict[str, Any] = {}
         for name, parts in _TRANSFORMER_PATHS:
@@ -334,13 +345,17 @@ class DesignSpec(SpecModel):
 
         Parameters
         ----------
-        index : the operating point, numbered from 0
+        index
+            the operating point, numbered from 0
 
         Returns
         -------
-        transformer : Transformer, the machine (SI)
-        fluid : Fluid, the oil at the point (SI)
-        conditions : OperatingConditions, the point (SI)
+        transformer : Transformer
+            Transformer, the machine (SI)
+        fluid : Fluid
+            Fluid, the oil at the point (SI)
+        conditions : OperatingConditions
+            OperatingConditions, the point (SI)
         """
         point = self.operating_points[index]
         return (self.transformer_design(), self.fluid_properties(index),
@@ -353,11 +368,13 @@ class DesignSpec(SpecModel):
 
         Parameters
         ----------
-        index : the operating point, numbered from 0; None for every point
+        index
+            the operating point, numbered from 0; None for every point
 
         Returns
         -------
-        fluid : Fluid, the oil (SI): one viscosity a point, or the point's
+        fluid : Fluid
+            Fluid, the oil (SI): one viscosity a point, or the point's
         """
         if not self.fluid.temperature_dependent:
             assert self.fluid.viscosity is not None  # a fluid without temperatures gives it (validated)
@@ -372,7 +389,8 @@ class DesignSpec(SpecModel):
 
         Returns
         -------
-        points : list of ThrottlePoint, one a point (SI); empty without a throttle
+        points : list[Any]
+            list of ThrottlePoint, one a point (SI); empty without a throttle
         """
         if self.load.type != "throttle":
             return []
@@ -391,11 +409,13 @@ class DesignSpec(SpecModel):
 
         Parameters
         ----------
-        index : the operating point, numbered from 0
+        index
+            the operating point, numbered from 0
 
         Returns
         -------
-        Q_B : the point's load flow, [m^3/s]
+        Q_B : float
+            the point's load flow, [m^3/s]
         """
         given = self.operating_points[index].load_flow
         if self.load.type != "throttle" and given is not None:
@@ -407,7 +427,8 @@ class DesignSpec(SpecModel):
 
         Returns
         -------
-        Q_B : each point's load flow, [m^3/s], shape (points,)
+        Q_B : np.ndarray
+            each point's load flow, [m^3/s], shape (points,)
         """
         throttles = self.throttle_points()
         if throttles:
@@ -420,7 +441,8 @@ class DesignSpec(SpecModel):
 
         Returns
         -------
-        conditions : OperatingConditions, every point (SI), arrays of shape (points,)
+        conditions : OperatingConditions
+            OperatingConditions, every point (SI), arrays of shape (points,)
         """
         points = self.operating_points
         return OperatingConditions(
@@ -436,7 +458,8 @@ class DesignSpec(SpecModel):
 
         Returns
         -------
-        P_T : each point's tank pressure, [Pa], shape (points,); or 0.0
+        P_T : np.ndarray | float
+            each point's tank pressure, [Pa], shape (points,); or 0.0
         """
         given = [p.tank_pressure for p in self.operating_points]
         if all(value is None for value in given):
@@ -449,9 +472,12 @@ class DesignSpec(SpecModel):
 
         Returns
         -------
-        transformer : Transformer, the machine (SI; with a throttle its leakage coefficient linearised, one a point)
-        fluid : Fluid, the oil (SI)
-        conditions : OperatingConditions, every point (SI; a throttle's as its constant demand)
+        transformer : Transformer
+            Transformer, the machine (SI; with a throttle its leakage coefficient linearised, one a point)
+        fluid : Fluid
+            Fluid, the oil (SI)
+        conditions : OperatingConditions
+            OperatingConditions, every point (SI; a throttle's as its constant demand)
         """
         transformer, fluid, conditions = self.transformer_design(), self.fluid_properties(), self.operating_conditions()
         throttles = self.throttle_points()
@@ -470,11 +496,13 @@ def path_validator(path: str) -> Any:
 
     Parameters
     ----------
-    path : the field's dotted path
+    path
+        the field's dotted path
 
     Returns
     -------
-    validator : TypeAdapter that validates a value of the field (its value SI)
+    validator : Any
+        TypeAdapter that validates a value of the field (its value SI)
     """
     parts = path.split(".")
     if parts[0] == "operating_points":
@@ -490,13 +518,17 @@ def field_value(path: str, text: str, error: type[Exception] = InputError) -> fl
 
     Parameters
     ----------
-    path : the field's dotted path
-    text : the value as written, with its unit
-    error : the exception raised for a value the field refuses
+    path
+        the field's dotted path
+    text
+        the value as written, with its unit
+    error
+        the exception raised for a value the field refuses
 
     Returns
     -------
-    value : in the field's SI unit
+    value : float
+        in the field's SI unit
     """
     from pydantic import ValidationError
 

@@ -40,11 +40,13 @@ def number_problem(text: str) -> str | None:
 
     Parameters
     ----------
-    text : the text of a number
+    text
+        the text of a number
 
     Returns
     -------
-    problem : why it is refused; None where it is not
+    problem : str | None
+        why it is refused; None where it is not
     """
     foreign = next((c for c in text if c.isdecimal() and not c.isascii()), None)
     if foreign is not None:
@@ -62,11 +64,13 @@ def read_number(text: str) -> float:
 
     Parameters
     ----------
-    text : the text of a number
+    text
+        the text of a number
 
     Returns
     -------
-    number : its value
+    number : float
+        its value
 
     Examples
     --------

@@ -17,12 +17,15 @@ def closest_name(written: str, known: list[str]) -> str | None:
 
     Parameters
     ----------
-    written : the name as written
-    known : the names it may have meant
+    written
+        the name as written
+    known
+        the names it may have meant
 
     Returns
     -------
-    name : the closest; None where none is close enough
+    name : str | None
+        the closest; None where none is close enough
     """
     import difflib
 
@@ -35,12 +38,15 @@ def no_point_message(point: str, names: list[str]) -> str:
 
     Parameters
     ----------
-    point : the point's name as written
-    names : the spec's point names
+    point
+        the point's name as written
+    names
+        the spec's point names
 
     Returns
     -------
-    message : the message
+    message : str
+        the message
     """
     meant = closest_name(point, names)
     hint = f"; did you mean {meant!r}?" if meant is not None else ""
@@ -52,11 +58,13 @@ def describe_value(value: Any) -> str:
 
     Parameters
     ----------
-    value : a YAML value
+    value
+        a YAML value
 
     Returns
     -------
-    text : the value as a message shows it
+    text : str
+        the value as a message shows it
     """
     if value is None:
         return "nothing"
@@ -74,11 +82,13 @@ def format_field(path: tuple[str | int, ...]) -> str:
 
     Parameters
     ----------
-    path : the field's keys and indices from the spec's root
+    path
+        the field's keys and indices from the spec's root
 
     Returns
     -------
-    text : the field's dotted path
+    text : str
+        the field's dotted path
     """
     text = ""
     for part in path:
@@ -95,16 +105,23 @@ class SpecProblem:
 
     Attributes
     ----------
-    file : path of the spec as given
-    line : 1-based line of the offending key (or of its parent, for a missing key); None when
+    file
+        path of the spec as given
+    line
+        1-based line of the offending key (or of its parent, for a missing key); None when
         the problem concerns the file as a whole
-    field : dotted path of the field (``transformer.pistons``); empty for the whole file
-    message : what is wrong and what is expected
-    omitted : for the last line of a capped list (``... and 21 more``), how many problems it
+    field
+        dotted path of the field (``transformer.pistons``); empty for the whole file
+    message
+        what is wrong and what is expected
+    omitted
+        for the last line of a capped list (``... and 21 more``), how many problems it
         stands for; 0 for a problem itself
-    column : 1-based column where the problem starts on its line, when known (a YAML syntax
+    column
+        1-based column where the problem starts on its line, when known (a YAML syntax
         error); shown as ``file:line:column``, the form editors jump to
-    source_line : the text of that line, shown under the problem with a caret at the column
+    source_line
+        the text of that line, shown under the problem with a caret at the column
     """
 
     file: str
@@ -128,11 +145,13 @@ def pointed_excerpt(problem: SpecProblem) -> list[str]:
 
     Parameters
     ----------
-    problem : SpecProblem, a located problem
+    problem
+        SpecProblem, a located problem
 
     Returns
     -------
-    lines : the source line and the caret line; empty where not known
+    lines : list[str]
+        the source line and the caret line; empty where not known
     """
     from hydrocreep.specfile.safe_text import printable
 
@@ -170,10 +189,12 @@ def problem_count(problems: list[SpecProblem]) -> int:
 
     Parameters
     ----------
-    problems : list of SpecProblem
+    problems
+        list of SpecProblem
 
     Returns
     -------
-    count : the number of problems, [-]
+    count : int
+        the number of problems, [-]
     """
     return sum(problem.omitted or 1 for problem in problems)

@@ -40,12 +40,15 @@ def replace_values(text: str, replacements: Mapping[str, Replacement]) -> str:
 
     Parameters
     ----------
-    text : the spec's YAML
-    replacements : dotted path -> Replacement, the value written there
+    text
+        the spec's YAML
+    replacements
+        dotted path -> Replacement, the value written there
 
     Returns
     -------
-    text : the YAML with the values replaced, its comments and layout kept
+    text : str
+        the YAML with the values replaced, its comments and layout kept
     """
     from ruamel.yaml import YAML
     from ruamel.yaml.util import load_yaml_guess_indent

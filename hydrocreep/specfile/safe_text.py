@@ -30,12 +30,15 @@ def printable(text: str, keep_newlines: bool = False) -> str:
 
     Parameters
     ----------
-    text : any text
-    keep_newlines : whether CR and LF are kept as they are
+    text
+        any text
+    keep_newlines
+        whether CR and LF are kept as they are
 
     Returns
     -------
-    text : the text with its control characters escaped
+    text : str
+        the text with its control characters escaped
 
     Examples
     --------
@@ -51,12 +54,15 @@ def excerpt(text: str, limit: int = 40) -> str:
 
     Parameters
     ----------
-    text : text read from a file
-    limit : most characters kept, [-]
+    text
+        text read from a file
+    limit
+        most characters kept, [-]
 
     Returns
     -------
-    text : the escaped excerpt
+    text : str
+        the escaped excerpt
     """
     shown = printable(text)
     return shown if len(shown) <= limit else shown[: limit - 1] + "…"
@@ -81,11 +87,13 @@ def markdown_text(text: str) -> str:
 
     Parameters
     ----------
-    text : any text
+    text
+        any text
 
     Returns
     -------
-    text : the text, escaped for Markdown
+    text : str
+        the text, escaped for Markdown
     """
     escaped = _MARKDOWN_PUNCTUATION.sub(r"\\\1", printable(text).replace("\t", " "))
     return _AUTOLINKED.sub(lambda match: match.group() + ZERO_WIDTH_SPACE, escaped)
@@ -97,11 +105,13 @@ def markdown_code(text: str) -> str:
 
     Parameters
     ----------
-    text : any text
+    text
+        any text
 
     Returns
     -------
-    code : the inline code span
+    code : str
+        the inline code span
     """
     text = printable(text).replace("|", "\\|")
     longest = max((len(run) for run in re.findall("`+", text)), default=0)
@@ -121,11 +131,13 @@ def spreadsheet_text(text: str) -> str:
 
     Parameters
     ----------
-    text : any text
+    text
+        any text
 
     Returns
     -------
-    cell : the text for a CSV cell
+    cell : str
+        the text for a CSV cell
 
     Examples
     --------

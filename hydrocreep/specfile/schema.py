@@ -32,7 +32,8 @@ def spec_json_schema() -> dict[str, Any]:
 
     Returns
     -------
-    schema : the JSON Schema, as JSON data
+    schema : dict[str, Any]
+        the JSON Schema, as JSON data
     """
     from hydrocreep.specfile.models import DesignSpec
 

@@ -99,11 +99,13 @@ class Tolerance:
 
         Parameters
         ----------
-        nominal : the field's nominal value, SI
+        nominal
+            the field's nominal value, SI
 
         Returns
         -------
-        scale : the absolute width, SI; ln f, [-], for a lognormal
+        scale : float
+            the absolute width, SI; ln f, [-], for a lognormal
         """
         if self.kind == "lognormal":
             return math.log(self.width)
@@ -114,12 +116,15 @@ class Tolerance:
 
         Parameters
         ----------
-        u : uniform numbers in (0, 1), [-]
-        nominal : the field's nominal value, SI
+        u
+            uniform numbers in (0, 1), [-]
+        nominal
+            the field's nominal value, SI
 
         Returns
         -------
-        values : the field's values, SI; of the shape of ``u``
+        values : FloatArray
+            the field's values, SI; of the shape of ``u``
         """
         from scipy.special import ndtr, ndtri
 
@@ -148,7 +153,8 @@ class Tolerance:
 
         Parameters
         ----------
-        nominal : the field's nominal value, SI
+        nominal
+            the field's nominal value, SI
         """
         if (self.relative or self.kind == "lognormal") and not nominal > 0:
             raise DrawError(self.path, f"a relative width or a lognormal needs a positive nominal value; the "
@@ -189,12 +195,15 @@ def tolerance_from_spec(path: str, spec: Mapping[str, Any]) -> Tolerance:
 
     Parameters
     ----------
-    path : the field's dotted path
-    spec : the entry's keys and values, as written
+    path
+        the field's dotted path
+    spec
+        the entry's keys and values, as written
 
     Returns
     -------
-    tolerance : Tolerance, the field's distribution, SI
+    tolerance : Tolerance
+        Tolerance, the field's distribution, SI
     """
     if path not in TOLERABLE:
         import difflib

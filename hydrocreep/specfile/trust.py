@@ -24,13 +24,17 @@ def assessment_problems(loaded: LoadedSpec, a: CreepAssessment, points: Sequence
 
     Parameters
     ----------
-    loaded : LoadedSpec, the spec the points are of
-    a : CreepAssessment, the closed form at the points
-    points : the spec's point of each entry of ``a``, numbered from 0
+    loaded
+        LoadedSpec, the spec the points are of
+    a
+        CreepAssessment, the closed form at the points
+    points
+        the spec's point of each entry of ``a``, numbered from 0
 
     Returns
     -------
-    problems : list of SpecProblem, one a point without a trustworthy verdict
+    problems : list[SpecProblem]
+        list of SpecProblem, one a point without a trustworthy verdict
     """
     reasons = {reason.path: np.atleast_1d(reason.mask) for reason in check_assessment(a).reasons}
     overflow, too_fast = reasons[OVERFLOW], reasons[TOO_FAST]

@@ -92,11 +92,13 @@ def unit_pattern(dimension: str) -> str:
 
     Parameters
     ----------
-    dimension : a name of :data:`~hydrocreep.specfile.units.DIMENSIONS`
+    dimension
+        a name of :data:`~hydrocreep.specfile.units.DIMENSIONS`
 
     Returns
     -------
-    pattern : the regular expression
+    pattern : str
+        the regular expression
     """
     return "(" + "|".join("".join(_token_pattern(token) for token in form) for form in _FORMS[dimension]) + ")"
 
@@ -109,11 +111,13 @@ def covering_spellings(dimension: str) -> list[str]:
 
     Parameters
     ----------
-    dimension : a name of :data:`~hydrocreep.specfile.units.DIMENSIONS`
+    dimension
+        a name of :data:`~hydrocreep.specfile.units.DIMENSIONS`
 
     Returns
     -------
-    spellings : the unit spellings
+    spellings : list[str]
+        the unit spellings
     """
     found: list[str] = []
     for form in _FORMS[dimension]:

@@ -78,11 +78,15 @@ class Dimension:
 
     Attributes
     ----------
-    name : what it is called in messages ("length")
-    pint_dimension : pint's dimensionality string ("[length]"); "" for angles, which pint
+    name
+        what it is called in messages ("length")
+    pint_dimension
+        pint's dimensionality string ("[length]"); "" for angles, which pint
         counts as dimensionless
-    si_unit : the SI unit values are converted to
-    example : a valid value, shown in messages
+    si_unit
+        the SI unit values are converted to
+    example
+        a valid value, shown in messages
     """
 
     name: str
@@ -147,7 +151,8 @@ def registry() -> pint.UnitRegistry[Any]:
 
     Returns
     -------
-    registry : pint's UnitRegistry
+    registry : pint.UnitRegistry[Any]
+        pint's UnitRegistry
     """
     import pint
 
@@ -168,12 +173,15 @@ def parse_quantity(text: Any, dimension: Dimension) -> float:
 
     Parameters
     ----------
-    text : the value as written, a number and a unit
-    dimension : Dimension, the quantity's dimension
+    text
+        the value as written, a number and a unit
+    dimension
+        Dimension, the quantity's dimension
 
     Returns
     -------
-    value : in the dimension's SI unit
+    value : float
+        in the dimension's SI unit
 
     Examples
     --------
@@ -197,13 +205,17 @@ def unit_conversion(unit: str, dimension: Dimension) -> tuple[float, float]:
 
     Parameters
     ----------
-    unit : a unit expression
-    dimension : Dimension, the quantity's dimension
+    unit
+        a unit expression
+    dimension
+        Dimension, the quantity's dimension
 
     Returns
     -------
-    scale : SI per unit
-    offset : in the SI unit
+    scale : float
+        SI per unit
+    offset : float
+        in the SI unit
 
     Examples
     --------
@@ -249,13 +261,17 @@ def split_quantity(text: str, dimension: Dimension) -> tuple[str, str]:
 
     Parameters
     ----------
-    text : the value as written
-    dimension : Dimension, the quantity's dimension
+    text
+        the value as written
+    dimension
+        Dimension, the quantity's dimension
 
     Returns
     -------
-    number : the number's text
-    unit : the unit's text
+    number : str
+        the number's text
+    unit : str
+        the unit's text
     """
     example = f"such as '{dimension.example}'"
     if "," in text:
@@ -300,12 +316,15 @@ def split_range(text: str) -> tuple[str, str]:
 
     Parameters
     ----------
-    text : the range as written
+    text
+        the range as written
 
     Returns
     -------
-    low : the lower end's text, with its unit
-    high : the upper end's text, with its unit
+    low : str
+        the lower end's text, with its unit
+    high : str
+        the upper end's text, with its unit
 
     Examples
     --------
@@ -331,12 +350,15 @@ def exact_number(number: str, text: str) -> Fraction:
 
     Parameters
     ----------
-    number : the number's text
-    text : the value as written, for the message
+    number
+        the number's text
+    text
+        the value as written, for the message
 
     Returns
     -------
-    number : the exact fraction
+    number : Fraction
+        the exact fraction
     """
     try:
         return Fraction(number)
@@ -388,13 +410,17 @@ def parse_with_pint(text: str, dimension: Dimension, shown: str | None = None) -
 
     Parameters
     ----------
-    text : the value as pint reads it
-    dimension : Dimension, the quantity's dimension
-    shown : the value as the user wrote it; None for ``text``
+    text
+        the value as pint reads it
+    dimension
+        Dimension, the quantity's dimension
+    shown
+        the value as the user wrote it; None for ``text``
 
     Returns
     -------
-    value : in the dimension's SI unit
+    value : float
+        in the dimension's SI unit
     """
     import pint
 

@@ -157,11 +157,13 @@ class SourceMap:
 
         Parameters
         ----------
-        path : the field's keys and indices from the document's root
+        path
+            the field's keys and indices from the document's root
 
         Returns
         -------
-        location : ``(file, line)``, the line from 1; None where nothing on the path is located
+        location : tuple[str, int] | None
+            ``(file, line)``, the line from 1; None where nothing on the path is located
         """
         for end in range(len(path), -1, -1):
             location = self.locations.get(tuple(path[:end]))
@@ -174,11 +176,13 @@ class SourceMap:
 
         Parameters
         ----------
-        path : the field's keys and indices from the document's root
+        path
+            the field's keys and indices from the document's root
 
         Returns
         -------
-        line : the line, from 1; None where nothing on the path is located
+        line : int | None
+            the line, from 1; None where nothing on the path is located
         """
         location = self.location_of(path)
         return location[1] if location is not None else None
@@ -189,11 +193,13 @@ class SourceMap:
 
         Parameters
         ----------
-        prefixes : the paths whose locations go
+        prefixes
+            the paths whose locations go
 
         Returns
         -------
-        source : SourceMap, without them
+        source : SourceMap
+            SourceMap, without them
         """
         if not prefixes:
             return self
@@ -208,11 +214,13 @@ class SourceMap:
 
         Parameters
         ----------
-        child : SourceMap, the child spec's
+        child
+            SourceMap, the child spec's
 
         Returns
         -------
-        source : SourceMap, both, the child's winning
+        source : SourceMap
+            SourceMap, both, the child's winning
         """
         return SourceMap({**self.locations, **child.locations})
 
@@ -225,11 +233,13 @@ def is_spec_name(name: str) -> bool:
 
     Parameters
     ----------
-    name : a file name
+    name
+        a file name
 
     Returns
     -------
-    spec : whether it is a spec's
+    spec : bool
+        whether it is a spec's
     """
     return name.lower().endswith(SPEC_SUFFIXES)
 
@@ -251,12 +261,15 @@ def read_stdin(name: str, kind: TextKind = SPEC_TEXT) -> str:
 
     Parameters
     ----------
-    name : the text's name, for messages
-    kind : TextKind, what the text is, for its limit and its messages
+    name
+        the text's name, for messages
+    kind
+        TextKind, what the text is, for its limit and its messages
 
     Returns
     -------
-    text : the text read
+    text : str
+        the text read
     """
     import sys
 
@@ -271,12 +284,15 @@ def read_text(path: str | os.PathLike[str], kind: TextKind = SPEC_TEXT) -> str:
 
     Parameters
     ----------
-    path : the file
-    kind : TextKind, what the file is, for its limit and its messages
+    path
+        the file
+    kind
+        TextKind, what the file is, for its limit and its messages
 
     Returns
     -------
-    text : the text read
+    text : str
+        the text read
     """
     name = os.fspath(path)
 
@@ -331,13 +347,17 @@ def parse_yaml(text: str, file: str) -> tuple[Any, SourceMap]:
 
     Parameters
     ----------
-    text : one YAML document
-    file : its name, for messages
+    text
+        one YAML document
+    file
+        its name, for messages
 
     Returns
     -------
-    data : the document as dicts, lists and scalars
-    source : SourceMap, the line of every key
+    data : Any
+        the document as dicts, lists and scalars
+    source : SourceMap
+        SourceMap, the line of every key
     """
     try:
         return _parse(text, file, _SpecLoader)
@@ -367,13 +387,17 @@ def syntax_problem(text: str, file: str, error: yaml.MarkedYAMLError) -> SpecPro
 
     Parameters
     ----------
-    text : the YAML document
-    file : its name, for messages
-    error : the YAML parser's error
+    text
+        the YAML document
+    file
+        its name, for messages
+    error
+        the YAML parser's error
 
     Returns
     -------
-    problem : SpecProblem, the error located where the mistake is
+    problem : SpecProblem
+        SpecProblem, the error located where the mistake is
     """
     missing_colon = error.context == "while scanning a simple key" and error.context_mark is not None
     mark = error.context_mark if missing_colon else error.problem_mark or error.context_mark

@@ -92,13 +92,17 @@ def field_limits(path: str, wrap_angle_T: FloatArray | float) -> tuple[FloatArra
 
     Parameters
     ----------
-    path : the spec path of the field (``transformer.rotor_inertia``)
-    wrap_angle_T : alpha_T, port T's wrap angle (Eq. 1), [rad], a float or one a point
+    path
+        the spec path of the field (``transformer.rotor_inertia``)
+    wrap_angle_T
+        alpha_T, port T's wrap angle (Eq. 1), [rad], a float or one a point
 
     Returns
     -------
-    low : the interval's lower end, SI as the spec writes the field, of the shape of ``wrap_angle_T``
-    high : its upper end, likewise
+    low : FloatArray
+        the interval's lower end, SI as the spec writes the field, of the shape of ``wrap_angle_T``
+    high : FloatArray
+        its upper end, likewise
     """
     q = BY_PATH[path]
     inward = 1e-9
@@ -129,16 +133,23 @@ def advise(
 
     Parameters
     ----------
-    transformer : Transformer, the machine (SI, scalar fields)
-    fluid : Fluid, the oil (SI)
-    conditions : OperatingConditions, one operating point (SI)
-    gate : the ``min_margin`` the suggestions reach, [-]
-    parameters : the spec paths advice may change
-    bounds : spec path -> (low, high), a parameter's range, SI as the spec writes it; None: the field's limits
+    transformer
+        Transformer, the machine (SI, scalar fields)
+    fluid
+        Fluid, the oil (SI)
+    conditions
+        OperatingConditions, one operating point (SI)
+    gate
+        the ``min_margin`` the suggestions reach, [-]
+    parameters
+        the spec paths advice may change
+    bounds
+        spec path -> (low, high), a parameter's range, SI as the spec writes it; None: the field's limits
 
     Returns
     -------
-    suggestions : list of Suggestion, smallest relative change first
+    suggestions : list[Suggestion]
+        list of Suggestion, smallest relative change first
     """
     return advise_points(transformer, fluid, conditions, np.array([gate]), parameters, bounds)[0]
 
@@ -157,16 +168,23 @@ def advise_points(
 
     Parameters
     ----------
-    transformer : Transformer, the machines (SI; fields scalars or arrays of F)
-    fluid : Fluid, the oil (SI)
-    conditions : OperatingConditions, the F operating points (SI)
-    gates : each point's ``min_margin``, [-], shape (F,)
-    parameters : the spec paths advice may change
-    bounds : spec path -> (low, high), a parameter's range, SI as the spec writes it; None: the field's limits
+    transformer
+        Transformer, the machines (SI; fields scalars or arrays of F)
+    fluid
+        Fluid, the oil (SI)
+    conditions
+        OperatingConditions, the F operating points (SI)
+    gates
+        each point's ``min_margin``, [-], shape (F,)
+    parameters
+        the spec paths advice may change
+    bounds
+        spec path -> (low, high), a parameter's range, SI as the spec writes it; None: the field's limits
 
     Returns
     -------
-    suggestions : list, one a point, of lists of Suggestion, smallest relative change first
+    suggestions : list[list[Suggestion]]
+        list, one a point, of lists of Suggestion, smallest relative change first
     """
     import dataclasses
 

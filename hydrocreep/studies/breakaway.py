@@ -92,13 +92,17 @@ def estimate_breakaway(spec: DesignSpec, files: Sequence[str | os.PathLike[str]]
 
     Parameters
     ----------
-    spec : DesignSpec, the validated spec
-    files : the rig runs' CSV files
-    point : the operating point the runs were taken at; None: the spec's first
+    spec
+        DesignSpec, the validated spec
+    files
+        the rig runs' CSV files
+    point
+        the operating point the runs were taken at; None: the spec's first
 
     Returns
     -------
-    estimate : BreakawayEstimate, T_s's mean, spread and range over the runs, [N*m]
+    estimate : BreakawayEstimate
+        BreakawayEstimate, T_s's mean, spread and range over the runs, [N*m]
     """
     from hydrocreep.model.assessment import assess_points
 
@@ -123,14 +127,19 @@ def breakaway_spec_text(text: str, estimate: BreakawayEstimate, files: Sequence[
 
     Parameters
     ----------
-    text : the spec's text
-    estimate : BreakawayEstimate, the T_s to write, [N*m]
-    files : the runs' files, named in the comment
-    date : the day of the estimate (ISO), named in the comment
+    text
+        the spec's text
+    estimate
+        BreakawayEstimate, the T_s to write, [N*m]
+    files
+        the runs' files, named in the comment
+    date
+        the day of the estimate (ISO), named in the comment
 
     Returns
     -------
-    text : the spec's text with the new T_s
+    text : str
+        the spec's text with the new T_s
     """
     from hydrocreep.specfile.rewrite import Replacement, replace_values
 

@@ -42,12 +42,15 @@ def chunk_mapper(workers: int | None = None, scheduler: str | None = None
 
     Parameters
     ----------
-    workers : the number of local worker processes (1 to 256), or None
-    scheduler : the address of a Dask scheduler (``tcp://HOST:8786``), or None; exactly one of the two
+    workers
+        the number of local worker processes (1 to 256), or None
+    scheduler
+        the address of a Dask scheduler (``tcp://HOST:8786``), or None; exactly one of the two
 
     Yields
     ------
-    map_chunks : ``map_chunks(function, arguments, progress)``, the results of ``function(*arguments[k])`` in the order of k
+    map_chunks : Callable[[Callable[..., Any], Sequence[tuple[Any, ...]], Any], list[Any]]
+        ``map_chunks(function, arguments, progress)``, the results of ``function(*arguments[k])`` in the order of k
     """
     if (workers is None) == (scheduler is None):
         raise InputError("give either --workers N or --scheduler ADDRESS")

@@ -56,13 +56,17 @@ def derived_displacements(spec: Any, maps: Sequence[SteadyMap], uncertainty: Unc
 
     Parameters
     ----------
-    spec : the spec, anything :func:`hydrocreep.specfile.coercion.as_design_spec` takes
-    maps : the steady-state maps
-    uncertainty : Uncertainty, the readings' standard uncertainty
+    spec
+        the spec, anything :func:`hydrocreep.specfile.coercion.as_design_spec` takes
+    maps
+        the steady-state maps
+    uncertainty
+        Uncertainty, the readings' standard uncertainty
 
     Returns
     -------
-    displacements : list of DerivedDisplacement, [m^3/rev], in the order of the angles
+    displacements : list[DerivedDisplacement]
+        list of DerivedDisplacement, [m^3/rev], in the order of the angles
     """
     from hydrocreep.model import geometry
     from hydrocreep.studies.map_fit import viscosities

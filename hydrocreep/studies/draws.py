@@ -70,11 +70,13 @@ def chunk_sizes(samples: int) -> list[int]:
 
     Parameters
     ----------
-    samples : the number of draws
+    samples
+        the number of draws
 
     Returns
     -------
-    sizes : list of the chunks' sizes, in draws
+    sizes : list[int]
+        list of the chunks' sizes, in draws
     """
     full, rest = divmod(samples, CHUNK)
     return [CHUNK] * full + ([rest] if rest else [])
@@ -90,17 +92,25 @@ def uniform_chunk(sampler: Sampler, seed: int, index: int, size: int, dimensions
 
     Parameters
     ----------
-    sampler : Sampler, ``random``, ``sobol`` or ``lhs``
-    seed : the study's seed
-    index : the chunk's index
-    size : the chunk's size, in draws
-    dimensions : the number of toleranced fields
-    block : the chunk's rows of the Latin hypercube (``lhs``), or None
-    start : the first row drawn
+    sampler
+        Sampler, ``random``, ``sobol`` or ``lhs``
+    seed
+        the study's seed
+    index
+        the chunk's index
+    size
+        the chunk's size, in draws
+    dimensions
+        the number of toleranced fields
+    block
+        the chunk's rows of the Latin hypercube (``lhs``), or None
+    start
+        the first row drawn
 
     Returns
     -------
-    u : uniform numbers in (0, 1), [-], shape (size - start, dimensions)
+    u : FloatArray
+        uniform numbers in (0, 1), [-], shape (size - start, dimensions)
     """
     rows = size - start
     if sampler == "random":
@@ -128,13 +138,17 @@ def latin_hypercube(seed: int, samples: int, dimensions: int) -> FloatArray:
 
     Parameters
     ----------
-    seed : the study's seed
-    samples : the number of draws
-    dimensions : the number of toleranced fields
+    seed
+        the study's seed
+    samples
+        the number of draws
+    dimensions
+        the number of toleranced fields
 
     Returns
     -------
-    u : uniform numbers in (0, 1), [-], shape (samples, dimensions)
+    u : FloatArray
+        uniform numbers in (0, 1), [-], shape (samples, dimensions)
     """
     from scipy.stats import qmc
 
@@ -171,15 +185,21 @@ def redraws(seed: int, index: int, start: int, stop: int, dimensions: int, point
 
     Parameters
     ----------
-    seed : the study's seed
-    index : the chunk's index
-    start, stop : the chunk's rows drawn, ``start .. stop - 1``
-    dimensions : the number of toleranced fields
-    point : the operating point's index
+    seed
+        the study's seed
+    index
+        the chunk's index
+    start, stop
+        the chunk's rows drawn, ``start .. stop - 1``
+    dimensions
+        the number of toleranced fields
+    point
+        the operating point's index
 
     Returns
     -------
-    redraw : Redraw, ``redraw(attempt, rows)``: fresh uniform numbers in (0, 1) for ``rows``, [-], shape (len(rows), dimensions)
+    redraw : Redraw
+        Redraw, ``redraw(attempt, rows)``: fresh uniform numbers in (0, 1) for ``rows``, [-], shape (len(rows), dimensions)
     """
     def redraw(attempt: int, rows: NDArray[np.intp]) -> FloatArray:
         bits = np.random.PCG64(np.random.SeedSequence(seed, spawn_key=(index, point, attempt + 1, 0x7265)))

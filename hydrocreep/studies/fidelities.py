@@ -25,12 +25,15 @@ def study_fidelity(fidelity: Fidelity | str, study: str = "nameplate") -> Fideli
 
     Parameters
     ----------
-    fidelity : the fidelity asked for (``linear``, ``nonlinear``, ``piston``)
-    study : the study, ``nameplate`` or ``sweep``
+    fidelity
+        the fidelity asked for (``linear``, ``nonlinear``, ``piston``)
+    study
+        the study, ``nameplate`` or ``sweep``
 
     Returns
     -------
-    fidelity : Fidelity, the one the study is computed at
+    fidelity : Fidelity
+        Fidelity, the one the study is computed at
     """
     chosen = mode(Fidelity, fidelity, "fidelity")
     if chosen == Fidelity.PISTON:

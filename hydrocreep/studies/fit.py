@@ -74,11 +74,13 @@ def parameter_path(name: str) -> str:
 
     Parameters
     ----------
-    name : a dotted spec path or the paper's symbol (:data:`ALIASES`: ``J``, ``T_s``...)
+    name
+        a dotted spec path or the paper's symbol (:data:`ALIASES`: ``J``, ``T_s``...)
 
     Returns
     -------
-    path : the dotted spec path
+    path : str
+        the dotted spec path
     """
     from hydrocreep.studies.sweep import parameter_named
 
@@ -135,11 +137,13 @@ def noise_level(speed: FloatArray) -> float:
 
     Parameters
     ----------
-    speed : the sampled rotor speed, [rad/s], shape (samples,)
+    speed
+        the sampled rotor speed, [rad/s], shape (samples,)
 
     Returns
     -------
-    sigma : the noise's standard deviation, [rad/s]
+    sigma : float
+        the noise's standard deviation, [rad/s]
     """
     third = np.diff(np.asarray(speed, dtype=float), 3)
     if third.size == 0:
@@ -213,19 +217,29 @@ def fit_runs(
 
     Parameters
     ----------
-    spec : the spec, anything :func:`hydrocreep.specfile.coercion.as_design_spec` takes
-    runs : the measured runs (MeasuredRun, SI)
-    parameters : dotted spec paths or the symbols of :data:`ALIASES`
-    cavitation : the load's cavitation model; None: the spec's
-    loss : the least squares' loss: ``linear``, ``soft_l1``, ``huber`` or ``cauchy``
-    starts : the number of starting points of the least squares
-    seed : the seed of the starting points but the first
-    fit_breakaway : whether each run's breakaway instant is fitted too (within ±5 ms)
-    progress : ``progress(done, total)``, told each evaluation of the model, or None
+    spec
+        the spec, anything :func:`hydrocreep.specfile.coercion.as_design_spec` takes
+    runs
+        the measured runs (MeasuredRun, SI)
+    parameters
+        dotted spec paths or the symbols of :data:`ALIASES`
+    cavitation
+        the load's cavitation model; None: the spec's
+    loss
+        the least squares' loss: ``linear``, ``soft_l1``, ``huber`` or ``cauchy``
+    starts
+        the number of starting points of the least squares
+    seed
+        the seed of the starting points but the first
+    fit_breakaway
+        whether each run's breakaway instant is fitted too (within ±5 ms)
+    progress
+        ``progress(done, total)``, told each evaluation of the model, or None
 
     Returns
     -------
-    result : FitResult, the fitted values (SI) with their standard errors, correlations and residual
+    result : FitResult
+        FitResult, the fitted values (SI) with their standard errors, correlations and residual
     """
     from hydrocreep.model.parameters import SWEEPABLE
     from hydrocreep.specfile.coercion import as_design_spec
@@ -434,17 +448,25 @@ def identifiability(singular: NDArray[Any], vt: NDArray[Any], noise: float, spre
 
     Parameters
     ----------
-    singular : the Jacobian's singular values, in log units, shape (parameters,)
-    vt : its right singular vectors, one a row, shape (parameters, parameters)
-    noise : the residual's standard deviation, in the residual's unit
-    spread : each parameter's standard error, [log units], shape (parameters,)
-    at_bound : whether each parameter ended at a bound (bool), shape (parameters,)
-    paths : the parameters' spec paths
+    singular
+        the Jacobian's singular values, in log units, shape (parameters,)
+    vt
+        its right singular vectors, one a row, shape (parameters, parameters)
+    noise
+        the residual's standard deviation, in the residual's unit
+    spread
+        each parameter's standard error, [log units], shape (parameters,)
+    at_bound
+        whether each parameter ended at a bound (bool), shape (parameters,)
+    paths
+        the parameters' spec paths
 
     Returns
     -------
-    identifiable : list of the paths the runs decide
-    open : list of the paths they leave open
+    identifiable : list[str]
+        list of the paths the runs decide
+    open : list[str]
+        list of the paths they leave open
     """
     open_directions = [vt[k] for k in range(len(singular))
                        if singular[k] == 0 or noise / singular[k] > IDENTIFIABLE_SPREAD]
@@ -465,14 +487,19 @@ def fitted_spec_text(text: str, result: FitResult, files: Sequence[str], date: s
 
     Parameters
     ----------
-    text : the spec's text
-    result : FitResult, the fitted values (SI)
-    files : the runs' files, named in the comment
-    date : the day of the fit (ISO), named in the comment
+    text
+        the spec's text
+    result
+        FitResult, the fitted values (SI)
+    files
+        the runs' files, named in the comment
+    date
+        the day of the fit (ISO), named in the comment
 
     Returns
     -------
-    text : the spec's text with the fitted values
+    text : str
+        the spec's text with the fitted values
     """
     from hydrocreep.specfile.rewrite import Replacement, replace_values
 
@@ -538,27 +565,36 @@ def fit(spec: Any, runs: str | os.PathLike[str] | MeasuredRun | Sequence[str | o
 
     Parameters
     ----------
-    spec : str, os.PathLike, DesignSpec or mapping
+    spec
+        str, os.PathLike, DesignSpec or mapping
         A path, a spec, a mapping or the SI design objects, as :func:`hydrocreep.judge` takes.
-    runs : path, MeasuredRun or a sequence of them
+    runs
+        path, MeasuredRun or a sequence of them
         Rig runs: CSV files (read below) or runs already read.
-    parameters : str or sequence of str
+    parameters
+        str or sequence of str
         ``"T_s,J"`` or a list: dotted spec paths or the symbols of :data:`ALIASES`.
-    point : str, optional
+    point
+        str, optional
         The operating point the runs were taken at; default: the spec's first.
-    breakaway_time : float, str or pint quantity, optional
+    breakaway_time
+        float, str or pint quantity, optional
         Where the breakaway is in each file (above).
-    cavitation : str, optional
+    cavitation
+        str, optional
         The load's cavitation model; default: the spec's.
-    loss : str
+    loss
+        str
         The least squares' loss: ``linear``, ``soft_l1``, ``huber`` or ``cauchy``.
-    progress : callable, optional
+    progress
+        callable, optional
         ``progress(done, total)``, told each evaluation of the model on the runs, of the most the
         fit can still take (a total that never rises and ends at the evaluations made).
 
     Returns
     -------
     result : FitResult
+        FitResult
         The fitted values in SI with their standard errors, correlations and residual.
 
     Examples

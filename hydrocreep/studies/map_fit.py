@@ -127,11 +127,13 @@ def map_parameter_path(name: str) -> str:
 
     Parameters
     ----------
-    name : a spec path or the paper's symbol (``C_s``, ``C_d``, ``C_f``)
+    name
+        a spec path or the paper's symbol (``C_s``, ``C_d``, ``C_f``)
 
     Returns
     -------
-    path : the dotted spec path
+    path : str
+        the dotted spec path
     """
     path = ALIASES.get(name.strip(), name.strip())
     if path not in MAP_PARAMETERS:
@@ -150,15 +152,21 @@ def fit_maps(spec: Any, maps: Sequence[SteadyMap], parameters: Sequence[str] = (
 
     Parameters
     ----------
-    spec : the spec, anything :func:`hydrocreep.specfile.coercion.as_design_spec` takes
-    maps : the steady-state maps
-    parameters : the coefficients to fit, by symbol or spec path
-    uncertainty : Uncertainty, the readings' standard uncertainty; None: :data:`DEFAULT_UNCERTAINTY`
-    progress : ``progress(done, total)``, told each re-weighted solve, or None
+    spec
+        the spec, anything :func:`hydrocreep.specfile.coercion.as_design_spec` takes
+    maps
+        the steady-state maps
+    parameters
+        the coefficients to fit, by symbol or spec path
+    uncertainty
+        Uncertainty, the readings' standard uncertainty; None: :data:`DEFAULT_UNCERTAINTY`
+    progress
+        ``progress(done, total)``, told each re-weighted solve, or None
 
     Returns
     -------
-    fit : MapFit, the coefficients [-] with their standard errors and correlations
+    fit : MapFit
+        MapFit, the coefficients [-] with their standard errors and correlations
     """
     from hydrocreep.specfile.coercion import as_design_spec
 
@@ -221,12 +229,15 @@ def viscosities(spec: Any, steady: SteadyMap) -> FloatArray:
 
     Parameters
     ----------
-    spec : the spec, anything :func:`hydrocreep.specfile.coercion.as_design_spec` takes
-    steady : SteadyMap, the map
+    spec
+        the spec, anything :func:`hydrocreep.specfile.coercion.as_design_spec` takes
+    steady
+        SteadyMap, the map
 
     Returns
     -------
-    mu : each row's viscosity, [Pa*s], shape (rows,)
+    mu : FloatArray
+        each row's viscosity, [Pa*s], shape (rows,)
     """
     from hydrocreep.model.parameters import BY_PATH, TEMPERATURE
 
@@ -412,13 +423,17 @@ def map_fitted_spec_text(text: str, result: MapFit, date: str) -> str:
 
     Parameters
     ----------
-    text : the spec's text
-    result : MapFit, the fitted coefficients, [-]
-    date : the day of the fit (ISO), named in the comment
+    text
+        the spec's text
+    result
+        MapFit, the fitted coefficients, [-]
+    date
+        the day of the fit (ISO), named in the comment
 
     Returns
     -------
-    text : the spec's text with the fitted coefficients
+    text : str
+        the spec's text with the fitted coefficients
     """
     import os
 
@@ -446,15 +461,21 @@ def fit_map(spec: Any, maps: Any, parameters: str | Sequence[str] = "C_s,C_d,C_f
 
     Parameters
     ----------
-    spec : the spec, a path, a spec or a mapping, as :func:`hydrocreep.judge` takes
-    maps : a CSV path, a map already read or a list of them
-    parameters : ``"C_s,C_d,C_f"`` or a list of symbols or dotted paths
-    uncertainty : the readings' standard uncertainty, as ``--uncertainty`` takes it, or an Uncertainty
-    progress : ``progress(done, total)``, told each re-weighted solve, or None
+    spec
+        the spec, a path, a spec or a mapping, as :func:`hydrocreep.judge` takes
+    maps
+        a CSV path, a map already read or a list of them
+    parameters
+        ``"C_s,C_d,C_f"`` or a list of symbols or dotted paths
+    uncertainty
+        the readings' standard uncertainty, as ``--uncertainty`` takes it, or an Uncertainty
+    progress
+        ``progress(done, total)``, told each re-weighted solve, or None
 
     Returns
     -------
-    fit : MapFit, the coefficients [-] with their standard errors and correlations
+    fit : MapFit
+        MapFit, the coefficients [-] with their standard errors and correlations
 
     Examples
     --------

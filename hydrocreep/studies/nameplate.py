@@ -65,14 +65,19 @@ def rating_ranges(
 
     Parameters
     ----------
-    spec : DesignSpec, the validated spec
-    supply_pressure : ``(min, max)`` of P_A, [Pa], or None
-    swash_angle : ``(min, max)`` of delta, [rad], or None
-    temperature : ``(min, max)`` of the oil temperature, [K], or None
+    spec
+        DesignSpec, the validated spec
+    supply_pressure
+        ``(min, max)`` of P_A, [Pa], or None
+    swash_angle
+        ``(min, max)`` of delta, [rad], or None
+    temperature
+        ``(min, max)`` of the oil temperature, [K], or None
 
     Returns
     -------
-    ranges : RatingRanges, the ranges to rate, SI
+    ranges : RatingRanges
+        RatingRanges, the ranges to rate, SI
     """
     from hydrocreep.errors import InputError
     from hydrocreep.specfile.loader import distinct_degrees
@@ -196,12 +201,15 @@ def breakaway_supply_pressure(transformer: Transformer, swash_angle: FloatArray)
 
     Parameters
     ----------
-    transformer : Transformer, the machine (SI)
-    swash_angle : delta, [rad], shape (angles,)
+    transformer
+        Transformer, the machine (SI)
+    swash_angle
+        delta, [rad], shape (angles,)
 
     Returns
     -------
-    P_A : the breakaway supply pressure at each angle, [Pa], shape (angles,)
+    P_A : FloatArray
+        the breakaway supply pressure at each angle, [Pa], shape (angles,)
     """
     t = transformer
     scale = geometry.displacement_scale(t.piston_count, t.piston_diameter, t.pitch_radius, t.swash_inclination)
@@ -358,27 +366,36 @@ def nameplate_rating(
 
     Parameters
     ----------
-    design, fluid : a :class:`Transformer` and its :class:`Fluid` (SI), or a spec (anything
+    design, fluid
+        a :class:`Transformer` and its :class:`Fluid` (SI), or a spec (anything
         :func:`hydrocreep.specfile.coercion.as_design_spec` takes, ``fluid`` then None)
-    supply_pressure_range : ``(min, max)`` of P_A, [Pa] (equal for a single pressure); default
+    supply_pressure_range
+        ``(min, max)`` of P_A, [Pa] (equal for a single pressure); default
         for a spec: its ``rating:``, else the span of its points
-    swash_angle_range : ``(min, max)`` of delta, [rad]; default as for the pressure
-    temperature_range : ``(min, max)`` of the oil temperature, [K], for a spec whose fluid's
+    swash_angle_range
+        ``(min, max)`` of delta, [rad]; default as for the pressure
+    temperature_range
+        ``(min, max)`` of the oil temperature, [K], for a spec whose fluid's
         viscosity follows temperature: the plate is the worst over it too
-    rows : number of evenly spaced swash angles in the per-angle table (0: none)
-    fidelity : {"nonlinear", "linear"}, as ``nameplate --fidelity``: ``nonlinear`` (the default)
+    rows
+        number of evenly spaced swash angles in the per-angle table (0: none)
+    fidelity
+        {"nonlinear", "linear"}, as ``nameplate --fidelity``: ``nonlinear`` (the default)
         rates the exact engine's creep boundary (docs/derivations.md section 19), the paper's
         closed form then reported beside (:attr:`Rating.closed_form`); ``linear`` the closed form
         (Eq. 35-36). ``piston`` is refused (a flow search of discrete-piston runs at every cell).
         A throttle-loaded spec's plate is the closed form's at every fidelity
         (:attr:`Rating.fidelity` says which).
-    cavitation : the engine's cavitation model for a :class:`Transformer` (a spec: its load's)
-    progress : ``progress(done, total)``, told of each condition of the running-smoothness
+    cavitation
+        the engine's cavitation model for a :class:`Transformer` (a spec: its load's)
+    progress
+        ``progress(done, total)``, told of each condition of the running-smoothness
         rating (the longest part of a spec's plate), the last call with ``done == total``
 
     Returns
     -------
     rating : Rating
+        Rating
         The worst lowest stable speed [rad/s] and flow [m^3/s] over the ranges (Eq. 36, Sec.
         IV.E, or the engine's boundary), where they occur, and the per-angle rows.
     """
@@ -660,16 +677,23 @@ def confidence_rating(spec: DesignSpec, nominal: Rating, ranges: RatingRanges, c
 
     Parameters
     ----------
-    spec : DesignSpec, the validated spec, with ``tolerances:``
-    nominal : Rating, the nominal plate, whose worst points are added to the grid
-    ranges : RatingRanges, the rated ranges, SI
-    confidence : the fraction of the units built that meet the plate, [-]
-    samples : the units drawn
-    seed : the draws' seed
+    spec
+        DesignSpec, the validated spec, with ``tolerances:``
+    nominal
+        Rating, the nominal plate, whose worst points are added to the grid
+    ranges
+        RatingRanges, the rated ranges, SI
+    confidence
+        the fraction of the units built that meet the plate, [-]
+    samples
+        the units drawn
+    seed
+        the draws' seed
 
     Returns
     -------
-    rating : ConfidenceRating, the ``confidence`` quantile of the units' worst lowest stable speed [rad/s] and flow [m^3/s]
+    rating : ConfidenceRating
+        ConfidenceRating, the ``confidence`` quantile of the units' worst lowest stable speed [rad/s] and flow [m^3/s]
     """
     from hydrocreep.errors import InputError
     from hydrocreep.model.parameters import with_values

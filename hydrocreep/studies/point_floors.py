@@ -43,12 +43,15 @@ def point_floors(spec: Any, on_engine: bool = False) -> PointFloors:
 
     Parameters
     ----------
-    spec : the validated spec (DesignSpec)
-    on_engine : whether the floors are the exact engine's (else the closed form's)
+    spec
+        the validated spec (DesignSpec)
+    on_engine
+        whether the floors are the exact engine's (else the closed form's)
 
     Returns
     -------
-    floors : PointFloors, each point's step-down floor, [m^3/s], with its conditions
+    floors : PointFloors
+        PointFloors, each point's step-down floor, [m^3/s], with its conditions
     """
     from hydrocreep.model.assessment import assess_points
 

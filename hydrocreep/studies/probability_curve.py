@@ -57,20 +57,31 @@ def probability_curve(spec: Any, parameter: str, values: Sequence[float] | Float
 
     Parameters
     ----------
-    spec : the spec, anything :func:`hydrocreep.specfile.coercion.as_design_spec` takes
-    parameter : the field moved, a dotted spec path or ``temperature``
-    values : the field's values, SI, shape (values,)
-    point : the operating point; None: the first
-    samples : draws at each value
-    seed : the draws' seed, the same at every value
-    sampler : the sampler (``random``, ``sobol``, ``lhs``)
-    fidelity : the fidelity the draws are judged at
-    map_chunks : ``map_chunks(function, arguments, progress)`` on a cluster, or None (here)
-    progress : ``progress(done, total)``, told of each value studied, or None
+    spec
+        the spec, anything :func:`hydrocreep.specfile.coercion.as_design_spec` takes
+    parameter
+        the field moved, a dotted spec path or ``temperature``
+    values
+        the field's values, SI, shape (values,)
+    point
+        the operating point; None: the first
+    samples
+        draws at each value
+    seed
+        the draws' seed, the same at every value
+    sampler
+        the sampler (``random``, ``sobol``, ``lhs``)
+    fidelity
+        the fidelity the draws are judged at
+    map_chunks
+        ``map_chunks(function, arguments, progress)`` on a cluster, or None (here)
+    progress
+        ``progress(done, total)``, told of each value studied, or None
 
     Returns
     -------
-    curve : ProbabilityCurve, the creep probability [-] at each value
+    curve : ProbabilityCurve
+        ProbabilityCurve, the creep probability [-] at each value
     """
     from hydrocreep.model.arguments import callable_or_none
     from hydrocreep.specfile.coercion import as_loaded_spec

@@ -34,12 +34,15 @@ class Uncertainty:
 
         Parameters
         ----------
-        quantity : ``pressure``, ``speed`` or ``flow``
-        reading : the readings, SI ([Pa], [rad/s], [m^3/s])
+        quantity
+            ``pressure``, ``speed`` or ``flow``
+        reading
+            the readings, SI ([Pa], [rad/s], [m^3/s])
 
         Returns
         -------
-        sigma : each reading's standard uncertainty, in its unit, of the shape of ``reading``
+        sigma : FloatArray
+            each reading's standard uncertainty, in its unit, of the shape of ``reading``
         """
         return np.hypot(self.relative.get(quantity, 0.0) * np.abs(reading), self.absolute.get(quantity, 0.0))
 
@@ -58,11 +61,13 @@ def parse_uncertainty(text: str) -> Uncertainty:
 
     Parameters
     ----------
-    text : the entries, ``flow=2%,speed=1%,pressure=0.05 MPa``
+    text
+        the entries, ``flow=2%,speed=1%,pressure=0.05 MPa``
 
     Returns
     -------
-    uncertainty : Uncertainty, each quantity's relative [-] and absolute (SI) uncertainty
+    uncertainty : Uncertainty
+        Uncertainty, each quantity's relative [-] and absolute (SI) uncertainty
     """
     from hydrocreep.specfile.units import DIMENSIONS, UnitError, parse_quantity
 

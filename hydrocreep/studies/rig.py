@@ -99,14 +99,22 @@ class MeasuredRun:
 
     Attributes
     ----------
-    file : the CSV as named
-    point : the spec's operating point the run was made at (None until named)
-    time : [s] from breakaway
-    speed : [rad/s]
-    load_pressure, supply_pressure : [Pa], None where not measured
-    breakaway_time : [s] on the file's own time axis
-    tank_pressure : [Pa] at port T, None where not measured
-    supply_flow, load_flow, tank_flow : Q_A into port A, Q_B out of port B to the load, Q_T out
+    file
+        the CSV as named
+    point
+        the spec's operating point the run was made at (None until named)
+    time
+        [s] from breakaway
+    speed
+        [rad/s]
+    load_pressure, supply_pressure
+        [Pa], None where not measured
+    breakaway_time
+        [s] on the file's own time axis
+    tank_pressure
+        [Pa] at port T, None where not measured
+    supply_flow, load_flow, tank_flow
+        Q_A into port A, Q_B out of port B to the load, Q_T out
         of port T to the tank (negative where T draws from it), [m^3/s]; None where not measured
     """
 
@@ -133,14 +141,19 @@ def read_run(path: str | os.PathLike[str], point: str | None = None, breakaway_t
 
     Parameters
     ----------
-    path : the run's CSV
-    point : the name of the spec's operating point the run was made at, or None
-    breakaway_time : None (the file's t = 0), the breakaway's time on the file's axis [s], or ``"auto"``
-    whole : whether every sample is kept, on the file's own time axis
+    path
+        the run's CSV
+    point
+        the name of the spec's operating point the run was made at, or None
+    breakaway_time
+        None (the file's t = 0), the breakaway's time on the file's axis [s], or ``"auto"``
+    whole
+        whether every sample is kept, on the file's own time axis
 
     Returns
     -------
-    run : MeasuredRun, the run, SI
+    run : MeasuredRun
+        MeasuredRun, the run, SI
     """
     from hydrocreep.specfile.yaml_source import read_text
 
@@ -197,10 +210,14 @@ class MeasuredSupply:
 
     Attributes
     ----------
-    file : the CSV as named
-    trace : P_A at the samples (:class:`~hydrocreep.model.supply.SupplyTrace`)
-    first_time : the first sample's time on the file's own axis [s]
-    load_pressure : P_B at the first sample [Pa], None where the run does not measure it
+    file
+        the CSV as named
+    trace
+        P_A at the samples (:class:`~hydrocreep.model.supply.SupplyTrace`)
+    first_time
+        the first sample's time on the file's own axis [s]
+    load_pressure
+        P_B at the first sample [Pa], None where the run does not measure it
     """
 
     file: str
@@ -216,11 +233,13 @@ def read_supply(path: str | os.PathLike[str]) -> MeasuredSupply:
 
     Parameters
     ----------
-    path : the run's CSV
+    path
+        the run's CSV
 
     Returns
     -------
-    supply : MeasuredSupply, P_A(t) [Pa] from the run's first sample (t = 0)
+    supply : MeasuredSupply
+        MeasuredSupply, P_A(t) [Pa] from the run's first sample (t = 0)
     """
     from hydrocreep.specfile.yaml_source import read_text
 
@@ -259,12 +278,15 @@ def read_run_from_first_sample(path: str | os.PathLike[str], point: str | None =
 
     Parameters
     ----------
-    path : the run's CSV
-    point : the name of the spec's operating point the run was made at, or None
+    path
+        the run's CSV
+    point
+        the name of the spec's operating point the run was made at, or None
 
     Returns
     -------
-    run : MeasuredRun, the run, SI, its time [s] from its first sample
+    run : MeasuredRun
+        MeasuredRun, the run, SI, its time [s] from its first sample
     """
     run = read_run(path, point, whole=True)
     first = float(run.time[0])
@@ -338,11 +360,13 @@ def read_run_list(path: str | os.PathLike[str]) -> list[tuple[str, str | None, f
 
     Parameters
     ----------
-    path : the YAML list
+    path
+        the YAML list
 
     Returns
     -------
-    runs : list of ``(file, point, breakaway)``: the CSV's path, the operating point's name or None, and
+    runs : list[tuple[str, str | None, float | str | None]]
+        list of ``(file, point, breakaway)``: the CSV's path, the operating point's name or None, and
         the breakaway time [s], ``"auto"`` or None, as :func:`read_run` takes them
     """
     from hydrocreep.specfile.units import DIMENSIONS, UnitError, parse_quantity
@@ -416,12 +440,15 @@ def detect_breakaway(time: FloatArray, speed: FloatArray) -> float:
 
     Parameters
     ----------
-    time : the samples' times, increasing, [s]
-    speed : the rotor speed at the samples, [rad/s]
+    time
+        the samples' times, increasing, [s]
+    speed
+        the rotor speed at the samples, [rad/s]
 
     Returns
     -------
-    breakaway : the instant the speed leaves zero, on the axis of ``time``, [s]
+    breakaway : float
+        the instant the speed leaves zero, on the axis of ``time``, [s]
     """
     peak_index = int(np.argmax(speed))
     peak = float(speed[peak_index])
@@ -494,13 +521,17 @@ def first_peak(time: FloatArray, speed: FloatArray) -> tuple[float, float]:
 
     Parameters
     ----------
-    time : the samples' times, [s]
-    speed : the rotor speed at the samples, [rad/s]
+    time
+        the samples' times, [s]
+    speed
+        the rotor speed at the samples, [rad/s]
 
     Returns
     -------
-    peak_time : the first peak's time, [s]; NaN where there is none
-    peak_speed : the first peak's speed, [rad/s]; NaN where there is none
+    peak_time : float
+        the first peak's time, [s]; NaN where there is none
+    peak_speed : float
+        the first peak's speed, [rad/s]; NaN where there is none
     """
     from scipy.signal import find_peaks
 
@@ -524,15 +555,21 @@ def start_up_metrics(run: MeasuredRun, time: FloatArray, speed: FloatArray, simu
 
     Parameters
     ----------
-    run : MeasuredRun, the measured start-up
-    time : the simulated trace's times, covering the run, [s]
-    speed : the simulated speed at ``time``, [rad/s]
-    simulated_at_samples : the simulated speed at the run's samples, [rad/s]
-    creep_periods : ``(measured, simulated)`` mean times between restarts, [s] (NaN where fewer than two)
+    run
+        MeasuredRun, the measured start-up
+    time
+        the simulated trace's times, covering the run, [s]
+    speed
+        the simulated speed at ``time``, [rad/s]
+    simulated_at_samples
+        the simulated speed at the run's samples, [rad/s]
+    creep_periods
+        ``(measured, simulated)`` mean times between restarts, [s] (NaN where fewer than two)
 
     Returns
     -------
-    metrics : StartUpMetrics, the paper's comparison (Sec. III.C, Tables 4 and 5), SI; errors as fractions, [-]
+    metrics : StartUpMetrics
+        StartUpMetrics, the paper's comparison (Sec. III.C, Tables 4 and 5), SI; errors as fractions, [-]
     """
     length = float(run.time[-1])
     steady_from = (1.0 - STEADY_WINDOW) * length
@@ -559,12 +596,15 @@ def sampled_start_up(run: MeasuredRun, simulated: FloatArray) -> StartUpMetrics:
 
     Parameters
     ----------
-    run : MeasuredRun, the measured start-up
-    simulated : the simulated speed at the run's samples, [rad/s]
+    run
+        MeasuredRun, the measured start-up
+    simulated
+        the simulated speed at the run's samples, [rad/s]
 
     Returns
     -------
-    metrics : StartUpMetrics, the paper's comparison (Sec. III.C, Tables 4 and 5), SI; errors as fractions, [-]
+    metrics : StartUpMetrics
+        StartUpMetrics, the paper's comparison (Sec. III.C, Tables 4 and 5), SI; errors as fractions, [-]
     """
     level = 0.02 * max(float(np.max(run.speed)), 1e-12)
     periods = (_stops(run.time, run.speed, level)[1], _stops(run.time, simulated, level)[1])
@@ -621,14 +661,19 @@ def compare_flows(run: MeasuredRun, inputs: Any, simulated_speed: FloatArray,
 
     Parameters
     ----------
-    run : MeasuredRun, the measured start-up
-    inputs : the point's SI ``(transformer, fluid, conditions)``, as :func:`point_inputs` gives them
-    simulated_speed : the simulated speed at the run's samples, [rad/s]
-    simulated_pressure : the simulated load pressure P_B at the run's samples, [Pa]
+    run
+        MeasuredRun, the measured start-up
+    inputs
+        the point's SI ``(transformer, fluid, conditions)``, as :func:`point_inputs` gives them
+    simulated_speed
+        the simulated speed at the run's samples, [rad/s]
+    simulated_pressure
+        the simulated load pressure P_B at the run's samples, [Pa]
 
     Returns
     -------
-    flows : FlowComparison, the mean flows over the steady window, [m^3/s] (Eq. 1, 7-10); None where
+    flows : FlowComparison | None
+        FlowComparison, the mean flows over the steady window, [m^3/s] (Eq. 1, 7-10); None where
         the run measured no flow
     """
     from hydrocreep.model import dynamics, geometry
@@ -706,12 +751,15 @@ def first_at_largest(time: FloatArray, speed: FloatArray) -> float:
 
     Parameters
     ----------
-    time : the samples' times, [s]
-    speed : the speed at the samples, [rad/s]
+    time
+        the samples' times, [s]
+    speed
+        the speed at the samples, [rad/s]
 
     Returns
     -------
-    peak_time : the first time the speed comes within :data:`PEAK_TOLERANCE` of its largest value, [s]
+    peak_time : float
+        the first time the speed comes within :data:`PEAK_TOLERANCE` of its largest value, [s]
     """
     largest = float(np.max(speed))
     return float(time[int(np.argmax(speed >= largest - PEAK_TOLERANCE * abs(largest)))])
@@ -725,12 +773,15 @@ def comparison_duration(run: MeasuredRun, requested: float | None = None) -> flo
 
     Parameters
     ----------
-    run : MeasuredRun, the measured start-up
-    requested : the duration asked for, [s], or None
+    run
+        MeasuredRun, the measured start-up
+    requested
+        the duration asked for, [s], or None
 
     Returns
     -------
-    duration : how long to simulate, [s]
+    duration : float
+        how long to simulate, [s]
     """
     length = float(run.time[-1])
     if requested is None:
@@ -746,12 +797,15 @@ def point_inputs(spec: Any, point: str) -> Any:
 
     Parameters
     ----------
-    spec : DesignSpec, the validated spec
-    point : the name of one of its operating points
+    spec
+        DesignSpec, the validated spec
+    point
+        the name of one of its operating points
 
     Returns
     -------
-    inputs : the point's ``(Transformer, Fluid, OperatingConditions)``, SI
+    inputs : Any
+        the point's ``(Transformer, Fluid, OperatingConditions)``, SI
     """
     return spec.point_inputs([p.name for p in spec.operating_points].index(point))
 
@@ -764,15 +818,21 @@ def compare_run(run: MeasuredRun, time: FloatArray, speed: FloatArray, pressure:
 
     Parameters
     ----------
-    run : MeasuredRun, the measured start-up
-    time : the simulated trace's times, covering the run, [s]
-    speed : the simulated speed at ``time``, [rad/s]
-    pressure : the simulated load pressure P_B at ``time``, [Pa]
-    inputs : the point's SI ``(transformer, fluid, conditions)`` (:func:`point_inputs`), or None: no flows compared
+    run
+        MeasuredRun, the measured start-up
+    time
+        the simulated trace's times, covering the run, [s]
+    speed
+        the simulated speed at ``time``, [rad/s]
+    pressure
+        the simulated load pressure P_B at ``time``, [Pa]
+    inputs
+        the point's SI ``(transformer, fluid, conditions)`` (:func:`point_inputs`), or None: no flows compared
 
     Returns
     -------
-    comparison : RunComparison, the run beside the simulated trace, SI
+    comparison : RunComparison
+        RunComparison, the run beside the simulated trace, SI
     """
     comparison_duration(run, float(time[-1]))
     simulated = np.interp(run.time, time, speed)

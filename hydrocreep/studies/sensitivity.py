@@ -83,12 +83,15 @@ def sensitivity_bytes(samples: int, dimensions: int) -> int:
 
     Parameters
     ----------
-    samples : the base draws
-    dimensions : the number of tolerances
+    samples
+        the base draws
+    dimensions
+        the number of tolerances
 
     Returns
     -------
-    size : the memory, [bytes]
+    size : int
+        the memory, [bytes]
     """
     runs = samples * (dimensions + 2)
     judging = 8 * (dimensions + 1) * runs + JUDGING_BYTES * min(CHUNK, runs)
@@ -105,8 +108,10 @@ def check_sensitivity_memory(samples: int, dimensions: int) -> None:
 
     Parameters
     ----------
-    samples : the base draws
-    dimensions : the number of tolerances
+    samples
+        the base draws
+    dimensions
+        the number of tolerances
     """
     need = sensitivity_bytes(samples, dimensions)
     if need > MEMORY_LIMIT:
@@ -125,14 +130,19 @@ def sobol_indices(model: Callable[[FloatArray], FloatArray], names: Sequence[str
 
     Parameters
     ----------
-    model : ``model(u)``, the output of each row of u (uniform numbers in (0, 1), shape (runs, d))
-    names : the inputs' names, one a column of u
-    samples : the base draws
-    seed : the seed of Saltelli's sampling
+    model
+        ``model(u)``, the output of each row of u (uniform numbers in (0, 1), shape (runs, d))
+    names
+        the inputs' names, one a column of u
+    samples
+        the base draws
+    seed
+        the seed of Saltelli's sampling
 
     Returns
     -------
-    indices : list of Sensitivity, one an input, [-]
+    indices : list[Sensitivity]
+        list of Sensitivity, one an input, [-]
     """
     try:
         from SALib.analyze import sobol as analyze
@@ -169,17 +179,25 @@ def sobol_sensitivity(spec: DesignSpec, index: int, tolerances: Sequence[Toleran
 
     Parameters
     ----------
-    spec : DesignSpec, the validated spec
-    index : the operating point's index
-    tolerances : the spec's tolerances
-    samples : the base draws
-    seed : the seed of Saltelli's sampling
-    loaded : the spec as read, to name the point's line in a refusal, or None
+    spec
+        DesignSpec, the validated spec
+    index
+        the operating point's index
+    tolerances
+        the spec's tolerances
+    samples
+        the base draws
+    seed
+        the seed of Saltelli's sampling
+    loaded
+        the spec as read, to name the point's line in a refusal, or None
 
     Returns
     -------
-    indices : list of Sensitivity, ranked by the total index, [-]
-    of : what the indices are of, ``margin`` (Z/Z0) or ``creep indicator`` (with why, where there are none)
+    indices : list[Sensitivity]
+        list of Sensitivity, ranked by the total index, [-]
+    of : str
+        what the indices are of, ``margin`` (Z/Z0) or ``creep indicator`` (with why, where there are none)
     """
     evaluate = _evaluator(spec, index, tolerances)
     judged: list[tuple[FloatArray, NDArray[np.bool_]]] = []

@@ -51,6 +51,10 @@ from hydrocreep.studies.supply import SupplyStart, checked_supply, engine_supply
 
 __all__ = ["CAVITATION_MODES", "MODELS", "SimulationNote", "SimulationRun", "SimulationSummary", "needs_numerical_engine", "run_simulation", "step_metrics"]
 
+#: How far a measured supply's last pressure may lie from the point's supply pressure, relative,
+#: before the run says so: a rig's gauge and its set pressure agree to a few per cent.
+_SUPPLY_AGREES = 0.05
+
 FloatArray = NDArray[np.float64]
 TWO_PI = 2.0 * math.pi
 
@@ -124,11 +128,13 @@ class SimulationRun:
 
         Parameters
         ----------
-        size : the most samples in a part, [-]
+        size
+            the most samples in a part, [-]
 
         Returns
         -------
-        parts : iterator of TraceResult, the trace's parts in time order, SI
+        parts : Iterator[TraceResult]
+            iterator of TraceResult, the trace's parts in time order, SI
         """
         if isinstance(self.samples, TraceSamples) and "trace" not in self.__dict__:
             return self.samples.chunks(size)
@@ -141,12 +147,15 @@ class SimulationRun:
 
         Parameters
         ----------
-        name : the column: ``time``, ``phase`` or a state's name (``speed``, ``load_pressure``, ...)
-        size : the most samples in a part, [-]
+        name
+            the column: ``time``, ``phase`` or a state's name (``speed``, ``load_pressure``, ...)
+        size
+            the most samples in a part, [-]
 
         Returns
         -------
-        parts : iterator of arrays, the column's parts in time order, in its SI unit
+        parts : Iterator[NDArray[Any]]
+            iterator of arrays, the column's parts in time order, in its SI unit
         """
         if isinstance(self.samples, TraceSamples) and "trace" not in self.__dict__:
             return self.samples.column_chunks(name, size)
@@ -184,16 +193,23 @@ def step_metrics(time: FloatArray, speed: FloatArray, steady: float) -> tuple[fl
 
     Parameters
     ----------
-    time : the samples' times, [s]
-    speed : the rotor speed at the samples, [rad/s]
-    steady : the speed the response settles to, [rad/s]
+    time
+        the samples' times, [s]
+    speed
+        the rotor speed at the samples, [rad/s]
+    steady
+        the speed the response settles to, [rad/s]
 
     Returns
     -------
-    peak_speed : the largest sampled speed, [rad/s]
-    overshoot : the peak's excess over ``steady``, a fraction of it, [-] (:func:`overshoot`)
-    peak_time : when the largest speed is sampled, [s]
-    settling_time : the last entry into the 2 % band about ``steady``, [s]; 0 if never outside it,
+    peak_speed : float
+        the largest sampled speed, [rad/s]
+    overshoot : float
+        the peak's excess over ``steady``, a fraction of it, [-] (:func:`overshoot`)
+    peak_time : float
+        when the largest speed is sampled, [s]
+    settling_time : float
+        the last entry into the 2 % band about ``steady``, [s]; 0 if never outside it,
         NaN if still outside at the last sample
     """
     index = int(np.argmax(speed))
@@ -214,12 +230,15 @@ def overshoot(peak: float, steady: float) -> float:
 
     Parameters
     ----------
-    peak : the peak speed, [rad/s]
-    steady : the steady speed, [rad/s]
+    peak
+        the peak speed, [rad/s]
+    steady
+        the steady speed, [rad/s]
 
     Returns
     -------
-    overshoot : ``(peak - steady) / steady``, [-]; NaN where ``steady`` is 0
+    overshoot : float
+        ``(peak - steady) / steady``, [-]; NaN where ``steady`` is 0
     """
     return (peak - steady) / steady if steady != 0.0 else math.nan
 
@@ -384,12 +403,15 @@ def needs_numerical_engine(spec: DesignSpec, model: Model) -> bool:
 
     Parameters
     ----------
-    spec : DesignSpec, the validated spec (its ``simulation`` options and ``load``)
-    model : Model, the start-up model asked for
+    spec
+        DesignSpec, the validated spec (its ``simulation`` options and ``load``)
+    model
+        Model, the start-up model asked for
 
     Returns
     -------
-    numerical : bool, whether the numerical engine (:mod:`hydrocreep.engines.numerical`) must run it
+    numerical : bool
+        bool, whether the numerical engine (:mod:`hydrocreep.engines.numerical`) must run it
     """
     options = spec.simulation
     return (model == "piston" or options.friction.model != "coulomb" or options.load.model != "flow"
@@ -651,40 +673,54 @@ def run_simulation(
 
     Parameters
     ----------
-    spec : str, os.PathLike, LoadedSpec, DesignSpec, mapping or Transformer
+    spec
+        str, os.PathLike, LoadedSpec, DesignSpec, mapping or Transformer
         Anything :func:`hydrocreep.specfile.coercion.as_loaded_spec` takes: a spec path, a
         loaded spec (whose lines locate a point that cannot be simulated), a spec, or a
         :class:`Transformer` with its ``fluid`` and ``conditions`` (SI).
-    fluid : Fluid, optional
+    fluid
+        Fluid, optional
         The oil (SI), with a :class:`Transformer` as ``spec``; else None.
-    conditions : OperatingConditions, optional
+    conditions
+        OperatingConditions, optional
         The operating point (SI), with a :class:`Transformer` as ``spec``; else None.
-    point : str, optional
+    point
+        str, optional
         The operating point's name; default: the first.
-    model : str, optional
+    model
+        str, optional
         ``stick-slip`` (the exact engine, Eq. 2-22 with friction switching), ``linear`` (the
         closed form, Eq. 10 + 12), or ``piston`` (discrete pistons, numerical).
-    cavitation : str, optional
+    cavitation
+        str, optional
         The load's cavitation model (:data:`CAVITATION_MODES`); default: the spec's
         ``load.cavitation`` (``cavity``).
-    duration : float, str or pint quantity, optional
+    duration
+        float, str or pint quantity, optional
         Simulated time [s] (``"0.5 s"`` and ``300 * ureg.ms`` alike); default: the spec's.
-    samples : int, optional
+    samples
+        int, optional
         Output samples (>= 2).
-    progress : callable, optional
+    progress
+        callable, optional
         Called with the fraction done.
-    start_angle : float, str or pint quantity, optional
+    start_angle
+        float, str or pint quantity, optional
         The rotor's angle at rest [rad] (``"10 deg"``), with the piston model.
-    worst_angle : bool
+    worst_angle
+        bool
         Start at the worst breakaway angle (piston model).
-    steady_start : bool
+    steady_start
+        bool
         Start from the steady state at the point's load flow (the averaged model's; with the
         pistons, at the start angle, 0 by default).
-    load_steps : sequence of tuples, optional
+    load_steps
+        sequence of tuples, optional
         Changes of the demand, ``(time, load flow)`` or ``(time, flow, ramp time)`` each, in
         SI ([s], [m^3/s], [s]) or with units (``("0.2 s", "10 L/min")``); default: the point's
         ``load_steps``. With the stick-slip engines, exact or numerical, not the linear model.
-    supply_trace : str or os.PathLike, optional
+    supply_trace
+        str or os.PathLike, optional
         A run whose ``supply_pressure`` column drives P_A(t) (:mod:`hydrocreep.studies.supply`):
         t = 0 is its first sample, the rotor at rest there; on the numerical engine (a note
         says so where the exact engine would have run); the duration defaults to the run's and
@@ -693,6 +729,7 @@ def run_simulation(
     Returns
     -------
     run : SimulationRun
+        SimulationRun
         The trace (time [s], speed [rad/s], load pressure [Pa], phase) and its summary.
     """
     from hydrocreep.specfile.coercion import as_loaded_spec
@@ -725,6 +762,10 @@ def run_simulation(
     warnings: list[SimulationNote] = []
     if supply is not None and not needs_numerical_engine(spec, engine):
         warnings.append(SimulationNote("supply-on-numerical-engine"))
+    if supply is not None and not abs(supply.trace.pressures[-1] - inputs[2].supply_pressure) <= (
+            _SUPPLY_AGREES * abs(inputs[2].supply_pressure)):
+        warnings.append(SimulationNote("supply-differs-from-point", (("measured", supply.trace.pressures[-1]),
+                                                                     ("point", float(inputs[2].supply_pressure)))))
     if system.floor != 0.0:   # a back pressure: the engines' load pressures are relative to the tank
         warnings.append(SimulationNote("relative-to-tank", (("tank_pressure", -system.floor),)))
     outcome = _respond(request, numerical, warnings)

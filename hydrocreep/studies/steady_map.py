@@ -67,16 +67,26 @@ class SteadyMap:
 
     Attributes
     ----------
-    file : the CSV as named
-    header_line : the line of its header
-    lines : the line of each row in the file
-    swash_angle : delta, [rad]
-    supply_pressure, load_pressure : P_A, P_B, [Pa]
-    speed : omega, [rad/s]
-    load_flow : Q_B, the flow delivered at port B, [m^3/s]
-    supply_flow, tank_flow : Q_A into port A and Q_T out of port T, [m^3/s]; None where not measured
-    temperature : the oil's, [K]; None where not measured
-    date : the day the map was measured (its ``# date:`` line), None where it does not say
+    file
+        the CSV as named
+    header_line
+        the line of its header
+    lines
+        the line of each row in the file
+    swash_angle
+        delta, [rad]
+    supply_pressure, load_pressure
+        P_A, P_B, [Pa]
+    speed
+        omega, [rad/s]
+    load_flow
+        Q_B, the flow delivered at port B, [m^3/s]
+    supply_flow, tank_flow
+        Q_A into port A and Q_T out of port T, [m^3/s]; None where not measured
+    temperature
+        the oil's, [K]; None where not measured
+    date
+        the day the map was measured (its ``# date:`` line), None where it does not say
     """
 
     file: str
@@ -105,11 +115,13 @@ def read_map(path: str | os.PathLike[str]) -> SteadyMap:
 
     Parameters
     ----------
-    path : the map's CSV file
+    path
+        the map's CSV file
 
     Returns
     -------
-    steady : SteadyMap, the steady states, SI
+    steady : SteadyMap
+        SteadyMap, the steady states, SI
     """
     from hydrocreep.specfile.yaml_source import read_text
 

@@ -53,11 +53,13 @@ def read_supply_option(supply_trace: Any) -> MeasuredSupply | None:
 
     Parameters
     ----------
-    supply_trace : the path of the run's CSV, or None
+    supply_trace
+        the path of the run's CSV, or None
 
     Returns
     -------
-    supply : MeasuredSupply, the run's P_A(t) [Pa]; None without a supply trace
+    supply : MeasuredSupply | None
+        MeasuredSupply, the run's P_A(t) [Pa]; None without a supply trace
     """
     if supply_trace is None:
         return None
@@ -77,15 +79,21 @@ def checked_supply(supply: MeasuredSupply, model: Model, duration: float | None,
 
     Parameters
     ----------
-    supply : MeasuredSupply, the run's P_A(t) [Pa]
-    model : Model, the start-up model asked for
-    duration : the duration asked for, [s], or None: to the run's last sample
-    steady_start : whether the rotor was asked to start running (``--from-steady``)
-    worst_angle : whether the worst breakaway angle was asked to be searched
+    supply
+        MeasuredSupply, the run's P_A(t) [Pa]
+    model
+        Model, the start-up model asked for
+    duration
+        the duration asked for, [s], or None: to the run's last sample
+    steady_start
+        whether the rotor was asked to start running (``--from-steady``)
+    worst_angle
+        whether the worst breakaway angle was asked to be searched
 
     Returns
     -------
-    duration : how long to simulate from the run's first sample, [s]
+    duration : float
+        how long to simulate from the run's first sample, [s]
     """
     file = supply.file
     if model == Model.LINEAR:
@@ -102,8 +110,8 @@ def checked_supply(supply: MeasuredSupply, model: Model, duration: float | None,
     if duration is None:
         return end
     if duration > end:
-        raise InputError(f"--duration {duration:.6g} s is beyond the supply trace {file}, whose last sample is at "
-                         f"{end:.6g} s after its first (the simulation's t = 0); give at most {end:.6g} s or leave "
+        raise InputError(f"--duration {duration:.12g} s is beyond the supply trace {file}, whose last sample is at "
+                         f"{end:.12g} s after its first (the simulation's t = 0); give at most {end:.12g} s or leave "
                          "--duration out")
     return duration
 
@@ -116,13 +124,17 @@ def engine_supply(supply: MeasuredSupply, floor: float) -> tuple[SupplyTrace, fl
 
     Parameters
     ----------
-    supply : MeasuredSupply, the run's P_A(t) [Pa]
-    floor : -P_T, the tank's pressure with its sign turned, [Pa]
+    supply
+        MeasuredSupply, the run's P_A(t) [Pa]
+    floor
+        -P_T, the tank's pressure with its sign turned, [Pa]
 
     Returns
     -------
-    trace : SupplyTrace, P_A(t) relative to the tank, [Pa]
-    rest_pressure : P_B at rest relative to the tank, [Pa]
+    trace : SupplyTrace
+        SupplyTrace, P_A(t) relative to the tank, [Pa]
+    rest_pressure : float
+        P_B at rest relative to the tank, [Pa]
     """
     trace = supply.trace
     shifted = SupplyTrace(trace.times, tuple(pressure + floor for pressure in trace.pressures))
@@ -134,12 +146,15 @@ def supply_start(supply: MeasuredSupply, breakaway_time: float) -> SupplyStart:
 
     Parameters
     ----------
-    supply : MeasuredSupply, the run's P_A(t) [Pa]
-    breakaway_time : when the rotor broke away after the run's first sample, [s]; NaN where it did not
+    supply
+        MeasuredSupply, the run's P_A(t) [Pa]
+    breakaway_time
+        when the rotor broke away after the run's first sample, [s]; NaN where it did not
 
     Returns
     -------
-    start : SupplyStart, what the run started from and when it broke away, SI
+    start : SupplyStart
+        SupplyStart, what the run started from and when it broke away, SI
     """
     lowest, highest = supply.trace.span()
     measured = supply.load_pressure is not None
@@ -156,14 +171,19 @@ def compared_run(compare: str, point: str | None, breakaway_time: float | str | 
 
     Parameters
     ----------
-    compare : the run's CSV (``--compare``)
-    point : the name of the spec's operating point the run was made at, or None
-    breakaway_time : ``--breakaway-time``: None, the breakaway's time on the file's axis [s], or ``"auto"``
-    supply_trace : the supply trace's CSV (``--supply-trace``), or None
+    compare
+        the run's CSV (``--compare``)
+    point
+        the name of the spec's operating point the run was made at, or None
+    breakaway_time
+        ``--breakaway-time``: None, the breakaway's time on the file's axis [s], or ``"auto"``
+    supply_trace
+        the supply trace's CSV (``--supply-trace``), or None
 
     Returns
     -------
-    run : MeasuredRun, the measured run on the simulation's time axis, SI
+    run : Any
+        MeasuredRun, the measured run on the simulation's time axis, SI
     """
     from hydrocreep.studies.rig import read_run, read_run_from_first_sample
 

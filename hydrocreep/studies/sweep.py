@@ -79,11 +79,13 @@ class SweepAxis:
 
         Parameters
         ----------
-        value : a value of the axis, SI (a float or an array)
+        value
+            a value of the axis, SI (a float or an array)
 
         Returns
         -------
-        shown : the value in the parameter's display unit
+        shown : Any
+            the value in the parameter's display unit
         """
         return self.parameter.shown(value)
 
@@ -92,7 +94,8 @@ class SweepAxis:
 
         Returns
         -------
-        values : the axis's values in the parameter's display unit, shape (n,)
+        values : FloatArray
+            the axis's values in the parameter's display unit, shape (n,)
         """
         return cast(FloatArray, self.to_display(self.values))
 
@@ -101,7 +104,8 @@ class SweepAxis:
 
         Returns
         -------
-        label : the parameter's path and display unit, ``load_flow [L/min]``
+        label : str
+            the parameter's path and display unit, ``load_flow [L/min]``
         """
         unit = f" [{self.parameter.display_unit}]" if self.parameter.display_unit else " [-]"
         return f"{self.parameter.path}{unit}"
@@ -160,7 +164,8 @@ class Sweep:
 
         Returns
         -------
-        boundaries : tuple of Boundary, the changes of verdict along the first axis (SI)
+        boundaries : tuple[Boundary, ...]
+            tuple of Boundary, the changes of verdict along the first axis (SI)
         """
         return self.found
 
@@ -261,21 +266,27 @@ def run_sweep(spec: Any, axes: Sequence[SweepAxis] | Mapping[str, Any], *, point
 
     Parameters
     ----------
-    spec : str, os.PathLike, DesignSpec or mapping
+    spec
+        str, os.PathLike, DesignSpec or mapping
         Anything :func:`hydrocreep.specfile.coercion.as_design_spec` takes.
-    axes : mapping or sequence of SweepAxis
+    axes
+        mapping or sequence of SweepAxis
         One or two :class:`SweepAxis`, or a mapping of dotted field paths (``load_flow``,
         ``transformer.rotor_inertia``: :data:`hydrocreep.model.parameters.SWEEPABLE`) to a
         range text in any unit of the field's dimension (``"10..50 L/min"``) or values in SI.
-    point : str, optional
+    point
+        str, optional
         The operating point's name; default: the spec's first.
-    map_chunks : callable, optional
+    map_chunks
+        callable, optional
         Assesses the grid in blocks of rows on a cluster (:mod:`hydrocreep.studies.cluster`);
         the assessment is elementwise, so the result is the same bit for bit.
-    progress : callable, optional
+    progress
+        callable, optional
         ``progress(done, total)``, called with the grid points assessed so far (a block of rows
         at a time, the same result bit for bit), the last call with ``done == total``.
-    fidelity : {"nonlinear", "linear"}, optional
+    fidelity
+        {"nonlinear", "linear"}, optional
         As ``sweep --fidelity``: ``nonlinear`` (the default) judges every grid point on the exact
         engine of the load (its cavitation model), as ``judge`` does: its margin k* and verdict
         gate and the boundaries are located on it, the closed form's Z/Z0 kept beside;
@@ -285,6 +296,7 @@ def run_sweep(spec: Any, axes: Sequence[SweepAxis] | Mapping[str, Any], *, point
     Returns
     -------
     sweep : Sweep
+        Sweep
         The grid's assessment (SI) and its verdict boundaries (:meth:`Sweep.boundaries`).
     """
     from hydrocreep.specfile.coercion import as_design_spec
@@ -491,12 +503,15 @@ def bind(parameter: Parameter, spec: DesignSpec) -> Parameter:
 
     Parameters
     ----------
-    parameter : Parameter, the parameter as the registry gives it
-    spec : DesignSpec, the spec swept
+    parameter
+        Parameter, the parameter as the registry gives it
+    spec
+        DesignSpec, the spec swept
 
     Returns
     -------
-    parameter : Parameter, acting on the spec's solver inputs
+    parameter : Parameter
+        Parameter, acting on the spec's solver inputs
     """
     if parameter.path != "temperature":
         return parameter
@@ -511,13 +526,17 @@ def parameter_of(path: str, spec: DesignSpec, action: str = "sweep") -> Paramete
 
     Parameters
     ----------
-    path : a dotted spec path
-    spec : DesignSpec, the spec it acts on
-    action : what is done with it (``sweep``, ``fit``), named in an error
+    path
+        a dotted spec path
+    spec
+        DesignSpec, the spec it acts on
+    action
+        what is done with it (``sweep``, ``fit``), named in an error
 
     Returns
     -------
-    parameter : Parameter, bound to ``spec``
+    parameter : Parameter
+        Parameter, bound to ``spec``
     """
     return bind(parameter_named(path, action), spec)
 
@@ -554,14 +573,19 @@ def parameter_named(path: str, action: str = "sweep", aliases: Mapping[str, str]
 
     Parameters
     ----------
-    path : a dotted spec path, or one of ``aliases``
-    action : what is done with it (``sweep``, ``fit``), named in an error
-    aliases : short name -> dotted path, or None
-    known : the paths that can be ``action``-ed; None: every sweepable path
+    path
+        a dotted spec path, or one of ``aliases``
+    action
+        what is done with it (``sweep``, ``fit``), named in an error
+    aliases
+        short name -> dotted path, or None
+    known
+        the paths that can be ``action``-ed; None: every sweepable path
 
     Returns
     -------
     parameter : Parameter
+        Parameter
     """
     aliases = aliases or {}
     parameter = SWEEPABLE.get(aliases.get(path, path))
@@ -595,14 +619,19 @@ def round_steps(low: float, high: float, parameter: Parameter, log: bool = False
 
     Parameters
     ----------
-    low, high : the range's ends, SI
-    parameter : Parameter, whose display unit the steps are round in
-    log : whether the steps are logarithmic
-    most : the most values
+    low, high
+        the range's ends, SI
+    parameter
+        Parameter, whose display unit the steps are round in
+    log
+        whether the steps are logarithmic
+    most
+        the most values
 
     Returns
     -------
-    values : the values, SI, ascending
+    values : FloatArray
+        the values, SI, ascending
     """
     a, b = sorted(float(v) for v in parameter.shown(np.array([low, high])))
     if log:
@@ -631,15 +660,21 @@ def axes_from_text(
 
     Parameters
     ----------
-    param, param2 : the first and second axis's dotted spec path (``param2`` None: one axis)
-    range_text, range2 : each axis's range with its unit (``"10..50 L/min"``), or None
-    values_text, values2 : each axis's values with their unit (``"10 MPa, 15 MPa"``), or None
-    points, points2 : each axis's number of values in its range; None: at round steps
-    log, log2 : whether each axis's values are spaced logarithmically
+    param, param2
+        the first and second axis's dotted spec path (``param2`` None: one axis)
+    range_text, range2
+        each axis's range with its unit (``"10..50 L/min"``), or None
+    values_text, values2
+        each axis's values with their unit (``"10 MPa, 15 MPa"``), or None
+    points, points2
+        each axis's number of values in its range; None: at round steps
+    log, log2
+        whether each axis's values are spaced logarithmically
 
     Returns
     -------
-    axes : list of SweepAxis, one or two
+    axes : list[SweepAxis]
+        list of SweepAxis, one or two
     """
     axes = [axis_from_text(param, range_text, values_text, points, log)]
     if param2 is not None:
@@ -657,15 +692,21 @@ def axis_from_text(path: str, range_text: str | None = None, values_text: str | 
 
     Parameters
     ----------
-    path : the dotted spec path
-    range_text : the range with its unit (``"10..50 L/min"``), or None
-    values_text : the values with their unit (``"10 MPa, 15 MPa"``), or None
-    points : the number of values in the range; None: at round steps
-    log : whether the values are spaced logarithmically
+    path
+        the dotted spec path
+    range_text
+        the range with its unit (``"10..50 L/min"``), or None
+    values_text
+        the values with their unit (``"10 MPa, 15 MPa"``), or None
+    points
+        the number of values in the range; None: at round steps
+    log
+        whether the values are spaced logarithmically
 
     Returns
     -------
-    axis : SweepAxis, its values SI
+    axis : SweepAxis
+        SweepAxis, its values SI
     """
     parameter = parameter_named(path)
     if (range_text is None) == (values_text is None):
@@ -718,12 +759,15 @@ def margin_crossings(sweep: Sweep, level: float) -> list[tuple[float, bool]]:
 
     Parameters
     ----------
-    sweep : Sweep, a 1-D sweep
-    level : the gate's ``min_margin``, [-]
+    sweep
+        Sweep, a 1-D sweep
+    level
+        the gate's ``min_margin``, [-]
 
     Returns
     -------
-    crossings : list of (value, rising): the swept field's SI value, and whether the margin is above ``level`` past it
+    crossings : list[tuple[float, bool]]
+        list of (value, rising): the swept field's SI value, and whether the margin is above ``level`` past it
     """
     from scipy.optimize import brentq
 

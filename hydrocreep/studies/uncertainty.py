@@ -158,14 +158,19 @@ def wilson_interval(successes: int, trials: int, confidence: float = 0.95) -> tu
 
     Parameters
     ----------
-    successes : k, the draws that creep
-    trials : n, the draws
-    confidence : the interval's confidence level, [-]
+    successes
+        k, the draws that creep
+    trials
+        n, the draws
+    confidence
+        the interval's confidence level, [-]
 
     Returns
     -------
-    low : the interval's lower end, [-]
-    high : its upper end, [-]
+    low : float
+        the interval's lower end, [-]
+    high : float
+        its upper end, [-]
     """
     from scipy.special import ndtri
 
@@ -187,17 +192,25 @@ def study_bytes(samples: int, dimensions: int, sampler: Sampler, together: int =
 
     Parameters
     ----------
-    samples : the draws
-    dimensions : the number of tolerances
-    sampler : Sampler, ``random``, ``sobol`` or ``lhs``
-    together : the points judged on each pass
-    step : the draws of a work unit
-    copies : 2 where a cluster hands back a pass's results at once, else 1
-    kept_bytes : what a draw keeps at a point, [bytes]
+    samples
+        the draws
+    dimensions
+        the number of tolerances
+    sampler
+        Sampler, ``random``, ``sobol`` or ``lhs``
+    together
+        the points judged on each pass
+    step
+        the draws of a work unit
+    copies
+        2 where a cluster hands back a pass's results at once, else 1
+    kept_bytes
+        what a draw keeps at a point, [bytes]
 
     Returns
     -------
-    size : the memory, [bytes]
+    size : int
+        the memory, [bytes]
     """
     unit = min(step, samples)
     judging = JUDGING_BYTES * unit + _JUDGED_BYTES * unit * together
@@ -217,17 +230,25 @@ def point_groups(samples: int, points: int, dimensions: int, sampler: Sampler, s
 
     Parameters
     ----------
-    samples : the draws
-    points : the number of operating points
-    dimensions : the number of tolerances
-    sampler : Sampler, ``random``, ``sobol`` or ``lhs``
-    step : the draws of a work unit
-    copies : 2 where a cluster hands back a pass's results at once, else 1
-    kept_bytes : what a draw keeps at a point, [bytes]
+    samples
+        the draws
+    points
+        the number of operating points
+    dimensions
+        the number of tolerances
+    sampler
+        Sampler, ``random``, ``sobol`` or ``lhs``
+    step
+        the draws of a work unit
+    copies
+        2 where a cluster hands back a pass's results at once, else 1
+    kept_bytes
+        what a draw keeps at a point, [bytes]
 
     Returns
     -------
-    groups : list of ranges of point indices, one a pass
+    groups : list[range]
+        list of ranges of point indices, one a pass
     """
     need = study_bytes(samples, dimensions, sampler, 1, step, copies, kept_bytes)
     if need > MEMORY_LIMIT:
@@ -311,22 +332,35 @@ def judge_chunk(spec: DesignSpec, tolerances: Sequence[Tolerance], sampler: Samp
 
     Parameters
     ----------
-    spec : DesignSpec, the validated spec
-    tolerances : the spec's tolerances
-    sampler : Sampler, ``random``, ``sobol`` or ``lhs``
-    seed : the study's seed
-    index : the chunk's index
-    size : the chunk's size, in draws
-    block : those rows of the Latin hypercube (``lhs``), or None
-    rows : ``(start, stop)`` of the rows judged; None: all
-    fidelity : the fidelity the verdicts are counted at
-    override : a field's path and SI value replacing the spec's at every point, or None
-    points : the operating points' indices; None: every one
-    engine_quantiles : whether at ``nonlinear`` the margin, flow and speed are the engine's
+    spec
+        DesignSpec, the validated spec
+    tolerances
+        the spec's tolerances
+    sampler
+        Sampler, ``random``, ``sobol`` or ``lhs``
+    seed
+        the study's seed
+    index
+        the chunk's index
+    size
+        the chunk's size, in draws
+    block
+        those rows of the Latin hypercube (``lhs``), or None
+    rows
+        ``(start, stop)`` of the rows judged; None: all
+    fidelity
+        the fidelity the verdicts are counted at
+    override
+        a field's path and SI value replacing the spec's at every point, or None
+    points
+        the operating points' indices; None: every one
+    engine_quantiles
+        whether at ``nonlinear`` the margin, flow and speed are the engine's
 
     Returns
     -------
-    results : list of ChunkResult, one a point: verdict counts, margins [-], lowest stable flows [m^3/s] and speeds [rad/s]
+    results : list[ChunkResult]
+        list of ChunkResult, one a point: verdict counts, margins [-], lowest stable flows [m^3/s] and speeds [rad/s]
     """
     start, stop = rows if rows is not None else (0, size)
     u = uniform_chunk(sampler, seed, index, stop, len(tolerances), block, start)
@@ -489,27 +523,37 @@ def uncertainty(spec: Any, *, samples: int = 10_000, seed: int = 0, sampler: Sam
 
     Parameters
     ----------
-    spec : str, os.PathLike, LoadedSpec, DesignSpec or mapping
+    spec
+        str, os.PathLike, LoadedSpec, DesignSpec or mapping
         Anything :func:`hydrocreep.specfile.coercion.as_loaded_spec` takes (a loaded spec's
         lines locate a point judge cannot trust, which is refused); it must have ``tolerances:``.
-    samples : int
+    samples
+        int
         Units drawn (1 to about 20 million).
-    seed : int
+    seed
+        int
         Seed of the draws (0 to 2**63 - 1): the same seed gives the same numbers.
-    sampler : str
+    sampler
+        str
         ``random``, ``sobol`` (scrambled Sobol' sequence) or ``lhs`` (Latin hypercube).
-    fidelity : str
+    fidelity
+        str
         ``nonlinear`` (the default: the exact engine), ``linear`` (the closed form, Eq. 15-36) or
         ``piston`` (above).
-    sensitivity : bool
+    sensitivity
+        bool
         Also the Sobol' indices of the closed form's margin Z/Z0 for each tolerance.
-    sensitivity_samples : int
+    sensitivity_samples
+        int
         Base draws of the Sobol' indices (64 to 65,536; N (d + 2) runs).
-    map_chunks, progress : callable, optional
+    map_chunks, progress
+        callable, optional
         A cluster's map and a progress callback (above).
-    override : tuple of (str, float), optional
+    override
+        tuple of (str, float), optional
         A field's path and SI value that replace the spec's at every point (a curve's step).
-    engine_quantiles : bool
+    engine_quantiles
+        bool
         At ``nonlinear``, the margin and lowest-stable quantiles on the engine too (default); without,
         the verdicts alone are the engine's (what a creep-probability gate needs, one start-up a
         draw) and the quantiles the closed form's.
@@ -517,6 +561,7 @@ def uncertainty(spec: Any, *, samples: int = 10_000, seed: int = 0, sampler: Sam
     Returns
     -------
     study : UncertaintyStudy
+        UncertaintyStudy
         Per point the creep probability with its 95 % interval, the margin's and the lowest
         stable flow's and speed's quantiles (SI), and the Sobol' indices where asked.
     """

@@ -17,11 +17,13 @@ def select_cases(names: Iterable[str]) -> list[Case]:
 
     Parameters
     ----------
-    names : the cases' names; none: every case
+    names
+        the cases' names; none: every case
 
     Returns
     -------
-    cases : list of Case, in the suite's order
+    cases : list[Case]
+        list of Case, in the suite's order
     """
     from hydrocreep.errors import InputError
     from hydrocreep.verification.cases import CASES

@@ -30,12 +30,15 @@ class Tolerance:
 
         Parameters
         ----------
-        expected : the independent value, in the check's SI unit, or a text
-        got : the code's value, likewise
+        expected
+            the independent value, in the check's SI unit, or a text
+        got
+            the code's value, likewise
 
         Returns
         -------
         accepts : bool
+            bool
         """
         if isinstance(expected, str) or isinstance(got, str):
             return expected == got
@@ -97,11 +100,13 @@ class CaseResult:
 
         Parameters
         ----------
-        check : Check, one of the case's
+        check
+            Check, one of the case's
 
         Returns
         -------
         tolerance : Tolerance
+            Tolerance
         """
         return check.tolerance if check.tolerance is not None else self.case.tolerance
 
@@ -111,11 +116,13 @@ def run_case(case: Case) -> CaseResult:
 
     Parameters
     ----------
-    case : Case, the case to run
+    case
+        Case, the case to run
 
     Returns
     -------
-    result : CaseResult, its checks, or the message of its failure
+    result : CaseResult
+        CaseResult, its checks, or the message of its failure
     """
     try:
         checks = tuple(case.run())
@@ -131,10 +138,12 @@ def run_cases(cases: Sequence[Case]) -> list[CaseResult]:
 
     Parameters
     ----------
-    cases : the cases
+    cases
+        the cases
 
     Returns
     -------
-    results : list of CaseResult, in order
+    results : list[CaseResult]
+        list of CaseResult, in order
     """
     return [run_case(case) for case in cases]

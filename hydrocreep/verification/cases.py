@@ -195,7 +195,8 @@ def critical_line() -> list[Check]:
 
     Returns
     -------
-    checks : list of Check, each quantity's expected value beside the code's
+    checks : list[Check]
+        list of Check, each quantity's expected value beside the code's
     """
     from hydrocreep.model.creep import creep_threshold
 
@@ -216,7 +217,8 @@ def spring_block() -> list[Check]:
 
     Returns
     -------
-    checks : list of Check, each quantity's expected value beside the code's
+    checks : list[Check]
+        list of Check, each quantity's expected value beside the code's
     """
     from hydrocreep.engines.exact import CAVITY, simulate_stick_slip
 
@@ -244,7 +246,8 @@ def margin_linear() -> list[Check]:
 
     Returns
     -------
-    checks : list of Check, each quantity's expected value beside the code's
+    checks : list[Check]
+        list of Check, each quantity's expected value beside the code's
     """
     from hydrocreep.model.assessment import assess_points
 
@@ -263,7 +266,8 @@ def margin_engine() -> list[Check]:
 
     Returns
     -------
-    checks : list of Check, each quantity's expected value beside the code's
+    checks : list[Check]
+        list of Check, each quantity's expected value beside the code's
     """
     from hydrocreep.engines.fidelity import nonlinear_judgement
     from hydrocreep.model.modes import Cavitation
@@ -284,7 +288,8 @@ def cavity_mass() -> list[Check]:
 
     Returns
     -------
-    checks : list of Check, each quantity's expected value beside the code's
+    checks : list[Check]
+        list of Check, each quantity's expected value beside the code's
     """
     from scipy.integrate import quad
 
@@ -307,7 +312,8 @@ def exact_closed_form() -> list[Check]:
 
     Returns
     -------
-    checks : list of Check, each quantity's expected value beside the code's
+    checks : list[Check]
+        list of Check, each quantity's expected value beside the code's
     """
     from hydrocreep.engines.exact import CAVITY, simulate_stick_slip
 
@@ -327,7 +333,8 @@ def numerical_averaged() -> list[Check]:
 
     Returns
     -------
-    checks : list of Check, each quantity's expected value beside the code's
+    checks : list[Check]
+        list of Check, each quantity's expected value beside the code's
     """
     from hydrocreep.engines.exact import simulate_stick_slip
     from hydrocreep.engines.numerical import simulate_numerically
@@ -358,7 +365,8 @@ def pistons_converge() -> list[Check]:
 
     Returns
     -------
-    checks : list of Check, each quantity's expected value beside the code's
+    checks : list[Check]
+        list of Check, each quantity's expected value beside the code's
     """
     from hydrocreep.engines.exact import simulate_stick_slip
     from hydrocreep.engines.numerical import simulate_numerically
@@ -406,7 +414,8 @@ def step_down_floor() -> list[Check]:
 
     Returns
     -------
-    checks : list of Check, each quantity's expected value beside the code's
+    checks : list[Check]
+        list of Check, each quantity's expected value beside the code's
     """
     from scipy.optimize import brentq
 
@@ -428,7 +437,8 @@ def ramp_down_time() -> list[Check]:
 
     Returns
     -------
-    checks : list of Check, each quantity's expected value beside the code's
+    checks : list[Check]
+        list of Check, each quantity's expected value beside the code's
     """
     import mpmath
 
@@ -450,7 +460,8 @@ def paper_rig() -> list[Check]:
 
     Returns
     -------
-    checks : list of Check, each quantity's expected value beside the code's
+    checks : list[Check]
+        list of Check, each quantity's expected value beside the code's
     """
     from hydrocreep.gate.judge import judge_specs
     from hydrocreep.specfile.loader import load_spec
@@ -524,11 +535,13 @@ def case_named(name: str) -> Case:
 
     Parameters
     ----------
-    name : the case's name
+    name
+        the case's name
 
     Returns
     -------
     case : Case
+        Case
     """
     for case in CASES:
         if case.name == name:
