@@ -762,10 +762,10 @@ def run_simulation(
     warnings: list[SimulationNote] = []
     if supply is not None and not needs_numerical_engine(spec, engine):
         warnings.append(SimulationNote("supply-on-numerical-engine"))
-    if supply is not None and not abs(supply.trace.pressures[-1] - inputs[2].supply_pressure) <= (
-            _SUPPLY_AGREES * abs(inputs[2].supply_pressure)):
+    point_supply = float(chosen.supply_pressure)
+    if supply is not None and not abs(supply.trace.pressures[-1] - point_supply) <= _SUPPLY_AGREES * abs(point_supply):
         warnings.append(SimulationNote("supply-differs-from-point", (("measured", supply.trace.pressures[-1]),
-                                                                     ("point", float(inputs[2].supply_pressure)))))
+                                                                     ("point", point_supply))))
     if system.floor != 0.0:   # a back pressure: the engines' load pressures are relative to the tank
         warnings.append(SimulationNote("relative-to-tank", (("tank_pressure", -system.floor),)))
     outcome = _respond(request, numerical, warnings)
