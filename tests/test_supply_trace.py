@@ -258,6 +258,7 @@ def test_compare_of_the_same_run_needs_no_breakaway_shift(tmp_path: Path) -> Non
     ("t [s],speed [rpm]", ["0,0", "0.1,0"], "no supply_pressure column"),
     ("t [s],P_A [MPa]", ["0,1"], "1 sample(s); a supply trace needs at least 2"),
     ("t [s],P_A [MPa]", ["0,1", "0.1,2", "0.1,3"], ":4"),
+    ("t [s],P_A [MPa]", ["0,0", "0.1,-20", "0.2,-20"], "below vacuum"),   # a sign error of the record
 ])
 def test_a_bad_supply_trace_is_refused_naming_its_file(tmp_path: Path, header: str, rows: list[str],
                                                        message: str) -> None:
@@ -433,3 +434,10 @@ def test_a_supply_far_from_the_points_says_so(tmp_path: Path) -> None:
     assert "more than 5 % from the point's supply pressure 1e+07 Pa" in squeezed
     code, text = _cli(str(SPEC), "--supply-trace", str(run))
     assert "from the point's supply pressure" not in " ".join(text.split())
+
+
+def test_a_breakaway_time_without_a_run_to_compare_is_refused() -> None:
+    """--breakaway-time places the breakaway on a compared run's axis: alone it would be ignored."""
+    code, text = _cli(str(SPEC), "--breakaway-time", "10 ms")
+    assert code == 2, text
+    assert "--compare RUN.csv" in " ".join(text.split())

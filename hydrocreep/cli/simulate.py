@@ -158,11 +158,9 @@ def simulate(
     # the measured run (and the config) is read as well: nothing may be written over it
     _check_outputs(loaded.files | {path for path in (compare, config, supply_trace) if path is not None}, csv=csv_file,
                    plot=plot, output=output, report_on_stderr=on_stderr)
-    measured = None
-    if compare is not None:
-        from hydrocreep.studies.supply import compared_run
+    from hydrocreep.studies.supply import compared_run
 
-        measured = compared_run(compare, point, _breakaway_option(breakaway_time), supply_trace)
+    measured = compared_run(compare, point, _breakaway_option(breakaway_time), supply_trace)
     seconds = _duration_seconds(duration, measured)
     angle = _quantity_option(start_angle, "angle", "--start-angle") if start_angle is not None else None
     from hydrocreep.engines.load_changes import parse_load_step

@@ -226,6 +226,10 @@ class MeasuredSupply:
     load_pressure: float | None
 
 
+#: Vacuum as a gauge pressure [Pa] (one standard atmosphere below it): a measured supply below it
+#: is refused.
+_VACUUM = -101_325.0
+
 def read_supply(path: str | os.PathLike[str]) -> MeasuredSupply:
     """The supply pressure of a run (see the module's docstring: a ``P_A``/``supply_pressure``
     column with its unit, beside ``t``; a speed column is not needed), at least two samples with
@@ -267,6 +271,10 @@ def read_supply(path: str | os.PathLike[str]) -> MeasuredSupply:
     if np.any(step <= 0):
         bad = int(np.nonzero(step <= 0)[0][0]) + 1
         raise problem(int(lines[bad]), "time does not increase here")
+    below = np.nonzero(data["supply_pressure"] < _VACUUM)[0]
+    if below.size:   # a gauge reading below vacuum is a sign or offset error of the record, not a pump's
+        raise problem(int(lines[below[0]]), f"a supply pressure of {data['supply_pressure'][below[0]] / 1e6:.6g} MPa, "
+                      "below vacuum (-0.101325 MPa gauge): no pump gives it; is the column's sign or offset wrong?")
     pressure = data.get("load_pressure")
     return MeasuredSupply(name, SupplyTrace.of(time - time[0], data["supply_pressure"]), float(time[0]),
                           None if pressure is None else float(pressure[0]))

@@ -162,17 +162,18 @@ def supply_start(supply: MeasuredSupply, breakaway_time: float) -> SupplyStart:
                        supply.load_pressure if supply.load_pressure is not None else 0.0, measured, breakaway_time)
 
 
-def compared_run(compare: str, point: str | None, breakaway_time: float | str | None,
+def compared_run(compare: str | None, point: str | None, breakaway_time: float | str | None,
                  supply_trace: str | None) -> Any:
     """The measured run ``--compare`` names (:class:`~hydrocreep.studies.rig.MeasuredRun`), on the
     simulation's time axis: from breakaway (``breakaway_time``, :func:`hydrocreep.studies.rig.read_run`),
     or, under a supply trace, from its first sample, as the simulation is: a breakaway shift
-    given with a supply trace is refused (the simulation finds the breakaway itself).
+    given with a supply trace is refused (the simulation finds the breakaway itself), and so is
+    one given without a run to compare (it would be ignored); None without ``compare``.
 
     Parameters
     ----------
     compare
-        the run's CSV (``--compare``)
+        the run's CSV (``--compare``), or None
     point
         the name of the spec's operating point the run was made at, or None
     breakaway_time
@@ -183,8 +184,13 @@ def compared_run(compare: str, point: str | None, breakaway_time: float | str | 
     Returns
     -------
     run : Any
-        MeasuredRun, the measured run on the simulation's time axis, SI
+        MeasuredRun, the measured run on the simulation's time axis, SI; None without ``compare``
     """
+    if compare is None:
+        if breakaway_time is not None:
+            raise InputError("--breakaway-time places the breakaway on a measured run's time axis; it needs the "
+                             "run (--compare RUN.csv), and without one it would be ignored")
+        return None
     from hydrocreep.studies.rig import read_run, read_run_from_first_sample
 
     if supply_trace is None:
