@@ -101,7 +101,7 @@ class SimulationNote:
     ``no-breakaway``, ``linear-ignores-options``, ``linear-past-stop`` (``time``),
     ``cavitation-prevents-creep``, ``relative-to-tank`` (``tank_pressure`` [Pa]); under a measured
     supply (``simulate --supply-trace``) ``supply-on-numerical-engine``, ``no-breakaway-under-supply``
-    and ``supply-differs-from-point`` (``measured``, ``point`` [Pa]).
+    and ``supply-differs-from-point`` (``measured``, ``point`` [Pa], ``agrees`` [%]).
     """
 
     code: str

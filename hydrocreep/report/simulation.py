@@ -55,7 +55,7 @@ _NOTES = {
                         "(the oil cavitates at -P_T: docs/derivations.md, section 24)",
     "supply-on-numerical-engine": "the measured supply runs on the numerical engine (DOP853, its events located): "
                                   "the exact engine's closed forms hold for a constant supply pressure only",
-    "supply-differs-from-point": "the measured supply ends at {measured:.6g} Pa, more than 5 % from the point's "
+    "supply-differs-from-point": "the measured supply ends at {measured:.6g} Pa, more than {agrees:g} % from the point's "
                                  "supply pressure {point:.6g} Pa: the run is simulated under the measured supply, "
                                  "the judge's verdict beside it is the point's",
     "no-breakaway-under-supply": "the rotor did not break away within the simulated time: up to its end the "

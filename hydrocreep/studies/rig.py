@@ -274,7 +274,8 @@ def read_supply(path: str | os.PathLike[str]) -> MeasuredSupply:
     below = np.nonzero(data["supply_pressure"] < _VACUUM)[0]
     if below.size:   # a gauge reading below vacuum is a sign or offset error of the record, not a pump's
         raise problem(int(lines[below[0]]), f"a supply pressure of {data['supply_pressure'][below[0]] / 1e6:.6g} MPa, "
-                      "below vacuum (-0.101325 MPa gauge): no pump gives it; is the column's sign or offset wrong?")
+                      f"below vacuum ({_VACUUM / 1e6:.6g} MPa gauge): no pump gives it; is the column's sign or offset "
+                      "wrong?")
     pressure = data.get("load_pressure")
     return MeasuredSupply(name, SupplyTrace.of(time - time[0], data["supply_pressure"]), float(time[0]),
                           None if pressure is None else float(pressure[0]))

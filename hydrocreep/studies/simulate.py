@@ -765,7 +765,8 @@ def run_simulation(
     point_supply = float(chosen.supply_pressure)
     if supply is not None and not abs(supply.trace.pressures[-1] - point_supply) <= _SUPPLY_AGREES * abs(point_supply):
         warnings.append(SimulationNote("supply-differs-from-point", (("measured", supply.trace.pressures[-1]),
-                                                                     ("point", point_supply))))
+                                                                     ("point", point_supply),
+                                                                     ("agrees", 100.0 * _SUPPLY_AGREES))))
     if system.floor != 0.0:   # a back pressure: the engines' load pressures are relative to the tank
         warnings.append(SimulationNote("relative-to-tank", (("tank_pressure", -system.floor),)))
     outcome = _respond(request, numerical, warnings)
