@@ -77,7 +77,7 @@ def rating_ranges(
     Returns
     -------
     ranges : RatingRanges
-        RatingRanges, the ranges to rate, SI
+        the ranges to rate, SI
     """
     from hydrocreep.errors import InputError
     from hydrocreep.specfile.loader import distinct_degrees
@@ -693,7 +693,7 @@ def confidence_rating(spec: DesignSpec, nominal: Rating, ranges: RatingRanges, c
     Returns
     -------
     rating : ConfidenceRating
-        ConfidenceRating, the ``confidence`` quantile of the units' worst lowest stable speed [rad/s] and flow [m^3/s]
+        the ``confidence`` quantile of the units' worst lowest stable speed [rad/s] and flow [m^3/s]
     """
     from hydrocreep.errors import InputError
     from hydrocreep.model.parameters import with_values
@@ -888,18 +888,21 @@ def _engine_worsts(name: str, place: FloatArray, nominal: Rating, units: Callabl
     T_closed = place[2] if with_T else None
     T_nominal = np.full(count, float(nominal_T)) if with_T and nominal_T is not None else T_closed
 
-    def values(D: FloatArray, P: FloatArray, T: FloatArray | None, rows: NDArray[np.intp]) -> FloatArray:
-        transformer, fluid = units(None if T is None else T[:, None])
-        return _engine_values(name, rows_of(transformer, rows), rows_of(fluid, rows), D, P, cavitation)
+    def drawn(T: FloatArray | None) -> tuple[Transformer, Fluid]:
+        return units(None if T is None else T[:, None])
+
+    def values(designs: tuple[Transformer, Fluid], D: FloatArray, P: FloatArray, rows: NDArray[np.intp]) -> FloatArray:
+        return _engine_values(name, rows_of(designs[0], rows), rows_of(designs[1], rows), D, P, cavitation)
 
     every = np.arange(count)
     nominal_d, nominal_p = box.clipped(np.full(count, at[0]), np.full(count, at[1]))
-    from_closed = values(place[0][:, None], place[1][:, None], T_closed, every)[:, 0]
-    from_nominal = values(nominal_d[:, None], nominal_p[:, None], T_nominal, every)[:, 0]
+    from_closed = values(drawn(T_closed), place[0][:, None], place[1][:, None], every)[:, 0]
+    from_nominal = values(drawn(T_nominal), nominal_d[:, None], nominal_p[:, None], every)[:, 0]
     nominal_better = from_nominal > from_closed
     best = np.maximum(from_nominal, from_closed)
     centre_d, centre_p = np.where(nominal_better, nominal_d, place[0]), np.where(nominal_better, nominal_p, place[1])
     T = None if T_closed is None or T_nominal is None else np.where(nominal_better, T_nominal, T_closed)
+    designs = drawn(T)   # each unit at the temperature it is searched at, drawn once for every step
     half_d, half_p = box.halves(count)
     first_d, first_p = half_d.copy(), half_p.copy()
     ends = (_ENGINE_CELL * (box.delta[1] - box.delta[0]), _ENGINE_CELL * (box.pressure[1] - box.pressure[0]))
@@ -909,7 +912,7 @@ def _engine_worsts(name: str, place: FloatArray, nominal: Rating, units: Callabl
             break
         D, P = box.clipped(centre_d[rows, None] + half_d[rows, None] * _COMPASS[0],
                            centre_p[rows, None] + half_p[rows, None] * _COMPASS[1])
-        found = values(D, P, T, rows)
+        found = values(designs, D, P, rows)
         k = np.argmax(found, axis=1)
         value = found[np.arange(rows.size), k]
         # better by more than the boundary's own width: below it a difference is where the
