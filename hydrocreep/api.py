@@ -88,7 +88,7 @@ def assess(transformer: Transformer, fluid: Fluid, conditions: OperatingConditio
     Returns
     -------
     assessment : CreepAssessment
-        CreepAssessment, every point's omega_n [rad/s], zeta [-], omega_0 [rad/s], Z and Z0 [-] and verdict (Eq. 15-36)
+        every point's omega_n [rad/s], zeta [-], omega_0 [rad/s], Z and Z0 [-] and verdict (Eq. 15-36)
     """
     for name, value, kind in (("transformer", transformer, Transformer), ("fluid", fluid, Fluid),
                               ("conditions", conditions, OperatingConditions)):

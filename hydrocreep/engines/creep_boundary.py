@@ -137,7 +137,7 @@ def lowest_stable_flows(transformer: Transformer, fluid: Fluid, conditions: Oper
     Returns
     -------
     boundary : CreepBoundary
-        CreepBoundary, every point's lowest stable flow [m^3/s] and speed [rad/s]
+        every point's lowest stable flow [m^3/s] and speed [rad/s]
     """
     return run_alone(lowest_stable_flows_staged(transformer, fluid, conditions, cavitation, rows, guesses),
                      engine_answer)
@@ -167,7 +167,7 @@ def lowest_stable_flows_staged(transformer: Transformer, fluid: Fluid, condition
     Yields
     ------
     stage : Stage
-        Stage, the searches of the points ``rows``; sent their results
+        the searches of the points ``rows``; sent their results
 
     Returns
     -------
@@ -225,7 +225,7 @@ def with_engine_boundary(assessment: CreepAssessment, transformer: Transformer, 
     Returns
     -------
     assessment : CreepAssessment
-        CreepAssessment, with the engine's lowest stable flow [m^3/s] and speed [rad/s] at ``rows``
+        with the engine's lowest stable flow [m^3/s] and speed [rad/s] at ``rows``
     """
     return run_alone(with_engine_boundary_staged(assessment, transformer, fluid, conditions, cavitation, rows),
                      engine_answer)
@@ -258,7 +258,7 @@ def with_engine_boundary_staged(assessment: CreepAssessment, transformer: Transf
     Yields
     ------
     stage : Stage
-        Stage, the searches of the points ``rows``; sent their results
+        the searches of the points ``rows``; sent their results
 
     Returns
     -------

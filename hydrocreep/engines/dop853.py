@@ -232,7 +232,7 @@ def solve(fun: RightHandSide, t0: float, y0: Sequence[float], t_end: float, *, r
     Returns
     -------
     solution : Solution
-        Solution, the accepted steps, the samples and why it stopped
+        the accepted steps, the samples and why it stopped
     """
     if not t_end > t0:
         raise ValueError("t_end must be after t0")

@@ -163,7 +163,7 @@ class SlideSystem:
         Returns
         -------
         system : SlideSystem
-            SlideSystem, the point's constants, SI
+            the point's constants, SI
         """
         point = assess_points(transformer, fluid, conditions)
         if point.shape != ():
@@ -322,7 +322,7 @@ class ResponseSignal:
         Returns
         -------
         derivative : ResponseSignal
-            ResponseSignal, in the signal's unit per second
+            in the signal's unit per second
         """
         y2 = -2.0 * self.zeta * self.omega_n * self.y1 - self.omega_n**2 * self.y0
         return ResponseSignal(self.slope, self.y1, y2, self.omega_n, self.zeta)
@@ -958,7 +958,7 @@ class Simulation:
         Returns
         -------
         trace : TraceResult
-            TraceResult, the response at ``times``, SI
+            the response at ``times``, SI
         """
         times = np.asarray(times, dtype=float)
         states, phase = self.samples(times)
@@ -976,7 +976,7 @@ class Simulation:
         Returns
         -------
         samples : TraceSamples
-            TraceSamples, the response at ``times`` when asked, SI
+            the response at ``times`` when asked, SI
         """
         times = np.asarray(times, dtype=float)
         return TraceSamples(times, self._findings(times[:0]), self.samples, self.column)
@@ -1240,7 +1240,7 @@ def simulate_stick_slip(system: SlideSystem, duration: float, cavitation: Cavita
     Returns
     -------
     simulation : Simulation
-        Simulation, the response's phases and what it found
+        the response's phases and what it found
     """
     if cavitation not in CAVITATION_MODES:
         raise InputError(f"cavitation is one of {', '.join(map(repr, CAVITATION_MODES))}, not {cavitation!r}")

@@ -127,7 +127,7 @@ class SlideSystems:
         Returns
         -------
         systems : SlideSystems
-            SlideSystems, one array a field, shape (points,)
+            one array a field, shape (points,)
         """
         return cls(**{f.name: np.array([getattr(s, f.name) for s in systems], dtype=float)
                       for f in dataclasses.fields(cls)})
@@ -153,7 +153,7 @@ class SlideSystems:
         Returns
         -------
         systems : SlideSystems
-            SlideSystems, one array a field, shape (count,)
+            one array a field, shape (count,)
         """
         point = assess_points(transformer, fluid, conditions)
 
@@ -183,7 +183,7 @@ class SlideSystems:
         Returns
         -------
         systems : SlideSystems
-            SlideSystems, the parts' points one after another
+            the parts' points one after another
         """
         return cls(**{f.name: np.concatenate([getattr(part, f.name) for part in parts])
                       for f in dataclasses.fields(cls)})
@@ -204,7 +204,7 @@ class SlideSystems:
         Returns
         -------
         systems : SlideSystems
-            SlideSystems, shape (len(rows),)
+            shape (len(rows),)
         """
         values = {f.name: getattr(self, f.name)[rows] for f in dataclasses.fields(self)}
         return SlideSystems(**{**values, **changes})
@@ -220,7 +220,7 @@ class SlideSystems:
         Returns
         -------
         system : SlideSystem
-            SlideSystem, point ``k`` (SI)
+            point ``k`` (SI)
         """
         from hydrocreep.engines.exact import SlideSystem
 
@@ -822,7 +822,7 @@ class StartUps:
         Returns
         -------
         runs : StartUps
-            StartUps, each point from rest at its breakaway pressure (Eq. 14)
+            each point from rest at its breakaway pressure (Eq. 14)
         """
         return cls(systems, np.zeros(len(systems)), systems.start_pressure, duration, codes)
 

@@ -362,7 +362,7 @@ def nonlinear_judgement(transformer: Transformer, fluid: Fluid, conditions: Oper
     Returns
     -------
     judgement : EngineJudgement
-        EngineJudgement, the verdict, margin k* [-] and what limits it
+        the verdict, margin k* [-] and what limits it
     """
     from hydrocreep.engines.exact import SlideSystem
 
@@ -419,7 +419,7 @@ def nonlinear_passes(transformer: Transformer, fluid: Fluid, conditions: Operati
     Returns
     -------
     passes : bool
-        bool, whether the point is stable with a margin of at least ``gate``
+        whether the point is stable with a margin of at least ``gate``
     """
     from hydrocreep.engines.exact import SlideSystem
 
@@ -603,7 +603,7 @@ def nonlinear_judgements_staged(
     Yields
     ------
     stage : Stage
-        Stage, the margin searches; sent their results
+        the margin searches; sent their results
 
     Returns
     -------
@@ -683,7 +683,7 @@ def throttle_judgement(transformer: Transformer, fluid: Fluid, conditions: Opera
     Returns
     -------
     judgement : EngineJudgement
-        EngineJudgement, the verdict, margin k* [-] and what limits it
+        the verdict, margin k* [-] and what limits it
     """
     from hydrocreep.engines.exact import SlideSystem
     from hydrocreep.engines.numerical import simulate_numerically
@@ -794,7 +794,7 @@ def piston_start(transformer: Transformer, fluid: Fluid, conditions: OperatingCo
     Returns
     -------
     stops : bool
-        bool, whether the rotor stops
+        whether the rotor stops
     ratio : float
         the first trough over the steady speed, [-]; inf without a trough
     """
@@ -908,7 +908,7 @@ def worst_angle(transformer: Transformer, fluid: Fluid, conditions: OperatingCon
     angle : float
         the worst breakaway angle, [rad]
     stops : bool
-        bool, whether the rotor stops from there
+        whether the rotor stops from there
     ratio : float
         the first trough over the steady speed there, [-]
     """
@@ -977,7 +977,7 @@ def piston_judgement(transformer: Transformer, fluid: Fluid, conditions: Operati
     Returns
     -------
     judgement : EngineJudgement
-        EngineJudgement, the verdict, margin k* [-], worst angle [rad] and the no-breakaway ranges
+        the verdict, margin k* [-], worst angle [rad] and the no-breakaway ranges
     """
     back_pressure.refuse_with_pistons(conditions)
     from hydrocreep.errors import LimitError
@@ -1099,7 +1099,7 @@ def piston_passes(transformer: Transformer, fluid: Fluid, conditions: OperatingC
     Returns
     -------
     passes : bool
-        bool, whether the point is stable with a margin of at least ``gate``
+        whether the point is stable with a margin of at least ``gate``
     """
     back_pressure.refuse_with_pistons(conditions)
     from hydrocreep.engines.exact import SlideSystem

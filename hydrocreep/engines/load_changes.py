@@ -188,7 +188,7 @@ def step_response(assessment: CreepAssessment, transformer: Transformer, fluid: 
     Returns
     -------
     response : StepResponse
-        StepResponse, each point's lowest speed [rad/s] and load pressure [Pa] after the step
+        each point's lowest speed [rad/s] and load pressure [Pa] after the step
     """
     p = _Point.of(assessment, transformer, fluid, conditions)
     return _step(p, np.broadcast_to(np.asarray(new_flow, dtype=float), p.a.shape))
@@ -264,7 +264,7 @@ def step_down_floor(assessment: CreepAssessment, transformer: Transformer, fluid
     Returns
     -------
     floor : StepDownFloor
-        StepDownFloor, each point's step-down floor [m^3/s] or the reason it has none
+        each point's step-down floor [m^3/s] or the reason it has none
     """
     p = _Point.of(assessment, transformer, fluid, conditions)
     M = undershoot_factor(p.damping_ratio)
@@ -320,7 +320,7 @@ class StepDownGate:
         Returns
         -------
         gate : StepDownGate
-            StepDownGate, the same steps with the engine's lowest speeds [rad/s] at ``simulate``
+            the same steps with the engine's lowest speeds [rad/s] at ``simulate``
         """
         from hydrocreep.engines.exact_batch import cavitation_codes
 
@@ -363,7 +363,7 @@ def step_down_gate(assessment: CreepAssessment, transformer: Transformer, fluid:
     Returns
     -------
     gate : StepDownGate
-        StepDownGate, whether each point survives the step
+        whether each point survives the step
     """
     p = _Point.of(assessment, transformer, fluid, conditions)
     response = _step(p, p.load_flow * fraction)
@@ -551,7 +551,7 @@ def engine_step_down_floors_staged(systems: Any, codes: NDArray[np.intp]) -> Sta
     Yields
     ------
     stage : Stage
-        Stage, every point's search; sent their results
+        every point's search; sent their results
 
     Returns
     -------
@@ -643,7 +643,7 @@ def gating_floors(assessment: CreepAssessment, transformer: Transformer, fluid: 
     Returns
     -------
     floor : StepDownFloor
-        StepDownFloor, each point's step-down floor [m^3/s]
+        each point's step-down floor [m^3/s]
     systems : Any
         SlideSystems of every point (SI), or None unless ``on_engine``
     simulate : NDArray[np.bool_]
@@ -686,7 +686,7 @@ def gating_floors_staged(assessment: CreepAssessment, transformer: Transformer, 
     Yields
     ------
     stage : Stage
-        Stage, the engine's searches (none unless ``on_engine``); sent their results
+        the engine's searches (none unless ``on_engine``); sent their results
 
     Returns
     -------
@@ -726,7 +726,7 @@ def engine_floors(linear: StepDownFloor, systems: Any, simulate: NDArray[np.bool
     Yields
     ------
     stage : Stage
-        Stage, the searches of the points ``simulate``; sent their results
+        the searches of the points ``simulate``; sent their results
 
     Returns
     -------

@@ -208,7 +208,7 @@ class HybridResult:
         Returns
         -------
         trace : TraceResult
-            TraceResult, the response, SI
+            the response, SI
         """
         states = {"speed": self.speed, "load_pressure": self.pressure,
                   "cavity_volume": np.zeros_like(self.time) if self.cavity_volume is None else self.cavity_volume}
@@ -282,7 +282,7 @@ class DemandSchedule:
         Returns
         -------
         schedule : DemandSchedule
-            DemandSchedule, the demand as pieces of time
+            the demand as pieces of time
         """
         pieces = [(0.0, float(initial_flow), 0.0)]
         for at, flow, over in ordered_changes(changes):
@@ -1258,7 +1258,7 @@ def simulate_numerically(
     Returns
     -------
     result : HybridResult
-        HybridResult, the response and what the engine found
+        the response and what the engine found
     """
     if start_angle is not None and not abs(start_angle) <= TWO_PI:
         raise InputError(f"the start angle must lie within one revolution, -360 to 360 deg; got "

@@ -362,7 +362,7 @@ def gating_ramps(assessment: CreepAssessment, transformer: Transformer, fluid: F
     Returns
     -------
     ramps : RampDownTime
-        RampDownTime, each point's shortest safe ramp-down [s]
+        each point's shortest safe ramp-down [s]
     """
     if not on_engine:
         return ramp_down_time(assessment, transformer, fluid, conditions, cavitation, constant_flow)
@@ -403,7 +403,7 @@ def ramp_down_time(assessment: CreepAssessment, transformer: Transformer, fluid:
     Returns
     -------
     ramps : RampDownTime
-        RampDownTime, each point's shortest safe ramp-down [s]
+        each point's shortest safe ramp-down [s]
     """
     p = _Point.of(assessment, transformer, fluid, conditions)
     shape = p.a.shape

@@ -230,7 +230,7 @@ def response_metrics(simulation: Simulation, steady: float) -> ResponseMetrics:
     Returns
     -------
     metrics : ResponseMetrics
-        ResponseMetrics, the response's summary quantities, SI
+        the response's summary quantities, SI
     """
     duration = simulation.duration
     restarts = simulation.restart_times

@@ -68,7 +68,7 @@ def reporting(progress: Callable[[int, int, tuple[str, str]], None] | None) -> I
     Yields
     ------
     nothing : None
-        None, the context in which the searches report to ``progress``
+        the context in which the searches report to ``progress``
     """
     token = _REPORT.set(progress)
     try:
@@ -88,7 +88,7 @@ def stops(outcome: bool | float) -> bool:
     Returns
     -------
     stops : bool
-        bool, whether it stops
+        whether it stops
     """
     return outcome if isinstance(outcome, bool) else not outcome > 0.0
 

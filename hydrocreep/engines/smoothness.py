@@ -243,7 +243,7 @@ def steady_ripple(system: SlideSystem, layout: PistonLayout, guess: tuple[float,
     Returns
     -------
     ripple : SteadyRipple
-        SteadyRipple, the periodic steady state and its speed ripple, SI
+        the periodic steady state and its speed ripple, SI
     """
     period = pattern_period(layout)
     omega_0 = system.steady_speed
@@ -307,7 +307,7 @@ def lowest_smooth_flow(ripple_at: Callable[[float], SteadyRipple], limit: float,
     Returns
     -------
     flow : SmoothFlow
-        SmoothFlow, the lowest smooth flow [m^3/s] and how it was found
+        the lowest smooth flow [m^3/s] and how it was found
     """
     from hydrocreep.engines.roots import brentq
     from hydrocreep.errors import LimitError
@@ -432,7 +432,7 @@ def smooth_running(transformer: Transformer, compressibility: float, viscosities
     Returns
     -------
     running : SmoothRunning
-        SmoothRunning, the worst lowest smooth flow [m^3/s] and where it is
+        the worst lowest smooth flow [m^3/s] and where it is
     """
     from scipy.optimize import minimize_scalar
 

@@ -128,7 +128,7 @@ class TraceResult:
         Returns
         -------
         trace : TraceResult
-            TraceResult, at ``times``, SI
+            at ``times``, SI
         """
         order = np.argsort(self.time, kind="stable")
         own = self.time[order]
@@ -165,7 +165,7 @@ class TraceSamples:
         Returns
         -------
         trace : TraceResult
-            TraceResult, SI
+            SI
         """
         return self._at(self.time)
 
@@ -180,7 +180,7 @@ class TraceSamples:
         Yields
         ------
         part : TraceResult
-            TraceResult, the next samples, SI
+            the next samples, SI
         """
         for low in range(0, self.time.size, size):
             yield self._at(self.time[low:low + size])
@@ -228,7 +228,7 @@ def trace_chunks(trace: TraceResult, size: int = TRACE_CHUNK) -> Iterator[TraceR
     Yields
     ------
     part : TraceResult
-        TraceResult, the next samples, SI
+        the next samples, SI
     """
     for low in range(0, max(trace.time.size, 1), size):
         part = slice(low, low + size)

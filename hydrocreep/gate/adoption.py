@@ -416,7 +416,7 @@ def adopt(report: JudgeReport, *, today: datetime.date | None = None, strict_wai
     Returns
     -------
     report : JudgeReport
-        JudgeReport, ``report`` itself, with its Adoption
+        ``report`` itself, with its Adoption
     """
     match = match_waivers(report, today or datetime.date.today())
     comparison = compare_with_baseline(report, baseline, root, ratchet) if baseline is not None else None
@@ -498,7 +498,7 @@ def judge_options(paths: Sequence[str], config_file: str | None, no_config: bool
     Returns
     -------
     options : JudgeOptions
-        JudgeOptions, with the config and the baseline read
+        with the config and the baseline read
     """
     from hydrocreep.errors import InputError
 

@@ -214,7 +214,7 @@ def read_baseline(path: str, root: str | None = None) -> Baseline:
     Returns
     -------
     baseline : Baseline
-        Baseline, its points by key
+        its points by key
     """
     root = os.path.abspath(os.curdir) if root is None else root
     document = _document(path)
@@ -334,7 +334,7 @@ def compare_with_baseline(report: JudgeReport, baseline: Baseline, root: str | N
     Returns
     -------
     comparison : BaselineComparison
-        BaselineComparison, each point's change and the baseline's points the run lacks
+        each point's change and the baseline's points the run lacks
     """
     root = os.path.abspath(os.curdir) if root is None else root
     comparison = BaselineComparison(baseline.path, ratchet, fidelity=baseline.fidelity)

@@ -62,7 +62,7 @@ class ChunkedJudgement:
         Yields
         ------
         report : JudgeReport
-            JudgeReport, each chunk's, adopted
+            each chunk's, adopted
         """
         options = {**self.adoption}
         baseline, root = options.pop("baseline", None), options.get("root")
@@ -111,7 +111,7 @@ class ChunkedJudgement:
         Returns
         -------
         report : JudgeReport
-            JudgeReport, the whole run, adopted
+            the whole run, adopted
         """
         from hydrocreep.gate.judge import judge_paths
 

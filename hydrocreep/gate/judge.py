@@ -125,7 +125,7 @@ def judge_loaded(loaded: LoadedSpec, min_margin: float | None = None,
     Returns
     -------
     design : DesignJudgement
-        DesignJudgement, each point's assessment (SI), verdict, margin and gate
+        each point's assessment (SI), verdict, margin and gate
     """
     design = judge_specs([loaded], min_margin, fidelity=fidelity)[0]
     problems = point_problems(design)
@@ -723,7 +723,7 @@ def judge_paths(
     Returns
     -------
     report : JudgeReport
-        JudgeReport, the designs judged and the problems of the files that could not be
+        the designs judged and the problems of the files that could not be
     """
     paths = _checked_arguments(paths, min_margin, extends_root, exclude, advise, max_creep_probability,
                                (map_chunks, before_work, progress, engine_progress))
@@ -764,7 +764,7 @@ def load_files(files: Sequence[str], roots: dict[str, str], extends_root: str | 
     problems : list[SpecProblem]
         list of SpecProblem, the files that could not be loaded
     partial_only : bool
-        bool, whether every file was a partial base
+        whether every file was a partial base
     """
     loaded: list[LoadedSpec] = []
     problems: list[SpecProblem] = []
@@ -882,7 +882,7 @@ def internal_problem(file: str, error: Exception) -> SpecProblem:
     Returns
     -------
     problem : SpecProblem
-        SpecProblem, ``internal error: ...`` at that file
+        ``internal error: ...`` at that file
     """
     return SpecProblem(file, None, "", f"internal error: {type(error).__name__}: {str(error)[:200]}")
 

@@ -285,7 +285,7 @@ def read_config(path: str) -> ProjectConfig:
     Returns
     -------
     config : ProjectConfig
-        ProjectConfig, checked
+        checked
     """
     shown = _shown(path)
     in_pyproject = os.path.basename(path) == PYPROJECT

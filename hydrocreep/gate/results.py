@@ -139,7 +139,7 @@ class DesignJudgement:
         Returns
         -------
         study : PointUncertainty
-            PointUncertainty, its creep probability [-] with its interval and quantiles (SI)
+            its creep probability [-] with its interval and quantiles (SI)
         """
         if self.creep_probability is None:
             raise ValueError("this design was judged without the creep-probability gate")

@@ -82,7 +82,7 @@ def tally_of(report: JudgeReport) -> RunTally:
     Returns
     -------
     tally : RunTally
-        RunTally, its designs, points, failures and verdicts counted
+        its designs, points, failures and verdicts counted
     """
     if report.tally is not None:
         tally: RunTally = report.tally

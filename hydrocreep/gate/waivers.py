@@ -150,7 +150,7 @@ def match_waivers(report: JudgeReport, today: datetime.date) -> WaiverMatch:
     Returns
     -------
     match : WaiverMatch
-        WaiverMatch, the waivers applied and expired by (spec path, point index, rule), and those unused
+        the waivers applied and expired by (spec path, point index, rule), and those unused
     """
     match = WaiverMatch({}, {}, [])
     for design in report.designs:

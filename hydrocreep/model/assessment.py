@@ -160,7 +160,7 @@ class CreepAssessment:
         Returns
         -------
         verdict : Verdict
-            Verdict, the point's verdict
+            the point's verdict
         """
         return VERDICTS[int(self.verdict_code[index])]
 
@@ -297,7 +297,7 @@ def assess_points(
     Returns
     -------
     assessment : CreepAssessment
-        CreepAssessment, the results of every point, of the inputs' broadcast shape
+        the results of every point, of the inputs' broadcast shape
 
     Raises
     ------

@@ -246,7 +246,7 @@ def critical_line(zeta_min: float, zeta_max: float, points: int, log: bool = Tru
     Returns
     -------
     line : CriticalLine
-        CriticalLine, the damping ratios and ``Z0`` at each, arrays of shape (points,)
+        the damping ratios and ``Z0`` at each, arrays of shape (points,)
     """
     zeta = np.geomspace(zeta_min, zeta_max, points) if log else np.linspace(zeta_min, zeta_max, points)
     return CriticalLine(zeta, creep_threshold(zeta))

@@ -70,7 +70,7 @@ def throttle_operating_points(
     Returns
     -------
     points : ThrottlePoint
-        ThrottlePoint, the operating points and their linearisation, SI
+        the operating points and their linearisation, SI
 
     Raises
     ------
@@ -120,7 +120,7 @@ def machine_throttle_points(transformer: Transformer, viscosity: ArrayLike, swas
     Returns
     -------
     points : ThrottlePoint
-        ThrottlePoint, the operating points and their linearisation, SI
+        the operating points and their linearisation, SI
     """
     from hydrocreep.model import geometry
 
@@ -151,9 +151,9 @@ def linearised_inputs(transformer: Transformer, conditions: OperatingConditions,
     Returns
     -------
     transformer : Transformer
-        Transformer, the machine with ``leakage_coefficient`` replaced (SI)
+        the machine with ``leakage_coefficient`` replaced (SI)
     conditions : OperatingConditions
-        OperatingConditions, the points with ``load_flow`` replaced by ``demand`` (SI)
+        the points with ``load_flow`` replaced by ``demand`` (SI)
     """
     import dataclasses
 

@@ -382,7 +382,7 @@ def quantity_at(path: str) -> Quantity:
     Returns
     -------
     quantity : Quantity
-        Quantity, the quantity declared there
+        the quantity declared there
     """
     return BY_PATH[path]
 

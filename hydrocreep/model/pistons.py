@@ -66,7 +66,7 @@ class PistonLayouts:
         Returns
         -------
         layouts : PistonLayouts
-            PistonLayouts, the same layouts, each field of shape (points, 1, ..., 1)
+            the same layouts, each field of shape (points, 1, ..., 1)
         """
         return PistonLayouts(*(np.reshape(value, np.shape(value) + (1,) * axes) for value in (
             self.pistons, self.piston_area, self.stroke_radius, self.wrap_angle_A, self.wrap_angle_B,
@@ -86,7 +86,7 @@ def piston_layout(transformer: Transformer, swash_angle: float) -> PistonLayout:
     Returns
     -------
     layout : PistonLayout
-        PistonLayout, the geometry of its pistons, SI
+        the geometry of its pistons, SI
     """
     t = transformer
     return PistonLayout(int(scalar(t.piston_count)), math.pi * scalar(t.piston_diameter) ** 2 / 4,
@@ -110,7 +110,7 @@ def piston_layouts(transformer: Any, swash_angle: ArrayLike) -> PistonLayouts:
     Returns
     -------
     layouts : PistonLayouts
-        PistonLayouts, the geometry of each point's pistons, SI, each field of the points' shape
+        the geometry of each point's pistons, SI, each field of the points' shape
     """
     t = transformer
     delta = np.asarray(swash_angle, dtype=float)

@@ -73,7 +73,7 @@ class Startability:
         Returns
         -------
         startability : Startability
-            Startability, of those points
+            of those points
         """
         mine = (self.rows >= start) & (self.rows < stop)
         return Startability(self.fraction[start:stop], self.worst_angle[start:stop], self.worst_torque[start:stop],
@@ -168,7 +168,7 @@ def startability(transformer: object, swash_angle: ArrayLike, supply_pressure: A
     Returns
     -------
     startability : Startability
-        Startability, the angles at which each point cannot break away, SI
+        the angles at which each point cannot break away, SI
     """
     P_A = np.atleast_1d(np.asarray(supply_pressure, dtype=float))
     if not P_A.size:

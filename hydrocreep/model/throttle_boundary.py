@@ -161,7 +161,7 @@ def throttle_boundary(assessment: CreepAssessment, transformer: Transformer, flu
     Returns
     -------
     boundary : ThrottleBoundary
-        ThrottleBoundary, each point's throttle on the creep boundary, SI, of the assessment's shape
+        each point's throttle on the creep boundary, SI, of the assessment's shape
 
     Raises
     ------

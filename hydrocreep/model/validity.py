@@ -152,7 +152,7 @@ def check(transformer: Any, fluid: Any, conditions: Any, values: Mapping[str, An
     Returns
     -------
     validity : Validity
-        Validity, which points are valid and why the others are not
+        which points are valid and why the others are not
     """
     inputs = (transformer, fluid, conditions)
     given = {q.path: q.solver_field(inputs) for q in _solver_quantities()}
@@ -221,7 +221,7 @@ def check_assessment(assessment: Any) -> Validity:
     Returns
     -------
     validity : Validity
-        Validity, which points have a trustworthy result
+        which points have a trustworthy result
     """
     overflow = np.atleast_1d(assessment.non_finite())
     with np.errstate(invalid="ignore"):

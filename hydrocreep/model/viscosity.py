@@ -133,7 +133,7 @@ def walther_oil(points: dict[float, float], density: float, density_temperature:
     Returns
     -------
     oil : WaltherOil
-        WaltherOil, the oil's viscosity and density lines
+        the oil's viscosity and density lines
 
     Examples
     --------

@@ -451,7 +451,7 @@ def failure_rule(design: DesignJudgement, index: int) -> Rule:
     Returns
     -------
     rule : Rule
-        Rule, the rule's registry entry
+        the rule's registry entry
     """
     return RULES[failure_rule_id(design, index)]
 

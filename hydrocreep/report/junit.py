@@ -254,7 +254,7 @@ def run_skeleton(report: JudgeReport, spooled: tuple[int, int, int], mark: str |
     notes_line : str
         the ``<system-out>`` line of what the run did not check, or ""
     interleaved : bool
-        bool, whether a case of the run falls in a suite of the designs
+        whether a case of the run falls in a suite of the designs
     """
     from hydrocreep.report.not_checked import not_checked
 

@@ -320,7 +320,7 @@ def tolerate_closed_stdout() -> Iterator[None]:
     Yields
     ------
     nothing : None
-        None, the block in which a closed standard output is tolerated
+        the block in which a closed standard output is tolerated
     """
     original = sys.stdout
     guarded = _ClosedPipeTolerant(original)

@@ -188,7 +188,7 @@ def streamed_document(name: str, paths: list[str], judging: dict[str, Any], adop
     Returns
     -------
     document : Written
-        Written, to write once the run is judged
+        to write once the run is judged
     """
     from hydrocreep.gate.chunks import CHUNK_SPECS
     from hydrocreep.report.registry import reporter
@@ -247,7 +247,7 @@ def spool_document(name: str, run: ChunkedJudgement, units: str = "si") -> Writt
     Returns
     -------
     document : Written
-        Written, to write once the run is judged
+        to write once the run is judged
     """
     if name == "json":
         return _json(run)

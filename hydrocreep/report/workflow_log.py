@@ -172,7 +172,7 @@ def guarded_output(always: bool = False) -> Iterator[None]:
     Yields
     ------
     nothing : None
-        None, the block in which the output is guarded
+        the block in which the output is guarded
     """
     already = isinstance(sys.stdout, CommandGuard) or (always and under_actions())
     if already or not (always or under_actions()):

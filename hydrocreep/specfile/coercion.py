@@ -41,7 +41,7 @@ def as_loaded_spec(design: Any, fluid: Fluid | None = None, conditions: Operatin
     Returns
     -------
     loaded : LoadedSpec
-        LoadedSpec, the spec with where each of its fields was written
+        the spec with where each of its fields was written
     """
     from hydrocreep.errors import ArgumentError
     from hydrocreep.specfile.loader import LoadedSpec, load_spec
@@ -80,7 +80,7 @@ def as_design_spec(design: Any, fluid: Fluid | None = None, conditions: Operatin
     Returns
     -------
     spec : DesignSpec
-        DesignSpec, the validated spec
+        the validated spec
     """
     return as_loaded_spec(design, fluid, conditions).spec
 
@@ -125,7 +125,7 @@ def spec_from_design(
     Returns
     -------
     spec : DesignSpec
-        DesignSpec, the spec of the design, its values in SI units
+        the spec of the design, its values in SI units
     """
     from hydrocreep.errors import ArgumentError, InputError
 

@@ -147,7 +147,7 @@ def quantity(
     Returns
     -------
     field : SpecValue
-        SpecValue, the field's annotated type
+        the field's annotated type
     """
     kind = DIMENSIONS[dimension]
     shown = _degrees if dimension == "angle" else (lambda v: f"{v:g} {kind.si_unit}")
@@ -191,7 +191,7 @@ def number(
     Returns
     -------
     field : SpecValue
-        SpecValue, the field's annotated type
+        the field's annotated type
     """
 
     def validate(raw: Any) -> float:
@@ -242,7 +242,7 @@ def fraction(description: str) -> SpecValue:
     Returns
     -------
     field : SpecValue
-        SpecValue, the field's annotated type, stored as the fraction [-]
+        the field's annotated type, stored as the fraction [-]
     """
     plain = number(description, exclusive_minimum=True)
 
@@ -314,7 +314,7 @@ def declared(path: str, note: str = "") -> SpecValue:
     Returns
     -------
     field : SpecValue
-        SpecValue, the field's annotated type
+        the field's annotated type
     """
     from hydrocreep.model.parameters import BY_PATH
 
@@ -341,7 +341,7 @@ def quantity_range(dimension: str, description: str, **bounds: Any) -> SpecValue
     Returns
     -------
     field : SpecValue
-        SpecValue, the field's annotated type, stored as ``(min, max)`` in SI
+        the field's annotated type, stored as ``(min, max)`` in SI
     """
     kind = DIMENSIONS[dimension]
     single = quantity(dimension, description, **bounds)

@@ -87,7 +87,7 @@ class LoadedSpec:
         Returns
         -------
         problem : SpecProblem
-            SpecProblem, the message located at the field
+            the message located at the field
         """
         return _problem(self.path, self.source, path, message)
 
@@ -126,7 +126,7 @@ def load_spec(path: str | os.PathLike[str], extends_root: str | os.PathLike[str]
     Returns
     -------
     loaded : LoadedSpec
-        LoadedSpec, the validated spec with where each of its fields was written
+        the validated spec with where each of its fields was written
     """
     from hydrocreep.model.arguments import path as checked_path
 
@@ -153,7 +153,7 @@ def parse_spec(text: str, file: str = "<spec>", extends_root: str | os.PathLike[
     Returns
     -------
     loaded : LoadedSpec
-        LoadedSpec, the validated spec with where each of its fields was written
+        the validated spec with where each of its fields was written
     """
     root = os.fspath(extends_root) if extends_root is not None else os.path.dirname(file) or "."
     data, source = _document(text, file, None, root)

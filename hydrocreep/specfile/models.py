@@ -330,7 +330,7 @@ class DesignSpec(SpecModel):
         Returns
         -------
         transformer : Transformer
-            Transformer, the machine (SI)
+            the machine (SI)
         """
         values: dict[str, Any] = {}
         for name, parts in _TRANSFORMER_PATHS:
@@ -351,11 +351,11 @@ class DesignSpec(SpecModel):
         Returns
         -------
         transformer : Transformer
-            Transformer, the machine (SI)
+            the machine (SI)
         fluid : Fluid
-            Fluid, the oil at the point (SI)
+            the oil at the point (SI)
         conditions : OperatingConditions
-            OperatingConditions, the point (SI)
+            the point (SI)
         """
         point = self.operating_points[index]
         return (self.transformer_design(), self.fluid_properties(index),
@@ -374,7 +374,7 @@ class DesignSpec(SpecModel):
         Returns
         -------
         fluid : Fluid
-            Fluid, the oil (SI): one viscosity a point, or the point's
+            the oil (SI): one viscosity a point, or the point's
         """
         if not self.fluid.temperature_dependent:
             assert self.fluid.viscosity is not None  # a fluid without temperatures gives it (validated)
@@ -442,7 +442,7 @@ class DesignSpec(SpecModel):
         Returns
         -------
         conditions : OperatingConditions
-            OperatingConditions, every point (SI), arrays of shape (points,)
+            every point (SI), arrays of shape (points,)
         """
         points = self.operating_points
         return OperatingConditions(
@@ -473,11 +473,11 @@ class DesignSpec(SpecModel):
         Returns
         -------
         transformer : Transformer
-            Transformer, the machine (SI; with a throttle its leakage coefficient linearised, one a point)
+            the machine (SI; with a throttle its leakage coefficient linearised, one a point)
         fluid : Fluid
-            Fluid, the oil (SI)
+            the oil (SI)
         conditions : OperatingConditions
-            OperatingConditions, every point (SI; a throttle's as its constant demand)
+            every point (SI; a throttle's as its constant demand)
         """
         transformer, fluid, conditions = self.transformer_design(), self.fluid_properties(), self.operating_conditions()
         throttles = self.throttle_points()

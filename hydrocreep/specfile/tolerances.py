@@ -203,7 +203,7 @@ def tolerance_from_spec(path: str, spec: Mapping[str, Any]) -> Tolerance:
     Returns
     -------
     tolerance : Tolerance
-        Tolerance, the field's distribution, SI
+        the field's distribution, SI
     """
     if path not in TOLERABLE:
         import difflib

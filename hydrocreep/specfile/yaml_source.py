@@ -199,7 +199,7 @@ class SourceMap:
         Returns
         -------
         source : SourceMap
-            SourceMap, without them
+            without them
         """
         if not prefixes:
             return self
@@ -220,7 +220,7 @@ class SourceMap:
         Returns
         -------
         source : SourceMap
-            SourceMap, both, the child's winning
+            both, the child's winning
         """
         return SourceMap({**self.locations, **child.locations})
 
@@ -357,7 +357,7 @@ def parse_yaml(text: str, file: str) -> tuple[Any, SourceMap]:
     data : Any
         the document as dicts, lists and scalars
     source : SourceMap
-        SourceMap, the line of every key
+        the line of every key
     """
     try:
         return _parse(text, file, _SpecLoader)
@@ -397,7 +397,7 @@ def syntax_problem(text: str, file: str, error: yaml.MarkedYAMLError) -> SpecPro
     Returns
     -------
     problem : SpecProblem
-        SpecProblem, the error located where the mistake is
+        the error located where the mistake is
     """
     missing_colon = error.context == "while scanning a simple key" and error.context_mark is not None
     mark = error.context_mark if missing_colon else error.problem_mark or error.context_mark

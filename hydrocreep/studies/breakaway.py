@@ -102,7 +102,7 @@ def estimate_breakaway(spec: DesignSpec, files: Sequence[str | os.PathLike[str]]
     Returns
     -------
     estimate : BreakawayEstimate
-        BreakawayEstimate, T_s's mean, spread and range over the runs, [N*m]
+        T_s's mean, spread and range over the runs, [N*m]
     """
     from hydrocreep.model.assessment import assess_points
 

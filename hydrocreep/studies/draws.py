@@ -199,7 +199,7 @@ def redraws(seed: int, index: int, start: int, stop: int, dimensions: int, point
     Returns
     -------
     redraw : Redraw
-        Redraw, ``redraw(attempt, rows)``: fresh uniform numbers in (0, 1) for ``rows``, [-], shape (len(rows), dimensions)
+        ``redraw(attempt, rows)``: fresh uniform numbers in (0, 1) for ``rows``, [-], shape (len(rows), dimensions)
     """
     def redraw(attempt: int, rows: NDArray[np.intp]) -> FloatArray:
         bits = np.random.PCG64(np.random.SeedSequence(seed, spawn_key=(index, point, attempt + 1, 0x7265)))

@@ -33,7 +33,7 @@ def study_fidelity(fidelity: Fidelity | str, study: str = "nameplate") -> Fideli
     Returns
     -------
     fidelity : Fidelity
-        Fidelity, the one the study is computed at
+        the one the study is computed at
     """
     chosen = mode(Fidelity, fidelity, "fidelity")
     if chosen == Fidelity.PISTON:

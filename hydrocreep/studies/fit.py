@@ -239,7 +239,7 @@ def fit_runs(
     Returns
     -------
     result : FitResult
-        FitResult, the fitted values (SI) with their standard errors, correlations and residual
+        the fitted values (SI) with their standard errors, correlations and residual
     """
     from hydrocreep.model.parameters import SWEEPABLE
     from hydrocreep.specfile.coercion import as_design_spec

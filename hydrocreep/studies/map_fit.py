@@ -166,7 +166,7 @@ def fit_maps(spec: Any, maps: Sequence[SteadyMap], parameters: Sequence[str] = (
     Returns
     -------
     fit : MapFit
-        MapFit, the coefficients [-] with their standard errors and correlations
+        the coefficients [-] with their standard errors and correlations
     """
     from hydrocreep.specfile.coercion import as_design_spec
 
@@ -475,7 +475,7 @@ def fit_map(spec: Any, maps: Any, parameters: str | Sequence[str] = "C_s,C_d,C_f
     Returns
     -------
     fit : MapFit
-        MapFit, the coefficients [-] with their standard errors and correlations
+        the coefficients [-] with their standard errors and correlations
 
     Examples
     --------

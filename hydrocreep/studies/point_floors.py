@@ -51,7 +51,7 @@ def point_floors(spec: Any, on_engine: bool = False) -> PointFloors:
     Returns
     -------
     floors : PointFloors
-        PointFloors, each point's step-down floor, [m^3/s], with its conditions
+        each point's step-down floor, [m^3/s], with its conditions
     """
     from hydrocreep.model.assessment import assess_points
 

@@ -81,7 +81,7 @@ def probability_curve(spec: Any, parameter: str, values: Sequence[float] | Float
     Returns
     -------
     curve : ProbabilityCurve
-        ProbabilityCurve, the creep probability [-] at each value
+        the creep probability [-] at each value
     """
     from hydrocreep.model.arguments import callable_or_none
     from hydrocreep.specfile.coercion import as_loaded_spec

@@ -67,7 +67,7 @@ def parse_uncertainty(text: str) -> Uncertainty:
     Returns
     -------
     uncertainty : Uncertainty
-        Uncertainty, each quantity's relative [-] and absolute (SI) uncertainty
+        each quantity's relative [-] and absolute (SI) uncertainty
     """
     from hydrocreep.specfile.units import DIMENSIONS, UnitError, parse_quantity
 

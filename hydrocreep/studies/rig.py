@@ -153,7 +153,7 @@ def read_run(path: str | os.PathLike[str], point: str | None = None, breakaway_t
     Returns
     -------
     run : MeasuredRun
-        MeasuredRun, the run, SI
+        the run, SI
     """
     from hydrocreep.specfile.yaml_source import read_text
 
@@ -243,7 +243,7 @@ def read_supply(path: str | os.PathLike[str]) -> MeasuredSupply:
     Returns
     -------
     supply : MeasuredSupply
-        MeasuredSupply, P_A(t) [Pa] from the run's first sample (t = 0)
+        P_A(t) [Pa] from the run's first sample (t = 0)
     """
     from hydrocreep.specfile.yaml_source import read_text
 
@@ -295,7 +295,7 @@ def read_run_from_first_sample(path: str | os.PathLike[str], point: str | None =
     Returns
     -------
     run : MeasuredRun
-        MeasuredRun, the run, SI, its time [s] from its first sample
+        the run, SI, its time [s] from its first sample
     """
     run = read_run(path, point, whole=True)
     first = float(run.time[0])
@@ -578,7 +578,7 @@ def start_up_metrics(run: MeasuredRun, time: FloatArray, speed: FloatArray, simu
     Returns
     -------
     metrics : StartUpMetrics
-        StartUpMetrics, the paper's comparison (Sec. III.C, Tables 4 and 5), SI; errors as fractions, [-]
+        the paper's comparison (Sec. III.C, Tables 4 and 5), SI; errors as fractions, [-]
     """
     length = float(run.time[-1])
     steady_from = (1.0 - STEADY_WINDOW) * length
@@ -613,7 +613,7 @@ def sampled_start_up(run: MeasuredRun, simulated: FloatArray) -> StartUpMetrics:
     Returns
     -------
     metrics : StartUpMetrics
-        StartUpMetrics, the paper's comparison (Sec. III.C, Tables 4 and 5), SI; errors as fractions, [-]
+        the paper's comparison (Sec. III.C, Tables 4 and 5), SI; errors as fractions, [-]
     """
     level = 0.02 * max(float(np.max(run.speed)), 1e-12)
     periods = (_stops(run.time, run.speed, level)[1], _stops(run.time, simulated, level)[1])
@@ -841,7 +841,7 @@ def compare_run(run: MeasuredRun, time: FloatArray, speed: FloatArray, pressure:
     Returns
     -------
     comparison : RunComparison
-        RunComparison, the run beside the simulated trace, SI
+        the run beside the simulated trace, SI
     """
     comparison_duration(run, float(time[-1]))
     simulated = np.interp(run.time, time, speed)

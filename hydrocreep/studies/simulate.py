@@ -411,7 +411,7 @@ def needs_numerical_engine(spec: DesignSpec, model: Model) -> bool:
     Returns
     -------
     numerical : bool
-        bool, whether the numerical engine (:mod:`hydrocreep.engines.numerical`) must run it
+        whether the numerical engine (:mod:`hydrocreep.engines.numerical`) must run it
     """
     options = spec.simulation
     return (model == "piston" or options.friction.model != "coulomb" or options.load.model != "flow"

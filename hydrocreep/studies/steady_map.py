@@ -121,7 +121,7 @@ def read_map(path: str | os.PathLike[str]) -> SteadyMap:
     Returns
     -------
     steady : SteadyMap
-        SteadyMap, the steady states, SI
+        the steady states, SI
     """
     from hydrocreep.specfile.yaml_source import read_text
 

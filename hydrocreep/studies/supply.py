@@ -132,7 +132,7 @@ def engine_supply(supply: MeasuredSupply, floor: float) -> tuple[SupplyTrace, fl
     Returns
     -------
     trace : SupplyTrace
-        SupplyTrace, P_A(t) relative to the tank, [Pa]
+        P_A(t) relative to the tank, [Pa]
     rest_pressure : float
         P_B at rest relative to the tank, [Pa]
     """
@@ -154,7 +154,7 @@ def supply_start(supply: MeasuredSupply, breakaway_time: float) -> SupplyStart:
     Returns
     -------
     start : SupplyStart
-        SupplyStart, what the run started from and when it broke away, SI
+        what the run started from and when it broke away, SI
     """
     lowest, highest = supply.trace.span()
     measured = supply.load_pressure is not None

@@ -511,7 +511,7 @@ def bind(parameter: Parameter, spec: DesignSpec) -> Parameter:
     Returns
     -------
     parameter : Parameter
-        Parameter, acting on the spec's solver inputs
+        acting on the spec's solver inputs
     """
     if parameter.path != "temperature":
         return parameter
@@ -536,7 +536,7 @@ def parameter_of(path: str, spec: DesignSpec, action: str = "sweep") -> Paramete
     Returns
     -------
     parameter : Parameter
-        Parameter, bound to ``spec``
+        bound to ``spec``
     """
     return bind(parameter_named(path, action), spec)
 
@@ -706,7 +706,7 @@ def axis_from_text(path: str, range_text: str | None = None, values_text: str | 
     Returns
     -------
     axis : SweepAxis
-        SweepAxis, its values SI
+        its values SI
     """
     parameter = parameter_named(path)
     if (range_text is None) == (values_text is None):

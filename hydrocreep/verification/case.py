@@ -122,7 +122,7 @@ def run_case(case: Case) -> CaseResult:
     Returns
     -------
     result : CaseResult
-        CaseResult, its checks, or the message of its failure
+        its checks, or the message of its failure
     """
     try:
         checks = tuple(case.run())
