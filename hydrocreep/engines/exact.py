@@ -56,6 +56,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from hydrocreep.engines import rising_supply
+from hydrocreep.engines.exponential_sums import ExponentialSum
 from hydrocreep.engines.phase_limits import MAX_PHASES, START_GUARD
 from hydrocreep.engines.roots import brentq
 from hydrocreep.engines.trace import TRACE_CHUNK, TraceResult, TraceSamples
@@ -76,6 +78,7 @@ __all__ = [
     "Simulation",
     "SimulationNote",
     "SlideSystem",
+    "held_speed_sum",
     "simulate_stick_slip",
 ]
 
@@ -83,6 +86,9 @@ FloatArray = NDArray[np.float64]
 TWO_PI = 2.0 * math.pi
 
 SLIDE, STICK, CLAMP, CAVITY = "slide", "stick", "clamp", "cavity"
+#: the engine's own name, while it solves, of a rest with P_B held at the floor (a phase of kind
+#: ``stick`` with :attr:`Phase.held` set)
+_HELD_REST = "held-rest"
 
 #: Voids whose largest volumes differ by less than this, relative, are the same void met again
 #: (:attr:`Simulation.largest_cavity`): far above the rounding of a phase's closed form, far below
@@ -101,7 +107,8 @@ class SimulationNote:
     ``no-breakaway``, ``linear-ignores-options``, ``linear-past-stop`` (``time``),
     ``cavitation-prevents-creep``, ``relative-to-tank`` (``tank_pressure`` [Pa]); under a measured
     supply (``simulate --supply-trace``) ``supply-on-numerical-engine``, ``no-breakaway-under-supply``
-    and ``supply-differs-from-point`` (``measured``, ``point`` [Pa], ``agrees`` [%]).
+    and ``supply-differs-from-point`` (``measured``, ``point`` [Pa], ``agrees`` [%]); under the
+    spec's first-order supply ``first-order-supply`` (``time_constant``, ``breakaway_time`` [s]).
     """
 
     code: str
@@ -146,6 +153,12 @@ class SlideSystem:
     #: the load pressure at which the oil cavitates [Pa], relative to the tank like every
     #: pressure here: ``-P_T`` (:mod:`hydrocreep.model.back_pressure`), 0 without a back pressure
     floor: float = 0.0
+    #: ``P_set - P_A`` at the phase's start [Pa] under a first-order supply, ``P_A(tau) =
+    #: supply_pressure - supply_lag exp(-supply_rate tau)`` (docs/derivations.md, section 25);
+    #: 0 where P_A is at its set value
+    supply_lag: float = 0.0
+    #: 1/tau of a first-order supply [1/s]
+    supply_rate: float = 0.0
 
     @classmethod
     def from_design(cls, transformer: Transformer, fluid: Fluid, conditions: OperatingConditions) -> SlideSystem:
@@ -182,6 +195,43 @@ class SlideSystem:
             impulse_torque=scalar(t.static_friction_torque) - scalar(point.coulomb_torque),
             floor=scalar(back_pressure.cavitation_floor(conditions)),
         )
+
+    @property
+    def supply_now(self) -> float:
+        """P_A at the phase's start [Pa], relative to the tank."""
+        return self.supply_pressure - self.supply_lag
+
+    def settled_supply(self) -> SlideSystem:
+        """The same point with P_A held where it is at the phase's start (no first-order rise).
+
+        Returns
+        -------
+        system : SlideSystem
+            the point's constants at ``P_A = supply_now``, SI
+        """
+        return dataclasses.replace(self, supply_pressure=self.supply_now, supply_lag=0.0, supply_rate=0.0)
+
+    def later(self, lag: float, tau: float) -> SlideSystem:
+        """The point a time ``tau`` [s] after a first-order supply was ``lag`` [Pa] short of its set
+        value: the lag ``lag exp(-tau/tau_s)``, and exactly 0 once P_A rounds to its set value
+        (from then on the engine is the one of a constant supply, bit for bit).
+
+        Parameters
+        ----------
+        lag
+            ``P_set - P_A`` at the earlier time, [Pa]
+        tau
+            the time since then, [s]
+
+        Returns
+        -------
+        system : SlideSystem
+            the point's constants then, SI
+        """
+        now = lag * math.exp(-self.supply_rate * tau)
+        if self.supply_pressure - now == self.supply_pressure:
+            return dataclasses.replace(self, supply_lag=0.0, supply_rate=0.0)
+        return dataclasses.replace(self, supply_lag=now)
 
     @property
     def losses(self) -> dict[str, float]:
@@ -228,12 +278,34 @@ class SlideSystem:
         acceleration : float
             omega' (Eq. 12), [rad/s^2]
         """
-        rates = dynamics.sliding_rates(speed, load_pressure, self.a, self.b, self.supply_pressure, self.load_flow,
+        return self.rates(speed, load_pressure, self.supply_now)[0]
+
+    def rates(self, speed: float, load_pressure: float, supply: float) -> tuple[float, float]:
+        """Eq. 12 and Eq. 10 while sliding at a supply pressure ``supply`` [Pa].
+
+        Parameters
+        ----------
+        speed
+            omega, [rad/s]
+        load_pressure
+            P_B, relative to the tank, [Pa]
+        supply
+            P_A, relative to the tank, [Pa]
+
+        Returns
+        -------
+        acceleration : float
+            omega' (Eq. 12), [rad/s^2]
+        pressure_rate : float
+            P_B' (Eq. 10), [Pa/s]
+        """
+        rates = dynamics.sliding_rates(speed, load_pressure, self.a, self.b, supply, self.load_flow,
                                        self.rotor_inertia, self.compressibility, self.fluid_volume, self.viscosity,
                                        **self.losses)
-        return float(rates[0])
+        return float(rates[0]), float(rates[1])
 
-    def pressure_for(self, speed: FloatArray | float, acceleration: FloatArray | float) -> FloatArray:
+    def pressure_for(self, speed: FloatArray | float, acceleration: FloatArray | float,
+                     supply: FloatArray | float | None = None) -> FloatArray:
         """Eq. 12 solved for P_B, [Pa].
 
         Parameters
@@ -242,13 +314,16 @@ class SlideSystem:
             omega, [rad/s]
         acceleration
             omega', [rad/s^2]
+        supply
+            P_A, relative to the tank, [Pa]; the set value where None
 
         Returns
         -------
         P_B : FloatArray
             load pressure relative to the tank (Eq. 12), [Pa]; of the broadcast shape
         """
-        return dynamics.load_pressure_from_motion(self.a, self.b, self.supply_pressure, speed, acceleration,
+        supply = self.supply_pressure if supply is None else supply
+        return dynamics.load_pressure_from_motion(self.a, self.b, supply, speed, acceleration,
                                                   self.rotor_inertia, self.viscosity, self.mechanical_loss,
                                                   self.viscous_loss)
 
@@ -285,9 +360,11 @@ class SlideSystem:
 
 @dataclass(frozen=True)
 class ResponseSignal:
-    """``f(t) = offset + slope t + y(t)``, y the free response of Eq. 18 with ``y(0) = y0``,
-    ``y'(0) = y1``; ``slope`` [unit/s] is not 0 only during a ramp of the demand, whose forced
-    response is affine in t (docs/derivations.md, section 16)."""
+    """``f(t) = offset + slope t + decay exp(-decay_rate t) + y(t)``, y the free response of
+    Eq. 18 with ``y(0) = y0``, ``y'(0) = y1``; ``slope`` [unit/s] is not 0 only during a ramp of
+    the demand, whose forced response is affine in t (docs/derivations.md, section 16), and
+    ``decay`` only under a first-order supply, whose forced response is exponential
+    (``decay_rate = 1/tau`` [1/s], section 25)."""
 
     offset: float
     y0: float
@@ -295,10 +372,13 @@ class ResponseSignal:
     omega_n: float
     zeta: float
     slope: float = 0.0
+    decay: float = 0.0
+    decay_rate: float = 0.0
 
     def __call__(self, t: FloatArray | float) -> FloatArray:
         free = dynamics.sliding_speed(t, self.omega_n, self.zeta, 0.0, self.y1, self.y0)
-        return self.offset + free if self.slope == 0.0 else self.offset + self.slope * np.asarray(t) + free
+        value = self.offset + free if self.slope == 0.0 else self.offset + self.slope * np.asarray(t) + free
+        return value if self.decay == 0.0 else value + self.decay * np.exp(-self.decay_rate * np.asarray(t))
 
     def at(self, t: float) -> float:
         """``f(t)`` for one time, in plain floats (the root finder calls it many times).
@@ -314,10 +394,11 @@ class ResponseSignal:
             f(t), in the signal's unit
         """
         E_C, E_S = dynamics.free_response_basis_at(t, self.omega_n, self.zeta)
-        return self.offset + self.slope * t + self.y0 * E_C + (self.y1 + self.zeta * self.omega_n * self.y0) * E_S
+        value = self.offset + self.slope * t + self.y0 * E_C + (self.y1 + self.zeta * self.omega_n * self.y0) * E_S
+        return value if self.decay == 0.0 else value + self.decay * math.exp(-self.decay_rate * t)
 
     def derivative(self) -> ResponseSignal:
-        """The signal ``f'(t)``, itself an offset and a free response of Eq. 18.
+        """The signal ``f'(t)``, itself an offset, an exponential and a free response of Eq. 18.
 
         Returns
         -------
@@ -325,7 +406,10 @@ class ResponseSignal:
             in the signal's unit per second
         """
         y2 = -2.0 * self.zeta * self.omega_n * self.y1 - self.omega_n**2 * self.y0
-        return ResponseSignal(self.slope, self.y1, y2, self.omega_n, self.zeta)
+        if self.decay == 0.0:
+            return ResponseSignal(self.slope, self.y1, y2, self.omega_n, self.zeta)
+        return ResponseSignal(self.slope, self.y1, y2, self.omega_n, self.zeta, 0.0,
+                              -self.decay_rate * self.decay, self.decay_rate)
 
     def extrema(self, horizon: float) -> FloatArray:
         """Times in (0, horizon] where ``f' = 0``: the free zeros of ``f'`` (closed form) for a
@@ -342,7 +426,7 @@ class ResponseSignal:
         times : FloatArray
             the extrema's times, ascending, [s], shape (n,)
         """
-        if self.slope == 0.0:
+        if self.slope == 0.0 and self.decay == 0.0:
             return self.derivative().free_zeros(horizon)
         return self.derivative().zeros(horizon)
 
@@ -361,9 +445,25 @@ class ResponseSignal:
             the zeros' times, ascending, [s], shape (n,)
         """
         if self.offset == 0.0 and self.slope == 0.0:
-            return self.free_zeros(horizon)
+            return self.free_zeros(horizon) if self.decay == 0.0 else self._decaying_zeros(horizon)
         extrema = self.extrema(horizon)
         knots = np.unique(np.concatenate([[0.0], extrema[extrema < horizon], [horizon]]))
+        return self._roots_between(knots)
+
+    def _decaying_zeros(self, horizon: float) -> FloatArray:
+        """:meth:`zeros` of ``decay exp(-r t) + y(t)`` (no offset, no slope): it has the sign of
+        ``h = decay + exp(r t) y``, and ``h' = exp(r t) (y' + r y)`` vanishes at the free zeros of
+        ``w = y' + r y``, itself a free response of Eq. 18 (closed form), so ``h`` is monotone
+        between them: one root at most in each interval, located by ``brentq``."""
+        r, wn, z = self.decay_rate, self.omega_n, self.zeta
+        y2 = -2.0 * z * wn * self.y1 - wn**2 * self.y0
+        w = ResponseSignal(0.0, self.y1 + r * self.y0, y2 + r * self.y1, wn, z)
+        turns = w.free_zeros(horizon)
+        knots = np.unique(np.concatenate([[0.0], turns[turns < horizon], [horizon]]))
+        return self._roots_between(knots)
+
+    def _roots_between(self, knots: FloatArray) -> FloatArray:
+        """The sign changes of ``f`` between consecutive ``knots`` (``f`` monotone between them)."""
         values = self(knots)
         found = []
         for left, right, f_left, f_right in zip(knots[:-1], knots[1:], values[:-1], values[1:]):
@@ -470,6 +570,9 @@ class Phase:
     pressure: float       # P_B at the start [Pa]
     system: SlideSystem = field(repr=False)
     volume: float = 0.0   # V_c at the start of a cavity [m^3] (not 0 only where the demand changed in one)
+    #: a rest with P_B held at the floor (a rotor waiting for a rising supply): ``cavity`` or
+    #: ``clamp``, the load model holding it; "" for a rest above the floor and every other phase
+    held: str = ""
 
     def evaluate(self, times: FloatArray) -> tuple[FloatArray, FloatArray]:
         """omega [rad/s] and P_B [Pa] at absolute ``times`` inside the phase.
@@ -509,6 +612,8 @@ class Phase:
             omega = speed(tau)
             return omega, s.pressure_for(omega, speed.derivative()(tau))
         if self.kind == STICK:
+            if self.held:
+                return np.zeros_like(tau), np.full_like(tau, s.floor)
             return np.zeros_like(tau), _stick_pressure(s, self.pressure, tau)
         return _clamp_speed(s, self.speed, tau), np.full_like(tau, s.floor)
 
@@ -525,10 +630,7 @@ class Phase:
         V_c : FloatArray
             void volume, [m^3]; of the shape of ``times``
         """
-        tau = np.asarray(times, dtype=float) - self.start
-        if self.kind != CAVITY:
-            return np.zeros_like(tau)
-        return _cavity_volume(self.system, self.speed, tau, self.volume)
+        return _phase_void(self, np.asarray(times, dtype=float) - self.start)
 
     @property
     def largest_cavity(self) -> float:
@@ -538,6 +640,8 @@ class Phase:
             return 0.0
         if self.system.load_flow_rate != 0.0:   # a ramp's phases end at the ramp's end at the latest
             return self._largest_ramp_cavity()
+        if self.system.supply_lag != 0.0:
+            return self._largest_rising_cavity()
         peak = _clamp_duration(self.system, self.speed)
         if math.isfinite(self.end):
             peak = min(peak, self.end - self.start)
@@ -546,12 +650,32 @@ class Phase:
         return float(_cavity_volume(self.system, self.speed, np.asarray(peak), self.volume))
 
 
+    def _largest_rising_cavity(self) -> float:
+        """:attr:`largest_cavity` under a first-order supply: V_c at the phase's start and where its
+        rate, the deficit of :func:`_rising_deficit`, changes sign."""
+        deficit = _rising_deficit(self.system, self.speed)
+        length = self.end - self.start if math.isfinite(self.end) else deficit.settled_after()
+        if not math.isfinite(length):
+            return math.inf
+        times = np.array([0.0, *deficit.zeros(length), length])
+        return float(np.max(_cavity_volume(self.system, self.speed, times, self.volume)))
+
     def _largest_ramp_cavity(self) -> float:
         """:attr:`largest_cavity` during a ramp: V_c at the phase's ends and where its rate
         ``-h`` vanishes (:func:`_delivery_surplus`, monotone between :func:`_surplus_knots`)."""
         length = self.end - self.start
         times = np.array([0.0, *_surplus_zeros(self.system, self.speed, length), length])
         return float(np.max(_cavity_volume(self.system, self.speed, times, self.volume)))
+
+
+def _phase_void(phase: Phase, tau: FloatArray) -> FloatArray:
+    """V_c [m^3] a time ``tau`` [s] into a phase: a cavity's, a held rest's under the cavity model
+    (the load draws its demand from the void while the rotor waits, ``V_0 + Q tau``), else 0."""
+    if phase.kind == CAVITY:
+        return _cavity_volume(phase.system, phase.speed, tau, phase.volume)
+    if phase.kind == STICK and phase.held == CAVITY:
+        return phase.volume + phase.system.held_demand * tau
+    return np.zeros_like(tau)
 
 
 def slide_signals(s: SlideSystem, speed: float, pressure: float) -> tuple[ResponseSignal, ResponseSignal]:
@@ -577,6 +701,8 @@ def slide_signals(s: SlideSystem, speed: float, pressure: float) -> tuple[Respon
     P_B : ResponseSignal
         ResponseSignal of the load pressure, [Pa]
     """
+    if s.supply_lag != 0.0:
+        return _rising_slide_signals(s, speed, pressure)
     wn, zeta, w0 = s.natural_frequency, s.damping_ratio, s.steady_speed
     v0 = s.acceleration(speed, pressure)
     g = s.speed_per_flow * s.load_flow_rate if s.load_flow_rate != 0.0 else 0.0
@@ -590,6 +716,96 @@ def slide_signals(s: SlideSystem, speed: float, pressure: float) -> tuple[Respon
     p = ResponseSignal(c0 + c_w * forced + c_a * g, c_w * omega.y0 + c_a * accel.y0, c_w * omega.y1 + c_a * accel.y1,
                        wn, zeta, c_w * g)
     return omega, p
+
+
+def _rising_slide_signals(s: SlideSystem, speed: float, pressure: float) -> tuple[ResponseSignal, ResponseSignal]:
+    """:func:`slide_signals` under a first-order supply (docs/derivations.md, section 25).
+
+    Eq. 12 + 10 are ``x' = M x + u P_A(t) + c`` for ``x = (omega, P_B)``, affine; with
+    ``P_A = P_set - G exp(-r t)`` the forced response is the steady state at P_set plus
+    ``v exp(-r t)``, ``(M + r I) v = u G``, and the free response of Eq. 18 carries the rest of
+    the start state: ``y(0) = x(0) - x_set - v``, ``y'(0) = x'(0) + r v``. M and ``u G`` are
+    differences of Eq. 12 + 10 themselves (affine, so exact up to rounding at these scales).
+    """
+    wn, zeta, r = s.natural_frequency, s.damping_ratio, s.supply_rate
+    w_set = s.steady_speed
+    p_set = float(s.pressure_for(w_set, 0.0))
+    scale_w, scale_p = max(abs(w_set), 1.0), max(abs(s.supply_pressure), 1.0)
+    base = np.array(s.rates(0.0, 0.0, s.supply_pressure))
+    M = np.column_stack([(np.array(s.rates(scale_w, 0.0, s.supply_pressure)) - base) / scale_w,
+                         (np.array(s.rates(0.0, scale_p, s.supply_pressure)) - base) / scale_p])
+    forcing = base - np.array(s.rates(0.0, 0.0, s.supply_now))
+    shifted = M + r * np.eye(2)
+    if abs(float(np.linalg.det(shifted))) <= rising_supply.RESONANT * (r * r + wn * wn):
+        raise rising_supply.resonance_error("a time constant of the sliding rotor (a real root of Eq. 18)", 1.0 / r)
+    v_w, v_p = (float(x) for x in np.linalg.solve(shifted, forcing))
+    accel, rise = s.rates(speed, pressure, s.supply_now)
+    omega = ResponseSignal(w_set, speed - w_set - v_w, accel + r * v_w, wn, zeta, 0.0, v_w, r)
+    p = ResponseSignal(p_set, pressure - p_set - v_p, rise + r * v_p, wn, zeta, 0.0, v_p, r)
+    return omega, p
+
+
+def held_speed_sum(s: SlideSystem, start: float) -> ExponentialSum:
+    """omega(tau) of a clamp or cavity under a first-order supply (:mod:`~hydrocreep.engines.rising_supply`).
+
+    Parameters
+    ----------
+    s
+        SlideSystem, the point's constants at the phase's start (SI)
+    start
+        omega at the phase's start, [rad/s]
+
+    Returns
+    -------
+    omega : ExponentialSum
+        the speed, [rad/s]
+    """
+    gap = s.held_torques[0] - s.settled_supply().held_torques[0]
+    return rising_supply.held_speed(start, s.held_torques, gap, s.supply_rate)
+
+
+def _rising_void(s: SlideSystem, start: float, volume: float) -> ExponentialSum:
+    """V_c(tau) [m^3] of a cavity under a first-order supply."""
+    return rising_supply.void_volume(held_speed_sum(s, start), volume, s.held_demand, s.b / TWO_PI)
+
+
+def _rising_deficit(s: SlideSystem, start: float) -> ExponentialSum:
+    """``Q - omega b/2pi`` [m^3/s] while held under a first-order supply: what the rotor's delivery lacks."""
+    omega, per_radian = held_speed_sum(s, start), s.b / TWO_PI
+    return ExponentialSum((s.held_demand - per_radian * omega.poly[0], *(-per_radian * c for c in omega.poly[1:])),
+                          tuple(-per_radian * a for a in omega.amplitudes), omega.rates)
+
+
+def _restart_gap(s: SlideSystem) -> float:
+    """How far the restart pressure P_B0 lies below its value at P_set at the phase's start [Pa]:
+    Eq. 14 moves it by ``a/b`` per pascal of P_A (docs/derivations.md, section 25)."""
+    return s.a / s.b * s.supply_lag
+
+
+def _rising_restart(s: SlideSystem, stop_pressure: float) -> float:
+    """How long a rotor stuck at ``stop_pressure`` rests under a first-order supply [s]: until
+    ``P_B(tau)`` (:func:`_stick_pressure`) falls to the rising restart pressure
+    ``P_B0 - gap exp(-r tau)``; inf where it never does."""
+    leak, drift = _stick_time_constants(s)
+    gap, r = _restart_gap(s), s.supply_rate
+    if leak == 0.0:
+        f = ExponentialSum((stop_pressure - s.start_pressure, -drift), (gap,), (r,))
+    elif leak == r:
+        f = ExponentialSum((-drift / leak - s.start_pressure,), (stop_pressure + drift / leak + gap,), (r,))
+    else:
+        f = ExponentialSum((-drift / leak - s.start_pressure,), (stop_pressure + drift / leak, gap), (leak, r))
+    return rising_supply.first_return(f, stop_pressure - (s.start_pressure - gap), -1.0)
+
+
+def _held_rest_duration(s: SlideSystem) -> float:
+    """How long a rotor resting with P_B held at the floor waits for the rising supply [s]: until
+    the restart pressure ``P_B0 - gap exp(-r tau)`` reaches the floor (0 if it has; inf if it never will)."""
+    gap, room = _restart_gap(s), s.start_pressure - s.floor
+    if not s.breaks_away:
+        return math.inf
+    if gap <= room:
+        return 0.0
+    return math.log(gap / room) / s.supply_rate
 
 
 def _stick_time_constants(s: SlideSystem) -> tuple[float, float]:
@@ -650,6 +866,8 @@ def _clamp_torques(s: SlideSystem) -> tuple[float, float, float]:
 
 def _clamp_speed(s: SlideSystem, start: float, tau: FloatArray) -> FloatArray:
     """omega(t) while P_B is held at 0: J omega' = K - D omega."""
+    if s.supply_lag != 0.0:
+        return held_speed_sum(s, start).evaluate(tau)
     K, D, J = _clamp_torques(s)
     if D == 0.0:
         return start + K / J * tau
@@ -663,6 +881,8 @@ def _clamp_duration(s: SlideSystem, start: float, remaining: float = math.inf) -
     target = TWO_PI * s.held_demand / s.b
     if start >= target:
         return 0.0
+    if s.supply_lag != 0.0:
+        return rising_supply.first_return(_rising_deficit(s, start), s.held_demand - s.b / TWO_PI * start, -1.0)
     if s.load_flow_rate != 0.0:
         return _first_fall(lambda tau: -float(_delivery_surplus(s, start, np.asarray(tau))),
                            _surplus_knots(s, start, remaining))
@@ -680,6 +900,8 @@ def _cavity_volume(s: SlideSystem, start: float, tau: FloatArray, volume: float 
     (``volume``: the void at the phase's start, 0 but after a load change inside a cavity):
     ``(Q_B - b omega_f/2pi) tau + (b/2pi)(omega_f - omega_s)(J/D)(1 - exp(-D tau/J))`` with
     ``omega_f = K/D`` (``Q_B tau - (b/2pi)(omega_s tau + K tau^2/2J)`` without viscous loss)."""
+    if s.supply_lag != 0.0:
+        return _rising_void(s, start, volume).evaluate(tau)
     K, D, J = _clamp_torques(s)
     tau = np.asarray(tau, dtype=float)
     per_radian = s.b / TWO_PI
@@ -761,6 +983,8 @@ def _cavity_duration(s: SlideSystem, start: float, volume: float = 0.0, remainin
     deficit = s.held_demand - per_radian * start          # dV_c/dt at the start, > 0 without a void
     if deficit <= 0.0 and volume <= 0.0:
         return 0.0
+    if s.supply_lag != 0.0:
+        return rising_supply.first_return(_rising_void(s, start, volume), volume, deficit)
     if s.load_flow_rate != 0.0:
         return _ramp_cavity_duration(s, start, volume, remaining)
     if D == 0.0:   # V_c = volume + deficit tau - per_radian K tau^2/2J
@@ -792,6 +1016,11 @@ def _horizon(signal: ResponseSignal, remaining: float, period: float) -> float:
     ramp (an affine part) all of ``remaining``, which the ramp's end bounds."""
     if signal.slope != 0.0:
         return remaining
+    if signal.decay != 0.0:   # free part and exponential each below half the offset (section 25)
+        half = 0.5 * abs(signal.offset)
+        fading = math.log(abs(signal.decay) / half) / signal.decay_rate if abs(signal.decay) > half else 0.0
+        settled = max(signal.settled_after(half), fading) if half > 0.0 else math.inf
+        return min(remaining, (settled if math.isfinite(settled) else fading) + 2.0 * period)
     settled = signal.settled_after(abs(signal.offset))
     if not math.isfinite(settled):
         return remaining if signal.zeta > 0 and signal.offset == 0 else min(remaining, 2.0 * period)
@@ -830,6 +1059,8 @@ class Simulation:
     #: ``(first, length, end)`` where the motion repeats: ``phases[first + length:end]`` are
     #: copies, shifted in time, of the cycle ``phases[first:first + length]`` (None: no copies)
     repeats: tuple[int, int, int] | None = None
+    #: whether the run starts at rest (a supply switched on at t = 0): that first rest is no stop
+    from_rest: bool = False
     _starts: FloatArray | None = field(default=None, init=False, repr=False, compare=False)
 
     def template(self, index: NDArray[np.intp]) -> NDArray[np.intp]:
@@ -942,8 +1173,8 @@ class Simulation:
     def _cavity_volume_grouped(self, tau: FloatArray, groups: list[tuple[Phase, NDArray[np.intp]]]) -> FloatArray:
         volume = np.zeros_like(tau)
         for phase, chosen in groups:
-            if phase.kind == CAVITY:
-                volume[chosen] = _cavity_volume(phase.system, phase.speed, tau[chosen], phase.volume)
+            if phase.kind == CAVITY or phase.held == CAVITY:
+                volume[chosen] = _phase_void(phase, tau[chosen])
         return volume
 
     def trace_result(self, times: FloatArray) -> TraceResult:
@@ -1130,14 +1361,29 @@ class Simulation:
         """(stop, restart) [s] of each rest of the rotor: a run of stick phases (a load change
         during a rest cuts its stick phase in two, and the rest goes on)."""
         rests: list[tuple[float, float]] = []
+        first = self.breakaway_index
         for k, phase in enumerate(self.phases):
-            if phase.kind != STICK:
+            if phase.kind != STICK or k < first:
                 continue
             if k > 0 and self.phases[k - 1].kind == STICK:
                 rests[-1] = (rests[-1][0], phase.end)
             else:
                 rests.append((phase.start, phase.end))
         return rests
+
+    @property
+    def breakaway_index(self) -> int:
+        """The first phase in which the rotor moves (0 but in a run from rest; the number of
+        phases where it never breaks away)."""
+        if not self.from_rest:
+            return 0
+        return next((k for k, p in enumerate(self.phases) if p.kind != STICK), len(self.phases))
+
+    @property
+    def breakaway_time(self) -> float:
+        """When the rotor first breaks away [s]: 0 but in a run from rest; inf if it never does."""
+        k = self.breakaway_index
+        return self.phases[k].start if k < len(self.phases) else math.inf
 
     @property
     def stop_times(self) -> list[float]:
@@ -1203,7 +1449,7 @@ def _breakpoints(load_flow: float, steps: list[tuple[float, float, float]]) -> l
 
 def simulate_stick_slip(system: SlideSystem, duration: float, cavitation: Cavitation = Cavitation.CAVITY, *,
                         until_stop: bool = False, steady_start: bool = False,
-                        load_steps: Sequence[LoadStep] = (), repeat: bool = True) -> Simulation:
+                        load_steps: Sequence[LoadStep] = (), repeat: bool = True, from_rest: bool = False) -> Simulation:
     """The hybrid response over ``[0, duration]`` [s], from the start state (breakaway at t = 0)
     or, with ``steady_start``, from the steady state at the point's load flow.
 
@@ -1219,6 +1465,10 @@ def simulate_stick_slip(system: SlideSystem, duration: float, cavitation: Cavita
     affine in time, docs/derivations.md, section 16).
     ``repeat`` copies the cycle of a periodic motion instead of solving it again (the same
     phases; docs/derivations.md, section 22); ``repeat=False`` solves every cycle.
+    ``from_rest`` starts the rotor at rest with P_B at the tank's pressure (0), as a machine
+    whose supply is switched on at t = 0: with a first-order supply (``system.supply_lag`` the
+    set pressure, ``supply_rate`` 1/tau) the rotor waits, P_B held at the floor of a held load
+    while the load draws its demand, until the rising P_A breaks it away (section 25).
 
     Parameters
     ----------
@@ -1236,6 +1486,8 @@ def simulate_stick_slip(system: SlideSystem, duration: float, cavitation: Cavita
         ``(time [s], flow [m^3/s])`` steps and ``(time [s], flow [m^3/s], over [s])`` ramps of the demand
     repeat
         whether to copy the cycle of a periodic motion
+    from_rest
+        whether to start at rest at t = 0 with P_B = 0 (a supply switched on)
 
     Returns
     -------
@@ -1248,11 +1500,15 @@ def simulate_stick_slip(system: SlideSystem, duration: float, cavitation: Cavita
     from hydrocreep.model.demand import ordered_changes
 
     steps = ordered_changes(load_steps)
+    if system.supply_lag != 0.0 and (steps or steady_start or not from_rest):
+        raise InputError("a first-order supply starts a machine at rest: it is simulated from rest, without load changes")
     pending = _breakpoints(system.load_flow, steps)
-    speed, pressure = _start_state(system, steady_start)
-    point = system
+    speed, pressure = (0.0, 0.0) if from_rest else _start_state(system, steady_start)
+    point = first = system
+    lag = system.supply_lag   # P_set - P_A at t = 0, while it is not 0 to rounding
     run = _Run(duration, cavitation)
-    t, kind, volume = 0.0, SLIDE, 0.0
+    t, kind, volume = 0.0, _rest_kind(system, cavitation) if from_rest else SLIDE, 0.0
+    started = not from_rest   # a stop ends the run early only once the rotor has broken away
     ramp: _Breakpoint | None = None   # the ramp under way: its start, flow there, rate
     seen: dict[tuple[object, ...], int] | None = {} if repeat else None   # a slide's start state -> its phase, until one repeats
     while len(run.phases) < MAX_PHASES:
@@ -1262,6 +1518,9 @@ def simulate_stick_slip(system: SlideSystem, duration: float, cavitation: Cavita
             ramp = ramp if ramp[2] != 0.0 else None
         if ramp is not None and t > ramp[0]:   # a phase inside a ramp starts from the demand then
             system = dataclasses.replace(system, load_flow=ramp[1] + ramp[2] * (t - ramp[0]))
+        if lag != 0.0:   # each phase starts from the supply's lag then, until P_A rounds to its set value
+            system = first.later(lag, t)
+            lag = lag if system.supply_lag != 0.0 else 0.0
         if t >= duration:
             break
         if seen is not None and kind == SLIDE and not pending and ramp is None and not until_stop:
@@ -1281,9 +1540,11 @@ def simulate_stick_slip(system: SlideSystem, duration: float, cavitation: Cavita
         if change is not None and not t + elapsed <= change:   # the demand changes first: cut the phase there
             elapsed = change - t
             following, after = kind, _state_at(kind, system, speed, pressure, volume, elapsed)
-        run.add(Phase(kind, t, t + elapsed, speed, pressure, system, volume), elapsed, noted)
+        held = (CAVITY if cavitation == "cavity" else CLAMP) if kind == _HELD_REST else ""
+        run.add(Phase(STICK if held else kind, t, t + elapsed, speed, pressure, system, volume, held), elapsed, noted)
+        started = started or kind not in (STICK, _HELD_REST)
         t, kind, (speed, pressure, volume) = t + elapsed, following, after
-        if kind == STICK and until_stop:
+        if kind == STICK and until_stop and started:
             run.phases.append(Phase(STICK, t, math.inf, 0.0, pressure, system))
             break
         if not math.isfinite(t):
@@ -1291,7 +1552,14 @@ def simulate_stick_slip(system: SlideSystem, duration: float, cavitation: Cavita
     else:
         if t < duration:
             raise _phase_limit(duration)
-    return Simulation(point, duration, cavitation, run.phases, run.warnings, steps, run.repeats)
+    return Simulation(point, duration, cavitation, run.phases, run.warnings, steps, run.repeats, from_rest=from_rest)
+
+
+def _rest_kind(system: SlideSystem, cavitation: Cavitation) -> str:
+    """The phase a rotor at rest at t = 0 with P_B = 0 starts in: held at the floor at once where
+    the floor is the tank's pressure and the load draws from it, else a rest above the floor."""
+    held = cavitation != "ignore" and system.floor == 0.0 and system.held_demand > 0.0
+    return _HELD_REST if held else STICK
 
 
 def _phase_limit(duration: float) -> LimitError:
@@ -1370,6 +1638,10 @@ def _next_phase(system: SlideSystem, kind: str, t: float, speed: float, pressure
     it never ends), the phase after it, and the state it hands over."""
     if kind == SLIDE:
         return _next_after_slide(system, t, speed, pressure, remaining, cavitation, warnings)
+    if kind == _HELD_REST:
+        return _next_after_held_rest(system, volume, cavitation, warnings)
+    if kind == STICK and system.supply_lag != 0.0:
+        return _next_after_rising_stick(system, pressure, remaining, cavitation)
     if kind == STICK:
         return (_stick_duration(system, pressure, system.start_pressure, remaining), SLIDE,
                 (0.0, system.start_pressure, 0.0))
@@ -1386,6 +1658,35 @@ def _next_phase(system: SlideSystem, kind: str, t: float, speed: float, pressure
         warnings.append(SimulationNote("cavity-never-refills"))
     # the cavity ends refilled: the rotor, faster than the demand, raises P_B from 0
     return elapsed, SLIDE, (float(_clamp_speed(system, speed, np.asarray(elapsed))), system.floor, 0.0)
+
+
+def _next_after_held_rest(system: SlideSystem, volume: float, cavitation: Cavitation,
+                          warnings: list[SimulationNote]) -> tuple[float, str, tuple[float, float, float]]:
+    """:func:`_next_phase` of a rest with P_B held at the floor: it ends when the rising supply
+    breaks the rotor away (:func:`_held_rest_duration`), which then runs held (a cavity with the
+    void the load drew meanwhile, or a clamp)."""
+    elapsed = _held_rest_duration(system)
+    if not math.isfinite(elapsed):
+        warnings.append(SimulationNote("no-breakaway"))
+        return elapsed, STICK, (0.0, system.floor, volume)
+    if cavitation == "cavity":
+        return elapsed, CAVITY, (0.0, system.floor, volume + system.held_demand * elapsed)
+    return elapsed, CLAMP, (0.0, system.floor, 0.0)
+
+
+def _next_after_rising_stick(system: SlideSystem, pressure: float, remaining: float,
+                             cavitation: Cavitation) -> tuple[float, str, tuple[float, float, float]]:
+    """:func:`_next_phase` of a rest above the floor under a first-order supply: it ends at the
+    restart (:func:`_rising_restart`) or, first, where the load's demand has drawn P_B down to
+    the floor of a held load (the rest goes on held, :func:`_next_after_held_rest`)."""
+    restart = _rising_restart(system, pressure)
+    falls = cavitation != "ignore" and system.held_demand > 0.0
+    floor = _stick_duration(system, pressure, system.floor, remaining) if falls else math.inf
+    if floor < restart:
+        return floor, _HELD_REST, (0.0, system.floor, 0.0)
+    if not math.isfinite(restart):
+        return restart, SLIDE, (0.0, pressure, 0.0)
+    return restart, SLIDE, (0.0, float(_stick_pressure(system, pressure, np.asarray(restart))), 0.0)
 
 
 def _next_after_slide(system: SlideSystem, t: float, speed: float, pressure: float, remaining: float,
@@ -1411,7 +1712,8 @@ def _next_after_slide(system: SlideSystem, t: float, speed: float, pressure: flo
     if following != STICK:
         return elapsed, following, (float(omega(elapsed)), system.floor, 0.0)
     end_pressure = float(p(elapsed))
-    driving = float(dynamics.driving_torque(system.a, system.b, system.supply_pressure, end_pressure))
+    supply = system.supply_pressure - system.supply_lag * math.exp(-system.supply_rate * elapsed)
+    driving = float(dynamics.driving_torque(system.a, system.b, supply, end_pressure))
     if driving < -system.static_friction_torque:
         warnings.append(SimulationNote("load-drives-backwards", (("time", t + elapsed), ("torque", driving))))
     return elapsed, STICK, (0.0, end_pressure, 0.0)

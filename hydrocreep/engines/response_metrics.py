@@ -23,7 +23,18 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hydrocreep.engines.exact import CAVITY, CLAMP, SLIDE, STICK, Phase, ResponseSignal, Simulation, slide_signals
+from hydrocreep.engines import rising_supply
+from hydrocreep.engines.exact import (
+    CAVITY,
+    CLAMP,
+    SLIDE,
+    STICK,
+    Phase,
+    ResponseSignal,
+    Simulation,
+    held_speed_sum,
+    slide_signals,
+)
 from hydrocreep.engines.roots import brentq
 
 __all__ = ["SETTLING_BAND", "ResponseMetrics", "response_metrics"]
@@ -59,6 +70,9 @@ def _knots(signal: ResponseSignal, length: float) -> np.ndarray:
 
 def _held_speed_integral(phase: Phase, length: float) -> float:
     """int omega over a clamp or cavity phase: J omega' = K - D omega from omega_s [rad]."""
+    if phase.system.supply_lag != 0.0:   # under a first-order supply: the sum's own integral
+        speed = held_speed_sum(phase.system, phase.speed)
+        return rising_supply.void_volume(speed, 0.0, 0.0, -1.0)(length)   # 0 + 0 tau + int omega
     K, D, J = phase.system.held_torques
     if D == 0.0:
         return phase.speed * length + K * length * length / (2.0 * J)
@@ -79,6 +93,11 @@ def _speed_integral(phase: Phase, length: float) -> float:
     y_change = float(omega(length)) - omega.offset - omega.slope * length - omega.y0
     rate_change = float(accel(length)) - accel.offset - accel.y0
     affine = omega.offset * length + 0.5 * omega.slope * length * length
+    if omega.decay != 0.0:   # a first-order supply's exponential, integrated apart from the free response
+        fade = math.exp(-omega.decay_rate * length)
+        y_change -= omega.decay * fade
+        rate_change -= accel.decay * fade
+        affine += omega.decay * -math.expm1(-omega.decay_rate * length) / omega.decay_rate
     return affine - (rate_change + 2.0 * zeta * wn * y_change) / wn**2
 
 
@@ -202,7 +221,7 @@ def _settling(simulation: Simulation, steady: float) -> tuple[float, bool]:
     inside = [p for p in simulation.phases if p.start <= duration]
     last = inside[-1]
     if (any(p.kind == STICK for p in inside) or last.kind != SLIDE or math.isfinite(last.end)
-            or last.system.load_flow_rate != 0.0):   # still ramping at the window's end: not settled
+            or last.system.load_flow_rate != 0.0 or last.system.supply_lag != 0.0):   # still ramping or rising
         return math.nan, True
     omega, _ = slide_signals(last.system, last.speed, last.pressure)
     # past this, the free response's envelope is inside the band for good
@@ -236,6 +255,9 @@ def response_metrics(simulation: Simulation, steady: float) -> ResponseMetrics:
     restarts = simulation.restart_times
     period = restarts[0] if restarts else math.nan   # every cycle starts in the start state at t = 0
     until = period if restarts else duration
+    if simulation.from_rest:   # a cycle runs from a restart to the next, after the first rest and start-up
+        period = restarts[1] - restarts[0] if len(restarts) > 1 else math.nan
+        until = duration
     peak, peak_time, lowest, highest = -math.inf, math.nan, math.inf, -math.inf
     window_lowest = math.inf
     integral = stuck = 0.0
