@@ -246,7 +246,8 @@ def judge_specs(
             no_breakaway_angles=[(j.no_breakaway, j.no_breakaway_fraction) for j in engine[part]],
             speed_ripples=ripples[part], throttle_boundary=boundary,
             lowest_stable_flows={name: values[part] for name, values in lowest_flows.items()},
-            lowest_stable_speeds={name: values[part] for name, values in lowest_speeds.items()}))
+            lowest_stable_speeds={name: values[part] for name, values in lowest_speeds.items()},
+            switch_on=_switch_ons(item, assessment[part])))
         start += count
     return _advised_and_gated(judgements, (transformer, fluid, conditions), counts, fidelity, advise, probability,
                               max_creep_probability, map_chunks)
@@ -355,6 +356,29 @@ def _point_loads(loaded: Sequence[LoadedSpec], counts: list[int]) -> tuple[np.nd
     cavitation = np.repeat([item.spec.load.cavitation_model for item in loaded], counts)
     constant = np.repeat([item.spec.load.type != "throttle" for item in loaded], counts)
     return cavitation, constant
+
+
+def _switch_ons(item: LoadedSpec, assessment: CreepAssessment) -> list[Any]:
+    """Each point's first start-up under the spec's first-order supply (:mod:`hydrocreep.engines.switch_on`),
+    or the reason it is not given (a point with no start-up, or one the closed form refuses);
+    empty without ``supply:``."""
+    spec = item.spec
+    if spec.supply is None:
+        return []
+    from hydrocreep.engines.exact import SlideSystem
+    from hydrocreep.engines.switch_on import switch_on
+
+    found: list[Any] = []
+    for index, verdict in enumerate(assessment.verdicts()):
+        if verdict not in (Verdict.STABLE, Verdict.CREEPS) or bool(assessment[index:index + 1].non_finite()[0]):
+            found.append("the point has no start-up to simulate")
+            continue
+        try:
+            system = SlideSystem.from_design(*spec.point_inputs(index))
+            found.append(switch_on(system, spec.supply.time_constant, spec.load.cavitation_model))
+        except HydrocreepError as error:
+            found.append(str(error))
+    return found
 
 
 def _ramp_down(loaded: Sequence[LoadedSpec], counts: list[int], assessment: CreepAssessment, transformer: Transformer,

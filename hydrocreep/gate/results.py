@@ -56,6 +56,10 @@ class DesignJudgement:
     #: any fails ``cannot-start``), and at its breakaway pressure P_B0 (NaN where P_B0 <= 0)
     startability: Startability | None = None
     startability_at_breakaway: Startability | None = None
+    #: under the spec's first-order supply (``supply.time_constant``), each point's first start-up
+    #: from switch-on (:class:`hydrocreep.engines.switch_on.SwitchOn`), or why it is not given
+    #: (a str); empty without ``supply:``
+    switch_on: list[Any] = field(default_factory=list)
     #: with the piston fidelity, each point's (angle ranges [rad], fraction of a pitch) at which
     #: the rotor cannot break away
     no_breakaway_angles: list[tuple[tuple[tuple[float, float], ...], float]] = field(default_factory=list)

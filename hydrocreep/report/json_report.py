@@ -20,7 +20,7 @@ from hydrocreep.report.load_changes import ramp_down_entry
 from hydrocreep.report.not_checked import not_checked
 
 __all__ = ["POINT_QUANTITIES", "STEP_DOWN_QUANTITIES", "UNITS", "cavitation_warnings", "document_of", "judge_document",
-           "point_entries", "render_json", "step_down_entry", "tolerance_warnings"]
+           "point_entries", "render_json", "step_down_entry", "switch_on_entry", "tolerance_warnings"]
 
 #: Per-point quantities of the assessment, in output order, with their SI units.
 POINT_QUANTITIES: dict[str, str] = QUANTITY_UNITS
@@ -43,7 +43,9 @@ UNITS: dict[str, str] = {**_INPUTS, **POINT_QUANTITIES, "min_margin": "1", "marg
                          "no_breakaway_angles": "rad", "worst_start_angle": "rad", "speed_ripple": "1", "creep_probability": "1",
                          "creep_probability_interval": "1", "failing_units_interval": "1",
                          "max_creep_probability": "1", "relative_change": "1", "best_margin": "1", "spec_min_margin": "1",
-                         "margin_change": "1", **STEP_DOWN_QUANTITIES}
+                         "margin_change": "1", **STEP_DOWN_QUANTITIES, "time_constant": "s", "window": "s",
+                         "breakaway_time": "s", "first_peak_speed": "rad/s", "first_peak_time": "s", "overshoot": "1",
+                         "first_stop_time": "s"}
 
 
 def _speed_ripple_entry(ripple: Any) -> dict[str, Any]:
@@ -109,6 +111,31 @@ def _startability_entry(found: Any, index: int, with_pressure: bool = False) -> 
              "worst_angle": json_number(found.worst_angle[index]), "worst_torque": json_number(found.worst_torque[index]),
              "mean_torque": json_number(found.mean_torque[index])}
     return {**entry, "load_pressure": json_number(found.load_pressure[index])} if with_pressure else entry
+
+
+def switch_on_entry(found: Any, spec: Any) -> dict[str, Any]:
+    """A point's first start-up under the spec's first-order supply
+    (:class:`hydrocreep.engines.switch_on.SwitchOn`) as JSON, SI; ``not_given`` says why where
+    there is none (``found`` a str).
+
+    Parameters
+    ----------
+    found
+        SwitchOn, or the reason it is not given (str)
+    spec
+        DesignSpec, the point's spec (its ``supply.time_constant``)
+
+    Returns
+    -------
+    entry : dict[str, Any]
+        dict, JSON-ready, SI
+    """
+    if isinstance(found, str):
+        return {"time_constant": spec.supply.time_constant, "not_given": found}
+    return {"time_constant": found.time_constant, "window": found.window,
+            "breakaway_time": json_number(found.breakaway_time), "first_peak_speed": json_number(found.first_peak_speed),
+            "first_peak_time": json_number(found.first_peak_time), "overshoot": json_number(found.overshoot),
+            "stops": found.stops, "first_stop_time": json_number(found.first_stop_time), "not_given": None}
 
 
 def judge_document(report: JudgeReport) -> dict[str, Any]:
@@ -291,6 +318,8 @@ def _start_and_load_change_entries(design: DesignJudgement, index: int) -> dict[
         entry["startability"] = None if at_rest is None else {
             **at_rest, "at_breakaway_pressure": _startability_entry(design.startability_at_breakaway, index,
                                                                     with_pressure=True)}
+    if design.switch_on:
+        entry["switch_on"] = switch_on_entry(design.switch_on[index], design.loaded.spec)
     if design.step_down is not None:
         entry.update(step_down_entry(design.step_down, index, cavitation))
     if design.ramp_down is not None:

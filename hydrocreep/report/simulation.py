@@ -61,6 +61,11 @@ _NOTES = {
     "no-breakaway-under-supply": "the rotor did not break away within the simulated time: up to its end the "
                                  "measured supply pressure did not overcome the static friction (a P_A - b P_B = "
                                  "2 pi T_s was not met; a longer --duration, up to the run's last sample, may reach it)",
+    "first-order-supply": "P_A rises from the tank's pressure to the point's as a first-order lag (supply."
+                          "time_constant {time_constant:.6g} s), the rotor at rest from t = 0; "
+                          "it breaks away at t = {breakaway_time:.6g} s, on the exact engine "
+                          "(docs/derivations.md, section 25). The judge's verdict beside it is that of a restart "
+                          "at the set pressure, which every stop after the rise repeats",
     "start-up-metrics-not-given": "a run from the steady state or with load changes has no start-up: its peak, "
                                   "settling, creep period, mean speed, stick fraction and pressure swing are not "
                                   "given; each load change's lowest speed and stops are given instead",
@@ -419,7 +424,9 @@ def summary_table(summary: SimulationSummary, design: str, point: str) -> Any:
     title = Text(f"{printable(design)}, point {printable(repr(point))}: {summary.model} model, cavitation {summary.cavitation}, "
                  f"{significant(summary.duration)} s "
                  + ("from the steady state" if summary.steady_start else
-                    "from the supply run's first sample" if summary.supply is not None else "after breakaway"),
+                    "from the supply run's first sample" if summary.supply is not None else
+                    "from the supply's switch-on" if any(n.code == "first-order-supply" for n in summary.warnings)
+                    else "after breakaway"),
                  style="bold")
     table = Table(show_header=False)
     table.add_column(style="bold")

@@ -23,6 +23,7 @@ from hydrocreep.report.findings import (
     step_down_text,
 )
 from hydrocreep.report.load_changes import ramp_down_text, step_down_floor_text
+from hydrocreep.report.switch_on import switch_on_lines
 from hydrocreep.report.table import Cell, Styler, box_table, fitted_layout, title_lines
 from hydrocreep.report.unit_systems import convert, flow_text, unit_of
 from hydrocreep.report.wrapping import console_parts, read_by_a_person, wrap_lines
@@ -305,6 +306,7 @@ def _render_text(report: JudgeReport, out: Console, err: Console, quiet: bool, g
         chunks.extend(wrap(line, "bold") for line in fidelity_lines(design, quiet, shown=severity))
         if severity("cannot-start") != "ignore":
             chunks.extend(wrap(line, "bold") for line in startability_lines(design, quiet))
+        chunks.extend(wrap(line, "dim") for line in switch_on_lines(design, quiet))
         if design.probability_not_applicable and not quiet and severity("no-tolerances") != "ignore":
             chunks.append(wrap(f"{_note_label(severity('no-tolerances'))}: {printable(design.loaded.path)}: "
                                f"{NO_TOLERANCES_NOTE}", "dim"))

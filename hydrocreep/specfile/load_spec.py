@@ -1,6 +1,7 @@
-"""The spec's ``load:`` section (the load every command judges against) and ``simulation:``
-(the options of ``hydrocreep simulate``: its friction and its load); a throttle's size is read
-here, its law is :mod:`hydrocreep.model.loads`'s."""
+"""The spec's ``load:`` section (the load every command judges against), ``simulation:``
+(the options of ``hydrocreep simulate``: its friction and its load) and ``supply:`` (how P_A
+rises when the machine is switched on); a throttle's size is read here, its law is
+:mod:`hydrocreep.model.loads`'s."""
 
 from typing import Annotated, Literal
 
@@ -10,7 +11,7 @@ from hydrocreep.model.modes import Cavitation
 from hydrocreep.specfile.fields import number, quantity
 from hydrocreep.specfile.spec_model import SpecModel
 
-__all__ = ["DeclaredLoadSpec", "FrictionSpec", "LoadSpec", "SimulationSpec"]
+__all__ = ["DeclaredLoadSpec", "FrictionSpec", "LoadSpec", "SimulationSpec", "SupplySpec"]
 
 
 class FrictionSpec(SpecModel):
@@ -106,3 +107,13 @@ class DeclaredLoadSpec(_ThrottleSize):
         the declared model, ``cavity`` by default; a throttle needs none (``cavity``: the engines
         never reach it)."""
         return Cavitation(self.cavitation or "cavity")
+
+
+class SupplySpec(SpecModel):
+    """The spec's ``supply:`` section: how P_A reaches the points' supply pressure when the
+    machine is switched on. ``time_constant``: a first-order rise from the tank's pressure,
+    ``P_A(t) = P_set (1 - exp(-t/tau))`` (a pump or valve that cannot reach its set value at once,
+    the paper's Sec. III.C.2, conclusion 4); ``simulate`` starts the rotor at rest under it on the
+    exact engine (docs/derivations.md, section 25)."""
+
+    time_constant: Annotated[float, quantity("time", "first-order rise of the supply pressure from the tank's")]

@@ -35,7 +35,7 @@ from hydrocreep.model.design import Fluid, OperatingConditions, Transformer
 from hydrocreep.model.parameters import BY_PATH, QUANTITIES
 from hydrocreep.specfile.fields import declared_bounds, fraction, number, quantity_range
 from hydrocreep.specfile.fluid_spec import FluidSpec
-from hydrocreep.specfile.load_spec import DeclaredLoadSpec, SimulationSpec
+from hydrocreep.specfile.load_spec import DeclaredLoadSpec, SimulationSpec, SupplySpec
 from hydrocreep.specfile.point_spec import OperatingPointSpec
 from hydrocreep.specfile.problems import FieldValueError
 from hydrocreep.specfile.spec_model import SpecModel
@@ -276,6 +276,8 @@ class DesignSpec(SpecModel):
     simulation: SimulationSpec = Field(default_factory=SimulationSpec)
     advise: AdviseSpec = Field(default_factory=AdviseSpec)
     load: DeclaredLoadSpec = Field(default_factory=DeclaredLoadSpec)
+    supply: SupplySpec | None = Field(None, description="how P_A rises when the machine is switched on "
+                                      "(simulate starts at rest under it); none: a step to the set value")
     tolerances: dict[StrictStr, ToleranceSpec] = Field(
         default_factory=dict, description="distributions of uncertain fields, by dotted path")
     waivers: list[WaiverSpec] = Field(default_factory=list, description="known failures the gate accepts, "
@@ -291,6 +293,15 @@ class DesignSpec(SpecModel):
                 raise FieldValueError(("operating_points", index, "tank_pressure"), "a throttle load (load.type or "
                                       "simulation.load.model) takes the tank at 0; its law with a back pressure is "
                                       "not modelled yet")
+        return self
+
+    @model_validator(mode="after")
+    def _first_order_supply_on_the_exact_engine(self) -> "DesignSpec":
+        """The first-order supply is solved by the exact engine, whose load is a constant demand:
+        a throttle load, or a simulation load of its own, is refused with the field named."""
+        if self.supply is not None and (self.load.type == "throttle" or self.simulation.load.model == "throttle"):
+            raise FieldValueError(("supply", "time_constant"), "a first-order supply is simulated by the exact engine, "
+                                  "for a load of constant demand; with a throttle load it is not modelled yet")
         return self
 
     def tolerance_list(self) -> list[Any]:

@@ -277,6 +277,22 @@ class _Request:
     load_steps: tuple[tuple[float, float, float], ...] = ()   # (time [s], flow [m^3/s], ramp time [s])
     supply: MeasuredSupply | None = None   # P_A(t) of a run, the rotor at rest at t = 0
     driven: tuple[Any, float] | None = None   # its P_A(t) and P_B at rest relative to the tank (engine_supply)
+    from_rest: bool = False   # the spec's first-order supply: the rotor at rest at t = 0 under a rising P_A
+
+
+def _rising_supply(spec: DesignSpec, engine: Model, system: SlideSystem, steady_start: bool,
+                   steps: tuple[tuple[float, float, float], ...], angled: bool) -> SlideSystem:
+    """The point under the spec's first-order supply (``supply.time_constant``), P_A rising from
+    the tank's pressure: the exact engine's, from rest; the runs it does not model are refused."""
+    assert spec.supply is not None
+    if engine != Model.STICK_SLIP or needs_numerical_engine(spec, engine) or angled:
+        raise ArgumentError("model", f"the spec's supply.time_constant is simulated by the exact engine (--model "
+                            f"stick-slip, the averaged friction of Eq. 4): not with --model {engine.value}, the "
+                            "spec's simulation.friction, or a start angle")
+    if steady_start or steps:
+        raise ArgumentError("steady_start" if steady_start else "load_steps", "the spec's supply.time_constant "
+                            "starts the machine at rest: not with --from-steady or load changes")
+    return dataclasses.replace(system, supply_lag=system.supply_pressure, supply_rate=1.0 / spec.supply.time_constant)
 
 
 def _linear_response(request: _Request) -> _Outcome:
@@ -300,9 +316,15 @@ def _linear_response(request: _Request) -> _Outcome:
 def _exact_response(request: _Request, warnings: list[SimulationNote]) -> _Outcome:
     """The exact stick-slip engine's response (:mod:`hydrocreep.engines.response_metrics`)."""
     simulation = simulate_stick_slip(request.system, request.duration, request.cavitation,
-                                     steady_start=request.steady_start, load_steps=request.load_steps)
+                                     steady_start=request.steady_start, load_steps=request.load_steps,
+                                     from_rest=request.from_rest)
     warnings += simulation.warnings
     w0 = simulation.system.steady_speed
+    if request.from_rest:
+        breakaway = simulation.breakaway_time
+        warnings.append(SimulationNote("first-order-supply", (("time_constant", 1.0 / request.system.supply_rate),
+                                                              ("breakaway_time", breakaway))))
+        return _Outcome(simulation.deferred_trace(request.times), response_metrics(simulation, w0), w0, breakaway)
     return _Outcome(simulation.deferred_trace(request.times), response_metrics(simulation, w0), w0)
 
 
@@ -757,8 +779,14 @@ def run_simulation(
     driven = None if supply is None else engine_supply(supply, system.floor)
     if driven is not None:   # the engine reads P_A(t) from the trace; the steady state is at its last sample's
         system = dataclasses.replace(system, supply_pressure=driven[0].pressures[-1])
+    if spec.supply is not None and supply is not None:
+        raise ArgumentError("supply_trace", "the spec's supply.time_constant models P_A(t) already; a measured "
+                            "supply replaces it: simulate a spec without it")
+    rising = spec.supply is not None
+    if rising:
+        system = _rising_supply(spec, engine, system, steady_start, steps, worst_angle or start_angle is not None)
     request = _Request(spec, engine, system, duration, times, held, progress, chosen.swash_angle, start_angle,
-                       inputs if worst_angle else None, steady_start, steps, supply, driven)
+                       inputs if worst_angle else None, steady_start, steps, supply, driven, rising)
     warnings: list[SimulationNote] = []
     if supply is not None and not needs_numerical_engine(spec, engine):
         warnings.append(SimulationNote("supply-on-numerical-engine"))
