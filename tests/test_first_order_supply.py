@@ -288,3 +288,20 @@ def test_a_throttle_load_with_a_first_order_supply_is_refused_with_its_line(tmp_
     code, output = _cli("judge", str(path))
     line = text.splitlines().index("  time_constant: 30 ms") + 1
     assert code == 2 and f"{path}:{line}: supply.time_constant" in output and "throttle" in output, output
+
+
+def test_the_api_judges_and_simulates_the_spec_s_supply() -> None:
+    """Through the notebook API: ``hydrocreep.judge`` carries each point's switch-on, and
+    ``hydrocreep.simulate`` the engine's run from rest, the same numbers as the engine called here."""
+    import hydrocreep
+    from hydrocreep.engines.switch_on import switch_on
+
+    spec = load_spec(SWITCH_ON).spec
+    judged = hydrocreep.judge(SWITCH_ON)
+    system = SlideSystem.from_design(*spec.point_inputs(0))
+    assert judged.switch_on[0] == switch_on(system, 0.03, spec.load.cavitation_model)
+    run = hydrocreep.simulate(SWITCH_ON, point="low-flow", duration="0.5 s")
+    direct = simulate_stick_slip(_rising(system, 0.03), 0.5, "clamp", from_rest=True)
+    speed = np.asarray(run.trace.speed)
+    assert speed[0] == 0.0 and float(np.max(speed)) <= _first_peak(direct)[0] * (1 + 1e-12)
+    assert run.summary.peak_speed == pytest.approx(_first_peak(direct)[0], rel=1e-12)
