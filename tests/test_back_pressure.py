@@ -1,7 +1,7 @@
 """A back (charge) pressure P_T at port T (docs/derivations.md, section 24), against an
 independent integration.
 
-The reference below integrates the hybrid model with scipy's ``solve_ivp`` (DOP853, rtol 1e-12)
+The reference below integrates the stick-slip model with scipy's ``solve_ivp`` (DOP853, rtol 1e-12)
 in the spec's own pressures, written from the physics alone and not from hydrocreep's code:
 each port's torque is its pressure difference to the tank times its displacement (Eq. 2-3), the
 Coulomb friction of Eq. 4 is loaded by the same differences, port B leaks to the tank (Eq. 8:
@@ -254,7 +254,7 @@ def test_a_tank_pressure_moves_the_nonlinear_margin(tmp_path: Path) -> None:
 def test_the_piston_engine_refuses_a_tank_pressure(tmp_path: Path) -> None:
     result = runner.invoke(app, ["judge", str(_with_tank(tmp_path, "1 MPa")), "--fidelity", "piston"])
     assert result.exit_code == 2
-    assert "tank_pressure" in result.output and "discrete-piston" in result.output
+    assert "tank_pressure" in result.output and "discrete pistons" in result.output
     assert "Traceback" not in result.output
 
 

@@ -186,13 +186,13 @@ def scipy_solve(fun, t0, y0, t_end, *, rtol, atol, max_step=math.inf, first_step
     ("light-rotor.yaml", 1, "clamp", "piston"), ("prototype.yaml", 1, "ignore", "piston"),
     ("prototype.yaml", 0, "ignore", "stribeck"), ("light-rotor.yaml", 1, "ignore", "averaged"),
 ])
-def test_the_hybrid_engine_is_the_one_it_was_with_scipy(monkeypatch, config: str, point: int, cavitation: str,
+def test_the_numerical_engine_is_the_one_it_was_with_scipy(monkeypatch, config: str, point: int, cavitation: str,
                                                         model: str) -> None:
-    """The whole hybrid simulation (pistons with their transitions; creep, stick and the
+    """The whole numerical simulation (pistons with their transitions; creep, stick and the
     cavitation clamp on the light rotor; Stribeck friction) with this integrator and with
     scipy's. Measured: the traces agree to 1e-13-1e-9 of their scale, the stop times to
     1e-15 s; required: 1e-8 of the scale (100x rtol) and 1e-9 s."""
-    from hydrocreep.engines import numerical as hybrid
+    from hydrocreep.engines import numerical
     from hydrocreep.engines.exact import SlideSystem
     from hydrocreep.model.design import OperatingConditions
     from hydrocreep.specfile.loader import load_spec
@@ -202,14 +202,14 @@ def test_the_hybrid_engine_is_the_one_it_was_with_scipy(monkeypatch, config: str
     system = SlideSystem.from_design(spec.transformer_design(), spec.fluid_properties(),
                                      OperatingConditions(chosen.swash_angle, chosen.supply_pressure, chosen.load_flow))
     t = spec.transformer
-    layout = hybrid.PistonLayout(t.pistons, math.pi * t.piston_diameter**2 / 4,
+    layout = numerical.PistonLayout(t.pistons, math.pi * t.piston_diameter**2 / 4,
                                  t.pitch_radius * math.tan(t.swash_inclination), t.port_wrap_angles.A,
                                  t.port_wrap_angles.B, t.port_wrap_angles.T, chosen.swash_angle)
-    options = {"piston": {"layout": layout}, "stribeck": {"friction": hybrid.Friction("stribeck", 5.0, 2.0)},
+    options = {"piston": {"layout": layout}, "stribeck": {"friction": numerical.Friction("stribeck", 5.0, 2.0)},
                "averaged": {}}[model]
-    ours = hybrid.simulate_numerically(system, 0.3, cavitation=cavitation, **options)
-    monkeypatch.setattr(hybrid, "solve", scipy_solve)
-    theirs = hybrid.simulate_numerically(system, 0.3, cavitation=cavitation, **options)
+    ours = numerical.simulate_numerically(system, 0.3, cavitation=cavitation, **options)
+    monkeypatch.setattr(numerical, "solve", scipy_solve)
+    theirs = numerical.simulate_numerically(system, 0.3, cavitation=cavitation, **options)
     assert len(ours.stop_times) == len(theirs.stop_times) and len(ours.restart_times) == len(theirs.restart_times)
     assert np.allclose(ours.stop_times, theirs.stop_times, rtol=0, atol=1e-9)
     assert np.allclose(ours.restart_times, theirs.restart_times, rtol=0, atol=1e-9)

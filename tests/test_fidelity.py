@@ -1,4 +1,4 @@
-"""judge --fidelity nonlinear: every point also through the exact stick-slip engine with the
+"""judge --fidelity nonlinear: every point also through the exact engine with the
 cavitation model its load declares; its verdict is simulate's, and its margin k* gates."""
 
 from __future__ import annotations

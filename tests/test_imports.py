@@ -87,7 +87,7 @@ def modules_of_command(*arguments: str) -> set[str]:
     return set(line[-1].split()[1:])
 
 
-#: What a judge of a spec without tolerances, plots or sweeps never uses: the step engine (the
+#: What a judge of a spec without tolerances, plots or sweeps never uses: the numerical engine (the
 #: numerical integrator of the pistons), the sweep, the fits of rig runs and maps and their
 #: readers, plotting, pint, dask.
 UNUSED_BY_A_PLAIN_JUDGE = {"hydrocreep.engines.numerical", "hydrocreep.engines.dop853", "hydrocreep.studies.sweep",

@@ -16,7 +16,7 @@ import pytest
 import hydrocreep.engines.fidelity as fidelity
 from conftest import DEG, prototype_fluid, prototype_transformer
 from hydrocreep.engines.exact import SlideSystem
-from hydrocreep.engines.numerical import HybridResult, piston_layout, simulate_numerically
+from hydrocreep.engines.numerical import NumericalResult, piston_layout, simulate_numerically
 from hydrocreep.model.design import OperatingConditions
 from hydrocreep.model.modes import Cavitation
 
@@ -28,7 +28,7 @@ POINTS = {"26 L/min": OperatingConditions(30 * DEG, 10e6, 26 / 60000),
 
 
 def full_run(conditions: OperatingConditions, angle: float, scale: float = 1.0,
-             until_stop: bool = False) -> HybridResult:
+             until_stop: bool = False) -> NumericalResult:
     transformer = prototype_transformer()
     system = SlideSystem.from_design(transformer, prototype_fluid(), conditions)
     system = dataclasses.replace(system, impulse_torque=scale * system.impulse_torque)

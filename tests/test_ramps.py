@@ -412,7 +412,7 @@ def test_the_min_ramp_down_time_states_why_it_is_not_given() -> None:
     assert throttle.reason[()] == "throttle"
 
 
-@pytest.mark.parametrize(("fidelity", "target", "words"), [("nonlinear", "32.43 L/min", "exact stick-slip engine"),
+@pytest.mark.parametrize(("fidelity", "target", "words"), [("nonlinear", "32.43 L/min", "exact engine"),
                                                         ("linear", "31.07 L/min", "linear model")])
 @pytest.mark.slow
 def test_judge_and_nameplate_give_the_min_ramp_down_time_with_its_conditions(fidelity: str, target: str,

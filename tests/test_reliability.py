@@ -349,7 +349,7 @@ def test_sweeps_beyond_the_limit_are_refused_up_front(arguments: list[str], expe
 def test_the_light_rotor_clamp_no_longer_chatters() -> None:
     """test-40 of light-rotor.yaml left the cavitation clamp with dP_B/dt = -1e-9 (rounding)
     and re-entered it at once, 200,000 times. The exact engine now agrees with the numerical
-    integration of the same hybrid model (DOP853, rtol 1e-9): to 1e-4 of the peak speed, the
+    integration of the same stick-slip model (DOP853, rtol 1e-9): to 1e-4 of the peak speed, the
     accuracy of the integrator's event location over 0.2 s."""
     from hydrocreep.engines.exact import SlideSystem, simulate_stick_slip
     from hydrocreep.engines.numerical import Friction, Load, simulate_numerically
@@ -442,7 +442,7 @@ def test_one_crashing_file_does_not_stop_a_folder(tmp_path: Path, monkeypatch: p
 ])
 def test_options_that_crashed_are_errors_of_the_input(tmp_path: Path, arguments: list[str], message: str) -> None:
     """Each of these was an internal error (TypeError, AttributeError, "empty pattern", an
-    assertion of the piston engine)."""
+    assertion of the numerical engine's pistons)."""
     run = tmp_path / "run.csv"
     run.write_text(RUN)
     result = runner.invoke(app, [a.replace("SPEC", str(CONFIGS / "prototype.yaml")).replace("RUN", str(run))

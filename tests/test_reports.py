@@ -211,7 +211,7 @@ def test_a_creeping_point_s_annotation_gives_the_margin_the_gate_judged() -> Non
     engine = next(line for line in invoke(prototype, "--fidelity", "nonlinear", env=actions).stdout.splitlines()
                   if line.startswith("::error") and "low-flow%3A creep::" in line)
     message = engine.split("::", 2)[2]
-    assert message.startswith(f"creeps by the exact stick-slip engine (cavity model: the load keeps its flow) at "
+    assert message.startswith(f"creeps by the exact engine (cavity model: the load keeps its flow) at "
                               f"margin k* = {margins['nonlinear']:.3g}; the closed form agrees: Z = "), message
     assert f"margin Z/Z0 = {margins['linear']:.3g})" in message
     closed = next(line for line in invoke(prototype, "--fidelity", "linear", env=actions).stdout.splitlines()

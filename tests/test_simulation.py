@@ -1,4 +1,4 @@
-"""Time response: the stick-slip engines against the closed form, against each other and
+"""Time response: the exact and numerical engines against the closed form, against each other and
 against the judge; creep period and stick time from docs/derivations.md, section 6; the discrete pistons;
 a peer check of the step metrics with scipy.signal."""
 
@@ -338,7 +338,7 @@ def test_piston_model_stopping_at_each_transition_equals_stepping_over_them(conf
     of a piston pitch (the engine as it was), sampled 20 times finer: the speed at the fast
     path's samples agrees to 1e-6 of the peak (3-5e-7 measured, mostly the linear interpolation
     of the reference), stop and restart times to 1e-7 s. The light rotor at test-40 creeps and
-    cavitates, so every switching of the hybrid model is crossed."""
+    cavitates, so every switching of the stick-slip model is crossed."""
     from hydrocreep.engines.exact import SlideSystem
     from hydrocreep.specfile.loader import load_spec
 

@@ -96,7 +96,7 @@ def judge(
     ] = None,
     advise: Annotated[bool, typer.Option("--advise", help="What to change for every point, not only the failing ones.")] = False,
     fidelity: Annotated[
-        str | None, _fidelity_option(metavar="[linear|nonlinear|piston]", help="nonlinear: every point through the exact stick-slip engine of its load (the cavity model "
+        str | None, _fidelity_option(metavar="[linear|nonlinear|piston]", help="nonlinear: every point through the exact engine of its load (the cavity model "
                                "for a constant flow, the throttle's own law), its margin k* located on it where the start-up "
                                "leaves the linear model (the closed form where it does not); linear: the paper's "
                                "closed-form criterion (margin Z/Z0); piston: through the discrete-piston model at the "

@@ -62,7 +62,7 @@ def nameplate(
                                      "(.png, .svg, .pdf).")
     ] = None,
     fidelity: Annotated[
-        str | None, _fidelity_option("nonlinear: the lowest stable speeds and flows of the exact stick-slip engine's creep "
+        str | None, _fidelity_option("nonlinear: the lowest stable speeds and flows of the exact engine's creep "
                                "boundary (the load's cavitation model; a throttle load keeps the closed form), the "
                                "paper's closed form reported beside; linear: the closed form (Eq. 35-36). piston is "
                                "refused. [default: nonlinear, or the project config's]")

@@ -41,7 +41,7 @@ def simulate(
     ] = None,
     model: Annotated[
         str, typer.Option(metavar="[" + "|".join(MODELS) + "]", callback=_choice("--model", MODELS),
-                          help="stick-slip (hybrid, static friction), linear (the closed form) or piston "
+                          help="stick-slip (static friction), linear (the closed form) or piston "
                                "(discrete pistons).")
     ] = "stick-slip",
     cavitation: Annotated[

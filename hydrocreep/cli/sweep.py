@@ -63,7 +63,7 @@ def sweep(
     plot: Annotated[Path | None, typer.Option(metavar="FILE", help="Plot Z and Z0 (1-D) or the creep map (2-D) "
                                                  "to .png, .svg or .pdf.")] = None,
     fidelity: Annotated[
-        str | None, _fidelity_option("nonlinear: every grid point judged by the exact stick-slip engine of its load, as "
+        str | None, _fidelity_option("nonlinear: every grid point judged by the exact engine of its load, as "
                                "judge does (its margin k* and verdict gate, the boundaries are located on it, Z/Z0 "
                                "shown beside; a throttle load is swept on the closed form); linear: the paper's "
                                "closed form alone. piston is refused. [default: nonlinear, or the project config's]")

@@ -71,7 +71,7 @@ def uncertainty(
     fidelity: Annotated[
         str, typer.Option("--fidelity", metavar="[linear|nonlinear|piston]",
                           callback=_choice("--fidelity", ("linear", "nonlinear", "piston")),
-                          help="Judge each unit on the exact stick-slip engine with the load's cavitation model "
+                          help="Judge each unit on the exact engine with the load's cavitation model "
                                "(nonlinear, the default: verdict, margin k* and lowest stable flow, the closed "
                                "form's beside them), by the closed form alone (linear, some 300x faster) or count "
                                "creep by the discrete pistons at the worst angle (piston).")

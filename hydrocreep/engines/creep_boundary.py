@@ -4,7 +4,7 @@ The closed form's lowest stable speed (Eq. 35) is the steady speed at which the 
 start-up just reaches zero speed, and its lowest stable flow (Eq. 36, corrected) the load
 flow that gives it. Where the start-up leaves the linear model's range (the load pressure
 falls to 0 and the oil cavitates), the same definition is carried over to the exact
-stick-slip engine: the lowest stable flow is the least load flow at which the start-up from
+exact engine: the lowest stable flow is the least load flow at which the start-up from
 breakaway, with the point's own impulse T_s - T_c, does not stop. It is located on the load
 flow, from a bracket grown around the closed form's value and narrowed by Brent's method on the
 engine's signed least speed (docs/derivations.md section 23), taking the stop to be

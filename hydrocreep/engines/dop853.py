@@ -5,7 +5,7 @@ Written out here for one measured reason: ``import scipy.integrate`` costs 0.30 
 scipy.special, scipy.sparse and scipy.linalg for its other solvers), three times the whole
 integration of a second of the piston model and more than the 0.25 s that
 ``hydrocreep simulate --model piston`` may add to the exact engine, which imports no scipy.
-For the two or three states of the hybrid model (:mod:`hydrocreep.engines.numerical`), float arithmetic
+For the two or three states of the stick-slip model (:mod:`hydrocreep.engines.numerical`), float arithmetic
 is also cheaper a step than numpy's on three-element arrays.
 
 The iteration is scipy's step for step: the tableau of Hairer's ``dop853.f`` (the values of

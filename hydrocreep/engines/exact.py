@@ -1,6 +1,6 @@
 """Stick-slip time response of the averaged model, exact: Eq. 10 + 12 with static friction.
 
-The hybrid system is piecewise linear, and every phase has a closed form:
+The stick-slip system is piecewise linear, and every phase has a closed form:
 
 - **slide** (omega > 0): Eq. 10 + 12, the second-order system of Eq. 18, from any state
   ``(omega, P_B)`` (:func:`hydrocreep.model.dynamics.sliding_speed`);
@@ -561,7 +561,7 @@ class ResponseSignal:
 
 @dataclass(frozen=True, slots=True)
 class Phase:
-    """One phase of the hybrid response, from ``start`` to ``end`` [s] (``end`` may be inf)."""
+    """One phase of the stick-slip response, from ``start`` to ``end`` [s] (``end`` may be inf)."""
 
     kind: str
     start: float
@@ -1450,7 +1450,7 @@ def _breakpoints(load_flow: float, steps: list[tuple[float, float, float]]) -> l
 def simulate_stick_slip(system: SlideSystem, duration: float, cavitation: Cavitation = Cavitation.CAVITY, *,
                         until_stop: bool = False, steady_start: bool = False,
                         load_steps: Sequence[LoadStep] = (), repeat: bool = True, from_rest: bool = False) -> Simulation:
-    """The hybrid response over ``[0, duration]`` [s], from the start state (breakaway at t = 0)
+    """The stick-slip response over ``[0, duration]`` [s], from the start state (breakaway at t = 0)
     or, with ``steady_start``, from the steady state at the point's load flow.
 
     ``cavitation`` (module docstring): ``"cavity"`` holds P_B at 0 where the linear model would

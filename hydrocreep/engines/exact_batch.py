@@ -1,6 +1,6 @@
-"""The exact stick-slip engine for many points at once, up to each point's first stop.
+"""The exact engine for many points at once, up to each point's first stop.
 
-The same hybrid system as :mod:`hydrocreep.engines.exact` (Eq. 10 + 12 with static friction,
+The same stick-slip system as :mod:`hydrocreep.engines.exact` (Eq. 10 + 12 with static friction,
 docs/derivations.md sections 6, 7 and 11), at a constant demand, evaluated on arrays: every
 point runs its own sequence of phases, and one pass of the loop advances every point by one
 phase, all points in a slide together, all in a cavity together, all in a clamp together:

@@ -1,6 +1,6 @@
 """Verdicts and margins of higher fidelity than the paper's closed form, for ``judge --fidelity``.
 
-``nonlinear``: each point through the exact stick-slip engine (:mod:`hydrocreep.engines.exact`)
+``nonlinear``: each point through the exact engine (:mod:`hydrocreep.engines.exact`)
 with the cavitation model its load declares (``cavity``, mass-conserving, by default), from the
 start state for three natural periods: long enough for the first trough (about half a damped
 period after the first peak) and, when the rotor sticks, for the restart that follows. The
@@ -336,7 +336,7 @@ def _scaled(system: Any, factor: float) -> Any:
 def nonlinear_judgement(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
                         cavitation: Cavitation = Cavitation.CAVITY, with_margin: bool = True,
                         gate: float | None = None, shortcut: bool = True) -> EngineJudgement:
-    """Verdict and margin of one point (scalar inputs) on the exact stick-slip engine (``gate``:
+    """Verdict and margin of one point (scalar inputs) on the exact engine (``gate``:
     the ``min_margin`` the margin is compared with, :func:`engine_margin`); without
     ``with_margin`` the verdict alone (one simulation instead of the search's ~7). The one
     point of :func:`nonlinear_judgements`, so that a point's judgement is the same alone;

@@ -50,7 +50,7 @@ from hydrocreep.model.modes import Cavitation, FrictionLaw, LoadModel
 from hydrocreep.model.pistons import PistonLayout, piston_displacements, piston_layout
 from hydrocreep.model.supply import SupplyTrace
 
-__all__ = ["DemandSchedule", "Friction", "HybridResult", "Load", "LoadChange", "NumericalModel", "PistonLayout", "PistonPorts", "WorkBudget", "piston_displacements", "piston_layout", "simulate_numerically"]
+__all__ = ["DemandSchedule", "Friction", "Load", "LoadChange", "NumericalModel", "NumericalResult", "PistonLayout", "PistonPorts", "WorkBudget", "piston_displacements", "piston_layout", "simulate_numerically"]
 
 FloatArray = NDArray[np.float64]
 TWO_PI = 2.0 * math.pi
@@ -169,7 +169,7 @@ class Load:
 
 
 @dataclass
-class HybridResult:
+class NumericalResult:
     """A numerically integrated response: samples and the switching instants."""
 
     time: FloatArray
@@ -341,7 +341,7 @@ class DemandSchedule:
 
 
 class NumericalModel:
-    """The right-hand sides of the hybrid system at one operating point, without the integration
+    """The right-hand sides of the stick-slip system at one operating point, without the integration
     loop: the rates of each mode, the port displacements, the demand, the friction torque and
     the breakaway margin, in SI units, each callable on its own (say, for a periodic steady
     state with the pistons resolved).
@@ -374,7 +374,7 @@ class NumericalModel:
         self.averaged = (s.a / TWO_PI, s.b / TWO_PI)
         if layout is not None and s.floor != 0.0:
             raise InputError("a tank pressure (operating_points[].tank_pressure) is modelled by the averaged engines "
-                             "only: the discrete-piston engine does not model it yet")
+                             "only: the numerical engine's discrete pistons does not model it yet")
         self.pistons = PistonPorts(layout) if layout is not None else None
         self.segment: tuple[float, float, float, float, float] | None = None
 
@@ -1087,7 +1087,7 @@ class _Integration:
         self.void = self.peak = 0.0
         return SLIDE, t, [phi, omega, self.model.system.floor]
 
-    def run(self, phi: float, omega: float, P_B: float, at_rest: bool = False) -> HybridResult:
+    def run(self, phi: float, omega: float, P_B: float, at_rest: bool = False) -> NumericalResult:
         """From ``(phi, omega, P_B)`` sliding at t = 0 (breakaway or the steady state), or stuck
         there (``at_rest``: a start under a supply trace), to the end of the duration."""
         t, mode, y = 0.0, (STICK if at_rest else SLIDE), [phi, omega, P_B]
@@ -1106,11 +1106,11 @@ class _Integration:
             self.progress.report(t)
         return self._result(mode)
 
-    def _result(self, mode: str) -> HybridResult:
+    def _result(self, mode: str) -> NumericalResult:
         if mode == CAVITY and self.peak > self.largest:   # a cavity still open at the end
             self.largest, self.refilled = self.peak, math.inf
         trace = self.trace
-        return HybridResult(np.concatenate(trace.times), np.concatenate(trace.speeds), np.concatenate(trace.pressures),
+        return NumericalResult(np.concatenate(trace.times), np.concatenate(trace.speeds), np.concatenate(trace.pressures),
                             np.concatenate(trace.states), self.stop_times, self.restart_times, self.clamped,
                             np.concatenate(trace.volumes), self.largest, self.refilled, self.load_change_responses(),
                             np.concatenate(trace.angles), self.stalled, self.breakaway_time)
@@ -1193,8 +1193,8 @@ def simulate_numerically(
     progress: Callable[[float], object] | None = None, locate_transitions: bool = True, start_angle: float | None = None,
     load_changes: Sequence[LoadChange] = (), steady_start: bool = False, budget: WorkBudget | None = None,
     until_stop: bool = False, supply: SupplyTrace | None = None, rest_pressure: float = 0.0,
-) -> HybridResult:
-    """Integrate the hybrid system from the start state (breakaway at t = 0) to ``duration`` [s].
+) -> NumericalResult:
+    """Integrate the stick-slip system from the start state (breakaway at t = 0) to ``duration`` [s].
 
     ``layout`` selects the discrete-piston model (None: averaged displacements); ``progress``
     may be a callable taking the fraction done. ``locate_transitions=False`` steps over the
@@ -1216,7 +1216,7 @@ def simulate_numerically(
     its first sample at t = 0) in Eq. 4, Eq. 12 and the breakaway balance; the rotor then starts
     at rest at ``start_angle`` (0 by default) with the load pressure ``rest_pressure`` [Pa], P_B
     follows Eq. 10 with omega = 0, and it breaks away when ``a P_A(t) - b P_B = 2 pi T_s`` is
-    first met (:attr:`HybridResult.breakaway_time`).
+    first met (:attr:`NumericalResult.breakaway_time`).
 
     Parameters
     ----------
@@ -1257,7 +1257,7 @@ def simulate_numerically(
 
     Returns
     -------
-    result : HybridResult
+    result : NumericalResult
         the response and what the engine found
     """
     if start_angle is not None and not abs(start_angle) <= TWO_PI:

@@ -1,5 +1,5 @@
 """One result type for a simulated time response, whatever engine made it (the linear closed
-form of Eq. 18, the exact stick-slip engine, the numerical engine), after python-control's
+form of Eq. 18, the exact engine, the numerical engine), after python-control's
 ``TimeResponseData``: the time, the states by name, the phase of each sample and the instants
 the engine found (stops, restarts, load changes). SI units throughout; numpy only.
 """

@@ -161,7 +161,7 @@ def judge_specs(
     ``min_margin`` overrides each spec's ``gate.min_margin``. Advice (what to change) is
     computed for the points that fail the gate, for every point with ``advise=True``, and for
     none with ``advise=None``. With ``fidelity="nonlinear"`` every point is also run through
-    the exact stick-slip engine, with ``"piston"`` through the discrete-piston model at its
+    the exact engine, with ``"piston"`` through the discrete-piston model at its
     worst breakaway angle (:mod:`hydrocreep.engines.fidelity`), and a point passes when that verdict is
     ``stable`` (the margin is the closed form's and gates the linear fidelity).
 

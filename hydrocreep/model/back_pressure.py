@@ -80,7 +80,7 @@ def has_back_pressure(conditions: OperatingConditions) -> bool:
 
 
 def refuse_with_pistons(conditions: OperatingConditions) -> None:
-    """Refuse a back pressure on the discrete-piston engine: with the pistons resolved, the
+    """Refuse a back pressure on the numerical engine's discrete pistons: with the pistons resolved, the
     tank port's torque ``P_T D_T`` is the averaged one only on average (the pistons facing the
     three ports do not sum to zero displacement at every angle), which that engine does not
     model yet. An :class:`~hydrocreep.errors.InputError`.
@@ -95,4 +95,4 @@ def refuse_with_pistons(conditions: OperatingConditions) -> None:
     if has_back_pressure(conditions):
         raise InputError("a tank pressure (operating_points[].tank_pressure) is modelled by the averaged engines "
                          "only (fidelity linear or nonlinear, simulate --model stick-slip or linear): the "
-                         "discrete-piston engine does not model it yet")
+                         "numerical engine's discrete pistons does not model it yet")

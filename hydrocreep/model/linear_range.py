@@ -1,6 +1,6 @@
 """Where the closed form is the exact engine's answer (docs/derivations.md section 20).
 
-The exact stick-slip engine solves the same linear model as the closed form (Eq. 10 + 12)
+The exact engine solves the same linear model as the closed form (Eq. 10 + 12)
 between its events; it departs from it only where the load pressure reaches 0 (the load's
 cavitation model takes over) or the rotor stops. So a start-up whose load pressure stays
 above 0 until its speed's first trough *is* the closed form's start-up, and its creep boundary

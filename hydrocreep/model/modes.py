@@ -19,7 +19,7 @@ _Mode = TypeVar("_Mode", bound=enum.StrEnum)
 class Model(enum.StrEnum):
     """The engine of ``simulate``."""
 
-    STICK_SLIP = "stick-slip"  #: hybrid, static friction (the exact closed-form engine)
+    STICK_SLIP = "stick-slip"  #: static friction (the exact engine)
     LINEAR = "linear"          #: the paper's linear closed form
     PISTON = "piston"          #: discrete pistons (the numerical engine)
 

@@ -277,7 +277,7 @@ def fidelity_phrase(design: DesignJudgement) -> str:
              "cavity model: the load keeps its flow" if load.cavitation_model == "cavity"
              else "clamp model: the load yields its flow")
     if design.fidelity == "nonlinear":
-        return f"by the exact stick-slip engine ({model})"
+        return f"by the exact engine ({model})"
     return f"with discrete pistons at the worst breakaway angle ({model})"
 
 

@@ -62,7 +62,7 @@ _RAMP_TARGET = {"linear": "the point's lowest stable flow (Eq. 36; 0 where every
                 "nonlinear": "the point's lowest stable flow on the exact engine (its creep boundary; 0 where every "
                              "flow is stable)"}
 
-_FIDELITY_WORDS = {"linear": "linear model", "nonlinear": "exact stick-slip engine"}
+_FIDELITY_WORDS = {"linear": "linear model", "nonlinear": "exact engine"}
 
 
 def _model_and_load(load: str, fidelity: Fidelity) -> str:

@@ -297,7 +297,7 @@ def _smooth_row(rating: Rating) -> tuple[str, str, str, str]:
 def _plate_model(rating: Rating) -> str:
     """The model the plate's lowest stable speeds and flows rest on, in words."""
     if rating.fidelity == Fidelity.NONLINEAR:
-        return "the exact stick-slip engine's creep boundary (nonlinear fidelity)"
+        return "the exact engine's creep boundary (nonlinear fidelity)"
     return "closed form of the linear model, Eq. 35-36"
 
 
@@ -445,7 +445,7 @@ def _fidelity_rows(rating: Rating) -> list[tuple[str, str]]:
         values = f"{quantity_text(paper.lowest_stable_speed, 'rad/s')}, {_flow_text(paper.lowest_stable_flow)} (Eq. 35-36)"
     else:
         values = "– (the rotor breaks away nowhere in the range)"
-    return [("Fidelity", "nonlinear: the exact stick-slip engine's creep boundary"),
+    return [("Fidelity", "nonlinear: the exact engine's creep boundary"),
             ("Paper's closed form", values)]
 
 

@@ -10,7 +10,7 @@ from hydrocreep.gate.results import JudgeReport
 
 __all__ = ["not_checked", "not_checked_entries", "run_note_errors", "severity_sentences"]
 
-_FIDELITY_NAMES = {"nonlinear": "the nonlinear start-up (exact stick-slip engine, the load's cavitation model)",
+_FIDELITY_NAMES = {"nonlinear": "the nonlinear start-up (exact engine, the load's cavitation model)",
                    "piston": "the discrete-piston model at the worst breakaway angle"}
 
 

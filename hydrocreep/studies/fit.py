@@ -1,7 +1,7 @@
 """Identify the coefficients nobody knows from start-ups measured on a rig.
 
 The chosen spec fields are fitted to all runs at once by bounded least squares
-(``scipy.optimize.least_squares``) on the exact stick-slip engine, evaluated at the measured
+(``scipy.optimize.least_squares``) on the exact engine, evaluated at the measured
 sample times. Strictly positive fields are fitted as the logarithm of their ratio to the spec's
 value, so that a step means the same relative change for every parameter and the fit cannot
 leave their domain; fields that may be 0 (the Coulomb torque, C_f) are fitted as they are,

@@ -5,7 +5,7 @@ Three models (``model``):
 - ``linear``: the closed-form speed of Eq. 18 from the start state (the paper's theory curve,
   corrected Eq. 20-22), valid until the first stop; past it the curve is the linear model's
   continuation, with negative speeds;
-- ``stick-slip``: the hybrid system with static friction (:mod:`hydrocreep.engines.exact`, exact),
+- ``stick-slip``: the stick-slip system with static friction (:mod:`hydrocreep.engines.exact`, exact),
   or integrated numerically (:mod:`hydrocreep.engines.numerical`) with a Stribeck friction or a throttle;
 - ``piston``: the stick-slip model with the N pistons resolved (:mod:`hydrocreep.engines.numerical`).
 
@@ -314,7 +314,7 @@ def _linear_response(request: _Request) -> _Outcome:
 
 
 def _exact_response(request: _Request, warnings: list[SimulationNote]) -> _Outcome:
-    """The exact stick-slip engine's response (:mod:`hydrocreep.engines.response_metrics`)."""
+    """The exact engine's response (:mod:`hydrocreep.engines.response_metrics`)."""
     simulation = simulate_stick_slip(request.system, request.duration, request.cavitation,
                                      steady_start=request.steady_start, load_steps=request.load_steps,
                                      from_rest=request.from_rest)
@@ -644,7 +644,7 @@ def _checked_changes(chosen: Any, model: Model, load_steps: Sequence[tuple[float
             raise InputError(f"{given}: {what} at or after the end of the run ({duration:g} s); lengthen the "
                              "duration (--duration) or move the change")
     if (load_steps or steady_start) and model == "linear":
-        raise InputError("load steps and a steady start need a stick-slip engine (--model stick-slip or piston); "
+        raise InputError("load steps and a steady start need a stick-slip model (--model stick-slip or piston); "
                          "the linear model's closed form is of the start-up from breakaway")
     if steady_start and worst_angle:
         raise InputError("the worst angle is searched at breakaway; a steady start does not break away (give a "
@@ -740,7 +740,7 @@ def run_simulation(
         sequence of tuples, optional
         Changes of the demand, ``(time, load flow)`` or ``(time, flow, ramp time)`` each, in
         SI ([s], [m^3/s], [s]) or with units (``("0.2 s", "10 L/min")``); default: the point's
-        ``load_steps``. With the stick-slip engines, exact or numerical, not the linear model.
+        ``load_steps``. With the stick-slip models, on the exact or the numerical engine, not the linear model.
     supply_trace
         str or os.PathLike, optional
         A run whose ``supply_pressure`` column drives P_A(t) (:mod:`hydrocreep.studies.supply`):

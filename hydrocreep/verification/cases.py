@@ -509,7 +509,7 @@ CASES: tuple[Case, ...] = (
          Tolerance(relative=1e-10, why="the same closed form evaluated by other routes; extrema to rounding"),
          exact_closed_form),
     Case("numerical-averaged", "the numerical engine with averaged pistons equals the exact engine",
-         "the exact stick-slip engine (closed-form phases) on the prototype at 26 L/min, which creeps",
+         "the exact engine (closed-form phases) on the prototype at 26 L/min, which creeps",
          Tolerance(relative=1e-8, why="solve_ivp at rtol 1e-10, stops and restarts located as events"),
          numerical_averaged),
     Case("pistons-converge", "discrete pistons converge to the averaged model as their count grows",
