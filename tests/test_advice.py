@@ -163,6 +163,37 @@ def test_a_points_advice_does_not_depend_on_the_others_advised_with_it() -> None
         assert alone[0] == together[k]
 
 
+def test_equal_points_are_advised_once_with_the_same_suggestions(monkeypatch: pytest.MonkeyPatch) -> None:
+    """A spec's points repeated (the prototype's two, each four times, one of them at another
+    gate) cost one advice each: the block advised holds the three distinct (inputs, gate) points,
+    and every copy gets the suggestions of its point advised alone, in a list of its own."""
+    import hydrocreep.studies.advice as advice_module
+    from hydrocreep.gate.judge import _stack
+    from hydrocreep.model.design import rows_of
+
+    transformer, fluid, conditions, _ = _stack([load_spec(CONFIGS / "prototype.yaml")])
+    rows = np.array([0, 1, 0, 1, 1, 0, 0, 1])
+    inputs = [rows_of(item, rows) for item in (transformer, fluid, conditions)]
+    gates = np.array([1.1, 1.1, 1.1, 1.1, 1.1, 1.1, 1.3, 1.1])
+    sizes: list[int] = []
+    real = advice_module._advise_block
+
+    def counted(*args: Any) -> Any:
+        sizes.append(int(np.size(args[3])))
+        return real(*args)
+
+    monkeypatch.setattr(advice_module, "_advise_block", counted)
+    together = advice_module.advise_points(*inputs, gates)
+    assert sizes == [3]
+    monkeypatch.setattr(advice_module, "_advise_block", real)
+    for k, row in enumerate(rows):
+        alone = advice_module.advise_points(*(rows_of(item, np.array([row])) for item in (transformer, fluid, conditions)),
+                                            gates[k:k + 1])
+        assert together[k] == alone[0]
+    assert together[0] is not together[2]
+    assert together[6] != together[0]   # another gate, another advice
+
+
 # --- against a dense scan of each parameter -------------------------------------------------------
 
 def _passing(base: tuple, path: str, values: np.ndarray, gate: float) -> tuple[np.ndarray, np.ndarray]:

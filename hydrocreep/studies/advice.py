@@ -199,12 +199,29 @@ def advise_points(
             for f in dataclasses.fields(item) if getattr(item, f.name) is not None})
 
     inputs = [points(item) for item in (transformer, fluid, conditions)]
+    distinct, inverse = _distinct_points(inputs, gates)
     out: list[list[Suggestion]] = []
-    for start in range(0, F, _BLOCK):
-        rows = np.arange(start, min(start + _BLOCK, F))
+    for start in range(0, distinct.size, _BLOCK):
+        rows = distinct[start:start + _BLOCK]
         out.extend(_advise_block(rows_of(inputs[0], rows), rows_of(inputs[1], rows), rows_of(inputs[2], rows),
                                  gates[rows], parameters, bounds or {}))
-    return out
+    return [list(out[k]) for k in inverse.tolist()]
+
+
+def _distinct_points(inputs: Sequence[Any], gates: FloatArray) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
+    """``(distinct, inverse)``: the first of each set of points whose inputs and gate are the
+    same to the bit (every field an array of F), and for each point the index into ``distinct``
+    of its own. A point's advice depends on its inputs and gate alone (every pair refines on its
+    own), so equal points are advised once: a spec's points repeated over its loads, or specs
+    of one template, cost one advice each, with the same suggestions."""
+    import dataclasses
+
+    columns = [gates] + [np.asarray(getattr(item, f.name), dtype=float) for item in inputs
+                         for f in dataclasses.fields(item) if getattr(item, f.name) is not None]
+    table = np.ascontiguousarray(np.stack(columns, axis=1))
+    keys = table.view(np.dtype((np.void, table.itemsize * table.shape[1])))[:, 0]   # the bits of each row
+    _, first, inverse = np.unique(keys, return_index=True, return_inverse=True)
+    return first, inverse.ravel()
 
 
 #: Points advised in one block: the grid of one parameter is 8,192 x 42 = 344,000 points
