@@ -217,3 +217,39 @@ def test_large_arrays_assessed_in_blocks_equal_one_pass(fluid) -> None:
     assert np.array_equal(grid.verdict_code, assessment._assess(
         prototype_transformer(rotor_inertia=np.geomspace(1e-3, 1, 300)[:, None]), fluid,
         low_flow_point(load_flow=np.linspace(1, 80, 400)[None, :] / 60000)).verdict_code)
+
+
+@pytest.mark.parametrize("varied", ["load_flow", "static_friction_torque", "swash_angle", "rotor_inertia"])
+@pytest.mark.parametrize("coulomb", [2.0, None])
+def test_the_gate_reading_is_the_assessments_to_the_bit(varied: str, coulomb: float | None) -> None:
+    """assess_gate_reading keeps what does not vary along the last axis unexpanded (the critical
+    line of a row's one damping ratio solved once): its verdicts, margins and steady speeds are
+    assess_points' of the same points expanded, bit for bit, in blocks (2,000 x 42 points, past
+    one block of 65,536) and with every verdict the friction and supply give (Eq. 4 where the
+    Coulomb torque is not given)."""
+    from hydrocreep.model.assessment import VERDICTS, assess_gate_reading
+
+    rng = np.random.default_rng(34)
+    rows, n = 2_000, 42
+    one = {"rotor_inertia": rng.uniform(0.002, 0.05, (rows, 1)), "static_friction_torque": rng.uniform(1.0, 80.0, (rows, 1)),
+           "swash_angle": rng.uniform(5.0, 60.0, (rows, 1)) * DEG, "supply_pressure": rng.uniform(2e6, 30e6, (rows, 1)),
+           "load_flow": rng.uniform(1.0, 80.0, (rows, 1)) / 60000.0}
+    along = np.geomspace(0.2, 5.0, n)
+    values = dict(one, **{varied: np.minimum(one[varied] * along, 100 * DEG if varied == "swash_angle" else np.inf)})
+    transformer = prototype_transformer(rotor_inertia=values["rotor_inertia"],
+                                        static_friction_torque=values["static_friction_torque"],
+                                        coulomb_friction_torque=coulomb)
+    conditions = low_flow_point(swash_angle=values["swash_angle"], supply_pressure=values["supply_pressure"],
+                                load_flow=values["load_flow"])
+    with np.errstate(all="ignore"):
+        reading = assess_gate_reading(transformer, prototype_fluid(), conditions)
+        expanded = [dataclasses.replace(item, **{f.name: np.broadcast_to(getattr(item, f.name), (rows, n)).copy()
+                                                 for f in dataclasses.fields(item) if np.ndim(getattr(item, f.name))})
+                    for item in (transformer, prototype_fluid(), conditions)]
+        full = assess_points(*expanded, verdicts_only=True)
+    assert reading.verdict_code.shape == reading.margin.shape == reading.steady_speed.shape == (rows, n)
+    np.testing.assert_array_equal(reading.verdict_code, full.verdict_code)
+    np.testing.assert_array_equal(reading.margin, full.margin)   # NaN where the verdict makes it meaningless
+    np.testing.assert_array_equal(reading.steady_speed, full.steady_speed)
+    seen = {VERDICTS[code].value for code in np.unique(reading.verdict_code)}
+    assert {"stable", "creeps", "no-breakaway", "invalid-friction"} <= seen, seen

@@ -32,7 +32,8 @@ from numpy.typing import ArrayLike, NDArray
 from hydrocreep.model import back_pressure, creep, dynamics, geometry
 from hydrocreep.model.design import Fluid, OperatingConditions, Transformer, field_names
 
-__all__ = ["QUANTITY_UNITS", "CreepAssessment", "Verdict", "assess_points", "startup_min_load_pressure"]
+__all__ = ["QUANTITY_UNITS", "CreepAssessment", "GateReading", "Verdict", "assess_gate_reading", "assess_points",
+           "startup_min_load_pressure"]
 
 FloatArray = NDArray[np.float64]
 
@@ -328,6 +329,59 @@ def assess_points(
     return result
 
 
+@dataclass(frozen=True)
+class GateReading:
+    """What a gate reads of each point, SI, arrays of one shape: the verdict code (an index into
+    :data:`VERDICTS`), the margin Z/Z0 (Eq. 25, 33; NaN where the verdict makes it meaningless,
+    inf for zeta >= 1) and the steady speed omega_0 (Eq. 17) [rad/s], each to the bit as
+    :func:`assess_points` gives it."""
+
+    verdict_code: NDArray[np.int8]
+    margin: FloatArray
+    steady_speed: FloatArray
+
+
+def assess_gate_reading(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions) -> GateReading:
+    """:func:`assess_points`'s verdict, margin and steady speed alone, for searches that evaluate
+    the gate at many points (the advice's grids). Nothing else is computed, and an intermediate
+    quantity is not expanded along an axis its inputs do not vary on: where only the load flow
+    varies along the last axis, the damping ratio and its critical line Z0 (Eq. 33, the costliest
+    part) are solved once for the axis. Blocks and checks as :func:`assess_points`.
+
+    Parameters
+    ----------
+    transformer
+        Transformer, the machine (SI; fields scalars or arrays of the points)
+    fluid
+        Fluid, the oil (SI)
+    conditions
+        OperatingConditions, the operating points (SI)
+
+    Returns
+    -------
+    reading : GateReading
+        the verdict codes, margins [-] and steady speeds [rad/s], of the inputs' broadcast shape
+    """
+    inputs = (transformer, fluid, conditions)
+    shape = np.broadcast_shapes(*(np.shape(value) for item in inputs for value in _values(item)))
+    _check_swash_angles(transformer, conditions)
+    rows = max(1, _CHUNK // math.prod(shape[1:])) if shape else 1
+    if math.prod(shape) <= _CHUNK or rows >= shape[0]:
+        return _gate_reading(transformer, fluid, conditions)
+    parts = [_gate_reading(_block(transformer, shape, start, start + rows), _block(fluid, shape, start, start + rows),
+                           _block(conditions, shape, start, start + rows)) for start in range(0, shape[0], rows)]
+    return GateReading(*(np.concatenate([getattr(part, f.name) for part in parts]) for f in fields(GateReading)))
+
+
+def _gate_reading(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions) -> GateReading:
+    """:func:`assess_gate_reading` of one block of points."""
+    m = _sliding_model(transformer, fluid, conditions, expand=False)
+    code, meaningful = _verdict_codes(m)
+    _, _, margin, creeps = _margin(m, meaningful)
+    code[np.broadcast_to(creeps, m.shape)] = _CODE[Verdict.CREEPS]
+    return GateReading(code, _expanded(margin, m.shape), _expanded(m.omega_0, m.shape))
+
+
 def _values(item: Transformer | Fluid | OperatingConditions) -> list[ArrayLike]:
     return [getattr(item, f.name) for f in fields(item) if getattr(item, f.name) is not None]
 
@@ -415,8 +469,9 @@ class _SlidingModel:
     losses: dict[str, Any]
 
 
-def _sliding_model(t: Transformer, f: Fluid, c: OperatingConditions) -> _SlidingModel:
-    """:class:`_SlidingModel` of the points (every result field a new array of the full shape)."""
+def _sliding_model(t: Transformer, f: Fluid, c: OperatingConditions, expand: bool = True) -> _SlidingModel:
+    """:class:`_SlidingModel` of the points: every result field a new array of the full shape, or
+    with ``expand=False`` of the shape its own inputs broadcast to."""
     delta = np.asarray(c.swash_angle, dtype=float)
 
     k = geometry.displacement_scale(
@@ -452,12 +507,13 @@ def _sliding_model(t: Transformer, f: Fluid, c: OperatingConditions) -> _Sliding
     shape = np.broadcast_shapes(
         *(np.shape(x) for x in (V_A, V_B, V_T, omega_n, zeta, omega_0, P_B0, T_c, J, T_s, floor))
     )
-    # Every result field is computed here (never the caller's array), so one that already
-    # has the full shape is returned as it is; the others are expanded into new arrays.
-    V_A, V_B, V_T, omega_n, zeta, omega_0, P_B_steady, P_B0, T_c = (
-        _expanded(x, shape) for x in (V_A, V_B, V_T, omega_n, zeta, omega_0, P_B_steady, P_B0, T_c)
-    )
-    J, T_s, a, b, P_A = (np.broadcast_to(x, shape) for x in (J, T_s, a, b, P_A))
+    if expand:
+        # Every result field is computed here (never the caller's array), so one that already
+        # has the full shape is returned as it is; the others are expanded into new arrays.
+        V_A, V_B, V_T, omega_n, zeta, omega_0, P_B_steady, P_B0, T_c = (
+            _expanded(x, shape) for x in (V_A, V_B, V_T, omega_n, zeta, omega_0, P_B_steady, P_B0, T_c)
+        )
+        J, T_s, a, b, P_A = (np.broadcast_to(x, shape) for x in (J, T_s, a, b, P_A))
     return _SlidingModel(shape, V_A, V_B, V_T, a, b, P_A, floor, J, T_s, T_c, omega_n, zeta, omega_0, P_B_steady,
                          P_B0, losses)
 
@@ -469,9 +525,9 @@ def _verdict_codes(m: _SlidingModel) -> tuple[NDArray[np.int8], NDArray[np.bool_
     no_breakaway = m.floor >= m.P_B0
     invalid_friction = ~no_breakaway & (m.T_c >= m.T_s)
     unstable = ~no_breakaway & ~invalid_friction & (m.zeta < 0.0)
-    code[unstable] = _CODE[Verdict.UNSTABLE]
-    code[invalid_friction] = _CODE[Verdict.INVALID_FRICTION]
-    code[no_breakaway] = _CODE[Verdict.NO_BREAKAWAY]
+    code[np.broadcast_to(unstable, m.shape)] = _CODE[Verdict.UNSTABLE]
+    code[np.broadcast_to(invalid_friction, m.shape)] = _CODE[Verdict.INVALID_FRICTION]
+    code[np.broadcast_to(no_breakaway, m.shape)] = _CODE[Verdict.NO_BREAKAWAY]
     return code, ~(no_breakaway | invalid_friction | unstable)
 
 
@@ -487,14 +543,9 @@ def _creep_numbers(m: _SlidingModel, t: Transformer, f: Fluid, c: OperatingCondi
     def only_meaningful(values: FloatArray) -> FloatArray:
         return values if every else np.where(meaningful, values, np.nan)
 
+    Z, log_Z0, margin, creeps = _margin(m, meaningful)
     with np.errstate(divide="ignore", invalid="ignore", over="ignore", under="ignore"):
-        Z = only_meaningful(creep.creep_index(J, omega_n, m.omega_0, T_s, T_c))
-        log_Z0 = creep.log_creep_threshold(zeta)
         Z0 = np.exp(log_Z0)
-        # Z/Z0 through logarithms: Z0 underflows for zeta within ~1e-5 of 1.
-        log_Z = np.log(Z)
-        margin = only_meaningful(np.where(zeta >= 1.0, np.inf, np.exp(log_Z - log_Z0)))
-        creeps = meaningful & (zeta < 1.0) & (log_Z < log_Z0)
         if verdicts_only:
             trough = omega_L = Q_BL = P_B_min = np.full(m.shape, np.nan)
         else:
@@ -505,3 +556,23 @@ def _creep_numbers(m: _SlidingModel, t: Transformer, f: Fluid, c: OperatingCondi
                 a, b, P_A, c.load_flow, J, f.compressibility, t.fluid_volume, f.viscosity, t.mechanical_loss,
                 t.viscous_loss, t.leakage_coefficient, T_s - T_c, omega_n, zeta, m.P_B_steady))
     return Z, Z0, margin, creeps, trough, omega_L, Q_BL, P_B_min
+
+
+def _margin(m: _SlidingModel, meaningful: NDArray[np.bool_]) -> tuple[FloatArray, FloatArray, FloatArray,
+                                                                     NDArray[np.bool_]]:
+    """``(Z, ln Z0, margin Z/Z0, creeps)``: the creep index (Eq. 25), the logarithm of its threshold
+    (Eq. 33), their ratio and whether the first trough reaches zero, Z and the margin NaN where
+    not ``meaningful``."""
+    every = bool(meaningful.all())
+
+    def only_meaningful(values: FloatArray) -> FloatArray:
+        return values if every else np.where(meaningful, values, np.nan)
+
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore", under="ignore"):
+        Z = only_meaningful(creep.creep_index(m.J, m.omega_n, m.omega_0, m.T_s, m.T_c))
+        log_Z0 = creep.log_creep_threshold(m.zeta)
+        # Z/Z0 through logarithms: Z0 underflows for zeta within ~1e-5 of 1.
+        log_Z = np.log(Z)
+        margin = only_meaningful(np.where(m.zeta >= 1.0, np.inf, np.exp(log_Z - log_Z0)))
+        creeps = meaningful & (m.zeta < 1.0) & (log_Z < log_Z0)
+    return Z, log_Z0, margin, creeps

@@ -26,7 +26,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hydrocreep.model import geometry
-from hydrocreep.model.assessment import VERDICTS, Verdict, assess_points
+from hydrocreep.model.assessment import VERDICTS, Verdict, assess_gate_reading
 from hydrocreep.model.design import Fluid, OperatingConditions, Transformer, rows_of
 from hydrocreep.model.parameters import BY_PATH, MAX_STEADY_SPEED, QUANTITIES
 
@@ -302,14 +302,16 @@ def _evaluate(assess_pairs: Any, values: FloatArray, where: NDArray[np.bool_]) -
     vectorised assessment (per-call overhead, not points, is the cost of a small block)."""
     passes = np.zeros(values.shape, dtype=bool)
     margin = np.full(values.shape, np.nan)
-    # parameter by parameter, so that a chunk of the grid changes one field
-    column_major = np.nonzero(where.T)
-    pairs = (column_major[1], column_major[0])
     n = values.shape[-1]
     size = max(1, _CALL_POINTS // n)   # the memory of one assessment stays bounded
-    for start in range(0, pairs[0].size, size):
-        point, column = pairs[0][start:start + size], pairs[1][start:start + size]
-        passes[point, column, :], margin[point, column, :] = assess_pairs(values, point, column)
+    # parameter by parameter: an assessment changes one field, and what does not depend on it is
+    # not evaluated along the grid (assess_gate_reading)
+    for k in range(where.shape[1]):
+        rows = np.flatnonzero(where[:, k])
+        for start in range(0, rows.size, size):
+            point = rows[start:start + size]
+            column = np.full(point.size, k)
+            passes[point, column, :], margin[point, column, :] = assess_pairs(values, point, column)
     return passes, margin
 
 
@@ -343,12 +345,12 @@ def _assess_pairs(base: tuple[Any, ...], parameters: Sequence[str], gates: Float
     for (target, name), array in fields.items():
         inputs[target] = dataclasses.replace(inputs[target], **{name: array})
     with np.errstate(all="ignore"):
-        result = assess_points(*inputs, verdicts_only=True)
+        result = assess_gate_reading(*inputs)
     # the margin where it means something (stable or creeping points); -inf where the
     # rotor never starts or the friction data contradict each other
     judged = np.isin(result.verdict_code, (_STABLE, _CREEPS))
-    if result.steady_speed is not None:  # a speed no machine runs at is no design (hydrocreep.model.validity)
-        judged &= np.abs(np.asarray(result.steady_speed)) <= MAX_STEADY_SPEED
+    # a speed no machine runs at is no design (hydrocreep.model.validity)
+    judged &= np.abs(result.steady_speed) <= MAX_STEADY_SPEED
     found_margin = np.where(judged, result.margin, -np.inf)
     return (result.verdict_code == _STABLE) & (found_margin >= gates[point, None]), found_margin
 
