@@ -170,7 +170,8 @@ def brent_search(x_pre: float, x_cur: float, f_pre: float, f_cur: float, x_blk: 
 
 
 def brentq_bracket_arrays(f: Callable[[IntArray, FloatArray], FloatArray], a: FloatArray, b: FloatArray,
-                          xtol: float, rtol: float, maxiter: int = 200) -> tuple[FloatArray, FloatArray, FloatArray]:
+                          xtol: float, rtol: float, maxiter: int = 200, *,
+                          f_ends: tuple[FloatArray, FloatArray] | None = None) -> tuple[FloatArray, FloatArray, FloatArray]:
     """:func:`brentq` on arrays (:func:`brent_arrays`) that keeps each element's last bracket: ``(root, f(root), other)``,
     ``other`` the end of the bracket Brent's method leaves beside ``root`` (``f`` of the other
     sign there, or ``other = root`` where ``f(root) = 0``), within ``xtol + rtol |root|`` of it;
@@ -189,6 +190,8 @@ def brentq_bracket_arrays(f: Callable[[IntArray, FloatArray], FloatArray], a: Fl
         relative tolerance, [-]
     maxiter
         most steps, [-]
+    f_ends
+        ``(f(a), f(b))`` where the caller has them already (they are then not evaluated again)
 
     Returns
     -------
@@ -199,11 +202,12 @@ def brentq_bracket_arrays(f: Callable[[IntArray, FloatArray], FloatArray], a: Fl
     other : FloatArray
         the other end of each last bracket, in x's unit, shape (n,)
     """
-    return brent_arrays(f, a, b, xtol, rtol, maxiter, 0)
+    return brent_arrays(f, a, b, xtol, rtol, maxiter, 0, f_ends=f_ends)
 
 
 def brent_arrays(f: Callable[[IntArray, FloatArray], FloatArray], a: FloatArray, b: FloatArray, xtol: float,
-                  rtol: float, maxiter: int, tail: int) -> tuple[FloatArray, FloatArray, FloatArray]:
+                  rtol: float, maxiter: int, tail: int, *,
+                  f_ends: tuple[FloatArray, FloatArray] | None = None) -> tuple[FloatArray, FloatArray, FloatArray]:
     """:func:`brentq_bracket_arrays`; at ``tail`` open elements and below each goes on in plain
     floats (:func:`brent_steps`: its root only, ``f(root)`` and the other end then NaN).
 
@@ -226,6 +230,8 @@ def brent_arrays(f: Callable[[IntArray, FloatArray], FloatArray], a: FloatArray,
         most steps, [-]
     tail
         the number of open elements at which the rest go on in plain floats, [-]
+    f_ends
+        ``(f(a), f(b))`` where the caller has them already (they are then not evaluated again)
 
     Returns
     -------
@@ -238,7 +244,8 @@ def brent_arrays(f: Callable[[IntArray, FloatArray], FloatArray], a: FloatArray,
     """
     x_pre, x_cur = np.array(a, dtype=float), np.array(b, dtype=float)
     every = np.arange(x_pre.size)
-    f_pre, f_cur = f(every, x_pre), f(every, x_cur)
+    f_pre, f_cur = (f(every, x_pre), f(every, x_cur)) if f_ends is None else (np.array(f_ends[0], dtype=float),
+                                                                              np.array(f_ends[1], dtype=float))
     root = np.where(f_pre == 0.0, x_pre, x_cur)
     at_root, other = np.where(f_pre == 0.0, f_pre, f_cur), root.copy()
     (open_,) = np.nonzero((f_pre != 0.0) & (f_cur != 0.0))

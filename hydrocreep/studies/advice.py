@@ -251,7 +251,7 @@ def _advise_block(
         if getattr(item, f.name) is not None}) for item in items)
     evaluate = functools.partial(_evaluate, functools.partial(_assess_pairs, base, parameters, gates))
     passes, margins = evaluate(grid, usable)
-    found, boundary = _nearest_boundary(evaluate, grid, passes, safe, usable, gates)
+    found, boundary = _nearest_boundary(evaluate, grid, passes, margins, safe, usable, gates)
     best_margin, best_value = _best(evaluate, grid, margins, usable & ~found)
     # a pair whose grid crosses nowhere either fails on all of it (a window stepped over?) or passes
     found, boundary = _window_boundary(evaluate, grid, found, boundary, best_value, safe,
@@ -356,8 +356,8 @@ def _assess_pairs(base: tuple[Any, ...], parameters: Sequence[str], gates: Float
 
 
 def _nearest_boundary(
-    evaluate: Any, grid: FloatArray, passes: NDArray[Any], safe: FloatArray, usable: NDArray[np.bool_],
-    gates: FloatArray,
+    evaluate: Any, grid: FloatArray, passes: NDArray[Any], margins: FloatArray, safe: FloatArray,
+    usable: NDArray[np.bool_], gates: FloatArray,
 ) -> tuple[NDArray[np.bool_], FloatArray]:
     """``(found, boundary)``: whether each pair's grid crosses the gate, and the value (SI) of
     the crossing nearest to the present one in ratio, the side that passes (the present value
@@ -366,7 +366,7 @@ def _nearest_boundary(
     on :func:`_gate_measure` (every one still open in one vectorised assessment a step), and the
     nearer of the two located values is the boundary; a side whose whole cell lies farther than
     the other side's is not located (a cell's middle would tell the nearer side only to half a
-    cell)."""
+    cell). The measure at a cell's ends is the grid's (``passes``, ``margins``), not assessed again."""
     change = passes[..., 1:] != passes[..., :-1]
     log_grid = np.log(grid / safe[..., None])   # the grid's distance from the present value, signed
     sides = []
@@ -377,10 +377,13 @@ def _nearest_boundary(
         nearest = np.argmin(distance, axis=-1)
         cell = (np.take_along_axis(grid, nearest[..., None], axis=-1)[..., 0],
                 np.take_along_axis(grid, nearest[..., None] + 1, axis=-1)[..., 0])
+        measures = tuple(_gate_measure(np.take_along_axis(passes, end[..., None], axis=-1)[..., 0],
+                                       np.take_along_axis(margins, end[..., None], axis=-1)[..., 0], gates[:, None])
+                         for end in (nearest, nearest + 1))
         near = np.take_along_axis(distance, nearest[..., None], axis=-1)[..., 0]
         far = np.where(np.isfinite(near), np.abs(np.log((cell[0] if below else cell[1]) / safe)), np.inf)
-        sides.append((near, far, cell))
-    (near_b, far_b, cell_b), (near_a, far_a, cell_a) = sides
+        sides.append((near, far, cell, measures))
+    (near_b, far_b, cell_b, measure_b), (near_a, far_a, cell_a, measure_a) = sides
     wanted_b = usable & np.isfinite(near_b) & ~(far_a < near_b)   # below may be the nearer
     wanted_a = usable & np.isfinite(near_a) & ~(far_b < near_a)
     pairs = [np.nonzero(wanted_b), np.nonzero(wanted_a)]
@@ -388,7 +391,9 @@ def _nearest_boundary(
     both = (*(np.concatenate([pairs[0][k], pairs[1][k]]) for k in range(2)),
             np.repeat([0, 1], [pairs[0][0].size, pairs[1][0].size]))
     ends = [np.concatenate([cell_b[k][pairs[0]], cell_a[k][pairs[1]]]) for k in range(2)]
-    located = _located(evaluate, both, ends[0], ends[1], safe, gates) if both[0].size else np.empty(0)
+    known = (np.concatenate([measure_b[0][pairs[0]], measure_a[0][pairs[1]]]),
+             np.concatenate([measure_b[1][pairs[0]], measure_a[1][pairs[1]]]))
+    located = _located(evaluate, both, ends[0], ends[1], safe, gates, known) if both[0].size else np.empty(0)
     low, high = np.full(safe.shape, np.nan), np.full(safe.shape, np.nan)
     low[pairs[0]], high[pairs[1]] = located[:pairs[0][0].size], located[pairs[0][0].size:]
     with np.errstate(invalid="ignore"):
@@ -420,28 +425,31 @@ def _window_boundary(evaluate: Any, grid: FloatArray, found: NDArray[np.bool_], 
 
 
 def _located(evaluate: Any, pairs: tuple[NDArray[np.intp], ...], left: FloatArray, right: FloatArray,
-             safe: FloatArray, gates: FloatArray) -> FloatArray:
+             safe: FloatArray, gates: FloatArray, known: tuple[FloatArray, FloatArray] | None = None) -> FloatArray:
     """The passing end of each bracket ``[left, right]`` (one end passes, the other not) of the
     pairs ``pairs`` (point, parameter, and a column: a pair may have a bracket in each column,
     each its own search) once Brent's method
     (:func:`~hydrocreep.engines.roots.brentq_bracket_arrays`) has narrowed it below
     :data:`_WIDTH` of its value. Brent's method converges superlinearly where the margin is
-    smooth (some 8 assessments from a grid cell, where bisecting took 17 of three points each)
-    and keeps the bracket where it is not."""
+    smooth (some 6 assessments from a grid cell, where bisecting took 17 of three points each)
+    and keeps the bracket where it is not. ``known``: the measure at ``left`` and ``right``
+    where the caller has it. A step assesses each open bracket's point alone, a column at a time."""
     from hydrocreep.engines.roots import brentq_bracket_arrays
 
-    columns = int(pairs[2].max()) + 1
-
     def measure(rows: NDArray[np.intp], x: FloatArray) -> FloatArray:
-        at = (pairs[0][rows], pairs[1][rows], pairs[2][rows])
-        values = np.broadcast_to(safe[..., None], (*safe.shape, columns)).copy()
-        values[at] = x
-        where = np.zeros(safe.shape, dtype=bool)
-        where[at[:2]] = True
-        passing, margin = evaluate(values, where)
-        return _gate_measure(passing[at], margin[at], gates[at[0]])
+        found = np.empty(rows.size)
+        for column in np.unique(pairs[2][rows]).tolist():
+            mine = pairs[2][rows] == column
+            at = (pairs[0][rows[mine]], pairs[1][rows[mine]])
+            values = safe[..., None].copy()
+            values[(*at, 0)] = x[mine]
+            where = np.zeros(safe.shape, dtype=bool)
+            where[at] = True
+            passing, margin = evaluate(values, where)
+            found[mine] = _gate_measure(passing[(*at, 0)], margin[(*at, 0)], gates[at[0]])
+        return found
 
-    root, at_root, other = brentq_bracket_arrays(measure, left, right, 0.0, _WIDTH)
+    root, at_root, other = brentq_bracket_arrays(measure, left, right, 0.0, _WIDTH, f_ends=known)
     return np.where(at_root >= 0.0, root, other)
 
 
