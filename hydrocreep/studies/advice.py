@@ -597,10 +597,17 @@ def _best(evaluate: Any, grid: FloatArray, margins: FloatArray,
     a = np.log(np.take_along_axis(grid, np.maximum(index - 1, 0)[..., None], axis=-1)[..., 0])
     b = np.log(np.take_along_axis(grid, np.minimum(index + 1, last)[..., None], axis=-1)[..., 0])
 
-    def at(x: FloatArray, where: NDArray[np.bool_]) -> FloatArray:
-        return cast(FloatArray, evaluate(np.exp(x)[..., None], where)[1][..., 0])
+    searched = np.nonzero(wanted)   # the search runs on these pairs alone, each on its own
 
-    best_log, best = _bounded_maximum(at, a, b, wanted, _MAXIMUM_WIDTH, _MAXIMUM_STEPS)
+    def at(x: FloatArray, where: NDArray[np.bool_]) -> FloatArray:
+        values, assessed = np.ones(wanted.shape), np.zeros(wanted.shape, dtype=bool)
+        values[searched] = np.exp(x)
+        assessed[tuple(rows[where] for rows in searched)] = True
+        return cast(FloatArray, evaluate(values[..., None], assessed)[1][..., 0][searched])
+
+    best_log, best = np.full(wanted.shape, np.nan), np.full(wanted.shape, np.nan)
+    best_log[searched], best[searched] = _bounded_maximum(at, a[searched], b[searched], np.ones(searched[0].size, dtype=bool),
+                                                          _MAXIMUM_WIDTH, _MAXIMUM_STEPS)
     grid_best = np.take_along_axis(margins, index[..., None], axis=-1)[..., 0]
     grid_value = np.take_along_axis(grid, index[..., None], axis=-1)[..., 0]
     refined = np.where(wanted, best, -np.inf)
