@@ -348,7 +348,7 @@ def _assess_pairs(base: tuple[Any, ...], parameters: Sequence[str], gates: Float
         result = assess_gate_reading(*inputs)
     # the margin where it means something (stable or creeping points); -inf where the
     # rotor never starts or the friction data contradict each other
-    judged = np.isin(result.verdict_code, (_STABLE, _CREEPS))
+    judged = (result.verdict_code == _STABLE) | (result.verdict_code == _CREEPS)
     # a speed no machine runs at is no design (hydrocreep.model.validity)
     judged &= np.abs(result.steady_speed) <= MAX_STEADY_SPEED
     found_margin = np.where(judged, result.margin, -np.inf)
