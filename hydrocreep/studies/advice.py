@@ -249,12 +249,13 @@ def _advise_block(
     base = tuple(dataclasses.replace(item, **{
         f.name: points(getattr(item, f.name))[:, None] for f in dataclasses.fields(item)
         if getattr(item, f.name) is not None}) for item in items)
-    evaluate = functools.partial(_evaluate, functools.partial(_assess_pairs, base, parameters, gates))
+    assess = functools.partial(_assess_pairs, base, parameters, gates)
+    evaluate = functools.partial(_evaluate, assess)
     passes, margins = evaluate(grid, usable)
-    found, boundary = _nearest_boundary(evaluate, grid, passes, margins, safe, usable, gates)
+    found, boundary = _nearest_boundary(assess, grid, passes, margins, safe, usable, gates)
     best_margin, best_value = _best(evaluate, grid, margins, usable & ~found)
     # a pair whose grid crosses nowhere either fails on all of it (a window stepped over?) or passes
-    found, boundary = _window_boundary(evaluate, grid, found, boundary, best_value, safe,
+    found, boundary = _window_boundary((evaluate, assess), grid, found, boundary, best_value, safe,
                                        usable & ~found & ~passes[..., 0], gates)
     boundary_margin = evaluate(boundary[..., None], found)[1][..., 0]
     return _suggestions(parameters, usable, found, boundary, boundary_margin, best_value, best_margin, present, gates)
@@ -311,14 +312,14 @@ def _evaluate(assess_pairs: Any, values: FloatArray, where: NDArray[np.bool_]) -
         for start in range(0, rows.size, size):
             point = rows[start:start + size]
             column = np.full(point.size, k)
-            passes[point, column, :], margin[point, column, :] = assess_pairs(values, point, column)
+            passes[point, column, :], margin[point, column, :] = assess_pairs(values[point, column, :], point, column)
     return passes, margin
 
 
 def _assess_pairs(base: tuple[Any, ...], parameters: Sequence[str], gates: FloatArray, values: FloatArray,
                   point: NDArray[np.intp], column: NDArray[np.intp]) -> tuple[NDArray[np.bool_], FloatArray]:
-    """(passes, margin Z/Z0) of the pairs (``point``, ``column``), each row of ``values`` its
-    parameter's values (SI), on the closed form: the margin -inf where the rotor never starts,
+    """(passes, margin Z/Z0) of the pairs (``point``, ``column``) (a pair may come more than once),
+    each row of ``values`` (one a pair) its parameter's values (SI), on the closed form: the margin -inf where the rotor never starts,
     the friction data contradict each other or the steady speed is no machine's."""
     import dataclasses
 
@@ -333,7 +334,7 @@ def _assess_pairs(base: tuple[Any, ...], parameters: Sequence[str], gates: Float
             continue
         parameter = SWEEPABLE[path]
         key = (parameter.input_index, parameter.field)
-        stored = parameter.stored(values[point[mine], k, :])
+        stored = parameter.stored(values[mine])
         if mine.all():
             fields[key] = np.asarray(stored, dtype=float)
             continue
@@ -356,7 +357,7 @@ def _assess_pairs(base: tuple[Any, ...], parameters: Sequence[str], gates: Float
 
 
 def _nearest_boundary(
-    evaluate: Any, grid: FloatArray, passes: NDArray[Any], margins: FloatArray, safe: FloatArray,
+    assess: Any, grid: FloatArray, passes: NDArray[Any], margins: FloatArray, safe: FloatArray,
     usable: NDArray[np.bool_], gates: FloatArray,
 ) -> tuple[NDArray[np.bool_], FloatArray]:
     """``(found, boundary)``: whether each pair's grid crosses the gate, and the value (SI) of
@@ -387,13 +388,12 @@ def _nearest_boundary(
     wanted_b = usable & np.isfinite(near_b) & ~(far_a < near_b)   # below may be the nearer
     wanted_a = usable & np.isfinite(near_a) & ~(far_b < near_a)
     pairs = [np.nonzero(wanted_b), np.nonzero(wanted_a)]
-    # each side its own column of the evaluations: a pair may search on both at once
-    both = (*(np.concatenate([pairs[0][k], pairs[1][k]]) for k in range(2)),
-            np.repeat([0, 1], [pairs[0][0].size, pairs[1][0].size]))
+    # a pair may search on both sides at once
+    both = tuple(np.concatenate([pairs[0][k], pairs[1][k]]) for k in range(2))
     ends = [np.concatenate([cell_b[k][pairs[0]], cell_a[k][pairs[1]]]) for k in range(2)]
     known = (np.concatenate([measure_b[0][pairs[0]], measure_a[0][pairs[1]]]),
              np.concatenate([measure_b[1][pairs[0]], measure_a[1][pairs[1]]]))
-    located = _located(evaluate, both, ends[0], ends[1], safe, gates, known) if both[0].size else np.empty(0)
+    located = _located(assess, both, ends[0], ends[1], gates, known) if both[0].size else np.empty(0)
     low, high = np.full(safe.shape, np.nan), np.full(safe.shape, np.nan)
     low[pairs[0]], high[pairs[1]] = located[:pairs[0][0].size], located[pairs[0][0].size:]
     with np.errstate(invalid="ignore"):
@@ -402,14 +402,16 @@ def _nearest_boundary(
     return wanted_b | wanted_a, boundary
 
 
-def _window_boundary(evaluate: Any, grid: FloatArray, found: NDArray[np.bool_], boundary: FloatArray,
+def _window_boundary(evaluations: tuple[Any, Any], grid: FloatArray, found: NDArray[np.bool_], boundary: FloatArray,
                      best_value: FloatArray, safe: FloatArray, unfound: NDArray[np.bool_],
                      gates: FloatArray) -> tuple[NDArray[np.bool_], FloatArray]:
     """``(found, boundary)`` with the crossings of the pass windows the grid stepped over: where
     no value of a pair's grid passes (``unfound``) but the best value (:func:`_best`) does, the window lies
     about the margin's maximum inside one grid cell, and its crossing nearest to the present value
     lies between the best value and the grid point beside it on the present value's side (which
-    fails), located as every crossing is (:func:`_located`)."""
+    fails), located as every crossing is (:func:`_located`). ``evaluations``: :func:`_evaluate`
+    and :func:`_assess_pairs` of the block."""
+    evaluate, assess = evaluations
     passing = evaluate(best_value[..., None], unfound)[0][..., 0]
     pairs = np.nonzero(unfound & passing)
     if not pairs[0].size:
@@ -420,33 +422,30 @@ def _window_boundary(evaluate: Any, grid: FloatArray, found: NDArray[np.bool_], 
                       np.min(np.where(cells > best[:, None], cells, np.inf), axis=-1))
     found, boundary = found.copy(), boundary.copy()
     found[pairs] = True
-    boundary[pairs] = _located(evaluate, (*pairs, np.zeros(pairs[0].size, dtype=np.intp)), beside, best, safe, gates)
+    boundary[pairs] = _located(assess, pairs, beside, best, gates)
     return found, boundary
 
 
-def _located(evaluate: Any, pairs: tuple[NDArray[np.intp], ...], left: FloatArray, right: FloatArray,
-             safe: FloatArray, gates: FloatArray, known: tuple[FloatArray, FloatArray] | None = None) -> FloatArray:
+def _located(assess: Any, pairs: tuple[NDArray[np.intp], ...], left: FloatArray, right: FloatArray,
+             gates: FloatArray, known: tuple[FloatArray, FloatArray] | None = None) -> FloatArray:
     """The passing end of each bracket ``[left, right]`` (one end passes, the other not) of the
-    pairs ``pairs`` (point, parameter, and a column: a pair may have a bracket in each column,
-    each its own search) once Brent's method
+    pairs ``pairs`` (point, parameter; a pair may come twice, a bracket on each side of its
+    present value, each its own search) once Brent's method
     (:func:`~hydrocreep.engines.roots.brentq_bracket_arrays`) has narrowed it below
     :data:`_WIDTH` of its value. Brent's method converges superlinearly where the margin is
     smooth (some 6 assessments from a grid cell, where bisecting took 17 of three points each)
     and keeps the bracket where it is not. ``known``: the measure at ``left`` and ``right``
-    where the caller has it. A step assesses each open bracket's point alone, a column at a time."""
+    where the caller has it. A step assesses each open bracket's point alone (``assess``:
+    :func:`_assess_pairs` of the block), one parameter an assessment."""
     from hydrocreep.engines.roots import brentq_bracket_arrays
 
     def measure(rows: NDArray[np.intp], x: FloatArray) -> FloatArray:
+        point, column = pairs[0][rows], pairs[1][rows]
         found = np.empty(rows.size)
-        for column in np.unique(pairs[2][rows]).tolist():
-            mine = pairs[2][rows] == column
-            at = (pairs[0][rows[mine]], pairs[1][rows[mine]])
-            values = safe[..., None].copy()
-            values[(*at, 0)] = x[mine]
-            where = np.zeros(safe.shape, dtype=bool)
-            where[at] = True
-            passing, margin = evaluate(values, where)
-            found[mine] = _gate_measure(passing[(*at, 0)], margin[(*at, 0)], gates[at[0]])
+        for k in np.unique(column).tolist():
+            mine = column == k
+            passing, margin = assess(x[mine, None], point[mine], column[mine])
+            found[mine] = _gate_measure(passing[:, 0], margin[:, 0], gates[point[mine]])
         return found
 
     root, at_root, other = brentq_bracket_arrays(measure, left, right, 0.0, _WIDTH, f_ends=known)
