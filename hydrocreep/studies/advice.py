@@ -368,20 +368,14 @@ def _nearest_boundary(
     nearer of the two located values is the boundary; a side whose whole cell lies farther than
     the other side's is not located (a cell's middle would tell the nearer side only to half a
     cell). The measure at a cell's ends is the grid's (``passes``, ``margins``), not assessed again."""
-    change = passes[..., 1:] != passes[..., :-1]
-    log_grid = np.log(grid / safe[..., None])   # the grid's distance from the present value, signed
     sides = []
     for below in (True, False):
-        side = (log_grid[..., 1:] <= 0.0) if below else (log_grid[..., :-1] >= 0.0)
-        near_end = np.abs(log_grid[..., 1:] if below else log_grid[..., :-1])
-        distance = np.where(change & side, near_end, np.inf)
-        nearest = np.argmin(distance, axis=-1)
+        nearest, near = _nearest_change(grid, passes, safe, below)
         cell = (np.take_along_axis(grid, nearest[..., None], axis=-1)[..., 0],
                 np.take_along_axis(grid, nearest[..., None] + 1, axis=-1)[..., 0])
         measures = tuple(_gate_measure(np.take_along_axis(passes, end[..., None], axis=-1)[..., 0],
                                        np.take_along_axis(margins, end[..., None], axis=-1)[..., 0], gates[:, None])
                          for end in (nearest, nearest + 1))
-        near = np.take_along_axis(distance, nearest[..., None], axis=-1)[..., 0]
         far = np.where(np.isfinite(near), np.abs(np.log((cell[0] if below else cell[1]) / safe)), np.inf)
         sides.append((near, far, cell, measures))
     (near_b, far_b, cell_b, measure_b), (near_a, far_a, cell_a, measure_a) = sides
@@ -400,6 +394,26 @@ def _nearest_boundary(
         lower_nearer = ~(np.abs(np.log(high / safe)) < np.abs(np.log(safe / low)))   # a tie goes below
     boundary = np.where(wanted_b & (lower_nearer | ~wanted_a), low, np.where(wanted_a, high, safe))
     return wanted_b | wanted_a, boundary
+
+
+def _nearest_change(grid: FloatArray, passes: NDArray[np.bool_], safe: FloatArray,
+                    below: bool) -> tuple[NDArray[np.intp], FloatArray]:
+    """``(cell, distance)`` of each pair's grid cell ``[grid[cell], grid[cell + 1]]`` across which
+    the verdict changes that lies below the present value (its upper end at or below it), or
+    above it, nearest to it: the distance ``|ln(end / present)|`` of its nearer end, the first
+    cell where two are as near; cell 0 at distance inf where none changes. Only the cells that
+    change are looked at (a few a pair of the grid's 41)."""
+    point, column, cells = np.nonzero(passes[..., 1:] != passes[..., :-1])
+    end = grid[point, column, cells + 1] if below else grid[point, column, cells]
+    signed = np.log(end / safe[point, column])   # the end's distance from the present value, signed
+    on_side = (signed <= 0.0) if below else (signed >= 0.0)
+    point, column, cells, distance = point[on_side], column[on_side], cells[on_side], np.abs(signed[on_side])
+    pair = point * grid.shape[1] + column
+    order = np.lexsort((cells, distance, pair))   # per pair, the nearest first, then the first cell
+    first = order[np.r_[True, pair[order][1:] != pair[order][:-1]]] if order.size else order
+    nearest, near = np.zeros(safe.shape, dtype=np.intp), np.full(safe.shape, np.inf)
+    nearest[point[first], column[first]], near[point[first], column[first]] = cells[first], distance[first]
+    return nearest, near
 
 
 def _window_boundary(evaluations: tuple[Any, Any], grid: FloatArray, found: NDArray[np.bool_], boundary: FloatArray,
