@@ -562,7 +562,9 @@ def advice(repeat: int, quick: bool) -> list[tuple[str, str]]:
     """The advice against its floor, the same judgement without it, in process, CPU time (the
     machine is shared: CPU time is what the work costs), medians of ``repeat`` taken in turn: a
     spec of 10,000 points at ``--fidelity linear``, half of them failing and so advised (12
-    parameters each), and the prototype (one of its two points advised)."""
+    parameters each), its load flows 400 values repeated (so 200 distinct points advised);
+    the same spec with 10,000 distinct load flows (10 to 50 L/min, some 5,300 advised); and the
+    prototype (one of its two points advised)."""
     from hydrocreep.gate.judge import judge_specs
     from hydrocreep.specfile.loader import load_spec
 
@@ -579,7 +581,13 @@ def advice(repeat: int, quick: bool) -> list[tuple[str, str]]:
                            f"load_flow: {10 + (k % 400) / 10} L/min}}" for k in range(count))
         big = Path(folder, "big.yaml")
         big.write_text(template.split("operating_points:")[0] + "operating_points:\n" + points + "\n")
-        for name, path in ((f"one spec of {count:,} points", big), ("configs/prototype.yaml", REPO / "configs" / "prototype.yaml")):
+        distinct = Path(folder, "distinct.yaml")
+        distinct.write_text(template.split("operating_points:")[0] + "operating_points:\n" + "\n".join(
+            f"  - {{name: p{k}, swash_angle: 30 deg, supply_pressure: 10 MPa, load_flow: {10 + k * 40 / count:.4f} L/min}}"
+            for k in range(count)) + "\n")
+        specs = ((f"one spec of {count:,} points", big), (f"one spec of {count:,} distinct points", distinct),
+                 ("configs/prototype.yaml", REPO / "configs" / "prototype.yaml"))
+        for name, path in specs:
             loaded = [load_spec(path)]
             times: dict[object, list[float]] = {None: [], False: []}
             for _ in range(repeat):

@@ -163,6 +163,32 @@ def test_a_points_advice_does_not_depend_on_the_others_advised_with_it() -> None
         assert alone[0] == together[k]
 
 
+def test_a_few_points_are_advised_in_one_assessment_a_step(monkeypatch: pytest.MonkeyPatch) -> None:
+    """A point's twelve parameters advance together, one assessment a step of each search, not
+    one a parameter: the prototype's creeping point advised on all of them takes at most two
+    assessments more than the parameter alone that takes the most (a stage some parameters do
+    not need, a pass window or a margin rising to an end, is one call more)."""
+    import hydrocreep.studies.advice as advice_module
+
+    calls: list[int] = []
+    real = advice_module.assess_gate_reading
+
+    def counted(*args: Any) -> Any:
+        calls.append(1)
+        return real(*args)
+
+    monkeypatch.setattr(advice_module, "assess_gate_reading", counted)
+    base = load_spec(CONFIGS / "prototype.yaml").spec.point_inputs(0)
+    alone = []
+    for path in ADVISABLE:
+        calls.clear()
+        advise(*base, 1.1, parameters=[path])
+        alone.append(len(calls))
+    calls.clear()
+    advise(*base, 1.1)
+    assert len(calls) <= max(alone) + 2, (len(calls), alone)
+
+
 def test_equal_points_are_advised_once_with_the_same_suggestions(monkeypatch: pytest.MonkeyPatch) -> None:
     """A spec's points repeated (the prototype's two, each four times, one of them at another
     gate) cost one advice each: the block advised holds the three distinct (inputs, gate) points,

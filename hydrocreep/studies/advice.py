@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import functools
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 from typing import Any, cast
 
@@ -230,6 +230,9 @@ def _distinct_points(inputs: Sequence[Any], gates: FloatArray) -> tuple[NDArray[
 _BLOCK = 8192
 #: Points of one assessment of the advice at most: a block's grid of one parameter.
 _CALL_POINTS = _BLOCK * (_GRID + 1)
+#: Points below which an assessment of several parameters' values is one call (a few points'
+#: assessment costs its calls: the advice of one point made 12 calls a step of 1 to 42 points).
+_ONE_CALL = 4096
 
 
 def _advise_block(
@@ -305,15 +308,25 @@ def _evaluate(assess_pairs: Any, values: FloatArray, where: NDArray[np.bool_]) -
     margin = np.full(values.shape, np.nan)
     n = values.shape[-1]
     size = max(1, _CALL_POINTS // n)   # the memory of one assessment stays bounded
-    # parameter by parameter: an assessment changes one field, and what does not depend on it is
-    # not evaluated along the grid (assess_gate_reading)
-    for k in range(where.shape[1]):
-        rows = np.flatnonzero(where[:, k])
-        for start in range(0, rows.size, size):
-            point = rows[start:start + size]
-            column = np.full(point.size, k)
-            passes[point, column, :], margin[point, column, :] = assess_pairs(values[point, column, :], point, column)
+    column_major = np.nonzero(where.T)
+    for point, column in _calls(column_major[1], column_major[0], n, size):
+        passes[point, column, :], margin[point, column, :] = assess_pairs(values[point, column, :], point, column)
     return passes, margin
+
+
+def _calls(point: NDArray[np.intp], column: NDArray[np.intp], n: int,
+           size: int) -> Iterator[tuple[NDArray[np.intp], NDArray[np.intp]]]:
+    """The assessments of the pairs (``point``, ``column``) of ``n`` values each, at most ``size``
+    pairs a call: one parameter a call, where what does not depend on it is then not evaluated
+    along the ``n`` values (:func:`~hydrocreep.model.assessment.assess_gate_reading`), unless
+    all of them make fewer than :data:`_ONE_CALL` points, whose assessment's cost is its calls."""
+    if point.size * n < _ONE_CALL:
+        yield point, column
+        return
+    for k in np.unique(column).tolist():
+        mine = np.flatnonzero(column == k)
+        for start in range(0, mine.size, size):
+            yield point[mine[start:start + size]], column[mine[start:start + size]]
 
 
 def _assess_pairs(base: tuple[Any, ...], parameters: Sequence[str], gates: FloatArray, values: FloatArray,
@@ -454,12 +467,11 @@ def _located(assess: Any, pairs: tuple[NDArray[np.intp], ...], left: FloatArray,
     from hydrocreep.engines.roots import brentq_bracket_arrays
 
     def measure(rows: NDArray[np.intp], x: FloatArray) -> FloatArray:
-        point, column = pairs[0][rows], pairs[1][rows]
         found = np.empty(rows.size)
-        for k in np.unique(column).tolist():
-            mine = column == k
-            passing, margin = assess(x[mine, None], point[mine], column[mine])
-            found[mine] = _gate_measure(passing[:, 0], margin[:, 0], gates[point[mine]])
+        for mine, column in _calls(np.arange(rows.size), pairs[1][rows], 1, rows.size):   # ``mine``: of ``rows``
+            point = pairs[0][rows[mine]]
+            passing, margin = assess(x[mine, None], point, column)
+            found[mine] = _gate_measure(passing[:, 0], margin[:, 0], gates[point])
         return found
 
     root, at_root, other = brentq_bracket_arrays(measure, left, right, 0.0, _WIDTH, f_ends=known)
