@@ -2,11 +2,14 @@
 pass the gate (stable, with ``Z/Z0 >= min_margin``), on the closed form.
 
 Each parameter is scanned over a wide geometric grid about its value (a hundredth to a
-hundred times, within the field's own bounds), every parameter of a block of points in one
-vectorised assessment a step;
+hundred times, within the field's own bounds), the grids of a block of points one parameter
+an assessment that reads the gate alone (verdict, margin, steady speed:
+:func:`~hydrocreep.model.assessment.assess_gate_reading`, which solves a grid row's critical
+line once where the parameter leaves the damping ratio as it is);
 the pass/fail boundary nearest to the present value (in ratio) is then located in its grid
 cell by Brent's method on a signed measure of the margin's excess over the gate, all parameters
-together, to a relative width of 1e-12 (some 8 assessments, where bisection took 17). Where no
+together, to a relative width of 1e-12 (some 6 assessments besides the cell's ends, which the
+grid gave; bisection took 17). Points equal to the bit are advised once. Where no
 value of the grid passes, the margin has no crossing: the best margin and where it is reached
 are reported instead, refined by Brent's bounded method on the grid cell around the maximum,
 since some parameters (J, V0, beta, mu) raise the margin only up to an interior maximum; a
@@ -161,9 +164,11 @@ def advise_points(
     """Suggestions for F operating points at once (every field a scalar or an array of F; each
     point its own gate), each list smallest relative change first, those that reach the gate
     before those that do not. ``bounds`` limits a parameter's range (SI, as the spec writes it:
-    a bulk modulus, not its inverse). The points are advised in blocks of :data:`_BLOCK`, every
-    (point, parameter) pair still refining in one vectorised assessment a step (in chunks of
-    :data:`_CALL_POINTS`), and every pair stops refining on its own, so a point's advice does
+    a bulk modulus, not its inverse). Points equal to the bit (inputs and gate) are advised once
+    (:func:`_distinct_points`). The points are advised in blocks of :data:`_BLOCK`, every
+    (point, parameter) pair still refining assessed at each step, one parameter an assessment
+    where the points are many (:func:`_calls`; in chunks of :data:`_CALL_POINTS`), and every
+    pair stops refining on its own, so a point's advice does
     not depend on which others are advised with it, and the memory stays that of a block.
 
     Parameters
