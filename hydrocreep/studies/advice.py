@@ -2,11 +2,14 @@
 pass the gate (stable, with ``Z/Z0 >= min_margin``), on the closed form.
 
 Each parameter is scanned over a wide geometric grid about its value (a hundredth to a
-hundred times, within the field's own bounds), every parameter of a block of points in one
-vectorised assessment a step;
+hundred times, within the field's own bounds), the grids of a block of points one parameter
+an assessment that reads the gate alone (verdict, margin, steady speed:
+:func:`~hydrocreep.model.assessment.assess_gate_reading`, which solves a grid row's critical
+line once where the parameter leaves the damping ratio as it is);
 the pass/fail boundary nearest to the present value (in ratio) is then located in its grid
 cell by Brent's method on a signed measure of the margin's excess over the gate, all parameters
-together, to a relative width of 1e-12 (some 8 assessments, where bisection took 17). Where no
+together, to a relative width of 1e-12 (some 6 assessments besides the cell's ends, which the
+grid gave; bisection took 17). Points equal to the bit are advised once. Where no
 value of the grid passes, the margin has no crossing: the best margin and where it is reached
 are reported instead, refined by Brent's bounded method on the grid cell around the maximum,
 since some parameters (J, V0, beta, mu) raise the margin only up to an interior maximum; a
@@ -18,7 +21,7 @@ from __future__ import annotations
 
 import functools
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 from typing import Any, cast
 
@@ -26,7 +29,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hydrocreep.model import geometry
-from hydrocreep.model.assessment import VERDICTS, Verdict, assess_points
+from hydrocreep.model.assessment import VERDICTS, Verdict, assess_gate_reading
 from hydrocreep.model.design import Fluid, OperatingConditions, Transformer, rows_of
 from hydrocreep.model.parameters import BY_PATH, MAX_STEADY_SPEED, QUANTITIES
 
@@ -161,9 +164,11 @@ def advise_points(
     """Suggestions for F operating points at once (every field a scalar or an array of F; each
     point its own gate), each list smallest relative change first, those that reach the gate
     before those that do not. ``bounds`` limits a parameter's range (SI, as the spec writes it:
-    a bulk modulus, not its inverse). The points are advised in blocks of :data:`_BLOCK`, every
-    (point, parameter) pair still refining in one vectorised assessment a step (in chunks of
-    :data:`_CALL_POINTS`), and every pair stops refining on its own, so a point's advice does
+    a bulk modulus, not its inverse). Points equal to the bit (inputs and gate) are advised once
+    (:func:`_distinct_points`). The points are advised in blocks of :data:`_BLOCK`, every
+    (point, parameter) pair still refining assessed at each step, one parameter an assessment
+    where the points are many (:func:`_calls`; in chunks of :data:`_CALL_POINTS`), and every
+    pair stops refining on its own, so a point's advice does
     not depend on which others are advised with it, and the memory stays that of a block.
 
     Parameters
@@ -199,12 +204,29 @@ def advise_points(
             for f in dataclasses.fields(item) if getattr(item, f.name) is not None})
 
     inputs = [points(item) for item in (transformer, fluid, conditions)]
+    distinct, inverse = _distinct_points(inputs, gates)
     out: list[list[Suggestion]] = []
-    for start in range(0, F, _BLOCK):
-        rows = np.arange(start, min(start + _BLOCK, F))
+    for start in range(0, distinct.size, _BLOCK):
+        rows = distinct[start:start + _BLOCK]
         out.extend(_advise_block(rows_of(inputs[0], rows), rows_of(inputs[1], rows), rows_of(inputs[2], rows),
                                  gates[rows], parameters, bounds or {}))
-    return out
+    return [list(out[k]) for k in inverse.tolist()]
+
+
+def _distinct_points(inputs: Sequence[Any], gates: FloatArray) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
+    """``(distinct, inverse)``: the first of each set of points whose inputs and gate are the
+    same to the bit (every field an array of F), and for each point the index into ``distinct``
+    of its own. A point's advice depends on its inputs and gate alone (every pair refines on its
+    own), so equal points are advised once: a spec's points repeated over its loads, or specs
+    of one template, cost one advice each, with the same suggestions."""
+    import dataclasses
+
+    columns = [gates] + [np.asarray(getattr(item, f.name), dtype=float) for item in inputs
+                         for f in dataclasses.fields(item) if getattr(item, f.name) is not None]
+    table = np.ascontiguousarray(np.stack(columns, axis=1))
+    keys = table.view(np.dtype((np.void, table.itemsize * table.shape[1])))[:, 0]   # the bits of each row
+    _, first, inverse = np.unique(keys, return_index=True, return_inverse=True)
+    return first, inverse.ravel()
 
 
 #: Points advised in one block: the grid of one parameter is 8,192 x 42 = 344,000 points
@@ -213,6 +235,9 @@ def advise_points(
 _BLOCK = 8192
 #: Points of one assessment of the advice at most: a block's grid of one parameter.
 _CALL_POINTS = _BLOCK * (_GRID + 1)
+#: Points below which an assessment of several parameters' values is one call (a few points'
+#: assessment costs its calls: the advice of one point made 12 calls a step of 1 to 42 points).
+_ONE_CALL = 4096
 
 
 def _advise_block(
@@ -232,12 +257,13 @@ def _advise_block(
     base = tuple(dataclasses.replace(item, **{
         f.name: points(getattr(item, f.name))[:, None] for f in dataclasses.fields(item)
         if getattr(item, f.name) is not None}) for item in items)
-    evaluate = functools.partial(_evaluate, functools.partial(_assess_pairs, base, parameters, gates))
+    assess = functools.partial(_assess_pairs, base, parameters, gates)
+    evaluate = functools.partial(_evaluate, assess)
     passes, margins = evaluate(grid, usable)
-    found, boundary = _nearest_boundary(evaluate, grid, passes, safe, usable, gates)
+    found, boundary = _nearest_boundary(assess, grid, passes, margins, safe, usable, gates)
     best_margin, best_value = _best(evaluate, grid, margins, usable & ~found)
     # a pair whose grid crosses nowhere either fails on all of it (a window stepped over?) or passes
-    found, boundary = _window_boundary(evaluate, grid, found, boundary, best_value, safe,
+    found, boundary = _window_boundary((evaluate, assess), grid, found, boundary, best_value, safe,
                                        usable & ~found & ~passes[..., 0], gates)
     boundary_margin = evaluate(boundary[..., None], found)[1][..., 0]
     return _suggestions(parameters, usable, found, boundary, boundary_margin, best_value, best_margin, present, gates)
@@ -285,21 +311,33 @@ def _evaluate(assess_pairs: Any, values: FloatArray, where: NDArray[np.bool_]) -
     vectorised assessment (per-call overhead, not points, is the cost of a small block)."""
     passes = np.zeros(values.shape, dtype=bool)
     margin = np.full(values.shape, np.nan)
-    # parameter by parameter, so that a chunk of the grid changes one field
-    column_major = np.nonzero(where.T)
-    pairs = (column_major[1], column_major[0])
     n = values.shape[-1]
     size = max(1, _CALL_POINTS // n)   # the memory of one assessment stays bounded
-    for start in range(0, pairs[0].size, size):
-        point, column = pairs[0][start:start + size], pairs[1][start:start + size]
-        passes[point, column, :], margin[point, column, :] = assess_pairs(values, point, column)
+    column_major = np.nonzero(where.T)
+    for point, column in _calls(column_major[1], column_major[0], n, size):
+        passes[point, column, :], margin[point, column, :] = assess_pairs(values[point, column, :], point, column)
     return passes, margin
+
+
+def _calls(point: NDArray[np.intp], column: NDArray[np.intp], n: int,
+           size: int) -> Iterator[tuple[NDArray[np.intp], NDArray[np.intp]]]:
+    """The assessments of the pairs (``point``, ``column``) of ``n`` values each, at most ``size``
+    pairs a call: one parameter a call, where what does not depend on it is then not evaluated
+    along the ``n`` values (:func:`~hydrocreep.model.assessment.assess_gate_reading`), unless
+    all of them make fewer than :data:`_ONE_CALL` points, whose assessment's cost is its calls."""
+    if point.size * n < _ONE_CALL:
+        yield point, column
+        return
+    for k in np.unique(column).tolist():
+        mine = np.flatnonzero(column == k)
+        for start in range(0, mine.size, size):
+            yield point[mine[start:start + size]], column[mine[start:start + size]]
 
 
 def _assess_pairs(base: tuple[Any, ...], parameters: Sequence[str], gates: FloatArray, values: FloatArray,
                   point: NDArray[np.intp], column: NDArray[np.intp]) -> tuple[NDArray[np.bool_], FloatArray]:
-    """(passes, margin Z/Z0) of the pairs (``point``, ``column``), each row of ``values`` its
-    parameter's values (SI), on the closed form: the margin -inf where the rotor never starts,
+    """(passes, margin Z/Z0) of the pairs (``point``, ``column``) (a pair may come more than once),
+    each row of ``values`` (one a pair) its parameter's values (SI), on the closed form: the margin -inf where the rotor never starts,
     the friction data contradict each other or the steady speed is no machine's."""
     import dataclasses
 
@@ -314,7 +352,7 @@ def _assess_pairs(base: tuple[Any, ...], parameters: Sequence[str], gates: Float
             continue
         parameter = SWEEPABLE[path]
         key = (parameter.input_index, parameter.field)
-        stored = parameter.stored(values[point[mine], k, :])
+        stored = parameter.stored(values[mine])
         if mine.all():
             fields[key] = np.asarray(stored, dtype=float)
             continue
@@ -326,19 +364,19 @@ def _assess_pairs(base: tuple[Any, ...], parameters: Sequence[str], gates: Float
     for (target, name), array in fields.items():
         inputs[target] = dataclasses.replace(inputs[target], **{name: array})
     with np.errstate(all="ignore"):
-        result = assess_points(*inputs, verdicts_only=True)
+        result = assess_gate_reading(*inputs)
     # the margin where it means something (stable or creeping points); -inf where the
     # rotor never starts or the friction data contradict each other
-    judged = np.isin(result.verdict_code, (_STABLE, _CREEPS))
-    if result.steady_speed is not None:  # a speed no machine runs at is no design (hydrocreep.model.validity)
-        judged &= np.abs(np.asarray(result.steady_speed)) <= MAX_STEADY_SPEED
+    judged = (result.verdict_code == _STABLE) | (result.verdict_code == _CREEPS)
+    # a speed no machine runs at is no design (hydrocreep.model.validity)
+    judged &= np.abs(result.steady_speed) <= MAX_STEADY_SPEED
     found_margin = np.where(judged, result.margin, -np.inf)
     return (result.verdict_code == _STABLE) & (found_margin >= gates[point, None]), found_margin
 
 
 def _nearest_boundary(
-    evaluate: Any, grid: FloatArray, passes: NDArray[Any], safe: FloatArray, usable: NDArray[np.bool_],
-    gates: FloatArray,
+    assess: Any, grid: FloatArray, passes: NDArray[Any], margins: FloatArray, safe: FloatArray,
+    usable: NDArray[np.bool_], gates: FloatArray,
 ) -> tuple[NDArray[np.bool_], FloatArray]:
     """``(found, boundary)``: whether each pair's grid crosses the gate, and the value (SI) of
     the crossing nearest to the present one in ratio, the side that passes (the present value
@@ -347,29 +385,27 @@ def _nearest_boundary(
     on :func:`_gate_measure` (every one still open in one vectorised assessment a step), and the
     nearer of the two located values is the boundary; a side whose whole cell lies farther than
     the other side's is not located (a cell's middle would tell the nearer side only to half a
-    cell)."""
-    change = passes[..., 1:] != passes[..., :-1]
-    log_grid = np.log(grid / safe[..., None])   # the grid's distance from the present value, signed
+    cell). The measure at a cell's ends is the grid's (``passes``, ``margins``), not assessed again."""
     sides = []
     for below in (True, False):
-        side = (log_grid[..., 1:] <= 0.0) if below else (log_grid[..., :-1] >= 0.0)
-        near_end = np.abs(log_grid[..., 1:] if below else log_grid[..., :-1])
-        distance = np.where(change & side, near_end, np.inf)
-        nearest = np.argmin(distance, axis=-1)
+        nearest, near = _nearest_change(grid, passes, safe, below)
         cell = (np.take_along_axis(grid, nearest[..., None], axis=-1)[..., 0],
                 np.take_along_axis(grid, nearest[..., None] + 1, axis=-1)[..., 0])
-        near = np.take_along_axis(distance, nearest[..., None], axis=-1)[..., 0]
+        measures = tuple(_gate_measure(np.take_along_axis(passes, end[..., None], axis=-1)[..., 0],
+                                       np.take_along_axis(margins, end[..., None], axis=-1)[..., 0], gates[:, None])
+                         for end in (nearest, nearest + 1))
         far = np.where(np.isfinite(near), np.abs(np.log((cell[0] if below else cell[1]) / safe)), np.inf)
-        sides.append((near, far, cell))
-    (near_b, far_b, cell_b), (near_a, far_a, cell_a) = sides
+        sides.append((near, far, cell, measures))
+    (near_b, far_b, cell_b, measure_b), (near_a, far_a, cell_a, measure_a) = sides
     wanted_b = usable & np.isfinite(near_b) & ~(far_a < near_b)   # below may be the nearer
     wanted_a = usable & np.isfinite(near_a) & ~(far_b < near_a)
     pairs = [np.nonzero(wanted_b), np.nonzero(wanted_a)]
-    # each side its own column of the evaluations: a pair may search on both at once
-    both = (*(np.concatenate([pairs[0][k], pairs[1][k]]) for k in range(2)),
-            np.repeat([0, 1], [pairs[0][0].size, pairs[1][0].size]))
+    # a pair may search on both sides at once
+    both = tuple(np.concatenate([pairs[0][k], pairs[1][k]]) for k in range(2))
     ends = [np.concatenate([cell_b[k][pairs[0]], cell_a[k][pairs[1]]]) for k in range(2)]
-    located = _located(evaluate, both, ends[0], ends[1], safe, gates) if both[0].size else np.empty(0)
+    known = (np.concatenate([measure_b[0][pairs[0]], measure_a[0][pairs[1]]]),
+             np.concatenate([measure_b[1][pairs[0]], measure_a[1][pairs[1]]]))
+    located = _located(assess, both, ends[0], ends[1], gates, known) if both[0].size else np.empty(0)
     low, high = np.full(safe.shape, np.nan), np.full(safe.shape, np.nan)
     low[pairs[0]], high[pairs[1]] = located[:pairs[0][0].size], located[pairs[0][0].size:]
     with np.errstate(invalid="ignore"):
@@ -378,14 +414,36 @@ def _nearest_boundary(
     return wanted_b | wanted_a, boundary
 
 
-def _window_boundary(evaluate: Any, grid: FloatArray, found: NDArray[np.bool_], boundary: FloatArray,
+def _nearest_change(grid: FloatArray, passes: NDArray[np.bool_], safe: FloatArray,
+                    below: bool) -> tuple[NDArray[np.intp], FloatArray]:
+    """``(cell, distance)`` of each pair's grid cell ``[grid[cell], grid[cell + 1]]`` across which
+    the verdict changes that lies below the present value (its upper end at or below it), or
+    above it, nearest to it: the distance ``|ln(end / present)|`` of its nearer end, the first
+    cell where two are as near; cell 0 at distance inf where none changes. Only the cells that
+    change are looked at (a few a pair of the grid's 41)."""
+    point, column, cells = np.nonzero(passes[..., 1:] != passes[..., :-1])
+    end = grid[point, column, cells + 1] if below else grid[point, column, cells]
+    signed = np.log(end / safe[point, column])   # the end's distance from the present value, signed
+    on_side = (signed <= 0.0) if below else (signed >= 0.0)
+    point, column, cells, distance = point[on_side], column[on_side], cells[on_side], np.abs(signed[on_side])
+    pair = point * grid.shape[1] + column
+    order = np.lexsort((cells, distance, pair))   # per pair, the nearest first, then the first cell
+    first = order[np.r_[True, pair[order][1:] != pair[order][:-1]]] if order.size else order
+    nearest, near = np.zeros(safe.shape, dtype=np.intp), np.full(safe.shape, np.inf)
+    nearest[point[first], column[first]], near[point[first], column[first]] = cells[first], distance[first]
+    return nearest, near
+
+
+def _window_boundary(evaluations: tuple[Any, Any], grid: FloatArray, found: NDArray[np.bool_], boundary: FloatArray,
                      best_value: FloatArray, safe: FloatArray, unfound: NDArray[np.bool_],
                      gates: FloatArray) -> tuple[NDArray[np.bool_], FloatArray]:
     """``(found, boundary)`` with the crossings of the pass windows the grid stepped over: where
     no value of a pair's grid passes (``unfound``) but the best value (:func:`_best`) does, the window lies
     about the margin's maximum inside one grid cell, and its crossing nearest to the present value
     lies between the best value and the grid point beside it on the present value's side (which
-    fails), located as every crossing is (:func:`_located`)."""
+    fails), located as every crossing is (:func:`_located`). ``evaluations``: :func:`_evaluate`
+    and :func:`_assess_pairs` of the block."""
+    evaluate, assess = evaluations
     passing = evaluate(best_value[..., None], unfound)[0][..., 0]
     pairs = np.nonzero(unfound & passing)
     if not pairs[0].size:
@@ -396,33 +454,32 @@ def _window_boundary(evaluate: Any, grid: FloatArray, found: NDArray[np.bool_], 
                       np.min(np.where(cells > best[:, None], cells, np.inf), axis=-1))
     found, boundary = found.copy(), boundary.copy()
     found[pairs] = True
-    boundary[pairs] = _located(evaluate, (*pairs, np.zeros(pairs[0].size, dtype=np.intp)), beside, best, safe, gates)
+    boundary[pairs] = _located(assess, pairs, beside, best, gates)
     return found, boundary
 
 
-def _located(evaluate: Any, pairs: tuple[NDArray[np.intp], ...], left: FloatArray, right: FloatArray,
-             safe: FloatArray, gates: FloatArray) -> FloatArray:
+def _located(assess: Any, pairs: tuple[NDArray[np.intp], ...], left: FloatArray, right: FloatArray,
+             gates: FloatArray, known: tuple[FloatArray, FloatArray] | None = None) -> FloatArray:
     """The passing end of each bracket ``[left, right]`` (one end passes, the other not) of the
-    pairs ``pairs`` (point, parameter, and a column: a pair may have a bracket in each column,
-    each its own search) once Brent's method
+    pairs ``pairs`` (point, parameter; a pair may come twice, a bracket on each side of its
+    present value, each its own search) once Brent's method
     (:func:`~hydrocreep.engines.roots.brentq_bracket_arrays`) has narrowed it below
     :data:`_WIDTH` of its value. Brent's method converges superlinearly where the margin is
-    smooth (some 8 assessments from a grid cell, where bisecting took 17 of three points each)
-    and keeps the bracket where it is not."""
+    smooth (some 6 assessments from a grid cell, where bisecting took 17 of three points each)
+    and keeps the bracket where it is not. ``known``: the measure at ``left`` and ``right``
+    where the caller has it. A step assesses each open bracket's point alone (``assess``:
+    :func:`_assess_pairs` of the block), one parameter an assessment."""
     from hydrocreep.engines.roots import brentq_bracket_arrays
 
-    columns = int(pairs[2].max()) + 1
-
     def measure(rows: NDArray[np.intp], x: FloatArray) -> FloatArray:
-        at = (pairs[0][rows], pairs[1][rows], pairs[2][rows])
-        values = np.broadcast_to(safe[..., None], (*safe.shape, columns)).copy()
-        values[at] = x
-        where = np.zeros(safe.shape, dtype=bool)
-        where[at[:2]] = True
-        passing, margin = evaluate(values, where)
-        return _gate_measure(passing[at], margin[at], gates[at[0]])
+        found = np.empty(rows.size)
+        for mine, column in _calls(np.arange(rows.size), pairs[1][rows], 1, rows.size):   # ``mine``: of ``rows``
+            point = pairs[0][rows[mine]]
+            passing, margin = assess(x[mine, None], point, column)
+            found[mine] = _gate_measure(passing[:, 0], margin[:, 0], gates[point])
+        return found
 
-    root, at_root, other = brentq_bracket_arrays(measure, left, right, 0.0, _WIDTH)
+    root, at_root, other = brentq_bracket_arrays(measure, left, right, 0.0, _WIDTH, f_ends=known)
     return np.where(at_root >= 0.0, root, other)
 
 
@@ -570,10 +627,17 @@ def _best(evaluate: Any, grid: FloatArray, margins: FloatArray,
     a = np.log(np.take_along_axis(grid, np.maximum(index - 1, 0)[..., None], axis=-1)[..., 0])
     b = np.log(np.take_along_axis(grid, np.minimum(index + 1, last)[..., None], axis=-1)[..., 0])
 
-    def at(x: FloatArray, where: NDArray[np.bool_]) -> FloatArray:
-        return cast(FloatArray, evaluate(np.exp(x)[..., None], where)[1][..., 0])
+    searched = np.nonzero(wanted)   # the search runs on these pairs alone, each on its own
 
-    best_log, best = _bounded_maximum(at, a, b, wanted, _MAXIMUM_WIDTH, _MAXIMUM_STEPS)
+    def at(x: FloatArray, where: NDArray[np.bool_]) -> FloatArray:
+        values, assessed = np.ones(wanted.shape), np.zeros(wanted.shape, dtype=bool)
+        values[searched] = np.exp(x)
+        assessed[tuple(rows[where] for rows in searched)] = True
+        return cast(FloatArray, evaluate(values[..., None], assessed)[1][..., 0][searched])
+
+    best_log, best = np.full(wanted.shape, np.nan), np.full(wanted.shape, np.nan)
+    best_log[searched], best[searched] = _bounded_maximum(at, a[searched], b[searched], np.ones(searched[0].size, dtype=bool),
+                                                          _MAXIMUM_WIDTH, _MAXIMUM_STEPS)
     grid_best = np.take_along_axis(margins, index[..., None], axis=-1)[..., 0]
     grid_value = np.take_along_axis(grid, index[..., None], axis=-1)[..., 0]
     refined = np.where(wanted, best, -np.inf)
