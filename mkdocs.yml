@@ -35,6 +35,8 @@ nav:
   - Verification manual: verification.md
   - Benchmarks and tests: benchmarks.md
   - Testing the tests: testing.md
+hooks:
+  - tools/mkdocs_hooks.py   # Sphinx roles in docstrings shown as code
 markdown_extensions:
   - tables
   - toc:
