@@ -260,8 +260,7 @@ class SlideSystem:
     @functools.cached_property
     def speed_per_flow(self) -> float:
         """d omega_0 / d Q_B of Eq. 17 [rad/m^3]: the steady speed is affine in the demand."""
-        C_f, C_d, C_s = self.mechanical_loss, self.viscous_loss, self.leakage_coefficient
-        return TWO_PI * (1.0 + C_f) / (self.b * (1.0 + C_f) + C_d * C_s * (self.a + self.b))
+        return float(dynamics.speed_per_flow(self.a, self.b, **self.losses))
 
     def acceleration(self, speed: float, load_pressure: float) -> float:
         """Eq. 12 while sliding, [rad/s^2].

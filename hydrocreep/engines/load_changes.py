@@ -124,7 +124,7 @@ class _Point:
             damping_ratio=np.asarray(assessment.damping_ratio, dtype=float),
             steady_speed=np.asarray(assessment.steady_speed, dtype=float),
             steady_load_pressure=np.asarray(assessment.steady_load_pressure, dtype=float),
-            speed_per_flow=TWO_PI * (1.0 + C_f) / (b * (1.0 + C_f) + C_d * C_s * (a + b)),
+            speed_per_flow=dynamics.speed_per_flow(a, b, C_f, C_d, C_s),
             pressure_per_speed=-C_d * mu * (a + b) / denominator,
             pressure_per_rate=-TWO_PI * J / denominator,
             floor=np.broadcast_to(back_pressure.cavitation_floor(conditions), shape),

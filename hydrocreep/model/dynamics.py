@@ -48,6 +48,7 @@ __all__ = [
     "sliding_acceleration",
     "sliding_rates",
     "sliding_speed",
+    "speed_per_flow",
     "steady_load_pressure",
     "steady_speed",
     "theoretical_flow",
@@ -373,6 +374,27 @@ def steady_speed(
     a, b, C_f, C_s = _f(a), _f(b), _f(mechanical_loss), _f(leakage_coefficient)
     numerator = TWO_PI * (1.0 + C_f) * _f(load_flow) + a * _f(supply_pressure) * (1.0 - C_f) * C_s / _f(viscosity)
     return numerator / (b * (1.0 + C_f) + _f(viscous_loss) * C_s * (a + b))
+
+
+def speed_per_flow(a: ArrayLike, b: ArrayLike, mechanical_loss: ArrayLike, viscous_loss: ArrayLike,
+                   leakage_coefficient: ArrayLike) -> FloatArray:
+    """``d omega_0 / d Q_B`` of Eq. 17, [rad/m^3]: the steady speed is affine in the demand, with
+    this slope ``2 pi (1 + C_f) / (b (1 + C_f) + C_d C_s (a + b))``, its coefficient of Q_B.
+
+    Parameters
+    ----------
+    a, b
+        ``|V_A|``, ``|V_B|``, [m^3/rev]
+    mechanical_loss, viscous_loss, leakage_coefficient
+        C_f, C_d, C_s, [-]
+
+    Returns
+    -------
+    slope : FloatArray
+        d omega_0 / d Q_B, [rad/m^3]
+    """
+    a, b, C_f = _f(a), _f(b), _f(mechanical_loss)
+    return TWO_PI * (1.0 + C_f) / (b * (1.0 + C_f) + _f(viscous_loss) * _f(leakage_coefficient) * (a + b))
 
 
 def load_pressure_from_motion(
