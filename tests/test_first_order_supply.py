@@ -305,3 +305,58 @@ def test_the_api_judges_and_simulates_the_spec_s_supply() -> None:
     speed = np.asarray(run.trace.speed)
     assert speed[0] == 0.0 and float(np.max(speed)) <= _first_peak(direct)[0] * (1 + 1e-12)
     assert run.summary.peak_speed == pytest.approx(_first_peak(direct)[0], rel=1e-12)
+
+
+# --- found by reading the change again --------------------------------------------------------
+
+
+def test_a_time_constant_past_the_engines_window_is_refused_at_its_line(tmp_path: Path) -> None:
+    """40 tau over 250,000 natural periods: a located refusal, exit 2 (a run of 40,000 s grew to 23 GB)."""
+    path = tmp_path / "slow.yaml"
+    text = SWITCH_ON.read_text().replace("time_constant: 30 ms", "time_constant: 1e6 s")
+    path.write_text(text)
+    code, output = _cli("judge", str(path))
+    line = next(k for k, row in enumerate(text.splitlines(), 1) if "time_constant: 1e6 s" in row)
+    squeezed = " ".join(output.split())
+    assert code == 2 and f"{path}:{line}: supply.time_constant" in squeezed and "natural periods" in squeezed, output
+
+
+def test_a_point_without_a_steady_speed_is_switched_on_without_a_division_by_zero(tmp_path: Path) -> None:
+    """No leakage and no demand: omega_0 = 0, a slide's signals about 0 (the horizon's bound divided by it)."""
+    text = (CONFIGS / "prototype.yaml").read_text().replace("leakage: 4.26e-9", "leakage: 0")
+    text = text.replace("load_flow: 26 L/min", "load_flow: 0 L/min") + "supply:\n  time_constant: 30 ms\n"
+    path = tmp_path / "still.yaml"
+    path.write_text(text)
+    for command in (["judge", str(path)], ["simulate", str(path), "--point", "low-flow"]):
+        code, output = _cli(*command)
+        assert code in (0, 1) and "internal error" not in output, output
+
+
+def test_the_creep_period_under_a_rising_supply_is_the_cycle_at_the_set_pressure() -> None:
+    """The cycles during the rise differ; the one reported is the first whose restart is at P_set,
+    which is the constant supply's cycle (restart to restart) to rounding."""
+    from hydrocreep.engines.response_metrics import response_metrics
+
+    s = _system()
+    rising = simulate_stick_slip(_rising(s, 0.3), 20.0, "cavity", from_rest=True)
+    stepped = simulate_stick_slip(s, 1.0, "cavity")
+    period = response_metrics(rising, s.steady_speed).creep_period
+    assert period == pytest.approx(stepped.restart_times[0], rel=1e-12)
+    restarts = rising.restart_times
+    assert restarts[1] - restarts[0] != pytest.approx(period, rel=1e-3)   # a cycle of the rise is not it
+
+
+def test_a_run_that_ends_before_the_breakaway_says_so_and_gives_no_start_up(tmp_path: Path) -> None:
+    path = tmp_path / "slow.yaml"
+    path.write_text(SWITCH_ON.read_text().replace("time_constant: 30 ms", "time_constant: 1 s"))
+    code, text = _cli("simulate", str(path), "--point", "low-flow", "--duration", "0.5 s", "--format", "json")
+    summary = json.loads(text)["summary"]
+    assert code == 0 and summary["verdict"] == "no-breakaway"
+    assert summary["peak_speed"] is None and summary["overshoot"] is None
+    assert any("breaks it away at t = 1.78138 s" in note for note in summary["warnings"])
+
+
+def test_a_breakaway_shift_is_refused_beside_the_spec_s_supply() -> None:
+    run = next((REPO / "docs" / "rig").glob("*.csv"))
+    code, text = _cli("simulate", str(SWITCH_ON), "--point", "low-flow", "--compare", str(run), "--breakaway-time", "auto")
+    assert code == 2 and "supply.time_constant" in text and "leave --breakaway-time out" in " ".join(text.split()), text

@@ -160,7 +160,8 @@ def simulate(
                    plot=plot, output=output, report_on_stderr=on_stderr)
     from hydrocreep.studies.supply import compared_run
 
-    measured = compared_run(compare, point, _breakaway_option(breakaway_time), supply_trace)
+    measured = compared_run(compare, point, _breakaway_option(breakaway_time), supply_trace,
+                            switched_on=loaded.spec.supply is not None)
     seconds = _duration_seconds(duration, measured)
     angle = _quantity_option(start_angle, "angle", "--start-angle") if start_angle is not None else None
     from hydrocreep.engines.load_changes import parse_load_step

@@ -108,7 +108,8 @@ class SimulationNote:
     ``cavitation-prevents-creep``, ``relative-to-tank`` (``tank_pressure`` [Pa]); under a measured
     supply (``simulate --supply-trace``) ``supply-on-numerical-engine``, ``no-breakaway-under-supply``
     and ``supply-differs-from-point`` (``measured``, ``point`` [Pa], ``agrees`` [%]); under the
-    spec's first-order supply ``first-order-supply`` (``time_constant``, ``breakaway_time`` [s]).
+    spec's first-order supply ``first-order-supply`` (``time_constant``, ``breakaway_time`` [s]) and
+    ``breaks-away-after-window`` (``breakaway_time``, ``duration`` [s]).
     """
 
     code: str
@@ -1017,8 +1018,10 @@ def _horizon(signal: ResponseSignal, remaining: float, period: float) -> float:
         return remaining
     if signal.decay != 0.0:   # free part and exponential each below half the offset (section 25)
         half = 0.5 * abs(signal.offset)
+        if half == 0.0:   # a signal about 0 crosses it for as long as it swings, as below
+            return remaining if signal.zeta > 0 else min(remaining, 2.0 * period)
         fading = math.log(abs(signal.decay) / half) / signal.decay_rate if abs(signal.decay) > half else 0.0
-        settled = max(signal.settled_after(half), fading) if half > 0.0 else math.inf
+        settled = max(signal.settled_after(half), fading)
         return min(remaining, (settled if math.isfinite(settled) else fading) + 2.0 * period)
     settled = signal.settled_after(abs(signal.offset))
     if not math.isfinite(settled):
@@ -1380,9 +1383,13 @@ class Simulation:
 
     @property
     def breakaway_time(self) -> float:
-        """When the rotor first breaks away [s]: 0 but in a run from rest; inf if it never does."""
+        """When the rotor first breaks away [s]: 0 but in a run from rest; inf if it never does.
+        A breakaway after the duration is its time all the same, the end of the first rest (a
+        closed form, found whether or not the run goes on to it)."""
         k = self.breakaway_index
-        return self.phases[k].start if k < len(self.phases) else math.inf
+        if k < len(self.phases):
+            return self.phases[k].start
+        return self.phases[-1].end if self.phases else math.inf
 
     @property
     def stop_times(self) -> list[float]:

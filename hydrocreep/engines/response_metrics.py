@@ -252,12 +252,7 @@ def response_metrics(simulation: Simulation, steady: float) -> ResponseMetrics:
         the response's summary quantities, SI
     """
     duration = simulation.duration
-    restarts = simulation.restart_times
-    period = restarts[0] if restarts else math.nan   # every cycle starts in the start state at t = 0
-    until = period if restarts else duration
-    if simulation.from_rest:   # a cycle runs from a restart to the next, after the first rest and start-up
-        period = restarts[1] - restarts[0] if len(restarts) > 1 else math.nan
-        until = duration
+    since, until, period = _first_cycle(simulation)
     peak, peak_time, lowest, highest = -math.inf, math.nan, math.inf, -math.inf
     window_lowest = math.inf
     integral = stuck = 0.0
@@ -271,7 +266,7 @@ def response_metrics(simulation: Simulation, steady: float) -> ResponseMetrics:
         if not math.isfinite(peak) or top > peak + 1e-12 * abs(peak):   # a later cycle's equal peak is not new
             peak, peak_time = top, phase.start + when
         window_lowest = min(window_lowest, low)
-        if phase.start <= until:
+        if since <= phase.start <= until:
             length = _length(phase, until)
             # the phase's part in the first cycle: all of its part in the window, unless it creeps
             _, _, low_cycle, high_cycle = extremes if length == in_window else _extremes(phase, length)
@@ -279,5 +274,22 @@ def response_metrics(simulation: Simulation, steady: float) -> ResponseMetrics:
             integral += _speed_integral(phase, length)
             stuck += length if phase.kind == STICK else 0.0
     settling, beyond = _settling(simulation, steady)
-    return ResponseMetrics(peak, peak_time, settling, integral / until, window_lowest, highest - lowest,
-                           stuck / until, period, beyond)
+    return ResponseMetrics(peak, peak_time, settling, integral / (until - since), window_lowest, highest - lowest,
+                           stuck / (until - since), period, beyond)
+
+
+def _first_cycle(simulation: Simulation) -> tuple[float, float, float]:
+    """(start [s], end [s], creep period [s] or NaN) of the window the cycle quantities (mean speed,
+    stick fraction, pressure swing) are taken over: the first creep cycle, else the whole window.
+    From the start state every cycle starts in it at t = 0; from rest under a rising supply the
+    first cycle is the first whose restart is at the set pressure (the supply's lag 0 there:
+    docs/derivations.md section 25), the cycles during the rise being each different."""
+    restarts, duration = simulation.restart_times, simulation.duration
+    if not simulation.from_rest:
+        return (0.0, restarts[0], restarts[0]) if restarts else (0.0, duration, math.nan)
+    settled = [p.start for p in simulation.phases[simulation.breakaway_index + 1:]
+               if p.kind == SLIDE and p.speed == 0.0 and p.system.supply_lag == 0.0 and p.start <= duration]
+    restarted = [t for t in settled if t in set(restarts)]
+    if len(restarted) > 1:
+        return restarted[0], restarted[1], restarted[1] - restarted[0]
+    return 0.0, duration, math.nan

@@ -20,6 +20,8 @@ import math
 from dataclasses import dataclass
 
 from hydrocreep.engines.exact import SLIDE, Simulation, SlideSystem, simulate_stick_slip, slide_signals
+from hydrocreep.engines.phase_limits import MAX_PERIODS_EXACT
+from hydrocreep.errors import LimitError
 from hydrocreep.model.modes import Cavitation
 
 __all__ = ["SETTLED_TIME_CONSTANTS", "SwitchOn", "switch_on"]
@@ -45,7 +47,9 @@ class SwitchOn:
 
     @property
     def overshoot(self) -> float:
-        """``(first peak - steady) / steady`` [-]; NaN without a peak."""
+        """``(first peak - steady) / steady`` [-]; NaN without a peak or a steady speed."""
+        if self.steady_speed == 0.0:
+            return math.nan
         return (self.first_peak_speed - self.steady_speed) / self.steady_speed
 
     @property
@@ -72,7 +76,13 @@ def switch_on(system: SlideSystem, time_constant: float, cavitation: Cavitation)
         the first start-up, SI
     """
     rising = dataclasses.replace(system, supply_lag=system.supply_pressure, supply_rate=1.0 / time_constant)
-    window = SETTLED_TIME_CONSTANTS * time_constant + _PERIODS * 2.0 * math.pi / system.natural_frequency
+    period = 2.0 * math.pi / system.natural_frequency
+    window = SETTLED_TIME_CONSTANTS * time_constant + _PERIODS * period
+    if not window <= MAX_PERIODS_EXACT * period:
+        raise LimitError(f"the switch-on's window, {SETTLED_TIME_CONSTANTS:g} time constants ({window:.6g} s), is "
+                         f"more than {MAX_PERIODS_EXACT:,} natural periods of the point ({period:.6g} s each), the limit "
+                         f"of one exact simulation: a time constant up to "
+                         f"{(MAX_PERIODS_EXACT - _PERIODS) * period / SETTLED_TIME_CONSTANTS:.6g} s is simulated")
     simulation = simulate_stick_slip(rising, window, cavitation, until_stop=True, from_rest=True)
     breakaway = simulation.breakaway_time
     peak, when = _first_peak(simulation)

@@ -360,8 +360,9 @@ def _point_loads(loaded: Sequence[LoadedSpec], counts: list[int]) -> tuple[np.nd
 
 def _switch_ons(item: LoadedSpec, assessment: CreepAssessment) -> list[Any]:
     """Each point's first start-up under the spec's first-order supply (:mod:`hydrocreep.engines.switch_on`),
-    or the reason it is not given (a point with no start-up, or one the closed form refuses);
-    empty without ``supply:``."""
+    or why it is not given (a point with no start-up); empty without ``supply:``. A time constant
+    the engine refuses (resonant, or a window past its limit) is a problem located at
+    ``supply.time_constant``: the spec is not judged."""
     spec = item.spec
     if spec.supply is None:
         return []
@@ -369,6 +370,7 @@ def _switch_ons(item: LoadedSpec, assessment: CreepAssessment) -> list[Any]:
     from hydrocreep.engines.switch_on import switch_on
 
     found: list[Any] = []
+    problems = []
     for index, verdict in enumerate(assessment.verdicts()):
         if verdict not in (Verdict.STABLE, Verdict.CREEPS) or bool(assessment[index:index + 1].non_finite()[0]):
             found.append("the point has no start-up to simulate")
@@ -377,7 +379,10 @@ def _switch_ons(item: LoadedSpec, assessment: CreepAssessment) -> list[Any]:
             system = SlideSystem.from_design(*spec.point_inputs(index))
             found.append(switch_on(system, spec.supply.time_constant, spec.load.cavitation_model))
         except HydrocreepError as error:
-            found.append(str(error))
+            name = spec.operating_points[index].name
+            problems.append(item.problem_at(("supply", "time_constant"), f"at point {name!r}: {error}"))
+    if problems:
+        raise SpecError(problems)
     return found
 
 

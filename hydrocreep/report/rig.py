@@ -188,7 +188,10 @@ def comparison_renderables(comparison: RunComparison) -> list[Any]:
     table.add_row("stops", str(c.measured_stops), str(c.simulated_stops))
     table.add_row("creep period (sampled)", ms(c.measured_creep_period), ms(c.simulated_creep_period))
     lines = [(f"speed error: RMS {quantity_text(c.rms_speed, 'rad/s')}, largest {quantity_text(c.peak_speed_error, 'rad/s')} "
-              f"over {c.run.time.size} samples (breakaway at t = {significant(c.run.breakaway_time)} s of the file)")]
+              f"over {c.run.time.size} samples (" + (f"from its first sample, t = {significant(c.run.breakaway_time)} s"
+                                                       if c.run.from_first_sample else
+                                                       f"breakaway at t = {significant(c.run.breakaway_time)} s")
+              + " of the file)")]
     if math.isfinite(c.rms_load_pressure):
         lines.append(f"load-pressure error: RMS {quantity_text(c.rms_load_pressure, 'Pa')}")
     return [heading, table, *lines, *start_up_lines(c), *flow_lines(c)]

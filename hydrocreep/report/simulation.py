@@ -66,6 +66,9 @@ _NOTES = {
                           "it breaks away at t = {breakaway_time:.6g} s, on the exact engine "
                           "(docs/derivations.md, section 25). The judge's verdict beside it is that of a restart "
                           "at the set pressure, which every stop after the rise repeats",
+    "breaks-away-after-window": "the rotor is still at rest at the end of the {duration:.6g} s simulated: the rising "
+                                "supply breaks it away at t = {breakaway_time:.6g} s; simulate longer to see its "
+                                "start-up (no peak, overshoot or verdict of a start-up is given)",
     "start-up-metrics-not-given": "a run from the steady state or with load changes has no start-up: its peak, "
                                   "settling, creep period, mean speed, stick fraction and pressure swing are not "
                                   "given; each load change's lowest speed and stops are given instead",

@@ -116,6 +116,9 @@ class MeasuredRun:
     supply_flow, load_flow, tank_flow
         Q_A into port A, Q_B out of port B to the load, Q_T out
         of port T to the tank (negative where T draws from it), [m^3/s]; None where not measured
+    from_first_sample
+        whether ``time`` runs from the first sample instead (a simulation from rest under a
+        rising supply), ``breakaway_time`` then being that sample's time on the file's axis
     """
 
     file: str
@@ -129,6 +132,7 @@ class MeasuredRun:
     supply_flow: FloatArray | None = None
     load_flow: FloatArray | None = None
     tank_flow: FloatArray | None = None
+    from_first_sample: bool = False
 
 
 def read_run(path: str | os.PathLike[str], point: str | None = None, breakaway_time: float | str | None = None,
@@ -299,7 +303,7 @@ def read_run_from_first_sample(path: str | os.PathLike[str], point: str | None =
     """
     run = read_run(path, point, whole=True)
     first = float(run.time[0])
-    return dataclasses.replace(run, time=run.time - first, breakaway_time=first)
+    return dataclasses.replace(run, time=run.time - first, breakaway_time=first, from_first_sample=True)
 
 
 def _rows(text: str) -> Iterator[tuple[int, str]]:

@@ -37,6 +37,7 @@ from hydrocreep.engines.exact import (
     SlideSystem,
     simulate_stick_slip,
 )
+from hydrocreep.engines.phase_limits import MAX_PERIODS_EXACT
 from hydrocreep.engines.response_metrics import SETTLING_BAND, ResponseMetrics, response_metrics
 from hydrocreep.engines.trace import TRACE_CHUNK, TraceResult, TraceSamples, trace_chunks
 from hydrocreep.errors import ArgumentError, InputError, LimitError
@@ -62,10 +63,9 @@ TWO_PI = 2.0 * math.pi
 _SAMPLES_PER_PERIOD = 400
 #: Most samples in a trace (about 64 MB of arrays).
 MAX_SAMPLES = 2_000_001
-#: Longest simulation, in natural periods 2 pi/omega_n of the point: the exact engine's work
-#: grows with the creep cycles (a few phases each), the numerical engine's with its steps
-#: (about 2 s of computing per simulated second of the piston model).
-MAX_PERIODS_EXACT = 250_000
+#: Longest simulation on the numerical engine, in natural periods 2 pi/omega_n of the point: its
+#: work grows with its steps (about 2 s of computing per simulated second of the piston model);
+#: the exact engine's is :data:`~hydrocreep.engines.phase_limits.MAX_PERIODS_EXACT`.
 MAX_PERIODS_NUMERICAL = 500
 
 
@@ -608,6 +608,10 @@ def _summary(request: _Request, outcome: _Outcome, judge_verdict: Verdict,
     if (cavitation is Cavitation.CLAMP and trace.clamped_time > 0 and model is not Model.LINEAR
             and judge_verdict is Verdict.CREEPS and verdict is Verdict.STABLE):
         warnings.append(SimulationNote("cavitation-prevents-creep"))
+    if request.from_rest and not outcome.breakaway_time <= request.duration:   # still at rest at the end
+        verdict, m = Verdict.NO_BREAKAWAY, _without_start_up(m)
+        warnings.append(SimulationNote("breaks-away-after-window", (("breakaway_time", outcome.breakaway_time),
+                                                                     ("duration", request.duration))))
     if m.settled_beyond_window and not stops:
         warnings.append(SimulationNote("settling-beyond-window"))
     if request.steady_start or request.load_steps:

@@ -163,12 +163,13 @@ def supply_start(supply: MeasuredSupply, breakaway_time: float) -> SupplyStart:
 
 
 def compared_run(compare: str | None, point: str | None, breakaway_time: float | str | None,
-                 supply_trace: str | None) -> Any:
+                 supply_trace: str | None, switched_on: bool = False) -> Any:
     """The measured run ``--compare`` names (:class:`~hydrocreep.studies.rig.MeasuredRun`), on the
     simulation's time axis: from breakaway (``breakaway_time``, :func:`hydrocreep.studies.rig.read_run`),
-    or, under a supply trace, from its first sample, as the simulation is: a breakaway shift
-    given with a supply trace is refused (the simulation finds the breakaway itself), and so is
-    one given without a run to compare (it would be ignored); None without ``compare``.
+    or, under a supply trace or the spec's first-order supply (``switched_on``), from its first
+    sample, as the simulation is: a breakaway shift given with either is refused (the simulation
+    finds the breakaway itself), and so is one given without a run to compare (it would be
+    ignored); None without ``compare``.
 
     Parameters
     ----------
@@ -180,6 +181,8 @@ def compared_run(compare: str | None, point: str | None, breakaway_time: float |
         ``--breakaway-time``: None, the breakaway's time on the file's axis [s], or ``"auto"``
     supply_trace
         the supply trace's CSV (``--supply-trace``), or None
+    switched_on
+        whether the spec's ``supply.time_constant`` starts the simulation at switch-on
 
     Returns
     -------
@@ -193,10 +196,11 @@ def compared_run(compare: str | None, point: str | None, breakaway_time: float |
         return None
     from hydrocreep.studies.rig import read_run, read_run_from_first_sample
 
-    if supply_trace is None:
+    if supply_trace is None and not switched_on:
         return read_run(compare, point, breakaway_time)
     if breakaway_time is not None:
-        raise InputError(f"--breakaway-time with --supply-trace {supply_trace}: the simulation starts at the run's "
-                         f"first sample, at rest, and finds the breakaway itself; {compare} is compared on that time "
-                         "axis, from its own first sample: leave --breakaway-time out")
+        start = (f"--supply-trace {supply_trace}: the simulation starts at the run's first sample" if supply_trace
+                 else "the spec's supply.time_constant: the simulation starts at switch-on")
+        raise InputError(f"--breakaway-time with {start}, at rest, and finds the breakaway itself; {compare} is "
+                         "compared on that time axis, from its own first sample: leave --breakaway-time out")
     return read_run_from_first_sample(compare, point)
