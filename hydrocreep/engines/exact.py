@@ -48,8 +48,9 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+import itertools
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -455,24 +456,30 @@ class ResponseSignal:
         ``h = decay + exp(r t) y``, and ``h' = exp(r t) (y' + r y)`` vanishes at the free zeros of
         ``w = y' + r y``, itself a free response of Eq. 18 (closed form), so ``h`` is monotone
         between them: one root at most in each interval, located by ``brentq``."""
+        return self._roots_between(self._decaying_knots(horizon))
+
+    def _decaying_knots(self, horizon: float) -> FloatArray:
+        """0, the free zeros of ``w = y' + r y`` in (0, horizon) and ``horizon``: between two,
+        ``decay exp(-r t) + y`` changes sign at most once (:meth:`_decaying_zeros`)."""
         r, wn, z = self.decay_rate, self.omega_n, self.zeta
         y2 = -2.0 * z * wn * self.y1 - wn**2 * self.y0
         w = ResponseSignal(0.0, self.y1 + r * self.y0, y2 + r * self.y1, wn, z)
         turns = w.free_zeros(horizon)
-        knots = np.unique(np.concatenate([[0.0], turns[turns < horizon], [horizon]]))
-        return self._roots_between(knots)
+        return np.unique(np.concatenate([[0.0], turns[turns < horizon], [horizon]]))
 
     def _roots_between(self, knots: FloatArray) -> FloatArray:
         """The sign changes of ``f`` between consecutive ``knots`` (``f`` monotone between them)."""
+        return np.array(list(self._roots_in_order(knots)), dtype=np.float64)
+
+    def _roots_in_order(self, knots: FloatArray) -> Iterator[float]:
+        """:meth:`_roots_between`, each located only when asked for (a search that stops at the
+        first it needs locates no more)."""
         values = self(knots)
-        found = []
         for left, right, f_left, f_right in zip(knots[:-1], knots[1:], values[:-1], values[1:]):
             if f_right == 0.0 and f_left != 0.0:
-                found.append(float(right))
+                yield float(right)
             elif f_left * f_right < 0.0:
-                found.append(float(brentq(self.at, left, right, xtol=1e-15, rtol=4 * np.finfo(float).eps,
-                                          maxiter=200)))
-        return np.array(found, dtype=np.float64)
+                yield float(brentq(self.at, left, right, xtol=1e-15, rtol=4 * np.finfo(float).eps, maxiter=200))
 
     def free_zeros(self, horizon: float) -> FloatArray:
         """Times in (0, horizon] where the free part y vanishes (:func:`dynamics.first_free_zero`
@@ -548,6 +555,8 @@ class ResponseSignal:
             the crossing's time, [s]; None where there is none
         """
         scale = horizon * START_GUARD
+        if self.decay != 0.0 and self.slope == 0.0:
+            return self._first_decaying_fall(horizon, scale)
         extrema = self.extrema(horizon)
         knots = np.unique(np.concatenate([[scale], extrema[extrema > scale], [horizon]]))
         values = self(knots)
@@ -556,6 +565,23 @@ class ResponseSignal:
                 if f_right == 0.0:
                     return float(right)
                 return float(brentq(self.at, left, right, xtol=1e-15, rtol=4 * np.finfo(float).eps, maxiter=200))
+        return None
+
+
+    def _first_decaying_fall(self, horizon: float, scale: float) -> float | None:
+        """:meth:`first_downward_crossing` under a first-order supply: the extrema (the zeros of
+        ``f' = -r decay exp(-r t) + y'``, bracketed by :meth:`_decaying_knots`) located one after
+        the other, up to the first fall only; a horizon of many periods costs no more."""
+        slope = self.derivative()
+        left, f_left = scale, self.at(scale)
+        extrema = (t for t in slope._roots_in_order(slope._decaying_knots(horizon)) if t > scale)
+        for right in itertools.chain(extrema, [horizon]):
+            f_right = self.at(right)
+            if f_left > 0.0 and f_right <= 0.0:
+                if f_right == 0.0:
+                    return float(right)
+                return float(brentq(self.at, left, right, xtol=1e-15, rtol=4 * np.finfo(float).eps, maxiter=200))
+            left, f_left = right, f_right
         return None
 
 

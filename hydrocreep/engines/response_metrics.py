@@ -287,9 +287,13 @@ def _first_cycle(simulation: Simulation) -> tuple[float, float, float]:
     restarts, duration = simulation.restart_times, simulation.duration
     if not simulation.from_rest:
         return (0.0, restarts[0], restarts[0]) if restarts else (0.0, duration, math.nan)
-    settled = [p.start for p in simulation.phases[simulation.breakaway_index + 1:]
-               if p.kind == SLIDE and p.speed == 0.0 and p.system.supply_lag == 0.0 and p.start <= duration]
-    restarted = [t for t in settled if t in set(restarts)]
+    restarted: list[float] = []
+    known = set(restarts)
+    for phase in simulation.phases[simulation.breakaway_index + 1:]:
+        if phase.start > duration or len(restarted) == 2:
+            break
+        if phase.kind == SLIDE and phase.speed == 0.0 and phase.system.supply_lag == 0.0 and phase.start in known:
+            restarted.append(phase.start)
     if len(restarted) > 1:
         return restarted[0], restarted[1], restarted[1] - restarted[0]
     return 0.0, duration, math.nan
