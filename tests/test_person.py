@@ -29,46 +29,52 @@ def numbers_of(output: str) -> set[str]:
     return set(re.findall(r"-?\d+\.\d+(?:e[-+]\d+)?", output))
 
 
+SWEEP = ["sweep", PROTOTYPE, "--param", "transformer.static_friction_torque", "--range", "15..35 N*m", "--points", "7"]
+
+
+@pytest.fixture(scope="module")
+def wide() -> dict[str, str]:
+    """What judge, the sweep (a long field path, over a range where the verdict changes) and the
+    nameplate print at 250 columns, where no table is narrowed: the layout each width is held to,
+    run once for all the widths (the same command on the same files prints the same text)."""
+    commands = {"judge": ["judge", LIGHT], "sweep": SWEEP, "nameplate": ["nameplate", PROTOTYPE]}
+    return {name: runner.invoke(app, command, env={"COLUMNS": "250"}).stdout for name, command in commands.items()}
+
+
 @pytest.mark.parametrize("width", [40, 60, 80, 100, 120, 200])
-def test_judge_tables_never_cut_a_number_or_a_verdict(width: int) -> None:
-    wide = runner.invoke(app, ["judge", LIGHT], env={"COLUMNS": "250"}).stdout
+def test_judge_tables_never_cut_a_number_or_a_verdict(width: int, wide: dict[str, str]) -> None:
     result = runner.invoke(app, ["judge", LIGHT], env={"COLUMNS": str(width)})
     assert result.exit_code == 1
     table_lines = [line for line in result.stdout.splitlines() if line.startswith(("│", "┃", "┏", "└", "┡", "┌"))]
     assert all(len(line) <= width for line in table_lines), max(map(len, table_lines))
     assert "…" not in result.stdout
     # every number and verdict of the widest layout is still there, whole
-    assert numbers_of(wide) <= numbers_of(result.stdout)
+    assert numbers_of(wide["judge"]) <= numbers_of(result.stdout)
     for verdict in ("creeps", "stable", "no-breakaway", "FAIL", "pass"):
         assert verdict in result.stdout
 
 
 @pytest.mark.parametrize("width", [40, 60, 80, 120, 200])
-def test_sweep_tables_never_cut_a_number_or_a_verdict(width: int) -> None:
-    # a long field path, over a range where the verdict changes
-    command = ["sweep", PROTOTYPE, "--param", "transformer.static_friction_torque", "--range", "15..35 N*m",
-               "--points", "7"]
-    wide = runner.invoke(app, command, env={"COLUMNS": "250"}).stdout
-    result = runner.invoke(app, command, env={"COLUMNS": str(width)})
+def test_sweep_tables_never_cut_a_number_or_a_verdict(width: int, wide: dict[str, str]) -> None:
+    result = runner.invoke(app, SWEEP, env={"COLUMNS": str(width)})
     assert result.exit_code == 0, result.output
     table_lines = [line for line in result.stdout.splitlines() if line.startswith(("│", "┃", "┏", "└", "┡"))]
     assert table_lines and all(len(line) <= width for line in table_lines), max(map(len, table_lines))
     assert "…" not in result.stdout
-    assert numbers_of(wide) <= numbers_of(result.stdout)
+    assert numbers_of(wide["sweep"]) <= numbers_of(result.stdout)
     assert "creeps" in result.stdout and "stable" in result.stdout
 
 
 @pytest.mark.parametrize("width", [45, 60, 80, 120])
 @pytest.mark.slow
-def test_the_nameplate_table_never_cuts_or_wraps_a_cell(width: int) -> None:
-    wide = runner.invoke(app, ["nameplate", PROTOTYPE], env={"COLUMNS": "250"}).stdout
+def test_the_nameplate_table_never_cuts_or_wraps_a_cell(width: int, wide: dict[str, str]) -> None:
     result = runner.invoke(app, ["nameplate", PROTOTYPE], env={"COLUMNS": str(width)})
     assert result.exit_code == 0, result.output
     body = result.stdout.split("per swash angle")[1]
     table_lines = [line for line in body.splitlines() if line.startswith(("│", "┃", "┏", "└", "┡"))]
     assert table_lines and all(len(line) <= width for line in table_lines), max(map(len, table_lines))
     assert "…" not in body
-    assert numbers_of(wide.split("per swash angle")[1]) <= numbers_of(body)
+    assert numbers_of(wide["nameplate"].split("per swash angle")[1]) <= numbers_of(body)
     assert body.count("above 15.91 MPa") == 1  # a cell on one line
 
 
@@ -93,10 +99,16 @@ def test_color_always_into_a_pipe_keeps_the_wide_layout() -> None:
 
 @pytest.mark.parametrize("text", ["8..21 MPa", "8 MPa..21 MPa", "80 bar..21 MPa", "8MPa:21MPa"])
 def test_one_range_syntax_on_every_subcommand(text: str) -> None:
-    result = runner.invoke(app, ["nameplate", PROTOTYPE, "--supply-pressure", text, "-f", "json"])
+    # the range is read before any fidelity is run: the closed forms' plate, the cheapest, has it
+    result = runner.invoke(app, ["nameplate", PROTOTYPE, "--supply-pressure", text, "-f", "json", "--fidelity",
+                                 "linear"])
     assert result.exit_code == 0, result.output
     document = json.loads(result.stdout)
     assert document["range"]["supply_pressure"] == [8e6, 21e6]
+
+
+def test_the_range_syntax_of_the_nameplate_is_the_sweeps() -> None:
+    # once: the same command whichever spelling the nameplate above was given
     sweep = runner.invoke(app, ["sweep", PROTOTYPE, "--param", "transformer.rotor_inertia",
                                 "--range", "0.005..0.1 kg*m^2", "-f", "json"])
     assert sweep.exit_code == 0, sweep.output

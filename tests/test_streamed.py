@@ -35,12 +35,25 @@ WAIVERS = ("waivers:\n"
            "  - {point: low-flow, rule: cannot-start, reason: long gone, expires: 2001-01-01}\n")
 
 
-@pytest.fixture
-def folder(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
+@pytest.fixture(scope="module")
+def made_folder(tmp_path_factory: pytest.TempPathFactory) -> Path:
     """designs/: the shipped configs, the prototype with waivers, a partial base and a spec
-    extending it, an invalid spec; old.json, a baseline of the folder before one spec was
-    removed and one changed."""
-    monkeypatch.chdir(tmp_path)
+    extending it, an invalid spec; beside it old.json, a baseline of the folder before one spec
+    was removed and one changed. Made once for the module: no test writes into it."""
+    root = tmp_path_factory.mktemp("streamed")
+    with pytest.MonkeyPatch.context() as monkeypatch:
+        monkeypatch.chdir(root)
+        return _make_folder(root)
+
+
+@pytest.fixture
+def folder(made_folder: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
+    """:func:`made_folder`, from the folder that holds it and old.json (``--baseline old.json``)."""
+    monkeypatch.chdir(made_folder.parent)
+    return made_folder
+
+
+def _make_folder(tmp_path: Path) -> Path:
     designs = tmp_path / "designs"
     designs.mkdir()
     for spec in sorted(CONFIGS.glob("*.yaml")):
@@ -70,12 +83,31 @@ ARGUMENTS = {
 }
 
 
-def streamed_and_whole(folder: Path, report_format: str, arguments: list[str], tmp_path: Path) -> tuple[str, str]:
+def streamed_and_whole(folder: Path, report_format: str, arguments: list[str], tmp_path: Path,
+                       wholes: dict[tuple[str, ...], tuple[int, str]] | None = None) -> tuple[str, str]:
+    """The report of ``judge FOLDER`` to standard output (in chunks) and with ``-o`` (whole);
+    the whole one taken from ``wholes`` where these arguments were judged whole already."""
     streamed = runner.invoke(app, ["judge", str(folder), "-f", report_format, *arguments])
-    whole = runner.invoke(app, ["judge", str(folder), "-f", report_format, *arguments, "-o", str(tmp_path / "whole")])
-    assert streamed.exit_code == whole.exit_code, (streamed.output, whole.output)
+    key = (report_format, *arguments)
+    if wholes is None or key not in wholes:
+        whole = runner.invoke(app, ["judge", str(folder), "-f", report_format, *arguments, "-o", str(tmp_path / "whole")])
+        assert "Traceback" not in whole.output
+        outcome = (whole.exit_code, (tmp_path / "whole").read_text())
+        if wholes is not None:
+            wholes[key] = outcome
+    else:
+        outcome = wholes[key]
+    assert streamed.exit_code == outcome[0], (streamed.output, outcome)
     assert streamed.exit_code in (1, 2) and "Traceback" not in streamed.output
-    return streamed.stdout, (tmp_path / "whole").read_text()
+    return streamed.stdout, outcome[1]
+
+
+@pytest.fixture(scope="module")
+def wholes() -> dict[tuple[str, ...], tuple[int, str]]:
+    """The whole reports judged in this module, by format and arguments: the whole report does
+    not depend on the chunk size (it is rendered from the whole judgement), so each chunk size is
+    compared with one judgement of the folder whole, not a judgement of its own."""
+    return {}
 
 
 @pytest.mark.parametrize("size", [1, 2, 3])
@@ -83,10 +115,11 @@ def streamed_and_whole(folder: Path, report_format: str, arguments: list[str], t
 @pytest.mark.parametrize("report_format", STREAMED_FORMATS)
 def test_chunks_of_any_size_write_the_bytes_of_the_whole_report(folder: Path, tmp_path: Path, report_format: str,
                                                                 setting: str, size: int, junit_xsd: Path,
-                                                                monkeypatch: pytest.MonkeyPatch) -> None:
+                                                                monkeypatch: pytest.MonkeyPatch,
+                                                                wholes: dict[tuple[str, ...], tuple[int, str]]) -> None:
     monkeypatch.setattr(chunks, "CHUNK_SPECS", size)
     arguments = ["--fidelity", "linear", *ARGUMENTS[setting]]
-    streamed, whole = streamed_and_whole(folder, report_format, arguments, tmp_path)
+    streamed, whole = streamed_and_whole(folder, report_format, arguments, tmp_path, wholes)
     assert streamed == whole
     if report_format == "sarif":
         validate_sarif(streamed)
