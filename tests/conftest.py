@@ -65,6 +65,14 @@ def low_flow_point(**changes: object) -> OperatingConditions:
     return OperatingConditions(**values)  # type: ignore[arg-type]
 
 
+@pytest.hookimpl(trylast=True)
+def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
+    """The slow tier first, each in its order: on several test processes (pytest-xdist) the last
+    tests handed out are then short ones, so no process is left alone with a test of a minute
+    while the others have finished. Without ``slow`` tests (the fast tier) the order is unchanged."""
+    items.sort(key=lambda item: item.get_closest_marker("slow") is None)
+
+
 @pytest.fixture
 def transformer() -> Transformer:
     return prototype_transformer()

@@ -180,7 +180,7 @@ def _passing(base: tuple, path: str, values: np.ndarray, gate: float) -> tuple[n
 def _dense_reference(base: tuple, path: str, gate: float, count: int) -> tuple[str, float]:
     """What the advice should say of ``path``, from ``count`` log-spaced values over the range
     advice searches (the present value / 100 to x 100 within the field's limits, as documented):
-    ("cross", the passing end of the crossing nearest the present value in ratio, bisected on
+    ("cross", the passing end of the crossing nearest the present value in ratio, narrowed on
     pass/fail to 1e-14), ("best", the largest margin on the scan) or ("none", nan)."""
     present = float(SWEEPABLE[path].value_in(base))
     low, high = (float(end) for end in field_limits(path, float(base[0].wrap_angle_T)))
@@ -194,11 +194,12 @@ def _dense_reference(base: tuple, path: str, gate: float, count: int) -> tuple[s
         left, right = float(a[j]), float(b[j])
         left_passes = bool(passes[change[j]])
         while right / left - 1.0 > 1e-14:
-            middle = math.sqrt(left * right)
-            if bool(_passing(base, path, [middle], gate)[0][0]) == left_passes:
-                left = middle
-            else:
-                right = middle
+            # a bisection 256 values at a time (one judgement of an array, not eight of one
+            # value): the first value judged otherwise than the left end is the new right end
+            trial = np.geomspace(left, right, 257)
+            first = int(np.argmax(_passing(base, path, trial, gate)[0] != left_passes))
+            assert first > 0, (path, left, right)
+            left, right = float(trial[first - 1]), float(trial[first])
         return "cross", left if left_passes else right
     best = int(np.argmax(margin))
     return ("best", float(margin[best])) if np.isfinite(margin[best]) else ("none", math.nan)

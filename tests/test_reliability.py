@@ -482,11 +482,17 @@ def _mutants(budget: int, seed: int = 20261214) -> list[tuple[str, str]]:
     return out
 
 
+#: The fuzz run in this many parts, each every FUZZ_PARTS-th mutant of the one fixed list, so
+#: that the test processes share it (one part alone was the suite's longest test).
+FUZZ_PARTS = 4
+
+
 @pytest.mark.slow
-def test_fuzzed_configs_through_every_reporter_raise_only_documented_errors(tmp_path: Path) -> None:
+@pytest.mark.parametrize("part", range(FUZZ_PARTS))
+def test_fuzzed_configs_through_every_reporter_raise_only_documented_errors(tmp_path: Path, part: int) -> None:
     """A fixed budget of random mutations of the shipped configs (HYDROCREEP_FUZZ_BUDGET, 300
     in CI) through load (as every command reads a spec) and parse -> judge -> every reporter.
-    Any exception but a HydrocreepError fails."""
+    Any exception but a HydrocreepError fails. The parts together run every mutant once."""
     import io
     import warnings
 
@@ -505,7 +511,7 @@ def test_fuzzed_configs_through_every_reporter_raise_only_documented_errors(tmp_
     folder.mkdir()
     # the bases the shipped configs extend, so that a mutant of a child reaches the reporters
     (folder / "prototype.yaml").write_text((CONFIGS / "prototype.yaml").read_text())
-    for k, (name, text) in enumerate(_mutants(FUZZ_BUDGET)):
+    for k, (name, text) in list(enumerate(_mutants(FUZZ_BUDGET)))[part::FUZZ_PARTS]:
         path = folder / f"{k:05d}-{name}"
         path.write_text(text, encoding="utf-8", errors="surrogatepass")
         with warnings.catch_warnings():

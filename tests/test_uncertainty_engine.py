@@ -90,21 +90,27 @@ def ranks() -> list[int]:
     return [int(np.quantile(np.arange(UNITS), q, method="inverted_cdf")) + 1 for q in QUANTILES]
 
 
-@pytest.mark.slow
-def test_the_engine_quantiles_are_those_of_an_independent_integration() -> None:
-    """The margin and lowest-stable-flow quantiles of 300 units against the units' own start-ups
-    integrated by solve_ivp: the reference's r-th smallest k* lies within ``rtol`` of the
-    study's r-th quantile exactly when, of the units integrated at k (1 - rtol) fewer than r stop
-    and at k (1 + rtol) at least r do (the stop is monotone in the impulse; for the flow the other
-    way round). rtol = 3e-4 for k*: the engine's k* lies below its boundary by at most
-    MARGIN_RTOL = 1e-4 and the integration locates the speed minimum to ~1e-9; 1e-4 for the flow
-    (FLOW_RTOL = 1e-5 above the boundary, and the same integration). At 20 MPa, where every unit's
-    k* lies below its breakaway limit (2.2 and more), so that no search probes the limit itself
-    (see the next test)."""
+@pytest.fixture(scope="module")
+def study_and_units() -> tuple[object, list[Machine]]:
+    """The study of 300 units at 20 MPa, where every unit's k* lies below its breakaway limit
+    (2.2 and more), so that no search probes the limit itself (see
+    test_a_unit_that_stops_below_its_breakaway_limit_has_a_creep_margin), and its units as
+    reference machines: for the two tests below, which integrate them."""
     spec = small_spec(supply_pressure="20 MPa")
     study = uncertainty(spec, samples=UNITS, seed=SEED, fidelity="nonlinear").points[0]
-    machines = drawn_machines(spec)
     assert study.verdict_counts and sum(study.verdict_counts.values()) == UNITS
+    return study, drawn_machines(spec)
+
+
+@pytest.mark.slow
+def test_the_engine_margin_quantiles_are_those_of_an_independent_integration(
+        study_and_units: tuple[object, list[Machine]]) -> None:
+    """The margin quantiles of 300 units against the units' own start-ups integrated by
+    solve_ivp: the reference's r-th smallest k* lies within ``rtol`` of the study's r-th quantile
+    exactly when, of the units integrated at k (1 - rtol) fewer than r stop and at k (1 + rtol) at
+    least r do (the stop is monotone in the impulse). rtol = 3e-4: the engine's k* lies below its
+    boundary by at most MARGIN_RTOL = 1e-4 and the integration locates the speed minimum to ~1e-9."""
+    study, machines = study_and_units
     # k*: stops(k) when the impulse scaled by k overshoots to a stop
     rtol = 3e-4
     below_and_above = sorted({v * f for v in study.margin_quantiles.tolist() for f in (1 - rtol, 1 + rtol)})
@@ -112,8 +118,16 @@ def test_the_engine_quantiles_are_those_of_an_independent_integration() -> None:
         machines, below_and_above, lambda m, k: stops(dataclasses.replace(m, impulse_factor=k)))))
     for q, rank, value in zip(QUANTILES, ranks(), study.margin_quantiles.tolist()):
         assert stopping[value * (1 - rtol)] < rank <= stopping[value * (1 + rtol)], (q, value)
-    # the lowest stable flow: a unit runs without a stop at a flow above it, so the units that run
-    # at a flow are those whose lowest stable flow is at most that flow
+
+
+@pytest.mark.slow
+def test_the_engine_flow_quantiles_are_those_of_an_independent_integration(
+        study_and_units: tuple[object, list[Machine]]) -> None:
+    """The lowest-stable-flow quantiles of the same 300 units, as the margin's above but the
+    other way round (a unit runs without a stop at a flow above its lowest stable flow, so the
+    units that run at a flow are those whose lowest stable flow is at most that flow); rtol =
+    1e-4 (FLOW_RTOL = 1e-5 above the boundary, and the same integration)."""
+    study, machines = study_and_units
     rtol = 1e-4
     thresholds = sorted({v * f for v in study.lowest_stable_flow_quantiles.tolist() for f in (1 - rtol, 1 + rtol)})
     running = dict(zip(thresholds, count_on_each_side(
