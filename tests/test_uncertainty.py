@@ -347,11 +347,15 @@ def test_a_spec_without_tolerances_says_so() -> None:
 
 
 @pytest.mark.slow
-def test_a_scheduler_that_does_not_answer_exits_2() -> None:
+def test_a_scheduler_that_does_not_answer_exits_2(monkeypatch: pytest.MonkeyPatch) -> None:
     """The address is a port this test holds, bound and not listening (the system chose it):
     nothing can answer there, whatever else runs on the machine, and a connection to it is
-    refused at once."""
+    refused at once. Dask tries again until its timeout: 1 s here rather than the command's 10 s
+    (what is checked is the message, not how long a person waits for it)."""
     pytest.importorskip("distributed")
+    import hydrocreep.studies.cluster as cluster
+
+    monkeypatch.setattr(cluster, "_CONNECT_TIMEOUT", "1s")
     with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as held:
         held.bind(("127.0.0.1", 0))
         port = held.getsockname()[1]
