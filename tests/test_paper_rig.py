@@ -4,6 +4,7 @@ the rotor away at every rotor angle (rule ``cannot-start`` not broken)."""
 
 from __future__ import annotations
 
+import functools
 import json
 import math
 
@@ -19,7 +20,10 @@ LPM = 1e-3 / 60.0
 runner = CliRunner()
 
 
+@functools.cache
 def _judged(fidelity: str) -> tuple[int, list[dict]]:
+    """judge of the rig at ``fidelity`` in JSON: its exit code and points (judged once a
+    fidelity: the piston model's takes seconds, and two tests read it)."""
     result = runner.invoke(app, ["judge", str(RIG), "--format", "json", "--fidelity", fidelity])
     return result.exit_code, json.loads(result.stdout)["points"]
 
