@@ -81,11 +81,11 @@ def test_a_flow_with_a_throttle_and_no_flow_without_one_are_errors(tmp_path: Pat
 @pytest.mark.slow
 def test_the_lowest_stable_flow_of_a_throttle_is_its_flow_on_the_boundary(tmp_path) -> None:
     """A throttle sized so that its point lies exactly on the critical line (margin 1, found by
-    bisecting the throttle's coefficient on the margin alone) passes exactly its lowest stable flow:
+    a root search of the throttle's coefficient on the margin alone) passes exactly its lowest stable flow:
     the closed form's Q_BL of the linearised demand (Q*/2 there) is turned into the throttle's flow."""
     import json
-    import math
 
+    from scipy.optimize import brentq
     from typer.testing import CliRunner
 
     from conftest import CONFIGS
@@ -101,10 +101,9 @@ def test_the_lowest_stable_flow_of_a_throttle_is_its_flow_on_the_boundary(tmp_pa
 
     low, high = 1e-8, 3e-7   # margin rises with the throttle's flow (0.08 and 84 at the ends)
     assert point(low)["margin"] < 1 < point(high)["margin"]
-    for _ in range(40):   # the bracket's ratio 30 shrinks to 1 + 3e-12
-        middle = math.sqrt(low * high)
-        low, high = (middle, high) if point(middle)["margin"] < 1 else (low, middle)
-    boundary = point(high)
+    # the margin is continuous in the coefficient: Brent's method finds where it is 1, to 1e-12
+    # of the coefficient, in a dozen judgements where a bisection to that width took forty
+    boundary = point(brentq(lambda coefficient: point(coefficient)["margin"] - 1.0, low, high, xtol=1e-20, rtol=1e-12))
     assert boundary["margin"] == pytest.approx(1.0, abs=1e-9)
     # 1e-7: the margin is 1 to 1e-9 and Q_BL moves with it by about the same relative amount
     assert boundary["lowest_stable_flow"] == pytest.approx(boundary["load_flow"], rel=1e-7)
