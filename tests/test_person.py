@@ -4,6 +4,7 @@ show what the plate says."""
 
 from __future__ import annotations
 
+import functools
 import json
 import re
 import subprocess
@@ -32,49 +33,53 @@ def numbers_of(output: str) -> set[str]:
 SWEEP = ["sweep", PROTOTYPE, "--param", "transformer.static_friction_torque", "--range", "15..35 N*m", "--points", "7"]
 
 
-@pytest.fixture(scope="module")
-def wide() -> dict[str, str]:
-    """What judge, the sweep (a long field path, over a range where the verdict changes) and the
-    nameplate print at 250 columns, where no table is narrowed: the layout each width is held to,
-    run once for all the widths (the same command on the same files prints the same text)."""
-    commands = {"judge": ["judge", LIGHT], "sweep": SWEEP, "nameplate": ["nameplate", PROTOTYPE]}
-    return {name: runner.invoke(app, command, env={"COLUMNS": "250"}).stdout for name, command in commands.items()}
+#: The commands whose tables are compared at each width: judge, the sweep (a long field path,
+#: over a range where the verdict changes) and the nameplate.
+WIDE = {"judge": ["judge", LIGHT], "sweep": SWEEP, "nameplate": ["nameplate", PROTOTYPE]}
+
+
+@functools.cache
+def wide(name: str) -> str:
+    """What ``WIDE[name]`` prints at 250 columns, where no table is narrowed: the layout each width
+    is held to, run once for all the widths (the same command on the same files prints the same
+    text)."""
+    return runner.invoke(app, WIDE[name], env={"COLUMNS": "250"}).stdout
 
 
 @pytest.mark.parametrize("width", [40, 60, 80, 100, 120, 200])
-def test_judge_tables_never_cut_a_number_or_a_verdict(width: int, wide: dict[str, str]) -> None:
+def test_judge_tables_never_cut_a_number_or_a_verdict(width: int) -> None:
     result = runner.invoke(app, ["judge", LIGHT], env={"COLUMNS": str(width)})
     assert result.exit_code == 1
     table_lines = [line for line in result.stdout.splitlines() if line.startswith(("│", "┃", "┏", "└", "┡", "┌"))]
     assert all(len(line) <= width for line in table_lines), max(map(len, table_lines))
     assert "…" not in result.stdout
     # every number and verdict of the widest layout is still there, whole
-    assert numbers_of(wide["judge"]) <= numbers_of(result.stdout)
+    assert numbers_of(wide("judge")) <= numbers_of(result.stdout)
     for verdict in ("creeps", "stable", "no-breakaway", "FAIL", "pass"):
         assert verdict in result.stdout
 
 
 @pytest.mark.parametrize("width", [40, 60, 80, 120, 200])
-def test_sweep_tables_never_cut_a_number_or_a_verdict(width: int, wide: dict[str, str]) -> None:
+def test_sweep_tables_never_cut_a_number_or_a_verdict(width: int) -> None:
     result = runner.invoke(app, SWEEP, env={"COLUMNS": str(width)})
     assert result.exit_code == 0, result.output
     table_lines = [line for line in result.stdout.splitlines() if line.startswith(("│", "┃", "┏", "└", "┡"))]
     assert table_lines and all(len(line) <= width for line in table_lines), max(map(len, table_lines))
     assert "…" not in result.stdout
-    assert numbers_of(wide["sweep"]) <= numbers_of(result.stdout)
+    assert numbers_of(wide("sweep")) <= numbers_of(result.stdout)
     assert "creeps" in result.stdout and "stable" in result.stdout
 
 
 @pytest.mark.parametrize("width", [45, 60, 80, 120])
 @pytest.mark.slow
-def test_the_nameplate_table_never_cuts_or_wraps_a_cell(width: int, wide: dict[str, str]) -> None:
+def test_the_nameplate_table_never_cuts_or_wraps_a_cell(width: int) -> None:
     result = runner.invoke(app, ["nameplate", PROTOTYPE], env={"COLUMNS": str(width)})
     assert result.exit_code == 0, result.output
     body = result.stdout.split("per swash angle")[1]
     table_lines = [line for line in body.splitlines() if line.startswith(("│", "┃", "┏", "└", "┡"))]
     assert table_lines and all(len(line) <= width for line in table_lines), max(map(len, table_lines))
     assert "…" not in body
-    assert numbers_of(wide["nameplate"].split("per swash angle")[1]) <= numbers_of(body)
+    assert numbers_of(wide("nameplate").split("per swash angle")[1]) <= numbers_of(body)
     assert body.count("above 15.91 MPa") == 1  # a cell on one line
 
 
