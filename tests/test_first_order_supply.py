@@ -360,3 +360,13 @@ def test_a_breakaway_shift_is_refused_beside_the_spec_s_supply() -> None:
     run = next((REPO / "docs" / "rig").glob("*.csv"))
     code, text = _cli("simulate", str(SWITCH_ON), "--point", "low-flow", "--compare", str(run), "--breakaway-time", "auto")
     assert code == 2 and "supply.time_constant" in text and "leave --breakaway-time out" in " ".join(text.split()), text
+
+
+def test_the_markdown_report_gives_each_points_switch_on_as_the_text_does() -> None:
+    _, text = _cli("judge", str(SWITCH_ON))
+    _, markdown = _cli("judge", str(SWITCH_ON), "--format", "markdown")
+    assert "### Switch-on (the spec's first-order supply)" in markdown
+    sentence = "low-flow: switched on with the supply's time constant 0.03 s, it breaks away at 0.05344 s"
+    assert sentence in " ".join(text.split()) and f"BIT prototype, switched on / {sentence}" in markdown
+    _, plain = _cli("judge", str(CONFIGS / "prototype.yaml"), "--format", "markdown")
+    assert "Switch-on" not in plain

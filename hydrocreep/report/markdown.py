@@ -90,10 +90,11 @@ def _changes(report: JudgeReport) -> str:
 
 
 def _closing(report: JudgeReport) -> str:
-    """The waived rules (and by which rules their point still fails), the unused waivers and
-    what was not checked."""
+    """The waived rules (and by which rules their point still fails), the unused waivers, each
+    point's switch-on under a first-order supply and what was not checked."""
     from hydrocreep.report.adoption_text import still_fails_text, unused_waiver_text, waived_text
     from hydrocreep.report.not_checked import not_checked
+    from hydrocreep.report.switch_on import switch_on_text
 
     out: list[str] = []
     adoption = report.adoption
@@ -109,6 +110,11 @@ def _closing(report: JudgeReport) -> str:
         out += ["### Unused waivers", ""]
         out += [f"- {markdown_text(f'{u.design}: {unused_waiver_text(u)}')}" for u in adoption.unused]
         out.append("")
+    switched = [f"- {markdown_text(f'{design.loaded.spec.name} / {point.name}: {switch_on_text(found)}')}"
+                for design in report.designs
+                for point, found in zip(design.loaded.spec.operating_points, design.switch_on)]
+    if switched:
+        out += ["### Switch-on (the spec's first-order supply)", "", *switched, ""]
     sentences = not_checked(report)
     if sentences:
         out += ["### Not checked", "", *(f"- {markdown_text(sentence)}" for sentence in sentences), ""]
