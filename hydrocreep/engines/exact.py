@@ -50,7 +50,7 @@ import dataclasses
 import functools
 import itertools
 import math
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -556,33 +556,34 @@ class ResponseSignal:
         """
         scale = horizon * START_GUARD
         if self.decay != 0.0 and self.slope == 0.0:
-            return self._first_decaying_fall(horizon, scale)
+            return self._first_fall_between(self._decaying_knots_after(horizon, scale))
         extrema = self.extrema(horizon)
         knots = np.unique(np.concatenate([[scale], extrema[extrema > scale], [horizon]]))
-        values = self(knots)
-        for left, right, f_left, f_right in zip(knots[:-1], knots[1:], values[:-1], values[1:]):
-            if f_left > 0.0 and f_right <= 0.0:
-                if f_right == 0.0:
-                    return float(right)
-                return float(brentq(self.at, left, right, xtol=1e-15, rtol=4 * np.finfo(float).eps, maxiter=200))
-        return None
+        return self._first_fall_between(zip(knots, self(knots)))
 
-
-    def _first_decaying_fall(self, horizon: float, scale: float) -> float | None:
-        """:meth:`first_downward_crossing` under a first-order supply: the extrema (the zeros of
-        ``f' = -r decay exp(-r t) + y'``, bracketed by :meth:`_decaying_knots`) located one after
-        the other, up to the first fall only; a horizon of many periods costs no more."""
-        slope = self.derivative()
-        left, f_left = scale, self.at(scale)
-        extrema = (t for t in slope._roots_in_order(slope._decaying_knots(horizon)) if t > scale)
-        for right in itertools.chain(extrema, [horizon]):
-            f_right = self.at(right)
+    def _first_fall_between(self, knots: Iterable[tuple[float, float]]) -> float | None:
+        """The first fall of ``f`` from above 0 to 0 or below between consecutive ``(t, f(t))``
+        of ``knots`` (``f`` monotone between them), located by ``brentq``; None if none."""
+        pairs = iter(knots)
+        left, f_left = next(pairs)
+        for right, f_right in pairs:
             if f_left > 0.0 and f_right <= 0.0:
                 if f_right == 0.0:
                     return float(right)
                 return float(brentq(self.at, left, right, xtol=1e-15, rtol=4 * np.finfo(float).eps, maxiter=200))
             left, f_left = right, f_right
         return None
+
+
+    def _decaying_knots_after(self, horizon: float, scale: float) -> Iterator[tuple[float, float]]:
+        """``(t, f(t))`` at ``scale``, at each extremum after it and at ``horizon``, under a first-order
+        supply: the extrema (zeros of ``f' = -r decay exp(-r t) + y'``, bracketed by
+        :meth:`_decaying_knots`) located one after the other as they are asked for, so that a search
+        stopping at the first fall locates no more of a horizon of many periods."""
+        slope = self.derivative()
+        extrema = (t for t in slope._roots_in_order(slope._decaying_knots(horizon)) if t > scale)
+        for t in itertools.chain([scale], extrema, [horizon]):
+            yield t, self.at(t)
 
 
 @dataclass(frozen=True, slots=True)
@@ -797,9 +798,7 @@ def _rising_void(s: SlideSystem, start: float, volume: float) -> ExponentialSum:
 
 def _rising_deficit(s: SlideSystem, start: float) -> ExponentialSum:
     """``Q - omega b/2pi`` [m^3/s] while held under a first-order supply: what the rotor's delivery lacks."""
-    omega, per_radian = held_speed_sum(s, start), s.b / TWO_PI
-    return ExponentialSum((s.held_demand - per_radian * omega.poly[0], *(-per_radian * c for c in omega.poly[1:])),
-                          tuple(-per_radian * a for a in omega.amplitudes), omega.rates)
+    return held_speed_sum(s, start).affine(-s.b / TWO_PI, s.held_demand)
 
 
 def _restart_gap(s: SlideSystem) -> float:
@@ -1536,7 +1535,7 @@ def simulate_stick_slip(system: SlideSystem, duration: float, cavitation: Cavita
         raise InputError("a first-order supply starts a machine at rest: it is simulated from rest, without load changes")
     pending = _breakpoints(system.load_flow, steps)
     speed, pressure = (0.0, 0.0) if from_rest else _start_state(system, steady_start)
-    point = first = system
+    point = system
     lag = system.supply_lag   # P_set - P_A at t = 0, while it is not 0 to rounding
     run = _Run(duration, cavitation)
     t, kind, volume = 0.0, _rest_kind(system, cavitation) if from_rest else SLIDE, 0.0
@@ -1551,7 +1550,7 @@ def simulate_stick_slip(system: SlideSystem, duration: float, cavitation: Cavita
         if ramp is not None and t > ramp[0]:   # a phase inside a ramp starts from the demand then
             system = dataclasses.replace(system, load_flow=ramp[1] + ramp[2] * (t - ramp[0]))
         if lag != 0.0:   # each phase starts from the supply's lag then, until P_A rounds to its set value
-            system = first.later(lag, t)
+            system = point.later(lag, t)
             lag = lag if system.supply_lag != 0.0 else 0.0
         if t >= duration:
             break

@@ -89,6 +89,41 @@ class ExponentialSum:
         poly = tuple(k * c for k, c in enumerate(self.poly) if k) or (0.0,)
         return ExponentialSum(poly, tuple(-r * a for a, r in zip(self.amplitudes, self.rates)), self.rates)
 
+    def integral(self) -> ExponentialSum:
+        """``int_0^t f``, a sum of the same kind (``int_0^t a exp(-r u) du = a/r - (a/r) exp(-r t)``).
+
+        Returns
+        -------
+        integral : ExponentialSum
+            in the sum's unit times seconds
+        """
+        decays = [(a / r, r) for a, r in zip(self.amplitudes, self.rates)]
+        poly = (sum(c for c, _ in decays), *(c / (k + 1) for k, c in enumerate(self.poly)))
+        return ExponentialSum(poly, tuple(-c for c, _ in decays), self.rates)
+
+    def affine(self, factor: float, constant: float = 0.0, linear: float = 0.0) -> ExponentialSum:
+        """``constant + linear t + factor f(t)``, a sum of the same kind.
+
+        Parameters
+        ----------
+        factor
+            the factor on f, [-] or a unit's ratio
+        constant, linear
+            the terms added, in the result's unit and per second
+
+        Returns
+        -------
+        sum : ExponentialSum
+            the new sum
+        """
+        poly = [factor * c for c in self.poly]
+        poly[0] = constant + poly[0]
+        if linear != 0.0:
+            if len(poly) == 1:
+                poly.append(0.0)
+            poly[1] = linear + poly[1]
+        return ExponentialSum(tuple(poly), tuple(factor * a for a in self.amplitudes), self.rates)
+
     def _trimmed(self) -> ExponentialSum:
         """The same function with zero terms left out."""
         poly = list(self.poly)

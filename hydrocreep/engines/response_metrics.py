@@ -23,7 +23,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hydrocreep.engines import rising_supply
 from hydrocreep.engines.exact import (
     CAVITY,
     CLAMP,
@@ -71,8 +70,7 @@ def _knots(signal: ResponseSignal, length: float) -> np.ndarray:
 def _held_speed_integral(phase: Phase, length: float) -> float:
     """int omega over a clamp or cavity phase: J omega' = K - D omega from omega_s [rad]."""
     if phase.system.supply_lag != 0.0:   # under a first-order supply: the sum's own integral
-        speed = held_speed_sum(phase.system, phase.speed)
-        return rising_supply.void_volume(speed, 0.0, 0.0, -1.0)(length)   # 0 + 0 tau + int omega
+        return held_speed_sum(phase.system, phase.speed).integral()(length)
     K, D, J = phase.system.held_torques
     if D == 0.0:
         return phase.speed * length + K * length * length / (2.0 * J)

@@ -98,15 +98,7 @@ def void_volume(speed: ExponentialSum, volume: float, demand: float, per_radian:
     V_c : ExponentialSum
         the void, [m^3]
     """
-    poly = [0.0, *speed.poly]
-    for k in range(1, len(poly)):
-        poly[k] /= k
-    constant = sum(a / r for a, r in zip(speed.amplitudes, speed.rates))   # int_0 of a exp(-r u) = a/r (1 - exp(-r tau))
-    poly[0] = constant
-    integral = ExponentialSum(tuple(poly), tuple(-a / r for a, r in zip(speed.amplitudes, speed.rates)), speed.rates)
-    terms = [volume - per_radian * integral.poly[0], demand - per_radian * integral.poly[1],
-             *(-per_radian * c for c in integral.poly[2:])]
-    return ExponentialSum(tuple(terms), tuple(-per_radian * a for a in integral.amplitudes), integral.rates)
+    return speed.integral().affine(-per_radian, volume, demand)
 
 
 def first_return(f: ExponentialSum, start: float, slope: float) -> float:
