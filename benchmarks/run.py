@@ -403,6 +403,53 @@ def study_fidelities(repeat: int) -> list[tuple[str, str]]:
             for name in studies]
 
 
+_SMOOTH_PROBE = """
+import resource, runpy, sys, time
+import hydrocreep.engines.smoothness as smoothness
+real, spent = smoothness.smooth_running, []
+def timed(*arguments, **options):
+    start = time.process_time()
+    try:
+        return real(*arguments, **options)
+    finally:
+        spent.append(time.process_time() - start)
+smoothness.smooth_running = timed
+sys.argv = ['hydrocreep'] + sys.argv[1:]
+try:
+    runpy.run_module('hydrocreep', run_name='__main__')
+except SystemExit:
+    pass
+sys.stderr.write('\\nsmooth %r\\n' % sum(spent))
+"""
+
+
+def smooth_running(repeat: int) -> list[tuple[str, str]]:
+    """The nameplate's running-smoothness rating (the discrete pistons' periodic orbit at each
+    flow its search tries, at 21 conditions of the rated range) against a ``judge`` of the same
+    spec, CPU, the runs taken in turn: the rating's own CPU read inside ``nameplate`` (a probe
+    that times :func:`hydrocreep.engines.smoothness.smooth_running`, its lazy imports included),
+    and the whole ``nameplate`` beside it."""
+    command = _hydrocreep()
+    judge, plate, smooth = [], [], []
+    for _ in range(repeat + 1):   # the first round warms the file cache
+        before = resource.getrusage(resource.RUSAGE_CHILDREN)
+        subprocess.run([*command, "judge", "configs/prototype.yaml", "--format", "json"], cwd=REPO,
+                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=False)
+        middle = resource.getrusage(resource.RUSAGE_CHILDREN)
+        probe = subprocess.run([sys.executable, "-c", _SMOOTH_PROBE, "nameplate", "configs/prototype.yaml", "--format",
+                                "json"], cwd=REPO, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, check=False)
+        after = resource.getrusage(resource.RUSAGE_CHILDREN)
+        judge.append(middle.ru_utime + middle.ru_stime - before.ru_utime - before.ru_stime)
+        plate.append(after.ru_utime + after.ru_stime - middle.ru_utime - middle.ru_stime)
+        smooth.append(float(probe.stderr.rsplit("smooth ", 1)[1]))
+    j, p, s = (statistics.median(values[1:]) for values in (judge, plate, smooth))
+    name = (f"the smooth-running rating of `nameplate configs/prototype.yaml` (21 conditions) / `judge` of the same "
+            f"spec, CPU, medians of {repeat} runs taken in turn (goal: within 1.5x)")
+    return [(name, f"{s:.3f} s / {j:.3f} s = {s / j:.2f}x"),
+            ("the whole `nameplate configs/prototype.yaml` / `judge` of the same spec, CPU (the same runs)",
+             f"{p:.3f} s / {j:.3f} s = {p / j:.2f}x")]
+
+
 def creep_probability(repeat: int, samples: int) -> list[tuple[str, str]]:
     """The closed form over toleranced draws, in process (the issue's goal: 10^6 draws of one
     point under 1 s), against the same draws judged one at a time in a loop of scalar calls."""
@@ -663,6 +710,7 @@ SECTIONS: dict[str, Callable[[bool], list[tuple[str, str]]]] = {
     "folder-memory": folder_memory,
     "default-fidelity": lambda quick: nonlinear_against_linear(3 if quick else 7),
     "pistons": lambda quick: pistons(3, quick),
+    "smooth-running": lambda quick: smooth_running(3 if quick else 5),
 }
 
 
@@ -689,6 +737,7 @@ def main() -> None:
     rows += rig_fit(1 if quick else 3)
     rows += nonlinear_against_linear(3 if quick else 7)
     rows += study_fidelities(3 if quick else 5)
+    rows += smooth_running(3 if quick else 5)
     rows += creep_probability(3 if quick else 5, 10**5 if quick else 10**6)
     rows += creep_probability_fidelity(1 if quick else 3, 10**4 if quick else 10**6)
     rows += creep_probability_memory(30_000 if quick else 300_000)

@@ -318,35 +318,6 @@ def test_the_advice_is_the_dense_scan_s_on_many_random_points() -> None:
     _check_against_dense(60, 11, 8001)
 
 
-def test_the_bounded_maximum_is_scipy_s() -> None:
-    """advice's Brent bounded search on arrays against scipy.optimize.minimize_scalar (bounded,
-    the same fminbound iteration) element by element: 300 smooth one-peak functions, some peaking
-    outside their interval: the same iteration, so the same place to the bit (scipy's on the
-    variable shifted to the interval's middle, as the array version takes it) and the same maximum."""
-    from scipy.optimize import minimize_scalar
-
-    from hydrocreep.studies.advice import _bounded_maximum
-
-    rng = np.random.default_rng(8)
-    peak, curvature, skew = rng.uniform(-1.0, 1.0, 300), rng.uniform(0.5, 20.0, 300), rng.uniform(-2.0, 2.0, 300)
-    low, high = rng.uniform(-1.5, -0.3, 300), rng.uniform(0.3, 1.5, 300)
-
-    def f(x: np.ndarray, rows: np.ndarray) -> np.ndarray:
-        return -curvature[rows] * (x - peak[rows]) ** 2 + skew[rows] * (x - peak[rows]) ** 3 * 0.1
-
-    def on_arrays(x: np.ndarray, where: np.ndarray) -> np.ndarray:
-        return np.where(where, f(x, np.arange(300)), np.nan)
-
-    x, value = _bounded_maximum(on_arrays, low, high, np.ones(300, dtype=bool), 1e-8, 80)
-    for k in range(300):
-        centre = 0.5 * (low[k] + high[k])
-        found = minimize_scalar(lambda y, k=k, centre=centre: -float(f(np.array([y + centre]), np.array([k]))[0]),
-                                bounds=(low[k] - centre, high[k] - centre), method="bounded",
-                                options={"xatol": 1e-8})
-        assert x[k] == found.x + centre
-        assert value[k] == -found.fun
-
-
 @pytest.mark.parametrize("arguments, advised", [(["-f", "csv"], False), (["-f", "markdown"], False),
                                                 (["-f", "csv", "--report", "json=-"], True), (["-f", "json"], True),
                                                 (["-f", "junit"], True), ([], True)])

@@ -253,3 +253,111 @@ def test_the_plates_smooth_flow_is_the_worst_over_the_rated_range() -> None:
     corners = [flow(math.radians(d), P) for d in (10.0, 80.0) for P in (8e6, 21e6)]
     assert max(dense + corners) <= plate.flow * (1 + 1e-4)
     assert plate.flow > max(corners)   # the refinement found more than the corners give
+
+
+def _reference_orbit(machine: Machine) -> tuple[float, float, float, float]:
+    """The pistons' periodic orbit at ``machine``'s point, written here from Eq. 12 and Eq. 10
+    over the rotor angle (d/dphi = (d/dt)/omega; the averaged displacements of Eq. 1 in the
+    viscous and leakage terms, each piston's in the pressure and Coulomb terms, as the paper's
+    model takes them), integrated by scipy's solve_ivp (DOP853, rtol 1e-12) segment by segment
+    between the piston-port transitions (found by bisection on which pistons face each port),
+    its fixed point by scipy.optimize.fsolve, its extremes as events of the acceleration.
+    The pistons' displacements are hydrocreep.model.pistons' (the geometry, tested on its own);
+    nothing else of the code under test is used. Returns (ripple, mean speed, omega at 0, P_B at 0)."""
+    from scipy.integrate import solve_ivp
+    from scipy.optimize import fsolve
+
+    from hydrocreep.engines.numerical import piston_layout
+    from hydrocreep.model.pistons import piston_displacements
+
+    transformer, _, conditions = machine.inputs()
+    layout = piston_layout(transformer, conditions.swash_angle)
+    period = TWO_PI / 9   # a piston pitch: the pistons are alike, so the pattern repeats after it
+    a, b = machine.displacements
+    viscous, leak = machine.C_d * machine.mu * (a + b) / TWO_PI, machine.C_s * b / (TWO_PI * machine.mu)
+
+    def facing(phi: float) -> tuple[float, float]:
+        D_A, D_B = piston_displacements(layout, phi, facing_at=phi)
+        return float(D_A), float(D_B)
+
+    def changes(x: float, y: float) -> bool:
+        return facing(x) != tuple(float(v) for v in piston_displacements(layout, x, facing_at=y))
+
+    grid = np.linspace(0.0, period, 4001)
+    cuts = []
+    for x, y in itertools.pairwise(grid):
+        if changes(x, y):
+            low, high = x, y
+            for _ in range(60):
+                middle = 0.5 * (low + high)
+                low, high = (middle, high) if not changes(x, middle) else (low, middle)
+            cuts.append(high)
+    edges = [0.0, *cuts, period]
+
+    def sweep(start: np.ndarray, events: bool) -> tuple[np.ndarray, list[float]]:
+        y, speeds = np.array([*start, 0.0]), [float(start[0])]
+        for lo, hi in itertools.pairwise(edges):
+            inside = 0.5 * (lo + hi)
+
+            def rates(phi: float, v: np.ndarray, inside: float = inside) -> list[float]:
+                D_A, D_B = (float(d) for d in piston_displacements(layout, phi, facing_at=inside))
+                omega, P_B = v[0], v[1]
+                torque = (machine.P_A * D_A * (1 - machine.C_f) - P_B * D_B * (1 + machine.C_f) - viscous * omega)
+                flow = omega * D_B - leak * P_B - machine.Q_B
+                return [torque / machine.J / omega, flow / (machine.beta * machine.V0) / omega, 1.0 / omega]
+
+            def extremum(phi: float, v: np.ndarray) -> float:
+                return rates(phi, v)[0]
+
+            run = solve_ivp(rates, (lo, hi), y, method="DOP853", rtol=1e-12, atol=[1e-12, 1e-6, 1e-15],
+                            events=[extremum] if events else None)
+            y = run.y[:, -1]
+            if events:
+                speeds += [float(s[0]) for s in run.y_events[0]] + [float(y[0])]
+        return y, speeds
+
+    omega_0, P_0 = machine.steady(machine.Q_B)
+    scale = np.array([omega_0, P_0])
+    x = fsolve(lambda u: (sweep(u * scale, False)[0][:2] - u * scale) / scale, [1.0, 1.0], xtol=1e-13) * scale
+    end, speeds = sweep(x, True)
+    mean = period / end[2]
+    return (max(speeds) - min(speeds)) / mean, mean, float(x[0]), float(x[1])
+
+
+@pytest.mark.parametrize("machine", [Machine(), Machine(Q_B=40 / 60000), Machine(delta=math.radians(60), P_A=18e6),
+                                     Machine(J=0.002, Q_B=35 / 60000)],
+                         ids=["low-flow", "rated", "60deg-18MPa", "light-rotor"])
+def test_the_orbit_agrees_with_an_independent_shooting(machine: Machine) -> None:
+    """The Newton shooting (with the period map's Jacobian from the sensitivity integrated along
+    each sweep) lands on the orbit an independent shooting finds (_reference_orbit): the state at
+    angle 0 and the mean speed to 1e-9 relative (the shooting converges to 1e-9 of the state,
+    both integrations are far tighter; they agree to 1e-10), the ripple, a difference of 3-30 % of
+    the speed, to 1e-8."""
+    found, _ = _ripple(machine)
+    assert found.exists, found.reason
+    ripple, mean, omega, P_B = _reference_orbit(machine)
+    assert found.start[0] == pytest.approx(omega, rel=1e-9) and found.start[1] == pytest.approx(P_B, rel=1e-9)
+    assert found.mean_speed == pytest.approx(mean, rel=1e-9)
+    assert found.speed_ripple == pytest.approx(ripple, rel=1e-8)
+
+
+def test_the_slide_partials_are_those_of_the_slide_rates() -> None:
+    """NumericalModel.slide_partials, the Jacobian the shooting's sensitivity integrates, against
+    central differences of slide_rates itself at the prototype's pistons: the rates are affine in
+    (omega, P_B) at a fixed angle, so the differences are exact but for rounding (1e-7 relative
+    with steps of 1e-3 of the state)."""
+    from hydrocreep.engines.exact import SlideSystem
+    from hydrocreep.engines.numerical import NumericalModel, piston_layout
+
+    transformer, fluid, conditions = Machine().inputs()
+    system = SlideSystem.from_design(transformer, fluid, conditions)
+    model = NumericalModel(system, piston_layout(transformer, conditions.swash_angle))
+    omega, P_B = system.steady_speed, float(system.pressure_for(system.steady_speed, 0.0))
+    for phi in (0.01, 0.2, 0.5, 1.3):
+        h_omega, h_P = 1e-3 * omega, 1e-3 * P_B
+        rates = [[(model.slide_rates(phi, omega + h_omega, P_B, 0.0)[k] - model.slide_rates(phi, omega - h_omega, P_B, 0.0)[k])
+                  / (2 * h_omega),
+                  (model.slide_rates(phi, omega, P_B + h_P, 0.0)[k] - model.slide_rates(phi, omega, P_B - h_P, 0.0)[k])
+                  / (2 * h_P)] for k in (1, 2)]
+        a_omega, a_P, p_omega, p_P = model.slide_partials(phi)
+        assert [a_omega, a_P, p_omega, p_P] == pytest.approx([*rates[0], *rates[1]], rel=1e-7)

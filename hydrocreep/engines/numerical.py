@@ -500,6 +500,35 @@ class NumericalModel:
         torque = P_A * D_A - P_B * D_B - self.friction_torque(omega, D_A, D_B, P_B, P_A)
         return [omega, torque / s.rotor_inertia, (omega * D_B - self.leak * P_B - self.demand(P_B, t)) / self.beta_V0]
 
+    def slide_partials(self, phi: float) -> tuple[float, float, float, float]:
+        """The partial derivatives of :meth:`slide_rates`' ``(domega/dt, dP_B/dt)`` with respect to
+        ``(omega, P_B)`` at the rotor angle ``phi`` [rad], for Coulomb friction, a constant flow
+        load and a constant supply (the running-smoothness orbit's model): Eq. 12 and Eq. 10 are
+        affine in the state there, so the partials depend on the angle alone (through D_B).
+
+        Parameters
+        ----------
+        phi
+            rotor angle, [rad]
+
+        Returns
+        -------
+        a_omega : float
+            d(domega/dt)/domega: minus the viscous torque per speed (Eq. 5) over J, [1/s]
+        a_P : float
+            d(domega/dt)/dP_B: minus (1 + C_f) D_B / J (Eq. 12 with Eq. 4), [rad/(s^2*Pa)]
+        p_omega : float
+            d(dP_B/dt)/domega: D_B / (beta V_0) (Eq. 10), [Pa/rad]
+        p_P : float
+            d(dP_B/dt)/dP_B: minus the leakage per pressure over beta V_0 (Eq. 10), [1/s]
+        """
+        if self.friction.model != "coulomb" or self.load.model != "flow" or self.supply is not None:
+            raise ValueError("the partials are of Coulomb friction, a flow load and a constant supply")
+        s = self.system
+        _, D_B = self.ports(phi)
+        return (-self.viscous / s.rotor_inertia, -(1.0 + s.mechanical_loss) * D_B / s.rotor_inertia,
+                D_B / self.beta_V0, -self.leak / self.beta_V0)
+
     def held_rates(self, phi: float, omega: float, t: float, cavity: bool = False) -> list[float]:
         """(dphi/dt, domega/dt) while P_B is held at the cavitation floor (clamp or cavity: Eq. 12 at
         P_B = 0, or at -P_T under a back pressure), and

@@ -143,6 +143,22 @@ class _Orbit:
         _, acceleration, pressure_rate = self.model.slide_rates(phi, omega, y[1], 0.0)
         return [acceleration / omega, pressure_rate / omega, 1.0 / omega]
 
+    def variational_rates(self, phi: float, y: Sequence[float]) -> list[float]:
+        """:meth:`rates` and those of the sensitivity ``S = d(omega, P_B)/d(omega_0, P_B0)`` of the
+        state to its start, ``dS/dphi = F S`` with ``F`` the Jacobian of the rates per radian
+        (``a/omega`` and ``p/omega``, ``a`` and ``p`` the rates per second of Eq. 12 and 10,
+        differentiated by :meth:`~hydrocreep.engines.numerical.NumericalModel.slide_partials`);
+        ``y = (omega, P_B, t, S_11, S_21, S_12, S_22)``, S by columns."""
+        omega, P_B = y[0], y[1]
+        _, a, p = self.model.slide_rates(phi, omega, P_B, 0.0)
+        a_omega, a_P, p_omega, p_P = self.model.slide_partials(phi)
+        inverse = 1.0 / omega
+        f_omega, f_P = (a_omega - a * inverse) * inverse, a_P * inverse
+        g_omega, g_P = (p_omega - p * inverse) * inverse, p_P * inverse
+        s11, s21, s12, s22 = y[3], y[4], y[5], y[6]
+        return [a * inverse, p * inverse, inverse, f_omega * s11 + f_P * s21, g_omega * s11 + g_P * s21,
+                f_omega * s12 + f_P * s22, g_omega * s12 + g_P * s22]
+
     def boundaries(self, start: float, end: float) -> list[float]:
         """The piston-port transitions in ``(start, end)`` and ``end`` [rad]: the integration
         restarts at each, so that no step straddles a jump of the displacements."""
@@ -154,9 +170,16 @@ class _Orbit:
 
     def sweep(self, start: float, end: float, y0: Sequence[float], extrema: bool) -> tuple[list[float], list[float]]:
         """Integrate from ``start`` to ``end`` [rad]; the end state and, with ``extrema``, the
-        speed at every candidate extremum (each transition and each zero of the torque).
+        speed at every candidate extremum (each transition and each zero of the torque). A start
+        of seven states carries the sensitivity along (:meth:`variational_rates`), left out of
+        the step's error control (it serves Newton's steps, which the residual itself checks).
         Raises :class:`_NoOrbit` where the rotor stops, P_B reaches 0 or the integration fails."""
         y = [float(v) for v in y0]
+        if not (y[0] > self.floor and y[1] > 0.0):
+            raise _NoOrbit(_STOPS if y[1] > 0.0 else _CAVITATES)
+        variational = len(y) == 7
+        rates = self.variational_rates if variational else self.rates
+        atol = [1e-9 * self.system.steady_speed, 1e-3, 1e-12] + [math.inf] * (4 if variational else 0)
         speeds = [y[0]]
         phi = start
         for edge in self.boundaries(start, end):
@@ -168,15 +191,13 @@ class _Orbit:
                 events: list[Event] = [(lambda _, v: v[0] - self.floor, -1), (lambda _, v: v[1], -1)]
                 if extrema:
                     events.append((lambda p, v: self.acceleration(p, v[0], v[1]), direction))
-                solution = solve(self.rates, phi, y, edge, rtol=RTOL, atol=[1e-9 * self.system.steady_speed, 1e-3, 1e-12],
-                                 events=events)
+                solution = solve(rates, phi, y, edge, rtol=RTOL, atol=atol, events=events)
                 if solution.status == -1:
                     raise _NoOrbit(f"the integration over the rotor angle failed: {solution.message}")
                 if solution.event == 0:
-                    raise _NoOrbit(f"the rotor stops within the revolution (its speed falls below {STOP_FRACTION:.1%} "
-                                   "of the averaged steady speed): it runs in stick-slip there, with no smooth orbit")
+                    raise _NoOrbit(_STOPS)
                 if solution.event == 1:
-                    raise _NoOrbit("the load pressure P_B would fall to 0 (cavitation) within the revolution")
+                    raise _NoOrbit(_CAVITATES)
                 phi, y = solution.t_final, solution.y_final
                 speeds.append(y[0])
                 if solution.event is None:
@@ -190,38 +211,86 @@ class _NoOrbit(Exception):
     """The slide over the angle cannot continue: no smooth periodic orbit there."""
 
 
-def _shoot(orbit: _Orbit, period: float, guess: tuple[float, float]) -> tuple[tuple[float, float], int, str]:
-    """The orbit's state at angle 0 by Newton's method on the period map (scipy.optimize.root,
-    Powell's hybrid method with a finite-difference Jacobian), in units of the averaged steady
-    state; the count of map evaluations and a reason where it failed ("" where not)."""
-    from scipy.optimize import root
+_STOPS = (f"the rotor stops within the revolution (its speed falls below {STOP_FRACTION:.1%} of the averaged steady "
+          "speed): it runs in stick-slip there, with no smooth orbit")
+_CAVITATES = "the load pressure P_B would fall to 0 (cavitation) within the revolution"
 
+
+#: The residual (in units of the guess) below which one more Newton step is taken to converge:
+#: the next sweep carries no sensitivity (the step after it, if any, reuses the Jacobian) and
+#: finds the speed's extrema, so that it is the orbit's own sweep. The shipped designs converge
+#: quadratically, from 1e-5 to 1e-10 or below.
+NEAR_RESIDUAL = 3e-5
+#: The most halvings of one Newton step whose sweep cannot go round (the rotor stops, P_B
+#: cavitates): after them, a step of 1/64 of Newton's from a state that went round still
+#: cannot, and the shooting ends with that reason.
+MAX_HALVINGS = 6
+
+
+@dataclass(frozen=True)
+class _Shot:
+    """The shooting's outcome: the orbit's start ``(omega [rad/s], P_B [Pa])`` at angle 0, the
+    state ``(omega, P_B, t)`` one period on, the speeds at the candidate extrema [rad/s], the
+    count of sweeps, and a reason where there is no orbit ("" where there is)."""
+
+    start: tuple[float, float]
+    end: Sequence[float]
+    speeds: Sequence[float]
+    evaluations: int
+    reason: str = ""
+
+
+def _shoot(orbit: _Orbit, period: float, guess: tuple[float, float]) -> _Shot:
+    """The orbit by Newton's method on the period map ``x -> map(x) - x``, its Jacobian
+    ``S - I`` from the sensitivity integrated along the sweep (:meth:`_Orbit.variational_rates`),
+    a step halved where its sweep cannot go round; converged where the residual, in units of
+    the guess, is within :data:`PERIODIC_TOLERANCE`. Below :data:`NEAR_RESIDUAL` the sweeps
+    carry no sensitivity and find the extrema: the one that converges is the orbit's.
+
+    Written out rather than ``scipy.optimize.root``: its methods take the Jacobian as a
+    function of the point, apart from the residual, so each step would integrate the period
+    twice (measured on the shipped designs: Powell's hybrid method with differences took 8-16
+    sweeps an orbit, this takes 2-4 from a nearby orbit)."""
     scale = (abs(guess[0]), max(abs(guess[1]), 1.0))
-    calls = [0]
-    failure: list[str] = []
-
-    def residual(x: Sequence[float]) -> list[float]:
-        calls[0] += 1
-        start = [x[0] * scale[0], x[1] * scale[1], 0.0]
+    x, step, jacobian, near, evaluation, halvings = guess, (0.0, 0.0), (1.0, 0.0, 0.0, 1.0), False, 0, 0
+    while evaluation < MAX_MAP_EVALUATIONS:
+        evaluation += 1
         try:
-            end, _ = orbit.sweep(0.0, period, start, extrema=False)
+            end, speeds = orbit.sweep(0.0, period, [x[0], x[1], 0.0, *(() if near else (1.0, 0.0, 0.0, 1.0))], near)
         except _NoOrbit as why:
-            failure.append(str(why))
-            return [1e3, 1e3]   # far from a fixed point: the method steps back
-        return [(end[0] - start[0]) / scale[0], (end[1] - start[1]) / scale[1]]
+            halvings += 1
+            if step == (0.0, 0.0) or halvings > MAX_HALVINGS:   # no start near the last that goes round
+                return _Shot(x, (), (), evaluation, str(why))
+            step = (0.5 * step[0], 0.5 * step[1])
+            x = (x[0] + step[0], x[1] + step[1])   # halfway back to where the step started
+            continue
+        halvings = 0
+        residual = (end[0] - x[0], end[1] - x[1])
+        size = max(abs(residual[0]) / scale[0], abs(residual[1]) / scale[1])
+        if size <= PERIODIC_TOLERANCE:
+            if not near:   # converged on a sweep without the extrema
+                end, speeds = orbit.sweep(0.0, period, [*x, 0.0], extrema=True)
+                evaluation += 1
+            return _Shot(x, end, speeds, evaluation)
+        if not near:
+            jacobian = (end[3] - 1.0, end[4], end[5], end[6] - 1.0)
+        near = size <= NEAR_RESIDUAL
+        step = _solved(jacobian, residual)
+        if not all(map(math.isfinite, step)):
+            return _Shot(x, (), (), evaluation, "the period map's Jacobian is singular: the shooting cannot step")
+        x = (x[0] - step[0], x[1] - step[1])
+    return _Shot(x, (), (), evaluation,
+                 f"the shooting did not converge within {MAX_MAP_EVALUATIONS} evaluations of the period map")
 
-    found = root(residual, [guess[0] / scale[0], guess[1] / scale[1]], method="hybr",
-                 options={"xtol": PERIODIC_TOLERANCE, "maxfev": MAX_MAP_EVALUATIONS})
-    x = (float(found.x[0] * scale[0]), float(found.x[1] * scale[1]))
-    if found.success and max(abs(r) for r in found.fun) <= 10 * PERIODIC_TOLERANCE:
-        return x, calls[0], ""
-    try:   # why: the state it ended at cannot go round (the rotor stops, P_B cavitates), or no convergence
-        orbit.sweep(0.0, period, [*x, 0.0], extrema=False)
-    except _NoOrbit as why:
-        return x, calls[0] + 1, str(why)
-    trials = f" (on the way: {failure[-1]})" if failure else ""
-    return x, calls[0] + 1, (f"the shooting did not converge within {MAX_MAP_EVALUATIONS} evaluations of the period "
-                             f"map{trials}")
+
+def _solved(jacobian: tuple[float, float, float, float], residual: tuple[float, float]) -> tuple[float, float]:
+    """``d`` with ``jacobian d = residual``, the Jacobian ``(j_11, j_21, j_12, j_22)`` by columns
+    (Cramer's rule; NaN or infinite where it is singular)."""
+    j11, j21, j12, j22 = jacobian
+    determinant = j11 * j22 - j12 * j21
+    if not determinant:
+        return (math.nan, math.nan)
+    return ((j22 * residual[0] - j12 * residual[1]) / determinant, (j11 * residual[1] - j21 * residual[0]) / determinant)
 
 
 def steady_ripple(system: SlideSystem, layout: PistonLayout, guess: tuple[float, float] | None = None) -> SteadyRipple:
@@ -249,21 +318,16 @@ def steady_ripple(system: SlideSystem, layout: PistonLayout, guess: tuple[float,
     omega_0 = system.steady_speed
     if not omega_0 > 0:
         return _none("the point has no steady running (its averaged steady speed, Eq. 17, is not positive)", period, 0)
-    orbit = _Orbit(system, layout)
-    start, calls, reason = _shoot(orbit, period, guess or (omega_0, float(system.pressure_for(omega_0, 0.0))))
-    if reason:
-        return _none(reason, period, calls)
-    try:
-        end, speeds = orbit.sweep(0.0, period, [*start, 0.0], extrema=True)
-    except _NoOrbit as why:
-        return _none(str(why), period, calls)
+    shot = _shoot(_Orbit(system, layout), period, guess or (omega_0, float(system.pressure_for(omega_0, 0.0))))
+    if shot.reason:
+        return _none(shot.reason, period, shot.evaluations)
+    start, end = shot.start, shot.end
     # the orbit repeats every period, a whole number of which make the revolution: its
     # extremes and its time average over the revolution are those over one period
     periodicity = max(abs(end[0] - start[0]) / abs(start[0]), abs(end[1] - start[1]) / max(abs(start[1]), 1.0))
     mean = period / end[2]
-    high, low = max(speeds), min(speeds)
-    return SteadyRipple((high - low) / mean, mean, low, high, period, start, periodicity, calls + 1)
-
+    high, low = max(shot.speeds), min(shot.speeds)
+    return SteadyRipple((high - low) / mean, mean, low, high, period, start, periodicity, shot.evaluations)
 
 
 #: The flows of the scan for the lowest smooth flow: the top flow halved this many times.
@@ -292,8 +356,11 @@ class SmoothFlow:
 def lowest_smooth_flow(ripple_at: Callable[[float], SteadyRipple], limit: float, top: float) -> SmoothFlow:
     """Scan down from ``top`` by halving to the first flow whose ripple exceeds ``limit`` (or has
     no smooth orbit), then locate the crossing in that bracket by Brent's method on
-    ``ripple(Q) - limit``; a bracket whose low end has no orbit is first narrowed by bisection
-    to a flow with an orbit above the limit.
+    ``ln(ripple/limit)`` over ``ln Q``, to ``FLOW_XTOL * top`` in Q; a bracket whose low end has
+    no orbit is first narrowed by bisection to a flow with an orbit above the limit. The ripple
+    falls about as the inverse square of the flow (on the shipped designs, 0.035 at 40 L/min
+    and 0.144 at 20), so in logarithms the function is nearly straight and the interpolation
+    lands in two or three steps, where on ``ripple - limit`` it took five to seven.
 
     Parameters
     ----------
@@ -348,16 +415,19 @@ def lowest_smooth_flow(ripple_at: Callable[[float], SteadyRipple], limit: float,
         return SmoothFlow(math.nan, limit, top, _falling(within), None,
                           f"the ripple stays within the limit down to where the smooth orbit ends: {low_found.reason}")
 
-    def excess(flow: float) -> float:
-        found = ripple_of(flow)
+    ends = {math.log(low): low, math.log(high): high}   # the flows evaluated, as they were
+
+    def excess(log_flow: float) -> float:
+        found = ripple_of(ends.get(log_flow, math.exp(log_flow)))
         if not found.exists:
             raise _NoOrbit(found.reason)
-        return found.speed_ripple - limit
+        return math.log(max(found.speed_ripple, 1e-300) / limit)
 
-    try:
-        flow = brentq(excess, low, high, xtol=FLOW_XTOL * top)
+    try:   # in ln Q, a width of FLOW_XTOL * top / high is at most FLOW_XTOL * top in Q
+        log_flow = brentq(excess, math.log(low), math.log(high), xtol=FLOW_XTOL * top / high)
     except (_NoOrbit, LimitError) as why:
         return SmoothFlow(math.nan, limit, top, _falling(within), None, f"within the bracket of the limit: {why}")
+    flow = ends.get(log_flow, math.exp(log_flow))
     return SmoothFlow(flow, limit, top, _falling(within), ripple_of(flow))
 
 
@@ -404,7 +474,8 @@ def smooth_running(transformer: Transformer, compressibility: float, viscosities
                    top: float, progress: Callable[[int, int], None] | None = None) -> SmoothRunning:
     """The worst (largest) :func:`lowest_smooth_flow` over the rated range [rad, Pa], at each of
     the given oil viscosities [Pa*s]: on a grid of :data:`RATING_GRID`, then refined in swash
-    angle around the worst grid point (Brent's bounded method, to :data:`SWASH_XTOL`) at its
+    angle around the worst grid point (Brent's bounded method, :func:`hydrocreep.engines.extrema.bounded_scalar_maximum`,
+    to :data:`SWASH_XTOL`) at its
     pressure and oil; not rated where the flow is not located at any of the conditions tried.
     ``progress(done, total)`` is told of each condition rated: the grid's, then the refinement's,
     which counts as one more until it ends (its length is the search's); the last call has
@@ -434,7 +505,7 @@ def smooth_running(transformer: Transformer, compressibility: float, viscosities
     running : SmoothRunning
         the worst lowest smooth flow [m^3/s] and where it is
     """
-    from scipy.optimize import minimize_scalar
+    from hydrocreep.engines.extrema import bounded_scalar_maximum
 
     count = [0]
     deltas = sorted({float(x) for x in np.linspace(*swash_angles, RATING_GRID[0])})  # one where the range is one value
@@ -459,11 +530,11 @@ def smooth_running(transformer: Transformer, compressibility: float, viscosities
             low, high = deltas[max(k - 1, 0)], deltas[min(k + 1, len(deltas) - 1)]
             refined: list[SmoothRunning] = []
 
-            def negative_flow(delta: float) -> float:
-                refined.append(rated_at(worst.viscosity, float(delta), worst.supply_pressure))
-                return -refined[-1].flow
+            def flow(delta: float) -> float:
+                refined.append(rated_at(worst.viscosity, delta, worst.supply_pressure))
+                return refined[-1].flow
 
-            minimize_scalar(negative_flow, bounds=(low, high), method="bounded", options={"xatol": SWASH_XTOL})
+            bounded_scalar_maximum(flow, low, high, SWASH_XTOL)
             worst = max([worst, *refined], key=lambda rated: rated.flow)
     except _Unrated as unrated:
         told.finished()

@@ -21,13 +21,14 @@ from __future__ import annotations
 
 import functools
 import math
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from typing import Any, cast
 
 import numpy as np
 from numpy.typing import NDArray
 
+from hydrocreep.engines.extrema import bounded_maximum
 from hydrocreep.model import geometry
 from hydrocreep.model.assessment import VERDICTS, Verdict, assess_gate_reading
 from hydrocreep.model.design import Fluid, OperatingConditions, Transformer, rows_of
@@ -536,64 +537,6 @@ def _size_of_change(relative_change: FloatArray) -> FloatArray:
     return cast(FloatArray, np.round(np.abs(np.log1p(relative_change)), _ORDER_DECIMALS))
 
 
-def _bounded_maximum(f: Callable[[FloatArray, NDArray[np.bool_]], FloatArray], low: FloatArray, high: FloatArray,
-                     wanted: NDArray[np.bool_], width: float, steps: int) -> tuple[FloatArray, FloatArray]:
-    """``(x, f(x))``: each ``wanted`` element's largest ``f`` on ``[low, high]`` to about
-    ``width`` in x, by Brent's bounded method: the iteration of scipy.optimize.fminbound
-    (``minimize_scalar(method="bounded")``, parabolic steps where they are acceptable, golden
-    section where not) on ``-f``, every element on its own and every open element advanced in one
-    call ``f(x, where)`` a step. Written out because scipy's takes one scalar function at a time;
-    on a smooth maximum it takes some 10 steps where the golden section took 38 from a grid cell.
-    x is shifted to each cell's middle, so that fminbound's relative part of the tolerance
-    (``sqrt(eps) |x|``) is that of the cell, not of the logarithm's size."""
-    centre = 0.5 * (low + high)
-    a, b = low - centre, high - centre
-
-    def g(x: FloatArray, where: NDArray[np.bool_]) -> FloatArray:
-        return -f(x + centre, where)
-
-    golden, sqrt_eps = 0.5 * (3.0 - math.sqrt(5.0)), math.sqrt(2.2e-16)
-    far = near = x_f = a + golden * (b - a)   # fminbound's fulc, nfc, xf
-    rat, e = np.zeros_like(a), np.zeros_like(a)
-    f_x = g(x_f, wanted)
-    f_far = f_near = f_x
-    for _ in range(steps):
-        middle = 0.5 * (a + b)
-        tol1 = sqrt_eps * np.abs(x_f) + width / 3.0
-        tol2 = 2.0 * tol1
-        active = wanted & (np.abs(x_f - middle) > tol2 - 0.5 * (b - a))
-        if not active.any():
-            break
-        with np.errstate(all="ignore"):
-            r = (x_f - near) * (f_x - f_far)
-            q = (x_f - far) * (f_x - f_near)
-            p = (x_f - far) * q - (x_f - near) * r
-            q = 2.0 * (q - r)
-            p, q = np.where(q > 0.0, -p, p), np.abs(q)
-            parabolic = ((np.abs(e) > tol1) & (np.abs(p) < np.abs(0.5 * q * e)) & (p > q * (a - x_f))
-                         & (p < q * (b - x_f)))
-            step = np.where(parabolic, p / q, 0.0)
-        towards_middle = np.sign(middle - x_f) + ((middle - x_f) == 0)
-        at_end = ((x_f + step - a) < tol2) | ((b - x_f - step) < tol2)
-        step = np.where(parabolic & at_end, tol1 * towards_middle, step)
-        e_golden = np.where(x_f >= middle, a - x_f, b - x_f)
-        e, rat = np.where(parabolic, rat, e_golden), np.where(parabolic, step, golden * e_golden)
-        x = x_f + (np.sign(rat) + (rat == 0)) * np.maximum(np.abs(rat), tol1)
-        f_u = g(x, active)
-        lower = f_u <= f_x
-        a_new = np.where(lower, np.where(x >= x_f, x_f, a), np.where(x < x_f, x, a))
-        b_new = np.where(lower, np.where(x >= x_f, b, x_f), np.where(x < x_f, b, x))
-        second = ~lower & ((f_u <= f_near) | (near == x_f))
-        third = ~lower & ~second & ((f_u <= f_far) | (far == x_f) | (far == near))
-        updates = (np.where(lower | second, near, np.where(third, x, far)),
-                   np.where(lower | second, f_near, np.where(third, f_u, f_far)),
-                   np.where(lower, x_f, np.where(second, x, near)), np.where(lower, f_x, np.where(second, f_u, f_near)),
-                   np.where(lower, x, x_f), np.where(lower, f_u, f_x), a_new, b_new)
-        far, f_far, near, f_near, x_f, f_x, a, b = (np.where(active, new, old) for new, old in
-                                                    zip(updates, (far, f_far, near, f_near, x_f, f_x, a, b)))
-    return x_f + centre, -f_x
-
-
 def _rising_to_the_end(evaluate: Any, grid: FloatArray, margins: FloatArray, index: NDArray[np.intp],
                        wanted: NDArray[np.bool_]) -> NDArray[np.bool_]:
     """The ``wanted`` pairs whose best grid value is an end of their range with the margin still
@@ -620,7 +563,7 @@ def _best(evaluate: Any, grid: FloatArray, margins: FloatArray,
           wanted: NDArray[np.bool_]) -> tuple[FloatArray, FloatArray]:
     """The largest margin of each ``wanted`` (point, parameter) pair and where: the grid's best
     cell refined in the logarithm of the value by Brent's bounded method
-    (:func:`_bounded_maximum`), all pairs at once."""
+    (:func:`hydrocreep.engines.extrema.bounded_maximum`), all pairs at once."""
     index = np.argmax(np.where(np.isnan(margins), -np.inf, margins), axis=-1)
     last = grid.shape[-1] - 1
     wanted = wanted & ~_rising_to_the_end(evaluate, grid, margins, index, wanted)
@@ -636,7 +579,7 @@ def _best(evaluate: Any, grid: FloatArray, margins: FloatArray,
         return cast(FloatArray, evaluate(values[..., None], assessed)[1][..., 0][searched])
 
     best_log, best = np.full(wanted.shape, np.nan), np.full(wanted.shape, np.nan)
-    best_log[searched], best[searched] = _bounded_maximum(at, a[searched], b[searched], np.ones(searched[0].size, dtype=bool),
+    best_log[searched], best[searched] = bounded_maximum(at, a[searched], b[searched], np.ones(searched[0].size, dtype=bool),
                                                           _MAXIMUM_WIDTH, _MAXIMUM_STEPS)
     grid_best = np.take_along_axis(margins, index[..., None], axis=-1)[..., 0]
     grid_value = np.take_along_axis(grid, index[..., None], axis=-1)[..., 0]

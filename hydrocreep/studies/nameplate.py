@@ -608,7 +608,7 @@ def _worst_over_temperature(spec: DesignSpec, transformer: Transformer, ranges: 
     the per-angle rows are those at the temperature of the worst flow."""
     import dataclasses
 
-    from scipy.optimize import minimize_scalar
+    from hydrocreep.engines.extrema import bounded_scalar_maximum
 
     assert ranges.temperature is not None  # a viscosity-temperature oil is rated over a temperature range
     low, high = ranges.temperature
@@ -626,11 +626,11 @@ def _worst_over_temperature(spec: DesignSpec, transformer: Transformer, ranges: 
         k = int(np.nanargmax(values))
         if len(grid) > 1:
             left, right = float(grid[max(k - 1, 0)]), float(grid[min(k + 1, len(grid) - 1)])
-            found = minimize_scalar(lambda T: -getattr(rated(T, 0), name), bounds=(left, right), method="bounded",
-                                    options={"xatol": _TEMPERATURE_XATOL})
-            if -found.fun > values[k]:
+            place, value = bounded_scalar_maximum(lambda T: float(getattr(rated(T, 0), name)), left, right,
+                                                  _TEMPERATURE_XATOL)
+            if value > values[k]:
                 # an end of the rated range within the method's tolerance is that end, as given
-                at = next((float(T) for T in (low, high) if abs(found.x - T) <= _TEMPERATURE_XATOL), float(found.x))
+                at = next((float(T) for T in (low, high) if abs(place - T) <= _TEMPERATURE_XATOL), place)
                 return at, rated(at, 0)
         return float(grid[k]), plates[k]
 
