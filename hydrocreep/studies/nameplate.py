@@ -696,7 +696,6 @@ def confidence_rating(spec: DesignSpec, nominal: Rating, ranges: RatingRanges, c
         the ``confidence`` quantile of the units' worst lowest stable speed [rad/s] and flow [m^3/s]
     """
     from hydrocreep.errors import InputError
-    from hydrocreep.model.parameters import with_values
     from hydrocreep.studies.draws import uniform_chunk
 
     if not 0.5 <= confidence < 1.0:
@@ -705,7 +704,30 @@ def confidence_rating(spec: DesignSpec, nominal: Rating, ranges: RatingRanges, c
     if not design:
         raise InputError("--confidence needs tolerances on the design (transformer or fluid fields) in the spec")
     u = uniform_chunk(Sampler.RANDOM, seed, 0, samples, len(design))
-    settings = _drawn_settings(spec, design, u)
+    drawn = _drawn_settings(spec, design, u)
+    plates = [np.concatenate(values) for values in zip(*(
+        _unit_plates(spec, nominal, ranges, [(quantity, values[start:start + _UNIT_CHUNK]) for quantity, values in drawn])
+        for start in range(0, samples, _UNIT_CHUNK)))]
+    # the empirical quantile, as the creep-probability study takes it (a value some unit has)
+    return ConfidenceRating(confidence, samples, seed, float(np.quantile(plates[0], confidence, method="inverted_cdf")),
+                            float(np.quantile(plates[1], confidence, method="inverted_cdf")), nominal.fidelity)
+
+
+#: Units rated together by :func:`confidence_rating`: each unit's worst is its own whatever the
+#: batch (every search below runs per unit), so the chunk bounds the memory (some 150 kB a unit
+#: on the shipped tolerance spec: 40 MB a chunk, where 2,000 units at once took 300 MB).
+_UNIT_CHUNK = 256
+
+
+def _unit_plates(spec: DesignSpec, nominal: Rating, ranges: RatingRanges,
+                 settings: list[tuple[Any, FloatArray]]) -> tuple[FloatArray, FloatArray]:
+    """Each drawn unit's worst lowest stable speed [rad/s] and flow [m^3/s] over the rated
+    ranges (SI), the units those of ``settings`` (each sweep parameter with a column of its drawn
+    values, one a unit), as :func:`confidence_rating` describes."""
+    from hydrocreep.errors import InputError
+    from hydrocreep.model.parameters import with_values
+
+    samples = len(settings[0][1])
     temperatures: list[float | None] = [None]
     if ranges.temperature is not None:
         temperatures = [*map(float, _grid(*ranges.temperature, _CONFIDENCE_GRID[2])),
@@ -738,9 +760,7 @@ def confidence_rating(spec: DesignSpec, nominal: Rating, ranges: RatingRanges, c
         if nominal.fidelity == Fidelity.NONLINEAR:
             value = _engine_worsts(name, place, nominal, units, box, spec.load.cavitation_model)[0]
         plates.append(value)
-    # the empirical quantile, as the creep-probability study takes it (a value some unit has)
-    return ConfidenceRating(confidence, samples, seed, float(np.quantile(plates[0], confidence, method="inverted_cdf")),
-                            float(np.quantile(plates[1], confidence, method="inverted_cdf")), nominal.fidelity)
+    return plates[0], plates[1]
 
 
 def _drawn_settings(spec: DesignSpec, design: list[Any], u: FloatArray) -> list[tuple[Any, FloatArray]]:
