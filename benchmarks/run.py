@@ -450,6 +450,18 @@ def smooth_running(repeat: int) -> list[tuple[str, str]]:
              f"{p:.3f} s / {j:.3f} s = {p / j:.2f}x")]
 
 
+def confidence_memory(quick: bool) -> list[tuple[str, str]]:
+    """The peak memory of ``nameplate --confidence 0.99`` of the tolerance spec with few and with
+    many units drawn (its units rated in chunks, so the peak should not grow with them), and
+    each run's wall time."""
+    few, many = (300, 600) if quick else (500, 2000)
+    arguments = ["nameplate", "configs/prototype-tolerances.yaml", "--confidence", "0.99", "--format", "json"]
+    (wall_few, peak_few), (wall_many, peak_many) = (_cli([*arguments, "--samples", str(n)], 1) for n in (few, many))
+    return [((f"`nameplate configs/prototype-tolerances.yaml --confidence 0.99`, {many:,} units / {few:,}: peak memory "
+             "(goal: bounded, whatever the units); wall time"),
+             f"{peak_many:.0f} MB / {peak_few:.0f} MB = {peak_many / peak_few:.2f}x; {wall_many:.1f} s / {wall_few:.1f} s")]
+
+
 def creep_probability(repeat: int, samples: int) -> list[tuple[str, str]]:
     """The closed form over toleranced draws, in process (the issue's goal: 10^6 draws of one
     point under 1 s), against the same draws judged one at a time in a loop of scalar calls."""
@@ -710,14 +722,15 @@ SECTIONS: dict[str, Callable[[bool], list[tuple[str, str]]]] = {
     "folder-memory": folder_memory,
     "default-fidelity": lambda quick: nonlinear_against_linear(3 if quick else 7),
     "pistons": lambda quick: pistons(3, quick),
-    "smooth-running": lambda quick: smooth_running(3 if quick else 5),
+    "nameplate": lambda quick: smooth_running(3 if quick else 5) + confidence_memory(quick),
 }
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="smaller sizes, for a smoke test")
-    parser.add_argument("--section", choices=sorted(SECTIONS), help="run this section alone")
+    parser.add_argument("--section", choices=sorted(SECTIONS), action="append",
+                        help="run this section alone (repeated: these sections, in one run)")
     options = parser.parse_args()
     quick = options.quick
     # start-up is measured as an installed package runs: with its modules' bytecode compiled
@@ -726,7 +739,9 @@ def main() -> None:
     compileall.compile_dir(REPO / "hydrocreep", quiet=1)
     rows = [("machine", f"{os.cpu_count()} cores, Python {sys.version.split()[0]}, numpy {np.__version__}")]
     if options.section is not None:
-        _print_table(rows + SECTIONS[options.section](quick))
+        for section in options.section:
+            rows += SECTIONS[section](quick)
+        _print_table(rows)
         return
     rows += throughput(10**5 if quick else 10**6, 2_000 if quick else 20_000, 3 if quick else 5)
     rows += sweep_map(300 if quick else 1000, 3)
@@ -738,6 +753,7 @@ def main() -> None:
     rows += nonlinear_against_linear(3 if quick else 7)
     rows += study_fidelities(3 if quick else 5)
     rows += smooth_running(3 if quick else 5)
+    rows += confidence_memory(quick)
     rows += creep_probability(3 if quick else 5, 10**5 if quick else 10**6)
     rows += creep_probability_fidelity(1 if quick else 3, 10**4 if quick else 10**6)
     rows += creep_probability_memory(30_000 if quick else 300_000)
