@@ -723,6 +723,7 @@ SECTIONS: dict[str, Callable[[bool], list[tuple[str, str]]]] = {
     "default-fidelity": lambda quick: nonlinear_against_linear(3 if quick else 7),
     "pistons": lambda quick: pistons(3, quick),
     "nameplate": lambda quick: smooth_running(3 if quick else 5) + confidence_memory(quick),
+    "floors": lambda quick: floors(3 if quick else 5, quick),
 }
 
 

@@ -370,3 +370,26 @@ def test_the_markdown_report_gives_each_points_switch_on_as_the_text_does() -> N
     assert sentence in " ".join(text.split()) and f"BIT prototype, switched on / {sentence}" in markdown
     _, plain = _cli("judge", str(CONFIGS / "prototype.yaml"), "--format", "markdown")
     assert "Switch-on" not in plain
+
+
+@pytest.mark.parametrize("command", [
+    ["nameplate", "--supply-pressure", "10 MPa", "--swash-angle", "30 deg", "--rows", "2", "--fidelity", "linear"],
+    ["sweep", "--param", "load_flow", "--values", "26 L/min", "--fidelity", "linear"],
+    ["uncertainty", "--samples", "100", "--fidelity", "linear"],
+], ids=["nameplate", "sweep", "uncertainty"])
+def test_the_studies_say_they_rate_at_the_set_pressure_where_the_spec_has_a_supply(tmp_path: Path,
+                                                                                   command: list[str]) -> None:
+    """nameplate, sweep and uncertainty do not model the rise: each says so on stderr (the
+    report on stdout stays a document), naming the time constant and what it rates at the set
+    pressure; without ``supply:`` it says nothing of it."""
+    plain = CONFIGS / "prototype-tolerances.yaml"
+    with_supply = tmp_path / "spec.yaml"
+    with_supply.write_text(plain.read_text() + "supply:\n  time_constant: 30 ms\n")
+    (tmp_path / "prototype.yaml").write_text((CONFIGS / "prototype.yaml").read_text())   # the spec it extends
+    for path, noted in ((with_supply, True), (plain, False)):
+        result = runner.invoke(app, [command[0], str(path), *command[1:], "--format", "json"])
+        assert result.exit_code == 0, result.output
+        json.loads(result.stdout)
+        said = " ".join(result.stderr.split())
+        assert (f"is not modelled by {command[0]}, which takes" in said) is noted, said
+        assert ("time constant 0.03 s" in said and "at the set supply pressure" in said) is noted

@@ -26,6 +26,7 @@ from hydrocreep.cli.options import (
     _progress,
     _range_option,
     _spec_argument,
+    _supply_note,
     _units_option,
     _working,
     _written,
@@ -126,6 +127,7 @@ def nameplate(
     loaded = _load(spec)
     units, config = chosen_units([spec], units)
     _check_outputs(loaded.files | ({config} if config else set()), plot=plot, output=output)
+    _supply_note(loaded.spec, "nameplate", units)
     P_range = _range_option(supply_pressure, "supply_pressure", "--supply-pressure") if supply_pressure else None
     delta_range = _range_option(swash_angle, "swash_angle", "--swash-angle") if swash_angle else None
     T_range = _range_option(temperature, "temperature", "--temperature") if temperature else None

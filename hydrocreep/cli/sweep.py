@@ -25,6 +25,7 @@ from hydrocreep.cli.options import (
     _report_on_stderr,
     _scheduler_option,
     _spec_argument,
+    _supply_note,
     _units_option,
     _workers_option,
     _written,
@@ -124,6 +125,7 @@ def sweep(
     on_stderr = _report_on_stderr(output, output_format, csv_file)
     _check_outputs(loaded.files | ({config} if config else set()), csv=csv_file, plot=plot, output=output,
                    report_on_stderr=on_stderr)
+    _supply_note(loaded.spec, "sweep", units)
     axes = axes_from_text(param, value_range, values, points, log, param2, range2, values2, points2, log2)
     chosen = study_fidelity(chosen_fidelity([spec], fidelity), "sweep")
     with _cluster(workers, scheduler) as map_chunks, \

@@ -26,6 +26,7 @@ from hydrocreep.cli.options import (
     _progress,
     _scheduler_option,
     _spec_argument,
+    _supply_note,
     _units_option,
     _workers_option,
     _written,
@@ -150,6 +151,7 @@ def uncertainty(
     loaded = _load(spec)
     units, config = chosen_units([spec], units)
     _check_outputs(loaded.files | ({config} if config else set()), plot=plot, output=output)
+    _supply_note(loaded.spec, "uncertainty", units)
     if param is not None:
         if sensitivity:
             raise InputError("--sensitivity is for a study of the points, not for a curve (--param)")

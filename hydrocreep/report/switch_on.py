@@ -12,7 +12,7 @@ from hydrocreep.specfile.safe_text import printable
 if TYPE_CHECKING:   # the engine is imported only by a judgement that has a first-order supply
     from hydrocreep.engines.switch_on import SwitchOn
 
-__all__ = ["switch_on_lines", "switch_on_text"]
+__all__ = ["supply_not_modelled", "switch_on_lines", "switch_on_text"]
 
 
 def switch_on_text(found: SwitchOn | str) -> str:
@@ -62,3 +62,35 @@ def switch_on_lines(design: DesignJudgement, quiet: bool = False) -> list[str]:
         return []
     return [f"{printable(point.name)}: {switch_on_text(found)}"
             for point, found in zip(design.loaded.spec.operating_points, design.switch_on)]
+
+
+#: What each study rates at the set supply pressure, for :func:`supply_not_modelled`.
+_RATED = {"nameplate": "every rating (the lowest stable speeds and flows, the step-down floors, the smooth running)",
+          "sweep": "every value's margin and verdict, and the boundaries",
+          "uncertainty": "every draw's margin and verdict, and the creep probability"}
+
+
+def supply_not_modelled(time_constant: float | None, command: str) -> str | None:
+    """The note of a study that rates a spec with a first-order ``supply:`` (a time constant
+    [s], None without one) at the set pressure, as judge's verdict does: the rise is modelled
+    by ``judge`` (each point's switch-on beside the verdict) and ``simulate`` only; None without
+    a supply.
+
+    Parameters
+    ----------
+    time_constant
+        the spec's ``supply.time_constant``, [s]; None without a ``supply:``
+    command
+        the study, ``nameplate``, ``sweep`` or ``uncertainty``
+
+    Returns
+    -------
+    note : str | None
+        the sentence, or None
+    """
+    if time_constant is None:
+        return None
+    return (f"the spec's supply (a first-order rise, time constant {amount(time_constant, 's')}) is not modelled by "
+            f"{command}, which takes {_RATED[command]} at the set supply pressure, as judge's verdict does; judge "
+            "shows each point's switch-on beside its verdict, and simulate runs it")
+
