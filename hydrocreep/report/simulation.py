@@ -429,6 +429,7 @@ def summary_table(summary: SimulationSummary, design: str, point: str) -> Any:
                  + ("from the steady state" if summary.steady_start else
                     "from the supply run's first sample" if summary.supply is not None else
                     "from the supply's switch-on" if any(n.code == "first-order-supply" for n in summary.warnings)
+                    else "at rest" if summary.verdict == "no-breakaway" and summary.peak_speed == 0.0
                     else "after breakaway"),
                  style="bold")
     table = Table(show_header=False)

@@ -574,12 +574,21 @@ def _sample_times(system: SlideSystem, duration: float, samples: int | None, num
 
 def _no_breakaway_run(name: str, model: Model, cavitation: Cavitation, duration: float, system: SlideSystem,
                       times: FloatArray, judge_verdict: Verdict, numerical: bool) -> SimulationRun:
-    """The run of a rotor that never breaks away: at rest, P_B at the start pressure."""
+    """The run of a rotor that never breaks away: at rest. Under the clamp and cavity models P_B is
+    held at the cavitation floor throughout (the demand and the leakage draw port B down to it,
+    and no delivery lifts it: Eq. 14's start pressure, at or below the floor here, is never
+    reached), and the cavity model's void grows as the load draws its demand; ignoring
+    cavitation, P_B is left at Eq. 14's start pressure, as that model's start state."""
+    floored = cavitation is not Cavitation.IGNORE
+    pressure = system.floor if floored else system.start_pressure
+    void = system.held_demand * times if cavitation is Cavitation.CAVITY else np.zeros_like(times)
     summary = SimulationSummary(model, cavitation, duration, system.steady_speed, 0.0, math.nan, math.nan, math.nan, 0,
-                                math.nan, 1.0, 0.0, 0.0, system.start_pressure, 0.0, Verdict.NO_BREAKAWAY,
-                                judge_verdict, judge_verdict == Verdict.NO_BREAKAWAY, [SimulationNote("no-breakaway")])
+                                math.nan, 1.0, 0.0, 0.0, pressure, duration if floored else 0.0, Verdict.NO_BREAKAWAY,
+                                judge_verdict, judge_verdict == Verdict.NO_BREAKAWAY, [SimulationNote("no-breakaway")],
+                                largest_cavity_volume=float(void[-1]),
+                                cavity_refill_time=math.inf if cavitation is Cavitation.CAVITY else math.nan)
     zeros = np.zeros_like(times)
-    states = {"speed": zeros, "load_pressure": np.full_like(times, system.start_pressure), "cavity_volume": zeros}
+    states = {"speed": zeros, "load_pressure": np.full_like(times, pressure), "cavity_volume": void}
     engine = "linear" if model == "linear" else "numerical" if numerical else "exact"
     return SimulationRun(name, summary, TraceResult(engine, times, states, np.full(times.shape, STICK, dtype=object)))
 
