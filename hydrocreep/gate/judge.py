@@ -679,7 +679,8 @@ def advice_bounds(spec: DesignSpec) -> dict[str, tuple[float, float]]:
 def _advise_all(judgements: list[DesignJudgement], inputs: tuple[Transformer, Fluid, OperatingConditions],
                 counts: list[int], everywhere: bool) -> None:
     """Advice for the points that need it, all designs that share their advice settings in one
-    batch (:func:`hydrocreep.studies.advice.advise_points`)."""
+    batch (:func:`hydrocreep.studies.advice.advise_points`: each point's suggestions
+    made into objects when a report reads them)."""
     from hydrocreep.studies.advice import ADVISABLE, advise_points
 
     groups: dict[tuple[tuple[str, ...], tuple[tuple[str, tuple[float, float]], ...]],

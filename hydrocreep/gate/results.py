@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import functools
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
@@ -36,7 +37,7 @@ class DesignJudgement:
     passed: np.ndarray
     #: per point name (the index of the reports and frames), what to change to pass the gate
     #: (:mod:`hydrocreep.studies.advice`): for the points that fail it, or for all with ``advise``
-    advice: dict[str, list[Any]] = field(default_factory=dict)
+    advice: dict[str, Sequence[Any]] = field(default_factory=dict)
     #: the fidelity the gate used, and each computed fidelity's verdict per point
     fidelity: Fidelity = DEFAULT_FIDELITY
     verdicts: dict[Fidelity, list[Verdict]] = field(default_factory=dict)
@@ -284,12 +285,12 @@ class DesignJudgement:
         """
         return list(self.advice.get(self.point_name(index), []))
 
-    def advised(self) -> list[tuple[int, list[Any]]]:
+    def advised(self) -> list[tuple[int, Sequence[Any]]]:
         """Each advised point's index and suggestions, in the spec's order of the points.
 
         Returns
         -------
-        advised : list[tuple[int, list[Any]]]
+        advised : list[tuple[int, Sequence[Any]]]
             list of (point index, its suggestions)
         """
         return [(index, self.advice[point.name]) for index, point in enumerate(self.loaded.spec.operating_points)

@@ -22,7 +22,6 @@ from __future__ import annotations
 import functools
 import math
 from collections.abc import Callable, Iterator, Sequence
-from dataclasses import dataclass
 from typing import Any, cast
 
 import numpy as np
@@ -32,8 +31,9 @@ from hydrocreep.model import geometry
 from hydrocreep.model.assessment import VERDICTS, Verdict, assess_gate_reading
 from hydrocreep.model.design import Fluid, OperatingConditions, Transformer, rows_of
 from hydrocreep.model.parameters import BY_PATH, MAX_STEADY_SPEED, QUANTITIES
+from hydrocreep.studies.suggestions import PointAdvice, Suggestion, SuggestionTable
 
-__all__ = ["ADVISABLE", "Suggestion", "advise", "advise_points"]
+__all__ = ["ADVISABLE", "PointAdvice", "Suggestion", "advise", "advise_points"]
 
 FloatArray = NDArray[np.float64]
 
@@ -60,30 +60,6 @@ _MAXIMUM_STEPS = 80
 _MAXIMUM_WIDTH = 1e-8
 _STABLE = VERDICTS.index(Verdict.STABLE)
 _CREEPS = VERDICTS.index(Verdict.CREEPS)
-
-
-@dataclass(frozen=True)
-class Suggestion:
-    """One parameter's smallest change to the gate, SI.
-
-    ``value`` meets the gate exactly (or, where nothing does, gives the best margin);
-    ``relative_change`` is ``value / present - 1``.
-    """
-
-    parameter: str
-    value: float
-    unit: str
-    relative_change: float
-    reaches_gate: bool
-    best_margin: float
-    #: with ``judge --fidelity nonlinear`` or ``piston``: whether that fidelity passes the changed
-    #: point at the gate (a suggestion it fails is never made); None where not checked
-    confirmed: bool | None = None
-
-    @property
-    def kind(self) -> str:
-        """``design`` (the machine or its oil) or ``operation`` (how it is run)."""
-        return "operation" if BY_PATH[self.parameter].kind == "operation" else "design"
 
 
 def field_limits(path: str, wrap_angle_T: FloatArray | float) -> tuple[FloatArray, FloatArray]:
@@ -154,18 +130,20 @@ def advise(
     suggestions : list[Suggestion]
         list of Suggestion, smallest relative change first
     """
-    return advise_points(transformer, fluid, conditions, np.array([gate]), parameters, bounds)[0]
+    return list(advise_points(transformer, fluid, conditions, np.array([gate]), parameters, bounds)[0])
 
 
 def advise_points(
     transformer: Transformer, fluid: Fluid, conditions: OperatingConditions, gates: FloatArray,
     parameters: Sequence[str] = ADVISABLE, bounds: dict[str, tuple[float, float]] | None = None,
-) -> list[list[Suggestion]]:
+) -> list[PointAdvice]:
     """Suggestions for F operating points at once (every field a scalar or an array of F; each
-    point its own gate), each list smallest relative change first, those that reach the gate
-    before those that do not. ``bounds`` limits a parameter's range (SI, as the spec writes it:
-    a bulk modulus, not its inverse). Points equal to the bit (inputs and gate) are advised once
-    (:func:`_distinct_points`). The points are advised in blocks of :data:`_BLOCK`, every
+    point its own gate), each point's smallest relative change first, those that reach the gate
+    before those that do not, made into :class:`Suggestion` objects only when read
+    (:class:`~hydrocreep.studies.suggestions.PointAdvice`). ``bounds`` limits a parameter's range
+    (SI, as the spec writes it: a bulk modulus, not its inverse). Points equal to the bit (inputs
+    and gate) are advised once (:func:`_distinct_points`), each copy a sequence of its own. The points are
+    advised in blocks of :data:`_BLOCK`, every
     (point, parameter) pair still refining assessed at each step, one parameter an assessment
     where the points are many (:func:`_calls`; in chunks of :data:`_CALL_POINTS`), and every
     pair stops refining on its own, so a point's advice does
@@ -188,15 +166,15 @@ def advise_points(
 
     Returns
     -------
-    suggestions : list[list[Suggestion]]
-        list, one a point, of lists of Suggestion, smallest relative change first
+    suggestions : list[PointAdvice]
+        one a point: a read-only sequence of Suggestion, smallest relative change first
     """
     import dataclasses
 
     gates = np.asarray(gates, dtype=float).ravel()
     F = gates.size
     if not parameters:
-        return [[] for _ in range(F)]
+        return [PointAdvice.of(()) for _ in range(F)]
 
     def points(item: Any) -> Any:
         return dataclasses.replace(item, **{
@@ -205,12 +183,12 @@ def advise_points(
 
     inputs = [points(item) for item in (transformer, fluid, conditions)]
     distinct, inverse = _distinct_points(inputs, gates)
-    out: list[list[Suggestion]] = []
+    out: list[PointAdvice] = []
     for start in range(0, distinct.size, _BLOCK):
         rows = distinct[start:start + _BLOCK]
         out.extend(_advise_block(rows_of(inputs[0], rows), rows_of(inputs[1], rows), rows_of(inputs[2], rows),
                                  gates[rows], parameters, bounds or {}))
-    return [list(out[k]) for k in inverse.tolist()]
+    return [out[k].copy() for k in inverse.tolist()]
 
 
 def _distinct_points(inputs: Sequence[Any], gates: FloatArray) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
@@ -243,7 +221,7 @@ _ONE_CALL = 4096
 def _advise_block(
     transformer: Transformer, fluid: Fluid, conditions: OperatingConditions, gates: FloatArray,
     parameters: Sequence[str], bounds: dict[str, tuple[float, float]],
-) -> list[list[Suggestion]]:
+) -> list[PointAdvice]:
     """:func:`advise_points` of one block (every field an array of F)."""
     import dataclasses
 
@@ -500,12 +478,13 @@ def _suggestions(
     parameters: Sequence[str], usable: NDArray[np.bool_], found: NDArray[np.bool_], boundary: FloatArray,
     boundary_margin: FloatArray, best_value: FloatArray, best_margin: FloatArray, present: FloatArray,
     gates: FloatArray,
-) -> list[list[Suggestion]]:
+) -> list[PointAdvice]:
     """Each point's suggestions (each argument (F, P), ``gates`` (F,)), design changes first,
     then those that reach the gate, then the smallest relative change (:func:`_size_of_change`;
     equal ones in the parameters' order); a parameter no value of whose range lets the rotor start
-    is left out. Ordered for every point at once (a stable ``lexsort``), each point's list then
-    built from plain floats."""
+    is left out. Ordered for every point at once (a stable ``lexsort``), the block's columns
+    in that order (:class:`~hydrocreep.studies.suggestions.SuggestionTable`), each point's
+    suggestions made from its row of plain floats when first read."""
     from hydrocreep.model.parameters import SWEEPABLE
     from hydrocreep.specfile.units import DIMENSIONS
 
@@ -520,10 +499,9 @@ def _suggestions(
         relative = value / present - 1.0
         size = _size_of_change(relative)
     order = np.lexsort((size, ~reaches, np.broadcast_to(operation, found.shape)), axis=-1)
-    columns = [np.take_along_axis(x, order, axis=-1).tolist() for x in (value, relative, reaches, margin, keep)]
-    return [[Suggestion(parameters[k], v, units[k], r, reach, m)
-             for k, v, r, reach, m, kept in zip(ks, *rows) if kept]
-            for ks, *rows in zip(order.tolist(), *columns)]
+    table = SuggestionTable(tuple(parameters), tuple(units), order,
+                            *(np.take_along_axis(x, order, axis=-1) for x in (value, relative, reaches, margin, keep)))
+    return [PointAdvice(table, point) for point in range(order.shape[0])]
 
 
 def _size_of_change(relative_change: FloatArray) -> FloatArray:
