@@ -302,9 +302,15 @@ def _calls(point: NDArray[np.intp], column: NDArray[np.intp], n: int,
     """The assessments of the pairs (``point``, ``column``) of ``n`` values each, at most ``size``
     pairs a call: one parameter a call, where what does not depend on it is then not evaluated
     along the ``n`` values (:func:`~hydrocreep.model.assessment.assess_gate_reading`), unless
-    all of them make fewer than :data:`_ONE_CALL` points, whose assessment's cost is its calls."""
+    all of them make fewer than :data:`_ONE_CALL` points, whose assessment's cost is its calls,
+    or ``n`` is 1 (a search's step: no axis to leave unexpanded, and a call a parameter cost
+    twelve calls a step)."""
     if point.size * n < _ONE_CALL:
         yield point, column
+        return
+    if n == 1:   # one value a pair: nothing to leave unexpanded, so every parameter in one call
+        for start in range(0, point.size, size):
+            yield point[start:start + size], column[start:start + size]
         return
     for k in np.unique(column).tolist():
         mine = np.flatnonzero(column == k)
