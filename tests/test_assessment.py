@@ -253,3 +253,59 @@ def test_the_gate_reading_is_the_assessments_to_the_bit(varied: str, coulomb: fl
     np.testing.assert_array_equal(reading.steady_speed, full.steady_speed)
     seen = {VERDICTS[code].value for code in np.unique(reading.verdict_code)}
     assert {"stable", "creeps", "no-breakaway", "invalid-friction"} <= seen, seen
+
+
+@pytest.mark.parametrize("varied", ["rotor_inertia", "fluid_volume", "swash_angle"])
+def test_a_gate_reading_whose_rows_repeat_is_the_assessments_to_the_bit(varied: str) -> None:
+    """Points that share the machine and the swash angle and differ in their load flow and supply
+    pressure have the same row of damping ratios along a design parameter (Eq. 16 depends on
+    neither): the gate reading solves each distinct row's critical line once, and its verdicts and
+    margins are still assess_points' of the same points expanded, bit for bit, with rows repeated,
+    rows all distinct (the swash angle varied per point) and a mix (three swash angles)."""
+    from hydrocreep.model.assessment import assess_gate_reading
+
+    rng = np.random.default_rng(35)
+    rows, n = 1_500, 42
+    along = np.geomspace(0.1, 10.0, n)
+    swash = {"rotor_inertia": np.full((rows, 1), 30 * DEG), "fluid_volume": rng.choice([20, 30, 45], (rows, 1)) * DEG,
+             "swash_angle": rng.uniform(10.0, 60.0, (rows, 1)) * DEG}[varied]
+    design = {"rotor_inertia": 0.01 * along, "fluid_volume": 1e-3 * along}
+    transformer = prototype_transformer(**({varied: design[varied]} if varied in design else {}))
+    fluid = prototype_fluid()
+    if varied in design:
+        transformer = dataclasses.replace(transformer, **{varied: design[varied][None, :]})
+    conditions = low_flow_point(swash_angle=np.minimum(swash * along, 100 * DEG) if varied == "swash_angle" else swash,
+                                supply_pressure=rng.uniform(5e6, 30e6, (rows, 1)),
+                                load_flow=rng.uniform(1.0, 80.0, (rows, 1)) / 60000.0)
+    with np.errstate(all="ignore"):
+        reading = assess_gate_reading(transformer, fluid, conditions)
+        expanded = [dataclasses.replace(item, **{f.name: np.broadcast_to(getattr(item, f.name), (rows, n)).copy()
+                                                 for f in dataclasses.fields(item) if np.ndim(getattr(item, f.name))})
+                    for item in (transformer, fluid, conditions)]
+        full = assess_points(*expanded, verdicts_only=True)
+    assert reading.margin.shape == (rows, n)
+    np.testing.assert_array_equal(reading.verdict_code, full.verdict_code)
+    np.testing.assert_array_equal(reading.margin, full.margin)
+    assert np.isfinite(reading.margin).sum() > rows * n // 4   # margins judged, not only refusals
+
+
+def test_the_critical_line_of_repeated_rows_is_each_rows_own() -> None:
+    """ln Z0 of rows of damping ratios, the repeated ones solved once: each row's as solved alone,
+    to the bit, with the ends of the range (zeta <= 0: +inf, >= 1: -inf, NaN) among them; and Z0
+    meets its defining equation F(Z0, zeta) = 0 (Eq. 33, written out here: ln(Z/D) + zeta phi/s
+    with D = sqrt(1 - 2 zeta Z + Z^2), s = sqrt(1 - zeta^2), phi = atan2(s, zeta - Z) + pi)."""
+    from hydrocreep.model.assessment import _log_threshold_by_rows
+    from hydrocreep.model.creep import log_creep_threshold
+
+    rng = np.random.default_rng(36)
+    distinct = np.vstack([rng.uniform(1e-4, 0.99, (5, 7)), [[0.0, -0.1, 1.0, 1.5, np.nan, 0.3, 0.5]]])
+    rows = distinct[rng.integers(0, distinct.shape[0], 40)]
+    found = _log_threshold_by_rows(rows)
+    for k in range(rows.shape[0]):
+        np.testing.assert_array_equal(found[k], log_creep_threshold(rows[k]))
+    zeta = distinct[:5].ravel()
+    Z = np.exp(log_creep_threshold(zeta))
+    s = np.sqrt(1 - zeta**2)
+    F = np.log(Z / np.sqrt(1 - 2 * zeta * Z + Z**2)) + zeta * (np.arctan2(s, zeta - Z) + np.pi) / s
+    # the residual of a root found to the rounding of F: a few ulps of the terms (|ln Z0| < 40 here)
+    assert np.max(np.abs(F)) < 1e-12

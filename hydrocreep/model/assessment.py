@@ -377,7 +377,7 @@ def _gate_reading(transformer: Transformer, fluid: Fluid, conditions: OperatingC
     """:func:`assess_gate_reading` of one block of points."""
     m = _sliding_model(transformer, fluid, conditions, expand=False)
     code, meaningful = _verdict_codes(m)
-    _, _, margin, creeps = _margin(m, meaningful)
+    _, _, margin, creeps = _margin(m, meaningful, rows_repeat=True)
     code[np.broadcast_to(creeps, m.shape)] = _CODE[Verdict.CREEPS]
     return GateReading(code, _expanded(margin, m.shape), _expanded(m.omega_0, m.shape))
 
@@ -558,11 +558,12 @@ def _creep_numbers(m: _SlidingModel, t: Transformer, f: Fluid, c: OperatingCondi
     return Z, Z0, margin, creeps, trough, omega_L, Q_BL, P_B_min
 
 
-def _margin(m: _SlidingModel, meaningful: NDArray[np.bool_]) -> tuple[FloatArray, FloatArray, FloatArray,
-                                                                     NDArray[np.bool_]]:
+def _margin(m: _SlidingModel, meaningful: NDArray[np.bool_], rows_repeat: bool = False) -> tuple[
+        FloatArray, FloatArray, FloatArray, NDArray[np.bool_]]:
     """``(Z, ln Z0, margin Z/Z0, creeps)``: the creep index (Eq. 25), the logarithm of its threshold
     (Eq. 33), their ratio and whether the first trough reaches zero, Z and the margin NaN where
-    not ``meaningful``."""
+    not ``meaningful``; with ``rows_repeat``, ln Z0 of each distinct row of the damping ratios
+    once (:func:`_log_threshold_by_rows`)."""
     every = bool(meaningful.all())
 
     def only_meaningful(values: FloatArray) -> FloatArray:
@@ -570,9 +571,27 @@ def _margin(m: _SlidingModel, meaningful: NDArray[np.bool_]) -> tuple[FloatArray
 
     with np.errstate(divide="ignore", invalid="ignore", over="ignore", under="ignore"):
         Z = only_meaningful(creep.creep_index(m.J, m.omega_n, m.omega_0, m.T_s, m.T_c))
-        log_Z0 = creep.log_creep_threshold(m.zeta)
+        log_Z0 = _log_threshold_by_rows(m.zeta) if rows_repeat else creep.log_creep_threshold(m.zeta)
         # Z/Z0 through logarithms: Z0 underflows for zeta within ~1e-5 of 1.
         log_Z = np.log(Z)
         margin = only_meaningful(np.where(m.zeta >= 1.0, np.inf, np.exp(log_Z - log_Z0)))
         creeps = meaningful & (m.zeta < 1.0) & (log_Z < log_Z0)
     return Z, log_Z0, margin, creeps
+
+
+def _log_threshold_by_rows(zeta: FloatArray) -> FloatArray:
+    """``ln Z0`` (Eq. 33, :func:`~hydrocreep.model.creep.log_creep_threshold`) of damping ratios
+    (rows, n), each row that repeats another to the bit solved once. The damping ratio (Eq. 16)
+    depends on the machine, the oil and the swash angle, not on the load flow or the supply
+    pressure: along a search's row of a design parameter, points of one spec that differ only in
+    how they are run have the same row of ratios, and one row's threshold is theirs (each element's
+    solution depends on its own ratio alone: the same bits however the rows are batched)."""
+    if zeta.ndim != 2 or zeta.shape[0] < 2 or zeta.shape[1] < 2:
+        return creep.log_creep_threshold(zeta)
+    rows = np.ascontiguousarray(zeta)
+    keys = rows.view(np.dtype((np.void, rows.itemsize * rows.shape[1])))[:, 0]   # the bits of each row
+    _, first, inverse = np.unique(keys, return_index=True, return_inverse=True)
+    if first.size == rows.shape[0]:
+        return creep.log_creep_threshold(zeta)
+    solved: FloatArray = creep.log_creep_threshold(rows[first])[inverse.ravel()]
+    return solved
