@@ -27,7 +27,7 @@ from hydrocreep.engines.fidelity import (
 from hydrocreep.errors import HydrocreepError, InputError, LimitError
 from hydrocreep.gate.discovery import found_files
 from hydrocreep.gate.results import DesignJudgement, JudgeReport
-from hydrocreep.gate.rules import margins_passed, verdict_passed
+from hydrocreep.gate.rules import margins_passed, verdicts_passed
 from hydrocreep.model.assessment import CreepAssessment, Verdict, assess_points
 from hydrocreep.model.design import Fluid, OperatingConditions, Transformer, joined, point_of, rows_of, scalar
 from hydrocreep.model.modes import DEFAULT_FIDELITY, Fidelity, mode
@@ -692,9 +692,9 @@ def _advise_all(judgements: list[DesignJudgement], inputs: tuple[Transformer, Fl
         key = (tuple(p for p in (settings.parameters or ADVISABLE) if not (throttle and p == "load_flow")),
                tuple(sorted(advice_bounds(design.loaded.spec).items())))
         finite = np.isfinite(design.assessment.natural_frequency) & np.isfinite(design.assessment.damping_ratio)
-        for index in range(count):
-            if (everywhere or not verdict_passed(design, index)) and finite[index]:  # the margin's advice
-                groups.setdefault(key, []).append((offset + index, design, index))
+        wanted = finite if everywhere else finite & ~verdicts_passed(design)   # the margin's advice
+        if wanted.any():
+            groups.setdefault(key, []).extend((offset + index, design, index) for index in np.flatnonzero(wanted).tolist())
         offset += count
     for (parameters, bounds), members in groups.items():
         rows = np.array([row for row, _, _ in members])

@@ -15,13 +15,14 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from hydrocreep.model.assessment import Verdict
+from hydrocreep.engines.fidelity import STARTING
+from hydrocreep.model.assessment import VERDICTS, Verdict
 
 if TYPE_CHECKING:
     from hydrocreep.gate.results import DesignJudgement
 
 __all__ = ["NOTE_IDS", "REGISTRY", "RULE_IDS", "SEVERITIES", "Rule", "failure_rule_id", "failure_rule_ids",
-           "margins_passed", "verdict_passed"]
+           "margins_passed", "verdict_passed", "verdicts_passed"]
 
 #: The severities, most severe first: an ``error`` fails the run; a ``warning`` and an ``info``
 #: are reported and do not.
@@ -223,7 +224,7 @@ def _breakaway_margin_ok(design: DesignJudgement, index: int) -> bool:
 def verdict_passed(design: DesignJudgement, index: int) -> bool:
     """Whether the point passes all but the creep-probability and step-down gates: stable, with
     the gating fidelity's creep margin at least ``min_margin`` and its breakaway margin at least
-    ``min_breakaway_margin``.
+    ``min_breakaway_margin`` (:func:`verdicts_passed` of the one point).
 
     Parameters
     ----------
@@ -237,10 +238,49 @@ def verdict_passed(design: DesignJudgement, index: int) -> bool:
     passed : bool
         bool
     """
-    other_gates = design.probability_passed(index) and design.step_down_passed(index) and design.starts_everywhere(index)
-    return bool(design.passed[index]) or (not other_gates and (
-        design.verdict_of(index) is Verdict.STABLE and _creep_margin_ok(design, index)
-        and _breakaway_margin_ok(design, index)))
+    return bool(verdicts_passed(design, np.array([index]))[0])
+
+
+def verdicts_passed(design: DesignJudgement, indices: np.ndarray | None = None) -> np.ndarray:
+    """:func:`verdict_passed` of the points ``indices`` (every point where None) at once: a point
+    that passes the gate does; one that fails it passes on its verdict and margins where it fails
+    only another gate (creep probability, step-down, cannot-start) and is stable with its creep
+    margin (:func:`creep_margin_passed`) and breakaway margin (:func:`breakaway_margin_passed`)
+    met at the gating fidelity.
+
+    Parameters
+    ----------
+    design
+        DesignJudgement, a judged spec
+    indices
+        the points' indices, int array; None: every point
+
+    Returns
+    -------
+    passed : np.ndarray
+        bool, one a point of ``indices``
+    """
+    index = np.arange(np.size(design.passed)) if indices is None else np.asarray(indices, dtype=np.intp)
+    listed = index.tolist()
+    passed = np.asarray(design.passed, dtype=bool)[index]
+    other_gates = np.ones(index.size, dtype=bool)
+    if design.creep_probability is not None:
+        other_gates &= np.array([design.probability_passed(i) for i in listed], dtype=bool)
+    if design.step_down_gate is not None:
+        other_gates &= np.asarray(design.step_down_gate.passed, dtype=bool)[index]
+    if design.startability is not None:
+        other_gates &= ~(np.asarray(design.startability.fraction, dtype=float)[index] > 0.0)
+    linear = [VERDICTS[code] for code in np.asarray(design.assessment.verdict_code)[index].tolist()]
+    verdicts = [design.verdicts[design.fidelity][i] for i in listed] if design.fidelity in design.verdicts else linear
+    margin = design.margins.get(design.fidelity, design.assessment.margin)
+    limited_by = ([design.margin_limited_by[i] for i in listed] if design.margin_limited_by   # as limited_by() says
+                  else ["creep" if verdict in STARTING else "" for verdict in linear])
+    breakaway = (np.full(index.size, np.nan) if design.breakaway_margins is None
+                 else np.asarray(design.breakaway_margins, dtype=float)[index])
+    on_margins = margins_passed(verdicts, np.asarray(margin, dtype=float)[index], limited_by, breakaway,
+                                design.min_margin, design.min_breakaway_margin)
+    result: np.ndarray = passed | (~other_gates & on_margins)
+    return result
 
 
 #: The order in which a failing point's rules make its primary rule (:func:`failure_rule_id`):
