@@ -239,7 +239,7 @@ def _advise_block(
     evaluate = functools.partial(_evaluate, assess)
     passes, margins = evaluate(grid, usable)
     found, boundary = _nearest_boundary(assess, grid, passes, margins, safe, usable, gates)
-    best_margin, best_value = _best(evaluate, grid, margins, usable & ~found)
+    best_margin, best_value = _best((evaluate, assess), grid, margins, usable & ~found)
     # a pair whose grid crosses nowhere either fails on all of it (a window stepped over?) or passes
     found, boundary = _window_boundary((evaluate, assess), grid, found, boundary, best_value, safe,
                                        usable & ~found & ~passes[..., 0], gates)
@@ -294,6 +294,17 @@ def _evaluate(assess_pairs: Any, values: FloatArray, where: NDArray[np.bool_]) -
     column_major = np.nonzero(where.T)
     for point, column in _calls(column_major[1], column_major[0], n, size):
         passes[point, column, :], margin[point, column, :] = assess_pairs(values[point, column, :], point, column)
+    return passes, margin
+
+
+def _assess_rows(assess_pairs: Any, values: FloatArray, point: NDArray[np.intp],
+                 column: NDArray[np.intp]) -> tuple[NDArray[np.bool_], FloatArray]:
+    """(passes, margin) of ``values`` (K, n): row k point ``point[k]`` with parameter
+    ``column[k]`` set to each of the row's values, in the calls :func:`_calls` makes."""
+    passes, margin = np.empty(values.shape, dtype=bool), np.empty(values.shape)
+    n = values.shape[-1]
+    for mine, column_of in _calls(np.arange(point.size), column, n, max(1, _CALL_POINTS // n)):
+        passes[mine], margin[mine] = assess_pairs(values[mine], point[mine], column_of)
     return passes, margin
 
 
@@ -456,12 +467,8 @@ def _located(assess: Any, pairs: tuple[NDArray[np.intp], ...], left: FloatArray,
     from hydrocreep.engines.roots import brentq_bracket_arrays
 
     def measure(rows: NDArray[np.intp], x: FloatArray) -> FloatArray:
-        found = np.empty(rows.size)
-        for mine, column in _calls(np.arange(rows.size), pairs[1][rows], 1, rows.size):   # ``mine``: of ``rows``
-            point = pairs[0][rows[mine]]
-            passing, margin = assess(x[mine, None], point, column)
-            found[mine] = _gate_measure(passing[:, 0], margin[:, 0], gates[point])
-        return found
+        passing, margin = _assess_rows(assess, x[:, None], pairs[0][rows], pairs[1][rows])
+        return _gate_measure(passing[:, 0], margin[:, 0], gates[pairs[0][rows]])
 
     root, at_root, other = brentq_bracket_arrays(measure, left, right, 0.0, _WIDTH, f_ends=known)
     return np.where(at_root >= 0.0, root, other)
@@ -600,11 +607,13 @@ def _rising_to_the_end(evaluate: Any, grid: FloatArray, margins: FloatArray, ind
     return rising
 
 
-def _best(evaluate: Any, grid: FloatArray, margins: FloatArray,
+def _best(evaluations: tuple[Any, Any], grid: FloatArray, margins: FloatArray,
           wanted: NDArray[np.bool_]) -> tuple[FloatArray, FloatArray]:
     """The largest margin of each ``wanted`` (point, parameter) pair and where: the grid's best
     cell refined in the logarithm of the value by Brent's bounded method
-    (:func:`_bounded_maximum`), all pairs at once."""
+    (:func:`_bounded_maximum`), all pairs at once, each step assessing the pairs it advances
+    alone. ``evaluations``: :func:`_evaluate` and :func:`_assess_pairs` of the block."""
+    evaluate, assess = evaluations
     index = np.argmax(np.where(np.isnan(margins), -np.inf, margins), axis=-1)
     last = grid.shape[-1] - 1
     wanted = wanted & ~_rising_to_the_end(evaluate, grid, margins, index, wanted)
@@ -613,11 +622,11 @@ def _best(evaluate: Any, grid: FloatArray, margins: FloatArray,
 
     searched = np.nonzero(wanted)   # the search runs on these pairs alone, each on its own
 
-    def at(x: FloatArray, where: NDArray[np.bool_]) -> FloatArray:
-        values, assessed = np.ones(wanted.shape), np.zeros(wanted.shape, dtype=bool)
-        values[searched] = np.exp(x)
-        assessed[tuple(rows[where] for rows in searched)] = True
-        return cast(FloatArray, evaluate(values[..., None], assessed)[1][..., 0][searched])
+    def at(x: FloatArray, where: NDArray[np.bool_]) -> FloatArray:   # the searched pairs' margins, NaN where not asked
+        found, rows = np.full(x.size, np.nan), np.flatnonzero(where)
+        if rows.size:
+            found[rows] = _assess_rows(assess, np.exp(x[rows])[:, None], searched[0][rows], searched[1][rows])[1][:, 0]
+        return found
 
     best_log, best = np.full(wanted.shape, np.nan), np.full(wanted.shape, np.nan)
     best_log[searched], best[searched] = _bounded_maximum(at, a[searched], b[searched], np.ones(searched[0].size, dtype=bool),
