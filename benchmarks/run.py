@@ -563,8 +563,10 @@ def advice(repeat: int, quick: bool) -> list[tuple[str, str]]:
     machine is shared: CPU time is what the work costs), medians of ``repeat`` taken in turn: a
     spec of 10,000 points at ``--fidelity linear``, half of them failing and so advised (12
     parameters each), its load flows 400 values repeated (so 200 distinct points advised);
-    the same spec with 10,000 distinct load flows (10 to 50 L/min, some 5,300 advised); and the
-    prototype (one of its two points advised)."""
+    the same spec with 10,000 distinct load flows (10 to 50 L/min, some 5,300 advised); with
+    distinct swash angles (20 to 40 deg) as well (some 6,300 advised), whose points share no
+    damping ratio along a design parameter's grid; and the prototype (one of its two points
+    advised)."""
     from hydrocreep.gate.judge import judge_specs
     from hydrocreep.specfile.loader import load_spec
 
@@ -585,7 +587,12 @@ def advice(repeat: int, quick: bool) -> list[tuple[str, str]]:
         distinct.write_text(template.split("operating_points:")[0] + "operating_points:\n" + "\n".join(
             f"  - {{name: p{k}, swash_angle: 30 deg, supply_pressure: 10 MPa, load_flow: {10 + k * 40 / count:.4f} L/min}}"
             for k in range(count)) + "\n")
+        swash = Path(folder, "swash.yaml")   # the swash angle too varies: no two points share a damping ratio
+        swash.write_text(template.split("operating_points:")[0] + "operating_points:\n" + "\n".join(
+            f"  - {{name: p{k}, swash_angle: {20 + 20 * ((k * 7919) % count) / count:.4f} deg, supply_pressure: 10 MPa, "
+            f"load_flow: {10 + k * 40 / count:.4f} L/min}}" for k in range(count)) + "\n")
         specs = ((f"one spec of {count:,} points", big), (f"one spec of {count:,} distinct points", distinct),
+                 (f"one spec of {count:,} distinct points and swash angles", swash),
                  ("configs/prototype.yaml", REPO / "configs" / "prototype.yaml"))
         for name, path in specs:
             loaded = [load_spec(path)]
