@@ -22,7 +22,6 @@ from __future__ import annotations
 import functools
 import math
 from collections.abc import Iterator, Sequence
-from dataclasses import dataclass
 from typing import Any, cast
 
 import numpy as np
@@ -33,8 +32,9 @@ from hydrocreep.model import geometry
 from hydrocreep.model.assessment import VERDICTS, Verdict, assess_gate_reading
 from hydrocreep.model.design import Fluid, OperatingConditions, Transformer, rows_of
 from hydrocreep.model.parameters import BY_PATH, MAX_STEADY_SPEED, QUANTITIES
+from hydrocreep.studies.suggestions import PointAdvice, Suggestion, SuggestionTable
 
-__all__ = ["ADVISABLE", "Suggestion", "advise", "advise_points"]
+__all__ = ["ADVISABLE", "PointAdvice", "Suggestion", "advise", "advise_points"]
 
 FloatArray = NDArray[np.float64]
 
@@ -61,30 +61,6 @@ _MAXIMUM_STEPS = 80
 _MAXIMUM_WIDTH = 1e-8
 _STABLE = VERDICTS.index(Verdict.STABLE)
 _CREEPS = VERDICTS.index(Verdict.CREEPS)
-
-
-@dataclass(frozen=True)
-class Suggestion:
-    """One parameter's smallest change to the gate, SI.
-
-    ``value`` meets the gate exactly (or, where nothing does, gives the best margin);
-    ``relative_change`` is ``value / present - 1``.
-    """
-
-    parameter: str
-    value: float
-    unit: str
-    relative_change: float
-    reaches_gate: bool
-    best_margin: float
-    #: with ``judge --fidelity nonlinear`` or ``piston``: whether that fidelity passes the changed
-    #: point at the gate (a suggestion it fails is never made); None where not checked
-    confirmed: bool | None = None
-
-    @property
-    def kind(self) -> str:
-        """``design`` (the machine or its oil) or ``operation`` (how it is run)."""
-        return "operation" if BY_PATH[self.parameter].kind == "operation" else "design"
 
 
 def field_limits(path: str, wrap_angle_T: FloatArray | float) -> tuple[FloatArray, FloatArray]:
@@ -155,18 +131,20 @@ def advise(
     suggestions : list[Suggestion]
         list of Suggestion, smallest relative change first
     """
-    return advise_points(transformer, fluid, conditions, np.array([gate]), parameters, bounds)[0]
+    return list(advise_points(transformer, fluid, conditions, np.array([gate]), parameters, bounds)[0])
 
 
 def advise_points(
     transformer: Transformer, fluid: Fluid, conditions: OperatingConditions, gates: FloatArray,
     parameters: Sequence[str] = ADVISABLE, bounds: dict[str, tuple[float, float]] | None = None,
-) -> list[list[Suggestion]]:
+) -> list[PointAdvice]:
     """Suggestions for F operating points at once (every field a scalar or an array of F; each
-    point its own gate), each list smallest relative change first, those that reach the gate
-    before those that do not. ``bounds`` limits a parameter's range (SI, as the spec writes it:
-    a bulk modulus, not its inverse). Points equal to the bit (inputs and gate) are advised once
-    (:func:`_distinct_points`). The points are advised in blocks of :data:`_BLOCK`, every
+    point its own gate), each point's smallest relative change first, those that reach the gate
+    before those that do not, made into :class:`Suggestion` objects only when read
+    (:class:`~hydrocreep.studies.suggestions.PointAdvice`). ``bounds`` limits a parameter's range
+    (SI, as the spec writes it: a bulk modulus, not its inverse). Points equal to the bit (inputs
+    and gate) are advised once (:func:`_distinct_points`), each copy a sequence of its own. The points are
+    advised in blocks of :data:`_BLOCK`, every
     (point, parameter) pair still refining assessed at each step, one parameter an assessment
     where the points are many (:func:`_calls`; in chunks of :data:`_CALL_POINTS`), and every
     pair stops refining on its own, so a point's advice does
@@ -189,15 +167,15 @@ def advise_points(
 
     Returns
     -------
-    suggestions : list[list[Suggestion]]
-        list, one a point, of lists of Suggestion, smallest relative change first
+    suggestions : list[PointAdvice]
+        one a point: a read-only sequence of Suggestion, smallest relative change first
     """
     import dataclasses
 
     gates = np.asarray(gates, dtype=float).ravel()
     F = gates.size
     if not parameters:
-        return [[] for _ in range(F)]
+        return [PointAdvice.of(()) for _ in range(F)]
 
     def points(item: Any) -> Any:
         return dataclasses.replace(item, **{
@@ -206,12 +184,12 @@ def advise_points(
 
     inputs = [points(item) for item in (transformer, fluid, conditions)]
     distinct, inverse = _distinct_points(inputs, gates)
-    out: list[list[Suggestion]] = []
+    out: list[PointAdvice] = []
     for start in range(0, distinct.size, _BLOCK):
         rows = distinct[start:start + _BLOCK]
         out.extend(_advise_block(rows_of(inputs[0], rows), rows_of(inputs[1], rows), rows_of(inputs[2], rows),
                                  gates[rows], parameters, bounds or {}))
-    return [list(out[k]) for k in inverse.tolist()]
+    return [out[k].copy() for k in inverse.tolist()]
 
 
 def _distinct_points(inputs: Sequence[Any], gates: FloatArray) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
@@ -244,7 +222,7 @@ _ONE_CALL = 4096
 def _advise_block(
     transformer: Transformer, fluid: Fluid, conditions: OperatingConditions, gates: FloatArray,
     parameters: Sequence[str], bounds: dict[str, tuple[float, float]],
-) -> list[list[Suggestion]]:
+) -> list[PointAdvice]:
     """:func:`advise_points` of one block (every field an array of F)."""
     import dataclasses
 
@@ -262,7 +240,7 @@ def _advise_block(
     evaluate = functools.partial(_evaluate, assess)
     passes, margins = evaluate(grid, usable)
     found, boundary = _nearest_boundary(assess, grid, passes, margins, safe, usable, gates)
-    best_margin, best_value = _best(evaluate, grid, margins, usable & ~found)
+    best_margin, best_value = _best((evaluate, assess), grid, margins, usable & ~found)
     # a pair whose grid crosses nowhere either fails on all of it (a window stepped over?) or passes
     found, boundary = _window_boundary((evaluate, assess), grid, found, boundary, best_value, safe,
                                        usable & ~found & ~passes[..., 0], gates)
@@ -320,14 +298,31 @@ def _evaluate(assess_pairs: Any, values: FloatArray, where: NDArray[np.bool_]) -
     return passes, margin
 
 
+def _assess_rows(assess_pairs: Any, values: FloatArray, point: NDArray[np.intp],
+                 column: NDArray[np.intp]) -> tuple[NDArray[np.bool_], FloatArray]:
+    """(passes, margin) of ``values`` (K, n): row k point ``point[k]`` with parameter
+    ``column[k]`` set to each of the row's values, in the calls :func:`_calls` makes."""
+    passes, margin = np.empty(values.shape, dtype=bool), np.empty(values.shape)
+    n = values.shape[-1]
+    for mine, column_of in _calls(np.arange(point.size), column, n, max(1, _CALL_POINTS // n)):
+        passes[mine], margin[mine] = assess_pairs(values[mine], point[mine], column_of)
+    return passes, margin
+
+
 def _calls(point: NDArray[np.intp], column: NDArray[np.intp], n: int,
            size: int) -> Iterator[tuple[NDArray[np.intp], NDArray[np.intp]]]:
     """The assessments of the pairs (``point``, ``column``) of ``n`` values each, at most ``size``
     pairs a call: one parameter a call, where what does not depend on it is then not evaluated
     along the ``n`` values (:func:`~hydrocreep.model.assessment.assess_gate_reading`), unless
-    all of them make fewer than :data:`_ONE_CALL` points, whose assessment's cost is its calls."""
+    all of them make fewer than :data:`_ONE_CALL` points, whose assessment's cost is its calls,
+    or ``n`` is 1 (a search's step: no axis to leave unexpanded, and a call a parameter cost
+    twelve calls a step)."""
     if point.size * n < _ONE_CALL:
         yield point, column
+        return
+    if n == 1:   # one value a pair: nothing to leave unexpanded, so every parameter in one call
+        for start in range(0, point.size, size):
+            yield point[start:start + size], column[start:start + size]
         return
     for k in np.unique(column).tolist():
         mine = np.flatnonzero(column == k)
@@ -473,12 +468,8 @@ def _located(assess: Any, pairs: tuple[NDArray[np.intp], ...], left: FloatArray,
     from hydrocreep.engines.roots import brentq_bracket_arrays
 
     def measure(rows: NDArray[np.intp], x: FloatArray) -> FloatArray:
-        found = np.empty(rows.size)
-        for mine, column in _calls(np.arange(rows.size), pairs[1][rows], 1, rows.size):   # ``mine``: of ``rows``
-            point = pairs[0][rows[mine]]
-            passing, margin = assess(x[mine, None], point, column)
-            found[mine] = _gate_measure(passing[:, 0], margin[:, 0], gates[point])
-        return found
+        passing, margin = _assess_rows(assess, x[:, None], pairs[0][rows], pairs[1][rows])
+        return _gate_measure(passing[:, 0], margin[:, 0], gates[pairs[0][rows]])
 
     root, at_root, other = brentq_bracket_arrays(measure, left, right, 0.0, _WIDTH, f_ends=known)
     return np.where(at_root >= 0.0, root, other)
@@ -501,12 +492,13 @@ def _suggestions(
     parameters: Sequence[str], usable: NDArray[np.bool_], found: NDArray[np.bool_], boundary: FloatArray,
     boundary_margin: FloatArray, best_value: FloatArray, best_margin: FloatArray, present: FloatArray,
     gates: FloatArray,
-) -> list[list[Suggestion]]:
+) -> list[PointAdvice]:
     """Each point's suggestions (each argument (F, P), ``gates`` (F,)), design changes first,
     then those that reach the gate, then the smallest relative change (:func:`_size_of_change`;
     equal ones in the parameters' order); a parameter no value of whose range lets the rotor start
-    is left out. Ordered for every point at once (a stable ``lexsort``), each point's list then
-    built from plain floats."""
+    is left out. Ordered for every point at once (a stable ``lexsort``), the block's columns
+    in that order (:class:`~hydrocreep.studies.suggestions.SuggestionTable`), each point's
+    suggestions made from its row of plain floats when first read."""
     from hydrocreep.model.parameters import SWEEPABLE
     from hydrocreep.specfile.units import DIMENSIONS
 
@@ -521,10 +513,9 @@ def _suggestions(
         relative = value / present - 1.0
         size = _size_of_change(relative)
     order = np.lexsort((size, ~reaches, np.broadcast_to(operation, found.shape)), axis=-1)
-    columns = [np.take_along_axis(x, order, axis=-1).tolist() for x in (value, relative, reaches, margin, keep)]
-    return [[Suggestion(parameters[k], v, units[k], r, reach, m)
-             for k, v, r, reach, m, kept in zip(ks, *rows) if kept]
-            for ks, *rows in zip(order.tolist(), *columns)]
+    table = SuggestionTable(tuple(parameters), tuple(units), order,
+                            *(np.take_along_axis(x, order, axis=-1) for x in (value, relative, reaches, margin, keep)))
+    return [PointAdvice(table, point) for point in range(order.shape[0])]
 
 
 def _size_of_change(relative_change: FloatArray) -> FloatArray:
@@ -559,11 +550,14 @@ def _rising_to_the_end(evaluate: Any, grid: FloatArray, margins: FloatArray, ind
     return rising
 
 
-def _best(evaluate: Any, grid: FloatArray, margins: FloatArray,
+def _best(evaluations: tuple[Any, Any], grid: FloatArray, margins: FloatArray,
           wanted: NDArray[np.bool_]) -> tuple[FloatArray, FloatArray]:
     """The largest margin of each ``wanted`` (point, parameter) pair and where: the grid's best
     cell refined in the logarithm of the value by Brent's bounded method
-    (:func:`hydrocreep.engines.extrema.bounded_maximum`), all pairs at once."""
+    (:func:`hydrocreep.engines.extrema.bounded_maximum`), all pairs at once, each step assessing
+    the pairs it advances alone. ``evaluations``: :func:`_evaluate` and :func:`_assess_pairs` of
+    the block."""
+    evaluate, assess = evaluations
     index = np.argmax(np.where(np.isnan(margins), -np.inf, margins), axis=-1)
     last = grid.shape[-1] - 1
     wanted = wanted & ~_rising_to_the_end(evaluate, grid, margins, index, wanted)
@@ -572,11 +566,11 @@ def _best(evaluate: Any, grid: FloatArray, margins: FloatArray,
 
     searched = np.nonzero(wanted)   # the search runs on these pairs alone, each on its own
 
-    def at(x: FloatArray, where: NDArray[np.bool_]) -> FloatArray:
-        values, assessed = np.ones(wanted.shape), np.zeros(wanted.shape, dtype=bool)
-        values[searched] = np.exp(x)
-        assessed[tuple(rows[where] for rows in searched)] = True
-        return cast(FloatArray, evaluate(values[..., None], assessed)[1][..., 0][searched])
+    def at(x: FloatArray, where: NDArray[np.bool_]) -> FloatArray:   # the searched pairs' margins, NaN where not asked
+        found, rows = np.full(x.size, np.nan), np.flatnonzero(where)
+        if rows.size:
+            found[rows] = _assess_rows(assess, np.exp(x[rows])[:, None], searched[0][rows], searched[1][rows])[1][:, 0]
+        return found
 
     best_log, best = np.full(wanted.shape, np.nan), np.full(wanted.shape, np.nan)
     best_log[searched], best[searched] = bounded_maximum(at, a[searched], b[searched], np.ones(searched[0].size, dtype=bool),
