@@ -454,7 +454,7 @@ def confidence_memory(quick: bool) -> list[tuple[str, str]]:
     """The peak memory of ``nameplate --confidence 0.99`` of the tolerance spec with few and with
     many units drawn (its units rated in chunks, so the peak should not grow with them), and
     each run's wall time."""
-    few, many = (300, 600) if quick else (500, 2000)
+    few, many = (100, 300) if quick else (300, 1200)   # 1 and 2, 2 and 5 chunks of 256 units
     arguments = ["nameplate", "configs/prototype-tolerances.yaml", "--confidence", "0.99", "--format", "json"]
     (wall_few, peak_few), (wall_many, peak_many) = (_cli([*arguments, "--samples", str(n)], 1) for n in (few, many))
     return [((f"`nameplate configs/prototype-tolerances.yaml --confidence 0.99`, {many:,} units / {few:,}: peak memory "
