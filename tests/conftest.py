@@ -148,3 +148,33 @@ def missing_history() -> str | None:
     if found.returncode != 0 or Path(found.stdout.strip()).resolve() != REPO:
         return f"git cannot read this repository's history (exit {found.returncode}): {found.stderr.strip()}"
     return None
+
+
+def console_script(arguments: list[str], capfd: pytest.CaptureFixture[str],
+                   monkeypatch: pytest.MonkeyPatch) -> tuple[int, str, str]:
+    """(exit code, standard output, standard error) of the console script ``hydrocreep``
+    (``hydrocreep.cli.app:main``, what ``hydrocreep`` and ``python -m hydrocreep`` run) called in
+    this process with ``sys.argv`` as a shell gives it: the exit code of the ``SystemExit`` it
+    ends with, what it wrote to file descriptors 1 and 2. The command's own path, without the
+    second a fresh interpreter takes to start; a few tests still start the real process, to show
+    the console script works there (tests/test_examples.py, tests/test_cli.py,
+    tests/test_readme.py), or where the process itself is checked (signals, pipes, stdin). The
+    garbage collector's thresholds, which ``main`` sets for the process, are put back."""
+    import gc
+    import sys
+
+    from hydrocreep.cli.app import main
+
+    monkeypatch.setattr(sys, "argv", ["hydrocreep", *arguments])
+    threshold = gc.get_threshold()
+    capfd.readouterr()  # what came before is not the command's
+    code: int | str | None = 0
+    try:
+        main()
+    except SystemExit as exited:
+        code = exited.code
+    finally:
+        gc.set_threshold(*threshold)
+    out, err = capfd.readouterr()
+    assert code is None or isinstance(code, int), code  # an exit with a message is not the command's way
+    return code or 0, out, err

@@ -1,5 +1,7 @@
-"""The example corpus through the real command line: every positive example passes, every
-negative one fails with the exit code and message listed in negative/expected.tsv."""
+"""The example corpus through the command line: every positive example passes, every negative
+one fails with the exit code and message listed in negative/expected.tsv. Each example goes
+through the console script in this process (``main``, tests/conftest.py); the whole corpus in
+one run, and the files that are no spec, through the real process."""
 
 from __future__ import annotations
 
@@ -10,7 +12,7 @@ from pathlib import Path
 
 import pytest
 
-from conftest import REPO
+from conftest import REPO, console_script
 
 EXAMPLES = Path(__file__).parent / "examples"
 NEGATIVE = EXAMPLES / "negative"
@@ -26,6 +28,7 @@ def expectations() -> dict[str, tuple[int, str]]:
 
 
 def judge(*arguments: str) -> subprocess.CompletedProcess[str]:
+    """``python -m hydrocreep judge ...`` in a fresh interpreter: the real process."""
     return subprocess.run([sys.executable, "-m", "hydrocreep", "judge", *arguments], cwd=REPO,
                           capture_output=True, text=True, timeout=120, check=False)
 
@@ -35,25 +38,32 @@ def test_every_negative_example_has_an_expectation() -> None:
     assert on_disk == set(expectations())
 
 
+# Each example through the console script (``hydrocreep.cli.app:main``, sys.argv and the file
+# descriptors as a process has them), in this process: a fresh interpreter for each took a second
+# or more to start, 66 of them; test_the_whole_corpus_in_one_run_reports_the_worst_exit_code
+# below runs the corpus through the real process.
+
 @pytest.mark.slow
 @pytest.mark.parametrize("name", sorted(expectations()))
-def test_negative_example(name: str) -> None:
+def test_negative_example(name: str, capfd: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch) -> None:
     code, message = expectations()[name]
-    completed = judge(str(NEGATIVE / name))
-    assert completed.returncode == code, completed.stderr
-    assert message in (completed.stderr if code == 2 else completed.stdout), completed.stderr
-    assert "Traceback" not in completed.stderr
+    monkeypatch.chdir(REPO)
+    exit_code, stdout, stderr = console_script(["judge", str(NEGATIVE / name)], capfd, monkeypatch)
+    assert exit_code == code, stderr
+    assert message in (stderr if code == 2 else stdout), stderr
+    assert "Traceback" not in stderr
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("path", sorted(EXAMPLES.glob("positive/*.yaml")), ids=lambda p: p.name)
-def test_positive_example(path: Path) -> None:
-    completed = judge(str(path))
-    assert completed.returncode == 0, completed.stdout + completed.stderr
+def test_positive_example(path: Path, capfd: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.chdir(REPO)
+    exit_code, stdout, stderr = console_script(["judge", str(path)], capfd, monkeypatch)
+    assert exit_code == 0, stdout + stderr
 
 
-# The same corpus in this process (the fast tier): the command's own code path, without the
-# 1.5 s a fresh interpreter takes to start; the tests above run it through the real process.
+# The same corpus through typer's test runner (the fast tier): the application's own code path,
+# without the console script around it.
 
 @pytest.mark.parametrize("name", sorted(expectations()))
 def test_negative_example_in_process(name: str) -> None:
@@ -77,6 +87,10 @@ def test_positive_example_in_process(path: Path) -> None:
     result = CliRunner().invoke(app, ["judge", str(path)])
     assert result.exit_code == 0, result.output
 
+
+# Through the real process (a fresh interpreter, as a shell starts the console script): the
+# corpus in one run, and the files that are not specs, whose reads a process must survive (a
+# FIFO with no writer would block a read: the timeout ends the test, not the session).
 
 @pytest.mark.slow
 def test_the_whole_corpus_in_one_run_reports_the_worst_exit_code() -> None:
