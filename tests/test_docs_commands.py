@@ -1,21 +1,22 @@
 """The documentation site's examples of hydrocreep on the shipped files run as shown: each
 `$ hydrocreep ...` block of docs/*.md (the README's sections before they became pages) exits
 with a verdict (0 or 1), and every output line the page shows is in what the command prints;
-the rig page's workflow (compare, fit, judge and rate the fitted spec) runs through."""
+the rig page's workflow (compare, fit, judge and rate the fitted spec) runs through. Each command
+goes through the console script in this process (tests/conftest.py, ``console_script``): a fresh
+interpreter for each took a second or more to start; tests/test_readme.py runs the README's
+examples through the real process."""
 
 from __future__ import annotations
 
-import os
 import re
 import shlex
 import shutil
-import subprocess
-import sys
+from collections.abc import Callable
 from pathlib import Path
 
 import pytest
 
-from conftest import REPO
+from conftest import REPO, console_script
 
 PAGES = sorted((REPO / "docs").glob("*.md"))
 
@@ -46,12 +47,24 @@ def squeezed(text: str) -> str:
     return " ".join(text.split())
 
 
-def run(command: list[str], cwd: Path) -> subprocess.CompletedProcess[str]:
-    env = {key: value for key, value in os.environ.items() if key not in {"GITHUB_ACTIONS", "FORCE_COLOR"}}
-    env["COLUMNS"] = "160"
-    assert command[0] == "hydrocreep"
-    return subprocess.run([sys.executable, "-m", "hydrocreep", *command[1:]], check=False, cwd=cwd, env=env,
-                          capture_output=True, text=True, timeout=600)
+#: ``run(command, cwd)``: (exit code, stdout, stderr) of a page's command.
+Run = Callable[[list[str], Path], tuple[int, str, str]]
+
+
+@pytest.fixture
+def run(capfd: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch) -> Run:
+    """``run(command, cwd)``: (exit code, stdout, stderr) of a page's ``hydrocreep ...`` in
+    ``cwd``, in a terminal of 160 columns, outside any CI (no GITHUB_ACTIONS, no FORCE_COLOR)."""
+    monkeypatch.delenv("GITHUB_ACTIONS", raising=False)
+    monkeypatch.delenv("FORCE_COLOR", raising=False)
+    monkeypatch.setenv("COLUMNS", "160")
+
+    def ran(command: list[str], cwd: Path) -> tuple[int, str, str]:
+        assert command[0] == "hydrocreep"
+        monkeypatch.chdir(cwd)
+        return console_script(command[1:], capfd, monkeypatch)
+
+    return ran
 
 
 @pytest.fixture
@@ -70,17 +83,18 @@ def test_the_pages_show_examples() -> None:
 
 @pytest.mark.slow
 @pytest.mark.parametrize(("page", "command", "shown"), EXAMPLES, ids=[f"{p}: {c}" for p, c, _ in EXAMPLES])
-def test_a_shown_example_prints_what_the_page_shows(page: str, command: str, shown: list[str], checkout: Path) -> None:
-    result = run(shlex.split(command), checkout)
-    assert result.returncode in (0, 1), result.stderr
-    printed = squeezed(result.stdout + "\n" + result.stderr)
+def test_a_shown_example_prints_what_the_page_shows(page: str, command: str, shown: list[str], checkout: Path,
+                                                  run: Run) -> None:
+    code, stdout, stderr = run(shlex.split(command), checkout)
+    assert code in (0, 1), stderr
+    printed = squeezed(stdout + "\n" + stderr)
     for line in shown:
         if line.strip() != "...":
             assert squeezed(line) in printed, (page, command, line)
 
 
 @pytest.mark.slow
-def test_the_rig_workflow_runs_as_written(checkout: Path) -> None:
+def test_the_rig_workflow_runs_as_written(checkout: Path, run: Run) -> None:
     text = (REPO / "docs" / "rig.md").read_text(encoding="utf-8")
     block = re.search(r"^```bash\n(.*?)^```$", text, re.MULTILINE | re.DOTALL)
     assert block
@@ -89,22 +103,22 @@ def test_the_rig_workflow_runs_as_written(checkout: Path) -> None:
                 for part in line.split(";") if part.strip()]
     assert [c[1] for c in commands] == ["simulate", "fit", "judge", "nameplate", "simulate"]
     for command in commands:
-        result = run(command, checkout)
-        assert result.returncode in (0, 1), (command, result.stderr)
+        code, _, stderr = run(command, checkout)
+        assert code in (0, 1), (command, stderr)
     assert "fitted to prototype-low-flow-synthetic.csv" in (checkout / "fitted.yaml").read_text(encoding="utf-8")
     assert (checkout / "compare.png").stat().st_size > 0
 
 
 @pytest.mark.slow
-def test_the_map_workflow_runs_as_written(checkout: Path) -> None:
+def test_the_map_workflow_runs_as_written(checkout: Path, run: Run) -> None:
     text = (REPO / "docs" / "fit-map.md").read_text(encoding="utf-8")
     block = re.search(r"^```bash\n(.*?)^```$", text, re.MULTILINE | re.DOTALL)
     assert block
     commands = [shlex.split(line) for line in block.group(1).splitlines() if line.strip() and not line.startswith("#")]
     assert [c[1] for c in commands] == ["fit-map", "fit", "judge"]
     for command in commands:
-        result = run(command, checkout)
-        assert result.returncode in (0, 1), (command, result.stderr)
+        code, _, stderr = run(command, checkout)
+        assert code in (0, 1), (command, stderr)
     assert "fitted to the steady map prototype-map-synthetic.csv (measured 2026-11-02)" in (
         checkout / "fitted-map.yaml").read_text(encoding="utf-8")
     written = (checkout / "fitted.yaml").read_text(encoding="utf-8")
