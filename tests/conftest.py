@@ -73,6 +73,19 @@ def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
     items.sort(key=lambda item: item.get_closest_marker("slow") is None)
 
 
+def pytest_collection_finish(session: pytest.Session) -> None:
+    """What the collection made (every module, test item and Hypothesis strategy: hundreds of
+    thousands of objects that live as long as the session) moved out of the garbage collector's
+    reach (``gc.freeze``): a full collection otherwise walks all of it, and the judge of a folder
+    in chunks collects after every chunk (hydrocreep/gate/chunks.py), which in a test process cost
+    a tenth of a second or more each time, against milliseconds in a command's own process.
+    Objects the tests make are collected as before."""
+    import gc
+
+    gc.collect()
+    gc.freeze()
+
+
 @pytest.fixture
 def transformer() -> Transformer:
     return prototype_transformer()
