@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 import os
+from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
@@ -191,3 +192,30 @@ def console_script(arguments: list[str], capfd: pytest.CaptureFixture[str],
     out, err = capfd.readouterr()
     assert code is None or isinstance(code, int), code  # an exit with a message is not the command's way
     return code or 0, out, err
+
+
+@pytest.fixture(scope="module")
+def each_rating_once() -> Iterator[dict[bytes, object]]:
+    """``hydrocreep.studies.nameplate.nameplate_rating`` computed once for the module per set of
+    arguments (the same inputs give the same plate, bit for bit: tests/test_determinism.py), for
+    the tests that run one nameplate at several terminal widths or into several file formats:
+    what they check is how the plate is laid out or drawn, which each call still does. A call
+    is the same when its arguments pickle to the same bytes (its progress callback aside, which
+    a repeated call does not advance); each caller gets its own copy of the plate."""
+    import copy
+    import pickle
+
+    import hydrocreep.studies.nameplate as nameplate
+
+    original = nameplate.nameplate_rating
+    plates: dict[bytes, object] = {}
+
+    def once(*args: object, **kwargs: object) -> object:
+        key = pickle.dumps((args, sorted((k, v) for k, v in kwargs.items() if k != "progress")))
+        if key not in plates:
+            plates[key] = original(*args, **kwargs)
+        return copy.deepcopy(plates[key])
+
+    with pytest.MonkeyPatch.context() as monkeypatch:
+        monkeypatch.setattr(nameplate, "nameplate_rating", once)
+        yield plates

@@ -178,6 +178,7 @@ def test_the_schema_knows_the_step_down_gate() -> None:
 
 @pytest.mark.slow
 @pytest.mark.parametrize("fidelity", ["nonlinear", "linear"])
+@pytest.mark.usefixtures("each_rating_once")   # the plate of the three formats rated once (tests/conftest.py)
 def test_the_nameplate_gives_each_points_floor_with_its_conditions(fidelity: str) -> None:
     """configs/prototype.yaml: the low-flow point's floor is the reference's (its step keeps P_B
     above 0): to 1e-6 at linear fidelity (the closed form), within the engine's bracket at

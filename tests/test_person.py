@@ -19,7 +19,9 @@ from conftest import CONFIGS, REPO
 from hydrocreep.cli.app import app
 
 # end-to-end walks through the commands as a person runs them (processes, figures): the slow tier
-pytestmark = pytest.mark.slow
+pytestmark = [pytest.mark.slow,
+              # one nameplate at several widths is rated once (tests/conftest.py)
+              pytest.mark.usefixtures("each_rating_once")]
 
 runner = CliRunner()
 PROTOTYPE = str(CONFIGS / "prototype.yaml")

@@ -12,7 +12,9 @@ from conftest import CONFIGS
 from hydrocreep.cli.app import app
 
 # figures drawn with matplotlib, a second or more each: the slow tier
-pytestmark = pytest.mark.slow
+pytestmark = [pytest.mark.slow,
+              # one nameplate drawn into three formats is rated once (tests/conftest.py)
+              pytest.mark.usefixtures("each_rating_once")]
 
 runner = CliRunner()
 PROTOTYPE = str(CONFIGS / "prototype.yaml")

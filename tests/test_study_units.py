@@ -23,6 +23,8 @@ from conftest import CONFIGS
 from hydrocreep.cli.app import app
 
 runner = CliRunner()
+# one nameplate written in several unit systems and formats is rated once (tests/conftest.py)
+pytestmark = pytest.mark.usefixtures("each_rating_once")
 PROTOTYPE = str(CONFIGS / "prototype.yaml")          # low-flow 26 L/min, rated 40 L/min, both 10 MPa, 30 deg
 FLYWHEEL = str(CONFIGS / "flywheel-overdamped.yaml")  # every flow stable: lowest stable flow below 0
 

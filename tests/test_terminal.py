@@ -95,8 +95,9 @@ def _check_lines(text: str, width: int, where: str) -> list[str]:
 
 
 @pytest.fixture(scope="module")
-def wide() -> dict[str, str]:
-    """Each command's output at 250 columns, where no sentence is wrapped."""
+def wide(each_rating_once: object) -> dict[str, str]:
+    """Each command's output at 250 columns, where no sentence is wrapped (the nameplate rated
+    once for all the widths: tests/conftest.py)."""
     return {name: runner.invoke(app, command, env={"COLUMNS": "250"}).output for name, command in COMMANDS.items()}
 
 
