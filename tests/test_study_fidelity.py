@@ -41,8 +41,13 @@ BRACKET = 1e-6
 
 
 def stops_at(m: Machine, flow: float) -> bool:
-    """Whether the independent start-up (cavity model) at load flow ``flow`` stops."""
-    return math.isfinite(integrated_first_stop(dataclasses.replace(m, Q_B=flow), "cavity", sampled=True))
+    """Whether the independent start-up (cavity model) at load flow ``flow`` stops, each speed
+    minimum located as an event (``troughs``, as tests/test_uncertainty_engine.py checks a unit):
+    a dip below zero speed shorter than a step is found exactly, where reading the dense output at
+    20,000 instants (``sampled``) cost two to three times as much. On the 27 cells of the two grids
+    below the two gave the same last bracket at 23 and one bracket higher (a dip the samples
+    missed) at 4: the flows differ by under BRACKET, far inside ABOVE and BELOW."""
+    return math.isfinite(integrated_first_stop(dataclasses.replace(m, Q_B=flow), "cavity", troughs=True))
 
 
 def reference_boundary(m: Machine, around: float) -> tuple[float, float]:
