@@ -18,6 +18,8 @@ from conftest import CONFIGS, REPO
 from hydrocreep.cli.app import app
 
 runner = CliRunner()
+# the one nameplate these tests write as JSON and as CSV is rated once (tests/conftest.py)
+pytestmark = pytest.mark.usefixtures("each_rating_once")
 
 PROTOTYPE = str(CONFIGS / "prototype.yaml")
 TOLERANCED = str(CONFIGS / "prototype-tolerances.yaml")
@@ -78,9 +80,11 @@ def _unitless_quantities(document: dict) -> set[str]:
     return missing
 
 
-@pytest.fixture(scope="module")
+@pytest.fixture(scope="session")
 def documents() -> dict[str, tuple[dict, str]]:
-    """Each command's ``--format json`` standard output, parsed alone, and its stderr."""
+    """Each command's ``--format json`` standard output, parsed alone, and its stderr. Made once
+    for the session (no test changes it): the slow tier runs first (tests/conftest.py), so a
+    fixture of the module was made again for the fast tests read after it was torn down."""
     found = {}
     for name, arguments in COMMANDS.items():
         result = runner.invoke(app, [*arguments, "--format", "json"])
