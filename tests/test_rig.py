@@ -4,6 +4,7 @@ known coefficients, with noise of a known level, so the truth is known."""
 
 from __future__ import annotations
 
+import functools
 import json
 import math
 from pathlib import Path
@@ -19,7 +20,7 @@ from hydrocreep.model.parameters import SWEEPABLE, with_values
 from hydrocreep.specfile.loader import load_spec
 from hydrocreep.specfile.problems import SpecError
 from hydrocreep.specfile.yaml_source import parse_yaml
-from hydrocreep.studies.fit import fit_runs
+from hydrocreep.studies.fit import FitResult, fit_runs
 from hydrocreep.studies.rig import MeasuredRun, compare_run, detect_breakaway, read_run
 
 runner = CliRunner()
@@ -188,9 +189,17 @@ def test_compare_with_the_model_itself_has_no_error() -> None:
 TRUTH = {"transformer.static_friction_torque": 28.0, "transformer.rotor_inertia": 0.011}
 
 
+@functools.cache
+def fit_of_seed(seed: int) -> FitResult:
+    """The fit of T_s and J to the low-flow start-up of TRUTH with noise 0.3 rpm of ``seed``: the
+    same run and fit for the two tests below that read seed 1, fitted once (a fit is
+    deterministic; neither test changes the result)."""
+    return fit_runs(SPEC, [synthetic("low-flow", TRUTH, 0.3, seed)], ["T_s", "J"])
+
+
 @pytest.mark.slow
 def test_fit_recovers_the_coefficients_within_their_standard_errors() -> None:
-    result = fit_runs(SPEC, [synthetic("low-flow", TRUTH, 0.3, 1)], ["T_s", "J"])
+    result = fit_of_seed(1)
     assert result.identifiable == list(TRUTH)
     for value, error, truth in zip(result.values, result.stderr, TRUTH.values()):
         assert abs(value - truth) < 3 * error
@@ -202,7 +211,7 @@ def test_standard_errors_agree_with_the_scatter_over_noise_seeds() -> None:
     # three starts, as the command runs: the cavity's refill gives the residual local minima a
     # single start can end in (T_s 26.4, J 0.0116 here, a residual 30 x the noise, which the fit
     # reports as not describing the run)
-    fits = [fit_runs(SPEC, [synthetic("low-flow", TRUTH, 0.3, seed)], ["T_s", "J"]) for seed in range(12)]
+    fits = [fit_of_seed(seed) for seed in range(12)]
     values = np.array([f.values for f in fits])
     reported = np.mean([f.stderr for f in fits], axis=0)
     scatter = values.std(axis=0, ddof=1)
