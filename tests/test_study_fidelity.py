@@ -44,9 +44,10 @@ def stops_at(m: Machine, flow: float) -> bool:
     """Whether the independent start-up (cavity model) at load flow ``flow`` stops, each speed
     minimum located as an event (``troughs``, as tests/test_uncertainty_engine.py checks a unit):
     a dip below zero speed shorter than a step is found exactly, where reading the dense output at
-    20,000 instants (``sampled``) cost two to three times as much. On the 27 cells of the two grids
-    below the two gave the same last bracket at 23 and one bracket higher (a dip the samples
-    missed) at 4: the flows differ by under BRACKET, far inside ABOVE and BELOW."""
+    20,000 instants (``sampled``) cost two to three times as much. Bisected from the plate's flow
+    on the 27 cells of the grids below (three units of C_s 0.8, 1 and 1.25 times), the two gave
+    the same last bracket at 23 and one bracket higher (a dip the samples missed) at 4: flows
+    under BRACKET apart, far inside ABOVE and BELOW."""
     return math.isfinite(integrated_first_stop(dataclasses.replace(m, Q_B=flow), "cavity", troughs=True))
 
 
