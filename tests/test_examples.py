@@ -40,7 +40,7 @@ def test_every_negative_example_has_an_expectation() -> None:
 
 # Each example through the console script (``hydrocreep.cli.app:main``, sys.argv and the file
 # descriptors as a process has them), in this process: a fresh interpreter for each took a second
-# or more to start, 66 of them; test_the_whole_corpus_in_one_run_reports_the_worst_exit_code
+# or more to start, 65 of them; test_the_whole_corpus_in_one_run_reports_the_worst_exit_code
 # below runs the corpus through the real process.
 
 @pytest.mark.slow
