@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 import os
+from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
@@ -71,6 +72,19 @@ def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
     tests handed out are then short ones, so no process is left alone with a test of a minute
     while the others have finished. Without ``slow`` tests (the fast tier) the order is unchanged."""
     items.sort(key=lambda item: item.get_closest_marker("slow") is None)
+
+
+def pytest_collection_finish(session: pytest.Session) -> None:
+    """What the collection made (every module, test item and Hypothesis strategy: hundreds of
+    thousands of objects that live as long as the session) moved out of the garbage collector's
+    reach (``gc.freeze``): a full collection otherwise walks all of it, and the judge of a folder
+    in chunks collects after every chunk (hydrocreep/gate/chunks.py), which in a test process cost
+    a tenth of a second or more each time, against milliseconds in a command's own process.
+    Objects the tests make are collected as before."""
+    import gc
+
+    gc.collect()
+    gc.freeze()
 
 
 @pytest.fixture
@@ -148,3 +162,60 @@ def missing_history() -> str | None:
     if found.returncode != 0 or Path(found.stdout.strip()).resolve() != REPO:
         return f"git cannot read this repository's history (exit {found.returncode}): {found.stderr.strip()}"
     return None
+
+
+def console_script(arguments: list[str], capfd: pytest.CaptureFixture[str],
+                   monkeypatch: pytest.MonkeyPatch) -> tuple[int, str, str]:
+    """(exit code, standard output, standard error) of the console script ``hydrocreep``
+    (``hydrocreep.cli.app:main``, what ``hydrocreep`` and ``python -m hydrocreep`` run) called in
+    this process with ``sys.argv`` as a shell gives it: the exit code of the ``SystemExit`` it
+    ends with, what it wrote to file descriptors 1 and 2. The command's own path, without the
+    second a fresh interpreter takes to start; a few tests still start the real process, to show
+    the console script works there (tests/test_examples.py, tests/test_cli.py,
+    tests/test_readme.py), or where the process itself is checked (signals, pipes, stdin). The
+    garbage collector's thresholds, which ``main`` sets for the process, are put back."""
+    import gc
+    import sys
+
+    from hydrocreep.cli.app import main
+
+    monkeypatch.setattr(sys, "argv", ["hydrocreep", *arguments])
+    threshold = gc.get_threshold()
+    capfd.readouterr()  # what came before is not the command's
+    code: int | str | None = 0
+    try:
+        main()
+    except SystemExit as exited:
+        code = exited.code
+    finally:
+        gc.set_threshold(*threshold)
+    out, err = capfd.readouterr()
+    assert code is None or isinstance(code, int), code  # an exit with a message is not the command's way
+    return code or 0, out, err
+
+
+@pytest.fixture(scope="module")
+def each_rating_once() -> Iterator[dict[bytes, object]]:
+    """``hydrocreep.studies.nameplate.nameplate_rating`` computed once for the module per set of
+    arguments (the same inputs give the same plate, bit for bit: tests/test_determinism.py), for
+    the tests that run one nameplate at several terminal widths or into several file formats:
+    what they check is how the plate is laid out or drawn, which each call still does. A call
+    is the same when its arguments pickle to the same bytes (its progress callback aside, which
+    a repeated call does not advance); each caller gets its own copy of the plate."""
+    import copy
+    import pickle
+
+    import hydrocreep.studies.nameplate as nameplate
+
+    original = nameplate.nameplate_rating
+    plates: dict[bytes, object] = {}
+
+    def once(*args: object, **kwargs: object) -> object:
+        key = pickle.dumps((args, sorted((k, v) for k, v in kwargs.items() if k != "progress")))
+        if key not in plates:
+            plates[key] = original(*args, **kwargs)
+        return copy.deepcopy(plates[key])
+
+    with pytest.MonkeyPatch.context() as monkeypatch:
+        monkeypatch.setattr(nameplate, "nameplate_rating", once)
+        yield plates
