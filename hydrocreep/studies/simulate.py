@@ -573,20 +573,30 @@ def _sample_times(system: SlideSystem, duration: float, samples: int | None, num
 
 
 def _no_breakaway_run(name: str, model: Model, cavitation: Cavitation, duration: float, system: SlideSystem,
-                      times: FloatArray, judge_verdict: Verdict, numerical: bool) -> SimulationRun:
+                      times: FloatArray, judge_verdict: Verdict, numerical: bool, throttle: bool) -> SimulationRun:
     """The run of a rotor that never breaks away: at rest. Under the clamp and cavity models P_B is
-    held at the cavitation floor throughout (the demand and the leakage draw port B down to it,
-    and no delivery lifts it: Eq. 14's start pressure, at or below the floor here, is never
-    reached), and the cavity model's void grows as the load draws its demand; ignoring
+    held at the cavitation floor throughout where port B owes more than it gets at the floor (the
+    demand and the leakage of Eq. 8 draw it down, and no delivery lifts it: Eq. 14's start
+    pressure, at or below the floor here, is never reached), and the cavity model's void grows as
+    the load draws that. A throttle (``throttle``) passes nothing at P_B = 0, nor does the leakage:
+    P_B rests at 0 with no void. Where a back pressure's case leaks more into port B than the load
+    draws, P_B rests above the floor where Eq. 10's leakage meets the demand, no void. Ignoring
     cavitation, P_B is left at Eq. 14's start pressure, as that model's start state."""
-    floored = cavitation is not Cavitation.IGNORE
-    pressure = system.floor if floored else system.start_pressure
-    void = system.held_demand * times if cavitation is Cavitation.CAVITY else np.zeros_like(times)
+    owed = 0.0 if throttle else system.held_demand   # [m^3/s] at the floor
+    floored = cavitation is not Cavitation.IGNORE and owed >= 0.0
+    if floored:
+        pressure = system.floor
+    elif cavitation is Cavitation.IGNORE:
+        pressure = system.start_pressure
+    else:   # the load's demand over the leakage per pressure (Eq. 8)
+        pressure = -system.load_flow / float(dynamics.leakage_flow(system.b, 1.0, system.viscosity,
+                                                                    system.leakage_coefficient))
+    void = owed * times if cavitation is Cavitation.CAVITY and floored else np.zeros_like(times)
     summary = SimulationSummary(model, cavitation, duration, system.steady_speed, 0.0, math.nan, math.nan, math.nan, 0,
                                 math.nan, 1.0, 0.0, 0.0, pressure, duration if floored else 0.0, Verdict.NO_BREAKAWAY,
                                 judge_verdict, judge_verdict == Verdict.NO_BREAKAWAY, [SimulationNote("no-breakaway")],
                                 largest_cavity_volume=float(void[-1]),
-                                cavity_refill_time=math.inf if cavitation is Cavitation.CAVITY else math.nan)
+                                cavity_refill_time=math.inf if cavitation is Cavitation.CAVITY and floored else math.nan)
     zeros = np.zeros_like(times)
     states = {"speed": zeros, "load_pressure": np.full_like(times, pressure), "cavity_volume": void}
     engine = "linear" if model == "linear" else "numerical" if numerical else "exact"
@@ -785,7 +795,8 @@ def run_simulation(
     times = _sample_times(system, duration, samples, numerical and engine != "linear")
     judge_verdict = _judge_verdict(judged, spec, inputs)
     if not system.breaks_away and not steady_start and supply is None:
-        run = _no_breakaway_run(chosen.name, engine, held, duration, system, times, judge_verdict, numerical)
+        run = _no_breakaway_run(chosen.name, engine, held, duration, system, times, judge_verdict, numerical,
+                                spec.load.type == "throttle")
         return dataclasses.replace(run, design=spec.name)
     steps = _checked_changes(chosen, engine, load_steps, steady_start, worst_angle, duration)
     _trusted_flows(loaded, index, inputs, load_steps)
