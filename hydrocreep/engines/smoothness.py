@@ -168,15 +168,20 @@ class _Orbit:
         margin = 1e-9 * pitch
         return [*sorted(c for c in cuts if start + margin < c < end - margin), end]
 
-    def sweep(self, start: float, end: float, y0: Sequence[float], extrema: bool) -> tuple[list[float], list[float]]:
+    def sweep(self, start: float, end: float, y0: Sequence[float], extrema: bool,
+              cavitation: bool = True) -> tuple[list[float], list[float]]:
         """Integrate from ``start`` to ``end`` [rad]; the end state and, with ``extrema``, the
         speed at every candidate extremum (each transition and each zero of the torque). A start
         of seven states carries the sensitivity along (:meth:`variational_rates`), left out of
         the step's error control (it serves Newton's steps, which the residual itself checks).
-        Raises :class:`_NoOrbit` where the rotor stops, P_B reaches 0 or the integration fails."""
+        Raises :class:`_NoOrbit` where the rotor stops, P_B reaches 0 (unless ``cavitation`` is
+        false: Eq. 10 and 12 are affine in P_B, so a trial start of the shooting may take it
+        below 0 on its way to an orbit that does not) or the integration fails."""
         y = [float(v) for v in y0]
-        if not (y[0] > self.floor and y[1] > 0.0):
-            raise _NoOrbit(_STOPS if y[1] > 0.0 else _CAVITATES)
+        if not y[0] > self.floor:
+            raise _NoOrbit(_STOPS)
+        if cavitation and not y[1] > 0.0:
+            raise _NoOrbit(_CAVITATES)
         variational = len(y) == 7
         rates = self.variational_rates if variational else self.rates
         atol = [1e-9 * self.system.steady_speed, 1e-3, 1e-12] + [math.inf] * (4 if variational else 0)
@@ -188,7 +193,8 @@ class _Orbit:
             # is found, the other way (at the zero itself its sign is rounding)
             direction = -1 if self.acceleration(phi, y[0], y[1]) > 0 else 1
             while phi < edge:
-                events: list[Event] = [(lambda _, v: v[0] - self.floor, -1), (lambda _, v: v[1], -1)]
+                events: list[Event] = [(lambda _, v: v[0] - self.floor, -1),
+                                       (lambda _, v: v[1], -1) if cavitation else (_never, -1)]
                 if extrema:
                     events.append((lambda p, v: self.acceleration(p, v[0], v[1]), direction))
                 solution = solve(rates, phi, y, edge, rtol=RTOL, atol=atol, events=events)
@@ -209,6 +215,11 @@ class _Orbit:
 
 class _NoOrbit(Exception):
     """The slide over the angle cannot continue: no smooth periodic orbit there."""
+
+
+def _never(_: float, __: Sequence[float]) -> float:
+    """An event that never happens (in place of the cavitation's where it is not checked)."""
+    return 1.0
 
 
 _STOPS = (f"the rotor stops within the revolution (its speed falls below {STOP_FRACTION:.1%} of the averaged steady "
@@ -250,37 +261,62 @@ def _shoot(orbit: _Orbit, period: float, guess: tuple[float, float]) -> _Shot:
     Written out rather than ``scipy.optimize.root``: its methods take the Jacobian as a
     function of the point, apart from the residual, so each step would integrate the period
     twice (measured on the shipped designs: Powell's hybrid method with differences took 8-16
-    sweeps an orbit, this takes 2-4 from a nearby orbit)."""
+    sweeps an orbit, this takes 2-4 from a nearby orbit). A trial start whose sweep takes P_B
+    below 0 is stepped from all the same (:func:`_swept`); where the shooting then finds no
+    orbit, the reason is that cavitation."""
     scale = (abs(guess[0]), max(abs(guess[1]), 1.0))
     x, step, jacobian, near, evaluation, halvings = guess, (0.0, 0.0), (1.0, 0.0, 0.0, 1.0), False, 0, 0
+    cavitated = False
+
+    def failed(reason: str) -> _Shot:
+        return _Shot(x, (), (), evaluation, _CAVITATES if cavitated else reason)
+
     while evaluation < MAX_MAP_EVALUATIONS:
         evaluation += 1
         try:
-            end, speeds = orbit.sweep(0.0, period, [x[0], x[1], 0.0, *(() if near else (1.0, 0.0, 0.0, 1.0))], near)
+            end, speeds, dipped = _swept(orbit, period, [x[0], x[1], 0.0, *(() if near else (1.0, 0.0, 0.0, 1.0))], near)
         except _NoOrbit as why:
             halvings += 1
             if step == (0.0, 0.0) or halvings > MAX_HALVINGS:   # no start near the last that goes round
-                return _Shot(x, (), (), evaluation, str(why))
+                return failed(str(why))
             step = (0.5 * step[0], 0.5 * step[1])
             x = (x[0] + step[0], x[1] + step[1])   # halfway back to where the step started
             continue
-        halvings = 0
+        halvings, cavitated = 0, cavitated or dipped
         residual = (end[0] - x[0], end[1] - x[1])
         size = max(abs(residual[0]) / scale[0], abs(residual[1]) / scale[1])
         if size <= PERIODIC_TOLERANCE:
+            if dipped:   # the orbit itself takes P_B to 0
+                return failed(_CAVITATES)
             if not near:   # converged on a sweep without the extrema
-                end, speeds = orbit.sweep(0.0, period, [*x, 0.0], extrema=True)
                 evaluation += 1
+                try:
+                    end, speeds = orbit.sweep(0.0, period, [*x, 0.0], extrema=True)
+                except _NoOrbit as why:
+                    return failed(str(why))
             return _Shot(x, end, speeds, evaluation)
         if not near:
             jacobian = (end[3] - 1.0, end[4], end[5], end[6] - 1.0)
         near = size <= NEAR_RESIDUAL
         step = _solved(jacobian, residual)
         if not all(map(math.isfinite, step)):
-            return _Shot(x, (), (), evaluation, "the period map's Jacobian is singular: the shooting cannot step")
+            return failed("the period map's Jacobian is singular: the shooting cannot step")
         x = (x[0] - step[0], x[1] - step[1])
-    return _Shot(x, (), (), evaluation,
-                 f"the shooting did not converge within {MAX_MAP_EVALUATIONS} evaluations of the period map")
+    return failed(f"the shooting did not converge within {MAX_MAP_EVALUATIONS} evaluations of the period map")
+
+
+def _swept(orbit: _Orbit, period: float, y0: Sequence[float], extrema: bool) -> tuple[list[float], list[float], bool]:
+    """:meth:`_Orbit.sweep` over one period from ``y0``, and whether P_B fell to 0 on the way: a
+    sweep that cavitates is run again without that check, so that Newton's method can step from
+    a trial start whose transient dips below 0 (a start far from a stiff oil's orbit: the pressure
+    swings of its fast mode reach far beyond the orbit's) to an orbit that stays above it.
+    Raises :class:`_NoOrbit` where the rotor stops or the integration fails."""
+    try:
+        return *orbit.sweep(0.0, period, y0, extrema), False
+    except _NoOrbit as why:
+        if str(why) != _CAVITATES:
+            raise
+    return *orbit.sweep(0.0, period, y0, extrema, cavitation=False), True
 
 
 def _solved(jacobian: tuple[float, float, float, float], residual: tuple[float, float]) -> tuple[float, float]:
