@@ -393,3 +393,18 @@ def test_the_studies_say_they_rate_at_the_set_pressure_where_the_spec_has_a_supp
         said = " ".join(result.stderr.split())
         assert (f"is not modelled by {command[0]}, which takes" in said) is noted, said
         assert ("time constant 0.03 s" in said and "at the set supply pressure" in said) is noted
+
+
+@pytest.mark.parametrize("command", [
+    ["nameplate", "--supply-pressure", "10 MPa..8", "--fidelity", "linear"],
+    ["sweep", "--param", "load_flow", "--range", "26:40 L/min", "--fidelity", "linear"],
+    ["uncertainty", "--samples", "100", "--fidelity", "linear"],
+], ids=["nameplate", "sweep", "uncertainty"])
+def test_a_study_refused_says_nothing_of_what_it_would_have_rated(command: list[str]) -> None:
+    """A study refused with exit 2 (a range it cannot read; a spec without tolerances for
+    uncertainty) rated nothing: its stderr is the refusal alone, not also the note that it rated
+    at the set supply pressure."""
+    result = runner.invoke(app, [command[0], str(SWITCH_ON), *command[1:]])
+    assert result.exit_code == 2, result.output
+    said = " ".join(result.stderr.split())
+    assert "is not modelled by" not in said, said

@@ -127,7 +127,6 @@ def nameplate(
     loaded = _load(spec)
     units, config = chosen_units([spec], units)
     _check_outputs(loaded.files | ({config} if config else set()), plot=plot, output=output)
-    _supply_note(loaded.spec, "nameplate", units)
     P_range = _range_option(supply_pressure, "supply_pressure", "--supply-pressure") if supply_pressure else None
     delta_range = _range_option(swash_angle, "swash_angle", "--swash-angle") if swash_angle else None
     T_range = _range_option(temperature, "temperature", "--temperature") if temperature else None
@@ -145,6 +144,7 @@ def nameplate(
         with _working(f"rating {samples:,} units drawn from the tolerances"):
             rated = confidence_rating(loaded.spec, rating, ranges, confidence, samples, seed)
         rating = dataclasses.replace(rating, confidence=rated)
+    _supply_note(loaded.spec, "nameplate", units)
     if output_format == "json":
         _emit(render_rating_json(rating, loaded.spec.name, generated), output)
     elif output_format == "csv":

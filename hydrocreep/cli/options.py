@@ -249,9 +249,10 @@ def _json_to_stdout(output_format: str, output: str | None) -> bool:
 
 
 def _supply_note(spec: Any, command: str, units: str | None) -> None:
-    """Say on stderr that ``command`` rates ``spec`` at its set supply pressure where the spec
+    """Say on stderr that ``command`` rated ``spec`` at its set supply pressure where the spec
     has a first-order ``supply:`` (:func:`hydrocreep.report.switch_on.supply_not_modelled`), in
-    the unit system ``units``."""
+    the unit system ``units``. Called once the study has rated: a run refused (exit 2) rated nothing
+    at any pressure, and says only why it was refused."""
     if spec.supply is None:
         return
     from hydrocreep.report.switch_on import supply_not_modelled

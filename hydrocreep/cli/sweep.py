@@ -125,12 +125,12 @@ def sweep(
     on_stderr = _report_on_stderr(output, output_format, csv_file)
     _check_outputs(loaded.files | ({config} if config else set()), csv=csv_file, plot=plot, output=output,
                    report_on_stderr=on_stderr)
-    _supply_note(loaded.spec, "sweep", units)
     axes = axes_from_text(param, value_range, values, points, log, param2, range2, values2, points2, log2)
     chosen = study_fidelity(chosen_fidelity([spec], fidelity), "sweep")
     with _cluster(workers, scheduler) as map_chunks, \
             _progress(f"sweeping ({chosen} fidelity)", "points", not _json_to_stdout(output_format, output)) as progress:
         result = run_sweep(loaded.spec, axes, point=point, map_chunks=map_chunks, progress=progress, fidelity=chosen)
+    _supply_note(loaded.spec, "sweep", units)
     if csv_file is not None:
         _emit(iter_sweep_csv(result, units or "si"), csv_file, "--csv")
     if output_format == "json":

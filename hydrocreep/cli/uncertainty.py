@@ -151,12 +151,12 @@ def uncertainty(
     loaded = _load(spec)
     units, config = chosen_units([spec], units)
     _check_outputs(loaded.files | ({config} if config else set()), plot=plot, output=output)
-    _supply_note(loaded.spec, "uncertainty", units)
     if param is not None:
         if sensitivity:
             raise InputError("--sensitivity is for a study of the points, not for a curve (--param)")
         _uncertainty_curve(loaded, param, value_range, values, points, point, samples, seed, sampler, fidelity,
                            workers, scheduler, output_format, output, plot)
+        _supply_note(loaded.spec, "uncertainty", units)
         return
     if value_range is not None or values is not None or point is not None:
         raise InputError("--range, --values and --point go with --param")
@@ -167,6 +167,7 @@ def uncertainty(
         study = study_of(loaded, samples=samples, seed=seed, sampler=sampler, fidelity=fidelity,
                          sensitivity=sensitivity or plot is not None, sensitivity_samples=sensitivity_samples,
                          map_chunks=map_chunks, progress=progress)
+    _supply_note(loaded.spec, "uncertainty", units)
     if output_format == "json":
         _emit(render_uncertainty_json(study, loaded.path), output)
     else:
