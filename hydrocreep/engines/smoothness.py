@@ -282,7 +282,7 @@ def _shoot(orbit: _Orbit, period: float, guess: tuple[float, float]) -> _Shot:
             step = (0.5 * step[0], 0.5 * step[1])
             x = (x[0] + step[0], x[1] + step[1])   # halfway back to where the step started
             continue
-        halvings, cavitated = 0, cavitated or dipped
+        halvings, cavitated, evaluation = 0, cavitated or dipped, evaluation + dipped   # a retried sweep counts twice
         residual = (end[0] - x[0], end[1] - x[1])
         size = max(abs(residual[0]) / scale[0], abs(residual[1]) / scale[1])
         if size <= PERIODIC_TOLERANCE:
