@@ -119,6 +119,7 @@ def test_negative_flow_is_shown_as_zero_with_the_reason() -> None:
 
 
 @pytest.mark.slow
+@pytest.mark.usefixtures("each_rating_once")   # the plate of the two formats rated once (tests/conftest.py)
 def test_markdown_and_text_plate() -> None:
     markdown = nameplate(str(CONFIGS / "prototype.yaml"), "--format", "markdown").stdout
     assert markdown.startswith("## Rating: BIT swash-plate-rotating prototype")
@@ -141,13 +142,16 @@ def test_bad_ranges_exit_2(arguments: list[str], message: str) -> None:
 # --- a reproducible plate: no date unless asked, range ends as given -----------------------------
 
 @pytest.mark.slow
+@pytest.mark.usefixtures("each_rating_once")   # one plate, dated or not (tests/conftest.py)
 def test_the_plate_carries_no_date_unless_asked(monkeypatch: pytest.MonkeyPatch) -> None:
     """The same spec gives the same plate on any day (it used to carry today's date); --date
     dates it today, SOURCE_DATE_EPOCH (reproducible-builds.org: whole seconds since 1970-01-01
     UTC) dates it by that day, counted here by hand: 1,700,000,000 s is 19,675 whole days
     (86,400 s each) after 1970-01-01, and 86,399 s is still the first day. The date is the
     report's, whatever rated the plate: the closed form (--fidelity linear) rates each plate
-    here, in a second where the exact engine takes ten."""
+    here, in a second where the exact engine takes ten, and once for the whole test (the same
+    arguments give the same plate, bit for bit: tests/test_determinism.py): each of the 13 runs
+    still loads the spec, reads the date and renders the plate, which is what is checked."""
     import datetime
     import re
 
