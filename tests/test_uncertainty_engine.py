@@ -9,6 +9,7 @@ come from the study's own sampler; what is checked is what is found for them.
 from __future__ import annotations
 
 import dataclasses
+import itertools
 import math
 
 import numpy as np
@@ -67,15 +68,23 @@ def stops(m: Machine) -> bool:
     return m.start_pressure <= 0.0 or math.isfinite(integrated_first_stop(m, "cavity", troughs=True))
 
 
-def count_on_each_side(machines: list[Machine], thresholds: list[float], holds: object) -> list[int]:
+def count_on_each_side(machines: list[Machine], thresholds: list[float], holds: object,
+                       weights: list[float] | None = None) -> list[int]:
     """For each threshold (ascending), how many machines ``holds(machine, threshold)`` is true of,
     where it is false below some threshold of each machine and true from there on; so each machine
-    is bisected over the thresholds (log2 of their count integrations, not one a threshold)."""
+    is bisected over the thresholds (about log2 of their count integrations, not one a threshold).
+
+    ``weights[p]`` (one more than the thresholds) is how many machines are expected to hold first
+    at threshold p (p = len(thresholds): at none): each bisection splits that expected share in
+    two, so a machine where most lie is placed in fewer integrations. The weights order the
+    integrations only; every machine is still placed between two thresholds by its own two
+    integrations (or one, at an end), so the counts are the same whatever the weights."""
+    weights = [1.0] * (len(thresholds) + 1) if weights is None else weights
     counts = [0] * len(thresholds)
     for m in machines:
         low, high = 0, len(thresholds)   # the first threshold at which it holds lies in [low, high]
         while low < high:
-            middle = (low + high) // 2
+            middle = _weighted_middle(weights, low, high)
             if holds(m, thresholds[middle]):
                 high = middle
             else:
@@ -83,6 +92,29 @@ def count_on_each_side(machines: list[Machine], thresholds: list[float], holds: 
         for k in range(low, len(thresholds)):
             counts[k] += 1
     return counts
+
+
+def _weighted_middle(weights: list[float], low: int, high: int) -> int:
+    """The threshold in [low, high) that splits the weights of the places low..high most evenly
+    (the middle one for equal weights)."""
+    total = sum(weights[low:high + 1])
+    below, best, split = 0.0, low, math.inf
+    for middle in range(low, high):
+        below += weights[middle]
+        if abs(2 * below - total) < split:
+            best, split = middle, abs(2 * below - total)
+    return best
+
+
+def expected_places() -> list[float]:
+    """The share of units expected to hold first at each of the thresholds v (1 - rtol),
+    v (1 + rtol) of the quantiles v, and beyond the last: the quantile levels' differences
+    between the pairs (0.01, 0.04, 0.45, 0.45, 0.04, 0.01), one unit's share inside each pair."""
+    levels = [0.0, *QUANTILES, 1.0]
+    places: list[float] = []
+    for level, following in itertools.pairwise(levels):
+        places += [following - level, 1.0 / UNITS]
+    return places[:-1]
 
 
 def ranks() -> list[int]:
@@ -115,7 +147,7 @@ def test_the_engine_margin_quantiles_are_those_of_an_independent_integration(
     rtol = 3e-4
     below_and_above = sorted({v * f for v in study.margin_quantiles.tolist() for f in (1 - rtol, 1 + rtol)})
     stopping = dict(zip(below_and_above, count_on_each_side(
-        machines, below_and_above, lambda m, k: stops(dataclasses.replace(m, impulse_factor=k)))))
+        machines, below_and_above, lambda m, k: stops(dataclasses.replace(m, impulse_factor=k)), expected_places())))
     for q, rank, value in zip(QUANTILES, ranks(), study.margin_quantiles.tolist()):
         assert stopping[value * (1 - rtol)] < rank <= stopping[value * (1 + rtol)], (q, value)
 
@@ -131,7 +163,7 @@ def test_the_engine_flow_quantiles_are_those_of_an_independent_integration(
     rtol = 1e-4
     thresholds = sorted({v * f for v in study.lowest_stable_flow_quantiles.tolist() for f in (1 - rtol, 1 + rtol)})
     running = dict(zip(thresholds, count_on_each_side(
-        machines, thresholds, lambda m, flow: not stops(dataclasses.replace(m, Q_B=flow)))))
+        machines, thresholds, lambda m, flow: not stops(dataclasses.replace(m, Q_B=flow)), expected_places())))
     for q, rank, value in zip(QUANTILES, ranks(), study.lowest_stable_flow_quantiles.tolist()):
         assert running[value * (1 - rtol)] < rank <= running[value * (1 + rtol)], (q, value)
 
