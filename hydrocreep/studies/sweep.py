@@ -786,11 +786,13 @@ def margin_crossings(sweep: Sweep, level: float) -> list[tuple[float, bool]]:
             return float(engine.margin(_grid_inputs(inputs, [dataclasses.replace(axis, values=np.array([value]))]))[0]) - level
         return float(_assess_rows(inputs, sweep.axes, np.array([value])).margin[0]) - level
 
+    # the grid steps whose ends are finite and on either side of the level, found at once (a
+    # Python test of each of a 4,000,000-point sweep's steps took seconds)
+    straddles = finite[:-1] & finite[1:] & ((above[:-1] < 0) != (above[1:] < 0))
     crossings = []
-    for k in range(values.size - 1):
-        if finite[k] and finite[k + 1] and (above[k] < 0) != (above[k + 1] < 0):
-            low, high = sorted((float(values[k]), float(values[k + 1])))
-            at = float(brentq(gap, low, high, xtol=1e-12 * max(abs(low), abs(high)), rtol=1e-12))
-            higher = k + 1 if values[k + 1] > values[k] else k
-            crossings.append((at, bool(above[higher] >= 0)))
+    for k in np.flatnonzero(straddles).tolist():
+        low, high = sorted((float(values[k]), float(values[k + 1])))
+        at = float(brentq(gap, low, high, xtol=1e-12 * max(abs(low), abs(high)), rtol=1e-12))
+        higher = k + 1 if values[k + 1] > values[k] else k
+        crossings.append((at, bool(above[higher] >= 0)))
     return crossings
