@@ -289,7 +289,8 @@ def _engine_judgements(loaded: Sequence[LoadedSpec], counts: list[int], fidelity
         return []
     transformer, fluid, conditions = inputs
     finite = ~assessment.non_finite()  # a point the closed form cannot assess is not simulated
-    checked = [v if finite[k] else Verdict.UNSTABLE for k, v in enumerate(linear)]
+    on_throttle = _throttle_points(loaded, counts, linear)   # judged at the throttle's own law below
+    checked = [v if finite[k] and not on_throttle[k] else Verdict.UNSTABLE for k, v in enumerate(linear)]
     cavitation = [item.spec.load.cavitation_model for item, count in zip(loaded, counts) for _ in range(count)]
     gate_per_point = [float(g) for g in np.repeat(gates, counts)]
     if fidelity == "nonlinear" and map_chunks is None:
@@ -533,6 +534,14 @@ def _engine_boundaries(loaded: Sequence[LoadedSpec], counts: list[int], assessme
     flows[Fidelity.NONLINEAR] = np.asarray(on_engine.lowest_stable_flow, dtype=float)
     speeds[Fidelity.NONLINEAR] = np.asarray(on_engine.lowest_stable_speed, dtype=float)
     return on_engine
+
+
+def _throttle_points(loaded: Sequence[LoadedSpec], counts: list[int], linear: Sequence[Verdict]) -> list[bool]:
+    """Whether each point is one :func:`_throttle_fidelity` judges with the real throttle: a
+    throttle-loaded point the closed form starts. The bulk judgement skips these (its
+    judgement of the linearised inputs would be replaced, at the pistons' seconds a point)."""
+    throttled = [item.spec.load.type == "throttle" for item, count in zip(loaded, counts) for _ in range(count)]
+    return [on and verdict in STARTING for on, verdict in zip(throttled, linear)]
 
 
 def _throttle_fidelity(loaded: Sequence[LoadedSpec], counts: list[int], linear: Sequence[Verdict],
