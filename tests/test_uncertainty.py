@@ -447,11 +447,29 @@ def test_a_confidence_plate_of_a_nearly_exact_design_is_the_nominal_plate() -> N
 
 
 @pytest.mark.slow
-def test_a_higher_confidence_rates_a_higher_lowest_stable_flow() -> None:
+@pytest.mark.usefixtures("each_rating_once")   # the nominal plate of both runs rated once (tests/conftest.py)
+def test_a_higher_confidence_rates_a_higher_lowest_stable_flow(monkeypatch: pytest.MonkeyPatch) -> None:
     """--confidence rates each unit drawn on the closed form at every fidelity (its JSON names
     its fidelity, checked here; tests/test_study_fidelity.py checks it at nonlinear): the plate is
     rated at --fidelity linear, where the nominal plate beside it takes seconds, not the exact
-    engine's ten minutes over the rated ranges."""
+    engine's ten minutes over the rated ranges. Both runs draw the same 400 units (one seed), so
+    each unit's worst is found once and each confidence takes its own quantile of them: that
+    quantile, and the nominal plate (rated once too), is all the two runs differ in."""
+    import copy
+    import pickle
+
+    import hydrocreep.studies.nameplate as nameplate
+
+    real_unit_plates = nameplate._unit_plates
+    found: dict[tuple[bytes, ...], object] = {}   # the units' worsts by their arguments
+
+    def unit_plates_once(*args: object) -> object:
+        key = tuple(pickle.dumps(a) for a in args)   # each on its own: their shared objects aside
+        if key not in found:
+            found[key] = real_unit_plates(*args)
+        return copy.deepcopy(found[key])
+
+    monkeypatch.setattr(nameplate, "_unit_plates", unit_plates_once)
     arguments = ["nameplate", str(TOLERANCED), "--fidelity", "linear", "--samples", "400", "-f", "json"]
     result = runner.invoke(app, [*arguments, "--confidence", "0.99"])
     assert result.exit_code == 0, result.output
@@ -460,6 +478,8 @@ def test_a_higher_confidence_rates_a_higher_lowest_stable_flow() -> None:
     median = runner.invoke(app, [*arguments, "--confidence", "0.5"])
     assert document["confidence"]["lowest_stable_flow"] > json.loads(median.stdout)["confidence"]["lowest_stable_flow"]
     assert document["range"]["temperature"] == [293.15, 333.15]
+    # the 400 units' two chunks of nameplate._UNIT_CHUNK (256), each found once for both runs
+    assert len(found) == -(-400 // nameplate._UNIT_CHUNK) == 2
 
 
 @pytest.mark.slow
