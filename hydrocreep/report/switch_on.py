@@ -70,26 +70,23 @@ _RATED = {"nameplate": "every rating (the lowest stable speeds and flows, the st
           "uncertainty": "every draw's margin and verdict, and the creep probability"}
 
 
-def supply_not_modelled(time_constant: float | None, command: str) -> str | None:
-    """The note of a study that rates a spec with a first-order ``supply:`` (a time constant
-    [s], None without one) at the set pressure, as judge's verdict does: the rise is modelled
-    by ``judge`` (each point's switch-on beside the verdict) and ``simulate`` only; None without
-    a supply.
+def supply_not_modelled(time_constant: float, command: str) -> str:
+    """The note of a study that rates a spec with a first-order ``supply:`` (its time constant
+    [s]) at the set pressure, as judge's verdict does: the rise is modelled by ``judge`` (each
+    point's switch-on beside the verdict) and ``simulate`` only.
 
     Parameters
     ----------
     time_constant
-        the spec's ``supply.time_constant``, [s]; None without a ``supply:``
+        the spec's ``supply.time_constant``, [s]
     command
         the study, ``nameplate``, ``sweep`` or ``uncertainty``
 
     Returns
     -------
-    note : str | None
-        the sentence, or None
+    note : str
+        the sentence
     """
-    if time_constant is None:
-        return None
     return (f"the spec's supply (a first-order rise, time constant {amount(time_constant, 's')}) is not modelled by "
             f"{command}, which takes {_RATED[command]} at the set supply pressure, as judge's verdict does; judge "
             "shows each point's switch-on beside its verdict, and simulate runs it")
