@@ -152,6 +152,20 @@ def _error_line(text: str) -> None:
     typer.echo(wrap_text(text, console.width) if read_by_a_person(console) else text, err=True)
 
 
+def _supply_note(spec: Any, command: str, units: str | None) -> None:
+    """Say on stderr that ``command`` rated ``spec`` at its set supply pressure where the spec
+    has a first-order ``supply:`` (:func:`hydrocreep.report.switch_on.supply_not_modelled`), in
+    the unit system ``units``, wrapped as every message on stderr is (:func:`_error_line`). Called once the study has rated: a run refused (exit 2) rated nothing
+    at any pressure, and says only why it was refused."""
+    if spec.supply is None:
+        return
+    from hydrocreep.report.switch_on import supply_not_modelled
+    from hydrocreep.report.unit_systems import using
+
+    with using(units):
+        _error_line(f"note: {supply_not_modelled(spec.supply.time_constant, command)}")
+
+
 def _version(value: bool) -> None:
     if value:
         typer.echo(f"hydrocreep {__version__}")

@@ -9,7 +9,7 @@ from typing import Annotated
 
 import typer
 
-from hydrocreep.cli.base import _command
+from hydrocreep.cli.base import _command, _supply_note
 from hydrocreep.cli.options import (
     _CONFIDENCE_CHECK,
     _CONFIDENCE_RANGE,
@@ -26,7 +26,6 @@ from hydrocreep.cli.options import (
     _progress,
     _range_option,
     _spec_argument,
-    _supply_note,
     _units_option,
     _working,
     _written,

@@ -248,20 +248,6 @@ def _json_to_stdout(output_format: str, output: str | None) -> bool:
     return output_format == "json" and output in (None, "-")
 
 
-def _supply_note(spec: Any, command: str, units: str | None) -> None:
-    """Say on stderr that ``command`` rated ``spec`` at its set supply pressure where the spec
-    has a first-order ``supply:`` (:func:`hydrocreep.report.switch_on.supply_not_modelled`), in
-    the unit system ``units``. Called once the study has rated: a run refused (exit 2) rated nothing
-    at any pressure, and says only why it was refused."""
-    if spec.supply is None:
-        return
-    from hydrocreep.report.switch_on import supply_not_modelled
-    from hydrocreep.report.unit_systems import using
-
-    with using(units):
-        sys.stderr.write(f"note: {supply_not_modelled(spec.supply.time_constant, command)}\n")
-
-
 def _written(path: Path | str) -> None:
     from hydrocreep.report.outputs import announce_written
 

@@ -8,7 +8,7 @@ from typing import Annotated
 
 import typer
 
-from hydrocreep.cli.base import _command
+from hydrocreep.cli.base import _command, _supply_note
 from hydrocreep.cli.options import (
     TABLE_FORMATS,
     _check_outputs,
@@ -25,7 +25,6 @@ from hydrocreep.cli.options import (
     _report_on_stderr,
     _scheduler_option,
     _spec_argument,
-    _supply_note,
     _units_option,
     _workers_option,
     _written,

@@ -11,7 +11,7 @@ import typer
 if TYPE_CHECKING:
     from hydrocreep.specfile.loader import LoadedSpec
 
-from hydrocreep.cli.base import _command
+from hydrocreep.cli.base import _command, _supply_note
 from hydrocreep.cli.options import (
     _check_outputs,
     _check_plot,
@@ -26,7 +26,6 @@ from hydrocreep.cli.options import (
     _progress,
     _scheduler_option,
     _spec_argument,
-    _supply_note,
     _units_option,
     _workers_option,
     _written,
