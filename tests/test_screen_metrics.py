@@ -108,6 +108,23 @@ def test_a_range_without_a_count_is_swept_at_round_steps_of_its_unit() -> None:
     assert len(axis_from_text("load_flow", "10..60 L/min", points=50).values) == 50  # a count still counts
 
 
+@pytest.mark.parametrize(("param", "text", "log", "count"), [
+    ("load_flow", "38..42 L/min", False, 21),  # 38 L/min is 37.99999999999999 back from SI: step 0.2
+    ("load_flow", "0.7..2.9 L/min", False, 23),  # step 0.1
+    ("supply_pressure", "0.3..0.9 MPa", False, 31),  # step 0.02
+    ("transformer.rotor_inertia", "0.3..7 kg*m^2", True, 14),  # 0.3, 0.4, ..., 0.9, then 1 to 7
+])
+def test_an_end_off_its_round_value_by_an_ulp_is_one_row_not_two(param: str, text: str, log: bool,
+                                                               count: int) -> None:
+    from hydrocreep.studies.sweep import axis_from_text
+
+    shown_values = axis_from_text(param, text, points=None, log=log).display_values()
+    # counted by hand: the round steps between the ends, the ends once each
+    assert len(shown_values) == count, shown_values
+    gaps = np.diff(np.log(shown_values) if log else shown_values)
+    assert gaps.min() > 0.1 * gaps.max(), shown_values  # no near-duplicate beside an end (ratio ~1e-16)
+
+
 @pytest.mark.parametrize("width", [60, 80])
 def test_the_sweep_table_has_a_gate_column(width: int) -> None:
     text = shown(["sweep", str(CONFIGS / "prototype.yaml"), "--param", "load_flow", "--range", "10..60 L/min",

@@ -610,6 +610,12 @@ def _validated(path: str, text: str) -> float:
 ROUND_STEP_POINTS = 40
 
 
+# An end converted to SI and back is off its round value by a few ulps (38 L/min reads
+# 37.99999999999999): a round step within this fraction of a step (of the value, on a log
+# axis) of an end is that end, not a second row beside it.
+_SAME = 1e-9
+
+
 def round_steps(low: float, high: float, parameter: Parameter, log: bool = False,
                 most: int = ROUND_STEP_POINTS) -> FloatArray:
     """Values from ``low`` to ``high`` [SI] at round steps of the display unit, the ends
@@ -638,13 +644,15 @@ def round_steps(low: float, high: float, parameter: Parameter, log: bool = False
         candidates = [(1, 2, 3, 4, 5, 6, 7, 8, 9), (1, 2, 3, 5), (1, 2, 5), (1,)]
         first, last = math.floor(math.log10(a)), math.ceil(math.log10(b))
         for mantissas in candidates:
-            inner = [m * 10.0**k for k in range(first, last + 1) for m in mantissas if a < m * 10.0**k < b]
+            inner = [m * 10.0**k for k in range(first, last + 1) for m in mantissas
+                     if a * (1 + _SAME) < m * 10.0**k < b * (1 - _SAME)]
             if len(inner) + 2 <= most:
                 break
     else:
         magnitude = 10.0 ** math.floor(math.log10((b - a) / (most - 1)))
         step = next(m * magnitude for m in (1, 2, 5, 10, 20, 50) if (b - a) / (m * magnitude) + 1 <= most)
-        inner = [k * step for k in range(math.floor(a / step) + 1, math.ceil(b / step)) if a < k * step < b]
+        inner = [k * step for k in range(math.floor(a / step) + 1, math.ceil(b / step))
+                 if a + _SAME * step < k * step < b - _SAME * step]
     shown = np.array([a, *inner, b])
     values = (shown + parameter.display_offset) * parameter.display_factor
     values[0], values[-1] = min(low, high), max(low, high)  # the ends exactly as given
