@@ -18,11 +18,18 @@ from hydrocreep.model.design import Fluid, OperatingConditions, Transformer
 settings.register_profile("ci", max_examples=150, derandomize=True, print_blob=True)
 settings.register_profile("explore", max_examples=150)
 settings.register_profile("deep", max_examples=2_000)
-# The terminal width is the user's to set: a library loaded by the test runner puts COLUMNS=80
-# in the process's C environment (not in os.environ), which the commands the tests spawn would
-# inherit and read as a person's terminal width (wrapping what a pipe keeps on one line).
-if "COLUMNS" not in os.environ:
-    os.unsetenv("COLUMNS")
+# The suite's expectations are those of a plain pipe: what a person's shell exports must not
+# change them. A width in COLUMNS wraps what a pipe keeps on one line (an exported COLUMNS=80
+# failed 129 tests), GITHUB_ACTIONS turns judge's text into workflow commands, NO_COLOR,
+# SOURCE_DATE_EPOCH and HYDROCREEP_DEBUG change what is printed. A test that wants one sets it
+# (CliRunner's env=, monkeypatch). A library loaded by the test runner also puts COLUMNS=80 in
+# the process's C environment (not in os.environ), which the commands the tests spawn would
+# inherit: unset there too.
+PIPE_ENVIRONMENT = ("COLUMNS", "LINES", "GITHUB_ACTIONS", "GITHUB_STEP_SUMMARY", "NO_COLOR",
+                    "FORCE_COLOR", "SOURCE_DATE_EPOCH", "HYDROCREEP_DEBUG")
+for _name in PIPE_ENVIRONMENT:
+    os.environ.pop(_name, None)
+    os.unsetenv(_name)
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci" if os.environ.get("CI") else "explore"))
 
 REPO = Path(__file__).resolve().parent.parent
