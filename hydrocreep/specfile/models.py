@@ -41,9 +41,9 @@ from hydrocreep.specfile.problems import FieldValueError
 from hydrocreep.specfile.spec_model import SpecModel
 from hydrocreep.specfile.transformer_spec import TransformerSpec
 
-#: Each transformer quantity's solver field and the parts of its dotted path in a spec
+#: Each transformer quantity and the parts of its dotted path in a spec
 #: (:mod:`hydrocreep.model.parameters`, target ``transformer``), split once.
-_TRANSFORMER_PATHS = tuple((q.field, tuple(q.path.split("."))) for q in QUANTITIES if q.target == "transformer")
+_TRANSFORMER_PATHS = tuple((q, tuple(q.path.split("."))) for q in QUANTITIES if q.target == "transformer")
 
 __all__ = [
     "DesignSpec",
@@ -336,7 +336,10 @@ class DesignSpec(SpecModel):
 
     def transformer_design(self) -> Transformer:
         """The machine in SI, as the solver takes it: each of its quantities
-        (:mod:`hydrocreep.model.parameters`, target ``transformer``) read at its dotted path.
+        (:mod:`hydrocreep.model.parameters`, target ``transformer``) read at its dotted path and
+        stored as its solver field holds it (:meth:`~hydrocreep.model.parameters.Quantity.stored`).
+        Where two quantities give one solver field (as the bulk modulus and the compressibility
+        give the fluid's), the one the spec leaves out (None) does not take the other's value away.
 
         Returns
         -------
@@ -344,11 +347,14 @@ class DesignSpec(SpecModel):
             the machine (SI)
         """
         values: dict[str, Any] = {}
-        for name, parts in _TRANSFORMER_PATHS:
+        for quantity, parts in _TRANSFORMER_PATHS:
             holder: Any = self
             for part in parts:
                 holder = getattr(holder, part)
-            values[name] = holder
+            if holder is not None:
+                values[quantity.field] = quantity.stored(holder)
+            else:
+                values.setdefault(quantity.field, None)
         return Transformer(**values)
 
     def point_inputs(self, index: int) -> tuple[Transformer, Fluid, OperatingConditions]:
