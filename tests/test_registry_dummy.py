@@ -1,29 +1,33 @@
-"""Adding a parameter is its registry entry plus its physics (issue 31): a dummy quantity declared
-in hydrocreep.model.parameters is seen by the spec, its JSON Schema, the sweep, the tolerances, the
+"""Adding a parameter is its registry entry plus its physics (issue 31): dummy quantities declared
+in hydrocreep.model.parameters are seen by the spec, its JSON Schema, the sweep, the tolerances, the
 fit, the advice and the docs table of quantities, each through the registry.
 
-The tables of those consumers are built when their modules are imported, so the dummy is declared
+The tables of those consumers are built when their modules are imported, so the dummies are declared
 in a fresh interpreter (this file run as a script, :func:`probe`) before anything reads the
-registry: the registry's own source is executed with two entries appended to ``QUANTITIES``, as
+registry: the registry's own source is executed with three entries appended to ``QUANTITIES``, as
 if they had been written there, so every table parameters.py derives (``BY_PATH``,
 ``SWEEPABLE``...) holds them. The script records what each consumer makes of them in a JSON file
 that the tests below read.
 
-The dummies need physics, and every field of the solver's inputs is already declared, so both act
-on the Coulomb friction torque T_c (Eq. 4), as ``fluid.bulk_modulus`` acts on the compressibility:
+The dummies need physics, and every field of the solver's inputs is already declared, so they act
+on fields the solver has, as ``fluid.bulk_modulus`` acts on the compressibility:
 
-- ``transformer.dummy_thing`` (T_x), a torque shown in N*cm, valid in [0, 500) N*cm, typically
-  50 to 400 N*cm, with every role (sweep, tolerance, advice, fit);
-- ``transformer.dummy_number`` (n_x), a plain number (T_c in N*m), valid in [0, 4], sweep only:
-  tolerances, advice and fit must refuse it.
+- ``transformer.dummy_thing`` (T_x), the Coulomb friction torque T_c (Eq. 4) shown in N*cm, valid
+  in [0, 500) N*cm, typically 50 to 400 N*cm, with every role (sweep, tolerance, advice, fit);
+- ``transformer.dummy_number`` (n_x), T_c as a plain number (N*m), valid in [0, 4], sweep only:
+  tolerances, advice and fit must refuse it;
+- ``dummy_back_pressure`` (P_x), an operating point's back pressure P_T in bar, sweep only.
 
-The one edit beside the registry the dummies need is their spec field: TransformerSpec declares
-each field by hand. The script makes that edit (a subclass with the two fields, in place of
-TransformerSpec before the spec models are built) after noting that the registry alone did not
-give the field (:func:`test_the_registry_alone_gives_the_spec_field`, a strict xfail).
+Beside the registry, the dummies need their spec fields: TransformerSpec and OperatingPointSpec
+declare each field by hand. The script makes that edit (subclasses with the fields, in place of
+the two before the spec models are built) after noting that the registry alone did not give them
+(:func:`test_the_registry_alone_gives_the_spec_field`, a strict xfail). An operating point's
+quantity also needs its place in DesignSpec.point_inputs, which names the point's fields one by
+one (:func:`test_a_point_s_dummy_reaches_the_solver_from_the_spec`, a strict xfail); the
+transformer's quantities reach the solver through the registry.
 
 Every reference number below is the dummies' own declaration or a conversion by hand
-(1 N*cm = 0.01 N*m), never read back from the code under test.
+(1 N*cm = 0.01 N*m, 1 bar = 1e5 Pa), never read back from the code under test.
 """
 
 from __future__ import annotations
@@ -38,8 +42,10 @@ import pytest
 
 PATH, SYMBOL = "transformer.dummy_thing", "T_x"
 NUMBER = "transformer.dummy_number"
+BACK = "dummy_back_pressure"
 
-#: The two entries, appended to the registry's QUANTITIES as a developer would write them.
+#: The three entries, appended to the registry's QUANTITIES as a developer would write them (the
+#: point's also among the CONDITIONS, as ``operating_points.dummy_back_pressure``).
 ENTRIES = f'''
 QUANTITIES = (
     *QUANTITIES,
@@ -49,7 +55,10 @@ QUANTITIES = (
              equation="Eq. 4", short="dummy friction", glyph="T_x"),
     Quantity("{NUMBER}", "n_x", "dummy friction torque in N*m", "transformer", "coulomb_friction_torque", None, "",
              1.0, "design", frozenset({{"sweep"}}), low=0.0, high=4.0, low_included=True, high_included=True),
+    Quantity("{BACK}", "P_x", "dummy back pressure at port T", "point", "tank_pressure", "pressure", "bar", 1e5,
+             "operation", frozenset({{"sweep"}}), low_included=True),
 )
+CONDITIONS = (*CONDITIONS, "{BACK}")
 '''
 
 #: The prototype (configs/prototype.yaml) with T_c given through the dummy: 300 N*cm = 3 N*m.
@@ -81,15 +90,16 @@ UNADVISED = SPEC + f"advise:\n  parameters: [{NUMBER}]\n"
 SPECS = {"dummy": SPEC, "wide": SPEC.replace("300 N*cm", "600 N*cm"),
          "number": SPEC.replace("dummy_thing: 300 N*cm", "dummy_number: 4.5"), "toleranced": TOLERANCED,
          "refused": REFUSED, "advised": ADVISED, "unadvised": UNADVISED,
-         "start": SPEC.replace("300 N*cm", "150 N*cm")}
+         "start": SPEC.replace("300 N*cm", "150 N*cm"),
+         "point": SPEC.replace("load_flow: 26 L/min", f"load_flow: 26 L/min, {BACK}: 2 bar")}
 
 
 # --- the script: run in a fresh interpreter ---------------------------------------------------
 
 def _declare_dummies() -> bool:
     """Execute the registry with the dummies appended and install it as
-    hydrocreep.model.parameters; then give TransformerSpec their fields. Returns whether the
-    registry alone gave TransformerSpec the field (before the edit)."""
+    hydrocreep.model.parameters; then give TransformerSpec and OperatingPointSpec their fields.
+    Returns whether the registry alone gave the spec models a field (before the edit)."""
     import ast
     import importlib.util
 
@@ -111,17 +121,22 @@ def _declare_dummies() -> bool:
     exec(compile(tree, found.origin, "exec"), module.__dict__)
     hydrocreep.model.parameters = module
 
-    from hydrocreep.specfile import transformer_spec
+    from hydrocreep.specfile import point_spec, transformer_spec
     from hydrocreep.specfile.fields import declared
 
-    alone = "dummy_thing" in transformer_spec.TransformerSpec.model_fields
+    alone = ("dummy_thing" in transformer_spec.TransformerSpec.model_fields
+             or BACK in point_spec.OperatingPointSpec.model_fields)
     assert "hydrocreep.specfile.models" not in sys.modules
 
     class TransformerSpec(transformer_spec.TransformerSpec):  # the hand edit of transformer_spec.py
         dummy_thing: Annotated[float, declared(PATH)] | None = None
         dummy_number: Annotated[float, declared(NUMBER)] | None = None
 
+    class OperatingPointSpec(point_spec.OperatingPointSpec):  # the hand edit of point_spec.py
+        dummy_back_pressure: Annotated[float, declared(BACK)] | None = None
+
     transformer_spec.TransformerSpec = TransformerSpec
+    point_spec.OperatingPointSpec = OperatingPointSpec
     return alone
 
 
@@ -151,13 +166,20 @@ def _tables(folder: Path) -> dict[str, Any]:
 
 
 def _spec(folder: Path) -> dict[str, Any]:
-    """T_c as the solver gets it from the spec, and the messages of values outside the intervals."""
+    import numpy as np
+
+    """T_c as the solver gets it from the spec, the messages of values outside the intervals, and
+    P_T as the spec reads the point's dummy and as the solver gets it."""
     from hydrocreep.specfile.loader import load_spec
 
     spec = load_spec(folder / "dummy.yaml").spec
+    point = load_spec(folder / "point.yaml").spec
     return {"coulomb": spec.point_inputs(0)[0].coulomb_friction_torque,
             "wide": _refusal(lambda: load_spec(folder / "wide.yaml")),
-            "number": _refusal(lambda: load_spec(folder / "number.yaml"))}
+            "number": _refusal(lambda: load_spec(folder / "number.yaml")),
+            "back_read": point.operating_points[0].dummy_back_pressure,
+            "back": [float(np.ravel(point.point_inputs(0)[2].tank_pressure)[0]),
+                     float(np.ravel(point.operating_conditions().tank_pressure)[0])]}
 
 
 def _schema(folder: Path) -> dict[str, Any]:
@@ -168,17 +190,18 @@ def _schema(folder: Path) -> dict[str, Any]:
     return {name: properties.get(name) for name in ("dummy_thing", "dummy_number")}
 
 
-def _direct_margins(folder: Path, torques: list[float]) -> list[float]:
-    """Z/Z0 of the dummy spec's point with T_c [N*m] set on the solver's input itself, through
-    no quantity of the registry (the reference the dummy's results are held to)."""
+def _direct_margins(folder: Path, torques: list[float], backs: list[float] | None = None) -> list[float]:
+    """Z/Z0 of the dummy spec's point with T_c [N*m] (and P_T [Pa]) set on the solver's inputs
+    themselves, through no quantity of the registry (the reference the dummies' results are held to)."""
     import dataclasses
 
     from hydrocreep.model.assessment import assess_points
     from hydrocreep.specfile.loader import load_spec
 
     t, f, c = load_spec(folder / "dummy.yaml").spec.point_inputs(0)
-    return [float(assess_points(dataclasses.replace(t, coulomb_friction_torque=value), f, c).margin)
-            for value in torques]
+    return [float(assess_points(dataclasses.replace(t, coulomb_friction_torque=torque), f,
+                                c if back is None else dataclasses.replace(c, tank_pressure=back)).margin)
+            for torque, back in zip(torques, backs or [None] * len(torques))]
 
 
 def _sweep(folder: Path) -> dict[str, Any]:
@@ -190,7 +213,11 @@ def _sweep(folder: Path) -> dict[str, Any]:
     spec = load_spec(folder / "dummy.yaml").spec
     axis = axis_from_text(PATH, values_text="100 N*cm, 200 N*cm, 400 N*cm")
     number = axis_from_text(NUMBER, values_text="1, 2, 4")
+    back = axis_from_text(BACK, values_text="1 bar, 3 bar")
     return {"values": axis.values.tolist(), "number_values": number.values.tolist(),
+            "back_values": back.values.tolist(),
+            "back_margins": run_sweep(spec, [back], fidelity="linear").assessment.margin.tolist(),
+            "back_direct": _direct_margins(folder, [3.0, 3.0], [1e5, 3e5]),
             "margins": run_sweep(spec, [axis], fidelity="linear").assessment.margin.tolist(),
             "number_margins": run_sweep(spec, [number], fidelity="linear").assessment.margin.tolist(),
             "direct": _direct_margins(folder, [1.0, 2.0, 4.0]),
@@ -302,11 +329,12 @@ def _line(text: str, needle: str) -> int:
     return next(k for k, row in enumerate(text.splitlines(), 1) if needle in row)
 
 
-@pytest.mark.xfail(strict=True, reason="hydrocreep/specfile/transformer_spec.py declares each field of the spec's "
-                   "transformer section by hand: a new quantity also needs its line there, `dummy_thing: "
-                   "Annotated[float, declared('transformer.dummy_thing')] | None = None` (whether it is required, "
-                   "its default and its note are the spec's, not the registry's); without it every spec fails to "
-                   "load with an AttributeError in DesignSpec.transformer_design")
+@pytest.mark.xfail(strict=True, reason="the spec's section models declare each field by hand "
+                   "(hydrocreep/specfile/transformer_spec.py, point_spec.py, fluid_spec.py): a new quantity also "
+                   "needs its line there, `dummy_thing: Annotated[float, declared('transformer.dummy_thing')] | "
+                   "None = None` (whether it is required, its default and its note are the spec's, not the "
+                   "registry's); without it a transformer quantity makes every spec fail to load with an "
+                   "AttributeError in DesignSpec.transformer_design")
 def test_the_registry_alone_gives_the_spec_field(seen: dict[str, Any]) -> None:
     assert seen["spec_field_from_registry_alone"]
 
@@ -315,12 +343,12 @@ def test_the_role_tables_hold_each_dummy_where_its_roles_say(seen: dict[str, Any
     """SWEEPABLE, TOLERABLE, ADVISABLE and the fit's symbols are the registry's: the full dummy is
     in each, the sweep-only one in the sweep's alone."""
     tables = _seen_by(seen, "tables")
-    assert PATH in tables["sweepable"] and NUMBER in tables["sweepable"]
+    assert {PATH, NUMBER, BACK, f"operating_points.{BACK}"} <= set(tables["sweepable"])
     assert PATH in tables["tolerable"] and NUMBER not in tables["tolerable"]
     assert PATH in tables["advisable"] and NUMBER not in tables["advisable"]
     assert tables["aliases"][SYMBOL] == PATH and NUMBER not in tables["aliases"].values()
     assert {role: [p for p in paths if "dummy" in p] for role, paths in tables["by_role"].items()} == {
-        "sweep": [PATH, NUMBER], "tolerance": [PATH], "advice": [PATH], "fit": [PATH]}
+        "sweep": [PATH, NUMBER, BACK], "tolerance": [PATH], "advice": [PATH], "fit": [PATH]}
 
 
 def test_the_docs_table_has_a_row_for_each_dummy(seen: dict[str, Any]) -> None:
@@ -329,7 +357,8 @@ def test_the_docs_table_has_a_row_for_each_dummy(seen: dict[str, Any]) -> None:
     assert _seen_by(seen, "tables")["docs_rows"] == [
         ("| `transformer.dummy_thing` | T_x | dummy Coulomb friction torque (Eq. 4) | N*cm | [0, 500) | design | "
          "advice, fit, sweep, tolerance | 50 to 400: the dummy's own range |"),
-        "| `transformer.dummy_number` | n_x | dummy friction torque in N*m | - | [0, 4] | design | sweep | - |"]
+        "| `transformer.dummy_number` | n_x | dummy friction torque in N*m | - | [0, 4] | design | sweep | - |",
+        "| `dummy_back_pressure` | P_x | dummy back pressure at port T | bar | [0, inf) | operation | sweep | - |"]
 
 
 def test_the_spec_takes_the_dummy_to_the_solver_and_refuses_it_outside_its_interval(seen: dict[str, Any]) -> None:
@@ -340,6 +369,17 @@ def test_the_spec_takes_the_dummy_to_the_solver_and_refuses_it_outside_its_inter
     line = _line(SPEC, "dummy_thing:")
     assert spec["wide"] == f"{folder}/wide.yaml:{line}: {PATH}: must be >= 0 N*m and < 5 N*m, got '600 N*cm'"
     assert spec["number"] == f"{folder}/number.yaml:{line}: {NUMBER}: must be >= 0 and <= 4, got 4.5"
+    assert spec["back_read"] == pytest.approx(2e5, rel=1e-15)   # 2 bar, as the point's field reads it
+
+
+@pytest.mark.xfail(strict=True, reason="DesignSpec.point_inputs and DesignSpec.operating_conditions "
+                   "(hydrocreep/specfile/models.py) build OperatingConditions from the point's fields by name "
+                   "(swash_angle, supply_pressure, load_flow, tank_pressure), and fluid_properties builds Fluid "
+                   "likewise: a new operating-point or fluid quantity needs its place there by hand, else the spec "
+                   "reads it and the solver never sees it")
+def test_a_point_s_dummy_reaches_the_solver_from_the_spec(seen: dict[str, Any]) -> None:
+    """The point gives P_T only through the dummy, 2 bar: the solver's tank pressure must be 2e5 Pa."""
+    assert _seen_by(seen, "spec")["back"] == [pytest.approx(2e5, rel=1e-15)] * 2
 
 
 def test_the_schema_has_each_dummy_with_the_registry_s_description_and_bounds(seen: dict[str, Any]) -> None:
@@ -366,6 +406,10 @@ def test_a_sweep_of_the_dummy_moves_the_coulomb_friction_torque(seen: dict[str, 
     assert sweep["number_margins"] == pytest.approx(sweep["direct"], rel=1e-12)
     assert sweep["direct"][0] < sweep["direct"][1] < sweep["direct"][2]
     assert sweep["outside"] == f"{PATH}: must be >= 0 N*m and < 5 N*m, got '600 N*cm'"
+    # the point's dummy: 1 and 3 bar are 1e5 and 3e5 Pa of back pressure (Eq. 2-4, 8)
+    assert sweep["back_values"] == pytest.approx([1e5, 3e5], rel=1e-15)
+    assert sweep["back_margins"] == pytest.approx(sweep["back_direct"], rel=1e-12)
+    assert sweep["back_direct"][0] != sweep["back_direct"][1]
 
 
 def test_a_tolerance_on_the_dummy_is_drawn_and_one_on_the_sweep_only_dummy_refused(seen: dict[str, Any]) -> None:
