@@ -10,7 +10,9 @@ a loss coefficient C_f < 1, a swash angle short of the port-T limit), its kind (
 
 The spec models' bounds, the sweep, tolerance, advice and fit tables, and the one validity
 check (:mod:`hydrocreep.model.validity`) derive from this table: adding a field is one entry here
-plus its physics.
+plus its physics, its line in the spec's section model (``declared(path)``) and, for an operating
+point's or the oil's quantity, its place in ``DesignSpec.point_inputs`` or ``fluid_properties``
+(docs/quantities.md).
 
 Intervals that depend on another field (the swash angle's limit pi - alpha_T/2 of Eq. 1, the
 wrap angles' sum) are joint constraints, checked by :mod:`hydrocreep.model.validity` on the values
