@@ -17,8 +17,8 @@ from pathlib import Path
 import numpy as np
 
 from hydrocreep.engines.exact import SlideSystem, simulate_stick_slip
+from hydrocreep.model.parameters import SWEEPABLE, with_values
 from hydrocreep.specfile.loader import load_spec
-from hydrocreep.studies.sweep import PARAMETERS, solver_inputs, with_values
 
 REPO = Path(__file__).resolve().parent.parent
 TRUTH = {"transformer.static_friction_torque": 28.0, "transformer.rotor_inertia": 0.011}
@@ -26,7 +26,7 @@ TRUTH = {"transformer.static_friction_torque": 28.0, "transformer.rotor_inertia"
 
 def main() -> None:
     spec = load_spec(REPO / "configs" / "prototype.yaml").spec
-    transformer, fluid, conditions = with_values(solver_inputs(spec, 0), [(PARAMETERS[k], v) for k, v in TRUTH.items()])
+    transformer, fluid, conditions = with_values(spec.point_inputs(0), [(SWEEPABLE[k], v) for k, v in TRUTH.items()])
     system = SlideSystem.from_design(transformer, fluid, conditions)
     after = np.arange(0.0, 0.5, 1e-3)
     speed, pressure, _ = simulate_stick_slip(system, 0.5, spec.load.cavitation_model).trace(after)
