@@ -36,15 +36,12 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from hydrocreep.model import back_pressure, dynamics
-from hydrocreep.model.assessment import Verdict, assess_points
+from hydrocreep.model.assessment import STARTING, Verdict, assess_points
 from hydrocreep.model.design import Fluid, OperatingConditions, Transformer, point_of, rows_of
 from hydrocreep.model.modes import FIDELITIES, Cavitation, Fidelity, LoadModel
 
 if TYPE_CHECKING:
     from hydrocreep.engines.searches import Probes, Staged
-
-#: The verdicts with a start-up to simulate (the others say there is none).
-STARTING = (Verdict.STABLE, Verdict.CREEPS)
 
 __all__ = [
     "ANGLE_GRID",

@@ -31,7 +31,7 @@ from hydrocreep.gate.rules import margins_passed, verdicts_passed
 from hydrocreep.model.assessment import CreepAssessment, Verdict, assess_points
 from hydrocreep.model.design import Fluid, OperatingConditions, Transformer, joined, point_of, rows_of, scalar
 from hydrocreep.model.modes import DEFAULT_FIDELITY, Fidelity, mode
-from hydrocreep.model.startability import Startability
+from hydrocreep.model.startability import averaged_breakaway_margins, point_startability
 from hydrocreep.specfile.loader import LoadedSpec, PartialSpec, load_spec
 from hydrocreep.specfile.models import DesignSpec
 from hydrocreep.specfile.problems import SpecError, SpecProblem
@@ -203,7 +203,7 @@ def judge_specs(
     gates = [min_margin if min_margin is not None else item.spec.gate.min_margin for item in loaded]
     breakaway_gates = np.repeat([item.spec.gate.min_breakaway_margin for item in loaded], counts)
     linear: list[Verdict] = list(assessment.verdicts())
-    breakaway = _breakaway_margins(assessment, transformer, conditions)
+    breakaway = averaged_breakaway_margins(assessment, transformer, conditions)
     gate_per_point = np.repeat(gates, counts)
     passed = margins_passed(np.array(linear, dtype=object), np.asarray(assessment.margin, dtype=float),
                             ["creep"] * len(linear), breakaway, gate_per_point, breakaway_gates)
@@ -226,7 +226,7 @@ def judge_specs(
         breakaway = np.array([j.breakaway_margin for j in engine], dtype=float)
         passed = margins_passed(np.array([j.verdict for j in engine], dtype=object), margins[fidelity],
                                 [j.limited_by for j in engine], breakaway, gate_per_point, breakaway_gates)
-    starting, at_breakaway = _startability(assessment, transformer, conditions)
+    starting, at_breakaway = point_startability(assessment, transformer, conditions)
     passed = passed & ~(starting.fraction > 0.0)
     ramp = _ramp_down(loaded, counts, assessment, transformer, fluid, conditions, fidelity)
     judgements = []
@@ -317,38 +317,6 @@ def _advised_and_gated(judgements: list[DesignJudgement], inputs: tuple[Transfor
     if not probability:
         return judgements
     return [_probability_gate(design, max_creep_probability, map_chunks) for design in judgements]
-
-
-def _startability(assessment: CreepAssessment, transformer: Transformer,
-                  conditions: OperatingConditions) -> tuple[Startability, Startability]:
-    """Every point's startability at the cavitation floor (zero load pressure without a back
-    pressure) and at its breakaway pressure P_B0 of Eq. 14 (not judged where P_B0 is not above
-    the floor: the averaged model does not start it); pressures relative to the tank."""
-    from hydrocreep.model import back_pressure
-    from hydrocreep.model.startability import startability
-
-    P_B0 = np.asarray(assessment.breakaway_pressure_B, dtype=float)
-    floor = back_pressure.cavitation_floor(conditions)
-    common = (transformer, conditions.swash_angle, back_pressure.gauge_supply(conditions))
-    torque = transformer.static_friction_torque
-    V_A, V_B = assessment.displacement_A, assessment.displacement_B
-    return (startability(*common, floor, torque, V_A, V_B),
-            startability(*common, np.where(floor < P_B0, P_B0, np.nan), torque, V_A, V_B))
-
-
-def _breakaway_margins(assessment: CreepAssessment, transformer: Transformer,
-                       conditions: OperatingConditions) -> np.ndarray:
-    """Each point's breakaway margin with the averaged displacements (Eq. 12 at rest,
-    :func:`hydrocreep.model.dynamics.breakaway_limit`), NaN where there is no start-up."""
-    from hydrocreep.model import back_pressure, dynamics
-
-    starting = np.array([verdict in STARTING for verdict in assessment.verdicts()], dtype=bool)
-    impulse = np.asarray(transformer.static_friction_torque, dtype=float) - np.asarray(assessment.coulomb_torque)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        found = dynamics.breakaway_limit(np.abs(assessment.displacement_A), back_pressure.gauge_supply(conditions),
-                                         transformer.mechanical_loss, impulse, np.abs(assessment.displacement_B),
-                                         back_pressure.cavitation_floor(conditions))
-    return np.where(starting, found, np.nan)
 
 
 def _point_loads(loaded: Sequence[LoadedSpec], counts: list[int]) -> tuple[np.ndarray, np.ndarray]:

@@ -32,7 +32,7 @@ from numpy.typing import ArrayLike, NDArray
 from hydrocreep.model import back_pressure, creep, dynamics, geometry
 from hydrocreep.model.design import Fluid, OperatingConditions, Transformer, field_names
 
-__all__ = ["QUANTITY_UNITS", "CreepAssessment", "GateReading", "Verdict", "assess_gate_reading", "assess_points",
+__all__ = ["QUANTITY_UNITS", "STARTING", "CreepAssessment", "GateReading", "Verdict", "assess_gate_reading", "assess_points",
            "startup_min_load_pressure"]
 
 FloatArray = NDArray[np.float64]
@@ -71,6 +71,9 @@ class Verdict(str, enum.Enum):  # noqa: UP042 - StrEnum would change str(Verdict
     def __str__(self) -> str:
         return self.value
 
+
+#: The verdicts with a start-up to simulate (the others say there is none).
+STARTING = (Verdict.STABLE, Verdict.CREEPS)
 
 #: Verdicts in the order of their integer codes in :attr:`CreepAssessment.verdict_code`.
 VERDICTS: tuple[Verdict, ...] = tuple(Verdict)

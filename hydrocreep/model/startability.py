@@ -22,14 +22,20 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from hydrocreep.model import dynamics
+from hydrocreep.model import back_pressure, dynamics
+from hydrocreep.model.assessment import STARTING, VERDICTS
 from hydrocreep.model.pistons import PistonLayouts, piston_displacements, piston_layouts
 
-__all__ = ["Startability", "startability"]
+if TYPE_CHECKING:
+    from hydrocreep.model.assessment import CreepAssessment
+    from hydrocreep.model.design import OperatingConditions, Transformer
+
+__all__ = ["Startability", "averaged_breakaway_margins", "point_startability", "startability"]
 
 FloatArray = NDArray[np.float64]
 TWO_PI = 2.0 * math.pi
@@ -204,6 +210,65 @@ def startability(transformer: object, swash_angle: ArrayLike, supply_pressure: A
 
     return Startability(only_judged(fraction), only_judged(worst_angle), only_judged(worst_torque), only_judged(mean),
                         only_judged(P_B), only_judged(T_s), rows[keep], starts[keep], ends[keep], only_judged(pitch))
+
+
+def point_startability(assessment: CreepAssessment, transformer: Transformer,
+                       conditions: OperatingConditions) -> tuple[Startability, Startability]:
+    """Every point's startability (:func:`startability`) at the cavitation floor (zero load
+    pressure without a back pressure), which rule ``cannot-start`` judges, and at its breakaway
+    pressure P_B0 of Eq. 14 (not judged where P_B0 is not above the floor: the averaged model does
+    not start it); pressures relative to the tank.
+
+    Parameters
+    ----------
+    assessment
+        CreepAssessment, the points' closed-form assessment (Eq. 1, 14; SI)
+    transformer
+        Transformer, the machine (SI; fields scalars or arrays of the points)
+    conditions
+        OperatingConditions, the points (SI)
+
+    Returns
+    -------
+    at_rest, at_breakaway : tuple[Startability, Startability]
+        at the cavitation floor, and at the breakaway pressure P_B0
+    """
+    P_B0 = np.asarray(assessment.breakaway_pressure_B, dtype=float)
+    floor = back_pressure.cavitation_floor(conditions)
+    common = (transformer, conditions.swash_angle, np.broadcast_to(back_pressure.gauge_supply(conditions), P_B0.shape))
+    torque = transformer.static_friction_torque
+    V_A, V_B = assessment.displacement_A, assessment.displacement_B
+    return (startability(*common, floor, torque, V_A, V_B),
+            startability(*common, np.where(floor < P_B0, P_B0, np.nan), torque, V_A, V_B))
+
+
+def averaged_breakaway_margins(assessment: CreepAssessment, transformer: Transformer,
+                               conditions: OperatingConditions) -> FloatArray:
+    """Each point's breakaway margin with the averaged displacements (Eq. 12 at rest,
+    :func:`hydrocreep.model.dynamics.breakaway_limit`): the factor on the start-up impulse
+    T_s - T_c at which the rotor could no longer break away; NaN where there is no start-up.
+
+    Parameters
+    ----------
+    assessment
+        CreepAssessment, the points' closed-form assessment (Eq. 1, 14; SI)
+    transformer
+        Transformer, the machine (SI; fields scalars or arrays of the points)
+    conditions
+        OperatingConditions, the points (SI)
+
+    Returns
+    -------
+    margins : FloatArray
+        [-], one a point; NaN without a start-up
+    """
+    starting = np.isin(assessment.verdict_code, [VERDICTS.index(verdict) for verdict in STARTING])
+    impulse = np.asarray(transformer.static_friction_torque, dtype=float) - np.asarray(assessment.coulomb_torque)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        found = dynamics.breakaway_limit(np.abs(assessment.displacement_A), back_pressure.gauge_supply(conditions),
+                                         transformer.mechanical_loss, impulse, np.abs(assessment.displacement_B),
+                                         back_pressure.cavitation_floor(conditions))
+    return np.where(starting, found, np.nan)
 
 
 def _sane(layout: PistonLayouts, judged: NDArray[np.bool_]) -> PistonLayouts:
