@@ -9,6 +9,7 @@ import hydrocreep
 from conftest import CONFIGS
 
 PROTOTYPE = str(CONFIGS / "prototype.yaml")   # gate min_margin 1.1; low-flow creeps below 31.07 L/min
+PAPER_RIG = str(CONFIGS / "paper-rig.yaml")   # starts at every rotor angle: its gate is its margin's
 
 pytest.importorskip("matplotlib")
 
@@ -52,16 +53,21 @@ def test_margin_crossings_are_where_the_closed_form_meets_the_level() -> None:
 
 
 def test_the_sweep_locates_and_labels_the_gates_boundary() -> None:
-    figure = hydrocreep.sweep(PROTOTYPE, {"load_flow": "10..60 L/min"}, fidelity="linear").plot()
+    """The gate's boundary is drawn where the margin meets it on the paper's rig, which starts at
+    every rotor angle; on the prototype, which cannot start at 34.5 % of them at any load flow,
+    the gate fails throughout and no boundary is drawn (tests/test_sweep_gate.py)."""
     from hydrocreep.studies.sweep import margin_crossings
 
+    swept = hydrocreep.sweep(PAPER_RIG, {"load_flow": "10..60 L/min"}, fidelity="linear")
+    figure = swept.plot()
     marked = _gid(figure, "gate-boundary")
     assert len(marked) == 1
-    (at, _), = margin_crossings(hydrocreep.sweep(PROTOTYPE, {"load_flow": "10..60 L/min"}, fidelity="linear"), 1.1)
+    (at, _), = margin_crossings(swept, 1.1)
     assert marked[0].get_xdata()[0] == pytest.approx(at * 60_000, rel=1e-12)
-    assert marked[0].get_label() == "passes the gate above load_flow = 34.200 L/min"
+    assert marked[0].get_label() == f"passes the gate above load_flow = {at * 60_000:.3f} L/min"
     legend = [text.get_text() for text in figure.axes[0].get_legend().texts]
-    assert "passes the gate above load_flow = 34.200 L/min" in legend
+    assert f"passes the gate above load_flow = {at * 60_000:.3f} L/min" in legend
+    assert not _gid(hydrocreep.sweep(PROTOTYPE, {"load_flow": "10..60 L/min"}, fidelity="linear").plot(), "gate-boundary")
 
 
 def test_no_gate_boundary_where_the_gate_is_the_creep_boundary() -> None:
@@ -318,7 +324,7 @@ def test_a_sweeps_plot_is_in_the_units_of_the_text(tmp_path) -> None:
     from hydrocreep.report.unit_systems import using
     from hydrocreep.studies.sweep import margin_crossings
 
-    swept = hydrocreep.sweep(PROTOTYPE, {"load_flow": "10..60 L/min"}, fidelity="linear")
+    swept = hydrocreep.sweep(PAPER_RIG, {"load_flow": "10..60 L/min"}, fidelity="linear")
     gpm = 3.785411784 / 60_000   # [m^3/s]
     with using("imperial"):
         figure = plot_sweep(swept)
@@ -329,8 +335,8 @@ def test_a_sweeps_plot_is_in_the_units_of_the_text(tmp_path) -> None:
     (at, _), = margin_crossings(swept, 1.1)
     (marked,) = _gid(figure, "gate-boundary")
     assert marked.get_xdata()[0] == pytest.approx(at / gpm, rel=1e-12)
-    assert marked.get_label() == f"passes the gate above load_flow = {at / gpm:.5g} gpm"
-    assert f"= {10e6 / 6894.757293168:.4g} psi" in axes.get_title() and "MPa" not in axes.get_title()
+    assert marked.get_label() == f"passes the gate above load_flow = {at / gpm:#.5g} gpm"
+    assert f"= {20e6 / 6894.757293168:.4g} psi" in axes.get_title() and "MPa" not in axes.get_title()  # the rig's 20 MPa
     figure.canvas.draw()
     low, high = axes.get_xlim()
     ticks = [tick.get_text() for tick in axes.get_xticklabels() if low <= tick.get_position()[0] <= high]

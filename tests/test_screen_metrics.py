@@ -127,9 +127,10 @@ def test_an_end_off_its_round_value_by_an_ulp_is_one_row_not_two(param: str, tex
 
 @pytest.mark.parametrize("width", [60, 80])
 def test_the_sweep_table_has_a_gate_column(width: int) -> None:
-    text = shown(["sweep", str(CONFIGS / "prototype.yaml"), "--param", "load_flow", "--range", "10..60 L/min",
+    # the paper's rig starts at every rotor angle (tests/test_sweep_gate.py), so its gate is its margin's
+    text = shown(["sweep", str(CONFIGS / "paper-rig.yaml"), "--param", "load_flow", "--range", "10..60 L/min",
                   "--fidelity", "linear"], width)
-    assert "gate" in text and "1.10" in text  # the prototype's gate.min_margin
+    assert "gate" in text and "1.10" in text  # the rig's gate.min_margin
     assert not split_from_unit(text)
     if width == 80:  # a table of value, zeta, Z, Z0, margin, verdict, gate (then one of the floors)
         rows = [[cell.strip() for cell in line.split("│")[1:-1]] for line in text.splitlines()
@@ -139,5 +140,5 @@ def test_the_sweep_table_has_a_gate_column(width: int) -> None:
         for row in rows:
             passes = row[5] == "stable" and float(row[4]) >= 1.1
             assert row[6] == ("pass" if passes else "FAIL"), row
-        assert {row[0]: row[6] for row in rows}["34.000"] == "FAIL"  # stable, margin 1.09
-        assert {row[0]: row[6] for row in rows}["36.000"] == "pass"
+        assert {row[0]: row[6] for row in rows}["22.000"] == "FAIL"  # stable, margin 1.02
+        assert {row[0]: row[6] for row in rows}["24.000"] == "pass"

@@ -175,7 +175,8 @@ def test_the_csv_is_the_csv_module_writing_each_row(monkeypatch) -> None:
                    "steady_speed [rad/s],steady_load_pressure [Pa],creep_index [1],creep_threshold [1],margin [1],"
                    "trough_ratio [1],lowest_stable_speed [rad/s],lowest_stable_flow [m^3/s],"
                    "displacement_A [m^3/rev],displacement_B [m^3/rev],displacement_T [m^3/rev],"
-                   "breakaway_pressure_B [Pa],coulomb_torque [N*m],startup_min_load_pressure [Pa]\n")
+                   "breakaway_pressure_B [Pa],coulomb_torque [N*m],startup_min_load_pressure [Pa],"
+                   "passes_gate,fraction_no_breakaway [1],breakaway_margin [1]\n")
     writer.writerows({key: "" if value is None else value if isinstance(value, str) else repr(value)
                       for key, value in row.items()} for row in rows)
     text = report.render_sweep_csv(s)
@@ -257,26 +258,21 @@ def test_a_grid_beyond_the_engines_limit_is_refused_with_what_to_do() -> None:
 
 @pytest.mark.slow
 def test_the_sweep_locates_where_its_margin_meets_the_gate_in_text_and_json() -> None:
-    """gate.min_margin 1.1 along the rotor inertia at low-flow: at linear fidelity the located
-    value straddles Z/Z0 = 1.1 (the closed form evaluated 1e-9 either side of it); at the default
-    fidelity the value is where judge's own advice, a search of its own on the engine
-    (gate/engine_advice.py), puts the inertia that reaches the gate: the same to 1e-4 (the
-    width to which each locates k*, MARGIN_RTOL); both said as a sentence and in the JSON."""
-    from hydrocreep.gate.judge import judge
-
+    """gate.min_margin 1.1 along the rotor inertia of the paper's rig (which starts at every
+    rotor angle, so its gate is its margin's): the located value straddles the margin 1.1, the
+    margin evaluated at values either side of it (1e-9 relative on the closed form, Brent's
+    method stopping within 1e-12; the throttle-loaded rig is swept on the closed form at every
+    fidelity); said as a sentence and in the JSON, with the rule that bounds it."""
     runner = CliRunner()
-    args = ["sweep", str(CONFIGS / "prototype.yaml"), "--param", "transformer.rotor_inertia", "--range",
-            "0.002..0.03 kg*m^2", "--points", "8"]
+    rig = load_spec(CONFIGS / "paper-rig.yaml").spec
+    args = ["sweep", str(CONFIGS / "paper-rig.yaml"), "--param", "transformer.rotor_inertia", "--range",
+            "0.002..0.2 kg*m^2", "--points", "8"]
     for fidelity in ("linear", "nonlinear"):
         document = json.loads(runner.invoke(app, [*args, "--fidelity", fidelity, "-f", "json"]).stdout)
         (found,) = document["gate_boundaries"]
-        assert found["passes"] == "above" and found["min_margin"] == 1.1
+        assert found["passes"] == "above" and found["min_margin"] == 1.1 and found["rule"] == "low-margin"
         assert found["text"] in " ".join(runner.invoke(app, [*args, "--fidelity", fidelity]).stdout.split())
         value = found["value"]
-        if fidelity == "linear":
-            either_side = run_sweep(SPEC, {"transformer.rotor_inertia": [value * (1 - 1e-9), value * (1 + 1e-9)]},
-                                    fidelity="linear").assessment.margin
-            assert either_side[0] < 1.1 < either_side[1]
-        else:
-            (advice,) = [s for s in judge(SPEC).advice["low-flow"] if s.parameter == "transformer.rotor_inertia"]
-            assert advice.value == pytest.approx(value, rel=1e-4)
+        either_side = run_sweep(rig, {"transformer.rotor_inertia": [value * (1 - 1e-9), value * (1 + 1e-9)]},
+                                fidelity="linear").assessment.margin
+        assert either_side[0] < 1.1 < either_side[1]

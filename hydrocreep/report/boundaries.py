@@ -9,6 +9,7 @@ from hydrocreep.report.display import significant
 from hydrocreep.report.unit_systems import parameter_unit
 
 if TYPE_CHECKING:
+    from hydrocreep.gate.sweep_gate import GateBoundary
     from hydrocreep.studies.sweep import Boundary, SweepAxis
 
 __all__ = ["axis_label", "axis_value_text", "boundary_text"]
@@ -53,25 +54,31 @@ def axis_label(axis: SweepAxis) -> str:
     return f"{axis.parameter.path} [{parameter_unit(axis.parameter).label or '-'}]"
 
 
-def gate_boundary_text(axis: SweepAxis, value: float, rising: bool) -> str:
-    """Where a 1-D sweep's margin crosses the gate, as a sentence with the side that passes:
-    ``passes the gate above load_flow = 34.2 L/min``, the value a designer sizes with.
+def gate_boundary_text(axis: SweepAxis, boundary: GateBoundary) -> str:
+    """Where a 1-D sweep's gate changes, as a sentence with the side that passes:
+    ``passes the gate above load_flow = 34.2 L/min``, the value a designer sizes with; the rule
+    that bounds it where that is not the margin's (``(cannot-start)``); the two grid values it
+    lies between where it was not located.
 
     Parameters
     ----------
     axis
         SweepAxis, the swept field
-    value
-        where the margin crosses the gate, SI
-    rising
-        whether the margin is above the gate past ``value`` (for values above it)
+    boundary
+        GateBoundary, where the gate changes (SI)
 
     Returns
     -------
     text : str
         the sentence
     """
-    return f"passes the gate {'above' if rising else 'below'} {axis.parameter.path} = {axis_value_text(axis, value)}"
+    side = "above" if boundary.rising else "below"
+    if boundary.bracket is not None:
+        low, high = boundary.bracket
+        return (f"passes the gate {side} a value of {axis.parameter.path} between {axis_value_text(axis, low)} and "
+                f"{axis_value_text(axis, high)} (not located: two of the gate's rules change within the step)")
+    rule = "" if boundary.rule == "low-margin" else f" ({boundary.rule})"
+    return f"passes the gate {side} {axis.parameter.path} = {axis_value_text(axis, boundary.value)}{rule}"
 
 
 def boundary_text(boundary: Boundary, with_second: bool = True) -> str:

@@ -431,18 +431,19 @@ def _mark_other_points(axes: Any, sweep: Sweep, y_of: Any) -> None:
 GATE_BOUNDARY_GID = "gate-boundary"
 
 
-def _mark_gate_boundaries(axes: Any, sweep: Sweep, gate: float) -> None:
-    """A vertical line where the margin Z/Z0 crosses the gate's min_margin (located by
-    :func:`hydrocreep.studies.sweep.margin_crossings`), labelled with the side that passes:
-    ``passes the gate above load_flow = 34.2 L/min``, the value a designer sizes with."""
-    from hydrocreep.studies.sweep import margin_crossings
+def _mark_gate_boundaries(axes: Any, sweep: Sweep) -> None:
+    """A vertical line where the sweep's gate changes (located by
+    :func:`hydrocreep.report.sweep.gate_boundaries`: the margin's gate, the breakaway margin's,
+    the start-up), labelled with the side that passes: ``passes the gate above load_flow =
+    34.2 L/min``, the value a designer sizes with; none for a gate of 1 or less bounded by the
+    margin alone (the creep boundary, drawn already), nor where it was not located."""
+    from hydrocreep.report.sweep import gate_boundaries
 
-    if gate <= 1.0:   # the gate's boundary is the creep boundary, drawn already (a margin below 1 creeps)
-        return
     axis = sweep.axes[0]
-    for value, rising in margin_crossings(sweep, gate):
-        axes.axvline(float(_shown(axis, value)), color=GATE, linestyle=(0, (1, 1)), linewidth=1.6,
-                     gid=GATE_BOUNDARY_GID, label=typographic_unit(gate_boundary_text(axis, value, rising)))
+    for boundary in gate_boundaries(sweep):
+        if boundary.bracket is None:
+            axes.axvline(float(_shown(axis, boundary.value)), color=GATE, linestyle=(0, (1, 1)), linewidth=1.6,
+                         gid=GATE_BOUNDARY_GID, label=typographic_unit(gate_boundary_text(axis, boundary)))
 
 
 def located_intervals(x: Any, flags: Any, boundaries: Any) -> list[tuple[float, float]]:
@@ -527,7 +528,7 @@ def plot_sweep(sweep: Sweep, path: Path | None = None, ax: Any = None) -> Any:
     for number, (start, end) in enumerate(spans):
         axes.axvspan(start, end, color=CREEPS, alpha=0.1, gid="creeps", label="creeps" if number == 0 else None)
     _mark_spec_value(axes, sweep, axis)
-    _mark_gate_boundaries(axes, sweep, gate)
+    _mark_gate_boundaries(axes, sweep)
     _mark_other_points(axes, sweep, lambda k: _own_creep_index(sweep, k))
     if axis.log:
         axes.set_xscale("log")

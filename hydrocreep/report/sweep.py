@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Iterator
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -17,6 +17,9 @@ from hydrocreep.report.tidy import column_name, csv_line
 from hydrocreep.report.unit_systems import convert, convert_column, flow_text, unit_of
 from hydrocreep.specfile.safe_text import printable
 from hydrocreep.studies.sweep import Sweep
+
+if TYPE_CHECKING:
+    from hydrocreep.gate.sweep_gate import GateBoundary, SweepGate
 
 __all__ = [
     "MAX_TABLE_ROWS",
@@ -38,8 +41,9 @@ MAX_TABLE_ROWS = 40
 
 
 def sweep_renderables(sweep: Sweep) -> list[Any]:
-    """What ``sweep`` shows: the table, then each boundary of a 1-D sweep as a sentence, and
-    where its margin crosses the gate (:func:`gate_boundaries`).
+    """What ``sweep`` shows: the table, then each boundary of a 1-D sweep as a sentence, where
+    its gate changes (:func:`gate_boundaries`), and the gate's rules other than the margin that
+    fail somewhere (:func:`gate_rule_texts`).
 
     Parameters
     ----------
@@ -51,40 +55,82 @@ def sweep_renderables(sweep: Sweep) -> list[Any]:
     renderables : list[Any]
         list of rich renderables and strings, in order
     """
-    out: list[Any] = [sweep_table(sweep)]
+    from hydrocreep.gate.sweep_gate import sweep_gate
+
+    gate = sweep_gate(sweep)
+    out: list[Any] = [sweep_table(sweep, gate)]
     if len(sweep.axes) == 1:
         out += [boundary_text(boundary) for boundary in sweep.boundaries()]
-        out += [gate_boundary_text(sweep.axes[0], value, rising) for value, rising in gate_boundaries(sweep)]
+        out += [gate_boundary_text(sweep.axes[0], boundary) for boundary in gate_boundaries(sweep, gate)]
     if not sweep.boundaries():
         out.append("the verdict does not change over the sweep")
-    return out
+    return out + gate_rule_texts(sweep, gate)
 
 
-def gate_boundaries(sweep: Sweep) -> list[tuple[float, bool]]:
-    """Where a 1-D sweep's gating margin crosses the spec's ``gate.min_margin`` above 1
-    (:func:`hydrocreep.studies.sweep.margin_crossings`: each SI value and whether values above
-    it pass); none for a map, nor for a gate of 1 or less, whose boundary is the creep boundary.
+def gate_boundaries(sweep: Sweep, gate: SweepGate | None = None) -> list[GateBoundary]:
+    """Where a 1-D sweep's gate changes (:func:`hydrocreep.gate.sweep_gate.gate_boundaries`),
+    as the report says it: a change of the margin's rule alone, for a gate of 1 or less, is the
+    creep boundary and said as such (:func:`boundary_text`); none for a map.
 
     Parameters
     ----------
     sweep
         Sweep, the sweep
+    gate
+        SweepGate, its grid against the gate (computed if not given)
 
     Returns
     -------
-    crossings : list[tuple[float, bool]]
-        list of (value, rising): the swept field's SI value, and whether values above it pass
+    boundaries : list[GateBoundary]
+        list of GateBoundary, SI
     """
-    from hydrocreep.studies.sweep import margin_crossings
+    from hydrocreep.gate.sweep_gate import gate_boundaries as located
+    from hydrocreep.gate.sweep_gate import sweep_gate
 
-    gate = float(sweep.spec.gate.min_margin)
-    if len(sweep.axes) != 1 or gate <= 1.0:
+    found = list(located(sweep, sweep_gate(sweep) if gate is None else gate))
+    if sweep.spec.gate.min_margin <= 1.0 and all(boundary.rule == "low-margin" for boundary in found):
         return []
-    return margin_crossings(sweep, gate)
+    return found
+
+
+def gate_rule_texts(sweep: Sweep, gate: SweepGate) -> list[str]:
+    """A sentence for each rule of the gate other than the margin's that fails at some grid
+    value: ``cannot-start`` (with the share of the rotor angles at which the rotor cannot break
+    away) and ``low-breakaway-margin``.
+
+    Parameters
+    ----------
+    sweep
+        Sweep, the sweep
+    gate
+        SweepGate, its grid against the gate
+
+    Returns
+    -------
+    texts : list[str]
+        the sentences, none where those rules pass everywhere
+    """
+    size = gate.passed.size
+    texts = []
+    if not gate.starts.all():
+        fraction = np.asarray(sweep.fraction_no_breakaway)[~gate.starts] * 100.0
+        low, high = float(np.nanmin(fraction)), float(np.nanmax(fraction))
+        share = f"{significant(low, 3)} %" if significant(low, 3) == significant(high, 3) else (
+            f"{significant(low, 3)} to {significant(high, 3)} %")
+        texts.append(f"cannot start at {int(np.sum(~gate.starts))} of {size} values (rule cannot-start, which fails the "
+                     f"gate as in judge): at zero load pressure the pistons facing port A cannot break the rotor away at "
+                     f"{share} of the rotor angles")
+    if not gate.breakaway.all():
+        texts.append(f"the breakaway margin is below gate.min_breakaway_margin = "
+                     f"{significant(float(sweep.spec.gate.min_breakaway_margin), 3)} at {int(np.sum(~gate.breakaway))} of "
+                     f"{size} values (rule low-breakaway-margin, which fails the gate as in judge)")
+    return texts
 
 
 def sweep_rows(sweep: Sweep) -> list[dict[str, Any]]:
-    """One dict per grid point: ``value`` (and ``value2``) in SI, the verdict, judge's keys.
+    """One dict per grid point: ``value`` (and ``value2``) in SI, the verdict, judge's keys, and
+    whether it passes judge's gate of a point (``passes_gate``, with the start-up's
+    ``fraction_no_breakaway`` and the ``breakaway_margin`` it takes).
 
     Parameters
     ----------
@@ -106,7 +152,11 @@ def sweep_rows(sweep: Sweep) -> list[dict[str, Any]]:
     else:
         second = sweep.axes[1].values
         values = [(float(v), float(w)) for v in first for w in second]
+    from hydrocreep.gate.sweep_gate import sweep_gate
+
     engine = sweep.engine
+    passed = np.ravel(sweep_gate(sweep).passed)
+    fraction, breakaway = np.ravel(sweep.fraction_no_breakaway), np.ravel(sweep.breakaway_margin)
     rows = []
     for k, (value, value2) in enumerate(values):
         row: dict[str, Any] = {"value": value}
@@ -117,6 +167,8 @@ def sweep_rows(sweep: Sweep) -> list[dict[str, Any]]:
             row[name] = json_number(flat[name][k])
         if engine is not None:
             row.update(_engine_cells(sweep, k, verdicts[k].value, row["margin"]))
+        row.update(passes_gate=bool(passed[k]), fraction_no_breakaway=json_number(float(fraction[k])),
+                   breakaway_margin=json_number(float(breakaway[k])))
         rows.append(row)
     return rows
 
@@ -153,9 +205,10 @@ def _header(sweep: Sweep) -> dict[str, Any]:
             for b in sweep.boundaries()
         ],
         "gate_boundaries": [
-            {"value": value, "passes": "above" if rising else "below", "min_margin": float(sweep.spec.gate.min_margin),
-             "text": gate_boundary_text(sweep.axes[0], value, rising)}
-            for value, rising in gate_boundaries(sweep)
+            {"value": json_number(b.value), "passes": "above" if b.rising else "below",
+             "min_margin": float(sweep.spec.gate.min_margin), "rule": b.rule or None,
+             "text": gate_boundary_text(sweep.axes[0], b)}
+            for b in gate_boundaries(sweep)
         ],
     }
 
@@ -184,7 +237,8 @@ def sweep_units(sweep: Sweep) -> dict[str, str]:
     """
     swept = {key: _axis_unit(axis) for key, axis in zip(("value", "value2"), sweep.axes)}
     engine = {"margins": "1", "lowest_stable_flows": "m^3/s", "lowest_stable_speeds": "rad/s"}
-    return {**swept, **POINT_QUANTITIES, "min_margin": "1", **(engine if sweep.engine is not None else {})}
+    return {**swept, **POINT_QUANTITIES, "min_margin": "1", **(engine if sweep.engine is not None else {}),
+            "fraction_no_breakaway": "1", "breakaway_margin": "1"}
 
 
 def render_sweep_json(sweep: Sweep) -> str:
@@ -226,7 +280,12 @@ def sweep_csv_header(sweep: Sweep, units: str = "si") -> list[str]:
     engine = ["margins.linear [1]", "margins.nonlinear [1]", "verdicts.linear", "verdicts.nonlinear",
               "margin_limited_by", *boundaries] if sweep.engine is not None else []
     return [*swept, "verdict", *(column_name(name, unit_of(unit, units)) for name, unit in POINT_QUANTITIES.items()),
-            *engine]
+            *engine, *_GATE_COLUMNS]
+
+
+#: The gate's columns, last in a row (:func:`sweep_rows`): whether it passes, and the start-up's
+#: and breakaway's numbers the gate takes besides the margin.
+_GATE_COLUMNS = ("passes_gate", "fraction_no_breakaway [1]", "breakaway_margin [1]")
 
 
 #: Rows formatted at a time when a sweep is written as CSV: the text of one block is all that
@@ -281,8 +340,9 @@ def _csv_block(sweep: Sweep, start: int, units: str = "si") -> str:
             columns[names.index(name)] = np.ravel(found)[rows]
     quantities = decimal_columns([convert_column(column, unit, units)
                                   for column, unit in zip(columns, POINT_QUANTITIES.values())])
+    gate = _gate_block(sweep, rows)
     if engine is None:
-        return "\n".join(map(",".join, zip(decimal_columns(values), verdicts, quantities))) + "\n"
+        return "\n".join(map(",".join, zip(decimal_columns(values), verdicts, quantities, *gate))) + "\n"
     margins = decimal_columns([np.ravel(a.margin)[rows], np.ravel(engine.margin)[rows]])
     linear_verdicts = _VERDICT_NAMES[np.ravel(a.verdict_code)[rows]].tolist()
     limited = [str(x) for x in np.ravel(engine.limited_by)[rows]]
@@ -290,7 +350,15 @@ def _csv_block(sweep: Sweep, start: int, units: str = "si") -> str:
         (a.lowest_stable_flow, "m^3/s"), (engine.lowest_stable_flow, "m^3/s"),
         (a.lowest_stable_speed, "rad/s"), (engine.lowest_stable_speed, "rad/s"))])
     return "\n".join(map(",".join, zip(decimal_columns(values), verdicts, quantities, margins, linear_verdicts, verdicts,
-                                         limited, boundaries))) + "\n"
+                                         limited, boundaries, *gate))) + "\n"
+
+
+def _gate_block(sweep: Sweep, rows: slice) -> list[Any]:
+    """The gate's columns (:data:`_GATE_COLUMNS`) of the points ``rows``: ``True``/``False``, and decimals."""
+    from hydrocreep.gate.sweep_gate import sweep_gate
+
+    passed = [str(bool(x)) for x in np.ravel(sweep_gate(sweep).passed)[rows]]
+    return [passed, decimal_columns([np.ravel(sweep.fraction_no_breakaway)[rows], np.ravel(sweep.breakaway_margin)[rows]])]
 
 
 def render_sweep_csv(sweep: Sweep, units: str = "si") -> str:
@@ -363,14 +431,13 @@ def _fidelity_title(sweep: Sweep) -> str:
     return f" (linear fidelity: {reason})" if reason else ""
 
 
-def _gate_cells(sweep: Sweep, shown: list[int]) -> list[Any]:
-    """Each shown value against the spec's margin gate: stable with a margin >= gate.min_margin,
-    at the sweep's fidelity (the engine's k*, or Z/Z0; starting is judged by ``judge``)."""
+def _gate_cells(gate: SweepGate, shown: list[int]) -> list[Any]:
+    """Each shown value against judge's gate of a point at the sweep's fidelity
+    (:func:`hydrocreep.gate.sweep_gate.sweep_gate`: verdict, margins, start-up)."""
     from hydrocreep.report.table import Cell
 
-    gate, codes, margin = sweep.spec.gate.min_margin, np.ravel(sweep.verdict_code), np.ravel(sweep.margin)
-    return [Cell("pass", "green") if VERDICTS[int(codes[k])] is Verdict.STABLE and float(margin[k]) >= gate
-            else Cell("FAIL", "bold red") for k in shown]
+    passed = np.ravel(gate.passed)
+    return [Cell("pass", "green") if passed[k] else Cell("FAIL", "bold red") for k in shown]
 
 
 def _stacked_label(axis: Any) -> str:
@@ -380,7 +447,7 @@ def _stacked_label(axis: Any) -> str:
     return "\n".join([*(part + "." for part in parts[:-1]), parts[-1], unit])
 
 
-def sweep_table(sweep: Sweep) -> Any:
+def sweep_table(sweep: Sweep, gate: SweepGate | None = None) -> Any:
     """A rich table of a 1-D sweep (thinned, keeping the rows beside each boundary), or, for a
     2-D sweep, one row per value of the second parameter with its boundaries and verdict counts.
 
@@ -388,6 +455,8 @@ def sweep_table(sweep: Sweep) -> Any:
     ----------
     sweep
         Sweep, the sweep
+    gate
+        SweepGate, its grid against the gate (computed if not given)
 
     Returns
     -------
@@ -398,6 +467,7 @@ def sweep_table(sweep: Sweep) -> Any:
     from rich.table import Table
     from rich.text import Text
 
+    from hydrocreep.gate.sweep_gate import sweep_gate
     from hydrocreep.report.table import Cell, Column, FittedTables
     from hydrocreep.report.text import VERDICT_STYLE
 
@@ -418,7 +488,8 @@ def sweep_table(sweep: Sweep) -> Any:
             "margin": ("margin", True, [significant(float(sweep.margin[k]), 3) for k in shown]),
             "verdict": ("verdict", False, [Cell(VERDICTS[int(codes[k])].value, VERDICT_STYLE[VERDICTS[int(codes[k])]])
                                            for k in shown]),
-            "gate": (f"gate\n≥ {significant(sweep.spec.gate.min_margin, 3)}", False, _gate_cells(sweep, shown)),
+            "gate": (f"gate\n≥ {significant(sweep.spec.gate.min_margin, 3)}", False,
+                     _gate_cells(sweep_gate(sweep) if gate is None else gate, shown)),
             "omega_L": (f"ω_L\n[{unit_of('rad/s')}]", True,
                         [significant(convert(float(sweep.lowest_stable_speed[k]), "rad/s")) for k in shown]),
             "Q_BL": (f"Q_BL\n[{unit_of('m^3/s')}]", True, [flow_text(float(sweep.lowest_stable_flow[k])) for k in shown]),

@@ -13,6 +13,7 @@ field: ``swash_angle``, ``supply_pressure``, ``load_flow``.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
@@ -42,9 +43,11 @@ __all__ = [
     "axes_from_text",
     "axis_from_text",
     "bind",
+    "breakaway_crossings",
     "parameter_named",
     "parameter_of",
     "run_sweep",
+    "start_crossings",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -138,6 +141,9 @@ class EngineGrid:
     limited_by: NDArray[np.object_]
     lowest_stable_flow: FloatArray
     lowest_stable_speed: FloatArray
+    #: the engine's breakaway margin [-] (NaN without a start-up), which judge gates with
+    #: ``gate.min_breakaway_margin``
+    breakaway_margin: FloatArray
 
 
 @dataclass(frozen=True)
@@ -192,6 +198,41 @@ class Sweep:
         speed at the engine's boundary, else omega_L (Eq. 35)."""
         found = self.engine.lowest_stable_speed if self.engine is not None else self.assessment.lowest_stable_speed
         return np.asarray(found, dtype=float)
+
+    @property
+    def limited_by(self) -> NDArray[np.object_]:
+        """What limits the gating margin of every grid point: the engine's ``creep``, ``breakaway``
+        or ``""``; the closed form's Z/Z0 is a creep margin."""
+        if self.engine is not None:
+            return self.engine.limited_by
+        return np.full(self.assessment.shape, "creep", dtype=object)
+
+    @functools.cached_property
+    def breakaway_margin(self) -> FloatArray:
+        """The gating fidelity's breakaway margin [-] of every grid point (NaN without a start-up):
+        the engine's, else the averaged displacements' (:func:`~hydrocreep.model.startability.
+        averaged_breakaway_margins`), as judge takes it."""
+        from hydrocreep.model.startability import averaged_breakaway_margins
+
+        if self.engine is not None:
+            return self.engine.breakaway_margin
+        transformer, _fluid, conditions = _grid_inputs(self.base_inputs, self.axes)
+        return averaged_breakaway_margins(self.assessment, transformer, conditions)
+
+    @functools.cached_property
+    def fraction_no_breakaway(self) -> FloatArray:
+        """Every grid point's fraction [-] of the rotor angles at which the pistons facing A cannot
+        break the rotor away at zero load pressure (:func:`~hydrocreep.model.startability.
+        at_rest_fraction`, judge's rule ``cannot-start``); NaN where not judged."""
+        from hydrocreep.model.startability import at_rest_fraction
+
+        transformer, _fluid, conditions = _grid_inputs(self.base_inputs, self.axes)
+        return at_rest_fraction(self.assessment, transformer, conditions)
+
+    @property
+    def base_inputs(self) -> tuple[Transformer, Fluid, OperatingConditions]:
+        """The solver's inputs at the swept operating point, before the sweep sets its fields (SI)."""
+        return self.spec.point_inputs([p.name for p in self.spec.operating_points].index(self.point))
 
 
 def _assess_checked(inputs: tuple[Transformer, Fluid, OperatingConditions],
@@ -438,12 +479,12 @@ class _Engine:
         size = math.prod(shape)
         blocks = [self._block(*(rows_of(item, slice(start, start + ENGINE_BLOCK_POINTS)) for item in flat))
                   for start in range(0, size, ENGINE_BLOCK_POINTS)]
-        codes, margins, limited, flow, speed = (np.concatenate(parts).reshape(shape) for parts in zip(*blocks))
-        return EngineGrid(codes, margins, limited, flow, speed)
+        codes, margins, limited, flow, speed, breakaway = (np.concatenate(parts).reshape(shape) for parts in zip(*blocks))
+        return EngineGrid(codes, margins, limited, flow, speed, breakaway)
 
     def _block(self, assessment: CreepAssessment, transformer: Transformer, fluid: Fluid,
                conditions: OperatingConditions) -> tuple[np.ndarray, ...]:
-        """A block's verdict codes, margins, limits, lowest stable flows and speeds (flat inputs):
+        """A block's verdict codes, margins, limits, lowest stable flows and speeds and breakaway margins (flat inputs):
         the engine's boundary where it started the point, the closed form's elsewhere, as judge
         reports them (:func:`hydrocreep.engines.creep_boundary.with_engine_boundary`)."""
         from hydrocreep.engines.creep_boundary import with_engine_boundary_staged
@@ -459,7 +500,8 @@ class _Engine:
                                                                   started)], engine_answer)
         return (np.array([VERDICTS.index(j.verdict) for j in found], dtype=np.int8),
                 np.array([j.margin for j in found], dtype=float), np.array([j.limited_by for j in found], dtype=object),
-                np.asarray(boundary.lowest_stable_flow, dtype=float), np.asarray(boundary.lowest_stable_speed, dtype=float))
+                np.asarray(boundary.lowest_stable_flow, dtype=float), np.asarray(boundary.lowest_stable_speed, dtype=float),
+                np.array([j.breakaway_margin for j in found], dtype=float))
 
     def codes(self, inputs: tuple[Transformer, Fluid, OperatingConditions]) -> NDArray[np.int8]:
         """The engine's verdict code at every point of ``inputs`` (no margin searched)."""
@@ -777,30 +819,108 @@ def margin_crossings(sweep: Sweep, level: float) -> list[tuple[float, bool]]:
     crossings : list[tuple[float, bool]]
         list of (value, rising): the swept field's SI value, and whether the margin is above ``level`` past it
     """
-    from scipy.optimize import brentq
-
-    if len(sweep.axes) != 1:
-        raise ArgumentError("sweep", "margin crossings are located along a 1-D sweep")
-    axis = sweep.axes[0]
-    index = [p.name for p in sweep.spec.operating_points].index(sweep.point)
-    inputs = sweep.spec.point_inputs(index)
-    values = np.asarray(axis.values, dtype=float)
+    axis, inputs = _one_axis(sweep, "margin crossings")
     above = sweep.margin - level
-    finite = np.isfinite(above)
     engine = _Engine(sweep.spec.load.cavitation_model, float(sweep.spec.gate.min_margin))
 
     def gap(value: float) -> float:
         if sweep.engine is not None:   # the engine's k* is located to its search's tolerance
-            return float(engine.margin(_grid_inputs(inputs, [dataclasses.replace(axis, values=np.array([value]))]))[0]) - level
+            return float(engine.margin(_grid_inputs(inputs, [_at(axis, value)]))[0]) - level
         return float(_assess_rows(inputs, sweep.axes, np.array([value])).margin[0]) - level
 
-    # the grid steps whose ends are finite and on either side of the level, found at once (a
-    # Python test of each of a 4,000,000-point sweep's steps took seconds)
-    straddles = finite[:-1] & finite[1:] & ((above[:-1] < 0) != (above[1:] < 0))
+    return _located(axis.values, np.isfinite(above), above >= 0, gap)
+
+
+def start_crossings(sweep: Sweep) -> list[tuple[float, bool]]:
+    """Where a 1-D sweep's points change between starting at every rotor angle and not
+    (:attr:`Sweep.fraction_no_breakaway` above 0: rule ``cannot-start``): each ``(value, rising)``,
+    the swept field's SI value bisected to 1e-12 relative on that test between the two grid
+    values that straddle it, and whether values above it start everywhere.
+
+    Parameters
+    ----------
+    sweep
+        Sweep, a 1-D sweep
+
+    Returns
+    -------
+    crossings : list[tuple[float, bool]]
+        list of (value, rising): the swept field's SI value, and whether the rotor starts at every angle past it
+    """
+    from hydrocreep.model.startability import at_rest_fraction
+
+    axis, inputs = _one_axis(sweep, "start-up crossings")
+    fraction = np.ravel(sweep.fraction_no_breakaway)
+
+    def starts(value: float) -> float:   # +1 where it starts at every angle: Brent's method bisects it
+        transformer, _fluid, conditions = _grid_inputs(inputs, [_at(axis, value)])
+        found = at_rest_fraction(_assess_rows(inputs, sweep.axes, np.array([value])), transformer, conditions)
+        return 1.0 if float(found[0]) == 0.0 else -1.0
+
+    return _located(axis.values, np.isfinite(fraction), ~(fraction > 0.0), starts)
+
+
+def breakaway_crossings(sweep: Sweep, level: float) -> list[tuple[float, bool]]:
+    """Where a 1-D sweep's breakaway margin (:attr:`Sweep.breakaway_margin`) crosses ``level``
+    (the gate's ``min_breakaway_margin``): each ``(value, rising)``, located by Brent's method on
+    that margin (a closed form at either fidelity, Eq. 12 at rest) to 1e-12 relative, and whether
+    the margin is at least ``level`` past it. A point without a start-up has no breakaway margin
+    (NaN): its verdict fails it, and no crossing is looked for beside it.
+
+    Parameters
+    ----------
+    sweep
+        Sweep, a 1-D sweep
+    level
+        the gate's ``min_breakaway_margin``, [-]
+
+    Returns
+    -------
+    crossings : list[tuple[float, bool]]
+        list of (value, rising): the swept field's SI value, and whether the margin is at least ``level`` past it
+    """
+    axis, inputs = _one_axis(sweep, "breakaway-margin crossings")
+    above = np.ravel(sweep.breakaway_margin) - level
+    engine = _Engine(sweep.spec.load.cavitation_model, float(sweep.spec.gate.min_margin))
+
+    def gap(value: float) -> float:
+        single = dataclasses.replace(sweep, axes=(_at(axis, value),), engine=None,
+                                     assessment=_assess_rows(inputs, sweep.axes, np.array([value])))
+        if sweep.engine is not None:
+            flat = _flat(single.assessment, _grid_inputs(inputs, single.axes))
+            return float(engine.judgements(*flat, True)[0].breakaway_margin) - level
+        return float(single.breakaway_margin[0]) - level
+
+    return _located(axis.values, np.isfinite(above), above >= 0, gap)
+
+
+def _one_axis(sweep: Sweep, what: str) -> tuple[SweepAxis, tuple[Transformer, Fluid, OperatingConditions]]:
+    """A 1-D sweep's axis and the inputs of its point (SI), or an ArgumentError naming ``what``."""
+    if len(sweep.axes) != 1:
+        raise ArgumentError("sweep", f"{what} are located along a 1-D sweep")
+    return sweep.axes[0], sweep.base_inputs
+
+
+def _at(axis: SweepAxis, value: float) -> SweepAxis:
+    """The axis holding the one SI ``value``."""
+    return dataclasses.replace(axis, values=np.array([value]))
+
+
+def _located(values: FloatArray, defined: NDArray[np.bool_], passes: NDArray[np.bool_],
+             gap: Callable[[float], float]) -> list[tuple[float, bool]]:
+    """Each change of ``passes`` between two grid ``values`` where both are ``defined``, located
+    by Brent's method on ``gap`` (positive where it passes) to 1e-12 relative, with whether the
+    higher value passes."""
+    from scipy.optimize import brentq
+
+    values = np.asarray(values, dtype=float)
+    # the grid steps that straddle a change, found at once (a Python test of each of a
+    # 4,000,000-point sweep's steps took seconds)
+    straddles = defined[:-1] & defined[1:] & (passes[:-1] != passes[1:])
     crossings = []
     for k in np.flatnonzero(straddles).tolist():
         low, high = sorted((float(values[k]), float(values[k + 1])))
         at = float(brentq(gap, low, high, xtol=1e-12 * max(abs(low), abs(high)), rtol=1e-12))
         higher = k + 1 if values[k + 1] > values[k] else k
-        crossings.append((at, bool(above[higher] >= 0)))
+        crossings.append((at, bool(passes[higher])))
     return crossings
