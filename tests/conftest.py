@@ -37,6 +37,15 @@ CONFIGS = REPO / "configs"
 
 DEG = math.pi / 180.0
 
+#: The prototype with eleven pistons instead of nine. At rest at zero load pressure the torque of
+#: the pistons facing A swings less with more of them: at 10 MPa and 30 deg its least value is
+#: 31.1 N*m with eleven (12.95 N*m with nine; the brute force of tests/test_startability.py),
+#: above T_s = 30.1 N*m. Its low-flow point starts at every rotor angle, still creeps at 26 L/min
+#: and reaches the load's cavity (the engine's k* below Z/Z0): it fails on its margin alone, the
+#: subject of the advice's tests (the prototype's own low-flow point also cannot start, which
+#: only a lower T_s cures).
+STARTING_PROTOTYPE = (CONFIGS / "prototype.yaml").read_text().replace("\n  pistons: 9 ", "\n  pistons: 11 ")
+
 
 def prototype_transformer(**changes: object) -> Transformer:
     """configs/prototype.yaml in SI; keyword arguments replace fields."""

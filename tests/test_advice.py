@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from conftest import CONFIGS, DEG, low_flow_point, prototype_fluid, prototype_transformer
+from conftest import CONFIGS, DEG, STARTING_PROTOTYPE, low_flow_point, prototype_fluid, prototype_transformer
 from hydrocreep.cli.app import app
 from hydrocreep.model.assessment import assess_points
 from hydrocreep.model.parameters import MAX_STEADY_SPEED, SWEEPABLE, with_values
@@ -82,8 +82,10 @@ def test_where_nothing_reaches_the_gate_the_best_margin_is_the_largest() -> None
     assert margin_with(base, suggestion.parameter, suggestion.value)[1] == pytest.approx(suggestion.best_margin, rel=1e-12)
 
 
-def test_judge_json_carries_the_advice_contract() -> None:
-    result = runner.invoke(app, ["judge", str(CONFIGS / "prototype.yaml"), "-f", "json"])
+def test_judge_json_carries_the_advice_contract(tmp_path: Path) -> None:
+    spec = tmp_path / "prototype.yaml"
+    spec.write_text(STARTING_PROTOTYPE)   # its low-flow point fails on its margin alone
+    result = runner.invoke(app, ["judge", str(spec), "-f", "json"])
     points = {p["point"]: p for p in json.loads(result.stdout)["points"]}
     advice = points["low-flow"]["advice"]
     assert "advice" not in points["rated"]  # it passes: advice only with --advise
@@ -93,20 +95,37 @@ def test_judge_json_carries_the_advice_contract() -> None:
     assert {a["kind"] for a in advice} <= {"design", "operation"}
     flow = next(a for a in advice if a["parameter"] == "load_flow")
     assert flow["unit"] == "m^3/s" and flow["reaches_gate"] and flow["relative_change"] > 0
-    every = runner.invoke(app, ["judge", str(CONFIGS / "prototype.yaml"), "-f", "json", "--advise"])
+    every = runner.invoke(app, ["judge", str(spec), "-f", "json", "--advise"])
     assert "advice" in {p["point"]: p for p in json.loads(every.stdout)["points"]}["rated"]
 
 
-def test_ci_messages_carry_the_two_smallest_changes() -> None:
+def test_ci_messages_carry_the_two_smallest_changes(tmp_path: Path) -> None:
+    spec = tmp_path / "prototype.yaml"
+    spec.write_text(STARTING_PROTOTYPE)   # its low-flow point fails on its margin alone
+    result = runner.invoke(app, ["judge", str(spec), "-f", "sarif", "--fidelity", "linear"])
+    message = json.loads(result.stdout)["runs"][0]["results"][0]["message"]["text"]
+    assert "to pass: lower transformer.static_friction_torque to " in message
+    assert message.count(" to ") >= 3   # "to pass", and two changes
+
+
+def test_advice_on_a_point_that_cannot_start_is_where_it_starts() -> None:
+    """The prototype's low-flow point creeps and cannot start at 34.5 % of its rotor angles at
+    10 MPa: the margin's advice (a lower T_s of 23.4 N*m on the closed form, a heavier rotor, less
+    oil) would leave it unable to start, so the one change named is T_s below the least torque of
+    its pistons, 12.95 N*m (the brute force of tests/test_startability.py), and no other."""
     result = runner.invoke(app, ["judge", str(CONFIGS / "prototype.yaml"), "-f", "sarif", "--fidelity", "linear"])
     message = json.loads(result.stdout)["runs"][0]["results"][0]["message"]["text"]
-    assert "to pass: lower transformer.static_friction_torque to 23.4 N*m" in message
-    assert message.count(" to ") >= 2
+    assert "to pass: lower transformer.static_friction_torque to 12.95 N*m" in message
+    assert "rotor_inertia" not in message and "fluid_volume" not in message
+    document = json.loads(runner.invoke(app, ["judge", str(CONFIGS / "prototype.yaml"), "-f", "json"]).stdout)
+    (advice,) = [a for a in {p["point"]: p for p in document["points"]}["low-flow"]["advice"] if a["reaches_gate"]]
+    assert advice["parameter"] == "transformer.static_friction_torque" and advice["confirmed"]
+    assert advice["value"] == pytest.approx(12.954467, abs=1e-3)
 
 
 def test_the_spec_may_restrict_and_bound_the_advice(tmp_path: Path) -> None:
     spec = tmp_path / "spec.yaml"
-    spec.write_text(PROTOTYPE + "advise:\n  parameters: [transformer.rotor_inertia, load_flow]\n"
+    spec.write_text(STARTING_PROTOTYPE + "advise:\n  parameters: [transformer.rotor_inertia, load_flow]\n"
                     "  bounds:\n    load_flow: [20 L/min, 30 L/min]\n")
     document = json.loads(runner.invoke(app, ["judge", str(spec), "-f", "json"]).stdout)
     advice = {a["parameter"]: a for a in document["points"][0]["advice"]}

@@ -16,7 +16,7 @@ import sys
 import numpy as np
 import pytest
 
-from conftest import REPO
+from conftest import REPO, STARTING_PROTOTYPE
 from hydrocreep.engines.fidelity import nonlinear_passes
 from hydrocreep.engines.searches import advance_together
 from hydrocreep.gate.engine_advice import VALUE_RTOL, crossing_search
@@ -43,8 +43,10 @@ def test_a_crossing_outside_the_limits_is_none() -> None:
     assert found is None
 
 
-def test_the_prototypes_advice_is_the_engines_crossing() -> None:
-    loaded = load_spec(str(REPO / "configs" / "prototype.yaml"))
+def test_the_prototypes_advice_is_the_engines_crossing(tmp_path) -> None:
+    spec = tmp_path / "prototype.yaml"
+    spec.write_text(STARTING_PROTOTYPE)   # its low-flow point fails on its margin alone
+    loaded = load_spec(str(spec))
     design = judge_specs([loaded], fidelity=Fidelity.NONLINEAR)[0]
     linear = judge_specs([loaded], fidelity=Fidelity.LINEAR)[0]
     suggestions = [s for s in design.advice_of(0) if s.reaches_gate]   # the others say the best margin a change gives

@@ -104,16 +104,18 @@ def test_the_numbers_of_now_your_design_are_what_the_tool_prints() -> None:
     prose = " ".join(README.read_text(encoding="utf-8").split())
     prototype = str(Path(__file__).parent.parent / "configs" / "prototype.yaml")
     sweep = ["sweep", prototype, "--point", "low-flow", "--param", "transformer.static_friction_torque",
-             "--range", "15..40 N*m"]
+             "--range", "10..40 N*m"]
     runner = CliRunner()
     exact = runner.invoke(app, [*sweep, "--fidelity", "nonlinear"], env={"COLUMNS": "250"}).stdout
     closed = runner.invoke(app, [*sweep, "--fidelity", "linear"], env={"COLUMNS": "250"}).stdout
     judged = runner.invoke(app, ["judge", prototype, "--fidelity", "nonlinear"], env={"COLUMNS": "250"}).stdout
-    assert "`to pass, low-flow: lower transformer.static_friction_torque to 22.59 N*m`" in prose
-    assert "to pass, low-flow: lower transformer.static_friction_torque to 22.59 N*m" in judged
+    assert "`to pass, low-flow: lower transformer.static_friction_torque to 12.95 N*m`" in prose
+    assert "to pass, low-flow: lower transformer.static_friction_torque to 12.95 N*m" in judged
     quoted = ("creeps above 24.647 N*m on the exact engine, above 25.544 N*m in the paper's closed form with "
-              "`--fidelity linear`, and above 36.548 N*m the rotor never breaks away")
+              "`--fidelity linear`, above 36.548 N*m the rotor never breaks away")
     assert quoted in prose
     assert "creeps above transformer.static_friction_torque = 24.647 N*m" in exact and "25.544" not in exact
     assert "creeps above transformer.static_friction_torque = 25.544 N*m" in closed
     assert "no-breakaway above transformer.static_friction_torque = 36.548 N*m" in exact
+    gate = "passes the gate below transformer.static_friction_torque = 12.954 N*m (cannot-start)"
+    assert f"`{gate}`" in prose and gate in exact

@@ -236,3 +236,13 @@ def test_cannot_start_is_waivable_like_the_other_rules(tmp_path) -> None:
     result = CliRunner().invoke(app, ["judge", str(spec)], env={"COLUMNS": "200"})
     assert result.exit_code == 0, result.output
     assert "rated: waived (cannot-start): turned by hand to a startable angle" in result.stdout
+
+
+def test_eleven_pistons_start_the_prototype_at_every_angle() -> None:
+    """The advice's tests judge the prototype with eleven pistons (conftest.STARTING_PROTOTYPE),
+    whose failure must be its margin alone: at 10 MPa and zero load pressure the brute force's
+    least torque is 31.1 N*m, above T_s = 30.1 N*m, so no angle is blocked."""
+    t = prototype_transformer(piston_count=11)
+    phi = np.linspace(0.0, TWO_PI / 11, GRID + 1)[:-1]
+    assert round(float(brute_torque(t, 30 * DEG, 10e6, 0.0, phi).min()), 1) == 31.1
+    assert float(judged(t, 30 * DEG, 10e6, 0.0, 30.1).fraction[0]) == 0.0

@@ -13,7 +13,7 @@ import pytest
 from rich.cells import cell_len
 from typer.testing import CliRunner
 
-from conftest import CONFIGS, REPO
+from conftest import CONFIGS, REPO, STARTING_PROTOTYPE
 from hydrocreep.cli.app import app
 from hydrocreep.report.wrapping import CONTINUATION, wrap_lines, wrap_text
 
@@ -122,11 +122,20 @@ def test_every_line_of_every_command_fits_and_no_number_is_split(width: int, wid
     assert not failures, "\n".join(failures)
 
 
-def test_the_advice_keeps_each_value_with_its_unit_at_80_columns() -> None:
-    result = runner.invoke(app, ["judge", PROTOTYPE, "--fidelity", "linear"], env={"COLUMNS": "80"})
-    text = result.stdout
-    for whole in ("0.0162 kg*m^2", "(+62 %)", "23.4 N*m", "0.6172 L"):
-        assert whole in text, whole
+def test_the_advice_keeps_each_value_with_its_unit_at_80_columns(tmp_path) -> None:
+    """Each value of the advice and its unit, and each relative change, as a wide terminal
+    prints them, are whole on one line of an 80-column one."""
+    import re
+
+    spec = tmp_path / "prototype.yaml"
+    spec.write_text(STARTING_PROTOTYPE)   # advised three changes: T_s, J and the oil volume
+    wide = runner.invoke(app, ["judge", str(spec), "--fidelity", "linear"], env={"COLUMNS": "400"}).stdout
+    (advice,) = [line for line in wide.splitlines() if line.startswith("to pass, low-flow:")]
+    phrases = re.findall(r"to (\S+ (?:kg\*m\^2|N\*m|L)) (\([+-][\d.]+ %\))", advice)
+    assert len(phrases) == 3, advice
+    text = runner.invoke(app, ["judge", str(spec), "--fidelity", "linear"], env={"COLUMNS": "80"}).stdout
+    for whole in (part for phrase in phrases for part in phrase):
+        assert any(whole in line for line in text.splitlines()), whole
 
 
 @pytest.mark.slow

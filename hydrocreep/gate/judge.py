@@ -33,7 +33,6 @@ from hydrocreep.model.design import Fluid, OperatingConditions, Transformer, joi
 from hydrocreep.model.modes import DEFAULT_FIDELITY, Fidelity, mode
 from hydrocreep.model.startability import averaged_breakaway_margins, point_startability
 from hydrocreep.specfile.loader import LoadedSpec, PartialSpec, load_spec
-from hydrocreep.specfile.models import DesignSpec
 from hydrocreep.specfile.problems import SpecError, SpecProblem
 from hydrocreep.specfile.trust import MAX_STEADY_SPEED, assessment_problems
 from hydrocreep.specfile.yaml_source import SPEC_SUFFIXES
@@ -311,9 +310,12 @@ def _advised_and_gated(judgements: list[DesignJudgement], inputs: tuple[Transfor
     """The judgements with their advice (none with ``advise=None``; confirmed at the engine
     fidelities) and, with ``probability``, each through its creep-probability gate."""
     if advise is not None:
+        from hydrocreep.gate.start_advice import startable_advice
+
         _advise_all(judgements, inputs, counts, advise)
         if fidelity in ("nonlinear", "piston"):
             _confirm_advice(judgements, inputs, counts, fidelity)
+        startable_advice(judgements, inputs, counts, fidelity)
     if not probability:
         return judgements
     return [_probability_gate(design, max_creep_probability, map_chunks) for design in judgements]
@@ -590,7 +592,7 @@ def _refine_advice(judgements: list[DesignJudgement], candidates: list[tuple[Des
     reach within the parameter's limits is dropped."""
     from hydrocreep.gate.engine_advice import EngineCandidate, refined_on_engine
     from hydrocreep.model.parameters import SWEEPABLE
-    from hydrocreep.studies.advice import field_limits
+    from hydrocreep.studies.advice import advice_bounds, field_limits
 
     def candidate(design: DesignJudgement, index: int, position: int, point: _Point) -> EngineCandidate:
         suggestion = design.advice_of(index)[position]
@@ -630,35 +632,12 @@ def _pistons_pass(candidates: list[tuple[DesignJudgement, int, int, _Point]], ch
             for (design, *_), point, start in zip(candidates, changed, starting)]
 
 
-def advice_bounds(spec: DesignSpec) -> dict[str, tuple[float, float]]:
-    """The ranges advice stays in beyond each field's own (SI): the spec's ``advise.bounds``, and
-    for an operating field its ``rating:`` range (the machine is not rated outside it).
-
-    Parameters
-    ----------
-    spec
-        DesignSpec, the validated spec
-
-    Returns
-    -------
-    bounds : dict[str, tuple[float, float]]
-        spec path -> (low, high), SI as the spec writes the field
-    """
-    bounds = dict(spec.advise.bounds_si())
-    if spec.rating is not None:
-        for path in ("supply_pressure", "swash_angle"):
-            low, high = getattr(spec.rating, path)
-            given = bounds.get(path, (-math.inf, math.inf))
-            bounds[path] = (max(low, given[0]), min(high, given[1]))
-    return bounds
-
-
 def _advise_all(judgements: list[DesignJudgement], inputs: tuple[Transformer, Fluid, OperatingConditions],
                 counts: list[int], everywhere: bool) -> None:
     """Advice for the points that need it, all designs that share their advice settings in one
     batch (:func:`hydrocreep.studies.advice.advise_points`: each point's suggestions
     made into objects when a report reads them)."""
-    from hydrocreep.studies.advice import ADVISABLE, advise_points
+    from hydrocreep.studies.advice import ADVISABLE, advice_bounds, advise_points
 
     groups: dict[tuple[tuple[str, ...], tuple[tuple[str, tuple[float, float]], ...]],
                  list[tuple[int, DesignJudgement, int]]] = {}

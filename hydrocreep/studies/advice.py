@@ -22,7 +22,7 @@ from __future__ import annotations
 import functools
 import math
 from collections.abc import Iterator, Sequence
-from typing import Any, cast
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 from numpy.typing import NDArray
@@ -34,7 +34,10 @@ from hydrocreep.model.design import Fluid, OperatingConditions, Transformer, row
 from hydrocreep.model.parameters import BY_PATH, MAX_STEADY_SPEED, QUANTITIES
 from hydrocreep.studies.suggestions import PointAdvice, Suggestion, SuggestionTable
 
-__all__ = ["ADVISABLE", "PointAdvice", "Suggestion", "advise", "advise_points"]
+if TYPE_CHECKING:
+    from hydrocreep.specfile.models import DesignSpec
+
+__all__ = ["ADVISABLE", "PointAdvice", "Suggestion", "advice_bounds", "advise", "advise_points"]
 
 FloatArray = NDArray[np.float64]
 
@@ -581,3 +584,26 @@ def _best(evaluations: tuple[Any, Any], grid: FloatArray, margins: FloatArray,
     refined_value = np.exp(best_log)
     better = refined > grid_best
     return np.where(better, refined, grid_best), np.where(better, refined_value, grid_value)
+
+
+def advice_bounds(spec: DesignSpec) -> dict[str, tuple[float, float]]:
+    """The ranges advice stays in beyond each field's own (SI): the spec's ``advise.bounds``, and
+    for an operating field its ``rating:`` range (the machine is not rated outside it).
+
+    Parameters
+    ----------
+    spec
+        DesignSpec, the validated spec
+
+    Returns
+    -------
+    bounds : dict[str, tuple[float, float]]
+        spec path -> (low, high), SI as the spec writes the field
+    """
+    bounds = dict(spec.advise.bounds_si())
+    if spec.rating is not None:
+        for path in ("supply_pressure", "swash_angle"):
+            low, high = getattr(spec.rating, path)
+            given = bounds.get(path, (-math.inf, math.inf))
+            bounds[path] = (max(low, given[0]), min(high, given[1]))
+    return bounds

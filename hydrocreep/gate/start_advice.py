@@ -1,0 +1,241 @@
+"""Advice that makes the rotor start: a suggestion meets the margin's gate, but a point also
+fails the gate where the pistons facing port A cannot break the rotor away at some rotor angle
+(rule ``cannot-start``). A suggested value at which the rotor still cannot start everywhere is
+moved on, in the direction of the change, to where it starts at every angle, and kept only if
+the margins still meet their gates there at the gating fidelity; where nothing within the
+parameter's limits starts it (the rotor inertia, the oil volume, the loss coefficients: the
+torque at rest does not depend on them), the suggestion is dropped. Advice never names a value
+that fails the point another way.
+
+Where the rotor starts is the start-up's own test
+(:func:`~hydrocreep.model.startability.at_rest_fraction`, no angle blocked). The static friction
+has it in closed form: the least torque of the pistons at rest, which T_s does not change. Any
+other parameter is bisected between the suggested value and the end of its range. All the
+suggestions of a judgement are tested together, a parameter's at once.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections import defaultdict
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from hydrocreep.model.assessment import assess_points
+from hydrocreep.model.design import Fluid, OperatingConditions, Transformer, point_of, rows_of, scalar
+from hydrocreep.model.parameters import SWEEPABLE, with_values
+from hydrocreep.model.startability import at_rest_fraction
+
+if TYPE_CHECKING:
+    from hydrocreep.gate.results import DesignJudgement
+    from hydrocreep.model.modes import Fidelity
+
+__all__ = ["startable_advice"]
+
+_Point = tuple[Transformer, Fluid, OperatingConditions]
+FloatArray = NDArray[np.float64]
+
+#: Halvings of the bracket between a value that cannot start and one that can: to 2^-50 of the
+#: bracket, below 1e-15 of it (the value is reported to four digits).
+_HALVINGS = 50
+_STATIC_FRICTION = "transformer.static_friction_torque"
+
+
+@dataclasses.dataclass(frozen=True)
+class _Asked:
+    """One suggestion to test: its design, point (index into the judgement's inputs, and in its
+    design), position among the point's suggestions, and the suggestion."""
+
+    design: DesignJudgement
+    row: int
+    index: int
+    position: int
+    suggestion: Any
+
+    @property
+    def key(self) -> tuple[int, int, int]:
+        return id(self.design), self.index, self.position
+
+
+def startable_advice(judgements: list[DesignJudgement], inputs: _Point, counts: list[int], fidelity: Fidelity) -> None:
+    """Each suggestion that reaches the gate, at a point that does not pass on its verdict and
+    margins, moved to where the rotor also starts at every rotor angle, or dropped (in place:
+    ``design.advice``). The advice of a point that passes on them says where its margin is lost,
+    and stays as it is.
+
+    Parameters
+    ----------
+    judgements
+        list of DesignJudgement, the designs judged and advised
+    inputs
+        Transformer, Fluid, OperatingConditions: every point of every design (SI; arrays of the points)
+    counts
+        each design's number of points
+    fidelity
+        the gating fidelity, whose margins a moved value must still meet
+    """
+    asked = _asked(judgements, counts)
+    moved: dict[tuple[int, int, int], float | None] = {}
+    for parameter, group in _by_parameter(asked).items():
+        rows = np.array([a.row for a in group], dtype=np.intp)
+        values = np.array([a.suggestion.value for a in group], dtype=float)
+        blocked = ~_starts(inputs, rows, parameter, values)
+        if blocked.any():
+            found = _start_values(inputs, [a for a, b in zip(group, blocked) if b], parameter)
+            moved.update(zip((a.key for a, b in zip(group, blocked) if b), found))
+    checked = [(a, value) for a in asked if (value := moved.get(a.key)) is not None]
+    for (a, _), passes in zip(checked, _margins_pass(inputs, checked, fidelity)):
+        if not passes:
+            moved[a.key] = None
+    _replace(judgements, moved)
+
+
+def _asked(judgements: list[DesignJudgement], counts: list[int]) -> list[_Asked]:
+    """The suggestions that reach the gate at the points that fail on their verdict or margins."""
+    from hydrocreep.gate.rules import verdict_passed
+
+    found = []
+    offset = 0
+    for design, count in zip(judgements, counts):
+        for index, suggestions in design.advised():
+            if not verdict_passed(design, index):
+                found += [_Asked(design, offset + index, index, position, s) for position, s in enumerate(suggestions)
+                          if s.reaches_gate]
+        offset += count
+    return found
+
+
+def _by_parameter(asked: list[_Asked]) -> dict[str, list[_Asked]]:
+    groups: dict[str, list[_Asked]] = defaultdict(list)
+    for a in asked:
+        groups[a.suggestion.parameter].append(a)
+    return groups
+
+
+def _replace(judgements: list[DesignJudgement], moved: dict[tuple[int, int, int], float | None]) -> None:
+    """Each design's advice with the moved suggestions at their new values and the dropped left out."""
+    for design in judgements:
+        for index, suggestions in design.advised():
+            kept = []
+            for position, s in enumerate(suggestions):
+                key = (id(design), index, position)
+                if key not in moved:
+                    kept.append(s)
+                elif (value := moved[key]) is not None:
+                    present = s.value / (1.0 + s.relative_change)
+                    kept.append(dataclasses.replace(s, value=value, relative_change=value / present - 1.0))
+            design.advice[design.point_name(index)] = kept
+
+
+def _changed(inputs: _Point, rows: NDArray[np.intp], parameter: str, values: FloatArray) -> _Point:
+    """The points ``rows`` of ``inputs`` with ``parameter`` set to ``values`` (SI, one a row)."""
+    points = (rows_of(inputs[0], rows), rows_of(inputs[1], rows), rows_of(inputs[2], rows))
+    return with_values(points, [(SWEEPABLE[parameter], values)])
+
+
+def _fractions(inputs: _Point, rows: NDArray[np.intp], parameter: str, values: FloatArray) -> FloatArray:
+    """The share of the rotor angles at which each changed point cannot start (NaN: not judged)."""
+    transformer, fluid, conditions = _changed(inputs, rows, parameter, values)
+    with np.errstate(all="ignore"):
+        assessment = assess_points(transformer, fluid, conditions)
+    return np.ravel(at_rest_fraction(assessment, transformer, conditions))
+
+
+def _starts(inputs: _Point, rows: NDArray[np.intp], parameter: str, values: FloatArray) -> NDArray[np.bool_]:
+    """Whether each changed point starts at every rotor angle."""
+    starting: NDArray[np.bool_] = _fractions(inputs, rows, parameter, values) == 0.0
+    return starting
+
+
+def _start_values(inputs: _Point, group: list[_Asked], parameter: str) -> list[float | None]:
+    """Where each suggestion's point starts at every angle, from its value on toward the end of
+    the parameter's range in its change's direction; None where it does not start even there."""
+    rows = np.array([a.row for a in group], dtype=np.intp)
+    values = np.array([a.suggestion.value for a in group], dtype=float)
+    limits = np.array([_limit(inputs, a) for a in group], dtype=float)
+    ok = np.isfinite(limits)
+    ok[ok] = _starts(inputs, rows[ok], parameter, limits[ok])
+    done = np.zeros(len(group), dtype=bool)
+    if parameter == _STATIC_FRICTION:   # the least torque at rest, which T_s does not change
+        least = _least_torques(inputs, rows, values)
+        inside = ok & np.isfinite(least) & (np.minimum(limits, values) <= least) & (least <= np.maximum(limits, values))
+        inside[inside] = _starts(inputs, rows[inside], parameter, least[inside])
+        limits, done = np.where(inside, least, limits), inside
+    halve = ok & ~done
+    fails, passes = values[halve], limits[halve]
+    for _ in range(_HALVINGS if halve.any() else 0):
+        middle = 0.5 * (fails + passes)
+        starting = _starts(inputs, rows[halve], parameter, middle)
+        passes, fails = np.where(starting, middle, passes), np.where(starting, fails, middle)
+    limits[halve] = passes
+    return [float(value) if k else None for value, k in zip(limits, ok)]
+
+
+def _least_torques(inputs: _Point, rows: NDArray[np.intp], values: FloatArray) -> FloatArray:
+    """Each point's least torque of the pistons facing A at rest at zero load pressure [N*m]
+    (:attr:`~hydrocreep.model.startability.Startability.worst_torque`): the largest T_s at which
+    it starts at every angle."""
+    from hydrocreep.model.startability import point_startability
+
+    transformer, fluid, conditions = _changed(inputs, rows, _STATIC_FRICTION, values)
+    with np.errstate(all="ignore"):
+        at_rest = point_startability(assess_points(transformer, fluid, conditions), transformer, conditions)[0]
+    return np.asarray(at_rest.worst_torque, dtype=float)
+
+
+def _limit(inputs: _Point, a: _Asked) -> float:
+    """The end of the suggestion's parameter's range in its change's direction (its limits, the
+    spec's advice bounds), SI."""
+    from hydrocreep.studies.advice import advice_bounds, field_limits
+
+    s = a.suggestion
+    low, high = (float(end) for end in field_limits(s.parameter, scalar(point_of(inputs[0], a.row).wrap_angle_T)))
+    bound = advice_bounds(a.design.loaded.spec).get(s.parameter, (-math.inf, math.inf))
+    present = s.value / (1.0 + s.relative_change)
+    return max(low, bound[0]) if s.value < present else min(high, bound[1])
+
+
+def _margins_pass(inputs: _Point, checked: list[tuple[_Asked, float]], fidelity: Fidelity) -> list[bool]:
+    """Whether each moved point meets the verdict's and margins' gates at ``fidelity``, as advice
+    is confirmed: the closed form's verdict and both margins at linear; at nonlinear the exact
+    engine's start-up with the impulse scaled by the gate, all at once
+    (:func:`~hydrocreep.engines.fidelity.nonlinear_passes_all`); the discrete pistons' check of
+    advice at piston (:func:`~hydrocreep.engines.fidelity.piston_passes`)."""
+    from hydrocreep.engines.fidelity import nonlinear_passes_all, piston_passes
+    from hydrocreep.gate.rules import margins_passed
+    from hydrocreep.model.startability import averaged_breakaway_margins
+
+    if not checked:
+        return []
+    if fidelity == "piston":
+        return [piston_passes(*with_values((point_of(inputs[0], a.row), point_of(inputs[1], a.row),
+                                            point_of(inputs[2], a.row)), [(SWEEPABLE[a.suggestion.parameter], value)]),
+                              a.design.loaded.spec.load.cavitation_model, gate=a.design.min_margin)
+                for a, value in checked]
+    found = []
+    for parameter, pairs in _pairs_by_parameter(checked).items():
+        rows = np.array([a.row for a, _ in pairs], dtype=np.intp)
+        transformer, fluid, conditions = _changed(inputs, rows, parameter, np.array([v for _, v in pairs]))
+        gates = [a.design.min_margin for a, _ in pairs]
+        if fidelity != "linear":
+            passes = nonlinear_passes_all(transformer, fluid, conditions, gates,
+                                          [a.design.loaded.spec.load.cavitation_model for a, _ in pairs])
+        else:
+            assessment = assess_points(transformer, fluid, conditions)
+            breakaway = averaged_breakaway_margins(assessment, transformer, conditions)
+            passes = margins_passed(list(np.ravel(assessment.verdicts())), np.ravel(assessment.margin),
+                                    ["creep"] * len(pairs), np.ravel(breakaway), gates,
+                                    [a.design.min_breakaway_margin for a, _ in pairs])
+        found += [(a.key, bool(p)) for (a, _), p in zip(pairs, passes)]
+    outcome = dict(found)
+    return [outcome[a.key] for a, _ in checked]
+
+
+def _pairs_by_parameter(checked: list[tuple[_Asked, float]]) -> dict[str, list[tuple[_Asked, float]]]:
+    groups: dict[str, list[tuple[_Asked, float]]] = defaultdict(list)
+    for a, value in checked:
+        groups[a.suggestion.parameter].append((a, value))
+    return groups
