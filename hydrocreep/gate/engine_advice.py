@@ -49,7 +49,9 @@ _ROUNDS = 200
 class EngineCandidate:
     """One suggestion to refine: its parameter's path, the present and the closed form's value
     (SI), the interval it may take, the point's gate and cavitation model, and the point's
-    inputs (:data:`hydrocreep.model.parameters.SolverInputs` of scalars)."""
+    inputs (:data:`hydrocreep.model.parameters.SolverInputs` of scalars). On a ``passing`` point
+    the suggestion is where its margin would be lost: the search looks for the first value that
+    fails, the outcome of each value turned around."""
 
     parameter: str
     present: float
@@ -58,6 +60,7 @@ class EngineCandidate:
     gate: float
     cavitation: Cavitation
     inputs: Any
+    passing: bool = False
 
 
 def crossing_search(present: float, suggested: float, low: float, high: float,
@@ -217,7 +220,9 @@ def refined_on_engine(candidates: Sequence[EngineCandidate]) -> list[float | Non
         changed = tuple(joined([part[k] for part in parts], [len(p[2].swash_angle) for p in parts]) for k in range(3))
         measures = np.zeros(points.size)
         measures[np.array(order, dtype=np.intp)] = _gate_speeds(changed, [candidates[int(points[k])] for k in order])
-        return measures
+        # a passing point's search looks for the margin's loss: a value that passes is its "failure"
+        turned = np.array([candidates[k].passing for k in points.tolist()], dtype=bool)
+        return np.where(turned, np.where(measures > 0.0, 0.0, 1.0), measures)
 
     return advance_together(searches, fails, ("advice on the exact engine", "suggestions"))
 

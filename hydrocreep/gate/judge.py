@@ -27,7 +27,7 @@ from hydrocreep.engines.fidelity import (
 from hydrocreep.errors import HydrocreepError, InputError, LimitError
 from hydrocreep.gate.discovery import found_files
 from hydrocreep.gate.results import DesignJudgement, JudgeReport
-from hydrocreep.gate.rules import margins_passed, verdicts_passed
+from hydrocreep.gate.rules import margins_passed, verdict_passed, verdicts_passed
 from hydrocreep.model.assessment import CreepAssessment, Verdict, assess_points
 from hydrocreep.model.design import Fluid, OperatingConditions, Transformer, joined, point_of, rows_of, scalar
 from hydrocreep.model.modes import DEFAULT_FIDELITY, Fidelity, mode
@@ -600,7 +600,8 @@ def _refine_advice(judgements: list[DesignJudgement], candidates: list[tuple[Des
         bound = advice_bounds(design.loaded.spec).get(suggestion.parameter, (-math.inf, math.inf))
         present = float(SWEEPABLE[suggestion.parameter].value_in(point))
         return EngineCandidate(suggestion.parameter, present, suggestion.value, (max(low, bound[0]), min(high, bound[1])),
-                               design.min_margin, design.loaded.spec.load.cavitation_model, point)
+                               design.min_margin, design.loaded.spec.load.cavitation_model, point,
+                               passing=verdict_passed(design, index))
 
     found = refined_on_engine([candidate(*asked) for asked in candidates])
     values = {(id(design), index, position): value for (design, index, position, _), value in zip(candidates, found)}
