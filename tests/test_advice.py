@@ -364,3 +364,27 @@ def test_advice_is_found_only_where_something_shows_it(arguments: list[str], adv
         monkeypatch.setattr("hydrocreep.report.registry.advice_shown", lambda *args: True)
         again = runner.invoke(app, ["judge", str(CONFIGS / "prototype.yaml"), "--fidelity", "linear", *arguments])
         assert again.stdout == result.stdout and calls
+
+
+def test_a_change_of_supply_pressure_that_cannot_start_is_bisected_to_where_it_starts(tmp_path: Path) -> None:
+    """A raise of the supply pressure that leaves the prototype unable to start is moved to where
+    it starts at every angle. At rest at zero load pressure the pistons' torque is P_A D_A(phi)
+    (no back pressure), proportional to P_A, so the least one reaches T_s = 30.1 N*m at
+    P_A = 10 MPa * 30.1 / 12.9545 = 23.236 MPa (the brute force's least torque at 10 MPa,
+    tests/test_startability.py); bisected to 2^-50 of its bracket, on the starting side."""
+    from hydrocreep.gate.judge import judge_specs
+    from hydrocreep.gate.start_advice import _Asked, _start_values
+    from hydrocreep.model.design import joined
+    from hydrocreep.studies.suggestions import Suggestion
+
+    spec = tmp_path / "prototype.yaml"
+    spec.write_text(PROTOTYPE.replace("supply_pressure: [8 MPa, 21 MPa]", "supply_pressure: [8 MPa, 30 MPa]"))
+    loaded = load_spec(spec)
+    design = judge_specs([loaded], fidelity="linear")[0]
+    point = loaded.spec.point_inputs(0)
+    inputs = tuple(joined([part]) for part in point)
+    raise_to = Suggestion("supply_pressure", 12e6, "Pa", 0.2, True, 1.1)
+    (found,) = _start_values(inputs, [_Asked(design, 0, 0, 0, raise_to)], "supply_pressure")
+    assert found == pytest.approx(10e6 * 30.1 / 12.954466926710147, rel=1e-8)
+    lower_to = Suggestion("supply_pressure", 8.5e6, "Pa", -0.15, True, 1.1)   # down: nothing below starts it
+    assert _start_values(inputs, [_Asked(design, 0, 0, 0, lower_to)], "supply_pressure") == [None]
