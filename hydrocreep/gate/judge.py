@@ -27,13 +27,12 @@ from hydrocreep.engines.fidelity import (
 from hydrocreep.errors import HydrocreepError, InputError, LimitError
 from hydrocreep.gate.discovery import found_files
 from hydrocreep.gate.results import DesignJudgement, JudgeReport
-from hydrocreep.gate.rules import margins_passed, verdicts_passed
+from hydrocreep.gate.rules import margins_passed, verdict_passed, verdicts_passed
 from hydrocreep.model.assessment import CreepAssessment, Verdict, assess_points
 from hydrocreep.model.design import Fluid, OperatingConditions, Transformer, joined, point_of, rows_of, scalar
 from hydrocreep.model.modes import DEFAULT_FIDELITY, Fidelity, mode
-from hydrocreep.model.startability import Startability
+from hydrocreep.model.startability import averaged_breakaway_margins, point_startability
 from hydrocreep.specfile.loader import LoadedSpec, PartialSpec, load_spec
-from hydrocreep.specfile.models import DesignSpec
 from hydrocreep.specfile.problems import SpecError, SpecProblem
 from hydrocreep.specfile.trust import MAX_STEADY_SPEED, assessment_problems
 from hydrocreep.specfile.yaml_source import SPEC_SUFFIXES
@@ -203,7 +202,7 @@ def judge_specs(
     gates = [min_margin if min_margin is not None else item.spec.gate.min_margin for item in loaded]
     breakaway_gates = np.repeat([item.spec.gate.min_breakaway_margin for item in loaded], counts)
     linear: list[Verdict] = list(assessment.verdicts())
-    breakaway = _breakaway_margins(assessment, transformer, conditions)
+    breakaway = averaged_breakaway_margins(assessment, transformer, conditions)
     gate_per_point = np.repeat(gates, counts)
     passed = margins_passed(np.array(linear, dtype=object), np.asarray(assessment.margin, dtype=float),
                             ["creep"] * len(linear), breakaway, gate_per_point, breakaway_gates)
@@ -226,7 +225,7 @@ def judge_specs(
         breakaway = np.array([j.breakaway_margin for j in engine], dtype=float)
         passed = margins_passed(np.array([j.verdict for j in engine], dtype=object), margins[fidelity],
                                 [j.limited_by for j in engine], breakaway, gate_per_point, breakaway_gates)
-    starting, at_breakaway = _startability(assessment, transformer, conditions)
+    starting, at_breakaway = point_startability(assessment, transformer, conditions)
     passed = passed & ~(starting.fraction > 0.0)
     ramp = _ramp_down(loaded, counts, assessment, transformer, fluid, conditions, fidelity)
     judgements = []
@@ -311,44 +310,15 @@ def _advised_and_gated(judgements: list[DesignJudgement], inputs: tuple[Transfor
     """The judgements with their advice (none with ``advise=None``; confirmed at the engine
     fidelities) and, with ``probability``, each through its creep-probability gate."""
     if advise is not None:
+        from hydrocreep.gate.start_advice import startable_advice
+
         _advise_all(judgements, inputs, counts, advise)
         if fidelity in ("nonlinear", "piston"):
             _confirm_advice(judgements, inputs, counts, fidelity)
+        startable_advice(judgements, inputs, counts, fidelity)
     if not probability:
         return judgements
     return [_probability_gate(design, max_creep_probability, map_chunks) for design in judgements]
-
-
-def _startability(assessment: CreepAssessment, transformer: Transformer,
-                  conditions: OperatingConditions) -> tuple[Startability, Startability]:
-    """Every point's startability at the cavitation floor (zero load pressure without a back
-    pressure) and at its breakaway pressure P_B0 of Eq. 14 (not judged where P_B0 is not above
-    the floor: the averaged model does not start it); pressures relative to the tank."""
-    from hydrocreep.model import back_pressure
-    from hydrocreep.model.startability import startability
-
-    P_B0 = np.asarray(assessment.breakaway_pressure_B, dtype=float)
-    floor = back_pressure.cavitation_floor(conditions)
-    common = (transformer, conditions.swash_angle, back_pressure.gauge_supply(conditions))
-    torque = transformer.static_friction_torque
-    V_A, V_B = assessment.displacement_A, assessment.displacement_B
-    return (startability(*common, floor, torque, V_A, V_B),
-            startability(*common, np.where(floor < P_B0, P_B0, np.nan), torque, V_A, V_B))
-
-
-def _breakaway_margins(assessment: CreepAssessment, transformer: Transformer,
-                       conditions: OperatingConditions) -> np.ndarray:
-    """Each point's breakaway margin with the averaged displacements (Eq. 12 at rest,
-    :func:`hydrocreep.model.dynamics.breakaway_limit`), NaN where there is no start-up."""
-    from hydrocreep.model import back_pressure, dynamics
-
-    starting = np.array([verdict in STARTING for verdict in assessment.verdicts()], dtype=bool)
-    impulse = np.asarray(transformer.static_friction_torque, dtype=float) - np.asarray(assessment.coulomb_torque)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        found = dynamics.breakaway_limit(np.abs(assessment.displacement_A), back_pressure.gauge_supply(conditions),
-                                         transformer.mechanical_loss, impulse, np.abs(assessment.displacement_B),
-                                         back_pressure.cavitation_floor(conditions))
-    return np.where(starting, found, np.nan)
 
 
 def _point_loads(loaded: Sequence[LoadedSpec], counts: list[int]) -> tuple[np.ndarray, np.ndarray]:
@@ -622,7 +592,7 @@ def _refine_advice(judgements: list[DesignJudgement], candidates: list[tuple[Des
     reach within the parameter's limits is dropped."""
     from hydrocreep.gate.engine_advice import EngineCandidate, refined_on_engine
     from hydrocreep.model.parameters import SWEEPABLE
-    from hydrocreep.studies.advice import field_limits
+    from hydrocreep.studies.advice import advice_bounds, field_limits
 
     def candidate(design: DesignJudgement, index: int, position: int, point: _Point) -> EngineCandidate:
         suggestion = design.advice_of(index)[position]
@@ -630,7 +600,8 @@ def _refine_advice(judgements: list[DesignJudgement], candidates: list[tuple[Des
         bound = advice_bounds(design.loaded.spec).get(suggestion.parameter, (-math.inf, math.inf))
         present = float(SWEEPABLE[suggestion.parameter].value_in(point))
         return EngineCandidate(suggestion.parameter, present, suggestion.value, (max(low, bound[0]), min(high, bound[1])),
-                               design.min_margin, design.loaded.spec.load.cavitation_model, point)
+                               design.min_margin, design.loaded.spec.load.cavitation_model, point,
+                               passing=verdict_passed(design, index))
 
     found = refined_on_engine([candidate(*asked) for asked in candidates])
     values = {(id(design), index, position): value for (design, index, position, _), value in zip(candidates, found)}
@@ -662,35 +633,12 @@ def _pistons_pass(candidates: list[tuple[DesignJudgement, int, int, _Point]], ch
             for (design, *_), point, start in zip(candidates, changed, starting)]
 
 
-def advice_bounds(spec: DesignSpec) -> dict[str, tuple[float, float]]:
-    """The ranges advice stays in beyond each field's own (SI): the spec's ``advise.bounds``, and
-    for an operating field its ``rating:`` range (the machine is not rated outside it).
-
-    Parameters
-    ----------
-    spec
-        DesignSpec, the validated spec
-
-    Returns
-    -------
-    bounds : dict[str, tuple[float, float]]
-        spec path -> (low, high), SI as the spec writes the field
-    """
-    bounds = dict(spec.advise.bounds_si())
-    if spec.rating is not None:
-        for path in ("supply_pressure", "swash_angle"):
-            low, high = getattr(spec.rating, path)
-            given = bounds.get(path, (-math.inf, math.inf))
-            bounds[path] = (max(low, given[0]), min(high, given[1]))
-    return bounds
-
-
 def _advise_all(judgements: list[DesignJudgement], inputs: tuple[Transformer, Fluid, OperatingConditions],
                 counts: list[int], everywhere: bool) -> None:
     """Advice for the points that need it, all designs that share their advice settings in one
     batch (:func:`hydrocreep.studies.advice.advise_points`: each point's suggestions
     made into objects when a report reads them)."""
-    from hydrocreep.studies.advice import ADVISABLE, advise_points
+    from hydrocreep.studies.advice import ADVISABLE, advice_bounds, advise_points
 
     groups: dict[tuple[tuple[str, ...], tuple[tuple[str, tuple[float, float]], ...]],
                  list[tuple[int, DesignJudgement, int]]] = {}
