@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
+import contextlib
 import math
 import os
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from pathlib import Path
 
 import pytest
@@ -201,28 +202,52 @@ def console_script(arguments: list[str], capfd: pytest.CaptureFixture[str],
     return code or 0, out, err
 
 
-@pytest.fixture(scope="module")
-def each_rating_once() -> Iterator[dict[bytes, object]]:
-    """``hydrocreep.studies.nameplate.nameplate_rating`` computed once for the module per set of
-    arguments (the same inputs give the same plate, bit for bit: tests/test_determinism.py), for
-    the tests that run one nameplate at several terminal widths or into several file formats:
-    what they check is how the plate is laid out or drawn, which each call still does. A call
-    is the same when its arguments pickle to the same bytes (its progress callback aside, which
-    a repeated call does not advance); each caller gets its own copy of the plate."""
+def once_per_arguments(function: Callable[..., object], ignored: tuple[str, ...] = ("progress",)
+                       ) -> Callable[..., object]:
+    """``function`` computed once per set of arguments, for a pure function (the same inputs give
+    the same result, bit for bit: tests/test_determinism.py) that a test calls again and again
+    with the same inputs where what it checks is what is done with the result: how it is laid
+    out at several widths, written into several formats. A call is the same when its arguments
+    pickle to the same bytes, the keyword arguments named in ``ignored`` aside (callbacks told of
+    the progress, which a repeated call does not advance); a call with an argument that does not
+    pickle is made as it comes. Each caller gets its own copy of the result. The results are in
+    the wrapper's ``results``."""
     import copy
     import pickle
 
-    import hydrocreep.studies.nameplate as nameplate
-
-    original = nameplate.nameplate_rating
-    plates: dict[bytes, object] = {}
+    results: dict[bytes, object] = {}
 
     def once(*args: object, **kwargs: object) -> object:
-        key = pickle.dumps((args, sorted((k, v) for k, v in kwargs.items() if k != "progress")))
-        if key not in plates:
-            plates[key] = original(*args, **kwargs)
-        return copy.deepcopy(plates[key])
+        try:
+            key = pickle.dumps((args, sorted((k, v) for k, v in kwargs.items() if k not in ignored)))
+        except (pickle.PicklingError, TypeError, AttributeError):
+            return function(*args, **kwargs)
+        if key not in results:
+            results[key] = function(*args, **kwargs)
+        return copy.deepcopy(results[key])
 
+    once.results = results  # type: ignore[attr-defined]
+    return once
+
+
+@contextlib.contextmanager
+def computed_once(*targets: tuple[object, str, tuple[str, ...]]) -> Iterator[None]:
+    """Each ``(module, name, ignored)`` of ``targets``, the function ``module.name``, replaced
+    with :func:`once_per_arguments` of it (``ignored`` its keyword arguments left out of a
+    call's identity) while the context lasts."""
     with pytest.MonkeyPatch.context() as monkeypatch:
-        monkeypatch.setattr(nameplate, "nameplate_rating", once)
-        yield plates
+        for module, name, ignored in targets:
+            monkeypatch.setattr(module, name, once_per_arguments(getattr(module, name), ignored))
+        yield
+
+
+@pytest.fixture(scope="module")
+def each_rating_once() -> Iterator[dict[bytes, object]]:
+    """``hydrocreep.studies.nameplate.nameplate_rating`` computed once for the module per set of
+    arguments (:func:`once_per_arguments`), for the tests that run one nameplate at several
+    terminal widths or into several file formats: what they check is how the plate is laid out
+    or drawn, which each call still does."""
+    import hydrocreep.studies.nameplate as nameplate
+
+    with computed_once((nameplate, "nameplate_rating", ("progress",))):
+        yield nameplate.nameplate_rating.results  # type: ignore[attr-defined]

@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from conftest import CONFIGS
+from conftest import CONFIGS, computed_once
 from hydrocreep.cli.app import app
 from hydrocreep.errors import HydrocreepError, OutputError
 from hydrocreep.report.outputs import write_atomically
@@ -492,12 +492,20 @@ FUZZ_PARTS = 4
 def test_fuzzed_configs_through_every_reporter_raise_only_documented_errors(tmp_path: Path, part: int) -> None:
     """A fixed budget of random mutations of the shipped configs (HYDROCREEP_FUZZ_BUDGET, 300
     in CI) through load (as every command reads a spec) and parse -> judge -> every reporter.
-    Any exception but a HydrocreepError fails. The parts together run every mutant once."""
+    Any exception but a HydrocreepError fails. The parts together run every mutant once.
+
+    The engine's judgement of a throttle-loaded point and a chunk of a creep-probability gate's
+    units, both pure functions of their inputs, are made once per set of inputs
+    (conftest.computed_once): most mutants change what is read, not what those are given (of
+    300 mutants, 68 throttle judgements had 2 sets of inputs and 40 chunks 5, 17 s of the fuzz
+    run's 26 s); a repeated call's result is the first one's, bit for bit."""
     import io
     import warnings
 
     from rich.console import Console
 
+    import hydrocreep.gate.judge
+    import hydrocreep.studies.uncertainty
     from hydrocreep.gate.judge import judge_paths
     from hydrocreep.report.github import markdown_summary, render_github
     from hydrocreep.report.gitlab import render_gitlab
@@ -511,26 +519,28 @@ def test_fuzzed_configs_through_every_reporter_raise_only_documented_errors(tmp_
     folder.mkdir()
     # the bases the shipped configs extend, so that a mutant of a child reaches the reporters
     (folder / "prototype.yaml").write_text((CONFIGS / "prototype.yaml").read_text())
-    for k, (name, text) in list(enumerate(_mutants(FUZZ_BUDGET)))[part::FUZZ_PARTS]:
-        path = folder / f"{k:05d}-{name}"
-        path.write_text(text, encoding="utf-8", errors="surrogatepass")
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", RuntimeWarning)
-            try:
-                # what every other command reads: a partial base is refused there, located
-                with contextlib.suppress(HydrocreepError):
-                    load_spec(path)
-                report = judge_paths([path])
-                buffer = io.StringIO()
-                console = Console(file=buffer, width=100, markup=False, emoji=False, highlight=False)
-                render_text(report, console, console)
-                for render in (render_json, render_junit, render_sarif, render_gitlab, render_github, markdown_summary):
-                    render(report)
-            except HydrocreepError:
-                pass
-            except Exception as error:  # pragma: no cover - the failure message is the point
-                pytest.fail(f"mutant {path.name} raised {type(error).__name__}: {error}\n{text}")
-        path.unlink()
+    with computed_once((hydrocreep.gate.judge, "throttle_judgement", ()),
+                       (hydrocreep.studies.uncertainty, "judge_chunk", ())):
+        for k, (name, text) in list(enumerate(_mutants(FUZZ_BUDGET)))[part::FUZZ_PARTS]:
+            path = folder / f"{k:05d}-{name}"
+            path.write_text(text, encoding="utf-8", errors="surrogatepass")
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", RuntimeWarning)
+                try:
+                    # what every other command reads: a partial base is refused there, located
+                    with contextlib.suppress(HydrocreepError):
+                        load_spec(path)
+                    report = judge_paths([path])
+                    buffer = io.StringIO()
+                    console = Console(file=buffer, width=100, markup=False, emoji=False, highlight=False)
+                    render_text(report, console, console)
+                    for render in (render_json, render_junit, render_sarif, render_gitlab, render_github, markdown_summary):
+                        render(report)
+                except HydrocreepError:
+                    pass
+                except Exception as error:  # pragma: no cover - the failure message is the point
+                    pytest.fail(f"mutant {path.name} raised {type(error).__name__}: {error}\n{text}")
+            path.unlink()
 
 
 @pytest.mark.parametrize("arguments, message", [
