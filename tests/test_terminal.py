@@ -8,12 +8,13 @@ from __future__ import annotations
 import io
 import re
 import sys
+from collections.abc import Iterator
 
 import pytest
 from rich.cells import cell_len
 from typer.testing import CliRunner
 
-from conftest import CONFIGS, REPO
+from conftest import CONFIGS, REPO, computed_once
 from hydrocreep.cli.app import app
 from hydrocreep.report.wrapping import CONTINUATION, wrap_lines, wrap_text
 
@@ -94,31 +95,52 @@ def _check_lines(text: str, width: int, where: str) -> list[str]:
     return failures
 
 
-@pytest.fixture(scope="module")
-def wide(each_rating_once: object) -> dict[str, str]:
-    """Each command's output at 250 columns, where no sentence is wrapped (the nameplate rated
-    once for all the widths: tests/conftest.py)."""
-    return {name: runner.invoke(app, command, env={"COLUMNS": "250"}).output for name, command in COMMANDS.items()}
+@pytest.fixture
+def each_study_once() -> Iterator[None]:
+    """The studies behind the commands' text computed once for every width
+    (conftest.computed_once): what is checked is how their results are laid out at each width,
+    which each run of a command still does, from a result that does not depend on the width."""
+    import hydrocreep.gate.judge
+    import hydrocreep.studies.fit
+    import hydrocreep.studies.nameplate
+    import hydrocreep.studies.probability_curve
+    import hydrocreep.studies.simulate
+    import hydrocreep.studies.sweep
+    import hydrocreep.studies.uncertainty
+
+    with computed_once((hydrocreep.gate.judge, "judge_paths", ("progress", "engine_progress", "before_work")),
+                       (hydrocreep.studies.uncertainty, "uncertainty", ("progress",)),
+                       (hydrocreep.studies.probability_curve, "probability_curve", ("progress",)),
+                       (hydrocreep.studies.sweep, "run_sweep", ("progress",)),
+                       (hydrocreep.studies.nameplate, "nameplate_rating", ("progress",)),
+                       (hydrocreep.studies.simulate, "run_simulation", ("progress",)),
+                       (hydrocreep.studies.fit, "fit_runs", ("progress",))):
+        yield
 
 
-@pytest.mark.parametrize("width", [60, 80, 120])
 @pytest.mark.slow
-def test_every_line_of_every_command_fits_and_no_number_is_split(width: int, wide: dict[str, str]) -> None:
+@pytest.mark.usefixtures("each_study_once")
+def test_every_line_of_every_command_fits_and_no_number_is_split() -> None:
+    """At 60, 80 and 120 columns, against the output at 250, where no sentence is wrapped. The
+    widths in one test, so that the studies behind the outputs are computed once for all four
+    (:func:`each_study_once`; as three tests, each test process computed them again)."""
+    wide = {name: runner.invoke(app, command, env={"COLUMNS": "250"}).output for name, command in COMMANDS.items()}
     failures = []
-    for name, command in COMMANDS.items():
-        result = runner.invoke(app, command, env={"COLUMNS": str(width)})
-        assert result.exit_code in (0, 1), f"{name}: {result.output}"
-        failures += _check_lines(result.stdout, width, f"{name} stdout")
-        failures += _check_lines(result.stderr, width, f"{name} stderr")
-        # the numbers are those of the unwrapped output, each whole (a number cut by a break
-        # would read as two); tables may lay out their cells differently, so as a multiset
-        # only of the sentences' numbers
-        sentences = [line for line in result.output.splitlines() if not _TABLE.match(line)]
-        wide_sentences = [line for line in wide[name].splitlines() if not _TABLE.match(line)]
-        joined = " ".join(line.strip() for line in sentences)
-        for value in _numbers(" ".join(line.strip() for line in wide_sentences)):
-            if value not in joined:
-                failures.append(f"{name}: {value} of the wide output is not in the output at {width} columns")
+    for width in (60, 80, 120):
+        for name, command in COMMANDS.items():
+            result = runner.invoke(app, command, env={"COLUMNS": str(width)})
+            assert result.exit_code in (0, 1), f"{name} at {width} columns: {result.output}"
+            failures += _check_lines(result.stdout, width, f"{name} stdout at {width} columns")
+            failures += _check_lines(result.stderr, width, f"{name} stderr at {width} columns")
+            # the numbers are those of the unwrapped output, each whole (a number cut by a break
+            # would read as two); tables may lay out their cells differently, so as a multiset
+            # only of the sentences' numbers
+            sentences = [line for line in result.output.splitlines() if not _TABLE.match(line)]
+            wide_sentences = [line for line in wide[name].splitlines() if not _TABLE.match(line)]
+            joined = " ".join(line.strip() for line in sentences)
+            for value in _numbers(" ".join(line.strip() for line in wide_sentences)):
+                if value not in joined:
+                    failures.append(f"{name}: {value} of the wide output is not in the output at {width} columns")
     assert not failures, "\n".join(failures)
 
 
