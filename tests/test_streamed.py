@@ -14,6 +14,7 @@ from __future__ import annotations
 import json
 import shutil
 import tracemalloc
+from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
@@ -22,7 +23,7 @@ from typer.testing import CliRunner
 
 import hydrocreep.gate.chunks as chunks
 import hydrocreep.report.streamed as streamed_module
-from conftest import CONFIGS, validate_sarif
+from conftest import CONFIGS, computed_once, validate_sarif
 from hydrocreep.cli.app import app
 from hydrocreep.gate.adoption import judge_options
 from hydrocreep.report.streamed import STREAMED_FORMATS, streamed_document
@@ -90,9 +91,10 @@ def streamed_and_whole(folder: Path, report_format: str, arguments: list[str], t
     streamed = runner.invoke(app, ["judge", str(folder), "-f", report_format, *arguments])
     key = (report_format, *arguments)
     if wholes is None or key not in wholes:
-        whole = runner.invoke(app, ["judge", str(folder), "-f", report_format, *arguments, "-o", str(tmp_path / "whole")])
+        written = tmp_path / f"whole.{report_format}"
+        whole = runner.invoke(app, ["judge", str(folder), "-f", report_format, *arguments, "-o", str(written)])
         assert "Traceback" not in whole.output
-        outcome = (whole.exit_code, (tmp_path / "whole").read_text())
+        outcome = (whole.exit_code, written.read_text())
         if wholes is not None:
             wholes[key] = outcome
     else:
@@ -110,21 +112,37 @@ def wholes() -> dict[tuple[str, ...], tuple[int, str]]:
     return {}
 
 
+@pytest.fixture
+def each_judgement_once() -> Iterator[None]:
+    """A chunk's judgement (:func:`~hydrocreep.gate.judge.judge_loaded_specs`, as
+    hydrocreep/gate/chunks.py calls it) and the folder's judged whole (``judge_paths``) computed
+    once for the formats a test writes (conftest.computed_once): each format's document is still
+    written from its own chunks, adopted and compared, from judgements that do not depend on the
+    format. For the test only: nothing judged is kept beyond it."""
+    import hydrocreep.gate.judge
+
+    with computed_once((chunks, "judge_loaded_specs", ()),
+                       (hydrocreep.gate.judge, "judge_paths", ("progress", "engine_progress", "before_work"))):
+        yield
+
+
 @pytest.mark.parametrize("size", [1, 2, 3])
 @pytest.mark.parametrize("setting", sorted(ARGUMENTS))
-@pytest.mark.parametrize("report_format", STREAMED_FORMATS)
-def test_chunks_of_any_size_write_the_bytes_of_the_whole_report(folder: Path, tmp_path: Path, report_format: str,
-                                                                setting: str, size: int, junit_xsd: Path,
-                                                                monkeypatch: pytest.MonkeyPatch,
+@pytest.mark.usefixtures("each_judgement_once")
+def test_chunks_of_any_size_write_the_bytes_of_the_whole_report(folder: Path, tmp_path: Path, setting: str, size: int,
+                                                                junit_xsd: Path, monkeypatch: pytest.MonkeyPatch,
                                                                 wholes: dict[tuple[str, ...], tuple[int, str]]) -> None:
+    """Each format of STREAMED_FORMATS, in one test so that they share the judgements (the
+    chunks' and the whole folder's: :func:`each_judgement_once`)."""
     monkeypatch.setattr(chunks, "CHUNK_SPECS", size)
     arguments = ["--fidelity", "linear", *ARGUMENTS[setting]]
-    streamed, whole = streamed_and_whole(folder, report_format, arguments, tmp_path, wholes)
-    assert streamed == whole
-    if report_format == "sarif":
-        validate_sarif(streamed)
-    if report_format == "junit":   # as its consumers read it: the Jenkins xUnit plugin's schema
-        etree.XMLSchema(etree.parse(str(junit_xsd))).assertValid(etree.fromstring(streamed.encode("utf-8")))
+    for report_format in STREAMED_FORMATS:
+        streamed, whole = streamed_and_whole(folder, report_format, arguments, tmp_path, wholes)
+        assert streamed == whole, report_format
+        if report_format == "sarif":
+            validate_sarif(streamed)
+        if report_format == "junit":   # as its consumers read it: the Jenkins xUnit plugin's schema
+            etree.XMLSchema(etree.parse(str(junit_xsd))).assertValid(etree.fromstring(streamed.encode("utf-8")))
 
 
 @pytest.mark.parametrize("arguments", [["--select", "fidelities-not-run"], []])
@@ -159,13 +177,15 @@ def test_the_folder_has_what_crosses_chunks(folder: Path, tmp_path: Path, monkey
     assert document["warnings"] and document["errors"][0]["file"].endswith("broken.yaml")
 
 
-@pytest.mark.parametrize("report_format", STREAMED_FORMATS)
-def test_the_engine_fidelity_in_chunks_writes_the_whole_report(folder: Path, tmp_path: Path, report_format: str,
+@pytest.mark.usefixtures("each_judgement_once")
+def test_the_engine_fidelity_in_chunks_writes_the_whole_report(folder: Path, tmp_path: Path,
                                                                monkeypatch: pytest.MonkeyPatch) -> None:
-    """At the exact engine's fidelity, whose searches are batched over a chunk's points."""
+    """At the exact engine's fidelity, whose searches are batched over a chunk's points; each
+    format of STREAMED_FORMATS, from the judgements of the first (:func:`each_judgement_once`)."""
     monkeypatch.setattr(chunks, "CHUNK_SPECS", 2)
-    streamed, whole = streamed_and_whole(folder, report_format, ["--fidelity", "nonlinear"], tmp_path)
-    assert streamed == whole
+    for report_format in STREAMED_FORMATS:
+        streamed, whole = streamed_and_whole(folder, report_format, ["--fidelity", "nonlinear"], tmp_path)
+        assert streamed == whole, report_format
 
 
 def generated(folder: Path, count: int) -> Path:
