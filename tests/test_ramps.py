@@ -415,6 +415,7 @@ def test_the_min_ramp_down_time_states_why_it_is_not_given() -> None:
 @pytest.mark.parametrize(("fidelity", "target", "words"), [("nonlinear", "32.43 L/min", "exact engine"),
                                                         ("linear", "31.07 L/min", "linear model")])
 @pytest.mark.slow
+@pytest.mark.usefixtures("each_rating_once")   # the plate of JSON and markdown rated once (tests/conftest.py)
 def test_judge_and_nameplate_give_the_min_ramp_down_time_with_its_conditions(fidelity: str, target: str,
                                                                               words: str) -> None:
     """In JSON (valid against the schema, every number with its unit) and in text, beside the
