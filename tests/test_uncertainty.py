@@ -8,6 +8,7 @@ import math
 import socket
 import subprocess
 import sys
+from collections.abc import Iterator
 from pathlib import Path
 
 import numpy as np
@@ -15,7 +16,7 @@ import pytest
 import yaml
 from typer.testing import CliRunner
 
-from conftest import CONFIGS
+from conftest import CONFIGS, computed_once
 from hydrocreep.cli.app import app
 from hydrocreep.specfile.loader import load_spec, parse_spec
 from hydrocreep.specfile.problems import SpecError
@@ -321,7 +322,32 @@ def test_uncertainty_json_has_the_contracts_keys() -> None:
         assert {"parameter", "first_order", "total"} <= set(point["sensitivity"][0])
 
 
+@pytest.fixture(scope="module")
+def judgements_of_the_module() -> dict[str, dict[bytes, object]]:
+    """What :func:`each_judgement_once` judged in this module."""
+    return {}
+
+
+@pytest.fixture
+def each_judgement_once(judgements_of_the_module: dict[str, dict[bytes, object]]) -> Iterator[None]:
+    """The judgements of ``judge`` computed once for the module per set of arguments
+    (conftest.computed_once): of the whole run (``judge_paths``) and of a chunk of files, as a
+    document streamed to standard output is judged (hydrocreep/gate/chunks.py). The tests that
+    judge the toleranced prototype into each format check what each format writes of one
+    judgement, whose creep-probability gate (20,000 units drawn and judged) does not depend on
+    the format. Replaced during those tests only; the one small design judged is kept for the
+    module, beside no test that measures what is alive."""
+    import hydrocreep.gate.chunks
+    import hydrocreep.gate.judge
+
+    with computed_once((hydrocreep.gate.chunks, "judge_loaded_specs", ()),
+                       (hydrocreep.gate.judge, "judge_paths", ("progress", "engine_progress", "before_work")),
+                       kept=judgements_of_the_module):
+        yield
+
+
 @pytest.mark.slow
+@pytest.mark.usefixtures("each_judgement_once")
 def test_judge_gates_the_creep_probability() -> None:
     result = runner.invoke(app, ["judge", str(TOLERANCED), "-f", "json"])
     assert result.exit_code == 1
@@ -760,6 +786,7 @@ def test_the_study_tables_fit_the_terminal_without_cutting_a_cell(width: int) ->
 
 
 @pytest.mark.parametrize("output_format", ["text", "json", "github", "junit", "sarif", "gitlab"])
+@pytest.mark.usefixtures("each_judgement_once")
 def test_every_judge_format_carries_a_creep_probability_failure(output_format: str) -> None:
     result = runner.invoke(app, ["judge", str(TOLERANCED), "-f", output_format])
     assert result.exit_code == 1, result.output
