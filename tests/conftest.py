@@ -7,6 +7,7 @@ import math
 import os
 from collections.abc import Callable, Iterator
 from pathlib import Path
+from typing import Any
 
 import pytest
 from hypothesis import settings
@@ -202,42 +203,92 @@ def console_script(arguments: list[str], capfd: pytest.CaptureFixture[str],
     return code or 0, out, err
 
 
-def once_per_arguments(function: Callable[..., object], ignored: tuple[str, ...] = ("progress",)
-                       ) -> Callable[..., object]:
+def once_per_arguments(function: Callable[..., object], callbacks: tuple[str, ...] = ("progress",),
+                       results: dict[bytes, Any] | None = None) -> Callable[..., object]:
     """``function`` computed once per set of arguments, for a pure function (the same inputs give
     the same result, bit for bit: tests/test_determinism.py) that a test calls again and again
     with the same inputs where what it checks is what is done with the result: how it is laid
     out at several widths, written into several formats. A call is the same when its arguments
-    pickle to the same bytes, the keyword arguments named in ``ignored`` aside (callbacks told of
-    the progress, which a repeated call does not advance); a call with an argument that does not
-    pickle is made as it comes. Each caller gets its own copy of the result. The results are in
-    the wrapper's ``results``."""
+    pickle to the same bytes, the keyword arguments named in ``callbacks`` aside but for whether
+    each is given; a call with an argument that does not pickle is made as it comes. Each caller
+    gets its own copy of the result, and its callbacks are told, in order, what the first call's
+    were told (progress, the files read before the work). The results are kept in ``results``
+    (a new dict by default), the wrapper's ``results``."""
     import copy
     import pickle
 
-    results: dict[bytes, object] = {}
+    results = {} if results is None else results
 
     def once(*args: object, **kwargs: object) -> object:
         try:
-            key = pickle.dumps((args, sorted((k, v) for k, v in kwargs.items() if k not in ignored)))
+            key = pickle.dumps((args, sorted((k, v is None if k in callbacks else v) for k, v in kwargs.items())))
         except (pickle.PicklingError, TypeError, AttributeError):
             return function(*args, **kwargs)
         if key not in results:
-            results[key] = function(*args, **kwargs)
-        return copy.deepcopy(results[key])
+            told: list[tuple[str, tuple[object, ...], dict[str, object]]] = []
+
+            def recorded(name: str, callback: Callable[..., object]) -> Callable[..., object]:
+                def tell(*told_args: object, **told_kwargs: object) -> object:
+                    told.append((name, copy.deepcopy(told_args), copy.deepcopy(told_kwargs)))
+                    return callback(*told_args, **told_kwargs)
+                return tell
+
+            given = {k: recorded(k, v) if k in callbacks and callable(v) else v for k, v in kwargs.items()}
+            results[key] = (function(*args, **given), told)
+            return copy.deepcopy(results[key][0])
+        result, told = results[key]
+        for name, told_args, told_kwargs in told:
+            kwargs[name](*copy.deepcopy(told_args), **copy.deepcopy(told_kwargs))  # type: ignore[operator]
+        return copy.deepcopy(result)
 
     once.results = results  # type: ignore[attr-defined]
     return once
 
 
 @contextlib.contextmanager
-def computed_once(*targets: tuple[object, str, tuple[str, ...]]) -> Iterator[None]:
-    """Each ``(module, name, ignored)`` of ``targets``, the function ``module.name``, replaced
-    with :func:`once_per_arguments` of it (``ignored`` its keyword arguments left out of a
-    call's identity) while the context lasts."""
+def computed_once(*targets: tuple[object, str, tuple[str, ...]],
+                  kept: dict[str, dict[bytes, Any]] | None = None) -> Iterator[None]:
+    """Each ``(module, name, callbacks)`` of ``targets``, the function ``module.name``, replaced
+    with :func:`once_per_arguments` of it (``callbacks`` its keyword arguments that are told
+    what it does) while the context lasts; its results kept in ``kept[name]`` where given (to
+    be found again by a later context), else for this context only."""
     with pytest.MonkeyPatch.context() as monkeypatch:
-        for module, name, ignored in targets:
-            monkeypatch.setattr(module, name, once_per_arguments(getattr(module, name), ignored))
+        for module, name, callbacks in targets:
+            results = None if kept is None else kept.setdefault(name, {})
+            monkeypatch.setattr(module, name, once_per_arguments(getattr(module, name), callbacks, results))
+        yield
+
+
+#: What :func:`each_study_once` computes once: the studies behind the commands' outputs, each
+#: with its callbacks (:func:`once_per_arguments`).
+STUDIES = (("hydrocreep.gate.judge", "judge_paths", ("progress", "engine_progress", "before_work")),
+           ("hydrocreep.studies.uncertainty", "uncertainty", ("progress",)),
+           ("hydrocreep.studies.probability_curve", "probability_curve", ("progress",)),
+           ("hydrocreep.studies.sweep", "run_sweep", ("progress",)),
+           ("hydrocreep.studies.nameplate", "nameplate_rating", ("progress",)),
+           ("hydrocreep.studies.simulate", "run_simulation", ("progress",)),
+           ("hydrocreep.studies.fit", "fit_runs", ("progress",)))
+
+
+@pytest.fixture(scope="module")
+def studies_of_the_module() -> dict[str, dict[bytes, Any]]:
+    """The results of :func:`each_study_once` in this module, by study."""
+    return {}
+
+
+@pytest.fixture
+def each_study_once(studies_of_the_module: dict[str, dict[bytes, Any]]) -> Iterator[None]:
+    """The studies behind the commands (:data:`STUDIES`: judge, uncertainty, its curve, sweep,
+    nameplate, simulate, fit) computed once for the module per set of arguments
+    (:func:`once_per_arguments`), for the tests that run one command at several terminal widths
+    or into several formats: what they check is how the results are laid out or written, which
+    each run of the command still does, from results that do not depend on the width or the
+    format. Replaced during the tests that ask for it only (their results kept for the module):
+    a test beside them that changes what a study does inside sees the study as it is."""
+    import importlib
+
+    with computed_once(*((importlib.import_module(module), name, callbacks) for module, name, callbacks in STUDIES),
+                       kept=studies_of_the_module):
         yield
 
 

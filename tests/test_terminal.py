@@ -8,13 +8,12 @@ from __future__ import annotations
 import io
 import re
 import sys
-from collections.abc import Iterator
 
 import pytest
 from rich.cells import cell_len
 from typer.testing import CliRunner
 
-from conftest import CONFIGS, REPO, computed_once
+from conftest import CONFIGS, REPO
 from hydrocreep.cli.app import app
 from hydrocreep.report.wrapping import CONTINUATION, wrap_lines, wrap_text
 
@@ -95,35 +94,12 @@ def _check_lines(text: str, width: int, where: str) -> list[str]:
     return failures
 
 
-@pytest.fixture
-def each_study_once() -> Iterator[None]:
-    """The studies behind the commands' text computed once for every width
-    (conftest.computed_once): what is checked is how their results are laid out at each width,
-    which each run of a command still does, from a result that does not depend on the width."""
-    import hydrocreep.gate.judge
-    import hydrocreep.studies.fit
-    import hydrocreep.studies.nameplate
-    import hydrocreep.studies.probability_curve
-    import hydrocreep.studies.simulate
-    import hydrocreep.studies.sweep
-    import hydrocreep.studies.uncertainty
-
-    with computed_once((hydrocreep.gate.judge, "judge_paths", ("progress", "engine_progress", "before_work")),
-                       (hydrocreep.studies.uncertainty, "uncertainty", ("progress",)),
-                       (hydrocreep.studies.probability_curve, "probability_curve", ("progress",)),
-                       (hydrocreep.studies.sweep, "run_sweep", ("progress",)),
-                       (hydrocreep.studies.nameplate, "nameplate_rating", ("progress",)),
-                       (hydrocreep.studies.simulate, "run_simulation", ("progress",)),
-                       (hydrocreep.studies.fit, "fit_runs", ("progress",))):
-        yield
-
-
 @pytest.mark.slow
 @pytest.mark.usefixtures("each_study_once")
 def test_every_line_of_every_command_fits_and_no_number_is_split() -> None:
     """At 60, 80 and 120 columns, against the output at 250, where no sentence is wrapped. The
     widths in one test, so that the studies behind the outputs are computed once for all four
-    (:func:`each_study_once`; as three tests, each test process computed them again)."""
+    (conftest.each_study_once; as three tests, each test process computed them again)."""
     wide = {name: runner.invoke(app, command, env={"COLUMNS": "250"}).output for name, command in COMMANDS.items()}
     failures = []
     for width in (60, 80, 120):
