@@ -49,6 +49,7 @@ def wide(name: str) -> str:
 
 
 @pytest.mark.parametrize("width", [40, 60, 80, 100, 120, 200])
+@pytest.mark.usefixtures("each_study_once")   # the command computed once for the widths (tests/conftest.py)
 def test_judge_tables_never_cut_a_number_or_a_verdict(width: int) -> None:
     result = runner.invoke(app, ["judge", LIGHT], env={"COLUMNS": str(width)})
     assert result.exit_code == 1
@@ -62,6 +63,7 @@ def test_judge_tables_never_cut_a_number_or_a_verdict(width: int) -> None:
 
 
 @pytest.mark.parametrize("width", [40, 60, 80, 120, 200])
+@pytest.mark.usefixtures("each_study_once")   # the command computed once for the widths (tests/conftest.py)
 def test_sweep_tables_never_cut_a_number_or_a_verdict(width: int) -> None:
     result = runner.invoke(app, SWEEP, env={"COLUMNS": str(width)})
     assert result.exit_code == 0, result.output
@@ -86,6 +88,7 @@ def test_the_nameplate_table_never_cuts_or_wraps_a_cell(width: int) -> None:
 
 
 @pytest.mark.parametrize("width", [50, 80, 120])
+@pytest.mark.usefixtures("each_study_once")   # the command computed once for the widths (tests/conftest.py)
 @pytest.mark.slow
 def test_the_fit_tables_never_cut_a_cell(width: int) -> None:
     command = ["fit", PROTOTYPE, str(REPO / "docs" / "rig" / "prototype-low-flow-synthetic.csv"), "--params", "T_s,J",
