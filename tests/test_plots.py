@@ -13,8 +13,9 @@ from hydrocreep.cli.app import app
 
 # figures drawn with matplotlib, a second or more each: the slow tier
 pytestmark = [pytest.mark.slow,
-              # one nameplate drawn into three formats is rated once (tests/conftest.py)
-              pytest.mark.usefixtures("each_rating_once")]
+              # one nameplate drawn into three formats is rated once (tests/conftest.py), and each
+              # command's study once for its formats and the figures read from it
+              pytest.mark.usefixtures("each_rating_once", "each_study_once")]
 
 runner = CliRunner()
 PROTOTYPE = str(CONFIGS / "prototype.yaml")
