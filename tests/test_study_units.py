@@ -23,8 +23,10 @@ from conftest import CONFIGS
 from hydrocreep.cli.app import app
 
 runner = CliRunner()
-# one nameplate written in several unit systems and formats is rated once (tests/conftest.py)
-pytestmark = pytest.mark.usefixtures("each_rating_once")
+# one nameplate written in several unit systems and formats is rated once, and each sweep and
+# simulation once for its unit systems and formats (tests/conftest.py): the units are the
+# writing's, not the study's
+pytestmark = pytest.mark.usefixtures("each_rating_once", "each_study_once")
 PROTOTYPE = str(CONFIGS / "prototype.yaml")          # low-flow 26 L/min, rated 40 L/min, both 10 MPa, 30 deg
 FLYWHEEL = str(CONFIGS / "flywheel-overdamped.yaml")  # every flow stable: lowest stable flow below 0
 

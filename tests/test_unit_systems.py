@@ -23,6 +23,9 @@ from conftest import CONFIGS
 from hydrocreep.cli.app import app
 
 runner = CliRunner()
+# each judgement, study and fit once for the unit systems and formats it is written in
+# (tests/conftest.py): the units are the writing's, not the study's
+pytestmark = pytest.mark.usefixtures("each_study_once")
 PROTOTYPE = str(CONFIGS / "prototype.yaml")          # low-flow 26 L/min, rated 40 L/min, both 10 MPa, 30 deg
 FLYWHEEL = str(CONFIGS / "flywheel-overdamped.yaml")  # every flow stable: lowest stable flow below 0
 
