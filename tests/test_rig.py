@@ -269,6 +269,7 @@ TS_LINE = "  static_friction_torque: 30.1 N*m    # T_s; paper, Sec. III.C.1 (mea
     ("  static_friction_torque: >-\n    30.1 N*m\n", "static_friction_torque: "),
 ])
 @pytest.mark.slow
+@pytest.mark.usefixtures("each_study_once")   # one fit for the three shapes of the same value (tests/conftest.py)
 def test_fit_writes_anchored_next_line_and_block_values(tmp_path: Path, shape: str, written: str) -> None:
     """The line-by-line rewrite dropped an anchor, left a value on the next line in place
     (the key then held the note) and broke a >- block scalar. The round trip keeps every other
