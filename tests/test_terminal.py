@@ -94,31 +94,29 @@ def _check_lines(text: str, width: int, where: str) -> list[str]:
     return failures
 
 
-@pytest.fixture(scope="module")
-def wide(each_rating_once: object) -> dict[str, str]:
-    """Each command's output at 250 columns, where no sentence is wrapped (the nameplate rated
-    once for all the widths: tests/conftest.py)."""
-    return {name: runner.invoke(app, command, env={"COLUMNS": "250"}).output for name, command in COMMANDS.items()}
-
-
-@pytest.mark.parametrize("width", [60, 80, 120])
 @pytest.mark.slow
-def test_every_line_of_every_command_fits_and_no_number_is_split(width: int, wide: dict[str, str]) -> None:
+@pytest.mark.usefixtures("each_study_once")
+def test_every_line_of_every_command_fits_and_no_number_is_split() -> None:
+    """At 60, 80 and 120 columns, against the output at 250, where no sentence is wrapped. The
+    widths in one test, so that the studies behind the outputs are computed once for all four
+    (conftest.each_study_once; as three tests, each test process computed them again)."""
+    wide = {name: runner.invoke(app, command, env={"COLUMNS": "250"}).output for name, command in COMMANDS.items()}
     failures = []
-    for name, command in COMMANDS.items():
-        result = runner.invoke(app, command, env={"COLUMNS": str(width)})
-        assert result.exit_code in (0, 1), f"{name}: {result.output}"
-        failures += _check_lines(result.stdout, width, f"{name} stdout")
-        failures += _check_lines(result.stderr, width, f"{name} stderr")
-        # the numbers are those of the unwrapped output, each whole (a number cut by a break
-        # would read as two); tables may lay out their cells differently, so as a multiset
-        # only of the sentences' numbers
-        sentences = [line for line in result.output.splitlines() if not _TABLE.match(line)]
-        wide_sentences = [line for line in wide[name].splitlines() if not _TABLE.match(line)]
-        joined = " ".join(line.strip() for line in sentences)
-        for value in _numbers(" ".join(line.strip() for line in wide_sentences)):
-            if value not in joined:
-                failures.append(f"{name}: {value} of the wide output is not in the output at {width} columns")
+    for width in (60, 80, 120):
+        for name, command in COMMANDS.items():
+            result = runner.invoke(app, command, env={"COLUMNS": str(width)})
+            assert result.exit_code in (0, 1), f"{name} at {width} columns: {result.output}"
+            failures += _check_lines(result.stdout, width, f"{name} stdout at {width} columns")
+            failures += _check_lines(result.stderr, width, f"{name} stderr at {width} columns")
+            # the numbers are those of the unwrapped output, each whole (a number cut by a break
+            # would read as two); tables may lay out their cells differently, so as a multiset
+            # only of the sentences' numbers
+            sentences = [line for line in result.output.splitlines() if not _TABLE.match(line)]
+            wide_sentences = [line for line in wide[name].splitlines() if not _TABLE.match(line)]
+            joined = " ".join(line.strip() for line in sentences)
+            for value in _numbers(" ".join(line.strip() for line in wide_sentences)):
+                if value not in joined:
+                    failures.append(f"{name}: {value} of the wide output is not in the output at {width} columns")
     assert not failures, "\n".join(failures)
 
 
