@@ -230,7 +230,8 @@ def once_per_arguments(function: Callable[..., object], callbacks: tuple[str, ..
 
     def once(*args: object, **kwargs: object) -> object:
         try:
-            key = pickle.dumps((args, sorted((k, v is None if k in callbacks else v) for k, v in kwargs.items())))
+            key = pickle.dumps((args, sorted((k, v is None if k in callbacks else v) for k, v in kwargs.items()),
+                                _contents(args)))
         except (pickle.PicklingError, TypeError, AttributeError):
             return function(*args, **kwargs)
         if key not in results:
@@ -252,6 +253,19 @@ def once_per_arguments(function: Callable[..., object], callbacks: tuple[str, ..
 
     once.results = results  # type: ignore[attr-defined]
     return once
+
+
+def _contents(args: tuple[object, ...]) -> list[bytes]:
+    """The bytes of every file an argument names (a path, or a list of them; a folder's files
+    under it): a spec rewritten in place between two calls is a new call, not the first one's."""
+    found: list[bytes] = []
+    for arg in args:
+        for item in arg if isinstance(arg, (list, tuple)) else (arg,):
+            if isinstance(item, (str, os.PathLike)) and str(item) not in ("", ".") and Path(item).exists():
+                path = Path(item)
+                files = sorted(f for f in path.rglob("*") if f.is_file()) if path.is_dir() else [path]
+                found += [bytes(f) + b"\0" + f.read_bytes() for f in files]
+    return found
 
 
 @contextlib.contextmanager
