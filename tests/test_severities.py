@@ -264,3 +264,23 @@ def test_what_the_run_did_not_check_made_an_error_fails_it_in_every_report(two_r
     assert root.get("failures") == "1"
     issues = validate_gitlab(invoke(*arguments, "-f", "gitlab").stdout)
     assert [i["check_name"] for i in issues if i["severity"] == "major"] == ["fidelities-not-run"]
+
+
+@pytest.mark.parametrize(("block", "said"), [
+    ("simulation:\n  friction: {model: stribeck, stribeck_speed: 20 rpm}\n", "friction stribeck"),
+    ("simulation:\n  load: {model: throttle, coefficient: 1.3 L/min/bar^0.5}\n", "load throttle"),
+])
+def test_a_simulation_block_the_gate_does_not_use_is_said(tmp_path: Path, block: str, said: str) -> None:
+    """simulate's own friction (a Stribeck curve) and load (a throttle) are not what judge gates
+    with: every report says so, with the design and what it sets, rather than judge silently
+    taking the Coulomb friction and the declared load; a spec without one says nothing of it."""
+    spec = tmp_path / "spec.yaml"
+    spec.write_text(PROTOTYPE + block)
+    document = json.loads(runner.invoke(app, ["judge", str(spec), "-f", "json"]).stdout)
+    (note,) = [s for s in document["not_checked"] if s.startswith("not judged with: the simulation: block")]
+    assert f"(BIT swash-plate-rotating prototype: {said})" in note and "Coulomb friction (Eq. 4-5)" in note
+    text = " ".join(runner.invoke(app, ["judge", str(spec)]).stderr.split())
+    assert f"BIT swash-plate-rotating prototype: {said}" in text
+    spec.write_text(PROTOTYPE)
+    plain = json.loads(runner.invoke(app, ["judge", str(spec), "-f", "json"]).stdout)
+    assert not any("simulation:" in s for s in plain["not_checked"])

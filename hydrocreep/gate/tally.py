@@ -37,6 +37,9 @@ class RunTally:
     #: names of the designs with tolerances but no creep-probability gate, and without tolerances
     ungated: list[str] = field(default_factory=list)
     untoleranced: list[str] = field(default_factory=list)
+    #: each design whose ``simulation:`` block sets simulate's own friction or load (a Stribeck
+    #: curve, a throttle), which the gate does not use: its name and what it sets
+    simulate_only: list[str] = field(default_factory=list)
     #: each waived failing point: (design, point, ((rule, expiry date), ...) of its waivers)
     waived: list[tuple[str, str, tuple[tuple[str, str], ...]]] = field(default_factory=list)
     #: failing points known from the baseline (and not below error), points that fail the run,
@@ -64,6 +67,7 @@ class RunTally:
         self.fidelities |= other.fidelities
         self.ungated += other.ungated
         self.untoleranced += other.untoleranced
+        self.simulate_only += other.simulate_only
         self.waived += other.waived
         self.known += other.known
         self.blocking_points += other.blocking_points
@@ -99,9 +103,20 @@ def tally_of(report: JudgeReport) -> RunTally:
             found.ungated.append(spec.name)
         if not spec.tolerances:
             found.untoleranced.append(spec.name)
+        own = _simulate_only(spec.simulation)
+        if own:
+            found.simulate_only.append(f"{spec.name}: {own}")
     if report.adoption is not None:
         _adopted(report.adoption, report, found)
     return found
+
+
+def _simulate_only(simulation: Any) -> str:
+    """What a spec's ``simulation:`` block sets that only ``simulate`` runs (``friction stribeck``,
+    ``load throttle``), or ""."""
+    own = [f"friction {simulation.friction.model}"] if simulation.friction.model != "coulomb" else []
+    own += [f"load {simulation.load.model}"] if simulation.load.model != "flow" else []
+    return ", ".join(own)
 
 
 def _adopted(adoption: Any, report: JudgeReport, found: RunTally) -> None:

@@ -109,6 +109,11 @@ def not_checked_entries(report: JudgeReport) -> list[tuple[str, str]]:
     if tally.untoleranced:
         found.append(("spread-not-checked", (f"not checked: the spread of the units built, for {len(tally.untoleranced)} "
                       "design(s) without tolerances")))
+    simulated = tally.simulate_only
+    if simulated:
+        found.append(("not-checked", (f"not judged with: the simulation: block of {len(simulated)} design(s) "
+                      f"({_names(simulated)}), simulate's own friction and load; judge takes the paper's Coulomb "
+                      "friction (Eq. 4-5) and the spec's load:")))
     waived = [f"{design} / {point} (" + "; ".join(f"{rule}, until {expires}" for rule, expires in rules) + ")"
               for design, point, rules in tally.waived]
     if waived:
