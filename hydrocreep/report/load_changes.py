@@ -189,8 +189,12 @@ def ramp_down_conditions(flow: float, to_flow: float, load: str, fidelity: Fidel
     text : str
         the conditions
     """
-    target = amount(to_flow, "m^3/s") if math.isfinite(to_flow) else "its lowest stable flow (none found)"
-    return f"from the steady state at {amount(flow, 'm^3/s')} down to {target}; {_model_and_load(load, fidelity)}"
+    start = f"from the steady state at {amount(flow, 'm^3/s')}"
+    if not math.isfinite(to_flow):
+        return f"{start} down to its lowest stable flow (none found); {_model_and_load(load, fidelity)}"
+    if not to_flow < flow:   # no ramp goes down to a flow at or above its start
+        return f"{start}, not above the lowest stable flow {amount(to_flow, 'm^3/s')}; {_model_and_load(load, fidelity)}"
+    return f"{start} down to {amount(to_flow, 'm^3/s')}; {_model_and_load(load, fidelity)}"
 
 
 def ramp_down_value(ramp: Any, index: int) -> str:
