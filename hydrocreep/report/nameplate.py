@@ -276,6 +276,12 @@ def low_speed_block(rating: Rating) -> list[tuple[str, str, str, str]]:
     return rows
 
 
+def _searched(count: int) -> str:
+    """How many conditions of the rated range the smoothness was judged at: ``1 condition``,
+    ``212 conditions: a grid, refined in swash angle``."""
+    return "1 condition" if count == 1 else f"{count:,} conditions: a grid, refined in swash angle"
+
+
 def _smooth_row(rating: Rating) -> tuple[str, str, str, str]:
     """The running-smoothness row of the low-speed table."""
     smooth = rating.smooth
@@ -283,7 +289,7 @@ def _smooth_row(rating: Rating) -> tuple[str, str, str, str]:
         return ("smooth running", "not rated", "–", SMOOTHNESS_NOT_RATED.removeprefix("not rated: "))
     load = f"{rating.load_type} load"
     limit = f"{significant(100 * smooth.limit)} %"
-    conditions = (f"worst over the rated range ({smooth.conditions} conditions: a grid, refined in swash angle); "
+    conditions = (f"worst over the rated range ({_searched(smooth.conditions)}); "
                   f"{_oil_text(smooth.viscosity)}; {load}; {SMOOTHNESS_MODEL}")
     if smooth.reason:
         return ("smooth running", "not rated", _at(smooth.swash_angle, smooth.supply_pressure),
@@ -333,7 +339,7 @@ def _smooth_document(rating: Rating) -> dict[str, Any]:
             "conditions": {"swash_angle": smooth.swash_angle, "supply_pressure": smooth.supply_pressure,
                            "viscosity": smooth.viscosity, "load": rating.load_type, "top_flow": smooth.top,
                            "fidelity": "piston", "friction": "coulomb", "cavitation": "none (P_B > 0 throughout)",
-                           "worst_over": f"the rated range ({smooth.conditions} conditions: a grid, refined in swash angle)"}}
+                           "worst_over": f"the rated range ({_searched(smooth.conditions)})"}}
 
 
 def step_down_lines(rating: Rating) -> list[str]:
