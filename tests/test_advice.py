@@ -371,7 +371,7 @@ def test_a_change_of_supply_pressure_that_cannot_start_is_bisected_to_where_it_s
     it starts at every angle. At rest at zero load pressure the pistons' torque is P_A D_A(phi)
     (no back pressure), proportional to P_A, so the least one reaches T_s = 30.1 N*m at
     P_A = 10 MPa * 30.1 / 12.9545 = 23.236 MPa (the brute force's least torque at 10 MPa,
-    tests/test_startability.py); bisected to 2^-50 of its bracket, on the starting side."""
+    tests/test_startability.py); bisected to 2^-40 of its bracket, on the starting side."""
     from hydrocreep.gate.judge import judge_specs
     from hydrocreep.gate.start_advice import _Asked, _start_values
     from hydrocreep.model.design import joined

@@ -10,8 +10,10 @@ that fails the point another way.
 Where the rotor starts is the start-up's own test
 (:func:`~hydrocreep.model.startability.at_rest_fraction`, no angle blocked). The static friction
 has it in closed form: the least torque of the pistons at rest, which T_s does not change. Any
-other parameter is bisected between the suggested value and the end of its range. All the
-suggestions of a judgement are tested together, a parameter's at once.
+other parameter the start-up reads (:data:`~hydrocreep.model.startability.AT_REST_FIELDS`) is
+bisected between the suggested value and the end of its range; one it does not read leaves the
+point's own start-up as judge found it. All the suggestions of a judgement are tested together,
+a parameter's at once.
 """
 
 from __future__ import annotations
@@ -27,7 +29,7 @@ from numpy.typing import NDArray
 from hydrocreep.model.assessment import assess_points
 from hydrocreep.model.design import Fluid, OperatingConditions, Transformer, point_of, rows_of, scalar
 from hydrocreep.model.parameters import SWEEPABLE, with_values
-from hydrocreep.model.startability import at_rest_fraction
+from hydrocreep.model.startability import AT_REST_FIELDS, at_rest_fraction
 
 if TYPE_CHECKING:
     from hydrocreep.gate.results import DesignJudgement
@@ -38,9 +40,10 @@ __all__ = ["startable_advice"]
 _Point = tuple[Transformer, Fluid, OperatingConditions]
 FloatArray = NDArray[np.float64]
 
-#: Halvings of the bracket between a value that cannot start and one that can: to 2^-50 of the
-#: bracket, below 1e-15 of it (the value is reported to four digits).
-_HALVINGS = 50
+#: Halvings of the bracket between a value that cannot start and one that can: to 2^-40 of the
+#: bracket, 1e-12 of it (the value is reported to four digits; each halving is one batched test
+#: of every suggestion of the parameter, about 1 ms).
+_HALVINGS = 40
 _STATIC_FRICTION = "transformer.static_friction_torque"
 
 
@@ -80,6 +83,10 @@ def startable_advice(judgements: list[DesignJudgement], inputs: _Point, counts: 
     asked = _asked(judgements, counts)
     moved: dict[tuple[int, int, int], float | None] = {}
     for parameter, group in _by_parameter(asked).items():
+        quantity = SWEEPABLE[parameter]
+        if (quantity.target, quantity.field) not in AT_REST_FIELDS:   # the start-up stays the point's own
+            moved.update((a.key, None) for a in group if not a.design.starts_everywhere(a.index))
+            continue
         rows = np.array([a.row for a in group], dtype=np.intp)
         values = np.array([a.suggestion.value for a in group], dtype=float)
         blocked = ~_starts(inputs, rows, parameter, values)
@@ -178,11 +185,11 @@ def _least_torques(inputs: _Point, rows: NDArray[np.intp], values: FloatArray) -
     """Each point's least torque of the pistons facing A at rest at zero load pressure [N*m]
     (:attr:`~hydrocreep.model.startability.Startability.worst_torque`): the largest T_s at which
     it starts at every angle."""
-    from hydrocreep.model.startability import point_startability
+    from hydrocreep.model.startability import at_rest_startability
 
     transformer, fluid, conditions = _changed(inputs, rows, _STATIC_FRICTION, values)
     with np.errstate(all="ignore"):
-        at_rest = point_startability(assess_points(transformer, fluid, conditions), transformer, conditions)[0]
+        at_rest = at_rest_startability(assess_points(transformer, fluid, conditions), transformer, conditions)
     return np.asarray(at_rest.worst_torque, dtype=float)
 
 

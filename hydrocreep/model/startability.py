@@ -36,10 +36,18 @@ if TYPE_CHECKING:
     from hydrocreep.model.assessment import CreepAssessment
     from hydrocreep.model.design import OperatingConditions, Transformer
 
-__all__ = ["Startability", "at_rest_fraction", "averaged_breakaway_margins", "point_startability", "startability"]
+__all__ = ["AT_REST_FIELDS", "Startability", "at_rest_fraction", "at_rest_startability", "averaged_breakaway_margins", "point_startability", "startability"]
 
 FloatArray = NDArray[np.float64]
 TWO_PI = 2.0 * math.pi
+#: The solver fields the start-up at rest reads (:func:`at_rest_fraction`), as (input, field):
+#: the pistons' geometry and the static friction, the point's swash angle and its supply and tank
+#: pressures (the port displacements of Eq. 1 follow from them). A change of any other field (the
+#: rotor inertia, the oil, the losses, the load flow) leaves the start-up at rest as it is.
+AT_REST_FIELDS = frozenset(
+    [("transformer", name) for name in ("piston_count", "piston_diameter", "pitch_radius", "swash_inclination",
+                                        "wrap_angle_A", "wrap_angle_B", "wrap_angle_T", "static_friction_torque")]
+    + [("point", name) for name in ("swash_angle", "supply_pressure", "tank_pressure")])
 #: Segments (between port-edge crossings) shorter than this share of the pitch are edges that
 #: fall together (equal ports), not segments: their pistons are decided at the edge itself.
 _SLIVER = 1e-9
@@ -236,11 +244,39 @@ def point_startability(assessment: CreepAssessment, transformer: Transformer,
     """
     P_B0 = np.asarray(assessment.breakaway_pressure_B, dtype=float)
     floor = back_pressure.cavitation_floor(conditions)
-    common = (transformer, conditions.swash_angle, np.broadcast_to(back_pressure.gauge_supply(conditions), P_B0.shape))
-    torque = transformer.static_friction_torque
-    V_A, V_B = assessment.displacement_A, assessment.displacement_B
-    return (startability(*common, floor, torque, V_A, V_B),
-            startability(*common, np.where(floor < P_B0, P_B0, np.nan), torque, V_A, V_B))
+    return (_at_load_pressure(assessment, transformer, conditions, floor),
+            _at_load_pressure(assessment, transformer, conditions, np.where(floor < P_B0, P_B0, np.nan)))
+
+
+def at_rest_startability(assessment: CreepAssessment, transformer: Transformer,
+                         conditions: OperatingConditions) -> Startability:
+    """The first of :func:`point_startability` alone: every point's startability at the
+    cavitation floor, rule ``cannot-start``'s.
+
+    Parameters
+    ----------
+    assessment
+        CreepAssessment, the points' closed-form assessment (Eq. 1, 14; SI)
+    transformer
+        Transformer, the machine (SI; fields scalars or arrays of the points)
+    conditions
+        OperatingConditions, the points (SI)
+
+    Returns
+    -------
+    found : Startability
+        at the cavitation floor
+    """
+    return _at_load_pressure(assessment, transformer, conditions, back_pressure.cavitation_floor(conditions))
+
+
+def _at_load_pressure(assessment: CreepAssessment, transformer: Transformer, conditions: OperatingConditions,
+                      load_pressure: ArrayLike) -> Startability:
+    """:func:`startability` of the points at rest with ``load_pressure`` [Pa, relative to the tank]."""
+    shape = np.shape(assessment.breakaway_pressure_B)
+    supply = np.broadcast_to(back_pressure.gauge_supply(conditions), shape)
+    return startability(transformer, conditions.swash_angle, supply, np.broadcast_to(load_pressure, shape),
+                        transformer.static_friction_torque, assessment.displacement_A, assessment.displacement_B)
 
 
 def at_rest_fraction(assessment: CreepAssessment, transformer: Transformer,
@@ -268,18 +304,15 @@ def at_rest_fraction(assessment: CreepAssessment, transformer: Transformer,
         [-], of the assessment's shape; NaN where not judged
     """
     shape = np.shape(assessment.verdict_code)
-    t = transformer
-    read = (t.piston_count, t.piston_diameter, t.pitch_radius, t.swash_inclination, t.wrap_angle_A, t.wrap_angle_B,
-            t.wrap_angle_T, t.static_friction_torque, conditions.swash_angle, back_pressure.gauge_supply(conditions),
-            back_pressure.cavitation_floor(conditions), assessment.displacement_A, assessment.displacement_B)
+    machine_fields = [name for target, name in sorted(AT_REST_FIELDS) if target == "transformer"]
+    read = [getattr(transformer, name) for name in machine_fields] + [
+        conditions.swash_angle, back_pressure.gauge_supply(conditions), back_pressure.cavitation_floor(conditions),
+        assessment.displacement_A, assessment.displacement_B]
     columns = np.stack([np.ravel(np.broadcast_to(np.asarray(value, dtype=float), shape)) for value in read], axis=1)
     distinct, inverse = np.unique(columns, axis=0, return_inverse=True)
-    (count, diameter, radius, inclination, wrap_A, wrap_B, wrap_T, torque, swash, supply, floor, V_A,
-     V_B) = distinct.T
-    machine = dataclasses.replace(t, piston_count=count, piston_diameter=diameter, pitch_radius=radius,
-                                  swash_inclination=inclination, wrap_angle_A=wrap_A, wrap_angle_B=wrap_B,
-                                  wrap_angle_T=wrap_T)
-    found = startability(machine, swash, supply, floor, torque, V_A, V_B)
+    machine = dataclasses.replace(transformer, **dict(zip(machine_fields, distinct.T)))
+    swash, supply, floor, V_A, V_B = distinct.T[len(machine_fields):]
+    found = startability(machine, swash, supply, floor, machine.static_friction_torque, V_A, V_B)
     return found.fraction[np.ravel(inverse)].reshape(shape)
 
 
