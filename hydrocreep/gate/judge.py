@@ -604,20 +604,11 @@ def _refine_advice(judgements: list[DesignJudgement], candidates: list[tuple[Des
                                passing=verdict_passed(design, index))
 
     found = refined_on_engine([candidate(*asked) for asked in candidates])
-    values = {(id(design), index, position): value for (design, index, position, _), value in zip(candidates, found)}
+    revised: dict[int, dict[tuple[int, int], float | None]] = {}
+    for (design, index, position, _), value in zip(candidates, found):
+        revised.setdefault(id(design), {})[index, position] = value
     for design in judgements:
-        for index, suggestions in design.advised():
-            kept = []
-            for position, suggestion in enumerate(suggestions):
-                key = (id(design), index, position)
-                if key not in values:
-                    kept.append(suggestion)
-                elif (value := values[key]) is not None:
-                    # the change relative to the present value as the closed form's advice gave it
-                    present = suggestion.value / (1.0 + suggestion.relative_change)
-                    kept.append(dataclasses.replace(suggestion, value=value, relative_change=value / present - 1.0,
-                                                    confirmed=True))
-            design.advice[design.point_name(index)] = kept
+        design.revise_advice(revised.get(id(design), {}), confirmed=True)
 
 
 def _pistons_pass(candidates: list[tuple[DesignJudgement, int, int, _Point]], changed: list[_Point]) -> list[bool]:

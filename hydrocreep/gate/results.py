@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import functools
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
@@ -284,6 +284,27 @@ class DesignJudgement:
             list of Suggestion (SI), smallest relative change first
         """
         return list(self.advice.get(self.point_name(index), []))
+
+    def revise_advice(self, revised: Mapping[tuple[int, int], float | None], **changes: Any) -> None:
+        """Each suggestion named in ``revised`` by its (point index, position) moved to its value
+        (:meth:`~hydrocreep.studies.suggestions.Suggestion.moved_to`, with ``changes``), or dropped
+        where the value is None; the others as they are.
+
+        Parameters
+        ----------
+        revised
+            (point index, position among its suggestions) -> the new value (SI), or None
+        changes
+            other fields to set on a moved suggestion (``confirmed=True``)
+        """
+        for index, suggestions in self.advised():
+            kept = []
+            for position, suggestion in enumerate(suggestions):
+                if (index, position) not in revised:
+                    kept.append(suggestion)
+                elif (value := revised[index, position]) is not None:
+                    kept.append(suggestion.moved_to(value, **changes))
+            self.advice[self.point_name(index)] = kept
 
     def advised(self) -> list[tuple[int, Sequence[Any]]]:
         """Each advised point's index and suggestions, in the spec's order of the points.

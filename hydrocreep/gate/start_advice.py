@@ -123,18 +123,13 @@ def _by_parameter(asked: list[_Asked]) -> dict[str, list[_Asked]]:
 
 
 def _replace(judgements: list[DesignJudgement], moved: dict[tuple[int, int, int], float | None]) -> None:
-    """Each design's advice with the moved suggestions at their new values and the dropped left out."""
+    """Each design's advice with the moved suggestions at their new values and the dropped left
+    out (:meth:`~hydrocreep.gate.results.DesignJudgement.revise_advice`)."""
+    revised: dict[int, dict[tuple[int, int], float | None]] = defaultdict(dict)
+    for (owner, index, position), value in moved.items():   # owner: id() of the design
+        revised[owner][index, position] = value
     for design in judgements:
-        for index, suggestions in design.advised():
-            kept = []
-            for position, s in enumerate(suggestions):
-                key = (id(design), index, position)
-                if key not in moved:
-                    kept.append(s)
-                elif (value := moved[key]) is not None:
-                    present = s.value / (1.0 + s.relative_change)
-                    kept.append(dataclasses.replace(s, value=value, relative_change=value / present - 1.0))
-            design.advice[design.point_name(index)] = kept
+        design.revise_advice(revised.get(id(design), {}))
 
 
 def _changed(inputs: _Point, rows: NDArray[np.intp], parameter: str, values: FloatArray) -> _Point:

@@ -10,6 +10,7 @@ bit as objects made at once.
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from typing import Any, overload
@@ -44,6 +45,25 @@ class Suggestion:
     def kind(self) -> str:
         """``design`` (the machine or its oil) or ``operation`` (how it is run)."""
         return "operation" if BY_PATH[self.parameter].kind == "operation" else "design"
+
+    def moved_to(self, value: float, **changes: Any) -> Suggestion:
+        """The suggestion at another ``value`` [SI], its relative change from the same present
+        value (the one the closed form's advice was made from), with ``changes`` to its other fields.
+
+        Parameters
+        ----------
+        value
+            the new value, SI
+        changes
+            other fields to set (``confirmed=True``)
+
+        Returns
+        -------
+        suggestion : Suggestion
+            the suggestion moved, SI
+        """
+        present = self.value / (1.0 + self.relative_change)
+        return dataclasses.replace(self, value=value, relative_change=value / present - 1.0, **changes)
 
 
 @dataclass(frozen=True)
