@@ -6,6 +6,7 @@ from collections.abc import Iterator
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
+from numpy.typing import NDArray
 
 from hydrocreep.model.assessment import VERDICTS, Verdict
 from hydrocreep.report.boundaries import axis_label, axis_value_text, boundary_text, gate_boundary_text
@@ -127,7 +128,7 @@ def gate_rule_texts(sweep: Sweep, gate: SweepGate) -> list[str]:
     return texts
 
 
-def sweep_rows(sweep: Sweep) -> list[dict[str, Any]]:
+def sweep_rows(sweep: Sweep, gate: SweepGate | None = None) -> list[dict[str, Any]]:
     """One dict per grid point: ``value`` (and ``value2``) in SI, the verdict, judge's keys, and
     whether it passes judge's gate of a point (``passes_gate``, with the start-up's
     ``fraction_no_breakaway`` and the ``breakaway_margin`` it takes).
@@ -136,6 +137,8 @@ def sweep_rows(sweep: Sweep) -> list[dict[str, Any]]:
     ----------
     sweep
         Sweep, the sweep
+    gate
+        SweepGate, its grid against the gate (computed if not given)
 
     Returns
     -------
@@ -155,7 +158,7 @@ def sweep_rows(sweep: Sweep) -> list[dict[str, Any]]:
     from hydrocreep.gate.sweep_gate import sweep_gate
 
     engine = sweep.engine
-    passed = np.ravel(sweep_gate(sweep).passed)
+    passed = np.ravel((sweep_gate(sweep) if gate is None else gate).passed)
     fraction, breakaway = np.ravel(sweep.fraction_no_breakaway), np.ravel(sweep.breakaway_margin)
     rows = []
     for k, (value, value2) in enumerate(values):
@@ -191,7 +194,7 @@ def _engine_cells(sweep: Sweep, k: int, linear_verdict: str, linear_margin: Any)
                                      "nonlinear": speed}}
 
 
-def _header(sweep: Sweep) -> dict[str, Any]:
+def _header(sweep: Sweep, gate: SweepGate) -> dict[str, Any]:
     return {
         "design": sweep.spec.name,
         "point": sweep.point,
@@ -208,7 +211,7 @@ def _header(sweep: Sweep) -> dict[str, Any]:
             {"value": json_number(b.value), "passes": "above" if b.rising else "below",
              "min_margin": float(sweep.spec.gate.min_margin), "rule": b.rule or None,
              "text": gate_boundary_text(sweep.axes[0], b)}
-            for b in gate_boundaries(sweep)
+            for b in gate_boundaries(sweep, gate)
         ],
     }
 
@@ -254,7 +257,11 @@ def render_sweep_json(sweep: Sweep) -> str:
     text : str
         the JSON document, on one line, with a final newline
     """
-    return render_envelope("sweep", sweep_units(sweep), {**_header(sweep), "rows": sweep_rows(sweep)}, indent=False)
+    from hydrocreep.gate.sweep_gate import sweep_gate
+
+    gate = sweep_gate(sweep)   # once for the header's boundaries and the rows
+    return render_envelope("sweep", sweep_units(sweep), {**_header(sweep, gate), "rows": sweep_rows(sweep, gate)},
+                           indent=False)
 
 
 def sweep_csv_header(sweep: Sweep, units: str = "si") -> list[str]:
@@ -312,15 +319,18 @@ def iter_sweep_csv(sweep: Sweep, units: str = "si") -> Iterator[str]:
     """
     a = sweep.assessment
     size = int(np.prod(a.shape))
+    from hydrocreep.gate.sweep_gate import sweep_gate
+
     yield csv_line(sweep_csv_header(sweep, units))
+    passed = np.ravel(sweep_gate(sweep).passed)   # the whole grid's, once for every block
     for start in range(0, size, CSV_BLOCK_ROWS):
-        yield _csv_block(sweep, start, units)
+        yield _csv_block(sweep, start, passed, units)
 
 
 _VERDICT_NAMES = np.array([verdict.value for verdict in VERDICTS], dtype=object)
 
 
-def _csv_block(sweep: Sweep, start: int, units: str = "si") -> str:
+def _csv_block(sweep: Sweep, start: int, passed: NDArray[np.bool_], units: str = "si") -> str:
     """The CSV rows of the points ``start .. start + CSV_BLOCK_ROWS`` of ``sweep``."""
     a = sweep.assessment
     size = int(np.prod(a.shape))
@@ -340,7 +350,7 @@ def _csv_block(sweep: Sweep, start: int, units: str = "si") -> str:
             columns[names.index(name)] = np.ravel(found)[rows]
     quantities = decimal_columns([convert_column(column, unit, units)
                                   for column, unit in zip(columns, POINT_QUANTITIES.values())])
-    gate = _gate_block(sweep, rows)
+    gate = _gate_block(sweep, rows, passed)
     if engine is None:
         return "\n".join(map(",".join, zip(decimal_columns(values), verdicts, quantities, *gate))) + "\n"
     margins = decimal_columns([np.ravel(a.margin)[rows], np.ravel(engine.margin)[rows]])
@@ -353,12 +363,11 @@ def _csv_block(sweep: Sweep, start: int, units: str = "si") -> str:
                                          limited, boundaries, *gate))) + "\n"
 
 
-def _gate_block(sweep: Sweep, rows: slice) -> list[Any]:
-    """The gate's columns (:data:`_GATE_COLUMNS`) of the points ``rows``: ``True``/``False``, and decimals."""
-    from hydrocreep.gate.sweep_gate import sweep_gate
-
-    passed = [str(bool(x)) for x in np.ravel(sweep_gate(sweep).passed)[rows]]
-    return [passed, decimal_columns([np.ravel(sweep.fraction_no_breakaway)[rows], np.ravel(sweep.breakaway_margin)[rows]])]
+def _gate_block(sweep: Sweep, rows: slice, passed: NDArray[np.bool_]) -> list[Any]:
+    """The gate's columns (:data:`_GATE_COLUMNS`) of the points ``rows``: ``True``/``False`` (of the
+    grid's ``passed``), and decimals."""
+    return [[str(bool(x)) for x in passed[rows]],
+            decimal_columns([np.ravel(sweep.fraction_no_breakaway)[rows], np.ravel(sweep.breakaway_margin)[rows]])]
 
 
 def render_sweep_csv(sweep: Sweep, units: str = "si") -> str:
