@@ -244,7 +244,7 @@ def point_startability(assessment: CreepAssessment, transformer: Transformer,
     """
     P_B0 = np.asarray(assessment.breakaway_pressure_B, dtype=float)
     floor = back_pressure.cavitation_floor(conditions)
-    return (_at_load_pressure(assessment, transformer, conditions, floor),
+    return (at_rest_startability(assessment, transformer, conditions),
             _at_load_pressure(assessment, transformer, conditions, np.where(floor < P_B0, P_B0, np.nan)))
 
 
