@@ -583,7 +583,7 @@ def _point_findings(design: DesignJudgement, index: int, adoption: Any) -> list[
             continue
         rule = RULES[rule_id]
         others = [other for other in broken if other != rule_id]
-        also = f"; the point also breaks {', '.join(others)}" if others else ""
+        also = f"; as it stands, the point also breaks {', '.join(others)}" if others else ""
         waiver = adoption.waiver_of(design, index, rule_id) if adoption is not None else None
         accepted = adoption is not None and (waiver is not None or adoption.known_at(design, index))
         severity = adoption.severities.of(rule_id) if adoption is not None else "error"

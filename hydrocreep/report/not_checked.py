@@ -113,7 +113,7 @@ def not_checked_entries(report: JudgeReport) -> list[tuple[str, str]]:
     if simulated:
         found.append(("not-checked", (f"not judged with: the simulation: block of {len(simulated)} design(s) "
                       f"({_names(simulated)}), simulate's own friction and load; judge takes the paper's Coulomb "
-                      "friction (Eq. 4-5) and the spec's load:")))
+                      "friction (Eq. 4-5) and the load of its load: block")))
     waived = [f"{design} / {point} (" + "; ".join(f"{rule}, until {expires}" for rule, expires in rules) + ")"
               for design, point, rules in tally.waived]
     if waived:
