@@ -110,12 +110,31 @@ class Quantity:
     #: a short name and the symbol as typeset, for an axis or a column (default: name, symbol)
     short: str = ""
     glyph: str = ""
+    #: the spec's field: whether a spec must give it (else it may be left out, None), text added to
+    #: its description, whether it is a whole number (a count), and the field of its section it
+    #: is listed after in the schema and the messages (None: after the section's quantities
+    #: listed so far; the section's first quantity, first)
+    required: bool = False
+    note: str = ""
+    integer: bool = False
+    listed_after: str | None = None
 
     @property
     def description(self) -> str:
         """``J, rotor moment of inertia (Eq. 12)``: the spec schema's description."""
         where = f" ({self.equation})" if self.equation else ""
         return f"{self.symbol}, {self.name}{where}"
+
+    @property
+    def section(self) -> str:
+        """``transformer.loss_coefficients``: the spec section whose model holds the field (the
+        path's parent; ``operating_points`` for an operating point's quantity)."""
+        return self.path.rpartition(".")[0] or "operating_points"
+
+    @property
+    def key(self) -> str:
+        """``mechanical``: the field's name in its section (the path's last part)."""
+        return self.path.rpartition(".")[2]
 
     @property
     def label(self) -> str:
@@ -277,59 +296,60 @@ QUANTITIES: tuple[Quantity, ...] = (
     Quantity("transformer.pistons", "N", "number of pistons", "transformer", "piston_count", None, "", 1.0, _D,
              frozenset({"sweep"}), low=1.0, high=100.0, low_included=True, high_included=True,
              typical=(5.0, 13.0), typical_source=_DATASHEETS,
-             short="number of pistons", glyph="N"),
+             short="number of pistons", glyph="N", required=True, integer=True),
     Quantity("transformer.piston_diameter", "d", "piston diameter", "transformer", "piston_diameter", "length", "mm",
              _MM, _D, frozenset({"sweep", "tolerance"}), typical=(5e-3, 60e-3), typical_source=_DATASHEETS,
-             short="piston diameter", glyph="d"),
+             short="piston diameter", glyph="d", required=True),
     Quantity("transformer.pitch_radius", "R", "radius of the piston pitch circle", "transformer", "pitch_radius",
              "length", "mm", _MM, _D, frozenset({"sweep", "tolerance"}), equation="Eq. 1",
              typical=(10e-3, 150e-3), typical_source=_DATASHEETS,
-             short="pitch radius", glyph="R"),
+             short="pitch radius", glyph="R", required=True),
     Quantity("transformer.swash_inclination", "gamma", "inclination of the swash plate", "transformer",
              "swash_inclination", "angle", "deg", _DEG, _D, frozenset({"sweep", "tolerance"}), high=math.pi / 2,
              equation="Eq. 1", typical=(5 * _DEG, 21 * _DEG),
              typical_source="swash plates of axial-piston units tilt up to 15-21 deg (manufacturers' data sheets)",
-             short="swash-plate inclination", glyph="γ"),
+             short="swash-plate inclination", glyph="γ", required=True),
     Quantity("transformer.port_wrap_angles.A", "alpha_A", "wrap angle of supply port A", "transformer",
              "wrap_angle_A", "angle", "deg", _DEG, _D, frozenset({"sweep", "tolerance"}), high=math.pi, equation="Eq. 1",
-             short="wrap angle of port A", glyph="α_A"),
+             short="wrap angle of port A", glyph="α_A", required=True),
     Quantity("transformer.port_wrap_angles.B", "alpha_B", "wrap angle of load port B", "transformer",
              "wrap_angle_B", "angle", "deg", _DEG, _D, frozenset({"sweep", "tolerance"}), high=math.pi, equation="Eq. 1",
-             short="wrap angle of port B", glyph="α_B"),
+             short="wrap angle of port B", glyph="α_B", required=True),
     Quantity("transformer.port_wrap_angles.T", "alpha_T", "wrap angle of tank port T", "transformer",
              "wrap_angle_T", "angle", "deg", _DEG, _D, frozenset({"sweep", "tolerance"}), high=math.pi, equation="Eq. 1",
-             short="wrap angle of port T", glyph="α_T"),
+             short="wrap angle of port T", glyph="α_T", required=True),
     Quantity("transformer.rotor_inertia", "J", "rotor moment of inertia", "transformer", "rotor_inertia",
              "moment of inertia", "kg*m^2", 1.0, _D, _FIT, equation="Eq. 12", typical=(1e-4, 1.0),
              typical_source="rotary groups of " + _DATASHEETS,
-             short="rotor inertia", glyph="J"),
+             short="rotor inertia", glyph="J", required=True),
     Quantity("transformer.fluid_volume", "V0", "oil volume between transformer and load", "transformer",
              "fluid_volume", "volume", "L", 1e-3, _D, _FIT, equation="Eq. 10", typical=(0.05e-3, 50e-3),
              typical_source="a transformer's chambers and the line to a load of 0.1 to 10 m (hydraulic circuits)",
-             short="oil volume of port B", glyph="V₀"),
+             short="oil volume of port B", glyph="V₀", required=True),
     Quantity("transformer.static_friction_torque", "T_s", "static (breakaway) friction torque", "transformer",
              "static_friction_torque", "torque", "N*m", 1.0, _D, _FIT, equation="Eq. 14",
              typical=(0.1, 500.0), typical_source="breakaway torques of " + _DATASHEETS,
-             short="static friction torque", glyph="T_s"),
+             short="static friction torque", glyph="T_s", required=True),
     Quantity("transformer.coulomb_friction_torque", "T_c", "Coulomb friction torque", "transformer",
              "coulomb_friction_torque", "torque", "N*m", 1.0, _D, _FIT, low_included=True, equation="Eq. 4",
              typical=(0.0, 500.0), typical_source="at most the breakaway torque (Eq. 14)",
-             short="Coulomb friction torque", glyph="T_c"),
+             short="Coulomb friction torque", glyph="T_c",
+             note="omit to use Eq. 4 at the start state"),
     Quantity("transformer.loss_coefficients.viscous", "C_d", "viscous friction torque loss coefficient",
              "transformer", "viscous_loss", None, "", 1.0, _D, _FIT, low_included=True, equation="Eq. 5",
              typical=(1e3, 1e6), typical_source="Wilson-type coefficients of oil axial-piston units "
                                                "(Pourmovahed et al. 1992: about 2e4 to 3e5)",
-             short="viscous loss coefficient", glyph="C_d"),
+             short="viscous loss coefficient", glyph="C_d", required=True),
     Quantity("transformer.loss_coefficients.mechanical", "C_f", "mechanical friction torque loss coefficient",
              "transformer", "mechanical_loss", None, "", 1.0, _D, _FIT, low_included=True, high=1.0,
              equation="Eq. 4", typical=(0.0, 0.2),
              typical_source="Wilson-type coefficients of oil axial-piston units (Pourmovahed et al. 1992: 0.02 to 0.1)",
-             short="mechanical loss coefficient", glyph="C_f"),
+             short="mechanical loss coefficient", glyph="C_f", required=True),
     Quantity("transformer.loss_coefficients.leakage", "C_s", "laminar leakage coefficient", "transformer",
              "leakage_coefficient", None, "", 1.0, _D, _FIT, low_included=True, equation="Eq. 8",
              typical=(1e-10, 1e-7), typical_source="Wilson-type coefficients of oil axial-piston units "
                                                   "(Pourmovahed et al. 1992: about 1e-9 to 1e-8)",
-             short="leakage coefficient", glyph="C_s"),
+             short="leakage coefficient", glyph="C_s", required=True),
     Quantity("fluid.viscosity", "mu", "dynamic viscosity", "fluid", "viscosity", "dynamic viscosity", "mPa*s",
              1e-3, _F, _ALL, equation="Eq. 5, 8", typical=(2e-3, 0.5),
              typical_source="hydraulic oils of ISO VG 10 to 100 between their cold start and 90 degC (ISO 3448)",
@@ -337,33 +357,38 @@ QUANTITIES: tuple[Quantity, ...] = (
     Quantity("fluid.compressibility", "beta", "oil compressibility", "fluid", "compressibility", "compressibility",
              "1/GPa", 1e-9, _F, frozenset({"sweep", "tolerance"}), equation="Eq. 10", typical=(0.5e-9, 3.3e-9),
              typical_source="the reciprocal of the bulk modulus's range",
-             short="oil compressibility", glyph="β"),
+             short="oil compressibility", glyph="β", listed_after="bulk_modulus"),
     Quantity("fluid.bulk_modulus", "1/beta", "bulk modulus", "fluid", "compressibility", "pressure", "GPa", 1e9, _F,
              _ALL, equation="Eq. 10", inverse=True, typical=(0.3e9, 2.0e9),
              typical_source="mineral hydraulic oils: 1.4 to 1.8 GPa free of air, less with entrained air and "
                             "hoses (the effective bulk modulus of a circuit)",
-             short="oil bulk modulus", glyph="1/β"),
+             short="oil bulk modulus", glyph="1/β", listed_after="thermal_expansion"),
     Quantity("swash_angle", "delta", "swash-plate rotation (control angle)", "point", "swash_angle", "angle", "deg",
              _DEG, _O, _ALL, high=math.pi, equation="Eq. 1",
-             short="swash angle", glyph="δ"),
+             short="swash angle", glyph="δ",
+             required=True, listed_after="name"),
     Quantity("supply_pressure", "P_A", "supply pressure at port A", "point", "supply_pressure", "pressure", "MPa",
              1e6, _O, _ALL, equation="Eq. 12", typical=(0.5e6, 45e6),
              typical_source="axial-piston units are rated for nominal pressures up to 35-45 MPa "
                             "(manufacturers' data sheets)",
-             short="supply pressure", glyph="P_A"),
+             short="supply pressure", glyph="P_A", required=True),
     Quantity("load_flow", "Q_B", "flow taken by the load at port B", "point", "load_flow", "volume flow", "L/min",
              _L_PER_MIN, _O, _ALL, low_included=True, equation="Eq. 10",
-             short="load flow", glyph="Q_B"),
+             short="load flow", glyph="Q_B",
+             note="a constant-flow load (a throttle sets its own)"),
     Quantity("tank_pressure", "P_T", "back (charge) pressure at tank port T", "point", "tank_pressure", "pressure",
              "MPa", 1e6, _O, frozenset({"sweep"}), low_included=True, equation="Eq. 2-4, 8", typical=(0.0, 3e6),
              typical_source="open circuits return at 0.1-0.5 MPa; charged circuits and vendors' ratings use back "
                             "pressures up to 1.5-3 MPa (manufacturers' data sheets)",
-             short="tank pressure", glyph="P_T"),
+             short="tank pressure", glyph="P_T",
+             note="on the scale of the other pressures, on which the oil cavitates at 0; the engines work "
+                  "relative to it (docs/derivations.md section 24); 0 if not given"),
     Quantity(TEMPERATURE, "theta", "oil temperature", "fluid", "viscosity", "temperature", "degC", 1.0, _O,
              frozenset({"sweep", "tolerance"}), low=MIN_OIL_TEMPERATURE, high=MAX_OIL_TEMPERATURE,
              low_included=True, high_included=True, display_offset=273.15,
              typical=(MIN_OIL_TEMPERATURE, MAX_OIL_TEMPERATURE), typical_source=_OIL_TEMPERATURES,
-             short="oil temperature", glyph="T"),
+             short="oil temperature", glyph="T",
+             note="with a viscosity-temperature fluid", listed_after="load_flow"),
 )
 
 #: Each quantity by its dotted path; an operating point's fields also under
