@@ -18,13 +18,11 @@ on fields the solver has, as ``fluid.bulk_modulus`` acts on the compressibility:
   tolerances, advice and fit must refuse it;
 - ``dummy_back_pressure`` (P_x), an operating point's back pressure P_T in bar, sweep only.
 
-Beside the registry, the dummies need their spec fields: TransformerSpec and OperatingPointSpec
-declare each field by hand. The script makes that edit (subclasses with the fields, in place of
-the two before the spec models are built) after noting that the registry alone did not give them
-(:func:`test_the_registry_alone_gives_the_spec_field`, a strict xfail). An operating point's
-quantity also needs its place in DesignSpec.point_inputs, which names the point's fields one by
-one (:func:`test_a_point_s_dummy_reaches_the_solver_from_the_spec`, a strict xfail); the
-transformer's quantities reach the solver through the registry.
+The spec's section models take their quantities' fields from the registry
+(:mod:`hydrocreep.specfile.sections`; :func:`test_the_registry_alone_gives_the_spec_field`). An
+operating point's quantity also needs its place in DesignSpec.point_inputs, which names the
+point's fields one by one (:func:`test_a_point_s_dummy_reaches_the_solver_from_the_spec`, a strict
+xfail); the transformer's quantities reach the solver through the registry.
 
 Every reference number below is the dummies' own declaration or a conversion by hand
 (1 N*cm = 0.01 N*m, 1 bar = 1e5 Pa), never read back from the code under test.
@@ -36,7 +34,7 @@ import json
 import subprocess
 import sys
 from pathlib import Path
-from typing import Annotated, Any
+from typing import Any
 
 import pytest
 
@@ -98,8 +96,7 @@ SPECS = {"dummy": SPEC, "wide": SPEC.replace("300 N*cm", "600 N*cm"),
 
 def _declare_dummies() -> bool:
     """Execute the registry with the dummies appended and install it as
-    hydrocreep.model.parameters; then give TransformerSpec and OperatingPointSpec their fields.
-    Returns whether the registry alone gave the spec models a field (before the edit)."""
+    hydrocreep.model.parameters. Returns whether the registry alone gave the spec models a field."""
     import ast
     import importlib.util
 
@@ -122,22 +119,11 @@ def _declare_dummies() -> bool:
     hydrocreep.model.parameters = module
 
     from hydrocreep.specfile import point_spec, transformer_spec
-    from hydrocreep.specfile.fields import declared
 
-    alone = ("dummy_thing" in transformer_spec.TransformerSpec.model_fields
-             or BACK in point_spec.OperatingPointSpec.model_fields)
     assert "hydrocreep.specfile.models" not in sys.modules
-
-    class TransformerSpec(transformer_spec.TransformerSpec):  # the hand edit of transformer_spec.py
-        dummy_thing: Annotated[float, declared(PATH)] | None = None
-        dummy_number: Annotated[float, declared(NUMBER)] | None = None
-
-    class OperatingPointSpec(point_spec.OperatingPointSpec):  # the hand edit of point_spec.py
-        dummy_back_pressure: Annotated[float, declared(BACK)] | None = None
-
-    transformer_spec.TransformerSpec = TransformerSpec
-    point_spec.OperatingPointSpec = OperatingPointSpec
-    return alone
+    return ("dummy_thing" in transformer_spec.TransformerSpec.model_fields
+            and "dummy_number" in transformer_spec.TransformerSpec.model_fields
+            and BACK in point_spec.OperatingPointSpec.model_fields)
 
 
 def _refusal(call: Any) -> str:
@@ -329,12 +315,6 @@ def _line(text: str, needle: str) -> int:
     return next(k for k, row in enumerate(text.splitlines(), 1) if needle in row)
 
 
-@pytest.mark.xfail(strict=True, reason="the spec's section models declare each field by hand "
-                   "(hydrocreep/specfile/transformer_spec.py, point_spec.py, fluid_spec.py): a new quantity also "
-                   "needs its line there, `dummy_thing: Annotated[float, declared('transformer.dummy_thing')] | "
-                   "None = None` (whether it is required, its default and its note are the spec's, not the "
-                   "registry's); without it a transformer quantity makes every spec fail to load with an "
-                   "AttributeError in DesignSpec.transformer_design")
 def test_the_registry_alone_gives_the_spec_field(seen: dict[str, Any]) -> None:
     assert seen["spec_field_from_registry_alone"]
 

@@ -2,17 +2,17 @@
 line, :mod:`hydrocreep.model.viscosity`) and its elasticity."""
 
 import functools
-from typing import Annotated, Any
+from typing import TYPE_CHECKING, Annotated, Any
 
 from pydantic import Field, StrictStr, model_validator
 
-from hydrocreep.specfile.fields import declared, number, quantity
-from hydrocreep.specfile.spec_model import SpecModel
+from hydrocreep.specfile.fields import number, quantity
+from hydrocreep.specfile.sections import QuantitySection
 
 __all__ = ["FluidSpec"]
 
 
-class FluidSpec(SpecModel):
+class FluidSpec(QuantitySection):
     """The oil: its viscosity, and either its bulk modulus or its compressibility.
 
     The viscosity is one dynamic ``viscosity``, or follows the oil's temperature: two
@@ -23,7 +23,11 @@ class FluidSpec(SpecModel):
     is given (then it is the density at ``density_temperature``, 15 degC unless said).
     """
 
-    viscosity: Annotated[float, declared("fluid.viscosity")] | None = None
+    section = "fluid"
+    if TYPE_CHECKING:  # the registry's fields, as a type checker reads them
+        viscosity: float | None = None
+        bulk_modulus: float | None = None
+        compressibility: float | None = None
     kinematic_viscosity: dict[StrictStr, StrictStr] | None = Field(
         None, description="two datasheet points, {temperature: kinematic viscosity}, such as "
                           "{40 degC: 46 mm^2/s, 100 degC: 6.8 mm^2/s}")
@@ -35,8 +39,6 @@ class FluidSpec(SpecModel):
                                   minimum=None)] | None = None
     thermal_expansion: Annotated[float, quantity("thermal expansion", "alpha, volumetric thermal expansion coefficient",
                                 exclusive_minimum=False)] | None = None
-    bulk_modulus: Annotated[float, declared("fluid.bulk_modulus")] | None = None
-    compressibility: Annotated[float, declared("fluid.compressibility")] | None = None
 
     @model_validator(mode="after")
     def _exactly_one_elasticity(self) -> "FluidSpec":

@@ -1,11 +1,12 @@
 """The spec's ``operating_points:``: each start-up case, with the changes of its load flow during
 ``hydrocreep simulate``."""
 
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated
 
 from pydantic import Field, StrictStr, model_validator
 
-from hydrocreep.specfile.fields import declared, quantity
+from hydrocreep.specfile.fields import quantity
+from hydrocreep.specfile.sections import QuantitySection
 from hydrocreep.specfile.spec_model import SpecModel
 
 __all__ = ["LoadStepSpec", "OperatingPointSpec"]
@@ -20,17 +21,17 @@ class LoadStepSpec(SpecModel):
                    "over it; 0 for a step", exclusive_minimum=False)] = 0.0
 
 
-class OperatingPointSpec(SpecModel):
+class OperatingPointSpec(QuantitySection):
     """One start-up case: the swash angle and the steps of supply pressure and load flow."""
 
+    section = "operating_points"
     name: Annotated[StrictStr, Field(min_length=1, description="name shown in reports")]
-    swash_angle: Annotated[float, declared("swash_angle")]
-    supply_pressure: Annotated[float, declared("supply_pressure")]
-    load_flow: Annotated[float, declared("load_flow", "a constant-flow load (a throttle sets its own)")] | None = None
-    temperature: Annotated[float, declared("temperature", "with a viscosity-temperature fluid")] | None = None
-    tank_pressure: Annotated[float, declared(
-        "tank_pressure", "on the scale of the other pressures, on which the oil cavitates at 0; the engines work "
-        "relative to it (docs/derivations.md section 24); 0 if not given")] | None = None
+    if TYPE_CHECKING:  # the registry's fields, as a type checker reads them
+        swash_angle: float
+        supply_pressure: float
+        load_flow: float | None = None
+        temperature: float | None = None
+        tank_pressure: float | None = None
     load_steps: list[LoadStepSpec] = Field(default_factory=list, description="changes of the load flow during "
                                            "hydrocreep simulate (the exact engine); a ramp ends before the next "
                                            "change starts")

@@ -1,13 +1,11 @@
 """The spec's ``transformer:`` section: the machine's geometry, inertia, oil volume, friction and
-losses (each field's units and bounds from :mod:`hydrocreep.model.parameters`)."""
+losses (each field, its units and bounds from :mod:`hydrocreep.model.parameters`, through
+:mod:`hydrocreep.specfile.sections`)."""
 
-from typing import Annotated
-
-from pydantic import Field, StrictInt
+from typing import TYPE_CHECKING
 
 from hydrocreep.model.parameters import BY_PATH
-from hydrocreep.specfile.fields import declared
-from hydrocreep.specfile.spec_model import SpecModel
+from hydrocreep.specfile.sections import QuantitySection
 
 __all__ = ["MAX_PISTONS", "LossCoefficients", "PortWrapAngles", "TransformerSpec"]
 
@@ -17,33 +15,38 @@ __all__ = ["MAX_PISTONS", "LossCoefficients", "PortWrapAngles", "TransformerSpec
 MAX_PISTONS = int(BY_PATH["transformer.pistons"].high)
 
 
-class PortWrapAngles(SpecModel):
+class PortWrapAngles(QuantitySection):
     """Effective wrap angles of the valve-plate ports, alpha_A, alpha_B, alpha_T (Eq. 1)."""
 
-    A: Annotated[float, declared("transformer.port_wrap_angles.A")]
-    B: Annotated[float, declared("transformer.port_wrap_angles.B")]
-    T: Annotated[float, declared("transformer.port_wrap_angles.T")]
+    section = "transformer.port_wrap_angles"
+    if TYPE_CHECKING:  # the registry's fields, as a type checker reads them
+        A: float
+        B: float
+        T: float
 
 
-class LossCoefficients(SpecModel):
+class LossCoefficients(QuantitySection):
     """Loss coefficients of the friction and leakage models (Eq. 4, 5, 8), dimensionless."""
 
-    viscous: Annotated[float, declared("transformer.loss_coefficients.viscous")]
-    mechanical: Annotated[float, declared("transformer.loss_coefficients.mechanical")]
-    leakage: Annotated[float, declared("transformer.loss_coefficients.leakage")]
+    section = "transformer.loss_coefficients"
+    if TYPE_CHECKING:  # the registry's fields, as a type checker reads them
+        viscous: float
+        mechanical: float
+        leakage: float
 
 
-class TransformerSpec(SpecModel):
+class TransformerSpec(QuantitySection):
     """The machine: geometry, inertia, oil volume, friction and losses."""
 
-    pistons: Annotated[StrictInt, Field(ge=1, le=MAX_PISTONS, description="N, number of pistons")]
-    piston_diameter: Annotated[float, declared("transformer.piston_diameter")]
-    pitch_radius: Annotated[float, declared("transformer.pitch_radius")]
-    swash_inclination: Annotated[float, declared("transformer.swash_inclination")]
-    port_wrap_angles: PortWrapAngles
-    rotor_inertia: Annotated[float, declared("transformer.rotor_inertia")]
-    fluid_volume: Annotated[float, declared("transformer.fluid_volume")]
-    static_friction_torque: Annotated[float, declared("transformer.static_friction_torque")]
-    coulomb_friction_torque: Annotated[float, declared(
-        "transformer.coulomb_friction_torque", "omit to use Eq. 4 at the start state")] | None = None
-    loss_coefficients: LossCoefficients
+    section = "transformer"
+    if TYPE_CHECKING:  # the registry's fields, as a type checker reads them
+        pistons: int
+        piston_diameter: float
+        pitch_radius: float
+        swash_inclination: float
+        port_wrap_angles: PortWrapAngles
+        rotor_inertia: float
+        fluid_volume: float
+        static_friction_torque: float
+        coulomb_friction_torque: float | None = None
+        loss_coefficients: LossCoefficients
