@@ -18,11 +18,10 @@ on fields the solver has, as ``fluid.bulk_modulus`` acts on the compressibility:
   tolerances, advice and fit must refuse it;
 - ``dummy_back_pressure`` (P_x), an operating point's back pressure P_T in bar, sweep only.
 
-The spec's section models take their quantities' fields from the registry
-(:mod:`hydrocreep.specfile.sections`; :func:`test_the_registry_alone_gives_the_spec_field`). An
-operating point's quantity also needs its place in DesignSpec.point_inputs, which names the
-point's fields one by one (:func:`test_a_point_s_dummy_reaches_the_solver_from_the_spec`, a strict
-xfail); the transformer's quantities reach the solver through the registry.
+Nothing beside the registry is edited: the spec's section models take their quantities' fields
+from it (:mod:`hydrocreep.specfile.sections`; :func:`test_the_registry_alone_gives_the_spec_field`),
+and DesignSpec builds the solver's inputs from its quantities of each target, an operating
+point's as the transformer's (:func:`test_a_point_s_dummy_reaches_the_solver_from_the_spec`).
 
 Every reference number below is the dummies' own declaration or a conversion by hand
 (1 N*cm = 0.01 N*m, 1 bar = 1e5 Pa), never read back from the code under test.
@@ -352,11 +351,6 @@ def test_the_spec_takes_the_dummy_to_the_solver_and_refuses_it_outside_its_inter
     assert spec["back_read"] == pytest.approx(2e5, rel=1e-15)   # 2 bar, as the point's field reads it
 
 
-@pytest.mark.xfail(strict=True, reason="DesignSpec.point_inputs and DesignSpec.operating_conditions "
-                   "(hydrocreep/specfile/models.py) build OperatingConditions from the point's fields by name "
-                   "(swash_angle, supply_pressure, load_flow, tank_pressure), and fluid_properties builds Fluid "
-                   "likewise: a new operating-point or fluid quantity needs its place there by hand, else the spec "
-                   "reads it and the solver never sees it")
 def test_a_point_s_dummy_reaches_the_solver_from_the_spec(seen: dict[str, Any]) -> None:
     """The point gives P_T only through the dummy, 2 bar: the solver's tank pressure must be 2e5 Pa."""
     assert _seen_by(seen, "spec")["back"] == [pytest.approx(2e5, rel=1e-15)] * 2

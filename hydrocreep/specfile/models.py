@@ -12,6 +12,7 @@ values (wrap angles against the circle, swash angle against port T) are in
 :func:`hydrocreep.specfile.loader.cross_check`.
 """
 
+import dataclasses
 import datetime
 import math
 import re
@@ -32,7 +33,7 @@ from pydantic import (
 
 from hydrocreep.errors import InputError
 from hydrocreep.model.design import Fluid, OperatingConditions, Transformer
-from hydrocreep.model.parameters import BY_PATH, QUANTITIES
+from hydrocreep.model.parameters import BY_PATH, QUANTITIES, TEMPERATURE, Quantity
 from hydrocreep.specfile.fields import declared_bounds, fraction, number, quantity_range
 from hydrocreep.specfile.fluid_spec import FluidSpec
 from hydrocreep.specfile.load_spec import DeclaredLoadSpec, SimulationSpec, SupplySpec
@@ -44,6 +45,14 @@ from hydrocreep.specfile.transformer_spec import TransformerSpec
 #: Each transformer quantity and the parts of its dotted path in a spec
 #: (:mod:`hydrocreep.model.parameters`, target ``transformer``), split once.
 _TRANSFORMER_PATHS = tuple((q, tuple(q.path.split("."))) for q in QUANTITIES if q.target == "transformer")
+#: The quantities the solver's oil and operating points take (targets ``fluid`` and ``point``), in
+#: the registry's order, each with its dotted path split once.
+_INPUT_PATHS = {target: tuple((q, tuple(q.path.split("."))) for q in QUANTITIES if q.target == target)
+                for target in ("fluid", "point")}
+#: The defaults of the fields of the solver's oil and operating point (the tank pressure's 0):
+#: what a point that gives none of a field's quantities has (NaN for a field without one).
+_DEFAULTS = {target: {f.name: f.default for f in dataclasses.fields(cls) if f.default is not dataclasses.MISSING}
+             for target, cls in (("fluid", Fluid), ("point", OperatingConditions))}
 
 __all__ = [
     "DesignSpec",
@@ -374,10 +383,7 @@ class DesignSpec(SpecModel):
         conditions : OperatingConditions
             the point (SI)
         """
-        point = self.operating_points[index]
-        return (self.transformer_design(), self.fluid_properties(index),
-                OperatingConditions(point.swash_angle, point.supply_pressure, self.load_flow(index),
-                                    point.tank_pressure or 0.0))
+        return self.transformer_design(), self.fluid_properties(index), self._conditions(index)
 
     def fluid_properties(self, index: int | None = None) -> Fluid:
         """The oil in SI: at every operating point's temperature (one viscosity per point) or,
@@ -393,13 +399,58 @@ class DesignSpec(SpecModel):
         fluid : Fluid
             the oil (SI): one viscosity a point, or the point's
         """
-        if not self.fluid.temperature_dependent:
-            assert self.fluid.viscosity is not None  # a fluid without temperatures gives it (validated)
-            return Fluid(viscosity=self.fluid.viscosity, compressibility=self.fluid.beta)
-        if index is not None:  # one point's: without the temperatures of all the others
-            return Fluid(viscosity=float(self.fluid.viscosity_at(self.operating_points[index].temperature)),
-                         compressibility=self.fluid.beta)
-        return Fluid(viscosity=self.fluid.viscosity_at(self.temperatures()), compressibility=self.fluid.beta)
+        return Fluid(**self._input_fields("fluid", index))
+
+    def _conditions(self, index: int | None) -> OperatingConditions:
+        """The solver's operating point ``index`` (every point's, as arrays, for None) from the
+        registry's quantities of target ``point``; the load flow a throttle's where the load is
+        one (:meth:`load_flow`); a field no quantity gives takes the solver's default (the tank
+        pressure P_T of Eq. 2-4, 8: 0.0, the number, where no point gives one)."""
+        fields = self._input_fields("point", index)
+        fields["load_flow"] = self.load_flows() if index is None else self.load_flow(index)
+        return OperatingConditions(**fields)
+
+    def _input_fields(self, target: str, index: int | None) -> dict[str, Any]:
+        """The fields of the solver's input ``target`` (``fluid``, ``point``) from the quantities
+        of that target (:mod:`hydrocreep.model.parameters`), at point ``index`` (None: every
+        point's, as arrays), each stored as its solver field holds it
+        (:meth:`~hydrocreep.model.parameters.Quantity.stored`; the oil temperature as the oil's
+        viscosity there, with a viscosity-temperature oil alone). Where two quantities give one
+        field, each point takes the one it gives: the one it leaves out does not take the
+        other's value away; a field none gives is left out."""
+        fields: dict[str, Any] = {}
+        for q, parts in _INPUT_PATHS[target]:
+            if q.path == TEMPERATURE and not self.fluid.temperature_dependent:
+                continue  # an oil of one viscosity: the temperature does not change it
+            values, given = self._spec_values(q, parts, index)
+            if given is None:
+                continue
+            stored = self.fluid.viscosity_at(values) if q.path == TEMPERATURE else q.stored(values)
+            if np.ndim(stored) == 0:
+                stored = float(stored)  # one value, a float as the spec gives it
+            elif given is not True:  # some points leave it out: theirs stays the other quantity's, or the default
+                stored = np.where(given, stored, fields.get(q.field, _DEFAULTS[target].get(q.field, math.nan)))
+            fields[q.field] = stored
+        return fields
+
+    def _spec_values(self, q: Quantity, parts: tuple[str, ...], index: int | None) -> tuple[Any, Any]:
+        """Quantity ``q``'s value(s) as the spec gives them (SI), and where: ``(value, True)``;
+        an operating point's at every point for ``index`` None, ``(array, mask)`` where some
+        points leave it out (theirs NaN) or ``(array, True)``; ``(None, None)`` where none gives it."""
+        if q.section != "operating_points":
+            holder: Any = self
+            for part in parts:
+                holder = getattr(holder, part)
+            return (None, None) if holder is None else (holder, True)
+        if index is not None:
+            value = getattr(self.operating_points[index], q.key)
+            return (None, None) if value is None else (value, True)
+        given = [getattr(point, q.key) for point in self.operating_points]
+        mask = np.array([value is not None for value in given])
+        if not mask.any():
+            return None, None
+        values = np.array([math.nan if value is None else value for value in given], dtype=float)
+        return values, True if mask.all() else mask
 
     def throttle_points(self) -> list[Any]:
         """With a throttle load, each point's :class:`~hydrocreep.model.loads.ThrottlePoint`; else [].
@@ -454,34 +505,14 @@ class DesignSpec(SpecModel):
 
     def operating_conditions(self) -> OperatingConditions:
         """All operating points as arrays, in the order of the spec (a throttle at its operating
-        flow, as a constant demand).
+        flow, as a constant demand), from the registry's quantities of target ``point``.
 
         Returns
         -------
         conditions : OperatingConditions
             every point (SI), arrays of shape (points,)
         """
-        points = self.operating_points
-        return OperatingConditions(
-            swash_angle=np.array([p.swash_angle for p in points]),
-            supply_pressure=np.array([p.supply_pressure for p in points]),
-            load_flow=self.load_flows(),
-            tank_pressure=self.tank_pressures(),
-        )
-
-    def tank_pressures(self) -> np.ndarray | float:
-        """Each point's tank pressure P_T [Pa] (0 where not given); the number 0.0 where no point
-        gives one, so that a spec without back pressure gives the solver the inputs it always did.
-
-        Returns
-        -------
-        P_T : np.ndarray | float
-            each point's tank pressure, [Pa], shape (points,); or 0.0
-        """
-        given = [p.tank_pressure for p in self.operating_points]
-        if all(value is None for value in given):
-            return 0.0
-        return np.array([value or 0.0 for value in given], dtype=float)
+        return self._conditions(None)
 
     def judge_inputs(self) -> tuple[Transformer, Fluid, OperatingConditions]:
         """What the closed form judges, per point: the design and its points, with a throttle
