@@ -8,11 +8,12 @@ a loss coefficient C_f < 1, a swash angle short of the port-T limit), its kind (
 ``operation``, ``fluid``), the roles it can take (``sweep``, ``tolerance``, ``advice``,
 ``fit``) and a typical physical range with its source, which advice stays inside.
 
-The spec models' bounds, the sweep, tolerance, advice and fit tables, and the one validity
-check (:mod:`hydrocreep.model.validity`) derive from this table: adding a field is one entry here
-plus its physics, its line in the spec's section model (``declared(path)``) and, for an operating
-point's or the oil's quantity, its place in ``DesignSpec.point_inputs`` or ``fluid_properties``
-(docs/quantities.md).
+The spec's fields (their section models' fields, :mod:`hydrocreep.specfile.sections`: whether a
+spec must give one, the note its description adds, a count's whole number, its place among its
+section's fields), the conversion of a spec to the solver's inputs
+(:class:`~hydrocreep.specfile.models.DesignSpec`), the sweep, tolerance, advice and fit tables,
+and the one validity check (:mod:`hydrocreep.model.validity`) derive from this table: adding a
+field is one entry here plus its physics, the solver field it feeds (docs/quantities.md).
 
 Intervals that depend on another field (the swash angle's limit pi - alpha_T/2 of Eq. 1, the
 wrap angles' sum) are joint constraints, checked by :mod:`hydrocreep.model.validity` on the values
