@@ -38,7 +38,7 @@ def test_each_mutant_changes_its_check_once(mutant) -> None:  # type: ignore[no-
 def test_every_file_of_the_checks_has_mutants() -> None:
     """validity.py and the spec layer's modules that hold checks (bounds, fields, tolerances)."""
     mutated = {m.path for m in MUTANTS}
-    for path in ("hydrocreep/model/validity.py", "hydrocreep/specfile/models.py", "hydrocreep/specfile/transformer_spec.py",
+    for path in ("hydrocreep/model/validity.py", "hydrocreep/specfile/models.py", "hydrocreep/specfile/sections.py",
                  "hydrocreep/specfile/fluid_spec.py", "hydrocreep/specfile/load_spec.py", "hydrocreep/specfile/fields.py",
                  "hydrocreep/specfile/tolerances.py"):
         assert path in mutated, path

@@ -56,7 +56,7 @@ class Mutant:
 V = "hydrocreep/model/validity.py"
 P = "hydrocreep/model/parameters.py"
 M = "hydrocreep/specfile/models.py"
-MT = "hydrocreep/specfile/transformer_spec.py"
+MS = "hydrocreep/specfile/sections.py"
 MF = "hydrocreep/specfile/fluid_spec.py"
 ML = "hydrocreep/specfile/load_spec.py"
 F = "hydrocreep/specfile/fields.py"
@@ -126,10 +126,9 @@ MUTANTS: tuple[Mutant, ...] = (
            "a range that runs backwards is taken", SPEC_TESTS),
     Mutant("S8", F, "if not 1 <= len(items) <= 2:", "if not 1 <= len(items) <= 3:",
            "a range of three values is taken", SPEC_TESTS),
-    Mutant("S9", MT, "pistons: Annotated[StrictInt, Field(ge=1, le=MAX_PISTONS,",
-           "pistons: Annotated[StrictInt, Field(ge=0, le=MAX_PISTONS,", "a machine of no pistons is taken", SPEC_TESTS),
-    Mutant("S10", MT, "pistons: Annotated[StrictInt, Field(ge=1, le=MAX_PISTONS,",
-           "pistons: Annotated[float, Field(ge=1, le=MAX_PISTONS,",
+    Mutant("S9", MS, "Field(ge=low if q.low_included else None,",
+           "Field(ge=low - 1 if q.low_included else None,", "a machine of no pistons is taken", SPEC_TESTS),
+    Mutant("S10", MS, "kind = Annotated[StrictInt, Field(", "kind = Annotated[float, Field(",
            "a fractional piston count is taken by the spec", SPEC_TESTS),
     Mutant("S11", MF, "if (self.bulk_modulus is None) == (self.compressibility is None):",
            "if self.bulk_modulus is None and self.compressibility is None:",
