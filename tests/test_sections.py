@@ -1,7 +1,9 @@
 """The spec's section models take their quantities' fields from the registry
 (hydrocreep/specfile/sections.py): each quantity's field is in its section's model, required or
 left out as its entry says, and the types a type checker reads (each model's ``if
-TYPE_CHECKING:`` block) are those fields' own."""
+TYPE_CHECKING:`` block) are those fields' own. A quantity added to the registry needs no line in
+that block (the code that takes it to the solver reads it by path); one written there must be
+the registry's, with its type."""
 
 from __future__ import annotations
 
@@ -40,7 +42,7 @@ def test_each_quantity_is_a_field_of_its_section_s_model(q: Quantity) -> None:
 
 @pytest.mark.parametrize("model", MODELS, ids=lambda m: m.__name__)
 def test_the_types_a_type_checker_reads_are_the_registry_s_fields(model: type[QuantitySection]) -> None:
-    """Every registry field of the model, and nothing else, with the type the registry gives it."""
+    """Registry fields of the model alone, each with the type the registry gives it."""
     expected: dict[str, str] = {}
     for q in QUANTITIES:
         if q.section == model.section:
@@ -50,7 +52,8 @@ def test_the_types_a_type_checker_reads_are_the_registry_s_fields(model: type[Qu
             name = q.section[len(model.section) + 1:]
             (nested,) = [m for m in MODELS if m.section == q.section]
             expected[name] = nested.__name__
-    assert _checked_types(model) == expected
+    checked = _checked_types(model)
+    assert checked and {name: expected.get(name) for name in checked} == checked
 
 
 def test_a_count_is_a_strict_whole_number_within_its_interval() -> None:
