@@ -6,6 +6,7 @@ from __future__ import annotations
 import dataclasses
 import json
 
+import numpy as np
 import pytest
 from typer.testing import CliRunner
 
@@ -134,3 +135,32 @@ def test_advice_is_confirmed_at_the_nonlinear_fidelity() -> None:
         run = run_simulation(raised, fluid, OperatingConditions(conditions.swash_angle, conditions.supply_pressure,
                                                                 conditions.load_flow), duration=2.0)
         assert (run.summary.verdict == "stable") == entry["confirmed"], entry["parameter"]
+
+
+@pytest.mark.parametrize("cavitation", ["cavity", "clamp"])
+def test_the_verdict_codes_of_many_draws_are_the_verdicts_one_a_point(cavitation: str) -> None:
+    """nonlinear_verdict_codes (a study's draws: arrays, no object a draw) gives each point the
+    verdict nonlinear_verdicts gives it, on 600 random variants of the prototype drawn wide enough
+    to hold every verdict the closed form gives here (no-breakaway at a high T_s, stable, creeps)
+    and the points whose closed form is the engine's (docs/derivations.md section 20)."""
+    from conftest import low_flow_point, prototype_fluid, prototype_transformer
+    from hydrocreep.engines.fidelity import nonlinear_verdict_codes, nonlinear_verdicts
+    from hydrocreep.model.assessment import VERDICTS, assess_points
+    from hydrocreep.model.linear_range import closed_form_is_exact
+
+    rng = np.random.default_rng(31)
+    n = 600
+    transformer = prototype_transformer(static_friction_torque=rng.uniform(5.0, 80.0, n),
+                                        leakage_coefficient=4.26e-9 * np.exp(rng.uniform(-3.0, 3.0, n)),
+                                        viscous_loss=2.35e4 * np.exp(rng.uniform(-2.0, 2.0, n)),
+                                        rotor_inertia=0.01 * np.exp(rng.uniform(-2.0, 2.0, n)))
+    fluid, conditions = prototype_fluid(), low_flow_point(load_flow=rng.uniform(5.0, 60.0, n) / 60000.0)
+    assessment = assess_points(transformer, fluid, conditions)
+    linear = list(assessment.verdicts())
+    expected = [VERDICTS.index(v) for v in nonlinear_verdicts(transformer, fluid, conditions, linear, cavitation)]
+    found = nonlinear_verdict_codes(transformer, fluid, conditions, assessment, cavitation)
+    assert found.tolist() == expected
+    kinds = {VERDICTS[code] for code in expected}
+    assert {"stable", "creeps", "no-breakaway"} <= kinds, kinds
+    exact = closed_form_is_exact(transformer, fluid, conditions, assessment, np.zeros(n, dtype=bool))
+    assert 0 < np.count_nonzero(exact) < n   # both paths of the engine's verdict are taken

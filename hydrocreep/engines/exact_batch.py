@@ -91,8 +91,9 @@ def cavitation_codes(models: Sequence[str] | str, count: int) -> IntArray:
     codes : IntArray
         each point's code, shape (count,)
     """
-    listed = [models] * count if isinstance(models, str) else list(models)
-    return np.array([_CODES[Cavitation(m)] for m in listed], dtype=np.intp)
+    if isinstance(models, str):
+        return np.full(count, _CODES[Cavitation(models)], dtype=np.intp)
+    return np.array([_CODES[Cavitation(m)] for m in models], dtype=np.intp)
 
 
 @dataclass(frozen=True)

@@ -36,7 +36,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from hydrocreep.model import back_pressure, dynamics
-from hydrocreep.model.assessment import STARTING, Verdict, assess_points
+from hydrocreep.model.assessment import STARTING, VERDICTS, CreepAssessment, Verdict, assess_points
 from hydrocreep.model.design import Fluid, OperatingConditions, Transformer, point_of, rows_of
 from hydrocreep.model.modes import FIDELITIES, Cavitation, Fidelity, LoadModel
 
@@ -66,6 +66,7 @@ __all__ = [
     "nonlinear_judgements_staged",
     "nonlinear_passes",
     "nonlinear_passes_all",
+    "nonlinear_verdict_codes",
     "nonlinear_verdicts",
     "piston_judgement",
     "piston_judgements",
@@ -526,6 +527,65 @@ def nonlinear_verdicts(
     return [j.verdict for j in nonlinear_judgements(transformer, fluid, conditions, linear, cavitation, False)]
 
 
+#: The codes of the verdicts that have a start-up to simulate (:data:`STARTING`, in :data:`VERDICTS` order).
+_STARTING_CODES = np.array([VERDICTS.index(verdict) for verdict in STARTING], dtype=np.intp)
+
+
+def nonlinear_verdict_codes(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
+                            assessment: CreepAssessment, cavitation: Cavitation | str = Cavitation.CAVITY,
+                            ) -> np.ndarray:
+    """:func:`nonlinear_verdicts` of many points as an array of verdict codes (the index of each
+    verdict in :data:`~hydrocreep.model.assessment.VERDICTS`), with no object a point: the same
+    verdicts, at the cost of the engine's start-ups alone (a study's million draws). The closed
+    form's ``assessment`` of the same inputs gives each point's closed-form verdict and margin.
+
+    Parameters
+    ----------
+    transformer
+        Transformer, the machines (SI; fields scalars or arrays of one length)
+    fluid
+        Fluid, the oil (SI)
+    conditions
+        OperatingConditions, the operating points (SI)
+    assessment
+        CreepAssessment, the closed form at those points (Sec. IV)
+    cavitation
+        the cavitation model of every point
+
+    Returns
+    -------
+    codes : np.ndarray
+        each point's verdict code on the exact engine, shape (points,)
+    """
+    from hydrocreep.engines.exact_batch import SlideSystems, cavitation_codes, start_up_stops
+
+    out = np.ravel(assessment.verdict_code).astype(np.intp)
+    count = out.size
+    with np.errstate(all="ignore"):   # the points with no start-up may not be finite
+        systems = SlideSystems.from_design(transformer, fluid, conditions, count)
+        rows = _start_up_rows(out, systems.natural_frequency)
+    if rows.size == 0:
+        return out
+    codes = cavitation_codes(cavitation, count)
+    exact, margins = _closed_form_margins(transformer, fluid, conditions, codes, assessment)
+    stable, creeps = VERDICTS.index(Verdict.STABLE), VERDICTS.index(Verdict.CREEPS)
+    closed = rows[exact[rows]]
+    out[closed] = np.where(margins[closed] >= 1.0, stable, creeps)
+    rows = rows[~exact[rows]]
+    simulated = systems.take(rows)
+    stopped = start_up_stops(simulated, start_up_horizon(simulated.natural_frequency), codes[rows])
+    out[rows] = np.where(stopped, creeps, stable)
+    return out
+
+
+def _start_up_rows(linear: np.ndarray, natural_frequency: np.ndarray) -> np.ndarray:
+    """The points with a start-up to simulate: a closed-form verdict code (``linear``) that
+    starts, and a finite positive natural frequency (Eq. 15)."""
+    with np.errstate(invalid="ignore"):
+        simulated = np.isin(linear, _STARTING_CODES) & (natural_frequency > 0) & np.isfinite(natural_frequency)
+    return np.nonzero(simulated)[0].astype(np.intp)
+
+
 def nonlinear_judgements(
     transformer: Transformer, fluid: Fluid, conditions: OperatingConditions, linear: Sequence[Verdict],
     cavitation: Cavitation | list[Cavitation] = Cavitation.CAVITY, with_margin: bool = True, gates: list[float] | None = None,
@@ -614,8 +674,7 @@ def nonlinear_judgements_staged(
     with np.errstate(all="ignore"):   # the points with no start-up may not be finite
         systems = SlideSystems.from_design(transformer, fluid, conditions, count)
         wn = systems.natural_frequency
-    rows = np.array([k for k, verdict in enumerate(linear)
-                     if verdict in STARTING and wn[k] > 0 and math.isfinite(wn[k])], dtype=np.intp)
+    rows = _start_up_rows(np.array([VERDICTS.index(verdict) for verdict in linear], dtype=np.intp), wn)
     if rows.size == 0:
         return out
     codes = cavitation_codes(cavitation, count)
@@ -635,16 +694,17 @@ def nonlinear_judgements_staged(
 
 
 def _closed_form_margins(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
-                         codes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+                         codes: np.ndarray, assessment: CreepAssessment | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Which points' start-ups stay inside the linear model up to their creep boundary
     (:func:`hydrocreep.model.linear_range.closed_form_is_exact`), and every point's Z/Z0: there
     the engine's margin is the closed form's, exactly, with no simulation (docs/derivations.md
-    section 20)."""
+    section 20). ``assessment``: the closed form at those inputs, where the caller has it."""
     from hydrocreep.engines.exact_batch import cavitation_codes
     from hydrocreep.model.linear_range import closed_form_is_exact
 
-    with np.errstate(all="ignore"):
-        assessment = assess_points(transformer, fluid, conditions)
+    if assessment is None:
+        with np.errstate(all="ignore"):
+            assessment = assess_points(transformer, fluid, conditions)
     ignored = codes == cavitation_codes(Cavitation.IGNORE, 1)[0]
     exact = np.broadcast_to(closed_form_is_exact(transformer, fluid, conditions, assessment, ignored), codes.shape)
     return exact, np.broadcast_to(np.asarray(assessment.margin, dtype=float), codes.shape)

@@ -379,8 +379,7 @@ def judge_chunk(spec: DesignSpec, tolerances: Sequence[Tolerance], sampler: Samp
             found.append((counts, engine[0], engine[1], engine[2], (draws.rejected, draws.reasons), closed_form))
             continue
         if fidelity != "linear":
-            verdicts = _higher_fidelity(spec, draws.inputs, judged, fidelity)
-            codes = np.array([VERDICTS.index(v) for v in verdicts], dtype=np.int64)
+            codes = _higher_fidelity(spec, draws.inputs, judged, fidelity)
         counts = np.bincount(codes, minlength=len(VERDICTS))
         found.append((counts, *closed_form, (draws.rejected, draws.reasons), None))
     return found
@@ -422,25 +421,29 @@ def _engine_numbers(spec: DesignSpec, inputs: Inputs, judged: CreepAssessment,
     return verdicts, np.array([j.margin for j in found], dtype=float), flow, speed
 
 
-def _higher_fidelity(spec: DesignSpec, inputs: Inputs, judged: CreepAssessment, fidelity: Fidelity) -> list[Verdict]:
-    """Each draw's verdict by the exact engine (``nonlinear``) or the discrete-piston model at
-    its worst breakaway angle (``piston``), as ``judge --fidelity`` gives it; a throttle load
-    through the numerical engine with the real throttle (:mod:`hydrocreep.engines.fidelity`)."""
-    from hydrocreep.engines.fidelity import STARTING, nonlinear_verdicts, piston_verdicts, throttle_verdict
+def _higher_fidelity(spec: DesignSpec, inputs: Inputs, judged: CreepAssessment, fidelity: Fidelity) -> NDArray[np.int64]:
+    """Each draw's verdict code (:data:`~hydrocreep.model.assessment.VERDICTS`) by the exact engine
+    (``nonlinear``) or the discrete-piston model at its worst breakaway angle (``piston``), as
+    ``judge --fidelity`` gives it; a throttle load through the numerical engine with the real
+    throttle (:mod:`hydrocreep.engines.fidelity`)."""
+    from hydrocreep.engines.fidelity import STARTING, nonlinear_verdict_codes, piston_verdicts, throttle_verdict
     from hydrocreep.model.design import point_of
 
-    linear = list(judged.verdicts())
+    count = int(np.size(judged.verdict_code))
     transformer, fluid, conditions = inputs
+    if spec.load.type != "throttle" and fidelity == "nonlinear":
+        drawn = [_per_draw(item, count) for item in inputs]
+        return nonlinear_verdict_codes(drawn[0], drawn[1], drawn[2], judged, spec.load.cavitation_model).astype(np.int64)
+    linear = list(judged.verdicts())
     if spec.load.type == "throttle":
-        return [v if v not in STARTING else throttle_verdict(
-                    point_of(transformer, k), point_of(fluid, k), point_of(conditions, k),
-                    spec.load.throttle_coefficient, fidelity == "piston")
-                for k, v in enumerate(linear)]
-    count = len(linear)
-    transformer, fluid, conditions = (_per_draw(item, count) for item in inputs)
-    if fidelity == "nonlinear":
-        return nonlinear_verdicts(transformer, fluid, conditions, linear, spec.load.cavitation_model)
-    return piston_verdicts(transformer, fluid, conditions, linear, spec.load.cavitation_model)[0]
+        verdicts = [v if v not in STARTING else throttle_verdict(
+                        point_of(transformer, k), point_of(fluid, k), point_of(conditions, k),
+                        spec.load.throttle_coefficient, fidelity == "piston")
+                    for k, v in enumerate(linear)]
+    else:
+        transformer, fluid, conditions = (_per_draw(item, count) for item in inputs)
+        verdicts = piston_verdicts(transformer, fluid, conditions, linear, spec.load.cavitation_model)[0]
+    return np.array([VERDICTS.index(v) for v in verdicts], dtype=np.int64)
 
 
 def _per_draw(item: Any, count: int) -> Any:
