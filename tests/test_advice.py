@@ -388,3 +388,48 @@ def test_a_change_of_supply_pressure_that_cannot_start_is_bisected_to_where_it_s
     assert found == pytest.approx(10e6 * 30.1 / 12.954466926710147, rel=1e-8)
     lower_to = Suggestion("supply_pressure", 8.5e6, "Pa", -0.15, True, 1.1)   # down: nothing below starts it
     assert _start_values(inputs, [_Asked(design, 0, 0, 0, lower_to)], "supply_pressure") == [None]
+
+
+def test_a_point_that_fails_cannot_start_alone_is_advised_where_it_starts(tmp_path: Path) -> None:
+    """The prototype's rated point is stable with its margins met but cannot start at 34.5 % of
+    its rotor angles at 10 MPa (rule cannot-start alone), so the margin's advice has nothing to
+    move. Each advised parameter the start-up at rest reads gets the value nearest the present one
+    at which the pistons break the rotor away at every angle, from the brute force of
+    tests/test_startability.py: T_s at the least torque 12.9545 N*m; P_A at 10 MPa * 30.1/12.9545
+    = 23.236 MPa (the torque at rest is proportional to P_A; the spec's bounds widened to 30 MPa to
+    reach it); the swash angle where the brute force's least torque at 10 MPa crosses T_s = 30.1
+    N*m (a relative 1e-6 to either side moves it by 5e-3 N*m, fifty times the grid's error of
+    1e-4 N*m). Each is confirmed on the exact engine, and a spec with the value passes."""
+    from test_startability import GRID, brute_torque
+
+    spec = tmp_path / "prototype.yaml"
+    spec.write_text(PROTOTYPE.replace("supply_pressure: [8 MPa, 21 MPa]", "supply_pressure: [8 MPa, 30 MPa]"))
+    result = runner.invoke(app, ["judge", str(spec)], env={"COLUMNS": "200"})
+    assert result.exit_code == 1
+    assert "to pass, rated: lower transformer.static_friction_torque to 12.95 N*m" in result.stdout
+    document = json.loads(runner.invoke(app, ["judge", str(spec), "-f", "json"]).stdout)
+    rated = {p["point"]: p for p in document["points"]}["rated"]
+    advice = {a["parameter"]: a for a in rated["advice"]}
+    assert set(advice) == {"transformer.static_friction_torque", "swash_angle", "supply_pressure"}
+    assert all(a["reaches_gate"] and a["confirmed"] for a in advice.values())
+    assert advice["transformer.static_friction_torque"]["value"] == pytest.approx(12.954466926710147, rel=1e-6)
+    assert advice["supply_pressure"]["value"] == pytest.approx(10e6 * 30.1 / 12.954466926710147, rel=1e-8)
+    swash = advice["swash_angle"]["value"]
+    phi = np.linspace(0.0, 2.0 * math.pi / 9, GRID + 1)
+    least = [brute_torque(prototype_transformer(), swash * (1.0 + side * 1e-6), 10e6, 0.0, phi).min() for side in (-1, 1)]
+    assert least[0] < 30.1 <= least[1]
+    rated_line = "  - {name: rated,    swash_angle: 30 deg, supply_pressure: 100 bar, load_flow: 40 L/min}"
+    written = {"transformer.static_friction_torque": ("static_friction_torque: 30.1 N*m", "static_friction_torque: {} N*m", 1.0),
+               "swash_angle": ("swash_angle: 30 deg, supply_pressure: 100 bar", "swash_angle: {} deg, supply_pressure: 100 bar",
+                               DEG),
+               "supply_pressure": ("supply_pressure: 100 bar, load_flow: 40", "supply_pressure: {} Pa, load_flow: 40", 1.0)}
+    text = spec.read_text()
+    assert rated_line in text
+    for path, a in advice.items():   # a spec with the value, a relative 1e-6 further on its way, passes
+        old, new, unit = written[path]
+        value = a["value"] * (1.0 + math.copysign(1e-6, a["relative_change"])) / unit
+        where = text if path.startswith("transformer.") else rated_line
+        moved = spec.with_name(f"moved-{path}.yaml")
+        moved.write_text(text.replace(where, where.replace(old, new.format(repr(value)))))
+        point = {p["point"]: p for p in json.loads(runner.invoke(app, ["judge", str(moved), "-f", "json"]).stdout)["points"]}
+        assert point["rated"]["passed"], (path, value)

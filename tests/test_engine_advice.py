@@ -66,16 +66,19 @@ def test_the_prototypes_advice_is_the_engines_crossing(tmp_path) -> None:
         assert math.copysign(1, suggestion.relative_change) == math.copysign(1, closed.relative_change)
 
 
-def test_a_passing_points_advice_is_where_the_engine_loses_its_margin() -> None:
+def test_a_passing_points_advice_is_where_the_engine_loses_its_margin(tmp_path) -> None:
     """On a point that passes, each suggestion is where its margin would be lost (``to keep the
     margin``): the engine passes the point a relative 2 VALUE_RTOL on the present's side of the
-    value and fails it as far beyond. The prototype's rated point (k* 1.23 >= 1.1) with --advise:
-    its search used to start from the present as if it failed, and named values a few 1e-5 from
-    it (the leakage coefficient 'kept above' -0.0055 %), where the engine keeps the margin to -40 %."""
-    loaded = load_spec(str(REPO / "configs" / "prototype.yaml"))
+    value and fails it as far beyond. The rated point of the prototype with eleven pistons (which
+    starts at every rotor angle, so it passes the gate) with --advise: its search used to start
+    from the present as if it failed, and named values a few 1e-5 from it (the leakage
+    coefficient 'kept above' -0.0055 %), where the engine keeps the margin to -40 %."""
+    spec = tmp_path / "prototype.yaml"
+    spec.write_text(STARTING_PROTOTYPE)
+    loaded = load_spec(str(spec))
     design = judge_specs([loaded], fidelity=Fidelity.NONLINEAR, advise=True)[0]
     suggestions = [s for s in design.advice_of(1) if s.reaches_gate]
-    assert len(suggestions) >= 5
+    assert len(suggestions) >= 5 and design.passed[1]
     point = loaded.spec.point_inputs(1)
     assert nonlinear_passes(*point, design.min_margin)
     for suggestion in suggestions:

@@ -95,11 +95,11 @@ def test_advice_is_keyed_by_point_name_as_the_frames_are() -> None:
     """``judged.advice`` has the index of ``to_dataframe()``: the point names (it was keyed by
     the points' positions, 0 and 1)."""
     judged = hydrocreep.judge(PROTOTYPE)
-    # low-flow creeps; rated is stable with margin 1.29 > 1.1 (it fails by cannot-start, which
-    # no margin advice is for)
-    assert set(judged.advice) == {"low-flow"}
-    creeping = judged.advice["low-flow"]
-    assert creeping[0].reaches_gate and judged.advice_of(0) == creeping and judged.advice_of(1) == []
+    # low-flow creeps; rated is stable with its margins met and fails by cannot-start alone: it
+    # is advised where its rotor starts at every angle
+    assert set(judged.advice) == {"low-flow", "rated"}
+    creeping, starting = judged.advice["low-flow"], judged.advice["rated"]
+    assert creeping[0].reaches_gate and judged.advice_of(0) == creeping and judged.advice_of(1) == starting
 
 
 def test_reprs_and_html_in_display_units() -> None:

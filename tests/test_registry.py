@@ -15,7 +15,7 @@ import yaml
 from typer.testing import CliRunner
 
 import hydrocreep
-from conftest import CONFIGS
+from conftest import CONFIGS, STARTING_PROTOTYPE
 from hydrocreep.cli.app import app
 from hydrocreep.errors import HydrocreepError
 from hydrocreep.model.parameters import BY_PATH, QUANTITIES, with_role
@@ -204,14 +204,18 @@ def test_advice_stays_in_the_rating_and_the_physical_ranges() -> None:
                 assert 8e6 <= value <= 21e6, (point, entry)
 
 
-def test_advice_lists_design_changes_first_and_keeps_the_margin_on_a_passing_point() -> None:
+def test_advice_lists_design_changes_first_and_keeps_the_margin_on_a_passing_point(tmp_path) -> None:
     advice = _advice(PROTOTYPE)
     for entries in advice.values():
         kinds = [entry["kind"] for entry in entries]
         assert kinds == sorted(kinds)  # "design" before "operation"
-    text = runner.invoke(app, ["judge", str(PROTOTYPE), "--advise"]).output
+    spec = tmp_path / "prototype.yaml"
+    spec.write_text(STARTING_PROTOTYPE)   # its rated point starts at every angle and passes
+    text = runner.invoke(app, ["judge", str(spec), "--advise"], env={"COLUMNS": "200"}).output
     assert "to keep the margin, rated:" in text
     assert "to pass, rated" not in text  # the rated point passes: no change is needed "to pass"
+    text = runner.invoke(app, ["judge", str(PROTOTYPE), "--advise"], env={"COLUMNS": "200"}).output
+    assert "to pass, rated:" in text   # nine pistons: it cannot start at some angles, and is told how to
 
 
 @pytest.mark.slow

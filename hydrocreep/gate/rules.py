@@ -241,6 +241,27 @@ def verdict_passed(design: DesignJudgement, index: int) -> bool:
     return bool(verdicts_passed(design, np.array([index]))[0])
 
 
+def advice_keeps_margin(design: DesignJudgement, index: int) -> bool:
+    """Whether the point's advice says where its margin would be lost, not what makes it pass:
+    it passes on its verdict and margins (:func:`verdict_passed`) and either passes the gate or
+    starts at every rotor angle (a point that fails ``cannot-start`` alone is advised where it
+    starts, :mod:`hydrocreep.gate.start_advice`).
+
+    Parameters
+    ----------
+    design
+        DesignJudgement, a judged spec
+    index
+        the point's index
+
+    Returns
+    -------
+    keeps : bool
+        bool
+    """
+    return verdict_passed(design, index) and (bool(design.passed[index]) or design.starts_everywhere(index))
+
+
 def verdicts_passed(design: DesignJudgement, indices: np.ndarray | None = None) -> np.ndarray:
     """:func:`verdict_passed` of the points ``indices`` (every point where None) at once: a point
     that passes the gate does; one that fails it passes on its verdict and margins where it fails

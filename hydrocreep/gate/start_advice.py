@@ -98,6 +98,86 @@ def startable_advice(judgements: list[DesignJudgement], inputs: _Point, counts: 
         if not passes:
             moved[a.key] = None
     _replace(judgements, moved)
+    _start_only_advice(judgements, inputs, counts, fidelity)
+
+
+def _start_only_advice(judgements: list[DesignJudgement], inputs: _Point, counts: list[int], fidelity: Fidelity) -> None:
+    """Advice for the points that pass on their verdict and margins but cannot start at some
+    rotor angle (they fail ``cannot-start`` alone, and the margin's advice has nothing to move):
+    for each advised parameter the start-up at rest reads, the value nearest the present one at
+    which the rotor starts at every angle, kept where the margins still meet their gates there
+    at the gating fidelity (in place: ``design.advice``, design changes first, then the smallest
+    change, as the margin's advice orders them)."""
+    points = _start_only(judgements, counts)
+    asked: list[tuple[_Asked, float]] = []
+    for parameter in _START_PARAMETERS:
+        members = [(design, row, index) for design, row, index in points if parameter in _advised(design)]
+        if members:
+            asked += _start_candidates(inputs, members, parameter)
+    kept: dict[tuple[int, int], list[Any]] = defaultdict(list)
+    for (a, value), passes in zip(asked, _margins_pass(inputs, asked, fidelity)):
+        if passes:
+            kept[id(a.design), a.index].append(a.suggestion.moved_to(value, confirmed=None if fidelity == "linear" else True))
+    for design, _, index in points:
+        suggestions = kept.get((id(design), index), [])
+        suggestions.sort(key=lambda s: (s.kind == "operation", abs(math.log1p(s.relative_change))))
+        design.advice[design.point_name(index)] = suggestions
+
+
+#: The advisable parameters the start-up at rest reads (:data:`AT_REST_FIELDS`), in the
+#: registry's order: the static friction, the swash angle and the supply pressure.
+_START_PARAMETERS = tuple(path for path, q in SWEEPABLE.items() if "advice" in q.roles and
+                          (q.target, q.field) in AT_REST_FIELDS and not path.startswith("operating_points."))
+
+
+def _start_only(judgements: list[DesignJudgement], counts: list[int]) -> list[tuple[DesignJudgement, int, int]]:
+    """The points that fail ``cannot-start`` and pass on their verdict and margins: (design, row
+    in the judgement's inputs, index in the design)."""
+    from hydrocreep.gate.rules import verdict_passed
+
+    found, offset = [], 0
+    for design, count in zip(judgements, counts):
+        found += [(design, offset + index, index) for index in range(count)
+                  if not design.passed[index] and not design.starts_everywhere(index) and verdict_passed(design, index)]
+        offset += count
+    return found
+
+
+def _advised(design: DesignJudgement) -> tuple[str, ...]:
+    """The parameters a design's advice may move (its ``advise.parameters``, else every advisable one)."""
+    from hydrocreep.studies.advice import ADVISABLE
+
+    return tuple(design.loaded.spec.advise.parameters or ADVISABLE)
+
+
+def _start_candidates(inputs: _Point, members: list[tuple[DesignJudgement, int, int]],
+                      parameter: str) -> list[tuple[_Asked, float]]:
+    """For each point, the value of ``parameter`` nearest its present one at which the rotor
+    starts at every angle (a suggestion at the present value, and that value; none where no
+    value of the parameter's range starts it): the static friction's in closed form (the least
+    torque at rest), any other's bisected toward whichever end of its range starts it, the
+    nearer where both do."""
+    from hydrocreep.specfile.units import DIMENSIONS
+    from hydrocreep.studies.suggestions import Suggestion
+
+    quantity = SWEEPABLE[parameter]
+    rows = np.array([row for _, row, _ in members], dtype=np.intp)
+    present = _present(inputs, rows, quantity)
+    ends = np.array([_ends(inputs, design, row, parameter) for design, row, _ in members], dtype=float)
+    if parameter == _STATIC_FRICTION:   # the least torque at rest, which T_s does not change
+        found = _least_torques(inputs, rows, present)
+        inside = np.isfinite(found) & (found < present) & (ends[:, 0] <= found)
+        inside[inside] = _starts(inputs, rows[inside], parameter, found[inside])
+        found = np.where(inside, found, np.nan)
+    else:
+        found = _nearest_start(inputs, rows, parameter, present, ends)
+    unit = DIMENSIONS[quantity.dimension].si_unit if quantity.dimension else "1"
+    asked: list[tuple[_Asked, float]] = []
+    for (design, row, index), value, now in zip(members, found.tolist(), present.tolist()):
+        if math.isfinite(value):
+            at_present = Suggestion(parameter, now, unit, 0.0, True, design.min_margin)
+            asked.append((_Asked(design, row, index, len(asked), at_present), value))
+    return asked
 
 
 def _asked(judgements: list[DesignJudgement], counts: list[int]) -> list[_Asked]:
@@ -167,13 +247,45 @@ def _start_values(inputs: _Point, group: list[_Asked], parameter: str) -> list[f
         inside[inside] = _starts(inputs, rows[inside], parameter, least[inside])
         limits, done = np.where(inside, least, limits), inside
     halve = ok & ~done
-    fails, passes = values[halve], limits[halve]
-    for _ in range(_HALVINGS if halve.any() else 0):
-        middle = 0.5 * (fails + passes)
-        starting = _starts(inputs, rows[halve], parameter, middle)
-        passes, fails = np.where(starting, middle, passes), np.where(starting, fails, middle)
-    limits[halve] = passes
+    if halve.any():
+        limits[halve] = _bisected(inputs, rows[halve], parameter, values[halve], limits[halve])
     return [float(value) if k else None for value, k in zip(limits, ok)]
+
+
+def _present(inputs: _Point, rows: NDArray[np.intp], quantity: Any) -> FloatArray:
+    """The quantity's present value at each of ``rows`` (SI, as the spec writes it)."""
+    points = (rows_of(inputs[0], rows), rows_of(inputs[1], rows), rows_of(inputs[2], rows))
+    return np.broadcast_to(np.asarray(quantity.value_in(points), dtype=float), rows.shape).copy()
+
+
+def _nearest_start(inputs: _Point, rows: NDArray[np.intp], parameter: str, present: FloatArray,
+                   ends: FloatArray) -> FloatArray:
+    """Each point's value of ``parameter`` nearest ``present`` (at which it cannot start) that
+    starts it at every angle, toward whichever end of its range (``ends``, (points, 2)) starts
+    it, the nearer in ln of the value where both do; NaN where neither does."""
+    best, size = np.full(rows.size, np.nan), np.full(rows.size, np.inf)
+    for end in ends.T:
+        ok = np.isfinite(end) & (end != present)
+        ok[ok] = _starts(inputs, rows[ok], parameter, end[ok])
+        if not ok.any():
+            continue
+        value = _bisected(inputs, rows[ok], parameter, present[ok], end[ok])
+        with np.errstate(all="ignore"):
+            change = np.abs(np.log(value / present[ok]))
+        nearer = ~(change >= size[ok])
+        best[np.flatnonzero(ok)[nearer]] = value[nearer]
+        size[np.flatnonzero(ok)[nearer]] = change[nearer]
+    return best
+
+
+def _bisected(inputs: _Point, rows: NDArray[np.intp], parameter: str, fails: FloatArray, passes: FloatArray) -> FloatArray:
+    """Between a value at which each point cannot start (``fails``) and one at which it starts
+    at every angle (``passes``), the one that starts after :data:`_HALVINGS` halvings."""
+    for _ in range(_HALVINGS):
+        middle = 0.5 * (fails + passes)
+        starting = _starts(inputs, rows, parameter, middle)
+        passes, fails = np.where(starting, middle, passes), np.where(starting, fails, middle)
+    return passes
 
 
 def _least_torques(inputs: _Point, rows: NDArray[np.intp], values: FloatArray) -> FloatArray:
@@ -191,13 +303,20 @@ def _least_torques(inputs: _Point, rows: NDArray[np.intp], values: FloatArray) -
 def _limit(inputs: _Point, a: _Asked) -> float:
     """The end of the suggestion's parameter's range in its change's direction (its limits, the
     spec's advice bounds), SI."""
+    s = a.suggestion
+    low, high = _ends(inputs, a.design, a.row, s.parameter)
+    present = s.value / (1.0 + s.relative_change)
+    return low if s.value < present else high
+
+
+def _ends(inputs: _Point, design: DesignJudgement, row: int, parameter: str) -> tuple[float, float]:
+    """The ends of the range advice may move ``parameter`` in at the point ``row`` (its limits,
+    within the spec's advice bounds), SI."""
     from hydrocreep.studies.advice import advice_bounds, field_limits
 
-    s = a.suggestion
-    low, high = (float(end) for end in field_limits(s.parameter, scalar(point_of(inputs[0], a.row).wrap_angle_T)))
-    bound = advice_bounds(a.design.loaded.spec).get(s.parameter, (-math.inf, math.inf))
-    present = s.value / (1.0 + s.relative_change)
-    return max(low, bound[0]) if s.value < present else min(high, bound[1])
+    low, high = (float(end) for end in field_limits(parameter, scalar(point_of(inputs[0], row).wrap_angle_T)))
+    bound = advice_bounds(design.loaded.spec).get(parameter, (-math.inf, math.inf))
+    return max(low, bound[0]), min(high, bound[1])
 
 
 def _margins_pass(inputs: _Point, checked: list[tuple[_Asked, float]], fidelity: Fidelity) -> list[bool]:

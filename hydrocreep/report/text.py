@@ -10,7 +10,7 @@ from rich.console import Console
 from rich.text import Text
 
 from hydrocreep.gate.results import DesignJudgement, JudgeReport
-from hydrocreep.gate.rules import failure_rule_ids, verdict_passed
+from hydrocreep.gate.rules import advice_keeps_margin, failure_rule_ids
 from hydrocreep.model.assessment import Verdict
 from hydrocreep.report.display import significant
 from hydrocreep.report.findings import (
@@ -321,7 +321,7 @@ def _render_text(report: JudgeReport, out: Console, err: Console, quiet: bool, g
         for index, suggestions in design.advised():
             if quiet:
                 break
-            passing = verdict_passed(design, index)   # the margin's advice: passing on verdict and margins
+            passing = advice_keeps_margin(design, index)   # the advice says where the margin is lost
             shown = [advice_text(s, passing=passing) for s in suggestions if s.reaches_gate][:3]
             if shown:
                 name = printable(design.loaded.spec.operating_points[index].name)
