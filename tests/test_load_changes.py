@@ -15,6 +15,7 @@ or the overshoot of a start-up in place of a step) would differ by percent.
 
 from __future__ import annotations
 
+import json
 import math
 import re
 from pathlib import Path
@@ -416,6 +417,13 @@ def test_a_throttle_points_floor_and_ramp_name_no_model_that_did_not_give_them()
     from hydrocreep.cli.app import app
 
     text = " ".join(CliRunner().invoke(app, ["judge", str(CONFIGS / "paper-rig.yaml")]).stdout.split())
-    assert "step-down floor not given (from the steady state at 26 L/min; throttle load): a step or a ramp" in text
-    assert "down to 8.363 L/min; throttle load)" in text
+    # one line for the design, not two a point: no point of a throttle load has either
+    assert text.count("step-down floor and min ramp-down time: not given at any point (throttle load): a step or a "
+                      "ramp of the demand is set for a constant-flow load") == 1
+    assert "run-26: step-down floor" not in text and "run-40: min ramp-down time" not in text
     assert "engine, throttle load" not in text and "model, throttle load" not in text
+    document = json.loads(CliRunner().invoke(app, ["judge", str(CONFIGS / "paper-rig.yaml"), "-f", "json"]).stdout)
+    for point in document["points"]:   # the JSON keeps each point's reason and conditions
+        assert point["step_down_floor"] is None and point["step_down_floor_not_reported"] == "throttle"
+        assert point["step_down_floor_conditions"]["cavitation"] is None   # a throttle needs no cavitation model
+        assert point["min_ramp_down_time_conditions"]["cavitation"] is None

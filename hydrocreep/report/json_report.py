@@ -82,7 +82,7 @@ def step_down_entry(floor: Any, index: int, cavitation: Cavitation) -> dict[str,
     index
         the point's index
     cavitation
-        the load's cavitation model
+        the load's cavitation model (written null for a throttle, which needs none)
 
     Returns
     -------
@@ -92,7 +92,8 @@ def step_down_entry(floor: Any, index: int, cavitation: Cavitation) -> dict[str,
     reason = str(floor.reason[index])
     return {"step_down_floor": json_number(floor.flow[index]), "step_down_floor_speed": json_number(floor.speed[index]),
             "step_down_undershoot": json_number(floor.undershoot[index]),
-            "step_down_floor_conditions": {"fidelity": floor.fidelity, "cavitation": cavitation,
+            "step_down_floor_conditions": {"fidelity": floor.fidelity,
+                                           "cavitation": None if reason == "throttle" else cavitation,
                                            "from": "the steady state at the point's load flow"},
             "step_down_floor_not_reported": reason or None}
 

@@ -299,7 +299,7 @@ def ramp_down_entry(ramp: Any, index: int, cavitation: Cavitation) -> dict[str, 
     index
         the point's index
     cavitation
-        the load's cavitation model
+        the load's cavitation model (written null for a throttle, which needs none)
 
     Returns
     -------
@@ -311,7 +311,8 @@ def ramp_down_entry(ramp: Any, index: int, cavitation: Cavitation) -> dict[str, 
     reason = str(ramp.reason[index])
     return {"min_ramp_down_time": json_number(ramp.time[index]),
             "min_ramp_down_to_flow": json_number(ramp.to_flow[index]),
-            "min_ramp_down_time_conditions": {"fidelity": str(ramp.fidelity), "cavitation": cavitation,
+            "min_ramp_down_time_conditions": {"fidelity": str(ramp.fidelity),
+                                              "cavitation": None if reason == "throttle" else cavitation,
                                               "from": "the steady state at the point's load flow",
                                               "to": _RAMP_TARGET[ramp.fidelity], "meaning": RAMP_DOWN_MEANING,
                                               "validity": RAMP_DOWN_VALIDITY[ramp.fidelity]},

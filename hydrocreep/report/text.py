@@ -22,7 +22,7 @@ from hydrocreep.report.findings import (
     startability_lines,
     step_down_text,
 )
-from hydrocreep.report.load_changes import ramp_down_text, step_down_floor_text
+from hydrocreep.report.load_changes import STEP_DOWN_REASONS, ramp_down_text, step_down_floor_text
 from hydrocreep.report.switch_on import switch_on_lines
 from hydrocreep.report.table import Cell, Styler, box_table, fitted_layout, title_lines
 from hydrocreep.report.unit_systems import convert, flow_text, unit_of
@@ -398,15 +398,22 @@ def _step_down_lines(design: DesignJudgement, wrap: Wrapper, quiet: bool,
     """Each point's step-down floor with its conditions, and the gate's step where it fails (bold),
     each wrapped at the width by ``wrap(line, style)``."""
     lines = []
+    throttle = design.loaded.spec.load.type == "throttle"   # no point has a floor or a ramp time: one line says why
+    shown = [kind for kind, rule, found in (("step-down floor", "step-down-floor", design.step_down),
+                                            ("min ramp-down time", "ramp-down-floor", design.ramp_down))
+             if found is not None and not quiet and severity(rule) != "ignore"]
+    if throttle and shown:
+        lines.append(wrap(f"{' and '.join(shown)}: not given at any point (throttle load): "
+                          f"{STEP_DOWN_REASONS['throttle']}", "dim"))
     for index, point in enumerate(design.loaded.spec.operating_points):
         if quiet and design.passed[index]:
             continue
         name = printable(point.name)
-        if design.step_down is not None and not quiet and severity("step-down-floor") != "ignore":
+        if "step-down floor" in shown and not throttle:
             floor = step_down_floor_text(design.step_down, index, float(design.load_flows[index]),
                                          design.loaded.spec.load.cavitation_model)
             lines.append(wrap(f"{name}: {floor}", "dim"))
-        if design.ramp_down is not None and not quiet and severity("ramp-down-floor") != "ignore":
+        if "min ramp-down time" in shown and not throttle:
             ramp = ramp_down_text(design.ramp_down, index, float(design.load_flows[index]),
                                   design.loaded.spec.load.cavitation_model)
             lines.append(wrap(f"{name}: {ramp}", "dim"))
