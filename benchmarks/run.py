@@ -483,11 +483,11 @@ def creep_probability(repeat: int, samples: int) -> list[tuple[str, str]]:
              f"(extrapolated from 200) = {looped / vectorised:.0f}x"))]
 
 
-def creep_probability_fidelity(repeat: int, samples: int) -> list[tuple[str, str]]:
+def creep_probability_fidelity(repeat: int, samples: int, verdicts_only: bool = False) -> list[tuple[str, str]]:
     """``uncertainty`` at the default fidelity (every number on the exact engine), and with the
     verdicts alone on the engine (what judge's probability gate runs), against ``--fidelity
     linear`` on the same draws of one point, in process, taken in turn (the issue's goal: 10^6
-    draws at the default within 3x of linear)."""
+    draws at the default within 3x of linear); with ``verdicts_only`` the last two alone."""
     from hydrocreep.specfile.loader import load_spec
     from hydrocreep.studies.uncertainty import uncertainty
 
@@ -496,6 +496,8 @@ def creep_probability_fidelity(repeat: int, samples: int) -> list[tuple[str, str
     runs = {"nonlinear": lambda: uncertainty(one, samples=samples, fidelity="nonlinear"),
             "verdicts": lambda: uncertainty(one, samples=samples, fidelity="nonlinear", engine_quantiles=False),
             "linear": lambda: uncertainty(one, samples=samples, fidelity="linear")}
+    if verdicts_only:
+        del runs["nonlinear"]
     uncertainty(one, samples=1_000, fidelity="nonlinear")  # imports and first-use costs out of the timing
     times: dict[str, list[float]] = {name: [] for name in runs}
     for _ in range(repeat):
@@ -504,12 +506,15 @@ def creep_probability_fidelity(repeat: int, samples: int) -> list[tuple[str, str
             run()
             times[name].append(time.perf_counter() - started)
     median = {name: float(np.median(found)) for name, found in times.items()}
-    return [((f"`uncertainty` of one point, {samples:,} draws, default fidelity (k*, boundary and verdict on the "
-             f"exact engine) / `--fidelity linear`, in process, median of {repeat} (goal: within 3x)"),
-             f"{median['nonlinear']:.1f} s / {median['linear']:.2f} s = {median['nonlinear'] / median['linear']:.0f}x"),
-            ((f"`uncertainty` of one point, {samples:,} draws, verdicts alone on the exact engine (the probability "
-             f"gate of judge) / `--fidelity linear`, in process, median of {repeat}"),
+    rows = [((f"`uncertainty` of one point, {samples:,} draws, verdicts alone on the exact engine (the probability "
+              f"gate of judge) / `--fidelity linear`, in process, median of {repeat}"),
              f"{median['verdicts']:.1f} s / {median['linear']:.2f} s = {median['verdicts'] / median['linear']:.0f}x")]
+    if verdicts_only:
+        return rows
+    return [((f"`uncertainty` of one point, {samples:,} draws, default fidelity (k*, boundary and verdict on the "
+              f"exact engine) / `--fidelity linear`, in process, median of {repeat} (goal: within 3x)"),
+             f"{median['nonlinear']:.1f} s / {median['linear']:.2f} s = {median['nonlinear'] / median['linear']:.0f}x"),
+            *rows]
 
 
 def creep_probability_memory(samples: int, count: int = 40) -> list[tuple[str, str]]:
@@ -731,6 +736,7 @@ SECTIONS: dict[str, Callable[[bool], list[tuple[str, str]]]] = {
     "pistons": lambda quick: pistons(3, quick),
     "nameplate": lambda quick: smooth_running(3 if quick else 5) + confidence_memory(quick),
     "floors": lambda quick: floors(3 if quick else 5, quick),
+    "probability-gate": lambda quick: creep_probability_fidelity(3, 10**5 if quick else 10**6, verdicts_only=True),
 }
 
 
