@@ -737,6 +737,7 @@ SECTIONS: dict[str, Callable[[bool], list[tuple[str, str]]]] = {
     "nameplate": lambda quick: smooth_running(3 if quick else 5) + confidence_memory(quick),
     "floors": lambda quick: floors(3 if quick else 5, quick),
     "probability-gate": lambda quick: creep_probability_fidelity(3, 10**5 if quick else 10**6, verdicts_only=True),
+    "uncertainty-fidelity": lambda quick: creep_probability_fidelity(1, 10**5 if quick else 10**6),
 }
 
 
