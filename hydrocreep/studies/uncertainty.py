@@ -396,8 +396,9 @@ def _engine_numbers(spec: DesignSpec, inputs: Inputs, judged: CreepAssessment,
     closed form's flow and speed and has no margin (NaN). A throttle load is judged by the
     numerical engine with the real throttle, draw by draw, and keeps the boundary of the throttle
     re-linearised there (section 9), as ``judge`` does."""
-    from hydrocreep.engines.creep_boundary import lowest_stable_flows
-    from hydrocreep.engines.fidelity import STARTING, nonlinear_judgements, throttle_judgement
+    from hydrocreep.engines.creep_boundary import lowest_stable_flows_staged
+    from hydrocreep.engines.fidelity import STARTING, nonlinear_judgements_staged, throttle_judgement
+    from hydrocreep.engines.searches import engine_answer, run_staged
     from hydrocreep.model.design import point_of
 
     linear = list(np.ravel(np.array(judged.verdicts(), dtype=object)))   # one draw's is a scalar
@@ -411,11 +412,15 @@ def _engine_numbers(spec: DesignSpec, inputs: Inputs, judged: CreepAssessment,
         margin = np.array([math.nan if j is None else j.margin for j in engine], dtype=float)
         return [v if j is None else j.verdict for v, j in zip(linear, engine)], margin, flow, speed
     transformer, fluid, conditions = (_per_draw(item, count) for item in inputs)
-    found = nonlinear_judgements(transformer, fluid, conditions, linear, spec.load.cavitation_model)
+    # the engine keeps a verdict that does not start and gives one that does stable or creeps: the
+    # draws whose flow is searched are those whose closed-form verdict starts, so the margins' and
+    # the flows' searches share their rounds (each draw's numbers are the ones it has alone)
+    rows = np.array([k for k, v in enumerate(linear) if v in STARTING], dtype=np.intp)
+    found, boundary = run_staged(
+        [nonlinear_judgements_staged(transformer, fluid, conditions, linear, spec.load.cavitation_model),
+         lowest_stable_flows_staged(transformer, fluid, conditions, [spec.load.cavitation_model] * count, rows,
+                                    closed_form[1])], engine_answer)
     verdicts = [j.verdict for j in found]
-    rows = np.array([k for k, v in enumerate(verdicts) if v in STARTING], dtype=np.intp)
-    boundary = lowest_stable_flows(transformer, fluid, conditions, [spec.load.cavitation_model] * count, rows,
-                                   closed_form[1])
     flow[rows] = boundary.flow[rows]
     speed[rows] = np.where(boundary.flow[rows] > 0.0, boundary.speed[rows], 0.0)
     return verdicts, np.array([j.margin for j in found], dtype=float), flow, speed
