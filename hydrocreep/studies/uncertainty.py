@@ -379,8 +379,7 @@ def judge_chunk(spec: DesignSpec, tolerances: Sequence[Tolerance], sampler: Samp
             found.append((counts, engine[0], engine[1], engine[2], (draws.rejected, draws.reasons), closed_form))
             continue
         if fidelity != "linear":
-            verdicts = _higher_fidelity(spec, draws.inputs, judged, fidelity)
-            codes = np.array([VERDICTS.index(v) for v in verdicts], dtype=np.int64)
+            codes = _higher_fidelity(spec, draws.inputs, judged, fidelity)
         counts = np.bincount(codes, minlength=len(VERDICTS))
         found.append((counts, *closed_form, (draws.rejected, draws.reasons), None))
     return found
@@ -397,8 +396,9 @@ def _engine_numbers(spec: DesignSpec, inputs: Inputs, judged: CreepAssessment,
     closed form's flow and speed and has no margin (NaN). A throttle load is judged by the
     numerical engine with the real throttle, draw by draw, and keeps the boundary of the throttle
     re-linearised there (section 9), as ``judge`` does."""
-    from hydrocreep.engines.creep_boundary import lowest_stable_flows
-    from hydrocreep.engines.fidelity import STARTING, nonlinear_judgements, throttle_judgement
+    from hydrocreep.engines.creep_boundary import lowest_stable_flows_staged
+    from hydrocreep.engines.fidelity import STARTING, nonlinear_judgements_staged, throttle_judgement
+    from hydrocreep.engines.searches import engine_answer, run_staged
     from hydrocreep.model.design import point_of
 
     linear = list(np.ravel(np.array(judged.verdicts(), dtype=object)))   # one draw's is a scalar
@@ -412,35 +412,43 @@ def _engine_numbers(spec: DesignSpec, inputs: Inputs, judged: CreepAssessment,
         margin = np.array([math.nan if j is None else j.margin for j in engine], dtype=float)
         return [v if j is None else j.verdict for v, j in zip(linear, engine)], margin, flow, speed
     transformer, fluid, conditions = (_per_draw(item, count) for item in inputs)
-    found = nonlinear_judgements(transformer, fluid, conditions, linear, spec.load.cavitation_model)
+    # the engine keeps a verdict that does not start and gives one that does stable or creeps: the
+    # draws whose flow is searched are those whose closed-form verdict starts, so the margins' and
+    # the flows' searches share their rounds (each draw's numbers are the ones it has alone)
+    rows = np.array([k for k, v in enumerate(linear) if v in STARTING], dtype=np.intp)
+    found, boundary = run_staged(
+        [nonlinear_judgements_staged(transformer, fluid, conditions, linear, spec.load.cavitation_model),
+         lowest_stable_flows_staged(transformer, fluid, conditions, [spec.load.cavitation_model] * count, rows,
+                                    closed_form[1])], engine_answer)
     verdicts = [j.verdict for j in found]
-    rows = np.array([k for k, v in enumerate(verdicts) if v in STARTING], dtype=np.intp)
-    boundary = lowest_stable_flows(transformer, fluid, conditions, [spec.load.cavitation_model] * count, rows,
-                                   closed_form[1])
     flow[rows] = boundary.flow[rows]
     speed[rows] = np.where(boundary.flow[rows] > 0.0, boundary.speed[rows], 0.0)
     return verdicts, np.array([j.margin for j in found], dtype=float), flow, speed
 
 
-def _higher_fidelity(spec: DesignSpec, inputs: Inputs, judged: CreepAssessment, fidelity: Fidelity) -> list[Verdict]:
-    """Each draw's verdict by the exact engine (``nonlinear``) or the discrete-piston model at
-    its worst breakaway angle (``piston``), as ``judge --fidelity`` gives it; a throttle load
-    through the numerical engine with the real throttle (:mod:`hydrocreep.engines.fidelity`)."""
-    from hydrocreep.engines.fidelity import STARTING, nonlinear_verdicts, piston_verdicts, throttle_verdict
+def _higher_fidelity(spec: DesignSpec, inputs: Inputs, judged: CreepAssessment, fidelity: Fidelity) -> NDArray[np.int64]:
+    """Each draw's verdict code (:data:`~hydrocreep.model.assessment.VERDICTS`) by the exact engine
+    (``nonlinear``) or the discrete-piston model at its worst breakaway angle (``piston``), as
+    ``judge --fidelity`` gives it; a throttle load through the numerical engine with the real
+    throttle (:mod:`hydrocreep.engines.fidelity`)."""
+    from hydrocreep.engines.fidelity import STARTING, nonlinear_verdict_codes, piston_verdicts, throttle_verdict
     from hydrocreep.model.design import point_of
 
-    linear = list(judged.verdicts())
+    count = int(np.size(judged.verdict_code))
     transformer, fluid, conditions = inputs
+    if spec.load.type != "throttle" and fidelity == "nonlinear":
+        drawn = [_per_draw(item, count) for item in inputs]
+        return nonlinear_verdict_codes(drawn[0], drawn[1], drawn[2], judged, spec.load.cavitation_model).astype(np.int64)
+    linear = list(judged.verdicts())
     if spec.load.type == "throttle":
-        return [v if v not in STARTING else throttle_verdict(
-                    point_of(transformer, k), point_of(fluid, k), point_of(conditions, k),
-                    spec.load.throttle_coefficient, fidelity == "piston")
-                for k, v in enumerate(linear)]
-    count = len(linear)
-    transformer, fluid, conditions = (_per_draw(item, count) for item in inputs)
-    if fidelity == "nonlinear":
-        return nonlinear_verdicts(transformer, fluid, conditions, linear, spec.load.cavitation_model)
-    return piston_verdicts(transformer, fluid, conditions, linear, spec.load.cavitation_model)[0]
+        verdicts = [v if v not in STARTING else throttle_verdict(
+                        point_of(transformer, k), point_of(fluid, k), point_of(conditions, k),
+                        spec.load.throttle_coefficient, fidelity == "piston")
+                    for k, v in enumerate(linear)]
+    else:
+        transformer, fluid, conditions = (_per_draw(item, count) for item in inputs)
+        verdicts = piston_verdicts(transformer, fluid, conditions, linear, spec.load.cavitation_model)[0]
+    return np.array([VERDICTS.index(v) for v in verdicts], dtype=np.int64)
 
 
 def _per_draw(item: Any, count: int) -> Any:
