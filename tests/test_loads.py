@@ -111,7 +111,8 @@ def test_the_lowest_stable_flow_of_a_throttle_is_its_flow_on_the_boundary(tmp_pa
 
 def test_a_throttles_step_down_conditions_name_the_throttle_not_a_cavitation_model() -> None:
     """A throttle has no cavitation model (its orifice passes nothing at P_B = 0): the conditions
-    of its step-down floor and ramp-down time say `throttle load`, as they are refused for it."""
+    of its step-down floor and ramp-down time say `throttle load`, as they are refused for it, in one
+    line for the design (no point has either)."""
     from typer.testing import CliRunner
 
     from conftest import CONFIGS
@@ -119,5 +120,5 @@ def test_a_throttles_step_down_conditions_name_the_throttle_not_a_cavitation_mod
 
     result = CliRunner().invoke(app, ["judge", str(CONFIGS / "paper-rig.yaml")], env={"COLUMNS": "200"})
     lines = [line for line in result.stdout.splitlines() if "step-down floor" in line or "min ramp-down" in line]
-    assert len(lines) == 4
-    assert all("throttle load)" in line and "cavity load" not in line for line in lines), lines
+    assert len(lines) == 1
+    assert all("(throttle load)" in line and "cavity load" not in line for line in lines), lines
