@@ -30,7 +30,7 @@ operating_points:
   - {name: low-flow, swash_angle: 30 deg, supply_pressure: 10 MPa, load_flow: 26 L/min}
   - {name: rated,    swash_angle: 30 deg, supply_pressure: 100 bar, load_flow: 40 L/min}
 gate:
-  min_margin: 1.1                 # creep index at least 1.1 x the threshold at every point
+  min_margin: 1.1                 # the margin k* at least 1.1 at every point
 rating:                           # the range the nameplate covers (hydrocreep nameplate); assumed
   supply_pressure: [8 MPa, 21 MPa]
   swash_angle: [10 deg, 80 deg]

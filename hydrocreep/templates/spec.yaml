@@ -46,8 +46,8 @@ operating_points:            # at least one; names must be unique
   # Both points pass. To see a creeping design, set the first load_flow to
   # 26 L/min: below the lowest stable flow (about 30 L/min here) the rotor
   # stalls and restarts, and judge exits with 1. (At a swash angle of 30 deg
-  # the nine pistons facing port A could not break this rotor away at a
-  # third of its angles: judge fails that with rule cannot-start.)
+  # the three of its nine pistons facing port A could not break this rotor
+  # away at a third of its angles: judge fails that with rule cannot-start.)
   - name: low-flow
     swash_angle: 45 deg
     supply_pressure: 10 MPa

@@ -44,4 +44,4 @@ operating_points:
   - {name: run-26, swash_angle: 45 deg, supply_pressure: 20 MPa}     # passes 26.00 L/min
   - {name: run-40, swash_angle: 85.1 deg, supply_pressure: 20 MPa}   # passes 40.00 L/min
 gate:
-  min_margin: 1.1                 # as prototype.yaml: Z at least 1.1 x the threshold at every point
+  min_margin: 1.1                 # as prototype.yaml: the margin k* at least 1.1 at every point
