@@ -213,7 +213,7 @@ def test_uncertainty_text_in_imperial() -> None:
     assert "[gpm]" in text and "L/min" not in text
     import re
 
-    shown = re.search(rf"{point['point']}: 99 % of units run smoothly above ([0-9.]+) gpm", text)
+    shown = re.search(rf"{point['point']}: 99 % of units run without creep above ([0-9.]+) gpm", text)
     assert shown is not None and float(shown.group(1)) == pytest.approx(flow, rel=5e-3)   # 3 significant figures
 
 

@@ -172,7 +172,7 @@ def _percent(p: float) -> str:
 
 
 def smooth_flow_sentence(point: PointUncertainty, confidence: float = 0.99) -> str:
-    """"99 % of units run smoothly above 34.2 L/min", from the lowest stable flow's quantile.
+    """"99 % of units run without creep above 34.2 L/min", from the lowest stable flow's quantile.
 
     Parameters
     ----------
@@ -193,8 +193,8 @@ def smooth_flow_sentence(point: PointUncertainty, confidence: float = 0.99) -> s
     if math.isnan(flow):
         return f"{printable(point.point)}: no unit breaks away, so none has a lowest stable flow"
     if flow <= 0:
-        return f"{printable(point.point)}: {share} of units run smoothly at any load flow (the leakage keeps them turning)"
-    return (f"{printable(point.point)}: {share} of units run smoothly above {significant(convert(flow, 'm^3/s'), 3)} "
+        return f"{printable(point.point)}: {share} of units run without creep at any load flow (the leakage keeps them turning)"
+    return (f"{printable(point.point)}: {share} of units run without creep above {significant(convert(flow, 'm^3/s'), 3)} "
             f"{unit_of('m^3/s')} ({significant(convert(speed, 'rad/s'), 3)} {unit_of('rad/s')})")
 
 

@@ -21,7 +21,7 @@ fidelity (the default, :data:`hydrocreep.model.modes.DEFAULT_FIDELITY`) each dra
 (:func:`hydrocreep.engines.creep_boundary.lowest_stable_flows`, section 19) are the exact engine's, and
 the closed form's (Z/Z0, Eq. 35, 36) are kept beside them; at ``linear`` they are the closed form's
 (a unit that never breaks away has none); a quantile is the empirical one, a value a drawn
-unit has ("99 % of units run smoothly above X": at least 99 % of the draws have a lowest stable
+unit has ("99 % of units run without creep above X": at least 99 % of the draws have a lowest stable
 flow at or below X). With ``sensitivity`` each point also has the Sobol' indices of its margin
 (:mod:`hydrocreep.studies.sensitivity`).
 """
@@ -580,7 +580,7 @@ def uncertainty(spec: Any, *, samples: int = 10_000, seed: int = 0, sampler: Sam
     spec = loaded.spec
     tolerances = spec.tolerance_list()
     if not tolerances:
-        raise InputError("the spec has no tolerances: add a 'tolerances:' section (see the README)")
+        raise InputError("the spec has no tolerances: add a 'tolerances:' section (docs/tolerances.md; hydrocreep init writes one, commented out)")
     nominal = _trusted_nominal(loaded, override)
     if sensitivity:
         require_salib()
