@@ -246,3 +246,37 @@ def test_eleven_pistons_start_the_prototype_at_every_angle() -> None:
     phi = np.linspace(0.0, TWO_PI / 11, GRID + 1)[:-1]
     assert round(float(brute_torque(t, 30 * DEG, 10e6, 0.0, phi).min()), 1) == 31.1
     assert float(judged(t, 30 * DEG, 10e6, 0.0, 30.1).fraction[0]) == 0.0
+
+
+def test_an_interval_across_the_pitchs_end_is_said_once() -> None:
+    """light-rotor's low-supply point cannot start from 39.71 deg of each 40 deg pitch to 20 deg of
+    the next: one interval a pitch, said once ("39.71-60 deg, and every 40 deg on"), not also as
+    its part from 0 ("0-20 deg, 39.71-60 deg"), which read as two. The intervals the text lists,
+    repeated every pitch, hold the share of the angles it gives (to the 4 digits it prints)."""
+    import re
+
+    from typer.testing import CliRunner
+
+    from conftest import CONFIGS
+    from hydrocreep.cli.app import app
+
+    text = " ".join(CliRunner().invoke(app, ["judge", str(CONFIGS / "light-rotor.yaml")], env={"COLUMNS": "250"}).stdout.split())
+    line = re.search(r"low-supply: cannot start at ([\d.]+) % of the rotor angles \(([^)]*), and every 40 deg on\)", text)
+    assert line is not None, text
+    listed = [tuple(map(float, re.fullmatch(r"([\d.]+)-([\d.]+) deg", part).groups())) for part in line.group(2).split(", ")]
+    assert len(listed) == 1 and listed[0][0] > 0.0
+    assert sum(high - low for low, high in listed) / 40.0 == pytest.approx(float(line.group(1)) / 100.0, abs=2e-3)
+
+
+def test_the_markdown_summary_names_the_rule_a_point_fails() -> None:
+    """A job summary's gate cell says why a point fails: the prototype's rated point is stable
+    with its margin met, and fails on cannot-start alone (it read only "fail")."""
+    from typer.testing import CliRunner
+
+    from conftest import CONFIGS
+    from hydrocreep.cli.app import app
+
+    markdown = CliRunner().invoke(app, ["judge", str(CONFIGS / "prototype.yaml"), "-f", "markdown"]).stdout
+    rows = {line.split(" | ")[1]: line for line in markdown.splitlines() if line.startswith("| BIT")}
+    assert rows["rated"].endswith("| stable | 710.6 | 32.43 | ❌ fail: cannot-start |")
+    assert rows["low-flow"].endswith("| ❌ fail: creep, cannot-start |")

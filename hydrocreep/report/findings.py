@@ -370,6 +370,8 @@ def startability_text(design: DesignJudgement, index: int) -> str:
     T_s = float(found.static_friction_torque[index])
     pitch = float(found.pitch[index])
     first = [(low, high) for low, high in found.angles(index) if low < pitch]
+    if len(first) > 1 and first[0][0] == 0.0 and first[-1][1] > pitch:
+        first = first[1:]   # the interval from 0 is the last one's, across the revolution's end: said once
     where = ", ".join(f"{convert(low, 'rad'):.4g}-{amount(high, 'rad')}" for low, high in first)
     text = (f"cannot start at {100 * float(found.fraction[index]):.3g} % of the rotor angles ({where}, and every "
             f"{_pitch_text(pitch)} on): at rest there with no load pressure the pistons facing port A give as "

@@ -12,6 +12,7 @@ points is appended to the job summary. Every line of output is kept from reading
 from __future__ import annotations
 
 from hydrocreep.gate.results import DesignJudgement, JudgeReport
+from hydrocreep.gate.rules import failure_rule_ids
 from hydrocreep.report.display import significant
 from hydrocreep.report.findings import findings
 from hydrocreep.report.unit_systems import convert, flow_text, unit_of
@@ -176,7 +177,8 @@ def markdown_summary(report: JudgeReport) -> str:
 
 
 def _gate_cell(report: JudgeReport, design: DesignJudgement, index: int) -> str:
-    """✅ pass, ❌ fail, or ⚠️ waived / known for a failure the run accepts."""
+    """✅ pass, ❌ fail with the rules the point breaks (``❌ fail: creep, cannot-start``), or ⚠️ waived /
+    known for a failure the run accepts."""
     adoption = report.adoption
     if design.passed[index]:
         return "✅ pass"
@@ -186,4 +188,4 @@ def _gate_cell(report: JudgeReport, design: DesignJudgement, index: int) -> str:
         return "⚠️ below error"
     if adoption is not None and adoption.known_at(design, index):
         return "⚠️ known"
-    return "❌ fail"
+    return "❌ fail: " + ", ".join(failure_rule_ids(design, index))   # the rules it breaks, as the CI formats name them
