@@ -151,11 +151,13 @@ def test_a_known_low_breakaway_margin_failure_is_ratcheted_on_its_breakaway_marg
     assert wide.exit_code == 0, wide.output
 
 
-#: The rated point with tolerances wide enough that about 5 % of 400 units creep: the
-#: creep-probability gate 0.05 fails it on the upper end of the 95 % interval.
+#: The rated point with tolerances wide enough that about 10 % of 400 units creep: the
+#: creep-probability gate 0.05 fails it on the upper end of the 95 % interval. T_s stays below the
+#: pistons' least torque at rest at 45 deg and 10 MPa (31.53 N*m), so every unit starts at every
+#: rotor angle and the failing units are the creeping ones.
 TOLERANT = RATED_ONLY.replace("  min_margin: 1.1 ", "  max_creep_probability: 0.05\n  samples: 400\n  min_margin: 1.1 ") + """tolerances:
-  transformer.static_friction_torque: {distribution: uniform, half_width: 6 N*m}
-  transformer.rotor_inertia: {distribution: normal, sigma: 20 %}
+  transformer.static_friction_torque: {distribution: uniform, half_width: 1 N*m}
+  transformer.rotor_inertia: {distribution: normal, sigma: 30 %}
 """
 
 
@@ -163,14 +165,15 @@ def test_a_known_creep_probability_failure_is_ratcheted_on_its_failing_units(spe
     write_baseline(spec, TOLERANT)
     before = json.loads(Path("old.json").read_text())["points"][0]
     assert before["rules"] == ["creep-probability"]
-    # a wider spread of T_s: more of the units built creep, the nominal design (its margin) is the same
-    spec.write_text(TOLERANT.replace("half_width: 6 N*m", "half_width: 10 N*m"))
+    # a wider spread of J: more of the units built creep, the nominal design (its margin) is the same
+    spec.write_text(TOLERANT.replace("sigma: 30 %", "sigma: 40 %"))
     result = judge("--baseline", "old.json", "-f", "json")
     assert result.exit_code == 1, result.output
     now = json.loads(result.stdout)["points"][0]
     assert now["margin_change"] == 0.0 and now["baseline_state"] == "updated"
     rise = now["failing_units_interval"][1] / before["failing_units_interval"][1] - 1
-    assert rise > 0.5   # the upper end of the interval: 7.3 % then, 14.2 % now
+    assert rise > 0.5   # the upper end of the interval: 13.1 % then, 21.0 % now
+    assert now["startability"]["worst_torque"] > 30.1 + 1.0   # every unit starts: the failing units creep
     assert f"failing units (95 % upper end) {100 * rise:+.3g} % since the baseline" in judge("--baseline", "old.json").stdout
     # the baseline's own spec against it: unchanged
     write_baseline(spec, TOLERANT)

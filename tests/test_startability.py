@@ -20,7 +20,7 @@ import math
 import numpy as np
 import pytest
 
-from conftest import DEG, prototype_transformer
+from conftest import DEG, prototype_fluid, prototype_transformer
 from hydrocreep.model.design import Transformer
 from hydrocreep.model.geometry import displacement_scale, port_displacements
 from hydrocreep.model.startability import startability
@@ -280,3 +280,29 @@ def test_the_markdown_summary_names_the_rule_a_point_fails() -> None:
     rows = {line.split(" | ")[1]: line for line in markdown.splitlines() if line.startswith("| BIT")}
     assert rows["rated"].endswith("| stable | 710.6 | 32.43 | ❌ fail: cannot-start |")
     assert rows["low-flow"].endswith("| ❌ fail: creep, cannot-start |")
+
+
+def test_a_studys_test_of_each_unit_is_the_rules_fraction() -> None:
+    """cannot_start_at_rest (a study's draws: the least torque at rest found once a machine, T_s
+    compared with it) says a point cannot start exactly where at_rest_fraction is above 0, on 3,000
+    points: three swash angles and two supply pressures, T_s drawn around each one's least torque
+    (within 20 %, and 300 of them within 1e-9 of it, where the rule's own measure decides)."""
+    from conftest import low_flow_point
+    from hydrocreep.model.assessment import assess_points
+    from hydrocreep.model.startability import at_rest_fraction, at_rest_startability, cannot_start_at_rest
+
+    rng = np.random.default_rng(18)
+    n = 3000
+    swash = rng.choice([30 * DEG, 40 * DEG, 55 * DEG], n)
+    supply = rng.choice([8e6, 10e6], n)
+    conditions = low_flow_point(swash_angle=swash, supply_pressure=supply)
+    at_rest = at_rest_startability(assess_points(prototype_transformer(), prototype_fluid(), conditions),
+                                   prototype_transformer(), conditions)
+    least = np.asarray(at_rest.worst_torque)
+    T_s = least * rng.uniform(0.8, 1.2, n)
+    T_s[:300] = least[:300] * (1.0 + rng.uniform(-1e-9, 1e-9, 300))
+    transformer = prototype_transformer(static_friction_torque=T_s, coulomb_friction_torque=0.1 * T_s)
+    assessment = assess_points(transformer, prototype_fluid(), conditions)
+    blocked = cannot_start_at_rest(assessment, transformer, conditions)
+    assert np.array_equal(blocked, at_rest_fraction(assessment, transformer, conditions) > 0.0)
+    assert 0.3 < blocked.mean() < 0.7

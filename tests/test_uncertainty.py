@@ -10,6 +10,7 @@ import subprocess
 import sys
 from collections.abc import Iterator
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -357,14 +358,16 @@ def test_judge_gates_the_creep_probability() -> None:
     assert rated["passed"] is False
     loose = runner.invoke(app, ["judge", str(TOLERANCED), "-f", "json", "--max-creep-probability", "0.5"])
     rated = next(p for p in json.loads(loose.stdout)["points"] if p["point"] == "rated")
-    assert rated["failing_units_interval"][1] <= rated["max_creep_probability"] == 0.5
-    # it now fails only because its pistons cannot break the rotor away at a third of its angles;
-    # low-flow breaks that rule too, and creeps, in more than half of the units as well
+    # fewer than half of its units creep, but every T_s drawn (30.1 +- 3 N*m) is above the pistons'
+    # least torque at rest (12.95 N*m): each unit that does not creep cannot start at some rotor
+    # angles, so every unit fails, above any gate short of 1 (as the nominal design fails cannot-start)
+    assert rated["creep_probability_interval"][1] < rated["max_creep_probability"] == 0.5
+    assert rated["failing_units_interval"][0] > 0.99
     sarif = json.loads(runner.invoke(app, ["judge", str(TOLERANCED), "-f", "sarif", "--max-creep-probability",
                                            "0.5"]).stdout)
     rules = [(r["message"]["text"].split(":")[0].split(" / ")[1], r["ruleId"]) for r in sarif["runs"][0]["results"]]
     assert rules == [("low-flow", "creep"), ("low-flow", "cannot-start"), ("low-flow", "creep-probability"),
-                     ("rated", "cannot-start")]
+                     ("rated", "cannot-start"), ("rated", "creep-probability")]
 
 
 def test_a_spec_without_tolerances_says_so() -> None:
@@ -986,3 +989,38 @@ def test_sensitivity_memory_is_limited_in_bytes() -> None:
     with pytest.raises(LimitError, match=r"1,048,576 base draws of 8 tolerances need 7,\d\d\d MiB, more than their "
                                          r"limit of 512 MiB: take at most 6\d,\d\d\d base draws"):
         uncertainty(TOLERANCED, samples=100, sensitivity=True, sensitivity_samples=1_048_576, fidelity="linear")
+
+
+#: The prototype's least torque of the pistons facing port A at rest at 10 MPa and 30 deg with no
+#: load pressure, [N*m]: the brute force of tests/test_startability.py (400,001 angles of a pitch).
+LEAST_TORQUE = 12.954466926710147
+
+
+def test_units_that_cannot_start_at_some_angle_fail_the_probability_gate(tmp_path: Path) -> None:
+    """A unit whose T_s is above its pistons' least torque at rest cannot start at some rotor
+    angles (rule cannot-start of each unit): it stalls there and never restarts, so the gate
+    counts it as failing. With T_s uniform on 14 +- 3 N*m and nothing else toleranced that moves
+    the torque at rest, the share of such units is P(T_s > 12.9545) = (17 - 12.9545)/6 = 0.67426,
+    the law's own CDF: the Wilson 95 % interval of the count must hold it. None of the units of
+    the rated point creeps there (a smaller impulse, k* far above 1), so all of them are
+    not-starting units; with T_s on 10 +- 2 N*m none is, and the gate passes."""
+    spec_text = (CONFIGS / "prototype-tolerances.yaml").read_text()
+    (tmp_path / "prototype.yaml").write_text((CONFIGS / "prototype.yaml").read_text())
+
+    def judged(nominal: float, half_width: float) -> tuple[Any, Any]:
+        path = tmp_path / f"ts-{nominal:g}.yaml"
+        path.write_text(spec_text.replace("static_friction_torque: {distribution: uniform, half_width: 3 N*m}",
+                                          f"static_friction_torque: {{distribution: uniform, half_width: {half_width} N*m}}")
+                        + f"transformer:\n  static_friction_torque: {nominal} N*m\n")
+        study = uncertainty(load_spec(path), samples=4000, seed=3)
+        result = runner.invoke(app, ["judge", str(path), "--format", "json"])
+        return study.points[1], {p["point"]: p for p in json.loads(result.stdout)["points"]}["rated"]
+
+    rated, judged_rated = judged(14.0, 3.0)
+    expected = (17.0 - LEAST_TORQUE) / 6.0
+    assert rated.creeps == 0 and rated.not_starting > 0
+    low, high = wilson_interval(rated.not_starting, rated.samples)
+    assert low <= expected <= high, (rated.not_starting, expected)
+    assert not judged_rated["passed"] and judged_rated["failing_units_interval"][0] > 0.5
+    clear, judged_clear = judged(10.0, 2.0)
+    assert clear.not_starting == 0 and judged_clear["passed"]

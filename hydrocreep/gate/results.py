@@ -117,7 +117,8 @@ class DesignJudgement:
     def probability_passed(self, index: int) -> bool:
         """Whether point ``index`` meets the creep-probability gate (True without one): the upper
         end of the 95 % interval of the units that fail, those that creep and those that cannot
-        start (no breakaway, invalid friction: they fail as the nominal point would).
+        start (no breakaway, invalid friction, or some rotor angle at which they cannot break away
+        at rest: they fail as the nominal point would).
 
         Parameters
         ----------
@@ -151,7 +152,9 @@ class DesignJudgement:
         return self.creep_probability[index]
 
     def failing_units(self, index: int) -> tuple[int, int]:
-        """(units that creep, units that cannot start) among the point's draws.
+        """(units that creep, units that do not creep but cannot start: no breakaway, invalid
+        friction, or a rotor angle at which the pistons cannot break the rotor away at rest, the
+        ``cannot-start`` rule of each unit) among the point's draws.
 
         Parameters
         ----------
@@ -166,8 +169,7 @@ class DesignJudgement:
             the units drawn that cannot start
         """
         study = self.probability_study(index)
-        counts = study.verdict_counts
-        return study.creeps, int(counts.get(Verdict.NO_BREAKAWAY, 0) + counts.get(Verdict.INVALID_FRICTION, 0))
+        return study.creeps, study.not_starting
 
     def failing_units_interval(self, index: int) -> tuple[float, float]:
         """The Wilson 95 % interval of the fraction of units that fail the gate.
@@ -184,10 +186,7 @@ class DesignJudgement:
         high : float
             its upper end, [-]
         """
-        from hydrocreep.studies.uncertainty import wilson_interval
-
-        creeps, unstarted = self.failing_units(index)
-        return wilson_interval(creeps + unstarted, self.probability_study(index).samples)
+        return self.probability_study(index).failing_units_interval
 
     def margin_of(self, index: int) -> float:
         """The point's margin at the fidelity the gate used (Z/Z0 at linear fidelity).

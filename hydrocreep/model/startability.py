@@ -36,7 +36,8 @@ if TYPE_CHECKING:
     from hydrocreep.model.assessment import CreepAssessment
     from hydrocreep.model.design import OperatingConditions, Transformer
 
-__all__ = ["AT_REST_FIELDS", "Startability", "at_rest_fraction", "at_rest_startability", "averaged_breakaway_margins", "point_startability", "startability"]
+__all__ = ["AT_REST_FIELDS", "Startability", "at_rest_fraction", "at_rest_startability", "averaged_breakaway_margins",
+           "cannot_start_at_rest", "point_startability", "startability"]
 
 FloatArray = NDArray[np.float64]
 TWO_PI = 2.0 * math.pi
@@ -314,6 +315,70 @@ def at_rest_fraction(assessment: CreepAssessment, transformer: Transformer,
     swash, supply, floor, V_A, V_B = distinct.T[len(machine_fields):]
     found = startability(machine, swash, supply, floor, machine.static_friction_torque, V_A, V_B)
     return found.fraction[np.ravel(inverse)].reshape(shape)
+
+
+#: Where a point's T_s lies within this share of its pistons' least torque at rest,
+#: :func:`cannot_start_at_rest` takes the rule's own measure of the blocked angles
+#: (:func:`at_rest_fraction`) instead of comparing the two: a blocked interval shorter than a
+#: sliver of the pitch is no interval there.
+_NEAR_LEAST_TORQUE = 1e-6
+
+
+def cannot_start_at_rest(assessment: CreepAssessment, transformer: Transformer,
+                         conditions: OperatingConditions) -> NDArray[np.bool_]:
+    """Whether each point cannot start at some rotor angle at the cavitation floor (rule
+    ``cannot-start``: :func:`at_rest_fraction` above 0; False where not judged), for many points
+    that differ in T_s and in what the start-up at rest does not read (a study's draws).
+
+    The pistons' torque at rest does not depend on T_s (Eq. 11 with the pistons' displacements), so
+    its least value over the angles is found once for each distinct set of the other values the
+    start-up reads, and a point cannot start exactly where its T_s is above it: the torque is
+    continuous between port edges, so it stays below T_s on an interval beside its least value.
+    Within a relative :data:`_NEAR_LEAST_TORQUE` of it the rule's own measure decides.
+
+    Parameters
+    ----------
+    assessment
+        CreepAssessment, the points' closed-form assessment (Eq. 1; SI)
+    transformer
+        Transformer, the machine (SI; fields scalars or arrays of the points)
+    conditions
+        OperatingConditions, the points (SI)
+
+    Returns
+    -------
+    blocked : NDArray[np.bool_]
+        whether each point cannot start at some angle, of the assessment's shape
+    """
+    shape = np.shape(assessment.verdict_code)
+    T_s = np.ravel(np.broadcast_to(np.asarray(transformer.static_friction_torque, dtype=float), shape))
+    machine_fields = [name for target, name in sorted(AT_REST_FIELDS)
+                      if target == "transformer" and name != "static_friction_torque"]
+    read = [getattr(transformer, name) for name in machine_fields] + [
+        conditions.swash_angle, back_pressure.gauge_supply(conditions), back_pressure.cavitation_floor(conditions),
+        assessment.displacement_A, assessment.displacement_B]
+    columns = np.stack([np.ravel(np.broadcast_to(np.asarray(value, dtype=float), shape)) for value in read], axis=1)
+    if columns.shape[0] and (columns == columns[:1]).all():   # a study's usual case: one machine at rest
+        distinct, inverse = columns[:1], np.zeros(columns.shape[0], dtype=np.intp)
+    else:
+        distinct, inverse = np.unique(columns, axis=0, return_inverse=True)
+    inverse = np.ravel(inverse)
+    least = _at_rest(transformer, machine_fields, distinct, np.zeros(distinct.shape[0])).worst_torque[inverse]
+    with np.errstate(invalid="ignore"):
+        blocked = T_s > least
+        near = np.flatnonzero(np.abs(T_s - least) <= _NEAR_LEAST_TORQUE * np.abs(T_s))
+    if near.size:   # as at_rest_fraction measures them: the same values, the same arithmetic
+        blocked[near] = _at_rest(transformer, machine_fields, distinct[inverse[near]], T_s[near]).fraction > 0.0
+    return blocked.reshape(shape)
+
+
+def _at_rest(transformer: Transformer, machine_fields: list[str], columns: FloatArray, T_s: FloatArray) -> Startability:
+    """:func:`startability` at the cavitation floor of the points whose values the start-up reads
+    are ``columns`` (``machine_fields``, then the swash angle, the gauge supply, the floor, V_A,
+    V_B), against ``T_s`` [N*m]."""
+    machine = dataclasses.replace(transformer, **dict(zip(machine_fields, columns.T)), static_friction_torque=T_s)
+    swash, supply, floor, V_A, V_B = columns.T[len(machine_fields):]
+    return startability(machine, swash, supply, floor, T_s, V_A, V_B)
 
 
 def averaged_breakaway_margins(assessment: CreepAssessment, transformer: Transformer,

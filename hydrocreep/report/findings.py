@@ -251,8 +251,8 @@ def probability_text(design: DesignJudgement, index: int) -> str:
             f"{study.samples:,} units{judged_by})")
     if unstarted:
         fail_low, fail_high = design.failing_units_interval(index)
-        text += (f", and {unstarted:,} units cannot break away: {100 * fail_low:.3g} – {100 * fail_high:.3g} % "
-                 "fail in all")
+        text += (f", and {unstarted:,} units cannot start (at some rotor angles, or at all): "
+                 f"{100 * fail_low:.3g} – {100 * fail_high:.3g} % fail in all")
     assert design.max_creep_probability is not None  # a probability is judged only against a gate
     return f"{text} {relation} the gate's {100 * design.max_creep_probability:g} %"
 

@@ -86,6 +86,8 @@ def _point_entry(point: PointUncertainty, study: UncertaintyStudy) -> dict[str, 
         "seed": study.seed,
         "sampler": study.sampler,
         "creeps": point.creeps,
+        "not_starting": point.not_starting,
+        "failing_units_interval": list(point.failing_units_interval),
         "verdict_counts": {verdict.value: count for verdict, count in point.verdict_counts.items()},
         "nominal_margin": json_number(point.nominal_margin),
         "margin_quantiles": _quantiles(point.margin_quantiles),
@@ -114,7 +116,7 @@ def _point_entry(point: PointUncertainty, study: UncertaintyStudy) -> dict[str, 
 STUDY_UNITS: dict[str, str] = {
     "lowest_stable_flow_quantiles": "m^3/s", "lowest_stable_speed_quantiles": "rad/s", "margin_quantiles": "1",
     "linear_lowest_stable_flow_quantiles": "m^3/s", "linear_lowest_stable_speed_quantiles": "rad/s",
-    "linear_margin_quantiles": "1", "linear_nominal_margin": "1", "nominal_margin": "1", "creep_probability": "1", "creep_probability_interval": "1", "confidence": "1",
+    "linear_margin_quantiles": "1", "linear_nominal_margin": "1", "nominal_margin": "1", "creep_probability": "1", "creep_probability_interval": "1", "failing_units_interval": "1", "confidence": "1",
     "first_order": "1", "total": "1", "first_order_confidence": "1", "total_confidence": "1",
 }
 
@@ -214,6 +216,27 @@ _ENGINE_LAYOUTS = (
 _RANKING_LAYOUTS = ((("tolerance", "first", "total"),), (("tolerance",), ("rank", "first", "total")))
 
 
+def not_starting_sentence(point: PointUncertainty) -> str:
+    """``rated: 1,763 of 2,000 units (88.2 %) do not creep but cannot start ...``: the units that
+    fail as rule ``cannot-start`` fails a design, beside the creeping ones.
+
+    Parameters
+    ----------
+    point
+        PointUncertainty, one point's study (SI)
+
+    Returns
+    -------
+    text : str
+        the sentence
+    """
+    low, high = point.failing_units_interval
+    return (f"{printable(point.point)}: {point.not_starting:,} of {point.samples:,} units "
+            f"({_percent(point.not_starting / point.samples)}) do not creep but cannot start: at some rotor angles "
+            "(or at all) their pistons cannot break the rotor away at rest, so one that comes to rest there never "
+            f"restarts; with the creeping ones {_percent(low)} – {_percent(high)} of the units fail (95 %)")
+
+
 def rejection_sentence(point: PointUncertainty) -> str:
     """``low-flow: 312 draws were no machine the model holds for (...) and were drawn again``.
 
@@ -276,6 +299,7 @@ def uncertainty_renderables(study: UncertaintyStudy, file: str) -> list[Any]:
         layouts = _ENGINE_LAYOUTS
     found: list[Any] = [heading, FittedTables(columns, layouts)]
     found.extend(smooth_flow_sentence(point) for point in points)
+    found.extend(not_starting_sentence(point) for point in points if point.not_starting)
     found.extend(rejection_sentence(point) for point in points if point.rejected_draws)
     for point in points:
         if point.sensitivity is None:

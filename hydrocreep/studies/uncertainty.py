@@ -124,11 +124,21 @@ class PointUncertainty:
     linear_lowest_stable_speed_quantiles: FloatArray | None = None
     #: the nominal design's closed-form Z/Z0 where ``nominal_margin`` is the engine's k*
     linear_nominal_margin: float | None = None
+    #: the draws that do not creep but cannot start: no breakaway, invalid friction, or a rotor
+    #: angle at which the pistons cannot break it away at rest (rule ``cannot-start`` of each unit)
+    not_starting: int = 0
 
     @property
     def on_engine(self) -> bool:
         """Whether the margin and lowest-stable quantiles are the exact engine's."""
         return self.linear_margin_quantiles is not None
+
+    @property
+    def failing_units_interval(self) -> tuple[float, float]:
+        """The Wilson 95 % interval of the share of the units that creep or cannot start
+        (:attr:`creeps` and :attr:`not_starting`), [-]: what judge's creep-probability gate
+        compares with ``max_creep_probability``."""
+        return wilson_interval(self.creeps + self.not_starting, self.samples)
 
 
 @dataclass(frozen=True)
@@ -272,10 +282,11 @@ def point_groups(samples: int, points: int, dimensions: int, sampler: Sampler, s
 
 
 #: What a work unit gives for one point: the verdict counts, each draw's margin, lowest stable
-#: flow and speed, (how many draws were rejected as no machine, how many per reason), and where
-#: those are the engine's, the closed form's margin, lowest stable flow and speed (else None).
+#: flow and speed, (how many draws were rejected as no machine, how many per reason), where
+#: those are the engine's, the closed form's margin, lowest stable flow and speed (else None),
+#: and the draws that do not creep but cannot start (:func:`_not_starting`).
 ChunkResult = tuple[NDArray[np.int64], FloatArray, FloatArray, FloatArray, tuple[int, dict[str, int]],
-                    tuple[FloatArray, FloatArray, FloatArray] | None]
+                    tuple[FloatArray, FloatArray, FloatArray] | None, int]
 
 
 @dataclass
@@ -291,6 +302,7 @@ class _Kept:
     reasons: dict[str, int]
     #: the closed form's margin, flow and speed where the three above are the engine's
     linear: tuple[FloatArray, FloatArray, FloatArray] | None = None
+    not_starting: int = 0
 
     @classmethod
     def empty(cls, samples: int, on_engine: bool = False) -> _Kept:
@@ -299,9 +311,10 @@ class _Kept:
                    0, {}, linear)
 
     def add(self, offset: int, found: ChunkResult) -> None:
-        counts, margin, flow, speed, (rejected, reasons), linear = found
+        counts, margin, flow, speed, (rejected, reasons), linear, not_starting = found
         self.counts += counts
         self.rejected += rejected
+        self.not_starting += not_starting
         for reason, count in reasons.items():
             self.reasons[reason] = self.reasons.get(reason, 0) + count
         pairs = [(self.margin, margin), (self.flow, flow), (self.speed, speed)]
@@ -376,13 +389,31 @@ def judge_chunk(spec: DesignSpec, tolerances: Sequence[Tolerance], sampler: Samp
             verdicts, *engine = _engine_numbers(spec, draws.inputs, judged, closed_form)
             codes = np.array([VERDICTS.index(v) for v in verdicts], dtype=np.int64)
             counts = np.bincount(codes, minlength=len(VERDICTS))
-            found.append((counts, engine[0], engine[1], engine[2], (draws.rejected, draws.reasons), closed_form))
+            found.append((counts, engine[0], engine[1], engine[2], (draws.rejected, draws.reasons), closed_form,
+                          _not_starting(draws.inputs, judged, codes)))
             continue
         if fidelity != "linear":
             codes = _higher_fidelity(spec, draws.inputs, judged, fidelity)
         counts = np.bincount(codes, minlength=len(VERDICTS))
-        found.append((counts, *closed_form, (draws.rejected, draws.reasons), None))
+        found.append((counts, *closed_form, (draws.rejected, draws.reasons), None,
+                      _not_starting(draws.inputs, judged, codes)))
     return found
+
+
+#: The verdict codes of a unit that cannot start in the averaged model (no breakaway, invalid friction).
+_UNSTARTED_CODES = (VERDICTS.index(Verdict.NO_BREAKAWAY), VERDICTS.index(Verdict.INVALID_FRICTION))
+
+
+def _not_starting(inputs: Inputs, judged: CreepAssessment, codes: NDArray[np.int64]) -> int:
+    """How many draws do not creep (their verdict ``codes``) but cannot start: no breakaway,
+    invalid friction, or, as rule ``cannot-start`` judges a design, some rotor angle at which the
+    pistons facing port A cannot break the rotor away at rest at zero load pressure
+    (:func:`~hydrocreep.model.startability.cannot_start_at_rest`, docs/derivations.md section 18):
+    such a unit stalls there and never restarts."""
+    from hydrocreep.model.startability import cannot_start_at_rest
+
+    blocked = np.ravel(cannot_start_at_rest(judged, inputs[0], inputs[2])) | np.isin(codes, _UNSTARTED_CODES)
+    return int(np.count_nonzero(blocked & ~np.isin(codes, _CREEP_CODES)))
 
 
 def _engine_numbers(spec: DesignSpec, inputs: Inputs, judged: CreepAssessment,
@@ -632,8 +663,9 @@ def _trusted_nominal(loaded: LoadedSpec, override: tuple[str, float] | None) -> 
 
 
 #: A point's judged draws: the count of each verdict (by :data:`VERDICTS` code), the quantiles
-#: (margin, lowest stable flow and speed, the closed form's three), the draws rejected and why
-_PointCounts = tuple[NDArray[np.int64], tuple[Any, ...], int, dict[str, int]]
+#: (margin, lowest stable flow and speed, the closed form's three), the draws rejected and why,
+#: and the draws that do not creep but cannot start
+_PointCounts = tuple[NDArray[np.int64], tuple[Any, ...], int, dict[str, int], int]
 
 
 def _judge_all_chunks(spec: DesignSpec, tolerances: Sequence[Tolerance], samples: int, seed: int, sampler: Sampler,
@@ -672,7 +704,8 @@ def _judge_all_chunks(spec: DesignSpec, tolerances: Sequence[Tolerance], samples
                 told(done, len(units))
         del results
         for point in kept:  # the quantiles sort the kept draws in place: no copy of them is made
-            found.append((point.counts, point.quantiles(), point.rejected, dict(sorted(point.reasons.items()))))
+            found.append((point.counts, point.quantiles(), point.rejected, dict(sorted(point.reasons.items())),
+                          point.not_starting))
         del kept
     return found, len(groups) * len(units)
 
@@ -681,7 +714,7 @@ def _point_uncertainty(name: str, samples: int, kept: _PointCounts, ranking: lis
                        nominal_margin: float, linear_nominal_margin: float | None) -> PointUncertainty:
     """One point's study from its judged draws: the creep probability (creeping draws over all)
     with its Wilson 95 % interval, the verdict counts and the quantiles (SI)."""
-    counts, quantiles, rejected, reasons = kept
+    counts, quantiles, rejected, reasons, not_starting = kept
     margin, flow, speed, linear_margin, linear_flow, linear_speed = quantiles
     creeps = int(sum(counts[code] for code in _CREEP_CODES))
     return PointUncertainty(
@@ -703,6 +736,7 @@ def _point_uncertainty(name: str, samples: int, kept: _PointCounts, ranking: lis
         linear_lowest_stable_flow_quantiles=linear_flow,
         linear_lowest_stable_speed_quantiles=linear_speed,
         linear_nominal_margin=linear_nominal_margin,
+        not_starting=not_starting,
     )
 
 
