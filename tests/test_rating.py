@@ -205,3 +205,26 @@ def test_an_end_of_a_rated_range_is_reported_as_given(config: str) -> None:
     # the speed's worst lies at the other ends, 80 deg and 8 MPa, as given too
     assert document["rating"]["at"]["supply_pressure"] == 8e6
     assert document["rating"]["at"]["swash_angle"] == document["range"]["swash_angle"][1]
+
+
+def test_each_row_says_where_the_pistons_start_the_rotor_at_every_angle() -> None:
+    """The plate's rows give the supply pressure above which the pistons facing port A break the
+    resting rotor away at every rotor angle with no load pressure (rule cannot-start): T_s over
+    their least torque at a supply of 1 Pa, the torque at rest being proportional to P_A. From the
+    brute force of tests/test_startability.py (400,001 angles of a pitch, 1e-4 N*m of the least
+    torque; 1e-5 relative here) at 10 MPa: at 45 deg the least torque is 31.528 N*m, so 9.547 MPa;
+    at 30 deg 12.9545 N*m, so 23.24 MPa, above the rated 21 MPa: never in range, where the averaged
+    model breaks it away above 8.24 MPa."""
+    from test_startability import GRID, brute_torque
+
+    document = json.loads(CliRunner().invoke(app, ["nameplate", str(CONFIGS / "prototype.yaml"), "--fidelity", "linear",
+                                              "-f", "json"]).stdout)
+    rows = {round(row["swash_angle"] / DEG): row for row in document["rows"]}
+    phi = np.linspace(0.0, 2.0 * math.pi / 9, GRID + 1)
+    for angle in (30, 45):
+        least = brute_torque(prototype_transformer(), angle * DEG, 10e6, 0.0, phi).min()
+        assert rows[angle]["start_supply_pressure"] == pytest.approx(10e6 * 30.1 / least, rel=1e-5)
+    assert rows[45]["starts_everywhere"] and not rows[30]["starts_everywhere"] and rows[30]["breaks_away"]
+    text = CliRunner().invoke(app, ["nameplate", str(CONFIGS / "prototype.yaml"), "--fidelity", "linear"],
+                         env={"COLUMNS": "200"}).stdout
+    assert "cannot break the resting rotor away at every rotor angle anywhere in this pressure range" in text

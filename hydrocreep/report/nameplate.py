@@ -106,7 +106,7 @@ def _generated(generated: datetime.date | None) -> str:
 #: operating quantities by name).
 RATING_UNITS: dict[str, str] = {
     "lowest_stable_speed": "rad/s", "lowest_stable_flow": "m^3/s", "swash_angle": "rad", "supply_pressure": "Pa",
-    "temperature": "K", "damping_ratio": "1", "natural_frequency": "rad/s", "breakaway_supply_pressure": "Pa",
+    "temperature": "K", "damping_ratio": "1", "natural_frequency": "rad/s", "breakaway_supply_pressure": "Pa", "start_supply_pressure": "Pa",
     "worst_at_supply_pressure": "Pa", "level": "1", "step_down_floor": "m^3/s", "step_down_floor_speed": "rad/s",
     "load_flow": "m^3/s", "viscosity": "Pa*s", "min_ramp_down_time": "s", "min_ramp_down_to_flow": "m^3/s",
     "lowest_smooth_flow": "m^3/s", "max_speed_ripple": "1", "speed_ripple": "1", "mean_speed": "rad/s", "top_flow": "m^3/s",
@@ -166,6 +166,8 @@ def rating_document(rating: Rating, design: str, generated: datetime.date | None
                 "worst_at_supply_pressure": json_number(row.worst_flow_pressure),
                 "breaks_away": row.breaks_away,
                 "breakaway_supply_pressure": row.breakaway_pressure,
+                "starts_everywhere": bool(row.start_pressure < rating.supply_pressure_range[1]),
+                "start_supply_pressure": json_number(row.start_pressure),
             }
             for row in rating.rows
         ],
@@ -417,6 +419,15 @@ def _breakaway_text(row: Any, P_min: float) -> str:
     return f"above {quantity_text(row.breakaway_pressure, 'Pa')}"
 
 
+def _start_text(row: Any, P_min: float, P_max: float) -> str:
+    """Where the pistons break the rotor away at every rotor angle (rule ``cannot-start``)."""
+    if not row.start_pressure < P_max:
+        return "never in range"
+    if row.start_pressure <= P_min:
+        return "yes"
+    return f"above {quantity_text(row.start_pressure, 'Pa')}"
+
+
 def _headline(rating: Rating) -> list[tuple[str, str]]:
     speed, flow = rating.lowest_stable_speed, rating.lowest_stable_flow
     if not math.isfinite(speed):
@@ -506,13 +517,13 @@ def render_rating_markdown(rating: Rating, design: str, generated: datetime.date
     if math.isfinite(rating.lowest_stable_flow) and rating.lowest_stable_flow <= 0:
         lines += [f"A lowest stable flow of 0 means {ANY_FLOW_NOTE}.", ""]
     lines += [(f"| swash angle [{unit_of('rad')}] | ζ | lowest stable speed [{unit_of('rad/s')}] | lowest stable flow "
-               f"[{unit_of('m^3/s')}] | breaks away |"),
-              "|--:|--:|--:|--:|---|"]
+               f"[{unit_of('m^3/s')}] | breaks away | starts at every angle |"),
+              "|--:|--:|--:|--:|---|---|"]
     for row in rating.rows:
         lines.append(
             f"| {significant(convert(row.swash_angle, 'rad'))} | {significant(row.damping_ratio)} | "
             f"{significant(convert(row.lowest_stable_speed, 'rad/s'))} | {flow_text(row.lowest_stable_flow)} | "
-            f"{_breakaway_text(row, P[0])} |"
+            f"{_breakaway_text(row, P[0])} | {_start_text(row, *P)} |"
         )
     block = low_speed_block(rating)
     if block:
@@ -594,6 +605,12 @@ def rating_panel(rating: Rating, design: str, generated: datetime.date | None) -
         angles = ", ".join(significant(convert(row.swash_angle, "rad")) for row in never)
         notes.append(Text(f"At {angles} {unit_of('rad')} the rotor never breaks away in this pressure range.",
                           style="magenta"))
+    blocked = [row for row in rating.rows if row.breaks_away and not row.start_pressure < rating.supply_pressure_range[1]]
+    if blocked:
+        angles = ", ".join(significant(convert(row.swash_angle, "rad")) for row in blocked)
+        notes.append(Text(f"At {angles} {unit_of('rad')} the pistons cannot break the resting rotor away at every "
+                          "rotor angle anywhere in this pressure range (rule cannot-start): a rotor that stops "
+                          "there may never restart.", style="magenta"))
     from hydrocreep.report.table import FittedTables
 
     rows = rating.rows
@@ -604,10 +621,11 @@ def rating_panel(rating: Rating, design: str, generated: datetime.date | None) -
                   [significant(convert(row.lowest_stable_speed, "rad/s")) for row in rows]),
         "flow": (f"Q_BL\n[{unit_of('m^3/s')}]", True, [flow_text(row.lowest_stable_flow) for row in rows]),
         "away": ("breaks away", False, [_breakaway_text(row, P[0]) for row in rows]),
+        "start": ("starts at\nevery angle", False, [_start_text(row, *P) for row in rows]),
     }
     # the widest layout that fits the console, so that no cell is ever cut or wrapped
-    table = FittedTables(columns, ((("delta", "zeta", "speed", "flow", "away"),),
-                                   (("delta", "zeta", "speed", "flow"), ("delta", "away"))))
+    table = FittedTables(columns, ((("delta", "zeta", "speed", "flow", "away", "start"),),
+                                   (("delta", "zeta", "speed", "flow"), ("delta", "away", "start"))))
     panel = Panel(plate, title=Text("hydrocreep rating plate", style="bold"), expand=False, border_style="cyan")
     return Group(panel, *notes, Text("per swash angle (worst over the pressure range)"), table,
                  *_low_speed_table(rating))

@@ -38,6 +38,7 @@ __all__ = [
     "confidence_rating",
     "nameplate_rating",
     "rating_ranges",
+    "start_supply_pressure",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -126,7 +127,9 @@ class RatingRow:
     """The rating at one swash angle: worst values over the supply-pressure range.
 
     ``breakaway_pressure`` is the supply pressure above which the rotor breaks away at this
-    angle, ``2 pi T_s / |V_A|``; ``breaks_away`` says whether any pressure of the range does.
+    angle, ``2 pi T_s / |V_A|``; ``breaks_away`` says whether any pressure of the range does;
+    ``start_pressure`` the one above which the pistons break it away at every rotor angle at
+    rest with no load pressure (:func:`start_supply_pressure`, rule ``cannot-start``).
     Speeds [rad/s], flows [m^3/s], pressures [Pa], angles [rad].
     """
 
@@ -139,6 +142,7 @@ class RatingRow:
     worst_flow_pressure: float
     breakaway_pressure: float
     breaks_away: bool
+    start_pressure: float = float("nan")
 
 
 @dataclass(frozen=True)
@@ -215,6 +219,36 @@ def breakaway_supply_pressure(transformer: Transformer, swash_angle: FloatArray)
     scale = geometry.displacement_scale(t.piston_count, t.piston_diameter, t.pitch_radius, t.swash_inclination)
     V_A, _, _ = geometry.port_displacements(scale, t.wrap_angle_A, t.wrap_angle_B, t.wrap_angle_T, swash_angle)
     return dynamics.breakaway_supply_pressure(np.abs(V_A), t.static_friction_torque)
+
+
+def start_supply_pressure(transformer: Transformer, swash_angle: FloatArray) -> FloatArray:
+    """Supply pressure above which the pistons facing port A break the resting rotor away at
+    every rotor angle with no load pressure (rule ``cannot-start``, docs/derivations.md section
+    18), [Pa]: with the tank at 0 the torque at rest is ``P_A D_A(phi)``, proportional to P_A, so
+    it is T_s over the least of D_A (the least torque at a supply of 1 Pa); inf where the
+    pistons' least displacement facing A is not positive (no pressure starts the rotor there).
+
+    Parameters
+    ----------
+    transformer
+        Transformer, the machine (SI)
+    swash_angle
+        delta, [rad], shape (angles,)
+
+    Returns
+    -------
+    P_A : FloatArray
+        the supply pressure at each angle, [Pa], shape (angles,)
+    """
+    from hydrocreep.model.startability import startability
+
+    t = transformer
+    scale = geometry.displacement_scale(t.piston_count, t.piston_diameter, t.pitch_radius, t.swash_inclination)
+    V_A, V_B, _ = geometry.port_displacements(scale, t.wrap_angle_A, t.wrap_angle_B, t.wrap_angle_T, swash_angle)
+    unit = np.ones(np.shape(swash_angle))
+    per_pascal = startability(t, swash_angle, unit, 0.0 * unit, 0.0 * unit, V_A, V_B).worst_torque   # [N*m/Pa]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(per_pascal > 0.0, np.asarray(t.static_friction_torque, dtype=float) / per_pascal, np.inf)
 
 
 def _evaluate(transformer: Transformer, fluid: Fluid, swash_angle: float | FloatArray,
@@ -487,6 +521,7 @@ def _rate(transformer: Transformer, fluid: Fluid, supply_pressure_range: tuple[f
     (speed, speed_delta, speed_P), (flow, flow_delta, flow_P) = places[:2]
     table = []
     dense = _grid(*swash_angle_range, 401)
+    starting = start_supply_pressure(transformer, angles).tolist()
     for k, (delta, P_break) in enumerate(zip(angles, breakaway_supply_pressure(transformer, angles))):
         (row_speed, _, row_speed_P), (row_flow, _, row_flow_P) = places[2 + 2 * k:4 + 2 * k]
         at_delta = _evaluate(transformer, fluid, delta, P_max)
@@ -500,6 +535,7 @@ def _rate(transformer: Transformer, fluid: Fluid, supply_pressure_range: tuple[f
             worst_flow_pressure=row_flow_P,
             breakaway_pressure=float(P_break),
             breaks_away=bool(P_break < P_max),
+            start_pressure=float(starting[k]),
         ))
     return Rating(
         supply_pressure_range=supply_pressure_range,
