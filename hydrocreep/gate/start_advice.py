@@ -14,6 +14,12 @@ other parameter the start-up reads (:data:`~hydrocreep.model.startability.AT_RES
 bisected between the suggested value and the end of its range; one it does not read leaves the
 point's own start-up as judge found it. All the suggestions of a judgement are tested together,
 a parameter's at once.
+
+A point that passes on its verdict and margins but cannot start (it fails ``cannot-start``
+alone, so the margin's advice has nothing to move) is advised from its present values: for each
+advised parameter the start-up at rest reads (T_s, the swash angle, the supply pressure), the
+value nearest its own at which the rotor starts at every angle, kept where the margins still
+meet their gates there (:func:`_start_only_advice`).
 """
 
 from __future__ import annotations

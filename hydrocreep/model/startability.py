@@ -310,7 +310,7 @@ def at_rest_fraction(assessment: CreepAssessment, transformer: Transformer,
         conditions.swash_angle, back_pressure.gauge_supply(conditions), back_pressure.cavitation_floor(conditions),
         assessment.displacement_A, assessment.displacement_B]
     columns = np.stack([np.ravel(np.broadcast_to(np.asarray(value, dtype=float), shape)) for value in read], axis=1)
-    distinct, inverse = np.unique(columns, axis=0, return_inverse=True)
+    distinct, inverse = _distinct_rows(columns)
     machine = dataclasses.replace(transformer, **dict(zip(machine_fields, distinct.T)))
     swash, supply, floor, V_A, V_B = distinct.T[len(machine_fields):]
     found = startability(machine, swash, supply, floor, machine.static_friction_torque, V_A, V_B)
@@ -358,11 +358,7 @@ def cannot_start_at_rest(assessment: CreepAssessment, transformer: Transformer,
         conditions.swash_angle, back_pressure.gauge_supply(conditions), back_pressure.cavitation_floor(conditions),
         assessment.displacement_A, assessment.displacement_B]
     columns = np.stack([np.ravel(np.broadcast_to(np.asarray(value, dtype=float), shape)) for value in read], axis=1)
-    if columns.shape[0] and (columns == columns[:1]).all():   # a study's usual case: one machine at rest
-        distinct, inverse = columns[:1], np.zeros(columns.shape[0], dtype=np.intp)
-    else:
-        distinct, inverse = np.unique(columns, axis=0, return_inverse=True)
-    inverse = np.ravel(inverse)
+    distinct, inverse = _distinct_rows(columns)
     least = _at_rest(transformer, machine_fields, distinct, np.zeros(distinct.shape[0])).worst_torque[inverse]
     with np.errstate(invalid="ignore"):
         blocked = T_s > least
@@ -370,6 +366,19 @@ def cannot_start_at_rest(assessment: CreepAssessment, transformer: Transformer,
     if near.size:   # as at_rest_fraction measures them: the same values, the same arithmetic
         blocked[near] = _at_rest(transformer, machine_fields, distinct[inverse[near]], T_s[near]).fraction > 0.0
     return blocked.reshape(shape)
+
+
+def _distinct_rows(columns: FloatArray) -> tuple[FloatArray, NDArray[np.intp]]:
+    """The distinct rows of ``columns`` (points, values) and each point's row among them. Only
+    the columns that vary are compared: sorting whole rows (``numpy.unique`` along an axis) took
+    2.4 s of a 400,000-point load-flow sweep's 3.1 s, whose start-up at rest is one row."""
+    if not columns.shape[0]:
+        return columns, np.zeros(0, dtype=np.intp)
+    varying = np.flatnonzero(~(columns == columns[:1]).all(axis=0))
+    if not varying.size:   # a sweep of a field the start-up does not read, a study's usual draws
+        return columns[:1], np.zeros(columns.shape[0], dtype=np.intp)
+    _, first, inverse = np.unique(columns[:, varying], axis=0, return_index=True, return_inverse=True)
+    return columns[first], np.ravel(inverse).astype(np.intp)
 
 
 def _at_rest(transformer: Transformer, machine_fields: list[str], columns: FloatArray, T_s: FloatArray) -> Startability:
