@@ -304,17 +304,10 @@ def at_rest_fraction(assessment: CreepAssessment, transformer: Transformer,
     fraction : FloatArray
         [-], of the assessment's shape; NaN where not judged
     """
-    shape = np.shape(assessment.verdict_code)
-    machine_fields = [name for target, name in sorted(AT_REST_FIELDS) if target == "transformer"]
-    read = [getattr(transformer, name) for name in machine_fields] + [
-        conditions.swash_angle, back_pressure.gauge_supply(conditions), back_pressure.cavitation_floor(conditions),
-        assessment.displacement_A, assessment.displacement_B]
-    columns = np.stack([np.ravel(np.broadcast_to(np.asarray(value, dtype=float), shape)) for value in read], axis=1)
-    distinct, inverse = _distinct_rows(columns)
-    machine = dataclasses.replace(transformer, **dict(zip(machine_fields, distinct.T)))
-    swash, supply, floor, V_A, V_B = distinct.T[len(machine_fields):]
-    found = startability(machine, swash, supply, floor, machine.static_friction_torque, V_A, V_B)
-    return found.fraction[np.ravel(inverse)].reshape(shape)
+    columns, T_s = _at_rest_columns(assessment, transformer, conditions)
+    distinct, inverse = _distinct_rows(np.column_stack([columns, T_s]))
+    found = _at_rest(transformer, distinct[:, :-1], distinct[:, -1])
+    return found.fraction[inverse].reshape(np.shape(assessment.verdict_code))
 
 
 #: Where a point's T_s lies within this share of its pistons' least torque at rest,
@@ -350,22 +343,33 @@ def cannot_start_at_rest(assessment: CreepAssessment, transformer: Transformer,
     blocked : NDArray[np.bool_]
         whether each point cannot start at some angle, of the assessment's shape
     """
-    shape = np.shape(assessment.verdict_code)
-    T_s = np.ravel(np.broadcast_to(np.asarray(transformer.static_friction_torque, dtype=float), shape))
-    machine_fields = [name for target, name in sorted(AT_REST_FIELDS)
-                      if target == "transformer" and name != "static_friction_torque"]
-    read = [getattr(transformer, name) for name in machine_fields] + [
-        conditions.swash_angle, back_pressure.gauge_supply(conditions), back_pressure.cavitation_floor(conditions),
-        assessment.displacement_A, assessment.displacement_B]
-    columns = np.stack([np.ravel(np.broadcast_to(np.asarray(value, dtype=float), shape)) for value in read], axis=1)
+    columns, T_s = _at_rest_columns(assessment, transformer, conditions)
     distinct, inverse = _distinct_rows(columns)
-    least = _at_rest(transformer, machine_fields, distinct, np.zeros(distinct.shape[0])).worst_torque[inverse]
+    least = _at_rest(transformer, distinct, np.zeros(distinct.shape[0])).worst_torque[inverse]
     with np.errstate(invalid="ignore"):
         blocked = T_s > least
         near = np.flatnonzero(np.abs(T_s - least) <= _NEAR_LEAST_TORQUE * np.abs(T_s))
     if near.size:   # as at_rest_fraction measures them: the same values, the same arithmetic
-        blocked[near] = _at_rest(transformer, machine_fields, distinct[inverse[near]], T_s[near]).fraction > 0.0
-    return blocked.reshape(shape)
+        blocked[near] = _at_rest(transformer, distinct[inverse[near]], T_s[near]).fraction > 0.0
+    return blocked.reshape(np.shape(assessment.verdict_code))
+
+
+#: The machine's fields the start-up at rest reads but T_s (:data:`AT_REST_FIELDS`), as
+#: :func:`_at_rest_columns` lists them.
+_MACHINE_FIELDS = tuple(name for target, name in sorted(AT_REST_FIELDS)
+                        if target == "transformer" and name != "static_friction_torque")
+
+
+def _at_rest_columns(assessment: CreepAssessment, transformer: Transformer,
+                     conditions: OperatingConditions) -> tuple[FloatArray, FloatArray]:
+    """What the start-up at rest reads, a row a point: :data:`_MACHINE_FIELDS`, the swash angle,
+    the gauge supply, the cavitation floor, V_A and V_B (Eq. 1); and each point's T_s [N*m]."""
+    shape = np.shape(assessment.verdict_code)
+    read = [getattr(transformer, name) for name in _MACHINE_FIELDS] + [
+        conditions.swash_angle, back_pressure.gauge_supply(conditions), back_pressure.cavitation_floor(conditions),
+        assessment.displacement_A, assessment.displacement_B]
+    columns = np.stack([np.ravel(np.broadcast_to(np.asarray(value, dtype=float), shape)) for value in read], axis=1)
+    return columns, np.ravel(np.broadcast_to(np.asarray(transformer.static_friction_torque, dtype=float), shape))
 
 
 def _distinct_rows(columns: FloatArray) -> tuple[FloatArray, NDArray[np.intp]]:
@@ -381,12 +385,11 @@ def _distinct_rows(columns: FloatArray) -> tuple[FloatArray, NDArray[np.intp]]:
     return columns[first], np.ravel(inverse).astype(np.intp)
 
 
-def _at_rest(transformer: Transformer, machine_fields: list[str], columns: FloatArray, T_s: FloatArray) -> Startability:
+def _at_rest(transformer: Transformer, columns: FloatArray, T_s: FloatArray) -> Startability:
     """:func:`startability` at the cavitation floor of the points whose values the start-up reads
-    are ``columns`` (``machine_fields``, then the swash angle, the gauge supply, the floor, V_A,
-    V_B), against ``T_s`` [N*m]."""
-    machine = dataclasses.replace(transformer, **dict(zip(machine_fields, columns.T)), static_friction_torque=T_s)
-    swash, supply, floor, V_A, V_B = columns.T[len(machine_fields):]
+    are ``columns`` (as :func:`_at_rest_columns` lists them), against ``T_s`` [N*m]."""
+    machine = dataclasses.replace(transformer, **dict(zip(_MACHINE_FIELDS, columns.T)), static_friction_torque=T_s)
+    swash, supply, floor, V_A, V_B = columns.T[len(_MACHINE_FIELDS):]
     return startability(machine, swash, supply, floor, T_s, V_A, V_B)
 
 
