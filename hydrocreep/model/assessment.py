@@ -477,12 +477,7 @@ def _sliding_model(t: Transformer, f: Fluid, c: OperatingConditions, expand: boo
     with ``expand=False`` of the shape its own inputs broadcast to."""
     delta = np.asarray(c.swash_angle, dtype=float)
 
-    k = geometry.displacement_scale(
-        t.piston_count, t.piston_diameter, t.pitch_radius, t.swash_inclination
-    )
-    V_A, V_B, V_T = geometry.port_displacements(
-        k, t.wrap_angle_A, t.wrap_angle_B, t.wrap_angle_T, delta
-    )
+    V_A, V_B, V_T = geometry.machine_port_displacements(t, delta)
     a, b = np.abs(V_A), np.abs(V_B)
     P_A = back_pressure.gauge_supply(c)     # the engines' pressures are relative to the tank
     floor = back_pressure.cavitation_floor(c)

@@ -12,8 +12,13 @@ accepts scalars or numpy arrays and broadcasts them.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+
+if TYPE_CHECKING:
+    from hydrocreep.model.design import Transformer
 
 __all__ = ["displacement_scale", "max_swash_angle", "port_displacements"]
 
@@ -107,6 +112,32 @@ def port_displacements(
     V_B = -k * np.sin(half_B) * np.sin(half_T + delta)
     V_T = k * np.sin(half_T) * np.sin(half_B - delta)
     return V_A, V_B, V_T
+
+
+def machine_port_displacements(transformer: Transformer, swash_angle: ArrayLike,
+                               ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+    """:func:`port_displacements` of a machine: its scale k (:func:`displacement_scale`) and its
+    wrap angles, at ``swash_angle`` delta [rad] (Eq. 1), [m^3/rev].
+
+    Parameters
+    ----------
+    transformer
+        Transformer, the machine (SI; fields scalars or arrays of the points)
+    swash_angle
+        delta, rotation of the swash plate, [rad]
+
+    Returns
+    -------
+    V_A : NDArray[np.float64]
+        signed displacement of port A (Eq. 1), [m^3/rev]
+    V_B : NDArray[np.float64]
+        signed displacement of port B (Eq. 1), [m^3/rev]
+    V_T : NDArray[np.float64]
+        signed displacement of port T (Eq. 1), [m^3/rev]
+    """
+    t = transformer
+    scale = displacement_scale(t.piston_count, t.piston_diameter, t.pitch_radius, t.swash_inclination)
+    return port_displacements(scale, t.wrap_angle_A, t.wrap_angle_B, t.wrap_angle_T, swash_angle)
 
 
 def max_swash_angle(wrap_angle_T: ArrayLike) -> NDArray[np.float64]:

@@ -125,8 +125,7 @@ def machine_throttle_points(transformer: Transformer, viscosity: ArrayLike, swas
     from hydrocreep.model import geometry
 
     t = transformer
-    scale = geometry.displacement_scale(t.piston_count, t.piston_diameter, t.pitch_radius, t.swash_inclination)
-    V_A, V_B, _ = geometry.port_displacements(scale, t.wrap_angle_A, t.wrap_angle_B, t.wrap_angle_T, swash_angle)
+    V_A, V_B, _ = geometry.machine_port_displacements(t, swash_angle)
     return throttle_operating_points(np.abs(V_A), np.abs(V_B), supply_pressure, coefficient, viscosity,
                                      t.mechanical_loss, t.viscous_loss, t.leakage_coefficient)
 

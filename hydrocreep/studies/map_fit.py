@@ -198,9 +198,7 @@ def _rows_of(spec: Any, maps: Sequence[SteadyMap]) -> _Rows:
     for steady in maps:
         _check_swash(t, steady)
         mu = viscosities(spec, steady)
-        scale = geometry.displacement_scale(t.piston_count, t.piston_diameter, t.pitch_radius, t.swash_inclination)
-        V_A, V_B, _ = geometry.port_displacements(scale, t.wrap_angle_A, t.wrap_angle_B, t.wrap_angle_T,
-                                                  steady.swash_angle)
+        V_A, V_B, _ = geometry.machine_port_displacements(t, steady.swash_angle)
         parts.append((np.abs(V_A), np.abs(V_B), mu, steady.supply_pressure, steady.load_pressure, steady.speed,
                       steady.load_flow))
     return _Rows(*(np.concatenate([np.broadcast_to(part[k], parts[n][0].shape) for n, part in enumerate(parts)])

@@ -215,10 +215,8 @@ def breakaway_supply_pressure(transformer: Transformer, swash_angle: FloatArray)
     P_A : FloatArray
         the breakaway supply pressure at each angle, [Pa], shape (angles,)
     """
-    t = transformer
-    scale = geometry.displacement_scale(t.piston_count, t.piston_diameter, t.pitch_radius, t.swash_inclination)
-    V_A, _, _ = geometry.port_displacements(scale, t.wrap_angle_A, t.wrap_angle_B, t.wrap_angle_T, swash_angle)
-    return dynamics.breakaway_supply_pressure(np.abs(V_A), t.static_friction_torque)
+    V_A, _, _ = geometry.machine_port_displacements(transformer, swash_angle)
+    return dynamics.breakaway_supply_pressure(np.abs(V_A), transformer.static_friction_torque)
 
 
 def start_supply_pressure(transformer: Transformer, swash_angle: FloatArray) -> FloatArray:
@@ -242,13 +240,12 @@ def start_supply_pressure(transformer: Transformer, swash_angle: FloatArray) -> 
     """
     from hydrocreep.model.startability import startability
 
-    t = transformer
-    scale = geometry.displacement_scale(t.piston_count, t.piston_diameter, t.pitch_radius, t.swash_inclination)
-    V_A, V_B, _ = geometry.port_displacements(scale, t.wrap_angle_A, t.wrap_angle_B, t.wrap_angle_T, swash_angle)
+    V_A, V_B, _ = geometry.machine_port_displacements(transformer, swash_angle)
     unit = np.ones(np.shape(swash_angle))
-    per_pascal = startability(t, swash_angle, unit, 0.0 * unit, 0.0 * unit, V_A, V_B).worst_torque   # [N*m/Pa]
+    per_pascal = startability(transformer, swash_angle, unit, 0.0 * unit, 0.0 * unit, V_A, V_B).worst_torque  # [N*m/Pa]
     with np.errstate(divide="ignore", invalid="ignore"):
-        return np.where(per_pascal > 0.0, np.asarray(t.static_friction_torque, dtype=float) / per_pascal, np.inf)
+        return np.where(per_pascal > 0.0, np.asarray(transformer.static_friction_torque, dtype=float) / per_pascal,
+                        np.inf)
 
 
 def _evaluate(transformer: Transformer, fluid: Fluid, swash_angle: float | FloatArray,

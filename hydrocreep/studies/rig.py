@@ -694,9 +694,7 @@ def compare_flows(run: MeasuredRun, inputs: Any, simulated_speed: FloatArray,
     if run.supply_flow is None and run.load_flow is None and run.tank_flow is None:
         return None
     t, fluid, conditions = inputs
-    scale = geometry.displacement_scale(t.piston_count, t.piston_diameter, t.pitch_radius, t.swash_inclination)
-    V_A, V_B, _ = geometry.port_displacements(scale, t.wrap_angle_A, t.wrap_angle_B, t.wrap_angle_T,
-                                              conditions.swash_angle)
+    V_A, V_B, _ = geometry.machine_port_displacements(t, conditions.swash_angle)
     a, b = float(abs(V_A)), float(abs(V_B))
     window = run.time >= (1.0 - STEADY_WINDOW) * float(run.time[-1])
     pressure = run.load_pressure if run.load_pressure is not None else simulated_pressure
