@@ -411,21 +411,15 @@ def render_rating_csv(rating: Rating, design: str, generated: datetime.date | No
     return tidy_csv(rating_document(rating, design, generated)["rows"], RATING_UNITS, units)
 
 
-def _breakaway_text(row: Any, P_min: float) -> str:
-    if not row.breaks_away:
+def _pressure_cell(pressure: float, P_min: float, P_max: float) -> str:
+    """Above which supply pressure [Pa] of the rated range ``[P_min, P_max]`` something holds at
+    a swash angle (the rotor breaks away; the pistons start it at every angle): ``yes`` (the whole
+    range), ``above 8.236 MPa``, or ``never in range``."""
+    if not pressure < P_max:
         return "never in range"
-    if row.breakaway_pressure <= P_min:
+    if pressure <= P_min:
         return "yes"
-    return f"above {quantity_text(row.breakaway_pressure, 'Pa')}"
-
-
-def _start_text(row: Any, P_min: float, P_max: float) -> str:
-    """Where the pistons break the rotor away at every rotor angle (rule ``cannot-start``)."""
-    if not row.start_pressure < P_max:
-        return "never in range"
-    if row.start_pressure <= P_min:
-        return "yes"
-    return f"above {quantity_text(row.start_pressure, 'Pa')}"
+    return f"above {quantity_text(pressure, 'Pa')}"
 
 
 def _headline(rating: Rating) -> list[tuple[str, str]]:
@@ -523,7 +517,7 @@ def render_rating_markdown(rating: Rating, design: str, generated: datetime.date
         lines.append(
             f"| {significant(convert(row.swash_angle, 'rad'))} | {significant(row.damping_ratio)} | "
             f"{significant(convert(row.lowest_stable_speed, 'rad/s'))} | {flow_text(row.lowest_stable_flow)} | "
-            f"{_breakaway_text(row, P[0])} | {_start_text(row, *P)} |"
+            f"{_pressure_cell(row.breakaway_pressure, *P)} | {_pressure_cell(row.start_pressure, *P)} |"
         )
     block = low_speed_block(rating)
     if block:
@@ -620,8 +614,8 @@ def rating_panel(rating: Rating, design: str, generated: datetime.date | None) -
         "speed": (f"ω_L\n[{unit_of('rad/s')}]", True,
                   [significant(convert(row.lowest_stable_speed, "rad/s")) for row in rows]),
         "flow": (f"Q_BL\n[{unit_of('m^3/s')}]", True, [flow_text(row.lowest_stable_flow) for row in rows]),
-        "away": ("breaks away", False, [_breakaway_text(row, P[0]) for row in rows]),
-        "start": ("starts at\nevery angle", False, [_start_text(row, *P) for row in rows]),
+        "away": ("breaks away", False, [_pressure_cell(row.breakaway_pressure, *P) for row in rows]),
+        "start": ("starts at\nevery angle", False, [_pressure_cell(row.start_pressure, *P) for row in rows]),
     }
     # the widest layout that fits the console, so that no cell is ever cut or wrapped
     table = FittedTables(columns, ((("delta", "zeta", "speed", "flow", "away", "start"),),
