@@ -629,16 +629,13 @@ def _advise_all(judgements: list[DesignJudgement], inputs: tuple[Transformer, Fl
     """Advice for the points that need it, all designs that share their advice settings in one
     batch (:func:`hydrocreep.studies.advice.advise_points`: each point's suggestions
     made into objects when a report reads them)."""
-    from hydrocreep.studies.advice import ADVISABLE, advice_bounds, advise_points
+    from hydrocreep.studies.advice import advice_bounds, advise_points, advised_parameters
 
     groups: dict[tuple[tuple[str, ...], tuple[tuple[str, tuple[float, float]], ...]],
                  list[tuple[int, DesignJudgement, int]]] = {}
     offset = 0
     for design, count in zip(judgements, counts):
-        settings = design.loaded.spec.advise
-        throttle = design.loaded.spec.load.type == "throttle"  # its flow is the throttle's, not a parameter
-        key = (tuple(p for p in (settings.parameters or ADVISABLE) if not (throttle and p == "load_flow")),
-               tuple(sorted(advice_bounds(design.loaded.spec).items())))
+        key = (advised_parameters(design.loaded.spec), tuple(sorted(advice_bounds(design.loaded.spec).items())))
         finite = np.isfinite(design.assessment.natural_frequency) & np.isfinite(design.assessment.damping_ratio)
         wanted = finite if everywhere else finite & ~verdicts_passed(design)   # the margin's advice
         if wanted.any():

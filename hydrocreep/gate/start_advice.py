@@ -34,7 +34,7 @@ from numpy.typing import NDArray
 
 from hydrocreep.model.assessment import assess_points
 from hydrocreep.model.design import Fluid, OperatingConditions, Transformer, point_of, rows_of, scalar
-from hydrocreep.model.parameters import SWEEPABLE, with_values
+from hydrocreep.model.parameters import SWEEPABLE, with_role, with_values
 from hydrocreep.model.startability import AT_REST_FIELDS, at_rest_fraction
 
 if TYPE_CHECKING:
@@ -114,10 +114,13 @@ def _start_only_advice(judgements: list[DesignJudgement], inputs: _Point, counts
     which the rotor starts at every angle, kept where the margins still meet their gates there
     at the gating fidelity (in place: ``design.advice``, design changes first, then the smallest
     change, as the margin's advice orders them)."""
+    from hydrocreep.studies.advice import advised_parameters
+
     points = _start_only(judgements, counts)
     asked: list[tuple[_Asked, float]] = []
     for parameter in _START_PARAMETERS:
-        members = [(design, row, index) for design, row, index in points if parameter in _advised(design)]
+        members = [(design, row, index) for design, row, index in points
+                   if parameter in advised_parameters(design.loaded.spec)]
         if members:
             asked += _start_candidates(inputs, members, parameter)
     kept: dict[tuple[int, int], list[Any]] = defaultdict(list)
@@ -132,28 +135,22 @@ def _start_only_advice(judgements: list[DesignJudgement], inputs: _Point, counts
 
 #: The advisable parameters the start-up at rest reads (:data:`AT_REST_FIELDS`), in the
 #: registry's order: the static friction, the swash angle and the supply pressure.
-_START_PARAMETERS = tuple(path for path, q in SWEEPABLE.items() if "advice" in q.roles and
-                          (q.target, q.field) in AT_REST_FIELDS and not path.startswith("operating_points."))
+_START_PARAMETERS = tuple(q.path for q in with_role("advice") if (q.target, q.field) in AT_REST_FIELDS)
 
 
 def _start_only(judgements: list[DesignJudgement], counts: list[int]) -> list[tuple[DesignJudgement, int, int]]:
     """The points that fail ``cannot-start`` and pass on their verdict and margins: (design, row
     in the judgement's inputs, index in the design)."""
-    from hydrocreep.gate.rules import verdict_passed
+    from hydrocreep.gate.rules import verdicts_passed
 
     found, offset = [], 0
     for design, count in zip(judgements, counts):
-        found += [(design, offset + index, index) for index in range(count)
-                  if not design.passed[index] and not design.starts_everywhere(index) and verdict_passed(design, index)]
+        blocked = [index for index in range(count) if not design.passed[index] and not design.starts_everywhere(index)]
+        if blocked:
+            on_margins = verdicts_passed(design, np.array(blocked, dtype=np.intp))
+            found += [(design, offset + index, index) for index, passes in zip(blocked, on_margins.tolist()) if passes]
         offset += count
     return found
-
-
-def _advised(design: DesignJudgement) -> tuple[str, ...]:
-    """The parameters a design's advice may move (its ``advise.parameters``, else every advisable one)."""
-    from hydrocreep.studies.advice import ADVISABLE
-
-    return tuple(design.loaded.spec.advise.parameters or ADVISABLE)
 
 
 def _start_candidates(inputs: _Point, members: list[tuple[DesignJudgement, int, int]],

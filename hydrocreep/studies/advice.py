@@ -586,6 +586,24 @@ def _best(evaluations: tuple[Any, Any], grid: FloatArray, margins: FloatArray,
     return np.where(better, refined, grid_best), np.where(better, refined_value, grid_value)
 
 
+def advised_parameters(spec: DesignSpec) -> tuple[str, ...]:
+    """The parameters a spec's advice may move: its ``advise.parameters``, else every advisable
+    one (:data:`ADVISABLE`); a throttle's load flow is the throttle's, not a parameter.
+
+    Parameters
+    ----------
+    spec
+        DesignSpec, the validated spec
+
+    Returns
+    -------
+    parameters : tuple[str, ...]
+        spec paths, in the order given
+    """
+    throttle = spec.load.type == "throttle"
+    return tuple(p for p in (spec.advise.parameters or ADVISABLE) if not (throttle and p == "load_flow"))
+
+
 def advice_bounds(spec: DesignSpec) -> dict[str, tuple[float, float]]:
     """The ranges advice stays in beyond each field's own (SI): the spec's ``advise.bounds``, and
     for an operating field its ``rating:`` range (the machine is not rated outside it).
