@@ -398,22 +398,22 @@ def _step_down_lines(design: DesignJudgement, wrap: Wrapper, quiet: bool,
     """Each point's step-down floor with its conditions, and the gate's step where it fails (bold),
     each wrapped at the width by ``wrap(line, style)``."""
     lines = []
-    throttle = design.loaded.spec.load.type == "throttle"   # no point has a floor or a ramp time: one line says why
-    shown = [kind for kind, rule, found in (("step-down floor", "step-down-floor", design.step_down),
-                                            ("min ramp-down time", "ramp-down-floor", design.ramp_down))
-             if found is not None and not quiet and severity(rule) != "ignore"]
-    if throttle and shown:
-        lines.append(wrap(f"{' and '.join(shown)}: not given at any point (throttle load): "
-                          f"{STEP_DOWN_REASONS['throttle']}", "dim"))
+    floors = design.step_down is not None and not quiet and severity("step-down-floor") != "ignore"
+    ramps = design.ramp_down is not None and not quiet and severity("ramp-down-floor") != "ignore"
+    if design.loaded.spec.load.type == "throttle":   # no point has a floor or a ramp time: one line says why
+        shown = " and ".join(kind for kind, on in (("step-down floor", floors), ("min ramp-down time", ramps)) if on)
+        if shown:
+            lines.append(wrap(f"{shown}: not given at any point (throttle load): {STEP_DOWN_REASONS['throttle']}", "dim"))
+        floors = ramps = False
     for index, point in enumerate(design.loaded.spec.operating_points):
         if quiet and design.passed[index]:
             continue
         name = printable(point.name)
-        if "step-down floor" in shown and not throttle:
+        if floors:
             floor = step_down_floor_text(design.step_down, index, float(design.load_flows[index]),
                                          design.loaded.spec.load.cavitation_model)
             lines.append(wrap(f"{name}: {floor}", "dim"))
-        if "min ramp-down time" in shown and not throttle:
+        if ramps:
             ramp = ramp_down_text(design.ramp_down, index, float(design.load_flows[index]),
                                   design.loaded.spec.load.cavitation_model)
             lines.append(wrap(f"{name}: {ramp}", "dim"))
