@@ -16,7 +16,7 @@ from hydrocreep.report.display import json_number
 from hydrocreep.report.envelope import envelope
 from hydrocreep.report.findings import NO_TOLERANCES_NOTE, cavitation_note
 from hydrocreep.report.json_text import json_text
-from hydrocreep.report.load_changes import ramp_down_entry
+from hydrocreep.report.load_changes import cavitation_of, ramp_down_entry
 from hydrocreep.report.not_checked import not_checked
 
 __all__ = ["POINT_QUANTITIES", "STEP_DOWN_QUANTITIES", "UNITS", "cavitation_warnings", "document_of", "judge_document",
@@ -93,7 +93,7 @@ def step_down_entry(floor: Any, index: int, cavitation: Cavitation) -> dict[str,
     return {"step_down_floor": json_number(floor.flow[index]), "step_down_floor_speed": json_number(floor.speed[index]),
             "step_down_undershoot": json_number(floor.undershoot[index]),
             "step_down_floor_conditions": {"fidelity": floor.fidelity,
-                                           "cavitation": None if reason == "throttle" else cavitation,
+                                           "cavitation": cavitation_of(floor, index, cavitation),
                                            "from": "the steady state at the point's load flow"},
             "step_down_floor_not_reported": reason or None}
 

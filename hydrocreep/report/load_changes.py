@@ -13,6 +13,7 @@ __all__ = [
     "NO_STEP_DOWN_FLOOR",
     "RAMP_DOWN_REASONS",
     "STEP_DOWN_REASONS",
+    "cavitation_of",
     "load_of",
     "ramp_down_conditions",
     "ramp_down_entry",
@@ -261,8 +262,29 @@ def load_of(result: Any, index: int, cavitation: Cavitation) -> str:
     load : str
         the cavitation model's name, or ``throttle``
     """
-    return "throttle" if str(result.reason[index]) == "throttle" else str(cavitation)
+    model = cavitation_of(result, index, cavitation)
+    return "throttle" if model is None else str(model)
 
+
+def cavitation_of(result: Any, index: int, cavitation: Cavitation) -> Cavitation | None:
+    """The cavitation model a step-down floor or a ramp-down time holds for: the load's, or None
+    for a throttle, which has none (its orifice passes no flow at P_B = 0).
+
+    Parameters
+    ----------
+    result
+        a StepDownFloor or RampDownTime
+    index
+        the point's index
+    cavitation
+        the load's cavitation model
+
+    Returns
+    -------
+    model : Cavitation | None
+        the model, or None for a throttle
+    """
+    return None if str(result.reason[index]) == "throttle" else cavitation
 
 
 def ramp_down_text(ramp: Any, index: int, flow: float, cavitation: Cavitation) -> str:
@@ -312,7 +334,7 @@ def ramp_down_entry(ramp: Any, index: int, cavitation: Cavitation) -> dict[str, 
     return {"min_ramp_down_time": json_number(ramp.time[index]),
             "min_ramp_down_to_flow": json_number(ramp.to_flow[index]),
             "min_ramp_down_time_conditions": {"fidelity": str(ramp.fidelity),
-                                              "cavitation": None if reason == "throttle" else cavitation,
+                                              "cavitation": cavitation_of(ramp, index, cavitation),
                                               "from": "the steady state at the point's load flow",
                                               "to": _RAMP_TARGET[ramp.fidelity], "meaning": RAMP_DOWN_MEANING,
                                               "validity": RAMP_DOWN_VALIDITY[ramp.fidelity]},
