@@ -557,33 +557,51 @@ def nonlinear_verdict_codes(transformer: Transformer, fluid: Fluid, conditions: 
     codes : np.ndarray
         each point's verdict code on the exact engine, shape (points,)
     """
-    from hydrocreep.engines.exact_batch import SlideSystems, cavitation_codes, start_up_stops
+    from hydrocreep.engines.exact_batch import start_up_stops
 
     out = np.ravel(assessment.verdict_code).astype(np.intp)
-    count = out.size
-    with np.errstate(all="ignore"):   # the points with no start-up may not be finite
-        systems = SlideSystems.from_design(transformer, fluid, conditions, count)
-        rows = _start_up_rows(out, systems.natural_frequency)
-    if rows.size == 0:
+    found = _engine_rows(transformer, fluid, conditions, out, cavitation, assessment=assessment)
+    if found is None:
         return out
-    codes = cavitation_codes(cavitation, count)
-    exact, margins = _closed_form_margins(transformer, fluid, conditions, codes, assessment)
     stable, creeps = VERDICTS.index(Verdict.STABLE), VERDICTS.index(Verdict.CREEPS)
-    closed = rows[exact[rows]]
-    out[closed] = np.where(margins[closed] >= 1.0, stable, creeps)
-    rows = rows[~exact[rows]]
-    simulated = systems.take(rows)
-    stopped = start_up_stops(simulated, start_up_horizon(simulated.natural_frequency), codes[rows])
-    out[rows] = np.where(stopped, creeps, stable)
+    out[found.closed] = np.where(found.margins[found.closed] >= 1.0, stable, creeps)
+    simulated = found.systems.take(found.simulated)
+    stopped = start_up_stops(simulated, start_up_horizon(simulated.natural_frequency), found.codes[found.simulated])
+    out[found.simulated] = np.where(stopped, creeps, stable)
     return out
 
 
-def _start_up_rows(linear: np.ndarray, natural_frequency: np.ndarray) -> np.ndarray:
-    """The points with a start-up to simulate: a closed-form verdict code (``linear``) that
-    starts, and a finite positive natural frequency (Eq. 15)."""
-    with np.errstate(invalid="ignore"):
-        simulated = np.isin(linear, _STARTING_CODES) & (natural_frequency > 0) & np.isfinite(natural_frequency)
-    return np.nonzero(simulated)[0].astype(np.intp)
+@dataclass(frozen=True)
+class _EngineRows:
+    """How the engine judges each point that has a start-up (:func:`_engine_rows`)."""
+
+    systems: Any            # SlideSystems of every point
+    codes: np.ndarray       # each point's cavitation model (exact_batch.cavitation_codes)
+    closed: np.ndarray      # the points whose closed-form Z/Z0 is the engine's margin (section 20)
+    simulated: np.ndarray   # the points whose start-up is simulated
+    margins: np.ndarray     # every point's Z/Z0
+
+
+def _engine_rows(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions, linear: np.ndarray,
+                 cavitation: Cavitation | str | list[Cavitation], shortcut: bool = True,
+                 assessment: CreepAssessment | None = None) -> _EngineRows | None:
+    """The points with a start-up (a closed-form verdict code ``linear`` that starts, a finite
+    positive natural frequency, Eq. 15) split into those whose closed form is the engine's answer
+    (docs/derivations.md section 20; none without ``shortcut``) and those simulated; None where
+    no point has a start-up. ``assessment``: the closed form at those inputs, where the caller has it."""
+    from hydrocreep.engines.exact_batch import SlideSystems, cavitation_codes
+
+    count = linear.size
+    with np.errstate(all="ignore"):   # the points with no start-up may not be finite
+        systems = SlideSystems.from_design(transformer, fluid, conditions, count)
+        wn = systems.natural_frequency
+        rows = np.flatnonzero(np.isin(linear, _STARTING_CODES) & (wn > 0) & np.isfinite(wn)).astype(np.intp)
+    if rows.size == 0:
+        return None
+    codes = cavitation_codes(cavitation, count)
+    exact, margins = _closed_form_margins(transformer, fluid, conditions, codes, assessment)
+    exact = exact & shortcut   # shortcut=False: every start-up simulated (the checks of the closed form's)
+    return _EngineRows(systems, codes, rows[exact[rows]], rows[~exact[rows]], margins)
 
 
 def nonlinear_judgements(
@@ -667,27 +685,19 @@ def nonlinear_judgements_staged(
     judgements : Staged[list[EngineJudgement]]
         list of EngineJudgement, one a point
     """
-    from hydrocreep.engines.exact_batch import SlideSystems, cavitation_codes
-
-    count = len(linear)
     out = [EngineJudgement(verdict) for verdict in linear]
-    with np.errstate(all="ignore"):   # the points with no start-up may not be finite
-        systems = SlideSystems.from_design(transformer, fluid, conditions, count)
-        wn = systems.natural_frequency
-    rows = _start_up_rows(np.array([VERDICTS.index(verdict) for verdict in linear], dtype=np.intp), wn)
-    if rows.size == 0:
+    found = _engine_rows(transformer, fluid, conditions, np.array([VERDICTS.index(verdict) for verdict in linear],
+                                                                   dtype=np.intp), cavitation, shortcut)
+    if found is None:
         return out
-    codes = cavitation_codes(cavitation, count)
-    exact, margins = _closed_form_margins(transformer, fluid, conditions, codes)
-    exact = exact & shortcut   # shortcut=False: every start-up simulated (the checks of the closed form's)
-    limits = systems.breakaway_limit
-    for k in rows[exact[rows]].tolist():
-        margin = float(margins[k])
+    limits = found.systems.breakaway_limit
+    for k in found.closed.tolist():
+        margin = float(found.margins[k])
         out[k] = EngineJudgement(Verdict.STABLE if margin >= 1.0 else Verdict.CREEPS, margin, "creep",
                                  breakaway_margin=float(limits[k]))
-    rows = rows[~exact[rows]]
+    rows = found.simulated
     chosen = [None if gates is None else gates[k] for k in rows.tolist()]
-    judged_rows = yield from _start_up_judgements(systems.take(rows), codes[rows], with_margin, chosen)
+    judged_rows = yield from _start_up_judgements(found.systems.take(rows), found.codes[rows], with_margin, chosen)
     for k, judged in zip(rows.tolist(), judged_rows):
         out[k] = judged
     return out
