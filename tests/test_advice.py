@@ -390,6 +390,30 @@ def test_a_change_of_supply_pressure_that_cannot_start_is_bisected_to_where_it_s
     assert _start_values(inputs, [_Asked(design, 0, 0, 0, lower_to)], "supply_pressure") == [None]
 
 
+@pytest.mark.parametrize("fidelity", ["nonlinear", "linear"])
+def test_a_static_friction_at_or_below_the_coulomb_torque_is_never_advised(tmp_path: Path, fidelity: str) -> None:
+    """With T_c = 14 N*m the prototype's points are stable with their margins met and cannot start
+    at some rotor angles (rule cannot-start alone). The pistons start it at every angle only for
+    T_s at or below their least torque at rest, 12.9545 N*m (the brute force of
+    tests/test_startability.py), below T_c: there the friction data contradict each other
+    (invalid-friction), so no T_s may be advised. The swash angle (the torque at rest grows with
+    it) stays, and a spec with it passes. Before the fix the two parameters' suggestions shared
+    their keys in the check of the margins, and T_s read the swash angle's outcome."""
+    spec = tmp_path / "prototype.yaml"
+    text = PROTOTYPE.replace("coulomb_friction_torque: 2 N*m", "coulomb_friction_torque: 14 N*m")
+    spec.write_text(text)
+    document = json.loads(runner.invoke(app, ["judge", str(spec), "-f", "json", "--fidelity", fidelity]).stdout)
+    for point in document["points"]:
+        assert point["verdict"] == "stable" and not point["passed"], point["point"]
+        advice = {a["parameter"]: a for a in point["advice"]}
+        assert set(advice) == {"swash_angle"}, point["point"]
+    swash = advice["swash_angle"]["value"] * (1.0 + 1e-6) / DEG
+    moved = spec.with_name("moved.yaml")
+    moved.write_text(text.replace("swash_angle: 30 deg", f"swash_angle: {swash!r} deg"))
+    result = runner.invoke(app, ["judge", str(moved), "-f", "json", "--fidelity", fidelity])
+    assert all(p["passed"] for p in json.loads(result.stdout)["points"])
+
+
 def test_a_point_that_fails_cannot_start_alone_is_advised_where_it_starts(tmp_path: Path) -> None:
     """The prototype's rated point is stable with its margins met but cannot start at 34.5 % of
     its rotor angles at 10 MPa (rule cannot-start alone), so the margin's advice has nothing to

@@ -339,8 +339,9 @@ def _margins_pass(inputs: _Point, checked: list[tuple[_Asked, float]], fidelity:
                                             point_of(inputs[2], a.row)), [(SWEEPABLE[a.suggestion.parameter], value)]),
                               a.design.loaded.spec.load.cavitation_model, gate=a.design.min_margin)
                 for a, value in checked]
-    found = []
-    for parameter, pairs in _pairs_by_parameter(checked).items():
+    found = [False] * len(checked)
+    for parameter, members in _members_by_parameter(checked).items():
+        pairs = [checked[k] for k in members]
         rows = np.array([a.row for a, _ in pairs], dtype=np.intp)
         transformer, fluid, conditions = _changed(inputs, rows, parameter, np.array([v for _, v in pairs]))
         gates = [a.design.min_margin for a, _ in pairs]
@@ -353,13 +354,15 @@ def _margins_pass(inputs: _Point, checked: list[tuple[_Asked, float]], fidelity:
             passes = margins_passed(list(np.ravel(assessment.verdicts())), np.ravel(assessment.margin),
                                     ["creep"] * len(pairs), np.ravel(breakaway), gates,
                                     [a.design.min_breakaway_margin for a, _ in pairs])
-        found += [(a.key, bool(p)) for (a, _), p in zip(pairs, passes)]
-    outcome = dict(found)
-    return [outcome[a.key] for a, _ in checked]
+        for k, p in zip(members, passes):
+            found[k] = bool(p)
+    return found
 
 
-def _pairs_by_parameter(checked: list[tuple[_Asked, float]]) -> dict[str, list[tuple[_Asked, float]]]:
-    groups: dict[str, list[tuple[_Asked, float]]] = defaultdict(list)
-    for a, value in checked:
-        groups[a.suggestion.parameter].append((a, value))
+def _members_by_parameter(checked: list[tuple[_Asked, float]]) -> dict[str, list[int]]:
+    """The positions in ``checked`` of each parameter's suggestions (each is answered at its own
+    position: two points' suggestions of different parameters may share their ``key``)."""
+    groups: dict[str, list[int]] = defaultdict(list)
+    for k, (a, _) in enumerate(checked):
+        groups[a.suggestion.parameter].append(k)
     return groups
