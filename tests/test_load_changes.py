@@ -427,3 +427,31 @@ def test_a_throttle_points_floor_and_ramp_name_no_model_that_did_not_give_them()
         assert point["step_down_floor"] is None and point["step_down_floor_not_reported"] == "throttle"
         assert point["step_down_floor_conditions"]["cavitation"] is None   # a throttle needs no cavitation model
         assert point["min_ramp_down_time_conditions"]["cavitation"] is None
+
+
+@pytest.mark.parametrize("fidelity", ["nonlinear", "linear"])
+def test_friction_data_that_contradict_each_other_give_no_floor_and_no_ramp(tmp_path: Path, fidelity: str) -> None:
+    """With T_c = 31 N*m above T_s = 30.1 N*m the friction data contradict each other (Eq. 14
+    needs T_s > T_c: the verdict is invalid-friction), so no step-down floor or ramp-down time is
+    given, at either fidelity; the text says so in one line a point, the JSON gives the reason."""
+    import jsonschema
+    from typer.testing import CliRunner
+
+    from conftest import CONFIGS
+    from hydrocreep.cli.app import app
+    from hydrocreep.report.envelope import output_schema
+
+    spec = tmp_path / "contradicting.yaml"
+    spec.write_text((CONFIGS / "prototype.yaml").read_text().replace("coulomb_friction_torque: 2 N*m",
+                                                                   "coulomb_friction_torque: 31 N*m"))
+    text = " ".join(CliRunner().invoke(app, ["judge", str(spec), "--fidelity", fidelity]).stdout.split())
+    for name in ("low-flow", "rated"):
+        assert text.count(f"{name}: step-down floor and min ramp-down time not given: the friction data contradict "
+                          "each other (T_c >= T_s)") == 1
+        assert f"{name}: step-down floor not given" not in text and f"{name}: min ramp-down" not in text
+    document = json.loads(CliRunner().invoke(app, ["judge", str(spec), "-f", "json", "--fidelity", fidelity]).stdout)
+    jsonschema.Draft202012Validator(output_schema()).validate(document)
+    for point in document["points"]:
+        assert point["verdict"] == "invalid-friction"
+        assert point["step_down_floor"] is None and point["step_down_floor_not_reported"] == "invalid-friction"
+        assert point["min_ramp_down_time"] is None and point["min_ramp_down_time_not_reported"] == "invalid-friction"

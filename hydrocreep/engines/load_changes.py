@@ -29,7 +29,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from hydrocreep.model import back_pressure, dynamics
-from hydrocreep.model.assessment import CreepAssessment
+from hydrocreep.model.assessment import VERDICTS, CreepAssessment, Verdict
 from hydrocreep.model.design import Fluid, OperatingConditions, Transformer, field_names
 from hydrocreep.model.modes import Cavitation, Fidelity
 
@@ -52,6 +52,7 @@ __all__ = [
     "floor_search",
     "gating_floors",
     "parse_load_step",
+    "point_reasons",
     "step_down_floor",
     "step_down_gate",
     "step_response",
@@ -61,11 +62,12 @@ __all__ = [
 FloatArray = NDArray[np.float64]
 TWO_PI = 2.0 * np.pi
 
-#: Why a point has no step-down floor (its value is NaN): ``unstable`` (zeta <= 0, no steady
+#: Why a point has no step-down floor (its value is NaN): ``invalid-friction`` (T_c >= T_s: the
+#: friction data contradict each other, verdict ``invalid-friction``), ``unstable`` (zeta <= 0, no steady
 #: running), ``throttle`` (the closed form is for a constant-flow load), ``not-running`` (no positive steady speed or load pressure at the point itself),
 #: ``cavitates`` (the linear response from the step to the floor takes P_B below 0, where the
 #: load's cavitation model, not the closed form, decides). ``""``: the floor is valid.
-FLOOR_REASONS = ("", "unstable", "throttle", "not-running", "cavitates")
+FLOOR_REASONS = ("", "invalid-friction", "unstable", "throttle", "not-running", "cavitates")
 
 
 def undershoot_factor(zeta: ArrayLike) -> FloatArray:
@@ -88,6 +90,9 @@ def undershoot_factor(zeta: ArrayLike) -> FloatArray:
     return np.where(z >= 1.0, 0.0, np.where(z > 0.0, factor, np.nan))
 
 
+_INVALID_FRICTION = VERDICTS.index(Verdict.INVALID_FRICTION)
+
+
 @dataclass(frozen=True)
 class _Point:
     """The constants of the points that a step response needs (arrays, SI)."""
@@ -106,6 +111,8 @@ class _Point:
     #: the cavitation floor, -P_T relative to the tank like every pressure here (0 without a back
     #: pressure; :mod:`hydrocreep.model.back_pressure`), [Pa]
     floor: FloatArray
+    #: where the friction data contradict each other (T_c >= T_s, verdict ``invalid-friction``)
+    invalid_friction: NDArray[np.bool_]
 
     @classmethod
     def of(cls, assessment: CreepAssessment, transformer: Transformer, fluid: Fluid,
@@ -128,6 +135,7 @@ class _Point:
             pressure_per_speed=-C_d * mu * (a + b) / denominator,
             pressure_per_rate=-TWO_PI * J / denominator,
             floor=np.broadcast_to(back_pressure.cavitation_floor(conditions), shape),
+            invalid_friction=np.broadcast_to(assessment.verdict_code == _INVALID_FRICTION, shape),
         )
 
 
@@ -229,14 +237,21 @@ class StepDownFloor:
 def _reasons(p: _Point, response: StepResponse, cavitation: ArrayLike, constant_flow: ArrayLike) -> NDArray[np.object_]:
     """Why the closed form does not hold for a step (FLOOR_REASONS; ``""`` where it does), the
     most basic reason winning."""
-    shape = p.a.shape
-    reason = np.full(shape, "", dtype=object)
-    held = np.broadcast_to(np.asarray(cavitation, dtype=object), shape) != "ignore"
+    reason = np.full(p.a.shape, "", dtype=object)
+    held = np.broadcast_to(np.asarray(cavitation, dtype=object), p.a.shape) != "ignore"
     reason[held & ~(response.lowest_load_pressure >= p.floor)] = "cavitates"
-    reason[~((p.steady_speed > 0.0) & (p.steady_load_pressure > p.floor))] = "not-running"
-    reason[~np.broadcast_to(np.asarray(constant_flow, dtype=bool), shape)] = "throttle"
-    reason[~(p.damping_ratio > 0.0)] = "unstable"
+    point_reasons(p, constant_flow, reason)
     return reason
+
+
+def point_reasons(p: _Point, constant_flow: ArrayLike, reason: NDArray[np.object_]) -> None:
+    """In place, over ``reason``: why a point has no load change to judge whatever the change
+    (FLOOR_REASONS: no running to step or ramp from, a throttle, no stable running, friction
+    data that contradict each other), the most basic winning."""
+    reason[~((p.steady_speed > 0.0) & (p.steady_load_pressure > p.floor))] = "not-running"
+    reason[~np.broadcast_to(np.asarray(constant_flow, dtype=bool), p.a.shape)] = "throttle"
+    reason[~(p.damping_ratio > 0.0)] = "unstable"
+    reason[p.invalid_friction] = "invalid-friction"
 
 
 def step_down_floor(assessment: CreepAssessment, transformer: Transformer, fluid: Fluid,

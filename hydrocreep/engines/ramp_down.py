@@ -25,6 +25,7 @@ from hydrocreep.engines.load_changes import (
     _points_of,
     _step,
     free_lowest,
+    point_reasons,
 )
 from hydrocreep.model import dynamics
 from hydrocreep.model.assessment import CreepAssessment
@@ -416,9 +417,7 @@ def ramp_down_time(assessment: CreepAssessment, transformer: Transformer, fluid:
     held = np.broadcast_to(np.asarray(cavitation, dtype=object), shape) != "ignore"
     reason[~(np.isfinite(lowest_stable) & (final_speed > 0.0))] = "no-lowest-stable-flow"
     reason[np.isfinite(lowest_stable) & ~(p.load_flow > to_flow)] = "below-lowest-stable-flow"
-    reason[~((p.steady_speed > 0.0) & (p.steady_load_pressure > p.floor))] = "not-running"
-    reason[~np.broadcast_to(np.asarray(constant_flow, dtype=bool), shape)] = "throttle"
-    reason[~(p.damping_ratio > 0.0)] = "unstable"
+    point_reasons(p, constant_flow, reason)
     step = _step(p, to_flow)
     valid = (reason == "").ravel()
     time.flat[np.nonzero(valid & (p.damping_ratio >= 1.0).ravel())[0]] = 0.0   # no undershoot: a step keeps it turning
