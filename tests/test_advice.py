@@ -414,6 +414,32 @@ def test_a_static_friction_at_or_below_the_coulomb_torque_is_never_advised(tmp_p
     assert all(p["passed"] for p in json.loads(result.stdout)["points"])
 
 
+def test_where_the_torque_reserve_misplaces_the_crossing_the_rules_own_test_is_halved(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """The supply pressure that starts the prototype at every angle is found by Brent's method on
+    the least torque at rest less T_s, and kept only where the rule's own test (no blocked angle)
+    starts it. With the measure shifted by 1 N*m (its crossing some 8 % too low) neither end of
+    Brent's last bracket starts the rotor, and the bracket is halved on the rule's test instead:
+    the value is the closed form's 10 MPa * 30.1 / 12.9545 all the same (the torque at rest is
+    proportional to P_A; the least torque from the brute force of tests/test_startability.py)."""
+    from hydrocreep.gate import start_advice
+    from hydrocreep.gate.judge import judge_specs
+    from hydrocreep.gate.start_advice import _Asked, _start_values
+    from hydrocreep.model.design import joined
+    from hydrocreep.studies.suggestions import Suggestion
+
+    spec = tmp_path / "prototype.yaml"
+    spec.write_text(PROTOTYPE.replace("supply_pressure: [8 MPa, 21 MPa]", "supply_pressure: [8 MPa, 30 MPa]"))
+    loaded = load_spec(spec)
+    design = judge_specs([loaded], fidelity="linear")[0]
+    inputs = tuple(joined([part]) for part in loaded.spec.point_inputs(0))
+    raise_to = Suggestion("supply_pressure", 12e6, "Pa", 0.2, True, 1.1)
+    shifted = start_advice._torque_reserve
+    monkeypatch.setattr(start_advice, "_torque_reserve", lambda *args: shifted(*args) + 1.0)
+    (found,) = _start_values(inputs, [_Asked(design, 0, 0, 0, raise_to)], "supply_pressure")
+    assert found == pytest.approx(10e6 * 30.1 / 12.954466926710147, rel=1e-8)
+
+
 def test_a_point_that_fails_cannot_start_alone_is_advised_where_it_starts(tmp_path: Path) -> None:
     """The prototype's rated point is stable with its margins met but cannot start at 34.5 % of
     its rotor angles at 10 MPa (rule cannot-start alone), so the margin's advice has nothing to

@@ -35,7 +35,7 @@ from numpy.typing import NDArray
 from hydrocreep.model.assessment import assess_points
 from hydrocreep.model.design import Fluid, OperatingConditions, Transformer, point_of, rows_of, scalar
 from hydrocreep.model.parameters import SWEEPABLE, with_role, with_values
-from hydrocreep.model.startability import AT_REST_FIELDS, at_rest_fraction
+from hydrocreep.model.startability import AT_REST_FIELDS, at_rest_fraction, at_rest_startability
 
 if TYPE_CHECKING:
     from hydrocreep.gate.results import DesignJudgement
@@ -50,6 +50,8 @@ FloatArray = NDArray[np.float64]
 #: bracket, 1e-12 of it (the value is reported to four digits; each halving is one batched test
 #: of every suggestion of the parameter, about 1 ms).
 _HALVINGS = 40
+#: Brent's relative tolerance where the measure is continuous (:func:`_bisected`): 1e-12 of the value.
+_ROOT_RTOL = 1e-12
 _STATIC_FRICTION = "transformer.static_friction_torque"
 
 
@@ -283,24 +285,63 @@ def _nearest_start(inputs: _Point, rows: NDArray[np.intp], parameter: str, prese
 
 def _bisected(inputs: _Point, rows: NDArray[np.intp], parameter: str, fails: FloatArray, passes: FloatArray) -> FloatArray:
     """Between a value at which each point cannot start (``fails``) and one at which it starts
-    at every angle (``passes``), the one that starts after :data:`_HALVINGS` halvings."""
-    for _ in range(_HALVINGS):
-        middle = 0.5 * (fails + passes)
-        starting = _starts(inputs, rows, parameter, middle)
-        passes, fails = np.where(starting, middle, passes), np.where(starting, fails, middle)
-    return passes
+    at every angle (``passes``), the value nearest the crossing that starts, to 1e-12 of the
+    value: Brent's method on the pistons' least torque at rest less T_s (:func:`_torque_reserve`,
+    continuous in the value: the least over the rotor angles of torques continuous in it), some
+    ten tests where halving the bracket to the same width took 40; the end of Brent's last
+    bracket that starts by the rule's own test (:func:`_starts`), and where neither does (the
+    two measures differ within rounding of the crossing) the bracket halved
+    :data:`_HALVINGS` times on that test."""
+    from hydrocreep.engines.roots import brentq_bracket_arrays
+
+    def reserve(members: NDArray[np.intp], values: FloatArray) -> FloatArray:
+        return _torque_reserve(inputs, rows[members], parameter, values)
+
+    ends = (reserve(np.arange(rows.size), fails), reserve(np.arange(rows.size), passes))
+    found = passes.copy()
+    signed = (ends[0] < 0.0) & (ends[1] >= 0.0)
+    if signed.any():
+        (members,) = np.nonzero(signed)
+        root, at_root, other = brentq_bracket_arrays(lambda k, x: reserve(members[k], x), fails[signed],
+                                                     passes[signed], 0.0, _ROOT_RTOL,
+                                                     f_ends=(ends[0][signed], ends[1][signed]))
+        found[signed] = np.where(at_root >= 0.0, root, other)
+    checked = signed.copy()
+    checked[signed] = _starts(inputs, rows[signed], parameter, found[signed])
+    halve = ~checked
+    if halve.any():
+        fails, passes = fails[halve], passes[halve]
+        for _ in range(_HALVINGS):
+            middle = 0.5 * (fails + passes)
+            starting = _starts(inputs, rows[halve], parameter, middle)
+            passes, fails = np.where(starting, middle, passes), np.where(starting, fails, middle)
+        found[halve] = passes
+    return found
+
+
+def _torque_reserve(inputs: _Point, rows: NDArray[np.intp], parameter: str, values: FloatArray) -> FloatArray:
+    """Each changed point's least torque of the pistons facing A at rest at zero load pressure
+    less its T_s [N*m]: at or above 0 where it starts at every angle."""
+    least, static_friction = _least_torque_and_friction(inputs, rows, parameter, values)
+    return least - static_friction
 
 
 def _least_torques(inputs: _Point, rows: NDArray[np.intp], values: FloatArray) -> FloatArray:
     """Each point's least torque of the pistons facing A at rest at zero load pressure [N*m]
     (:attr:`~hydrocreep.model.startability.Startability.worst_torque`): the largest T_s at which
     it starts at every angle."""
-    from hydrocreep.model.startability import at_rest_startability
+    return _least_torque_and_friction(inputs, rows, _STATIC_FRICTION, values)[0]
 
-    transformer, fluid, conditions = _changed(inputs, rows, _STATIC_FRICTION, values)
+
+def _least_torque_and_friction(inputs: _Point, rows: NDArray[np.intp], parameter: str,
+                               values: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """Each changed point's least torque of the pistons facing A at rest at zero load pressure,
+    and its T_s [N*m]."""
+    transformer, fluid, conditions = _changed(inputs, rows, parameter, values)
     with np.errstate(all="ignore"):
         at_rest = at_rest_startability(assess_points(transformer, fluid, conditions), transformer, conditions)
-    return np.asarray(at_rest.worst_torque, dtype=float)
+    least = np.asarray(at_rest.worst_torque, dtype=float)
+    return least, np.broadcast_to(np.asarray(transformer.static_friction_torque, dtype=float), least.shape)
 
 
 def _limit(inputs: _Point, a: _Asked) -> float:
