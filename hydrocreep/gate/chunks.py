@@ -96,7 +96,7 @@ class ChunkedJudgement:
             tally.add(_chunk_tally(report))
             unused += report.adoption.unused
             yield report
-            _dropped(report)
+            _dropped(report, start + self.chunk < len(files))
         if comparison is not None:
             comparison.changes.clear()
             add_missing(baseline, comparison, seen, judged)
@@ -138,17 +138,20 @@ class ChunkedJudgement:
         return JudgeReport([], problems, skipped, files, partial_only=partial_only, adoption=adoption, tally=tally)
 
 
-def _dropped(report: JudgeReport) -> None:
-    """The chunk ``report``, written, emptied and its designs collected before the next chunk is
-    loaded: a report is valid until the next is asked for. The command line collects rarely
-    (every 50,000 allocations: hydrocreep/cli/app.py), and a chunk's designs hold cycles, which
-    would otherwise stay beside the next chunk's (the peak of 10,000 specs: 243 MB where a chunk
-    of 1,000 alone takes 190 MB)."""
-    import gc
-
+def _dropped(report: JudgeReport, more: bool) -> None:
+    """The chunk ``report``, written, emptied and, where ``more`` chunks follow, its designs
+    collected before the next chunk is loaded: a report is valid until the next is asked for.
+    The command line collects rarely (every 50,000 allocations: hydrocreep/cli/app.py), and a
+    chunk's designs hold cycles, which would otherwise stay beside the next chunk's (the peak of
+    10,000 specs: 243 MB where a chunk of 1,000 alone takes 190 MB). After the last chunk nothing
+    is loaded beside them, and a collection of every object the run made costs some 15 ms (a
+    tenth of judging one spec)."""
     report.designs.clear()
     report.adoption = None
-    gc.collect()
+    if more:
+        import gc
+
+        gc.collect()
 
 
 def _chunk_tally(report: JudgeReport) -> RunTally:
