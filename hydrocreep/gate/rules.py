@@ -103,7 +103,7 @@ _NOTES = (
     Rule("fidelities-differ", "Fidelities differ", "The gating fidelity's verdict differs from the closed form's.",
          "warning", *_FIDELITY, kind="note"),
     Rule("breakaway-limit", "Margin at the breakaway limit", "The gating margin is the breakaway limit: no "
-         "breakaway impulse the supply can give makes the start-up stop.", "warning", *_FIDELITY, kind="note"),
+         "impulse up to it makes the start-up creep; beyond it the averaged pistons cannot break the rotor away.", "warning", *_FIDELITY, kind="note"),
     Rule("startability", "Angles without breakaway", "At piston fidelity, the rotor angles of a piston pitch at "
          "which the pistons facing port A cannot overcome the static friction.", "warning", *_VERDICTS, kind="note"),
     Rule("no-tolerances", "No tolerances", "A creep-probability gate was asked for, but the spec has no "

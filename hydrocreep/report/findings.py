@@ -296,8 +296,8 @@ def breakaway_limit_text(design: DesignJudgement, index: int) -> str:
     text : str
         the note
     """
-    return (f"the margin {design.margin_of(index):.3g} is the breakaway limit: no breakaway impulse the "
-            "supply can give makes the start-up stop")
+    return (f"the margin {design.margin_of(index):.3g} is the breakaway limit: no impulse up to it makes the "
+            "start-up creep; beyond it the averaged pistons cannot break the rotor away")
 
 
 def no_breakaway_angles_text(design: DesignJudgement, index: int) -> str:
