@@ -247,7 +247,17 @@ def _reasons(p: _Point, response: StepResponse, cavitation: ArrayLike, constant_
 def point_reasons(p: _Point, constant_flow: ArrayLike, reason: NDArray[np.object_]) -> None:
     """In place, over ``reason``: why a point has no load change to judge whatever the change
     (FLOOR_REASONS: no running to step or ramp from, a throttle, no stable running, friction
-    data that contradict each other), the most basic winning."""
+    data that contradict each other), the most basic winning.
+
+    Parameters
+    ----------
+    p
+        _Point, the points' constants (SI)
+    constant_flow
+        whether the load is a flow demand (False: a throttle), one or one a point
+    reason
+        each point's reason so far, written over where one of these holds
+    """
     reason[~((p.steady_speed > 0.0) & (p.steady_load_pressure > p.floor))] = "not-running"
     reason[~np.broadcast_to(np.asarray(constant_flow, dtype=bool), p.a.shape)] = "throttle"
     reason[~(p.damping_ratio > 0.0)] = "unstable"
