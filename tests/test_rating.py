@@ -91,7 +91,7 @@ def test_json_output_has_the_rating_and_rows() -> None:
     assert result.exit_code == 0, result.output
     document = json.loads(result.stdout)
     rating = document["rating"]
-    assert set(rating["at"]) == {"swash_angle", "supply_pressure"}
+    assert set(rating["at"]) == {"swash_angle", "supply_pressure", "any_supply_pressure"}
     assert rating["lowest_stable_speed"] > 0 and rating["lowest_stable_flow"] > 0
     assert document["range"]["supply_pressure"] == [8e6, 21e6]
     assert len(document["rows"]) == 5
@@ -228,3 +228,22 @@ def test_each_row_says_where_the_pistons_start_the_rotor_at_every_angle() -> Non
     text = CliRunner().invoke(app, ["nameplate", str(CONFIGS / "prototype.yaml"), "--fidelity", "linear"],
                          env={"COLUMNS": "200"}).stdout
     assert "cannot break the resting rotor away at every rotor angle anywhere in this pressure range" in text
+
+
+@pytest.mark.parametrize(("design", "fidelity", "any_pressure"), [
+    ("given-coulomb", "linear", True), ("eq-4-coulomb", "linear", False), ("given-coulomb", "nonlinear", False)])
+def test_the_plate_says_where_the_worst_speed_does_not_depend_on_the_supply_pressure(
+        design: str, fidelity: str, any_pressure: bool) -> None:
+    """Eq. 35, omega_L = Z0 (T_s - T_c)/(J omega_n), reads no P_A where T_c is the spec's constant
+    (omega_n and zeta, Eq. 15-16, read none either), so the closed form's worst speed is the same at
+    every supply pressure and the plate names none; with T_c of Eq. 4 (it grows with P_A) and on the
+    exact engine (the start pressure and with it the cavity move with P_A) the pressure is where the
+    worst lies. Checked here on a brute-force line of 201 pressures at the worst's swash angle."""
+    rating = nameplate_rating(DESIGNS[design], prototype_fluid(), supply_pressure_range=P_RANGE,
+                              swash_angle_range=DELTA_RANGE, rows=0, fidelity=fidelity)
+    assert rating.speed_at_any_pressure is any_pressure
+    if fidelity == "linear":
+        line = assess_points(DESIGNS[design], prototype_fluid(),
+                             OperatingConditions(rating.speed_at[0], np.linspace(*P_RANGE, 201), 0.0))
+        spread = np.ptp(line.lowest_stable_speed) / rating.lowest_stable_speed
+        assert bool(spread < 1e-13) == any_pressure, spread

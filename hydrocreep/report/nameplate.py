@@ -141,6 +141,7 @@ def rating_document(rating: Rating, design: str, generated: datetime.date | None
             "lowest_stable_flow": json_number(rating.lowest_stable_flow),
             "any_flow_stable": bool(math.isfinite(rating.lowest_stable_flow) and rating.lowest_stable_flow <= 0),
             "at": {"swash_angle": json_number(rating.speed_at[0]), "supply_pressure": json_number(rating.speed_at[1]),
+                   "any_supply_pressure": rating.speed_at_any_pressure,
                    **({"temperature": rating.speed_temperature} if rating.speed_temperature is not None else {})},
             "lowest_stable_flow_at": {**({"temperature": rating.flow_temperature}
                                          if rating.flow_temperature is not None else {}),
@@ -186,7 +187,7 @@ def _closed_form_document(plate: Any) -> dict[str, Any] | None:
     flow = plate.lowest_stable_flow
     return {"lowest_stable_speed": json_number(plate.lowest_stable_speed), "lowest_stable_flow": json_number(flow),
             "any_flow_stable": bool(math.isfinite(flow) and flow <= 0),
-            "at": at(plate.speed_at, plate.speed_temperature),
+            "at": {**at(plate.speed_at, plate.speed_temperature), "any_supply_pressure": plate.speed_at_any_pressure},
             "lowest_stable_flow_at": at(plate.flow_at, plate.flow_temperature)}
 
 
@@ -230,6 +231,14 @@ LOW_SPEED_COLUMNS = ("use", "floor", "at", "conditions")
 
 def _at(swash_angle: float, supply_pressure: float) -> str:
     return f"{quantity_text(swash_angle, 'rad')}, {quantity_text(supply_pressure, 'Pa')}"
+
+
+def _speed_at(rating: Rating) -> str:
+    """Where the worst lowest stable speed is: its swash angle and supply pressure, or its angle
+    alone where every supply pressure of the range gives the same speed."""
+    if rating.speed_at_any_pressure:
+        return f"{quantity_text(rating.speed_at[0], 'rad')}, every supply pressure in range"
+    return _at(*rating.speed_at)
 
 
 def low_speed_block(rating: Rating) -> list[tuple[str, str, str, str]]:
@@ -432,7 +441,7 @@ def _headline(rating: Rating) -> list[tuple[str, str]]:
 
     return [
         ("Lowest stable speed", (f"{quantity_text(speed, 'rad/s')}  "
-         f"(at {_at(*rating.speed_at)}{oil(rating.speed_temperature)})")),
+         f"(at {_speed_at(rating)}{oil(rating.speed_temperature)})")),
         ("Lowest stable flow", (f"{_flow_text(flow)}  (at {_at(*rating.flow_at)}{oil(rating.flow_temperature)})")),
     ]
 

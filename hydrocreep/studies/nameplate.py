@@ -12,6 +12,7 @@ they are reported per swash angle.
 from __future__ import annotations
 
 import dataclasses
+import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
@@ -184,6 +185,10 @@ class Rating:
     fidelity: Fidelity = Fidelity.LINEAR
     #: at nonlinear fidelity, the paper's closed-form headline over the same ranges
     closed_form: ClosedFormPlate | None = None
+    #: whether the worst lowest stable speed is the same at every supply pressure of the range
+    #: that breaks the rotor away at its swash angle (the closed form's omega_L, Eq. 35, does not
+    #: depend on P_A where T_c does not): ``speed_at`` then names one of them, not the worst
+    speed_at_any_pressure: bool = False
 
 
 @dataclass(frozen=True)
@@ -198,6 +203,8 @@ class ClosedFormPlate:
     flow_at: tuple[float, float]
     speed_temperature: float | None = None
     flow_temperature: float | None = None
+    #: as :attr:`Rating.speed_at_any_pressure`
+    speed_at_any_pressure: bool = False
 
 
 def breakaway_supply_pressure(transformer: Transformer, swash_angle: FloatArray) -> FloatArray:
@@ -460,7 +467,7 @@ def _with_closed_form(plate: Rating, closed: Callable[[], Rating]) -> Rating:
     paper = closed()
     return dataclasses.replace(plate, closed_form=ClosedFormPlate(
         paper.lowest_stable_speed, paper.speed_at, paper.lowest_stable_flow, paper.flow_at,
-        paper.speed_temperature, paper.flow_temperature))
+        paper.speed_temperature, paper.flow_temperature, paper.speed_at_any_pressure))
 
 
 def _spec_rating(design: Any, supply_pressure_range: tuple[float, float] | None,
@@ -516,6 +523,8 @@ def _rate(transformer: Transformer, fluid: Fluid, supply_pressure_range: tuple[f
     places = _placed(problems, _maximise_all(evaluate, problems), supply_pressure_range, feasible_pressure,
                      lambda delta, P_A: _evaluate(transformer, fluid, delta, P_A, engine))
     (speed, speed_delta, speed_P), (flow, flow_delta, flow_P) = places[:2]
+    ends = feasible_pressure(np.array([speed_delta, speed_delta]), np.array([0.0, 1.0]))
+    any_pressure = _same_everywhere(speed, lambda P_A: _evaluate(transformer, fluid, speed_delta, P_A, engine), ends)
     table = []
     dense = _grid(*swash_angle_range, 401)
     starting = start_supply_pressure(transformer, angles).tolist()
@@ -544,7 +553,24 @@ def _rate(transformer: Transformer, fluid: Fluid, supply_pressure_range: tuple[f
         rows=table,
         breakaway_curve=(dense, breakaway_supply_pressure(transformer, dense)),
         fidelity=Fidelity.LINEAR if engine is None else Fidelity.NONLINEAR,
+        speed_at_any_pressure=any_pressure,
     )
+
+
+#: Relative difference [-] within which the worst speed at both ends of the pressure range is the
+#: same as the worst itself (:func:`_same_everywhere`): the closed form's omega_L varies with P_A
+#: only through rounding where it does not depend on it.
+_SAME_RTOL = 1e-12
+
+
+def _same_everywhere(worst: float, judged: Callable[[FloatArray], CreepAssessment], ends: FloatArray) -> bool:
+    """Whether the lowest stable speed ``worst`` is also the one at both ``ends`` of the supply
+    pressures that break the rotor away at its swash angle, within :data:`_SAME_RTOL` (the speed
+    then does not depend on P_A there: Eq. 35 reads no P_A where T_c is the spec's constant)."""
+    if not (math.isfinite(worst) and np.isfinite(ends).all() and ends[0] < ends[1]):
+        return False
+    found = np.asarray(judged(ends).lowest_stable_speed, dtype=float)
+    return bool(np.all(np.abs(found - worst) <= _SAME_RTOL * abs(worst)))
 
 
 def _smooth_running(spec: DesignSpec, transformer: Transformer, ranges: RatingRanges,
@@ -671,7 +697,8 @@ def _worst_over_temperature(spec: DesignSpec, transformer: Transformer, ranges: 
     flow_T, _ = worst("lowest_stable_flow")
     at_flow = rated(flow_T, rows)
     return dataclasses.replace(at_flow, lowest_stable_speed=speed_plate.lowest_stable_speed,
-                               speed_at=speed_plate.speed_at, temperature_range=(low, high),
+                               speed_at=speed_plate.speed_at, speed_at_any_pressure=speed_plate.speed_at_any_pressure,
+                               temperature_range=(low, high),
                                speed_temperature=speed_T, flow_temperature=flow_T)
 
 
