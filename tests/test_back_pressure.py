@@ -311,6 +311,31 @@ def test_the_step_down_floor_cavitates_at_the_floor_not_at_the_tank() -> None:
 
 
 def test_the_nameplate_refuses_a_tank_pressure_it_would_not_rate_with(tmp_path: Path) -> None:
-    result = runner.invoke(app, ["nameplate", str(_with_tank(tmp_path, "1 MPa"))])
+    """Refused at the file, line and field of the tank pressure (the first point's)."""
+    spec = _with_tank(tmp_path, "1 MPa")
+    result = runner.invoke(app, ["nameplate", str(spec)])
     assert result.exit_code == 2
-    assert "tank_pressure" in result.output and "Traceback" not in result.output
+    line = next(n for n, text in enumerate(spec.read_text().splitlines(), start=1) if "tank_pressure" in text)
+    assert f"tank.yaml:{line}: operating_points[0].tank_pressure: the nameplate rates" in result.output
+    assert "Traceback" not in result.output
+
+
+@pytest.mark.parametrize("tank", ["10 MPa", "12 MPa"])
+def test_a_supply_at_or_below_the_tank_pressure_is_refused_at_its_line(tmp_path: Path, tank: str) -> None:
+    """Only P_A - P_T drives the rotor (Eq. 2-3 with V_A + V_B + V_T = 0, docs/derivations.md
+    section 24): at P_A <= P_T port A does no work, and the point, whose supply is 10 MPa, is no
+    operating point of a transformer: refused with exit 2 at the line of its tank_pressure, by the
+    command line and by the library."""
+    from hydrocreep.errors import InputError
+    from hydrocreep.model.design import OperatingConditions
+    from hydrocreep.model.validity import require_valid
+    from hydrocreep.specfile.loader import load_spec
+
+    spec = _with_tank(tmp_path, tank)
+    result = runner.invoke(app, ["judge", str(spec)])
+    assert result.exit_code == 2
+    line = next(n for n, text in enumerate(spec.read_text().splitlines(), start=1) if "tank_pressure" in text)
+    assert f"tank.yaml:{line}: operating_points[0].tank_pressure: {tank} is not below the supply pressure 10 MPa" in result.output
+    transformer, fluid, _ = load_spec(CONFIGS / "prototype.yaml").spec.point_inputs(0)
+    with pytest.raises(InputError, match="the supply must be above the tank pressure"):
+        require_valid(transformer, fluid, OperatingConditions(0.5, 10e6, 4e-4, tank_pressure=float(tank.split()[0]) * 1e6))

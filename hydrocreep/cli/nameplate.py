@@ -129,10 +129,10 @@ def nameplate(
     P_range = _range_option(supply_pressure, "supply_pressure", "--supply-pressure") if supply_pressure else None
     delta_range = _range_option(swash_angle, "swash_angle", "--swash-angle") if swash_angle else None
     T_range = _range_option(temperature, "temperature", "--temperature") if temperature else None
-    ranges = rating_ranges(loaded.spec, P_range, delta_range, T_range)
+    ranges = rating_ranges(loaded, P_range, delta_range, T_range)
     chosen = study_fidelity(chosen_fidelity([spec], fidelity))
     with _progress(f"rating ({chosen} fidelity)", "conditions", not _json_to_stdout(output_format, output)) as progress:
-        rating = nameplate_rating(loaded.spec, supply_pressure_range=ranges.supply_pressure,
+        rating = nameplate_rating(loaded, supply_pressure_range=ranges.supply_pressure,
                                   swash_angle_range=ranges.swash_angle, temperature_range=ranges.temperature, rows=rows,
                                   progress=progress, fidelity=chosen)
     if confidence is not None:

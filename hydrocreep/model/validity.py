@@ -58,6 +58,7 @@ WRAP_SUM = "transformer.port_wrap_angles"
 SWASH_LIMIT = "swash_angle"
 OVERFLOW = "overflow"
 TOO_FAST = "steady_speed"
+SUPPLY_OVER_TANK = "tank_pressure"
 
 
 @dataclass(frozen=True)
@@ -172,6 +173,11 @@ def check(transformer: Any, fluid: Any, conditions: Any, values: Mapping[str, An
     if transformer is not None:
         joint = joint_reasons(transformer, None if conditions is None else conditions.swash_angle)
         reasons.extend(dataclasses.replace(r, mask=np.broadcast_to(r.mask, shape)) for r in joint)
+    if conditions is not None:
+        with np.errstate(invalid="ignore"):
+            no_work = ~(np.asarray(conditions.supply_pressure, dtype=float) > np.asarray(conditions.tank_pressure, dtype=float))
+        reasons.append(Reason(SUPPLY_OVER_TANK, np.broadcast_to(no_work, shape), "the supply must be above the tank "
+                              "pressure: port A does work only where P_A > P_T (docs/derivations.md section 24)"))
     invalid = np.zeros(shape, dtype=bool)
     for reason in reasons:
         invalid = invalid | reason.mask

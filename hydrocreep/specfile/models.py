@@ -305,6 +305,20 @@ class DesignSpec(SpecModel):
         return self
 
     @model_validator(mode="after")
+    def _supply_above_tank(self) -> "DesignSpec":
+        """Only the pressure differences to the tank drive the rotor (docs/derivations.md section
+        24): a supply at or below the tank pressure does no work at port A, so such a point is no
+        operating point of a transformer and is refused at its ``tank_pressure``, not judged."""
+        for index, point in enumerate(self.operating_points):
+            tank = point.tank_pressure
+            if tank is not None and not point.supply_pressure > tank:
+                raise FieldValueError(("operating_points", index, "tank_pressure"),
+                                      f"{tank / 1e6:.6g} MPa is not below the supply pressure "
+                                      f"{point.supply_pressure / 1e6:.6g} MPa: port A does work only where "
+                                      "P_A > P_T (the rotor is driven by P_A - P_T)")
+        return self
+
+    @model_validator(mode="after")
     def _first_order_supply_on_the_exact_engine(self) -> "DesignSpec":
         """The first-order supply is solved by the exact engine, whose load is a constant demand:
         a throttle load, or a simulation load of its own, is refused with the field named."""

@@ -27,6 +27,7 @@ from hydrocreep.model.modes import DEFAULT_FIDELITY, Cavitation, Fidelity, Sampl
 from hydrocreep.studies.fidelities import study_fidelity
 
 if TYPE_CHECKING:
+    from hydrocreep.specfile.loader import LoadedSpec
     from hydrocreep.specfile.models import DesignSpec
 
 __all__ = [
@@ -58,17 +59,19 @@ class RatingRanges:
 
 
 def rating_ranges(
-    spec: DesignSpec, supply_pressure: tuple[float, float] | None = None,
+    spec: DesignSpec | LoadedSpec, supply_pressure: tuple[float, float] | None = None,
     swash_angle: tuple[float, float] | None = None, temperature: tuple[float, float] | None = None,
 ) -> RatingRanges:
     """The ranges to rate: those given, else the spec's ``rating:``, else the span of its
     operating points (the temperature too, with a viscosity-temperature fluid). Raises :class:`~hydrocreep.errors.InputError` for a swash range that
-    reaches 180 deg - alpha_T/2, where port B stops pumping.
+    reaches 180 deg - alpha_T/2, where port B stops pumping, and a
+    :class:`~hydrocreep.specfile.problems.SpecError` at the line of a point's tank pressure (the
+    ranges are rated with the tank at 0).
 
     Parameters
     ----------
     spec
-        DesignSpec, the validated spec
+        DesignSpec or LoadedSpec, the validated spec (a LoadedSpec: its problems name file and line)
     supply_pressure
         ``(min, max)`` of P_A, [Pa], or None
     swash_angle
@@ -82,12 +85,18 @@ def rating_ranges(
         the ranges to rate, SI
     """
     from hydrocreep.errors import InputError
+    from hydrocreep.specfile.coercion import as_loaded_spec
     from hydrocreep.specfile.loader import distinct_degrees
+    from hydrocreep.specfile.problems import SpecError
 
+    loaded = as_loaded_spec(spec)
+    spec = loaded.spec
     points = spec.operating_points
-    if any(p.tank_pressure for p in points):
-        raise InputError("operating_points[].tank_pressure: the nameplate rates its ranges with the tank at 0 "
-                         "(rating: holds no back pressure yet), so a spec with a tank pressure is not rated")
+    for index, point in enumerate(points):
+        if point.tank_pressure:
+            raise SpecError([loaded.problem_at(("operating_points", index, "tank_pressure"),
+                                               "the nameplate rates its ranges with the tank at 0 (rating: holds no "
+                                               "back pressure yet), so a spec with a tank pressure is not rated")])
     if spec.rating is not None:
         default_P, default_delta = spec.rating.supply_pressure, spec.rating.swash_angle
     else:
@@ -475,11 +484,12 @@ def _spec_rating(design: Any, supply_pressure_range: tuple[float, float] | None,
                  rows: int, fidelity: Fidelity, progress: Callable[[int, int], None] | None = None) -> Rating:
     """:func:`nameplate_rating` of a spec: its ranges, its load's cavitation model on the engine
     (a throttle load: the closed form), the step-down floors and the smooth-running rating."""
-    from hydrocreep.specfile.coercion import as_design_spec
+    from hydrocreep.specfile.coercion import as_loaded_spec
     from hydrocreep.studies.point_floors import point_floors
 
-    spec = as_design_spec(design)
-    ranges = rating_ranges(spec, supply_pressure_range, swash_angle_range, temperature_range)
+    loaded = as_loaded_spec(design)
+    spec = loaded.spec
+    ranges = rating_ranges(loaded, supply_pressure_range, swash_angle_range, temperature_range)
     transformer = spec.transformer_design()
     on_engine = fidelity == Fidelity.NONLINEAR and spec.load.type != "throttle"
     engine = spec.load.cavitation_model if on_engine else None
