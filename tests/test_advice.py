@@ -483,3 +483,41 @@ def test_a_point_that_fails_cannot_start_alone_is_advised_where_it_starts(tmp_pa
         moved.write_text(text.replace(where, where.replace(old, new.format(repr(value)))))
         point = {p["point"]: p for p in json.loads(runner.invoke(app, ["judge", str(moved), "-f", "json"]).stdout)["points"]}
         assert point["rated"]["passed"], (path, value)
+
+
+def _with_value(text: str, parameter: str, value: float, unit: str) -> str:
+    """The paper-rig spec's text with one field set (the run-26 point for a point field)."""
+    import re
+
+    written = f"{value!r}" if unit == "1" else f"{value!r} {unit}"
+    field = parameter.split(".")[-1]
+    if parameter in ("swash_angle", "supply_pressure"):
+        line = re.search(r"  - \{name: run-26,.*", text).group(0)
+        moved = re.sub(rf"{field}: [^,}}]+", f"{field}: {written}", line)
+        return text.replace(line, moved)
+    return re.sub(rf"(\n\s+{field}: )[^#\n]+", rf"\g<1>{written}  ", text, count=1)
+
+
+@pytest.mark.parametrize("fidelity", ["nonlinear", "linear"])
+def test_advice_at_a_throttle_point_passes_when_the_design_is_judged_again(tmp_path: Path, fidelity: str) -> None:
+    """A throttle load is judged linearised at its operating point (C_s' and the demand Q*/2), and
+    a change of the design moves that point: with J = 0.001 kg*m^2 the rig's run-26 fails its
+    margin, and the closed form's advice on the linearised inputs had named a viscosity and a
+    supply pressure whose designs, judged again, fail (and C_s' as the leakage). Every suggestion
+    that reaches the gate, written into the spec a relative 1e-6 further on its way, now passes
+    run-26 when the spec is judged again (its throttle's operating point solved anew), and no
+    leakage coefficient is advised."""
+    text = (CONFIGS / "paper-rig.yaml").read_text().replace("rotor_inertia: 0.01 kg*m^2", "rotor_inertia: 0.001 kg*m^2")
+    spec = tmp_path / "rig.yaml"
+    spec.write_text(text)
+    document = json.loads(runner.invoke(app, ["judge", str(spec), "-f", "json", "--fidelity", fidelity]).stdout)
+    run = {p["point"]: p for p in document["points"]}["run-26"]
+    assert not run["passed"]
+    reached = [a for a in run["advice"] if a["reaches_gate"]]
+    assert reached and all(a["parameter"] != "transformer.loss_coefficients.leakage" for a in run["advice"])
+    for a in reached:
+        value = a["value"] * (1.0 + math.copysign(1e-6, a["relative_change"]))
+        moved = tmp_path / f"moved-{a['parameter']}.yaml"
+        moved.write_text(_with_value(text, a["parameter"], value, a["unit"]))
+        again = json.loads(runner.invoke(app, ["judge", str(moved), "-f", "json", "--fidelity", fidelity]).stdout)
+        assert {p["point"]: p for p in again["points"]}["run-26"]["passed"], a

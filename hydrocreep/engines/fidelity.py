@@ -772,6 +772,43 @@ def throttle_judgement(transformer: Transformer, fluid: Fluid, conditions: Opera
                            breakaway_margin=limit)
 
 
+def throttle_passes(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions, coefficient: float,
+                    gate: float) -> bool:
+    """Whether one throttle-loaded point (scalar inputs, its operating flow as its load flow) is
+    stable on the averaged numerical engine with margin at least ``gate``, by one simulation
+    instead of the margin's bisection (as :func:`nonlinear_passes_all`): the start-up with the
+    impulse scaled by ``max(gate, 1)`` does not stop, and that impulse is within the breakaway
+    limit (:func:`throttle_judgement`'s search would return no more).
+
+    Parameters
+    ----------
+    transformer
+        Transformer, the machine (SI, scalar fields)
+    fluid
+        Fluid, the oil (SI)
+    conditions
+        OperatingConditions, one operating point (SI)
+    coefficient
+        the throttle's K in Q_B = K sqrt(P_B), [m^3/s/Pa^0.5]
+    gate
+        the least margin k* that passes, [-]
+
+    Returns
+    -------
+    passes : bool
+        whether the point is stable with a margin of at least ``gate``
+    """
+    from hydrocreep.engines.exact import SlideSystem
+    from hydrocreep.engines.numerical import simulate_numerically
+
+    system = SlideSystem.from_design(transformer, fluid, conditions)
+    factor = max(gate, 1.0)
+    if not (system.breaks_away and factor < breakaway_limit(system) * (1.0 - LIMIT_GAP)):
+        return False
+    horizon = start_up_horizon(system.natural_frequency)
+    return not simulate_numerically(_scaled(system, factor), horizon, load=_throttle(coefficient)).stop_times
+
+
 def throttle_verdict(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions, coefficient: float,
                      pistons: bool = False) -> Verdict:
     """The verdict of :func:`throttle_judgement`, or with ``pistons`` of :func:`piston_judgement`.

@@ -311,11 +311,13 @@ def _advised_and_gated(judgements: list[DesignJudgement], inputs: tuple[Transfor
     fidelities) and, with ``probability``, each through its creep-probability gate."""
     if advise is not None:
         from hydrocreep.gate.start_advice import startable_advice
+        from hydrocreep.gate.throttle_advice import confirm_throttle_advice
 
         _advise_all(judgements, inputs, counts, advise)
         if fidelity in ("nonlinear", "piston"):
             _confirm_advice(judgements, inputs, counts, fidelity)
         startable_advice(judgements, inputs, counts, fidelity)
+        confirm_throttle_advice(judgements, fidelity)   # on the design itself: its operating point moves
     if not probability:
         return judgements
     return [_probability_gate(design, max_creep_probability, map_chunks) for design in judgements]
