@@ -276,9 +276,24 @@ def _dense_reference(base: tuple, path: str, gate: float, count: int) -> tuple[s
             first = int(np.argmax(_passing(base, path, trial, gate)[0] != left_passes))
             assert first > 0, (path, left, right)
             left, right = float(trial[first - 1]), float(trial[first])
-        return "cross", left if left_passes else right
+        return "cross", _off_an_edge(base, path, gate, present, left if left_passes else right)
     best = int(np.argmax(margin))
     return ("best", float(margin[best])) if np.isfinite(margin[best]) else ("none", math.nan)
+
+
+def _off_an_edge(base: tuple, path: str, gate: float, present: float, value: float) -> float:
+    """A failing point's crossing ``value`` moved a relative 1e-3 on, away from the present value,
+    where a relative 1e-3 back toward it the point has no margin at all (no breakaway, friction
+    that contradicts itself): the crossing is the edge of the model's validity, and the value
+    the advice gives is inside it by more than the four digits it is printed with (where that
+    still passes)."""
+    if _passing(base, path, [present], gate)[0][0]:
+        return value
+    direction = math.copysign(1.0, value - present)
+    if np.isfinite(_passing(base, path, [value * (1.0 - direction * 1e-3)], gate)[1][0]):
+        return value
+    moved = value * (1.0 + direction * 1e-3)
+    return moved if _passing(base, path, [moved], gate)[0][0] else value
 
 
 def _random_points(count: int, seed: int) -> list[tuple[tuple, float]]:
@@ -521,3 +536,31 @@ def test_advice_at_a_throttle_point_passes_when_the_design_is_judged_again(tmp_p
         moved.write_text(_with_value(text, a["parameter"], value, a["unit"]))
         again = json.loads(runner.invoke(app, ["judge", str(moved), "-f", "json", "--fidelity", fidelity]).stdout)
         assert {p["point"]: p for p in again["points"]}["run-26"]["passed"], a
+
+
+@pytest.mark.parametrize("fidelity", ["nonlinear", "linear"])
+def test_advice_out_of_contradicting_friction_written_as_printed_passes(tmp_path: Path, fidelity: str) -> None:
+    """With T_c = 31 N*m above T_s = 30.1 N*m (eleven pistons, so that the rotor starts at every
+    angle) every point is invalid-friction. The gate is met for any T_s above T_c (the breakaway
+    impulse T_s - T_c tends to 0, and Z = J omega_n omega_0/(T_s - T_c), Eq. 25, without bound), so
+    the crossing the advice finds is the edge T_s = T_c itself: it had been advised as 31 N*m and
+    30.1 N*m (T_c), which written as printed are invalid-friction again. The values are moved a
+    relative 1e-3 into the valid side, and each, written as the text prints it, passes."""
+    import re
+
+    text = PROTOTYPE.replace("coulomb_friction_torque: 2 N*m", "coulomb_friction_torque: 31 N*m").replace(
+        "pistons: 9 ", "pistons: 11 ")
+    spec = tmp_path / "contradicting.yaml"
+    spec.write_text(text)
+    output = " ".join(runner.invoke(app, ["judge", str(spec), "--fidelity", fidelity],
+                                    env={"COLUMNS": "200"}).stdout.split())
+    printed = dict(re.findall(r"to pass, low-flow: raise transformer\.(static_friction_torque) to ([\d.]+) N\*m", output)
+                   + re.findall(r"or lower transformer\.(coulomb_friction_torque) to ([\d.]+) N\*m", output))
+    assert set(printed) == {"static_friction_torque", "coulomb_friction_torque"}, output
+    assert float(printed["static_friction_torque"]) > 31.0 and float(printed["coulomb_friction_torque"]) < 30.1
+    for field, value in printed.items():
+        old = "static_friction_torque: 30.1 N*m" if field == "static_friction_torque" else "coulomb_friction_torque: 31 N*m"
+        moved = tmp_path / f"{field}.yaml"
+        moved.write_text(text.replace(old, f"{field}: {value} N*m"))
+        again = json.loads(runner.invoke(app, ["judge", str(moved), "-f", "json", "--fidelity", fidelity]).stdout)
+        assert all(p["passed"] for p in again["points"]), (field, value)

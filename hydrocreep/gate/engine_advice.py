@@ -224,7 +224,44 @@ def refined_on_engine(candidates: Sequence[EngineCandidate]) -> list[float | Non
         turned = np.array([candidates[k].passing for k in points.tolist()], dtype=bool)
         return np.where(turned, np.where(measures > 0.0, 0.0, 1.0), measures)
 
-    return advance_together(searches, fails, ("advice on the exact engine", "suggestions"))
+    found = advance_together(searches, fails, ("advice on the exact engine", "suggestions"))
+    return _off_the_edge(candidates, found, stacked, fails)
+
+
+def _off_the_edge(candidates: Sequence[EngineCandidate], found: list[float | None], stacked: Any,
+                  fails: Any) -> list[float | None]:
+    """``found`` with each value of a failing point that lies on the edge of the model's validity
+    (a relative :data:`~hydrocreep.studies.advice.EDGE_STEP` back toward the present value the
+    rotor has no start-up in the closed form: no breakaway, or friction data that contradict each
+    other, T_s at T_c) moved that step into the side that passes, where the engine still passes it
+    there: the engine's search ends within its width of the edge, and written as printed, to four
+    digits, a value on the edge itself may lie on its wrong side."""
+    from hydrocreep.studies.advice import EDGE_STEP
+
+    out = list(found)
+    rows = [k for k, v in enumerate(found) if v is not None and not candidates[k].passing and v != candidates[k].present]
+    if not rows:
+        return out
+    index = np.array(rows, dtype=np.intp)
+    value = np.array([found[k] for k in rows], dtype=float)
+    direction = np.sign(value - np.array([candidates[k].present for k in rows]))
+    beyond = []
+    for parameter in sorted({candidates[k].parameter for k in rows}):
+        group = np.nonzero([candidates[k].parameter == parameter for k in rows])[0]
+        changed = with_values(tuple(rows_of(part, index[group]) for part in stacked),
+                              [(SWEEPABLE[parameter], value[group] * (1.0 - direction[group] * EDGE_STEP))])
+        with np.errstate(all="ignore"):
+            verdicts = assess_points(*changed, verdicts_only=True).verdicts()
+        beyond += [(int(g), v not in STARTING) for g, v in zip(group, np.ravel(np.array(verdicts, dtype=object)))]
+    edge = np.array(sorted(g for g, no_start in beyond if no_start), dtype=np.intp)
+    if not edge.size:
+        return out
+    moved = value[edge] * (1.0 + direction[edge] * EDGE_STEP)
+    passing = fails(index[edge], moved) > 0.0
+    for g, v, ok in zip(edge.tolist(), moved.tolist(), passing.tolist()):
+        if ok:
+            out[rows[g]] = v
+    return out
 
 
 def _gate_speeds(inputs: Any, group: Sequence[EngineCandidate]) -> np.ndarray:

@@ -247,6 +247,7 @@ def _advise_block(
     # a pair whose grid crosses nowhere either fails on all of it (a window stepped over?) or passes
     found, boundary = _window_boundary((evaluate, assess), grid, found, boundary, best_value, safe,
                                        usable & ~found & ~passes[..., 0], gates)
+    boundary = _off_the_edge(assess, found, boundary, safe)
     boundary_margin = evaluate(boundary[..., None], found)[1][..., 0]
     return _suggestions(parameters, usable, found, boundary, boundary_margin, best_value, best_margin, present, gates)
 
@@ -455,6 +456,37 @@ def _window_boundary(evaluations: tuple[Any, Any], grid: FloatArray, found: NDAr
     found[pairs] = True
     boundary[pairs] = _located(assess, pairs, beside, best, gates)
     return found, boundary
+
+
+#: The relative distance [-] within which a crossing lies on the edge of the model's validity
+#: (:func:`_off_the_edge`), and the step by which it is then moved into the side that passes:
+#: more than the four digits a value is printed with.
+EDGE_STEP = 1e-3
+
+
+def _off_the_edge(assess: Any, found: NDArray[np.bool_], boundary: FloatArray, safe: FloatArray) -> FloatArray:
+    """``boundary`` with each crossing that is the edge of the model's validity rather than of the
+    gate moved a relative :data:`EDGE_STEP` into the side that passes, where it still passes
+    there. Such a crossing's failing side within that step has no margin at all (a rotor that
+    does not break away, friction data that contradict each other: T_s at T_c, where the margin
+    grows without bound on the valid side): the value located there is the edge itself, or within
+    the search's width of it, and written as printed, to four digits, it may lie on the wrong
+    side of it."""
+    pairs = np.nonzero(found)
+    if not pairs[0].size:
+        return boundary
+    value, present = boundary[pairs], safe[pairs]
+    direction = np.sign(value - present)   # the side that passes: away from the present value, which fails
+    _, beyond = _assess_rows(assess, (value * (1.0 - direction * EDGE_STEP))[:, None], pairs[0], pairs[1])
+    edge = np.isneginf(beyond[:, 0]) & (direction != 0.0)
+    if not edge.any():
+        return boundary
+    moved = value[edge] * (1.0 + direction[edge] * EDGE_STEP)
+    passing, _ = _assess_rows(assess, moved[:, None], pairs[0][edge], pairs[1][edge])
+    out = boundary.copy()
+    chosen = (pairs[0][edge][passing[:, 0]], pairs[1][edge][passing[:, 0]])
+    out[chosen] = moved[passing[:, 0]]
+    return out
 
 
 def _located(assess: Any, pairs: tuple[NDArray[np.intp], ...], left: FloatArray, right: FloatArray,
