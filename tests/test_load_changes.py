@@ -74,7 +74,7 @@ DESIGNS = {
     "prototype at 40 L/min": Machine(Q_B=RATED),
     "prototype at 26 L/min": Machine(Q_B=26 / 60000),
     "a tenth of the oil volume (zeta 0.04)": Machine(V0=1e-4),
-    "a heavier rotor at 80 bar": Machine(J=0.05, P_A=8e6),
+    "a heavier rotor at 85 bar (just above breakaway, 82.4 bar)": Machine(J=0.05, P_A=8.5e6),
 }
 
 
@@ -455,3 +455,26 @@ def test_friction_data_that_contradict_each_other_give_no_floor_and_no_ramp(tmp_
         assert point["verdict"] == "invalid-friction"
         assert point["step_down_floor"] is None and point["step_down_floor_not_reported"] == "invalid-friction"
         assert point["min_ramp_down_time"] is None and point["min_ramp_down_time_not_reported"] == "invalid-friction"
+
+
+def test_a_rotor_the_supply_cannot_break_away_has_no_floor_and_no_ramp() -> None:
+    """light-rotor.yaml's low-supply point: at 8 MPa the start pressure of Eq. 14,
+    (a P_A - 2 pi T_s)/b, is not above 0, the verdict no-breakaway: the rotor never runs, so no
+    step-down floor or ramp-down time is given (one text line), where a floor had been printed."""
+    import jsonschema
+    from typer.testing import CliRunner
+
+    from conftest import CONFIGS
+    from hydrocreep.cli.app import app
+    from hydrocreep.report.envelope import output_schema
+
+    spec = str(CONFIGS / "light-rotor.yaml")
+    text = " ".join(CliRunner().invoke(app, ["judge", spec]).stdout.split())
+    assert text.count("low-supply: step-down floor and min ramp-down time not given: the supply cannot break the "
+                      "rotor away (Eq. 14)") == 1
+    document = json.loads(CliRunner().invoke(app, ["judge", spec, "-f", "json"]).stdout)
+    jsonschema.Draft202012Validator(output_schema()).validate(document)
+    point = {p["point"]: p for p in document["points"]}["low-supply"]
+    assert point["verdict"] == "no-breakaway"
+    assert point["step_down_floor"] is None and point["step_down_floor_not_reported"] == "no-breakaway"
+    assert point["min_ramp_down_time"] is None and point["min_ramp_down_time_not_reported"] == "no-breakaway"

@@ -503,8 +503,10 @@ def test_the_reported_min_ramp_down_time_keeps_the_rotor_turning_on_the_exact_en
     assert change["stops"] == 0 and change["lowest_speed"] > 0
 
 
-@pytest.mark.parametrize("spec", ["configs/light-rotor.yaml", "tests/examples/negative/zero-damping.yaml"])
+@pytest.mark.parametrize("spec", ["tests/examples/negative/zero-damping.yaml"])
 def test_a_ramp_down_without_a_lowest_stable_flow_prints_no_nan_or_inf(spec: str) -> None:
+    """(light-rotor.yaml's low-supply point, which had a line like it, cannot break away and now
+    gives no ramp at all: tests/test_load_changes.py.)"""
     from typer.testing import CliRunner
 
     from conftest import REPO

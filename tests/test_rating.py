@@ -247,3 +247,31 @@ def test_the_plate_says_where_the_worst_speed_does_not_depend_on_the_supply_pres
                              OperatingConditions(rating.speed_at[0], np.linspace(*P_RANGE, 201), 0.0))
         spread = np.ptp(line.lowest_stable_speed) / rating.lowest_stable_speed
         assert bool(spread < 1e-13) == any_pressure, spread
+
+
+@pytest.mark.parametrize(("replace", "arguments", "reason"), [
+    (("static_friction_torque: 30.1 N*m", "static_friction_torque: 3 N*m"), [], "invalid-friction"),
+    (None, ["--swash-angle", "10..11 deg"], "no-breakaway"),
+    (None, [], None)])
+def test_a_plate_without_a_rating_says_why(tmp_path, replace, arguments: list[str], reason: str | None) -> None:
+    """The flywheel with T_s = 3 N*m: the Coulomb torque of Eq. 4, loaded by the port pressures
+    at breakaway, exceeds it at every point of the range (T_c >= T_s: no start-up to rate), where
+    the rotor would break away; the prototype at 10-11 deg: 2 pi T_s/|V_A| lies above 21 MPa
+    there (the breakaway pressure of the table's 10 deg row, tests above), so it breaks away
+    nowhere (at 11.31 deg it does at 21 MPa). The plate says which, not the one reason for both."""
+    import jsonschema
+
+    from hydrocreep.report.envelope import output_schema
+
+    source = CONFIGS / ("flywheel-overdamped.yaml" if replace else "prototype.yaml")
+    spec = tmp_path / "plate.yaml"
+    spec.write_text(source.read_text().replace(*replace) if replace else source.read_text())
+    document = json.loads(nameplate(str(spec), "--format", "json", "--fidelity", "linear", *arguments).stdout)
+    jsonschema.Draft202012Validator(output_schema()).validate(document)
+    assert document["rating"]["not_rated"] == reason
+    assert (document["rating"]["lowest_stable_speed"] is None) is (reason is not None)
+    text = " ".join(nameplate(str(spec), "--fidelity", "linear", *arguments).stdout.split())
+    words = {"invalid-friction": "– (the friction data contradict each other: T_c >= T_s)",
+             "no-breakaway": "– (the rotor breaks away nowhere in the range)"}
+    for name, sentence in words.items():
+        assert (sentence in text) is (name == reason), name

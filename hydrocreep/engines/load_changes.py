@@ -62,12 +62,13 @@ __all__ = [
 FloatArray = NDArray[np.float64]
 TWO_PI = 2.0 * np.pi
 
-#: Why a point has no step-down floor (its value is NaN): ``invalid-friction`` (T_c >= T_s: the
-#: friction data contradict each other, verdict ``invalid-friction``), ``unstable`` (zeta <= 0, no steady
+#: Why a point has no step-down floor (its value is NaN): ``no-breakaway`` (the supply cannot break
+#: the rotor away, Eq. 14: it never runs), ``invalid-friction`` (T_c >= T_s: the friction data
+#: contradict each other, verdict ``invalid-friction``), ``unstable`` (zeta <= 0, no steady
 #: running), ``throttle`` (the closed form is for a constant-flow load), ``not-running`` (no positive steady speed or load pressure at the point itself),
 #: ``cavitates`` (the linear response from the step to the floor takes P_B below 0, where the
 #: load's cavitation model, not the closed form, decides). ``""``: the floor is valid.
-FLOOR_REASONS = ("", "invalid-friction", "unstable", "throttle", "not-running", "cavitates")
+FLOOR_REASONS = ("", "no-breakaway", "invalid-friction", "unstable", "throttle", "not-running", "cavitates")
 
 
 def undershoot_factor(zeta: ArrayLike) -> FloatArray:
@@ -90,7 +91,7 @@ def undershoot_factor(zeta: ArrayLike) -> FloatArray:
     return np.where(z >= 1.0, 0.0, np.where(z > 0.0, factor, np.nan))
 
 
-_INVALID_FRICTION = VERDICTS.index(Verdict.INVALID_FRICTION)
+_INVALID_FRICTION, _NO_BREAKAWAY = VERDICTS.index(Verdict.INVALID_FRICTION), VERDICTS.index(Verdict.NO_BREAKAWAY)
 
 
 @dataclass(frozen=True)
@@ -113,6 +114,8 @@ class _Point:
     floor: FloatArray
     #: where the friction data contradict each other (T_c >= T_s, verdict ``invalid-friction``)
     invalid_friction: NDArray[np.bool_]
+    #: where the supply cannot break the rotor away (verdict ``no-breakaway``)
+    no_breakaway: NDArray[np.bool_]
 
     @classmethod
     def of(cls, assessment: CreepAssessment, transformer: Transformer, fluid: Fluid,
@@ -136,6 +139,7 @@ class _Point:
             pressure_per_rate=-TWO_PI * J / denominator,
             floor=np.broadcast_to(back_pressure.cavitation_floor(conditions), shape),
             invalid_friction=np.broadcast_to(assessment.verdict_code == _INVALID_FRICTION, shape),
+            no_breakaway=np.broadcast_to(assessment.verdict_code == _NO_BREAKAWAY, shape),
         )
 
 
@@ -247,7 +251,8 @@ def _reasons(p: _Point, response: StepResponse, cavitation: ArrayLike, constant_
 def point_reasons(p: _Point, constant_flow: ArrayLike, reason: NDArray[np.object_]) -> None:
     """In place, over ``reason``: why a point has no load change to judge whatever the change
     (FLOOR_REASONS: no running to step or ramp from, a throttle, no stable running, friction
-    data that contradict each other), the most basic winning.
+    data that contradict each other, a rotor the supply cannot break away), the most basic
+    winning, as the verdict's (a point with no breakaway is ``no-breakaway``).
 
     Parameters
     ----------
@@ -262,6 +267,7 @@ def point_reasons(p: _Point, constant_flow: ArrayLike, reason: NDArray[np.object
     reason[~np.broadcast_to(np.asarray(constant_flow, dtype=bool), p.a.shape)] = "throttle"
     reason[~(p.damping_ratio > 0.0)] = "unstable"
     reason[p.invalid_friction] = "invalid-friction"
+    reason[p.no_breakaway] = "no-breakaway"
 
 
 def step_down_floor(assessment: CreepAssessment, transformer: Transformer, fluid: Fluid,

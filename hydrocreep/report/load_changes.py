@@ -28,6 +28,7 @@ __all__ = [
 
 #: Why a step down is not judged at linear fidelity, by :data:`hydrocreep.engines.load_changes.FLOOR_REASONS`.
 STEP_DOWN_REASONS = {
+    "no-breakaway": "the supply cannot break the rotor away (Eq. 14): it never runs, so there is no running to change",
     "invalid-friction": "the friction data contradict each other (T_c >= T_s): the model has no breakaway to judge the point by",
     "unstable": "the point has no stable running (zeta <= 0)",
     "throttle": "a step or a ramp of the demand is set for a constant-flow load, not a throttle (whose flow follows the load pressure)",

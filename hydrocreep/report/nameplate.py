@@ -30,10 +30,12 @@ from hydrocreep.studies.nameplate import Rating
 __all__ = [
     "ANY_FLOW_NOTE",
     "LOW_SPEED_COLUMNS",
+    "NOT_RATED",
     "RATING_UNITS",
     "SMOOTHNESS_MODEL",
     "SMOOTHNESS_NOT_RATED",
     "low_speed_block",
+    "not_rated_text",
     "plate_date",
     "rating_document",
     "rating_panel",
@@ -148,6 +150,7 @@ def rating_document(rating: Rating, design: str, generated: datetime.date | None
                                       "swash_angle": json_number(rating.flow_at[0]),
                                       "supply_pressure": json_number(rating.flow_at[1])},
             "fidelity": str(rating.fidelity),
+            "not_rated": rating.not_rated or None,
             "closed_form": _closed_form_document(rating.closed_form),
         },
         **({"confidence": {"level": rating.confidence.confidence, "samples": rating.confidence.samples,
@@ -229,6 +232,27 @@ def _oil_text(viscosity: float) -> str:
 LOW_SPEED_COLUMNS = ("use", "floor", "at", "conditions")
 
 
+#: Why a plate has no lowest stable speed and flow, by :attr:`Rating.not_rated`.
+NOT_RATED = {"no-breakaway": "the rotor breaks away nowhere in the range",
+             "invalid-friction": "the friction data contradict each other: T_c >= T_s"}
+
+
+def not_rated_text(rating: Rating) -> str:
+    """Why the plate has no lowest stable speed and flow (:data:`NOT_RATED`).
+
+    Parameters
+    ----------
+    rating
+        Rating, the plate
+
+    Returns
+    -------
+    text : str
+        the reason, a clause
+    """
+    return NOT_RATED[rating.not_rated or "no-breakaway"]
+
+
 def _at(swash_angle: float, supply_pressure: float) -> str:
     return f"{quantity_text(swash_angle, 'rad')}, {quantity_text(supply_pressure, 'Pa')}"
 
@@ -264,7 +288,7 @@ def low_speed_block(rating: Rating) -> list[tuple[str, str, str, str]]:
         starting = ("start from standstill", _flow_text(rating.lowest_stable_flow), _at(*rating.flow_at),
                     f"worst over the rated range; {_oil_text(rating.flow_viscosity)}; {load}; {_plate_model(rating)}")
     else:
-        starting = ("start from standstill", "–", "–", "the rotor breaks away nowhere in the range")
+        starting = ("start from standstill", "–", "–", not_rated_text(rating))
     points = rating.step_down
     rows = [starting]
     for k, name in enumerate(points.names):
@@ -434,7 +458,7 @@ def _pressure_cell(pressure: float, P_min: float, P_max: float) -> str:
 def _headline(rating: Rating) -> list[tuple[str, str]]:
     speed, flow = rating.lowest_stable_speed, rating.lowest_stable_flow
     if not math.isfinite(speed):
-        return [("Lowest stable speed", "– (the rotor breaks away nowhere in the range)"),
+        return [("Lowest stable speed", f"– ({not_rated_text(rating)})"),
                 ("Lowest stable flow", "–")]
     def oil(temperature: float | None) -> str:
         return "" if temperature is None else f", {quantity_text(temperature, 'K')}"
@@ -464,7 +488,7 @@ def _fidelity_rows(rating: Rating) -> list[tuple[str, str]]:
     if math.isfinite(paper.lowest_stable_speed):
         values = f"{quantity_text(paper.lowest_stable_speed, 'rad/s')}, {_flow_text(paper.lowest_stable_flow)} (Eq. 35-36)"
     else:
-        values = "– (the rotor breaks away nowhere in the range)"
+        values = f"– ({not_rated_text(rating)})"
     return [("Fidelity", "nonlinear: the exact engine's creep boundary"),
             ("Paper's closed form", values)]
 

@@ -409,14 +409,15 @@ def _step_down_lines(design: DesignJudgement, wrap: Wrapper, quiet: bool,
         if quiet and design.passed[index]:
             continue
         name = printable(point.name)
-        if _friction_contradicts(design, index) and (floors or ramps):   # neither is given: one line says why
+        never = _never_runs(design, index)
+        if never and (floors or ramps):   # neither is given: one line says why
             shown = " and ".join(kind for kind, on in (("step-down floor", floors), ("min ramp-down time", ramps)) if on)
-            lines.append(wrap(f"{name}: {shown} not given: {STEP_DOWN_REASONS['invalid-friction']}", "dim"))
+            lines.append(wrap(f"{name}: {shown} not given: {STEP_DOWN_REASONS[never]}", "dim"))
         elif floors:
             floor = step_down_floor_text(design.step_down, index, float(design.load_flows[index]),
                                          design.loaded.spec.load.cavitation_model)
             lines.append(wrap(f"{name}: {floor}", "dim"))
-        if ramps and not _friction_contradicts(design, index):
+        if ramps and not never:
             ramp = ramp_down_text(design.ramp_down, index, float(design.load_flows[index]),
                                   design.loaded.spec.load.cavitation_model)
             lines.append(wrap(f"{name}: {ramp}", "dim"))
@@ -425,10 +426,12 @@ def _step_down_lines(design: DesignJudgement, wrap: Wrapper, quiet: bool,
     return lines
 
 
-def _friction_contradicts(design: DesignJudgement, index: int) -> bool:
-    """Whether a point's friction data contradict each other (T_c >= T_s), so that it has no
-    step-down floor and no ramp-down time (:data:`~hydrocreep.engines.load_changes.FLOOR_REASONS`)."""
-    return design.step_down is not None and design.step_down.reason[index] == "invalid-friction"
+def _never_runs(design: DesignJudgement, index: int) -> str:
+    """Why a point has neither a step-down floor nor a ramp-down time whatever the change, where
+    its rotor never runs: ``no-breakaway`` or ``invalid-friction``
+    (:data:`~hydrocreep.engines.load_changes.FLOOR_REASONS`); ``""`` elsewhere."""
+    reason = "" if design.step_down is None else str(design.step_down.reason[index])
+    return reason if reason in ("no-breakaway", "invalid-friction") else ""
 
 
 def _accepted_cells(report: JudgeReport, design: DesignJudgement) -> dict[int, str]:

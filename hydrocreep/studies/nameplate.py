@@ -198,6 +198,10 @@ class Rating:
     #: that breaks the rotor away at its swash angle (the closed form's omega_L, Eq. 35, does not
     #: depend on P_A where T_c does not): ``speed_at`` then names one of them, not the worst
     speed_at_any_pressure: bool = False
+    #: why the lowest stable speed and flow are NaN: ``no-breakaway`` (the rotor breaks away
+    #: nowhere in the range) or ``invalid-friction`` (where it would, T_c >= T_s: the friction data
+    #: contradict each other); ``""`` where they are rated
+    not_rated: str = ""
 
 
 @dataclass(frozen=True)
@@ -564,7 +568,19 @@ def _rate(transformer: Transformer, fluid: Fluid, supply_pressure_range: tuple[f
         breakaway_curve=(dense, breakaway_supply_pressure(transformer, dense)),
         fidelity=Fidelity.LINEAR if engine is None else Fidelity.NONLINEAR,
         speed_at_any_pressure=any_pressure,
+        not_rated="" if math.isfinite(speed) else _not_rated(transformer, fluid, swash_angle_range, P_max),
     )
+
+
+def _not_rated(transformer: Transformer, fluid: Fluid, swash_angle_range: tuple[float, float], P_max: float) -> str:
+    """Why a plate has no lowest stable speed: at the largest swash angle and supply pressure,
+    where the rotor breaks away most easily (Eq. 14), ``invalid-friction`` where the friction data
+    contradict each other there, else ``no-breakaway``."""
+    from hydrocreep.model.assessment import Verdict
+
+    with np.errstate(all="ignore"):
+        verdict = assess_points(transformer, fluid, OperatingConditions(swash_angle_range[1], P_max, 0.0)).verdicts()
+    return "invalid-friction" if verdict == Verdict.INVALID_FRICTION else "no-breakaway"
 
 
 #: Relative difference [-] within which the worst speed at both ends of the pressure range is the
@@ -708,6 +724,7 @@ def _worst_over_temperature(spec: DesignSpec, transformer: Transformer, ranges: 
     at_flow = rated(flow_T, rows)
     return dataclasses.replace(at_flow, lowest_stable_speed=speed_plate.lowest_stable_speed,
                                speed_at=speed_plate.speed_at, speed_at_any_pressure=speed_plate.speed_at_any_pressure,
+                               not_rated=speed_plate.not_rated,
                                temperature_range=(low, high),
                                speed_temperature=speed_T, flow_temperature=flow_T)
 
