@@ -275,3 +275,22 @@ def test_a_plate_without_a_rating_says_why(tmp_path, replace, arguments: list[st
              "no-breakaway": "– (the rotor breaks away nowhere in the range)"}
     for name, sentence in words.items():
         assert (sentence in text) is (name == reason), name
+
+
+def test_a_throttle_plate_rates_the_boundary_judge_gives_at_its_points() -> None:
+    """A throttle-loaded plate takes the throttle as judge does (the opening whose margin,
+    re-linearised there, is 1; docs/derivations.md section 17): over the rig's own swash angles at
+    its one supply pressure, the plate's rows at 45 and 85.1 deg give judge's lowest stable flow
+    and speed and zeta (the throttle's conductance in it), where the plate had rated the machine
+    without its throttle (21.56 L/min against judge's 8.363 at 45 deg). Judge's own numbers are
+    checked against an independent bisection in tests/test_throttle_boundary.py."""
+    rig = str(CONFIGS / "paper-rig.yaml")
+    plate = json.loads(nameplate(rig, "--format", "json", "--rows", "2").stdout)
+    judged = {p["point"]: p for p in json.loads(CliRunner().invoke(app, ["judge", rig, "-f", "json"]).stdout)["points"]}
+    rows = {round(row["swash_angle"] / DEG, 6): row for row in plate["rows"]}
+    for name, angle in (("run-26", 45.0), ("run-40", 85.1)):
+        row, point = rows[angle], judged[name]
+        assert row["lowest_stable_flow"] == pytest.approx(point["lowest_stable_flow"], rel=1e-9), name
+        assert row["lowest_stable_speed"] == pytest.approx(point["lowest_stable_speed"], rel=1e-9), name
+        assert row["damping_ratio"] == pytest.approx(point["damping_ratio"], rel=1e-9), name
+    assert plate["rating"]["lowest_stable_flow"] == pytest.approx(judged["run-26"]["lowest_stable_flow"], rel=1e-9)

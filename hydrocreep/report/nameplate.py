@@ -339,6 +339,8 @@ def _plate_model(rating: Rating) -> str:
     """The model the plate's lowest stable speeds and flows rest on, in words."""
     if rating.fidelity == Fidelity.NONLINEAR:
         return "the exact engine's creep boundary (nonlinear fidelity)"
+    if rating.load_type == "throttle":
+        return "closed form with the throttle re-linearised at the opening on its creep boundary, as judge"
     return "closed form of the linear model, Eq. 35-36"
 
 

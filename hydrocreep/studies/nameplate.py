@@ -268,13 +268,46 @@ def start_supply_pressure(transformer: Transformer, swash_angle: FloatArray) -> 
                         np.inf)
 
 
+@dataclass(frozen=True)
+class ThrottleLoad:
+    """A plate's throttle load ``Q_B = K sqrt(P_B)``: ``coefficient`` K [m^3/s/Pa^0.5]."""
+
+    coefficient: float
+
+
 def _evaluate(transformer: Transformer, fluid: Fluid, swash_angle: float | FloatArray,
-              supply_pressure: float | FloatArray, engine: Cavitation | None = None) -> CreepAssessment:
-    """The assessment at (delta, P_A); with ``engine`` (a cavitation model), its lowest stable
-    speed and flow those of the exact engine (:func:`_on_engine`)."""
+              supply_pressure: float | FloatArray, engine: Cavitation | ThrottleLoad | None = None) -> CreepAssessment:
+    """The assessment at (delta, P_A); with ``engine`` a cavitation model, its lowest stable
+    speed and flow those of the exact engine (:func:`_on_engine`); with a :class:`ThrottleLoad`,
+    those of the throttle's opening on the creep boundary (:func:`_on_throttle`)."""
+    if isinstance(engine, ThrottleLoad):
+        return _on_throttle(transformer, fluid, swash_angle, supply_pressure, engine.coefficient)
     # omega_L and Q_BL do not depend on the load flow; any value will do
     closed = assess_points(transformer, fluid, OperatingConditions(swash_angle, supply_pressure, 0.0))
     return closed if engine is None else _on_engine(transformer, fluid, closed, swash_angle, supply_pressure, engine)
+
+
+def _on_throttle(transformer: Transformer, fluid: Fluid, swash_angle: float | FloatArray,
+                 supply_pressure: float | FloatArray, coefficient: float) -> CreepAssessment:
+    """The closed form at (delta, P_A) with the throttle linearised at its operating point, as
+    ``judge`` judges a throttle-loaded point, and its lowest stable flow and speed those of the
+    throttle's opening at which the margin, re-linearised there, is 1
+    (:func:`hydrocreep.model.throttle_boundary.throttle_boundary`, docs/derivations.md section
+    17): the same numbers judge gives at the point. Where no opening creeps (the leakage alone
+    keeps the rotor above the critical line) every flow is stable: 0 flow and speed."""
+    from hydrocreep.model.loads import linearised_inputs, machine_throttle_points
+    from hydrocreep.model.throttle_boundary import throttle_boundary
+
+    delta, P_A = np.broadcast_arrays(np.asarray(swash_angle, dtype=float), np.asarray(supply_pressure, dtype=float))
+    with np.errstate(all="ignore"):
+        point = machine_throttle_points(transformer, fluid.viscosity, delta, P_A, coefficient)
+        linear_t, linear_c = linearised_inputs(transformer, OperatingConditions(delta, P_A, 0.0),
+                                               point.leakage_coefficient, point.demand)
+        closed = assess_points(linear_t, fluid, linear_c)
+    boundary = throttle_boundary(closed, transformer, fluid, P_A, coefficient)
+    any_flow = boundary.reason == "no-opening-creeps"
+    return dataclasses.replace(closed, lowest_stable_flow=np.where(any_flow, 0.0, boundary.flow),
+                               lowest_stable_speed=np.where(any_flow, 0.0, boundary.speed))
 
 
 def _on_engine(transformer: Transformer, fluid: Fluid, closed: CreepAssessment, swash_angle: float | FloatArray,
@@ -496,9 +529,10 @@ def _spec_rating(design: Any, supply_pressure_range: tuple[float, float] | None,
     ranges = rating_ranges(loaded, supply_pressure_range, swash_angle_range, temperature_range)
     transformer = spec.transformer_design()
     on_engine = fidelity == Fidelity.NONLINEAR and spec.load.type != "throttle"
-    engine = spec.load.cavitation_model if on_engine else None
+    throttle = ThrottleLoad(spec.load.throttle_coefficient) if spec.load.type == "throttle" else None
+    engine = spec.load.cavitation_model if on_engine else throttle
 
-    def rated(count: int, model: Cavitation | None) -> Rating:
+    def rated(count: int, model: Cavitation | ThrottleLoad | None) -> Rating:
         if ranges.temperature is not None:
             return _worst_over_temperature(spec, transformer, ranges, count, model)
         return _rate(transformer, spec.fluid_properties(), ranges.supply_pressure, ranges.swash_angle, count, model)
@@ -511,10 +545,11 @@ def _spec_rating(design: Any, supply_pressure_range: tuple[float, float] | None,
 
 
 def _rate(transformer: Transformer, fluid: Fluid, supply_pressure_range: tuple[float, float],
-          swash_angle_range: tuple[float, float], rows: int, engine: Cavitation | None) -> Rating:
+          swash_angle_range: tuple[float, float], rows: int, engine: Cavitation | ThrottleLoad | None) -> Rating:
     """The plate of SI inputs: the closed form's lowest stable speed and flow (Eq. 35-36), or
-    with ``engine`` (a cavitation model) the exact engine's (:func:`_on_engine`), each maximised
-    by the grid and zooms of :func:`_maximise` over the part of the ranges that breaks away."""
+    with ``engine`` a cavitation model the exact engine's (:func:`_on_engine`), with a
+    :class:`ThrottleLoad` the throttle's re-linearised boundary (:func:`_on_throttle`), each
+    maximised by the grid and zooms of :func:`_maximise` over the part of the ranges that breaks away."""
     P_min, P_max = supply_pressure_range
 
     def feasible_pressure(delta: FloatArray, t: FloatArray) -> FloatArray:
@@ -544,7 +579,8 @@ def _rate(transformer: Transformer, fluid: Fluid, supply_pressure_range: tuple[f
     starting = start_supply_pressure(transformer, angles).tolist()
     for k, (delta, P_break) in enumerate(zip(angles, breakaway_supply_pressure(transformer, angles))):
         (row_speed, _, row_speed_P), (row_flow, _, row_flow_P) = places[2 + 2 * k:4 + 2 * k]
-        at_delta = _evaluate(transformer, fluid, delta, P_max)
+        # zeta and omega_n of the closed form: a throttle's with its conductance (its linearisation at P_max)
+        at_delta = _evaluate(transformer, fluid, delta, P_max, engine if isinstance(engine, ThrottleLoad) else None)
         table.append(RatingRow(
             swash_angle=float(delta),
             damping_ratio=float(at_delta.damping_ratio),
@@ -566,7 +602,7 @@ def _rate(transformer: Transformer, fluid: Fluid, supply_pressure_range: tuple[f
         flow_at=(flow_delta, flow_P),
         rows=table,
         breakaway_curve=(dense, breakaway_supply_pressure(transformer, dense)),
-        fidelity=Fidelity.LINEAR if engine is None else Fidelity.NONLINEAR,
+        fidelity=Fidelity.NONLINEAR if isinstance(engine, Cavitation) else Fidelity.LINEAR,
         speed_at_any_pressure=any_pressure,
         not_rated="" if math.isfinite(speed) else _not_rated(transformer, fluid, swash_angle_range, P_max),
     )
@@ -687,7 +723,7 @@ _TEMPERATURE_XATOL = 0.01
 
 
 def _worst_over_temperature(spec: DesignSpec, transformer: Transformer, ranges: RatingRanges, rows: int,
-                            engine: Cavitation | None = None) -> Rating:
+                            engine: Cavitation | ThrottleLoad | None = None) -> Rating:
     """The rating of a viscosity-temperature oil: each of the worst speed and the worst flow is
     maximised over the temperature range as well (on a grid of temperatures, then refined), and
     the per-angle rows are those at the temperature of the worst flow."""
