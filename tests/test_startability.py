@@ -306,3 +306,27 @@ def test_a_studys_test_of_each_unit_is_the_rules_fraction() -> None:
     blocked = cannot_start_at_rest(assessment, transformer, conditions)
     assert np.array_equal(blocked, at_rest_fraction(assessment, transformer, conditions) > 0.0)
     assert 0.3 < blocked.mean() < 0.7
+
+
+def test_a_least_torque_that_is_zero_is_zero_not_its_rounding() -> None:
+    """The prototype at 20 deg: the pistons facing A give no torque at all at one rotor angle (the
+    brute force's least on a fine grid is 0 to the grid's resolution, against a mean of tens of
+    N*m); the closed form's least is that 0 exactly, not the 4.6e-15 N*m the cosine's rounding
+    left (which made a start pressure of 6.6e22 Pa), and the nameplate's row at 20 deg has no
+    start pressure (JSON null: no pressure starts it at every angle)."""
+    import json
+
+    from typer.testing import CliRunner
+
+    from conftest import CONFIGS, prototype_transformer
+    from hydrocreep.cli.app import app
+
+    transformer, delta = prototype_transformer(), 20 * DEG
+    found = judged(transformer, delta, 10e6, 0.0, 30.1)
+    assert float(np.ravel(found.worst_torque)[0]) == 0.0
+    phi = np.linspace(0.0, TWO_PI / 9, GRID + 1)
+    torque = brute_torque(transformer, delta, 10e6, 0.0, phi)
+    assert abs(torque.min()) < 1e-4 * torque.mean()
+    plate = json.loads(CliRunner().invoke(app, ["nameplate", str(CONFIGS / "prototype.yaml"), "-f", "json",
+                                                "--swash-angle", "20..30 deg", "--rows", "3"]).stdout)
+    assert plate["rows"][0]["start_supply_pressure"] is None and plate["rows"][0]["starts_everywhere"] is False

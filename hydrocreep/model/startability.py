@@ -446,13 +446,23 @@ def _breakpoints(low: FloatArray, high: FloatArray, real: NDArray[np.bool_], amp
     return np.sort(np.concatenate([low, high[:, -1:], *roots], axis=1), axis=1)
 
 
+#: A torque within this fraction of its wave's amplitude is 0 [-]: the cosine at a zero of the
+#: wave, evaluated at an angle rounded to a few 1e-16 rad, is off by about that much times the
+#: amplitude (the prototype at 20 deg gave 4.6e-15 N*m, and a start pressure of 6.6e22 Pa).
+_ZERO_TORQUE = 1e-12
+
+
 def _least_torque(low: FloatArray, high: FloatArray, real: NDArray[np.bool_], amplitude: FloatArray,
                   phase: FloatArray, pitch: FloatArray) -> tuple[FloatArray, FloatArray]:
     """The angle [rad, in the first pitch] and value [N*m] of the least driving torque: at a
-    segment's ends (the one-sided limits at a port edge) or at its wave's trough ``psi + pi``."""
+    segment's ends (the one-sided limits at a port edge) or at its wave's trough ``psi + pi``.
+    A value within :data:`_ZERO_TORQUE` of the wave's amplitude is the zero it rounds (a port
+    edge where the wave crosses zero: the cosine of an angle that carries its rounding)."""
     trough = low + np.mod(phase + math.pi - low, TWO_PI)
     candidates = np.stack([low, high, np.where((trough > low) & (trough < high), trough, low)], axis=-1)
-    values = np.where(real[..., None], amplitude[..., None] * np.cos(candidates - phase[..., None]), np.inf)
+    waves = amplitude[..., None] * np.cos(candidates - phase[..., None])
+    waves = np.where(np.abs(waves) <= _ZERO_TORQUE * np.abs(amplitude[..., None]), 0.0, waves)
+    values = np.where(real[..., None], waves, np.inf)
     flat = values.reshape(values.shape[0], -1)
     best = np.argmin(flat, axis=1)
     angle = np.take_along_axis(candidates.reshape(flat.shape), best[:, None], axis=1)[:, 0]
