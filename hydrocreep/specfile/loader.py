@@ -294,9 +294,31 @@ def _deep_merge(
     return merged
 
 
+#: Angles within this relative difference [-] are the same angle written two ways: a limit and a
+#: value that each carry a conversion's rounding (120 deg, and 180 deg - 120 deg/2).
+SAME_ANGLE = 1e-12
+
+
+def same_angle(a: float, b: float) -> bool:
+    """Whether two angles are the same to the rounding of their conversions (:data:`SAME_ANGLE`).
+
+    Parameters
+    ----------
+    a, b
+        the angles, [rad]
+
+    Returns
+    -------
+    same : bool
+        whether they differ by at most a relative :data:`SAME_ANGLE`
+    """
+    return math.isclose(a, b, rel_tol=SAME_ANGLE)
+
+
 def distinct_degrees(*radians: float) -> list[str]:
     """Angles in degrees with just enough significant digits (6 at least) that different
-    values never read the same: ``100.00001 deg`` against ``100 deg``, not ``100 deg`` twice.
+    values never read the same: ``100.00001 deg`` against ``100 deg``, not ``100 deg`` twice;
+    angles that are the same to their conversions' rounding (:func:`same_angle`) read the same.
 
     Parameters
     ----------
@@ -309,9 +331,10 @@ def distinct_degrees(*radians: float) -> list[str]:
         each angle in degrees, with its unit (``100 deg``)
     """
     values = [math.degrees(value) for value in radians]
+    kinds = [next(k for k, other in enumerate(radians) if same_angle(value, other)) for value in radians]
     for digits in range(6, 18):
         texts = [f"{value:.{digits}g}" for value in values]
-        if len(set(texts)) == len(set(values)):
+        if len(set(texts)) == len(set(kinds)):
             return [f"{text} deg" for text in texts]
     return [f"{value!r} deg" for value in values]
 
@@ -359,7 +382,7 @@ def cross_check(spec: DesignSpec) -> list[tuple[tuple[str | int, ...], str]]:
                           "with a throttle load the flow follows from the throttle; remove load_flow"))
         if joint[SWASH_LIMIT][index]:
             shown, bound = distinct_degrees(point.swash_angle, limit)
-            word = "at" if point.swash_angle == limit else "beyond"
+            word = "at" if same_angle(point.swash_angle, limit) else "beyond"
             found.append((
                 ("operating_points", index, "swash_angle"),
                 (f"{shown} is {word} {bound} (180 deg - alpha_T/2), where port B's displacement reaches "
@@ -376,7 +399,7 @@ def cross_check(spec: DesignSpec) -> list[tuple[tuple[str | int, ...], str]]:
         shown, bound = distinct_degrees(spec.rating.swash_angle[1], limit)
         found.append((
             ("rating", "swash_angle"),
-            (f"the rating reaches {shown}, {'at' if spec.rating.swash_angle[1] == limit else 'beyond'} "
+            (f"the rating reaches {shown}, {'at' if same_angle(spec.rating.swash_angle[1], limit) else 'beyond'} "
              f"{bound} (180 deg - alpha_T/2), where port B stops pumping"),
         ))
     return found
