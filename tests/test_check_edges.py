@@ -101,7 +101,9 @@ REFUSED = [
     ("advice bounds that are equal", END, "advise:\n  bounds: {transformer.rotor_inertia: [0.01 kg*m^2, 0.01 kg*m^2]}\n"
      + END, "advise", ["run backwards or are equal"]),
     ("advice bounds of three values", END, "advise:\n  bounds: {transformer.rotor_inertia: [0.01 kg*m^2, 0.02 kg*m^2, "
-     "0.03 kg*m^2]}\n" + END, "advise", ["bounds are [low, high]"]),
+     "0.03 kg*m^2]}\n" + END, "advise.bounds.transformer.rotor_inertia", ["bounds are [low, high]"]),
+    ("advice bounds of a flow given one value", END, "advise:\n  bounds: {load_flow: [30 L/min]}\n" + END,
+     "advise.bounds.load_flow", ["bounds are [low, high] with units, such as ['26 L/min', '52 L/min']"]),
     # waivers and the gate
     ("a date in the basic ISO form", END, "waivers:\n  - {point: low-flow, rule: creep, reason: known, expires: '20270630'}\n"
      + END, "waivers[0].expires", ["expected a date written YYYY-MM-DD"]),

@@ -148,6 +148,18 @@ class RatingSpec(SpecModel):
         "pistons' steady running; the plate states the lowest steady flow where it stays within")] = 0.1
 
 
+def _bound_example(path: str) -> str:
+    """An example of a ``[low, high]`` pair of ``advise.bounds`` for the quantity at ``path``, in
+    its own unit (the dimension's example value and twice it), or of plain numbers for one with none."""
+    from hydrocreep.specfile.units import DIMENSIONS
+
+    dimension = BY_PATH[path].dimension if path in BY_PATH else None
+    if not dimension:
+        return ", such as [0.5, 2]"
+    number, unit = DIMENSIONS[dimension].example.split(" ", 1)
+    return f" with units, such as ['{number} {unit}', '{2 * float(number):g} {unit}']"
+
+
 class _BoundError(ValueError):
     """A bound of ``advise.bounds`` the field refuses (a ValueError: pydantic locates it)."""
 
@@ -186,7 +198,7 @@ class AdviseSpec(SpecModel):
         found = {}
         for path, pair in self.bounds.items():
             if not isinstance(pair, list) or len(pair) != 2 or not all(isinstance(x, (str, int, float)) for x in pair):
-                raise ValueError(f"{path}: bounds are [low, high] with units, such as ['0.005 kg*m^2', '0.05 kg*m^2']")
+                raise FieldValueError(("bounds", path), f"bounds are [low, high]{_bound_example(path)}")
             low, high = (field_value(path, str(x), _BoundError) for x in pair)
             if not low < high:
                 raise ValueError(f"{path}: the bounds [{pair[0]}, {pair[1]}] run backwards or are equal")
