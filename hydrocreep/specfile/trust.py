@@ -52,7 +52,27 @@ def assessment_problems(loaded: LoadedSpec, a: CreepAssessment, points: Sequence
         else:
             speed = float(np.atleast_1d(a.steady_speed)[k]) * 60.0 / (2.0 * np.pi)
             message = (f"the steady speed would be {speed:.4g} rpm, beyond {MAX_STEADY_SPEED * 60 / (2 * np.pi):,.0f} rpm "
-                       "where no axial-piston machine runs: port B's displacement is nearly zero "
-                       "(check transformer.port_wrap_angles and swash_angle)")
+                       f"where no axial-piston machine runs: {_too_fast_cause(loaded, a, int(k), index)}")
         problems.append(SpecProblem(file, line, field_name, message))
     return problems
+
+
+def _too_fast_cause(loaded: LoadedSpec, a: CreepAssessment, k: int, index: int) -> str:
+    """What drives a steady speed no machine runs at, by the numerator of Eq. 17: the leakage's
+    part ``|V_A| P_A (1 - C_f) C_s/mu`` where it outweighs the load flow's ``2 pi (1 + C_f) Q_B``
+    (the rotor would have to turn that fast to feed its own leak), else a port B displacement
+    near zero (the denominator's ``|V_B| (1 + C_f)``)."""
+    from hydrocreep.model import back_pressure
+    from hydrocreep.model.design import point_of
+
+    machine, oil, operating = loaded.spec.judge_inputs()
+    transformer, fluid, conditions = point_of(machine, index), point_of(oil, index), point_of(operating, index)
+    C_f = float(np.asarray(transformer.mechanical_loss))
+    with np.errstate(all="ignore"):
+        leak = (abs(float(np.atleast_1d(a.displacement_A)[k])) * float(np.asarray(back_pressure.gauge_supply(conditions)))
+                * (1.0 - C_f) * float(np.asarray(transformer.leakage_coefficient)) / float(np.asarray(fluid.viscosity)))
+        flow = 2.0 * np.pi * (1.0 + C_f) * float(np.asarray(conditions.load_flow))
+    if leak > flow:
+        return ("the leakage drives it, the rotor turning to feed its own leak (Eq. 17: check "
+                "transformer.loss_coefficients.leakage and fluid.viscosity)")
+    return "port B's displacement is nearly zero (check transformer.port_wrap_angles and swash_angle)"
