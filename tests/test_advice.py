@@ -112,15 +112,16 @@ def test_advice_on_a_point_that_cannot_start_is_where_it_starts() -> None:
     """The prototype's low-flow point creeps and cannot start at 34.5 % of its rotor angles at
     10 MPa: the margin's advice (a lower T_s of 23.4 N*m on the closed form, a heavier rotor, less
     oil) would leave it unable to start, so the one change named is T_s below the least torque of
-    its pistons, 12.95 N*m (the brute force of tests/test_startability.py), and no other."""
+    its pistons, 12.9545 N*m (the brute force of tests/test_startability.py), moved a relative 1e-3
+    below it (so that the value written as printed starts the rotor too), and no other."""
     result = runner.invoke(app, ["judge", str(CONFIGS / "prototype.yaml"), "-f", "sarif", "--fidelity", "linear"])
     message = json.loads(result.stdout)["runs"][0]["results"][0]["message"]["text"]
-    assert "to pass: lower transformer.static_friction_torque to 12.95 N*m" in message
+    assert "to pass: lower transformer.static_friction_torque to 12.94 N*m" in message
     assert "rotor_inertia" not in message and "fluid_volume" not in message
     document = json.loads(runner.invoke(app, ["judge", str(CONFIGS / "prototype.yaml"), "-f", "json"]).stdout)
     (advice,) = [a for a in {p["point"]: p for p in document["points"]}["low-flow"]["advice"] if a["reaches_gate"]]
     assert advice["parameter"] == "transformer.static_friction_torque" and advice["confirmed"]
-    assert advice["value"] == pytest.approx(12.954467, abs=1e-3)
+    assert advice["value"] == pytest.approx(12.954466926710147 * (1 - 1e-3), rel=1e-9)
 
 
 def test_the_spec_may_restrict_and_bound_the_advice(tmp_path: Path) -> None:
@@ -400,7 +401,7 @@ def test_a_change_of_supply_pressure_that_cannot_start_is_bisected_to_where_it_s
     inputs = tuple(joined([part]) for part in point)
     raise_to = Suggestion("supply_pressure", 12e6, "Pa", 0.2, True, 1.1)
     (found,) = _start_values(inputs, [_Asked(design, 0, 0, 0, raise_to)], "supply_pressure")
-    assert found == pytest.approx(10e6 * 30.1 / 12.954466926710147, rel=1e-8)
+    assert found == pytest.approx(10e6 * 30.1 / 12.954466926710147 * (1 + 1e-3), rel=1e-8)   # 1e-3 inside
     lower_to = Suggestion("supply_pressure", 8.5e6, "Pa", -0.15, True, 1.1)   # down: nothing below starts it
     assert _start_values(inputs, [_Asked(design, 0, 0, 0, lower_to)], "supply_pressure") == [None]
 
@@ -452,7 +453,7 @@ def test_where_the_torque_reserve_misplaces_the_crossing_the_rules_own_test_is_h
     shifted = start_advice._torque_reserve
     monkeypatch.setattr(start_advice, "_torque_reserve", lambda *args: shifted(*args) + 1.0)
     (found,) = _start_values(inputs, [_Asked(design, 0, 0, 0, raise_to)], "supply_pressure")
-    assert found == pytest.approx(10e6 * 30.1 / 12.954466926710147, rel=1e-8)
+    assert found == pytest.approx(10e6 * 30.1 / 12.954466926710147 * (1 + 1e-3), rel=1e-8)
 
 
 def test_a_point_that_fails_cannot_start_alone_is_advised_where_it_starts(tmp_path: Path) -> None:
@@ -464,22 +465,25 @@ def test_a_point_that_fails_cannot_start_alone_is_advised_where_it_starts(tmp_pa
     = 23.236 MPa (the torque at rest is proportional to P_A; the spec's bounds widened to 30 MPa to
     reach it); the swash angle where the brute force's least torque at 10 MPa crosses T_s = 30.1
     N*m (a relative 1e-6 to either side moves it by 5e-3 N*m, fifty times the grid's error of
-    1e-4 N*m). Each is confirmed on the exact engine, and a spec with the value passes."""
+    1e-4 N*m); each then a relative 1e-3 further into the side that starts, so that the value
+    written as printed starts the rotor too. Each is confirmed on the exact engine, and a spec
+    with the value passes."""
     from test_startability import GRID, brute_torque
 
     spec = tmp_path / "prototype.yaml"
     spec.write_text(PROTOTYPE.replace("supply_pressure: [8 MPa, 21 MPa]", "supply_pressure: [8 MPa, 30 MPa]"))
     result = runner.invoke(app, ["judge", str(spec)], env={"COLUMNS": "200"})
     assert result.exit_code == 1
-    assert "to pass, rated: lower transformer.static_friction_torque to 12.95 N*m" in result.stdout
+    assert "to pass, rated: lower transformer.static_friction_torque to 12.94 N*m" in result.stdout
     document = json.loads(runner.invoke(app, ["judge", str(spec), "-f", "json"]).stdout)
     rated = {p["point"]: p for p in document["points"]}["rated"]
     advice = {a["parameter"]: a for a in rated["advice"]}
     assert set(advice) == {"transformer.static_friction_torque", "swash_angle", "supply_pressure"}
     assert all(a["reaches_gate"] and a["confirmed"] for a in advice.values())
-    assert advice["transformer.static_friction_torque"]["value"] == pytest.approx(12.954466926710147, rel=1e-6)
-    assert advice["supply_pressure"]["value"] == pytest.approx(10e6 * 30.1 / 12.954466926710147, rel=1e-8)
-    swash = advice["swash_angle"]["value"]
+    assert advice["transformer.static_friction_torque"]["value"] == pytest.approx(12.954466926710147 * (1 - 1e-3),
+                                                                                   rel=1e-6)
+    assert advice["supply_pressure"]["value"] == pytest.approx(10e6 * 30.1 / 12.954466926710147 * (1 + 1e-3), rel=1e-8)
+    swash = advice["swash_angle"]["value"] / (1 + 1e-3)   # the crossing, before the step inside
     phi = np.linspace(0.0, 2.0 * math.pi / 9, GRID + 1)
     least = [brute_torque(prototype_transformer(), swash * (1.0 + side * 1e-6), 10e6, 0.0, phi).min() for side in (-1, 1)]
     assert least[0] < 30.1 <= least[1]

@@ -109,8 +109,8 @@ def test_the_numbers_of_now_your_design_are_what_the_tool_prints() -> None:
     exact = runner.invoke(app, [*sweep, "--fidelity", "nonlinear"], env={"COLUMNS": "250"}).stdout
     closed = runner.invoke(app, [*sweep, "--fidelity", "linear"], env={"COLUMNS": "250"}).stdout
     judged = runner.invoke(app, ["judge", prototype, "--fidelity", "nonlinear"], env={"COLUMNS": "250"}).stdout
-    assert "`to pass, low-flow: lower transformer.static_friction_torque to 12.95 N*m`" in prose
-    assert "to pass, low-flow: lower transformer.static_friction_torque to 12.95 N*m" in judged
+    assert "`to pass, low-flow: lower transformer.static_friction_torque to 12.94 N*m`" in prose
+    assert "to pass, low-flow: lower transformer.static_friction_torque to 12.94 N*m" in judged
     quoted = ("creeps above 24.647 N*m on the exact engine, above 25.544 N*m in the paper's closed form with "
               "`--fidelity linear`, above 36.548 N*m the rotor never breaks away")
     assert quoted in prose

@@ -176,6 +176,7 @@ def _start_candidates(inputs: _Point, members: list[tuple[DesignJudgement, int, 
         found = np.where(inside, found, np.nan)
     else:
         found = _nearest_start(inputs, rows, parameter, present, ends)
+    found = _into_start(inputs, rows, parameter, found, present, ends)
     unit = DIMENSIONS[quantity.dimension].si_unit if quantity.dimension else "1"
     asked: list[tuple[_Asked, float]] = []
     for (design, row, index), value, now in zip(members, found.tolist(), present.tolist()):
@@ -243,6 +244,7 @@ def _start_values(inputs: _Point, group: list[_Asked], parameter: str) -> list[f
     rows = np.array([a.row for a in group], dtype=np.intp)
     values = np.array([a.suggestion.value for a in group], dtype=float)
     limits = np.array([_limit(inputs, a) for a in group], dtype=float)
+    ends = np.column_stack([np.minimum(limits, values), np.maximum(limits, values)])
     ok = np.isfinite(limits)
     ok[ok] = _starts(inputs, rows[ok], parameter, limits[ok])
     done = np.zeros(len(group), dtype=bool)
@@ -254,7 +256,25 @@ def _start_values(inputs: _Point, group: list[_Asked], parameter: str) -> list[f
     halve = ok & ~done
     if halve.any():
         limits[halve] = _bisected(inputs, rows[halve], parameter, values[halve], limits[halve])
+    if ok.any():
+        limits[ok] = _into_start(inputs, rows[ok], parameter, limits[ok], values[ok], ends[ok])
     return [float(value) if k else None for value, k in zip(limits, ok)]
+
+
+def _into_start(inputs: _Point, rows: NDArray[np.intp], parameter: str, edge: FloatArray, failing: FloatArray,
+                ends: FloatArray) -> FloatArray:
+    """Each value ``edge`` at which the rotor just starts at every angle (its least torque at rest
+    T_s itself, or Brent's crossing) moved a relative :data:`~hydrocreep.studies.advice.EDGE_STEP`
+    further from ``failing`` (a value at which it cannot start), where that stays within ``ends``
+    (``(points, 2)``, the range) and still starts: on the edge itself, a value written as printed,
+    to four digits, may lie on the side that cannot start (12.9545 N*m printed 12.95 happens to
+    lie below it; 12.9561 printed 12.96 would not). NaN stays NaN."""
+    from hydrocreep.studies.advice import EDGE_STEP
+
+    moved = edge * (1.0 + np.sign(edge - failing) * EDGE_STEP)
+    keep = np.isfinite(moved) & (ends[:, 0] <= moved) & (moved <= ends[:, 1])
+    keep[keep] = _starts(inputs, rows[keep], parameter, moved[keep])
+    return np.where(keep, moved, edge)
 
 
 def _present(inputs: _Point, rows: NDArray[np.intp], quantity: Any) -> FloatArray:
