@@ -266,7 +266,7 @@ def test_the_sweep_locates_where_its_margin_meets_the_gate_in_text_and_json() ->
     runner = CliRunner()
     rig = load_spec(CONFIGS / "paper-rig.yaml").spec
     args = ["sweep", str(CONFIGS / "paper-rig.yaml"), "--param", "transformer.rotor_inertia", "--range",
-            "0.002..0.2 kg*m^2", "--points", "8"]
+            "0.0005..0.05 kg*m^2", "--points", "8"]
     for fidelity in ("linear", "nonlinear"):
         document = json.loads(runner.invoke(app, [*args, "--fidelity", fidelity, "-f", "json"]).stdout)
         (found,) = document["gate_boundaries"]
@@ -276,3 +276,33 @@ def test_the_sweep_locates_where_its_margin_meets_the_gate_in_text_and_json() ->
         either_side = run_sweep(rig, {"transformer.rotor_inertia": [value * (1 - 1e-9), value * (1 + 1e-9)]},
                                 fidelity="linear").assessment.margin
         assert either_side[0] < 1.1 < either_side[1]
+
+
+def test_a_throttle_sweep_judges_each_value_at_its_own_operating_point(tmp_path) -> None:
+    """A throttle's operating point moves with the design (its flow follows from the throttle's
+    law and the machine's), so each swept value is judged as judge judges the spec with that
+    value: the throttle linearised at that value's operating point. The rig's run-26 swept over
+    J = 0.01 and 0.001 kg*m^2 gives judge's closed-form zeta, margin and lowest stable flow of each
+    spec (--fidelity linear), where the sweep had taken the operating flow as a constant demand
+    (zeta 0.0128 against judge's 0.162). The load flow of a throttle is refused as a parameter."""
+    import json
+
+    from typer.testing import CliRunner
+
+    from conftest import CONFIGS
+    from hydrocreep.cli.app import app
+
+    runner = CliRunner()
+    rig = (CONFIGS / "paper-rig.yaml").read_text()
+    swept = json.loads(runner.invoke(app, ["sweep", str(CONFIGS / "paper-rig.yaml"), "--param", "transformer.rotor_inertia",
+                                           "--values", "0.01 kg*m^2, 0.001 kg*m^2", "-f", "json"]).stdout)
+    rows = swept["rows"]
+    for row, inertia in zip(rows, ("0.01 kg*m^2", "0.001 kg*m^2")):
+        spec = tmp_path / f"rig-{inertia.split()[0]}.yaml"
+        spec.write_text(rig.replace("rotor_inertia: 0.01 kg*m^2", f"rotor_inertia: {inertia}"))
+        judged = {p["point"]: p for p in json.loads(runner.invoke(
+            app, ["judge", str(spec), "-f", "json", "--fidelity", "linear"]).stdout)["points"]}["run-26"]
+        for key in ("damping_ratio", "lowest_stable_flow", "margin"):
+            assert row[key] == pytest.approx(judged[key], rel=1e-12), (inertia, key)
+    refused = runner.invoke(app, ["sweep", str(CONFIGS / "paper-rig.yaml"), "--param", "load_flow", "--range", "10..40 L/min"])
+    assert refused.exit_code == 2 and "a throttle load's flow follows from the throttle" in refused.output

@@ -26,14 +26,26 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-if TYPE_CHECKING:
-    from hydrocreep.model.design import OperatingConditions, Transformer
+from hydrocreep.model.design import OperatingConditions
 
-__all__ = ["ThrottlePoint", "linearised_inputs", "machine_throttle_points", "rated_throttle_coefficient",
+if TYPE_CHECKING:
+    from hydrocreep.model.design import Transformer
+
+__all__ = ["ThrottlePoint", "ThrottledConditions", "linearised_inputs", "machine_throttle_points", "rated_throttle_coefficient",
            "throttle_operating_points"]
 
 FloatArray = NDArray[np.float64]
 TWO_PI = 2.0 * math.pi
+
+
+@dataclass(frozen=True)
+class ThrottledConditions(OperatingConditions):
+    """Operating points whose load is a throttle ``Q_B = K sqrt(P_B)`` (``throttle_coefficient`` K,
+    [m^3/s/Pa^0.5]) rather than a constant flow: what a study that changes the design judges them
+    with, each point's operating point solved anew (``load_flow`` is not read:
+    :func:`hydrocreep.model.throttle_boundary.throttle_assessment`)."""
+
+    throttle_coefficient: float = float("nan")
 
 
 @dataclass(frozen=True)

@@ -30,7 +30,7 @@ from hydrocreep.model.assessment import CreepAssessment, Verdict
 from hydrocreep.model.design import Fluid, Transformer
 from hydrocreep.model.loads import throttle_operating_points
 
-__all__ = ["BOUNDARY_REASONS", "SCAN_SECTIONS", "ThrottleBoundary", "throttle_boundary"]
+__all__ = ["BOUNDARY_REASONS", "SCAN_SECTIONS", "ThrottleBoundary", "throttle_assessment", "throttle_boundary"]
 
 FloatArray = NDArray[np.float64]
 
@@ -291,3 +291,47 @@ class _Bracket:
             t_a, t_b = np.where(same, t_a, t), np.where(same, t, t_b)
             moved = np.where(by_secant, np.where(same, 1, -1), 0).astype(np.int8)
         raise LimitError(f"the search for a throttle's lowest stable flow did not converge in {_MAX_STEPS} steps")
+
+
+def throttle_assessment(transformer: Transformer, fluid: Fluid, swash_angle: ArrayLike, supply_pressure: ArrayLike,
+                        coefficient: ArrayLike) -> CreepAssessment:
+    """The closed form at points with a throttle load ``Q_B = K sqrt(P_B)`` as ``judge`` judges one:
+    the throttle linearised at each point's operating point (:func:`~hydrocreep.model.loads.machine_throttle_points`),
+    and the lowest stable flow and speed those of the opening at which the margin, re-linearised
+    there, is 1 (:func:`throttle_boundary`, docs/derivations.md section 17); 0 flow and speed where
+    no opening creeps (every flow is stable).
+
+    Parameters
+    ----------
+    transformer
+        Transformer, the machine with its own leakage coefficient C_s (SI; fields scalars or arrays of the points)
+    fluid
+        Fluid, the oil (SI)
+    swash_angle
+        delta, [rad]
+    supply_pressure
+        P_A, [Pa]
+    coefficient
+        K, the throttle's ``Q_B = K sqrt(P_B)``, [m^3/s/Pa^0.5]
+
+    Returns
+    -------
+    assessment : CreepAssessment
+        the closed form with the throttle linearised at each operating point, SI
+    """
+    import dataclasses
+
+    from hydrocreep.model.assessment import assess_points
+    from hydrocreep.model.design import OperatingConditions
+    from hydrocreep.model.loads import linearised_inputs, machine_throttle_points
+
+    delta, P_A = np.broadcast_arrays(np.asarray(swash_angle, dtype=float), np.asarray(supply_pressure, dtype=float))
+    with np.errstate(all="ignore"):
+        point = machine_throttle_points(transformer, fluid.viscosity, delta, P_A, coefficient)
+        linear_t, linear_c = linearised_inputs(transformer, OperatingConditions(delta, P_A, 0.0),
+                                               point.leakage_coefficient, point.demand)
+        closed = assess_points(linear_t, fluid, linear_c)
+    boundary = throttle_boundary(closed, transformer, fluid, P_A, coefficient)
+    any_flow = boundary.reason == "no-opening-creeps"
+    return dataclasses.replace(closed, lowest_stable_flow=np.where(any_flow, 0.0, boundary.flow),
+                               lowest_stable_speed=np.where(any_flow, 0.0, boundary.speed))

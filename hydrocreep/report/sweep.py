@@ -427,7 +427,8 @@ def _with_linear(layout: tuple[tuple[str, ...], ...]) -> tuple[tuple[str, ...], 
 
 
 #: Why a sweep asked for at nonlinear fidelity rests on the closed form, said with its title.
-CLOSED_FORM_REASONS = {"throttle": "a throttle load is swept on the closed form (its engine is the numerical one, "
+CLOSED_FORM_REASONS = {"throttle": "a throttle load is swept on the closed form, the throttle linearised at each "
+                                   "value's own operating point as judge takes it (its engine is the numerical one, "
                                    "seconds a point; judge gives each point's)"}
 
 

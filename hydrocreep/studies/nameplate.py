@@ -289,25 +289,12 @@ def _evaluate(transformer: Transformer, fluid: Fluid, swash_angle: float | Float
 
 def _on_throttle(transformer: Transformer, fluid: Fluid, swash_angle: float | FloatArray,
                  supply_pressure: float | FloatArray, coefficient: float) -> CreepAssessment:
-    """The closed form at (delta, P_A) with the throttle linearised at its operating point, as
-    ``judge`` judges a throttle-loaded point, and its lowest stable flow and speed those of the
-    throttle's opening at which the margin, re-linearised there, is 1
-    (:func:`hydrocreep.model.throttle_boundary.throttle_boundary`, docs/derivations.md section
-    17): the same numbers judge gives at the point. Where no opening creeps (the leakage alone
-    keeps the rotor above the critical line) every flow is stable: 0 flow and speed."""
-    from hydrocreep.model.loads import linearised_inputs, machine_throttle_points
-    from hydrocreep.model.throttle_boundary import throttle_boundary
+    """The closed form at (delta, P_A) with the throttle as ``judge`` takes it
+    (:func:`hydrocreep.model.throttle_boundary.throttle_assessment`): the same numbers judge gives
+    at the point."""
+    from hydrocreep.model.throttle_boundary import throttle_assessment
 
-    delta, P_A = np.broadcast_arrays(np.asarray(swash_angle, dtype=float), np.asarray(supply_pressure, dtype=float))
-    with np.errstate(all="ignore"):
-        point = machine_throttle_points(transformer, fluid.viscosity, delta, P_A, coefficient)
-        linear_t, linear_c = linearised_inputs(transformer, OperatingConditions(delta, P_A, 0.0),
-                                               point.leakage_coefficient, point.demand)
-        closed = assess_points(linear_t, fluid, linear_c)
-    boundary = throttle_boundary(closed, transformer, fluid, P_A, coefficient)
-    any_flow = boundary.reason == "no-opening-creeps"
-    return dataclasses.replace(closed, lowest_stable_flow=np.where(any_flow, 0.0, boundary.flow),
-                               lowest_stable_speed=np.where(any_flow, 0.0, boundary.speed))
+    return throttle_assessment(transformer, fluid, swash_angle, supply_pressure, coefficient)
 
 
 def _on_engine(transformer: Transformer, fluid: Fluid, closed: CreepAssessment, swash_angle: float | FloatArray,

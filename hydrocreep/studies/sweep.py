@@ -26,6 +26,7 @@ from hydrocreep.errors import ArgumentError, InputError, LimitError
 from hydrocreep.model.arguments import callable_or_none, text
 from hydrocreep.model.assessment import VERDICTS, CreepAssessment, Verdict, assess_points
 from hydrocreep.model.design import Fluid, OperatingConditions, Transformer, rows_of
+from hydrocreep.model.loads import ThrottledConditions
 from hydrocreep.model.modes import DEFAULT_FIDELITY, Cavitation, Fidelity
 from hydrocreep.model.parameters import SWEEPABLE, Quantity, with_values
 from hydrocreep.specfile.models import DesignSpec
@@ -231,8 +232,9 @@ class Sweep:
 
     @property
     def base_inputs(self) -> tuple[Transformer, Fluid, OperatingConditions]:
-        """The solver's inputs at the swept operating point, before the sweep sets its fields (SI)."""
-        return self.spec.point_inputs([p.name for p in self.spec.operating_points].index(self.point))
+        """The solver's inputs at the swept operating point, before the sweep sets its fields (SI;
+        a throttle's conditions carry it, :func:`_load_inputs`)."""
+        return _load_inputs(self.spec, [p.name for p in self.spec.operating_points].index(self.point), self.axes)
 
 
 def _assess_checked(inputs: tuple[Transformer, Fluid, OperatingConditions],
@@ -244,6 +246,12 @@ def _assess_checked(inputs: tuple[Transformer, Fluid, OperatingConditions],
     validity = check(*inputs)
     if not validity.all_valid:
         raise SweepError(f"{validity.message()}; narrow the range")
+    conditions = inputs[2]
+    if isinstance(conditions, ThrottledConditions):   # each point's operating point solved anew
+        from hydrocreep.model.throttle_boundary import throttle_assessment
+
+        return throttle_assessment(inputs[0], inputs[1], conditions.swash_angle, conditions.supply_pressure,
+                                   conditions.throttle_coefficient)
     return assess_points(*inputs, verdicts_only=verdicts_only)
 
 
@@ -368,9 +376,26 @@ def run_sweep(spec: Any, axes: Sequence[SweepAxis] | Mapping[str, Any], *, point
         shape = " x ".join(f"{len(axis.values):,}" for axis in axes)
         raise LimitError(f"a sweep of {shape} = {size:,} points is more than a sweep takes ({MAX_SWEEP_POINTS:,}); "
                          "use fewer points")
-    inputs = spec.point_inputs(index)
+    inputs = _load_inputs(spec, index, axes)
     assessment = _assessed(inputs, axes, size, map_chunks, progress)
     return _judged_sweep(spec, names[index], inputs, axes, assessment, chosen, map_chunks)
+
+
+def _load_inputs(spec: DesignSpec, index: int, axes: Sequence[SweepAxis]) -> tuple[Transformer, Fluid, OperatingConditions]:
+    """The point's inputs as the sweep changes them: with a throttle load its conditions carry the
+    throttle (:class:`~hydrocreep.model.loads.ThrottledConditions`), so that every swept value is
+    judged at its own operating point, as judge judges the point; the load flow of a throttle is
+    no parameter (it follows from the throttle) and is refused."""
+    inputs = spec.point_inputs(index)
+    if spec.load.type != "throttle":
+        return inputs
+    if any(axis.parameter.path == "load_flow" for axis in axes):
+        raise SweepError("a throttle load's flow follows from the throttle and the design: it cannot be swept "
+                         "(sweep the swash angle or the supply pressure, which move it)")
+    transformer, fluid, conditions = inputs
+    throttled = ThrottledConditions(conditions.swash_angle, conditions.supply_pressure, conditions.load_flow,
+                                    conditions.tank_pressure, float(spec.load.throttle_coefficient))
+    return transformer, fluid, throttled
 
 
 def _assessed(inputs: tuple[Transformer, Fluid, OperatingConditions], axes: Sequence[SweepAxis], size: int, map_chunks: Any,
