@@ -306,3 +306,19 @@ def test_a_throttle_sweep_judges_each_value_at_its_own_operating_point(tmp_path)
             assert row[key] == pytest.approx(judged[key], rel=1e-12), (inertia, key)
     refused = runner.invoke(app, ["sweep", str(CONFIGS / "paper-rig.yaml"), "--param", "load_flow", "--range", "10..40 L/min"])
     assert refused.exit_code == 2 and "a throttle load's flow follows from the throttle" in refused.output
+
+
+def test_a_sweep_refuses_values_judge_refuses() -> None:
+    """Near 180 deg - alpha_T/2 = 120 deg port B's displacement goes to zero and the prototype's
+    steady speed at 26 L/min (Eq. 17, omega_0 ~ 2 pi Q_B/|V_B|) passes 20,000 rpm, beyond any
+    axial-piston machine, where judge refuses the point: a sweep reaching there is refused
+    (exit 2) rather than judging those values stable, and one short of it is swept."""
+    from typer.testing import CliRunner
+
+    from conftest import CONFIGS
+    from hydrocreep.cli.app import app
+
+    args = ["sweep", str(CONFIGS / "prototype.yaml"), "--param", "swash_angle", "--values"]
+    refused = CliRunner().invoke(app, [*args, "116 deg, 119.5 deg, 119.9 deg"])
+    assert refused.exit_code == 2 and "the steady speed would exceed 20,000 rpm" in refused.output
+    assert CliRunner().invoke(app, [*args, "100 deg, 116 deg"]).exit_code in (0, 1)

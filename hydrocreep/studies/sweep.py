@@ -240,8 +240,10 @@ class Sweep:
 def _assess_checked(inputs: tuple[Transformer, Fluid, OperatingConditions],
                     verdicts_only: bool = False) -> CreepAssessment:
     """The assessment of a grid whose every point is a machine (:func:`hydrocreep.model.validity.check`:
-    wrap angles within the circle, the swash angle short of port T's limit), or a SweepError."""
-    from hydrocreep.model.validity import check
+    wrap angles within the circle, the swash angle short of port T's limit; and, as judge refuses
+    a point, :func:`~hydrocreep.model.validity.check_assessment`: no overflow, no steady speed
+    beyond any machine's), or a SweepError."""
+    from hydrocreep.model.validity import check, check_assessment
 
     validity = check(*inputs)
     if not validity.all_valid:
@@ -250,9 +252,14 @@ def _assess_checked(inputs: tuple[Transformer, Fluid, OperatingConditions],
     if isinstance(conditions, ThrottledConditions):   # each point's operating point solved anew
         from hydrocreep.model.throttle_boundary import throttle_assessment
 
-        return throttle_assessment(inputs[0], inputs[1], conditions.swash_angle, conditions.supply_pressure,
-                                   conditions.throttle_coefficient)
-    return assess_points(*inputs, verdicts_only=verdicts_only)
+        assessment = throttle_assessment(inputs[0], inputs[1], conditions.swash_angle, conditions.supply_pressure,
+                                         conditions.throttle_coefficient)
+    else:
+        assessment = assess_points(*inputs, verdicts_only=verdicts_only)
+    trusted = check_assessment(assessment)
+    if not trusted.all_valid:
+        raise SweepError(f"{trusted.message()}; narrow the range")
+    return assessment
 
 
 #: Grid points a block of a sweep on a cluster holds.
