@@ -300,11 +300,17 @@ def test_throttle_coefficient_given_directly_or_by_a_rated_pair() -> None:
 
 
 def test_invalid_friction_is_refused_with_a_reason(tmp_path) -> None:
+    """T_c = 31 N*m above T_s = 30.1 N*m leaves no breakaway impulse (Eq. 14): the start-up is
+    refused at the line of the Coulomb torque; from the steady state no breakaway is needed."""
     spec = tmp_path / "bad.yaml"
-    spec.write_text((CONFIGS / "prototype.yaml").read_text().replace("coulomb_friction_torque: 2 N*m",
-                                                                   "coulomb_friction_torque: 31 N*m"))
+    text = (CONFIGS / "prototype.yaml").read_text().replace("coulomb_friction_torque: 2 N*m",
+                                                            "coulomb_friction_torque: 31 N*m")
+    spec.write_text(text)
     result = simulate_cli(str(spec))
-    assert result.exit_code == 2 and "invalid-friction" in result.stderr
+    line = next(n for n, row in enumerate(text.splitlines(), start=1) if "coulomb_friction_torque" in row)
+    assert result.exit_code == 2 and f"bad.yaml:{line}: transformer.coulomb_friction_torque:" in result.stderr
+    assert "invalid-friction" in result.stderr
+    assert simulate_cli(str(spec), "--from-steady").exit_code == 0
 
 
 @pytest.mark.parametrize("N", [5, 7, 9, 12, 13])

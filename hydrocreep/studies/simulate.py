@@ -689,16 +689,26 @@ def _respond(request: _Request, numerical: bool, warnings: list[SimulationNote])
     return _numerical_response(request, warnings)
 
 
+def _contradicting_friction(loaded: Any) -> Exception:
+    """The refusal of a start-up whose friction data contradict each other (T_c >= T_s: no
+    breakaway impulse, Eq. 14), located at the Coulomb torque the spec gives, else at T_s (the
+    Coulomb torque then Eq. 4's); a run from the steady state needs no breakaway and is not refused."""
+    from hydrocreep.specfile.problems import SpecError
+
+    given = loaded.spec.transformer.coulomb_friction_torque is not None
+    path = ("transformer", "coulomb_friction_torque" if given else "static_friction_torque")
+    return SpecError([loaded.problem_at(path, "the Coulomb torque at breakaway is not below the static friction torque "
+                                              "(invalid-friction): there is no breakaway impulse to simulate a start-up "
+                                              "with (--from-steady runs from the steady state)")])
+
+
 def _judge_verdict(judged: Any, spec: DesignSpec, inputs: tuple[Any, Fluid, OperatingConditions]) -> Verdict:
     """What ``hydrocreep judge`` says of the point at its default fidelity, the exact engine of the
-    declared load (its start-up alone: one simulation, the margin not bisected); refused where
-    there is no breakaway impulse to simulate."""
+    declared load (its start-up alone: one simulation, the margin not bisected); the closed
+    form's where there is no start-up (no breakaway, contradicting friction: invalid-friction)."""
     from hydrocreep.engines.fidelity import STARTING, nonlinear_judgement, throttle_judgement
 
     verdict: Verdict = judged.verdict()
-    if verdict == Verdict.INVALID_FRICTION:
-        raise InputError("the Coulomb torque at breakaway is not below the static friction torque "
-                         "(invalid-friction): there is no breakaway impulse to simulate")
     if verdict not in STARTING:
         return verdict
     if spec.load.type == "throttle":
@@ -794,6 +804,8 @@ def run_simulation(
     numerical = needs_numerical_engine(spec, engine) or supply is not None
     times = _sample_times(system, duration, samples, numerical and engine != "linear")
     judge_verdict = _judge_verdict(judged, spec, inputs)
+    if judge_verdict == Verdict.INVALID_FRICTION and not steady_start:
+        raise _contradicting_friction(loaded)
     if not system.breaks_away and not steady_start and supply is None:
         run = _no_breakaway_run(chosen.name, engine, held, duration, system, times, judge_verdict, numerical,
                                 spec.load.type == "throttle")
