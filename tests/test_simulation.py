@@ -476,3 +476,23 @@ def test_the_piston_model_runs_a_throttle_load(tmp_path: Path, load: str) -> Non
     summary = json.loads(result.stdout)["summary"]
     assert summary["verdict"] in ("stable", "creeps") and summary["steady_speed"] > 0
     assert summary["min_load_pressure"] >= 0.0   # a throttle passes no flow at P_B = 0: it never goes below
+
+
+def test_a_linear_run_below_the_cavitation_floor_says_it_is_outside_its_range() -> None:
+    """The prototype's rated point at 10 MPa: the closed-form start-up's load pressure falls to
+    -7.6 MPa (its first trough, the closed form's extremum of Eq. 12 solved for P_B), below the 0
+    at which oil cavitates; a --model linear run says it is outside its range there (judge's
+    note for the same case), and with cavitation ignored it does not."""
+    import json
+
+    rated = ["--point", "rated", "--model", "linear", "-f", "json"]
+    found = json.loads(simulate_cli(str(CONFIGS / "prototype.yaml"), *rated).stdout)["summary"]
+    assert found["min_load_pressure"] < -7e6
+    assert any("cavitates at 0: it is outside its range" in note for note in _notes(found))
+    ignored = json.loads(simulate_cli(str(CONFIGS / "prototype.yaml"), *rated, "--cavitation", "ignore").stdout)["summary"]
+    assert not any("outside its range" in note for note in _notes(ignored))
+
+
+def _notes(summary: dict) -> list[str]:
+    """Every note of a simulate JSON summary, as text."""
+    return [str(note) for note in summary["warnings"]]

@@ -37,6 +37,9 @@ _NOTES = {
     "linear-ignores-options": "the linear model ignores the spec's friction and load options",
     "linear-past-stop": "the speed reaches zero at t = {time:.6g} s; the linear model is not valid past it "
                         "(use the stick-slip model)",
+    "linear-below-floor": "the linear model takes the load pressure down to {pressure:.4g} Pa, where the oil "
+                          "cavitates at 0: it is outside its range there, and the load's cavitation model does "
+                          "not apply to it (use the stick-slip model)",
     "cavitation-prevents-creep": "with the load pressure clamped at 0 (a load that yields its flow) the rotor does "
                                  "not creep, although the paper's linear model (the judge) says it does; a "
                                  "constant-flow load does not yield: --cavitation cavity conserves its flow",

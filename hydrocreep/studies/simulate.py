@@ -683,6 +683,8 @@ def _respond(request: _Request, numerical: bool, warnings: list[SimulationNote])
         outcome = _linear_response(request)
         if outcome.findings.stop_times:
             warnings.append(SimulationNote("linear-past-stop", (("time", outcome.findings.stop_times[0]),)))
+        if request.cavitation != Cavitation.IGNORE and outcome.metrics.min_load_pressure < request.system.floor:
+            warnings.append(SimulationNote("linear-below-floor", (("pressure", outcome.metrics.min_load_pressure),)))
         return outcome
     if not numerical:
         return _exact_response(request, warnings)
