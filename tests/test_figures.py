@@ -9,7 +9,16 @@ import hydrocreep
 from conftest import CONFIGS
 
 PROTOTYPE = str(CONFIGS / "prototype.yaml")   # gate min_margin 1.1; low-flow creeps below 31.07 L/min
-PAPER_RIG = str(CONFIGS / "paper-rig.yaml")   # starts at every rotor angle: its gate is its margin's
+
+
+def _starting(folder) -> str:
+    """The prototype with eleven pistons, which starts at every rotor angle (its gate is its
+    margin's) on a constant-flow load (a throttle's flow is no parameter to sweep)."""
+    from conftest import STARTING_PROTOTYPE
+
+    spec = folder / "eleven.yaml"
+    spec.write_text(STARTING_PROTOTYPE)
+    return str(spec)
 
 pytest.importorskip("matplotlib")
 
@@ -52,13 +61,13 @@ def test_margin_crossings_are_where_the_closed_form_meets_the_level() -> None:
     assert at_gate * 60_000 == pytest.approx(34.2, abs=0.05)   # the number the issue quotes
 
 
-def test_the_sweep_locates_and_labels_the_gates_boundary() -> None:
-    """The gate's boundary is drawn where the margin meets it on the paper's rig, which starts at
-    every rotor angle; on the prototype, which cannot start at 34.5 % of them at any load flow,
-    the gate fails throughout and no boundary is drawn (tests/test_sweep_gate.py)."""
+def test_the_sweep_locates_and_labels_the_gates_boundary(tmp_path) -> None:
+    """The gate's boundary is drawn where the margin meets it on the prototype with eleven pistons,
+    which starts at every rotor angle; on the prototype, which cannot start at 34.5 % of them at
+    any load flow, the gate fails throughout and no boundary is drawn (tests/test_sweep_gate.py)."""
     from hydrocreep.studies.sweep import margin_crossings
 
-    swept = hydrocreep.sweep(PAPER_RIG, {"load_flow": "10..60 L/min"}, fidelity="linear")
+    swept = hydrocreep.sweep(_starting(tmp_path), {"load_flow": "10..60 L/min"}, fidelity="linear")
     figure = swept.plot()
     marked = _gid(figure, "gate-boundary")
     assert len(marked) == 1
@@ -324,7 +333,7 @@ def test_a_sweeps_plot_is_in_the_units_of_the_text(tmp_path) -> None:
     from hydrocreep.report.unit_systems import using
     from hydrocreep.studies.sweep import margin_crossings
 
-    swept = hydrocreep.sweep(PAPER_RIG, {"load_flow": "10..60 L/min"}, fidelity="linear")
+    swept = hydrocreep.sweep(_starting(tmp_path), {"load_flow": "10..60 L/min"}, fidelity="linear")
     gpm = 3.785411784 / 60_000   # [m^3/s]
     with using("imperial"):
         figure = plot_sweep(swept)
@@ -336,7 +345,7 @@ def test_a_sweeps_plot_is_in_the_units_of_the_text(tmp_path) -> None:
     (marked,) = _gid(figure, "gate-boundary")
     assert marked.get_xdata()[0] == pytest.approx(at / gpm, rel=1e-12)
     assert marked.get_label() == f"passes the gate above load_flow = {at / gpm:#.5g} gpm"
-    assert f"= {20e6 / 6894.757293168:.4g} psi" in axes.get_title() and "MPa" not in axes.get_title()  # the rig's 20 MPa
+    assert f"= {10e6 / 6894.757293168:.4g} psi" in axes.get_title() and "MPa" not in axes.get_title()  # its 10 MPa
     figure.canvas.draw()
     low, high = axes.get_xlim()
     ticks = [tick.get_text() for tick in axes.get_xticklabels() if low <= tick.get_position()[0] <= high]

@@ -126,11 +126,15 @@ def test_an_end_off_its_round_value_by_an_ulp_is_one_row_not_two(param: str, tex
 
 
 @pytest.mark.parametrize("width", [60, 80])
-def test_the_sweep_table_has_a_gate_column(width: int) -> None:
-    # the paper's rig starts at every rotor angle (tests/test_sweep_gate.py), so its gate is its margin's
-    text = shown(["sweep", str(CONFIGS / "paper-rig.yaml"), "--param", "load_flow", "--range", "10..60 L/min",
-                  "--fidelity", "linear"], width)
-    assert "gate" in text and "1.10" in text  # the rig's gate.min_margin
+def test_the_sweep_table_has_a_gate_column(width: int, tmp_path) -> None:
+    # the prototype with eleven pistons starts at every rotor angle (tests/conftest.py), so its gate
+    # is its margin's (a constant-flow load: a throttle's flow is no parameter to sweep)
+    from conftest import STARTING_PROTOTYPE
+
+    spec = tmp_path / "eleven.yaml"
+    spec.write_text(STARTING_PROTOTYPE)
+    text = shown(["sweep", str(spec), "--param", "load_flow", "--range", "10..60 L/min", "--fidelity", "linear"], width)
+    assert "gate" in text and "1.10" in text  # the spec's gate.min_margin
     assert not split_from_unit(text)
     if width == 80:  # a table of value, zeta, Z, Z0, margin, verdict, gate (then one of the floors)
         rows = [[cell.strip() for cell in line.split("│")[1:-1]] for line in text.splitlines()
@@ -138,7 +142,9 @@ def test_the_sweep_table_has_a_gate_column(width: int) -> None:
         assert [row[0] for row in rows[:3]] == ["10.000", "12.000", "14.000"]  # round steps, no thinning
         assert len(rows) == 26
         for row in rows:
+            if row[4] == "1.10":   # 1.0966 at 34 L/min, shown to three digits: either side of the gate
+                continue
             passes = row[5] == "stable" and float(row[4]) >= 1.1
             assert row[6] == ("pass" if passes else "FAIL"), row
-        assert {row[0]: row[6] for row in rows}["22.000"] == "FAIL"  # stable, margin 1.02
-        assert {row[0]: row[6] for row in rows}["24.000"] == "pass"
+        assert {row[0]: row[6] for row in rows}["32.000"] == "FAIL"  # stable, margin 1.03
+        assert {row[0]: row[6] for row in rows}["36.000"] == "pass"
