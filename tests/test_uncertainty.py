@@ -1019,6 +1019,9 @@ def test_units_that_cannot_start_at_some_angle_fail_the_probability_gate(tmp_pat
     rated, judged_rated = judged(14.0, 3.0)
     expected = (17.0 - LEAST_TORQUE) / 6.0
     assert rated.creeps == 0 and rated.not_starting > 0
+    # every T_s drawn (11 to 17 N*m) is above T_c = 2 N*m and below the prototype's 30.1, which
+    # breaks away: each of these units fails at some angles only
+    assert (rated.invalid_friction, rated.no_breakaway, rated.cannot_start) == (0, 0, rated.not_starting)
     low, high = wilson_interval(rated.not_starting, rated.samples)
     assert low <= expected <= high, (rated.not_starting, expected)
     assert not judged_rated["passed"] and judged_rated["failing_units_interval"][0] > 0.5

@@ -10,6 +10,8 @@ At ``nonlinear`` fidelity the margin (k*) and lowest-stable quantiles and ``nomi
 exact engine's and the closed form's come beside them: ``linear_margin_quantiles``,
 ``linear_lowest_stable_flow_quantiles``, ``linear_lowest_stable_speed_quantiles`` and
 ``linear_nominal_margin`` (Z/Z0). An infinite quantile (overdamped units have an infinite margin) is ``null``.
+``not_starting`` counts the units that do not creep but fail, ``not_starting_causes`` the same by
+cause (``invalid-friction``, ``no-breakaway``, ``cannot-start``; no unit under two).
 """
 
 from __future__ import annotations
@@ -87,6 +89,8 @@ def _point_entry(point: PointUncertainty, study: UncertaintyStudy) -> dict[str, 
         "sampler": study.sampler,
         "creeps": point.creeps,
         "not_starting": point.not_starting,
+        "not_starting_causes": {"invalid-friction": point.invalid_friction, "no-breakaway": point.no_breakaway,
+                                "cannot-start": point.cannot_start},
         "failing_units_interval": list(point.failing_units_interval),
         "verdict_counts": {verdict.value: count for verdict, count in point.verdict_counts.items()},
         "nominal_margin": json_number(point.nominal_margin),
@@ -216,9 +220,20 @@ _ENGINE_LAYOUTS = (
 _RANKING_LAYOUTS = ((("tolerance", "first", "total"),), (("tolerance",), ("rank", "first", "total")))
 
 
+#: Why a unit that does not creep fails, by the cause :class:`PointUncertainty` counts it under.
+_CAUSE_TEXT = {
+    "cannot_start": "cannot start at some rotor angles, where their pistons cannot break the rotor away at rest "
+                    "(one that comes to rest there never restarts: cannot-start)",
+    "no_breakaway": "never break away, as the supply torque cannot overcome their static friction T_s (no-breakaway)",
+    "invalid_friction": "have friction data that contradict each other, a Coulomb torque T_c at or above the "
+                        "breakaway torque T_s, which leaves the model no start-up to judge (invalid-friction)",
+}
+
+
 def not_starting_sentence(point: PointUncertainty) -> str:
-    """``rated: 1,763 of 2,000 units (88.2 %) do not creep but cannot start ...``: the units that
-    fail as rule ``cannot-start`` fails a design, beside the creeping ones.
+    """``rated: 1,763 of 2,000 units (88.2 %) do not creep but fail: 1,763 cannot start at some
+    rotor angles ...``: the units that do not creep yet fail, each cause with its count (the
+    causes of :class:`PointUncertainty`), and with the creeping ones the share that fails.
 
     Parameters
     ----------
@@ -231,10 +246,11 @@ def not_starting_sentence(point: PointUncertainty) -> str:
         the sentence
     """
     low, high = point.failing_units_interval
+    causes = "; ".join(f"{getattr(point, cause):,} {text}" for cause, text in _CAUSE_TEXT.items()
+                       if getattr(point, cause))
     return (f"{printable(point.point)}: {point.not_starting:,} of {point.samples:,} units "
-            f"({_percent(point.not_starting / point.samples)}) do not creep but cannot start: at some rotor angles "
-            "(or at all) their pistons cannot break the rotor away at rest, so one that comes to rest there never "
-            f"restarts; with the creeping ones {_percent(low)} – {_percent(high)} of the units fail (95 %)")
+            f"({_percent(point.not_starting / point.samples)}) do not creep but fail: {causes}; "
+            f"with the creeping ones {_percent(low)} – {_percent(high)} of the units fail (95 %)")
 
 
 def rejection_sentence(point: PointUncertainty) -> str:

@@ -124,9 +124,23 @@ class PointUncertainty:
     linear_lowest_stable_speed_quantiles: FloatArray | None = None
     #: the nominal design's closed-form Z/Z0 where ``nominal_margin`` is the engine's k*
     linear_nominal_margin: float | None = None
-    #: the draws that do not creep but cannot start: no breakaway, invalid friction, or a rotor
-    #: angle at which the pistons cannot break it away at rest (rule ``cannot-start`` of each unit)
-    not_starting: int = 0
+    #: the draws that do not creep but fail, by cause (:func:`_not_starting`; no draw has two):
+    #: friction data that contradict each other (T_c >= T_s, verdict ``invalid-friction``), ...
+    invalid_friction: int = 0
+    #: ... a supply torque that cannot overcome T_s at any angle (verdict ``no-breakaway``), ...
+    no_breakaway: int = 0
+    #: ... or a rotor angle at which the pistons facing port A cannot break the rotor away at rest
+    #: (rule ``cannot-start`` of each unit; at ``piston``, also the pistons' ``no-breakaway`` there)
+    cannot_start: int = 0
+    #: the draws whose lowest stable flow is defined: those its quantiles are over
+    lowest_stable_flow_samples: int = 0
+
+    @property
+    def not_starting(self) -> int:
+        """The draws that do not creep but cannot start or cannot be judged: the three causes'
+        sum (:attr:`invalid_friction`, :attr:`no_breakaway`, :attr:`cannot_start`), what judge's
+        creep-probability gate counts as failing beside :attr:`creeps`."""
+        return self.invalid_friction + self.no_breakaway + self.cannot_start
 
     @property
     def on_engine(self) -> bool:
@@ -281,12 +295,16 @@ def point_groups(samples: int, points: int, dimensions: int, sampler: Sampler, s
     return [range(start, min(start + size, points)) for start in range(0, points, size)]
 
 
+#: The causes a draw that does not creep fails by, as :func:`_not_starting` counts them: the rule
+#: judge fails such a design with.
+_CAUSES = ("invalid-friction", "no-breakaway", "cannot-start")
+
 #: What a work unit gives for one point: the verdict counts, each draw's margin, lowest stable
 #: flow and speed, (how many draws were rejected as no machine, how many per reason), where
 #: those are the engine's, the closed form's margin, lowest stable flow and speed (else None),
-#: and the draws that do not creep but cannot start (:func:`_not_starting`).
+#: and the draws that do not creep but fail, by cause (:func:`_not_starting`).
 ChunkResult = tuple[NDArray[np.int64], FloatArray, FloatArray, FloatArray, tuple[int, dict[str, int]],
-                    tuple[FloatArray, FloatArray, FloatArray] | None, int]
+                    tuple[FloatArray, FloatArray, FloatArray] | None, NDArray[np.int64]]
 
 
 @dataclass
@@ -302,7 +320,8 @@ class _Kept:
     reasons: dict[str, int]
     #: the closed form's margin, flow and speed where the three above are the engine's
     linear: tuple[FloatArray, FloatArray, FloatArray] | None = None
-    not_starting: int = 0
+    #: the draws that do not creep but fail, by cause, in the order of :data:`_CAUSES`
+    not_starting: NDArray[np.int64] = dataclasses.field(default_factory=lambda: np.zeros(len(_CAUSES), dtype=np.int64))
 
     @classmethod
     def empty(cls, samples: int, on_engine: bool = False) -> _Kept:
@@ -314,7 +333,7 @@ class _Kept:
         counts, margin, flow, speed, (rejected, reasons), linear, not_starting = found
         self.counts += counts
         self.rejected += rejected
-        self.not_starting += not_starting
+        self.not_starting = self.not_starting + not_starting
         for reason, count in reasons.items():
             self.reasons[reason] = self.reasons.get(reason, 0) + count
         pairs = [(self.margin, margin), (self.flow, flow), (self.speed, speed)]
@@ -396,24 +415,51 @@ def judge_chunk(spec: DesignSpec, tolerances: Sequence[Tolerance], sampler: Samp
             codes = _higher_fidelity(spec, draws.inputs, judged, fidelity)
         counts = np.bincount(codes, minlength=len(VERDICTS))
         found.append((counts, *closed_form, (draws.rejected, draws.reasons), None,
-                      _not_starting(draws.inputs, judged, codes)))
+                      _not_starting(draws.inputs, judged, codes, pistons=fidelity == "piston")))
     return found
 
 
-#: The verdict codes of a unit that cannot start in the averaged model (no breakaway, invalid friction).
-_UNSTARTED_CODES = (VERDICTS.index(Verdict.NO_BREAKAWAY), VERDICTS.index(Verdict.INVALID_FRICTION))
+_INVALID_FRICTION, _NO_BREAKAWAY = VERDICTS.index(Verdict.INVALID_FRICTION), VERDICTS.index(Verdict.NO_BREAKAWAY)
 
 
-def _not_starting(inputs: Inputs, judged: CreepAssessment, codes: NDArray[np.int64]) -> int:
-    """How many draws do not creep (their verdict ``codes``) but cannot start: no breakaway,
-    invalid friction, or, as rule ``cannot-start`` judges a design, some rotor angle at which the
-    pistons facing port A cannot break the rotor away at rest at zero load pressure
-    (:func:`~hydrocreep.model.startability.cannot_start_at_rest`, docs/derivations.md section 18):
-    such a unit stalls there and never restarts."""
+def _not_starting(inputs: Inputs, judged: CreepAssessment, codes: NDArray[np.int64],
+                  pistons: bool = False) -> NDArray[np.int64]:
+    """How many draws do not creep (their verdict ``codes``) but fail, by cause (:data:`_CAUSES`;
+    no draw has two): friction data that contradict each other (verdict ``invalid-friction``,
+    T_c >= T_s: the model has no start-up to judge); a supply torque that cannot overcome T_s
+    (verdict ``no-breakaway``: the rotor never breaks away); or, as rule ``cannot-start`` judges a
+    design, some rotor angle at which the pistons facing port A cannot break the rotor away at rest
+    at zero load pressure (:func:`~hydrocreep.model.startability.cannot_start_at_rest`,
+    docs/derivations.md section 18): such a unit stalls there and never restarts. With
+    ``pistons`` (the verdicts are the discrete pistons' at their worst angle) a ``no-breakaway``
+    verdict of a draw the closed form starts is that of the pistons at some angles, so that
+    draw counts as ``cannot-start``.
+
+    Parameters
+    ----------
+    inputs
+        the draws' machine, oil and operating point (SI)
+    judged
+        CreepAssessment, the draws' closed-form assessment
+    codes
+        each draw's verdict code at the study's fidelity
+    pistons
+        whether those verdicts are the discrete pistons'
+
+    Returns
+    -------
+    counts : NDArray[np.int64]
+        the draws of each cause, in the order of :data:`_CAUSES`
+    """
     from hydrocreep.model.startability import cannot_start_at_rest
 
-    blocked = np.ravel(cannot_start_at_rest(judged, inputs[0], inputs[2])) | np.isin(codes, _UNSTARTED_CODES)
-    return int(np.count_nonzero(blocked & ~np.isin(codes, _CREEP_CODES)))
+    failing = ~np.isin(codes, _CREEP_CODES)
+    invalid = codes == _INVALID_FRICTION
+    no_breakaway = codes == _NO_BREAKAWAY
+    if pistons:   # the pistons' no-breakaway at some angles, where the averaged supply torque breaks away
+        no_breakaway &= np.ravel(judged.verdict_code) == _NO_BREAKAWAY
+    blocked = (np.ravel(cannot_start_at_rest(judged, inputs[0], inputs[2])) | (codes == _NO_BREAKAWAY)) & ~invalid & ~no_breakaway
+    return np.array([np.count_nonzero(cause & failing) for cause in (invalid, no_breakaway, blocked)], dtype=np.int64)
 
 
 def _engine_numbers(spec: DesignSpec, inputs: Inputs, judged: CreepAssessment,
@@ -664,8 +710,9 @@ def _trusted_nominal(loaded: LoadedSpec, override: tuple[str, float] | None) -> 
 
 #: A point's judged draws: the count of each verdict (by :data:`VERDICTS` code), the quantiles
 #: (margin, lowest stable flow and speed, the closed form's three), the draws rejected and why,
-#: and the draws that do not creep but cannot start
-_PointCounts = tuple[NDArray[np.int64], tuple[Any, ...], int, dict[str, int], int]
+#: the draws that do not creep but fail, by cause (:data:`_CAUSES`), and the draws whose lowest
+#: stable flow is defined
+_PointCounts = tuple[NDArray[np.int64], tuple[Any, ...], int, dict[str, int], NDArray[np.int64], int]
 
 
 def _judge_all_chunks(spec: DesignSpec, tolerances: Sequence[Tolerance], samples: int, seed: int, sampler: Sampler,
@@ -704,8 +751,9 @@ def _judge_all_chunks(spec: DesignSpec, tolerances: Sequence[Tolerance], samples
                 told(done, len(units))
         del results
         for point in kept:  # the quantiles sort the kept draws in place: no copy of them is made
+            flows = samples - int(np.count_nonzero(np.isnan(point.flow)))
             found.append((point.counts, point.quantiles(), point.rejected, dict(sorted(point.reasons.items())),
-                          point.not_starting))
+                          point.not_starting, flows))
         del kept
     return found, len(groups) * len(units)
 
@@ -714,7 +762,7 @@ def _point_uncertainty(name: str, samples: int, kept: _PointCounts, ranking: lis
                        nominal_margin: float, linear_nominal_margin: float | None) -> PointUncertainty:
     """One point's study from its judged draws: the creep probability (creeping draws over all)
     with its Wilson 95 % interval, the verdict counts and the quantiles (SI)."""
-    counts, quantiles, rejected, reasons, not_starting = kept
+    counts, quantiles, rejected, reasons, (invalid, no_breakaway, cannot_start), flows = kept
     margin, flow, speed, linear_margin, linear_flow, linear_speed = quantiles
     creeps = int(sum(counts[code] for code in _CREEP_CODES))
     return PointUncertainty(
@@ -736,7 +784,10 @@ def _point_uncertainty(name: str, samples: int, kept: _PointCounts, ranking: lis
         linear_lowest_stable_flow_quantiles=linear_flow,
         linear_lowest_stable_speed_quantiles=linear_speed,
         linear_nominal_margin=linear_nominal_margin,
-        not_starting=not_starting,
+        invalid_friction=int(invalid),
+        no_breakaway=int(no_breakaway),
+        cannot_start=int(cannot_start),
+        lowest_stable_flow_samples=flows,
     )
 
 
