@@ -87,6 +87,8 @@ def test_units_that_never_break_away_are_counted_as_such(tmp_path: Path, fidelit
         assert entry["not_starting_causes"] == {"invalid-friction": 0, "no-breakaway": samples, "cannot-start": 0}
         assert (f"{entry['point']}: {samples:,} of {samples:,} units (100 %) do not creep but fail: {samples:,} never "
                 "break away, as the supply torque cannot overcome their static friction T_s (no-breakaway)") in text
+        assert entry["lowest_stable_flow_samples"] == 0   # none has a start-up
+        assert f"{entry['point']}: no unit has a lowest stable flow: none has a start-up the model can judge" in text
     assert PISTONS_BLAMED not in text and "at some rotor angles" not in text
 
 

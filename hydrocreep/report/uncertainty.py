@@ -10,7 +10,9 @@ At ``nonlinear`` fidelity the margin (k*) and lowest-stable quantiles and ``nomi
 exact engine's and the closed form's come beside them: ``linear_margin_quantiles``,
 ``linear_lowest_stable_flow_quantiles``, ``linear_lowest_stable_speed_quantiles`` and
 ``linear_nominal_margin`` (Z/Z0). An infinite quantile (overdamped units have an infinite margin) is ``null``.
-``not_starting`` counts the units that do not creep but fail, ``not_starting_causes`` the same by
+``quantiles_fidelity`` is the model the margin and lowest-stable quantiles are of (``linear``, the
+closed form's, also beside the discrete pistons' verdicts), ``lowest_stable_flow_samples`` the
+units those of the flow are over. ``not_starting`` counts the units that do not creep but fail, ``not_starting_causes`` the same by
 cause (``invalid-friction``, ``no-breakaway``, ``cannot-start``; no unit under two).
 """
 
@@ -31,6 +33,7 @@ __all__ = [
     "curve_document",
     "curve_renderables",
     "quantile_key",
+    "quantiles_model",
     "render_curve_json",
     "render_uncertainty_json",
     "smooth_flow_sentence",
@@ -97,6 +100,10 @@ def _point_entry(point: PointUncertainty, study: UncertaintyStudy) -> dict[str, 
         "margin_quantiles": _quantiles(point.margin_quantiles),
         "lowest_stable_flow_quantiles": _quantiles(point.lowest_stable_flow_quantiles),
         "lowest_stable_speed_quantiles": _quantiles(point.lowest_stable_speed_quantiles),
+        # the model the three above are of (the verdicts' is the study's fidelity), and the draws
+        # with a lowest stable flow, those its quantiles are over
+        "quantiles_fidelity": "nonlinear" if point.on_engine else "linear",
+        "lowest_stable_flow_samples": point.lowest_stable_flow_samples,
         "rejected_draws": point.rejected_draws,
         "rejection_reasons": point.rejection_reasons,
     }
@@ -177,8 +184,38 @@ def _percent(p: float) -> str:
     return f"{significant(100 * p, 3)} %"
 
 
-def smooth_flow_sentence(point: PointUncertainty, confidence: float = 0.99) -> str:
-    """"99 % of units run without creep above 34.2 L/min", from the lowest stable flow's quantile.
+#: Which model a study's verdicts are from, by its fidelity, as a sentence names it.
+_VERDICTS_FROM = {"nonlinear": "the exact engine's", "piston": "the discrete pistons'"}
+
+
+def quantiles_model(point: PointUncertainty, fidelity: str) -> str:
+    """Where a point's margin and lowest-stable quantiles are not from the model its verdicts are
+    (the closed form's beside the discrete pistons' or the engine's verdicts), the words that say
+    so; else nothing.
+
+    Parameters
+    ----------
+    point
+        PointUncertainty, one point's study (SI)
+    fidelity
+        the fidelity of the study's verdicts (``linear``, ``nonlinear`` or ``piston``)
+
+    Returns
+    -------
+    text : str
+        `` in the paper's closed form (Eq. 36; the verdicts are the discrete pistons')``, or ``""``
+    """
+    if fidelity == "linear" or point.on_engine:
+        return ""
+    return f" in the paper's closed form (Eq. 36; the verdicts are {_VERDICTS_FROM[fidelity]})"
+
+
+def smooth_flow_sentence(point: PointUncertainty, confidence: float = 0.99, fidelity: str = "linear") -> str:
+    """"99 % of units run without creep above 34.2 L/min", from the lowest stable flow's quantile,
+    naming the closed form where the verdicts are another model's (:func:`quantiles_model`). Over
+    the units that have a lowest stable flow (the sentence says how many where some have none);
+    where too few have one for the quantile to be more than their highest (fewer than 100 for
+    99 %), the sentence says that highest value instead.
 
     Parameters
     ----------
@@ -186,6 +223,8 @@ def smooth_flow_sentence(point: PointUncertainty, confidence: float = 0.99) -> s
         PointUncertainty, one point's study (SI)
     confidence
         the fraction of units, [-]
+    fidelity
+        the fidelity of the study's verdicts
 
     Returns
     -------
@@ -195,13 +234,23 @@ def smooth_flow_sentence(point: PointUncertainty, confidence: float = 0.99) -> s
     index = QUANTILES.index(confidence)
     flow = float(point.lowest_stable_flow_quantiles[index])
     speed = float(point.lowest_stable_speed_quantiles[index])
-    share = f"{100 * confidence:g} %"
+    share, units, model = f"{100 * confidence:g} %", point.lowest_stable_flow_samples, quantiles_model(point, fidelity)
+    name = printable(point.point)
     if math.isnan(flow):
-        return f"{printable(point.point)}: no unit breaks away, so none has a lowest stable flow"
+        return (f"{name}: no unit has a lowest stable flow: none has a start-up the model can judge (it never breaks "
+                "away, its friction data contradict each other, or it has no stable running)")
+    value = (f"{significant(convert(flow, 'm^3/s'), 3)} {unit_of('m^3/s')} "
+             f"({significant(convert(speed, 'rad/s'), 3)} {unit_of('rad/s')})")
+    if units * (1.0 - confidence) < 1.0:   # the empirical quantile of so few draws is their largest
+        drawn = "" if units == point.samples else f" of the {point.samples:,} drawn"
+        found = ("every one of them runs without creep at any load flow (the leakage keeps them turning)" if flow <= 0
+                 else f"the highest is {value}")
+        return (f"{name}: too few units for a {share} quantile ({units:,}{drawn} have a lowest stable flow); "
+                f"{found}{model}")
+    units_of = "units" if units == point.samples else f"the {units:,} units that have a lowest stable flow"
     if flow <= 0:
-        return f"{printable(point.point)}: {share} of units run without creep at any load flow (the leakage keeps them turning)"
-    return (f"{printable(point.point)}: {share} of units run without creep above {significant(convert(flow, 'm^3/s'), 3)} "
-            f"{unit_of('m^3/s')} ({significant(convert(speed, 'rad/s'), 3)} {unit_of('rad/s')})")
+        return f"{name}: {share} of {units_of} run without creep at any load flow (the leakage keeps them turning){model}"
+    return f"{name}: {share} of {units_of} run without creep above {value}{model}"
 
 
 #: Layouts of the study's table, widest first (the first that fits the console is drawn, so
@@ -292,6 +341,9 @@ def uncertainty_renderables(study: UncertaintyStudy, file: str) -> list[Any]:
     model = "throttle load" if study.spec.load.type == "throttle" else f"{study.spec.load.cavitation_model} model"
     judged_by = {"linear": "", "nonlinear": f"; on the exact engine ({model})",
                  "piston": f"; creep by the discrete pistons at the worst angle ({model})"}[study.fidelity]
+    closed_form = [p for p in study.points if quantiles_model(p, study.fidelity)]
+    if closed_form:   # the verdicts are the pistons' or the engine's, the quantiles the closed form's
+        judged_by += ", Z/Z₀ and Q_BL by the paper's closed form"
     heading = (f"{printable(study.spec.name)}  {printable(file)}: {study.samples:,} units drawn "
                f"({study.sampler}, seed {study.seed}) from {len(study.tolerances)} tolerance(s){judged_by}")
     points = study.points
@@ -305,7 +357,7 @@ def uncertainty_renderables(study: UncertaintyStudy, file: str) -> list[Any]:
                                              f"{_percent(p.creep_probability_interval[1])}" for p in points]),
         "m1": (f"{margin}\n1 %", True, [significant(float(p.margin_quantiles[0]), 3) for p in points]),
         "m50": (f"{margin}\n50 %", True, [significant(float(p.margin_quantiles[2]), 3) for p in points]),
-        "flow": (f"Q_BL 99 %\n[{unit_of('m^3/s')}]", True,
+        "flow": ("Q_BL 99 %\n" + ("closed form\n" if closed_form else "") + f"[{unit_of('m^3/s')}]", True,
                  [flow_text(float(p.lowest_stable_flow_quantiles[-1]), 3) for p in points]),
     }
     layouts: Any = _STUDY_LAYOUTS
@@ -314,7 +366,7 @@ def uncertainty_renderables(study: UncertaintyStudy, file: str) -> list[Any]:
                                                  if p.linear_margin_quantiles is not None else "" for p in points])
         layouts = _ENGINE_LAYOUTS
     found: list[Any] = [heading, FittedTables(columns, layouts)]
-    found.extend(smooth_flow_sentence(point) for point in points)
+    found.extend(smooth_flow_sentence(point, fidelity=study.fidelity) for point in points)
     found.extend(not_starting_sentence(point) for point in points if point.not_starting)
     found.extend(rejection_sentence(point) for point in points if point.rejected_draws)
     for point in points:
