@@ -134,3 +134,23 @@ def test_the_pistons_no_breakaway_at_some_angles_counts_as_cannot_start(monkeypa
     for point in uncertainty(spec, samples=50, fidelity="piston").points:
         assert point.verdict_counts == {Verdict.NO_BREAKAWAY: 50}
         assert (point.invalid_friction, point.no_breakaway, point.cannot_start) == (0, 0, 50)
+
+
+def test_judges_probability_finding_says_the_causes_too(tmp_path: Path) -> None:
+    """judge's creep-probability finding counts the units that do not creep but fail as the study
+    does, and names their cause: here (T_s = 2.5 N*m, T_c uniform on 2 +- 1 N*m, as above) all are
+    invalid-friction, about a quarter of the 2,000 units of the gate, so the gate fails; it had said
+    they cannot start at some rotor angles, or at all."""
+    path = toleranced(tmp_path, "gated", "  static_friction_torque: 2.5 N*m",
+                      "  transformer.coulomb_friction_torque: {distribution: uniform, half_width: 1 N*m}")
+    path.write_text(path.read_text() + "gate:\n  max_creep_probability: 0.05\n  samples: 2000\n")
+    study = uncertainty(path, samples=2000, fidelity="linear")
+    result = runner.invoke(app, ["judge", str(path), "--fidelity", "linear"], env={"COLUMNS": "160"})
+    assert result.exit_code == 1, result.output
+    text = " ".join(result.stdout.split())
+    for point in study.points:
+        count = point.invalid_friction
+        assert 0 < count == point.not_starting
+        assert (f"and {count:,} units that do not creep fail ({count:,} have friction data that contradict each "
+                "other, T_c >= T_s)") in text
+    assert "cannot start (at some rotor angles, or at all)" not in text

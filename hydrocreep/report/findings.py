@@ -251,7 +251,9 @@ def probability_text(design: DesignJudgement, index: int) -> str:
             f"{study.samples:,} units{judged_by})")
     if unstarted:
         fail_low, fail_high = design.failing_units_interval(index)
-        text += (f", and {unstarted:,} units cannot start (at some rotor angles, or at all): "
+        from hydrocreep.report.uncertainty import failing_causes
+
+        text += (f", and {unstarted:,} units that do not creep fail ({failing_causes(study)}): "
                  f"{100 * fail_low:.3g} – {100 * fail_high:.3g} % fail in all")
     assert design.max_creep_probability is not None  # a probability is judged only against a gate
     return f"{text} {relation} the gate's {100 * design.max_creep_probability:g} %"

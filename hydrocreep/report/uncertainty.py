@@ -32,6 +32,7 @@ from hydrocreep.studies.uncertainty import QUANTILES, PointUncertainty, Uncertai
 __all__ = [
     "curve_document",
     "curve_renderables",
+    "failing_causes",
     "quantile_key",
     "quantiles_model",
     "render_curve_json",
@@ -277,6 +278,32 @@ _CAUSE_TEXT = {
     "invalid_friction": "have friction data that contradict each other, a Coulomb torque T_c at or above the "
                         "breakaway torque T_s, which leaves the model no start-up to judge (invalid-friction)",
 }
+
+
+#: The same causes in a few words, for a phrase that lists them (judge's creep-probability finding).
+_CAUSE_WORDS = {
+    "cannot_start": "cannot start at some rotor angles",
+    "no_breakaway": "never break away",
+    "invalid_friction": "have friction data that contradict each other, T_c >= T_s",
+}
+
+
+def failing_causes(point: PointUncertainty) -> str:
+    """``1,762 cannot start at some rotor angles; 79 have friction data that contradict each other,
+    T_c >= T_s``: the units that do not creep but fail, by cause, in a few words.
+
+    Parameters
+    ----------
+    point
+        PointUncertainty, one point's study (SI)
+
+    Returns
+    -------
+    text : str
+        the causes with their counts, the empty ones left out
+    """
+    return "; ".join(f"{getattr(point, cause):,} {words}" for cause, words in _CAUSE_WORDS.items()
+                     if getattr(point, cause))
 
 
 def not_starting_sentence(point: PointUncertainty) -> str:
