@@ -371,8 +371,10 @@ def test_judge_gates_the_creep_probability() -> None:
 
 
 def test_a_spec_without_tolerances_says_so() -> None:
+    """Refused with exit 2, naming the file and the missing section."""
     result = runner.invoke(app, ["uncertainty", "--fidelity", "linear", str(PROTOTYPE)])
     assert result.exit_code == 2 and "no tolerances" in result.output
+    assert f"{PROTOTYPE.name}:" in result.output and ": tolerances: the spec has no tolerances" in result.output
 
 
 @pytest.mark.slow

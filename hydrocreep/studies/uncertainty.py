@@ -657,7 +657,10 @@ def uncertainty(spec: Any, *, samples: int = 10_000, seed: int = 0, sampler: Sam
     spec = loaded.spec
     tolerances = spec.tolerance_list()
     if not tolerances:
-        raise InputError("the spec has no tolerances: add a 'tolerances:' section (docs/tolerances.md; hydrocreep init writes one, commented out)")
+        from hydrocreep.specfile.problems import SpecError
+
+        raise SpecError([loaded.problem_at(("tolerances",), "the spec has no tolerances: add a 'tolerances:' section "
+                                                            "(docs/tolerances.md; hydrocreep init writes one, commented out)")])
     nominal = _trusted_nominal(loaded, override)
     if sensitivity:
         require_salib()
