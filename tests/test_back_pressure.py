@@ -252,10 +252,13 @@ def test_a_tank_pressure_moves_the_nonlinear_margin(tmp_path: Path) -> None:
 
 
 def test_the_piston_engine_refuses_a_tank_pressure(tmp_path: Path) -> None:
-    result = runner.invoke(app, ["judge", str(_with_tank(tmp_path, "1 MPa")), "--fidelity", "piston"])
+    """Refused at the line of the point's tank pressure, and the rest of a folder judged."""
+    spec = _with_tank(tmp_path, "1 MPa")
+    result = runner.invoke(app, ["judge", str(spec), "--fidelity", "piston"])
     assert result.exit_code == 2
-    assert "tank_pressure" in result.output and "discrete pistons" in result.output
-    assert "Traceback" not in result.output
+    line = next(n for n, text in enumerate(spec.read_text().splitlines(), start=1) if "tank_pressure" in text)
+    assert f"tank.yaml:{line}: operating_points[0].tank_pressure: a tank pressure" in result.output
+    assert "discrete pistons" in result.output and "Traceback" not in result.output
 
 
 def test_a_throttle_load_refuses_a_tank_pressure(tmp_path: Path) -> None:

@@ -798,8 +798,11 @@ def judge_loaded_specs(
         list of SpecProblem, the points without a trustworthy verdict or a study that cannot run
     """
     designs = []
+    chosen = mode(Fidelity, fidelity, "fidelity")
+    loaded, refused = _without_back_pressure_on_pistons(loaded, chosen)
     with _engine_reporting(engine_progress):
-        judged, faults = _judge_isolated(loaded, min_margin, advise, mode(Fidelity, fidelity, "fidelity"), map_chunks)
+        judged, faults = _judge_isolated(loaded, min_margin, advise, chosen, map_chunks)
+    faults = refused + faults
     problems: list[SpecProblem] = []
     studies = _StudiesProgress(progress, sum(_has_study(design, max_creep_probability) for design in judged))
     for design in judged:
@@ -816,6 +819,25 @@ def judge_loaded_specs(
             problems.append(SpecProblem(design.loaded.path, None, "tolerances", str(error)))
     studies.finished()
     return designs, faults, problems
+
+
+def _without_back_pressure_on_pistons(loaded: Sequence[LoadedSpec], fidelity: Fidelity,
+                                      ) -> tuple[list[LoadedSpec], list[SpecProblem]]:
+    """At piston fidelity, the specs with a tank pressure taken out of the batch as problems at the
+    line of their first point's ``tank_pressure`` (the discrete pistons do not model it:
+    :func:`hydrocreep.model.back_pressure.refuse_with_pistons`); the others kept."""
+    if fidelity != Fidelity.PISTON:
+        return list(loaded), []
+    from hydrocreep.model.back_pressure import NOT_WITH_PISTONS
+
+    kept, refused = [], []
+    for item in loaded:
+        index = next((k for k, point in enumerate(item.spec.operating_points) if point.tank_pressure), None)
+        if index is None:
+            kept.append(item)
+        else:
+            refused.append(item.problem_at(("operating_points", index, "tank_pressure"), f"a tank pressure {NOT_WITH_PISTONS}"))
+    return kept, refused
 
 
 def _checked_arguments(paths: Any, min_margin: Any, extends_root: Any, exclude: Any, advise: Any,

@@ -79,6 +79,11 @@ def has_back_pressure(conditions: OperatingConditions) -> bool:
     return bool(np.any(np.asarray(conditions.tank_pressure, dtype=float) != 0.0))
 
 
+#: Why a tank pressure is refused with discrete pistons, after the field it is said of.
+NOT_WITH_PISTONS = ("is modelled by the averaged engines only (fidelity linear or nonlinear, simulate --model "
+                    "stick-slip or linear): the numerical engine's discrete pistons does not model it yet")
+
+
 def refuse_with_pistons(conditions: OperatingConditions) -> None:
     """Refuse a back pressure on the numerical engine's discrete pistons: with the pistons resolved, the
     tank port's torque ``P_T D_T`` is the averaged one only on average (the pistons facing the
@@ -93,6 +98,4 @@ def refuse_with_pistons(conditions: OperatingConditions) -> None:
     from hydrocreep.errors import InputError
 
     if has_back_pressure(conditions):
-        raise InputError("a tank pressure (operating_points[].tank_pressure) is modelled by the averaged engines "
-                         "only (fidelity linear or nonlinear, simulate --model stick-slip or linear): the "
-                         "numerical engine's discrete pistons does not model it yet")
+        raise InputError(f"a tank pressure (operating_points[].tank_pressure) {NOT_WITH_PISTONS}")
