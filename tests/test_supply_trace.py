@@ -399,6 +399,8 @@ def test_a_supply_that_never_overcomes_the_static_friction_is_no_breakaway(tmp_p
     assert document["supply"]["breakaway_time"] is None
     assert document["supply"]["highest_supply_pressure"] == pytest.approx(5e6)
     assert document["summary"]["verdict"] == "no-breakaway" and document["summary"]["peak_speed"] == 0.0
+    # nothing moved: no overshoot (it had read -100 %) and no time of a peak, as at a constant supply
+    assert document["summary"]["overshoot"] is None and document["summary"]["peak_time"] is None
 
 
 def test_a_tank_pressure_is_taken_off_the_measured_supply(tmp_path: Path) -> None:

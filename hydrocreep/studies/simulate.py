@@ -621,8 +621,8 @@ def _summary(request: _Request, outcome: _Outcome, judge_verdict: Verdict,
     stops = trace.stops_within(request.duration)
     verdict = Verdict.CREEPS if stops else Verdict.STABLE
     supplied = None if request.supply is None else supply_start(request.supply, outcome.breakaway_time)
-    if supplied is not None and math.isnan(supplied.breakaway_time):
-        verdict = Verdict.NO_BREAKAWAY
+    if supplied is not None and math.isnan(supplied.breakaway_time):   # never moved: no start-up to measure
+        verdict, m = Verdict.NO_BREAKAWAY, dataclasses.replace(_without_start_up(m), peak_speed=0.0)
         warnings.append(SimulationNote("no-breakaway-under-supply"))
     if (cavitation is Cavitation.CLAMP and trace.clamped_time > 0 and model is not Model.LINEAR
             and judge_verdict is Verdict.CREEPS and verdict is Verdict.STABLE):
@@ -638,7 +638,8 @@ def _summary(request: _Request, outcome: _Outcome, judge_verdict: Verdict,
         warnings.append(SimulationNote("start-up-metrics-not-given"))
     return SimulationSummary(
         model=model, cavitation=cavitation, duration=request.duration, steady_speed=steady,
-        peak_speed=m.peak_speed, overshoot=overshoot(m.peak_speed, steady),
+        peak_speed=m.peak_speed,
+        overshoot=math.nan if verdict == Verdict.NO_BREAKAWAY else overshoot(m.peak_speed, steady),  # nothing moved
         peak_time=m.peak_time, settling_time=m.settling_time, stops=stops, creep_period=m.creep_period,
         stick_fraction=m.stick_fraction, mean_speed=m.mean_speed, pressure_swing=m.pressure_swing,
         min_load_pressure=m.min_load_pressure, clamped_time=trace.clamped_time, verdict=verdict,
