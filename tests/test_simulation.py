@@ -496,3 +496,18 @@ def test_a_linear_run_below_the_cavitation_floor_says_it_is_outside_its_range() 
 def _notes(summary: dict) -> list[str]:
     """Every note of a simulate JSON summary, as text."""
     return [str(note) for note in summary["warnings"]]
+
+
+def test_a_window_that_ends_before_the_first_stop_takes_the_start_ups_verdict() -> None:
+    """The prototype at 26 L/min stops at 68.85 ms (docs/derivations.md section 11, against an
+    independent integration in tests/test_cavity.py): a 60 ms run sees no stop but has not
+    provably settled, so it proves no stability; its verdict is the start-up's over its own
+    horizon (creeps), with a note, where it had said 'stable'. A 90 ms run sees the stop itself."""
+    import json
+
+    short = json.loads(simulate_cli(str(CONFIGS / "prototype.yaml"), "--duration", "60ms", "-f", "json").stdout)["summary"]
+    assert short["stops"] == 0 and short["verdict"] == "creeps"
+    assert any("ends before the start-up is decided" in note for note in short["warnings"])
+    longer = json.loads(simulate_cli(str(CONFIGS / "prototype.yaml"), "--duration", "90ms", "-f", "json").stdout)["summary"]
+    assert longer["stops"] >= 1 and longer["verdict"] == "creeps"
+    assert not any("ends before the start-up is decided" in note for note in longer["warnings"])

@@ -106,7 +106,7 @@ class SimulationNote:
     Codes: ``load-drives-backwards`` (``time`` [s], ``torque`` [N*m]), ``clamp-never-ends``,
     ``cavity-never-refills``,
     ``no-breakaway``, ``linear-ignores-options``, ``linear-past-stop`` (``time``),
-    ``linear-below-floor`` (``pressure`` [Pa]),
+    ``linear-below-floor`` (``pressure`` [Pa]), ``decided-beyond-window``,
     ``cavitation-prevents-creep``, ``relative-to-tank`` (``tank_pressure`` [Pa]); under a measured
     supply (``simulate --supply-trace``) ``supply-on-numerical-engine``, ``no-breakaway-under-supply``
     and ``supply-differs-from-point`` (``measured``, ``point`` [Pa], ``agrees`` [%]); under the

@@ -47,6 +47,9 @@ _NOTES = {
                             "draws never refills",
     "settling-beyond-window": "the response has not provably settled within the simulated time (settling time "
                               "beyond the window); simulate longer to see it",
+    "decided-beyond-window": "no stop within the simulated time, which ends before the start-up is decided: the "
+                             "verdict is the exact engine's over the start-up's own horizon, as judge finds it "
+                             "(simulate longer to see it)",
     "stalled": "at t = {time:.6g} s the stuck rotor's load pressure fell to 0 at rotor angle {angle:.4g} deg, "
                "where the pistons facing port A cannot break it away even at zero load pressure: it stays at rest "
                "to the end of the run (the load draws a void meanwhile)",

@@ -632,7 +632,11 @@ def _summary(request: _Request, outcome: _Outcome, judge_verdict: Verdict,
         warnings.append(SimulationNote("breaks-away-after-window", (("breakaway_time", outcome.breakaway_time),
                                                                      ("duration", request.duration))))
     if m.settled_beyond_window and not stops:
-        warnings.append(SimulationNote("settling-beyond-window"))
+        if _decided_beyond_window(request, judge_verdict):
+            verdict = judge_verdict
+            warnings.append(SimulationNote("decided-beyond-window"))
+        else:
+            warnings.append(SimulationNote("settling-beyond-window"))
     if request.steady_start or request.load_steps:
         m = _without_start_up(m)
         warnings.append(SimulationNote("start-up-metrics-not-given"))
@@ -648,6 +652,18 @@ def _summary(request: _Request, outcome: _Outcome, judge_verdict: Verdict,
         largest_cavity_volume=trace.largest_cavity[0], cavity_refill_time=trace.largest_cavity[1],
         steady_start=request.steady_start, load_changes=list(trace.load_changes), supply=supplied,
     )
+
+
+def _decided_beyond_window(request: _Request, judge_verdict: Verdict) -> bool:
+    """Whether a run with no stop that ends before its response has provably settled takes the
+    verdict judge's start-up finds over its own horizon: the same start-up (the exact engine from
+    breakaway at the point's constant supply and demand, the load's own cavitation model), only
+    followed until its first trough is decided. A window that ends before the first stop (the
+    prototype's at 26 L/min stops at 68.9 ms: a run of 60 ms) proves no stability."""
+    return (request.model == Model.STICK_SLIP and not request.steady_start and not request.load_steps
+            and request.supply is None and not request.from_rest and request.start_angle is None
+            and request.cavitation == request.spec.load.cavitation_model and request.spec.load.type != "throttle"
+            and judge_verdict in (Verdict.STABLE, Verdict.CREEPS))
 
 
 def _checked_changes(chosen: Any, model: Model, load_steps: Sequence[tuple[float, ...]] | None,
