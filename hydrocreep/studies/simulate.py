@@ -632,11 +632,10 @@ def _summary(request: _Request, outcome: _Outcome, judge_verdict: Verdict,
         warnings.append(SimulationNote("breaks-away-after-window", (("breakaway_time", outcome.breakaway_time),
                                                                      ("duration", request.duration))))
     if m.settled_beyond_window and not stops:
-        if _decided_beyond_window(request, judge_verdict):
-            verdict = judge_verdict
-            warnings.append(SimulationNote("decided-beyond-window"))
-        else:
-            warnings.append(SimulationNote("settling-beyond-window"))
+        warnings.append(SimulationNote("settling-beyond-window"))
+    if not stops and _decided_beyond_window(request, judge_verdict):
+        verdict = judge_verdict
+        warnings.append(SimulationNote("decided-beyond-window"))
     if request.steady_start or request.load_steps:
         m = _without_start_up(m)
         warnings.append(SimulationNote("start-up-metrics-not-given"))
@@ -655,12 +654,16 @@ def _summary(request: _Request, outcome: _Outcome, judge_verdict: Verdict,
 
 
 def _decided_beyond_window(request: _Request, judge_verdict: Verdict) -> bool:
-    """Whether a run with no stop that ends before its response has provably settled takes the
-    verdict judge's start-up finds over its own horizon: the same start-up (the exact engine from
-    breakaway at the point's constant supply and demand, the load's own cavitation model), only
-    followed until its first trough is decided. A window that ends before the first stop (the
-    prototype's at 26 L/min stops at 68.9 ms: a run of 60 ms) proves no stability."""
-    return (request.model == Model.STICK_SLIP and not request.steady_start and not request.load_steps
+    """Whether a run with no stop that ends before the start-up's own horizon (the
+    :func:`~hydrocreep.engines.fidelity.start_up_horizon`, three natural periods, within which the
+    engine looks for the first stop) takes the verdict judge's start-up finds over that horizon:
+    the same start-up (the exact engine from breakaway at the point's constant supply and demand,
+    the load's own cavitation model), only followed until it is decided. A window that ends before
+    the first stop (the prototype's at 26 L/min stops at 68.9 ms: a run of 60 ms) proves no stability."""
+    from hydrocreep.engines.fidelity import start_up_horizon
+
+    return (request.duration < start_up_horizon(request.system.natural_frequency)
+            and request.model == Model.STICK_SLIP and not request.steady_start and not request.load_steps
             and request.supply is None and not request.from_rest and request.start_angle is None
             and request.cavitation == request.spec.load.cavitation_model and request.spec.load.type != "throttle"
             and judge_verdict in (Verdict.STABLE, Verdict.CREEPS))
