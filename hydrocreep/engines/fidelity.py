@@ -752,18 +752,9 @@ def throttle_judgement(transformer: Transformer, fluid: Fluid, conditions: Opera
     judgement : EngineJudgement
         the verdict, margin k* [-] and what limits it
     """
-    from hydrocreep.engines.exact import SlideSystem
-    from hydrocreep.engines.numerical import simulate_numerically
-
-    system = SlideSystem.from_design(transformer, fluid, conditions)
+    system, stops = _throttle_start_up(transformer, fluid, conditions, coefficient)
     if not system.breaks_away:
         return EngineJudgement(Verdict.NO_BREAKAWAY)
-    horizon = start_up_horizon(system.natural_frequency)
-    load = _throttle(coefficient)
-
-    def stops(factor: float) -> bool:
-        return bool(simulate_numerically(_scaled(system, factor), horizon, load=load).stop_times)
-
     if not with_margin:
         return EngineJudgement(Verdict.CREEPS if stops(1.0) else Verdict.STABLE)
     limit = breakaway_limit(system)
@@ -798,15 +789,29 @@ def throttle_passes(transformer: Transformer, fluid: Fluid, conditions: Operatin
     passes : bool
         whether the point is stable with a margin of at least ``gate``
     """
+    system, stops = _throttle_start_up(transformer, fluid, conditions, coefficient)
+    factor = max(gate, 1.0)
+    if not (system.breaks_away and factor < breakaway_limit(system) * (1.0 - LIMIT_GAP)):
+        return False
+    return not stops(factor)
+
+
+def _throttle_start_up(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions,
+                       coefficient: float) -> tuple[Any, Callable[[float], bool]]:
+    """One throttle-loaded point's slide system and ``stops(k)``: whether its start-up on the
+    averaged numerical engine, the breakaway impulse scaled by k, stops within the start-up's
+    horizon (:func:`start_up_horizon`), the throttle's own law as the load."""
     from hydrocreep.engines.exact import SlideSystem
     from hydrocreep.engines.numerical import simulate_numerically
 
     system = SlideSystem.from_design(transformer, fluid, conditions)
-    factor = max(gate, 1.0)
-    if not (system.breaks_away and factor < breakaway_limit(system) * (1.0 - LIMIT_GAP)):
-        return False
-    horizon = start_up_horizon(system.natural_frequency)
-    return not simulate_numerically(_scaled(system, factor), horizon, load=_throttle(coefficient)).stop_times
+    load = _throttle(coefficient)
+
+    def stops(factor: float) -> bool:
+        horizon = start_up_horizon(system.natural_frequency)
+        return bool(simulate_numerically(_scaled(system, factor), horizon, load=load).stop_times)
+
+    return system, stops
 
 
 def throttle_verdict(transformer: Transformer, fluid: Fluid, conditions: OperatingConditions, coefficient: float,
