@@ -279,22 +279,15 @@ def _evaluate(transformer: Transformer, fluid: Fluid, swash_angle: float | Float
               supply_pressure: float | FloatArray, engine: Cavitation | ThrottleLoad | None = None) -> CreepAssessment:
     """The assessment at (delta, P_A); with ``engine`` a cavitation model, its lowest stable
     speed and flow those of the exact engine (:func:`_on_engine`); with a :class:`ThrottleLoad`,
-    those of the throttle's opening on the creep boundary (:func:`_on_throttle`)."""
-    if isinstance(engine, ThrottleLoad):
-        return _on_throttle(transformer, fluid, swash_angle, supply_pressure, engine.coefficient)
+    those of the throttle's opening on the creep boundary
+    (:func:`hydrocreep.model.throttle_boundary.throttle_assessment`)."""
+    if isinstance(engine, ThrottleLoad):   # as judge takes the throttle: the same numbers at a point
+        from hydrocreep.model.throttle_boundary import throttle_assessment
+
+        return throttle_assessment(transformer, fluid, swash_angle, supply_pressure, engine.coefficient)
     # omega_L and Q_BL do not depend on the load flow; any value will do
     closed = assess_points(transformer, fluid, OperatingConditions(swash_angle, supply_pressure, 0.0))
     return closed if engine is None else _on_engine(transformer, fluid, closed, swash_angle, supply_pressure, engine)
-
-
-def _on_throttle(transformer: Transformer, fluid: Fluid, swash_angle: float | FloatArray,
-                 supply_pressure: float | FloatArray, coefficient: float) -> CreepAssessment:
-    """The closed form at (delta, P_A) with the throttle as ``judge`` takes it
-    (:func:`hydrocreep.model.throttle_boundary.throttle_assessment`): the same numbers judge gives
-    at the point."""
-    from hydrocreep.model.throttle_boundary import throttle_assessment
-
-    return throttle_assessment(transformer, fluid, swash_angle, supply_pressure, coefficient)
 
 
 def _on_engine(transformer: Transformer, fluid: Fluid, closed: CreepAssessment, swash_angle: float | FloatArray,
@@ -535,7 +528,7 @@ def _rate(transformer: Transformer, fluid: Fluid, supply_pressure_range: tuple[f
           swash_angle_range: tuple[float, float], rows: int, engine: Cavitation | ThrottleLoad | None) -> Rating:
     """The plate of SI inputs: the closed form's lowest stable speed and flow (Eq. 35-36), or
     with ``engine`` a cavitation model the exact engine's (:func:`_on_engine`), with a
-    :class:`ThrottleLoad` the throttle's re-linearised boundary (:func:`_on_throttle`), each
+    :class:`ThrottleLoad` the throttle's re-linearised boundary (:func:`_evaluate`), each
     maximised by the grid and zooms of :func:`_maximise` over the part of the ranges that breaks away."""
     P_min, P_max = supply_pressure_range
 
