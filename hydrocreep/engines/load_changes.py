@@ -112,10 +112,9 @@ class _Point:
     #: the cavitation floor, -P_T relative to the tank like every pressure here (0 without a back
     #: pressure; :mod:`hydrocreep.model.back_pressure`), [Pa]
     floor: FloatArray
-    #: where the friction data contradict each other (T_c >= T_s, verdict ``invalid-friction``)
-    invalid_friction: NDArray[np.bool_]
-    #: where the supply cannot break the rotor away (verdict ``no-breakaway``)
-    no_breakaway: NDArray[np.bool_]
+    #: the closed form's verdict code (:data:`~hydrocreep.model.assessment.VERDICTS`): where the
+    #: friction data contradict each other, or the supply cannot break the rotor away, it never runs
+    verdict_code: NDArray[np.int8]
 
     @classmethod
     def of(cls, assessment: CreepAssessment, transformer: Transformer, fluid: Fluid,
@@ -138,8 +137,7 @@ class _Point:
             pressure_per_speed=-C_d * mu * (a + b) / denominator,
             pressure_per_rate=-TWO_PI * J / denominator,
             floor=np.broadcast_to(back_pressure.cavitation_floor(conditions), shape),
-            invalid_friction=np.broadcast_to(assessment.verdict_code == _INVALID_FRICTION, shape),
-            no_breakaway=np.broadcast_to(assessment.verdict_code == _NO_BREAKAWAY, shape),
+            verdict_code=np.broadcast_to(assessment.verdict_code, shape),
         )
 
 
@@ -266,8 +264,8 @@ def point_reasons(p: _Point, constant_flow: ArrayLike, reason: NDArray[np.object
     reason[~((p.steady_speed > 0.0) & (p.steady_load_pressure > p.floor))] = "not-running"
     reason[~np.broadcast_to(np.asarray(constant_flow, dtype=bool), p.a.shape)] = "throttle"
     reason[~(p.damping_ratio > 0.0)] = "unstable"
-    reason[p.invalid_friction] = "invalid-friction"
-    reason[p.no_breakaway] = "no-breakaway"
+    reason[p.verdict_code == _INVALID_FRICTION] = "invalid-friction"
+    reason[p.verdict_code == _NO_BREAKAWAY] = "no-breakaway"
 
 
 def step_down_floor(assessment: CreepAssessment, transformer: Transformer, fluid: Fluid,
