@@ -302,8 +302,12 @@ def failing_causes(point: PointUncertainty) -> str:
     text : str
         the causes with their counts, the empty ones left out
     """
-    return "; ".join(f"{getattr(point, cause):,} {words}" for cause, words in _CAUSE_WORDS.items()
-                     if getattr(point, cause))
+    return _counted_causes(point, _CAUSE_WORDS)
+
+
+def _counted_causes(point: PointUncertainty, words: dict[str, str]) -> str:
+    """Each cause of :class:`PointUncertainty` with units, its count and its ``words``, joined by ``; ``."""
+    return "; ".join(f"{getattr(point, cause):,} {text}" for cause, text in words.items() if getattr(point, cause))
 
 
 def not_starting_sentence(point: PointUncertainty) -> str:
@@ -322,8 +326,7 @@ def not_starting_sentence(point: PointUncertainty) -> str:
         the sentence
     """
     low, high = point.failing_units_interval
-    causes = "; ".join(f"{getattr(point, cause):,} {text}" for cause, text in _CAUSE_TEXT.items()
-                       if getattr(point, cause))
+    causes = _counted_causes(point, _CAUSE_TEXT)
     return (f"{printable(point.point)}: {point.not_starting:,} of {point.samples:,} units "
             f"({_percent(point.not_starting / point.samples)}) do not creep but fail: {causes}; "
             f"with the creeping ones {_percent(low)} – {_percent(high)} of the units fail (95 %)")
