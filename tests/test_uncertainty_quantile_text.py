@@ -4,35 +4,18 @@ creep and the sentence, from the closed form, that 99 % of units run without cre
 
 from __future__ import annotations
 
-import json
 import re
 from pathlib import Path
-from typing import Any
 
-import jsonschema
 import numpy as np
 import pytest
-from typer.testing import CliRunner
+from test_uncertainty_causes import study_outputs
 
 from conftest import CONFIGS
-from hydrocreep.cli.app import app
 from hydrocreep.studies.uncertainty import uncertainty
 
-runner = CliRunner()
-SCHEMA = json.loads((CONFIGS.parent / "hydrocreep" / "schemas" / "output.schema.json").read_text())
 TOLERANCED = CONFIGS / "prototype-tolerances.yaml"
 L_PER_MIN = 1e-3 / 60.0
-
-
-def outputs(path: Path, *options: str) -> tuple[dict[str, Any], str]:
-    """The study's JSON document (validated against the shipped schema) and its text, one line."""
-    result = runner.invoke(app, ["uncertainty", str(path), *options, "-f", "json"])
-    assert result.exit_code == 0, result.output
-    document = json.loads(result.stdout)
-    jsonschema.validate(document, SCHEMA)
-    text = runner.invoke(app, ["uncertainty", str(path), *options], env={"COLUMNS": "160"})
-    assert text.exit_code == 0, text.output
-    return document, " ".join(text.stdout.split())
 
 
 def test_at_piston_fidelity_the_closed_forms_numbers_are_named_as_such() -> None:
@@ -41,7 +24,7 @@ def test_at_piston_fidelity_the_closed_forms_numbers_are_named_as_such() -> None
     of the same seed, which judges the same draws (hydrocreep.studies.uncertainty.uncertainty),
     compared here. The sentence and the table must then say the closed form, never state a
     lowest stable flow above which units run without creep as if it were the verdicts'."""
-    document, text = outputs(TOLERANCED, "--samples", "20", "--fidelity", "piston")
+    document, text = study_outputs(TOLERANCED, "--samples", "20", "--fidelity", "piston")
     linear = uncertainty(TOLERANCED, samples=20, fidelity="linear")
     assert "Z/Z₀ and Q_BL by the paper's closed form" in text
     assert "Q_BL 99 % ┃" in text and "closed form ┃" in text   # the column's header, a line below its name
@@ -62,7 +45,7 @@ def test_where_the_quantiles_are_the_verdicts_model_nothing_is_added(fidelity: s
     """At ``linear`` (the closed form's verdicts and quantiles) and the default ``nonlinear`` (the
     engine's, each draw's lowest stable flow bisected on it) the verdicts and the quantiles are of
     one model: the sentence is the plain one, and the JSON says which model the quantiles are of."""
-    document, text = outputs(TOLERANCED, "--samples", "150", "--fidelity", fidelity)
+    document, text = study_outputs(TOLERANCED, "--samples", "150", "--fidelity", fidelity)
     for entry in document["points"]:
         assert entry["quantiles_fidelity"] == model and entry["lowest_stable_flow_samples"] == 150
         flow = f"{entry['lowest_stable_flow_quantiles']['0.99'] / L_PER_MIN:.3g} L/min"
@@ -81,7 +64,7 @@ def test_the_99_percent_line_needs_100_units_with_a_flow() -> None:
     assert np.quantile(enough, 0.99, method="inverted_cdf") < enough.max()
     for samples, said in ((99, "too few units for a 99 % quantile (99 have a lowest stable flow); the highest is"),
                           (100, "99 % of units run without creep above")):
-        document, text = outputs(TOLERANCED, "--samples", str(samples), "--fidelity", "linear")
+        document, text = study_outputs(TOLERANCED, "--samples", str(samples), "--fidelity", "linear")
         for entry in document["points"]:
             flow = f"{entry['lowest_stable_flow_quantiles']['0.99'] / L_PER_MIN:.3g} L/min"
             assert f"{entry['point']}: {said} {flow}" in text, text
@@ -95,7 +78,7 @@ def test_the_line_counts_the_units_it_is_over(tmp_path: Path) -> None:
     path = tmp_path / "contradicting.yaml"
     path.write_text("extends: prototype.yaml\ntransformer:\n  static_friction_torque: 2.5 N*m\ntolerances:\n"
                     "  transformer.coulomb_friction_torque: {distribution: uniform, half_width: 1 N*m}\n")
-    document, text = outputs(path, "--samples", "400", "--fidelity", "linear")
+    document, text = study_outputs(path, "--samples", "400", "--fidelity", "linear")
     for entry in document["points"]:
         units = 400 - entry["not_starting_causes"]["invalid-friction"]
         assert 100 <= units < 400 and entry["lowest_stable_flow_samples"] == units
